@@ -1,0 +1,35 @@
+//! M_s, the simplified model (MODEL.md section 3), hand-derived.
+//!
+//! Assumption A1 makes the active link a homogeneous rod about the motor axis
+//! (`1/2 m1 l1^2/3 thd^2`, centre of mass at `l1/2`); A2 splits the passive
+//! link into `m2/2` at the elbow and `m2/2` at the platform. Then
+//!
+//! ```text
+//! T_s = 1/2 (m0 + m_p + 3/2 m2) |xd|^2 + 1/2 (m1/3 + m2/2) l1^2 sum_i thd_i^2
+//! V_s = g [ (m0 + m_p + 3/2 m2) z - (m1/2 + m2/2) l1 sum_i sin th_i ]
+//! ```
+//!
+//! which is the shared form of [`crate::dynamics`] with
+//! `m_x = m_z = m0 + m_p + 3/2 m2`, `J = (m1/3 + m2/2) l1^2`,
+//! `K = (m1 + m2) l1 / 2` and no coupling (`c = 0`): the arms and the platform
+//! only interact through the constraint forces.
+
+use super::core::{Coeffs, HandDerived};
+use crate::error::Error;
+use crate::params::Params;
+use crate::real::Real;
+
+/// The simplified model M_s, hand-derived: `Simplified::new(&params)?` once,
+/// then the [`InverseDynamics`](super::InverseDynamics) entry points.
+pub type Simplified<T> = HandDerived<T, false>;
+
+impl<T: Real> HandDerived<T, false> {
+    /// Validates `p` and prepares the parameter-only coefficients.
+    pub fn new(p: &Params) -> Result<Self, Error> {
+        p.validate()?;
+        let m = p.platform_mass() + 1.5 * p.m2;
+        let j = (p.m1 / 3.0 + p.m2 / 2.0) * p.l1 * p.l1;
+        let kk = (p.m1 + p.m2) * p.l1 / 2.0;
+        Ok(HandDerived { params: *p, k: Coeffs::new(p, m, m, j, 0.0, kk) })
+    }
+}

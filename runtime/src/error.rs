@@ -1,0 +1,57 @@
+//! The errors a model evaluation can return.
+
+use crate::params::ParamError;
+use core::fmt;
+
+/// Why a torque, a pose or a rate could not be computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Error {
+    /// The parameter set violates a condition of MODEL.md section 2.
+    Params(ParamError),
+    /// An input value is NaN or infinite.
+    InvalidInput,
+    /// A mixed-form state whose position and joint angles do not satisfy the
+    /// constraint of this arm (`|x - j'_i| != l2` beyond rounding).
+    Inconsistent {
+        /// The arm, 1 to 3.
+        arm: u8,
+    },
+    /// The pose cannot be reached. `arm` names the arm whose link cannot reach
+    /// the platform (inverse kinematics); `None` means the three passive links
+    /// cannot meet (forward kinematics).
+    Unreachable {
+        /// The arm, 1 to 3, when one arm is to blame.
+        arm: Option<u8>,
+    },
+    /// A singular configuration: the constraint Jacobian cannot be inverted
+    /// (the passive links are coplanar, or an arm is fully stretched or folded).
+    Singular,
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Params(e) => write!(f, "invalid parameters: {e}"),
+            Error::InvalidInput => write!(f, "invalid input: a value is NaN or infinite"),
+            Error::Inconsistent { arm } => {
+                write!(f, "invalid input: the position and the angle of arm {arm} violate the constraint |x - j'| = l2")
+            }
+            Error::Unreachable { arm: Some(arm) } => {
+                write!(f, "unreachable pose: arm {arm} cannot reach the platform")
+            }
+            Error::Unreachable { arm: None } => {
+                write!(f, "unreachable pose: the three passive links cannot meet at one platform position")
+            }
+            Error::Singular => write!(f, "singular configuration: the constraint Jacobian cannot be inverted"),
+        }
+    }
+}
+
+impl From<ParamError> for Error {
+    fn from(e: ParamError) -> Self {
+        Error::Params(e)
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for Error {}

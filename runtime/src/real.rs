@@ -1,0 +1,154 @@
+//! The scalar trait every model is generic over.
+//!
+//! `Real` is implemented for `f64` and `f32`, and by the counting scalar
+//! [`crate::count::Counted`] (with the `std` feature), so that the hand-derived
+//! runtime and the generated code are evaluated, and counted, by the same
+//! instrument. Elementary functions go through `std` when it is available (the
+//! platform's libm, as a C controller would use) and through the `libm` crate
+//! otherwise.
+
+use core::fmt::Debug;
+use core::ops::{Add, Div, Mul, Neg, Sub};
+
+/// A real scalar: the arithmetic and elementary functions the models use.
+///
+/// Constants enter through [`Real::from_f64`], which is free: a compiler folds
+/// it, and the counting scalar does not count it.
+pub trait Real:
+    Copy
+    + Debug
+    + PartialOrd
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    /// The scalar nearest to `v` (a constant, not an operation).
+    fn from_f64(v: f64) -> Self;
+    /// The value as `f64`, for reporting and tolerances.
+    fn to_f64(self) -> f64;
+    /// Sine.
+    fn sin(self) -> Self;
+    /// Cosine.
+    fn cos(self) -> Self;
+    /// Square root.
+    fn sqrt(self) -> Self;
+    /// Arc sine, in [-pi/2, pi/2].
+    fn asin(self) -> Self;
+    /// Arc cosine, in [0, pi].
+    fn acos(self) -> Self;
+    /// Four-quadrant arc tangent of `self / x`.
+    fn atan2(self, x: Self) -> Self;
+    /// Absolute value (a sign operation, not counted as arithmetic).
+    fn abs(self) -> Self;
+    /// Whether the value is neither infinite nor NaN.
+    fn is_finite(self) -> bool;
+    /// Machine epsilon of the underlying floating-point format.
+    fn epsilon() -> Self;
+
+    /// Zero.
+    #[inline(always)]
+    fn zero() -> Self {
+        Self::from_f64(0.0)
+    }
+    /// One.
+    #[inline(always)]
+    fn one() -> Self {
+        Self::from_f64(1.0)
+    }
+}
+
+macro_rules! impl_real {
+    ($t:ident, $sin:ident, $cos:ident, $sqrt:ident, $asin:ident, $acos:ident, $atan2:ident, $fabs:ident) => {
+        impl Real for $t {
+            #[inline(always)]
+            fn from_f64(v: f64) -> Self {
+                v as $t
+            }
+            #[inline(always)]
+            fn to_f64(self) -> f64 {
+                self as f64
+            }
+            #[inline(always)]
+            fn sin(self) -> Self {
+                #[cfg(feature = "std")]
+                return $t::sin(self);
+                #[cfg(not(feature = "std"))]
+                return libm::$sin(self);
+            }
+            #[inline(always)]
+            fn cos(self) -> Self {
+                #[cfg(feature = "std")]
+                return $t::cos(self);
+                #[cfg(not(feature = "std"))]
+                return libm::$cos(self);
+            }
+            #[inline(always)]
+            fn sqrt(self) -> Self {
+                #[cfg(feature = "std")]
+                return $t::sqrt(self);
+                #[cfg(not(feature = "std"))]
+                return libm::$sqrt(self);
+            }
+            #[inline(always)]
+            fn asin(self) -> Self {
+                #[cfg(feature = "std")]
+                return $t::asin(self);
+                #[cfg(not(feature = "std"))]
+                return libm::$asin(self);
+            }
+            #[inline(always)]
+            fn acos(self) -> Self {
+                #[cfg(feature = "std")]
+                return $t::acos(self);
+                #[cfg(not(feature = "std"))]
+                return libm::$acos(self);
+            }
+            #[inline(always)]
+            fn atan2(self, x: Self) -> Self {
+                #[cfg(feature = "std")]
+                return $t::atan2(self, x);
+                #[cfg(not(feature = "std"))]
+                return libm::$atan2(self, x);
+            }
+            #[inline(always)]
+            fn abs(self) -> Self {
+                libm::$fabs(self)
+            }
+            #[inline(always)]
+            fn is_finite(self) -> bool {
+                $t::is_finite(self)
+            }
+            #[inline(always)]
+            fn epsilon() -> Self {
+                $t::EPSILON
+            }
+        }
+    };
+}
+
+impl_real!(f64, sin, cos, sqrt, asin, acos, atan2, fabs);
+impl_real!(f32, sinf, cosf, sqrtf, asinf, acosf, atan2f, fabsf);
+
+/// Whether every entry of `v` is finite.
+#[inline]
+pub fn all_finite<T: Real>(v: &[T]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn f32_and_f64_agree_on_elementary_functions() {
+        for &v in &[0.3_f64, -0.7, 0.95] {
+            assert!((Real::sin(v) - Real::sin(v as f32).to_f64()).abs() < 1e-6);
+            assert!((Real::asin(v) - Real::asin(v as f32).to_f64()).abs() < 1e-6);
+            assert!((Real::atan2(v, -0.5) - Real::atan2(v as f32, -0.5).to_f64()).abs() < 1e-6);
+        }
+        assert!(!Real::is_finite(f64::NAN));
+        assert_eq!(Real::abs(-2.0_f64), 2.0);
+    }
+}

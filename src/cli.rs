@@ -1,0 +1,71 @@
+//! Command-line arguments.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// Inverse dynamics of 3-DoF delta robots: generated, counted, evaluated.
+#[derive(Parser, Debug)]
+#[command(name = "delta", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Motor torques along a trajectory read from CSV.
+    Torque(TorqueArgs),
+}
+
+/// Which dynamic model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ModelArg {
+    /// M_s, the simplified model.
+    S,
+    /// M_f, the full model.
+    F,
+    /// M_fp, the paper-form variant of the full model.
+    Fp,
+}
+
+/// Which implementation evaluates the model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ImplArg {
+    /// The hand-derived runtime (M_s and M_f).
+    Runtime,
+    /// The generated code.
+    Generated,
+}
+
+/// The columns of the input file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum InputForm {
+    /// x..zdd and th1..thdd3 (the paper's form).
+    Mixed,
+    /// th1..thdd3 only.
+    Joint,
+    /// x..zdd only.
+    Cartesian,
+}
+
+#[derive(Args, Debug)]
+pub struct TorqueArgs {
+    /// The model.
+    #[arg(long, value_enum)]
+    pub model: ModelArg,
+    /// The implementation.
+    #[arg(long = "impl", value_enum, default_value = "runtime")]
+    pub implementation: ImplArg,
+    /// The columns the input file holds.
+    #[arg(long, value_enum, default_value = "mixed")]
+    pub input_form: InputForm,
+    /// Robot parameters (TOML, keys of MODEL.md section 2); the D3-1200 when absent.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// Input trajectory (CSV with a header).
+    #[arg(long)]
+    pub input: PathBuf,
+    /// Output torques (CSV: tau1,tau2,tau3,status).
+    #[arg(long)]
+    pub output: PathBuf,
+}

@@ -1,0 +1,27 @@
+//! `delta`: generate, count and evaluate delta-robot inverse dynamics.
+//!
+//! A thin layer over the crates: argument parsing, files, and calls into
+//! `delta-runtime` and `delta-codegen`. Exit codes: 0 success, 2 unusable
+//! arguments or files, 3 when some trajectory row could not be computed.
+
+mod cli;
+mod params_file;
+mod torque;
+mod trajectory_csv;
+
+use clap::Parser;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let args = cli::Cli::parse();
+    let result = match args.command {
+        cli::Command::Torque(t) => torque::run(&t),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("delta: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,118 @@
+//! Trajectory files: named columns in, torques and a status per row out.
+
+use crate::cli::InputForm;
+use std::path::Path;
+
+const CARTESIAN: [&str; 9] = ["x", "y", "z", "xd", "yd", "zd", "xdd", "ydd", "zdd"];
+const JOINT: [&str; 9] = ["th1", "th2", "th3", "thd1", "thd2", "thd3", "thdd1", "thdd2", "thdd3"];
+/// Optional external force on the platform (N).
+const FORCE: [&str; 3] = ["hx", "hy", "hz"];
+/// Optional columns that are read past (a time stamp).
+const IGNORED: [&str; 1] = ["t"];
+
+/// The required column names of an input form, in order.
+pub fn required_columns(form: InputForm) -> Vec<&'static str> {
+    match form {
+        InputForm::Mixed => CARTESIAN.iter().chain(JOINT.iter()).copied().collect(),
+        InputForm::Joint => JOINT.to_vec(),
+        InputForm::Cartesian => CARTESIAN.to_vec(),
+    }
+}
+
+/// One input row: the required values in [`required_columns`] order, the
+/// optional force, and the line it came from.
+#[derive(Debug, Clone)]
+pub struct Row {
+    pub values: Vec<f64>,
+    pub force: Option<[f64; 3]>,
+}
+
+/// Reads every row of `path`. Errors (exit code 2) name the file, the line and
+/// the column.
+pub fn read(path: &Path, form: InputForm) -> Result<Vec<Row>, String> {
+    let file = path.display();
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .map_err(|e| format!("{file}: cannot read: {e}"))?;
+    let header: Vec<String> =
+        reader.headers().map_err(|e| format!("{file}: line 1: {e}"))?.iter().map(str::to_owned).collect();
+    let required = required_columns(form);
+    let find = |name: &str| header.iter().position(|h| h == name);
+    for (k, h) in header.iter().enumerate() {
+        let known = required.contains(&h.as_str()) || FORCE.contains(&h.as_str()) || IGNORED.contains(&h.as_str());
+        if !known {
+            return Err(format!(
+                "{file}: line 1, column {}: unknown column '{h}' (expected {})",
+                k + 1,
+                required.join(",")
+            ));
+        }
+        if header[..k].contains(h) {
+            return Err(format!("{file}: line 1, column {}: column '{h}' appears twice", k + 1));
+        }
+    }
+    let mut index = Vec::with_capacity(required.len());
+    for name in &required {
+        index.push(find(name).ok_or_else(|| format!("{file}: line 1: missing column '{name}'"))?);
+    }
+    let force_index: Vec<Option<usize>> = FORCE.iter().map(|n| find(n)).collect();
+    let force_index = match force_index.iter().filter(|i| i.is_some()).count() {
+        0 => None,
+        3 => Some(force_index.iter().map(|i| i.unwrap_or_default()).collect::<Vec<_>>()),
+        _ => return Err(format!("{file}: line 1: the force columns hx,hy,hz come all three or not at all")),
+    };
+
+    let mut rows = Vec::new();
+    for record in reader.records() {
+        let record = record.map_err(|e| {
+            let line = e.position().map_or(0, |p| p.line());
+            format!("{file}: line {line}: {e}")
+        })?;
+        let line = record.position().map_or(0, |p| p.line());
+        let cell = |k: usize| -> Result<f64, String> {
+            let text = record.get(k).unwrap_or("");
+            text.parse::<f64>().map_err(|_| {
+                format!("{file}: line {line}, column {} ('{}'): '{text}' is not a number", k + 1, header[k])
+            })
+        };
+        let values = index.iter().map(|&k| cell(k)).collect::<Result<Vec<_>, _>>()?;
+        let force = match &force_index {
+            Some(ix) => Some([cell(ix[0])?, cell(ix[1])?, cell(ix[2])?]),
+            None => None,
+        };
+        rows.push(Row { values, force });
+    }
+    Ok(rows)
+}
+
+/// The outcome of one row.
+pub type Outcome = Result<[f64; 3], delta_runtime::Error>;
+
+/// The status word of an outcome.
+pub fn status(outcome: &Outcome) -> &'static str {
+    use delta_runtime::Error;
+    match outcome {
+        Ok(_) => "ok",
+        Err(Error::Unreachable { .. }) => "unreachable",
+        Err(Error::Singular) => "singular",
+        Err(Error::InvalidInput | Error::Inconsistent { .. } | Error::Params(_)) => "invalid-input",
+    }
+}
+
+/// Writes `tau1,tau2,tau3,status`, one line per outcome, torques empty when
+/// not ok.
+pub fn write(path: &Path, outcomes: &[Outcome]) -> Result<(), String> {
+    let file = path.display();
+    let mut w = csv::Writer::from_path(path).map_err(|e| format!("{file}: cannot write: {e}"))?;
+    let err = |e: csv::Error| format!("{file}: cannot write: {e}");
+    w.write_record(["tau1", "tau2", "tau3", "status"]).map_err(err)?;
+    for o in outcomes {
+        let tau = match o {
+            Ok(t) => t.map(|v| v.to_string()),
+            Err(_) => [String::new(), String::new(), String::new()],
+        };
+        w.write_record([&tau[0], &tau[1], &tau[2], status(o)]).map_err(err)?;
+    }
+    w.flush().map_err(|e| format!("{file}: cannot write: {e}"))
+}

@@ -1,0 +1,199 @@
+//! `delta torque` end to end: the CSV contract, exit codes and messages.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_torque");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn delta(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_delta")).args(args).output().expect("delta runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+const MIXED_HEADER: &str = "x,y,z,xd,yd,zd,xdd,ydd,zdd,th1,th2,th3,thd1,thd2,thd3,thdd1,thdd2,thdd3";
+
+fn join(v: &[f64]) -> String {
+    v.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(",")
+}
+
+fn read_output(path: &Path) -> Vec<Vec<String>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("tau1,tau2,tau3,status"));
+    lines.map(|l| l.split(',').map(str::to_owned).collect()).collect()
+}
+
+fn torque(model: &str, form: &str, input: &Path, output: &Path) -> Output {
+    delta(&[
+        "torque",
+        "--model",
+        model,
+        "--impl",
+        "runtime",
+        "--input-form",
+        form,
+        "--input",
+        input.to_str().unwrap(),
+        "--output",
+        output.to_str().unwrap(),
+    ])
+}
+
+#[test]
+fn mixed_rows_of_the_reference_vectors_give_reference_torques() {
+    let vectors: Vec<_> =
+        common::vectors::load().into_iter().filter(|v| v.kind == "random" || v.kind == "rest").collect();
+    let mut csv = format!("{MIXED_HEADER}\n");
+    for v in &vectors {
+        let s = &v.reachable.as_ref().unwrap().state;
+        csv += &join(&[s.x, s.xd, s.xdd, s.th, s.thd, s.thdd].concat());
+        csv += "\n";
+    }
+    let (input, output) = (tmp("mixed.csv"), tmp("mixed.out.csv"));
+    std::fs::write(&input, csv).unwrap();
+    for (model, pick) in [("s", 0), ("f", 1)] {
+        let o = torque(model, "mixed", &input, &output);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let rows = read_output(&output);
+        assert_eq!(rows.len(), vectors.len());
+        for (row, v) in rows.iter().zip(&vectors) {
+            let r = v.reachable.as_ref().unwrap();
+            let want = if pick == 0 { r.tau_s } else { r.tau_f };
+            let got: Vec<f64> = row[..3].iter().map(|c| c.parse().unwrap()).collect();
+            common::assert_close(&got, &want, 1e-9, 1e-9, &format!("vector {}", v.id));
+            assert_eq!(row[3], "ok");
+        }
+    }
+}
+
+#[test]
+fn rows_that_cannot_be_computed_get_a_status_and_exit_code_3() {
+    let csv = "x,y,z,xd,yd,zd,xdd,ydd,zdd,hx,hy,hz\n\
+               0,0,-0.9,0,0,0,0,0,0,0,0,0\n\
+               0,0,-1.5,0,0,0,0,0,0,0,0,0\n\
+               0,0,-0.9,NaN,0,0,0,0,0,0,0,0\n\
+               0,0,-0.9,0,0,0,0,0,0,0,0,5\n";
+    let (input, output) = (tmp("statuses.csv"), tmp("statuses.out.csv"));
+    std::fs::write(&input, csv).unwrap();
+    let o = torque("f", "cartesian", &input, &output);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(stderr(&o).contains("2 of 4 rows"), "{}", stderr(&o));
+    let rows = read_output(&output);
+    let status: Vec<&str> = rows.iter().map(|r| r[3].as_str()).collect();
+    assert_eq!(status, ["ok", "unreachable", "invalid-input", "ok"]);
+    assert_eq!(&rows[1][..3], ["", "", ""]);
+    let tau0: f64 = rows[0][0].parse().unwrap();
+    let tau3: f64 = rows[3][0].parse().unwrap();
+    assert!((tau0 + 4.40220).abs() < 1e-5, "{tau0}");
+    // An upward push on the platform relieves the motors.
+    assert!(tau3 > tau0);
+
+    let singular = "th1,th2,th3,thd1,thd2,thd3,thdd1,thdd2,thdd3\n0,0,0,0,0,0,0,0,0\n";
+    std::fs::write(&input, singular).unwrap();
+    let params = tmp("stretched.toml");
+    std::fs::write(&params, "r_f=0.25\nr_e=0.1\nl1=0.375\nl2=0.525\na1=0.122\na2=0.2\nm0=1\nm1=1\nm2=0.4\nI1=0.03\n")
+        .unwrap();
+    let o = delta(&[
+        "torque",
+        "--model",
+        "s",
+        "--input-form",
+        "joint",
+        "--params",
+        params.to_str().unwrap(),
+        "--input",
+        input.to_str().unwrap(),
+        "--output",
+        output.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert_eq!(read_output(&output)[0][3], "singular");
+}
+
+#[test]
+fn unusable_files_exit_2_naming_file_line_and_column() {
+    let (input, output) = (tmp("bad.csv"), tmp("bad.out.csv"));
+    std::fs::write(&input, "x,y,z,xd,yd,zd,xdd,ydd\n0,0,-0.9,0,0,0,0,0\n").unwrap();
+    let o = torque("f", "cartesian", &input, &output);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("bad.csv: line 1: missing column 'zdd'"), "{}", stderr(&o));
+
+    std::fs::write(&input, "x,y,z,xd,yd,zd,xdd,ydd,zdd\n0,0,-0.9,0,0,0,0,0,0\n0,0,abc,0,0,0,0,0,0\n").unwrap();
+    let o = torque("f", "cartesian", &input, &output);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("bad.csv: line 3, column 3 ('z'): 'abc' is not a number"), "{}", stderr(&o));
+
+    std::fs::write(&input, "x,y,z,xd,yd,zd,xdd,ydd,zdd,speed\n").unwrap();
+    let o = torque("f", "cartesian", &input, &output);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("column 10: unknown column 'speed'"), "{}", stderr(&o));
+
+    let o = torque("f", "cartesian", &tmp("missing.csv"), &output);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("missing.csv: cannot read"), "{}", stderr(&o));
+
+    std::fs::write(&input, "x,y,z,xd,yd,zd,xdd,ydd,zdd\n0,0,-0.9,0,0,0,0,0,0\n").unwrap();
+    let o = torque("f", "cartesian", &input, &tmp("no/such/dir/out.csv"));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("out.csv: cannot write"), "{}", stderr(&o));
+}
+
+#[test]
+fn parameter_files_are_checked_key_by_key() {
+    let (input, output) = (tmp("p.csv"), tmp("p.out.csv"));
+    std::fs::write(&input, "x,y,z,xd,yd,zd,xdd,ydd,zdd\n0,0,-0.9,0,0,0,0,0,0\n").unwrap();
+    let shipped = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/d3-1200.toml");
+    let run = |params: &str| {
+        delta(&[
+            "torque",
+            "--model",
+            "f",
+            "--input-form",
+            "cartesian",
+            "--params",
+            params,
+            "--input",
+            input.to_str().unwrap(),
+            "--output",
+            output.to_str().unwrap(),
+        ])
+    };
+    let o = run(shipped);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let base = std::fs::read_to_string(shipped).unwrap();
+    let cases = [
+        (base.replace("kr = 1.0", "kr = 1.0\nmass = 3"), "unknown field `mass`"),
+        (base.replace("l2 = 0.9 ", "l2 = -0.9 "), "parameter l2 must be greater than zero"),
+        (base.replace("r_e = 0.1 ", "r_e = 0.3 "), "parameter r_e must be smaller than r_f"),
+        (base.replace("I1 = 0.035", ""), "missing field `I1`"),
+        (base.replace("m1 = 1.40", "m1 = \"heavy\""), "line 9: key 'm1': invalid type"),
+    ];
+    for (k, (text, msg)) in cases.iter().enumerate() {
+        let path = tmp(&format!("bad{k}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let o = run(path.to_str().unwrap());
+        assert_eq!(o.status.code(), Some(2), "case {k}");
+        let err = stderr(&o);
+        assert!(err.contains(&format!("bad{k}.toml")) && err.contains(msg), "case {k}: {err}");
+    }
+}
+
+#[test]
+fn unavailable_combinations_and_bad_arguments_exit_2() {
+    let (input, output) = (tmp("u.csv"), tmp("u.out.csv"));
+    std::fs::write(&input, "x,y,z,xd,yd,zd,xdd,ydd,zdd\n0,0,-0.9,0,0,0,0,0,0\n").unwrap();
+    let o = torque("fp", "cartesian", &input, &output);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--model fp has no hand-derived runtime"), "{}", stderr(&o));
+    let o = delta(&["torque", "--model", "q", "--input", "a", "--output", "b"]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -1,0 +1,29 @@
+//! Helpers shared by the cross-crate tests: the hyper-dual oracle, the
+//! reference vectors, parameter sets and comparisons.
+#![allow(dead_code)]
+
+pub mod oracle;
+pub mod vectors;
+
+use delta_runtime::Params;
+
+/// The D3-1200 and two other valid parameter sets (payload, rotor, gear,
+/// off-centre passive mass, other geometry).
+pub fn param_sets() -> Vec<(&'static str, Params)> {
+    let d3 = Params::d3_1200();
+    let alt1 = Params { a2: 0.3, i2: 0.01, i3: 0.002, kr: 7.0, m_p: 0.5, g: 9.80665, ..d3 };
+    let alt2 =
+        Params { r_f: 0.2, r_e: 0.05, l1: 0.3, l2: 0.8, a1: 0.2, a2: 0.5, m1: 2.0, m2: 0.6, i1: 0.05, i2: 0.02, ..d3 };
+    vec![("d3-1200", d3), ("alt1", alt1), ("alt2", alt2)]
+}
+
+/// Asserts `a` and `b` agree within `rel` relative to the larger magnitude, or
+/// `abs` absolutely (for values near zero).
+#[track_caller]
+pub fn assert_close(a: &[f64], b: &[f64], rel: f64, abs: f64, what: &str) {
+    assert_eq!(a.len(), b.len());
+    for (k, (x, y)) in a.iter().zip(b).enumerate() {
+        let tol = abs.max(rel * x.abs().max(y.abs()));
+        assert!((x - y).abs() <= tol, "{what}[{k}]: {x} vs {y} (difference {:e}, tolerance {tol:e})", (x - y).abs());
+    }
+}
