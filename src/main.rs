@@ -4,12 +4,8 @@
 //! `delta-runtime` and `delta-codegen`. Exit codes: 0 success, 2 unusable
 //! arguments or files, 3 when some trajectory row could not be computed.
 
-mod cli;
-mod params_file;
-mod torque;
-mod trajectory_csv;
-
 use clap::Parser;
+use delta_dynamics::{cli, torque};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {

@@ -1,7 +1,9 @@
 //! `delta torque`: motor torques along a trajectory.
 
 use crate::cli::{ImplArg, InputForm, ModelArg, TorqueArgs};
+use crate::interpreted::Interpreted;
 use crate::trajectory_csv::{self, Outcome, Row};
+use delta_codegen::models::Model;
 use delta_runtime::{CartesianState, Full, InverseDynamics, JointState, MixedState, Simplified};
 use std::process::ExitCode;
 
@@ -14,8 +16,13 @@ pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
         (ImplArg::Runtime, ModelArg::Fp) => {
             return Err("--model fp has no hand-derived runtime; use --impl generated".into())
         }
-        (ImplArg::Generated, _) => {
-            return Err("--impl generated is not available yet: the generator has not landed".into())
+        (ImplArg::Generated, m) => {
+            let model = match m {
+                ModelArg::S => Model::Simplified,
+                ModelArg::F => Model::Full,
+                ModelArg::Fp => Model::PaperForm,
+            };
+            Box::new(Interpreted::new(model, &params).map_err(|e| e.to_string())?)
         }
     };
     let rows = trajectory_csv::read(&args.input, args.input_form)?;

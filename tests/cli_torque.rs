@@ -33,12 +33,16 @@ fn read_output(path: &Path) -> Vec<Vec<String>> {
 }
 
 fn torque(model: &str, form: &str, input: &Path, output: &Path) -> Output {
+    torque_with("runtime", model, form, input, output)
+}
+
+fn torque_with(implementation: &str, model: &str, form: &str, input: &Path, output: &Path) -> Output {
     delta(&[
         "torque",
         "--model",
         model,
         "--impl",
-        "runtime",
+        implementation,
         "--input-form",
         form,
         "--input",
@@ -73,6 +77,53 @@ fn mixed_rows_of_the_reference_vectors_give_reference_torques() {
             assert_eq!(row[3], "ok");
         }
     }
+}
+
+#[test]
+fn generated_implementation_gives_reference_torques_for_all_models() {
+    let vectors: Vec<_> = common::vectors::load().into_iter().filter(|v| v.kind == "random").collect();
+    let mut csv = format!("{MIXED_HEADER}\n");
+    for v in &vectors {
+        let s = &v.reachable.as_ref().unwrap().state;
+        csv += &join(&[s.x, s.xd, s.xdd, s.th, s.thd, s.thdd].concat());
+        csv += "\n";
+    }
+    let (input, output) = (tmp("gen.csv"), tmp("gen.out.csv"));
+    std::fs::write(&input, csv).unwrap();
+    for model in ["s", "f", "fp"] {
+        let o = torque_with("generated", model, "mixed", &input, &output);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        for (row, v) in read_output(&output).iter().zip(&vectors) {
+            let r = v.reachable.as_ref().unwrap();
+            let want = match model {
+                "s" => r.tau_s,
+                "f" => r.tau_f,
+                _ => r.tau_fp,
+            };
+            let got: Vec<f64> = row[..3].iter().map(|c| c.parse().unwrap()).collect();
+            common::assert_close(&got, &want, 1e-9, 1e-9, &format!("{model} vector {}", v.id));
+        }
+    }
+}
+
+#[test]
+fn generated_and_runtime_report_the_same_statuses() {
+    let csv = "th1,th2,th3,thd1,thd2,thd3,thdd1,thdd2,thdd3\n\
+               0.4,0.5,0.6,1,2,3,10,20,30\n\
+               2.3,1.4,-0.1,0,0,0,0,0,0\n\
+               0.4,inf,0.6,0,0,0,0,0,0\n";
+    let (input, out_r, out_g) = (tmp("st.csv"), tmp("st.r.csv"), tmp("st.g.csv"));
+    std::fs::write(&input, csv).unwrap();
+    let r = torque_with("runtime", "f", "joint", &input, &out_r);
+    let g = torque_with("generated", "f", "joint", &input, &out_g);
+    assert_eq!((r.status.code(), g.status.code()), (Some(3), Some(3)));
+    let (rr, gg) = (read_output(&out_r), read_output(&out_g));
+    let status = |rows: &[Vec<String>]| rows.iter().map(|r| r[3].clone()).collect::<Vec<_>>();
+    assert_eq!(status(&rr), ["ok", "unreachable", "invalid-input"]);
+    assert_eq!(status(&rr), status(&gg));
+    let a: Vec<f64> = rr[0][..3].iter().map(|c| c.parse().unwrap()).collect();
+    let b: Vec<f64> = gg[0][..3].iter().map(|c| c.parse().unwrap()).collect();
+    common::assert_close(&a, &b, 1e-9, 1e-9, "row 1");
 }
 
 #[test]

@@ -1,0 +1,260 @@
+//! Symbolic differentiation over the [`Graph`]: the gradient of a scalar by
+//! reverse mode (one sweep, adjoints shared across variables), and the total
+//! time derivative along given tangents by forward mode. Both add their nodes
+//! to the same graph, through the folding constructors.
+//!
+//! ```
+//! use delta_codegen::{diff, graph::Graph};
+//! let mut g = Graph::new();
+//! let (x, y) = (g.input("x"), g.input("y"));
+//! let xy = g.mul(x, y);
+//! let f = g.sin(xy); // f = sin(x y)
+//! let grad = diff::gradient(&mut g, f, &[x, y]);
+//! let v = g.eval(&grad, &[0.5, 2.0], &[]);
+//! assert!((v[0] - 2.0 * 1.0f64.cos()).abs() < 1e-15);
+//! ```
+
+use crate::graph::{Graph, Id, Node};
+use std::collections::HashMap;
+
+/// `d y / d v` for each `v` in `vars` (which must be input or parameter nodes).
+pub fn gradient(g: &mut Graph, y: Id, vars: &[Id]) -> Vec<Id> {
+    let n = y.index() + 1;
+    let depends = g.depends_on(vars);
+    let mut adj: Vec<Option<Id>> = vec![None; n];
+    adj[y.index()] = Some(g.constant(1.0));
+    for k in (0..n).rev() {
+        let Some(a) = adj[k] else { continue };
+        if !depends[k] {
+            continue;
+        }
+        let node = g.node(Id(k as u32));
+        let this = Id(k as u32);
+        let mut push = |g: &mut Graph, child: Id, contribution: Id| {
+            if depends[child.index()] {
+                let c = child.index();
+                adj[c] = Some(match adj[c] {
+                    Some(prev) => g.add(prev, contribution),
+                    None => contribution,
+                });
+            }
+        };
+        match node {
+            Node::Const(_) | Node::Input(_) | Node::Param(_) => {}
+            Node::Add(l, r) => {
+                push(g, l, a);
+                push(g, r, a);
+            }
+            Node::Sub(l, r) => {
+                push(g, l, a);
+                let na = g.neg(a);
+                push(g, r, na);
+            }
+            Node::Mul(l, r) => {
+                let dl = g.mul(a, r);
+                push(g, l, dl);
+                let dr = g.mul(a, l);
+                push(g, r, dr);
+            }
+            Node::Div(l, r) => {
+                // d(l/r) = dl / r - (l/r) dr / r
+                let dl = g.div(a, r);
+                push(g, l, dl);
+                let t = g.mul(a, this);
+                let t = g.div(t, r);
+                let dr = g.neg(t);
+                push(g, r, dr);
+            }
+            Node::Neg(x) => {
+                let na = g.neg(a);
+                push(g, x, na);
+            }
+            Node::Powi(x, p) => {
+                let xp = g.powi(x, p - 1);
+                let k = g.constant(p as f64);
+                let t = g.mul(k, xp);
+                let d = g.mul(a, t);
+                push(g, x, d);
+            }
+            Node::Sqrt(x) => {
+                // d sqrt(x) = dx / (2 sqrt(x))
+                let two = g.constant(2.0);
+                let den = g.mul(two, this);
+                let d = g.div(a, den);
+                push(g, x, d);
+            }
+            Node::Sin(x) => {
+                let c = g.cos(x);
+                let d = g.mul(a, c);
+                push(g, x, d);
+            }
+            Node::Cos(x) => {
+                let s = g.sin(x);
+                let t = g.mul(a, s);
+                let d = g.neg(t);
+                push(g, x, d);
+            }
+            Node::Asin(x) | Node::Acos(x) => {
+                // d asin(x) = dx / sqrt(1 - x^2) = -d acos(x)
+                let one = g.constant(1.0);
+                let x2 = g.powi(x, 2);
+                let w = g.sub(one, x2);
+                let s = g.sqrt(w);
+                let d = g.div(a, s);
+                let d = if matches!(node, Node::Acos(_)) { g.neg(d) } else { d };
+                push(g, x, d);
+            }
+            Node::Atan2(yy, xx) => {
+                // d atan2(y, x) = (x dy - y dx) / (x^2 + y^2)
+                let x2 = g.powi(xx, 2);
+                let y2 = g.powi(yy, 2);
+                let r2 = g.add(x2, y2);
+                let ay = g.mul(a, xx);
+                let dy = g.div(ay, r2);
+                push(g, yy, dy);
+                let ax = g.mul(a, yy);
+                let t = g.div(ax, r2);
+                let dx = g.neg(t);
+                push(g, xx, dx);
+            }
+        }
+    }
+    vars.iter().map(|v| if v.index() < n { adj[v.index()] } else { None }.unwrap_or_else(|| g.constant(0.0))).collect()
+}
+
+/// The total time derivative of `e` when each input `v` in `tangents` moves
+/// with rate `tangents[v]` (for example `q -> qd`, `qd -> qdd`); everything
+/// else is constant in time.
+pub fn time_derivative(g: &mut Graph, e: Id, tangents: &[(Id, Id)]) -> Id {
+    let mut memo: HashMap<Id, Id> = HashMap::new();
+    let leaves: Vec<Id> = tangents.iter().map(|t| t.0).collect();
+    let depends = g.depends_on(&leaves);
+    for &(v, t) in tangents {
+        memo.insert(v, t);
+    }
+    let zero = g.constant(0.0);
+    for (k, &dep) in depends.iter().enumerate().take(e.index() + 1) {
+        let id = Id(k as u32);
+        if !dep || memo.contains_key(&id) {
+            continue;
+        }
+        let d = |c: Id| memo.get(&c).copied().unwrap_or(zero);
+        let node = g.node(id);
+        let out = match node {
+            Node::Const(_) | Node::Input(_) | Node::Param(_) => zero,
+            Node::Add(l, r) => g.add(d(l), d(r)),
+            Node::Sub(l, r) => g.sub(d(l), d(r)),
+            Node::Mul(l, r) => {
+                let a = g.mul(d(l), r);
+                let b = g.mul(l, d(r));
+                g.add(a, b)
+            }
+            Node::Div(l, r) => {
+                // (dl - (l/r) dr) / r
+                let t = g.mul(id, d(r));
+                let num = g.sub(d(l), t);
+                g.div(num, r)
+            }
+            Node::Neg(x) => g.neg(d(x)),
+            Node::Powi(x, p) => {
+                let xp = g.powi(x, p - 1);
+                let k = g.constant(p as f64);
+                let t = g.mul(k, xp);
+                g.mul(t, d(x))
+            }
+            Node::Sqrt(x) => {
+                let two = g.constant(2.0);
+                let den = g.mul(two, id);
+                g.div(d(x), den)
+            }
+            Node::Sin(x) => {
+                let c = g.cos(x);
+                g.mul(c, d(x))
+            }
+            Node::Cos(x) => {
+                let s = g.sin(x);
+                let t = g.mul(s, d(x));
+                g.neg(t)
+            }
+            Node::Asin(x) | Node::Acos(x) => {
+                let one = g.constant(1.0);
+                let x2 = g.powi(x, 2);
+                let w = g.sub(one, x2);
+                let s = g.sqrt(w);
+                let q = g.div(d(x), s);
+                if matches!(node, Node::Acos(_)) {
+                    g.neg(q)
+                } else {
+                    q
+                }
+            }
+            Node::Atan2(yy, xx) => {
+                let x2 = g.powi(xx, 2);
+                let y2 = g.powi(yy, 2);
+                let r2 = g.add(x2, y2);
+                let a = g.mul(xx, d(yy));
+                let b = g.mul(yy, d(xx));
+                let num = g.sub(a, b);
+                g.div(num, r2)
+            }
+        };
+        memo.insert(id, out);
+    }
+    memo.get(&e).copied().unwrap_or(zero)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-12 * (1.0 + a.abs().max(b.abs()))
+    }
+
+    #[test]
+    fn gradients_of_known_functions() {
+        let mut g = Graph::new();
+        let (x, y) = (g.input("x"), g.input("y"));
+        let (xv, yv) = (0.4, -1.3);
+        // f = x^3 / y + atan2(y, x) + sqrt(x) cos(y) - asin(x)
+        let x3 = g.powi(x, 3);
+        let t1 = g.div(x3, y);
+        let t2 = g.atan2(y, x);
+        let sx = g.sqrt(x);
+        let cy = g.cos(y);
+        let t3 = g.mul(sx, cy);
+        let t4 = g.asin(x);
+        let s = g.add(t1, t2);
+        let s = g.add(s, t3);
+        let f = g.sub(s, t4);
+        let grad = gradient(&mut g, f, &[x, y]);
+        let v = g.eval(&grad, &[xv, yv], &[]);
+        let r2 = xv * xv + yv * yv;
+        let dfx = 3.0 * xv * xv / yv - yv / r2 + 0.5 / xv.sqrt() * yv.cos() - 1.0 / (1.0 - xv * xv).sqrt();
+        let dfy = -xv.powi(3) / (yv * yv) + xv / r2 - xv.sqrt() * yv.sin();
+        assert!(close(v[0], dfx), "{} {}", v[0], dfx);
+        assert!(close(v[1], dfy), "{} {}", v[1], dfy);
+    }
+
+    #[test]
+    fn gradient_of_an_independent_variable_is_zero() {
+        let mut g = Graph::new();
+        let (x, y) = (g.input("x"), g.input("y"));
+        let f = g.sin(x);
+        let grad = gradient(&mut g, f, &[y]);
+        assert_eq!(g.const_value(grad[0]), Some(0.0));
+    }
+
+    #[test]
+    fn time_derivative_follows_the_chain_rule() {
+        let mut g = Graph::new();
+        let (q, qd, qdd) = (g.input("q"), g.input("qd"), g.input("qdd"));
+        // e = qd * sin(q): de/dt = qdd sin(q) + qd^2 cos(q)
+        let s = g.sin(q);
+        let e = g.mul(qd, s);
+        let de = time_derivative(&mut g, e, &[(q, qd), (qd, qdd)]);
+        let (a, b, c) = (0.7, -2.0, 3.5);
+        let v = g.eval(&[de], &[a, b, c], &[])[0];
+        assert!(close(v, c * a.sin() + b * b * a.cos()));
+    }
+}

@@ -1,0 +1,38 @@
+//! The geometry shared by every model (MODEL.md section 1), in the DSL.
+
+use super::Symbols;
+use crate::dsl::{Expr, Vec3};
+
+/// `sqrt(3) / 2`.
+const SQRT3_2: f64 = 0.866_025_403_784_438_6;
+
+/// `(cos alpha_i, sin alpha_i)` for the arms at 0, 120 and 240 degrees, exact
+/// where exact (1, 0, -1/2).
+pub const ARM_AXES: [(f64, f64); 3] = [(1.0, 0.0), (-0.5, SQRT3_2), (-0.5, -SQRT3_2)];
+
+/// Radial unit vector `e_r,i`.
+pub fn radial<'c>(s: &Symbols<'c>, i: usize) -> Vec3<'c> {
+    let (ca, sa) = ARM_AXES[i];
+    Vec3::new(s.ctx.constant(ca), s.ctx.constant(sa), s.ctx.constant(0.0))
+}
+
+/// Tangential unit vector `e_t,i` (the motor axis direction).
+pub fn tangential<'c>(s: &Symbols<'c>, i: usize) -> Vec3<'c> {
+    let (ca, sa) = ARM_AXES[i];
+    Vec3::new(s.ctx.constant(-sa), s.ctx.constant(ca), s.ctx.constant(0.0))
+}
+
+/// The shrunk elbow `j'_i = (r + l1 cos th_i) e_r,i - l1 sin th_i e_z`, with `r = r_f - r_e`.
+pub fn elbow<'c>(s: &Symbols<'c>, i: usize) -> Vec3<'c> {
+    let r = s.p("r_f") - s.p("r_e");
+    let l1 = s.p("l1");
+    let er = radial(s, i);
+    let rho = r + l1 * s.th[i].cos();
+    Vec3::new(rho * er.x, rho * er.y, -(l1 * s.th[i].sin()))
+}
+
+/// The constraints `F_i = |x - j'_i|^2 - l2^2`.
+pub fn constraints<'c>(s: &Symbols<'c>) -> [Expr<'c>; 3] {
+    let l2 = s.p("l2");
+    std::array::from_fn(|i| (s.x - elbow(s, i)).norm2() - l2 * l2)
+}

@@ -1,0 +1,10 @@
+//! The `delta` command-line tool as a library: argument types, file formats
+//! and the commands, so that the tests can drive them too.
+
+#![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(a <= tol)` lets NaN fail the check.
+
+pub mod cli;
+pub mod interpreted;
+pub mod params_file;
+pub mod torque;
+pub mod trajectory_csv;
