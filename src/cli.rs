@@ -15,6 +15,18 @@ pub struct Cli {
 pub enum Command {
     /// Motor torques along a trajectory read from CSV.
     Torque(TorqueArgs),
+    /// Operation counts of a model at each stage of the generator.
+    Ops(OpsArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct OpsArgs {
+    /// The model.
+    #[arg(long, value_enum)]
+    pub model: ModelArg,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Which dynamic model.
@@ -26,6 +38,18 @@ pub enum ModelArg {
     F,
     /// M_fp, the paper-form variant of the full model.
     Fp,
+}
+
+impl ModelArg {
+    /// The generator's model.
+    pub fn model(self) -> delta_codegen::models::Model {
+        use delta_codegen::models::Model;
+        match self {
+            ModelArg::S => Model::Simplified,
+            ModelArg::F => Model::Full,
+            ModelArg::Fp => Model::PaperForm,
+        }
+    }
 }
 
 /// Which implementation evaluates the model.

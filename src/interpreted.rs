@@ -2,18 +2,40 @@
 //! [`InverseDynamics`] trait, with the runtime's input checks and tolerances,
 //! so that invalid states are reported exactly as the runtime reports them.
 
-use delta_codegen::models::{build, Model, ModelGraph, INPUTS};
+use delta_codegen::graph::{Graph, Id};
+use delta_codegen::models::{build, evaluate_outputs, Model, INPUTS};
+use delta_codegen::optimize::Options;
 use delta_runtime::geometry::{consistency_tol, singular_tol};
 use delta_runtime::kinematics::{cartesian_to_mixed, joint_to_mixed};
 use delta_runtime::real::all_finite;
 use delta_runtime::{CartesianState, Error, InverseDynamics, JointState, MixedState, Params};
 
-/// A model graph with a parameter set.
+/// A model's graph (as derived, or optimised) with a parameter set.
 pub struct Interpreted {
     params: Params,
     values: [f64; 15],
-    without_force: ModelGraph,
-    with_force: ModelGraph,
+    without_force: (Graph, Vec<Id>),
+    with_force: (Graph, Vec<Id>),
+}
+
+/// Which graph of a model to evaluate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// As derived (hash-consed, locally folded).
+    Derived,
+    /// After the optimiser: what the emitters write.
+    Optimized,
+}
+
+fn graph_of(model: Model, with_force: bool, stage: Stage) -> Result<(Graph, Vec<Id>), String> {
+    let m = build(model, with_force);
+    match stage {
+        Stage::Derived => Ok((m.graph.clone(), m.outputs().iter().map(|o| o.1).collect())),
+        Stage::Optimized => {
+            let o = m.optimize(&Options::default()).map_err(|e| format!("{model}: {e}"))?;
+            Ok((o.graph, o.outputs.iter().map(|o| o.1).collect()))
+        }
+    }
 }
 
 /// The parameter values in `delta_codegen::models::PARAMS` order.
@@ -22,14 +44,19 @@ pub fn param_values(p: &Params) -> [f64; 15] {
 }
 
 impl Interpreted {
-    /// Builds the graphs of `model` and validates `params`.
-    pub fn new(model: Model, params: &Params) -> Result<Self, Error> {
-        params.validate()?;
+    /// The optimised graphs of `model` for `params` (validated).
+    pub fn new(model: Model, params: &Params) -> Result<Self, String> {
+        Self::at_stage(model, params, Stage::Optimized)
+    }
+
+    /// The graphs of `model` at `stage`, for `params` (validated).
+    pub fn at_stage(model: Model, params: &Params, stage: Stage) -> Result<Self, String> {
+        params.validate().map_err(|e| Error::from(e).to_string())?;
         Ok(Interpreted {
             params: *params,
             values: param_values(params),
-            without_force: build(model, false),
-            with_force: build(model, true),
+            without_force: graph_of(model, false, stage)?,
+            with_force: graph_of(model, true, stage)?,
         })
     }
 
@@ -42,8 +69,8 @@ impl Interpreted {
             inputs[3 * k..3 * k + 3].copy_from_slice(part);
         }
         debug_assert_eq!(INPUTS[18], "hx");
-        let graph = if h.is_some() { &self.with_force } else { &self.without_force };
-        let ev = graph.evaluate(&inputs, &self.values);
+        let (graph, outputs) = if h.is_some() { &self.with_force } else { &self.without_force };
+        let ev = evaluate_outputs(graph, outputs, &inputs, &self.values);
         let l2 = self.params.l2;
         if check {
             let tol = consistency_tol::<f64>() * l2 * l2;

@@ -5,6 +5,7 @@
 
 pub mod cli;
 pub mod interpreted;
+pub mod ops_report;
 pub mod params_file;
 pub mod torque;
 pub mod trajectory_csv;

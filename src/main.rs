@@ -5,13 +5,14 @@
 //! arguments or files, 3 when some trajectory row could not be computed.
 
 use clap::Parser;
-use delta_dynamics::{cli, torque};
+use delta_dynamics::{cli, ops_report, torque};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let args = cli::Cli::parse();
     let result = match args.command {
         cli::Command::Torque(t) => torque::run(&t),
+        cli::Command::Ops(o) => ops_report::run(&o),
     };
     match result {
         Ok(code) => code,

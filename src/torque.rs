@@ -3,7 +3,6 @@
 use crate::cli::{ImplArg, InputForm, ModelArg, TorqueArgs};
 use crate::interpreted::Interpreted;
 use crate::trajectory_csv::{self, Outcome, Row};
-use delta_codegen::models::Model;
 use delta_runtime::{CartesianState, Full, InverseDynamics, JointState, MixedState, Simplified};
 use std::process::ExitCode;
 
@@ -16,14 +15,7 @@ pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
         (ImplArg::Runtime, ModelArg::Fp) => {
             return Err("--model fp has no hand-derived runtime; use --impl generated".into())
         }
-        (ImplArg::Generated, m) => {
-            let model = match m {
-                ModelArg::S => Model::Simplified,
-                ModelArg::F => Model::Full,
-                ModelArg::Fp => Model::PaperForm,
-            };
-            Box::new(Interpreted::new(model, &params).map_err(|e| e.to_string())?)
-        }
+        (ImplArg::Generated, m) => Box::new(Interpreted::new(m.model(), &params)?),
     };
     let rows = trajectory_csv::read(&args.input, args.input_form)?;
     let outcomes: Vec<Outcome> = rows.iter().map(|r| evaluate(model.as_ref(), args.input_form, r)).collect();

@@ -7,7 +7,7 @@ mod common;
 use common::oracle::{self, Model as OracleModel};
 use common::{assert_close, param_sets};
 use delta_codegen::models::Model;
-use delta_dynamics::interpreted::Interpreted;
+use delta_dynamics::interpreted::{Interpreted, Stage};
 use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
 use delta_runtime::{Error, Full, InverseDynamics, Simplified};
 
@@ -22,8 +22,14 @@ fn oracle_model(m: Model) -> OracleModel {
 }
 
 fn check_against_oracle(model: Model) {
+    for stage in [Stage::Derived, Stage::Optimized] {
+        check_stage_against_oracle(model, stage);
+    }
+}
+
+fn check_stage_against_oracle(model: Model, stage: Stage) {
     for (name, p) in param_sets() {
-        let generated = Interpreted::new(model, &p).unwrap();
+        let generated = Interpreted::at_stage(model, &p, stage).unwrap();
         let hand: Option<Box<dyn InverseDynamics<f64>>> = match model {
             Model::Simplified => Some(Box::new(Simplified::new(&p).unwrap())),
             Model::Full => Some(Box::new(Full::new(&p).unwrap())),
@@ -34,10 +40,10 @@ fn check_against_oracle(model: Model) {
             let h = (n % 3 == 0).then(|| rng.in_ball(40.0));
             let got = generated.tau_mixed_ext(st, h).unwrap();
             let want = oracle::tau(&p, oracle_model(model), st, h);
-            assert_close(&got, &want, 1e-9, 1e-9, &format!("{model} {name} state {n} vs oracle"));
+            assert_close(&got, &want, 1e-9, 1e-9, &format!("{model} ({stage:?}) {name} state {n} vs oracle"));
             if let Some(hand) = &hand {
                 let want = hand.tau_mixed_ext(st, h).unwrap();
-                assert_close(&got, &want, 1e-9, 1e-9, &format!("{model} {name} state {n} vs runtime"));
+                assert_close(&got, &want, 1e-9, 1e-9, &format!("{model} ({stage:?}) {name} state {n} vs runtime"));
             }
         }
     }
@@ -63,8 +69,13 @@ fn generated_models_match_every_reference_vector() {
     let vectors = common::vectors::load();
     for model in Model::ALL {
         let mut checked = 0;
+        let mut cache: Vec<(String, Interpreted)> = Vec::new();
         for v in &vectors {
-            let g = Interpreted::new(model, &v.params).unwrap();
+            let key = format!("{:?}", v.params);
+            if !cache.iter().any(|(k, _)| *k == key) {
+                cache.push((key.clone(), Interpreted::new(model, &v.params).unwrap()));
+            }
+            let g = &cache.iter().find(|(k, _)| *k == key).unwrap().1;
             let Some(r) = &v.reachable else {
                 if let Some(x) = v.x {
                     let cs = delta_runtime::CartesianState { x, xd: [0.0; 3], xdd: [0.0; 3] };
@@ -108,5 +119,6 @@ fn generated_models_report_invalid_states_as_the_runtime_does() {
     let flat = delta_runtime::MixedState { x: zero, xd: zero, xdd: zero, th: zero, thd: zero, thdd: zero };
     assert_eq!(g.tau_mixed(&flat), Err(Error::Singular));
     let bad_params = delta_runtime::Params { m2: 0.0, ..p };
-    assert!(matches!(Interpreted::new(Model::Full, &bad_params), Err(Error::Params(_))));
+    let err = Interpreted::new(Model::Full, &bad_params).err().unwrap_or_default();
+    assert!(err.contains("parameter m2 must be greater than zero"), "{err}");
 }

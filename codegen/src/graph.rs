@@ -391,6 +391,39 @@ impl Graph {
         outputs.iter().map(|o| v[o.index()]).collect()
     }
 
+    /// The value of every node (leaves first), for the given inputs and parameters.
+    pub fn eval_all(&self, inputs: &[f64], params: &[f64]) -> Vec<f64> {
+        let mut v = vec![0.0; self.nodes.len()];
+        for k in 0..self.nodes.len() {
+            v[k] = eval_node(&self.nodes[k], &v, inputs, params);
+        }
+        v
+    }
+
+    /// Whether each node depends on parameters only (no input): the
+    /// subexpressions a `prepare` step computes once per robot.
+    pub fn param_only(&self) -> Vec<bool> {
+        let inputs: Vec<Id> =
+            (0..self.nodes.len()).filter(|&k| matches!(self.nodes[k], Node::Input(_))).map(|k| Id(k as u32)).collect();
+        self.depends_on(&inputs).into_iter().map(|d| !d).collect()
+    }
+
+    /// A copy holding only the nodes reachable from `roots` (same inputs and
+    /// parameters, in the same slots), and the roots' ids in it.
+    pub fn compact(&self, roots: &[Id]) -> (Graph, Vec<Id>) {
+        let live = self.reachable(roots);
+        let mut g = Graph { inputs: self.inputs.clone(), params: self.params.clone(), ..Graph::default() };
+        let mut map: Vec<Option<Id>> = vec![None; self.nodes.len()];
+        for k in 0..self.nodes.len() {
+            if live[k] {
+                let node = crate::optimize::normal::map_children(self.nodes[k], |c| map[c.index()].unwrap_or(c));
+                map[k] = Some(g.intern(node));
+            }
+        }
+        let out = roots.iter().map(|r| map[r.index()].unwrap_or(*r)).collect();
+        (g, out)
+    }
+
     /// The nodes reachable from `roots`, as a mask over the arena.
     pub fn reachable(&self, roots: &[Id]) -> Vec<bool> {
         let mut live = vec![false; self.nodes.len()];

@@ -13,6 +13,8 @@
 //! ```
 
 #![warn(missing_docs)]
+// `!(a <= tol)` is deliberate: a NaN fails the check instead of passing it.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod diff;
 pub mod dsl;
@@ -20,3 +22,4 @@ pub mod graph;
 pub mod mechanics;
 pub mod models;
 pub mod ops;
+pub mod optimize;

@@ -39,6 +39,8 @@ pub struct Dynamics {
     pub e: [Id; 6],
     /// Lagrange multipliers.
     pub lambda: [Id; 3],
+    /// The constraint Jacobian `Phi = dF/dq`, row `i` for constraint `i`.
+    pub phi: [[Id; 6]; 3],
 }
 
 /// Builds `E`, `Phi`, `lambda` and `tau` for `lagrangian` and `constraints`.
@@ -58,7 +60,17 @@ pub fn inverse_dynamics(
         g.sub(ddt, grad[k])
     });
 
-    let phi: [Vec<Id>; 3] = constraints.map(|f| gradient(g, f, &c.q));
+    let phi: [[Id; 6]; 3] = constraints.map(|f| {
+        let row = gradient(g, f, &c.q);
+        std::array::from_fn(|k| row[k])
+    });
+    let (tau, det_phi_x, lambda) = assemble(g, &e, &phi, h_ext);
+    Dynamics { tau, det_phi_x, residuals: constraints, e, lambda, phi }
+}
+
+/// The constrained solve on top of `E` and `Phi`: `Phi_x^T lambda = E_x - h`,
+/// `tau = E_th - Phi_th^T lambda`. Returns `(tau, det Phi_x, lambda)`.
+pub fn assemble(g: &mut Graph, e: &[Id; 6], phi: &[[Id; 6]; 3], h_ext: Option<[Id; 3]>) -> ([Id; 3], Id, [Id; 3]) {
     // A = Phi_x^T: A[r][k] = dF_k/dx_r.
     let a: [[Id; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|k| phi[k][r]));
     let b: [Id; 3] = std::array::from_fn(|r| match h_ext {
@@ -74,7 +86,7 @@ pub fn inverse_dynamics(
         }
         t
     });
-    Dynamics { tau, det_phi_x: det, residuals: constraints, e, lambda }
+    (tau, det, lambda)
 }
 
 /// Solves `a x = b` for a 3x3 `a` by Cramer's rule in adjugate form: the

@@ -122,6 +122,11 @@ pub fn dag_counts(g: &Graph, roots: &[Id]) -> OpCounts {
 /// Counts of the expression trees of `roots`: every use of a shared node
 /// counts again (saturating at `u64::MAX`).
 pub fn tree_counts(g: &Graph, roots: &[Id]) -> OpCounts {
+    tree_counts_where(g, roots, |_| true)
+}
+
+/// Tree counts restricted to the nodes for which `keep` holds.
+pub fn tree_counts_where(g: &Graph, roots: &[Id], keep: impl Fn(usize) -> bool) -> OpCounts {
     // uses[k]: how many times node k occurs in the unfolded trees.
     let mut uses = vec![0u64; g.len()];
     for r in roots {
@@ -133,7 +138,9 @@ pub fn tree_counts(g: &Graph, roots: &[Id]) -> OpCounts {
             continue;
         }
         let node = g.nodes()[k];
-        c.add_scaled(&OpCounts::of_node(&node), uses[k]);
+        if keep(k) {
+            c.add_scaled(&OpCounts::of_node(&node), uses[k]);
+        }
         for ch in node.children() {
             uses[ch.index()] = uses[ch.index()].saturating_add(uses[k]);
         }

@@ -8,6 +8,7 @@
 mod arms;
 mod full;
 mod paper;
+pub mod samples;
 mod simplified;
 
 use crate::dsl::{Ctx, Expr, Vec3};
@@ -147,19 +148,48 @@ impl ModelGraph {
     /// [`INPUTS`] order (the force entries are ignored without force),
     /// `params` in [`PARAMS`] order.
     pub fn evaluate(&self, inputs: &[f64; 21], params: &[f64; 15]) -> Evaluation {
-        let d = &self.dynamics;
-        let ids = [d.tau[0], d.tau[1], d.tau[2], d.det_phi_x, d.residuals[0], d.residuals[1], d.residuals[2]];
-        let slots = self.graph.inputs();
-        let ins: Vec<f64> =
-            slots.iter().map(|n| inputs[INPUTS.iter().position(|k| k == n).expect("known input")]).collect();
-        let ps: Vec<f64> = self
-            .graph
-            .params()
-            .iter()
-            .map(|n| params[PARAMS.iter().position(|k| k == n).expect("known param")])
-            .collect();
-        let v = self.graph.eval(&ids, &ins, &ps);
-        Evaluation { tau: [v[0], v[1], v[2]], det_phi_x: v[3], residuals: [v[4], v[5], v[6]] }
+        let ids: Vec<Id> = self.outputs().iter().map(|o| o.1).collect();
+        evaluate_outputs(&self.graph, &ids, inputs, params)
+    }
+}
+
+/// Evaluates the seven outputs of [`ModelGraph::outputs`] (in that order) of
+/// any graph with the model's input and parameter names: the derived graph or
+/// an optimised one.
+pub fn evaluate_outputs(graph: &Graph, outputs: &[Id], inputs: &[f64; 21], params: &[f64; 15]) -> Evaluation {
+    let ins: Vec<f64> =
+        graph.inputs().iter().map(|n| INPUTS.iter().position(|k| k == n).map_or(f64::NAN, |i| inputs[i])).collect();
+    let ps: Vec<f64> =
+        graph.params().iter().map(|n| PARAMS.iter().position(|k| k == n).map_or(f64::NAN, |i| params[i])).collect();
+    let v = graph.eval(outputs, &ins, &ps);
+    let at = |k: usize| v.get(k).copied().unwrap_or(f64::NAN);
+    Evaluation { tau: [at(0), at(1), at(2)], det_phi_x: at(3), residuals: [at(4), at(5), at(6)] }
+}
+
+/// The robots whose states validate an optimisation by default.
+pub fn validation_robots() -> Vec<[f64; 15]> {
+    let mut v = vec![samples::D3_1200];
+    v.extend(samples::OTHER_ROBOTS);
+    v
+}
+
+impl ModelGraph {
+    /// Optimises the torques and the check quantities together (they share
+    /// the elbow-to-platform vectors), with the Euler-Lagrange terms and the
+    /// constraint Jacobian as normal-form hints, validated on 64 or more
+    /// consistent states of the validation robots.
+    pub fn optimize(
+        &self,
+        opts: &crate::optimize::Options,
+    ) -> Result<crate::optimize::Optimized, crate::optimize::OptimizeError> {
+        let robots = validation_robots();
+        let per_robot = 64usize.div_ceil(robots.len()) + 2;
+        let cases = samples::validation_cases(self, &robots, per_robot, 0x5EED);
+        let mut hints: Vec<Id> = self.dynamics.e.to_vec();
+        for row in &self.dynamics.phi {
+            hints.extend(row);
+        }
+        crate::optimize::optimize(&self.graph, &self.outputs(), &hints, &cases, opts)
     }
 }
 
@@ -195,6 +225,15 @@ pub fn build(model: Model, with_force: bool) -> ModelGraph {
     let constraints = arms::constraints(&sym).map(Expr::id);
     let h_ext = with_force.then(|| [vars[18].id(), vars[19].id(), vars[20].id()]);
     let (t, v) = (t.id(), v.id());
-    let dynamics = ctx.with_graph(|g| inverse_dynamics(g, lagrangian, constraints, &coords, h_ext));
+    let mut dynamics = ctx.with_graph(|g| inverse_dynamics(g, lagrangian, constraints, &coords, h_ext));
+    // The check residuals, written through the Jacobian so that they share
+    // its entries: F_i = |x - j'_i|^2 - l2^2 has dF_i/dx = 2 (x - j'_i)
+    // identically, so F_i = |dF_i/dx|^2 / 4 - l2^2 for every q.
+    dynamics.residuals = std::array::from_fn(|i| {
+        let phi = dynamics.phi[i];
+        let l2 = ctx.param("l2");
+        let d = Vec3::new(ctx.expr(phi[0]), ctx.expr(phi[1]), ctx.expr(phi[2]));
+        (0.25 * d.norm2() - l2 * l2).id()
+    });
     ModelGraph { model, with_force, graph: ctx.into_graph(), coords, lagrangian, energies: (t, v), dynamics }
 }

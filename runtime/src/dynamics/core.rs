@@ -36,18 +36,19 @@ pub(crate) struct Coeffs<T> {
 }
 
 impl<T: Real> Coeffs<T> {
-    /// Coefficients from their `f64` values and the geometry of `p`.
-    pub fn new(p: &Params, mx: f64, mz: f64, j: f64, c: f64, k: f64) -> Self {
+    /// Coefficients from the model's masses and inertias and the geometry of
+    /// `p` (computed in `T`, so that the counting scalar sees the prepare work).
+    pub fn new(p: &Params, mx: T, mz: T, j: T, c: T, k: T) -> Self {
         let f = T::from_f64;
-        let l2 = f(p.l2);
+        let (l2, g) = (f(p.l2), f(p.g));
         Coeffs {
-            mx: f(mx),
-            gmz: f(p.g * mz),
-            j: f(j),
-            c: f(c),
-            gk: f(p.g * k),
+            mx,
+            gmz: g * mz,
+            j,
+            c,
+            gk: g * k,
             l1: f(p.l1),
-            r: f(p.r()),
+            r: f(p.r_f) - f(p.r_e),
             l2sq: l2 * l2,
             tol_residual: consistency_tol::<T>() * l2 * l2,
             tol_det: singular_tol::<T>() * l2 * l2 * l2,

@@ -37,14 +37,20 @@ impl<T: Real> HandDerived<T, true> {
     /// Validates `p` and prepares the parameter-only coefficients.
     pub fn new(p: &Params) -> Result<Self, Error> {
         p.validate()?;
-        let s = p.a2 / p.l2;
-        let k = p.i2 / (p.l2 * p.l2);
-        let m0 = p.platform_mass();
-        let mx = m0 + 3.0 * (p.m2 * s * s + k);
-        let mz = m0 + 3.0 * p.m2 * s;
-        let j = p.m1 * p.a1 * p.a1 + p.i1 + p.i3 * p.kr * p.kr + (p.m2 * (1.0 - s) * (1.0 - s) + k) * p.l1 * p.l1;
-        let c = (p.m2 * s * (1.0 - s) - k) * p.l1;
-        let kk = p.m1 * p.a1 + p.m2 * (1.0 - s) * p.l1;
+        let f = T::from_f64;
+        let (l1, l2, m1, m2, a1) = (f(p.l1), f(p.l2), f(p.m1), f(p.m2), f(p.a1));
+        let (one, three) = (T::one(), f(3.0));
+        let s = f(p.a2) / l2;
+        let k = f(p.i2) / (l2 * l2);
+        let m0 = f(p.m0) + f(p.m_p);
+        let m2s = m2 * s;
+        let mx = m0 + three * (m2s * s + k);
+        let mz = m0 + three * m2s;
+        let t = one - s;
+        let m2t = m2 * t;
+        let j = m1 * a1 * a1 + f(p.i1) + f(p.i3) * f(p.kr) * f(p.kr) + (m2t * t + k) * l1 * l1;
+        let c = (m2s * t - k) * l1;
+        let kk = m1 * a1 + m2t * l1;
         Ok(HandDerived { params: *p, k: Coeffs::new(p, mx, mz, j, c, kk) })
     }
 }

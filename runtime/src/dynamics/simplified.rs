@@ -27,9 +27,11 @@ impl<T: Real> HandDerived<T, false> {
     /// Validates `p` and prepares the parameter-only coefficients.
     pub fn new(p: &Params) -> Result<Self, Error> {
         p.validate()?;
-        let m = p.platform_mass() + 1.5 * p.m2;
-        let j = (p.m1 / 3.0 + p.m2 / 2.0) * p.l1 * p.l1;
-        let kk = (p.m1 + p.m2) * p.l1 / 2.0;
-        Ok(HandDerived { params: *p, k: Coeffs::new(p, m, m, j, 0.0, kk) })
+        let f = T::from_f64;
+        let (l1, m1, m2) = (f(p.l1), f(p.m1), f(p.m2));
+        let m = f(p.m0) + f(p.m_p) + f(1.5) * m2;
+        let j = (m1 * f(1.0 / 3.0) + m2 * f(0.5)) * l1 * l1;
+        let kk = (m1 + m2) * l1 * f(0.5);
+        Ok(HandDerived { params: *p, k: Coeffs::new(p, m, m, j, T::zero(), kk) })
     }
 }

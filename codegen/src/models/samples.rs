@@ -1,0 +1,104 @@
+//! Consistent states for translation validation, computed from the geometry
+//! of MODEL.md section 1 alone (the generator does not depend on the
+//! runtime): a platform position drawn at random, inverse kinematics for the
+//! angles, random platform velocity and acceleration, and the constraint
+//! maps for the joint rates and accelerations.
+
+use super::arms::ARM_AXES;
+use super::{ModelGraph, INPUTS, PARAMS};
+use crate::optimize::Case;
+
+/// The D3-1200 of MODEL.md section 2 in [`PARAMS`] order: the default robot
+/// for validation and for folded parameters.
+pub const D3_1200: [f64; 15] =
+    [0.25, 0.1, 0.375, 0.9, 0.122, 0.45, 0.94, 1.40, 0.39, 0.035, 0.39 * 0.9 * 0.9 / 12.0, 0.0, 1.0, 0.0, 9.81];
+
+/// Two more valid parameter sets (payload, rotor and gear, another geometry),
+/// so that validation sees every parameter matter.
+pub const OTHER_ROBOTS: [[f64; 15]; 2] = [
+    [0.25, 0.1, 0.375, 0.9, 0.122, 0.3, 0.94, 1.4, 0.39, 0.035, 0.01, 0.002, 7.0, 0.5, 9.80665],
+    [0.2, 0.05, 0.3, 0.8, 0.2, 0.5, 0.94, 2.0, 0.6, 0.05, 0.02, 0.0, 1.0, 0.0, 9.81],
+];
+
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+fn param(p: &[f64; 15], name: &str) -> f64 {
+    p[PARAMS.iter().position(|n| *n == name).unwrap_or(0)]
+}
+
+/// A consistent mixed state `(x, xd, xdd, th, thd, thdd)` for `p`, or `None`
+/// when the drawn position is unreachable or close to a singularity.
+fn state(p: &[f64; 15], rng: &mut Rng) -> Option<[[f64; 3]; 6]> {
+    let (r, l1, l2) = (param(p, "r_f") - param(p, "r_e"), param(p, "l1"), param(p, "l2"));
+    let reach = r + l1;
+    let x = [rng.next(-0.5, 0.5) * reach, rng.next(-0.5, 0.5) * reach, -rng.next(0.5, 1.1) * l2];
+    let xd = [0; 3].map(|_| rng.next(-3.0, 3.0));
+    let xdd = [0; 3].map(|_| rng.next(-60.0, 60.0));
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let (mut th, mut thd, mut thdd) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+    for i in 0..3 {
+        let (ca, sa) = ARM_AXES[i];
+        let a = x[0] * ca + x[1] * sa - r;
+        let y = x[1] * ca - x[0] * sa;
+        let k = (a * a + y * y + x[2] * x[2] + l1 * l1 - l2 * l2) / (2.0 * l1);
+        let r2 = a * a + x[2] * x[2];
+        let disc = r2 - k * k;
+        if disc <= 0.0 {
+            return None;
+        }
+        let dd = -disc.sqrt(); // z < 0: the elbow-out branch
+        let (c, s) = ((k * a + dd * x[2]) / r2, (dd * a - k * x[2]) / r2);
+        th[i] = s.atan2(c);
+        let rho = r + l1 * c;
+        let d = [x[0] - rho * ca, x[1] - rho * sa, x[2] + l1 * s];
+        let w = [-s * ca, -s * sa, -c];
+        let wp = [-c * ca, -c * sa, s];
+        let dw = dot(d, w);
+        if dw.abs() < 0.05 * l2 {
+            return None;
+        }
+        thd[i] = dot(d, xd) / (l1 * dw);
+        let ddot = [xd[0] - l1 * thd[i] * w[0], xd[1] - l1 * thd[i] * w[1], xd[2] - l1 * thd[i] * w[2]];
+        thdd[i] = (dot(d, xdd) + dot(ddot, ddot) - l1 * thd[i] * thd[i] * dot(d, wp)) / (l1 * dw);
+    }
+    Some([x, xd, xdd, th, thd, thdd])
+}
+
+/// `per_robot` validation cases for each parameter set, in the slot order of
+/// `m.graph`. External forces (when the graph has them) are random too.
+pub fn validation_cases(m: &ModelGraph, robots: &[[f64; 15]], per_robot: usize, seed: u64) -> Vec<Case> {
+    let mut rng = Rng(seed | 1);
+    let mut cases = Vec::new();
+    for p in robots {
+        let mut n = 0;
+        let mut attempts = 0;
+        while n < per_robot && attempts < 1000 * per_robot {
+            attempts += 1;
+            let Some(s) = state(p, &mut rng) else { continue };
+            let h = [0; 3].map(|_| rng.next(-30.0, 30.0));
+            let mut values = [0.0; 21];
+            for (k, part) in s.iter().chain(std::iter::once(&h)).enumerate() {
+                values[3 * k..3 * k + 3].copy_from_slice(part);
+            }
+            let inputs = m
+                .graph
+                .inputs()
+                .iter()
+                .map(|name| values[INPUTS.iter().position(|k| k == name).unwrap_or(0)])
+                .collect();
+            let params = m.graph.params().iter().map(|name| param(p, name)).collect();
+            cases.push(Case { inputs, params });
+            n += 1;
+        }
+    }
+    cases
+}

@@ -1,0 +1,102 @@
+//! The optimiser: exact folding, extraction that counts sharing once,
+//! translation validation, determinism, and the operation-count targets.
+
+use delta_codegen::graph::Graph;
+use delta_codegen::models::{build, Model};
+use delta_codegen::optimize::analysis::{exact_add, exact_div, exact_mul};
+use delta_codegen::optimize::validate::{validate, Case};
+use delta_codegen::optimize::{convert, cost::CostModel, extract, optimize, split_counts, Options};
+
+#[test]
+fn constant_folding_is_exact_or_absent() {
+    assert_eq!(exact_add(0.5, 0.25), Some(0.75));
+    assert_eq!(exact_add(0.1, 0.2), None);
+    assert_eq!(exact_mul(1.5, 4.0), Some(6.0));
+    assert_eq!(exact_mul(0.1, 3.0), None);
+    assert_eq!(exact_div(1.0, 4.0), Some(0.25));
+    assert_eq!(exact_div(1.0, 3.0), None);
+    assert_eq!(exact_div(1.0, 0.0), None);
+}
+
+#[test]
+fn extraction_counts_a_shared_subexpression_once() {
+    let mut g = Graph::new();
+    let (x, y) = (g.input("x"), g.input("y"));
+    let s = g.sin(x); // weight 8, used twice
+    let a = g.mul(s, y);
+    let b = g.add(s, a);
+    let c = g.sub(b, s);
+    let conv = convert::to_egraph(&g, &[c], &[]);
+    let sel = extract::extract_dag(&conv.egraph, conv.root, &CostModel::default()).unwrap();
+    // sin once (8) + mul + add + sub: a tree extractor would pay sin three times.
+    assert_eq!(sel.cost, 11.0);
+    let (g2, roots) = convert::from_selection(&g, &conv.egraph, &sel).unwrap();
+    assert_eq!(g2.eval(&roots, &[0.4, 2.0], &[]), g.eval(&[c], &[0.4, 2.0], &[]));
+}
+
+fn cases(n: usize) -> Vec<Case> {
+    (0..n)
+        .map(|k| Case { inputs: vec![0.1 * k as f64 - 0.7, 1.0 + 0.3 * k as f64], params: vec![0.5 + 0.1 * k as f64] })
+        .collect()
+}
+
+#[test]
+fn translation_validation_rejects_a_wrong_graph() {
+    let mut g = Graph::new();
+    let (x, y) = (g.input("x"), g.input("y"));
+    let good = g.mul(x, y);
+    let mut h = Graph::new();
+    let (hx, hy) = (h.input("x"), h.input("y"));
+    let bad = h.add(hx, hy);
+    let err = validate((&g, &[good]), (&h, &[bad]), &["f".to_string()], &cases(4)).unwrap_err();
+    assert_eq!((err.output.as_str(), err.case), ("f", 0));
+    assert!(validate((&g, &[good]), (&g, &[good]), &["f".to_string()], &cases(4)).is_ok());
+}
+
+#[test]
+fn pythagoras_and_cancellations_disappear() {
+    // (sin^2 x + cos^2 x) * y + k z - k z  ->  y
+    let mut g = Graph::new();
+    let (x, y, z) = (g.input("x"), g.input("y"), g.input("z"));
+    let k = g.param("k");
+    let (s, c) = (g.sin(x), g.cos(x));
+    let (s2, c2) = (g.powi(s, 2), g.powi(c, 2));
+    let one = g.add(s2, c2);
+    let t = g.mul(one, y);
+    let kz = g.mul(k, z);
+    let zk = g.mul(z, k);
+    let u = g.add(t, kz);
+    let f = g.sub(u, zk);
+    let cases: Vec<Case> =
+        (0..8).map(|i| Case { inputs: vec![0.3 * i as f64, 1.0 - 0.2 * i as f64, 0.5], params: vec![1.5] }).collect();
+    let o = optimize(&g, &[("f".into(), f)], &[f], &cases, &Options::default()).unwrap();
+    let (per_eval, _) = split_counts(&o.graph, &[o.outputs[0].1]);
+    assert_eq!(per_eval.total(), 0, "f = y needs no operation");
+    assert!(!o.report.fell_back);
+}
+
+#[test]
+fn optimisation_is_deterministic_and_never_costlier() {
+    for model in Model::ALL {
+        let m = build(model, false);
+        let a = m.optimize(&Options::default()).unwrap();
+        let b = m.optimize(&Options::default()).unwrap();
+        assert_eq!(a.graph.nodes(), b.graph.nodes(), "{model}");
+        assert_eq!(a.outputs, b.outputs, "{model}");
+        assert!(a.report.cost_after <= a.report.cost_before, "{model}: {:?}", a.report);
+        assert!(a.report.validated_cases >= 64 && a.report.max_rel_error <= 1e-9, "{model}: {:?}", a.report);
+        assert!(!a.report.hit_time_limit, "{model}");
+    }
+}
+
+#[test]
+fn optimised_models_meet_their_operation_targets() {
+    // MODEL.md / issue targets: M_s at most 126, M_f at most 194 per evaluation.
+    for (model, target) in [(Model::Simplified, 126), (Model::Full, 194)] {
+        let o = build(model, false).optimize(&Options::default()).unwrap();
+        let tau: Vec<_> = o.outputs.iter().filter(|(n, _)| n.starts_with("tau")).map(|o| o.1).collect();
+        let (per_eval, _) = split_counts(&o.graph, &tau);
+        assert!(per_eval.total() <= target, "{model}: {per_eval}");
+        assert_eq!((per_eval.sin, per_eval.cos, per_eval.div), (3, 3, 1), "{model}: {per_eval}");
+    }
+}

@@ -1,0 +1,162 @@
+//! `delta ops`: operation counts per evaluation at each stage of the
+//! generator, in the layout of the paper's Table 6, with the hand-derived
+//! runtime counted by the counting scalar.
+
+use crate::cli::OpsArgs;
+use delta_codegen::models::{build, Model};
+use delta_codegen::ops::{dag_counts_where, tree_counts_where, OpCounts};
+use delta_codegen::optimize::{cost::CostModel, Options};
+use delta_runtime::count::{measure, Counted};
+use delta_runtime::sample::{consistent_states, Limits};
+use delta_runtime::{Full, MixedState, Params, Simplified};
+use serde_json::{json, Value};
+use std::process::ExitCode;
+
+/// One row: per-evaluation counts and the parameter-only (prepare) total.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stage {
+    /// Per-evaluation operations.
+    pub per_eval: OpCounts,
+    /// Operations that depend on parameters only (computed once per robot).
+    pub prepare: u64,
+}
+
+impl Stage {
+    fn weighted(&self) -> f64 {
+        CostModel::default().weigh(&self.per_eval)
+    }
+
+    fn json(&self) -> Value {
+        let c = &self.per_eval;
+        json!({
+            "add": c.add, "sub": c.sub, "mul": c.mul, "div": c.div, "neg": c.neg,
+            "sin": c.sin, "cos": c.cos, "other": c.other(), "total": c.total(),
+            "prepare": self.prepare, "weighted": self.weighted(),
+        })
+    }
+}
+
+/// The counts of every stage of `model`: tree, DAG, after the e-graph, and the
+/// hand-derived runtime (M_s and M_f only).
+pub fn stages(model: Model) -> Result<Vec<(&'static str, Option<Stage>)>, String> {
+    let m = build(model, false);
+    let tau = m.dynamics.tau.to_vec();
+    let po = m.graph.param_only();
+    let tree = Stage {
+        per_eval: tree_counts_where(&m.graph, &tau, |k| !po[k]),
+        prepare: tree_counts_where(&m.graph, &tau, |k| po[k]).total(),
+    };
+    let dag = Stage {
+        per_eval: dag_counts_where(&m.graph, &tau, |k| !po[k]),
+        prepare: dag_counts_where(&m.graph, &tau, |k| po[k]).total(),
+    };
+    let opt = m.optimize(&Options::default()).map_err(|e| format!("{model}: {e}"))?;
+    let tau_opt: Vec<_> = opt.outputs.iter().filter(|(n, _)| n.starts_with("tau")).map(|o| o.1).collect();
+    let po2 = opt.graph.param_only();
+    let egraph = Stage {
+        per_eval: dag_counts_where(&opt.graph, &tau_opt, |k| !po2[k]),
+        prepare: dag_counts_where(&opt.graph, &tau_opt, |k| po2[k]).total(),
+    };
+    Ok(vec![("tree", Some(tree)), ("dag", Some(dag)), ("egraph", Some(egraph)), ("runtime", runtime_stage(model))])
+}
+
+/// The hand-derived runtime measured with the counting scalar: `new` is the
+/// prepare work, `tau_mixed_trusted` (no input prologue) the per-evaluation work.
+pub fn runtime_stage(model: Model) -> Option<Stage> {
+    let p = Params::d3_1200();
+    let st = consistent_states(&p, 1, 1, &Limits::default())[0];
+    let c = |a: [f64; 3]| a.map(Counted::from);
+    let s = MixedState { x: c(st.x), xd: c(st.xd), xdd: c(st.xdd), th: c(st.th), thd: c(st.thd), thdd: c(st.thdd) };
+    let (prepare, per_eval) = match model {
+        Model::Simplified => {
+            let (m, prep) = measure(|| Simplified::<Counted>::new(&p));
+            let m = m.ok()?;
+            (prep, measure(|| m.tau_mixed_trusted(&s, None)).1)
+        }
+        Model::Full => {
+            let (m, prep) = measure(|| Full::<Counted>::new(&p));
+            let m = m.ok()?;
+            (prep, measure(|| m.tau_mixed_trusted(&s, None)).1)
+        }
+        Model::PaperForm => return None,
+    };
+    let o = OpCounts {
+        add: per_eval.add,
+        sub: per_eval.sub,
+        mul: per_eval.mul,
+        div: per_eval.div,
+        neg: per_eval.neg,
+        sin: per_eval.sin,
+        cos: per_eval.cos,
+        sqrt: per_eval.sqrt,
+        asin: per_eval.asin,
+        acos: per_eval.acos,
+        atan2: per_eval.atan2,
+    };
+    Some(Stage { per_eval: o, prepare: prepare.total() })
+}
+
+/// The paper's Table 6 (MODEL.md section 8): `+ - * / sin cos total`.
+fn paper_row(model: Model) -> Option<[u64; 7]> {
+    match model {
+        Model::Simplified => Some([50, 27, 79, 6, 7, 9, 178]),
+        Model::Full => Some([669, 477, 2029, 2016, 12, 15, 5218]),
+        Model::PaperForm => None,
+    }
+}
+
+/// Runs the command.
+pub fn run(args: &OpsArgs) -> Result<ExitCode, String> {
+    let model = args.model.model();
+    let stages = stages(model)?;
+    if args.json {
+        let mut obj = serde_json::Map::new();
+        for (name, s) in &stages {
+            obj.insert((*name).into(), s.map_or(Value::Null, |s| s.json()));
+        }
+        let v = json!({ "model": model.short_name(), "stages": obj });
+        println!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!("{model}, mixed entry point: operations per evaluation (prepare: parameter-only work, once per robot)");
+    println!(
+        "{:<22} {:>6} {:>6} {:>6} {:>6} {:>5} {:>5} {:>5} {:>6} {:>7} {:>8} {:>9}",
+        "stage", "+", "-", "*", "/", "neg", "sin", "cos", "other", "total", "prepare", "weighted"
+    );
+    if let Some(r) = paper_row(model) {
+        println!(
+            "{:<22} {:>6} {:>6} {:>6} {:>6} {:>5} {:>5} {:>5} {:>6} {:>7} {:>8} {:>9}",
+            "paper (Table 6)", r[0], r[1], r[2], r[3], "-", r[4], r[5], "-", r[6], "-", "-"
+        );
+    }
+    for (name, s) in &stages {
+        let label = match *name {
+            "tree" => "tree (no sharing)",
+            "dag" => "hash-consed DAG",
+            "egraph" => "after the e-graph",
+            _ => "hand-derived runtime",
+        };
+        match s {
+            Some(s) => {
+                let c = &s.per_eval;
+                println!(
+                    "{:<22} {:>6} {:>6} {:>6} {:>6} {:>5} {:>5} {:>5} {:>6} {:>7} {:>8} {:>9}",
+                    label,
+                    c.add,
+                    c.sub,
+                    c.mul,
+                    c.div,
+                    c.neg,
+                    c.sin,
+                    c.cos,
+                    c.other(),
+                    c.total(),
+                    s.prepare,
+                    s.weighted()
+                );
+            }
+            None => println!("{label:<22} (none: M_fp has no hand-derived implementation)"),
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

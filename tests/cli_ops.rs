@@ -1,0 +1,56 @@
+//! `delta ops`: the JSON contract and the relations between the stages.
+
+use serde_json::Value;
+use std::process::Command;
+
+fn ops(model: &str) -> Value {
+    let o = Command::new(env!("CARGO_BIN_EXE_delta")).args(["ops", "--model", model, "--json"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).expect("JSON")
+}
+
+#[test]
+fn json_report_has_every_stage_and_field() {
+    for model in ["s", "f", "fp"] {
+        let v = ops(model);
+        assert_eq!(v["model"], model);
+        let stages = &v["stages"];
+        for stage in ["tree", "dag", "egraph"] {
+            for field in ["add", "sub", "mul", "div", "neg", "sin", "cos", "other", "total", "prepare", "weighted"] {
+                assert!(stages[stage][field].is_number(), "{model} {stage} {field}");
+            }
+            let s = &stages[stage];
+            let sum: u64 = ["add", "sub", "mul", "div", "neg", "sin", "cos", "other"]
+                .iter()
+                .map(|f| s[*f].as_u64().unwrap())
+                .sum();
+            assert_eq!(sum, s["total"].as_u64().unwrap(), "{model} {stage}");
+        }
+        let total = |s: &str| stages[s]["total"].as_u64().unwrap();
+        let weighted = |s: &str| stages[s]["weighted"].as_f64().unwrap();
+        // The optimiser minimises the weighted cost; it is never above the input's.
+        assert!(weighted("egraph") <= weighted("dag") && total("dag") < total("tree"), "{model}");
+        assert_eq!(stages["runtime"].is_null(), model == "fp", "{model}");
+    }
+}
+
+#[test]
+fn optimised_full_model_is_no_costlier_than_hand_derived() {
+    for model in ["s", "f"] {
+        let v = ops(model);
+        let total = |s: &str| v["stages"][s]["total"].as_u64().unwrap();
+        if model == "f" {
+            assert!(total("egraph") <= total("runtime"), "M_f: {} > {}", total("egraph"), total("runtime"));
+        }
+        assert!(total("egraph") <= if model == "f" { 194 } else { 126 });
+    }
+}
+
+#[test]
+fn table_names_the_stages_and_the_paper() {
+    let o = Command::new(env!("CARGO_BIN_EXE_delta")).args(["ops", "--model", "f"]).output().unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    for label in ["paper (Table 6)", "5218", "hash-consed DAG", "after the e-graph", "hand-derived runtime"] {
+        assert!(text.contains(label), "{text}");
+    }
+}
