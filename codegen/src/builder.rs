@@ -1,0 +1,214 @@
+//! The public entry point for build scripts and the command-line tool: a
+//! small builder with defaults that work, one call that writes the files,
+//! and errors as values naming what is wrong.
+
+use crate::emit::c::CBackend;
+use crate::emit::elaborate::elaborate;
+use crate::emit::rust::RustBackend;
+use crate::emit::{counts_minus, Backend, File, Float, ModelProgram};
+use crate::models::{build, Model, PARAMS};
+use crate::ops::dag_counts_where;
+use crate::optimize::{OptimizeError, Options};
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Generates code for one or more models.
+#[derive(Clone, Debug)]
+pub struct Builder {
+    models: Vec<Model>,
+    params: Option<Vec<(String, f64)>>,
+    fold_params: bool,
+    float: Float,
+    options: Options,
+}
+
+/// A file the builder wrote (or found up to date).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Written {
+    /// Where.
+    pub path: PathBuf,
+    /// Whether its content changed (files are only rewritten when it does).
+    pub changed: bool,
+}
+
+/// Why generation failed.
+#[derive(Debug)]
+pub enum BuildError {
+    /// A parameter is missing, unknown or invalid.
+    Params(String),
+    /// The optimiser rejected its own result, or could not extract one.
+    Optimize(Model, OptimizeError),
+    /// The emitter could not write the program.
+    Emit(Model, String),
+    /// A file could not be written.
+    Io(PathBuf, std::io::Error),
+}
+
+impl fmt::Display for BuildError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BuildError::Params(e) => write!(f, "invalid parameters: {e}"),
+            BuildError::Optimize(m, e) => write!(f, "{m}: {e}"),
+            BuildError::Emit(m, e) => write!(f, "{m}: {e}"),
+            BuildError::Io(p, e) => write!(f, "{}: {e}", p.display()),
+        }
+    }
+}
+
+impl std::error::Error for BuildError {}
+
+impl Builder {
+    /// A builder for one model, parameters at run time, `double` C.
+    pub fn new(model: Model) -> Self {
+        Builder {
+            models: vec![model],
+            params: None,
+            fold_params: false,
+            float: Float::F64,
+            options: Options::default(),
+        }
+    }
+
+    /// A builder for all three models.
+    pub fn all() -> Self {
+        Builder { models: Model::ALL.to_vec(), ..Self::new(Model::Full) }
+    }
+
+    /// The models to generate.
+    pub fn models(mut self, models: &[Model]) -> Self {
+        self.models = models.to_vec();
+        self
+    }
+
+    /// Concrete parameter values, by their MODEL.md names (`r_f`, `I2`, ...);
+    /// used when parameters are folded.
+    pub fn params<S: Into<String>>(mut self, values: impl IntoIterator<Item = (S, f64)>) -> Self {
+        self.params = Some(values.into_iter().map(|(k, v)| (k.into(), v)).collect());
+        self
+    }
+
+    /// Fold the parameters into the code as literal constants (needs
+    /// [`Builder::params`]); `prepare` then has no coefficients to compute.
+    pub fn fold_params(mut self, fold: bool) -> Self {
+        self.fold_params = fold;
+        self
+    }
+
+    /// The C scalar type.
+    pub fn float(mut self, float: Float) -> Self {
+        self.float = float;
+        self
+    }
+
+    /// Optimiser settings.
+    pub fn optimize_options(mut self, options: Options) -> Self {
+        self.options = options;
+        self
+    }
+
+    fn folded(&self) -> Result<Option<Vec<(String, f64)>>, BuildError> {
+        if !self.fold_params {
+            return Ok(None);
+        }
+        let values = self.params.as_ref().ok_or(BuildError::Params("folding needs parameter values".into()))?;
+        check_params(values).map_err(BuildError::Params)?;
+        Ok(Some(
+            PARAMS.iter().map(|n| (n.to_string(), values.iter().find(|(k, _)| k == n).map_or(0.0, |v| v.1))).collect(),
+        ))
+    }
+
+    /// Derives, optimises and elaborates every model.
+    pub fn programs(&self) -> Result<Vec<ModelProgram>, BuildError> {
+        let folded = self.folded()?;
+        self.models
+            .iter()
+            .map(|&model| {
+                let program = |with_force: bool| {
+                    let m = build(model, with_force);
+                    let o = m.optimize(&self.options).map_err(|e| BuildError::Optimize(model, e))?;
+                    let p =
+                        elaborate(&o.graph, &o.outputs, folded.as_deref()).map_err(|e| BuildError::Emit(model, e))?;
+                    let po = o.graph.param_only();
+                    let tau: Vec<_> = o.outputs.iter().filter(|(n, _)| n.starts_with("tau")).map(|o| o.1).collect();
+                    Ok((p, dag_counts_where(&o.graph, &tau, |k| !po[k])))
+                };
+                let (plain, model_counts) = program(false)?;
+                let (with_force, _) = program(true)?;
+                let check_counts = counts_minus(&plain.eval_counts, &model_counts);
+                Ok(ModelProgram { model, plain, with_force, model_counts, check_counts })
+            })
+            .collect()
+    }
+
+    /// The Rust files, without writing them.
+    pub fn rust_files(&self) -> Result<(Vec<ModelProgram>, Vec<File>), BuildError> {
+        let programs = self.programs()?;
+        let files = RustBackend.files(&programs).map_err(|e| BuildError::Emit(self.models[0], e))?;
+        Ok((programs, files))
+    }
+
+    /// The C files, without writing them.
+    pub fn c_files(&self) -> Result<(Vec<ModelProgram>, Vec<File>), BuildError> {
+        let programs = self.programs()?;
+        let files = CBackend { float: self.float }.files(&programs).map_err(|e| BuildError::Emit(self.models[0], e))?;
+        Ok((programs, files))
+    }
+
+    /// Writes `<module>.rs` per model into `dir`.
+    pub fn emit_rust(&self, dir: impl AsRef<Path>) -> Result<Vec<Written>, BuildError> {
+        write_all(dir.as_ref(), &self.rust_files()?.1)
+    }
+
+    /// Writes `delta_common.h` and `delta_<m>.h/.c` per model into `dir`.
+    pub fn emit_c(&self, dir: impl AsRef<Path>) -> Result<Vec<Written>, BuildError> {
+        write_all(dir.as_ref(), &self.c_files()?.1)
+    }
+}
+
+/// Writes each file into `dir` (created if needed), only when its content changed.
+pub fn write_all(dir: &Path, files: &[File]) -> Result<Vec<Written>, BuildError> {
+    std::fs::create_dir_all(dir).map_err(|e| BuildError::Io(dir.to_path_buf(), e))?;
+    files
+        .iter()
+        .map(|f| {
+            let path = dir.join(&f.path);
+            let same = std::fs::read_to_string(&path).is_ok_and(|old| old == f.text);
+            if !same {
+                std::fs::write(&path, &f.text).map_err(|e| BuildError::Io(path.clone(), e))?;
+            }
+            Ok(Written { path, changed: !same })
+        })
+        .collect()
+}
+
+/// The conditions of MODEL.md section 2 on named parameter values.
+pub fn check_params(values: &[(String, f64)]) -> Result<(), String> {
+    for (k, _) in values {
+        if !PARAMS.contains(&k.as_str()) {
+            return Err(format!("unknown parameter {k}"));
+        }
+    }
+    let get = |n: &str| values.iter().find(|(k, _)| k == n).map(|v| v.1).ok_or(format!("parameter {n} is missing"));
+    for n in PARAMS {
+        if !get(n)?.is_finite() {
+            return Err(format!("parameter {n} must be a finite number"));
+        }
+    }
+    for n in ["r_f", "l1", "l2", "m0", "m1", "m2", "kr"] {
+        if get(n)? <= 0.0 {
+            return Err(format!("parameter {n} must be greater than zero"));
+        }
+    }
+    for n in ["r_e", "a1", "a2", "I1", "I2", "I3", "m_p", "g"] {
+        if get(n)? < 0.0 {
+            return Err(format!("parameter {n} must not be negative"));
+        }
+    }
+    if get("r_e")? >= get("r_f")? {
+        return Err("parameter r_e must be smaller than r_f".into());
+    }
+    if get("a1")? > get("l1")? || get("a2")? > get("l2")? {
+        return Err("a centre of mass lies beyond its link (a1 > l1 or a2 > l2)".into());
+    }
+    Ok(())
+}

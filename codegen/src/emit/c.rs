@@ -1,0 +1,290 @@
+//! The C99 backend: `delta_common.h`, and `delta_<m>.h` / `delta_<m>.c` per
+//! model, rendered from the templates in `templates/` with tinytemplate.
+//! `math.h` only, no allocation, no I/O, no recursion, no global state, fully
+//! parenthesised expressions, one return point per function; `double` by
+//! default, `float` with `f` literals and `sinf`, `cosf`, ... on request.
+
+use super::elaborate::{BinOp, Block, Expr, Func, Program};
+use super::{Backend, File, Float, ModelProgram};
+use crate::ops::OpCounts;
+use serde::Serialize;
+use tinytemplate::TinyTemplate;
+
+const COMMON_H: &str = include_str!("templates/delta_common.h.tt");
+const MODEL_H: &str = include_str!("templates/delta_model.h.tt");
+const MODEL_C: &str = include_str!("templates/delta_model.c.tt");
+
+/// Writes C99 sources.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CBackend {
+    /// `double` or `float`.
+    pub float: Float,
+}
+
+#[derive(Serialize)]
+struct CommonCtx {
+    real: &'static str,
+    real_note: &'static str,
+}
+
+#[derive(Serialize)]
+struct FunctionCtx {
+    name: &'static str,
+    extra_param: &'static str,
+    finite: String,
+    body: Vec<String>,
+}
+
+#[derive(Serialize)]
+struct ModelCtx {
+    m: &'static str,
+    #[serde(rename = "M")]
+    upper: String,
+    title: String,
+    model_ops: String,
+    check_ops: String,
+    prepare_ops: u64,
+    n: usize,
+    zero: &'static str,
+    abs: &'static str,
+    finite: Vec<&'static str>,
+    positive: Vec<&'static str>,
+    non_negative: Vec<&'static str>,
+    prepare: Vec<String>,
+    functions: Vec<FunctionCtx>,
+    tol_residual: usize,
+    tol_det: usize,
+}
+
+impl CBackend {
+    fn real(&self) -> &'static str {
+        match self.float {
+            Float::F64 => "double",
+            Float::F32 => "float",
+        }
+    }
+
+    /// A literal of the build's type, exactly as the Rust `T::from_f64` rounds it.
+    fn lit(&self, v: f64) -> Result<String, String> {
+        if !v.is_finite() {
+            return Err(format!("cannot emit the non-finite constant {v}"));
+        }
+        let text = match self.float {
+            Float::F64 => format!("{:?}", v.abs()),
+            Float::F32 => format!("{:?}f", (v as f32).abs()),
+        };
+        Ok(if v.is_sign_negative() && v != 0.0 { format!("(-{text})") } else { text })
+    }
+
+    fn func(&self, f: Func) -> String {
+        let base = match f {
+            Func::Sqrt => "sqrt",
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Asin => "asin",
+            Func::Acos => "acos",
+            Func::Atan2 => "atan2",
+        };
+        match self.float {
+            Float::F64 => base.to_string(),
+            Float::F32 => format!("{base}f"),
+        }
+    }
+
+    fn expr(&self, e: &Expr, temp: char, coef_offset: usize) -> Result<String, String> {
+        Ok(match e {
+            Expr::Input(n) => {
+                let (field, i) = super::rust::input_access(n).ok_or(format!("unknown input {n}"))?;
+                let field = if field == "h" { "h_ext" } else { field };
+                format!("{field}[{i}]")
+            }
+            Expr::Param(n) => format!("p_{}", super::rust::param_field(n)),
+            Expr::Coef(i) => format!("k->c[{}]", coef_offset + i),
+            Expr::Const(v) => self.lit(*v)?,
+            Expr::Temp(i) => format!("{temp}{i}"),
+            Expr::Neg(a) => format!("(-{})", self.expr(a, temp, coef_offset)?),
+            Expr::Bin(op, a, b) => {
+                let o = match op {
+                    BinOp::Add => "+",
+                    BinOp::Sub => "-",
+                    BinOp::Mul => "*",
+                    BinOp::Div => "/",
+                };
+                format!("({} {o} {})", self.expr(a, temp, coef_offset)?, self.expr(b, temp, coef_offset)?)
+            }
+            Expr::Call(f, args) => {
+                let args = args.iter().map(|a| self.expr(a, temp, coef_offset)).collect::<Result<Vec<_>, _>>()?;
+                format!("{}({})", self.func(*f), args.join(", "))
+            }
+        })
+    }
+
+    fn prepare_lines(&self, b: &Block, offset: usize, lines: &mut Vec<String>) -> Result<(), String> {
+        let mut used = Vec::new();
+        for s in &b.stmts {
+            params_of(&s.value, &mut used);
+        }
+        for (_, e) in &b.results {
+            params_of(e, &mut used);
+        }
+        used.sort();
+        used.dedup();
+        // Block scope keeps the two programs' names apart.
+        lines.push("{".into());
+        for name in &used {
+            let f = super::rust::param_field(name);
+            lines.push(format!("    const delta_real p_{f} = p->{name};"));
+        }
+        for s in &b.stmts {
+            lines.push(format!("    const delta_real q{} = {};", s.temp, self.expr(&s.value, 'q', 0)?));
+        }
+        for (i, (_, e)) in b.results.iter().enumerate() {
+            lines.push(format!("    k->c[{}] = {};", offset + i, self.expr(e, 'q', 0)?));
+        }
+        lines.push("}".into());
+        Ok(())
+    }
+
+    fn body_lines(&self, p: &Program, offset: usize) -> Result<Vec<String>, String> {
+        let mut lines = Vec::new();
+        for s in &p.eval.stmts {
+            lines.push(format!("const delta_real t{} = {};", s.temp, self.expr(&s.value, 't', offset)?));
+        }
+        for (name, var) in [
+            ("tau1", "tau1"),
+            ("tau2", "tau2"),
+            ("tau3", "tau3"),
+            ("det_phi_x", "det"),
+            ("F1", "f1"),
+            ("F2", "f2"),
+            ("F3", "f3"),
+        ] {
+            let e = p.eval.results.iter().find(|(n, _)| n == name).ok_or(format!("output {name} missing"))?;
+            lines.push(format!("const delta_real {var} = {};", self.expr(&e.1, 't', offset)?));
+        }
+        Ok(lines)
+    }
+
+    fn model_files(&self, m: &ModelProgram) -> Result<Vec<File>, String> {
+        let short = m.model.short_name();
+        let na = m.plain.prepare.results.len();
+        let nb = m.with_force.prepare.results.len();
+        let folded = m.plain.folded.is_some();
+        let mut prepare = Vec::new();
+        if !folded {
+            self.prepare_lines(&m.plain.prepare, 0, &mut prepare)?;
+            self.prepare_lines(&m.with_force.prepare, na, &mut prepare)?;
+        }
+        let (eps_sqrt, eps) = match self.float {
+            Float::F64 => (f64::EPSILON.sqrt(), f64::EPSILON),
+            Float::F32 => (f64::from(f32::EPSILON.sqrt()), f64::from(f32::EPSILON)),
+        };
+        let (tol_residual, tol_det) = (na + nb, na + nb + 1);
+        // The same tolerances as the runtime: sqrt(eps) l2^2 and 8 * 1000 eps l2^3.
+        let l2 = match &m.plain.folded {
+            Some(v) => self.lit(v.iter().find(|(k, _)| k == "l2").map_or(f64::NAN, |x| x.1))?,
+            None => "p->l2".to_string(),
+        };
+        prepare.push(format!("k->c[{tol_residual}] = {} * {l2} * {l2};", self.lit(eps_sqrt)?));
+        prepare.push(format!("k->c[{tol_det}] = {} * {l2} * {l2} * {l2};", self.lit(8.0 * 1000.0 * eps)?));
+
+        let inputs = ["x", "xd", "xdd", "th", "thd", "thdd"];
+        let finite_of = |arrays: &[&str]| {
+            arrays
+                .iter()
+                .flat_map(|a| (0..3).map(move |i| format!("isfinite({a}[{i}])")))
+                .collect::<Vec<_>>()
+                .join(" && ")
+        };
+        let mut with_h = inputs.to_vec();
+        with_h.push("h_ext");
+        let functions = vec![
+            FunctionCtx {
+                name: "tau_mixed",
+                extra_param: "",
+                finite: finite_of(&inputs),
+                body: self.body_lines(&m.plain, 0)?,
+            },
+            FunctionCtx {
+                name: "tau_mixed_ext",
+                extra_param: "const delta_real h_ext[3], ",
+                finite: finite_of(&with_h),
+                body: self.body_lines(&m.with_force, na)?,
+            },
+        ];
+        let ctx = ModelCtx {
+            m: short,
+            upper: short.to_uppercase(),
+            title: m.model.to_string(),
+            model_ops: counts_line(&m.model_counts),
+            check_ops: counts_line(&m.check_counts),
+            prepare_ops: m.plain.prepare_counts.total() + m.with_force.prepare_counts.total(),
+            n: na + nb + 2,
+            zero: if self.float == Float::F32 { "0.0f" } else { "0.0" },
+            abs: if self.float == Float::F32 { "fabsf" } else { "fabs" },
+            finite: crate::models::PARAMS.to_vec(),
+            positive: vec!["r_f", "l1", "l2", "m0", "m1", "m2", "kr"],
+            non_negative: vec!["r_e", "a1", "a2", "I1", "I2", "I3", "m_p", "g"],
+            prepare,
+            functions,
+            tol_residual,
+            tol_det,
+        };
+        Ok(vec![
+            File { path: format!("delta_{short}.h"), text: render(MODEL_H, &ctx)? },
+            File { path: format!("delta_{short}.c"), text: render(MODEL_C, &ctx)? },
+        ])
+    }
+}
+
+fn counts_line(c: &OpCounts) -> String {
+    format!(
+        "{} +, {} -, {} *, {} /, {} neg, {} sin, {} cos, {} other ({} in all)",
+        c.add,
+        c.sub,
+        c.mul,
+        c.div,
+        c.neg,
+        c.sin,
+        c.cos,
+        c.other(),
+        c.total()
+    )
+}
+
+fn params_of(e: &Expr, out: &mut Vec<String>) {
+    match e {
+        Expr::Param(n) => out.push(n.clone()),
+        Expr::Neg(a) => params_of(a, out),
+        Expr::Bin(_, a, b) => {
+            params_of(a, out);
+            params_of(b, out);
+        }
+        Expr::Call(_, args) => args.iter().for_each(|a| params_of(a, out)),
+        _ => {}
+    }
+}
+
+fn render<C: Serialize>(template: &str, ctx: &C) -> Result<String, String> {
+    let mut tt = TinyTemplate::new();
+    tt.set_default_formatter(&tinytemplate::format_unescaped);
+    tt.add_template("t", template).map_err(|e| format!("C template: {e}"))?;
+    tt.render("t", ctx).map_err(|e| format!("C template: {e}"))
+}
+
+impl Backend for CBackend {
+    fn files(&self, models: &[ModelProgram]) -> Result<Vec<File>, String> {
+        let note = match self.float {
+            Float::F64 => "double build",
+            Float::F32 => "float build",
+        };
+        let mut files = vec![File {
+            path: "delta_common.h".into(),
+            text: render(COMMON_H, &CommonCtx { real: self.real(), real_note: note })?,
+        }];
+        for m in models {
+            files.extend(self.model_files(m)?);
+        }
+        Ok(files)
+    }
+}

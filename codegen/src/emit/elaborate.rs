@@ -1,0 +1,305 @@
+//! Elaboration: an optimised graph becomes an ordered list of
+//! single-assignment statements, the one form every backend writes.
+//!
+//! - Parameter-only values used per evaluation become *coefficients*,
+//!   computed once by a `prepare` step (or, with folded parameters, literal
+//!   constants).
+//! - A value used more than once, or raised to a power, gets a temporary;
+//!   every other value is written inline where it is used, so that each
+//!   operation of the graph appears exactly once in the code.
+//! - Statements come in the order of a depth-first walk from the outputs, so
+//!   a temporary is defined just before its first use (short live ranges).
+//! - Dead code never appears: only what the outputs reach is elaborated.
+
+use crate::graph::{Graph, Id, Node};
+use crate::ops::{dag_counts_where, OpCounts};
+
+/// A binary operation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BinOp {
+    /// `+`
+    Add,
+    /// `-`
+    Sub,
+    /// `*`
+    Mul,
+    /// `/`
+    Div,
+}
+
+/// An elementary function.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Func {
+    /// Square root.
+    Sqrt,
+    /// Sine.
+    Sin,
+    /// Cosine.
+    Cos,
+    /// Arc sine.
+    Asin,
+    /// Arc cosine.
+    Acos,
+    /// `atan2(y, x)`.
+    Atan2,
+}
+
+/// An expression of the elaborated program.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Expr {
+    /// A per-evaluation input, by name (`x`, `thd2`, `hx`, ...).
+    Input(String),
+    /// A robot parameter, by name (only inside `prepare`).
+    Param(String),
+    /// Coefficient `k[i]`, computed by `prepare`.
+    Coef(usize),
+    /// A literal.
+    Const(f64),
+    /// Temporary `i` of the same step.
+    Temp(usize),
+    /// `-a`.
+    Neg(Box<Expr>),
+    /// `a op b`.
+    Bin(BinOp, Box<Expr>, Box<Expr>),
+    /// `f(args)`.
+    Call(Func, Vec<Expr>),
+}
+
+/// `let t<temp> = value;`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stmt {
+    /// The temporary's number.
+    pub temp: usize,
+    /// Its value.
+    pub value: Expr,
+}
+
+/// A straight-line step: statements, then named results.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Block {
+    /// The statements, in order.
+    pub stmts: Vec<Stmt>,
+    /// The results.
+    pub results: Vec<(String, Expr)>,
+}
+
+/// An elaborated program: `prepare` (parameters to coefficients) and
+/// `eval` (inputs and coefficients to outputs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Program {
+    /// Computes the coefficients `k[0..]` from the parameters; results are
+    /// named `k0`, `k1`, ... in order. Empty when parameters are folded.
+    pub prepare: Block,
+    /// Computes the outputs.
+    pub eval: Block,
+    /// Operations per evaluation, every output included.
+    pub eval_counts: OpCounts,
+    /// Operations of `prepare`.
+    pub prepare_counts: OpCounts,
+    /// The parameter values, when folded.
+    pub folded: Option<Vec<(String, f64)>>,
+}
+
+struct Elaborator<'g> {
+    g: &'g Graph,
+    temps: Vec<Option<usize>>,
+    needs_temp: Vec<bool>,
+    block: Block,
+    next: usize,
+}
+
+impl<'g> Elaborator<'g> {
+    fn new(g: &'g Graph, roots: &[Id], within: &dyn Fn(usize) -> bool) -> Self {
+        let live = g.reachable(roots);
+        let mut uses = vec![0usize; g.len()];
+        let mut powered = vec![false; g.len()];
+        for (k, node) in g.nodes().iter().enumerate() {
+            if live[k] && within(k) {
+                for c in node.children() {
+                    uses[c.index()] += 1;
+                }
+                if let Node::Powi(a, _) = node {
+                    powered[a.index()] = true;
+                }
+            }
+        }
+        for r in roots {
+            uses[r.index()] += 1;
+        }
+        let needs_temp = (0..g.len())
+            .map(|k| {
+                let leaf = matches!(g.nodes()[k], Node::Const(_) | Node::Input(_) | Node::Param(_));
+                !leaf && (uses[k] > 1 || powered[k])
+            })
+            .collect();
+        Elaborator { g, temps: vec![None; g.len()], needs_temp, block: Block::default(), next: 0 }
+    }
+
+    /// The expression of node `id`, binding temporaries on the way.
+    fn expr(&mut self, id: Id, leaf: &mut dyn FnMut(Id) -> Option<Expr>) -> Expr {
+        if let Some(t) = self.temps[id.index()] {
+            return Expr::Temp(t);
+        }
+        if let Some(e) = leaf(id) {
+            return e;
+        }
+        let node = self.g.node(id);
+        let e = match node {
+            Node::Const(bits) => Expr::Const(f64::from_bits(bits)),
+            Node::Input(k) => Expr::Input(self.g.inputs()[k as usize].clone()),
+            Node::Param(k) => Expr::Param(self.g.params()[k as usize].clone()),
+            Node::Add(a, b) => self.bin(BinOp::Add, a, b, leaf),
+            Node::Sub(a, b) => self.bin(BinOp::Sub, a, b, leaf),
+            Node::Mul(a, b) => self.bin(BinOp::Mul, a, b, leaf),
+            Node::Div(a, b) => self.bin(BinOp::Div, a, b, leaf),
+            Node::Neg(a) => Expr::Neg(Box::new(self.expr(a, leaf))),
+            Node::Powi(a, n) => {
+                let base = self.expr(a, leaf);
+                let mut acc = base.clone();
+                for _ in 1..n.unsigned_abs() {
+                    acc = Expr::Bin(BinOp::Mul, Box::new(acc), Box::new(base.clone()));
+                }
+                if n < 0 {
+                    Expr::Bin(BinOp::Div, Box::new(Expr::Const(1.0)), Box::new(acc))
+                } else {
+                    acc
+                }
+            }
+            Node::Sqrt(a) => self.call(Func::Sqrt, &[a], leaf),
+            Node::Sin(a) => self.call(Func::Sin, &[a], leaf),
+            Node::Cos(a) => self.call(Func::Cos, &[a], leaf),
+            Node::Asin(a) => self.call(Func::Asin, &[a], leaf),
+            Node::Acos(a) => self.call(Func::Acos, &[a], leaf),
+            Node::Atan2(a, b) => self.call(Func::Atan2, &[a, b], leaf),
+        };
+        if self.needs_temp[id.index()] {
+            let t = self.next;
+            self.next += 1;
+            self.block.stmts.push(Stmt { temp: t, value: e });
+            self.temps[id.index()] = Some(t);
+            Expr::Temp(t)
+        } else {
+            e
+        }
+    }
+
+    fn bin(&mut self, op: BinOp, a: Id, b: Id, leaf: &mut dyn FnMut(Id) -> Option<Expr>) -> Expr {
+        let (x, y) = (self.expr(a, leaf), self.expr(b, leaf));
+        Expr::Bin(op, Box::new(x), Box::new(y))
+    }
+
+    fn call(&mut self, f: Func, args: &[Id], leaf: &mut dyn FnMut(Id) -> Option<Expr>) -> Expr {
+        let args = args.iter().map(|&a| self.expr(a, leaf)).collect();
+        Expr::Call(f, args)
+    }
+}
+
+/// Elaborates the named `outputs` of `g`. With `folded` parameter values
+/// (name, value), coefficients become literals and `prepare` is empty.
+pub fn elaborate(g: &Graph, outputs: &[(String, Id)], folded: Option<&[(String, f64)]>) -> Result<Program, String> {
+    let param_only = g.param_only();
+    let roots: Vec<Id> = outputs.iter().map(|o| o.1).collect();
+    let live = g.reachable(&roots);
+
+    // Coefficients: parameter-only, non-constant nodes with a per-evaluation
+    // parent (or that are outputs), in graph order.
+    let mut frontier: Vec<Id> = Vec::new();
+    let mut is_frontier = vec![false; g.len()];
+    let mut mark = |k: usize, frontier: &mut Vec<Id>| {
+        if param_only[k] && !matches!(g.nodes()[k], Node::Const(_)) && !is_frontier[k] {
+            is_frontier[k] = true;
+            frontier.push(Id(k as u32));
+        }
+    };
+    for (k, node) in g.nodes().iter().enumerate() {
+        if live[k] && !param_only[k] {
+            for c in node.children() {
+                mark(c.index(), &mut frontier);
+            }
+        }
+    }
+    for r in &roots {
+        mark(r.index(), &mut frontier);
+    }
+    frontier.sort();
+    let coef_index: std::collections::HashMap<Id, usize> =
+        frontier.iter().enumerate().map(|(i, &id)| (id, i)).collect();
+
+    let folded_values: Option<Vec<f64>> = match folded {
+        Some(values) => {
+            let params: Vec<f64> = g
+                .params()
+                .iter()
+                .map(|n| values.iter().find(|(k, _)| k == n).map(|v| v.1).ok_or(format!("no value for parameter {n}")))
+                .collect::<Result<_, _>>()?;
+            let zeros = vec![0.0; g.inputs().len()];
+            let v = g.eval(&frontier, &zeros, &params);
+            if let Some(bad) = v.iter().position(|x| !x.is_finite()) {
+                return Err(format!("coefficient {bad} is not finite for the folded parameters"));
+            }
+            Some(v)
+        }
+        None => None,
+    };
+
+    // prepare: the coefficients as results of a parameter-only block.
+    let prepare = if folded.is_some() {
+        Block::default()
+    } else {
+        let mut e = Elaborator::new(g, &frontier, &|k| param_only[k]);
+        let results = frontier
+            .iter()
+            .enumerate()
+            .map(|(i, &id)| {
+                let ex = e.expr(id, &mut |_| None);
+                (format!("k{i}"), ex)
+            })
+            .collect();
+        e.block.results = results;
+        e.block
+    };
+
+    // eval: coefficients are leaves.
+    let mut e = Elaborator::new(g, &roots, &|k| !param_only[k]);
+    let mut leaf = |id: Id| -> Option<Expr> {
+        let i = *coef_index.get(&id)?;
+        Some(match &folded_values {
+            Some(v) => Expr::Const(v[i]),
+            None => Expr::Coef(i),
+        })
+    };
+    let results = outputs.iter().map(|(name, id)| (name.clone(), e.expr(*id, &mut leaf))).collect();
+    e.block.results = results;
+
+    let eval_counts = dag_counts_where(g, &roots, |k| !param_only[k]);
+    let prepare_counts =
+        if folded.is_some() { OpCounts::default() } else { dag_counts_where(g, &frontier, |k| param_only[k]) };
+    Ok(Program { prepare, eval: e.block, eval_counts, prepare_counts, folded: folded.map(|v| v.to_vec()) })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shared_values_get_temporaries_and_the_rest_is_inline() {
+        let mut g = Graph::new();
+        let (x, y) = (g.input("x"), g.input("y"));
+        let m = g.param("m");
+        let two = g.constant(2.0);
+        let m2 = g.mul(m, two); // parameter-only: a coefficient
+        let s = g.sin(x); // used twice: a temporary
+        let a = g.mul(s, y);
+        let b = g.add(a, s);
+        let c = g.mul(m2, b);
+        let p = elaborate(&g, &[("out".into(), c)], None).unwrap();
+        assert_eq!(p.eval.stmts.len(), 1);
+        assert_eq!(p.eval.stmts[0].value, Expr::Call(Func::Sin, vec![Expr::Input("x".into())]));
+        assert_eq!(p.prepare.results.len(), 1);
+        assert_eq!(p.eval_counts.total(), 4);
+        let folded = elaborate(&g, &[("out".into(), c)], Some(&[("m".into(), 3.0)])).unwrap();
+        assert!(folded.prepare.stmts.is_empty() && folded.prepare.results.is_empty());
+        let Expr::Bin(BinOp::Mul, k, _) = &folded.eval.results[0].1 else { panic!("product expected") };
+        assert_eq!(**k, Expr::Const(6.0));
+    }
+}
