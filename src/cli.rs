@@ -17,6 +17,61 @@ pub enum Command {
     Torque(TorqueArgs),
     /// Operation counts of a model at each stage of the generator.
     Ops(OpsArgs),
+    /// Generate optimised Rust or C for one or all models.
+    Generate(GenerateArgs),
+}
+
+/// Target language.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Lang {
+    /// Rust, generic over `delta_runtime::Real`.
+    Rust,
+    /// C99.
+    C,
+}
+
+/// Which models to generate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ModelsArg {
+    /// M_s.
+    S,
+    /// M_f.
+    F,
+    /// M_fp.
+    Fp,
+    /// All three.
+    All,
+}
+
+/// C scalar type.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FloatArg {
+    /// `double`.
+    F64,
+    /// `float`.
+    F32,
+}
+
+#[derive(Args, Debug)]
+pub struct GenerateArgs {
+    /// Target language.
+    #[arg(long, value_enum)]
+    pub lang: Lang,
+    /// Which models.
+    #[arg(long, value_enum, default_value = "all")]
+    pub model: ModelsArg,
+    /// Robot parameters (TOML); the D3-1200 when absent. Used with --fold-params.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// C scalar type.
+    #[arg(long, value_enum, default_value = "f64")]
+    pub float: FloatArg,
+    /// Fold the parameters into the code as constants.
+    #[arg(long)]
+    pub fold_params: bool,
+    /// Output directory (created if needed).
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 #[derive(Args, Debug)]

@@ -4,6 +4,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(a <= tol)` lets NaN fail the check.
 
 pub mod cli;
+pub mod generate;
 pub mod interpreted;
 pub mod ops_report;
 pub mod params_file;

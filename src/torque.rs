@@ -1,7 +1,6 @@
 //! `delta torque`: motor torques along a trajectory.
 
 use crate::cli::{ImplArg, InputForm, ModelArg, TorqueArgs};
-use crate::interpreted::Interpreted;
 use crate::trajectory_csv::{self, Outcome, Row};
 use delta_runtime::{CartesianState, Full, InverseDynamics, JointState, MixedState, Simplified};
 use std::process::ExitCode;
@@ -15,7 +14,13 @@ pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
         (ImplArg::Runtime, ModelArg::Fp) => {
             return Err("--model fp has no hand-derived runtime; use --impl generated".into())
         }
-        (ImplArg::Generated, m) => Box::new(Interpreted::new(m.model(), &params)?),
+        (ImplArg::Generated, ModelArg::S) => {
+            Box::new(delta_generated::Simplified::new(&params).map_err(|e| e.to_string())?)
+        }
+        (ImplArg::Generated, ModelArg::F) => Box::new(delta_generated::Full::new(&params).map_err(|e| e.to_string())?),
+        (ImplArg::Generated, ModelArg::Fp) => {
+            Box::new(delta_generated::PaperForm::new(&params).map_err(|e| e.to_string())?)
+        }
     };
     let rows = trajectory_csv::read(&args.input, args.input_form)?;
     let outcomes: Vec<Outcome> = rows.iter().map(|r| evaluate(model.as_ref(), args.input_form, r)).collect();

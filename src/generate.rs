@@ -1,0 +1,55 @@
+//! `delta generate`: optimised Rust or C for one or all models, with the
+//! operation counts of what was written.
+
+use crate::cli::{FloatArg, GenerateArgs, Lang, ModelsArg};
+use delta_codegen::builder::write_all;
+use delta_codegen::emit::Float;
+use delta_codegen::models::Model;
+use delta_codegen::Builder;
+use std::process::ExitCode;
+
+/// Runs the command; `Err` is an unusable argument, file or directory (exit 2).
+pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
+    let params = crate::params_file::load(args.params.as_deref())?;
+    let models: Vec<Model> = match args.model {
+        ModelsArg::S => vec![Model::Simplified],
+        ModelsArg::F => vec![Model::Full],
+        ModelsArg::Fp => vec![Model::PaperForm],
+        ModelsArg::All => Model::ALL.to_vec(),
+    };
+    let float = match args.float {
+        FloatArg::F64 => Float::F64,
+        FloatArg::F32 => Float::F32,
+    };
+    let builder =
+        Builder::new(models[0]).models(&models).params(params.fields()).fold_params(args.fold_params).float(float);
+    let (programs, files) = match args.lang {
+        Lang::Rust => builder.rust_files(),
+        Lang::C => builder.c_files(),
+    }
+    .map_err(|e| e.to_string())?;
+    let written = write_all(&args.out, &files).map_err(|e| e.to_string())?;
+    for p in &programs {
+        let m = &p.model_counts;
+        println!(
+            "{}: {} +, {} -, {} *, {} /, {} neg, {} sin, {} cos, {} other = {} operations per evaluation \
+             (input checks {} more; prepare {})",
+            p.model,
+            m.add,
+            m.sub,
+            m.mul,
+            m.div,
+            m.neg,
+            m.sin,
+            m.cos,
+            m.other(),
+            m.total(),
+            p.check_counts.total(),
+            p.plain.prepare_counts.total() + p.with_force.prepare_counts.total(),
+        );
+    }
+    for w in &written {
+        println!("{} {}", if w.changed { "wrote" } else { "unchanged" }, w.path.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,65 @@
+/* Test harness for the emitted C: reads parameters and states from stdin,
+ * prints statuses and torques. Not part of the generated code (it uses
+ * stdio); compiled with the same warnings as the generated files.
+ *
+ * Input: a line of 15 parameters (MODEL.md order), then lines of
+ *   model ext v1 .. v18 [h1 h2 h3]
+ * with model 0 = M_s, 1 = M_f, 2 = M_fp and ext 0 or 1.
+ * Output: "prepare s f fp" with the prepare statuses, then per line
+ *   status tau1 tau2 tau3 */
+#include <stdio.h>
+
+#include "delta_f.h"
+#include "delta_fp.h"
+#include "delta_s.h"
+
+static int read_reals(delta_real *out, int n)
+{
+    int i;
+    for (i = 0; i < n; i++) {
+        double v;
+        if (scanf("%lf", &v) != 1) {
+            return 0;
+        }
+        out[i] = (delta_real)v;
+    }
+    return 1;
+}
+
+int main(void)
+{
+    delta_real pv[15];
+    delta_params p;
+    delta_s_coeffs ks;
+    delta_f_coeffs kf;
+    delta_fp_coeffs kfp;
+    int model, ext;
+    if (!read_reals(pv, 15)) {
+        return 2;
+    }
+    p.r_f = pv[0]; p.r_e = pv[1]; p.l1 = pv[2]; p.l2 = pv[3]; p.a1 = pv[4];
+    p.a2 = pv[5]; p.m0 = pv[6]; p.m1 = pv[7]; p.m2 = pv[8]; p.I1 = pv[9];
+    p.I2 = pv[10]; p.I3 = pv[11]; p.kr = pv[12]; p.m_p = pv[13]; p.g = pv[14];
+    printf("prepare %d %d %d\n", delta_s_prepare(&p, &ks), delta_f_prepare(&p, &kf),
+           delta_fp_prepare(&p, &kfp));
+    while (scanf("%d %d", &model, &ext) == 2) {
+        delta_real v[21];
+        delta_real tau[3] = {0, 0, 0};
+        int status;
+        if (!read_reals(v, ext ? 21 : 18)) {
+            return 2;
+        }
+        if (model == 0) {
+            status = ext ? delta_s_tau_mixed_ext(&ks, v, v + 3, v + 6, v + 9, v + 12, v + 15, v + 18, tau)
+                         : delta_s_tau_mixed(&ks, v, v + 3, v + 6, v + 9, v + 12, v + 15, tau);
+        } else if (model == 1) {
+            status = ext ? delta_f_tau_mixed_ext(&kf, v, v + 3, v + 6, v + 9, v + 12, v + 15, v + 18, tau)
+                         : delta_f_tau_mixed(&kf, v, v + 3, v + 6, v + 9, v + 12, v + 15, tau);
+        } else {
+            status = ext ? delta_fp_tau_mixed_ext(&kfp, v, v + 3, v + 6, v + 9, v + 12, v + 15, v + 18, tau)
+                         : delta_fp_tau_mixed(&kfp, v, v + 3, v + 6, v + 9, v + 12, v + 15, tau);
+        }
+        printf("%d %.17g %.17g %.17g\n", status, (double)tau[0], (double)tau[1], (double)tau[2]);
+    }
+    return 0;
+}

@@ -1,0 +1,64 @@
+//! `delta generate`: what it writes, what it prints, and its errors.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn delta(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_delta")).args(args).output().expect("delta runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_generate").join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn generates_rust_and_c_and_prints_the_counts() {
+    let out = tmp("c");
+    let o = delta(&["generate", "--lang", "c", "--model", "f", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("M_f (full):") && text.contains("operations per evaluation"), "{text}");
+    for f in ["delta_common.h", "delta_f.h", "delta_f.c"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    assert!(!out.join("delta_s.c").exists());
+    // A second run finds everything up to date.
+    let o = delta(&["generate", "--lang", "c", "--model", "f", "--out", out.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("unchanged"));
+
+    let out = tmp("rust");
+    let o = delta(&["generate", "--lang", "rust", "--model", "all", "--fold-params", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let full = std::fs::read_to_string(out.join("full.rs")).unwrap();
+    assert!(full.contains("Parameters folded into the code") && full.contains("pub fn new() -> Self"));
+    assert!(out.join("simplified.rs").exists() && out.join("paper_form.rs").exists());
+}
+
+#[test]
+fn bad_arguments_name_the_problem() {
+    let bad = tmp("params");
+    std::fs::create_dir_all(&bad).unwrap();
+    let params = bad.join("bad.toml");
+    std::fs::write(
+        &params,
+        "r_f = 0.25\nr_e = 0.1\nl1 = 0.375\nl2 = 0.0\na1 = 0.1\na2 = 0.4\nm0 = 1\nm1 = 1\nm2 = 0.4\nI1 = 0.03\n",
+    )
+    .unwrap();
+    let o = delta(&["generate", "--lang", "c", "--params", params.to_str().unwrap(), "--out", "x"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("parameter l2 must be greater than zero"));
+
+    // An output "directory" that is a file.
+    let file = bad.join("not-a-dir");
+    std::fs::write(&file, "x").unwrap();
+    let o = delta(&["generate", "--lang", "c", "--out", file.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not-a-dir"), "{}", String::from_utf8_lossy(&o.stderr));
+
+    let o = delta(&["generate", "--lang", "c", "--model", "q", "--out", "x"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = delta(&["generate", "--lang", "fortran", "--out", "x"]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -1,0 +1,208 @@
+//! The emitted C, compiled with gcc under strict warnings (double and float,
+//! with sanitizers, with contraction off), called on the same states as the
+//! emitted Rust, and checked for its documented statuses. Also: the C checked
+//! in under generated/c is exactly what the generator writes.
+
+mod common;
+
+use delta_codegen::builder::write_all;
+use delta_codegen::emit::Float;
+use delta_codegen::Builder;
+use delta_generated::{Full, PaperForm, Simplified};
+use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
+use delta_runtime::{InverseDynamics, MixedState, Params};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+const STRICT: &[&str] =
+    &["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Wdouble-promotion", "-Wconversion", "-Werror", "-O2"];
+
+fn dir(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("emitted_c").join(name);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Generates the C (all models) into `out` and builds the harness there.
+fn build_harness(out: &Path, float: Float, extra: &[&str]) -> PathBuf {
+    build_harness_with(out, Builder::all().float(float), extra)
+}
+
+fn build_harness_with(out: &Path, builder: Builder, extra: &[&str]) -> PathBuf {
+    let (_, files) = builder.c_files().unwrap();
+    write_all(out, &files).unwrap();
+    let harness = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/harness.c");
+    let exe = out.join("harness");
+    let mut cmd = Command::new("gcc");
+    cmd.args(STRICT).args(extra).arg("-I").arg(out).arg(&harness);
+    for m in ["s", "f", "fp"] {
+        cmd.arg(out.join(format!("delta_{m}.c")));
+    }
+    let o = cmd.arg("-o").arg(&exe).arg("-lm").output().expect("gcc runs");
+    assert!(o.status.success(), "gcc {extra:?} failed:\n{}", String::from_utf8_lossy(&o.stderr));
+    exe
+}
+
+fn fmt(v: &[f64]) -> String {
+    v.iter().map(|x| format!("{x:e}")).collect::<Vec<_>>().join(" ")
+}
+
+/// One harness input: model index, optional external force, state.
+type Line = (usize, Option<[f64; 3]>, MixedState<f64>);
+
+/// Runs the harness on `lines` (model, ext, values) and returns (prepare statuses, rows).
+fn run(exe: &Path, params: &Params, lines: &[Line]) -> (String, Vec<(i32, [f64; 3])>) {
+    let mut input = fmt(&params.fields().map(|f| f.1));
+    input.push('\n');
+    for (model, h, s) in lines {
+        let mut v: Vec<f64> = [s.x, s.xd, s.xdd, s.th, s.thd, s.thdd].concat();
+        if let Some(h) = h {
+            v.extend(h);
+        }
+        input += &format!("{model} {} {}\n", u8::from(h.is_some()), fmt(&v));
+    }
+    let mut child =
+        Command::new(exe).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "harness failed: {}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut it = text.lines();
+    let prepare = it.next().unwrap().to_string();
+    let rows = it
+        .map(|l| {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            (f[0].parse().unwrap(), [1, 2, 3].map(|k| f[k].parse().unwrap()))
+        })
+        .collect();
+    (prepare, rows)
+}
+
+fn rust_models(p: &Params) -> Vec<Box<dyn InverseDynamics<f64>>> {
+    vec![
+        Box::new(Simplified::<f64>::new(p).unwrap()),
+        Box::new(Full::<f64>::new(p).unwrap()),
+        Box::new(PaperForm::<f64>::new(p).unwrap()),
+    ]
+}
+
+fn compare_with_rust(exe: &Path, rel: f64) -> f64 {
+    let mut worst = 0.0f64;
+    for (_, p) in common::param_sets() {
+        let states = consistent_states(&p, 51, 400, &Limits::default());
+        let mut rng = SplitMix64::new(3);
+        let lines: Vec<_> =
+            states.iter().enumerate().map(|(n, s)| (n % 3, (n % 2 == 1).then(|| rng.in_ball(20.0)), *s)).collect();
+        let (prepare, rows) = run(exe, &p, &lines);
+        assert_eq!(prepare, "prepare 0 0 0");
+        let models = rust_models(&p);
+        for ((model, h, s), (status, tau)) in lines.iter().zip(&rows) {
+            assert_eq!(*status, 0);
+            let want = models[*model].tau_mixed_ext(s, *h).unwrap();
+            let scale = want.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            for i in 0..3 {
+                let e = (tau[i] - want[i]).abs() / scale;
+                worst = worst.max(e);
+                assert!(e <= rel, "model {model}: C {} vs Rust {} ({e:e})", tau[i], want[i]);
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn emitted_c_in_double_agrees_with_the_rust() {
+    let exe = build_harness(&dir("double"), Float::F64, &[]);
+    let worst = compare_with_rust(&exe, 1e-12);
+    println!("C double vs Rust: worst relative difference {worst:e}");
+}
+
+#[test]
+fn emitted_c_without_contraction_agrees_with_the_rust() {
+    let exe = build_harness(&dir("nocontract"), Float::F64, &["-ffp-contract=off"]);
+    compare_with_rust(&exe, 1e-12);
+}
+
+#[test]
+fn emitted_c_with_folded_parameters_agrees_with_the_rust() {
+    let p = Params::d3_1200();
+    let exe = build_harness_with(&dir("folded"), Builder::all().params(p.fields()).fold_params(true), &[]);
+    let states = consistent_states(&p, 61, 200, &Limits::default());
+    let lines: Vec<_> = states.iter().enumerate().map(|(n, s)| (n % 3, None, *s)).collect();
+    let (prepare, rows) = run(&exe, &p, &lines);
+    assert_eq!(prepare, "prepare 0 0 0");
+    let models = rust_models(&p);
+    for ((model, _, s), (status, tau)) in lines.iter().zip(&rows) {
+        assert_eq!(*status, 0);
+        let want = models[*model].tau_mixed(s).unwrap();
+        common::assert_close(tau, &want, 1e-12, 1e-12, &format!("folded model {model}"));
+    }
+}
+
+#[test]
+fn emitted_c_in_float_stays_within_1e_4() {
+    let exe = build_harness(&dir("float"), Float::F32, &[]);
+    let worst = compare_with_rust(&exe, 1e-4);
+    println!("C float vs Rust f64: worst relative difference {worst:e}");
+}
+
+#[test]
+fn emitted_c_is_clean_under_sanitizers_and_returns_documented_statuses() {
+    let exe =
+        build_harness(&dir("sanitized"), Float::F64, &["-fsanitize=address,undefined", "-fno-sanitize-recover=all"]);
+    let p = Params::d3_1200();
+    let good = consistent_states(&p, 8, 1, &Limits::default())[0];
+    let mut nan = good;
+    nan.xd[1] = f64::NAN;
+    let mut inf = good;
+    inf.th[2] = f64::INFINITY;
+    let mut inconsistent = good;
+    inconsistent.th[0] += 0.01;
+    let mut lines = Vec::new();
+    for model in 0..3 {
+        lines.push((model, None, good));
+        lines.push((model, None, nan));
+        lines.push((model, None, inf));
+        lines.push((model, None, inconsistent));
+        lines.push((model, Some([f64::NAN, 0.0, 0.0]), good));
+    }
+    let (prepare, rows) = run(&exe, &p, &lines);
+    assert_eq!(prepare, "prepare 0 0 0");
+    let statuses: Vec<i32> = rows.iter().map(|r| r.0).collect();
+    assert_eq!(statuses, [0, 1, 1, 1, 1].repeat(3));
+
+    // Singular: rods coplanar at th = 0, x = 0 when l2 = r + l1.
+    let stretched = Params { l2: p.r() + p.l1, ..p };
+    let zero = [0.0; 3];
+    let flat = MixedState { x: zero, xd: zero, xdd: zero, th: zero, thd: zero, thdd: zero };
+    let (prepare, rows) = run(&exe, &stretched, &[(0, None, flat), (1, None, flat), (2, Some([1.0; 3]), flat)]);
+    assert_eq!(prepare, "prepare 0 0 0");
+    assert_eq!(rows.iter().map(|r| r.0).collect::<Vec<_>>(), [2, 2, 2]);
+
+    // Invalid parameters: prepare refuses.
+    for bad in [Params { l2: -1.0, ..p }, Params { r_e: 0.3, ..p }, Params { i1: f64::NAN, ..p }] {
+        let (prepare, _) = run(&exe, &bad, &[]);
+        assert_eq!(prepare, "prepare 1 1 1", "{bad:?}");
+    }
+}
+
+#[test]
+fn generating_twice_gives_identical_files_and_the_checked_in_c_is_current() {
+    let (_, a) = Builder::all().c_files().unwrap();
+    let (_, b) = Builder::all().c_files().unwrap();
+    assert_eq!(a, b);
+    let (_, ra) = Builder::all().rust_files().unwrap();
+    let (_, rb) = Builder::all().rust_files().unwrap();
+    assert_eq!(ra, rb);
+    let checked_in = Path::new(env!("CARGO_MANIFEST_DIR")).join("generated/c");
+    for f in &a {
+        let path = checked_in.join(&f.path);
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(
+            text == f.text,
+            "{} differs from the generator's output: run `cargo run --release -- generate --lang c --out generated/c`",
+            path.display()
+        );
+    }
+}
