@@ -57,16 +57,72 @@ pub fn stages(model: Model) -> Result<Vec<(&'static str, Option<Stage>)>, String
         per_eval: dag_counts_where(&opt.graph, &tau_opt, |k| !po2[k]),
         prepare: dag_counts_where(&opt.graph, &tau_opt, |k| po2[k]).total(),
     };
-    Ok(vec![("tree", Some(tree)), ("dag", Some(dag)), ("egraph", Some(egraph)), ("runtime", runtime_stage(model))])
+    let all_outputs: Vec<_> = opt.outputs.iter().map(|o| o.1).collect();
+    let with_checks = Stage {
+        per_eval: dag_counts_where(&opt.graph, &all_outputs, |k| !po2[k]),
+        prepare: dag_counts_where(&opt.graph, &all_outputs, |k| po2[k]).total(),
+    };
+    Ok(vec![
+        ("tree", Some(tree)),
+        ("dag", Some(dag)),
+        ("egraph", Some(egraph)),
+        ("runtime", runtime_stage(model)),
+        ("egraph_with_checks", Some(with_checks)),
+        ("emitted_counted", Some(emitted_stage(model))),
+    ])
+}
+
+/// The emitted Rust (crate `delta-generated`) measured with the counting
+/// scalar: `tau_mixed`, whose work includes the input checks.
+pub fn emitted_stage(model: Model) -> Stage {
+    let p = Params::d3_1200();
+    let s = counted_state(&p);
+    let (per_eval, prepare) = match model {
+        Model::Simplified => count_emitted(|| delta_generated::Simplified::<Counted>::new(&p), |m| m.tau_mixed(&s)),
+        Model::Full => count_emitted(|| delta_generated::Full::<Counted>::new(&p), |m| m.tau_mixed(&s)),
+        Model::PaperForm => count_emitted(|| delta_generated::PaperForm::<Counted>::new(&p), |m| m.tau_mixed(&s)),
+    };
+    Stage { per_eval: convert(&per_eval), prepare: prepare.total() }
+}
+
+fn count_emitted<M, E>(
+    new: impl FnOnce() -> Result<M, E>,
+    eval: impl FnOnce(&M) -> Result<[Counted; 3], delta_runtime::Error>,
+) -> (delta_runtime::count::OpCounts, delta_runtime::count::OpCounts) {
+    let (m, prepare) = measure(new);
+    match m {
+        Ok(m) => (measure(|| eval(&m)).1, prepare),
+        Err(_) => Default::default(),
+    }
+}
+
+fn counted_state(p: &Params) -> MixedState<Counted> {
+    let st = consistent_states(p, 1, 1, &Limits::default())[0];
+    let c = |a: [f64; 3]| a.map(Counted::from);
+    MixedState { x: c(st.x), xd: c(st.xd), xdd: c(st.xdd), th: c(st.th), thd: c(st.thd), thdd: c(st.thdd) }
+}
+
+fn convert(c: &delta_runtime::count::OpCounts) -> OpCounts {
+    OpCounts {
+        add: c.add,
+        sub: c.sub,
+        mul: c.mul,
+        div: c.div,
+        neg: c.neg,
+        sin: c.sin,
+        cos: c.cos,
+        sqrt: c.sqrt,
+        asin: c.asin,
+        acos: c.acos,
+        atan2: c.atan2,
+    }
 }
 
 /// The hand-derived runtime measured with the counting scalar: `new` is the
 /// prepare work, `tau_mixed_trusted` (no input prologue) the per-evaluation work.
 pub fn runtime_stage(model: Model) -> Option<Stage> {
     let p = Params::d3_1200();
-    let st = consistent_states(&p, 1, 1, &Limits::default())[0];
-    let c = |a: [f64; 3]| a.map(Counted::from);
-    let s = MixedState { x: c(st.x), xd: c(st.xd), xdd: c(st.xdd), th: c(st.th), thd: c(st.thd), thdd: c(st.thdd) };
+    let s = counted_state(&p);
     let (prepare, per_eval) = match model {
         Model::Simplified => {
             let (m, prep) = measure(|| Simplified::<Counted>::new(&p));
@@ -80,20 +136,7 @@ pub fn runtime_stage(model: Model) -> Option<Stage> {
         }
         Model::PaperForm => return None,
     };
-    let o = OpCounts {
-        add: per_eval.add,
-        sub: per_eval.sub,
-        mul: per_eval.mul,
-        div: per_eval.div,
-        neg: per_eval.neg,
-        sin: per_eval.sin,
-        cos: per_eval.cos,
-        sqrt: per_eval.sqrt,
-        asin: per_eval.asin,
-        acos: per_eval.acos,
-        atan2: per_eval.atan2,
-    };
-    Some(Stage { per_eval: o, prepare: prepare.total() })
+    Some(Stage { per_eval: convert(&per_eval), prepare: prepare.total() })
 }
 
 /// The paper's Table 6 (MODEL.md section 8): `+ - * / sin cos total`.
@@ -134,7 +177,9 @@ pub fn run(args: &OpsArgs) -> Result<ExitCode, String> {
             "tree" => "tree (no sharing)",
             "dag" => "hash-consed DAG",
             "egraph" => "after the e-graph",
-            _ => "hand-derived runtime",
+            "runtime" => "hand-derived runtime",
+            "egraph_with_checks" => "e-graph + input checks",
+            _ => "emitted Rust, counted",
         };
         match s {
             Some(s) => {

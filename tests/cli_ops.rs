@@ -54,3 +54,17 @@ fn table_names_the_stages_and_the_paper() {
         assert!(text.contains(label), "{text}");
     }
 }
+
+#[test]
+fn counting_scalar_agrees_with_the_generator_on_the_emitted_rust() {
+    for model in ["s", "f", "fp"] {
+        let v = ops(model);
+        let stages = &v["stages"];
+        for field in ["add", "sub", "mul", "div", "neg", "sin", "cos", "other", "total"] {
+            assert_eq!(
+                stages["emitted_counted"][field], stages["egraph_with_checks"][field],
+                "{model} {field}: counted vs generator"
+            );
+        }
+    }
+}

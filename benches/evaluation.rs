@@ -1,0 +1,193 @@
+//! Evaluation speed of the mixed entry point, over the same 1,000 consistent
+//! states of the D3-1200: the hand-derived runtime (M_s, M_f), the generated
+//! Rust (f64 and f32) and the emitted C (`-O2`, through FFI), for M_s, M_f and
+//! M_fp. Criterion reports time per batch of 1,000 evaluations and the
+//! throughput in evaluations per second.
+//!
+//! `cargo bench --bench evaluation`
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use delta_runtime::sample::{consistent_states, Limits};
+use delta_runtime::{MixedState, Params};
+use std::hint::black_box;
+
+const STATES: usize = 1000;
+/// Room for the largest coefficient array of the emitted C (checked below).
+const COEFFS: usize = 4096;
+
+#[repr(C)]
+struct CParams([f64; 15]);
+
+#[repr(C, align(16))]
+struct CCoeffs([f64; COEFFS]);
+
+type Prepare = unsafe extern "C" fn(*const CParams, *mut CCoeffs) -> i32;
+type Tau = unsafe extern "C" fn(
+    *const CCoeffs,
+    *const f64,
+    *const f64,
+    *const f64,
+    *const f64,
+    *const f64,
+    *const f64,
+    *mut f64,
+) -> i32;
+
+// Built by build.rs (cc) from generated/c; the search path comes from the build script.
+#[link(name = "delta_c", kind = "static")]
+unsafe extern "C" {
+    fn delta_s_prepare(p: *const CParams, k: *mut CCoeffs) -> i32;
+    fn delta_f_prepare(p: *const CParams, k: *mut CCoeffs) -> i32;
+    fn delta_fp_prepare(p: *const CParams, k: *mut CCoeffs) -> i32;
+    fn delta_s_tau_mixed(
+        k: *const CCoeffs,
+        x: *const f64,
+        xd: *const f64,
+        xdd: *const f64,
+        th: *const f64,
+        thd: *const f64,
+        thdd: *const f64,
+        tau: *mut f64,
+    ) -> i32;
+    fn delta_f_tau_mixed(
+        k: *const CCoeffs,
+        x: *const f64,
+        xd: *const f64,
+        xdd: *const f64,
+        th: *const f64,
+        thd: *const f64,
+        thdd: *const f64,
+        tau: *mut f64,
+    ) -> i32;
+    fn delta_fp_tau_mixed(
+        k: *const CCoeffs,
+        x: *const f64,
+        xd: *const f64,
+        xdd: *const f64,
+        th: *const f64,
+        thd: *const f64,
+        thdd: *const f64,
+        tau: *mut f64,
+    ) -> i32;
+}
+
+/// A C model: prepared coefficients and its torque function.
+struct CModel {
+    k: Box<CCoeffs>,
+    tau: Tau,
+}
+
+impl CModel {
+    fn new(p: &Params, prepare: Prepare, tau: Tau) -> Self {
+        let mut k = Box::new(CCoeffs([0.0; COEFFS]));
+        let cp = CParams(p.fields().map(|f| f.1));
+        // SAFETY: both pointers are valid; the coefficient buffer is larger
+        // than any model's (build.rs refuses headers with more than COEFFS).
+        let status = unsafe { prepare(&cp, &mut *k) };
+        assert_eq!(status, 0, "C prepare failed");
+        CModel { k, tau }
+    }
+
+    fn eval(&self, s: &MixedState<f64>) -> [f64; 3] {
+        let mut out = [0.0; 3];
+        // SAFETY: every pointer refers to a live array of three doubles.
+        let status = unsafe {
+            (self.tau)(
+                &*self.k,
+                s.x.as_ptr(),
+                s.xd.as_ptr(),
+                s.xdd.as_ptr(),
+                s.th.as_ptr(),
+                s.thd.as_ptr(),
+                s.thdd.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        };
+        debug_assert_eq!(status, 0);
+        out
+    }
+}
+
+fn to_f32(s: &MixedState<f64>) -> MixedState<f32> {
+    let c = |a: [f64; 3]| a.map(|v| v as f32);
+    MixedState { x: c(s.x), xd: c(s.xd), xdd: c(s.xdd), th: c(s.th), thd: c(s.thd), thdd: c(s.thdd) }
+}
+
+fn bench<F: FnMut(&MixedState<f64>) -> [f64; 3]>(
+    c: &mut Criterion,
+    group: &str,
+    name: &str,
+    states: &[MixedState<f64>],
+    mut f: F,
+) {
+    let mut g = c.benchmark_group(group);
+    g.throughput(Throughput::Elements(states.len() as u64));
+    g.bench_function(name, |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for s in states {
+                acc += f(black_box(s))[0];
+            }
+            black_box(acc)
+        })
+    });
+    g.finish();
+}
+
+fn evaluation(c: &mut Criterion) {
+    let p = Params::d3_1200();
+    let states = consistent_states(&p, 2022, STATES, &Limits::default());
+    let states32: Vec<MixedState<f32>> = states.iter().map(to_f32).collect();
+
+    let rs = delta_runtime::Simplified::<f64>::new(&p).unwrap();
+    let rf = delta_runtime::Full::<f64>::new(&p).unwrap();
+    let gs = delta_generated::Simplified::<f64>::new(&p).unwrap();
+    let gf = delta_generated::Full::<f64>::new(&p).unwrap();
+    let gfp = delta_generated::PaperForm::<f64>::new(&p).unwrap();
+    let gs32 = delta_generated::Simplified::<f32>::new(&p).unwrap();
+    let gf32 = delta_generated::Full::<f32>::new(&p).unwrap();
+    let gfp32 = delta_generated::PaperForm::<f32>::new(&p).unwrap();
+    let cs = CModel::new(&p, delta_s_prepare, delta_s_tau_mixed);
+    let cf = CModel::new(&p, delta_f_prepare, delta_f_tau_mixed);
+    let cfp = CModel::new(&p, delta_fp_prepare, delta_fp_tau_mixed);
+
+    use delta_runtime::InverseDynamics;
+    bench(c, "M_s", "runtime f64", &states, |s| rs.tau_mixed(s).unwrap_or_default());
+    bench(c, "M_s", "generated Rust f64", &states, |s| gs.tau_mixed(s).unwrap_or_default());
+    bench(c, "M_s", "emitted C double", &states, |s| cs.eval(s));
+    bench(c, "M_f", "runtime f64", &states, |s| rf.tau_mixed(s).unwrap_or_default());
+    bench(c, "M_f", "generated Rust f64", &states, |s| gf.tau_mixed(s).unwrap_or_default());
+    bench(c, "M_f", "emitted C double", &states, |s| cf.eval(s));
+    bench(c, "M_fp", "generated Rust f64", &states, |s| gfp.tau_mixed(s).unwrap_or_default());
+    bench(c, "M_fp", "emitted C double", &states, |s| cfp.eval(s));
+
+    // The floor every model pays: the three sine and cosine pairs.
+    bench(c, "floor", "3 sin + 3 cos", &states, |s| [0, 1, 2].map(|i| s.th[i].sin() + s.th[i].cos()));
+
+    bench32(c, "M_s", &states32, |s| gs32.tau_mixed(s).unwrap_or_default());
+    bench32(c, "M_f", &states32, |s| gf32.tau_mixed(s).unwrap_or_default());
+    bench32(c, "M_fp", &states32, |s| gfp32.tau_mixed(s).unwrap_or_default());
+}
+
+fn bench32<F: FnMut(&MixedState<f32>) -> [f32; 3]>(
+    c: &mut Criterion,
+    group: &str,
+    states: &[MixedState<f32>],
+    mut f: F,
+) {
+    let mut g = c.benchmark_group(group);
+    g.throughput(Throughput::Elements(states.len() as u64));
+    g.bench_function("generated Rust f32", |b| {
+        b.iter(|| {
+            let mut acc = 0.0f32;
+            for s in states {
+                acc += f(black_box(s))[0];
+            }
+            black_box(acc)
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, evaluation);
+criterion_main!(benches);
