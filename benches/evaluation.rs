@@ -8,7 +8,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use delta_runtime::sample::{consistent_states, Limits};
-use delta_runtime::{MixedState, Params};
+use delta_runtime::{MixedState, Params, Real};
 use std::hint::black_box;
 
 const STATES: usize = 1000;
@@ -113,20 +113,20 @@ fn to_f32(s: &MixedState<f64>) -> MixedState<f32> {
     MixedState { x: c(s.x), xd: c(s.xd), xdd: c(s.xdd), th: c(s.th), thd: c(s.thd), thdd: c(s.thdd) }
 }
 
-fn bench<F: FnMut(&MixedState<f64>) -> [f64; 3]>(
+fn bench<R: Real, F: FnMut(&MixedState<R>) -> [R; 3]>(
     c: &mut Criterion,
     group: &str,
     name: &str,
-    states: &[MixedState<f64>],
+    states: &[MixedState<R>],
     mut f: F,
 ) {
     let mut g = c.benchmark_group(group);
     g.throughput(Throughput::Elements(states.len() as u64));
     g.bench_function(name, |b| {
         b.iter(|| {
-            let mut acc = 0.0;
+            let mut acc = R::zero();
             for s in states {
-                acc += f(black_box(s))[0];
+                acc = acc + f(black_box(s))[0];
             }
             black_box(acc)
         })
@@ -164,29 +164,9 @@ fn evaluation(c: &mut Criterion) {
     // The floor every model pays: the three sine and cosine pairs.
     bench(c, "floor", "3 sin + 3 cos", &states, |s| [0, 1, 2].map(|i| s.th[i].sin() + s.th[i].cos()));
 
-    bench32(c, "M_s", &states32, |s| gs32.tau_mixed(s).unwrap_or_default());
-    bench32(c, "M_f", &states32, |s| gf32.tau_mixed(s).unwrap_or_default());
-    bench32(c, "M_fp", &states32, |s| gfp32.tau_mixed(s).unwrap_or_default());
-}
-
-fn bench32<F: FnMut(&MixedState<f32>) -> [f32; 3]>(
-    c: &mut Criterion,
-    group: &str,
-    states: &[MixedState<f32>],
-    mut f: F,
-) {
-    let mut g = c.benchmark_group(group);
-    g.throughput(Throughput::Elements(states.len() as u64));
-    g.bench_function("generated Rust f32", |b| {
-        b.iter(|| {
-            let mut acc = 0.0f32;
-            for s in states {
-                acc += f(black_box(s))[0];
-            }
-            black_box(acc)
-        })
-    });
-    g.finish();
+    bench(c, "M_s", "generated Rust f32", &states32, |s| gs32.tau_mixed(s).unwrap_or_default());
+    bench(c, "M_f", "generated Rust f32", &states32, |s| gf32.tau_mixed(s).unwrap_or_default());
+    bench(c, "M_fp", "generated Rust f32", &states32, |s| gfp32.tau_mixed(s).unwrap_or_default());
 }
 
 criterion_group!(benches, evaluation);

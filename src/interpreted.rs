@@ -80,8 +80,8 @@ impl Interpreted {
                 }
             }
         }
-        // det Phi_x = 8 det D, and the runtime bounds det D.
-        if !(ev.det_phi_x.abs() > 8.0 * singular_tol::<f64>() * l2 * l2 * l2) {
+        // det Phi_x = det D (the constraints are halved), as the runtime bounds it.
+        if !(ev.det_phi_x.abs() > singular_tol::<f64>() * l2 * l2 * l2) {
             return Err(Error::Singular);
         }
         Ok(ev.tau)

@@ -17,6 +17,62 @@
 use crate::graph::{Graph, Id, Node};
 use std::collections::HashMap;
 
+/// The local partial derivatives of node `id` with respect to each of its
+/// children, `(child, d node / d child)`: the one table both modes use.
+fn partials(g: &mut Graph, id: Id) -> Vec<(Id, Id)> {
+    let node = g.node(id);
+    let one = g.constant(1.0);
+    match node {
+        Node::Const(_) | Node::Input(_) | Node::Param(_) => Vec::new(),
+        Node::Add(l, r) => vec![(l, one), (r, one)],
+        Node::Sub(l, r) => {
+            let m = g.constant(-1.0);
+            vec![(l, one), (r, m)]
+        }
+        Node::Mul(l, r) => vec![(l, r), (r, l)],
+        Node::Div(l, r) => {
+            // d(l/r) = dl / r - (l/r) dr / r
+            let inv = g.div(one, r);
+            let q = g.mul(id, inv);
+            vec![(l, inv), (r, g.neg(q))]
+        }
+        Node::Neg(x) => vec![(x, g.constant(-1.0))],
+        Node::Powi(x, p) => {
+            let xp = g.powi(x, p - 1);
+            let k = g.constant(p as f64);
+            vec![(x, g.mul(k, xp))]
+        }
+        Node::Sqrt(x) => {
+            // d sqrt(x) = dx / (2 sqrt(x))
+            let two = g.constant(2.0);
+            let den = g.mul(two, id);
+            vec![(x, g.div(one, den))]
+        }
+        Node::Sin(x) => vec![(x, g.cos(x))],
+        Node::Cos(x) => {
+            let s = g.sin(x);
+            vec![(x, g.neg(s))]
+        }
+        Node::Asin(x) | Node::Acos(x) => {
+            // d asin(x) = dx / sqrt(1 - x^2) = -d acos(x)
+            let x2 = g.powi(x, 2);
+            let w = g.sub(one, x2);
+            let s = g.sqrt(w);
+            let d = g.div(one, s);
+            vec![(x, if matches!(node, Node::Acos(_)) { g.neg(d) } else { d })]
+        }
+        Node::Atan2(y, x) => {
+            // d atan2(y, x) = (x dy - y dx) / (x^2 + y^2)
+            let x2 = g.powi(x, 2);
+            let y2 = g.powi(y, 2);
+            let r2 = g.add(x2, y2);
+            let dy = g.div(x, r2);
+            let t = g.div(y, r2);
+            vec![(y, dy), (x, g.neg(t))]
+        }
+    }
+}
+
 /// `d y / d v` for each `v` in `vars` (which must be input or parameter nodes).
 pub fn gradient(g: &mut Graph, y: Id, vars: &[Id]) -> Vec<Id> {
     let n = y.index() + 1;
@@ -28,94 +84,14 @@ pub fn gradient(g: &mut Graph, y: Id, vars: &[Id]) -> Vec<Id> {
         if !depends[k] {
             continue;
         }
-        let node = g.node(Id(k as u32));
-        let this = Id(k as u32);
-        let mut push = |g: &mut Graph, child: Id, contribution: Id| {
-            if depends[child.index()] {
-                let c = child.index();
+        for (child, partial) in partials(g, Id(k as u32)) {
+            let c = child.index();
+            if depends[c] {
+                let contribution = g.mul(a, partial);
                 adj[c] = Some(match adj[c] {
                     Some(prev) => g.add(prev, contribution),
                     None => contribution,
                 });
-            }
-        };
-        match node {
-            Node::Const(_) | Node::Input(_) | Node::Param(_) => {}
-            Node::Add(l, r) => {
-                push(g, l, a);
-                push(g, r, a);
-            }
-            Node::Sub(l, r) => {
-                push(g, l, a);
-                let na = g.neg(a);
-                push(g, r, na);
-            }
-            Node::Mul(l, r) => {
-                let dl = g.mul(a, r);
-                push(g, l, dl);
-                let dr = g.mul(a, l);
-                push(g, r, dr);
-            }
-            Node::Div(l, r) => {
-                // d(l/r) = dl / r - (l/r) dr / r
-                let dl = g.div(a, r);
-                push(g, l, dl);
-                let t = g.mul(a, this);
-                let t = g.div(t, r);
-                let dr = g.neg(t);
-                push(g, r, dr);
-            }
-            Node::Neg(x) => {
-                let na = g.neg(a);
-                push(g, x, na);
-            }
-            Node::Powi(x, p) => {
-                let xp = g.powi(x, p - 1);
-                let k = g.constant(p as f64);
-                let t = g.mul(k, xp);
-                let d = g.mul(a, t);
-                push(g, x, d);
-            }
-            Node::Sqrt(x) => {
-                // d sqrt(x) = dx / (2 sqrt(x))
-                let two = g.constant(2.0);
-                let den = g.mul(two, this);
-                let d = g.div(a, den);
-                push(g, x, d);
-            }
-            Node::Sin(x) => {
-                let c = g.cos(x);
-                let d = g.mul(a, c);
-                push(g, x, d);
-            }
-            Node::Cos(x) => {
-                let s = g.sin(x);
-                let t = g.mul(a, s);
-                let d = g.neg(t);
-                push(g, x, d);
-            }
-            Node::Asin(x) | Node::Acos(x) => {
-                // d asin(x) = dx / sqrt(1 - x^2) = -d acos(x)
-                let one = g.constant(1.0);
-                let x2 = g.powi(x, 2);
-                let w = g.sub(one, x2);
-                let s = g.sqrt(w);
-                let d = g.div(a, s);
-                let d = if matches!(node, Node::Acos(_)) { g.neg(d) } else { d };
-                push(g, x, d);
-            }
-            Node::Atan2(yy, xx) => {
-                // d atan2(y, x) = (x dy - y dx) / (x^2 + y^2)
-                let x2 = g.powi(xx, 2);
-                let y2 = g.powi(yy, 2);
-                let r2 = g.add(x2, y2);
-                let ay = g.mul(a, xx);
-                let dy = g.div(ay, r2);
-                push(g, yy, dy);
-                let ax = g.mul(a, yy);
-                let t = g.div(ax, r2);
-                let dx = g.neg(t);
-                push(g, xx, dx);
             }
         }
     }
@@ -138,67 +114,14 @@ pub fn time_derivative(g: &mut Graph, e: Id, tangents: &[(Id, Id)]) -> Id {
         if !dep || memo.contains_key(&id) {
             continue;
         }
-        let d = |c: Id| memo.get(&c).copied().unwrap_or(zero);
-        let node = g.node(id);
-        let out = match node {
-            Node::Const(_) | Node::Input(_) | Node::Param(_) => zero,
-            Node::Add(l, r) => g.add(d(l), d(r)),
-            Node::Sub(l, r) => g.sub(d(l), d(r)),
-            Node::Mul(l, r) => {
-                let a = g.mul(d(l), r);
-                let b = g.mul(l, d(r));
-                g.add(a, b)
+        let mut total = zero;
+        for (child, partial) in partials(g, id) {
+            if let Some(&dc) = memo.get(&child) {
+                let t = g.mul(partial, dc);
+                total = g.add(total, t);
             }
-            Node::Div(l, r) => {
-                // (dl - (l/r) dr) / r
-                let t = g.mul(id, d(r));
-                let num = g.sub(d(l), t);
-                g.div(num, r)
-            }
-            Node::Neg(x) => g.neg(d(x)),
-            Node::Powi(x, p) => {
-                let xp = g.powi(x, p - 1);
-                let k = g.constant(p as f64);
-                let t = g.mul(k, xp);
-                g.mul(t, d(x))
-            }
-            Node::Sqrt(x) => {
-                let two = g.constant(2.0);
-                let den = g.mul(two, id);
-                g.div(d(x), den)
-            }
-            Node::Sin(x) => {
-                let c = g.cos(x);
-                g.mul(c, d(x))
-            }
-            Node::Cos(x) => {
-                let s = g.sin(x);
-                let t = g.mul(s, d(x));
-                g.neg(t)
-            }
-            Node::Asin(x) | Node::Acos(x) => {
-                let one = g.constant(1.0);
-                let x2 = g.powi(x, 2);
-                let w = g.sub(one, x2);
-                let s = g.sqrt(w);
-                let q = g.div(d(x), s);
-                if matches!(node, Node::Acos(_)) {
-                    g.neg(q)
-                } else {
-                    q
-                }
-            }
-            Node::Atan2(yy, xx) => {
-                let x2 = g.powi(xx, 2);
-                let y2 = g.powi(yy, 2);
-                let r2 = g.add(x2, y2);
-                let a = g.mul(xx, d(yy));
-                let b = g.mul(yy, d(xx));
-                let num = g.sub(a, b);
-                g.div(num, r2)
-            }
-        };
-        memo.insert(id, out);
+        }
+        memo.insert(id, total);
     }
     memo.get(&e).copied().unwrap_or(zero)
 }

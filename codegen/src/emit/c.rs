@@ -6,7 +6,6 @@
 
 use super::elaborate::{BinOp, Block, Expr, Func, Program};
 use super::{Backend, File, Float, ModelProgram};
-use crate::ops::OpCounts;
 use serde::Serialize;
 use tinytemplate::TinyTemplate;
 
@@ -120,15 +119,7 @@ impl CBackend {
     }
 
     fn prepare_lines(&self, b: &Block, offset: usize, lines: &mut Vec<String>) -> Result<(), String> {
-        let mut used = Vec::new();
-        for s in &b.stmts {
-            params_of(&s.value, &mut used);
-        }
-        for (_, e) in &b.results {
-            params_of(e, &mut used);
-        }
-        used.sort();
-        used.dedup();
+        let used = b.params_used();
         // Block scope keeps the two programs' names apart.
         lines.push("{".into());
         for name in &used {
@@ -180,13 +171,13 @@ impl CBackend {
             Float::F32 => (f64::from(f32::EPSILON.sqrt()), f64::from(f32::EPSILON)),
         };
         let (tol_residual, tol_det) = (na + nb, na + nb + 1);
-        // The same tolerances as the runtime: sqrt(eps) l2^2 and 8 * 1000 eps l2^3.
+        // The same tolerances as the runtime: sqrt(eps) l2^2 and 1000 eps l2^3.
         let l2 = match &m.plain.folded {
             Some(v) => self.lit(v.iter().find(|(k, _)| k == "l2").map_or(f64::NAN, |x| x.1))?,
             None => "p->l2".to_string(),
         };
         prepare.push(format!("k->c[{tol_residual}] = {} * {l2} * {l2};", self.lit(eps_sqrt)?));
-        prepare.push(format!("k->c[{tol_det}] = {} * {l2} * {l2} * {l2};", self.lit(8.0 * 1000.0 * eps)?));
+        prepare.push(format!("k->c[{tol_det}] = {} * {l2} * {l2} * {l2};", self.lit(1000.0 * eps)?));
 
         let inputs = ["x", "xd", "xdd", "th", "thd", "thdd"];
         let finite_of = |arrays: &[&str]| {
@@ -216,8 +207,8 @@ impl CBackend {
             m: short,
             upper: short.to_uppercase(),
             title: m.model.to_string(),
-            model_ops: counts_line(&m.model_counts),
-            check_ops: counts_line(&m.check_counts),
+            model_ops: m.model_counts.to_string(),
+            check_ops: m.check_counts.to_string(),
             prepare_ops: m.plain.prepare_counts.total() + m.with_force.prepare_counts.total(),
             n: na + nb + 2,
             zero: if self.float == Float::F32 { "0.0f" } else { "0.0" },
@@ -234,34 +225,6 @@ impl CBackend {
             File { path: format!("delta_{short}.h"), text: render(MODEL_H, &ctx)? },
             File { path: format!("delta_{short}.c"), text: render(MODEL_C, &ctx)? },
         ])
-    }
-}
-
-fn counts_line(c: &OpCounts) -> String {
-    format!(
-        "{} +, {} -, {} *, {} /, {} neg, {} sin, {} cos, {} other ({} in all)",
-        c.add,
-        c.sub,
-        c.mul,
-        c.div,
-        c.neg,
-        c.sin,
-        c.cos,
-        c.other(),
-        c.total()
-    )
-}
-
-fn params_of(e: &Expr, out: &mut Vec<String>) {
-    match e {
-        Expr::Param(n) => out.push(n.clone()),
-        Expr::Neg(a) => params_of(a, out),
-        Expr::Bin(_, a, b) => {
-            params_of(a, out);
-            params_of(b, out);
-        }
-        Expr::Call(_, args) => args.iter().for_each(|a| params_of(a, out)),
-        _ => {}
     }
 }
 

@@ -83,6 +83,34 @@ pub struct Block {
     pub results: Vec<(String, Expr)>,
 }
 
+impl Block {
+    /// The parameter names the block reads, sorted and without repeats.
+    pub fn params_used(&self) -> Vec<String> {
+        fn walk(e: &Expr, out: &mut Vec<String>) {
+            match e {
+                Expr::Param(n) => out.push(n.clone()),
+                Expr::Neg(a) => walk(a, out),
+                Expr::Bin(_, a, b) => {
+                    walk(a, out);
+                    walk(b, out);
+                }
+                Expr::Call(_, args) => args.iter().for_each(|a| walk(a, out)),
+                _ => {}
+            }
+        }
+        let mut out = Vec::new();
+        for s in &self.stmts {
+            walk(&s.value, &mut out);
+        }
+        for (_, e) in &self.results {
+            walk(e, &mut out);
+        }
+        out.sort();
+        out.dedup();
+        out
+    }
+}
+
 /// An elaborated program: `prepare` (parameters to coefficients) and
 /// `eval` (inputs and coefficients to outputs).
 #[derive(Clone, Debug, PartialEq)]

@@ -9,7 +9,6 @@
 
 use super::elaborate::{BinOp, Block, Expr, Func, Program};
 use super::{module_name, type_name, Backend, File, ModelProgram};
-use crate::ops::OpCounts;
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -23,21 +22,6 @@ impl Backend for RustBackend {
     }
 }
 
-fn counts_line(c: &OpCounts) -> String {
-    format!(
-        "{} +, {} -, {} *, {} /, {} neg, {} sin, {} cos, {} other: {} operations",
-        c.add,
-        c.sub,
-        c.mul,
-        c.div,
-        c.neg,
-        c.sin,
-        c.cos,
-        c.other(),
-        c.total()
-    )
-}
-
 /// The source of one model's module.
 pub fn model_file(m: &ModelProgram) -> Result<String, String> {
     let ty = format_ident!("{}", type_name(m.model));
@@ -47,8 +31,8 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
         String::new(),
         " Do not edit: regenerate instead.".to_string(),
         String::new(),
-        format!(" Per evaluation, the torques: {}.", counts_line(&m.model_counts)),
-        format!(" The input checks (constraint residuals) add: {}.", counts_line(&m.check_counts)),
+        format!(" Per evaluation, the torques: {}.", m.model_counts),
+        format!(" The input checks (constraint residuals) add: {}.", m.check_counts),
         format!(
             " Prepared once per robot: {} operations.",
             m.plain.prepare_counts.total() + m.with_force.prepare_counts.total()
@@ -97,7 +81,7 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
                         k: [],
                         ke: [],
                         tol_residual: consistency_tol::<T>() * l2 * l2,
-                        tol_det: T::from_f64(8.0) * singular_tol::<T>() * l2 * l2 * l2,
+                        tol_det: singular_tol::<T>() * l2 * l2 * l2,
                     }
                 }
             },
@@ -124,7 +108,7 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
                         k: Self::prepare(params),
                         ke: Self::prepare_ext(params),
                         tol_residual: consistency_tol::<T>() * l2 * l2,
-                        tol_det: T::from_f64(8.0) * singular_tol::<T>() * l2 * l2 * l2,
+                        tol_det: singular_tol::<T>() * l2 * l2 * l2,
                     })
                 }
 
@@ -217,15 +201,7 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
 }
 
 fn prepare_body(b: &Block) -> Result<TokenStream, String> {
-    let mut used: Vec<String> = Vec::new();
-    for s in &b.stmts {
-        collect_params(&s.value, &mut used);
-    }
-    for (_, e) in &b.results {
-        collect_params(e, &mut used);
-    }
-    used.sort();
-    used.dedup();
+    let used = b.params_used();
     let loads = used.iter().map(|name| {
         let local = param_local(name);
         let field = format_ident!("{}", param_field(name));
@@ -283,19 +259,6 @@ fn uses_coef(e: &Expr) -> bool {
         Expr::Bin(_, a, b) => uses_coef(a) || uses_coef(b),
         Expr::Call(_, args) => args.iter().any(uses_coef),
         _ => false,
-    }
-}
-
-fn collect_params(e: &Expr, out: &mut Vec<String>) {
-    match e {
-        Expr::Param(n) => out.push(n.clone()),
-        Expr::Neg(a) => collect_params(a, out),
-        Expr::Bin(_, a, b) => {
-            collect_params(a, out);
-            collect_params(b, out);
-        }
-        Expr::Call(_, args) => args.iter().for_each(|a| collect_params(a, out)),
-        _ => {}
     }
 }
 

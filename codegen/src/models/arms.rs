@@ -31,8 +31,12 @@ pub fn elbow<'c>(s: &Symbols<'c>, i: usize) -> Vec3<'c> {
     Vec3::new(rho * er.x, rho * er.y, -(l1 * s.th[i].sin()))
 }
 
-/// The constraints `F_i = |x - j'_i|^2 - l2^2`.
+/// The constraints of MODEL.md section 1, written as
+/// `F_i / 2 = (|x - j'_i|^2 - l2^2) / 2`. A constant factor on a constraint
+/// only rescales its multiplier (the torques do not depend on it, MODEL.md
+/// section 6); the half makes `dF_i/dx = x - j'_i` exactly, so the Jacobian
+/// carries no factor 2 into the solve.
 pub fn constraints<'c>(s: &Symbols<'c>) -> [Expr<'c>; 3] {
     let l2 = s.p("l2");
-    std::array::from_fn(|i| (s.x - elbow(s, i)).norm2() - l2 * l2)
+    std::array::from_fn(|i| 0.5 * ((s.x - elbow(s, i)).norm2() - l2 * l2))
 }

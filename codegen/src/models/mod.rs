@@ -128,7 +128,7 @@ pub struct ModelGraph {
 pub struct Evaluation {
     /// Motor torques.
     pub tau: [f64; 3],
-    /// `det Phi_x` (`8 det D`).
+    /// `det Phi_x` (`det D`, `D` with the rows `x - j'_i`).
     pub det_phi_x: f64,
     /// Constraint residuals `F_i`.
     pub residuals: [f64; 3],
@@ -226,14 +226,14 @@ pub fn build(model: Model, with_force: bool) -> ModelGraph {
     let h_ext = with_force.then(|| [vars[18].id(), vars[19].id(), vars[20].id()]);
     let (t, v) = (t.id(), v.id());
     let mut dynamics = ctx.with_graph(|g| inverse_dynamics(g, lagrangian, constraints, &coords, h_ext));
-    // The check residuals, written through the Jacobian so that they share
-    // its entries: F_i = |x - j'_i|^2 - l2^2 has dF_i/dx = 2 (x - j'_i)
-    // identically, so F_i = |dF_i/dx|^2 / 4 - l2^2 for every q.
+    // The check residuals F_i = |x - j'_i|^2 - l2^2 (MODEL.md's scale),
+    // written through the Jacobian so that they share its entries: with the
+    // constraints halved, dF_i/dx = x - j'_i identically, for every q.
     dynamics.residuals = std::array::from_fn(|i| {
         let phi = dynamics.phi[i];
         let l2 = ctx.param("l2");
         let d = Vec3::new(ctx.expr(phi[0]), ctx.expr(phi[1]), ctx.expr(phi[2]));
-        (0.25 * d.norm2() - l2 * l2).id()
+        (d.norm2() - l2 * l2).id()
     });
     ModelGraph { model, with_force, graph: ctx.into_graph(), coords, lagrangian, energies: (t, v), dynamics }
 }
