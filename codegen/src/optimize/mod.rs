@@ -34,6 +34,8 @@ pub struct Options {
     pub groups: Vec<Group>,
     /// Whether to add the polynomial normal form of every node.
     pub normal_forms: bool,
+    /// Largest number of monomials of a normal form (bounds the expansion).
+    pub max_terms: usize,
     /// Saturation iterations.
     pub iter_limit: usize,
     /// E-graph node limit.
@@ -50,6 +52,7 @@ impl Default for Options {
         Options {
             groups: Group::DEFAULT.to_vec(),
             normal_forms: true,
+            max_terms: normal::MAX_TERMS,
             iter_limit: 3,
             node_limit: 60_000,
             time_limit: Duration::from_secs(60),
@@ -144,8 +147,10 @@ pub fn optimize(
     let roots: Vec<Id> = outputs.iter().map(|o| o.1).collect();
     let names: Vec<String> = outputs.iter().map(|o| o.0.clone()).collect();
     let (work, pairs, work_roots) = if opts.normal_forms {
-        let (staged, staged_roots) = normal::Normalizer::new(graph).substitute(&roots, hints, &opts.cost);
-        let (work, pairs) = normal::Normalizer::new(&staged).alternatives(&staged_roots, &opts.cost);
+        let (staged, staged_roots) =
+            normal::Normalizer::new(graph).max_terms(opts.max_terms).substitute(&roots, hints, &opts.cost);
+        let (work, pairs) =
+            normal::Normalizer::new(&staged).max_terms(opts.max_terms).alternatives(&staged_roots, &opts.cost);
         (work, pairs, staged_roots)
     } else {
         (graph.clone(), Vec::new(), roots.clone())
