@@ -1,8 +1,15 @@
-//! Compiles the emitted C of `generated/c` (the D3-1200 export, checked in
-//! and verified current by a test) with `-O2`, so that the benchmarks can
-//! call it through FFI and compare it with the generated Rust.
+//! With the `c-bench` feature: compiles the emitted C of `generated/c` (the
+//! D3-1200 export, checked in and verified current by a test) with `-O2`, so
+//! that the benchmarks can call it through FFI and compare it with the
+//! generated Rust. Without it, nothing to do.
 
 fn main() {
+    #[cfg(feature = "c-bench")]
+    compile_emitted_c();
+}
+
+#[cfg(feature = "c-bench")]
+fn compile_emitted_c() {
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-changed=generated/c");
     let mut build = cc::Build::new();

@@ -4,7 +4,7 @@
 //! M_fp. Criterion reports time per batch of 1,000 evaluations and the
 //! throughput in evaluations per second.
 //!
-//! `cargo bench --bench evaluation`
+//! `cargo bench --bench evaluation --features c-bench`
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use delta_runtime::sample::{consistent_states, Limits};
