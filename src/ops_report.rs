@@ -68,21 +68,21 @@ pub fn stages(model: Model) -> Result<Vec<(&'static str, Option<Stage>)>, String
         ("egraph", Some(egraph)),
         ("runtime", runtime_stage(model)),
         ("egraph_with_checks", Some(with_checks)),
-        ("emitted_counted", Some(emitted_stage(model))),
+        ("emitted_counted", emitted_stage(model)),
     ])
 }
 
 /// The emitted Rust (crate `delta-generated`) measured with the counting
 /// scalar: `tau_mixed`, whose work includes the input checks.
-pub fn emitted_stage(model: Model) -> Stage {
+pub fn emitted_stage(model: Model) -> Option<Stage> {
     let p = Params::d3_1200();
-    let s = counted_state(&p);
+    let s = counted_state(&p)?;
     let (per_eval, prepare) = match model {
         Model::Simplified => count_emitted(|| delta_generated::Simplified::<Counted>::new(&p), |m| m.tau_mixed(&s)),
         Model::Full => count_emitted(|| delta_generated::Full::<Counted>::new(&p), |m| m.tau_mixed(&s)),
         Model::PaperForm => count_emitted(|| delta_generated::PaperForm::<Counted>::new(&p), |m| m.tau_mixed(&s)),
     };
-    Stage { per_eval: convert(&per_eval), prepare: prepare.total() }
+    Some(Stage { per_eval: convert(&per_eval), prepare: prepare.total() })
 }
 
 fn count_emitted<M, E>(
@@ -96,10 +96,10 @@ fn count_emitted<M, E>(
     }
 }
 
-fn counted_state(p: &Params) -> MixedState<Counted> {
-    let st = consistent_states(p, 1, 1, &Limits::default())[0];
+fn counted_state(p: &Params) -> Option<MixedState<Counted>> {
+    let st = *consistent_states(p, 1, 1, &Limits::default()).first()?;
     let c = |a: [f64; 3]| a.map(Counted::from);
-    MixedState { x: c(st.x), xd: c(st.xd), xdd: c(st.xdd), th: c(st.th), thd: c(st.thd), thdd: c(st.thdd) }
+    Some(MixedState { x: c(st.x), xd: c(st.xd), xdd: c(st.xdd), th: c(st.th), thd: c(st.thd), thdd: c(st.thdd) })
 }
 
 fn convert(c: &delta_runtime::count::OpCounts) -> OpCounts {
@@ -122,7 +122,7 @@ fn convert(c: &delta_runtime::count::OpCounts) -> OpCounts {
 /// prepare work, `tau_mixed_trusted` (no input prologue) the per-evaluation work.
 pub fn runtime_stage(model: Model) -> Option<Stage> {
     let p = Params::d3_1200();
-    let s = counted_state(&p);
+    let s = counted_state(&p)?;
     let (prepare, per_eval) = match model {
         Model::Simplified => {
             let (m, prep) = measure(|| Simplified::<Counted>::new(&p));

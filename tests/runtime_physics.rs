@@ -143,3 +143,15 @@ fn rate_maps_keep_the_constraints_satisfied() {
         }
     }
 }
+
+#[test]
+fn sampler_gives_up_instead_of_hanging_when_the_limits_miss_the_workspace() {
+    use delta_runtime::sample::consistent_state;
+    let p = Params::d3_1200();
+    let mut rng = SplitMix64::new(1);
+    // |d_i . w_i| <= l2 always, so a margin of 2 l2 can never be met.
+    let limits = Limits { margin: 2.0, ..Limits::default() };
+    assert!(consistent_state(&p, &mut rng, &limits).is_none());
+    assert!(consistent_states(&p, 2, 5, &limits).is_empty());
+    assert_eq!(consistent_states(&p, 2, 5, &Limits::default()).len(), 5);
+}

@@ -42,6 +42,8 @@ pub enum BuildError {
     Emit(Model, String),
     /// A file could not be written.
     Io(PathBuf, std::io::Error),
+    /// The model list is empty.
+    NoModels,
 }
 
 impl fmt::Display for BuildError {
@@ -51,6 +53,7 @@ impl fmt::Display for BuildError {
             BuildError::Optimize(m, e) => write!(f, "{m}: {e}"),
             BuildError::Emit(m, e) => write!(f, "{m}: {e}"),
             BuildError::Io(p, e) => write!(f, "{}: {e}", p.display()),
+            BuildError::NoModels => write!(f, "no model selected"),
         }
     }
 }
@@ -119,6 +122,9 @@ impl Builder {
 
     /// Derives, optimises and elaborates every model.
     pub fn programs(&self) -> Result<Vec<ModelProgram>, BuildError> {
+        if self.models.is_empty() {
+            return Err(BuildError::NoModels);
+        }
         let folded = self.folded()?;
         self.models
             .iter()
@@ -143,14 +149,15 @@ impl Builder {
     /// The Rust files, without writing them.
     pub fn rust_files(&self) -> Result<(Vec<ModelProgram>, Vec<File>), BuildError> {
         let programs = self.programs()?;
-        let files = RustBackend.files(&programs).map_err(|e| BuildError::Emit(self.models[0], e))?;
+        let files = RustBackend.files(&programs).map_err(|e| BuildError::Emit(programs[0].model, e))?;
         Ok((programs, files))
     }
 
     /// The C files, without writing them.
     pub fn c_files(&self) -> Result<(Vec<ModelProgram>, Vec<File>), BuildError> {
         let programs = self.programs()?;
-        let files = CBackend { float: self.float }.files(&programs).map_err(|e| BuildError::Emit(self.models[0], e))?;
+        let files =
+            CBackend { float: self.float }.files(&programs).map_err(|e| BuildError::Emit(programs[0].model, e))?;
         Ok((programs, files))
     }
 

@@ -100,3 +100,27 @@ fn optimised_models_meet_their_operation_targets() {
         assert_eq!((per_eval.sin, per_eval.cos, per_eval.div), (3, 3, 1), "{model}: {per_eval}");
     }
 }
+
+#[test]
+fn builder_errors_name_the_problem() {
+    use delta_codegen::{BuildError, Builder};
+    assert!(matches!(Builder::all().models(&[]).programs(), Err(BuildError::NoModels)));
+    let err = Builder::new(Model::Simplified).fold_params(true).programs().err().map(|e| e.to_string());
+    assert_eq!(err.as_deref(), Some("invalid parameters: folding needs parameter values"));
+    let mut values: Vec<(String, f64)> = delta_codegen::models::PARAMS
+        .iter()
+        .zip(delta_codegen::models::samples::D3_1200)
+        .map(|(k, v)| (k.to_string(), v))
+        .collect();
+    values[3].1 = -0.9; // l2
+    let err = Builder::new(Model::Simplified)
+        .params(values.clone())
+        .fold_params(true)
+        .programs()
+        .err()
+        .map(|e| e.to_string());
+    assert_eq!(err.as_deref(), Some("invalid parameters: parameter l2 must be greater than zero"));
+    values.push(("mass".into(), 1.0));
+    let err = Builder::new(Model::Simplified).params(values).fold_params(true).programs().err().map(|e| e.to_string());
+    assert_eq!(err.as_deref(), Some("invalid parameters: unknown parameter mass"));
+}

@@ -61,11 +61,16 @@ impl Default for Limits {
     }
 }
 
+/// Draws attempted before [`consistent_state`] gives up.
+pub const MAX_DRAWS: usize = 100_000;
+
 /// Draws a reachable, well-conditioned mixed state: joint angles in
 /// `limits.th`, forward kinematics, then random platform velocity and
-/// acceleration mapped to the joints, so that `F = Fd = Fdd = 0`.
-pub fn consistent_state(p: &Params, rng: &mut SplitMix64, limits: &Limits) -> MixedState<f64> {
-    loop {
+/// acceleration mapped to the joints, so that `F = Fd = Fdd = 0`. `None` when
+/// [`MAX_DRAWS`] draws found no such state (a robot whose workspace the limits
+/// miss).
+pub fn consistent_state(p: &Params, rng: &mut SplitMix64, limits: &Limits) -> Option<MixedState<f64>> {
+    for _ in 0..MAX_DRAWS {
         let th = [0; 3].map(|_| rng.uniform(limits.th.0, limits.th.1));
         let Ok(x) = forward_kinematics(p, th) else { continue };
         if !well_conditioned(p, x, th, limits.margin) {
@@ -73,15 +78,17 @@ pub fn consistent_state(p: &Params, rng: &mut SplitMix64, limits: &Limits) -> Mi
         }
         let cs = CartesianState { x, xd: rng.in_ball(limits.speed), xdd: rng.in_ball(limits.accel) };
         if let Ok(s) = cartesian_to_mixed(p, &cs) {
-            return s;
+            return Some(s);
         }
     }
+    None
 }
 
-/// `n` states from `seed` (see [`consistent_state`]).
+/// `n` states from `seed` (see [`consistent_state`]); fewer when the draws
+/// run out.
 pub fn consistent_states(p: &Params, seed: u64, n: usize, limits: &Limits) -> Vec<MixedState<f64>> {
     let mut rng = SplitMix64::new(seed);
-    (0..n).map(|_| consistent_state(p, &mut rng, limits)).collect()
+    (0..n).map_while(|_| consistent_state(p, &mut rng, limits)).collect()
 }
 
 fn well_conditioned(p: &Params, x: [f64; 3], th: [f64; 3], margin: f64) -> bool {
