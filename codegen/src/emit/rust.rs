@@ -143,6 +143,9 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
             }
 
             /// Torques for a mixed-form state (no external force).
+            // Inlined into the caller's loop: one call per control tick, and the
+            // straight-line body then schedules with the caller's state loads.
+            #[inline(always)]
             #[allow(clippy::approx_constant, clippy::excessive_precision)]
             pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
                 if !s.is_finite() {
@@ -152,6 +155,7 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
             }
 
             /// Torques for a mixed-form state with an external force `h` on the platform.
+            #[inline(always)]
             #[allow(clippy::approx_constant, clippy::excessive_precision)]
             pub fn tau_mixed_ext(&self, s: &MixedState<T>, h: &[T; 3]) -> Result<[T; 3], Error> {
                 if !(s.is_finite() && h[0].is_finite() && h[1].is_finite() && h[2].is_finite()) {
@@ -164,6 +168,7 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
             /// (inconsistent input), then the determinant (singular pose).
             /// `!(a <= tol)` lets a NaN fail the check.
             #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            #[inline(always)]
             fn finish(&self, tau: [T; 3], det: T, residuals: [T; 3]) -> Result<[T; 3], Error> {
                 for (i, f) in residuals.iter().enumerate() {
                     if !(f.abs() <= self.tol_residual) {
