@@ -45,7 +45,7 @@ pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
             m.other(),
             m.total(),
             p.check_counts.total(),
-            p.plain.prepare_counts.total() + p.with_force.prepare_counts.total(),
+            p.prepare_counts.total(),
         );
     }
     for w in &written {

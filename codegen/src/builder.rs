@@ -3,7 +3,7 @@
 //! and errors as values naming what is wrong.
 
 use crate::emit::c::CBackend;
-use crate::emit::elaborate::elaborate;
+use crate::emit::elaborate::{elaborate, prepare};
 use crate::emit::rust::RustBackend;
 use crate::emit::{counts_minus, Backend, File, Float, ModelProgram};
 use crate::models::{build, Model, PARAMS};
@@ -136,12 +136,14 @@ impl Builder {
                         elaborate(&o.graph, &o.outputs, folded.as_deref()).map_err(|e| BuildError::Emit(model, e))?;
                     let po = o.graph.param_only();
                     let tau: Vec<_> = o.outputs.iter().filter(|(n, _)| n.starts_with("tau")).map(|o| o.1).collect();
-                    Ok((p, dag_counts_where(&o.graph, &tau, |k| !po[k])))
+                    Ok((p, dag_counts_where(&o.graph, &tau, |k| !po[k]), o.graph))
                 };
-                let (plain, model_counts) = program(false)?;
-                let (with_force, _) = program(true)?;
+                let (plain, model_counts, g_plain) = program(false)?;
+                let (with_force, _, g_force) = program(true)?;
+                let (prepare, prepare_counts) =
+                    prepare(&[(&g_plain, &plain.coefficients), (&g_force, &with_force.coefficients)]);
                 let check_counts = counts_minus(&plain.eval_counts, &model_counts);
-                Ok(ModelProgram { model, plain, with_force, model_counts, check_counts })
+                Ok(ModelProgram { model, plain, with_force, prepare, prepare_counts, model_counts, check_counts })
             })
             .collect()
     }

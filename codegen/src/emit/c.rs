@@ -120,7 +120,7 @@ impl CBackend {
 
     fn prepare_lines(&self, b: &Block, offset: usize, lines: &mut Vec<String>) -> Result<(), String> {
         let used = b.params_used();
-        // Block scope keeps the two programs' names apart.
+        // A block scope keeps the names local to the prepare step.
         lines.push("{".into());
         for name in &used {
             let f = super::rust::param_field(name);
@@ -158,13 +158,12 @@ impl CBackend {
 
     fn model_files(&self, m: &ModelProgram) -> Result<Vec<File>, String> {
         let short = m.model.short_name();
-        let na = m.plain.prepare.results.len();
-        let nb = m.with_force.prepare.results.len();
+        let na = m.plain.coefficients.len();
+        let nb = m.with_force.coefficients.len();
         let folded = m.plain.folded.is_some();
         let mut prepare = Vec::new();
         if !folded {
-            self.prepare_lines(&m.plain.prepare, 0, &mut prepare)?;
-            self.prepare_lines(&m.with_force.prepare, na, &mut prepare)?;
+            self.prepare_lines(&m.prepare, 0, &mut prepare)?;
         }
         let (eps_sqrt, eps) = match self.float {
             Float::F64 => (f64::EPSILON.sqrt(), f64::EPSILON),
@@ -209,7 +208,7 @@ impl CBackend {
             title: m.model.to_string(),
             model_ops: m.model_counts.to_string(),
             check_ops: m.check_counts.to_string(),
-            prepare_ops: m.plain.prepare_counts.total() + m.with_force.prepare_counts.total(),
+            prepare_ops: m.prepare_counts.total(),
             n: na + nb + 2,
             zero: if self.float == Float::F32 { "0.0f" } else { "0.0" },
             abs: if self.float == Float::F32 { "fabsf" } else { "fabs" },

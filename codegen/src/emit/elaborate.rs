@@ -111,21 +111,61 @@ impl Block {
     }
 }
 
-/// An elaborated program: `prepare` (parameters to coefficients) and
-/// `eval` (inputs and coefficients to outputs).
+/// An elaborated program: `eval` (inputs and coefficients to outputs), and
+/// the parameter-only nodes of its graph that are its coefficients `k[i]`
+/// (see [`prepare`] for the step that computes them).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Program {
-    /// Computes the coefficients `k[0..]` from the parameters; results are
-    /// named `k0`, `k1`, ... in order. Empty when parameters are folded.
-    pub prepare: Block,
     /// Computes the outputs.
     pub eval: Block,
+    /// Coefficient `k[i]` is node `coefficients[i]` of the program's graph
+    /// (empty when parameters are folded: they are literals then).
+    pub coefficients: Vec<Id>,
     /// Operations per evaluation, every output included.
     pub eval_counts: OpCounts,
-    /// Operations of `prepare`.
-    pub prepare_counts: OpCounts,
     /// The parameter values, when folded.
     pub folded: Option<Vec<(String, f64)>>,
+}
+
+/// The `prepare` step of several programs at once: their coefficients,
+/// in order (the first program's, then the next one's), as the results
+/// `k0, k1, ...` of one parameter-only block. Coefficients the programs have
+/// in common are computed once. Returns the block and its operation counts.
+pub fn prepare(parts: &[(&Graph, &[Id])]) -> (Block, OpCounts) {
+    let mut joint = Graph::new();
+    let mut roots = Vec::new();
+    for (g, coefficients) in parts {
+        for n in g.params() {
+            joint.param(n);
+        }
+        let mut map: Vec<Option<Id>> = vec![None; g.len()];
+        let live = g.reachable(coefficients);
+        for (k, node) in g.nodes().iter().enumerate() {
+            if live[k] {
+                let m = crate::optimize::normal::map_children(*node, |c| map[c.index()].unwrap_or(c));
+                let m = match m {
+                    Node::Param(i) => {
+                        Node::Param(joint.params().iter().position(|n| *n == g.params()[i as usize]).unwrap_or(0) as u32)
+                    }
+                    other => other,
+                };
+                map[k] = Some(joint.intern(m));
+            }
+        }
+        roots.extend(coefficients.iter().map(|c| map[c.index()].unwrap_or(*c)));
+    }
+    let everything = |_: usize| true;
+    let mut e = Elaborator::new(&joint, &roots, &everything);
+    let results = roots
+        .iter()
+        .enumerate()
+        .map(|(i, &id)| {
+            let ex = e.expr(id, &mut |_| None);
+            (format!("k{i}"), ex)
+        })
+        .collect();
+    e.block.results = results;
+    (e.block, dag_counts_where(&joint, &roots, everything))
 }
 
 struct Elaborator<'g> {
@@ -270,23 +310,6 @@ pub fn elaborate(g: &Graph, outputs: &[(String, Id)], folded: Option<&[(String, 
         None => None,
     };
 
-    // prepare: the coefficients as results of a parameter-only block.
-    let prepare = if folded.is_some() {
-        Block::default()
-    } else {
-        let mut e = Elaborator::new(g, &frontier, &|k| param_only[k]);
-        let results = frontier
-            .iter()
-            .enumerate()
-            .map(|(i, &id)| {
-                let ex = e.expr(id, &mut |_| None);
-                (format!("k{i}"), ex)
-            })
-            .collect();
-        e.block.results = results;
-        e.block
-    };
-
     // eval: coefficients are leaves.
     let mut e = Elaborator::new(g, &roots, &|k| !param_only[k]);
     let mut leaf = |id: Id| -> Option<Expr> {
@@ -300,9 +323,8 @@ pub fn elaborate(g: &Graph, outputs: &[(String, Id)], folded: Option<&[(String, 
     e.block.results = results;
 
     let eval_counts = dag_counts_where(g, &roots, |k| !param_only[k]);
-    let prepare_counts =
-        if folded.is_some() { OpCounts::default() } else { dag_counts_where(g, &frontier, |k| param_only[k]) };
-    Ok(Program { prepare, eval: e.block, eval_counts, prepare_counts, folded: folded.map(|v| v.to_vec()) })
+    let coefficients = if folded.is_some() { Vec::new() } else { frontier };
+    Ok(Program { eval: e.block, coefficients, eval_counts, folded: folded.map(|v| v.to_vec()) })
 }
 
 #[cfg(test)]
@@ -323,10 +345,15 @@ mod tests {
         let p = elaborate(&g, &[("out".into(), c)], None).unwrap();
         assert_eq!(p.eval.stmts.len(), 1);
         assert_eq!(p.eval.stmts[0].value, Expr::Call(Func::Sin, vec![Expr::Input("x".into())]));
-        assert_eq!(p.prepare.results.len(), 1);
+        assert_eq!(p.coefficients, vec![m2]);
         assert_eq!(p.eval_counts.total(), 4);
+        // Two programs with the same coefficient: prepared once, stored twice.
+        let (block, counts) = prepare(&[(&g, &p.coefficients), (&g, &p.coefficients)]);
+        assert_eq!(block.results.len(), 2);
+        assert_eq!(block.results[0].1, block.results[1].1);
+        assert_eq!(counts.total(), 1);
         let folded = elaborate(&g, &[("out".into(), c)], Some(&[("m".into(), 3.0)])).unwrap();
-        assert!(folded.prepare.stmts.is_empty() && folded.prepare.results.is_empty());
+        assert!(folded.coefficients.is_empty());
         let Expr::Bin(BinOp::Mul, k, _) = &folded.eval.results[0].1 else { panic!("product expected") };
         assert_eq!(**k, Expr::Const(6.0));
     }

@@ -28,8 +28,13 @@ pub struct ModelProgram {
     pub model: Model,
     /// `tau_mixed`.
     pub plain: Program,
-    /// `tau_mixed_ext` (with `h_ext`).
+    /// `tau_mixed_ext` (with `h_ext`); its coefficients follow those of `plain`.
     pub with_force: Program,
+    /// Computes the coefficients of both programs (`plain`'s first), shared
+    /// work once; empty when parameters are folded.
+    pub prepare: elaborate::Block,
+    /// Operations of `prepare`.
+    pub prepare_counts: OpCounts,
     /// Per-evaluation operations of the torques alone (the model's work).
     pub model_counts: OpCounts,
     /// Per-evaluation operations of the input checks (constraint residuals)

@@ -33,10 +33,7 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
         String::new(),
         format!(" Per evaluation, the torques: {}.", m.model_counts),
         format!(" The input checks (constraint residuals) add: {}.", m.check_counts),
-        format!(
-            " Prepared once per robot: {} operations.",
-            m.plain.prepare_counts.total() + m.with_force.prepare_counts.total()
-        ),
+        format!(" Prepared once per robot: {} operations.", m.prepare_counts.total()),
     ];
     if let Some(values) = &folded {
         doc.push(String::new());
@@ -48,10 +45,9 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
     let header: String = doc.iter().map(|d| format!("//{d}\n")).collect();
     let doc_attrs = doc.iter().map(|d| quote! { #[doc = #d] });
 
-    let plain_body = eval_fn_body(&m.plain, quote! { self.k }, false)?;
-    let ext_body = eval_fn_body(&m.with_force, quote! { self.ke }, true)?;
-    let na = Literal::usize_unsuffixed(m.plain.prepare.results.len());
-    let nb = Literal::usize_unsuffixed(m.with_force.prepare.results.len());
+    let plain_body = eval_fn_body(&m.plain, 0)?;
+    let ext_body = eval_fn_body(&m.with_force, m.plain.coefficients.len())?;
+    let n = Literal::usize_unsuffixed(m.plain.coefficients.len() + m.with_force.coefficients.len());
 
     let (fields, constructor) = if let Some(values) = &folded {
         let get = |name: &str| values.iter().find(|(k, _)| k == name).map(|v| v.1).unwrap_or(f64::NAN);
@@ -67,7 +63,6 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
             quote! {
                 params: Params,
                 k: [T; 0],
-                ke: [T; 0],
                 tol_residual: T,
                 tol_det: T,
             },
@@ -79,7 +74,6 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
                     #ty {
                         params,
                         k: [],
-                        ke: [],
                         tol_residual: consistency_tol::<T>() * l2 * l2,
                         tol_det: singular_tol::<T>() * l2 * l2 * l2,
                     }
@@ -87,13 +81,11 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
             },
         )
     } else {
-        let prep_a = prepare_body(&m.plain.prepare)?;
-        let prep_b = prepare_body(&m.with_force.prepare)?;
+        let prep = prepare_body(&m.prepare)?;
         (
             quote! {
                 params: Params,
-                k: [T; #na],
-                ke: [T; #nb],
+                k: [T; #n],
                 tol_residual: T,
                 tol_det: T,
             },
@@ -106,18 +98,14 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
                     Ok(#ty {
                         params: *params,
                         k: Self::prepare(params),
-                        ke: Self::prepare_ext(params),
                         tol_residual: consistency_tol::<T>() * l2 * l2,
                         tol_det: singular_tol::<T>() * l2 * l2 * l2,
                     })
                 }
 
-                fn prepare(p: &Params) -> [T; #na] {
-                    #prep_a
-                }
-
-                fn prepare_ext(p: &Params) -> [T; #nb] {
-                    #prep_b
+                /// The coefficients of both entry points (`tau_mixed`'s first).
+                fn prepare(p: &Params) -> [T; #n] {
+                    #prep
                 }
             },
         )
@@ -229,8 +217,8 @@ fn prepare_body(b: &Block) -> Result<TokenStream, String> {
     })
 }
 
-fn eval_fn_body(p: &Program, coefs: TokenStream, with_force: bool) -> Result<TokenStream, String> {
-    let names = Names::Eval;
+fn eval_fn_body(p: &Program, coef_offset: usize) -> Result<TokenStream, String> {
+    let names = Names::Eval { coef_offset };
     let stmts = p.eval.stmts.iter().map(|s| -> Result<TokenStream, String> {
         let t = format_ident!("t{}", s.temp);
         let e = expr(&s.value, &names)?;
@@ -245,11 +233,10 @@ fn eval_fn_body(p: &Program, coefs: TokenStream, with_force: bool) -> Result<Tok
         (get("tau1")?, get("tau2")?, get("tau3")?, get("det_phi_x")?, get("F1")?, get("F2")?, get("F3")?);
     let uses_k = p.eval.stmts.iter().any(|s| uses_coef(&s.value)) || p.eval.results.iter().any(|(_, e)| uses_coef(e));
     let bind_k = if uses_k {
-        quote! { let k = &#coefs; }
+        quote! { let k = &self.k; }
     } else {
         quote! {}
     };
-    let _ = with_force;
     Ok(quote! {
         #bind_k
         #(#stmts)*
@@ -283,7 +270,10 @@ fn param_local(name: &str) -> proc_macro2::Ident {
 
 enum Names {
     Prepare,
-    Eval,
+    /// Per evaluation; coefficient `i` of the program is `k[coef_offset + i]`.
+    Eval {
+        coef_offset: usize,
+    },
 }
 
 /// The state field of an input name.
@@ -361,7 +351,11 @@ fn expr(e: &Expr, names: &Names) -> Result<TokenStream, String> {
             quote! { #l }
         }
         Expr::Coef(i) => {
-            let i = Literal::usize_unsuffixed(*i);
+            let offset = match names {
+                Names::Eval { coef_offset } => *coef_offset,
+                Names::Prepare => 0,
+            };
+            let i = Literal::usize_unsuffixed(offset + *i);
             quote! { k[#i] }
         }
         Expr::Const(v) => {
@@ -371,7 +365,7 @@ fn expr(e: &Expr, names: &Names) -> Result<TokenStream, String> {
         Expr::Temp(i) => {
             let t = match names {
                 Names::Prepare => format_ident!("p{}", i),
-                Names::Eval => format_ident!("t{}", i),
+                Names::Eval { .. } => format_ident!("t{}", i),
             };
             quote! { #t }
         }
