@@ -206,3 +206,31 @@ fn generating_twice_gives_identical_files_and_the_checked_in_c_is_current() {
         );
     }
 }
+
+#[test]
+fn emitted_code_is_straight_line_without_allocation_or_unsafe() {
+    let (_, rust) = Builder::all().rust_files().unwrap();
+    let (_, c) = Builder::all().c_files().unwrap();
+    for f in &rust {
+        for line in f.text.lines().map(str::trim_start).filter(|l| !l.starts_with("//")) {
+            for bad in ["for ", "while ", "loop {"] {
+                assert!(!line.starts_with(bad), "{}: a loop: {line}", f.path);
+            }
+        }
+        for bad in ["unsafe", "Vec<", "Box<", "panic!", "unwrap(", "static mut"] {
+            assert!(!f.text.contains(bad), "{} contains `{bad}`", f.path);
+        }
+    }
+    for f in &c {
+        for bad in
+            ["for (", "while (", "do {", "goto", "malloc", "free(", "printf", "static delta_real", "#include <stdio.h>"]
+        {
+            assert!(!f.text.contains(bad), "{} contains `{bad}`", f.path);
+        }
+        if f.path.ends_with(".c") {
+            // One return point per function.
+            let functions = f.text.matches("\n{").count();
+            assert_eq!(f.text.matches("return ").count(), functions, "{}", f.path);
+        }
+    }
+}

@@ -158,10 +158,15 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
             #[allow(clippy::neg_cmp_op_on_partial_ord)]
             #[inline(always)]
             fn finish(&self, tau: [T; 3], det: T, residuals: [T; 3]) -> Result<[T; 3], Error> {
-                for (i, f) in residuals.iter().enumerate() {
-                    if !(f.abs() <= self.tol_residual) {
-                        return Err(Error::Inconsistent { arm: i as u8 + 1 });
-                    }
+                // Unrolled: the emitted code has no loops.
+                if !(residuals[0].abs() <= self.tol_residual) {
+                    return Err(Error::Inconsistent { arm: 1 });
+                }
+                if !(residuals[1].abs() <= self.tol_residual) {
+                    return Err(Error::Inconsistent { arm: 2 });
+                }
+                if !(residuals[2].abs() <= self.tol_residual) {
+                    return Err(Error::Inconsistent { arm: 3 });
                 }
                 if !(det.abs() > self.tol_det) {
                     return Err(Error::Singular);
