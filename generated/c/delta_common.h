@@ -4,6 +4,8 @@
 #ifndef DELTA_COMMON_H
 #define DELTA_COMMON_H
 
+#include <math.h>
+
 #define DELTA_OK 0
 #define DELTA_EINVAL 1     /* invalid parameters or non-finite input */
 #define DELTA_ESINGULAR 2  /* singular configuration */
@@ -14,5 +16,44 @@ typedef double delta_real; /* double build */
 typedef struct {
     delta_real r_f, r_e, l1, l2, a1, a2, m0, m1, m2, I1, I2, I3, kr, m_p, g;
 } delta_params;
+
+/* Whether p satisfies MODEL.md section 2: finite values, positive lengths and
+ * masses, non-negative inertias, r_e < r_f, centres of mass on their links. */
+static inline int delta_params_valid(const delta_params *p)
+{
+    int ok = 1;
+    ok = ok && isfinite(p->r_f);
+    ok = ok && isfinite(p->r_e);
+    ok = ok && isfinite(p->l1);
+    ok = ok && isfinite(p->l2);
+    ok = ok && isfinite(p->a1);
+    ok = ok && isfinite(p->a2);
+    ok = ok && isfinite(p->m0);
+    ok = ok && isfinite(p->m1);
+    ok = ok && isfinite(p->m2);
+    ok = ok && isfinite(p->I1);
+    ok = ok && isfinite(p->I2);
+    ok = ok && isfinite(p->I3);
+    ok = ok && isfinite(p->kr);
+    ok = ok && isfinite(p->m_p);
+    ok = ok && isfinite(p->g);
+    ok = ok && p->r_f > 0.0;
+    ok = ok && p->l1 > 0.0;
+    ok = ok && p->l2 > 0.0;
+    ok = ok && p->m0 > 0.0;
+    ok = ok && p->m1 > 0.0;
+    ok = ok && p->m2 > 0.0;
+    ok = ok && p->kr > 0.0;
+    ok = ok && p->r_e >= 0.0;
+    ok = ok && p->a1 >= 0.0;
+    ok = ok && p->a2 >= 0.0;
+    ok = ok && p->I1 >= 0.0;
+    ok = ok && p->I2 >= 0.0;
+    ok = ok && p->I3 >= 0.0;
+    ok = ok && p->m_p >= 0.0;
+    ok = ok && p->g >= 0.0;
+    ok = ok && p->r_e < p->r_f && p->a1 <= p->l1 && p->a2 <= p->l2;
+    return ok;
+}
 
 #endif /* DELTA_COMMON_H */

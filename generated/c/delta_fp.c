@@ -4,47 +4,10 @@
 
 #include "delta_fp.h"
 
-static int delta_fp_params_valid(const delta_params *p)
-{
-    int ok = 1;
-    ok = ok && isfinite(p->r_f);
-    ok = ok && isfinite(p->r_e);
-    ok = ok && isfinite(p->l1);
-    ok = ok && isfinite(p->l2);
-    ok = ok && isfinite(p->a1);
-    ok = ok && isfinite(p->a2);
-    ok = ok && isfinite(p->m0);
-    ok = ok && isfinite(p->m1);
-    ok = ok && isfinite(p->m2);
-    ok = ok && isfinite(p->I1);
-    ok = ok && isfinite(p->I2);
-    ok = ok && isfinite(p->I3);
-    ok = ok && isfinite(p->kr);
-    ok = ok && isfinite(p->m_p);
-    ok = ok && isfinite(p->g);
-    ok = ok && p->r_f > 0.0;
-    ok = ok && p->l1 > 0.0;
-    ok = ok && p->l2 > 0.0;
-    ok = ok && p->m0 > 0.0;
-    ok = ok && p->m1 > 0.0;
-    ok = ok && p->m2 > 0.0;
-    ok = ok && p->kr > 0.0;
-    ok = ok && p->r_e >= 0.0;
-    ok = ok && p->a1 >= 0.0;
-    ok = ok && p->a2 >= 0.0;
-    ok = ok && p->I1 >= 0.0;
-    ok = ok && p->I2 >= 0.0;
-    ok = ok && p->I3 >= 0.0;
-    ok = ok && p->m_p >= 0.0;
-    ok = ok && p->g >= 0.0;
-    ok = ok && p->r_e < p->r_f && p->a1 <= p->l1 && p->a2 <= p->l2;
-    return ok;
-}
-
 int delta_fp_prepare(const delta_params *p, delta_fp_coeffs *k)
 {
     int status = DELTA_OK;
-    if (!p || !k || !delta_fp_params_valid(p)) {
+    if (!p || !k || !delta_params_valid(p)) {
         status = DELTA_EINVAL;
     } else {
         {

@@ -24,6 +24,10 @@ pub struct CBackend {
 struct CommonCtx {
     real: &'static str,
     real_note: &'static str,
+    zero: &'static str,
+    finite: Vec<&'static str>,
+    positive: Vec<&'static str>,
+    non_negative: Vec<&'static str>,
 }
 
 #[derive(Serialize)]
@@ -44,11 +48,7 @@ struct ModelCtx {
     check_ops: String,
     prepare_ops: u64,
     n: usize,
-    zero: &'static str,
     abs: &'static str,
-    finite: Vec<&'static str>,
-    positive: Vec<&'static str>,
-    non_negative: Vec<&'static str>,
     prepare: Vec<String>,
     functions: Vec<FunctionCtx>,
     tol_residual: usize,
@@ -210,11 +210,7 @@ impl CBackend {
             check_ops: m.check_counts.to_string(),
             prepare_ops: m.prepare_counts.total(),
             n: na + nb + 2,
-            zero: if self.float == Float::F32 { "0.0f" } else { "0.0" },
             abs: if self.float == Float::F32 { "fabsf" } else { "fabs" },
-            finite: crate::models::PARAMS.to_vec(),
-            positive: vec!["r_f", "l1", "l2", "m0", "m1", "m2", "kr"],
-            non_negative: vec!["r_e", "a1", "a2", "I1", "I2", "I3", "m_p", "g"],
             prepare,
             functions,
             tol_residual,
@@ -242,7 +238,17 @@ impl Backend for CBackend {
         };
         let mut files = vec![File {
             path: "delta_common.h".into(),
-            text: render(COMMON_H, &CommonCtx { real: self.real(), real_note: note })?,
+            text: render(
+                COMMON_H,
+                &CommonCtx {
+                    real: self.real(),
+                    real_note: note,
+                    zero: if self.float == Float::F32 { "0.0f" } else { "0.0" },
+                    finite: crate::models::PARAMS.to_vec(),
+                    positive: vec!["r_f", "l1", "l2", "m0", "m1", "m2", "kr"],
+                    non_negative: vec!["r_e", "a1", "a2", "I1", "I2", "I3", "m_p", "g"],
+                },
+            )?,
         }];
         for m in models {
             files.extend(self.model_files(m)?);

@@ -143,14 +143,6 @@ impl ModelGraph {
         out.extend((0..3).map(|i| (format!("F{}", i + 1), d.residuals[i])));
         out
     }
-
-    /// Evaluates torques and checks with the interpreter. `inputs` is in
-    /// [`INPUTS`] order (the force entries are ignored without force),
-    /// `params` in [`PARAMS`] order.
-    pub fn evaluate(&self, inputs: &[f64; 21], params: &[f64; 15]) -> Evaluation {
-        let ids: Vec<Id> = self.outputs().iter().map(|o| o.1).collect();
-        evaluate_outputs(&self.graph, &ids, inputs, params)
-    }
 }
 
 /// Evaluates the seven outputs of [`ModelGraph::outputs`] (in that order) of

@@ -109,19 +109,6 @@ impl<'a> Normalizer<'a> {
         self
     }
 
-    /// Normalises and rebuilds each of `roots`; returns the graph (the source
-    /// plus the rebuilt nodes) and the rebuilt roots.
-    pub fn run(mut self, roots: &[Id]) -> (Graph, Vec<Id>) {
-        let out: Vec<Id> = roots
-            .iter()
-            .map(|&r| {
-                let p = self.poly(r);
-                self.build(&p)
-            })
-            .collect();
-        (self.dst, out)
-    }
-
     /// For every node reachable from `roots` that depends on the state, its
     /// rebuilt normal form: the graph holding both, and the `(original,
     /// normal form)` pairs that differ. The e-graph unions each pair.
