@@ -31,17 +31,10 @@ pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
     let written = write_all(&args.out, &files).map_err(|e| e.to_string())?;
     for p in &programs {
         let m = &p.model_counts;
+        let columns: String = m.iter().filter(|(op, _)| op.in_table6()).map(|(op, n)| format!("{n} {op}, ")).collect();
         println!(
-            "{}: {} +, {} -, {} *, {} /, {} neg, {} sin, {} cos, {} other = {} operations per evaluation \
-             (input checks {} more; prepare {})",
+            "{}: {columns}{} other = {} operations per evaluation (input checks {} more; prepare {})",
             p.model,
-            m.add,
-            m.sub,
-            m.mul,
-            m.div,
-            m.neg,
-            m.sin,
-            m.cos,
             m.other(),
             m.total(),
             p.check_counts.total(),

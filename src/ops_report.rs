@@ -4,6 +4,7 @@
 
 use crate::cli::OpsArgs;
 use delta_codegen::models::{build, Model};
+use delta_codegen::op::Op;
 use delta_codegen::ops::{dag_counts_where, tree_counts_where, OpCounts};
 use delta_codegen::optimize::{cost::CostModel, Options};
 use delta_runtime::count::{measure, Counted};
@@ -28,11 +29,15 @@ impl Stage {
 
     fn json(&self) -> Value {
         let c = &self.per_eval;
-        json!({
-            "add": c.add, "sub": c.sub, "mul": c.mul, "div": c.div, "neg": c.neg,
-            "sin": c.sin, "cos": c.cos, "other": c.other(), "total": c.total(),
-            "prepare": self.prepare, "weighted": self.weighted(),
-        })
+        let mut obj = serde_json::Map::new();
+        for (op, n) in c.iter().filter(|(op, _)| op.in_table6()) {
+            obj.insert(op.column().into(), n.into());
+        }
+        obj.insert("other".into(), c.other().into());
+        obj.insert("total".into(), c.total().into());
+        obj.insert("prepare".into(), self.prepare.into());
+        obj.insert("weighted".into(), self.weighted().into());
+        Value::Object(obj)
     }
 }
 
@@ -102,20 +107,17 @@ fn counted_state(p: &Params) -> Option<MixedState<Counted>> {
     Some(MixedState { x: c(st.x), xd: c(st.xd), xdd: c(st.xdd), th: c(st.th), thd: c(st.thd), thdd: c(st.thdd) })
 }
 
+/// The counting scalar's counts in the generator's columns: the two are
+/// independent instruments with the same column names (a test holds them to
+/// the same set).
 fn convert(c: &delta_runtime::count::OpCounts) -> OpCounts {
-    OpCounts {
-        add: c.add,
-        sub: c.sub,
-        mul: c.mul,
-        div: c.div,
-        neg: c.neg,
-        sin: c.sin,
-        cos: c.cos,
-        sqrt: c.sqrt,
-        asin: c.asin,
-        acos: c.acos,
-        atan2: c.atan2,
+    let mut out = OpCounts::default();
+    for (column, n) in c.fields() {
+        if let Some(op) = Op::from_column(column) {
+            out[op] = n;
+        }
     }
+    out
 }
 
 /// The hand-derived runtime measured with the counting scalar: `new` is the
@@ -187,13 +189,13 @@ pub fn run(args: &OpsArgs) -> Result<ExitCode, String> {
                 println!(
                     "{:<22} {:>6} {:>6} {:>6} {:>6} {:>5} {:>5} {:>5} {:>6} {:>7} {:>8} {:>9}",
                     label,
-                    c.add,
-                    c.sub,
-                    c.mul,
-                    c.div,
-                    c.neg,
-                    c.sin,
-                    c.cos,
+                    c[Op::Add],
+                    c[Op::Sub],
+                    c[Op::Mul],
+                    c[Op::Div],
+                    c[Op::Neg],
+                    c[Op::Sin],
+                    c[Op::Cos],
                     c.other(),
                     c.total(),
                     s.prepare,

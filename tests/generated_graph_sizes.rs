@@ -3,6 +3,7 @@
 //! and checked for what hash-consing must achieve.
 
 use delta_codegen::models::{build, Model};
+use delta_codegen::op::Op;
 use delta_codegen::ops::{dag_counts, tree_counts};
 
 #[test]
@@ -15,11 +16,11 @@ fn graph_sizes_of_each_model() {
         println!("{model}: {} nodes; DAG {}; tree {}", m.graph.len(), dag, tree);
         assert!(dag.total() < tree.total(), "{model}: sharing must make the DAG smaller than the tree");
         // Each model needs exactly the three sines and cosines of the joint angles.
-        assert_eq!((dag.sin, dag.cos), (3, 3), "{model}");
+        assert_eq!((dag[Op::Sin], dag[Op::Cos]), (3, 3), "{model}");
         // Only the rates of M_fp's passive angles enter the Lagrangian, so the
         // angles themselves drop out; the rate of asin(u_t) leaves one square
         // root per arm.
-        assert_eq!(dag.asin + dag.acos + dag.atan2, 0, "{model}");
-        assert_eq!(dag.sqrt, if model == Model::PaperForm { 3 } else { 0 }, "{model}");
+        assert_eq!(dag[Op::Asin] + dag[Op::Acos] + dag[Op::Atan2], 0, "{model}");
+        assert_eq!(dag[Op::Sqrt], if model == Model::PaperForm { 3 } else { 0 }, "{model}");
     }
 }

@@ -6,6 +6,7 @@ mod common;
 
 use common::{assert_close, param_sets};
 use delta_codegen::models::Model;
+use delta_codegen::op::Op;
 use delta_codegen::Builder;
 use delta_dynamics::interpreted::Interpreted;
 use delta_generated::{Full, PaperForm, Simplified};
@@ -78,6 +79,16 @@ fn emitted_rust_in_f32_stays_within_1e_4() {
 }
 
 #[test]
+fn counting_scalar_and_generator_count_the_same_operators() {
+    let runtime: Vec<&str> = delta_runtime::count::OpCounts::default().fields().map(|f| f.0).to_vec();
+    let generator: Vec<&str> = Op::ALL.iter().map(|op| op.column()).collect();
+    let (mut a, mut b) = (runtime.clone(), generator.clone());
+    a.sort();
+    b.sort();
+    assert_eq!(a, b, "the counting scalar's fields and the operator table's columns differ");
+}
+
+#[test]
 fn counting_scalar_counts_what_the_generator_reports() {
     let programs = Builder::all().programs().unwrap();
     let p = Params::d3_1200();
@@ -87,12 +98,10 @@ fn counting_scalar_counts_what_the_generator_reports() {
         let (tau, counted) = measure(|| g.tau_mixed(&st));
         assert!(tau.is_ok());
         let want = prog.plain.eval_counts;
-        assert_eq!(
-            (counted.add, counted.sub, counted.mul, counted.div, counted.neg, counted.sin, counted.cos, counted.sqrt),
-            (want.add, want.sub, want.mul, want.div, want.neg, want.sin, want.cos, want.sqrt),
-            "{}",
-            prog.model
-        );
+        for (column, n) in counted.fields() {
+            let op = Op::from_column(column).unwrap_or_else(|| panic!("the generator has no column {column}"));
+            assert_eq!(n, want[op], "{}: {column}", prog.model);
+        }
         assert_eq!(counted.total(), want.total(), "{}", prog.model);
         let (_, with_force) = measure(|| g.tau_mixed_ext(&st, Some([Counted::from(1.0); 3])));
         assert_eq!(with_force.total(), prog.with_force.eval_counts.total(), "{}", prog.model);

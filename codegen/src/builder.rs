@@ -5,7 +5,7 @@
 use crate::emit::c::CBackend;
 use crate::emit::elaborate::{elaborate, prepare};
 use crate::emit::rust::RustBackend;
-use crate::emit::{counts_minus, Backend, File, Float, ModelProgram};
+use crate::emit::{Backend, File, Float, ModelProgram};
 use crate::models::{build, Model, PARAMS};
 use crate::ops::dag_counts_where;
 use crate::optimize::{OptimizeError, Options};
@@ -142,7 +142,7 @@ impl Builder {
                 let (with_force, _, g_force) = program(true)?;
                 let (prepare, prepare_counts) =
                     prepare(&[(&g_plain, &plain.coefficients), (&g_force, &with_force.coefficients)]);
-                let check_counts = counts_minus(&plain.eval_counts, &model_counts);
+                let check_counts = plain.eval_counts.minus(&model_counts);
                 Ok(ModelProgram { model, plain, with_force, prepare, prepare_counts, model_counts, check_counts })
             })
             .collect()

@@ -15,60 +15,71 @@
 //! ```
 
 use crate::graph::{Graph, Id, Node};
+use crate::op::Op;
 use std::collections::HashMap;
 
 /// The local partial derivatives of node `id` with respect to each of its
 /// children, `(child, d node / d child)`: the one table both modes use.
 fn partials(g: &mut Graph, id: Id) -> Vec<(Id, Id)> {
-    let node = g.node(id);
     let one = g.constant(1.0);
-    match node {
+    match g.node(id) {
         Node::Const(_) | Node::Input(_) | Node::Param(_) => Vec::new(),
-        Node::Add(l, r) => vec![(l, one), (r, one)],
-        Node::Sub(l, r) => {
-            let m = g.constant(-1.0);
-            vec![(l, one), (r, m)]
-        }
-        Node::Mul(l, r) => vec![(l, r), (r, l)],
-        Node::Div(l, r) => {
-            // d(l/r) = dl / r - (l/r) dr / r
-            let inv = g.div(one, r);
-            let q = g.mul(id, inv);
-            vec![(l, inv), (r, g.neg(q))]
-        }
-        Node::Neg(x) => vec![(x, g.constant(-1.0))],
         Node::Powi(x, p) => {
             let xp = g.powi(x, p - 1);
             let k = g.constant(p as f64);
             vec![(x, g.mul(k, xp))]
         }
-        Node::Sqrt(x) => {
-            // d sqrt(x) = dx / (2 sqrt(x))
-            let two = g.constant(2.0);
-            let den = g.mul(two, id);
-            vec![(x, g.div(one, den))]
-        }
-        Node::Sin(x) => vec![(x, g.cos(x))],
-        Node::Cos(x) => {
-            let s = g.sin(x);
-            vec![(x, g.neg(s))]
-        }
-        Node::Asin(x) | Node::Acos(x) => {
-            // d asin(x) = dx / sqrt(1 - x^2) = -d acos(x)
-            let x2 = g.powi(x, 2);
-            let w = g.sub(one, x2);
-            let s = g.sqrt(w);
-            let d = g.div(one, s);
-            vec![(x, if matches!(node, Node::Acos(_)) { g.neg(d) } else { d })]
-        }
-        Node::Atan2(y, x) => {
-            // d atan2(y, x) = (x dy - y dx) / (x^2 + y^2)
-            let x2 = g.powi(x, 2);
-            let y2 = g.powi(y, 2);
-            let r2 = g.add(x2, y2);
-            let dy = g.div(x, r2);
-            let t = g.div(y, r2);
-            vec![(y, dy), (x, g.neg(t))]
+        Node::Binary(op, l, r) => match op {
+            Op::Add => vec![(l, one), (r, one)],
+            Op::Sub => vec![(l, one), (r, g.constant(-1.0))],
+            Op::Mul => vec![(l, r), (r, l)],
+            Op::Div => {
+                // d(l/r) = dl / r - (l/r) dr / r
+                let inv = g.div(one, r);
+                let q = g.mul(id, inv);
+                vec![(l, inv), (r, g.neg(q))]
+            }
+            Op::Atan2 => {
+                // d atan2(y, x) = (x dy - y dx) / (x^2 + y^2)
+                let (y, x) = (l, r);
+                let x2 = g.powi(x, 2);
+                let y2 = g.powi(y, 2);
+                let r2 = g.add(x2, y2);
+                let dy = g.div(x, r2);
+                let t = g.div(y, r2);
+                vec![(y, dy), (x, g.neg(t))]
+            }
+            unary => unreachable!("{unary} is unary"),
+        },
+        Node::Unary(op, x) => {
+            let d = match op {
+                Op::Neg => g.constant(-1.0),
+                Op::Sqrt => {
+                    // d sqrt(x) = dx / (2 sqrt(x))
+                    let two = g.constant(2.0);
+                    let den = g.mul(two, id);
+                    g.div(one, den)
+                }
+                Op::Sin => g.cos(x),
+                Op::Cos => {
+                    let s = g.sin(x);
+                    g.neg(s)
+                }
+                Op::Asin | Op::Acos => {
+                    // d asin(x) = dx / sqrt(1 - x^2) = -d acos(x)
+                    let x2 = g.powi(x, 2);
+                    let w = g.sub(one, x2);
+                    let s = g.sqrt(w);
+                    let d = g.div(one, s);
+                    if op == Op::Acos {
+                        g.neg(d)
+                    } else {
+                        d
+                    }
+                }
+                binary => unreachable!("{binary} is binary"),
+            };
+            vec![(x, d)]
         }
     }
 }

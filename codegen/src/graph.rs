@@ -17,6 +17,7 @@
 //! assert_eq!(g.eval(&[ab], &[2.0, 3.0], &[]), vec![6.0]);
 //! ```
 
+use crate::op::Op;
 use std::collections::HashMap;
 
 /// A node's address in its [`Graph`].
@@ -30,8 +31,8 @@ impl Id {
     }
 }
 
-/// One operation. Constants are stored by their bit pattern so that nodes can
-/// be hashed; `-0.0` is normalised to `0.0`.
+/// One node. Constants are stored by their bit pattern so that nodes can be
+/// hashed; `-0.0` is normalised to `0.0`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Node {
     /// A literal.
@@ -40,30 +41,12 @@ pub enum Node {
     Input(u32),
     /// A robot parameter, by index into [`Graph::params`].
     Param(u32),
-    /// `a + b`.
-    Add(Id, Id),
-    /// `a - b`.
-    Sub(Id, Id),
-    /// `a * b`.
-    Mul(Id, Id),
-    /// `a / b`.
-    Div(Id, Id),
-    /// `-a`.
-    Neg(Id),
-    /// `a^n` for an integer `n` (|n| >= 2).
+    /// A unary operator applied to a child.
+    Unary(Op, Id),
+    /// A binary operator applied to two children, in operand order.
+    Binary(Op, Id, Id),
+    /// `a^n` for an integer `n` (|n| >= 2): a chain of multiplications.
     Powi(Id, i32),
-    /// `sqrt(a)`.
-    Sqrt(Id),
-    /// `sin(a)`.
-    Sin(Id),
-    /// `cos(a)`.
-    Cos(Id),
-    /// `asin(a)`.
-    Asin(Id),
-    /// `acos(a)`.
-    Acos(Id),
-    /// `atan2(y, x)`.
-    Atan2(Id, Id),
 }
 
 impl Node {
@@ -71,18 +54,23 @@ impl Node {
     pub fn children(&self) -> impl Iterator<Item = Id> {
         let (a, b) = match *self {
             Node::Const(_) | Node::Input(_) | Node::Param(_) => (None, None),
-            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Atan2(a, b) => {
-                (Some(a), Some(b))
-            }
-            Node::Neg(a)
-            | Node::Powi(a, _)
-            | Node::Sqrt(a)
-            | Node::Sin(a)
-            | Node::Cos(a)
-            | Node::Asin(a)
-            | Node::Acos(a) => (Some(a), None),
+            Node::Binary(_, a, b) => (Some(a), Some(b)),
+            Node::Unary(_, a) | Node::Powi(a, _) => (Some(a), None),
         };
         a.into_iter().chain(b)
+    }
+
+    /// The node with each child replaced by `f(child)`.
+    pub fn map_children(self, mut f: impl FnMut(Id) -> Id) -> Node {
+        match self {
+            Node::Const(_) | Node::Input(_) | Node::Param(_) => self,
+            Node::Unary(op, a) => Node::Unary(op, f(a)),
+            Node::Binary(op, a, b) => {
+                let a = f(a);
+                Node::Binary(op, a, f(b))
+            }
+            Node::Powi(a, n) => Node::Powi(f(a), n),
+        }
     }
 
     /// The constant value, if this is a constant.
@@ -91,6 +79,11 @@ impl Node {
             Node::Const(bits) => Some(f64::from_bits(bits)),
             _ => None,
         }
+    }
+
+    /// Whether the node is a leaf (constant, input or parameter).
+    pub fn is_leaf(&self) -> bool {
+        matches!(self, Node::Const(_) | Node::Input(_) | Node::Param(_))
     }
 }
 
@@ -193,14 +186,14 @@ impl Graph {
             _ => {}
         }
         // a + (-b) = a - b keeps negations out of sums.
-        if let Node::Neg(nb) = self.node(b) {
+        if let Node::Unary(Op::Neg, nb) = self.node(b) {
             return self.sub(a, nb);
         }
-        if let Node::Neg(na) = self.node(a) {
+        if let Node::Unary(Op::Neg, na) = self.node(a) {
             return self.sub(b, na);
         }
         let (a, b) = if a <= b { (a, b) } else { (b, a) };
-        self.intern(Node::Add(a, b))
+        self.intern(Node::Binary(Op::Add, a, b))
     }
 
     /// `a - b`, folded.
@@ -214,10 +207,10 @@ impl Graph {
             (None, Some(0.0)) => return a,
             _ => {}
         }
-        if let Node::Neg(nb) = self.node(b) {
+        if let Node::Unary(Op::Neg, nb) = self.node(b) {
             return self.add(a, nb);
         }
-        self.intern(Node::Sub(a, b))
+        self.intern(Node::Binary(Op::Sub, a, b))
     }
 
     /// `a * b`, folded.
@@ -236,12 +229,12 @@ impl Graph {
         }
         // Pull negations out of products: (-a) b = -(a b).
         match (self.node(a), self.node(b)) {
-            (Node::Neg(na), Node::Neg(nb)) => return self.mul(na, nb),
-            (Node::Neg(na), _) => {
+            (Node::Unary(Op::Neg, na), Node::Unary(Op::Neg, nb)) => return self.mul(na, nb),
+            (Node::Unary(Op::Neg, na), _) => {
                 let p = self.mul(na, b);
                 return self.neg(p);
             }
-            (_, Node::Neg(nb)) => {
+            (_, Node::Unary(Op::Neg, nb)) => {
                 let p = self.mul(a, nb);
                 return self.neg(p);
             }
@@ -258,7 +251,7 @@ impl Graph {
             }
         }
         let (a, b) = if a <= b { (a, b) } else { (b, a) };
-        self.intern(Node::Mul(a, b))
+        self.intern(Node::Binary(Op::Mul, a, b))
     }
 
     /// `a / b`, folded.
@@ -274,27 +267,27 @@ impl Graph {
             _ => {}
         }
         match (self.node(a), self.node(b)) {
-            (Node::Neg(na), Node::Neg(nb)) => return self.div(na, nb),
-            (Node::Neg(na), _) => {
+            (Node::Unary(Op::Neg, na), Node::Unary(Op::Neg, nb)) => return self.div(na, nb),
+            (Node::Unary(Op::Neg, na), _) => {
                 let q = self.div(na, b);
                 return self.neg(q);
             }
-            (_, Node::Neg(nb)) => {
+            (_, Node::Unary(Op::Neg, nb)) => {
                 let q = self.div(a, nb);
                 return self.neg(q);
             }
             _ => {}
         }
-        self.intern(Node::Div(a, b))
+        self.intern(Node::Binary(Op::Div, a, b))
     }
 
     /// `-a`, folded.
     pub fn neg(&mut self, a: Id) -> Id {
         match self.node(a) {
             Node::Const(bits) => self.constant(-f64::from_bits(bits)),
-            Node::Neg(x) => x,
-            Node::Sub(x, y) => self.sub(y, x),
-            _ => self.intern(Node::Neg(a)),
+            Node::Unary(Op::Neg, x) => x,
+            Node::Binary(Op::Sub, x, y) => self.sub(y, x),
+            _ => self.intern(Node::Unary(Op::Neg, a)),
         }
     }
 
@@ -312,7 +305,7 @@ impl Graph {
             }
             _ => match self.node(a) {
                 Node::Powi(b, m) => self.powi(b, m * n),
-                Node::Neg(b) if n % 2 == 0 => self.powi(b, n),
+                Node::Unary(Op::Neg, b) if n % 2 == 0 => self.powi(b, n),
                 _ => self.intern(Node::Powi(a, n)),
             },
         }
@@ -320,43 +313,60 @@ impl Graph {
 
     /// `sqrt(a)`, folded.
     pub fn sqrt(&mut self, a: Id) -> Id {
-        self.unary(a, f64::sqrt, Node::Sqrt)
+        self.unary(Op::Sqrt, a)
     }
-    /// `sin(a)`, folded.
+    /// `sin(a)`, folded (`sin(-x) = -sin(x)`).
     pub fn sin(&mut self, a: Id) -> Id {
-        if let Node::Neg(x) = self.node(a) {
+        if let Node::Unary(Op::Neg, x) = self.node(a) {
             let s = self.sin(x);
             return self.neg(s);
         }
-        self.unary(a, f64::sin, Node::Sin)
+        self.unary(Op::Sin, a)
     }
-    /// `cos(a)`, folded.
+    /// `cos(a)`, folded (`cos(-x) = cos(x)`).
     pub fn cos(&mut self, a: Id) -> Id {
-        if let Node::Neg(x) = self.node(a) {
+        if let Node::Unary(Op::Neg, x) = self.node(a) {
             return self.cos(x);
         }
-        self.unary(a, f64::cos, Node::Cos)
+        self.unary(Op::Cos, a)
     }
     /// `asin(a)`, folded.
     pub fn asin(&mut self, a: Id) -> Id {
-        self.unary(a, f64::asin, Node::Asin)
+        self.unary(Op::Asin, a)
     }
     /// `acos(a)`, folded.
     pub fn acos(&mut self, a: Id) -> Id {
-        self.unary(a, f64::acos, Node::Acos)
+        self.unary(Op::Acos, a)
     }
     /// `atan2(y, x)`, folded.
     pub fn atan2(&mut self, y: Id, x: Id) -> Id {
         match (self.const_value(y), self.const_value(x)) {
-            (Some(a), Some(b)) => self.constant(a.atan2(b)),
-            _ => self.intern(Node::Atan2(y, x)),
+            (Some(a), Some(b)) => self.constant(Op::Atan2.eval(a, b)),
+            _ => self.intern(Node::Binary(Op::Atan2, y, x)),
         }
     }
 
-    fn unary(&mut self, a: Id, f: fn(f64) -> f64, make: fn(Id) -> Node) -> Id {
+    /// A unary operator without special folding: constants are evaluated.
+    fn unary(&mut self, op: Op, a: Id) -> Id {
         match self.const_value(a) {
-            Some(x) => self.constant(f(x)),
-            None => self.intern(make(a)),
+            Some(x) => self.constant(op.eval(x, 0.0)),
+            None => self.intern(Node::Unary(op, a)),
+        }
+    }
+
+    /// `op` applied to `args` (one or two, as its arity says), through the
+    /// folding constructor of each operator.
+    pub fn apply(&mut self, op: Op, a: Id, b: Id) -> Id {
+        match op {
+            Op::Add => self.add(a, b),
+            Op::Sub => self.sub(a, b),
+            Op::Mul => self.mul(a, b),
+            Op::Div => self.div(a, b),
+            Op::Neg => self.neg(a),
+            Op::Sin => self.sin(a),
+            Op::Cos => self.cos(a),
+            Op::Atan2 => self.atan2(a, b),
+            Op::Sqrt | Op::Asin | Op::Acos => self.unary(op, a),
         }
     }
 
@@ -365,18 +375,9 @@ impl Graph {
     pub fn rebuild(&mut self, node: Node) -> Id {
         match node {
             Node::Const(_) | Node::Input(_) | Node::Param(_) => self.intern(node),
-            Node::Add(a, b) => self.add(a, b),
-            Node::Sub(a, b) => self.sub(a, b),
-            Node::Mul(a, b) => self.mul(a, b),
-            Node::Div(a, b) => self.div(a, b),
-            Node::Neg(a) => self.neg(a),
+            Node::Unary(op, a) => self.apply(op, a, a),
+            Node::Binary(op, a, b) => self.apply(op, a, b),
             Node::Powi(a, n) => self.powi(a, n),
-            Node::Sqrt(a) => self.sqrt(a),
-            Node::Sin(a) => self.sin(a),
-            Node::Cos(a) => self.cos(a),
-            Node::Asin(a) => self.asin(a),
-            Node::Acos(a) => self.acos(a),
-            Node::Atan2(a, b) => self.atan2(a, b),
         }
     }
 
@@ -416,7 +417,7 @@ impl Graph {
         let mut map: Vec<Option<Id>> = vec![None; self.nodes.len()];
         for k in 0..self.nodes.len() {
             if live[k] {
-                let node = crate::optimize::normal::map_children(self.nodes[k], |c| map[c.index()].unwrap_or(c));
+                let node = self.nodes[k].map_children(|c| map[c.index()].unwrap_or(c));
                 map[k] = Some(g.intern(node));
             }
         }
@@ -470,23 +471,13 @@ pub fn eval_powi(x: f64, n: i32) -> f64 {
 }
 
 fn eval_node(node: &Node, v: &[f64], inputs: &[f64], params: &[f64]) -> f64 {
-    let g = |id: Id| v[id.index()];
     match *node {
         Node::Const(bits) => f64::from_bits(bits),
         Node::Input(k) => inputs[k as usize],
         Node::Param(k) => params[k as usize],
-        Node::Add(a, b) => g(a) + g(b),
-        Node::Sub(a, b) => g(a) - g(b),
-        Node::Mul(a, b) => g(a) * g(b),
-        Node::Div(a, b) => g(a) / g(b),
-        Node::Neg(a) => -g(a),
-        Node::Powi(a, n) => eval_powi(g(a), n),
-        Node::Sqrt(a) => g(a).sqrt(),
-        Node::Sin(a) => g(a).sin(),
-        Node::Cos(a) => g(a).cos(),
-        Node::Asin(a) => g(a).asin(),
-        Node::Acos(a) => g(a).acos(),
-        Node::Atan2(a, b) => g(a).atan2(g(b)),
+        Node::Unary(op, a) => op.eval(v[a.index()], 0.0),
+        Node::Binary(op, a, b) => op.eval(v[a.index()], v[b.index()]),
+        Node::Powi(a, n) => eval_powi(v[a.index()], n),
     }
 }
 

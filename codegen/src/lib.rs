@@ -26,6 +26,7 @@ pub mod emit;
 pub mod graph;
 pub mod mechanics;
 pub mod models;
+pub mod op;
 pub mod ops;
 pub mod optimize;
 

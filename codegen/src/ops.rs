@@ -2,44 +2,49 @@
 //! as a tree (every use counted).
 
 use crate::graph::{Graph, Id, Node};
+use crate::op::Op;
 use std::fmt;
+use std::ops::{Index, IndexMut};
 
-/// Counts by kind, in the columns of the paper's Table 6 plus the others.
+/// Counts by operator, one column per row of the operator table ([`Op`]).
+///
+/// ```
+/// use delta_codegen::{op::Op, ops::OpCounts};
+/// let mut c = OpCounts::default();
+/// c[Op::Mul] += 3;
+/// c[Op::Sqrt] += 1;
+/// assert_eq!((c.total(), c.other()), (4, 1));
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub struct OpCounts {
-    /// Additions.
-    pub add: u64,
-    /// Subtractions.
-    pub sub: u64,
-    /// Multiplications (an integer power `x^n` counts as `|n| - 1`).
-    pub mul: u64,
-    /// Divisions (a negative power adds one).
-    pub div: u64,
-    /// Negations.
-    pub neg: u64,
-    /// Sines.
-    pub sin: u64,
-    /// Cosines.
-    pub cos: u64,
-    /// Square roots.
-    pub sqrt: u64,
-    /// Arc sines.
-    pub asin: u64,
-    /// Arc cosines.
-    pub acos: u64,
-    /// Two-argument arc tangents.
-    pub atan2: u64,
+pub struct OpCounts([u64; Op::COUNT]);
+
+impl Index<Op> for OpCounts {
+    type Output = u64;
+    fn index(&self, op: Op) -> &u64 {
+        &self.0[op.index()]
+    }
+}
+
+impl IndexMut<Op> for OpCounts {
+    fn index_mut(&mut self, op: Op) -> &mut u64 {
+        &mut self.0[op.index()]
+    }
 }
 
 impl OpCounts {
-    /// sqrt, asin, acos and atan2: the operations outside Table 6's columns.
+    /// `(operator, count)` in table order.
+    pub fn iter(&self) -> impl Iterator<Item = (Op, u64)> + '_ {
+        Op::ALL.into_iter().map(|op| (op, self[op]))
+    }
+
+    /// The operations outside Table 6's columns (sqrt, asin, acos, atan2).
     pub fn other(&self) -> u64 {
-        self.sqrt + self.asin + self.acos + self.atan2
+        self.iter().filter(|(op, _)| !op.in_table6()).map(|(_, n)| n).sum()
     }
 
     /// Every operation.
     pub fn total(&self) -> u64 {
-        self.add + self.sub + self.mul + self.div + self.neg + self.sin + self.cos + self.other()
+        self.0.iter().sum()
     }
 
     /// The counts of one node (zero for leaves).
@@ -47,57 +52,34 @@ impl OpCounts {
         let mut c = OpCounts::default();
         match *node {
             Node::Const(_) | Node::Input(_) | Node::Param(_) => {}
-            Node::Add(..) => c.add = 1,
-            Node::Sub(..) => c.sub = 1,
-            Node::Mul(..) => c.mul = 1,
-            Node::Div(..) => c.div = 1,
-            Node::Neg(_) => c.neg = 1,
+            Node::Unary(op, _) | Node::Binary(op, ..) => c[op] = 1,
             Node::Powi(_, n) => {
-                c.mul = u64::from(n.unsigned_abs()) - 1;
-                c.div = u64::from(n < 0);
+                c[Op::Mul] = u64::from(n.unsigned_abs()) - 1;
+                c[Op::Div] = u64::from(n < 0);
             }
-            Node::Sqrt(_) => c.sqrt = 1,
-            Node::Sin(_) => c.sin = 1,
-            Node::Cos(_) => c.cos = 1,
-            Node::Asin(_) => c.asin = 1,
-            Node::Acos(_) => c.acos = 1,
-            Node::Atan2(..) => c.atan2 = 1,
         }
         c
     }
 
     /// `self + k * other`, saturating.
     pub fn add_scaled(&mut self, o: &OpCounts, k: u64) {
-        let f = |a: &mut u64, b: u64| *a = a.saturating_add(b.saturating_mul(k));
-        f(&mut self.add, o.add);
-        f(&mut self.sub, o.sub);
-        f(&mut self.mul, o.mul);
-        f(&mut self.div, o.div);
-        f(&mut self.neg, o.neg);
-        f(&mut self.sin, o.sin);
-        f(&mut self.cos, o.cos);
-        f(&mut self.sqrt, o.sqrt);
-        f(&mut self.asin, o.asin);
-        f(&mut self.acos, o.acos);
-        f(&mut self.atan2, o.atan2);
+        for (a, b) in self.0.iter_mut().zip(o.0) {
+            *a = a.saturating_add(b.saturating_mul(k));
+        }
+    }
+
+    /// `self - other` per operator, saturating at zero.
+    pub fn minus(&self, o: &OpCounts) -> OpCounts {
+        OpCounts(std::array::from_fn(|k| self.0[k].saturating_sub(o.0[k])))
     }
 }
 
 impl fmt::Display for OpCounts {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{} +, {} -, {} *, {} /, {} neg, {} sin, {} cos, {} other ({} in all)",
-            self.add,
-            self.sub,
-            self.mul,
-            self.div,
-            self.neg,
-            self.sin,
-            self.cos,
-            self.other(),
-            self.total()
-        )
+        for op in Op::ALL.into_iter().filter(|op| op.in_table6()) {
+            write!(f, "{} {}, ", self[op], op.name())?;
+        }
+        write!(f, "{} other ({} in all)", self.other(), self.total())
     }
 }
 
@@ -161,9 +143,9 @@ mod tests {
         let b = g.add(s, a); // sin(x) used twice
         assert_eq!(dag_counts(&g, &[b]).total(), 3);
         let tree = tree_counts(&g, &[b]);
-        assert_eq!((tree.sin, tree.total()), (2, 4));
+        assert_eq!((tree[Op::Sin], tree.total()), (2, 4));
         let p = g.powi(x, -3);
         let pc = dag_counts(&g, &[p]);
-        assert_eq!((pc.mul, pc.div), (2, 1));
+        assert_eq!((pc[Op::Mul], pc[Op::Div]), (2, 1));
     }
 }

@@ -3,6 +3,7 @@
 
 use delta_codegen::graph::Graph;
 use delta_codegen::models::{build, Model};
+use delta_codegen::op::Op;
 use delta_codegen::optimize::analysis::{exact_add, exact_div, exact_mul};
 use delta_codegen::optimize::validate::{validate, Case};
 use delta_codegen::optimize::{convert, cost::CostModel, extract, optimize, split_counts, Options};
@@ -97,7 +98,7 @@ fn optimised_models_meet_their_operation_targets() {
         let tau: Vec<_> = o.outputs.iter().filter(|(n, _)| n.starts_with("tau")).map(|o| o.1).collect();
         let (per_eval, _) = split_counts(&o.graph, &tau);
         assert!(per_eval.total() <= target, "{model}: {per_eval}");
-        assert_eq!((per_eval.sin, per_eval.cos, per_eval.div), (3, 3, 1), "{model}: {per_eval}");
+        assert_eq!((per_eval[Op::Sin], per_eval[Op::Cos], per_eval[Op::Div]), (3, 3, 1), "{model}: {per_eval}");
     }
 }
 

@@ -43,6 +43,23 @@ pub struct OpCounts {
 }
 
 impl OpCounts {
+    /// `(field name, count)` for every field, in declaration order.
+    pub fn fields(&self) -> [(&'static str, u64); 11] {
+        [
+            ("add", self.add),
+            ("sub", self.sub),
+            ("mul", self.mul),
+            ("div", self.div),
+            ("neg", self.neg),
+            ("sin", self.sin),
+            ("cos", self.cos),
+            ("sqrt", self.sqrt),
+            ("asin", self.asin),
+            ("acos", self.acos),
+            ("atan2", self.atan2),
+        ]
+    }
+
     /// Operations that are not in Table 6's columns (sqrt, asin, acos, atan2).
     pub fn other(&self) -> u64 {
         self.sqrt + self.asin + self.acos + self.atan2

@@ -4,8 +4,9 @@
 //! parenthesised expressions, one return point per function; `double` by
 //! default, `float` with `f` literals and `sinf`, `cosf`, ... on request.
 
-use super::elaborate::{BinOp, Block, Expr, Func, Program};
+use super::elaborate::{Block, Expr, Program};
 use super::{Backend, File, Float, ModelProgram};
+use crate::op::Notation;
 use serde::Serialize;
 use tinytemplate::TinyTemplate;
 
@@ -75,18 +76,11 @@ impl CBackend {
         Ok(if v.is_sign_negative() && v != 0.0 { format!("(-{text})") } else { text })
     }
 
-    fn func(&self, f: Func) -> String {
-        let base = match f {
-            Func::Sqrt => "sqrt",
-            Func::Sin => "sin",
-            Func::Cos => "cos",
-            Func::Asin => "asin",
-            Func::Acos => "acos",
-            Func::Atan2 => "atan2",
-        };
+    /// The C name of an elementary function: `sin`, or `sinf` in the float build.
+    fn func(&self, name: &str) -> String {
         match self.float {
-            Float::F64 => base.to_string(),
-            Float::F32 => format!("{base}f"),
+            Float::F64 => name.to_string(),
+            Float::F32 => format!("{name}f"),
         }
     }
 
@@ -101,19 +95,21 @@ impl CBackend {
             Expr::Coef(i) => format!("k->c[{}]", coef_offset + i),
             Expr::Const(v) => self.lit(*v)?,
             Expr::Temp(i) => format!("{temp}{i}"),
-            Expr::Neg(a) => format!("(-{})", self.expr(a, temp, coef_offset)?),
-            Expr::Bin(op, a, b) => {
-                let o = match op {
-                    BinOp::Add => "+",
-                    BinOp::Sub => "-",
-                    BinOp::Mul => "*",
-                    BinOp::Div => "/",
-                };
-                format!("({} {o} {})", self.expr(a, temp, coef_offset)?, self.expr(b, temp, coef_offset)?)
+            Expr::Unary(op, a) => {
+                let a = self.expr(a, temp, coef_offset)?;
+                match op.notation() {
+                    Notation::Prefix(sym) => format!("({sym}{a})"),
+                    Notation::Call(f) => format!("{}({a})", self.func(f)),
+                    Notation::Infix(..) => return Err(format!("{op} is written between two operands")),
+                }
             }
-            Expr::Call(f, args) => {
-                let args = args.iter().map(|a| self.expr(a, temp, coef_offset)).collect::<Result<Vec<_>, _>>()?;
-                format!("{}({})", self.func(*f), args.join(", "))
+            Expr::Binary(op, a, b) => {
+                let (a, b) = (self.expr(a, temp, coef_offset)?, self.expr(b, temp, coef_offset)?);
+                match op.notation() {
+                    Notation::Infix(sym, _) => format!("({a} {sym} {b})"),
+                    Notation::Call(f) => format!("{}({a}, {b})", self.func(f)),
+                    Notation::Prefix(_) => return Err(format!("{op} takes one operand")),
+                }
             }
         })
     }

@@ -12,37 +12,8 @@
 //! - Dead code never appears: only what the outputs reach is elaborated.
 
 use crate::graph::{Graph, Id, Node};
+use crate::op::Op;
 use crate::ops::{dag_counts_where, OpCounts};
-
-/// A binary operation.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BinOp {
-    /// `+`
-    Add,
-    /// `-`
-    Sub,
-    /// `*`
-    Mul,
-    /// `/`
-    Div,
-}
-
-/// An elementary function.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Func {
-    /// Square root.
-    Sqrt,
-    /// Sine.
-    Sin,
-    /// Cosine.
-    Cos,
-    /// Arc sine.
-    Asin,
-    /// Arc cosine.
-    Acos,
-    /// `atan2(y, x)`.
-    Atan2,
-}
 
 /// An expression of the elaborated program.
 #[derive(Clone, Debug, PartialEq)]
@@ -57,12 +28,32 @@ pub enum Expr {
     Const(f64),
     /// Temporary `i` of the same step.
     Temp(usize),
-    /// `-a`.
-    Neg(Box<Expr>),
-    /// `a op b`.
-    Bin(BinOp, Box<Expr>, Box<Expr>),
-    /// `f(args)`.
-    Call(Func, Vec<Expr>),
+    /// A unary operator.
+    Unary(Op, Box<Expr>),
+    /// A binary operator.
+    Binary(Op, Box<Expr>, Box<Expr>),
+}
+
+impl Expr {
+    /// Every sub-expression, this one first.
+    pub fn walk(&self, f: &mut dyn FnMut(&Expr)) {
+        f(self);
+        match self {
+            Expr::Unary(_, a) => a.walk(f),
+            Expr::Binary(_, a, b) => {
+                a.walk(f);
+                b.walk(f);
+            }
+            _ => {}
+        }
+    }
+
+    /// Whether any sub-expression satisfies `p`.
+    pub fn any(&self, p: &dyn Fn(&Expr) -> bool) -> bool {
+        let mut hit = false;
+        self.walk(&mut |e| hit |= p(e));
+        hit
+    }
 }
 
 /// `let t<temp> = value;`
@@ -86,28 +77,26 @@ pub struct Block {
 impl Block {
     /// The parameter names the block reads, sorted and without repeats.
     pub fn params_used(&self) -> Vec<String> {
-        fn walk(e: &Expr, out: &mut Vec<String>) {
-            match e {
-                Expr::Param(n) => out.push(n.clone()),
-                Expr::Neg(a) => walk(a, out),
-                Expr::Bin(_, a, b) => {
-                    walk(a, out);
-                    walk(b, out);
-                }
-                Expr::Call(_, args) => args.iter().for_each(|a| walk(a, out)),
-                _ => {}
-            }
-        }
         let mut out = Vec::new();
+        let mut collect = |e: &Expr| {
+            if let Expr::Param(n) = e {
+                out.push(n.clone());
+            }
+        };
         for s in &self.stmts {
-            walk(&s.value, &mut out);
+            s.value.walk(&mut collect);
         }
         for (_, e) in &self.results {
-            walk(e, &mut out);
+            e.walk(&mut collect);
         }
         out.sort();
         out.dedup();
         out
+    }
+
+    /// Whether any statement or result satisfies `p`.
+    pub fn any(&self, p: &dyn Fn(&Expr) -> bool) -> bool {
+        self.stmts.iter().any(|s| s.value.any(p)) || self.results.iter().any(|(_, e)| e.any(p))
     }
 }
 
@@ -142,7 +131,7 @@ pub fn prepare(parts: &[(&Graph, &[Id])]) -> (Block, OpCounts) {
         let live = g.reachable(coefficients);
         for (k, node) in g.nodes().iter().enumerate() {
             if live[k] {
-                let m = crate::optimize::normal::map_children(*node, |c| map[c.index()].unwrap_or(c));
+                let m = node.map_children(|c| map[c.index()].unwrap_or(c));
                 let m = match m {
                     Node::Param(i) => {
                         Node::Param(joint.params().iter().position(|n| *n == g.params()[i as usize]).unwrap_or(0) as u32)
@@ -216,29 +205,23 @@ impl<'g> Elaborator<'g> {
             Node::Const(bits) => Expr::Const(f64::from_bits(bits)),
             Node::Input(k) => Expr::Input(self.g.inputs()[k as usize].clone()),
             Node::Param(k) => Expr::Param(self.g.params()[k as usize].clone()),
-            Node::Add(a, b) => self.bin(BinOp::Add, a, b, leaf),
-            Node::Sub(a, b) => self.bin(BinOp::Sub, a, b, leaf),
-            Node::Mul(a, b) => self.bin(BinOp::Mul, a, b, leaf),
-            Node::Div(a, b) => self.bin(BinOp::Div, a, b, leaf),
-            Node::Neg(a) => Expr::Neg(Box::new(self.expr(a, leaf))),
+            Node::Unary(op, a) => Expr::Unary(op, Box::new(self.expr(a, leaf))),
+            Node::Binary(op, a, b) => {
+                let x = self.expr(a, leaf);
+                Expr::Binary(op, Box::new(x), Box::new(self.expr(b, leaf)))
+            }
             Node::Powi(a, n) => {
                 let base = self.expr(a, leaf);
                 let mut acc = base.clone();
                 for _ in 1..n.unsigned_abs() {
-                    acc = Expr::Bin(BinOp::Mul, Box::new(acc), Box::new(base.clone()));
+                    acc = Expr::Binary(Op::Mul, Box::new(acc), Box::new(base.clone()));
                 }
                 if n < 0 {
-                    Expr::Bin(BinOp::Div, Box::new(Expr::Const(1.0)), Box::new(acc))
+                    Expr::Binary(Op::Div, Box::new(Expr::Const(1.0)), Box::new(acc))
                 } else {
                     acc
                 }
             }
-            Node::Sqrt(a) => self.call(Func::Sqrt, &[a], leaf),
-            Node::Sin(a) => self.call(Func::Sin, &[a], leaf),
-            Node::Cos(a) => self.call(Func::Cos, &[a], leaf),
-            Node::Asin(a) => self.call(Func::Asin, &[a], leaf),
-            Node::Acos(a) => self.call(Func::Acos, &[a], leaf),
-            Node::Atan2(a, b) => self.call(Func::Atan2, &[a, b], leaf),
         };
         if self.needs_temp[id.index()] {
             let t = self.next;
@@ -249,16 +232,6 @@ impl<'g> Elaborator<'g> {
         } else {
             e
         }
-    }
-
-    fn bin(&mut self, op: BinOp, a: Id, b: Id, leaf: &mut dyn FnMut(Id) -> Option<Expr>) -> Expr {
-        let (x, y) = (self.expr(a, leaf), self.expr(b, leaf));
-        Expr::Bin(op, Box::new(x), Box::new(y))
-    }
-
-    fn call(&mut self, f: Func, args: &[Id], leaf: &mut dyn FnMut(Id) -> Option<Expr>) -> Expr {
-        let args = args.iter().map(|&a| self.expr(a, leaf)).collect();
-        Expr::Call(f, args)
     }
 }
 
@@ -344,7 +317,7 @@ mod tests {
         let c = g.mul(m2, b);
         let p = elaborate(&g, &[("out".into(), c)], None).unwrap();
         assert_eq!(p.eval.stmts.len(), 1);
-        assert_eq!(p.eval.stmts[0].value, Expr::Call(Func::Sin, vec![Expr::Input("x".into())]));
+        assert_eq!(p.eval.stmts[0].value, Expr::Unary(Op::Sin, Box::new(Expr::Input("x".into()))));
         assert_eq!(p.coefficients, vec![m2]);
         assert_eq!(p.eval_counts.total(), 4);
         // Two programs with the same coefficient: prepared once, stored twice.
@@ -354,7 +327,7 @@ mod tests {
         assert_eq!(counts.total(), 1);
         let folded = elaborate(&g, &[("out".into(), c)], Some(&[("m".into(), 3.0)])).unwrap();
         assert!(folded.coefficients.is_empty());
-        let Expr::Bin(BinOp::Mul, k, _) = &folded.eval.results[0].1 else { panic!("product expected") };
+        let Expr::Binary(Op::Mul, k, _) = &folded.eval.results[0].1 else { panic!("product expected") };
         assert_eq!(**k, Expr::Const(6.0));
     }
 }

@@ -74,20 +74,3 @@ pub fn module_name(m: Model) -> &'static str {
         Model::PaperForm => "paper_form",
     }
 }
-
-/// `a - b` per kind (saturating).
-pub fn counts_minus(a: &OpCounts, b: &OpCounts) -> OpCounts {
-    OpCounts {
-        add: a.add.saturating_sub(b.add),
-        sub: a.sub.saturating_sub(b.sub),
-        mul: a.mul.saturating_sub(b.mul),
-        div: a.div.saturating_sub(b.div),
-        neg: a.neg.saturating_sub(b.neg),
-        sin: a.sin.saturating_sub(b.sin),
-        cos: a.cos.saturating_sub(b.cos),
-        sqrt: a.sqrt.saturating_sub(b.sqrt),
-        asin: a.asin.saturating_sub(b.asin),
-        acos: a.acos.saturating_sub(b.acos),
-        atan2: a.atan2.saturating_sub(b.atan2),
-    }
-}

@@ -7,8 +7,9 @@
 //! an `InverseDynamics` implementation whose joint and Cartesian entry points
 //! go through the runtime's kinematics.
 
-use super::elaborate::{BinOp, Block, Expr, Func, Program};
+use super::elaborate::{Block, Expr, Program};
 use super::{module_name, type_name, Backend, File, ModelProgram};
+use crate::op::Notation;
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -236,7 +237,7 @@ fn eval_fn_body(p: &Program, coef_offset: usize) -> Result<TokenStream, String> 
     };
     let (t1, t2, t3, det, f1, f2, f3) =
         (get("tau1")?, get("tau2")?, get("tau3")?, get("det_phi_x")?, get("F1")?, get("F2")?, get("F3")?);
-    let uses_k = p.eval.stmts.iter().any(|s| uses_coef(&s.value)) || p.eval.results.iter().any(|(_, e)| uses_coef(e));
+    let uses_k = p.eval.any(&|e| matches!(e, Expr::Coef(_)));
     let bind_k = if uses_k {
         quote! { let k = &self.k; }
     } else {
@@ -249,14 +250,9 @@ fn eval_fn_body(p: &Program, coef_offset: usize) -> Result<TokenStream, String> 
     })
 }
 
-fn uses_coef(e: &Expr) -> bool {
-    match e {
-        Expr::Coef(_) => true,
-        Expr::Neg(a) => uses_coef(a),
-        Expr::Bin(_, a, b) => uses_coef(a) || uses_coef(b),
-        Expr::Call(_, args) => args.iter().any(uses_coef),
-        _ => false,
-    }
+/// An operator symbol as a token.
+fn token(sym: &str) -> Result<TokenStream, String> {
+    sym.parse().map_err(|e| format!("operator {sym}: {e}"))
 }
 
 /// The `Params` field of a MODEL.md parameter name.
@@ -321,12 +317,17 @@ fn lit(v: f64) -> Result<TokenStream, String> {
     })
 }
 
+/// Binding strength: infix operators as the table says, prefix above them,
+/// calls and leaves above everything.
 fn prec(e: &Expr) -> u8 {
-    match e {
-        Expr::Bin(BinOp::Add | BinOp::Sub, ..) => 1,
-        Expr::Bin(BinOp::Mul | BinOp::Div, ..) => 2,
-        Expr::Neg(_) => 3,
-        _ => 4,
+    let notation = match e {
+        Expr::Unary(op, _) | Expr::Binary(op, ..) => op.notation(),
+        _ => return 4,
+    };
+    match notation {
+        Notation::Infix(_, p) => p,
+        Notation::Prefix(_) => 3,
+        Notation::Call(_) => 4,
     }
 }
 
@@ -374,33 +375,28 @@ fn expr(e: &Expr, names: &Names) -> Result<TokenStream, String> {
             };
             quote! { #t }
         }
-        Expr::Neg(a) => {
-            let a = paren(a, names, 4)?;
-            quote! { -#a }
-        }
-        Expr::Bin(op, a, b) => {
-            let p = prec(e);
-            let (l, r) = (paren(a, names, p)?, paren(b, names, p + 1)?);
-            match op {
-                BinOp::Add => quote! { #l + #r },
-                BinOp::Sub => quote! { #l - #r },
-                BinOp::Mul => quote! { #l * #r },
-                BinOp::Div => quote! { #l / #r },
+        Expr::Unary(op, a) => match op.notation() {
+            Notation::Prefix(sym) => {
+                let sym = token(sym)?;
+                let a = paren(a, names, 4)?;
+                quote! { #sym #a }
             }
-        }
-        Expr::Call(f, args) => {
-            let recv = paren(args.first().ok_or("a call needs an argument")?, names, 4)?;
-            match f {
-                Func::Sqrt => quote! { #recv.sqrt() },
-                Func::Sin => quote! { #recv.sin() },
-                Func::Cos => quote! { #recv.cos() },
-                Func::Asin => quote! { #recv.asin() },
-                Func::Acos => quote! { #recv.acos() },
-                Func::Atan2 => {
-                    let x = expr(args.get(1).ok_or("atan2 needs two arguments")?, names)?;
-                    quote! { #recv.atan2(#x) }
-                }
+            Notation::Call(f) => {
+                let (recv, f) = (paren(a, names, 4)?, format_ident!("{}", f));
+                quote! { #recv.#f() }
             }
-        }
+            Notation::Infix(..) => return Err(format!("{op} is written between two operands")),
+        },
+        Expr::Binary(op, a, b) => match op.notation() {
+            Notation::Infix(sym, p) => {
+                let (l, r, sym) = (paren(a, names, p)?, paren(b, names, p + 1)?, token(sym)?);
+                quote! { #l #sym #r }
+            }
+            Notation::Call(f) => {
+                let (recv, x, f) = (paren(a, names, 4)?, expr(b, names)?, format_ident!("{}", f));
+                quote! { #recv.#f(#x) }
+            }
+            Notation::Prefix(_) => return Err(format!("{op} takes one operand")),
+        },
     })
 }

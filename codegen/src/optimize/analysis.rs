@@ -8,6 +8,7 @@
 //! class with a constant that differs from the exact value.
 
 use super::language::{leaf_kind, LeafKind, Math};
+use crate::op::Op;
 use egg::{Analysis, DidMerge, EGraph, Id, Language};
 
 /// Facts about an e-class.
@@ -54,17 +55,14 @@ impl Analysis<Math> for ConstFold {
         let c = |i: &Id| egraph[*i].data.constant;
         let constant = match enode {
             Math::Num(k) => Some(k.value()),
-            Math::Add([a, b]) => exact_add(c(a).unwrap_or(f64::NAN), c(b).unwrap_or(f64::NAN)),
-            Math::Sub([a, b]) => exact_add(c(a).unwrap_or(f64::NAN), -c(b).unwrap_or(f64::NAN)),
-            Math::Mul([a, b]) => match (c(a), c(b)) {
-                (Some(x), Some(y)) => exact_mul(x, y),
+            Math::Op2(op, [a, b]) => match (op, c(a), c(b)) {
+                (Op::Add, Some(x), Some(y)) => exact_add(x, y),
+                (Op::Sub, Some(x), Some(y)) => exact_add(x, -y),
+                (Op::Mul, Some(x), Some(y)) => exact_mul(x, y),
+                (Op::Div, Some(x), Some(y)) => exact_div(x, y),
                 _ => None,
             },
-            Math::Div([a, b]) => match (c(a), c(b)) {
-                (Some(x), Some(y)) => exact_div(x, y),
-                _ => None,
-            },
-            Math::Neg([a]) => c(a).map(|v| -v),
+            Math::Op1(Op::Neg, [a]) => c(a).map(|v| -v),
             _ => None,
         };
         let param_only = match enode {

@@ -38,21 +38,12 @@ pub fn to_egraph(g: &Graph, roots: &[GId], equal: &[(GId, GId)]) -> Converted {
             Node::Input(i) => Math::Leaf(Symbol::from(format!("in:{}", g.inputs()[i as usize]))),
             Node::Param(i) => Math::Leaf(Symbol::from(format!("p:{}", g.params()[i as usize]))),
             _ if param_only[k] => Math::Leaf(Symbol::from(format!("k:{k}"))),
-            Node::Add(a, b) => Math::Add([c(a), c(b)]),
-            Node::Sub(a, b) => Math::Sub([c(a), c(b)]),
-            Node::Mul(a, b) => Math::Mul([c(a), c(b)]),
-            Node::Div(a, b) => Math::Div([c(a), c(b)]),
-            Node::Neg(a) => Math::Neg([c(a)]),
+            Node::Unary(op, a) => Math::Op1(op, [c(a)]),
+            Node::Binary(op, a, b) => Math::Op2(op, [c(a), c(b)]),
             Node::Powi(a, n) => {
                 let e = egraph.add(Math::Num(Constant::new(n as f64)));
                 Math::Pow([c(a), e])
             }
-            Node::Sqrt(a) => Math::Sqrt([c(a)]),
-            Node::Sin(a) => Math::Sin([c(a)]),
-            Node::Cos(a) => Math::Cos([c(a)]),
-            Node::Asin(a) => Math::Asin([c(a)]),
-            Node::Acos(a) => Math::Acos([c(a)]),
-            Node::Atan2(a, b) => Math::Atan2([c(a), c(b)]),
         };
         class_of[k] = Some(egraph.add(enode));
     }
@@ -95,22 +86,13 @@ pub fn from_selection(
                 Some(LeafKind::Coef(k)) => copy_into(source, &mut g, &mut copied, GId(k)),
                 None => return Err(format!("extraction: unknown leaf {s}")),
             },
-            Math::Add([a, b]) => g.intern(Node::Add(ch(a)?, ch(b)?)),
-            Math::Sub([a, b]) => g.intern(Node::Sub(ch(a)?, ch(b)?)),
-            Math::Mul([a, b]) => g.intern(Node::Mul(ch(a)?, ch(b)?)),
-            Math::Div([a, b]) => g.intern(Node::Div(ch(a)?, ch(b)?)),
-            Math::Neg([a]) => g.intern(Node::Neg(ch(a)?)),
+            Math::Op1(op, [a]) => g.intern(Node::Unary(*op, ch(a)?)),
+            Math::Op2(op, [a, b]) => g.intern(Node::Binary(*op, ch(a)?, ch(b)?)),
             Math::Pow([a, e]) => {
                 let n = egraph[*e].data.constant.ok_or("extraction: pow without a constant exponent")?;
                 let a = ch(a)?;
                 g.powi(a, n as i32)
             }
-            Math::Sqrt([a]) => g.intern(Node::Sqrt(ch(a)?)),
-            Math::Sin([a]) => g.intern(Node::Sin(ch(a)?)),
-            Math::Cos([a]) => g.intern(Node::Cos(ch(a)?)),
-            Math::Asin([a]) => g.intern(Node::Asin(ch(a)?)),
-            Math::Acos([a]) => g.intern(Node::Acos(ch(a)?)),
-            Math::Atan2([a, b]) => g.intern(Node::Atan2(ch(a)?, ch(b)?)),
             Math::Root(children) => {
                 outputs = children.iter().map(&ch).collect::<Result<Vec<_>, _>>()?;
                 continue;
@@ -132,7 +114,7 @@ fn copy_into(source: &Graph, g: &mut Graph, copied: &mut Vec<Option<GId>>, id: G
         Node::Input(k) => g.input(&source.inputs()[k as usize]),
         Node::Param(k) => g.param(&source.params()[k as usize]),
         _ => {
-            let m = super::normal::map_children(node, |c| copy_into(source, g, copied, c));
+            let m = node.map_children(|c| copy_into(source, g, copied, c));
             g.intern(m)
         }
     };

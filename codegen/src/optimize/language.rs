@@ -1,7 +1,5 @@
-// The variants are the operators their strings name (see `crate::graph::Node`).
-#![allow(missing_docs)]
-
-//! The e-graph language: the node kinds of [`crate::graph`], defined once.
+//! The e-graph language: the operators of [`crate::op`], plus integer powers,
+//! one root and the leaves.
 //!
 //! Leaves are constants ([`Constant`]) and symbols: `in:NAME` for an input,
 //! `p:NAME` for a parameter and `k:N` for a prepared coefficient (a
@@ -9,7 +7,8 @@
 //! the e-graph because it costs nothing per evaluation). `root` gathers all
 //! outputs so that they share one e-graph and one extraction.
 
-use egg::{define_language, Id, Symbol};
+use crate::op::Op;
+use egg::{FromOp, FromOpError, Id, Language, Symbol};
 use std::fmt;
 use std::str::FromStr;
 
@@ -45,25 +44,126 @@ impl FromStr for Constant {
     }
 }
 
-define_language! {
-    /// Arithmetic over reals, as in [`crate::graph::Node`].
-    pub enum Math {
-        "+" = Add([Id; 2]),
-        "-" = Sub([Id; 2]),
-        "*" = Mul([Id; 2]),
-        "/" = Div([Id; 2]),
-        "neg" = Neg([Id; 1]),
-        // `(pow a n)`: the exponent is a constant child.
-        "pow" = Pow([Id; 2]),
-        "sqrt" = Sqrt([Id; 1]),
-        "sin" = Sin([Id; 1]),
-        "cos" = Cos([Id; 1]),
-        "asin" = Asin([Id; 1]),
-        "acos" = Acos([Id; 1]),
-        "atan2" = Atan2([Id; 2]),
-        "root" = Root(Box<[Id]>),
-        Num(Constant),
-        Leaf(Symbol),
+/// Arithmetic over reals: the operators of [`Op`], integer powers, one
+/// `root` over all outputs, constants and leaf symbols.
+///
+/// Written by hand rather than with `define_language!`, so that the operator
+/// set comes from the one table in [`crate::op`]: `(sin ?x)` parses because
+/// `sin` is a row there.
+#[derive(Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Clone)]
+pub enum Math {
+    /// A unary operator.
+    Op1(Op, [Id; 1]),
+    /// A binary operator.
+    Op2(Op, [Id; 2]),
+    /// `(pow a n)`: the exponent is a constant child.
+    Pow([Id; 2]),
+    /// All outputs.
+    Root(Box<[Id]>),
+    /// A constant.
+    Num(Constant),
+    /// An input, parameter or coefficient (see [`leaf_kind`]).
+    Leaf(Symbol),
+}
+
+/// What distinguishes e-nodes apart from their children.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Discriminant {
+    /// An operator.
+    Op(Op),
+    /// `pow`.
+    Pow,
+    /// `root` with this many children.
+    Root(usize),
+    /// A constant.
+    Num(Constant),
+    /// A leaf symbol.
+    Leaf(Symbol),
+}
+
+impl Language for Math {
+    type Discriminant = Discriminant;
+
+    fn discriminant(&self) -> Discriminant {
+        match self {
+            Math::Op1(op, _) | Math::Op2(op, _) => Discriminant::Op(*op),
+            Math::Pow(_) => Discriminant::Pow,
+            Math::Root(c) => Discriminant::Root(c.len()),
+            Math::Num(k) => Discriminant::Num(*k),
+            Math::Leaf(s) => Discriminant::Leaf(*s),
+        }
+    }
+
+    fn matches(&self, other: &Self) -> bool {
+        self.discriminant() == other.discriminant()
+    }
+
+    fn children(&self) -> &[Id] {
+        match self {
+            Math::Op1(_, c) => c,
+            Math::Op2(_, c) | Math::Pow(c) => c,
+            Math::Root(c) => c,
+            Math::Num(_) | Math::Leaf(_) => &[],
+        }
+    }
+
+    fn children_mut(&mut self) -> &mut [Id] {
+        match self {
+            Math::Op1(_, c) => c,
+            Math::Op2(_, c) | Math::Pow(c) => c,
+            Math::Root(c) => c,
+            Math::Num(_) | Math::Leaf(_) => &mut [],
+        }
+    }
+}
+
+impl fmt::Display for Math {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Math::Op1(op, _) | Math::Op2(op, _) => f.write_str(op.name()),
+            Math::Pow(_) => f.write_str("pow"),
+            Math::Root(_) => f.write_str("root"),
+            Math::Num(k) => write!(f, "{k}"),
+            Math::Leaf(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+impl FromOp for Math {
+    type Error = FromOpError;
+
+    fn from_op(op: &str, children: Vec<Id>) -> Result<Self, Self::Error> {
+        let node = match (op, children.as_slice()) {
+            ("pow", &[a, n]) => Some(Math::Pow([a, n])),
+            ("root", _) => Some(Math::Root(children.clone().into_boxed_slice())),
+            (name, &[a]) => Op::from_name(name).filter(|o| o.arity() == 1).map(|o| Math::Op1(o, [a])),
+            (name, &[a, b]) => Op::from_name(name).filter(|o| o.arity() == 2).map(|o| Math::Op2(o, [a, b])),
+            (leaf, &[]) => Some(match leaf.parse::<Constant>() {
+                Ok(k) => Math::Num(k),
+                Err(_) => Math::Leaf(Symbol::from(leaf)),
+            }),
+            _ => None,
+        };
+        node.ok_or_else(|| FromOpError::new(op, children))
+    }
+}
+
+impl Math {
+    /// The e-node of operator `op` on `children` (as many as its arity).
+    pub fn op(op: Op, children: &[Id]) -> Option<Math> {
+        match (op.arity(), children) {
+            (1, &[a]) => Some(Math::Op1(op, [a])),
+            (2, &[a, b]) => Some(Math::Op2(op, [a, b])),
+            _ => None,
+        }
+    }
+
+    /// The operator, if this is one.
+    pub fn as_op(&self) -> Option<Op> {
+        match self {
+            Math::Op1(op, _) | Math::Op2(op, _) => Some(*op),
+            _ => None,
+        }
     }
 }
 

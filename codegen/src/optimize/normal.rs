@@ -20,6 +20,7 @@
 //! to sign, so that `k (a + b)` costs one multiplication instead of two.
 
 use crate::graph::{Graph, Id, Node};
+use crate::op::Op;
 use std::collections::{BTreeMap, HashMap};
 
 /// Fingerprint points.
@@ -164,7 +165,7 @@ impl<'a> Normalizer<'a> {
                 Some(&n) => n,
                 None if self.param_only[k] => self.copy(id),
                 None => {
-                    let m = map_children(self.src.node(id), |c| map[c.index()].unwrap_or(c));
+                    let m = self.src.node(id).map_children(|c| map[c.index()].unwrap_or(c));
                     self.dst.rebuild(m)
                 }
             });
@@ -184,7 +185,7 @@ impl<'a> Normalizer<'a> {
             Node::Input(k) => self.dst.input(&self.src.inputs()[k as usize].clone()),
             Node::Param(k) => self.dst.param(&self.src.params()[k as usize].clone()),
             _ => {
-                let m = map_children(node, |c| self.copy(c));
+                let m = node.map_children(|c| self.copy(c));
                 self.dst.rebuild(m)
             }
         };
@@ -256,19 +257,19 @@ impl<'a> Normalizer<'a> {
                 let a = self.atom(d);
                 self.atom_poly(a)
             }
-            Node::Add(a, b) => {
+            Node::Binary(Op::Add, a, b) => {
                 let (pa, pb) = (self.poly(a), self.poly(b));
                 self.add(&pa, &pb, false)
             }
-            Node::Sub(a, b) => {
+            Node::Binary(Op::Sub, a, b) => {
                 let (pa, pb) = (self.poly(a), self.poly(b));
                 self.add(&pa, &pb, true)
             }
-            Node::Neg(a) => {
+            Node::Unary(Op::Neg, a) => {
                 let pa = self.poly(a);
                 self.negate(&pa)
             }
-            Node::Mul(a, b) => {
+            Node::Binary(Op::Mul, a, b) => {
                 let (pa, pb) = (self.poly(a), self.poly(b));
                 self.mul(&pa, &pb)
             }
@@ -280,7 +281,7 @@ impl<'a> Normalizer<'a> {
                 }
                 acc
             }
-            Node::Div(a, b) => {
+            Node::Binary(Op::Div, a, b) => {
                 let pa = self.poly(a);
                 if self.param_only[b.index()] {
                     let cb = self.coef_of_src(b);
@@ -301,18 +302,18 @@ impl<'a> Normalizer<'a> {
                     self.mul(&pa, &pr)
                 }
             }
-            Node::Sin(a) | Node::Cos(a) => {
+            Node::Unary(op @ (Op::Sin | Op::Cos), a) => {
                 let pa = self.poly(a);
                 let arg = self.build(&pa);
                 let (s, c) = (self.dst.sin(arg), self.dst.cos(arg));
                 let (sa, ca) = (self.atom(s), self.atom(c));
                 self.atoms[sa as usize].cos_partner = Some(ca);
-                let which = if matches!(node, Node::Sin(_)) { sa } else { ca };
+                let which = if op == Op::Sin { sa } else { ca };
                 self.atom_poly(which)
             }
             _ => {
                 // Powi with n < 0, sqrt, asin, acos, atan2: opaque.
-                let m = map_children(node, |c| {
+                let m = node.map_children(|c| {
                     let p = self.poly(c);
                     self.build(&p)
                 });
@@ -595,23 +596,4 @@ fn same_up_to_sign(a: &Coef, b: &Coef) -> Option<f64> {
     [1.0, -1.0]
         .into_iter()
         .find(|&s| (0..NP).all(|k| (b.fp[k] - s * a.fp[k]).abs() <= TOL * (a.fp[k].abs() + b.fp[k].abs())))
-}
-
-/// `node` with each child replaced by `f(child)`.
-pub fn map_children(node: Node, mut f: impl FnMut(Id) -> Id) -> Node {
-    match node {
-        Node::Const(_) | Node::Input(_) | Node::Param(_) => node,
-        Node::Add(a, b) => Node::Add(f(a), f(b)),
-        Node::Sub(a, b) => Node::Sub(f(a), f(b)),
-        Node::Mul(a, b) => Node::Mul(f(a), f(b)),
-        Node::Div(a, b) => Node::Div(f(a), f(b)),
-        Node::Atan2(a, b) => Node::Atan2(f(a), f(b)),
-        Node::Neg(a) => Node::Neg(f(a)),
-        Node::Powi(a, n) => Node::Powi(f(a), n),
-        Node::Sqrt(a) => Node::Sqrt(f(a)),
-        Node::Sin(a) => Node::Sin(f(a)),
-        Node::Cos(a) => Node::Cos(f(a)),
-        Node::Asin(a) => Node::Asin(f(a)),
-        Node::Acos(a) => Node::Acos(f(a)),
-    }
 }
