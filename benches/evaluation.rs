@@ -8,7 +8,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use delta_runtime::sample::{consistent_states, Limits};
-use delta_runtime::{MixedState, Params, Real};
+use delta_runtime::{MixedState, Params};
 use std::hint::black_box;
 
 const STATES: usize = 1000;
@@ -88,7 +88,8 @@ impl CModel {
         CModel { k, tau }
     }
 
-    fn eval(&self, s: &MixedState<f64>) -> [f64; 3] {
+    /// The status and the torques, as a C caller receives them.
+    fn eval(&self, s: &MixedState<f64>) -> (i32, [f64; 3]) {
         let mut out = [0.0; 3];
         // SAFETY: every pointer refers to a live array of three doubles.
         let status = unsafe {
@@ -103,8 +104,7 @@ impl CModel {
                 out.as_mut_ptr(),
             )
         };
-        debug_assert_eq!(status, 0);
-        out
+        (status, out)
     }
 }
 
@@ -113,22 +113,21 @@ fn to_f32(s: &MixedState<f64>) -> MixedState<f32> {
     MixedState { x: c(s.x), xd: c(s.xd), xdd: c(s.xdd), th: c(s.th), thd: c(s.thd), thdd: c(s.thdd) }
 }
 
-fn bench<R: Real, F: FnMut(&MixedState<R>) -> [R; 3]>(
-    c: &mut Criterion,
-    group: &str,
-    name: &str,
-    states: &[MixedState<R>],
-    mut f: F,
-) {
+/// Times `f` over `states`, consuming everything each call returns.
+///
+/// Every output of every call (all three torques and the status) goes through
+/// `black_box`. Summing only `tau[0]` would let the compiler, once the
+/// generated straight-line code is inlined, drop the work that feeds only
+/// `tau[1]` and `tau[2]` (and two of the three sine-cosine pairs), and the
+/// figure would flatter the code.
+fn bench<S, O, F: FnMut(&S) -> O>(c: &mut Criterion, group: &str, name: &str, states: &[S], mut f: F) {
     let mut g = c.benchmark_group(group);
     g.throughput(Throughput::Elements(states.len() as u64));
     g.bench_function(name, |b| {
         b.iter(|| {
-            let mut acc = R::zero();
             for s in states {
-                acc = acc + f(black_box(s))[0];
+                black_box(f(black_box(s)));
             }
-            black_box(acc)
         })
     });
     g.finish();
@@ -152,21 +151,21 @@ fn evaluation(c: &mut Criterion) {
     let cfp = CModel::new(&p, delta_fp_prepare, delta_fp_tau_mixed);
 
     use delta_runtime::InverseDynamics;
-    bench(c, "M_s", "runtime f64", &states, |s| rs.tau_mixed(s).unwrap_or_default());
-    bench(c, "M_s", "generated Rust f64", &states, |s| gs.tau_mixed(s).unwrap_or_default());
+    bench(c, "M_s", "runtime f64", &states, |s| rs.tau_mixed(s));
+    bench(c, "M_s", "generated Rust f64", &states, |s| gs.tau_mixed(s));
     bench(c, "M_s", "emitted C double", &states, |s| cs.eval(s));
-    bench(c, "M_f", "runtime f64", &states, |s| rf.tau_mixed(s).unwrap_or_default());
-    bench(c, "M_f", "generated Rust f64", &states, |s| gf.tau_mixed(s).unwrap_or_default());
+    bench(c, "M_f", "runtime f64", &states, |s| rf.tau_mixed(s));
+    bench(c, "M_f", "generated Rust f64", &states, |s| gf.tau_mixed(s));
     bench(c, "M_f", "emitted C double", &states, |s| cf.eval(s));
-    bench(c, "M_fp", "generated Rust f64", &states, |s| gfp.tau_mixed(s).unwrap_or_default());
+    bench(c, "M_fp", "generated Rust f64", &states, |s| gfp.tau_mixed(s));
     bench(c, "M_fp", "emitted C double", &states, |s| cfp.eval(s));
 
     // The floor every model pays: the three sine and cosine pairs.
-    bench(c, "floor", "3 sin + 3 cos", &states, |s| [0, 1, 2].map(|i| s.th[i].sin() + s.th[i].cos()));
+    bench(c, "floor", "3 sin + 3 cos", &states, |s| [0, 1, 2].map(|i| (s.th[i].sin(), s.th[i].cos())));
 
-    bench(c, "M_s", "generated Rust f32", &states32, |s| gs32.tau_mixed(s).unwrap_or_default());
-    bench(c, "M_f", "generated Rust f32", &states32, |s| gf32.tau_mixed(s).unwrap_or_default());
-    bench(c, "M_fp", "generated Rust f32", &states32, |s| gfp32.tau_mixed(s).unwrap_or_default());
+    bench(c, "M_s", "generated Rust f32", &states32, |s| gs32.tau_mixed(s));
+    bench(c, "M_f", "generated Rust f32", &states32, |s| gf32.tau_mixed(s));
+    bench(c, "M_fp", "generated Rust f32", &states32, |s| gfp32.tau_mixed(s));
 }
 
 criterion_group!(benches, evaluation);

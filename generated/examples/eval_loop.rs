@@ -25,13 +25,17 @@ fn main() -> Result<(), Error> {
     let states = consistent_states(&p, 2022, 1000, &Limits::default());
     let g = delta_generated::Full::<f64>::new(&p)?;
     let r = delta_runtime::Full::<f64>::new(&p)?;
-    let mut acc = 0.0;
+    // Every torque and the status are consumed: summing tau[0] alone would let
+    // the compiler drop the work that feeds only tau[1] and tau[2].
+    let mut acc = [0.0; 3];
     for _ in 0..20_000 {
         for s in &states {
-            let tau = if generated { g.tau_mixed(black_box(s))? } else { r.tau_mixed(black_box(s))? };
-            acc += tau[0];
+            let tau = black_box(if generated { g.tau_mixed(black_box(s)) } else { r.tau_mixed(black_box(s)) })?;
+            for (a, t) in acc.iter_mut().zip(tau) {
+                *a += t;
+            }
         }
     }
-    println!("sum of tau1: {acc}");
+    println!("sums of tau1, tau2, tau3: {acc:?}");
     Ok(())
 }
