@@ -1,19 +1,20 @@
 //! How long the optimiser takes per model (normal forms, saturation,
-//! extraction, validation), from the derived graph.
+//! extraction, validation), from the derived graphs of both entry points.
 //!
 //! `cargo bench --bench optimize_time`
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use delta_codegen::models::{build, Model};
+use delta_codegen::models::Model;
 use delta_codegen::optimize::Options;
+use delta_codegen::pipeline::derive;
 use std::hint::black_box;
 
 fn optimise(c: &mut Criterion) {
     let mut group = c.benchmark_group("optimize");
     group.sample_size(10);
     for model in Model::ALL {
-        let m = build(model, false);
-        group.bench_function(model.short_name(), |b| b.iter(|| black_box(m.optimize(&Options::default()).unwrap())));
+        let d = derive(model);
+        group.bench_function(model.short_name(), |b| b.iter(|| black_box(d.optimize(&Options::default()))));
     }
     group.finish();
 }

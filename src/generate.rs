@@ -30,14 +30,15 @@ pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
     .map_err(|e| e.to_string())?;
     let written = write_all(&args.out, &files).map_err(|e| e.to_string())?;
     for p in &programs {
-        let m = &p.model_counts;
+        let first = p.first()?;
+        let m = &first.model_counts;
         let columns: String = m.iter().filter(|(op, _)| op.in_table6()).map(|(op, n)| format!("{n} {op}, ")).collect();
         println!(
             "{}: {columns}{} other = {} operations per evaluation (input checks {} more; prepare {})",
             p.model,
             m.other(),
             m.total(),
-            p.check_counts.total(),
+            first.check_counts.total(),
             p.prepare_counts.total(),
         );
     }

@@ -5,7 +5,6 @@
 
 pub mod cli;
 pub mod generate;
-pub mod interpreted;
 pub mod ops_report;
 pub mod params_file;
 pub mod torque;

@@ -3,10 +3,11 @@
 //! runtime counted by the counting scalar.
 
 use crate::cli::OpsArgs;
-use delta_codegen::models::{build, Model};
+use delta_codegen::models::Model;
 use delta_codegen::op::Op;
-use delta_codegen::ops::{dag_counts_where, tree_counts_where, OpCounts};
+use delta_codegen::ops::OpCounts;
 use delta_codegen::optimize::{cost::CostModel, Options};
+use delta_codegen::pipeline;
 use delta_runtime::count::{measure, Counted};
 use delta_runtime::sample::{consistent_states, Limits};
 use delta_runtime::{Full, MixedState, Params, Simplified};
@@ -41,38 +42,19 @@ impl Stage {
     }
 }
 
-/// The counts of every stage of `model`: tree, DAG, after the e-graph, and the
-/// hand-derived runtime (M_s and M_f only).
+/// The counts of every stage of `model`'s mixed entry point: tree, DAG, after
+/// the e-graph, and the hand-derived runtime (M_s and M_f only).
 pub fn stages(model: Model) -> Result<Vec<(&'static str, Option<Stage>)>, String> {
-    let m = build(model, false);
-    let tau = m.dynamics.tau.to_vec();
-    let po = m.graph.param_only();
-    let tree = Stage {
-        per_eval: tree_counts_where(&m.graph, &tau, |k| !po[k]),
-        prepare: tree_counts_where(&m.graph, &tau, |k| po[k]).total(),
-    };
-    let dag = Stage {
-        per_eval: dag_counts_where(&m.graph, &tau, |k| !po[k]),
-        prepare: dag_counts_where(&m.graph, &tau, |k| po[k]).total(),
-    };
-    let opt = m.optimize(&Options::default()).map_err(|e| format!("{model}: {e}"))?;
-    let tau_opt: Vec<_> = opt.outputs.iter().filter(|(n, _)| n.starts_with("tau")).map(|o| o.1).collect();
-    let po2 = opt.graph.param_only();
-    let egraph = Stage {
-        per_eval: dag_counts_where(&opt.graph, &tau_opt, |k| !po2[k]),
-        prepare: dag_counts_where(&opt.graph, &tau_opt, |k| po2[k]).total(),
-    };
-    let all_outputs: Vec<_> = opt.outputs.iter().map(|o| o.1).collect();
-    let with_checks = Stage {
-        per_eval: dag_counts_where(&opt.graph, &all_outputs, |k| !po2[k]),
-        prepare: dag_counts_where(&opt.graph, &all_outputs, |k| po2[k]).total(),
-    };
+    let derived = pipeline::derive(model);
+    let optimized = derived.optimize(&Options::default()).map_err(|e| e.to_string())?;
+    let c = pipeline::stage_counts(&derived, &optimized, "tau_mixed").map_err(|e| e.to_string())?;
+    let stage = |c: pipeline::Counts| Some(Stage { per_eval: c.per_eval, prepare: c.prepare.total() });
     Ok(vec![
-        ("tree", Some(tree)),
-        ("dag", Some(dag)),
-        ("egraph", Some(egraph)),
+        ("tree", stage(c.tree)),
+        ("dag", stage(c.dag)),
+        ("egraph", stage(c.optimized)),
         ("runtime", runtime_stage(model)),
-        ("egraph_with_checks", Some(with_checks)),
+        ("egraph_with_checks", stage(c.with_checks)),
         ("emitted_counted", emitted_stage(model)),
     ])
 }

@@ -2,19 +2,26 @@
 //! a hash-consed DAG and as trees. Printed for the record (`--nocapture`),
 //! and checked for what hash-consing must achieve.
 
-use delta_codegen::models::{build, Model};
+use delta_codegen::models::Model;
 use delta_codegen::op::Op;
-use delta_codegen::ops::{dag_counts, tree_counts};
+use delta_codegen::pipeline;
 
 #[test]
 fn graph_sizes_of_each_model() {
     for model in Model::ALL {
-        let m = build(model, false);
-        let roots: Vec<_> = m.dynamics.tau.to_vec();
-        let dag = dag_counts(&m.graph, &roots);
-        let tree = tree_counts(&m.graph, &roots);
-        println!("{model}: {} nodes; DAG {}; tree {}", m.graph.len(), dag, tree);
-        assert!(dag.total() < tree.total(), "{model}: sharing must make the DAG smaller than the tree");
+        let d = pipeline::derive(model);
+        let (tree, dag) = d.counts("tau_mixed").unwrap();
+        let nodes = d.graph_len("tau_mixed").unwrap();
+        let (dag_all, tree_all) =
+            (dag.per_eval.total() + dag.prepare.total(), tree.per_eval.total() + tree.prepare.total());
+        println!(
+            "{model}: {nodes} nodes; DAG {} (+{} prepare); tree {}",
+            dag.per_eval,
+            dag.prepare.total(),
+            tree.per_eval
+        );
+        assert!(dag_all < tree_all, "{model}: sharing must make the DAG smaller than the tree");
+        let dag = dag.per_eval;
         // Each model needs exactly the three sines and cosines of the joint angles.
         assert_eq!((dag[Op::Sin], dag[Op::Cos]), (3, 3), "{model}");
         // Only the rates of M_fp's passive angles enter the Lagrangian, so the

@@ -4,10 +4,10 @@
 
 mod common;
 
+use common::interpreted::{Interpreted, Stage};
 use common::oracle::{self, Model as OracleModel};
 use common::{assert_close, param_sets};
 use delta_codegen::models::Model;
-use delta_dynamics::interpreted::{Interpreted, Stage};
 use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
 use delta_runtime::{Error, Full, InverseDynamics, Simplified};
 

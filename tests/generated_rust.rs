@@ -4,11 +4,11 @@
 
 mod common;
 
+use common::interpreted::Interpreted;
 use common::{assert_close, param_sets};
 use delta_codegen::models::Model;
 use delta_codegen::op::Op;
 use delta_codegen::Builder;
-use delta_dynamics::interpreted::Interpreted;
 use delta_generated::{Full, PaperForm, Simplified};
 use delta_runtime::count::{measure, Counted};
 use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
@@ -97,14 +97,14 @@ fn counting_scalar_counts_what_the_generator_reports() {
         let g = generated::<Counted>(prog.model, &p);
         let (tau, counted) = measure(|| g.tau_mixed(&st));
         assert!(tau.is_ok());
-        let want = prog.plain.eval_counts;
+        let want = prog.entries[0].program.eval_counts;
         for (column, n) in counted.fields() {
             let op = Op::from_column(column).unwrap_or_else(|| panic!("the generator has no column {column}"));
             assert_eq!(n, want[op], "{}: {column}", prog.model);
         }
         assert_eq!(counted.total(), want.total(), "{}", prog.model);
         let (_, with_force) = measure(|| g.tau_mixed_ext(&st, Some([Counted::from(1.0); 3])));
-        assert_eq!(with_force.total(), prog.with_force.eval_counts.total(), "{}", prog.model);
+        assert_eq!(with_force.total(), prog.entries[1].program.eval_counts.total(), "{}", prog.model);
     }
 }
 

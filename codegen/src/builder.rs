@@ -3,12 +3,12 @@
 //! and errors as values naming what is wrong.
 
 use crate::emit::c::CBackend;
-use crate::emit::elaborate::{elaborate, prepare};
 use crate::emit::rust::RustBackend;
 use crate::emit::{Backend, File, Float, ModelProgram};
-use crate::models::{build, Model, PARAMS};
-use crate::ops::dag_counts_where;
-use crate::optimize::{OptimizeError, Options};
+use crate::models::Model;
+use crate::optimize::Options;
+use crate::pipeline::{self, PipelineError};
+use crate::signature::{check_params, PARAMS};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -36,8 +36,8 @@ pub struct Written {
 pub enum BuildError {
     /// A parameter is missing, unknown or invalid.
     Params(String),
-    /// The optimiser rejected its own result, or could not extract one.
-    Optimize(Model, OptimizeError),
+    /// A stage of the pipeline failed (optimisation or elaboration).
+    Pipeline(PipelineError),
     /// The emitter could not write the program.
     Emit(Model, String),
     /// A file could not be written.
@@ -50,7 +50,7 @@ impl fmt::Display for BuildError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             BuildError::Params(e) => write!(f, "invalid parameters: {e}"),
-            BuildError::Optimize(m, e) => write!(f, "{m}: {e}"),
+            BuildError::Pipeline(e) => write!(f, "{e}"),
             BuildError::Emit(m, e) => write!(f, "{m}: {e}"),
             BuildError::Io(p, e) => write!(f, "{}: {e}", p.display()),
             BuildError::NoModels => write!(f, "no model selected"),
@@ -59,6 +59,12 @@ impl fmt::Display for BuildError {
 }
 
 impl std::error::Error for BuildError {}
+
+impl From<PipelineError> for BuildError {
+    fn from(e: PipelineError) -> Self {
+        BuildError::Pipeline(e)
+    }
+}
 
 impl Builder {
     /// A builder for one model, parameters at run time, `double` C.
@@ -115,8 +121,12 @@ impl Builder {
         }
         let values = self.params.as_ref().ok_or(BuildError::Params("folding needs parameter values".into()))?;
         check_params(values).map_err(BuildError::Params)?;
+        // check_params has made sure that every parameter is there.
         Ok(Some(
-            PARAMS.iter().map(|n| (n.to_string(), values.iter().find(|(k, _)| k == n).map_or(0.0, |v| v.1))).collect(),
+            PARAMS
+                .iter()
+                .filter_map(|p| values.iter().find(|(k, _)| k == p.name).map(|v| (p.name.to_string(), v.1)))
+                .collect(),
         ))
     }
 
@@ -129,21 +139,8 @@ impl Builder {
         self.models
             .iter()
             .map(|&model| {
-                let program = |with_force: bool| {
-                    let m = build(model, with_force);
-                    let o = m.optimize(&self.options).map_err(|e| BuildError::Optimize(model, e))?;
-                    let p =
-                        elaborate(&o.graph, &o.outputs, folded.as_deref()).map_err(|e| BuildError::Emit(model, e))?;
-                    let po = o.graph.param_only();
-                    let tau: Vec<_> = o.outputs.iter().filter(|(n, _)| n.starts_with("tau")).map(|o| o.1).collect();
-                    Ok((p, dag_counts_where(&o.graph, &tau, |k| !po[k]), o.graph))
-                };
-                let (plain, model_counts, g_plain) = program(false)?;
-                let (with_force, _, g_force) = program(true)?;
-                let (prepare, prepare_counts) =
-                    prepare(&[(&g_plain, &plain.coefficients), (&g_force, &with_force.coefficients)]);
-                let check_counts = plain.eval_counts.minus(&model_counts);
-                Ok(ModelProgram { model, plain, with_force, prepare, prepare_counts, model_counts, check_counts })
+                let optimized = pipeline::derive(model).optimize(&self.options)?;
+                Ok(optimized.elaborate(folded.as_deref())?)
             })
             .collect()
     }
@@ -188,36 +185,4 @@ pub fn write_all(dir: &Path, files: &[File]) -> Result<Vec<Written>, BuildError>
             Ok(Written { path, changed: !same })
         })
         .collect()
-}
-
-/// The conditions of MODEL.md section 2 on named parameter values.
-pub fn check_params(values: &[(String, f64)]) -> Result<(), String> {
-    for (k, _) in values {
-        if !PARAMS.contains(&k.as_str()) {
-            return Err(format!("unknown parameter {k}"));
-        }
-    }
-    let get = |n: &str| values.iter().find(|(k, _)| k == n).map(|v| v.1).ok_or(format!("parameter {n} is missing"));
-    for n in PARAMS {
-        if !get(n)?.is_finite() {
-            return Err(format!("parameter {n} must be a finite number"));
-        }
-    }
-    for n in ["r_f", "l1", "l2", "m0", "m1", "m2", "kr"] {
-        if get(n)? <= 0.0 {
-            return Err(format!("parameter {n} must be greater than zero"));
-        }
-    }
-    for n in ["r_e", "a1", "a2", "I1", "I2", "I3", "m_p", "g"] {
-        if get(n)? < 0.0 {
-            return Err(format!("parameter {n} must not be negative"));
-        }
-    }
-    if get("r_e")? >= get("r_f")? {
-        return Err("parameter r_e must be smaller than r_f".into());
-    }
-    if get("a1")? > get("l1")? || get("a2")? > get("l2")? {
-        return Err("a centre of mass lies beyond its link (a1 > l1 or a2 > l2)".into());
-    }
-    Ok(())
 }

@@ -3,7 +3,7 @@
 //! time derivative along given tangents by forward mode. Both add their nodes
 //! to the same graph, through the folding constructors.
 //!
-//! ```
+//! ```text
 //! use delta_codegen::{diff, graph::Graph};
 //! let mut g = Graph::new();
 //! let (x, y) = (g.input("x"), g.input("y"));

@@ -1,18 +1,15 @@
 //! A small DSL over the [`Graph`]: [`Expr`] and [`Vec3`] handles with operator
 //! overloading, so that a model file reads like MODEL.md.
 //!
-//! ```
-//! use delta_codegen::dsl::{Ctx, Vec3};
+//! ```text
 //! let ctx = Ctx::new();
 //! let x = Vec3::new(ctx.input("x"), ctx.input("y"), ctx.input("z"));
 //! let m = ctx.param("m");
-//! let kinetic = 0.5 * m * x.norm2();
-//! let g = ctx.graph();
-//! assert_eq!(g.eval(&[kinetic.id()], &[1.0, 2.0, 2.0], &[2.0]), vec![9.0]);
+//! let kinetic = 0.5 * m * x.norm2(); // the test below evaluates it
 //! ```
 
 use crate::graph::{Graph, Id};
-use std::cell::{Ref, RefCell};
+use std::cell::RefCell;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// The graph under construction, shared by every handle built from it.
@@ -48,11 +45,6 @@ impl Ctx {
     /// The handle of an existing node.
     pub fn expr(&self, id: Id) -> Expr<'_> {
         Expr { ctx: self, id }
-    }
-
-    /// Read access to the graph.
-    pub fn graph(&self) -> Ref<'_, Graph> {
-        self.graph.borrow()
     }
 
     /// Runs `f` with write access to the graph (for differentiation passes).
@@ -247,5 +239,21 @@ impl<'c> Div<Expr<'c>> for Vec3<'c> {
     type Output = Vec3<'c>;
     fn div(self, k: Expr<'c>) -> Self {
         Vec3 { x: self.x / k, y: self.y / k, z: self.z / k }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn energies_read_like_physics() {
+        let ctx = Ctx::new();
+        let x = Vec3::new(ctx.input("x"), ctx.input("y"), ctx.input("z"));
+        let m = ctx.param("m");
+        let kinetic = 0.5 * m * x.norm2();
+        let id = kinetic.id();
+        let g = ctx.into_graph();
+        assert_eq!(g.eval(&[id], &[1.0, 2.0, 2.0], &[2.0]), vec![9.0]);
     }
 }

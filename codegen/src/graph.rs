@@ -6,7 +6,7 @@
 //! share one node. Children always have smaller ids than their parents: the
 //! arena order is a topological order.
 //!
-//! ```
+//! ```text
 //! use delta_codegen::graph::Graph;
 //! let mut g = Graph::new();
 //! let (a, b) = (g.input("a"), g.input("b"));
@@ -80,11 +80,6 @@ impl Node {
             _ => None,
         }
     }
-
-    /// Whether the node is a leaf (constant, input or parameter).
-    pub fn is_leaf(&self) -> bool {
-        matches!(self, Node::Const(_) | Node::Input(_) | Node::Param(_))
-    }
 }
 
 fn const_node(v: f64) -> Node {
@@ -109,11 +104,6 @@ impl Graph {
     /// The number of nodes.
     pub fn len(&self) -> usize {
         self.nodes.len()
-    }
-
-    /// Whether the graph has no nodes.
-    pub fn is_empty(&self) -> bool {
-        self.nodes.is_empty()
     }
 
     /// The node at `id`.

@@ -1,10 +1,16 @@
 //! # delta-codegen
 //!
-//! The generator: a Lagrangian written as physics in a small DSL
-//! ([`dsl`]) over a hash-consed expression DAG ([`graph`]), differentiated
-//! symbolically ([`diff`]), turned into constrained inverse dynamics
-//! ([`mechanics`]) for the models of MODEL.md ([`models`]), with operation
-//! counts ([`ops`]).
+//! The generator: a Lagrangian written as physics in a small DSL over a
+//! hash-consed expression DAG, differentiated symbolically, turned into
+//! constrained inverse dynamics for the models of MODEL.md ([`models`]),
+//! optimised with an e-graph ([`optimize`]) and written as straight-line
+//! Rust or C ([`emit`]).
+//!
+//! The public face is small: [`Builder`] for build scripts and the
+//! command-line tool, [`pipeline`] for the stages and their operation counts,
+//! and the types they return ([`signature`] describes the generated
+//! interface, [`op`] the operators, [`ops`] their counts). The graph, the DSL,
+//! differentiation and mechanics are internal.
 //!
 //! From a build script, in the manner of prost-build:
 //!
@@ -20,14 +26,20 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod builder;
-pub mod diff;
-pub mod dsl;
+pub(crate) mod diff;
+pub(crate) mod dsl;
 pub mod emit;
-pub mod graph;
-pub mod mechanics;
+pub(crate) mod graph;
+pub(crate) mod mechanics;
 pub mod models;
 pub mod op;
 pub mod ops;
 pub mod optimize;
+pub mod pipeline;
+pub mod signature;
 
 pub use builder::{BuildError, Builder, Written};
+pub use pipeline::PipelineError;
+
+#[cfg(test)]
+mod tests;

@@ -37,8 +37,6 @@ pub struct Dynamics {
     pub residuals: [Id; 3],
     /// The Euler-Lagrange terms `E`.
     pub e: [Id; 6],
-    /// Lagrange multipliers.
-    pub lambda: [Id; 3],
     /// The constraint Jacobian `Phi = dF/dq`, row `i` for constraint `i`.
     pub phi: [[Id; 6]; 3],
 }
@@ -64,8 +62,8 @@ pub fn inverse_dynamics(
         let row = gradient(g, f, &c.q);
         std::array::from_fn(|k| row[k])
     });
-    let (tau, det_phi_x, lambda) = assemble(g, &e, &phi, h_ext);
-    Dynamics { tau, det_phi_x, residuals: constraints, e, lambda, phi }
+    let (tau, det_phi_x, _lambda) = assemble(g, &e, &phi, h_ext);
+    Dynamics { tau, det_phi_x, residuals: constraints, e, phi }
 }
 
 /// The constrained solve on top of `E` and `Phi`: `Phi_x^T lambda = E_x - h`,

@@ -48,7 +48,7 @@ impl OpCounts {
     }
 
     /// The counts of one node (zero for leaves).
-    pub fn of_node(node: &Node) -> OpCounts {
+    pub(crate) fn of_node(node: &Node) -> OpCounts {
         let mut c = OpCounts::default();
         match *node {
             Node::Const(_) | Node::Input(_) | Node::Param(_) => {}
@@ -85,7 +85,7 @@ impl fmt::Display for OpCounts {
 
 /// Counts of the nodes reachable from `roots`, each once, restricted to the
 /// nodes for which `keep` holds.
-pub fn dag_counts_where(g: &Graph, roots: &[Id], keep: impl Fn(usize) -> bool) -> OpCounts {
+pub(crate) fn dag_counts_where(g: &Graph, roots: &[Id], keep: impl Fn(usize) -> bool) -> OpCounts {
     let live = g.reachable(roots);
     let mut c = OpCounts::default();
     for (k, node) in g.nodes().iter().enumerate() {
@@ -97,18 +97,19 @@ pub fn dag_counts_where(g: &Graph, roots: &[Id], keep: impl Fn(usize) -> bool) -
 }
 
 /// Counts of the nodes reachable from `roots`, each once.
-pub fn dag_counts(g: &Graph, roots: &[Id]) -> OpCounts {
+pub(crate) fn dag_counts(g: &Graph, roots: &[Id]) -> OpCounts {
     dag_counts_where(g, roots, |_| true)
 }
 
 /// Counts of the expression trees of `roots`: every use of a shared node
 /// counts again (saturating at `u64::MAX`).
-pub fn tree_counts(g: &Graph, roots: &[Id]) -> OpCounts {
+#[cfg(test)]
+pub(crate) fn tree_counts(g: &Graph, roots: &[Id]) -> OpCounts {
     tree_counts_where(g, roots, |_| true)
 }
 
 /// Tree counts restricted to the nodes for which `keep` holds.
-pub fn tree_counts_where(g: &Graph, roots: &[Id], keep: impl Fn(usize) -> bool) -> OpCounts {
+pub(crate) fn tree_counts_where(g: &Graph, roots: &[Id], keep: impl Fn(usize) -> bool) -> OpCounts {
     // uses[k]: how many times node k occurs in the unfolded trees.
     let mut uses = vec![0u64; g.len()];
     for r in roots {

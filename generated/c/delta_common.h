@@ -7,8 +7,8 @@
 #include <math.h>
 
 #define DELTA_OK 0
-#define DELTA_EINVAL 1     /* invalid parameters or non-finite input */
-#define DELTA_ESINGULAR 2  /* singular configuration */
+#define DELTA_EINVAL 1 /* invalid parameters, non-finite or inconsistent input */
+#define DELTA_ESINGULAR 2 /* singular configuration */
 
 typedef double delta_real; /* double build */
 
@@ -38,21 +38,23 @@ static inline int delta_params_valid(const delta_params *p)
     ok = ok && isfinite(p->m_p);
     ok = ok && isfinite(p->g);
     ok = ok && p->r_f > 0.0;
+    ok = ok && p->r_e >= 0.0;
     ok = ok && p->l1 > 0.0;
     ok = ok && p->l2 > 0.0;
+    ok = ok && p->a1 >= 0.0;
+    ok = ok && p->a2 >= 0.0;
     ok = ok && p->m0 > 0.0;
     ok = ok && p->m1 > 0.0;
     ok = ok && p->m2 > 0.0;
-    ok = ok && p->kr > 0.0;
-    ok = ok && p->r_e >= 0.0;
-    ok = ok && p->a1 >= 0.0;
-    ok = ok && p->a2 >= 0.0;
     ok = ok && p->I1 >= 0.0;
     ok = ok && p->I2 >= 0.0;
     ok = ok && p->I3 >= 0.0;
+    ok = ok && p->kr > 0.0;
     ok = ok && p->m_p >= 0.0;
     ok = ok && p->g >= 0.0;
-    ok = ok && p->r_e < p->r_f && p->a1 <= p->l1 && p->a2 <= p->l2;
+    ok = ok && p->r_e < p->r_f;
+    ok = ok && p->a1 <= p->l1;
+    ok = ok && p->a2 <= p->l2;
     return ok;
 }
 

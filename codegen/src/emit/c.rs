@@ -4,9 +4,10 @@
 //! parenthesised expressions, one return point per function; `double` by
 //! default, `float` with `f` literals and `sinf`, `cosf`, ... on request.
 
-use super::elaborate::{Block, Expr, Program};
-use super::{Backend, File, Float, ModelProgram};
+use super::elaborate::{Block, Expr};
+use super::{Backend, EntryProgram, File, Float, ModelProgram};
 use crate::op::Notation;
+use crate::signature::{param_spec, OutputKind, Relation, Rule, Signature, Status, Test, Tolerance, PARAMS, RELATIONS};
 use serde::Serialize;
 use tinytemplate::TinyTemplate;
 
@@ -22,21 +23,38 @@ pub struct CBackend {
 }
 
 #[derive(Serialize)]
+struct StatusCtx {
+    name: &'static str,
+    value: i32,
+    comment: &'static str,
+}
+
+#[derive(Serialize)]
 struct CommonCtx {
     real: &'static str,
     real_note: &'static str,
     zero: &'static str,
-    finite: Vec<&'static str>,
-    positive: Vec<&'static str>,
-    non_negative: Vec<&'static str>,
+    statuses: Vec<StatusCtx>,
+    fields: String,
+    checks: Vec<String>,
+}
+
+#[derive(Serialize)]
+struct GuardCtx {
+    test: String,
+    status: &'static str,
 }
 
 #[derive(Serialize)]
 struct FunctionCtx {
-    name: &'static str,
-    extra_param: &'static str,
+    /// The declaration, without the trailing `;`.
+    decl: String,
+    doc: Vec<String>,
     finite: String,
     body: Vec<String>,
+    guards: Vec<GuardCtx>,
+    /// The output writes, joined at their indentation.
+    writes: String,
 }
 
 #[derive(Serialize)]
@@ -45,15 +63,14 @@ struct ModelCtx {
     #[serde(rename = "M")]
     upper: String,
     title: String,
+    entries: String,
     model_ops: String,
     check_ops: String,
     prepare_ops: u64,
     n: usize,
-    abs: &'static str,
-    prepare: Vec<String>,
+    /// The prepare step's lines, joined at the body's indentation.
+    prepare: String,
     functions: Vec<FunctionCtx>,
-    tol_residual: usize,
-    tol_det: usize,
 }
 
 impl CBackend {
@@ -84,19 +101,20 @@ impl CBackend {
         }
     }
 
-    fn expr(&self, e: &Expr, temp: char, coef_offset: usize) -> Result<String, String> {
+    /// `sig` names the inputs (per evaluation); `None` inside `prepare`.
+    fn expr(&self, e: &Expr, temp: char, sig: Option<&Signature>) -> Result<String, String> {
         Ok(match e {
             Expr::Input(n) => {
-                let (field, i) = super::rust::input_access(n).ok_or(format!("unknown input {n}"))?;
-                let field = if field == "h" { "h_ext" } else { field };
-                format!("{field}[{i}]")
+                let sig = sig.ok_or(format!("prepare reads the input {n}"))?;
+                let (group, i) = sig.slot(n)?;
+                format!("{group}[{i}]")
             }
-            Expr::Param(n) => format!("p_{}", super::rust::param_field(n)),
-            Expr::Coef(i) => format!("k->c[{}]", coef_offset + i),
+            Expr::Param(n) => format!("p_{}", param_spec(n)?.field),
+            Expr::Coef(i) => format!("k->c[{i}]"),
             Expr::Const(v) => self.lit(*v)?,
             Expr::Temp(i) => format!("{temp}{i}"),
             Expr::Unary(op, a) => {
-                let a = self.expr(a, temp, coef_offset)?;
+                let a = self.expr(a, temp, sig)?;
                 match op.notation() {
                     Notation::Prefix(sym) => format!("({sym}{a})"),
                     Notation::Call(f) => format!("{}({a})", self.func(f)),
@@ -104,7 +122,7 @@ impl CBackend {
                 }
             }
             Expr::Binary(op, a, b) => {
-                let (a, b) = (self.expr(a, temp, coef_offset)?, self.expr(b, temp, coef_offset)?);
+                let (a, b) = (self.expr(a, temp, sig)?, self.expr(b, temp, sig)?);
                 match op.notation() {
                     Notation::Infix(sym, _) => format!("({a} {sym} {b})"),
                     Notation::Call(f) => format!("{}({a}, {b})", self.func(f)),
@@ -114,109 +132,148 @@ impl CBackend {
         })
     }
 
-    fn prepare_lines(&self, b: &Block, offset: usize, lines: &mut Vec<String>) -> Result<(), String> {
+    fn prepare_lines(&self, b: &Block, lines: &mut Vec<String>) -> Result<(), String> {
         let used = b.params_used();
         // A block scope keeps the names local to the prepare step.
         lines.push("{".into());
         for name in &used {
-            let f = super::rust::param_field(name);
-            lines.push(format!("    const delta_real p_{f} = p->{name};"));
+            lines.push(format!("    const delta_real p_{} = p->{name};", param_spec(name)?.field));
         }
         for s in &b.stmts {
-            lines.push(format!("    const delta_real q{} = {};", s.temp, self.expr(&s.value, 'q', 0)?));
+            lines.push(format!("    const delta_real q{} = {};", s.temp, self.expr(&s.value, 'q', None)?));
         }
         for (i, (_, e)) in b.results.iter().enumerate() {
-            lines.push(format!("    k->c[{}] = {};", offset + i, self.expr(e, 'q', 0)?));
+            lines.push(format!("    k->c[{i}] = {};", self.expr(e, 'q', None)?));
         }
         lines.push("}".into());
         Ok(())
     }
 
-    fn body_lines(&self, p: &Program, offset: usize) -> Result<Vec<String>, String> {
-        let mut lines = Vec::new();
-        for s in &p.eval.stmts {
-            lines.push(format!("const delta_real t{} = {};", s.temp, self.expr(&s.value, 't', offset)?));
+    /// The function of one entry point.
+    fn function(&self, m: &ModelProgram, e: &EntryProgram) -> Result<FunctionCtx, String> {
+        let sig = &e.signature;
+        let short = m.model.short_name();
+        let head = format!("int delta_{short}_{}(", sig.name);
+        let indent = " ".repeat(head.len());
+        let mut args: Vec<String> = vec![format!("const delta_{short}_coeffs *k")];
+        let groups: Vec<String> = sig.groups().map(|g| format!("const delta_real {}[3]", g.name)).collect();
+        for chunk in groups.chunks(3) {
+            args.push(chunk.join(", "));
         }
-        for (name, var) in [
-            ("tau1", "tau1"),
-            ("tau2", "tau2"),
-            ("tau3", "tau3"),
-            ("det_phi_x", "det"),
-            ("F1", "f1"),
-            ("F2", "f2"),
-            ("F3", "f3"),
-        ] {
-            let e = p.eval.results.iter().find(|(n, _)| n == name).ok_or(format!("output {name} missing"))?;
-            lines.push(format!("const delta_real {var} = {};", self.expr(&e.1, 't', offset)?));
+        args.push("delta_real tau[3]".into());
+        let decl = format!("{head}{})", args.join(&format!(",\n{indent}")));
+        let finite =
+            sig.groups().flat_map(|g| (0..3).map(move |i| format!("isfinite({}[{i}])", g.name))).collect::<Vec<_>>();
+        let mut body = Vec::new();
+        for s in &e.program.eval.stmts {
+            body.push(format!("const delta_real t{} = {};", s.temp, self.expr(&s.value, 't', Some(sig))?));
         }
-        Ok(lines)
+        for o in &sig.outputs {
+            let r = e
+                .program
+                .eval
+                .results
+                .iter()
+                .find(|(n, _)| *n == o.name)
+                .ok_or(format!("output {} missing", o.name))?;
+            body.push(format!("const delta_real {} = {};", o.name.to_lowercase(), self.expr(&r.1, 't', Some(sig))?));
+        }
+        let abs = if self.float == Float::F32 { "fabsf" } else { "fabs" };
+        let guards = sig
+            .guards
+            .iter()
+            .map(|g| {
+                let v = g.output.to_lowercase();
+                let test = match g.test {
+                    Test::AtMost(t) => format!("{abs}({v}) <= k->c[{}]", m.tolerance_slot(t)),
+                    Test::Above(t) => format!("{abs}({v}) > k->c[{}]", m.tolerance_slot(t)),
+                };
+                GuardCtx { test, status: g.status.c_name() }
+            })
+            .collect();
+        let writes = sig
+            .outputs_of(OutputKind::Torque)
+            .enumerate()
+            .map(|(i, o)| format!("tau[{i}] = {};", o.name.to_lowercase()))
+            .collect::<Vec<_>>()
+            .join("\n            ");
+        // The failures, one phrase per C code (several statuses can share one).
+        let mut failures: Vec<(&str, Vec<&str>)> = vec![(Status::Invalid.c_name(), vec![Status::Invalid.describe()])];
+        for g in &sig.guards {
+            let (code, what) = (g.status.c_name(), g.status.describe());
+            match failures.iter_mut().find(|f| f.0 == code) {
+                Some(f) if !f.1.contains(&what) => f.1.push(what),
+                Some(_) => {}
+                None => failures.push((code, vec![what])),
+            }
+        }
+        let failures: Vec<String> = failures.iter().map(|(c, w)| format!("{c} for {}", w.join(" or "))).collect();
+        let inputs: Vec<String> = sig.groups().map(|g| format!("{}[3]: {}", g.name, g.doc)).collect();
+        let mut doc = wrap(&sig.doc.replace('`', ""), 76);
+        doc.extend(wrap(&format!("{}.", inputs.join("; ")), 76));
+        doc.push("tau[3]: motor torques (N m, positive = downward), written on DELTA_OK only.".into());
+        doc.extend(wrap(&format!("Returns DELTA_OK, {}.", failures.join(", ")), 76));
+        Ok(FunctionCtx { decl, doc, finite: finite.join(" && "), body, guards, writes })
     }
 
     fn model_files(&self, m: &ModelProgram) -> Result<Vec<File>, String> {
         let short = m.model.short_name();
-        let na = m.plain.coefficients.len();
-        let nb = m.with_force.coefficients.len();
-        let folded = m.plain.folded.is_some();
+        let first = m.first()?;
         let mut prepare = Vec::new();
-        if !folded {
-            self.prepare_lines(&m.prepare, 0, &mut prepare)?;
+        if m.folded.is_none() {
+            self.prepare_lines(&m.prepare, &mut prepare)?;
         }
-        let (eps_sqrt, eps) = match self.float {
-            Float::F64 => (f64::EPSILON.sqrt(), f64::EPSILON),
-            Float::F32 => (f64::from(f32::EPSILON.sqrt()), f64::from(f32::EPSILON)),
+        let eps = match self.float {
+            Float::F64 => f64::EPSILON,
+            Float::F32 => f64::from(f32::EPSILON),
         };
-        let (tol_residual, tol_det) = (na + nb, na + nb + 1);
-        // The same tolerances as the runtime: sqrt(eps) l2^2 and 1000 eps l2^3.
-        let l2 = match &m.plain.folded {
-            Some(v) => self.lit(v.iter().find(|(k, _)| k == "l2").map_or(f64::NAN, |x| x.1))?,
+        // The same tolerances as the runtime: a factor times a power of l2.
+        let l2 = match &m.folded {
+            Some(v) => self.lit(v.iter().find(|(k, _)| k == "l2").map(|x| x.1).ok_or("no value for l2")?)?,
             None => "p->l2".to_string(),
         };
-        prepare.push(format!("k->c[{tol_residual}] = {} * {l2} * {l2};", self.lit(eps_sqrt)?));
-        prepare.push(format!("k->c[{tol_det}] = {} * {l2} * {l2} * {l2};", self.lit(1000.0 * eps)?));
-
-        let inputs = ["x", "xd", "xdd", "th", "thd", "thdd"];
-        let finite_of = |arrays: &[&str]| {
-            arrays
-                .iter()
-                .flat_map(|a| (0..3).map(move |i| format!("isfinite({a}[{i}])")))
-                .collect::<Vec<_>>()
-                .join(" && ")
-        };
-        let mut with_h = inputs.to_vec();
-        with_h.push("h_ext");
-        let functions = vec![
-            FunctionCtx {
-                name: "tau_mixed",
-                extra_param: "",
-                finite: finite_of(&inputs),
-                body: self.body_lines(&m.plain, 0)?,
-            },
-            FunctionCtx {
-                name: "tau_mixed_ext",
-                extra_param: "const delta_real h_ext[3], ",
-                finite: finite_of(&with_h),
-                body: self.body_lines(&m.with_force, na)?,
-            },
-        ];
+        for t in Tolerance::ALL {
+            let (factor, power) = t.scale(eps);
+            let powers: String = (0..power).map(|_| format!(" * {l2}")).collect();
+            prepare.push(format!("k->c[{}] = {}{powers};", m.tolerance_slot(t), self.lit(factor)?));
+        }
+        let functions = m.entries.iter().map(|e| self.function(m, e)).collect::<Result<Vec<_>, _>>()?;
         let ctx = ModelCtx {
             m: short,
             upper: short.to_uppercase(),
             title: m.model.to_string(),
-            model_ops: m.model_counts.to_string(),
-            check_ops: m.check_counts.to_string(),
+            entries: m.entries.iter().map(|e| e.signature.name.as_str()).collect::<Vec<_>>().join(", "),
+            model_ops: first.model_counts.to_string(),
+            check_ops: first.check_counts.to_string(),
             prepare_ops: m.prepare_counts.total(),
-            n: na + nb + 2,
-            abs: if self.float == Float::F32 { "fabsf" } else { "fabs" },
-            prepare,
+            n: m.coefficients + Tolerance::ALL.len(),
+            prepare: prepare.join("\n        "),
             functions,
-            tol_residual,
-            tol_det,
         };
         Ok(vec![
             File { path: format!("delta_{short}.h"), text: render(MODEL_H, &ctx)? },
             File { path: format!("delta_{short}.c"), text: render(MODEL_C, &ctx)? },
         ])
     }
+}
+
+/// `text` broken into lines of at most `width` characters, at spaces.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        if !line.is_empty() && line.len() + 1 + word.len() > width {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
 }
 
 fn render<C: Serialize>(template: &str, ctx: &C) -> Result<String, String> {
@@ -232,20 +289,21 @@ impl Backend for CBackend {
             Float::F64 => "double build",
             Float::F32 => "float build",
         };
-        let mut files = vec![File {
-            path: "delta_common.h".into(),
-            text: render(
-                COMMON_H,
-                &CommonCtx {
-                    real: self.real(),
-                    real_note: note,
-                    zero: if self.float == Float::F32 { "0.0f" } else { "0.0" },
-                    finite: crate::models::PARAMS.to_vec(),
-                    positive: vec!["r_f", "l1", "l2", "m0", "m1", "m2", "kr"],
-                    non_negative: vec!["r_e", "a1", "a2", "I1", "I2", "I3", "m_p", "g"],
-                },
-            )?,
-        }];
+        let zero = if self.float == Float::F32 { "0.0f" } else { "0.0" };
+        let mut checks: Vec<String> = PARAMS.iter().map(|p| format!("isfinite(p->{})", p.name)).collect();
+        checks.extend(PARAMS.iter().map(|p| match p.rule {
+            Rule::Positive => format!("p->{} > {zero}", p.name),
+            Rule::NonNegative => format!("p->{} >= {zero}", p.name),
+        }));
+        checks.extend(RELATIONS.iter().map(|r| match r {
+            Relation::Below(a, b) => format!("p->{a} < p->{b}"),
+            Relation::AtMost(a, b) => format!("p->{a} <= p->{b}"),
+        }));
+        let statuses =
+            Status::C_CODES.iter().map(|&(name, value, comment)| StatusCtx { name, value, comment }).collect();
+        let fields = PARAMS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ");
+        let common = CommonCtx { real: self.real(), real_note: note, zero, statuses, fields, checks };
+        let mut files = vec![File { path: "delta_common.h".into(), text: render(COMMON_H, &common)? }];
         for m in models {
             files.extend(self.model_files(m)?);
         }

@@ -108,43 +108,44 @@ pub struct Program {
     /// Computes the outputs.
     pub eval: Block,
     /// Coefficient `k[i]` is node `coefficients[i]` of the program's graph
+    /// before the coefficients are renumbered into a shared `prepare` step
     /// (empty when parameters are folded: they are literals then).
-    pub coefficients: Vec<Id>,
+    pub(crate) coefficients: Vec<Id>,
     /// Operations per evaluation, every output included.
     pub eval_counts: OpCounts,
     /// The parameter values, when folded.
     pub folded: Option<Vec<(String, f64)>>,
 }
 
-/// The `prepare` step of several programs at once: their coefficients,
-/// in order (the first program's, then the next one's), as the results
-/// `k0, k1, ...` of one parameter-only block. Coefficients the programs have
-/// in common are computed once. Returns the block and its operation counts.
-pub fn prepare(parts: &[(&Graph, &[Id])]) -> (Block, OpCounts) {
-    let mut joint = Graph::new();
-    let mut roots = Vec::new();
-    for (g, coefficients) in parts {
-        for n in g.params() {
-            joint.param(n);
-        }
-        let mut map: Vec<Option<Id>> = vec![None; g.len()];
-        let live = g.reachable(coefficients);
-        for (k, node) in g.nodes().iter().enumerate() {
-            if live[k] {
-                let m = node.map_children(|c| map[c.index()].unwrap_or(c));
-                let m = match m {
-                    Node::Param(i) => {
-                        Node::Param(joint.params().iter().position(|n| *n == g.params()[i as usize]).unwrap_or(0) as u32)
-                    }
-                    other => other,
-                };
-                map[k] = Some(joint.intern(m));
+impl Program {
+    /// Renumbers the coefficients: `k[i]` becomes `k[slots[i]]`, the slot of
+    /// coefficient `i` in a `prepare` step shared with other programs.
+    pub fn renumber_coefficients(&mut self, slots: &[usize]) {
+        fn walk(e: &mut Expr, slots: &[usize]) {
+            match e {
+                Expr::Coef(i) => *i = slots.get(*i).copied().unwrap_or(*i),
+                Expr::Unary(_, a) => walk(a, slots),
+                Expr::Binary(_, a, b) => {
+                    walk(a, slots);
+                    walk(b, slots);
+                }
+                _ => {}
             }
         }
-        roots.extend(coefficients.iter().map(|c| map[c.index()].unwrap_or(*c)));
+        for s in &mut self.eval.stmts {
+            walk(&mut s.value, slots);
+        }
+        for (_, e) in &mut self.eval.results {
+            walk(e, slots);
+        }
     }
+}
+
+/// A block computing `roots` (results `k0, k1, ...`) with every node of `g`
+/// available: the parameter-only `prepare` step.
+pub(crate) fn block(g: &Graph, roots: &[Id]) -> Block {
     let everything = |_: usize| true;
-    let mut e = Elaborator::new(&joint, &roots, &everything);
+    let mut e = Elaborator::new(g, roots, &everything);
     let results = roots
         .iter()
         .enumerate()
@@ -154,7 +155,7 @@ pub fn prepare(parts: &[(&Graph, &[Id])]) -> (Block, OpCounts) {
         })
         .collect();
     e.block.results = results;
-    (e.block, dag_counts_where(&joint, &roots, everything))
+    e.block
 }
 
 struct Elaborator<'g> {
@@ -237,7 +238,11 @@ impl<'g> Elaborator<'g> {
 
 /// Elaborates the named `outputs` of `g`. With `folded` parameter values
 /// (name, value), coefficients become literals and `prepare` is empty.
-pub fn elaborate(g: &Graph, outputs: &[(String, Id)], folded: Option<&[(String, f64)]>) -> Result<Program, String> {
+pub(crate) fn elaborate(
+    g: &Graph,
+    outputs: &[(String, Id)],
+    folded: Option<&[(String, f64)]>,
+) -> Result<Program, String> {
     let param_only = g.param_only();
     let roots: Vec<Id> = outputs.iter().map(|o| o.1).collect();
     let live = g.reachable(&roots);
@@ -320,11 +325,9 @@ mod tests {
         assert_eq!(p.eval.stmts[0].value, Expr::Unary(Op::Sin, Box::new(Expr::Input("x".into()))));
         assert_eq!(p.coefficients, vec![m2]);
         assert_eq!(p.eval_counts.total(), 4);
-        // Two programs with the same coefficient: prepared once, stored twice.
-        let (block, counts) = prepare(&[(&g, &p.coefficients), (&g, &p.coefficients)]);
-        assert_eq!(block.results.len(), 2);
-        assert_eq!(block.results[0].1, block.results[1].1);
-        assert_eq!(counts.total(), 1);
+        let prepare = block(&g, &p.coefficients);
+        assert_eq!(prepare.results.len(), 1);
+        assert_eq!(prepare.params_used(), vec!["m".to_string()]);
         let folded = elaborate(&g, &[("out".into(), c)], Some(&[("m".into(), 3.0)])).unwrap();
         assert!(folded.coefficients.is_empty());
         let Expr::Binary(Op::Mul, k, _) = &folded.eval.results[0].1 else { panic!("product expected") };

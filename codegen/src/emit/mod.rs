@@ -8,6 +8,7 @@ pub mod rust;
 
 use crate::models::Model;
 use crate::ops::OpCounts;
+use crate::signature::{Signature, Tolerance};
 use elaborate::Program;
 
 /// Scalar type of the emitted code (C only: the Rust is generic).
@@ -20,26 +21,49 @@ pub enum Float {
     F32,
 }
 
-/// One model, ready to be written: the elaborated programs of the mixed
-/// entry point without and with an external force.
+/// One entry point, ready to be written.
+#[derive(Clone, Debug)]
+pub struct EntryProgram {
+    /// Its interface.
+    pub signature: Signature,
+    /// Its statements; coefficient `k[i]` is slot `i` of the model's `prepare`.
+    pub program: Program,
+    /// Per-evaluation operations of the torques alone (the model's work).
+    pub model_counts: OpCounts,
+    /// Per-evaluation operations of the input checks beyond the model's work.
+    pub check_counts: OpCounts,
+}
+
+/// One model, ready to be written: its entry points and the `prepare` step
+/// they share.
 #[derive(Clone, Debug)]
 pub struct ModelProgram {
     /// Which model.
     pub model: Model,
-    /// `tau_mixed`.
-    pub plain: Program,
-    /// `tau_mixed_ext` (with `h_ext`); its coefficients follow those of `plain`.
-    pub with_force: Program,
-    /// Computes the coefficients of both programs (`plain`'s first), shared
-    /// work once; empty when parameters are folded.
+    /// The entry points, in the model's order (the first is the plain mixed form).
+    pub entries: Vec<EntryProgram>,
+    /// Computes every coefficient slot once per robot; empty when parameters
+    /// are folded.
     pub prepare: elaborate::Block,
     /// Operations of `prepare`.
     pub prepare_counts: OpCounts,
-    /// Per-evaluation operations of the torques alone (the model's work).
-    pub model_counts: OpCounts,
-    /// Per-evaluation operations of the input checks (constraint residuals)
-    /// beyond the model's work.
-    pub check_counts: OpCounts,
+    /// The number of coefficient slots.
+    pub coefficients: usize,
+    /// The parameter values, when folded into the code.
+    pub folded: Option<Vec<(String, f64)>>,
+}
+
+impl ModelProgram {
+    /// The first entry point, whose counts the reports quote.
+    pub fn first(&self) -> Result<&EntryProgram, String> {
+        self.entries.first().ok_or_else(|| format!("{}: no entry point", self.model))
+    }
+
+    /// The slot of the `k`-th tolerance ([`Tolerance::ALL`] order) in the
+    /// coefficient array, after the coefficients.
+    pub fn tolerance_slot(&self, t: Tolerance) -> usize {
+        self.coefficients + t.index()
+    }
 }
 
 /// A file a backend writes: a path relative to the output directory, and its text.

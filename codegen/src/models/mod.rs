@@ -5,15 +5,15 @@
 //! Parameters stay graph parameters (not folded constants), so one graph
 //! serves every robot.
 
-mod arms;
+pub(crate) mod arms;
 mod full;
 mod paper;
-pub mod samples;
 mod simplified;
 
 use crate::dsl::{Ctx, Expr, Vec3};
 use crate::graph::{Graph, Id};
 use crate::mechanics::{inverse_dynamics, Coordinates, Dynamics};
+use crate::signature::{self as sig, Group, Signature};
 use std::fmt;
 
 /// Which model.
@@ -56,20 +56,19 @@ impl fmt::Display for Model {
     }
 }
 
-/// Parameter names, in MODEL.md section 2 order (and the order of
-/// [`ModelGraph::evaluate`]'s parameter slice).
-pub const PARAMS: [&str; 15] =
-    ["r_f", "r_e", "l1", "l2", "a1", "a2", "m0", "m1", "m2", "I1", "I2", "I3", "kr", "m_p", "g"];
-
-/// Input names of the mixed entry point, in the order of
-/// [`ModelGraph::evaluate`]'s input slice: `x, xd, xdd, th, thd, thdd, h_ext`.
-pub const INPUTS: [&str; 21] = [
-    "x", "y", "z", "xd", "yd", "zd", "xdd", "ydd", "zdd", "th1", "th2", "th3", "thd1", "thd2", "thd3", "thdd1",
-    "thdd2", "thdd3", "hx", "hy", "hz",
-];
+/// Parameter names, in MODEL.md section 2 order (see [`crate::signature::PARAMS`]).
+pub const PARAMS: [&str; 15] = {
+    let mut names = [""; 15];
+    let mut k = 0;
+    while k < 15 {
+        names[k] = crate::signature::PARAMS[k].name;
+        k += 1;
+    }
+    names
+};
 
 /// The handles a model's Lagrangian is written with.
-pub struct Symbols<'c> {
+pub(crate) struct Symbols<'c> {
     /// The graph context.
     pub ctx: &'c Ctx,
     /// Platform position.
@@ -104,101 +103,77 @@ impl<'c> Symbols<'c> {
     }
 }
 
-/// A model's graph: the Lagrangian's derivation and the inverse dynamics.
+/// A model's graph for one entry point: the Lagrangian's derivation and the
+/// inverse dynamics, with the entry point's signature.
 #[derive(Clone, Debug)]
-pub struct ModelGraph {
-    /// Which model.
-    pub model: Model,
-    /// Whether `h_ext` is an input (otherwise it is zero).
-    pub with_force: bool,
+pub(crate) struct ModelGraph {
+    /// The entry point's interface.
+    pub signature: Signature,
     /// The graph.
     pub graph: Graph,
-    /// Coordinates.
-    pub coords: Coordinates,
-    /// The Lagrangian `T - V`.
-    pub lagrangian: Id,
-    /// Kinetic and potential energy.
-    pub energies: (Id, Id),
     /// Torques and check quantities.
     pub dynamics: Dynamics,
 }
 
-/// One evaluation of a [`ModelGraph`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Evaluation {
-    /// Motor torques.
-    pub tau: [f64; 3],
-    /// `det Phi_x` (`det D`, `D` with the rows `x - j'_i`).
-    pub det_phi_x: f64,
-    /// Constraint residuals `F_i`.
-    pub residuals: [f64; 3],
-}
-
 impl ModelGraph {
-    /// The named outputs: `tau1..3`, `det_phi_x`, `F1..3`.
-    pub fn outputs(&self) -> Vec<(String, Id)> {
+    /// The node of each output of the signature, in its order.
+    pub fn outputs(&self) -> Result<Vec<(String, Id)>, String> {
         let d = &self.dynamics;
-        let mut out: Vec<(String, Id)> = (0..3).map(|i| (format!("tau{}", i + 1), d.tau[i])).collect();
-        out.push(("det_phi_x".into(), d.det_phi_x));
-        out.extend((0..3).map(|i| (format!("F{}", i + 1), d.residuals[i])));
-        out
+        self.signature
+            .outputs
+            .iter()
+            .map(|o| {
+                let id = match o.name.as_str() {
+                    "tau1" => d.tau[0],
+                    "tau2" => d.tau[1],
+                    "tau3" => d.tau[2],
+                    "det_phi_x" => d.det_phi_x,
+                    "F1" => d.residuals[0],
+                    "F2" => d.residuals[1],
+                    "F3" => d.residuals[2],
+                    other => return Err(format!("{}: the model has no output {other}", self.signature.name)),
+                };
+                Ok((o.name.clone(), id))
+            })
+            .collect()
     }
-}
 
-/// Evaluates the seven outputs of [`ModelGraph::outputs`] (in that order) of
-/// any graph with the model's input and parameter names: the derived graph or
-/// an optimised one.
-pub fn evaluate_outputs(graph: &Graph, outputs: &[Id], inputs: &[f64; 21], params: &[f64; 15]) -> Evaluation {
-    let ins: Vec<f64> =
-        graph.inputs().iter().map(|n| INPUTS.iter().position(|k| k == n).map_or(f64::NAN, |i| inputs[i])).collect();
-    let ps: Vec<f64> =
-        graph.params().iter().map(|n| PARAMS.iter().position(|k| k == n).map_or(f64::NAN, |i| params[i])).collect();
-    let v = graph.eval(outputs, &ins, &ps);
-    let at = |k: usize| v.get(k).copied().unwrap_or(f64::NAN);
-    Evaluation { tau: [at(0), at(1), at(2)], det_phi_x: at(3), residuals: [at(4), at(5), at(6)] }
-}
-
-/// The robots whose states validate an optimisation by default.
-pub fn validation_robots() -> Vec<[f64; 15]> {
-    let mut v = vec![samples::D3_1200];
-    v.extend(samples::OTHER_ROBOTS);
-    v
-}
-
-impl ModelGraph {
-    /// Optimises the torques and the check quantities together (they share
-    /// the elbow-to-platform vectors), with the Euler-Lagrange terms and the
-    /// constraint Jacobian as normal-form hints, validated on 64 or more
-    /// consistent states of the validation robots.
-    pub fn optimize(
-        &self,
-        opts: &crate::optimize::Options,
-    ) -> Result<crate::optimize::Optimized, crate::optimize::OptimizeError> {
-        let robots = validation_robots();
-        let per_robot = 64usize.div_ceil(robots.len()) + 2;
-        let cases = samples::validation_cases(self, &robots, per_robot, 0x5EED);
+    /// The nodes whose polynomial normal forms help the optimiser: the
+    /// Euler-Lagrange terms and the constraint Jacobian.
+    pub fn hints(&self) -> Vec<Id> {
         let mut hints: Vec<Id> = self.dynamics.e.to_vec();
         for row in &self.dynamics.phi {
             hints.extend(row);
         }
-        crate::optimize::optimize(&self.graph, &self.outputs(), &hints, &cases, opts)
+        hints
     }
 }
 
-/// Builds the graph of `model`: its Lagrangian, and the constrained inverse
-/// dynamics of the mixed entry point, with `h_ext` inputs when `with_force`.
-pub fn build(model: Model, with_force: bool) -> ModelGraph {
+/// The entry points every model offers.
+pub(crate) fn signatures() -> Vec<Signature> {
+    vec![Signature::mixed(false), Signature::mixed(true)]
+}
+
+/// Builds the graph of `model` for the entry point `signature`: its
+/// Lagrangian, and the constrained inverse dynamics of the mixed form, with
+/// the external force when the signature takes it.
+pub(crate) fn build(model: Model, signature: &Signature) -> ModelGraph {
     let ctx = Ctx::new();
     // Fixed creation order, so that input and parameter slots are stable.
-    let vars: Vec<Expr<'_>> =
-        INPUTS.iter().filter(|n| with_force || !n.starts_with('h')).map(|n| ctx.input(n)).collect();
+    for n in signature.inputs() {
+        ctx.input(n);
+    }
     for p in PARAMS {
         ctx.param(p);
     }
-    let v3 = |k: usize| Vec3::new(vars[k], vars[k + 1], vars[k + 2]);
-    let a3 = |k: usize| [vars[k], vars[k + 1], vars[k + 2]];
-    let (x, xd, xdd) = (v3(0), v3(3), v3(6));
-    let (th, thd, thdd) = (a3(9), a3(12), a3(15));
+    // The mixed form's groups (every model derives from the mixed form).
+    let a3 = |group: Group| -> [Expr<'_>; 3] { group.slots.map(|n| ctx.input(n)) };
+    let v3 = |group: Group| {
+        let [a, b, c] = a3(group);
+        Vec3::new(a, b, c)
+    };
+    let (x, xd, xdd) = (v3(sig::X), v3(sig::XD), v3(sig::XDD));
+    let (th, thd, thdd) = (a3(sig::TH), a3(sig::THD), a3(sig::THDD));
     let id3 = |v: [Expr<'_>; 3]| v.map(Expr::id);
     let cat = |a: [Expr<'_>; 3], b: [Expr<'_>; 3]| {
         let (a, b) = (id3(a), id3(b));
@@ -215,8 +190,7 @@ pub fn build(model: Model, with_force: bool) -> ModelGraph {
     };
     let lagrangian = (t - v).id();
     let constraints = arms::constraints(&sym).map(Expr::id);
-    let h_ext = with_force.then(|| [vars[18].id(), vars[19].id(), vars[20].id()]);
-    let (t, v) = (t.id(), v.id());
+    let h_ext = signature.groups().any(|g| *g == sig::H_EXT).then(|| a3(sig::H_EXT).map(Expr::id));
     let mut dynamics = ctx.with_graph(|g| inverse_dynamics(g, lagrangian, constraints, &coords, h_ext));
     // The check residuals F_i = |x - j'_i|^2 - l2^2 (MODEL.md's scale),
     // written through the Jacobian so that they share its entries: with the
@@ -227,5 +201,5 @@ pub fn build(model: Model, with_force: bool) -> ModelGraph {
         let d = Vec3::new(ctx.expr(phi[0]), ctx.expr(phi[1]), ctx.expr(phi[2]));
         (d.norm2() - l2 * l2).id()
     });
-    ModelGraph { model, with_force, graph: ctx.into_graph(), coords, lagrangian, energies: (t, v), dynamics }
+    ModelGraph { signature: signature.clone(), graph: ctx.into_graph(), dynamics }
 }

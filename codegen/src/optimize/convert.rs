@@ -14,8 +14,6 @@ pub struct Converted {
     pub egraph: EGraph<Math, ConstFold>,
     /// The root e-class.
     pub root: Id,
-    /// Graph node index -> e-class, for converted nodes.
-    pub class_of: Vec<Option<Id>>,
 }
 
 /// Adds the nodes of `g` reachable from `roots` and from the targets of
@@ -55,7 +53,7 @@ pub fn to_egraph(g: &Graph, roots: &[GId], equal: &[(GId, GId)]) -> Converted {
     let root_children: Vec<Id> = roots.iter().map(|r| class_of[r.index()].expect("root converted")).collect();
     let root = egraph.add(Math::Root(root_children.into_boxed_slice()));
     egraph.rebuild();
-    Converted { egraph, root, class_of }
+    Converted { egraph, root }
 }
 
 /// The graph of an extracted selection: the same inputs and parameters as

@@ -28,8 +28,6 @@ const PREPARE_WEIGHT: f64 = 1e-6;
 pub struct Selection {
     /// `(class, node)`, children first; the last entry is the root.
     pub order: Vec<(Id, Math)>,
-    /// Weighted per-evaluation cost (parameter-only classes excluded).
-    pub cost: f64,
 }
 
 #[derive(Clone, Debug)]
@@ -164,9 +162,7 @@ pub fn extract_dag(egraph: &EGraph<Math, ConstFold>, root: Id, cost: &CostModel)
 
     let order_k = walk(root_k, &choice, &child_classes).ok_or("extraction: the selection has a cycle")?;
     let order: Vec<(Id, Math)> = order_k.iter().map(|&k| (ids[k], nodes[k][choice[k].unwrap_or(0)].clone())).collect();
-    let cost_total =
-        order_k.iter().filter(|&&k| !free[k]).map(|&k| own_cost(k, &nodes[k][choice[k].unwrap_or(0)])).sum();
-    Ok(Selection { order, cost: cost_total })
+    Ok(Selection { order })
 }
 
 /// The classes below `root` under `choice`, children first; `None` when a

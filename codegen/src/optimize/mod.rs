@@ -10,14 +10,14 @@
 //!       --validate------> equal to the original on sample states, or an error
 //! ```
 
-pub mod analysis;
-pub mod convert;
+pub(crate) mod analysis;
+pub(crate) mod convert;
 pub mod cost;
-pub mod extract;
-pub mod language;
-pub mod normal;
+pub(crate) mod extract;
+pub(crate) mod language;
+pub(crate) mod normal;
 pub mod rules;
-pub mod validate;
+pub(crate) mod validate;
 
 use crate::graph::{Graph, Id};
 use crate::ops::{dag_counts_where, OpCounts};
@@ -25,7 +25,7 @@ use cost::CostModel;
 use rules::Group;
 use std::fmt;
 use std::time::Duration;
-pub use validate::Case;
+pub(crate) use validate::Case;
 
 /// How to optimise.
 #[derive(Clone, Debug)]
@@ -88,7 +88,7 @@ pub struct Report {
 
 /// An optimised graph.
 #[derive(Clone, Debug)]
-pub struct Optimized {
+pub(crate) struct Optimized {
     /// The graph.
     pub graph: Graph,
     /// The outputs, in input order.
@@ -100,8 +100,9 @@ pub struct Optimized {
 /// Why optimisation failed.
 #[derive(Clone, Debug, PartialEq)]
 pub enum OptimizeError {
-    /// The optimised graph computes something else: never emitted.
-    Validation(validate::Mismatch),
+    /// The optimised graph computes something else (output, case, value
+    /// before and after): never emitted.
+    Validation(String, usize, f64, f64),
     /// The extraction could not produce a selection.
     Extraction(String),
     /// No validation cases were given.
@@ -111,10 +112,9 @@ pub enum OptimizeError {
 impl fmt::Display for OptimizeError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            OptimizeError::Validation(m) => write!(
+            OptimizeError::Validation(output, case, before, after) => write!(
                 f,
-                "translation validation failed: output {} differs on case {} ({} before, {} after optimisation)",
-                m.output, m.case, m.original, m.optimized
+                "translation validation failed: output {output} differs on case {case} ({before} before, {after} after optimisation)"
             ),
             OptimizeError::Extraction(e) => write!(f, "{e}"),
             OptimizeError::NoValidationCases => write!(f, "optimisation needs validation cases"),
@@ -125,7 +125,7 @@ impl fmt::Display for OptimizeError {
 impl std::error::Error for OptimizeError {}
 
 /// Per-evaluation and prepare operation counts of `roots` in `g`.
-pub fn split_counts(g: &Graph, roots: &[Id]) -> (OpCounts, OpCounts) {
+pub(crate) fn split_counts(g: &Graph, roots: &[Id]) -> (OpCounts, OpCounts) {
     let po = g.param_only();
     (dag_counts_where(g, roots, |k| !po[k]), dag_counts_where(g, roots, |k| po[k]))
 }
@@ -134,7 +134,7 @@ pub fn split_counts(g: &Graph, roots: &[Id]) -> (OpCounts, OpCounts) {
 /// `hints` (for the models: the Euler-Lagrange terms and the constraint
 /// Jacobian) are replaced by their polynomial normal forms where that is
 /// cheaper before the e-graph sees the graph.
-pub fn optimize(
+pub(crate) fn optimize(
     graph: &Graph,
     outputs: &[(String, Id)],
     hints: &[Id],
@@ -183,7 +183,7 @@ pub fn optimize(
     let [c0, c1, c2] = candidates;
     let (result, result_roots) = [c0, c1, c2].into_iter().nth(pick).unwrap_or_else(|| graph.compact(&roots));
     let max_rel_error = validate::validate((graph, &roots), (&result, &result_roots), &names, cases)
-        .map_err(OptimizeError::Validation)?;
+        .map_err(|m| OptimizeError::Validation(m.output, m.case, m.original, m.optimized))?;
     Ok(Optimized {
         outputs: names.into_iter().zip(result_roots).collect(),
         report: Report {

@@ -4,9 +4,10 @@
 //! angles, random platform velocity and acceleration, and the constraint
 //! maps for the joint rates and accelerations.
 
-use super::arms::ARM_AXES;
-use super::{ModelGraph, INPUTS, PARAMS};
+use crate::models::arms::ARM_AXES;
+use crate::models::{ModelGraph, PARAMS};
 use crate::optimize::Case;
+use crate::signature::GROUPS;
 
 /// The D3-1200 of MODEL.md section 2 in [`PARAMS`] order: the default robot
 /// for validation and for folded parameters.
@@ -32,7 +33,7 @@ impl Rng {
 }
 
 fn param(p: &[f64; 15], name: &str) -> f64 {
-    p[PARAMS.iter().position(|n| *n == name).unwrap_or(0)]
+    PARAMS.iter().position(|n| *n == name).map_or(f64::NAN, |k| p[k])
 }
 
 /// A consistent mixed state `(x, xd, xdd, th, thd, thdd)` for `p`, or `None`
@@ -73,6 +74,13 @@ fn state(p: &[f64; 15], rng: &mut Rng) -> Option<[[f64; 3]; 6]> {
     Some([x, xd, xdd, th, thd, thdd])
 }
 
+/// The robots whose states validate an optimisation by default.
+pub fn robots() -> Vec<[f64; 15]> {
+    let mut v = vec![D3_1200];
+    v.extend(OTHER_ROBOTS);
+    v
+}
+
 /// `per_robot` validation cases for each parameter set, in the slot order of
 /// `m.graph`. External forces (when the graph has them) are random too.
 pub fn validation_cases(m: &ModelGraph, robots: &[[f64; 15]], per_robot: usize, seed: u64) -> Vec<Case> {
@@ -85,16 +93,14 @@ pub fn validation_cases(m: &ModelGraph, robots: &[[f64; 15]], per_robot: usize, 
             attempts += 1;
             let Some(s) = state(p, &mut rng) else { continue };
             let h = [0; 3].map(|_| rng.next(-30.0, 30.0));
-            let mut values = [0.0; 21];
-            for (k, part) in s.iter().chain(std::iter::once(&h)).enumerate() {
-                values[3 * k..3 * k + 3].copy_from_slice(part);
-            }
-            let inputs = m
-                .graph
-                .inputs()
+            // The values of every input group, in `GROUPS` order.
+            let values: Vec<(&str, f64)> = GROUPS
                 .iter()
-                .map(|name| values[INPUTS.iter().position(|k| k == name).unwrap_or(0)])
+                .zip(s.iter().chain(std::iter::once(&h)))
+                .flat_map(|(g, v)| g.slots.into_iter().zip(*v))
                 .collect();
+            let value = |name: &String| values.iter().find(|(n, _)| n == name).map_or(f64::NAN, |v| v.1);
+            let inputs = m.graph.inputs().iter().map(value).collect();
             let params = m.graph.params().iter().map(|name| param(p, name)).collect();
             cases.push(Case { inputs, params });
             n += 1;

@@ -1,24 +1,20 @@
-//! The generated graphs evaluated by the interpreter, behind the runtime's
-//! [`InverseDynamics`] trait, with the runtime's input checks and tolerances,
-//! so that invalid states are reported exactly as the runtime reports them.
+//! The generator's graphs, evaluated by the pipeline's interpreter, behind
+//! the runtime's [`InverseDynamics`] trait with the runtime's input checks
+//! and tolerances, so that a test can hold any stage (as derived, or after
+//! the optimiser) to the same oracles as the runtime and the emitted code.
 
-use delta_codegen::graph::{Graph, Id};
-use delta_codegen::models::{build, evaluate_outputs, Model, INPUTS};
+// `!(a <= tol)` is deliberate: a NaN fails the check instead of passing it.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use delta_codegen::models::Model;
 use delta_codegen::optimize::Options;
+use delta_codegen::pipeline::{self, Derived, Optimized, PipelineError};
 use delta_runtime::geometry::{consistency_tol, singular_tol};
 use delta_runtime::kinematics::{cartesian_to_mixed, joint_to_mixed};
 use delta_runtime::real::all_finite;
 use delta_runtime::{CartesianState, Error, InverseDynamics, JointState, MixedState, Params};
 
-/// A model's graph (as derived, or optimised) with a parameter set.
-pub struct Interpreted {
-    params: Params,
-    values: [f64; 15],
-    without_force: (Graph, Vec<Id>),
-    with_force: (Graph, Vec<Id>),
-}
-
-/// Which graph of a model to evaluate.
+/// Which stage of a model to evaluate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
     /// As derived (hash-consed, locally folded).
@@ -27,20 +23,25 @@ pub enum Stage {
     Optimized,
 }
 
-fn graph_of(model: Model, with_force: bool, stage: Stage) -> Result<(Graph, Vec<Id>), String> {
-    let m = build(model, with_force);
-    match stage {
-        Stage::Derived => Ok((m.graph.clone(), m.outputs().iter().map(|o| o.1).collect())),
-        Stage::Optimized => {
-            let o = m.optimize(&Options::default()).map_err(|e| format!("{model}: {e}"))?;
-            Ok((o.graph, o.outputs.iter().map(|o| o.1).collect()))
+enum Graphs {
+    Derived(Derived),
+    Optimized(Optimized),
+}
+
+impl Graphs {
+    fn evaluate(&self, entry: &str, inputs: &[f64], params: &[f64]) -> Result<Vec<f64>, PipelineError> {
+        match self {
+            Graphs::Derived(d) => d.evaluate(entry, inputs, params),
+            Graphs::Optimized(o) => o.evaluate(entry, inputs, params),
         }
     }
 }
 
-/// The parameter values in `delta_codegen::models::PARAMS` order.
-pub fn param_values(p: &Params) -> [f64; 15] {
-    p.fields().map(|(_, v)| v)
+/// A model's graphs at one stage, with a parameter set.
+pub struct Interpreted {
+    params: Params,
+    values: Vec<f64>,
+    graphs: Graphs,
 }
 
 impl Interpreted {
@@ -52,39 +53,40 @@ impl Interpreted {
     /// The graphs of `model` at `stage`, for `params` (validated).
     pub fn at_stage(model: Model, params: &Params, stage: Stage) -> Result<Self, String> {
         params.validate().map_err(|e| Error::from(e).to_string())?;
-        Ok(Interpreted {
-            params: *params,
-            values: param_values(params),
-            without_force: graph_of(model, false, stage)?,
-            with_force: graph_of(model, true, stage)?,
-        })
+        let derived = pipeline::derive(model);
+        let graphs = match stage {
+            Stage::Derived => Graphs::Derived(derived),
+            Stage::Optimized => Graphs::Optimized(derived.optimize(&Options::default()).map_err(|e| e.to_string())?),
+        };
+        Ok(Interpreted { params: *params, values: params.fields().map(|(_, v)| v).to_vec(), graphs })
     }
 
-    /// Evaluates a consistent mixed state; `check` adds the consistency test
-    /// of the mixed entry point.
+    /// Evaluates a mixed state; `check` adds the consistency test of the
+    /// mixed entry point. Outputs: `tau1..3, det_phi_x, F1..3`.
     fn eval(&self, s: &MixedState<f64>, h: Option<[f64; 3]>, check: bool) -> Result<[f64; 3], Error> {
-        let mut inputs = [0.0; 21];
-        let parts = [s.x, s.xd, s.xdd, s.th, s.thd, s.thdd, h.unwrap_or([0.0; 3])];
-        for (k, part) in parts.iter().enumerate() {
-            inputs[3 * k..3 * k + 3].copy_from_slice(part);
-        }
-        debug_assert_eq!(INPUTS[18], "hx");
-        let (graph, outputs) = if h.is_some() { &self.with_force } else { &self.without_force };
-        let ev = evaluate_outputs(graph, outputs, &inputs, &self.values);
+        let mut inputs: Vec<f64> = [s.x, s.xd, s.xdd, s.th, s.thd, s.thdd].concat();
+        let entry = match h {
+            Some(h) => {
+                inputs.extend(h);
+                "tau_mixed_ext"
+            }
+            None => "tau_mixed",
+        };
+        let v = self.graphs.evaluate(entry, &inputs, &self.values).map_err(|_| Error::InvalidInput)?;
         let l2 = self.params.l2;
         if check {
             let tol = consistency_tol::<f64>() * l2 * l2;
-            for (i, f) in ev.residuals.iter().enumerate() {
+            for (i, f) in v[4..7].iter().enumerate() {
                 if !(f.abs() <= tol) {
                     return Err(Error::Inconsistent { arm: i as u8 + 1 });
                 }
             }
         }
         // det Phi_x = det D (the constraints are halved), as the runtime bounds it.
-        if !(ev.det_phi_x.abs() > singular_tol::<f64>() * l2 * l2 * l2) {
+        if !(v[3].abs() > singular_tol::<f64>() * l2 * l2 * l2) {
             return Err(Error::Singular);
         }
-        Ok(ev.tau)
+        Ok([v[0], v[1], v[2]])
     }
 }
 

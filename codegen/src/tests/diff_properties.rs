@@ -1,8 +1,8 @@
 //! Gradients and time derivatives of random expressions agree with hyper-dual
 //! numbers evaluated on the same expressions.
 
-use delta_codegen::diff::{gradient, time_derivative};
-use delta_codegen::graph::{Graph, Id};
+use crate::diff::{gradient, time_derivative};
+use crate::graph::{Graph, Id};
 use num_dual::{DualNum, HyperDual64};
 use proptest::prelude::*;
 

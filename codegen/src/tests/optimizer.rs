@@ -1,12 +1,13 @@
 //! The optimiser: exact folding, extraction that counts sharing once,
 //! translation validation, determinism, and the operation-count targets.
 
-use delta_codegen::graph::Graph;
-use delta_codegen::models::{build, Model};
-use delta_codegen::op::Op;
-use delta_codegen::optimize::analysis::{exact_add, exact_div, exact_mul};
-use delta_codegen::optimize::validate::{validate, Case};
-use delta_codegen::optimize::{convert, cost::CostModel, extract, optimize, split_counts, Options};
+use crate::graph::Graph;
+use crate::models::Model;
+use crate::op::Op;
+use crate::optimize::analysis::{exact_add, exact_div, exact_mul};
+use crate::optimize::validate::{validate, Case};
+use crate::optimize::{convert, cost::CostModel, extract, optimize, split_counts, Options};
+use crate::pipeline;
 
 #[test]
 fn constant_folding_is_exact_or_absent() {
@@ -29,9 +30,9 @@ fn extraction_counts_a_shared_subexpression_once() {
     let c = g.sub(b, s);
     let conv = convert::to_egraph(&g, &[c], &[]);
     let sel = extract::extract_dag(&conv.egraph, conv.root, &CostModel::default()).unwrap();
-    // sin once (8) + mul + add + sub: a tree extractor would pay sin three times.
-    assert_eq!(sel.cost, 11.0);
     let (g2, roots) = convert::from_selection(&g, &conv.egraph, &sel).unwrap();
+    // sin once (8) + mul + add + sub: a tree extractor would pay sin three times.
+    assert_eq!(CostModel::default().weigh(&split_counts(&g2, &roots).0), 11.0);
     assert_eq!(g2.eval(&roots, &[0.4, 2.0], &[]), g.eval(&[c], &[0.4, 2.0], &[]));
 }
 
@@ -79,14 +80,15 @@ fn pythagoras_and_cancellations_disappear() {
 #[test]
 fn optimisation_is_deterministic_and_never_costlier() {
     for model in Model::ALL {
-        let m = build(model, false);
-        let a = m.optimize(&Options::default()).unwrap();
-        let b = m.optimize(&Options::default()).unwrap();
-        assert_eq!(a.graph.nodes(), b.graph.nodes(), "{model}");
-        assert_eq!(a.outputs, b.outputs, "{model}");
-        assert!(a.report.cost_after <= a.report.cost_before, "{model}: {:?}", a.report);
-        assert!(a.report.validated_cases >= 64 && a.report.max_rel_error <= 1e-9, "{model}: {:?}", a.report);
-        assert!(!a.report.hit_time_limit, "{model}");
+        let d = pipeline::derive(model);
+        let a = d.optimize(&Options::default()).unwrap();
+        let b = d.optimize(&Options::default()).unwrap();
+        let (pa, pb) = (a.elaborate(None).unwrap(), b.elaborate(None).unwrap());
+        assert_eq!(format!("{pa:?}"), format!("{pb:?}"), "{model}");
+        let report = a.report("tau_mixed").unwrap();
+        assert!(report.cost_after <= report.cost_before, "{model}: {report:?}");
+        assert!(report.validated_cases >= 64 && report.max_rel_error <= 1e-9, "{model}: {report:?}");
+        assert!(!report.hit_time_limit, "{model}");
     }
 }
 
@@ -94,9 +96,8 @@ fn optimisation_is_deterministic_and_never_costlier() {
 fn optimised_models_meet_their_operation_targets() {
     // MODEL.md / issue targets: M_s at most 126, M_f at most 194 per evaluation.
     for (model, target) in [(Model::Simplified, 126), (Model::Full, 194)] {
-        let o = build(model, false).optimize(&Options::default()).unwrap();
-        let tau: Vec<_> = o.outputs.iter().filter(|(n, _)| n.starts_with("tau")).map(|o| o.1).collect();
-        let (per_eval, _) = split_counts(&o.graph, &tau);
+        let o = pipeline::derive(model).optimize(&Options::default()).unwrap();
+        let per_eval = o.counts("tau_mixed").unwrap().0.per_eval;
         assert!(per_eval.total() <= target, "{model}: {per_eval}");
         assert_eq!((per_eval[Op::Sin], per_eval[Op::Cos], per_eval[Op::Div]), (3, 3, 1), "{model}: {per_eval}");
     }
@@ -104,13 +105,13 @@ fn optimised_models_meet_their_operation_targets() {
 
 #[test]
 fn builder_errors_name_the_problem() {
-    use delta_codegen::{BuildError, Builder};
+    use crate::{BuildError, Builder};
     assert!(matches!(Builder::all().models(&[]).programs(), Err(BuildError::NoModels)));
     let err = Builder::new(Model::Simplified).fold_params(true).programs().err().map(|e| e.to_string());
     assert_eq!(err.as_deref(), Some("invalid parameters: folding needs parameter values"));
-    let mut values: Vec<(String, f64)> = delta_codegen::models::PARAMS
+    let mut values: Vec<(String, f64)> = crate::models::PARAMS
         .iter()
-        .zip(delta_codegen::models::samples::D3_1200)
+        .zip(crate::pipeline::validation::D3_1200)
         .map(|(k, v)| (k.to_string(), v))
         .collect();
     values[3].1 = -0.9; // l2

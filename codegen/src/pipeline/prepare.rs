@@ -1,0 +1,136 @@
+//! The `prepare` step shared by every entry point of a model: the
+//! parameter-only coefficients, each distinct one stored once, computed by
+//! code that went through the optimiser like the rest.
+//!
+//! The optimiser treats parameter-only nodes as free (they are `prepare`'s
+//! business), so here the parameters are turned into inputs of a graph of
+//! their own, optimised and validated on parameter sets, and turned back.
+
+use super::validation;
+use crate::emit::elaborate::{block, Block};
+use crate::graph::{Graph, Id, Node};
+use crate::ops::{dag_counts, OpCounts};
+use crate::optimize::{optimize, Case, Options};
+use crate::signature::{param_index, PARAMS};
+use std::collections::HashMap;
+
+/// The shared prepare step.
+pub struct Shared {
+    /// Computes the results `k0, k1, ...`, one per slot.
+    pub block: Block,
+    /// Its operations.
+    pub counts: OpCounts,
+    /// For each part, the slot of each of its coefficients.
+    pub slots: Vec<Vec<usize>>,
+    /// The number of slots.
+    pub len: usize,
+}
+
+/// Copies `id` of `g` into `joint` through the folding constructors, with
+/// every parameter as an input.
+fn copy(g: &Graph, id: Id, joint: &mut Graph, memo: &mut HashMap<Id, Id>) -> Id {
+    if let Some(&c) = memo.get(&id) {
+        return c;
+    }
+    let new = match g.node(id) {
+        Node::Const(bits) => joint.constant(f64::from_bits(bits)),
+        Node::Param(k) => joint.input(&g.params()[k as usize]),
+        Node::Input(k) => joint.input(&g.inputs()[k as usize]),
+        node => {
+            let m = node.map_children(|c| copy(g, c, joint, memo));
+            joint.rebuild(m)
+        }
+    };
+    memo.insert(id, new);
+    new
+}
+
+/// Parameter sets for validating the prepare step: the validation robots,
+/// and each of them with every parameter scaled by a fixed factor.
+fn cases(joint: &Graph) -> Result<Vec<Case>, String> {
+    let slots: Vec<usize> = joint.inputs().iter().map(|n| param_index(n)).collect::<Result<_, _>>()?;
+    let mut sets = Vec::new();
+    for (r, robot) in validation::robots().into_iter().enumerate() {
+        sets.push(robot);
+        for (s, factor) in [0.9, 1.1, 1.3].into_iter().enumerate() {
+            let mut p = robot;
+            for (k, v) in p.iter_mut().enumerate() {
+                // Different factors per parameter, so that no two move together.
+                *v *= factor + 0.01 * ((k + 3 * s + 7 * r) % 5) as f64;
+            }
+            sets.push(p);
+        }
+    }
+    Ok(sets.into_iter().map(|p| Case { inputs: slots.iter().map(|&k| p[k]).collect(), params: Vec::new() }).collect())
+}
+
+/// The prepare step of `parts` (each a graph and its coefficients' nodes).
+pub fn shared(parts: &[(&Graph, &[Id])], opts: &Options) -> Result<Shared, String> {
+    let mut joint = Graph::new();
+    let mut roots: Vec<Id> = Vec::new();
+    let mut root_of: Vec<Vec<Id>> = Vec::new();
+    for (g, coefficients) in parts {
+        let mut memo = HashMap::new();
+        let ids: Vec<Id> = coefficients.iter().map(|&c| copy(g, c, &mut joint, &mut memo)).collect();
+        for &id in &ids {
+            if !roots.contains(&id) {
+                roots.push(id);
+            }
+        }
+        root_of.push(ids);
+    }
+    if roots.is_empty() {
+        let slots = parts.iter().map(|_| Vec::new()).collect();
+        return Ok(Shared { block: Block::default(), counts: OpCounts::default(), slots, len: 0 });
+    }
+    let names: Vec<(String, Id)> = roots.iter().enumerate().map(|(i, &r)| (format!("k{i}"), r)).collect();
+    let optimized = optimize(&joint, &names, &[], &cases(&joint)?, opts).map_err(|e| format!("prepare: {e}"))?;
+    // Back from inputs to parameters, in the order of PARAMS.
+    let mut g = Graph::new();
+    for p in PARAMS {
+        g.param(p.name);
+    }
+    let mut memo: HashMap<Id, Id> = HashMap::new();
+    let mut back = |id: Id, g: &mut Graph| -> Id { to_params(&optimized.graph, id, g, &mut memo) };
+    let final_roots: Vec<Id> = optimized.outputs.iter().map(|o| back(o.1, &mut g)).collect();
+    // Coefficients the optimiser made equal share a slot too.
+    let mut distinct: Vec<Id> = Vec::new();
+    let slot_of_root: Vec<usize> = final_roots
+        .iter()
+        .map(|r| {
+            distinct.iter().position(|d| d == r).unwrap_or_else(|| {
+                distinct.push(*r);
+                distinct.len() - 1
+            })
+        })
+        .collect();
+    let slots = root_of
+        .iter()
+        .map(|ids| {
+            ids.iter()
+                .map(|id| {
+                    roots.iter().position(|r| r == id).map(|k| slot_of_root[k]).ok_or("prepare: lost a coefficient")
+                })
+                .collect::<Result<Vec<usize>, &str>>()
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Shared { block: block(&g, &distinct), counts: dag_counts(&g, &distinct), slots, len: distinct.len() })
+}
+
+/// Copies `id` of the optimised prepare graph into `g`, inputs becoming parameters.
+fn to_params(src: &Graph, id: Id, g: &mut Graph, memo: &mut HashMap<Id, Id>) -> Id {
+    if let Some(&c) = memo.get(&id) {
+        return c;
+    }
+    let new = match src.node(id) {
+        Node::Const(bits) => g.constant(f64::from_bits(bits)),
+        Node::Input(k) => g.param(&src.inputs()[k as usize]),
+        Node::Param(k) => g.param(&src.params()[k as usize]),
+        node => {
+            let m = node.map_children(|c| to_params(src, c, g, memo));
+            g.intern(m)
+        }
+    };
+    memo.insert(id, new);
+    new
+}

@@ -1,0 +1,441 @@
+//! The interface of the generated code, described once: the robot
+//! parameters with their validity rules, the status codes, and for each entry
+//! point its signature (named input groups, tagged outputs, and the guards
+//! that turn outputs into status codes).
+//!
+//! A model produces one [`Signature`] per entry point; it travels with the
+//! graph through optimisation and elaboration, and every backend writes the
+//! function it describes. A backend never names an entry point itself.
+//!
+//! ```
+//! use delta_codegen::signature::{Form, Signature, PARAMS};
+//! let s = Signature::mixed(true);
+//! assert_eq!(s.name, "tau_mixed_ext");
+//! assert_eq!(s.slot("thd2"), Ok(("thd", 1)));
+//! assert!(s.slot("speed").is_err()); // an unknown name is an error, never slot 0
+//! assert_eq!(s.form, Form::Mixed);
+//! assert_eq!(PARAMS[9].name, "I1");
+//! ```
+
+use std::fmt;
+
+/// What a parameter must satisfy on its own (every parameter must also be finite).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    /// Strictly greater than zero.
+    Positive,
+    /// Zero or greater.
+    NonNegative,
+}
+
+/// One robot parameter (MODEL.md section 2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ParamSpec {
+    /// The MODEL.md name, also the C field and the TOML key (`r_f`, `I1`).
+    pub name: &'static str,
+    /// The field of `delta_runtime::Params` (`r_f`, `i1`).
+    pub field: &'static str,
+    /// Its rule.
+    pub rule: Rule,
+}
+
+const fn param(name: &'static str, field: &'static str, rule: Rule) -> ParamSpec {
+    ParamSpec { name, field, rule }
+}
+
+/// The parameters, in MODEL.md order: the order of `delta_params` in C, of
+/// parameter slices everywhere, and of `delta_runtime::Params::fields`.
+pub const PARAMS: [ParamSpec; 15] = [
+    param("r_f", "r_f", Rule::Positive),
+    param("r_e", "r_e", Rule::NonNegative),
+    param("l1", "l1", Rule::Positive),
+    param("l2", "l2", Rule::Positive),
+    param("a1", "a1", Rule::NonNegative),
+    param("a2", "a2", Rule::NonNegative),
+    param("m0", "m0", Rule::Positive),
+    param("m1", "m1", Rule::Positive),
+    param("m2", "m2", Rule::Positive),
+    param("I1", "i1", Rule::NonNegative),
+    param("I2", "i2", Rule::NonNegative),
+    param("I3", "i3", Rule::NonNegative),
+    param("kr", "kr", Rule::Positive),
+    param("m_p", "m_p", Rule::NonNegative),
+    param("g", "g", Rule::NonNegative),
+];
+
+/// A condition between two parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Relation {
+    /// `first < second`.
+    Below(&'static str, &'static str),
+    /// `first <= second`.
+    AtMost(&'static str, &'static str),
+}
+
+/// The conditions between parameters: the shrunk radius is positive, and the
+/// centres of mass lie on their links.
+pub const RELATIONS: [Relation; 3] =
+    [Relation::Below("r_e", "r_f"), Relation::AtMost("a1", "l1"), Relation::AtMost("a2", "l2")];
+
+/// The spec of the parameter named `name`.
+pub fn param_spec(name: &str) -> Result<&'static ParamSpec, String> {
+    PARAMS.iter().find(|p| p.name == name).ok_or_else(|| format!("unknown parameter {name}"))
+}
+
+/// The position of parameter `name` in [`PARAMS`].
+pub fn param_index(name: &str) -> Result<usize, String> {
+    PARAMS.iter().position(|p| p.name == name).ok_or_else(|| format!("unknown parameter {name}"))
+}
+
+/// Checks named parameter values against [`PARAMS`] and [`RELATIONS`]: every
+/// parameter present once, known, finite, and within its rule.
+pub fn check_params(values: &[(String, f64)]) -> Result<(), String> {
+    for (k, _) in values {
+        param_spec(k)?;
+    }
+    let get = |n: &str| values.iter().find(|(k, _)| k == n).map(|v| v.1).ok_or(format!("parameter {n} is missing"));
+    for p in &PARAMS {
+        let v = get(p.name)?;
+        if !v.is_finite() {
+            return Err(format!("parameter {} must be a finite number", p.name));
+        }
+        match p.rule {
+            Rule::Positive if v <= 0.0 => return Err(format!("parameter {} must be greater than zero", p.name)),
+            Rule::NonNegative if v < 0.0 => return Err(format!("parameter {} must not be negative", p.name)),
+            _ => {}
+        }
+    }
+    for r in RELATIONS {
+        match r {
+            Relation::Below(a, b) if get(a)? >= get(b)? => {
+                return Err(format!("parameter {a} must be smaller than {b}"));
+            }
+            Relation::AtMost(a, b) if get(a)? > get(b)? => {
+                return Err(format!("parameter {a} must not exceed {b} (the centre of mass lies on its link)"));
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// The outcome of an evaluation, as every backend reports it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// Success: the outputs are written.
+    Ok,
+    /// Invalid parameters or non-finite input.
+    Invalid,
+    /// A mixed-form state whose positions and angles violate a constraint
+    /// (reported as [`Status::Invalid`] by the C, whose codes predate it).
+    Inconsistent,
+    /// A singular configuration.
+    Singular,
+}
+
+impl Status {
+    /// The C status codes, in value order: `(name, value, comment)`.
+    pub const C_CODES: [(&'static str, i32, &'static str); 3] = [
+        ("DELTA_OK", 0, ""),
+        ("DELTA_EINVAL", 1, "invalid parameters, non-finite or inconsistent input"),
+        ("DELTA_ESINGULAR", 2, "singular configuration"),
+    ];
+
+    /// What it reports, as a phrase ("a singular configuration").
+    pub fn describe(self) -> &'static str {
+        match self {
+            Status::Ok => "success",
+            Status::Invalid => "a non-finite input",
+            Status::Inconsistent => "a state whose positions and angles violate the constraints",
+            Status::Singular => "a singular configuration",
+        }
+    }
+
+    /// The C code's name.
+    pub fn c_name(self) -> &'static str {
+        match self {
+            Status::Ok => "DELTA_OK",
+            Status::Invalid | Status::Inconsistent => "DELTA_EINVAL",
+            Status::Singular => "DELTA_ESINGULAR",
+        }
+    }
+}
+
+/// Three inputs that belong together: `x[3]` is `x, y, z`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Group {
+    /// The array's name in C and the state field's name in Rust (`x`, `thd`).
+    pub name: &'static str,
+    /// The scalar inputs it holds, as the graph names them.
+    pub slots: [&'static str; 3],
+    /// What it is, with its unit.
+    pub doc: &'static str,
+}
+
+const fn group(name: &'static str, slots: [&'static str; 3], doc: &'static str) -> Group {
+    Group { name, slots, doc }
+}
+
+/// Platform position.
+pub const X: Group = group("x", ["x", "y", "z"], "platform position (m)");
+/// Platform velocity.
+pub const XD: Group = group("xd", ["xd", "yd", "zd"], "platform velocity (m/s)");
+/// Platform acceleration.
+pub const XDD: Group = group("xdd", ["xdd", "ydd", "zdd"], "platform acceleration (m/s^2)");
+/// Joint angles.
+pub const TH: Group = group("th", ["th1", "th2", "th3"], "joint angles below the horizontal (rad)");
+/// Joint rates.
+pub const THD: Group = group("thd", ["thd1", "thd2", "thd3"], "joint rates (rad/s)");
+/// Joint accelerations.
+pub const THDD: Group = group("thdd", ["thdd1", "thdd2", "thdd3"], "joint accelerations (rad/s^2)");
+/// External force on the platform.
+pub const H_EXT: Group = group("h_ext", ["hx", "hy", "hz"], "external force on the platform (N)");
+
+/// The input groups of the state forms and the external force, in state order.
+pub const GROUPS: [Group; 7] = [X, XD, XDD, TH, THD, THDD, H_EXT];
+
+/// The input group named `name`.
+pub fn group_named(name: &str) -> Result<Group, String> {
+    GROUPS.iter().copied().find(|g| g.name == name).ok_or_else(|| format!("unknown input group {name}"))
+}
+
+/// Which state an entry point takes: the `delta_runtime` state type.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Form {
+    /// `MixedState`: `x, xd, xdd, th, thd, thdd`.
+    Mixed,
+}
+
+impl Form {
+    /// The state's groups.
+    pub fn groups(self) -> &'static [Group] {
+        match self {
+            Form::Mixed => &GROUPS[0..6],
+        }
+    }
+
+    /// The `delta_runtime` type of the state.
+    pub fn rust_type(self) -> &'static str {
+        match self {
+            Form::Mixed => "MixedState",
+        }
+    }
+
+    /// The name used in entry point names (`mixed`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Form::Mixed => "mixed",
+        }
+    }
+}
+
+/// What an output is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OutputKind {
+    /// A motor torque, returned to the caller.
+    Torque,
+    /// A constraint residual, checked by a guard.
+    Residual,
+    /// A determinant, checked by a guard.
+    Determinant,
+}
+
+/// One named output of an entry point.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Output {
+    /// The graph's name for it (`tau1`, `F2`, `det_phi_x`).
+    pub name: String,
+    /// What it is.
+    pub kind: OutputKind,
+}
+
+/// A tolerance a guard compares against, in the same units as the output.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tolerance {
+    /// `sqrt(eps) l2^2`: the consistency tolerance of a constraint residual.
+    Residual,
+    /// `1000 eps l2^3`: below it the determinant counts as singular.
+    Singular,
+}
+
+impl Tolerance {
+    /// Every tolerance, in the order the coefficients store them.
+    pub const ALL: [Tolerance; 2] = [Tolerance::Residual, Tolerance::Singular];
+
+    /// Its position in [`Tolerance::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// `(factor, power of l2)`: the tolerance is `factor * l2^power`, with
+    /// `eps` the machine epsilon of the build's scalar.
+    pub fn scale(self, eps: f64) -> (f64, u32) {
+        match self {
+            Tolerance::Residual => (eps.sqrt(), 2),
+            Tolerance::Singular => (1000.0 * eps, 3),
+        }
+    }
+
+    /// The `delta_runtime::geometry` function that gives the factor for a
+    /// generic scalar (the runtime's checks use the same).
+    pub fn runtime_factor(self) -> &'static str {
+        match self {
+            Tolerance::Residual => "consistency_tol",
+            Tolerance::Singular => "singular_tol",
+        }
+    }
+}
+
+/// When a guard passes: a NaN fails either test.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Test {
+    /// `|output| <= tolerance`.
+    AtMost(Tolerance),
+    /// `|output| > tolerance`.
+    Above(Tolerance),
+}
+
+/// A check on one output; the first failing guard's status is returned.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Guard {
+    /// The output checked.
+    pub output: String,
+    /// The test it must pass.
+    pub test: Test,
+    /// The status when it fails.
+    pub status: Status,
+    /// The arm (1 to 3) the status names, if any.
+    pub arm: Option<u8>,
+}
+
+/// The interface of one entry point.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Signature {
+    /// The function's name (`tau_mixed`, `tau_mixed_ext`).
+    pub name: String,
+    /// The state it takes.
+    pub form: Form,
+    /// Inputs beyond the state (the external force), in argument order.
+    pub extra: Vec<Group>,
+    /// The outputs, in the order of the graph's roots.
+    pub outputs: Vec<Output>,
+    /// The checks, in the order they are applied.
+    pub guards: Vec<Guard>,
+    /// One line saying what it computes.
+    pub doc: String,
+}
+
+impl Signature {
+    /// The mixed entry point, with or without the external force: torques,
+    /// the constraint residuals (guards: consistent input), and `det Phi_x`
+    /// (guard: not singular).
+    pub fn mixed(with_force: bool) -> Signature {
+        let mut outputs: Vec<Output> =
+            (1..=3).map(|i| Output { name: format!("tau{i}"), kind: OutputKind::Torque }).collect();
+        outputs.push(Output { name: "det_phi_x".into(), kind: OutputKind::Determinant });
+        outputs.extend((1..=3).map(|i| Output { name: format!("F{i}"), kind: OutputKind::Residual }));
+        let mut guards: Vec<Guard> = (1..=3u8)
+            .map(|i| Guard {
+                output: format!("F{i}"),
+                test: Test::AtMost(Tolerance::Residual),
+                status: Status::Inconsistent,
+                arm: Some(i),
+            })
+            .collect();
+        guards.push(Guard {
+            output: "det_phi_x".into(),
+            test: Test::Above(Tolerance::Singular),
+            status: Status::Singular,
+            arm: None,
+        });
+        let (name, extra, doc) = if with_force {
+            (
+                "tau_mixed_ext",
+                vec![H_EXT],
+                "Torques for a mixed-form state with an external force `h_ext` on the platform.",
+            )
+        } else {
+            ("tau_mixed", Vec::new(), "Torques for a mixed-form state (no external force).")
+        };
+        Signature { name: name.into(), form: Form::Mixed, extra, outputs, guards, doc: doc.into() }
+    }
+
+    /// Every input group, the state's first.
+    pub fn groups(&self) -> impl Iterator<Item = &Group> {
+        self.form.groups().iter().chain(&self.extra)
+    }
+
+    /// Every scalar input, in group order.
+    pub fn inputs(&self) -> impl Iterator<Item = &'static str> + '_ {
+        self.groups().flat_map(|g| g.slots)
+    }
+
+    /// The group and index of the scalar input `name`.
+    pub fn slot(&self, name: &str) -> Result<(&'static str, usize), String> {
+        self.groups()
+            .find_map(|g| g.slots.iter().position(|s| *s == name).map(|i| (g.name, i)))
+            .ok_or_else(|| format!("{}: no input named {name}", self.name))
+    }
+
+    /// Whether `group` is part of the state (not an extra argument).
+    pub fn in_state(&self, group: &str) -> bool {
+        self.form.groups().iter().any(|g| g.name == group)
+    }
+
+    /// The outputs of one kind, in order.
+    pub fn outputs_of(&self, kind: OutputKind) -> impl Iterator<Item = &Output> {
+        self.outputs.iter().filter(move |o| o.kind == kind)
+    }
+}
+
+impl fmt::Display for Signature {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let groups: Vec<&str> = self.groups().map(|g| g.name).collect();
+        let torques: Vec<&str> = self.outputs_of(OutputKind::Torque).map(|o| o.name.as_str()).collect();
+        write!(f, "{}({}) -> ({})", self.name, groups.join(", "), torques.join(", "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn d3_1200() -> Vec<(String, f64)> {
+        let v = [0.25, 0.1, 0.375, 0.9, 0.122, 0.45, 0.94, 1.40, 0.39, 0.035, 0.026325, 0.0, 1.0, 0.0, 9.81];
+        PARAMS.iter().zip(v).map(|(p, v)| (p.name.to_string(), v)).collect()
+    }
+
+    #[test]
+    fn each_rule_rejects_what_it_says() {
+        assert_eq!(check_params(&d3_1200()), Ok(()));
+        let with = |name: &str, v: f64| {
+            let mut p = d3_1200();
+            p.iter_mut().filter(|(k, _)| k == name).for_each(|e| e.1 = v);
+            check_params(&p).unwrap_err()
+        };
+        assert_eq!(with("l2", 0.0), "parameter l2 must be greater than zero");
+        assert_eq!(with("I2", -1.0), "parameter I2 must not be negative");
+        assert_eq!(with("g", f64::NAN), "parameter g must be a finite number");
+        assert_eq!(with("r_e", 0.3), "parameter r_e must be smaller than r_f");
+        assert!(with("a2", 1.0).starts_with("parameter a2 must not exceed l2"));
+        let mut missing = d3_1200();
+        missing.retain(|(k, _)| k != "m0");
+        assert_eq!(check_params(&missing).unwrap_err(), "parameter m0 is missing");
+        let mut unknown = d3_1200();
+        unknown.push(("mass".into(), 1.0));
+        assert_eq!(check_params(&unknown).unwrap_err(), "unknown parameter mass");
+    }
+
+    #[test]
+    fn mixed_signature_has_torques_checks_and_guards() {
+        let s = Signature::mixed(false);
+        assert_eq!(s.inputs().count(), 18);
+        assert_eq!(s.outputs_of(OutputKind::Torque).count(), 3);
+        assert_eq!(s.guards.len(), 4);
+        assert_eq!(s.to_string(), "tau_mixed(x, xd, xdd, th, thd, thdd) -> (tau1, tau2, tau3)");
+        let e = Signature::mixed(true);
+        assert_eq!(e.slot("hz"), Ok(("h_ext", 2)));
+        assert!(!e.in_state("h_ext"));
+        assert_eq!(s.slot("hz").unwrap_err(), "tau_mixed: no input named hz");
+    }
+}
