@@ -132,28 +132,35 @@ fn paper_row(model: Model) -> Option<[u64; 7]> {
     }
 }
 
-/// Runs the command.
-pub fn run(args: &OpsArgs) -> Result<ExitCode, String> {
-    let model = args.model.model();
+/// One row of the table: the label, then the columns as text.
+fn row(label: &str, cols: [String; 11]) -> String {
+    let w = [6, 6, 6, 6, 5, 5, 5, 6, 7, 8, 9];
+    let cells: String = cols.iter().zip(w).map(|(c, w)| format!(" {c:>w$}")).collect();
+    format!("{label:<22}{cells}\n")
+}
+
+/// The report of `model`'s stages: the table in the paper's Table 6 layout,
+/// or (with `json`) the machine-readable form.
+pub fn report(model: Model, json: bool) -> Result<String, String> {
     let stages = stages(model)?;
-    if args.json {
+    if json {
         let mut obj = serde_json::Map::new();
         for (name, s) in &stages {
             obj.insert((*name).into(), s.map_or(Value::Null, |s| s.json()));
         }
         let v = json!({ "model": model.short_name(), "stages": obj });
-        println!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
-        return Ok(ExitCode::SUCCESS);
+        return serde_json::to_string_pretty(&v).map(|t| t + "\n").map_err(|e| e.to_string());
     }
-    println!("{model}, mixed entry point: operations per evaluation (prepare: parameter-only work, once per robot)");
-    println!(
-        "{:<22} {:>6} {:>6} {:>6} {:>6} {:>5} {:>5} {:>5} {:>6} {:>7} {:>8} {:>9}",
-        "stage", "+", "-", "*", "/", "neg", "sin", "cos", "other", "total", "prepare", "weighted"
+    let mut out = format!(
+        "{model}, mixed entry point: operations per evaluation (prepare: parameter-only work, once per robot)\n"
     );
+    let head = ["+", "-", "*", "/", "neg", "sin", "cos", "other", "total", "prepare", "weighted"];
+    out += &row("stage", head.map(String::from));
     if let Some(r) = paper_row(model) {
-        println!(
-            "{:<22} {:>6} {:>6} {:>6} {:>6} {:>5} {:>5} {:>5} {:>6} {:>7} {:>8} {:>9}",
-            "paper (Table 6)", r[0], r[1], r[2], r[3], "-", r[4], r[5], "-", r[6], "-", "-"
+        let v = |k: usize| r[k].to_string();
+        out += &row(
+            "paper (Table 6)",
+            [v(0), v(1), v(2), v(3), "-".into(), v(4), v(5), "-".into(), v(6), "-".into(), "-".into()],
         );
     }
     for (name, s) in &stages {
@@ -168,24 +175,21 @@ pub fn run(args: &OpsArgs) -> Result<ExitCode, String> {
         match s {
             Some(s) => {
                 let c = &s.per_eval;
-                println!(
-                    "{:<22} {:>6} {:>6} {:>6} {:>6} {:>5} {:>5} {:>5} {:>6} {:>7} {:>8} {:>9}",
-                    label,
-                    c[Op::Add],
-                    c[Op::Sub],
-                    c[Op::Mul],
-                    c[Op::Div],
-                    c[Op::Neg],
-                    c[Op::Sin],
-                    c[Op::Cos],
-                    c.other(),
-                    c.total(),
-                    s.prepare,
-                    s.weighted()
-                );
+                let cols = [Op::Add, Op::Sub, Op::Mul, Op::Div, Op::Neg, Op::Sin, Op::Cos].map(|op| c[op].to_string());
+                let [a, b, m, d, n, si, co] = cols;
+                let rest =
+                    [c.other().to_string(), c.total().to_string(), s.prepare.to_string(), s.weighted().to_string()];
+                let [o, t, p, w] = rest;
+                out += &row(label, [a, b, m, d, n, si, co, o, t, p, w]);
             }
-            None => println!("{label:<22} (none: M_fp has no hand-derived implementation)"),
+            None => out += &format!("{label:<22} (none: M_fp has no hand-derived implementation)\n"),
         }
     }
+    Ok(out)
+}
+
+/// Runs the command.
+pub fn run(args: &OpsArgs) -> Result<ExitCode, String> {
+    print!("{}", report(args.model.model(), args.json)?);
     Ok(ExitCode::SUCCESS)
 }

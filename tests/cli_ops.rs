@@ -28,8 +28,10 @@ fn json_report_has_every_stage_and_field() {
         }
         let total = |s: &str| stages[s]["total"].as_u64().unwrap();
         let weighted = |s: &str| stages[s]["weighted"].as_f64().unwrap();
-        // The optimiser minimises the weighted cost; it is never above the input's.
-        assert!(weighted("egraph") <= weighted("dag") && total("dag") < total("tree"), "{model}");
+        // The optimiser must find real savings over the derived DAG (which
+        // it would keep if it found none): at least a tenth of the weighted cost.
+        assert!(weighted("egraph") < 0.9 * weighted("dag"), "{model}: {} vs {}", weighted("egraph"), weighted("dag"));
+        assert!(total("dag") < total("tree"), "{model}");
         assert_eq!(stages["runtime"].is_null(), model == "fp", "{model}");
     }
 }

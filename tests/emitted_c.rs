@@ -188,23 +188,14 @@ fn emitted_c_is_clean_under_sanitizers_and_returns_documented_statuses() {
 }
 
 #[test]
-fn generating_twice_gives_identical_files_and_the_checked_in_c_is_current() {
+fn generating_twice_gives_identical_files() {
+    // (That the checked-in C is current is a golden test: tests/golden.rs.)
     let (_, a) = Builder::all().c_files().unwrap();
     let (_, b) = Builder::all().c_files().unwrap();
     assert_eq!(a, b);
     let (_, ra) = Builder::all().rust_files().unwrap();
     let (_, rb) = Builder::all().rust_files().unwrap();
     assert_eq!(ra, rb);
-    let checked_in = Path::new(env!("CARGO_MANIFEST_DIR")).join("generated/c");
-    for f in &a {
-        let path = checked_in.join(&f.path);
-        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        assert!(
-            text == f.text,
-            "{} differs from the generator's output: run `cargo run --release -- generate --lang c --out generated/c`",
-            path.display()
-        );
-    }
 }
 
 #[test]

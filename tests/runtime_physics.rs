@@ -139,7 +139,16 @@ fn rate_maps_keep_the_constraints_satisfied() {
             let fdd: Vec<f64> = (0..3).map(|i| (plus[i] - minus[i]) / (2.0 * eps)).collect();
             let scale = p.l2 * (qd.iter().map(|v| v * v).sum::<f64>() + qdd.iter().map(|v| v.abs()).sum::<f64>());
             assert_close(&fdd, &[0.0; 3], 0.0, 1e-6 * scale, &format!("{name} Fdd"));
-            let _ = arm_poses(&p, st.x, st.th);
+            // The arm poses the dynamics are built on agree with the oracle's
+            // Jacobian: dF_i/dx = 2 d_i, dF_i/dth_i = -2 l1 (d_i . w_i), and
+            // d_i has length l2, w_i is a unit vector orthogonal to w'_i.
+            for (i, a) in arm_poses(&p, st.x, st.th).iter().enumerate() {
+                let d = [a.d.x, a.d.y, a.d.z];
+                assert_close(&d.map(|v| 2.0 * v), &phi[i][0..3], 1e-12, 1e-12, &format!("{name} arm {i} d"));
+                assert_close(&[-2.0 * p.l1 * a.d_dot_w()], &[phi[i][3 + i]], 1e-12, 1e-12, &format!("{name} arm {i}"));
+                let (w, wp) = (a.w, a.wp);
+                assert_close(&[a.d.norm2(), w.norm2(), w.dot(wp)], &[p.l2 * p.l2, 1.0, 0.0], 1e-12, 1e-12, name);
+            }
         }
     }
 }

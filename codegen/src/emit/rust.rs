@@ -171,9 +171,9 @@ fn entry_method(e: &EntryProgram) -> Result<TokenStream, String> {
         let value = result(&o.name)?;
         bindings.push(quote! { let #v = #value; });
     }
-    let guards = sig.guards.iter().map(|g| {
+    let guards = sig.guards.iter().map(|g| -> Result<TokenStream, String> {
         let v = format_ident!("out_{}", g.output.to_lowercase());
-        let error = rust_error(g.status, g.arm);
+        let error = rust_error(g.status, g.arm)?;
         let ok = match g.test {
             Test::AtMost(t) => {
                 let i = Literal::usize_unsuffixed(t.index());
@@ -184,12 +184,13 @@ fn entry_method(e: &EntryProgram) -> Result<TokenStream, String> {
                 quote! { #v.abs() > self.tol[#i] }
             }
         };
-        quote! {
+        Ok(quote! {
             if !(#ok) {
                 return Err(#error);
             }
-        }
+        })
     });
+    let guards = guards.collect::<Result<Vec<_>, _>>()?;
     let torques = sig.outputs_of(OutputKind::Torque).map(|o| format_ident!("out_{}", o.name.to_lowercase()));
     let bind_k = if e.program.eval.any(&|x| matches!(x, Expr::Coef(_))) {
         quote! { let k = &self.k; }
@@ -217,16 +218,17 @@ fn entry_method(e: &EntryProgram) -> Result<TokenStream, String> {
 }
 
 /// The runtime error of a failed guard.
-fn rust_error(status: Status, arm: Option<u8>) -> TokenStream {
-    match status {
-        Status::Ok => quote! { Error::InvalidInput },
-        Status::Invalid => quote! { Error::InvalidInput },
-        Status::Inconsistent => {
-            let arm = Literal::u8_unsuffixed(arm.unwrap_or(0));
+fn rust_error(status: Status, arm: Option<u8>) -> Result<TokenStream, String> {
+    Ok(match (status, arm) {
+        (Status::Ok, _) => return Err("a guard cannot fail with status ok".into()),
+        (Status::Invalid, _) => quote! { Error::InvalidInput },
+        (Status::Inconsistent, Some(arm)) => {
+            let arm = Literal::u8_unsuffixed(arm);
             quote! { Error::Inconsistent { arm: #arm } }
         }
-        Status::Singular => quote! { Error::Singular },
-    }
+        (Status::Inconsistent, None) => return Err("an inconsistency guard must name its arm".into()),
+        (Status::Singular, _) => quote! { Error::Singular },
+    })
 }
 
 /// `delta_runtime::InverseDynamics` over the entry points: the mixed form

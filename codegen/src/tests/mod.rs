@@ -4,3 +4,4 @@
 
 mod diff_properties;
 mod optimizer;
+mod rules;

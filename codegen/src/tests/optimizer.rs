@@ -36,6 +36,62 @@ fn extraction_counts_a_shared_subexpression_once() {
     assert_eq!(g2.eval(&roots, &[0.4, 2.0], &[]), g.eval(&[c], &[0.4, 2.0], &[]));
 }
 
+#[test]
+fn extraction_prefers_what_another_output_already_pays_for() {
+    // o1 = sin(x) y needs sin(x). o2 is given two forms (declared equal; the
+    // extractor does not care whether they are): sin(x) + y, a tree of weight
+    // 9, and x y + (x - y), weight 3. A tree extractor picks the second;
+    // counted as a DAG the first costs one addition on top of o1.
+    let mut g = Graph::new();
+    let (x, y) = (g.input("x"), g.input("y"));
+    let s = g.sin(x);
+    let o1 = g.mul(s, y);
+    let with_sin = g.add(s, y);
+    let (xy, dxy) = (g.mul(x, y), g.sub(x, y));
+    let without = g.add(xy, dxy);
+    let conv = convert::to_egraph(&g, &[o1, with_sin], &[(with_sin, without)]);
+    let cost = CostModel::default();
+    let sel = extract::extract_dag(&conv.egraph, conv.root, &cost).unwrap();
+    let (g2, roots) = convert::from_selection(&g, &conv.egraph, &sel).unwrap();
+    assert_eq!(cost.weigh(&split_counts(&g2, &roots).0), 10.0, "sin, one product, one sum");
+    assert_eq!(split_counts(&g2, &[roots[1]]).0[Op::Sin], 1, "o2 shares o1's sine");
+    // egg's tree extractor, with the same weights, chooses the other form.
+    struct Weights(CostModel);
+    impl egg::CostFunction<crate::optimize::language::Math> for Weights {
+        type Cost = f64;
+        fn cost<C: FnMut(egg::Id) -> f64>(&mut self, n: &crate::optimize::language::Math, mut c: C) -> f64 {
+            use egg::Language;
+            self.0.node(n, None) + n.children().iter().map(|&i| c(i)).sum::<f64>()
+        }
+    }
+    let tree = egg::Extractor::new(&conv.egraph, Weights(cost));
+    let o2_class = conv.egraph.lookup_expr(&"(+ in:y (sin in:x))".parse().unwrap());
+    let (tree_cost, _) = tree.find_best(o2_class.unwrap());
+    assert_eq!(tree_cost, 3.0, "the tree extractor takes x y + (x - y)");
+}
+
+#[test]
+fn pythagoras_needs_the_trig_rules_when_normal_forms_are_off() {
+    // (sin^2 x + cos^2 x) y: only the Trig group reduces it to y.
+    let mut g = Graph::new();
+    let (x, y) = (g.input("x"), g.input("y"));
+    let (s, c) = (g.sin(x), g.cos(x));
+    let (s2, c2) = (g.powi(s, 2), g.powi(c, 2));
+    let one = g.add(s2, c2);
+    let f = g.mul(one, y);
+    let cases: Vec<Case> =
+        (0..8).map(|i| Case { inputs: vec![0.3 * i as f64, 1.0 - 0.2 * i as f64], params: vec![] }).collect();
+    let ops_with = |groups: Vec<crate::optimize::rules::Group>| {
+        let opts = Options { groups, normal_forms: false, ..Options::default() };
+        let o = optimize(&g, &[("f".into(), f)], &[], &cases, &opts).unwrap();
+        split_counts(&o.graph, &[o.outputs[0].1]).0.total()
+    };
+    use crate::optimize::rules::Group;
+    assert_eq!(ops_with(Group::DEFAULT.to_vec()), 0);
+    let without_trig: Vec<Group> = Group::DEFAULT.into_iter().filter(|g| *g != Group::Trig).collect();
+    assert!(ops_with(without_trig) > 0, "without the Trig group sin^2 + cos^2 stays");
+}
+
 fn cases(n: usize) -> Vec<Case> {
     (0..n)
         .map(|k| Case { inputs: vec![0.1 * k as f64 - 0.7, 1.0 + 0.3 * k as f64], params: vec![0.5 + 0.1 * k as f64] })
@@ -56,7 +112,7 @@ fn translation_validation_rejects_a_wrong_graph() {
 }
 
 #[test]
-fn pythagoras_and_cancellations_disappear() {
+fn normal_forms_remove_pythagoras_and_cancellations() {
     // (sin^2 x + cos^2 x) * y + k z - k z  ->  y
     let mut g = Graph::new();
     let (x, y, z) = (g.input("x"), g.input("y"), g.input("z"));
@@ -75,6 +131,10 @@ fn pythagoras_and_cancellations_disappear() {
     let (per_eval, _) = split_counts(&o.graph, &[o.outputs[0].1]);
     assert_eq!(per_eval.total(), 0, "f = y needs no operation");
     assert!(!o.report.fell_back);
+    // The normal forms do it: with neither them nor any rule, the work stays.
+    let bare = Options { normal_forms: false, groups: Vec::new(), ..Options::default() };
+    let o = optimize(&g, &[("f".into(), f)], &[f], &cases, &bare).unwrap();
+    assert!(split_counts(&o.graph, &[o.outputs[0].1]).0.total() > 0);
 }
 
 #[test]
@@ -86,7 +146,8 @@ fn optimisation_is_deterministic_and_never_costlier() {
         let (pa, pb) = (a.elaborate(None).unwrap(), b.elaborate(None).unwrap());
         assert_eq!(format!("{pa:?}"), format!("{pb:?}"), "{model}");
         let report = a.report("tau_mixed").unwrap();
-        assert!(report.cost_after <= report.cost_before, "{model}: {report:?}");
+        // Real savings, not the fall-back to the input.
+        assert!(!report.fell_back && report.cost_after < 0.9 * report.cost_before, "{model}: {report:?}");
         assert!(report.validated_cases >= 64 && report.max_rel_error <= 1e-9, "{model}: {report:?}");
         assert!(!report.hit_time_limit, "{model}");
     }

@@ -1,0 +1,49 @@
+//! The emitted code and the operation-count report, held to checked-in
+//! expectations: the Rust of all three models, the C for the D3-1200
+//! (`generated/c`, the export users copy), a float build with folded
+//! parameters, and the text of `delta ops`. `DELTA_BLESS=1 cargo test --test
+//! golden` rewrites them after an intended change.
+
+mod common;
+
+use common::golden::check_all;
+use delta_codegen::emit::{File, Float};
+use delta_codegen::models::Model;
+use delta_codegen::Builder;
+use delta_runtime::Params;
+use std::path::{Path, PathBuf};
+
+fn under(dir: &str, files: Vec<File>) -> Vec<(PathBuf, String)> {
+    files.into_iter().map(|f| (Path::new(dir).join(f.path), f.text)).collect()
+}
+
+#[test]
+fn emitted_rust_matches_its_golden_files() {
+    let (_, files) = Builder::all().rust_files().unwrap();
+    check_all(&under("tests/golden/rust", files));
+}
+
+#[test]
+fn checked_in_c_is_what_the_generator_writes() {
+    let (_, files) = Builder::all().c_files().unwrap();
+    check_all(&under("generated/c", files));
+}
+
+#[test]
+fn folded_float_c_matches_its_golden_files() {
+    let (_, files) =
+        Builder::all().params(Params::d3_1200().fields()).fold_params(true).float(Float::F32).c_files().unwrap();
+    check_all(&under("tests/golden/c-f32-folded", files));
+}
+
+#[test]
+fn ops_report_matches_its_golden_files() {
+    let files: Vec<(PathBuf, String)> = Model::ALL
+        .iter()
+        .map(|&m| {
+            let text = delta_dynamics::ops_report::report(m, false).unwrap();
+            (Path::new("tests/golden/ops").join(format!("{}.txt", m.short_name())), text)
+        })
+        .collect();
+    check_all(&files);
+}
