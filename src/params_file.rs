@@ -8,21 +8,40 @@ use std::path::Path;
 pub fn load(path: Option<&Path>) -> Result<Params, String> {
     let Some(path) = path else { return Ok(Params::d3_1200()) };
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-    let file: ParamsFile = toml::from_str(&text).map_err(|e| describe(path, &text, &e))?;
-    let params = Params::from(file);
-    params.validate().map_err(|e| format!("{}: {e}", path.display()))?;
+    parse(&path.display().to_string(), &text)
+}
+
+/// The parameters in `text`, the contents of the file called `file`,
+/// validated. Every error names the file, and the key (with its line) or the
+/// line the problem is on.
+pub fn parse(file: &str, text: &str) -> Result<Params, String> {
+    let raw: ParamsFile = toml::from_str(text).map_err(|e| describe(file, text, &e))?;
+    let params = Params::from(raw);
+    params.validate().map_err(|e| format!("{file}: {e}"))?;
     Ok(params)
 }
 
-/// `file:line: key 'k': message`, from the span the TOML error points at.
-fn describe(path: &Path, text: &str, e: &toml::de::Error) -> String {
-    let Some(span) = e.span() else { return format!("{}: {}", path.display(), e.message()) };
-    let line_no = text[..span.start.min(text.len())].matches('\n').count() + 1;
+/// The parameters as a file [`parse`] reads back to the same values: every
+/// key of MODEL.md section 2, shortest round-trip decimal form.
+pub fn to_toml(p: &Params) -> String {
+    p.fields().iter().map(|(k, v)| format!("{k} = {v:?}\n")).collect()
+}
+
+/// `file: line N: key 'k': message`, from the span the TOML error points at;
+/// a missing key is reported at the table that lacks it.
+fn describe(file: &str, text: &str, e: &toml::de::Error) -> String {
+    let message = e.message();
+    if let Some(key) = message.strip_prefix("missing field `").and_then(|m| m.split('`').next()) {
+        return format!("{file}: the top-level table has no key '{key}' (required, MODEL.md section 2)");
+    }
+    let Some(span) = e.span() else { return format!("{file}: {message}") };
+    let start = span.start.min(text.len());
+    let line_no = text.as_bytes()[..start].iter().filter(|&&b| b == b'\n').count() + 1;
     let line = text.lines().nth(line_no - 1).unwrap_or("");
     match line.split_once('=') {
-        Some((key, _)) if !e.message().contains('`') => {
-            format!("{}: line {line_no}: key '{}': {}", path.display(), key.trim(), e.message())
+        Some((key, _)) if !message.contains('`') => {
+            format!("{file}: line {line_no}: key '{}': {message}", key.trim())
         }
-        _ => format!("{}: line {line_no}: {}", path.display(), e.message()),
+        _ => format!("{file}: line {line_no}: {message}"),
     }
 }

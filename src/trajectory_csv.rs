@@ -30,11 +30,14 @@ pub struct Row {
 /// Reads every row of `path`. Errors (exit code 2) name the file, the line and
 /// the column.
 pub fn read(path: &Path, form: InputForm) -> Result<Vec<Row>, String> {
-    let file = path.display();
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| format!("{file}: cannot read: {e}"))?;
+    let text = std::fs::read(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    parse(&path.display().to_string(), &text, form)
+}
+
+/// Reads every row of `text`, the contents of the file called `file`. Every
+/// error names the file and the line (and the column where there is one).
+pub fn parse(file: &str, text: &[u8], form: InputForm) -> Result<Vec<Row>, String> {
+    let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text);
     let header: Vec<String> =
         reader.headers().map_err(|e| format!("{file}: line 1: {e}"))?.iter().map(str::to_owned).collect();
     let required = required_columns(form);
@@ -59,19 +62,21 @@ pub fn read(path: &Path, form: InputForm) -> Result<Vec<Row>, String> {
     let force_index: Vec<Option<usize>> = FORCE.iter().map(|n| find(n)).collect();
     let force_index = match force_index.iter().filter(|i| i.is_some()).count() {
         0 => None,
-        3 => Some(force_index.iter().map(|i| i.unwrap_or_default()).collect::<Vec<_>>()),
+        3 => Some(force_index.iter().flatten().copied().collect::<Vec<_>>()),
         _ => return Err(format!("{file}: line 1: the force columns hx,hy,hz come all three or not at all")),
     };
 
     let mut rows = Vec::new();
     for record in reader.records() {
-        let record = record.map_err(|e| {
-            let line = e.position().map_or(0, |p| p.line());
-            format!("{file}: line {line}: {e}")
+        let record = record.map_err(|e| match e.position() {
+            Some(p) => format!("{file}: line {}: {e}", p.line()),
+            None => format!("{file}: after line {}: {e}", rows.len() + 1),
         })?;
         let line = record.position().map_or(0, |p| p.line());
         let cell = |k: usize| -> Result<f64, String> {
-            let text = record.get(k).unwrap_or("");
+            let text = record.get(k).ok_or_else(|| {
+                format!("{file}: line {line}: the row has {} fields, the header {}", record.len(), header.len())
+            })?;
             text.parse::<f64>().map_err(|_| {
                 format!("{file}: line {line}, column {} ('{}'): '{text}' is not a number", k + 1, header[k])
             })

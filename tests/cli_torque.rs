@@ -225,7 +225,7 @@ fn parameter_files_are_checked_key_by_key() {
         (base.replace("kr = 1.0", "kr = 1.0\nmass = 3"), "unknown field `mass`"),
         (base.replace("l2 = 0.9 ", "l2 = -0.9 "), "parameter l2 must be greater than zero"),
         (base.replace("r_e = 0.1 ", "r_e = 0.3 "), "parameter r_e must be smaller than r_f"),
-        (base.replace("I1 = 0.035", ""), "missing field `I1`"),
+        (base.replace("I1 = 0.035", ""), "the top-level table has no key 'I1'"),
         (base.replace("m1 = 1.40", "m1 = \"heavy\""), "line 9: key 'm1': invalid type"),
     ];
     for (k, (text, msg)) in cases.iter().enumerate() {
