@@ -13,6 +13,24 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 /// Generates code for one or more models.
+///
+/// Defaults: parameters read at run time (a `prepare` step computes the
+/// coefficients once per robot), `double` C, the optimiser's default rules.
+///
+/// ```
+/// use delta_codegen::{emit::Float, models::Model, Builder};
+/// let dir = std::env::temp_dir().join("delta-codegen-doc");
+/// let written = Builder::new(Model::Simplified).float(Float::F32).emit_c(&dir)?;
+/// let names: Vec<_> = written.iter().map(|w| w.path.file_name().unwrap().to_owned()).collect();
+/// assert_eq!(names, ["delta_common.h", "delta_s.h", "delta_s.c"]);
+///
+/// // Without writing: the programs and their operation counts.
+/// let programs = Builder::new(Model::Full).programs()?;
+/// let mixed = programs[0].first()?;
+/// assert_eq!(mixed.signature.name, "tau_mixed");
+/// assert_eq!(mixed.model_counts.total(), 164);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct Builder {
     models: Vec<Model>,

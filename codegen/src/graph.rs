@@ -330,10 +330,7 @@ impl Graph {
     }
     /// `atan2(y, x)`, folded.
     pub fn atan2(&mut self, y: Id, x: Id) -> Id {
-        match (self.const_value(y), self.const_value(x)) {
-            (Some(a), Some(b)) => self.constant(Op::Atan2.eval(a, b)),
-            _ => self.intern(Node::Binary(Op::Atan2, y, x)),
-        }
+        self.binary(Op::Atan2, y, x)
     }
 
     /// A unary operator without special folding: constants are evaluated.
@@ -344,8 +341,17 @@ impl Graph {
         }
     }
 
-    /// `op` applied to `args` (one or two, as its arity says), through the
-    /// folding constructor of each operator.
+    /// A binary operator without special folding: constants are evaluated.
+    fn binary(&mut self, op: Op, a: Id, b: Id) -> Id {
+        match (self.const_value(a), self.const_value(b)) {
+            (Some(x), Some(y)) => self.constant(op.eval(x, y)),
+            _ => self.intern(Node::Binary(op, a, b)),
+        }
+    }
+
+    /// `op` applied to `a` (and `b` when it is binary), through the folding
+    /// constructor of each operator that has one; any other operator of the
+    /// table only has its constants evaluated.
     pub fn apply(&mut self, op: Op, a: Id, b: Id) -> Id {
         match op {
             Op::Add => self.add(a, b),
@@ -355,8 +361,8 @@ impl Graph {
             Op::Neg => self.neg(a),
             Op::Sin => self.sin(a),
             Op::Cos => self.cos(a),
-            Op::Atan2 => self.atan2(a, b),
-            Op::Sqrt | Op::Asin | Op::Acos => self.unary(op, a),
+            _ if op.arity() == 1 => self.unary(op, a),
+            _ => self.binary(op, a, b),
         }
     }
 

@@ -1,10 +1,10 @@
 //! The operators, declared once.
 //!
 //! One row per operator gives everything the generator knows about it apart
-//! from its derivative (in [`crate::diff`]) and its algebra (in the
+//! from its derivative (in `diff.rs`) and its algebra (in the
 //! optimiser's rules): its name in the e-graph language, its column in the
 //! operation counts, its arity, how emitted code writes it, its default cost
-//! weight, and its evaluation. The graph nodes ([`crate::graph::Node`]), the
+//! weight, and its evaluation. The graph nodes (`graph::Node`), the
 //! e-graph language, the elaborated program, [`crate::ops::OpCounts`] and the
 //! default cost model are all built on [`Op`], so adding an operator is one
 //! row here, its derivative, and (where a backend spells calls specially) its

@@ -13,6 +13,28 @@
 //! assert!((tau[0] + 4.40220).abs() < 1e-5);
 //! # Ok::<(), delta_runtime::Error>(())
 //! ```
+//!
+//! Each model's type has one method per entry point of its signature
+//! (`tau_mixed`, `tau_mixed_ext`); a controller that has the mixed state
+//! calls them directly, and errors are values:
+//!
+//! ```
+//! use delta_generated::Simplified;
+//! use delta_runtime::{Error, MixedState, Params};
+//! let model = Simplified::<f64>::new(&Params::d3_1200())?;
+//! // At rest at x = [0, 0, -0.9] (MODEL.md section 6: th_i = 0.405845 rad).
+//! let th = delta_runtime::kinematics::inverse_kinematics(model.params(), [0.0, 0.0, -0.9])?;
+//! let rest = MixedState { x: [0.0, 0.0, -0.9], xd: [0.0; 3], xdd: [0.0; 3], th, thd: [0.0; 3], thdd: [0.0; 3] };
+//! let tau = model.tau_mixed(&rest)?;
+//! assert!((tau[1] + 5.22870).abs() < 1e-5);
+//! // An upward force of 10 N on the platform takes load off the motors.
+//! let lighter = model.tau_mixed_ext(&rest, &[0.0, 0.0, 10.0])?;
+//! assert!(lighter[0] > tau[0]);
+//! // A state whose angles do not match its position is refused, arm named.
+//! let wrong = MixedState { th: [0.0; 3], ..rest };
+//! assert_eq!(model.tau_mixed(&wrong), Err(Error::Inconsistent { arm: 1 }));
+//! # Ok::<(), delta_runtime::Error>(())
+//! ```
 
 #![no_std]
 #![warn(missing_docs)]

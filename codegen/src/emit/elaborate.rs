@@ -102,7 +102,7 @@ impl Block {
 
 /// An elaborated program: `eval` (inputs and coefficients to outputs), and
 /// the parameter-only nodes of its graph that are its coefficients `k[i]`
-/// (see [`prepare`] for the step that computes them).
+/// (the pipeline's shared `prepare` step computes them).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Program {
     /// Computes the outputs.

@@ -1,5 +1,5 @@
 //! The rewrite rules, as data: grouped, each marked with whether it is exact
-//! in `f64` or only in real arithmetic. The engine ([`super::saturate`]) turns
+//! in `f64` or only in real arithmetic. The engine (`egg::Runner`, in [`super`]) turns
 //! them into egg rewrites; translation validation checks the result
 //! numerically whichever groups ran.
 //!
