@@ -12,9 +12,9 @@ use std::hint::black_box;
 fn derive(c: &mut Criterion) {
     let mut group = c.benchmark_group("derive");
     for model in Model::ALL {
-        group.bench_function(model.short_name(), |b| b.iter(|| black_box(pipeline::derive(black_box(model)))));
+        group.bench_function(model.short_name(), |b| b.iter(|| black_box(pipeline::derive(black_box(model)).unwrap())));
     }
-    group.bench_function("all three", |b| b.iter(|| Model::ALL.map(|m| black_box(pipeline::derive(m)))));
+    group.bench_function("all three", |b| b.iter(|| Model::ALL.map(|m| black_box(pipeline::derive(m).unwrap()))));
     group.finish();
 }
 

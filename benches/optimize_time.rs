@@ -13,7 +13,7 @@ fn optimise(c: &mut Criterion) {
     let mut group = c.benchmark_group("optimize");
     group.sample_size(10);
     for model in Model::ALL {
-        let d = derive(model);
+        let d = derive(model).unwrap();
         group.bench_function(model.short_name(), |b| b.iter(|| black_box(d.optimize(&Options::default()))));
     }
     group.finish();

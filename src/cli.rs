@@ -79,6 +79,9 @@ pub struct OpsArgs {
     /// The model.
     #[arg(long, value_enum)]
     pub model: ModelArg,
+    /// The entry point: which half of the state it is given.
+    #[arg(long, value_enum, default_value = "mixed")]
+    pub form: InputForm,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -93,6 +96,18 @@ pub enum ModelArg {
     F,
     /// M_fp, the paper-form variant of the full model.
     Fp,
+}
+
+impl InputForm {
+    /// The generator's form.
+    pub fn form(self) -> delta_codegen::signature::Form {
+        use delta_codegen::signature::Form;
+        match self {
+            InputForm::Mixed => Form::Mixed,
+            InputForm::Joint => Form::Joint,
+            InputForm::Cartesian => Form::Cartesian,
+        }
+    }
 }
 
 impl ModelArg {
@@ -116,7 +131,7 @@ pub enum ImplArg {
     Generated,
 }
 
-/// The columns of the input file.
+/// The columns of the input file, or the entry point's form.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum InputForm {
     /// x..zdd and th1..thdd3 (the paper's form).

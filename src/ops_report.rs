@@ -8,9 +8,10 @@ use delta_codegen::op::Op;
 use delta_codegen::ops::OpCounts;
 use delta_codegen::optimize::{cost::CostModel, Options};
 use delta_codegen::pipeline;
+use delta_codegen::signature::Form;
 use delta_runtime::count::{measure, Counted};
 use delta_runtime::sample::{consistent_states, Limits};
-use delta_runtime::{Full, MixedState, Params, Simplified};
+use delta_runtime::{Full, InverseDynamics, MixedState, Params, Simplified};
 use serde_json::{json, Value};
 use std::process::ExitCode;
 
@@ -42,51 +43,59 @@ impl Stage {
     }
 }
 
-/// The counts of every stage of `model`'s mixed entry point: tree, DAG, after
-/// the e-graph, and the hand-derived runtime (M_s and M_f only).
-pub fn stages(model: Model) -> Result<Vec<(&'static str, Option<Stage>)>, String> {
-    let derived = pipeline::derive(model);
+/// The counts of every stage of `model`'s entry point of `form`: tree, DAG,
+/// after the e-graph, and the hand-derived runtime (M_s and M_f only).
+pub fn stages(model: Model, form: Form) -> Result<Vec<(&'static str, Option<Stage>)>, String> {
+    let derived = pipeline::derive(model).map_err(|e| e.to_string())?;
     let optimized = derived.optimize(&Options::default()).map_err(|e| e.to_string())?;
-    let c = pipeline::stage_counts(&derived, &optimized, "tau_mixed").map_err(|e| e.to_string())?;
+    let entry = format!("tau_{}", form.name());
+    let c = pipeline::stage_counts(&derived, &optimized, &entry).map_err(|e| e.to_string())?;
     let stage = |c: pipeline::Counts| Some(Stage { per_eval: c.per_eval, prepare: c.prepare.total() });
     Ok(vec![
         ("tree", stage(c.tree)),
         ("dag", stage(c.dag)),
         ("egraph", stage(c.optimized)),
-        ("runtime", runtime_stage(model)),
+        ("runtime", runtime_stage(model, form)),
         ("egraph_with_checks", stage(c.with_checks)),
-        ("emitted_counted", emitted_stage(model)),
+        ("emitted_counted", emitted_stage(model, form)),
     ])
 }
 
-/// The emitted Rust (crate `delta-generated`) measured with the counting
-/// scalar: `tau_mixed`, whose work includes the input checks.
-pub fn emitted_stage(model: Model) -> Option<Stage> {
-    let p = Params::d3_1200();
-    let s = counted_state(&p)?;
-    let (per_eval, prepare) = match model {
-        Model::Simplified => count_emitted(|| delta_generated::Simplified::<Counted>::new(&p), |m| m.tau_mixed(&s)),
-        Model::Full => count_emitted(|| delta_generated::Full::<Counted>::new(&p), |m| m.tau_mixed(&s)),
-        Model::PaperForm => count_emitted(|| delta_generated::PaperForm::<Counted>::new(&p), |m| m.tau_mixed(&s)),
-    };
-    Some(Stage { per_eval: convert(&per_eval), prepare: prepare.total() })
-}
-
-fn count_emitted<M, E>(
-    new: impl FnOnce() -> Result<M, E>,
-    eval: impl FnOnce(&M) -> Result<[Counted; 3], delta_runtime::Error>,
-) -> (delta_runtime::count::OpCounts, delta_runtime::count::OpCounts) {
-    let (m, prepare) = measure(new);
-    match m {
-        Ok(m) => (measure(|| eval(&m)).1, prepare),
-        Err(_) => Default::default(),
-    }
-}
-
+/// One consistent state of the D3-1200 in counting scalars.
 fn counted_state(p: &Params) -> Option<MixedState<Counted>> {
     let st = *consistent_states(p, 1, 1, &Limits::default()).first()?;
     let c = |a: [f64; 3]| a.map(Counted::from);
     Some(MixedState { x: c(st.x), xd: c(st.xd), xdd: c(st.xdd), th: c(st.th), thd: c(st.thd), thdd: c(st.thdd) })
+}
+
+/// The counts of one evaluation of `model` in `form`, and of its
+/// construction, with the counting scalar.
+fn count<M: InverseDynamics<Counted>, E>(
+    new: impl FnOnce() -> Result<M, E>,
+    form: Form,
+    s: &MixedState<Counted>,
+) -> Option<Stage> {
+    let (m, prepare) = measure(new);
+    let m = m.ok()?;
+    let (tau, per_eval) = measure(|| match form {
+        Form::Mixed => m.tau_mixed(s),
+        Form::Joint => m.tau_joint(&s.joint()),
+        Form::Cartesian => m.tau_cartesian(&s.cartesian()),
+    });
+    tau.ok()?;
+    Some(Stage { per_eval: convert(&per_eval), prepare: prepare.total() })
+}
+
+/// The emitted Rust (crate `delta-generated`) measured with the counting
+/// scalar: the entry point of `form`, whose work includes the input checks.
+pub fn emitted_stage(model: Model, form: Form) -> Option<Stage> {
+    let p = Params::d3_1200();
+    let s = counted_state(&p)?;
+    match model {
+        Model::Simplified => count(|| delta_generated::Simplified::<Counted>::new(&p), form, &s),
+        Model::Full => count(|| delta_generated::Full::<Counted>::new(&p), form, &s),
+        Model::PaperForm => count(|| delta_generated::PaperForm::<Counted>::new(&p), form, &s),
+    }
 }
 
 /// The counting scalar's counts in the generator's columns: the two are
@@ -103,10 +112,19 @@ fn convert(c: &delta_runtime::count::OpCounts) -> OpCounts {
 }
 
 /// The hand-derived runtime measured with the counting scalar: `new` is the
-/// prepare work, `tau_mixed_trusted` (no input prologue) the per-evaluation work.
-pub fn runtime_stage(model: Model) -> Option<Stage> {
+/// prepare work; per evaluation, the mixed form's `tau_mixed_trusted` (no
+/// input prologue), the joint and Cartesian forms through the runtime's
+/// generic kinematics.
+pub fn runtime_stage(model: Model, form: Form) -> Option<Stage> {
     let p = Params::d3_1200();
     let s = counted_state(&p)?;
+    if form != Form::Mixed {
+        return match model {
+            Model::Simplified => count(|| Simplified::<Counted>::new(&p), form, &s),
+            Model::Full => count(|| Full::<Counted>::new(&p), form, &s),
+            Model::PaperForm => None,
+        };
+    }
     let (prepare, per_eval) = match model {
         Model::Simplified => {
             let (m, prep) = measure(|| Simplified::<Counted>::new(&p));
@@ -141,22 +159,23 @@ fn row(label: &str, cols: [String; 11]) -> String {
 
 /// The report of `model`'s stages: the table in the paper's Table 6 layout,
 /// or (with `json`) the machine-readable form.
-pub fn report(model: Model, json: bool) -> Result<String, String> {
-    let stages = stages(model)?;
+pub fn report(model: Model, form: Form, json: bool) -> Result<String, String> {
+    let stages = stages(model, form)?;
     if json {
         let mut obj = serde_json::Map::new();
         for (name, s) in &stages {
             obj.insert((*name).into(), s.map_or(Value::Null, |s| s.json()));
         }
-        let v = json!({ "model": model.short_name(), "stages": obj });
+        let v = json!({ "model": model.short_name(), "form": form.name(), "stages": obj });
         return serde_json::to_string_pretty(&v).map(|t| t + "\n").map_err(|e| e.to_string());
     }
     let mut out = format!(
-        "{model}, mixed entry point: operations per evaluation (prepare: parameter-only work, once per robot)\n"
+        "{model}, {} entry point: operations per evaluation (prepare: parameter-only work, once per robot)\n",
+        form.name()
     );
     let head = ["+", "-", "*", "/", "neg", "sin", "cos", "other", "total", "prepare", "weighted"];
     out += &row("stage", head.map(String::from));
-    if let Some(r) = paper_row(model) {
+    if let Some(r) = paper_row(model).filter(|_| form == Form::Mixed) {
         let v = |k: usize| r[k].to_string();
         out += &row(
             "paper (Table 6)",
@@ -190,6 +209,6 @@ pub fn report(model: Model, json: bool) -> Result<String, String> {
 
 /// Runs the command.
 pub fn run(args: &OpsArgs) -> Result<ExitCode, String> {
-    print!("{}", report(args.model.model(), args.json)?);
+    print!("{}", report(args.model.model(), args.form.form(), args.json)?);
     Ok(ExitCode::SUCCESS)
 }

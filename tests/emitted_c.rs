@@ -51,21 +51,43 @@ fn fmt(v: &[f64]) -> String {
 /// One harness input: model index, optional external force, state.
 type Line = (usize, Option<[f64; 3]>, MixedState<f64>);
 
-/// Runs the harness on `lines` (model, ext, values) and returns (prepare statuses, rows).
+/// Runs the harness on mixed-form `lines` and returns (prepare statuses, rows).
 fn run(exe: &Path, params: &Params, lines: &[Line]) -> (String, Vec<(i32, [f64; 3])>) {
+    let lines: Vec<FormLine> = lines.iter().map(|&(m, h, s)| (m, 0, h, s)).collect();
+    let (prepare, rows) = run_forms(exe, params, &lines);
+    (prepare, rows.into_iter().map(|r| (r.0, r.1)).collect())
+}
+
+/// One harness input with its form: model, form (0 mixed, 1 joint, 2
+/// Cartesian; the form's half of the state is sent), force, state.
+type FormLine = (usize, usize, Option<[f64; 3]>, MixedState<f64>);
+
+/// Runs the harness: per line the status, the torques and the state returned.
+/// The harness's answer to one line: status, torques, the state returned.
+type Row = (i32, [f64; 3], [f64; 9]);
+
+fn run_forms(exe: &Path, params: &Params, lines: &[FormLine]) -> (String, Vec<Row>) {
     let mut input = fmt(&params.fields().map(|f| f.1));
     input.push('\n');
-    for (model, h, s) in lines {
-        let mut v: Vec<f64> = [s.x, s.xd, s.xdd, s.th, s.thd, s.thdd].concat();
+    for (model, form, h, s) in lines {
+        let mut v: Vec<f64> = match form {
+            0 => [s.x, s.xd, s.xdd, s.th, s.thd, s.thdd].concat(),
+            1 => [s.th, s.thd, s.thdd].concat(),
+            _ => [s.x, s.xd, s.xdd].concat(),
+        };
         if let Some(h) = h {
             v.extend(h);
         }
-        input += &format!("{model} {} {}\n", u8::from(h.is_some()), fmt(&v));
+        input += &format!("{model} {form} {} {}\n", u8::from(h.is_some()), fmt(&v));
     }
     let mut child =
         Command::new(exe).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
-    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+    // Written from another thread: the harness's output would otherwise fill
+    // its pipe while this one still writes the input.
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || stdin.write_all(input.as_bytes()));
     let out = child.wait_with_output().unwrap();
+    writer.join().unwrap().unwrap();
     assert!(out.status.success(), "harness failed: {}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
     let mut it = text.lines();
@@ -73,7 +95,8 @@ fn run(exe: &Path, params: &Params, lines: &[Line]) -> (String, Vec<(i32, [f64; 
     let rows = it
         .map(|l| {
             let f: Vec<&str> = l.split_whitespace().collect();
-            (f[0].parse().unwrap(), [1, 2, 3].map(|k| f[k].parse().unwrap()))
+            let v = |k: usize| -> f64 { f[k].parse().unwrap() };
+            (f[0].parse().unwrap(), [1, 2, 3].map(v), std::array::from_fn(|k| v(4 + k)))
         })
         .collect();
     (prepare, rows)
@@ -170,7 +193,8 @@ fn emitted_c_is_clean_under_sanitizers_and_returns_documented_statuses() {
     let (prepare, rows) = run(&exe, &p, &lines);
     assert_eq!(prepare, "prepare 0 0 0");
     let statuses: Vec<i32> = rows.iter().map(|r| r.0).collect();
-    assert_eq!(statuses, [0, 1, 1, 1, 1].repeat(3));
+    // DELTA_EINVAL for non-finite input, DELTA_EINCONSISTENT for the inconsistent state.
+    assert_eq!(statuses, [0, 1, 1, 4, 1].repeat(3));
 
     // Singular: rods coplanar at th = 0, x = 0 when l2 = r + l1.
     let stretched = Params { l2: p.r() + p.l1, ..p };
@@ -224,4 +248,81 @@ fn emitted_code_is_straight_line_without_allocation_or_unsafe() {
             assert_eq!(f.text.matches("return ").count(), functions, "{}", f.path);
         }
     }
+}
+
+#[test]
+fn emitted_c_joint_and_cartesian_entry_points_agree_with_the_runtime() {
+    let exe = build_harness(&dir("forms"), Float::F64, &["-fsanitize=address,undefined", "-fno-sanitize-recover=all"]);
+    for (name, p) in common::param_sets() {
+        let states = consistent_states(&p, 71, 1000, &Limits::default());
+        let mut rng = SplitMix64::new(5);
+        let lines: Vec<FormLine> = states
+            .iter()
+            .enumerate()
+            .map(|(n, s)| (n % 3, 1 + n % 2, (n % 4 >= 2).then(|| rng.in_ball(20.0)), *s))
+            .collect();
+        let (prepare, rows) = run_forms(&exe, &p, &lines);
+        assert_eq!(prepare, "prepare 0 0 0");
+        let s = delta_runtime::Simplified::<f64>::new(&p).unwrap();
+        let f = delta_runtime::Full::<f64>::new(&p).unwrap();
+        let fp = PaperForm::<f64>::new(&p).unwrap(); // M_fp has no hand-derived runtime: its mixed form
+        let reference: [&dyn InverseDynamics<f64>; 3] = [&s, &f, &fp];
+        for ((model, form, h, st), (status, tau, state)) in lines.iter().zip(&rows) {
+            assert_eq!(*status, 0, "{name}: model {model} form {form}");
+            let want = reference[*model].tau_mixed_ext(st, *h).unwrap();
+            common::assert_close(tau, &want, 1e-12, 1e-12, &format!("{name}: model {model} form {form}"));
+            let other: Vec<f64> =
+                if *form == 1 { [st.x, st.xd, st.xdd].concat() } else { [st.th, st.thd, st.thdd].concat() };
+            common::assert_close(
+                state,
+                &other,
+                1e-9,
+                1e-9,
+                &format!("{name}: the state model {model} form {form} returns"),
+            );
+        }
+    }
+}
+
+#[test]
+fn emitted_c_reports_unreachable_and_singular_poses_and_leaves_outputs_alone() {
+    let exe = build_harness(
+        &dir("form-statuses"),
+        Float::F64,
+        &["-fsanitize=address,undefined", "-fno-sanitize-recover=all"],
+    );
+    let p = Params::d3_1200();
+    let zero = [0.0; 3];
+    let at = |x: [f64; 3], th: [f64; 3]| MixedState { x, xd: zero, xdd: zero, th, thd: zero, thdd: zero };
+    let mut lines = Vec::new();
+    for model in 0..3 {
+        // Cartesian: below the workspace (z = -2 m), above the base plane;
+        // a non-finite input.
+        lines.push((model, 2, None, at([0.0, 0.0, -2.0], zero)));
+        lines.push((model, 2, None, at([0.0, 0.0, 0.2], zero)));
+        lines.push((model, 2, None, at([f64::NAN, 0.0, -0.9], zero)));
+        // Joint: angles whose three rod spheres do not meet; a non-finite input.
+        lines.push((model, 1, None, at(zero, [2.3, 1.38, -0.07])));
+        lines.push((model, 1, Some([f64::INFINITY, 0.0, 0.0]), at(zero, [0.4, 0.4, 0.4])));
+    }
+    let (prepare, rows) = run_forms(&exe, &p, &lines);
+    assert_eq!(prepare, "prepare 0 0 0");
+    let statuses: Vec<i32> = rows.iter().map(|r| r.0).collect();
+    assert_eq!(statuses, [3, 3, 1, 3, 1].repeat(3), "DELTA_EUNREACHABLE, DELTA_EINVAL");
+    for (status, tau, state) in &rows {
+        assert!(tau.iter().chain(state).all(|v| *v == 0.0), "status {status}: outputs written on error");
+    }
+    // Singular, Cartesian: with l2 = r + l1 the platform at the origin has
+    // every arm stretched horizontally, exactly on the workspace boundary.
+    let stretched = Params { l2: p.r() + p.l1, ..p };
+    let lines: Vec<FormLine> = (0..3).map(|m| (m, 2, None, at(zero, zero))).collect();
+    let (prepare, rows) = run_forms(&exe, &stretched, &lines);
+    assert_eq!(prepare, "prepare 0 0 0");
+    assert_eq!(rows.iter().map(|r| r.0).collect::<Vec<_>>(), [2; 3], "DELTA_ESINGULAR");
+    // Singular, joint: cos th_i = -r / l1 puts every elbow on the Z axis, so
+    // the three rod spheres coincide (no unique platform position).
+    let th = [(-p.r() / p.l1).acos(); 3];
+    let lines: Vec<FormLine> = (0..3).map(|m| (m, 1, None, at(zero, th))).collect();
+    let (_, rows) = run_forms(&exe, &p, &lines);
+    assert_eq!(rows.iter().map(|r| r.0).collect::<Vec<_>>(), [2; 3], "DELTA_ESINGULAR");
 }

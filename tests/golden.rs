@@ -9,6 +9,7 @@ mod common;
 use common::golden::check_all;
 use delta_codegen::emit::{File, Float};
 use delta_codegen::models::Model;
+use delta_codegen::signature::Form;
 use delta_codegen::Builder;
 use delta_runtime::Params;
 use std::path::{Path, PathBuf};
@@ -41,7 +42,8 @@ fn ops_report_matches_its_golden_files() {
     let files: Vec<(PathBuf, String)> = Model::ALL
         .iter()
         .map(|&m| {
-            let text = delta_dynamics::ops_report::report(m, false).unwrap();
+            let text: String =
+                Form::ALL.iter().map(|&f| delta_dynamics::ops_report::report(m, f, false).unwrap() + "\n").collect();
             (Path::new("tests/golden/ops").join(format!("{}.txt", m.short_name())), text)
         })
         .collect();

@@ -157,7 +157,7 @@ impl Builder {
         self.models
             .iter()
             .map(|&model| {
-                let optimized = pipeline::derive(model).optimize(&self.options)?;
+                let optimized = pipeline::derive(model)?.optimize(&self.options)?;
                 Ok(optimized.elaborate(folded.as_deref())?)
             })
             .collect()

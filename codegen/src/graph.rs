@@ -421,6 +421,33 @@ impl Graph {
         (g, out)
     }
 
+    /// `roots` with every node of `map` replaced by its image, rebuilt through
+    /// the folding constructors (so that, say, `x * 0` folds once `x` is
+    /// replaced). The images are used as they are, not substituted again.
+    pub fn substitute(&mut self, roots: &[Id], map: &HashMap<Id, Id>) -> Vec<Id> {
+        let live = self.reachable(roots);
+        let mut new: Vec<Option<Id>> = vec![None; live.len()];
+        for k in 0..live.len() {
+            if !live[k] {
+                continue;
+            }
+            let id = Id(k as u32);
+            new[k] = Some(match map.get(&id) {
+                Some(&image) => image,
+                None => {
+                    let node = self.nodes[k];
+                    if node.children().all(|c| new[c.index()] == Some(c)) {
+                        id
+                    } else {
+                        let m = node.map_children(|c| new[c.index()].unwrap_or(c));
+                        self.rebuild(m)
+                    }
+                }
+            });
+        }
+        roots.iter().map(|r| new[r.index()].unwrap_or(*r)).collect()
+    }
+
     /// The nodes reachable from `roots`, as a mask over the arena.
     pub fn reachable(&self, roots: &[Id]) -> Vec<bool> {
         let mut live = vec![false; self.nodes.len()];
@@ -515,6 +542,21 @@ mod tests {
         let before = g.len();
         let _ = g.add(x, zero);
         assert_eq!(g.len(), before);
+    }
+
+    #[test]
+    fn substitution_rebuilds_and_folds() {
+        let mut g = Graph::new();
+        let (x, y) = (g.input("x"), g.input("y"));
+        let s = g.sin(x);
+        let f = g.mul(s, y); // sin(x) y
+        let zero = g.constant(0.0);
+        let two = g.constant(2.0);
+        let map: HashMap<Id, Id> = [(s, two), (y, y)].into_iter().collect();
+        let [f2] = g.substitute(&[f], &map)[..] else { panic!() };
+        assert_eq!(g.eval(&[f2], &[0.3, 5.0], &[]), vec![10.0]);
+        let map: HashMap<Id, Id> = [(y, zero)].into_iter().collect();
+        assert_eq!(g.substitute(&[f], &map), vec![zero], "sin(x) * 0 folds");
     }
 
     #[test]

@@ -10,6 +10,10 @@
 //! Phi_x^T lambda = E_x - h_ext              (adjugate, one determinant, Cramer)
 //! tau    = E_th - Phi_th^T lambda
 //! ```
+//!
+//! The factorisation of `Phi_x` is a value of its own, so that the joint-space
+//! entry point solves its rate maps (`Phi_x xd = ...`) with the same
+//! determinant and reciprocal as the multipliers.
 
 use crate::diff::{gradient, time_derivative};
 use crate::graph::{Graph, Id};
@@ -26,84 +30,61 @@ pub struct Coordinates {
     pub qdd: [Id; 6],
 }
 
-/// The inverse-dynamics outputs and the intermediate quantities the checks use.
+/// The Euler-Lagrange terms and the constraint Jacobian of a Lagrangian,
+/// before the constrained solve.
 #[derive(Clone, Copy, Debug)]
-pub struct Dynamics {
-    /// Motor torques.
-    pub tau: [Id; 3],
-    /// `det Phi_x`: zero at a singular configuration.
-    pub det_phi_x: Id,
-    /// The constraint values `F_i(q)`: zero on a consistent state.
-    pub residuals: [Id; 3],
-    /// The Euler-Lagrange terms `E`.
+pub struct Equations {
+    /// `E = d/dt dL/dqd - dL/dq`.
     pub e: [Id; 6],
-    /// The constraint Jacobian `Phi = dF/dq`, row `i` for constraint `i`.
+    /// `Phi = dF/dq`, row `i` for constraint `i`.
     pub phi: [[Id; 6]; 3],
 }
 
-/// Builds `E`, `Phi`, `lambda` and `tau` for `lagrangian` and `constraints`.
-/// `h_ext` (input ids) is an external force on the Cartesian coordinates.
-pub fn inverse_dynamics(
-    g: &mut Graph,
-    lagrangian: Id,
-    constraints: [Id; 3],
-    c: &Coordinates,
-    h_ext: Option<[Id; 3]>,
-) -> Dynamics {
+/// Builds `E` and `Phi` for `lagrangian` and `constraints`.
+pub fn equations(g: &mut Graph, lagrangian: Id, constraints: [Id; 3], c: &Coordinates) -> Equations {
     let vars: Vec<Id> = c.q.iter().chain(c.qd.iter()).copied().collect();
     let grad = gradient(g, lagrangian, &vars);
-    let tangents: Vec<(Id, Id)> = (0..6).flat_map(|k| [(c.q[k], c.qd[k]), (c.qd[k], c.qdd[k])]).collect();
+    let tangents = c.tangents();
     let e: [Id; 6] = std::array::from_fn(|k| {
         let ddt = time_derivative(g, grad[6 + k], &tangents);
         g.sub(ddt, grad[k])
     });
-
     let phi: [[Id; 6]; 3] = constraints.map(|f| {
         let row = gradient(g, f, &c.q);
         std::array::from_fn(|k| row[k])
     });
-    let (tau, det_phi_x, _lambda) = assemble(g, &e, &phi, h_ext);
-    Dynamics { tau, det_phi_x, residuals: constraints, e, phi }
+    Equations { e, phi }
 }
 
-/// The constrained solve on top of `E` and `Phi`: `Phi_x^T lambda = E_x - h`,
-/// `tau = E_th - Phi_th^T lambda`. Returns `(tau, det Phi_x, lambda)`.
-pub fn assemble(g: &mut Graph, e: &[Id; 6], phi: &[[Id; 6]; 3], h_ext: Option<[Id; 3]>) -> ([Id; 3], Id, [Id; 3]) {
-    // A = Phi_x^T: A[r][k] = dF_k/dx_r.
-    let a: [[Id; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|k| phi[k][r]));
-    let b: [Id; 3] = std::array::from_fn(|r| match h_ext {
-        Some(h) => g.sub(e[r], h[r]),
-        None => e[r],
-    });
-    let (det, lambda) = solve3(g, a, b);
-    let tau = std::array::from_fn(|j| {
-        let mut t = e[3 + j];
-        for (i, &l) in lambda.iter().enumerate() {
-            let p = g.mul(phi[i][3 + j], l);
-            t = g.sub(t, p);
-        }
-        t
-    });
-    (tau, det, lambda)
+impl Coordinates {
+    /// `q -> qd` and `qd -> qdd`: the tangents of a total time derivative.
+    pub fn tangents(&self) -> Vec<(Id, Id)> {
+        (0..6).flat_map(|k| [(self.q[k], self.qd[k]), (self.qd[k], self.qdd[k])]).collect()
+    }
 }
 
-/// Solves `a x = b` for a 3x3 `a` by Cramer's rule in adjugate form: the
-/// cofactors once, the determinant once, one reciprocal. Returns `(det a, x)`.
-pub fn solve3(g: &mut Graph, a: [[Id; 3]; 3], b: [Id; 3]) -> (Id, [Id; 3]) {
+/// A 3x3 matrix factorised once, by Cramer's rule in adjugate form: the
+/// cofactors, the determinant and one reciprocal, shared by every solve with
+/// the matrix or its transpose.
+#[derive(Clone, Copy, Debug)]
+pub struct Factorized {
+    cof: [[Id; 3]; 3],
+    /// The determinant.
+    pub det: Id,
+    inv: Id,
+}
+
+/// Factorises `a`.
+pub fn factorize(g: &mut Graph, a: [[Id; 3]; 3]) -> Factorized {
     let minor = |g: &mut Graph, r0: usize, r1: usize, c0: usize, c1: usize| {
         let p = g.mul(a[r0][c0], a[r1][c1]);
         let q = g.mul(a[r0][c1], a[r1][c0]);
         g.sub(p, q)
     };
-    // Cofactor C[r][c]; the inverse is C^T / det.
-    let cof: [[Id; 3]; 3] = std::array::from_fn(|r| {
-        std::array::from_fn(|c| {
-            let (r0, r1) = ((r + 1) % 3, (r + 2) % 3);
-            let (c0, c1) = ((c + 1) % 3, (c + 2) % 3);
-            // The cyclic choice of rows and columns carries the sign.
-            minor(g, r0, r1, c0, c1)
-        })
-    });
+    // Cofactor C[r][c]; the inverse is C^T / det. The cyclic choice of rows
+    // and columns carries the sign.
+    let cof: [[Id; 3]; 3] =
+        std::array::from_fn(|r| std::array::from_fn(|c| minor(g, (r + 1) % 3, (r + 2) % 3, (c + 1) % 3, (c + 2) % 3)));
     let mut det = g.constant(0.0);
     for c in 0..3 {
         let t = g.mul(a[0][c], cof[0][c]);
@@ -111,15 +92,53 @@ pub fn solve3(g: &mut Graph, a: [[Id; 3]; 3], b: [Id; 3]) -> (Id, [Id; 3]) {
     }
     let one = g.constant(1.0);
     let inv = g.div(one, det);
-    let x = std::array::from_fn(|i| {
-        let mut s = g.constant(0.0);
-        for (r, &br) in b.iter().enumerate() {
-            let t = g.mul(cof[r][i], br);
-            s = g.add(s, t);
-        }
-        g.mul(s, inv)
+    Factorized { cof, det, inv }
+}
+
+impl Factorized {
+    /// `x` with `a x = b`: `x_i = sum_r C[r][i] b_r / det`.
+    pub fn solve(&self, g: &mut Graph, b: [Id; 3]) -> [Id; 3] {
+        self.combine(g, b, |cof, r, i| cof[r][i])
+    }
+
+    /// `x` with `a^T x = b`: `x_i = sum_r C[i][r] b_r / det`.
+    pub fn solve_transposed(&self, g: &mut Graph, b: [Id; 3]) -> [Id; 3] {
+        self.combine(g, b, |cof, r, i| cof[i][r])
+    }
+
+    fn combine(&self, g: &mut Graph, b: [Id; 3], pick: impl Fn(&[[Id; 3]; 3], usize, usize) -> Id) -> [Id; 3] {
+        std::array::from_fn(|i| {
+            let mut s = g.constant(0.0);
+            for (r, &br) in b.iter().enumerate() {
+                let t = g.mul(pick(&self.cof, r, i), br);
+                s = g.add(s, t);
+            }
+            g.mul(s, self.inv)
+        })
+    }
+}
+
+/// The constrained solve on top of `E` and `Phi`: `Phi_x^T lambda = E_x - h`,
+/// `tau = E_th - Phi_th^T lambda`, with `Phi_x` factorised as `phi_x`.
+pub fn torques(g: &mut Graph, eq: &Equations, phi_x: &Factorized, h_ext: Option<[Id; 3]>) -> [Id; 3] {
+    let b: [Id; 3] = std::array::from_fn(|r| match h_ext {
+        Some(h) => g.sub(eq.e[r], h[r]),
+        None => eq.e[r],
     });
-    (det, x)
+    let lambda = phi_x.solve_transposed(g, b);
+    std::array::from_fn(|j| {
+        let mut t = eq.e[3 + j];
+        for (i, &l) in lambda.iter().enumerate() {
+            let p = g.mul(eq.phi[i][3 + j], l);
+            t = g.sub(t, p);
+        }
+        t
+    })
+}
+
+/// `Phi_x` (rows `dF_i/dx`) of `eq`.
+pub fn phi_x(eq: &Equations) -> [[Id; 3]; 3] {
+    std::array::from_fn(|i| [eq.phi[i][0], eq.phi[i][1], eq.phi[i][2]])
 }
 
 #[cfg(test)]
@@ -127,20 +146,24 @@ mod tests {
     use super::*;
 
     #[test]
-    fn cramer_solves_a_3x3_system() {
+    fn one_factorisation_solves_a_3x3_system_and_its_transpose() {
         let mut g = Graph::new();
         let m = [[2.0, -1.0, 0.5], [0.3, 4.0, -2.0], [1.0, 1.0, 3.0]];
         let a: [[Id; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|c| g.input(&format!("a{r}{c}"))));
         let b: [Id; 3] = std::array::from_fn(|r| g.input(&format!("b{r}")));
-        let (det, x) = solve3(&mut g, a, b);
+        let f = factorize(&mut g, a);
+        let x = f.solve(&mut g, b);
+        let y = f.solve_transposed(&mut g, b);
         let mut inputs: Vec<f64> = m.iter().flatten().copied().collect();
         inputs.extend([1.0, -2.0, 0.5]);
-        let v = g.eval(&[det, x[0], x[1], x[2]], &inputs, &[]);
+        let v = g.eval(&[f.det, x[0], x[1], x[2], y[0], y[1], y[2]], &inputs, &[]);
         let want_det = 2.0 * (12.0 + 2.0) + 1.0 * (0.9 + 2.0) + 0.5 * (0.3 - 4.0);
         assert!((v[0] - want_det).abs() < 1e-12);
         for r in 0..3 {
-            let lhs: f64 = (0..3).map(|c| m[r][c] * v[1 + c]).sum();
-            assert!((lhs - inputs[9 + r]).abs() < 1e-12, "row {r}");
+            let ax: f64 = (0..3).map(|c| m[r][c] * v[1 + c]).sum();
+            let aty: f64 = (0..3).map(|c| m[c][r] * v[4 + c]).sum();
+            assert!((ax - inputs[9 + r]).abs() < 1e-12, "row {r}");
+            assert!((aty - inputs[9 + r]).abs() < 1e-12, "transposed row {r}");
         }
     }
 }

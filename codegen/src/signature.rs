@@ -126,20 +126,34 @@ pub enum Status {
     Ok,
     /// Invalid parameters or non-finite input.
     Invalid,
-    /// A mixed-form state whose positions and angles violate a constraint
-    /// (reported as [`Status::Invalid`] by the C, whose codes predate it).
+    /// A mixed-form state whose positions and angles violate a constraint.
     Inconsistent,
+    /// A pose outside the workspace.
+    Unreachable,
     /// A singular configuration.
     Singular,
 }
 
 impl Status {
     /// The C status codes, in value order: `(name, value, comment)`.
-    pub const C_CODES: [(&'static str, i32, &'static str); 3] = [
+    pub const C_CODES: [(&'static str, i32, &'static str); 5] = [
         ("DELTA_OK", 0, ""),
-        ("DELTA_EINVAL", 1, "invalid parameters, non-finite or inconsistent input"),
+        ("DELTA_EINVAL", 1, "invalid parameters or non-finite input"),
         ("DELTA_ESINGULAR", 2, "singular configuration"),
+        ("DELTA_EUNREACHABLE", 3, "pose outside the workspace"),
+        ("DELTA_EINCONSISTENT", 4, "mixed state whose positions and angles violate the constraints"),
     ];
+
+    /// The C code's name.
+    pub fn c_name(self) -> &'static str {
+        match self {
+            Status::Ok => "DELTA_OK",
+            Status::Invalid => "DELTA_EINVAL",
+            Status::Singular => "DELTA_ESINGULAR",
+            Status::Unreachable => "DELTA_EUNREACHABLE",
+            Status::Inconsistent => "DELTA_EINCONSISTENT",
+        }
+    }
 
     /// What it reports, as a phrase ("a singular configuration").
     pub fn describe(self) -> &'static str {
@@ -147,16 +161,8 @@ impl Status {
             Status::Ok => "success",
             Status::Invalid => "a non-finite input",
             Status::Inconsistent => "a state whose positions and angles violate the constraints",
+            Status::Unreachable => "a pose outside the workspace",
             Status::Singular => "a singular configuration",
-        }
-    }
-
-    /// The C code's name.
-    pub fn c_name(self) -> &'static str {
-        match self {
-            Status::Ok => "DELTA_OK",
-            Status::Invalid | Status::Inconsistent => "DELTA_EINVAL",
-            Status::Singular => "DELTA_ESINGULAR",
         }
     }
 }
@@ -204,13 +210,32 @@ pub fn group_named(name: &str) -> Result<Group, String> {
 pub enum Form {
     /// `MixedState`: `x, xd, xdd, th, thd, thdd`.
     Mixed,
+    /// `JointState`: `th, thd, thdd`.
+    Joint,
+    /// `CartesianState`: `x, xd, xdd`.
+    Cartesian,
 }
 
 impl Form {
+    /// Every form.
+    pub const ALL: [Form; 3] = [Form::Mixed, Form::Joint, Form::Cartesian];
+
     /// The state's groups.
     pub fn groups(self) -> &'static [Group] {
         match self {
             Form::Mixed => &GROUPS[0..6],
+            Form::Joint => &GROUPS[3..6],
+            Form::Cartesian => &GROUPS[0..3],
+        }
+    }
+
+    /// The groups of the other half of the mixed state: what the entry point
+    /// can return on request (the joint state for a Cartesian input, ...).
+    pub fn complement(self) -> &'static [Group] {
+        match self {
+            Form::Mixed => &[],
+            Form::Joint => &GROUPS[0..3],
+            Form::Cartesian => &GROUPS[3..6],
         }
     }
 
@@ -218,13 +243,17 @@ impl Form {
     pub fn rust_type(self) -> &'static str {
         match self {
             Form::Mixed => "MixedState",
+            Form::Joint => "JointState",
+            Form::Cartesian => "CartesianState",
         }
     }
 
-    /// The name used in entry point names (`mixed`).
+    /// The name used in entry point names and on the command line.
     pub fn name(self) -> &'static str {
         match self {
             Form::Mixed => "mixed",
+            Form::Joint => "joint",
+            Form::Cartesian => "cartesian",
         }
     }
 }
@@ -234,65 +263,71 @@ impl Form {
 pub enum OutputKind {
     /// A motor torque, returned to the caller.
     Torque,
-    /// A constraint residual, checked by a guard.
-    Residual,
-    /// A determinant, checked by a guard.
-    Determinant,
+    /// A value a guard checks (a constraint residual, a determinant, a
+    /// discriminant).
+    Check,
+    /// A parameter-only scale a guard's tolerance is measured in (`l2^2`).
+    Scale,
+    /// A value of the other half of the state, returned on request.
+    State,
 }
 
 /// One named output of an entry point.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Output {
-    /// The graph's name for it (`tau1`, `F2`, `det_phi_x`).
+    /// The graph's name for it (`tau1`, `F2`, `det_phi_x`, `th1`).
     pub name: String,
     /// What it is.
     pub kind: OutputKind,
 }
 
-/// A tolerance a guard compares against, in the same units as the output.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Tolerance {
-    /// `sqrt(eps) l2^2`: the consistency tolerance of a constraint residual.
-    Residual,
-    /// `1000 eps l2^3`: below it the determinant counts as singular.
+/// The machine-epsilon factor of a tolerance, which depends on the scalar
+/// type of the build.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Factor {
+    /// `sqrt(eps)`: consistency of a constraint residual.
+    Consistency,
+    /// `1000 eps`: below it a pivot counts as singular.
     Singular,
 }
 
-impl Tolerance {
-    /// Every tolerance, in the order the coefficients store them.
-    pub const ALL: [Tolerance; 2] = [Tolerance::Residual, Tolerance::Singular];
-
-    /// Its position in [`Tolerance::ALL`].
-    pub fn index(self) -> usize {
-        self as usize
-    }
-
-    /// `(factor, power of l2)`: the tolerance is `factor * l2^power`, with
-    /// `eps` the machine epsilon of the build's scalar.
-    pub fn scale(self, eps: f64) -> (f64, u32) {
+impl Factor {
+    /// Its value for a scalar with machine epsilon `eps`.
+    pub fn value(self, eps: f64) -> f64 {
         match self {
-            Tolerance::Residual => (eps.sqrt(), 2),
-            Tolerance::Singular => (1000.0 * eps, 3),
+            Factor::Consistency => eps.sqrt(),
+            Factor::Singular => 1000.0 * eps,
         }
     }
 
-    /// The `delta_runtime::geometry` function that gives the factor for a
-    /// generic scalar (the runtime's checks use the same).
-    pub fn runtime_factor(self) -> &'static str {
+    /// The `delta_runtime::geometry` function that gives it for a generic
+    /// scalar (the runtime's checks use the same).
+    pub fn runtime_fn(self) -> &'static str {
         match self {
-            Tolerance::Residual => "consistency_tol",
-            Tolerance::Singular => "singular_tol",
+            Factor::Consistency => "consistency_tol",
+            Factor::Singular => "singular_tol",
         }
     }
 }
 
-/// When a guard passes: a NaN fails either test.
+/// A tolerance: a factor times a parameter-only scale output.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Tolerance {
+    /// The factor.
+    pub factor: Factor,
+    /// The [`OutputKind::Scale`] output it multiplies.
+    pub scale: String,
+}
+
+/// When a guard passes; a NaN fails every test.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Test {
     /// `|output| <= tolerance`.
-    AtMost(Tolerance),
+    AbsAtMost,
     /// `|output| > tolerance`.
-    Above(Tolerance),
+    AbsAbove,
+    /// `output >= -tolerance`.
+    AtLeast,
 }
 
 /// A check on one output; the first failing guard's status is returned.
@@ -302,6 +337,8 @@ pub struct Guard {
     pub output: String,
     /// The test it must pass.
     pub test: Test,
+    /// The tolerance (zero when `None`).
+    pub tolerance: Option<Tolerance>,
     /// The status when it fails.
     pub status: Status,
     /// The arm (1 to 3) the status names, if any.
@@ -311,7 +348,7 @@ pub struct Guard {
 /// The interface of one entry point.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Signature {
-    /// The function's name (`tau_mixed`, `tau_mixed_ext`).
+    /// The function's name (`tau_mixed`, `tau_joint_ext`).
     pub name: String,
     /// The state it takes.
     pub form: Form,
@@ -325,39 +362,87 @@ pub struct Signature {
     pub doc: String,
 }
 
+fn out(name: impl Into<String>, kind: OutputKind) -> Output {
+    Output { name: name.into(), kind }
+}
+
+fn guard(output: impl Into<String>, test: Test, tol: Option<(Factor, &str)>, status: Status, arm: Option<u8>) -> Guard {
+    let tolerance = tol.map(|(factor, scale)| Tolerance { factor, scale: scale.into() });
+    Guard { output: output.into(), test, tolerance, status, arm }
+}
+
 impl Signature {
-    /// The mixed entry point, with or without the external force: torques,
-    /// the constraint residuals (guards: consistent input), and `det Phi_x`
-    /// (guard: not singular).
-    pub fn mixed(with_force: bool) -> Signature {
-        let mut outputs: Vec<Output> =
-            (1..=3).map(|i| Output { name: format!("tau{i}"), kind: OutputKind::Torque }).collect();
-        outputs.push(Output { name: "det_phi_x".into(), kind: OutputKind::Determinant });
-        outputs.extend((1..=3).map(|i| Output { name: format!("F{i}"), kind: OutputKind::Residual }));
-        let mut guards: Vec<Guard> = (1..=3u8)
-            .map(|i| Guard {
-                output: format!("F{i}"),
-                test: Test::AtMost(Tolerance::Residual),
-                status: Status::Inconsistent,
-                arm: Some(i),
-            })
-            .collect();
-        guards.push(Guard {
-            output: "det_phi_x".into(),
-            test: Test::Above(Tolerance::Singular),
-            status: Status::Singular,
-            arm: None,
-        });
-        let (name, extra, doc) = if with_force {
-            (
-                "tau_mixed_ext",
-                vec![H_EXT],
-                "Torques for a mixed-form state with an external force `h_ext` on the platform.",
-            )
-        } else {
-            ("tau_mixed", Vec::new(), "Torques for a mixed-form state (no external force).")
+    /// The entry point of `form`, with or without the external force.
+    ///
+    /// Every form returns the torques and checks `det Phi_x` (not singular,
+    /// relative to `l2^3`). The mixed form checks its input's constraint
+    /// residuals (consistent, relative to `l2^2`); the Cartesian form checks
+    /// each arm's inverse-kinematics discriminant (reachable) and joint
+    /// pivot `l1 (d_i . w_i)` (not singular, relative to `l1 l2`); the joint
+    /// form checks the forward-kinematics Gram determinant (not singular,
+    /// relative to `(r + l1)^4`) and height (reachable). The joint and
+    /// Cartesian forms return the other half of the state on request.
+    pub fn of(form: Form, with_force: bool) -> Signature {
+        use OutputKind::{Check, Scale, State, Torque};
+        let mut outputs: Vec<Output> = (1..=3).map(|i| out(format!("tau{i}"), Torque)).collect();
+        let mut guards = Vec::new();
+        let arms = 1..=3u8;
+        match form {
+            Form::Mixed => {
+                outputs.extend(arms.clone().map(|i| out(format!("F{i}"), Check)));
+                outputs.push(out("l2_sq", Scale));
+                guards.extend(arms.map(|i| {
+                    let tol = Some((Factor::Consistency, "l2_sq"));
+                    guard(format!("F{i}"), Test::AbsAtMost, tol, Status::Inconsistent, Some(i))
+                }));
+            }
+            Form::Cartesian => {
+                outputs.extend(arms.clone().map(|i| out(format!("disc{i}"), Check)));
+                outputs.extend(arms.clone().map(|i| out(format!("pivot{i}"), Check)));
+                outputs.push(out("l2_4", Scale));
+                outputs.push(out("l1_l2", Scale));
+                for i in arms.clone() {
+                    let tol = Some((Factor::Singular, "l2_4"));
+                    guards.push(guard(format!("disc{i}"), Test::AtLeast, tol, Status::Unreachable, Some(i)));
+                }
+                for i in arms {
+                    let tol = Some((Factor::Singular, "l1_l2"));
+                    guards.push(guard(format!("pivot{i}"), Test::AbsAbove, tol, Status::Singular, None));
+                }
+            }
+            Form::Joint => {
+                outputs.push(out("gram", Check));
+                outputs.push(out("height", Check));
+                outputs.push(out("reach_4", Scale));
+                guards.push(guard("gram", Test::AbsAbove, Some((Factor::Singular, "reach_4")), Status::Singular, None));
+                guards.push(guard("height", Test::AtLeast, None, Status::Unreachable, None));
+            }
+        }
+        outputs.push(out("det_phi_x", Check));
+        outputs.push(out("l2_3", Scale));
+        guards.push(guard("det_phi_x", Test::AbsAbove, Some((Factor::Singular, "l2_3")), Status::Singular, None));
+        outputs.extend(form.complement().iter().flat_map(|g| g.slots).map(|n| out(n, State)));
+        let extra = if with_force { vec![H_EXT] } else { Vec::new() };
+        let suffix = if with_force { "_ext" } else { "" };
+        let state = match form {
+            Form::Mixed => "a mixed-form state",
+            Form::Joint => "a joint-space state",
+            Form::Cartesian => "a Cartesian state",
         };
-        Signature { name: name.into(), form: Form::Mixed, extra, outputs, guards, doc: doc.into() }
+        let force = if with_force { " with an external force `h_ext` on the platform" } else { " (no external force)" };
+        Signature {
+            name: format!("tau_{}{suffix}", form.name()),
+            form,
+            extra,
+            outputs,
+            guards,
+            doc: format!("Torques for {state}{force}."),
+        }
+    }
+
+    /// The mixed entry point (see [`Signature::of`]).
+    pub fn mixed(with_force: bool) -> Signature {
+        Signature::of(Form::Mixed, with_force)
     }
 
     /// Every input group, the state's first.
@@ -377,6 +462,15 @@ impl Signature {
             .ok_or_else(|| format!("{}: no input named {name}", self.name))
     }
 
+    /// The group and index of the state output `name`.
+    pub fn state_slot(&self, name: &str) -> Result<(&'static str, usize), String> {
+        self.form
+            .complement()
+            .iter()
+            .find_map(|g| g.slots.iter().position(|s| *s == name).map(|i| (g.name, i)))
+            .ok_or_else(|| format!("{}: no state output named {name}", self.name))
+    }
+
     /// Whether `group` is part of the state (not an extra argument).
     pub fn in_state(&self, group: &str) -> bool {
         self.form.groups().iter().any(|g| g.name == group)
@@ -385,6 +479,17 @@ impl Signature {
     /// The outputs of one kind, in order.
     pub fn outputs_of(&self, kind: OutputKind) -> impl Iterator<Item = &Output> {
         self.outputs.iter().filter(move |o| o.kind == kind)
+    }
+
+    /// The distinct tolerances of the guards, in order of first use.
+    pub fn tolerances(&self) -> Vec<Tolerance> {
+        let mut out: Vec<Tolerance> = Vec::new();
+        for t in self.guards.iter().filter_map(|g| g.tolerance.clone()) {
+            if !out.contains(&t) {
+                out.push(t);
+            }
+        }
+        out
     }
 }
 
@@ -432,6 +537,10 @@ mod tests {
         assert_eq!(s.inputs().count(), 18);
         assert_eq!(s.outputs_of(OutputKind::Torque).count(), 3);
         assert_eq!(s.guards.len(), 4);
+        let c = Signature::of(Form::Cartesian, false);
+        assert_eq!(c.outputs_of(OutputKind::State).count(), 9);
+        assert_eq!(c.state_slot("thd2"), Ok(("thd", 1)));
+        assert_eq!(c.tolerances().len(), 3);
         assert_eq!(s.to_string(), "tau_mixed(x, xd, xdd, th, thd, thdd) -> (tau1, tau2, tau3)");
         let e = Signature::mixed(true);
         assert_eq!(e.slot("hz"), Ok(("h_ext", 2)));

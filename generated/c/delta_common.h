@@ -7,8 +7,10 @@
 #include <math.h>
 
 #define DELTA_OK 0
-#define DELTA_EINVAL 1 /* invalid parameters, non-finite or inconsistent input */
+#define DELTA_EINVAL 1 /* invalid parameters or non-finite input */
 #define DELTA_ESINGULAR 2 /* singular configuration */
+#define DELTA_EUNREACHABLE 3 /* pose outside the workspace */
+#define DELTA_EINCONSISTENT 4 /* mixed state whose positions and angles violate the constraints */
 
 typedef double delta_real; /* double build */
 
@@ -16,6 +18,12 @@ typedef double delta_real; /* double build */
 typedef struct {
     delta_real r_f, r_e, l1, l2, a1, a2, m0, m1, m2, I1, I2, I3, kr, m_p, g;
 } delta_params;
+
+/* The joint state an entry point taking Cartesian input returns on request. */
+typedef struct { delta_real th[3], thd[3], thdd[3]; } delta_joint_state;
+
+/* The Cartesian state an entry point taking joint input returns on request. */
+typedef struct { delta_real x[3], xd[3], xdd[3]; } delta_cartesian_state;
 
 /* Whether p satisfies MODEL.md section 2: finite values, positive lengths and
  * masses, non-negative inertias, r_e < r_f, centres of mass on their links. */

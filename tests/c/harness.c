@@ -3,10 +3,13 @@
  * stdio); compiled with the same warnings as the generated files.
  *
  * Input: a line of 15 parameters (MODEL.md order), then lines of
- *   model ext v1 .. v18 [h1 h2 h3]
- * with model 0 = M_s, 1 = M_f, 2 = M_fp and ext 0 or 1.
+ *   model form ext v1 .. vn [h1 h2 h3]
+ * with model 0 = M_s, 1 = M_f, 2 = M_fp; form 0 = mixed (n = 18), 1 = joint
+ * (th, thd, thdd), 2 = Cartesian (x, xd, xdd); ext 0 or 1.
  * Output: "prepare s f fp" with the prepare statuses, then per line
- *   status tau1 tau2 tau3 */
+ *   status tau1 tau2 tau3 s1 .. s9
+ * with s the state the joint (Cartesian) and Cartesian (joint) entry points
+ * return; the mixed form prints its first nine inputs there. */
 #include <stdio.h>
 
 #include "delta_f.h"
@@ -33,7 +36,7 @@ int main(void)
     delta_s_coeffs ks;
     delta_f_coeffs kf;
     delta_fp_coeffs kfp;
-    int model, ext;
+    int model, form, ext;
     if (!read_reals(pv, 15)) {
         return 2;
     }
@@ -42,24 +45,62 @@ int main(void)
     p.I2 = pv[10]; p.I3 = pv[11]; p.kr = pv[12]; p.m_p = pv[13]; p.g = pv[14];
     printf("prepare %d %d %d\n", delta_s_prepare(&p, &ks), delta_f_prepare(&p, &kf),
            delta_fp_prepare(&p, &kfp));
-    while (scanf("%d %d", &model, &ext) == 2) {
+    while (scanf("%d %d %d", &model, &form, &ext) == 3) {
         delta_real v[21];
         delta_real tau[3] = {0, 0, 0};
-        int status;
-        if (!read_reals(v, ext ? 21 : 18)) {
+        delta_joint_state js = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+        delta_cartesian_state cs = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+        const delta_real *h;
+        const delta_real *out;
+        int n = form == 0 ? 18 : 9;
+        int status, i;
+        if (!read_reals(v, ext ? n + 3 : n)) {
             return 2;
         }
-        if (model == 0) {
-            status = ext ? delta_s_tau_mixed_ext(&ks, v, v + 3, v + 6, v + 9, v + 12, v + 15, v + 18, tau)
-                         : delta_s_tau_mixed(&ks, v, v + 3, v + 6, v + 9, v + 12, v + 15, tau);
-        } else if (model == 1) {
-            status = ext ? delta_f_tau_mixed_ext(&kf, v, v + 3, v + 6, v + 9, v + 12, v + 15, v + 18, tau)
-                         : delta_f_tau_mixed(&kf, v, v + 3, v + 6, v + 9, v + 12, v + 15, tau);
+        h = v + n;
+        if (form == 0) {
+            out = v; /* nothing returned: print the input's first values */
+            if (model == 0) {
+                status = ext ? delta_s_tau_mixed_ext(&ks, v, v + 3, v + 6, v + 9, v + 12, v + 15, h, tau)
+                             : delta_s_tau_mixed(&ks, v, v + 3, v + 6, v + 9, v + 12, v + 15, tau);
+            } else if (model == 1) {
+                status = ext ? delta_f_tau_mixed_ext(&kf, v, v + 3, v + 6, v + 9, v + 12, v + 15, h, tau)
+                             : delta_f_tau_mixed(&kf, v, v + 3, v + 6, v + 9, v + 12, v + 15, tau);
+            } else {
+                status = ext ? delta_fp_tau_mixed_ext(&kfp, v, v + 3, v + 6, v + 9, v + 12, v + 15, h, tau)
+                             : delta_fp_tau_mixed(&kfp, v, v + 3, v + 6, v + 9, v + 12, v + 15, tau);
+            }
+        } else if (form == 1) {
+            out = cs.x; /* x, xd, xdd follow each other in the struct */
+            if (model == 0) {
+                status = ext ? delta_s_tau_joint_ext(&ks, v, v + 3, v + 6, h, tau, &cs)
+                             : delta_s_tau_joint(&ks, v, v + 3, v + 6, tau, &cs);
+            } else if (model == 1) {
+                status = ext ? delta_f_tau_joint_ext(&kf, v, v + 3, v + 6, h, tau, &cs)
+                             : delta_f_tau_joint(&kf, v, v + 3, v + 6, tau, &cs);
+            } else {
+                status = ext ? delta_fp_tau_joint_ext(&kfp, v, v + 3, v + 6, h, tau, &cs)
+                             : delta_fp_tau_joint(&kfp, v, v + 3, v + 6, tau, &cs);
+            }
         } else {
-            status = ext ? delta_fp_tau_mixed_ext(&kfp, v, v + 3, v + 6, v + 9, v + 12, v + 15, v + 18, tau)
-                         : delta_fp_tau_mixed(&kfp, v, v + 3, v + 6, v + 9, v + 12, v + 15, tau);
+            out = js.th;
+            if (model == 0) {
+                status = ext ? delta_s_tau_cartesian_ext(&ks, v, v + 3, v + 6, h, tau, &js)
+                             : delta_s_tau_cartesian(&ks, v, v + 3, v + 6, tau, &js);
+            } else if (model == 1) {
+                status = ext ? delta_f_tau_cartesian_ext(&kf, v, v + 3, v + 6, h, tau, &js)
+                             : delta_f_tau_cartesian(&kf, v, v + 3, v + 6, tau, &js);
+            } else {
+                status = ext ? delta_fp_tau_cartesian_ext(&kfp, v, v + 3, v + 6, h, tau, &js)
+                             : delta_fp_tau_cartesian(&kfp, v, v + 3, v + 6, tau, &js);
+            }
         }
-        printf("%d %.17g %.17g %.17g\n", status, (double)tau[0], (double)tau[1], (double)tau[2]);
+        printf("%d %.17g %.17g %.17g", status, (double)tau[0], (double)tau[1], (double)tau[2]);
+        for (i = 0; i < 9; i++) {
+            printf(" %.17g", (double)(i < 3 ? out[i] : (form == 1 ? (i < 6 ? cs.xd[i - 3] : cs.xdd[i - 6])
+                                                                   : (i < 6 ? js.thd[i - 3] : js.thdd[i - 6]))));
+        }
+        printf("\n");
     }
     return 0;
 }

@@ -29,11 +29,14 @@ enum Graphs {
 }
 
 impl Graphs {
-    fn evaluate(&self, entry: &str, inputs: &[f64], params: &[f64]) -> Result<Vec<f64>, PipelineError> {
-        match self {
-            Graphs::Derived(d) => d.evaluate(entry, inputs, params),
-            Graphs::Optimized(o) => o.evaluate(entry, inputs, params),
-        }
+    /// The named outputs of `entry`.
+    fn evaluate(&self, entry: &str, inputs: &[f64], params: &[f64]) -> Result<Vec<(String, f64)>, PipelineError> {
+        let (values, sig) = match self {
+            Graphs::Derived(d) => (d.evaluate(entry, inputs, params)?, d.signatures().find(|s| s.name == entry)),
+            Graphs::Optimized(o) => (o.evaluate(entry, inputs, params)?, o.signatures().find(|s| s.name == entry)),
+        };
+        let sig = sig.ok_or_else(|| PipelineError::Evaluate(format!("no entry point {entry}")))?;
+        Ok(sig.outputs.iter().map(|o| o.name.clone()).zip(values).collect())
     }
 }
 
@@ -53,7 +56,7 @@ impl Interpreted {
     /// The graphs of `model` at `stage`, for `params` (validated).
     pub fn at_stage(model: Model, params: &Params, stage: Stage) -> Result<Self, String> {
         params.validate().map_err(|e| Error::from(e).to_string())?;
-        let derived = pipeline::derive(model);
+        let derived = pipeline::derive(model).map_err(|e| e.to_string())?;
         let graphs = match stage {
             Stage::Derived => Graphs::Derived(derived),
             Stage::Optimized => Graphs::Optimized(derived.optimize(&Options::default()).map_err(|e| e.to_string())?),
@@ -73,20 +76,21 @@ impl Interpreted {
             None => "tau_mixed",
         };
         let v = self.graphs.evaluate(entry, &inputs, &self.values).map_err(|_| Error::InvalidInput)?;
+        let get = |name: &str| v.iter().find(|(n, _)| n == name).map_or(f64::NAN, |o| o.1);
         let l2 = self.params.l2;
         if check {
             let tol = consistency_tol::<f64>() * l2 * l2;
-            for (i, f) in v[4..7].iter().enumerate() {
-                if !(f.abs() <= tol) {
+            for i in 0..3 {
+                if !(get(&format!("F{}", i + 1)).abs() <= tol) {
                     return Err(Error::Inconsistent { arm: i as u8 + 1 });
                 }
             }
         }
         // det Phi_x = det D (the constraints are halved), as the runtime bounds it.
-        if !(v[3].abs() > singular_tol::<f64>() * l2 * l2 * l2) {
+        if !(get("det_phi_x").abs() > singular_tol::<f64>() * l2 * l2 * l2) {
             return Err(Error::Singular);
         }
-        Ok([v[0], v[1], v[2]])
+        Ok([get("tau1"), get("tau2"), get("tau3")])
     }
 }
 

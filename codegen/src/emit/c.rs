@@ -7,7 +7,7 @@
 use super::elaborate::{Block, Expr};
 use super::{Backend, EntryProgram, File, Float, ModelProgram};
 use crate::op::Notation;
-use crate::signature::{param_spec, OutputKind, Relation, Rule, Signature, Status, Test, Tolerance, PARAMS, RELATIONS};
+use crate::signature::{param_spec, Form, OutputKind, Relation, Rule, Signature, Status, Test, PARAMS, RELATIONS};
 use serde::Serialize;
 use tinytemplate::TinyTemplate;
 
@@ -160,7 +160,11 @@ impl CBackend {
         for chunk in groups.chunks(3) {
             args.push(chunk.join(", "));
         }
-        args.push("delta_real tau[3]".into());
+        let state = state_type(sig.form);
+        match state {
+            Some((ty, arg, _)) => args.push(format!("delta_real tau[3], {ty} *{arg}")),
+            None => args.push("delta_real tau[3]".into()),
+        }
         let decl = format!("{head}{})", args.join(&format!(",\n{indent}")));
         let finite =
             sig.groups().flat_map(|g| (0..3).map(move |i| format!("isfinite({}[{i}])", g.name))).collect::<Vec<_>>();
@@ -168,35 +172,52 @@ impl CBackend {
         for s in &e.program.eval.stmts {
             body.push(format!("const delta_real t{} = {};", s.temp, self.expr(&s.value, 't', Some(sig))?));
         }
-        for o in &sig.outputs {
-            let r = e
-                .program
-                .eval
-                .results
-                .iter()
-                .find(|(n, _)| *n == o.name)
-                .ok_or(format!("output {} missing", o.name))?;
-            body.push(format!("const delta_real {} = {};", o.name.to_lowercase(), self.expr(&r.1, 't', Some(sig))?));
+        let result = |b: &Block, name: &str| -> Result<String, String> {
+            let r = b.results.iter().find(|(n, _)| n == name).ok_or(format!("output {name} missing"))?;
+            self.expr(&r.1, 't', Some(sig))
+        };
+        for o in sig.outputs.iter().filter(|o| matches!(o.kind, OutputKind::Torque | OutputKind::Check)) {
+            body.push(format!("const delta_real {} = {};", o.name.to_lowercase(), result(&e.program.eval, &o.name)?));
         }
         let abs = if self.float == Float::F32 { "fabsf" } else { "fabs" };
+        let zero = if self.float == Float::F32 { "0.0f" } else { "0.0" };
         let guards = sig
             .guards
             .iter()
-            .map(|g| {
+            .zip(&e.guard_tolerances)
+            .map(|(g, tol)| {
                 let v = g.output.to_lowercase();
+                let tol = match tol {
+                    Some(j) => format!("k->c[{}]", m.coefficients + j),
+                    None => zero.to_string(),
+                };
                 let test = match g.test {
-                    Test::AtMost(t) => format!("{abs}({v}) <= k->c[{}]", m.tolerance_slot(t)),
-                    Test::Above(t) => format!("{abs}({v}) > k->c[{}]", m.tolerance_slot(t)),
+                    Test::AbsAtMost => format!("{abs}({v}) <= {tol}"),
+                    Test::AbsAbove => format!("{abs}({v}) > {tol}"),
+                    // The tolerance of these guards is stored negated.
+                    Test::AtLeast => format!("{v} >= {tol}"),
                 };
                 GuardCtx { test, status: g.status.c_name() }
             })
             .collect();
-        let writes = sig
+        let mut writes: Vec<String> = sig
             .outputs_of(OutputKind::Torque)
             .enumerate()
             .map(|(i, o)| format!("tau[{i}] = {};", o.name.to_lowercase()))
-            .collect::<Vec<_>>()
-            .join("\n            ");
+            .collect();
+        if let Some((_, arg, _)) = state {
+            // The other half of the state: computed only when asked for.
+            writes.push(format!("if ({arg}) {{"));
+            for s in &e.program.state.stmts {
+                writes.push(format!("    const delta_real t{} = {};", s.temp, self.expr(&s.value, 't', Some(sig))?));
+            }
+            for g in sig.form.complement() {
+                for (i, n) in g.slots.iter().enumerate() {
+                    writes.push(format!("    {arg}->{}[{i}] = {};", g.name, result(&e.program.state, n)?));
+                }
+            }
+            writes.push("}".into());
+        }
         // The failures, one phrase per C code (several statuses can share one).
         let mut failures: Vec<(&str, Vec<&str>)> = vec![(Status::Invalid.c_name(), vec![Status::Invalid.describe()])];
         for g in &sig.guards {
@@ -212,8 +233,11 @@ impl CBackend {
         let mut doc = wrap(&sig.doc.replace('`', ""), 76);
         doc.extend(wrap(&format!("{}.", inputs.join("; ")), 76));
         doc.push("tau[3]: motor torques (N m, positive = downward), written on DELTA_OK only.".into());
+        if let Some((ty, arg, what)) = state {
+            doc.extend(wrap(&format!("{arg}: NULL, or a {ty} that receives the {what} (on DELTA_OK only)."), 76));
+        }
         doc.extend(wrap(&format!("Returns DELTA_OK, {}.", failures.join(", ")), 76));
-        Ok(FunctionCtx { decl, doc, finite: finite.join(" && "), body, guards, writes })
+        Ok(FunctionCtx { decl, doc, finite: finite.join(" && "), body, guards, writes: writes.join("\n            ") })
     }
 
     fn model_files(&self, m: &ModelProgram) -> Result<Vec<File>, String> {
@@ -227,15 +251,12 @@ impl CBackend {
             Float::F64 => f64::EPSILON,
             Float::F32 => f64::from(f32::EPSILON),
         };
-        // The same tolerances as the runtime: a factor times a power of l2.
-        let l2 = match &m.folded {
-            Some(v) => self.lit(v.iter().find(|(k, _)| k == "l2").map(|x| x.1).ok_or("no value for l2")?)?,
-            None => "p->l2".to_string(),
-        };
-        for t in Tolerance::ALL {
-            let (factor, power) = t.scale(eps);
-            let powers: String = (0..power).map(|_| format!(" * {l2}")).collect();
-            prepare.push(format!("k->c[{}] = {}{powers};", m.tolerance_slot(t), self.lit(factor)?));
+        // The same tolerances as the runtime: a factor times a parameter-only value.
+        for (j, (factor, scale, negated)) in m.tolerances.iter().enumerate() {
+            let scale = self.expr(scale, 'q', None)?;
+            let f = factor.value(eps);
+            let f = self.lit(if *negated { -f } else { f })?;
+            prepare.push(format!("k->c[{}] = {f} * {scale};", m.coefficients + j));
         }
         let functions = m.entries.iter().map(|e| self.function(m, e)).collect::<Result<Vec<_>, _>>()?;
         let ctx = ModelCtx {
@@ -246,7 +267,7 @@ impl CBackend {
             model_ops: first.model_counts.to_string(),
             check_ops: first.check_counts.to_string(),
             prepare_ops: m.prepare_counts.total(),
-            n: m.coefficients + Tolerance::ALL.len(),
+            n: m.coefficients + m.tolerances.len(),
             prepare: prepare.join("\n        "),
             functions,
         };
@@ -254,6 +275,16 @@ impl CBackend {
             File { path: format!("delta_{short}.h"), text: render(MODEL_H, &ctx)? },
             File { path: format!("delta_{short}.c"), text: render(MODEL_C, &ctx)? },
         ])
+    }
+}
+
+/// The C type, argument name and description of the other half of the
+/// state an entry point of `form` returns on request.
+fn state_type(form: Form) -> Option<(&'static str, &'static str, &'static str)> {
+    match form {
+        Form::Mixed => None,
+        Form::Joint => Some(("delta_cartesian_state", "cart", "platform position, velocity and acceleration")),
+        Form::Cartesian => Some(("delta_joint_state", "joint", "joint angles, rates and accelerations")),
     }
 }
 

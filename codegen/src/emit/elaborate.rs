@@ -105,13 +105,15 @@ impl Block {
 /// (the pipeline's shared `prepare` step computes them).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Program {
-    /// Computes the outputs.
+    /// Computes the outputs every call returns.
     pub eval: Block,
+    /// Computes, after `eval`, the outputs returned only on request.
+    pub state: Block,
     /// Coefficient `k[i]` is node `coefficients[i]` of the program's graph
     /// before the coefficients are renumbered into a shared `prepare` step
     /// (empty when parameters are folded: they are literals then).
     pub(crate) coefficients: Vec<Id>,
-    /// Operations per evaluation, every output included.
+    /// Operations per evaluation, every output of `eval` included.
     pub eval_counts: OpCounts,
     /// The parameter values, when folded.
     pub folded: Option<Vec<(String, f64)>>,
@@ -132,11 +134,13 @@ impl Program {
                 _ => {}
             }
         }
-        for s in &mut self.eval.stmts {
-            walk(&mut s.value, slots);
-        }
-        for (_, e) in &mut self.eval.results {
-            walk(e, slots);
+        for b in [&mut self.eval, &mut self.state] {
+            for s in &mut b.stmts {
+                walk(&mut s.value, slots);
+            }
+            for (_, e) in &mut b.results {
+                walk(e, slots);
+            }
         }
     }
 }
@@ -241,9 +245,11 @@ impl<'g> Elaborator<'g> {
 pub(crate) fn elaborate(
     g: &Graph,
     outputs: &[(String, Id)],
+    deferred: &[bool],
     folded: Option<&[(String, f64)]>,
 ) -> Result<Program, String> {
     let param_only = g.param_only();
+    let is_deferred = |k: usize| deferred.get(k).copied().unwrap_or(false);
     let roots: Vec<Id> = outputs.iter().map(|o| o.1).collect();
     let live = g.reachable(&roots);
 
@@ -297,12 +303,29 @@ pub(crate) fn elaborate(
             None => Expr::Coef(i),
         })
     };
-    let results = outputs.iter().map(|(name, id)| (name.clone(), e.expr(*id, &mut leaf))).collect();
+    // The outputs every call needs first; what is computed only on request
+    // (the other half of the state) after them, so that its statements come
+    // last and can be skipped.
+    let mut results = Vec::new();
+    for (k, (name, id)) in outputs.iter().enumerate() {
+        if !is_deferred(k) {
+            results.push((name.clone(), e.expr(*id, &mut leaf)));
+        }
+    }
+    let mark = e.block.stmts.len();
+    let mut later = Vec::new();
+    for (k, (name, id)) in outputs.iter().enumerate() {
+        if is_deferred(k) {
+            later.push((name.clone(), e.expr(*id, &mut leaf)));
+        }
+    }
+    let state = Block { stmts: e.block.stmts.split_off(mark), results: later };
     e.block.results = results;
 
-    let eval_counts = dag_counts_where(g, &roots, |k| !param_only[k]);
+    let main: Vec<Id> = roots.iter().enumerate().filter(|(k, _)| !is_deferred(*k)).map(|(_, r)| *r).collect();
+    let eval_counts = dag_counts_where(g, &main, |k| !param_only[k]);
     let coefficients = if folded.is_some() { Vec::new() } else { frontier };
-    Ok(Program { eval: e.block, coefficients, eval_counts, folded: folded.map(|v| v.to_vec()) })
+    Ok(Program { eval: e.block, state, coefficients, eval_counts, folded: folded.map(|v| v.to_vec()) })
 }
 
 #[cfg(test)]
@@ -320,7 +343,7 @@ mod tests {
         let a = g.mul(s, y);
         let b = g.add(a, s);
         let c = g.mul(m2, b);
-        let p = elaborate(&g, &[("out".into(), c)], None).unwrap();
+        let p = elaborate(&g, &[("out".into(), c)], &[], None).unwrap();
         assert_eq!(p.eval.stmts.len(), 1);
         assert_eq!(p.eval.stmts[0].value, Expr::Unary(Op::Sin, Box::new(Expr::Input("x".into()))));
         assert_eq!(p.coefficients, vec![m2]);
@@ -328,7 +351,7 @@ mod tests {
         let prepare = block(&g, &p.coefficients);
         assert_eq!(prepare.results.len(), 1);
         assert_eq!(prepare.params_used(), vec!["m".to_string()]);
-        let folded = elaborate(&g, &[("out".into(), c)], Some(&[("m".into(), 3.0)])).unwrap();
+        let folded = elaborate(&g, &[("out".into(), c)], &[], Some(&[("m".into(), 3.0)])).unwrap();
         assert!(folded.coefficients.is_empty());
         let Expr::Binary(Op::Mul, k, _) = &folded.eval.results[0].1 else { panic!("product expected") };
         assert_eq!(**k, Expr::Const(6.0));

@@ -8,7 +8,7 @@ pub mod rust;
 
 use crate::models::Model;
 use crate::ops::OpCounts;
-use crate::signature::{Signature, Tolerance};
+use crate::signature::{Factor, Signature};
 use elaborate::Program;
 
 /// Scalar type of the emitted code (C only: the Rust is generic).
@@ -32,6 +32,9 @@ pub struct EntryProgram {
     pub model_counts: OpCounts,
     /// Per-evaluation operations of the input checks beyond the model's work.
     pub check_counts: OpCounts,
+    /// For each guard of the signature, its tolerance's index in
+    /// [`ModelProgram::tolerances`] (`None`: compared with zero).
+    pub guard_tolerances: Vec<Option<usize>>,
 }
 
 /// One model, ready to be written: its entry points and the `prepare` step
@@ -49,6 +52,11 @@ pub struct ModelProgram {
     pub prepare_counts: OpCounts,
     /// The number of coefficient slots.
     pub coefficients: usize,
+    /// The guards' tolerances, each distinct one once: a factor of the
+    /// build's machine epsilon times a parameter-only value (a coefficient,
+    /// or a literal when folded), negated when the flag is set (for the
+    /// guards `v >= -tol`). They follow the coefficients.
+    pub tolerances: Vec<(Factor, elaborate::Expr, bool)>,
     /// The parameter values, when folded into the code.
     pub folded: Option<Vec<(String, f64)>>,
 }
@@ -57,12 +65,6 @@ impl ModelProgram {
     /// The first entry point, whose counts the reports quote.
     pub fn first(&self) -> Result<&EntryProgram, String> {
         self.entries.first().ok_or_else(|| format!("{}: no entry point", self.model))
-    }
-
-    /// The slot of the `k`-th tolerance ([`Tolerance::ALL`] order) in the
-    /// coefficient array, after the coefficients.
-    pub fn tolerance_slot(&self, t: Tolerance) -> usize {
-        self.coefficients + t.index()
     }
 }
 

@@ -10,7 +10,7 @@
 use super::elaborate::{Block, Expr};
 use super::{module_name, type_name, Backend, EntryProgram, File, ModelProgram};
 use crate::op::Notation;
-use crate::signature::{param_spec, Form, OutputKind, Signature, Status, Test, Tolerance, PARAMS};
+use crate::signature::{param_spec, Form, OutputKind, Signature, Status, Test, PARAMS};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -49,15 +49,35 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
     let doc_attrs = doc.iter().map(|d| quote! { #[doc = #d] });
 
     let n = Literal::usize_unsuffixed(m.coefficients);
-    let n_tol = Literal::usize_unsuffixed(Tolerance::ALL.len());
-    // Each tolerance is the runtime's factor times a power of l2.
-    let tolerances = Tolerance::ALL.iter().map(|t| {
-        let factor = format_ident!("{}", t.runtime_factor());
-        let powers = (0..t.scale(0.0).1).map(|_| quote! { * l2 });
-        quote! { #factor::<T>() #(#powers)* }
-    });
-    let tolerances: Vec<TokenStream> = tolerances.collect();
-    let factors = Tolerance::ALL.map(|t| format_ident!("{}", t.runtime_factor()));
+    let n_tol = Literal::usize_unsuffixed(m.tolerances.len());
+    // Each tolerance: the runtime's factor for T times a parameter-only value.
+    let tolerances = m
+        .tolerances
+        .iter()
+        .map(|(f, scale, negated)| {
+            let factor = format_ident!("{}", f.runtime_fn());
+            let scale = match scale {
+                Expr::Coef(i) => {
+                    let i = Literal::usize_unsuffixed(*i);
+                    quote! { k[#i] }
+                }
+                Expr::Const(v) => {
+                    let v = lit(*v)?;
+                    quote! { T::from_f64(#v) }
+                }
+                _ => return Err("a tolerance's scale must be a coefficient or a literal".to_string()),
+            };
+            Ok(if *negated {
+                quote! { -(#factor::<T>() * #scale) }
+            } else {
+                quote! { #factor::<T>() * #scale }
+            })
+        })
+        .collect::<Result<Vec<TokenStream>, String>>()?;
+    let mut used_factors: Vec<&str> = m.tolerances.iter().map(|t| t.0.runtime_fn()).collect();
+    used_factors.sort();
+    used_factors.dedup();
+    let factors = used_factors.iter().map(|f| format_ident!("{}", f));
 
     let (fields, constructor) = if let Some(values) = &m.folded {
         let get =
@@ -78,7 +98,6 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
                 /// The model for the folded parameters (listed in the type documentation).
                 pub fn new() -> Self {
                     let params = Params { #(#inits),* };
-                    let l2 = T::from_f64(params.l2);
                     #ty { params, k: [], tol: [#(#tolerances),*] }
                 }
             },
@@ -96,8 +115,8 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
                 /// subexpression once, for every entry point.
                 pub fn new(params: &Params) -> Result<Self, Error> {
                     params.validate()?;
-                    let l2 = T::from_f64(params.l2);
-                    Ok(#ty { params: *params, k: Self::prepare(params), tol: [#(#tolerances),*] })
+                    let k = Self::prepare(params);
+                    Ok(#ty { params: *params, tol: [#(#tolerances),*], k })
                 }
 
                 /// The coefficients, each distinct one once.
@@ -108,12 +127,17 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
         )
     };
 
-    let methods = m.entries.iter().map(entry_method).collect::<Result<Vec<_>, String>>()?;
+    let mut methods = Vec::new();
+    for e in &m.entries {
+        methods.push(entry_method(e, false)?);
+        if !e.signature.form.complement().is_empty() {
+            methods.push(entry_method(e, true)?);
+        }
+    }
     let trait_impl = inverse_dynamics_impl(m, &ty)?;
 
     let tokens = quote! {
         use delta_runtime::geometry::{#(#factors),*};
-        use delta_runtime::kinematics::{cartesian_to_mixed, joint_to_mixed};
         use delta_runtime::{CartesianState, Error, InverseDynamics, JointState, MixedState, Params, Real};
 
         #(#doc_attrs)*
@@ -139,13 +163,35 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
     Ok(format!("{header}\n{}", prettyplease::unparse(&file)))
 }
 
+/// The Rust name of an entry point: `tau_<form>`, `tau_<form>_with_force`
+/// for the external force (the trait's `tau_<form>_ext` take an `Option`),
+/// and with the state `..._and_joint` or `..._and_cartesian`.
+pub fn method_name(sig: &Signature, with_state: bool) -> String {
+    let base = if sig.extra.is_empty() {
+        format!("tau_{}", sig.form.name())
+    } else {
+        format!("tau_{}_with_force", sig.form.name())
+    };
+    match (with_state, sig.form) {
+        (false, _) | (true, Form::Mixed) => base,
+        (true, Form::Cartesian) => format!("{base}_and_joint"),
+        (true, Form::Joint) => format!("{base}_and_cartesian"),
+    }
+}
+
 /// The method of one entry point: the state and any extra groups in, the
-/// straight-line body, the guards in the signature's order, the torques out.
-fn entry_method(e: &EntryProgram) -> Result<TokenStream, String> {
+/// straight-line body, the guards in the signature's order, the torques out
+/// (and, `with_state`, the other half of the state, computed after the
+/// guards).
+fn entry_method(e: &EntryProgram, with_state: bool) -> Result<TokenStream, String> {
     let sig = &e.signature;
-    let name = format_ident!("{}", sig.name);
+    let name = format_ident!("{}", method_name(sig, with_state));
     let state = format_ident!("{}", sig.form.rust_type());
-    let doc = &sig.doc;
+    let (other, other_doc) = match sig.form {
+        Form::Cartesian => (format_ident!("JointState"), "joint state"),
+        _ => (format_ident!("CartesianState"), "Cartesian state"),
+    };
+    let doc = if with_state { format!("{} With the {other_doc} it implies.", sig.doc) } else { sig.doc.clone() };
     let extra_args = sig.extra.iter().map(|g| {
         let a = format_ident!("{}", g.name);
         quote! { #a: &[T; 3] }
@@ -155,47 +201,76 @@ fn entry_method(e: &EntryProgram) -> Result<TokenStream, String> {
         quote! { && #a[0].is_finite() && #a[1].is_finite() && #a[2].is_finite() }
     });
     let names = Names::Eval { sig };
-    let stmts = e.program.eval.stmts.iter().map(|s| -> Result<TokenStream, String> {
-        let t = format_ident!("t{}", s.temp);
-        let v = expr(&s.value, &names)?;
-        Ok(quote! { let #t = #v; })
-    });
-    let stmts = stmts.collect::<Result<Vec<_>, _>>()?;
-    let result = |out: &str| -> Result<TokenStream, String> {
-        let r = e.program.eval.results.iter().find(|(n, _)| n == out).ok_or(format!("output {out} missing"))?;
+    let statements = |b: &Block| -> Result<Vec<TokenStream>, String> {
+        b.stmts
+            .iter()
+            .map(|s| {
+                let t = format_ident!("t{}", s.temp);
+                let v = expr(&s.value, &names)?;
+                Ok(quote! { let #t = #v; })
+            })
+            .collect()
+    };
+    let stmts = statements(&e.program.eval)?;
+    let result = |b: &Block, out: &str| -> Result<TokenStream, String> {
+        let r = b.results.iter().find(|(n, _)| n == out).ok_or(format!("output {out} missing"))?;
         expr(&r.1, &names)
     };
     let mut bindings = Vec::new();
-    for o in &sig.outputs {
+    for o in sig.outputs.iter().filter(|o| matches!(o.kind, OutputKind::Torque | OutputKind::Check)) {
         let v = format_ident!("out_{}", o.name.to_lowercase());
-        let value = result(&o.name)?;
+        let value = result(&e.program.eval, &o.name)?;
         bindings.push(quote! { let #v = #value; });
     }
-    let guards = sig.guards.iter().map(|g| -> Result<TokenStream, String> {
+    let mut guards = Vec::new();
+    for (g, tol) in sig.guards.iter().zip(&e.guard_tolerances) {
         let v = format_ident!("out_{}", g.output.to_lowercase());
         let error = rust_error(g.status, g.arm)?;
-        let ok = match g.test {
-            Test::AtMost(t) => {
-                let i = Literal::usize_unsuffixed(t.index());
-                quote! { #v.abs() <= self.tol[#i] }
+        let tol = match tol {
+            Some(k) => {
+                let k = Literal::usize_unsuffixed(*k);
+                quote! { self.tol[#k] }
             }
-            Test::Above(t) => {
-                let i = Literal::usize_unsuffixed(t.index());
-                quote! { #v.abs() > self.tol[#i] }
-            }
+            None => quote! { T::zero() },
         };
-        Ok(quote! {
+        let ok = match g.test {
+            Test::AbsAtMost => quote! { #v.abs() <= #tol },
+            Test::AbsAbove => quote! { #v.abs() > #tol },
+            // The tolerance of these guards is stored negated.
+            Test::AtLeast => quote! { #v >= #tol },
+        };
+        guards.push(quote! {
             if !(#ok) {
                 return Err(#error);
             }
-        })
-    });
-    let guards = guards.collect::<Result<Vec<_>, _>>()?;
-    let torques = sig.outputs_of(OutputKind::Torque).map(|o| format_ident!("out_{}", o.name.to_lowercase()));
-    let bind_k = if e.program.eval.any(&|x| matches!(x, Expr::Coef(_))) {
+        });
+    }
+    let torques: Vec<_> =
+        sig.outputs_of(OutputKind::Torque).map(|o| format_ident!("out_{}", o.name.to_lowercase())).collect();
+    let uses_k = e.program.eval.any(&|x| matches!(x, Expr::Coef(_)))
+        || (with_state && e.program.state.any(&|x| matches!(x, Expr::Coef(_))));
+    let bind_k = if uses_k {
         quote! { let k = &self.k; }
     } else {
         quote! {}
+    };
+    let (ret, finish) = if with_state {
+        let later = statements(&e.program.state)?;
+        let mut fields = Vec::new();
+        for g in sig.form.complement() {
+            let values = g.slots.iter().map(|n| result(&e.program.state, n)).collect::<Result<Vec<_>, _>>()?;
+            let f = format_ident!("{}", g.name);
+            fields.push(quote! { #f: [#(#values),*] });
+        }
+        (
+            quote! { Result<([T; 3], #other<T>), Error> },
+            quote! {
+                #(#later)*
+                Ok(([#(#torques),*], #other { #(#fields),* }))
+            },
+        )
+    } else {
+        (quote! { Result<[T; 3], Error> }, quote! { Ok([#(#torques),*]) })
     };
     Ok(quote! {
         #[doc = #doc]
@@ -204,7 +279,7 @@ fn entry_method(e: &EntryProgram) -> Result<TokenStream, String> {
         // The guards: `!(a <= tol)` lets a NaN fail the check.
         #[inline(always)]
         #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::neg_cmp_op_on_partial_ord)]
-        pub fn #name(&self, s: &#state<T> #(, #extra_args)*) -> Result<[T; 3], Error> {
+        pub fn #name(&self, s: &#state<T> #(, #extra_args)*) -> #ret {
             if !(s.is_finite() #(#extra_finite)*) {
                 return Err(Error::InvalidInput);
             }
@@ -212,7 +287,7 @@ fn entry_method(e: &EntryProgram) -> Result<TokenStream, String> {
             #(#stmts)*
             #(#bindings)*
             #(#guards)*
-            Ok([#(#torques),*])
+            #finish
         }
     })
 }
@@ -227,44 +302,42 @@ fn rust_error(status: Status, arm: Option<u8>) -> Result<TokenStream, String> {
             quote! { Error::Inconsistent { arm: #arm } }
         }
         (Status::Inconsistent, None) => return Err("an inconsistency guard must name its arm".into()),
+        (Status::Unreachable, Some(arm)) => {
+            let arm = Literal::u8_unsuffixed(arm);
+            quote! { Error::Unreachable { arm: Some(#arm) } }
+        }
+        (Status::Unreachable, None) => quote! { Error::Unreachable { arm: None } },
         (Status::Singular, _) => quote! { Error::Singular },
     })
 }
 
-/// `delta_runtime::InverseDynamics` over the entry points: the mixed form
-/// from the entries that take it (with and without the external force), the
-/// joint and Cartesian forms through the runtime's kinematics.
+/// `delta_runtime::InverseDynamics` over the entry points: each form's
+/// method from the entries that take it, with and without the external force.
 fn inverse_dynamics_impl(m: &ModelProgram, ty: &proc_macro2::Ident) -> Result<TokenStream, String> {
-    let find = |with_force: bool| {
-        m.entries
-            .iter()
-            .find(|e| e.signature.form == Form::Mixed && e.signature.extra.is_empty() != with_force)
-            .map(|e| format_ident!("{}", e.signature.name))
-            .ok_or(format!(
-                "{}: no mixed entry point {} an external force",
-                m.model,
-                if with_force { "with" } else { "without" }
-            ))
-    };
-    let (plain, ext) = (find(false)?, find(true)?);
-    Ok(quote! {
-        impl<T: Real> InverseDynamics<T> for #ty<T> {
-            fn tau_mixed_ext(&self, s: &MixedState<T>, h_ext: Option<[T; 3]>) -> Result<[T; 3], Error> {
+    let mut methods = Vec::new();
+    for form in Form::ALL {
+        let find = |with_force: bool| {
+            m.entries
+                .iter()
+                .find(|e| e.signature.form == form && e.signature.extra.is_empty() != with_force)
+                .map(|e| format_ident!("{}", method_name(&e.signature, false)))
+                .ok_or(format!("{}: no {} entry point (external force: {with_force})", m.model, form.name()))
+        };
+        let (plain, ext) = (find(false)?, find(true)?);
+        let name = format_ident!("tau_{}_ext", form.name());
+        let state = format_ident!("{}", form.rust_type());
+        methods.push(quote! {
+            fn #name(&self, s: &#state<T>, h_ext: Option<[T; 3]>) -> Result<[T; 3], Error> {
                 match h_ext {
                     Some(h) => #ty::#ext(self, s, &h),
                     None => #ty::#plain(self, s),
                 }
             }
-
-            fn tau_joint_ext(&self, s: &JointState<T>, h_ext: Option<[T; 3]>) -> Result<[T; 3], Error> {
-                let m = joint_to_mixed(&self.params, s)?;
-                InverseDynamics::tau_mixed_ext(self, &m, h_ext)
-            }
-
-            fn tau_cartesian_ext(&self, s: &CartesianState<T>, h_ext: Option<[T; 3]>) -> Result<[T; 3], Error> {
-                let m = cartesian_to_mixed(&self.params, s)?;
-                InverseDynamics::tau_mixed_ext(self, &m, h_ext)
-            }
+        });
+    }
+    Ok(quote! {
+        impl<T: Real> InverseDynamics<T> for #ty<T> {
+            #(#methods)*
         }
     })
 }

@@ -7,13 +7,16 @@
 
 pub(crate) mod arms;
 mod full;
+mod kinematics;
 mod paper;
 mod simplified;
 
+use crate::diff::time_derivative;
 use crate::dsl::{Ctx, Expr, Vec3};
 use crate::graph::{Graph, Id};
-use crate::mechanics::{inverse_dynamics, Coordinates, Dynamics};
-use crate::signature::{self as sig, Group, Signature};
+use crate::mechanics::{equations, factorize, phi_x, torques, Coordinates, Equations};
+use crate::signature::{self as sig, Form, Group, Signature};
+use std::collections::HashMap;
 use std::fmt;
 
 /// Which model.
@@ -103,70 +106,78 @@ impl<'c> Symbols<'c> {
     }
 }
 
-/// A model's graph for one entry point: the Lagrangian's derivation and the
-/// inverse dynamics, with the entry point's signature.
+/// A model's graph for one entry point: the Lagrangian's derivation, the
+/// kinematics of the entry point's form and the constrained inverse
+/// dynamics, with the entry point's signature.
 #[derive(Clone, Debug)]
 pub(crate) struct ModelGraph {
     /// The entry point's interface.
     pub signature: Signature,
     /// The graph.
     pub graph: Graph,
-    /// Torques and check quantities.
-    pub dynamics: Dynamics,
+    /// Every value the form defines, by the signature's output names.
+    named: Vec<(String, Id)>,
+    /// The nodes whose polynomial normal forms help the optimiser: the
+    /// Euler-Lagrange terms and the constraint Jacobian (in the form's
+    /// variables).
+    hints: Vec<Id>,
 }
 
 impl ModelGraph {
     /// The node of each output of the signature, in its order.
     pub fn outputs(&self) -> Result<Vec<(String, Id)>, String> {
-        let d = &self.dynamics;
         self.signature
             .outputs
             .iter()
             .map(|o| {
-                let id = match o.name.as_str() {
-                    "tau1" => d.tau[0],
-                    "tau2" => d.tau[1],
-                    "tau3" => d.tau[2],
-                    "det_phi_x" => d.det_phi_x,
-                    "F1" => d.residuals[0],
-                    "F2" => d.residuals[1],
-                    "F3" => d.residuals[2],
-                    other => return Err(format!("{}: the model has no output {other}", self.signature.name)),
-                };
+                let id = self.named.iter().find(|(n, _)| *n == o.name).map(|v| v.1);
+                let id = id.ok_or_else(|| format!("{}: the model has no output {}", self.signature.name, o.name))?;
                 Ok((o.name.clone(), id))
             })
             .collect()
     }
 
-    /// The nodes whose polynomial normal forms help the optimiser: the
-    /// Euler-Lagrange terms and the constraint Jacobian.
+    /// See [`ModelGraph::hints`](struct field).
     pub fn hints(&self) -> Vec<Id> {
-        let mut hints: Vec<Id> = self.dynamics.e.to_vec();
-        for row in &self.dynamics.phi {
-            hints.extend(row);
-        }
-        hints
+        self.hints.clone()
     }
 }
 
-/// The entry points every model offers.
+/// The entry points every model offers: each form, without and with the
+/// external force.
 pub(crate) fn signatures() -> Vec<Signature> {
-    vec![Signature::mixed(false), Signature::mixed(true)]
+    Form::ALL.iter().flat_map(|&f| [Signature::of(f, false), Signature::of(f, true)]).collect()
 }
 
-/// Builds the graph of `model` for the entry point `signature`: its
-/// Lagrangian, and the constrained inverse dynamics of the mixed form, with
-/// the external force when the signature takes it.
-pub(crate) fn build(model: Model, signature: &Signature) -> ModelGraph {
+/// Builds the graph of `model` for the entry point `signature`, with
+/// `rewrite` applied to the derived equations of the joint and Cartesian forms.
+///
+/// The Lagrangian is always written in the mixed coordinates; `E` and `Phi`
+/// are derived there. The joint and Cartesian forms then replace the half of
+/// the state they are not given by its kinematics (forward kinematics and the
+/// rate maps, or inverse kinematics and the rate maps), substituted into `E`
+/// and `Phi` before the constrained solve. The rate maps come from the time
+/// derivatives of the constraints (`Phi qd = 0`, `Phi qdd + Phidot qd = 0`),
+/// so they are derived, not written by hand.
+/// A transformation of the derived equations before the form's kinematics
+/// are substituted into them: the graph and the `E` and `Phi` nodes in, a
+/// graph holding the old one's nodes (same ids) and the new nodes out.
+pub(crate) type Rewrite<'a> = &'a dyn Fn(&Graph, &[Id]) -> (Graph, Vec<Id>);
+
+pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite<'_>>) -> Result<ModelGraph, String> {
     let ctx = Ctx::new();
     // Fixed creation order, so that input and parameter slots are stable.
+    for g in &sig::GROUPS[0..6] {
+        for n in g.slots {
+            ctx.input(n);
+        }
+    }
     for n in signature.inputs() {
         ctx.input(n);
     }
     for p in PARAMS {
         ctx.param(p);
     }
-    // The mixed form's groups (every model derives from the mixed form).
     let a3 = |group: Group| -> [Expr<'_>; 3] { group.slots.map(|n| ctx.input(n)) };
     let v3 = |group: Group| {
         let [a, b, c] = a3(group);
@@ -191,15 +202,150 @@ pub(crate) fn build(model: Model, signature: &Signature) -> ModelGraph {
     let lagrangian = (t - v).id();
     let constraints = arms::constraints(&sym).map(Expr::id);
     let h_ext = signature.groups().any(|g| *g == sig::H_EXT).then(|| a3(sig::H_EXT).map(Expr::id));
-    let mut dynamics = ctx.with_graph(|g| inverse_dynamics(g, lagrangian, constraints, &coords, h_ext));
-    // The check residuals F_i = |x - j'_i|^2 - l2^2 (MODEL.md's scale),
-    // written through the Jacobian so that they share its entries: with the
-    // constraints halved, dF_i/dx = x - j'_i identically, for every q.
-    dynamics.residuals = std::array::from_fn(|i| {
-        let phi = dynamics.phi[i];
-        let l2 = ctx.param("l2");
-        let d = Vec3::new(ctx.expr(phi[0]), ctx.expr(phi[1]), ctx.expr(phi[2]));
-        (d.norm2() - l2 * l2).id()
+    let mut eq = ctx.with_graph(|g| equations(g, lagrangian, constraints, &coords));
+    // The joint and Cartesian forms substitute expressions for half of the
+    // state; a rewrite (the optimiser's normal forms) is best applied before,
+    // while the state is still atoms.
+    if let Some(rewrite) = rewrite.filter(|_| signature.form != Form::Mixed) {
+        let flat: Vec<Id> = eq.e.iter().chain(eq.phi.iter().flatten()).copied().collect();
+        let new = ctx.with_graph(|g| {
+            let (ng, new) = rewrite(g, &flat);
+            *g = ng;
+            new
+        });
+        eq = Equations {
+            e: std::array::from_fn(|k| new[k]),
+            phi: std::array::from_fn(|i| std::array::from_fn(|k| new[6 + 6 * i + k])),
+        };
+    }
+    // The constraints' first and second time derivatives, for the rate maps.
+    let fdot: [Id; 3] = std::array::from_fn(|i| {
+        let row = Vec3::new(ctx.expr(eq.phi[i][0]), ctx.expr(eq.phi[i][1]), ctx.expr(eq.phi[i][2]));
+        (row.dot(xd) + ctx.expr(eq.phi[i][3 + i]) * thd[i]).id()
     });
-    ModelGraph { signature: signature.clone(), graph: ctx.into_graph(), dynamics }
+    let fddot: [Id; 3] = ctx.with_graph(|g| fdot.map(|f| time_derivative(g, f, &coords.tangents())));
+    let l2 = sym.p("l2");
+    let l1 = sym.p("l1");
+    let mut named: Vec<(String, Id)> = vec![
+        ("l2_sq".into(), (l2 * l2).id()),
+        ("l2_3".into(), (l2 * l2 * l2).id()),
+        ("l2_4".into(), (l2 * l2 * l2 * l2).id()),
+        ("l1_l2".into(), (l1 * l2).id()),
+        ("reach_4".into(), (l1 + sym.p("r_f") - sym.p("r_e")).powi(4).id()),
+    ];
+    let name = |s: &str, i: usize| format!("{s}{}", i + 1);
+
+    // The form's substitution of the other half of the state.
+    let mut map: HashMap<Id, Id> = HashMap::new();
+    let (eq, phi_x) = match signature.form {
+        Form::Mixed => {
+            // The check residuals F_i = |x - j'_i|^2 - l2^2 (MODEL.md's
+            // scale), through the Jacobian so that they share its entries:
+            // with the constraints halved, dF_i/dx = x - j'_i identically.
+            for i in 0..3 {
+                let d = Vec3::new(ctx.expr(eq.phi[i][0]), ctx.expr(eq.phi[i][1]), ctx.expr(eq.phi[i][2]));
+                named.push((name("F", i), (d.norm2() - l2 * l2).id()));
+            }
+            let f = ctx.with_graph(|g| factorize(g, phi_x(&eq)));
+            (eq, f)
+        }
+        Form::Cartesian => {
+            let arms = kinematics::inverse(&sym, x);
+            for (i, a) in arms.iter().enumerate() {
+                map.insert(th[i].sin().id(), a.s.id());
+                map.insert(th[i].cos().id(), a.c.id());
+                named.push((name("disc", i), a.disc.id()));
+                named.push((name("th", i), a.s.atan2(a.c).id()));
+            }
+            let phi = subst_rows(&ctx, &eq.phi, &map);
+            // Phi_th is diagonal: thd_i = -(Phi_x,i . xd) / Phi_th,ii, and
+            // thdd_i from Fddot_i with thdd_i = 0, likewise.
+            let pivot: [Expr<'_>; 3] = std::array::from_fn(|i| ctx.expr(phi[i][3 + i]));
+            let rate: [Expr<'_>; 3] = std::array::from_fn(|i| {
+                let row = Vec3::new(ctx.expr(phi[i][0]), ctx.expr(phi[i][1]), ctx.expr(phi[i][2]));
+                -(row.dot(xd)) / pivot[i]
+            });
+            let mut with_rates = map.clone();
+            for i in 0..3 {
+                with_rates.insert(thd[i].id(), rate[i].id());
+                with_rates.insert(thdd[i].id(), ctx.constant(0.0).id());
+            }
+            let rest = ctx.with_graph(|g| g.substitute(&fddot, &with_rates));
+            for i in 0..3 {
+                let acc = -ctx.expr(rest[i]) / pivot[i];
+                map.insert(thd[i].id(), rate[i].id());
+                map.insert(thdd[i].id(), acc.id());
+                named.push((name("pivot", i), pivot[i].id()));
+                named.push((name("thd", i), rate[i].id()));
+                named.push((name("thdd", i), acc.id()));
+            }
+            let e = ctx.with_graph(|g| g.substitute(&eq.e, &map));
+            let eq = Equations { e: std::array::from_fn(|k| e[k]), phi };
+            let f = ctx.with_graph(|g| factorize(g, phi_x(&eq)));
+            (eq, f)
+        }
+        Form::Joint => {
+            let (pos, gram, height) = kinematics::forward(&sym);
+            named.push(("gram".into(), gram.id()));
+            named.push(("height".into(), height.id()));
+            for (k, c) in pos.to_array().iter().enumerate() {
+                map.insert(x.to_array()[k].id(), c.id());
+            }
+            let phi = subst_rows(&ctx, &eq.phi, &map);
+            let pe = Equations { e: eq.e, phi };
+            let f = ctx.with_graph(|g| factorize(g, phi_x(&pe)));
+            // Phi_x xd = -Phi_th thd, and Phi_x xdd = -(Fddot with xdd = 0),
+            // with the factorisation the multiplier solve uses too.
+            let rhs: [Id; 3] = std::array::from_fn(|i| (-(ctx.expr(phi[i][3 + i]) * thd[i])).id());
+            let vel = ctx.with_graph(|g| f.solve(g, rhs));
+            let mut with_vel = map.clone();
+            for ((v, a), value) in xd.to_array().iter().zip(xdd.to_array()).zip(vel) {
+                with_vel.insert(v.id(), value);
+                with_vel.insert(a.id(), ctx.constant(0.0).id());
+            }
+            let rest = ctx.with_graph(|g| g.substitute(&fddot, &with_vel));
+            let rhs: [Id; 3] = std::array::from_fn(|i| (-ctx.expr(rest[i])).id());
+            let acc = ctx.with_graph(|g| f.solve(g, rhs));
+            for k in 0..3 {
+                map.insert(xd.to_array()[k].id(), vel[k]);
+                map.insert(xdd.to_array()[k].id(), acc[k]);
+                named.push((sig::X.slots[k].into(), pos.to_array()[k].id()));
+                named.push((sig::XD.slots[k].into(), vel[k]));
+                named.push((sig::XDD.slots[k].into(), acc[k]));
+            }
+            let e = ctx.with_graph(|g| g.substitute(&eq.e, &map));
+            (Equations { e: std::array::from_fn(|k| e[k]), phi }, f)
+        }
+    };
+    let tau = ctx.with_graph(|g| torques(g, &eq, &phi_x, h_ext));
+    for (i, t) in tau.iter().enumerate() {
+        named.push((name("tau", i), *t));
+    }
+    named.push(("det_phi_x".into(), phi_x.det));
+    let mut hints: Vec<Id> = eq.e.to_vec();
+    for row in &eq.phi {
+        hints.extend(row);
+    }
+    let graph = ctx.into_graph();
+    // What the form is not given must be gone from every output.
+    let given: Vec<&str> = signature.inputs().collect();
+    let roots: Vec<Id> = named.iter().map(|n| n.1).collect();
+    let live = graph.reachable(&roots);
+    for (k, n) in graph.inputs().iter().enumerate() {
+        let node = graph.nodes().iter().position(|x| *x == crate::graph::Node::Input(k as u32));
+        if node.is_some_and(|id| live[id]) && !given.contains(&n.as_str()) {
+            return Err(format!(
+                "{}: {model} still depends on {n}, which the entry point is not given",
+                signature.name
+            ));
+        }
+    }
+    Ok(ModelGraph { signature: signature.clone(), graph, named, hints })
+}
+
+/// The rows of `phi` with `map` substituted.
+fn subst_rows(ctx: &Ctx, phi: &[[Id; 6]; 3], map: &HashMap<Id, Id>) -> [[Id; 6]; 3] {
+    let flat: Vec<Id> = phi.iter().flatten().copied().collect();
+    let new = ctx.with_graph(|g| g.substitute(&flat, map));
+    std::array::from_fn(|i| std::array::from_fn(|k| new[6 * i + k]))
 }

@@ -124,6 +124,13 @@ impl fmt::Display for OptimizeError {
 
 impl std::error::Error for OptimizeError {}
 
+/// `roots` replaced by their polynomial normal forms where that is cheaper
+/// (see [`normal`]): the graph (holding `g`'s nodes under the same ids) and
+/// the new roots.
+pub(crate) fn normal_forms(g: &Graph, roots: &[Id], opts: &Options) -> (Graph, Vec<Id>) {
+    normal::Normalizer::new(g).max_terms(opts.max_terms).substitute(roots, roots, &opts.cost)
+}
+
 /// Per-evaluation and prepare operation counts of `roots` in `g`.
 pub(crate) fn split_counts(g: &Graph, roots: &[Id]) -> (OpCounts, OpCounts) {
     let po = g.param_only();

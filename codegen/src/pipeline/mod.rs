@@ -12,25 +12,26 @@
 //!
 //! ```
 //! use delta_codegen::{models::Model, optimize::Options, pipeline};
-//! let derived = pipeline::derive(Model::Simplified);
+//! let derived = pipeline::derive(Model::Simplified)?;
 //! let optimized = derived.optimize(&Options::default())?;
 //! let stages = pipeline::stage_counts(&derived, &optimized, "tau_mixed")?;
 //! assert!(stages.optimized.per_eval.total() < stages.dag.per_eval.total());
 //! let program = optimized.elaborate(None)?;
-//! assert_eq!(program.entries.len(), 2); // tau_mixed and tau_mixed_ext
+//! let names: Vec<&str> = program.entries.iter().map(|e| e.signature.name.as_str()).collect();
+//! assert_eq!(names, ["tau_mixed", "tau_mixed_ext", "tau_joint", "tau_joint_ext", "tau_cartesian", "tau_cartesian_ext"]);
 //! # Ok::<(), delta_codegen::pipeline::PipelineError>(())
 //! ```
 
 mod prepare;
 pub(crate) mod validation;
 
-use crate::emit::elaborate::elaborate;
+use crate::emit::elaborate::{elaborate, Expr};
 use crate::emit::{EntryProgram, ModelProgram};
-use crate::graph::{Graph, Id};
+use crate::graph::{Graph, Id, Node};
 use crate::models::{build, signatures, Model, ModelGraph};
 use crate::ops::{dag_counts_where, tree_counts_where, OpCounts};
 use crate::optimize::{optimize, OptimizeError, Options, Report};
-use crate::signature::{param_index, OutputKind, Signature, PARAMS};
+use crate::signature::{param_index, Factor, Form, OutputKind, Signature, Test, PARAMS};
 use std::fmt;
 
 /// Why a stage failed.
@@ -117,10 +118,19 @@ fn evaluate_graph(
             params.len()
         )));
     }
+    // An input the entry point is not given (the graph keeps every name) must
+    // not reach an output; it is then never read.
+    let live = g.reachable(roots);
+    let used = |slot: usize| g.nodes().iter().enumerate().any(|(k, n)| live[k] && *n == Node::Input(slot as u32));
     let ins = g
         .inputs()
         .iter()
-        .map(|n| names.iter().position(|k| k == n).map(|i| inputs[i]).ok_or(format!("{}: no input {n}", sig.name)))
+        .enumerate()
+        .map(|(slot, n)| match names.iter().position(|k| k == n) {
+            Some(i) => Ok(inputs[i]),
+            None if !used(slot) => Ok(0.0),
+            None => Err(format!("{}: the graph reads {n}, which the entry point is not given", sig.name)),
+        })
         .collect::<Result<Vec<f64>, String>>()
         .map_err(PipelineError::Evaluate)?;
     let ps = g
@@ -140,8 +150,12 @@ pub struct Derived {
 }
 
 /// Derives every entry point of `model` from its Lagrangian.
-pub fn derive(model: Model) -> Derived {
-    Derived { model, entries: signatures().iter().map(|s| build(model, s)).collect() }
+pub fn derive(model: Model) -> Result<Derived, PipelineError> {
+    let entries = signatures()
+        .iter()
+        .map(|s| build(model, s, None).map_err(|e| PipelineError::Elaborate(model, e)))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Derived { model, entries })
 }
 
 impl Derived {
@@ -175,7 +189,15 @@ impl Derived {
     /// The torques of `entry` as trees and as the derived DAG.
     pub fn counts(&self, entry: &str) -> Result<(Counts, Counts), PipelineError> {
         let e = self.entry(entry)?;
-        let tau = e.dynamics.tau.to_vec();
+        let outputs = e.outputs().map_err(|m| PipelineError::Elaborate(self.model, m))?;
+        let tau: Vec<Id> = e
+            .signature
+            .outputs
+            .iter()
+            .zip(&outputs)
+            .filter(|(o, _)| o.kind == OutputKind::Torque)
+            .map(|(_, o)| o.1)
+            .collect();
         Ok((Counts::of(&e.graph, &tau, true), Counts::of(&e.graph, &tau, false)))
     }
 
@@ -195,13 +217,29 @@ impl Derived {
         let entries = self
             .entries
             .iter()
-            .map(|e| {
+            .map(|derived| {
+                let fail = |err| PipelineError::Optimize(self.model, derived.signature.name.clone(), err);
+                let cases = validation::validation_cases(derived, &robots, per_robot, 0x5EED);
+                // The joint and Cartesian forms are derived again with the
+                // normal forms applied to the equations before the
+                // kinematics go in, and that graph is held to the derived one.
+                let e = if derived.signature.form == Form::Mixed || !opts.normal_forms {
+                    derived.clone()
+                } else {
+                    let rewrite = |g: &Graph, ids: &[Id]| crate::optimize::normal_forms(g, ids, opts);
+                    let e = build(self.model, &derived.signature, Some(&rewrite))
+                        .map_err(|m| PipelineError::Elaborate(self.model, m))?;
+                    let (a, b) = (self.roots(derived)?, self.roots(&e)?);
+                    let names: Vec<String> = derived.signature.outputs.iter().map(|o| o.name.clone()).collect();
+                    crate::optimize::validate::validate((&derived.graph, &a), (&e.graph, &b), &names, &cases)
+                        .map_err(|m| fail(OptimizeError::Validation(m.output, m.case, m.original, m.optimized)))?;
+                    e
+                };
                 let outputs = e.outputs().map_err(|m| PipelineError::Elaborate(self.model, m))?;
-                let cases = validation::validation_cases(e, &robots, per_robot, 0x5EED);
-                let o = optimize(&e.graph, &outputs, &e.hints(), &cases, opts)
-                    .map_err(|err| PipelineError::Optimize(self.model, e.signature.name.clone(), err))?;
+                let hints = if e.signature.form == Form::Mixed { e.hints() } else { Vec::new() };
+                let o = optimize(&e.graph, &outputs, &hints, &cases, opts).map_err(fail)?;
                 Ok(OptimizedEntry {
-                    signature: e.signature.clone(),
+                    signature: derived.signature.clone(),
                     roots: o.outputs.iter().map(|o| o.1).collect(),
                     graph: o.graph,
                     report: o.report,
@@ -234,6 +272,11 @@ impl Optimized {
         self.model
     }
 
+    /// The entry points' signatures.
+    pub fn signatures(&self) -> impl Iterator<Item = &Signature> {
+        self.entries.iter().map(|e| &e.signature)
+    }
+
     fn entry(&self, name: &str) -> Result<&OptimizedEntry, PipelineError> {
         self.entries
             .iter()
@@ -258,7 +301,15 @@ impl Optimized {
             .filter(|(o, _)| o.kind == OutputKind::Torque)
             .map(|(_, &r)| r)
             .collect();
-        Ok((Counts::of(&e.graph, &tau, false), Counts::of(&e.graph, &e.roots, false)))
+        let checked: Vec<Id> = e
+            .signature
+            .outputs
+            .iter()
+            .zip(&e.roots)
+            .filter(|(o, _)| o.kind != OutputKind::State)
+            .map(|(_, &r)| r)
+            .collect();
+        Ok((Counts::of(&e.graph, &tau, false), Counts::of(&e.graph, &checked, false)))
     }
 
     /// Evaluates every output of `entry`, as [`Derived::evaluate`] does.
@@ -277,22 +328,45 @@ impl Optimized {
         for e in &self.entries {
             let outputs: Vec<(String, Id)> =
                 e.signature.outputs.iter().map(|o| o.name.clone()).zip(e.roots.iter().copied()).collect();
-            let program = elaborate(&e.graph, &outputs, folded).map_err(err)?;
+            let deferred: Vec<bool> = e.signature.outputs.iter().map(|o| o.kind == OutputKind::State).collect();
+            let program = elaborate(&e.graph, &outputs, &deferred, folded).map_err(err)?;
             programs.push(program);
         }
         let parts: Vec<(&Graph, &[Id])> =
             self.entries.iter().zip(&programs).map(|(e, p)| (&e.graph, p.coefficients.as_slice())).collect();
         let shared = prepare::shared(&parts, &self.options).map_err(err)?;
         let mut entries = Vec::new();
+        let mut tolerances: Vec<(Factor, Expr, bool)> = Vec::new();
         for ((e, mut program), slots) in self.entries.iter().zip(programs).zip(&shared.slots) {
             program.renumber_coefficients(slots);
             let (torques, _) = self.counts(&e.signature.name)?;
             let check_counts = program.eval_counts.minus(&torques.per_eval);
+            let mut guard_tolerances = Vec::new();
+            for g in &e.signature.guards {
+                let Some(t) = &g.tolerance else {
+                    guard_tolerances.push(None);
+                    continue;
+                };
+                let scale = program.eval.results.iter().find(|(n, _)| *n == t.scale);
+                let scale = scale.map(|s| s.1.clone()).ok_or_else(|| err(format!("no scale output {}", t.scale)))?;
+                if !matches!(scale, Expr::Coef(_) | Expr::Const(_)) {
+                    return Err(err(format!("the scale {} of a tolerance depends on the state", t.scale)));
+                }
+                // `v >= -tol` is written `v >= k` with k = -tol stored: no
+                // negation per evaluation.
+                let pair = (t.factor, scale, g.test == Test::AtLeast);
+                let k = tolerances.iter().position(|x| *x == pair).unwrap_or_else(|| {
+                    tolerances.push(pair);
+                    tolerances.len() - 1
+                });
+                guard_tolerances.push(Some(k));
+            }
             entries.push(EntryProgram {
                 signature: e.signature.clone(),
                 program,
                 model_counts: torques.per_eval,
                 check_counts,
+                guard_tolerances,
             });
         }
         Ok(ModelProgram {
@@ -301,6 +375,7 @@ impl Optimized {
             prepare: shared.block,
             prepare_counts: shared.counts,
             coefficients: shared.len,
+            tolerances,
             folded: folded.map(|v| v.to_vec()),
         })
     }

@@ -140,7 +140,7 @@ fn normal_forms_remove_pythagoras_and_cancellations() {
 #[test]
 fn optimisation_is_deterministic_and_never_costlier() {
     for model in Model::ALL {
-        let d = pipeline::derive(model);
+        let d = pipeline::derive(model).unwrap();
         let a = d.optimize(&Options::default()).unwrap();
         let b = d.optimize(&Options::default()).unwrap();
         let (pa, pb) = (a.elaborate(None).unwrap(), b.elaborate(None).unwrap());
@@ -157,7 +157,7 @@ fn optimisation_is_deterministic_and_never_costlier() {
 fn optimised_models_meet_their_operation_targets() {
     // MODEL.md / issue targets: M_s at most 126, M_f at most 194 per evaluation.
     for (model, target) in [(Model::Simplified, 126), (Model::Full, 194)] {
-        let o = pipeline::derive(model).optimize(&Options::default()).unwrap();
+        let o = pipeline::derive(model).unwrap().optimize(&Options::default()).unwrap();
         let per_eval = o.counts("tau_mixed").unwrap().0.per_eval;
         assert!(per_eval.total() <= target, "{model}: {per_eval}");
         assert_eq!((per_eval[Op::Sin], per_eval[Op::Cos], per_eval[Op::Div]), (3, 3, 1), "{model}: {per_eval}");

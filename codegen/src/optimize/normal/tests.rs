@@ -154,7 +154,7 @@ fn the_thd_w_prime_xd_terms_of_euler_lagrange_cancel() {
 
 #[test]
 fn normal_forms_take_m_f_from_462_to_164_operations() {
-    let d = pipeline::derive(Model::Full);
+    let d = pipeline::derive(Model::Full).unwrap();
     assert_eq!(d.counts("tau_mixed").unwrap().1.per_eval.total(), 462);
     let with = d.optimize(&Options::default()).unwrap();
     assert_eq!(with.counts("tau_mixed").unwrap().0.per_eval.total(), 164);

@@ -1,0 +1,81 @@
+//! Inverse and forward kinematics in the DSL (MODEL.md section 1), written
+//! so that the straight-line code needs no branch and no trigonometric call:
+//! the torques need only `sin th_i` and `cos th_i`, which inverse kinematics
+//! gives algebraically.
+//!
+//! In arm `i`'s frame (`X = x . e_r,i`, `Y = x . e_t,i`, `A = X - r`) the
+//! constraint reads `A cos th - z sin th = K`, `K = (A^2 + Y^2 + z^2 + l1^2 -
+//! l2^2) / (2 l1)`. With `R^2 = A^2 + z^2` and the discriminant
+//! `D = R^2 - K^2` (negative: the arm cannot reach), the elbow-out solution
+//! (the larger cosine) is
+//!
+//! ```text
+//! cos th = (K A + sqrt(D) |z|) / R^2,   sin th = (sgn(z) sqrt(D) A - K z) / R^2
+//! ```
+//!
+//! with `|z| = sqrt(z^2)` and `sgn(z) = z / |z|`, exact in floating point. This
+//! is the rotation form, whose only denominator vanishes on the motor axis
+//! line (`A = z = 0`); the tangent half-angle form `t = (B + sqrt(D)) / (A +
+//! C)` is 0/0 on a surface through the middle of the workspace.
+//!
+//! Forward kinematics intersects the three spheres of radius `l2` around the
+//! shrunk elbows, on the branch with the lower `z`: with `a = j'_2 - j'_1`,
+//! `b = j'_3 - j'_1`, `n = a x b`, the point is `j'_1 + alpha a + beta b + t n`
+//! where `(alpha, beta)` solve the Gram system and
+//! `t = -n_z sqrt(h / (|n|^2 n_z^2))`, `h = l2^2 - |alpha a + beta b|^2`
+//! (negative: the rods cannot meet).
+
+use super::arms::{elbow, ARM_AXES};
+use super::Symbols;
+use crate::dsl::{Expr, Vec3};
+
+/// One arm's inverse kinematics: `(sin th, cos th, D)`.
+pub struct ArmSolution<'c> {
+    /// `sin th_i`.
+    pub s: Expr<'c>,
+    /// `cos th_i`.
+    pub c: Expr<'c>,
+    /// The discriminant `D = R^2 - K^2`: negative when the arm cannot reach.
+    pub disc: Expr<'c>,
+}
+
+/// Inverse kinematics of the three arms at the platform position `x`.
+pub fn inverse<'c>(sym: &Symbols<'c>, x: Vec3<'c>) -> [ArmSolution<'c>; 3] {
+    let (l1, l2) = (sym.p("l1"), sym.p("l2"));
+    let r = sym.p("r_f") - sym.p("r_e");
+    let z = x.z;
+    let abs_z = (z * z).sqrt();
+    let sgn_z = z / abs_z;
+    std::array::from_fn(|i| {
+        let (ca, sa) = ARM_AXES[i];
+        let a = x.x * ca + x.y * sa - r;
+        let y = x.y * ca - x.x * sa;
+        let k = (a * a + y * y + z * z + l1 * l1 - l2 * l2) / (2.0 * l1);
+        let r2 = a * a + z * z;
+        let disc = r2 - k * k;
+        let root = disc.sqrt();
+        let inv = 1.0 / r2;
+        let c = (k * a + root * abs_z) * inv;
+        let s = (sgn_z * root * a - k * z) * inv;
+        ArmSolution { s, c, disc }
+    })
+}
+
+/// Forward kinematics at the joint angles of `sym`: the platform position,
+/// the Gram determinant `|n|^2` (zero: the elbows are collinear) and the
+/// height term `h` (negative: the rods cannot meet).
+pub fn forward<'c>(sym: &Symbols<'c>) -> (Vec3<'c>, Expr<'c>, Expr<'c>) {
+    let j = [0, 1, 2].map(|i| elbow(sym, i));
+    let (a, b) = (j[1] - j[0], j[2] - j[0]);
+    let n = a.cross(b);
+    let gram = n.norm2();
+    let (aa, bb, ab) = (a.norm2(), b.norm2(), a.dot(b));
+    let inv = 1.0 / gram;
+    let alpha = 0.5 * bb * (aa - ab) * inv;
+    let beta = 0.5 * aa * (bb - ab) * inv;
+    let y0 = a * alpha + b * beta;
+    let l2 = sym.p("l2");
+    let h = l2 * l2 - y0.norm2();
+    let t = -(n.z * (h / (gram * n.z * n.z)).sqrt());
+    (j[0] + y0 + n * t, gram, h)
+}

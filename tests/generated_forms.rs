@@ -1,0 +1,137 @@
+//! The generated joint-space and Cartesian entry points (kinematics fused into
+//! the straight-line code) against the hand-derived runtime's generic
+//! kinematics, the reference vectors in all three input forms, and the state
+//! they return on request.
+
+mod common;
+
+use common::{assert_close, param_sets};
+use delta_generated::{Full, PaperForm, Simplified};
+use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
+use delta_runtime::{CartesianState, Error, InverseDynamics, JointState, Params};
+
+fn generated(p: &Params) -> [Box<dyn InverseDynamics<f64>>; 3] {
+    [
+        Box::new(Simplified::<f64>::new(p).unwrap()),
+        Box::new(Full::<f64>::new(p).unwrap()),
+        Box::new(PaperForm::<f64>::new(p).unwrap()),
+    ]
+}
+
+#[test]
+fn joint_and_cartesian_entry_points_match_the_runtime() {
+    for (name, p) in param_sets() {
+        let g = generated(&p);
+        let runtime_s = delta_runtime::Simplified::<f64>::new(&p).unwrap();
+        let runtime_f = delta_runtime::Full::<f64>::new(&p).unwrap();
+        let mut rng = SplitMix64::new(9);
+        for (n, st) in consistent_states(&p, 29, 1000, &Limits::default()).iter().enumerate() {
+            let h = (n % 2 == 1).then(|| rng.in_ball(20.0));
+            // The runtime's joint and Cartesian paths go through its generic
+            // kinematics; M_fp has no hand-derived model, so its mixed form
+            // (already held to the oracle) is the reference.
+            let want = [
+                runtime_s.tau_joint_ext(&st.joint(), h).unwrap(),
+                runtime_f.tau_joint_ext(&st.joint(), h).unwrap(),
+                g[2].tau_mixed_ext(st, h).unwrap(),
+            ];
+            for (m, model) in g.iter().enumerate() {
+                let joint = model.tau_joint_ext(&st.joint(), h).unwrap();
+                let cart = model.tau_cartesian_ext(&st.cartesian(), h).unwrap();
+                assert_close(&joint, &want[m], 1e-12, 1e-12, &format!("{name} model {m} joint"));
+                assert_close(&cart, &want[m], 1e-12, 1e-12, &format!("{name} model {m} cartesian"));
+            }
+        }
+    }
+}
+
+#[test]
+fn every_reference_vector_in_every_input_form() {
+    let vectors = common::vectors::load();
+    let mut checked = 0;
+    for v in &vectors {
+        let g = generated(&v.params);
+        match &v.reachable {
+            Some(r) => {
+                for (m, want) in [r.tau_s, r.tau_f, r.tau_fp].iter().enumerate() {
+                    let s = &r.state;
+                    let forms = [
+                        g[m].tau_mixed_ext(s, r.h_ext).unwrap(),
+                        g[m].tau_joint_ext(&s.joint(), r.h_ext).unwrap(),
+                        g[m].tau_cartesian_ext(&s.cartesian(), r.h_ext).unwrap(),
+                    ];
+                    for (f, tau) in forms.iter().enumerate() {
+                        assert_close(tau, want, 1e-9, 1e-9, &format!("vector {} model {m} form {f}", v.id));
+                    }
+                }
+            }
+            None => {
+                for model in &g {
+                    if let Some(x) = v.x {
+                        let cs = CartesianState { x, xd: [0.0; 3], xdd: [0.0; 3] };
+                        let got = model.tau_cartesian(&cs);
+                        assert!(matches!(got, Err(Error::Unreachable { arm: Some(_) })), "vector {}: {got:?}", v.id);
+                    }
+                    if let Some(th) = v.th {
+                        let js = JointState { th, thd: [0.0; 3], thdd: [0.0; 3] };
+                        assert_eq!(model.tau_joint(&js), Err(Error::Unreachable { arm: None }), "vector {}", v.id);
+                    }
+                }
+            }
+        }
+        checked += 1;
+    }
+    assert!(checked >= 27, "only {checked} vectors");
+}
+
+#[test]
+fn the_joint_state_of_a_cartesian_call_round_trips_through_the_joint_entry_point() {
+    for (name, p) in param_sets() {
+        let f = Full::<f64>::new(&p).unwrap();
+        for st in consistent_states(&p, 31, 300, &Limits::default()) {
+            let (tau_c, joint) = f.tau_cartesian_and_joint(&st.cartesian()).unwrap();
+            assert_close(
+                &[joint.th, joint.thd, joint.thdd].concat(),
+                &[st.th, st.thd, st.thdd].concat(),
+                1e-9,
+                1e-9,
+                name,
+            );
+            let (tau_j, cart) = f.tau_joint_and_cartesian(&joint).unwrap();
+            assert_close(&tau_j, &tau_c, 1e-12, 1e-12, &format!("{name}: tau"));
+            assert_close(&cart.x, &st.x, 0.0, 1e-12, &format!("{name}: x"));
+            assert_close(&[cart.xd, cart.xdd].concat(), &[st.xd, st.xdd].concat(), 1e-9, 1e-9, name);
+        }
+    }
+}
+
+#[test]
+fn unreachable_singular_and_non_finite_poses_are_errors() {
+    let p = Params::d3_1200();
+    let zero = [0.0; 3];
+    for model in generated(&p) {
+        let cart = |x: [f64; 3]| CartesianState { x, xd: zero, xdd: zero };
+        assert_eq!(model.tau_cartesian(&cart([0.0, 0.0, -2.0])), Err(Error::Unreachable { arm: Some(1) }));
+        assert!(matches!(model.tau_cartesian(&cart([0.0, 0.0, 0.2])), Err(Error::Unreachable { arm: Some(_) })));
+        assert_eq!(model.tau_cartesian(&cart([0.0, f64::NAN, -0.9])), Err(Error::InvalidInput));
+        let joint = |th: [f64; 3]| JointState { th, thd: zero, thdd: zero };
+        assert_eq!(model.tau_joint(&joint([2.3, 1.38, -0.07])), Err(Error::Unreachable { arm: None }));
+        assert_eq!(model.tau_joint(&joint([0.4, f64::INFINITY, 0.4])), Err(Error::InvalidInput));
+        // MODEL.md's check values, from all three entry points.
+        let rest = cart([0.0, 0.0, -0.9]);
+        let tau = model.tau_cartesian(&rest).unwrap();
+        let th = delta_runtime::kinematics::inverse_kinematics(&p, rest.x).unwrap();
+        assert_close(&model.tau_joint(&joint(th)).unwrap(), &tau, 1e-12, 1e-12, "joint vs cartesian at rest");
+    }
+    // On the workspace boundary (l2 = r + l1, platform at the origin: every
+    // arm stretched horizontally) both entry points report the singularity.
+    let stretched = Params { l2: p.r() + p.l1, ..p };
+    for model in generated(&stretched) {
+        assert_eq!(model.tau_cartesian(&CartesianState { x: zero, xd: zero, xdd: zero }), Err(Error::Singular));
+    }
+    // cos th_i = -r / l1 puts every elbow on the Z axis: the rod spheres coincide.
+    let th = [(-p.r() / p.l1).acos(); 3];
+    for model in generated(&p) {
+        assert_eq!(model.tau_joint(&JointState { th, thd: zero, thdd: zero }), Err(Error::Singular));
+    }
+}
