@@ -1,7 +1,8 @@
-//! Evaluation speed of the mixed entry point, over the same 1,000 consistent
-//! states of the D3-1200: the hand-derived runtime (M_s, M_f), the generated
-//! Rust (f64 and f32) and the emitted C (`-O2`, through FFI), for M_s, M_f and
-//! M_fp. Criterion reports time per batch of 1,000 evaluations and the
+//! Evaluation speed over the same 1,000 consistent states of the D3-1200:
+//! the mixed entry point in the hand-derived runtime (M_s, M_f), the
+//! generated Rust (f64 and f32) and the emitted C (`-O2`, through FFI), for
+//! M_s, M_f and M_fp; and the joint-space and Cartesian entry points, the
+//! runtime's (generic kinematics) against the generated (kinematics fused). Criterion reports time per batch of 1,000 evaluations and the
 //! throughput in evaluations per second.
 //!
 //! `cargo bench --bench evaluation --features c-bench`
@@ -159,6 +160,21 @@ fn evaluation(c: &mut Criterion) {
     bench(c, "M_f", "emitted C double", &states, |s| cf.eval(s));
     bench(c, "M_fp", "generated Rust f64", &states, |s| gfp.tau_mixed(s));
     bench(c, "M_fp", "emitted C double", &states, |s| cfp.eval(s));
+
+    // The joint-space and Cartesian entry points: the runtime through its
+    // generic kinematics, the generated code with the kinematics fused in.
+    let joints: Vec<_> = states.iter().map(|s| s.joint()).collect();
+    let carts: Vec<_> = states.iter().map(|s| s.cartesian()).collect();
+    bench(c, "M_s joint", "runtime f64", &joints, |s| rs.tau_joint(s));
+    bench(c, "M_s joint", "generated Rust f64", &joints, |s| gs.tau_joint(s));
+    bench(c, "M_s cartesian", "runtime f64", &carts, |s| rs.tau_cartesian(s));
+    bench(c, "M_s cartesian", "generated Rust f64", &carts, |s| gs.tau_cartesian(s));
+    bench(c, "M_f joint", "runtime f64", &joints, |s| rf.tau_joint(s));
+    bench(c, "M_f joint", "generated Rust f64", &joints, |s| gf.tau_joint(s));
+    bench(c, "M_f cartesian", "runtime f64", &carts, |s| rf.tau_cartesian(s));
+    bench(c, "M_f cartesian", "generated Rust f64", &carts, |s| gf.tau_cartesian(s));
+    bench(c, "M_fp joint", "generated Rust f64", &joints, |s| gfp.tau_joint(s));
+    bench(c, "M_fp cartesian", "generated Rust f64", &carts, |s| gfp.tau_cartesian(s));
 
     // The floor every model pays: the three sine and cosine pairs.
     bench(c, "floor", "3 sin + 3 cos", &states, |s| [0, 1, 2].map(|i| (s.th[i].sin(), s.th[i].cos())));

@@ -63,9 +63,9 @@ pub struct GenerateArgs {
     /// Robot parameters (TOML); the D3-1200 when absent. Used with --fold-params.
     #[arg(long)]
     pub params: Option<PathBuf>,
-    /// C scalar type.
-    #[arg(long, value_enum, default_value = "f64")]
-    pub float: FloatArg,
+    /// C scalar type (C only: the Rust is generic over the scalar); f64 when absent.
+    #[arg(long, value_enum)]
+    pub float: Option<FloatArg>,
     /// Fold the parameters into the code as constants.
     #[arg(long)]
     pub fold_params: bool,
@@ -162,4 +162,24 @@ pub struct TorqueArgs {
     /// Output torques (CSV: tau1,tau2,tau3,status).
     #[arg(long)]
     pub output: PathBuf,
+    /// Mixed input: the largest constraint residual accepted, relative to
+    /// l2^2 (default: the square root of machine epsilon, 1.5e-8). A row
+    /// within it but beyond the models' own tolerance is evaluated from its
+    /// joint half.
+    #[arg(long, value_name = "REL")]
+    pub consistency_tol: Option<f64>,
+    /// Mixed input: recompute the other half of each row's state from the
+    /// named half (forward or inverse kinematics and the rate maps), then
+    /// evaluate.
+    #[arg(long, value_enum)]
+    pub project: Option<Projection>,
+}
+
+/// Which half of a mixed state to keep.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Projection {
+    /// Keep th..thdd; recompute x..xdd.
+    Joint,
+    /// Keep x..xdd; recompute th..thdd.
+    Cartesian,
 }

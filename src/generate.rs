@@ -10,14 +10,22 @@ use std::process::ExitCode;
 
 /// Runs the command; `Err` is an unusable argument, file or directory (exit 2).
 pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
+    if args.lang == Lang::Rust && args.float.is_some() {
+        return Err("--float applies to C; the Rust is generic over delta_runtime::Real (f64, f32)".into());
+    }
     let params = crate::params_file::load(args.params.as_deref())?;
+    if args.params.is_some() && !args.fold_params {
+        eprintln!(
+            "delta: note: without --fold-params the code reads its parameters at run time; the file was only validated"
+        );
+    }
     let models: Vec<Model> = match args.model {
         ModelsArg::S => vec![Model::Simplified],
         ModelsArg::F => vec![Model::Full],
         ModelsArg::Fp => vec![Model::PaperForm],
         ModelsArg::All => Model::ALL.to_vec(),
     };
-    let float = match args.float {
+    let float = match args.float.unwrap_or(FloatArg::F64) {
         FloatArg::F64 => Float::F64,
         FloatArg::F32 => Float::F32,
     };

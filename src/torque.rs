@@ -1,8 +1,10 @@
 //! `delta torque`: motor torques along a trajectory.
 
-use crate::cli::{ImplArg, InputForm, ModelArg, TorqueArgs};
+use crate::cli::{ImplArg, InputForm, ModelArg, Projection, TorqueArgs};
 use crate::trajectory_csv::{self, Outcome, Row};
-use delta_runtime::{CartesianState, Full, InverseDynamics, JointState, MixedState, Simplified};
+use delta_runtime::geometry::consistency_tol;
+use delta_runtime::kinematics::constraint_residuals;
+use delta_runtime::{CartesianState, Error, Full, InverseDynamics, JointState, MixedState, Params, Simplified};
 use std::process::ExitCode;
 
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
@@ -22,8 +24,39 @@ pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
             Box::new(delta_generated::PaperForm::new(&params).map_err(|e| e.to_string())?)
         }
     };
+    let mixed = args.input_form == InputForm::Mixed;
+    if !mixed && (args.project.is_some() || args.consistency_tol.is_some()) {
+        return Err("--project and --consistency-tol apply to mixed input (--input-form mixed)".into());
+    }
+    let tol = args.consistency_tol.unwrap_or_else(consistency_tol::<f64>);
+    if !(tol.is_finite() && tol > 0.0) {
+        return Err(format!("--consistency-tol must be a positive number, not {tol}"));
+    }
     let rows = trajectory_csv::read(&args.input, args.input_form)?;
-    let outcomes: Vec<Outcome> = rows.iter().map(|r| evaluate(model.as_ref(), args.input_form, r)).collect();
+    let mut outcomes: Vec<Outcome> = Vec::with_capacity(rows.len());
+    let mut reported = 0;
+    for (n, r) in rows.iter().enumerate() {
+        let outcome = if mixed {
+            evaluate_mixed(model.as_ref(), &params, r, args.project, tol)
+        } else {
+            evaluate(model.as_ref(), args.input_form, r)
+        };
+        // Say which arm is off and by how much for the first few rows.
+        if let Err(Error::Inconsistent { arm }) = outcome {
+            if reported < 5 {
+                let s = mixed_state(r);
+                let f = constraint_residuals(&params, s.x, s.th)[usize::from(arm) - 1];
+                let rel = f / (params.l2 * params.l2);
+                eprintln!(
+                    "delta: row {}: inconsistent: arm {arm} violates |x - j'| = l2 by {f:e} m^2 ({rel:e} of l2^2; \
+                     accepted: {tol:e}); see --consistency-tol and --project",
+                    n + 1
+                );
+                reported += 1;
+            }
+        }
+        outcomes.push(outcome);
+    }
     trajectory_csv::write(&args.output, &outcomes)?;
     let failed = outcomes.iter().filter(|o| o.is_err()).count();
     if failed == 0 {
@@ -34,14 +67,48 @@ pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
     }
 }
 
+fn mixed_state(row: &Row) -> MixedState<f64> {
+    let v = &row.values;
+    let t = |k: usize| [v[k], v[k + 1], v[k + 2]];
+    MixedState { x: t(0), xd: t(3), xdd: t(6), th: t(9), thd: t(12), thdd: t(15) }
+}
+
+/// A mixed row: projected when asked; otherwise checked against `tol`, and
+/// evaluated in the mixed form, or from its joint half when it is within
+/// `tol` but beyond the models' own tolerance.
+fn evaluate_mixed(
+    model: &dyn InverseDynamics<f64>,
+    p: &Params,
+    row: &Row,
+    project: Option<Projection>,
+    tol: f64,
+) -> Outcome {
+    let s = mixed_state(row);
+    match project {
+        Some(Projection::Joint) => return model.tau_joint_ext(&s.joint(), row.force),
+        Some(Projection::Cartesian) => return model.tau_cartesian_ext(&s.cartesian(), row.force),
+        None => {}
+    }
+    if !s.is_finite() {
+        return Err(Error::InvalidInput);
+    }
+    let scale = p.l2 * p.l2;
+    let residuals = constraint_residuals(p, s.x, s.th);
+    if let Some(arm) = residuals.iter().position(|f| !(f.abs() <= tol * scale)) {
+        return Err(Error::Inconsistent { arm: arm as u8 + 1 });
+    }
+    if residuals.iter().all(|f| f.abs() <= consistency_tol::<f64>() * scale) {
+        model.tau_mixed_ext(&s, row.force)
+    } else {
+        model.tau_joint_ext(&s.joint(), row.force)
+    }
+}
+
 fn evaluate(model: &dyn InverseDynamics<f64>, form: InputForm, row: &Row) -> Outcome {
     let v = &row.values;
     let t = |k: usize| [v[k], v[k + 1], v[k + 2]];
     match form {
-        InputForm::Mixed => {
-            let s = MixedState { x: t(0), xd: t(3), xdd: t(6), th: t(9), thd: t(12), thdd: t(15) };
-            model.tau_mixed_ext(&s, row.force)
-        }
+        InputForm::Mixed => model.tau_mixed_ext(&mixed_state(row), row.force),
         InputForm::Joint => model.tau_joint_ext(&JointState { th: t(0), thd: t(3), thdd: t(6) }, row.force),
         InputForm::Cartesian => model.tau_cartesian_ext(&CartesianState { x: t(0), xd: t(3), xdd: t(6) }, row.force),
     }

@@ -101,7 +101,8 @@ pub fn status(outcome: &Outcome) -> &'static str {
         Ok(_) => "ok",
         Err(Error::Unreachable { .. }) => "unreachable",
         Err(Error::Singular) => "singular",
-        Err(Error::InvalidInput | Error::Inconsistent { .. } | Error::Params(_)) => "invalid-input",
+        Err(Error::Inconsistent { .. }) => "inconsistent",
+        Err(Error::InvalidInput | Error::Params(_)) => "invalid-input",
     }
 }
 

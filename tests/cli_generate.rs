@@ -62,3 +62,17 @@ fn bad_arguments_name_the_problem() {
     let o = delta(&["generate", "--lang", "fortran", "--out", "x"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn options_that_do_nothing_for_the_language_are_refused_or_named() {
+    let out = tmp("useless");
+    let o = delta(&["generate", "--lang", "rust", "--model", "s", "--float", "f32", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--float applies to C"));
+    assert!(!out.exists(), "nothing written");
+    let params = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("robots/d3-1200.toml");
+    let args = ["generate", "--lang", "c", "--model", "s", "--params", params.to_str().unwrap(), "--out"];
+    let o = delta(&[&args[..], &[out.to_str().unwrap()]].concat());
+    assert_eq!(o.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("only validated"));
+}

@@ -248,3 +248,33 @@ fn unavailable_combinations_and_bad_arguments_exit_2() {
     let o = delta(&["torque", "--model", "q", "--input", "a", "--output", "b"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn hand_typed_mixed_input_is_named_inconsistent_and_can_be_accepted_or_projected() {
+    // MODEL.md's own check value, rounded to six digits: th = 0.405845 at x = [0, 0, -0.9].
+    let (input, output) = (tmp("typed.csv"), tmp("typed.out.csv"));
+    std::fs::write(&input, format!("{MIXED_HEADER}\n0,0,-0.9,0,0,0,0,0,0,0.405845,0.405845,0.405845,0,0,0,0,0,0\n"))
+        .unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["torque", "--model", "f", "--impl", "generated", "--input", input.to_str().unwrap()];
+        args.extend(["--output", output.to_str().unwrap()]);
+        args.extend(extra);
+        delta(&args)
+    };
+    let o = run(&[]);
+    assert_eq!(o.status.code(), Some(3));
+    assert_eq!(read_output(&output)[0][3], "inconsistent");
+    let err = stderr(&o);
+    assert!(err.contains("row 1: inconsistent: arm 1") && err.contains("m^2"), "{err}");
+    for extra in [&["--consistency-tol", "1e-6"][..], &["--project", "cartesian"], &["--project", "joint"]] {
+        let o = run(extra);
+        assert_eq!(o.status.code(), Some(0), "{extra:?}: {}", stderr(&o));
+        let row = &read_output(&output)[0];
+        assert_eq!(row[3], "ok");
+        let tau: f64 = row[0].parse().unwrap();
+        assert!((tau + 4.40220).abs() < 1e-4, "{extra:?}: {tau}");
+    }
+    let o = run(&["--consistency-tol", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--consistency-tol must be a positive number"));
+}

@@ -142,10 +142,14 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
 
         #(#doc_attrs)*
         #[derive(Clone, Copy, Debug)]
+        // Included into the user's crate: an entry point it does not call is
+        // no warning of its.
+        #[allow(dead_code)]
         pub struct #ty<T> {
             #fields
         }
 
+        #[allow(dead_code)]
         impl<T: Real> #ty<T> {
             #constructor
 

@@ -18,11 +18,13 @@ use delta_runtime::{
 /// The input checks (constraint residuals) add: 6 +, 3 -, 9 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (18 in all).
 /// Prepared once per robot: 84 operations.
 #[derive(Clone, Copy, Debug)]
+#[allow(dead_code)]
 pub struct Full<T> {
     params: Params,
     k: [T; 29],
     tol: [T; 5],
 }
+#[allow(dead_code)]
 impl<T: Real> Full<T> {
     /// Validates `params` and prepares every parameter-only
     /// subexpression once, for every entry point.
