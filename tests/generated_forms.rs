@@ -135,3 +135,44 @@ fn unreachable_singular_and_non_finite_poses_are_errors() {
         assert_eq!(model.tau_joint(&JointState { th, thd: zero, thdd: zero }), Err(Error::Singular));
     }
 }
+
+#[test]
+fn inverse_kinematics_holds_through_the_middle_of_the_workspace() {
+    // The tangent half-angle form is 0/0 on a surface through z = -0.871 m on
+    // the Z axis of the D3-1200; the rotation form used here has no such
+    // surface. Walk the axis and a line beside it across it.
+    let p = Params::d3_1200();
+    let f = Full::<f64>::new(&p).unwrap();
+    for k in 0..=400 {
+        let z = -0.80 - 0.15 * f64::from(k) / 400.0;
+        for (x, y) in [(0.0, 0.0), (0.05, -0.03)] {
+            let cs = CartesianState { x: [x, y, z], xd: [0.3, -0.2, 0.1], xdd: [1.0, 2.0, -3.0] };
+            let (_, joint) = f.tau_cartesian_and_joint(&cs).unwrap();
+            let th = delta_runtime::kinematics::inverse_kinematics(&p, cs.x).unwrap();
+            assert_close(&joint.th, &th, 1e-13, 1e-13, &format!("z = {z}"));
+            let want = delta_runtime::Full::<f64>::new(&p).unwrap().tau_cartesian(&cs).unwrap();
+            assert_close(&f.tau_cartesian(&cs).unwrap(), &want, 1e-12, 1e-12, &format!("z = {z}"));
+        }
+    }
+}
+
+#[test]
+fn the_float_build_of_the_joint_and_cartesian_forms_stays_within_1e_4() {
+    let p = Params::d3_1200();
+    let (f64m, f32m) = (Full::<f64>::new(&p).unwrap(), Full::<f32>::new(&p).unwrap());
+    let c = |a: [f64; 3]| a.map(|v| v as f32);
+    let mut worst = 0.0f64;
+    for st in consistent_states(&p, 37, 1000, &Limits::default()) {
+        let want = f64m.tau_cartesian(&st.cartesian()).unwrap();
+        let scale = want.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        let cart = CartesianState { x: c(st.x), xd: c(st.xd), xdd: c(st.xdd) };
+        let joint = JointState { th: c(st.th), thd: c(st.thd), thdd: c(st.thdd) };
+        for got in [f32m.tau_cartesian(&cart).unwrap(), f32m.tau_joint(&joint).unwrap()] {
+            for i in 0..3 {
+                worst = worst.max((f64::from(got[i]) - want[i]).abs() / scale);
+            }
+        }
+    }
+    println!("f32 joint and Cartesian entry points: worst relative error {worst:e}");
+    assert!(worst <= 1e-4, "{worst:e}");
+}
