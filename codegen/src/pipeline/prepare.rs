@@ -26,19 +26,36 @@ pub struct Shared {
     pub len: usize,
 }
 
-/// Copies `id` of `g` into `joint` through the folding constructors, with
-/// every parameter as an input.
-fn copy(g: &Graph, id: Id, joint: &mut Graph, memo: &mut HashMap<Id, Id>) -> Id {
+/// Which kind of leaf the parameters and inputs of a copy become.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Leaves {
+    /// Inputs: the optimiser then works on the parameter-only code.
+    Inputs,
+    /// Parameters: back to what `prepare` reads.
+    Params,
+}
+
+/// Copies `id` of `src` into `dst`, every parameter and input becoming a leaf
+/// of kind `leaves` with the same name: through the folding constructors on
+/// the way to the optimiser, node for node on the way back from it.
+fn copy(src: &Graph, id: Id, dst: &mut Graph, leaves: Leaves, memo: &mut HashMap<Id, Id>) -> Id {
     if let Some(&c) = memo.get(&id) {
         return c;
     }
-    let new = match g.node(id) {
-        Node::Const(bits) => joint.constant(f64::from_bits(bits)),
-        Node::Param(k) => joint.input(&g.params()[k as usize]),
-        Node::Input(k) => joint.input(&g.inputs()[k as usize]),
+    let leaf = |dst: &mut Graph, name: &str| match leaves {
+        Leaves::Inputs => dst.input(name),
+        Leaves::Params => dst.param(name),
+    };
+    let new = match src.node(id) {
+        Node::Const(bits) => dst.constant(f64::from_bits(bits)),
+        Node::Param(k) => leaf(dst, &src.params()[k as usize]),
+        Node::Input(k) => leaf(dst, &src.inputs()[k as usize]),
         node => {
-            let m = node.map_children(|c| copy(g, c, joint, memo));
-            joint.rebuild(m)
+            let m = node.map_children(|c| copy(src, c, dst, leaves, memo));
+            match leaves {
+                Leaves::Inputs => dst.rebuild(m),
+                Leaves::Params => dst.intern(m),
+            }
         }
     };
     memo.insert(id, new);
@@ -71,7 +88,7 @@ pub fn shared(parts: &[(&Graph, &[Id])], opts: &Options) -> Result<Shared, Strin
     let mut root_of: Vec<Vec<Id>> = Vec::new();
     for (g, coefficients) in parts {
         let mut memo = HashMap::new();
-        let ids: Vec<Id> = coefficients.iter().map(|&c| copy(g, c, &mut joint, &mut memo)).collect();
+        let ids: Vec<Id> = coefficients.iter().map(|&c| copy(g, c, &mut joint, Leaves::Inputs, &mut memo)).collect();
         for &id in &ids {
             if !roots.contains(&id) {
                 roots.push(id);
@@ -91,7 +108,7 @@ pub fn shared(parts: &[(&Graph, &[Id])], opts: &Options) -> Result<Shared, Strin
         g.param(p.name);
     }
     let mut memo: HashMap<Id, Id> = HashMap::new();
-    let mut back = |id: Id, g: &mut Graph| -> Id { to_params(&optimized.graph, id, g, &mut memo) };
+    let mut back = |id: Id, g: &mut Graph| -> Id { copy(&optimized.graph, id, g, Leaves::Params, &mut memo) };
     let final_roots: Vec<Id> = optimized.outputs.iter().map(|o| back(o.1, &mut g)).collect();
     // Coefficients the optimiser made equal share a slot too.
     let mut distinct: Vec<Id> = Vec::new();
@@ -115,22 +132,4 @@ pub fn shared(parts: &[(&Graph, &[Id])], opts: &Options) -> Result<Shared, Strin
         })
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Shared { block: block(&g, &distinct), counts: dag_counts(&g, &distinct), slots, len: distinct.len() })
-}
-
-/// Copies `id` of the optimised prepare graph into `g`, inputs becoming parameters.
-fn to_params(src: &Graph, id: Id, g: &mut Graph, memo: &mut HashMap<Id, Id>) -> Id {
-    if let Some(&c) = memo.get(&id) {
-        return c;
-    }
-    let new = match src.node(id) {
-        Node::Const(bits) => g.constant(f64::from_bits(bits)),
-        Node::Input(k) => g.param(&src.inputs()[k as usize]),
-        Node::Param(k) => g.param(&src.params()[k as usize]),
-        node => {
-            let m = node.map_children(|c| to_params(src, c, g, memo));
-            g.intern(m)
-        }
-    };
-    memo.insert(id, new);
-    new
 }
