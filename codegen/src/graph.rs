@@ -448,6 +448,18 @@ impl Graph {
         roots.iter().map(|r| new[r.index()].unwrap_or(*r)).collect()
     }
 
+    /// For each input slot, whether `roots` read it.
+    pub fn inputs_read(&self, roots: &[Id]) -> Vec<bool> {
+        let live = self.reachable(roots);
+        let mut read = vec![false; self.inputs.len()];
+        for (k, node) in self.nodes.iter().enumerate() {
+            if let (true, Node::Input(slot)) = (live[k], node) {
+                read[*slot as usize] = true;
+            }
+        }
+        read
+    }
+
     /// The nodes reachable from `roots`, as a mask over the arena.
     pub fn reachable(&self, roots: &[Id]) -> Vec<bool> {
         let mut live = vec![false; self.nodes.len()];
@@ -557,6 +569,16 @@ mod tests {
         assert_eq!(g.eval(&[f2], &[0.3, 5.0], &[]), vec![10.0]);
         let map: HashMap<Id, Id> = [(y, zero)].into_iter().collect();
         assert_eq!(g.substitute(&[f], &map), vec![zero], "sin(x) * 0 folds");
+    }
+
+    #[test]
+    fn inputs_read_names_only_what_the_roots_reach() {
+        let mut g = Graph::new();
+        let (x, _unused, z) = (g.input("x"), g.input("y"), g.input("z"));
+        let s = g.sin(x);
+        let f = g.mul(s, z);
+        assert_eq!(g.inputs_read(&[f]), vec![true, false, true]);
+        assert_eq!(g.inputs_read(&[s]), vec![true, false, false]);
     }
 
     #[test]

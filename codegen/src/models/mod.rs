@@ -137,7 +137,7 @@ impl ModelGraph {
             .collect()
     }
 
-    /// See [`ModelGraph::hints`](struct field).
+    /// The nodes whose normal forms help the optimiser (the `hints` field).
     pub fn hints(&self) -> Vec<Id> {
         self.hints.clone()
     }
@@ -330,10 +330,9 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
     // What the form is not given must be gone from every output.
     let given: Vec<&str> = signature.inputs().collect();
     let roots: Vec<Id> = named.iter().map(|n| n.1).collect();
-    let live = graph.reachable(&roots);
-    for (k, n) in graph.inputs().iter().enumerate() {
-        let node = graph.nodes().iter().position(|x| *x == crate::graph::Node::Input(k as u32));
-        if node.is_some_and(|id| live[id]) && !given.contains(&n.as_str()) {
+    let read = graph.inputs_read(&roots);
+    for (n, read) in graph.inputs().iter().zip(read) {
+        if read && !given.contains(&n.as_str()) {
             return Err(format!(
                 "{}: {model} still depends on {n}, which the entry point is not given",
                 signature.name

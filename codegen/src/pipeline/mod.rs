@@ -27,7 +27,7 @@ pub(crate) mod validation;
 
 use crate::emit::elaborate::{elaborate, Expr};
 use crate::emit::{EntryProgram, ModelProgram};
-use crate::graph::{Graph, Id, Node};
+use crate::graph::{Graph, Id};
 use crate::models::{build, signatures, Model, ModelGraph};
 use crate::ops::{dag_counts_where, tree_counts_where, OpCounts};
 use crate::optimize::{optimize, OptimizeError, Options, Report};
@@ -120,15 +120,14 @@ fn evaluate_graph(
     }
     // An input the entry point is not given (the graph keeps every name) must
     // not reach an output; it is then never read.
-    let live = g.reachable(roots);
-    let used = |slot: usize| g.nodes().iter().enumerate().any(|(k, n)| live[k] && *n == Node::Input(slot as u32));
+    let read = g.inputs_read(roots);
     let ins = g
         .inputs()
         .iter()
         .enumerate()
         .map(|(slot, n)| match names.iter().position(|k| k == n) {
             Some(i) => Ok(inputs[i]),
-            None if !used(slot) => Ok(0.0),
+            None if !read[slot] => Ok(0.0),
             None => Err(format!("{}: the graph reads {n}, which the entry point is not given", sig.name)),
         })
         .collect::<Result<Vec<f64>, String>>()
