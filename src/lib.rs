@@ -6,6 +6,8 @@
 pub mod cli;
 pub mod generate;
 pub mod ops_report;
-pub mod params_file;
 pub mod torque;
 pub mod trajectory_csv;
+
+/// The parameter-file reader, shared with build scripts.
+pub use delta_codegen::params_file;

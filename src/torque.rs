@@ -42,10 +42,8 @@ pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
             evaluate(model.as_ref(), args.input_form, r)
         };
         // Say which arm is off and by how much for the first few rows.
-        if let Err(Error::Inconsistent { arm }) = outcome {
+        if let Err(Error::Inconsistent { arm, residual: f }) = outcome {
             if reported < 5 {
-                let s = mixed_state(r);
-                let f = constraint_residuals(&params, s.x, s.th)[usize::from(arm) - 1];
                 let rel = f / (params.l2 * params.l2);
                 eprintln!(
                     "delta: row {}: inconsistent: arm {arm} violates |x - j'| = l2 by {f:e} m^2 ({rel:e} of l2^2; \
@@ -95,7 +93,7 @@ fn evaluate_mixed(
     let scale = p.l2 * p.l2;
     let residuals = constraint_residuals(p, s.x, s.th);
     if let Some(arm) = residuals.iter().position(|f| !(f.abs() <= tol * scale)) {
-        return Err(Error::Inconsistent { arm: arm as u8 + 1 });
+        return Err(Error::Inconsistent { arm: arm as u8 + 1, residual: residuals[arm] });
     }
     if residuals.iter().all(|f| f.abs() <= consistency_tol::<f64>() * scale) {
         model.tau_mixed_ext(&s, row.force)

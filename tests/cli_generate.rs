@@ -32,7 +32,11 @@ fn generates_rust_and_c_and_prints_the_counts() {
     let o = delta(&["generate", "--lang", "rust", "--model", "all", "--fold-params", "--out", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     let full = std::fs::read_to_string(out.join("full.rs")).unwrap();
-    assert!(full.contains("Parameters folded into the code") && full.contains("pub fn new() -> Self"));
+    assert!(
+        full.contains("Parameters folded into the code")
+            && full.contains("pub fn folded() -> Self")
+            && full.contains("pub fn new(params: &Params) -> Result<Self, Error>")
+    );
     assert!(out.join("simplified.rs").exists() && out.join("paper_form.rs").exists());
 }
 
@@ -75,4 +79,27 @@ fn options_that_do_nothing_for_the_language_are_refused_or_named() {
     let o = delta(&[&args[..], &[out.to_str().unwrap()]].concat());
     assert_eq!(o.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&o.stderr).contains("only validated"));
+}
+
+#[test]
+fn builder_reads_the_parameter_files_the_cli_reads() {
+    use delta_codegen::{models::Model, BuildError, Builder};
+    let dir = tmp("params_file");
+    std::fs::create_dir_all(&dir).unwrap();
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    assert!(Builder::new(Model::Full).params_file(root.join("robots/d3-1200.toml")).is_ok());
+    let missing = dir.join("absent.toml");
+    match Builder::new(Model::Full).params_file(&missing) {
+        Err(BuildError::Params(e)) => assert!(e.contains("absent.toml") && e.contains("cannot read"), "{e}"),
+        other => panic!("expected a parameter error, got {other:?}"),
+    }
+    // The same message as `delta --params` for a bad value: file, line, key.
+    let bad = dir.join("bad.toml");
+    let text = std::fs::read_to_string(root.join("robots/d3-1200.toml")).unwrap().replace("l2 = 0.9", "l2 = -0.9");
+    std::fs::write(&bad, text).unwrap();
+    let e = Builder::new(Model::Full).params_file(&bad).unwrap_err().to_string();
+    let o = delta(&["torque", "--model", "f", "--params", bad.to_str().unwrap(), "--input", "-", "--output", "-"]);
+    let cli = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("bad.toml") && e.contains("l2"), "{e}");
+    assert!(cli.contains(e.trim_start_matches("invalid parameters: ")), "builder: {e}\ncli: {cli}");
 }

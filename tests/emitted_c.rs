@@ -250,9 +250,12 @@ fn emitted_code_is_straight_line_without_allocation_or_unsafe() {
     }
 }
 
-#[test]
-fn emitted_c_joint_and_cartesian_entry_points_agree_with_the_runtime() {
-    let exe = build_harness(&dir("forms"), Float::F64, &["-fsanitize=address,undefined", "-fno-sanitize-recover=all"]);
+/// The joint and Cartesian entry points of the harness `exe` on 1,000 states
+/// per robot, against the runtime's mixed form: the torques within `rel` of
+/// the state's largest torque (at least 1 N m), the state returned within `rel`
+/// of its group's largest entry (at least 1). Returns the worst of each.
+fn compare_forms_with_runtime(exe: &Path, rel: f64) -> (f64, f64) {
+    let (mut worst_tau, mut worst_state) = (0.0f64, 0.0f64);
     for (name, p) in common::param_sets() {
         let states = consistent_states(&p, 71, 1000, &Limits::default());
         let mut rng = SplitMix64::new(5);
@@ -261,27 +264,115 @@ fn emitted_c_joint_and_cartesian_entry_points_agree_with_the_runtime() {
             .enumerate()
             .map(|(n, s)| (n % 3, 1 + n % 2, (n % 4 >= 2).then(|| rng.in_ball(20.0)), *s))
             .collect();
-        let (prepare, rows) = run_forms(&exe, &p, &lines);
+        let (prepare, rows) = run_forms(exe, &p, &lines);
         assert_eq!(prepare, "prepare 0 0 0");
         let s = delta_runtime::Simplified::<f64>::new(&p).unwrap();
         let f = delta_runtime::Full::<f64>::new(&p).unwrap();
         let fp = PaperForm::<f64>::new(&p).unwrap(); // M_fp has no hand-derived runtime: its mixed form
         let reference: [&dyn InverseDynamics<f64>; 3] = [&s, &f, &fp];
         for ((model, form, h, st), (status, tau, state)) in lines.iter().zip(&rows) {
-            assert_eq!(*status, 0, "{name}: model {model} form {form}");
+            let what = format!("{name}: model {model} form {form}");
+            assert_eq!(*status, 0, "{what}");
             let want = reference[*model].tau_mixed_ext(st, *h).unwrap();
-            common::assert_close(tau, &want, 1e-12, 1e-12, &format!("{name}: model {model} form {form}"));
-            let other: Vec<f64> =
-                if *form == 1 { [st.x, st.xd, st.xdd].concat() } else { [st.th, st.thd, st.thdd].concat() };
-            common::assert_close(
-                state,
-                &other,
-                1e-9,
-                1e-9,
-                &format!("{name}: the state model {model} form {form} returns"),
-            );
+            worst_tau = worst_tau.max(scaled_difference(tau, &want, rel, &what));
+            let other = if *form == 1 { [st.x, st.xd, st.xdd] } else { [st.th, st.thd, st.thdd] };
+            for (k, group) in other.iter().enumerate() {
+                let got = &state[3 * k..3 * k + 3];
+                worst_state = worst_state.max(scaled_difference(got, group, rel, &format!("{what}: state {k}")));
+            }
         }
     }
+    (worst_tau, worst_state)
+}
+
+/// The largest difference of `a` and `b` relative to their largest entry (at
+/// least 1), asserted to be at most `rel`.
+#[track_caller]
+fn scaled_difference(a: &[f64], b: &[f64], rel: f64, what: &str) -> f64 {
+    let scale = b.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+    let e = a.iter().zip(b).map(|(x, y)| (x - y).abs() / scale).fold(0.0, f64::max);
+    assert!(e <= rel, "{what}: {a:?} vs {b:?} ({e:e} of {scale})");
+    e
+}
+
+#[test]
+fn emitted_c_joint_and_cartesian_entry_points_agree_with_the_runtime() {
+    let exe = build_harness(&dir("forms"), Float::F64, &["-fsanitize=address,undefined", "-fno-sanitize-recover=all"]);
+    let (tau, state) = compare_forms_with_runtime(&exe, 1e-12);
+    println!("C double joint and Cartesian vs runtime: torques {tau:e}, state {state:e}");
+}
+
+#[test]
+fn emitted_c_joint_and_cartesian_entry_points_in_float_stay_within_1e_4() {
+    let exe = build_harness(&dir("forms-float"), Float::F32, &[]);
+    let (tau, state) = compare_forms_with_runtime(&exe, 1e-4);
+    println!("C float joint and Cartesian vs runtime f64: torques {tau:e}, state {state:e}");
+}
+
+#[test]
+fn emitted_c_gives_every_reference_vector_in_every_input_form() {
+    let exe = build_harness(&dir("vectors"), Float::F64, &[]);
+    let vectors = common::vectors::load();
+    let zero = [0.0; 3];
+    let mut checked = 0;
+    // The harness reads one parameter set per run.
+    let mut sets: Vec<Params> = Vec::new();
+    for v in &vectors {
+        if !sets.contains(&v.params) {
+            sets.push(v.params);
+        }
+    }
+    for p in &sets {
+        let mut lines: Vec<FormLine> = Vec::new();
+        let mut want: Vec<Result<[f64; 3], i32>> = Vec::new();
+        for v in vectors.iter().filter(|v| v.params == *p) {
+            checked += 1;
+            match &v.reachable {
+                Some(r) => {
+                    for (m, tau) in [r.tau_s, r.tau_f, r.tau_fp].iter().enumerate() {
+                        for form in 0..3 {
+                            lines.push((m, form, r.h_ext, r.state));
+                            want.push(Ok(*tau));
+                        }
+                    }
+                }
+                None => {
+                    for m in 0..3 {
+                        if let Some(x) = v.x {
+                            lines.push((
+                                m,
+                                2,
+                                None,
+                                MixedState { x, xd: zero, xdd: zero, th: zero, thd: zero, thdd: zero },
+                            ));
+                            want.push(Err(3));
+                        }
+                        if let Some(th) = v.th {
+                            lines.push((
+                                m,
+                                1,
+                                None,
+                                MixedState { x: zero, xd: zero, xdd: zero, th, thd: zero, thdd: zero },
+                            ));
+                            want.push(Err(3));
+                        }
+                    }
+                }
+            }
+        }
+        let (prepare, rows) = run_forms(&exe, p, &lines);
+        assert_eq!(prepare, "prepare 0 0 0");
+        for (((m, form, _, _), w), (status, tau, _)) in lines.iter().zip(&want).zip(&rows) {
+            match w {
+                Ok(t) => {
+                    assert_eq!(*status, 0, "model {m} form {form}");
+                    common::assert_close(tau, t, 1e-9, 1e-9, &format!("reference vector, model {m} form {form}"));
+                }
+                Err(code) => assert_eq!(status, code, "unreachable reference pose, model {m} form {form}"),
+            }
+        }
+    }
+    assert!(checked >= 27, "only {checked} vectors");
 }
 
 #[test]

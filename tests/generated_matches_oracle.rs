@@ -109,7 +109,7 @@ fn generated_models_report_invalid_states_as_the_runtime_does() {
     let mut bad = st;
     bad.th[2] += 0.02;
     assert_eq!(g.tau_mixed(&bad), f.tau_mixed(&bad));
-    assert_eq!(g.tau_mixed(&bad), Err(Error::Inconsistent { arm: 3 }));
+    assert!(matches!(g.tau_mixed(&bad), Err(Error::Inconsistent { arm: 3, .. })));
     bad = st;
     bad.xd[0] = f64::NAN;
     assert_eq!(g.tau_mixed(&bad), Err(Error::InvalidInput));

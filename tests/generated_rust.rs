@@ -117,7 +117,16 @@ fn emitted_rust_reports_invalid_states_like_the_runtime() {
         let g = generated::<f64>(model, &p);
         let mut bad = st;
         bad.th[0] += 0.01;
-        assert_eq!(g.tau_mixed(&bad), Err(Error::Inconsistent { arm: 1 }), "{model}");
+        let want = delta_runtime::kinematics::constraint_residuals(&p, bad.x, bad.th)[0];
+        match g.tau_mixed(&bad) {
+            Err(Error::Inconsistent { arm: 1, residual }) => {
+                assert!(
+                    want.abs() > 1e-4 && (residual - want).abs() <= 1e-12 * want.abs(),
+                    "{model}: {residual} against {want}"
+                )
+            }
+            other => panic!("{model}: expected arm 1 inconsistent, got {other:?}"),
+        }
         bad = st;
         bad.thdd[1] = f64::INFINITY;
         assert_eq!(g.tau_mixed(&bad), Err(Error::InvalidInput), "{model}");

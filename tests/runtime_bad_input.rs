@@ -42,7 +42,13 @@ fn inconsistent_mixed_state_names_the_arm() {
     let f = Full::<f64>::new(&p).unwrap();
     let mut st = consistent_states(&p, 2, 1, &Limits::default())[0];
     st.th[1] += 0.01;
-    assert_eq!(f.tau_mixed(&st), Err(Error::Inconsistent { arm: 2 }));
+    let want = delta_runtime::kinematics::constraint_residuals(&p, st.x, st.th)[1];
+    match f.tau_mixed(&st) {
+        Err(Error::Inconsistent { arm: 2, residual }) => {
+            assert!(want.abs() > 1e-4 && (residual - want).abs() <= 1e-12 * want.abs(), "{residual} against {want}")
+        }
+        other => panic!("expected arm 2 inconsistent, got {other:?}"),
+    }
 }
 
 #[test]

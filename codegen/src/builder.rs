@@ -114,6 +114,23 @@ impl Builder {
         self
     }
 
+    /// The parameters in the TOML file at `path` (the keys of MODEL.md
+    /// section 2, read exactly as `delta --params` reads them), validated.
+    /// A build script using it should also print
+    /// `cargo:rerun-if-changed=<path>`.
+    ///
+    /// ```no_run
+    /// use delta_codegen::{models::Model, Builder};
+    /// let out = std::env::var("OUT_DIR").unwrap();
+    /// Builder::new(Model::Full).params_file("robots/d3-1200.toml")?.fold_params(true).emit_rust(&out)?;
+    /// println!("cargo:rerun-if-changed=robots/d3-1200.toml");
+    /// # Ok::<(), delta_codegen::BuildError>(())
+    /// ```
+    pub fn params_file(self, path: impl AsRef<Path>) -> Result<Self, BuildError> {
+        let params = crate::params_file::load(Some(path.as_ref())).map_err(BuildError::Params)?;
+        Ok(self.params(params.fields()))
+    }
+
     /// Fold the parameters into the code as literal constants (needs
     /// [`Builder::params`]); `prepare` then has no coefficients to compute.
     pub fn fold_params(mut self, fold: bool) -> Self {

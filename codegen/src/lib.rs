@@ -9,7 +9,8 @@
 //! The public face is small: [`Builder`] for build scripts and the
 //! command-line tool, [`pipeline`] for the stages and their operation counts,
 //! and the types they return ([`signature`] describes the generated
-//! interface, [`op`] the operators, [`ops`] their counts). The graph, the DSL,
+//! interface, [`op`] the operators, [`ops`] their counts, [`params_file`]
+//! reads robot parameter files). The graph, the DSL,
 //! differentiation and mechanics are internal.
 //!
 //! From a build script, in the manner of prost-build:
@@ -35,6 +36,7 @@ pub mod models;
 pub mod op;
 pub mod ops;
 pub mod optimize;
+pub mod params_file;
 pub mod pipeline;
 pub mod signature;
 

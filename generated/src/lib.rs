@@ -33,7 +33,7 @@
 //! assert!(lighter[0] > tau[0]);
 //! // A state whose angles do not match its position is refused, arm named.
 //! let wrong = MixedState { th: [0.0; 3], ..rest };
-//! assert_eq!(model.tau_mixed(&wrong), Err(Error::Inconsistent { arm: 1 }));
+//! assert!(matches!(model.tau_mixed(&wrong), Err(Error::Inconsistent { arm: 1, .. })));
 //! # Ok::<(), delta_runtime::Error>(())
 //! ```
 

@@ -4,7 +4,7 @@ use crate::params::ParamError;
 use core::fmt;
 
 /// Why a torque, a pose or a rate could not be computed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Error {
     /// The parameter set violates a condition of MODEL.md section 2.
     Params(ParamError),
@@ -15,6 +15,10 @@ pub enum Error {
     Inconsistent {
         /// The arm, 1 to 3.
         arm: u8,
+        /// The arm's constraint residual `F_i = |x - j'_i|^2 - l2^2`, in m^2
+        /// (MODEL.md's scale; relative to `l2^2` it is what the consistency
+        /// tolerance bounds).
+        residual: f64,
     },
     /// The pose cannot be reached. `arm` names the arm whose link cannot reach
     /// the platform (inverse kinematics); `None` means the three passive links
@@ -33,9 +37,11 @@ impl fmt::Display for Error {
         match self {
             Error::Params(e) => write!(f, "invalid parameters: {e}"),
             Error::InvalidInput => write!(f, "invalid input: a value is NaN or infinite"),
-            Error::Inconsistent { arm } => {
-                write!(f, "invalid input: the position and the angle of arm {arm} violate the constraint |x - j'| = l2")
-            }
+            Error::Inconsistent { arm, residual } => write!(
+                f,
+                "inconsistent state: the position and the angle of arm {arm} violate the constraint \
+                 |x - j'|^2 = l2^2 by {residual:e} m^2"
+            ),
             Error::Unreachable { arm: Some(arm) } => {
                 write!(f, "unreachable pose: arm {arm} cannot reach the platform")
             }

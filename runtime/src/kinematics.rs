@@ -85,7 +85,7 @@ pub fn check_consistent<T: Real>(p: &Params, x: [T; 3], th: [T; 3]) -> Result<()
     let tol = consistency_tol::<T>() * T::from_f64(p.l2 * p.l2);
     for (i, f) in constraint_residuals(p, x, th).into_iter().enumerate() {
         if !(f.abs() <= tol) {
-            return Err(Error::Inconsistent { arm: i as u8 + 1 });
+            return Err(Error::Inconsistent { arm: i as u8 + 1, residual: f.to_f64() });
         }
     }
     Ok(())

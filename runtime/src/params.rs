@@ -63,6 +63,9 @@ pub enum ParamProblem {
     NotBelowRf,
     /// A centre of mass must lie on its link: `a1 <= l1`, `a2 <= l2`.
     BeyondLink,
+    /// Generated code with folded parameters was given a parameter set that
+    /// differs from the one folded into it.
+    NotFolded,
 }
 
 impl fmt::Display for ParamError {
@@ -72,6 +75,9 @@ impl fmt::Display for ParamError {
             ParamProblem::NotPositive => "must be greater than zero",
             ParamProblem::Negative => "must not be negative",
             ParamProblem::NotBelowRf => "must be smaller than r_f",
+            ParamProblem::NotFolded => {
+                "differs from the value folded into the generated code (generate it again for this robot)"
+            }
             ParamProblem::BeyondLink => {
                 if self.field == "a1" {
                     "must not exceed l1 (the centre of mass lies on the active link)"

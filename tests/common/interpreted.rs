@@ -81,8 +81,9 @@ impl Interpreted {
         if check {
             let tol = consistency_tol::<f64>() * l2 * l2;
             for i in 0..3 {
-                if !(get(&format!("F{}", i + 1)).abs() <= tol) {
-                    return Err(Error::Inconsistent { arm: i as u8 + 1 });
+                let f = get(&format!("F{}", i + 1));
+                if !(f.abs() <= tol) {
+                    return Err(Error::Inconsistent { arm: i as u8 + 1, residual: f });
                 }
             }
         }

@@ -96,9 +96,23 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
             },
             quote! {
                 /// The model for the folded parameters (listed in the type documentation).
-                pub fn new() -> Self {
+                pub fn folded() -> Self {
                     let params = Params { #(#inits),* };
                     #ty { params, k: [], tol: [#(#tolerances),*] }
+                }
+
+                /// The model for `params`, which must be the parameters folded
+                /// into the code: the constructor of the module that reads its
+                /// parameters at run time, so that switching needs no change.
+                pub fn new(params: &Params) -> Result<Self, Error> {
+                    params.validate()?;
+                    let model = Self::folded();
+                    for ((field, want), (_, got)) in model.params.fields().into_iter().zip(params.fields()) {
+                        if want != got {
+                            return Err(Error::Params(ParamError { field, problem: ParamProblem::NotFolded }));
+                        }
+                    }
+                    Ok(model)
                 }
             },
         )
@@ -136,9 +150,11 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
     }
     let trait_impl = inverse_dynamics_impl(m, &ty)?;
 
+    let folded_uses = m.folded.as_ref().map(|_| quote! { use delta_runtime::{ParamError, ParamProblem}; });
     let tokens = quote! {
         use delta_runtime::geometry::{#(#factors),*};
         use delta_runtime::{CartesianState, Error, InverseDynamics, JointState, MixedState, Params, Real};
+        #folded_uses
 
         #(#doc_attrs)*
         #[derive(Clone, Copy, Debug)]
@@ -229,7 +245,7 @@ fn entry_method(e: &EntryProgram, with_state: bool) -> Result<TokenStream, Strin
     let mut guards = Vec::new();
     for (g, tol) in sig.guards.iter().zip(&e.guard_tolerances) {
         let v = format_ident!("out_{}", g.output.to_lowercase());
-        let error = rust_error(g.status, g.arm)?;
+        let error = rust_error(g.status, g.arm, &v)?;
         let tol = match tol {
             Some(k) => {
                 let k = Literal::usize_unsuffixed(*k);
@@ -296,14 +312,14 @@ fn entry_method(e: &EntryProgram, with_state: bool) -> Result<TokenStream, Strin
     })
 }
 
-/// The runtime error of a failed guard.
-fn rust_error(status: Status, arm: Option<u8>) -> Result<TokenStream, String> {
+/// The runtime error of a failed guard on the value `v`.
+fn rust_error(status: Status, arm: Option<u8>, v: &proc_macro2::Ident) -> Result<TokenStream, String> {
     Ok(match (status, arm) {
         (Status::Ok, _) => return Err("a guard cannot fail with status ok".into()),
         (Status::Invalid, _) => quote! { Error::InvalidInput },
         (Status::Inconsistent, Some(arm)) => {
             let arm = Literal::u8_unsuffixed(arm);
-            quote! { Error::Inconsistent { arm: #arm } }
+            quote! { Error::Inconsistent { arm: #arm, residual: #v.to_f64() } }
         }
         (Status::Inconsistent, None) => return Err("an inconsistency guard must name its arm".into()),
         (Status::Unreachable, Some(arm)) => {

@@ -102,8 +102,9 @@ impl<T: Real, const COUPLED: bool> HandDerived<T, COUPLED> {
         ];
         if CHECK {
             for (i, di) in d.iter().enumerate() {
-                if !((di.norm2() - k.l2sq).abs() <= k.tol_residual) {
-                    return Err(Error::Inconsistent { arm: i as u8 + 1 });
+                let f = di.norm2() - k.l2sq;
+                if !(f.abs() <= k.tol_residual) {
+                    return Err(Error::Inconsistent { arm: i as u8 + 1, residual: f.to_f64() });
                 }
             }
         }

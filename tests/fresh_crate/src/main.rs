@@ -1,6 +1,9 @@
 mod dynamics {
     include!(concat!(env!("OUT_DIR"), "/full.rs"));
 }
+mod folded {
+    include!(concat!(env!("OUT_DIR"), "/folded/full.rs"));
+}
 use delta_runtime::{CartesianState, JointState, MixedState, Params};
 
 fn main() -> Result<(), delta_runtime::Error> {
@@ -13,12 +16,20 @@ fn main() -> Result<(), delta_runtime::Error> {
     let same = model.tau_joint(&encoders)?;
     let mixed = MixedState { x: set_point.x, xd: [0.0; 3], xdd: [0.0; 3], th: joint.th, thd: [0.0; 3], thdd: [0.0; 3] };
     let paper = model.tau_mixed(&mixed)?;
-    println!("{tau:?} {same:?} {paper:?}"); // -4.40220 N m on each motor, MODEL.md's check value
-    for t in tau.iter().chain(&same).chain(&paper) {
+    // The folded module: the same constructor, checked against what it was folded for.
+    let constant = folded::Full::<f64>::new(&Params::d3_1200())?;
+    let fast = constant.tau_cartesian(&set_point)?;
+    println!("{tau:?} {same:?} {paper:?} {fast:?}"); // -4.40220 N m on each motor, MODEL.md's check value
+    for t in tau.iter().chain(&same).chain(&paper).chain(&fast) {
         if (t + 4.40220).abs() > 1e-5 {
             eprintln!("fresh-controller: {t} is not MODEL.md's check torque -4.40220");
             std::process::exit(1);
         }
+    }
+    let other = Params { m_p: 0.5, ..Params::d3_1200() };
+    if folded::Full::<f64>::new(&other).is_ok() {
+        eprintln!("fresh-controller: the folded module accepted parameters it was not folded for");
+        std::process::exit(1);
     }
     Ok(())
 }

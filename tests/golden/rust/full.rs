@@ -182,13 +182,22 @@ impl<T: Real> Full<T> {
         let out_f3 = t13 * t13 + t11 * t11 + t7 * t7 - k[18];
         let out_det_phi_x = t18;
         if !(out_f1.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 1 });
+            return Err(Error::Inconsistent {
+                arm: 1,
+                residual: out_f1.to_f64(),
+            });
         }
         if !(out_f2.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 2 });
+            return Err(Error::Inconsistent {
+                arm: 2,
+                residual: out_f2.to_f64(),
+            });
         }
         if !(out_f3.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 3 });
+            return Err(Error::Inconsistent {
+                arm: 3,
+                residual: out_f3.to_f64(),
+            });
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
@@ -268,13 +277,22 @@ impl<T: Real> Full<T> {
         let out_f3 = t13 * t13 + t11 * t11 + t7 * t7 - k[18];
         let out_det_phi_x = t18;
         if !(out_f1.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 1 });
+            return Err(Error::Inconsistent {
+                arm: 1,
+                residual: out_f1.to_f64(),
+            });
         }
         if !(out_f2.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 2 });
+            return Err(Error::Inconsistent {
+                arm: 2,
+                residual: out_f2.to_f64(),
+            });
         }
         if !(out_f3.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 3 });
+            return Err(Error::Inconsistent {
+                arm: 3,
+                residual: out_f3.to_f64(),
+            });
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);

@@ -443,13 +443,22 @@ impl<T: Real> PaperForm<T> {
         let out_f3 = t52 * t52 + t50 * t50 + t46 * t46 - k[33];
         let out_det_phi_x = t57;
         if !(out_f1.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 1 });
+            return Err(Error::Inconsistent {
+                arm: 1,
+                residual: out_f1.to_f64(),
+            });
         }
         if !(out_f2.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 2 });
+            return Err(Error::Inconsistent {
+                arm: 2,
+                residual: out_f2.to_f64(),
+            });
         }
         if !(out_f3.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 3 });
+            return Err(Error::Inconsistent {
+                arm: 3,
+                residual: out_f3.to_f64(),
+            });
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
@@ -768,13 +777,22 @@ impl<T: Real> PaperForm<T> {
         let out_f3 = t52 * t52 + t50 * t50 + t46 * t46 - k[33];
         let out_det_phi_x = t57;
         if !(out_f1.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 1 });
+            return Err(Error::Inconsistent {
+                arm: 1,
+                residual: out_f1.to_f64(),
+            });
         }
         if !(out_f2.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 2 });
+            return Err(Error::Inconsistent {
+                arm: 2,
+                residual: out_f2.to_f64(),
+            });
         }
         if !(out_f3.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 3 });
+            return Err(Error::Inconsistent {
+                arm: 3,
+                residual: out_f3.to_f64(),
+            });
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);

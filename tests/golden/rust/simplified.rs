@@ -148,13 +148,22 @@ impl<T: Real> Simplified<T> {
         let out_f3 = t12 * t12 + t10 * t10 + t6 * t6 - k[12];
         let out_det_phi_x = t17;
         if !(out_f1.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 1 });
+            return Err(Error::Inconsistent {
+                arm: 1,
+                residual: out_f1.to_f64(),
+            });
         }
         if !(out_f2.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 2 });
+            return Err(Error::Inconsistent {
+                arm: 2,
+                residual: out_f2.to_f64(),
+            });
         }
         if !(out_f3.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 3 });
+            return Err(Error::Inconsistent {
+                arm: 3,
+                residual: out_f3.to_f64(),
+            });
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
@@ -221,13 +230,22 @@ impl<T: Real> Simplified<T> {
         let out_f3 = t12 * t12 + t10 * t10 + t6 * t6 - k[12];
         let out_det_phi_x = t17;
         if !(out_f1.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 1 });
+            return Err(Error::Inconsistent {
+                arm: 1,
+                residual: out_f1.to_f64(),
+            });
         }
         if !(out_f2.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 2 });
+            return Err(Error::Inconsistent {
+                arm: 2,
+                residual: out_f2.to_f64(),
+            });
         }
         if !(out_f3.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent { arm: 3 });
+            return Err(Error::Inconsistent {
+                arm: 3,
+                residual: out_f3.to_f64(),
+            });
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);

@@ -1,4 +1,5 @@
-//! Reading robot parameter files.
+//! Reading robot parameter files (TOML, the keys of MODEL.md section 2): one
+//! reader for the command line and for build scripts ([`crate::Builder::params_file`]).
 
 use delta_runtime::{Params, ParamsFile};
 use std::path::Path;
