@@ -413,7 +413,11 @@ fn emitted_c_reports_unreachable_and_singular_poses_and_leaves_outputs_alone() {
     // Singular, joint: cos th_i = -r / l1 puts every elbow on the Z axis, so
     // the three rod spheres coincide (no unique platform position).
     let th = [(-p.r() / p.l1).acos(); 3];
-    let lines: Vec<FormLine> = (0..3).map(|m| (m, 1, None, at(zero, th))).collect();
+    let mut lines: Vec<FormLine> = (0..3).map(|m| (m, 1, None, at(zero, th))).collect();
+    // Elbows at radial distances rho, rho, -rho/2: their plane is vertical,
+    // the two solutions level, and none is the lower one.
+    let th = [0.1, 0.1, -0.05].map(|q: f64| ((q - p.r()) / p.l1).acos());
+    lines.extend((0..3).map(|m| (m, 1, None, at(zero, th))));
     let (_, rows) = run_forms(&exe, &p, &lines);
-    assert_eq!(rows.iter().map(|r| r.0).collect::<Vec<_>>(), [2; 3], "DELTA_ESINGULAR");
+    assert_eq!(rows.iter().map(|r| r.0).collect::<Vec<_>>(), [2; 6], "DELTA_ESINGULAR");
 }

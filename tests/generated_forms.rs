@@ -134,6 +134,17 @@ fn unreachable_singular_and_non_finite_poses_are_errors() {
     for model in generated(&p) {
         assert_eq!(model.tau_joint(&JointState { th, thd: zero, thdd: zero }), Err(Error::Singular));
     }
+    // Elbows at radial distances rho, rho, -rho/2 (rho_i = r + l1 cos th_i):
+    // their plane is vertical (n_z = 0), the two solutions are level and none
+    // is the lower one. The hand-derived runtime agrees.
+    let rho = 0.1;
+    let th = [rho, rho, -rho / 2.0].map(|q: f64| ((q - p.r()) / p.l1).acos());
+    let runtime = delta_runtime::Full::<f64>::new(&p).unwrap();
+    let state = JointState { th, thd: zero, thdd: zero };
+    assert_eq!(runtime.tau_joint(&state), Err(Error::Singular), "runtime");
+    for model in generated(&p) {
+        assert_eq!(model.tau_joint(&state), Err(Error::Singular));
+    }
 }
 
 #[test]

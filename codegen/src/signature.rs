@@ -379,8 +379,8 @@ impl Signature {
     /// residuals (consistent, relative to `l2^2`); the Cartesian form checks
     /// each arm's inverse-kinematics discriminant (reachable) and joint
     /// pivot `l1 (d_i . w_i)` (not singular, relative to `l1 l2`); the joint
-    /// form checks the forward-kinematics Gram determinant (not singular,
-    /// relative to `(r + l1)^4`) and height (reachable). The joint and
+    /// form checks the forward-kinematics denominator `|n|^2 n_z^2` (not
+    /// singular, relative to `(r + l1)^8`) and height (reachable). The joint and
     /// Cartesian forms return the other half of the state on request.
     pub fn of(form: Form, with_force: bool) -> Signature {
         use OutputKind::{Check, Scale, State, Torque};
@@ -411,10 +411,11 @@ impl Signature {
                 }
             }
             Form::Joint => {
-                outputs.push(out("gram", Check));
+                outputs.push(out("gram_z", Check));
                 outputs.push(out("height", Check));
-                outputs.push(out("reach_4", Scale));
-                guards.push(guard("gram", Test::AbsAbove, Some((Factor::Singular, "reach_4")), Status::Singular, None));
+                outputs.push(out("reach_8", Scale));
+                let tol = Some((Factor::Singular, "reach_8"));
+                guards.push(guard("gram_z", Test::AbsAbove, tol, Status::Singular, None));
                 guards.push(guard("height", Test::AtLeast, None, Status::Unreachable, None));
             }
         }

@@ -137,6 +137,7 @@ pub fn inverse_kinematics<T: Real>(p: &Params, x: [T; 3]) -> Result<[T; 3], Erro
 /// `y = x - j'_1` satisfies `2 a.y = |a|^2` and `2 b.y = |b|^2`, so
 /// `y = alpha a + beta b + t n` where `(alpha, beta)` solve the 2x2 Gram system
 /// (determinant `|n|^2`) and `t^2 |n|^2 = l2^2 - |alpha a + beta b|^2`.
+/// Singular where `|n|^2 n_z^2` vanishes (relative to `(l1 + r)^8`).
 pub fn forward_kinematics<T: Real>(p: &Params, th: [T; 3]) -> Result<[T; 3], Error> {
     if !all_finite(&th) {
         return Err(Error::InvalidInput);
@@ -146,8 +147,12 @@ pub fn forward_kinematics<T: Real>(p: &Params, th: [T; 3]) -> Result<[T; 3], Err
     let (a, b) = (j[1] - j[0], j[2] - j[0]);
     let n = a.cross(b);
     let gram = n.norm2();
-    let scale = T::from_f64(p.l1 + p.r());
-    if !(gram > singular_tol::<T>() * scale * scale * scale * scale) {
+    // Singular when the elbows are collinear (n = 0), and when their plane
+    // is vertical (n_z = 0): the two solutions are then level, and neither is
+    // the lower one MODEL.md asks for.
+    let reach2 = (p.l1 + p.r()) * (p.l1 + p.r());
+    let scale4 = T::from_f64(reach2 * reach2);
+    if !(gram * n.z * n.z > singular_tol::<T>() * scale4 * scale4) {
         return Err(Error::Singular);
     }
     let (aa, bb, ab) = (a.norm2(), b.norm2(), a.dot(b));

@@ -23,7 +23,8 @@
 //! `b = j'_3 - j'_1`, `n = a x b`, the point is `j'_1 + alpha a + beta b + t n`
 //! where `(alpha, beta)` solve the Gram system and
 //! `t = -n_z sqrt(h / (|n|^2 n_z^2))`, `h = l2^2 - |alpha a + beta b|^2`
-//! (negative: the rods cannot meet).
+//! (negative: the rods cannot meet). One reciprocal, of `|n|^2 n_z^2`, gives
+//! both denominators.
 
 use super::arms::{elbow, ARM_AXES};
 use super::Symbols;
@@ -61,21 +62,42 @@ pub fn inverse<'c>(sym: &Symbols<'c>, x: Vec3<'c>) -> [ArmSolution<'c>; 3] {
     })
 }
 
-/// Forward kinematics at the joint angles of `sym`: the platform position,
-/// the Gram determinant `|n|^2` (zero: the elbows are collinear) and the
-/// height term `h` (negative: the rods cannot meet).
-pub fn forward<'c>(sym: &Symbols<'c>) -> (Vec3<'c>, Expr<'c>, Expr<'c>) {
+/// Forward kinematics at the joint angles of `sym`.
+pub struct ForwardSolution<'c> {
+    /// The platform position.
+    pub x: Vec3<'c>,
+    /// `d_i = x - j'_i`, each arm's rod vector: `j'_1` is the origin of the
+    /// construction, so `d_1` comes first and the others differ from it by
+    /// the elbow differences, with no cancellation left to find.
+    pub d: [Vec3<'c>; 3],
+    /// `|n|^2 n_z^2`, the one denominator: zero when the elbows are collinear
+    /// (`n = 0`) or their plane is vertical (`n_z = 0`, the two solutions
+    /// level, so that no branch is the lower one).
+    pub denominator: Expr<'c>,
+    /// The height term `h` (negative: the rods cannot meet).
+    pub height: Expr<'c>,
+}
+
+/// Forward kinematics at the joint angles of `sym` (the lower-z branch).
+pub fn forward<'c>(sym: &Symbols<'c>) -> ForwardSolution<'c> {
     let j = [0, 1, 2].map(|i| elbow(sym, i));
     let (a, b) = (j[1] - j[0], j[2] - j[0]);
     let n = a.cross(b);
     let gram = n.norm2();
     let (aa, bb, ab) = (a.norm2(), b.norm2(), a.dot(b));
-    let inv = 1.0 / gram;
+    // One division serves both 1/|n|^2 and the 1/(|n|^2 n_z^2) under the
+    // root: the two would otherwise sit one after the other on the longest
+    // dependency chain of the whole entry point.
+    let nz2 = n.z * n.z;
+    let denominator = gram * nz2;
+    let q = 1.0 / denominator;
+    let inv = q * nz2;
     let alpha = 0.5 * bb * (aa - ab) * inv;
     let beta = 0.5 * aa * (bb - ab) * inv;
     let y0 = a * alpha + b * beta;
     let l2 = sym.p("l2");
-    let h = l2 * l2 - y0.norm2();
-    let t = -(n.z * (h / (gram * n.z * n.z)).sqrt());
-    (j[0] + y0 + n * t, gram, h)
+    let height = l2 * l2 - y0.norm2();
+    let t = -(n.z * (height * q).sqrt());
+    let d1 = y0 + n * t;
+    ForwardSolution { x: j[0] + d1, d: [d1, d1 - a, d1 - b], denominator, height }
 }

@@ -231,7 +231,7 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
         ("l2_3".into(), (l2 * l2 * l2).id()),
         ("l2_4".into(), (l2 * l2 * l2 * l2).id()),
         ("l1_l2".into(), (l1 * l2).id()),
-        ("reach_4".into(), (l1 + sym.p("r_f") - sym.p("r_e")).powi(4).id()),
+        ("reach_8".into(), (l1 + sym.p("r_f") - sym.p("r_e")).powi(8).id()),
     ];
     let name = |s: &str, i: usize| format!("{s}{}", i + 1);
 
@@ -285,13 +285,28 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
             (eq, f)
         }
         Form::Joint => {
-            let (pos, gram, height) = kinematics::forward(&sym);
-            named.push(("gram".into(), gram.id()));
-            named.push(("height".into(), height.id()));
+            let fk = kinematics::forward(&sym);
+            let pos = fk.x;
+            named.push(("gram_z".into(), fk.denominator.id()));
+            named.push(("height".into(), fk.height.id()));
             for (k, c) in pos.to_array().iter().enumerate() {
                 map.insert(x.to_array()[k].id(), c.id());
             }
-            let phi = subst_rows(&ctx, &eq.phi, &map);
+            let mut phi = subst_rows(&ctx, &eq.phi, &map);
+            // With the constraints halved, dF_i/dx = x - j'_i (arms.rs):
+            // forward kinematics has those vectors at hand, where the derived
+            // row would recompute x and subtract the elbow again. The
+            // identity is checked on the derived rows, not assumed.
+            let rods = [0, 1, 2].map(|i| sym.x - arms::elbow(&sym, i));
+            let derived: Vec<Id> = eq.phi.iter().flat_map(|row| row[..3].to_vec()).collect();
+            let rod: Vec<Id> = rods.iter().flat_map(|d| d.to_array().map(Expr::id)).collect();
+            ctx.with_graph(|g| same_values(g, &derived, &rod))
+                .map_err(|k| format!("{}: the Jacobian row entry {k} is not x - j'_i", signature.name))?;
+            for (row, d) in phi.iter_mut().zip(&fk.d) {
+                for (entry, v) in row.iter_mut().zip(d.to_array()) {
+                    *entry = v.id();
+                }
+            }
             let pe = Equations { e: eq.e, phi };
             let f = ctx.with_graph(|g| factorize(g, phi_x(&pe)));
             // Phi_x xd = -Phi_th thd, and Phi_x xdd = -(Fddot with xdd = 0),
@@ -340,6 +355,29 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
         }
     }
     Ok(ModelGraph { signature: signature.clone(), graph, named, hints })
+}
+
+/// Whether `a[k]` and `b[k]` agree at a few pseudo-random points of the
+/// inputs and parameters (polynomials that agree there are the same
+/// polynomial, to any practical certainty); `Err(k)` names the first that
+/// does not.
+fn same_values(g: &Graph, a: &[Id], b: &[Id]) -> Result<(), usize> {
+    let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        0.2 + (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..3 {
+        let inputs: Vec<f64> = g.inputs().iter().map(|_| next()).collect();
+        let params: Vec<f64> = g.params().iter().map(|_| next()).collect();
+        let (va, vb) = (g.eval(a, &inputs, &params), g.eval(b, &inputs, &params));
+        if let Some(k) = va.iter().zip(&vb).position(|(p, q)| !((p - q).abs() <= 1e-12 * (1.0 + p.abs()))) {
+            return Err(k);
+        }
+    }
+    Ok(())
 }
 
 /// The rows of `phi` with `map` substituted.

@@ -165,6 +165,26 @@ fn optimised_models_meet_their_operation_targets() {
 }
 
 #[test]
+fn joint_and_cartesian_forms_hold_their_counts() {
+    // Issue 10's targets (M_f 300, M_s 260, M_fp 900) are not met yet: these
+    // are today's counts, so that a change that loses ground fails. The
+    // Cartesian torque path has no trigonometric call, and the joint form
+    // one reciprocal in its forward kinematics and one for Phi_x.
+    let limits = [(Model::Simplified, 311, 296), (Model::Full, 359, 344), (Model::PaperForm, 977, 941)];
+    for (model, joint, cartesian) in limits {
+        let o = pipeline::derive(model).unwrap().optimize(&Options::default()).unwrap();
+        let j = o.counts("tau_joint").unwrap().0.per_eval;
+        let c = o.counts("tau_cartesian").unwrap().0.per_eval;
+        assert!(j.total() <= joint, "{model} joint: {j}");
+        assert!(c.total() <= cartesian, "{model} Cartesian: {c}");
+        assert_eq!((c[Op::Sin], c[Op::Cos]), (0, 0), "{model} Cartesian: {c}");
+        if model != Model::PaperForm {
+            assert_eq!(j[Op::Div], 2, "{model} joint: {j}");
+        }
+    }
+}
+
+#[test]
 fn builder_errors_name_the_problem() {
     use crate::{BuildError, Builder};
     assert!(matches!(Builder::all().models(&[]).programs(), Err(BuildError::NoModels)));

@@ -4,7 +4,7 @@
 //
 // Per evaluation, the torques: 41 +, 24 -, 92 *, 1 /, 0 neg, 3 sin, 3 cos, 0 other (164 in all).
 // The input checks (constraint residuals) add: 6 +, 3 -, 9 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (18 in all).
-// Prepared once per robot: 84 operations.
+// Prepared once per robot: 88 operations.
 
 use delta_runtime::geometry::{consistency_tol, singular_tol};
 use delta_runtime::{
@@ -16,7 +16,7 @@ use delta_runtime::{
 ///
 /// Per evaluation, the torques: 41 +, 24 -, 92 *, 1 /, 0 neg, 3 sin, 3 cos, 0 other (164 in all).
 /// The input checks (constraint residuals) add: 6 +, 3 -, 9 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (18 in all).
-/// Prepared once per robot: 84 operations.
+/// Prepared once per robot: 88 operations.
 #[derive(Clone, Copy, Debug)]
 #[allow(dead_code)]
 pub struct Full<T> {
@@ -101,7 +101,7 @@ impl<T: Real> Full<T> {
             p13,
             p14,
             p10,
-            p15 * p15 * p15 * p15,
+            p15 * p15 * p15 * p15 * p15 * p15 * p15 * p15,
             p16,
             T::from_f64(1.0) / (p_l1 + p_l1),
             p9 * T::from_f64(1.7320508075688772),
@@ -312,123 +312,125 @@ impl<T: Real> Full<T> {
         }
         let k = &self.k;
         let t0 = s.th[0].cos();
-        let t1 = k[20] + k[0] * t0;
-        let t2 = s.th[1].cos();
-        let t3 = k[20] + k[0] * t2;
-        let t4 = -(T::from_f64(0.5) * t3) - t1;
-        let t5 = T::from_f64(0.8660254037844386) * t3;
-        let t6 = s.th[0].sin();
-        let t7 = k[0] * t6;
-        let t8 = s.th[2].sin();
-        let t9 = t7 - k[0] * t8;
-        let t10 = s.th[2].cos();
-        let t11 = k[20] + k[0] * t10;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = s.th[1].sin();
-        let t14 = t7 - k[0] * t13;
-        let t15 = t5 * t9 + t12 * t14;
-        let t16 = -(T::from_f64(0.5) * t11) - t1;
-        let t17 = t14 * t16 - t4 * t9;
-        let t18 = -(t12 * t4) - t5 * t16;
-        let t19 = t15 * t15 + t17 * t17 + t18 * t18;
-        let t20 = T::from_f64(1.0) / t19;
-        let t21 = t16 * t16 + t12 * t12 + t9 * t9;
-        let t22 = t4 * t4 + t5 * t5 + t14 * t14;
-        let t23 = t4 * t16 - t5 * t12 + t14 * t9;
-        let t24 = t20 * (T::from_f64(0.5) * t21 * (t22 - t23));
-        let t25 = t20 * (T::from_f64(0.5) * t22 * (t21 - t23));
-        let t26 = t4 * t24 + t16 * t25;
-        let t27 = t5 * t24 - t12 * t25;
-        let t28 = t14 * t24 + t9 * t25;
-        let t29 = k[18] - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = t18 * (t29 / (t18 * (t18 * t19))).sqrt();
-        let t31 = t1 + t26 - t15 * t30;
-        let t32 = k[4] - t0 * k[0] + t31;
-        let t33 = t27 - t17 * t30;
-        let t34 = k[7] - t2 * k[8] + t33;
-        let t35 = t28 - t7 - t18 * t30;
-        let t36 = t8 * k[0] + t35;
-        let t37 = t13 * k[0] + t35;
-        let t38 = k[6] + t10 * k[8] + t33;
-        let t39 = t34 * t36 - t37 * t38;
-        let t40 = k[9] + t10 * k[10] + t31;
-        let t41 = k[9] + t2 * k[10] + t31;
-        let t42 = t37 * t40 - t41 * t36;
-        let t43 = t6 * k[0] + t35;
-        let t44 = t41 * t38 - t34 * t40;
-        let t45 = t32 * t39 + t33 * t42 + t43 * t44;
+        let t1 = s.th[1].cos();
+        let t2 = k[20] + k[0] * t1;
+        let t3 = k[20] + k[0] * t0;
+        let t4 = -(T::from_f64(0.5) * t2) - t3;
+        let t5 = s.th[2].cos();
+        let t6 = k[20] + k[0] * t5;
+        let t7 = T::from_f64(0.8660254037844386) * t6;
+        let t8 = T::from_f64(0.8660254037844386) * t2;
+        let t9 = -(T::from_f64(0.5) * t6) - t3;
+        let t10 = -(t7 * t4) - t8 * t9;
+        let t11 = t10 * t10;
+        let t12 = s.th[0].sin();
+        let t13 = k[0] * t12;
+        let t14 = s.th[2].sin();
+        let t15 = t13 - k[0] * t14;
+        let t16 = s.th[1].sin();
+        let t17 = t13 - k[0] * t16;
+        let t18 = t8 * t15 + t7 * t17;
+        let t19 = t17 * t9 - t4 * t15;
+        let t20 = t11 * (t18 * t18 + t19 * t19 + t11);
+        let t21 = T::from_f64(1.0) / t20;
+        let t22 = t11 * t21;
+        let t23 = t9 * t9 + t7 * t7 + t15 * t15;
+        let t24 = t4 * t4 + t8 * t8 + t17 * t17;
+        let t25 = t4 * t9 - t8 * t7 + t17 * t15;
+        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
+        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
+        let t28 = t4 * t26 + t9 * t27;
+        let t29 = t8 * t26 - t7 * t27;
+        let t30 = t17 * t26 + t15 * t27;
+        let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = t10 * (t21 * t31).sqrt();
+        let t33 = t28 - t18 * t32;
+        let t34 = t29 - t19 * t32;
+        let t35 = t34 - t8;
+        let t36 = t30 - t10 * t32;
+        let t37 = t36 - t15;
+        let t38 = t36 - t17;
+        let t39 = t7 + t34;
+        let t40 = t35 * t37 - t38 * t39;
+        let t41 = t33 - t9;
+        let t42 = t33 - t4;
+        let t43 = t38 * t41 - t42 * t37;
+        let t44 = t42 * t39 - t35 * t41;
+        let t45 = t33 * t40 + t34 * t43 + t36 * t44;
         let t46 = T::from_f64(1.0) / t45;
-        let t47 = k[5] + k[0] * t31;
-        let t48 = t6 * t47 + k[0] * (t0 * t35);
-        let t49 = s.thd[0] * t48;
-        let t50 = t32 * t36 - t43 * t40;
-        let t51 = k[5] - k[10] * t31;
-        let t52 = k[8] * t33;
-        let t53 = t51 + t52;
-        let t54 = t13 * t53 + k[0] * (t2 * t35);
-        let t55 = s.thd[1] * t54;
-        let t56 = t43 * t41 - t32 * t37;
-        let t57 = t51 - t52;
-        let t58 = t8 * t57 + k[0] * (t10 * t35);
-        let t59 = s.thd[2] * t58;
-        let t60 = t46 * (-(t42 * t49) - t50 * t55 - t56 * t59);
-        let t61 = t43 * t38 - t33 * t36;
-        let t62 = t33 * t37 - t43 * t34;
-        let t63 = t46 * (-(t39 * t49) - t61 * t55 - t62 * t59);
-        let t64 = s.thd[0] * t6;
-        let t65 = t33 * t40 - t32 * t38;
-        let t66 = t32 * t34 - t33 * t41;
-        let t67 = t46 * (-(t44 * t49) - t65 * t55 - t66 * t59);
-        let t68 = s.thd[0] * t0;
-        let t69 = t60 * t60 + t63 * (t64 * k[0] + t63) + t67 * (t68 * k[0] + t67)
-            + (s.thdd[0] * t48
+        let t47 = t3 + t33;
+        let t48 = k[5] + k[0] * t47;
+        let t49 = t36 - t13;
+        let t50 = t12 * t48 + k[0] * (t0 * t49);
+        let t51 = s.thd[0] * t50;
+        let t52 = t33 * t37 - t36 * t41;
+        let t53 = k[5] - k[10] * t47;
+        let t54 = k[8] * t34;
+        let t55 = t53 + t54;
+        let t56 = t16 * t55 + k[0] * (t1 * t49);
+        let t57 = s.thd[1] * t56;
+        let t58 = t36 * t42 - t33 * t38;
+        let t59 = t53 - t54;
+        let t60 = t14 * t59 + k[0] * (t5 * t49);
+        let t61 = s.thd[2] * t60;
+        let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t36 * t39 - t34 * t37;
+        let t64 = t34 * t38 - t36 * t35;
+        let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
+        let t66 = s.thd[0] * t12;
+        let t67 = t34 * t41 - t33 * t39;
+        let t68 = t33 * t35 - t34 * t42;
+        let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
+        let t70 = s.thd[0] * t0;
+        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
+            + (s.thdd[0] * t50
                 + s.thd[0]
-                    * (t68 * t47 + t6 * (k[0] * t63) + k[0] * (t0 * t67 - t64 * t35)));
-        let t70 = s.thd[1] * t13;
-        let t71 = s.thd[1] * t2;
-        let t72 = k[8] * t60;
-        let t73 = k[10] * t63;
-        let t74 = t63 * (t63 - t70 * k[10]) + t60 * (t70 * k[8] + t60)
-            + t67 * (t71 * k[0] + t67)
-            + (s.thdd[1] * t54
+                    * (t70 * t48 + t12 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t49)));
+        let t72 = s.thd[1] * t16;
+        let t73 = s.thd[1] * t1;
+        let t74 = k[8] * t62;
+        let t75 = k[10] * t65;
+        let t76 = t65 * (t65 - t72 * k[10]) + t62 * (t72 * k[8] + t62)
+            + t69 * (t73 * k[0] + t69)
+            + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t71 * t53 + t13 * (t72 - t73) + k[0] * (t2 * t67 - t70 * t35)));
-        let t75 = s.thd[2] * t8;
-        let t76 = s.thd[2] * t10;
-        let t77 = t63 * (t63 - t75 * k[10]) + t60 * (t60 - t75 * k[8])
-            + t67 * (t76 * k[0] + t67)
-            + (s.thdd[2] * t58
+                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t1 * t69 - t72 * t49)));
+        let t77 = s.thd[2] * t14;
+        let t78 = s.thd[2] * t5;
+        let t79 = t65 * (t65 - t77 * k[10]) + t62 * (t62 - t77 * k[8])
+            + t69 * (t78 * k[0] + t69)
+            + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t76 * t57 + t8 * (-t73 - t72) + k[0] * (t10 * t67 - t75 * t35)));
-        let t78 = t46 * (-(t44 * t69) - t65 * t74 - t66 * t77);
-        let t79 = k[1] * t78 - k[2];
-        let t80 = t46 * (-(t39 * t69) - t61 * t74 - t62 * t77);
-        let t81 = s.thd[0] * s.thd[0];
-        let t82 = s.thdd[1] * t13;
-        let t83 = s.thd[2] * s.thd[2];
-        let t84 = s.thdd[2] * t8 + t10 * t83;
-        let t85 = s.thd[1] * s.thd[1];
-        let t86 = t2 * t85;
-        let t87 = k[1] * (s.thdd[0] * t6 + t0 * t81)
-            + (k[11] * t80 - (t82 + t84 + t86) * k[12]);
-        let t88 = t46 * (-(t42 * t69) - t50 * t74 - t56 * t77);
-        let t89 = k[11] * t88 - (t84 - t82 - t86) * k[13];
-        let t90 = k[14]
+                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t5 * t69 - t77 * t49)));
+        let t80 = t46 * (-(t44 * t71) - t67 * t76 - t68 * t79);
+        let t81 = k[1] * t80 - k[2];
+        let t82 = t46 * (-(t40 * t71) - t63 * t76 - t64 * t79);
+        let t83 = s.thd[0] * s.thd[0];
+        let t84 = s.thdd[1] * t16;
+        let t85 = s.thd[2] * s.thd[2];
+        let t86 = s.thdd[2] * t14 + t5 * t85;
+        let t87 = s.thd[1] * s.thd[1];
+        let t88 = t1 * t87;
+        let t89 = k[1] * (s.thdd[0] * t12 + t0 * t83)
+            + (k[11] * t82 - (t84 + t86 + t88) * k[12]);
+        let t90 = t46 * (-(t43 * t71) - t52 * t76 - t58 * t79);
+        let t91 = k[11] * t90 - (t86 - t84 - t88) * k[13];
+        let t92 = k[14]
             + k[1]
                 * (s.thdd[0] * t0
-                    + (s.thdd[1] * t2 + (s.thdd[2] * t10 - t8 * t83) - t13 * t85)
-                    - t6 * t81) + k[11] * t78;
-        let t91 = k[15] * t80;
-        let out_tau1 = t0 * t79 + (s.thdd[0] * k[3] + k[1] * (t6 * t80))
-            - t48 * (t46 * (t39 * t87 + t42 * t89 + t44 * t90));
-        let out_tau2 = t13 * (t91 + k[13] * t88) + (s.thdd[1] * k[16] + t2 * t79)
-            - t54 * (t46 * (t61 * t87 + t50 * t89 + t65 * t90));
-        let out_tau3 = t8 * (t91 + k[17] * t88) + (s.thdd[2] * k[16] + t10 * t79)
-            - t58 * (t46 * (t62 * t87 + t56 * t89 + t66 * t90));
-        let out_gram = t19;
-        let out_height = t29;
+                    + (s.thdd[1] * t1 + (s.thdd[2] * t5 - t14 * t85) - t16 * t87)
+                    - t12 * t83) + k[11] * t80;
+        let t93 = k[15] * t82;
+        let out_tau1 = t0 * t81 + (s.thdd[0] * k[3] + k[1] * (t12 * t82))
+            - t50 * (t46 * (t40 * t89 + t43 * t91 + t44 * t92));
+        let out_tau2 = t16 * (t93 + k[13] * t90) + (s.thdd[1] * k[16] + t1 * t81)
+            - t56 * (t46 * (t63 * t89 + t52 * t91 + t67 * t92));
+        let out_tau3 = t14 * (t93 + k[17] * t90) + (s.thdd[2] * k[16] + t5 * t81)
+            - t60 * (t46 * (t64 * t89 + t58 * t91 + t68 * t92));
+        let out_gram_z = t20;
+        let out_height = t31;
         let out_det_phi_x = t45;
-        if !(out_gram.abs() > self.tol[2]) {
+        if !(out_gram_z.abs() > self.tol[2]) {
             return Err(Error::Singular);
         }
         if !(out_height >= T::zero()) {
@@ -455,123 +457,125 @@ impl<T: Real> Full<T> {
         }
         let k = &self.k;
         let t0 = s.th[0].cos();
-        let t1 = k[20] + k[0] * t0;
-        let t2 = s.th[1].cos();
-        let t3 = k[20] + k[0] * t2;
-        let t4 = -(T::from_f64(0.5) * t3) - t1;
-        let t5 = T::from_f64(0.8660254037844386) * t3;
-        let t6 = s.th[0].sin();
-        let t7 = k[0] * t6;
-        let t8 = s.th[2].sin();
-        let t9 = t7 - k[0] * t8;
-        let t10 = s.th[2].cos();
-        let t11 = k[20] + k[0] * t10;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = s.th[1].sin();
-        let t14 = t7 - k[0] * t13;
-        let t15 = t5 * t9 + t12 * t14;
-        let t16 = -(T::from_f64(0.5) * t11) - t1;
-        let t17 = t14 * t16 - t4 * t9;
-        let t18 = -(t12 * t4) - t5 * t16;
-        let t19 = t15 * t15 + t17 * t17 + t18 * t18;
-        let t20 = T::from_f64(1.0) / t19;
-        let t21 = t16 * t16 + t12 * t12 + t9 * t9;
-        let t22 = t4 * t4 + t5 * t5 + t14 * t14;
-        let t23 = t4 * t16 - t5 * t12 + t14 * t9;
-        let t24 = t20 * (T::from_f64(0.5) * t21 * (t22 - t23));
-        let t25 = t20 * (T::from_f64(0.5) * t22 * (t21 - t23));
-        let t26 = t4 * t24 + t16 * t25;
-        let t27 = t5 * t24 - t12 * t25;
-        let t28 = t14 * t24 + t9 * t25;
-        let t29 = k[18] - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = t18 * (t29 / (t18 * (t18 * t19))).sqrt();
-        let t31 = t1 + t26 - t15 * t30;
-        let t32 = k[4] - t0 * k[0] + t31;
-        let t33 = t27 - t17 * t30;
-        let t34 = k[7] - t2 * k[8] + t33;
-        let t35 = t28 - t7 - t18 * t30;
-        let t36 = t8 * k[0] + t35;
-        let t37 = t13 * k[0] + t35;
-        let t38 = k[6] + t10 * k[8] + t33;
-        let t39 = t34 * t36 - t37 * t38;
-        let t40 = k[9] + t10 * k[10] + t31;
-        let t41 = k[9] + t2 * k[10] + t31;
-        let t42 = t37 * t40 - t41 * t36;
-        let t43 = t6 * k[0] + t35;
-        let t44 = t41 * t38 - t34 * t40;
-        let t45 = t32 * t39 + t33 * t42 + t43 * t44;
+        let t1 = s.th[1].cos();
+        let t2 = k[20] + k[0] * t1;
+        let t3 = k[20] + k[0] * t0;
+        let t4 = -(T::from_f64(0.5) * t2) - t3;
+        let t5 = s.th[2].cos();
+        let t6 = k[20] + k[0] * t5;
+        let t7 = T::from_f64(0.8660254037844386) * t6;
+        let t8 = T::from_f64(0.8660254037844386) * t2;
+        let t9 = -(T::from_f64(0.5) * t6) - t3;
+        let t10 = -(t7 * t4) - t8 * t9;
+        let t11 = t10 * t10;
+        let t12 = s.th[0].sin();
+        let t13 = k[0] * t12;
+        let t14 = s.th[2].sin();
+        let t15 = t13 - k[0] * t14;
+        let t16 = s.th[1].sin();
+        let t17 = t13 - k[0] * t16;
+        let t18 = t8 * t15 + t7 * t17;
+        let t19 = t17 * t9 - t4 * t15;
+        let t20 = t11 * (t18 * t18 + t19 * t19 + t11);
+        let t21 = T::from_f64(1.0) / t20;
+        let t22 = t11 * t21;
+        let t23 = t9 * t9 + t7 * t7 + t15 * t15;
+        let t24 = t4 * t4 + t8 * t8 + t17 * t17;
+        let t25 = t4 * t9 - t8 * t7 + t17 * t15;
+        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
+        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
+        let t28 = t4 * t26 + t9 * t27;
+        let t29 = t8 * t26 - t7 * t27;
+        let t30 = t17 * t26 + t15 * t27;
+        let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = t10 * (t21 * t31).sqrt();
+        let t33 = t28 - t18 * t32;
+        let t34 = t29 - t19 * t32;
+        let t35 = t34 - t8;
+        let t36 = t30 - t10 * t32;
+        let t37 = t36 - t15;
+        let t38 = t36 - t17;
+        let t39 = t7 + t34;
+        let t40 = t35 * t37 - t38 * t39;
+        let t41 = t33 - t9;
+        let t42 = t33 - t4;
+        let t43 = t38 * t41 - t42 * t37;
+        let t44 = t42 * t39 - t35 * t41;
+        let t45 = t33 * t40 + t34 * t43 + t36 * t44;
         let t46 = T::from_f64(1.0) / t45;
-        let t47 = k[5] + k[0] * t31;
-        let t48 = t6 * t47 + k[0] * (t0 * t35);
-        let t49 = s.thd[0] * t48;
-        let t50 = t32 * t36 - t43 * t40;
-        let t51 = k[5] - k[10] * t31;
-        let t52 = k[8] * t33;
-        let t53 = t51 + t52;
-        let t54 = t13 * t53 + k[0] * (t2 * t35);
-        let t55 = s.thd[1] * t54;
-        let t56 = t43 * t41 - t32 * t37;
-        let t57 = t51 - t52;
-        let t58 = t8 * t57 + k[0] * (t10 * t35);
-        let t59 = s.thd[2] * t58;
-        let t60 = t46 * (-(t42 * t49) - t50 * t55 - t56 * t59);
-        let t61 = t43 * t38 - t33 * t36;
-        let t62 = t33 * t37 - t43 * t34;
-        let t63 = t46 * (-(t39 * t49) - t61 * t55 - t62 * t59);
-        let t64 = s.thd[0] * t6;
-        let t65 = t33 * t40 - t32 * t38;
-        let t66 = t32 * t34 - t33 * t41;
-        let t67 = t46 * (-(t44 * t49) - t65 * t55 - t66 * t59);
-        let t68 = s.thd[0] * t0;
-        let t69 = t60 * t60 + t63 * (t64 * k[0] + t63) + t67 * (t68 * k[0] + t67)
-            + (s.thdd[0] * t48
+        let t47 = t3 + t33;
+        let t48 = k[5] + k[0] * t47;
+        let t49 = t36 - t13;
+        let t50 = t12 * t48 + k[0] * (t0 * t49);
+        let t51 = s.thd[0] * t50;
+        let t52 = t33 * t37 - t36 * t41;
+        let t53 = k[5] - k[10] * t47;
+        let t54 = k[8] * t34;
+        let t55 = t53 + t54;
+        let t56 = t16 * t55 + k[0] * (t1 * t49);
+        let t57 = s.thd[1] * t56;
+        let t58 = t36 * t42 - t33 * t38;
+        let t59 = t53 - t54;
+        let t60 = t14 * t59 + k[0] * (t5 * t49);
+        let t61 = s.thd[2] * t60;
+        let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t36 * t39 - t34 * t37;
+        let t64 = t34 * t38 - t36 * t35;
+        let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
+        let t66 = s.thd[0] * t12;
+        let t67 = t34 * t41 - t33 * t39;
+        let t68 = t33 * t35 - t34 * t42;
+        let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
+        let t70 = s.thd[0] * t0;
+        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
+            + (s.thdd[0] * t50
                 + s.thd[0]
-                    * (t68 * t47 + t6 * (k[0] * t63) + k[0] * (t0 * t67 - t64 * t35)));
-        let t70 = s.thd[1] * t13;
-        let t71 = s.thd[1] * t2;
-        let t72 = k[8] * t60;
-        let t73 = k[10] * t63;
-        let t74 = t63 * (t63 - t70 * k[10]) + t60 * (t70 * k[8] + t60)
-            + t67 * (t71 * k[0] + t67)
-            + (s.thdd[1] * t54
+                    * (t70 * t48 + t12 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t49)));
+        let t72 = s.thd[1] * t16;
+        let t73 = s.thd[1] * t1;
+        let t74 = k[8] * t62;
+        let t75 = k[10] * t65;
+        let t76 = t65 * (t65 - t72 * k[10]) + t62 * (t72 * k[8] + t62)
+            + t69 * (t73 * k[0] + t69)
+            + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t71 * t53 + t13 * (t72 - t73) + k[0] * (t2 * t67 - t70 * t35)));
-        let t75 = s.thd[2] * t8;
-        let t76 = s.thd[2] * t10;
-        let t77 = t63 * (t63 - t75 * k[10]) + t60 * (t60 - t75 * k[8])
-            + t67 * (t76 * k[0] + t67)
-            + (s.thdd[2] * t58
+                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t1 * t69 - t72 * t49)));
+        let t77 = s.thd[2] * t14;
+        let t78 = s.thd[2] * t5;
+        let t79 = t65 * (t65 - t77 * k[10]) + t62 * (t62 - t77 * k[8])
+            + t69 * (t78 * k[0] + t69)
+            + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t76 * t57 + t8 * (-t73 - t72) + k[0] * (t10 * t67 - t75 * t35)));
-        let t78 = t46 * (-(t44 * t69) - t65 * t74 - t66 * t77);
-        let t79 = k[1] * t78 - k[2];
-        let t80 = t46 * (-(t39 * t69) - t61 * t74 - t62 * t77);
-        let t81 = s.thd[0] * s.thd[0];
-        let t82 = s.thdd[1] * t13;
-        let t83 = s.thd[2] * s.thd[2];
-        let t84 = s.thdd[2] * t8 + t10 * t83;
-        let t85 = s.thd[1] * s.thd[1];
-        let t86 = t2 * t85;
-        let t87 = k[1] * (s.thdd[0] * t6 + t0 * t81)
-            + (k[11] * t80 - (t82 + t84 + t86) * k[12]);
-        let t88 = t46 * (-(t42 * t69) - t50 * t74 - t56 * t77);
-        let t89 = k[11] * t88 - (t84 - t82 - t86) * k[13];
-        let t90 = k[14]
+                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t5 * t69 - t77 * t49)));
+        let t80 = t46 * (-(t44 * t71) - t67 * t76 - t68 * t79);
+        let t81 = k[1] * t80 - k[2];
+        let t82 = t46 * (-(t40 * t71) - t63 * t76 - t64 * t79);
+        let t83 = s.thd[0] * s.thd[0];
+        let t84 = s.thdd[1] * t16;
+        let t85 = s.thd[2] * s.thd[2];
+        let t86 = s.thdd[2] * t14 + t5 * t85;
+        let t87 = s.thd[1] * s.thd[1];
+        let t88 = t1 * t87;
+        let t89 = k[1] * (s.thdd[0] * t12 + t0 * t83)
+            + (k[11] * t82 - (t84 + t86 + t88) * k[12]);
+        let t90 = t46 * (-(t43 * t71) - t52 * t76 - t58 * t79);
+        let t91 = k[11] * t90 - (t86 - t84 - t88) * k[13];
+        let t92 = k[14]
             + k[1]
                 * (s.thdd[0] * t0
-                    + (s.thdd[1] * t2 + (s.thdd[2] * t10 - t8 * t83) - t13 * t85)
-                    - t6 * t81) + k[11] * t78;
-        let t91 = k[15] * t80;
-        let out_tau1 = t0 * t79 + (s.thdd[0] * k[3] + k[1] * (t6 * t80))
-            - t48 * (t46 * (t39 * t87 + t42 * t89 + t44 * t90));
-        let out_tau2 = t13 * (t91 + k[13] * t88) + (s.thdd[1] * k[16] + t2 * t79)
-            - t54 * (t46 * (t61 * t87 + t50 * t89 + t65 * t90));
-        let out_tau3 = t8 * (t91 + k[17] * t88) + (s.thdd[2] * k[16] + t10 * t79)
-            - t58 * (t46 * (t62 * t87 + t56 * t89 + t66 * t90));
-        let out_gram = t19;
-        let out_height = t29;
+                    + (s.thdd[1] * t1 + (s.thdd[2] * t5 - t14 * t85) - t16 * t87)
+                    - t12 * t83) + k[11] * t80;
+        let t93 = k[15] * t82;
+        let out_tau1 = t0 * t81 + (s.thdd[0] * k[3] + k[1] * (t12 * t82))
+            - t50 * (t46 * (t40 * t89 + t43 * t91 + t44 * t92));
+        let out_tau2 = t16 * (t93 + k[13] * t90) + (s.thdd[1] * k[16] + t1 * t81)
+            - t56 * (t46 * (t63 * t89 + t52 * t91 + t67 * t92));
+        let out_tau3 = t14 * (t93 + k[17] * t90) + (s.thdd[2] * k[16] + t5 * t81)
+            - t60 * (t46 * (t64 * t89 + t58 * t91 + t68 * t92));
+        let out_gram_z = t20;
+        let out_height = t31;
         let out_det_phi_x = t45;
-        if !(out_gram.abs() > self.tol[2]) {
+        if !(out_gram_z.abs() > self.tol[2]) {
             return Err(Error::Singular);
         }
         if !(out_height >= T::zero()) {
@@ -583,9 +587,9 @@ impl<T: Real> Full<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t31, t33, t35],
-                xd: [t63, t60, t67],
-                xdd: [t80, t88, t78],
+                x: [t47, t34, t49],
+                xd: [t65, t62, t69],
+                xdd: [t82, t90, t80],
             },
         ))
     }
@@ -608,123 +612,125 @@ impl<T: Real> Full<T> {
         }
         let k = &self.k;
         let t0 = s.th[0].cos();
-        let t1 = k[20] + k[0] * t0;
-        let t2 = s.th[1].cos();
-        let t3 = k[20] + k[0] * t2;
-        let t4 = -(T::from_f64(0.5) * t3) - t1;
-        let t5 = T::from_f64(0.8660254037844386) * t3;
-        let t6 = s.th[0].sin();
-        let t7 = k[0] * t6;
-        let t8 = s.th[2].sin();
-        let t9 = t7 - k[0] * t8;
-        let t10 = s.th[2].cos();
-        let t11 = k[20] + k[0] * t10;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = s.th[1].sin();
-        let t14 = t7 - k[0] * t13;
-        let t15 = t5 * t9 + t12 * t14;
-        let t16 = -(T::from_f64(0.5) * t11) - t1;
-        let t17 = t14 * t16 - t4 * t9;
-        let t18 = -(t12 * t4) - t5 * t16;
-        let t19 = t15 * t15 + t17 * t17 + t18 * t18;
-        let t20 = T::from_f64(1.0) / t19;
-        let t21 = t16 * t16 + t12 * t12 + t9 * t9;
-        let t22 = t4 * t4 + t5 * t5 + t14 * t14;
-        let t23 = t4 * t16 - t5 * t12 + t14 * t9;
-        let t24 = t20 * (T::from_f64(0.5) * t21 * (t22 - t23));
-        let t25 = t20 * (T::from_f64(0.5) * t22 * (t21 - t23));
-        let t26 = t4 * t24 + t16 * t25;
-        let t27 = t5 * t24 - t12 * t25;
-        let t28 = t14 * t24 + t9 * t25;
-        let t29 = k[18] - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = t18 * (t29 / (t18 * (t18 * t19))).sqrt();
-        let t31 = t1 + t26 - t15 * t30;
-        let t32 = k[4] - t0 * k[0] + t31;
-        let t33 = t27 - t17 * t30;
-        let t34 = k[7] - t2 * k[8] + t33;
-        let t35 = t28 - t7 - t18 * t30;
-        let t36 = t8 * k[0] + t35;
-        let t37 = t13 * k[0] + t35;
-        let t38 = k[6] + t10 * k[8] + t33;
-        let t39 = t34 * t36 - t37 * t38;
-        let t40 = k[9] + t10 * k[10] + t31;
-        let t41 = k[9] + t2 * k[10] + t31;
-        let t42 = t37 * t40 - t41 * t36;
-        let t43 = t6 * k[0] + t35;
-        let t44 = t41 * t38 - t34 * t40;
-        let t45 = t32 * t39 + t33 * t42 + t43 * t44;
+        let t1 = s.th[1].cos();
+        let t2 = k[20] + k[0] * t1;
+        let t3 = k[20] + k[0] * t0;
+        let t4 = -(T::from_f64(0.5) * t2) - t3;
+        let t5 = s.th[2].cos();
+        let t6 = k[20] + k[0] * t5;
+        let t7 = T::from_f64(0.8660254037844386) * t6;
+        let t8 = T::from_f64(0.8660254037844386) * t2;
+        let t9 = -(T::from_f64(0.5) * t6) - t3;
+        let t10 = -(t7 * t4) - t8 * t9;
+        let t11 = t10 * t10;
+        let t12 = s.th[0].sin();
+        let t13 = k[0] * t12;
+        let t14 = s.th[2].sin();
+        let t15 = t13 - k[0] * t14;
+        let t16 = s.th[1].sin();
+        let t17 = t13 - k[0] * t16;
+        let t18 = t8 * t15 + t7 * t17;
+        let t19 = t17 * t9 - t4 * t15;
+        let t20 = t11 * (t18 * t18 + t19 * t19 + t11);
+        let t21 = T::from_f64(1.0) / t20;
+        let t22 = t11 * t21;
+        let t23 = t9 * t9 + t7 * t7 + t15 * t15;
+        let t24 = t4 * t4 + t8 * t8 + t17 * t17;
+        let t25 = t4 * t9 - t8 * t7 + t17 * t15;
+        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
+        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
+        let t28 = t4 * t26 + t9 * t27;
+        let t29 = t8 * t26 - t7 * t27;
+        let t30 = t17 * t26 + t15 * t27;
+        let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = t10 * (t21 * t31).sqrt();
+        let t33 = t28 - t18 * t32;
+        let t34 = t29 - t19 * t32;
+        let t35 = t34 - t8;
+        let t36 = t30 - t10 * t32;
+        let t37 = t36 - t15;
+        let t38 = t36 - t17;
+        let t39 = t7 + t34;
+        let t40 = t35 * t37 - t38 * t39;
+        let t41 = t33 - t9;
+        let t42 = t33 - t4;
+        let t43 = t38 * t41 - t42 * t37;
+        let t44 = t42 * t39 - t35 * t41;
+        let t45 = t33 * t40 + t34 * t43 + t36 * t44;
         let t46 = T::from_f64(1.0) / t45;
-        let t47 = k[5] + k[0] * t31;
-        let t48 = t6 * t47 + k[0] * (t0 * t35);
-        let t49 = s.thd[0] * t48;
-        let t50 = t32 * t36 - t43 * t40;
-        let t51 = k[5] - k[10] * t31;
-        let t52 = k[8] * t33;
-        let t53 = t51 + t52;
-        let t54 = t13 * t53 + k[0] * (t2 * t35);
-        let t55 = s.thd[1] * t54;
-        let t56 = t43 * t41 - t32 * t37;
-        let t57 = t51 - t52;
-        let t58 = t8 * t57 + k[0] * (t10 * t35);
-        let t59 = s.thd[2] * t58;
-        let t60 = t46 * (-(t42 * t49) - t50 * t55 - t56 * t59);
-        let t61 = t43 * t38 - t33 * t36;
-        let t62 = t33 * t37 - t43 * t34;
-        let t63 = t46 * (-(t39 * t49) - t61 * t55 - t62 * t59);
-        let t64 = s.thd[0] * t6;
-        let t65 = t33 * t40 - t32 * t38;
-        let t66 = t32 * t34 - t33 * t41;
-        let t67 = t46 * (-(t44 * t49) - t65 * t55 - t66 * t59);
-        let t68 = s.thd[0] * t0;
-        let t69 = t60 * t60 + t63 * (t64 * k[0] + t63) + t67 * (t68 * k[0] + t67)
-            + (s.thdd[0] * t48
+        let t47 = t3 + t33;
+        let t48 = k[5] + k[0] * t47;
+        let t49 = t36 - t13;
+        let t50 = t12 * t48 + k[0] * (t0 * t49);
+        let t51 = s.thd[0] * t50;
+        let t52 = t33 * t37 - t36 * t41;
+        let t53 = k[5] - k[10] * t47;
+        let t54 = k[8] * t34;
+        let t55 = t53 + t54;
+        let t56 = t16 * t55 + k[0] * (t1 * t49);
+        let t57 = s.thd[1] * t56;
+        let t58 = t36 * t42 - t33 * t38;
+        let t59 = t53 - t54;
+        let t60 = t14 * t59 + k[0] * (t5 * t49);
+        let t61 = s.thd[2] * t60;
+        let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t36 * t39 - t34 * t37;
+        let t64 = t34 * t38 - t36 * t35;
+        let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
+        let t66 = s.thd[0] * t12;
+        let t67 = t34 * t41 - t33 * t39;
+        let t68 = t33 * t35 - t34 * t42;
+        let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
+        let t70 = s.thd[0] * t0;
+        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
+            + (s.thdd[0] * t50
                 + s.thd[0]
-                    * (t68 * t47 + t6 * (k[0] * t63) + k[0] * (t0 * t67 - t64 * t35)));
-        let t70 = s.thd[1] * t13;
-        let t71 = s.thd[1] * t2;
-        let t72 = k[8] * t60;
-        let t73 = k[10] * t63;
-        let t74 = t63 * (t63 - t70 * k[10]) + t60 * (t70 * k[8] + t60)
-            + t67 * (t71 * k[0] + t67)
-            + (s.thdd[1] * t54
+                    * (t70 * t48 + t12 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t49)));
+        let t72 = s.thd[1] * t16;
+        let t73 = s.thd[1] * t1;
+        let t74 = k[8] * t62;
+        let t75 = k[10] * t65;
+        let t76 = t65 * (t65 - t72 * k[10]) + t62 * (t72 * k[8] + t62)
+            + t69 * (t73 * k[0] + t69)
+            + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t71 * t53 + t13 * (t72 - t73) + k[0] * (t2 * t67 - t70 * t35)));
-        let t75 = s.thd[2] * t8;
-        let t76 = s.thd[2] * t10;
-        let t77 = t63 * (t63 - t75 * k[10]) + t60 * (t60 - t75 * k[8])
-            + t67 * (t76 * k[0] + t67)
-            + (s.thdd[2] * t58
+                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t1 * t69 - t72 * t49)));
+        let t77 = s.thd[2] * t14;
+        let t78 = s.thd[2] * t5;
+        let t79 = t65 * (t65 - t77 * k[10]) + t62 * (t62 - t77 * k[8])
+            + t69 * (t78 * k[0] + t69)
+            + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t76 * t57 + t8 * (-t73 - t72) + k[0] * (t10 * t67 - t75 * t35)));
-        let t78 = t46 * (-(t44 * t69) - t65 * t74 - t66 * t77);
-        let t79 = k[1] * t78 - k[2];
-        let t80 = t46 * (-(t39 * t69) - t61 * t74 - t62 * t77);
-        let t81 = s.thd[0] * s.thd[0];
-        let t82 = s.thdd[1] * t13;
-        let t83 = s.thd[2] * s.thd[2];
-        let t84 = s.thdd[2] * t8 + t10 * t83;
-        let t85 = s.thd[1] * s.thd[1];
-        let t86 = t2 * t85;
-        let t87 = k[1] * (s.thdd[0] * t6 + t0 * t81)
-            + (k[11] * t80 - (t82 + t84 + t86) * k[12]) - h_ext[0];
-        let t88 = t46 * (-(t42 * t69) - t50 * t74 - t56 * t77);
-        let t89 = k[11] * t88 - (t84 - t82 - t86) * k[13] - h_ext[1];
-        let t90 = k[14]
+                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t5 * t69 - t77 * t49)));
+        let t80 = t46 * (-(t44 * t71) - t67 * t76 - t68 * t79);
+        let t81 = k[1] * t80 - k[2];
+        let t82 = t46 * (-(t40 * t71) - t63 * t76 - t64 * t79);
+        let t83 = s.thd[0] * s.thd[0];
+        let t84 = s.thdd[1] * t16;
+        let t85 = s.thd[2] * s.thd[2];
+        let t86 = s.thdd[2] * t14 + t5 * t85;
+        let t87 = s.thd[1] * s.thd[1];
+        let t88 = t1 * t87;
+        let t89 = k[1] * (s.thdd[0] * t12 + t0 * t83)
+            + (k[11] * t82 - (t84 + t86 + t88) * k[12]) - h_ext[0];
+        let t90 = t46 * (-(t43 * t71) - t52 * t76 - t58 * t79);
+        let t91 = k[11] * t90 - (t86 - t84 - t88) * k[13] - h_ext[1];
+        let t92 = k[14]
             + k[1]
                 * (s.thdd[0] * t0
-                    + (s.thdd[1] * t2 + (s.thdd[2] * t10 - t8 * t83) - t13 * t85)
-                    - t6 * t81) + k[11] * t78 - h_ext[2];
-        let t91 = k[15] * t80;
-        let out_tau1 = t0 * t79 + (s.thdd[0] * k[3] + k[1] * (t6 * t80))
-            - t48 * (t46 * (t39 * t87 + t42 * t89 + t44 * t90));
-        let out_tau2 = t13 * (t91 + k[13] * t88) + (s.thdd[1] * k[16] + t2 * t79)
-            - t54 * (t46 * (t61 * t87 + t50 * t89 + t65 * t90));
-        let out_tau3 = t8 * (t91 + k[17] * t88) + (s.thdd[2] * k[16] + t10 * t79)
-            - t58 * (t46 * (t62 * t87 + t56 * t89 + t66 * t90));
-        let out_gram = t19;
-        let out_height = t29;
+                    + (s.thdd[1] * t1 + (s.thdd[2] * t5 - t14 * t85) - t16 * t87)
+                    - t12 * t83) + k[11] * t80 - h_ext[2];
+        let t93 = k[15] * t82;
+        let out_tau1 = t0 * t81 + (s.thdd[0] * k[3] + k[1] * (t12 * t82))
+            - t50 * (t46 * (t40 * t89 + t43 * t91 + t44 * t92));
+        let out_tau2 = t16 * (t93 + k[13] * t90) + (s.thdd[1] * k[16] + t1 * t81)
+            - t56 * (t46 * (t63 * t89 + t52 * t91 + t67 * t92));
+        let out_tau3 = t14 * (t93 + k[17] * t90) + (s.thdd[2] * k[16] + t5 * t81)
+            - t60 * (t46 * (t64 * t89 + t58 * t91 + t68 * t92));
+        let out_gram_z = t20;
+        let out_height = t31;
         let out_det_phi_x = t45;
-        if !(out_gram.abs() > self.tol[2]) {
+        if !(out_gram_z.abs() > self.tol[2]) {
             return Err(Error::Singular);
         }
         if !(out_height >= T::zero()) {
@@ -754,123 +760,125 @@ impl<T: Real> Full<T> {
         }
         let k = &self.k;
         let t0 = s.th[0].cos();
-        let t1 = k[20] + k[0] * t0;
-        let t2 = s.th[1].cos();
-        let t3 = k[20] + k[0] * t2;
-        let t4 = -(T::from_f64(0.5) * t3) - t1;
-        let t5 = T::from_f64(0.8660254037844386) * t3;
-        let t6 = s.th[0].sin();
-        let t7 = k[0] * t6;
-        let t8 = s.th[2].sin();
-        let t9 = t7 - k[0] * t8;
-        let t10 = s.th[2].cos();
-        let t11 = k[20] + k[0] * t10;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = s.th[1].sin();
-        let t14 = t7 - k[0] * t13;
-        let t15 = t5 * t9 + t12 * t14;
-        let t16 = -(T::from_f64(0.5) * t11) - t1;
-        let t17 = t14 * t16 - t4 * t9;
-        let t18 = -(t12 * t4) - t5 * t16;
-        let t19 = t15 * t15 + t17 * t17 + t18 * t18;
-        let t20 = T::from_f64(1.0) / t19;
-        let t21 = t16 * t16 + t12 * t12 + t9 * t9;
-        let t22 = t4 * t4 + t5 * t5 + t14 * t14;
-        let t23 = t4 * t16 - t5 * t12 + t14 * t9;
-        let t24 = t20 * (T::from_f64(0.5) * t21 * (t22 - t23));
-        let t25 = t20 * (T::from_f64(0.5) * t22 * (t21 - t23));
-        let t26 = t4 * t24 + t16 * t25;
-        let t27 = t5 * t24 - t12 * t25;
-        let t28 = t14 * t24 + t9 * t25;
-        let t29 = k[18] - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = t18 * (t29 / (t18 * (t18 * t19))).sqrt();
-        let t31 = t1 + t26 - t15 * t30;
-        let t32 = k[4] - t0 * k[0] + t31;
-        let t33 = t27 - t17 * t30;
-        let t34 = k[7] - t2 * k[8] + t33;
-        let t35 = t28 - t7 - t18 * t30;
-        let t36 = t8 * k[0] + t35;
-        let t37 = t13 * k[0] + t35;
-        let t38 = k[6] + t10 * k[8] + t33;
-        let t39 = t34 * t36 - t37 * t38;
-        let t40 = k[9] + t10 * k[10] + t31;
-        let t41 = k[9] + t2 * k[10] + t31;
-        let t42 = t37 * t40 - t41 * t36;
-        let t43 = t6 * k[0] + t35;
-        let t44 = t41 * t38 - t34 * t40;
-        let t45 = t32 * t39 + t33 * t42 + t43 * t44;
+        let t1 = s.th[1].cos();
+        let t2 = k[20] + k[0] * t1;
+        let t3 = k[20] + k[0] * t0;
+        let t4 = -(T::from_f64(0.5) * t2) - t3;
+        let t5 = s.th[2].cos();
+        let t6 = k[20] + k[0] * t5;
+        let t7 = T::from_f64(0.8660254037844386) * t6;
+        let t8 = T::from_f64(0.8660254037844386) * t2;
+        let t9 = -(T::from_f64(0.5) * t6) - t3;
+        let t10 = -(t7 * t4) - t8 * t9;
+        let t11 = t10 * t10;
+        let t12 = s.th[0].sin();
+        let t13 = k[0] * t12;
+        let t14 = s.th[2].sin();
+        let t15 = t13 - k[0] * t14;
+        let t16 = s.th[1].sin();
+        let t17 = t13 - k[0] * t16;
+        let t18 = t8 * t15 + t7 * t17;
+        let t19 = t17 * t9 - t4 * t15;
+        let t20 = t11 * (t18 * t18 + t19 * t19 + t11);
+        let t21 = T::from_f64(1.0) / t20;
+        let t22 = t11 * t21;
+        let t23 = t9 * t9 + t7 * t7 + t15 * t15;
+        let t24 = t4 * t4 + t8 * t8 + t17 * t17;
+        let t25 = t4 * t9 - t8 * t7 + t17 * t15;
+        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
+        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
+        let t28 = t4 * t26 + t9 * t27;
+        let t29 = t8 * t26 - t7 * t27;
+        let t30 = t17 * t26 + t15 * t27;
+        let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = t10 * (t21 * t31).sqrt();
+        let t33 = t28 - t18 * t32;
+        let t34 = t29 - t19 * t32;
+        let t35 = t34 - t8;
+        let t36 = t30 - t10 * t32;
+        let t37 = t36 - t15;
+        let t38 = t36 - t17;
+        let t39 = t7 + t34;
+        let t40 = t35 * t37 - t38 * t39;
+        let t41 = t33 - t9;
+        let t42 = t33 - t4;
+        let t43 = t38 * t41 - t42 * t37;
+        let t44 = t42 * t39 - t35 * t41;
+        let t45 = t33 * t40 + t34 * t43 + t36 * t44;
         let t46 = T::from_f64(1.0) / t45;
-        let t47 = k[5] + k[0] * t31;
-        let t48 = t6 * t47 + k[0] * (t0 * t35);
-        let t49 = s.thd[0] * t48;
-        let t50 = t32 * t36 - t43 * t40;
-        let t51 = k[5] - k[10] * t31;
-        let t52 = k[8] * t33;
-        let t53 = t51 + t52;
-        let t54 = t13 * t53 + k[0] * (t2 * t35);
-        let t55 = s.thd[1] * t54;
-        let t56 = t43 * t41 - t32 * t37;
-        let t57 = t51 - t52;
-        let t58 = t8 * t57 + k[0] * (t10 * t35);
-        let t59 = s.thd[2] * t58;
-        let t60 = t46 * (-(t42 * t49) - t50 * t55 - t56 * t59);
-        let t61 = t43 * t38 - t33 * t36;
-        let t62 = t33 * t37 - t43 * t34;
-        let t63 = t46 * (-(t39 * t49) - t61 * t55 - t62 * t59);
-        let t64 = s.thd[0] * t6;
-        let t65 = t33 * t40 - t32 * t38;
-        let t66 = t32 * t34 - t33 * t41;
-        let t67 = t46 * (-(t44 * t49) - t65 * t55 - t66 * t59);
-        let t68 = s.thd[0] * t0;
-        let t69 = t60 * t60 + t63 * (t64 * k[0] + t63) + t67 * (t68 * k[0] + t67)
-            + (s.thdd[0] * t48
+        let t47 = t3 + t33;
+        let t48 = k[5] + k[0] * t47;
+        let t49 = t36 - t13;
+        let t50 = t12 * t48 + k[0] * (t0 * t49);
+        let t51 = s.thd[0] * t50;
+        let t52 = t33 * t37 - t36 * t41;
+        let t53 = k[5] - k[10] * t47;
+        let t54 = k[8] * t34;
+        let t55 = t53 + t54;
+        let t56 = t16 * t55 + k[0] * (t1 * t49);
+        let t57 = s.thd[1] * t56;
+        let t58 = t36 * t42 - t33 * t38;
+        let t59 = t53 - t54;
+        let t60 = t14 * t59 + k[0] * (t5 * t49);
+        let t61 = s.thd[2] * t60;
+        let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t36 * t39 - t34 * t37;
+        let t64 = t34 * t38 - t36 * t35;
+        let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
+        let t66 = s.thd[0] * t12;
+        let t67 = t34 * t41 - t33 * t39;
+        let t68 = t33 * t35 - t34 * t42;
+        let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
+        let t70 = s.thd[0] * t0;
+        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
+            + (s.thdd[0] * t50
                 + s.thd[0]
-                    * (t68 * t47 + t6 * (k[0] * t63) + k[0] * (t0 * t67 - t64 * t35)));
-        let t70 = s.thd[1] * t13;
-        let t71 = s.thd[1] * t2;
-        let t72 = k[8] * t60;
-        let t73 = k[10] * t63;
-        let t74 = t63 * (t63 - t70 * k[10]) + t60 * (t70 * k[8] + t60)
-            + t67 * (t71 * k[0] + t67)
-            + (s.thdd[1] * t54
+                    * (t70 * t48 + t12 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t49)));
+        let t72 = s.thd[1] * t16;
+        let t73 = s.thd[1] * t1;
+        let t74 = k[8] * t62;
+        let t75 = k[10] * t65;
+        let t76 = t65 * (t65 - t72 * k[10]) + t62 * (t72 * k[8] + t62)
+            + t69 * (t73 * k[0] + t69)
+            + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t71 * t53 + t13 * (t72 - t73) + k[0] * (t2 * t67 - t70 * t35)));
-        let t75 = s.thd[2] * t8;
-        let t76 = s.thd[2] * t10;
-        let t77 = t63 * (t63 - t75 * k[10]) + t60 * (t60 - t75 * k[8])
-            + t67 * (t76 * k[0] + t67)
-            + (s.thdd[2] * t58
+                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t1 * t69 - t72 * t49)));
+        let t77 = s.thd[2] * t14;
+        let t78 = s.thd[2] * t5;
+        let t79 = t65 * (t65 - t77 * k[10]) + t62 * (t62 - t77 * k[8])
+            + t69 * (t78 * k[0] + t69)
+            + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t76 * t57 + t8 * (-t73 - t72) + k[0] * (t10 * t67 - t75 * t35)));
-        let t78 = t46 * (-(t44 * t69) - t65 * t74 - t66 * t77);
-        let t79 = k[1] * t78 - k[2];
-        let t80 = t46 * (-(t39 * t69) - t61 * t74 - t62 * t77);
-        let t81 = s.thd[0] * s.thd[0];
-        let t82 = s.thdd[1] * t13;
-        let t83 = s.thd[2] * s.thd[2];
-        let t84 = s.thdd[2] * t8 + t10 * t83;
-        let t85 = s.thd[1] * s.thd[1];
-        let t86 = t2 * t85;
-        let t87 = k[1] * (s.thdd[0] * t6 + t0 * t81)
-            + (k[11] * t80 - (t82 + t84 + t86) * k[12]) - h_ext[0];
-        let t88 = t46 * (-(t42 * t69) - t50 * t74 - t56 * t77);
-        let t89 = k[11] * t88 - (t84 - t82 - t86) * k[13] - h_ext[1];
-        let t90 = k[14]
+                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t5 * t69 - t77 * t49)));
+        let t80 = t46 * (-(t44 * t71) - t67 * t76 - t68 * t79);
+        let t81 = k[1] * t80 - k[2];
+        let t82 = t46 * (-(t40 * t71) - t63 * t76 - t64 * t79);
+        let t83 = s.thd[0] * s.thd[0];
+        let t84 = s.thdd[1] * t16;
+        let t85 = s.thd[2] * s.thd[2];
+        let t86 = s.thdd[2] * t14 + t5 * t85;
+        let t87 = s.thd[1] * s.thd[1];
+        let t88 = t1 * t87;
+        let t89 = k[1] * (s.thdd[0] * t12 + t0 * t83)
+            + (k[11] * t82 - (t84 + t86 + t88) * k[12]) - h_ext[0];
+        let t90 = t46 * (-(t43 * t71) - t52 * t76 - t58 * t79);
+        let t91 = k[11] * t90 - (t86 - t84 - t88) * k[13] - h_ext[1];
+        let t92 = k[14]
             + k[1]
                 * (s.thdd[0] * t0
-                    + (s.thdd[1] * t2 + (s.thdd[2] * t10 - t8 * t83) - t13 * t85)
-                    - t6 * t81) + k[11] * t78 - h_ext[2];
-        let t91 = k[15] * t80;
-        let out_tau1 = t0 * t79 + (s.thdd[0] * k[3] + k[1] * (t6 * t80))
-            - t48 * (t46 * (t39 * t87 + t42 * t89 + t44 * t90));
-        let out_tau2 = t13 * (t91 + k[13] * t88) + (s.thdd[1] * k[16] + t2 * t79)
-            - t54 * (t46 * (t61 * t87 + t50 * t89 + t65 * t90));
-        let out_tau3 = t8 * (t91 + k[17] * t88) + (s.thdd[2] * k[16] + t10 * t79)
-            - t58 * (t46 * (t62 * t87 + t56 * t89 + t66 * t90));
-        let out_gram = t19;
-        let out_height = t29;
+                    + (s.thdd[1] * t1 + (s.thdd[2] * t5 - t14 * t85) - t16 * t87)
+                    - t12 * t83) + k[11] * t80 - h_ext[2];
+        let t93 = k[15] * t82;
+        let out_tau1 = t0 * t81 + (s.thdd[0] * k[3] + k[1] * (t12 * t82))
+            - t50 * (t46 * (t40 * t89 + t43 * t91 + t44 * t92));
+        let out_tau2 = t16 * (t93 + k[13] * t90) + (s.thdd[1] * k[16] + t1 * t81)
+            - t56 * (t46 * (t63 * t89 + t52 * t91 + t67 * t92));
+        let out_tau3 = t14 * (t93 + k[17] * t90) + (s.thdd[2] * k[16] + t5 * t81)
+            - t60 * (t46 * (t64 * t89 + t58 * t91 + t68 * t92));
+        let out_gram_z = t20;
+        let out_height = t31;
         let out_det_phi_x = t45;
-        if !(out_gram.abs() > self.tol[2]) {
+        if !(out_gram_z.abs() > self.tol[2]) {
             return Err(Error::Singular);
         }
         if !(out_height >= T::zero()) {
@@ -882,9 +890,9 @@ impl<T: Real> Full<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t31, t33, t35],
-                xd: [t63, t60, t67],
-                xdd: [t80, t88, t78],
+                x: [t47, t34, t49],
+                xd: [t65, t62, t69],
+                xdd: [t82, t90, t80],
             },
         ))
     }

@@ -4,7 +4,7 @@
 //
 // Per evaluation, the torques: 141 +, 114 -, 439 *, 10 /, 3 neg, 3 sin, 3 cos, 3 other (716 in all).
 // The input checks (constraint residuals) add: 6 +, 3 -, 8 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (17 in all).
-// Prepared once per robot: 83 operations.
+// Prepared once per robot: 87 operations.
 
 use delta_runtime::geometry::{consistency_tol, singular_tol};
 use delta_runtime::{
@@ -16,7 +16,7 @@ use delta_runtime::{
 ///
 /// Per evaluation, the torques: 141 +, 114 -, 439 *, 10 /, 3 neg, 3 sin, 3 cos, 3 other (716 in all).
 /// The input checks (constraint residuals) add: 6 +, 3 -, 8 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (17 in all).
-/// Prepared once per robot: 83 operations.
+/// Prepared once per robot: 87 operations.
 #[derive(Clone, Copy, Debug)]
 #[allow(dead_code)]
 pub struct PaperForm<T> {
@@ -126,7 +126,7 @@ impl<T: Real> PaperForm<T> {
             -p20,
             p20 + (p19 * p19 - p9 * p9),
             T::from_f64(0.5) * p15,
-            p21 * p21 * p21 * p21,
+            p21 * p21 * p21 * p21 * p21 * p21 * p21 * p21,
             T::from_f64(1.0) / (p_l1 + p_l1),
             p4 * T::from_f64(1.7320508075688772),
             p20 + p4 * p4 - p5,
@@ -817,406 +817,408 @@ impl<T: Real> PaperForm<T> {
         let t3 = s.thd[0] * t2;
         let t4 = k[0] * (s.thdd[0] * t1 - s.thd[0] * t3);
         let t5 = k[0] * t1;
-        let t6 = k[36] + t5;
-        let t7 = k[37] - t5;
-        let t8 = s.th[1].cos();
-        let t9 = t8 * k[18];
-        let t10 = t7 - t9;
-        let t11 = k[15] + t8 * k[16];
-        let t12 = k[0] * t2;
-        let t13 = s.th[2].sin();
-        let t14 = k[0] * t13;
-        let t15 = t12 - t14;
-        let t16 = s.th[2].cos();
-        let t17 = k[15] + t16 * k[16];
-        let t18 = s.th[1].sin();
+        let t6 = k[37] - t5;
+        let t7 = s.th[1].cos();
+        let t8 = t7 * k[18];
+        let t9 = t6 - t8;
+        let t10 = s.th[2].cos();
+        let t11 = k[15] + t10 * k[16];
+        let t12 = k[15] + t7 * k[16];
+        let t13 = t10 * k[18];
+        let t14 = t6 - t13;
+        let t15 = t11 * t9 + t12 * t14;
+        let t16 = t15 * t15;
+        let t17 = k[0] * t2;
+        let t18 = s.th[2].sin();
         let t19 = k[0] * t18;
-        let t20 = t12 - t19;
-        let t21 = t11 * t15 + t17 * t20;
-        let t22 = t16 * k[18];
-        let t23 = t7 - t22;
-        let t24 = t20 * t23 - t10 * t15;
-        let t25 = t17 * t10 + t11 * t23;
-        let t26 = t21 * t21 + t24 * t24 + t25 * t25;
+        let t20 = t17 - t19;
+        let t21 = s.th[1].sin();
+        let t22 = k[0] * t21;
+        let t23 = t17 - t22;
+        let t24 = t12 * t20 + t11 * t23;
+        let t25 = t23 * t14 - t9 * t20;
+        let t26 = t16 * (t24 * t24 + t25 * t25 + t16);
         let t27 = T::from_f64(1.0) / t26;
-        let t28 = t18 - t13;
-        let t29 = k[40] * (t18 * t13);
-        let t30 = t27
-            * ((T::from_f64(0.5) * (t23 * t23 + t17 * t17)
-                + T::from_f64(0.5) * (t15 * t15))
-                * (t8 * (k[38] + (t1 + t16) * k[39])
-                    + (t2 * (t28 * k[41]) + (k[42] - k[39] * (t1 * t16) - t29))));
-        let t31 = t27
-            * ((T::from_f64(0.5) * (t10 * t10 + t11 * t11)
+        let t28 = t16 * t27;
+        let t29 = t21 - t18;
+        let t30 = k[40] * (t21 * t18);
+        let t31 = t28
+            * ((T::from_f64(0.5) * (t14 * t14 + t11 * t11)
                 + T::from_f64(0.5) * (t20 * t20))
-                * (t16 * (k[38] + (t1 + t8) * k[39])
-                    + (t2 * (k[40] * t28) + (k[42] - k[39] * (t1 * t8) - t29))));
-        let t32 = t10 * t30 + t23 * t31;
-        let t33 = -t25;
-        let t34 = t11 * t30 - t17 * t31;
-        let t35 = t20 * t30 + t15 * t31;
-        let t36 = k[33] - (t32 * t32 + t34 * t34 + t35 * t35);
-        let t37 = t33 * (t36 / (t33 * (t33 * t26))).sqrt();
-        let t38 = t6 + t32 - t21 * t37;
-        let t39 = k[13] + t38 - t1 * k[0];
-        let t40 = t34 - t24 * t37;
-        let t41 = t40 - k[15] - t8 * k[16];
-        let t42 = t35 - t12 - t33 * t37;
-        let t43 = t13 * k[0] + t42;
+                * (t7 * (k[38] + (t1 + t10) * k[39])
+                    + (t2 * (t29 * k[41]) + (k[42] - k[39] * (t1 * t10) - t30))));
+        let t32 = t28
+            * ((T::from_f64(0.5) * (t9 * t9 + t12 * t12)
+                + T::from_f64(0.5) * (t23 * t23))
+                * (t10 * (k[38] + (t1 + t7) * k[39])
+                    + (t2 * (k[40] * t29) + (k[42] - k[39] * (t1 * t7) - t30))));
+        let t33 = t9 * t31 + t14 * t32;
+        let t34 = -t15;
+        let t35 = t12 * t31 - t11 * t32;
+        let t36 = t23 * t31 + t20 * t32;
+        let t37 = k[33] - (t33 * t33 + t35 * t35 + t36 * t36);
+        let t38 = t34 * (t27 * t37).sqrt();
+        let t39 = t33 - t24 * t38;
+        let t40 = t35 - t25 * t38;
+        let t41 = t40 - t12;
+        let t42 = t36 - t34 * t38;
+        let t43 = t42 - t20;
         let t44 = t41 * t43;
-        let t45 = t18 * k[0] + t42;
-        let t46 = k[15] + t16 * k[16] + t40;
+        let t45 = t42 - t23;
+        let t46 = t11 + t40;
         let t47 = t45 * t46;
         let t48 = t44 - t47;
-        let t49 = k[17] + t16 * k[18] + t38;
+        let t49 = t39 - t14;
         let t50 = t45 * t49;
-        let t51 = t8 * k[18] + (k[17] + t38);
+        let t51 = t39 - t9;
         let t52 = t51 * t43;
         let t53 = t50 - t52;
-        let t54 = t2 * k[0] + t42;
-        let t55 = t51 * t46;
-        let t56 = t41 * t49;
-        let t57 = t55 - t56;
-        let t58 = t39 * t48 + t40 * t53 + t54 * t57;
-        let t59 = T::from_f64(1.0) / t58;
-        let t60 = t56 - t55;
-        let t61 = t52 - t50;
-        let t62 = k[14] + k[0] * t38;
-        let t63 = t2 * t62 + k[0] * (t1 * t42);
-        let t64 = s.thd[0] * t63;
-        let t65 = t39 * t43 - t54 * t49;
-        let t66 = k[14] - k[18] * t38;
-        let t67 = k[16] * t40;
-        let t68 = t66 + t67;
-        let t69 = t18 * t68 + k[0] * (t8 * t42);
-        let t70 = s.thd[1] * t69;
-        let t71 = t54 * t51 - t39 * t45;
-        let t72 = t66 - t67;
-        let t73 = t13 * t72 + k[0] * (t16 * t42);
-        let t74 = s.thd[2] * t73;
-        let t75 = t59 * (t61 * t64 - t65 * t70 - t71 * t74);
-        let t76 = t47 - t44;
-        let t77 = t54 * t46 - t40 * t43;
-        let t78 = t40 * t45 - t54 * t41;
-        let t79 = t59 * (t76 * t64 - t77 * t70 - t78 * t74);
-        let t80 = t40 * t49 - t39 * t46;
-        let t81 = t39 * t41 - t40 * t51;
-        let t82 = t59 * (t60 * t64 - t80 * t70 - t81 * t74);
-        let t83 = s.thd[0] * t1;
-        let t84 = t75 * t75 + t79 * (t3 * k[0] + t79) + t82 * (t83 * k[0] + t82)
-            + (s.thdd[0] * t63
+        let t54 = t51 * t46;
+        let t55 = t41 * t49;
+        let t56 = t54 - t55;
+        let t57 = t39 * t48 + t40 * t53 + t42 * t56;
+        let t58 = T::from_f64(1.0) / t57;
+        let t59 = t55 - t54;
+        let t60 = t52 - t50;
+        let t61 = k[36] + t5;
+        let t62 = t61 + t39;
+        let t63 = k[14] + k[0] * t62;
+        let t64 = t42 - t17;
+        let t65 = t2 * t63 + k[0] * (t1 * t64);
+        let t66 = s.thd[0] * t65;
+        let t67 = t39 * t43 - t42 * t49;
+        let t68 = k[14] - k[18] * t62;
+        let t69 = k[16] * t40;
+        let t70 = t68 + t69;
+        let t71 = t21 * t70 + k[0] * (t7 * t64);
+        let t72 = s.thd[1] * t71;
+        let t73 = t42 * t51 - t39 * t45;
+        let t74 = t68 - t69;
+        let t75 = t18 * t74 + k[0] * (t10 * t64);
+        let t76 = s.thd[2] * t75;
+        let t77 = t58 * (t60 * t66 - t67 * t72 - t73 * t76);
+        let t78 = t47 - t44;
+        let t79 = t42 * t46 - t40 * t43;
+        let t80 = t40 * t45 - t42 * t41;
+        let t81 = t58 * (t78 * t66 - t79 * t72 - t80 * t76);
+        let t82 = t40 * t49 - t39 * t46;
+        let t83 = t39 * t41 - t40 * t51;
+        let t84 = t58 * (t59 * t66 - t82 * t72 - t83 * t76);
+        let t85 = s.thd[0] * t1;
+        let t86 = t77 * t77 + t81 * (t3 * k[0] + t81) + t84 * (t85 * k[0] + t84)
+            + (s.thdd[0] * t65
                 + s.thd[0]
-                    * (t83 * t62 + t2 * (k[0] * t79) + k[0] * (t1 * t82 - t3 * t42)));
-        let t85 = s.thd[1] * t18;
-        let t86 = s.thd[1] * t8;
-        let t87 = k[16] * t75;
-        let t88 = k[18] * t79;
-        let t89 = t79 * (t79 - t85 * k[18]) + t75 * (t85 * k[16] + t75)
-            + t82 * (t86 * k[0] + t82)
-            + (s.thdd[1] * t69
+                    * (t85 * t63 + t2 * (k[0] * t81) + k[0] * (t1 * t84 - t3 * t64)));
+        let t87 = s.thd[1] * t21;
+        let t88 = s.thd[1] * t7;
+        let t89 = k[16] * t77;
+        let t90 = k[18] * t81;
+        let t91 = t81 * (t81 - t87 * k[18]) + t77 * (t87 * k[16] + t77)
+            + t84 * (t88 * k[0] + t84)
+            + (s.thdd[1] * t71
                 + s.thd[1]
-                    * (t86 * t68 + t18 * (t87 - t88) + k[0] * (t8 * t82 - t85 * t42)));
-        let t90 = s.thd[2] * t13;
-        let t91 = s.thd[2] * t16;
-        let t92 = t79 * (t79 - t90 * k[18]) + t75 * (t75 - t90 * k[16])
-            + t82 * (t91 * k[0] + t82)
-            + (s.thdd[2] * t73
+                    * (t88 * t70 + t21 * (t89 - t90) + k[0] * (t7 * t84 - t87 * t64)));
+        let t92 = s.thd[2] * t18;
+        let t93 = s.thd[2] * t10;
+        let t94 = t81 * (t81 - t92 * k[18]) + t77 * (t77 - t92 * k[16])
+            + t84 * (t93 * k[0] + t84)
+            + (s.thdd[2] * t75
                 + s.thd[2]
-                    * (t91 * t72 - t13 * (t88 + t87) + k[0] * (t16 * t82 - t90 * t42)));
-        let t93 = t59 * (t60 * t84 - t80 * t89 - t81 * t92);
-        let t94 = t4 + t93;
-        let t95 = k[35] * (T::from_f64(2.0) * (k[2] * t94 - t4));
-        let t96 = k[0] * t3;
-        let t97 = t96 + t79;
-        let t98 = k[5] * t97;
-        let t99 = (t38 - t6) * k[5];
-        let t100 = (t12 + t42) * k[5];
-        let t101 = T::from_f64(1.0) / (t99 * t99 + t100 * t100);
-        let t102 = T::from_f64(2.0) * t99;
-        let t103 = k[0] * t83;
-        let t104 = t103 + t82;
-        let t105 = k[5] * t104;
-        let t106 = T::from_f64(2.0) * t100;
-        let t107 = t98 * t102 + t105 * t106;
-        let t108 = t99 * t101;
-        let t109 = t108 * t101;
-        let t110 = t98 * t101 - t107 * t109;
-        let t111 = t100 * t101;
-        let t112 = k[8] * (T::from_f64(2.0) * (t98 * t111 - t105 * t108));
-        let t113 = t111 * t101;
-        let t114 = t105 * t101 - t107 * t113;
-        let t115 = k[0] * (s.thd[0] * t83 + s.thdd[0] * t2);
-        let t116 = t59 * (t76 * t84 - t77 * t89 - t78 * t92);
-        let t117 = t115 + t116;
-        let t118 = k[8]
+                    * (t93 * t74 - t18 * (t90 + t89) + k[0] * (t10 * t84 - t92 * t64)));
+        let t95 = t58 * (t59 * t86 - t82 * t91 - t83 * t94);
+        let t96 = t4 + t95;
+        let t97 = k[35] * (T::from_f64(2.0) * (k[2] * t96 - t4));
+        let t98 = k[0] * t3;
+        let t99 = t98 + t81;
+        let t100 = k[5] * t99;
+        let t101 = (t62 - t61) * k[5];
+        let t102 = (t17 + t64) * k[5];
+        let t103 = T::from_f64(1.0) / (t101 * t101 + t102 * t102);
+        let t104 = T::from_f64(2.0) * t101;
+        let t105 = k[0] * t85;
+        let t106 = t105 + t84;
+        let t107 = k[5] * t106;
+        let t108 = T::from_f64(2.0) * t102;
+        let t109 = t100 * t104 + t107 * t108;
+        let t110 = t101 * t103;
+        let t111 = t110 * t103;
+        let t112 = t100 * t103 - t109 * t111;
+        let t113 = t102 * t103;
+        let t114 = k[8] * (T::from_f64(2.0) * (t100 * t113 - t107 * t110));
+        let t115 = t113 * t103;
+        let t116 = t107 * t103 - t109 * t115;
+        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t2);
+        let t118 = t58 * (t78 * t86 - t79 * t91 - t80 * t94);
+        let t119 = t117 + t118;
+        let t120 = k[8]
             * (T::from_f64(2.0)
-                * (t98 * t114 + t111 * (k[5] * t117)
-                    - (t105 * t110 + t108 * (k[5] * t94))));
-        let t119 = k[2] * t95 - k[5] * (t110 * t112 + t108 * t118);
-        let t120 = k[35] * (T::from_f64(2.0) * (k[2] * t104 - t103));
-        let t121 = k[0] * (k[2] * t120 - k[5] * (t108 * t112) - t120);
-        let t122 = k[35] * (T::from_f64(2.0) * (k[2] * t97 - t96));
-        let t123 = k[0] * (k[5] * (t111 * t112) + k[2] * t122 - t122);
-        let t124 = k[35] * (T::from_f64(2.0) * (k[2] * t117 - t115));
-        let t125 = k[5] * (t114 * t112 + t111 * t118) + k[2] * t124;
-        let t126 = t98 * t112;
-        let t127 = t105 * t112;
-        let t128 = t109 * t127 - t113 * t126;
-        let t129 = k[5] * (t101 * t126 + t106 * t128) - k[12];
-        let t130 = t102 * t128 - t101 * t127;
-        let t131 = t90 * k[18];
-        let t132 = t79 - t131;
-        let t133 = k[5] * t132;
-        let t134 = t90 * k[16];
-        let t135 = t75 - t134;
-        let t136 = k[5] * t135;
-        let t137 = T::from_f64(0.8660254037844386) * t133 - T::from_f64(0.5) * t136;
-        let t138 = (k[17] + t22 + t38) * k[5];
-        let t139 = (t17 + t40) * k[5];
-        let t140 = T::from_f64(0.8660254037844386) * t138 - T::from_f64(0.5) * t139;
-        let t141 = (T::from_f64(1.0) - t140 * t140).sqrt();
-        let t142 = T::from_f64(1.0) / t141;
-        let t143 = k[8] * (T::from_f64(2.0) * (t137 * t142));
-        let t144 = t142 * t142;
-        let t145 = T::from_f64(1.0) / (T::from_f64(2.0) * t141);
-        let t146 = T::from_f64(2.0) * t140;
-        let t147 = t144 * (t145 * (t137 * t146));
-        let t148 = s.thdd[2] * t13 + t16 * (s.thd[2] * s.thd[2]);
-        let t149 = k[18] * t148;
-        let t150 = t116 - t149;
-        let t151 = k[5] * t150;
-        let t152 = t59 * (t61 * t84 - t65 * t89 - t71 * t92);
-        let t153 = k[16] * t148;
-        let t154 = t152 - t153;
-        let t155 = k[5] * t154;
-        let t156 = t143 * t147
-            + t142
+                * (t100 * t116 + t113 * (k[5] * t119)
+                    - (t107 * t112 + t110 * (k[5] * t96))));
+        let t121 = k[2] * t97 - k[5] * (t112 * t114 + t110 * t120);
+        let t122 = k[35] * (T::from_f64(2.0) * (k[2] * t106 - t105));
+        let t123 = k[0] * (k[2] * t122 - k[5] * (t110 * t114) - t122);
+        let t124 = k[35] * (T::from_f64(2.0) * (k[2] * t99 - t98));
+        let t125 = k[0] * (k[5] * (t113 * t114) + k[2] * t124 - t124);
+        let t126 = k[35] * (T::from_f64(2.0) * (k[2] * t119 - t117));
+        let t127 = k[5] * (t116 * t114 + t113 * t120) + k[2] * t126;
+        let t128 = t100 * t114;
+        let t129 = t107 * t114;
+        let t130 = t111 * t129 - t115 * t128;
+        let t131 = k[5] * (t103 * t128 + t108 * t130) - k[12];
+        let t132 = t104 * t130 - t103 * t129;
+        let t133 = t92 * k[18];
+        let t134 = t81 - t133;
+        let t135 = k[5] * t134;
+        let t136 = t92 * k[16];
+        let t137 = t77 - t136;
+        let t138 = k[5] * t137;
+        let t139 = T::from_f64(0.8660254037844386) * t135 - T::from_f64(0.5) * t138;
+        let t140 = (k[17] + t13 + t62) * k[5];
+        let t141 = t46 * k[5];
+        let t142 = T::from_f64(0.8660254037844386) * t140 - T::from_f64(0.5) * t141;
+        let t143 = (T::from_f64(1.0) - t142 * t142).sqrt();
+        let t144 = T::from_f64(1.0) / t143;
+        let t145 = k[8] * (T::from_f64(2.0) * (t139 * t144));
+        let t146 = t144 * t144;
+        let t147 = T::from_f64(1.0) / (T::from_f64(2.0) * t143);
+        let t148 = T::from_f64(2.0) * t142;
+        let t149 = t146 * (t147 * (t139 * t148));
+        let t150 = s.thdd[2] * t18 + t10 * (s.thd[2] * s.thd[2]);
+        let t151 = k[18] * t150;
+        let t152 = t118 - t151;
+        let t153 = k[5] * t152;
+        let t154 = t58 * (t60 * t86 - t67 * t91 - t73 * t94);
+        let t155 = k[16] * t150;
+        let t156 = t154 - t155;
+        let t157 = k[5] * t156;
+        let t158 = t145 * t149
+            + t144
                 * (k[8]
                     * (T::from_f64(2.0)
-                        * (t142
-                            * (T::from_f64(0.8660254037844386) * t151
-                                - T::from_f64(0.5) * t155) + t137 * t147)));
-        let t157 = T::from_f64(-0.5) * t133 - T::from_f64(0.8660254037844386) * t136;
-        let t158 = (t14 + t42) * k[5];
-        let t159 = T::from_f64(-0.5) * t138 - T::from_f64(0.8660254037844386) * t139;
-        let t160 = T::from_f64(1.0) / (t159 * t159 + t158 * t158);
-        let t161 = t158 * t160;
-        let t162 = k[0] * t91;
-        let t163 = t162 + t82;
-        let t164 = k[5] * t163;
-        let t165 = t159 * t160;
-        let t166 = k[8] * (T::from_f64(2.0) * (t157 * t161 - t164 * t165));
-        let t167 = t161 * t160;
-        let t168 = T::from_f64(2.0) * t159;
-        let t169 = T::from_f64(2.0) * t158;
-        let t170 = t157 * t168 + t164 * t169;
-        let t171 = t164 * t160 - t167 * t170;
-        let t172 = k[0] * (s.thdd[2] * t16 - s.thd[2] * t90);
-        let t173 = t172 + t93;
-        let t174 = t165 * t160;
-        let t175 = t157 * t160 - t174 * t170;
-        let t176 = k[8]
+                        * (t144
+                            * (T::from_f64(0.8660254037844386) * t153
+                                - T::from_f64(0.5) * t157) + t139 * t149)));
+        let t159 = T::from_f64(-0.5) * t135 - T::from_f64(0.8660254037844386) * t138;
+        let t160 = (t19 + t64) * k[5];
+        let t161 = T::from_f64(-0.5) * t140 - T::from_f64(0.8660254037844386) * t141;
+        let t162 = T::from_f64(1.0) / (t161 * t161 + t160 * t160);
+        let t163 = t160 * t162;
+        let t164 = k[0] * t93;
+        let t165 = t164 + t84;
+        let t166 = k[5] * t165;
+        let t167 = t161 * t162;
+        let t168 = k[8] * (T::from_f64(2.0) * (t159 * t163 - t166 * t167));
+        let t169 = t163 * t162;
+        let t170 = T::from_f64(2.0) * t161;
+        let t171 = T::from_f64(2.0) * t160;
+        let t172 = t159 * t170 + t166 * t171;
+        let t173 = t166 * t162 - t169 * t172;
+        let t174 = k[0] * (s.thdd[2] * t10 - s.thd[2] * t92);
+        let t175 = t174 + t95;
+        let t176 = t167 * t162;
+        let t177 = t159 * t162 - t176 * t172;
+        let t178 = k[8]
             * (T::from_f64(2.0)
-                * (t161
-                    * (T::from_f64(-0.5) * t151 - T::from_f64(0.8660254037844386) * t155)
-                    + t157 * t171 - (t165 * (k[5] * t173) + t164 * t175)));
-        let t177 = t166 * t171 + t161 * t176;
-        let t178 = k[35] * (T::from_f64(2.0) * (t149 + k[2] * t150));
-        let t179 = k[5]
-            * (T::from_f64(0.8660254037844386) * t156 - T::from_f64(0.5) * t177)
-            + k[2] * t178;
-        let t180 = t85 * k[18];
-        let t181 = t79 - t180;
-        let t182 = k[5] * t181;
-        let t183 = t85 * k[16];
-        let t184 = t183 + t75;
-        let t185 = k[5] * t184;
-        let t186 = T::from_f64(-0.8660254037844386) * t182 - T::from_f64(0.5) * t185;
-        let t187 = (k[17] + t9 + t38) * k[5];
-        let t188 = (t40 - t11) * k[5];
-        let t189 = T::from_f64(-0.8660254037844386) * t187 - T::from_f64(0.5) * t188;
-        let t190 = T::from_f64(2.0) * t189;
-        let t191 = (T::from_f64(1.0) - t189 * t189).sqrt();
-        let t192 = T::from_f64(1.0) / (T::from_f64(2.0) * t191);
-        let t193 = T::from_f64(1.0) / t191;
-        let t194 = t193 * t193;
-        let t195 = t186 * t190 * t192 * t194;
-        let t196 = k[8] * (T::from_f64(2.0) * (t186 * t193));
-        let t197 = s.thdd[1] * t18 + t8 * (s.thd[1] * s.thd[1]);
-        let t198 = k[18] * t197;
-        let t199 = t116 - t198;
-        let t200 = k[5] * t199;
-        let t201 = k[16] * t197;
-        let t202 = t201 + t152;
-        let t203 = k[5] * t202;
-        let t204 = t195 * t196
-            + t193
+                * (t163
+                    * (T::from_f64(-0.5) * t153 - T::from_f64(0.8660254037844386) * t157)
+                    + t159 * t173 - (t167 * (k[5] * t175) + t166 * t177)));
+        let t179 = t168 * t173 + t163 * t178;
+        let t180 = k[35] * (T::from_f64(2.0) * (t151 + k[2] * t152));
+        let t181 = k[5]
+            * (T::from_f64(0.8660254037844386) * t158 - T::from_f64(0.5) * t179)
+            + k[2] * t180;
+        let t182 = t87 * k[18];
+        let t183 = t81 - t182;
+        let t184 = k[5] * t183;
+        let t185 = t87 * k[16];
+        let t186 = t185 + t77;
+        let t187 = k[5] * t186;
+        let t188 = T::from_f64(-0.8660254037844386) * t184 - T::from_f64(0.5) * t187;
+        let t189 = (k[17] + t8 + t62) * k[5];
+        let t190 = t41 * k[5];
+        let t191 = T::from_f64(-0.8660254037844386) * t189 - T::from_f64(0.5) * t190;
+        let t192 = T::from_f64(2.0) * t191;
+        let t193 = (T::from_f64(1.0) - t191 * t191).sqrt();
+        let t194 = T::from_f64(1.0) / (T::from_f64(2.0) * t193);
+        let t195 = T::from_f64(1.0) / t193;
+        let t196 = t195 * t195;
+        let t197 = t188 * t192 * t194 * t196;
+        let t198 = k[8] * (T::from_f64(2.0) * (t188 * t195));
+        let t199 = s.thdd[1] * t21 + t7 * (s.thd[1] * s.thd[1]);
+        let t200 = k[18] * t199;
+        let t201 = t118 - t200;
+        let t202 = k[5] * t201;
+        let t203 = k[16] * t199;
+        let t204 = t203 + t154;
+        let t205 = k[5] * t204;
+        let t206 = t197 * t198
+            + t195
                 * (k[8]
                     * (T::from_f64(2.0)
-                        * (t186 * t195
-                            + t193
-                                * (T::from_f64(-0.8660254037844386) * t200
-                                    - T::from_f64(0.5) * t203))));
-        let t205 = k[0] * t86;
-        let t206 = t205 + t82;
-        let t207 = k[5] * t206;
-        let t208 = T::from_f64(0.8660254037844386) * t188 - T::from_f64(0.5) * t187;
-        let t209 = (t19 + t42) * k[5];
-        let t210 = T::from_f64(1.0) / (t208 * t208 + t209 * t209);
-        let t211 = T::from_f64(0.8660254037844386) * t185 - T::from_f64(0.5) * t182;
-        let t212 = T::from_f64(2.0) * t208;
-        let t213 = T::from_f64(2.0) * t209;
-        let t214 = t211 * t212 + t207 * t213;
-        let t215 = t209 * t210;
-        let t216 = t215 * t210;
-        let t217 = t207 * t210 - t214 * t216;
-        let t218 = t208 * t210;
-        let t219 = k[8] * (T::from_f64(2.0) * (t211 * t215 - t207 * t218));
-        let t220 = t218 * t210;
-        let t221 = t211 * t210 - t214 * t220;
-        let t222 = k[0] * (s.thdd[1] * t8 - s.thd[1] * t85);
-        let t223 = t222 + t93;
-        let t224 = k[8]
+                        * (t188 * t197
+                            + t195
+                                * (T::from_f64(-0.8660254037844386) * t202
+                                    - T::from_f64(0.5) * t205))));
+        let t207 = k[0] * t88;
+        let t208 = t207 + t84;
+        let t209 = k[5] * t208;
+        let t210 = T::from_f64(0.8660254037844386) * t190 - T::from_f64(0.5) * t189;
+        let t211 = (t22 + t64) * k[5];
+        let t212 = T::from_f64(1.0) / (t210 * t210 + t211 * t211);
+        let t213 = T::from_f64(0.8660254037844386) * t187 - T::from_f64(0.5) * t184;
+        let t214 = T::from_f64(2.0) * t210;
+        let t215 = T::from_f64(2.0) * t211;
+        let t216 = t213 * t214 + t209 * t215;
+        let t217 = t211 * t212;
+        let t218 = t217 * t212;
+        let t219 = t209 * t212 - t216 * t218;
+        let t220 = t210 * t212;
+        let t221 = k[8] * (T::from_f64(2.0) * (t213 * t217 - t209 * t220));
+        let t222 = t220 * t212;
+        let t223 = t213 * t212 - t216 * t222;
+        let t224 = k[0] * (s.thdd[1] * t7 - s.thd[1] * t87);
+        let t225 = t224 + t95;
+        let t226 = k[8]
             * (T::from_f64(2.0)
-                * (t211 * t217
-                    + t215
-                        * (T::from_f64(0.8660254037844386) * t203
-                            - T::from_f64(0.5) * t200)
-                    - (t207 * t221 + t218 * (k[5] * t223))));
-        let t225 = t217 * t219 + t215 * t224;
-        let t226 = k[35] * (T::from_f64(2.0) * (t198 + k[2] * t199));
-        let t227 = k[5]
-            * (T::from_f64(-0.8660254037844386) * t204 - T::from_f64(0.5) * t225)
-            + k[2] * t226;
-        let t228 = t137 * t143 * t144 * t145 * t146;
-        let t229 = t164 * t166;
-        let t230 = t157 * t166;
-        let t231 = t229 * t174 - t230 * t167;
-        let t232 = t229 * t160 - t231 * t168;
-        let t233 = T::from_f64(0.8660254037844386) * t228 + T::from_f64(0.5) * t232;
-        let t234 = t207 * t219;
-        let t235 = t210 * t234;
-        let t236 = t211 * t219;
-        let t237 = t220 * t234 - t216 * t236;
-        let t238 = t212 * t237;
-        let t239 = t190 * (t192 * (t194 * (t186 * t196)));
-        let t240 = T::from_f64(0.5) * (t235 - t238)
-            - T::from_f64(0.8660254037844386) * t239;
-        let t241 = t179 + t227 + t125 + k[43] * (T::from_f64(2.0) * t116)
-            - k[5] * (t233 + t240 + t130);
-        let t242 = k[35] * (T::from_f64(2.0) * (t153 + k[2] * t154));
-        let t243 = k[5]
-            * (T::from_f64(-0.5) * t156 - T::from_f64(0.8660254037844386) * t177)
-            + k[2] * t242;
-        let t244 = k[35] * (T::from_f64(2.0) * (k[2] * t202 - t201));
+                * (t213 * t219
+                    + t217
+                        * (T::from_f64(0.8660254037844386) * t205
+                            - T::from_f64(0.5) * t202)
+                    - (t209 * t223 + t220 * (k[5] * t225))));
+        let t227 = t219 * t221 + t217 * t226;
+        let t228 = k[35] * (T::from_f64(2.0) * (t200 + k[2] * t201));
+        let t229 = k[5]
+            * (T::from_f64(-0.8660254037844386) * t206 - T::from_f64(0.5) * t227)
+            + k[2] * t228;
+        let t230 = t139 * t145 * t146 * t147 * t148;
+        let t231 = t166 * t168;
+        let t232 = t159 * t168;
+        let t233 = t231 * t176 - t232 * t169;
+        let t234 = t231 * t162 - t233 * t170;
+        let t235 = T::from_f64(0.8660254037844386) * t230 + T::from_f64(0.5) * t234;
+        let t236 = t209 * t221;
+        let t237 = t212 * t236;
+        let t238 = t213 * t221;
+        let t239 = t222 * t236 - t218 * t238;
+        let t240 = t214 * t239;
+        let t241 = t192 * (t194 * (t196 * (t188 * t198)));
+        let t242 = T::from_f64(0.5) * (t237 - t240)
+            - T::from_f64(0.8660254037844386) * t241;
+        let t243 = t181 + t229 + t127 + k[43] * (T::from_f64(2.0) * t118)
+            - k[5] * (t235 + t242 + t132);
+        let t244 = k[35] * (T::from_f64(2.0) * (t155 + k[2] * t156));
         let t245 = k[5]
-            * (T::from_f64(0.8660254037844386) * t225 - T::from_f64(0.5) * t204)
+            * (T::from_f64(-0.5) * t158 - T::from_f64(0.8660254037844386) * t179)
             + k[2] * t244;
-        let t246 = k[5] * t75;
-        let t247 = t40 * k[5];
-        let t248 = T::from_f64(2.0) * t247;
-        let t249 = (T::from_f64(1.0) - t247 * t247).sqrt();
-        let t250 = T::from_f64(1.0) / (T::from_f64(2.0) * t249);
-        let t251 = T::from_f64(1.0) / t249;
-        let t252 = t251 * t251;
-        let t253 = t246 * t248 * t250 * t252;
-        let t254 = k[8] * (T::from_f64(2.0) * (t246 * t251));
-        let t255 = T::from_f64(0.8660254037844386) * t232 - T::from_f64(0.5) * t228;
-        let t256 = T::from_f64(0.8660254037844386) * (t238 - t235)
-            - T::from_f64(0.5) * t239;
-        let t257 = t243 + t245
+        let t246 = k[35] * (T::from_f64(2.0) * (k[2] * t204 - t203));
+        let t247 = k[5]
+            * (T::from_f64(0.8660254037844386) * t227 - T::from_f64(0.5) * t206)
+            + k[2] * t246;
+        let t248 = k[5] * t77;
+        let t249 = t40 * k[5];
+        let t250 = T::from_f64(2.0) * t249;
+        let t251 = (T::from_f64(1.0) - t249 * t249).sqrt();
+        let t252 = T::from_f64(1.0) / (T::from_f64(2.0) * t251);
+        let t253 = T::from_f64(1.0) / t251;
+        let t254 = t253 * t253;
+        let t255 = t248 * t250 * t252 * t254;
+        let t256 = k[8] * (T::from_f64(2.0) * (t248 * t253));
+        let t257 = T::from_f64(0.8660254037844386) * t234 - T::from_f64(0.5) * t230;
+        let t258 = T::from_f64(0.8660254037844386) * (t240 - t237)
+            - T::from_f64(0.5) * t241;
+        let t259 = t245 + t247
             + k[5]
-                * (t253 * t254
-                    + t251
+                * (t255 * t256
+                    + t253
                         * (k[8]
-                            * (T::from_f64(2.0) * (t246 * t253 + t251 * (k[5] * t152)))))
-            + k[2] * (k[35] * (T::from_f64(2.0) * (k[2] * t152)))
-            + k[43] * (T::from_f64(2.0) * t152)
-            - k[5] * (t255 + t256 + t248 * (t250 * (t252 * (t246 * t254))));
-        let t258 = k[35] * (T::from_f64(2.0) * (k[2] * t173 - t172));
-        let t259 = k[2] * t258 - k[5] * (t166 * t175 + t165 * t176);
-        let t260 = k[35] * (T::from_f64(2.0) * (k[2] * t223 - t222));
-        let t261 = k[2] * t260 - k[5] * (t221 * t219 + t218 * t224);
-        let t262 = k[5] * (t230 * t160 + t231 * t169) - k[12];
-        let t263 = k[5] * (t210 * t236 + t213 * t237) - k[12];
-        let t264 = t259 + t261 + t119 + k[43] * (T::from_f64(2.0) * t93)
-            - (t262 + t263 + t129 - k[32]);
-        let t265 = s.thdd[1] * k[1];
-        let t266 = k[35] * (T::from_f64(2.0) * (k[2] * t206 - t205));
-        let t267 = k[0] * (k[2] * t266 - k[5] * (t218 * t219) - t266);
-        let t268 = t215 * t219;
-        let t269 = t193 * t196;
-        let t270 = k[35] * (T::from_f64(2.0) * (k[2] * t184 - t183));
-        let t271 = k[35] * (T::from_f64(2.0) * (t180 + k[2] * t181));
-        let t272 = k[0]
+                            * (T::from_f64(2.0) * (t248 * t255 + t253 * (k[5] * t154)))))
+            + k[2] * (k[35] * (T::from_f64(2.0) * (k[2] * t154)))
+            + k[43] * (T::from_f64(2.0) * t154)
+            - k[5] * (t257 + t258 + t250 * (t252 * (t254 * (t248 * t256))));
+        let t260 = k[35] * (T::from_f64(2.0) * (k[2] * t175 - t174));
+        let t261 = k[2] * t260 - k[5] * (t168 * t177 + t167 * t178);
+        let t262 = k[35] * (T::from_f64(2.0) * (k[2] * t225 - t224));
+        let t263 = k[2] * t262 - k[5] * (t223 * t221 + t220 * t226);
+        let t264 = k[5] * (t232 * t162 + t233 * t171) - k[12];
+        let t265 = k[5] * (t212 * t238 + t215 * t239) - k[12];
+        let t266 = t261 + t263 + t121 + k[43] * (T::from_f64(2.0) * t95)
+            - (t264 + t265 + t131 - k[32]);
+        let t267 = s.thdd[1] * k[1];
+        let t268 = k[35] * (T::from_f64(2.0) * (k[2] * t208 - t207));
+        let t269 = k[0] * (k[2] * t268 - k[5] * (t220 * t221) - t268);
+        let t270 = t217 * t221;
+        let t271 = t195 * t198;
+        let t272 = k[35] * (T::from_f64(2.0) * (k[2] * t186 - t185));
+        let t273 = k[35] * (T::from_f64(2.0) * (t182 + k[2] * t183));
+        let t274 = k[0]
             * (T::from_f64(0.8660254037844386)
                 * (k[5]
-                    * (T::from_f64(0.8660254037844386) * t268 - T::from_f64(0.5) * t269)
-                    + k[2] * t270 - t270)
+                    * (T::from_f64(0.8660254037844386) * t270 - T::from_f64(0.5) * t271)
+                    + k[2] * t272 - t272)
                 + T::from_f64(0.5)
-                    * (t271
+                    * (t273
                         - (k[5]
-                            * (T::from_f64(-0.8660254037844386) * t269
-                                - T::from_f64(0.5) * t268) + k[2] * t271)));
-        let t273 = s.thdd[2] * k[1];
-        let t274 = k[35] * (T::from_f64(2.0) * (k[2] * t163 - t162));
-        let t275 = k[0] * (k[2] * t274 - k[5] * (t165 * t166) - t274);
-        let t276 = k[35] * (T::from_f64(2.0) * (t134 + k[2] * t135));
-        let t277 = t142 * t143;
-        let t278 = t161 * t166;
-        let t279 = k[35] * (T::from_f64(2.0) * (t131 + k[2] * t132));
-        let t280 = k[0]
+                            * (T::from_f64(-0.8660254037844386) * t271
+                                - T::from_f64(0.5) * t270) + k[2] * t273)));
+        let t275 = s.thdd[2] * k[1];
+        let t276 = k[35] * (T::from_f64(2.0) * (k[2] * t165 - t164));
+        let t277 = k[0] * (k[2] * t276 - k[5] * (t167 * t168) - t276);
+        let t278 = k[35] * (T::from_f64(2.0) * (t136 + k[2] * t137));
+        let t279 = t144 * t145;
+        let t280 = t163 * t168;
+        let t281 = k[35] * (T::from_f64(2.0) * (t133 + k[2] * t134));
+        let t282 = k[0]
             * (T::from_f64(0.8660254037844386)
-                * (t276
+                * (t278
                     - (k[5]
-                        * (T::from_f64(-0.5) * t277
-                            - T::from_f64(0.8660254037844386) * t278) + k[2] * t276))
+                        * (T::from_f64(-0.5) * t279
+                            - T::from_f64(0.8660254037844386) * t280) + k[2] * t278))
                 + T::from_f64(0.5)
-                    * (t279
+                    * (t281
                         - (k[5]
-                            * (T::from_f64(0.8660254037844386) * t277
-                                - T::from_f64(0.5) * t278) + k[2] * t279)));
+                            * (T::from_f64(0.8660254037844386) * t279
+                                - T::from_f64(0.5) * t280) + k[2] * t281)));
         let out_tau1 = t0
             + (t0
-                + (t1 * (k[0] * (t119 - t95)) - t3 * t121
-                    + (t83 * t123 + t2 * (k[0] * (t125 - t124)))))
-            - (t1 * (k[10] + s.thd[0] * t123 + k[0] * (k[11] + t129))
-                - t2 * (s.thd[0] * t121 - k[0] * (k[5] * t130)))
-            - t63 * (t59 * (t48 * t241 + t53 * t257 + t57 * t264));
-        let out_tau2 = t265
-            + (t265
-                + (t8 * (k[0] * (t261 - t260)) - t85 * t267
-                    + (t86 * t272
+                + (t1 * (k[0] * (t121 - t97)) - t3 * t123
+                    + (t85 * t125 + t2 * (k[0] * (t127 - t126)))))
+            - (t1 * (k[10] + s.thd[0] * t125 + k[0] * (k[11] + t131))
+                - t2 * (s.thd[0] * t123 - k[0] * (k[5] * t132)))
+            - t65 * (t58 * (t48 * t243 + t53 * t259 + t56 * t266));
+        let out_tau2 = t267
+            + (t267
+                + (t7 * (k[0] * (t263 - t262)) - t87 * t269
+                    + (t88 * t274
+                        + t21
+                            * (k[0]
+                                * (T::from_f64(0.8660254037844386) * (t247 - t246)
+                                    + T::from_f64(0.5) * (t228 - t229))))))
+            - (t7 * (k[10] + s.thd[1] * t274 + k[0] * (k[11] + t265))
+                - t21
+                    * (s.thd[1] * t269
+                        + k[0]
+                            * (T::from_f64(0.5) * (k[5] * t242)
+                                - T::from_f64(0.8660254037844386) * (k[5] * t258))))
+            - t71 * (t58 * (t79 * t243 + t67 * t259 + t82 * t266));
+        let out_tau3 = t275
+            + (t275
+                + (t10 * (k[0] * (t261 - t260)) - t92 * t277
+                    + (t93 * t282
                         + t18
                             * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t245 - t244)
-                                    + T::from_f64(0.5) * (t226 - t227))))))
-            - (t8 * (k[10] + s.thd[1] * t272 + k[0] * (k[11] + t263))
+                                * (T::from_f64(0.8660254037844386) * (t244 - t245)
+                                    + T::from_f64(0.5) * (t180 - t181))))))
+            - (t10 * (k[10] + s.thd[2] * t282 + k[0] * (k[11] + t264))
                 - t18
-                    * (s.thd[1] * t267
+                    * (s.thd[2] * t277
                         + k[0]
-                            * (T::from_f64(0.5) * (k[5] * t240)
-                                - T::from_f64(0.8660254037844386) * (k[5] * t256))))
-            - t69 * (t59 * (t77 * t241 + t65 * t257 + t80 * t264));
-        let out_tau3 = t273
-            + (t273
-                + (t16 * (k[0] * (t259 - t258)) - t90 * t275
-                    + (t91 * t280
-                        + t13
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t242 - t243)
-                                    + T::from_f64(0.5) * (t178 - t179))))))
-            - (t16 * (k[10] + s.thd[2] * t280 + k[0] * (k[11] + t262))
-                - t13
-                    * (s.thd[2] * t275
-                        + k[0]
-                            * (T::from_f64(0.8660254037844386) * (k[5] * t255)
-                                + T::from_f64(0.5) * (k[5] * t233))))
-            - t73 * (t59 * (t78 * t241 + t71 * t257 + t81 * t264));
-        let out_gram = t26;
-        let out_height = t36;
-        let out_det_phi_x = t58;
-        if !(out_gram.abs() > self.tol[2]) {
+                            * (T::from_f64(0.8660254037844386) * (k[5] * t257)
+                                + T::from_f64(0.5) * (k[5] * t235))))
+            - t75 * (t58 * (t80 * t243 + t73 * t259 + t83 * t266));
+        let out_gram_z = t26;
+        let out_height = t37;
+        let out_det_phi_x = t57;
+        if !(out_gram_z.abs() > self.tol[2]) {
             return Err(Error::Singular);
         }
         if !(out_height >= T::zero()) {
@@ -1248,406 +1250,408 @@ impl<T: Real> PaperForm<T> {
         let t3 = s.thd[0] * t2;
         let t4 = k[0] * (s.thdd[0] * t1 - s.thd[0] * t3);
         let t5 = k[0] * t1;
-        let t6 = k[36] + t5;
-        let t7 = k[37] - t5;
-        let t8 = s.th[1].cos();
-        let t9 = t8 * k[18];
-        let t10 = t7 - t9;
-        let t11 = k[15] + t8 * k[16];
-        let t12 = k[0] * t2;
-        let t13 = s.th[2].sin();
-        let t14 = k[0] * t13;
-        let t15 = t12 - t14;
-        let t16 = s.th[2].cos();
-        let t17 = k[15] + t16 * k[16];
-        let t18 = s.th[1].sin();
+        let t6 = k[37] - t5;
+        let t7 = s.th[1].cos();
+        let t8 = t7 * k[18];
+        let t9 = t6 - t8;
+        let t10 = s.th[2].cos();
+        let t11 = k[15] + t10 * k[16];
+        let t12 = k[15] + t7 * k[16];
+        let t13 = t10 * k[18];
+        let t14 = t6 - t13;
+        let t15 = t11 * t9 + t12 * t14;
+        let t16 = t15 * t15;
+        let t17 = k[0] * t2;
+        let t18 = s.th[2].sin();
         let t19 = k[0] * t18;
-        let t20 = t12 - t19;
-        let t21 = t11 * t15 + t17 * t20;
-        let t22 = t16 * k[18];
-        let t23 = t7 - t22;
-        let t24 = t20 * t23 - t10 * t15;
-        let t25 = t17 * t10 + t11 * t23;
-        let t26 = t21 * t21 + t24 * t24 + t25 * t25;
+        let t20 = t17 - t19;
+        let t21 = s.th[1].sin();
+        let t22 = k[0] * t21;
+        let t23 = t17 - t22;
+        let t24 = t12 * t20 + t11 * t23;
+        let t25 = t23 * t14 - t9 * t20;
+        let t26 = t16 * (t24 * t24 + t25 * t25 + t16);
         let t27 = T::from_f64(1.0) / t26;
-        let t28 = t18 - t13;
-        let t29 = k[40] * (t18 * t13);
-        let t30 = t27
-            * ((T::from_f64(0.5) * (t23 * t23 + t17 * t17)
-                + T::from_f64(0.5) * (t15 * t15))
-                * (t8 * (k[38] + (t1 + t16) * k[39])
-                    + (t2 * (t28 * k[41]) + (k[42] - k[39] * (t1 * t16) - t29))));
-        let t31 = t27
-            * ((T::from_f64(0.5) * (t10 * t10 + t11 * t11)
+        let t28 = t16 * t27;
+        let t29 = t21 - t18;
+        let t30 = k[40] * (t21 * t18);
+        let t31 = t28
+            * ((T::from_f64(0.5) * (t14 * t14 + t11 * t11)
                 + T::from_f64(0.5) * (t20 * t20))
-                * (t16 * (k[38] + (t1 + t8) * k[39])
-                    + (t2 * (k[40] * t28) + (k[42] - k[39] * (t1 * t8) - t29))));
-        let t32 = t10 * t30 + t23 * t31;
-        let t33 = -t25;
-        let t34 = t11 * t30 - t17 * t31;
-        let t35 = t20 * t30 + t15 * t31;
-        let t36 = k[33] - (t32 * t32 + t34 * t34 + t35 * t35);
-        let t37 = t33 * (t36 / (t33 * (t33 * t26))).sqrt();
-        let t38 = t6 + t32 - t21 * t37;
-        let t39 = k[13] + t38 - t1 * k[0];
-        let t40 = t34 - t24 * t37;
-        let t41 = t40 - k[15] - t8 * k[16];
-        let t42 = t35 - t12 - t33 * t37;
-        let t43 = t13 * k[0] + t42;
+                * (t7 * (k[38] + (t1 + t10) * k[39])
+                    + (t2 * (t29 * k[41]) + (k[42] - k[39] * (t1 * t10) - t30))));
+        let t32 = t28
+            * ((T::from_f64(0.5) * (t9 * t9 + t12 * t12)
+                + T::from_f64(0.5) * (t23 * t23))
+                * (t10 * (k[38] + (t1 + t7) * k[39])
+                    + (t2 * (k[40] * t29) + (k[42] - k[39] * (t1 * t7) - t30))));
+        let t33 = t9 * t31 + t14 * t32;
+        let t34 = -t15;
+        let t35 = t12 * t31 - t11 * t32;
+        let t36 = t23 * t31 + t20 * t32;
+        let t37 = k[33] - (t33 * t33 + t35 * t35 + t36 * t36);
+        let t38 = t34 * (t27 * t37).sqrt();
+        let t39 = t33 - t24 * t38;
+        let t40 = t35 - t25 * t38;
+        let t41 = t40 - t12;
+        let t42 = t36 - t34 * t38;
+        let t43 = t42 - t20;
         let t44 = t41 * t43;
-        let t45 = t18 * k[0] + t42;
-        let t46 = k[15] + t16 * k[16] + t40;
+        let t45 = t42 - t23;
+        let t46 = t11 + t40;
         let t47 = t45 * t46;
         let t48 = t44 - t47;
-        let t49 = k[17] + t16 * k[18] + t38;
+        let t49 = t39 - t14;
         let t50 = t45 * t49;
-        let t51 = t8 * k[18] + (k[17] + t38);
+        let t51 = t39 - t9;
         let t52 = t51 * t43;
         let t53 = t50 - t52;
-        let t54 = t2 * k[0] + t42;
-        let t55 = t51 * t46;
-        let t56 = t41 * t49;
-        let t57 = t55 - t56;
-        let t58 = t39 * t48 + t40 * t53 + t54 * t57;
-        let t59 = T::from_f64(1.0) / t58;
-        let t60 = t56 - t55;
-        let t61 = t52 - t50;
-        let t62 = k[14] + k[0] * t38;
-        let t63 = t2 * t62 + k[0] * (t1 * t42);
-        let t64 = s.thd[0] * t63;
-        let t65 = t39 * t43 - t54 * t49;
-        let t66 = k[14] - k[18] * t38;
-        let t67 = k[16] * t40;
-        let t68 = t66 + t67;
-        let t69 = t18 * t68 + k[0] * (t8 * t42);
-        let t70 = s.thd[1] * t69;
-        let t71 = t54 * t51 - t39 * t45;
-        let t72 = t66 - t67;
-        let t73 = t13 * t72 + k[0] * (t16 * t42);
-        let t74 = s.thd[2] * t73;
-        let t75 = t59 * (t61 * t64 - t65 * t70 - t71 * t74);
-        let t76 = t47 - t44;
-        let t77 = t54 * t46 - t40 * t43;
-        let t78 = t40 * t45 - t54 * t41;
-        let t79 = t59 * (t76 * t64 - t77 * t70 - t78 * t74);
-        let t80 = t40 * t49 - t39 * t46;
-        let t81 = t39 * t41 - t40 * t51;
-        let t82 = t59 * (t60 * t64 - t80 * t70 - t81 * t74);
-        let t83 = s.thd[0] * t1;
-        let t84 = t75 * t75 + t79 * (t3 * k[0] + t79) + t82 * (t83 * k[0] + t82)
-            + (s.thdd[0] * t63
+        let t54 = t51 * t46;
+        let t55 = t41 * t49;
+        let t56 = t54 - t55;
+        let t57 = t39 * t48 + t40 * t53 + t42 * t56;
+        let t58 = T::from_f64(1.0) / t57;
+        let t59 = t55 - t54;
+        let t60 = t52 - t50;
+        let t61 = k[36] + t5;
+        let t62 = t61 + t39;
+        let t63 = k[14] + k[0] * t62;
+        let t64 = t42 - t17;
+        let t65 = t2 * t63 + k[0] * (t1 * t64);
+        let t66 = s.thd[0] * t65;
+        let t67 = t39 * t43 - t42 * t49;
+        let t68 = k[14] - k[18] * t62;
+        let t69 = k[16] * t40;
+        let t70 = t68 + t69;
+        let t71 = t21 * t70 + k[0] * (t7 * t64);
+        let t72 = s.thd[1] * t71;
+        let t73 = t42 * t51 - t39 * t45;
+        let t74 = t68 - t69;
+        let t75 = t18 * t74 + k[0] * (t10 * t64);
+        let t76 = s.thd[2] * t75;
+        let t77 = t58 * (t60 * t66 - t67 * t72 - t73 * t76);
+        let t78 = t47 - t44;
+        let t79 = t42 * t46 - t40 * t43;
+        let t80 = t40 * t45 - t42 * t41;
+        let t81 = t58 * (t78 * t66 - t79 * t72 - t80 * t76);
+        let t82 = t40 * t49 - t39 * t46;
+        let t83 = t39 * t41 - t40 * t51;
+        let t84 = t58 * (t59 * t66 - t82 * t72 - t83 * t76);
+        let t85 = s.thd[0] * t1;
+        let t86 = t77 * t77 + t81 * (t3 * k[0] + t81) + t84 * (t85 * k[0] + t84)
+            + (s.thdd[0] * t65
                 + s.thd[0]
-                    * (t83 * t62 + t2 * (k[0] * t79) + k[0] * (t1 * t82 - t3 * t42)));
-        let t85 = s.thd[1] * t18;
-        let t86 = s.thd[1] * t8;
-        let t87 = k[16] * t75;
-        let t88 = k[18] * t79;
-        let t89 = t79 * (t79 - t85 * k[18]) + t75 * (t85 * k[16] + t75)
-            + t82 * (t86 * k[0] + t82)
-            + (s.thdd[1] * t69
+                    * (t85 * t63 + t2 * (k[0] * t81) + k[0] * (t1 * t84 - t3 * t64)));
+        let t87 = s.thd[1] * t21;
+        let t88 = s.thd[1] * t7;
+        let t89 = k[16] * t77;
+        let t90 = k[18] * t81;
+        let t91 = t81 * (t81 - t87 * k[18]) + t77 * (t87 * k[16] + t77)
+            + t84 * (t88 * k[0] + t84)
+            + (s.thdd[1] * t71
                 + s.thd[1]
-                    * (t86 * t68 + t18 * (t87 - t88) + k[0] * (t8 * t82 - t85 * t42)));
-        let t90 = s.thd[2] * t13;
-        let t91 = s.thd[2] * t16;
-        let t92 = t79 * (t79 - t90 * k[18]) + t75 * (t75 - t90 * k[16])
-            + t82 * (t91 * k[0] + t82)
-            + (s.thdd[2] * t73
+                    * (t88 * t70 + t21 * (t89 - t90) + k[0] * (t7 * t84 - t87 * t64)));
+        let t92 = s.thd[2] * t18;
+        let t93 = s.thd[2] * t10;
+        let t94 = t81 * (t81 - t92 * k[18]) + t77 * (t77 - t92 * k[16])
+            + t84 * (t93 * k[0] + t84)
+            + (s.thdd[2] * t75
                 + s.thd[2]
-                    * (t91 * t72 - t13 * (t88 + t87) + k[0] * (t16 * t82 - t90 * t42)));
-        let t93 = t59 * (t60 * t84 - t80 * t89 - t81 * t92);
-        let t94 = t4 + t93;
-        let t95 = k[35] * (T::from_f64(2.0) * (k[2] * t94 - t4));
-        let t96 = k[0] * t3;
-        let t97 = t96 + t79;
-        let t98 = k[5] * t97;
-        let t99 = (t38 - t6) * k[5];
-        let t100 = (t12 + t42) * k[5];
-        let t101 = T::from_f64(1.0) / (t99 * t99 + t100 * t100);
-        let t102 = T::from_f64(2.0) * t99;
-        let t103 = k[0] * t83;
-        let t104 = t103 + t82;
-        let t105 = k[5] * t104;
-        let t106 = T::from_f64(2.0) * t100;
-        let t107 = t98 * t102 + t105 * t106;
-        let t108 = t99 * t101;
-        let t109 = t108 * t101;
-        let t110 = t98 * t101 - t107 * t109;
-        let t111 = t100 * t101;
-        let t112 = k[8] * (T::from_f64(2.0) * (t98 * t111 - t105 * t108));
-        let t113 = t111 * t101;
-        let t114 = t105 * t101 - t107 * t113;
-        let t115 = k[0] * (s.thd[0] * t83 + s.thdd[0] * t2);
-        let t116 = t59 * (t76 * t84 - t77 * t89 - t78 * t92);
-        let t117 = t115 + t116;
-        let t118 = k[8]
+                    * (t93 * t74 - t18 * (t90 + t89) + k[0] * (t10 * t84 - t92 * t64)));
+        let t95 = t58 * (t59 * t86 - t82 * t91 - t83 * t94);
+        let t96 = t4 + t95;
+        let t97 = k[35] * (T::from_f64(2.0) * (k[2] * t96 - t4));
+        let t98 = k[0] * t3;
+        let t99 = t98 + t81;
+        let t100 = k[5] * t99;
+        let t101 = (t62 - t61) * k[5];
+        let t102 = (t17 + t64) * k[5];
+        let t103 = T::from_f64(1.0) / (t101 * t101 + t102 * t102);
+        let t104 = T::from_f64(2.0) * t101;
+        let t105 = k[0] * t85;
+        let t106 = t105 + t84;
+        let t107 = k[5] * t106;
+        let t108 = T::from_f64(2.0) * t102;
+        let t109 = t100 * t104 + t107 * t108;
+        let t110 = t101 * t103;
+        let t111 = t110 * t103;
+        let t112 = t100 * t103 - t109 * t111;
+        let t113 = t102 * t103;
+        let t114 = k[8] * (T::from_f64(2.0) * (t100 * t113 - t107 * t110));
+        let t115 = t113 * t103;
+        let t116 = t107 * t103 - t109 * t115;
+        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t2);
+        let t118 = t58 * (t78 * t86 - t79 * t91 - t80 * t94);
+        let t119 = t117 + t118;
+        let t120 = k[8]
             * (T::from_f64(2.0)
-                * (t98 * t114 + t111 * (k[5] * t117)
-                    - (t105 * t110 + t108 * (k[5] * t94))));
-        let t119 = k[2] * t95 - k[5] * (t110 * t112 + t108 * t118);
-        let t120 = k[35] * (T::from_f64(2.0) * (k[2] * t104 - t103));
-        let t121 = k[0] * (k[2] * t120 - k[5] * (t108 * t112) - t120);
-        let t122 = k[35] * (T::from_f64(2.0) * (k[2] * t97 - t96));
-        let t123 = k[0] * (k[5] * (t111 * t112) + k[2] * t122 - t122);
-        let t124 = k[35] * (T::from_f64(2.0) * (k[2] * t117 - t115));
-        let t125 = k[5] * (t114 * t112 + t111 * t118) + k[2] * t124;
-        let t126 = t98 * t112;
-        let t127 = t105 * t112;
-        let t128 = t109 * t127 - t113 * t126;
-        let t129 = k[5] * (t101 * t126 + t106 * t128) - k[12];
-        let t130 = t102 * t128 - t101 * t127;
-        let t131 = t90 * k[18];
-        let t132 = t79 - t131;
-        let t133 = k[5] * t132;
-        let t134 = t90 * k[16];
-        let t135 = t75 - t134;
-        let t136 = k[5] * t135;
-        let t137 = T::from_f64(0.8660254037844386) * t133 - T::from_f64(0.5) * t136;
-        let t138 = (k[17] + t22 + t38) * k[5];
-        let t139 = (t17 + t40) * k[5];
-        let t140 = T::from_f64(0.8660254037844386) * t138 - T::from_f64(0.5) * t139;
-        let t141 = (T::from_f64(1.0) - t140 * t140).sqrt();
-        let t142 = T::from_f64(1.0) / t141;
-        let t143 = k[8] * (T::from_f64(2.0) * (t137 * t142));
-        let t144 = t142 * t142;
-        let t145 = T::from_f64(1.0) / (T::from_f64(2.0) * t141);
-        let t146 = T::from_f64(2.0) * t140;
-        let t147 = t144 * (t145 * (t137 * t146));
-        let t148 = s.thdd[2] * t13 + t16 * (s.thd[2] * s.thd[2]);
-        let t149 = k[18] * t148;
-        let t150 = t116 - t149;
-        let t151 = k[5] * t150;
-        let t152 = t59 * (t61 * t84 - t65 * t89 - t71 * t92);
-        let t153 = k[16] * t148;
-        let t154 = t152 - t153;
-        let t155 = k[5] * t154;
-        let t156 = t143 * t147
-            + t142
+                * (t100 * t116 + t113 * (k[5] * t119)
+                    - (t107 * t112 + t110 * (k[5] * t96))));
+        let t121 = k[2] * t97 - k[5] * (t112 * t114 + t110 * t120);
+        let t122 = k[35] * (T::from_f64(2.0) * (k[2] * t106 - t105));
+        let t123 = k[0] * (k[2] * t122 - k[5] * (t110 * t114) - t122);
+        let t124 = k[35] * (T::from_f64(2.0) * (k[2] * t99 - t98));
+        let t125 = k[0] * (k[5] * (t113 * t114) + k[2] * t124 - t124);
+        let t126 = k[35] * (T::from_f64(2.0) * (k[2] * t119 - t117));
+        let t127 = k[5] * (t116 * t114 + t113 * t120) + k[2] * t126;
+        let t128 = t100 * t114;
+        let t129 = t107 * t114;
+        let t130 = t111 * t129 - t115 * t128;
+        let t131 = k[5] * (t103 * t128 + t108 * t130) - k[12];
+        let t132 = t104 * t130 - t103 * t129;
+        let t133 = t92 * k[18];
+        let t134 = t81 - t133;
+        let t135 = k[5] * t134;
+        let t136 = t92 * k[16];
+        let t137 = t77 - t136;
+        let t138 = k[5] * t137;
+        let t139 = T::from_f64(0.8660254037844386) * t135 - T::from_f64(0.5) * t138;
+        let t140 = (k[17] + t13 + t62) * k[5];
+        let t141 = t46 * k[5];
+        let t142 = T::from_f64(0.8660254037844386) * t140 - T::from_f64(0.5) * t141;
+        let t143 = (T::from_f64(1.0) - t142 * t142).sqrt();
+        let t144 = T::from_f64(1.0) / t143;
+        let t145 = k[8] * (T::from_f64(2.0) * (t139 * t144));
+        let t146 = t144 * t144;
+        let t147 = T::from_f64(1.0) / (T::from_f64(2.0) * t143);
+        let t148 = T::from_f64(2.0) * t142;
+        let t149 = t146 * (t147 * (t139 * t148));
+        let t150 = s.thdd[2] * t18 + t10 * (s.thd[2] * s.thd[2]);
+        let t151 = k[18] * t150;
+        let t152 = t118 - t151;
+        let t153 = k[5] * t152;
+        let t154 = t58 * (t60 * t86 - t67 * t91 - t73 * t94);
+        let t155 = k[16] * t150;
+        let t156 = t154 - t155;
+        let t157 = k[5] * t156;
+        let t158 = t145 * t149
+            + t144
                 * (k[8]
                     * (T::from_f64(2.0)
-                        * (t142
-                            * (T::from_f64(0.8660254037844386) * t151
-                                - T::from_f64(0.5) * t155) + t137 * t147)));
-        let t157 = T::from_f64(-0.5) * t133 - T::from_f64(0.8660254037844386) * t136;
-        let t158 = (t14 + t42) * k[5];
-        let t159 = T::from_f64(-0.5) * t138 - T::from_f64(0.8660254037844386) * t139;
-        let t160 = T::from_f64(1.0) / (t159 * t159 + t158 * t158);
-        let t161 = t158 * t160;
-        let t162 = k[0] * t91;
-        let t163 = t162 + t82;
-        let t164 = k[5] * t163;
-        let t165 = t159 * t160;
-        let t166 = k[8] * (T::from_f64(2.0) * (t157 * t161 - t164 * t165));
-        let t167 = t161 * t160;
-        let t168 = T::from_f64(2.0) * t159;
-        let t169 = T::from_f64(2.0) * t158;
-        let t170 = t157 * t168 + t164 * t169;
-        let t171 = t164 * t160 - t167 * t170;
-        let t172 = k[0] * (s.thdd[2] * t16 - s.thd[2] * t90);
-        let t173 = t172 + t93;
-        let t174 = t165 * t160;
-        let t175 = t157 * t160 - t174 * t170;
-        let t176 = k[8]
+                        * (t144
+                            * (T::from_f64(0.8660254037844386) * t153
+                                - T::from_f64(0.5) * t157) + t139 * t149)));
+        let t159 = T::from_f64(-0.5) * t135 - T::from_f64(0.8660254037844386) * t138;
+        let t160 = (t19 + t64) * k[5];
+        let t161 = T::from_f64(-0.5) * t140 - T::from_f64(0.8660254037844386) * t141;
+        let t162 = T::from_f64(1.0) / (t161 * t161 + t160 * t160);
+        let t163 = t160 * t162;
+        let t164 = k[0] * t93;
+        let t165 = t164 + t84;
+        let t166 = k[5] * t165;
+        let t167 = t161 * t162;
+        let t168 = k[8] * (T::from_f64(2.0) * (t159 * t163 - t166 * t167));
+        let t169 = t163 * t162;
+        let t170 = T::from_f64(2.0) * t161;
+        let t171 = T::from_f64(2.0) * t160;
+        let t172 = t159 * t170 + t166 * t171;
+        let t173 = t166 * t162 - t169 * t172;
+        let t174 = k[0] * (s.thdd[2] * t10 - s.thd[2] * t92);
+        let t175 = t174 + t95;
+        let t176 = t167 * t162;
+        let t177 = t159 * t162 - t176 * t172;
+        let t178 = k[8]
             * (T::from_f64(2.0)
-                * (t161
-                    * (T::from_f64(-0.5) * t151 - T::from_f64(0.8660254037844386) * t155)
-                    + t157 * t171 - (t165 * (k[5] * t173) + t164 * t175)));
-        let t177 = t166 * t171 + t161 * t176;
-        let t178 = k[35] * (T::from_f64(2.0) * (t149 + k[2] * t150));
-        let t179 = k[5]
-            * (T::from_f64(0.8660254037844386) * t156 - T::from_f64(0.5) * t177)
-            + k[2] * t178;
-        let t180 = t85 * k[18];
-        let t181 = t79 - t180;
-        let t182 = k[5] * t181;
-        let t183 = t85 * k[16];
-        let t184 = t183 + t75;
-        let t185 = k[5] * t184;
-        let t186 = T::from_f64(-0.8660254037844386) * t182 - T::from_f64(0.5) * t185;
-        let t187 = (k[17] + t9 + t38) * k[5];
-        let t188 = (t40 - t11) * k[5];
-        let t189 = T::from_f64(-0.8660254037844386) * t187 - T::from_f64(0.5) * t188;
-        let t190 = T::from_f64(2.0) * t189;
-        let t191 = (T::from_f64(1.0) - t189 * t189).sqrt();
-        let t192 = T::from_f64(1.0) / (T::from_f64(2.0) * t191);
-        let t193 = T::from_f64(1.0) / t191;
-        let t194 = t193 * t193;
-        let t195 = t186 * t190 * t192 * t194;
-        let t196 = k[8] * (T::from_f64(2.0) * (t186 * t193));
-        let t197 = s.thdd[1] * t18 + t8 * (s.thd[1] * s.thd[1]);
-        let t198 = k[18] * t197;
-        let t199 = t116 - t198;
-        let t200 = k[5] * t199;
-        let t201 = k[16] * t197;
-        let t202 = t201 + t152;
-        let t203 = k[5] * t202;
-        let t204 = t195 * t196
-            + t193
+                * (t163
+                    * (T::from_f64(-0.5) * t153 - T::from_f64(0.8660254037844386) * t157)
+                    + t159 * t173 - (t167 * (k[5] * t175) + t166 * t177)));
+        let t179 = t168 * t173 + t163 * t178;
+        let t180 = k[35] * (T::from_f64(2.0) * (t151 + k[2] * t152));
+        let t181 = k[5]
+            * (T::from_f64(0.8660254037844386) * t158 - T::from_f64(0.5) * t179)
+            + k[2] * t180;
+        let t182 = t87 * k[18];
+        let t183 = t81 - t182;
+        let t184 = k[5] * t183;
+        let t185 = t87 * k[16];
+        let t186 = t185 + t77;
+        let t187 = k[5] * t186;
+        let t188 = T::from_f64(-0.8660254037844386) * t184 - T::from_f64(0.5) * t187;
+        let t189 = (k[17] + t8 + t62) * k[5];
+        let t190 = t41 * k[5];
+        let t191 = T::from_f64(-0.8660254037844386) * t189 - T::from_f64(0.5) * t190;
+        let t192 = T::from_f64(2.0) * t191;
+        let t193 = (T::from_f64(1.0) - t191 * t191).sqrt();
+        let t194 = T::from_f64(1.0) / (T::from_f64(2.0) * t193);
+        let t195 = T::from_f64(1.0) / t193;
+        let t196 = t195 * t195;
+        let t197 = t188 * t192 * t194 * t196;
+        let t198 = k[8] * (T::from_f64(2.0) * (t188 * t195));
+        let t199 = s.thdd[1] * t21 + t7 * (s.thd[1] * s.thd[1]);
+        let t200 = k[18] * t199;
+        let t201 = t118 - t200;
+        let t202 = k[5] * t201;
+        let t203 = k[16] * t199;
+        let t204 = t203 + t154;
+        let t205 = k[5] * t204;
+        let t206 = t197 * t198
+            + t195
                 * (k[8]
                     * (T::from_f64(2.0)
-                        * (t186 * t195
-                            + t193
-                                * (T::from_f64(-0.8660254037844386) * t200
-                                    - T::from_f64(0.5) * t203))));
-        let t205 = k[0] * t86;
-        let t206 = t205 + t82;
-        let t207 = k[5] * t206;
-        let t208 = T::from_f64(0.8660254037844386) * t188 - T::from_f64(0.5) * t187;
-        let t209 = (t19 + t42) * k[5];
-        let t210 = T::from_f64(1.0) / (t208 * t208 + t209 * t209);
-        let t211 = T::from_f64(0.8660254037844386) * t185 - T::from_f64(0.5) * t182;
-        let t212 = T::from_f64(2.0) * t208;
-        let t213 = T::from_f64(2.0) * t209;
-        let t214 = t211 * t212 + t207 * t213;
-        let t215 = t209 * t210;
-        let t216 = t215 * t210;
-        let t217 = t207 * t210 - t214 * t216;
-        let t218 = t208 * t210;
-        let t219 = k[8] * (T::from_f64(2.0) * (t211 * t215 - t207 * t218));
-        let t220 = t218 * t210;
-        let t221 = t211 * t210 - t214 * t220;
-        let t222 = k[0] * (s.thdd[1] * t8 - s.thd[1] * t85);
-        let t223 = t222 + t93;
-        let t224 = k[8]
+                        * (t188 * t197
+                            + t195
+                                * (T::from_f64(-0.8660254037844386) * t202
+                                    - T::from_f64(0.5) * t205))));
+        let t207 = k[0] * t88;
+        let t208 = t207 + t84;
+        let t209 = k[5] * t208;
+        let t210 = T::from_f64(0.8660254037844386) * t190 - T::from_f64(0.5) * t189;
+        let t211 = (t22 + t64) * k[5];
+        let t212 = T::from_f64(1.0) / (t210 * t210 + t211 * t211);
+        let t213 = T::from_f64(0.8660254037844386) * t187 - T::from_f64(0.5) * t184;
+        let t214 = T::from_f64(2.0) * t210;
+        let t215 = T::from_f64(2.0) * t211;
+        let t216 = t213 * t214 + t209 * t215;
+        let t217 = t211 * t212;
+        let t218 = t217 * t212;
+        let t219 = t209 * t212 - t216 * t218;
+        let t220 = t210 * t212;
+        let t221 = k[8] * (T::from_f64(2.0) * (t213 * t217 - t209 * t220));
+        let t222 = t220 * t212;
+        let t223 = t213 * t212 - t216 * t222;
+        let t224 = k[0] * (s.thdd[1] * t7 - s.thd[1] * t87);
+        let t225 = t224 + t95;
+        let t226 = k[8]
             * (T::from_f64(2.0)
-                * (t211 * t217
-                    + t215
-                        * (T::from_f64(0.8660254037844386) * t203
-                            - T::from_f64(0.5) * t200)
-                    - (t207 * t221 + t218 * (k[5] * t223))));
-        let t225 = t217 * t219 + t215 * t224;
-        let t226 = k[35] * (T::from_f64(2.0) * (t198 + k[2] * t199));
-        let t227 = k[5]
-            * (T::from_f64(-0.8660254037844386) * t204 - T::from_f64(0.5) * t225)
-            + k[2] * t226;
-        let t228 = t137 * t143 * t144 * t145 * t146;
-        let t229 = t164 * t166;
-        let t230 = t157 * t166;
-        let t231 = t229 * t174 - t230 * t167;
-        let t232 = t229 * t160 - t231 * t168;
-        let t233 = T::from_f64(0.8660254037844386) * t228 + T::from_f64(0.5) * t232;
-        let t234 = t207 * t219;
-        let t235 = t210 * t234;
-        let t236 = t211 * t219;
-        let t237 = t220 * t234 - t216 * t236;
-        let t238 = t212 * t237;
-        let t239 = t190 * (t192 * (t194 * (t186 * t196)));
-        let t240 = T::from_f64(0.5) * (t235 - t238)
-            - T::from_f64(0.8660254037844386) * t239;
-        let t241 = t179 + t227 + t125 + k[43] * (T::from_f64(2.0) * t116)
-            - k[5] * (t233 + t240 + t130);
-        let t242 = k[35] * (T::from_f64(2.0) * (t153 + k[2] * t154));
-        let t243 = k[5]
-            * (T::from_f64(-0.5) * t156 - T::from_f64(0.8660254037844386) * t177)
-            + k[2] * t242;
-        let t244 = k[35] * (T::from_f64(2.0) * (k[2] * t202 - t201));
+                * (t213 * t219
+                    + t217
+                        * (T::from_f64(0.8660254037844386) * t205
+                            - T::from_f64(0.5) * t202)
+                    - (t209 * t223 + t220 * (k[5] * t225))));
+        let t227 = t219 * t221 + t217 * t226;
+        let t228 = k[35] * (T::from_f64(2.0) * (t200 + k[2] * t201));
+        let t229 = k[5]
+            * (T::from_f64(-0.8660254037844386) * t206 - T::from_f64(0.5) * t227)
+            + k[2] * t228;
+        let t230 = t139 * t145 * t146 * t147 * t148;
+        let t231 = t166 * t168;
+        let t232 = t159 * t168;
+        let t233 = t231 * t176 - t232 * t169;
+        let t234 = t231 * t162 - t233 * t170;
+        let t235 = T::from_f64(0.8660254037844386) * t230 + T::from_f64(0.5) * t234;
+        let t236 = t209 * t221;
+        let t237 = t212 * t236;
+        let t238 = t213 * t221;
+        let t239 = t222 * t236 - t218 * t238;
+        let t240 = t214 * t239;
+        let t241 = t192 * (t194 * (t196 * (t188 * t198)));
+        let t242 = T::from_f64(0.5) * (t237 - t240)
+            - T::from_f64(0.8660254037844386) * t241;
+        let t243 = t181 + t229 + t127 + k[43] * (T::from_f64(2.0) * t118)
+            - k[5] * (t235 + t242 + t132);
+        let t244 = k[35] * (T::from_f64(2.0) * (t155 + k[2] * t156));
         let t245 = k[5]
-            * (T::from_f64(0.8660254037844386) * t225 - T::from_f64(0.5) * t204)
+            * (T::from_f64(-0.5) * t158 - T::from_f64(0.8660254037844386) * t179)
             + k[2] * t244;
-        let t246 = k[5] * t75;
-        let t247 = t40 * k[5];
-        let t248 = T::from_f64(2.0) * t247;
-        let t249 = (T::from_f64(1.0) - t247 * t247).sqrt();
-        let t250 = T::from_f64(1.0) / (T::from_f64(2.0) * t249);
-        let t251 = T::from_f64(1.0) / t249;
-        let t252 = t251 * t251;
-        let t253 = t246 * t248 * t250 * t252;
-        let t254 = k[8] * (T::from_f64(2.0) * (t246 * t251));
-        let t255 = T::from_f64(0.8660254037844386) * t232 - T::from_f64(0.5) * t228;
-        let t256 = T::from_f64(0.8660254037844386) * (t238 - t235)
-            - T::from_f64(0.5) * t239;
-        let t257 = t243 + t245
+        let t246 = k[35] * (T::from_f64(2.0) * (k[2] * t204 - t203));
+        let t247 = k[5]
+            * (T::from_f64(0.8660254037844386) * t227 - T::from_f64(0.5) * t206)
+            + k[2] * t246;
+        let t248 = k[5] * t77;
+        let t249 = t40 * k[5];
+        let t250 = T::from_f64(2.0) * t249;
+        let t251 = (T::from_f64(1.0) - t249 * t249).sqrt();
+        let t252 = T::from_f64(1.0) / (T::from_f64(2.0) * t251);
+        let t253 = T::from_f64(1.0) / t251;
+        let t254 = t253 * t253;
+        let t255 = t248 * t250 * t252 * t254;
+        let t256 = k[8] * (T::from_f64(2.0) * (t248 * t253));
+        let t257 = T::from_f64(0.8660254037844386) * t234 - T::from_f64(0.5) * t230;
+        let t258 = T::from_f64(0.8660254037844386) * (t240 - t237)
+            - T::from_f64(0.5) * t241;
+        let t259 = t245 + t247
             + k[5]
-                * (t253 * t254
-                    + t251
+                * (t255 * t256
+                    + t253
                         * (k[8]
-                            * (T::from_f64(2.0) * (t246 * t253 + t251 * (k[5] * t152)))))
-            + k[2] * (k[35] * (T::from_f64(2.0) * (k[2] * t152)))
-            + k[43] * (T::from_f64(2.0) * t152)
-            - k[5] * (t255 + t256 + t248 * (t250 * (t252 * (t246 * t254))));
-        let t258 = k[35] * (T::from_f64(2.0) * (k[2] * t173 - t172));
-        let t259 = k[2] * t258 - k[5] * (t166 * t175 + t165 * t176);
-        let t260 = k[35] * (T::from_f64(2.0) * (k[2] * t223 - t222));
-        let t261 = k[2] * t260 - k[5] * (t221 * t219 + t218 * t224);
-        let t262 = k[5] * (t230 * t160 + t231 * t169) - k[12];
-        let t263 = k[5] * (t210 * t236 + t213 * t237) - k[12];
-        let t264 = t259 + t261 + t119 + k[43] * (T::from_f64(2.0) * t93)
-            - (t262 + t263 + t129 - k[32]);
-        let t265 = s.thdd[1] * k[1];
-        let t266 = k[35] * (T::from_f64(2.0) * (k[2] * t206 - t205));
-        let t267 = k[0] * (k[2] * t266 - k[5] * (t218 * t219) - t266);
-        let t268 = t215 * t219;
-        let t269 = t193 * t196;
-        let t270 = k[35] * (T::from_f64(2.0) * (k[2] * t184 - t183));
-        let t271 = k[35] * (T::from_f64(2.0) * (t180 + k[2] * t181));
-        let t272 = k[0]
+                            * (T::from_f64(2.0) * (t248 * t255 + t253 * (k[5] * t154)))))
+            + k[2] * (k[35] * (T::from_f64(2.0) * (k[2] * t154)))
+            + k[43] * (T::from_f64(2.0) * t154)
+            - k[5] * (t257 + t258 + t250 * (t252 * (t254 * (t248 * t256))));
+        let t260 = k[35] * (T::from_f64(2.0) * (k[2] * t175 - t174));
+        let t261 = k[2] * t260 - k[5] * (t168 * t177 + t167 * t178);
+        let t262 = k[35] * (T::from_f64(2.0) * (k[2] * t225 - t224));
+        let t263 = k[2] * t262 - k[5] * (t223 * t221 + t220 * t226);
+        let t264 = k[5] * (t232 * t162 + t233 * t171) - k[12];
+        let t265 = k[5] * (t212 * t238 + t215 * t239) - k[12];
+        let t266 = t261 + t263 + t121 + k[43] * (T::from_f64(2.0) * t95)
+            - (t264 + t265 + t131 - k[32]);
+        let t267 = s.thdd[1] * k[1];
+        let t268 = k[35] * (T::from_f64(2.0) * (k[2] * t208 - t207));
+        let t269 = k[0] * (k[2] * t268 - k[5] * (t220 * t221) - t268);
+        let t270 = t217 * t221;
+        let t271 = t195 * t198;
+        let t272 = k[35] * (T::from_f64(2.0) * (k[2] * t186 - t185));
+        let t273 = k[35] * (T::from_f64(2.0) * (t182 + k[2] * t183));
+        let t274 = k[0]
             * (T::from_f64(0.8660254037844386)
                 * (k[5]
-                    * (T::from_f64(0.8660254037844386) * t268 - T::from_f64(0.5) * t269)
-                    + k[2] * t270 - t270)
+                    * (T::from_f64(0.8660254037844386) * t270 - T::from_f64(0.5) * t271)
+                    + k[2] * t272 - t272)
                 + T::from_f64(0.5)
-                    * (t271
+                    * (t273
                         - (k[5]
-                            * (T::from_f64(-0.8660254037844386) * t269
-                                - T::from_f64(0.5) * t268) + k[2] * t271)));
-        let t273 = s.thdd[2] * k[1];
-        let t274 = k[35] * (T::from_f64(2.0) * (k[2] * t163 - t162));
-        let t275 = k[0] * (k[2] * t274 - k[5] * (t165 * t166) - t274);
-        let t276 = k[35] * (T::from_f64(2.0) * (t134 + k[2] * t135));
-        let t277 = t142 * t143;
-        let t278 = t161 * t166;
-        let t279 = k[35] * (T::from_f64(2.0) * (t131 + k[2] * t132));
-        let t280 = k[0]
+                            * (T::from_f64(-0.8660254037844386) * t271
+                                - T::from_f64(0.5) * t270) + k[2] * t273)));
+        let t275 = s.thdd[2] * k[1];
+        let t276 = k[35] * (T::from_f64(2.0) * (k[2] * t165 - t164));
+        let t277 = k[0] * (k[2] * t276 - k[5] * (t167 * t168) - t276);
+        let t278 = k[35] * (T::from_f64(2.0) * (t136 + k[2] * t137));
+        let t279 = t144 * t145;
+        let t280 = t163 * t168;
+        let t281 = k[35] * (T::from_f64(2.0) * (t133 + k[2] * t134));
+        let t282 = k[0]
             * (T::from_f64(0.8660254037844386)
-                * (t276
+                * (t278
                     - (k[5]
-                        * (T::from_f64(-0.5) * t277
-                            - T::from_f64(0.8660254037844386) * t278) + k[2] * t276))
+                        * (T::from_f64(-0.5) * t279
+                            - T::from_f64(0.8660254037844386) * t280) + k[2] * t278))
                 + T::from_f64(0.5)
-                    * (t279
+                    * (t281
                         - (k[5]
-                            * (T::from_f64(0.8660254037844386) * t277
-                                - T::from_f64(0.5) * t278) + k[2] * t279)));
+                            * (T::from_f64(0.8660254037844386) * t279
+                                - T::from_f64(0.5) * t280) + k[2] * t281)));
         let out_tau1 = t0
             + (t0
-                + (t1 * (k[0] * (t119 - t95)) - t3 * t121
-                    + (t83 * t123 + t2 * (k[0] * (t125 - t124)))))
-            - (t1 * (k[10] + s.thd[0] * t123 + k[0] * (k[11] + t129))
-                - t2 * (s.thd[0] * t121 - k[0] * (k[5] * t130)))
-            - t63 * (t59 * (t48 * t241 + t53 * t257 + t57 * t264));
-        let out_tau2 = t265
-            + (t265
-                + (t8 * (k[0] * (t261 - t260)) - t85 * t267
-                    + (t86 * t272
+                + (t1 * (k[0] * (t121 - t97)) - t3 * t123
+                    + (t85 * t125 + t2 * (k[0] * (t127 - t126)))))
+            - (t1 * (k[10] + s.thd[0] * t125 + k[0] * (k[11] + t131))
+                - t2 * (s.thd[0] * t123 - k[0] * (k[5] * t132)))
+            - t65 * (t58 * (t48 * t243 + t53 * t259 + t56 * t266));
+        let out_tau2 = t267
+            + (t267
+                + (t7 * (k[0] * (t263 - t262)) - t87 * t269
+                    + (t88 * t274
+                        + t21
+                            * (k[0]
+                                * (T::from_f64(0.8660254037844386) * (t247 - t246)
+                                    + T::from_f64(0.5) * (t228 - t229))))))
+            - (t7 * (k[10] + s.thd[1] * t274 + k[0] * (k[11] + t265))
+                - t21
+                    * (s.thd[1] * t269
+                        + k[0]
+                            * (T::from_f64(0.5) * (k[5] * t242)
+                                - T::from_f64(0.8660254037844386) * (k[5] * t258))))
+            - t71 * (t58 * (t79 * t243 + t67 * t259 + t82 * t266));
+        let out_tau3 = t275
+            + (t275
+                + (t10 * (k[0] * (t261 - t260)) - t92 * t277
+                    + (t93 * t282
                         + t18
                             * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t245 - t244)
-                                    + T::from_f64(0.5) * (t226 - t227))))))
-            - (t8 * (k[10] + s.thd[1] * t272 + k[0] * (k[11] + t263))
+                                * (T::from_f64(0.8660254037844386) * (t244 - t245)
+                                    + T::from_f64(0.5) * (t180 - t181))))))
+            - (t10 * (k[10] + s.thd[2] * t282 + k[0] * (k[11] + t264))
                 - t18
-                    * (s.thd[1] * t267
+                    * (s.thd[2] * t277
                         + k[0]
-                            * (T::from_f64(0.5) * (k[5] * t240)
-                                - T::from_f64(0.8660254037844386) * (k[5] * t256))))
-            - t69 * (t59 * (t77 * t241 + t65 * t257 + t80 * t264));
-        let out_tau3 = t273
-            + (t273
-                + (t16 * (k[0] * (t259 - t258)) - t90 * t275
-                    + (t91 * t280
-                        + t13
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t242 - t243)
-                                    + T::from_f64(0.5) * (t178 - t179))))))
-            - (t16 * (k[10] + s.thd[2] * t280 + k[0] * (k[11] + t262))
-                - t13
-                    * (s.thd[2] * t275
-                        + k[0]
-                            * (T::from_f64(0.8660254037844386) * (k[5] * t255)
-                                + T::from_f64(0.5) * (k[5] * t233))))
-            - t73 * (t59 * (t78 * t241 + t71 * t257 + t81 * t264));
-        let out_gram = t26;
-        let out_height = t36;
-        let out_det_phi_x = t58;
-        if !(out_gram.abs() > self.tol[2]) {
+                            * (T::from_f64(0.8660254037844386) * (k[5] * t257)
+                                + T::from_f64(0.5) * (k[5] * t235))))
+            - t75 * (t58 * (t80 * t243 + t73 * t259 + t83 * t266));
+        let out_gram_z = t26;
+        let out_height = t37;
+        let out_det_phi_x = t57;
+        if !(out_gram_z.abs() > self.tol[2]) {
             return Err(Error::Singular);
         }
         if !(out_height >= T::zero()) {
@@ -1659,9 +1663,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t38, t40, t42],
-                xd: [t79, t75, t82],
-                xdd: [t116, t152, t93],
+                x: [t62, t40, t64],
+                xd: [t81, t77, t84],
+                xdd: [t118, t154, t95],
             },
         ))
     }
@@ -1689,406 +1693,408 @@ impl<T: Real> PaperForm<T> {
         let t3 = s.thd[0] * t2;
         let t4 = k[0] * (s.thdd[0] * t1 - s.thd[0] * t3);
         let t5 = k[0] * t1;
-        let t6 = k[36] + t5;
-        let t7 = k[37] - t5;
-        let t8 = s.th[1].cos();
-        let t9 = t8 * k[18];
-        let t10 = t7 - t9;
-        let t11 = k[15] + t8 * k[16];
-        let t12 = k[0] * t2;
-        let t13 = s.th[2].sin();
-        let t14 = k[0] * t13;
-        let t15 = t12 - t14;
-        let t16 = s.th[2].cos();
-        let t17 = k[15] + t16 * k[16];
-        let t18 = s.th[1].sin();
+        let t6 = k[37] - t5;
+        let t7 = s.th[1].cos();
+        let t8 = t7 * k[18];
+        let t9 = t6 - t8;
+        let t10 = s.th[2].cos();
+        let t11 = k[15] + t10 * k[16];
+        let t12 = k[15] + t7 * k[16];
+        let t13 = t10 * k[18];
+        let t14 = t6 - t13;
+        let t15 = t11 * t9 + t12 * t14;
+        let t16 = t15 * t15;
+        let t17 = k[0] * t2;
+        let t18 = s.th[2].sin();
         let t19 = k[0] * t18;
-        let t20 = t12 - t19;
-        let t21 = t11 * t15 + t17 * t20;
-        let t22 = t16 * k[18];
-        let t23 = t7 - t22;
-        let t24 = t20 * t23 - t10 * t15;
-        let t25 = t17 * t10 + t11 * t23;
-        let t26 = t21 * t21 + t24 * t24 + t25 * t25;
+        let t20 = t17 - t19;
+        let t21 = s.th[1].sin();
+        let t22 = k[0] * t21;
+        let t23 = t17 - t22;
+        let t24 = t12 * t20 + t11 * t23;
+        let t25 = t23 * t14 - t9 * t20;
+        let t26 = t16 * (t24 * t24 + t25 * t25 + t16);
         let t27 = T::from_f64(1.0) / t26;
-        let t28 = t18 - t13;
-        let t29 = k[40] * (t18 * t13);
-        let t30 = t27
-            * ((T::from_f64(0.5) * (t23 * t23 + t17 * t17)
-                + T::from_f64(0.5) * (t15 * t15))
-                * (t8 * (k[38] + (t1 + t16) * k[39])
-                    + (t2 * (t28 * k[41]) + (k[42] - k[39] * (t1 * t16) - t29))));
-        let t31 = t27
-            * ((T::from_f64(0.5) * (t10 * t10 + t11 * t11)
+        let t28 = t16 * t27;
+        let t29 = t21 - t18;
+        let t30 = k[40] * (t21 * t18);
+        let t31 = t28
+            * ((T::from_f64(0.5) * (t14 * t14 + t11 * t11)
                 + T::from_f64(0.5) * (t20 * t20))
-                * (t16 * (k[38] + (t1 + t8) * k[39])
-                    + (t2 * (k[40] * t28) + (k[42] - k[39] * (t1 * t8) - t29))));
-        let t32 = t10 * t30 + t23 * t31;
-        let t33 = -t25;
-        let t34 = t11 * t30 - t17 * t31;
-        let t35 = t20 * t30 + t15 * t31;
-        let t36 = k[33] - (t32 * t32 + t34 * t34 + t35 * t35);
-        let t37 = t33 * (t36 / (t33 * (t33 * t26))).sqrt();
-        let t38 = t6 + t32 - t21 * t37;
-        let t39 = k[13] + t38 - t1 * k[0];
-        let t40 = t34 - t24 * t37;
-        let t41 = t40 - k[15] - t8 * k[16];
-        let t42 = t35 - t12 - t33 * t37;
-        let t43 = t13 * k[0] + t42;
+                * (t7 * (k[38] + (t1 + t10) * k[39])
+                    + (t2 * (t29 * k[41]) + (k[42] - k[39] * (t1 * t10) - t30))));
+        let t32 = t28
+            * ((T::from_f64(0.5) * (t9 * t9 + t12 * t12)
+                + T::from_f64(0.5) * (t23 * t23))
+                * (t10 * (k[38] + (t1 + t7) * k[39])
+                    + (t2 * (k[40] * t29) + (k[42] - k[39] * (t1 * t7) - t30))));
+        let t33 = t9 * t31 + t14 * t32;
+        let t34 = -t15;
+        let t35 = t12 * t31 - t11 * t32;
+        let t36 = t23 * t31 + t20 * t32;
+        let t37 = k[33] - (t33 * t33 + t35 * t35 + t36 * t36);
+        let t38 = t34 * (t27 * t37).sqrt();
+        let t39 = t33 - t24 * t38;
+        let t40 = t35 - t25 * t38;
+        let t41 = t40 - t12;
+        let t42 = t36 - t34 * t38;
+        let t43 = t42 - t20;
         let t44 = t41 * t43;
-        let t45 = t18 * k[0] + t42;
-        let t46 = k[15] + t16 * k[16] + t40;
+        let t45 = t42 - t23;
+        let t46 = t11 + t40;
         let t47 = t45 * t46;
         let t48 = t44 - t47;
-        let t49 = k[17] + t16 * k[18] + t38;
+        let t49 = t39 - t14;
         let t50 = t45 * t49;
-        let t51 = t8 * k[18] + (k[17] + t38);
+        let t51 = t39 - t9;
         let t52 = t51 * t43;
         let t53 = t50 - t52;
-        let t54 = t2 * k[0] + t42;
-        let t55 = t51 * t46;
-        let t56 = t41 * t49;
-        let t57 = t55 - t56;
-        let t58 = t39 * t48 + t40 * t53 + t54 * t57;
-        let t59 = T::from_f64(1.0) / t58;
-        let t60 = t56 - t55;
-        let t61 = t52 - t50;
-        let t62 = k[14] + k[0] * t38;
-        let t63 = t2 * t62 + k[0] * (t1 * t42);
-        let t64 = s.thd[0] * t63;
-        let t65 = t39 * t43 - t54 * t49;
-        let t66 = k[14] - k[18] * t38;
-        let t67 = k[16] * t40;
-        let t68 = t66 + t67;
-        let t69 = t18 * t68 + k[0] * (t8 * t42);
-        let t70 = s.thd[1] * t69;
-        let t71 = t54 * t51 - t39 * t45;
-        let t72 = t66 - t67;
-        let t73 = t13 * t72 + k[0] * (t16 * t42);
-        let t74 = s.thd[2] * t73;
-        let t75 = t59 * (t61 * t64 - t65 * t70 - t71 * t74);
-        let t76 = t47 - t44;
-        let t77 = t54 * t46 - t40 * t43;
-        let t78 = t40 * t45 - t54 * t41;
-        let t79 = t59 * (t76 * t64 - t77 * t70 - t78 * t74);
-        let t80 = t40 * t49 - t39 * t46;
-        let t81 = t39 * t41 - t40 * t51;
-        let t82 = t59 * (t60 * t64 - t80 * t70 - t81 * t74);
-        let t83 = s.thd[0] * t1;
-        let t84 = t75 * t75 + t79 * (t3 * k[0] + t79) + t82 * (t83 * k[0] + t82)
-            + (s.thdd[0] * t63
+        let t54 = t51 * t46;
+        let t55 = t41 * t49;
+        let t56 = t54 - t55;
+        let t57 = t39 * t48 + t40 * t53 + t42 * t56;
+        let t58 = T::from_f64(1.0) / t57;
+        let t59 = t55 - t54;
+        let t60 = t52 - t50;
+        let t61 = k[36] + t5;
+        let t62 = t61 + t39;
+        let t63 = k[14] + k[0] * t62;
+        let t64 = t42 - t17;
+        let t65 = t2 * t63 + k[0] * (t1 * t64);
+        let t66 = s.thd[0] * t65;
+        let t67 = t39 * t43 - t42 * t49;
+        let t68 = k[14] - k[18] * t62;
+        let t69 = k[16] * t40;
+        let t70 = t68 + t69;
+        let t71 = t21 * t70 + k[0] * (t7 * t64);
+        let t72 = s.thd[1] * t71;
+        let t73 = t42 * t51 - t39 * t45;
+        let t74 = t68 - t69;
+        let t75 = t18 * t74 + k[0] * (t10 * t64);
+        let t76 = s.thd[2] * t75;
+        let t77 = t58 * (t60 * t66 - t67 * t72 - t73 * t76);
+        let t78 = t47 - t44;
+        let t79 = t42 * t46 - t40 * t43;
+        let t80 = t40 * t45 - t42 * t41;
+        let t81 = t58 * (t78 * t66 - t79 * t72 - t80 * t76);
+        let t82 = t40 * t49 - t39 * t46;
+        let t83 = t39 * t41 - t40 * t51;
+        let t84 = t58 * (t59 * t66 - t82 * t72 - t83 * t76);
+        let t85 = s.thd[0] * t1;
+        let t86 = t77 * t77 + t81 * (t3 * k[0] + t81) + t84 * (t85 * k[0] + t84)
+            + (s.thdd[0] * t65
                 + s.thd[0]
-                    * (t83 * t62 + t2 * (k[0] * t79) + k[0] * (t1 * t82 - t3 * t42)));
-        let t85 = s.thd[1] * t18;
-        let t86 = s.thd[1] * t8;
-        let t87 = k[16] * t75;
-        let t88 = k[18] * t79;
-        let t89 = t79 * (t79 - t85 * k[18]) + t75 * (t85 * k[16] + t75)
-            + t82 * (t86 * k[0] + t82)
-            + (s.thdd[1] * t69
+                    * (t85 * t63 + t2 * (k[0] * t81) + k[0] * (t1 * t84 - t3 * t64)));
+        let t87 = s.thd[1] * t21;
+        let t88 = s.thd[1] * t7;
+        let t89 = k[16] * t77;
+        let t90 = k[18] * t81;
+        let t91 = t81 * (t81 - t87 * k[18]) + t77 * (t87 * k[16] + t77)
+            + t84 * (t88 * k[0] + t84)
+            + (s.thdd[1] * t71
                 + s.thd[1]
-                    * (t86 * t68 + t18 * (t87 - t88) + k[0] * (t8 * t82 - t85 * t42)));
-        let t90 = s.thd[2] * t13;
-        let t91 = s.thd[2] * t16;
-        let t92 = t79 * (t79 - t90 * k[18]) + t75 * (t75 - t90 * k[16])
-            + t82 * (t91 * k[0] + t82)
-            + (s.thdd[2] * t73
+                    * (t88 * t70 + t21 * (t89 - t90) + k[0] * (t7 * t84 - t87 * t64)));
+        let t92 = s.thd[2] * t18;
+        let t93 = s.thd[2] * t10;
+        let t94 = t81 * (t81 - t92 * k[18]) + t77 * (t77 - t92 * k[16])
+            + t84 * (t93 * k[0] + t84)
+            + (s.thdd[2] * t75
                 + s.thd[2]
-                    * (t91 * t72 - t13 * (t88 + t87) + k[0] * (t16 * t82 - t90 * t42)));
-        let t93 = t59 * (t60 * t84 - t80 * t89 - t81 * t92);
-        let t94 = t4 + t93;
-        let t95 = k[35] * (T::from_f64(2.0) * (k[2] * t94 - t4));
-        let t96 = k[0] * t3;
-        let t97 = t96 + t79;
-        let t98 = k[5] * t97;
-        let t99 = (t38 - t6) * k[5];
-        let t100 = (t12 + t42) * k[5];
-        let t101 = T::from_f64(1.0) / (t99 * t99 + t100 * t100);
-        let t102 = T::from_f64(2.0) * t99;
-        let t103 = k[0] * t83;
-        let t104 = t103 + t82;
-        let t105 = k[5] * t104;
-        let t106 = T::from_f64(2.0) * t100;
-        let t107 = t98 * t102 + t105 * t106;
-        let t108 = t99 * t101;
-        let t109 = t108 * t101;
-        let t110 = t98 * t101 - t107 * t109;
-        let t111 = t100 * t101;
-        let t112 = k[8] * (T::from_f64(2.0) * (t98 * t111 - t105 * t108));
-        let t113 = t111 * t101;
-        let t114 = t105 * t101 - t107 * t113;
-        let t115 = k[0] * (s.thd[0] * t83 + s.thdd[0] * t2);
-        let t116 = t59 * (t76 * t84 - t77 * t89 - t78 * t92);
-        let t117 = t115 + t116;
-        let t118 = k[8]
+                    * (t93 * t74 - t18 * (t90 + t89) + k[0] * (t10 * t84 - t92 * t64)));
+        let t95 = t58 * (t59 * t86 - t82 * t91 - t83 * t94);
+        let t96 = t4 + t95;
+        let t97 = k[35] * (T::from_f64(2.0) * (k[2] * t96 - t4));
+        let t98 = k[0] * t3;
+        let t99 = t98 + t81;
+        let t100 = k[5] * t99;
+        let t101 = (t62 - t61) * k[5];
+        let t102 = (t17 + t64) * k[5];
+        let t103 = T::from_f64(1.0) / (t101 * t101 + t102 * t102);
+        let t104 = T::from_f64(2.0) * t101;
+        let t105 = k[0] * t85;
+        let t106 = t105 + t84;
+        let t107 = k[5] * t106;
+        let t108 = T::from_f64(2.0) * t102;
+        let t109 = t100 * t104 + t107 * t108;
+        let t110 = t101 * t103;
+        let t111 = t110 * t103;
+        let t112 = t100 * t103 - t109 * t111;
+        let t113 = t102 * t103;
+        let t114 = k[8] * (T::from_f64(2.0) * (t100 * t113 - t107 * t110));
+        let t115 = t113 * t103;
+        let t116 = t107 * t103 - t109 * t115;
+        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t2);
+        let t118 = t58 * (t78 * t86 - t79 * t91 - t80 * t94);
+        let t119 = t117 + t118;
+        let t120 = k[8]
             * (T::from_f64(2.0)
-                * (t98 * t114 + t111 * (k[5] * t117)
-                    - (t105 * t110 + t108 * (k[5] * t94))));
-        let t119 = k[2] * t95 - k[5] * (t110 * t112 + t108 * t118);
-        let t120 = k[35] * (T::from_f64(2.0) * (k[2] * t104 - t103));
-        let t121 = k[0] * (k[2] * t120 - k[5] * (t108 * t112) - t120);
-        let t122 = k[35] * (T::from_f64(2.0) * (k[2] * t97 - t96));
-        let t123 = k[0] * (k[5] * (t111 * t112) + k[2] * t122 - t122);
-        let t124 = k[35] * (T::from_f64(2.0) * (k[2] * t117 - t115));
-        let t125 = k[5] * (t114 * t112 + t111 * t118) + k[2] * t124;
-        let t126 = t98 * t112;
-        let t127 = t105 * t112;
-        let t128 = t109 * t127 - t113 * t126;
-        let t129 = k[5] * (t101 * t126 + t106 * t128) - k[12];
-        let t130 = t102 * t128 - t101 * t127;
-        let t131 = t90 * k[18];
-        let t132 = t79 - t131;
-        let t133 = k[5] * t132;
-        let t134 = t90 * k[16];
-        let t135 = t75 - t134;
-        let t136 = k[5] * t135;
-        let t137 = T::from_f64(0.8660254037844386) * t133 - T::from_f64(0.5) * t136;
-        let t138 = (k[17] + t22 + t38) * k[5];
-        let t139 = (t17 + t40) * k[5];
-        let t140 = T::from_f64(0.8660254037844386) * t138 - T::from_f64(0.5) * t139;
-        let t141 = (T::from_f64(1.0) - t140 * t140).sqrt();
-        let t142 = T::from_f64(1.0) / t141;
-        let t143 = k[8] * (T::from_f64(2.0) * (t137 * t142));
-        let t144 = t142 * t142;
-        let t145 = T::from_f64(1.0) / (T::from_f64(2.0) * t141);
-        let t146 = T::from_f64(2.0) * t140;
-        let t147 = t144 * (t145 * (t137 * t146));
-        let t148 = s.thdd[2] * t13 + t16 * (s.thd[2] * s.thd[2]);
-        let t149 = k[18] * t148;
-        let t150 = t116 - t149;
-        let t151 = k[5] * t150;
-        let t152 = t59 * (t61 * t84 - t65 * t89 - t71 * t92);
-        let t153 = k[16] * t148;
-        let t154 = t152 - t153;
-        let t155 = k[5] * t154;
-        let t156 = t143 * t147
-            + t142
+                * (t100 * t116 + t113 * (k[5] * t119)
+                    - (t107 * t112 + t110 * (k[5] * t96))));
+        let t121 = k[2] * t97 - k[5] * (t112 * t114 + t110 * t120);
+        let t122 = k[35] * (T::from_f64(2.0) * (k[2] * t106 - t105));
+        let t123 = k[0] * (k[2] * t122 - k[5] * (t110 * t114) - t122);
+        let t124 = k[35] * (T::from_f64(2.0) * (k[2] * t99 - t98));
+        let t125 = k[0] * (k[5] * (t113 * t114) + k[2] * t124 - t124);
+        let t126 = k[35] * (T::from_f64(2.0) * (k[2] * t119 - t117));
+        let t127 = k[5] * (t116 * t114 + t113 * t120) + k[2] * t126;
+        let t128 = t100 * t114;
+        let t129 = t107 * t114;
+        let t130 = t111 * t129 - t115 * t128;
+        let t131 = k[5] * (t103 * t128 + t108 * t130) - k[12];
+        let t132 = t104 * t130 - t103 * t129;
+        let t133 = t92 * k[18];
+        let t134 = t81 - t133;
+        let t135 = k[5] * t134;
+        let t136 = t92 * k[16];
+        let t137 = t77 - t136;
+        let t138 = k[5] * t137;
+        let t139 = T::from_f64(0.8660254037844386) * t135 - T::from_f64(0.5) * t138;
+        let t140 = (k[17] + t13 + t62) * k[5];
+        let t141 = t46 * k[5];
+        let t142 = T::from_f64(0.8660254037844386) * t140 - T::from_f64(0.5) * t141;
+        let t143 = (T::from_f64(1.0) - t142 * t142).sqrt();
+        let t144 = T::from_f64(1.0) / t143;
+        let t145 = k[8] * (T::from_f64(2.0) * (t139 * t144));
+        let t146 = t144 * t144;
+        let t147 = T::from_f64(1.0) / (T::from_f64(2.0) * t143);
+        let t148 = T::from_f64(2.0) * t142;
+        let t149 = t146 * (t147 * (t139 * t148));
+        let t150 = s.thdd[2] * t18 + t10 * (s.thd[2] * s.thd[2]);
+        let t151 = k[18] * t150;
+        let t152 = t118 - t151;
+        let t153 = k[5] * t152;
+        let t154 = t58 * (t60 * t86 - t67 * t91 - t73 * t94);
+        let t155 = k[16] * t150;
+        let t156 = t154 - t155;
+        let t157 = k[5] * t156;
+        let t158 = t145 * t149
+            + t144
                 * (k[8]
                     * (T::from_f64(2.0)
-                        * (t142
-                            * (T::from_f64(0.8660254037844386) * t151
-                                - T::from_f64(0.5) * t155) + t137 * t147)));
-        let t157 = T::from_f64(-0.5) * t133 - T::from_f64(0.8660254037844386) * t136;
-        let t158 = (t14 + t42) * k[5];
-        let t159 = T::from_f64(-0.5) * t138 - T::from_f64(0.8660254037844386) * t139;
-        let t160 = T::from_f64(1.0) / (t159 * t159 + t158 * t158);
-        let t161 = t158 * t160;
-        let t162 = k[0] * t91;
-        let t163 = t162 + t82;
-        let t164 = k[5] * t163;
-        let t165 = t159 * t160;
-        let t166 = k[8] * (T::from_f64(2.0) * (t157 * t161 - t164 * t165));
-        let t167 = t161 * t160;
-        let t168 = T::from_f64(2.0) * t159;
-        let t169 = T::from_f64(2.0) * t158;
-        let t170 = t157 * t168 + t164 * t169;
-        let t171 = t164 * t160 - t167 * t170;
-        let t172 = k[0] * (s.thdd[2] * t16 - s.thd[2] * t90);
-        let t173 = t172 + t93;
-        let t174 = t165 * t160;
-        let t175 = t157 * t160 - t174 * t170;
-        let t176 = k[8]
+                        * (t144
+                            * (T::from_f64(0.8660254037844386) * t153
+                                - T::from_f64(0.5) * t157) + t139 * t149)));
+        let t159 = T::from_f64(-0.5) * t135 - T::from_f64(0.8660254037844386) * t138;
+        let t160 = (t19 + t64) * k[5];
+        let t161 = T::from_f64(-0.5) * t140 - T::from_f64(0.8660254037844386) * t141;
+        let t162 = T::from_f64(1.0) / (t161 * t161 + t160 * t160);
+        let t163 = t160 * t162;
+        let t164 = k[0] * t93;
+        let t165 = t164 + t84;
+        let t166 = k[5] * t165;
+        let t167 = t161 * t162;
+        let t168 = k[8] * (T::from_f64(2.0) * (t159 * t163 - t166 * t167));
+        let t169 = t163 * t162;
+        let t170 = T::from_f64(2.0) * t161;
+        let t171 = T::from_f64(2.0) * t160;
+        let t172 = t159 * t170 + t166 * t171;
+        let t173 = t166 * t162 - t169 * t172;
+        let t174 = k[0] * (s.thdd[2] * t10 - s.thd[2] * t92);
+        let t175 = t174 + t95;
+        let t176 = t167 * t162;
+        let t177 = t159 * t162 - t176 * t172;
+        let t178 = k[8]
             * (T::from_f64(2.0)
-                * (t161
-                    * (T::from_f64(-0.5) * t151 - T::from_f64(0.8660254037844386) * t155)
-                    + t157 * t171 - (t165 * (k[5] * t173) + t164 * t175)));
-        let t177 = t166 * t171 + t161 * t176;
-        let t178 = k[35] * (T::from_f64(2.0) * (t149 + k[2] * t150));
-        let t179 = k[5]
-            * (T::from_f64(0.8660254037844386) * t156 - T::from_f64(0.5) * t177)
-            + k[2] * t178;
-        let t180 = t85 * k[18];
-        let t181 = t79 - t180;
-        let t182 = k[5] * t181;
-        let t183 = t85 * k[16];
-        let t184 = t183 + t75;
-        let t185 = k[5] * t184;
-        let t186 = T::from_f64(-0.8660254037844386) * t182 - T::from_f64(0.5) * t185;
-        let t187 = (k[17] + t9 + t38) * k[5];
-        let t188 = (t40 - t11) * k[5];
-        let t189 = T::from_f64(-0.8660254037844386) * t187 - T::from_f64(0.5) * t188;
-        let t190 = T::from_f64(2.0) * t189;
-        let t191 = (T::from_f64(1.0) - t189 * t189).sqrt();
-        let t192 = T::from_f64(1.0) / (T::from_f64(2.0) * t191);
-        let t193 = T::from_f64(1.0) / t191;
-        let t194 = t193 * t193;
-        let t195 = t186 * t190 * t192 * t194;
-        let t196 = k[8] * (T::from_f64(2.0) * (t186 * t193));
-        let t197 = s.thdd[1] * t18 + t8 * (s.thd[1] * s.thd[1]);
-        let t198 = k[18] * t197;
-        let t199 = t116 - t198;
-        let t200 = k[5] * t199;
-        let t201 = k[16] * t197;
-        let t202 = t201 + t152;
-        let t203 = k[5] * t202;
-        let t204 = t195 * t196
-            + t193
+                * (t163
+                    * (T::from_f64(-0.5) * t153 - T::from_f64(0.8660254037844386) * t157)
+                    + t159 * t173 - (t167 * (k[5] * t175) + t166 * t177)));
+        let t179 = t168 * t173 + t163 * t178;
+        let t180 = k[35] * (T::from_f64(2.0) * (t151 + k[2] * t152));
+        let t181 = k[5]
+            * (T::from_f64(0.8660254037844386) * t158 - T::from_f64(0.5) * t179)
+            + k[2] * t180;
+        let t182 = t87 * k[18];
+        let t183 = t81 - t182;
+        let t184 = k[5] * t183;
+        let t185 = t87 * k[16];
+        let t186 = t185 + t77;
+        let t187 = k[5] * t186;
+        let t188 = T::from_f64(-0.8660254037844386) * t184 - T::from_f64(0.5) * t187;
+        let t189 = (k[17] + t8 + t62) * k[5];
+        let t190 = t41 * k[5];
+        let t191 = T::from_f64(-0.8660254037844386) * t189 - T::from_f64(0.5) * t190;
+        let t192 = T::from_f64(2.0) * t191;
+        let t193 = (T::from_f64(1.0) - t191 * t191).sqrt();
+        let t194 = T::from_f64(1.0) / (T::from_f64(2.0) * t193);
+        let t195 = T::from_f64(1.0) / t193;
+        let t196 = t195 * t195;
+        let t197 = t188 * t192 * t194 * t196;
+        let t198 = k[8] * (T::from_f64(2.0) * (t188 * t195));
+        let t199 = s.thdd[1] * t21 + t7 * (s.thd[1] * s.thd[1]);
+        let t200 = k[18] * t199;
+        let t201 = t118 - t200;
+        let t202 = k[5] * t201;
+        let t203 = k[16] * t199;
+        let t204 = t203 + t154;
+        let t205 = k[5] * t204;
+        let t206 = t197 * t198
+            + t195
                 * (k[8]
                     * (T::from_f64(2.0)
-                        * (t186 * t195
-                            + t193
-                                * (T::from_f64(-0.8660254037844386) * t200
-                                    - T::from_f64(0.5) * t203))));
-        let t205 = k[0] * t86;
-        let t206 = t205 + t82;
-        let t207 = k[5] * t206;
-        let t208 = T::from_f64(0.8660254037844386) * t188 - T::from_f64(0.5) * t187;
-        let t209 = (t19 + t42) * k[5];
-        let t210 = T::from_f64(1.0) / (t208 * t208 + t209 * t209);
-        let t211 = T::from_f64(0.8660254037844386) * t185 - T::from_f64(0.5) * t182;
-        let t212 = T::from_f64(2.0) * t208;
-        let t213 = T::from_f64(2.0) * t209;
-        let t214 = t211 * t212 + t207 * t213;
-        let t215 = t209 * t210;
-        let t216 = t215 * t210;
-        let t217 = t207 * t210 - t214 * t216;
-        let t218 = t208 * t210;
-        let t219 = k[8] * (T::from_f64(2.0) * (t211 * t215 - t207 * t218));
-        let t220 = t218 * t210;
-        let t221 = t211 * t210 - t214 * t220;
-        let t222 = k[0] * (s.thdd[1] * t8 - s.thd[1] * t85);
-        let t223 = t222 + t93;
-        let t224 = k[8]
+                        * (t188 * t197
+                            + t195
+                                * (T::from_f64(-0.8660254037844386) * t202
+                                    - T::from_f64(0.5) * t205))));
+        let t207 = k[0] * t88;
+        let t208 = t207 + t84;
+        let t209 = k[5] * t208;
+        let t210 = T::from_f64(0.8660254037844386) * t190 - T::from_f64(0.5) * t189;
+        let t211 = (t22 + t64) * k[5];
+        let t212 = T::from_f64(1.0) / (t210 * t210 + t211 * t211);
+        let t213 = T::from_f64(0.8660254037844386) * t187 - T::from_f64(0.5) * t184;
+        let t214 = T::from_f64(2.0) * t210;
+        let t215 = T::from_f64(2.0) * t211;
+        let t216 = t213 * t214 + t209 * t215;
+        let t217 = t211 * t212;
+        let t218 = t217 * t212;
+        let t219 = t209 * t212 - t216 * t218;
+        let t220 = t210 * t212;
+        let t221 = k[8] * (T::from_f64(2.0) * (t213 * t217 - t209 * t220));
+        let t222 = t220 * t212;
+        let t223 = t213 * t212 - t216 * t222;
+        let t224 = k[0] * (s.thdd[1] * t7 - s.thd[1] * t87);
+        let t225 = t224 + t95;
+        let t226 = k[8]
             * (T::from_f64(2.0)
-                * (t211 * t217
-                    + t215
-                        * (T::from_f64(0.8660254037844386) * t203
-                            - T::from_f64(0.5) * t200)
-                    - (t207 * t221 + t218 * (k[5] * t223))));
-        let t225 = t217 * t219 + t215 * t224;
-        let t226 = k[35] * (T::from_f64(2.0) * (t198 + k[2] * t199));
-        let t227 = k[5]
-            * (T::from_f64(-0.8660254037844386) * t204 - T::from_f64(0.5) * t225)
-            + k[2] * t226;
-        let t228 = t137 * t143 * t144 * t145 * t146;
-        let t229 = t164 * t166;
-        let t230 = t157 * t166;
-        let t231 = t229 * t174 - t230 * t167;
-        let t232 = t229 * t160 - t231 * t168;
-        let t233 = T::from_f64(0.8660254037844386) * t228 + T::from_f64(0.5) * t232;
-        let t234 = t207 * t219;
-        let t235 = t210 * t234;
-        let t236 = t211 * t219;
-        let t237 = t220 * t234 - t216 * t236;
-        let t238 = t212 * t237;
-        let t239 = t190 * (t192 * (t194 * (t186 * t196)));
-        let t240 = T::from_f64(0.5) * (t235 - t238)
-            - T::from_f64(0.8660254037844386) * t239;
-        let t241 = t179 + t227 + t125 + k[43] * (T::from_f64(2.0) * t116)
-            - k[5] * (t233 + t240 + t130) - h_ext[0];
-        let t242 = k[35] * (T::from_f64(2.0) * (t153 + k[2] * t154));
-        let t243 = k[5]
-            * (T::from_f64(-0.5) * t156 - T::from_f64(0.8660254037844386) * t177)
-            + k[2] * t242;
-        let t244 = k[35] * (T::from_f64(2.0) * (k[2] * t202 - t201));
+                * (t213 * t219
+                    + t217
+                        * (T::from_f64(0.8660254037844386) * t205
+                            - T::from_f64(0.5) * t202)
+                    - (t209 * t223 + t220 * (k[5] * t225))));
+        let t227 = t219 * t221 + t217 * t226;
+        let t228 = k[35] * (T::from_f64(2.0) * (t200 + k[2] * t201));
+        let t229 = k[5]
+            * (T::from_f64(-0.8660254037844386) * t206 - T::from_f64(0.5) * t227)
+            + k[2] * t228;
+        let t230 = t139 * t145 * t146 * t147 * t148;
+        let t231 = t166 * t168;
+        let t232 = t159 * t168;
+        let t233 = t231 * t176 - t232 * t169;
+        let t234 = t231 * t162 - t233 * t170;
+        let t235 = T::from_f64(0.8660254037844386) * t230 + T::from_f64(0.5) * t234;
+        let t236 = t209 * t221;
+        let t237 = t212 * t236;
+        let t238 = t213 * t221;
+        let t239 = t222 * t236 - t218 * t238;
+        let t240 = t214 * t239;
+        let t241 = t192 * (t194 * (t196 * (t188 * t198)));
+        let t242 = T::from_f64(0.5) * (t237 - t240)
+            - T::from_f64(0.8660254037844386) * t241;
+        let t243 = t181 + t229 + t127 + k[43] * (T::from_f64(2.0) * t118)
+            - k[5] * (t235 + t242 + t132) - h_ext[0];
+        let t244 = k[35] * (T::from_f64(2.0) * (t155 + k[2] * t156));
         let t245 = k[5]
-            * (T::from_f64(0.8660254037844386) * t225 - T::from_f64(0.5) * t204)
+            * (T::from_f64(-0.5) * t158 - T::from_f64(0.8660254037844386) * t179)
             + k[2] * t244;
-        let t246 = k[5] * t75;
-        let t247 = t40 * k[5];
-        let t248 = T::from_f64(2.0) * t247;
-        let t249 = (T::from_f64(1.0) - t247 * t247).sqrt();
-        let t250 = T::from_f64(1.0) / (T::from_f64(2.0) * t249);
-        let t251 = T::from_f64(1.0) / t249;
-        let t252 = t251 * t251;
-        let t253 = t246 * t248 * t250 * t252;
-        let t254 = k[8] * (T::from_f64(2.0) * (t246 * t251));
-        let t255 = T::from_f64(0.8660254037844386) * t232 - T::from_f64(0.5) * t228;
-        let t256 = T::from_f64(0.8660254037844386) * (t238 - t235)
-            - T::from_f64(0.5) * t239;
-        let t257 = t243 + t245
+        let t246 = k[35] * (T::from_f64(2.0) * (k[2] * t204 - t203));
+        let t247 = k[5]
+            * (T::from_f64(0.8660254037844386) * t227 - T::from_f64(0.5) * t206)
+            + k[2] * t246;
+        let t248 = k[5] * t77;
+        let t249 = t40 * k[5];
+        let t250 = T::from_f64(2.0) * t249;
+        let t251 = (T::from_f64(1.0) - t249 * t249).sqrt();
+        let t252 = T::from_f64(1.0) / (T::from_f64(2.0) * t251);
+        let t253 = T::from_f64(1.0) / t251;
+        let t254 = t253 * t253;
+        let t255 = t248 * t250 * t252 * t254;
+        let t256 = k[8] * (T::from_f64(2.0) * (t248 * t253));
+        let t257 = T::from_f64(0.8660254037844386) * t234 - T::from_f64(0.5) * t230;
+        let t258 = T::from_f64(0.8660254037844386) * (t240 - t237)
+            - T::from_f64(0.5) * t241;
+        let t259 = t245 + t247
             + k[5]
-                * (t253 * t254
-                    + t251
+                * (t255 * t256
+                    + t253
                         * (k[8]
-                            * (T::from_f64(2.0) * (t246 * t253 + t251 * (k[5] * t152)))))
-            + k[2] * (k[35] * (T::from_f64(2.0) * (k[2] * t152)))
-            + k[43] * (T::from_f64(2.0) * t152)
-            - k[5] * (t255 + t256 + t248 * (t250 * (t252 * (t246 * t254)))) - h_ext[1];
-        let t258 = k[35] * (T::from_f64(2.0) * (k[2] * t173 - t172));
-        let t259 = k[2] * t258 - k[5] * (t166 * t175 + t165 * t176);
-        let t260 = k[35] * (T::from_f64(2.0) * (k[2] * t223 - t222));
-        let t261 = k[2] * t260 - k[5] * (t221 * t219 + t218 * t224);
-        let t262 = k[5] * (t230 * t160 + t231 * t169) - k[12];
-        let t263 = k[5] * (t210 * t236 + t213 * t237) - k[12];
-        let t264 = t259 + t261 + t119 + k[43] * (T::from_f64(2.0) * t93)
-            - (t262 + t263 + t129 - k[32]) - h_ext[2];
-        let t265 = s.thdd[1] * k[1];
-        let t266 = k[35] * (T::from_f64(2.0) * (k[2] * t206 - t205));
-        let t267 = k[0] * (k[2] * t266 - k[5] * (t218 * t219) - t266);
-        let t268 = t215 * t219;
-        let t269 = t193 * t196;
-        let t270 = k[35] * (T::from_f64(2.0) * (k[2] * t184 - t183));
-        let t271 = k[35] * (T::from_f64(2.0) * (t180 + k[2] * t181));
-        let t272 = k[0]
+                            * (T::from_f64(2.0) * (t248 * t255 + t253 * (k[5] * t154)))))
+            + k[2] * (k[35] * (T::from_f64(2.0) * (k[2] * t154)))
+            + k[43] * (T::from_f64(2.0) * t154)
+            - k[5] * (t257 + t258 + t250 * (t252 * (t254 * (t248 * t256)))) - h_ext[1];
+        let t260 = k[35] * (T::from_f64(2.0) * (k[2] * t175 - t174));
+        let t261 = k[2] * t260 - k[5] * (t168 * t177 + t167 * t178);
+        let t262 = k[35] * (T::from_f64(2.0) * (k[2] * t225 - t224));
+        let t263 = k[2] * t262 - k[5] * (t223 * t221 + t220 * t226);
+        let t264 = k[5] * (t232 * t162 + t233 * t171) - k[12];
+        let t265 = k[5] * (t212 * t238 + t215 * t239) - k[12];
+        let t266 = t261 + t263 + t121 + k[43] * (T::from_f64(2.0) * t95)
+            - (t264 + t265 + t131 - k[32]) - h_ext[2];
+        let t267 = s.thdd[1] * k[1];
+        let t268 = k[35] * (T::from_f64(2.0) * (k[2] * t208 - t207));
+        let t269 = k[0] * (k[2] * t268 - k[5] * (t220 * t221) - t268);
+        let t270 = t217 * t221;
+        let t271 = t195 * t198;
+        let t272 = k[35] * (T::from_f64(2.0) * (k[2] * t186 - t185));
+        let t273 = k[35] * (T::from_f64(2.0) * (t182 + k[2] * t183));
+        let t274 = k[0]
             * (T::from_f64(0.8660254037844386)
                 * (k[5]
-                    * (T::from_f64(0.8660254037844386) * t268 - T::from_f64(0.5) * t269)
-                    + k[2] * t270 - t270)
+                    * (T::from_f64(0.8660254037844386) * t270 - T::from_f64(0.5) * t271)
+                    + k[2] * t272 - t272)
                 + T::from_f64(0.5)
-                    * (t271
+                    * (t273
                         - (k[5]
-                            * (T::from_f64(-0.8660254037844386) * t269
-                                - T::from_f64(0.5) * t268) + k[2] * t271)));
-        let t273 = s.thdd[2] * k[1];
-        let t274 = k[35] * (T::from_f64(2.0) * (k[2] * t163 - t162));
-        let t275 = k[0] * (k[2] * t274 - k[5] * (t165 * t166) - t274);
-        let t276 = k[35] * (T::from_f64(2.0) * (t134 + k[2] * t135));
-        let t277 = t142 * t143;
-        let t278 = t161 * t166;
-        let t279 = k[35] * (T::from_f64(2.0) * (t131 + k[2] * t132));
-        let t280 = k[0]
+                            * (T::from_f64(-0.8660254037844386) * t271
+                                - T::from_f64(0.5) * t270) + k[2] * t273)));
+        let t275 = s.thdd[2] * k[1];
+        let t276 = k[35] * (T::from_f64(2.0) * (k[2] * t165 - t164));
+        let t277 = k[0] * (k[2] * t276 - k[5] * (t167 * t168) - t276);
+        let t278 = k[35] * (T::from_f64(2.0) * (t136 + k[2] * t137));
+        let t279 = t144 * t145;
+        let t280 = t163 * t168;
+        let t281 = k[35] * (T::from_f64(2.0) * (t133 + k[2] * t134));
+        let t282 = k[0]
             * (T::from_f64(0.8660254037844386)
-                * (t276
+                * (t278
                     - (k[5]
-                        * (T::from_f64(-0.5) * t277
-                            - T::from_f64(0.8660254037844386) * t278) + k[2] * t276))
+                        * (T::from_f64(-0.5) * t279
+                            - T::from_f64(0.8660254037844386) * t280) + k[2] * t278))
                 + T::from_f64(0.5)
-                    * (t279
+                    * (t281
                         - (k[5]
-                            * (T::from_f64(0.8660254037844386) * t277
-                                - T::from_f64(0.5) * t278) + k[2] * t279)));
+                            * (T::from_f64(0.8660254037844386) * t279
+                                - T::from_f64(0.5) * t280) + k[2] * t281)));
         let out_tau1 = t0
             + (t0
-                + (t1 * (k[0] * (t119 - t95)) - t3 * t121
-                    + (t83 * t123 + t2 * (k[0] * (t125 - t124)))))
-            - (t1 * (k[10] + s.thd[0] * t123 + k[0] * (k[11] + t129))
-                - t2 * (s.thd[0] * t121 - k[0] * (k[5] * t130)))
-            - t63 * (t59 * (t48 * t241 + t53 * t257 + t57 * t264));
-        let out_tau2 = t265
-            + (t265
-                + (t8 * (k[0] * (t261 - t260)) - t85 * t267
-                    + (t86 * t272
+                + (t1 * (k[0] * (t121 - t97)) - t3 * t123
+                    + (t85 * t125 + t2 * (k[0] * (t127 - t126)))))
+            - (t1 * (k[10] + s.thd[0] * t125 + k[0] * (k[11] + t131))
+                - t2 * (s.thd[0] * t123 - k[0] * (k[5] * t132)))
+            - t65 * (t58 * (t48 * t243 + t53 * t259 + t56 * t266));
+        let out_tau2 = t267
+            + (t267
+                + (t7 * (k[0] * (t263 - t262)) - t87 * t269
+                    + (t88 * t274
+                        + t21
+                            * (k[0]
+                                * (T::from_f64(0.8660254037844386) * (t247 - t246)
+                                    + T::from_f64(0.5) * (t228 - t229))))))
+            - (t7 * (k[10] + s.thd[1] * t274 + k[0] * (k[11] + t265))
+                - t21
+                    * (s.thd[1] * t269
+                        + k[0]
+                            * (T::from_f64(0.5) * (k[5] * t242)
+                                - T::from_f64(0.8660254037844386) * (k[5] * t258))))
+            - t71 * (t58 * (t79 * t243 + t67 * t259 + t82 * t266));
+        let out_tau3 = t275
+            + (t275
+                + (t10 * (k[0] * (t261 - t260)) - t92 * t277
+                    + (t93 * t282
                         + t18
                             * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t245 - t244)
-                                    + T::from_f64(0.5) * (t226 - t227))))))
-            - (t8 * (k[10] + s.thd[1] * t272 + k[0] * (k[11] + t263))
+                                * (T::from_f64(0.8660254037844386) * (t244 - t245)
+                                    + T::from_f64(0.5) * (t180 - t181))))))
+            - (t10 * (k[10] + s.thd[2] * t282 + k[0] * (k[11] + t264))
                 - t18
-                    * (s.thd[1] * t267
+                    * (s.thd[2] * t277
                         + k[0]
-                            * (T::from_f64(0.5) * (k[5] * t240)
-                                - T::from_f64(0.8660254037844386) * (k[5] * t256))))
-            - t69 * (t59 * (t77 * t241 + t65 * t257 + t80 * t264));
-        let out_tau3 = t273
-            + (t273
-                + (t16 * (k[0] * (t259 - t258)) - t90 * t275
-                    + (t91 * t280
-                        + t13
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t242 - t243)
-                                    + T::from_f64(0.5) * (t178 - t179))))))
-            - (t16 * (k[10] + s.thd[2] * t280 + k[0] * (k[11] + t262))
-                - t13
-                    * (s.thd[2] * t275
-                        + k[0]
-                            * (T::from_f64(0.8660254037844386) * (k[5] * t255)
-                                + T::from_f64(0.5) * (k[5] * t233))))
-            - t73 * (t59 * (t78 * t241 + t71 * t257 + t81 * t264));
-        let out_gram = t26;
-        let out_height = t36;
-        let out_det_phi_x = t58;
-        if !(out_gram.abs() > self.tol[2]) {
+                            * (T::from_f64(0.8660254037844386) * (k[5] * t257)
+                                + T::from_f64(0.5) * (k[5] * t235))))
+            - t75 * (t58 * (t80 * t243 + t73 * t259 + t83 * t266));
+        let out_gram_z = t26;
+        let out_height = t37;
+        let out_det_phi_x = t57;
+        if !(out_gram_z.abs() > self.tol[2]) {
             return Err(Error::Singular);
         }
         if !(out_height >= T::zero()) {
@@ -2123,406 +2129,408 @@ impl<T: Real> PaperForm<T> {
         let t3 = s.thd[0] * t2;
         let t4 = k[0] * (s.thdd[0] * t1 - s.thd[0] * t3);
         let t5 = k[0] * t1;
-        let t6 = k[36] + t5;
-        let t7 = k[37] - t5;
-        let t8 = s.th[1].cos();
-        let t9 = t8 * k[18];
-        let t10 = t7 - t9;
-        let t11 = k[15] + t8 * k[16];
-        let t12 = k[0] * t2;
-        let t13 = s.th[2].sin();
-        let t14 = k[0] * t13;
-        let t15 = t12 - t14;
-        let t16 = s.th[2].cos();
-        let t17 = k[15] + t16 * k[16];
-        let t18 = s.th[1].sin();
+        let t6 = k[37] - t5;
+        let t7 = s.th[1].cos();
+        let t8 = t7 * k[18];
+        let t9 = t6 - t8;
+        let t10 = s.th[2].cos();
+        let t11 = k[15] + t10 * k[16];
+        let t12 = k[15] + t7 * k[16];
+        let t13 = t10 * k[18];
+        let t14 = t6 - t13;
+        let t15 = t11 * t9 + t12 * t14;
+        let t16 = t15 * t15;
+        let t17 = k[0] * t2;
+        let t18 = s.th[2].sin();
         let t19 = k[0] * t18;
-        let t20 = t12 - t19;
-        let t21 = t11 * t15 + t17 * t20;
-        let t22 = t16 * k[18];
-        let t23 = t7 - t22;
-        let t24 = t20 * t23 - t10 * t15;
-        let t25 = t17 * t10 + t11 * t23;
-        let t26 = t21 * t21 + t24 * t24 + t25 * t25;
+        let t20 = t17 - t19;
+        let t21 = s.th[1].sin();
+        let t22 = k[0] * t21;
+        let t23 = t17 - t22;
+        let t24 = t12 * t20 + t11 * t23;
+        let t25 = t23 * t14 - t9 * t20;
+        let t26 = t16 * (t24 * t24 + t25 * t25 + t16);
         let t27 = T::from_f64(1.0) / t26;
-        let t28 = t18 - t13;
-        let t29 = k[40] * (t18 * t13);
-        let t30 = t27
-            * ((T::from_f64(0.5) * (t23 * t23 + t17 * t17)
-                + T::from_f64(0.5) * (t15 * t15))
-                * (t8 * (k[38] + (t1 + t16) * k[39])
-                    + (t2 * (t28 * k[41]) + (k[42] - k[39] * (t1 * t16) - t29))));
-        let t31 = t27
-            * ((T::from_f64(0.5) * (t10 * t10 + t11 * t11)
+        let t28 = t16 * t27;
+        let t29 = t21 - t18;
+        let t30 = k[40] * (t21 * t18);
+        let t31 = t28
+            * ((T::from_f64(0.5) * (t14 * t14 + t11 * t11)
                 + T::from_f64(0.5) * (t20 * t20))
-                * (t16 * (k[38] + (t1 + t8) * k[39])
-                    + (t2 * (k[40] * t28) + (k[42] - k[39] * (t1 * t8) - t29))));
-        let t32 = t10 * t30 + t23 * t31;
-        let t33 = -t25;
-        let t34 = t11 * t30 - t17 * t31;
-        let t35 = t20 * t30 + t15 * t31;
-        let t36 = k[33] - (t32 * t32 + t34 * t34 + t35 * t35);
-        let t37 = t33 * (t36 / (t33 * (t33 * t26))).sqrt();
-        let t38 = t6 + t32 - t21 * t37;
-        let t39 = k[13] + t38 - t1 * k[0];
-        let t40 = t34 - t24 * t37;
-        let t41 = t40 - k[15] - t8 * k[16];
-        let t42 = t35 - t12 - t33 * t37;
-        let t43 = t13 * k[0] + t42;
+                * (t7 * (k[38] + (t1 + t10) * k[39])
+                    + (t2 * (t29 * k[41]) + (k[42] - k[39] * (t1 * t10) - t30))));
+        let t32 = t28
+            * ((T::from_f64(0.5) * (t9 * t9 + t12 * t12)
+                + T::from_f64(0.5) * (t23 * t23))
+                * (t10 * (k[38] + (t1 + t7) * k[39])
+                    + (t2 * (k[40] * t29) + (k[42] - k[39] * (t1 * t7) - t30))));
+        let t33 = t9 * t31 + t14 * t32;
+        let t34 = -t15;
+        let t35 = t12 * t31 - t11 * t32;
+        let t36 = t23 * t31 + t20 * t32;
+        let t37 = k[33] - (t33 * t33 + t35 * t35 + t36 * t36);
+        let t38 = t34 * (t27 * t37).sqrt();
+        let t39 = t33 - t24 * t38;
+        let t40 = t35 - t25 * t38;
+        let t41 = t40 - t12;
+        let t42 = t36 - t34 * t38;
+        let t43 = t42 - t20;
         let t44 = t41 * t43;
-        let t45 = t18 * k[0] + t42;
-        let t46 = k[15] + t16 * k[16] + t40;
+        let t45 = t42 - t23;
+        let t46 = t11 + t40;
         let t47 = t45 * t46;
         let t48 = t44 - t47;
-        let t49 = k[17] + t16 * k[18] + t38;
+        let t49 = t39 - t14;
         let t50 = t45 * t49;
-        let t51 = t8 * k[18] + (k[17] + t38);
+        let t51 = t39 - t9;
         let t52 = t51 * t43;
         let t53 = t50 - t52;
-        let t54 = t2 * k[0] + t42;
-        let t55 = t51 * t46;
-        let t56 = t41 * t49;
-        let t57 = t55 - t56;
-        let t58 = t39 * t48 + t40 * t53 + t54 * t57;
-        let t59 = T::from_f64(1.0) / t58;
-        let t60 = t56 - t55;
-        let t61 = t52 - t50;
-        let t62 = k[14] + k[0] * t38;
-        let t63 = t2 * t62 + k[0] * (t1 * t42);
-        let t64 = s.thd[0] * t63;
-        let t65 = t39 * t43 - t54 * t49;
-        let t66 = k[14] - k[18] * t38;
-        let t67 = k[16] * t40;
-        let t68 = t66 + t67;
-        let t69 = t18 * t68 + k[0] * (t8 * t42);
-        let t70 = s.thd[1] * t69;
-        let t71 = t54 * t51 - t39 * t45;
-        let t72 = t66 - t67;
-        let t73 = t13 * t72 + k[0] * (t16 * t42);
-        let t74 = s.thd[2] * t73;
-        let t75 = t59 * (t61 * t64 - t65 * t70 - t71 * t74);
-        let t76 = t47 - t44;
-        let t77 = t54 * t46 - t40 * t43;
-        let t78 = t40 * t45 - t54 * t41;
-        let t79 = t59 * (t76 * t64 - t77 * t70 - t78 * t74);
-        let t80 = t40 * t49 - t39 * t46;
-        let t81 = t39 * t41 - t40 * t51;
-        let t82 = t59 * (t60 * t64 - t80 * t70 - t81 * t74);
-        let t83 = s.thd[0] * t1;
-        let t84 = t75 * t75 + t79 * (t3 * k[0] + t79) + t82 * (t83 * k[0] + t82)
-            + (s.thdd[0] * t63
+        let t54 = t51 * t46;
+        let t55 = t41 * t49;
+        let t56 = t54 - t55;
+        let t57 = t39 * t48 + t40 * t53 + t42 * t56;
+        let t58 = T::from_f64(1.0) / t57;
+        let t59 = t55 - t54;
+        let t60 = t52 - t50;
+        let t61 = k[36] + t5;
+        let t62 = t61 + t39;
+        let t63 = k[14] + k[0] * t62;
+        let t64 = t42 - t17;
+        let t65 = t2 * t63 + k[0] * (t1 * t64);
+        let t66 = s.thd[0] * t65;
+        let t67 = t39 * t43 - t42 * t49;
+        let t68 = k[14] - k[18] * t62;
+        let t69 = k[16] * t40;
+        let t70 = t68 + t69;
+        let t71 = t21 * t70 + k[0] * (t7 * t64);
+        let t72 = s.thd[1] * t71;
+        let t73 = t42 * t51 - t39 * t45;
+        let t74 = t68 - t69;
+        let t75 = t18 * t74 + k[0] * (t10 * t64);
+        let t76 = s.thd[2] * t75;
+        let t77 = t58 * (t60 * t66 - t67 * t72 - t73 * t76);
+        let t78 = t47 - t44;
+        let t79 = t42 * t46 - t40 * t43;
+        let t80 = t40 * t45 - t42 * t41;
+        let t81 = t58 * (t78 * t66 - t79 * t72 - t80 * t76);
+        let t82 = t40 * t49 - t39 * t46;
+        let t83 = t39 * t41 - t40 * t51;
+        let t84 = t58 * (t59 * t66 - t82 * t72 - t83 * t76);
+        let t85 = s.thd[0] * t1;
+        let t86 = t77 * t77 + t81 * (t3 * k[0] + t81) + t84 * (t85 * k[0] + t84)
+            + (s.thdd[0] * t65
                 + s.thd[0]
-                    * (t83 * t62 + t2 * (k[0] * t79) + k[0] * (t1 * t82 - t3 * t42)));
-        let t85 = s.thd[1] * t18;
-        let t86 = s.thd[1] * t8;
-        let t87 = k[16] * t75;
-        let t88 = k[18] * t79;
-        let t89 = t79 * (t79 - t85 * k[18]) + t75 * (t85 * k[16] + t75)
-            + t82 * (t86 * k[0] + t82)
-            + (s.thdd[1] * t69
+                    * (t85 * t63 + t2 * (k[0] * t81) + k[0] * (t1 * t84 - t3 * t64)));
+        let t87 = s.thd[1] * t21;
+        let t88 = s.thd[1] * t7;
+        let t89 = k[16] * t77;
+        let t90 = k[18] * t81;
+        let t91 = t81 * (t81 - t87 * k[18]) + t77 * (t87 * k[16] + t77)
+            + t84 * (t88 * k[0] + t84)
+            + (s.thdd[1] * t71
                 + s.thd[1]
-                    * (t86 * t68 + t18 * (t87 - t88) + k[0] * (t8 * t82 - t85 * t42)));
-        let t90 = s.thd[2] * t13;
-        let t91 = s.thd[2] * t16;
-        let t92 = t79 * (t79 - t90 * k[18]) + t75 * (t75 - t90 * k[16])
-            + t82 * (t91 * k[0] + t82)
-            + (s.thdd[2] * t73
+                    * (t88 * t70 + t21 * (t89 - t90) + k[0] * (t7 * t84 - t87 * t64)));
+        let t92 = s.thd[2] * t18;
+        let t93 = s.thd[2] * t10;
+        let t94 = t81 * (t81 - t92 * k[18]) + t77 * (t77 - t92 * k[16])
+            + t84 * (t93 * k[0] + t84)
+            + (s.thdd[2] * t75
                 + s.thd[2]
-                    * (t91 * t72 - t13 * (t88 + t87) + k[0] * (t16 * t82 - t90 * t42)));
-        let t93 = t59 * (t60 * t84 - t80 * t89 - t81 * t92);
-        let t94 = t4 + t93;
-        let t95 = k[35] * (T::from_f64(2.0) * (k[2] * t94 - t4));
-        let t96 = k[0] * t3;
-        let t97 = t96 + t79;
-        let t98 = k[5] * t97;
-        let t99 = (t38 - t6) * k[5];
-        let t100 = (t12 + t42) * k[5];
-        let t101 = T::from_f64(1.0) / (t99 * t99 + t100 * t100);
-        let t102 = T::from_f64(2.0) * t99;
-        let t103 = k[0] * t83;
-        let t104 = t103 + t82;
-        let t105 = k[5] * t104;
-        let t106 = T::from_f64(2.0) * t100;
-        let t107 = t98 * t102 + t105 * t106;
-        let t108 = t99 * t101;
-        let t109 = t108 * t101;
-        let t110 = t98 * t101 - t107 * t109;
-        let t111 = t100 * t101;
-        let t112 = k[8] * (T::from_f64(2.0) * (t98 * t111 - t105 * t108));
-        let t113 = t111 * t101;
-        let t114 = t105 * t101 - t107 * t113;
-        let t115 = k[0] * (s.thd[0] * t83 + s.thdd[0] * t2);
-        let t116 = t59 * (t76 * t84 - t77 * t89 - t78 * t92);
-        let t117 = t115 + t116;
-        let t118 = k[8]
+                    * (t93 * t74 - t18 * (t90 + t89) + k[0] * (t10 * t84 - t92 * t64)));
+        let t95 = t58 * (t59 * t86 - t82 * t91 - t83 * t94);
+        let t96 = t4 + t95;
+        let t97 = k[35] * (T::from_f64(2.0) * (k[2] * t96 - t4));
+        let t98 = k[0] * t3;
+        let t99 = t98 + t81;
+        let t100 = k[5] * t99;
+        let t101 = (t62 - t61) * k[5];
+        let t102 = (t17 + t64) * k[5];
+        let t103 = T::from_f64(1.0) / (t101 * t101 + t102 * t102);
+        let t104 = T::from_f64(2.0) * t101;
+        let t105 = k[0] * t85;
+        let t106 = t105 + t84;
+        let t107 = k[5] * t106;
+        let t108 = T::from_f64(2.0) * t102;
+        let t109 = t100 * t104 + t107 * t108;
+        let t110 = t101 * t103;
+        let t111 = t110 * t103;
+        let t112 = t100 * t103 - t109 * t111;
+        let t113 = t102 * t103;
+        let t114 = k[8] * (T::from_f64(2.0) * (t100 * t113 - t107 * t110));
+        let t115 = t113 * t103;
+        let t116 = t107 * t103 - t109 * t115;
+        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t2);
+        let t118 = t58 * (t78 * t86 - t79 * t91 - t80 * t94);
+        let t119 = t117 + t118;
+        let t120 = k[8]
             * (T::from_f64(2.0)
-                * (t98 * t114 + t111 * (k[5] * t117)
-                    - (t105 * t110 + t108 * (k[5] * t94))));
-        let t119 = k[2] * t95 - k[5] * (t110 * t112 + t108 * t118);
-        let t120 = k[35] * (T::from_f64(2.0) * (k[2] * t104 - t103));
-        let t121 = k[0] * (k[2] * t120 - k[5] * (t108 * t112) - t120);
-        let t122 = k[35] * (T::from_f64(2.0) * (k[2] * t97 - t96));
-        let t123 = k[0] * (k[5] * (t111 * t112) + k[2] * t122 - t122);
-        let t124 = k[35] * (T::from_f64(2.0) * (k[2] * t117 - t115));
-        let t125 = k[5] * (t114 * t112 + t111 * t118) + k[2] * t124;
-        let t126 = t98 * t112;
-        let t127 = t105 * t112;
-        let t128 = t109 * t127 - t113 * t126;
-        let t129 = k[5] * (t101 * t126 + t106 * t128) - k[12];
-        let t130 = t102 * t128 - t101 * t127;
-        let t131 = t90 * k[18];
-        let t132 = t79 - t131;
-        let t133 = k[5] * t132;
-        let t134 = t90 * k[16];
-        let t135 = t75 - t134;
-        let t136 = k[5] * t135;
-        let t137 = T::from_f64(0.8660254037844386) * t133 - T::from_f64(0.5) * t136;
-        let t138 = (k[17] + t22 + t38) * k[5];
-        let t139 = (t17 + t40) * k[5];
-        let t140 = T::from_f64(0.8660254037844386) * t138 - T::from_f64(0.5) * t139;
-        let t141 = (T::from_f64(1.0) - t140 * t140).sqrt();
-        let t142 = T::from_f64(1.0) / t141;
-        let t143 = k[8] * (T::from_f64(2.0) * (t137 * t142));
-        let t144 = t142 * t142;
-        let t145 = T::from_f64(1.0) / (T::from_f64(2.0) * t141);
-        let t146 = T::from_f64(2.0) * t140;
-        let t147 = t144 * (t145 * (t137 * t146));
-        let t148 = s.thdd[2] * t13 + t16 * (s.thd[2] * s.thd[2]);
-        let t149 = k[18] * t148;
-        let t150 = t116 - t149;
-        let t151 = k[5] * t150;
-        let t152 = t59 * (t61 * t84 - t65 * t89 - t71 * t92);
-        let t153 = k[16] * t148;
-        let t154 = t152 - t153;
-        let t155 = k[5] * t154;
-        let t156 = t143 * t147
-            + t142
+                * (t100 * t116 + t113 * (k[5] * t119)
+                    - (t107 * t112 + t110 * (k[5] * t96))));
+        let t121 = k[2] * t97 - k[5] * (t112 * t114 + t110 * t120);
+        let t122 = k[35] * (T::from_f64(2.0) * (k[2] * t106 - t105));
+        let t123 = k[0] * (k[2] * t122 - k[5] * (t110 * t114) - t122);
+        let t124 = k[35] * (T::from_f64(2.0) * (k[2] * t99 - t98));
+        let t125 = k[0] * (k[5] * (t113 * t114) + k[2] * t124 - t124);
+        let t126 = k[35] * (T::from_f64(2.0) * (k[2] * t119 - t117));
+        let t127 = k[5] * (t116 * t114 + t113 * t120) + k[2] * t126;
+        let t128 = t100 * t114;
+        let t129 = t107 * t114;
+        let t130 = t111 * t129 - t115 * t128;
+        let t131 = k[5] * (t103 * t128 + t108 * t130) - k[12];
+        let t132 = t104 * t130 - t103 * t129;
+        let t133 = t92 * k[18];
+        let t134 = t81 - t133;
+        let t135 = k[5] * t134;
+        let t136 = t92 * k[16];
+        let t137 = t77 - t136;
+        let t138 = k[5] * t137;
+        let t139 = T::from_f64(0.8660254037844386) * t135 - T::from_f64(0.5) * t138;
+        let t140 = (k[17] + t13 + t62) * k[5];
+        let t141 = t46 * k[5];
+        let t142 = T::from_f64(0.8660254037844386) * t140 - T::from_f64(0.5) * t141;
+        let t143 = (T::from_f64(1.0) - t142 * t142).sqrt();
+        let t144 = T::from_f64(1.0) / t143;
+        let t145 = k[8] * (T::from_f64(2.0) * (t139 * t144));
+        let t146 = t144 * t144;
+        let t147 = T::from_f64(1.0) / (T::from_f64(2.0) * t143);
+        let t148 = T::from_f64(2.0) * t142;
+        let t149 = t146 * (t147 * (t139 * t148));
+        let t150 = s.thdd[2] * t18 + t10 * (s.thd[2] * s.thd[2]);
+        let t151 = k[18] * t150;
+        let t152 = t118 - t151;
+        let t153 = k[5] * t152;
+        let t154 = t58 * (t60 * t86 - t67 * t91 - t73 * t94);
+        let t155 = k[16] * t150;
+        let t156 = t154 - t155;
+        let t157 = k[5] * t156;
+        let t158 = t145 * t149
+            + t144
                 * (k[8]
                     * (T::from_f64(2.0)
-                        * (t142
-                            * (T::from_f64(0.8660254037844386) * t151
-                                - T::from_f64(0.5) * t155) + t137 * t147)));
-        let t157 = T::from_f64(-0.5) * t133 - T::from_f64(0.8660254037844386) * t136;
-        let t158 = (t14 + t42) * k[5];
-        let t159 = T::from_f64(-0.5) * t138 - T::from_f64(0.8660254037844386) * t139;
-        let t160 = T::from_f64(1.0) / (t159 * t159 + t158 * t158);
-        let t161 = t158 * t160;
-        let t162 = k[0] * t91;
-        let t163 = t162 + t82;
-        let t164 = k[5] * t163;
-        let t165 = t159 * t160;
-        let t166 = k[8] * (T::from_f64(2.0) * (t157 * t161 - t164 * t165));
-        let t167 = t161 * t160;
-        let t168 = T::from_f64(2.0) * t159;
-        let t169 = T::from_f64(2.0) * t158;
-        let t170 = t157 * t168 + t164 * t169;
-        let t171 = t164 * t160 - t167 * t170;
-        let t172 = k[0] * (s.thdd[2] * t16 - s.thd[2] * t90);
-        let t173 = t172 + t93;
-        let t174 = t165 * t160;
-        let t175 = t157 * t160 - t174 * t170;
-        let t176 = k[8]
+                        * (t144
+                            * (T::from_f64(0.8660254037844386) * t153
+                                - T::from_f64(0.5) * t157) + t139 * t149)));
+        let t159 = T::from_f64(-0.5) * t135 - T::from_f64(0.8660254037844386) * t138;
+        let t160 = (t19 + t64) * k[5];
+        let t161 = T::from_f64(-0.5) * t140 - T::from_f64(0.8660254037844386) * t141;
+        let t162 = T::from_f64(1.0) / (t161 * t161 + t160 * t160);
+        let t163 = t160 * t162;
+        let t164 = k[0] * t93;
+        let t165 = t164 + t84;
+        let t166 = k[5] * t165;
+        let t167 = t161 * t162;
+        let t168 = k[8] * (T::from_f64(2.0) * (t159 * t163 - t166 * t167));
+        let t169 = t163 * t162;
+        let t170 = T::from_f64(2.0) * t161;
+        let t171 = T::from_f64(2.0) * t160;
+        let t172 = t159 * t170 + t166 * t171;
+        let t173 = t166 * t162 - t169 * t172;
+        let t174 = k[0] * (s.thdd[2] * t10 - s.thd[2] * t92);
+        let t175 = t174 + t95;
+        let t176 = t167 * t162;
+        let t177 = t159 * t162 - t176 * t172;
+        let t178 = k[8]
             * (T::from_f64(2.0)
-                * (t161
-                    * (T::from_f64(-0.5) * t151 - T::from_f64(0.8660254037844386) * t155)
-                    + t157 * t171 - (t165 * (k[5] * t173) + t164 * t175)));
-        let t177 = t166 * t171 + t161 * t176;
-        let t178 = k[35] * (T::from_f64(2.0) * (t149 + k[2] * t150));
-        let t179 = k[5]
-            * (T::from_f64(0.8660254037844386) * t156 - T::from_f64(0.5) * t177)
-            + k[2] * t178;
-        let t180 = t85 * k[18];
-        let t181 = t79 - t180;
-        let t182 = k[5] * t181;
-        let t183 = t85 * k[16];
-        let t184 = t183 + t75;
-        let t185 = k[5] * t184;
-        let t186 = T::from_f64(-0.8660254037844386) * t182 - T::from_f64(0.5) * t185;
-        let t187 = (k[17] + t9 + t38) * k[5];
-        let t188 = (t40 - t11) * k[5];
-        let t189 = T::from_f64(-0.8660254037844386) * t187 - T::from_f64(0.5) * t188;
-        let t190 = T::from_f64(2.0) * t189;
-        let t191 = (T::from_f64(1.0) - t189 * t189).sqrt();
-        let t192 = T::from_f64(1.0) / (T::from_f64(2.0) * t191);
-        let t193 = T::from_f64(1.0) / t191;
-        let t194 = t193 * t193;
-        let t195 = t186 * t190 * t192 * t194;
-        let t196 = k[8] * (T::from_f64(2.0) * (t186 * t193));
-        let t197 = s.thdd[1] * t18 + t8 * (s.thd[1] * s.thd[1]);
-        let t198 = k[18] * t197;
-        let t199 = t116 - t198;
-        let t200 = k[5] * t199;
-        let t201 = k[16] * t197;
-        let t202 = t201 + t152;
-        let t203 = k[5] * t202;
-        let t204 = t195 * t196
-            + t193
+                * (t163
+                    * (T::from_f64(-0.5) * t153 - T::from_f64(0.8660254037844386) * t157)
+                    + t159 * t173 - (t167 * (k[5] * t175) + t166 * t177)));
+        let t179 = t168 * t173 + t163 * t178;
+        let t180 = k[35] * (T::from_f64(2.0) * (t151 + k[2] * t152));
+        let t181 = k[5]
+            * (T::from_f64(0.8660254037844386) * t158 - T::from_f64(0.5) * t179)
+            + k[2] * t180;
+        let t182 = t87 * k[18];
+        let t183 = t81 - t182;
+        let t184 = k[5] * t183;
+        let t185 = t87 * k[16];
+        let t186 = t185 + t77;
+        let t187 = k[5] * t186;
+        let t188 = T::from_f64(-0.8660254037844386) * t184 - T::from_f64(0.5) * t187;
+        let t189 = (k[17] + t8 + t62) * k[5];
+        let t190 = t41 * k[5];
+        let t191 = T::from_f64(-0.8660254037844386) * t189 - T::from_f64(0.5) * t190;
+        let t192 = T::from_f64(2.0) * t191;
+        let t193 = (T::from_f64(1.0) - t191 * t191).sqrt();
+        let t194 = T::from_f64(1.0) / (T::from_f64(2.0) * t193);
+        let t195 = T::from_f64(1.0) / t193;
+        let t196 = t195 * t195;
+        let t197 = t188 * t192 * t194 * t196;
+        let t198 = k[8] * (T::from_f64(2.0) * (t188 * t195));
+        let t199 = s.thdd[1] * t21 + t7 * (s.thd[1] * s.thd[1]);
+        let t200 = k[18] * t199;
+        let t201 = t118 - t200;
+        let t202 = k[5] * t201;
+        let t203 = k[16] * t199;
+        let t204 = t203 + t154;
+        let t205 = k[5] * t204;
+        let t206 = t197 * t198
+            + t195
                 * (k[8]
                     * (T::from_f64(2.0)
-                        * (t186 * t195
-                            + t193
-                                * (T::from_f64(-0.8660254037844386) * t200
-                                    - T::from_f64(0.5) * t203))));
-        let t205 = k[0] * t86;
-        let t206 = t205 + t82;
-        let t207 = k[5] * t206;
-        let t208 = T::from_f64(0.8660254037844386) * t188 - T::from_f64(0.5) * t187;
-        let t209 = (t19 + t42) * k[5];
-        let t210 = T::from_f64(1.0) / (t208 * t208 + t209 * t209);
-        let t211 = T::from_f64(0.8660254037844386) * t185 - T::from_f64(0.5) * t182;
-        let t212 = T::from_f64(2.0) * t208;
-        let t213 = T::from_f64(2.0) * t209;
-        let t214 = t211 * t212 + t207 * t213;
-        let t215 = t209 * t210;
-        let t216 = t215 * t210;
-        let t217 = t207 * t210 - t214 * t216;
-        let t218 = t208 * t210;
-        let t219 = k[8] * (T::from_f64(2.0) * (t211 * t215 - t207 * t218));
-        let t220 = t218 * t210;
-        let t221 = t211 * t210 - t214 * t220;
-        let t222 = k[0] * (s.thdd[1] * t8 - s.thd[1] * t85);
-        let t223 = t222 + t93;
-        let t224 = k[8]
+                        * (t188 * t197
+                            + t195
+                                * (T::from_f64(-0.8660254037844386) * t202
+                                    - T::from_f64(0.5) * t205))));
+        let t207 = k[0] * t88;
+        let t208 = t207 + t84;
+        let t209 = k[5] * t208;
+        let t210 = T::from_f64(0.8660254037844386) * t190 - T::from_f64(0.5) * t189;
+        let t211 = (t22 + t64) * k[5];
+        let t212 = T::from_f64(1.0) / (t210 * t210 + t211 * t211);
+        let t213 = T::from_f64(0.8660254037844386) * t187 - T::from_f64(0.5) * t184;
+        let t214 = T::from_f64(2.0) * t210;
+        let t215 = T::from_f64(2.0) * t211;
+        let t216 = t213 * t214 + t209 * t215;
+        let t217 = t211 * t212;
+        let t218 = t217 * t212;
+        let t219 = t209 * t212 - t216 * t218;
+        let t220 = t210 * t212;
+        let t221 = k[8] * (T::from_f64(2.0) * (t213 * t217 - t209 * t220));
+        let t222 = t220 * t212;
+        let t223 = t213 * t212 - t216 * t222;
+        let t224 = k[0] * (s.thdd[1] * t7 - s.thd[1] * t87);
+        let t225 = t224 + t95;
+        let t226 = k[8]
             * (T::from_f64(2.0)
-                * (t211 * t217
-                    + t215
-                        * (T::from_f64(0.8660254037844386) * t203
-                            - T::from_f64(0.5) * t200)
-                    - (t207 * t221 + t218 * (k[5] * t223))));
-        let t225 = t217 * t219 + t215 * t224;
-        let t226 = k[35] * (T::from_f64(2.0) * (t198 + k[2] * t199));
-        let t227 = k[5]
-            * (T::from_f64(-0.8660254037844386) * t204 - T::from_f64(0.5) * t225)
-            + k[2] * t226;
-        let t228 = t137 * t143 * t144 * t145 * t146;
-        let t229 = t164 * t166;
-        let t230 = t157 * t166;
-        let t231 = t229 * t174 - t230 * t167;
-        let t232 = t229 * t160 - t231 * t168;
-        let t233 = T::from_f64(0.8660254037844386) * t228 + T::from_f64(0.5) * t232;
-        let t234 = t207 * t219;
-        let t235 = t210 * t234;
-        let t236 = t211 * t219;
-        let t237 = t220 * t234 - t216 * t236;
-        let t238 = t212 * t237;
-        let t239 = t190 * (t192 * (t194 * (t186 * t196)));
-        let t240 = T::from_f64(0.5) * (t235 - t238)
-            - T::from_f64(0.8660254037844386) * t239;
-        let t241 = t179 + t227 + t125 + k[43] * (T::from_f64(2.0) * t116)
-            - k[5] * (t233 + t240 + t130) - h_ext[0];
-        let t242 = k[35] * (T::from_f64(2.0) * (t153 + k[2] * t154));
-        let t243 = k[5]
-            * (T::from_f64(-0.5) * t156 - T::from_f64(0.8660254037844386) * t177)
-            + k[2] * t242;
-        let t244 = k[35] * (T::from_f64(2.0) * (k[2] * t202 - t201));
+                * (t213 * t219
+                    + t217
+                        * (T::from_f64(0.8660254037844386) * t205
+                            - T::from_f64(0.5) * t202)
+                    - (t209 * t223 + t220 * (k[5] * t225))));
+        let t227 = t219 * t221 + t217 * t226;
+        let t228 = k[35] * (T::from_f64(2.0) * (t200 + k[2] * t201));
+        let t229 = k[5]
+            * (T::from_f64(-0.8660254037844386) * t206 - T::from_f64(0.5) * t227)
+            + k[2] * t228;
+        let t230 = t139 * t145 * t146 * t147 * t148;
+        let t231 = t166 * t168;
+        let t232 = t159 * t168;
+        let t233 = t231 * t176 - t232 * t169;
+        let t234 = t231 * t162 - t233 * t170;
+        let t235 = T::from_f64(0.8660254037844386) * t230 + T::from_f64(0.5) * t234;
+        let t236 = t209 * t221;
+        let t237 = t212 * t236;
+        let t238 = t213 * t221;
+        let t239 = t222 * t236 - t218 * t238;
+        let t240 = t214 * t239;
+        let t241 = t192 * (t194 * (t196 * (t188 * t198)));
+        let t242 = T::from_f64(0.5) * (t237 - t240)
+            - T::from_f64(0.8660254037844386) * t241;
+        let t243 = t181 + t229 + t127 + k[43] * (T::from_f64(2.0) * t118)
+            - k[5] * (t235 + t242 + t132) - h_ext[0];
+        let t244 = k[35] * (T::from_f64(2.0) * (t155 + k[2] * t156));
         let t245 = k[5]
-            * (T::from_f64(0.8660254037844386) * t225 - T::from_f64(0.5) * t204)
+            * (T::from_f64(-0.5) * t158 - T::from_f64(0.8660254037844386) * t179)
             + k[2] * t244;
-        let t246 = k[5] * t75;
-        let t247 = t40 * k[5];
-        let t248 = T::from_f64(2.0) * t247;
-        let t249 = (T::from_f64(1.0) - t247 * t247).sqrt();
-        let t250 = T::from_f64(1.0) / (T::from_f64(2.0) * t249);
-        let t251 = T::from_f64(1.0) / t249;
-        let t252 = t251 * t251;
-        let t253 = t246 * t248 * t250 * t252;
-        let t254 = k[8] * (T::from_f64(2.0) * (t246 * t251));
-        let t255 = T::from_f64(0.8660254037844386) * t232 - T::from_f64(0.5) * t228;
-        let t256 = T::from_f64(0.8660254037844386) * (t238 - t235)
-            - T::from_f64(0.5) * t239;
-        let t257 = t243 + t245
+        let t246 = k[35] * (T::from_f64(2.0) * (k[2] * t204 - t203));
+        let t247 = k[5]
+            * (T::from_f64(0.8660254037844386) * t227 - T::from_f64(0.5) * t206)
+            + k[2] * t246;
+        let t248 = k[5] * t77;
+        let t249 = t40 * k[5];
+        let t250 = T::from_f64(2.0) * t249;
+        let t251 = (T::from_f64(1.0) - t249 * t249).sqrt();
+        let t252 = T::from_f64(1.0) / (T::from_f64(2.0) * t251);
+        let t253 = T::from_f64(1.0) / t251;
+        let t254 = t253 * t253;
+        let t255 = t248 * t250 * t252 * t254;
+        let t256 = k[8] * (T::from_f64(2.0) * (t248 * t253));
+        let t257 = T::from_f64(0.8660254037844386) * t234 - T::from_f64(0.5) * t230;
+        let t258 = T::from_f64(0.8660254037844386) * (t240 - t237)
+            - T::from_f64(0.5) * t241;
+        let t259 = t245 + t247
             + k[5]
-                * (t253 * t254
-                    + t251
+                * (t255 * t256
+                    + t253
                         * (k[8]
-                            * (T::from_f64(2.0) * (t246 * t253 + t251 * (k[5] * t152)))))
-            + k[2] * (k[35] * (T::from_f64(2.0) * (k[2] * t152)))
-            + k[43] * (T::from_f64(2.0) * t152)
-            - k[5] * (t255 + t256 + t248 * (t250 * (t252 * (t246 * t254)))) - h_ext[1];
-        let t258 = k[35] * (T::from_f64(2.0) * (k[2] * t173 - t172));
-        let t259 = k[2] * t258 - k[5] * (t166 * t175 + t165 * t176);
-        let t260 = k[35] * (T::from_f64(2.0) * (k[2] * t223 - t222));
-        let t261 = k[2] * t260 - k[5] * (t221 * t219 + t218 * t224);
-        let t262 = k[5] * (t230 * t160 + t231 * t169) - k[12];
-        let t263 = k[5] * (t210 * t236 + t213 * t237) - k[12];
-        let t264 = t259 + t261 + t119 + k[43] * (T::from_f64(2.0) * t93)
-            - (t262 + t263 + t129 - k[32]) - h_ext[2];
-        let t265 = s.thdd[1] * k[1];
-        let t266 = k[35] * (T::from_f64(2.0) * (k[2] * t206 - t205));
-        let t267 = k[0] * (k[2] * t266 - k[5] * (t218 * t219) - t266);
-        let t268 = t215 * t219;
-        let t269 = t193 * t196;
-        let t270 = k[35] * (T::from_f64(2.0) * (k[2] * t184 - t183));
-        let t271 = k[35] * (T::from_f64(2.0) * (t180 + k[2] * t181));
-        let t272 = k[0]
+                            * (T::from_f64(2.0) * (t248 * t255 + t253 * (k[5] * t154)))))
+            + k[2] * (k[35] * (T::from_f64(2.0) * (k[2] * t154)))
+            + k[43] * (T::from_f64(2.0) * t154)
+            - k[5] * (t257 + t258 + t250 * (t252 * (t254 * (t248 * t256)))) - h_ext[1];
+        let t260 = k[35] * (T::from_f64(2.0) * (k[2] * t175 - t174));
+        let t261 = k[2] * t260 - k[5] * (t168 * t177 + t167 * t178);
+        let t262 = k[35] * (T::from_f64(2.0) * (k[2] * t225 - t224));
+        let t263 = k[2] * t262 - k[5] * (t223 * t221 + t220 * t226);
+        let t264 = k[5] * (t232 * t162 + t233 * t171) - k[12];
+        let t265 = k[5] * (t212 * t238 + t215 * t239) - k[12];
+        let t266 = t261 + t263 + t121 + k[43] * (T::from_f64(2.0) * t95)
+            - (t264 + t265 + t131 - k[32]) - h_ext[2];
+        let t267 = s.thdd[1] * k[1];
+        let t268 = k[35] * (T::from_f64(2.0) * (k[2] * t208 - t207));
+        let t269 = k[0] * (k[2] * t268 - k[5] * (t220 * t221) - t268);
+        let t270 = t217 * t221;
+        let t271 = t195 * t198;
+        let t272 = k[35] * (T::from_f64(2.0) * (k[2] * t186 - t185));
+        let t273 = k[35] * (T::from_f64(2.0) * (t182 + k[2] * t183));
+        let t274 = k[0]
             * (T::from_f64(0.8660254037844386)
                 * (k[5]
-                    * (T::from_f64(0.8660254037844386) * t268 - T::from_f64(0.5) * t269)
-                    + k[2] * t270 - t270)
+                    * (T::from_f64(0.8660254037844386) * t270 - T::from_f64(0.5) * t271)
+                    + k[2] * t272 - t272)
                 + T::from_f64(0.5)
-                    * (t271
+                    * (t273
                         - (k[5]
-                            * (T::from_f64(-0.8660254037844386) * t269
-                                - T::from_f64(0.5) * t268) + k[2] * t271)));
-        let t273 = s.thdd[2] * k[1];
-        let t274 = k[35] * (T::from_f64(2.0) * (k[2] * t163 - t162));
-        let t275 = k[0] * (k[2] * t274 - k[5] * (t165 * t166) - t274);
-        let t276 = k[35] * (T::from_f64(2.0) * (t134 + k[2] * t135));
-        let t277 = t142 * t143;
-        let t278 = t161 * t166;
-        let t279 = k[35] * (T::from_f64(2.0) * (t131 + k[2] * t132));
-        let t280 = k[0]
+                            * (T::from_f64(-0.8660254037844386) * t271
+                                - T::from_f64(0.5) * t270) + k[2] * t273)));
+        let t275 = s.thdd[2] * k[1];
+        let t276 = k[35] * (T::from_f64(2.0) * (k[2] * t165 - t164));
+        let t277 = k[0] * (k[2] * t276 - k[5] * (t167 * t168) - t276);
+        let t278 = k[35] * (T::from_f64(2.0) * (t136 + k[2] * t137));
+        let t279 = t144 * t145;
+        let t280 = t163 * t168;
+        let t281 = k[35] * (T::from_f64(2.0) * (t133 + k[2] * t134));
+        let t282 = k[0]
             * (T::from_f64(0.8660254037844386)
-                * (t276
+                * (t278
                     - (k[5]
-                        * (T::from_f64(-0.5) * t277
-                            - T::from_f64(0.8660254037844386) * t278) + k[2] * t276))
+                        * (T::from_f64(-0.5) * t279
+                            - T::from_f64(0.8660254037844386) * t280) + k[2] * t278))
                 + T::from_f64(0.5)
-                    * (t279
+                    * (t281
                         - (k[5]
-                            * (T::from_f64(0.8660254037844386) * t277
-                                - T::from_f64(0.5) * t278) + k[2] * t279)));
+                            * (T::from_f64(0.8660254037844386) * t279
+                                - T::from_f64(0.5) * t280) + k[2] * t281)));
         let out_tau1 = t0
             + (t0
-                + (t1 * (k[0] * (t119 - t95)) - t3 * t121
-                    + (t83 * t123 + t2 * (k[0] * (t125 - t124)))))
-            - (t1 * (k[10] + s.thd[0] * t123 + k[0] * (k[11] + t129))
-                - t2 * (s.thd[0] * t121 - k[0] * (k[5] * t130)))
-            - t63 * (t59 * (t48 * t241 + t53 * t257 + t57 * t264));
-        let out_tau2 = t265
-            + (t265
-                + (t8 * (k[0] * (t261 - t260)) - t85 * t267
-                    + (t86 * t272
+                + (t1 * (k[0] * (t121 - t97)) - t3 * t123
+                    + (t85 * t125 + t2 * (k[0] * (t127 - t126)))))
+            - (t1 * (k[10] + s.thd[0] * t125 + k[0] * (k[11] + t131))
+                - t2 * (s.thd[0] * t123 - k[0] * (k[5] * t132)))
+            - t65 * (t58 * (t48 * t243 + t53 * t259 + t56 * t266));
+        let out_tau2 = t267
+            + (t267
+                + (t7 * (k[0] * (t263 - t262)) - t87 * t269
+                    + (t88 * t274
+                        + t21
+                            * (k[0]
+                                * (T::from_f64(0.8660254037844386) * (t247 - t246)
+                                    + T::from_f64(0.5) * (t228 - t229))))))
+            - (t7 * (k[10] + s.thd[1] * t274 + k[0] * (k[11] + t265))
+                - t21
+                    * (s.thd[1] * t269
+                        + k[0]
+                            * (T::from_f64(0.5) * (k[5] * t242)
+                                - T::from_f64(0.8660254037844386) * (k[5] * t258))))
+            - t71 * (t58 * (t79 * t243 + t67 * t259 + t82 * t266));
+        let out_tau3 = t275
+            + (t275
+                + (t10 * (k[0] * (t261 - t260)) - t92 * t277
+                    + (t93 * t282
                         + t18
                             * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t245 - t244)
-                                    + T::from_f64(0.5) * (t226 - t227))))))
-            - (t8 * (k[10] + s.thd[1] * t272 + k[0] * (k[11] + t263))
+                                * (T::from_f64(0.8660254037844386) * (t244 - t245)
+                                    + T::from_f64(0.5) * (t180 - t181))))))
+            - (t10 * (k[10] + s.thd[2] * t282 + k[0] * (k[11] + t264))
                 - t18
-                    * (s.thd[1] * t267
+                    * (s.thd[2] * t277
                         + k[0]
-                            * (T::from_f64(0.5) * (k[5] * t240)
-                                - T::from_f64(0.8660254037844386) * (k[5] * t256))))
-            - t69 * (t59 * (t77 * t241 + t65 * t257 + t80 * t264));
-        let out_tau3 = t273
-            + (t273
-                + (t16 * (k[0] * (t259 - t258)) - t90 * t275
-                    + (t91 * t280
-                        + t13
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t242 - t243)
-                                    + T::from_f64(0.5) * (t178 - t179))))))
-            - (t16 * (k[10] + s.thd[2] * t280 + k[0] * (k[11] + t262))
-                - t13
-                    * (s.thd[2] * t275
-                        + k[0]
-                            * (T::from_f64(0.8660254037844386) * (k[5] * t255)
-                                + T::from_f64(0.5) * (k[5] * t233))))
-            - t73 * (t59 * (t78 * t241 + t71 * t257 + t81 * t264));
-        let out_gram = t26;
-        let out_height = t36;
-        let out_det_phi_x = t58;
-        if !(out_gram.abs() > self.tol[2]) {
+                            * (T::from_f64(0.8660254037844386) * (k[5] * t257)
+                                + T::from_f64(0.5) * (k[5] * t235))))
+            - t75 * (t58 * (t80 * t243 + t73 * t259 + t83 * t266));
+        let out_gram_z = t26;
+        let out_height = t37;
+        let out_det_phi_x = t57;
+        if !(out_gram_z.abs() > self.tol[2]) {
             return Err(Error::Singular);
         }
         if !(out_height >= T::zero()) {
@@ -2534,9 +2542,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t38, t40, t42],
-                xd: [t79, t75, t82],
-                xdd: [t116, t152, t93],
+                x: [t62, t40, t64],
+                xd: [t81, t77, t84],
+                xdd: [t118, t154, t95],
             },
         ))
     }

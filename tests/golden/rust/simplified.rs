@@ -4,7 +4,7 @@
 //
 // Per evaluation, the torques: 25 +, 19 -, 65 *, 1 /, 0 neg, 3 sin, 3 cos, 0 other (116 in all).
 // The input checks (constraint residuals) add: 6 +, 3 -, 9 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (18 in all).
-// Prepared once per robot: 38 operations.
+// Prepared once per robot: 42 operations.
 
 use delta_runtime::geometry::{consistency_tol, singular_tol};
 use delta_runtime::{
@@ -16,7 +16,7 @@ use delta_runtime::{
 ///
 /// Per evaluation, the torques: 25 +, 19 -, 65 *, 1 /, 0 neg, 3 sin, 3 cos, 0 other (116 in all).
 /// The input checks (constraint residuals) add: 6 +, 3 -, 9 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (18 in all).
-/// Prepared once per robot: 38 operations.
+/// Prepared once per robot: 42 operations.
 #[derive(Clone, Copy, Debug)]
 #[allow(dead_code)]
 pub struct Simplified<T> {
@@ -80,7 +80,7 @@ impl<T: Real> Simplified<T> {
             p3,
             p4,
             p1,
-            p5 * p5 * p5 * p5,
+            p5 * p5 * p5 * p5 * p5 * p5 * p5 * p5,
             p6,
             T::from_f64(1.0) / (p_l1 * T::from_f64(2.0)),
             p0 * T::from_f64(1.7320508075688772),
@@ -270,105 +270,107 @@ impl<T: Real> Simplified<T> {
         let t3 = s.th[1].cos();
         let t4 = k[14] + k[0] * t3;
         let t5 = -(T::from_f64(0.5) * t4) - t2;
-        let t6 = T::from_f64(0.8660254037844386) * t4;
-        let t7 = k[0] * t1;
-        let t8 = s.th[2].sin();
-        let t9 = t7 - k[0] * t8;
-        let t10 = s.th[2].cos();
-        let t11 = k[14] + k[0] * t10;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = s.th[1].sin();
-        let t14 = t7 - k[0] * t13;
-        let t15 = t6 * t9 + t12 * t14;
-        let t16 = -(T::from_f64(0.5) * t11) - t2;
-        let t17 = t14 * t16 - t5 * t9;
-        let t18 = -(t12 * t5) - t6 * t16;
-        let t19 = t15 * t15 + t17 * t17 + t18 * t18;
-        let t20 = T::from_f64(1.0) / t19;
-        let t21 = t16 * t16 + t12 * t12 + t9 * t9;
-        let t22 = t5 * t5 + t6 * t6 + t14 * t14;
-        let t23 = t5 * t16 - t6 * t12 + t14 * t9;
-        let t24 = t20 * (T::from_f64(0.5) * t21 * (t22 - t23));
-        let t25 = t20 * (T::from_f64(0.5) * t22 * (t21 - t23));
-        let t26 = t5 * t24 + t16 * t25;
-        let t27 = t6 * t24 - t12 * t25;
-        let t28 = t14 * t24 + t9 * t25;
-        let t29 = k[12] - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = t18 * (t29 / (t18 * (t18 * t19))).sqrt();
-        let t31 = t2 + t26 - t15 * t30;
-        let t32 = k[4] + k[0] * t31;
-        let t33 = t28 - t7 - t18 * t30;
-        let t34 = t1 * t32 + k[0] * (t0 * t33);
-        let t35 = k[3] - t0 * k[0] + t31;
-        let t36 = t27 - t17 * t30;
-        let t37 = k[6] - t3 * k[7] + t36;
-        let t38 = t8 * k[0] + t33;
-        let t39 = t13 * k[0] + t33;
-        let t40 = k[5] + t10 * k[7] + t36;
-        let t41 = t37 * t38 - t39 * t40;
-        let t42 = k[8] + t10 * k[9] + t31;
-        let t43 = k[8] + t3 * k[9] + t31;
-        let t44 = t39 * t42 - t43 * t38;
-        let t45 = t1 * k[0] + t33;
-        let t46 = t43 * t40 - t37 * t42;
-        let t47 = t35 * t41 + t36 * t44 + t45 * t46;
-        let t48 = T::from_f64(1.0) / t47;
-        let t49 = s.thd[0] * t34;
-        let t50 = t35 * t38 - t45 * t42;
-        let t51 = k[4] - k[9] * t31;
-        let t52 = k[7] * t36;
-        let t53 = t51 + t52;
-        let t54 = t13 * t53 + k[0] * (t3 * t33);
-        let t55 = s.thd[1] * t54;
-        let t56 = t45 * t43 - t35 * t39;
-        let t57 = t51 - t52;
-        let t58 = t8 * t57 + k[0] * (t10 * t33);
-        let t59 = s.thd[2] * t58;
-        let t60 = t48 * (-(t44 * t49) - t50 * t55 - t56 * t59);
-        let t61 = t45 * t40 - t36 * t38;
-        let t62 = t36 * t39 - t45 * t37;
-        let t63 = t48 * (-(t41 * t49) - t61 * t55 - t62 * t59);
-        let t64 = s.thd[0] * t1;
-        let t65 = t36 * t42 - t35 * t40;
-        let t66 = t35 * t37 - t36 * t43;
-        let t67 = t48 * (-(t46 * t49) - t65 * t55 - t66 * t59);
-        let t68 = s.thd[0] * t0;
-        let t69 = t60 * t60 + t63 * (t64 * k[0] + t63) + t67 * (t68 * k[0] + t67)
-            + (s.thdd[0] * t34
+        let t6 = s.th[2].cos();
+        let t7 = k[14] + k[0] * t6;
+        let t8 = T::from_f64(0.8660254037844386) * t7;
+        let t9 = T::from_f64(0.8660254037844386) * t4;
+        let t10 = -(T::from_f64(0.5) * t7) - t2;
+        let t11 = -(t8 * t5) - t9 * t10;
+        let t12 = t11 * t11;
+        let t13 = k[0] * t1;
+        let t14 = s.th[2].sin();
+        let t15 = t13 - k[0] * t14;
+        let t16 = s.th[1].sin();
+        let t17 = t13 - k[0] * t16;
+        let t18 = t9 * t15 + t8 * t17;
+        let t19 = t17 * t10 - t5 * t15;
+        let t20 = t12 * (t18 * t18 + t19 * t19 + t12);
+        let t21 = T::from_f64(1.0) / t20;
+        let t22 = t12 * t21;
+        let t23 = t10 * t10 + t8 * t8 + t15 * t15;
+        let t24 = t5 * t5 + t9 * t9 + t17 * t17;
+        let t25 = t5 * t10 - t9 * t8 + t17 * t15;
+        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
+        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
+        let t28 = t5 * t26 + t10 * t27;
+        let t29 = t9 * t26 - t8 * t27;
+        let t30 = t17 * t26 + t15 * t27;
+        let t31 = k[12] - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = t11 * (t21 * t31).sqrt();
+        let t33 = t28 - t18 * t32;
+        let t34 = t2 + t33;
+        let t35 = k[4] + k[0] * t34;
+        let t36 = t30 - t11 * t32;
+        let t37 = t36 - t13;
+        let t38 = t1 * t35 + k[0] * (t0 * t37);
+        let t39 = t29 - t19 * t32;
+        let t40 = t39 - t9;
+        let t41 = t36 - t15;
+        let t42 = t36 - t17;
+        let t43 = t8 + t39;
+        let t44 = t40 * t41 - t42 * t43;
+        let t45 = t33 - t10;
+        let t46 = t33 - t5;
+        let t47 = t42 * t45 - t46 * t41;
+        let t48 = t46 * t43 - t40 * t45;
+        let t49 = t33 * t44 + t39 * t47 + t36 * t48;
+        let t50 = T::from_f64(1.0) / t49;
+        let t51 = s.thd[0] * t38;
+        let t52 = t33 * t41 - t36 * t45;
+        let t53 = k[4] - k[9] * t34;
+        let t54 = k[7] * t39;
+        let t55 = t53 + t54;
+        let t56 = t16 * t55 + k[0] * (t3 * t37);
+        let t57 = s.thd[1] * t56;
+        let t58 = t36 * t46 - t33 * t42;
+        let t59 = t53 - t54;
+        let t60 = t14 * t59 + k[0] * (t6 * t37);
+        let t61 = s.thd[2] * t60;
+        let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t36 * t43 - t39 * t41;
+        let t64 = t39 * t42 - t36 * t40;
+        let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
+        let t66 = s.thd[0] * t1;
+        let t67 = t39 * t45 - t33 * t43;
+        let t68 = t33 * t40 - t39 * t46;
+        let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
+        let t70 = s.thd[0] * t0;
+        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
+            + (s.thdd[0] * t38
                 + s.thd[0]
-                    * (t68 * t32 + t1 * (k[0] * t63) + k[0] * (t0 * t67 - t64 * t33)));
-        let t70 = s.thd[1] * t13;
-        let t71 = s.thd[1] * t3;
-        let t72 = k[7] * t60;
-        let t73 = k[9] * t63;
-        let t74 = t63 * (t63 - t70 * k[9]) + t60 * (t70 * k[7] + t60)
-            + t67 * (t71 * k[0] + t67)
-            + (s.thdd[1] * t54
+                    * (t70 * t35 + t1 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t37)));
+        let t72 = s.thd[1] * t16;
+        let t73 = s.thd[1] * t3;
+        let t74 = k[7] * t62;
+        let t75 = k[9] * t65;
+        let t76 = t65 * (t65 - t72 * k[9]) + t62 * (t72 * k[7] + t62)
+            + t69 * (t73 * k[0] + t69)
+            + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t71 * t53 + t13 * (t72 - t73) + k[0] * (t3 * t67 - t70 * t33)));
-        let t75 = s.thd[2] * t8;
-        let t76 = s.thd[2] * t10;
-        let t77 = t63 * (t63 - t75 * k[9]) + t60 * (t60 - t75 * k[7])
-            + t67 * (t76 * k[0] + t67)
-            + (s.thdd[2] * t58
+                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t37)));
+        let t77 = s.thd[2] * t14;
+        let t78 = s.thd[2] * t6;
+        let t79 = t65 * (t65 - t77 * k[9]) + t62 * (t62 - t77 * k[7])
+            + t69 * (t78 * k[0] + t69)
+            + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t76 * t57 + t8 * (-t73 - t72) + k[0] * (t10 * t67 - t75 * t33)));
-        let t78 = t48 * (-(t41 * t69) - t61 * t74 - t62 * t77);
-        let t79 = k[10] * t78;
-        let t80 = t48 * (-(t44 * t69) - t50 * t74 - t56 * t77);
+                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t6 * t69 - t77 * t37)));
+        let t80 = t50 * (-(t44 * t71) - t63 * t76 - t64 * t79);
         let t81 = k[10] * t80;
-        let t82 = t48 * (-(t46 * t69) - t65 * t74 - t66 * t77);
-        let t83 = k[11] + k[10] * t82;
+        let t82 = t50 * (-(t47 * t71) - t52 * t76 - t58 * t79);
+        let t83 = k[10] * t82;
+        let t84 = t50 * (-(t48 * t71) - t67 * t76 - t68 * t79);
+        let t85 = k[11] + k[10] * t84;
         let out_tau1 = s.thdd[0] * k[1] - t0 * k[2]
-            - t34 * (t48 * (t41 * t79 + t44 * t81 + t46 * t83));
+            - t38 * (t50 * (t44 * t81 + t47 * t83 + t48 * t85));
         let out_tau2 = s.thdd[1] * k[1] - t3 * k[2]
-            - t54 * (t48 * (t61 * t79 + t50 * t81 + t65 * t83));
-        let out_tau3 = s.thdd[2] * k[1] - t10 * k[2]
-            - t58 * (t48 * (t62 * t79 + t56 * t81 + t66 * t83));
-        let out_gram = t19;
-        let out_height = t29;
-        let out_det_phi_x = t47;
-        if !(out_gram.abs() > self.tol[2]) {
+            - t56 * (t50 * (t63 * t81 + t52 * t83 + t67 * t85));
+        let out_tau3 = s.thdd[2] * k[1] - t6 * k[2]
+            - t60 * (t50 * (t64 * t81 + t58 * t83 + t68 * t85));
+        let out_gram_z = t20;
+        let out_height = t31;
+        let out_det_phi_x = t49;
+        if !(out_gram_z.abs() > self.tol[2]) {
             return Err(Error::Singular);
         }
         if !(out_height >= T::zero()) {
@@ -400,105 +402,107 @@ impl<T: Real> Simplified<T> {
         let t3 = s.th[1].cos();
         let t4 = k[14] + k[0] * t3;
         let t5 = -(T::from_f64(0.5) * t4) - t2;
-        let t6 = T::from_f64(0.8660254037844386) * t4;
-        let t7 = k[0] * t1;
-        let t8 = s.th[2].sin();
-        let t9 = t7 - k[0] * t8;
-        let t10 = s.th[2].cos();
-        let t11 = k[14] + k[0] * t10;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = s.th[1].sin();
-        let t14 = t7 - k[0] * t13;
-        let t15 = t6 * t9 + t12 * t14;
-        let t16 = -(T::from_f64(0.5) * t11) - t2;
-        let t17 = t14 * t16 - t5 * t9;
-        let t18 = -(t12 * t5) - t6 * t16;
-        let t19 = t15 * t15 + t17 * t17 + t18 * t18;
-        let t20 = T::from_f64(1.0) / t19;
-        let t21 = t16 * t16 + t12 * t12 + t9 * t9;
-        let t22 = t5 * t5 + t6 * t6 + t14 * t14;
-        let t23 = t5 * t16 - t6 * t12 + t14 * t9;
-        let t24 = t20 * (T::from_f64(0.5) * t21 * (t22 - t23));
-        let t25 = t20 * (T::from_f64(0.5) * t22 * (t21 - t23));
-        let t26 = t5 * t24 + t16 * t25;
-        let t27 = t6 * t24 - t12 * t25;
-        let t28 = t14 * t24 + t9 * t25;
-        let t29 = k[12] - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = t18 * (t29 / (t18 * (t18 * t19))).sqrt();
-        let t31 = t2 + t26 - t15 * t30;
-        let t32 = k[4] + k[0] * t31;
-        let t33 = t28 - t7 - t18 * t30;
-        let t34 = t1 * t32 + k[0] * (t0 * t33);
-        let t35 = k[3] - t0 * k[0] + t31;
-        let t36 = t27 - t17 * t30;
-        let t37 = k[6] - t3 * k[7] + t36;
-        let t38 = t8 * k[0] + t33;
-        let t39 = t13 * k[0] + t33;
-        let t40 = k[5] + t10 * k[7] + t36;
-        let t41 = t37 * t38 - t39 * t40;
-        let t42 = k[8] + t10 * k[9] + t31;
-        let t43 = k[8] + t3 * k[9] + t31;
-        let t44 = t39 * t42 - t43 * t38;
-        let t45 = t1 * k[0] + t33;
-        let t46 = t43 * t40 - t37 * t42;
-        let t47 = t35 * t41 + t36 * t44 + t45 * t46;
-        let t48 = T::from_f64(1.0) / t47;
-        let t49 = s.thd[0] * t34;
-        let t50 = t35 * t38 - t45 * t42;
-        let t51 = k[4] - k[9] * t31;
-        let t52 = k[7] * t36;
-        let t53 = t51 + t52;
-        let t54 = t13 * t53 + k[0] * (t3 * t33);
-        let t55 = s.thd[1] * t54;
-        let t56 = t45 * t43 - t35 * t39;
-        let t57 = t51 - t52;
-        let t58 = t8 * t57 + k[0] * (t10 * t33);
-        let t59 = s.thd[2] * t58;
-        let t60 = t48 * (-(t44 * t49) - t50 * t55 - t56 * t59);
-        let t61 = t45 * t40 - t36 * t38;
-        let t62 = t36 * t39 - t45 * t37;
-        let t63 = t48 * (-(t41 * t49) - t61 * t55 - t62 * t59);
-        let t64 = s.thd[0] * t1;
-        let t65 = t36 * t42 - t35 * t40;
-        let t66 = t35 * t37 - t36 * t43;
-        let t67 = t48 * (-(t46 * t49) - t65 * t55 - t66 * t59);
-        let t68 = s.thd[0] * t0;
-        let t69 = t60 * t60 + t63 * (t64 * k[0] + t63) + t67 * (t68 * k[0] + t67)
-            + (s.thdd[0] * t34
+        let t6 = s.th[2].cos();
+        let t7 = k[14] + k[0] * t6;
+        let t8 = T::from_f64(0.8660254037844386) * t7;
+        let t9 = T::from_f64(0.8660254037844386) * t4;
+        let t10 = -(T::from_f64(0.5) * t7) - t2;
+        let t11 = -(t8 * t5) - t9 * t10;
+        let t12 = t11 * t11;
+        let t13 = k[0] * t1;
+        let t14 = s.th[2].sin();
+        let t15 = t13 - k[0] * t14;
+        let t16 = s.th[1].sin();
+        let t17 = t13 - k[0] * t16;
+        let t18 = t9 * t15 + t8 * t17;
+        let t19 = t17 * t10 - t5 * t15;
+        let t20 = t12 * (t18 * t18 + t19 * t19 + t12);
+        let t21 = T::from_f64(1.0) / t20;
+        let t22 = t12 * t21;
+        let t23 = t10 * t10 + t8 * t8 + t15 * t15;
+        let t24 = t5 * t5 + t9 * t9 + t17 * t17;
+        let t25 = t5 * t10 - t9 * t8 + t17 * t15;
+        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
+        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
+        let t28 = t5 * t26 + t10 * t27;
+        let t29 = t9 * t26 - t8 * t27;
+        let t30 = t17 * t26 + t15 * t27;
+        let t31 = k[12] - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = t11 * (t21 * t31).sqrt();
+        let t33 = t28 - t18 * t32;
+        let t34 = t2 + t33;
+        let t35 = k[4] + k[0] * t34;
+        let t36 = t30 - t11 * t32;
+        let t37 = t36 - t13;
+        let t38 = t1 * t35 + k[0] * (t0 * t37);
+        let t39 = t29 - t19 * t32;
+        let t40 = t39 - t9;
+        let t41 = t36 - t15;
+        let t42 = t36 - t17;
+        let t43 = t8 + t39;
+        let t44 = t40 * t41 - t42 * t43;
+        let t45 = t33 - t10;
+        let t46 = t33 - t5;
+        let t47 = t42 * t45 - t46 * t41;
+        let t48 = t46 * t43 - t40 * t45;
+        let t49 = t33 * t44 + t39 * t47 + t36 * t48;
+        let t50 = T::from_f64(1.0) / t49;
+        let t51 = s.thd[0] * t38;
+        let t52 = t33 * t41 - t36 * t45;
+        let t53 = k[4] - k[9] * t34;
+        let t54 = k[7] * t39;
+        let t55 = t53 + t54;
+        let t56 = t16 * t55 + k[0] * (t3 * t37);
+        let t57 = s.thd[1] * t56;
+        let t58 = t36 * t46 - t33 * t42;
+        let t59 = t53 - t54;
+        let t60 = t14 * t59 + k[0] * (t6 * t37);
+        let t61 = s.thd[2] * t60;
+        let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t36 * t43 - t39 * t41;
+        let t64 = t39 * t42 - t36 * t40;
+        let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
+        let t66 = s.thd[0] * t1;
+        let t67 = t39 * t45 - t33 * t43;
+        let t68 = t33 * t40 - t39 * t46;
+        let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
+        let t70 = s.thd[0] * t0;
+        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
+            + (s.thdd[0] * t38
                 + s.thd[0]
-                    * (t68 * t32 + t1 * (k[0] * t63) + k[0] * (t0 * t67 - t64 * t33)));
-        let t70 = s.thd[1] * t13;
-        let t71 = s.thd[1] * t3;
-        let t72 = k[7] * t60;
-        let t73 = k[9] * t63;
-        let t74 = t63 * (t63 - t70 * k[9]) + t60 * (t70 * k[7] + t60)
-            + t67 * (t71 * k[0] + t67)
-            + (s.thdd[1] * t54
+                    * (t70 * t35 + t1 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t37)));
+        let t72 = s.thd[1] * t16;
+        let t73 = s.thd[1] * t3;
+        let t74 = k[7] * t62;
+        let t75 = k[9] * t65;
+        let t76 = t65 * (t65 - t72 * k[9]) + t62 * (t72 * k[7] + t62)
+            + t69 * (t73 * k[0] + t69)
+            + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t71 * t53 + t13 * (t72 - t73) + k[0] * (t3 * t67 - t70 * t33)));
-        let t75 = s.thd[2] * t8;
-        let t76 = s.thd[2] * t10;
-        let t77 = t63 * (t63 - t75 * k[9]) + t60 * (t60 - t75 * k[7])
-            + t67 * (t76 * k[0] + t67)
-            + (s.thdd[2] * t58
+                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t37)));
+        let t77 = s.thd[2] * t14;
+        let t78 = s.thd[2] * t6;
+        let t79 = t65 * (t65 - t77 * k[9]) + t62 * (t62 - t77 * k[7])
+            + t69 * (t78 * k[0] + t69)
+            + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t76 * t57 + t8 * (-t73 - t72) + k[0] * (t10 * t67 - t75 * t33)));
-        let t78 = t48 * (-(t41 * t69) - t61 * t74 - t62 * t77);
-        let t79 = k[10] * t78;
-        let t80 = t48 * (-(t44 * t69) - t50 * t74 - t56 * t77);
+                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t6 * t69 - t77 * t37)));
+        let t80 = t50 * (-(t44 * t71) - t63 * t76 - t64 * t79);
         let t81 = k[10] * t80;
-        let t82 = t48 * (-(t46 * t69) - t65 * t74 - t66 * t77);
-        let t83 = k[11] + k[10] * t82;
+        let t82 = t50 * (-(t47 * t71) - t52 * t76 - t58 * t79);
+        let t83 = k[10] * t82;
+        let t84 = t50 * (-(t48 * t71) - t67 * t76 - t68 * t79);
+        let t85 = k[11] + k[10] * t84;
         let out_tau1 = s.thdd[0] * k[1] - t0 * k[2]
-            - t34 * (t48 * (t41 * t79 + t44 * t81 + t46 * t83));
+            - t38 * (t50 * (t44 * t81 + t47 * t83 + t48 * t85));
         let out_tau2 = s.thdd[1] * k[1] - t3 * k[2]
-            - t54 * (t48 * (t61 * t79 + t50 * t81 + t65 * t83));
-        let out_tau3 = s.thdd[2] * k[1] - t10 * k[2]
-            - t58 * (t48 * (t62 * t79 + t56 * t81 + t66 * t83));
-        let out_gram = t19;
-        let out_height = t29;
-        let out_det_phi_x = t47;
-        if !(out_gram.abs() > self.tol[2]) {
+            - t56 * (t50 * (t63 * t81 + t52 * t83 + t67 * t85));
+        let out_tau3 = s.thdd[2] * k[1] - t6 * k[2]
+            - t60 * (t50 * (t64 * t81 + t58 * t83 + t68 * t85));
+        let out_gram_z = t20;
+        let out_height = t31;
+        let out_det_phi_x = t49;
+        if !(out_gram_z.abs() > self.tol[2]) {
             return Err(Error::Singular);
         }
         if !(out_height >= T::zero()) {
@@ -510,9 +514,9 @@ impl<T: Real> Simplified<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t31, t36, t33],
-                xd: [t63, t60, t67],
-                xdd: [t78, t80, t82],
+                x: [t34, t39, t37],
+                xd: [t65, t62, t69],
+                xdd: [t80, t82, t84],
             },
         ))
     }
@@ -540,105 +544,107 @@ impl<T: Real> Simplified<T> {
         let t3 = s.th[1].cos();
         let t4 = k[14] + k[0] * t3;
         let t5 = -(T::from_f64(0.5) * t4) - t2;
-        let t6 = T::from_f64(0.8660254037844386) * t4;
-        let t7 = k[0] * t1;
-        let t8 = s.th[2].sin();
-        let t9 = t7 - k[0] * t8;
-        let t10 = s.th[2].cos();
-        let t11 = k[14] + k[0] * t10;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = s.th[1].sin();
-        let t14 = t7 - k[0] * t13;
-        let t15 = t6 * t9 + t12 * t14;
-        let t16 = -(T::from_f64(0.5) * t11) - t2;
-        let t17 = t14 * t16 - t5 * t9;
-        let t18 = -(t12 * t5) - t6 * t16;
-        let t19 = t15 * t15 + t17 * t17 + t18 * t18;
-        let t20 = T::from_f64(1.0) / t19;
-        let t21 = t16 * t16 + t12 * t12 + t9 * t9;
-        let t22 = t5 * t5 + t6 * t6 + t14 * t14;
-        let t23 = t5 * t16 - t6 * t12 + t14 * t9;
-        let t24 = t20 * (T::from_f64(0.5) * t21 * (t22 - t23));
-        let t25 = t20 * (T::from_f64(0.5) * t22 * (t21 - t23));
-        let t26 = t5 * t24 + t16 * t25;
-        let t27 = t6 * t24 - t12 * t25;
-        let t28 = t14 * t24 + t9 * t25;
-        let t29 = k[12] - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = t18 * (t29 / (t18 * (t18 * t19))).sqrt();
-        let t31 = t2 + t26 - t15 * t30;
-        let t32 = k[4] + k[0] * t31;
-        let t33 = t28 - t7 - t18 * t30;
-        let t34 = t1 * t32 + k[0] * (t0 * t33);
-        let t35 = k[3] - t0 * k[0] + t31;
-        let t36 = t27 - t17 * t30;
-        let t37 = k[6] - t3 * k[7] + t36;
-        let t38 = t8 * k[0] + t33;
-        let t39 = t13 * k[0] + t33;
-        let t40 = k[5] + t10 * k[7] + t36;
-        let t41 = t37 * t38 - t39 * t40;
-        let t42 = k[8] + t10 * k[9] + t31;
-        let t43 = k[8] + t3 * k[9] + t31;
-        let t44 = t39 * t42 - t43 * t38;
-        let t45 = t1 * k[0] + t33;
-        let t46 = t43 * t40 - t37 * t42;
-        let t47 = t35 * t41 + t36 * t44 + t45 * t46;
-        let t48 = T::from_f64(1.0) / t47;
-        let t49 = s.thd[0] * t34;
-        let t50 = t35 * t38 - t45 * t42;
-        let t51 = k[4] - k[9] * t31;
-        let t52 = k[7] * t36;
-        let t53 = t51 + t52;
-        let t54 = t13 * t53 + k[0] * (t3 * t33);
-        let t55 = s.thd[1] * t54;
-        let t56 = t45 * t43 - t35 * t39;
-        let t57 = t51 - t52;
-        let t58 = t8 * t57 + k[0] * (t10 * t33);
-        let t59 = s.thd[2] * t58;
-        let t60 = t48 * (-(t44 * t49) - t50 * t55 - t56 * t59);
-        let t61 = t45 * t40 - t36 * t38;
-        let t62 = t36 * t39 - t45 * t37;
-        let t63 = t48 * (-(t41 * t49) - t61 * t55 - t62 * t59);
-        let t64 = s.thd[0] * t1;
-        let t65 = t36 * t42 - t35 * t40;
-        let t66 = t35 * t37 - t36 * t43;
-        let t67 = t48 * (-(t46 * t49) - t65 * t55 - t66 * t59);
-        let t68 = s.thd[0] * t0;
-        let t69 = t60 * t60 + t63 * (t64 * k[0] + t63) + t67 * (t68 * k[0] + t67)
-            + (s.thdd[0] * t34
+        let t6 = s.th[2].cos();
+        let t7 = k[14] + k[0] * t6;
+        let t8 = T::from_f64(0.8660254037844386) * t7;
+        let t9 = T::from_f64(0.8660254037844386) * t4;
+        let t10 = -(T::from_f64(0.5) * t7) - t2;
+        let t11 = -(t8 * t5) - t9 * t10;
+        let t12 = t11 * t11;
+        let t13 = k[0] * t1;
+        let t14 = s.th[2].sin();
+        let t15 = t13 - k[0] * t14;
+        let t16 = s.th[1].sin();
+        let t17 = t13 - k[0] * t16;
+        let t18 = t9 * t15 + t8 * t17;
+        let t19 = t17 * t10 - t5 * t15;
+        let t20 = t12 * (t18 * t18 + t19 * t19 + t12);
+        let t21 = T::from_f64(1.0) / t20;
+        let t22 = t12 * t21;
+        let t23 = t10 * t10 + t8 * t8 + t15 * t15;
+        let t24 = t5 * t5 + t9 * t9 + t17 * t17;
+        let t25 = t5 * t10 - t9 * t8 + t17 * t15;
+        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
+        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
+        let t28 = t5 * t26 + t10 * t27;
+        let t29 = t9 * t26 - t8 * t27;
+        let t30 = t17 * t26 + t15 * t27;
+        let t31 = k[12] - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = t11 * (t21 * t31).sqrt();
+        let t33 = t28 - t18 * t32;
+        let t34 = t2 + t33;
+        let t35 = k[4] + k[0] * t34;
+        let t36 = t30 - t11 * t32;
+        let t37 = t36 - t13;
+        let t38 = t1 * t35 + k[0] * (t0 * t37);
+        let t39 = t29 - t19 * t32;
+        let t40 = t39 - t9;
+        let t41 = t36 - t15;
+        let t42 = t36 - t17;
+        let t43 = t8 + t39;
+        let t44 = t40 * t41 - t42 * t43;
+        let t45 = t33 - t10;
+        let t46 = t33 - t5;
+        let t47 = t42 * t45 - t46 * t41;
+        let t48 = t46 * t43 - t40 * t45;
+        let t49 = t33 * t44 + t39 * t47 + t36 * t48;
+        let t50 = T::from_f64(1.0) / t49;
+        let t51 = s.thd[0] * t38;
+        let t52 = t33 * t41 - t36 * t45;
+        let t53 = k[4] - k[9] * t34;
+        let t54 = k[7] * t39;
+        let t55 = t53 + t54;
+        let t56 = t16 * t55 + k[0] * (t3 * t37);
+        let t57 = s.thd[1] * t56;
+        let t58 = t36 * t46 - t33 * t42;
+        let t59 = t53 - t54;
+        let t60 = t14 * t59 + k[0] * (t6 * t37);
+        let t61 = s.thd[2] * t60;
+        let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t36 * t43 - t39 * t41;
+        let t64 = t39 * t42 - t36 * t40;
+        let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
+        let t66 = s.thd[0] * t1;
+        let t67 = t39 * t45 - t33 * t43;
+        let t68 = t33 * t40 - t39 * t46;
+        let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
+        let t70 = s.thd[0] * t0;
+        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
+            + (s.thdd[0] * t38
                 + s.thd[0]
-                    * (t68 * t32 + t1 * (k[0] * t63) + k[0] * (t0 * t67 - t64 * t33)));
-        let t70 = s.thd[1] * t13;
-        let t71 = s.thd[1] * t3;
-        let t72 = k[7] * t60;
-        let t73 = k[9] * t63;
-        let t74 = t63 * (t63 - t70 * k[9]) + t60 * (t70 * k[7] + t60)
-            + t67 * (t71 * k[0] + t67)
-            + (s.thdd[1] * t54
+                    * (t70 * t35 + t1 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t37)));
+        let t72 = s.thd[1] * t16;
+        let t73 = s.thd[1] * t3;
+        let t74 = k[7] * t62;
+        let t75 = k[9] * t65;
+        let t76 = t65 * (t65 - t72 * k[9]) + t62 * (t72 * k[7] + t62)
+            + t69 * (t73 * k[0] + t69)
+            + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t71 * t53 + t13 * (t72 - t73) + k[0] * (t3 * t67 - t70 * t33)));
-        let t75 = s.thd[2] * t8;
-        let t76 = s.thd[2] * t10;
-        let t77 = t63 * (t63 - t75 * k[9]) + t60 * (t60 - t75 * k[7])
-            + t67 * (t76 * k[0] + t67)
-            + (s.thdd[2] * t58
+                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t37)));
+        let t77 = s.thd[2] * t14;
+        let t78 = s.thd[2] * t6;
+        let t79 = t65 * (t65 - t77 * k[9]) + t62 * (t62 - t77 * k[7])
+            + t69 * (t78 * k[0] + t69)
+            + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t76 * t57 + t8 * (-t73 - t72) + k[0] * (t10 * t67 - t75 * t33)));
-        let t78 = t48 * (-(t41 * t69) - t61 * t74 - t62 * t77);
-        let t79 = k[10] * t78 - h_ext[0];
-        let t80 = t48 * (-(t44 * t69) - t50 * t74 - t56 * t77);
-        let t81 = k[10] * t80 - h_ext[1];
-        let t82 = t48 * (-(t46 * t69) - t65 * t74 - t66 * t77);
-        let t83 = k[11] + k[10] * t82 - h_ext[2];
+                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t6 * t69 - t77 * t37)));
+        let t80 = t50 * (-(t44 * t71) - t63 * t76 - t64 * t79);
+        let t81 = k[10] * t80 - h_ext[0];
+        let t82 = t50 * (-(t47 * t71) - t52 * t76 - t58 * t79);
+        let t83 = k[10] * t82 - h_ext[1];
+        let t84 = t50 * (-(t48 * t71) - t67 * t76 - t68 * t79);
+        let t85 = k[11] + k[10] * t84 - h_ext[2];
         let out_tau1 = s.thdd[0] * k[1] - t0 * k[2]
-            - t34 * (t48 * (t41 * t79 + t44 * t81 + t46 * t83));
+            - t38 * (t50 * (t44 * t81 + t47 * t83 + t48 * t85));
         let out_tau2 = s.thdd[1] * k[1] - t3 * k[2]
-            - t54 * (t48 * (t61 * t79 + t50 * t81 + t65 * t83));
-        let out_tau3 = s.thdd[2] * k[1] - t10 * k[2]
-            - t58 * (t48 * (t62 * t79 + t56 * t81 + t66 * t83));
-        let out_gram = t19;
-        let out_height = t29;
-        let out_det_phi_x = t47;
-        if !(out_gram.abs() > self.tol[2]) {
+            - t56 * (t50 * (t63 * t81 + t52 * t83 + t67 * t85));
+        let out_tau3 = s.thdd[2] * k[1] - t6 * k[2]
+            - t60 * (t50 * (t64 * t81 + t58 * t83 + t68 * t85));
+        let out_gram_z = t20;
+        let out_height = t31;
+        let out_det_phi_x = t49;
+        if !(out_gram_z.abs() > self.tol[2]) {
             return Err(Error::Singular);
         }
         if !(out_height >= T::zero()) {
@@ -673,105 +679,107 @@ impl<T: Real> Simplified<T> {
         let t3 = s.th[1].cos();
         let t4 = k[14] + k[0] * t3;
         let t5 = -(T::from_f64(0.5) * t4) - t2;
-        let t6 = T::from_f64(0.8660254037844386) * t4;
-        let t7 = k[0] * t1;
-        let t8 = s.th[2].sin();
-        let t9 = t7 - k[0] * t8;
-        let t10 = s.th[2].cos();
-        let t11 = k[14] + k[0] * t10;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = s.th[1].sin();
-        let t14 = t7 - k[0] * t13;
-        let t15 = t6 * t9 + t12 * t14;
-        let t16 = -(T::from_f64(0.5) * t11) - t2;
-        let t17 = t14 * t16 - t5 * t9;
-        let t18 = -(t12 * t5) - t6 * t16;
-        let t19 = t15 * t15 + t17 * t17 + t18 * t18;
-        let t20 = T::from_f64(1.0) / t19;
-        let t21 = t16 * t16 + t12 * t12 + t9 * t9;
-        let t22 = t5 * t5 + t6 * t6 + t14 * t14;
-        let t23 = t5 * t16 - t6 * t12 + t14 * t9;
-        let t24 = t20 * (T::from_f64(0.5) * t21 * (t22 - t23));
-        let t25 = t20 * (T::from_f64(0.5) * t22 * (t21 - t23));
-        let t26 = t5 * t24 + t16 * t25;
-        let t27 = t6 * t24 - t12 * t25;
-        let t28 = t14 * t24 + t9 * t25;
-        let t29 = k[12] - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = t18 * (t29 / (t18 * (t18 * t19))).sqrt();
-        let t31 = t2 + t26 - t15 * t30;
-        let t32 = k[4] + k[0] * t31;
-        let t33 = t28 - t7 - t18 * t30;
-        let t34 = t1 * t32 + k[0] * (t0 * t33);
-        let t35 = k[3] - t0 * k[0] + t31;
-        let t36 = t27 - t17 * t30;
-        let t37 = k[6] - t3 * k[7] + t36;
-        let t38 = t8 * k[0] + t33;
-        let t39 = t13 * k[0] + t33;
-        let t40 = k[5] + t10 * k[7] + t36;
-        let t41 = t37 * t38 - t39 * t40;
-        let t42 = k[8] + t10 * k[9] + t31;
-        let t43 = k[8] + t3 * k[9] + t31;
-        let t44 = t39 * t42 - t43 * t38;
-        let t45 = t1 * k[0] + t33;
-        let t46 = t43 * t40 - t37 * t42;
-        let t47 = t35 * t41 + t36 * t44 + t45 * t46;
-        let t48 = T::from_f64(1.0) / t47;
-        let t49 = s.thd[0] * t34;
-        let t50 = t35 * t38 - t45 * t42;
-        let t51 = k[4] - k[9] * t31;
-        let t52 = k[7] * t36;
-        let t53 = t51 + t52;
-        let t54 = t13 * t53 + k[0] * (t3 * t33);
-        let t55 = s.thd[1] * t54;
-        let t56 = t45 * t43 - t35 * t39;
-        let t57 = t51 - t52;
-        let t58 = t8 * t57 + k[0] * (t10 * t33);
-        let t59 = s.thd[2] * t58;
-        let t60 = t48 * (-(t44 * t49) - t50 * t55 - t56 * t59);
-        let t61 = t45 * t40 - t36 * t38;
-        let t62 = t36 * t39 - t45 * t37;
-        let t63 = t48 * (-(t41 * t49) - t61 * t55 - t62 * t59);
-        let t64 = s.thd[0] * t1;
-        let t65 = t36 * t42 - t35 * t40;
-        let t66 = t35 * t37 - t36 * t43;
-        let t67 = t48 * (-(t46 * t49) - t65 * t55 - t66 * t59);
-        let t68 = s.thd[0] * t0;
-        let t69 = t60 * t60 + t63 * (t64 * k[0] + t63) + t67 * (t68 * k[0] + t67)
-            + (s.thdd[0] * t34
+        let t6 = s.th[2].cos();
+        let t7 = k[14] + k[0] * t6;
+        let t8 = T::from_f64(0.8660254037844386) * t7;
+        let t9 = T::from_f64(0.8660254037844386) * t4;
+        let t10 = -(T::from_f64(0.5) * t7) - t2;
+        let t11 = -(t8 * t5) - t9 * t10;
+        let t12 = t11 * t11;
+        let t13 = k[0] * t1;
+        let t14 = s.th[2].sin();
+        let t15 = t13 - k[0] * t14;
+        let t16 = s.th[1].sin();
+        let t17 = t13 - k[0] * t16;
+        let t18 = t9 * t15 + t8 * t17;
+        let t19 = t17 * t10 - t5 * t15;
+        let t20 = t12 * (t18 * t18 + t19 * t19 + t12);
+        let t21 = T::from_f64(1.0) / t20;
+        let t22 = t12 * t21;
+        let t23 = t10 * t10 + t8 * t8 + t15 * t15;
+        let t24 = t5 * t5 + t9 * t9 + t17 * t17;
+        let t25 = t5 * t10 - t9 * t8 + t17 * t15;
+        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
+        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
+        let t28 = t5 * t26 + t10 * t27;
+        let t29 = t9 * t26 - t8 * t27;
+        let t30 = t17 * t26 + t15 * t27;
+        let t31 = k[12] - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = t11 * (t21 * t31).sqrt();
+        let t33 = t28 - t18 * t32;
+        let t34 = t2 + t33;
+        let t35 = k[4] + k[0] * t34;
+        let t36 = t30 - t11 * t32;
+        let t37 = t36 - t13;
+        let t38 = t1 * t35 + k[0] * (t0 * t37);
+        let t39 = t29 - t19 * t32;
+        let t40 = t39 - t9;
+        let t41 = t36 - t15;
+        let t42 = t36 - t17;
+        let t43 = t8 + t39;
+        let t44 = t40 * t41 - t42 * t43;
+        let t45 = t33 - t10;
+        let t46 = t33 - t5;
+        let t47 = t42 * t45 - t46 * t41;
+        let t48 = t46 * t43 - t40 * t45;
+        let t49 = t33 * t44 + t39 * t47 + t36 * t48;
+        let t50 = T::from_f64(1.0) / t49;
+        let t51 = s.thd[0] * t38;
+        let t52 = t33 * t41 - t36 * t45;
+        let t53 = k[4] - k[9] * t34;
+        let t54 = k[7] * t39;
+        let t55 = t53 + t54;
+        let t56 = t16 * t55 + k[0] * (t3 * t37);
+        let t57 = s.thd[1] * t56;
+        let t58 = t36 * t46 - t33 * t42;
+        let t59 = t53 - t54;
+        let t60 = t14 * t59 + k[0] * (t6 * t37);
+        let t61 = s.thd[2] * t60;
+        let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t36 * t43 - t39 * t41;
+        let t64 = t39 * t42 - t36 * t40;
+        let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
+        let t66 = s.thd[0] * t1;
+        let t67 = t39 * t45 - t33 * t43;
+        let t68 = t33 * t40 - t39 * t46;
+        let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
+        let t70 = s.thd[0] * t0;
+        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
+            + (s.thdd[0] * t38
                 + s.thd[0]
-                    * (t68 * t32 + t1 * (k[0] * t63) + k[0] * (t0 * t67 - t64 * t33)));
-        let t70 = s.thd[1] * t13;
-        let t71 = s.thd[1] * t3;
-        let t72 = k[7] * t60;
-        let t73 = k[9] * t63;
-        let t74 = t63 * (t63 - t70 * k[9]) + t60 * (t70 * k[7] + t60)
-            + t67 * (t71 * k[0] + t67)
-            + (s.thdd[1] * t54
+                    * (t70 * t35 + t1 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t37)));
+        let t72 = s.thd[1] * t16;
+        let t73 = s.thd[1] * t3;
+        let t74 = k[7] * t62;
+        let t75 = k[9] * t65;
+        let t76 = t65 * (t65 - t72 * k[9]) + t62 * (t72 * k[7] + t62)
+            + t69 * (t73 * k[0] + t69)
+            + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t71 * t53 + t13 * (t72 - t73) + k[0] * (t3 * t67 - t70 * t33)));
-        let t75 = s.thd[2] * t8;
-        let t76 = s.thd[2] * t10;
-        let t77 = t63 * (t63 - t75 * k[9]) + t60 * (t60 - t75 * k[7])
-            + t67 * (t76 * k[0] + t67)
-            + (s.thdd[2] * t58
+                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t37)));
+        let t77 = s.thd[2] * t14;
+        let t78 = s.thd[2] * t6;
+        let t79 = t65 * (t65 - t77 * k[9]) + t62 * (t62 - t77 * k[7])
+            + t69 * (t78 * k[0] + t69)
+            + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t76 * t57 + t8 * (-t73 - t72) + k[0] * (t10 * t67 - t75 * t33)));
-        let t78 = t48 * (-(t41 * t69) - t61 * t74 - t62 * t77);
-        let t79 = k[10] * t78 - h_ext[0];
-        let t80 = t48 * (-(t44 * t69) - t50 * t74 - t56 * t77);
-        let t81 = k[10] * t80 - h_ext[1];
-        let t82 = t48 * (-(t46 * t69) - t65 * t74 - t66 * t77);
-        let t83 = k[11] + k[10] * t82 - h_ext[2];
+                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t6 * t69 - t77 * t37)));
+        let t80 = t50 * (-(t44 * t71) - t63 * t76 - t64 * t79);
+        let t81 = k[10] * t80 - h_ext[0];
+        let t82 = t50 * (-(t47 * t71) - t52 * t76 - t58 * t79);
+        let t83 = k[10] * t82 - h_ext[1];
+        let t84 = t50 * (-(t48 * t71) - t67 * t76 - t68 * t79);
+        let t85 = k[11] + k[10] * t84 - h_ext[2];
         let out_tau1 = s.thdd[0] * k[1] - t0 * k[2]
-            - t34 * (t48 * (t41 * t79 + t44 * t81 + t46 * t83));
+            - t38 * (t50 * (t44 * t81 + t47 * t83 + t48 * t85));
         let out_tau2 = s.thdd[1] * k[1] - t3 * k[2]
-            - t54 * (t48 * (t61 * t79 + t50 * t81 + t65 * t83));
-        let out_tau3 = s.thdd[2] * k[1] - t10 * k[2]
-            - t58 * (t48 * (t62 * t79 + t56 * t81 + t66 * t83));
-        let out_gram = t19;
-        let out_height = t29;
-        let out_det_phi_x = t47;
-        if !(out_gram.abs() > self.tol[2]) {
+            - t56 * (t50 * (t63 * t81 + t52 * t83 + t67 * t85));
+        let out_tau3 = s.thdd[2] * k[1] - t6 * k[2]
+            - t60 * (t50 * (t64 * t81 + t58 * t83 + t68 * t85));
+        let out_gram_z = t20;
+        let out_height = t31;
+        let out_det_phi_x = t49;
+        if !(out_gram_z.abs() > self.tol[2]) {
             return Err(Error::Singular);
         }
         if !(out_height >= T::zero()) {
@@ -783,9 +791,9 @@ impl<T: Real> Simplified<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t31, t36, t33],
-                xd: [t63, t60, t67],
-                xdd: [t78, t80, t82],
+                x: [t34, t39, t37],
+                xd: [t65, t62, t69],
+                xdd: [t80, t82, t84],
             },
         ))
     }
