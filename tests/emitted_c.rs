@@ -421,3 +421,54 @@ fn emitted_c_reports_unreachable_and_singular_poses_and_leaves_outputs_alone() {
     let (_, rows) = run_forms(&exe, &p, &lines);
     assert_eq!(rows.iter().map(|r| r.0).collect::<Vec<_>>(), [2; 6], "DELTA_ESINGULAR");
 }
+
+/// As for the Rust: each input of each C entry point, one at a time, NaN,
+/// +inf or -inf, gives DELTA_EINVAL and leaves the outputs alone, although
+/// only the outputs are tested (and the inputs no output reads).
+#[test]
+fn emitted_c_refuses_every_non_finite_input_of_every_entry_point() {
+    let exe =
+        build_harness(&dir("non-finite"), Float::F64, &["-fsanitize=address,undefined", "-fno-sanitize-recover=all"]);
+    let p = Params::d3_1200();
+    let st = consistent_states(&p, 41, 1, &Limits::default())[0];
+    let mut lines: Vec<FormLine> = Vec::new();
+    for model in 0..3 {
+        for form in 0..3 {
+            // The positions of the form's inputs among the 18 of the mixed state.
+            let own: Vec<usize> = match form {
+                0 => (0..18).collect(),
+                1 => (9..18).collect(),
+                _ => (0..9).collect(),
+            };
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for with_force in [false, true] {
+                    let mut slots: Vec<Option<usize>> = own.iter().map(|&k| Some(k)).collect();
+                    if with_force {
+                        slots.extend([None, None, None]); // the force, below
+                    }
+                    for (n, slot) in slots.iter().enumerate() {
+                        let mut v: Vec<f64> = [st.x, st.xd, st.xdd, st.th, st.thd, st.thdd].concat();
+                        let mut h = with_force.then_some([1.0, -2.0, 3.0]);
+                        match (slot, h.as_mut()) {
+                            (Some(k), _) => v[*k] = bad,
+                            (None, Some(h)) => h[n - own.len()] = bad,
+                            (None, None) => unreachable!(),
+                        }
+                        let t = |j: usize| [v[j], v[j + 1], v[j + 2]];
+                        let s = MixedState { x: t(0), xd: t(3), xdd: t(6), th: t(9), thd: t(12), thdd: t(15) };
+                        lines.push((model, form, h, s));
+                    }
+                }
+            }
+        }
+    }
+    let (prepare, rows) = run_forms(&exe, &p, &lines);
+    assert_eq!(prepare, "prepare 0 0 0");
+    assert_eq!(rows.len(), 3 * 3 * (18 + 21 + 2 * (9 + 12)));
+    for ((model, form, h, _), (status, tau, state)) in lines.iter().zip(&rows) {
+        assert_eq!(*status, 1, "model {model} form {form} force {h:?}: DELTA_EINVAL");
+        // The mixed form returns no state (the harness echoes its input there).
+        let returned: &[f64] = if *form == 0 { &[] } else { state };
+        assert!(tau.iter().chain(returned).all(|v| *v == 0.0), "model {model} form {form}: outputs written on error");
+    }
+}

@@ -187,3 +187,50 @@ fn the_float_build_of_the_joint_and_cartesian_forms_stays_within_1e_4() {
     println!("f32 joint and Cartesian entry points: worst relative error {worst:e}");
     assert!(worst <= 1e-4, "{worst:e}");
 }
+
+/// The generated code tests its outputs, not its inputs, for finiteness:
+/// NaN and infinity must propagate from every input to a guarded output (or
+/// the input is tested directly). Each input of each entry point, one at a
+/// time, set to NaN, +inf and -inf, with and without the external force.
+#[test]
+fn every_non_finite_input_of_every_entry_point_is_refused() {
+    let p = Params::d3_1200();
+    let st = consistent_states(&p, 41, 1, &Limits::default())[0];
+    let bad_values = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+    let mut refused = 0;
+    for (m, model) in generated(&p).iter().enumerate() {
+        for with_force in [false, true] {
+            let force = with_force.then_some([1.0, -2.0, 3.0]);
+            for bad in bad_values {
+                for k in 0..18 + 3 {
+                    let mut v: Vec<f64> = [st.x, st.xd, st.xdd, st.th, st.thd, st.thdd].concat();
+                    v.extend(force.unwrap_or([0.0; 3]));
+                    if k >= 18 && !with_force {
+                        continue;
+                    }
+                    v[k] = bad;
+                    let t = |j: usize| [v[j], v[j + 1], v[j + 2]];
+                    let h = force.map(|_| t(18));
+                    let mixed =
+                        delta_runtime::MixedState { x: t(0), xd: t(3), xdd: t(6), th: t(9), thd: t(12), thdd: t(15) };
+                    let what = format!("model {m}, input {k} = {bad}, force {with_force}");
+                    assert_eq!(model.tau_mixed_ext(&mixed, h), Err(Error::InvalidInput), "mixed, {what}");
+                    refused += 1;
+                    if !(9..18).contains(&k) {
+                        assert_eq!(
+                            model.tau_cartesian_ext(&mixed.cartesian(), h),
+                            Err(Error::InvalidInput),
+                            "Cartesian, {what}"
+                        );
+                        refused += 1;
+                    }
+                    if !(0..9).contains(&k) {
+                        assert_eq!(model.tau_joint_ext(&mixed.joint(), h), Err(Error::InvalidInput), "joint, {what}");
+                        refused += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(refused, 3 * 3 * (18 + 21 + 2 * (9 + 12)));
+}

@@ -328,9 +328,18 @@ pub enum Test {
     AbsAbove,
     /// `output >= -tolerance`.
     AtLeast,
+    /// The output is a finite number. NaN and infinity propagate, so a
+    /// non-finite input shows in the torques it reaches: these guards come
+    /// last, after the guards that a NaN from a domain failure (a negative
+    /// discriminant under a root) must meet first, and replace a test of
+    /// every input on the path that succeeds.
+    Finite,
 }
 
-/// A check on one output; the first failing guard's status is returned.
+/// A check on one output; the first failing guard's status is returned,
+/// except that a failing guard reports [`Status::Invalid`] when an input is
+/// not finite (the inputs are tested only then, off the path that succeeds):
+/// a NaN input fails a residual's test without the state being inconsistent.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Guard {
     /// The output checked.
@@ -422,6 +431,14 @@ impl Signature {
         outputs.push(out("det_phi_x", Check));
         outputs.push(out("l2_3", Scale));
         guards.push(guard("det_phi_x", Test::AbsAbove, Some((Factor::Singular, "l2_3")), Status::Singular, None));
+        // Last: the torques are finite (a non-finite input that no other
+        // guard reads shows here).
+        let finite: Vec<Guard> = outputs
+            .iter()
+            .filter(|o| o.kind == Torque)
+            .map(|o| guard(o.name.clone(), Test::Finite, None, Status::Invalid, None))
+            .collect();
+        guards.extend(finite);
         outputs.extend(form.complement().iter().flat_map(|g| g.slots).map(|n| out(n, State)));
         let extra = if with_force { vec![H_EXT] } else { Vec::new() };
         let suffix = if with_force { "_ext" } else { "" };
@@ -537,7 +554,8 @@ mod tests {
         let s = Signature::mixed(false);
         assert_eq!(s.inputs().count(), 18);
         assert_eq!(s.outputs_of(OutputKind::Torque).count(), 3);
-        assert_eq!(s.guards.len(), 4);
+        assert_eq!(s.guards.len(), 4 + 3, "three residuals and the determinant, then the torques finite");
+        assert!(s.guards[4..].iter().all(|g| g.test == Test::Finite && g.status == Status::Invalid));
         let c = Signature::of(Form::Cartesian, false);
         assert_eq!(c.outputs_of(OutputKind::State).count(), 9);
         assert_eq!(c.state_slot("thd2"), Ok(("thd", 1)));

@@ -4,6 +4,13 @@
 
 #include "delta_f.h"
 
+/* Whether three values are finite. Evaluated only when a guard fails, to
+ * tell a non-finite input from the state the guard names. */
+static int finite3(const delta_real v[3])
+{
+    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
 int delta_f_prepare(const delta_params *p, delta_f_coeffs *k)
 {
     int status = DELTA_OK;
@@ -88,7 +95,7 @@ int delta_f_tau_mixed(const delta_f_coeffs *k,
                       delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]) && isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]))) {
+    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cos(th[0]);
@@ -131,13 +138,15 @@ int delta_f_tau_mixed(const delta_f_coeffs *k,
         const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t7 * t7)) - k->c[18]);
         const delta_real det_phi_x = t18;
         if (!(fabs(f1) <= k->c[29])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f2) <= k->c[29])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f3) <= k->c[29])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[30])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -154,7 +163,7 @@ int delta_f_tau_mixed_ext(const delta_f_coeffs *k,
                           delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]) && isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]) && isfinite(h_ext[0]) && isfinite(h_ext[1]) && isfinite(h_ext[2]))) {
+    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cos(th[0]);
@@ -197,13 +206,15 @@ int delta_f_tau_mixed_ext(const delta_f_coeffs *k,
         const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t7 * t7)) - k->c[18]);
         const delta_real det_phi_x = t18;
         if (!(fabs(f1) <= k->c[29])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f2) <= k->c[29])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f3) <= k->c[29])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[30])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -218,7 +229,7 @@ int delta_f_tau_joint(const delta_f_coeffs *k,
                       delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cos(th[0]);
@@ -322,11 +333,13 @@ int delta_f_tau_joint(const delta_f_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t45;
         if (!(fabs(gram_z) > k->c[31])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(height >= 0.0)) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[30])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -353,7 +366,7 @@ int delta_f_tau_joint_ext(const delta_f_coeffs *k,
                           delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]) && isfinite(h_ext[0]) && isfinite(h_ext[1]) && isfinite(h_ext[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cos(th[0]);
@@ -457,11 +470,13 @@ int delta_f_tau_joint_ext(const delta_f_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t45;
         if (!(fabs(gram_z) > k->c[31])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(height >= 0.0)) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[30])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -487,7 +502,7 @@ int delta_f_tau_cartesian(const delta_f_coeffs *k,
                           delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = ((xdd[2] * k->c[1]) - k->c[2]);
@@ -579,19 +594,21 @@ int delta_f_tau_cartesian(const delta_f_coeffs *k,
         const delta_real pivot3 = t64;
         const delta_real det_phi_x = t50;
         if (!(disc1 >= k->c[32])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc2 >= k->c[32])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc3 >= k->c[32])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(pivot1) > k->c[33])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot2) > k->c[33])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot3) > k->c[33])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[30])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -618,7 +635,7 @@ int delta_f_tau_cartesian_ext(const delta_f_coeffs *k,
                               delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]) && isfinite(h_ext[0]) && isfinite(h_ext[1]) && isfinite(h_ext[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = ((xdd[2] * k->c[1]) - k->c[2]);
@@ -710,19 +727,21 @@ int delta_f_tau_cartesian_ext(const delta_f_coeffs *k,
         const delta_real pivot3 = t64;
         const delta_real det_phi_x = t50;
         if (!(disc1 >= k->c[32])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc2 >= k->c[32])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc3 >= k->c[32])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(pivot1) > k->c[33])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot2) > k->c[33])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot3) > k->c[33])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[30])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;

@@ -4,6 +4,13 @@
 
 #include "delta_fp.h"
 
+/* Whether three values are finite. Evaluated only when a guard fails, to
+ * tell a non-finite input from the state the guard names. */
+static int finite3(const delta_real v[3])
+{
+    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
 int delta_fp_prepare(const delta_params *p, delta_fp_coeffs *k)
 {
     int status = DELTA_OK;
@@ -114,7 +121,7 @@ int delta_fp_tau_mixed(const delta_fp_coeffs *k,
                        delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]) && isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (thdd[0] * k->c[1]);
@@ -319,13 +326,15 @@ int delta_fp_tau_mixed(const delta_fp_coeffs *k,
         const delta_real f3 = ((((t52 * t52) + (t50 * t50)) + (t46 * t46)) - k->c[33]);
         const delta_real det_phi_x = t57;
         if (!(fabs(f1) <= k->c[51])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f2) <= k->c[51])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f3) <= k->c[51])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[52])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -342,7 +351,7 @@ int delta_fp_tau_mixed_ext(const delta_fp_coeffs *k,
                            delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]) && isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]) && isfinite(h_ext[0]) && isfinite(h_ext[1]) && isfinite(h_ext[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (thdd[0] * k->c[1]);
@@ -547,13 +556,15 @@ int delta_fp_tau_mixed_ext(const delta_fp_coeffs *k,
         const delta_real f3 = ((((t52 * t52) + (t50 * t50)) + (t46 * t46)) - k->c[33]);
         const delta_real det_phi_x = t57;
         if (!(fabs(f1) <= k->c[51])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f2) <= k->c[51])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f3) <= k->c[51])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[52])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -568,7 +579,7 @@ int delta_fp_tau_joint(const delta_fp_coeffs *k,
                        delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (thdd[0] * k->c[1]);
@@ -861,11 +872,13 @@ int delta_fp_tau_joint(const delta_fp_coeffs *k,
         const delta_real height = t37;
         const delta_real det_phi_x = t57;
         if (!(fabs(gram_z) > k->c[53])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(height >= 0.0)) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[52])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -892,7 +905,7 @@ int delta_fp_tau_joint_ext(const delta_fp_coeffs *k,
                            delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]) && isfinite(h_ext[0]) && isfinite(h_ext[1]) && isfinite(h_ext[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (thdd[0] * k->c[1]);
@@ -1185,11 +1198,13 @@ int delta_fp_tau_joint_ext(const delta_fp_coeffs *k,
         const delta_real height = t37;
         const delta_real det_phi_x = t57;
         if (!(fabs(gram_z) > k->c[53])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(height >= 0.0)) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[52])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -1215,7 +1230,7 @@ int delta_fp_tau_cartesian(const delta_fp_coeffs *k,
                            delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (x[2] * x[2]);
@@ -1480,19 +1495,21 @@ int delta_fp_tau_cartesian(const delta_fp_coeffs *k,
         const delta_real pivot3 = t112;
         const delta_real det_phi_x = t89;
         if (!(disc1 >= k->c[54])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc2 >= k->c[54])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc3 >= k->c[54])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(pivot1) > k->c[55])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot2) > k->c[55])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot3) > k->c[55])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[52])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -1519,7 +1536,7 @@ int delta_fp_tau_cartesian_ext(const delta_fp_coeffs *k,
                                delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]) && isfinite(h_ext[0]) && isfinite(h_ext[1]) && isfinite(h_ext[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (x[2] * x[2]);
@@ -1784,19 +1801,21 @@ int delta_fp_tau_cartesian_ext(const delta_fp_coeffs *k,
         const delta_real pivot3 = t112;
         const delta_real det_phi_x = t89;
         if (!(disc1 >= k->c[54])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc2 >= k->c[54])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc3 >= k->c[54])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(pivot1) > k->c[55])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot2) > k->c[55])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot3) > k->c[55])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[52])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;

@@ -4,6 +4,13 @@
 
 #include "delta_s.h"
 
+/* Whether three values are finite. Evaluated only when a guard fails, to
+ * tell a non-finite input from the state the guard names. */
+static int finite3(const delta_real v[3])
+{
+    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
 int delta_s_prepare(const delta_params *p, delta_s_coeffs *k)
 {
     int status = DELTA_OK;
@@ -66,7 +73,7 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
                       delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]) && isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]))) {
+    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]))) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cos(th[0]);
@@ -101,13 +108,15 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
         const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t6 * t6)) - k->c[12]);
         const delta_real det_phi_x = t17;
         if (!(fabs(f1) <= k->c[23])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f2) <= k->c[23])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f3) <= k->c[23])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[24])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -124,7 +133,7 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
                           delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]) && isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]) && isfinite(h_ext[0]) && isfinite(h_ext[1]) && isfinite(h_ext[2]))) {
+    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]))) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cos(th[0]);
@@ -159,13 +168,15 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
         const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t6 * t6)) - k->c[12]);
         const delta_real det_phi_x = t17;
         if (!(fabs(f1) <= k->c[23])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f2) <= k->c[23])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f3) <= k->c[23])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[24])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -180,7 +191,7 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
                       delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cos(th[0]);
@@ -276,11 +287,13 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t49;
         if (!(fabs(gram_z) > k->c[25])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(height >= 0.0)) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[24])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -307,7 +320,7 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
                           delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]) && isfinite(h_ext[0]) && isfinite(h_ext[1]) && isfinite(h_ext[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cos(th[0]);
@@ -403,11 +416,13 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t49;
         if (!(fabs(gram_z) > k->c[25])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(height >= 0.0)) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[24])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -433,7 +448,7 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
                           delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (x[2] * x[2]);
@@ -517,19 +532,21 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
         const delta_real pivot3 = t65;
         const delta_real det_phi_x = t49;
         if (!(disc1 >= k->c[26])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc2 >= k->c[26])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc3 >= k->c[26])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(pivot1) > k->c[27])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot2) > k->c[27])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot3) > k->c[27])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[24])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -556,7 +573,7 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
                               delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]) && isfinite(h_ext[0]) && isfinite(h_ext[1]) && isfinite(h_ext[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (x[2] * x[2]);
@@ -640,19 +657,21 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
         const delta_real pivot3 = t65;
         const delta_real det_phi_x = t49;
         if (!(disc1 >= k->c[26])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc2 >= k->c[26])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc3 >= k->c[26])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(pivot1) > k->c[27])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot2) > k->c[27])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot3) > k->c[27])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[24])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;

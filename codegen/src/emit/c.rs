@@ -42,7 +42,8 @@ struct CommonCtx {
 #[derive(Serialize)]
 struct GuardCtx {
     test: String,
-    status: &'static str,
+    /// The status when the test fails (an expression).
+    status: String,
 }
 
 #[derive(Serialize)]
@@ -50,7 +51,8 @@ struct FunctionCtx {
     /// The declaration, without the trailing `;`.
     decl: String,
     doc: Vec<String>,
-    finite: String,
+    /// When the call is refused before any arithmetic.
+    invalid: String,
     body: Vec<String>,
     guards: Vec<GuardCtx>,
     /// The output writes, joined at their indentation.
@@ -166,8 +168,17 @@ impl CBackend {
             None => args.push("delta_real tau[3]".into()),
         }
         let decl = format!("{head}{})", args.join(&format!(",\n{indent}")));
-        let finite =
-            sig.groups().flat_map(|g| (0..3).map(move |i| format!("isfinite({}[{i}])", g.name))).collect::<Vec<_>>();
+        // Only the inputs no guarded output reads are tested up front; a
+        // non-finite value of any other fails the outputs' isfinite guards.
+        let mut invalid = vec!["!k".to_string(), "!tau".to_string()];
+        let direct = e
+            .unread_inputs
+            .iter()
+            .map(|n| sig.slot(n).map(|(g, i)| format!("isfinite({g}[{i}])")))
+            .collect::<Result<Vec<_>, String>>()?;
+        if !direct.is_empty() {
+            invalid.push(format!("!({})", direct.join(" && ")));
+        }
         let mut body = Vec::new();
         for s in &e.program.eval.stmts {
             body.push(format!("const delta_real t{} = {};", s.temp, self.expr(&s.value, 't', Some(sig))?));
@@ -181,11 +192,13 @@ impl CBackend {
         }
         let abs = if self.float == Float::F32 { "fabsf" } else { "fabs" };
         let zero = if self.float == Float::F32 { "0.0f" } else { "0.0" };
-        let guards = sig
-            .guards
-            .iter()
-            .zip(&e.guard_tolerances)
-            .map(|(g, tol)| {
+        // Tested only when a guard fails: a NaN input fails a residual's
+        // test without the state being inconsistent.
+        let inputs_finite = sig.groups().map(|g| format!("finite3({})", g.name)).collect::<Vec<_>>().join(" && ");
+        let mut guards: Vec<GuardCtx> = Vec::new();
+        let mut last_finite = false;
+        for (g, tol) in sig.guards.iter().zip(&e.guard_tolerances) {
+            let guard = {
                 let v = g.output.to_lowercase();
                 let tol = match tol {
                     Some(j) => format!("k->c[{}]", m.coefficients + j),
@@ -196,10 +209,24 @@ impl CBackend {
                     Test::AbsAbove => format!("{abs}({v}) > {tol}"),
                     // The tolerance of these guards is stored negated.
                     Test::AtLeast => format!("{v} >= {tol}"),
+                    Test::Finite => format!("isfinite({v})"),
                 };
-                GuardCtx { test, status: g.status.c_name() }
-            })
-            .collect();
+                let status = if g.test == Test::Finite {
+                    g.status.c_name().to_string()
+                } else {
+                    format!("({inputs_finite}) ? {} : {}", g.status.c_name(), Status::Invalid.c_name())
+                };
+                GuardCtx { test, status }
+            };
+            // The finiteness guards read as one test.
+            match guards.last_mut() {
+                Some(prev) if last_finite && g.test == Test::Finite => {
+                    prev.test = format!("{} && {}", prev.test, guard.test)
+                }
+                _ => guards.push(guard),
+            }
+            last_finite = g.test == Test::Finite;
+        }
         let mut writes: Vec<String> = sig
             .outputs_of(OutputKind::Torque)
             .enumerate()
@@ -237,7 +264,14 @@ impl CBackend {
             doc.extend(wrap(&format!("{arg}: NULL, or a {ty} that receives the {what} (on DELTA_OK only)."), 76));
         }
         doc.extend(wrap(&format!("Returns DELTA_OK, {}.", failures.join(", ")), 76));
-        Ok(FunctionCtx { decl, doc, finite: finite.join(" && "), body, guards, writes: writes.join("\n            ") })
+        Ok(FunctionCtx {
+            decl,
+            doc,
+            invalid: invalid.join(" || "),
+            body,
+            guards,
+            writes: writes.join("\n            "),
+        })
     }
 
     fn model_files(&self, m: &ModelProgram) -> Result<Vec<File>, String> {

@@ -35,6 +35,11 @@ pub struct EntryProgram {
     /// For each guard of the signature, its tolerance's index in
     /// [`ModelProgram::tolerances`] (`None`: compared with zero).
     pub guard_tolerances: Vec<Option<usize>>,
+    /// The inputs (scalar names, `xd`, `thd2`) that neither the torques nor
+    /// a checked value read (M_s has no velocity terms, for one): a
+    /// non-finite value there would show nowhere, so they are tested before
+    /// any arithmetic.
+    pub unread_inputs: Vec<&'static str>,
 }
 
 /// One model, ready to be written: its entry points and the `prepare` step

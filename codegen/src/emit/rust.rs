@@ -216,10 +216,37 @@ fn entry_method(e: &EntryProgram, with_state: bool) -> Result<TokenStream, Strin
         let a = format_ident!("{}", g.name);
         quote! { #a: &[T; 3] }
     });
+    // Only the inputs no guarded output reads are tested here; a non-finite
+    // value of any other fails the outputs' `is_finite` guards.
+    let direct: Vec<TokenStream> = e
+        .unread_inputs
+        .iter()
+        .map(|n| {
+            let (group, i) = sig.slot(n)?;
+            let (g, i) = (format_ident!("{group}"), Literal::usize_unsuffixed(i));
+            Ok(if sig.in_state(group) {
+                quote! { s.#g[#i].is_finite() }
+            } else {
+                quote! { #g[#i].is_finite() }
+            })
+        })
+        .collect::<Result<_, String>>()?;
+    // Tested only when a guard fails: a NaN input fails a residual's test
+    // without the state being inconsistent.
     let extra_finite = sig.extra.iter().map(|g| {
         let a = format_ident!("{}", g.name);
         quote! { && #a[0].is_finite() && #a[1].is_finite() && #a[2].is_finite() }
     });
+    let inputs_finite = quote! { s.is_finite() #(#extra_finite)* };
+    let prologue = if direct.is_empty() {
+        quote! {}
+    } else {
+        quote! {
+            if !(#(#direct)&&*) {
+                return Err(Error::InvalidInput);
+            }
+        }
+    };
     let names = Names::Eval { sig };
     let statements = |b: &Block| -> Result<Vec<TokenStream>, String> {
         b.stmts
@@ -243,6 +270,7 @@ fn entry_method(e: &EntryProgram, with_state: bool) -> Result<TokenStream, Strin
         bindings.push(quote! { let #v = #value; });
     }
     let mut guards = Vec::new();
+    let mut finite: Option<Vec<TokenStream>> = None;
     for (g, tol) in sig.guards.iter().zip(&e.guard_tolerances) {
         let v = format_ident!("out_{}", g.output.to_lowercase());
         let error = rust_error(g.status, g.arm, &v)?;
@@ -258,10 +286,32 @@ fn entry_method(e: &EntryProgram, with_state: bool) -> Result<TokenStream, Strin
             Test::AbsAbove => quote! { #v.abs() > #tol },
             // The tolerance of these guards is stored negated.
             Test::AtLeast => quote! { #v >= #tol },
+            Test::Finite => quote! { #v.is_finite() },
         };
+        // The finiteness guards read as one test.
+        match finite.as_mut() {
+            Some(tests) if g.test == Test::Finite => tests.push(ok),
+            _ if g.test == Test::Finite => finite = Some(vec![ok]),
+            _ => {
+                if let Some(tests) = finite.take() {
+                    guards.push(quote! {
+                        if !(#(#tests)&&*) {
+                            return Err(Error::InvalidInput);
+                        }
+                    });
+                }
+                guards.push(quote! {
+                    if !(#ok) {
+                        return Err(if #inputs_finite { #error } else { Error::InvalidInput });
+                    }
+                });
+            }
+        }
+    }
+    if let Some(tests) = finite {
         guards.push(quote! {
-            if !(#ok) {
-                return Err(#error);
+            if !(#(#tests)&&*) {
+                return Err(Error::InvalidInput);
             }
         });
     }
@@ -300,9 +350,7 @@ fn entry_method(e: &EntryProgram, with_state: bool) -> Result<TokenStream, Strin
         #[inline(always)]
         #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::neg_cmp_op_on_partial_ord)]
         pub fn #name(&self, s: &#state<T> #(, #extra_args)*) -> #ret {
-            if !(s.is_finite() #(#extra_finite)*) {
-                return Err(Error::InvalidInput);
-            }
+            #prologue
             #bind_k
             #(#stmts)*
             #(#bindings)*

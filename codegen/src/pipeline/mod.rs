@@ -360,12 +360,27 @@ impl Optimized {
                 });
                 guard_tolerances.push(Some(k));
             }
+            let guarded: Vec<Id> = e
+                .signature
+                .outputs
+                .iter()
+                .zip(&e.roots)
+                .filter(|(o, _)| matches!(o.kind, OutputKind::Torque | OutputKind::Check))
+                .map(|(_, &r)| r)
+                .collect();
+            let read = e.graph.inputs_read(&guarded);
+            let unread_inputs = e
+                .signature
+                .inputs()
+                .filter(|n| !e.graph.inputs().iter().zip(&read).any(|(m, &r)| r && m == n))
+                .collect();
             entries.push(EntryProgram {
                 signature: e.signature.clone(),
                 program,
                 model_counts: torques.per_eval,
                 check_counts,
                 guard_tolerances,
+                unread_inputs,
             });
         }
         Ok(ModelProgram {

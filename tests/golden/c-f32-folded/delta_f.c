@@ -4,6 +4,13 @@
 
 #include "delta_f.h"
 
+/* Whether three values are finite. Evaluated only when a guard fails, to
+ * tell a non-finite input from the state the guard names. */
+static int finite3(const delta_real v[3])
+{
+    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
 int delta_f_prepare(const delta_params *p, delta_f_coeffs *k)
 {
     int status = DELTA_OK;
@@ -25,7 +32,7 @@ int delta_f_tau_mixed(const delta_f_coeffs *k,
                       delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]) && isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]))) {
+    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cosf(th[0]);
@@ -68,13 +75,15 @@ int delta_f_tau_mixed(const delta_f_coeffs *k,
         const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t7 * t7)) - 0.81f);
         const delta_real det_phi_x = t18;
         if (!(fabsf(f1) <= k->c[0])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabsf(f2) <= k->c[0])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabsf(f3) <= k->c[0])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -91,7 +100,7 @@ int delta_f_tau_mixed_ext(const delta_f_coeffs *k,
                           delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]) && isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]) && isfinite(h_ext[0]) && isfinite(h_ext[1]) && isfinite(h_ext[2]))) {
+    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cosf(th[0]);
@@ -134,13 +143,15 @@ int delta_f_tau_mixed_ext(const delta_f_coeffs *k,
         const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t7 * t7)) - 0.81f);
         const delta_real det_phi_x = t18;
         if (!(fabsf(f1) <= k->c[0])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabsf(f2) <= k->c[0])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabsf(f3) <= k->c[0])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -155,7 +166,7 @@ int delta_f_tau_joint(const delta_f_coeffs *k,
                       delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cosf(th[0]);
@@ -259,11 +270,13 @@ int delta_f_tau_joint(const delta_f_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t45;
         if (!(fabsf(gram_z) > k->c[2])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(height >= 0.0f)) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -290,7 +303,7 @@ int delta_f_tau_joint_ext(const delta_f_coeffs *k,
                           delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]) && isfinite(h_ext[0]) && isfinite(h_ext[1]) && isfinite(h_ext[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cosf(th[0]);
@@ -394,11 +407,13 @@ int delta_f_tau_joint_ext(const delta_f_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t45;
         if (!(fabsf(gram_z) > k->c[2])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(height >= 0.0f)) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -424,7 +439,7 @@ int delta_f_tau_cartesian(const delta_f_coeffs *k,
                           delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = ((xdd[2] * (-0.024375f)) - 2.3929043f);
@@ -516,19 +531,21 @@ int delta_f_tau_cartesian(const delta_f_coeffs *k,
         const delta_real pivot3 = t64;
         const delta_real det_phi_x = t50;
         if (!(disc1 >= k->c[3])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc2 >= k->c[3])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc3 >= k->c[3])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabsf(pivot1) > k->c[4])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabsf(pivot2) > k->c[4])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabsf(pivot3) > k->c[4])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -555,7 +572,7 @@ int delta_f_tau_cartesian_ext(const delta_f_coeffs *k,
                               delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]) && isfinite(h_ext[0]) && isfinite(h_ext[1]) && isfinite(h_ext[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = ((xdd[2] * (-0.024375f)) - 2.3929043f);
@@ -647,19 +664,21 @@ int delta_f_tau_cartesian_ext(const delta_f_coeffs *k,
         const delta_real pivot3 = t64;
         const delta_real det_phi_x = t50;
         if (!(disc1 >= k->c[3])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc2 >= k->c[3])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc3 >= k->c[3])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabsf(pivot1) > k->c[4])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabsf(pivot2) > k->c[4])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabsf(pivot3) > k->c[4])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;

@@ -4,6 +4,13 @@
 
 #include "delta_s.h"
 
+/* Whether three values are finite. Evaluated only when a guard fails, to
+ * tell a non-finite input from the state the guard names. */
+static int finite3(const delta_real v[3])
+{
+    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
 int delta_s_prepare(const delta_params *p, delta_s_coeffs *k)
 {
     int status = DELTA_OK;
@@ -25,7 +32,7 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
                       delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]) && isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]))) {
+    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]))) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cosf(th[0]);
@@ -60,13 +67,15 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
         const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t6 * t6)) - 0.81f);
         const delta_real det_phi_x = t17;
         if (!(fabsf(f1) <= k->c[0])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabsf(f2) <= k->c[0])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabsf(f3) <= k->c[0])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -83,7 +92,7 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
                           delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]) && isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]) && isfinite(h_ext[0]) && isfinite(h_ext[1]) && isfinite(h_ext[2]))) {
+    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]))) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cosf(th[0]);
@@ -118,13 +127,15 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
         const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t6 * t6)) - 0.81f);
         const delta_real det_phi_x = t17;
         if (!(fabsf(f1) <= k->c[0])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabsf(f2) <= k->c[0])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabsf(f3) <= k->c[0])) {
-            status = DELTA_EINCONSISTENT;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -139,7 +150,7 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
                       delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cosf(th[0]);
@@ -235,11 +246,13 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t49;
         if (!(fabsf(gram_z) > k->c[2])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(height >= 0.0f)) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -266,7 +279,7 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
                           delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(th[0]) && isfinite(th[1]) && isfinite(th[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]) && isfinite(thdd[0]) && isfinite(thdd[1]) && isfinite(thdd[2]) && isfinite(h_ext[0]) && isfinite(h_ext[1]) && isfinite(h_ext[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = cosf(th[0]);
@@ -362,11 +375,13 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t49;
         if (!(fabsf(gram_z) > k->c[2])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(height >= 0.0f)) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -392,7 +407,7 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
                           delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (x[2] * x[2]);
@@ -476,19 +491,21 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
         const delta_real pivot3 = t65;
         const delta_real det_phi_x = t49;
         if (!(disc1 >= k->c[3])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc2 >= k->c[3])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc3 >= k->c[3])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabsf(pivot1) > k->c[4])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabsf(pivot2) > k->c[4])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabsf(pivot3) > k->c[4])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
@@ -515,7 +532,7 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
                               delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(xdd[0]) && isfinite(xdd[1]) && isfinite(xdd[2]) && isfinite(h_ext[0]) && isfinite(h_ext[1]) && isfinite(h_ext[2]))) {
+    if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (x[2] * x[2]);
@@ -599,19 +616,21 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
         const delta_real pivot3 = t65;
         const delta_real det_phi_x = t49;
         if (!(disc1 >= k->c[3])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc2 >= k->c[3])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc3 >= k->c[3])) {
-            status = DELTA_EUNREACHABLE;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabsf(pivot1) > k->c[4])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabsf(pivot2) > k->c[4])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabsf(pivot3) > k->c[4])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = DELTA_ESINGULAR;
+            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+            status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;

@@ -123,7 +123,7 @@ impl<T: Real> Full<T> {
         clippy::neg_cmp_op_on_partial_ord
     )]
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
-        if !(s.is_finite()) {
+        if !(s.xd[0].is_finite() && s.xd[1].is_finite() && s.xd[2].is_finite()) {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
@@ -182,25 +182,48 @@ impl<T: Real> Full<T> {
         let out_f3 = t13 * t13 + t11 * t11 + t7 * t7 - k[18];
         let out_det_phi_x = t18;
         if !(out_f1.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 1,
-                residual: out_f1.to_f64(),
-            });
+            return Err(
+                if s.is_finite() {
+                    Error::Inconsistent {
+                        arm: 1,
+                        residual: out_f1.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_f2.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 2,
-                residual: out_f2.to_f64(),
-            });
+            return Err(
+                if s.is_finite() {
+                    Error::Inconsistent {
+                        arm: 2,
+                        residual: out_f2.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_f3.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 3,
-                residual: out_f3.to_f64(),
-            });
+            return Err(
+                if s.is_finite() {
+                    Error::Inconsistent {
+                        arm: 3,
+                        residual: out_f3.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -216,9 +239,7 @@ impl<T: Real> Full<T> {
         s: &MixedState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
-        if !(s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-            && h_ext[2].is_finite())
-        {
+        if !(s.xd[0].is_finite() && s.xd[1].is_finite() && s.xd[2].is_finite()) {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
@@ -277,25 +298,60 @@ impl<T: Real> Full<T> {
         let out_f3 = t13 * t13 + t11 * t11 + t7 * t7 - k[18];
         let out_det_phi_x = t18;
         if !(out_f1.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 1,
-                residual: out_f1.to_f64(),
-            });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Inconsistent {
+                        arm: 1,
+                        residual: out_f1.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_f2.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 2,
-                residual: out_f2.to_f64(),
-            });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Inconsistent {
+                        arm: 2,
+                        residual: out_f2.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_f3.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 3,
-                residual: out_f3.to_f64(),
-            });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Inconsistent {
+                        arm: 3,
+                        residual: out_f3.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -307,9 +363,6 @@ impl<T: Real> Full<T> {
         clippy::neg_cmp_op_on_partial_ord
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
-        if !(s.is_finite()) {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.th[0].cos();
         let t1 = s.th[1].cos();
@@ -431,13 +484,26 @@ impl<T: Real> Full<T> {
         let out_height = t31;
         let out_det_phi_x = t45;
         if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_height >= T::zero()) {
-            return Err(Error::Unreachable { arm: None });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: None }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -452,9 +518,6 @@ impl<T: Real> Full<T> {
         &self,
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
-        if !(s.is_finite()) {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.th[0].cos();
         let t1 = s.th[1].cos();
@@ -576,13 +639,26 @@ impl<T: Real> Full<T> {
         let out_height = t31;
         let out_det_phi_x = t45;
         if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_height >= T::zero()) {
-            return Err(Error::Unreachable { arm: None });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: None }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok((
             [out_tau1, out_tau2, out_tau3],
@@ -605,11 +681,6 @@ impl<T: Real> Full<T> {
         s: &JointState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
-        if !(s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-            && h_ext[2].is_finite())
-        {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.th[0].cos();
         let t1 = s.th[1].cos();
@@ -731,13 +802,40 @@ impl<T: Real> Full<T> {
         let out_height = t31;
         let out_det_phi_x = t45;
         if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_height >= T::zero()) {
-            return Err(Error::Unreachable { arm: None });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: None }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -753,11 +851,6 @@ impl<T: Real> Full<T> {
         s: &JointState<T>,
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
-        if !(s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-            && h_ext[2].is_finite())
-        {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.th[0].cos();
         let t1 = s.th[1].cos();
@@ -879,13 +972,40 @@ impl<T: Real> Full<T> {
         let out_height = t31;
         let out_det_phi_x = t45;
         if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_height >= T::zero()) {
-            return Err(Error::Unreachable { arm: None });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: None }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok((
             [out_tau1, out_tau2, out_tau3],
@@ -904,9 +1024,6 @@ impl<T: Real> Full<T> {
         clippy::neg_cmp_op_on_partial_ord
     )]
     pub fn tau_cartesian(&self, s: &CartesianState<T>) -> Result<[T; 3], Error> {
-        if !(s.is_finite()) {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.xdd[2] * k[1] - k[2];
         let t1 = s.x[2] * s.x[2];
@@ -1023,25 +1140,54 @@ impl<T: Real> Full<T> {
         let out_pivot3 = t64;
         let out_det_phi_x = t50;
         if !(out_disc1 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(1) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(1) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc2 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(2) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(2) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc3 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(3) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(3) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -1056,9 +1202,6 @@ impl<T: Real> Full<T> {
         &self,
         s: &CartesianState<T>,
     ) -> Result<([T; 3], JointState<T>), Error> {
-        if !(s.is_finite()) {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.xdd[2] * k[1] - k[2];
         let t1 = s.x[2] * s.x[2];
@@ -1175,25 +1318,54 @@ impl<T: Real> Full<T> {
         let out_pivot3 = t64;
         let out_det_phi_x = t50;
         if !(out_disc1 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(1) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(1) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc2 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(2) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(2) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc3 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(3) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(3) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok((
             [out_tau1, out_tau2, out_tau3],
@@ -1216,11 +1388,6 @@ impl<T: Real> Full<T> {
         s: &CartesianState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
-        if !(s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-            && h_ext[2].is_finite())
-        {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.xdd[2] * k[1] - k[2];
         let t1 = s.x[2] * s.x[2];
@@ -1337,25 +1504,84 @@ impl<T: Real> Full<T> {
         let out_pivot3 = t64;
         let out_det_phi_x = t50;
         if !(out_disc1 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(1) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(1) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc2 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(2) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(2) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc3 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(3) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(3) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -1371,11 +1597,6 @@ impl<T: Real> Full<T> {
         s: &CartesianState<T>,
         h_ext: &[T; 3],
     ) -> Result<([T; 3], JointState<T>), Error> {
-        if !(s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-            && h_ext[2].is_finite())
-        {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.xdd[2] * k[1] - k[2];
         let t1 = s.x[2] * s.x[2];
@@ -1492,25 +1713,84 @@ impl<T: Real> Full<T> {
         let out_pivot3 = t64;
         let out_det_phi_x = t50;
         if !(out_disc1 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(1) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(1) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc2 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(2) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(2) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc3 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(3) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(3) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok((
             [out_tau1, out_tau2, out_tau3],

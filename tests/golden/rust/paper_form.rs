@@ -147,9 +147,6 @@ impl<T: Real> PaperForm<T> {
         clippy::neg_cmp_op_on_partial_ord
     )]
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
-        if !(s.is_finite()) {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
         let t1 = s.th[0].cos();
@@ -443,25 +440,48 @@ impl<T: Real> PaperForm<T> {
         let out_f3 = t52 * t52 + t50 * t50 + t46 * t46 - k[33];
         let out_det_phi_x = t57;
         if !(out_f1.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 1,
-                residual: out_f1.to_f64(),
-            });
+            return Err(
+                if s.is_finite() {
+                    Error::Inconsistent {
+                        arm: 1,
+                        residual: out_f1.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_f2.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 2,
-                residual: out_f2.to_f64(),
-            });
+            return Err(
+                if s.is_finite() {
+                    Error::Inconsistent {
+                        arm: 2,
+                        residual: out_f2.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_f3.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 3,
-                residual: out_f3.to_f64(),
-            });
+            return Err(
+                if s.is_finite() {
+                    Error::Inconsistent {
+                        arm: 3,
+                        residual: out_f3.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -477,11 +497,6 @@ impl<T: Real> PaperForm<T> {
         s: &MixedState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
-        if !(s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-            && h_ext[2].is_finite())
-        {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
         let t1 = s.th[0].cos();
@@ -777,25 +792,60 @@ impl<T: Real> PaperForm<T> {
         let out_f3 = t52 * t52 + t50 * t50 + t46 * t46 - k[33];
         let out_det_phi_x = t57;
         if !(out_f1.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 1,
-                residual: out_f1.to_f64(),
-            });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Inconsistent {
+                        arm: 1,
+                        residual: out_f1.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_f2.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 2,
-                residual: out_f2.to_f64(),
-            });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Inconsistent {
+                        arm: 2,
+                        residual: out_f2.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_f3.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 3,
-                residual: out_f3.to_f64(),
-            });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Inconsistent {
+                        arm: 3,
+                        residual: out_f3.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -807,9 +857,6 @@ impl<T: Real> PaperForm<T> {
         clippy::neg_cmp_op_on_partial_ord
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
-        if !(s.is_finite()) {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
         let t1 = s.th[0].cos();
@@ -1219,13 +1266,26 @@ impl<T: Real> PaperForm<T> {
         let out_height = t37;
         let out_det_phi_x = t57;
         if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_height >= T::zero()) {
-            return Err(Error::Unreachable { arm: None });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: None }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -1240,9 +1300,6 @@ impl<T: Real> PaperForm<T> {
         &self,
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
-        if !(s.is_finite()) {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
         let t1 = s.th[0].cos();
@@ -1652,13 +1709,26 @@ impl<T: Real> PaperForm<T> {
         let out_height = t37;
         let out_det_phi_x = t57;
         if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_height >= T::zero()) {
-            return Err(Error::Unreachable { arm: None });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: None }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok((
             [out_tau1, out_tau2, out_tau3],
@@ -1681,11 +1751,6 @@ impl<T: Real> PaperForm<T> {
         s: &JointState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
-        if !(s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-            && h_ext[2].is_finite())
-        {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
         let t1 = s.th[0].cos();
@@ -2095,13 +2160,40 @@ impl<T: Real> PaperForm<T> {
         let out_height = t37;
         let out_det_phi_x = t57;
         if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_height >= T::zero()) {
-            return Err(Error::Unreachable { arm: None });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: None }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -2117,11 +2209,6 @@ impl<T: Real> PaperForm<T> {
         s: &JointState<T>,
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
-        if !(s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-            && h_ext[2].is_finite())
-        {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
         let t1 = s.th[0].cos();
@@ -2531,13 +2618,40 @@ impl<T: Real> PaperForm<T> {
         let out_height = t37;
         let out_det_phi_x = t57;
         if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_height >= T::zero()) {
-            return Err(Error::Unreachable { arm: None });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: None }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok((
             [out_tau1, out_tau2, out_tau3],
@@ -2556,9 +2670,6 @@ impl<T: Real> PaperForm<T> {
         clippy::neg_cmp_op_on_partial_ord
     )]
     pub fn tau_cartesian(&self, s: &CartesianState<T>) -> Result<[T; 3], Error> {
-        if !(s.is_finite()) {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.x[2] * s.x[2];
         let t1 = s.x[0] - k[36];
@@ -2928,25 +3039,54 @@ impl<T: Real> PaperForm<T> {
         let out_pivot3 = t112;
         let out_det_phi_x = t89;
         if !(out_disc1 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(1) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(1) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc2 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(2) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(2) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc3 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(3) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(3) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -2961,9 +3101,6 @@ impl<T: Real> PaperForm<T> {
         &self,
         s: &CartesianState<T>,
     ) -> Result<([T; 3], JointState<T>), Error> {
-        if !(s.is_finite()) {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.x[2] * s.x[2];
         let t1 = s.x[0] - k[36];
@@ -3333,25 +3470,54 @@ impl<T: Real> PaperForm<T> {
         let out_pivot3 = t112;
         let out_det_phi_x = t89;
         if !(out_disc1 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(1) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(1) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc2 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(2) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(2) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc3 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(3) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(3) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok((
             [out_tau1, out_tau2, out_tau3],
@@ -3374,11 +3540,6 @@ impl<T: Real> PaperForm<T> {
         s: &CartesianState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
-        if !(s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-            && h_ext[2].is_finite())
-        {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.x[2] * s.x[2];
         let t1 = s.x[0] - k[36];
@@ -3750,25 +3911,84 @@ impl<T: Real> PaperForm<T> {
         let out_pivot3 = t112;
         let out_det_phi_x = t89;
         if !(out_disc1 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(1) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(1) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc2 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(2) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(2) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc3 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(3) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(3) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -3784,11 +4004,6 @@ impl<T: Real> PaperForm<T> {
         s: &CartesianState<T>,
         h_ext: &[T; 3],
     ) -> Result<([T; 3], JointState<T>), Error> {
-        if !(s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-            && h_ext[2].is_finite())
-        {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.x[2] * s.x[2];
         let t1 = s.x[0] - k[36];
@@ -4160,25 +4375,84 @@ impl<T: Real> PaperForm<T> {
         let out_pivot3 = t112;
         let out_det_phi_x = t89;
         if !(out_disc1 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(1) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(1) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc2 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(2) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(2) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc3 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(3) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(3) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok((
             [out_tau1, out_tau2, out_tau3],

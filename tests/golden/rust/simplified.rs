@@ -102,7 +102,9 @@ impl<T: Real> Simplified<T> {
         clippy::neg_cmp_op_on_partial_ord
     )]
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
-        if !(s.is_finite()) {
+        if !(s.xd[0].is_finite() && s.xd[1].is_finite() && s.xd[2].is_finite()
+            && s.thd[0].is_finite() && s.thd[1].is_finite() && s.thd[2].is_finite())
+        {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
@@ -148,25 +150,48 @@ impl<T: Real> Simplified<T> {
         let out_f3 = t12 * t12 + t10 * t10 + t6 * t6 - k[12];
         let out_det_phi_x = t17;
         if !(out_f1.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 1,
-                residual: out_f1.to_f64(),
-            });
+            return Err(
+                if s.is_finite() {
+                    Error::Inconsistent {
+                        arm: 1,
+                        residual: out_f1.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_f2.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 2,
-                residual: out_f2.to_f64(),
-            });
+            return Err(
+                if s.is_finite() {
+                    Error::Inconsistent {
+                        arm: 2,
+                        residual: out_f2.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_f3.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 3,
-                residual: out_f3.to_f64(),
-            });
+            return Err(
+                if s.is_finite() {
+                    Error::Inconsistent {
+                        arm: 3,
+                        residual: out_f3.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -182,8 +207,8 @@ impl<T: Real> Simplified<T> {
         s: &MixedState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
-        if !(s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-            && h_ext[2].is_finite())
+        if !(s.xd[0].is_finite() && s.xd[1].is_finite() && s.xd[2].is_finite()
+            && s.thd[0].is_finite() && s.thd[1].is_finite() && s.thd[2].is_finite())
         {
             return Err(Error::InvalidInput);
         }
@@ -230,25 +255,60 @@ impl<T: Real> Simplified<T> {
         let out_f3 = t12 * t12 + t10 * t10 + t6 * t6 - k[12];
         let out_det_phi_x = t17;
         if !(out_f1.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 1,
-                residual: out_f1.to_f64(),
-            });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Inconsistent {
+                        arm: 1,
+                        residual: out_f1.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_f2.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 2,
-                residual: out_f2.to_f64(),
-            });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Inconsistent {
+                        arm: 2,
+                        residual: out_f2.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_f3.abs() <= self.tol[0]) {
-            return Err(Error::Inconsistent {
-                arm: 3,
-                residual: out_f3.to_f64(),
-            });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Inconsistent {
+                        arm: 3,
+                        residual: out_f3.to_f64(),
+                    }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -260,9 +320,6 @@ impl<T: Real> Simplified<T> {
         clippy::neg_cmp_op_on_partial_ord
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
-        if !(s.is_finite()) {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.th[0].cos();
         let t1 = s.th[0].sin();
@@ -371,13 +428,26 @@ impl<T: Real> Simplified<T> {
         let out_height = t31;
         let out_det_phi_x = t49;
         if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_height >= T::zero()) {
-            return Err(Error::Unreachable { arm: None });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: None }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -392,9 +462,6 @@ impl<T: Real> Simplified<T> {
         &self,
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
-        if !(s.is_finite()) {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.th[0].cos();
         let t1 = s.th[0].sin();
@@ -503,13 +570,26 @@ impl<T: Real> Simplified<T> {
         let out_height = t31;
         let out_det_phi_x = t49;
         if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_height >= T::zero()) {
-            return Err(Error::Unreachable { arm: None });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: None }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok((
             [out_tau1, out_tau2, out_tau3],
@@ -532,11 +612,6 @@ impl<T: Real> Simplified<T> {
         s: &JointState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
-        if !(s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-            && h_ext[2].is_finite())
-        {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.th[0].cos();
         let t1 = s.th[0].sin();
@@ -645,13 +720,40 @@ impl<T: Real> Simplified<T> {
         let out_height = t31;
         let out_det_phi_x = t49;
         if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_height >= T::zero()) {
-            return Err(Error::Unreachable { arm: None });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: None }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -667,11 +769,6 @@ impl<T: Real> Simplified<T> {
         s: &JointState<T>,
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
-        if !(s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-            && h_ext[2].is_finite())
-        {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.th[0].cos();
         let t1 = s.th[0].sin();
@@ -780,13 +877,40 @@ impl<T: Real> Simplified<T> {
         let out_height = t31;
         let out_det_phi_x = t49;
         if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_height >= T::zero()) {
-            return Err(Error::Unreachable { arm: None });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: None }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok((
             [out_tau1, out_tau2, out_tau3],
@@ -805,9 +929,6 @@ impl<T: Real> Simplified<T> {
         clippy::neg_cmp_op_on_partial_ord
     )]
     pub fn tau_cartesian(&self, s: &CartesianState<T>) -> Result<[T; 3], Error> {
-        if !(s.is_finite()) {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.x[2] * s.x[2];
         let t1 = s.x[0] - k[14];
@@ -911,25 +1032,54 @@ impl<T: Real> Simplified<T> {
         let out_pivot3 = t65;
         let out_det_phi_x = t49;
         if !(out_disc1 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(1) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(1) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc2 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(2) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(2) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc3 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(3) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(3) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -944,9 +1094,6 @@ impl<T: Real> Simplified<T> {
         &self,
         s: &CartesianState<T>,
     ) -> Result<([T; 3], JointState<T>), Error> {
-        if !(s.is_finite()) {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.x[2] * s.x[2];
         let t1 = s.x[0] - k[14];
@@ -1050,25 +1197,54 @@ impl<T: Real> Simplified<T> {
         let out_pivot3 = t65;
         let out_det_phi_x = t49;
         if !(out_disc1 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(1) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(1) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc2 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(2) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(2) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc3 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(3) });
+            return Err(
+                if s.is_finite() {
+                    Error::Unreachable { arm: Some(3) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok((
             [out_tau1, out_tau2, out_tau3],
@@ -1091,11 +1267,6 @@ impl<T: Real> Simplified<T> {
         s: &CartesianState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
-        if !(s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-            && h_ext[2].is_finite())
-        {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.x[2] * s.x[2];
         let t1 = s.x[0] - k[14];
@@ -1199,25 +1370,84 @@ impl<T: Real> Simplified<T> {
         let out_pivot3 = t65;
         let out_det_phi_x = t49;
         if !(out_disc1 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(1) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(1) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc2 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(2) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(2) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc3 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(3) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(3) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
@@ -1233,11 +1463,6 @@ impl<T: Real> Simplified<T> {
         s: &CartesianState<T>,
         h_ext: &[T; 3],
     ) -> Result<([T; 3], JointState<T>), Error> {
-        if !(s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-            && h_ext[2].is_finite())
-        {
-            return Err(Error::InvalidInput);
-        }
         let k = &self.k;
         let t0 = s.x[2] * s.x[2];
         let t1 = s.x[0] - k[14];
@@ -1341,25 +1566,84 @@ impl<T: Real> Simplified<T> {
         let out_pivot3 = t65;
         let out_det_phi_x = t49;
         if !(out_disc1 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(1) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(1) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc2 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(2) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(2) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_disc3 >= self.tol[3]) {
-            return Err(Error::Unreachable { arm: Some(3) });
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Unreachable { arm: Some(3) }
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(Error::Singular);
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
+            return Err(Error::InvalidInput);
         }
         Ok((
             [out_tau1, out_tau2, out_tau3],
