@@ -13,6 +13,9 @@ pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
     if args.lang == Lang::Rust && args.float.is_some() {
         return Err("--float applies to C; the Rust is generic over delta_runtime::Real (f64, f32)".into());
     }
+    if args.lang == Lang::Rust && args.c_inline {
+        return Err("--c-inline applies to C; the Rust methods are #[inline(always)] already".into());
+    }
     let params = crate::params_file::load(args.params.as_deref())?;
     if args.params.is_some() && !args.fold_params {
         eprintln!(
@@ -29,8 +32,12 @@ pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
         FloatArg::F64 => Float::F64,
         FloatArg::F32 => Float::F32,
     };
-    let builder =
-        Builder::new(models[0]).models(&models).params(params.fields()).fold_params(args.fold_params).float(float);
+    let builder = Builder::new(models[0])
+        .models(&models)
+        .params(params.fields())
+        .fold_params(args.fold_params)
+        .float(float)
+        .c_inline(args.c_inline);
     let (programs, files) = match args.lang {
         Lang::Rust => builder.rust_files(),
         Lang::C => builder.c_files(),

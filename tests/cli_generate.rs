@@ -74,6 +74,17 @@ fn options_that_do_nothing_for_the_language_are_refused_or_named() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--float applies to C"));
     assert!(!out.exists(), "nothing written");
+    let o = delta(&["generate", "--lang", "rust", "--model", "s", "--c-inline", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--c-inline applies to C"));
+    assert!(!out.exists(), "nothing written");
+    // Header-only C: the headers, no .c files.
+    let inline = tmp("inline");
+    let o = delta(&["generate", "--lang", "c", "--model", "f", "--c-inline", "--out", inline.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(inline.join("delta_f.h").exists() && !inline.join("delta_f.c").exists());
+    let header = std::fs::read_to_string(inline.join("delta_f.h")).unwrap();
+    assert!(header.contains("static inline int delta_f_tau_joint("), "{header}");
     let params = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("robots/d3-1200.toml");
     let args = ["generate", "--lang", "c", "--model", "s", "--params", params.to_str().unwrap(), "--out"];
     let o = delta(&[&args[..], &[out.to_str().unwrap()]].concat());

@@ -36,8 +36,9 @@ fn build_harness_with(out: &Path, builder: Builder, extra: &[&str]) -> PathBuf {
     let exe = out.join("harness");
     let mut cmd = Command::new("gcc");
     cmd.args(STRICT).args(extra).arg("-I").arg(out).arg(&harness);
-    for m in ["s", "f", "fp"] {
-        cmd.arg(out.join(format!("delta_{m}.c")));
+    // The header-only form (--c-inline) writes no .c files.
+    for f in files.iter().filter(|f| f.path.ends_with(".c")) {
+        cmd.arg(out.join(&f.path));
     }
     let o = cmd.arg("-o").arg(&exe).arg("-lm").output().expect("gcc runs");
     assert!(o.status.success(), "gcc {extra:?} failed:\n{}", String::from_utf8_lossy(&o.stderr));
@@ -161,6 +162,19 @@ fn emitted_c_with_folded_parameters_agrees_with_the_rust() {
         let want = models[*model].tau_mixed(s).unwrap();
         common::assert_close(tau, &want, 1e-12, 1e-12, &format!("folded model {model}"));
     }
+}
+
+#[test]
+fn header_only_c_agrees_with_the_rust() {
+    // All three headers in one translation unit, every function static
+    // inline: no name may collide, and nothing may change but the linkage.
+    let out = dir("inline");
+    let exe = build_harness_with(&out, Builder::all().c_inline(true), &[]);
+    assert!(!out.join("delta_f.c").exists(), "the header-only form writes no .c file");
+    let worst = compare_with_rust(&exe, 1e-12);
+    println!("header-only C vs Rust: worst relative difference {worst:e}");
+    let (worst_tau, worst_state) = compare_forms_with_runtime(&exe, 1e-12);
+    println!("header-only C joint and Cartesian vs runtime: {worst_tau:e}, {worst_state:e}");
 }
 
 #[test]

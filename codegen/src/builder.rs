@@ -37,6 +37,7 @@ pub struct Builder {
     params: Option<Vec<(String, f64)>>,
     fold_params: bool,
     float: Float,
+    c_inline: bool,
     options: Options,
 }
 
@@ -92,6 +93,7 @@ impl Builder {
             params: None,
             fold_params: false,
             float: Float::F64,
+            c_inline: false,
             options: Options::default(),
         }
     }
@@ -144,6 +146,14 @@ impl Builder {
         self
     }
 
+    /// Header-only C: every function `static inline` in `delta_<m>.h` and no
+    /// `.c` files, for callers who want their compiler to inline the entry
+    /// points (a controller's tick compiled in one translation unit).
+    pub fn c_inline(mut self, inline: bool) -> Self {
+        self.c_inline = inline;
+        self
+    }
+
     /// Optimiser settings.
     pub fn optimize_options(mut self, options: Options) -> Self {
         self.options = options;
@@ -190,8 +200,9 @@ impl Builder {
     /// The C files, without writing them.
     pub fn c_files(&self) -> Result<(Vec<ModelProgram>, Vec<File>), BuildError> {
         let programs = self.programs()?;
-        let files =
-            CBackend { float: self.float }.files(&programs).map_err(|e| BuildError::Emit(programs[0].model, e))?;
+        let files = CBackend { float: self.float, inline: self.c_inline }
+            .files(&programs)
+            .map_err(|e| BuildError::Emit(programs[0].model, e))?;
         Ok((programs, files))
     }
 

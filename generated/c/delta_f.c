@@ -6,7 +6,7 @@
 
 /* Whether three values are finite. Evaluated only when a guard fails, to
  * tell a non-finite input from the state the guard names. */
-static int finite3(const delta_real v[3])
+static int delta_f_finite3(const delta_real v[3])
 {
     return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
 }
@@ -138,13 +138,13 @@ int delta_f_tau_mixed(const delta_f_coeffs *k,
         const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t7 * t7)) - k->c[18]);
         const delta_real det_phi_x = t18;
         if (!(fabs(f1) <= k->c[29])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f2) <= k->c[29])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f3) <= k->c[29])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[30])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -206,13 +206,13 @@ int delta_f_tau_mixed_ext(const delta_f_coeffs *k,
         const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t7 * t7)) - k->c[18]);
         const delta_real det_phi_x = t18;
         if (!(fabs(f1) <= k->c[29])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f2) <= k->c[29])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f3) <= k->c[29])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[30])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -333,11 +333,11 @@ int delta_f_tau_joint(const delta_f_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t45;
         if (!(fabs(gram_z) > k->c[31])) {
-            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(height >= 0.0)) {
-            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[30])) {
-            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -470,11 +470,11 @@ int delta_f_tau_joint_ext(const delta_f_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t45;
         if (!(fabs(gram_z) > k->c[31])) {
-            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(height >= 0.0)) {
-            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[30])) {
-            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -594,19 +594,19 @@ int delta_f_tau_cartesian(const delta_f_coeffs *k,
         const delta_real pivot3 = t64;
         const delta_real det_phi_x = t50;
         if (!(disc1 >= k->c[32])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc2 >= k->c[32])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc3 >= k->c[32])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(pivot1) > k->c[33])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot2) > k->c[33])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot3) > k->c[33])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[30])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -727,19 +727,19 @@ int delta_f_tau_cartesian_ext(const delta_f_coeffs *k,
         const delta_real pivot3 = t64;
         const delta_real det_phi_x = t50;
         if (!(disc1 >= k->c[32])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc2 >= k->c[32])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc3 >= k->c[32])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(pivot1) > k->c[33])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot2) > k->c[33])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot3) > k->c[33])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[30])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {

@@ -6,7 +6,7 @@
 
 /* Whether three values are finite. Evaluated only when a guard fails, to
  * tell a non-finite input from the state the guard names. */
-static int finite3(const delta_real v[3])
+static int delta_s_finite3(const delta_real v[3])
 {
     return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
 }
@@ -108,13 +108,13 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
         const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t6 * t6)) - k->c[12]);
         const delta_real det_phi_x = t17;
         if (!(fabs(f1) <= k->c[23])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f2) <= k->c[23])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f3) <= k->c[23])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[24])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -168,13 +168,13 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
         const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t6 * t6)) - k->c[12]);
         const delta_real det_phi_x = t17;
         if (!(fabs(f1) <= k->c[23])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f2) <= k->c[23])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(f3) <= k->c[23])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[24])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -287,11 +287,11 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t49;
         if (!(fabs(gram_z) > k->c[25])) {
-            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(height >= 0.0)) {
-            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[24])) {
-            status = (finite3(th) && finite3(thd) && finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -416,11 +416,11 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t49;
         if (!(fabs(gram_z) > k->c[25])) {
-            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(height >= 0.0)) {
-            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[24])) {
-            status = (finite3(th) && finite3(thd) && finite3(thdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -532,19 +532,19 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
         const delta_real pivot3 = t65;
         const delta_real det_phi_x = t49;
         if (!(disc1 >= k->c[26])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc2 >= k->c[26])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc3 >= k->c[26])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(pivot1) > k->c[27])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot2) > k->c[27])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot3) > k->c[27])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[24])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -657,19 +657,19 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
         const delta_real pivot3 = t65;
         const delta_real det_phi_x = t49;
         if (!(disc1 >= k->c[26])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc2 >= k->c[26])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(disc3 >= k->c[26])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
         } else if (!(fabs(pivot1) > k->c[27])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot2) > k->c[27])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(pivot3) > k->c[27])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(fabs(det_phi_x) > k->c[24])) {
-            status = (finite3(x) && finite3(xd) && finite3(xdd) && finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {

@@ -14,12 +14,17 @@ use tinytemplate::TinyTemplate;
 const COMMON_H: &str = include_str!("templates/delta_common.h.tt");
 const MODEL_H: &str = include_str!("templates/delta_model.h.tt");
 const MODEL_C: &str = include_str!("templates/delta_model.c.tt");
+/// The definitions, shared by the `.c` file and the header-only form.
+const MODEL_DEFS: &str = include_str!("templates/delta_model_defs.tt");
 
 /// Writes C99 sources.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct CBackend {
     /// `double` or `float`.
     pub float: Float,
+    /// Header-only: every function `static inline` in `delta_<m>.h`, no
+    /// `.c` file, so that the caller's compiler can inline the entry points.
+    pub inline: bool,
 }
 
 #[derive(Serialize)]
@@ -72,6 +77,15 @@ struct ModelCtx {
     n: usize,
     /// The prepare step's lines, joined at the body's indentation.
     prepare: String,
+    /// Header-only form.
+    inline: bool,
+    /// What precedes each function definition: nothing, or `static inline `.
+    linkage: &'static str,
+    /// What precedes the file's helper: `static ` or `static inline `.
+    helper_linkage: &'static str,
+    /// The rendered definitions (the `.c` file's body, or the header's in
+    /// the header-only form).
+    definitions: String,
     functions: Vec<FunctionCtx>,
 }
 
@@ -194,7 +208,8 @@ impl CBackend {
         let zero = if self.float == Float::F32 { "0.0f" } else { "0.0" };
         // Tested only when a guard fails: a NaN input fails a residual's
         // test without the state being inconsistent.
-        let inputs_finite = sig.groups().map(|g| format!("finite3({})", g.name)).collect::<Vec<_>>().join(" && ");
+        let inputs_finite =
+            sig.groups().map(|g| format!("delta_{short}_finite3({})", g.name)).collect::<Vec<_>>().join(" && ");
         let mut guards: Vec<GuardCtx> = Vec::new();
         let mut last_finite = false;
         for (g, tol) in sig.guards.iter().zip(&e.guard_tolerances) {
@@ -303,12 +318,19 @@ impl CBackend {
             prepare_ops: m.prepare_counts.total(),
             n: m.coefficients + m.tolerances.len(),
             prepare: prepare.join("\n        "),
+            inline: self.inline,
+            linkage: if self.inline { "static inline " } else { "" },
+            helper_linkage: if self.inline { "static inline " } else { "static " },
+            definitions: String::new(),
             functions,
         };
-        Ok(vec![
-            File { path: format!("delta_{short}.h"), text: render(MODEL_H, &ctx)? },
-            File { path: format!("delta_{short}.c"), text: render(MODEL_C, &ctx)? },
-        ])
+        let mut ctx = ctx;
+        ctx.definitions = render(MODEL_DEFS, &ctx)?;
+        let header = File { path: format!("delta_{short}.h"), text: render(MODEL_H, &ctx)? };
+        if self.inline {
+            return Ok(vec![header]);
+        }
+        Ok(vec![header, File { path: format!("delta_{short}.c"), text: render(MODEL_C, &ctx)? }])
     }
 }
 
