@@ -69,7 +69,7 @@ pub struct GenerateArgs {
     /// Fold the parameters into the code as constants.
     #[arg(long)]
     pub fold_params: bool,
-    /// Header-only C: every function `static inline` in delta_<m>.h, no .c
+    /// Header-only C: every function `static inline` in `delta_<m>.h`, no .c
     /// files (C only), so that the caller's compiler can inline them.
     #[arg(long)]
     pub c_inline: bool,

@@ -18,6 +18,9 @@ use std::process::{Command, Stdio};
 const STRICT: &[&str] =
     &["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Wdouble-promotion", "-Wconversion", "-Werror", "-O2"];
 
+/// AddressSanitizer and UndefinedBehaviorSanitizer, stopping at the first report.
+const SANITIZED: &[&str] = &["-fsanitize=address,undefined", "-fno-sanitize-recover=all"];
+
 fn dir(name: &str) -> PathBuf {
     let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("emitted_c").join(name);
     std::fs::create_dir_all(&d).unwrap();
@@ -186,8 +189,7 @@ fn emitted_c_in_float_stays_within_1e_4() {
 
 #[test]
 fn emitted_c_is_clean_under_sanitizers_and_returns_documented_statuses() {
-    let exe =
-        build_harness(&dir("sanitized"), Float::F64, &["-fsanitize=address,undefined", "-fno-sanitize-recover=all"]);
+    let exe = build_harness(&dir("sanitized"), Float::F64, SANITIZED);
     let p = Params::d3_1200();
     let good = consistent_states(&p, 8, 1, &Limits::default())[0];
     let mut nan = good;
@@ -311,7 +313,7 @@ fn scaled_difference(a: &[f64], b: &[f64], rel: f64, what: &str) -> f64 {
 
 #[test]
 fn emitted_c_joint_and_cartesian_entry_points_agree_with_the_runtime() {
-    let exe = build_harness(&dir("forms"), Float::F64, &["-fsanitize=address,undefined", "-fno-sanitize-recover=all"]);
+    let exe = build_harness(&dir("forms"), Float::F64, SANITIZED);
     let (tau, state) = compare_forms_with_runtime(&exe, 1e-12);
     println!("C double joint and Cartesian vs runtime: torques {tau:e}, state {state:e}");
 }
@@ -391,11 +393,7 @@ fn emitted_c_gives_every_reference_vector_in_every_input_form() {
 
 #[test]
 fn emitted_c_reports_unreachable_and_singular_poses_and_leaves_outputs_alone() {
-    let exe = build_harness(
-        &dir("form-statuses"),
-        Float::F64,
-        &["-fsanitize=address,undefined", "-fno-sanitize-recover=all"],
-    );
+    let exe = build_harness(&dir("form-statuses"), Float::F64, SANITIZED);
     let p = Params::d3_1200();
     let zero = [0.0; 3];
     let at = |x: [f64; 3], th: [f64; 3]| MixedState { x, xd: zero, xdd: zero, th, thd: zero, thdd: zero };
@@ -441,8 +439,7 @@ fn emitted_c_reports_unreachable_and_singular_poses_and_leaves_outputs_alone() {
 /// only the outputs are tested (and the inputs no output reads).
 #[test]
 fn emitted_c_refuses_every_non_finite_input_of_every_entry_point() {
-    let exe =
-        build_harness(&dir("non-finite"), Float::F64, &["-fsanitize=address,undefined", "-fno-sanitize-recover=all"]);
+    let exe = build_harness(&dir("non-finite"), Float::F64, SANITIZED);
     let p = Params::d3_1200();
     let st = consistent_states(&p, 41, 1, &Limits::default())[0];
     let mut lines: Vec<FormLine> = Vec::new();

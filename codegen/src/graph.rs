@@ -516,6 +516,18 @@ fn eval_node(node: &Node, v: &[f64], inputs: &[f64], params: &[f64]) -> f64 {
     }
 }
 
+/// A deterministic xorshift sequence of values in `[low, low + 1)`: the
+/// pseudo-random points at which graphs are compared or fingerprinted.
+pub(crate) fn sample_sequence(seed: u64, low: f64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        low + (state >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

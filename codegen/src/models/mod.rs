@@ -362,13 +362,7 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
 /// polynomial, to any practical certainty); `Err(k)` names the first that
 /// does not.
 fn same_values(g: &Graph, a: &[Id], b: &[Id]) -> Result<(), usize> {
-    let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-    let mut next = || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        0.2 + (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = crate::graph::sample_sequence(0x9e37_79b9_7f4a_7c15, 0.2);
     for _ in 0..3 {
         let inputs: Vec<f64> = g.inputs().iter().map(|_| next()).collect();
         let params: Vec<f64> = g.params().iter().map(|_| next()).collect();

@@ -25,13 +25,7 @@ pub(super) struct Coef {
 /// expression of the models vanishes or blows up (inputs at zero: only the
 /// parameter-only nodes' fingerprints are used).
 pub(super) fn fingerprints(src: &Graph) -> Vec<[f64; NP]> {
-    let mut state = 0x2545_F491_4F6C_DD1Du64;
-    let mut next = || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        0.5 + (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = crate::graph::sample_sequence(0x2545_F491_4F6C_DD1D, 0.5);
     let points: Vec<Vec<f64>> = (0..NP).map(|_| src.params().iter().map(|_| next()).collect()).collect();
     let zeros = vec![0.0; src.inputs().len()];
     let values: Vec<Vec<f64>> = points.iter().map(|p| src.eval_all(&zeros, p)).collect();
