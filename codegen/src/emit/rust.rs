@@ -56,17 +56,8 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
         .iter()
         .map(|(f, scale, negated)| {
             let factor = format_ident!("{}", f.runtime_fn());
-            let scale = match scale {
-                Expr::Coef(i) => {
-                    let i = Literal::usize_unsuffixed(*i);
-                    quote! { k[#i] }
-                }
-                Expr::Const(v) => {
-                    let v = lit(*v)?;
-                    quote! { T::from_f64(#v) }
-                }
-                _ => return Err("a tolerance's scale must be a coefficient or a literal".to_string()),
-            };
+            // A coefficient or a literal (the pipeline refuses anything else).
+            let scale = expr(scale, &Names::Prepare)?;
             Ok(if *negated {
                 quote! { -(#factor::<T>() * #scale) }
             } else {
