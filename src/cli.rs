@@ -52,6 +52,16 @@ pub enum FloatArg {
     F32,
 }
 
+/// How the generated code computes sines and cosines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum TrigArg {
+    /// One polynomial evaluation gives both (within 1.5 ulp in f64 for
+    /// |angle| <= 5 pi / 4, libm outside).
+    Poly,
+    /// The math library's sin and cos.
+    Libm,
+}
+
 #[derive(Args, Debug)]
 pub struct GenerateArgs {
     /// Target language.
@@ -73,6 +83,9 @@ pub struct GenerateArgs {
     /// files (C only), so that the caller's compiler can inline them.
     #[arg(long)]
     pub c_inline: bool,
+    /// How the joint angles' sines and cosines are computed.
+    #[arg(long, value_enum, default_value = "poly")]
+    pub trig: TrigArg,
     /// Output directory (created if needed).
     #[arg(long)]
     pub out: PathBuf,

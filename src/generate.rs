@@ -1,9 +1,9 @@
 //! `delta generate`: optimised Rust or C for one or all models, with the
 //! operation counts of what was written.
 
-use crate::cli::{FloatArg, GenerateArgs, Lang, ModelsArg};
+use crate::cli::{FloatArg, GenerateArgs, Lang, ModelsArg, TrigArg};
 use delta_codegen::builder::write_all;
-use delta_codegen::emit::Float;
+use delta_codegen::emit::{Float, Trig};
 use delta_codegen::models::Model;
 use delta_codegen::Builder;
 use std::process::ExitCode;
@@ -37,7 +37,11 @@ pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
         .params(params.fields())
         .fold_params(args.fold_params)
         .float(float)
-        .c_inline(args.c_inline);
+        .c_inline(args.c_inline)
+        .trig(match args.trig {
+            TrigArg::Poly => Trig::Poly,
+            TrigArg::Libm => Trig::Libm,
+        });
     let (programs, files) = match args.lang {
         Lang::Rust => builder.rust_files(),
         Lang::C => builder.c_files(),

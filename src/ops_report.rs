@@ -58,7 +58,22 @@ pub fn stages(model: Model, form: Form) -> Result<Vec<(&'static str, Option<Stag
         ("runtime", runtime_stage(model, form)),
         ("egraph_with_checks", stage(c.with_checks)),
         ("emitted_counted", emitted_stage(model, form)),
+        ("emitted_trig_expanded", emitted_stage(model, form).map(expand_trig)),
     ])
+}
+
+/// `stage` with every sine and cosine pair the emitted code computes by the
+/// polynomial kernel (`--trig poly`, one call per angle, which the counting
+/// scalar counts as one sine and one cosine) replaced by the kernel's own
+/// operations: the cost that the Table 6 convention (sin and cos one each)
+/// hides.
+pub fn expand_trig(stage: Stage) -> Stage {
+    let mut per_eval = stage.per_eval;
+    let calls = per_eval[Op::Sin].max(per_eval[Op::Cos]);
+    per_eval[Op::Sin] = 0;
+    per_eval[Op::Cos] = 0;
+    per_eval.add_scaled(&convert(&delta_runtime::trig::sin_cos_counts(&delta_runtime::trig::F64)), calls);
+    Stage { per_eval, ..stage }
 }
 
 /// One consistent state of the D3-1200 in counting scalars.
@@ -189,7 +204,8 @@ pub fn report(model: Model, form: Form, json: bool) -> Result<String, String> {
             "egraph" => "after the e-graph",
             "runtime" => "hand-derived runtime",
             "egraph_with_checks" => "e-graph + input checks",
-            _ => "emitted Rust, counted",
+            "emitted_counted" => "emitted Rust, counted",
+            _ => "  trig kernel expanded",
         };
         match s {
             Some(s) => {

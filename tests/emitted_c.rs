@@ -6,7 +6,7 @@
 mod common;
 
 use delta_codegen::builder::write_all;
-use delta_codegen::emit::Float;
+use delta_codegen::emit::{Float, Trig};
 use delta_codegen::Builder;
 use delta_generated::{Full, PaperForm, Simplified};
 use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
@@ -327,7 +327,11 @@ fn emitted_c_joint_and_cartesian_entry_points_in_float_stay_within_1e_4() {
 
 #[test]
 fn emitted_c_gives_every_reference_vector_in_every_input_form() {
-    let exe = build_harness(&dir("vectors"), Float::F64, &[]);
+    reference_vectors_in_every_form(&build_harness(&dir("vectors"), Float::F64, &[]));
+}
+
+/// Every reference vector through the harness `exe` in all three forms.
+fn reference_vectors_in_every_form(exe: &Path) {
     let vectors = common::vectors::load();
     let zero = [0.0; 3];
     let mut checked = 0;
@@ -376,7 +380,7 @@ fn emitted_c_gives_every_reference_vector_in_every_input_form() {
                 }
             }
         }
-        let (prepare, rows) = run_forms(&exe, p, &lines);
+        let (prepare, rows) = run_forms(exe, p, &lines);
         assert_eq!(prepare, "prepare 0 0 0");
         for (((m, form, _, _), w), (status, tau, _)) in lines.iter().zip(&want).zip(&rows) {
             match w {
@@ -482,4 +486,64 @@ fn emitted_c_refuses_every_non_finite_input_of_every_entry_point() {
         let returned: &[f64] = if *form == 0 { &[] } else { state };
         assert!(tau.iter().chain(returned).all(|v| *v == 0.0), "model {model} form {form}: outputs written on error");
     }
+}
+
+/// The angles at which the C and Rust kernels are compared: a grid over the
+/// polynomial range and past its ends (the libm path), and the ends.
+fn kernel_angles(limit: f64) -> Vec<f64> {
+    let mut v: Vec<f64> = (0..=4000).map(|i| 1.5 * limit * (f64::from(i) / 2000.0 - 1.0)).collect();
+    v.extend([limit, -limit, 0.0, 1e-300, core::f64::consts::FRAC_PI_2, -core::f64::consts::PI]);
+    v
+}
+
+#[test]
+fn emitted_c_sine_and_cosine_are_the_rust_kernel_bit_for_bit() {
+    use delta_runtime::trig::{sin_cos, F32, F64};
+    for float in [Float::F64, Float::F32] {
+        let out = dir(&format!("sincos-{float:?}"));
+        let (_, files) = Builder::new(delta_codegen::models::Model::Simplified).float(float).c_files().unwrap();
+        write_all(&out, &files).unwrap();
+        let exe = out.join("sincos");
+        let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/sincos.c");
+        let mut gcc = Command::new("gcc");
+        let o =
+            gcc.args(STRICT).arg("-I").arg(&out).arg(&src).arg("-o").arg(&exe).arg("-lm").output().expect("gcc runs");
+        assert!(o.status.success(), "gcc failed:\n{}", String::from_utf8_lossy(&o.stderr));
+        let limit = if float == Float::F64 { F64.limit } else { F32.limit };
+        let angles = kernel_angles(limit);
+        let input: String = angles.iter().map(|x| format!("{x:e}\n")).collect();
+        let mut child = Command::new(&exe).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
+        child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+        let text = String::from_utf8(child.wait_with_output().unwrap().stdout).unwrap();
+        let rows: Vec<(f64, f64)> = text
+            .lines()
+            .map(|l| {
+                let v: Vec<f64> = l.split(' ').map(|t| t.parse().unwrap()).collect();
+                (v[0], v[1])
+            })
+            .collect();
+        assert_eq!(rows.len(), angles.len());
+        for (&x, &(s, c)) in angles.iter().zip(&rows) {
+            let want = match float {
+                Float::F64 => sin_cos(x, &F64),
+                Float::F32 => {
+                    let (s, c) = sin_cos(x as f32, &F32);
+                    (f64::from(s), f64::from(c))
+                }
+            };
+            assert_eq!((s.to_bits(), c.to_bits()), (want.0.to_bits(), want.1.to_bits()), "{float:?} at {x:e}");
+        }
+    }
+}
+
+#[test]
+fn emitted_c_with_libm_trigonometry_agrees_with_the_rust() {
+    let out = dir("libm");
+    let exe = build_harness_with(&out, Builder::all().trig(Trig::Libm), &[]);
+    let common = std::fs::read_to_string(out.join("delta_common.h")).unwrap();
+    assert!(!common.contains("delta_sincos"), "the libm build has no kernel");
+    let worst = compare_with_rust(&exe, 1e-12);
+    println!("C libm trigonometry vs Rust (polynomial): worst relative difference {worst:e}");
+    compare_forms_with_runtime(&exe, 1e-12);
+    reference_vectors_in_every_form(&exe);
 }

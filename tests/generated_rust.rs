@@ -56,6 +56,31 @@ fn emitted_rust_matches_interpreter_and_runtime_for_every_model() {
 }
 
 #[test]
+fn polynomial_trigonometry_gives_the_torques_of_libm_within_1e_12() {
+    // The counting scalar keeps the trait's default `sin_cos_poly`, the two
+    // libm calls: the same generated code, evaluated with libm's sine and cosine.
+    let mut worst = 0.0f64;
+    for model in Model::ALL {
+        for (name, p) in param_sets() {
+            let (poly, libm) = (generated::<f64>(model, &p), generated::<Counted>(model, &p));
+            for (n, st) in consistent_states(&p, 41, 300, &Limits::default()).iter().enumerate() {
+                let got = poly.tau_mixed(st).unwrap();
+                let want = libm.tau_mixed(&to::<Counted>(st)).unwrap().map(|v| v.value());
+                assert_close(&got, &want, 1e-12, 1e-12, &format!("{model} {name} state {n} mixed"));
+                let got = poly.tau_joint(&st.joint()).unwrap();
+                let want = libm.tau_joint(&to::<Counted>(st).joint()).unwrap().map(|v| v.value());
+                assert_close(&got, &want, 1e-12, 1e-12, &format!("{model} {name} state {n} joint"));
+                let scale = want.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                worst = got.iter().zip(&want).map(|(a, b)| (a - b).abs() / scale).fold(worst, f64::max);
+            }
+        }
+    }
+    // The kernel is not libm: the torques differ in their last bits somewhere.
+    assert!(worst > 0.0, "polynomial and libm torques are identical: is the kernel called?");
+    println!("polynomial vs libm trigonometry: worst relative torque difference {worst:e}");
+}
+
+#[test]
 fn emitted_rust_in_f32_stays_within_1e_4() {
     let mut worst = 0.0f64;
     for model in Model::ALL {

@@ -4,7 +4,7 @@
 
 use crate::emit::c::CBackend;
 use crate::emit::rust::RustBackend;
-use crate::emit::{Backend, File, Float, ModelProgram};
+use crate::emit::{Backend, File, Float, ModelProgram, Trig};
 use crate::models::Model;
 use crate::optimize::Options;
 use crate::pipeline::{self, PipelineError};
@@ -15,7 +15,8 @@ use std::path::{Path, PathBuf};
 /// Generates code for one or more models.
 ///
 /// Defaults: parameters read at run time (a `prepare` step computes the
-/// coefficients once per robot), `double` C, the optimiser's default rules.
+/// coefficients once per robot), `double` C, the polynomial sine and cosine,
+/// the optimiser's default rules.
 ///
 /// ```
 /// use delta_codegen::{emit::Float, models::Model, Builder};
@@ -38,6 +39,7 @@ pub struct Builder {
     fold_params: bool,
     float: Float,
     c_inline: bool,
+    trig: Trig,
     options: Options,
 }
 
@@ -94,6 +96,7 @@ impl Builder {
             fold_params: false,
             float: Float::F64,
             c_inline: false,
+            trig: Trig::Poly,
             options: Options::default(),
         }
     }
@@ -154,6 +157,13 @@ impl Builder {
         self
     }
 
+    /// How the code computes the sines and cosines of the joint angles:
+    /// [`Trig::Poly`] (the default) or the math library.
+    pub fn trig(mut self, trig: Trig) -> Self {
+        self.trig = trig;
+        self
+    }
+
     /// Optimiser settings.
     pub fn optimize_options(mut self, options: Options) -> Self {
         self.options = options;
@@ -193,14 +203,15 @@ impl Builder {
     /// The Rust files, without writing them.
     pub fn rust_files(&self) -> Result<(Vec<ModelProgram>, Vec<File>), BuildError> {
         let programs = self.programs()?;
-        let files = RustBackend.files(&programs).map_err(|e| BuildError::Emit(programs[0].model, e))?;
+        let files =
+            RustBackend { trig: self.trig }.files(&programs).map_err(|e| BuildError::Emit(programs[0].model, e))?;
         Ok((programs, files))
     }
 
     /// The C files, without writing them.
     pub fn c_files(&self) -> Result<(Vec<ModelProgram>, Vec<File>), BuildError> {
         let programs = self.programs()?;
-        let files = CBackend { float: self.float, inline: self.c_inline }
+        let files = CBackend { float: self.float, inline: self.c_inline, trig: self.trig }
             .files(&programs)
             .map_err(|e| BuildError::Emit(programs[0].model, e))?;
         Ok((programs, files))

@@ -35,6 +35,7 @@ pub mod real;
 #[cfg(feature = "std")]
 pub mod sample;
 pub mod state;
+pub mod trig;
 pub mod vec3;
 
 pub use dynamics::{Full, HandDerived, InverseDynamics, Simplified};

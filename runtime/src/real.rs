@@ -47,6 +47,16 @@ pub trait Real:
     /// Machine epsilon of the underlying floating-point format.
     fn epsilon() -> Self;
 
+    /// `(sin self, cos self)` in one evaluation: for `f64` and `f32` the
+    /// bounded-range polynomial kernel of [`crate::trig`] (within 1.5 ulp,
+    /// libm outside `|x| <= 5 pi / 4`); by default the two libm functions,
+    /// so that the counting scalar counts one sine and one cosine as the
+    /// paper's Table 6 does. The generated code calls it with `--trig poly`.
+    #[inline(always)]
+    fn sin_cos_poly(self) -> (Self, Self) {
+        (self.sin(), self.cos())
+    }
+
     /// Zero.
     #[inline(always)]
     fn zero() -> Self {
@@ -60,7 +70,7 @@ pub trait Real:
 }
 
 macro_rules! impl_real {
-    ($t:ident, $sin:ident, $cos:ident, $sqrt:ident, $asin:ident, $acos:ident, $atan2:ident, $fabs:ident) => {
+    ($t:ident, $kernel:ident, $sin:ident, $cos:ident, $sqrt:ident, $asin:ident, $acos:ident, $atan2:ident, $fabs:ident) => {
         impl Real for $t {
             #[inline(always)]
             fn from_f64(v: f64) -> Self {
@@ -124,12 +134,16 @@ macro_rules! impl_real {
             fn epsilon() -> Self {
                 $t::EPSILON
             }
+            #[inline(always)]
+            fn sin_cos_poly(self) -> (Self, Self) {
+                crate::trig::sin_cos(self, &crate::trig::$kernel)
+            }
         }
     };
 }
 
-impl_real!(f64, sin, cos, sqrt, asin, acos, atan2, fabs);
-impl_real!(f32, sinf, cosf, sqrtf, asinf, acosf, atan2f, fabsf);
+impl_real!(f64, F64, sin, cos, sqrt, asin, acos, atan2, fabs);
+impl_real!(f32, F32, sinf, cosf, sqrtf, asinf, acosf, atan2f, fabsf);
 
 /// Whether every entry of `v` is finite.
 #[inline]

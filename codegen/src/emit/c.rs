@@ -4,8 +4,8 @@
 //! parenthesised expressions, one return point per function; `double` by
 //! default, `float` with `f` literals and `sinf`, `cosf`, ... on request.
 
-use super::elaborate::{Block, Expr};
-use super::{Backend, EntryProgram, File, Float, ModelProgram};
+use super::elaborate::{Block, Expr, Line};
+use super::{Backend, EntryProgram, File, Float, ModelProgram, Trig};
 use crate::op::Notation;
 use crate::signature::{param_spec, Form, OutputKind, Relation, Rule, Signature, Status, Test, PARAMS, RELATIONS};
 use serde::Serialize;
@@ -25,6 +25,8 @@ pub struct CBackend {
     /// Header-only: every function `static inline` in `delta_<m>.h`, no
     /// `.c` file, so that the caller's compiler can inline the entry points.
     pub inline: bool,
+    /// How sines and cosines are computed.
+    pub trig: Trig,
 }
 
 #[derive(Serialize)]
@@ -42,6 +44,8 @@ struct CommonCtx {
     statuses: Vec<StatusCtx>,
     fields: String,
     checks: Vec<String>,
+    /// The sine and cosine kernel's functions (empty with libm).
+    trig_kernel: String,
 }
 
 #[derive(Serialize)]
@@ -165,6 +169,35 @@ impl CBackend {
         Ok(())
     }
 
+    /// The lines of a per-evaluation block's statements.
+    fn statements(&self, b: &Block, sig: &Signature) -> Result<Vec<String>, String> {
+        let single = |s: &super::elaborate::Stmt| -> Result<String, String> {
+            Ok(format!("const delta_real t{} = {};", s.temp, self.expr(&s.value, 't', Some(sig))?))
+        };
+        if self.trig == Trig::Libm {
+            return b.stmts.iter().map(single).collect();
+        }
+        let mut lines = Vec::new();
+        for line in b.lines() {
+            match line {
+                Line::Single(s) => lines.push(single(s)?),
+                Line::SinCos { arg, sin: Some(ts), cos: Some(tc) } => {
+                    lines.push(format!("delta_real t{ts}, t{tc};"));
+                    lines.push(format!("delta_sincos({}, &t{ts}, &t{tc});", self.expr(arg, 't', Some(sig))?));
+                }
+                Line::SinCos { arg, sin, cos } => {
+                    let (t, f) = match (sin, cos) {
+                        (Some(t), _) => (t, "delta_sin"),
+                        (_, Some(t)) => (t, "delta_cos"),
+                        _ => return Err("a sine and cosine statement without either".into()),
+                    };
+                    lines.push(format!("const delta_real t{t} = {f}({});", self.expr(arg, 't', Some(sig))?));
+                }
+            }
+        }
+        Ok(lines)
+    }
+
     /// The function of one entry point.
     fn function(&self, m: &ModelProgram, e: &EntryProgram) -> Result<FunctionCtx, String> {
         let sig = &e.signature;
@@ -193,10 +226,7 @@ impl CBackend {
         if !direct.is_empty() {
             invalid.push(format!("!({})", direct.join(" && ")));
         }
-        let mut body = Vec::new();
-        for s in &e.program.eval.stmts {
-            body.push(format!("const delta_real t{} = {};", s.temp, self.expr(&s.value, 't', Some(sig))?));
-        }
+        let mut body = self.statements(&e.program.eval, sig)?;
         let result = |b: &Block, name: &str| -> Result<String, String> {
             let r = b.results.iter().find(|(n, _)| n == name).ok_or(format!("output {name} missing"))?;
             self.expr(&r.1, 't', Some(sig))
@@ -250,9 +280,7 @@ impl CBackend {
         if let Some((_, arg, _)) = state {
             // The other half of the state: computed only when asked for.
             writes.push(format!("if ({arg}) {{"));
-            for s in &e.program.state.stmts {
-                writes.push(format!("    const delta_real t{} = {};", s.temp, self.expr(&s.value, 't', Some(sig))?));
-            }
+            writes.extend(self.statements(&e.program.state, sig)?.into_iter().map(|l| format!("    {l}")));
             for g in sig.form.complement() {
                 for (i, n) in g.slots.iter().enumerate() {
                     writes.push(format!("    {arg}->{}[{i}] = {};", g.name, result(&e.program.state, n)?));
@@ -389,7 +417,11 @@ impl Backend for CBackend {
         let statuses =
             Status::C_CODES.iter().map(|&(name, value, comment)| StatusCtx { name, value, comment }).collect();
         let fields = PARAMS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ");
-        let common = CommonCtx { real: self.real(), real_note: note, zero, statuses, fields, checks };
+        let trig_kernel = match self.trig {
+            Trig::Poly => super::c_trig::kernel(self.float, &|v| self.lit(v))?,
+            Trig::Libm => String::new(),
+        };
+        let common = CommonCtx { real: self.real(), real_note: note, zero, statuses, fields, checks, trig_kernel };
         let mut files = vec![File { path: "delta_common.h".into(), text: render(COMMON_H, &common)? }];
         for m in models {
             files.extend(self.model_files(m)?);

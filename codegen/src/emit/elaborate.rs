@@ -14,6 +14,7 @@
 use crate::graph::{Graph, Id, Node};
 use crate::op::Op;
 use crate::ops::{dag_counts_where, OpCounts};
+use std::collections::HashMap;
 
 /// An expression of the elaborated program.
 #[derive(Clone, Debug, PartialEq)]
@@ -98,6 +99,53 @@ impl Block {
     pub fn any(&self, p: &dyn Fn(&Expr) -> bool) -> bool {
         self.stmts.iter().any(|s| s.value.any(p)) || self.results.iter().any(|(_, e)| e.any(p))
     }
+
+    /// The statements with each sine and cosine of one argument together
+    /// (elaboration writes a pair as adjacent statements, sine first), for
+    /// a backend that computes both in one call.
+    pub fn lines(&self) -> Vec<Line<'_>> {
+        fn trig(s: &Stmt) -> Option<(Op, &Expr)> {
+            match &s.value {
+                Expr::Unary(op @ (Op::Sin | Op::Cos), a) => Some((*op, &**a)),
+                _ => None,
+            }
+        }
+        let mut out = Vec::new();
+        let mut i = 0;
+        while i < self.stmts.len() {
+            let s = &self.stmts[i];
+            i += 1;
+            out.push(match trig(s) {
+                None => Line::Single(s),
+                Some((Op::Sin, arg)) => match self.stmts.get(i).and_then(|n| trig(n).map(|t| (n, t))) {
+                    Some((n, (Op::Cos, other))) if other == arg => {
+                        i += 1;
+                        Line::SinCos { arg, sin: Some(s.temp), cos: Some(n.temp) }
+                    }
+                    _ => Line::SinCos { arg, sin: Some(s.temp), cos: None },
+                },
+                Some((_, arg)) => Line::SinCos { arg, sin: None, cos: Some(s.temp) },
+            });
+        }
+        out
+    }
+}
+
+/// A statement as a backend writes it: see [`Block::lines`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Line<'b> {
+    /// `let t<temp> = value;`
+    Single(&'b Stmt),
+    /// The sine and the cosine of `arg` into these temporaries (the
+    /// program uses at least one of them).
+    SinCos {
+        /// The angle.
+        arg: &'b Expr,
+        /// The sine's temporary.
+        sin: Option<usize>,
+        /// The cosine's temporary.
+        cos: Option<usize>,
+    },
 }
 
 /// An elaborated program: `eval` (inputs and coefficients to outputs), and
@@ -149,7 +197,7 @@ impl Program {
 /// available: the parameter-only `prepare` step.
 pub(crate) fn block(g: &Graph, roots: &[Id]) -> Block {
     let everything = |_: usize| true;
-    let mut e = Elaborator::new(g, roots, &everything);
+    let mut e = Elaborator::new(g, roots, roots, &everything);
     let results = roots
         .iter()
         .enumerate()
@@ -166,35 +214,66 @@ struct Elaborator<'g> {
     g: &'g Graph,
     temps: Vec<Option<usize>>,
     needs_temp: Vec<bool>,
+    /// For the argument of a sine and a cosine that are both elaborated in
+    /// the same part (every call, or on request), the two nodes.
+    sin_cos: HashMap<Id, (Id, Id)>,
     block: Block,
     next: usize,
 }
 
 impl<'g> Elaborator<'g> {
-    fn new(g: &'g Graph, roots: &[Id], within: &dyn Fn(usize) -> bool) -> Self {
+    /// `main` are the roots of the outputs every call computes (a subset of `roots`).
+    fn new(g: &'g Graph, roots: &[Id], main: &[Id], within: &dyn Fn(usize) -> bool) -> Self {
         let live = g.reachable(roots);
+        let main_live = g.reachable(main);
         let mut uses = vec![0usize; g.len()];
         let mut powered = vec![false; g.len()];
+        let (mut sines, mut cosines) = (HashMap::new(), HashMap::new());
         for (k, node) in g.nodes().iter().enumerate() {
             if live[k] && within(k) {
                 for c in node.children() {
                     uses[c.index()] += 1;
                 }
-                if let Node::Powi(a, _) = node {
-                    powered[a.index()] = true;
+                match node {
+                    Node::Powi(a, _) => powered[a.index()] = true,
+                    Node::Unary(Op::Sin, a) => {
+                        sines.insert(*a, Id(k as u32));
+                    }
+                    Node::Unary(Op::Cos, a) => {
+                        cosines.insert(*a, Id(k as u32));
+                    }
+                    _ => {}
                 }
             }
         }
         for r in roots {
             uses[r.index()] += 1;
         }
-        let needs_temp = (0..g.len())
-            .map(|k| {
-                let leaf = matches!(g.nodes()[k], Node::Const(_) | Node::Input(_) | Node::Param(_));
-                !leaf && (uses[k] > 1 || powered[k])
+        let sin_cos = sines
+            .into_iter()
+            .filter_map(|(a, s)| {
+                let c = *cosines.get(&a)?;
+                (main_live[s.index()] == main_live[c.index()]).then_some((a, (s, c)))
             })
             .collect();
-        Elaborator { g, temps: vec![None; g.len()], needs_temp, block: Block::default(), next: 0 }
+        let needs_temp = (0..g.len())
+            .map(|k| match g.nodes()[k] {
+                Node::Const(_) | Node::Input(_) | Node::Param(_) => false,
+                // Every sine and cosine is a statement of its own, so that a
+                // backend can compute a pair in one call.
+                Node::Unary(Op::Sin | Op::Cos, _) => true,
+                _ => uses[k] > 1 || powered[k],
+            })
+            .collect();
+        Elaborator { g, temps: vec![None; g.len()], needs_temp, sin_cos, block: Block::default(), next: 0 }
+    }
+
+    fn bind(&mut self, id: Id, e: Expr) -> Expr {
+        let t = self.next;
+        self.next += 1;
+        self.block.stmts.push(Stmt { temp: t, value: e });
+        self.temps[id.index()] = Some(t);
+        Expr::Temp(t)
     }
 
     /// The expression of node `id`, binding temporaries on the way.
@@ -206,6 +285,15 @@ impl<'g> Elaborator<'g> {
             return e;
         }
         let node = self.g.node(id);
+        if let Node::Unary(Op::Sin | Op::Cos, a) = node {
+            if let Some(&(sin, cos)) = self.sin_cos.get(&a) {
+                // Both, sine first, in adjacent statements.
+                let arg = self.expr(a, leaf);
+                self.bind(sin, Expr::Unary(Op::Sin, Box::new(arg.clone())));
+                self.bind(cos, Expr::Unary(Op::Cos, Box::new(arg)));
+                return self.expr(id, leaf);
+            }
+        }
         let e = match node {
             Node::Const(bits) => Expr::Const(f64::from_bits(bits)),
             Node::Input(k) => Expr::Input(self.g.inputs()[k as usize].clone()),
@@ -229,11 +317,7 @@ impl<'g> Elaborator<'g> {
             }
         };
         if self.needs_temp[id.index()] {
-            let t = self.next;
-            self.next += 1;
-            self.block.stmts.push(Stmt { temp: t, value: e });
-            self.temps[id.index()] = Some(t);
-            Expr::Temp(t)
+            self.bind(id, e)
         } else {
             e
         }
@@ -274,8 +358,7 @@ pub(crate) fn elaborate(
         mark(r.index(), &mut frontier);
     }
     frontier.sort();
-    let coef_index: std::collections::HashMap<Id, usize> =
-        frontier.iter().enumerate().map(|(i, &id)| (id, i)).collect();
+    let coef_index: HashMap<Id, usize> = frontier.iter().enumerate().map(|(i, &id)| (id, i)).collect();
 
     let folded_values: Option<Vec<f64>> = match folded {
         Some(values) => {
@@ -295,7 +378,8 @@ pub(crate) fn elaborate(
     };
 
     // eval: coefficients are leaves.
-    let mut e = Elaborator::new(g, &roots, &|k| !param_only[k]);
+    let main: Vec<Id> = roots.iter().enumerate().filter(|(k, _)| !is_deferred(*k)).map(|(_, r)| *r).collect();
+    let mut e = Elaborator::new(g, &roots, &main, &|k| !param_only[k]);
     let mut leaf = |id: Id| -> Option<Expr> {
         let i = *coef_index.get(&id)?;
         Some(match &folded_values {
@@ -322,7 +406,6 @@ pub(crate) fn elaborate(
     let state = Block { stmts: e.block.stmts.split_off(mark), results: later };
     e.block.results = results;
 
-    let main: Vec<Id> = roots.iter().enumerate().filter(|(k, _)| !is_deferred(*k)).map(|(_, r)| *r).collect();
     let eval_counts = dag_counts_where(g, &main, |k| !param_only[k]);
     let coefficients = if folded.is_some() { Vec::new() } else { frontier };
     Ok(Program { eval: e.block, state, coefficients, eval_counts, folded: folded.map(|v| v.to_vec()) })
@@ -355,5 +438,25 @@ mod tests {
         assert!(folded.coefficients.is_empty());
         let Expr::Binary(Op::Mul, k, _) = &folded.eval.results[0].1 else { panic!("product expected") };
         assert_eq!(**k, Expr::Const(6.0));
+    }
+
+    #[test]
+    fn a_sine_and_cosine_of_one_angle_are_adjacent_statements_and_one_line() {
+        let mut g = Graph::new();
+        let (x, y) = (g.input("x"), g.input("y"));
+        let c = g.cos(x); // used once: still a statement of its own
+        let s = g.sin(x);
+        let lone = g.sin(y);
+        let a = g.mul(c, y);
+        let b = g.add(a, s);
+        let out = g.add(b, lone);
+        let p = elaborate(&g, &[("out".into(), out)], &[], None).unwrap();
+        let lines = p.eval.lines();
+        let x_expr = Expr::Input("x".into());
+        let y_expr = Expr::Input("y".into());
+        assert_eq!(lines.len(), 2, "{lines:?}");
+        assert!(lines.iter().any(|l| matches!(l, Line::SinCos { arg, sin: Some(_), cos: Some(_) } if **arg == x_expr)));
+        assert!(lines.iter().any(|l| matches!(l, Line::SinCos { arg, sin: Some(_), cos: None } if **arg == y_expr)));
+        assert_eq!(p.eval_counts.total(), 6, "pairing adds no operation");
     }
 }

@@ -3,6 +3,7 @@
 //! language ([`rust`], [`c`]). A third target is a new backend, not a fork.
 
 pub mod c;
+mod c_trig;
 pub mod elaborate;
 pub mod rust;
 
@@ -19,6 +20,19 @@ pub enum Float {
     F64,
     /// `float`, with `f` literals and `sinf`, `cosf`, ...
     F32,
+}
+
+/// How the emitted code computes the sine and cosine of an angle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Trig {
+    /// Both from one call of the bounded-range polynomial kernel of
+    /// `delta_runtime::trig` (within 1.5 ulp in `double`; libm outside
+    /// `|x| <= 5 pi / 4`): `Real::sin_cos_poly` in Rust, `delta_sincos`
+    /// (in `delta_common.h`) in C.
+    #[default]
+    Poly,
+    /// The math library's `sin` and `cos`, one call each.
+    Libm,
 }
 
 /// One entry point, ready to be written.

@@ -7,8 +7,8 @@
 //! signature, and an `InverseDynamics` implementation whose joint and
 //! Cartesian entry points go through the runtime's kinematics.
 
-use super::elaborate::{Block, Expr};
-use super::{module_name, type_name, Backend, EntryProgram, File, ModelProgram};
+use super::elaborate::{Block, Expr, Line};
+use super::{module_name, type_name, Backend, EntryProgram, File, ModelProgram, Trig};
 use crate::op::Notation;
 use crate::signature::{param_spec, Form, OutputKind, Signature, Status, Test, PARAMS};
 use proc_macro2::{Literal, TokenStream};
@@ -16,16 +16,22 @@ use quote::{format_ident, quote};
 
 /// Writes one `<module>.rs` per model.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct RustBackend;
+pub struct RustBackend {
+    /// How sines and cosines are computed.
+    pub trig: Trig,
+}
 
 impl Backend for RustBackend {
     fn files(&self, models: &[ModelProgram]) -> Result<Vec<File>, String> {
-        models.iter().map(|m| Ok(File { path: format!("{}.rs", module_name(m.model)), text: model_file(m)? })).collect()
+        let file = |m: &ModelProgram| {
+            Ok(File { path: format!("{}.rs", module_name(m.model)), text: model_file(m, self.trig)? })
+        };
+        models.iter().map(file).collect()
     }
 }
 
 /// The source of one model's module.
-pub fn model_file(m: &ModelProgram) -> Result<String, String> {
+pub fn model_file(m: &ModelProgram, trig: Trig) -> Result<String, String> {
     let ty = format_ident!("{}", type_name(m.model));
     let first = m.first()?;
     let forms: Vec<&str> = m.entries.iter().map(|e| e.signature.name.as_str()).collect();
@@ -134,9 +140,9 @@ pub fn model_file(m: &ModelProgram) -> Result<String, String> {
 
     let mut methods = Vec::new();
     for e in &m.entries {
-        methods.push(entry_method(e, false)?);
+        methods.push(entry_method(e, false, trig)?);
         if !e.signature.form.complement().is_empty() {
-            methods.push(entry_method(e, true)?);
+            methods.push(entry_method(e, true, trig)?);
         }
     }
     let trait_impl = inverse_dynamics_impl(m, &ty)?;
@@ -194,7 +200,7 @@ pub fn method_name(sig: &Signature, with_state: bool) -> String {
 /// straight-line body, the guards in the signature's order, the torques out
 /// (and, `with_state`, the other half of the state, computed after the
 /// guards).
-fn entry_method(e: &EntryProgram, with_state: bool) -> Result<TokenStream, String> {
+fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenStream, String> {
     let sig = &e.signature;
     let name = format_ident!("{}", method_name(sig, with_state));
     let state = format_ident!("{}", sig.form.rust_type());
@@ -240,14 +246,26 @@ fn entry_method(e: &EntryProgram, with_state: bool) -> Result<TokenStream, Strin
     };
     let names = Names::Eval { sig };
     let statements = |b: &Block| -> Result<Vec<TokenStream>, String> {
-        b.stmts
-            .iter()
-            .map(|s| {
-                let t = format_ident!("t{}", s.temp);
-                let v = expr(&s.value, &names)?;
-                Ok(quote! { let #t = #v; })
-            })
-            .collect()
+        let single = |s: &super::elaborate::Stmt| {
+            let t = format_ident!("t{}", s.temp);
+            let v = expr(&s.value, &names)?;
+            Ok(quote! { let #t = #v; })
+        };
+        match trig {
+            Trig::Libm => b.stmts.iter().map(single).collect(),
+            Trig::Poly => b
+                .lines()
+                .into_iter()
+                .map(|line| match line {
+                    Line::Single(s) => single(s),
+                    Line::SinCos { arg, sin, cos } => {
+                        let name = |t: Option<usize>| t.map_or(format_ident!("_"), |t| format_ident!("t{t}"));
+                        let (ts, tc, a) = (name(sin), name(cos), paren(arg, &names, 4)?);
+                        Ok(quote! { let (#ts, #tc) = #a.sin_cos_poly(); })
+                    }
+                })
+                .collect(),
+        }
     };
     let stmts = statements(&e.program.eval)?;
     let result = |b: &Block, out: &str| -> Result<TokenStream, String> {
@@ -533,4 +551,24 @@ fn expr(e: &Expr, names: &Names) -> Result<TokenStream, String> {
             Notation::Prefix(_) => return Err(format!("{op} takes one operand")),
         },
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::emit::Trig;
+    use crate::models::Model;
+    use crate::Builder;
+
+    #[test]
+    fn trigonometry_is_spelled_as_the_setting_says() {
+        let text = |trig| Builder::new(Model::Simplified).trig(trig).rust_files().unwrap().1[0].text.clone();
+        let (poly, libm) = (text(Trig::Poly), text(Trig::Libm));
+        for t in [&poly, &libm] {
+            syn::parse_file(t).unwrap();
+        }
+        assert!(poly.contains(".sin_cos_poly()") && !poly.contains(".sin()") && !poly.contains(".cos()"));
+        assert!(libm.contains(".sin()") && libm.contains(".cos()") && !libm.contains("sin_cos_poly"));
+        // Three angles, one kernel call each, in every entry point that reads them.
+        assert_eq!(poly.matches(".sin_cos_poly()").count() % 3, 0);
+    }
 }

@@ -127,59 +127,56 @@ impl<T: Real> Full<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let t0 = s.th[0].cos();
-        let t1 = s.xdd[2] * k[1] - k[2];
-        let t2 = s.th[0].sin();
-        let t3 = s.x[0] + (k[4] - t0 * k[0]);
-        let t4 = s.th[1].cos();
-        let t5 = s.x[1] + (k[7] - t4 * k[8]);
-        let t6 = s.th[2].sin();
-        let t7 = s.x[2] + t6 * k[0];
-        let t8 = s.th[1].sin();
-        let t9 = s.x[2] + t8 * k[0];
-        let t10 = s.th[2].cos();
-        let t11 = s.x[1] + (k[6] + t10 * k[8]);
-        let t12 = t5 * t7 - t9 * t11;
-        let t13 = s.x[0] + (k[9] + t10 * k[10]);
-        let t14 = s.x[0] + (k[9] + t4 * k[10]);
-        let t15 = t9 * t13 - t14 * t7;
-        let t16 = s.x[2] + t2 * k[0];
-        let t17 = t14 * t11 - t5 * t13;
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t2 = s.xdd[2] * k[1] - k[2];
+        let t3 = s.x[0] + (k[4] - t1 * k[0]);
+        let (t4, t5) = s.th[1].sin_cos_poly();
+        let t6 = s.x[1] + (k[7] - t5 * k[8]);
+        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t9 = s.x[2] + t7 * k[0];
+        let t10 = s.x[2] + t4 * k[0];
+        let t11 = s.x[1] + (k[6] + t8 * k[8]);
+        let t12 = t6 * t9 - t10 * t11;
+        let t13 = s.x[0] + (k[9] + t8 * k[10]);
+        let t14 = s.x[0] + (k[9] + t5 * k[10]);
+        let t15 = t10 * t13 - t14 * t9;
+        let t16 = s.x[2] + t0 * k[0];
+        let t17 = t14 * t11 - t6 * t13;
         let t18 = t3 * t12 + s.x[1] * t15 + t16 * t17;
         let t19 = T::from_f64(1.0) / t18;
-        let t20 = s.thdd[1] * t8;
+        let t20 = s.thdd[1] * t4;
         let t21 = s.thd[2] * s.thd[2];
-        let t22 = s.thdd[2] * t6 + t10 * t21;
+        let t22 = s.thdd[2] * t7 + t8 * t21;
         let t23 = s.thd[1] * s.thd[1];
-        let t24 = t4 * t23;
+        let t24 = t5 * t23;
         let t25 = s.thd[0] * s.thd[0];
         let t26 = s.xdd[0] * k[11] - (t20 + t22 + t24) * k[12]
-            + k[1] * (s.thdd[0] * t2 + t0 * t25);
+            + k[1] * (s.thdd[0] * t0 + t1 * t25);
         let t27 = s.xdd[1] * k[11] - (t22 - t20 - t24) * k[13];
         let t28 = k[14]
             + k[1]
-                * (s.thdd[0] * t0
-                    + (s.thdd[1] * t4 + (s.thdd[2] * t10 - t6 * t21) - t8 * t23)
-                    - t2 * t25) + s.xdd[2] * k[11];
+                * (s.thdd[0] * t1
+                    + (s.thdd[1] * t5 + (s.thdd[2] * t8 - t7 * t21) - t4 * t23)
+                    - t0 * t25) + s.xdd[2] * k[11];
         let t29 = s.xdd[0] * k[15];
         let t30 = k[5] - s.x[0] * k[10];
         let t31 = s.x[1] * k[8];
-        let out_tau1 = t0 * t1 + (k[1] * (s.xdd[0] * t2) + s.thdd[0] * k[3])
-            - (t2 * (k[5] + s.x[0] * k[0]) + k[0] * (s.x[2] * t0))
+        let out_tau1 = t1 * t2 + (k[1] * (s.xdd[0] * t0) + s.thdd[0] * k[3])
+            - (t0 * (k[5] + s.x[0] * k[0]) + k[0] * (s.x[2] * t1))
                 * (t19 * (t26 * t12 + t27 * t15 + t28 * t17));
-        let out_tau2 = t8 * (t29 + s.xdd[1] * k[13]) + (t4 * t1 + s.thdd[1] * k[16])
-            - (t8 * (t30 + t31) + k[0] * (s.x[2] * t4))
+        let out_tau2 = t4 * (t29 + s.xdd[1] * k[13]) + (t5 * t2 + s.thdd[1] * k[16])
+            - (t4 * (t30 + t31) + k[0] * (s.x[2] * t5))
                 * (t19
-                    * (t26 * (t16 * t11 - s.x[1] * t7) + t27 * (t3 * t7 - t16 * t13)
+                    * (t26 * (t16 * t11 - s.x[1] * t9) + t27 * (t3 * t9 - t16 * t13)
                         + t28 * (s.x[1] * t13 - t3 * t11)));
-        let out_tau3 = t6 * (t29 + s.xdd[1] * k[17]) + (t10 * t1 + s.thdd[2] * k[16])
-            - (t6 * (t30 - t31) + k[0] * (s.x[2] * t10))
+        let out_tau3 = t7 * (t29 + s.xdd[1] * k[17]) + (t8 * t2 + s.thdd[2] * k[16])
+            - (t7 * (t30 - t31) + k[0] * (s.x[2] * t8))
                 * (t19
-                    * (t26 * (s.x[1] * t9 - t16 * t5) + t27 * (t16 * t14 - t3 * t9)
-                        + t28 * (t3 * t5 - s.x[1] * t14)));
+                    * (t26 * (s.x[1] * t10 - t16 * t6) + t27 * (t16 * t14 - t3 * t10)
+                        + t28 * (t3 * t6 - s.x[1] * t14)));
         let out_f1 = s.x[1] * s.x[1] + t3 * t3 + t16 * t16 - k[18];
-        let out_f2 = t14 * t14 + t5 * t5 + t9 * t9 - k[18];
-        let out_f3 = t13 * t13 + t11 * t11 + t7 * t7 - k[18];
+        let out_f2 = t14 * t14 + t6 * t6 + t10 * t10 - k[18];
+        let out_f3 = t13 * t13 + t11 * t11 + t9 * t9 - k[18];
         let out_det_phi_x = t18;
         if !(out_f1.abs() <= self.tol[0]) {
             return Err(
@@ -243,59 +240,56 @@ impl<T: Real> Full<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let t0 = s.th[0].cos();
-        let t1 = s.xdd[2] * k[1] - k[2];
-        let t2 = s.th[0].sin();
-        let t3 = s.x[0] + (k[4] - t0 * k[0]);
-        let t4 = s.th[1].cos();
-        let t5 = s.x[1] + (k[7] - t4 * k[8]);
-        let t6 = s.th[2].sin();
-        let t7 = s.x[2] + t6 * k[0];
-        let t8 = s.th[1].sin();
-        let t9 = s.x[2] + t8 * k[0];
-        let t10 = s.th[2].cos();
-        let t11 = s.x[1] + (k[6] + t10 * k[8]);
-        let t12 = t5 * t7 - t9 * t11;
-        let t13 = s.x[0] + (k[9] + t10 * k[10]);
-        let t14 = s.x[0] + (k[9] + t4 * k[10]);
-        let t15 = t9 * t13 - t14 * t7;
-        let t16 = s.x[2] + t2 * k[0];
-        let t17 = t14 * t11 - t5 * t13;
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t2 = s.xdd[2] * k[1] - k[2];
+        let t3 = s.x[0] + (k[4] - t1 * k[0]);
+        let (t4, t5) = s.th[1].sin_cos_poly();
+        let t6 = s.x[1] + (k[7] - t5 * k[8]);
+        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t9 = s.x[2] + t7 * k[0];
+        let t10 = s.x[2] + t4 * k[0];
+        let t11 = s.x[1] + (k[6] + t8 * k[8]);
+        let t12 = t6 * t9 - t10 * t11;
+        let t13 = s.x[0] + (k[9] + t8 * k[10]);
+        let t14 = s.x[0] + (k[9] + t5 * k[10]);
+        let t15 = t10 * t13 - t14 * t9;
+        let t16 = s.x[2] + t0 * k[0];
+        let t17 = t14 * t11 - t6 * t13;
         let t18 = t3 * t12 + s.x[1] * t15 + t16 * t17;
         let t19 = T::from_f64(1.0) / t18;
-        let t20 = s.thdd[1] * t8;
+        let t20 = s.thdd[1] * t4;
         let t21 = s.thd[2] * s.thd[2];
-        let t22 = s.thdd[2] * t6 + t10 * t21;
+        let t22 = s.thdd[2] * t7 + t8 * t21;
         let t23 = s.thd[1] * s.thd[1];
-        let t24 = t4 * t23;
+        let t24 = t5 * t23;
         let t25 = s.thd[0] * s.thd[0];
         let t26 = s.xdd[0] * k[11] - (t20 + t22 + t24) * k[12]
-            + k[1] * (s.thdd[0] * t2 + t0 * t25) - h_ext[0];
+            + k[1] * (s.thdd[0] * t0 + t1 * t25) - h_ext[0];
         let t27 = s.xdd[1] * k[11] - (t22 - t20 - t24) * k[13] - h_ext[1];
         let t28 = k[14]
             + k[1]
-                * (s.thdd[0] * t0
-                    + (s.thdd[1] * t4 + (s.thdd[2] * t10 - t6 * t21) - t8 * t23)
-                    - t2 * t25) + s.xdd[2] * k[11] - h_ext[2];
+                * (s.thdd[0] * t1
+                    + (s.thdd[1] * t5 + (s.thdd[2] * t8 - t7 * t21) - t4 * t23)
+                    - t0 * t25) + s.xdd[2] * k[11] - h_ext[2];
         let t29 = s.xdd[0] * k[15];
         let t30 = k[5] - s.x[0] * k[10];
         let t31 = s.x[1] * k[8];
-        let out_tau1 = t0 * t1 + (k[1] * (s.xdd[0] * t2) + s.thdd[0] * k[3])
-            - (t2 * (k[5] + s.x[0] * k[0]) + k[0] * (s.x[2] * t0))
+        let out_tau1 = t1 * t2 + (k[1] * (s.xdd[0] * t0) + s.thdd[0] * k[3])
+            - (t0 * (k[5] + s.x[0] * k[0]) + k[0] * (s.x[2] * t1))
                 * (t19 * (t12 * t26 + t15 * t27 + t17 * t28));
-        let out_tau2 = t8 * (t29 + s.xdd[1] * k[13]) + (t4 * t1 + s.thdd[1] * k[16])
-            - (t8 * (t30 + t31) + k[0] * (s.x[2] * t4))
+        let out_tau2 = t4 * (t29 + s.xdd[1] * k[13]) + (t5 * t2 + s.thdd[1] * k[16])
+            - (t4 * (t30 + t31) + k[0] * (s.x[2] * t5))
                 * (t19
-                    * ((t16 * t11 - s.x[1] * t7) * t26 + (t3 * t7 - t16 * t13) * t27
+                    * ((t16 * t11 - s.x[1] * t9) * t26 + (t3 * t9 - t16 * t13) * t27
                         + (s.x[1] * t13 - t3 * t11) * t28));
-        let out_tau3 = t6 * (t29 + s.xdd[1] * k[17]) + (t10 * t1 + s.thdd[2] * k[16])
-            - (t6 * (t30 - t31) + k[0] * (s.x[2] * t10))
+        let out_tau3 = t7 * (t29 + s.xdd[1] * k[17]) + (t8 * t2 + s.thdd[2] * k[16])
+            - (t7 * (t30 - t31) + k[0] * (s.x[2] * t8))
                 * (t19
-                    * ((s.x[1] * t9 - t16 * t5) * t26 + (t16 * t14 - t3 * t9) * t27
-                        + (t3 * t5 - s.x[1] * t14) * t28));
+                    * ((s.x[1] * t10 - t16 * t6) * t26 + (t16 * t14 - t3 * t10) * t27
+                        + (t3 * t6 - s.x[1] * t14) * t28));
         let out_f1 = s.x[1] * s.x[1] + t3 * t3 + t16 * t16 - k[18];
-        let out_f2 = t14 * t14 + t5 * t5 + t9 * t9 - k[18];
-        let out_f3 = t13 * t13 + t11 * t11 + t7 * t7 - k[18];
+        let out_f2 = t14 * t14 + t6 * t6 + t10 * t10 - k[18];
+        let out_f3 = t13 * t13 + t11 * t11 + t9 * t9 - k[18];
         let out_det_phi_x = t18;
         if !(out_f1.abs() <= self.tol[0]) {
             return Err(
@@ -364,121 +358,118 @@ impl<T: Real> Full<T> {
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.th[0].cos();
-        let t1 = s.th[1].cos();
-        let t2 = k[20] + k[0] * t1;
-        let t3 = k[20] + k[0] * t0;
-        let t4 = -(T::from_f64(0.5) * t2) - t3;
-        let t5 = s.th[2].cos();
-        let t6 = k[20] + k[0] * t5;
-        let t7 = T::from_f64(0.8660254037844386) * t6;
-        let t8 = T::from_f64(0.8660254037844386) * t2;
-        let t9 = -(T::from_f64(0.5) * t6) - t3;
-        let t10 = -(t7 * t4) - t8 * t9;
-        let t11 = t10 * t10;
-        let t12 = s.th[0].sin();
-        let t13 = k[0] * t12;
-        let t14 = s.th[2].sin();
-        let t15 = t13 - k[0] * t14;
-        let t16 = s.th[1].sin();
-        let t17 = t13 - k[0] * t16;
-        let t18 = t8 * t15 + t7 * t17;
-        let t19 = t17 * t9 - t4 * t15;
-        let t20 = t11 * (t18 * t18 + t19 * t19 + t11);
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[1].sin_cos_poly();
+        let t4 = k[20] + k[0] * t3;
+        let t5 = k[20] + k[0] * t1;
+        let t6 = -(T::from_f64(0.5) * t4) - t5;
+        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t9 = k[20] + k[0] * t8;
+        let t10 = T::from_f64(0.8660254037844386) * t9;
+        let t11 = T::from_f64(0.8660254037844386) * t4;
+        let t12 = -(T::from_f64(0.5) * t9) - t5;
+        let t13 = -(t10 * t6) - t11 * t12;
+        let t14 = t13 * t13;
+        let t15 = k[0] * t0;
+        let t16 = t15 - k[0] * t7;
+        let t17 = t15 - k[0] * t2;
+        let t18 = t11 * t16 + t10 * t17;
+        let t19 = t17 * t12 - t6 * t16;
+        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t11 * t21;
-        let t23 = t9 * t9 + t7 * t7 + t15 * t15;
-        let t24 = t4 * t4 + t8 * t8 + t17 * t17;
-        let t25 = t4 * t9 - t8 * t7 + t17 * t15;
+        let t22 = t14 * t21;
+        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
+        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
+        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
         let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
         let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t4 * t26 + t9 * t27;
-        let t29 = t8 * t26 - t7 * t27;
-        let t30 = t17 * t26 + t15 * t27;
+        let t28 = t6 * t26 + t12 * t27;
+        let t29 = t11 * t26 - t10 * t27;
+        let t30 = t17 * t26 + t16 * t27;
         let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t10 * (t21 * t31).sqrt();
+        let t32 = t13 * (t21 * t31).sqrt();
         let t33 = t28 - t18 * t32;
         let t34 = t29 - t19 * t32;
-        let t35 = t34 - t8;
-        let t36 = t30 - t10 * t32;
-        let t37 = t36 - t15;
+        let t35 = t34 - t11;
+        let t36 = t30 - t13 * t32;
+        let t37 = t36 - t16;
         let t38 = t36 - t17;
-        let t39 = t7 + t34;
+        let t39 = t10 + t34;
         let t40 = t35 * t37 - t38 * t39;
-        let t41 = t33 - t9;
-        let t42 = t33 - t4;
+        let t41 = t33 - t12;
+        let t42 = t33 - t6;
         let t43 = t38 * t41 - t42 * t37;
         let t44 = t42 * t39 - t35 * t41;
         let t45 = t33 * t40 + t34 * t43 + t36 * t44;
         let t46 = T::from_f64(1.0) / t45;
-        let t47 = t3 + t33;
+        let t47 = t5 + t33;
         let t48 = k[5] + k[0] * t47;
-        let t49 = t36 - t13;
-        let t50 = t12 * t48 + k[0] * (t0 * t49);
+        let t49 = t36 - t15;
+        let t50 = t0 * t48 + k[0] * (t1 * t49);
         let t51 = s.thd[0] * t50;
         let t52 = t33 * t37 - t36 * t41;
         let t53 = k[5] - k[10] * t47;
         let t54 = k[8] * t34;
         let t55 = t53 + t54;
-        let t56 = t16 * t55 + k[0] * (t1 * t49);
+        let t56 = t2 * t55 + k[0] * (t3 * t49);
         let t57 = s.thd[1] * t56;
         let t58 = t36 * t42 - t33 * t38;
         let t59 = t53 - t54;
-        let t60 = t14 * t59 + k[0] * (t5 * t49);
+        let t60 = t7 * t59 + k[0] * (t8 * t49);
         let t61 = s.thd[2] * t60;
         let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
         let t63 = t36 * t39 - t34 * t37;
         let t64 = t34 * t38 - t36 * t35;
         let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t12;
+        let t66 = s.thd[0] * t0;
         let t67 = t34 * t41 - t33 * t39;
         let t68 = t33 * t35 - t34 * t42;
         let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t0;
+        let t70 = s.thd[0] * t1;
         let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
             + (s.thdd[0] * t50
                 + s.thd[0]
-                    * (t70 * t48 + t12 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t49)));
-        let t72 = s.thd[1] * t16;
-        let t73 = s.thd[1] * t1;
+                    * (t70 * t48 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t49)));
+        let t72 = s.thd[1] * t2;
+        let t73 = s.thd[1] * t3;
         let t74 = k[8] * t62;
         let t75 = k[10] * t65;
         let t76 = t65 * (t65 - t72 * k[10]) + t62 * (t72 * k[8] + t62)
             + t69 * (t73 * k[0] + t69)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t1 * t69 - t72 * t49)));
-        let t77 = s.thd[2] * t14;
-        let t78 = s.thd[2] * t5;
+                    * (t73 * t55 + t2 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t49)));
+        let t77 = s.thd[2] * t7;
+        let t78 = s.thd[2] * t8;
         let t79 = t65 * (t65 - t77 * k[10]) + t62 * (t62 - t77 * k[8])
             + t69 * (t78 * k[0] + t69)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t5 * t69 - t77 * t49)));
+                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t49)));
         let t80 = t46 * (-(t44 * t71) - t67 * t76 - t68 * t79);
         let t81 = k[1] * t80 - k[2];
         let t82 = t46 * (-(t40 * t71) - t63 * t76 - t64 * t79);
         let t83 = s.thd[0] * s.thd[0];
-        let t84 = s.thdd[1] * t16;
+        let t84 = s.thdd[1] * t2;
         let t85 = s.thd[2] * s.thd[2];
-        let t86 = s.thdd[2] * t14 + t5 * t85;
+        let t86 = s.thdd[2] * t7 + t8 * t85;
         let t87 = s.thd[1] * s.thd[1];
-        let t88 = t1 * t87;
-        let t89 = k[1] * (s.thdd[0] * t12 + t0 * t83)
+        let t88 = t3 * t87;
+        let t89 = k[1] * (s.thdd[0] * t0 + t1 * t83)
             + (k[11] * t82 - (t84 + t86 + t88) * k[12]);
         let t90 = t46 * (-(t43 * t71) - t52 * t76 - t58 * t79);
         let t91 = k[11] * t90 - (t86 - t84 - t88) * k[13];
         let t92 = k[14]
             + k[1]
-                * (s.thdd[0] * t0
-                    + (s.thdd[1] * t1 + (s.thdd[2] * t5 - t14 * t85) - t16 * t87)
-                    - t12 * t83) + k[11] * t80;
+                * (s.thdd[0] * t1
+                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t85) - t2 * t87)
+                    - t0 * t83) + k[11] * t80;
         let t93 = k[15] * t82;
-        let out_tau1 = t0 * t81 + (s.thdd[0] * k[3] + k[1] * (t12 * t82))
+        let out_tau1 = t1 * t81 + (s.thdd[0] * k[3] + k[1] * (t0 * t82))
             - t50 * (t46 * (t40 * t89 + t43 * t91 + t44 * t92));
-        let out_tau2 = t16 * (t93 + k[13] * t90) + (s.thdd[1] * k[16] + t1 * t81)
+        let out_tau2 = t2 * (t93 + k[13] * t90) + (s.thdd[1] * k[16] + t3 * t81)
             - t56 * (t46 * (t63 * t89 + t52 * t91 + t67 * t92));
-        let out_tau3 = t14 * (t93 + k[17] * t90) + (s.thdd[2] * k[16] + t5 * t81)
+        let out_tau3 = t7 * (t93 + k[17] * t90) + (s.thdd[2] * k[16] + t8 * t81)
             - t60 * (t46 * (t64 * t89 + t58 * t91 + t68 * t92));
         let out_gram_z = t20;
         let out_height = t31;
@@ -519,121 +510,118 @@ impl<T: Real> Full<T> {
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = s.th[0].cos();
-        let t1 = s.th[1].cos();
-        let t2 = k[20] + k[0] * t1;
-        let t3 = k[20] + k[0] * t0;
-        let t4 = -(T::from_f64(0.5) * t2) - t3;
-        let t5 = s.th[2].cos();
-        let t6 = k[20] + k[0] * t5;
-        let t7 = T::from_f64(0.8660254037844386) * t6;
-        let t8 = T::from_f64(0.8660254037844386) * t2;
-        let t9 = -(T::from_f64(0.5) * t6) - t3;
-        let t10 = -(t7 * t4) - t8 * t9;
-        let t11 = t10 * t10;
-        let t12 = s.th[0].sin();
-        let t13 = k[0] * t12;
-        let t14 = s.th[2].sin();
-        let t15 = t13 - k[0] * t14;
-        let t16 = s.th[1].sin();
-        let t17 = t13 - k[0] * t16;
-        let t18 = t8 * t15 + t7 * t17;
-        let t19 = t17 * t9 - t4 * t15;
-        let t20 = t11 * (t18 * t18 + t19 * t19 + t11);
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[1].sin_cos_poly();
+        let t4 = k[20] + k[0] * t3;
+        let t5 = k[20] + k[0] * t1;
+        let t6 = -(T::from_f64(0.5) * t4) - t5;
+        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t9 = k[20] + k[0] * t8;
+        let t10 = T::from_f64(0.8660254037844386) * t9;
+        let t11 = T::from_f64(0.8660254037844386) * t4;
+        let t12 = -(T::from_f64(0.5) * t9) - t5;
+        let t13 = -(t10 * t6) - t11 * t12;
+        let t14 = t13 * t13;
+        let t15 = k[0] * t0;
+        let t16 = t15 - k[0] * t7;
+        let t17 = t15 - k[0] * t2;
+        let t18 = t11 * t16 + t10 * t17;
+        let t19 = t17 * t12 - t6 * t16;
+        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t11 * t21;
-        let t23 = t9 * t9 + t7 * t7 + t15 * t15;
-        let t24 = t4 * t4 + t8 * t8 + t17 * t17;
-        let t25 = t4 * t9 - t8 * t7 + t17 * t15;
+        let t22 = t14 * t21;
+        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
+        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
+        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
         let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
         let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t4 * t26 + t9 * t27;
-        let t29 = t8 * t26 - t7 * t27;
-        let t30 = t17 * t26 + t15 * t27;
+        let t28 = t6 * t26 + t12 * t27;
+        let t29 = t11 * t26 - t10 * t27;
+        let t30 = t17 * t26 + t16 * t27;
         let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t10 * (t21 * t31).sqrt();
+        let t32 = t13 * (t21 * t31).sqrt();
         let t33 = t28 - t18 * t32;
         let t34 = t29 - t19 * t32;
-        let t35 = t34 - t8;
-        let t36 = t30 - t10 * t32;
-        let t37 = t36 - t15;
+        let t35 = t34 - t11;
+        let t36 = t30 - t13 * t32;
+        let t37 = t36 - t16;
         let t38 = t36 - t17;
-        let t39 = t7 + t34;
+        let t39 = t10 + t34;
         let t40 = t35 * t37 - t38 * t39;
-        let t41 = t33 - t9;
-        let t42 = t33 - t4;
+        let t41 = t33 - t12;
+        let t42 = t33 - t6;
         let t43 = t38 * t41 - t42 * t37;
         let t44 = t42 * t39 - t35 * t41;
         let t45 = t33 * t40 + t34 * t43 + t36 * t44;
         let t46 = T::from_f64(1.0) / t45;
-        let t47 = t3 + t33;
+        let t47 = t5 + t33;
         let t48 = k[5] + k[0] * t47;
-        let t49 = t36 - t13;
-        let t50 = t12 * t48 + k[0] * (t0 * t49);
+        let t49 = t36 - t15;
+        let t50 = t0 * t48 + k[0] * (t1 * t49);
         let t51 = s.thd[0] * t50;
         let t52 = t33 * t37 - t36 * t41;
         let t53 = k[5] - k[10] * t47;
         let t54 = k[8] * t34;
         let t55 = t53 + t54;
-        let t56 = t16 * t55 + k[0] * (t1 * t49);
+        let t56 = t2 * t55 + k[0] * (t3 * t49);
         let t57 = s.thd[1] * t56;
         let t58 = t36 * t42 - t33 * t38;
         let t59 = t53 - t54;
-        let t60 = t14 * t59 + k[0] * (t5 * t49);
+        let t60 = t7 * t59 + k[0] * (t8 * t49);
         let t61 = s.thd[2] * t60;
         let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
         let t63 = t36 * t39 - t34 * t37;
         let t64 = t34 * t38 - t36 * t35;
         let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t12;
+        let t66 = s.thd[0] * t0;
         let t67 = t34 * t41 - t33 * t39;
         let t68 = t33 * t35 - t34 * t42;
         let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t0;
+        let t70 = s.thd[0] * t1;
         let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
             + (s.thdd[0] * t50
                 + s.thd[0]
-                    * (t70 * t48 + t12 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t49)));
-        let t72 = s.thd[1] * t16;
-        let t73 = s.thd[1] * t1;
+                    * (t70 * t48 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t49)));
+        let t72 = s.thd[1] * t2;
+        let t73 = s.thd[1] * t3;
         let t74 = k[8] * t62;
         let t75 = k[10] * t65;
         let t76 = t65 * (t65 - t72 * k[10]) + t62 * (t72 * k[8] + t62)
             + t69 * (t73 * k[0] + t69)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t1 * t69 - t72 * t49)));
-        let t77 = s.thd[2] * t14;
-        let t78 = s.thd[2] * t5;
+                    * (t73 * t55 + t2 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t49)));
+        let t77 = s.thd[2] * t7;
+        let t78 = s.thd[2] * t8;
         let t79 = t65 * (t65 - t77 * k[10]) + t62 * (t62 - t77 * k[8])
             + t69 * (t78 * k[0] + t69)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t5 * t69 - t77 * t49)));
+                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t49)));
         let t80 = t46 * (-(t44 * t71) - t67 * t76 - t68 * t79);
         let t81 = k[1] * t80 - k[2];
         let t82 = t46 * (-(t40 * t71) - t63 * t76 - t64 * t79);
         let t83 = s.thd[0] * s.thd[0];
-        let t84 = s.thdd[1] * t16;
+        let t84 = s.thdd[1] * t2;
         let t85 = s.thd[2] * s.thd[2];
-        let t86 = s.thdd[2] * t14 + t5 * t85;
+        let t86 = s.thdd[2] * t7 + t8 * t85;
         let t87 = s.thd[1] * s.thd[1];
-        let t88 = t1 * t87;
-        let t89 = k[1] * (s.thdd[0] * t12 + t0 * t83)
+        let t88 = t3 * t87;
+        let t89 = k[1] * (s.thdd[0] * t0 + t1 * t83)
             + (k[11] * t82 - (t84 + t86 + t88) * k[12]);
         let t90 = t46 * (-(t43 * t71) - t52 * t76 - t58 * t79);
         let t91 = k[11] * t90 - (t86 - t84 - t88) * k[13];
         let t92 = k[14]
             + k[1]
-                * (s.thdd[0] * t0
-                    + (s.thdd[1] * t1 + (s.thdd[2] * t5 - t14 * t85) - t16 * t87)
-                    - t12 * t83) + k[11] * t80;
+                * (s.thdd[0] * t1
+                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t85) - t2 * t87)
+                    - t0 * t83) + k[11] * t80;
         let t93 = k[15] * t82;
-        let out_tau1 = t0 * t81 + (s.thdd[0] * k[3] + k[1] * (t12 * t82))
+        let out_tau1 = t1 * t81 + (s.thdd[0] * k[3] + k[1] * (t0 * t82))
             - t50 * (t46 * (t40 * t89 + t43 * t91 + t44 * t92));
-        let out_tau2 = t16 * (t93 + k[13] * t90) + (s.thdd[1] * k[16] + t1 * t81)
+        let out_tau2 = t2 * (t93 + k[13] * t90) + (s.thdd[1] * k[16] + t3 * t81)
             - t56 * (t46 * (t63 * t89 + t52 * t91 + t67 * t92));
-        let out_tau3 = t14 * (t93 + k[17] * t90) + (s.thdd[2] * k[16] + t5 * t81)
+        let out_tau3 = t7 * (t93 + k[17] * t90) + (s.thdd[2] * k[16] + t8 * t81)
             - t60 * (t46 * (t64 * t89 + t58 * t91 + t68 * t92));
         let out_gram_z = t20;
         let out_height = t31;
@@ -682,121 +670,118 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.th[0].cos();
-        let t1 = s.th[1].cos();
-        let t2 = k[20] + k[0] * t1;
-        let t3 = k[20] + k[0] * t0;
-        let t4 = -(T::from_f64(0.5) * t2) - t3;
-        let t5 = s.th[2].cos();
-        let t6 = k[20] + k[0] * t5;
-        let t7 = T::from_f64(0.8660254037844386) * t6;
-        let t8 = T::from_f64(0.8660254037844386) * t2;
-        let t9 = -(T::from_f64(0.5) * t6) - t3;
-        let t10 = -(t7 * t4) - t8 * t9;
-        let t11 = t10 * t10;
-        let t12 = s.th[0].sin();
-        let t13 = k[0] * t12;
-        let t14 = s.th[2].sin();
-        let t15 = t13 - k[0] * t14;
-        let t16 = s.th[1].sin();
-        let t17 = t13 - k[0] * t16;
-        let t18 = t8 * t15 + t7 * t17;
-        let t19 = t17 * t9 - t4 * t15;
-        let t20 = t11 * (t18 * t18 + t19 * t19 + t11);
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[1].sin_cos_poly();
+        let t4 = k[20] + k[0] * t3;
+        let t5 = k[20] + k[0] * t1;
+        let t6 = -(T::from_f64(0.5) * t4) - t5;
+        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t9 = k[20] + k[0] * t8;
+        let t10 = T::from_f64(0.8660254037844386) * t9;
+        let t11 = T::from_f64(0.8660254037844386) * t4;
+        let t12 = -(T::from_f64(0.5) * t9) - t5;
+        let t13 = -(t10 * t6) - t11 * t12;
+        let t14 = t13 * t13;
+        let t15 = k[0] * t0;
+        let t16 = t15 - k[0] * t7;
+        let t17 = t15 - k[0] * t2;
+        let t18 = t11 * t16 + t10 * t17;
+        let t19 = t17 * t12 - t6 * t16;
+        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t11 * t21;
-        let t23 = t9 * t9 + t7 * t7 + t15 * t15;
-        let t24 = t4 * t4 + t8 * t8 + t17 * t17;
-        let t25 = t4 * t9 - t8 * t7 + t17 * t15;
+        let t22 = t14 * t21;
+        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
+        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
+        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
         let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
         let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t4 * t26 + t9 * t27;
-        let t29 = t8 * t26 - t7 * t27;
-        let t30 = t17 * t26 + t15 * t27;
+        let t28 = t6 * t26 + t12 * t27;
+        let t29 = t11 * t26 - t10 * t27;
+        let t30 = t17 * t26 + t16 * t27;
         let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t10 * (t21 * t31).sqrt();
+        let t32 = t13 * (t21 * t31).sqrt();
         let t33 = t28 - t18 * t32;
         let t34 = t29 - t19 * t32;
-        let t35 = t34 - t8;
-        let t36 = t30 - t10 * t32;
-        let t37 = t36 - t15;
+        let t35 = t34 - t11;
+        let t36 = t30 - t13 * t32;
+        let t37 = t36 - t16;
         let t38 = t36 - t17;
-        let t39 = t7 + t34;
+        let t39 = t10 + t34;
         let t40 = t35 * t37 - t38 * t39;
-        let t41 = t33 - t9;
-        let t42 = t33 - t4;
+        let t41 = t33 - t12;
+        let t42 = t33 - t6;
         let t43 = t38 * t41 - t42 * t37;
         let t44 = t42 * t39 - t35 * t41;
         let t45 = t33 * t40 + t34 * t43 + t36 * t44;
         let t46 = T::from_f64(1.0) / t45;
-        let t47 = t3 + t33;
+        let t47 = t5 + t33;
         let t48 = k[5] + k[0] * t47;
-        let t49 = t36 - t13;
-        let t50 = t12 * t48 + k[0] * (t0 * t49);
+        let t49 = t36 - t15;
+        let t50 = t0 * t48 + k[0] * (t1 * t49);
         let t51 = s.thd[0] * t50;
         let t52 = t33 * t37 - t36 * t41;
         let t53 = k[5] - k[10] * t47;
         let t54 = k[8] * t34;
         let t55 = t53 + t54;
-        let t56 = t16 * t55 + k[0] * (t1 * t49);
+        let t56 = t2 * t55 + k[0] * (t3 * t49);
         let t57 = s.thd[1] * t56;
         let t58 = t36 * t42 - t33 * t38;
         let t59 = t53 - t54;
-        let t60 = t14 * t59 + k[0] * (t5 * t49);
+        let t60 = t7 * t59 + k[0] * (t8 * t49);
         let t61 = s.thd[2] * t60;
         let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
         let t63 = t36 * t39 - t34 * t37;
         let t64 = t34 * t38 - t36 * t35;
         let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t12;
+        let t66 = s.thd[0] * t0;
         let t67 = t34 * t41 - t33 * t39;
         let t68 = t33 * t35 - t34 * t42;
         let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t0;
+        let t70 = s.thd[0] * t1;
         let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
             + (s.thdd[0] * t50
                 + s.thd[0]
-                    * (t70 * t48 + t12 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t49)));
-        let t72 = s.thd[1] * t16;
-        let t73 = s.thd[1] * t1;
+                    * (t70 * t48 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t49)));
+        let t72 = s.thd[1] * t2;
+        let t73 = s.thd[1] * t3;
         let t74 = k[8] * t62;
         let t75 = k[10] * t65;
         let t76 = t65 * (t65 - t72 * k[10]) + t62 * (t72 * k[8] + t62)
             + t69 * (t73 * k[0] + t69)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t1 * t69 - t72 * t49)));
-        let t77 = s.thd[2] * t14;
-        let t78 = s.thd[2] * t5;
+                    * (t73 * t55 + t2 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t49)));
+        let t77 = s.thd[2] * t7;
+        let t78 = s.thd[2] * t8;
         let t79 = t65 * (t65 - t77 * k[10]) + t62 * (t62 - t77 * k[8])
             + t69 * (t78 * k[0] + t69)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t5 * t69 - t77 * t49)));
+                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t49)));
         let t80 = t46 * (-(t44 * t71) - t67 * t76 - t68 * t79);
         let t81 = k[1] * t80 - k[2];
         let t82 = t46 * (-(t40 * t71) - t63 * t76 - t64 * t79);
         let t83 = s.thd[0] * s.thd[0];
-        let t84 = s.thdd[1] * t16;
+        let t84 = s.thdd[1] * t2;
         let t85 = s.thd[2] * s.thd[2];
-        let t86 = s.thdd[2] * t14 + t5 * t85;
+        let t86 = s.thdd[2] * t7 + t8 * t85;
         let t87 = s.thd[1] * s.thd[1];
-        let t88 = t1 * t87;
-        let t89 = k[1] * (s.thdd[0] * t12 + t0 * t83)
+        let t88 = t3 * t87;
+        let t89 = k[1] * (s.thdd[0] * t0 + t1 * t83)
             + (k[11] * t82 - (t84 + t86 + t88) * k[12]) - h_ext[0];
         let t90 = t46 * (-(t43 * t71) - t52 * t76 - t58 * t79);
         let t91 = k[11] * t90 - (t86 - t84 - t88) * k[13] - h_ext[1];
         let t92 = k[14]
             + k[1]
-                * (s.thdd[0] * t0
-                    + (s.thdd[1] * t1 + (s.thdd[2] * t5 - t14 * t85) - t16 * t87)
-                    - t12 * t83) + k[11] * t80 - h_ext[2];
+                * (s.thdd[0] * t1
+                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t85) - t2 * t87)
+                    - t0 * t83) + k[11] * t80 - h_ext[2];
         let t93 = k[15] * t82;
-        let out_tau1 = t0 * t81 + (s.thdd[0] * k[3] + k[1] * (t12 * t82))
+        let out_tau1 = t1 * t81 + (s.thdd[0] * k[3] + k[1] * (t0 * t82))
             - t50 * (t46 * (t40 * t89 + t43 * t91 + t44 * t92));
-        let out_tau2 = t16 * (t93 + k[13] * t90) + (s.thdd[1] * k[16] + t1 * t81)
+        let out_tau2 = t2 * (t93 + k[13] * t90) + (s.thdd[1] * k[16] + t3 * t81)
             - t56 * (t46 * (t63 * t89 + t52 * t91 + t67 * t92));
-        let out_tau3 = t14 * (t93 + k[17] * t90) + (s.thdd[2] * k[16] + t5 * t81)
+        let out_tau3 = t7 * (t93 + k[17] * t90) + (s.thdd[2] * k[16] + t8 * t81)
             - t60 * (t46 * (t64 * t89 + t58 * t91 + t68 * t92));
         let out_gram_z = t20;
         let out_height = t31;
@@ -852,121 +837,118 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = s.th[0].cos();
-        let t1 = s.th[1].cos();
-        let t2 = k[20] + k[0] * t1;
-        let t3 = k[20] + k[0] * t0;
-        let t4 = -(T::from_f64(0.5) * t2) - t3;
-        let t5 = s.th[2].cos();
-        let t6 = k[20] + k[0] * t5;
-        let t7 = T::from_f64(0.8660254037844386) * t6;
-        let t8 = T::from_f64(0.8660254037844386) * t2;
-        let t9 = -(T::from_f64(0.5) * t6) - t3;
-        let t10 = -(t7 * t4) - t8 * t9;
-        let t11 = t10 * t10;
-        let t12 = s.th[0].sin();
-        let t13 = k[0] * t12;
-        let t14 = s.th[2].sin();
-        let t15 = t13 - k[0] * t14;
-        let t16 = s.th[1].sin();
-        let t17 = t13 - k[0] * t16;
-        let t18 = t8 * t15 + t7 * t17;
-        let t19 = t17 * t9 - t4 * t15;
-        let t20 = t11 * (t18 * t18 + t19 * t19 + t11);
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[1].sin_cos_poly();
+        let t4 = k[20] + k[0] * t3;
+        let t5 = k[20] + k[0] * t1;
+        let t6 = -(T::from_f64(0.5) * t4) - t5;
+        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t9 = k[20] + k[0] * t8;
+        let t10 = T::from_f64(0.8660254037844386) * t9;
+        let t11 = T::from_f64(0.8660254037844386) * t4;
+        let t12 = -(T::from_f64(0.5) * t9) - t5;
+        let t13 = -(t10 * t6) - t11 * t12;
+        let t14 = t13 * t13;
+        let t15 = k[0] * t0;
+        let t16 = t15 - k[0] * t7;
+        let t17 = t15 - k[0] * t2;
+        let t18 = t11 * t16 + t10 * t17;
+        let t19 = t17 * t12 - t6 * t16;
+        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t11 * t21;
-        let t23 = t9 * t9 + t7 * t7 + t15 * t15;
-        let t24 = t4 * t4 + t8 * t8 + t17 * t17;
-        let t25 = t4 * t9 - t8 * t7 + t17 * t15;
+        let t22 = t14 * t21;
+        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
+        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
+        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
         let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
         let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t4 * t26 + t9 * t27;
-        let t29 = t8 * t26 - t7 * t27;
-        let t30 = t17 * t26 + t15 * t27;
+        let t28 = t6 * t26 + t12 * t27;
+        let t29 = t11 * t26 - t10 * t27;
+        let t30 = t17 * t26 + t16 * t27;
         let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t10 * (t21 * t31).sqrt();
+        let t32 = t13 * (t21 * t31).sqrt();
         let t33 = t28 - t18 * t32;
         let t34 = t29 - t19 * t32;
-        let t35 = t34 - t8;
-        let t36 = t30 - t10 * t32;
-        let t37 = t36 - t15;
+        let t35 = t34 - t11;
+        let t36 = t30 - t13 * t32;
+        let t37 = t36 - t16;
         let t38 = t36 - t17;
-        let t39 = t7 + t34;
+        let t39 = t10 + t34;
         let t40 = t35 * t37 - t38 * t39;
-        let t41 = t33 - t9;
-        let t42 = t33 - t4;
+        let t41 = t33 - t12;
+        let t42 = t33 - t6;
         let t43 = t38 * t41 - t42 * t37;
         let t44 = t42 * t39 - t35 * t41;
         let t45 = t33 * t40 + t34 * t43 + t36 * t44;
         let t46 = T::from_f64(1.0) / t45;
-        let t47 = t3 + t33;
+        let t47 = t5 + t33;
         let t48 = k[5] + k[0] * t47;
-        let t49 = t36 - t13;
-        let t50 = t12 * t48 + k[0] * (t0 * t49);
+        let t49 = t36 - t15;
+        let t50 = t0 * t48 + k[0] * (t1 * t49);
         let t51 = s.thd[0] * t50;
         let t52 = t33 * t37 - t36 * t41;
         let t53 = k[5] - k[10] * t47;
         let t54 = k[8] * t34;
         let t55 = t53 + t54;
-        let t56 = t16 * t55 + k[0] * (t1 * t49);
+        let t56 = t2 * t55 + k[0] * (t3 * t49);
         let t57 = s.thd[1] * t56;
         let t58 = t36 * t42 - t33 * t38;
         let t59 = t53 - t54;
-        let t60 = t14 * t59 + k[0] * (t5 * t49);
+        let t60 = t7 * t59 + k[0] * (t8 * t49);
         let t61 = s.thd[2] * t60;
         let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
         let t63 = t36 * t39 - t34 * t37;
         let t64 = t34 * t38 - t36 * t35;
         let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t12;
+        let t66 = s.thd[0] * t0;
         let t67 = t34 * t41 - t33 * t39;
         let t68 = t33 * t35 - t34 * t42;
         let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t0;
+        let t70 = s.thd[0] * t1;
         let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
             + (s.thdd[0] * t50
                 + s.thd[0]
-                    * (t70 * t48 + t12 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t49)));
-        let t72 = s.thd[1] * t16;
-        let t73 = s.thd[1] * t1;
+                    * (t70 * t48 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t49)));
+        let t72 = s.thd[1] * t2;
+        let t73 = s.thd[1] * t3;
         let t74 = k[8] * t62;
         let t75 = k[10] * t65;
         let t76 = t65 * (t65 - t72 * k[10]) + t62 * (t72 * k[8] + t62)
             + t69 * (t73 * k[0] + t69)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t1 * t69 - t72 * t49)));
-        let t77 = s.thd[2] * t14;
-        let t78 = s.thd[2] * t5;
+                    * (t73 * t55 + t2 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t49)));
+        let t77 = s.thd[2] * t7;
+        let t78 = s.thd[2] * t8;
         let t79 = t65 * (t65 - t77 * k[10]) + t62 * (t62 - t77 * k[8])
             + t69 * (t78 * k[0] + t69)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t5 * t69 - t77 * t49)));
+                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t49)));
         let t80 = t46 * (-(t44 * t71) - t67 * t76 - t68 * t79);
         let t81 = k[1] * t80 - k[2];
         let t82 = t46 * (-(t40 * t71) - t63 * t76 - t64 * t79);
         let t83 = s.thd[0] * s.thd[0];
-        let t84 = s.thdd[1] * t16;
+        let t84 = s.thdd[1] * t2;
         let t85 = s.thd[2] * s.thd[2];
-        let t86 = s.thdd[2] * t14 + t5 * t85;
+        let t86 = s.thdd[2] * t7 + t8 * t85;
         let t87 = s.thd[1] * s.thd[1];
-        let t88 = t1 * t87;
-        let t89 = k[1] * (s.thdd[0] * t12 + t0 * t83)
+        let t88 = t3 * t87;
+        let t89 = k[1] * (s.thdd[0] * t0 + t1 * t83)
             + (k[11] * t82 - (t84 + t86 + t88) * k[12]) - h_ext[0];
         let t90 = t46 * (-(t43 * t71) - t52 * t76 - t58 * t79);
         let t91 = k[11] * t90 - (t86 - t84 - t88) * k[13] - h_ext[1];
         let t92 = k[14]
             + k[1]
-                * (s.thdd[0] * t0
-                    + (s.thdd[1] * t1 + (s.thdd[2] * t5 - t14 * t85) - t16 * t87)
-                    - t12 * t83) + k[11] * t80 - h_ext[2];
+                * (s.thdd[0] * t1
+                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t85) - t2 * t87)
+                    - t0 * t83) + k[11] * t80 - h_ext[2];
         let t93 = k[15] * t82;
-        let out_tau1 = t0 * t81 + (s.thdd[0] * k[3] + k[1] * (t12 * t82))
+        let out_tau1 = t1 * t81 + (s.thdd[0] * k[3] + k[1] * (t0 * t82))
             - t50 * (t46 * (t40 * t89 + t43 * t91 + t44 * t92));
-        let out_tau2 = t16 * (t93 + k[13] * t90) + (s.thdd[1] * k[16] + t1 * t81)
+        let out_tau2 = t2 * (t93 + k[13] * t90) + (s.thdd[1] * k[16] + t3 * t81)
             - t56 * (t46 * (t63 * t89 + t52 * t91 + t67 * t92));
-        let out_tau3 = t14 * (t93 + k[17] * t90) + (s.thdd[2] * k[16] + t5 * t81)
+        let out_tau3 = t7 * (t93 + k[17] * t90) + (s.thdd[2] * k[16] + t8 * t81)
             - t60 * (t46 * (t64 * t89 + t58 * t91 + t68 * t92));
         let out_gram_z = t20;
         let out_height = t31;

@@ -149,20 +149,19 @@ impl<T: Real> PaperForm<T> {
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
-        let t1 = s.th[0].cos();
-        let t2 = s.xdd[2] * k[3];
-        let t3 = s.th[0].sin();
+        let (t1, t2) = s.th[0].sin_cos_poly();
+        let t3 = s.xdd[2] * k[3];
         let t4 = s.thd[0] * s.thd[0];
-        let t5 = s.thdd[0] * t1;
-        let t6 = t2 + k[4] * (t3 * t4 - t5);
-        let t7 = s.thd[0] * t3;
+        let t5 = s.thdd[0] * t2;
+        let t6 = t3 + k[4] * (t1 * t4 - t5);
+        let t7 = s.thd[0] * t1;
         let t8 = (s.xd[0] + k[0] * t7) * k[5];
-        let t9 = k[6] + s.x[0] * k[5] - t1 * k[7];
+        let t9 = k[6] + s.x[0] * k[5] - t2 * k[7];
         let t10 = s.x[2] * k[5];
-        let t11 = t10 + t3 * k[7];
+        let t11 = t10 + t1 * k[7];
         let t12 = T::from_f64(1.0) / (t9 * t9 + t11 * t11);
         let t13 = t9 * T::from_f64(2.0);
-        let t14 = s.thd[0] * t1;
+        let t14 = s.thd[0] * t2;
         let t15 = (s.xd[2] + k[0] * t14) * k[5];
         let t16 = t11 * T::from_f64(2.0);
         let t17 = t8 * t13 + t15 * t16;
@@ -173,7 +172,7 @@ impl<T: Real> PaperForm<T> {
         let t22 = k[8] * ((t8 * t21 - t15 * t18) * T::from_f64(2.0));
         let t23 = t21 * t12;
         let t24 = t15 * t12 - t17 * t23;
-        let t25 = s.thdd[0] * t3;
+        let t25 = s.thdd[0] * t1;
         let t26 = k[8]
             * (T::from_f64(2.0)
                 * (t8 * t24 + t21 * (k[5] * (s.xdd[0] + k[0] * (s.thd[0] * t14 + t25)))
@@ -187,28 +186,26 @@ impl<T: Real> PaperForm<T> {
         let t32 = t31 + t7 * k[9];
         let t33 = k[0] * (k[5] * (t21 * t22) + k[2] * t32 - t32);
         let t34 = s.xdd[0] * k[3];
-        let t35 = t34 + k[9] * (t25 + t1 * t4);
+        let t35 = t34 + k[9] * (t25 + t2 * t4);
         let t36 = k[5] * (t24 * t22 + t21 * t26) + k[2] * t35;
         let t37 = t8 * t22;
         let t38 = t15 * t22;
         let t39 = t19 * t38 - t23 * t37;
         let t40 = k[5] * (t12 * t37 + t16 * t39) - k[12];
         let t41 = t13 * t39 - t12 * t38;
-        let t42 = s.x[0] + k[13] - t1 * k[0];
-        let t43 = s.th[1].cos();
-        let t44 = s.x[1] - k[15] - t43 * k[16];
-        let t45 = s.th[2].sin();
-        let t46 = s.x[2] + t45 * k[0];
-        let t47 = s.th[1].sin();
-        let t48 = s.x[2] + t47 * k[0];
-        let t49 = s.th[2].cos();
-        let t50 = s.x[1] + (k[15] + t49 * k[16]);
-        let t51 = t44 * t46 - t48 * t50;
-        let t52 = s.x[0] + (k[17] + t49 * k[18]);
-        let t53 = s.x[0] + k[17] + t43 * k[18];
-        let t54 = t48 * t52 - t53 * t46;
-        let t55 = s.x[2] + t3 * k[0];
-        let t56 = t53 * t50 - t44 * t52;
+        let t42 = s.x[0] + k[13] - t2 * k[0];
+        let (t43, t44) = s.th[1].sin_cos_poly();
+        let t45 = s.x[1] - k[15] - t44 * k[16];
+        let (t46, t47) = s.th[2].sin_cos_poly();
+        let t48 = s.x[2] + t46 * k[0];
+        let t49 = s.x[2] + t43 * k[0];
+        let t50 = s.x[1] + (k[15] + t47 * k[16]);
+        let t51 = t45 * t48 - t49 * t50;
+        let t52 = s.x[0] + (k[17] + t47 * k[18]);
+        let t53 = s.x[0] + k[17] + t44 * k[18];
+        let t54 = t49 * t52 - t53 * t48;
+        let t55 = s.x[2] + t1 * k[0];
+        let t56 = t53 * t50 - t45 * t52;
         let t57 = t42 * t51 + s.x[1] * t54 + t55 * t56;
         let t58 = T::from_f64(1.0) / t57;
         let t59 = s.x[0] * k[19];
@@ -230,17 +227,17 @@ impl<T: Real> PaperForm<T> {
         let t75 = s.xdd[1] * k[20];
         let t76 = t66 * t73
             + t63 * (k[8] * (T::from_f64(2.0) * (t63 * (t74 - t75) + t71 * t73)));
-        let t77 = s.thd[2] * t45;
+        let t77 = s.thd[2] * t46;
         let t78 = s.xd[0] * k[20];
         let t79 = s.xd[1] * k[19];
         let t80 = t77 * k[7] - (t78 + t79);
-        let t81 = t10 + t45 * k[7];
+        let t81 = t10 + t46 * k[7];
         let t82 = s.x[0] * k[20];
         let t83 = s.x[1] * k[19];
-        let t84 = k[6] - t82 - t83 - t49 * k[7];
+        let t84 = k[6] - t82 - t83 - t47 * k[7];
         let t85 = T::from_f64(1.0) / (t84 * t84 + t81 * t81);
         let t86 = t81 * t85;
-        let t87 = s.thd[2] * t49;
+        let t87 = s.thd[2] * t47;
         let t88 = k[5] * (s.xd[2] + k[0] * t87);
         let t89 = t84 * t85;
         let t90 = k[8] * (T::from_f64(2.0) * (t80 * t86 - t88 * t89));
@@ -250,10 +247,10 @@ impl<T: Real> PaperForm<T> {
         let t94 = t80 * t92 + t88 * t93;
         let t95 = t88 * t85 - t91 * t94;
         let t96 = s.thd[2] * s.thd[2];
-        let t97 = s.thdd[2] * t45 + t49 * t96;
+        let t97 = s.thdd[2] * t46 + t47 * t96;
         let t98 = s.xdd[0] * k[20];
         let t99 = s.xdd[1] * k[19];
-        let t100 = s.thdd[2] * t49;
+        let t100 = s.thdd[2] * t47;
         let t101 = t89 * t85;
         let t102 = t80 * t85 - t101 * t94;
         let t103 = k[8]
@@ -277,12 +274,12 @@ impl<T: Real> PaperForm<T> {
         let t115 = t112 * (-t64 - t65);
         let t116 = t114 * t115
             + t112 * (k[8] * (T::from_f64(2.0) * (t107 * t114 - t112 * (t74 + t75))));
-        let t117 = s.thd[1] * t43;
+        let t117 = s.thd[1] * t44;
         let t118 = k[5] * (s.xd[2] + k[0] * t117);
-        let t119 = t83 + (k[6] - t82) - t43 * k[7];
-        let t120 = t10 + t47 * k[7];
+        let t119 = t83 + (k[6] - t82) - t44 * k[7];
+        let t120 = t10 + t43 * k[7];
         let t121 = T::from_f64(1.0) / (t119 * t119 + t120 * t120);
-        let t122 = s.thd[1] * t47;
+        let t122 = s.thd[1] * t43;
         let t123 = t79 - t78 + t122 * k[7];
         let t124 = t119 * T::from_f64(2.0);
         let t125 = t120 * T::from_f64(2.0);
@@ -293,10 +290,10 @@ impl<T: Real> PaperForm<T> {
         let t130 = t119 * t121;
         let t131 = k[8] * (T::from_f64(2.0) * (t123 * t127 - t118 * t130));
         let t132 = s.thd[1] * s.thd[1];
-        let t133 = s.thdd[1] * t47 + t43 * t132;
+        let t133 = s.thdd[1] * t43 + t44 * t132;
         let t134 = t130 * t121;
         let t135 = t123 * t121 - t126 * t134;
-        let t136 = s.thdd[1] * t43;
+        let t136 = s.thdd[1] * t44;
         let t137 = k[8]
             * (T::from_f64(2.0)
                 * (t123 * t129 + t127 * (t99 - t98 + k[7] * t133)
@@ -346,9 +343,9 @@ impl<T: Real> PaperForm<T> {
             + t162 * (t162 * (k[28] * (t163 * (t162 * t164)) + s.xdd[1] * k[29]))
             + s.xdd[1] * k[30] + s.xdd[1] * k[24]
             - (t165 + t166 + k[31] * (t163 * (t162 * t162 * t162 * t164)));
-        let t168 = t2 + k[4] * (t45 * t96 - t100);
+        let t168 = t3 + k[4] * (t46 * t96 - t100);
         let t169 = k[2] * t168 - k[5] * (t90 * t102 + t89 * t103);
-        let t170 = t2 + k[4] * (t47 * t132 - t136);
+        let t170 = t3 + k[4] * (t43 * t132 - t136);
         let t171 = k[2] * t170 - k[5] * (t135 * t131 + t130 * t137);
         let t172 = k[5] * (t143 * t85 + t144 * t93) - k[12];
         let t173 = k[5] * (t121 * t149 + t125 * t150) - k[12];
@@ -393,51 +390,51 @@ impl<T: Real> PaperForm<T> {
                                 - T::from_f64(0.5) * t191) + k[2] * t192)));
         let out_tau1 = t0
             + (t0
-                + (t1 * (k[0] * (t27 - t6)) - t7 * t30
-                    + (t14 * t33 + t3 * (k[0] * (t36 - t35)))))
-            - (t1 * (s.thd[0] * t33 + k[10] + k[0] * (k[11] + t40))
-                - t3 * (s.thd[0] * t30 - k[0] * (k[5] * t41)))
-            - (t3 * (k[14] + s.x[0] * k[0]) + k[0] * (s.x[2] * t1))
+                + (t2 * (k[0] * (t27 - t6)) - t7 * t30
+                    + (t14 * t33 + t1 * (k[0] * (t36 - t35)))))
+            - (t2 * (s.thd[0] * t33 + k[10] + k[0] * (k[11] + t40))
+                - t1 * (s.thd[0] * t30 - k[0] * (k[5] * t41)))
+            - (t1 * (k[14] + s.x[0] * k[0]) + k[0] * (s.x[2] * t2))
                 * (t58 * (t154 * t51 + t167 * t54 + t174 * t56));
         let out_tau2 = t175
             + (t175
-                + (t43 * (k[0] * (t171 - t170)) - t122 * t177
+                + (t44 * (k[0] * (t171 - t170)) - t122 * t177
                     + (t117 * t183
-                        + t47
+                        + t43
                             * (k[0]
                                 * (T::from_f64(0.8660254037844386) * (t159 - t158)
                                     + T::from_f64(0.5) * (t139 - t140))))))
-            - (t43 * (s.thd[1] * t183 + k[10] + k[0] * (k[11] + t173))
-                - t47
+            - (t44 * (s.thd[1] * t183 + k[10] + k[0] * (k[11] + t173))
+                - t43
                     * (s.thd[1] * t177
                         + k[0]
                             * (T::from_f64(0.5) * (k[5] * t153)
                                 - T::from_f64(0.8660254037844386) * t166)))
-            - (t47 * (t184 + t185) + k[0] * (s.x[2] * t43))
+            - (t43 * (t184 + t185) + k[0] * (s.x[2] * t44))
                 * (t58
-                    * (t154 * (t55 * t50 - s.x[1] * t46) + t167 * (t42 * t46 - t55 * t52)
+                    * (t154 * (t55 * t50 - s.x[1] * t48) + t167 * (t42 * t48 - t55 * t52)
                         + t174 * (s.x[1] * t52 - t42 * t50)));
         let out_tau3 = t186
             + (t186
-                + (t49 * (k[0] * (t169 - t168)) - t77 * t188
+                + (t47 * (k[0] * (t169 - t168)) - t77 * t188
                     + (t87 * t193
-                        + t45
+                        + t46
                             * (k[0]
                                 * (T::from_f64(0.8660254037844386) * (t156 - t157)
                                     + T::from_f64(0.5) * (t105 - t106))))))
-            - (t49 * (s.thd[2] * t193 + k[10] + k[0] * (k[11] + t172))
-                - t45
+            - (t47 * (s.thd[2] * t193 + k[10] + k[0] * (k[11] + t172))
+                - t46
                     * (s.thd[2] * t188
                         + k[0]
                             * (T::from_f64(0.8660254037844386) * t165
                                 + T::from_f64(0.5) * (k[5] * t146))))
-            - (t45 * (t184 - t185) + k[0] * (s.x[2] * t49))
+            - (t46 * (t184 - t185) + k[0] * (s.x[2] * t47))
                 * (t58
-                    * (t154 * (s.x[1] * t48 - t55 * t44) + t167 * (t55 * t53 - t42 * t48)
-                        + t174 * (t42 * t44 - s.x[1] * t53)));
+                    * (t154 * (s.x[1] * t49 - t55 * t45) + t167 * (t55 * t53 - t42 * t49)
+                        + t174 * (t42 * t45 - s.x[1] * t53)));
         let out_f1 = t160 + t42 * t42 + t55 * t55 - k[33];
-        let out_f2 = t53 * t53 + t44 * t44 + t48 * t48 - k[33];
-        let out_f3 = t52 * t52 + t50 * t50 + t46 * t46 - k[33];
+        let out_f2 = t53 * t53 + t45 * t45 + t49 * t49 - k[33];
+        let out_f3 = t52 * t52 + t50 * t50 + t48 * t48 - k[33];
         let out_det_phi_x = t57;
         if !(out_f1.abs() <= self.tol[0]) {
             return Err(
@@ -499,20 +496,19 @@ impl<T: Real> PaperForm<T> {
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
-        let t1 = s.th[0].cos();
-        let t2 = s.xdd[2] * k[3];
-        let t3 = s.th[0].sin();
+        let (t1, t2) = s.th[0].sin_cos_poly();
+        let t3 = s.xdd[2] * k[3];
         let t4 = s.thd[0] * s.thd[0];
-        let t5 = s.thdd[0] * t1;
-        let t6 = t2 + k[4] * (t3 * t4 - t5);
-        let t7 = s.thd[0] * t3;
+        let t5 = s.thdd[0] * t2;
+        let t6 = t3 + k[4] * (t1 * t4 - t5);
+        let t7 = s.thd[0] * t1;
         let t8 = (s.xd[0] + k[0] * t7) * k[5];
-        let t9 = k[6] + s.x[0] * k[5] - t1 * k[7];
+        let t9 = k[6] + s.x[0] * k[5] - t2 * k[7];
         let t10 = s.x[2] * k[5];
-        let t11 = t10 + t3 * k[7];
+        let t11 = t10 + t1 * k[7];
         let t12 = T::from_f64(1.0) / (t9 * t9 + t11 * t11);
         let t13 = t9 * T::from_f64(2.0);
-        let t14 = s.thd[0] * t1;
+        let t14 = s.thd[0] * t2;
         let t15 = (s.xd[2] + k[0] * t14) * k[5];
         let t16 = t11 * T::from_f64(2.0);
         let t17 = t8 * t13 + t15 * t16;
@@ -523,7 +519,7 @@ impl<T: Real> PaperForm<T> {
         let t22 = k[8] * ((t8 * t21 - t15 * t18) * T::from_f64(2.0));
         let t23 = t21 * t12;
         let t24 = t15 * t12 - t17 * t23;
-        let t25 = s.thdd[0] * t3;
+        let t25 = s.thdd[0] * t1;
         let t26 = k[8]
             * (T::from_f64(2.0)
                 * (t8 * t24 + t21 * (k[5] * (s.xdd[0] + k[0] * (s.thd[0] * t14 + t25)))
@@ -537,28 +533,26 @@ impl<T: Real> PaperForm<T> {
         let t32 = t31 + t7 * k[9];
         let t33 = k[0] * (k[5] * (t21 * t22) + k[2] * t32 - t32);
         let t34 = s.xdd[0] * k[3];
-        let t35 = t34 + k[9] * (t25 + t1 * t4);
+        let t35 = t34 + k[9] * (t25 + t2 * t4);
         let t36 = k[5] * (t24 * t22 + t21 * t26) + k[2] * t35;
         let t37 = t8 * t22;
         let t38 = t15 * t22;
         let t39 = t19 * t38 - t23 * t37;
         let t40 = k[5] * (t12 * t37 + t16 * t39) - k[12];
         let t41 = t13 * t39 - t12 * t38;
-        let t42 = s.x[0] + k[13] - t1 * k[0];
-        let t43 = s.th[1].cos();
-        let t44 = s.x[1] - k[15] - t43 * k[16];
-        let t45 = s.th[2].sin();
-        let t46 = s.x[2] + t45 * k[0];
-        let t47 = s.th[1].sin();
-        let t48 = s.x[2] + t47 * k[0];
-        let t49 = s.th[2].cos();
-        let t50 = s.x[1] + (k[15] + t49 * k[16]);
-        let t51 = t44 * t46 - t48 * t50;
-        let t52 = s.x[0] + (k[17] + t49 * k[18]);
-        let t53 = s.x[0] + k[17] + t43 * k[18];
-        let t54 = t48 * t52 - t53 * t46;
-        let t55 = s.x[2] + t3 * k[0];
-        let t56 = t53 * t50 - t44 * t52;
+        let t42 = s.x[0] + k[13] - t2 * k[0];
+        let (t43, t44) = s.th[1].sin_cos_poly();
+        let t45 = s.x[1] - k[15] - t44 * k[16];
+        let (t46, t47) = s.th[2].sin_cos_poly();
+        let t48 = s.x[2] + t46 * k[0];
+        let t49 = s.x[2] + t43 * k[0];
+        let t50 = s.x[1] + (k[15] + t47 * k[16]);
+        let t51 = t45 * t48 - t49 * t50;
+        let t52 = s.x[0] + (k[17] + t47 * k[18]);
+        let t53 = s.x[0] + k[17] + t44 * k[18];
+        let t54 = t49 * t52 - t53 * t48;
+        let t55 = s.x[2] + t1 * k[0];
+        let t56 = t53 * t50 - t45 * t52;
         let t57 = t42 * t51 + s.x[1] * t54 + t55 * t56;
         let t58 = T::from_f64(1.0) / t57;
         let t59 = s.x[0] * k[19];
@@ -580,17 +574,17 @@ impl<T: Real> PaperForm<T> {
         let t75 = s.xdd[1] * k[20];
         let t76 = t66 * t73
             + t63 * (k[8] * (T::from_f64(2.0) * (t63 * (t74 - t75) + t71 * t73)));
-        let t77 = s.thd[2] * t45;
+        let t77 = s.thd[2] * t46;
         let t78 = s.xd[0] * k[20];
         let t79 = s.xd[1] * k[19];
         let t80 = t77 * k[7] - (t78 + t79);
-        let t81 = t10 + t45 * k[7];
+        let t81 = t10 + t46 * k[7];
         let t82 = s.x[0] * k[20];
         let t83 = s.x[1] * k[19];
-        let t84 = k[6] - t82 - t83 - t49 * k[7];
+        let t84 = k[6] - t82 - t83 - t47 * k[7];
         let t85 = T::from_f64(1.0) / (t84 * t84 + t81 * t81);
         let t86 = t81 * t85;
-        let t87 = s.thd[2] * t49;
+        let t87 = s.thd[2] * t47;
         let t88 = k[5] * (s.xd[2] + k[0] * t87);
         let t89 = t84 * t85;
         let t90 = k[8] * (T::from_f64(2.0) * (t80 * t86 - t88 * t89));
@@ -600,10 +594,10 @@ impl<T: Real> PaperForm<T> {
         let t94 = t80 * t92 + t88 * t93;
         let t95 = t88 * t85 - t91 * t94;
         let t96 = s.thd[2] * s.thd[2];
-        let t97 = s.thdd[2] * t45 + t49 * t96;
+        let t97 = s.thdd[2] * t46 + t47 * t96;
         let t98 = s.xdd[0] * k[20];
         let t99 = s.xdd[1] * k[19];
-        let t100 = s.thdd[2] * t49;
+        let t100 = s.thdd[2] * t47;
         let t101 = t89 * t85;
         let t102 = t80 * t85 - t101 * t94;
         let t103 = k[8]
@@ -627,12 +621,12 @@ impl<T: Real> PaperForm<T> {
         let t115 = t112 * (-t64 - t65);
         let t116 = t114 * t115
             + t112 * (k[8] * (T::from_f64(2.0) * (t107 * t114 - t112 * (t74 + t75))));
-        let t117 = s.thd[1] * t43;
+        let t117 = s.thd[1] * t44;
         let t118 = k[5] * (s.xd[2] + k[0] * t117);
-        let t119 = t83 + (k[6] - t82) - t43 * k[7];
-        let t120 = t10 + t47 * k[7];
+        let t119 = t83 + (k[6] - t82) - t44 * k[7];
+        let t120 = t10 + t43 * k[7];
         let t121 = T::from_f64(1.0) / (t119 * t119 + t120 * t120);
-        let t122 = s.thd[1] * t47;
+        let t122 = s.thd[1] * t43;
         let t123 = t79 - t78 + t122 * k[7];
         let t124 = t119 * T::from_f64(2.0);
         let t125 = t120 * T::from_f64(2.0);
@@ -643,10 +637,10 @@ impl<T: Real> PaperForm<T> {
         let t130 = t119 * t121;
         let t131 = k[8] * (T::from_f64(2.0) * (t123 * t127 - t118 * t130));
         let t132 = s.thd[1] * s.thd[1];
-        let t133 = s.thdd[1] * t47 + t43 * t132;
+        let t133 = s.thdd[1] * t43 + t44 * t132;
         let t134 = t130 * t121;
         let t135 = t123 * t121 - t126 * t134;
-        let t136 = s.thdd[1] * t43;
+        let t136 = s.thdd[1] * t44;
         let t137 = k[8]
             * (T::from_f64(2.0)
                 * (t123 * t129 + t127 * (t99 - t98 + k[7] * t133)
@@ -697,9 +691,9 @@ impl<T: Real> PaperForm<T> {
             + t162 * (t162 * (k[28] * (t163 * (t162 * t164)) + s.xdd[1] * k[29]))
             + s.xdd[1] * k[30] + s.xdd[1] * k[24]
             - (t165 + t166 + k[31] * (t163 * (t162 * t162 * t162 * t164))) - h_ext[1];
-        let t168 = t2 + k[4] * (t45 * t96 - t100);
+        let t168 = t3 + k[4] * (t46 * t96 - t100);
         let t169 = k[2] * t168 - k[5] * (t90 * t102 + t89 * t103);
-        let t170 = t2 + k[4] * (t47 * t132 - t136);
+        let t170 = t3 + k[4] * (t43 * t132 - t136);
         let t171 = k[2] * t170 - k[5] * (t135 * t131 + t130 * t137);
         let t172 = k[5] * (t143 * t85 + t144 * t93) - k[12];
         let t173 = k[5] * (t121 * t149 + t125 * t150) - k[12];
@@ -745,51 +739,51 @@ impl<T: Real> PaperForm<T> {
                                 - T::from_f64(0.5) * t191) + k[2] * t192)));
         let out_tau1 = t0
             + (t0
-                + (t1 * (k[0] * (t27 - t6)) - t7 * t30
-                    + (t14 * t33 + t3 * (k[0] * (t36 - t35)))))
-            - (t1 * (s.thd[0] * t33 + k[10] + k[0] * (k[11] + t40))
-                - t3 * (s.thd[0] * t30 - k[0] * (k[5] * t41)))
-            - (t3 * (k[14] + s.x[0] * k[0]) + k[0] * (s.x[2] * t1))
+                + (t2 * (k[0] * (t27 - t6)) - t7 * t30
+                    + (t14 * t33 + t1 * (k[0] * (t36 - t35)))))
+            - (t2 * (s.thd[0] * t33 + k[10] + k[0] * (k[11] + t40))
+                - t1 * (s.thd[0] * t30 - k[0] * (k[5] * t41)))
+            - (t1 * (k[14] + s.x[0] * k[0]) + k[0] * (s.x[2] * t2))
                 * (t58 * (t154 * t51 + t167 * t54 + t174 * t56));
         let out_tau2 = t175
             + (t175
-                + (t43 * (k[0] * (t171 - t170)) - t122 * t177
+                + (t44 * (k[0] * (t171 - t170)) - t122 * t177
                     + (t117 * t183
-                        + t47
+                        + t43
                             * (k[0]
                                 * (T::from_f64(0.8660254037844386) * (t159 - t158)
                                     + T::from_f64(0.5) * (t139 - t140))))))
-            - (t43 * (s.thd[1] * t183 + k[10] + k[0] * (k[11] + t173))
-                - t47
+            - (t44 * (s.thd[1] * t183 + k[10] + k[0] * (k[11] + t173))
+                - t43
                     * (s.thd[1] * t177
                         + k[0]
                             * (T::from_f64(0.5) * (k[5] * t153)
                                 - T::from_f64(0.8660254037844386) * t166)))
-            - (t47 * (t184 + t185) + k[0] * (s.x[2] * t43))
+            - (t43 * (t184 + t185) + k[0] * (s.x[2] * t44))
                 * (t58
-                    * (t154 * (t55 * t50 - s.x[1] * t46) + t167 * (t42 * t46 - t55 * t52)
+                    * (t154 * (t55 * t50 - s.x[1] * t48) + t167 * (t42 * t48 - t55 * t52)
                         + t174 * (s.x[1] * t52 - t42 * t50)));
         let out_tau3 = t186
             + (t186
-                + (t49 * (k[0] * (t169 - t168)) - t77 * t188
+                + (t47 * (k[0] * (t169 - t168)) - t77 * t188
                     + (t87 * t193
-                        + t45
+                        + t46
                             * (k[0]
                                 * (T::from_f64(0.8660254037844386) * (t156 - t157)
                                     + T::from_f64(0.5) * (t105 - t106))))))
-            - (t49 * (s.thd[2] * t193 + k[10] + k[0] * (k[11] + t172))
-                - t45
+            - (t47 * (s.thd[2] * t193 + k[10] + k[0] * (k[11] + t172))
+                - t46
                     * (s.thd[2] * t188
                         + k[0]
                             * (T::from_f64(0.8660254037844386) * t165
                                 + T::from_f64(0.5) * (k[5] * t146))))
-            - (t45 * (t184 - t185) + k[0] * (s.x[2] * t49))
+            - (t46 * (t184 - t185) + k[0] * (s.x[2] * t47))
                 * (t58
-                    * (t154 * (s.x[1] * t48 - t55 * t44) + t167 * (t55 * t53 - t42 * t48)
-                        + t174 * (t42 * t44 - s.x[1] * t53)));
+                    * (t154 * (s.x[1] * t49 - t55 * t45) + t167 * (t55 * t53 - t42 * t49)
+                        + t174 * (t42 * t45 - s.x[1] * t53)));
         let out_f1 = t160 + t42 * t42 + t55 * t55 - k[33];
-        let out_f2 = t53 * t53 + t44 * t44 + t48 * t48 - k[33];
-        let out_f3 = t52 * t52 + t50 * t50 + t46 * t46 - k[33];
+        let out_f2 = t53 * t53 + t45 * t45 + t49 * t49 - k[33];
+        let out_f3 = t52 * t52 + t50 * t50 + t48 * t48 - k[33];
         let out_det_phi_x = t57;
         if !(out_f1.abs() <= self.tol[0]) {
             return Err(
@@ -859,65 +853,62 @@ impl<T: Real> PaperForm<T> {
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
-        let t1 = s.th[0].cos();
-        let t2 = s.th[0].sin();
-        let t3 = s.thd[0] * t2;
-        let t4 = k[0] * (s.thdd[0] * t1 - s.thd[0] * t3);
-        let t5 = k[0] * t1;
+        let (t1, t2) = s.th[0].sin_cos_poly();
+        let t3 = s.thd[0] * t1;
+        let t4 = k[0] * (s.thdd[0] * t2 - s.thd[0] * t3);
+        let t5 = k[0] * t2;
         let t6 = k[37] - t5;
-        let t7 = s.th[1].cos();
-        let t8 = t7 * k[18];
-        let t9 = t6 - t8;
-        let t10 = s.th[2].cos();
-        let t11 = k[15] + t10 * k[16];
-        let t12 = k[15] + t7 * k[16];
-        let t13 = t10 * k[18];
-        let t14 = t6 - t13;
-        let t15 = t11 * t9 + t12 * t14;
-        let t16 = t15 * t15;
-        let t17 = k[0] * t2;
-        let t18 = s.th[2].sin();
-        let t19 = k[0] * t18;
-        let t20 = t17 - t19;
-        let t21 = s.th[1].sin();
-        let t22 = k[0] * t21;
-        let t23 = t17 - t22;
-        let t24 = t12 * t20 + t11 * t23;
-        let t25 = t23 * t14 - t9 * t20;
-        let t26 = t16 * (t24 * t24 + t25 * t25 + t16);
+        let (t7, t8) = s.th[1].sin_cos_poly();
+        let t9 = t8 * k[18];
+        let t10 = t6 - t9;
+        let (t11, t12) = s.th[2].sin_cos_poly();
+        let t13 = k[15] + t12 * k[16];
+        let t14 = k[15] + t8 * k[16];
+        let t15 = t12 * k[18];
+        let t16 = t6 - t15;
+        let t17 = t13 * t10 + t14 * t16;
+        let t18 = t17 * t17;
+        let t19 = k[0] * t1;
+        let t20 = k[0] * t11;
+        let t21 = t19 - t20;
+        let t22 = k[0] * t7;
+        let t23 = t19 - t22;
+        let t24 = t14 * t21 + t13 * t23;
+        let t25 = t23 * t16 - t10 * t21;
+        let t26 = t18 * (t24 * t24 + t25 * t25 + t18);
         let t27 = T::from_f64(1.0) / t26;
-        let t28 = t16 * t27;
-        let t29 = t21 - t18;
-        let t30 = k[40] * (t21 * t18);
+        let t28 = t18 * t27;
+        let t29 = t7 - t11;
+        let t30 = k[40] * (t7 * t11);
         let t31 = t28
-            * ((T::from_f64(0.5) * (t14 * t14 + t11 * t11)
-                + T::from_f64(0.5) * (t20 * t20))
-                * (t7 * (k[38] + (t1 + t10) * k[39])
-                    + (t2 * (t29 * k[41]) + (k[42] - k[39] * (t1 * t10) - t30))));
+            * ((T::from_f64(0.5) * (t16 * t16 + t13 * t13)
+                + T::from_f64(0.5) * (t21 * t21))
+                * (t8 * (k[38] + (t2 + t12) * k[39])
+                    + (t1 * (t29 * k[41]) + (k[42] - k[39] * (t2 * t12) - t30))));
         let t32 = t28
-            * ((T::from_f64(0.5) * (t9 * t9 + t12 * t12)
+            * ((T::from_f64(0.5) * (t10 * t10 + t14 * t14)
                 + T::from_f64(0.5) * (t23 * t23))
-                * (t10 * (k[38] + (t1 + t7) * k[39])
-                    + (t2 * (k[40] * t29) + (k[42] - k[39] * (t1 * t7) - t30))));
-        let t33 = t9 * t31 + t14 * t32;
-        let t34 = -t15;
-        let t35 = t12 * t31 - t11 * t32;
-        let t36 = t23 * t31 + t20 * t32;
+                * (t12 * (k[38] + (t2 + t8) * k[39])
+                    + (t1 * (k[40] * t29) + (k[42] - k[39] * (t2 * t8) - t30))));
+        let t33 = t10 * t31 + t16 * t32;
+        let t34 = -t17;
+        let t35 = t14 * t31 - t13 * t32;
+        let t36 = t23 * t31 + t21 * t32;
         let t37 = k[33] - (t33 * t33 + t35 * t35 + t36 * t36);
         let t38 = t34 * (t27 * t37).sqrt();
         let t39 = t33 - t24 * t38;
         let t40 = t35 - t25 * t38;
-        let t41 = t40 - t12;
+        let t41 = t40 - t14;
         let t42 = t36 - t34 * t38;
-        let t43 = t42 - t20;
+        let t43 = t42 - t21;
         let t44 = t41 * t43;
         let t45 = t42 - t23;
-        let t46 = t11 + t40;
+        let t46 = t13 + t40;
         let t47 = t45 * t46;
         let t48 = t44 - t47;
-        let t49 = t39 - t14;
+        let t49 = t39 - t16;
         let t50 = t45 * t49;
-        let t51 = t39 - t9;
+        let t51 = t39 - t10;
         let t52 = t51 * t43;
         let t53 = t50 - t52;
         let t54 = t51 * t46;
@@ -930,18 +921,18 @@ impl<T: Real> PaperForm<T> {
         let t61 = k[36] + t5;
         let t62 = t61 + t39;
         let t63 = k[14] + k[0] * t62;
-        let t64 = t42 - t17;
-        let t65 = t2 * t63 + k[0] * (t1 * t64);
+        let t64 = t42 - t19;
+        let t65 = t1 * t63 + k[0] * (t2 * t64);
         let t66 = s.thd[0] * t65;
         let t67 = t39 * t43 - t42 * t49;
         let t68 = k[14] - k[18] * t62;
         let t69 = k[16] * t40;
         let t70 = t68 + t69;
-        let t71 = t21 * t70 + k[0] * (t7 * t64);
+        let t71 = t7 * t70 + k[0] * (t8 * t64);
         let t72 = s.thd[1] * t71;
         let t73 = t42 * t51 - t39 * t45;
         let t74 = t68 - t69;
-        let t75 = t18 * t74 + k[0] * (t10 * t64);
+        let t75 = t11 * t74 + k[0] * (t12 * t64);
         let t76 = s.thd[2] * t75;
         let t77 = t58 * (t60 * t66 - t67 * t72 - t73 * t76);
         let t78 = t47 - t44;
@@ -951,27 +942,27 @@ impl<T: Real> PaperForm<T> {
         let t82 = t40 * t49 - t39 * t46;
         let t83 = t39 * t41 - t40 * t51;
         let t84 = t58 * (t59 * t66 - t82 * t72 - t83 * t76);
-        let t85 = s.thd[0] * t1;
+        let t85 = s.thd[0] * t2;
         let t86 = t77 * t77 + t81 * (t3 * k[0] + t81) + t84 * (t85 * k[0] + t84)
             + (s.thdd[0] * t65
                 + s.thd[0]
-                    * (t85 * t63 + t2 * (k[0] * t81) + k[0] * (t1 * t84 - t3 * t64)));
-        let t87 = s.thd[1] * t21;
-        let t88 = s.thd[1] * t7;
+                    * (t85 * t63 + t1 * (k[0] * t81) + k[0] * (t2 * t84 - t3 * t64)));
+        let t87 = s.thd[1] * t7;
+        let t88 = s.thd[1] * t8;
         let t89 = k[16] * t77;
         let t90 = k[18] * t81;
         let t91 = t81 * (t81 - t87 * k[18]) + t77 * (t87 * k[16] + t77)
             + t84 * (t88 * k[0] + t84)
             + (s.thdd[1] * t71
                 + s.thd[1]
-                    * (t88 * t70 + t21 * (t89 - t90) + k[0] * (t7 * t84 - t87 * t64)));
-        let t92 = s.thd[2] * t18;
-        let t93 = s.thd[2] * t10;
+                    * (t88 * t70 + t7 * (t89 - t90) + k[0] * (t8 * t84 - t87 * t64)));
+        let t92 = s.thd[2] * t11;
+        let t93 = s.thd[2] * t12;
         let t94 = t81 * (t81 - t92 * k[18]) + t77 * (t77 - t92 * k[16])
             + t84 * (t93 * k[0] + t84)
             + (s.thdd[2] * t75
                 + s.thd[2]
-                    * (t93 * t74 - t18 * (t90 + t89) + k[0] * (t10 * t84 - t92 * t64)));
+                    * (t93 * t74 - t11 * (t90 + t89) + k[0] * (t12 * t84 - t92 * t64)));
         let t95 = t58 * (t59 * t86 - t82 * t91 - t83 * t94);
         let t96 = t4 + t95;
         let t97 = k[35] * (T::from_f64(2.0) * (k[2] * t96 - t4));
@@ -979,7 +970,7 @@ impl<T: Real> PaperForm<T> {
         let t99 = t98 + t81;
         let t100 = k[5] * t99;
         let t101 = (t62 - t61) * k[5];
-        let t102 = (t17 + t64) * k[5];
+        let t102 = (t19 + t64) * k[5];
         let t103 = T::from_f64(1.0) / (t101 * t101 + t102 * t102);
         let t104 = T::from_f64(2.0) * t101;
         let t105 = k[0] * t85;
@@ -994,7 +985,7 @@ impl<T: Real> PaperForm<T> {
         let t114 = k[8] * (T::from_f64(2.0) * (t100 * t113 - t107 * t110));
         let t115 = t113 * t103;
         let t116 = t107 * t103 - t109 * t115;
-        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t2);
+        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t1);
         let t118 = t58 * (t78 * t86 - t79 * t91 - t80 * t94);
         let t119 = t117 + t118;
         let t120 = k[8]
@@ -1020,7 +1011,7 @@ impl<T: Real> PaperForm<T> {
         let t137 = t77 - t136;
         let t138 = k[5] * t137;
         let t139 = T::from_f64(0.8660254037844386) * t135 - T::from_f64(0.5) * t138;
-        let t140 = (k[17] + t13 + t62) * k[5];
+        let t140 = (k[17] + t15 + t62) * k[5];
         let t141 = t46 * k[5];
         let t142 = T::from_f64(0.8660254037844386) * t140 - T::from_f64(0.5) * t141;
         let t143 = (T::from_f64(1.0) - t142 * t142).sqrt();
@@ -1030,7 +1021,7 @@ impl<T: Real> PaperForm<T> {
         let t147 = T::from_f64(1.0) / (T::from_f64(2.0) * t143);
         let t148 = T::from_f64(2.0) * t142;
         let t149 = t146 * (t147 * (t139 * t148));
-        let t150 = s.thdd[2] * t18 + t10 * (s.thd[2] * s.thd[2]);
+        let t150 = s.thdd[2] * t11 + t12 * (s.thd[2] * s.thd[2]);
         let t151 = k[18] * t150;
         let t152 = t118 - t151;
         let t153 = k[5] * t152;
@@ -1046,7 +1037,7 @@ impl<T: Real> PaperForm<T> {
                             * (T::from_f64(0.8660254037844386) * t153
                                 - T::from_f64(0.5) * t157) + t139 * t149)));
         let t159 = T::from_f64(-0.5) * t135 - T::from_f64(0.8660254037844386) * t138;
-        let t160 = (t19 + t64) * k[5];
+        let t160 = (t20 + t64) * k[5];
         let t161 = T::from_f64(-0.5) * t140 - T::from_f64(0.8660254037844386) * t141;
         let t162 = T::from_f64(1.0) / (t161 * t161 + t160 * t160);
         let t163 = t160 * t162;
@@ -1060,7 +1051,7 @@ impl<T: Real> PaperForm<T> {
         let t171 = T::from_f64(2.0) * t160;
         let t172 = t159 * t170 + t166 * t171;
         let t173 = t166 * t162 - t169 * t172;
-        let t174 = k[0] * (s.thdd[2] * t10 - s.thd[2] * t92);
+        let t174 = k[0] * (s.thdd[2] * t12 - s.thd[2] * t92);
         let t175 = t174 + t95;
         let t176 = t167 * t162;
         let t177 = t159 * t162 - t176 * t172;
@@ -1081,7 +1072,7 @@ impl<T: Real> PaperForm<T> {
         let t186 = t185 + t77;
         let t187 = k[5] * t186;
         let t188 = T::from_f64(-0.8660254037844386) * t184 - T::from_f64(0.5) * t187;
-        let t189 = (k[17] + t8 + t62) * k[5];
+        let t189 = (k[17] + t9 + t62) * k[5];
         let t190 = t41 * k[5];
         let t191 = T::from_f64(-0.8660254037844386) * t189 - T::from_f64(0.5) * t190;
         let t192 = T::from_f64(2.0) * t191;
@@ -1091,7 +1082,7 @@ impl<T: Real> PaperForm<T> {
         let t196 = t195 * t195;
         let t197 = t188 * t192 * t194 * t196;
         let t198 = k[8] * (T::from_f64(2.0) * (t188 * t195));
-        let t199 = s.thdd[1] * t21 + t7 * (s.thd[1] * s.thd[1]);
+        let t199 = s.thdd[1] * t7 + t8 * (s.thd[1] * s.thd[1]);
         let t200 = k[18] * t199;
         let t201 = t118 - t200;
         let t202 = k[5] * t201;
@@ -1123,7 +1114,7 @@ impl<T: Real> PaperForm<T> {
         let t221 = k[8] * (T::from_f64(2.0) * (t213 * t217 - t209 * t220));
         let t222 = t220 * t212;
         let t223 = t213 * t212 - t216 * t222;
-        let t224 = k[0] * (s.thdd[1] * t7 - s.thd[1] * t87);
+        let t224 = k[0] * (s.thdd[1] * t8 - s.thd[1] * t87);
         let t225 = t224 + t95;
         let t226 = k[8]
             * (T::from_f64(2.0)
@@ -1227,21 +1218,21 @@ impl<T: Real> PaperForm<T> {
                                 - T::from_f64(0.5) * t280) + k[2] * t281)));
         let out_tau1 = t0
             + (t0
-                + (t1 * (k[0] * (t121 - t97)) - t3 * t123
-                    + (t85 * t125 + t2 * (k[0] * (t127 - t126)))))
-            - (t1 * (k[10] + s.thd[0] * t125 + k[0] * (k[11] + t131))
-                - t2 * (s.thd[0] * t123 - k[0] * (k[5] * t132)))
+                + (t2 * (k[0] * (t121 - t97)) - t3 * t123
+                    + (t85 * t125 + t1 * (k[0] * (t127 - t126)))))
+            - (t2 * (k[10] + s.thd[0] * t125 + k[0] * (k[11] + t131))
+                - t1 * (s.thd[0] * t123 - k[0] * (k[5] * t132)))
             - t65 * (t58 * (t48 * t243 + t53 * t259 + t56 * t266));
         let out_tau2 = t267
             + (t267
-                + (t7 * (k[0] * (t263 - t262)) - t87 * t269
+                + (t8 * (k[0] * (t263 - t262)) - t87 * t269
                     + (t88 * t274
-                        + t21
+                        + t7
                             * (k[0]
                                 * (T::from_f64(0.8660254037844386) * (t247 - t246)
                                     + T::from_f64(0.5) * (t228 - t229))))))
-            - (t7 * (k[10] + s.thd[1] * t274 + k[0] * (k[11] + t265))
-                - t21
+            - (t8 * (k[10] + s.thd[1] * t274 + k[0] * (k[11] + t265))
+                - t7
                     * (s.thd[1] * t269
                         + k[0]
                             * (T::from_f64(0.5) * (k[5] * t242)
@@ -1249,14 +1240,14 @@ impl<T: Real> PaperForm<T> {
             - t71 * (t58 * (t79 * t243 + t67 * t259 + t82 * t266));
         let out_tau3 = t275
             + (t275
-                + (t10 * (k[0] * (t261 - t260)) - t92 * t277
+                + (t12 * (k[0] * (t261 - t260)) - t92 * t277
                     + (t93 * t282
-                        + t18
+                        + t11
                             * (k[0]
                                 * (T::from_f64(0.8660254037844386) * (t244 - t245)
                                     + T::from_f64(0.5) * (t180 - t181))))))
-            - (t10 * (k[10] + s.thd[2] * t282 + k[0] * (k[11] + t264))
-                - t18
+            - (t12 * (k[10] + s.thd[2] * t282 + k[0] * (k[11] + t264))
+                - t11
                     * (s.thd[2] * t277
                         + k[0]
                             * (T::from_f64(0.8660254037844386) * (k[5] * t257)
@@ -1302,65 +1293,62 @@ impl<T: Real> PaperForm<T> {
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
-        let t1 = s.th[0].cos();
-        let t2 = s.th[0].sin();
-        let t3 = s.thd[0] * t2;
-        let t4 = k[0] * (s.thdd[0] * t1 - s.thd[0] * t3);
-        let t5 = k[0] * t1;
+        let (t1, t2) = s.th[0].sin_cos_poly();
+        let t3 = s.thd[0] * t1;
+        let t4 = k[0] * (s.thdd[0] * t2 - s.thd[0] * t3);
+        let t5 = k[0] * t2;
         let t6 = k[37] - t5;
-        let t7 = s.th[1].cos();
-        let t8 = t7 * k[18];
-        let t9 = t6 - t8;
-        let t10 = s.th[2].cos();
-        let t11 = k[15] + t10 * k[16];
-        let t12 = k[15] + t7 * k[16];
-        let t13 = t10 * k[18];
-        let t14 = t6 - t13;
-        let t15 = t11 * t9 + t12 * t14;
-        let t16 = t15 * t15;
-        let t17 = k[0] * t2;
-        let t18 = s.th[2].sin();
-        let t19 = k[0] * t18;
-        let t20 = t17 - t19;
-        let t21 = s.th[1].sin();
-        let t22 = k[0] * t21;
-        let t23 = t17 - t22;
-        let t24 = t12 * t20 + t11 * t23;
-        let t25 = t23 * t14 - t9 * t20;
-        let t26 = t16 * (t24 * t24 + t25 * t25 + t16);
+        let (t7, t8) = s.th[1].sin_cos_poly();
+        let t9 = t8 * k[18];
+        let t10 = t6 - t9;
+        let (t11, t12) = s.th[2].sin_cos_poly();
+        let t13 = k[15] + t12 * k[16];
+        let t14 = k[15] + t8 * k[16];
+        let t15 = t12 * k[18];
+        let t16 = t6 - t15;
+        let t17 = t13 * t10 + t14 * t16;
+        let t18 = t17 * t17;
+        let t19 = k[0] * t1;
+        let t20 = k[0] * t11;
+        let t21 = t19 - t20;
+        let t22 = k[0] * t7;
+        let t23 = t19 - t22;
+        let t24 = t14 * t21 + t13 * t23;
+        let t25 = t23 * t16 - t10 * t21;
+        let t26 = t18 * (t24 * t24 + t25 * t25 + t18);
         let t27 = T::from_f64(1.0) / t26;
-        let t28 = t16 * t27;
-        let t29 = t21 - t18;
-        let t30 = k[40] * (t21 * t18);
+        let t28 = t18 * t27;
+        let t29 = t7 - t11;
+        let t30 = k[40] * (t7 * t11);
         let t31 = t28
-            * ((T::from_f64(0.5) * (t14 * t14 + t11 * t11)
-                + T::from_f64(0.5) * (t20 * t20))
-                * (t7 * (k[38] + (t1 + t10) * k[39])
-                    + (t2 * (t29 * k[41]) + (k[42] - k[39] * (t1 * t10) - t30))));
+            * ((T::from_f64(0.5) * (t16 * t16 + t13 * t13)
+                + T::from_f64(0.5) * (t21 * t21))
+                * (t8 * (k[38] + (t2 + t12) * k[39])
+                    + (t1 * (t29 * k[41]) + (k[42] - k[39] * (t2 * t12) - t30))));
         let t32 = t28
-            * ((T::from_f64(0.5) * (t9 * t9 + t12 * t12)
+            * ((T::from_f64(0.5) * (t10 * t10 + t14 * t14)
                 + T::from_f64(0.5) * (t23 * t23))
-                * (t10 * (k[38] + (t1 + t7) * k[39])
-                    + (t2 * (k[40] * t29) + (k[42] - k[39] * (t1 * t7) - t30))));
-        let t33 = t9 * t31 + t14 * t32;
-        let t34 = -t15;
-        let t35 = t12 * t31 - t11 * t32;
-        let t36 = t23 * t31 + t20 * t32;
+                * (t12 * (k[38] + (t2 + t8) * k[39])
+                    + (t1 * (k[40] * t29) + (k[42] - k[39] * (t2 * t8) - t30))));
+        let t33 = t10 * t31 + t16 * t32;
+        let t34 = -t17;
+        let t35 = t14 * t31 - t13 * t32;
+        let t36 = t23 * t31 + t21 * t32;
         let t37 = k[33] - (t33 * t33 + t35 * t35 + t36 * t36);
         let t38 = t34 * (t27 * t37).sqrt();
         let t39 = t33 - t24 * t38;
         let t40 = t35 - t25 * t38;
-        let t41 = t40 - t12;
+        let t41 = t40 - t14;
         let t42 = t36 - t34 * t38;
-        let t43 = t42 - t20;
+        let t43 = t42 - t21;
         let t44 = t41 * t43;
         let t45 = t42 - t23;
-        let t46 = t11 + t40;
+        let t46 = t13 + t40;
         let t47 = t45 * t46;
         let t48 = t44 - t47;
-        let t49 = t39 - t14;
+        let t49 = t39 - t16;
         let t50 = t45 * t49;
-        let t51 = t39 - t9;
+        let t51 = t39 - t10;
         let t52 = t51 * t43;
         let t53 = t50 - t52;
         let t54 = t51 * t46;
@@ -1373,18 +1361,18 @@ impl<T: Real> PaperForm<T> {
         let t61 = k[36] + t5;
         let t62 = t61 + t39;
         let t63 = k[14] + k[0] * t62;
-        let t64 = t42 - t17;
-        let t65 = t2 * t63 + k[0] * (t1 * t64);
+        let t64 = t42 - t19;
+        let t65 = t1 * t63 + k[0] * (t2 * t64);
         let t66 = s.thd[0] * t65;
         let t67 = t39 * t43 - t42 * t49;
         let t68 = k[14] - k[18] * t62;
         let t69 = k[16] * t40;
         let t70 = t68 + t69;
-        let t71 = t21 * t70 + k[0] * (t7 * t64);
+        let t71 = t7 * t70 + k[0] * (t8 * t64);
         let t72 = s.thd[1] * t71;
         let t73 = t42 * t51 - t39 * t45;
         let t74 = t68 - t69;
-        let t75 = t18 * t74 + k[0] * (t10 * t64);
+        let t75 = t11 * t74 + k[0] * (t12 * t64);
         let t76 = s.thd[2] * t75;
         let t77 = t58 * (t60 * t66 - t67 * t72 - t73 * t76);
         let t78 = t47 - t44;
@@ -1394,27 +1382,27 @@ impl<T: Real> PaperForm<T> {
         let t82 = t40 * t49 - t39 * t46;
         let t83 = t39 * t41 - t40 * t51;
         let t84 = t58 * (t59 * t66 - t82 * t72 - t83 * t76);
-        let t85 = s.thd[0] * t1;
+        let t85 = s.thd[0] * t2;
         let t86 = t77 * t77 + t81 * (t3 * k[0] + t81) + t84 * (t85 * k[0] + t84)
             + (s.thdd[0] * t65
                 + s.thd[0]
-                    * (t85 * t63 + t2 * (k[0] * t81) + k[0] * (t1 * t84 - t3 * t64)));
-        let t87 = s.thd[1] * t21;
-        let t88 = s.thd[1] * t7;
+                    * (t85 * t63 + t1 * (k[0] * t81) + k[0] * (t2 * t84 - t3 * t64)));
+        let t87 = s.thd[1] * t7;
+        let t88 = s.thd[1] * t8;
         let t89 = k[16] * t77;
         let t90 = k[18] * t81;
         let t91 = t81 * (t81 - t87 * k[18]) + t77 * (t87 * k[16] + t77)
             + t84 * (t88 * k[0] + t84)
             + (s.thdd[1] * t71
                 + s.thd[1]
-                    * (t88 * t70 + t21 * (t89 - t90) + k[0] * (t7 * t84 - t87 * t64)));
-        let t92 = s.thd[2] * t18;
-        let t93 = s.thd[2] * t10;
+                    * (t88 * t70 + t7 * (t89 - t90) + k[0] * (t8 * t84 - t87 * t64)));
+        let t92 = s.thd[2] * t11;
+        let t93 = s.thd[2] * t12;
         let t94 = t81 * (t81 - t92 * k[18]) + t77 * (t77 - t92 * k[16])
             + t84 * (t93 * k[0] + t84)
             + (s.thdd[2] * t75
                 + s.thd[2]
-                    * (t93 * t74 - t18 * (t90 + t89) + k[0] * (t10 * t84 - t92 * t64)));
+                    * (t93 * t74 - t11 * (t90 + t89) + k[0] * (t12 * t84 - t92 * t64)));
         let t95 = t58 * (t59 * t86 - t82 * t91 - t83 * t94);
         let t96 = t4 + t95;
         let t97 = k[35] * (T::from_f64(2.0) * (k[2] * t96 - t4));
@@ -1422,7 +1410,7 @@ impl<T: Real> PaperForm<T> {
         let t99 = t98 + t81;
         let t100 = k[5] * t99;
         let t101 = (t62 - t61) * k[5];
-        let t102 = (t17 + t64) * k[5];
+        let t102 = (t19 + t64) * k[5];
         let t103 = T::from_f64(1.0) / (t101 * t101 + t102 * t102);
         let t104 = T::from_f64(2.0) * t101;
         let t105 = k[0] * t85;
@@ -1437,7 +1425,7 @@ impl<T: Real> PaperForm<T> {
         let t114 = k[8] * (T::from_f64(2.0) * (t100 * t113 - t107 * t110));
         let t115 = t113 * t103;
         let t116 = t107 * t103 - t109 * t115;
-        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t2);
+        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t1);
         let t118 = t58 * (t78 * t86 - t79 * t91 - t80 * t94);
         let t119 = t117 + t118;
         let t120 = k[8]
@@ -1463,7 +1451,7 @@ impl<T: Real> PaperForm<T> {
         let t137 = t77 - t136;
         let t138 = k[5] * t137;
         let t139 = T::from_f64(0.8660254037844386) * t135 - T::from_f64(0.5) * t138;
-        let t140 = (k[17] + t13 + t62) * k[5];
+        let t140 = (k[17] + t15 + t62) * k[5];
         let t141 = t46 * k[5];
         let t142 = T::from_f64(0.8660254037844386) * t140 - T::from_f64(0.5) * t141;
         let t143 = (T::from_f64(1.0) - t142 * t142).sqrt();
@@ -1473,7 +1461,7 @@ impl<T: Real> PaperForm<T> {
         let t147 = T::from_f64(1.0) / (T::from_f64(2.0) * t143);
         let t148 = T::from_f64(2.0) * t142;
         let t149 = t146 * (t147 * (t139 * t148));
-        let t150 = s.thdd[2] * t18 + t10 * (s.thd[2] * s.thd[2]);
+        let t150 = s.thdd[2] * t11 + t12 * (s.thd[2] * s.thd[2]);
         let t151 = k[18] * t150;
         let t152 = t118 - t151;
         let t153 = k[5] * t152;
@@ -1489,7 +1477,7 @@ impl<T: Real> PaperForm<T> {
                             * (T::from_f64(0.8660254037844386) * t153
                                 - T::from_f64(0.5) * t157) + t139 * t149)));
         let t159 = T::from_f64(-0.5) * t135 - T::from_f64(0.8660254037844386) * t138;
-        let t160 = (t19 + t64) * k[5];
+        let t160 = (t20 + t64) * k[5];
         let t161 = T::from_f64(-0.5) * t140 - T::from_f64(0.8660254037844386) * t141;
         let t162 = T::from_f64(1.0) / (t161 * t161 + t160 * t160);
         let t163 = t160 * t162;
@@ -1503,7 +1491,7 @@ impl<T: Real> PaperForm<T> {
         let t171 = T::from_f64(2.0) * t160;
         let t172 = t159 * t170 + t166 * t171;
         let t173 = t166 * t162 - t169 * t172;
-        let t174 = k[0] * (s.thdd[2] * t10 - s.thd[2] * t92);
+        let t174 = k[0] * (s.thdd[2] * t12 - s.thd[2] * t92);
         let t175 = t174 + t95;
         let t176 = t167 * t162;
         let t177 = t159 * t162 - t176 * t172;
@@ -1524,7 +1512,7 @@ impl<T: Real> PaperForm<T> {
         let t186 = t185 + t77;
         let t187 = k[5] * t186;
         let t188 = T::from_f64(-0.8660254037844386) * t184 - T::from_f64(0.5) * t187;
-        let t189 = (k[17] + t8 + t62) * k[5];
+        let t189 = (k[17] + t9 + t62) * k[5];
         let t190 = t41 * k[5];
         let t191 = T::from_f64(-0.8660254037844386) * t189 - T::from_f64(0.5) * t190;
         let t192 = T::from_f64(2.0) * t191;
@@ -1534,7 +1522,7 @@ impl<T: Real> PaperForm<T> {
         let t196 = t195 * t195;
         let t197 = t188 * t192 * t194 * t196;
         let t198 = k[8] * (T::from_f64(2.0) * (t188 * t195));
-        let t199 = s.thdd[1] * t21 + t7 * (s.thd[1] * s.thd[1]);
+        let t199 = s.thdd[1] * t7 + t8 * (s.thd[1] * s.thd[1]);
         let t200 = k[18] * t199;
         let t201 = t118 - t200;
         let t202 = k[5] * t201;
@@ -1566,7 +1554,7 @@ impl<T: Real> PaperForm<T> {
         let t221 = k[8] * (T::from_f64(2.0) * (t213 * t217 - t209 * t220));
         let t222 = t220 * t212;
         let t223 = t213 * t212 - t216 * t222;
-        let t224 = k[0] * (s.thdd[1] * t7 - s.thd[1] * t87);
+        let t224 = k[0] * (s.thdd[1] * t8 - s.thd[1] * t87);
         let t225 = t224 + t95;
         let t226 = k[8]
             * (T::from_f64(2.0)
@@ -1670,21 +1658,21 @@ impl<T: Real> PaperForm<T> {
                                 - T::from_f64(0.5) * t280) + k[2] * t281)));
         let out_tau1 = t0
             + (t0
-                + (t1 * (k[0] * (t121 - t97)) - t3 * t123
-                    + (t85 * t125 + t2 * (k[0] * (t127 - t126)))))
-            - (t1 * (k[10] + s.thd[0] * t125 + k[0] * (k[11] + t131))
-                - t2 * (s.thd[0] * t123 - k[0] * (k[5] * t132)))
+                + (t2 * (k[0] * (t121 - t97)) - t3 * t123
+                    + (t85 * t125 + t1 * (k[0] * (t127 - t126)))))
+            - (t2 * (k[10] + s.thd[0] * t125 + k[0] * (k[11] + t131))
+                - t1 * (s.thd[0] * t123 - k[0] * (k[5] * t132)))
             - t65 * (t58 * (t48 * t243 + t53 * t259 + t56 * t266));
         let out_tau2 = t267
             + (t267
-                + (t7 * (k[0] * (t263 - t262)) - t87 * t269
+                + (t8 * (k[0] * (t263 - t262)) - t87 * t269
                     + (t88 * t274
-                        + t21
+                        + t7
                             * (k[0]
                                 * (T::from_f64(0.8660254037844386) * (t247 - t246)
                                     + T::from_f64(0.5) * (t228 - t229))))))
-            - (t7 * (k[10] + s.thd[1] * t274 + k[0] * (k[11] + t265))
-                - t21
+            - (t8 * (k[10] + s.thd[1] * t274 + k[0] * (k[11] + t265))
+                - t7
                     * (s.thd[1] * t269
                         + k[0]
                             * (T::from_f64(0.5) * (k[5] * t242)
@@ -1692,14 +1680,14 @@ impl<T: Real> PaperForm<T> {
             - t71 * (t58 * (t79 * t243 + t67 * t259 + t82 * t266));
         let out_tau3 = t275
             + (t275
-                + (t10 * (k[0] * (t261 - t260)) - t92 * t277
+                + (t12 * (k[0] * (t261 - t260)) - t92 * t277
                     + (t93 * t282
-                        + t18
+                        + t11
                             * (k[0]
                                 * (T::from_f64(0.8660254037844386) * (t244 - t245)
                                     + T::from_f64(0.5) * (t180 - t181))))))
-            - (t10 * (k[10] + s.thd[2] * t282 + k[0] * (k[11] + t264))
-                - t18
+            - (t12 * (k[10] + s.thd[2] * t282 + k[0] * (k[11] + t264))
+                - t11
                     * (s.thd[2] * t277
                         + k[0]
                             * (T::from_f64(0.8660254037844386) * (k[5] * t257)
@@ -1753,65 +1741,62 @@ impl<T: Real> PaperForm<T> {
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
-        let t1 = s.th[0].cos();
-        let t2 = s.th[0].sin();
-        let t3 = s.thd[0] * t2;
-        let t4 = k[0] * (s.thdd[0] * t1 - s.thd[0] * t3);
-        let t5 = k[0] * t1;
+        let (t1, t2) = s.th[0].sin_cos_poly();
+        let t3 = s.thd[0] * t1;
+        let t4 = k[0] * (s.thdd[0] * t2 - s.thd[0] * t3);
+        let t5 = k[0] * t2;
         let t6 = k[37] - t5;
-        let t7 = s.th[1].cos();
-        let t8 = t7 * k[18];
-        let t9 = t6 - t8;
-        let t10 = s.th[2].cos();
-        let t11 = k[15] + t10 * k[16];
-        let t12 = k[15] + t7 * k[16];
-        let t13 = t10 * k[18];
-        let t14 = t6 - t13;
-        let t15 = t11 * t9 + t12 * t14;
-        let t16 = t15 * t15;
-        let t17 = k[0] * t2;
-        let t18 = s.th[2].sin();
-        let t19 = k[0] * t18;
-        let t20 = t17 - t19;
-        let t21 = s.th[1].sin();
-        let t22 = k[0] * t21;
-        let t23 = t17 - t22;
-        let t24 = t12 * t20 + t11 * t23;
-        let t25 = t23 * t14 - t9 * t20;
-        let t26 = t16 * (t24 * t24 + t25 * t25 + t16);
+        let (t7, t8) = s.th[1].sin_cos_poly();
+        let t9 = t8 * k[18];
+        let t10 = t6 - t9;
+        let (t11, t12) = s.th[2].sin_cos_poly();
+        let t13 = k[15] + t12 * k[16];
+        let t14 = k[15] + t8 * k[16];
+        let t15 = t12 * k[18];
+        let t16 = t6 - t15;
+        let t17 = t13 * t10 + t14 * t16;
+        let t18 = t17 * t17;
+        let t19 = k[0] * t1;
+        let t20 = k[0] * t11;
+        let t21 = t19 - t20;
+        let t22 = k[0] * t7;
+        let t23 = t19 - t22;
+        let t24 = t14 * t21 + t13 * t23;
+        let t25 = t23 * t16 - t10 * t21;
+        let t26 = t18 * (t24 * t24 + t25 * t25 + t18);
         let t27 = T::from_f64(1.0) / t26;
-        let t28 = t16 * t27;
-        let t29 = t21 - t18;
-        let t30 = k[40] * (t21 * t18);
+        let t28 = t18 * t27;
+        let t29 = t7 - t11;
+        let t30 = k[40] * (t7 * t11);
         let t31 = t28
-            * ((T::from_f64(0.5) * (t14 * t14 + t11 * t11)
-                + T::from_f64(0.5) * (t20 * t20))
-                * (t7 * (k[38] + (t1 + t10) * k[39])
-                    + (t2 * (t29 * k[41]) + (k[42] - k[39] * (t1 * t10) - t30))));
+            * ((T::from_f64(0.5) * (t16 * t16 + t13 * t13)
+                + T::from_f64(0.5) * (t21 * t21))
+                * (t8 * (k[38] + (t2 + t12) * k[39])
+                    + (t1 * (t29 * k[41]) + (k[42] - k[39] * (t2 * t12) - t30))));
         let t32 = t28
-            * ((T::from_f64(0.5) * (t9 * t9 + t12 * t12)
+            * ((T::from_f64(0.5) * (t10 * t10 + t14 * t14)
                 + T::from_f64(0.5) * (t23 * t23))
-                * (t10 * (k[38] + (t1 + t7) * k[39])
-                    + (t2 * (k[40] * t29) + (k[42] - k[39] * (t1 * t7) - t30))));
-        let t33 = t9 * t31 + t14 * t32;
-        let t34 = -t15;
-        let t35 = t12 * t31 - t11 * t32;
-        let t36 = t23 * t31 + t20 * t32;
+                * (t12 * (k[38] + (t2 + t8) * k[39])
+                    + (t1 * (k[40] * t29) + (k[42] - k[39] * (t2 * t8) - t30))));
+        let t33 = t10 * t31 + t16 * t32;
+        let t34 = -t17;
+        let t35 = t14 * t31 - t13 * t32;
+        let t36 = t23 * t31 + t21 * t32;
         let t37 = k[33] - (t33 * t33 + t35 * t35 + t36 * t36);
         let t38 = t34 * (t27 * t37).sqrt();
         let t39 = t33 - t24 * t38;
         let t40 = t35 - t25 * t38;
-        let t41 = t40 - t12;
+        let t41 = t40 - t14;
         let t42 = t36 - t34 * t38;
-        let t43 = t42 - t20;
+        let t43 = t42 - t21;
         let t44 = t41 * t43;
         let t45 = t42 - t23;
-        let t46 = t11 + t40;
+        let t46 = t13 + t40;
         let t47 = t45 * t46;
         let t48 = t44 - t47;
-        let t49 = t39 - t14;
+        let t49 = t39 - t16;
         let t50 = t45 * t49;
-        let t51 = t39 - t9;
+        let t51 = t39 - t10;
         let t52 = t51 * t43;
         let t53 = t50 - t52;
         let t54 = t51 * t46;
@@ -1824,18 +1809,18 @@ impl<T: Real> PaperForm<T> {
         let t61 = k[36] + t5;
         let t62 = t61 + t39;
         let t63 = k[14] + k[0] * t62;
-        let t64 = t42 - t17;
-        let t65 = t2 * t63 + k[0] * (t1 * t64);
+        let t64 = t42 - t19;
+        let t65 = t1 * t63 + k[0] * (t2 * t64);
         let t66 = s.thd[0] * t65;
         let t67 = t39 * t43 - t42 * t49;
         let t68 = k[14] - k[18] * t62;
         let t69 = k[16] * t40;
         let t70 = t68 + t69;
-        let t71 = t21 * t70 + k[0] * (t7 * t64);
+        let t71 = t7 * t70 + k[0] * (t8 * t64);
         let t72 = s.thd[1] * t71;
         let t73 = t42 * t51 - t39 * t45;
         let t74 = t68 - t69;
-        let t75 = t18 * t74 + k[0] * (t10 * t64);
+        let t75 = t11 * t74 + k[0] * (t12 * t64);
         let t76 = s.thd[2] * t75;
         let t77 = t58 * (t60 * t66 - t67 * t72 - t73 * t76);
         let t78 = t47 - t44;
@@ -1845,27 +1830,27 @@ impl<T: Real> PaperForm<T> {
         let t82 = t40 * t49 - t39 * t46;
         let t83 = t39 * t41 - t40 * t51;
         let t84 = t58 * (t59 * t66 - t82 * t72 - t83 * t76);
-        let t85 = s.thd[0] * t1;
+        let t85 = s.thd[0] * t2;
         let t86 = t77 * t77 + t81 * (t3 * k[0] + t81) + t84 * (t85 * k[0] + t84)
             + (s.thdd[0] * t65
                 + s.thd[0]
-                    * (t85 * t63 + t2 * (k[0] * t81) + k[0] * (t1 * t84 - t3 * t64)));
-        let t87 = s.thd[1] * t21;
-        let t88 = s.thd[1] * t7;
+                    * (t85 * t63 + t1 * (k[0] * t81) + k[0] * (t2 * t84 - t3 * t64)));
+        let t87 = s.thd[1] * t7;
+        let t88 = s.thd[1] * t8;
         let t89 = k[16] * t77;
         let t90 = k[18] * t81;
         let t91 = t81 * (t81 - t87 * k[18]) + t77 * (t87 * k[16] + t77)
             + t84 * (t88 * k[0] + t84)
             + (s.thdd[1] * t71
                 + s.thd[1]
-                    * (t88 * t70 + t21 * (t89 - t90) + k[0] * (t7 * t84 - t87 * t64)));
-        let t92 = s.thd[2] * t18;
-        let t93 = s.thd[2] * t10;
+                    * (t88 * t70 + t7 * (t89 - t90) + k[0] * (t8 * t84 - t87 * t64)));
+        let t92 = s.thd[2] * t11;
+        let t93 = s.thd[2] * t12;
         let t94 = t81 * (t81 - t92 * k[18]) + t77 * (t77 - t92 * k[16])
             + t84 * (t93 * k[0] + t84)
             + (s.thdd[2] * t75
                 + s.thd[2]
-                    * (t93 * t74 - t18 * (t90 + t89) + k[0] * (t10 * t84 - t92 * t64)));
+                    * (t93 * t74 - t11 * (t90 + t89) + k[0] * (t12 * t84 - t92 * t64)));
         let t95 = t58 * (t59 * t86 - t82 * t91 - t83 * t94);
         let t96 = t4 + t95;
         let t97 = k[35] * (T::from_f64(2.0) * (k[2] * t96 - t4));
@@ -1873,7 +1858,7 @@ impl<T: Real> PaperForm<T> {
         let t99 = t98 + t81;
         let t100 = k[5] * t99;
         let t101 = (t62 - t61) * k[5];
-        let t102 = (t17 + t64) * k[5];
+        let t102 = (t19 + t64) * k[5];
         let t103 = T::from_f64(1.0) / (t101 * t101 + t102 * t102);
         let t104 = T::from_f64(2.0) * t101;
         let t105 = k[0] * t85;
@@ -1888,7 +1873,7 @@ impl<T: Real> PaperForm<T> {
         let t114 = k[8] * (T::from_f64(2.0) * (t100 * t113 - t107 * t110));
         let t115 = t113 * t103;
         let t116 = t107 * t103 - t109 * t115;
-        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t2);
+        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t1);
         let t118 = t58 * (t78 * t86 - t79 * t91 - t80 * t94);
         let t119 = t117 + t118;
         let t120 = k[8]
@@ -1914,7 +1899,7 @@ impl<T: Real> PaperForm<T> {
         let t137 = t77 - t136;
         let t138 = k[5] * t137;
         let t139 = T::from_f64(0.8660254037844386) * t135 - T::from_f64(0.5) * t138;
-        let t140 = (k[17] + t13 + t62) * k[5];
+        let t140 = (k[17] + t15 + t62) * k[5];
         let t141 = t46 * k[5];
         let t142 = T::from_f64(0.8660254037844386) * t140 - T::from_f64(0.5) * t141;
         let t143 = (T::from_f64(1.0) - t142 * t142).sqrt();
@@ -1924,7 +1909,7 @@ impl<T: Real> PaperForm<T> {
         let t147 = T::from_f64(1.0) / (T::from_f64(2.0) * t143);
         let t148 = T::from_f64(2.0) * t142;
         let t149 = t146 * (t147 * (t139 * t148));
-        let t150 = s.thdd[2] * t18 + t10 * (s.thd[2] * s.thd[2]);
+        let t150 = s.thdd[2] * t11 + t12 * (s.thd[2] * s.thd[2]);
         let t151 = k[18] * t150;
         let t152 = t118 - t151;
         let t153 = k[5] * t152;
@@ -1940,7 +1925,7 @@ impl<T: Real> PaperForm<T> {
                             * (T::from_f64(0.8660254037844386) * t153
                                 - T::from_f64(0.5) * t157) + t139 * t149)));
         let t159 = T::from_f64(-0.5) * t135 - T::from_f64(0.8660254037844386) * t138;
-        let t160 = (t19 + t64) * k[5];
+        let t160 = (t20 + t64) * k[5];
         let t161 = T::from_f64(-0.5) * t140 - T::from_f64(0.8660254037844386) * t141;
         let t162 = T::from_f64(1.0) / (t161 * t161 + t160 * t160);
         let t163 = t160 * t162;
@@ -1954,7 +1939,7 @@ impl<T: Real> PaperForm<T> {
         let t171 = T::from_f64(2.0) * t160;
         let t172 = t159 * t170 + t166 * t171;
         let t173 = t166 * t162 - t169 * t172;
-        let t174 = k[0] * (s.thdd[2] * t10 - s.thd[2] * t92);
+        let t174 = k[0] * (s.thdd[2] * t12 - s.thd[2] * t92);
         let t175 = t174 + t95;
         let t176 = t167 * t162;
         let t177 = t159 * t162 - t176 * t172;
@@ -1975,7 +1960,7 @@ impl<T: Real> PaperForm<T> {
         let t186 = t185 + t77;
         let t187 = k[5] * t186;
         let t188 = T::from_f64(-0.8660254037844386) * t184 - T::from_f64(0.5) * t187;
-        let t189 = (k[17] + t8 + t62) * k[5];
+        let t189 = (k[17] + t9 + t62) * k[5];
         let t190 = t41 * k[5];
         let t191 = T::from_f64(-0.8660254037844386) * t189 - T::from_f64(0.5) * t190;
         let t192 = T::from_f64(2.0) * t191;
@@ -1985,7 +1970,7 @@ impl<T: Real> PaperForm<T> {
         let t196 = t195 * t195;
         let t197 = t188 * t192 * t194 * t196;
         let t198 = k[8] * (T::from_f64(2.0) * (t188 * t195));
-        let t199 = s.thdd[1] * t21 + t7 * (s.thd[1] * s.thd[1]);
+        let t199 = s.thdd[1] * t7 + t8 * (s.thd[1] * s.thd[1]);
         let t200 = k[18] * t199;
         let t201 = t118 - t200;
         let t202 = k[5] * t201;
@@ -2017,7 +2002,7 @@ impl<T: Real> PaperForm<T> {
         let t221 = k[8] * (T::from_f64(2.0) * (t213 * t217 - t209 * t220));
         let t222 = t220 * t212;
         let t223 = t213 * t212 - t216 * t222;
-        let t224 = k[0] * (s.thdd[1] * t7 - s.thd[1] * t87);
+        let t224 = k[0] * (s.thdd[1] * t8 - s.thd[1] * t87);
         let t225 = t224 + t95;
         let t226 = k[8]
             * (T::from_f64(2.0)
@@ -2121,21 +2106,21 @@ impl<T: Real> PaperForm<T> {
                                 - T::from_f64(0.5) * t280) + k[2] * t281)));
         let out_tau1 = t0
             + (t0
-                + (t1 * (k[0] * (t121 - t97)) - t3 * t123
-                    + (t85 * t125 + t2 * (k[0] * (t127 - t126)))))
-            - (t1 * (k[10] + s.thd[0] * t125 + k[0] * (k[11] + t131))
-                - t2 * (s.thd[0] * t123 - k[0] * (k[5] * t132)))
+                + (t2 * (k[0] * (t121 - t97)) - t3 * t123
+                    + (t85 * t125 + t1 * (k[0] * (t127 - t126)))))
+            - (t2 * (k[10] + s.thd[0] * t125 + k[0] * (k[11] + t131))
+                - t1 * (s.thd[0] * t123 - k[0] * (k[5] * t132)))
             - t65 * (t58 * (t48 * t243 + t53 * t259 + t56 * t266));
         let out_tau2 = t267
             + (t267
-                + (t7 * (k[0] * (t263 - t262)) - t87 * t269
+                + (t8 * (k[0] * (t263 - t262)) - t87 * t269
                     + (t88 * t274
-                        + t21
+                        + t7
                             * (k[0]
                                 * (T::from_f64(0.8660254037844386) * (t247 - t246)
                                     + T::from_f64(0.5) * (t228 - t229))))))
-            - (t7 * (k[10] + s.thd[1] * t274 + k[0] * (k[11] + t265))
-                - t21
+            - (t8 * (k[10] + s.thd[1] * t274 + k[0] * (k[11] + t265))
+                - t7
                     * (s.thd[1] * t269
                         + k[0]
                             * (T::from_f64(0.5) * (k[5] * t242)
@@ -2143,14 +2128,14 @@ impl<T: Real> PaperForm<T> {
             - t71 * (t58 * (t79 * t243 + t67 * t259 + t82 * t266));
         let out_tau3 = t275
             + (t275
-                + (t10 * (k[0] * (t261 - t260)) - t92 * t277
+                + (t12 * (k[0] * (t261 - t260)) - t92 * t277
                     + (t93 * t282
-                        + t18
+                        + t11
                             * (k[0]
                                 * (T::from_f64(0.8660254037844386) * (t244 - t245)
                                     + T::from_f64(0.5) * (t180 - t181))))))
-            - (t10 * (k[10] + s.thd[2] * t282 + k[0] * (k[11] + t264))
-                - t18
+            - (t12 * (k[10] + s.thd[2] * t282 + k[0] * (k[11] + t264))
+                - t11
                     * (s.thd[2] * t277
                         + k[0]
                             * (T::from_f64(0.8660254037844386) * (k[5] * t257)
@@ -2211,65 +2196,62 @@ impl<T: Real> PaperForm<T> {
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
-        let t1 = s.th[0].cos();
-        let t2 = s.th[0].sin();
-        let t3 = s.thd[0] * t2;
-        let t4 = k[0] * (s.thdd[0] * t1 - s.thd[0] * t3);
-        let t5 = k[0] * t1;
+        let (t1, t2) = s.th[0].sin_cos_poly();
+        let t3 = s.thd[0] * t1;
+        let t4 = k[0] * (s.thdd[0] * t2 - s.thd[0] * t3);
+        let t5 = k[0] * t2;
         let t6 = k[37] - t5;
-        let t7 = s.th[1].cos();
-        let t8 = t7 * k[18];
-        let t9 = t6 - t8;
-        let t10 = s.th[2].cos();
-        let t11 = k[15] + t10 * k[16];
-        let t12 = k[15] + t7 * k[16];
-        let t13 = t10 * k[18];
-        let t14 = t6 - t13;
-        let t15 = t11 * t9 + t12 * t14;
-        let t16 = t15 * t15;
-        let t17 = k[0] * t2;
-        let t18 = s.th[2].sin();
-        let t19 = k[0] * t18;
-        let t20 = t17 - t19;
-        let t21 = s.th[1].sin();
-        let t22 = k[0] * t21;
-        let t23 = t17 - t22;
-        let t24 = t12 * t20 + t11 * t23;
-        let t25 = t23 * t14 - t9 * t20;
-        let t26 = t16 * (t24 * t24 + t25 * t25 + t16);
+        let (t7, t8) = s.th[1].sin_cos_poly();
+        let t9 = t8 * k[18];
+        let t10 = t6 - t9;
+        let (t11, t12) = s.th[2].sin_cos_poly();
+        let t13 = k[15] + t12 * k[16];
+        let t14 = k[15] + t8 * k[16];
+        let t15 = t12 * k[18];
+        let t16 = t6 - t15;
+        let t17 = t13 * t10 + t14 * t16;
+        let t18 = t17 * t17;
+        let t19 = k[0] * t1;
+        let t20 = k[0] * t11;
+        let t21 = t19 - t20;
+        let t22 = k[0] * t7;
+        let t23 = t19 - t22;
+        let t24 = t14 * t21 + t13 * t23;
+        let t25 = t23 * t16 - t10 * t21;
+        let t26 = t18 * (t24 * t24 + t25 * t25 + t18);
         let t27 = T::from_f64(1.0) / t26;
-        let t28 = t16 * t27;
-        let t29 = t21 - t18;
-        let t30 = k[40] * (t21 * t18);
+        let t28 = t18 * t27;
+        let t29 = t7 - t11;
+        let t30 = k[40] * (t7 * t11);
         let t31 = t28
-            * ((T::from_f64(0.5) * (t14 * t14 + t11 * t11)
-                + T::from_f64(0.5) * (t20 * t20))
-                * (t7 * (k[38] + (t1 + t10) * k[39])
-                    + (t2 * (t29 * k[41]) + (k[42] - k[39] * (t1 * t10) - t30))));
+            * ((T::from_f64(0.5) * (t16 * t16 + t13 * t13)
+                + T::from_f64(0.5) * (t21 * t21))
+                * (t8 * (k[38] + (t2 + t12) * k[39])
+                    + (t1 * (t29 * k[41]) + (k[42] - k[39] * (t2 * t12) - t30))));
         let t32 = t28
-            * ((T::from_f64(0.5) * (t9 * t9 + t12 * t12)
+            * ((T::from_f64(0.5) * (t10 * t10 + t14 * t14)
                 + T::from_f64(0.5) * (t23 * t23))
-                * (t10 * (k[38] + (t1 + t7) * k[39])
-                    + (t2 * (k[40] * t29) + (k[42] - k[39] * (t1 * t7) - t30))));
-        let t33 = t9 * t31 + t14 * t32;
-        let t34 = -t15;
-        let t35 = t12 * t31 - t11 * t32;
-        let t36 = t23 * t31 + t20 * t32;
+                * (t12 * (k[38] + (t2 + t8) * k[39])
+                    + (t1 * (k[40] * t29) + (k[42] - k[39] * (t2 * t8) - t30))));
+        let t33 = t10 * t31 + t16 * t32;
+        let t34 = -t17;
+        let t35 = t14 * t31 - t13 * t32;
+        let t36 = t23 * t31 + t21 * t32;
         let t37 = k[33] - (t33 * t33 + t35 * t35 + t36 * t36);
         let t38 = t34 * (t27 * t37).sqrt();
         let t39 = t33 - t24 * t38;
         let t40 = t35 - t25 * t38;
-        let t41 = t40 - t12;
+        let t41 = t40 - t14;
         let t42 = t36 - t34 * t38;
-        let t43 = t42 - t20;
+        let t43 = t42 - t21;
         let t44 = t41 * t43;
         let t45 = t42 - t23;
-        let t46 = t11 + t40;
+        let t46 = t13 + t40;
         let t47 = t45 * t46;
         let t48 = t44 - t47;
-        let t49 = t39 - t14;
+        let t49 = t39 - t16;
         let t50 = t45 * t49;
-        let t51 = t39 - t9;
+        let t51 = t39 - t10;
         let t52 = t51 * t43;
         let t53 = t50 - t52;
         let t54 = t51 * t46;
@@ -2282,18 +2264,18 @@ impl<T: Real> PaperForm<T> {
         let t61 = k[36] + t5;
         let t62 = t61 + t39;
         let t63 = k[14] + k[0] * t62;
-        let t64 = t42 - t17;
-        let t65 = t2 * t63 + k[0] * (t1 * t64);
+        let t64 = t42 - t19;
+        let t65 = t1 * t63 + k[0] * (t2 * t64);
         let t66 = s.thd[0] * t65;
         let t67 = t39 * t43 - t42 * t49;
         let t68 = k[14] - k[18] * t62;
         let t69 = k[16] * t40;
         let t70 = t68 + t69;
-        let t71 = t21 * t70 + k[0] * (t7 * t64);
+        let t71 = t7 * t70 + k[0] * (t8 * t64);
         let t72 = s.thd[1] * t71;
         let t73 = t42 * t51 - t39 * t45;
         let t74 = t68 - t69;
-        let t75 = t18 * t74 + k[0] * (t10 * t64);
+        let t75 = t11 * t74 + k[0] * (t12 * t64);
         let t76 = s.thd[2] * t75;
         let t77 = t58 * (t60 * t66 - t67 * t72 - t73 * t76);
         let t78 = t47 - t44;
@@ -2303,27 +2285,27 @@ impl<T: Real> PaperForm<T> {
         let t82 = t40 * t49 - t39 * t46;
         let t83 = t39 * t41 - t40 * t51;
         let t84 = t58 * (t59 * t66 - t82 * t72 - t83 * t76);
-        let t85 = s.thd[0] * t1;
+        let t85 = s.thd[0] * t2;
         let t86 = t77 * t77 + t81 * (t3 * k[0] + t81) + t84 * (t85 * k[0] + t84)
             + (s.thdd[0] * t65
                 + s.thd[0]
-                    * (t85 * t63 + t2 * (k[0] * t81) + k[0] * (t1 * t84 - t3 * t64)));
-        let t87 = s.thd[1] * t21;
-        let t88 = s.thd[1] * t7;
+                    * (t85 * t63 + t1 * (k[0] * t81) + k[0] * (t2 * t84 - t3 * t64)));
+        let t87 = s.thd[1] * t7;
+        let t88 = s.thd[1] * t8;
         let t89 = k[16] * t77;
         let t90 = k[18] * t81;
         let t91 = t81 * (t81 - t87 * k[18]) + t77 * (t87 * k[16] + t77)
             + t84 * (t88 * k[0] + t84)
             + (s.thdd[1] * t71
                 + s.thd[1]
-                    * (t88 * t70 + t21 * (t89 - t90) + k[0] * (t7 * t84 - t87 * t64)));
-        let t92 = s.thd[2] * t18;
-        let t93 = s.thd[2] * t10;
+                    * (t88 * t70 + t7 * (t89 - t90) + k[0] * (t8 * t84 - t87 * t64)));
+        let t92 = s.thd[2] * t11;
+        let t93 = s.thd[2] * t12;
         let t94 = t81 * (t81 - t92 * k[18]) + t77 * (t77 - t92 * k[16])
             + t84 * (t93 * k[0] + t84)
             + (s.thdd[2] * t75
                 + s.thd[2]
-                    * (t93 * t74 - t18 * (t90 + t89) + k[0] * (t10 * t84 - t92 * t64)));
+                    * (t93 * t74 - t11 * (t90 + t89) + k[0] * (t12 * t84 - t92 * t64)));
         let t95 = t58 * (t59 * t86 - t82 * t91 - t83 * t94);
         let t96 = t4 + t95;
         let t97 = k[35] * (T::from_f64(2.0) * (k[2] * t96 - t4));
@@ -2331,7 +2313,7 @@ impl<T: Real> PaperForm<T> {
         let t99 = t98 + t81;
         let t100 = k[5] * t99;
         let t101 = (t62 - t61) * k[5];
-        let t102 = (t17 + t64) * k[5];
+        let t102 = (t19 + t64) * k[5];
         let t103 = T::from_f64(1.0) / (t101 * t101 + t102 * t102);
         let t104 = T::from_f64(2.0) * t101;
         let t105 = k[0] * t85;
@@ -2346,7 +2328,7 @@ impl<T: Real> PaperForm<T> {
         let t114 = k[8] * (T::from_f64(2.0) * (t100 * t113 - t107 * t110));
         let t115 = t113 * t103;
         let t116 = t107 * t103 - t109 * t115;
-        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t2);
+        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t1);
         let t118 = t58 * (t78 * t86 - t79 * t91 - t80 * t94);
         let t119 = t117 + t118;
         let t120 = k[8]
@@ -2372,7 +2354,7 @@ impl<T: Real> PaperForm<T> {
         let t137 = t77 - t136;
         let t138 = k[5] * t137;
         let t139 = T::from_f64(0.8660254037844386) * t135 - T::from_f64(0.5) * t138;
-        let t140 = (k[17] + t13 + t62) * k[5];
+        let t140 = (k[17] + t15 + t62) * k[5];
         let t141 = t46 * k[5];
         let t142 = T::from_f64(0.8660254037844386) * t140 - T::from_f64(0.5) * t141;
         let t143 = (T::from_f64(1.0) - t142 * t142).sqrt();
@@ -2382,7 +2364,7 @@ impl<T: Real> PaperForm<T> {
         let t147 = T::from_f64(1.0) / (T::from_f64(2.0) * t143);
         let t148 = T::from_f64(2.0) * t142;
         let t149 = t146 * (t147 * (t139 * t148));
-        let t150 = s.thdd[2] * t18 + t10 * (s.thd[2] * s.thd[2]);
+        let t150 = s.thdd[2] * t11 + t12 * (s.thd[2] * s.thd[2]);
         let t151 = k[18] * t150;
         let t152 = t118 - t151;
         let t153 = k[5] * t152;
@@ -2398,7 +2380,7 @@ impl<T: Real> PaperForm<T> {
                             * (T::from_f64(0.8660254037844386) * t153
                                 - T::from_f64(0.5) * t157) + t139 * t149)));
         let t159 = T::from_f64(-0.5) * t135 - T::from_f64(0.8660254037844386) * t138;
-        let t160 = (t19 + t64) * k[5];
+        let t160 = (t20 + t64) * k[5];
         let t161 = T::from_f64(-0.5) * t140 - T::from_f64(0.8660254037844386) * t141;
         let t162 = T::from_f64(1.0) / (t161 * t161 + t160 * t160);
         let t163 = t160 * t162;
@@ -2412,7 +2394,7 @@ impl<T: Real> PaperForm<T> {
         let t171 = T::from_f64(2.0) * t160;
         let t172 = t159 * t170 + t166 * t171;
         let t173 = t166 * t162 - t169 * t172;
-        let t174 = k[0] * (s.thdd[2] * t10 - s.thd[2] * t92);
+        let t174 = k[0] * (s.thdd[2] * t12 - s.thd[2] * t92);
         let t175 = t174 + t95;
         let t176 = t167 * t162;
         let t177 = t159 * t162 - t176 * t172;
@@ -2433,7 +2415,7 @@ impl<T: Real> PaperForm<T> {
         let t186 = t185 + t77;
         let t187 = k[5] * t186;
         let t188 = T::from_f64(-0.8660254037844386) * t184 - T::from_f64(0.5) * t187;
-        let t189 = (k[17] + t8 + t62) * k[5];
+        let t189 = (k[17] + t9 + t62) * k[5];
         let t190 = t41 * k[5];
         let t191 = T::from_f64(-0.8660254037844386) * t189 - T::from_f64(0.5) * t190;
         let t192 = T::from_f64(2.0) * t191;
@@ -2443,7 +2425,7 @@ impl<T: Real> PaperForm<T> {
         let t196 = t195 * t195;
         let t197 = t188 * t192 * t194 * t196;
         let t198 = k[8] * (T::from_f64(2.0) * (t188 * t195));
-        let t199 = s.thdd[1] * t21 + t7 * (s.thd[1] * s.thd[1]);
+        let t199 = s.thdd[1] * t7 + t8 * (s.thd[1] * s.thd[1]);
         let t200 = k[18] * t199;
         let t201 = t118 - t200;
         let t202 = k[5] * t201;
@@ -2475,7 +2457,7 @@ impl<T: Real> PaperForm<T> {
         let t221 = k[8] * (T::from_f64(2.0) * (t213 * t217 - t209 * t220));
         let t222 = t220 * t212;
         let t223 = t213 * t212 - t216 * t222;
-        let t224 = k[0] * (s.thdd[1] * t7 - s.thd[1] * t87);
+        let t224 = k[0] * (s.thdd[1] * t8 - s.thd[1] * t87);
         let t225 = t224 + t95;
         let t226 = k[8]
             * (T::from_f64(2.0)
@@ -2579,21 +2561,21 @@ impl<T: Real> PaperForm<T> {
                                 - T::from_f64(0.5) * t280) + k[2] * t281)));
         let out_tau1 = t0
             + (t0
-                + (t1 * (k[0] * (t121 - t97)) - t3 * t123
-                    + (t85 * t125 + t2 * (k[0] * (t127 - t126)))))
-            - (t1 * (k[10] + s.thd[0] * t125 + k[0] * (k[11] + t131))
-                - t2 * (s.thd[0] * t123 - k[0] * (k[5] * t132)))
+                + (t2 * (k[0] * (t121 - t97)) - t3 * t123
+                    + (t85 * t125 + t1 * (k[0] * (t127 - t126)))))
+            - (t2 * (k[10] + s.thd[0] * t125 + k[0] * (k[11] + t131))
+                - t1 * (s.thd[0] * t123 - k[0] * (k[5] * t132)))
             - t65 * (t58 * (t48 * t243 + t53 * t259 + t56 * t266));
         let out_tau2 = t267
             + (t267
-                + (t7 * (k[0] * (t263 - t262)) - t87 * t269
+                + (t8 * (k[0] * (t263 - t262)) - t87 * t269
                     + (t88 * t274
-                        + t21
+                        + t7
                             * (k[0]
                                 * (T::from_f64(0.8660254037844386) * (t247 - t246)
                                     + T::from_f64(0.5) * (t228 - t229))))))
-            - (t7 * (k[10] + s.thd[1] * t274 + k[0] * (k[11] + t265))
-                - t21
+            - (t8 * (k[10] + s.thd[1] * t274 + k[0] * (k[11] + t265))
+                - t7
                     * (s.thd[1] * t269
                         + k[0]
                             * (T::from_f64(0.5) * (k[5] * t242)
@@ -2601,14 +2583,14 @@ impl<T: Real> PaperForm<T> {
             - t71 * (t58 * (t79 * t243 + t67 * t259 + t82 * t266));
         let out_tau3 = t275
             + (t275
-                + (t10 * (k[0] * (t261 - t260)) - t92 * t277
+                + (t12 * (k[0] * (t261 - t260)) - t92 * t277
                     + (t93 * t282
-                        + t18
+                        + t11
                             * (k[0]
                                 * (T::from_f64(0.8660254037844386) * (t244 - t245)
                                     + T::from_f64(0.5) * (t180 - t181))))))
-            - (t10 * (k[10] + s.thd[2] * t282 + k[0] * (k[11] + t264))
-                - t18
+            - (t12 * (k[10] + s.thd[2] * t282 + k[0] * (k[11] + t264))
+                - t11
                     * (s.thd[2] * t277
                         + k[0]
                             * (T::from_f64(0.8660254037844386) * (k[5] * t257)

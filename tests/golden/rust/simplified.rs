@@ -108,23 +108,20 @@ impl<T: Real> Simplified<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let t0 = s.th[0].cos();
-        let t1 = s.th[0].sin();
-        let t2 = s.x[0] + (k[3] - t0 * k[0]);
-        let t3 = s.th[1].cos();
-        let t4 = s.x[1] + (k[6] - t3 * k[7]);
-        let t5 = s.th[2].sin();
-        let t6 = s.x[2] + t5 * k[0];
-        let t7 = s.th[1].sin();
-        let t8 = s.x[2] + t7 * k[0];
-        let t9 = s.th[2].cos();
-        let t10 = s.x[1] + (k[5] + t9 * k[7]);
-        let t11 = t4 * t6 - t8 * t10;
-        let t12 = s.x[0] + (k[8] + t9 * k[9]);
-        let t13 = s.x[0] + (k[8] + t3 * k[9]);
-        let t14 = t8 * t12 - t13 * t6;
-        let t15 = s.x[2] + t1 * k[0];
-        let t16 = t13 * t10 - t4 * t12;
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t2 = s.x[0] + (k[3] - t1 * k[0]);
+        let (t3, t4) = s.th[1].sin_cos_poly();
+        let t5 = s.x[1] + (k[6] - t4 * k[7]);
+        let (t6, t7) = s.th[2].sin_cos_poly();
+        let t8 = s.x[2] + t6 * k[0];
+        let t9 = s.x[2] + t3 * k[0];
+        let t10 = s.x[1] + (k[5] + t7 * k[7]);
+        let t11 = t5 * t8 - t9 * t10;
+        let t12 = s.x[0] + (k[8] + t7 * k[9]);
+        let t13 = s.x[0] + (k[8] + t4 * k[9]);
+        let t14 = t9 * t12 - t13 * t8;
+        let t15 = s.x[2] + t0 * k[0];
+        let t16 = t13 * t10 - t5 * t12;
         let t17 = t2 * t11 + s.x[1] * t14 + t15 * t16;
         let t18 = T::from_f64(1.0) / t17;
         let t19 = s.xdd[0] * k[10];
@@ -132,22 +129,22 @@ impl<T: Real> Simplified<T> {
         let t21 = k[11] + s.xdd[2] * k[10];
         let t22 = k[4] - s.x[0] * k[9];
         let t23 = s.x[1] * k[7];
-        let out_tau1 = s.thdd[0] * k[1] - t0 * k[2]
-            - (t1 * (k[4] + s.x[0] * k[0]) + k[0] * (s.x[2] * t0))
+        let out_tau1 = s.thdd[0] * k[1] - t1 * k[2]
+            - (t0 * (k[4] + s.x[0] * k[0]) + k[0] * (s.x[2] * t1))
                 * (t18 * (t19 * t11 + t20 * t14 + t21 * t16));
-        let out_tau2 = s.thdd[1] * k[1] - t3 * k[2]
-            - (t7 * (t22 + t23) + k[0] * (s.x[2] * t3))
+        let out_tau2 = s.thdd[1] * k[1] - t4 * k[2]
+            - (t3 * (t22 + t23) + k[0] * (s.x[2] * t4))
                 * (t18
-                    * (t19 * (t15 * t10 - s.x[1] * t6) + t20 * (t2 * t6 - t15 * t12)
+                    * (t19 * (t15 * t10 - s.x[1] * t8) + t20 * (t2 * t8 - t15 * t12)
                         + t21 * (s.x[1] * t12 - t2 * t10)));
-        let out_tau3 = s.thdd[2] * k[1] - t9 * k[2]
-            - (t5 * (t22 - t23) + k[0] * (s.x[2] * t9))
+        let out_tau3 = s.thdd[2] * k[1] - t7 * k[2]
+            - (t6 * (t22 - t23) + k[0] * (s.x[2] * t7))
                 * (t18
-                    * (t19 * (s.x[1] * t8 - t15 * t4) + t20 * (t15 * t13 - t2 * t8)
-                        + t21 * (t2 * t4 - s.x[1] * t13)));
+                    * (t19 * (s.x[1] * t9 - t15 * t5) + t20 * (t15 * t13 - t2 * t9)
+                        + t21 * (t2 * t5 - s.x[1] * t13)));
         let out_f1 = s.x[1] * s.x[1] + t2 * t2 + t15 * t15 - k[12];
-        let out_f2 = t13 * t13 + t4 * t4 + t8 * t8 - k[12];
-        let out_f3 = t12 * t12 + t10 * t10 + t6 * t6 - k[12];
+        let out_f2 = t13 * t13 + t5 * t5 + t9 * t9 - k[12];
+        let out_f3 = t12 * t12 + t10 * t10 + t8 * t8 - k[12];
         let out_det_phi_x = t17;
         if !(out_f1.abs() <= self.tol[0]) {
             return Err(
@@ -213,23 +210,20 @@ impl<T: Real> Simplified<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let t0 = s.th[0].cos();
-        let t1 = s.th[0].sin();
-        let t2 = s.x[0] + (k[3] - t0 * k[0]);
-        let t3 = s.th[1].cos();
-        let t4 = s.x[1] + (k[6] - t3 * k[7]);
-        let t5 = s.th[2].sin();
-        let t6 = s.x[2] + t5 * k[0];
-        let t7 = s.th[1].sin();
-        let t8 = s.x[2] + t7 * k[0];
-        let t9 = s.th[2].cos();
-        let t10 = s.x[1] + (k[5] + t9 * k[7]);
-        let t11 = t4 * t6 - t8 * t10;
-        let t12 = s.x[0] + (k[8] + t9 * k[9]);
-        let t13 = s.x[0] + (k[8] + t3 * k[9]);
-        let t14 = t8 * t12 - t13 * t6;
-        let t15 = s.x[2] + t1 * k[0];
-        let t16 = t13 * t10 - t4 * t12;
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t2 = s.x[0] + (k[3] - t1 * k[0]);
+        let (t3, t4) = s.th[1].sin_cos_poly();
+        let t5 = s.x[1] + (k[6] - t4 * k[7]);
+        let (t6, t7) = s.th[2].sin_cos_poly();
+        let t8 = s.x[2] + t6 * k[0];
+        let t9 = s.x[2] + t3 * k[0];
+        let t10 = s.x[1] + (k[5] + t7 * k[7]);
+        let t11 = t5 * t8 - t9 * t10;
+        let t12 = s.x[0] + (k[8] + t7 * k[9]);
+        let t13 = s.x[0] + (k[8] + t4 * k[9]);
+        let t14 = t9 * t12 - t13 * t8;
+        let t15 = s.x[2] + t0 * k[0];
+        let t16 = t13 * t10 - t5 * t12;
         let t17 = t2 * t11 + s.x[1] * t14 + t15 * t16;
         let t18 = T::from_f64(1.0) / t17;
         let t19 = s.xdd[0] * k[10] - h_ext[0];
@@ -237,22 +231,22 @@ impl<T: Real> Simplified<T> {
         let t21 = k[11] + s.xdd[2] * k[10] - h_ext[2];
         let t22 = k[4] - s.x[0] * k[9];
         let t23 = s.x[1] * k[7];
-        let out_tau1 = s.thdd[0] * k[1] - t0 * k[2]
-            - (t1 * (k[4] + s.x[0] * k[0]) + k[0] * (s.x[2] * t0))
+        let out_tau1 = s.thdd[0] * k[1] - t1 * k[2]
+            - (t0 * (k[4] + s.x[0] * k[0]) + k[0] * (s.x[2] * t1))
                 * (t18 * (t11 * t19 + t14 * t20 + t16 * t21));
-        let out_tau2 = s.thdd[1] * k[1] - t3 * k[2]
-            - (t7 * (t22 + t23) + k[0] * (s.x[2] * t3))
+        let out_tau2 = s.thdd[1] * k[1] - t4 * k[2]
+            - (t3 * (t22 + t23) + k[0] * (s.x[2] * t4))
                 * (t18
-                    * ((t15 * t10 - s.x[1] * t6) * t19 + (t2 * t6 - t15 * t12) * t20
+                    * ((t15 * t10 - s.x[1] * t8) * t19 + (t2 * t8 - t15 * t12) * t20
                         + (s.x[1] * t12 - t2 * t10) * t21));
-        let out_tau3 = s.thdd[2] * k[1] - t9 * k[2]
-            - (t5 * (t22 - t23) + k[0] * (s.x[2] * t9))
+        let out_tau3 = s.thdd[2] * k[1] - t7 * k[2]
+            - (t6 * (t22 - t23) + k[0] * (s.x[2] * t7))
                 * (t18
-                    * ((s.x[1] * t8 - t15 * t4) * t19 + (t15 * t13 - t2 * t8) * t20
-                        + (t2 * t4 - s.x[1] * t13) * t21));
+                    * ((s.x[1] * t9 - t15 * t5) * t19 + (t15 * t13 - t2 * t9) * t20
+                        + (t2 * t5 - s.x[1] * t13) * t21));
         let out_f1 = s.x[1] * s.x[1] + t2 * t2 + t15 * t15 - k[12];
-        let out_f2 = t13 * t13 + t4 * t4 + t8 * t8 - k[12];
-        let out_f3 = t12 * t12 + t10 * t10 + t6 * t6 - k[12];
+        let out_f2 = t13 * t13 + t5 * t5 + t9 * t9 - k[12];
+        let out_f3 = t12 * t12 + t10 * t10 + t8 * t8 - k[12];
         let out_det_phi_x = t17;
         if !(out_f1.abs() <= self.tol[0]) {
             return Err(
@@ -321,53 +315,50 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.th[0].cos();
-        let t1 = s.th[0].sin();
-        let t2 = k[14] + k[0] * t0;
-        let t3 = s.th[1].cos();
-        let t4 = k[14] + k[0] * t3;
-        let t5 = -(T::from_f64(0.5) * t4) - t2;
-        let t6 = s.th[2].cos();
-        let t7 = k[14] + k[0] * t6;
-        let t8 = T::from_f64(0.8660254037844386) * t7;
-        let t9 = T::from_f64(0.8660254037844386) * t4;
-        let t10 = -(T::from_f64(0.5) * t7) - t2;
-        let t11 = -(t8 * t5) - t9 * t10;
-        let t12 = t11 * t11;
-        let t13 = k[0] * t1;
-        let t14 = s.th[2].sin();
-        let t15 = t13 - k[0] * t14;
-        let t16 = s.th[1].sin();
-        let t17 = t13 - k[0] * t16;
-        let t18 = t9 * t15 + t8 * t17;
-        let t19 = t17 * t10 - t5 * t15;
-        let t20 = t12 * (t18 * t18 + t19 * t19 + t12);
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t2 = k[14] + k[0] * t1;
+        let (t3, t4) = s.th[1].sin_cos_poly();
+        let t5 = k[14] + k[0] * t4;
+        let t6 = -(T::from_f64(0.5) * t5) - t2;
+        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t9 = k[14] + k[0] * t8;
+        let t10 = T::from_f64(0.8660254037844386) * t9;
+        let t11 = T::from_f64(0.8660254037844386) * t5;
+        let t12 = -(T::from_f64(0.5) * t9) - t2;
+        let t13 = -(t10 * t6) - t11 * t12;
+        let t14 = t13 * t13;
+        let t15 = k[0] * t0;
+        let t16 = t15 - k[0] * t7;
+        let t17 = t15 - k[0] * t3;
+        let t18 = t11 * t16 + t10 * t17;
+        let t19 = t17 * t12 - t6 * t16;
+        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t12 * t21;
-        let t23 = t10 * t10 + t8 * t8 + t15 * t15;
-        let t24 = t5 * t5 + t9 * t9 + t17 * t17;
-        let t25 = t5 * t10 - t9 * t8 + t17 * t15;
+        let t22 = t14 * t21;
+        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
+        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
+        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
         let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
         let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t5 * t26 + t10 * t27;
-        let t29 = t9 * t26 - t8 * t27;
-        let t30 = t17 * t26 + t15 * t27;
+        let t28 = t6 * t26 + t12 * t27;
+        let t29 = t11 * t26 - t10 * t27;
+        let t30 = t17 * t26 + t16 * t27;
         let t31 = k[12] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t11 * (t21 * t31).sqrt();
+        let t32 = t13 * (t21 * t31).sqrt();
         let t33 = t28 - t18 * t32;
         let t34 = t2 + t33;
         let t35 = k[4] + k[0] * t34;
-        let t36 = t30 - t11 * t32;
-        let t37 = t36 - t13;
-        let t38 = t1 * t35 + k[0] * (t0 * t37);
+        let t36 = t30 - t13 * t32;
+        let t37 = t36 - t15;
+        let t38 = t0 * t35 + k[0] * (t1 * t37);
         let t39 = t29 - t19 * t32;
-        let t40 = t39 - t9;
-        let t41 = t36 - t15;
+        let t40 = t39 - t11;
+        let t41 = t36 - t16;
         let t42 = t36 - t17;
-        let t43 = t8 + t39;
+        let t43 = t10 + t39;
         let t44 = t40 * t41 - t42 * t43;
-        let t45 = t33 - t10;
-        let t46 = t33 - t5;
+        let t45 = t33 - t12;
+        let t46 = t33 - t6;
         let t47 = t42 * t45 - t46 * t41;
         let t48 = t46 * t43 - t40 * t45;
         let t49 = t33 * t44 + t39 * t47 + t36 * t48;
@@ -377,52 +368,52 @@ impl<T: Real> Simplified<T> {
         let t53 = k[4] - k[9] * t34;
         let t54 = k[7] * t39;
         let t55 = t53 + t54;
-        let t56 = t16 * t55 + k[0] * (t3 * t37);
+        let t56 = t3 * t55 + k[0] * (t4 * t37);
         let t57 = s.thd[1] * t56;
         let t58 = t36 * t46 - t33 * t42;
         let t59 = t53 - t54;
-        let t60 = t14 * t59 + k[0] * (t6 * t37);
+        let t60 = t7 * t59 + k[0] * (t8 * t37);
         let t61 = s.thd[2] * t60;
         let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
         let t63 = t36 * t43 - t39 * t41;
         let t64 = t39 * t42 - t36 * t40;
         let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t1;
+        let t66 = s.thd[0] * t0;
         let t67 = t39 * t45 - t33 * t43;
         let t68 = t33 * t40 - t39 * t46;
         let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t0;
+        let t70 = s.thd[0] * t1;
         let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
             + (s.thdd[0] * t38
                 + s.thd[0]
-                    * (t70 * t35 + t1 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t37)));
-        let t72 = s.thd[1] * t16;
-        let t73 = s.thd[1] * t3;
+                    * (t70 * t35 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t37)));
+        let t72 = s.thd[1] * t3;
+        let t73 = s.thd[1] * t4;
         let t74 = k[7] * t62;
         let t75 = k[9] * t65;
         let t76 = t65 * (t65 - t72 * k[9]) + t62 * (t72 * k[7] + t62)
             + t69 * (t73 * k[0] + t69)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t37)));
-        let t77 = s.thd[2] * t14;
-        let t78 = s.thd[2] * t6;
+                    * (t73 * t55 + t3 * (t74 - t75) + k[0] * (t4 * t69 - t72 * t37)));
+        let t77 = s.thd[2] * t7;
+        let t78 = s.thd[2] * t8;
         let t79 = t65 * (t65 - t77 * k[9]) + t62 * (t62 - t77 * k[7])
             + t69 * (t78 * k[0] + t69)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t6 * t69 - t77 * t37)));
+                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t37)));
         let t80 = t50 * (-(t44 * t71) - t63 * t76 - t64 * t79);
         let t81 = k[10] * t80;
         let t82 = t50 * (-(t47 * t71) - t52 * t76 - t58 * t79);
         let t83 = k[10] * t82;
         let t84 = t50 * (-(t48 * t71) - t67 * t76 - t68 * t79);
         let t85 = k[11] + k[10] * t84;
-        let out_tau1 = s.thdd[0] * k[1] - t0 * k[2]
+        let out_tau1 = s.thdd[0] * k[1] - t1 * k[2]
             - t38 * (t50 * (t44 * t81 + t47 * t83 + t48 * t85));
-        let out_tau2 = s.thdd[1] * k[1] - t3 * k[2]
+        let out_tau2 = s.thdd[1] * k[1] - t4 * k[2]
             - t56 * (t50 * (t63 * t81 + t52 * t83 + t67 * t85));
-        let out_tau3 = s.thdd[2] * k[1] - t6 * k[2]
+        let out_tau3 = s.thdd[2] * k[1] - t8 * k[2]
             - t60 * (t50 * (t64 * t81 + t58 * t83 + t68 * t85));
         let out_gram_z = t20;
         let out_height = t31;
@@ -463,53 +454,50 @@ impl<T: Real> Simplified<T> {
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = s.th[0].cos();
-        let t1 = s.th[0].sin();
-        let t2 = k[14] + k[0] * t0;
-        let t3 = s.th[1].cos();
-        let t4 = k[14] + k[0] * t3;
-        let t5 = -(T::from_f64(0.5) * t4) - t2;
-        let t6 = s.th[2].cos();
-        let t7 = k[14] + k[0] * t6;
-        let t8 = T::from_f64(0.8660254037844386) * t7;
-        let t9 = T::from_f64(0.8660254037844386) * t4;
-        let t10 = -(T::from_f64(0.5) * t7) - t2;
-        let t11 = -(t8 * t5) - t9 * t10;
-        let t12 = t11 * t11;
-        let t13 = k[0] * t1;
-        let t14 = s.th[2].sin();
-        let t15 = t13 - k[0] * t14;
-        let t16 = s.th[1].sin();
-        let t17 = t13 - k[0] * t16;
-        let t18 = t9 * t15 + t8 * t17;
-        let t19 = t17 * t10 - t5 * t15;
-        let t20 = t12 * (t18 * t18 + t19 * t19 + t12);
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t2 = k[14] + k[0] * t1;
+        let (t3, t4) = s.th[1].sin_cos_poly();
+        let t5 = k[14] + k[0] * t4;
+        let t6 = -(T::from_f64(0.5) * t5) - t2;
+        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t9 = k[14] + k[0] * t8;
+        let t10 = T::from_f64(0.8660254037844386) * t9;
+        let t11 = T::from_f64(0.8660254037844386) * t5;
+        let t12 = -(T::from_f64(0.5) * t9) - t2;
+        let t13 = -(t10 * t6) - t11 * t12;
+        let t14 = t13 * t13;
+        let t15 = k[0] * t0;
+        let t16 = t15 - k[0] * t7;
+        let t17 = t15 - k[0] * t3;
+        let t18 = t11 * t16 + t10 * t17;
+        let t19 = t17 * t12 - t6 * t16;
+        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t12 * t21;
-        let t23 = t10 * t10 + t8 * t8 + t15 * t15;
-        let t24 = t5 * t5 + t9 * t9 + t17 * t17;
-        let t25 = t5 * t10 - t9 * t8 + t17 * t15;
+        let t22 = t14 * t21;
+        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
+        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
+        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
         let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
         let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t5 * t26 + t10 * t27;
-        let t29 = t9 * t26 - t8 * t27;
-        let t30 = t17 * t26 + t15 * t27;
+        let t28 = t6 * t26 + t12 * t27;
+        let t29 = t11 * t26 - t10 * t27;
+        let t30 = t17 * t26 + t16 * t27;
         let t31 = k[12] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t11 * (t21 * t31).sqrt();
+        let t32 = t13 * (t21 * t31).sqrt();
         let t33 = t28 - t18 * t32;
         let t34 = t2 + t33;
         let t35 = k[4] + k[0] * t34;
-        let t36 = t30 - t11 * t32;
-        let t37 = t36 - t13;
-        let t38 = t1 * t35 + k[0] * (t0 * t37);
+        let t36 = t30 - t13 * t32;
+        let t37 = t36 - t15;
+        let t38 = t0 * t35 + k[0] * (t1 * t37);
         let t39 = t29 - t19 * t32;
-        let t40 = t39 - t9;
-        let t41 = t36 - t15;
+        let t40 = t39 - t11;
+        let t41 = t36 - t16;
         let t42 = t36 - t17;
-        let t43 = t8 + t39;
+        let t43 = t10 + t39;
         let t44 = t40 * t41 - t42 * t43;
-        let t45 = t33 - t10;
-        let t46 = t33 - t5;
+        let t45 = t33 - t12;
+        let t46 = t33 - t6;
         let t47 = t42 * t45 - t46 * t41;
         let t48 = t46 * t43 - t40 * t45;
         let t49 = t33 * t44 + t39 * t47 + t36 * t48;
@@ -519,52 +507,52 @@ impl<T: Real> Simplified<T> {
         let t53 = k[4] - k[9] * t34;
         let t54 = k[7] * t39;
         let t55 = t53 + t54;
-        let t56 = t16 * t55 + k[0] * (t3 * t37);
+        let t56 = t3 * t55 + k[0] * (t4 * t37);
         let t57 = s.thd[1] * t56;
         let t58 = t36 * t46 - t33 * t42;
         let t59 = t53 - t54;
-        let t60 = t14 * t59 + k[0] * (t6 * t37);
+        let t60 = t7 * t59 + k[0] * (t8 * t37);
         let t61 = s.thd[2] * t60;
         let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
         let t63 = t36 * t43 - t39 * t41;
         let t64 = t39 * t42 - t36 * t40;
         let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t1;
+        let t66 = s.thd[0] * t0;
         let t67 = t39 * t45 - t33 * t43;
         let t68 = t33 * t40 - t39 * t46;
         let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t0;
+        let t70 = s.thd[0] * t1;
         let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
             + (s.thdd[0] * t38
                 + s.thd[0]
-                    * (t70 * t35 + t1 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t37)));
-        let t72 = s.thd[1] * t16;
-        let t73 = s.thd[1] * t3;
+                    * (t70 * t35 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t37)));
+        let t72 = s.thd[1] * t3;
+        let t73 = s.thd[1] * t4;
         let t74 = k[7] * t62;
         let t75 = k[9] * t65;
         let t76 = t65 * (t65 - t72 * k[9]) + t62 * (t72 * k[7] + t62)
             + t69 * (t73 * k[0] + t69)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t37)));
-        let t77 = s.thd[2] * t14;
-        let t78 = s.thd[2] * t6;
+                    * (t73 * t55 + t3 * (t74 - t75) + k[0] * (t4 * t69 - t72 * t37)));
+        let t77 = s.thd[2] * t7;
+        let t78 = s.thd[2] * t8;
         let t79 = t65 * (t65 - t77 * k[9]) + t62 * (t62 - t77 * k[7])
             + t69 * (t78 * k[0] + t69)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t6 * t69 - t77 * t37)));
+                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t37)));
         let t80 = t50 * (-(t44 * t71) - t63 * t76 - t64 * t79);
         let t81 = k[10] * t80;
         let t82 = t50 * (-(t47 * t71) - t52 * t76 - t58 * t79);
         let t83 = k[10] * t82;
         let t84 = t50 * (-(t48 * t71) - t67 * t76 - t68 * t79);
         let t85 = k[11] + k[10] * t84;
-        let out_tau1 = s.thdd[0] * k[1] - t0 * k[2]
+        let out_tau1 = s.thdd[0] * k[1] - t1 * k[2]
             - t38 * (t50 * (t44 * t81 + t47 * t83 + t48 * t85));
-        let out_tau2 = s.thdd[1] * k[1] - t3 * k[2]
+        let out_tau2 = s.thdd[1] * k[1] - t4 * k[2]
             - t56 * (t50 * (t63 * t81 + t52 * t83 + t67 * t85));
-        let out_tau3 = s.thdd[2] * k[1] - t6 * k[2]
+        let out_tau3 = s.thdd[2] * k[1] - t8 * k[2]
             - t60 * (t50 * (t64 * t81 + t58 * t83 + t68 * t85));
         let out_gram_z = t20;
         let out_height = t31;
@@ -613,53 +601,50 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.th[0].cos();
-        let t1 = s.th[0].sin();
-        let t2 = k[14] + k[0] * t0;
-        let t3 = s.th[1].cos();
-        let t4 = k[14] + k[0] * t3;
-        let t5 = -(T::from_f64(0.5) * t4) - t2;
-        let t6 = s.th[2].cos();
-        let t7 = k[14] + k[0] * t6;
-        let t8 = T::from_f64(0.8660254037844386) * t7;
-        let t9 = T::from_f64(0.8660254037844386) * t4;
-        let t10 = -(T::from_f64(0.5) * t7) - t2;
-        let t11 = -(t8 * t5) - t9 * t10;
-        let t12 = t11 * t11;
-        let t13 = k[0] * t1;
-        let t14 = s.th[2].sin();
-        let t15 = t13 - k[0] * t14;
-        let t16 = s.th[1].sin();
-        let t17 = t13 - k[0] * t16;
-        let t18 = t9 * t15 + t8 * t17;
-        let t19 = t17 * t10 - t5 * t15;
-        let t20 = t12 * (t18 * t18 + t19 * t19 + t12);
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t2 = k[14] + k[0] * t1;
+        let (t3, t4) = s.th[1].sin_cos_poly();
+        let t5 = k[14] + k[0] * t4;
+        let t6 = -(T::from_f64(0.5) * t5) - t2;
+        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t9 = k[14] + k[0] * t8;
+        let t10 = T::from_f64(0.8660254037844386) * t9;
+        let t11 = T::from_f64(0.8660254037844386) * t5;
+        let t12 = -(T::from_f64(0.5) * t9) - t2;
+        let t13 = -(t10 * t6) - t11 * t12;
+        let t14 = t13 * t13;
+        let t15 = k[0] * t0;
+        let t16 = t15 - k[0] * t7;
+        let t17 = t15 - k[0] * t3;
+        let t18 = t11 * t16 + t10 * t17;
+        let t19 = t17 * t12 - t6 * t16;
+        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t12 * t21;
-        let t23 = t10 * t10 + t8 * t8 + t15 * t15;
-        let t24 = t5 * t5 + t9 * t9 + t17 * t17;
-        let t25 = t5 * t10 - t9 * t8 + t17 * t15;
+        let t22 = t14 * t21;
+        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
+        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
+        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
         let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
         let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t5 * t26 + t10 * t27;
-        let t29 = t9 * t26 - t8 * t27;
-        let t30 = t17 * t26 + t15 * t27;
+        let t28 = t6 * t26 + t12 * t27;
+        let t29 = t11 * t26 - t10 * t27;
+        let t30 = t17 * t26 + t16 * t27;
         let t31 = k[12] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t11 * (t21 * t31).sqrt();
+        let t32 = t13 * (t21 * t31).sqrt();
         let t33 = t28 - t18 * t32;
         let t34 = t2 + t33;
         let t35 = k[4] + k[0] * t34;
-        let t36 = t30 - t11 * t32;
-        let t37 = t36 - t13;
-        let t38 = t1 * t35 + k[0] * (t0 * t37);
+        let t36 = t30 - t13 * t32;
+        let t37 = t36 - t15;
+        let t38 = t0 * t35 + k[0] * (t1 * t37);
         let t39 = t29 - t19 * t32;
-        let t40 = t39 - t9;
-        let t41 = t36 - t15;
+        let t40 = t39 - t11;
+        let t41 = t36 - t16;
         let t42 = t36 - t17;
-        let t43 = t8 + t39;
+        let t43 = t10 + t39;
         let t44 = t40 * t41 - t42 * t43;
-        let t45 = t33 - t10;
-        let t46 = t33 - t5;
+        let t45 = t33 - t12;
+        let t46 = t33 - t6;
         let t47 = t42 * t45 - t46 * t41;
         let t48 = t46 * t43 - t40 * t45;
         let t49 = t33 * t44 + t39 * t47 + t36 * t48;
@@ -669,52 +654,52 @@ impl<T: Real> Simplified<T> {
         let t53 = k[4] - k[9] * t34;
         let t54 = k[7] * t39;
         let t55 = t53 + t54;
-        let t56 = t16 * t55 + k[0] * (t3 * t37);
+        let t56 = t3 * t55 + k[0] * (t4 * t37);
         let t57 = s.thd[1] * t56;
         let t58 = t36 * t46 - t33 * t42;
         let t59 = t53 - t54;
-        let t60 = t14 * t59 + k[0] * (t6 * t37);
+        let t60 = t7 * t59 + k[0] * (t8 * t37);
         let t61 = s.thd[2] * t60;
         let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
         let t63 = t36 * t43 - t39 * t41;
         let t64 = t39 * t42 - t36 * t40;
         let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t1;
+        let t66 = s.thd[0] * t0;
         let t67 = t39 * t45 - t33 * t43;
         let t68 = t33 * t40 - t39 * t46;
         let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t0;
+        let t70 = s.thd[0] * t1;
         let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
             + (s.thdd[0] * t38
                 + s.thd[0]
-                    * (t70 * t35 + t1 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t37)));
-        let t72 = s.thd[1] * t16;
-        let t73 = s.thd[1] * t3;
+                    * (t70 * t35 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t37)));
+        let t72 = s.thd[1] * t3;
+        let t73 = s.thd[1] * t4;
         let t74 = k[7] * t62;
         let t75 = k[9] * t65;
         let t76 = t65 * (t65 - t72 * k[9]) + t62 * (t72 * k[7] + t62)
             + t69 * (t73 * k[0] + t69)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t37)));
-        let t77 = s.thd[2] * t14;
-        let t78 = s.thd[2] * t6;
+                    * (t73 * t55 + t3 * (t74 - t75) + k[0] * (t4 * t69 - t72 * t37)));
+        let t77 = s.thd[2] * t7;
+        let t78 = s.thd[2] * t8;
         let t79 = t65 * (t65 - t77 * k[9]) + t62 * (t62 - t77 * k[7])
             + t69 * (t78 * k[0] + t69)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t6 * t69 - t77 * t37)));
+                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t37)));
         let t80 = t50 * (-(t44 * t71) - t63 * t76 - t64 * t79);
         let t81 = k[10] * t80 - h_ext[0];
         let t82 = t50 * (-(t47 * t71) - t52 * t76 - t58 * t79);
         let t83 = k[10] * t82 - h_ext[1];
         let t84 = t50 * (-(t48 * t71) - t67 * t76 - t68 * t79);
         let t85 = k[11] + k[10] * t84 - h_ext[2];
-        let out_tau1 = s.thdd[0] * k[1] - t0 * k[2]
+        let out_tau1 = s.thdd[0] * k[1] - t1 * k[2]
             - t38 * (t50 * (t44 * t81 + t47 * t83 + t48 * t85));
-        let out_tau2 = s.thdd[1] * k[1] - t3 * k[2]
+        let out_tau2 = s.thdd[1] * k[1] - t4 * k[2]
             - t56 * (t50 * (t63 * t81 + t52 * t83 + t67 * t85));
-        let out_tau3 = s.thdd[2] * k[1] - t6 * k[2]
+        let out_tau3 = s.thdd[2] * k[1] - t8 * k[2]
             - t60 * (t50 * (t64 * t81 + t58 * t83 + t68 * t85));
         let out_gram_z = t20;
         let out_height = t31;
@@ -770,53 +755,50 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = s.th[0].cos();
-        let t1 = s.th[0].sin();
-        let t2 = k[14] + k[0] * t0;
-        let t3 = s.th[1].cos();
-        let t4 = k[14] + k[0] * t3;
-        let t5 = -(T::from_f64(0.5) * t4) - t2;
-        let t6 = s.th[2].cos();
-        let t7 = k[14] + k[0] * t6;
-        let t8 = T::from_f64(0.8660254037844386) * t7;
-        let t9 = T::from_f64(0.8660254037844386) * t4;
-        let t10 = -(T::from_f64(0.5) * t7) - t2;
-        let t11 = -(t8 * t5) - t9 * t10;
-        let t12 = t11 * t11;
-        let t13 = k[0] * t1;
-        let t14 = s.th[2].sin();
-        let t15 = t13 - k[0] * t14;
-        let t16 = s.th[1].sin();
-        let t17 = t13 - k[0] * t16;
-        let t18 = t9 * t15 + t8 * t17;
-        let t19 = t17 * t10 - t5 * t15;
-        let t20 = t12 * (t18 * t18 + t19 * t19 + t12);
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t2 = k[14] + k[0] * t1;
+        let (t3, t4) = s.th[1].sin_cos_poly();
+        let t5 = k[14] + k[0] * t4;
+        let t6 = -(T::from_f64(0.5) * t5) - t2;
+        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t9 = k[14] + k[0] * t8;
+        let t10 = T::from_f64(0.8660254037844386) * t9;
+        let t11 = T::from_f64(0.8660254037844386) * t5;
+        let t12 = -(T::from_f64(0.5) * t9) - t2;
+        let t13 = -(t10 * t6) - t11 * t12;
+        let t14 = t13 * t13;
+        let t15 = k[0] * t0;
+        let t16 = t15 - k[0] * t7;
+        let t17 = t15 - k[0] * t3;
+        let t18 = t11 * t16 + t10 * t17;
+        let t19 = t17 * t12 - t6 * t16;
+        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t12 * t21;
-        let t23 = t10 * t10 + t8 * t8 + t15 * t15;
-        let t24 = t5 * t5 + t9 * t9 + t17 * t17;
-        let t25 = t5 * t10 - t9 * t8 + t17 * t15;
+        let t22 = t14 * t21;
+        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
+        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
+        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
         let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
         let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t5 * t26 + t10 * t27;
-        let t29 = t9 * t26 - t8 * t27;
-        let t30 = t17 * t26 + t15 * t27;
+        let t28 = t6 * t26 + t12 * t27;
+        let t29 = t11 * t26 - t10 * t27;
+        let t30 = t17 * t26 + t16 * t27;
         let t31 = k[12] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t11 * (t21 * t31).sqrt();
+        let t32 = t13 * (t21 * t31).sqrt();
         let t33 = t28 - t18 * t32;
         let t34 = t2 + t33;
         let t35 = k[4] + k[0] * t34;
-        let t36 = t30 - t11 * t32;
-        let t37 = t36 - t13;
-        let t38 = t1 * t35 + k[0] * (t0 * t37);
+        let t36 = t30 - t13 * t32;
+        let t37 = t36 - t15;
+        let t38 = t0 * t35 + k[0] * (t1 * t37);
         let t39 = t29 - t19 * t32;
-        let t40 = t39 - t9;
-        let t41 = t36 - t15;
+        let t40 = t39 - t11;
+        let t41 = t36 - t16;
         let t42 = t36 - t17;
-        let t43 = t8 + t39;
+        let t43 = t10 + t39;
         let t44 = t40 * t41 - t42 * t43;
-        let t45 = t33 - t10;
-        let t46 = t33 - t5;
+        let t45 = t33 - t12;
+        let t46 = t33 - t6;
         let t47 = t42 * t45 - t46 * t41;
         let t48 = t46 * t43 - t40 * t45;
         let t49 = t33 * t44 + t39 * t47 + t36 * t48;
@@ -826,52 +808,52 @@ impl<T: Real> Simplified<T> {
         let t53 = k[4] - k[9] * t34;
         let t54 = k[7] * t39;
         let t55 = t53 + t54;
-        let t56 = t16 * t55 + k[0] * (t3 * t37);
+        let t56 = t3 * t55 + k[0] * (t4 * t37);
         let t57 = s.thd[1] * t56;
         let t58 = t36 * t46 - t33 * t42;
         let t59 = t53 - t54;
-        let t60 = t14 * t59 + k[0] * (t6 * t37);
+        let t60 = t7 * t59 + k[0] * (t8 * t37);
         let t61 = s.thd[2] * t60;
         let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
         let t63 = t36 * t43 - t39 * t41;
         let t64 = t39 * t42 - t36 * t40;
         let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t1;
+        let t66 = s.thd[0] * t0;
         let t67 = t39 * t45 - t33 * t43;
         let t68 = t33 * t40 - t39 * t46;
         let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t0;
+        let t70 = s.thd[0] * t1;
         let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
             + (s.thdd[0] * t38
                 + s.thd[0]
-                    * (t70 * t35 + t1 * (k[0] * t65) + k[0] * (t0 * t69 - t66 * t37)));
-        let t72 = s.thd[1] * t16;
-        let t73 = s.thd[1] * t3;
+                    * (t70 * t35 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t37)));
+        let t72 = s.thd[1] * t3;
+        let t73 = s.thd[1] * t4;
         let t74 = k[7] * t62;
         let t75 = k[9] * t65;
         let t76 = t65 * (t65 - t72 * k[9]) + t62 * (t72 * k[7] + t62)
             + t69 * (t73 * k[0] + t69)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t16 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t37)));
-        let t77 = s.thd[2] * t14;
-        let t78 = s.thd[2] * t6;
+                    * (t73 * t55 + t3 * (t74 - t75) + k[0] * (t4 * t69 - t72 * t37)));
+        let t77 = s.thd[2] * t7;
+        let t78 = s.thd[2] * t8;
         let t79 = t65 * (t65 - t77 * k[9]) + t62 * (t62 - t77 * k[7])
             + t69 * (t78 * k[0] + t69)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t14 * (-t75 - t74) + k[0] * (t6 * t69 - t77 * t37)));
+                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t37)));
         let t80 = t50 * (-(t44 * t71) - t63 * t76 - t64 * t79);
         let t81 = k[10] * t80 - h_ext[0];
         let t82 = t50 * (-(t47 * t71) - t52 * t76 - t58 * t79);
         let t83 = k[10] * t82 - h_ext[1];
         let t84 = t50 * (-(t48 * t71) - t67 * t76 - t68 * t79);
         let t85 = k[11] + k[10] * t84 - h_ext[2];
-        let out_tau1 = s.thdd[0] * k[1] - t0 * k[2]
+        let out_tau1 = s.thdd[0] * k[1] - t1 * k[2]
             - t38 * (t50 * (t44 * t81 + t47 * t83 + t48 * t85));
-        let out_tau2 = s.thdd[1] * k[1] - t3 * k[2]
+        let out_tau2 = s.thdd[1] * k[1] - t4 * k[2]
             - t56 * (t50 * (t63 * t81 + t52 * t83 + t67 * t85));
-        let out_tau3 = s.thdd[2] * k[1] - t6 * k[2]
+        let out_tau3 = s.thdd[2] * k[1] - t8 * k[2]
             - t60 * (t50 * (t64 * t81 + t58 * t83 + t68 * t85));
         let out_gram_z = t20;
         let out_height = t31;
