@@ -10,6 +10,7 @@
 //! --benches` runs it, one short pass checks that it builds and runs).
 
 use delta_codegen::builder::write_all;
+use delta_codegen::emit::Trig;
 use delta_codegen::Builder;
 use delta_runtime::sample::{consistent_states, Limits};
 use delta_runtime::Params;
@@ -21,11 +22,11 @@ use std::process::{Command, Stdio};
 const STATES: usize = 1000;
 const FLAGS: &[&str] = &["-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror"];
 
-/// Generates the C into `dir` (header-only when `inline`) and builds the
-/// benchmark program there.
-fn build(dir: &Path, inline: bool) -> Result<PathBuf, String> {
+/// Generates the C into `dir` (header-only when `inline`, with sines and
+/// cosines by `trig`) and builds the benchmark program there.
+fn build(dir: &Path, inline: bool, trig: Trig) -> Result<PathBuf, String> {
     let _ = std::fs::remove_dir_all(dir);
-    let (_, files) = Builder::all().c_inline(inline).c_files().map_err(|e| e.to_string())?;
+    let (_, files) = Builder::all().c_inline(inline).trig(trig).c_files().map_err(|e| e.to_string())?;
     write_all(dir, &files).map_err(|e| e.to_string())?;
     let bench = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/c/bench.c");
     let exe = dir.join("bench");
@@ -89,13 +90,14 @@ fn main() -> Result<(), String> {
     // Kept beside the programs, to rerun them by hand: `bench 200 21 < states.txt`.
     std::fs::create_dir_all(&root).map_err(|e| e.to_string())?;
     std::fs::write(root.join("states.txt"), &input).map_err(|e| e.to_string())?;
-    let separate = run(&build(&root.join("separate"), false)?, &input, passes, rounds)?;
-    let inline = run(&build(&root.join("inline"), true)?, &input, passes, rounds)?;
+    let separate = run(&build(&root.join("separate"), false, Trig::Libm)?, &input, passes, rounds)?;
+    let inline = run(&build(&root.join("inline"), true, Trig::Libm)?, &input, passes, rounds)?;
+    let poly = run(&build(&root.join("poly"), false, Trig::Poly)?, &input, passes, rounds)?;
     println!("C benchmark program (gcc {}), D3-1200, {STATES} states, median of {rounds} rounds", FLAGS.join(" "));
-    println!("| model | entry point | separate .c files | header-only (--c-inline) |");
-    println!("|---|---|---|---|");
-    for ((model, form, a), (_, _, b)) in separate.iter().zip(&inline) {
-        println!("| {model} | {form} | {a:.1} ns | {b:.1} ns |");
+    println!("| model | entry point | separate .c files | header-only (--c-inline) | separate, --trig poly |");
+    println!("|---|---|---|---|---|");
+    for (((model, form, a), (_, _, b)), (_, _, l)) in separate.iter().zip(&inline).zip(&poly) {
+        println!("| {model} | {form} | {a:.1} ns | {b:.1} ns | {l:.1} ns |");
     }
     Ok(())
 }

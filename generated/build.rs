@@ -15,4 +15,14 @@ fn main() {
         eprintln!("delta-generated: code generation failed: {e}");
         std::process::exit(1);
     }
+    // The same models with the polynomial sine and cosine kernel, for the
+    // benchmarks and tests that compare the two (feature `poly-trig`).
+    if std::env::var_os("CARGO_FEATURE_POLY_TRIG").is_some() {
+        let dir = std::path::Path::new(&out).join("poly_trig");
+        let poly = delta_codegen::Builder::all().trig(delta_codegen::emit::Trig::Poly);
+        if let Err(e) = poly.emit_rust(&dir) {
+            eprintln!("delta-generated: code generation (polynomial trigonometry) failed: {e}");
+            std::process::exit(1);
+        }
+    }
 }

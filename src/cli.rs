@@ -56,7 +56,8 @@ pub enum FloatArg {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum TrigArg {
     /// One polynomial evaluation gives both (within 1.5 ulp in f64 for
-    /// |angle| <= 5 pi / 4, libm outside).
+    /// |angle| <= 5 pi / 4, libm outside); slower than glibc on the
+    /// measured machine, for targets whose math library is slow.
     Poly,
     /// The math library's sin and cos.
     Libm,
@@ -84,7 +85,7 @@ pub struct GenerateArgs {
     #[arg(long)]
     pub c_inline: bool,
     /// How the joint angles' sines and cosines are computed.
-    #[arg(long, value_enum, default_value = "poly")]
+    #[arg(long, value_enum, default_value = "libm")]
     pub trig: TrigArg,
     /// Output directory (created if needed).
     #[arg(long)]

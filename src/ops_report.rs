@@ -62,11 +62,10 @@ pub fn stages(model: Model, form: Form) -> Result<Vec<(&'static str, Option<Stag
     ])
 }
 
-/// `stage` with every sine and cosine pair the emitted code computes by the
-/// polynomial kernel (`--trig poly`, one call per angle, which the counting
-/// scalar counts as one sine and one cosine) replaced by the kernel's own
-/// operations: the cost that the Table 6 convention (sin and cos one each)
-/// hides.
+/// `stage` with every sine and cosine pair replaced by one call of the
+/// polynomial kernel's own operations, as the code generated with `--trig
+/// poly` computes them (one call per angle): the cost that the Table 6
+/// convention (sin and cos one each) hides.
 pub fn expand_trig(stage: Stage) -> Stage {
     let mut per_eval = stage.per_eval;
     let calls = per_eval[Op::Sin].max(per_eval[Op::Cos]);
@@ -205,7 +204,7 @@ pub fn report(model: Model, form: Form, json: bool) -> Result<String, String> {
             "runtime" => "hand-derived runtime",
             "egraph_with_checks" => "e-graph + input checks",
             "emitted_counted" => "emitted Rust, counted",
-            _ => "  trig kernel expanded",
+            _ => "--trig poly, expanded",
         };
         match s {
             Some(s) => {

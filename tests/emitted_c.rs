@@ -185,6 +185,9 @@ fn emitted_c_in_float_stays_within_1e_4() {
     let exe = build_harness(&dir("float"), Float::F32, &[]);
     let worst = compare_with_rust(&exe, 1e-4);
     println!("C float vs Rust f64: worst relative difference {worst:e}");
+    let exe = build_harness_with(&dir("float-poly"), Builder::all().float(Float::F32).trig(Trig::Poly), &[]);
+    let worst = compare_with_rust(&exe, 1e-4);
+    println!("C float, polynomial trigonometry, vs Rust f64: worst relative difference {worst:e}");
 }
 
 #[test]
@@ -501,7 +504,8 @@ fn emitted_c_sine_and_cosine_are_the_rust_kernel_bit_for_bit() {
     use delta_runtime::trig::{sin_cos, F32, F64};
     for float in [Float::F64, Float::F32] {
         let out = dir(&format!("sincos-{float:?}"));
-        let (_, files) = Builder::new(delta_codegen::models::Model::Simplified).float(float).c_files().unwrap();
+        let builder = Builder::new(delta_codegen::models::Model::Simplified).float(float).trig(Trig::Poly);
+        let (_, files) = builder.c_files().unwrap();
         write_all(&out, &files).unwrap();
         let exe = out.join("sincos");
         let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/sincos.c");
@@ -537,13 +541,13 @@ fn emitted_c_sine_and_cosine_are_the_rust_kernel_bit_for_bit() {
 }
 
 #[test]
-fn emitted_c_with_libm_trigonometry_agrees_with_the_rust() {
-    let out = dir("libm");
-    let exe = build_harness_with(&out, Builder::all().trig(Trig::Libm), &[]);
+fn emitted_c_with_polynomial_trigonometry_agrees_with_the_rust() {
+    let out = dir("poly");
+    let exe = build_harness_with(&out, Builder::all().trig(Trig::Poly), SANITIZED);
     let common = std::fs::read_to_string(out.join("delta_common.h")).unwrap();
-    assert!(!common.contains("delta_sincos"), "the libm build has no kernel");
+    assert!(common.contains("delta_sincos"), "the polynomial build calls the kernel");
     let worst = compare_with_rust(&exe, 1e-12);
-    println!("C libm trigonometry vs Rust (polynomial): worst relative difference {worst:e}");
+    println!("C polynomial trigonometry vs Rust (libm): worst relative difference {worst:e}");
     compare_forms_with_runtime(&exe, 1e-12);
     reference_vectors_in_every_form(&exe);
 }

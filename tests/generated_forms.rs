@@ -18,10 +18,24 @@ fn generated(p: &Params) -> [Box<dyn InverseDynamics<f64>>; 3] {
     ]
 }
 
+/// The same models generated with `--trig poly`.
+fn generated_poly(p: &Params) -> [Box<dyn InverseDynamics<f64>>; 3] {
+    use delta_generated::poly_trig::{full, paper_form, simplified};
+    [
+        Box::new(simplified::Simplified::<f64>::new(p).unwrap()),
+        Box::new(full::Full::<f64>::new(p).unwrap()),
+        Box::new(paper_form::PaperForm::<f64>::new(p).unwrap()),
+    ]
+}
+
+/// Both trigonometry settings.
+fn generated_both(p: &Params) -> [[Box<dyn InverseDynamics<f64>>; 3]; 2] {
+    [generated(p), generated_poly(p)]
+}
+
 #[test]
 fn joint_and_cartesian_entry_points_match_the_runtime() {
-    for (name, p) in param_sets() {
-        let g = generated(&p);
+    for ((name, p), g) in param_sets().into_iter().flat_map(|(n, p)| generated_both(&p).map(move |g| ((n, p), g))) {
         let runtime_s = delta_runtime::Simplified::<f64>::new(&p).unwrap();
         let runtime_f = delta_runtime::Full::<f64>::new(&p).unwrap();
         let mut rng = SplitMix64::new(9);
@@ -49,8 +63,7 @@ fn joint_and_cartesian_entry_points_match_the_runtime() {
 fn every_reference_vector_in_every_input_form() {
     let vectors = common::vectors::load();
     let mut checked = 0;
-    for v in &vectors {
-        let g = generated(&v.params);
+    for (v, g) in vectors.iter().flat_map(|v| generated_both(&v.params).map(move |g| (v, g))) {
         match &v.reachable {
             Some(r) => {
                 for (m, want) in [r.tau_s, r.tau_f, r.tau_fp].iter().enumerate() {
@@ -81,7 +94,7 @@ fn every_reference_vector_in_every_input_form() {
         }
         checked += 1;
     }
-    assert!(checked >= 27, "only {checked} vectors");
+    assert!(checked >= 2 * 27, "only {checked} vectors in both trigonometry settings");
 }
 
 #[test]

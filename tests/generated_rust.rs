@@ -57,21 +57,28 @@ fn emitted_rust_matches_interpreter_and_runtime_for_every_model() {
 
 #[test]
 fn polynomial_trigonometry_gives_the_torques_of_libm_within_1e_12() {
-    // The counting scalar keeps the trait's default `sin_cos_poly`, the two
-    // libm calls: the same generated code, evaluated with libm's sine and cosine.
+    use delta_generated::poly_trig::{full, paper_form, simplified};
+    let poly = |model: Model, p: &Params| -> Box<dyn InverseDynamics<f64>> {
+        match model {
+            Model::Simplified => Box::new(simplified::Simplified::<f64>::new(p).unwrap()),
+            Model::Full => Box::new(full::Full::<f64>::new(p).unwrap()),
+            Model::PaperForm => Box::new(paper_form::PaperForm::<f64>::new(p).unwrap()),
+        }
+    };
     let mut worst = 0.0f64;
     for model in Model::ALL {
         for (name, p) in param_sets() {
-            let (poly, libm) = (generated::<f64>(model, &p), generated::<Counted>(model, &p));
+            let (poly, libm) = (poly(model, &p), generated::<f64>(model, &p));
             for (n, st) in consistent_states(&p, 41, 300, &Limits::default()).iter().enumerate() {
-                let got = poly.tau_mixed(st).unwrap();
-                let want = libm.tau_mixed(&to::<Counted>(st)).unwrap().map(|v| v.value());
-                assert_close(&got, &want, 1e-12, 1e-12, &format!("{model} {name} state {n} mixed"));
-                let got = poly.tau_joint(&st.joint()).unwrap();
-                let want = libm.tau_joint(&to::<Counted>(st).joint()).unwrap().map(|v| v.value());
-                assert_close(&got, &want, 1e-12, 1e-12, &format!("{model} {name} state {n} joint"));
-                let scale = want.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-                worst = got.iter().zip(&want).map(|(a, b)| (a - b).abs() / scale).fold(worst, f64::max);
+                let pairs = [
+                    (poly.tau_mixed(st).unwrap(), libm.tau_mixed(st).unwrap(), "mixed"),
+                    (poly.tau_joint(&st.joint()).unwrap(), libm.tau_joint(&st.joint()).unwrap(), "joint"),
+                ];
+                for (got, want, form) in pairs {
+                    assert_close(&got, &want, 1e-12, 1e-12, &format!("{model} {name} state {n} {form}"));
+                    let scale = want.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                    worst = got.iter().zip(&want).map(|(a, b)| (a - b).abs() / scale).fold(worst, f64::max);
+                }
             }
         }
     }

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 /// Generates code for one or more models.
 ///
 /// Defaults: parameters read at run time (a `prepare` step computes the
-/// coefficients once per robot), `double` C, the polynomial sine and cosine,
+/// coefficients once per robot), `double` C, the math library's sine and cosine,
 /// the optimiser's default rules.
 ///
 /// ```
@@ -96,7 +96,7 @@ impl Builder {
             fold_params: false,
             float: Float::F64,
             c_inline: false,
-            trig: Trig::Poly,
+            trig: Trig::Libm,
             options: Options::default(),
         }
     }
@@ -157,8 +157,8 @@ impl Builder {
         self
     }
 
-    /// How the code computes the sines and cosines of the joint angles:
-    /// [`Trig::Poly`] (the default) or the math library.
+    /// How the code computes the sines and cosines of the joint angles: the
+    /// math library ([`Trig::Libm`], the default) or the polynomial kernel.
     pub fn trig(mut self, trig: Trig) -> Self {
         self.trig = trig;
         self

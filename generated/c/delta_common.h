@@ -66,47 +66,4 @@ static inline int delta_params_valid(const delta_params *p)
     return ok;
 }
 
-/* (sin x, cos x) in one evaluation: a shared reduction by pi/2 and two
- * polynomials (delta_runtime::trig, the same constants and operations as the
- * Rust), within 1.5 ulp for |x| <= 5 pi / 4; the math library outside that
- * range and for NaN. Both outputs are always written. */
-static inline void delta_sincos(delta_real x, delta_real *s, delta_real *c)
-{
-    if (!(fabs(x) <= 3.9269908169872414)) {
-        *s = sin(x);
-        *c = cos(x);
-    } else {
-        /* Rounds to nearest; |x| <= 5 pi / 4 keeps k in [-3, 3]. */
-        const int k = (int)((x * 0.6366197723675814) + ((x >= 0.0) ? 0.5 : (-0.5)));
-        const delta_real kf = (delta_real)k;
-        const delta_real r = ((x - (kf * 1.5707963267341256)) - (kf * 6.077100506303966e-11)) - (kf * 2.0222662487959506e-21);
-        const delta_real t = r * r;
-        const delta_real sr = r + ((r * t) * ((-0.1666666666666663) + t * (0.008333333333322118 + t * ((-0.00019841269829589542) + t * (2.75573136213867e-6 + t * ((-2.5050747762987452e-8) + t * (1.589623016401917e-10)))))));
-        const delta_real hz = 0.5 * t;
-        const delta_real w = 1.0 - hz;
-        /* ((1 - w) - hz) is the rounding error of w, added back. */
-        const delta_real cr = w + (((1.0 - w) - hz) + ((t * t) * (0.041666666666666595 + t * ((-0.0013888888888873056) + t * (2.4801587288851694e-5 + t * ((-2.755731417929413e-7) + t * (2.0875700841639375e-9 + t * ((-1.1358536504874294e-11)))))))));
-        /* Quadrant k mod 4: (s, c), (c, -s), (-s, -c), (-c, s). */
-        const unsigned int q = ((unsigned int)k) & 3u;
-        *s = ((q & 1u) != 0u ? cr : sr) * ((q & 2u) != 0u ? (-1.0) : 1.0);
-        *c = ((q & 1u) != 0u ? sr : cr) * (((q + 1u) & 2u) != 0u ? (-1.0) : 1.0);
-    }
-}
-
-/* The sine alone, for an angle whose cosine the code does not use. */
-static inline delta_real delta_sin(delta_real x)
-{
-    delta_real s, c;
-    delta_sincos(x, &s, &c);
-    return s;
-}
-
-/* The cosine alone, for an angle whose sine the code does not use. */
-static inline delta_real delta_cos(delta_real x)
-{
-    delta_real s, c;
-    delta_sincos(x, &s, &c);
-    return c;
-}
-
 #endif /* DELTA_COMMON_H */

@@ -98,15 +98,15 @@ int delta_f_tau_mixed(const delta_f_coeffs *k,
     if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
+        const delta_real t0 = sin(th[0]);
+        const delta_real t1 = cos(th[0]);
         const delta_real t2 = ((xdd[2] * k->c[1]) - k->c[2]);
         const delta_real t3 = (x[0] + (k->c[4] - (t1 * k->c[0])));
-        delta_real t4, t5;
-        delta_sincos(th[1], &t4, &t5);
+        const delta_real t4 = sin(th[1]);
+        const delta_real t5 = cos(th[1]);
         const delta_real t6 = (x[1] + (k->c[7] - (t5 * k->c[8])));
-        delta_real t7, t8;
-        delta_sincos(th[2], &t7, &t8);
+        const delta_real t7 = sin(th[2]);
+        const delta_real t8 = cos(th[2]);
         const delta_real t9 = (x[2] + (t7 * k->c[0]));
         const delta_real t10 = (x[2] + (t4 * k->c[0]));
         const delta_real t11 = (x[1] + (k->c[6] + (t8 * k->c[8])));
@@ -166,15 +166,15 @@ int delta_f_tau_mixed_ext(const delta_f_coeffs *k,
     if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
+        const delta_real t0 = sin(th[0]);
+        const delta_real t1 = cos(th[0]);
         const delta_real t2 = ((xdd[2] * k->c[1]) - k->c[2]);
         const delta_real t3 = (x[0] + (k->c[4] - (t1 * k->c[0])));
-        delta_real t4, t5;
-        delta_sincos(th[1], &t4, &t5);
+        const delta_real t4 = sin(th[1]);
+        const delta_real t5 = cos(th[1]);
         const delta_real t6 = (x[1] + (k->c[7] - (t5 * k->c[8])));
-        delta_real t7, t8;
-        delta_sincos(th[2], &t7, &t8);
+        const delta_real t7 = sin(th[2]);
+        const delta_real t8 = cos(th[2]);
         const delta_real t9 = (x[2] + (t7 * k->c[0]));
         const delta_real t10 = (x[2] + (t4 * k->c[0]));
         const delta_real t11 = (x[1] + (k->c[6] + (t8 * k->c[8])));
@@ -232,15 +232,15 @@ int delta_f_tau_joint(const delta_f_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
-        delta_real t2, t3;
-        delta_sincos(th[1], &t2, &t3);
+        const delta_real t0 = sin(th[0]);
+        const delta_real t1 = cos(th[0]);
+        const delta_real t2 = sin(th[1]);
+        const delta_real t3 = cos(th[1]);
         const delta_real t4 = (k->c[20] + (k->c[0] * t3));
         const delta_real t5 = (k->c[20] + (k->c[0] * t1));
         const delta_real t6 = ((-(0.5 * t4)) - t5);
-        delta_real t7, t8;
-        delta_sincos(th[2], &t7, &t8);
+        const delta_real t7 = sin(th[2]);
+        const delta_real t8 = cos(th[2]);
         const delta_real t9 = (k->c[20] + (k->c[0] * t8));
         const delta_real t10 = (0.8660254037844386 * t9);
         const delta_real t11 = (0.8660254037844386 * t4);
@@ -369,15 +369,15 @@ int delta_f_tau_joint_ext(const delta_f_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
-        delta_real t2, t3;
-        delta_sincos(th[1], &t2, &t3);
+        const delta_real t0 = sin(th[0]);
+        const delta_real t1 = cos(th[0]);
+        const delta_real t2 = sin(th[1]);
+        const delta_real t3 = cos(th[1]);
         const delta_real t4 = (k->c[20] + (k->c[0] * t3));
         const delta_real t5 = (k->c[20] + (k->c[0] * t1));
         const delta_real t6 = ((-(0.5 * t4)) - t5);
-        delta_real t7, t8;
-        delta_sincos(th[2], &t7, &t8);
+        const delta_real t7 = sin(th[2]);
+        const delta_real t8 = cos(th[2]);
         const delta_real t9 = (k->c[20] + (k->c[0] * t8));
         const delta_real t10 = (0.8660254037844386 * t9);
         const delta_real t11 = (0.8660254037844386 * t4);

@@ -125,8 +125,8 @@ int delta_fp_tau_mixed(const delta_fp_coeffs *k,
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (thdd[0] * k->c[1]);
-        delta_real t1, t2;
-        delta_sincos(th[0], &t1, &t2);
+        const delta_real t1 = sin(th[0]);
+        const delta_real t2 = cos(th[0]);
         const delta_real t3 = (xdd[2] * k->c[3]);
         const delta_real t4 = (thd[0] * thd[0]);
         const delta_real t5 = (thdd[0] * t2);
@@ -167,11 +167,11 @@ int delta_fp_tau_mixed(const delta_fp_coeffs *k,
         const delta_real t40 = ((k->c[5] * ((t12 * t37) + (t16 * t39))) - k->c[12]);
         const delta_real t41 = ((t13 * t39) - (t12 * t38));
         const delta_real t42 = ((x[0] + k->c[13]) - (t2 * k->c[0]));
-        delta_real t43, t44;
-        delta_sincos(th[1], &t43, &t44);
+        const delta_real t43 = sin(th[1]);
+        const delta_real t44 = cos(th[1]);
         const delta_real t45 = ((x[1] - k->c[15]) - (t44 * k->c[16]));
-        delta_real t46, t47;
-        delta_sincos(th[2], &t46, &t47);
+        const delta_real t46 = sin(th[2]);
+        const delta_real t47 = cos(th[2]);
         const delta_real t48 = (x[2] + (t46 * k->c[0]));
         const delta_real t49 = (x[2] + (t43 * k->c[0]));
         const delta_real t50 = (x[1] + (k->c[15] + (t47 * k->c[16])));
@@ -355,8 +355,8 @@ int delta_fp_tau_mixed_ext(const delta_fp_coeffs *k,
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (thdd[0] * k->c[1]);
-        delta_real t1, t2;
-        delta_sincos(th[0], &t1, &t2);
+        const delta_real t1 = sin(th[0]);
+        const delta_real t2 = cos(th[0]);
         const delta_real t3 = (xdd[2] * k->c[3]);
         const delta_real t4 = (thd[0] * thd[0]);
         const delta_real t5 = (thdd[0] * t2);
@@ -397,11 +397,11 @@ int delta_fp_tau_mixed_ext(const delta_fp_coeffs *k,
         const delta_real t40 = ((k->c[5] * ((t12 * t37) + (t16 * t39))) - k->c[12]);
         const delta_real t41 = ((t13 * t39) - (t12 * t38));
         const delta_real t42 = ((x[0] + k->c[13]) - (t2 * k->c[0]));
-        delta_real t43, t44;
-        delta_sincos(th[1], &t43, &t44);
+        const delta_real t43 = sin(th[1]);
+        const delta_real t44 = cos(th[1]);
         const delta_real t45 = ((x[1] - k->c[15]) - (t44 * k->c[16]));
-        delta_real t46, t47;
-        delta_sincos(th[2], &t46, &t47);
+        const delta_real t46 = sin(th[2]);
+        const delta_real t47 = cos(th[2]);
         const delta_real t48 = (x[2] + (t46 * k->c[0]));
         const delta_real t49 = (x[2] + (t43 * k->c[0]));
         const delta_real t50 = (x[1] + (k->c[15] + (t47 * k->c[16])));
@@ -583,18 +583,18 @@ int delta_fp_tau_joint(const delta_fp_coeffs *k,
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (thdd[0] * k->c[1]);
-        delta_real t1, t2;
-        delta_sincos(th[0], &t1, &t2);
+        const delta_real t1 = sin(th[0]);
+        const delta_real t2 = cos(th[0]);
         const delta_real t3 = (thd[0] * t1);
         const delta_real t4 = (k->c[0] * ((thdd[0] * t2) - (thd[0] * t3)));
         const delta_real t5 = (k->c[0] * t2);
         const delta_real t6 = (k->c[37] - t5);
-        delta_real t7, t8;
-        delta_sincos(th[1], &t7, &t8);
+        const delta_real t7 = sin(th[1]);
+        const delta_real t8 = cos(th[1]);
         const delta_real t9 = (t8 * k->c[18]);
         const delta_real t10 = (t6 - t9);
-        delta_real t11, t12;
-        delta_sincos(th[2], &t11, &t12);
+        const delta_real t11 = sin(th[2]);
+        const delta_real t12 = cos(th[2]);
         const delta_real t13 = (k->c[15] + (t12 * k->c[16]));
         const delta_real t14 = (k->c[15] + (t8 * k->c[16]));
         const delta_real t15 = (t12 * k->c[18]);
@@ -909,18 +909,18 @@ int delta_fp_tau_joint_ext(const delta_fp_coeffs *k,
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (thdd[0] * k->c[1]);
-        delta_real t1, t2;
-        delta_sincos(th[0], &t1, &t2);
+        const delta_real t1 = sin(th[0]);
+        const delta_real t2 = cos(th[0]);
         const delta_real t3 = (thd[0] * t1);
         const delta_real t4 = (k->c[0] * ((thdd[0] * t2) - (thd[0] * t3)));
         const delta_real t5 = (k->c[0] * t2);
         const delta_real t6 = (k->c[37] - t5);
-        delta_real t7, t8;
-        delta_sincos(th[1], &t7, &t8);
+        const delta_real t7 = sin(th[1]);
+        const delta_real t8 = cos(th[1]);
         const delta_real t9 = (t8 * k->c[18]);
         const delta_real t10 = (t6 - t9);
-        delta_real t11, t12;
-        delta_sincos(th[2], &t11, &t12);
+        const delta_real t11 = sin(th[2]);
+        const delta_real t12 = cos(th[2]);
         const delta_real t13 = (k->c[15] + (t12 * k->c[16]));
         const delta_real t14 = (k->c[15] + (t8 * k->c[16]));
         const delta_real t15 = (t12 * k->c[18]);

@@ -76,14 +76,14 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
     if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]))) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
+        const delta_real t0 = sin(th[0]);
+        const delta_real t1 = cos(th[0]);
         const delta_real t2 = (x[0] + (k->c[3] - (t1 * k->c[0])));
-        delta_real t3, t4;
-        delta_sincos(th[1], &t3, &t4);
+        const delta_real t3 = sin(th[1]);
+        const delta_real t4 = cos(th[1]);
         const delta_real t5 = (x[1] + (k->c[6] - (t4 * k->c[7])));
-        delta_real t6, t7;
-        delta_sincos(th[2], &t6, &t7);
+        const delta_real t6 = sin(th[2]);
+        const delta_real t7 = cos(th[2]);
         const delta_real t8 = (x[2] + (t6 * k->c[0]));
         const delta_real t9 = (x[2] + (t3 * k->c[0]));
         const delta_real t10 = (x[1] + (k->c[5] + (t7 * k->c[7])));
@@ -136,14 +136,14 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
     if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]))) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
+        const delta_real t0 = sin(th[0]);
+        const delta_real t1 = cos(th[0]);
         const delta_real t2 = (x[0] + (k->c[3] - (t1 * k->c[0])));
-        delta_real t3, t4;
-        delta_sincos(th[1], &t3, &t4);
+        const delta_real t3 = sin(th[1]);
+        const delta_real t4 = cos(th[1]);
         const delta_real t5 = (x[1] + (k->c[6] - (t4 * k->c[7])));
-        delta_real t6, t7;
-        delta_sincos(th[2], &t6, &t7);
+        const delta_real t6 = sin(th[2]);
+        const delta_real t7 = cos(th[2]);
         const delta_real t8 = (x[2] + (t6 * k->c[0]));
         const delta_real t9 = (x[2] + (t3 * k->c[0]));
         const delta_real t10 = (x[1] + (k->c[5] + (t7 * k->c[7])));
@@ -194,15 +194,15 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
+        const delta_real t0 = sin(th[0]);
+        const delta_real t1 = cos(th[0]);
         const delta_real t2 = (k->c[14] + (k->c[0] * t1));
-        delta_real t3, t4;
-        delta_sincos(th[1], &t3, &t4);
+        const delta_real t3 = sin(th[1]);
+        const delta_real t4 = cos(th[1]);
         const delta_real t5 = (k->c[14] + (k->c[0] * t4));
         const delta_real t6 = ((-(0.5 * t5)) - t2);
-        delta_real t7, t8;
-        delta_sincos(th[2], &t7, &t8);
+        const delta_real t7 = sin(th[2]);
+        const delta_real t8 = cos(th[2]);
         const delta_real t9 = (k->c[14] + (k->c[0] * t8));
         const delta_real t10 = (0.8660254037844386 * t9);
         const delta_real t11 = (0.8660254037844386 * t5);
@@ -323,15 +323,15 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
+        const delta_real t0 = sin(th[0]);
+        const delta_real t1 = cos(th[0]);
         const delta_real t2 = (k->c[14] + (k->c[0] * t1));
-        delta_real t3, t4;
-        delta_sincos(th[1], &t3, &t4);
+        const delta_real t3 = sin(th[1]);
+        const delta_real t4 = cos(th[1]);
         const delta_real t5 = (k->c[14] + (k->c[0] * t4));
         const delta_real t6 = ((-(0.5 * t5)) - t2);
-        delta_real t7, t8;
-        delta_sincos(th[2], &t7, &t8);
+        const delta_real t7 = sin(th[2]);
+        const delta_real t8 = cos(th[2]);
         const delta_real t9 = (k->c[14] + (k->c[0] * t8));
         const delta_real t10 = (0.8660254037844386 * t9);
         const delta_real t11 = (0.8660254037844386 * t5);

@@ -55,6 +55,25 @@ pub mod paper_form {
     include!(concat!(env!("OUT_DIR"), "/paper_form.rs"));
 }
 
+/// The three models generated with `--trig poly`: the polynomial sine and
+/// cosine kernel of `delta_runtime::trig` instead of the math library's
+/// (feature `poly-trig`).
+#[cfg(feature = "poly-trig")]
+pub mod poly_trig {
+    /// M_s, the simplified model.
+    pub mod simplified {
+        include!(concat!(env!("OUT_DIR"), "/poly_trig/simplified.rs"));
+    }
+    /// M_f, the full model.
+    pub mod full {
+        include!(concat!(env!("OUT_DIR"), "/poly_trig/full.rs"));
+    }
+    /// M_fp, the paper-form variant.
+    pub mod paper_form {
+        include!(concat!(env!("OUT_DIR"), "/poly_trig/paper_form.rs"));
+    }
+}
+
 pub use full::Full;
 pub use paper_form::PaperForm;
 pub use simplified::Simplified;

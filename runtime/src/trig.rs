@@ -1,6 +1,7 @@
 //! Sine and cosine of one angle in one evaluation, by polynomials on a
 //! bounded range: the kernel the generated code calls for its joint angles
-//! (`delta generate --trig poly`, the default).
+//! with `delta generate --trig poly` (the math library is the default: on
+//! the measured machine glibc is faster, see BENCHMARKS.md).
 //!
 //! # Why a bounded range is enough
 //!

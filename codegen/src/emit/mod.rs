@@ -23,15 +23,20 @@ pub enum Float {
 }
 
 /// How the emitted code computes the sine and cosine of an angle.
+///
+/// The math library is the default: on the machine this project is measured
+/// on, glibc's `sin` and `cos` are faster than the polynomial kernel
+/// (BENCHMARKS.md), which stays available for targets whose math library is
+/// slow or absent.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Trig {
     /// Both from one call of the bounded-range polynomial kernel of
     /// `delta_runtime::trig` (within 1.5 ulp in `double`; libm outside
     /// `|x| <= 5 pi / 4`): `Real::sin_cos_poly` in Rust, `delta_sincos`
     /// (in `delta_common.h`) in C.
-    #[default]
     Poly,
     /// The math library's `sin` and `cos`, one call each.
+    #[default]
     Libm,
 }
 

@@ -66,47 +66,4 @@ static inline int delta_params_valid(const delta_params *p)
     return ok;
 }
 
-/* (sin x, cos x) in one evaluation: a shared reduction by pi/2 and two
- * polynomials (delta_runtime::trig, the same constants and operations as the
- * Rust), within 2 ulp for |x| <= 5 pi / 4; the math library outside that
- * range and for NaN. Both outputs are always written. */
-static inline void delta_sincos(delta_real x, delta_real *s, delta_real *c)
-{
-    if (!(fabsf(x) <= 3.9269907f)) {
-        *s = sinf(x);
-        *c = cosf(x);
-    } else {
-        /* Rounds to nearest; |x| <= 5 pi / 4 keeps k in [-3, 3]. */
-        const int k = (int)((x * 0.63661975f) + ((x >= 0.0f) ? 0.5f : (-0.5f)));
-        const delta_real kf = (delta_real)k;
-        const delta_real r = ((x - (kf * 1.5708008f)) - (kf * (-4.4535846e-6f))) - (kf * (-8.705516e-10f));
-        const delta_real t = r * r;
-        const delta_real sr = r + ((r * t) * ((-0.16666655f) + t * (0.00833216f + t * ((-0.00019515282f)))));
-        const delta_real hz = 0.5f * t;
-        const delta_real w = 1.0f - hz;
-        /* ((1 - w) - hz) is the rounding error of w, added back. */
-        const delta_real cr = w + (((1.0f - w) - hz) + ((t * t) * (0.041666646f + t * ((-0.0013887316f) + t * (2.4433157e-5f)))));
-        /* Quadrant k mod 4: (s, c), (c, -s), (-s, -c), (-c, s). */
-        const unsigned int q = ((unsigned int)k) & 3u;
-        *s = ((q & 1u) != 0u ? cr : sr) * ((q & 2u) != 0u ? (-1.0f) : 1.0f);
-        *c = ((q & 1u) != 0u ? sr : cr) * (((q + 1u) & 2u) != 0u ? (-1.0f) : 1.0f);
-    }
-}
-
-/* The sine alone, for an angle whose cosine the code does not use. */
-static inline delta_real delta_sin(delta_real x)
-{
-    delta_real s, c;
-    delta_sincos(x, &s, &c);
-    return s;
-}
-
-/* The cosine alone, for an angle whose sine the code does not use. */
-static inline delta_real delta_cos(delta_real x)
-{
-    delta_real s, c;
-    delta_sincos(x, &s, &c);
-    return c;
-}
-
 #endif /* DELTA_COMMON_H */

@@ -35,15 +35,15 @@ int delta_f_tau_mixed(const delta_f_coeffs *k,
     if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
+        const delta_real t0 = sinf(th[0]);
+        const delta_real t1 = cosf(th[0]);
         const delta_real t2 = ((xdd[2] * (-0.024375f)) - 2.3929043f);
         const delta_real t3 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
-        delta_real t4, t5;
-        delta_sincos(th[1], &t4, &t5);
+        const delta_real t4 = sinf(th[1]);
+        const delta_real t5 = cosf(th[1]);
         const delta_real t6 = (x[1] + ((-0.12990381f) - (t5 * 0.3247595f)));
-        delta_real t7, t8;
-        delta_sincos(th[2], &t7, &t8);
+        const delta_real t7 = sinf(th[2]);
+        const delta_real t8 = cosf(th[2]);
         const delta_real t9 = (x[2] + (t7 * 0.375f));
         const delta_real t10 = (x[2] + (t4 * 0.375f));
         const delta_real t11 = (x[1] + (0.12990381f + (t8 * 0.3247595f)));
@@ -103,15 +103,15 @@ int delta_f_tau_mixed_ext(const delta_f_coeffs *k,
     if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
+        const delta_real t0 = sinf(th[0]);
+        const delta_real t1 = cosf(th[0]);
         const delta_real t2 = ((xdd[2] * (-0.024375f)) - 2.3929043f);
         const delta_real t3 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
-        delta_real t4, t5;
-        delta_sincos(th[1], &t4, &t5);
+        const delta_real t4 = sinf(th[1]);
+        const delta_real t5 = cosf(th[1]);
         const delta_real t6 = (x[1] + ((-0.12990381f) - (t5 * 0.3247595f)));
-        delta_real t7, t8;
-        delta_sincos(th[2], &t7, &t8);
+        const delta_real t7 = sinf(th[2]);
+        const delta_real t8 = cosf(th[2]);
         const delta_real t9 = (x[2] + (t7 * 0.375f));
         const delta_real t10 = (x[2] + (t4 * 0.375f));
         const delta_real t11 = (x[1] + (0.12990381f + (t8 * 0.3247595f)));
@@ -169,15 +169,15 @@ int delta_f_tau_joint(const delta_f_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
-        delta_real t2, t3;
-        delta_sincos(th[1], &t2, &t3);
+        const delta_real t0 = sinf(th[0]);
+        const delta_real t1 = cosf(th[0]);
+        const delta_real t2 = sinf(th[1]);
+        const delta_real t3 = cosf(th[1]);
         const delta_real t4 = (0.15f + (0.375f * t3));
         const delta_real t5 = (0.15f + (0.375f * t1));
         const delta_real t6 = ((-(0.5f * t4)) - t5);
-        delta_real t7, t8;
-        delta_sincos(th[2], &t7, &t8);
+        const delta_real t7 = sinf(th[2]);
+        const delta_real t8 = cosf(th[2]);
         const delta_real t9 = (0.15f + (0.375f * t8));
         const delta_real t10 = (0.8660254f * t9);
         const delta_real t11 = (0.8660254f * t4);
@@ -306,15 +306,15 @@ int delta_f_tau_joint_ext(const delta_f_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
-        delta_real t2, t3;
-        delta_sincos(th[1], &t2, &t3);
+        const delta_real t0 = sinf(th[0]);
+        const delta_real t1 = cosf(th[0]);
+        const delta_real t2 = sinf(th[1]);
+        const delta_real t3 = cosf(th[1]);
         const delta_real t4 = (0.15f + (0.375f * t3));
         const delta_real t5 = (0.15f + (0.375f * t1));
         const delta_real t6 = ((-(0.5f * t4)) - t5);
-        delta_real t7, t8;
-        delta_sincos(th[2], &t7, &t8);
+        const delta_real t7 = sinf(th[2]);
+        const delta_real t8 = cosf(th[2]);
         const delta_real t9 = (0.15f + (0.375f * t8));
         const delta_real t10 = (0.8660254f * t9);
         const delta_real t11 = (0.8660254f * t4);

@@ -36,8 +36,8 @@ int delta_fp_tau_mixed(const delta_fp_coeffs *k,
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (thdd[0] * 0.0279188f);
-        delta_real t1, t2;
-        delta_sincos(th[0], &t1, &t2);
+        const delta_real t1 = sinf(th[0]);
+        const delta_real t2 = cosf(th[0]);
         const delta_real t3 = (xdd[2] * 0.195f);
         const delta_real t4 = (thd[0] * thd[0]);
         const delta_real t5 = (thdd[0] * t2);
@@ -78,11 +78,11 @@ int delta_fp_tau_mixed(const delta_fp_coeffs *k,
         const delta_real t40 = ((1.1111112f * ((t12 * t37) + (t16 * t39))) - 1.91295f);
         const delta_real t41 = ((t13 * t39) - (t12 * t38));
         const delta_real t42 = ((x[0] + (-0.15f)) - (t2 * 0.375f));
-        delta_real t43, t44;
-        delta_sincos(th[1], &t43, &t44);
+        const delta_real t43 = sinf(th[1]);
+        const delta_real t44 = cosf(th[1]);
         const delta_real t45 = ((x[1] - 0.12990381f) - (t44 * 0.3247595f));
-        delta_real t46, t47;
-        delta_sincos(th[2], &t46, &t47);
+        const delta_real t46 = sinf(th[2]);
+        const delta_real t47 = cosf(th[2]);
         const delta_real t48 = (x[2] + (t46 * 0.375f));
         const delta_real t49 = (x[2] + (t43 * 0.375f));
         const delta_real t50 = (x[1] + (0.12990381f + (t47 * 0.3247595f)));
@@ -266,8 +266,8 @@ int delta_fp_tau_mixed_ext(const delta_fp_coeffs *k,
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (thdd[0] * 0.0279188f);
-        delta_real t1, t2;
-        delta_sincos(th[0], &t1, &t2);
+        const delta_real t1 = sinf(th[0]);
+        const delta_real t2 = cosf(th[0]);
         const delta_real t3 = (xdd[2] * 0.195f);
         const delta_real t4 = (thd[0] * thd[0]);
         const delta_real t5 = (thdd[0] * t2);
@@ -308,11 +308,11 @@ int delta_fp_tau_mixed_ext(const delta_fp_coeffs *k,
         const delta_real t40 = ((1.1111112f * ((t12 * t37) + (t16 * t39))) - 1.91295f);
         const delta_real t41 = ((t13 * t39) - (t12 * t38));
         const delta_real t42 = ((x[0] + (-0.15f)) - (t2 * 0.375f));
-        delta_real t43, t44;
-        delta_sincos(th[1], &t43, &t44);
+        const delta_real t43 = sinf(th[1]);
+        const delta_real t44 = cosf(th[1]);
         const delta_real t45 = ((x[1] - 0.12990381f) - (t44 * 0.3247595f));
-        delta_real t46, t47;
-        delta_sincos(th[2], &t46, &t47);
+        const delta_real t46 = sinf(th[2]);
+        const delta_real t47 = cosf(th[2]);
         const delta_real t48 = (x[2] + (t46 * 0.375f));
         const delta_real t49 = (x[2] + (t43 * 0.375f));
         const delta_real t50 = (x[1] + (0.12990381f + (t47 * 0.3247595f)));
@@ -494,18 +494,18 @@ int delta_fp_tau_joint(const delta_fp_coeffs *k,
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (thdd[0] * 0.0279188f);
-        delta_real t1, t2;
-        delta_sincos(th[0], &t1, &t2);
+        const delta_real t1 = sinf(th[0]);
+        const delta_real t2 = cosf(th[0]);
         const delta_real t3 = (thd[0] * t1);
         const delta_real t4 = (0.375f * ((thdd[0] * t2) - (thd[0] * t3)));
         const delta_real t5 = (0.375f * t2);
         const delta_real t6 = ((-0.225f) - t5);
-        delta_real t7, t8;
-        delta_sincos(th[1], &t7, &t8);
+        const delta_real t7 = sinf(th[1]);
+        const delta_real t8 = cosf(th[1]);
         const delta_real t9 = (t8 * 0.1875f);
         const delta_real t10 = (t6 - t9);
-        delta_real t11, t12;
-        delta_sincos(th[2], &t11, &t12);
+        const delta_real t11 = sinf(th[2]);
+        const delta_real t12 = cosf(th[2]);
         const delta_real t13 = (0.12990381f + (t12 * 0.3247595f));
         const delta_real t14 = (0.12990381f + (t8 * 0.3247595f));
         const delta_real t15 = (t12 * 0.1875f);
@@ -820,18 +820,18 @@ int delta_fp_tau_joint_ext(const delta_fp_coeffs *k,
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (thdd[0] * 0.0279188f);
-        delta_real t1, t2;
-        delta_sincos(th[0], &t1, &t2);
+        const delta_real t1 = sinf(th[0]);
+        const delta_real t2 = cosf(th[0]);
         const delta_real t3 = (thd[0] * t1);
         const delta_real t4 = (0.375f * ((thdd[0] * t2) - (thd[0] * t3)));
         const delta_real t5 = (0.375f * t2);
         const delta_real t6 = ((-0.225f) - t5);
-        delta_real t7, t8;
-        delta_sincos(th[1], &t7, &t8);
+        const delta_real t7 = sinf(th[1]);
+        const delta_real t8 = cosf(th[1]);
         const delta_real t9 = (t8 * 0.1875f);
         const delta_real t10 = (t6 - t9);
-        delta_real t11, t12;
-        delta_sincos(th[2], &t11, &t12);
+        const delta_real t11 = sinf(th[2]);
+        const delta_real t12 = cosf(th[2]);
         const delta_real t13 = (0.12990381f + (t12 * 0.3247595f));
         const delta_real t14 = (0.12990381f + (t8 * 0.3247595f));
         const delta_real t15 = (t12 * 0.1875f);

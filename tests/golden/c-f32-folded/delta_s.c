@@ -35,14 +35,14 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
     if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]))) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
+        const delta_real t0 = sinf(th[0]);
+        const delta_real t1 = cosf(th[0]);
         const delta_real t2 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
-        delta_real t3, t4;
-        delta_sincos(th[1], &t3, &t4);
+        const delta_real t3 = sinf(th[1]);
+        const delta_real t4 = cosf(th[1]);
         const delta_real t5 = (x[1] + ((-0.12990381f) - (t4 * 0.3247595f)));
-        delta_real t6, t7;
-        delta_sincos(th[2], &t6, &t7);
+        const delta_real t6 = sinf(th[2]);
+        const delta_real t7 = cosf(th[2]);
         const delta_real t8 = (x[2] + (t6 * 0.375f));
         const delta_real t9 = (x[2] + (t3 * 0.375f));
         const delta_real t10 = (x[1] + (0.12990381f + (t7 * 0.3247595f)));
@@ -95,14 +95,14 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
     if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]) && isfinite(thd[0]) && isfinite(thd[1]) && isfinite(thd[2]))) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
+        const delta_real t0 = sinf(th[0]);
+        const delta_real t1 = cosf(th[0]);
         const delta_real t2 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
-        delta_real t3, t4;
-        delta_sincos(th[1], &t3, &t4);
+        const delta_real t3 = sinf(th[1]);
+        const delta_real t4 = cosf(th[1]);
         const delta_real t5 = (x[1] + ((-0.12990381f) - (t4 * 0.3247595f)));
-        delta_real t6, t7;
-        delta_sincos(th[2], &t6, &t7);
+        const delta_real t6 = sinf(th[2]);
+        const delta_real t7 = cosf(th[2]);
         const delta_real t8 = (x[2] + (t6 * 0.375f));
         const delta_real t9 = (x[2] + (t3 * 0.375f));
         const delta_real t10 = (x[1] + (0.12990381f + (t7 * 0.3247595f)));
@@ -153,15 +153,15 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
+        const delta_real t0 = sinf(th[0]);
+        const delta_real t1 = cosf(th[0]);
         const delta_real t2 = (0.15f + (0.375f * t1));
-        delta_real t3, t4;
-        delta_sincos(th[1], &t3, &t4);
+        const delta_real t3 = sinf(th[1]);
+        const delta_real t4 = cosf(th[1]);
         const delta_real t5 = (0.15f + (0.375f * t4));
         const delta_real t6 = ((-(0.5f * t5)) - t2);
-        delta_real t7, t8;
-        delta_sincos(th[2], &t7, &t8);
+        const delta_real t7 = sinf(th[2]);
+        const delta_real t8 = cosf(th[2]);
         const delta_real t9 = (0.15f + (0.375f * t8));
         const delta_real t10 = (0.8660254f * t9);
         const delta_real t11 = (0.8660254f * t5);
@@ -282,15 +282,15 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        delta_real t0, t1;
-        delta_sincos(th[0], &t0, &t1);
+        const delta_real t0 = sinf(th[0]);
+        const delta_real t1 = cosf(th[0]);
         const delta_real t2 = (0.15f + (0.375f * t1));
-        delta_real t3, t4;
-        delta_sincos(th[1], &t3, &t4);
+        const delta_real t3 = sinf(th[1]);
+        const delta_real t4 = cosf(th[1]);
         const delta_real t5 = (0.15f + (0.375f * t4));
         const delta_real t6 = ((-(0.5f * t5)) - t2);
-        delta_real t7, t8;
-        delta_sincos(th[2], &t7, &t8);
+        const delta_real t7 = sinf(th[2]);
+        const delta_real t8 = cosf(th[2]);
         const delta_real t9 = (0.15f + (0.375f * t8));
         const delta_real t10 = (0.8660254f * t9);
         const delta_real t11 = (0.8660254f * t5);

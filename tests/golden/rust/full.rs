@@ -127,12 +127,15 @@ impl<T: Real> Full<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
         let t2 = s.xdd[2] * k[1] - k[2];
         let t3 = s.x[0] + (k[4] - t1 * k[0]);
-        let (t4, t5) = s.th[1].sin_cos_poly();
+        let t4 = s.th[1].sin();
+        let t5 = s.th[1].cos();
         let t6 = s.x[1] + (k[7] - t5 * k[8]);
-        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
         let t9 = s.x[2] + t7 * k[0];
         let t10 = s.x[2] + t4 * k[0];
         let t11 = s.x[1] + (k[6] + t8 * k[8]);
@@ -240,12 +243,15 @@ impl<T: Real> Full<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
         let t2 = s.xdd[2] * k[1] - k[2];
         let t3 = s.x[0] + (k[4] - t1 * k[0]);
-        let (t4, t5) = s.th[1].sin_cos_poly();
+        let t4 = s.th[1].sin();
+        let t5 = s.th[1].cos();
         let t6 = s.x[1] + (k[7] - t5 * k[8]);
-        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
         let t9 = s.x[2] + t7 * k[0];
         let t10 = s.x[2] + t4 * k[0];
         let t11 = s.x[1] + (k[6] + t8 * k[8]);
@@ -358,12 +364,15 @@ impl<T: Real> Full<T> {
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[1].sin_cos_poly();
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
+        let t2 = s.th[1].sin();
+        let t3 = s.th[1].cos();
         let t4 = k[20] + k[0] * t3;
         let t5 = k[20] + k[0] * t1;
         let t6 = -(T::from_f64(0.5) * t4) - t5;
-        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
         let t9 = k[20] + k[0] * t8;
         let t10 = T::from_f64(0.8660254037844386) * t9;
         let t11 = T::from_f64(0.8660254037844386) * t4;
@@ -510,12 +519,15 @@ impl<T: Real> Full<T> {
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[1].sin_cos_poly();
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
+        let t2 = s.th[1].sin();
+        let t3 = s.th[1].cos();
         let t4 = k[20] + k[0] * t3;
         let t5 = k[20] + k[0] * t1;
         let t6 = -(T::from_f64(0.5) * t4) - t5;
-        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
         let t9 = k[20] + k[0] * t8;
         let t10 = T::from_f64(0.8660254037844386) * t9;
         let t11 = T::from_f64(0.8660254037844386) * t4;
@@ -670,12 +682,15 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[1].sin_cos_poly();
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
+        let t2 = s.th[1].sin();
+        let t3 = s.th[1].cos();
         let t4 = k[20] + k[0] * t3;
         let t5 = k[20] + k[0] * t1;
         let t6 = -(T::from_f64(0.5) * t4) - t5;
-        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
         let t9 = k[20] + k[0] * t8;
         let t10 = T::from_f64(0.8660254037844386) * t9;
         let t11 = T::from_f64(0.8660254037844386) * t4;
@@ -837,12 +852,15 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[1].sin_cos_poly();
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
+        let t2 = s.th[1].sin();
+        let t3 = s.th[1].cos();
         let t4 = k[20] + k[0] * t3;
         let t5 = k[20] + k[0] * t1;
         let t6 = -(T::from_f64(0.5) * t4) - t5;
-        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
         let t9 = k[20] + k[0] * t8;
         let t10 = T::from_f64(0.8660254037844386) * t9;
         let t11 = T::from_f64(0.8660254037844386) * t4;

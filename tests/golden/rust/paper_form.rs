@@ -149,7 +149,8 @@ impl<T: Real> PaperForm<T> {
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
-        let (t1, t2) = s.th[0].sin_cos_poly();
+        let t1 = s.th[0].sin();
+        let t2 = s.th[0].cos();
         let t3 = s.xdd[2] * k[3];
         let t4 = s.thd[0] * s.thd[0];
         let t5 = s.thdd[0] * t2;
@@ -194,9 +195,11 @@ impl<T: Real> PaperForm<T> {
         let t40 = k[5] * (t12 * t37 + t16 * t39) - k[12];
         let t41 = t13 * t39 - t12 * t38;
         let t42 = s.x[0] + k[13] - t2 * k[0];
-        let (t43, t44) = s.th[1].sin_cos_poly();
+        let t43 = s.th[1].sin();
+        let t44 = s.th[1].cos();
         let t45 = s.x[1] - k[15] - t44 * k[16];
-        let (t46, t47) = s.th[2].sin_cos_poly();
+        let t46 = s.th[2].sin();
+        let t47 = s.th[2].cos();
         let t48 = s.x[2] + t46 * k[0];
         let t49 = s.x[2] + t43 * k[0];
         let t50 = s.x[1] + (k[15] + t47 * k[16]);
@@ -496,7 +499,8 @@ impl<T: Real> PaperForm<T> {
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
-        let (t1, t2) = s.th[0].sin_cos_poly();
+        let t1 = s.th[0].sin();
+        let t2 = s.th[0].cos();
         let t3 = s.xdd[2] * k[3];
         let t4 = s.thd[0] * s.thd[0];
         let t5 = s.thdd[0] * t2;
@@ -541,9 +545,11 @@ impl<T: Real> PaperForm<T> {
         let t40 = k[5] * (t12 * t37 + t16 * t39) - k[12];
         let t41 = t13 * t39 - t12 * t38;
         let t42 = s.x[0] + k[13] - t2 * k[0];
-        let (t43, t44) = s.th[1].sin_cos_poly();
+        let t43 = s.th[1].sin();
+        let t44 = s.th[1].cos();
         let t45 = s.x[1] - k[15] - t44 * k[16];
-        let (t46, t47) = s.th[2].sin_cos_poly();
+        let t46 = s.th[2].sin();
+        let t47 = s.th[2].cos();
         let t48 = s.x[2] + t46 * k[0];
         let t49 = s.x[2] + t43 * k[0];
         let t50 = s.x[1] + (k[15] + t47 * k[16]);
@@ -853,15 +859,18 @@ impl<T: Real> PaperForm<T> {
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
-        let (t1, t2) = s.th[0].sin_cos_poly();
+        let t1 = s.th[0].sin();
+        let t2 = s.th[0].cos();
         let t3 = s.thd[0] * t1;
         let t4 = k[0] * (s.thdd[0] * t2 - s.thd[0] * t3);
         let t5 = k[0] * t2;
         let t6 = k[37] - t5;
-        let (t7, t8) = s.th[1].sin_cos_poly();
+        let t7 = s.th[1].sin();
+        let t8 = s.th[1].cos();
         let t9 = t8 * k[18];
         let t10 = t6 - t9;
-        let (t11, t12) = s.th[2].sin_cos_poly();
+        let t11 = s.th[2].sin();
+        let t12 = s.th[2].cos();
         let t13 = k[15] + t12 * k[16];
         let t14 = k[15] + t8 * k[16];
         let t15 = t12 * k[18];
@@ -1293,15 +1302,18 @@ impl<T: Real> PaperForm<T> {
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
-        let (t1, t2) = s.th[0].sin_cos_poly();
+        let t1 = s.th[0].sin();
+        let t2 = s.th[0].cos();
         let t3 = s.thd[0] * t1;
         let t4 = k[0] * (s.thdd[0] * t2 - s.thd[0] * t3);
         let t5 = k[0] * t2;
         let t6 = k[37] - t5;
-        let (t7, t8) = s.th[1].sin_cos_poly();
+        let t7 = s.th[1].sin();
+        let t8 = s.th[1].cos();
         let t9 = t8 * k[18];
         let t10 = t6 - t9;
-        let (t11, t12) = s.th[2].sin_cos_poly();
+        let t11 = s.th[2].sin();
+        let t12 = s.th[2].cos();
         let t13 = k[15] + t12 * k[16];
         let t14 = k[15] + t8 * k[16];
         let t15 = t12 * k[18];
@@ -1741,15 +1753,18 @@ impl<T: Real> PaperForm<T> {
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
-        let (t1, t2) = s.th[0].sin_cos_poly();
+        let t1 = s.th[0].sin();
+        let t2 = s.th[0].cos();
         let t3 = s.thd[0] * t1;
         let t4 = k[0] * (s.thdd[0] * t2 - s.thd[0] * t3);
         let t5 = k[0] * t2;
         let t6 = k[37] - t5;
-        let (t7, t8) = s.th[1].sin_cos_poly();
+        let t7 = s.th[1].sin();
+        let t8 = s.th[1].cos();
         let t9 = t8 * k[18];
         let t10 = t6 - t9;
-        let (t11, t12) = s.th[2].sin_cos_poly();
+        let t11 = s.th[2].sin();
+        let t12 = s.th[2].cos();
         let t13 = k[15] + t12 * k[16];
         let t14 = k[15] + t8 * k[16];
         let t15 = t12 * k[18];
@@ -2196,15 +2211,18 @@ impl<T: Real> PaperForm<T> {
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
         let t0 = s.thdd[0] * k[1];
-        let (t1, t2) = s.th[0].sin_cos_poly();
+        let t1 = s.th[0].sin();
+        let t2 = s.th[0].cos();
         let t3 = s.thd[0] * t1;
         let t4 = k[0] * (s.thdd[0] * t2 - s.thd[0] * t3);
         let t5 = k[0] * t2;
         let t6 = k[37] - t5;
-        let (t7, t8) = s.th[1].sin_cos_poly();
+        let t7 = s.th[1].sin();
+        let t8 = s.th[1].cos();
         let t9 = t8 * k[18];
         let t10 = t6 - t9;
-        let (t11, t12) = s.th[2].sin_cos_poly();
+        let t11 = s.th[2].sin();
+        let t12 = s.th[2].cos();
         let t13 = k[15] + t12 * k[16];
         let t14 = k[15] + t8 * k[16];
         let t15 = t12 * k[18];

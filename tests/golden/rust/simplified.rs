@@ -108,11 +108,14 @@ impl<T: Real> Simplified<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
         let t2 = s.x[0] + (k[3] - t1 * k[0]);
-        let (t3, t4) = s.th[1].sin_cos_poly();
+        let t3 = s.th[1].sin();
+        let t4 = s.th[1].cos();
         let t5 = s.x[1] + (k[6] - t4 * k[7]);
-        let (t6, t7) = s.th[2].sin_cos_poly();
+        let t6 = s.th[2].sin();
+        let t7 = s.th[2].cos();
         let t8 = s.x[2] + t6 * k[0];
         let t9 = s.x[2] + t3 * k[0];
         let t10 = s.x[1] + (k[5] + t7 * k[7]);
@@ -210,11 +213,14 @@ impl<T: Real> Simplified<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
         let t2 = s.x[0] + (k[3] - t1 * k[0]);
-        let (t3, t4) = s.th[1].sin_cos_poly();
+        let t3 = s.th[1].sin();
+        let t4 = s.th[1].cos();
         let t5 = s.x[1] + (k[6] - t4 * k[7]);
-        let (t6, t7) = s.th[2].sin_cos_poly();
+        let t6 = s.th[2].sin();
+        let t7 = s.th[2].cos();
         let t8 = s.x[2] + t6 * k[0];
         let t9 = s.x[2] + t3 * k[0];
         let t10 = s.x[1] + (k[5] + t7 * k[7]);
@@ -315,12 +321,15 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
         let t2 = k[14] + k[0] * t1;
-        let (t3, t4) = s.th[1].sin_cos_poly();
+        let t3 = s.th[1].sin();
+        let t4 = s.th[1].cos();
         let t5 = k[14] + k[0] * t4;
         let t6 = -(T::from_f64(0.5) * t5) - t2;
-        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
         let t9 = k[14] + k[0] * t8;
         let t10 = T::from_f64(0.8660254037844386) * t9;
         let t11 = T::from_f64(0.8660254037844386) * t5;
@@ -454,12 +463,15 @@ impl<T: Real> Simplified<T> {
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
         let t2 = k[14] + k[0] * t1;
-        let (t3, t4) = s.th[1].sin_cos_poly();
+        let t3 = s.th[1].sin();
+        let t4 = s.th[1].cos();
         let t5 = k[14] + k[0] * t4;
         let t6 = -(T::from_f64(0.5) * t5) - t2;
-        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
         let t9 = k[14] + k[0] * t8;
         let t10 = T::from_f64(0.8660254037844386) * t9;
         let t11 = T::from_f64(0.8660254037844386) * t5;
@@ -601,12 +613,15 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
         let t2 = k[14] + k[0] * t1;
-        let (t3, t4) = s.th[1].sin_cos_poly();
+        let t3 = s.th[1].sin();
+        let t4 = s.th[1].cos();
         let t5 = k[14] + k[0] * t4;
         let t6 = -(T::from_f64(0.5) * t5) - t2;
-        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
         let t9 = k[14] + k[0] * t8;
         let t10 = T::from_f64(0.8660254037844386) * t9;
         let t11 = T::from_f64(0.8660254037844386) * t5;
@@ -755,12 +770,15 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
         let t2 = k[14] + k[0] * t1;
-        let (t3, t4) = s.th[1].sin_cos_poly();
+        let t3 = s.th[1].sin();
+        let t4 = s.th[1].cos();
         let t5 = k[14] + k[0] * t4;
         let t6 = -(T::from_f64(0.5) * t5) - t2;
-        let (t7, t8) = s.th[2].sin_cos_poly();
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
         let t9 = k[14] + k[0] * t8;
         let t10 = T::from_f64(0.8660254037844386) * t9;
         let t11 = T::from_f64(0.8660254037844386) * t5;
