@@ -51,14 +51,15 @@ pub fn stages(model: Model, form: Form) -> Result<Vec<(&'static str, Option<Stag
     let entry = format!("tau_{}", form.name());
     let c = pipeline::stage_counts(&derived, &optimized, &entry).map_err(|e| e.to_string())?;
     let stage = |c: pipeline::Counts| Some(Stage { per_eval: c.per_eval, prepare: c.prepare.total() });
+    let emitted = emitted_stage(model, form);
     Ok(vec![
         ("tree", stage(c.tree)),
         ("dag", stage(c.dag)),
         ("egraph", stage(c.optimized)),
         ("runtime", runtime_stage(model, form)),
         ("egraph_with_checks", stage(c.with_checks)),
-        ("emitted_counted", emitted_stage(model, form)),
-        ("emitted_trig_expanded", emitted_stage(model, form).map(expand_trig)),
+        ("emitted_counted", emitted),
+        ("emitted_trig_expanded", emitted.map(expand_trig)),
     ])
 }
 

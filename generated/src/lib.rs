@@ -40,38 +40,34 @@
 #![no_std]
 #![warn(missing_docs)]
 
-/// M_s, the simplified model.
-pub mod simplified {
-    include!(concat!(env!("OUT_DIR"), "/simplified.rs"));
+/// The three model modules, from the generated files under `OUT_DIR` + `$dir`.
+macro_rules! models {
+    ($dir:literal) => {
+        /// M_s, the simplified model.
+        pub mod simplified {
+            include!(concat!(env!("OUT_DIR"), $dir, "/simplified.rs"));
+        }
+
+        /// M_f, the full model.
+        pub mod full {
+            include!(concat!(env!("OUT_DIR"), $dir, "/full.rs"));
+        }
+
+        /// M_fp, the paper-form variant.
+        pub mod paper_form {
+            include!(concat!(env!("OUT_DIR"), $dir, "/paper_form.rs"));
+        }
+    };
 }
 
-/// M_f, the full model.
-pub mod full {
-    include!(concat!(env!("OUT_DIR"), "/full.rs"));
-}
-
-/// M_fp, the paper-form variant.
-pub mod paper_form {
-    include!(concat!(env!("OUT_DIR"), "/paper_form.rs"));
-}
+models!("");
 
 /// The three models generated with `--trig poly`: the polynomial sine and
 /// cosine kernel of `delta_runtime::trig` instead of the math library's
 /// (feature `poly-trig`).
 #[cfg(feature = "poly-trig")]
 pub mod poly_trig {
-    /// M_s, the simplified model.
-    pub mod simplified {
-        include!(concat!(env!("OUT_DIR"), "/poly_trig/simplified.rs"));
-    }
-    /// M_f, the full model.
-    pub mod full {
-        include!(concat!(env!("OUT_DIR"), "/poly_trig/full.rs"));
-    }
-    /// M_fp, the paper-form variant.
-    pub mod paper_form {
-        include!(concat!(env!("OUT_DIR"), "/poly_trig/paper_form.rs"));
-    }
+    models!("/poly_trig");
 }
 
 pub use full::Full;

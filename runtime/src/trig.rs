@@ -33,8 +33,8 @@
 //!
 //! Against a double-double reference over a dense grid of the interval, its
 //! ends, random points and the doubles next to every multiple of pi/2 in it:
-//! `f64` at most [`MAX_ULP_F64`] ulp, `f32` at most [`MAX_ULP_F32`] ulp, for
-//! both functions.
+//! `f64` at most `F64.max_ulp` (1.5) ulp, `f32` at most `F32.max_ulp` (2)
+//! ulp, for both functions.
 //!
 //! ```
 //! use delta_runtime::trig::{sin_cos, F64};
@@ -60,6 +60,8 @@ pub struct SinCosKernel {
     pub sin: &'static [f64],
     /// `C`: `cos r = 1 - r^2/2 + r^4 (C[0] + C[1] r^2 + ...)`.
     pub cos: &'static [f64],
+    /// The error bound the tests assert for both functions, in ulps.
+    pub max_ulp: f64,
 }
 
 /// The `f64` kernel: polynomials of degree 13 (sine) and 14 (cosine).
@@ -83,6 +85,8 @@ pub const F64: SinCosKernel = SinCosKernel {
         2.0875700841639375e-09,
         -1.1358536504874294e-11,
     ],
+    // The largest errors the tests measured: 1.27 (sine) and 1.44 (cosine).
+    max_ulp: 1.5,
 };
 
 /// The `f32` kernel: shorter polynomials (degree 7 and 8); every constant
@@ -93,14 +97,9 @@ pub const F32: SinCosKernel = SinCosKernel {
     pio2: [1.57080078125, -4.453584551811218e-06, -8.705515752716053e-10],
     sin: &[-0.16666655242443085, 0.00833216030150652, -0.00019515282474458218],
     cos: &[0.04166664555668831, -0.0013887316454201937, 2.44331567955669e-05],
+    // The largest error the tests measured: 1.49.
+    max_ulp: 2.0,
 };
-
-/// The error bound of the `f64` kernel the tests assert, in ulps (the
-/// largest they measured: 1.27 for the sine, 1.44 for the cosine).
-pub const MAX_ULP_F64: f64 = 1.5;
-/// The error bound of the `f32` kernel the tests assert, in ulps (the
-/// largest they measured: 1.49).
-pub const MAX_ULP_F32: f64 = 2.0;
 
 /// `c[0] + c[1] t + c[2] t^2 + ...` by Horner's rule (`c` is never empty).
 #[inline(always)]
@@ -253,7 +252,7 @@ mod tests {
             let (s, c) = sin_cos(x, &F64);
             let (rs, rc) = reference(x);
             let (es, ec) = (ulps(s, rs, 52, -1022), ulps(c, rc, 52, -1022));
-            assert!(es <= MAX_ULP_F64 && ec <= MAX_ULP_F64, "x = {x:e}: {es} and {ec} ulp");
+            assert!(es <= F64.max_ulp && ec <= F64.max_ulp, "x = {x:e}: {es} and {ec} ulp");
             worst = (worst.0.max(es), worst.1.max(ec));
         }
         // The bound is tight: a looser polynomial or reduction would show here.
@@ -273,7 +272,7 @@ mod tests {
             let (s, c) = sin_cos(x, &F32);
             let (rs, rc) = reference(f64::from(x));
             let (es, ec) = (ulps(f64::from(s), rs, 23, -126), ulps(f64::from(c), rc, 23, -126));
-            assert!(es <= MAX_ULP_F32 && ec <= MAX_ULP_F32, "x = {x:e}: {es} and {ec} ulp");
+            assert!(es <= F32.max_ulp && ec <= F32.max_ulp, "x = {x:e}: {es} and {ec} ulp");
             worst = worst.max(es).max(ec);
         }
         assert!(worst > 1.0, "worst {worst}");

@@ -2,7 +2,6 @@
  * type, to the digits that identify it: the generated kernel against the
  * Rust's, bit for bit (tests/emitted_c.rs). */
 #include <stdio.h>
-#include <float.h>
 #include "delta_common.h"
 
 int main(void)

@@ -174,11 +174,8 @@ impl CBackend {
         let single = |s: &super::elaborate::Stmt| -> Result<String, String> {
             Ok(format!("const delta_real t{} = {};", s.temp, self.expr(&s.value, 't', Some(sig))?))
         };
-        if self.trig == Trig::Libm {
-            return b.stmts.iter().map(single).collect();
-        }
         let mut lines = Vec::new();
-        for line in b.lines() {
+        for line in b.lines(self.trig == Trig::Poly) {
             match line {
                 Line::Single(s) => lines.push(single(s)?),
                 Line::SinCos { arg, sin: Some(ts), cos: Some(tc) } => {
@@ -418,7 +415,7 @@ impl Backend for CBackend {
             Status::C_CODES.iter().map(|&(name, value, comment)| StatusCtx { name, value, comment }).collect();
         let fields = PARAMS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ");
         let trig_kernel = match self.trig {
-            Trig::Poly => super::c_trig::kernel(self.float, &|v| self.lit(v))?,
+            Trig::Poly => super::c_trig::kernel(self.float, &|v| self.lit(v), &|f| self.func(f))?,
             Trig::Libm => String::new(),
         };
         let common = CommonCtx { real: self.real(), real_note: note, zero, statuses, fields, checks, trig_kernel };

@@ -17,16 +17,19 @@ fn horner(lit: &dyn Fn(f64) -> Result<String, String>, c: &[f64]) -> Result<Stri
     Ok(text)
 }
 
-/// The kernel's functions, for a build of `float` whose literals `lit` writes.
-pub fn kernel(float: Float, lit: &dyn Fn(f64) -> Result<String, String>) -> Result<String, String> {
-    let (k, f): (&SinCosKernel, &str) = match float {
-        Float::F64 => (&F64, ""),
-        Float::F32 => (&F32, "f"),
+/// The kernel's functions, for a build of `float` whose literals `lit` and
+/// math-library names `func` (`sin`, or `sinf`) write.
+pub fn kernel(
+    float: Float,
+    lit: &dyn Fn(f64) -> Result<String, String>,
+    func: &dyn Fn(&str) -> String,
+) -> Result<String, String> {
+    let k: &SinCosKernel = match float {
+        Float::F64 => &F64,
+        Float::F32 => &F32,
     };
-    let bound = match float {
-        Float::F64 => delta_runtime::trig::MAX_ULP_F64,
-        Float::F32 => delta_runtime::trig::MAX_ULP_F32,
-    };
+    let bound = k.max_ulp;
+    let (fabs, sin, cos) = (func("fabs"), func("sin"), func("cos"));
     let (half, one) = (lit(0.5)?, lit(1.0)?);
     let (neg_half, neg_one) = (lit(-0.5)?, lit(-1.0)?);
     let [p1, p2, p3] = [lit(k.pio2[0])?, lit(k.pio2[1])?, lit(k.pio2[2])?];
@@ -40,9 +43,9 @@ pub fn kernel(float: Float, lit: &dyn Fn(f64) -> Result<String, String>) -> Resu
  * range and for NaN. Both outputs are always written. */
 static inline void delta_sincos(delta_real x, delta_real *s, delta_real *c)
 {{
-    if (!(fabs{f}(x) <= {limit})) {{
-        *s = sin{f}(x);
-        *c = cos{f}(x);
+    if (!({fabs}(x) <= {limit})) {{
+        *s = {sin}(x);
+        *c = {cos}(x);
     }} else {{
         /* Rounds to nearest; |x| <= 5 pi / 4 keeps k in [-3, 3]. */
         const int k = (int)((x * {two_over_pi}) + ((x >= {zero}) ? {half} : {neg_half}));

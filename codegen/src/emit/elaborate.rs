@@ -100,10 +100,14 @@ impl Block {
         self.stmts.iter().any(|s| s.value.any(p)) || self.results.iter().any(|(_, e)| e.any(p))
     }
 
-    /// The statements with each sine and cosine of one argument together
-    /// (elaboration writes a pair as adjacent statements, sine first), for
-    /// a backend that computes both in one call.
-    pub fn lines(&self) -> Vec<Line<'_>> {
+    /// The statements as a backend writes them. With `pair_trig`, each sine
+    /// and cosine of one argument together (elaboration writes a pair as
+    /// adjacent statements, sine first), for a backend that computes both in
+    /// one call; without, every statement on its own.
+    pub fn lines(&self, pair_trig: bool) -> Vec<Line<'_>> {
+        if !pair_trig {
+            return self.stmts.iter().map(Line::Single).collect();
+        }
         fn trig(s: &Stmt) -> Option<(Op, &Expr)> {
             match &s.value {
                 Expr::Unary(op @ (Op::Sin | Op::Cos), a) => Some((*op, &**a)),
@@ -451,7 +455,8 @@ mod tests {
         let b = g.add(a, s);
         let out = g.add(b, lone);
         let p = elaborate(&g, &[("out".into(), out)], &[], None).unwrap();
-        let lines = p.eval.lines();
+        assert!(p.eval.lines(false).iter().all(|l| matches!(l, Line::Single(_))));
+        let lines = p.eval.lines(true);
         let x_expr = Expr::Input("x".into());
         let y_expr = Expr::Input("y".into());
         assert_eq!(lines.len(), 2, "{lines:?}");

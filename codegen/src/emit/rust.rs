@@ -251,21 +251,17 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
             let v = expr(&s.value, &names)?;
             Ok(quote! { let #t = #v; })
         };
-        match trig {
-            Trig::Libm => b.stmts.iter().map(single).collect(),
-            Trig::Poly => b
-                .lines()
-                .into_iter()
-                .map(|line| match line {
-                    Line::Single(s) => single(s),
-                    Line::SinCos { arg, sin, cos } => {
-                        let name = |t: Option<usize>| t.map_or(format_ident!("_"), |t| format_ident!("t{t}"));
-                        let (ts, tc, a) = (name(sin), name(cos), paren(arg, &names, 4)?);
-                        Ok(quote! { let (#ts, #tc) = #a.sin_cos_poly(); })
-                    }
-                })
-                .collect(),
-        }
+        b.lines(trig == Trig::Poly)
+            .into_iter()
+            .map(|line| match line {
+                Line::Single(s) => single(s),
+                Line::SinCos { arg, sin, cos } => {
+                    let name = |t: Option<usize>| t.map_or(format_ident!("_"), |t| format_ident!("t{t}"));
+                    let (ts, tc, a) = (name(sin), name(cos), paren(arg, &names, 4)?);
+                    Ok(quote! { let (#ts, #tc) = #a.sin_cos_poly(); })
+                }
+            })
+            .collect()
     };
     let stmts = statements(&e.program.eval)?;
     let result = |b: &Block, out: &str| -> Result<TokenStream, String> {
@@ -278,8 +274,10 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
         let value = result(&e.program.eval, &o.name)?;
         bindings.push(quote! { let #v = #value; });
     }
-    let mut guards = Vec::new();
-    let mut finite: Option<Vec<TokenStream>> = None;
+    // Each check: its tests (consecutive finiteness guards read as one) and
+    // the error when they fail.
+    let mut checks: Vec<(Vec<TokenStream>, TokenStream)> = Vec::new();
+    let mut last_finite = false;
     for (g, tol) in sig.guards.iter().zip(&e.guard_tolerances) {
         let v = format_ident!("out_{}", g.output.to_lowercase());
         let error = rust_error(g.status, g.arm, &v)?;
@@ -297,33 +295,24 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
             Test::AtLeast => quote! { #v >= #tol },
             Test::Finite => quote! { #v.is_finite() },
         };
-        // The finiteness guards read as one test.
-        match finite.as_mut() {
-            Some(tests) if g.test == Test::Finite => tests.push(ok),
-            _ if g.test == Test::Finite => finite = Some(vec![ok]),
-            _ => {
-                if let Some(tests) = finite.take() {
-                    guards.push(quote! {
-                        if !(#(#tests)&&*) {
-                            return Err(Error::InvalidInput);
-                        }
-                    });
-                }
-                guards.push(quote! {
-                    if !(#ok) {
-                        return Err(if #inputs_finite { #error } else { Error::InvalidInput });
-                    }
-                });
-            }
+        let finite = g.test == Test::Finite;
+        match checks.last_mut() {
+            Some((tests, _)) if finite && last_finite => tests.push(ok),
+            _ if finite => checks.push((vec![ok], quote! { Error::InvalidInput })),
+            _ => checks.push((vec![ok], quote! { if #inputs_finite { #error } else { Error::InvalidInput } })),
         }
+        last_finite = finite;
     }
-    if let Some(tests) = finite {
-        guards.push(quote! {
-            if !(#(#tests)&&*) {
-                return Err(Error::InvalidInput);
+    let guards: Vec<TokenStream> = checks
+        .iter()
+        .map(|(tests, error)| {
+            quote! {
+                if !(#(#tests)&&*) {
+                    return Err(#error);
+                }
             }
-        });
-    }
+        })
+        .collect();
     let torques: Vec<_> =
         sig.outputs_of(OutputKind::Torque).map(|o| format_ident!("out_{}", o.name.to_lowercase())).collect();
     let uses_k = e.program.eval.any(&|x| matches!(x, Expr::Coef(_)))
