@@ -183,6 +183,35 @@ fn evaluation(c: &mut Criterion) {
     bench(c, "M_fp joint", "generated Rust f64", &joints, |s| gfp.tau_joint(s));
     bench(c, "M_fp cartesian", "generated Rust f64", &carts, |s| gfp.tau_cartesian(s));
 
+    // Forward dynamics in joint space: the generated straight-line code
+    // against what a user of an inverse-dynamics library does by hand (four
+    // calls of the runtime's joint entry point for b and the columns of A,
+    // then a Cholesky solve).
+    let torques: Vec<([f64; 3], [f64; 3], [f64; 3])> =
+        joints.iter().map(|j| (j.th, j.thd, gf.tau_joint(j).unwrap())).collect();
+    let by_hand = |m: &dyn InverseDynamics<f64>, (th, thd, tau): &([f64; 3], [f64; 3], [f64; 3])| {
+        let at = |thd: [f64; 3], thdd: [f64; 3]| m.tau_joint(&delta_runtime::JointState { th: *th, thd, thdd });
+        let b = at(*thd, [0.0; 3])?;
+        let g = at([0.0; 3], [0.0; 3])?;
+        let mut a = nalgebra::Matrix3::zeros();
+        for j in 0..3 {
+            let mut e = [0.0; 3];
+            e[j] = 1.0;
+            let col = at([0.0; 3], e)?;
+            for i in 0..3 {
+                a[(i, j)] = col[i] - g[i];
+            }
+        }
+        let rhs = nalgebra::Vector3::from([0, 1, 2].map(|i| tau[i] - b[i]));
+        let x = a.cholesky().ok_or(delta_runtime::Error::Singular)?.solve(&rhs);
+        Ok::<[f64; 3], delta_runtime::Error>([x[0], x[1], x[2]])
+    };
+    bench(c, "M_s forward", "runtime f64, 4 inverse calls + Cholesky", &torques, |t| by_hand(&rs, t));
+    bench(c, "M_s forward", "generated Rust f64", &torques, |(th, thd, tau)| gs.forward_joint(th, thd, tau));
+    bench(c, "M_f forward", "runtime f64, 4 inverse calls + Cholesky", &torques, |t| by_hand(&rf, t));
+    bench(c, "M_f forward", "generated Rust f64", &torques, |(th, thd, tau)| gf.forward_joint(th, thd, tau));
+    bench(c, "M_fp forward", "generated Rust f64", &torques, |(th, thd, tau)| gfp.forward_joint(th, thd, tau));
+
     // The floor every model pays: the three sine and cosine pairs, by libm
     // and by the polynomial kernel the generated code calls.
     bench(c, "floor", "3 sin + 3 cos", &states, |s| [0, 1, 2].map(|i| (s.th[i].sin(), s.th[i].cos())));

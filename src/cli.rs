@@ -19,6 +19,9 @@ pub enum Command {
     Ops(OpsArgs),
     /// Generate optimised Rust or C for one or all models.
     Generate(GenerateArgs),
+    /// Integrate the generated forward dynamics: from recorded torques, or
+    /// the tracking experiment (PD plus a model's feedforward on a plant).
+    Simulate(SimulateArgs),
 }
 
 /// Target language.
@@ -100,6 +103,9 @@ pub struct OpsArgs {
     /// The entry point: which half of the state it is given.
     #[arg(long, value_enum, default_value = "mixed")]
     pub form: InputForm,
+    /// What the entry point computes.
+    #[arg(long, value_enum, default_value = "inverse")]
+    pub entry: EntryArg,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -129,6 +135,15 @@ impl InputForm {
 }
 
 impl ModelArg {
+    /// The short name (`s`, `f`, `fp`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelArg::S => "s",
+            ModelArg::F => "f",
+            ModelArg::Fp => "fp",
+        }
+    }
+
     /// The generator's model.
     pub fn model(self) -> delta_codegen::models::Model {
         use delta_codegen::models::Model;
@@ -200,4 +215,93 @@ pub enum Projection {
     Joint,
     /// Keep x..xdd; recompute th..thdd.
     Cartesian,
+}
+
+/// The feedforward of the tracking experiment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FeedforwardArg {
+    /// M_s.
+    S,
+    /// M_f.
+    F,
+    /// M_fp.
+    Fp,
+    /// None: the PD controller alone.
+    None,
+}
+
+impl FeedforwardArg {
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            FeedforwardArg::S => "s",
+            FeedforwardArg::F => "f",
+            FeedforwardArg::Fp => "fp",
+            FeedforwardArg::None => "none",
+        }
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    /// The simulated robot's model (the plant; `--plant` is the same option).
+    #[arg(long, alias = "plant", value_enum, default_value = "f")]
+    pub model: ModelArg,
+    /// Robot parameters (TOML); the D3-1200 when absent. With --track: the
+    /// parameters the feedforward assumes, and the plant's unless --plant-params.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// Torques to apply (CSV with columns t, tau1, tau2, tau3; others are
+    /// read past), t strictly increasing.
+    #[arg(long)]
+    pub input: Option<PathBuf>,
+    /// The initial state th1,th2,th3,thd1,thd2,thd3 (rad, rad/s).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub initial: Option<Vec<f64>>,
+    /// RK4 steps between consecutive sample times.
+    #[arg(long, default_value_t = 1)]
+    pub substeps: usize,
+    /// How the input torques are applied between their samples.
+    #[arg(long, value_enum, default_value = "linear")]
+    pub interpolate: crate::simulation::Interpolation,
+    /// Output states (CSV: t and the mixed-form columns, which `delta torque`
+    /// reads); required with --input, optional with --track.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Tracking experiment: the reference trajectory (CSV with t and the
+    /// columns of --input-form).
+    #[arg(long)]
+    pub track: Option<PathBuf>,
+    /// The columns of the reference trajectory.
+    #[arg(long, value_enum, default_value = "mixed")]
+    pub input_form: InputForm,
+    /// Tracking: the model whose torques along the reference are fed forward.
+    #[arg(long, value_enum)]
+    pub feedforward: Option<FeedforwardArg>,
+    /// Tracking: the plant's parameters when they differ from --params
+    /// (a robot that is not what the feedforward assumes).
+    #[arg(long)]
+    pub plant_params: Option<PathBuf>,
+    /// Tracking: joint stiffness (N m/rad), one value or three comma-separated.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub kp: Option<Vec<f64>>,
+    /// Tracking: joint damping (N m s/rad), one value or three comma-separated.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub kd: Option<Vec<f64>>,
+    /// Tracking: print the error statistics as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// What an entry point of `delta ops` computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum EntryArg {
+    /// Inverse dynamics (`tau_<form>`).
+    Inverse,
+    /// Forward dynamics in joint space (`forward_joint`).
+    Forward,
+    /// The joint-space mass matrix (`mass_joint`).
+    Mass,
+    /// The kinetic and potential energy (`energy_joint`).
+    Energy,
 }

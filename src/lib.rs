@@ -4,9 +4,13 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(a <= tol)` lets NaN fail the check.
 
 pub mod cli;
+pub mod error_stats;
 pub mod generate;
 pub mod ops_report;
+pub mod simulate;
+pub mod simulation;
 pub mod torque;
+pub mod tracking;
 pub mod trajectory_csv;
 
 /// The parameter-file reader, shared with build scripts.

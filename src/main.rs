@@ -5,7 +5,7 @@
 //! arguments or files, 3 when some trajectory row could not be computed.
 
 use clap::Parser;
-use delta_dynamics::{cli, generate, ops_report, torque};
+use delta_dynamics::{cli, generate, ops_report, simulate, torque};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -14,6 +14,7 @@ fn main() -> ExitCode {
         cli::Command::Torque(t) => torque::run(&t),
         cli::Command::Ops(o) => ops_report::run(&o),
         cli::Command::Generate(g) => generate::run(&g),
+        cli::Command::Simulate(s) => simulate::run(&s),
     };
     match result {
         Ok(code) => code,

@@ -2,7 +2,7 @@
 //! generator, in the layout of the paper's Table 6, with the hand-derived
 //! runtime counted by the counting scalar.
 
-use crate::cli::OpsArgs;
+use crate::cli::{EntryArg, OpsArgs};
 use delta_codegen::models::Model;
 use delta_codegen::op::Op;
 use delta_codegen::ops::OpCounts;
@@ -11,7 +11,7 @@ use delta_codegen::pipeline;
 use delta_codegen::signature::Form;
 use delta_runtime::count::{measure, Counted};
 use delta_runtime::sample::{consistent_states, Limits};
-use delta_runtime::{Full, InverseDynamics, MixedState, Params, Simplified};
+use delta_runtime::{ForwardDynamics, Full, InverseDynamics, MixedState, Params, Simplified};
 use serde_json::{json, Value};
 use std::process::ExitCode;
 
@@ -43,20 +43,50 @@ impl Stage {
     }
 }
 
-/// The counts of every stage of `model`'s entry point of `form`: tree, DAG,
-/// after the e-graph, and the hand-derived runtime (M_s and M_f only).
-pub fn stages(model: Model, form: Form) -> Result<Vec<(&'static str, Option<Stage>)>, String> {
+/// The entry point `delta ops` counts: inverse dynamics in a form, or one
+/// of the joint-space entry points of forward dynamics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Entry {
+    /// `tau_<form>`.
+    Inverse(Form),
+    /// `forward_joint`.
+    Forward,
+    /// `mass_joint`.
+    Mass,
+    /// `energy_joint`.
+    Energy,
+}
+
+impl Entry {
+    /// The generator's name of the entry point.
+    pub fn name(self) -> String {
+        match self {
+            Entry::Inverse(form) => format!("tau_{}", form.name()),
+            Entry::Forward => "forward_joint".into(),
+            Entry::Mass => "mass_joint".into(),
+            Entry::Energy => "energy_joint".into(),
+        }
+    }
+}
+
+/// The counts of every stage of `model`'s entry point `entry`: tree, DAG,
+/// after the e-graph, and the hand-derived runtime (M_s and M_f inverse
+/// dynamics only).
+pub fn stages(model: Model, entry: Entry) -> Result<Vec<(&'static str, Option<Stage>)>, String> {
     let derived = pipeline::derive(model).map_err(|e| e.to_string())?;
     let optimized = derived.optimize(&Options::default()).map_err(|e| e.to_string())?;
-    let entry = format!("tau_{}", form.name());
-    let c = pipeline::stage_counts(&derived, &optimized, &entry).map_err(|e| e.to_string())?;
+    let c = pipeline::stage_counts(&derived, &optimized, &entry.name()).map_err(|e| e.to_string())?;
     let stage = |c: pipeline::Counts| Some(Stage { per_eval: c.per_eval, prepare: c.prepare.total() });
-    let emitted = emitted_stage(model, form);
+    let emitted = emitted_stage(model, entry);
+    let runtime = match entry {
+        Entry::Inverse(form) => runtime_stage(model, form),
+        _ => None,
+    };
     Ok(vec![
         ("tree", stage(c.tree)),
         ("dag", stage(c.dag)),
         ("egraph", stage(c.optimized)),
-        ("runtime", runtime_stage(model, form)),
+        ("runtime", runtime),
         ("egraph_with_checks", stage(c.with_checks)),
         ("emitted_counted", emitted),
         ("emitted_trig_expanded", emitted.map(expand_trig)),
@@ -90,26 +120,49 @@ fn count<M: InverseDynamics<Counted>, E>(
     form: Form,
     s: &MixedState<Counted>,
 ) -> Option<Stage> {
+    count_entry(new, |m: &M| {
+        match form {
+            Form::Mixed => m.tau_mixed(s),
+            Form::Joint => m.tau_joint(&s.joint()),
+            Form::Cartesian => m.tau_cartesian(&s.cartesian()),
+        }
+        .is_ok()
+    })
+}
+
+/// The counts of `eval` on the model `new` builds (false: the evaluation
+/// failed), and of its construction.
+fn count_entry<M, E>(new: impl FnOnce() -> Result<M, E>, eval: impl FnOnce(&M) -> bool) -> Option<Stage> {
     let (m, prepare) = measure(new);
     let m = m.ok()?;
-    let (tau, per_eval) = measure(|| match form {
-        Form::Mixed => m.tau_mixed(s),
-        Form::Joint => m.tau_joint(&s.joint()),
-        Form::Cartesian => m.tau_cartesian(&s.cartesian()),
-    });
-    tau.ok()?;
-    Some(Stage { per_eval: convert(&per_eval), prepare: prepare.total() })
+    let (ok, per_eval) = measure(|| eval(&m));
+    ok.then(|| Stage { per_eval: convert(&per_eval), prepare: prepare.total() })
+}
+
+/// The counts of the generated model `new` builds at `entry`.
+fn count_generated<M: InverseDynamics<Counted> + ForwardDynamics<Counted>, E>(
+    new: impl FnOnce() -> Result<M, E>,
+    entry: Entry,
+    s: &MixedState<Counted>,
+) -> Option<Stage> {
+    let tau = [-4.0, -5.0, -6.0].map(Counted::from);
+    match entry {
+        Entry::Inverse(form) => count(new, form, s),
+        Entry::Forward => count_entry(new, |m: &M| m.forward_joint(&s.th, &s.thd, &tau).is_ok()),
+        Entry::Mass => count_entry(new, |m: &M| m.mass_joint(&s.th).is_ok()),
+        Entry::Energy => count_entry(new, |m: &M| m.energy_joint(&s.th, &s.thd).is_ok()),
+    }
 }
 
 /// The emitted Rust (crate `delta-generated`) measured with the counting
-/// scalar: the entry point of `form`, whose work includes the input checks.
-pub fn emitted_stage(model: Model, form: Form) -> Option<Stage> {
+/// scalar: the entry point `entry`, whose work includes the input checks.
+pub fn emitted_stage(model: Model, entry: Entry) -> Option<Stage> {
     let p = Params::d3_1200();
     let s = counted_state(&p)?;
     match model {
-        Model::Simplified => count(|| delta_generated::Simplified::<Counted>::new(&p), form, &s),
-        Model::Full => count(|| delta_generated::Full::<Counted>::new(&p), form, &s),
-        Model::PaperForm => count(|| delta_generated::PaperForm::<Counted>::new(&p), form, &s),
+        Model::Simplified => count_generated(|| delta_generated::Simplified::<Counted>::new(&p), entry, &s),
+        Model::Full => count_generated(|| delta_generated::Full::<Counted>::new(&p), entry, &s),
+        Model::PaperForm => count_generated(|| delta_generated::PaperForm::<Counted>::new(&p), entry, &s),
     }
 }
 
@@ -174,23 +227,29 @@ fn row(label: &str, cols: [String; 11]) -> String {
 
 /// The report of `model`'s stages: the table in the paper's Table 6 layout,
 /// or (with `json`) the machine-readable form.
-pub fn report(model: Model, form: Form, json: bool) -> Result<String, String> {
-    let stages = stages(model, form)?;
+pub fn report(model: Model, entry: Entry, json: bool) -> Result<String, String> {
+    let stages = stages(model, entry)?;
+    let form = match entry {
+        Entry::Inverse(form) => form,
+        _ => Form::Joint,
+    };
     if json {
         let mut obj = serde_json::Map::new();
         for (name, s) in &stages {
             obj.insert((*name).into(), s.map_or(Value::Null, |s| s.json()));
         }
-        let v = json!({ "model": model.short_name(), "form": form.name(), "stages": obj });
+        let v = json!({ "model": model.short_name(), "entry": entry.name(), "form": form.name(), "stages": obj });
         return serde_json::to_string_pretty(&v).map(|t| t + "\n").map_err(|e| e.to_string());
     }
-    let mut out = format!(
-        "{model}, {} entry point: operations per evaluation (prepare: parameter-only work, once per robot)\n",
-        form.name()
-    );
+    let what = match entry {
+        Entry::Inverse(form) => format!("{} entry point", form.name()),
+        _ => format!("entry point {}", entry.name()),
+    };
+    let mut out =
+        format!("{model}, {what}: operations per evaluation (prepare: parameter-only work, once per robot)\n");
     let head = ["+", "-", "*", "/", "neg", "sin", "cos", "other", "total", "prepare", "weighted"];
     out += &row("stage", head.map(String::from));
-    if let Some(r) = paper_row(model).filter(|_| form == Form::Mixed) {
+    if let Some(r) = paper_row(model).filter(|_| entry == Entry::Inverse(Form::Mixed)) {
         let v = |k: usize| r[k].to_string();
         out += &row(
             "paper (Table 6)",
@@ -217,7 +276,10 @@ pub fn report(model: Model, form: Form, json: bool) -> Result<String, String> {
                 let [o, t, p, w] = rest;
                 out += &row(label, [a, b, m, d, n, si, co, o, t, p, w]);
             }
-            None => out += &format!("{label:<22} (none: M_fp has no hand-derived implementation)\n"),
+            None if matches!(entry, Entry::Inverse(_)) => {
+                out += &format!("{label:<22} (none: M_fp has no hand-derived implementation)\n")
+            }
+            None => out += &format!("{label:<22} (none: the runtime has no hand-derived {})\n", entry.name()),
         }
     }
     Ok(out)
@@ -225,6 +287,16 @@ pub fn report(model: Model, form: Form, json: bool) -> Result<String, String> {
 
 /// Runs the command.
 pub fn run(args: &OpsArgs) -> Result<ExitCode, String> {
-    print!("{}", report(args.model.model(), args.form.form(), args.json)?);
+    let entry = match args.entry {
+        EntryArg::Inverse => Entry::Inverse(args.form.form()),
+        _ if args.form != crate::cli::InputForm::Mixed => return Err(
+            "--form applies to --entry inverse; forward dynamics, the mass matrix and the energies take joint states"
+                .into(),
+        ),
+        EntryArg::Forward => Entry::Forward,
+        EntryArg::Mass => Entry::Mass,
+        EntryArg::Energy => Entry::Energy,
+    };
+    print!("{}", report(args.model.model(), entry, args.json)?);
     Ok(ExitCode::SUCCESS)
 }

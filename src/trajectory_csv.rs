@@ -7,8 +7,9 @@ const CARTESIAN: [&str; 9] = ["x", "y", "z", "xd", "yd", "zd", "xdd", "ydd", "zd
 const JOINT: [&str; 9] = ["th1", "th2", "th3", "thd1", "thd2", "thd3", "thdd1", "thdd2", "thdd3"];
 /// Optional external force on the platform (N).
 const FORCE: [&str; 3] = ["hx", "hy", "hz"];
-/// Optional columns that are read past (a time stamp).
-const IGNORED: [&str; 1] = ["t"];
+/// The optional time stamp (s): read past by `delta torque`, required by
+/// the commands that integrate in time.
+const TIME: [&str; 1] = ["t"];
 
 /// The required column names of an input form, in order.
 pub fn required_columns(form: InputForm) -> Vec<&'static str> {
@@ -25,6 +26,8 @@ pub fn required_columns(form: InputForm) -> Vec<&'static str> {
 pub struct Row {
     pub values: Vec<f64>,
     pub force: Option<[f64; 3]>,
+    /// The time stamp, when the file has a `t` column.
+    pub t: Option<f64>,
 }
 
 /// Reads every row of `path`. Errors (exit code 2) name the file, the line and
@@ -43,7 +46,7 @@ pub fn parse(file: &str, text: &[u8], form: InputForm) -> Result<Vec<Row>, Strin
     let required = required_columns(form);
     let find = |name: &str| header.iter().position(|h| h == name);
     for (k, h) in header.iter().enumerate() {
-        let known = required.contains(&h.as_str()) || FORCE.contains(&h.as_str()) || IGNORED.contains(&h.as_str());
+        let known = required.contains(&h.as_str()) || FORCE.contains(&h.as_str()) || TIME.contains(&h.as_str());
         if !known {
             return Err(format!(
                 "{file}: line 1, column {}: unknown column '{h}' (expected {})",
@@ -59,6 +62,7 @@ pub fn parse(file: &str, text: &[u8], form: InputForm) -> Result<Vec<Row>, Strin
     for name in &required {
         index.push(find(name).ok_or_else(|| format!("{file}: line 1: missing column '{name}'"))?);
     }
+    let time_index = find(TIME[0]);
     let force_index: Vec<Option<usize>> = FORCE.iter().map(|n| find(n)).collect();
     let force_index = match force_index.iter().filter(|i| i.is_some()).count() {
         0 => None,
@@ -86,7 +90,8 @@ pub fn parse(file: &str, text: &[u8], form: InputForm) -> Result<Vec<Row>, Strin
             Some(ix) => Some([cell(ix[0])?, cell(ix[1])?, cell(ix[2])?]),
             None => None,
         };
-        rows.push(Row { values, force });
+        let t = time_index.map(cell).transpose()?;
+        rows.push(Row { values, force, t });
     }
     Ok(rows)
 }

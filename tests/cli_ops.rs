@@ -70,3 +70,28 @@ fn counting_scalar_agrees_with_the_generator_on_the_emitted_rust() {
         }
     }
 }
+
+#[test]
+fn forward_dynamics_entry_points_are_counted() {
+    for entry in ["forward", "mass", "energy"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_delta"))
+            .args(["ops", "--model", "f", "--entry", entry, "--json"])
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(v["entry"], format!("{entry}_joint"));
+        let stages = &v["stages"];
+        assert!(stages["runtime"].is_null(), "no hand-derived {entry}");
+        let total = |s: &str| stages[s]["total"].as_u64().unwrap();
+        assert!(total("egraph") < total("dag"), "{entry}: the optimiser shrinks it");
+        // The counting scalar sees exactly what the optimiser counted.
+        assert_eq!(total("emitted_counted"), total("egraph_with_checks"), "{entry}");
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_delta"))
+        .args(["ops", "--model", "f", "--entry", "forward", "--form", "cartesian"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--form applies to --entry inverse"));
+}

@@ -10,7 +10,7 @@ use delta_codegen::emit::{Float, Trig};
 use delta_codegen::Builder;
 use delta_generated::{Full, PaperForm, Simplified};
 use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
-use delta_runtime::{InverseDynamics, MixedState, Params};
+use delta_runtime::{CartesianState, Error, ForwardDynamics, InverseDynamics, MixedState, Params};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -71,14 +71,29 @@ type FormLine = (usize, usize, Option<[f64; 3]>, MixedState<f64>);
 type Row = (i32, [f64; 3], [f64; 9]);
 
 fn run_forms(exe: &Path, params: &Params, lines: &[FormLine]) -> (String, Vec<Row>) {
+    let raw: Vec<RawLine> = lines
+        .iter()
+        .map(|(model, form, h, s)| {
+            let v: Vec<f64> = match form {
+                0 => [s.x, s.xd, s.xdd, s.th, s.thd, s.thdd].concat(),
+                1 => [s.th, s.thd, s.thdd].concat(),
+                _ => [s.x, s.xd, s.xdd].concat(),
+            };
+            (*model, *form, *h, v)
+        })
+        .collect();
+    run_raw(exe, params, &raw)
+}
+
+/// One harness input as the values it sends: model, form, force, values.
+type RawLine = (usize, usize, Option<[f64; 3]>, Vec<f64>);
+
+/// Runs the harness on `lines` (see tests/c/harness.c for the forms).
+fn run_raw(exe: &Path, params: &Params, lines: &[RawLine]) -> (String, Vec<Row>) {
     let mut input = fmt(&params.fields().map(|f| f.1));
     input.push('\n');
-    for (model, form, h, s) in lines {
-        let mut v: Vec<f64> = match form {
-            0 => [s.x, s.xd, s.xdd, s.th, s.thd, s.thdd].concat(),
-            1 => [s.th, s.thd, s.thdd].concat(),
-            _ => [s.x, s.xd, s.xdd].concat(),
-        };
+    for (model, form, h, v) in lines {
+        let mut v = v.clone();
         if let Some(h) = h {
             v.extend(h);
         }
@@ -104,6 +119,77 @@ fn run_forms(exe: &Path, params: &Params, lines: &[FormLine]) -> (String, Vec<Ro
         })
         .collect();
     (prepare, rows)
+}
+
+/// Forward dynamics (with the Cartesian state it returns), the mass matrix
+/// and the energies of the harness `exe` against the generated Rust on 300
+/// states per robot: each within `rel` of its largest entry (at least 1).
+/// Returns the worst difference.
+fn compare_forward_with_rust(exe: &Path, rel: f64) -> f64 {
+    let mut worst = 0.0f64;
+    for (name, p) in common::param_sets() {
+        let states = consistent_states(&p, 73, 300, &Limits::default());
+        let mut rng = SplitMix64::new(7);
+        let mut lines: Vec<RawLine> = Vec::new();
+        for (n, s) in states.iter().enumerate() {
+            let tau = [0; 3].map(|_| rng.uniform(-40.0, 40.0));
+            let h = (n % 2 == 1).then(|| rng.in_ball(20.0));
+            lines.push((n % 3, 3, h, [s.th, s.thd, tau].concat()));
+            lines.push((n % 3, 4, None, [s.th, s.thd].concat()));
+        }
+        let (prepare, rows) = run_raw(exe, &p, &lines);
+        assert_eq!(prepare, "prepare 0 0 0");
+        let s = Simplified::<f64>::new(&p).unwrap();
+        let f = Full::<f64>::new(&p).unwrap();
+        let fp = PaperForm::<f64>::new(&p).unwrap();
+        let models: [&dyn ForwardDynamics<f64>; 3] = [&s, &f, &fp];
+        // The generated methods that return the Cartesian state too.
+        macro_rules! forward {
+            ($m:expr) => {
+                |th: &[f64; 3], thd: &[f64; 3], tau: &[f64; 3], h: Option<[f64; 3]>| {
+                    forward_row(match h {
+                        Some(h) => $m.forward_joint_with_force_and_cartesian(th, thd, tau, &h),
+                        None => $m.forward_joint_and_cartesian(th, thd, tau),
+                    })
+                }
+            };
+        }
+        let full: [&ForwardRow<'_>; 3] = [&forward!(s), &forward!(f), &forward!(fp)];
+        for ((model, form, h, v), (status, first, rest)) in lines.iter().zip(&rows) {
+            let what = format!("{name}: model {model} form {form}");
+            assert_eq!(*status, 0, "{what}");
+            let th = [v[0], v[1], v[2]];
+            let thd = [v[3], v[4], v[5]];
+            let (got, want): (Vec<f64>, Vec<f64>) = if *form == 3 {
+                let tau = [v[6], v[7], v[8]];
+                let want = full[*model](&th, &thd, &tau, *h);
+                ([first.as_slice(), rest.as_slice()].concat(), want.to_vec())
+            } else {
+                let a = models[*model].mass_joint(&th).unwrap();
+                let e = models[*model].energy_joint(&th, &thd).unwrap();
+                assert_eq!(rest[8], 0.0, "{what}: energy status");
+                ([first.as_slice(), &rest[..8]].concat(), [a.as_slice(), e.as_slice()].concat())
+            };
+            for (k, chunk) in want.chunks(3).enumerate() {
+                let got = &got[3 * k..(3 * k + chunk.len())];
+                worst = worst.max(scaled_difference(got, chunk, rel, &format!("{what}: part {k}")));
+            }
+        }
+    }
+    worst
+}
+
+/// A model's forward dynamics as one row: `(th, thd, tau, force)` in.
+type ForwardRow<'a> = dyn Fn(&[f64; 3], &[f64; 3], &[f64; 3], Option<[f64; 3]>) -> [f64; 12] + 'a;
+
+/// Joint accelerations and the Cartesian state as one row.
+fn forward_row(r: Result<([f64; 3], CartesianState<f64>), Error>) -> [f64; 12] {
+    let (thdd, c) = r.unwrap();
+    let mut v = [0.0; 12];
+    for (k, part) in [thdd, c.x, c.xd, c.xdd].iter().enumerate() {
+        v[3 * k..3 * k + 3].copy_from_slice(part);
+    }
+    v
 }
 
 fn rust_models(p: &Params) -> Vec<Box<dyn InverseDynamics<f64>>> {
@@ -143,6 +229,8 @@ fn emitted_c_in_double_agrees_with_the_rust() {
     let exe = build_harness(&dir("double"), Float::F64, &[]);
     let worst = compare_with_rust(&exe, 1e-12);
     println!("C double vs Rust: worst relative difference {worst:e}");
+    let worst = compare_forward_with_rust(&exe, 1e-12);
+    println!("C double forward dynamics, mass matrix, energies vs Rust: worst relative difference {worst:e}");
 }
 
 #[test]
@@ -178,6 +266,7 @@ fn header_only_c_agrees_with_the_rust() {
     println!("header-only C vs Rust: worst relative difference {worst:e}");
     let (worst_tau, worst_state) = compare_forms_with_runtime(&exe, 1e-12);
     println!("header-only C joint and Cartesian vs runtime: {worst_tau:e}, {worst_state:e}");
+    compare_forward_with_rust(&exe, 1e-12);
 }
 
 #[test]
@@ -185,6 +274,8 @@ fn emitted_c_in_float_stays_within_1e_4() {
     let exe = build_harness(&dir("float"), Float::F32, &[]);
     let worst = compare_with_rust(&exe, 1e-4);
     println!("C float vs Rust f64: worst relative difference {worst:e}");
+    let worst = compare_forward_with_rust(&exe, 1e-4);
+    println!("C float forward dynamics, mass matrix, energies vs Rust f64: worst relative difference {worst:e}");
     let exe = build_harness_with(&dir("float-poly"), Builder::all().float(Float::F32).trig(Trig::Poly), &[]);
     let worst = compare_with_rust(&exe, 1e-4);
     println!("C float, polynomial trigonometry, vs Rust f64: worst relative difference {worst:e}");
@@ -222,6 +313,29 @@ fn emitted_c_is_clean_under_sanitizers_and_returns_documented_statuses() {
     let (prepare, rows) = run(&exe, &stretched, &[(0, None, flat), (1, None, flat), (2, Some([1.0; 3]), flat)]);
     assert_eq!(prepare, "prepare 0 0 0");
     assert_eq!(rows.iter().map(|r| r.0).collect::<Vec<_>>(), [2, 2, 2]);
+
+    // Forward dynamics, the mass matrix and the energies: a non-finite
+    // torque, angle or rate, a pose without forward kinematics, every elbow
+    // on the Z axis (singular).
+    let (th, thd, tau) = (good.th, good.thd, [-4.0, -5.0, -6.0]);
+    let far = [2.3, 1.38, -0.07];
+    let on_axis = [(-p.r() / p.l1).acos(); 3];
+    let mut lines: Vec<RawLine> = Vec::new();
+    for model in 0..3 {
+        lines.push((model, 3, None, [th, thd, tau].concat()));
+        lines.push((model, 3, None, [th, thd, [0.0, f64::NAN, 0.0]].concat()));
+        lines.push((model, 3, Some([0.0, 0.0, f64::INFINITY]), [th, thd, tau].concat()));
+        lines.push((model, 3, None, [far, thd, tau].concat()));
+        lines.push((model, 3, None, [on_axis, thd, tau].concat()));
+        lines.push((model, 4, None, [th, thd].concat()));
+        lines.push((model, 4, None, [[f64::NEG_INFINITY, 0.0, 0.0], thd].concat()));
+        lines.push((model, 4, None, [far, thd].concat()));
+    }
+    let (_, rows) = run_raw(&exe, &p, &lines);
+    let statuses: Vec<i32> = rows.iter().map(|r| r.0).collect();
+    assert_eq!(statuses, [0, 1, 1, 3, 2, 0, 1, 3].repeat(3));
+    let energy: Vec<f64> = rows.iter().skip(5).step_by(8).flat_map(|r| [r.2[8]]).collect();
+    assert_eq!(energy, [0.0; 3], "energy status at a good pose");
 
     // Invalid parameters: prepare refuses.
     for bad in [Params { l2: -1.0, ..p }, Params { r_e: 0.3, ..p }, Params { i1: f64::NAN, ..p }] {
@@ -488,6 +602,40 @@ fn emitted_c_refuses_every_non_finite_input_of_every_entry_point() {
         // The mixed form returns no state (the harness echoes its input there).
         let returned: &[f64] = if *form == 0 { &[] } else { state };
         assert!(tau.iter().chain(returned).all(|v| *v == 0.0), "model {model} form {form}: outputs written on error");
+    }
+    // Forward dynamics (th, thd, tau and the force), the mass matrix (th)
+    // and the energies (th, thd).
+    let tau = [-4.0, -5.0, -6.0];
+    let mut lines: Vec<RawLine> = Vec::new();
+    for model in 0..3 {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for k in 0..12 {
+                let mut v = [st.th, st.thd, tau].concat();
+                let mut h = [1.0, -2.0, 3.0];
+                match v.get_mut(k) {
+                    Some(x) => *x = bad,
+                    None => h[k - 9] = bad,
+                }
+                lines.push((model, 3, Some(h), v.clone()));
+                if k < 6 {
+                    lines.push((model, 4, None, v[..6].to_vec()));
+                }
+            }
+        }
+    }
+    let (_, rows) = run_raw(&exe, &p, &lines);
+    assert_eq!(rows.len(), 3 * 3 * (12 + 6));
+    for ((model, form, _, v), (status, first, rest)) in lines.iter().zip(&rows) {
+        let what = format!("model {model} form {form} input {v:?}");
+        if *form == 3 {
+            assert_eq!(*status, 1, "{what}: DELTA_EINVAL");
+            assert!(first.iter().chain(rest).all(|x| *x == 0.0), "{what}: outputs written on error");
+        } else {
+            // The mass matrix reads th only; the energies th and thd.
+            let th_bad = v[..3].iter().any(|x| !x.is_finite());
+            assert_eq!(*status, if th_bad { 1 } else { 0 }, "{what}: mass matrix");
+            assert_eq!(rest[8], 1.0, "{what}: energies DELTA_EINVAL");
+        }
     }
 }
 

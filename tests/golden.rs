@@ -42,8 +42,13 @@ fn ops_report_matches_its_golden_files() {
     let files: Vec<(PathBuf, String)> = Model::ALL
         .iter()
         .map(|&m| {
-            let text: String =
-                Form::ALL.iter().map(|&f| delta_dynamics::ops_report::report(m, f, false).unwrap() + "\n").collect();
+            let text: String = Form::ALL
+                .iter()
+                .map(|&f| {
+                    delta_dynamics::ops_report::report(m, delta_dynamics::ops_report::Entry::Inverse(f), false).unwrap()
+                        + "\n"
+                })
+                .collect();
             (Path::new("tests/golden/ops").join(format!("{}.txt", m.short_name())), text)
         })
         .collect();

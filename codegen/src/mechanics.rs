@@ -136,6 +136,56 @@ pub fn torques(g: &mut Graph, eq: &Equations, phi_x: &Factorized, h_ext: Option<
     })
 }
 
+/// The solution of `A x = b` for a symmetric `A` (its upper triangle is
+/// read) by `A = L D L^T`, with the pivots `D`: all three positive exactly
+/// when `A` is positive definite, which the caller checks. One division per
+/// pivot; the solve multiplies by the reciprocals.
+pub fn solve_symmetric(g: &mut Graph, a: [[Id; 3]; 3], b: [Id; 3]) -> ([Id; 3], [Id; 3]) {
+    let d1 = a[0][0];
+    let r1 = recip(g, d1);
+    let l21 = g.mul(a[0][1], r1);
+    let l31 = g.mul(a[0][2], r1);
+    let p = g.mul(l21, a[0][1]);
+    let d2 = g.sub(a[1][1], p);
+    let r2 = recip(g, d2);
+    // u = A23 - l31 A12 = l32 d2.
+    let p = g.mul(l31, a[0][1]);
+    let u = g.sub(a[1][2], p);
+    let l32 = g.mul(u, r2);
+    let p = g.mul(l31, a[0][2]);
+    let q = g.mul(l32, u);
+    let d3 = {
+        let t = g.sub(a[2][2], p);
+        g.sub(t, q)
+    };
+    let r3 = recip(g, d3);
+    // L y = b, then D z = y, then L^T x = z.
+    let y1 = b[0];
+    let p = g.mul(l21, y1);
+    let y2 = g.sub(b[1], p);
+    let (p, q) = (g.mul(l31, y1), g.mul(l32, y2));
+    let y3 = {
+        let t = g.sub(b[2], p);
+        g.sub(t, q)
+    };
+    let x3 = g.mul(y3, r3);
+    let z2 = g.mul(y2, r2);
+    let p = g.mul(l32, x3);
+    let x2 = g.sub(z2, p);
+    let z1 = g.mul(y1, r1);
+    let (p, q) = (g.mul(l21, x2), g.mul(l31, x3));
+    let x1 = {
+        let t = g.sub(z1, p);
+        g.sub(t, q)
+    };
+    ([d1, d2, d3], [x1, x2, x3])
+}
+
+fn recip(g: &mut Graph, a: Id) -> Id {
+    let one = g.constant(1.0);
+    g.div(one, a)
+}
+
 /// `Phi_x` (rows `dF_i/dx`) of `eq`.
 pub fn phi_x(eq: &Equations) -> [[Id; 3]; 3] {
     std::array::from_fn(|i| [eq.phi[i][0], eq.phi[i][1], eq.phi[i][2]])
@@ -144,6 +194,28 @@ pub fn phi_x(eq: &Equations) -> [[Id; 3]; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn symmetric_solve_finds_the_solution_and_the_pivots() {
+        let mut g = Graph::new();
+        // Positive definite; the lower triangle is junk and must not be read.
+        let m = [[4.0, 1.0, -0.5], [99.0, 3.0, 0.25], [99.0, 99.0, 2.0]];
+        let a: [[Id; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|c| g.input(&format!("a{r}{c}"))));
+        let b: [Id; 3] = std::array::from_fn(|r| g.input(&format!("b{r}")));
+        let (d, x) = solve_symmetric(&mut g, a, b);
+        let mut inputs: Vec<f64> = m.iter().flatten().copied().collect();
+        inputs.extend([1.0, -2.0, 0.5]);
+        let v = g.eval(&[d[0], d[1], d[2], x[0], x[1], x[2]], &inputs, &[]);
+        let sym = |r: usize, c: usize| m[r.min(c)][r.max(c)];
+        for r in 0..3 {
+            let ax: f64 = (0..3).map(|c| sym(r, c) * v[3 + c]).sum();
+            assert!((ax - inputs[9 + r]).abs() < 1e-12, "row {r}");
+        }
+        // The product of the pivots is the determinant.
+        let det = 4.0 * (3.0 * 2.0 - 0.0625) - 1.0 * (2.0 + 0.125) - 0.5 * (0.25 + 1.5);
+        assert!((v[0] * v[1] * v[2] - det).abs() < 1e-12);
+        assert!(v[..3].iter().all(|&p| p > 0.0));
+    }
 
     #[test]
     fn one_factorisation_solves_a_3x3_system_and_its_transpose() {

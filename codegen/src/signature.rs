@@ -196,9 +196,12 @@ pub const THD: Group = group("thd", ["thd1", "thd2", "thd3"], "joint rates (rad/
 pub const THDD: Group = group("thdd", ["thdd1", "thdd2", "thdd3"], "joint accelerations (rad/s^2)");
 /// External force on the platform.
 pub const H_EXT: Group = group("h_ext", ["hx", "hy", "hz"], "external force on the platform (N)");
+/// Motor torques given to forward dynamics.
+pub const TAU: Group = group("tau", ["tau_in1", "tau_in2", "tau_in3"], "motor torques (N m, positive = downward)");
 
-/// The input groups of the state forms and the external force, in state order.
-pub const GROUPS: [Group; 7] = [X, XD, XDD, TH, THD, THDD, H_EXT];
+/// The input groups of the state forms, the external force and the torques
+/// of forward dynamics, in state order.
+pub const GROUPS: [Group; 8] = [X, XD, XDD, TH, THD, THDD, H_EXT, TAU];
 
 /// The input group named `name`.
 pub fn group_named(name: &str) -> Result<Group, String> {
@@ -258,11 +261,37 @@ impl Form {
     }
 }
 
+/// What an entry point computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// Inverse dynamics: a state of its form in, motor torques out.
+    Inverse,
+    /// Forward dynamics: joint angles, rates and motor torques in, joint
+    /// accelerations out (`thdd = A^-1 (tau - b)`).
+    Forward,
+    /// The joint-space mass matrix `A = d tau / d thdd` at given joint
+    /// angles, row-major (symmetric).
+    Mass,
+    /// The kinetic and potential energy `[T, V]` of the model's Lagrangian
+    /// at given joint angles and rates.
+    Energy,
+}
+
+/// The array an entry point returns its results in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Results {
+    /// The array's name in C and in the Rust documentation (`tau`, `thdd`).
+    pub name: &'static str,
+    /// What it holds, with its unit.
+    pub doc: &'static str,
+}
+
 /// What an output is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OutputKind {
-    /// A motor torque, returned to the caller.
-    Torque,
+    /// A result returned to the caller (a torque, a joint acceleration, an
+    /// entry of the mass matrix, an energy), in the order of the results array.
+    Primary,
     /// A value a guard checks (a constraint residual, a determinant, a
     /// discriminant).
     Check,
@@ -328,6 +357,8 @@ pub enum Test {
     AbsAbove,
     /// `output >= -tolerance`.
     AtLeast,
+    /// `output > tolerance` (a pivot that must be positive).
+    Above,
     /// The output is a finite number. NaN and infinity propagate, so a
     /// non-finite input shows in the torques it reaches: these guards come
     /// last, after the guards that a NaN from a domain failure (a negative
@@ -357,12 +388,21 @@ pub struct Guard {
 /// The interface of one entry point.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Signature {
-    /// The function's name (`tau_mixed`, `tau_joint_ext`).
+    /// The function's name (`tau_mixed`, `tau_joint_ext`, `forward_joint`).
     pub name: String,
-    /// The state it takes.
+    /// What it computes.
+    pub kind: Kind,
+    /// The form of the state its kinematics start from (always
+    /// [`Form::Joint`] for the kinds other than [`Kind::Inverse`]).
     pub form: Form,
-    /// Inputs beyond the state (the external force), in argument order.
+    /// The input groups before the extra ones: the state of `form` for
+    /// inverse dynamics, which the Rust takes as one state value; for the
+    /// other kinds the groups they read, each its own argument.
+    pub given: Vec<Group>,
+    /// Inputs beyond those (the external force), in argument order.
     pub extra: Vec<Group>,
+    /// The array of the [`OutputKind::Primary`] outputs.
+    pub results: Results,
     /// The outputs, in the order of the graph's roots.
     pub outputs: Vec<Output>,
     /// The checks, in the order they are applied.
@@ -380,8 +420,66 @@ fn guard(output: impl Into<String>, test: Test, tol: Option<(Factor, &str)>, sta
     Guard { output: output.into(), test, tolerance, status, arm }
 }
 
+/// The outputs and guards that check the kinematics of `form`, the
+/// determinant of `Phi_x` last (see [`Signature::of`]).
+fn form_checks(form: Form) -> (Vec<Output>, Vec<Guard>) {
+    use OutputKind::{Check, Scale};
+    let (mut outputs, mut guards) = (Vec::new(), Vec::new());
+    let arms = 1..=3u8;
+    match form {
+        Form::Mixed => {
+            outputs.extend(arms.clone().map(|i| out(format!("F{i}"), Check)));
+            outputs.push(out("l2_sq", Scale));
+            guards.extend(arms.map(|i| {
+                let tol = Some((Factor::Consistency, "l2_sq"));
+                guard(format!("F{i}"), Test::AbsAtMost, tol, Status::Inconsistent, Some(i))
+            }));
+        }
+        Form::Cartesian => {
+            outputs.extend(arms.clone().map(|i| out(format!("disc{i}"), Check)));
+            outputs.extend(arms.clone().map(|i| out(format!("pivot{i}"), Check)));
+            outputs.push(out("l2_4", Scale));
+            outputs.push(out("l1_l2", Scale));
+            for i in arms.clone() {
+                let tol = Some((Factor::Singular, "l2_4"));
+                guards.push(guard(format!("disc{i}"), Test::AtLeast, tol, Status::Unreachable, Some(i)));
+            }
+            for i in arms {
+                let tol = Some((Factor::Singular, "l1_l2"));
+                guards.push(guard(format!("pivot{i}"), Test::AbsAbove, tol, Status::Singular, None));
+            }
+        }
+        Form::Joint => {
+            outputs.push(out("gram_z", Check));
+            outputs.push(out("height", Check));
+            outputs.push(out("reach_8", Scale));
+            let tol = Some((Factor::Singular, "reach_8"));
+            guards.push(guard("gram_z", Test::AbsAbove, tol, Status::Singular, None));
+            guards.push(guard("height", Test::AtLeast, None, Status::Unreachable, None));
+        }
+    }
+    outputs.push(out("det_phi_x", Check));
+    outputs.push(out("l2_3", Scale));
+    guards.push(guard("det_phi_x", Test::AbsAbove, Some((Factor::Singular, "l2_3")), Status::Singular, None));
+    (outputs, guards)
+}
+
+/// The name suffix and the phrase of an entry point with or without the
+/// external force.
+fn force_words(with_force: bool) -> (&'static str, &'static str) {
+    if with_force {
+        ("_ext", " with an external force `h_ext` on the platform")
+    } else {
+        ("", " (no external force)")
+    }
+}
+
+/// The torque results of inverse dynamics.
+const TORQUES: Results = Results { name: "tau", doc: "motor torques (N m, positive = downward)" };
+
 impl Signature {
-    /// The entry point of `form`, with or without the external force.
+    /// The inverse-dynamics entry point of `form`, with or without the
+    /// external force.
     ///
     /// Every form returns the torques and checks `det Phi_x` (not singular,
     /// relative to `l2^3`). The mixed form checks its input's constraint
@@ -392,69 +490,145 @@ impl Signature {
     /// singular, relative to `(r + l1)^8`) and height (reachable). The joint and
     /// Cartesian forms return the other half of the state on request.
     pub fn of(form: Form, with_force: bool) -> Signature {
-        use OutputKind::{Check, Scale, State, Torque};
-        let mut outputs: Vec<Output> = (1..=3).map(|i| out(format!("tau{i}"), Torque)).collect();
-        let mut guards = Vec::new();
-        let arms = 1..=3u8;
-        match form {
-            Form::Mixed => {
-                outputs.extend(arms.clone().map(|i| out(format!("F{i}"), Check)));
-                outputs.push(out("l2_sq", Scale));
-                guards.extend(arms.map(|i| {
-                    let tol = Some((Factor::Consistency, "l2_sq"));
-                    guard(format!("F{i}"), Test::AbsAtMost, tol, Status::Inconsistent, Some(i))
-                }));
-            }
-            Form::Cartesian => {
-                outputs.extend(arms.clone().map(|i| out(format!("disc{i}"), Check)));
-                outputs.extend(arms.clone().map(|i| out(format!("pivot{i}"), Check)));
-                outputs.push(out("l2_4", Scale));
-                outputs.push(out("l1_l2", Scale));
-                for i in arms.clone() {
-                    let tol = Some((Factor::Singular, "l2_4"));
-                    guards.push(guard(format!("disc{i}"), Test::AtLeast, tol, Status::Unreachable, Some(i)));
-                }
-                for i in arms {
-                    let tol = Some((Factor::Singular, "l1_l2"));
-                    guards.push(guard(format!("pivot{i}"), Test::AbsAbove, tol, Status::Singular, None));
-                }
-            }
-            Form::Joint => {
-                outputs.push(out("gram_z", Check));
-                outputs.push(out("height", Check));
-                outputs.push(out("reach_8", Scale));
-                let tol = Some((Factor::Singular, "reach_8"));
-                guards.push(guard("gram_z", Test::AbsAbove, tol, Status::Singular, None));
-                guards.push(guard("height", Test::AtLeast, None, Status::Unreachable, None));
-            }
-        }
-        outputs.push(out("det_phi_x", Check));
-        outputs.push(out("l2_3", Scale));
-        guards.push(guard("det_phi_x", Test::AbsAbove, Some((Factor::Singular, "l2_3")), Status::Singular, None));
-        // Last: the torques are finite (a non-finite input that no other
-        // guard reads shows here).
-        let finite: Vec<Guard> = outputs
-            .iter()
-            .filter(|o| o.kind == Torque)
-            .map(|o| guard(o.name.clone(), Test::Finite, None, Status::Invalid, None))
-            .collect();
-        guards.extend(finite);
-        outputs.extend(form.complement().iter().flat_map(|g| g.slots).map(|n| out(n, State)));
-        let extra = if with_force { vec![H_EXT] } else { Vec::new() };
-        let suffix = if with_force { "_ext" } else { "" };
         let state = match form {
             Form::Mixed => "a mixed-form state",
             Form::Joint => "a joint-space state",
             Form::Cartesian => "a Cartesian state",
         };
-        let force = if with_force { " with an external force `h_ext` on the platform" } else { " (no external force)" };
-        Signature {
-            name: format!("tau_{}{suffix}", form.name()),
+        let (suffix, force) = force_words(with_force);
+        Signature::assemble(
+            Kind::Inverse,
             form,
-            extra,
+            format!("tau_{}{suffix}", form.name()),
+            form.groups().to_vec(),
+            with_force,
+            (TORQUES, (1..=3).map(|i| format!("tau{i}")).collect()),
+            (Vec::new(), Vec::new()),
+            format!("Torques for {state}{force}."),
+        )
+    }
+
+    /// Forward dynamics in joint space, with or without the external force:
+    /// `thdd = A^-1 (tau - b)` with `A = d tau / d thdd` and `b` the torques
+    /// at `thdd = 0`, solved by an `L D L^T` factorisation whose pivots
+    /// `pd1..pd3` must be positive (relative to the parameter-only inertia
+    /// scale `inertia`), else the pose is reported singular. The joint
+    /// checks of [`Signature::of`] come first. The Cartesian state is
+    /// returned on request.
+    pub fn forward(with_force: bool) -> Signature {
+        let (suffix, force) = force_words(with_force);
+        let pivots = (1..=3).map(|i| out(format!("pd{i}"), OutputKind::Check));
+        let mut outputs: Vec<Output> = pivots.collect();
+        outputs.push(out("inertia", OutputKind::Scale));
+        let guards = (1..=3)
+            .map(|i| guard(format!("pd{i}"), Test::Above, Some((Factor::Singular, "inertia")), Status::Singular, None))
+            .collect();
+        Signature::assemble(
+            Kind::Forward,
+            Form::Joint,
+            format!("forward_joint{suffix}"),
+            vec![TH, THD, TAU],
+            with_force,
+            (
+                Results { name: "thdd", doc: "joint accelerations (rad/s^2)" },
+                (1..=3).map(|i| format!("acc{i}")).collect(),
+            ),
+            (outputs, guards),
+            format!("Joint accelerations for joint angles, rates and motor torques{force}."),
+        )
+    }
+
+    /// The joint-space mass matrix `A = d tau / d thdd` at joint angles
+    /// `th`, row-major (`A[3 i + j]`, symmetric), with the joint checks of
+    /// [`Signature::of`].
+    pub fn mass() -> Signature {
+        let entries = (1..=3).flat_map(|i| (1..=3).map(move |j| format!("A{i}{j}"))).collect();
+        Signature::assemble(
+            Kind::Mass,
+            Form::Joint,
+            "mass_joint".into(),
+            vec![TH],
+            false,
+            (Results { name: "mass", doc: "joint-space mass matrix, row-major (kg m^2)" }, entries),
+            (Vec::new(), Vec::new()),
+            "The joint-space mass matrix `A = d tau / d thdd` at joint angles `th`.".into(),
+        )
+    }
+
+    /// The kinetic and potential energy `[T, V]` of the model's Lagrangian
+    /// at joint angles and rates, with the joint checks of [`Signature::of`]
+    /// (the platform velocity comes from the rate map).
+    pub fn energy() -> Signature {
+        Signature::assemble(
+            Kind::Energy,
+            Form::Joint,
+            "energy_joint".into(),
+            vec![TH, THD],
+            false,
+            (
+                Results { name: "energy", doc: "kinetic and potential energy [T, V] (J)" },
+                vec!["kinetic".into(), "potential".into()],
+            ),
+            (Vec::new(), Vec::new()),
+            "The kinetic and potential energy of the model at joint angles and rates.".into(),
+        )
+    }
+
+    /// A signature from its parts: the results first, the form's checks,
+    /// then the kind's own checks (`own`), the results finite last, and the
+    /// other half of the state for the kinds that return it.
+    #[allow(clippy::too_many_arguments)]
+    fn assemble(
+        kind: Kind,
+        form: Form,
+        name: String,
+        given: Vec<Group>,
+        with_force: bool,
+        (results, primary): (Results, Vec<String>),
+        own: (Vec<Output>, Vec<Guard>),
+        doc: String,
+    ) -> Signature {
+        let mut outputs: Vec<Output> = primary.iter().map(|n| out(n.clone(), OutputKind::Primary)).collect();
+        let (checks, mut guards) = form_checks(form);
+        outputs.extend(checks);
+        outputs.extend(own.0);
+        guards.extend(own.1);
+        // Last: the results are finite (a non-finite input that no other
+        // guard reads shows here).
+        guards.extend(primary.iter().map(|n| guard(n.clone(), Test::Finite, None, Status::Invalid, None)));
+        let mut s = Signature {
+            name,
+            kind,
+            form,
+            given,
+            extra: if with_force { vec![H_EXT] } else { Vec::new() },
+            results,
             outputs,
             guards,
-            doc: format!("Torques for {state}{force}."),
+            doc,
+        };
+        let state: Vec<Output> =
+            s.state_groups().iter().flat_map(|g| g.slots).map(|n| out(n, OutputKind::State)).collect();
+        s.outputs.extend(state);
+        s
+    }
+
+    /// Every entry point of a model: inverse dynamics in each form, and
+    /// forward dynamics, without and with the external force; the mass
+    /// matrix; the energies.
+    pub fn all() -> Vec<Signature> {
+        let mut v: Vec<Signature> =
+            Form::ALL.iter().flat_map(|&f| [Signature::of(f, false), Signature::of(f, true)]).collect();
+        v.extend([Signature::forward(false), Signature::forward(true), Signature::mass(), Signature::energy()]);
+        v
+    }
+
+    /// The groups of the state this entry point can return on request (the
+    /// other half of the mixed state): none for the mass matrix and energies.
+    pub fn state_groups(&self) -> &'static [Group] {
+        match self.kind {
+            Kind::Inverse | Kind::Forward => self.form.complement(),
+            Kind::Mass | Kind::Energy => &[],
         }
     }
 
@@ -463,9 +637,9 @@ impl Signature {
         Signature::of(Form::Mixed, with_force)
     }
 
-    /// Every input group, the state's first.
+    /// Every input group, the given ones first.
     pub fn groups(&self) -> impl Iterator<Item = &Group> {
-        self.form.groups().iter().chain(&self.extra)
+        self.given.iter().chain(&self.extra)
     }
 
     /// Every scalar input, in group order.
@@ -482,16 +656,16 @@ impl Signature {
 
     /// The group and index of the state output `name`.
     pub fn state_slot(&self, name: &str) -> Result<(&'static str, usize), String> {
-        self.form
-            .complement()
+        self.state_groups()
             .iter()
             .find_map(|g| g.slots.iter().position(|s| *s == name).map(|i| (g.name, i)))
             .ok_or_else(|| format!("{}: no state output named {name}", self.name))
     }
 
-    /// Whether `group` is part of the state (not an extra argument).
+    /// Whether `group` is read from the state value the Rust takes (inverse
+    /// dynamics) rather than an argument of its own.
     pub fn in_state(&self, group: &str) -> bool {
-        self.form.groups().iter().any(|g| g.name == group)
+        self.kind == Kind::Inverse && self.given.iter().any(|g| g.name == group)
     }
 
     /// The outputs of one kind, in order.
@@ -514,8 +688,8 @@ impl Signature {
 impl fmt::Display for Signature {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let groups: Vec<&str> = self.groups().map(|g| g.name).collect();
-        let torques: Vec<&str> = self.outputs_of(OutputKind::Torque).map(|o| o.name.as_str()).collect();
-        write!(f, "{}({}) -> ({})", self.name, groups.join(", "), torques.join(", "))
+        let results: Vec<&str> = self.outputs_of(OutputKind::Primary).map(|o| o.name.as_str()).collect();
+        write!(f, "{}({}) -> ({})", self.name, groups.join(", "), results.join(", "))
     }
 }
 
@@ -553,7 +727,7 @@ mod tests {
     fn mixed_signature_has_torques_checks_and_guards() {
         let s = Signature::mixed(false);
         assert_eq!(s.inputs().count(), 18);
-        assert_eq!(s.outputs_of(OutputKind::Torque).count(), 3);
+        assert_eq!(s.outputs_of(OutputKind::Primary).count(), 3);
         assert_eq!(s.guards.len(), 4 + 3, "three residuals and the determinant, then the torques finite");
         assert!(s.guards[4..].iter().all(|g| g.test == Test::Finite && g.status == Status::Invalid));
         let c = Signature::of(Form::Cartesian, false);
@@ -565,5 +739,26 @@ mod tests {
         assert_eq!(e.slot("hz"), Ok(("h_ext", 2)));
         assert!(!e.in_state("h_ext"));
         assert_eq!(s.slot("hz").unwrap_err(), "tau_mixed: no input named hz");
+    }
+
+    #[test]
+    fn forward_mass_and_energy_signatures() {
+        let f = Signature::forward(true);
+        assert_eq!(f.to_string(), "forward_joint_ext(th, thd, tau, h_ext) -> (acc1, acc2, acc3)");
+        assert!(!f.in_state("th"), "forward dynamics takes each group as its own argument");
+        assert_eq!(f.state_slot("zdd"), Ok(("xdd", 2)));
+        let pd: Vec<&Guard> = f.guards.iter().filter(|g| g.test == Test::Above).collect();
+        assert_eq!(pd.len(), 3);
+        assert!(pd.iter().all(|g| g.status == Status::Singular));
+        // The joint checks come before the pivots, the finite results last.
+        let names: Vec<&str> = f.guards.iter().map(|g| g.output.as_str()).collect();
+        assert_eq!(names, ["gram_z", "height", "det_phi_x", "pd1", "pd2", "pd3", "acc1", "acc2", "acc3"]);
+        let m = Signature::mass();
+        assert_eq!(m.outputs_of(OutputKind::Primary).count(), 9);
+        assert_eq!(m.state_groups().len(), 0);
+        assert_eq!(Signature::energy().to_string(), "energy_joint(th, thd) -> (kinetic, potential)");
+        let names: Vec<String> = Signature::all().into_iter().map(|s| s.name).collect();
+        assert_eq!(names.len(), 10);
+        assert_eq!(names.iter().filter(|n| n.starts_with("tau_")).count(), 6);
     }
 }

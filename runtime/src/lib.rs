@@ -38,7 +38,7 @@ pub mod state;
 pub mod trig;
 pub mod vec3;
 
-pub use dynamics::{Full, HandDerived, InverseDynamics, Simplified};
+pub use dynamics::{ForwardDynamics, Full, HandDerived, InverseDynamics, Simplified};
 pub use error::Error;
 pub use params::{ParamError, ParamProblem, Params};
 #[cfg(feature = "serde")]

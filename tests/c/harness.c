@@ -5,11 +5,16 @@
  * Input: a line of 15 parameters (MODEL.md order), then lines of
  *   model form ext v1 .. vn [h1 h2 h3]
  * with model 0 = M_s, 1 = M_f, 2 = M_fp; form 0 = mixed (n = 18), 1 = joint
- * (th, thd, thdd), 2 = Cartesian (x, xd, xdd); ext 0 or 1.
+ * (th, thd, thdd), 2 = Cartesian (x, xd, xdd), 3 = forward dynamics (th,
+ * thd, tau), 4 = mass matrix and energies (th, thd; ext must be 0); ext 0
+ * or 1.
  * Output: "prepare s f fp" with the prepare statuses, then per line
  *   status tau1 tau2 tau3 s1 .. s9
  * with s the state the joint (Cartesian) and Cartesian (joint) entry points
- * return; the mixed form prints its first nine inputs there. */
+ * return; the mixed form prints its first nine inputs there. Forward
+ * dynamics prints thdd for tau and the Cartesian state; form 4 prints the
+ * mass matrix's status and A[0..2], then A[3..8], T, V and the energies'
+ * status. */
 #include <stdio.h>
 
 #include "delta_f.h"
@@ -52,7 +57,9 @@ int main(void)
         delta_cartesian_state cs = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
         const delta_real *h;
         const delta_real *out;
-        int n = form == 0 ? 18 : 9;
+        delta_real a[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+        delta_real e[2] = {0, 0};
+        int n = form == 0 ? 18 : (form == 4 ? 6 : 9);
         int status, i;
         if (!read_reals(v, ext ? n + 3 : n)) {
             return 2;
@@ -82,6 +89,36 @@ int main(void)
                 status = ext ? delta_fp_tau_joint_ext(&kfp, v, v + 3, v + 6, h, tau, &cs)
                              : delta_fp_tau_joint(&kfp, v, v + 3, v + 6, tau, &cs);
             }
+        } else if (form == 3) {
+            out = cs.x;
+            if (model == 0) {
+                status = ext ? delta_s_forward_joint_ext(&ks, v, v + 3, v + 6, h, tau, &cs)
+                             : delta_s_forward_joint(&ks, v, v + 3, v + 6, tau, &cs);
+            } else if (model == 1) {
+                status = ext ? delta_f_forward_joint_ext(&kf, v, v + 3, v + 6, h, tau, &cs)
+                             : delta_f_forward_joint(&kf, v, v + 3, v + 6, tau, &cs);
+            } else {
+                status = ext ? delta_fp_forward_joint_ext(&kfp, v, v + 3, v + 6, h, tau, &cs)
+                             : delta_fp_forward_joint(&kfp, v, v + 3, v + 6, tau, &cs);
+            }
+        } else if (form == 4) {
+            int energy_status;
+            if (model == 0) {
+                status = delta_s_mass_joint(&ks, v, a);
+                energy_status = delta_s_energy_joint(&ks, v, v + 3, e);
+            } else if (model == 1) {
+                status = delta_f_mass_joint(&kf, v, a);
+                energy_status = delta_f_energy_joint(&kf, v, v + 3, e);
+            } else {
+                status = delta_fp_mass_joint(&kfp, v, a);
+                energy_status = delta_fp_energy_joint(&kfp, v, v + 3, e);
+            }
+            printf("%d %.17g %.17g %.17g", status, (double)a[0], (double)a[1], (double)a[2]);
+            for (i = 3; i < 9; i++) {
+                printf(" %.17g", (double)a[i]);
+            }
+            printf(" %.17g %.17g %d\n", (double)e[0], (double)e[1], energy_status);
+            continue;
         } else {
             out = js.th;
             if (model == 0) {
@@ -97,7 +134,7 @@ int main(void)
         }
         printf("%d %.17g %.17g %.17g", status, (double)tau[0], (double)tau[1], (double)tau[2]);
         for (i = 0; i < 9; i++) {
-            printf(" %.17g", (double)(i < 3 ? out[i] : (form == 1 ? (i < 6 ? cs.xd[i - 3] : cs.xdd[i - 6])
+            printf(" %.17g", (double)(i < 3 ? out[i] : (form != 2 ? (i < 6 ? cs.xd[i - 3] : cs.xdd[i - 6])
                                                                    : (i < 6 ? js.thd[i - 3] : js.thdd[i - 6]))));
         }
         printf("\n");

@@ -206,15 +206,17 @@ impl CBackend {
         for chunk in groups.chunks(3) {
             args.push(chunk.join(", "));
         }
-        let state = state_type(sig.form);
+        let state = state_type(sig);
+        let results = sig.results.name;
+        let n_results = sig.outputs_of(OutputKind::Primary).count();
         match state {
-            Some((ty, arg, _)) => args.push(format!("delta_real tau[3], {ty} *{arg}")),
-            None => args.push("delta_real tau[3]".into()),
+            Some((ty, arg, _)) => args.push(format!("delta_real {results}[{n_results}], {ty} *{arg}")),
+            None => args.push(format!("delta_real {results}[{n_results}]")),
         }
         let decl = format!("{head}{})", args.join(&format!(",\n{indent}")));
         // Only the inputs no guarded output reads are tested up front; a
         // non-finite value of any other fails the outputs' isfinite guards.
-        let mut invalid = vec!["!k".to_string(), "!tau".to_string()];
+        let mut invalid = vec!["!k".to_string(), format!("!{results}")];
         let direct = e
             .unread_inputs
             .iter()
@@ -228,7 +230,7 @@ impl CBackend {
             let r = b.results.iter().find(|(n, _)| n == name).ok_or(format!("output {name} missing"))?;
             self.expr(&r.1, 't', Some(sig))
         };
-        for o in sig.outputs.iter().filter(|o| matches!(o.kind, OutputKind::Torque | OutputKind::Check)) {
+        for o in sig.outputs.iter().filter(|o| matches!(o.kind, OutputKind::Primary | OutputKind::Check)) {
             body.push(format!("const delta_real {} = {};", o.name.to_lowercase(), result(&e.program.eval, &o.name)?));
         }
         let abs = if self.float == Float::F32 { "fabsf" } else { "fabs" };
@@ -249,6 +251,7 @@ impl CBackend {
                 let test = match g.test {
                     Test::AbsAtMost => format!("{abs}({v}) <= {tol}"),
                     Test::AbsAbove => format!("{abs}({v}) > {tol}"),
+                    Test::Above => format!("{v} > {tol}"),
                     // The tolerance of these guards is stored negated.
                     Test::AtLeast => format!("{v} >= {tol}"),
                     Test::Finite => format!("isfinite({v})"),
@@ -270,15 +273,15 @@ impl CBackend {
             last_finite = g.test == Test::Finite;
         }
         let mut writes: Vec<String> = sig
-            .outputs_of(OutputKind::Torque)
+            .outputs_of(OutputKind::Primary)
             .enumerate()
-            .map(|(i, o)| format!("tau[{i}] = {};", o.name.to_lowercase()))
+            .map(|(i, o)| format!("{results}[{i}] = {};", o.name.to_lowercase()))
             .collect();
         if let Some((_, arg, _)) = state {
             // The other half of the state: computed only when asked for.
             writes.push(format!("if ({arg}) {{"));
             writes.extend(self.statements(&e.program.state, sig)?.into_iter().map(|l| format!("    {l}")));
-            for g in sig.form.complement() {
+            for g in sig.state_groups() {
                 for (i, n) in g.slots.iter().enumerate() {
                     writes.push(format!("    {arg}->{}[{i}] = {};", g.name, result(&e.program.state, n)?));
                 }
@@ -299,7 +302,7 @@ impl CBackend {
         let inputs: Vec<String> = sig.groups().map(|g| format!("{}[3]: {}", g.name, g.doc)).collect();
         let mut doc = wrap(&sig.doc.replace('`', ""), 76);
         doc.extend(wrap(&format!("{}.", inputs.join("; ")), 76));
-        doc.push("tau[3]: motor torques (N m, positive = downward), written on DELTA_OK only.".into());
+        doc.extend(wrap(&format!("{results}[{n_results}]: {}, written on DELTA_OK only.", sig.results.doc), 76));
         if let Some((ty, arg, what)) = state {
             doc.extend(wrap(&format!("{arg}: NULL, or a {ty} that receives the {what} (on DELTA_OK only)."), 76));
         }
@@ -360,9 +363,12 @@ impl CBackend {
 }
 
 /// The C type, argument name and description of the other half of the
-/// state an entry point of `form` returns on request.
-fn state_type(form: Form) -> Option<(&'static str, &'static str, &'static str)> {
-    match form {
+/// state an entry point returns on request, if any.
+fn state_type(sig: &Signature) -> Option<(&'static str, &'static str, &'static str)> {
+    if sig.state_groups().is_empty() {
+        return None;
+    }
+    match sig.form {
         Form::Mixed => None,
         Form::Joint => Some(("delta_cartesian_state", "cart", "platform position, velocity and acceleration")),
         Form::Cartesian => Some(("delta_joint_state", "joint", "joint angles, rates and accelerations")),

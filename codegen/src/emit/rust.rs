@@ -10,7 +10,7 @@
 use super::elaborate::{Block, Expr, Line};
 use super::{module_name, type_name, Backend, EntryProgram, File, ModelProgram, Trig};
 use crate::op::Notation;
-use crate::signature::{param_spec, Form, OutputKind, Signature, Status, Test, PARAMS};
+use crate::signature::{param_spec, Form, Kind, OutputKind, Signature, Status, Test, PARAMS};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -141,16 +141,17 @@ pub fn model_file(m: &ModelProgram, trig: Trig) -> Result<String, String> {
     let mut methods = Vec::new();
     for e in &m.entries {
         methods.push(entry_method(e, false, trig)?);
-        if !e.signature.form.complement().is_empty() {
+        if !e.signature.state_groups().is_empty() {
             methods.push(entry_method(e, true, trig)?);
         }
     }
     let trait_impl = inverse_dynamics_impl(m, &ty)?;
+    let forward_impl = forward_dynamics_impl(m, &ty)?;
 
     let folded_uses = m.folded.as_ref().map(|_| quote! { use delta_runtime::{ParamError, ParamProblem}; });
     let tokens = quote! {
         use delta_runtime::geometry::{#(#factors),*};
-        use delta_runtime::{CartesianState, Error, InverseDynamics, JointState, MixedState, Params, Real};
+        use delta_runtime::{CartesianState, Error, ForwardDynamics, InverseDynamics, JointState, MixedState, Params, Real};
         #folded_uses
 
         #(#doc_attrs)*
@@ -175,6 +176,8 @@ pub fn model_file(m: &ModelProgram, trig: Trig) -> Result<String, String> {
         }
 
         #trait_impl
+
+        #forward_impl
     };
     let file: syn::File = syn::parse2(tokens).map_err(|e| format!("generated Rust does not parse: {e}"))?;
     Ok(format!("{header}\n{}", prettyplease::unparse(&file)))
@@ -182,13 +185,16 @@ pub fn model_file(m: &ModelProgram, trig: Trig) -> Result<String, String> {
 
 /// The Rust name of an entry point: `tau_<form>`, `tau_<form>_with_force`
 /// for the external force (the trait's `tau_<form>_ext` take an `Option`),
-/// and with the state `..._and_joint` or `..._and_cartesian`.
+/// and with the state `..._and_joint` or `..._and_cartesian`; likewise
+/// `forward_joint`, `forward_joint_with_force`, `..._and_cartesian`; and
+/// `mass_joint`, `energy_joint`.
 pub fn method_name(sig: &Signature, with_state: bool) -> String {
-    let base = if sig.extra.is_empty() {
-        format!("tau_{}", sig.form.name())
-    } else {
-        format!("tau_{}_with_force", sig.form.name())
+    let stem = match sig.kind {
+        Kind::Inverse => format!("tau_{}", sig.form.name()),
+        Kind::Forward => format!("forward_{}", sig.form.name()),
+        Kind::Mass | Kind::Energy => return sig.name.clone(),
     };
+    let base = if sig.extra.is_empty() { stem } else { format!("{stem}_with_force") };
     match (with_state, sig.form) {
         (false, _) | (true, Form::Mixed) => base,
         (true, Form::Cartesian) => format!("{base}_and_joint"),
@@ -203,13 +209,19 @@ pub fn method_name(sig: &Signature, with_state: bool) -> String {
 fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenStream, String> {
     let sig = &e.signature;
     let name = format_ident!("{}", method_name(sig, with_state));
-    let state = format_ident!("{}", sig.form.rust_type());
     let (other, other_doc) = match sig.form {
         Form::Cartesian => (format_ident!("JointState"), "joint state"),
         _ => (format_ident!("CartesianState"), "Cartesian state"),
     };
     let doc = if with_state { format!("{} With the {other_doc} it implies.", sig.doc) } else { sig.doc.clone() };
-    let extra_args = sig.extra.iter().map(|g| {
+    // Inverse dynamics takes its state as one value, the other kinds each
+    // group as an argument of its own.
+    let own: Vec<_> = sig.groups().filter(|g| !sig.in_state(g.name)).collect();
+    let state_arg = (sig.kind == Kind::Inverse).then(|| {
+        let state = format_ident!("{}", sig.form.rust_type());
+        quote! { s: &#state<T>, }
+    });
+    let args = own.iter().map(|g| {
         let a = format_ident!("{}", g.name);
         quote! { #a: &[T; 3] }
     });
@@ -230,11 +242,13 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
         .collect::<Result<_, String>>()?;
     // Tested only when a guard fails: a NaN input fails a residual's test
     // without the state being inconsistent.
-    let extra_finite = sig.extra.iter().map(|g| {
+    let own_finite = own.iter().map(|g| {
         let a = format_ident!("{}", g.name);
-        quote! { && #a[0].is_finite() && #a[1].is_finite() && #a[2].is_finite() }
+        quote! { #a[0].is_finite() && #a[1].is_finite() && #a[2].is_finite() }
     });
-    let inputs_finite = quote! { s.is_finite() #(#extra_finite)* };
+    let state_finite = state_arg.as_ref().map(|_| quote! { s.is_finite() });
+    let inputs_finite: Vec<TokenStream> = state_finite.into_iter().chain(own_finite).collect();
+    let inputs_finite = quote! { #(#inputs_finite)&&* };
     let prologue = if direct.is_empty() {
         quote! {}
     } else {
@@ -269,7 +283,7 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
         expr(&r.1, &names)
     };
     let mut bindings = Vec::new();
-    for o in sig.outputs.iter().filter(|o| matches!(o.kind, OutputKind::Torque | OutputKind::Check)) {
+    for o in sig.outputs.iter().filter(|o| matches!(o.kind, OutputKind::Primary | OutputKind::Check)) {
         let v = format_ident!("out_{}", o.name.to_lowercase());
         let value = result(&e.program.eval, &o.name)?;
         bindings.push(quote! { let #v = #value; });
@@ -291,6 +305,7 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
         let ok = match g.test {
             Test::AbsAtMost => quote! { #v.abs() <= #tol },
             Test::AbsAbove => quote! { #v.abs() > #tol },
+            Test::Above => quote! { #v > #tol },
             // The tolerance of these guards is stored negated.
             Test::AtLeast => quote! { #v >= #tol },
             Test::Finite => quote! { #v.is_finite() },
@@ -313,8 +328,9 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
             }
         })
         .collect();
-    let torques: Vec<_> =
-        sig.outputs_of(OutputKind::Torque).map(|o| format_ident!("out_{}", o.name.to_lowercase())).collect();
+    let results: Vec<_> =
+        sig.outputs_of(OutputKind::Primary).map(|o| format_ident!("out_{}", o.name.to_lowercase())).collect();
+    let n_results = Literal::usize_unsuffixed(results.len());
     let uses_k = e.program.eval.any(&|x| matches!(x, Expr::Coef(_)))
         || (with_state && e.program.state.any(&|x| matches!(x, Expr::Coef(_))));
     let bind_k = if uses_k {
@@ -325,20 +341,20 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
     let (ret, finish) = if with_state {
         let later = statements(&e.program.state)?;
         let mut fields = Vec::new();
-        for g in sig.form.complement() {
+        for g in sig.state_groups() {
             let values = g.slots.iter().map(|n| result(&e.program.state, n)).collect::<Result<Vec<_>, _>>()?;
             let f = format_ident!("{}", g.name);
             fields.push(quote! { #f: [#(#values),*] });
         }
         (
-            quote! { Result<([T; 3], #other<T>), Error> },
+            quote! { Result<([T; #n_results], #other<T>), Error> },
             quote! {
                 #(#later)*
-                Ok(([#(#torques),*], #other { #(#fields),* }))
+                Ok(([#(#results),*], #other { #(#fields),* }))
             },
         )
     } else {
-        (quote! { Result<[T; 3], Error> }, quote! { Ok([#(#torques),*]) })
+        (quote! { Result<[T; #n_results], Error> }, quote! { Ok([#(#results),*]) })
     };
     Ok(quote! {
         #[doc = #doc]
@@ -347,7 +363,7 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
         // The guards: `!(a <= tol)` lets a NaN fail the check.
         #[inline(always)]
         #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::neg_cmp_op_on_partial_ord)]
-        pub fn #name(&self, s: &#state<T> #(, #extra_args)*) -> #ret {
+        pub fn #name(&self, #state_arg #(#args),*) -> #ret {
             #prologue
             #bind_k
             #(#stmts)*
@@ -385,7 +401,10 @@ fn inverse_dynamics_impl(m: &ModelProgram, ty: &proc_macro2::Ident) -> Result<To
         let find = |with_force: bool| {
             m.entries
                 .iter()
-                .find(|e| e.signature.form == form && e.signature.extra.is_empty() != with_force)
+                .find(|e| {
+                    let s = &e.signature;
+                    s.kind == Kind::Inverse && s.form == form && s.extra.is_empty() != with_force
+                })
                 .map(|e| format_ident!("{}", method_name(&e.signature, false)))
                 .ok_or(format!("{}: no {} entry point (external force: {with_force})", m.model, form.name()))
         };
@@ -404,6 +423,44 @@ fn inverse_dynamics_impl(m: &ModelProgram, ty: &proc_macro2::Ident) -> Result<To
     Ok(quote! {
         impl<T: Real> InverseDynamics<T> for #ty<T> {
             #(#methods)*
+        }
+    })
+}
+
+/// `delta_runtime::ForwardDynamics` over the forward, mass-matrix and
+/// energy entry points.
+fn forward_dynamics_impl(m: &ModelProgram, ty: &proc_macro2::Ident) -> Result<TokenStream, String> {
+    let find = |kind: Kind, with_force: bool| {
+        m.entries
+            .iter()
+            .find(|e| e.signature.kind == kind && e.signature.extra.is_empty() != with_force)
+            .map(|e| format_ident!("{}", method_name(&e.signature, false)))
+            .ok_or(format!("{}: no {kind:?} entry point (external force: {with_force})", m.model))
+    };
+    let (plain, ext) = (find(Kind::Forward, false)?, find(Kind::Forward, true)?);
+    let (mass, energy) = (find(Kind::Mass, false)?, find(Kind::Energy, false)?);
+    Ok(quote! {
+        impl<T: Real> ForwardDynamics<T> for #ty<T> {
+            fn forward_joint_ext(
+                &self,
+                th: &[T; 3],
+                thd: &[T; 3],
+                tau: &[T; 3],
+                h_ext: Option<[T; 3]>,
+            ) -> Result<[T; 3], Error> {
+                match h_ext {
+                    Some(h) => #ty::#ext(self, th, thd, tau, &h),
+                    None => #ty::#plain(self, th, thd, tau),
+                }
+            }
+
+            fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
+                #ty::#mass(self, th)
+            }
+
+            fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
+                #ty::#energy(self, th, thd)
+            }
         }
     })
 }

@@ -15,7 +15,7 @@ use crate::diff::time_derivative;
 use crate::dsl::{Ctx, Expr, Vec3};
 use crate::graph::{Graph, Id};
 use crate::mechanics::{equations, factorize, phi_x, torques, Coordinates, Equations};
-use crate::signature::{self as sig, Form, Group, Signature};
+use crate::signature::{self as sig, Form, Group, Kind, Signature};
 use std::collections::HashMap;
 use std::fmt;
 
@@ -143,10 +143,11 @@ impl ModelGraph {
     }
 }
 
-/// The entry points every model offers: each form, without and with the
-/// external force.
+/// The entry points every model offers: inverse dynamics in each form and
+/// forward dynamics, without and with the external force, the mass matrix
+/// and the energies.
 pub(crate) fn signatures() -> Vec<Signature> {
-    Form::ALL.iter().flat_map(|&f| [Signature::of(f, false), Signature::of(f, true)]).collect()
+    Signature::all()
 }
 
 /// Builds the graph of `model` for the entry point `signature`, with
@@ -199,6 +200,7 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
         Model::Full => full::energies(&sym),
         Model::PaperForm => paper::energies(&sym),
     };
+    let energies = [t.id(), v.id()];
     let lagrangian = (t - v).id();
     let constraints = arms::constraints(&sym).map(Expr::id);
     let h_ext = signature.groups().any(|g| *g == sig::H_EXT).then(|| a3(sig::H_EXT).map(Expr::id));
@@ -337,16 +339,35 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
         named.push((name("tau", i), *t));
     }
     named.push(("det_phi_x".into(), phi_x.det));
+    match signature.kind {
+        Kind::Inverse => {}
+        Kind::Forward | Kind::Mass => {
+            let m = ctx.with_graph(|g| joint_mass(g, tau, thdd.map(Expr::id)));
+            if signature.kind == Kind::Mass {
+                for (k, v) in m.iter().flatten().enumerate() {
+                    named.push((format!("A{}{}", k / 3 + 1, k % 3 + 1), *v));
+                }
+            } else {
+                forward(&ctx, &sym, tau, m, thdd, &mut named);
+            }
+        }
+        Kind::Energy => {
+            let e = ctx.with_graph(|g| g.substitute(&energies, &map));
+            named.push(("kinetic".into(), e[0]));
+            named.push(("potential".into(), e[1]));
+        }
+    }
     let mut hints: Vec<Id> = eq.e.to_vec();
     for row in &eq.phi {
         hints.extend(row);
     }
     let graph = ctx.into_graph();
-    // What the form is not given must be gone from every output.
+    let mg = ModelGraph { signature: signature.clone(), graph, named, hints };
+    // What the entry point is not given must be gone from every output.
     let given: Vec<&str> = signature.inputs().collect();
-    let roots: Vec<Id> = named.iter().map(|n| n.1).collect();
-    let read = graph.inputs_read(&roots);
-    for (n, read) in graph.inputs().iter().zip(read) {
+    let roots: Vec<Id> = mg.outputs()?.into_iter().map(|n| n.1).collect();
+    let read = mg.graph.inputs_read(&roots);
+    for (n, read) in mg.graph.inputs().iter().zip(read) {
         if read && !given.contains(&n.as_str()) {
             return Err(format!(
                 "{}: {model} still depends on {n}, which the entry point is not given",
@@ -354,7 +375,48 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
             ));
         }
     }
-    Ok(ModelGraph { signature: signature.clone(), graph, named, hints })
+    Ok(mg)
+}
+
+/// The joint-space mass matrix of the torques `tau`, which are affine in the
+/// joint accelerations `thdd`: `A[i][j] = d tau_i / d thdd_j`. The upper
+/// triangle is derived and mirrored (`A` is `G^T M G` with `G` the map from
+/// joint rates to `qd`, so symmetric; the tests hold the mirrored entries to
+/// differences of the torques).
+fn joint_mass(g: &mut Graph, tau: [Id; 3], thdd: [Id; 3]) -> [[Id; 3]; 3] {
+    let rows: Vec<Vec<Id>> = tau.iter().map(|&t| crate::diff::gradient(g, t, &thdd)).collect();
+    std::array::from_fn(|i| std::array::from_fn(|j| rows[i.min(j)][i.max(j)]))
+}
+
+/// Forward dynamics on top of the joint form's torques: `b` is `tau` at
+/// `thdd = 0`, `acc = A^-1 (tau_in - b)` by `L D L^T` with pivots `pd1..3`;
+/// the platform acceleration outputs are re-expressed with `acc` for `thdd`.
+fn forward(
+    ctx: &Ctx,
+    sym: &Symbols<'_>,
+    tau: [Id; 3],
+    m: [[Id; 3]; 3],
+    thdd: [Expr<'_>; 3],
+    named: &mut Vec<(String, Id)>,
+) {
+    let zero = ctx.constant(0.0).id();
+    let at_rest: HashMap<Id, Id> = thdd.iter().map(|a| (a.id(), zero)).collect();
+    let b = ctx.with_graph(|g| g.substitute(&tau, &at_rest));
+    let rhs: [Id; 3] = std::array::from_fn(|i| (ctx.input(sig::TAU.slots[i]) - ctx.expr(b[i])).id());
+    let (pivots, acc) = ctx.with_graph(|g| crate::mechanics::solve_symmetric(g, m, rhs));
+    let solved: HashMap<Id, Id> = thdd.iter().zip(acc).map(|(a, v)| (a.id(), v)).collect();
+    for entry in named.iter_mut().filter(|(n, _)| sig::XDD.slots.contains(&n.as_str())) {
+        entry.1 = ctx.with_graph(|g| g.substitute(&[entry.1], &solved))[0];
+    }
+    for i in 0..3 {
+        named.push((format!("pd{}", i + 1), pivots[i]));
+        named.push((format!("acc{}", i + 1), acc[i]));
+    }
+    // A parameter-only inertia: what the pivots are measured against.
+    let (l1, kr) = (sym.p("l1"), sym.p("kr"));
+    let masses = sym.p("m0") + sym.p("m_p") + sym.p("m1") + sym.p("m2");
+    let inertia = masses * l1 * l1 + sym.p("I1") + sym.p("I2") + sym.p("I3") * kr * kr;
+    named.push(("inertia".into(), inertia.id()));
 }
 
 /// Whether `a[k]` and `b[k]` agree at a few pseudo-random points of the

@@ -18,7 +18,8 @@
 //! assert!(stages.optimized.per_eval.total() < stages.dag.per_eval.total());
 //! let program = optimized.elaborate(None)?;
 //! let names: Vec<&str> = program.entries.iter().map(|e| e.signature.name.as_str()).collect();
-//! assert_eq!(names, ["tau_mixed", "tau_mixed_ext", "tau_joint", "tau_joint_ext", "tau_cartesian", "tau_cartesian_ext"]);
+//! assert_eq!(&names[..6], ["tau_mixed", "tau_mixed_ext", "tau_joint", "tau_joint_ext", "tau_cartesian", "tau_cartesian_ext"]);
+//! assert_eq!(&names[6..], ["forward_joint", "forward_joint_ext", "mass_joint", "energy_joint"]);
 //! # Ok::<(), delta_codegen::pipeline::PipelineError>(())
 //! ```
 
@@ -194,7 +195,7 @@ impl Derived {
             .outputs
             .iter()
             .zip(&outputs)
-            .filter(|(o, _)| o.kind == OutputKind::Torque)
+            .filter(|(o, _)| o.kind == OutputKind::Primary)
             .map(|(_, o)| o.1)
             .collect();
         Ok((Counts::of(&e.graph, &tau, true), Counts::of(&e.graph, &tau, false)))
@@ -297,7 +298,7 @@ impl Optimized {
             .outputs
             .iter()
             .zip(&e.roots)
-            .filter(|(o, _)| o.kind == OutputKind::Torque)
+            .filter(|(o, _)| o.kind == OutputKind::Primary)
             .map(|(_, &r)| r)
             .collect();
         let checked: Vec<Id> = e
@@ -365,7 +366,7 @@ impl Optimized {
                 .outputs
                 .iter()
                 .zip(&e.roots)
-                .filter(|(o, _)| matches!(o.kind, OutputKind::Torque | OutputKind::Check))
+                .filter(|(o, _)| matches!(o.kind, OutputKind::Primary | OutputKind::Check))
                 .map(|(_, &r)| r)
                 .collect();
             let read = e.graph.inputs_read(&guarded);

@@ -82,7 +82,8 @@ pub fn robots() -> Vec<[f64; 15]> {
 }
 
 /// `per_robot` validation cases for each parameter set, in the slot order of
-/// `m.graph`. External forces (when the graph has them) are random too.
+/// `m.graph`. External forces and the torques of forward dynamics (when the
+/// graph has them) are random too.
 pub fn validation_cases(m: &ModelGraph, robots: &[[f64; 15]], per_robot: usize, seed: u64) -> Vec<Case> {
     let mut rng = Rng(seed | 1);
     let mut cases = Vec::new();
@@ -93,12 +94,10 @@ pub fn validation_cases(m: &ModelGraph, robots: &[[f64; 15]], per_robot: usize, 
             attempts += 1;
             let Some(s) = state(p, &mut rng) else { continue };
             let h = [0; 3].map(|_| rng.next(-30.0, 30.0));
+            let tau = [0; 3].map(|_| rng.next(-60.0, 60.0));
             // The values of every input group, in `GROUPS` order.
-            let values: Vec<(&str, f64)> = GROUPS
-                .iter()
-                .zip(s.iter().chain(std::iter::once(&h)))
-                .flat_map(|(g, v)| g.slots.into_iter().zip(*v))
-                .collect();
+            let values: Vec<(&str, f64)> =
+                GROUPS.iter().zip(s.iter().chain([&h, &tau])).flat_map(|(g, v)| g.slots.into_iter().zip(*v)).collect();
             let value = |name: &String| values.iter().find(|(n, _)| n == name).map_or(f64::NAN, |v| v.1);
             let inputs = m.graph.inputs().iter().map(value).collect();
             let params = m.graph.params().iter().map(|name| param(p, name)).collect();

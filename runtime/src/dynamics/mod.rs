@@ -82,3 +82,35 @@ pub trait InverseDynamics<T: Real> {
         self.tau_cartesian_ext(s, None)
     }
 }
+
+/// Forward dynamics in joint space, the joint-space mass matrix and the
+/// energies, implemented by the generated models (`delta-generated`).
+///
+/// The torques of inverse dynamics are affine in the joint accelerations,
+/// `tau = A(th) thdd + b(th, thd)`; forward dynamics solves
+/// `A thdd = tau - b`.
+pub trait ForwardDynamics<T: Real> {
+    /// Joint accelerations `thdd` for joint angles `th`, rates `thd` and
+    /// motor torques `tau`, with an optional external force on the platform.
+    /// `Error::Singular` where `A` is not positive definite or the
+    /// kinematics are singular, `Error::Unreachable` where `th` has no
+    /// forward-kinematics solution.
+    fn forward_joint_ext(
+        &self,
+        th: &[T; 3],
+        thd: &[T; 3],
+        tau: &[T; 3],
+        h_ext: Option<[T; 3]>,
+    ) -> Result<[T; 3], Error>;
+    /// The joint-space mass matrix `A = d tau / d thdd` at `th`, row-major
+    /// (`A[3 i + j]`, symmetric), in kg m^2.
+    fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error>;
+    /// The kinetic and potential energy `[T, V]` (J) of the model's
+    /// Lagrangian at `th`, `thd`.
+    fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error>;
+
+    /// Forward dynamics without external force.
+    fn forward_joint(&self, th: &[T; 3], thd: &[T; 3], tau: &[T; 3]) -> Result<[T; 3], Error> {
+        self.forward_joint_ext(th, thd, tau, None)
+    }
+}

@@ -1,0 +1,260 @@
+//! `delta simulate`: the generated forward dynamics integrated in time, from
+//! recorded torques or as the tracking experiment.
+
+use crate::cli::{FeedforwardArg, InputForm, SimulateArgs};
+use crate::simulation::{generated, interpolate, simulate, Dynamics, Phase, Run};
+use crate::tracking::{track, Gains, Reference};
+use crate::trajectory_csv;
+use delta_runtime::kinematics::{cartesian_to_mixed, joint_to_mixed};
+use delta_runtime::{CartesianState, JointState, MixedState, Params};
+use std::path::Path;
+use std::process::ExitCode;
+
+/// Runs the command; `Err` is an unusable argument or file (exit 2).
+pub fn run(args: &SimulateArgs) -> Result<ExitCode, String> {
+    if args.substeps == 0 {
+        return Err("--substeps must be at least 1".into());
+    }
+    let params = crate::params_file::load(args.params.as_deref())?;
+    match &args.track {
+        Some(reference) => run_tracking(args, &params, reference),
+        None => run_torques(args, &params),
+    }
+}
+
+/// Torques from a file, applied open loop.
+fn run_torques(args: &SimulateArgs, params: &Params) -> Result<ExitCode, String> {
+    for (given, flag) in [
+        (args.feedforward.is_some(), "--feedforward"),
+        (args.kp.is_some(), "--kp"),
+        (args.kd.is_some(), "--kd"),
+        (args.plant_params.is_some(), "--plant-params"),
+        (args.json, "--json"),
+    ] {
+        if given {
+            return Err(format!("{flag} belongs to the tracking experiment (--track)"));
+        }
+    }
+    let input = args.input.as_deref().ok_or("give --input TORQUES.csv (or --track TRAJECTORY.csv)")?;
+    let out = args.out.as_deref().ok_or("give --out STATES.csv")?;
+    let initial = args.initial.as_deref().ok_or("give --initial th1,th2,th3,thd1,thd2,thd3")?;
+    let initial = initial_phase(initial)?;
+    let (times, torques) = read_torques(input)?;
+    let plant = generated(args.model, params)?;
+    // An initial state without a platform pose is an argument error: nothing is written.
+    plant
+        .forward_joint(&initial.th, &initial.thd, &torques[0])
+        .map_err(|e| format!("--initial: the initial state cannot be simulated: {e}"))?;
+    let mut drive = |t: f64, _: &Phase| Ok(interpolate(&times, &torques, t, args.interpolate));
+    let run = simulate(plant.as_ref(), initial, &times, args.substeps, &mut drive)?;
+    finish(&run, params, out)
+}
+
+/// The tracking experiment.
+fn run_tracking(args: &SimulateArgs, params: &Params, path: &Path) -> Result<ExitCode, String> {
+    if args.input.is_some() || args.initial.is_some() {
+        return Err("--track starts from the reference's first state: leave out --input and --initial".into());
+    }
+    let feedforward = args.feedforward.ok_or("--track needs --feedforward s|f|fp|none")?;
+    let gain = |v: &Option<Vec<f64>>, flag: &str| -> Result<[f64; 3], String> {
+        let v = v.as_deref().ok_or(format!("--track needs {flag} (one value, or three comma-separated)"))?;
+        let v: [f64; 3] = match v {
+            [g] => [*g; 3],
+            [a, b, c] => [*a, *b, *c],
+            _ => return Err(format!("{flag} takes one value or three, not {}", v.len())),
+        };
+        if v.iter().any(|g| !(g.is_finite() && *g >= 0.0)) {
+            return Err(format!("{flag} must be finite and not negative: {v:?}"));
+        }
+        Ok(v)
+    };
+    let gains = Gains { kp: gain(&args.kp, "--kp")?, kd: gain(&args.kd, "--kd")? };
+    let plant_params = match &args.plant_params {
+        Some(p) => crate::params_file::load(Some(p))?,
+        None => *params,
+    };
+    let reference = read_reference(path, args.input_form, params)?;
+    let plant = generated(args.model, &plant_params)?;
+    let ff: Option<Box<dyn Dynamics>> = match feedforward {
+        FeedforwardArg::None => None,
+        FeedforwardArg::S => Some(generated(crate::cli::ModelArg::S, params)?),
+        FeedforwardArg::F => Some(generated(crate::cli::ModelArg::F, params)?),
+        FeedforwardArg::Fp => Some(generated(crate::cli::ModelArg::Fp, params)?),
+    };
+    let result = track(plant.as_ref(), ff.as_deref(), &reference, gains, args.substeps)?;
+    let code = match &args.out {
+        Some(out) => finish(&result.run, &plant_params, out)?,
+        None => {
+            report_stop(&result.run);
+            if result.run.stop.is_some() {
+                ExitCode::from(3)
+            } else {
+                ExitCode::SUCCESS
+            }
+        }
+    };
+    let Some(stats) = result.error else { return Err("the plant stopped before the first sample".into()) };
+    if args.json {
+        let mut j = stats.json();
+        j["feedforward"] = feedforward.name().into();
+        j["plant"] = args.model.name().into();
+        j["complete"] = result.run.stop.is_none().into();
+        println!("{j}");
+    } else {
+        println!(
+            "tracking error th_ref - th (rad): plant {}, feedforward {}, kp {:?} N m/rad, kd {:?} N m s/rad",
+            args.model.name(),
+            feedforward.name(),
+            gains.kp,
+            gains.kd
+        );
+        print!("{}", stats.table("rad"));
+    }
+    Ok(code)
+}
+
+/// Writes the run's samples and reports an early stop (exit 3; the rows
+/// computed so far are kept).
+fn finish(run: &Run, params: &Params, out: &Path) -> Result<ExitCode, String> {
+    let mut rows = Vec::with_capacity(run.samples.len());
+    for s in &run.samples {
+        let js = JointState { th: s.phase.th, thd: s.phase.thd, thdd: s.thdd };
+        // The platform through the runtime's kinematics, independent of the
+        // generated forward dynamics that produced the joint state.
+        let m = joint_to_mixed(params, &js).map_err(|e| format!("t = {}: no platform state: {e}", s.t))?;
+        rows.push((s.t, m));
+    }
+    write_states(out, &rows)?;
+    report_stop(run);
+    Ok(if run.stop.is_some() { ExitCode::from(3) } else { ExitCode::SUCCESS })
+}
+
+fn report_stop(run: &Run) {
+    if let Some(stop) = &run.stop {
+        eprintln!(
+            "delta: simulation stopped at t = {} s: {}; {} rows computed before it are kept",
+            stop.t,
+            stop.reason,
+            run.samples.len()
+        );
+    }
+}
+
+/// `th1,th2,th3,thd1,thd2,thd3`, finite.
+fn initial_phase(v: &[f64]) -> Result<Phase, String> {
+    if v.len() != 6 {
+        return Err(format!("--initial takes six values th1,th2,th3,thd1,thd2,thd3, not {}", v.len()));
+    }
+    if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+        return Err(format!("--initial: value {} ({}) is not a finite number", k + 1, v[k]));
+    }
+    Ok(Phase { th: [v[0], v[1], v[2]], thd: [v[3], v[4], v[5]] })
+}
+
+/// The columns of a torque file.
+const TORQUE_COLUMNS: [&str; 4] = ["t", "tau1", "tau2", "tau3"];
+
+/// Reads `t, tau1, tau2, tau3` (other columns are read past): at least two
+/// rows, every cell a finite number, `t` strictly increasing.
+pub fn read_torques(path: &Path) -> Result<(Vec<f64>, Vec<[f64; 3]>), String> {
+    let file = path.display();
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .map_err(|e| format!("{file}: cannot read: {e}"))?;
+    let header: Vec<String> =
+        reader.headers().map_err(|e| format!("{file}: line 1: {e}"))?.iter().map(str::to_owned).collect();
+    let mut index = [0usize; 4];
+    for (slot, name) in index.iter_mut().zip(TORQUE_COLUMNS) {
+        let found: Vec<usize> = header.iter().enumerate().filter(|(_, h)| *h == name).map(|(k, _)| k).collect();
+        *slot = match found[..] {
+            [k] => k,
+            [] => return Err(format!("{file}: line 1: missing column '{name}' (expected t,tau1,tau2,tau3)")),
+            _ => return Err(format!("{file}: line 1: column '{name}' appears {} times", found.len())),
+        };
+    }
+    let (mut times, mut torques) = (Vec::new(), Vec::new());
+    for record in reader.records() {
+        let record = record.map_err(|e| format!("{file}: {e}"))?;
+        let line = record.position().map_or(0, |p| p.line());
+        let cell = |k: usize| -> Result<f64, String> {
+            let text = record.get(k).unwrap_or("");
+            match text.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(format!(
+                    "{file}: line {line}, column {} ('{}'): '{text}' is not a finite number",
+                    k + 1,
+                    header[k]
+                )),
+            }
+        };
+        let t = cell(index[0])?;
+        if let Some(&last) = times.last() {
+            if !(t > last) {
+                return Err(format!(
+                    "{file}: line {line}: t = {t} does not follow {last}: times must increase strictly"
+                ));
+            }
+        }
+        times.push(t);
+        torques.push([cell(index[1])?, cell(index[2])?, cell(index[3])?]);
+    }
+    if times.len() < 2 {
+        return Err(format!("{file}: {} data rows; a simulation needs at least two", times.len()));
+    }
+    Ok((times, torques))
+}
+
+/// The reference of the tracking experiment: a trajectory file with `t` and
+/// the columns of `form`, each row turned into a joint state (the joint half
+/// of a mixed row; inverse kinematics and the rate maps for a Cartesian one).
+fn read_reference(path: &Path, form: InputForm, params: &Params) -> Result<Reference, String> {
+    let file = path.display();
+    let rows = trajectory_csv::read(path, form)?;
+    if rows.len() < 2 {
+        return Err(format!("{file}: {} data rows; a simulation needs at least two", rows.len()));
+    }
+    let (mut times, mut states) = (Vec::new(), Vec::new());
+    for (n, r) in rows.iter().enumerate() {
+        let row = n + 2; // the header is line 1
+        let t = r.t.ok_or(format!("{file}: the reference needs a 't' column"))?;
+        if let Some(k) = r.values.iter().position(|v| !v.is_finite()) {
+            return Err(format!("{file}: line {row}: value {} is not a finite number", k + 1));
+        }
+        match times.last() {
+            Some(&last) if !(t > last) => {
+                return Err(format!("{file}: line {row}: t = {t} does not follow {last}: times must increase strictly"))
+            }
+            _ if !t.is_finite() => return Err(format!("{file}: line {row}: t is not a finite number")),
+            _ => {}
+        }
+        let v = |k: usize| [r.values[k], r.values[k + 1], r.values[k + 2]];
+        let js = match form {
+            InputForm::Joint => JointState { th: v(0), thd: v(3), thdd: v(6) },
+            InputForm::Mixed => JointState { th: v(9), thd: v(12), thdd: v(15) },
+            InputForm::Cartesian => {
+                let cs = CartesianState { x: v(0), xd: v(3), xdd: v(6) };
+                cartesian_to_mixed(params, &cs).map_err(|e| format!("{file}: line {row}: {e}"))?.joint()
+            }
+        };
+        times.push(t);
+        states.push(js);
+    }
+    Ok(Reference { times, states })
+}
+
+/// Writes `t` and the mixed-form columns, the layout `delta torque` reads.
+fn write_states(path: &Path, rows: &[(f64, MixedState<f64>)]) -> Result<(), String> {
+    let file = path.display();
+    let err = |e: csv::Error| format!("{file}: cannot write: {e}");
+    let mut w = csv::Writer::from_path(path).map_err(err)?;
+    let mut header = vec!["t"];
+    header.extend(trajectory_csv::required_columns(InputForm::Mixed));
+    w.write_record(&header).map_err(err)?;
+    for (t, m) in rows {
+        let values = [m.x, m.xd, m.xdd, m.th, m.thd, m.thdd].concat();
+        let cells = std::iter::once(*t).chain(values).map(|v| v.to_string());
+        w.write_record(cells).map_err(err)?;
+    }
+    w.flush().map_err(|e| format!("{file}: cannot write: {e}"))
+}
