@@ -19,6 +19,8 @@ pub enum Command {
     Ops(OpsArgs),
     /// Generate optimised Rust or C for one or all models.
     Generate(GenerateArgs),
+    /// Per-joint error statistics between an actual torque and estimates.
+    Compare(CompareArgs),
     /// Integrate the generated forward dynamics: from recorded torques, or
     /// the tracking experiment (PD plus a model's feedforward on a plant).
     Simulate(SimulateArgs),
@@ -192,9 +194,14 @@ pub struct TorqueArgs {
     /// Input trajectory (CSV with a header).
     #[arg(long)]
     pub input: PathBuf,
-    /// Output torques (CSV: tau1,tau2,tau3,status).
+    /// Output torques (CSV: the input's `t` when it has one, then
+    /// tau1,tau2,tau3,status).
     #[arg(long)]
     pub output: PathBuf,
+    /// Carry every input column into the output, before the torques, so
+    /// that the result feeds `delta compare` and `delta simulate` directly.
+    #[arg(long)]
+    pub keep: bool,
     /// Mixed input: the largest constraint residual accepted, relative to
     /// l2^2 (default: the square root of machine epsilon, 1.5e-8). A row
     /// within it but beyond the models' own tolerance is evaluated from its
@@ -288,6 +295,14 @@ pub struct SimulateArgs {
     /// Tracking: joint damping (N m s/rad), one value or three comma-separated.
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub kd: Option<Vec<f64>>,
+    /// Viscous friction of the simulated robot's joints (N m s/rad), one
+    /// value or three comma-separated: `tau_i - fv_i thd_i` reaches joint i.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub viscous: Option<Vec<f64>>,
+    /// Coulomb friction of the simulated robot's joints (N m), one value or
+    /// three comma-separated: `fc_i sign(thd_i)` is taken off (sign(0) = 0).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub coulomb: Option<Vec<f64>>,
     /// Tracking: print the error statistics as JSON.
     #[arg(long)]
     pub json: bool,
@@ -304,4 +319,31 @@ pub enum EntryArg {
     Mass,
     /// The kinetic and potential energy (`energy_joint`).
     Energy,
+}
+
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    /// The file: torque columns and, for --model, the state columns of
+    /// --input-form (other columns are read past).
+    #[arg(long)]
+    pub input: PathBuf,
+    /// The actual torques: the columns PREFIX1, PREFIX2, PREFIX3.
+    #[arg(long, value_name = "PREFIX", default_value = "tau")]
+    pub actual: String,
+    /// An estimate in the file's columns PREFIX1..PREFIX3 (repeatable).
+    #[arg(long, value_name = "PREFIX")]
+    pub estimate: Vec<String>,
+    /// An estimate computed by the generated model from the file's state
+    /// columns (repeatable; listed after the --estimate columns).
+    #[arg(long, value_enum)]
+    pub model: Vec<ModelArg>,
+    /// Robot parameters for --model (TOML); the D3-1200 when absent.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// The state columns --model reads.
+    #[arg(long, value_enum, default_value = "mixed")]
+    pub input_form: InputForm,
+    /// Print JSON: one object, or a list with an "estimate" field each.
+    #[arg(long)]
+    pub json: bool,
 }

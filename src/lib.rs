@@ -4,6 +4,8 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(a <= tol)` lets NaN fail the check.
 
 pub mod cli;
+pub mod columns;
+pub mod compare;
 pub mod error_stats;
 pub mod generate;
 pub mod ops_report;

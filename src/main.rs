@@ -5,7 +5,7 @@
 //! arguments or files, 3 when some trajectory row could not be computed.
 
 use clap::Parser;
-use delta_dynamics::{cli, generate, ops_report, simulate, torque};
+use delta_dynamics::{cli, compare, generate, ops_report, simulate, torque};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -15,6 +15,7 @@ fn main() -> ExitCode {
         cli::Command::Ops(o) => ops_report::run(&o),
         cli::Command::Generate(g) => generate::run(&g),
         cli::Command::Simulate(s) => simulate::run(&s),
+        cli::Command::Compare(c) => compare::run(&c),
     };
     match result {
         Ok(code) => code,

@@ -2,7 +2,7 @@
 //! recorded torques or as the tracking experiment.
 
 use crate::cli::{FeedforwardArg, InputForm, SimulateArgs};
-use crate::simulation::{generated, interpolate, simulate, Dynamics, Phase, Run};
+use crate::simulation::{generated, interpolate, simulate, Dynamics, Friction, Phase, Run};
 use crate::tracking::{track, Gains, Reference};
 use crate::trajectory_csv;
 use delta_runtime::kinematics::{cartesian_to_mixed, joint_to_mixed};
@@ -16,14 +16,33 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, String> {
         return Err("--substeps must be at least 1".into());
     }
     let params = crate::params_file::load(args.params.as_deref())?;
+    let friction = Friction {
+        viscous: per_joint(&args.viscous, "--viscous")?.unwrap_or_default(),
+        coulomb: per_joint(&args.coulomb, "--coulomb")?.unwrap_or_default(),
+    };
     match &args.track {
-        Some(reference) => run_tracking(args, &params, reference),
-        None => run_torques(args, &params),
+        Some(reference) => run_tracking(args, &params, &friction, reference),
+        None => run_torques(args, &params, &friction),
     }
 }
 
+/// One value for every joint, or three comma-separated, finite and not
+/// negative; `None` when the option is absent.
+fn per_joint(v: &Option<Vec<f64>>, flag: &str) -> Result<Option<[f64; 3]>, String> {
+    let Some(v) = v.as_deref() else { return Ok(None) };
+    let v: [f64; 3] = match v {
+        [g] => [*g; 3],
+        [a, b, c] => [*a, *b, *c],
+        _ => return Err(format!("{flag} takes one value or three, not {}", v.len())),
+    };
+    if v.iter().any(|g| !(g.is_finite() && *g >= 0.0)) {
+        return Err(format!("{flag} must be finite and not negative: {v:?}"));
+    }
+    Ok(Some(v))
+}
+
 /// Torques from a file, applied open loop.
-fn run_torques(args: &SimulateArgs, params: &Params) -> Result<ExitCode, String> {
+fn run_torques(args: &SimulateArgs, params: &Params, friction: &Friction) -> Result<ExitCode, String> {
     for (given, flag) in [
         (args.feedforward.is_some(), "--feedforward"),
         (args.kp.is_some(), "--kp"),
@@ -46,27 +65,18 @@ fn run_torques(args: &SimulateArgs, params: &Params) -> Result<ExitCode, String>
         .forward_joint(&initial.th, &initial.thd, &torques[0])
         .map_err(|e| format!("--initial: the initial state cannot be simulated: {e}"))?;
     let mut drive = |t: f64, _: &Phase| Ok(interpolate(&times, &torques, t, args.interpolate));
-    let run = simulate(plant.as_ref(), initial, &times, args.substeps, &mut drive)?;
+    let run = simulate(plant.as_ref(), friction, initial, &times, args.substeps, &mut drive)?;
     finish(&run, params, out)
 }
 
 /// The tracking experiment.
-fn run_tracking(args: &SimulateArgs, params: &Params, path: &Path) -> Result<ExitCode, String> {
+fn run_tracking(args: &SimulateArgs, params: &Params, friction: &Friction, path: &Path) -> Result<ExitCode, String> {
     if args.input.is_some() || args.initial.is_some() {
         return Err("--track starts from the reference's first state: leave out --input and --initial".into());
     }
     let feedforward = args.feedforward.ok_or("--track needs --feedforward s|f|fp|none")?;
-    let gain = |v: &Option<Vec<f64>>, flag: &str| -> Result<[f64; 3], String> {
-        let v = v.as_deref().ok_or(format!("--track needs {flag} (one value, or three comma-separated)"))?;
-        let v: [f64; 3] = match v {
-            [g] => [*g; 3],
-            [a, b, c] => [*a, *b, *c],
-            _ => return Err(format!("{flag} takes one value or three, not {}", v.len())),
-        };
-        if v.iter().any(|g| !(g.is_finite() && *g >= 0.0)) {
-            return Err(format!("{flag} must be finite and not negative: {v:?}"));
-        }
-        Ok(v)
+    let gain = |v: &Option<Vec<f64>>, flag: &str| {
+        per_joint(v, flag)?.ok_or(format!("--track needs {flag} (one value, or three comma-separated)"))
     };
     let gains = Gains { kp: gain(&args.kp, "--kp")?, kd: gain(&args.kd, "--kd")? };
     let plant_params = match &args.plant_params {
@@ -81,7 +91,7 @@ fn run_tracking(args: &SimulateArgs, params: &Params, path: &Path) -> Result<Exi
         FeedforwardArg::F => Some(generated(crate::cli::ModelArg::F, params)?),
         FeedforwardArg::Fp => Some(generated(crate::cli::ModelArg::Fp, params)?),
     };
-    let result = track(plant.as_ref(), ff.as_deref(), &reference, gains, args.substeps)?;
+    let result = track(plant.as_ref(), friction, ff.as_deref(), &reference, gains, args.substeps)?;
     let code = match &args.out {
         Some(out) => finish(&result.run, &plant_params, out)?,
         None => {

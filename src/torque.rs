@@ -55,7 +55,8 @@ pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
         }
         outcomes.push(outcome);
     }
-    trajectory_csv::write(&args.output, &outcomes)?;
+    let carried = carried_columns(args, &rows)?;
+    trajectory_csv::write(&args.output, &outcomes, carried.as_ref())?;
     let failed = outcomes.iter().filter(|o| o.is_err()).count();
     if failed == 0 {
         Ok(ExitCode::SUCCESS)
@@ -110,4 +111,23 @@ fn evaluate(model: &dyn InverseDynamics<f64>, form: InputForm, row: &Row) -> Out
         InputForm::Joint => model.tau_joint_ext(&JointState { th: t(0), thd: t(3), thdd: t(6) }, row.force),
         InputForm::Cartesian => model.tau_cartesian_ext(&CartesianState { x: t(0), xd: t(3), xdd: t(6) }, row.force),
     }
+}
+
+/// The input columns the output carries: all of them with `--keep` (read
+/// again as text, so that they are copied as written), else `t` when the
+/// input has it.
+fn carried_columns(args: &TorqueArgs, rows: &[Row]) -> Result<Option<trajectory_csv::Carried>, String> {
+    if args.keep {
+        let cols = crate::columns::Columns::read(&args.input)?;
+        // The reader accepts only state, force and time columns, so none
+        // of them clashes with the torque and status columns written after.
+        let header = cols.header().to_vec();
+        let cells = (0..cols.len()).map(|r| cols.cells(r).to_vec()).collect();
+        return Ok(Some((header, cells)));
+    }
+    if rows.iter().all(|r| r.t.is_none()) {
+        return Ok(None);
+    }
+    let t = rows.iter().map(|r| vec![r.t.map_or(String::new(), |t| t.to_string())]).collect();
+    Ok(Some((vec!["t".into()], t)))
 }

@@ -111,19 +111,28 @@ pub fn status(outcome: &Outcome) -> &'static str {
     }
 }
 
+/// Input columns carried into the output, before the torques: a header and
+/// one row of cells per outcome.
+pub type Carried = (Vec<String>, Vec<Vec<String>>);
+
 /// Writes `tau1,tau2,tau3,status`, one line per outcome, torques empty when
-/// not ok.
-pub fn write(path: &Path, outcomes: &[Outcome]) -> Result<(), String> {
+/// not ok, after the `carried` input columns (if any).
+pub fn write(path: &Path, outcomes: &[Outcome], carried: Option<&Carried>) -> Result<(), String> {
     let file = path.display();
     let mut w = csv::Writer::from_path(path).map_err(|e| format!("{file}: cannot write: {e}"))?;
     let err = |e: csv::Error| format!("{file}: cannot write: {e}");
-    w.write_record(["tau1", "tau2", "tau3", "status"]).map_err(err)?;
-    for o in outcomes {
+    let mut header: Vec<String> = carried.map(|c| c.0.clone()).unwrap_or_default();
+    header.extend(["tau1", "tau2", "tau3", "status"].map(String::from));
+    w.write_record(&header).map_err(err)?;
+    for (k, o) in outcomes.iter().enumerate() {
         let tau = match o {
             Ok(t) => t.map(|v| v.to_string()),
             Err(_) => [String::new(), String::new(), String::new()],
         };
-        w.write_record([&tau[0], &tau[1], &tau[2], status(o)]).map_err(err)?;
+        let mut cells: Vec<String> = carried.map(|c| c.1[k].clone()).unwrap_or_default();
+        cells.extend(tau);
+        cells.push(status(o).into());
+        w.write_record(&cells).map_err(err)?;
     }
     w.flush().map_err(|e| format!("{file}: cannot write: {e}"))
 }

@@ -41,6 +41,16 @@ fn holding_torques(rows: usize) -> String {
     csv
 }
 
+/// The pick-and-place example, the reference of the tracking runs.
+const REFERENCE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/trajectories/pick-and-place.csv");
+
+/// `delta simulate --track` on the example reference, with `extra` options.
+fn track(extra: &[&str]) -> Output {
+    let mut args = vec!["simulate", "--track", REFERENCE, "--input-form", "cartesian"];
+    args.extend(extra);
+    delta(&args)
+}
+
 fn simulate(input: &Path, out: &Path, extra: &[&str]) -> Output {
     let th = rest().0;
     let initial = format!("{th},{th},{th},0,0,0");
@@ -74,10 +84,13 @@ fn holding_torques_keep_the_robot_at_rest_and_torque_reads_the_states_back() {
     let o = delta(&["torque", "--model", "f", "--input", out.to_str().unwrap(), "--output", tau.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let text = std::fs::read_to_string(&tau).unwrap();
-    for line in text.lines().skip(1) {
+    // The time stamps are carried through.
+    assert_eq!(text.lines().next(), Some("t,tau1,tau2,tau3,status"));
+    for (k, line) in text.lines().skip(1).enumerate() {
         let cells: Vec<&str> = line.split(',').collect();
-        assert_eq!(cells[3], "ok");
-        for c in &cells[..3] {
+        assert_eq!(cells[0].parse::<f64>().unwrap(), rows[k][0]);
+        assert_eq!(cells[4], "ok");
+        for c in &cells[1..4] {
             let v: f64 = c.parse().unwrap();
             assert!((v - tau_rest).abs() < 1e-6, "{line}");
         }
@@ -102,23 +115,8 @@ fn leaving_the_workspace_stops_with_the_time_and_keeps_the_rows() {
 
 #[test]
 fn tracking_is_reproducible_and_the_full_model_tracks_best() {
-    let reference = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/trajectories/pick-and-place.csv");
     let run = |ff: &str| {
-        let args = [
-            "simulate",
-            "--track",
-            reference,
-            "--input-form",
-            "cartesian",
-            "--feedforward",
-            ff,
-            "--kp",
-            "400",
-            "--kd",
-            "20",
-            "--json",
-        ];
-        let o = delta(&args);
+        let o = track(&["--feedforward", ff, "--kp", "400", "--kd", "20", "--json"]);
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
         String::from_utf8(o.stdout).unwrap()
     };
@@ -134,19 +132,7 @@ fn tracking_is_reproducible_and_the_full_model_tracks_best() {
         assert!(f[j] * 100.0 < s[j], "joint {j}: M_f {} vs M_s {}", f[j], s[j]);
     }
     // The table form names the plant, the feedforward and the gains.
-    let o = delta(&[
-        "simulate",
-        "--track",
-        reference,
-        "--input-form",
-        "cartesian",
-        "--feedforward",
-        "none",
-        "--kp",
-        "400",
-        "--kd",
-        "20",
-    ]);
+    let o = track(&["--feedforward", "none", "--kp", "400", "--kd", "20"]);
     let text = String::from_utf8(o.stdout).unwrap();
     assert!(text.contains("plant f, feedforward none") && text.contains("rms"), "{text}");
 }
@@ -158,6 +144,7 @@ fn bad_input_is_refused_and_nothing_is_written() {
     let initial = format!("{th},{th},{th},0,0,0");
     let cases: Vec<(&str, String, Vec<String>, &str)> = vec![
         ("non-increasing", good.replace("\n0.0015,", "\n0.0005,"), vec![], "times must increase strictly"),
+        ("duplicate-t", good.replace("\n0.001,", "\n0.0005,"), vec![], "line 4: t = 0.0005 does not follow 0.0005"),
         ("duplicate-column", good.replacen("t,tau1,tau2,tau3", "t,tau1,tau2,tau3,tau1", 1), vec![], "appears 2 times"),
         ("missing-column", good.replacen("t,tau1,tau2,tau3", "t,tau1,tau2,tau4", 1), vec![], "missing column 'tau3'"),
         (
@@ -201,24 +188,10 @@ fn bad_input_is_refused_and_nothing_is_written() {
         assert!(!out.exists(), "{name}: nothing is written");
     }
     // Tracking needs its gains, and refuses negative ones.
-    let reference = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/trajectories/pick-and-place.csv");
-    let o =
-        delta(&["simulate", "--track", reference, "--input-form", "cartesian", "--feedforward", "f", "--kp", "400"]);
+    let o = track(&["--feedforward", "f", "--kp", "400"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--track needs --kd"), "{}", stderr(&o));
-    let o = delta(&[
-        "simulate",
-        "--track",
-        reference,
-        "--input-form",
-        "cartesian",
-        "--feedforward",
-        "f",
-        "--kp",
-        "-1",
-        "--kd",
-        "2",
-    ]);
+    let o = track(&["--feedforward", "f", "--kp", "-1", "--kd", "2"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--kp must be finite and not negative"), "{}", stderr(&o));
     // A reference without time stamps.

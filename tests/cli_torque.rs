@@ -278,3 +278,41 @@ fn hand_typed_mixed_input_is_named_inconsistent_and_can_be_accepted_or_projected
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--consistency-tol must be a positive number"));
 }
+
+#[test]
+fn output_carries_the_time_and_with_keep_every_input_column() {
+    let input = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/trajectories/pick-and-place.csv");
+    let plain = tmp("carried.csv");
+    let o = torque_with("generated", "f", "cartesian", Path::new(input), &plain);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&plain).unwrap();
+    assert_eq!(text.lines().next(), Some("t,tau1,tau2,tau3,status"));
+    assert!(text.lines().nth(2).unwrap().starts_with("0.002,"), "{}", text.lines().nth(2).unwrap());
+    let kept = tmp("kept.csv");
+    let o = delta(&[
+        "torque",
+        "--model",
+        "f",
+        "--impl",
+        "generated",
+        "--input-form",
+        "cartesian",
+        "--input",
+        input,
+        "--output",
+        kept.to_str().unwrap(),
+        "--keep",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&kept).unwrap();
+    let source = std::fs::read_to_string(input).unwrap();
+    assert_eq!(text.lines().next().unwrap(), format!("{},tau1,tau2,tau3,status", source.lines().next().unwrap()));
+    // Copied as written, and the result feeds `delta compare` directly:
+    // the model against its own torques.
+    assert!(text.lines().nth(2).unwrap().starts_with(source.lines().nth(2).unwrap()));
+    let o =
+        delta(&["compare", "--input", kept.to_str().unwrap(), "--model", "f", "--input-form", "cartesian", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["max_abs"].as_array().unwrap().iter().all(|e| e.as_f64().unwrap() < 1e-9), "{v}");
+}

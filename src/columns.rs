@@ -1,0 +1,129 @@
+//! A CSV file read as named columns, for the commands that pick the columns
+//! they need out of a wider file (`delta compare`): every error names the
+//! file, the line and the column.
+
+use std::path::Path;
+
+/// A CSV file: its header and its records, cells trimmed.
+#[derive(Clone, Debug)]
+pub struct Columns {
+    file: String,
+    header: Vec<String>,
+    rows: Vec<(usize, Vec<String>)>,
+}
+
+impl Columns {
+    /// Reads `path`: a header without duplicate names, then records with as
+    /// many fields as the header.
+    pub fn read(path: &Path) -> Result<Columns, String> {
+        let file = path.display().to_string();
+        let text = std::fs::read(path).map_err(|e| format!("{file}: cannot read: {e}"))?;
+        Columns::parse(&file, &text)
+    }
+
+    /// Reads `text`, the contents of the file called `file`.
+    pub fn parse(file: &str, text: &[u8]) -> Result<Columns, String> {
+        let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text);
+        let header: Vec<String> =
+            reader.headers().map_err(|e| format!("{file}: line 1: {e}"))?.iter().map(str::to_owned).collect();
+        if header.iter().all(String::is_empty) {
+            return Err(format!("{file}: the file is empty (no header line)"));
+        }
+        for (k, h) in header.iter().enumerate() {
+            if header[..k].contains(h) {
+                return Err(format!("{file}: line 1, column {}: column '{h}' appears twice", k + 1));
+            }
+        }
+        let mut rows = Vec::new();
+        for record in reader.records() {
+            let record = record.map_err(|e| format!("{file}: {e}"))?;
+            let line = record.position().map_or(0, |p| p.line() as usize);
+            rows.push((line, record.iter().map(str::to_owned).collect()));
+        }
+        Ok(Columns { file: file.into(), header, rows })
+    }
+
+    /// The column names.
+    pub fn header(&self) -> &[String] {
+        &self.header
+    }
+
+    /// The cells of record `row`, as written.
+    pub fn cells(&self, row: usize) -> &[String] {
+        &self.rows[row].1
+    }
+
+    /// The number of records.
+    pub fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// Whether there are no records.
+    pub fn is_empty(&self) -> bool {
+        self.rows.is_empty()
+    }
+
+    /// The line of record `row` in the file.
+    pub fn line(&self, row: usize) -> usize {
+        self.rows[row].0
+    }
+
+    /// The position of column `name`, or an error naming it and what it is for.
+    pub fn index(&self, name: &str, purpose: &str) -> Result<usize, String> {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| format!("{}: line 1: missing column '{name}' ({purpose})", self.file))
+    }
+
+    /// The number in column `k` of record `row`: `None` for an empty cell
+    /// (a value that was not computed), an error for text or a non-finite
+    /// number.
+    pub fn number(&self, row: usize, k: usize) -> Result<Option<f64>, String> {
+        let (line, cells) = &self.rows[row];
+        let text = cells.get(k).map(String::as_str).unwrap_or("");
+        if text.is_empty() {
+            return Ok(None);
+        }
+        match text.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(Some(v)),
+            _ => Err(format!(
+                "{}: line {line}, column {} ('{}'): '{text}' is not a finite number",
+                self.file,
+                k + 1,
+                self.header[k]
+            )),
+        }
+    }
+
+    /// The numbers in columns `ks` of record `row`; `None` if any is empty.
+    pub fn numbers<const N: usize>(&self, row: usize, ks: &[usize; N]) -> Result<Option<[f64; N]>, String> {
+        let mut out = [0.0; N];
+        for (o, &k) in out.iter_mut().zip(ks) {
+            match self.number(row, k)? {
+                Some(v) => *o = v,
+                None => return Ok(None),
+            }
+        }
+        Ok(Some(out))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cells_are_numbers_blanks_or_named_errors() {
+        let c = Columns::parse("f.csv", b"a,b\n1,\n2,x\n").unwrap();
+        assert_eq!(c.len(), 2);
+        let (a, b) = (c.index("a", "test").unwrap(), c.index("b", "test").unwrap());
+        assert_eq!(c.number(0, a), Ok(Some(1.0)));
+        assert_eq!(c.number(0, b), Ok(None));
+        assert_eq!(c.number(1, b).unwrap_err(), "f.csv: line 3, column 2 ('b'): 'x' is not a finite number");
+        assert_eq!(c.index("c", "the estimate").unwrap_err(), "f.csv: line 1: missing column 'c' (the estimate)");
+        assert!(Columns::parse("f.csv", b"a,a\n1,2\n").unwrap_err().contains("appears twice"));
+        assert!(Columns::parse("f.csv", b"").unwrap_err().contains("empty"));
+        assert!(Columns::parse("f.csv", b"a\nNaN\n").unwrap().number(0, 0).is_err());
+    }
+}
