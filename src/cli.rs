@@ -19,6 +19,8 @@ pub enum Command {
     Ops(OpsArgs),
     /// Generate optimised Rust or C for one or all models.
     Generate(GenerateArgs),
+    /// Write a test trajectory (a preset or a TOML spec) as a consistent CSV.
+    Trajectory(TrajectoryArgs),
     /// Per-joint error statistics between an actual torque and estimates.
     Compare(CompareArgs),
     /// Integrate the generated forward dynamics: from recorded torques, or
@@ -346,4 +348,34 @@ pub struct CompareArgs {
     /// Print JSON: one object, or a list with an "estimate" field each.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The built-in trajectories, in the spirit of the paper's Y1, Y2, Y3.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Preset {
+    /// Y1: pick and place over a conveyor, and back.
+    PickPlace,
+    /// Y2: short moves in the middle of the workspace, at high and low accelerations.
+    Center,
+    /// Y3: stops near the limits of the workspace.
+    Limits,
+}
+
+#[derive(Args, Debug)]
+pub struct TrajectoryArgs {
+    /// A built-in trajectory.
+    #[arg(long, value_enum, conflicts_with = "spec")]
+    pub preset: Option<Preset>,
+    /// A trajectory spec (TOML: limits, waypoints with dwell times).
+    #[arg(long)]
+    pub spec: Option<PathBuf>,
+    /// Sample rate (Hz); the spec's `rate`, else 2000.
+    #[arg(long)]
+    pub rate: Option<f64>,
+    /// Robot parameters (TOML); the D3-1200 when absent.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// Output (CSV: t and the mixed-form columns).
+    #[arg(long)]
+    pub out: PathBuf,
 }

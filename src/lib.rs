@@ -13,6 +13,7 @@ pub mod simulate;
 pub mod simulation;
 pub mod torque;
 pub mod tracking;
+pub mod trajectory;
 pub mod trajectory_csv;
 
 /// The parameter-file reader, shared with build scripts.

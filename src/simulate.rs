@@ -254,7 +254,7 @@ fn read_reference(path: &Path, form: InputForm, params: &Params) -> Result<Refer
 }
 
 /// Writes `t` and the mixed-form columns, the layout `delta torque` reads.
-fn write_states(path: &Path, rows: &[(f64, MixedState<f64>)]) -> Result<(), String> {
+pub(crate) fn write_states(path: &Path, rows: &[(f64, MixedState<f64>)]) -> Result<(), String> {
     let file = path.display();
     let err = |e: csv::Error| format!("{file}: cannot write: {e}");
     let mut w = csv::Writer::from_path(path).map_err(err)?;

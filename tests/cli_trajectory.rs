@@ -1,0 +1,202 @@
+//! `delta trajectory`: presets and TOML specs give consistent samples whose
+//! rates are the derivatives of their positions, within their limits; bad
+//! specs are refused by name and nothing is written.
+
+use delta_runtime::kinematics::constraint_residuals;
+use delta_runtime::Params;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_trajectory");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    let _ = std::fs::remove_file(&path);
+    path
+}
+
+fn delta(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_delta")).args(args).output().expect("delta runs")
+}
+
+/// The samples: `t` and the 18 mixed-form values per row.
+fn read(path: &Path) -> Vec<[f64; 19]> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t,x,y,z,xd,yd,zd,xdd,ydd,zdd,th1,th2,th3,thd1,thd2,thd3,thdd1,thdd2,thdd3"));
+    lines
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|c| c.parse().unwrap()).collect();
+            std::array::from_fn(|k| v[k])
+        })
+        .collect()
+}
+
+/// Checks consistency and that the rates of `rows` are the central
+/// differences of the values they are the rates of; returns the largest
+/// speed, acceleration and (differenced) jerk of the platform.
+fn check(rows: &[[f64; 19]], rate: f64, what: &str) -> (f64, f64, f64) {
+    let p = Params::d3_1200();
+    let h = 1.0 / rate;
+    let v3 = |r: &[f64; 19], k: usize| [r[k], r[k + 1], r[k + 2]];
+    for (n, r) in rows.iter().enumerate() {
+        assert!((r[0] - n as f64 * h).abs() < 1e-9, "{what}: row {n} at t = {}", r[0]);
+        let f = constraint_residuals(&p, v3(r, 1), v3(r, 10));
+        assert!(f.iter().all(|f| f.abs() < 1e-12), "{what}: row {n} residuals {f:?}");
+    }
+    // (value column, rate column): positions and velocities, velocities and
+    // accelerations, and the same for the joints. The central difference of
+    // the values is within the rate's own change over one step of the rate
+    // (to first order: the jerk jumps where a segment starts or stops, so
+    // the accelerations' differences are first order there), and much
+    // closer where the motion is smooth.
+    let pairs = [(1, 4), (4, 7), (10, 13), (13, 16)];
+    for (value, rate_col) in pairs {
+        let scale = rows.iter().flat_map(|r| (0..3).map(move |i| r[rate_col + i].abs())).fold(1e-3, f64::max);
+        let (mut worst, mut sum) = (0.0f64, 0.0);
+        for n in 1..rows.len() - 1 {
+            for i in 0..3 {
+                let rate = |k: usize| rows[k][rate_col + i];
+                let fd = (rows[n + 1][value + i] - rows[n - 1][value + i]) / (2.0 * h);
+                let e = (fd - rate(n)).abs();
+                let step = (rate(n + 1) - rate(n)).abs().max((rate(n) - rate(n - 1)).abs());
+                assert!(
+                    e <= step + 1e-9 * scale,
+                    "{what}: row {n}, column {}: difference {fd} vs {} ({e:e}, step {step:e})",
+                    rate_col + i,
+                    rate(n)
+                );
+                worst = worst.max(e / scale);
+                sum += e / scale;
+            }
+        }
+        let mean = sum / (3.0 * (rows.len() - 2) as f64);
+        assert!(mean < 1e-4, "{what}: columns {value}/{rate_col}: mean relative difference {mean:e} (worst {worst:e})");
+    }
+    peaks(rows, rate)
+}
+
+/// The largest speed, acceleration and (differenced) jerk of the platform.
+fn peaks(rows: &[[f64; 19]], rate: f64) -> (f64, f64, f64) {
+    let v3 = |r: &[f64; 19], k: usize| [r[k], r[k + 1], r[k + 2]];
+    let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let speed = rows.iter().map(|r| norm(v3(r, 4))).fold(0.0, f64::max);
+    let accel = rows.iter().map(|r| norm(v3(r, 7))).fold(0.0, f64::max);
+    let jerk = rows.windows(2).map(|w| norm([0, 1, 2].map(|i| (w[1][7 + i] - w[0][7 + i]) * rate))).fold(0.0, f64::max);
+    (speed, accel, jerk)
+}
+
+#[test]
+fn presets_are_consistent_and_their_rates_are_derivatives() {
+    for preset in ["pick-place", "center", "limits"] {
+        let out = tmp(&format!("{preset}.csv"));
+        let o = delta(&["trajectory", "--preset", preset, "--out", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        let rows = read(&out);
+        assert!(rows.len() > 1000, "{preset}: {} rows", rows.len());
+        let (speed, accel, jerk) = check(&rows, 2000.0, preset);
+        // The presets' largest limits: 4 m/s, 60 m/s^2, 3000 m/s^3.
+        assert!(
+            speed <= 4.0 + 1e-9 && accel <= 60.0 + 1e-9 && jerk <= 3000.0 * 1.01,
+            "{preset}: {speed} {accel} {jerk}"
+        );
+        assert!(speed > 0.1, "{preset} moves");
+        // At rest where it starts and ends.
+        for r in [rows[0], rows[rows.len() - 1]] {
+            assert!(r[4..10].iter().all(|v| v.abs() < 1e-12), "{preset}: {r:?}");
+        }
+    }
+}
+
+#[test]
+fn a_spec_keeps_its_limits_and_rate() {
+    let spec = tmp("spec.toml");
+    std::fs::write(
+        &spec,
+        "rate = 1000.0\n[limits]\nvelocity = 1.5\nacceleration = 12.0\njerk = 300.0\n\n\
+         [[waypoints]]\nx = [0.0, 0.0, -0.9]\ndwell = 0.02\n\n\
+         [[waypoints]]\nx = [0.2, -0.1, -1.0]\n\n\
+         [[waypoints]]\nx = [-0.1, 0.2, -0.85]\ndwell = 0.05\nlimits = { velocity = 0.5, acceleration = 4.0, jerk = 100.0 }\n",
+    )
+    .unwrap();
+    let out = tmp("spec.csv");
+    let o = delta(&["trajectory", "--spec", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = read(&out);
+    let (speed, accel, jerk) = check(&rows, 1000.0, "spec");
+    assert!(speed <= 1.5 + 1e-9 && accel <= 12.0 + 1e-9 && jerk <= 300.0 * 1.01, "{speed} {accel} {jerk}");
+    // Each limit is reached by the segment it binds (quintic timing is the
+    // shortest within all three).
+    assert!(speed > 1.4 || accel > 11.0 || jerk > 290.0, "{speed} {accel} {jerk}");
+    // The slow segment: after the second waypoint.
+    let t_second = rows.iter().position(|r| (r[1] - 0.2).abs() < 1e-12 && (r[3] + 1.0).abs() < 1e-12).unwrap();
+    let slow = &rows[t_second..];
+    let (s, a, _) = peaks(slow, 1000.0);
+    assert!(s <= 0.5 + 1e-9 && a <= 4.0 + 1e-9, "{s} {a}");
+    // --rate overrides the spec's.
+    let o = delta(&["trajectory", "--spec", spec.to_str().unwrap(), "--rate", "500", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!((read(&out)[1][0] - 0.002).abs() < 1e-15);
+}
+
+#[test]
+fn bad_specs_are_refused_by_name_and_nothing_is_written() {
+    let head = "[limits]\nvelocity = 1.0\nacceleration = 10.0\njerk = 100.0\n";
+    let two = "[[waypoints]]\nx = [0.0, 0.0, -0.9]\n[[waypoints]]\nx = [0.1, 0.0, -0.9]\n";
+    let cases = [
+        ("unknown-key", format!("{head}speed = 3\n{two}"), "unknown field `speed`"),
+        (
+            "unknown-waypoint-key",
+            format!("{head}[[waypoints]]\nx = [0.0, 0.0, -0.9]\nwait = 1\n"),
+            "unknown field `wait`",
+        ),
+        (
+            "outside",
+            format!("{head}[[waypoints]]\nx = [0.0, 0.0, -0.9]\n[[waypoints]]\nx = [0.0, 0.0, -2.0]\n"),
+            "waypoint 2: [0.0, 0.0, -2.0]: unreachable pose",
+        ),
+        (
+            "zero-velocity",
+            format!("[limits]\nvelocity = 0.0\nacceleration = 10.0\njerk = 100.0\n{two}"),
+            "limits.velocity must be a positive number, not 0",
+        ),
+        (
+            "negative-jerk",
+            format!("[limits]\nvelocity = 1.0\nacceleration = 10.0\njerk = -5.0\n{two}"),
+            "limits.jerk must be a positive number, not -5",
+        ),
+        ("one-waypoint", format!("{head}[[waypoints]]\nx = [0.0, 0.0, -0.9]\n"), "at least two waypoints"),
+        (
+            "same-point",
+            format!("{head}[[waypoints]]\nx = [0.0, 0.0, -0.9]\n[[waypoints]]\nx = [0.0, 0.0, -0.9]\n"),
+            "waypoints 1 and 2 are the same point",
+        ),
+        (
+            "negative-dwell",
+            format!("{head}[[waypoints]]\nx = [0.0, 0.0, -0.9]\ndwell = -1.0\n[[waypoints]]\nx = [0.1, 0.0, -0.9]\n"),
+            "waypoint 1: dwell must be",
+        ),
+        ("missing-limits", two.to_string(), "missing field `limits`"),
+        ("zero-rate", format!("rate = 0.0\n{head}{two}"), "the rate must be a positive number"),
+        (
+            "margin",
+            format!("margin = 0.99\n{head}{two}"),
+            "waypoint 1: [0.0, 0.0, -0.9] is within the margin 0.99 of a singular pose",
+        ),
+    ];
+    for (name, text, message) in cases {
+        let spec = tmp(&format!("bad-{name}.toml"));
+        std::fs::write(&spec, text).unwrap();
+        let out = tmp(&format!("bad-{name}.csv"));
+        let o = delta(&["trajectory", "--spec", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(message), "{name}: {err}");
+        assert!(!out.exists(), "{name}: nothing is written");
+    }
+    // Neither a preset nor a spec.
+    let out = tmp("no-preset.csv");
+    let o = delta(&["trajectory", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("give one of --preset"));
+}
