@@ -21,6 +21,8 @@ pub enum Command {
     Generate(GenerateArgs),
     /// Write a test trajectory (a preset or a TOML spec) as a consistent CSV.
     Trajectory(TrajectoryArgs),
+    /// Joint rates and accelerations from a log of joint positions (RTS smoother).
+    Smooth(SmoothArgs),
     /// Per-joint error statistics between an actual torque and estimates.
     Compare(CompareArgs),
     /// Integrate the generated forward dynamics: from recorded torques, or
@@ -378,4 +380,46 @@ pub struct TrajectoryArgs {
     /// Output (CSV: t and the mixed-form columns).
     #[arg(long)]
     pub out: PathBuf,
+}
+
+/// The motion model of the smoother.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SmoothModel {
+    /// Constant jerk between samples (white snap): angle, rate, acceleration, jerk.
+    Jerk,
+    /// Constant acceleration between samples (white jerk): angle, rate, acceleration.
+    Acceleration,
+}
+
+#[derive(Args, Debug)]
+pub struct SmoothArgs {
+    /// The log: t, th1, th2, th3 (other columns, measured torques say, are
+    /// passed through).
+    #[arg(long)]
+    pub input: PathBuf,
+    /// Output: t, the mixed-form columns, then the passed-through columns.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// The motion model.
+    #[arg(long, value_enum, default_value = "jerk")]
+    pub model: SmoothModel,
+    /// Spectral density of the driving noise (rad^2/s^7 for jerk, rad^2/s^5
+    /// for acceleration): larger follows faster changes, smooths less.
+    #[arg(long, default_value_t = 1e7)]
+    pub q: f64,
+    /// Standard deviation of the angle measurements (rad).
+    #[arg(long, default_value_t = 1e-5)]
+    pub r: f64,
+    /// A measurement more than this many standard deviations from the
+    /// prediction is an outlier, left out of the update (more than 1 per
+    /// cent of them is an error).
+    #[arg(long, default_value_t = 8.0)]
+    pub outlier: f64,
+    /// A step longer than this many times the median step is a gap in the
+    /// log: an error.
+    #[arg(long, default_value_t = 10.0)]
+    pub max_gap: f64,
+    /// Robot parameters (TOML); the D3-1200 when absent.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
 }

@@ -11,6 +11,7 @@ pub mod generate;
 pub mod ops_report;
 pub mod simulate;
 pub mod simulation;
+pub mod smooth;
 pub mod torque;
 pub mod tracking;
 pub mod trajectory;

@@ -5,7 +5,7 @@
 //! arguments or files, 3 when some trajectory row could not be computed.
 
 use clap::Parser;
-use delta_dynamics::{cli, compare, generate, ops_report, simulate, torque, trajectory};
+use delta_dynamics::{cli, compare, generate, ops_report, simulate, smooth, torque, trajectory};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -17,6 +17,7 @@ fn main() -> ExitCode {
         cli::Command::Simulate(s) => simulate::run(&s),
         cli::Command::Compare(c) => compare::run(&c),
         cli::Command::Trajectory(t) => trajectory::run(&t),
+        cli::Command::Smooth(s) => smooth::run(&s),
     };
     match result {
         Ok(code) => code,

@@ -255,16 +255,29 @@ fn read_reference(path: &Path, form: InputForm, params: &Params) -> Result<Refer
 
 /// Writes `t` and the mixed-form columns, the layout `delta torque` reads.
 pub(crate) fn write_states(path: &Path, rows: &[(f64, MixedState<f64>)]) -> Result<(), String> {
+    let rows: Vec<(f64, MixedState<f64>, Vec<String>)> = rows.iter().map(|(t, m)| (*t, *m, Vec::new())).collect();
+    write_states_with(path, &rows, &[])
+}
+
+/// Writes `t`, the mixed-form columns, then the `extra` columns (cells as
+/// given, one list per row).
+pub(crate) fn write_states_with(
+    path: &Path,
+    rows: &[(f64, MixedState<f64>, Vec<String>)],
+    extra: &[String],
+) -> Result<(), String> {
     let file = path.display();
     let err = |e: csv::Error| format!("{file}: cannot write: {e}");
     let mut w = csv::Writer::from_path(path).map_err(err)?;
     let mut header = vec!["t"];
     header.extend(trajectory_csv::required_columns(InputForm::Mixed));
+    header.extend(extra.iter().map(String::as_str));
     w.write_record(&header).map_err(err)?;
-    for (t, m) in rows {
+    for (t, m, cells) in rows {
         let values = [m.x, m.xd, m.xdd, m.th, m.thd, m.thdd].concat();
-        let cells = std::iter::once(*t).chain(values).map(|v| v.to_string());
-        w.write_record(cells).map_err(err)?;
+        let mut record: Vec<String> = std::iter::once(*t).chain(values).map(|v| v.to_string()).collect();
+        record.extend(cells.iter().cloned());
+        w.write_record(&record).map_err(err)?;
     }
     w.flush().map_err(|e| format!("{file}: cannot write: {e}"))
 }
