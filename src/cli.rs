@@ -25,6 +25,8 @@ pub enum Command {
     Smooth(SmoothArgs),
     /// Per-joint error statistics between an actual torque and estimates.
     Compare(CompareArgs),
+    /// SVG figures: torques over time, mean errors, the platform path.
+    Plot(PlotArgs),
     /// Integrate the generated forward dynamics: from recorded torques, or
     /// the tracking experiment (PD plus a model's feedforward on a plant).
     Simulate(SimulateArgs),
@@ -422,4 +424,29 @@ pub struct SmoothArgs {
     /// Robot parameters (TOML); the D3-1200 when absent.
     #[arg(long)]
     pub params: Option<PathBuf>,
+}
+
+/// Which figure `delta plot` draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PlotKind {
+    /// Per joint, the actual torque and each estimate over time.
+    Torques,
+    /// Per joint, each estimate's mean error with one standard deviation.
+    Errors,
+    /// The platform path (columns x, y, z) in top and side views.
+    Path,
+}
+
+#[derive(Args, Debug)]
+pub struct PlotArgs {
+    /// The figure.
+    #[arg(value_enum)]
+    pub kind: PlotKind,
+    /// The file and the estimates, as for `delta compare` (`path` reads only
+    /// --input).
+    #[command(flatten)]
+    pub compare: CompareArgs,
+    /// Output (SVG).
+    #[arg(long)]
+    pub out: PathBuf,
 }

@@ -18,21 +18,13 @@ enum Source {
     Model(Box<dyn InverseDynamics<f64>>),
 }
 
-/// One estimate's outcome over the file.
-struct Outcome {
-    name: String,
-    stats: Option<ErrorStats>,
-    /// Rows left out: a blank actual or estimate cell, and per status the
-    /// rows the model could not evaluate.
-    blank: usize,
-    failed: Vec<(&'static str, usize)>,
-}
-
 /// The three columns `PREFIX1..PREFIX3`.
 fn prefix_columns(cols: &Columns, prefix: &str, purpose: &str) -> Result<[usize; 3], String> {
-    Ok([cols.index(&format!("{prefix}1"), purpose)?, cols.index(&format!("{prefix}2"), purpose)?, {
-        cols.index(&format!("{prefix}3"), purpose)?
-    }])
+    let mut k = [0usize; 3];
+    for (j, slot) in k.iter_mut().enumerate() {
+        *slot = cols.index(&format!("{prefix}{}", j + 1), purpose)?;
+    }
+    Ok(k)
 }
 
 /// The model's name in the tables.
@@ -44,31 +36,67 @@ fn model_name(m: ModelArg) -> &'static str {
     }
 }
 
-/// Runs the command; `Err` is an unusable argument or file (exit 2).
-pub fn run(args: &CompareArgs) -> Result<ExitCode, String> {
-    if args.estimate.is_empty() && args.model.is_empty() {
+/// One estimate along the file: per row, the estimate, or why there is none.
+pub struct Series {
+    /// The estimate's name (its prefix, or `M_s`, `M_f`, `M_fp`).
+    pub name: String,
+    /// Per row: `None` for a blank cell, `Some(Err)` where the model could
+    /// not evaluate the state.
+    pub rows: Vec<Option<Result<[f64; 3], Error>>>,
+}
+
+/// The actual torques and every estimate of a file, as `delta compare` and
+/// `delta plot` read them.
+pub struct Loaded {
+    /// The file's `t` column, when it has one.
+    pub t: Option<Vec<Option<f64>>>,
+    /// The actual torques per row (`None`: a blank cell).
+    pub actual: Vec<Option<[f64; 3]>>,
+    /// The estimates, `--estimate` columns first, then `--model`s.
+    pub estimates: Vec<Series>,
+}
+
+/// The options both commands share.
+pub struct Selection<'a> {
+    /// The file.
+    pub input: &'a std::path::Path,
+    /// The actual torques' prefix.
+    pub actual: &'a str,
+    /// Estimates in the file's columns.
+    pub estimate: &'a [String],
+    /// Estimates by a model from the file's state columns.
+    pub model: &'a [ModelArg],
+    /// The parameters for the models.
+    pub params: Option<&'a std::path::Path>,
+    /// The state columns the models read.
+    pub input_form: InputForm,
+}
+
+/// Reads the file and evaluates every estimate.
+pub fn load(sel: &Selection<'_>) -> Result<Loaded, String> {
+    if sel.estimate.is_empty() && sel.model.is_empty() {
         return Err("give at least one --estimate PREFIX or --model s|f|fp".into());
     }
-    let params = crate::params_file::load(args.params.as_deref())?;
-    let cols = Columns::read(&args.input)?;
+    let params = crate::params_file::load(sel.params)?;
+    let cols = Columns::read(sel.input)?;
     if cols.is_empty() {
-        return Err(format!("{}: no data rows", args.input.display()));
+        return Err(format!("{}: no data rows", sel.input.display()));
     }
-    let actual = prefix_columns(&cols, &args.actual, "the actual torque, --actual")?;
+    let actual = prefix_columns(&cols, sel.actual, "the actual torque, --actual")?;
     let mut sources: Vec<(String, Source)> = Vec::new();
-    for p in &args.estimate {
+    for p in sel.estimate {
         sources.push((p.clone(), Source::Columns(prefix_columns(&cols, p, "an estimate, --estimate")?)));
     }
-    for &m in &args.model {
+    for &m in sel.model {
         let model = crate::simulation::generated(m, &params)?;
         sources.push((model_name(m).into(), Source::Model(model)));
     }
     // The state columns, read only when a model needs them.
-    let state: Vec<usize> = if args.model.is_empty() {
+    let state: Vec<usize> = if sel.model.is_empty() {
         Vec::new()
     } else {
-        let purpose = format!("the state of --input-form {}", args.input_form.form().name());
-        trajectory_csv::required_columns(args.input_form)
+        let purpose = format!("the state of --input-form {}", sel.input_form.form().name());
+        trajectory_csv::required_columns(sel.input_form)
             .iter()
             .map(|n| cols.index(n, &purpose))
             .collect::<Result<_, _>>()?
@@ -77,18 +105,18 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode, String> {
     let force = match force {
         [Some(a), Some(b), Some(c)] => Some([a, b, c]),
         [None, None, None] => None,
-        _ => return Err(format!("{}: the force columns hx,hy,hz come all three or not at all", args.input.display())),
+        _ => return Err(format!("{}: the force columns hx,hy,hz come all three or not at all", sel.input.display())),
     };
-    let mut outcomes = Vec::new();
+    let t = match cols.index("t", "time") {
+        Ok(k) => Some((0..cols.len()).map(|row| cols.number(row, k)).collect::<Result<Vec<_>, _>>()?),
+        Err(_) => None,
+    };
+    let actual = (0..cols.len()).map(|row| cols.numbers(row, &actual)).collect::<Result<Vec<_>, _>>()?;
+    let mut estimates = Vec::new();
     for (name, source) in &sources {
-        let mut errors = Vec::new();
-        let (mut blank, mut failed) = (0usize, Vec::<(&'static str, usize)>::new());
+        let mut rows = Vec::with_capacity(cols.len());
         for row in 0..cols.len() {
-            let Some(a) = cols.numbers(row, &actual)? else {
-                blank += 1;
-                continue;
-            };
-            let estimate = match source {
+            rows.push(match source {
                 Source::Columns(k) => cols.numbers(row, k)?.map(Ok),
                 Source::Model(m) => {
                     let h = match force {
@@ -100,36 +128,69 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode, String> {
                         values.push(cols.number(row, k)?);
                     }
                     let values: Option<Vec<f64>> = values.into_iter().collect();
-                    values.map(|v| evaluate(m.as_ref(), args.input_form, &v, h))
+                    values.map(|v| evaluate(m.as_ref(), sel.input_form, &v, h))
                 }
-            };
-            match estimate {
-                None => blank += 1,
-                Some(Ok(e)) => errors.push([0, 1, 2].map(|i| a[i] - e[i])),
-                Some(Err(e)) => {
-                    let status = trajectory_csv::status(&Err(e));
+            });
+        }
+        estimates.push(Series { name: name.clone(), rows });
+    }
+    Ok(Loaded { t, actual, estimates })
+}
+
+/// The statistics of `actual - estimate` over the rows that have both, with
+/// the counts of the rows left out (blank cells; per status, the rows the
+/// model could not evaluate), reported on stderr. An estimate with no row
+/// to compare is an error.
+pub fn statistics(loaded: &Loaded) -> Result<Vec<(String, ErrorStats)>, String> {
+    let mut out = Vec::new();
+    for series in &loaded.estimates {
+        let mut errors = Vec::new();
+        let (mut blank, mut failed) = (0usize, Vec::<(&'static str, usize)>::new());
+        for (a, e) in loaded.actual.iter().zip(&series.rows) {
+            match (a, e) {
+                (Some(a), Some(Ok(e))) => errors.push([0, 1, 2].map(|i| a[i] - e[i])),
+                (Some(_), Some(Err(e))) => {
+                    let status = trajectory_csv::status(&Err(*e));
                     match failed.iter_mut().find(|f| f.0 == status) {
                         Some(f) => f.1 += 1,
                         None => failed.push((status, 1)),
                     }
                 }
+                _ => blank += 1,
             }
         }
-        outcomes.push(Outcome { name: name.clone(), stats: ErrorStats::of(&errors), blank, failed });
-    }
-    for o in &outcomes {
-        let mut skipped: Vec<String> = o.failed.iter().map(|(s, n)| format!("{n} {s}")).collect();
-        if o.blank > 0 {
-            skipped.push(format!("{} with a blank cell", o.blank));
+        let mut skipped: Vec<String> = failed.iter().map(|(s, n)| format!("{n} {s}")).collect();
+        if blank > 0 {
+            skipped.push(format!("{blank} with a blank cell"));
         }
         if !skipped.is_empty() {
-            eprintln!("delta: {}: rows left out of the statistics: {}", o.name, skipped.join(", "));
+            eprintln!("delta: {}: rows left out of the statistics: {}", series.name, skipped.join(", "));
         }
-        if o.stats.is_none() {
-            return Err(format!("{}: no row could be compared", o.name));
+        let stats = ErrorStats::of(&errors).ok_or(format!("{}: no row could be compared", series.name))?;
+        out.push((series.name.clone(), stats));
+    }
+    Ok(out)
+}
+
+impl CompareArgs {
+    /// The selection of estimates the arguments make.
+    pub fn selection(&self) -> Selection<'_> {
+        Selection {
+            input: &self.input,
+            actual: &self.actual,
+            estimate: &self.estimate,
+            model: &self.model,
+            params: self.params.as_deref(),
+            input_form: self.input_form,
         }
     }
-    let stats: Vec<(&str, ErrorStats)> = outcomes.iter().filter_map(|o| Some((o.name.as_str(), o.stats?))).collect();
+}
+
+/// Runs the command; `Err` is an unusable argument or file (exit 2).
+pub fn run(args: &CompareArgs) -> Result<ExitCode, String> {
+    let loaded = load(&args.selection())?;
+    let stats = statistics(&loaded)?;
+    let stats: Vec<(&str, ErrorStats)> = stats.iter().map(|(n, s)| (n.as_str(), *s)).collect();
     if args.json {
         let v = match &stats[..] {
             [(_, s)] => s.json(),

@@ -9,6 +9,7 @@ pub mod compare;
 pub mod error_stats;
 pub mod generate;
 pub mod ops_report;
+pub mod plot;
 pub mod simulate;
 pub mod simulation;
 pub mod smooth;

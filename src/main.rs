@@ -5,7 +5,7 @@
 //! arguments or files, 3 when some trajectory row could not be computed.
 
 use clap::Parser;
-use delta_dynamics::{cli, compare, generate, ops_report, simulate, smooth, torque, trajectory};
+use delta_dynamics::{cli, compare, generate, ops_report, plot, simulate, smooth, torque, trajectory};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -16,6 +16,7 @@ fn main() -> ExitCode {
         cli::Command::Generate(g) => generate::run(&g),
         cli::Command::Simulate(s) => simulate::run(&s),
         cli::Command::Compare(c) => compare::run(&c),
+        cli::Command::Plot(p) => plot::run(&p),
         cli::Command::Trajectory(t) => trajectory::run(&t),
         cli::Command::Smooth(s) => smooth::run(&s),
     };

@@ -1,0 +1,129 @@
+//! `delta plot`: each figure is valid SVG with one polyline (or marker) per
+//! series and the expected number of points, and renders (resvg) to a
+//! picture that is neither empty nor a blot; bad input writes nothing.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_plot");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    let _ = std::fs::remove_file(&path);
+    path
+}
+
+fn delta(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_delta")).args(args).output().expect("delta runs")
+}
+
+/// A file with the state of the `center` preset and its M_f torques, under
+/// names starting with `tag` (the tests run in parallel).
+fn torque_file(tag: &str) -> (PathBuf, usize) {
+    let traj = tmp(&format!("{tag}-center.csv"));
+    let o = delta(&["trajectory", "--preset", "center", "--rate", "500", "--out", traj.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let with_tau = tmp(&format!("{tag}-center-f.csv"));
+    let o = delta(&[
+        "torque",
+        "--model",
+        "f",
+        "--impl",
+        "generated",
+        "--keep",
+        "--input",
+        traj.to_str().unwrap(),
+        "--output",
+        with_tau.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = std::fs::read_to_string(&with_tau).unwrap().lines().count() - 1;
+    (with_tau, rows)
+}
+
+/// The number of points of each polyline in `svg`.
+fn polylines(svg: &str) -> Vec<usize> {
+    svg.split("<polyline")
+        .skip(1)
+        .map(|p| {
+            let points = p.split("points=\"").nth(1).and_then(|r| r.split('"').next()).unwrap_or("");
+            points.split_whitespace().count()
+        })
+        .collect()
+}
+
+/// Parses `svg` (an XML error fails here) and renders it; returns the
+/// fraction of pixels that are not white.
+fn ink(svg: &str) -> f64 {
+    let mut opt = resvg::usvg::Options::default();
+    opt.fontdb_mut().load_system_fonts();
+    let tree = resvg::usvg::Tree::from_str(svg, &opt).expect("valid SVG");
+    let size = tree.size().to_int_size();
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height()).unwrap();
+    resvg::render(&tree, resvg::tiny_skia::Transform::default(), &mut pixmap.as_mut());
+    let pixels = pixmap.pixels();
+    let inked = pixels.iter().filter(|p| p.alpha() > 0 && (p.red() < 240 || p.green() < 240 || p.blue() < 240)).count();
+    inked as f64 / pixels.len() as f64
+}
+
+fn plot(kind: &str, input: &Path, extra: &[&str], out: &Path) -> Output {
+    let mut args = vec!["plot", kind, "--input", input.to_str().unwrap(), "--out", out.to_str().unwrap()];
+    args.extend(extra);
+    delta(&args)
+}
+
+#[test]
+fn torques_errors_and_path_figures_hold_their_series_and_render() {
+    let (file, rows) = torque_file("good");
+    // Torques: three panels, each with the actual torque and two estimates.
+    let out = tmp("torques.svg");
+    let o = plot("torques", &file, &["--model", "s", "--model", "fp"], &out);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(&out).unwrap();
+    let series = polylines(&svg).into_iter().filter(|&n| n == rows).count();
+    assert_eq!(series, 3 * 3, "one polyline of {rows} points per series and joint");
+    for label in ["joint 1", "joint 3", "torque (N m)", "t (s)", "tau (actual)", "M_s", "M_fp"] {
+        assert!(svg.contains(label), "{label}");
+    }
+    let i = ink(&svg);
+    assert!(i > 0.01 && i < 0.5, "torques: {i} of the pixels inked");
+    // Errors: a marker per estimate and joint, and one per legend entry.
+    let out = tmp("errors.svg");
+    let o = plot("errors", &file, &["--model", "s", "--model", "fp"], &out);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(svg.matches("<circle").count(), 2 * 3 + 2);
+    assert!(svg.contains("error (N m)") && svg.contains("joint"));
+    let i = ink(&svg);
+    assert!(i > 0.005 && i < 0.5, "errors: {i}");
+    // Path: the path in two views.
+    let out = tmp("path.svg");
+    let o = plot("path", &file, &[], &out);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(polylines(&svg).into_iter().filter(|&n| n == rows).count(), 2);
+    assert!(svg.contains("top view") && svg.contains("side view") && svg.contains("z (m)"));
+    let i = ink(&svg);
+    assert!(i > 0.005 && i < 0.5, "path: {i}");
+}
+
+#[test]
+fn bad_input_writes_no_figure() {
+    let (file, _) = torque_file("bad");
+    let no_xyz = tmp("no-xyz.csv");
+    std::fs::write(&no_xyz, "t,tau1,tau2,tau3\n0,1,2,3\n").unwrap();
+    let cases: Vec<(&str, &Path, Vec<&str>, &str, &str)> = vec![
+        ("torques", &file, vec![], "fig.svg", "give at least one --estimate"),
+        ("torques", &file, vec!["--estimate", "est"], "fig.svg", "missing column 'est1'"),
+        ("path", &no_xyz, vec![], "fig.svg", "missing column 'x' (the platform path)"),
+        ("errors", &file, vec!["--model", "s"], "fig.png", "the figure is SVG"),
+    ];
+    for (kind, input, extra, name, message) in cases {
+        let out = tmp(name);
+        let o = plot(kind, input, &extra, &out);
+        assert_eq!(o.status.code(), Some(2), "{kind} {extra:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(message), "{kind}: {err}");
+        assert!(!out.exists(), "{kind}: nothing written");
+    }
+}
