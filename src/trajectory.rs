@@ -2,7 +2,8 @@
 //! or a TOML spec: straight segments between waypoints with quintic
 //! (minimum-jerk) timing, the segment's duration the shortest that keeps
 //! its velocity, acceleration and jerk limits; the platform stops at every
-//! waypoint (no corner blending) and may dwell there. Every sample is turned
+//! waypoint and may dwell there, or rounds it when the waypoint is blended
+//! (the next segment starts early and the motions add). Every sample is turned
 //! into a consistent mixed state and checked for reachability and for a
 //! margin to the singular poses.
 
@@ -38,6 +39,12 @@ pub struct Waypoint {
     pub dwell: f64,
     /// Limits of the segment that ends here, instead of the spec's.
     pub limits: Option<Limits>,
+    /// Corner blending (s): the segment that leaves this waypoint starts this
+    /// long before the one arriving here ends, so the platform rounds the
+    /// corner without stopping (its path passes inside the waypoint). Not
+    /// with a dwell; at most the shorter of the two segments.
+    #[serde(default)]
+    pub blend: f64,
 }
 
 /// A trajectory spec, as the TOML file writes it.
@@ -56,7 +63,12 @@ pub struct Spec {
 }
 
 fn wp(x: [f64; 3], dwell: f64, limits: Option<Limits>) -> Waypoint {
-    Waypoint { x, dwell, limits }
+    Waypoint { x, dwell, limits, blend: 0.0 }
+}
+
+/// A waypoint the platform rounds, blended over `blend` seconds.
+fn corner(x: [f64; 3], blend: f64) -> Waypoint {
+    Waypoint { x, dwell: 0.0, limits: None, blend }
 }
 
 impl Preset {
@@ -64,14 +76,15 @@ impl Preset {
     pub fn spec(self) -> Spec {
         let limits = Limits { velocity: 3.0, acceleration: 30.0, jerk: 1500.0 };
         let waypoints = match self {
-            // Y1: pick at one side of a conveyor, place at the other, and back.
+            // Y1: pick at one side of a conveyor, place at the other, and
+            // back, rounding the corners above the conveyor.
             Preset::PickPlace => vec![
                 wp([-0.3, -0.1, -1.0], 0.05, None),
-                wp([-0.3, -0.1, -0.9], 0.0, None),
-                wp([0.3, 0.1, -0.9], 0.0, None),
+                corner([-0.3, -0.1, -0.9], 0.08),
+                corner([0.3, 0.1, -0.9], 0.08),
                 wp([0.3, 0.1, -1.0], 0.1, None),
-                wp([0.3, 0.1, -0.9], 0.0, None),
-                wp([-0.3, -0.1, -0.9], 0.0, None),
+                corner([0.3, 0.1, -0.9], 0.08),
+                corner([-0.3, -0.1, -0.9], 0.08),
                 wp([-0.3, -0.1, -1.0], 0.05, None),
             ],
             // Y2: short moves in the middle of the workspace, alternately at
@@ -137,7 +150,6 @@ fn checked(p: &Params, cs: &CartesianState<f64>, margin: f64, at: &str) -> Resul
 
 /// A straight segment with quintic timing.
 struct Segment {
-    from: [f64; 3],
     dir: [f64; 3],
     length: f64,
     start: f64,
@@ -154,17 +166,35 @@ impl Segment {
         v.max(a).max(j)
     }
 
-    /// Position, velocity, acceleration at time `t` within the segment.
-    fn at(&self, t: f64) -> CartesianState<f64> {
+    /// The distance travelled along the segment at time `t` and its first
+    /// three derivatives (0 before the start, the length after the end).
+    fn progress(&self, t: f64) -> [f64; 4] {
         let (l, d) = (self.length, self.duration);
         let u = ((t - self.start) / d).clamp(0.0, 1.0);
-        let s = l * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
-        let sd = l / d * 30.0 * u * u * (1.0 - u) * (1.0 - u);
-        let sdd = l / (d * d) * 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u);
-        let along = |k: f64| self.dir.map(|c| c * k);
-        let x = [0, 1, 2].map(|i| self.from[i] + self.dir[i] * s);
-        CartesianState { x, xd: along(sd), xdd: along(sdd) }
+        let moving = if (0.0..1.0).contains(&u) && t >= self.start { 1.0 } else { 0.0 };
+        [
+            l * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u),
+            moving * l / d * 30.0 * u * u * (1.0 - u) * (1.0 - u),
+            moving * l / (d * d) * 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u),
+            moving * l / (d * d * d) * 60.0 * (1.0 - 6.0 * u + 6.0 * u * u),
+        ]
     }
+}
+
+/// The platform at time `t`: the first waypoint plus every segment's
+/// displacement so far (blended segments overlap in time, and their motions
+/// add), with the jerk.
+fn state_at(start: [f64; 3], segments: &[Segment], t: f64) -> (CartesianState<f64>, [f64; 3]) {
+    let mut v = [start, [0.0; 3], [0.0; 3], [0.0; 3]];
+    for seg in segments {
+        let p = seg.progress(t);
+        for (row, pk) in v.iter_mut().zip(p) {
+            for (c, d) in row.iter_mut().zip(seg.dir) {
+                *c += d * pk;
+            }
+        }
+    }
+    (CartesianState { x: v[0], xd: v[1], xdd: v[2] }, v[3])
 }
 
 /// The limits a spec value must meet: finite and positive.
@@ -205,11 +235,35 @@ pub fn sample(spec: &Spec, rate: f64, p: &Params) -> Result<Vec<(f64, MixedState
         if let Some(l) = &w.limits {
             check_limits(l, &format!("{at}: limits."))?;
         }
+        if !(w.blend.is_finite() && w.blend >= 0.0) {
+            return Err(format!("{at}: blend must be a number not below zero, not {}", w.blend));
+        }
+        if w.blend > 0.0 && (w.dwell > 0.0 || k == 0 || k + 1 == spec.waypoints.len()) {
+            return Err(format!(
+                "{at}: blend rounds a corner the platform passes: not with a dwell, nor at either end"
+            ));
+        }
         checked(p, &CartesianState { x: w.x, xd: [0.0; 3], xdd: [0.0; 3] }, margin, &at)?;
     }
-    // The timeline: dwell at the first waypoint, then each segment and the
-    // dwell at its end.
-    let mut segments = Vec::new();
+    // A blended corner adds the motions of the two segments it joins; where
+    // the sum would break a limit, both are slowed down (5 per cent at a
+    // time) until it holds.
+    let mut stretch = vec![1.0; spec.waypoints.len() - 1];
+    for _ in 0..60 {
+        let (segments, limits, total) = plan(spec, &stretch)?;
+        match sample_plan(spec, p, rate, margin, &segments, &limits, total)? {
+            Sampled::Done(rows) => return Ok(rows),
+            Sampled::Broken(active) => active.iter().for_each(|&k| stretch[k] *= 1.05),
+        }
+    }
+    Err("the blended corners cannot be kept within the limits: shorten the blends".into())
+}
+
+/// The segments of `spec` with their durations multiplied by `stretch`, the
+/// limits of each, and the end time.
+fn plan(spec: &Spec, stretch: &[f64]) -> Result<(Vec<Segment>, Vec<Limits>, f64), String> {
+    let mut segments: Vec<Segment> = Vec::new();
+    let mut limits = Vec::new();
     let mut t = spec.waypoints[0].dwell;
     for (k, pair) in spec.waypoints.windows(2).enumerate() {
         let (a, b) = (&pair[0], &pair[1]);
@@ -218,20 +272,68 @@ pub fn sample(spec: &Spec, rate: f64, p: &Params) -> Result<Vec<(f64, MixedState
         if length == 0.0 {
             return Err(format!("waypoints {} and {} are the same point", k + 1, k + 2));
         }
-        let duration = Segment::duration(length, b.limits.as_ref().unwrap_or(&spec.limits));
-        segments.push(Segment { from: a.x, dir: delta.map(|c| c / length), length, start: t, duration });
+        let l = *b.limits.as_ref().unwrap_or(&spec.limits);
+        let duration = Segment::duration(length, &l) * stretch[k];
+        if a.blend > 0.0 {
+            let previous = segments.last().map_or(0.0, |s| s.duration);
+            if a.blend > previous.min(duration) {
+                return Err(format!(
+                    "waypoint {}: blend {} s is longer than the segments it joins ({previous} s, {duration} s)",
+                    k + 1,
+                    a.blend
+                ));
+            }
+            t -= a.blend;
+        }
+        segments.push(Segment { dir: delta.map(|c| c / length), length, start: t, duration });
+        limits.push(l);
         t += duration + b.dwell;
     }
-    let total = t;
+    Ok((segments, limits, t))
+}
+
+/// What sampling a plan gave.
+enum Sampled {
+    /// Every sample, within the limits.
+    Done(Vec<(f64, MixedState<f64>)>),
+    /// Blended segments broke a limit: those moving when they did.
+    Broken(Vec<usize>),
+}
+
+/// The samples of a plan, each checked for reachability and margin (an
+/// error), and for the limits where blended segments overlap.
+fn sample_plan(
+    spec: &Spec,
+    p: &Params,
+    rate: f64,
+    margin: f64,
+    segments: &[Segment],
+    limits: &[Limits],
+    total: f64,
+) -> Result<Sampled, String> {
     let n = (total * rate).floor() as usize;
     let mut out = Vec::with_capacity(n + 1);
+    let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     for k in 0..=n {
         let t = k as f64 / rate;
-        // The last segment that started at or before t (at rest before the first).
-        let seg = segments.iter().rev().find(|s| s.start <= t).unwrap_or(&segments[0]);
-        out.push((t, checked(p, &seg.at(t), margin, &format!("t = {t} s"))?));
+        let (cs, jerk) = state_at(spec.waypoints[0].x, segments, t);
+        let active: Vec<usize> = (0..segments.len())
+            .filter(|&j| t > segments[j].start && t < segments[j].start + segments[j].duration)
+            .collect();
+        if active.len() > 1 {
+            // The larger of the overlapping segments' limits must hold.
+            let bound = |f: fn(&Limits) -> f64| active.iter().map(|&j| f(&limits[j])).fold(0.0, f64::max);
+            let slack = 1.0 + 1e-9;
+            if norm(cs.xd) > bound(|l| l.velocity) * slack
+                || norm(cs.xdd) > bound(|l| l.acceleration) * slack
+                || norm(jerk) > bound(|l| l.jerk) * slack
+            {
+                return Ok(Sampled::Broken(active));
+            }
+        }
+        out.push((t, checked(p, &cs, margin, &format!("t = {t} s"))?));
     }
-    Ok(out)
+    Ok(Sampled::Done(out))
 }
 
 /// Runs the command; `Err` is an unusable argument or file (exit 2).

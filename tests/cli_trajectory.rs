@@ -140,6 +140,47 @@ fn a_spec_keeps_its_limits_and_rate() {
 }
 
 #[test]
+fn a_blended_corner_is_rounded_without_stopping_within_the_limits() {
+    let spec = tmp("blend.toml");
+    let body = "[limits]\nvelocity = 1.5\nacceleration = 12.0\njerk = 300.0\n\n\
+                [[waypoints]]\nx = [-0.2, 0.0, -1.0]\n\n\
+                [[waypoints]]\nx = [-0.2, 0.0, -0.9]\nblend = 0.1\n\n\
+                [[waypoints]]\nx = [0.2, 0.0, -0.9]\n";
+    std::fs::write(&spec, body).unwrap();
+    let out = tmp("blend.csv");
+    let o = delta(&["trajectory", "--spec", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = read(&out);
+    let (speed, accel, jerk) = check(&rows, 2000.0, "blend");
+    assert!(speed <= 1.5 + 1e-9 && accel <= 12.0 + 1e-9 && jerk <= 300.0 * 1.01, "{speed} {accel} {jerk}");
+    // Where it comes nearest to the corner it still moves, and it passes
+    // inside the corner rather than through it.
+    let distance = |r: &[f64; 19]| ((r[1] + 0.2).powi(2) + r[2].powi(2) + (r[3] + 0.9).powi(2)).sqrt();
+    let nearest = (0..rows.len()).min_by(|&a, &b| distance(&rows[a]).total_cmp(&distance(&rows[b]))).unwrap();
+    let r = &rows[nearest];
+    let speed_there = (r[4] * r[4] + r[5] * r[5] + r[6] * r[6]).sqrt();
+    assert!(speed_there > 0.1, "stops at the corner: {speed_there} m/s");
+    assert!(distance(r) > 1e-3, "the path passes inside the corner, {} m from it", distance(r));
+    // Not with a dwell, nor longer than the segments.
+    for (name, text, message) in [
+        ("blend-dwell", body.replace("blend = 0.1", "blend = 0.1\ndwell = 0.1"), "not with a dwell"),
+        ("blend-long", body.replace("blend = 0.1", "blend = 5.0"), "is longer than the segments it joins"),
+        (
+            "blend-end",
+            body.replacen("x = [-0.2, 0.0, -1.0]", "x = [-0.2, 0.0, -1.0]\nblend = 0.1", 1),
+            "nor at either end",
+        ),
+    ] {
+        std::fs::write(&spec, text).unwrap();
+        let bad = tmp(&format!("{name}.csv"));
+        let o = delta(&["trajectory", "--spec", spec.to_str().unwrap(), "--out", bad.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains(message), "{name}: {}", String::from_utf8_lossy(&o.stderr));
+        assert!(!bad.exists());
+    }
+}
+
+#[test]
 fn bad_specs_are_refused_by_name_and_nothing_is_written() {
     let head = "[limits]\nvelocity = 1.0\nacceleration = 10.0\njerk = 100.0\n";
     let two = "[[waypoints]]\nx = [0.0, 0.0, -0.9]\n[[waypoints]]\nx = [0.1, 0.0, -0.9]\n";
