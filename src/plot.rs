@@ -82,21 +82,7 @@ fn torques(data: &Loaded, actual: &str, svg: &mut String) -> Result<(), String> 
         }
         let xr = padded(x.iter().copied());
         let yr = padded(series.iter().flat_map(|s| s.1.iter().map(|p| p.1)));
-        let mut chart = ChartBuilder::on(panel)
-            .caption(format!("joint {}", j + 1), ("sans-serif", 22))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(70)
-            .build_cartesian_2d(xr, yr)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc(x_label)
-            .y_desc("torque (N m)")
-            .label_style(("sans-serif", 15))
-            .light_line_style(WHITE)
-            .draw()
-            .map_err(err)?;
+        let mut chart = chart_on(panel, &format!("joint {}", j + 1), (xr, yr), (x_label, "torque (N m)"))?;
         for (k, (name, points)) in series.into_iter().enumerate() {
             let colour = COLOURS[k % COLOURS.len()];
             chart
@@ -113,8 +99,34 @@ fn torques(data: &Loaded, actual: &str, svg: &mut String) -> Result<(), String> 
 /// A chart of the figures: an SVG backend, `f64` axes.
 type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
+/// A chart on `area` with `title`, the ranges, and its mesh with axis
+/// descriptions `(x, y)`: the layout every figure shares.
+fn chart_on<'a, 'b: 'a>(
+    area: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    title: &str,
+    (xr, yr): (Range<f64>, Range<f64>),
+    (xl, yl): (&str, &str),
+) -> Result<Chart<'a, 'b>, String> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(xr, yr)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(xl)
+        .y_desc(yl)
+        .label_style(("sans-serif", 15))
+        .light_line_style(WHITE)
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
+}
+
 /// The legend, framed, at `at`.
-fn legend<'a>(chart: &mut Chart<'a, 'a>, at: SeriesLabelPosition) -> Result<(), String> {
+fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, at: SeriesLabelPosition) -> Result<(), String> {
     chart
         .configure_series_labels()
         .position(at)
@@ -198,21 +210,7 @@ fn view(
 ) -> Result<(), String> {
     let xr = padded(points.iter().map(|p| p.0));
     let yr = padded(points.iter().map(|p| p.1));
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(xr, yr)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(xl)
-        .y_desc(yl)
-        .label_style(("sans-serif", 15))
-        .light_line_style(WHITE)
-        .draw()
-        .map_err(err)?;
+    let mut chart = chart_on(area, title, (xr, yr), (xl, yl))?;
     let colour = COLOURS[2];
     let start = points[0];
     chart

@@ -2,19 +2,14 @@
 //! series and the expected number of points, and renders (resvg) to a
 //! picture that is neither empty nor a blot; bad input writes nothing.
 
+mod common;
+
+use common::cli::{assert_refused, delta};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn tmp(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_plot");
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    let _ = std::fs::remove_file(&path);
-    path
-}
-
-fn delta(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_delta")).args(args).output().expect("delta runs")
+    common::cli::scratch("cli_plot", name)
 }
 
 /// A file with the state of the `center` preset and its M_f torques, under
@@ -121,9 +116,6 @@ fn bad_input_writes_no_figure() {
     for (kind, input, extra, name, message) in cases {
         let out = tmp(name);
         let o = plot(kind, input, &extra, &out);
-        assert_eq!(o.status.code(), Some(2), "{kind} {extra:?}");
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert!(err.contains(message), "{kind}: {err}");
-        assert!(!out.exists(), "{kind}: nothing written");
+        assert_refused(&o, &out, message, kind);
     }
 }

@@ -1,19 +1,14 @@
 //! `delta simulate` end to end: torques in, states out that `delta torque`
 //! reads back; the tracking experiment; exit codes and messages for bad input.
 
+mod common;
+
+use common::cli::{assert_refused, delta};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn tmp(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_simulate");
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    let _ = std::fs::remove_file(&path);
-    path
-}
-
-fn delta(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_delta")).args(args).output().expect("delta runs")
+    common::cli::scratch("cli_simulate", name)
 }
 
 fn stderr(o: &Output) -> String {
@@ -183,9 +178,7 @@ fn bad_input_is_refused_and_nothing_is_written() {
         }
         args.extend(extra);
         let o = delta(&args.iter().map(String::as_str).collect::<Vec<_>>());
-        assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
-        assert!(stderr(&o).contains(message), "{name}: {}", stderr(&o));
-        assert!(!out.exists(), "{name}: nothing is written");
+        assert_refused(&o, &out, message, name);
     }
     // Tracking needs its gains, and refuses negative ones.
     let o = track(&["--feedforward", "f", "--kp", "400"]);

@@ -2,21 +2,15 @@
 //! better than finite differences; torques from the smoothed log close to
 //! the true ones; bad logs refused by name.
 
+mod common;
+
+use common::cli::{assert_refused, delta};
 use delta_runtime::sample::SplitMix64;
 use delta_runtime::{JointState, Params};
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
 fn tmp(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_smooth");
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    let _ = std::fs::remove_file(&path);
-    path
-}
-
-fn delta(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_delta")).args(args).output().expect("delta runs")
+    common::cli::scratch("cli_smooth", name)
 }
 
 /// Rows of a mixed-form CSV with `t` (as `delta trajectory` writes it).
@@ -136,10 +130,7 @@ fn bad_logs_are_refused_by_name() {
         std::fs::write(&input, text).unwrap();
         let out = tmp(&format!("bad-{name}-out.csv"));
         let o = delta(&["smooth", "--input", input.to_str().unwrap(), "--out", out.to_str().unwrap()]);
-        assert_eq!(o.status.code(), Some(2), "{name}");
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert!(err.contains(message), "{name}: {err}");
-        assert!(!out.exists(), "{name}: nothing is written");
+        assert_refused(&o, &out, message, name);
     }
     let input = tmp("bad-q.csv");
     std::fs::write(&input, &good).unwrap();

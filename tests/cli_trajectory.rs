@@ -2,21 +2,15 @@
 //! rates are the derivatives of their positions, within their limits; bad
 //! specs are refused by name and nothing is written.
 
+mod common;
+
+use common::cli::{assert_refused, delta};
 use delta_runtime::kinematics::constraint_residuals;
 use delta_runtime::Params;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 fn tmp(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_trajectory");
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    let _ = std::fs::remove_file(&path);
-    path
-}
-
-fn delta(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_delta")).args(args).output().expect("delta runs")
+    common::cli::scratch("cli_trajectory", name)
 }
 
 /// The samples: `t` and the 18 mixed-form values per row.
@@ -230,10 +224,7 @@ fn bad_specs_are_refused_by_name_and_nothing_is_written() {
         std::fs::write(&spec, text).unwrap();
         let out = tmp(&format!("bad-{name}.csv"));
         let o = delta(&["trajectory", "--spec", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
-        assert_eq!(o.status.code(), Some(2), "{name}");
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert!(err.contains(message), "{name}: {err}");
-        assert!(!out.exists(), "{name}: nothing is written");
+        assert_refused(&o, &out, message, name);
     }
     // Neither a preset nor a spec.
     let out = tmp("no-preset.csv");

@@ -2,6 +2,7 @@
 //! reference vectors, parameter sets and comparisons.
 #![allow(dead_code)]
 
+pub mod cli;
 pub mod golden;
 pub mod interpreted;
 pub mod oracle;
