@@ -244,6 +244,16 @@ pub enum FeedforwardArg {
 }
 
 impl FeedforwardArg {
+    /// The model fed forward, if any.
+    pub fn model(self) -> Option<ModelArg> {
+        match self {
+            FeedforwardArg::S => Some(ModelArg::S),
+            FeedforwardArg::F => Some(ModelArg::F),
+            FeedforwardArg::Fp => Some(ModelArg::Fp),
+            FeedforwardArg::None => None,
+        }
+    }
+
     /// The name on the command line.
     pub fn name(self) -> &'static str {
         match self {

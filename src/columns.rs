@@ -4,6 +4,17 @@
 
 use std::path::Path;
 
+/// Checks that the time `t` on `line` of `file` follows `last` (the previous
+/// row's), strictly: the time-series commands all need it.
+pub fn check_follows(file: &dyn std::fmt::Display, line: usize, t: f64, last: Option<f64>) -> Result<(), String> {
+    match last {
+        Some(last) if !(t > last) => {
+            Err(format!("{file}: line {line}: t = {t} does not follow {last}: times must increase strictly"))
+        }
+        _ => Ok(()),
+    }
+}
+
 /// A CSV file: its header and its records, cells trimmed.
 #[derive(Clone, Debug)]
 pub struct Columns {

@@ -6,7 +6,7 @@ use crate::cli::{CompareArgs, InputForm, ModelArg};
 use crate::columns::Columns;
 use crate::error_stats::ErrorStats;
 use crate::trajectory_csv;
-use delta_runtime::{CartesianState, Error, InverseDynamics, JointState, MixedState};
+use delta_runtime::{Error, InverseDynamics};
 use serde_json::Value;
 use std::process::ExitCode;
 
@@ -128,7 +128,7 @@ pub fn load(sel: &Selection<'_>) -> Result<Loaded, String> {
                         values.push(cols.number(row, k)?);
                     }
                     let values: Option<Vec<f64>> = values.into_iter().collect();
-                    values.map(|v| evaluate(m.as_ref(), sel.input_form, &v, h))
+                    values.map(|v| crate::torque::evaluate(m.as_ref(), sel.input_form, &v, h))
                 }
             });
         }
@@ -229,22 +229,4 @@ fn table(actual: &str, stats: &[(&str, ErrorStats)]) -> String {
         s += &format!(" {:>7}\n", st.rows);
     }
     s
-}
-
-/// The torques of `model` for one row's state columns.
-fn evaluate(
-    model: &dyn InverseDynamics<f64>,
-    form: InputForm,
-    v: &[f64],
-    h: Option<[f64; 3]>,
-) -> Result<[f64; 3], Error> {
-    let t = |k: usize| [v[k], v[k + 1], v[k + 2]];
-    match form {
-        InputForm::Mixed => {
-            let s = MixedState { x: t(0), xd: t(3), xdd: t(6), th: t(9), thd: t(12), thdd: t(15) };
-            model.tau_mixed_ext(&s, h)
-        }
-        InputForm::Joint => model.tau_joint_ext(&JointState { th: t(0), thd: t(3), thdd: t(6) }, h),
-        InputForm::Cartesian => model.tau_cartesian_ext(&CartesianState { x: t(0), xd: t(3), xdd: t(6) }, h),
-    }
 }

@@ -1,7 +1,8 @@
 //! `delta simulate`: the generated forward dynamics integrated in time, from
 //! recorded torques or as the tracking experiment.
 
-use crate::cli::{FeedforwardArg, InputForm, SimulateArgs};
+use crate::cli::{InputForm, SimulateArgs};
+use crate::columns::check_follows;
 use crate::simulation::{generated, interpolate, simulate, Dynamics, Friction, Phase, Run};
 use crate::tracking::{track, Gains, Reference};
 use crate::trajectory_csv;
@@ -85,23 +86,11 @@ fn run_tracking(args: &SimulateArgs, params: &Params, friction: &Friction, path:
     };
     let reference = read_reference(path, args.input_form, params)?;
     let plant = generated(args.model, &plant_params)?;
-    let ff: Option<Box<dyn Dynamics>> = match feedforward {
-        FeedforwardArg::None => None,
-        FeedforwardArg::S => Some(generated(crate::cli::ModelArg::S, params)?),
-        FeedforwardArg::F => Some(generated(crate::cli::ModelArg::F, params)?),
-        FeedforwardArg::Fp => Some(generated(crate::cli::ModelArg::Fp, params)?),
-    };
+    let ff: Option<Box<dyn Dynamics>> = feedforward.model().map(|m| generated(m, params)).transpose()?;
     let result = track(plant.as_ref(), friction, ff.as_deref(), &reference, gains, args.substeps)?;
     let code = match &args.out {
         Some(out) => finish(&result.run, &plant_params, out)?,
-        None => {
-            report_stop(&result.run);
-            if result.run.stop.is_some() {
-                ExitCode::from(3)
-            } else {
-                ExitCode::SUCCESS
-            }
-        }
+        None => report_stop(&result.run),
     };
     let Some(stats) = result.error else { return Err("the plant stopped before the first sample".into()) };
     if args.json {
@@ -135,19 +124,19 @@ fn finish(run: &Run, params: &Params, out: &Path) -> Result<ExitCode, String> {
         rows.push((s.t, m));
     }
     write_states(out, &rows)?;
-    report_stop(run);
-    Ok(if run.stop.is_some() { ExitCode::from(3) } else { ExitCode::SUCCESS })
+    Ok(report_stop(run))
 }
 
-fn report_stop(run: &Run) {
-    if let Some(stop) = &run.stop {
-        eprintln!(
-            "delta: simulation stopped at t = {} s: {}; {} rows computed before it are kept",
-            stop.t,
-            stop.reason,
-            run.samples.len()
-        );
-    }
+/// Reports an early stop, and gives the exit code: 3 after one, else 0.
+fn report_stop(run: &Run) -> ExitCode {
+    let Some(stop) = &run.stop else { return ExitCode::SUCCESS };
+    eprintln!(
+        "delta: simulation stopped at t = {} s: {}; {} rows computed before it are kept",
+        stop.t,
+        stop.reason,
+        run.samples.len()
+    );
+    ExitCode::from(3)
 }
 
 /// `th1,th2,th3,thd1,thd2,thd3`, finite.
@@ -199,13 +188,7 @@ pub fn read_torques(path: &Path) -> Result<(Vec<f64>, Vec<[f64; 3]>), String> {
             }
         };
         let t = cell(index[0])?;
-        if let Some(&last) = times.last() {
-            if !(t > last) {
-                return Err(format!(
-                    "{file}: line {line}: t = {t} does not follow {last}: times must increase strictly"
-                ));
-            }
-        }
+        check_follows(&file, line as usize, t, times.last().copied())?;
         times.push(t);
         torques.push([cell(index[1])?, cell(index[2])?, cell(index[3])?]);
     }
@@ -231,12 +214,9 @@ fn read_reference(path: &Path, form: InputForm, params: &Params) -> Result<Refer
         if let Some(k) = r.values.iter().position(|v| !v.is_finite()) {
             return Err(format!("{file}: line {row}: value {} is not a finite number", k + 1));
         }
-        match times.last() {
-            Some(&last) if !(t > last) => {
-                return Err(format!("{file}: line {row}: t = {t} does not follow {last}: times must increase strictly"))
-            }
-            _ if !t.is_finite() => return Err(format!("{file}: line {row}: t is not a finite number")),
-            _ => {}
+        check_follows(&file, row, t, times.last().copied())?;
+        if !t.is_finite() {
+            return Err(format!("{file}: line {row}: t is not a finite number"));
         }
         let v = |k: usize| [r.values[k], r.values[k + 1], r.values[k + 2]];
         let js = match form {

@@ -46,17 +46,17 @@ impl Settings {
     /// Transition and process noise over a step of `h` seconds.
     fn step(&self, h: f64) -> (M4, M4) {
         let n = self.order();
+        let factorial = |k: i32| (1..=k).map(f64::from).product::<f64>();
         let mut f = M4::identity();
-        let fact = [1.0, 1.0, 2.0, 6.0];
         for i in 0..n {
             for j in i + 1..n {
-                f[(i, j)] = h.powi((j - i) as i32) / fact[j - i];
+                let k = (j - i) as i32;
+                f[(i, j)] = h.powi(k) / factorial(k);
             }
         }
         // Q_ij = q h^(2m - i - j + 1) / ((m - i)! (m - j)! (2m - i - j + 1)),
         // m = n - 1 the order of the white-noise derivative's integrator.
         let m = n as i32 - 1;
-        let factorial = |k: i32| (1..=k).map(f64::from).product::<f64>();
         let mut q = M4::zeros();
         for i in 0..n as i32 {
             for j in 0..n as i32 {
@@ -167,15 +167,7 @@ pub fn run(args: &SmoothArgs) -> Result<ExitCode, String> {
         let v = cols
             .numbers(row, &k)?
             .ok_or_else(|| format!("{file}: line {}: a blank cell in t, th1, th2 or th3", cols.line(row)))?;
-        if let Some(&last) = t.last() {
-            if !(v[0] > last) {
-                return Err(format!(
-                    "{file}: line {}: t = {} does not follow {last}: times must increase strictly",
-                    cols.line(row),
-                    v[0]
-                ));
-            }
-        }
+        crate::columns::check_follows(&file, cols.line(row), v[0], t.last().copied())?;
         t.push(v[0]);
         for j in 0..3 {
             th[j].push(v[1 + j]);

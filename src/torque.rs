@@ -39,7 +39,7 @@ pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
         let outcome = if mixed {
             evaluate_mixed(model.as_ref(), &params, r, args.project, tol)
         } else {
-            evaluate(model.as_ref(), args.input_form, r)
+            evaluate(model.as_ref(), args.input_form, &r.values, r.force)
         };
         // Say which arm is off and by how much for the first few rows.
         if let Err(Error::Inconsistent { arm, residual: f }) = outcome {
@@ -66,8 +66,8 @@ pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
     }
 }
 
-fn mixed_state(row: &Row) -> MixedState<f64> {
-    let v = &row.values;
+/// The mixed state of the 18 values of a mixed row, in column order.
+fn mixed_state(v: &[f64]) -> MixedState<f64> {
     let t = |k: usize| [v[k], v[k + 1], v[k + 2]];
     MixedState { x: t(0), xd: t(3), xdd: t(6), th: t(9), thd: t(12), thdd: t(15) }
 }
@@ -82,7 +82,7 @@ fn evaluate_mixed(
     project: Option<Projection>,
     tol: f64,
 ) -> Outcome {
-    let s = mixed_state(row);
+    let s = mixed_state(&row.values);
     match project {
         Some(Projection::Joint) => return model.tau_joint_ext(&s.joint(), row.force),
         Some(Projection::Cartesian) => return model.tau_cartesian_ext(&s.cartesian(), row.force),
@@ -103,13 +103,14 @@ fn evaluate_mixed(
     }
 }
 
-fn evaluate(model: &dyn InverseDynamics<f64>, form: InputForm, row: &Row) -> Outcome {
-    let v = &row.values;
+/// The torques of `model` for the state columns `v` of `form` (in
+/// [`trajectory_csv::required_columns`] order) and the force `h`.
+pub(crate) fn evaluate(model: &dyn InverseDynamics<f64>, form: InputForm, v: &[f64], h: Option<[f64; 3]>) -> Outcome {
     let t = |k: usize| [v[k], v[k + 1], v[k + 2]];
     match form {
-        InputForm::Mixed => model.tau_mixed_ext(&mixed_state(row), row.force),
-        InputForm::Joint => model.tau_joint_ext(&JointState { th: t(0), thd: t(3), thdd: t(6) }, row.force),
-        InputForm::Cartesian => model.tau_cartesian_ext(&CartesianState { x: t(0), xd: t(3), xdd: t(6) }, row.force),
+        InputForm::Mixed => model.tau_mixed_ext(&mixed_state(v), h),
+        InputForm::Joint => model.tau_joint_ext(&JointState { th: t(0), thd: t(3), thdd: t(6) }, h),
+        InputForm::Cartesian => model.tau_cartesian_ext(&CartesianState { x: t(0), xd: t(3), xdd: t(6) }, h),
     }
 }
 

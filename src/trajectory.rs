@@ -8,8 +8,7 @@
 //! margin to the singular poses.
 
 use crate::cli::{Preset, TrajectoryArgs};
-use delta_runtime::kinematics::{arm_poses, cartesian_to_mixed, cramer};
-use delta_runtime::vec3::V3;
+use delta_runtime::kinematics::cartesian_to_mixed;
 use delta_runtime::{CartesianState, MixedState, Params};
 use serde::Deserialize;
 use std::path::Path;
@@ -122,17 +121,9 @@ pub fn read_spec(path: &Path) -> Result<Spec, String> {
     toml::from_str(&text).map_err(|e| format!("{file}: {}", e.to_string().trim_end()))
 }
 
-/// The distances of `x` (angles `th`) to the singular poses, relative:
-/// `min_i |d_i . w_i| / l2` (0 where a rod is at right angles to its arm's
-/// tangent, the arm's singularity) and `|det [d_1; d_2; d_3]| / l2^3` (0
-/// where the rods are coplanar, the platform's).
-pub fn margins(p: &Params, x: [f64; 3], th: [f64; 3]) -> (f64, f64) {
-    let arms = arm_poses(p, x, th);
-    let pivot = arms.iter().map(|a| a.d_dot_w().abs() / p.l2).fold(f64::INFINITY, f64::min);
-    let d: [V3<f64>; 3] = arms.map(|a| a.d);
-    let det = cramer(p, d).map_or(0.0, |(det, _)| det.abs() / p.l2.powi(3));
-    (pivot, det)
-}
+/// The distances to the singular poses `delta trajectory` measures its
+/// margin in (the test sampler's measure).
+pub use delta_runtime::sample::singularity_margins as margins;
 
 /// The mixed state of `cs`, if it is reachable and at least `margin` from
 /// the singular poses; the error names `at` (a waypoint, a time).

@@ -5,7 +5,7 @@
 //! --nocapture` prints the measured figures).
 
 use delta_generated::{Full, PaperForm, Simplified};
-use delta_runtime::sample::{consistent_states, Limits};
+use delta_runtime::sample::{consistent_states, singularity_margins, Limits};
 use delta_runtime::{CartesianState, Error, ForwardDynamics, InverseDynamics, JointState, MixedState, Params};
 
 /// A generated model in both precisions.
@@ -89,10 +89,8 @@ fn float_build_stays_within_its_stated_bound() {
     let band: Vec<MixedState<f64>> = consistent_states(&p, 2027, 200_000, &near)
         .into_iter()
         .filter(|s| {
-            let arms = delta_runtime::kinematics::arm_poses(&p, s.x, s.th);
-            arms.iter().any(|a| a.d_dot_w().abs() < 0.05 * p.l2)
-                || delta_runtime::kinematics::cramer(&p, arms.map(|a| a.d))
-                    .is_ok_and(|(d, _)| d.abs() < 0.05 * p.l2.powi(3))
+            let (pivot, det) = singularity_margins(&p, s.x, s.th);
+            pivot < 0.05 || det < 0.05
         })
         .collect();
     assert!(band.len() > 1000, "{} states near the boundary", band.len());

@@ -71,7 +71,7 @@ fn mass_matrix_is_the_torque_difference_symmetric_and_positive_definite() {
                 for j in 0..3 {
                     let mut e = [0.0; 3];
                     e[j] = 1.0;
-                    let col = at(e).map(|v| v);
+                    let col = at(e);
                     let want: Vec<f64> = (0..3).map(|i| col[i] - base[i]).collect();
                     let got: Vec<f64> = (0..3).map(|i| a[3 * i + j]).collect();
                     assert_close(&got, &want, 0.0, 1e-9 * scale, &format!("{set}, {name}: column {j}"));

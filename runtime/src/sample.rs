@@ -2,7 +2,6 @@
 //! generator, so that every crate samples the same states from the same seed
 //! without a random-number dependency.
 
-use crate::error::Error;
 use crate::kinematics::{arm_poses, cartesian_to_mixed, cramer, forward_kinematics};
 use crate::params::Params;
 use crate::state::{CartesianState, MixedState};
@@ -91,11 +90,20 @@ pub fn consistent_states(p: &Params, seed: u64, n: usize, limits: &Limits) -> Ve
     (0..n).map_while(|_| consistent_state(p, &mut rng, limits)).collect()
 }
 
-fn well_conditioned(p: &Params, x: [f64; 3], th: [f64; 3], margin: f64) -> bool {
+/// The distances of the pose `(x, th)` to the singular poses, relative:
+/// `min_i |d_i . w_i| / l2` (0 where a rod is at right angles to its arm's
+/// tangent, an arm's singularity) and `|det [d_1; d_2; d_3]| / l2^3` (0 where
+/// the rods are coplanar, the platform's; 0 too below the singularity
+/// tolerance of [`cramer`]).
+pub fn singularity_margins(p: &Params, x: [f64; 3], th: [f64; 3]) -> (f64, f64) {
     let arms = arm_poses(p, x, th);
-    let stretched = arms.iter().any(|a| a.d_dot_w().abs() < margin * p.l2);
-    match cramer(p, arms.map(|a| a.d)) {
-        Ok((det, _)) => !stretched && det.abs() >= margin * p.l2.powi(3),
-        Err(Error::Singular) | Err(_) => false,
-    }
+    let pivot = arms.iter().map(|a| a.d_dot_w().abs() / p.l2).fold(f64::INFINITY, f64::min);
+    let det = cramer(p, arms.map(|a| a.d)).map_or(0.0, |(det, _)| det.abs() / p.l2.powi(3));
+    (pivot, det)
+}
+
+fn well_conditioned(p: &Params, x: [f64; 3], th: [f64; 3], margin: f64) -> bool {
+    let (pivot, det) = singularity_margins(p, x, th);
+    // `det` is 0 exactly when `cramer` calls the pose singular.
+    pivot >= margin && det >= margin && det > 0.0
 }
