@@ -17,7 +17,7 @@ const STATES: usize = 1000;
 const COEFFS: usize = 4096;
 
 #[repr(C)]
-struct CParams([f64; 15]);
+struct CParams([f64; 21]);
 
 #[repr(C, align(16))]
 struct CCoeffs([f64; COEFFS]);

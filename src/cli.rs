@@ -30,6 +30,12 @@ pub enum Command {
     /// Integrate the generated forward dynamics: from recorded torques, or
     /// the tracking experiment (PD plus a model's feedforward on a plant).
     Simulate(SimulateArgs),
+    /// Identify base parameters and friction from recorded torques, and
+    /// write a parameter file that reproduces them.
+    Identify(IdentifyArgs),
+    /// The base parameters of a model: the combinations of masses,
+    /// inertias and friction the torques can identify, as formulas.
+    BaseParams(BaseParamsArgs),
 }
 
 /// Target language.
@@ -313,10 +319,12 @@ pub struct SimulateArgs {
     pub kd: Option<Vec<f64>>,
     /// Viscous friction of the simulated robot's joints (N m s/rad), one
     /// value or three comma-separated: `tau_i - fv_i thd_i` reaches joint i.
+    /// Replaces the plant parameters' `fv` (the feedforward keeps its own).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub viscous: Option<Vec<f64>>,
     /// Coulomb friction of the simulated robot's joints (N m), one value or
     /// three comma-separated: `fc_i sign(thd_i)` is taken off (sign(0) = 0).
+    /// Replaces the plant parameters' `fc`.
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub coulomb: Option<Vec<f64>>,
     /// Tracking: print the error statistics as JSON.
@@ -335,6 +343,8 @@ pub enum EntryArg {
     Mass,
     /// The kinetic and potential energy (`energy_joint`).
     Energy,
+    /// The regressor in the standard parameters (`regressor_<form>`, joint or mixed).
+    Regressor,
 }
 
 #[derive(Args, Debug)]
@@ -373,6 +383,9 @@ pub enum Preset {
     Center,
     /// Y3: stops near the limits of the workspace.
     Limits,
+    /// For identification: a Fourier series in every axis, faded in and
+    /// out, that excites every base parameter and the friction (12 s).
+    Excitation,
 }
 
 #[derive(Args, Debug)]
@@ -459,4 +472,76 @@ pub struct PlotArgs {
     /// Output (SVG).
     #[arg(long)]
     pub out: PathBuf,
+}
+
+/// Which joint friction terms identification fits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FrictionArg {
+    /// None: the nominal file's friction is kept as it is.
+    None,
+    /// Viscous `fv` per joint.
+    Viscous,
+    /// Coulomb `fc` per joint.
+    Coulomb,
+    /// Both.
+    #[value(name = "viscous+coulomb")]
+    Both,
+}
+
+impl FrictionArg {
+    /// Whether the viscous and the Coulomb terms are fitted.
+    pub fn fits(self) -> (bool, bool) {
+        match self {
+            FrictionArg::None => (false, false),
+            FrictionArg::Viscous => (true, false),
+            FrictionArg::Coulomb => (false, true),
+            FrictionArg::Both => (true, true),
+        }
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct IdentifyArgs {
+    /// The model whose parameters are identified.
+    #[arg(long, value_enum, default_value = "f")]
+    pub model: ModelArg,
+    /// The log: the state columns of --input-form and the measured torques
+    /// (PREFIX1..3); optional force columns hx, hy, hz.
+    #[arg(long)]
+    pub input: PathBuf,
+    /// The state columns of the log.
+    #[arg(long, value_enum, default_value = "mixed")]
+    pub input_form: InputForm,
+    /// The measured torque columns are PREFIX1, PREFIX2, PREFIX3.
+    #[arg(long, default_value = "tau")]
+    pub actual: String,
+    /// The nominal parameters (TOML): the geometry is kept, the masses and
+    /// inertias changed as little as the data require.
+    #[arg(long)]
+    pub params: PathBuf,
+    /// The friction terms fitted.
+    #[arg(long, value_enum, default_value = "viscous+coulomb")]
+    pub friction: FrictionArg,
+    /// The identified parameters (TOML, a complete parameter file).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Print the report as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct BaseParamsArgs {
+    /// The model.
+    #[arg(long, value_enum, default_value = "f")]
+    pub model: ModelArg,
+    /// Robot parameters (TOML); the D3-1200 when absent.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// The friction terms taken into account.
+    #[arg(long, value_enum, default_value = "viscous+coulomb")]
+    pub friction: FrictionArg,
+    /// Print as JSON.
+    #[arg(long)]
+    pub json: bool,
 }

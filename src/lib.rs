@@ -3,11 +3,14 @@
 
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(a <= tol)` lets NaN fail the check.
 
+pub mod base_params;
 pub mod cli;
 pub mod columns;
 pub mod compare;
 pub mod error_stats;
+pub mod excitation;
 pub mod generate;
+pub mod identify;
 pub mod ops_report;
 pub mod plot;
 pub mod simulate;

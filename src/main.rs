@@ -5,7 +5,9 @@
 //! arguments or files, 3 when some trajectory row could not be computed.
 
 use clap::Parser;
-use delta_dynamics::{cli, compare, generate, ops_report, plot, simulate, smooth, torque, trajectory};
+use delta_dynamics::{
+    base_params, cli, compare, generate, identify, ops_report, plot, simulate, smooth, torque, trajectory,
+};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -19,6 +21,8 @@ fn main() -> ExitCode {
         cli::Command::Plot(p) => plot::run(&p),
         cli::Command::Trajectory(t) => trajectory::run(&t),
         cli::Command::Smooth(s) => smooth::run(&s),
+        cli::Command::BaseParams(b) => base_params::run(&b),
+        cli::Command::Identify(i) => identify::run(&i),
     };
     match result {
         Ok(code) => code,

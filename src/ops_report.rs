@@ -11,7 +11,7 @@ use delta_codegen::pipeline;
 use delta_codegen::signature::Form;
 use delta_runtime::count::{measure, Counted};
 use delta_runtime::sample::{consistent_states, Limits};
-use delta_runtime::{ForwardDynamics, Full, InverseDynamics, MixedState, Params, Simplified};
+use delta_runtime::{ForwardDynamics, Full, InverseDynamics, JointState, MixedState, Params, Regressor, Simplified};
 use serde_json::{json, Value};
 use std::process::ExitCode;
 
@@ -55,6 +55,8 @@ pub enum Entry {
     Mass,
     /// `energy_joint`.
     Energy,
+    /// `regressor_<form>` (joint or mixed).
+    Regressor(Form),
 }
 
 impl Entry {
@@ -65,6 +67,7 @@ impl Entry {
             Entry::Forward => "forward_joint".into(),
             Entry::Mass => "mass_joint".into(),
             Entry::Energy => "energy_joint".into(),
+            Entry::Regressor(form) => format!("regressor_{}", form.name()),
         }
     }
 }
@@ -140,7 +143,7 @@ fn count_entry<M, E>(new: impl FnOnce() -> Result<M, E>, eval: impl FnOnce(&M) -
 }
 
 /// The counts of the generated model `new` builds at `entry`.
-fn count_generated<M: InverseDynamics<Counted> + ForwardDynamics<Counted>, E>(
+fn count_generated<M: InverseDynamics<Counted> + ForwardDynamics<Counted> + Regressor<Counted>, E>(
     new: impl FnOnce() -> Result<M, E>,
     entry: Entry,
     s: &MixedState<Counted>,
@@ -151,6 +154,11 @@ fn count_generated<M: InverseDynamics<Counted> + ForwardDynamics<Counted>, E>(
         Entry::Forward => count_entry(new, |m: &M| m.forward_joint(&s.th, &s.thd, &tau).is_ok()),
         Entry::Mass => count_entry(new, |m: &M| m.mass_joint(&s.th).is_ok()),
         Entry::Energy => count_entry(new, |m: &M| m.energy_joint(&s.th, &s.thd).is_ok()),
+        Entry::Regressor(Form::Mixed) => count_entry(new, |m: &M| m.regressor_mixed(s).is_ok()),
+        Entry::Regressor(_) => {
+            let joint = JointState { th: s.th, thd: s.thd, thdd: s.thdd };
+            count_entry(new, |m: &M| m.regressor_joint(&joint).is_ok())
+        }
     }
 }
 
@@ -289,10 +297,17 @@ pub fn report(model: Model, entry: Entry, json: bool) -> Result<String, String> 
 pub fn run(args: &OpsArgs) -> Result<ExitCode, String> {
     let entry = match args.entry {
         EntryArg::Inverse => Entry::Inverse(args.form.form()),
-        _ if args.form != crate::cli::InputForm::Mixed => return Err(
-            "--form applies to --entry inverse; forward dynamics, the mass matrix and the energies take joint states"
-                .into(),
-        ),
+        EntryArg::Regressor => match args.form.form() {
+            Form::Cartesian => return Err("the regressor has joint and mixed entry points: --form joint|mixed".into()),
+            form => Entry::Regressor(form),
+        },
+        _ if args.form != crate::cli::InputForm::Mixed => {
+            return Err(
+                "--form applies to --entry inverse and regressor; forward dynamics, the mass matrix and the energies \
+             take joint states"
+                    .into(),
+            )
+        }
         EntryArg::Forward => Entry::Forward,
         EntryArg::Mass => Entry::Mass,
         EntryArg::Energy => Entry::Energy,

@@ -3,7 +3,7 @@
 
 use crate::cli::{InputForm, SimulateArgs};
 use crate::columns::check_follows;
-use crate::simulation::{generated, interpolate, simulate, Dynamics, Friction, Phase, Run};
+use crate::simulation::{generated, interpolate, simulate, Dynamics, Phase, Run};
 use crate::tracking::{track, Gains, Reference};
 use crate::trajectory_csv;
 use delta_runtime::kinematics::{cartesian_to_mixed, joint_to_mixed};
@@ -17,13 +17,25 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, String> {
         return Err("--substeps must be at least 1".into());
     }
     let params = crate::params_file::load(args.params.as_deref())?;
-    let friction = Friction {
-        viscous: per_joint(&args.viscous, "--viscous")?.unwrap_or_default(),
-        coulomb: per_joint(&args.coulomb, "--coulomb")?.unwrap_or_default(),
-    };
+    let friction =
+        Friction { viscous: per_joint(&args.viscous, "--viscous")?, coulomb: per_joint(&args.coulomb, "--coulomb")? };
     match &args.track {
         Some(reference) => run_tracking(args, &params, &friction, reference),
         None => run_torques(args, &params, &friction),
+    }
+}
+
+/// The plant's joint friction as the command line gives it: each term, when
+/// given, replaces the plant parameters' own.
+struct Friction {
+    viscous: Option<[f64; 3]>,
+    coulomb: Option<[f64; 3]>,
+}
+
+impl Friction {
+    /// `p` with the given terms in place of its own.
+    fn on(&self, p: &Params) -> Params {
+        p.with_friction(self.viscous.unwrap_or(p.fv()), self.coulomb.unwrap_or(p.fc()))
     }
 }
 
@@ -60,13 +72,13 @@ fn run_torques(args: &SimulateArgs, params: &Params, friction: &Friction) -> Res
     let initial = args.initial.as_deref().ok_or("give --initial th1,th2,th3,thd1,thd2,thd3")?;
     let initial = initial_phase(initial)?;
     let (times, torques) = read_torques(input)?;
-    let plant = generated(args.model, params)?;
+    let plant = generated(args.model, &friction.on(params))?;
     // An initial state without a platform pose is an argument error: nothing is written.
     plant
         .forward_joint(&initial.th, &initial.thd, &torques[0])
         .map_err(|e| format!("--initial: the initial state cannot be simulated: {e}"))?;
     let mut drive = |t: f64, _: &Phase| Ok(interpolate(&times, &torques, t, args.interpolate));
-    let run = simulate(plant.as_ref(), friction, initial, &times, args.substeps, &mut drive)?;
+    let run = simulate(plant.as_ref(), initial, &times, args.substeps, &mut drive)?;
     finish(&run, params, out)
 }
 
@@ -84,10 +96,11 @@ fn run_tracking(args: &SimulateArgs, params: &Params, friction: &Friction, path:
         Some(p) => crate::params_file::load(Some(p))?,
         None => *params,
     };
+    let plant_params = friction.on(&plant_params);
     let reference = read_reference(path, args.input_form, params)?;
     let plant = generated(args.model, &plant_params)?;
     let ff: Option<Box<dyn Dynamics>> = feedforward.model().map(|m| generated(m, params)).transpose()?;
-    let result = track(plant.as_ref(), friction, ff.as_deref(), &reference, gains, args.substeps)?;
+    let result = track(plant.as_ref(), ff.as_deref(), &reference, gains, args.substeps)?;
     let code = match &args.out {
         Some(out) => finish(&result.run, &plant_params, out)?,
         None => report_stop(&result.run),

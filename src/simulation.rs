@@ -8,9 +8,10 @@
 
 use delta_runtime::{Error, ForwardDynamics, InverseDynamics};
 
-/// A model the simulator can integrate and a controller can invert.
-pub trait Dynamics: ForwardDynamics<f64> + InverseDynamics<f64> {}
-impl<T: ForwardDynamics<f64> + InverseDynamics<f64>> Dynamics for T {}
+/// A generated model: what the simulator integrates, a controller inverts
+/// and identification regresses on.
+pub trait Dynamics: ForwardDynamics<f64> + InverseDynamics<f64> + delta_runtime::Regressor<f64> {}
+impl<T: ForwardDynamics<f64> + InverseDynamics<f64> + delta_runtime::Regressor<f64>> Dynamics for T {}
 
 /// The generated model `model` for `params`.
 pub fn generated(model: crate::cli::ModelArg, params: &delta_runtime::Params) -> Result<Box<dyn Dynamics>, String> {
@@ -46,8 +47,8 @@ fn add(a: [f64; 3], h: f64, b: [f64; 3]) -> [f64; 3] {
     [0, 1, 2].map(|i| a[i] + h * b[i])
 }
 
-/// One simulated sample: the state at `t`, the torques applied there (before
-/// friction) and the joint accelerations they cause.
+/// One simulated sample: the state at `t`, the motor torques applied there
+/// (friction acts on top of them) and the joint accelerations they cause.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
     /// Time (s).
@@ -82,33 +83,6 @@ pub struct Run {
 /// (a controller's reference out of reach, say) stops the run.
 pub type Drive<'a> = dyn FnMut(f64, &Phase) -> Result<[f64; 3], String> + 'a;
 
-/// Joint friction on the simulated robot: `tau_i - fv_i thd_i - fc_i sign(thd_i)`
-/// reaches the joint (`sign(0) = 0`). The models have no friction terms
-/// yet; this is the plant's, which a controller has to overcome.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Friction {
-    /// Viscous coefficients (N m s/rad).
-    pub viscous: [f64; 3],
-    /// Coulomb levels (N m).
-    pub coulomb: [f64; 3],
-}
-
-impl Friction {
-    /// The torques that reach the joints when `tau` is applied at rates `thd`.
-    pub fn apply(&self, tau: [f64; 3], thd: [f64; 3]) -> [f64; 3] {
-        let sign = |v: f64| {
-            if v > 0.0 {
-                1.0
-            } else if v < 0.0 {
-                -1.0
-            } else {
-                0.0
-            }
-        };
-        [0, 1, 2].map(|i| tau[i] - self.viscous[i] * thd[i] - self.coulomb[i] * sign(thd[i]))
-    }
-}
-
 /// What a failed forward-dynamics evaluation means for a simulated robot.
 fn describe(e: Error) -> String {
     match e {
@@ -119,7 +93,7 @@ fn describe(e: Error) -> String {
     }
 }
 
-/// Integrates `plant` (with joint `friction`) from `initial` at `times[0]`
+/// Integrates `plant` (its joint friction is its parameters') from `initial` at `times[0]`
 /// through every later output time, with `substeps` RK4 steps between
 /// consecutive times, the torques from `drive` at every stage.
 ///
@@ -127,7 +101,6 @@ fn describe(e: Error) -> String {
 /// (the caller's input checks say so by name; here they are an error too).
 pub fn simulate(
     plant: &dyn ForwardDynamics<f64>,
-    friction: &Friction,
     initial: Phase,
     times: &[f64],
     substeps: usize,
@@ -146,8 +119,7 @@ pub fn simulate(
     let rate = |t: f64, y: &Phase, drive: &mut Drive<'_>| -> Result<(Rates, [f64; 3]), Stop> {
         let stop = |reason: String| Stop { t, reason };
         let tau = drive(t, y).map_err(stop)?;
-        let net = friction.apply(tau, y.thd);
-        let thdd = plant.forward_joint(&y.th, &y.thd, &net).map_err(|e| stop(describe(e)))?;
+        let thdd = plant.forward_joint(&y.th, &y.thd, &tau).map_err(|e| stop(describe(e)))?;
         Ok(((y.thd, thdd), tau))
     };
     let mut y = initial;

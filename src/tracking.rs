@@ -3,7 +3,7 @@
 //! trajectory, and the tracking error tells what the better model buys.
 
 use crate::error_stats::ErrorStats;
-use crate::simulation::{simulate, Dynamics, Friction, Phase, Run};
+use crate::simulation::{simulate, Dynamics, Phase, Run};
 use delta_runtime::JointState;
 
 /// A reference trajectory in joint space, sampled at strictly increasing times.
@@ -65,12 +65,11 @@ pub struct Tracking {
     pub error: Option<ErrorStats>,
 }
 
-/// Runs the plant (with joint `friction`) from the reference's first state, with
+/// Runs the plant (with its parameters' joint friction) from the reference's first state, with
 /// `tau = tau_ff(reference) + kp (th_ref - th) + kd (thd_ref - thd)` at every
 /// integrator stage (`tau_ff = 0` without a feedforward model).
 pub fn track(
     plant: &dyn Dynamics,
-    friction: &Friction,
     feedforward: Option<&dyn Dynamics>,
     reference: &Reference,
     gains: Gains,
@@ -86,7 +85,7 @@ pub fn track(
         };
         Ok([0, 1, 2].map(|i| ff[i] + gains.kp[i] * (r.th[i] - y.th[i]) + gains.kd[i] * (r.thd[i] - y.thd[i])))
     };
-    let run = simulate(plant, friction, initial, &reference.times, substeps, &mut drive)?;
+    let run = simulate(plant, initial, &reference.times, substeps, &mut drive)?;
     let errors: Vec<[f64; 3]> =
         run.samples.iter().zip(&reference.states).map(|(s, r)| [0, 1, 2].map(|i| r.th[i] - s.phase.th[i])).collect();
     Ok(Tracking { error: ErrorStats::of(&errors), run })

@@ -71,8 +71,9 @@ fn corner(x: [f64; 3], blend: f64) -> Waypoint {
 }
 
 impl Preset {
-    /// The preset's spec (positions for the D3-1200's workspace).
-    pub fn spec(self) -> Spec {
+    /// The preset's spec (positions for the D3-1200's workspace); `None`
+    /// for the excitation, which is a Fourier series, not waypoints.
+    pub fn spec(self) -> Option<Spec> {
         let limits = Limits { velocity: 3.0, acceleration: 30.0, jerk: 1500.0 };
         let waypoints = match self {
             // Y1: pick at one side of a conveyor, place at the other, and
@@ -109,8 +110,9 @@ impl Preset {
                 wp([0.0, 0.0, -1.2], 0.1, None),
                 wp([0.0, 0.0, -0.9], 0.05, None),
             ],
+            Preset::Excitation => return None,
         };
-        Spec { rate: None, margin: None, limits, waypoints }
+        Some(Spec { rate: None, margin: None, limits, waypoints })
     }
 }
 
@@ -127,7 +129,7 @@ pub use delta_runtime::sample::singularity_margins as margins;
 
 /// The mixed state of `cs`, if it is reachable and at least `margin` from
 /// the singular poses; the error names `at` (a waypoint, a time).
-fn checked(p: &Params, cs: &CartesianState<f64>, margin: f64, at: &str) -> Result<MixedState<f64>, String> {
+pub(crate) fn checked(p: &Params, cs: &CartesianState<f64>, margin: f64, at: &str) -> Result<MixedState<f64>, String> {
     let m = cartesian_to_mixed(p, cs).map_err(|e| format!("{at}: {:?}: {e}", cs.x))?;
     let (pivot, det) = margins(p, cs.x, m.th);
     if pivot < margin || det < margin {
@@ -205,7 +207,7 @@ fn check_limits(l: &Limits, at: &str) -> Result<(), String> {
 
 /// The trajectory of `spec` sampled at `rate`: `(t, state)` per sample,
 /// every one checked. Errors name the waypoint or the time.
-pub fn sample(spec: &Spec, rate: f64, p: &Params) -> Result<Vec<(f64, MixedState<f64>)>, String> {
+pub fn sample(spec: &Spec, rate: f64, p: &Params) -> Result<Samples, String> {
     check_positive(rate, "the rate")?;
     check_limits(&spec.limits, "limits.")?;
     let margin = spec.margin.unwrap_or(0.05);
@@ -286,7 +288,7 @@ fn plan(spec: &Spec, stretch: &[f64]) -> Result<(Vec<Segment>, Vec<Limits>, f64)
 /// What sampling a plan gave.
 enum Sampled {
     /// Every sample, within the limits.
-    Done(Vec<(f64, MixedState<f64>)>),
+    Done(Samples),
     /// Blended segments broke a limit: those moving when they did.
     Broken(Vec<usize>),
 }
@@ -327,16 +329,27 @@ fn sample_plan(
     Ok(Sampled::Done(out))
 }
 
+/// The samples of `spec` at `rate` (else the spec's rate, else 2000 Hz), and the rate.
+fn sampled(spec: &Spec, rate: Option<f64>, p: &Params) -> Result<(Samples, f64), String> {
+    let rate = rate.or(spec.rate).unwrap_or(2000.0);
+    Ok((sample(spec, rate, p)?, rate))
+}
+
+/// Timed states, in time order.
+pub type Samples = Vec<(f64, MixedState<f64>)>;
+
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &TrajectoryArgs) -> Result<ExitCode, String> {
     let params = crate::params_file::load(args.params.as_deref())?;
-    let spec = match (&args.preset, &args.spec) {
-        (Some(p), None) => p.spec(),
-        (None, Some(path)) => read_spec(path)?,
+    let (rows, rate) = match (args.preset.map(Preset::spec), &args.spec) {
+        (Some(None), None) => {
+            let rate = args.rate.unwrap_or(2000.0);
+            (crate::excitation::sample(rate, &params)?, rate)
+        }
+        (Some(Some(spec)), None) => sampled(&spec, args.rate, &params)?,
+        (None, Some(path)) => sampled(&read_spec(path)?, args.rate, &params)?,
         _ => return Err("give one of --preset NAME or --spec FILE.toml".into()),
     };
-    let rate = args.rate.or(spec.rate).unwrap_or(2000.0);
-    let rows = sample(&spec, rate, &params)?;
     crate::simulate::write_states(&args.out, &rows)?;
     let end = rows.last().map_or(0.0, |r| r.0);
     let (pivot, det) = rows

@@ -44,7 +44,9 @@ fn optimised_full_model_is_no_costlier_than_hand_derived() {
         if model == "f" {
             assert!(total("egraph") <= total("runtime"), "M_f: {} > {}", total("egraph"), total("runtime"));
         }
-        assert!(total("egraph") <= if model == "f" { 194 } else { 126 });
+        // The targets for the rigid-body torques (M_f 194, M_s 126), and the
+        // 15 operations of the joint friction.
+        assert!(total("egraph") <= if model == "f" { 194 + 15 } else { 126 + 15 });
     }
 }
 

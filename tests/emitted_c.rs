@@ -90,6 +90,15 @@ type RawLine = (usize, usize, Option<[f64; 3]>, Vec<f64>);
 
 /// Runs the harness on `lines` (see tests/c/harness.c for the forms).
 fn run_raw(exe: &Path, params: &Params, lines: &[RawLine]) -> (String, Vec<Row>) {
+    let (prepare, rows) = run_values(exe, params, lines);
+    let rows =
+        rows.into_iter().map(|(status, v)| (status, [v[0], v[1], v[2]], std::array::from_fn(|k| v[3 + k]))).collect();
+    (prepare, rows)
+}
+
+/// Runs the harness on `lines`: the prepare line, and per line the status
+/// and every value printed after it.
+fn run_values(exe: &Path, params: &Params, lines: &[RawLine]) -> (String, Vec<(i32, Vec<f64>)>) {
     let mut input = fmt(&params.fields().map(|f| f.1));
     input.push('\n');
     for (model, form, h, v) in lines {
@@ -114,11 +123,47 @@ fn run_raw(exe: &Path, params: &Params, lines: &[RawLine]) -> (String, Vec<Row>)
     let rows = it
         .map(|l| {
             let f: Vec<&str> = l.split_whitespace().collect();
-            let v = |k: usize| -> f64 { f[k].parse().unwrap() };
-            (f[0].parse().unwrap(), [1, 2, 3].map(v), std::array::from_fn(|k| v(4 + k)))
+            (f[0].parse().unwrap(), f[1..].iter().map(|x| x.parse().unwrap()).collect())
         })
         .collect();
     (prepare, rows)
+}
+
+/// The regressor of the harness `exe` (joint and mixed entry points)
+/// against the generated Rust on 200 states per robot, each entry within
+/// `rel` of the row's largest entry (at least 1); returns the worst.
+fn compare_regressor_with_rust(exe: &Path, rel: f64) -> f64 {
+    use delta_runtime::Regressor;
+    let mut worst = 0.0f64;
+    for (name, p) in common::param_sets() {
+        let states = consistent_states(&p, 29, 200, &Limits::default());
+        let mut lines: Vec<RawLine> = Vec::new();
+        for (n, s) in states.iter().enumerate() {
+            lines.push((n % 3, 5, None, [s.th, s.thd, s.thdd].concat()));
+            lines.push((n % 3, 6, None, [s.x, s.xd, s.xdd, s.th, s.thd, s.thdd].concat()));
+        }
+        let (prepare, rows) = run_values(exe, &p, &lines);
+        assert_eq!(prepare, "prepare 0 0 0");
+        let s = Simplified::<f64>::new(&p).unwrap();
+        let f = Full::<f64>::new(&p).unwrap();
+        let fp = PaperForm::<f64>::new(&p).unwrap();
+        let models: [&dyn Regressor<f64>; 3] = [&s, &f, &fp];
+        for (((model, form, _, _), (status, got)), n) in lines.iter().zip(&rows).zip(0..) {
+            let st = &states[n / 2];
+            let want = if *form == 5 {
+                models[*model].regressor_joint(&st.joint())
+            } else {
+                models[*model].regressor_mixed(st)
+            };
+            let want = want.unwrap();
+            assert_eq!(*status, 0, "{name}: model {model} form {form}");
+            for (i, row) in want.chunks(17).enumerate() {
+                let what = format!("{name}: model {model} form {form} row {i}");
+                worst = worst.max(scaled_difference(&got[17 * i..17 * i + 17], row, rel, &what));
+            }
+        }
+    }
+    worst
 }
 
 /// Forward dynamics (with the Cartesian state it returns), the mass matrix
@@ -231,6 +276,8 @@ fn emitted_c_in_double_agrees_with_the_rust() {
     println!("C double vs Rust: worst relative difference {worst:e}");
     let worst = compare_forward_with_rust(&exe, 1e-12);
     println!("C double forward dynamics, mass matrix, energies vs Rust: worst relative difference {worst:e}");
+    let worst = compare_regressor_with_rust(&exe, 1e-12);
+    println!("C double regressor vs Rust: worst relative difference {worst:e}");
 }
 
 #[test]
@@ -276,6 +323,8 @@ fn emitted_c_in_float_stays_within_1e_4() {
     println!("C float vs Rust f64: worst relative difference {worst:e}");
     let worst = compare_forward_with_rust(&exe, 1e-4);
     println!("C float forward dynamics, mass matrix, energies vs Rust f64: worst relative difference {worst:e}");
+    let worst = compare_regressor_with_rust(&exe, 1e-4);
+    println!("C float regressor vs Rust f64: worst relative difference {worst:e}");
     let exe = build_harness_with(&dir("float-poly"), Builder::all().float(Float::F32).trig(Trig::Poly), &[]);
     let worst = compare_with_rust(&exe, 1e-4);
     println!("C float, polynomial trigonometry, vs Rust f64: worst relative difference {worst:e}");

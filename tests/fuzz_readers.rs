@@ -132,17 +132,20 @@ proptest! {
     }
 
     #[test]
-    fn parameter_files_round_trip(scale in prop::collection::vec(0.5f64..1.5, 15)) {
+    fn parameter_files_round_trip(scale in prop::collection::vec(0.5f64..1.5, 21)) {
         let d = Params::d3_1200();
         let mut f = d.fields();
         for (k, s) in scale.iter().enumerate() {
             f[k].1 *= s;
         }
-        let p = Params {
-            r_f: f[0].1, r_e: f[1].1.min(0.9 * f[0].1), l1: f[2].1, l2: f[3].1, a1: f[4].1.min(f[2].1),
-            a2: f[5].1.min(f[3].1), m0: f[6].1, m1: f[7].1, m2: f[8].1, i1: f[9].1, i2: f[10].1,
-            i3: f[11].1, kr: f[12].1, m_p: f[13].1, g: f[14].1,
-        };
+        f[1].1 = f[1].1.min(0.9 * f[0].1);
+        f[4].1 = f[4].1.min(f[2].1);
+        f[5].1 = f[5].1.min(f[3].1);
+        // Friction is zero on the D3-1200: give it values of its own.
+        for (k, e) in f.iter_mut().enumerate().skip(15) {
+            e.1 = 0.1 * k as f64 * scale[k];
+        }
+        let p = Params::from_values(f.map(|e| e.1));
         let back = params_file::parse("p.toml", &params_file::to_toml(&p)).map_err(TestCaseError::fail)?;
         prop_assert_eq!(back, p);
     }

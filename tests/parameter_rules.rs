@@ -16,24 +16,7 @@ fn with(field: &str, v: f64) -> Params {
     for e in f.iter_mut().filter(|e| e.0 == field) {
         e.1 = v;
     }
-    let g = |k: usize| f[k].1;
-    Params {
-        r_f: g(0),
-        r_e: g(1),
-        l1: g(2),
-        l2: g(3),
-        a1: g(4),
-        a2: g(5),
-        m0: g(6),
-        m1: g(7),
-        m2: g(8),
-        i1: g(9),
-        i2: g(10),
-        i3: g(11),
-        kr: g(12),
-        m_p: g(13),
-        g: g(14),
-    }
+    Params::from_values(f.map(|e| e.1))
 }
 
 #[test]

@@ -59,8 +59,12 @@ fn power_balance_holds_along_a_trajectory() {
             for (model, tau) in
                 [(Model::S, s.tau_mixed_ext(&st, Some(h)).unwrap()), (Model::F, f.tau_mixed_ext(&st, Some(h)).unwrap())]
             {
-                let power: f64 =
-                    (0..3).map(|i| tau[i] * st.thd[i]).sum::<f64>() + (0..3).map(|i| h[i] * st.xd[i]).sum::<f64>();
+                // What the motors and the force put in, less what friction
+                // takes out, is the rate of the Lagrangian's energy.
+                let dissipated: f64 = (0..3).map(|i| oracle::friction(&p, i, st.thd[i]) * st.thd[i]).sum();
+                let power: f64 = (0..3).map(|i| tau[i] * st.thd[i]).sum::<f64>()
+                    + (0..3).map(|i| h[i] * st.xd[i]).sum::<f64>()
+                    - dissipated;
                 let de_dt = oracle::energy_rate(&p, model, &st);
                 assert_close(&[power], &[de_dt], 1e-9, 1e-9, &format!("{name} {model:?} t={k}"));
             }

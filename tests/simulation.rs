@@ -4,7 +4,7 @@
 //! feedforward tracking better than M_s on an M_f plant.
 
 use delta_dynamics::cli::ModelArg;
-use delta_dynamics::simulation::{generated, interpolate, simulate, Friction, Interpolation, Phase};
+use delta_dynamics::simulation::{generated, interpolate, simulate, Interpolation, Phase};
 use delta_dynamics::tracking::{track, Gains, Reference};
 use delta_runtime::{ForwardDynamics, JointState, Params};
 
@@ -21,7 +21,6 @@ fn energy(m: &dyn ForwardDynamics<f64>, y: &Phase) -> f64 {
 
 #[test]
 fn energy_is_conserved_without_torques() {
-    let none = Friction::default();
     // Without torques the robot falls to the singular lower boundary of its
     // workspace: the D3-1200 does so from rest in 0.34 s. The D3-1200 scaled
     // by 3 in length (inertias by 9, masses kept) takes longer than a second
@@ -34,7 +33,7 @@ fn energy_is_conserved_without_torques() {
         for y0 in starts {
             let th = y0.th;
             let mut zero = |_: f64, _: &Phase| Ok([0.0; 3]);
-            let run = simulate(m.as_ref(), &none, y0, &times, 1, &mut zero).unwrap();
+            let run = simulate(m.as_ref(), y0, &times, 1, &mut zero).unwrap();
             assert!(run.stop.is_none(), "{model:?} from {th:?}: {:?}", run.stop);
             let e0 = energy(m.as_ref(), &y0);
             // Relative to the energy in play: the largest kinetic energy
@@ -76,13 +75,14 @@ fn scaled_robot_launched() -> (Params, [Phase; 3]) {
 #[test]
 fn friction_takes_energy_out_at_every_step() {
     let (p, starts) = scaled_robot_launched();
-    let friction = Friction { viscous: [2.0, 1.0, 3.0], coulomb: [0.5, 1.5, 1.0] };
+    // The plant's friction is its parameters'.
+    let p = p.with_friction([2.0, 1.0, 3.0], [0.5, 1.5, 1.0]);
     let times: Vec<f64> = (0..=2000).map(|k| f64::from(k) * 0.5e-3).collect();
     for model in [ModelArg::S, ModelArg::F, ModelArg::Fp] {
         let m = generated(model, &p).unwrap();
         for y0 in starts {
             let mut zero = |_: f64, _: &Phase| Ok([0.0; 3]);
-            let run = simulate(m.as_ref(), &friction, y0, &times, 1, &mut zero).unwrap();
+            let run = simulate(m.as_ref(), y0, &times, 1, &mut zero).unwrap();
             assert!(run.stop.is_none(), "{model:?}: {:?}", run.stop);
             let e: Vec<f64> = run.samples.iter().map(|s| energy(m.as_ref(), &s.phase)).collect();
             let scale = e[0].abs().max(1.0);
@@ -113,7 +113,6 @@ fn analytic(p: &Params, t: f64) -> JointState<f64> {
 
 #[test]
 fn inverse_dynamics_torques_reproduce_their_trajectory() {
-    let none = Friction::default();
     let p = Params::d3_1200();
     let m = generated(ModelArg::F, &p).unwrap();
     let times: Vec<f64> = (0..=600).map(|k| f64::from(k) * 0.5e-3).collect();
@@ -129,25 +128,24 @@ fn inverse_dynamics_torques_reproduce_their_trajectory() {
     };
     // Torques at the integrator's own stage times: only RK4's error remains.
     let mut exact = |t: f64, _: &Phase| m.tau_joint(&analytic(&p, t)).map_err(|e| e.to_string());
-    let run = simulate(m.as_ref(), &none, y0, &times, 1, &mut exact).unwrap();
+    let run = simulate(m.as_ref(), y0, &times, 1, &mut exact).unwrap();
     let e_exact = worst(&run);
     // Torques sampled at 2 kHz and interpolated linearly, as a log gives them.
     let torques: Vec<[f64; 3]> = times.iter().map(|&t| m.tau_joint(&analytic(&p, t)).unwrap()).collect();
     let mut sampled = |t: f64, _: &Phase| Ok(interpolate(&times, &torques, t, Interpolation::Linear));
-    let run = simulate(m.as_ref(), &none, y0, &times, 1, &mut sampled).unwrap();
+    let run = simulate(m.as_ref(), y0, &times, 1, &mut sampled).unwrap();
     let e_sampled = worst(&run);
     println!("over 0.3 s: {e_exact:e} rad with torques at the stage times, {e_sampled:e} rad from 2 kHz samples");
     assert!(e_exact <= 1e-8, "{e_exact:e}");
     assert!(e_sampled <= 1e-4, "{e_sampled:e}");
     // Held torques lag by half a sample: worse than linear, still close.
     let mut held = |t: f64, _: &Phase| Ok(interpolate(&times, &torques, t, Interpolation::Hold));
-    let e_held = worst(&simulate(m.as_ref(), &none, y0, &times, 1, &mut held).unwrap());
+    let e_held = worst(&simulate(m.as_ref(), y0, &times, 1, &mut held).unwrap());
     assert!(e_held > e_sampled, "a hold is worse than linear interpolation: {e_held:e} vs {e_sampled:e}");
 }
 
 #[test]
 fn leaving_the_workspace_stops_the_run_with_the_time() {
-    let none = Friction::default();
     let p = Params::d3_1200();
     let m = generated(ModelArg::F, &p).unwrap();
     let times: Vec<f64> = (0..=2000).map(|k| f64::from(k) * 1e-3).collect();
@@ -155,13 +153,13 @@ fn leaving_the_workspace_stops_the_run_with_the_time() {
     // top of the workspace.
     let mut up = |_: f64, _: &Phase| Ok([-200.0; 3]);
     let y0 = Phase { th: angles(&p, [0.0, 0.0, -0.9]), thd: [0.0; 3] };
-    let run = simulate(m.as_ref(), &none, y0, &times, 1, &mut up).unwrap();
+    let run = simulate(m.as_ref(), y0, &times, 1, &mut up).unwrap();
     let stop = run.stop.expect("the run stops");
     assert!(stop.t > 0.0 && stop.t < 2.0, "{stop:?}");
     assert!(!run.samples.is_empty() && run.samples.len() < times.len());
     assert!(run.samples.iter().all(|s| s.t <= stop.t));
-    assert!(simulate(m.as_ref(), &none, y0, &times, 0, &mut up).is_err(), "zero substeps");
-    assert!(simulate(m.as_ref(), &none, y0, &[0.0, 0.0], 1, &mut up).is_err(), "repeated time");
+    assert!(simulate(m.as_ref(), y0, &times, 0, &mut up).is_err(), "zero substeps");
+    assert!(simulate(m.as_ref(), y0, &[0.0, 0.0], 1, &mut up).is_err(), "repeated time");
 }
 
 /// The analytic trajectory as a sampled reference.
@@ -178,7 +176,7 @@ fn full_model_feedforward_tracks_better_than_the_simplified() {
     let gains = Gains { kp: [400.0; 3], kd: [20.0; 3] };
     let run = |ff: Option<ModelArg>| {
         let model = ff.map(|m| generated(m, &p).unwrap());
-        let t = track(plant.as_ref(), &Friction::default(), model.as_deref(), &r, gains, 1).unwrap();
+        let t = track(plant.as_ref(), model.as_deref(), &r, gains, 1).unwrap();
         assert!(t.run.stop.is_none());
         t.error.unwrap()
     };
@@ -210,13 +208,13 @@ fn plant_errors_and_friction_change_what_the_feedforward_leaves() {
     let p = Params::d3_1200();
     let r = reference(&p);
     let gains = Gains { kp: [400.0; 3], kd: [20.0; 3] };
-    let friction = Friction { viscous: [0.5; 3], coulomb: [0.3; 3] };
-    let cases = [("payload", 0.3, Friction::default()), ("friction", 0.0, friction), ("both", 0.3, friction)];
-    for (name, m_p, friction) in cases {
-        let plant = generated(ModelArg::F, &Params { m_p, ..p }).unwrap();
+    let (fv, fc) = ([0.5; 3], [0.3; 3]);
+    let cases = [("payload", 0.3, [0.0; 3], [0.0; 3]), ("friction", 0.0, fv, fc), ("both", 0.3, fv, fc)];
+    for (name, m_p, fv, fc) in cases {
+        let plant = generated(ModelArg::F, &Params { m_p, ..p }.with_friction(fv, fc)).unwrap();
         let run = |ff: ModelArg| {
             let model = generated(ff, &p).unwrap();
-            let t = track(plant.as_ref(), &friction, Some(model.as_ref()), &r, gains, 1).unwrap();
+            let t = track(plant.as_ref(), Some(model.as_ref()), &r, gains, 1).unwrap();
             assert!(t.run.stop.is_none());
             t.error.unwrap()
         };

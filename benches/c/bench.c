@@ -3,7 +3,7 @@
  * included header-only (delta generate --c-inline) so that the compiler can
  * inline them. Built and run by benches/c_program.rs.
  *
- * Input on stdin: the 15 parameters (MODEL.md order), the number of states,
+ * Input on stdin: the 21 parameters (MODEL.md order), the number of states,
  * then per state the 18 mixed-form values x, xd, xdd, th, thd, thdd.
  * Arguments: passes per round, rounds. Output: per entry point
  *   <model> <form> <median ns per evaluation> <failed calls>
@@ -102,7 +102,7 @@ int main(int argc, char **argv)
 {
     static const char *models[3] = {"M_s", "M_f", "M_fp"};
     static const char *forms[3] = {"mixed", "joint", "cartesian"};
-    delta_real pv[15];
+    delta_real pv[21];
     delta_params p;
     double times[MAX_ROUNDS];
     int i, j, which, passes, rounds;
@@ -112,7 +112,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench: passes must be at least 1 and rounds 1 to %d\n", MAX_ROUNDS);
         return 2;
     }
-    for (i = 0; i < 15; i++) {
+    for (i = 0; i < 21; i++) {
         if (!read_real(&pv[i])) {
             return 2;
         }
@@ -120,6 +120,8 @@ int main(int argc, char **argv)
     p.r_f = pv[0]; p.r_e = pv[1]; p.l1 = pv[2]; p.l2 = pv[3]; p.a1 = pv[4];
     p.a2 = pv[5]; p.m0 = pv[6]; p.m1 = pv[7]; p.m2 = pv[8]; p.I1 = pv[9];
     p.I2 = pv[10]; p.I3 = pv[11]; p.kr = pv[12]; p.m_p = pv[13]; p.g = pv[14];
+    p.fv1 = pv[15]; p.fv2 = pv[16]; p.fv3 = pv[17];
+    p.fc1 = pv[18]; p.fc2 = pv[19]; p.fc3 = pv[20];
     if (scanf("%d", &n_states) != 1 || n_states < 1 || n_states > MAX_STATES) {
         return 2;
     }

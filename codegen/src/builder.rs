@@ -29,7 +29,7 @@ use std::path::{Path, PathBuf};
 /// let programs = Builder::new(Model::Full).programs()?;
 /// let mixed = programs[0].first()?;
 /// assert_eq!(mixed.signature.name, "tau_mixed");
-/// assert_eq!(mixed.model_counts.total(), 164);
+/// assert_eq!(mixed.model_counts.total(), 179); // 164 and the joint friction's 15
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Clone, Debug)]

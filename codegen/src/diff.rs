@@ -60,6 +60,11 @@ fn partials(g: &mut Graph, id: Id) -> Vec<(Id, Id)> {
                     let den = g.mul(two, id);
                     g.div(one, den)
                 }
+                // Piecewise constant; its jump (at zero rate) is not
+                // differentiated through: friction enters the torques, and
+                // derivatives are taken of them only by parameters and
+                // accelerations, on which its argument does not depend.
+                Op::Sign => g.constant(0.0),
                 Op::Sin => g.cos(x),
                 Op::Cos => {
                     let s = g.sin(x);

@@ -104,6 +104,10 @@ impl<'c> Expr<'c> {
     pub fn acos(self) -> Self {
         self.with(|g| g.acos(self.id))
     }
+    /// `sign(self)`: 1, -1 or 0.
+    pub fn sign(self) -> Self {
+        self.with(|g| g.sign(self.id))
+    }
     /// `atan2(self, x)`.
     pub fn atan2(self, x: Self) -> Self {
         self.with(|g| g.atan2(self.id, x.id))

@@ -328,6 +328,14 @@ impl Graph {
     pub fn acos(&mut self, a: Id) -> Id {
         self.unary(Op::Acos, a)
     }
+    /// `sign(a)`, folded (`sign(-x) = -sign(x)`).
+    pub fn sign(&mut self, a: Id) -> Id {
+        if let Node::Unary(Op::Neg, x) = self.node(a) {
+            let s = self.sign(x);
+            return self.neg(s);
+        }
+        self.unary(Op::Sign, a)
+    }
     /// `atan2(y, x)`, folded.
     pub fn atan2(&mut self, y: Id, x: Id) -> Id {
         self.binary(Op::Atan2, y, x)

@@ -118,6 +118,21 @@ operators! {
     Acos { name: "acos", column: "acos", arity: 1, notation: Call("acos"), weight: 16.0, table6: false, eval: |a, b| a.acos() }
     /// `atan2(y, x)`: the angle of the point `(x, y)`.
     Atan2 { name: "atan2", column: "atan2", arity: 2, notation: Call("atan2"), weight: 16.0, table6: false, eval: |a, b| a.atan2(b) }
+    /// `sign(a)`: 1 for positive, -1 for negative, 0 for zero (and for NaN,
+    /// which the entry points refuse before any arithmetic). The Coulomb
+    /// friction term's direction.
+    Sign { name: "sign", column: "sign", arity: 1, notation: Call("sign"), weight: 1.0, table6: false, eval: |a, b| sign(a) }
+}
+
+/// `sign(v)` as [`Op::Sign`] defines it.
+pub fn sign(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
 }
 
 impl Op {

@@ -23,9 +23,20 @@ pub fn parse(file: &str, text: &str) -> Result<Params, String> {
 }
 
 /// The parameters as a file [`parse`] reads back to the same values: every
-/// key of MODEL.md section 2, shortest round-trip decimal form.
+/// key of MODEL.md section 2 and the friction arrays `fv`, `fc`, shortest
+/// round-trip decimal form.
 pub fn to_toml(p: &Params) -> String {
-    p.fields().iter().map(|(k, v)| format!("{k} = {v:?}\n")).collect()
+    let mut out: String =
+        p.fields().iter().filter(|(k, _)| !is_friction(k)).map(|(k, v)| format!("{k} = {v:?}\n")).collect();
+    let list = |v: [f64; 3]| format!("[{:?}, {:?}, {:?}]", v[0], v[1], v[2]);
+    out.push_str(&format!("fv = {}\nfc = {}\n", list(p.fv()), list(p.fc())));
+    out
+}
+
+/// Whether `field` is one of the per-joint friction fields (`fv1`..`fc3`),
+/// which a file writes as the arrays `fv` and `fc`.
+fn is_friction(field: &str) -> bool {
+    field.len() == 3 && (field.starts_with("fv") || field.starts_with("fc"))
 }
 
 /// `file: line N: key 'k': message`, from the span the TOML error points at;

@@ -45,7 +45,7 @@ const fn param(name: &'static str, field: &'static str, rule: Rule) -> ParamSpec
 
 /// The parameters, in MODEL.md order: the order of `delta_params` in C, of
 /// parameter slices everywhere, and of `delta_runtime::Params::fields`.
-pub const PARAMS: [ParamSpec; 15] = [
+pub const PARAMS: [ParamSpec; 21] = [
     param("r_f", "r_f", Rule::Positive),
     param("r_e", "r_e", Rule::NonNegative),
     param("l1", "l1", Rule::Positive),
@@ -61,6 +61,12 @@ pub const PARAMS: [ParamSpec; 15] = [
     param("kr", "kr", Rule::Positive),
     param("m_p", "m_p", Rule::NonNegative),
     param("g", "g", Rule::NonNegative),
+    param("fv1", "fv1", Rule::NonNegative),
+    param("fv2", "fv2", Rule::NonNegative),
+    param("fv3", "fv3", Rule::NonNegative),
+    param("fc1", "fc1", Rule::NonNegative),
+    param("fc2", "fc2", Rule::NonNegative),
+    param("fc3", "fc3", Rule::NonNegative),
 ];
 
 /// A condition between two parameters.
@@ -275,6 +281,10 @@ pub enum Kind {
     /// The kinetic and potential energy `[T, V]` of the model's Lagrangian
     /// at given joint angles and rates.
     Energy,
+    /// The regressor `Y` of the torques in the standard parameters
+    /// (`tau = Y phi`, [`delta_runtime::regressor::STANDARD`]), row-major
+    /// 3 x 17, for a state of its form.
+    Regressor,
 }
 
 /// The array an entry point returns its results in.
@@ -464,6 +474,15 @@ fn form_checks(form: Form) -> (Vec<Output>, Vec<Guard>) {
     (outputs, guards)
 }
 
+/// How an entry point's documentation names a state of `form`.
+fn state_words(form: Form) -> &'static str {
+    match form {
+        Form::Mixed => "a mixed-form state",
+        Form::Joint => "a joint-space state",
+        Form::Cartesian => "a Cartesian state",
+    }
+}
+
 /// The name suffix and the phrase of an entry point with or without the
 /// external force.
 fn force_words(with_force: bool) -> (&'static str, &'static str) {
@@ -490,11 +509,7 @@ impl Signature {
     /// singular, relative to `(r + l1)^8`) and height (reachable). The joint and
     /// Cartesian forms return the other half of the state on request.
     pub fn of(form: Form, with_force: bool) -> Signature {
-        let state = match form {
-            Form::Mixed => "a mixed-form state",
-            Form::Joint => "a joint-space state",
-            Form::Cartesian => "a Cartesian state",
-        };
+        let state = state_words(form);
         let (suffix, force) = force_words(with_force);
         Signature::assemble(
             Kind::Inverse,
@@ -574,6 +589,34 @@ impl Signature {
         )
     }
 
+    /// The regressor of the torques in the standard parameters for a state
+    /// of `form` (joint or mixed), with the form's checks of
+    /// [`Signature::of`]: `Y[17 i + k]` multiplies standard parameter `k`
+    /// ([`delta_runtime::regressor::STANDARD`]) in `tau_i`.
+    pub fn regressor(form: Form) -> Signature {
+        let columns = delta_runtime::regressor::COLUMNS;
+        let entries = (1..=3).flat_map(|i| (1..=columns).map(move |k| format!("Y{i}_{k}"))).collect();
+        let state = state_words(form);
+        Signature::assemble(
+            Kind::Regressor,
+            form,
+            format!("regressor_{}", form.name()),
+            form.groups().to_vec(),
+            false,
+            (
+                Results { name: "Y", doc: "regressor, row-major 3 x 17, in the standard parameters' column order" },
+                entries,
+            ),
+            (Vec::new(), Vec::new()),
+            format!(
+                "The regressor `Y` of the torques in the standard parameters for {state}: \
+                 `tau_i = sum_k Y[17 i + k] phi_k`, columns in the order of \
+                 `delta_runtime::regressor::STANDARD` (m0, m_p, m1, m1 a1, m1 a1^2, I1, I3 kr^2, \
+                 m2, m2 a2, m2 a2^2, I2, fv1..3, fc1..3)."
+            ),
+        )
+    }
+
     /// A signature from its parts: the results first, the form's checks,
     /// then the kind's own checks (`own`), the results finite last, and the
     /// other half of the state for the kinds that return it.
@@ -620,6 +663,7 @@ impl Signature {
         let mut v: Vec<Signature> =
             Form::ALL.iter().flat_map(|&f| [Signature::of(f, false), Signature::of(f, true)]).collect();
         v.extend([Signature::forward(false), Signature::forward(true), Signature::mass(), Signature::energy()]);
+        v.extend([Signature::regressor(Form::Joint), Signature::regressor(Form::Mixed)]);
         v
     }
 
@@ -628,7 +672,7 @@ impl Signature {
     pub fn state_groups(&self) -> &'static [Group] {
         match self.kind {
             Kind::Inverse | Kind::Forward => self.form.complement(),
-            Kind::Mass | Kind::Energy => &[],
+            Kind::Mass | Kind::Energy | Kind::Regressor => &[],
         }
     }
 
@@ -663,9 +707,15 @@ impl Signature {
     }
 
     /// Whether `group` is read from the state value the Rust takes (inverse
-    /// dynamics) rather than an argument of its own.
+    /// dynamics and the regressor) rather than an argument of its own.
     pub fn in_state(&self, group: &str) -> bool {
-        self.kind == Kind::Inverse && self.given.iter().any(|g| g.name == group)
+        self.takes_state() && self.given.iter().any(|g| g.name == group)
+    }
+
+    /// Whether the Rust entry point takes its form's state as one value
+    /// (inverse dynamics and the regressor) rather than each group.
+    pub fn takes_state(&self) -> bool {
+        matches!(self.kind, Kind::Inverse | Kind::Regressor)
     }
 
     /// The outputs of one kind, in order.
@@ -698,7 +748,10 @@ mod tests {
     use super::*;
 
     fn d3_1200() -> Vec<(String, f64)> {
-        let v = [0.25, 0.1, 0.375, 0.9, 0.122, 0.45, 0.94, 1.40, 0.39, 0.035, 0.026325, 0.0, 1.0, 0.0, 9.81];
+        let v = [
+            0.25, 0.1, 0.375, 0.9, 0.122, 0.45, 0.94, 1.40, 0.39, 0.035, 0.026325, 0.0, 1.0, 0.0, 9.81, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0,
+        ];
         PARAMS.iter().zip(v).map(|(p, v)| (p.name.to_string(), v)).collect()
     }
 
@@ -715,6 +768,7 @@ mod tests {
         assert_eq!(with("g", f64::NAN), "parameter g must be a finite number");
         assert_eq!(with("r_e", 0.3), "parameter r_e must be smaller than r_f");
         assert!(with("a2", 1.0).starts_with("parameter a2 must not exceed l2"));
+        assert_eq!(with("fc2", -0.5), "parameter fc2 must not be negative");
         let mut missing = d3_1200();
         missing.retain(|(k, _)| k != "m0");
         assert_eq!(check_params(&missing).unwrap_err(), "parameter m0 is missing");
@@ -758,7 +812,11 @@ mod tests {
         assert_eq!(m.state_groups().len(), 0);
         assert_eq!(Signature::energy().to_string(), "energy_joint(th, thd) -> (kinetic, potential)");
         let names: Vec<String> = Signature::all().into_iter().map(|s| s.name).collect();
-        assert_eq!(names.len(), 10);
+        assert_eq!(names.len(), 12);
         assert_eq!(names.iter().filter(|n| n.starts_with("tau_")).count(), 6);
+        let y = Signature::regressor(Form::Joint);
+        assert_eq!(y.outputs_of(OutputKind::Primary).count(), 51);
+        assert_eq!(y.outputs_of(OutputKind::Primary).nth(17).map(|o| o.name.as_str()), Some("Y2_1"));
+        assert_eq!(y.inputs().count(), 9);
     }
 }

@@ -40,11 +40,13 @@ pub struct OpCounts {
     pub acos: u64,
     /// Two-argument arc tangents.
     pub atan2: u64,
+    /// Signs (the Coulomb friction term's direction).
+    pub sign: u64,
 }
 
 impl OpCounts {
     /// `(field name, count)` for every field, in declaration order.
-    pub fn fields(&self) -> [(&'static str, u64); 11] {
+    pub fn fields(&self) -> [(&'static str, u64); 12] {
         [
             ("add", self.add),
             ("sub", self.sub),
@@ -57,12 +59,13 @@ impl OpCounts {
             ("asin", self.asin),
             ("acos", self.acos),
             ("atan2", self.atan2),
+            ("sign", self.sign),
         ]
     }
 
-    /// Operations that are not in Table 6's columns (sqrt, asin, acos, atan2).
+    /// Operations that are not in Table 6's columns (sqrt, asin, acos, atan2, sign).
     pub fn other(&self) -> u64 {
-        self.sqrt + self.asin + self.acos + self.atan2
+        self.sqrt + self.asin + self.acos + self.atan2 + self.sign
     }
     /// Every counted operation.
     pub fn total(&self) -> u64 {
@@ -180,6 +183,10 @@ impl Real for Counted {
         tally(|c| c.atan2 += 1);
         Counted(Real::atan2(self.0, x.0))
     }
+    fn sign(self) -> Self {
+        tally(|c| c.sign += 1);
+        Counted(Real::sign(self.0))
+    }
     fn abs(self) -> Self {
         Counted(self.0.abs())
     }
@@ -201,9 +208,9 @@ mod tests {
         let (_, outer) = measure(|| {
             let (_, inner) = measure(|| a.sin() + a.cos() - a.sqrt() * a.asin() / a.acos());
             assert_eq!(inner.total(), 9);
-            -a.atan2(a)
+            -a.atan2(a) + a.sign()
         });
-        assert_eq!((outer.neg, outer.atan2, outer.total()), (1, 1, 2));
+        assert_eq!((outer.neg, outer.atan2, outer.sign, outer.total()), (1, 1, 1, 4));
         let (_, free) = measure(|| (Counted::from_f64(2.0).abs(), a < a));
         assert_eq!(free.total(), 0);
     }

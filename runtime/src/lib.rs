@@ -32,6 +32,7 @@ pub mod params;
 #[cfg(feature = "serde")]
 pub mod params_file;
 pub mod real;
+pub mod regressor;
 #[cfg(feature = "std")]
 pub mod sample;
 pub mod state;
@@ -44,4 +45,5 @@ pub use params::{ParamError, ParamProblem, Params};
 #[cfg(feature = "serde")]
 pub use params_file::ParamsFile;
 pub use real::Real;
+pub use regressor::Regressor;
 pub use state::{CartesianState, JointState, MixedState};

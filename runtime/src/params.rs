@@ -39,6 +39,19 @@ pub struct Params {
     pub m_p: f64,
     /// Gravity (m/s^2), acting along -Z.
     pub g: f64,
+    /// Viscous friction of joint 1 (N m s/rad): `tau_1 += fv1 thd_1`.
+    pub fv1: f64,
+    /// Viscous friction of joint 2 (N m s/rad).
+    pub fv2: f64,
+    /// Viscous friction of joint 3 (N m s/rad).
+    pub fv3: f64,
+    /// Coulomb friction of joint 1 (N m): `tau_1 += fc1 sign(thd_1)`, with
+    /// `sign(0) = 0` (no friction torque at rest).
+    pub fc1: f64,
+    /// Coulomb friction of joint 2 (N m).
+    pub fc2: f64,
+    /// Coulomb friction of joint 3 (N m).
+    pub fc3: f64,
 }
 
 /// One violated condition on a parameter set: which field, and what is wrong.
@@ -114,6 +127,12 @@ impl Params {
             kr: 1.0,
             m_p: 0.0,
             g: 9.81,
+            fv1: 0.0,
+            fv2: 0.0,
+            fv3: 0.0,
+            fc1: 0.0,
+            fc2: 0.0,
+            fc3: 0.0,
         }
     }
 
@@ -124,7 +143,7 @@ impl Params {
     }
 
     /// The fields in MODEL.md order, with their MODEL.md names.
-    pub fn fields(&self) -> [(&'static str, f64); 15] {
+    pub fn fields(&self) -> [(&'static str, f64); 21] {
         [
             ("r_f", self.r_f),
             ("r_e", self.r_e),
@@ -141,7 +160,19 @@ impl Params {
             ("kr", self.kr),
             ("m_p", self.m_p),
             ("g", self.g),
+            ("fv1", self.fv1),
+            ("fv2", self.fv2),
+            ("fv3", self.fv3),
+            ("fc1", self.fc1),
+            ("fc2", self.fc2),
+            ("fc3", self.fc3),
         ]
+    }
+
+    /// The parameters with the values `v` in the order of [`Params::fields`].
+    pub fn from_values(v: [f64; 21]) -> Self {
+        let [r_f, r_e, l1, l2, a1, a2, m0, m1, m2, i1, i2, i3, kr, m_p, g, fv1, fv2, fv3, fc1, fc2, fc3] = v;
+        Params { r_f, r_e, l1, l2, a1, a2, m0, m1, m2, i1, i2, i3, kr, m_p, g, fv1, fv2, fv3, fc1, fc2, fc3 }
     }
 
     /// Checks every condition of MODEL.md section 2 and returns the first
@@ -166,6 +197,7 @@ impl Params {
                 return err(field, ParamProblem::NotPositive);
             }
         }
+        // The last six fields are the friction, none negative either.
         for (field, v) in [
             ("r_e", self.r_e),
             ("a1", self.a1),
@@ -175,7 +207,10 @@ impl Params {
             ("I3", self.i3),
             ("m_p", self.m_p),
             ("g", self.g),
-        ] {
+        ]
+        .into_iter()
+        .chain(self.fields().into_iter().skip(15))
+        {
             if v < 0.0 {
                 return err(field, ParamProblem::Negative);
             }
@@ -195,6 +230,22 @@ impl Params {
     /// The shrunk radius `r = r_f - r_e` (MODEL.md section 1).
     pub fn r(&self) -> f64 {
         self.r_f - self.r_e
+    }
+
+    /// Viscous friction coefficients `[fv1, fv2, fv3]`.
+    pub fn fv(&self) -> [f64; 3] {
+        [self.fv1, self.fv2, self.fv3]
+    }
+
+    /// Coulomb friction torques `[fc1, fc2, fc3]`.
+    pub fn fc(&self) -> [f64; 3] {
+        [self.fc1, self.fc2, self.fc3]
+    }
+
+    /// The parameters with friction `fv` (viscous) and `fc` (Coulomb) per joint.
+    pub fn with_friction(self, fv: [f64; 3], fc: [f64; 3]) -> Self {
+        let ([fv1, fv2, fv3], [fc1, fc2, fc3]) = (fv, fc);
+        Params { fv1, fv2, fv3, fc1, fc2, fc3, ..self }
     }
 
     /// Platform mass including the payload, `m0 + m_p`.

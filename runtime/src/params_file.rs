@@ -1,4 +1,5 @@
-//! The parameter-file form of [`Params`] (serde), with MODEL.md's keys and defaults.
+//! The parameter-file form of [`Params`] (serde), with MODEL.md's keys and
+//! defaults, and the joint friction as two arrays `fv = [..]`, `fc = [..]`.
 
 use crate::params::Params;
 use serde::Deserialize;
@@ -45,6 +46,12 @@ pub struct ParamsFile {
     /// See [`Params::g`]; 9.81 when absent.
     #[serde(default)]
     pub g: Option<f64>,
+    /// Viscous friction per joint, `[fv1, fv2, fv3]` (see [`Params::fv1`]); zero when absent.
+    #[serde(default)]
+    pub fv: Option<[f64; 3]>,
+    /// Coulomb friction per joint, `[fc1, fc2, fc3]` (see [`Params::fc1`]); zero when absent.
+    #[serde(default)]
+    pub fc: Option<[f64; 3]>,
 }
 
 impl From<ParamsFile> for Params {
@@ -65,6 +72,9 @@ impl From<ParamsFile> for Params {
             kr: f.kr.unwrap_or(1.0),
             m_p: f.m_p.unwrap_or(0.0),
             g: f.g.unwrap_or(9.81),
+            // The friction fields, set just below from the file's arrays.
+            ..Params::d3_1200()
         }
+        .with_friction(f.fv.unwrap_or_default(), f.fc.unwrap_or_default())
     }
 }

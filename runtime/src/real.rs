@@ -57,6 +57,21 @@ pub trait Real:
         (self.sin(), self.cos())
     }
 
+    /// The sign: one for positive values, minus one for negative ones, zero
+    /// for zero (either sign) and NaN. The direction of Coulomb friction,
+    /// `fc sign(thd)`, which is zero at rest.
+    #[inline(always)]
+    fn sign(self) -> Self {
+        let zero = Self::zero();
+        if self > zero {
+            Self::one()
+        } else if self < zero {
+            -Self::one()
+        } else {
+            zero
+        }
+    }
+
     /// Zero.
     #[inline(always)]
     fn zero() -> Self {

@@ -11,12 +11,14 @@ pub mod vectors;
 use delta_runtime::Params;
 
 /// The D3-1200 and two other valid parameter sets (payload, rotor, gear,
-/// off-centre passive mass, other geometry).
+/// off-centre passive mass, joint friction, other geometry).
 pub fn param_sets() -> Vec<(&'static str, Params)> {
     let d3 = Params::d3_1200();
-    let alt1 = Params { a2: 0.3, i2: 0.01, i3: 0.002, kr: 7.0, m_p: 0.5, g: 9.80665, ..d3 };
+    let alt1 = Params { a2: 0.3, i2: 0.01, i3: 0.002, kr: 7.0, m_p: 0.5, g: 9.80665, ..d3 }
+        .with_friction([0.3, 0.2, 0.1], [0.5, 0.4, 0.6]);
     let alt2 =
-        Params { r_f: 0.2, r_e: 0.05, l1: 0.3, l2: 0.8, a1: 0.2, a2: 0.5, m1: 2.0, m2: 0.6, i1: 0.05, i2: 0.02, ..d3 };
+        Params { r_f: 0.2, r_e: 0.05, l1: 0.3, l2: 0.8, a1: 0.2, a2: 0.5, m1: 2.0, m2: 0.6, i1: 0.05, i2: 0.02, ..d3 }
+            .with_friction([0.0, 0.15, 0.0], [0.2, 0.0, 0.0]);
     vec![("d3-1200", d3), ("alt1", alt1), ("alt2", alt2)]
 }
 

@@ -144,8 +144,23 @@ pub fn tau(p: &Params, model: Model, s: &MixedState<f64>, h_ext: Option<[f64; 3]
     let phi_x_t = Matrix3::from_fn(|r, c| phi[c][r]);
     let rhs = Vector3::new(e[0] - h[0], e[1] - h[1], e[2] - h[2]);
     let lambda = phi_x_t.lu().solve(&rhs).expect("oracle: singular Phi_x");
-    // Joint rows: tau = E_th - Phi_th^T lambda.
-    std::array::from_fn(|j| e[3 + j] - (0..3).map(|i| phi[i][3 + j] * lambda[i]).sum::<f64>())
+    // Joint rows: tau = E_th - Phi_th^T lambda, plus the joint friction.
+    std::array::from_fn(|j| {
+        e[3 + j] - (0..3).map(|i| phi[i][3 + j] * lambda[i]).sum::<f64>() + friction(p, j, s.thd[j])
+    })
+}
+
+/// The friction torque of joint `j` at rate `thd`: `fv thd + fc sign(thd)`,
+/// with `sign(0) = 0` (written out: `f64::signum(0.0)` is 1).
+pub fn friction(p: &Params, j: usize, thd: f64) -> f64 {
+    let sign = if thd > 0.0 {
+        1.0
+    } else if thd < 0.0 {
+        -1.0
+    } else {
+        0.0
+    };
+    p.fv()[j] * thd + p.fc()[j] * sign
 }
 
 /// Total energy T + V and its time derivative along (qd, qdd).

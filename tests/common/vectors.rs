@@ -47,6 +47,7 @@ fn params(v: &Value) -> Params {
         kr: f("kr"),
         m_p: f("m_p"),
         g: f("g"),
+        ..Params::d3_1200()
     }
 }
 

@@ -115,6 +115,10 @@ impl CBackend {
 
     /// The C name of an elementary function: `sin`, or `sinf` in the float build.
     fn func(&self, name: &str) -> String {
+        if name == "sign" {
+            // Not in math.h: delta_common.h defines it for delta_real.
+            return "delta_sign".to_string();
+        }
         match self.float {
             Float::F64 => name.to_string(),
             Float::F32 => format!("{name}f"),

@@ -147,6 +147,7 @@ pub fn model_file(m: &ModelProgram, trig: Trig) -> Result<String, String> {
     }
     let trait_impl = inverse_dynamics_impl(m, &ty)?;
     let forward_impl = forward_dynamics_impl(m, &ty)?;
+    let regressor_impl = regressor_impl(m, &ty)?;
 
     let folded_uses = m.folded.as_ref().map(|_| quote! { use delta_runtime::{ParamError, ParamProblem}; });
     let tokens = quote! {
@@ -178,6 +179,8 @@ pub fn model_file(m: &ModelProgram, trig: Trig) -> Result<String, String> {
         #trait_impl
 
         #forward_impl
+
+        #regressor_impl
     };
     let file: syn::File = syn::parse2(tokens).map_err(|e| format!("generated Rust does not parse: {e}"))?;
     Ok(format!("{header}\n{}", prettyplease::unparse(&file)))
@@ -192,7 +195,7 @@ pub fn method_name(sig: &Signature, with_state: bool) -> String {
     let stem = match sig.kind {
         Kind::Inverse => format!("tau_{}", sig.form.name()),
         Kind::Forward => format!("forward_{}", sig.form.name()),
-        Kind::Mass | Kind::Energy => return sig.name.clone(),
+        Kind::Mass | Kind::Energy | Kind::Regressor => return sig.name.clone(),
     };
     let base = if sig.extra.is_empty() { stem } else { format!("{stem}_with_force") };
     match (with_state, sig.form) {
@@ -214,10 +217,10 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
         _ => (format_ident!("CartesianState"), "Cartesian state"),
     };
     let doc = if with_state { format!("{} With the {other_doc} it implies.", sig.doc) } else { sig.doc.clone() };
-    // Inverse dynamics takes its state as one value, the other kinds each
+    // Inverse dynamics and the regressor take their state as one value, the other kinds each
     // group as an argument of its own.
     let own: Vec<_> = sig.groups().filter(|g| !sig.in_state(g.name)).collect();
-    let state_arg = (sig.kind == Kind::Inverse).then(|| {
+    let state_arg = sig.takes_state().then(|| {
         let state = format_ident!("{}", sig.form.rust_type());
         quote! { s: &#state<T>, }
     });
@@ -423,6 +426,29 @@ fn inverse_dynamics_impl(m: &ModelProgram, ty: &proc_macro2::Ident) -> Result<To
     Ok(quote! {
         impl<T: Real> InverseDynamics<T> for #ty<T> {
             #(#methods)*
+        }
+    })
+}
+
+/// `delta_runtime::Regressor` over the regressor entry points.
+fn regressor_impl(m: &ModelProgram, ty: &proc_macro2::Ident) -> Result<TokenStream, String> {
+    let find = |form: Form| {
+        m.entries
+            .iter()
+            .find(|e| e.signature.kind == Kind::Regressor && e.signature.form == form)
+            .map(|e| format_ident!("{}", method_name(&e.signature, false)))
+            .ok_or(format!("{}: no regressor entry point of the {} form", m.model, form.name()))
+    };
+    let (joint, mixed) = (find(Form::Joint)?, find(Form::Mixed)?);
+    Ok(quote! {
+        impl<T: Real> delta_runtime::Regressor<T> for #ty<T> {
+            fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
+                #ty::#joint(self, s)
+            }
+
+            fn regressor_mixed(&self, s: &MixedState<T>) -> Result<[T; 51], Error> {
+                #ty::#mixed(self, s)
+            }
         }
     })
 }

@@ -60,10 +60,10 @@ impl fmt::Display for Model {
 }
 
 /// Parameter names, in MODEL.md section 2 order (see [`crate::signature::PARAMS`]).
-pub const PARAMS: [&str; 15] = {
-    let mut names = [""; 15];
+pub const PARAMS: [&str; sig::PARAMS.len()] = {
+    let mut names = [""; sig::PARAMS.len()];
     let mut k = 0;
-    while k < 15 {
+    while k < names.len() {
         names[k] = crate::signature::PARAMS[k].name;
         k += 1;
     }
@@ -334,7 +334,14 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
             (Equations { e: std::array::from_fn(|k| e[k]), phi }, f)
         }
     };
-    let tau = ctx.with_graph(|g| torques(g, &eq, &phi_x, h_ext));
+    let rigid = ctx.with_graph(|g| torques(g, &eq, &phi_x, h_ext));
+    // Joint friction, at the joint rates of the form (derived from xd in the
+    // Cartesian form): tau_i += fv_i thd_i + fc_i sign(thd_i).
+    let tau: [Id; 3] = std::array::from_fn(|i| {
+        let rate = ctx.expr(map.get(&thd[i].id()).copied().unwrap_or(thd[i].id()));
+        let friction = sym.p(&name("fv", i)) * rate + sym.p(&name("fc", i)) * rate.sign();
+        (ctx.expr(rigid[i]) + friction).id()
+    });
     for (i, t) in tau.iter().enumerate() {
         named.push((name("tau", i), *t));
     }
@@ -355,6 +362,17 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
             let e = ctx.with_graph(|g| g.substitute(&energies, &map));
             named.push(("kinetic".into(), e[0]));
             named.push(("potential".into(), e[1]));
+        }
+        Kind::Regressor => {
+            let ids: HashMap<&str, Id> = PARAMS.iter().map(|&n| (n, ctx.param(n).id())).collect();
+            let y = ctx
+                .with_graph(|g| regressor(g, tau, |n| ids[n]))
+                .map_err(|e| format!("{}: {model}: {e}", signature.name))?;
+            for (i, row) in y.iter().enumerate() {
+                for (k, v) in row.iter().enumerate() {
+                    named.push((format!("Y{}_{}", i + 1, k + 1), *v));
+                }
+            }
         }
     }
     let mut hints: Vec<Id> = eq.e.to_vec();
@@ -417,6 +435,48 @@ fn forward(
     let masses = sym.p("m0") + sym.p("m_p") + sym.p("m1") + sym.p("m2");
     let inertia = masses * l1 * l1 + sym.p("I1") + sym.p("I2") + sym.p("I3") * kr * kr;
     named.push(("inertia".into(), inertia.id()));
+}
+
+/// The regressor of the torques `tau` in the standard parameters
+/// ([`delta_runtime::regressor::STANDARD`]): column `k` of standard
+/// parameter `factor * lever^n` is `(1/n!) d^(1+n) tau / d factor d lever^n`
+/// with every lever (`a1`, `a2`, `kr`) then set to zero, which is its
+/// coefficient if the torques are linear in the standard parameters. No
+/// column may depend on a factor (a torque quadratic in a mass would); that
+/// `Y phi` equals the torques is checked numerically by the tests, on
+/// consistent states of several robots (the graph's own sample points are
+/// not states, and M_fp's arc sine is undefined at most of them).
+fn regressor(g: &mut Graph, tau: [Id; 3], param: impl Fn(&str) -> Id) -> Result<[[Id; 17]; 3], String> {
+    use delta_runtime::regressor::{COLUMNS, LEVERS, STANDARD};
+    let zero = g.constant(0.0);
+    let levers: HashMap<Id, Id> = LEVERS.iter().map(|l| (param(l), zero)).collect();
+    let factors: Vec<Id> = STANDARD.iter().map(|s| param(s.factor)).collect();
+    let mut y = [[zero; COLUMNS]; 3];
+    for (i, row) in y.iter_mut().enumerate() {
+        let first = crate::diff::gradient(g, tau[i], &factors);
+        for (k, s) in STANDARD.iter().enumerate() {
+            let mut d = first[k];
+            if let Some((lever, power)) = s.lever {
+                for n in 1..=power {
+                    d = crate::diff::gradient(g, d, &[param(lever)])[0];
+                    let inv = g.constant(1.0 / f64::from(n));
+                    d = g.mul(d, inv);
+                }
+            }
+            row[k] = g.substitute(&[d], &levers)[0];
+        }
+    }
+    let flat: Vec<Id> = y.iter().flatten().copied().collect();
+    let inertial: Vec<Id> = factors.iter().copied().chain(levers.keys().copied()).collect();
+    let depends = g.depends_on(&inertial);
+    if let Some(k) = flat.iter().position(|c| depends[c.index()]) {
+        return Err(format!(
+            "the torques are not linear in the standard parameters: column {} ({}) depends on them",
+            k % COLUMNS + 1,
+            STANDARD[k % COLUMNS].name
+        ));
+    }
+    Ok(y)
 }
 
 /// Whether `a[k]` and `b[k]` agree at a few pseudo-random points of the

@@ -19,7 +19,8 @@
 //! let program = optimized.elaborate(None)?;
 //! let names: Vec<&str> = program.entries.iter().map(|e| e.signature.name.as_str()).collect();
 //! assert_eq!(&names[..6], ["tau_mixed", "tau_mixed_ext", "tau_joint", "tau_joint_ext", "tau_cartesian", "tau_cartesian_ext"]);
-//! assert_eq!(&names[6..], ["forward_joint", "forward_joint_ext", "mass_joint", "energy_joint"]);
+//! assert_eq!(&names[6..10], ["forward_joint", "forward_joint_ext", "mass_joint", "energy_joint"]);
+//! assert_eq!(&names[10..], ["regressor_joint", "regressor_mixed"]);
 //! # Ok::<(), delta_codegen::pipeline::PipelineError>(())
 //! ```
 

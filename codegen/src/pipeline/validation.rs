@@ -11,14 +11,41 @@ use crate::signature::GROUPS;
 
 /// The D3-1200 of MODEL.md section 2 in [`PARAMS`] order: the default robot
 /// for validation and for folded parameters.
-pub const D3_1200: [f64; 15] =
-    [0.25, 0.1, 0.375, 0.9, 0.122, 0.45, 0.94, 1.40, 0.39, 0.035, 0.39 * 0.9 * 0.9 / 12.0, 0.0, 1.0, 0.0, 9.81];
+pub const D3_1200: Robot = [
+    0.25,
+    0.1,
+    0.375,
+    0.9,
+    0.122,
+    0.45,
+    0.94,
+    1.40,
+    0.39,
+    0.035,
+    0.39 * 0.9 * 0.9 / 12.0,
+    0.0,
+    1.0,
+    0.0,
+    9.81,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+];
 
-/// Two more valid parameter sets (payload, rotor and gear, another geometry),
-/// so that validation sees every parameter matter.
-pub const OTHER_ROBOTS: [[f64; 15]; 2] = [
-    [0.25, 0.1, 0.375, 0.9, 0.122, 0.3, 0.94, 1.4, 0.39, 0.035, 0.01, 0.002, 7.0, 0.5, 9.80665],
-    [0.2, 0.05, 0.3, 0.8, 0.2, 0.5, 0.94, 2.0, 0.6, 0.05, 0.02, 0.0, 1.0, 0.0, 9.81],
+/// One parameter set: a value per entry of [`PARAMS`], in its order.
+pub type Robot = [f64; PARAMS.len()];
+
+/// Two more valid parameter sets (payload, rotor and gear, another geometry,
+/// joint friction), so that validation sees every parameter matter.
+pub const OTHER_ROBOTS: [Robot; 2] = [
+    [
+        0.25, 0.1, 0.375, 0.9, 0.122, 0.3, 0.94, 1.4, 0.39, 0.035, 0.01, 0.002, 7.0, 0.5, 9.80665, 0.3, 0.2, 0.1, 0.5,
+        0.4, 0.6,
+    ],
+    [0.2, 0.05, 0.3, 0.8, 0.2, 0.5, 0.94, 2.0, 0.6, 0.05, 0.02, 0.0, 1.0, 0.0, 9.81, 0.0, 0.1, 0.0, 0.2, 0.0, 0.0],
 ];
 
 struct Rng(u64);
@@ -32,13 +59,13 @@ impl Rng {
     }
 }
 
-fn param(p: &[f64; 15], name: &str) -> f64 {
+fn param(p: &Robot, name: &str) -> f64 {
     PARAMS.iter().position(|n| *n == name).map_or(f64::NAN, |k| p[k])
 }
 
 /// A consistent mixed state `(x, xd, xdd, th, thd, thdd)` for `p`, or `None`
 /// when the drawn position is unreachable or close to a singularity.
-fn state(p: &[f64; 15], rng: &mut Rng) -> Option<[[f64; 3]; 6]> {
+fn state(p: &Robot, rng: &mut Rng) -> Option<[[f64; 3]; 6]> {
     let (r, l1, l2) = (param(p, "r_f") - param(p, "r_e"), param(p, "l1"), param(p, "l2"));
     let reach = r + l1;
     let x = [rng.next(-0.5, 0.5) * reach, rng.next(-0.5, 0.5) * reach, -rng.next(0.5, 1.1) * l2];
@@ -75,7 +102,7 @@ fn state(p: &[f64; 15], rng: &mut Rng) -> Option<[[f64; 3]; 6]> {
 }
 
 /// The robots whose states validate an optimisation by default.
-pub fn robots() -> Vec<[f64; 15]> {
+pub fn robots() -> Vec<Robot> {
     let mut v = vec![D3_1200];
     v.extend(OTHER_ROBOTS);
     v
@@ -84,7 +111,7 @@ pub fn robots() -> Vec<[f64; 15]> {
 /// `per_robot` validation cases for each parameter set, in the slot order of
 /// `m.graph`. External forces and the torques of forward dynamics (when the
 /// graph has them) are random too.
-pub fn validation_cases(m: &ModelGraph, robots: &[[f64; 15]], per_robot: usize, seed: u64) -> Vec<Case> {
+pub fn validation_cases(m: &ModelGraph, robots: &[Robot], per_robot: usize, seed: u64) -> Vec<Case> {
     let mut rng = Rng(seed | 1);
     let mut cases = Vec::new();
     for p in robots {

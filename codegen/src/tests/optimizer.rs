@@ -153,13 +153,20 @@ fn optimisation_is_deterministic_and_never_costlier() {
     }
 }
 
+/// What the joint friction `fv_i thd_i + fc_i sign(thd_i)`, added to each
+/// torque, costs: 3 signs, 6 products and 6 sums.
+const FRICTION_OPS: u64 = 15;
+
 #[test]
 fn optimised_models_meet_their_operation_targets() {
-    // MODEL.md / issue targets: M_s at most 126, M_f at most 194 per evaluation.
+    // MODEL.md / issue targets for the rigid-body torques: M_s at most 126,
+    // M_f at most 194 per evaluation; the joint friction adds its own
+    // FRICTION_OPS (a sign per joint among them).
     for (model, target) in [(Model::Simplified, 126), (Model::Full, 194)] {
         let o = pipeline::derive(model).unwrap().optimize(&Options::default()).unwrap();
         let per_eval = o.counts("tau_mixed").unwrap().0.per_eval;
-        assert!(per_eval.total() <= target, "{model}: {per_eval}");
+        assert!(per_eval.total() <= target + FRICTION_OPS, "{model}: {per_eval}");
+        assert_eq!(per_eval[Op::Sign], 3, "{model}: {per_eval}");
         assert_eq!((per_eval[Op::Sin], per_eval[Op::Cos], per_eval[Op::Div]), (3, 3, 1), "{model}: {per_eval}");
     }
 }
@@ -170,7 +177,9 @@ fn joint_and_cartesian_forms_hold_their_counts() {
     // are today's counts, so that a change that loses ground fails. The
     // Cartesian torque path has no trigonometric call, and the joint form
     // one reciprocal in its forward kinematics and one for Phi_x.
-    let limits = [(Model::Simplified, 311, 296), (Model::Full, 359, 344), (Model::PaperForm, 977, 941)];
+    // With the joint friction's FRICTION_OPS included.
+    let limits = [(Model::Simplified, 311, 296), (Model::Full, 359, 344), (Model::PaperForm, 977, 941)]
+        .map(|(m, j, c)| (m, j + FRICTION_OPS, c + FRICTION_OPS));
     for (model, joint, cartesian) in limits {
         let o = pipeline::derive(model).unwrap().optimize(&Options::default()).unwrap();
         let j = o.counts("tau_joint").unwrap().0.per_eval;

@@ -33,6 +33,10 @@ pub(crate) struct Coeffs<T> {
     pub tol_residual: T,
     /// Smallest accepted `|det D|`.
     pub tol_det: T,
+    /// Viscous friction per joint.
+    pub fv: [T; 3],
+    /// Coulomb friction per joint.
+    pub fc: [T; 3],
 }
 
 impl<T: Real> Coeffs<T> {
@@ -52,6 +56,8 @@ impl<T: Real> Coeffs<T> {
             l2sq: l2 * l2,
             tol_residual: consistency_tol::<T>() * l2 * l2,
             tol_det: singular_tol::<T>() * l2 * l2 * l2,
+            fv: p.fv().map(f),
+            fc: p.fc().map(f),
         }
     }
 }
@@ -147,7 +153,9 @@ impl<T: Real, const COUPLED: bool> HandDerived<T, COUPLED> {
                 e_th = e_th - k.c * (s[i] * xddr[i] + c[i] * zdd);
             }
             let q = s[i] * (xr[i] - k.r) + c[i] * z;
-            tau[i] = e_th - q * (f.dot(cr[i]) * l1_over_det);
+            // Joint friction acts at the motor, outside the Lagrangian.
+            let friction = k.fv[i] * thd[i] + k.fc[i] * thd[i].sign();
+            tau[i] = e_th - q * (f.dot(cr[i]) * l1_over_det) + friction;
         }
         Ok(tau)
     }

@@ -45,6 +45,12 @@
 //! `D^T mu = E_x - h_ext` (`D` has the rows `d_i`, `mu = 2 lambda`), solved by
 //! Cramer's rule with the adjugate rows `d_2 x d_3, d_3 x d_1, d_1 x d_2`, and
 //! `tau_i = E_th_i - l1 q_i mu_i`.
+//!
+//! # Joint friction
+//!
+//! Friction acts at each motor, outside the Lagrangian:
+//! `tau_i += fv_i thd_i + fc_i sign(thd_i)`, with `sign(0) = 0` (no friction
+//! torque at rest; stiction is not modelled).
 
 mod core;
 mod full;

@@ -16,7 +16,7 @@ typedef float delta_real; /* float build */
 
 /* Robot parameters, SI units, as in MODEL.md section 2. */
 typedef struct {
-    delta_real r_f, r_e, l1, l2, a1, a2, m0, m1, m2, I1, I2, I3, kr, m_p, g;
+    delta_real r_f, r_e, l1, l2, a1, a2, m0, m1, m2, I1, I2, I3, kr, m_p, g, fv1, fv2, fv3, fc1, fc2, fc3;
 } delta_params;
 
 /* The joint state an entry point taking Cartesian input returns on request. */
@@ -45,6 +45,12 @@ static inline int delta_params_valid(const delta_params *p)
     ok = ok && isfinite(p->kr);
     ok = ok && isfinite(p->m_p);
     ok = ok && isfinite(p->g);
+    ok = ok && isfinite(p->fv1);
+    ok = ok && isfinite(p->fv2);
+    ok = ok && isfinite(p->fv3);
+    ok = ok && isfinite(p->fc1);
+    ok = ok && isfinite(p->fc2);
+    ok = ok && isfinite(p->fc3);
     ok = ok && p->r_f > 0.0f;
     ok = ok && p->r_e >= 0.0f;
     ok = ok && p->l1 > 0.0f;
@@ -60,10 +66,22 @@ static inline int delta_params_valid(const delta_params *p)
     ok = ok && p->kr > 0.0f;
     ok = ok && p->m_p >= 0.0f;
     ok = ok && p->g >= 0.0f;
+    ok = ok && p->fv1 >= 0.0f;
+    ok = ok && p->fv2 >= 0.0f;
+    ok = ok && p->fv3 >= 0.0f;
+    ok = ok && p->fc1 >= 0.0f;
+    ok = ok && p->fc2 >= 0.0f;
+    ok = ok && p->fc3 >= 0.0f;
     ok = ok && p->r_e < p->r_f;
     ok = ok && p->a1 <= p->l1;
     ok = ok && p->a2 <= p->l2;
     return ok;
+}
+
+/* The direction of Coulomb friction: 1, -1, or 0 at rest (and for NaN). */
+static inline delta_real delta_sign(delta_real v)
+{
+    return (delta_real)((v > 0.0f) - (v < 0.0f));
 }
 
 #endif /* DELTA_COMMON_H */

@@ -153,11 +153,13 @@ fn the_thd_w_prime_xd_terms_of_euler_lagrange_cancel() {
 }
 
 #[test]
-fn normal_forms_take_m_f_from_462_to_164_operations() {
+fn normal_forms_take_m_f_from_477_to_179_operations() {
+    // Both counts include the joint friction, 15 operations of each (3 signs,
+    // 6 products, 6 sums) that no rewrite can remove: 462 and 164 without.
     let d = pipeline::derive(Model::Full).unwrap();
-    assert_eq!(d.counts("tau_mixed").unwrap().1.per_eval.total(), 462);
+    assert_eq!(d.counts("tau_mixed").unwrap().1.per_eval.total(), 477);
     let with = d.optimize(&Options::default()).unwrap();
-    assert_eq!(with.counts("tau_mixed").unwrap().0.per_eval.total(), 164);
+    assert_eq!(with.counts("tau_mixed").unwrap().0.per_eval.total(), 179);
     let without = d.optimize(&Options { normal_forms: false, ..Options::default() }).unwrap();
     let n = without.counts("tau_mixed").unwrap().0.per_eval.total();
     assert!(n > 250, "without normal forms the e-graph alone reaches {n}");
