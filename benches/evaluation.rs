@@ -212,6 +212,14 @@ fn evaluation(c: &mut Criterion) {
     bench(c, "M_f forward", "generated Rust f64", &torques, |(th, thd, tau)| gf.forward_joint(th, thd, tau));
     bench(c, "M_fp forward", "generated Rust f64", &torques, |(th, thd, tau)| gfp.forward_joint(th, thd, tau));
 
+    // The regressor in the standard parameters (identification), both forms.
+    bench(c, "M_s regressor", "generated Rust f64, mixed", &states, |s| gs.regressor_mixed(s));
+    bench(c, "M_s regressor", "generated Rust f64, joint", &joints, |s| gs.regressor_joint(s));
+    bench(c, "M_f regressor", "generated Rust f64, mixed", &states, |s| gf.regressor_mixed(s));
+    bench(c, "M_f regressor", "generated Rust f64, joint", &joints, |s| gf.regressor_joint(s));
+    bench(c, "M_fp regressor", "generated Rust f64, mixed", &states, |s| gfp.regressor_mixed(s));
+    bench(c, "M_fp regressor", "generated Rust f64, joint", &joints, |s| gfp.regressor_joint(s));
+
     // The floor every model pays: the three sine and cosine pairs, by libm
     // and by the polynomial kernel the generated code calls.
     bench(c, "floor", "3 sin + 3 cos", &states, |s| [0, 1, 2].map(|i| (s.th[i].sin(), s.th[i].cos())));

@@ -139,6 +139,24 @@ fn noise_free_logs_give_the_true_base_parameters_and_a_file_that_reproduces_them
         let worst = measured.iter().zip(&replay).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         assert!(worst <= 1e-8, "{i}: the identified file replays the log within {worst:e} N m");
     }
+    // The same log as joint states only: the same base parameters.
+    let joint: Vec<String> = log_rows
+        .iter()
+        .map(|r| {
+            let keep =
+                |k: usize| !["x", "y", "z", "xd", "yd", "zd", "xdd", "ydd", "zdd"].contains(&log_rows[0][k].as_str());
+            r.iter().enumerate().filter(|(k, _)| keep(*k)).map(|(_, c)| c.as_str()).collect::<Vec<_>>().join(",")
+        })
+        .collect();
+    let joint_log = tmp("clean-joint-log.csv");
+    std::fs::write(&joint_log, joint.join("\n") + "\n").unwrap();
+    let (jl, jout) = (joint_log.to_str().unwrap(), tmp("clean-joint.toml"));
+    let args = ["identify", "--model", "f", "--input", jl, "--input-form", "joint", "--params", NOMINAL, "--json"];
+    let text = run_ok(&[&args[..], &["--out", jout.to_str().unwrap()]].concat());
+    let from_joints = values(&serde_json::from_str(&text).unwrap(), "value");
+    for (j, (a, b)) in from_joints.iter().zip(&got).enumerate() {
+        assert!((a - b).abs() <= 1e-9 * b.abs(), "theta{} from joint states: {a} vs {b}", j + 1);
+    }
     let params = delta_codegen::params_file::load(Some(&out)).unwrap();
     assert!(params.validate().is_ok());
     assert_eq!((params.l1, params.l2, params.kr, params.g), (0.375, 0.9, 1.0, 9.81), "geometry, gear and g kept");

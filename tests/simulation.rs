@@ -228,3 +228,27 @@ fn plant_errors_and_friction_change_what_the_feedforward_leaves() {
         }
     }
 }
+
+#[test]
+fn a_feedforward_that_knows_the_friction_compensates_it() {
+    // The same friction plant, fed forward by M_f with and without the
+    // plant's friction parameters: with them, only the reference's
+    // interpolation is left, as without friction.
+    let p = Params::d3_1200();
+    let with = p.with_friction([0.5; 3], [0.3; 3]);
+    let r = reference(&p);
+    let gains = Gains { kp: [400.0; 3], kd: [20.0; 3] };
+    let plant = generated(ModelArg::F, &with).unwrap();
+    let run = |ff: &Params| {
+        let model = generated(ModelArg::F, ff).unwrap();
+        let t = track(plant.as_ref(), Some(model.as_ref()), &r, gains, 1).unwrap();
+        assert!(t.run.stop.is_none());
+        t.error.unwrap()
+    };
+    let (blind, knowing) = (run(&p), run(&with));
+    for j in 0..3 {
+        println!("joint {}: rms M_f without friction {:.3e}, with {:.3e} rad", j + 1, blind.rms[j], knowing.rms[j]);
+        assert!(knowing.max_abs[j] < 1e-5, "joint {j}: {:e}", knowing.max_abs[j]);
+        assert!(blind.rms[j] > 100.0 * knowing.rms[j], "joint {j}");
+    }
+}
