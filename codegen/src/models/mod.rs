@@ -137,6 +137,12 @@ impl ModelGraph {
             .collect()
     }
 
+    /// The node of the value the form named `name` (an output, or an
+    /// intermediate such as `tau1` in the regressor's graph).
+    pub fn named(&self, name: &str) -> Option<Id> {
+        self.named.iter().find(|(n, _)| n == name).map(|v| v.1)
+    }
+
     /// The nodes whose normal forms help the optimiser (the `hints` field).
     pub fn hints(&self) -> Vec<Id> {
         self.hints.clone()
@@ -501,4 +507,23 @@ fn subst_rows(ctx: &Ctx, phi: &[[Id; 6]; 3], map: &HashMap<Id, Id>) -> [[Id; 6];
     let flat: Vec<Id> = phi.iter().flatten().copied().collect();
     let new = ctx.with_graph(|g| g.substitute(&flat, map));
     std::array::from_fn(|i| std::array::from_fn(|k| new[6 * i + k]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_regressor_passes_its_numeric_check_and_a_wrong_column_fails_it() {
+        let sig = Signature::regressor(Form::Mixed);
+        let mut m = build(Model::Full, &sig, None).unwrap();
+        assert_eq!(crate::pipeline::check_linear(&m), Ok(()));
+        // m0's column in place of m1 a1's: tau is no longer Y phi.
+        let m0 = m.named("Y1_1").unwrap();
+        for entry in m.named.iter_mut().filter(|(n, _)| n == "Y1_4") {
+            entry.1 = m0;
+        }
+        let err = crate::pipeline::check_linear(&m).unwrap_err();
+        assert!(err.contains("not linear in the standard parameters"), "{err}");
+    }
 }

@@ -33,7 +33,7 @@ use crate::graph::{Graph, Id};
 use crate::models::{build, signatures, Model, ModelGraph};
 use crate::ops::{dag_counts_where, tree_counts_where, OpCounts};
 use crate::optimize::{optimize, OptimizeError, Options, Report};
-use crate::signature::{param_index, Factor, Form, OutputKind, Signature, Test, PARAMS};
+use crate::signature::{param_index, Factor, Form, Kind, OutputKind, Signature, Test, PARAMS};
 use std::fmt;
 
 /// Why a stage failed.
@@ -156,7 +156,50 @@ pub fn derive(model: Model) -> Result<Derived, PipelineError> {
         .iter()
         .map(|s| build(model, s, None).map_err(|e| PipelineError::Elaborate(model, e)))
         .collect::<Result<Vec<_>, _>>()?;
+    for e in entries.iter().filter(|e| e.signature.kind == Kind::Regressor) {
+        check_linear(e).map_err(|m| PipelineError::Elaborate(model, format!("{}: {m}", e.signature.name)))?;
+    }
     Ok(Derived { model, entries })
+}
+
+/// That the regressor reproduces the torques, `Y phi = tau`, on consistent
+/// states of the validation robots (with their masses, inertias and
+/// friction): the numerical half of the linearity check (the symbolic half
+/// is in the regressor's construction).
+pub(crate) fn check_linear(m: &ModelGraph) -> Result<(), String> {
+    use delta_runtime::regressor::{COLUMNS, STANDARD};
+    let id = |name: String| m.named(&name).ok_or(format!("the graph has no value {name}"));
+    let tau: Vec<Id> = (1..=3).map(|i| id(format!("tau{i}"))).collect::<Result<_, _>>()?;
+    let y: Vec<Id> =
+        (1..=3).flat_map(|i| (1..=COLUMNS).map(move |k| format!("Y{i}_{k}"))).map(id).collect::<Result<_, _>>()?;
+    let cases = validation::validation_cases(m, &validation::robots(), 8, 0x11ea);
+    if cases.is_empty() {
+        return Err("no validation state".into());
+    }
+    for case in &cases {
+        let value = |name: &str| m.graph.params().iter().position(|p| p == name).map_or(f64::NAN, |k| case.params[k]);
+        let phi: Vec<f64> = STANDARD
+            .iter()
+            .map(|s| match s.lever {
+                None => value(s.factor),
+                Some((lever, n)) => value(s.factor) * value(lever).powi(n as i32),
+            })
+            .collect();
+        let v = m.graph.eval(&[tau.clone(), y.clone()].concat(), &case.inputs, &case.params);
+        for i in 0..3 {
+            let terms = (0..COLUMNS).map(|k| v[3 + COLUMNS * i + k] * phi[k]);
+            let (sum, size) = terms.fold((0.0, 0.0), |(s, a), t| (s + t, a + t.abs()));
+            if !((sum - v[i]).abs() <= 1e-9 * size + 1e-12) {
+                return Err(format!(
+                    "Y phi = {sum} but tau{} = {} at a validation state: the torques are not linear in the \
+                     standard parameters",
+                    i + 1,
+                    v[i]
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 impl Derived {
