@@ -45,6 +45,8 @@ pub enum Lang {
     Rust,
     /// C99.
     C,
+    /// IEC 61131-3 Structured Text (TwinCAT 3, CODESYS).
+    St,
 }
 
 /// Which models to generate.

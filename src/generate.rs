@@ -1,4 +1,4 @@
-//! `delta generate`: optimised Rust or C for one or all models, with the
+//! `delta generate`: optimised Rust, C or Structured Text for one or all models, with the
 //! operation counts of what was written.
 
 use crate::cli::{FloatArg, GenerateArgs, Lang, ModelsArg, TrigArg};
@@ -13,8 +13,8 @@ pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
     if args.lang == Lang::Rust && args.float.is_some() {
         return Err("--float applies to C; the Rust is generic over delta_runtime::Real (f64, f32)".into());
     }
-    if args.lang == Lang::Rust && args.c_inline {
-        return Err("--c-inline applies to C; the Rust methods are #[inline(always)] already".into());
+    if args.lang != Lang::C && args.c_inline {
+        return Err("--c-inline applies to C (the Rust methods are #[inline(always)] already)".into());
     }
     let params = crate::params_file::load(args.params.as_deref())?;
     if args.params.is_some() && !args.fold_params {
@@ -45,6 +45,7 @@ pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
     let (programs, files) = match args.lang {
         Lang::Rust => builder.rust_files(),
         Lang::C => builder.c_files(),
+        Lang::St => builder.st_files(),
     }
     .map_err(|e| e.to_string())?;
     let written = write_all(&args.out, &files).map_err(|e| e.to_string())?;

@@ -93,6 +93,21 @@ fn options_that_do_nothing_for_the_language_are_refused_or_named() {
 }
 
 #[test]
+fn structured_text_is_written_for_every_model() {
+    let out = tmp("st");
+    let o = delta(&["generate", "--lang", "st", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["delta_common.st", "delta_s.st", "delta_f.st", "delta_fp.st"] {
+        let text = std::fs::read_to_string(out.join(f)).unwrap();
+        assert!(text.starts_with("(* delta_"), "{f}");
+    }
+    let f = std::fs::read_to_string(out.join("delta_f.st")).unwrap();
+    assert!(f.contains("FUNCTION delta_f_tau_cartesian_ext : INT"));
+    let o = delta(&["generate", "--lang", "st", "--c-inline", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
 fn builder_reads_the_parameter_files_the_cli_reads() {
     use delta_codegen::{models::Model, BuildError, Builder};
     let dir = tmp("params_file");

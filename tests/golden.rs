@@ -1,6 +1,6 @@
 //! The emitted code and the operation-count report, held to checked-in
-//! expectations: the Rust of all three models, the C for the D3-1200
-//! (`generated/c`, the export users copy), a float build with folded
+//! expectations: the Rust of all three models, the C and the Structured
+//! Text for the D3-1200 (`generated/c`, `generated/st`, the exports users copy), a float build with folded
 //! parameters, and the text of `delta ops`. `DELTA_BLESS=1 cargo test --test
 //! golden` rewrites them after an intended change.
 
@@ -28,6 +28,12 @@ fn emitted_rust_matches_its_golden_files() {
 fn checked_in_c_is_what_the_generator_writes() {
     let (_, files) = Builder::all().c_files().unwrap();
     check_all(&under("generated/c", files));
+}
+
+#[test]
+fn checked_in_structured_text_is_what_the_generator_writes() {
+    let (_, files) = Builder::all().st_files().unwrap();
+    check_all(&under("generated/st", files));
 }
 
 #[test]

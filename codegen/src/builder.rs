@@ -217,6 +217,15 @@ impl Builder {
         Ok((programs, files))
     }
 
+    /// The Structured Text files (`delta_common.st`, `delta_<m>.st`), without writing them.
+    pub fn st_files(&self) -> Result<(Vec<ModelProgram>, Vec<File>), BuildError> {
+        let programs = self.programs()?;
+        let files = crate::emit::st::StBackend { float: self.float }
+            .files(&programs)
+            .map_err(|e| BuildError::Emit(programs[0].model, e))?;
+        Ok((programs, files))
+    }
+
     /// Writes `<module>.rs` per model into `dir`.
     pub fn emit_rust(&self, dir: impl AsRef<Path>) -> Result<Vec<Written>, BuildError> {
         write_all(dir.as_ref(), &self.rust_files()?.1)

@@ -6,6 +6,7 @@ pub mod cli;
 pub mod golden;
 pub mod interpreted;
 pub mod oracle;
+pub mod st;
 pub mod vectors;
 
 use delta_runtime::Params;

@@ -103,14 +103,8 @@ impl CBackend {
 
     /// A literal of the build's type, exactly as the Rust `T::from_f64` rounds it.
     fn lit(&self, v: f64) -> Result<String, String> {
-        if !v.is_finite() {
-            return Err(format!("cannot emit the non-finite constant {v}"));
-        }
-        let text = match self.float {
-            Float::F64 => format!("{:?}", v.abs()),
-            Float::F32 => format!("{:?}f", (v as f32).abs()),
-        };
-        Ok(if v.is_sign_negative() && v != 0.0 { format!("(-{text})") } else { text })
+        let float = self.float;
+        float.literal(v, |digits| if float == Float::F32 { format!("{digits}f") } else { digits })
     }
 
     /// The C name of an elementary function: `sin`, or `sinf` in the float build.

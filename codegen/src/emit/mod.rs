@@ -6,20 +6,39 @@ pub mod c;
 mod c_trig;
 pub mod elaborate;
 pub mod rust;
+pub mod st;
 
 use crate::models::Model;
 use crate::ops::OpCounts;
 use crate::signature::{Factor, Signature};
 use elaborate::Program;
 
-/// Scalar type of the emitted code (C only: the Rust is generic).
+/// Scalar type of the emitted code (C and Structured Text: the Rust is generic).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Float {
-    /// `double`.
+    /// `double` (`LREAL`).
     #[default]
     F64,
-    /// `float`, with `f` literals and `sinf`, `cosf`, ...
+    /// `float` (`REAL`), with `f` literals and `sinf`, `cosf`, ... in C.
     F32,
+}
+
+impl Float {
+    /// A literal of the build's type, exactly as the Rust `T::from_f64`
+    /// rounds it: `spell` writes the shortest round-trip digits of its
+    /// magnitude in the language's form, and a negative value is
+    /// parenthesised, `(-1.5)`.
+    pub(crate) fn literal(self, v: f64, spell: impl Fn(String) -> String) -> Result<String, String> {
+        if !v.is_finite() {
+            return Err(format!("cannot emit the non-finite constant {v}"));
+        }
+        let digits = match self {
+            Float::F64 => format!("{:?}", v.abs()),
+            Float::F32 => format!("{:?}", (v as f32).abs()),
+        };
+        let text = spell(digits);
+        Ok(if v.is_sign_negative() && v != 0.0 { format!("(-{text})") } else { text })
+    }
 }
 
 /// How the emitted code computes the sine and cosine of an angle.

@@ -1,0 +1,238 @@
+//! The emitted Structured Text, run by the test interpreter of its subset
+//! (`tests/common/st.rs`): every entry point of every model against the
+//! generated Rust on consistent states of three robots (1e-12 relative,
+//! LREAL), the status codes of bad input, unreachable, singular and
+//! inconsistent states, and a broken file refused by the parser or caught by
+//! the numbers.
+
+mod common;
+
+use common::param_sets;
+use common::st::{Program, Value};
+use delta_codegen::models::Model;
+use delta_codegen::Builder;
+use delta_generated::{Full, PaperForm, Simplified};
+use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
+use delta_runtime::{ForwardDynamics, InverseDynamics, MixedState, Params, Regressor};
+
+trait Generated: InverseDynamics<f64> + ForwardDynamics<f64> + Regressor<f64> {}
+impl<T: InverseDynamics<f64> + ForwardDynamics<f64> + Regressor<f64>> Generated for T {}
+
+fn rust(model: Model, p: &Params) -> Box<dyn Generated> {
+    match model {
+        Model::Simplified => Box::new(Simplified::<f64>::new(p).unwrap()),
+        Model::Full => Box::new(Full::<f64>::new(p).unwrap()),
+        Model::PaperForm => Box::new(PaperForm::<f64>::new(p).unwrap()),
+    }
+}
+
+/// The common file and each model's file, as the generator writes them.
+fn files() -> Vec<(String, String)> {
+    Builder::all().st_files().unwrap().1.into_iter().map(|f| (f.path, f.text)).collect()
+}
+
+fn program(files: &[(String, String)], model: Model) -> Program {
+    let text = |name: &str| files.iter().find(|f| f.0 == name).map(|f| f.1.as_str()).unwrap();
+    Program::parse(&[text("delta_common.st"), text(&format!("delta_{}.st", model.short_name()))]).unwrap()
+}
+
+/// The model's coefficients from `delta_<m>_prepare`, and its status.
+fn prepare(prog: &Program, model: Model, p: &Params) -> (i64, Value) {
+    let m = model.short_name();
+    let params = prog.make("delta_params", &p.fields()).unwrap();
+    let k = prog.make(&format!("delta_{m}_coeffs"), &[]).unwrap();
+    let (status, args) = prog.call(&format!("delta_{m}_prepare"), vec![params, k]).unwrap();
+    (status_of(&status), args[1].clone())
+}
+
+fn status_of(v: &Value) -> i64 {
+    match v {
+        Value::Real(x) => *x as i64,
+        other => panic!("status {other:?}"),
+    }
+}
+
+fn arr(v: [f64; 3]) -> Value {
+    Value::Array(v.to_vec())
+}
+
+/// Calls entry point `entry` with the input groups `inputs`, `n` results
+/// and `states` state outputs (and `with_state` when there are any): the
+/// status, the results and the state outputs.
+fn call(
+    prog: &Program,
+    model: Model,
+    k: &Value,
+    entry: &str,
+    inputs: &[[f64; 3]],
+    n: usize,
+    states: usize,
+) -> (i64, Vec<f64>, Vec<Vec<f64>>) {
+    let mut args: Vec<Value> = inputs.iter().map(|v| arr(*v)).collect();
+    if states > 0 {
+        args.push(Value::Bool(true));
+    }
+    args.push(k.clone());
+    args.push(Value::Array(vec![0.0; n]));
+    args.extend((0..states).map(|_| Value::Array(vec![0.0; 3])));
+    let (status, out) = prog.call(&format!("delta_{}_{entry}", model.short_name()), args).unwrap();
+    let base = inputs.len() + usize::from(states > 0) + 1;
+    let real = |v: &Value| match v {
+        Value::Array(a) => a.clone(),
+        other => panic!("{other:?}"),
+    };
+    (status_of(&status), real(&out[base]), out[base + 1..].iter().map(real).collect())
+}
+
+/// `|a - b|` relative to the largest of `b` (at least 1).
+fn rel(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+    a.iter().zip(b).map(|(x, y)| (x - y).abs() / scale).fold(0.0, f64::max)
+}
+
+#[test]
+fn every_entry_point_agrees_with_the_generated_rust() {
+    let files = files();
+    for model in Model::ALL {
+        let prog = program(&files, model);
+        let mut worst = 0.0f64;
+        for (set, p) in param_sets() {
+            let (status, k) = prepare(&prog, model, &p);
+            assert_eq!(status, 0, "{set}: prepare");
+            let r = rust(model, &p);
+            // 1,000 states on the robot with friction, 100 on the others.
+            let n = if set == "alt1" { 1000 } else { 100 };
+            let mut rng = SplitMix64::new(17);
+            for st in consistent_states(&p, 91, n, &Limits::default()) {
+                let MixedState { x, xd, xdd, th, thd, thdd } = st;
+                let h = rng.in_ball(20.0);
+                let mut check = |what: &str, got: (i64, Vec<f64>, Vec<Vec<f64>>), want: &[f64], state: &[[f64; 3]]| {
+                    assert_eq!(got.0, 0, "{set} {model} {what}");
+                    let e = rel(&got.1, want);
+                    assert!(e <= 1e-12, "{set} {model} {what}: {:?} vs {want:?} ({e:e})", got.1);
+                    for (g, w) in got.2.iter().zip(state) {
+                        assert!(rel(g, w) <= 1e-9, "{set} {model} {what}: state {g:?} vs {w:?}");
+                    }
+                    worst = worst.max(e);
+                };
+                let tau = r.tau_mixed(&st).unwrap();
+                check("tau_mixed", call(&prog, model, &k, "tau_mixed", &[x, xd, xdd, th, thd, thdd], 3, 0), &tau, &[]);
+                let tau = r.tau_mixed_ext(&st, Some(h)).unwrap();
+                let got = call(&prog, model, &k, "tau_mixed_ext", &[x, xd, xdd, th, thd, thdd, h], 3, 0);
+                check("tau_mixed_ext", got, &tau, &[]);
+                let tau = r.tau_joint_ext(&st.joint(), Some(h)).unwrap();
+                let got = call(&prog, model, &k, "tau_joint_ext", &[th, thd, thdd, h], 3, 3);
+                check("tau_joint_ext", got, &tau, &[x, xd, xdd]);
+                let tau = r.tau_cartesian(&st.cartesian()).unwrap();
+                let got = call(&prog, model, &k, "tau_cartesian", &[x, xd, xdd], 3, 3);
+                check("tau_cartesian", got, &tau, &[th, thd, thdd]);
+                let torque = [0; 3].map(|_| rng.uniform(-40.0, 40.0));
+                let acc = r.forward_joint_ext(&th, &thd, &torque, Some(h)).unwrap();
+                let got = call(&prog, model, &k, "forward_joint_ext", &[th, thd, torque, h], 3, 3);
+                assert!(rel(&got.1, &acc) <= 1e-12, "{set} {model} forward: {:?} vs {acc:?}", got.1);
+                let a = r.mass_joint(&th).unwrap();
+                check("mass_joint", call(&prog, model, &k, "mass_joint", &[th], 9, 0), &a, &[]);
+                let e = r.energy_joint(&th, &thd).unwrap();
+                check("energy_joint", call(&prog, model, &k, "energy_joint", &[th, thd], 2, 0), &e, &[]);
+                let y = r.regressor_mixed(&st).unwrap();
+                let got = call(&prog, model, &k, "regressor_mixed", &[x, xd, xdd, th, thd, thdd], 51, 0);
+                check("regressor_mixed", got, &y, &[]);
+                let y = r.regressor_joint(&st.joint()).unwrap();
+                check("regressor_joint", call(&prog, model, &k, "regressor_joint", &[th, thd, thdd], 51, 0), &y, &[]);
+            }
+        }
+        println!("{model}: Structured Text vs Rust, worst relative difference {worst:e}");
+    }
+}
+
+#[test]
+fn folded_and_real_builds_parse_and_agree() {
+    // Folded parameters (the D3-1200's), LREAL: the same torques; REAL: the
+    // same program with single-precision literals (the interpreter computes
+    // in f64, so this holds the text, not float arithmetic, to 1e-6).
+    let p = Params::d3_1200();
+    let folded = Builder::all().params(p.fields()).fold_params(true).st_files().unwrap().1;
+    let real = Builder::all().float(delta_codegen::emit::Float::F32).st_files().unwrap().1;
+    for (files, tol) in [(folded, 1e-12), (real, 1e-6)] {
+        let files: Vec<(String, String)> = files.into_iter().map(|f| (f.path, f.text)).collect();
+        if tol > 1e-12 {
+            assert!(files[1].1.contains("OF REAL") && !files[1].1.contains("LREAL"));
+        }
+        for model in Model::ALL {
+            let prog = program(&files, model);
+            let (status, k) = prepare(&prog, model, &p);
+            assert_eq!(status, 0);
+            let r = rust(model, &p);
+            for st in consistent_states(&p, 23, 50, &Limits::default()) {
+                let MixedState { x, xd, xdd, th, thd, thdd } = st;
+                let got = call(&prog, model, &k, "tau_mixed", &[x, xd, xdd, th, thd, thdd], 3, 0);
+                assert_eq!(got.0, 0);
+                let e = rel(&got.1, &r.tau_mixed(&st).unwrap());
+                assert!(e <= tol, "{model}: {e:e}");
+            }
+        }
+    }
+}
+
+#[test]
+fn generating_twice_gives_identical_files() {
+    assert_eq!(files(), files());
+}
+
+#[test]
+fn statuses_are_the_c_codes() {
+    let files = files();
+    let p = Params::d3_1200();
+    for model in Model::ALL {
+        let prog = program(&files, model);
+        let (_, k) = prepare(&prog, model, &p);
+        let st = consistent_states(&p, 5, 1, &Limits::default())[0];
+        let MixedState { x, xd, xdd, th, thd, thdd } = st;
+        let status =
+            |entry: &str, inputs: &[[f64; 3]], states: usize| call(&prog, model, &k, entry, inputs, 3, states).0;
+        let mut nan = xd;
+        nan[1] = f64::NAN;
+        assert_eq!(status("tau_mixed", &[x, nan, xdd, th, thd, thdd], 0), 1, "{model}: NaN");
+        assert_eq!(status("tau_cartesian", &[[0.0, 0.0, -2.0], xd, xdd], 3), 3, "{model}: unreachable");
+        assert_eq!(status("tau_joint", &[[2.3, 1.38, -0.07], thd, thdd], 3), 3, "{model}: no FK solution");
+        let on_axis = [(-p.r() / p.l1).acos(); 3];
+        assert_eq!(status("tau_joint", &[on_axis, thd, thdd], 3), 2, "{model}: singular");
+        let mut off = x;
+        off[2] += 0.01;
+        assert_eq!(status("tau_mixed", &[off, xd, xdd, th, thd, thdd], 0), 4, "{model}: inconsistent");
+        let mut inf = thd;
+        inf[0] = f64::INFINITY;
+        assert_eq!(status("tau_joint", &[th, inf, thdd], 3), 1, "{model}: infinite rate");
+        // Invalid parameters.
+        let params = prog.make("delta_params", &Params { l2: -1.0, ..p }.fields()).unwrap();
+        let kz = prog.make(&format!("delta_{}_coeffs", model.short_name()), &[]).unwrap();
+        let (s, _) = prog.call(&format!("delta_{}_prepare", model.short_name()), vec![params, kz]).unwrap();
+        assert_eq!(status_of(&s), 1, "{model}: invalid parameters");
+    }
+}
+
+#[test]
+fn a_broken_file_fails_the_parser_or_the_numbers() {
+    let files = files();
+    let model_file = files.iter().find(|f| f.0 == "delta_f.st").unwrap().1.clone();
+    let common = files.iter().find(|f| f.0 == "delta_common.st").unwrap().1.clone();
+    // A statement without its terminator, and an END_IF left out.
+    let first = model_file.find(";\n").unwrap();
+    let no_semicolon = format!("{}{}", &model_file[..first], &model_file[first + 1..]);
+    assert!(Program::parse(&[&common, &no_semicolon]).is_err());
+    let no_end_if = model_file.replacen("END_IF\n", "\n", 1);
+    assert!(Program::parse(&[&common, &no_end_if]).is_err());
+    // A coefficient's factor changed: it parses, and the torques are wrong.
+    let wrong = model_file.replacen(" * 0.5", " * 0.49", 1);
+    assert_ne!(wrong, model_file);
+    let prog = Program::parse(&[&common, &wrong]).unwrap();
+    let p = Params::d3_1200();
+    let (_, k) = prepare(&prog, Model::Full, &p);
+    let r = Full::<f64>::new(&p).unwrap();
+    let differs = consistent_states(&p, 3, 20, &Limits::default()).iter().any(|st| {
+        let MixedState { x, xd, xdd, th, thd, thdd } = *st;
+        let got = call(&prog, Model::Full, &k, "tau_mixed", &[x, xd, xdd, th, thd, thdd], 3, 0);
+        got.0 != 0 || rel(&got.1, &r.tau_mixed(st).unwrap()) > 1e-12
+    });
+    assert!(differs, "the altered file should compute other torques");
+}
