@@ -157,6 +157,12 @@ fn folded_and_real_builds_parse_and_agree() {
         let files: Vec<(String, String)> = files.into_iter().map(|f| (f.path, f.text)).collect();
         if tol > 1e-12 {
             assert!(files[1].1.contains("OF REAL") && !files[1].1.contains("LREAL"));
+            // For .ci/parse_st, which runs blark on it.
+            let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("st-variants/f32");
+            std::fs::create_dir_all(&dir).unwrap();
+            for (name, text) in &files {
+                std::fs::write(dir.join(name), text).unwrap();
+            }
         }
         for model in Model::ALL {
             let prog = program(&files, model);
