@@ -5,7 +5,7 @@
 //! default, `float` with `f` literals and `sinf`, `cosf`, ... on request.
 
 use super::elaborate::{Block, Expr, Line};
-use super::{Backend, EntryProgram, File, Float, ModelProgram, Trig};
+use super::{Backend, EntryProgram, File, Float, ModelProgram, Spelling, Trig};
 use crate::op::Notation;
 use crate::signature::{param_spec, Form, OutputKind, Relation, Rule, Signature, Status, Test, PARAMS, RELATIONS};
 use serde::Serialize;
@@ -119,35 +119,8 @@ impl CBackend {
         }
     }
 
-    /// `sig` names the inputs (per evaluation); `None` inside `prepare`.
     fn expr(&self, e: &Expr, temp: char, sig: Option<&Signature>) -> Result<String, String> {
-        Ok(match e {
-            Expr::Input(n) => {
-                let sig = sig.ok_or(format!("prepare reads the input {n}"))?;
-                let (group, i) = sig.slot(n)?;
-                format!("{group}[{i}]")
-            }
-            Expr::Param(n) => format!("p_{}", param_spec(n)?.field),
-            Expr::Coef(i) => format!("k->c[{i}]"),
-            Expr::Const(v) => self.lit(*v)?,
-            Expr::Temp(i) => format!("{temp}{i}"),
-            Expr::Unary(op, a) => {
-                let a = self.expr(a, temp, sig)?;
-                match op.notation() {
-                    Notation::Prefix(sym) => format!("({sym}{a})"),
-                    Notation::Call(f) => format!("{}({a})", self.func(f)),
-                    Notation::Infix(..) => return Err(format!("{op} is written between two operands")),
-                }
-            }
-            Expr::Binary(op, a, b) => {
-                let (a, b) = (self.expr(a, temp, sig)?, self.expr(b, temp, sig)?);
-                match op.notation() {
-                    Notation::Infix(sym, _) => format!("({a} {sym} {b})"),
-                    Notation::Call(f) => format!("{}({a}, {b})", self.func(f)),
-                    Notation::Prefix(_) => return Err(format!("{op} takes one operand")),
-                }
-            }
-        })
+        self.spell(e, temp, sig)
     }
 
     fn prepare_lines(&self, b: &Block, lines: &mut Vec<String>) -> Result<(), String> {
@@ -397,6 +370,24 @@ fn render<C: Serialize>(template: &str, ctx: &C) -> Result<String, String> {
     tt.set_default_formatter(&tinytemplate::format_unescaped);
     tt.add_template("t", template).map_err(|e| format!("C template: {e}"))?;
     tt.render("t", ctx).map_err(|e| format!("C template: {e}"))
+}
+
+impl super::Spelling for CBackend {
+    fn param(&self, name: &str) -> Result<String, String> {
+        Ok(format!("p_{}", param_spec(name)?.field))
+    }
+    fn coef(&self, i: usize) -> String {
+        format!("k->c[{i}]")
+    }
+    fn lit(&self, v: f64) -> Result<String, String> {
+        CBackend::lit(self, v)
+    }
+    fn call(&self, op: crate::op::Op) -> Result<String, String> {
+        match op.notation() {
+            Notation::Call(f) => Ok(self.func(f)),
+            _ => Err(format!("{op} is not a function")),
+        }
+    }
 }
 
 impl Backend for CBackend {

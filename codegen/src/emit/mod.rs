@@ -1,6 +1,6 @@
 //! Emitters: an optimised graph, elaborated once into straight-line
 //! statements ([`elaborate`]), written by a [`Backend`] for each target
-//! language ([`rust`], [`c`]). A third target is a new backend, not a fork.
+//! language ([`rust`], [`c`], [`st`]). A new target is a new backend, not a fork.
 
 pub mod c;
 mod c_trig;
@@ -9,9 +9,56 @@ pub mod rust;
 pub mod st;
 
 use crate::models::Model;
+use crate::op::{Notation, Op};
 use crate::ops::OpCounts;
 use crate::signature::{Factor, Signature};
-use elaborate::Program;
+use elaborate::{Expr, Program};
+
+/// How a backend with infix operators and fully parenthesised expressions
+/// (C, Structured Text) spells the leaves and functions of an expression;
+/// [`Spelling::spell`] writes the whole expression.
+pub(crate) trait Spelling {
+    /// A parameter (in the prepare step).
+    fn param(&self, name: &str) -> Result<String, String>;
+    /// Coefficient `i` of the prepared coefficients.
+    fn coef(&self, i: usize) -> String;
+    /// A literal of the build's type.
+    fn lit(&self, v: f64) -> Result<String, String>;
+    /// The function that computes `op`.
+    fn call(&self, op: Op) -> Result<String, String>;
+
+    /// `e`, with temporaries named `<temp><n>`; `sig` names the inputs
+    /// (`group[i]`), `None` inside the prepare step (which reads none).
+    fn spell(&self, e: &Expr, temp: char, sig: Option<&Signature>) -> Result<String, String> {
+        Ok(match e {
+            Expr::Input(n) => {
+                let sig = sig.ok_or(format!("prepare reads the input {n}"))?;
+                let (group, i) = sig.slot(n)?;
+                format!("{group}[{i}]")
+            }
+            Expr::Param(n) => self.param(n)?,
+            Expr::Coef(i) => self.coef(*i),
+            Expr::Const(v) => self.lit(*v)?,
+            Expr::Temp(i) => format!("{temp}{i}"),
+            Expr::Unary(op, a) => {
+                let a = self.spell(a, temp, sig)?;
+                match op.notation() {
+                    Notation::Prefix(sym) => format!("({sym}{a})"),
+                    Notation::Call(_) => format!("{}({a})", self.call(*op)?),
+                    Notation::Infix(..) => return Err(format!("{op} is written between two operands")),
+                }
+            }
+            Expr::Binary(op, a, b) => {
+                let (a, b) = (self.spell(a, temp, sig)?, self.spell(b, temp, sig)?);
+                match op.notation() {
+                    Notation::Infix(sym, _) => format!("({a} {sym} {b})"),
+                    Notation::Call(_) => format!("{}({a}, {b})", self.call(*op)?),
+                    Notation::Prefix(_) => return Err(format!("{op} takes one operand")),
+                }
+            }
+        })
+    }
+}
 
 /// Scalar type of the emitted code (C and Structured Text: the Rust is generic).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]

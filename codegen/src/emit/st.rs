@@ -14,8 +14,8 @@
 //! for NaN and infinities), and `delta_atan2` is built on `ATAN`.
 
 use super::elaborate::{Block, Expr, Line};
-use super::{Backend, EntryProgram, File, Float, ModelProgram};
-use crate::op::{Notation, Op};
+use super::{Backend, EntryProgram, File, Float, ModelProgram, Spelling};
+use crate::op::Op;
 use crate::signature::{param_spec, OutputKind, Relation, Rule, Signature, Status, Test, PARAMS, RELATIONS};
 
 /// Writes Structured Text.
@@ -57,35 +57,8 @@ impl StBackend {
         })
     }
 
-    /// `sig` names the inputs (per evaluation); `None` inside `prepare`.
     fn expr(&self, e: &Expr, temp: char, sig: Option<&Signature>) -> Result<String, String> {
-        Ok(match e {
-            Expr::Input(n) => {
-                let sig = sig.ok_or(format!("prepare reads the input {n}"))?;
-                let (group, i) = sig.slot(n)?;
-                format!("{group}[{i}]")
-            }
-            Expr::Param(n) => format!("p.{}", param_spec(n)?.name),
-            Expr::Coef(i) => format!("k.c[{i}]"),
-            Expr::Const(v) => self.lit(*v)?,
-            Expr::Temp(i) => format!("{temp}{i}"),
-            Expr::Unary(op, a) => {
-                let a = self.expr(a, temp, sig)?;
-                match op.notation() {
-                    Notation::Prefix(sym) => format!("({sym}{a})"),
-                    Notation::Call(_) => format!("{}({a})", Self::func(*op)?),
-                    Notation::Infix(..) => return Err(format!("{op} is written between two operands")),
-                }
-            }
-            Expr::Binary(op, a, b) => {
-                let (a, b) = (self.expr(a, temp, sig)?, self.expr(b, temp, sig)?);
-                match op.notation() {
-                    Notation::Infix(sym, _) => format!("({a} {sym} {b})"),
-                    Notation::Call(_) => format!("{}({a}, {b})", Self::func(*op)?),
-                    Notation::Prefix(_) => return Err(format!("{op} takes one operand")),
-                }
-            }
-        })
+        self.spell(e, temp, sig)
     }
 
     /// The assignments of a block's statements, and the temporaries they declare.
@@ -373,6 +346,21 @@ fn declare(names: &[String], real: &str) -> String {
         s += &format!("    {} : {real};\n", chunk.join(", "));
     }
     s + "END_VAR\n"
+}
+
+impl Spelling for StBackend {
+    fn param(&self, name: &str) -> Result<String, String> {
+        Ok(format!("p.{}", param_spec(name)?.name))
+    }
+    fn coef(&self, i: usize) -> String {
+        format!("k.c[{i}]")
+    }
+    fn lit(&self, v: f64) -> Result<String, String> {
+        StBackend::lit(self, v)
+    }
+    fn call(&self, op: Op) -> Result<String, String> {
+        Self::func(op).map(str::to_string)
+    }
 }
 
 impl Backend for StBackend {
