@@ -328,24 +328,23 @@ fn check_excitation(base: &BaseParams, a: &DMatrix<f64>, file: &str) -> Result<(
 /// on their links: a parameter the data push to its bound is held there, and
 /// said in a warning. The geometry, `kr` and `g` are never changed.
 pub fn physical(nominal: &Params, base: &BaseParams, theta: &[f64]) -> Result<(Params, Vec<String>), String> {
-    let free = FREE;
-    let scale: Vec<f64> = free.iter().map(|n| value(nominal, n).abs().max(floor(n))).collect();
-    let bounds: Vec<(f64, f64)> = free.iter().map(|n| bound(nominal, n)).collect();
+    let scale: Vec<f64> = FREE.iter().map(|n| value(nominal, n).abs().max(floor(n))).collect();
+    let bounds: Vec<(f64, f64)> = FREE.iter().map(|n| bound(nominal, n)).collect();
     let mut p = *nominal;
-    let mut held = vec![false; free.len()];
+    let mut held = vec![false; FREE.len()];
     for _ in 0..100 {
         let c = residual(base, &p, theta);
         if c.iter().zip(theta).all(|(r, t)| r.abs() <= 1e-12 * t.abs().max(1e-9)) {
             break;
         }
         // u = (p - nominal) / scale; J_u = d c / d u on the free, unheld parameters.
-        let cols: Vec<usize> = (0..free.len()).filter(|&k| !held[k]).collect();
+        let cols: Vec<usize> = (0..FREE.len()).filter(|&k| !held[k]).collect();
         let j = DMatrix::from_fn(theta.len(), cols.len(), |r, k| {
-            let name = free[cols[k]];
+            let name = FREE[cols[k]];
             derivative(base, &p, name, r) * scale[cols[k]]
         });
         let u = DVector::from_fn(cols.len(), |k, _| {
-            (value(&p, free[cols[k]]) - value(nominal, free[cols[k]])) / scale[cols[k]]
+            (value(&p, FREE[cols[k]]) - value(nominal, FREE[cols[k]])) / scale[cols[k]]
         });
         let cv = DVector::from_column_slice(&c);
         // Minimum-norm u' with c + J (u' - u) = 0.
@@ -353,7 +352,7 @@ pub fn physical(nominal: &Params, base: &BaseParams, theta: &[f64]) -> Result<(P
         let next = j.clone().svd(true, true).solve(&target, 1e-12).map_err(|e| format!("parameter fit: {e}"))?;
         let mut clamped = false;
         for (k, &col) in cols.iter().enumerate() {
-            let name = free[col];
+            let name = FREE[col];
             let v = value(nominal, name) + next[k] * scale[col];
             let (lo, hi) = bounds[col];
             let v = if v < lo {
@@ -374,7 +373,7 @@ pub fn physical(nominal: &Params, base: &BaseParams, theta: &[f64]) -> Result<(P
         }
     }
     let c = residual(base, &p, theta);
-    let mut warnings: Vec<String> = free
+    let mut warnings: Vec<String> = FREE
         .iter()
         .zip(&held)
         .filter(|(_, h)| **h)
@@ -465,6 +464,16 @@ fn derivative(base: &BaseParams, p: &Params, name: &str, row: usize) -> f64 {
         .sum()
 }
 
+/// `std / |value|`; infinite for a value of exactly zero (printed as `inf`,
+/// and as `null` in the JSON), never NaN.
+fn relative(std: f64, value: f64) -> f64 {
+    if value == 0.0 {
+        f64::INFINITY
+    } else {
+        std / value.abs()
+    }
+}
+
 fn report_text(args: &IdentifyArgs, fit: &Fit, before: &ErrorStats, after: &ErrorStats, warnings: &[String]) -> String {
     let mut s = format!(
         "{} base parameters of {} from {} rows; condition number {:.3e} (weighted, unit columns; limit {COND_LIMIT:e})\n",
@@ -476,7 +485,7 @@ fn report_text(args: &IdentifyArgs, fit: &Fit, before: &ErrorStats, after: &Erro
     s += &format!("joint weights: residual std {:.4e} {:.4e} {:.4e} N m\n", fit.sigma[0], fit.sigma[1], fit.sigma[2]);
     s += &format!("{:<8} {:>13} {:>11} {:>9} {:>13}  formula\n", "", "identified", "std", "rel std", "nominal");
     for j in 0..fit.base.len() {
-        let rel = 100.0 * fit.std[j] / fit.theta[j].abs();
+        let rel = 100.0 * relative(fit.std[j], fit.theta[j]);
         s += &format!(
             "theta{:<3} {:>13.6e} {:>11.3e} {:>8.2}% {:>13.6e}  {}\n",
             j + 1,
@@ -503,7 +512,7 @@ fn report_json(fit: &Fit, before: &ErrorStats, after: &ErrorStats, warnings: &[S
                 "formula": fit.base.formula(j),
                 "value": fit.theta[j],
                 "std": fit.std[j],
-                "rel_std": fit.std[j] / fit.theta[j].abs(),
+                "rel_std": (fit.theta[j] != 0.0).then(|| relative(fit.std[j], fit.theta[j])),
                 "nominal": fit.nominal[j],
             })
         })
