@@ -90,7 +90,8 @@ pub struct GenerateArgs {
     /// Which models.
     #[arg(long, value_enum, default_value = "all")]
     pub model: ModelsArg,
-    /// Robot parameters (TOML); the D3-1200 when absent. Used with --fold-params.
+    /// Robot parameters (TOML); the D3-1200 when absent. Folded into the code
+    /// with --fold-params; the robot of the C and Structured Text self-test.
     #[arg(long)]
     pub params: Option<PathBuf>,
     /// C scalar type (C only: the Rust is generic over the scalar); f64 when absent.
@@ -106,6 +107,14 @@ pub struct GenerateArgs {
     /// How the joint angles' sines and cosines are computed.
     #[arg(long, value_enum, default_value = "libm")]
     pub trig: TrigArg,
+    /// Leave out `delta_<m>_selftest` (C and Structured Text), the function
+    /// that checks a port against the generator's own results.
+    #[arg(long)]
+    pub no_selftest: bool,
+    /// Also write the Structured Text as one PLCopen XML project,
+    /// `delta_dynamics.xml`, for CODESYS and TwinCAT to import (ST only).
+    #[arg(long)]
+    pub plcopen: bool,
     /// Output directory (created if needed).
     #[arg(long)]
     pub out: PathBuf,

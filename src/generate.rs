@@ -16,11 +16,20 @@ pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
     if args.lang != Lang::C && args.c_inline {
         return Err("--c-inline applies to C (the Rust methods are #[inline(always)] already)".into());
     }
+    if args.lang != Lang::St && args.plcopen {
+        return Err("--plcopen applies to Structured Text (--lang st)".into());
+    }
+    if args.lang == Lang::Rust && args.no_selftest {
+        return Err("--no-selftest applies to C and Structured Text; the Rust has no self-test".into());
+    }
     let params = crate::params_file::load(args.params.as_deref())?;
     if args.params.is_some() && !args.fold_params {
-        eprintln!(
-            "delta: note: without --fold-params the code reads its parameters at run time; the file was only validated"
-        );
+        let used = match args.lang {
+            Lang::Rust => "the file was only validated",
+            Lang::C | Lang::St if args.no_selftest => "the file was only validated",
+            Lang::C | Lang::St => "the file's robot is the one the self-test checks",
+        };
+        eprintln!("delta: note: without --fold-params the code reads its parameters at run time; {used}");
     }
     let models: Vec<Model> = match args.model {
         ModelsArg::S => vec![Model::Simplified],
@@ -38,6 +47,8 @@ pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
         .fold_params(args.fold_params)
         .float(float)
         .c_inline(args.c_inline)
+        .selftest(!args.no_selftest)
+        .plcopen(args.plcopen)
         .trig(match args.trig {
             TrigArg::Poly => Trig::Poly,
             TrigArg::Libm => Trig::Libm,

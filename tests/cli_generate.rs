@@ -89,7 +89,15 @@ fn options_that_do_nothing_for_the_language_are_refused_or_named() {
     let args = ["generate", "--lang", "c", "--model", "s", "--params", params.to_str().unwrap(), "--out"];
     let o = delta(&[&args[..], &[out.to_str().unwrap()]].concat());
     assert_eq!(o.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("the one the self-test checks"));
+    let o = delta(&[&args[..], &[out.to_str().unwrap(), "--no-selftest"]].concat());
+    assert_eq!(o.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&o.stderr).contains("only validated"));
+    let source = std::fs::read_to_string(out.join("delta_s.c")).unwrap();
+    assert!(!source.contains("selftest"), "--no-selftest leaves the self-test out");
+    let o = delta(&["generate", "--lang", "rust", "--model", "s", "--no-selftest", "--out", "unused"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--no-selftest applies to C and Structured Text"));
 }
 
 #[test]

@@ -92,26 +92,40 @@ fn rel(a: &[f64], b: &[f64]) -> f64 {
 
 #[test]
 fn every_entry_point_agrees_with_the_generated_rust() {
-    let files = files();
+    // 1,000 states on the robot with friction, 100 on the others.
+    every_entry_point_within(&files(), 1e-12, 1e-9, &|set| if set == "alt1" { 1000 } else { 100 });
+}
+
+#[test]
+fn every_entry_point_of_the_real_build_in_f32_arithmetic_stays_within_1e_4() {
+    let files = Builder::all().float(delta_codegen::emit::Float::F32).st_files().unwrap().1;
+    let files: Vec<(String, String)> = files.into_iter().map(|f| (f.path, f.text)).collect();
+    assert!(files[1].1.contains("OF REAL") && !files[1].1.contains("LREAL"));
+    every_entry_point_within(&files, 1e-4, 1e-4, &|_| 100);
+}
+
+/// Every entry point of every model on consistent states of the parameter
+/// sets (`n(set)` of each), against the generated Rust in `f64`: the results
+/// within `tol` and the other half of the state within `state_tol`,
+/// relative to the largest of each (at least 1).
+fn every_entry_point_within(files: &[(String, String)], tol: f64, state_tol: f64, n: &dyn Fn(&str) -> usize) {
     for model in Model::ALL {
-        let prog = program(&files, model);
+        let prog = program(files, model);
         let mut worst = 0.0f64;
         for (set, p) in param_sets() {
             let (status, k) = prepare(&prog, model, &p);
             assert_eq!(status, 0, "{set}: prepare");
             let r = rust(model, &p);
-            // 1,000 states on the robot with friction, 100 on the others.
-            let n = if set == "alt1" { 1000 } else { 100 };
             let mut rng = SplitMix64::new(17);
-            for st in consistent_states(&p, 91, n, &Limits::default()) {
+            for st in consistent_states(&p, 91, n(set), &Limits::default()) {
                 let MixedState { x, xd, xdd, th, thd, thdd } = st;
                 let h = rng.in_ball(20.0);
                 let mut check = |what: &str, got: (i64, Vec<f64>, Vec<Vec<f64>>), want: &[f64], state: &[[f64; 3]]| {
                     assert_eq!(got.0, 0, "{set} {model} {what}");
                     let e = rel(&got.1, want);
-                    assert!(e <= 1e-12, "{set} {model} {what}: {:?} vs {want:?} ({e:e})", got.1);
+                    assert!(e <= tol, "{set} {model} {what}: {:?} vs {want:?} ({e:e})", got.1);
                     for (g, w) in got.2.iter().zip(state) {
-                        assert!(rel(g, w) <= 1e-9, "{set} {model} {what}: state {g:?} vs {w:?}");
+                        assert!(rel(g, w) <= state_tol, "{set} {model} {what}: state {g:?} vs {w:?}");
                     }
                     worst = worst.max(e);
                 };
@@ -129,7 +143,7 @@ fn every_entry_point_agrees_with_the_generated_rust() {
                 let torque = [0; 3].map(|_| rng.uniform(-40.0, 40.0));
                 let acc = r.forward_joint_ext(&th, &thd, &torque, Some(h)).unwrap();
                 let got = call(&prog, model, &k, "forward_joint_ext", &[th, thd, torque, h], 3, 3);
-                assert!(rel(&got.1, &acc) <= 1e-12, "{set} {model} forward: {:?} vs {acc:?}", got.1);
+                assert!(rel(&got.1, &acc) <= tol, "{set} {model} forward: {:?} vs {acc:?}", got.1);
                 let a = r.mass_joint(&th).unwrap();
                 check("mass_joint", call(&prog, model, &k, "mass_joint", &[th], 9, 0), &a, &[]);
                 let e = r.energy_joint(&th, &thd).unwrap();
@@ -141,28 +155,29 @@ fn every_entry_point_agrees_with_the_generated_rust() {
                 check("regressor_joint", call(&prog, model, &k, "regressor_joint", &[th, thd, thdd], 51, 0), &y, &[]);
             }
         }
-        println!("{model}: Structured Text vs Rust, worst relative difference {worst:e}");
+        println!("{model}: Structured Text vs Rust (tolerance {tol:e}), worst relative difference {worst:e}");
     }
 }
 
 #[test]
 fn folded_and_real_builds_parse_and_agree() {
-    // Folded parameters (the D3-1200's), LREAL: the same torques; REAL: the
-    // same program with single-precision literals (the interpreter computes
-    // in f64, so this holds the text, not float arithmetic, to 1e-6).
+    // Folded parameters (the D3-1200's), LREAL: the same torques; REAL,
+    // folded or not, in f32 arithmetic: within 1e-4.
     let p = Params::d3_1200();
-    let folded = Builder::all().params(p.fields()).fold_params(true).st_files().unwrap().1;
-    let real = Builder::all().float(delta_codegen::emit::Float::F32).st_files().unwrap().1;
-    for (files, tol) in [(folded, 1e-12), (real, 1e-6)] {
+    let f32 = delta_codegen::emit::Float::F32;
+    let folded = Builder::all().params(p.fields()).fold_params(true);
+    let variants = [
+        ("folded", folded.clone().st_files().unwrap().1, 1e-12),
+        ("f32", Builder::all().float(f32).st_files().unwrap().1, 1e-4),
+        ("folded-f32", folded.float(f32).st_files().unwrap().1, 1e-4),
+    ];
+    for (name, files, tol) in variants {
         let files: Vec<(String, String)> = files.into_iter().map(|f| (f.path, f.text)).collect();
-        if tol > 1e-12 {
-            assert!(files[1].1.contains("OF REAL") && !files[1].1.contains("LREAL"));
-            // For .ci/parse_st, which runs blark on it.
-            let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("st-variants/f32");
-            std::fs::create_dir_all(&dir).unwrap();
-            for (name, text) in &files {
-                std::fs::write(dir.join(name), text).unwrap();
-            }
+        // For .ci/parse_st, which runs blark on them.
+        let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("st-variants").join(name);
+        std::fs::create_dir_all(&dir).unwrap();
+        for (file, text) in &files {
+            std::fs::write(dir.join(file), text).unwrap();
         }
         for model in Model::ALL {
             let prog = program(&files, model);

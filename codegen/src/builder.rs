@@ -41,6 +41,8 @@ pub struct Builder {
     c_inline: bool,
     trig: Trig,
     options: Options,
+    selftest: bool,
+    plcopen: bool,
 }
 
 /// A file the builder wrote (or found up to date).
@@ -98,6 +100,8 @@ impl Builder {
             c_inline: false,
             trig: Trig::Libm,
             options: Options::default(),
+            selftest: true,
+            plcopen: false,
         }
     }
 
@@ -112,8 +116,9 @@ impl Builder {
         self
     }
 
-    /// Concrete parameter values, by their MODEL.md names (`r_f`, `I2`, ...);
-    /// used when parameters are folded.
+    /// Concrete parameter values, by their MODEL.md names (`r_f`, `I2`, ...):
+    /// folded into the code on request, and the robot of the C and
+    /// Structured Text self-test (the D3-1200 without them).
     pub fn params<S: Into<String>>(mut self, values: impl IntoIterator<Item = (S, f64)>) -> Self {
         self.params = Some(values.into_iter().map(|(k, v)| (k.into(), v)).collect());
         self
@@ -164,17 +169,32 @@ impl Builder {
         self
     }
 
+    /// Whether the C and Structured Text carry `delta_<m>_selftest` (the
+    /// default): a function that runs every entry point on states embedded
+    /// by the generator and counts the results that differ from what the
+    /// generator computed for them, to be called once on a new target.
+    pub fn selftest(mut self, selftest: bool) -> Self {
+        self.selftest = selftest;
+        self
+    }
+
+    /// Whether the Structured Text files are also written as one PLCopen
+    /// XML project, `delta_dynamics.xml` (the exchange format CODESYS and
+    /// TwinCAT import).
+    pub fn plcopen(mut self, plcopen: bool) -> Self {
+        self.plcopen = plcopen;
+        self
+    }
+
     /// Optimiser settings.
     pub fn optimize_options(mut self, options: Options) -> Self {
         self.options = options;
         self
     }
 
-    fn folded(&self) -> Result<Option<Vec<(String, f64)>>, BuildError> {
-        if !self.fold_params {
-            return Ok(None);
-        }
-        let values = self.params.as_ref().ok_or(BuildError::Params("folding needs parameter values".into()))?;
+    /// The given parameters, validated, in [`PARAMS`] order.
+    fn given(&self) -> Result<Option<Vec<(String, f64)>>, BuildError> {
+        let Some(values) = self.params.as_ref() else { return Ok(None) };
         check_params(values).map_err(BuildError::Params)?;
         // check_params has made sure that every parameter is there.
         Ok(Some(
@@ -185,17 +205,35 @@ impl Builder {
         ))
     }
 
+    fn folded(&self) -> Result<Option<Vec<(String, f64)>>, BuildError> {
+        if !self.fold_params {
+            return Ok(None);
+        }
+        match self.given()? {
+            Some(values) => Ok(Some(values)),
+            None => Err(BuildError::Params("folding needs parameter values".into())),
+        }
+    }
+
     /// Derives, optimises and elaborates every model.
     pub fn programs(&self) -> Result<Vec<ModelProgram>, BuildError> {
         if self.models.is_empty() {
             return Err(BuildError::NoModels);
         }
         let folded = self.folded()?;
+        let robot: Vec<f64> = match self.given()? {
+            Some(values) => values.iter().map(|v| v.1).collect(),
+            None => pipeline::validation::D3_1200.to_vec(),
+        };
         self.models
             .iter()
             .map(|&model| {
                 let optimized = pipeline::derive(model)?.optimize(&self.options)?;
-                Ok(optimized.elaborate(folded.as_deref())?)
+                let mut program = optimized.elaborate(folded.as_deref())?;
+                if self.selftest {
+                    program.selftest = Some(optimized.selftest(&robot)?);
+                }
+                Ok(program)
             })
             .collect()
     }
@@ -217,12 +255,16 @@ impl Builder {
         Ok((programs, files))
     }
 
-    /// The Structured Text files (`delta_common.st`, `delta_<m>.st`), without writing them.
+    /// The Structured Text files (`delta_common.st`, `delta_<m>.st`, and
+    /// `delta_dynamics.xml` with [`Builder::plcopen`]), without writing them.
     pub fn st_files(&self) -> Result<(Vec<ModelProgram>, Vec<File>), BuildError> {
         let programs = self.programs()?;
-        let files = crate::emit::st::StBackend { float: self.float }
-            .files(&programs)
-            .map_err(|e| BuildError::Emit(programs[0].model, e))?;
+        let emit = |e| BuildError::Emit(programs[0].model, e);
+        let mut files = crate::emit::st::StBackend { float: self.float }.files(&programs).map_err(emit)?;
+        if self.plcopen {
+            let project = crate::emit::plcopen_project(&files, "delta_dynamics").map_err(emit)?;
+            files.push(project);
+        }
         Ok((programs, files))
     }
 

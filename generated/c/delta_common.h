@@ -5,6 +5,8 @@
 #define DELTA_COMMON_H
 
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h> /* NULL: the state an entry point need not return */
 
 #define DELTA_OK 0
 #define DELTA_EINVAL 1 /* invalid parameters or non-finite input */
@@ -16,20 +18,48 @@ typedef double delta_real; /* double build */
 
 /* Robot parameters, SI units, as in MODEL.md section 2. */
 typedef struct {
-    delta_real r_f, r_e, l1, l2, a1, a2, m0, m1, m2, I1, I2, I3, kr, m_p, g, fv1, fv2, fv3, fc1, fc2, fc3;
+    delta_real r_f;
+    delta_real r_e;
+    delta_real l1;
+    delta_real l2;
+    delta_real a1;
+    delta_real a2;
+    delta_real m0;
+    delta_real m1;
+    delta_real m2;
+    delta_real I1;
+    delta_real I2;
+    delta_real I3;
+    delta_real kr;
+    delta_real m_p;
+    delta_real g;
+    delta_real fv1;
+    delta_real fv2;
+    delta_real fv3;
+    delta_real fc1;
+    delta_real fc2;
+    delta_real fc3;
 } delta_params;
 
 /* The joint state an entry point taking Cartesian input returns on request. */
-typedef struct { delta_real th[3], thd[3], thdd[3]; } delta_joint_state;
+typedef struct {
+    delta_real th[3];
+    delta_real thd[3];
+    delta_real thdd[3];
+} delta_joint_state;
 
 /* The Cartesian state an entry point taking joint input returns on request. */
-typedef struct { delta_real x[3], xd[3], xdd[3]; } delta_cartesian_state;
+typedef struct {
+    delta_real x[3];
+    delta_real xd[3];
+    delta_real xdd[3];
+} delta_cartesian_state;
 
 /* Whether p satisfies MODEL.md section 2: finite values, positive lengths and
  * masses, non-negative inertias, r_e < r_f, centres of mass on their links. */
-static inline int delta_params_valid(const delta_params *p)
+static inline bool delta_params_valid(const delta_params *p)
 {
-    int ok = 1;
+    bool ok = true;
     ok = ok && isfinite(p->r_f);
     ok = ok && isfinite(p->r_e);
     ok = ok && isfinite(p->l1);
@@ -51,37 +81,53 @@ static inline int delta_params_valid(const delta_params *p)
     ok = ok && isfinite(p->fc1);
     ok = ok && isfinite(p->fc2);
     ok = ok && isfinite(p->fc3);
-    ok = ok && p->r_f > 0.0;
-    ok = ok && p->r_e >= 0.0;
-    ok = ok && p->l1 > 0.0;
-    ok = ok && p->l2 > 0.0;
-    ok = ok && p->a1 >= 0.0;
-    ok = ok && p->a2 >= 0.0;
-    ok = ok && p->m0 > 0.0;
-    ok = ok && p->m1 > 0.0;
-    ok = ok && p->m2 > 0.0;
-    ok = ok && p->I1 >= 0.0;
-    ok = ok && p->I2 >= 0.0;
-    ok = ok && p->I3 >= 0.0;
-    ok = ok && p->kr > 0.0;
-    ok = ok && p->m_p >= 0.0;
-    ok = ok && p->g >= 0.0;
-    ok = ok && p->fv1 >= 0.0;
-    ok = ok && p->fv2 >= 0.0;
-    ok = ok && p->fv3 >= 0.0;
-    ok = ok && p->fc1 >= 0.0;
-    ok = ok && p->fc2 >= 0.0;
-    ok = ok && p->fc3 >= 0.0;
-    ok = ok && p->r_e < p->r_f;
-    ok = ok && p->a1 <= p->l1;
-    ok = ok && p->a2 <= p->l2;
+    ok = ok && (p->r_f > 0.0);
+    ok = ok && (p->r_e >= 0.0);
+    ok = ok && (p->l1 > 0.0);
+    ok = ok && (p->l2 > 0.0);
+    ok = ok && (p->a1 >= 0.0);
+    ok = ok && (p->a2 >= 0.0);
+    ok = ok && (p->m0 > 0.0);
+    ok = ok && (p->m1 > 0.0);
+    ok = ok && (p->m2 > 0.0);
+    ok = ok && (p->I1 >= 0.0);
+    ok = ok && (p->I2 >= 0.0);
+    ok = ok && (p->I3 >= 0.0);
+    ok = ok && (p->kr > 0.0);
+    ok = ok && (p->m_p >= 0.0);
+    ok = ok && (p->g >= 0.0);
+    ok = ok && (p->fv1 >= 0.0);
+    ok = ok && (p->fv2 >= 0.0);
+    ok = ok && (p->fv3 >= 0.0);
+    ok = ok && (p->fc1 >= 0.0);
+    ok = ok && (p->fc2 >= 0.0);
+    ok = ok && (p->fc3 >= 0.0);
+    ok = ok && (p->r_e < p->r_f);
+    ok = ok && (p->a1 <= p->l1);
+    ok = ok && (p->a2 <= p->l2);
     return ok;
 }
 
 /* The direction of Coulomb friction: 1, -1, or 0 at rest (and for NaN). */
 static inline delta_real delta_sign(delta_real v)
 {
-    return (delta_real)((v > 0.0) - (v < 0.0));
+    delta_real s;
+    if (v > 0.0) {
+        s = 1.0;
+    } else if (v < 0.0) {
+        s = -1.0;
+    } else {
+        s = 0.0;
+    }
+    return s;
+}
+
+/* 1 when got is further than bound from want, or not a number; else 0.
+ * One comparison of a model's delta_<m>_selftest. */
+static inline int delta_selftest_far(delta_real got, delta_real want, delta_real bound)
+{
+    const delta_real d = got - want;
+    return ((d <= bound) && (d >= -bound)) ? 0 : 1;
 }
 
 #endif /* DELTA_COMMON_H */

@@ -6,7 +6,7 @@
 
 /* Whether three values are finite. Evaluated only when a guard fails, to
  * tell a non-finite input from the state the guard names. */
-static int delta_fp_finite3(const delta_real v[3])
+static bool delta_fp_finite3(const delta_real v[3])
 {
     return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
 }
@@ -359,13 +359,29 @@ int delta_fp_tau_mixed(const delta_fp_coeffs *k,
         const delta_real f3 = ((((t52 * t52) + (t50 * t50)) + (t48 * t48)) - k->c[39]);
         const delta_real det_phi_x = t57;
         if (!(fabs(f1) <= k->c[70])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(f2) <= k->c[70])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(f3) <= k->c[70])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[71])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -589,13 +605,29 @@ int delta_fp_tau_mixed_ext(const delta_fp_coeffs *k,
         const delta_real f3 = ((((t52 * t52) + (t50 * t50)) + (t48 * t48)) - k->c[39]);
         const delta_real det_phi_x = t57;
         if (!(fabs(f1) <= k->c[70])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(f2) <= k->c[70])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(f3) <= k->c[70])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[71])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -905,18 +937,30 @@ int delta_fp_tau_joint(const delta_fp_coeffs *k,
         const delta_real height = t37;
         const delta_real det_phi_x = t57;
         if (!(fabs(gram_z) > k->c[72])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0)) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[71])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
             tau[2] = tau3;
-            if (cart) {
+            if (cart != NULL) {
                 cart->x[0] = t62;
                 cart->x[1] = t40;
                 cart->x[2] = t64;
@@ -1231,18 +1275,30 @@ int delta_fp_tau_joint_ext(const delta_fp_coeffs *k,
         const delta_real height = t37;
         const delta_real det_phi_x = t57;
         if (!(fabs(gram_z) > k->c[72])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0)) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[71])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
             tau[2] = tau3;
-            if (cart) {
+            if (cart != NULL) {
                 cart->x[0] = t62;
                 cart->x[1] = t40;
                 cart->x[2] = t64;
@@ -1528,26 +1584,54 @@ int delta_fp_tau_cartesian(const delta_fp_coeffs *k,
         const delta_real pivot3 = t112;
         const delta_real det_phi_x = t89;
         if (!(disc1 >= k->c[73])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(disc2 >= k->c[73])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(disc3 >= k->c[73])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(pivot1) > k->c[74])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(pivot2) > k->c[74])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(pivot3) > k->c[74])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[71])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
             tau[2] = tau3;
-            if (joint) {
+            if (joint != NULL) {
                 joint->th[0] = atan2(t13, t10);
                 joint->th[1] = atan2(t80, t70);
                 joint->th[2] = atan2(t78, t82);
@@ -1834,26 +1918,54 @@ int delta_fp_tau_cartesian_ext(const delta_fp_coeffs *k,
         const delta_real pivot3 = t112;
         const delta_real det_phi_x = t89;
         if (!(disc1 >= k->c[73])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(disc2 >= k->c[73])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(disc3 >= k->c[73])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(pivot1) > k->c[74])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(pivot2) > k->c[74])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(pivot3) > k->c[74])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[71])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
             tau[2] = tau3;
-            if (joint) {
+            if (joint != NULL) {
                 joint->th[0] = atan2(t13, t10);
                 joint->th[1] = atan2(t80, t70);
                 joint->th[2] = atan2(t78, t82);
@@ -2302,24 +2414,48 @@ int delta_fp_forward_joint(const delta_fp_coeffs *k,
         const delta_real pd2 = t359;
         const delta_real pd3 = t404;
         if (!(fabs(gram_z) > k->c[72])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0)) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[71])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd1 > k->c[75])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd2 > k->c[75])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd3 > k->c[75])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
             status = DELTA_EINVAL;
         } else {
             thdd[0] = acc1;
             thdd[1] = acc2;
             thdd[2] = acc3;
-            if (cart) {
+            if (cart != NULL) {
                 const delta_real t415 = (t89 + (t90 + (t64 * t414)));
                 const delta_real t416 = (t94 + (t97 + (t70 * t413)));
                 const delta_real t417 = (t101 + (t102 + (t74 * t412)));
@@ -2772,24 +2908,48 @@ int delta_fp_forward_joint_ext(const delta_fp_coeffs *k,
         const delta_real pd2 = t359;
         const delta_real pd3 = t404;
         if (!(fabs(gram_z) > k->c[72])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0)) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[71])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd1 > k->c[75])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd2 > k->c[75])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd3 > k->c[75])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
             status = DELTA_EINVAL;
         } else {
             thdd[0] = acc1;
             thdd[1] = acc2;
             thdd[2] = acc3;
-            if (cart) {
+            if (cart != NULL) {
                 const delta_real t415 = (t89 + (t90 + (t64 * t414)));
                 const delta_real t416 = (t94 + (t97 + (t70 * t413)));
                 const delta_real t417 = (t101 + (t102 + (t74 * t412)));
@@ -3032,11 +3192,23 @@ int delta_fp_mass_joint(const delta_fp_coeffs *k,
         const delta_real height = t35;
         const delta_real det_phi_x = t52;
         if (!(fabs(gram_z) > k->c[72])) {
-            status = (delta_fp_finite3(th)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0)) {
-            status = (delta_fp_finite3(th)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_fp_finite3(th)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[71])) {
-            status = (delta_fp_finite3(th)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
             status = DELTA_EINVAL;
         } else {
@@ -3188,11 +3360,23 @@ int delta_fp_energy_joint(const delta_fp_coeffs *k,
         const delta_real height = t34;
         const delta_real det_phi_x = t51;
         if (!(fabs(gram_z) > k->c[72])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0)) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[71])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(kinetic) && isfinite(potential))) {
             status = DELTA_EINVAL;
         } else {
@@ -3583,11 +3767,23 @@ int delta_fp_regressor_joint(const delta_fp_coeffs *k,
         const delta_real height = t34;
         const delta_real det_phi_x = t54;
         if (!(fabs(gram_z) > k->c[72])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0)) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[71])) {
-            status = (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
             status = DELTA_EINVAL;
         } else {
@@ -3977,13 +4173,29 @@ int delta_fp_regressor_mixed(const delta_fp_coeffs *k,
         const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k->c[39]);
         const delta_real det_phi_x = t18;
         if (!(fabs(f1) <= k->c[70])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(f2) <= k->c[70])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(f3) <= k->c[70])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[71])) {
-            status = (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
             status = DELTA_EINVAL;
         } else {
@@ -4042,3 +4254,374 @@ int delta_fp_regressor_mixed(const delta_fp_coeffs *k,
     }
     return status;
 }
+
+int delta_fp_selftest(void)
+{
+    int bad = 0;
+    const delta_params p = {
+        0.25 /* r_f */,
+        0.1 /* r_e */,
+        0.375 /* l1 */,
+        0.9 /* l2 */,
+        0.122 /* a1 */,
+        0.45 /* a2 */,
+        0.94 /* m0 */,
+        1.4 /* m1 */,
+        0.39 /* m2 */,
+        0.035 /* I1 */,
+        0.026325 /* I2 */,
+        0.0 /* I3 */,
+        1.0 /* kr */,
+        0.0 /* m_p */,
+        9.81 /* g */,
+        0.0 /* fv1 */,
+        0.0 /* fv2 */,
+        0.0 /* fv3 */,
+        0.0 /* fc1 */,
+        0.0 /* fc2 */,
+        0.0 /* fc3 */
+    };
+    delta_fp_coeffs k;
+    if (delta_fp_prepare(&p, &k) != DELTA_OK) {
+        bad = 204;
+    } else {
+        { /* tau_mixed: a consistent state. */
+            const delta_real x[3] = { (-0.2139829916904116), (-0.13825177312088335), (-0.6487552104625806) };
+            const delta_real xd[3] = { (-2.180149018538202), 1.26988614890461, (-2.916892732918373) };
+            const delta_real xdd[3] = { (-4.809344954619576), (-14.836474031525995), (-13.653154385079553) };
+            const delta_real th[3] = { 0.336728266833164, (-0.07310854645795704), (-0.6042901103594748) };
+            const delta_real thd[3] = { 10.631116008608009, 4.68448819615584, 12.972920585591234 };
+            const delta_real thdd[3] = { (-20.480664356719384), 84.60199409821746, (-91.68529416379943) };
+            delta_real tau[3] = { 0.0, 0.0, 0.0 };
+            if (delta_fp_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], (-1.0419438036204798), 1.5259406930631798e-11);
+                bad += delta_selftest_far(tau[1], 12.121047493107671, 1.5259406930631798e-11);
+                bad += delta_selftest_far(tau[2], (-15.2594069306318), 1.5259406930631798e-11);
+            }
+        }
+        { /* tau_mixed_ext: a consistent state. */
+            const delta_real x[3] = { 0.23555458675341928, (-0.18897382354956715), (-0.9747550156852748) };
+            const delta_real xd[3] = { (-0.8032640791893049), (-1.232280009826361), 1.9456579890760395 };
+            const delta_real xdd[3] = { 1.5915605857316777, 53.6503166201955, 30.621942253203912 };
+            const delta_real th[3] = { 0.36941461233621165, 1.0589632961384177, 0.6507014164744108 };
+            const delta_real thd[3] = { (-3.6079079101858365), (-3.1075995725841152), (-6.580455884655177) };
+            const delta_real thdd[3] = { (-98.17978333879658), (-116.98558605291745), (-29.5926506405684) };
+            const delta_real h_ext[3] = { (-6.538355357672003), 3.1654604639370945, (-14.580026805437868) };
+            delta_real tau[3] = { 0.0, 0.0, 0.0 };
+            if (delta_fp_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], (-34.613795662782636), 4.6960711222032384e-11);
+                bad += delta_selftest_far(tau[1], (-46.96071122203239), 4.6960711222032384e-11);
+                bad += delta_selftest_far(tau[2], 19.71071632640859, 4.6960711222032384e-11);
+            }
+        }
+        { /* tau_joint: a consistent state. */
+            const delta_real th[3] = { (-0.41974998947470715), (-0.5694354279909778), 0.3219548796220086 };
+            const delta_real thd[3] = { 1.237192504773472, 9.449767743838786, (-2.61378583748432) };
+            const delta_real thdd[3] = { 115.33392702862605, (-259.12894132528965), 46.80875663322674 };
+            delta_real tau[3] = { 0.0, 0.0, 0.0 };
+            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+            if (delta_fp_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], 32.89107476388121, 6.541537144914116e-11);
+                bad += delta_selftest_far(tau[1], (-65.41537144914116), 6.541537144914116e-11);
+                bad += delta_selftest_far(tau[2], 12.746403086613224, 6.541537144914116e-11);
+                bad += delta_selftest_far(cart.x[0], 0.0895656932072692, 1e-12);
+                bad += delta_selftest_far(cart.x[1], 0.22691890624497923, 1e-12);
+                bad += delta_selftest_far(cart.x[2], (-0.6193119623376113), 1e-12);
+                bad += delta_selftest_far(cart.xd[0], 0.7191174570545643, 2.4992707128145755e-12);
+                bad += delta_selftest_far(cart.xd[1], (-2.4992707128145755), 2.4992707128145755e-12);
+                bad += delta_selftest_far(cart.xd[2], (-1.4347323829323628), 2.4992707128145755e-12);
+                bad += delta_selftest_far(cart.xdd[0], (-59.149318244981764), 5.914931824498176e-11);
+                bad += delta_selftest_far(cart.xdd[1], 53.58091081113897, 5.914931824498176e-11);
+                bad += delta_selftest_far(cart.xdd[2], 25.580246026213143, 5.914931824498176e-11);
+            }
+        }
+        { /* tau_joint_ext: a consistent state. */
+            const delta_real th[3] = { 0.2874712706705445, 0.9235238034150824, 0.6587346948481424 };
+            const delta_real thd[3] = { (-5.764269371343466), (-9.253653407373692), (-9.09650511721435) };
+            const delta_real thdd[3] = { 174.64181174608598, 201.23607139694082, 132.35639803055022 };
+            const delta_real h_ext[3] = { 10.157455495668767, (-19.4235374516454), (-0.022501236437932448) };
+            delta_real tau[3] = { 0.0, 0.0, 0.0 };
+            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+            if (delta_fp_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], 32.64221553381088, 3.573481083554668e-11);
+                bad += delta_selftest_far(tau[1], 35.73481083554668, 3.573481083554668e-11);
+                bad += delta_selftest_far(tau[2], 1.2427099584907202, 3.573481083554668e-11);
+                bad += delta_selftest_far(cart.x[0], 0.2368292928558829, 1e-12);
+                bad += delta_selftest_far(cart.x[1], (-0.11988382146826324), 1e-12);
+                bad += delta_selftest_far(cart.x[2], (-0.955568469070099), 1e-12);
+                bad += delta_selftest_far(cart.xd[0], (-2.123538432633869), 2.8758338748279623e-12);
+                bad += delta_selftest_far(cart.xd[1], 0.5384762635842995, 2.8758338748279623e-12);
+                bad += delta_selftest_far(cart.xd[2], 2.875833874827962, 2.8758338748279623e-12);
+                bad += delta_selftest_far(cart.xdd[0], 6.178341496660659, 5.5824269081419055e-11);
+                bad += delta_selftest_far(cart.xdd[1], (-37.652253244954366), 5.5824269081419055e-11);
+                bad += delta_selftest_far(cart.xdd[2], (-55.824269081419054), 5.5824269081419055e-11);
+            }
+        }
+        { /* tau_cartesian: a consistent state. */
+            const delta_real x[3] = { (-0.0624603815571039), 0.21425860885063133, (-0.7850452107409374) };
+            const delta_real xd[3] = { 0.3461968148209351, 2.8377171827547496, 1.2296999553368648 };
+            const delta_real xdd[3] = { (-15.515608531940906), (-3.8099415244690817), 58.78640187969384 };
+            delta_real tau[3] = { 0.0, 0.0, 0.0 };
+            delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+            if (delta_fp_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], (-8.497377650405072), 4.330502870687047e-11);
+                bad += delta_selftest_far(tau[1], (-43.30502870687047), 4.330502870687047e-11);
+                bad += delta_selftest_far(tau[2], (-23.672954709335418), 4.330502870687047e-11);
+                bad += delta_selftest_far(joint.th[0], 0.3265882557298024, 1e-12);
+                bad += delta_selftest_far(joint.th[1], (-0.1624609836339486), 1e-12);
+                bad += delta_selftest_far(joint.th[2], 0.4737688210639546, 1e-12);
+                bad += delta_selftest_far(joint.thd[0], (-1.3336140828236576), 5.573024890373942e-12);
+                bad += delta_selftest_far(joint.thd[1], (-5.573024890373942), 5.573024890373942e-12);
+                bad += delta_selftest_far(joint.thd[2], 3.51500595095612, 5.573024890373942e-12);
+                bad += delta_selftest_far(joint.thdd[0], (-74.39227846013634), 1.5764166702236314e-10);
+                bad += delta_selftest_far(joint.thdd[1], (-157.64166702236315), 1.5764166702236314e-10);
+                bad += delta_selftest_far(joint.thdd[2], (-100.23651536162102), 1.5764166702236314e-10);
+            }
+        }
+        { /* tau_cartesian: a pose far below the base. */
+            const delta_real x[3] = { 0.0, 0.0, (-15.25) };
+            const delta_real xd[3] = { 0.0, 0.0, 0.0 };
+            const delta_real xdd[3] = { 0.0, 0.0, 0.0 };
+            delta_real tau[3] = { 0.0, 0.0, 0.0 };
+            if (delta_fp_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
+                bad += 1;
+            }
+        }
+        { /* tau_cartesian_ext: a consistent state. */
+            const delta_real x[3] = { 0.26197553435511783, (-0.14418808323965462), (-0.7688808012303668) };
+            const delta_real xd[3] = { 0.12432221893756168, (-0.46702074949354966), (-0.1580030807482018) };
+            const delta_real xdd[3] = { 9.499120417581949, (-12.106904647201134), (-17.314455805657282) };
+            const delta_real h_ext[3] = { 8.519587416848214, (-12.45579665103811), (-9.319459435325147) };
+            delta_real tau[3] = { 0.0, 0.0, 0.0 };
+            delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+            if (delta_fp_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], 0.5250724762314303, 7.616954304796424e-12);
+                bad += delta_selftest_far(tau[1], 7.616954304796424, 7.616954304796424e-12);
+                bad += delta_selftest_far(tau[2], 0.8318285247081771, 7.616954304796424e-12);
+                bad += delta_selftest_far(joint.th[0], (-0.22168942506621406), 1e-12);
+                bad += delta_selftest_far(joint.th[1], 0.6559370694252611, 1e-12);
+                bad += delta_selftest_far(joint.th[2], 0.2607892909835741, 1e-12);
+                bad += delta_selftest_far(joint.thd[0], 0.5861943456050195, 1.2259287807370756e-12);
+                bad += delta_selftest_far(joint.thd[1], 1.2259287807370756, 1.2259287807370756e-12);
+                bad += delta_selftest_far(joint.thd[2], 0.10472026017484316, 1.2259287807370756e-12);
+                bad += delta_selftest_far(joint.thdd[0], 49.03767594300681, 6.337663489751426e-11);
+                bad += delta_selftest_far(joint.thdd[1], 63.37663489751425, 6.337663489751426e-11);
+                bad += delta_selftest_far(joint.thdd[2], 44.90712533669242, 6.337663489751426e-11);
+            }
+        }
+        { /* forward_joint: a consistent state. */
+            const delta_real th[3] = { 0.29062532370915545, 0.001608303700484703, (-0.549311728402947) };
+            const delta_real thd[3] = { 10.686676168866363, 1.3007430110561329, 12.47339242420348 };
+            const delta_real tau[3] = { 7.360804014884067, (-15.771859075776575), 13.459877001679644 };
+            delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+            if (delta_fp_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(thdd[0], 16.819937256462843, 4.200044089579209e-11);
+                bad += delta_selftest_far(thdd[1], 42.00044089579209, 4.200044089579209e-11);
+                bad += delta_selftest_far(thdd[2], 38.55338756892954, 4.200044089579209e-11);
+                bad += delta_selftest_far(cart.x[0], (-0.1820565493812386), 1e-12);
+                bad += delta_selftest_far(cart.x[1], (-0.14768747095917795), 1e-12);
+                bad += delta_selftest_far(cart.x[2], (-0.6644576914006812), 1e-12);
+                bad += delta_selftest_far(cart.xd[0], (-2.4760073864850516), 2.7709255200334146e-12);
+                bad += delta_selftest_far(cart.xd[1], 2.1848731177092944, 2.7709255200334146e-12);
+                bad += delta_selftest_far(cart.xd[2], (-2.7709255200334146), 2.7709255200334146e-12);
+                bad += delta_selftest_far(cart.xdd[0], (-15.72593133768883), 3.0690245999030266e-11);
+                bad += delta_selftest_far(cart.xdd[1], 30.690245999030267, 3.0690245999030266e-11);
+                bad += delta_selftest_far(cart.xdd[2], (-21.77468292575156), 3.0690245999030266e-11);
+            }
+        }
+        { /* forward_joint_ext: a consistent state. */
+            const delta_real th[3] = { (-0.2321713899297204), (-0.5106253251522787), (-0.5029384781890075) };
+            const delta_real thd[3] = { 12.764115043701239, 13.51613310451761, 10.170635346645902 };
+            const delta_real tau[3] = { (-15.06901182594859), 16.269685951890736, (-12.650840888911098) };
+            const delta_real h_ext[3] = { 11.274919006586668, (-7.731730266076466), 13.017702068041416 };
+            delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+            if (delta_fp_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(thdd[0], (-116.70509189093528), 1.1670509189093527e-10);
+                bad += delta_selftest_far(thdd[1], 14.699450343196432, 1.1670509189093527e-10);
+                bad += delta_selftest_far(thdd[2], (-74.32757165560638), 1.1670509189093527e-10);
+                bad += delta_selftest_far(cart.x[0], (-0.06866619566467669), 1e-12);
+                bad += delta_selftest_far(cart.x[1], 0.0016279311448253232, 1e-12);
+                bad += delta_selftest_far(cart.x[2], (-0.5988457341255892), 1e-12);
+                bad += delta_selftest_far(cart.xd[0], (-0.9923301222942443), 2.87633269761438e-12);
+                bad += delta_selftest_far(cart.xd[1], (-0.690104446040192), 2.87633269761438e-12);
+                bad += delta_selftest_far(cart.xd[2], (-2.87633269761438), 2.87633269761438e-12);
+                bad += delta_selftest_far(cart.xdd[0], 18.372407075405157, 3.496805633444558e-11);
+                bad += delta_selftest_far(cart.xdd[1], (-34.96805633444558), 3.496805633444558e-11);
+                bad += delta_selftest_far(cart.xdd[2], (-34.69737465494301), 3.496805633444558e-11);
+            }
+        }
+        { /* mass_joint: a consistent state. */
+            const delta_real th[3] = { 0.5382911458148445, 0.9605950974398481, 0.5023679362194731 };
+            delta_real mass[9] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+            if (delta_fp_mass_joint(&k, th, mass) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(mass[0], 0.49100681404993246, 1e-12);
+                bad += delta_selftest_far(mass[1], (-0.20336807152269457), 1e-12);
+                bad += delta_selftest_far(mass[2], (-0.10712906191588065), 1e-12);
+                bad += delta_selftest_far(mass[3], (-0.20336807152269457), 1e-12);
+                bad += delta_selftest_far(mass[4], 0.5596868743283813, 1e-12);
+                bad += delta_selftest_far(mass[5], (-0.19614331100031615), 1e-12);
+                bad += delta_selftest_far(mass[6], (-0.10712906191588065), 1e-12);
+                bad += delta_selftest_far(mass[7], (-0.19614331100031615), 1e-12);
+                bad += delta_selftest_far(mass[8], 0.4880440259085076, 1e-12);
+            }
+        }
+        { /* energy_joint: a consistent state. */
+            const delta_real th[3] = { (-0.2884396096580696), (-0.3084606970993137), (-0.697989204869782) };
+            const delta_real thd[3] = { (-1.2281465919778218), (-0.09330847326963972), 4.337562487429012 };
+            delta_real energy[2] = { 0.0, 0.0 };
+            if (delta_fp_energy_joint(&k, th, thd, energy) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(energy[0], 2.062460694907143, 5.910880981068817e-12);
+                bad += delta_selftest_far(energy[1], (-5.910880981068817), 5.910880981068817e-12);
+            }
+        }
+        { /* regressor_joint: a consistent state. */
+            const delta_real th[3] = { 0.9367568550366657, 0.3446783455357921, 0.7133464892665411 };
+            const delta_real thd[3] = { 6.303542179073163, 5.415788977759571, 8.21177409411899 };
+            const delta_real thdd[3] = { 53.87576773948086, 12.845650581723135, (-14.324315878009129) };
+            delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+            if (delta_fp_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(Y[0], 11.42100525629457, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[1], 11.42100525629457, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[2], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[3], (-5.811482717485478), 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[4], 53.87576773948086, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[5], 53.87576773948086, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[6], 53.87576773948086, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[7], 15.92372386476124, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[8], (-2.764312584446688), 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[9], 38.708547253800354, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[10], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[11], 6.303542179073163, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[12], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[13], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[14], 1.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[15], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[16], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[17], (-3.428585067476245), 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[18], (-3.428585067476245), 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[19], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[20], (-9.23301686851603), 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[21], 12.845650581723135, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[22], 12.845650581723135, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[23], 12.845650581723135, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[24], 2.0504175757866974, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[25], (-19.642469471890532), 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[26], 11.170900043100543, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[27], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[28], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[29], 5.415788977759571, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[30], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[31], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[32], 1.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[33], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[34], (-12.529996864737779), 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[35], (-12.529996864737779), 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[36], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[37], (-7.4180892960480715), 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[38], (-14.324315878009129), 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[39], (-14.324315878009129), 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[40], (-14.324315878009129), 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[41], (-13.571790313057262), 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[42], (-8.288320314959439), 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[43], (-31.276990005415783), 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[44], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[45], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[46], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[47], 8.21177409411899, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[48], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[49], 0.0, 5.3875767739480854e-11);
+                bad += delta_selftest_far(Y[50], 1.0, 5.3875767739480854e-11);
+            }
+        }
+        { /* regressor_mixed: a consistent state. */
+            const delta_real x[3] = { 0.19424678370733317, (-0.05888777940947947), (-0.7140778747613095) };
+            const delta_real xd[3] = { 0.9965810380892863, (-0.41914306454616357), (-0.43908246936708295) };
+            const delta_real xdd[3] = { 28.081947307521247, 5.684801233752523, (-28.85104054527374) };
+            const delta_real th[3] = { (-0.35306009170000896), 0.3069300452185213, 0.11998624389105883 };
+            const delta_real thd[3] = { 0.3446838496638676, 3.179930810687066, 2.1217844576181704 };
+            const delta_real thdd[3] = { 64.30489393694741, 91.9016415606865, 126.66585366337407 };
+            delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+            if (delta_fp_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(Y[0], (-4.212211781702382), 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[1], (-4.212211781702382), 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[2], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[3], (-9.204909562019699), 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[4], 64.30489393694741, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[5], 64.30489393694741, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[6], 64.30489393694741, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[7], (-3.359723879129124), 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[8], 9.177676847382468, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[9], (-32.700714977626184), 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[10], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[11], 0.3446838496638676, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[12], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[13], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[14], 1.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[15], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[16], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[17], 4.957390009391496, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[18], 4.957390009391496, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[19], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[20], (-9.35153550603672), 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[21], 91.9016415606865, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[22], 91.9016415606865, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[23], 91.9016415606865, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[24], 11.644130271733662, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[25], (-1.51317907982273), 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[26], 8.416282309021204, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[27], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[28], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[29], 3.179930810687066, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[30], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[31], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[32], 1.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[33], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[34], 9.261780743697805, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[35], 9.261780743697805, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[36], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[37], (-9.739468871659486), 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[38], 126.66585366337407, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[39], 126.66585366337407, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[40], 126.66585366337407, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[41], 22.649921748111062, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[42], (-12.622247167558877), 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[43], 30.846024490563874, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[44], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[45], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[46], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[47], 2.1217844576181704, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[48], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[49], 0.0, 1.2666585366337405e-10);
+                bad += delta_selftest_far(Y[50], 1.0, 1.2666585366337405e-10);
+            }
+        }
+    }
+    return bad;
+}
+

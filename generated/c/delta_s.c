@@ -6,7 +6,7 @@
 
 /* Whether three values are finite. Evaluated only when a guard fails, to
  * tell a non-finite input from the state the guard names. */
-static int delta_s_finite3(const delta_real v[3])
+static bool delta_s_finite3(const delta_real v[3])
 {
     return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
 }
@@ -143,13 +143,29 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
         const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k->c[18]);
         const delta_real det_phi_x = t17;
         if (!(fabs(f1) <= k->c[41])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(f2) <= k->c[41])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(f3) <= k->c[41])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[42])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -203,13 +219,29 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
         const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k->c[18]);
         const delta_real det_phi_x = t17;
         if (!(fabs(f1) <= k->c[41])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(f2) <= k->c[41])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(f3) <= k->c[41])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[42])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -322,18 +354,30 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t49;
         if (!(fabs(gram_z) > k->c[43])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0)) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[42])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
             tau[2] = tau3;
-            if (cart) {
+            if (cart != NULL) {
                 cart->x[0] = t34;
                 cart->x[1] = t39;
                 cart->x[2] = t37;
@@ -451,18 +495,30 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t49;
         if (!(fabs(gram_z) > k->c[43])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0)) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[42])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
             tau[2] = tau3;
-            if (cart) {
+            if (cart != NULL) {
                 cart->x[0] = t34;
                 cart->x[1] = t39;
                 cart->x[2] = t37;
@@ -567,26 +623,54 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
         const delta_real pivot3 = t65;
         const delta_real det_phi_x = t49;
         if (!(disc1 >= k->c[44])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(disc2 >= k->c[44])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(disc3 >= k->c[44])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(pivot1) > k->c[45])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(pivot2) > k->c[45])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(pivot3) > k->c[45])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[42])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
             tau[2] = tau3;
-            if (joint) {
+            if (joint != NULL) {
                 joint->th[0] = atan2(t12, t9);
                 joint->th[1] = atan2(t40, t30);
                 joint->th[2] = atan2(t38, t42);
@@ -692,26 +776,54 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
         const delta_real pivot3 = t65;
         const delta_real det_phi_x = t49;
         if (!(disc1 >= k->c[44])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(disc2 >= k->c[44])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(disc3 >= k->c[44])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(pivot1) > k->c[45])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(pivot2) > k->c[45])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(pivot3) > k->c[45])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[42])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
             tau[2] = tau3;
-            if (joint) {
+            if (joint != NULL) {
                 joint->th[0] = atan2(t12, t9);
                 joint->th[1] = atan2(t40, t30);
                 joint->th[2] = atan2(t38, t42);
@@ -859,24 +971,48 @@ int delta_s_forward_joint(const delta_s_coeffs *k,
         const delta_real pd2 = t102;
         const delta_real pd3 = t110;
         if (!(fabs(gram_z) > k->c[43])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0)) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[42])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd1 > k->c[46])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd2 > k->c[46])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd3 > k->c[46])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
             status = DELTA_EINVAL;
         } else {
             thdd[0] = acc1;
             thdd[1] = acc2;
             thdd[2] = acc3;
-            if (cart) {
+            if (cart != NULL) {
                 const delta_real t114 = (t71 + (t72 + (t38 * t113)));
                 const delta_real t115 = (t76 + (t79 + (t56 * t112)));
                 const delta_real t116 = (t83 + (t84 + (t60 * t111)));
@@ -1028,24 +1164,48 @@ int delta_s_forward_joint_ext(const delta_s_coeffs *k,
         const delta_real pd2 = t102;
         const delta_real pd3 = t110;
         if (!(fabs(gram_z) > k->c[43])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0)) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[42])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd1 > k->c[46])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd2 > k->c[46])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd3 > k->c[46])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
             status = DELTA_EINVAL;
         } else {
             thdd[0] = acc1;
             thdd[1] = acc2;
             thdd[2] = acc3;
-            if (cart) {
+            if (cart != NULL) {
                 const delta_real t114 = (t71 + (t72 + (t38 * t113)));
                 const delta_real t115 = (t76 + (t79 + (t56 * t112)));
                 const delta_real t116 = (t83 + (t84 + (t60 * t111)));
@@ -1157,11 +1317,23 @@ int delta_s_mass_joint(const delta_s_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t48;
         if (!(fabs(gram_z) > k->c[43])) {
-            status = (delta_s_finite3(th)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0)) {
-            status = (delta_s_finite3(th)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_s_finite3(th)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[42])) {
-            status = (delta_s_finite3(th)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
             status = DELTA_EINVAL;
         } else {
@@ -1250,11 +1422,23 @@ int delta_s_energy_joint(const delta_s_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t45;
         if (!(fabs(gram_z) > k->c[43])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0)) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[42])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(kinetic) && isfinite(potential))) {
             status = DELTA_EINVAL;
         } else {
@@ -1429,11 +1613,23 @@ int delta_s_regressor_joint(const delta_s_coeffs *k,
         const delta_real height = t29;
         const delta_real det_phi_x = t49;
         if (!(fabs(gram_z) > k->c[43])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0)) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[42])) {
-            status = (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
             status = DELTA_EINVAL;
         } else {
@@ -1594,13 +1790,29 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
         const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k->c[18]);
         const delta_real det_phi_x = t18;
         if (!(fabs(f1) <= k->c[41])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(f2) <= k->c[41])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(f3) <= k->c[41])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabs(det_phi_x) > k->c[42])) {
-            status = (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
             status = DELTA_EINVAL;
         } else {
@@ -1659,3 +1871,374 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
     }
     return status;
 }
+
+int delta_s_selftest(void)
+{
+    int bad = 0;
+    const delta_params p = {
+        0.25 /* r_f */,
+        0.1 /* r_e */,
+        0.375 /* l1 */,
+        0.9 /* l2 */,
+        0.122 /* a1 */,
+        0.45 /* a2 */,
+        0.94 /* m0 */,
+        1.4 /* m1 */,
+        0.39 /* m2 */,
+        0.035 /* I1 */,
+        0.026325 /* I2 */,
+        0.0 /* I3 */,
+        1.0 /* kr */,
+        0.0 /* m_p */,
+        9.81 /* g */,
+        0.0 /* fv1 */,
+        0.0 /* fv2 */,
+        0.0 /* fv3 */,
+        0.0 /* fc1 */,
+        0.0 /* fc2 */,
+        0.0 /* fc3 */
+    };
+    delta_s_coeffs k;
+    if (delta_s_prepare(&p, &k) != DELTA_OK) {
+        bad = 204;
+    } else {
+        { /* tau_mixed: a consistent state. */
+            const delta_real x[3] = { (-0.2139829916904116), (-0.13825177312088335), (-0.6487552104625806) };
+            const delta_real xd[3] = { (-2.180149018538202), 1.26988614890461, (-2.916892732918373) };
+            const delta_real xdd[3] = { (-4.809344954619576), (-14.836474031525995), (-13.653154385079553) };
+            const delta_real th[3] = { 0.336728266833164, (-0.07310854645795704), (-0.6042901103594748) };
+            const delta_real thd[3] = { 10.631116008608009, 4.68448819615584, 12.972920585591234 };
+            const delta_real thdd[3] = { (-20.480664356719384), 84.60199409821746, (-91.68529416379943) };
+            delta_real tau[3] = { 0.0, 0.0, 0.0 };
+            if (delta_s_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], (-1.844674614743424), 1.5769901994340116e-11);
+                bad += delta_selftest_far(tau[1], 10.870323458847317, 1.5769901994340116e-11);
+                bad += delta_selftest_far(tau[2], (-15.769901994340117), 1.5769901994340116e-11);
+            }
+        }
+        { /* tau_mixed_ext: a consistent state. */
+            const delta_real x[3] = { 0.23555458675341928, (-0.18897382354956715), (-0.9747550156852748) };
+            const delta_real xd[3] = { (-0.8032640791893049), (-1.232280009826361), 1.9456579890760395 };
+            const delta_real xdd[3] = { 1.5915605857316777, 53.6503166201955, 30.621942253203912 };
+            const delta_real th[3] = { 0.36941461233621165, 1.0589632961384177, 0.6507014164744108 };
+            const delta_real thd[3] = { (-3.6079079101858365), (-3.1075995725841152), (-6.580455884655177) };
+            const delta_real thdd[3] = { (-98.17978333879658), (-116.98558605291745), (-29.5926506405684) };
+            const delta_real h_ext[3] = { (-6.538355357672003), 3.1654604639370945, (-14.580026805437868) };
+            delta_real tau[3] = { 0.0, 0.0, 0.0 };
+            if (delta_s_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], (-35.95387388431809), 4.6544678490047664e-11);
+                bad += delta_selftest_far(tau[1], (-46.544678490047666), 4.6544678490047664e-11);
+                bad += delta_selftest_far(tau[2], 17.00718369297808, 4.6544678490047664e-11);
+            }
+        }
+        { /* tau_joint: a consistent state. */
+            const delta_real th[3] = { (-0.41974998947470715), (-0.5694354279909778), 0.3219548796220086 };
+            const delta_real thd[3] = { 1.237192504773472, 9.449767743838786, (-2.61378583748432) };
+            const delta_real thdd[3] = { 115.33392702862605, (-259.12894132528965), 46.80875663322674 };
+            delta_real tau[3] = { 0.0, 0.0, 0.0 };
+            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+            if (delta_s_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], 29.11227169250335, 6.36124932642547e-11);
+                bad += delta_selftest_far(tau[1], (-63.612493264254695), 6.36124932642547e-11);
+                bad += delta_selftest_far(tau[2], 11.14191946601118, 6.36124932642547e-11);
+                bad += delta_selftest_far(cart.x[0], 0.08956569320726893, 1e-12);
+                bad += delta_selftest_far(cart.x[1], 0.22691890624497918, 1e-12);
+                bad += delta_selftest_far(cart.x[2], (-0.6193119623376113), 1e-12);
+                bad += delta_selftest_far(cart.xd[0], 0.7191174570545642, 2.4992707128145755e-12);
+                bad += delta_selftest_far(cart.xd[1], (-2.4992707128145755), 2.4992707128145755e-12);
+                bad += delta_selftest_far(cart.xd[2], (-1.4347323829323628), 2.4992707128145755e-12);
+                bad += delta_selftest_far(cart.xdd[0], (-59.14931824498175), 5.914931824498174e-11);
+                bad += delta_selftest_far(cart.xdd[1], 53.58091081113898, 5.914931824498174e-11);
+                bad += delta_selftest_far(cart.xdd[2], 25.580246026213167, 5.914931824498174e-11);
+            }
+        }
+        { /* tau_joint_ext: a consistent state. */
+            const delta_real th[3] = { 0.2874712706705445, 0.9235238034150824, 0.6587346948481424 };
+            const delta_real thd[3] = { (-5.764269371343466), (-9.253653407373692), (-9.09650511721435) };
+            const delta_real thdd[3] = { 174.64181174608598, 201.23607139694082, 132.35639803055022 };
+            const delta_real h_ext[3] = { 10.157455495668767, (-19.4235374516454), (-0.022501236437932448) };
+            delta_real tau[3] = { 0.0, 0.0, 0.0 };
+            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+            if (delta_s_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], 31.937637458512192, 3.553668085300984e-11);
+                bad += delta_selftest_far(tau[1], 35.53668085300984, 3.553668085300984e-11);
+                bad += delta_selftest_far(tau[2], 2.902550404977916, 3.553668085300984e-11);
+                bad += delta_selftest_far(cart.x[0], 0.2368292928558829, 1e-12);
+                bad += delta_selftest_far(cart.x[1], (-0.1198838214682632), 1e-12);
+                bad += delta_selftest_far(cart.x[2], (-0.9555684690700987), 1e-12);
+                bad += delta_selftest_far(cart.xd[0], (-2.123538432633868), 2.8758338748279615e-12);
+                bad += delta_selftest_far(cart.xd[1], 0.5384762635842985, 2.8758338748279615e-12);
+                bad += delta_selftest_far(cart.xd[2], 2.8758338748279617, 2.8758338748279615e-12);
+                bad += delta_selftest_far(cart.xdd[0], 6.178341496660655, 5.582426908141906e-11);
+                bad += delta_selftest_far(cart.xdd[1], (-37.65225324495432), 5.582426908141906e-11);
+                bad += delta_selftest_far(cart.xdd[2], (-55.82426908141906), 5.582426908141906e-11);
+            }
+        }
+        { /* tau_cartesian: a consistent state. */
+            const delta_real x[3] = { (-0.0624603815571039), 0.21425860885063133, (-0.7850452107409374) };
+            const delta_real xd[3] = { 0.3461968148209351, 2.8377171827547496, 1.2296999553368648 };
+            const delta_real xdd[3] = { (-15.515608531940906), (-3.8099415244690817), 58.78640187969384 };
+            delta_real tau[3] = { 0.0, 0.0, 0.0 };
+            delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+            if (delta_s_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], (-11.002862427375694), 4.465027579570871e-11);
+                bad += delta_selftest_far(tau[1], (-44.65027579570871), 4.465027579570871e-11);
+                bad += delta_selftest_far(tau[2], (-25.431019650795474), 4.465027579570871e-11);
+                bad += delta_selftest_far(joint.th[0], 0.3265882557298024, 1e-12);
+                bad += delta_selftest_far(joint.th[1], (-0.1624609836339486), 1e-12);
+                bad += delta_selftest_far(joint.th[2], 0.4737688210639546, 1e-12);
+                bad += delta_selftest_far(joint.thd[0], (-1.3336140828236576), 5.573024890373942e-12);
+                bad += delta_selftest_far(joint.thd[1], (-5.573024890373942), 5.573024890373942e-12);
+                bad += delta_selftest_far(joint.thd[2], 3.51500595095612, 5.573024890373942e-12);
+                bad += delta_selftest_far(joint.thdd[0], (-74.39227846013634), 1.5764166702236314e-10);
+                bad += delta_selftest_far(joint.thdd[1], (-157.64166702236315), 1.5764166702236314e-10);
+                bad += delta_selftest_far(joint.thdd[2], (-100.23651536162102), 1.5764166702236314e-10);
+            }
+        }
+        { /* tau_cartesian: a pose far below the base. */
+            const delta_real x[3] = { 0.0, 0.0, (-15.25) };
+            const delta_real xd[3] = { 0.0, 0.0, 0.0 };
+            const delta_real xdd[3] = { 0.0, 0.0, 0.0 };
+            delta_real tau[3] = { 0.0, 0.0, 0.0 };
+            if (delta_s_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
+                bad += 1;
+            }
+        }
+        { /* tau_cartesian_ext: a consistent state. */
+            const delta_real x[3] = { 0.26197553435511783, (-0.14418808323965462), (-0.7688808012303668) };
+            const delta_real xd[3] = { 0.12432221893756168, (-0.46702074949354966), (-0.1580030807482018) };
+            const delta_real xdd[3] = { 9.499120417581949, (-12.106904647201134), (-17.314455805657282) };
+            const delta_real h_ext[3] = { 8.519587416848214, (-12.45579665103811), (-9.319459435325147) };
+            delta_real tau[3] = { 0.0, 0.0, 0.0 };
+            delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+            if (delta_s_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], 0.2260277994705573, 7.0252147008535575e-12);
+                bad += delta_selftest_far(tau[1], 7.0252147008535575, 7.0252147008535575e-12);
+                bad += delta_selftest_far(tau[2], 0.6208573833328885, 7.0252147008535575e-12);
+                bad += delta_selftest_far(joint.th[0], (-0.22168942506621406), 1e-12);
+                bad += delta_selftest_far(joint.th[1], 0.6559370694252611, 1e-12);
+                bad += delta_selftest_far(joint.th[2], 0.2607892909835741, 1e-12);
+                bad += delta_selftest_far(joint.thd[0], 0.5861943456050195, 1.2259287807370756e-12);
+                bad += delta_selftest_far(joint.thd[1], 1.2259287807370756, 1.2259287807370756e-12);
+                bad += delta_selftest_far(joint.thd[2], 0.10472026017484316, 1.2259287807370756e-12);
+                bad += delta_selftest_far(joint.thdd[0], 49.0376759430068, 6.337663489751426e-11);
+                bad += delta_selftest_far(joint.thdd[1], 63.37663489751425, 6.337663489751426e-11);
+                bad += delta_selftest_far(joint.thdd[2], 44.90712533669242, 6.337663489751426e-11);
+            }
+        }
+        { /* forward_joint: a consistent state. */
+            const delta_real th[3] = { 0.29062532370915545, 0.001608303700484703, (-0.549311728402947) };
+            const delta_real thd[3] = { 10.686676168866363, 1.3007430110561329, 12.47339242420348 };
+            const delta_real tau[3] = { 7.360804014884067, (-15.771859075776575), 13.459877001679644 };
+            delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+            if (delta_s_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(thdd[0], 19.34055927821631, 4.469740036660176e-11);
+                bad += delta_selftest_far(thdd[1], 42.0353068626469, 4.469740036660176e-11);
+                bad += delta_selftest_far(thdd[2], 44.69740036660176, 4.469740036660176e-11);
+                bad += delta_selftest_far(cart.x[0], (-0.1820565493812386), 1e-12);
+                bad += delta_selftest_far(cart.x[1], (-0.14768747095917792), 1e-12);
+                bad += delta_selftest_far(cart.x[2], (-0.6644576914006812), 1e-12);
+                bad += delta_selftest_far(cart.xd[0], (-2.4760073864850516), 2.770925520033415e-12);
+                bad += delta_selftest_far(cart.xd[1], 2.1848731177092944, 2.770925520033415e-12);
+                bad += delta_selftest_far(cart.xd[2], (-2.770925520033415), 2.770925520033415e-12);
+                bad += delta_selftest_far(cart.xdd[0], (-16.0099786688267), 3.200090519725713e-11);
+                bad += delta_selftest_far(cart.xdd[1], 32.00090519725713, 3.200090519725713e-11);
+                bad += delta_selftest_far(cart.xdd[2], (-23.011425596287037), 3.200090519725713e-11);
+            }
+        }
+        { /* forward_joint_ext: a consistent state. */
+            const delta_real th[3] = { (-0.2321713899297204), (-0.5106253251522787), (-0.5029384781890075) };
+            const delta_real thd[3] = { 12.764115043701239, 13.51613310451761, 10.170635346645902 };
+            const delta_real tau[3] = { (-15.06901182594859), 16.269685951890736, (-12.650840888911098) };
+            const delta_real h_ext[3] = { 11.274919006586668, (-7.731730266076466), 13.017702068041416 };
+            delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+            if (delta_s_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(thdd[0], (-111.06233149734341), 1.110623314973434e-10);
+                bad += delta_selftest_far(thdd[1], 26.598866257668092, 1.110623314973434e-10);
+                bad += delta_selftest_far(thdd[2], (-67.98564024544802), 1.110623314973434e-10);
+                bad += delta_selftest_far(cart.x[0], (-0.06866619566467647), 1e-12);
+                bad += delta_selftest_far(cart.x[1], 0.001627931144825279, 1e-12);
+                bad += delta_selftest_far(cart.x[2], (-0.5988457341255893), 1e-12);
+                bad += delta_selftest_far(cart.xd[0], (-0.9923301222942451), 2.8763326976143793e-12);
+                bad += delta_selftest_far(cart.xd[1], (-0.690104446040191), 2.8763326976143793e-12);
+                bad += delta_selftest_far(cart.xd[2], (-2.8763326976143793), 2.8763326976143793e-12);
+                bad += delta_selftest_far(cart.xdd[0], 18.74850935441575, 3.666503848301838e-11);
+                bad += delta_selftest_far(cart.xdd[1], (-36.132571116705506), 3.666503848301838e-11);
+                bad += delta_selftest_far(cart.xdd[2], (-36.66503848301838), 3.666503848301838e-11);
+            }
+        }
+        { /* mass_joint: a consistent state. */
+            const delta_real th[3] = { 0.5382911458148445, 0.9605950974398481, 0.5023679362194731 };
+            delta_real mass[9] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+            if (delta_s_mass_joint(&k, th, mass) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(mass[0], 0.48023433413797545, 1e-12);
+                bad += delta_selftest_far(mass[1], (-0.19350405081712188), 1e-12);
+                bad += delta_selftest_far(mass[2], (-0.09823954769132831), 1e-12);
+                bad += delta_selftest_far(mass[3], (-0.19350405081712188), 1e-12);
+                bad += delta_selftest_far(mass[4], 0.5461232887032613, 1e-12);
+                bad += delta_selftest_far(mass[5], (-0.1866116396137363), 1e-12);
+                bad += delta_selftest_far(mass[6], (-0.09823954769132831), 1e-12);
+                bad += delta_selftest_far(mass[7], (-0.1866116396137363), 1e-12);
+                bad += delta_selftest_far(mass[8], 0.47734617992393846, 1e-12);
+            }
+        }
+        { /* energy_joint: a consistent state. */
+            const delta_real th[3] = { (-0.2884396096580696), (-0.3084606970993137), (-0.697989204869782) };
+            const delta_real thd[3] = { (-1.2281465919778218), (-0.09330847326963972), 4.337562487429012 };
+            delta_real energy[2] = { 0.0, 0.0 };
+            if (delta_s_energy_joint(&k, th, thd, energy) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(energy[0], 2.0148347267582403, 4.803746888322487e-12);
+                bad += delta_selftest_far(energy[1], (-4.803746888322487), 4.803746888322487e-12);
+            }
+        }
+        { /* regressor_joint: a consistent state. */
+            const delta_real th[3] = { 0.9367568550366657, 0.3446783455357921, 0.7133464892665411 };
+            const delta_real thd[3] = { 6.303542179073163, 5.415788977759571, 8.21177409411899 };
+            const delta_real thdd[3] = { 53.87576773948086, 12.845650581723135, (-14.324315878009129) };
+            delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+            if (delta_s_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(Y[0], 11.42100525629457, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[1], 11.42100525629457, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[2], 1.435773603259638, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[3], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[4], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[5], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[6], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[7], 19.829994794095576, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[8], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[9], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[10], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[11], 6.303542179073163, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[12], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[13], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[14], 1.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[15], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[16], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[17], (-3.428585067476245), 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[18], (-3.428585067476245), 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[19], (-1.1290507918284836), 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[20], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[21], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[22], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[23], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[24], (-5.970858457533716), 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[25], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[26], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[27], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[28], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[29], 5.415788977759571, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[30], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[31], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[32], 1.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[33], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[34], (-12.529996864737782), 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[35], (-12.529996864737782), 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[36], (-2.062344049790691), 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[37], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[38], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[39], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[40], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[41], (-21.193065500288203), 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[42], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[43], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[44], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[45], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[46], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[47], 8.21177409411899, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[48], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[49], 0.0, 2.1193065500288203e-11);
+                bad += delta_selftest_far(Y[50], 1.0, 2.1193065500288203e-11);
+            }
+        }
+        { /* regressor_mixed: a consistent state. */
+            const delta_real x[3] = { 0.19424678370733317, (-0.05888777940947947), (-0.7140778747613095) };
+            const delta_real xd[3] = { 0.9965810380892863, (-0.41914306454616357), (-0.43908246936708295) };
+            const delta_real xdd[3] = { 28.081947307521247, 5.684801233752523, (-28.85104054527374) };
+            const delta_real th[3] = { (-0.35306009170000896), 0.3069300452185213, 0.11998624389105883 };
+            const delta_real thd[3] = { 0.3446838496638676, 3.179930810687066, 2.1217844576181704 };
+            const delta_real thdd[3] = { 64.30489393694741, 91.9016415606865, 126.66585366337407 };
+            delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+            if (delta_s_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(Y[0], (-4.212211781702382), 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[1], (-4.212211781702382), 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[2], 1.2883713604157165, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[3], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[4], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[5], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[6], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[7], (-3.522800360490651), 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[8], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[9], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[10], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[11], 0.3446838496638676, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[12], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[13], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[14], 1.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[15], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[16], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[17], 4.957390009391496, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[18], 4.957390009391496, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[19], 2.554476540775295, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[20], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[21], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[22], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[23], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[24], 12.144506278941128, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[25], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[26], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[27], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[28], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[29], 3.179930810687066, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[30], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[31], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[32], 1.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[33], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[34], 9.261780743697807, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[35], 9.261780743697807, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[36], 4.111311477034506, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[37], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[38], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[39], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[40], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[41], 20.972713537816546, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[42], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[43], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[44], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[45], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[46], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[47], 2.1217844576181704, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[48], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[49], 0.0, 2.0972713537816545e-11);
+                bad += delta_selftest_far(Y[50], 1.0, 2.0972713537816545e-11);
+            }
+        }
+    }
+    return bad;
+}
+

@@ -87,6 +87,21 @@ ELSE
 END_IF
 END_FUNCTION
 
+(* 1 when got is further than bound from want, or not a number; else 0.
+   One comparison of a model's delta_<m>_selftest. *)
+FUNCTION delta_selftest_far : INT
+VAR_INPUT
+    got : LREAL;
+    want : LREAL;
+    bound : LREAL;
+END_VAR
+IF (got - want <= bound) AND (got - want >= -bound) THEN
+    delta_selftest_far := 0;
+ELSE
+    delta_selftest_far := 1;
+END_IF
+END_FUNCTION
+
 (* Whether p satisfies MODEL.md section 2: finite values, positive lengths and
    masses, non-negative inertias and friction, r_e < r_f, centres of mass on their links. *)
 FUNCTION delta_params_valid : BOOL

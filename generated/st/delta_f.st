@@ -2517,3 +2517,478 @@ ELSE
 END_IF
 delta_f_regressor_mixed := status;
 END_FUNCTION
+
+(* On-target self-test: calls the entry points on 13 states embedded by the
+   generator, with the parameters it was generated with, and returns the number
+   of results further than 1e-12 times the largest magnitude of their group (at
+   least 1) from what the generator computed for them, a wrong status counting
+   as one. 0: this build computes what the generator validated. Call it once
+   after porting to a new target or compiler. *)
+FUNCTION delta_f_selftest : INT
+VAR
+    p : delta_params;
+    k : delta_f_coeffs;
+    x : ARRAY[0..2] OF LREAL;
+    xd : ARRAY[0..2] OF LREAL;
+    xdd : ARRAY[0..2] OF LREAL;
+    th : ARRAY[0..2] OF LREAL;
+    thd : ARRAY[0..2] OF LREAL;
+    thdd : ARRAY[0..2] OF LREAL;
+    tau : ARRAY[0..2] OF LREAL;
+    h_ext : ARRAY[0..2] OF LREAL;
+    x_out : ARRAY[0..2] OF LREAL;
+    xd_out : ARRAY[0..2] OF LREAL;
+    xdd_out : ARRAY[0..2] OF LREAL;
+    th_out : ARRAY[0..2] OF LREAL;
+    thd_out : ARRAY[0..2] OF LREAL;
+    thdd_out : ARRAY[0..2] OF LREAL;
+    mass : ARRAY[0..8] OF LREAL;
+    energy : ARRAY[0..1] OF LREAL;
+    Y : ARRAY[0..50] OF LREAL;
+    status : INT;
+    bad : INT;
+END_VAR
+p.r_f := 0.25;
+p.r_e := 0.1;
+p.l1 := 0.375;
+p.l2 := 0.9;
+p.a1 := 0.122;
+p.a2 := 0.45;
+p.m0 := 0.94;
+p.m1 := 1.4;
+p.m2 := 0.39;
+p.I1 := 0.035;
+p.I2 := 0.026325;
+p.I3 := 0.0;
+p.kr := 1.0;
+p.m_p := 0.0;
+p.g := 9.81;
+p.fv1 := 0.0;
+p.fv2 := 0.0;
+p.fv3 := 0.0;
+p.fc1 := 0.0;
+p.fc2 := 0.0;
+p.fc3 := 0.0;
+bad := 0;
+status := delta_f_prepare(p := p, k := k);
+IF status <> DELTA_OK THEN
+    bad := 204;
+ELSE
+    (* tau_mixed: a consistent state. *)
+    x[0] := (-0.2139829916904116);
+    x[1] := (-0.13825177312088335);
+    x[2] := (-0.6487552104625806);
+    xd[0] := (-2.180149018538202);
+    xd[1] := 1.26988614890461;
+    xd[2] := (-2.916892732918373);
+    xdd[0] := (-4.809344954619576);
+    xdd[1] := (-14.836474031525995);
+    xdd[2] := (-13.653154385079553);
+    th[0] := 0.336728266833164;
+    th[1] := (-0.07310854645795704);
+    th[2] := (-0.6042901103594748);
+    thd[0] := 10.631116008608009;
+    thd[1] := 4.68448819615584;
+    thd[2] := 12.972920585591234;
+    thdd[0] := (-20.480664356719384);
+    thdd[1] := 84.60199409821746;
+    thdd[2] := (-91.68529416379943);
+    status := delta_f_tau_mixed(x := x, xd := xd, xdd := xdd, th := th, thd := thd, thdd := thdd, k := k, tau := tau);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], (-0.7597905862770769), 1.1548568471737302E-11);
+        bad := bad + delta_selftest_far(tau[1], 8.538942097105664, 1.1548568471737302E-11);
+        bad := bad + delta_selftest_far(tau[2], (-11.548568471737303), 1.1548568471737302E-11);
+    END_IF
+    (* tau_mixed_ext: a consistent state. *)
+    x[0] := 0.23555458675341928;
+    x[1] := (-0.18897382354956715);
+    x[2] := (-0.9747550156852748);
+    xd[0] := (-0.8032640791893049);
+    xd[1] := (-1.232280009826361);
+    xd[2] := 1.9456579890760395;
+    xdd[0] := 1.5915605857316777;
+    xdd[1] := 53.6503166201955;
+    xdd[2] := 30.621942253203912;
+    th[0] := 0.36941461233621165;
+    th[1] := 1.0589632961384177;
+    th[2] := 0.6507014164744108;
+    thd[0] := (-3.6079079101858365);
+    thd[1] := (-3.1075995725841152);
+    thd[2] := (-6.580455884655177);
+    thdd[0] := (-98.17978333879658);
+    thdd[1] := (-116.98558605291745);
+    thdd[2] := (-29.5926506405684);
+    h_ext[0] := (-6.538355357672003);
+    h_ext[1] := 3.1654604639370945;
+    h_ext[2] := (-14.580026805437868);
+    status := delta_f_tau_mixed_ext(x := x, xd := xd, xdd := xdd, th := th, thd := thd, thdd := thdd, h_ext := h_ext, k := k, tau := tau);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], (-33.43031429515875), 4.148547744893672E-11);
+        bad := bad + delta_selftest_far(tau[1], (-41.48547744893672), 4.148547744893672E-11);
+        bad := bad + delta_selftest_far(tau[2], 14.968032190208735, 4.148547744893672E-11);
+    END_IF
+    (* tau_joint: a consistent state. *)
+    th[0] := (-0.41974998947470715);
+    th[1] := (-0.5694354279909778);
+    th[2] := 0.3219548796220086;
+    thd[0] := 1.237192504773472;
+    thd[1] := 9.449767743838786;
+    thd[2] := (-2.61378583748432);
+    thdd[0] := 115.33392702862605;
+    thdd[1] := (-259.12894132528965);
+    thdd[2] := 46.80875663322674;
+    status := delta_f_tau_joint(th := th, thd := thd, thdd := thdd, with_state := TRUE, k := k, tau := tau, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 22.345181149006102, 5.172954053580014E-11);
+        bad := bad + delta_selftest_far(tau[1], (-51.72954053580014), 5.172954053580014E-11);
+        bad := bad + delta_selftest_far(tau[2], 8.799756119488123, 5.172954053580014E-11);
+        bad := bad + delta_selftest_far(x_out[0], 0.08956569320726893, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], 0.22691890624497918, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.6193119623376113), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], 0.7191174570545642, 2.4992707128145755E-12);
+        bad := bad + delta_selftest_far(xd_out[1], (-2.4992707128145755), 2.4992707128145755E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-1.4347323829323628), 2.4992707128145755E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-59.14931824498175), 5.914931824498174E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 53.58091081113898, 5.914931824498174E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], 25.580246026213167, 5.914931824498174E-11);
+    END_IF
+    (* tau_joint_ext: a consistent state. *)
+    th[0] := 0.2874712706705445;
+    th[1] := 0.9235238034150824;
+    th[2] := 0.6587346948481424;
+    thd[0] := (-5.764269371343466);
+    thd[1] := (-9.253653407373692);
+    thd[2] := (-9.09650511721435);
+    thdd[0] := 174.64181174608598;
+    thdd[1] := 201.23607139694082;
+    thdd[2] := 132.35639803055022;
+    h_ext[0] := 10.157455495668767;
+    h_ext[1] := (-19.4235374516454);
+    h_ext[2] := (-0.022501236437932448);
+    status := delta_f_tau_joint_ext(th := th, thd := thd, thdd := thdd, h_ext := h_ext, with_state := TRUE, k := k, tau := tau, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 29.084362403347775, 3.120095036543356E-11);
+        bad := bad + delta_selftest_far(tau[1], 31.200950365433563, 3.120095036543356E-11);
+        bad := bad + delta_selftest_far(tau[2], 3.957457231267612, 3.120095036543356E-11);
+        bad := bad + delta_selftest_far(x_out[0], 0.2368292928558829, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], (-0.1198838214682632), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.9555684690700987), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.123538432633868), 2.8758338748279615E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 0.5384762635842985, 2.8758338748279615E-12);
+        bad := bad + delta_selftest_far(xd_out[2], 2.8758338748279617, 2.8758338748279615E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], 6.178341496660655, 5.582426908141906E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-37.65225324495432), 5.582426908141906E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-55.82426908141906), 5.582426908141906E-11);
+    END_IF
+    (* tau_cartesian: a consistent state. *)
+    x[0] := (-0.0624603815571039);
+    x[1] := 0.21425860885063133;
+    x[2] := (-0.7850452107409374);
+    xd[0] := 0.3461968148209351;
+    xd[1] := 2.8377171827547496;
+    xd[2] := 1.2296999553368648;
+    xdd[0] := (-15.515608531940906);
+    xdd[1] := (-3.8099415244690817);
+    xdd[2] := 58.78640187969384;
+    status := delta_f_tau_cartesian(x := x, xd := xd, xdd := xdd, with_state := TRUE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], (-11.193428872539032), 4.033466617251997E-11);
+        bad := bad + delta_selftest_far(tau[1], (-40.334666172519974), 4.033466617251997E-11);
+        bad := bad + delta_selftest_far(tau[2], (-23.558494316466756), 4.033466617251997E-11);
+        bad := bad + delta_selftest_far(th_out[0], 0.3265882557298024, 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[1], (-0.1624609836339486), 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[2], 0.4737688210639546, 1.0E-12);
+        bad := bad + delta_selftest_far(thd_out[0], (-1.3336140828236576), 5.573024890373942E-12);
+        bad := bad + delta_selftest_far(thd_out[1], (-5.573024890373942), 5.573024890373942E-12);
+        bad := bad + delta_selftest_far(thd_out[2], 3.51500595095612, 5.573024890373942E-12);
+        bad := bad + delta_selftest_far(thdd_out[0], (-74.39227846013634), 1.5764166702236314E-10);
+        bad := bad + delta_selftest_far(thdd_out[1], (-157.64166702236315), 1.5764166702236314E-10);
+        bad := bad + delta_selftest_far(thdd_out[2], (-100.23651536162102), 1.5764166702236314E-10);
+    END_IF
+    (* tau_cartesian: a pose far below the base. *)
+    x[0] := 0.0;
+    x[1] := 0.0;
+    x[2] := (-15.25);
+    xd[0] := 0.0;
+    xd[1] := 0.0;
+    xd[2] := 0.0;
+    xdd[0] := 0.0;
+    xdd[1] := 0.0;
+    xdd[2] := 0.0;
+    status := delta_f_tau_cartesian(x := x, xd := xd, xdd := xdd, with_state := FALSE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
+    IF status <> DELTA_EUNREACHABLE THEN
+        bad := bad + 1;
+    END_IF
+    (* tau_cartesian_ext: a consistent state. *)
+    x[0] := 0.26197553435511783;
+    x[1] := (-0.14418808323965462);
+    x[2] := (-0.7688808012303668);
+    xd[0] := 0.12432221893756168;
+    xd[1] := (-0.46702074949354966);
+    xd[2] := (-0.1580030807482018);
+    xdd[0] := 9.499120417581949;
+    xdd[1] := (-12.106904647201134);
+    xdd[2] := (-17.314455805657282);
+    h_ext[0] := 8.519587416848214;
+    h_ext[1] := (-12.45579665103811);
+    h_ext[2] := (-9.319459435325147);
+    status := delta_f_tau_cartesian_ext(x := x, xd := xd, xdd := xdd, h_ext := h_ext, with_state := TRUE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 0.8972811727598602, 6.180230493249476E-12);
+        bad := bad + delta_selftest_far(tau[1], 6.180230493249476, 6.180230493249476E-12);
+        bad := bad + delta_selftest_far(tau[2], 1.3772048822928589, 6.180230493249476E-12);
+        bad := bad + delta_selftest_far(th_out[0], (-0.22168942506621406), 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[1], 0.6559370694252611, 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[2], 0.2607892909835741, 1.0E-12);
+        bad := bad + delta_selftest_far(thd_out[0], 0.5861943456050195, 1.2259287807370756E-12);
+        bad := bad + delta_selftest_far(thd_out[1], 1.2259287807370756, 1.2259287807370756E-12);
+        bad := bad + delta_selftest_far(thd_out[2], 0.10472026017484316, 1.2259287807370756E-12);
+        bad := bad + delta_selftest_far(thdd_out[0], 49.0376759430068, 6.337663489751426E-11);
+        bad := bad + delta_selftest_far(thdd_out[1], 63.37663489751425, 6.337663489751426E-11);
+        bad := bad + delta_selftest_far(thdd_out[2], 44.90712533669242, 6.337663489751426E-11);
+    END_IF
+    (* forward_joint: a consistent state. *)
+    th[0] := 0.29062532370915545;
+    th[1] := 0.001608303700484703;
+    th[2] := (-0.549311728402947);
+    thd[0] := 10.686676168866363;
+    thd[1] := 1.3007430110561329;
+    thd[2] := 12.47339242420348;
+    tau[0] := 7.360804014884067;
+    tau[1] := (-15.771859075776575);
+    tau[2] := 13.459877001679644;
+    status := delta_f_forward_joint(th := th, thd := thd, tau := tau, with_state := TRUE, k := k, thdd := thdd, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(thdd[0], 15.44098405550259, 4.553406311422428E-11);
+        bad := bad + delta_selftest_far(thdd[1], 32.675852793421, 4.553406311422428E-11);
+        bad := bad + delta_selftest_far(thdd[2], 45.53406311422428, 4.553406311422428E-11);
+        bad := bad + delta_selftest_far(x_out[0], (-0.1820565493812386), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], (-0.14768747095917792), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.6644576914006812), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.4760073864850516), 2.770925520033415E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 2.1848731177092944, 2.770925520033415E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.770925520033415), 2.770925520033415E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-15.716311659755272), 3.510510417272E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 35.10510417272, 3.510510417272E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-22.277875827781667), 3.510510417272E-11);
+    END_IF
+    (* forward_joint_ext: a consistent state. *)
+    th[0] := (-0.2321713899297204);
+    th[1] := (-0.5106253251522787);
+    th[2] := (-0.5029384781890075);
+    thd[0] := 12.764115043701239;
+    thd[1] := 13.51613310451761;
+    thd[2] := 10.170635346645902;
+    tau[0] := (-15.06901182594859);
+    tau[1] := 16.269685951890736;
+    tau[2] := (-12.650840888911098);
+    h_ext[0] := 11.274919006586668;
+    h_ext[1] := (-7.731730266076466);
+    h_ext[2] := 13.017702068041416;
+    status := delta_f_forward_joint_ext(th := th, thd := thd, tau := tau, h_ext := h_ext, with_state := TRUE, k := k, thdd := thdd, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(thdd[0], (-142.12955578822718), 1.4212955578822716E-10);
+        bad := bad + delta_selftest_far(thdd[1], 28.993434018370383, 1.4212955578822716E-10);
+        bad := bad + delta_selftest_far(thdd[2], (-94.3586216816419), 1.4212955578822716E-10);
+        bad := bad + delta_selftest_far(x_out[0], (-0.06866619566467647), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], 0.001627931144825279, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.5988457341255893), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-0.9923301222942451), 2.8763326976143793E-12);
+        bad := bad + delta_selftest_far(xd_out[1], (-0.690104446040191), 2.8763326976143793E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.8763326976143793), 2.8763326976143793E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], 24.69331964976973, 4.22510900588365E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-42.2510900588365), 4.22510900588365E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-32.689224406293896), 4.22510900588365E-11);
+    END_IF
+    (* mass_joint: a consistent state. *)
+    th[0] := 0.5382911458148445;
+    th[1] := 0.9605950974398481;
+    th[2] := 0.5023679362194731;
+    status := delta_f_mass_joint(th := th, k := k, mass := mass);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(mass[0], 0.4315755656616126, 1.0E-12);
+        bad := bad + delta_selftest_far(mass[1], (-0.1739676886159025), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[2], (-0.08271470798734441), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[3], (-0.1739676886159025), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[4], 0.49126891150210894, 1.0E-12);
+        bad := bad + delta_selftest_far(mass[5], (-0.16742804380190518), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[6], (-0.08271470798734441), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[7], (-0.16742804380190518), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[8], 0.42887545304825403, 1.0E-12);
+    END_IF
+    (* energy_joint: a consistent state. *)
+    th[0] := (-0.2884396096580696);
+    th[1] := (-0.3084606970993137);
+    th[2] := (-0.697989204869782);
+    thd[0] := (-1.2281465919778218);
+    thd[1] := (-0.09330847326963972);
+    thd[2] := 4.337562487429012;
+    status := delta_f_energy_joint(th := th, thd := thd, k := k, energy := energy);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(energy[0], 1.6229874299616902, 5.910880981068817E-12);
+        bad := bad + delta_selftest_far(energy[1], (-5.910880981068817), 5.910880981068817E-12);
+    END_IF
+    (* regressor_joint: a consistent state. *)
+    th[0] := 0.9367568550366657;
+    th[1] := 0.3446783455357921;
+    th[2] := 0.7133464892665411;
+    thd[0] := 6.303542179073163;
+    thd[1] := 5.415788977759571;
+    thd[2] := 8.21177409411899;
+    thdd[0] := 53.87576773948086;
+    thdd[1] := 12.845650581723135;
+    thdd[2] := (-14.324315878009129);
+    status := delta_f_regressor_joint(th := th, thd := thd, thdd := thdd, k := k, Y := Y);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(Y[0], 11.42100525629457, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[1], 11.42100525629457, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[2], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[3], (-5.811482717485478), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[4], 53.87576773948086, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[5], 53.87576773948086, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[6], 53.87576773948086, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[7], 5.3969738193074415, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[8], (-2.7643125844466887), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[9], 38.70854725380036, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[10], 38.70854725380036, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[11], 6.303542179073163, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[12], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[13], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[14], 1.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[15], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[16], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[17], (-3.4285850674762446), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[18], (-3.4285850674762446), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[19], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[20], (-9.23301686851603), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[21], 12.845650581723135, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[22], 12.845650581723135, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[23], 12.845650581723135, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[24], (-1.6559617126386952), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[25], (-19.64246947189053), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[26], 11.170900043100543, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[27], 11.170900043100541, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[28], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[29], 5.415788977759571, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[30], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[31], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[32], 1.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[33], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[34], (-12.529996864737782), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[35], (-12.529996864737782), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[36], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[37], (-7.4180892960480715), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[38], (-14.324315878009129), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[39], (-14.324315878009129), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[40], (-14.324315878009129), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[41], (-4.79614040636306), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[42], (-8.28832031495944), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[43], (-31.27699000541579), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[44], (-31.276990005415787), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[45], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[46], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[47], 8.21177409411899, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[48], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[49], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[50], 1.0, 5.3875767739480854E-11);
+    END_IF
+    (* regressor_mixed: a consistent state. *)
+    x[0] := 0.19424678370733317;
+    x[1] := (-0.05888777940947947);
+    x[2] := (-0.7140778747613095);
+    xd[0] := 0.9965810380892863;
+    xd[1] := (-0.41914306454616357);
+    xd[2] := (-0.43908246936708295);
+    xdd[0] := 28.081947307521247;
+    xdd[1] := 5.684801233752523;
+    xdd[2] := (-28.85104054527374);
+    th[0] := (-0.35306009170000896);
+    th[1] := 0.3069300452185213;
+    th[2] := 0.11998624389105883;
+    thd[0] := 0.3446838496638676;
+    thd[1] := 3.179930810687066;
+    thd[2] := 2.1217844576181704;
+    thdd[0] := 64.30489393694741;
+    thdd[1] := 91.9016415606865;
+    thdd[2] := 126.66585366337407;
+    status := delta_f_regressor_mixed(x := x, xd := xd, xdd := xdd, th := th, thd := thd, thdd := thdd, k := k, Y := Y);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(Y[0], (-4.212211781702382), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[1], (-4.212211781702382), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[2], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[3], (-9.204909562019699), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[4], 64.30489393694741, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[5], 64.30489393694741, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[6], 64.30489393694741, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[7], 5.591034624125843, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[8], 9.177676847382468, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[9], (-32.700714977626184), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[10], (-32.700714977626184), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[11], 0.3446838496638676, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[12], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[13], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[14], 1.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[15], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[16], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[17], 4.957390009391496, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[18], 4.957390009391496, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[19], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[20], (-9.35153550603672), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[21], 91.9016415606865, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[22], 91.9016415606865, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[23], 91.9016415606865, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[24], 9.416842529707768, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[25], (-1.51317907982273), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[26], 8.416282309021204, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[27], 8.416282309021202, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[28], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[29], 3.179930810687066, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[30], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[31], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[32], 1.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[33], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[34], 9.261780743697807, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[35], 9.261780743697807, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[36], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[37], (-9.739468871659486), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[38], 126.66585366337407, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[39], 126.66585366337407, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[40], 126.66585366337407, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[41], 14.16008484453967, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[42], (-12.622247167558875), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[43], 30.846024490563874, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[44], 30.846024490563874, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[45], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[46], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[47], 2.1217844576181704, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[48], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[49], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[50], 1.0, 1.2666585366337405E-10);
+    END_IF
+END_IF
+delta_f_selftest := bad;
+END_FUNCTION

@@ -4804,3 +4804,478 @@ ELSE
 END_IF
 delta_fp_regressor_mixed := status;
 END_FUNCTION
+
+(* On-target self-test: calls the entry points on 13 states embedded by the
+   generator, with the parameters it was generated with, and returns the number
+   of results further than 1e-12 times the largest magnitude of their group (at
+   least 1) from what the generator computed for them, a wrong status counting
+   as one. 0: this build computes what the generator validated. Call it once
+   after porting to a new target or compiler. *)
+FUNCTION delta_fp_selftest : INT
+VAR
+    p : delta_params;
+    k : delta_fp_coeffs;
+    x : ARRAY[0..2] OF LREAL;
+    xd : ARRAY[0..2] OF LREAL;
+    xdd : ARRAY[0..2] OF LREAL;
+    th : ARRAY[0..2] OF LREAL;
+    thd : ARRAY[0..2] OF LREAL;
+    thdd : ARRAY[0..2] OF LREAL;
+    tau : ARRAY[0..2] OF LREAL;
+    h_ext : ARRAY[0..2] OF LREAL;
+    x_out : ARRAY[0..2] OF LREAL;
+    xd_out : ARRAY[0..2] OF LREAL;
+    xdd_out : ARRAY[0..2] OF LREAL;
+    th_out : ARRAY[0..2] OF LREAL;
+    thd_out : ARRAY[0..2] OF LREAL;
+    thdd_out : ARRAY[0..2] OF LREAL;
+    mass : ARRAY[0..8] OF LREAL;
+    energy : ARRAY[0..1] OF LREAL;
+    Y : ARRAY[0..50] OF LREAL;
+    status : INT;
+    bad : INT;
+END_VAR
+p.r_f := 0.25;
+p.r_e := 0.1;
+p.l1 := 0.375;
+p.l2 := 0.9;
+p.a1 := 0.122;
+p.a2 := 0.45;
+p.m0 := 0.94;
+p.m1 := 1.4;
+p.m2 := 0.39;
+p.I1 := 0.035;
+p.I2 := 0.026325;
+p.I3 := 0.0;
+p.kr := 1.0;
+p.m_p := 0.0;
+p.g := 9.81;
+p.fv1 := 0.0;
+p.fv2 := 0.0;
+p.fv3 := 0.0;
+p.fc1 := 0.0;
+p.fc2 := 0.0;
+p.fc3 := 0.0;
+bad := 0;
+status := delta_fp_prepare(p := p, k := k);
+IF status <> DELTA_OK THEN
+    bad := 204;
+ELSE
+    (* tau_mixed: a consistent state. *)
+    x[0] := (-0.2139829916904116);
+    x[1] := (-0.13825177312088335);
+    x[2] := (-0.6487552104625806);
+    xd[0] := (-2.180149018538202);
+    xd[1] := 1.26988614890461;
+    xd[2] := (-2.916892732918373);
+    xdd[0] := (-4.809344954619576);
+    xdd[1] := (-14.836474031525995);
+    xdd[2] := (-13.653154385079553);
+    th[0] := 0.336728266833164;
+    th[1] := (-0.07310854645795704);
+    th[2] := (-0.6042901103594748);
+    thd[0] := 10.631116008608009;
+    thd[1] := 4.68448819615584;
+    thd[2] := 12.972920585591234;
+    thdd[0] := (-20.480664356719384);
+    thdd[1] := 84.60199409821746;
+    thdd[2] := (-91.68529416379943);
+    status := delta_fp_tau_mixed(x := x, xd := xd, xdd := xdd, th := th, thd := thd, thdd := thdd, k := k, tau := tau);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], (-1.0419438036204798), 1.5259406930631798E-11);
+        bad := bad + delta_selftest_far(tau[1], 12.121047493107671, 1.5259406930631798E-11);
+        bad := bad + delta_selftest_far(tau[2], (-15.2594069306318), 1.5259406930631798E-11);
+    END_IF
+    (* tau_mixed_ext: a consistent state. *)
+    x[0] := 0.23555458675341928;
+    x[1] := (-0.18897382354956715);
+    x[2] := (-0.9747550156852748);
+    xd[0] := (-0.8032640791893049);
+    xd[1] := (-1.232280009826361);
+    xd[2] := 1.9456579890760395;
+    xdd[0] := 1.5915605857316777;
+    xdd[1] := 53.6503166201955;
+    xdd[2] := 30.621942253203912;
+    th[0] := 0.36941461233621165;
+    th[1] := 1.0589632961384177;
+    th[2] := 0.6507014164744108;
+    thd[0] := (-3.6079079101858365);
+    thd[1] := (-3.1075995725841152);
+    thd[2] := (-6.580455884655177);
+    thdd[0] := (-98.17978333879658);
+    thdd[1] := (-116.98558605291745);
+    thdd[2] := (-29.5926506405684);
+    h_ext[0] := (-6.538355357672003);
+    h_ext[1] := 3.1654604639370945;
+    h_ext[2] := (-14.580026805437868);
+    status := delta_fp_tau_mixed_ext(x := x, xd := xd, xdd := xdd, th := th, thd := thd, thdd := thdd, h_ext := h_ext, k := k, tau := tau);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], (-34.613795662782636), 4.6960711222032384E-11);
+        bad := bad + delta_selftest_far(tau[1], (-46.96071122203239), 4.6960711222032384E-11);
+        bad := bad + delta_selftest_far(tau[2], 19.71071632640859, 4.6960711222032384E-11);
+    END_IF
+    (* tau_joint: a consistent state. *)
+    th[0] := (-0.41974998947470715);
+    th[1] := (-0.5694354279909778);
+    th[2] := 0.3219548796220086;
+    thd[0] := 1.237192504773472;
+    thd[1] := 9.449767743838786;
+    thd[2] := (-2.61378583748432);
+    thdd[0] := 115.33392702862605;
+    thdd[1] := (-259.12894132528965);
+    thdd[2] := 46.80875663322674;
+    status := delta_fp_tau_joint(th := th, thd := thd, thdd := thdd, with_state := TRUE, k := k, tau := tau, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 32.89107476388121, 6.541537144914116E-11);
+        bad := bad + delta_selftest_far(tau[1], (-65.41537144914116), 6.541537144914116E-11);
+        bad := bad + delta_selftest_far(tau[2], 12.746403086613224, 6.541537144914116E-11);
+        bad := bad + delta_selftest_far(x_out[0], 0.0895656932072692, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], 0.22691890624497923, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.6193119623376113), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], 0.7191174570545643, 2.4992707128145755E-12);
+        bad := bad + delta_selftest_far(xd_out[1], (-2.4992707128145755), 2.4992707128145755E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-1.4347323829323628), 2.4992707128145755E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-59.149318244981764), 5.914931824498176E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 53.58091081113897, 5.914931824498176E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], 25.580246026213143, 5.914931824498176E-11);
+    END_IF
+    (* tau_joint_ext: a consistent state. *)
+    th[0] := 0.2874712706705445;
+    th[1] := 0.9235238034150824;
+    th[2] := 0.6587346948481424;
+    thd[0] := (-5.764269371343466);
+    thd[1] := (-9.253653407373692);
+    thd[2] := (-9.09650511721435);
+    thdd[0] := 174.64181174608598;
+    thdd[1] := 201.23607139694082;
+    thdd[2] := 132.35639803055022;
+    h_ext[0] := 10.157455495668767;
+    h_ext[1] := (-19.4235374516454);
+    h_ext[2] := (-0.022501236437932448);
+    status := delta_fp_tau_joint_ext(th := th, thd := thd, thdd := thdd, h_ext := h_ext, with_state := TRUE, k := k, tau := tau, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 32.64221553381088, 3.573481083554668E-11);
+        bad := bad + delta_selftest_far(tau[1], 35.73481083554668, 3.573481083554668E-11);
+        bad := bad + delta_selftest_far(tau[2], 1.2427099584907202, 3.573481083554668E-11);
+        bad := bad + delta_selftest_far(x_out[0], 0.2368292928558829, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], (-0.11988382146826324), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.955568469070099), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.123538432633869), 2.8758338748279623E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 0.5384762635842995, 2.8758338748279623E-12);
+        bad := bad + delta_selftest_far(xd_out[2], 2.875833874827962, 2.8758338748279623E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], 6.178341496660659, 5.5824269081419055E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-37.652253244954366), 5.5824269081419055E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-55.824269081419054), 5.5824269081419055E-11);
+    END_IF
+    (* tau_cartesian: a consistent state. *)
+    x[0] := (-0.0624603815571039);
+    x[1] := 0.21425860885063133;
+    x[2] := (-0.7850452107409374);
+    xd[0] := 0.3461968148209351;
+    xd[1] := 2.8377171827547496;
+    xd[2] := 1.2296999553368648;
+    xdd[0] := (-15.515608531940906);
+    xdd[1] := (-3.8099415244690817);
+    xdd[2] := 58.78640187969384;
+    status := delta_fp_tau_cartesian(x := x, xd := xd, xdd := xdd, with_state := TRUE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], (-8.497377650405072), 4.330502870687047E-11);
+        bad := bad + delta_selftest_far(tau[1], (-43.30502870687047), 4.330502870687047E-11);
+        bad := bad + delta_selftest_far(tau[2], (-23.672954709335418), 4.330502870687047E-11);
+        bad := bad + delta_selftest_far(th_out[0], 0.3265882557298024, 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[1], (-0.1624609836339486), 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[2], 0.4737688210639546, 1.0E-12);
+        bad := bad + delta_selftest_far(thd_out[0], (-1.3336140828236576), 5.573024890373942E-12);
+        bad := bad + delta_selftest_far(thd_out[1], (-5.573024890373942), 5.573024890373942E-12);
+        bad := bad + delta_selftest_far(thd_out[2], 3.51500595095612, 5.573024890373942E-12);
+        bad := bad + delta_selftest_far(thdd_out[0], (-74.39227846013634), 1.5764166702236314E-10);
+        bad := bad + delta_selftest_far(thdd_out[1], (-157.64166702236315), 1.5764166702236314E-10);
+        bad := bad + delta_selftest_far(thdd_out[2], (-100.23651536162102), 1.5764166702236314E-10);
+    END_IF
+    (* tau_cartesian: a pose far below the base. *)
+    x[0] := 0.0;
+    x[1] := 0.0;
+    x[2] := (-15.25);
+    xd[0] := 0.0;
+    xd[1] := 0.0;
+    xd[2] := 0.0;
+    xdd[0] := 0.0;
+    xdd[1] := 0.0;
+    xdd[2] := 0.0;
+    status := delta_fp_tau_cartesian(x := x, xd := xd, xdd := xdd, with_state := FALSE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
+    IF status <> DELTA_EUNREACHABLE THEN
+        bad := bad + 1;
+    END_IF
+    (* tau_cartesian_ext: a consistent state. *)
+    x[0] := 0.26197553435511783;
+    x[1] := (-0.14418808323965462);
+    x[2] := (-0.7688808012303668);
+    xd[0] := 0.12432221893756168;
+    xd[1] := (-0.46702074949354966);
+    xd[2] := (-0.1580030807482018);
+    xdd[0] := 9.499120417581949;
+    xdd[1] := (-12.106904647201134);
+    xdd[2] := (-17.314455805657282);
+    h_ext[0] := 8.519587416848214;
+    h_ext[1] := (-12.45579665103811);
+    h_ext[2] := (-9.319459435325147);
+    status := delta_fp_tau_cartesian_ext(x := x, xd := xd, xdd := xdd, h_ext := h_ext, with_state := TRUE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 0.5250724762314303, 7.616954304796424E-12);
+        bad := bad + delta_selftest_far(tau[1], 7.616954304796424, 7.616954304796424E-12);
+        bad := bad + delta_selftest_far(tau[2], 0.8318285247081771, 7.616954304796424E-12);
+        bad := bad + delta_selftest_far(th_out[0], (-0.22168942506621406), 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[1], 0.6559370694252611, 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[2], 0.2607892909835741, 1.0E-12);
+        bad := bad + delta_selftest_far(thd_out[0], 0.5861943456050195, 1.2259287807370756E-12);
+        bad := bad + delta_selftest_far(thd_out[1], 1.2259287807370756, 1.2259287807370756E-12);
+        bad := bad + delta_selftest_far(thd_out[2], 0.10472026017484316, 1.2259287807370756E-12);
+        bad := bad + delta_selftest_far(thdd_out[0], 49.03767594300681, 6.337663489751426E-11);
+        bad := bad + delta_selftest_far(thdd_out[1], 63.37663489751425, 6.337663489751426E-11);
+        bad := bad + delta_selftest_far(thdd_out[2], 44.90712533669242, 6.337663489751426E-11);
+    END_IF
+    (* forward_joint: a consistent state. *)
+    th[0] := 0.29062532370915545;
+    th[1] := 0.001608303700484703;
+    th[2] := (-0.549311728402947);
+    thd[0] := 10.686676168866363;
+    thd[1] := 1.3007430110561329;
+    thd[2] := 12.47339242420348;
+    tau[0] := 7.360804014884067;
+    tau[1] := (-15.771859075776575);
+    tau[2] := 13.459877001679644;
+    status := delta_fp_forward_joint(th := th, thd := thd, tau := tau, with_state := TRUE, k := k, thdd := thdd, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(thdd[0], 16.819937256462843, 4.200044089579209E-11);
+        bad := bad + delta_selftest_far(thdd[1], 42.00044089579209, 4.200044089579209E-11);
+        bad := bad + delta_selftest_far(thdd[2], 38.55338756892954, 4.200044089579209E-11);
+        bad := bad + delta_selftest_far(x_out[0], (-0.1820565493812386), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], (-0.14768747095917795), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.6644576914006812), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.4760073864850516), 2.7709255200334146E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 2.1848731177092944, 2.7709255200334146E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.7709255200334146), 2.7709255200334146E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-15.72593133768883), 3.0690245999030266E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 30.690245999030267, 3.0690245999030266E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-21.77468292575156), 3.0690245999030266E-11);
+    END_IF
+    (* forward_joint_ext: a consistent state. *)
+    th[0] := (-0.2321713899297204);
+    th[1] := (-0.5106253251522787);
+    th[2] := (-0.5029384781890075);
+    thd[0] := 12.764115043701239;
+    thd[1] := 13.51613310451761;
+    thd[2] := 10.170635346645902;
+    tau[0] := (-15.06901182594859);
+    tau[1] := 16.269685951890736;
+    tau[2] := (-12.650840888911098);
+    h_ext[0] := 11.274919006586668;
+    h_ext[1] := (-7.731730266076466);
+    h_ext[2] := 13.017702068041416;
+    status := delta_fp_forward_joint_ext(th := th, thd := thd, tau := tau, h_ext := h_ext, with_state := TRUE, k := k, thdd := thdd, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(thdd[0], (-116.70509189093528), 1.1670509189093527E-10);
+        bad := bad + delta_selftest_far(thdd[1], 14.699450343196432, 1.1670509189093527E-10);
+        bad := bad + delta_selftest_far(thdd[2], (-74.32757165560638), 1.1670509189093527E-10);
+        bad := bad + delta_selftest_far(x_out[0], (-0.06866619566467669), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], 0.0016279311448253232, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.5988457341255892), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-0.9923301222942443), 2.87633269761438E-12);
+        bad := bad + delta_selftest_far(xd_out[1], (-0.690104446040192), 2.87633269761438E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.87633269761438), 2.87633269761438E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], 18.372407075405157, 3.496805633444558E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-34.96805633444558), 3.496805633444558E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-34.69737465494301), 3.496805633444558E-11);
+    END_IF
+    (* mass_joint: a consistent state. *)
+    th[0] := 0.5382911458148445;
+    th[1] := 0.9605950974398481;
+    th[2] := 0.5023679362194731;
+    status := delta_fp_mass_joint(th := th, k := k, mass := mass);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(mass[0], 0.49100681404993246, 1.0E-12);
+        bad := bad + delta_selftest_far(mass[1], (-0.20336807152269457), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[2], (-0.10712906191588065), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[3], (-0.20336807152269457), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[4], 0.5596868743283813, 1.0E-12);
+        bad := bad + delta_selftest_far(mass[5], (-0.19614331100031615), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[6], (-0.10712906191588065), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[7], (-0.19614331100031615), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[8], 0.4880440259085076, 1.0E-12);
+    END_IF
+    (* energy_joint: a consistent state. *)
+    th[0] := (-0.2884396096580696);
+    th[1] := (-0.3084606970993137);
+    th[2] := (-0.697989204869782);
+    thd[0] := (-1.2281465919778218);
+    thd[1] := (-0.09330847326963972);
+    thd[2] := 4.337562487429012;
+    status := delta_fp_energy_joint(th := th, thd := thd, k := k, energy := energy);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(energy[0], 2.062460694907143, 5.910880981068817E-12);
+        bad := bad + delta_selftest_far(energy[1], (-5.910880981068817), 5.910880981068817E-12);
+    END_IF
+    (* regressor_joint: a consistent state. *)
+    th[0] := 0.9367568550366657;
+    th[1] := 0.3446783455357921;
+    th[2] := 0.7133464892665411;
+    thd[0] := 6.303542179073163;
+    thd[1] := 5.415788977759571;
+    thd[2] := 8.21177409411899;
+    thdd[0] := 53.87576773948086;
+    thdd[1] := 12.845650581723135;
+    thdd[2] := (-14.324315878009129);
+    status := delta_fp_regressor_joint(th := th, thd := thd, thdd := thdd, k := k, Y := Y);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(Y[0], 11.42100525629457, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[1], 11.42100525629457, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[2], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[3], (-5.811482717485478), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[4], 53.87576773948086, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[5], 53.87576773948086, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[6], 53.87576773948086, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[7], 15.92372386476124, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[8], (-2.764312584446688), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[9], 38.708547253800354, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[10], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[11], 6.303542179073163, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[12], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[13], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[14], 1.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[15], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[16], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[17], (-3.428585067476245), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[18], (-3.428585067476245), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[19], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[20], (-9.23301686851603), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[21], 12.845650581723135, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[22], 12.845650581723135, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[23], 12.845650581723135, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[24], 2.0504175757866974, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[25], (-19.642469471890532), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[26], 11.170900043100543, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[27], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[28], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[29], 5.415788977759571, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[30], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[31], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[32], 1.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[33], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[34], (-12.529996864737779), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[35], (-12.529996864737779), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[36], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[37], (-7.4180892960480715), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[38], (-14.324315878009129), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[39], (-14.324315878009129), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[40], (-14.324315878009129), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[41], (-13.571790313057262), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[42], (-8.288320314959439), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[43], (-31.276990005415783), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[44], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[45], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[46], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[47], 8.21177409411899, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[48], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[49], 0.0, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[50], 1.0, 5.3875767739480854E-11);
+    END_IF
+    (* regressor_mixed: a consistent state. *)
+    x[0] := 0.19424678370733317;
+    x[1] := (-0.05888777940947947);
+    x[2] := (-0.7140778747613095);
+    xd[0] := 0.9965810380892863;
+    xd[1] := (-0.41914306454616357);
+    xd[2] := (-0.43908246936708295);
+    xdd[0] := 28.081947307521247;
+    xdd[1] := 5.684801233752523;
+    xdd[2] := (-28.85104054527374);
+    th[0] := (-0.35306009170000896);
+    th[1] := 0.3069300452185213;
+    th[2] := 0.11998624389105883;
+    thd[0] := 0.3446838496638676;
+    thd[1] := 3.179930810687066;
+    thd[2] := 2.1217844576181704;
+    thdd[0] := 64.30489393694741;
+    thdd[1] := 91.9016415606865;
+    thdd[2] := 126.66585366337407;
+    status := delta_fp_regressor_mixed(x := x, xd := xd, xdd := xdd, th := th, thd := thd, thdd := thdd, k := k, Y := Y);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(Y[0], (-4.212211781702382), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[1], (-4.212211781702382), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[2], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[3], (-9.204909562019699), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[4], 64.30489393694741, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[5], 64.30489393694741, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[6], 64.30489393694741, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[7], (-3.359723879129124), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[8], 9.177676847382468, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[9], (-32.700714977626184), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[10], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[11], 0.3446838496638676, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[12], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[13], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[14], 1.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[15], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[16], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[17], 4.957390009391496, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[18], 4.957390009391496, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[19], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[20], (-9.35153550603672), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[21], 91.9016415606865, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[22], 91.9016415606865, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[23], 91.9016415606865, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[24], 11.644130271733662, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[25], (-1.51317907982273), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[26], 8.416282309021204, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[27], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[28], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[29], 3.179930810687066, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[30], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[31], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[32], 1.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[33], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[34], 9.261780743697805, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[35], 9.261780743697805, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[36], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[37], (-9.739468871659486), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[38], 126.66585366337407, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[39], 126.66585366337407, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[40], 126.66585366337407, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[41], 22.649921748111062, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[42], (-12.622247167558877), 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[43], 30.846024490563874, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[44], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[45], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[46], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[47], 2.1217844576181704, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[48], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[49], 0.0, 1.2666585366337405E-10);
+        bad := bad + delta_selftest_far(Y[50], 1.0, 1.2666585366337405E-10);
+    END_IF
+END_IF
+delta_fp_selftest := bad;
+END_FUNCTION

@@ -2,9 +2,13 @@
 //! emits (written for the tests, independent of the emitter): `TYPE`
 //! structs of reals and real arrays, `VAR_GLOBAL CONSTANT` integers, and
 //! `FUNCTION`s with `VAR_INPUT`, `VAR_IN_OUT` and `VAR` blocks, assignments,
-//! `IF`/`ELSIF`/`ELSE`, the IEC operators and the functions `ABS`, `SQRT`,
-//! `SIN`, `COS`, `ASIN`, `ACOS`, `ATAN`. Values are evaluated in `f64`.
-//! Anything else is a parse error, so that a broken file fails.
+//! `IF`/`ELSIF`/`ELSE`, the IEC operators, the functions `ABS`, `SQRT`,
+//! `SIN`, `COS`, `ASIN`, `ACOS`, `ATAN`, and calls of the file's own
+//! functions, positional in expressions or formal (`name := value`) as a
+//! statement's right-hand side, where a `VAR_IN_OUT` argument is written
+//! back. Values are evaluated in `f64`, or rounded to `f32` after every
+//! operation when the files declare `REAL` (the float build). Anything else
+//! is a parse error, so that a broken file fails.
 
 use std::collections::HashMap;
 
@@ -95,7 +99,8 @@ enum Ex {
     Var(String),
     Index(Box<Ex>, Box<Ex>),
     Field(Box<Ex>, String),
-    Call(String, Vec<Ex>),
+    /// The function, and its arguments with their names in a formal call.
+    Call(String, Vec<(Option<String>, Ex)>),
     Neg(Box<Ex>),
     Not(Box<Ex>),
     Bin(&'static str, Box<Ex>, Box<Ex>),
@@ -110,6 +115,8 @@ enum St {
 #[derive(Clone, Debug)]
 struct Function {
     params: Vec<(String, Ty)>,
+    /// Per parameter, whether it is `VAR_IN_OUT` (passed by reference).
+    in_out: Vec<bool>,
     locals: Vec<(String, Ty)>,
     body: Vec<St>,
 }
@@ -120,11 +127,15 @@ pub struct Program {
     types: HashMap<String, Vec<(String, Ty)>>,
     constants: HashMap<String, f64>,
     functions: HashMap<String, Function>,
+    /// The files declare `REAL`: every result is rounded to `f32`.
+    single: bool,
 }
 
 struct Parser {
     t: Vec<Tok>,
     i: usize,
+    /// A `REAL` was declared.
+    single: bool,
 }
 
 impl Parser {
@@ -161,6 +172,7 @@ impl Parser {
     }
     fn ty(&mut self) -> Result<Ty, String> {
         let name = self.ident()?;
+        self.single |= name == "REAL";
         Ok(match name.as_str() {
             "LREAL" | "REAL" => Ty::Real,
             "BOOL" => Ty::Bool,
@@ -273,7 +285,15 @@ impl Parser {
                 self.i += 1;
                 let mut args = Vec::new();
                 while !self.is(")") {
-                    args.push(self.expr()?);
+                    let name = match (self.t.get(self.i), self.t.get(self.i + 1)) {
+                        (Some(Tok::Ident(n)), Some(Tok::Sym(":="))) => {
+                            let n = n.clone();
+                            self.i += 2;
+                            Some(n)
+                        }
+                        _ => None,
+                    };
+                    args.push((name, self.expr()?));
                     if self.is(",") {
                         self.i += 1;
                     }
@@ -305,7 +325,7 @@ impl Program {
     pub fn parse(texts: &[&str]) -> Result<Program, String> {
         let mut prog = Program::default();
         for text in texts {
-            let mut p = Parser { t: lex(text)?, i: 0 };
+            let mut p = Parser { t: lex(text)?, i: 0, single: false };
             while p.peek().is_some() {
                 if p.is("TYPE") {
                     p.i += 1;
@@ -342,10 +362,13 @@ impl Program {
                     p.expect(":")?;
                     let ret = p.ty()?;
                     let (mut params, mut locals) = (Vec::new(), vec![(name.clone(), ret)]);
+                    let mut in_out = Vec::new();
                     loop {
                         if p.is("VAR_INPUT") || p.is("VAR_IN_OUT") {
+                            let by_reference = p.is("VAR_IN_OUT");
                             p.i += 1;
                             p.decls(&mut params)?;
+                            in_out.resize(params.len(), by_reference);
                         } else if p.is("VAR") {
                             p.i += 1;
                             p.decls(&mut locals)?;
@@ -355,13 +378,23 @@ impl Program {
                     }
                     let body = p.statements(&["END_FUNCTION"])?;
                     p.expect("END_FUNCTION")?;
-                    prog.functions.insert(name, Function { params, locals, body });
+                    prog.functions.insert(name, Function { params, in_out, locals, body });
                 } else {
                     return Err(format!("unexpected {:?} at the top level", p.peek()));
                 }
             }
+            prog.single |= p.single;
         }
         Ok(prog)
+    }
+
+    /// `v` in the files' precision.
+    fn round(&self, v: f64) -> f64 {
+        if self.single {
+            v as f32 as f64
+        } else {
+            v
+        }
     }
 
     /// A zero value of `ty`.
@@ -397,9 +430,28 @@ impl Program {
         if args.len() != f.params.len() {
             return Err(format!("{name} takes {} arguments, given {}", f.params.len(), args.len()));
         }
+        self.invoke(name, f, f.params.iter().map(|p| p.0.clone()).zip(args).collect())
+    }
+
+    /// Runs `f` with the named arguments `args` (every `VAR_IN_OUT` one
+    /// given; a missing input is zero, or `FALSE`).
+    fn invoke(&self, name: &str, f: &Function, args: Vec<(String, Value)>) -> Result<(Value, Vec<Value>), String> {
         let mut vars: HashMap<String, Value> = HashMap::new();
-        for ((n, _), a) in f.params.iter().zip(args) {
-            vars.insert(n.clone(), a);
+        for (n, a) in args {
+            if !f.params.iter().any(|p| p.0 == n) {
+                return Err(format!("{name} has no parameter {n}"));
+            }
+            if vars.insert(n.clone(), a).is_some() {
+                return Err(format!("{name}: {n} given twice"));
+            }
+        }
+        for ((n, t), by_reference) in f.params.iter().zip(&f.in_out) {
+            if !vars.contains_key(n) {
+                if *by_reference {
+                    return Err(format!("{name}: the VAR_IN_OUT {n} is not given"));
+                }
+                vars.insert(n.clone(), self.zero(t)?);
+            }
         }
         for (n, t) in &f.locals {
             vars.insert(n.clone(), self.zero(t)?);
@@ -412,6 +464,22 @@ impl Program {
     fn run(&self, body: &[St], vars: &mut HashMap<String, Value>) -> Result<(), String> {
         for s in body {
             match s {
+                St::Assign(lhs, Ex::Call(name, args)) if args.iter().any(|a| a.0.is_some()) => {
+                    let f = self.functions.get(name).ok_or(format!("no function {name}"))?;
+                    let mut given = Vec::new();
+                    for (n, e) in args {
+                        let n = n.clone().ok_or(format!("{name}: a formal call with a positional argument"))?;
+                        given.push((n, self.eval(e, vars)?));
+                    }
+                    let (ret, after) = self.invoke(name, f, given)?;
+                    // The VAR_IN_OUT arguments, passed by reference, keep what the call wrote.
+                    for (((p, _), by_reference), value) in f.params.iter().zip(&f.in_out).zip(after) {
+                        if let (true, Some((_, e))) = (by_reference, args.iter().find(|a| a.0.as_ref() == Some(p))) {
+                            *self.place(e, vars)? = value;
+                        }
+                    }
+                    *self.place(lhs, vars)? = ret;
+                }
                 St::Assign(Ex::Index(a, ix), rhs) => {
                     let v = self.eval(rhs, vars)?;
                     let i = match self.eval(ix, vars)? {
@@ -471,7 +539,7 @@ impl Program {
             other => Err(format!("expected a boolean, found {other:?}")),
         };
         Ok(match e {
-            Ex::Num(v) => Value::Real(*v),
+            Ex::Num(v) => Value::Real(self.round(*v)),
             Ex::Bool(b) => Value::Bool(*b),
             Ex::Var(n) => match vars.get(n) {
                 Some(v) => v.clone(),
@@ -498,10 +566,10 @@ impl Program {
                     _ => {
                         let (x, y) = (real(x)?, real(y)?);
                         match *op {
-                            "+" => Value::Real(x + y),
-                            "-" => Value::Real(x - y),
-                            "*" => Value::Real(x * y),
-                            "/" => Value::Real(x / y),
+                            "+" => Value::Real(self.round(x + y)),
+                            "-" => Value::Real(self.round(x - y)),
+                            "*" => Value::Real(self.round(x * y)),
+                            "/" => Value::Real(self.round(x / y)),
                             "<" => Value::Bool(x < y),
                             ">" => Value::Bool(x > y),
                             "<=" => Value::Bool(x <= y),
@@ -525,10 +593,13 @@ impl Program {
                     _ => None,
                 };
                 if let Some(g) = builtin {
-                    let [a] = args.as_slice() else { return Err(format!("{f} takes one argument")) };
-                    return Ok(Value::Real(g(real(self.eval(a, vars)?)?)));
+                    let [(None, a)] = args.as_slice() else { return Err(format!("{f} takes one argument")) };
+                    return Ok(Value::Real(self.round(g(real(self.eval(a, vars)?)?))));
                 }
-                let values = args.iter().map(|a| self.eval(a, vars)).collect::<Result<Vec<_>, _>>()?;
+                if args.iter().any(|a| a.0.is_some()) {
+                    return Err(format!("a formal call of {f} inside an expression"));
+                }
+                let values = args.iter().map(|a| self.eval(&a.1, vars)).collect::<Result<Vec<_>, _>>()?;
                 self.call(f, values)?.0
             }
         })

@@ -5,8 +5,9 @@
 //! default, `float` with `f` literals and `sinf`, `cosf`, ... on request.
 
 use super::elaborate::{Block, Expr, Line};
-use super::{Backend, EntryProgram, File, Float, ModelProgram, Spelling, Trig};
+use super::{selftest, Backend, EntryProgram, File, Float, ModelProgram, Spelling, Trig};
 use crate::op::Notation;
+use crate::pipeline::SelfTest;
 use crate::signature::{param_spec, Form, OutputKind, Relation, Rule, Signature, Status, Test, PARAMS, RELATIONS};
 use serde::Serialize;
 use tinytemplate::TinyTemplate;
@@ -41,17 +42,20 @@ struct CommonCtx {
     real: &'static str,
     real_note: &'static str,
     zero: &'static str,
+    one: &'static str,
     statuses: Vec<StatusCtx>,
-    fields: String,
+    fields: Vec<&'static str>,
     checks: Vec<String>,
     /// The sine and cosine kernel's functions (empty with libm).
     trig_kernel: String,
+    /// Whether a model has a self-test (which needs `delta_selftest_far`).
+    selftest: bool,
 }
 
 #[derive(Serialize)]
 struct GuardCtx {
     test: String,
-    /// The status when the test fails (an expression).
+    /// The statements that set the status when the test fails.
     status: String,
 }
 
@@ -91,6 +95,10 @@ struct ModelCtx {
     /// the header-only form).
     definitions: String,
     functions: Vec<FunctionCtx>,
+    /// The self-test's documentation lines, empty without one.
+    selftest_doc: Vec<String>,
+    /// The self-test's definition, empty without one.
+    selftest: String,
 }
 
 impl CBackend {
@@ -228,9 +236,14 @@ impl CBackend {
                     Test::Finite => format!("isfinite({v})"),
                 };
                 let status = if g.test == Test::Finite {
-                    g.status.c_name().to_string()
+                    format!("status = {};", g.status.c_name())
                 } else {
-                    format!("({inputs_finite}) ? {} : {}", g.status.c_name(), Status::Invalid.c_name())
+                    format!(
+                        "if ({inputs_finite}) {{\n                status = {};\n            }} else {{\n                \
+                         status = {};\n            }}",
+                        g.status.c_name(),
+                        Status::Invalid.c_name()
+                    )
                 };
                 GuardCtx { test, status }
             };
@@ -250,7 +263,7 @@ impl CBackend {
             .collect();
         if let Some((_, arg, _)) = state {
             // The other half of the state: computed only when asked for.
-            writes.push(format!("if ({arg}) {{"));
+            writes.push(format!("if ({arg} != NULL) {{"));
             writes.extend(self.statements(&e.program.state, sig)?.into_iter().map(|l| format!("    {l}")));
             for g in sig.state_groups() {
                 for (i, n) in g.slots.iter().enumerate() {
@@ -322,14 +335,87 @@ impl CBackend {
             helper_linkage: if self.inline { "static inline " } else { "static " },
             definitions: String::new(),
             functions,
+            selftest_doc: Vec::new(),
+            selftest: String::new(),
         };
         let mut ctx = ctx;
+        if let Some(test) = &m.selftest {
+            ctx.selftest_doc = wrap(&selftest::describe(test, self.float, m.folded.is_some()), 76);
+            ctx.selftest = self.selftest(m, test)?;
+        }
         ctx.definitions = render(MODEL_DEFS, &ctx)?;
         let header = File { path: format!("delta_{short}.h"), text: render(MODEL_H, &ctx)? };
         if self.inline {
             return Ok(vec![header]);
         }
         Ok(vec![header, File { path: format!("delta_{short}.c"), text: render(MODEL_C, &ctx)? }])
+    }
+}
+
+impl CBackend {
+    /// The body of `delta_<m>_selftest`: one block per call, each comparison
+    /// one `delta_selftest_far` (no loop, as in the rest of the file).
+    fn selftest(&self, m: &ModelProgram, test: &SelfTest) -> Result<String, String> {
+        let short = m.model.short_name();
+        let lits = |v: &[f64]| v.iter().map(|&x| self.lit(x)).collect::<Result<Vec<_>, _>>().map(|l| l.join(", "));
+        let zero = self.lit(0.0)?;
+        let mut s = String::from("{\n    int bad = 0;\n");
+        let fields: Vec<String> = PARAMS
+            .iter()
+            .zip(&test.params)
+            .map(|(p, &v)| Ok(format!("        {} /* {} */", self.lit(v)?, p.name)))
+            .collect::<Result<_, String>>()?;
+        s += &format!("    const delta_params p = {{\n{}\n    }};\n", fields.join(",\n"));
+        s += &format!("    delta_{short}_coeffs k;\n");
+        s += &format!(
+            "    if (delta_{short}_prepare(&p, &k) != DELTA_OK) {{\n        bad = {};\n    }} else {{\n",
+            test.results()
+        );
+        for call in selftest::calls(m, test, self.float)? {
+            let sig = call.sig;
+            s += &format!("        {{ /* {}: {}. */\n", sig.name, call.case.what);
+            let mut args = vec!["&k".to_string()];
+            for (g, v) in &call.inputs {
+                s += &format!("            const delta_real {g}[3] = {{ {} }};\n", lits(v)?);
+                args.push(g.to_string());
+            }
+            let results = sig.results.name;
+            let n = sig.outputs_of(OutputKind::Primary).count();
+            s += &format!("            delta_real {results}[{n}] = {{ {} }};\n", vec![zero.as_str(); n].join(", "));
+            args.push(results.to_string());
+            if let Some((ty, arg, _)) = state_type(sig) {
+                if call.with_state {
+                    let groups = vec![format!("{{ {} }}", [zero.as_str(); 3].join(", ")); sig.state_groups().len()];
+                    s += &format!("            {ty} {arg} = {{ {} }};\n", groups.join(", "));
+                    args.push(format!("&{arg}"));
+                } else {
+                    args.push("NULL".into());
+                }
+            }
+            let status = call.case.status.c_name();
+            s += &format!("            if (delta_{short}_{}({}) != {status}) {{\n", sig.name, args.join(", "));
+            s += "                bad += 1;\n            }";
+            let mut compare = Vec::new();
+            for (i, want, bound) in &call.results {
+                compare.push(format!("{results}[{i}], {}, {}", self.lit(*want)?, self.lit(*bound)?));
+            }
+            let arg = state_type(sig).map_or("", |t| t.1);
+            for (g, i, want, bound) in &call.state {
+                compare.push(format!("{arg}.{g}[{i}], {}, {}", self.lit(*want)?, self.lit(*bound)?));
+            }
+            if compare.is_empty() {
+                s += "\n";
+            } else {
+                s += " else {\n";
+                for c in compare {
+                    s += &format!("                bad += delta_selftest_far({c});\n");
+                }
+                s += "            }\n";
+            }
+            s += "        }\n";
+        }
+        s += "    }\n    return bad;\n}";
+        Ok(s)
     }
 }
 
@@ -399,21 +485,33 @@ impl Backend for CBackend {
         let zero = if self.float == Float::F32 { "0.0f" } else { "0.0" };
         let mut checks: Vec<String> = PARAMS.iter().map(|p| format!("isfinite(p->{})", p.name)).collect();
         checks.extend(PARAMS.iter().map(|p| match p.rule {
-            Rule::Positive => format!("p->{} > {zero}", p.name),
-            Rule::NonNegative => format!("p->{} >= {zero}", p.name),
+            Rule::Positive => format!("(p->{} > {zero})", p.name),
+            Rule::NonNegative => format!("(p->{} >= {zero})", p.name),
         }));
         checks.extend(RELATIONS.iter().map(|r| match r {
-            Relation::Below(a, b) => format!("p->{a} < p->{b}"),
-            Relation::AtMost(a, b) => format!("p->{a} <= p->{b}"),
+            Relation::Below(a, b) => format!("(p->{a} < p->{b})"),
+            Relation::AtMost(a, b) => format!("(p->{a} <= p->{b})"),
         }));
         let statuses =
             Status::C_CODES.iter().map(|&(name, value, comment)| StatusCtx { name, value, comment }).collect();
-        let fields = PARAMS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ");
+        let fields = PARAMS.iter().map(|p| p.name).collect();
+        let one = if self.float == Float::F32 { "1.0f" } else { "1.0" };
         let trig_kernel = match self.trig {
             Trig::Poly => super::c_trig::kernel(self.float, &|v| self.lit(v), &|f| self.func(f))?,
             Trig::Libm => String::new(),
         };
-        let common = CommonCtx { real: self.real(), real_note: note, zero, statuses, fields, checks, trig_kernel };
+        let selftest = models.iter().any(|m| m.selftest.is_some());
+        let common = CommonCtx {
+            real: self.real(),
+            real_note: note,
+            zero,
+            one,
+            statuses,
+            fields,
+            checks,
+            trig_kernel,
+            selftest,
+        };
         let mut files = vec![File { path: "delta_common.h".into(), text: render(COMMON_H, &common)? }];
         for m in models {
             files.extend(self.model_files(m)?);

@@ -5,7 +5,9 @@
 pub mod c;
 mod c_trig;
 pub mod elaborate;
+mod plcopen;
 pub mod rust;
+mod selftest;
 pub mod st;
 
 use crate::models::Model;
@@ -149,6 +151,9 @@ pub struct ModelProgram {
     pub tolerances: Vec<(Factor, elaborate::Expr, bool)>,
     /// The parameter values, when folded into the code.
     pub folded: Option<Vec<(String, f64)>>,
+    /// The cases of the on-target self-test (`delta_<m>_selftest` in C and
+    /// Structured Text), when it is emitted.
+    pub selftest: Option<crate::pipeline::SelfTest>,
 }
 
 impl ModelProgram {
@@ -165,6 +170,12 @@ pub struct File {
     pub path: String,
     /// Contents.
     pub text: String,
+}
+
+/// The Structured Text files `files` (as [`st::StBackend`] writes them) as
+/// one PLCopen XML project, `<name>.xml`.
+pub fn plcopen_project(files: &[File], name: &str) -> Result<File, String> {
+    plcopen::project(files, name)
 }
 
 /// A target language.

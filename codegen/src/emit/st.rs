@@ -14,8 +14,9 @@
 //! for NaN and infinities), and `delta_atan2` is built on `ATAN`.
 
 use super::elaborate::{Block, Expr, Line};
-use super::{Backend, EntryProgram, File, Float, ModelProgram, Spelling};
+use super::{selftest, Backend, EntryProgram, File, Float, ModelProgram, Spelling};
 use crate::op::Op;
+use crate::pipeline::SelfTest;
 use crate::signature::{param_spec, OutputKind, Relation, Rule, Signature, Status, Test, PARAMS, RELATIONS};
 
 /// Writes Structured Text.
@@ -72,7 +73,8 @@ impl StBackend {
         Ok((lines, vars))
     }
 
-    fn common(&self) -> Result<String, String> {
+    /// `delta_common.st`; `selftest`: with the self-test's comparison.
+    fn common(&self, selftest: bool) -> Result<String, String> {
         let real = self.real();
         let zero = self.lit(0.0)?;
         let max = match self.float {
@@ -133,6 +135,15 @@ impl StBackend {
             Relation::Below(a, b) => format!("p.{a} < p.{b}"),
             Relation::AtMost(a, b) => format!("p.{a} <= p.{b}"),
         }));
+        if selftest {
+            s += &format!(
+                "(* 1 when got is further than bound from want, or not a number; else 0.\n   \
+             One comparison of a model's delta_<m>_selftest. *)\n\
+             FUNCTION delta_selftest_far : INT\nVAR_INPUT\n    got : {real};\n    want : {real};\n    bound : {real};\n\
+             END_VAR\nIF (got - want <= bound) AND (got - want >= -bound) THEN\n    delta_selftest_far := 0;\n\
+             ELSE\n    delta_selftest_far := 1;\nEND_IF\nEND_FUNCTION\n\n"
+            );
+        }
         s += "(* Whether p satisfies MODEL.md section 2: finite values, positive lengths and\n   \
               masses, non-negative inertias and friction, r_e < r_f, centres of mass on their links. *)\n";
         s += "FUNCTION delta_params_valid : BOOL\nVAR_IN_OUT\n    p : delta_params;\nEND_VAR\n";
@@ -332,8 +343,112 @@ impl StBackend {
             s += "\n";
             s += &self.function(m, e)?;
         }
+        if let Some(test) = &m.selftest {
+            s += "\n";
+            s += &self.selftest(m, test)?;
+        }
         Ok(File { path: format!("delta_{short}.st"), text: s })
     }
+}
+
+impl StBackend {
+    /// `FUNCTION delta_<m>_selftest : INT`: the calls one after the other,
+    /// each comparison one `delta_selftest_far`, straight-line as the rest.
+    fn selftest(&self, m: &ModelProgram, test: &SelfTest) -> Result<String, String> {
+        let short = m.model.short_name();
+        let real = self.real();
+        let calls = selftest::calls(m, test, self.float)?;
+        // Every array the calls pass, once, by name (their sizes agree).
+        let mut arrays: Vec<(String, usize)> = Vec::new();
+        let mut array = |name: String, n: usize| -> Result<(), String> {
+            match arrays.iter().find(|a| a.0 == name) {
+                Some((_, m)) if *m != n => Err(format!("the self-test's array {name} has sizes {m} and {n}")),
+                Some(_) => Ok(()),
+                None => {
+                    arrays.push((name, n));
+                    Ok(())
+                }
+            }
+        };
+        for c in &calls {
+            for g in c.sig.groups() {
+                array(g.name.to_string(), 3)?;
+            }
+            array(c.sig.results.name.to_string(), c.sig.outputs_of(OutputKind::Primary).count())?;
+            for g in c.sig.state_groups() {
+                array(format!("{}_out", g.name), 3)?;
+            }
+        }
+        let mut s = format!("(* {} *)\n", wrap(&selftest::describe(test, self.float, m.folded.is_some())));
+        s += &format!(
+            "FUNCTION delta_{short}_selftest : INT\nVAR\n    p : delta_params;\n    k : delta_{short}_coeffs;\n"
+        );
+        for (name, n) in &arrays {
+            s += &format!("    {name} : ARRAY[0..{}] OF {real};\n", n - 1);
+        }
+        s += "    status : INT;\n    bad : INT;\nEND_VAR\n";
+        for (p, &v) in PARAMS.iter().zip(&test.params) {
+            s += &format!("p.{} := {};\n", p.name, self.lit(v)?);
+        }
+        s += &format!("bad := 0;\nstatus := delta_{short}_prepare(p := p, k := k);\n");
+        s += &format!("IF status <> DELTA_OK THEN\n    bad := {};\nELSE\n", test.results());
+        for c in &calls {
+            let sig = c.sig;
+            s += &format!("    (* {}: {}. *)\n", sig.name, c.case.what);
+            let mut args: Vec<String> = Vec::new();
+            for (g, v) in &c.inputs {
+                for (i, x) in v.iter().enumerate() {
+                    s += &format!("    {g}[{i}] := {};\n", self.lit(*x)?);
+                }
+                args.push(format!("{g} := {g}"));
+            }
+            if !sig.state_groups().is_empty() {
+                args.push(format!("with_state := {}", if c.with_state { "TRUE" } else { "FALSE" }));
+            }
+            args.push("k := k".into());
+            let results = sig.results.name;
+            args.push(format!("{results} := {results}"));
+            for g in sig.state_groups() {
+                args.push(format!("{0}_out := {0}_out", g.name));
+            }
+            s += &format!("    status := delta_{short}_{}({});\n", sig.name, args.join(", "));
+            s += &format!("    IF status <> {} THEN\n        bad := bad + 1;\n", c.case.status.c_name());
+            let mut compare = Vec::new();
+            for (i, want, bound) in &c.results {
+                compare.push(format!("{results}[{i}], {}, {}", self.lit(*want)?, self.lit(*bound)?));
+            }
+            for (g, i, want, bound) in &c.state {
+                compare.push(format!("{g}_out[{i}], {}, {}", self.lit(*want)?, self.lit(*bound)?));
+            }
+            if !compare.is_empty() {
+                s += "    ELSE\n";
+                for x in compare {
+                    s += &format!("        bad := bad + delta_selftest_far({x});\n");
+                }
+            }
+            s += "    END_IF\n";
+        }
+        s += &format!("END_IF\ndelta_{short}_selftest := bad;\nEND_FUNCTION\n");
+        Ok(s)
+    }
+}
+
+/// `text` in lines of at most 76 characters, continued with three spaces
+/// (inside a comment).
+fn wrap(text: &str) -> String {
+    let mut lines: Vec<String> = vec![String::new()];
+    for word in text.split_whitespace() {
+        let line = lines.last_mut().expect("one line at least");
+        if !line.is_empty() && line.len() + 1 + word.len() > 76 {
+            lines.push(word.to_string());
+        } else {
+            if !line.is_empty() {
+                line.push(' ');
+            }
+            line.push_str(word);
+        }
+    }
+    lines.join("\n   ")
 }
 
 /// A `VAR` block declaring `names` of type `real`, several to a line.
@@ -365,7 +480,8 @@ impl Spelling for StBackend {
 
 impl Backend for StBackend {
     fn files(&self, models: &[ModelProgram]) -> Result<Vec<File>, String> {
-        let mut files = vec![File { path: "delta_common.st".into(), text: self.common()? }];
+        let selftest = models.iter().any(|m| m.selftest.is_some());
+        let mut files = vec![File { path: "delta_common.st".into(), text: self.common(selftest)? }];
         for m in models {
             files.push(self.model_file(m)?);
         }

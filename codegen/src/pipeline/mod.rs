@@ -25,7 +25,10 @@
 //! ```
 
 mod prepare;
+mod selftest;
 pub(crate) mod validation;
+
+pub use selftest::{selftest_bound, SelfCase, SelfTest, TOL_F32, TOL_F64};
 
 use crate::emit::elaborate::{elaborate, Expr};
 use crate::emit::{EntryProgram, ModelProgram};
@@ -436,6 +439,7 @@ impl Optimized {
             coefficients: shared.len,
             tolerances,
             folded: folded.map(|v| v.to_vec()),
+            selftest: None,
         })
     }
 }

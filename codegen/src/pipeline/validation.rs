@@ -48,10 +48,12 @@ pub const OTHER_ROBOTS: [Robot; 2] = [
     [0.2, 0.05, 0.3, 0.8, 0.2, 0.5, 0.94, 2.0, 0.6, 0.05, 0.02, 0.0, 1.0, 0.0, 9.81, 0.0, 0.1, 0.0, 0.2, 0.0, 0.0],
 ];
 
-struct Rng(u64);
+/// A small deterministic generator (xorshift), so that runs repeat.
+pub(crate) struct Rng(pub(crate) u64);
 
 impl Rng {
-    fn next(&mut self, lo: f64, hi: f64) -> f64 {
+    /// A value in `[lo, hi)`.
+    pub(crate) fn next(&mut self, lo: f64, hi: f64) -> f64 {
         self.0 ^= self.0 << 13;
         self.0 ^= self.0 >> 7;
         self.0 ^= self.0 << 17;
@@ -59,13 +61,14 @@ impl Rng {
     }
 }
 
-fn param(p: &Robot, name: &str) -> f64 {
+pub(crate) fn param(p: &Robot, name: &str) -> f64 {
     PARAMS.iter().position(|n| *n == name).map_or(f64::NAN, |k| p[k])
 }
 
 /// A consistent mixed state `(x, xd, xdd, th, thd, thdd)` for `p`, or `None`
-/// when the drawn position is unreachable or close to a singularity.
-fn state(p: &Robot, rng: &mut Rng) -> Option<[[f64; 3]; 6]> {
+/// when the drawn position is unreachable or closer to a singularity than
+/// `margin` (the projection of a rod on its arm's tangent, over `l2`).
+pub(crate) fn state(p: &Robot, rng: &mut Rng, margin: f64) -> Option<[[f64; 3]; 6]> {
     let (r, l1, l2) = (param(p, "r_f") - param(p, "r_e"), param(p, "l1"), param(p, "l2"));
     let reach = r + l1;
     let x = [rng.next(-0.5, 0.5) * reach, rng.next(-0.5, 0.5) * reach, -rng.next(0.5, 1.1) * l2];
@@ -91,7 +94,7 @@ fn state(p: &Robot, rng: &mut Rng) -> Option<[[f64; 3]; 6]> {
         let w = [-s * ca, -s * sa, -c];
         let wp = [-c * ca, -c * sa, s];
         let dw = dot(d, w);
-        if dw.abs() < 0.05 * l2 {
+        if dw.abs() < margin * l2 {
             return None;
         }
         thd[i] = dot(d, xd) / (l1 * dw);
@@ -119,7 +122,7 @@ pub fn validation_cases(m: &ModelGraph, robots: &[Robot], per_robot: usize, seed
         let mut attempts = 0;
         while n < per_robot && attempts < 1000 * per_robot {
             attempts += 1;
-            let Some(s) = state(p, &mut rng) else { continue };
+            let Some(s) = state(p, &mut rng, 0.05) else { continue };
             let h = [0; 3].map(|_| rng.next(-30.0, 30.0));
             let tau = [0; 3].map(|_| rng.next(-60.0, 60.0));
             // The values of every input group, in `GROUPS` order.

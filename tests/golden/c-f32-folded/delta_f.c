@@ -6,7 +6,7 @@
 
 /* Whether three values are finite. Evaluated only when a guard fails, to
  * tell a non-finite input from the state the guard names. */
-static int delta_f_finite3(const delta_real v[3])
+static bool delta_f_finite3(const delta_real v[3])
 {
     return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
 }
@@ -76,13 +76,29 @@ int delta_f_tau_mixed(const delta_f_coeffs *k,
         const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - 0.81f);
         const delta_real det_phi_x = t18;
         if (!(fabsf(f1) <= k->c[0])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(f2) <= k->c[0])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(f3) <= k->c[0])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -144,13 +160,29 @@ int delta_f_tau_mixed_ext(const delta_f_coeffs *k,
         const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - 0.81f);
         const delta_real det_phi_x = t18;
         if (!(fabsf(f1) <= k->c[0])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(f2) <= k->c[0])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(f3) <= k->c[0])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
@@ -271,18 +303,30 @@ int delta_f_tau_joint(const delta_f_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t45;
         if (!(fabsf(gram_z) > k->c[2])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0f)) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
             tau[2] = tau3;
-            if (cart) {
+            if (cart != NULL) {
                 cart->x[0] = t47;
                 cart->x[1] = t34;
                 cart->x[2] = t49;
@@ -408,18 +452,30 @@ int delta_f_tau_joint_ext(const delta_f_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t45;
         if (!(fabsf(gram_z) > k->c[2])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0f)) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
             tau[2] = tau3;
-            if (cart) {
+            if (cart != NULL) {
                 cart->x[0] = t47;
                 cart->x[1] = t34;
                 cart->x[2] = t49;
@@ -532,26 +588,54 @@ int delta_f_tau_cartesian(const delta_f_coeffs *k,
         const delta_real pivot3 = t64;
         const delta_real det_phi_x = t50;
         if (!(disc1 >= k->c[3])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(disc2 >= k->c[3])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(disc3 >= k->c[3])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(pivot1) > k->c[4])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(pivot2) > k->c[4])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(pivot3) > k->c[4])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
             tau[2] = tau3;
-            if (joint) {
+            if (joint != NULL) {
                 joint->th[0] = atan2f(t12, t10);
                 joint->th[1] = atan2f(t41, t31);
                 joint->th[2] = atan2f(t39, t43);
@@ -665,26 +749,54 @@ int delta_f_tau_cartesian_ext(const delta_f_coeffs *k,
         const delta_real pivot3 = t64;
         const delta_real det_phi_x = t50;
         if (!(disc1 >= k->c[3])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(disc2 >= k->c[3])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(disc3 >= k->c[3])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(pivot1) > k->c[4])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(pivot2) > k->c[4])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(pivot3) > k->c[4])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
             status = DELTA_EINVAL;
         } else {
             tau[0] = tau1;
             tau[1] = tau2;
             tau[2] = tau3;
-            if (joint) {
+            if (joint != NULL) {
                 joint->th[0] = atan2f(t12, t10);
                 joint->th[1] = atan2f(t41, t31);
                 joint->th[2] = atan2f(t39, t43);
@@ -857,24 +969,48 @@ int delta_f_forward_joint(const delta_f_coeffs *k,
         const delta_real pd2 = t123;
         const delta_real pd3 = t135;
         if (!(fabsf(gram_z) > k->c[2])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0f)) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd1 > k->c[5])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd2 > k->c[5])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd3 > k->c[5])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
             status = DELTA_EINVAL;
         } else {
             thdd[0] = acc1;
             thdd[1] = acc2;
             thdd[2] = acc3;
-            if (cart) {
+            if (cart != NULL) {
                 const delta_real t139 = (t71 + (t72 + (t50 * t138)));
                 const delta_real t140 = (t76 + (t79 + (t56 * t137)));
                 const delta_real t141 = (t83 + (t84 + (t60 * t136)));
@@ -1051,24 +1187,48 @@ int delta_f_forward_joint_ext(const delta_f_coeffs *k,
         const delta_real pd2 = t123;
         const delta_real pd3 = t135;
         if (!(fabsf(gram_z) > k->c[2])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0f)) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd1 > k->c[5])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd2 > k->c[5])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(pd3 > k->c[5])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
             status = DELTA_EINVAL;
         } else {
             thdd[0] = acc1;
             thdd[1] = acc2;
             thdd[2] = acc3;
-            if (cart) {
+            if (cart != NULL) {
                 const delta_real t139 = (t71 + (t72 + (t50 * t138)));
                 const delta_real t140 = (t76 + (t79 + (t56 * t137)));
                 const delta_real t141 = (t83 + (t84 + (t60 * t136)));
@@ -1195,11 +1355,23 @@ int delta_f_mass_joint(const delta_f_coeffs *k,
         const delta_real height = t31;
         const delta_real det_phi_x = t48;
         if (!(fabsf(gram_z) > k->c[2])) {
-            status = (delta_f_finite3(th)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0f)) {
-            status = (delta_f_finite3(th)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_f_finite3(th)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = (delta_f_finite3(th)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
             status = DELTA_EINVAL;
         } else {
@@ -1326,11 +1498,23 @@ int delta_f_energy_joint(const delta_f_coeffs *k,
         const delta_real height = t33;
         const delta_real det_phi_x = t47;
         if (!(fabsf(gram_z) > k->c[2])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0f)) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(kinetic) && isfinite(potential))) {
             status = DELTA_EINVAL;
         } else {
@@ -1559,11 +1743,23 @@ int delta_f_regressor_joint(const delta_f_coeffs *k,
         const delta_real height = t29;
         const delta_real det_phi_x = t49;
         if (!(fabsf(gram_z) > k->c[2])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(height >= 0.0f)) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_EUNREACHABLE : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
             status = DELTA_EINVAL;
         } else {
@@ -1822,13 +2018,29 @@ int delta_f_regressor_mixed(const delta_f_coeffs *k,
         const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - 0.81f);
         const delta_real det_phi_x = t18;
         if (!(fabsf(f1) <= k->c[0])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(f2) <= k->c[0])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(f3) <= k->c[0])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_EINCONSISTENT : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            status = (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) ? DELTA_ESINGULAR : DELTA_EINVAL;
+            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+                status = DELTA_ESINGULAR;
+            } else {
+                status = DELTA_EINVAL;
+            }
         } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
             status = DELTA_EINVAL;
         } else {
@@ -1887,3 +2099,374 @@ int delta_f_regressor_mixed(const delta_f_coeffs *k,
     }
     return status;
 }
+
+int delta_f_selftest(void)
+{
+    int bad = 0;
+    const delta_params p = {
+        0.25f /* r_f */,
+        0.1f /* r_e */,
+        0.375f /* l1 */,
+        0.9f /* l2 */,
+        0.122f /* a1 */,
+        0.45f /* a2 */,
+        0.94f /* m0 */,
+        1.4f /* m1 */,
+        0.39f /* m2 */,
+        0.035f /* I1 */,
+        0.026325f /* I2 */,
+        0.0f /* I3 */,
+        1.0f /* kr */,
+        0.0f /* m_p */,
+        9.81f /* g */,
+        0.0f /* fv1 */,
+        0.0f /* fv2 */,
+        0.0f /* fv3 */,
+        0.0f /* fc1 */,
+        0.0f /* fc2 */,
+        0.0f /* fc3 */
+    };
+    delta_f_coeffs k;
+    if (delta_f_prepare(&p, &k) != DELTA_OK) {
+        bad = 204;
+    } else {
+        { /* tau_mixed: a consistent state. */
+            const delta_real x[3] = { (-0.21398298f), (-0.13825177f), (-0.6487552f) };
+            const delta_real xd[3] = { (-2.180149f), 1.2698861f, (-2.9168928f) };
+            const delta_real xdd[3] = { (-4.809345f), (-14.836474f), (-13.653154f) };
+            const delta_real th[3] = { 0.33672827f, (-0.07310855f), (-0.6042901f) };
+            const delta_real thd[3] = { 10.631116f, 4.6844883f, 12.97292f };
+            const delta_real thdd[3] = { (-20.480665f), 84.602f, (-91.685295f) };
+            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+            if (delta_f_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], (-0.7597906f), 0.0011548569f);
+                bad += delta_selftest_far(tau[1], 8.538942f, 0.0011548569f);
+                bad += delta_selftest_far(tau[2], (-11.548569f), 0.0011548569f);
+            }
+        }
+        { /* tau_mixed_ext: a consistent state. */
+            const delta_real x[3] = { 0.23555459f, (-0.18897383f), (-0.974755f) };
+            const delta_real xd[3] = { (-0.8032641f), (-1.23228f), 1.945658f };
+            const delta_real xdd[3] = { 1.5915606f, 53.65032f, 30.621943f };
+            const delta_real th[3] = { 0.3694146f, 1.0589633f, 0.6507014f };
+            const delta_real thd[3] = { (-3.607908f), (-3.1075995f), (-6.580456f) };
+            const delta_real thdd[3] = { (-98.17979f), (-116.98559f), (-29.592651f) };
+            const delta_real h_ext[3] = { (-6.5383554f), 3.1654603f, (-14.580027f) };
+            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+            if (delta_f_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], (-33.430313f), 0.0041485475f);
+                bad += delta_selftest_far(tau[1], (-41.485477f), 0.0041485475f);
+                bad += delta_selftest_far(tau[2], 14.968032f, 0.0041485475f);
+            }
+        }
+        { /* tau_joint: a consistent state. */
+            const delta_real th[3] = { (-0.41974998f), (-0.5694354f), 0.32195488f };
+            const delta_real thd[3] = { 1.2371925f, 9.449768f, (-2.6137857f) };
+            const delta_real thdd[3] = { 115.33392f, (-259.12894f), 46.808758f };
+            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+            if (delta_f_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], 22.34518f, 0.005172954f);
+                bad += delta_selftest_far(tau[1], (-51.72954f), 0.005172954f);
+                bad += delta_selftest_far(tau[2], 8.799756f, 0.005172954f);
+                bad += delta_selftest_far(cart.x[0], 0.089565694f, 0.0001f);
+                bad += delta_selftest_far(cart.x[1], 0.2269189f, 0.0001f);
+                bad += delta_selftest_far(cart.x[2], (-0.619312f), 0.0001f);
+                bad += delta_selftest_far(cart.xd[0], 0.71911746f, 0.00024992708f);
+                bad += delta_selftest_far(cart.xd[1], (-2.4992707f), 0.00024992708f);
+                bad += delta_selftest_far(cart.xd[2], (-1.4347324f), 0.00024992708f);
+                bad += delta_selftest_far(cart.xdd[0], (-59.14932f), 0.0059149317f);
+                bad += delta_selftest_far(cart.xdd[1], 53.58091f, 0.0059149317f);
+                bad += delta_selftest_far(cart.xdd[2], 25.580246f, 0.0059149317f);
+            }
+        }
+        { /* tau_joint_ext: a consistent state. */
+            const delta_real th[3] = { 0.28747126f, 0.9235238f, 0.6587347f };
+            const delta_real thd[3] = { (-5.7642694f), (-9.253654f), (-9.096505f) };
+            const delta_real thdd[3] = { 174.64182f, 201.23607f, 132.3564f };
+            const delta_real h_ext[3] = { 10.157455f, (-19.423538f), (-0.022501236f) };
+            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+            if (delta_f_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], 29.084362f, 0.003120095f);
+                bad += delta_selftest_far(tau[1], 31.20095f, 0.003120095f);
+                bad += delta_selftest_far(tau[2], 3.9574573f, 0.003120095f);
+                bad += delta_selftest_far(cart.x[0], 0.2368293f, 0.0001f);
+                bad += delta_selftest_far(cart.x[1], (-0.11988382f), 0.0001f);
+                bad += delta_selftest_far(cart.x[2], (-0.9555685f), 0.0001f);
+                bad += delta_selftest_far(cart.xd[0], (-2.1235385f), 0.0002875834f);
+                bad += delta_selftest_far(cart.xd[1], 0.5384763f, 0.0002875834f);
+                bad += delta_selftest_far(cart.xd[2], 2.875834f, 0.0002875834f);
+                bad += delta_selftest_far(cart.xdd[0], 6.1783414f, 0.005582427f);
+                bad += delta_selftest_far(cart.xdd[1], (-37.652252f), 0.005582427f);
+                bad += delta_selftest_far(cart.xdd[2], (-55.82427f), 0.005582427f);
+            }
+        }
+        { /* tau_cartesian: a consistent state. */
+            const delta_real x[3] = { (-0.06246038f), 0.21425861f, (-0.7850452f) };
+            const delta_real xd[3] = { 0.3461968f, 2.8377173f, 1.2297f };
+            const delta_real xdd[3] = { (-15.515609f), (-3.8099415f), 58.786404f };
+            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+            delta_joint_state joint = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+            if (delta_f_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], (-11.193429f), 0.004033467f);
+                bad += delta_selftest_far(tau[1], (-40.334667f), 0.004033467f);
+                bad += delta_selftest_far(tau[2], (-23.558495f), 0.004033467f);
+                bad += delta_selftest_far(joint.th[0], 0.32658824f, 0.0001f);
+                bad += delta_selftest_far(joint.th[1], (-0.16246098f), 0.0001f);
+                bad += delta_selftest_far(joint.th[2], 0.47376883f, 0.0001f);
+                bad += delta_selftest_far(joint.thd[0], (-1.3336141f), 0.0005573025f);
+                bad += delta_selftest_far(joint.thd[1], (-5.5730247f), 0.0005573025f);
+                bad += delta_selftest_far(joint.thd[2], 3.515006f, 0.0005573025f);
+                bad += delta_selftest_far(joint.thdd[0], (-74.39228f), 0.015764168f);
+                bad += delta_selftest_far(joint.thdd[1], (-157.64166f), 0.015764168f);
+                bad += delta_selftest_far(joint.thdd[2], (-100.23652f), 0.015764168f);
+            }
+        }
+        { /* tau_cartesian: a pose far below the base. */
+            const delta_real x[3] = { 0.0f, 0.0f, (-15.25f) };
+            const delta_real xd[3] = { 0.0f, 0.0f, 0.0f };
+            const delta_real xdd[3] = { 0.0f, 0.0f, 0.0f };
+            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+            if (delta_f_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
+                bad += 1;
+            }
+        }
+        { /* tau_cartesian_ext: a consistent state. */
+            const delta_real x[3] = { 0.26197553f, (-0.14418808f), (-0.7688808f) };
+            const delta_real xd[3] = { 0.12432222f, (-0.46702075f), (-0.15800308f) };
+            const delta_real xdd[3] = { 9.499121f, (-12.106905f), (-17.314455f) };
+            const delta_real h_ext[3] = { 8.5195875f, (-12.455796f), (-9.319459f) };
+            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+            delta_joint_state joint = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+            if (delta_f_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], 0.89728117f, 0.00061802304f);
+                bad += delta_selftest_far(tau[1], 6.1802306f, 0.00061802304f);
+                bad += delta_selftest_far(tau[2], 1.3772049f, 0.00061802304f);
+                bad += delta_selftest_far(joint.th[0], (-0.22168942f), 0.0001f);
+                bad += delta_selftest_far(joint.th[1], 0.6559371f, 0.0001f);
+                bad += delta_selftest_far(joint.th[2], 0.2607893f, 0.0001f);
+                bad += delta_selftest_far(joint.thd[0], 0.58619434f, 0.00012259287f);
+                bad += delta_selftest_far(joint.thd[1], 1.2259288f, 0.00012259287f);
+                bad += delta_selftest_far(joint.thd[2], 0.10472026f, 0.00012259287f);
+                bad += delta_selftest_far(joint.thdd[0], 49.037678f, 0.0063376636f);
+                bad += delta_selftest_far(joint.thdd[1], 63.376637f, 0.0063376636f);
+                bad += delta_selftest_far(joint.thdd[2], 44.907124f, 0.0063376636f);
+            }
+        }
+        { /* forward_joint: a consistent state. */
+            const delta_real th[3] = { 0.29062533f, 0.0016083037f, (-0.54931176f) };
+            const delta_real thd[3] = { 10.686676f, 1.300743f, 12.4733925f };
+            const delta_real tau[3] = { 7.360804f, (-15.771859f), 13.459877f };
+            delta_real thdd[3] = { 0.0f, 0.0f, 0.0f };
+            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+            if (delta_f_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(thdd[0], 15.440984f, 0.0045534065f);
+                bad += delta_selftest_far(thdd[1], 32.675854f, 0.0045534065f);
+                bad += delta_selftest_far(thdd[2], 45.53406f, 0.0045534065f);
+                bad += delta_selftest_far(cart.x[0], (-0.18205655f), 0.0001f);
+                bad += delta_selftest_far(cart.x[1], (-0.14768746f), 0.0001f);
+                bad += delta_selftest_far(cart.x[2], (-0.6644577f), 0.0001f);
+                bad += delta_selftest_far(cart.xd[0], (-2.4760075f), 0.00027709256f);
+                bad += delta_selftest_far(cart.xd[1], 2.184873f, 0.00027709256f);
+                bad += delta_selftest_far(cart.xd[2], (-2.7709255f), 0.00027709256f);
+                bad += delta_selftest_far(cart.xdd[0], (-15.716311f), 0.0035105103f);
+                bad += delta_selftest_far(cart.xdd[1], 35.105103f, 0.0035105103f);
+                bad += delta_selftest_far(cart.xdd[2], (-22.277876f), 0.0035105103f);
+            }
+        }
+        { /* forward_joint_ext: a consistent state. */
+            const delta_real th[3] = { (-0.23217139f), (-0.5106253f), (-0.50293845f) };
+            const delta_real thd[3] = { 12.764115f, 13.516133f, 10.170635f };
+            const delta_real tau[3] = { (-15.069012f), 16.269686f, (-12.650841f) };
+            const delta_real h_ext[3] = { 11.274919f, (-7.7317305f), 13.017702f };
+            delta_real thdd[3] = { 0.0f, 0.0f, 0.0f };
+            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+            if (delta_f_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(thdd[0], (-142.12956f), 0.014212956f);
+                bad += delta_selftest_far(thdd[1], 28.993435f, 0.014212956f);
+                bad += delta_selftest_far(thdd[2], (-94.35862f), 0.014212956f);
+                bad += delta_selftest_far(cart.x[0], (-0.0686662f), 0.0001f);
+                bad += delta_selftest_far(cart.x[1], 0.0016279311f, 0.0001f);
+                bad += delta_selftest_far(cart.x[2], (-0.5988457f), 0.0001f);
+                bad += delta_selftest_far(cart.xd[0], (-0.99233013f), 0.00028763327f);
+                bad += delta_selftest_far(cart.xd[1], (-0.6901044f), 0.00028763327f);
+                bad += delta_selftest_far(cart.xd[2], (-2.8763328f), 0.00028763327f);
+                bad += delta_selftest_far(cart.xdd[0], 24.69332f, 0.0042251092f);
+                bad += delta_selftest_far(cart.xdd[1], (-42.25109f), 0.0042251092f);
+                bad += delta_selftest_far(cart.xdd[2], (-32.689224f), 0.0042251092f);
+            }
+        }
+        { /* mass_joint: a consistent state. */
+            const delta_real th[3] = { 0.53829116f, 0.9605951f, 0.5023679f };
+            delta_real mass[9] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+            if (delta_f_mass_joint(&k, th, mass) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(mass[0], 0.43157557f, 0.0001f);
+                bad += delta_selftest_far(mass[1], (-0.17396769f), 0.0001f);
+                bad += delta_selftest_far(mass[2], (-0.08271471f), 0.0001f);
+                bad += delta_selftest_far(mass[3], (-0.17396769f), 0.0001f);
+                bad += delta_selftest_far(mass[4], 0.4912689f, 0.0001f);
+                bad += delta_selftest_far(mass[5], (-0.16742805f), 0.0001f);
+                bad += delta_selftest_far(mass[6], (-0.08271471f), 0.0001f);
+                bad += delta_selftest_far(mass[7], (-0.16742805f), 0.0001f);
+                bad += delta_selftest_far(mass[8], 0.42887545f, 0.0001f);
+            }
+        }
+        { /* energy_joint: a consistent state. */
+            const delta_real th[3] = { (-0.2884396f), (-0.30846068f), (-0.6979892f) };
+            const delta_real thd[3] = { (-1.2281466f), (-0.09330847f), 4.3375626f };
+            delta_real energy[2] = { 0.0f, 0.0f };
+            if (delta_f_energy_joint(&k, th, thd, energy) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(energy[0], 1.6229874f, 0.0005910881f);
+                bad += delta_selftest_far(energy[1], (-5.910881f), 0.0005910881f);
+            }
+        }
+        { /* regressor_joint: a consistent state. */
+            const delta_real th[3] = { 0.93675685f, 0.34467834f, 0.7133465f };
+            const delta_real thd[3] = { 6.303542f, 5.415789f, 8.211774f };
+            const delta_real thdd[3] = { 53.875767f, 12.845651f, (-14.324316f) };
+            delta_real Y[51] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+            if (delta_f_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(Y[0], 11.421005f, 0.0053875768f);
+                bad += delta_selftest_far(Y[1], 11.421005f, 0.0053875768f);
+                bad += delta_selftest_far(Y[2], 0.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[3], (-5.811483f), 0.0053875768f);
+                bad += delta_selftest_far(Y[4], 53.875767f, 0.0053875768f);
+                bad += delta_selftest_far(Y[5], 53.875767f, 0.0053875768f);
+                bad += delta_selftest_far(Y[6], 53.875767f, 0.0053875768f);
+                bad += delta_selftest_far(Y[7], 5.3969736f, 0.0053875768f);
+                bad += delta_selftest_far(Y[8], (-2.7643125f), 0.0053875768f);
+                bad += delta_selftest_far(Y[9], 38.708546f, 0.0053875768f);
+                bad += delta_selftest_far(Y[10], 38.708546f, 0.0053875768f);
+                bad += delta_selftest_far(Y[11], 6.303542f, 0.0053875768f);
+                bad += delta_selftest_far(Y[12], 0.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[13], 0.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[14], 1.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[15], 0.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[16], 0.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[17], (-3.428585f), 0.0053875768f);
+                bad += delta_selftest_far(Y[18], (-3.428585f), 0.0053875768f);
+                bad += delta_selftest_far(Y[19], 0.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[20], (-9.233017f), 0.0053875768f);
+                bad += delta_selftest_far(Y[21], 12.845651f, 0.0053875768f);
+                bad += delta_selftest_far(Y[22], 12.845651f, 0.0053875768f);
+                bad += delta_selftest_far(Y[23], 12.845651f, 0.0053875768f);
+                bad += delta_selftest_far(Y[24], (-1.6559618f), 0.0053875768f);
+                bad += delta_selftest_far(Y[25], (-19.64247f), 0.0053875768f);
+                bad += delta_selftest_far(Y[26], 11.1709f, 0.0053875768f);
+                bad += delta_selftest_far(Y[27], 11.1709f, 0.0053875768f);
+                bad += delta_selftest_far(Y[28], 0.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[29], 5.415789f, 0.0053875768f);
+                bad += delta_selftest_far(Y[30], 0.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[31], 0.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[32], 1.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[33], 0.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[34], (-12.529997f), 0.0053875768f);
+                bad += delta_selftest_far(Y[35], (-12.529997f), 0.0053875768f);
+                bad += delta_selftest_far(Y[36], 0.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[37], (-7.4180894f), 0.0053875768f);
+                bad += delta_selftest_far(Y[38], (-14.324316f), 0.0053875768f);
+                bad += delta_selftest_far(Y[39], (-14.324316f), 0.0053875768f);
+                bad += delta_selftest_far(Y[40], (-14.324316f), 0.0053875768f);
+                bad += delta_selftest_far(Y[41], (-4.79614f), 0.0053875768f);
+                bad += delta_selftest_far(Y[42], (-8.288321f), 0.0053875768f);
+                bad += delta_selftest_far(Y[43], (-31.27699f), 0.0053875768f);
+                bad += delta_selftest_far(Y[44], (-31.27699f), 0.0053875768f);
+                bad += delta_selftest_far(Y[45], 0.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[46], 0.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[47], 8.211774f, 0.0053875768f);
+                bad += delta_selftest_far(Y[48], 0.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[49], 0.0f, 0.0053875768f);
+                bad += delta_selftest_far(Y[50], 1.0f, 0.0053875768f);
+            }
+        }
+        { /* regressor_mixed: a consistent state. */
+            const delta_real x[3] = { 0.19424678f, (-0.05888778f), (-0.7140779f) };
+            const delta_real xd[3] = { 0.996581f, (-0.41914305f), (-0.43908247f) };
+            const delta_real xdd[3] = { 28.081947f, 5.684801f, (-28.85104f) };
+            const delta_real th[3] = { (-0.3530601f), 0.30693004f, 0.11998624f };
+            const delta_real thd[3] = { 0.34468386f, 3.179931f, 2.1217844f };
+            const delta_real thdd[3] = { 64.30489f, 91.90164f, 126.665855f };
+            delta_real Y[51] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+            if (delta_f_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
+                bad += 1;
+            } else {
+                bad += delta_selftest_far(Y[0], (-4.2122116f), 0.012666585f);
+                bad += delta_selftest_far(Y[1], (-4.2122116f), 0.012666585f);
+                bad += delta_selftest_far(Y[2], 0.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[3], (-9.204909f), 0.012666585f);
+                bad += delta_selftest_far(Y[4], 64.30489f, 0.012666585f);
+                bad += delta_selftest_far(Y[5], 64.30489f, 0.012666585f);
+                bad += delta_selftest_far(Y[6], 64.30489f, 0.012666585f);
+                bad += delta_selftest_far(Y[7], 5.5910344f, 0.012666585f);
+                bad += delta_selftest_far(Y[8], 9.177677f, 0.012666585f);
+                bad += delta_selftest_far(Y[9], (-32.700714f), 0.012666585f);
+                bad += delta_selftest_far(Y[10], (-32.700714f), 0.012666585f);
+                bad += delta_selftest_far(Y[11], 0.34468386f, 0.012666585f);
+                bad += delta_selftest_far(Y[12], 0.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[13], 0.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[14], 1.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[15], 0.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[16], 0.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[17], 4.95739f, 0.012666585f);
+                bad += delta_selftest_far(Y[18], 4.95739f, 0.012666585f);
+                bad += delta_selftest_far(Y[19], 0.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[20], (-9.351536f), 0.012666585f);
+                bad += delta_selftest_far(Y[21], 91.90164f, 0.012666585f);
+                bad += delta_selftest_far(Y[22], 91.90164f, 0.012666585f);
+                bad += delta_selftest_far(Y[23], 91.90164f, 0.012666585f);
+                bad += delta_selftest_far(Y[24], 9.416842f, 0.012666585f);
+                bad += delta_selftest_far(Y[25], (-1.5131791f), 0.012666585f);
+                bad += delta_selftest_far(Y[26], 8.416283f, 0.012666585f);
+                bad += delta_selftest_far(Y[27], 8.416283f, 0.012666585f);
+                bad += delta_selftest_far(Y[28], 0.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[29], 3.179931f, 0.012666585f);
+                bad += delta_selftest_far(Y[30], 0.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[31], 0.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[32], 1.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[33], 0.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[34], 9.261781f, 0.012666585f);
+                bad += delta_selftest_far(Y[35], 9.261781f, 0.012666585f);
+                bad += delta_selftest_far(Y[36], 0.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[37], (-9.739469f), 0.012666585f);
+                bad += delta_selftest_far(Y[38], 126.665855f, 0.012666585f);
+                bad += delta_selftest_far(Y[39], 126.665855f, 0.012666585f);
+                bad += delta_selftest_far(Y[40], 126.665855f, 0.012666585f);
+                bad += delta_selftest_far(Y[41], 14.160085f, 0.012666585f);
+                bad += delta_selftest_far(Y[42], (-12.622247f), 0.012666585f);
+                bad += delta_selftest_far(Y[43], 30.846024f, 0.012666585f);
+                bad += delta_selftest_far(Y[44], 30.846024f, 0.012666585f);
+                bad += delta_selftest_far(Y[45], 0.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[46], 0.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[47], 2.1217844f, 0.012666585f);
+                bad += delta_selftest_far(Y[48], 0.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[49], 0.0f, 0.012666585f);
+                bad += delta_selftest_far(Y[50], 1.0f, 0.012666585f);
+            }
+        }
+    }
+    return bad;
+}
+

@@ -1,0 +1,153 @@
+//! The cases of the on-target self-test (`delta_<m>_selftest` in C and
+//! Structured Text): a few states for the robot the code is generated for,
+//! and what the validated graphs give for them, statuses included.
+//!
+//! The expected values come from the optimised graph of each entry point,
+//! the program translation validation held to the derived one; the emitted
+//! code is an elaboration of that same graph. A port that reproduces them
+//! computes what the generator validated.
+
+use super::validation::{param, state, Rng, Robot};
+use super::{Optimized, PipelineError};
+use crate::signature::{Form, Kind, OutputKind, Signature, Status, Test, GROUPS, PARAMS};
+
+/// The tolerance of a self-test comparison in the double build, relative to
+/// the largest magnitude of the compared group (at least 1).
+pub const TOL_F64: f64 = 1e-12;
+/// The same in the float build.
+pub const TOL_F32: f64 = 1e-4;
+
+/// One call of the self-test.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SelfCase {
+    /// The entry point it calls.
+    pub entry: String,
+    /// What the state is, for the comment beside it.
+    pub what: &'static str,
+    /// The inputs, in the signature's input order.
+    pub inputs: Vec<f64>,
+    /// The status the call must return.
+    pub status: Status,
+    /// On [`Status::Ok`], the primary outputs, then (for an entry point that
+    /// returns the other half of the state) the state outputs, each in the
+    /// signature's order.
+    pub primary: Vec<f64>,
+    /// See `primary`.
+    pub state: Vec<f64>,
+}
+
+/// Every case of one model's self-test, and the parameters they are for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SelfTest {
+    /// One value per entry of [`PARAMS`], in its order.
+    pub params: Vec<f64>,
+    /// The calls, in order.
+    pub cases: Vec<SelfCase>,
+}
+
+impl SelfTest {
+    /// The number of results the self-test compares, a status counted as
+    /// one: what it returns when nothing agrees (prepare refused).
+    pub fn results(&self) -> usize {
+        self.cases.iter().map(|c| 1 + c.primary.len() + c.state.len()).sum()
+    }
+}
+
+/// The bound of a comparison within `group` (the results of one array):
+/// `tol` relative to the group's largest magnitude, absolute below 1.
+pub fn selftest_bound(tol: f64, group: &[f64]) -> f64 {
+    tol * group.iter().fold(1.0f64, |m, v| m.max(v.abs()))
+}
+
+/// The status the emitted code returns for outputs `v` of `sig` (all of
+/// them, in signature order) from finite inputs: the first guard that fails
+/// names it, as in the emitted guard chain.
+fn status_of(sig: &Signature, v: &[f64]) -> Result<Status, String> {
+    let value =
+        |name: &str| sig.outputs.iter().position(|o| o.name == name).map(|i| v[i]).ok_or(format!("no output {name}"));
+    for g in &sig.guards {
+        let x = value(&g.output)?;
+        let tol = match &g.tolerance {
+            Some(t) => t.factor.value(f64::EPSILON) * value(&t.scale)?,
+            None => 0.0,
+        };
+        let pass = match g.test {
+            Test::AbsAtMost => x.abs() <= tol,
+            Test::AbsAbove => x.abs() > tol,
+            Test::Above => x > tol,
+            Test::AtLeast => x >= -tol,
+            Test::Finite => x.is_finite(),
+        };
+        if !pass {
+            return Ok(g.status);
+        }
+    }
+    Ok(Status::Ok)
+}
+
+impl Optimized {
+    /// The self-test of this model for the robot `params` ([`PARAMS`]
+    /// order): for every entry point a consistent state well inside the
+    /// workspace (with the other half of the state asked for, and an
+    /// external force or motor torques where it takes them), and a pose far
+    /// below the base for the Cartesian entry point, which must be
+    /// unreachable.
+    pub fn selftest(&self, params: &[f64]) -> Result<SelfTest, PipelineError> {
+        let fail = |m: String| PipelineError::Elaborate(self.model, format!("self-test: {m}"));
+        let robot: Robot =
+            params.try_into().map_err(|_| fail(format!("{} parameters, not {}", params.len(), PARAMS.len())))?;
+        let mut rng = Rng(0x5e1f_7e57);
+        let mut cases = Vec::new();
+        for e in &self.entries {
+            let sig = &e.signature;
+            let case = |values: &[(&str, f64)], what| -> Result<SelfCase, PipelineError> {
+                let inputs: Vec<f64> = sig
+                    .inputs()
+                    .map(|n| values.iter().find(|(m, _)| *m == n).map(|v| v.1).ok_or(format!("no value for {n}")))
+                    .collect::<Result<_, _>>()
+                    .map_err(fail)?;
+                let v = self.evaluate(&sig.name, &inputs, params)?;
+                let status = status_of(sig, &v).map_err(fail)?;
+                let pick = |kind| -> Vec<f64> {
+                    sig.outputs.iter().zip(&v).filter(|(o, _)| o.kind == kind).map(|(_, &x)| x).collect()
+                };
+                let ok = status == Status::Ok;
+                let (primary, state) =
+                    if ok { (pick(OutputKind::Primary), pick(OutputKind::State)) } else { (vec![], vec![]) };
+                Ok(SelfCase { entry: sig.name.clone(), what, inputs, status, primary, state })
+            };
+            // A state at least 0.3 l2 from the singular poses: far enough
+            // that the float build agrees within its tolerance.
+            let mut found = None;
+            for _ in 0..1000 {
+                let Some(s) = state(&robot, &mut rng, 0.3) else { continue };
+                let h = [0; 3].map(|_| rng.next(-20.0, 20.0));
+                let tau = [0; 3].map(|_| rng.next(-20.0, 20.0));
+                let values: Vec<(&str, f64)> = GROUPS
+                    .iter()
+                    .zip(s.iter().chain([&h, &tau]))
+                    .flat_map(|(g, v)| g.slots.into_iter().zip(*v))
+                    .collect();
+                let c = case(&values, "a consistent state")?;
+                if c.status == Status::Ok && c.primary.iter().chain(&c.state).all(|x| x.is_finite()) {
+                    found = Some(c);
+                    break;
+                }
+            }
+            cases.push(found.ok_or_else(|| fail(format!("{}: no state inside the workspace was found", sig.name)))?);
+            if sig.form == Form::Cartesian && sig.kind == Kind::Inverse && sig.extra.is_empty() {
+                let depth = 10.0 * (param(&robot, "l1") + param(&robot, "l2") + param(&robot, "r_f"));
+                let values: Vec<(&str, f64)> = GROUPS[0..3]
+                    .iter()
+                    .flat_map(|g| g.slots.into_iter().zip(if g.name == "x" { [0.0, 0.0, -depth] } else { [0.0; 3] }))
+                    .collect();
+                let c = case(&values, "a pose far below the base")?;
+                if c.status != Status::Unreachable {
+                    return Err(fail(format!("{}: a pose far below the base gives {:?}", sig.name, c.status)));
+                }
+                cases.push(c);
+            }
+        }
+        Ok(SelfTest { params: params.to_vec(), cases })
+    }
+}
