@@ -8,18 +8,31 @@ mod common;
 
 use common::cli::delta;
 use common::st::{Program, Value};
-use delta_codegen::emit::{File, Float};
+use delta_codegen::emit::st::StBackend;
+use delta_codegen::emit::{plcopen_project, Backend, File, Float, ModelProgram};
 use delta_codegen::models::Model;
 use delta_codegen::Builder;
 use roxmltree::{Document, Node};
+use std::sync::OnceLock;
 
 const TC6: &str = "http://www.plcopen.org/xml/tc6_0201";
 
+/// The ST files and their PLCopen export, from programs derived once.
 fn export(float: Float) -> (Vec<File>, File) {
-    let (_, mut files) = Builder::all().float(float).plcopen(true).st_files().unwrap();
-    let xml = files.pop().unwrap();
+    static PROGRAMS: OnceLock<Vec<ModelProgram>> = OnceLock::new();
+    let programs = PROGRAMS.get_or_init(|| Builder::all().programs().unwrap());
+    let files = StBackend { float }.files(programs).unwrap();
+    let xml = plcopen_project(&files, "delta_dynamics").unwrap();
     assert_eq!(xml.path, "delta_dynamics.xml");
     (files, xml)
+}
+
+#[test]
+fn the_builder_writes_the_export_after_the_structured_text() {
+    let (_, files) = Builder::new(Model::Simplified).plcopen(true).st_files().unwrap();
+    let names: Vec<&str> = files.iter().map(|f| f.path.as_str()).collect();
+    assert_eq!(names, ["delta_common.st", "delta_s.st", "delta_dynamics.xml"]);
+    assert_eq!(files[2], plcopen_project(&files[..2], "delta_dynamics").unwrap());
 }
 
 fn children<'a>(n: Node<'a, 'a>, name: &'a str) -> impl Iterator<Item = Node<'a, 'a>> {

@@ -10,12 +10,52 @@ mod common;
 use common::param_sets;
 use common::st::{Program, Value};
 use delta_codegen::builder::write_all;
-use delta_codegen::emit::{File, Float};
+use delta_codegen::emit::c::CBackend;
+use delta_codegen::emit::st::StBackend;
+use delta_codegen::emit::{Backend, File, Float, ModelProgram, Trig};
 use delta_codegen::models::Model;
 use delta_codegen::Builder;
 use delta_runtime::Params;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::OnceLock;
+
+/// The robots the self-tests are generated for.
+#[derive(Clone, Copy)]
+enum Robot {
+    /// The D3-1200, parameters at run time.
+    D3,
+    /// The D3-1200, folded.
+    Folded,
+    /// The robot with payload, rotor, gear and joint friction (`alt1`), at run time.
+    Alt1,
+}
+
+/// Every model's program for `robot`, derived once per test binary (the
+/// emitters then write each language and scalar from it).
+fn programs(robot: Robot) -> &'static [ModelProgram] {
+    static CACHE: [OnceLock<Vec<ModelProgram>>; 3] = [OnceLock::new(), OnceLock::new(), OnceLock::new()];
+    CACHE[robot as usize].get_or_init(|| {
+        let builder = match robot {
+            Robot::D3 => Builder::all(),
+            Robot::Folded => Builder::all().params(Params::d3_1200().fields()).fold_params(true),
+            Robot::Alt1 => Builder::all().params(alt1().fields()),
+        };
+        builder.programs().unwrap()
+    })
+}
+
+fn alt1() -> Params {
+    param_sets().into_iter().find(|s| s.0 == "alt1").unwrap().1
+}
+
+fn c_files(robot: Robot, float: Float, inline: bool) -> Vec<File> {
+    CBackend { float, inline, trig: Trig::Libm }.files(programs(robot)).unwrap()
+}
+
+fn st_files(robot: Robot, float: Float) -> Vec<File> {
+    StBackend { float }.files(programs(robot)).unwrap()
+}
 
 const STRICT: &[&str] =
     &["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Wdouble-promotion", "-Wconversion", "-Werror", "-O2"];
@@ -73,30 +113,24 @@ fn perturbed(text: &str, target: &str, c_float: bool) -> String {
     format!("{}{moved}{}", &text[..at], &text[comma..])
 }
 
-fn c_variants() -> Vec<(&'static str, Builder)> {
-    let d3 = Params::d3_1200();
-    vec![
-        ("double", Builder::all()),
-        ("float", Builder::all().float(Float::F32)),
-        ("folded", Builder::all().params(d3.fields()).fold_params(true)),
-        ("folded-float", Builder::all().params(d3.fields()).fold_params(true).float(Float::F32)),
-        ("header-only", Builder::all().c_inline(true)),
-    ]
-}
-
 #[test]
 fn the_c_self_test_passes_in_every_build() {
-    for (name, builder) in c_variants() {
-        let (_, files) = builder.c_files().unwrap();
-        assert_eq!(run_c(&dir(name), &files, &[]), [0, 0, 0], "{name}");
+    let variants = [
+        ("double", Robot::D3, Float::F64, false),
+        ("float", Robot::D3, Float::F32, false),
+        ("folded", Robot::Folded, Float::F64, false),
+        ("folded-float", Robot::Folded, Float::F32, false),
+        ("header-only", Robot::D3, Float::F64, true),
+    ];
+    for (name, robot, float, inline) in variants {
+        assert_eq!(run_c(&dir(name), &c_files(robot, float, inline), &[]), [0, 0, 0], "{name}");
     }
 }
 
 #[test]
 fn the_c_self_test_of_another_robot_passes_under_the_sanitizers() {
-    // The robot with payload, rotor, gear and joint friction.
-    let (_, p) = param_sets().into_iter().find(|s| s.0 == "alt1").unwrap();
-    let (_, files) = Builder::all().params(p.fields()).c_files().unwrap();
+    let p = alt1();
+    let files = c_files(Robot::Alt1, Float::F64, false);
     let source = &files.iter().find(|f| f.path == "delta_f.c").unwrap().text;
     assert!(source.contains(&format!("{:?} /* fv1 */", p.fv()[0])), "the self-test embeds the given robot");
     assert_eq!(run_c(&dir("alt1"), &files, SANITIZED), [0, 0, 0]);
@@ -105,7 +139,7 @@ fn the_c_self_test_of_another_robot_passes_under_the_sanitizers() {
 #[test]
 fn the_c_self_test_counts_a_perturbed_expected_value() {
     for (name, float) in [("perturbed", Float::F64), ("perturbed-float", Float::F32)] {
-        let (_, mut files) = Builder::all().float(float).c_files().unwrap();
+        let mut files = c_files(Robot::D3, float, false);
         let f = files.iter_mut().find(|f| f.path == "delta_f.c").unwrap();
         let before = f.text.clone();
         f.text = perturbed(&f.text, "tau[1]", float == Float::F32);
@@ -116,12 +150,6 @@ fn the_c_self_test_counts_a_perturbed_expected_value() {
         f.text = perturbed(&f.text, "joint.th[2]", float == Float::F32);
         assert_eq!(run_c(&dir(name), &files, &[]), [1, 1, 0], "{name}");
     }
-}
-
-#[test]
-fn without_the_self_test_the_c_has_none() {
-    let (_, files) = Builder::all().selftest(false).c_files().unwrap();
-    assert!(files.iter().all(|f| !f.text.contains("selftest")));
 }
 
 /// The count `delta_<m>_selftest` returns from the ST files `files`.
@@ -137,16 +165,14 @@ fn run_st(files: &[File], model: Model) -> i64 {
 
 #[test]
 fn the_structured_text_self_test_passes_in_lreal_and_in_real() {
-    let d3 = Params::d3_1200();
-    let (_, alt1) = param_sets().into_iter().find(|s| s.0 == "alt1").unwrap();
     let variants = [
-        ("LREAL", Builder::all()),
-        ("REAL, f32 arithmetic", Builder::all().float(Float::F32)),
-        ("folded", Builder::all().params(d3.fields()).fold_params(true)),
-        ("another robot", Builder::all().params(alt1.fields())),
+        ("LREAL", Robot::D3, Float::F64),
+        ("REAL, f32 arithmetic", Robot::D3, Float::F32),
+        ("folded", Robot::Folded, Float::F64),
+        ("another robot", Robot::Alt1, Float::F64),
     ];
-    for (name, builder) in variants {
-        let (_, files) = builder.st_files().unwrap();
+    for (name, robot, float) in variants {
+        let files = st_files(robot, float);
         for model in Model::ALL {
             assert_eq!(run_st(&files, model), 0, "{name} {model}");
         }
@@ -156,7 +182,7 @@ fn the_structured_text_self_test_passes_in_lreal_and_in_real() {
 #[test]
 fn the_structured_text_self_test_counts_a_perturbed_expected_value() {
     for float in [Float::F64, Float::F32] {
-        let (_, mut files) = Builder::all().float(float).st_files().unwrap();
+        let mut files = st_files(Robot::D3, float);
         let k = files.iter().position(|f| f.path == "delta_fp.st").unwrap();
         files[k].text = perturbed(&files[k].text, "tau[0]", false);
         assert_eq!(run_st(&files, Model::PaperForm), 1, "{float:?}");
@@ -167,7 +193,9 @@ fn the_structured_text_self_test_counts_a_perturbed_expected_value() {
 }
 
 #[test]
-fn without_the_self_test_the_structured_text_has_none() {
-    let (_, files) = Builder::all().selftest(false).st_files().unwrap();
-    assert!(files.iter().all(|f| !f.text.contains("selftest")));
+fn without_the_self_test_neither_the_c_nor_the_structured_text_has_one() {
+    let programs = Builder::all().selftest(false).programs().unwrap();
+    let c = CBackend { float: Float::F64, inline: false, trig: Trig::Libm }.files(&programs).unwrap();
+    let st = StBackend { float: Float::F64 }.files(&programs).unwrap();
+    assert!(c.iter().chain(&st).all(|f| !f.text.contains("selftest")));
 }

@@ -529,6 +529,19 @@ impl Program {
         }
     }
 
+    /// The stored value a variable, field or array names, read in place:
+    /// reading `k.c[7]` copies one number, not the coefficients.
+    fn stored<'v>(&self, e: &Ex, vars: &'v HashMap<String, Value>) -> Result<&'v Value, String> {
+        match e {
+            Ex::Var(n) => vars.get(n).ok_or(format!("unknown variable {n}")),
+            Ex::Field(s, f) => match self.stored(s, vars)? {
+                Value::Struct(m) => m.get(f).ok_or(format!("no field {f}")),
+                _ => Err("a field of a non-struct".into()),
+            },
+            _ => Err("an index or field of a value that is not stored".into()),
+        }
+    }
+
     fn eval(&self, e: &Ex, vars: &HashMap<String, Value>) -> Result<Value, String> {
         let real = |v: Value| match v {
             Value::Real(x) => Ok(x),
@@ -547,15 +560,12 @@ impl Program {
             },
             Ex::Index(a, ix) => {
                 let i = real(self.eval(ix, vars)?)? as usize;
-                match self.eval(a, vars)? {
+                match self.stored(a, vars)? {
                     Value::Array(v) => Value::Real(*v.get(i).ok_or(format!("index {i} out of range"))?),
                     _ => return Err("an index of a non-array".into()),
                 }
             }
-            Ex::Field(s, f) => match self.eval(s, vars)? {
-                Value::Struct(m) => m.get(f).cloned().ok_or(format!("no field {f}"))?,
-                _ => return Err("a field of a non-struct".into()),
-            },
+            Ex::Field(..) => self.stored(e, vars)?.clone(),
             Ex::Neg(a) => Value::Real(-real(self.eval(a, vars)?)?),
             Ex::Not(a) => Value::Bool(!boolean(self.eval(a, vars)?)?),
             Ex::Bin(op, a, b) => {

@@ -134,7 +134,13 @@ impl Optimized {
                     break;
                 }
             }
-            cases.push(found.ok_or_else(|| fail(format!("{}: no state inside the workspace was found", sig.name)))?);
+            cases.push(found.ok_or_else(|| {
+                fail(format!(
+                    "{}: no state at least 0.3 l2 from a singular pose was found in 1000 draws for this robot \
+                     (generate without the self-test: --no-selftest, Builder::selftest(false))",
+                    sig.name
+                ))
+            })?);
             if sig.form == Form::Cartesian && sig.kind == Kind::Inverse && sig.extra.is_empty() {
                 let depth = 10.0 * (param(&robot, "l1") + param(&robot, "l2") + param(&robot, "r_f"));
                 let values: Vec<(&str, f64)> = GROUPS[0..3]
