@@ -189,6 +189,14 @@ fn the_structured_text_self_test_counts_a_perturbed_expected_value() {
         files[k].text = perturbed(&files[k].text, "x_out[0]", false);
         assert_eq!(run_st(&files, Model::PaperForm), 2, "{float:?}");
         assert_eq!(run_st(&files, Model::Full), 0, "{float:?}");
+        // Results a failing call must leave alone: without the zeroing
+        // before the unreachable pose, its array still holds the previous
+        // call's torques, and the three count.
+        let zeroed = "    tau[0] := 0.0;\n    tau[1] := 0.0;\n    tau[2] := 0.0;\n    status := delta_f_tau_cartesian(";
+        let k = files.iter().position(|f| f.path == "delta_f.st").unwrap();
+        assert!(files[k].text.contains(zeroed), "{float:?}");
+        files[k].text = files[k].text.replace(zeroed, "    status := delta_f_tau_cartesian(");
+        assert_eq!(run_st(&files, Model::Full), 3, "{float:?}");
     }
 }
 

@@ -215,8 +215,16 @@ impl Builder {
         }
     }
 
-    /// Derives, optimises and elaborates every model.
+    /// Derives, optimises and elaborates every model, with the self-test's
+    /// cases unless [`Builder::selftest`] turned them off.
     pub fn programs(&self) -> Result<Vec<ModelProgram>, BuildError> {
+        self.programs_with(self.selftest)
+    }
+
+    /// As [`Builder::programs`]; `selftest`: with the self-test's cases
+    /// (the Rust has no self-test, so a robot for which none can be built
+    /// does not stop its generation).
+    fn programs_with(&self, selftest: bool) -> Result<Vec<ModelProgram>, BuildError> {
         if self.models.is_empty() {
             return Err(BuildError::NoModels);
         }
@@ -230,7 +238,7 @@ impl Builder {
             .map(|&model| {
                 let optimized = pipeline::derive(model)?.optimize(&self.options)?;
                 let mut program = optimized.elaborate(folded.as_deref())?;
-                if self.selftest {
+                if selftest {
                     program.selftest = Some(optimized.selftest(&robot)?);
                 }
                 Ok(program)
@@ -240,7 +248,7 @@ impl Builder {
 
     /// The Rust files, without writing them.
     pub fn rust_files(&self) -> Result<(Vec<ModelProgram>, Vec<File>), BuildError> {
-        let programs = self.programs()?;
+        let programs = self.programs_with(false)?;
         let files =
             RustBackend { trig: self.trig }.files(&programs).map_err(|e| BuildError::Emit(programs[0].model, e))?;
         Ok((programs, files))

@@ -2241,7 +2241,7 @@ int delta_f_selftest(void)
     };
     delta_f_coeffs k;
     if (delta_f_prepare(&p, &k) != DELTA_OK) {
-        bad = 204;
+        bad = 207;
     } else {
         { /* tau_mixed: a consistent state. */
             const delta_real x[3] = { (-0.2139829916904116), (-0.13825177312088335), (-0.6487552104625806) };
@@ -2353,6 +2353,10 @@ int delta_f_selftest(void)
             delta_real tau[3] = { 0.0, 0.0, 0.0 };
             if (delta_f_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
                 bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], 0.0, 1e-12);
+                bad += delta_selftest_far(tau[1], 0.0, 1e-12);
+                bad += delta_selftest_far(tau[2], 0.0, 1e-12);
             }
         }
         { /* tau_cartesian_ext: a consistent state. */

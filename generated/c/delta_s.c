@@ -1900,7 +1900,7 @@ int delta_s_selftest(void)
     };
     delta_s_coeffs k;
     if (delta_s_prepare(&p, &k) != DELTA_OK) {
-        bad = 204;
+        bad = 207;
     } else {
         { /* tau_mixed: a consistent state. */
             const delta_real x[3] = { (-0.2139829916904116), (-0.13825177312088335), (-0.6487552104625806) };
@@ -2012,6 +2012,10 @@ int delta_s_selftest(void)
             delta_real tau[3] = { 0.0, 0.0, 0.0 };
             if (delta_s_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
                 bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], 0.0, 1e-12);
+                bad += delta_selftest_far(tau[1], 0.0, 1e-12);
+                bad += delta_selftest_far(tau[2], 0.0, 1e-12);
             }
         }
         { /* tau_cartesian_ext: a consistent state. */

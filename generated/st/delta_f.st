@@ -2522,8 +2522,9 @@ END_FUNCTION
    generator, with the parameters it was generated with, and returns the number
    of results further than 1e-12 times the largest magnitude of their group (at
    least 1) from what the generator computed for them, a wrong status counting
-   as one. 0: this build computes what the generator validated. Call it once
-   after porting to a new target or compiler. *)
+   as one (a call that must fail must leave its results as they were). 0: this
+   build computes what the generator validated. Call it once after porting to a
+   new target or compiler. *)
 FUNCTION delta_f_selftest : INT
 VAR
     p : delta_params;
@@ -2572,7 +2573,7 @@ p.fc3 := 0.0;
 bad := 0;
 status := delta_f_prepare(p := p, k := k);
 IF status <> DELTA_OK THEN
-    bad := 204;
+    bad := 207;
 ELSE
     (* tau_mixed: a consistent state. *)
     x[0] := (-0.2139829916904116);
@@ -2725,9 +2726,16 @@ ELSE
     xdd[0] := 0.0;
     xdd[1] := 0.0;
     xdd[2] := 0.0;
+    tau[0] := 0.0;
+    tau[1] := 0.0;
+    tau[2] := 0.0;
     status := delta_f_tau_cartesian(x := x, xd := xd, xdd := xdd, with_state := FALSE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
     IF status <> DELTA_EUNREACHABLE THEN
         bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 0.0, 1.0E-12);
+        bad := bad + delta_selftest_far(tau[1], 0.0, 1.0E-12);
+        bad := bad + delta_selftest_far(tau[2], 0.0, 1.0E-12);
     END_IF
     (* tau_cartesian_ext: a consistent state. *)
     x[0] := 0.26197553435511783;

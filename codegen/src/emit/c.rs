@@ -5,9 +5,9 @@
 //! default, `float` with `f` literals and `sinf`, `cosf`, ... on request.
 
 use super::elaborate::{Block, Expr, Line};
-use super::{selftest, Backend, EntryProgram, File, Float, ModelProgram, Spelling, Trig};
+use super::selftest::{self, SelfTest};
+use super::{Backend, EntryProgram, File, Float, ModelProgram, Spelling, Trig};
 use crate::op::Notation;
-use crate::pipeline::SelfTest;
 use crate::signature::{param_spec, Form, OutputKind, Relation, Rule, Signature, Status, Test, PARAMS, RELATIONS};
 use serde::Serialize;
 use tinytemplate::TinyTemplate;

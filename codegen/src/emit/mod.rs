@@ -7,7 +7,7 @@ mod c_trig;
 pub mod elaborate;
 mod plcopen;
 pub mod rust;
-mod selftest;
+pub mod selftest;
 pub mod st;
 
 use crate::models::Model;
@@ -153,7 +153,7 @@ pub struct ModelProgram {
     pub folded: Option<Vec<(String, f64)>>,
     /// The cases of the on-target self-test (`delta_<m>_selftest` in C and
     /// Structured Text), when it is emitted.
-    pub selftest: Option<crate::pipeline::SelfTest>,
+    pub selftest: Option<selftest::SelfTest>,
 }
 
 impl ModelProgram {

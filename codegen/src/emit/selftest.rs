@@ -1,11 +1,60 @@
-//! The layout of the on-target self-test that the C and Structured Text
-//! backends write (`delta_<m>_selftest`): which arrays each call is given,
-//! which results it compares, and with what bound. Each backend only spells
-//! it.
+//! The on-target self-test that the C and Structured Text backends write
+//! (`delta_<m>_selftest`): its cases (computed by
+//! `pipeline::Optimized::selftest`), and the layout of its calls, which
+//! arrays each is given, which results it compares and with what bound.
+//! Each backend only spells it.
 
 use super::{Float, ModelProgram};
-use crate::pipeline::{SelfCase, SelfTest, TOL_F32, TOL_F64};
 use crate::signature::{Signature, Status};
+
+/// The tolerance of a self-test comparison in the double build, relative to
+/// the largest magnitude of the compared group (at least 1).
+pub const TOL_F64: f64 = 1e-12;
+/// The same in the float build.
+pub const TOL_F32: f64 = 1e-4;
+
+/// One call of the self-test.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SelfCase {
+    /// The entry point it calls.
+    pub entry: String,
+    /// What the state is, for the comment beside it.
+    pub what: &'static str,
+    /// The inputs, in the signature's input order.
+    pub inputs: Vec<f64>,
+    /// The status the call must return.
+    pub status: Status,
+    /// On [`Status::Ok`], the primary outputs, then (for an entry point that
+    /// returns the other half of the state) the state outputs, each in the
+    /// signature's order; on a failure, zeros for the primary outputs (the
+    /// call must leave them as they were) and no state.
+    pub primary: Vec<f64>,
+    /// See `primary`.
+    pub state: Vec<f64>,
+}
+
+/// Every case of one model's self-test, and the parameters they are for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SelfTest {
+    /// One value per entry of [`PARAMS`](crate::signature::PARAMS), in its order.
+    pub params: Vec<f64>,
+    /// The calls, in order.
+    pub cases: Vec<SelfCase>,
+}
+
+impl SelfTest {
+    /// The number of results the self-test compares, a status counted as
+    /// one: what it returns when nothing agrees (prepare refused).
+    pub fn results(&self) -> usize {
+        self.cases.iter().map(|c| 1 + c.primary.len() + c.state.len()).sum()
+    }
+}
+
+/// The bound of a comparison within `group` (the results of one array):
+/// `tol` relative to the group's largest magnitude, absolute below 1.
+pub fn selftest_bound(tol: f64, group: &[f64]) -> f64 {
+    tol * group.iter().fold(1.0f64, |m, v| m.max(v.abs()))
+}
 
 /// One call of the self-test, ready to be spelled.
 pub(crate) struct Call<'a> {
@@ -42,7 +91,7 @@ pub(crate) fn calls<'a>(m: &'a ModelProgram, test: &'a SelfTest, float: Float) -
             let mut values = case.inputs.iter();
             let inputs =
                 sig.groups().map(|g| (g.name, values.by_ref().take(g.slots.len()).copied().collect())).collect();
-            let bound = crate::pipeline::selftest_bound;
+            let bound = selftest_bound;
             let results = case.primary.iter().enumerate().map(|(i, &v)| (i, v, bound(tol, &case.primary))).collect();
             let mut state = Vec::new();
             let mut rest = case.state.iter();
@@ -62,8 +111,8 @@ pub(crate) fn describe(test: &SelfTest, float: Float, folded: bool) -> String {
     format!(
         "On-target self-test: calls the entry points on {} states embedded by the generator, with {robot}, and \
          returns the number of results further than {:e} times the largest magnitude of their group (at least 1) \
-         from what the generator computed for them, a wrong status counting as one. 0: this build computes what \
-         the generator validated. Call it once after porting to a new target or compiler.",
+         from what the generator computed for them, a wrong status counting as one (a call that must fail must \
+         leave its results as they were). 0: this build computes what the generator validated. Call it once after porting to a new target or compiler.",
         test.cases.len(),
         tolerance(float)
     )

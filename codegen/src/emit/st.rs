@@ -14,9 +14,9 @@
 //! for NaN and infinities), and `delta_atan2` is built on `ATAN`.
 
 use super::elaborate::{Block, Expr, Line};
-use super::{selftest, Backend, EntryProgram, File, Float, ModelProgram, Spelling};
+use super::selftest::{self, SelfTest};
+use super::{Backend, EntryProgram, File, Float, ModelProgram, Spelling};
 use crate::op::Op;
-use crate::pipeline::SelfTest;
 use crate::signature::{param_spec, OutputKind, Relation, Rule, Signature, Status, Test, PARAMS, RELATIONS};
 
 /// Writes Structured Text.
@@ -410,6 +410,13 @@ impl StBackend {
             args.push(format!("{results} := {results}"));
             for g in sig.state_groups() {
                 args.push(format!("{0}_out := {0}_out", g.name));
+            }
+            if c.case.status != Status::Ok {
+                // The arrays are shared by the calls: zero the results that
+                // a failing call must leave alone.
+                for i in 0..c.results.len() {
+                    s += &format!("    {results}[{i}] := {};\n", self.lit(0.0)?);
+                }
             }
             s += &format!("    status := delta_{short}_{}({});\n", sig.name, args.join(", "));
             s += &format!("    IF status <> {} THEN\n        bad := bad + 1;\n", c.case.status.c_name());

@@ -28,8 +28,6 @@ mod prepare;
 mod selftest;
 pub(crate) mod validation;
 
-pub use selftest::{selftest_bound, SelfCase, SelfTest, TOL_F32, TOL_F64};
-
 use crate::emit::elaborate::{elaborate, Expr};
 use crate::emit::{EntryProgram, ModelProgram};
 use crate::graph::{Graph, Id};

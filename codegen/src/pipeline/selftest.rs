@@ -9,55 +9,8 @@
 
 use super::validation::{param, state, Rng, Robot};
 use super::{Optimized, PipelineError};
+use crate::emit::selftest::{SelfCase, SelfTest};
 use crate::signature::{Form, Kind, OutputKind, Signature, Status, Test, GROUPS, PARAMS};
-
-/// The tolerance of a self-test comparison in the double build, relative to
-/// the largest magnitude of the compared group (at least 1).
-pub const TOL_F64: f64 = 1e-12;
-/// The same in the float build.
-pub const TOL_F32: f64 = 1e-4;
-
-/// One call of the self-test.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SelfCase {
-    /// The entry point it calls.
-    pub entry: String,
-    /// What the state is, for the comment beside it.
-    pub what: &'static str,
-    /// The inputs, in the signature's input order.
-    pub inputs: Vec<f64>,
-    /// The status the call must return.
-    pub status: Status,
-    /// On [`Status::Ok`], the primary outputs, then (for an entry point that
-    /// returns the other half of the state) the state outputs, each in the
-    /// signature's order.
-    pub primary: Vec<f64>,
-    /// See `primary`.
-    pub state: Vec<f64>,
-}
-
-/// Every case of one model's self-test, and the parameters they are for.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SelfTest {
-    /// One value per entry of [`PARAMS`], in its order.
-    pub params: Vec<f64>,
-    /// The calls, in order.
-    pub cases: Vec<SelfCase>,
-}
-
-impl SelfTest {
-    /// The number of results the self-test compares, a status counted as
-    /// one: what it returns when nothing agrees (prepare refused).
-    pub fn results(&self) -> usize {
-        self.cases.iter().map(|c| 1 + c.primary.len() + c.state.len()).sum()
-    }
-}
-
-/// The bound of a comparison within `group` (the results of one array):
-/// `tol` relative to the group's largest magnitude, absolute below 1.
-pub fn selftest_bound(tol: f64, group: &[f64]) -> f64 {
-    tol * group.iter().fold(1.0f64, |m, v| m.max(v.abs()))
-}
 
 /// The status the emitted code returns for outputs `v` of `sig` (all of
 /// them, in signature order) from finite inputs: the first guard that fails
@@ -112,8 +65,12 @@ impl Optimized {
                     sig.outputs.iter().zip(&v).filter(|(o, _)| o.kind == kind).map(|(_, &x)| x).collect()
                 };
                 let ok = status == Status::Ok;
-                let (primary, state) =
-                    if ok { (pick(OutputKind::Primary), pick(OutputKind::State)) } else { (vec![], vec![]) };
+                // A call that fails must leave its results as they were: zero.
+                let (primary, state) = if ok {
+                    (pick(OutputKind::Primary), pick(OutputKind::State))
+                } else {
+                    (vec![0.0; sig.outputs_of(OutputKind::Primary).count()], vec![])
+                };
                 Ok(SelfCase { entry: sig.name.clone(), what, inputs, status, primary, state })
             };
             // A state at least 0.3 l2 from the singular poses: far enough

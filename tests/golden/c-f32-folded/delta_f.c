@@ -2128,7 +2128,7 @@ int delta_f_selftest(void)
     };
     delta_f_coeffs k;
     if (delta_f_prepare(&p, &k) != DELTA_OK) {
-        bad = 204;
+        bad = 207;
     } else {
         { /* tau_mixed: a consistent state. */
             const delta_real x[3] = { (-0.21398298f), (-0.13825177f), (-0.6487552f) };
@@ -2240,6 +2240,10 @@ int delta_f_selftest(void)
             delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
             if (delta_f_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
                 bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], 0.0f, 0.0001f);
+                bad += delta_selftest_far(tau[1], 0.0f, 0.0001f);
+                bad += delta_selftest_far(tau[2], 0.0f, 0.0001f);
             }
         }
         { /* tau_cartesian_ext: a consistent state. */

@@ -4162,7 +4162,7 @@ int delta_fp_selftest(void)
     };
     delta_fp_coeffs k;
     if (delta_fp_prepare(&p, &k) != DELTA_OK) {
-        bad = 204;
+        bad = 207;
     } else {
         { /* tau_mixed: a consistent state. */
             const delta_real x[3] = { (-0.21398298f), (-0.13825177f), (-0.6487552f) };
@@ -4274,6 +4274,10 @@ int delta_fp_selftest(void)
             delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
             if (delta_fp_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
                 bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], 0.0f, 0.0001f);
+                bad += delta_selftest_far(tau[1], 0.0f, 0.0001f);
+                bad += delta_selftest_far(tau[2], 0.0f, 0.0001f);
             }
         }
         { /* tau_cartesian_ext: a consistent state. */

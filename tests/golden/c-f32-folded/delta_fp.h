@@ -183,9 +183,10 @@ int delta_fp_regressor_mixed(const delta_fp_coeffs *k,
 /* On-target self-test: calls the entry points on 13 states embedded by the
  * generator, with the folded parameters, and returns the number of results
  * further than 1e-4 times the largest magnitude of their group (at least 1)
- * from what the generator computed for them, a wrong status counting as one.
- * 0: this build computes what the generator validated. Call it once after
- * porting to a new target or compiler. */
+ * from what the generator computed for them, a wrong status counting as one (a
+ * call that must fail must leave its results as they were). 0: this build
+ * computes what the generator validated. Call it once after porting to a new
+ * target or compiler. */
 int delta_fp_selftest(void);
 
 #ifdef __cplusplus

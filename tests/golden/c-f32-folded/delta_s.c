@@ -1825,7 +1825,7 @@ int delta_s_selftest(void)
     };
     delta_s_coeffs k;
     if (delta_s_prepare(&p, &k) != DELTA_OK) {
-        bad = 204;
+        bad = 207;
     } else {
         { /* tau_mixed: a consistent state. */
             const delta_real x[3] = { (-0.21398298f), (-0.13825177f), (-0.6487552f) };
@@ -1937,6 +1937,10 @@ int delta_s_selftest(void)
             delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
             if (delta_s_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
                 bad += 1;
+            } else {
+                bad += delta_selftest_far(tau[0], 0.0f, 0.0001f);
+                bad += delta_selftest_far(tau[1], 0.0f, 0.0001f);
+                bad += delta_selftest_far(tau[2], 0.0f, 0.0001f);
             }
         }
         { /* tau_cartesian_ext: a consistent state. */
