@@ -5,6 +5,8 @@
 
 mod common;
 
+use common::{GCC_SANITIZED, GCC_STRICT};
+
 use delta_codegen::builder::write_all;
 use delta_codegen::emit::{Float, Trig};
 use delta_codegen::Builder;
@@ -14,12 +16,6 @@ use delta_runtime::{CartesianState, Error, ForwardDynamics, InverseDynamics, Mix
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-
-const STRICT: &[&str] =
-    &["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Wdouble-promotion", "-Wconversion", "-Werror", "-O2"];
-
-/// AddressSanitizer and UndefinedBehaviorSanitizer, stopping at the first report.
-const SANITIZED: &[&str] = &["-fsanitize=address,undefined", "-fno-sanitize-recover=all"];
 
 fn dir(name: &str) -> PathBuf {
     let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("emitted_c").join(name);
@@ -38,7 +34,7 @@ fn build_harness_with(out: &Path, builder: Builder, extra: &[&str]) -> PathBuf {
     let harness = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/harness.c");
     let exe = out.join("harness");
     let mut cmd = Command::new("gcc");
-    cmd.args(STRICT).args(extra).arg("-I").arg(out).arg(&harness);
+    cmd.args(GCC_STRICT).args(extra).arg("-I").arg(out).arg(&harness);
     // The header-only form (--c-inline) writes no .c files.
     for f in files.iter().filter(|f| f.path.ends_with(".c")) {
         cmd.arg(out.join(&f.path));
@@ -332,7 +328,7 @@ fn emitted_c_in_float_stays_within_1e_4() {
 
 #[test]
 fn emitted_c_is_clean_under_sanitizers_and_returns_documented_statuses() {
-    let exe = build_harness(&dir("sanitized"), Float::F64, SANITIZED);
+    let exe = build_harness(&dir("sanitized"), Float::F64, GCC_SANITIZED);
     let p = Params::d3_1200();
     let good = consistent_states(&p, 8, 1, &Limits::default())[0];
     let mut nan = good;
@@ -479,7 +475,7 @@ fn scaled_difference(a: &[f64], b: &[f64], rel: f64, what: &str) -> f64 {
 
 #[test]
 fn emitted_c_joint_and_cartesian_entry_points_agree_with_the_runtime() {
-    let exe = build_harness(&dir("forms"), Float::F64, SANITIZED);
+    let exe = build_harness(&dir("forms"), Float::F64, GCC_SANITIZED);
     let (tau, state) = compare_forms_with_runtime(&exe, 1e-12);
     println!("C double joint and Cartesian vs runtime: torques {tau:e}, state {state:e}");
 }
@@ -563,7 +559,7 @@ fn reference_vectors_in_every_form(exe: &Path) {
 
 #[test]
 fn emitted_c_reports_unreachable_and_singular_poses_and_leaves_outputs_alone() {
-    let exe = build_harness(&dir("form-statuses"), Float::F64, SANITIZED);
+    let exe = build_harness(&dir("form-statuses"), Float::F64, GCC_SANITIZED);
     let p = Params::d3_1200();
     let zero = [0.0; 3];
     let at = |x: [f64; 3], th: [f64; 3]| MixedState { x, xd: zero, xdd: zero, th, thd: zero, thdd: zero };
@@ -609,7 +605,7 @@ fn emitted_c_reports_unreachable_and_singular_poses_and_leaves_outputs_alone() {
 /// only the outputs are tested (and the inputs no output reads).
 #[test]
 fn emitted_c_refuses_every_non_finite_input_of_every_entry_point() {
-    let exe = build_harness(&dir("non-finite"), Float::F64, SANITIZED);
+    let exe = build_harness(&dir("non-finite"), Float::F64, GCC_SANITIZED);
     let p = Params::d3_1200();
     let st = consistent_states(&p, 41, 1, &Limits::default())[0];
     let mut lines: Vec<FormLine> = Vec::new();
@@ -707,8 +703,16 @@ fn emitted_c_sine_and_cosine_are_the_rust_kernel_bit_for_bit() {
         let exe = out.join("sincos");
         let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/sincos.c");
         let mut gcc = Command::new("gcc");
-        let o =
-            gcc.args(STRICT).arg("-I").arg(&out).arg(&src).arg("-o").arg(&exe).arg("-lm").output().expect("gcc runs");
+        let o = gcc
+            .args(GCC_STRICT)
+            .arg("-I")
+            .arg(&out)
+            .arg(&src)
+            .arg("-o")
+            .arg(&exe)
+            .arg("-lm")
+            .output()
+            .expect("gcc runs");
         assert!(o.status.success(), "gcc failed:\n{}", String::from_utf8_lossy(&o.stderr));
         let limit = if float == Float::F64 { F64.limit } else { F32.limit };
         let angles = kernel_angles(limit);
@@ -740,7 +744,7 @@ fn emitted_c_sine_and_cosine_are_the_rust_kernel_bit_for_bit() {
 #[test]
 fn emitted_c_with_polynomial_trigonometry_agrees_with_the_rust() {
     let out = dir("poly");
-    let exe = build_harness_with(&out, Builder::all().trig(Trig::Poly), SANITIZED);
+    let exe = build_harness_with(&out, Builder::all().trig(Trig::Poly), GCC_SANITIZED);
     let common = std::fs::read_to_string(out.join("delta_common.h")).unwrap();
     assert!(common.contains("delta_sincos"), "the polynomial build calls the kernel");
     let worst = compare_with_rust(&exe, 1e-12);

@@ -7,6 +7,8 @@
 
 mod common;
 
+use common::{GCC_SANITIZED, GCC_STRICT};
+
 use common::param_sets;
 use common::st::{Program, Value};
 use delta_codegen::builder::write_all;
@@ -57,10 +59,6 @@ fn st_files(robot: Robot, float: Float) -> Vec<File> {
     StBackend { float }.files(programs(robot)).unwrap()
 }
 
-const STRICT: &[&str] =
-    &["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Wdouble-promotion", "-Wconversion", "-Werror", "-O2"];
-const SANITIZED: &[&str] = &["-fsanitize=address,undefined", "-fno-sanitize-recover=all"];
-
 /// Calls every model's self-test and prints the three counts.
 const MAIN: &str = r#"#include <stdio.h>
 #include "delta_s.h"
@@ -85,7 +83,7 @@ fn run_c(out: &Path, files: &[File], extra: &[&str]) -> [i32; 3] {
     std::fs::write(out.join("main.c"), MAIN).unwrap();
     let exe = out.join("selftest");
     let mut cmd = Command::new("gcc");
-    cmd.args(STRICT).args(extra).arg("-I").arg(out).arg(out.join("main.c"));
+    cmd.args(GCC_STRICT).args(extra).arg("-I").arg(out).arg(out.join("main.c"));
     for f in files.iter().filter(|f| f.path.ends_with(".c")) {
         cmd.arg(out.join(&f.path));
     }
@@ -133,7 +131,7 @@ fn the_c_self_test_of_another_robot_passes_under_the_sanitizers() {
     let files = c_files(Robot::Alt1, Float::F64, false);
     let source = &files.iter().find(|f| f.path == "delta_f.c").unwrap().text;
     assert!(source.contains(&format!("{:?} /* fv1 */", p.fv()[0])), "the self-test embeds the given robot");
-    assert_eq!(run_c(&dir("alt1"), &files, SANITIZED), [0, 0, 0]);
+    assert_eq!(run_c(&dir("alt1"), &files, GCC_SANITIZED), [0, 0, 0]);
 }
 
 #[test]

@@ -11,6 +11,14 @@ pub mod vectors;
 
 use delta_runtime::Params;
 
+/// The flags the emitted C is compiled with in the tests: C99, every
+/// warning the project promises to be free of, as errors.
+pub const GCC_STRICT: &[&str] =
+    &["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Wdouble-promotion", "-Wconversion", "-Werror", "-O2"];
+
+/// AddressSanitizer and UndefinedBehaviorSanitizer, stopping at the first report.
+pub const GCC_SANITIZED: &[&str] = &["-fsanitize=address,undefined", "-fno-sanitize-recover=all"];
+
 /// The D3-1200 and two other valid parameter sets (payload, rotor, gear,
 /// off-centre passive mass, joint friction, other geometry).
 pub fn param_sets() -> Vec<(&'static str, Params)> {
