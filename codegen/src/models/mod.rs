@@ -207,25 +207,40 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
         Model::PaperForm => paper::energies(&sym),
     };
     let energies = [t.id(), v.id()];
-    let lagrangian = (t - v).id();
+    // The Lagrangian in parts whose Euler-Lagrange terms are simplified one
+    // by one (M_fp: see models::paper); E is their sum.
+    let parts: Vec<Id> = match model {
+        Model::PaperForm => paper::lagrangian_parts(&sym).into_iter().map(Expr::id).collect(),
+        _ => vec![(t - v).id()],
+    };
     let constraints = arms::constraints(&sym).map(Expr::id);
     let h_ext = signature.groups().any(|g| *g == sig::H_EXT).then(|| a3(sig::H_EXT).map(Expr::id));
-    let mut eq = ctx.with_graph(|g| equations(g, lagrangian, constraints, &coords));
+    let derived: Vec<Equations> =
+        parts.iter().map(|&l| ctx.with_graph(|g| equations(g, l, constraints, &coords))).collect();
+    let mut part_e: Vec<[Id; 6]> = derived.iter().map(|d| d.e).collect();
+    let mut phi = derived[0].phi;
     // The joint and Cartesian forms substitute expressions for half of the
     // state; a rewrite (the optimiser's normal forms) is best applied before,
     // while the state is still atoms.
     if let Some(rewrite) = rewrite.filter(|_| signature.form != Form::Mixed) {
-        let flat: Vec<Id> = eq.e.iter().chain(eq.phi.iter().flatten()).copied().collect();
+        let flat: Vec<Id> = part_e.iter().flatten().chain(phi.iter().flatten()).copied().collect();
         let new = ctx.with_graph(|g| {
             let (ng, new) = rewrite(g, &flat);
             *g = ng;
             new
         });
-        eq = Equations {
-            e: std::array::from_fn(|k| new[k]),
-            phi: std::array::from_fn(|i| std::array::from_fn(|k| new[6 + 6 * i + k])),
-        };
+        let (e_new, phi_new) = new.split_at(6 * part_e.len());
+        part_e = e_new.chunks(6).map(|c| std::array::from_fn(|k| c[k])).collect();
+        phi = std::array::from_fn(|i| std::array::from_fn(|k| phi_new[6 * i + k]));
     }
+    let e: [Id; 6] = std::array::from_fn(|k| {
+        let mut sum = ctx.expr(part_e[0][k]);
+        for p in &part_e[1..] {
+            sum = sum + ctx.expr(p[k]);
+        }
+        sum.id()
+    });
+    let eq = Equations { e, phi };
     // The constraints' first and second time derivatives, for the rate maps.
     let fdot: [Id; 3] = std::array::from_fn(|i| {
         let row = Vec3::new(ctx.expr(eq.phi[i][0]), ctx.expr(eq.phi[i][1]), ctx.expr(eq.phi[i][2]));
@@ -381,7 +396,9 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
             }
         }
     }
-    let mut hints: Vec<Id> = eq.e.to_vec();
+    // The parts' terms, not their sum: expanded together, M_fp's arms would
+    // mix their reciprocals' polynomials (a single part is its own sum).
+    let mut hints: Vec<Id> = part_e.iter().flatten().copied().collect();
     for row in &eq.phi {
         hints.extend(row);
     }

@@ -2,9 +2,9 @@
 //
 // Do not edit: regenerate instead.
 //
-// Per evaluation, the torques: 147 +, 114 -, 445 *, 10 /, 3 neg, 3 sin, 3 cos, 6 other (731 in all).
+// Per evaluation, the torques: 129 +, 61 -, 301 *, 4 /, 3 neg, 3 sin, 3 cos, 3 other (507 in all).
 // The input checks (constraint residuals) add: 6 +, 3 -, 8 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (17 in all).
-// Prepared once per robot: 102 operations.
+// Prepared once per robot: 144 operations.
 
 use delta_runtime::geometry::{consistency_tol, singular_tol};
 use delta_runtime::{
@@ -15,14 +15,14 @@ use delta_runtime::{
 ///
 /// Do not edit: regenerate instead.
 ///
-/// Per evaluation, the torques: 147 +, 114 -, 445 *, 10 /, 3 neg, 3 sin, 3 cos, 6 other (731 in all).
+/// Per evaluation, the torques: 129 +, 61 -, 301 *, 4 /, 3 neg, 3 sin, 3 cos, 3 other (507 in all).
 /// The input checks (constraint residuals) add: 6 +, 3 -, 8 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (17 in all).
-/// Prepared once per robot: 102 operations.
+/// Prepared once per robot: 144 operations.
 #[derive(Clone, Copy, Debug)]
 #[allow(dead_code)]
 pub struct PaperForm<T> {
     params: Params,
-    k: [T; 70],
+    k: [T; 87],
     tol: [T; 6],
 }
 #[allow(dead_code)]
@@ -35,18 +35,18 @@ impl<T: Real> PaperForm<T> {
         Ok(PaperForm {
             params: *params,
             tol: [
-                consistency_tol::<T>() * k[39],
-                singular_tol::<T>() * k[40],
+                consistency_tol::<T>() * k[11],
                 singular_tol::<T>() * k[50],
-                -(singular_tol::<T>() * k[54]),
-                singular_tol::<T>() * k[55],
+                singular_tol::<T>() * k[52],
+                -(singular_tol::<T>() * k[57]),
                 singular_tol::<T>() * k[58],
+                singular_tol::<T>() * k[64],
             ],
             k,
         })
     }
     /// The coefficients, each distinct one once.
-    fn prepare(p: &Params) -> [T; 70] {
+    fn prepare(p: &Params) -> [T; 87] {
         let p_i1 = T::from_f64(p.i1);
         let p_i2 = T::from_f64(p.i2);
         let p_i3 = T::from_f64(p.i3);
@@ -68,34 +68,50 @@ impl<T: Real> PaperForm<T> {
         let p_m_p = T::from_f64(p.m_p);
         let p_r_e = T::from_f64(p.r_e);
         let p_r_f = T::from_f64(p.r_f);
-        let p0 = p_a1 * p_m1;
-        let p1 = p_kr * (p_kr * p_i3);
-        let p2 = T::from_f64(0.5) * (p_i1 + p_a1 * p0 + p1);
-        let p3 = T::from_f64(2.0) / p_l2;
-        let p4 = T::from_f64(0.5) * p3;
-        let p5 = p_a2 * p4;
-        let p6 = p_m2 * p5;
-        let p7 = p_r_e - p_r_f;
-        let p8 = p_l1 * p4;
-        let p9 = p_l2 * p_l2;
-        let p10 = p_m2 * p9 * T::from_f64(0.16666666666666666);
-        let p11 = p_m2 * p_g;
-        let p12 = p_r_f - p_r_e;
-        let p13 = p12 * T::from_f64(0.8660254037844386);
-        let p14 = p_l1 * T::from_f64(0.8660254037844386);
-        let p15 = p_l1 * T::from_f64(0.5);
-        let p16 = p4 * T::from_f64(0.8660254037844386);
-        let p17 = p10 * p16;
-        let p18 = p10 * p4;
-        let p19 = T::from_f64(0.5) * p_m2;
-        let p20 = T::from_f64(1.0) - p5;
-        let p21 = p_m0 + p_m_p;
-        let p22 = p4 * p4 * p4 * T::from_f64(4.0);
-        let p23 = p4 * (p10 * p22);
-        let p24 = p_l2 * p9;
-        let p25 = p7 * T::from_f64(1.5);
-        let p26 = p_l1 * p_l1;
-        let p27 = p_l1 + p_r_f - p_r_e;
+        let p0 = T::from_f64(2.0) / p_l2;
+        let p1 = T::from_f64(0.5) * p0;
+        let p2 = p_a2 * p1;
+        let p3 = p_m2 * p2;
+        let p4 = p2 * p3;
+        let p5 = p4 - p3;
+        let p6 = p_a1 * p_m1;
+        let p7 = p_m2 * p_g;
+        let p8 = p_l1 * (p3 - p_m2);
+        let p9 = p2 * p8;
+        let p10 = p_kr * (p_kr * p_i3);
+        let p11 = T::from_f64(0.5) * (p_i1 + p_a1 * p6 + p10);
+        let p12 = p_l2 * p_l2;
+        let p13 = p_m2 * p12;
+        let p14 = p13 * T::from_f64(0.16666666666666666);
+        let p15 = p13 * T::from_f64(0.3333333333333333);
+        let p16 = p13 * T::from_f64(0.6666666666666666);
+        let p17 = p_l1 * p16;
+        let p18 = p_l1 * p15;
+        let p19 = p_r_e - p_r_f;
+        let p20 = p_r_f - p_r_e;
+        let p21 = p20 * T::from_f64(0.8660254037844386);
+        let p22 = p_l1 * T::from_f64(0.8660254037844386);
+        let p23 = p_l1 * T::from_f64(0.5);
+        let p24 = p_m2 * T::from_f64(0.5);
+        let p25 = T::from_f64(1.0) - p2;
+        let p26 = p24 * (p_l1 * p25);
+        let p27 = p2 * p26;
+        let p28 = p_m0 + p_m_p;
+        let p29 = p_m2 * (p_l1 * p12);
+        let p30 = p29 * T::from_f64(0.28867513459481287);
+        let p31 = p_l1 * (p_m2 * (T::from_f64(0.8660254037844386) * p25));
+        let p32 = p2 * p31;
+        let p33 = p3 - p4;
+        let p34 = p29 * T::from_f64(0.28867513459481275);
+        let p35 = p_l1 * p30;
+        let p36 = T::from_f64(0.5) * p30;
+        let p37 = p_l1 * p_l1;
+        let p38 = p_l2 * p12;
+        let p39 = p_l1 + p_r_f - p_r_e;
+        let p40 = p_l1 + p_l1;
+        let p41 = p19 * T::from_f64(1.5);
+        let p42 = p_l1 * p1;
+        let p43 = T::from_f64(0.8660254037844386) * p42;
         [
             p_l1,
             p_fv1,
@@ -104,69 +120,90 @@ impl<T: Real> PaperForm<T> {
             p_fc1,
             p_fc2,
             p_fc3,
-            p2,
-            p5,
-            p6,
-            p_l1 * (p_m2 - p6),
-            p4,
-            p4 * p7,
-            p8,
-            p10,
-            p_l1 * (p6 - p_m2),
-            p0 * p_g,
-            p11,
-            p5 * p11,
-            p7,
-            p_l1 * p7,
-            p13,
-            p14,
-            T::from_f64(0.5) * p12,
-            p15,
-            p16,
-            T::from_f64(0.5) * p4,
-            p17 + p17,
-            p18,
-            p19 * (p_l1 * p20),
-            p21,
-            p_l1 * (p_m2 * (T::from_f64(0.8660254037844386) * p20)),
-            p19 * (T::from_f64(2.0) * (p5 * p14 - p14)),
-            p4 * p4,
-            p23 + p23,
-            p4 * (p18 + p18),
-            p5 * p6,
-            p23,
-            p_g * p21,
+            p_l1 * p5,
+            p_g * p6 + p_l1 * (p7 - p2 * p7),
             p9,
-            p24,
-            p19,
+            p11 + (p11 + p_l1 * (p9 - p8)),
             p12,
-            p25,
-            -p_l1 * (p7 * T::from_f64(3.0)),
-            p_l1 * p15,
-            p26,
-            -p26,
-            p26 + (p25 * p25 - p13 * p13),
-            T::from_f64(0.5) * p21,
-            p27 * p27 * p27 * p27 * p27 * p27 * p27 * p27,
-            T::from_f64(1.0) / (p_l1 + p_l1),
-            p7 * T::from_f64(1.7320508075688772),
-            p26 + p7 * p7 - p9,
-            p_l2 * p24,
+            p14,
+            p15,
+            p17,
+            p_l1 * p17,
+            p16,
+            p18,
+            p_l1 * p18,
+            p19,
+            p_l1 * p19,
+            p21,
+            p19 * T::from_f64(0.8660254037844386),
+            p22,
+            T::from_f64(0.5) * p20,
+            p23,
+            p_l1 * p14,
+            p27,
+            p4 + (p4 + p4) + p28,
+            p30,
+            p32,
+            p_g * (p28 + T::from_f64(3.0) * p3),
+            p2 * (p_l1 * (p_m2 - p3)),
+            p_l1 * (T::from_f64(0.5) * p33),
+            p_l1 * (p5 * T::from_f64(0.8660254037844386)),
+            p11
+                + (p11
+                    + p_l1
+                        * (T::from_f64(0.5) * (p26 - p27)
+                            + T::from_f64(0.8660254037844386) * (p31 - p32))),
+            p29 * T::from_f64(0.4999999999999999),
+            p_l1 * (p29 * T::from_f64(0.4999999999999998)),
+            p_l1 * (p13 * T::from_f64(-0.24999999999999994)),
+            p34,
+            p35,
+            -p36,
+            p29 * T::from_f64(0.16666666666666663),
+            p14 * p37,
+            p36,
+            T::from_f64(0.8660254037844386) * p30,
+            p_l1 * p20,
+            p_l1 * (T::from_f64(0.8660254037844386) * p33),
+            -p34,
+            -p35,
+            p38,
+            p20,
+            p39 * p39 * p39 * p39 * p39 * p39 * p39 * p39,
+            p37,
+            T::from_f64(1.0) / p40,
+            p19 * T::from_f64(1.7320508075688772),
+            p37 + p19 * p19 - p12,
+            p_l2 * p38,
             p_l1 * p_l2,
-            p2 + p2,
-            -p4,
-            p1 + (p_i2 + (p_i1 + p_l1 * (p_l1 * (p_m2 + (p_m1 + p21))))),
+            p41,
+            -p_l1 * (T::from_f64(3.0) * p19),
+            p_l1 * p23,
+            -p37,
+            p37 + (p41 * p41 - p21 * p21),
+            p10 + (p_i2 + (p_i1 + p_l1 * (p_l1 * (p_m2 + (p_m1 + p28))))),
             p_m2,
             p_g,
-            p0,
+            p28,
+            T::from_f64(0.5) * p28,
+            p6,
+            p11,
+            p2,
+            p24,
             p_l2,
+            p40,
+            p_l1 * T::from_f64(1.7320508075688772),
             -p_g,
             p_l1 * p_g,
-            p3,
-            p22,
-            T::from_f64(0.5) * p8,
-            p8 * T::from_f64(0.8660254037844386),
-            p_l1 * p12,
+            p1,
+            T::from_f64(0.5) * p42,
+            p42,
+            p43,
+            p22 * p22,
+            p23 * p23,
+            p22 * p43,
+            -p1,
+            p0,
         ]
     }
     /// The parameters the model was built for.
@@ -182,302 +219,195 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.thdd[0] * k[7];
-        let t1 = s.th[0].sin();
-        let t2 = s.th[0].cos();
-        let t3 = s.xdd[2] * k[9];
-        let t4 = s.thd[0] * s.thd[0];
-        let t5 = s.thdd[0] * t2;
-        let t6 = t3 + k[10] * (t1 * t4 - t5);
-        let t7 = s.thd[0] * t1;
-        let t8 = (s.xd[0] + k[0] * t7) * k[11];
-        let t9 = k[12] + s.x[0] * k[11] - t2 * k[13];
-        let t10 = s.x[2] * k[11];
-        let t11 = t10 + t1 * k[13];
-        let t12 = T::from_f64(1.0) / (t9 * t9 + t11 * t11);
-        let t13 = t9 * T::from_f64(2.0);
-        let t14 = s.thd[0] * t2;
-        let t15 = (s.xd[2] + k[0] * t14) * k[11];
-        let t16 = t11 * T::from_f64(2.0);
-        let t17 = t8 * t13 + t15 * t16;
-        let t18 = t9 * t12;
-        let t19 = t18 * t12;
-        let t20 = t8 * t12 - t17 * t19;
-        let t21 = t11 * t12;
-        let t22 = k[14] * ((t8 * t21 - t15 * t18) * T::from_f64(2.0));
-        let t23 = t21 * t12;
-        let t24 = t15 * t12 - t17 * t23;
-        let t25 = s.thdd[0] * t1;
-        let t26 = k[14]
-            * (T::from_f64(2.0)
-                * (t8 * t24 + t21 * (k[11] * (s.xdd[0] + k[0] * (s.thd[0] * t14 + t25)))
-                    - (t15 * t20
-                        + t18 * (k[11] * (s.xdd[2] + k[0] * (t5 - s.thd[0] * t7))))));
-        let t27 = k[8] * t6 - k[11] * (t20 * t22 + t18 * t26);
-        let t28 = s.xd[2] * k[9];
-        let t29 = t28 + t14 * k[15];
-        let t30 = k[0] * (k[8] * t29 - k[11] * (t18 * t22) - t29);
-        let t31 = s.xd[0] * k[9];
-        let t32 = t31 + t7 * k[15];
-        let t33 = k[0] * (k[11] * (t21 * t22) + k[8] * t32 - t32);
-        let t34 = s.xdd[0] * k[9];
-        let t35 = t34 + k[15] * (t25 + t2 * t4);
-        let t36 = k[11] * (t24 * t22 + t21 * t26) + k[8] * t35;
-        let t37 = t8 * t22;
-        let t38 = t15 * t22;
-        let t39 = t19 * t38 - t23 * t37;
-        let t40 = k[11] * (t12 * t37 + t16 * t39) - k[18];
-        let t41 = t13 * t39 - t12 * t38;
-        let t42 = s.x[0] + k[19] - t2 * k[0];
-        let t43 = s.th[1].sin();
-        let t44 = s.th[1].cos();
-        let t45 = s.x[1] - k[21] - t44 * k[22];
-        let t46 = s.th[2].sin();
-        let t47 = s.th[2].cos();
-        let t48 = s.x[2] + t46 * k[0];
-        let t49 = s.x[2] + t43 * k[0];
-        let t50 = s.x[1] + (k[21] + t47 * k[22]);
-        let t51 = t45 * t48 - t49 * t50;
-        let t52 = s.x[0] + (k[23] + t47 * k[24]);
-        let t53 = s.x[0] + k[23] + t44 * k[24];
-        let t54 = t49 * t52 - t53 * t48;
-        let t55 = s.x[2] + t1 * k[0];
-        let t56 = t53 * t50 - t45 * t52;
-        let t57 = t42 * t51 + s.x[1] * t54 + t55 * t56;
-        let t58 = T::from_f64(1.0) / t57;
-        let t59 = s.x[0] * k[25];
-        let t60 = s.x[1] * k[26];
-        let t61 = t59 - t60;
-        let t62 = (T::from_f64(1.0) - t61 * t61).sqrt();
-        let t63 = T::from_f64(1.0) / t62;
-        let t64 = s.xd[0] * k[27];
-        let t65 = s.xd[1] * k[28];
-        let t66 = t63 * (t64 - t65);
-        let t67 = t63 * t63;
-        let t68 = T::from_f64(1.0) / (T::from_f64(2.0) * t62);
-        let t69 = s.xd[0] * k[25];
-        let t70 = s.xd[1] * k[26];
-        let t71 = t69 - t70;
-        let t72 = T::from_f64(2.0) * t61;
-        let t73 = t67 * (t68 * (t71 * t72));
-        let t74 = s.xdd[0] * k[25];
-        let t75 = s.xdd[1] * k[26];
-        let t76 = t66 * t73
-            + t63 * (k[14] * (T::from_f64(2.0) * (t63 * (t74 - t75) + t71 * t73)));
-        let t77 = s.thd[2] * t46;
-        let t78 = s.xd[0] * k[26];
-        let t79 = s.xd[1] * k[25];
-        let t80 = t77 * k[13] - (t78 + t79);
-        let t81 = t10 + t46 * k[13];
-        let t82 = s.x[0] * k[26];
-        let t83 = s.x[1] * k[25];
-        let t84 = k[12] - t82 - t83 - t47 * k[13];
-        let t85 = T::from_f64(1.0) / (t84 * t84 + t81 * t81);
-        let t86 = t81 * t85;
-        let t87 = s.thd[2] * t47;
-        let t88 = k[11] * (s.xd[2] + k[0] * t87);
-        let t89 = t84 * t85;
-        let t90 = k[14] * (T::from_f64(2.0) * (t80 * t86 - t88 * t89));
-        let t91 = t86 * t85;
-        let t92 = T::from_f64(2.0) * t84;
-        let t93 = t81 * T::from_f64(2.0);
-        let t94 = t80 * t92 + t88 * t93;
-        let t95 = t88 * t85 - t91 * t94;
-        let t96 = s.thd[2] * s.thd[2];
-        let t97 = s.thdd[2] * t46 + t47 * t96;
-        let t98 = s.xdd[0] * k[26];
-        let t99 = s.xdd[1] * k[25];
-        let t100 = s.thdd[2] * t47;
-        let t101 = t89 * t85;
-        let t102 = t80 * t85 - t101 * t94;
-        let t103 = k[14]
-            * (T::from_f64(2.0)
-                * (t86 * (k[13] * t97 - (t98 + t99)) + t80 * t95
-                    - (t89 * (k[11] * (s.xdd[2] + k[0] * (t100 - s.thd[2] * t77)))
-                        + t88 * t102)));
-        let t104 = t90 * t95 + t86 * t103;
-        let t105 = t34 + k[29] * t97;
-        let t106 = k[11]
-            * (T::from_f64(0.8660254037844386) * t76 - T::from_f64(0.5) * t104)
-            + k[8] * t105;
-        let t107 = -t69 - t70;
-        let t108 = -t59 - t60;
-        let t109 = t108 * T::from_f64(2.0);
-        let t110 = (T::from_f64(1.0) - t108 * t108).sqrt();
-        let t111 = T::from_f64(1.0) / (T::from_f64(2.0) * t110);
-        let t112 = T::from_f64(1.0) / t110;
-        let t113 = t112 * t112;
-        let t114 = t107 * t109 * t111 * t113;
-        let t115 = t112 * (-t64 - t65);
-        let t116 = t114 * t115
-            + t112 * (k[14] * (T::from_f64(2.0) * (t107 * t114 - t112 * (t74 + t75))));
-        let t117 = s.thd[1] * t44;
-        let t118 = k[11] * (s.xd[2] + k[0] * t117);
-        let t119 = t83 + (k[12] - t82) - t44 * k[13];
-        let t120 = t10 + t43 * k[13];
-        let t121 = T::from_f64(1.0) / (t119 * t119 + t120 * t120);
-        let t122 = s.thd[1] * t43;
-        let t123 = t79 - t78 + t122 * k[13];
-        let t124 = t119 * T::from_f64(2.0);
-        let t125 = t120 * T::from_f64(2.0);
-        let t126 = t123 * t124 + t118 * t125;
-        let t127 = t120 * t121;
-        let t128 = t127 * t121;
-        let t129 = t118 * t121 - t126 * t128;
-        let t130 = t119 * t121;
-        let t131 = k[14] * (T::from_f64(2.0) * (t123 * t127 - t118 * t130));
-        let t132 = s.thd[1] * s.thd[1];
-        let t133 = s.thdd[1] * t43 + t44 * t132;
-        let t134 = t130 * t121;
-        let t135 = t123 * t121 - t126 * t134;
-        let t136 = s.thdd[1] * t44;
-        let t137 = k[14]
-            * (T::from_f64(2.0)
-                * (t123 * t129 + t127 * (t99 - t98 + k[13] * t133)
-                    - (t118 * t135
-                        + t130
-                            * (k[11] * (s.xdd[2] + k[0] * (t136 - s.thd[1] * t122))))));
-        let t138 = t129 * t131 + t127 * t137;
-        let t139 = t34 + k[29] * t133;
-        let t140 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t116 - T::from_f64(0.5) * t138)
-            + k[8] * t139;
-        let t141 = t71 * t66 * t67 * t68 * t72;
-        let t142 = t88 * t90;
-        let t143 = t80 * t90;
-        let t144 = t142 * t101 - t143 * t91;
-        let t145 = t142 * t85 - t144 * t92;
-        let t146 = T::from_f64(0.8660254037844386) * t141 + T::from_f64(0.5) * t145;
-        let t147 = t118 * t131;
-        let t148 = t121 * t147;
-        let t149 = t123 * t131;
-        let t150 = t134 * t147 - t128 * t149;
-        let t151 = t124 * t150;
-        let t152 = t109 * (t111 * (t113 * (t107 * t115)));
-        let t153 = T::from_f64(0.5) * (t148 - t151)
-            - T::from_f64(0.8660254037844386) * t152;
-        let t154 = t106 + t140 + t36 + s.xdd[0] * k[30] - k[11] * (t146 + t153 + t41);
-        let t155 = s.xdd[1] * k[9];
-        let t156 = t155 + t97 * k[31];
-        let t157 = k[11]
-            * (T::from_f64(-0.5) * t76 - T::from_f64(0.8660254037844386) * t104)
-            + k[8] * t156;
-        let t158 = t155 + k[32] * t133;
-        let t159 = k[11]
-            * (T::from_f64(0.8660254037844386) * t138 - T::from_f64(0.5) * t116)
-            + k[8] * t158;
-        let t160 = s.x[1] * s.x[1];
-        let t161 = (T::from_f64(1.0) - t160 * k[33]).sqrt();
-        let t162 = T::from_f64(1.0) / t161;
-        let t163 = T::from_f64(1.0) / (T::from_f64(2.0) * t161);
-        let t164 = s.x[1] * (s.xd[1] * s.xd[1]);
-        let t165 = k[11]
-            * (T::from_f64(0.8660254037844386) * t145 - T::from_f64(0.5) * t141);
-        let t166 = k[11]
-            * (T::from_f64(0.8660254037844386) * (t151 - t148)
-                - T::from_f64(0.5) * t152);
-        let t167 = t157 + t159
-            + t162 * (t162 * (k[34] * (t163 * (t162 * t164)) + s.xdd[1] * k[35]))
-            + s.xdd[1] * k[36] + s.xdd[1] * k[30]
-            - (t165 + t166 + k[37] * (t163 * (t162 * t162 * t162 * t164)));
-        let t168 = t3 + k[10] * (t46 * t96 - t100);
-        let t169 = k[8] * t168 - k[11] * (t90 * t102 + t89 * t103);
-        let t170 = t3 + k[10] * (t43 * t132 - t136);
-        let t171 = k[8] * t170 - k[11] * (t135 * t131 + t130 * t137);
-        let t172 = k[11] * (t143 * t85 + t144 * t93) - k[18];
-        let t173 = k[11] * (t121 * t149 + t125 * t150) - k[18];
-        let t174 = t169 + t171 + t27 + s.xdd[2] * k[30] - (t172 + t173 + t40 - k[38]);
-        let t175 = s.thdd[1] * k[7];
-        let t176 = t28 + t117 * k[15];
-        let t177 = k[0] * (k[8] * t176 - k[11] * (t130 * t131) - t176);
-        let t178 = t127 * t131;
-        let t179 = t112 * t115;
-        let t180 = s.xd[1] * k[9];
-        let t181 = t180 + t122 * k[32];
-        let t182 = t31 + t122 * k[29];
-        let t183 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (k[11]
-                    * (T::from_f64(0.8660254037844386) * t178 - T::from_f64(0.5) * t179)
-                    + k[8] * t181 - t181)
-                + T::from_f64(0.5)
-                    * (t182
-                        - (k[11]
-                            * (T::from_f64(-0.8660254037844386) * t179
-                                - T::from_f64(0.5) * t178) + k[8] * t182)));
-        let t184 = k[20] - s.x[0] * k[24];
-        let t185 = s.x[1] * k[22];
-        let t186 = s.thdd[2] * k[7];
-        let t187 = t28 + t87 * k[15];
-        let t188 = k[0] * (k[8] * t187 - k[11] * (t89 * t90) - t187);
-        let t189 = t180 + t77 * k[31];
-        let t190 = t63 * t66;
-        let t191 = t86 * t90;
-        let t192 = t31 + t77 * k[29];
-        let t193 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (t189
-                    - (k[11]
-                        * (T::from_f64(-0.5) * t190
-                            - T::from_f64(0.8660254037844386) * t191) + k[8] * t189))
-                + T::from_f64(0.5)
-                    * (t192
-                        - (k[11]
-                            * (T::from_f64(0.8660254037844386) * t190
-                                - T::from_f64(0.5) * t191) + k[8] * t192)));
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
+        let t2 = s.xdd[2] * k[7] - k[8];
+        let t3 = s.xdd[0] * t0;
+        let t4 = s.x[1] * s.x[1];
+        let t5 = T::from_f64(1.0) / (k[11] - t4);
+        let t6 = s.xd[0] * t0 + s.xd[2] * t1;
+        let t7 = s.x[0] + (k[19] - t1 * k[0]);
+        let t8 = s.th[1].sin();
+        let t9 = s.th[1].cos();
+        let t10 = s.x[1] + (k[22] - t9 * k[23]);
+        let t11 = s.th[2].sin();
+        let t12 = s.th[2].cos();
+        let t13 = s.x[2] + t11 * k[0];
+        let t14 = s.x[2] + t8 * k[0];
+        let t15 = s.x[1] + (k[21] + t12 * k[23]);
+        let t16 = t10 * t13 - t14 * t15;
+        let t17 = s.x[0] + (k[24] + t12 * k[25]);
+        let t18 = s.x[0] + (k[24] + t9 * k[25]);
+        let t19 = t14 * t17 - t18 * t13;
+        let t20 = s.x[2] + t0 * k[0];
+        let t21 = t18 * t15 - t10 * t17;
+        let t22 = t7 * t16 + s.x[1] * t19 + t20 * t21;
+        let t23 = T::from_f64(1.0) / t22;
+        let t24 = s.xdd[0] * k[13];
+        let t25 = s.thd[2] * s.thd[2];
+        let t26 = s.thdd[2] * t11 + t12 * t25;
+        let t27 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t28 = s.x[1] * T::from_f64(0.5);
+        let t29 = t27 - t28;
+        let t30 = T::from_f64(1.0) / (k[11] - t29 * t29);
+        let t31 = s.thd[2] * t11;
+        let t32 = s.xd[0] - t31 * k[25];
+        let t33 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t34 = s.xd[1] * T::from_f64(0.5);
+        let t35 = t33 - t34;
+        let t36 = t29 * t35;
+        let t37 = T::from_f64(2.0) * (t30 * t36);
+        let t38 = t30 * t37;
+        let t39 = k[12] * t38;
+        let t40 = t35 * t39;
+        let t41 = k[12] * t37;
+        let t42 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t43 = s.xdd[1] * T::from_f64(0.5);
+        let t44 = t40
+            + t29
+                * (t38 * t41
+                    + t30
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t36 * t38 + t30 * (t35 * t35 + t29 * (t42 - t43))))));
+        let t45 = s.xd[1] - t31 * k[23];
+        let t46 = s.xd[2] + k[0] * (s.thd[2] * t12);
+        let t47 = T::from_f64(2.0) * t29
+            * (t30 * t30 * (k[12] * (t32 * t32 + t45 * t45 + t46 * t46) - t36 * t41));
+        let t48 = s.thdd[1] * t8;
+        let t49 = s.thd[1] * s.thd[1];
+        let t50 = t9 * t49;
+        let t51 = t48 + t50;
+        let t52 = -t27 - t28;
+        let t53 = T::from_f64(1.0) / (k[11] - t52 * t52);
+        let t54 = s.thd[1] * t8;
+        let t55 = s.xd[0] - t54 * k[25];
+        let t56 = -t33 - t34;
+        let t57 = t52 * t56;
+        let t58 = T::from_f64(2.0) * (t53 * t57);
+        let t59 = t53 * t58;
+        let t60 = k[12] * t59;
+        let t61 = t56 * t60;
+        let t62 = k[12] * t58;
+        let t63 = t61
+            + t52
+                * (t59 * t62
+                    + t53
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t57 * t59 + t53 * (t56 * t56 - t52 * (t42 + t43))))));
+        let t64 = s.xd[1] + t54 * k[23];
+        let t65 = s.xd[2] + k[0] * (s.thd[1] * t9);
+        let t66 = t61
+            - t52 * T::from_f64(2.0)
+                * (t53 * t53
+                    * (k[12] * (t55 * t55 + t64 * t64 + t65 * t65) - t57 * t62));
+        let t67 = s.thd[0] * s.thd[0];
+        let t68 = s.thdd[0] * t0 + t1 * t67;
+        let t69 = (t24 - t26 * k[26]) * t30 + t32 * T::from_f64(2.0) * t39
+            - T::from_f64(0.8660254037844386) * t44
+            - T::from_f64(0.8660254037844386) * (t47 - t40)
+            + ((t24 - k[26] * t51) * t53 + t55 * T::from_f64(2.0) * t60
+                + T::from_f64(0.8660254037844386) * t63
+                - T::from_f64(0.8660254037844386) * t66
+                + (k[27] * (t48 + (t26 + t50)) + s.xdd[0] * k[28] + k[9] * t68
+                    + t5
+                        * (s.x[1]
+                            * (s.xd[1]
+                                * (t5 * (s.xd[0] * k[16] + s.thd[0] * t0 * k[14])))
+                            + (t24 + t68 * k[17]))));
+        let t70 = s.xdd[1] * k[13];
+        let t71 = (t70 - t26 * k[29]) * t30 + t45 * T::from_f64(2.0) * t39
+            + T::from_f64(0.5) * t44 - T::from_f64(0.5) * (t40 - t47)
+            + ((t70 + t51 * k[29]) * t53 + t64 * T::from_f64(2.0) * t60
+                + T::from_f64(0.5) * t63 - T::from_f64(0.5) * t66
+                + (k[30] * (t26 - t50 - t48) + s.xdd[1] * k[28]
+                    + t5
+                        * (t70
+                            + s.x[1]
+                                * (t5
+                                    * (s.x[1]
+                                        * (-t70 - t5 * (s.x[1] * (s.xd[1] * s.xd[1])) * k[16])
+                                        - k[13] * (s.xd[0] * s.xd[0] + s.xd[2] * s.xd[2])
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t6))))));
+        let t72 = s.xdd[2] * k[13];
+        let t73 = t11 * t25 - s.thdd[2] * t12;
+        let t74 = t8 * t49;
+        let t75 = s.thdd[1] * t9;
+        let t76 = t0 * t67;
+        let t77 = s.thdd[0] * t1;
+        let t78 = (t72 - t73 * k[17]) * t30 + t46 * T::from_f64(2.0) * t39
+            + ((t72 - k[17] * (t74 - t75)) * t53 + t65 * T::from_f64(2.0) * t60
+                + (k[31] + k[32] * (t73 + t74 - t75 + t76 - t77) + s.xdd[2] * k[28]
+                    + t5
+                        * (s.x[1]
+                            * (s.xd[1]
+                                * (t5 * (s.xd[2] * k[16] + s.thd[0] * t1 * k[14])))
+                            + (t72 - k[17] * (t76 - t77)))));
+        let t79 = s.xdd[0] * k[33];
+        let t80 = s.xd[2] * t9;
+        let t81 = s.thd[1] * k[40];
+        let t82 = t80 * k[29];
+        let t83 = s.xd[1] * t8;
+        let t84 = s.xdd[1] * k[29];
+        let t85 = s.xdd[0] * k[26];
+        let t86 = s.x[1] * k[23];
+        let t87 = s.x[0] * k[25];
+        let t88 = s.xd[2] * t12;
+        let t89 = s.thd[2] * k[49];
+        let t90 = k[29] * t88;
+        let t91 = s.xd[1] * t11;
         let out_tau1 = s.thd[0] * k[1] + k[4] * s.thd[0].sign()
-            + (t0
-                + (t0
-                    + (t2 * (k[0] * (t27 - t6)) - t7 * t30
-                        + (t14 * t33 + t1 * (k[0] * (t36 - t35)))))
-                - (t2 * (s.thd[0] * t33 + k[16] + k[0] * (k[17] + t40))
-                    - t1 * (s.thd[0] * t30 - k[0] * (k[11] * t41)))
-                - (t1 * (k[20] + s.x[0] * k[0]) + k[0] * (s.x[2] * t2))
-                    * (t58 * (t154 * t51 + t167 * t54 + t174 * t56)));
+            + (t1 * t2 + (k[7] * t3 + s.thdd[0] * k[10])
+                + t5
+                    * (s.xd[1] * (s.x[1] * (t5 * (s.thd[0] * k[15] + t6 * k[14])))
+                        + (k[17] * (t3 + s.xdd[2] * t1) + s.thdd[0] * k[18]))
+                - (t0 * (k[20] + s.x[0] * k[0]) + k[0] * (s.x[2] * t1))
+                    * (t23 * (t69 * t16 + t71 * t19 + t78 * t21)));
         let out_tau2 = s.thd[1] * k[2] + k[5] * s.thd[1].sign()
-            + (t175
-                + (t175
-                    + (t44 * (k[0] * (t171 - t170)) - t122 * t177
-                        + (t117 * t183
-                            + t43
-                                * (k[0]
-                                    * (T::from_f64(0.8660254037844386) * (t159 - t158)
-                                        + T::from_f64(0.5) * (t139 - t140))))))
-                - (t44 * (s.thd[1] * t183 + k[16] + k[0] * (k[17] + t173))
-                    - t43
-                        * (s.thd[1] * t177
-                            + k[0]
-                                * (T::from_f64(0.5) * (k[11] * t153)
-                                    - T::from_f64(0.8660254037844386) * t166)))
-                - (t43 * (t184 + t185) + k[0] * (s.x[2] * t44))
-                    * (t58
-                        * (t154 * (t55 * t50 - s.x[1] * t48)
-                            + t167 * (t42 * t48 - t55 * t52)
-                            + t174 * (s.x[1] * t52 - t42 * t50))));
+            + (t8 * (t79 + s.xdd[1] * k[34]) + (t9 * t2 + s.thdd[1] * k[35])
+                + t53
+                    * (t53
+                        * (s.xd[0]
+                            * (s.x[0]
+                                * (t80 * k[36] + s.thd[1] * k[37]
+                                    + t8 * (s.xd[0] * k[38] + s.xd[1] * k[39]))
+                                + s.x[1]
+                                    * (t81 + t82 + t8 * (s.xd[0] * k[41] + s.xd[1] * k[42])))
+                            + s.xd[1]
+                                * (s.x[1] * (s.thd[1] * k[43] + k[44] * t83 + t80 * k[26])
+                                    + s.x[0] * (t81 + k[45] * t83 + t82)))
+                        + (t8 * (t84 - t85)
+                            + (k[17] * (s.xdd[2] * t9) + s.thdd[1] * k[18])))
+                - (t8 * (t86 - k[46] - t87) + k[0] * (s.x[2] * t9))
+                    * (t23
+                        * (t69 * (t20 * t15 - s.x[1] * t13)
+                            + t71 * (t7 * t13 - t20 * t17)
+                            + t78 * (s.x[1] * t17 - t7 * t15))));
         let out_tau3 = s.thd[2] * k[3] + k[6] * s.thd[2].sign()
-            + (t186
-                + (t186
-                    + (t47 * (k[0] * (t169 - t168)) - t77 * t188
-                        + (t87 * t193
-                            + t46
-                                * (k[0]
-                                    * (T::from_f64(0.8660254037844386) * (t156 - t157)
-                                        + T::from_f64(0.5) * (t105 - t106))))))
-                - (t47 * (s.thd[2] * t193 + k[16] + k[0] * (k[17] + t172))
-                    - t46
-                        * (s.thd[2] * t188
-                            + k[0]
-                                * (T::from_f64(0.8660254037844386) * t165
-                                    + T::from_f64(0.5) * (k[11] * t146))))
-                - (t46 * (t184 - t185) + k[0] * (s.x[2] * t47))
-                    * (t58
-                        * (t154 * (s.x[1] * t49 - t55 * t45)
-                            + t167 * (t55 * t53 - t42 * t49)
-                            + t174 * (t42 * t45 - s.x[1] * t53))));
-        let out_f1 = t160 + t42 * t42 + t55 * t55 - k[39];
-        let out_f2 = t53 * t53 + t45 * t45 + t49 * t49 - k[39];
-        let out_f3 = t52 * t52 + t50 * t50 + t48 * t48 - k[39];
-        let out_det_phi_x = t57;
+            + (t11 * (t79 + s.xdd[1] * k[47]) + (t12 * t2 + s.thdd[2] * k[35])
+                + t30
+                    * (t30
+                        * (s.xd[0]
+                            * (s.x[0]
+                                * (k[36] * t88 + s.thd[2] * k[37]
+                                    + t11 * (s.xd[0] * k[38] + s.xd[1] * k[48]))
+                                + s.x[1]
+                                    * (t89 - t90 + t11 * (s.xd[0] * k[44] + s.xd[1] * k[42])))
+                            + s.xd[1]
+                                * (s.x[1] * (s.thd[2] * k[43] + k[41] * t91 + k[26] * t88)
+                                    + s.x[0] * (t89 + k[45] * t91 - t90)))
+                        + (k[17] * (s.xdd[2] * t12) + s.thdd[2] * k[18]
+                            - t11 * (t85 + t84)))
+                - (t11 * (k[20] - t86 - t87) + k[0] * (s.x[2] * t12))
+                    * (t23
+                        * (t69 * (s.x[1] * t14 - t20 * t10)
+                            + t71 * (t20 * t18 - t7 * t14)
+                            + t78 * (t7 * t10 - s.x[1] * t18))));
+        let out_f1 = t4 + t7 * t7 + t20 * t20 - k[11];
+        let out_f2 = t18 * t18 + t10 * t10 + t14 * t14 - k[11];
+        let out_f3 = t17 * t17 + t15 * t15 + t13 * t13 - k[11];
+        let out_det_phi_x = t22;
         if !(out_f1.abs() <= self.tol[0]) {
             return Err(
                 if s.is_finite() {
@@ -537,304 +467,196 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.thdd[0] * k[7];
-        let t1 = s.th[0].sin();
-        let t2 = s.th[0].cos();
-        let t3 = s.xdd[2] * k[9];
-        let t4 = s.thd[0] * s.thd[0];
-        let t5 = s.thdd[0] * t2;
-        let t6 = t3 + k[10] * (t1 * t4 - t5);
-        let t7 = s.thd[0] * t1;
-        let t8 = (s.xd[0] + k[0] * t7) * k[11];
-        let t9 = k[12] + s.x[0] * k[11] - t2 * k[13];
-        let t10 = s.x[2] * k[11];
-        let t11 = t10 + t1 * k[13];
-        let t12 = T::from_f64(1.0) / (t9 * t9 + t11 * t11);
-        let t13 = t9 * T::from_f64(2.0);
-        let t14 = s.thd[0] * t2;
-        let t15 = (s.xd[2] + k[0] * t14) * k[11];
-        let t16 = t11 * T::from_f64(2.0);
-        let t17 = t8 * t13 + t15 * t16;
-        let t18 = t9 * t12;
-        let t19 = t18 * t12;
-        let t20 = t8 * t12 - t17 * t19;
-        let t21 = t11 * t12;
-        let t22 = k[14] * ((t8 * t21 - t15 * t18) * T::from_f64(2.0));
-        let t23 = t21 * t12;
-        let t24 = t15 * t12 - t17 * t23;
-        let t25 = s.thdd[0] * t1;
-        let t26 = k[14]
-            * (T::from_f64(2.0)
-                * (t8 * t24 + t21 * (k[11] * (s.xdd[0] + k[0] * (s.thd[0] * t14 + t25)))
-                    - (t15 * t20
-                        + t18 * (k[11] * (s.xdd[2] + k[0] * (t5 - s.thd[0] * t7))))));
-        let t27 = k[8] * t6 - k[11] * (t20 * t22 + t18 * t26);
-        let t28 = s.xd[2] * k[9];
-        let t29 = t28 + t14 * k[15];
-        let t30 = k[0] * (k[8] * t29 - k[11] * (t18 * t22) - t29);
-        let t31 = s.xd[0] * k[9];
-        let t32 = t31 + t7 * k[15];
-        let t33 = k[0] * (k[11] * (t21 * t22) + k[8] * t32 - t32);
-        let t34 = s.xdd[0] * k[9];
-        let t35 = t34 + k[15] * (t25 + t2 * t4);
-        let t36 = k[11] * (t24 * t22 + t21 * t26) + k[8] * t35;
-        let t37 = t8 * t22;
-        let t38 = t15 * t22;
-        let t39 = t19 * t38 - t23 * t37;
-        let t40 = k[11] * (t12 * t37 + t16 * t39) - k[18];
-        let t41 = t13 * t39 - t12 * t38;
-        let t42 = s.x[0] + k[19] - t2 * k[0];
-        let t43 = s.th[1].sin();
-        let t44 = s.th[1].cos();
-        let t45 = s.x[1] - k[21] - t44 * k[22];
-        let t46 = s.th[2].sin();
-        let t47 = s.th[2].cos();
-        let t48 = s.x[2] + t46 * k[0];
-        let t49 = s.x[2] + t43 * k[0];
-        let t50 = s.x[1] + (k[21] + t47 * k[22]);
-        let t51 = t45 * t48 - t49 * t50;
-        let t52 = s.x[0] + (k[23] + t47 * k[24]);
-        let t53 = s.x[0] + k[23] + t44 * k[24];
-        let t54 = t49 * t52 - t53 * t48;
-        let t55 = s.x[2] + t1 * k[0];
-        let t56 = t53 * t50 - t45 * t52;
-        let t57 = t42 * t51 + s.x[1] * t54 + t55 * t56;
-        let t58 = T::from_f64(1.0) / t57;
-        let t59 = s.x[0] * k[25];
-        let t60 = s.x[1] * k[26];
-        let t61 = t59 - t60;
-        let t62 = (T::from_f64(1.0) - t61 * t61).sqrt();
-        let t63 = T::from_f64(1.0) / t62;
-        let t64 = s.xd[0] * k[27];
-        let t65 = s.xd[1] * k[28];
-        let t66 = t63 * (t64 - t65);
-        let t67 = t63 * t63;
-        let t68 = T::from_f64(1.0) / (T::from_f64(2.0) * t62);
-        let t69 = s.xd[0] * k[25];
-        let t70 = s.xd[1] * k[26];
-        let t71 = t69 - t70;
-        let t72 = T::from_f64(2.0) * t61;
-        let t73 = t67 * (t68 * (t71 * t72));
-        let t74 = s.xdd[0] * k[25];
-        let t75 = s.xdd[1] * k[26];
-        let t76 = t66 * t73
-            + t63 * (k[14] * (T::from_f64(2.0) * (t63 * (t74 - t75) + t71 * t73)));
-        let t77 = s.thd[2] * t46;
-        let t78 = s.xd[0] * k[26];
-        let t79 = s.xd[1] * k[25];
-        let t80 = t77 * k[13] - (t78 + t79);
-        let t81 = t10 + t46 * k[13];
-        let t82 = s.x[0] * k[26];
-        let t83 = s.x[1] * k[25];
-        let t84 = k[12] - t82 - t83 - t47 * k[13];
-        let t85 = T::from_f64(1.0) / (t84 * t84 + t81 * t81);
-        let t86 = t81 * t85;
-        let t87 = s.thd[2] * t47;
-        let t88 = k[11] * (s.xd[2] + k[0] * t87);
-        let t89 = t84 * t85;
-        let t90 = k[14] * (T::from_f64(2.0) * (t80 * t86 - t88 * t89));
-        let t91 = t86 * t85;
-        let t92 = T::from_f64(2.0) * t84;
-        let t93 = t81 * T::from_f64(2.0);
-        let t94 = t80 * t92 + t88 * t93;
-        let t95 = t88 * t85 - t91 * t94;
-        let t96 = s.thd[2] * s.thd[2];
-        let t97 = s.thdd[2] * t46 + t47 * t96;
-        let t98 = s.xdd[0] * k[26];
-        let t99 = s.xdd[1] * k[25];
-        let t100 = s.thdd[2] * t47;
-        let t101 = t89 * t85;
-        let t102 = t80 * t85 - t101 * t94;
-        let t103 = k[14]
-            * (T::from_f64(2.0)
-                * (t86 * (k[13] * t97 - (t98 + t99)) + t80 * t95
-                    - (t89 * (k[11] * (s.xdd[2] + k[0] * (t100 - s.thd[2] * t77)))
-                        + t88 * t102)));
-        let t104 = t90 * t95 + t86 * t103;
-        let t105 = t34 + k[29] * t97;
-        let t106 = k[11]
-            * (T::from_f64(0.8660254037844386) * t76 - T::from_f64(0.5) * t104)
-            + k[8] * t105;
-        let t107 = -t69 - t70;
-        let t108 = -t59 - t60;
-        let t109 = t108 * T::from_f64(2.0);
-        let t110 = (T::from_f64(1.0) - t108 * t108).sqrt();
-        let t111 = T::from_f64(1.0) / (T::from_f64(2.0) * t110);
-        let t112 = T::from_f64(1.0) / t110;
-        let t113 = t112 * t112;
-        let t114 = t107 * t109 * t111 * t113;
-        let t115 = t112 * (-t64 - t65);
-        let t116 = t114 * t115
-            + t112 * (k[14] * (T::from_f64(2.0) * (t107 * t114 - t112 * (t74 + t75))));
-        let t117 = s.thd[1] * t44;
-        let t118 = k[11] * (s.xd[2] + k[0] * t117);
-        let t119 = t83 + (k[12] - t82) - t44 * k[13];
-        let t120 = t10 + t43 * k[13];
-        let t121 = T::from_f64(1.0) / (t119 * t119 + t120 * t120);
-        let t122 = s.thd[1] * t43;
-        let t123 = t79 - t78 + t122 * k[13];
-        let t124 = t119 * T::from_f64(2.0);
-        let t125 = t120 * T::from_f64(2.0);
-        let t126 = t123 * t124 + t118 * t125;
-        let t127 = t120 * t121;
-        let t128 = t127 * t121;
-        let t129 = t118 * t121 - t126 * t128;
-        let t130 = t119 * t121;
-        let t131 = k[14] * (T::from_f64(2.0) * (t123 * t127 - t118 * t130));
-        let t132 = s.thd[1] * s.thd[1];
-        let t133 = s.thdd[1] * t43 + t44 * t132;
-        let t134 = t130 * t121;
-        let t135 = t123 * t121 - t126 * t134;
-        let t136 = s.thdd[1] * t44;
-        let t137 = k[14]
-            * (T::from_f64(2.0)
-                * (t123 * t129 + t127 * (t99 - t98 + k[13] * t133)
-                    - (t118 * t135
-                        + t130
-                            * (k[11] * (s.xdd[2] + k[0] * (t136 - s.thd[1] * t122))))));
-        let t138 = t129 * t131 + t127 * t137;
-        let t139 = t34 + k[29] * t133;
-        let t140 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t116 - T::from_f64(0.5) * t138)
-            + k[8] * t139;
-        let t141 = t71 * t66 * t67 * t68 * t72;
-        let t142 = t88 * t90;
-        let t143 = t80 * t90;
-        let t144 = t142 * t101 - t143 * t91;
-        let t145 = t142 * t85 - t144 * t92;
-        let t146 = T::from_f64(0.8660254037844386) * t141 + T::from_f64(0.5) * t145;
-        let t147 = t118 * t131;
-        let t148 = t121 * t147;
-        let t149 = t123 * t131;
-        let t150 = t134 * t147 - t128 * t149;
-        let t151 = t124 * t150;
-        let t152 = t109 * (t111 * (t113 * (t107 * t115)));
-        let t153 = T::from_f64(0.5) * (t148 - t151)
-            - T::from_f64(0.8660254037844386) * t152;
-        let t154 = t106 + t140 + t36 + s.xdd[0] * k[30] - k[11] * (t146 + t153 + t41)
-            - h_ext[0];
-        let t155 = s.xdd[1] * k[9];
-        let t156 = t155 + t97 * k[31];
-        let t157 = k[11]
-            * (T::from_f64(-0.5) * t76 - T::from_f64(0.8660254037844386) * t104)
-            + k[8] * t156;
-        let t158 = t155 + k[32] * t133;
-        let t159 = k[11]
-            * (T::from_f64(0.8660254037844386) * t138 - T::from_f64(0.5) * t116)
-            + k[8] * t158;
-        let t160 = s.x[1] * s.x[1];
-        let t161 = (T::from_f64(1.0) - t160 * k[33]).sqrt();
-        let t162 = T::from_f64(1.0) / t161;
-        let t163 = T::from_f64(1.0) / (T::from_f64(2.0) * t161);
-        let t164 = s.x[1] * (s.xd[1] * s.xd[1]);
-        let t165 = k[11]
-            * (T::from_f64(0.8660254037844386) * t145 - T::from_f64(0.5) * t141);
-        let t166 = k[11]
-            * (T::from_f64(0.8660254037844386) * (t151 - t148)
-                - T::from_f64(0.5) * t152);
-        let t167 = t157 + t159
-            + t162 * (t162 * (k[34] * (t163 * (t162 * t164)) + s.xdd[1] * k[35]))
-            + s.xdd[1] * k[36] + s.xdd[1] * k[30]
-            - (t165 + t166 + k[37] * (t163 * (t162 * t162 * t162 * t164))) - h_ext[1];
-        let t168 = t3 + k[10] * (t46 * t96 - t100);
-        let t169 = k[8] * t168 - k[11] * (t90 * t102 + t89 * t103);
-        let t170 = t3 + k[10] * (t43 * t132 - t136);
-        let t171 = k[8] * t170 - k[11] * (t135 * t131 + t130 * t137);
-        let t172 = k[11] * (t143 * t85 + t144 * t93) - k[18];
-        let t173 = k[11] * (t121 * t149 + t125 * t150) - k[18];
-        let t174 = t169 + t171 + t27 + s.xdd[2] * k[30] - (t172 + t173 + t40 - k[38])
-            - h_ext[2];
-        let t175 = s.thdd[1] * k[7];
-        let t176 = t28 + t117 * k[15];
-        let t177 = k[0] * (k[8] * t176 - k[11] * (t130 * t131) - t176);
-        let t178 = t127 * t131;
-        let t179 = t112 * t115;
-        let t180 = s.xd[1] * k[9];
-        let t181 = t180 + t122 * k[32];
-        let t182 = t31 + t122 * k[29];
-        let t183 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (k[11]
-                    * (T::from_f64(0.8660254037844386) * t178 - T::from_f64(0.5) * t179)
-                    + k[8] * t181 - t181)
-                + T::from_f64(0.5)
-                    * (t182
-                        - (k[11]
-                            * (T::from_f64(-0.8660254037844386) * t179
-                                - T::from_f64(0.5) * t178) + k[8] * t182)));
-        let t184 = k[20] - s.x[0] * k[24];
-        let t185 = s.x[1] * k[22];
-        let t186 = s.thdd[2] * k[7];
-        let t187 = t28 + t87 * k[15];
-        let t188 = k[0] * (k[8] * t187 - k[11] * (t89 * t90) - t187);
-        let t189 = t180 + t77 * k[31];
-        let t190 = t63 * t66;
-        let t191 = t86 * t90;
-        let t192 = t31 + t77 * k[29];
-        let t193 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (t189
-                    - (k[11]
-                        * (T::from_f64(-0.5) * t190
-                            - T::from_f64(0.8660254037844386) * t191) + k[8] * t189))
-                + T::from_f64(0.5)
-                    * (t192
-                        - (k[11]
-                            * (T::from_f64(0.8660254037844386) * t190
-                                - T::from_f64(0.5) * t191) + k[8] * t192)));
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
+        let t2 = s.xdd[2] * k[7] - k[8];
+        let t3 = s.xdd[0] * t0;
+        let t4 = s.x[1] * s.x[1];
+        let t5 = T::from_f64(1.0) / (k[11] - t4);
+        let t6 = s.xd[0] * t0 + s.xd[2] * t1;
+        let t7 = s.x[0] + (k[19] - t1 * k[0]);
+        let t8 = s.th[1].sin();
+        let t9 = s.th[1].cos();
+        let t10 = s.x[1] + (k[22] - t9 * k[23]);
+        let t11 = s.th[2].sin();
+        let t12 = s.th[2].cos();
+        let t13 = s.x[2] + t11 * k[0];
+        let t14 = s.x[2] + t8 * k[0];
+        let t15 = s.x[1] + (k[21] + t12 * k[23]);
+        let t16 = t10 * t13 - t14 * t15;
+        let t17 = s.x[0] + (k[24] + t12 * k[25]);
+        let t18 = s.x[0] + (k[24] + t9 * k[25]);
+        let t19 = t14 * t17 - t18 * t13;
+        let t20 = s.x[2] + t0 * k[0];
+        let t21 = t18 * t15 - t10 * t17;
+        let t22 = t7 * t16 + s.x[1] * t19 + t20 * t21;
+        let t23 = T::from_f64(1.0) / t22;
+        let t24 = s.xdd[0] * k[13];
+        let t25 = s.thd[2] * s.thd[2];
+        let t26 = s.thdd[2] * t11 + t12 * t25;
+        let t27 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t28 = s.x[1] * T::from_f64(0.5);
+        let t29 = t27 - t28;
+        let t30 = T::from_f64(1.0) / (k[11] - t29 * t29);
+        let t31 = s.thd[2] * t11;
+        let t32 = s.xd[0] - t31 * k[25];
+        let t33 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t34 = s.xd[1] * T::from_f64(0.5);
+        let t35 = t33 - t34;
+        let t36 = t29 * t35;
+        let t37 = T::from_f64(2.0) * (t30 * t36);
+        let t38 = t30 * t37;
+        let t39 = k[12] * t38;
+        let t40 = t35 * t39;
+        let t41 = k[12] * t37;
+        let t42 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t43 = s.xdd[1] * T::from_f64(0.5);
+        let t44 = t40
+            + t29
+                * (t38 * t41
+                    + t30
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t36 * t38 + t30 * (t35 * t35 + t29 * (t42 - t43))))));
+        let t45 = s.xd[1] - t31 * k[23];
+        let t46 = s.xd[2] + k[0] * (s.thd[2] * t12);
+        let t47 = T::from_f64(2.0) * t29
+            * (t30 * t30 * (k[12] * (t32 * t32 + t45 * t45 + t46 * t46) - t36 * t41));
+        let t48 = s.thdd[1] * t8;
+        let t49 = s.thd[1] * s.thd[1];
+        let t50 = t9 * t49;
+        let t51 = t48 + t50;
+        let t52 = -t27 - t28;
+        let t53 = T::from_f64(1.0) / (k[11] - t52 * t52);
+        let t54 = s.thd[1] * t8;
+        let t55 = s.xd[0] - t54 * k[25];
+        let t56 = -t33 - t34;
+        let t57 = t52 * t56;
+        let t58 = T::from_f64(2.0) * (t53 * t57);
+        let t59 = t53 * t58;
+        let t60 = k[12] * t59;
+        let t61 = t56 * t60;
+        let t62 = k[12] * t58;
+        let t63 = t61
+            + t52
+                * (t59 * t62
+                    + t53
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t57 * t59 + t53 * (t56 * t56 - t52 * (t42 + t43))))));
+        let t64 = s.xd[1] + t54 * k[23];
+        let t65 = s.xd[2] + k[0] * (s.thd[1] * t9);
+        let t66 = t61
+            - t52 * T::from_f64(2.0)
+                * (t53 * t53
+                    * (k[12] * (t55 * t55 + t64 * t64 + t65 * t65) - t57 * t62));
+        let t67 = s.thd[0] * s.thd[0];
+        let t68 = s.thdd[0] * t0 + t1 * t67;
+        let t69 = (t24 - t26 * k[26]) * t30 + t32 * T::from_f64(2.0) * t39
+            - T::from_f64(0.8660254037844386) * t44
+            - T::from_f64(0.8660254037844386) * (t47 - t40)
+            + ((t24 - k[26] * t51) * t53 + t55 * T::from_f64(2.0) * t60
+                + T::from_f64(0.8660254037844386) * t63
+                - T::from_f64(0.8660254037844386) * t66
+                + (k[27] * (t48 + (t26 + t50)) + s.xdd[0] * k[28] + k[9] * t68
+                    + t5
+                        * (s.x[1]
+                            * (s.xd[1]
+                                * (t5 * (s.xd[0] * k[16] + s.thd[0] * t0 * k[14])))
+                            + (t24 + t68 * k[17])))) - h_ext[0];
+        let t70 = s.xdd[1] * k[13];
+        let t71 = (t70 - t26 * k[29]) * t30 + t45 * T::from_f64(2.0) * t39
+            + T::from_f64(0.5) * t44 - T::from_f64(0.5) * (t40 - t47)
+            + ((t70 + t51 * k[29]) * t53 + t64 * T::from_f64(2.0) * t60
+                + T::from_f64(0.5) * t63 - T::from_f64(0.5) * t66
+                + (k[30] * (t26 - t50 - t48) + s.xdd[1] * k[28]
+                    + t5
+                        * (t70
+                            + s.x[1]
+                                * (t5
+                                    * (s.x[1]
+                                        * (-t70 - t5 * (s.x[1] * (s.xd[1] * s.xd[1])) * k[16])
+                                        - k[13] * (s.xd[0] * s.xd[0] + s.xd[2] * s.xd[2])
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t6))))))
+            - h_ext[1];
+        let t72 = s.xdd[2] * k[13];
+        let t73 = t11 * t25 - s.thdd[2] * t12;
+        let t74 = t8 * t49;
+        let t75 = s.thdd[1] * t9;
+        let t76 = t0 * t67;
+        let t77 = s.thdd[0] * t1;
+        let t78 = (t72 - t73 * k[17]) * t30 + t46 * T::from_f64(2.0) * t39
+            + ((t72 - k[17] * (t74 - t75)) * t53 + t65 * T::from_f64(2.0) * t60
+                + (k[31] + k[32] * (t73 + t74 - t75 + t76 - t77) + s.xdd[2] * k[28]
+                    + t5
+                        * (s.x[1]
+                            * (s.xd[1]
+                                * (t5 * (s.xd[2] * k[16] + s.thd[0] * t1 * k[14])))
+                            + (t72 - k[17] * (t76 - t77))))) - h_ext[2];
+        let t79 = s.xdd[0] * k[33];
+        let t80 = s.xd[2] * t9;
+        let t81 = s.thd[1] * k[40];
+        let t82 = t80 * k[29];
+        let t83 = s.xd[1] * t8;
+        let t84 = s.xdd[1] * k[29];
+        let t85 = s.xdd[0] * k[26];
+        let t86 = s.x[1] * k[23];
+        let t87 = s.x[0] * k[25];
+        let t88 = s.xd[2] * t12;
+        let t89 = s.thd[2] * k[49];
+        let t90 = k[29] * t88;
+        let t91 = s.xd[1] * t11;
         let out_tau1 = s.thd[0] * k[1] + k[4] * s.thd[0].sign()
-            + (t0
-                + (t0
-                    + (t2 * (k[0] * (t27 - t6)) - t7 * t30
-                        + (t14 * t33 + t1 * (k[0] * (t36 - t35)))))
-                - (t2 * (s.thd[0] * t33 + k[16] + k[0] * (k[17] + t40))
-                    - t1 * (s.thd[0] * t30 - k[0] * (k[11] * t41)))
-                - (t1 * (k[20] + s.x[0] * k[0]) + k[0] * (s.x[2] * t2))
-                    * (t58 * (t154 * t51 + t167 * t54 + t174 * t56)));
+            + (t1 * t2 + (k[7] * t3 + s.thdd[0] * k[10])
+                + t5
+                    * (s.xd[1] * (s.x[1] * (t5 * (s.thd[0] * k[15] + t6 * k[14])))
+                        + (k[17] * (t3 + s.xdd[2] * t1) + s.thdd[0] * k[18]))
+                - (t0 * (k[20] + s.x[0] * k[0]) + k[0] * (s.x[2] * t1))
+                    * (t23 * (t16 * t69 + t19 * t71 + t21 * t78)));
         let out_tau2 = s.thd[1] * k[2] + k[5] * s.thd[1].sign()
-            + (t175
-                + (t175
-                    + (t44 * (k[0] * (t171 - t170)) - t122 * t177
-                        + (t117 * t183
-                            + t43
-                                * (k[0]
-                                    * (T::from_f64(0.8660254037844386) * (t159 - t158)
-                                        + T::from_f64(0.5) * (t139 - t140))))))
-                - (t44 * (s.thd[1] * t183 + k[16] + k[0] * (k[17] + t173))
-                    - t43
-                        * (s.thd[1] * t177
-                            + k[0]
-                                * (T::from_f64(0.5) * (k[11] * t153)
-                                    - T::from_f64(0.8660254037844386) * t166)))
-                - (t43 * (t184 + t185) + k[0] * (s.x[2] * t44))
-                    * (t58
-                        * (t154 * (t55 * t50 - s.x[1] * t48)
-                            + t167 * (t42 * t48 - t55 * t52)
-                            + t174 * (s.x[1] * t52 - t42 * t50))));
+            + (t8 * (t79 + s.xdd[1] * k[34]) + (t9 * t2 + s.thdd[1] * k[35])
+                + t53
+                    * (t53
+                        * (s.xd[0]
+                            * (s.x[0]
+                                * (t80 * k[36] + s.thd[1] * k[37]
+                                    + t8 * (s.xd[0] * k[38] + s.xd[1] * k[39]))
+                                + s.x[1]
+                                    * (t81 + t82 + t8 * (s.xd[0] * k[41] + s.xd[1] * k[42])))
+                            + s.xd[1]
+                                * (s.x[1] * (s.thd[1] * k[43] + k[44] * t83 + t80 * k[26])
+                                    + s.x[0] * (t81 + k[45] * t83 + t82)))
+                        + (t8 * (t84 - t85)
+                            + (k[17] * (s.xdd[2] * t9) + s.thdd[1] * k[18])))
+                - (t8 * (t86 - k[46] - t87) + k[0] * (s.x[2] * t9))
+                    * (t23
+                        * ((t20 * t15 - s.x[1] * t13) * t69
+                            + (t7 * t13 - t20 * t17) * t71
+                            + (s.x[1] * t17 - t7 * t15) * t78)));
         let out_tau3 = s.thd[2] * k[3] + k[6] * s.thd[2].sign()
-            + (t186
-                + (t186
-                    + (t47 * (k[0] * (t169 - t168)) - t77 * t188
-                        + (t87 * t193
-                            + t46
-                                * (k[0]
-                                    * (T::from_f64(0.8660254037844386) * (t156 - t157)
-                                        + T::from_f64(0.5) * (t105 - t106))))))
-                - (t47 * (s.thd[2] * t193 + k[16] + k[0] * (k[17] + t172))
-                    - t46
-                        * (s.thd[2] * t188
-                            + k[0]
-                                * (T::from_f64(0.8660254037844386) * t165
-                                    + T::from_f64(0.5) * (k[11] * t146))))
-                - (t46 * (t184 - t185) + k[0] * (s.x[2] * t47))
-                    * (t58
-                        * (t154 * (s.x[1] * t49 - t55 * t45)
-                            + t167 * (t55 * t53 - t42 * t49)
-                            + t174 * (t42 * t45 - s.x[1] * t53))));
-        let out_f1 = t160 + t42 * t42 + t55 * t55 - k[39];
-        let out_f2 = t53 * t53 + t45 * t45 + t49 * t49 - k[39];
-        let out_f3 = t52 * t52 + t50 * t50 + t48 * t48 - k[39];
-        let out_det_phi_x = t57;
+            + (t11 * (t79 + s.xdd[1] * k[47]) + (t12 * t2 + s.thdd[2] * k[35])
+                + t30
+                    * (t30
+                        * (s.xd[0]
+                            * (s.x[0]
+                                * (k[36] * t88 + s.thd[2] * k[37]
+                                    + t11 * (s.xd[0] * k[38] + s.xd[1] * k[48]))
+                                + s.x[1]
+                                    * (t89 - t90 + t11 * (s.xd[0] * k[44] + s.xd[1] * k[42])))
+                            + s.xd[1]
+                                * (s.x[1] * (s.thd[2] * k[43] + k[41] * t91 + k[26] * t88)
+                                    + s.x[0] * (t89 + k[45] * t91 - t90)))
+                        + (k[17] * (s.xdd[2] * t12) + s.thdd[2] * k[18]
+                            - t11 * (t85 + t84)))
+                - (t11 * (k[20] - t86 - t87) + k[0] * (s.x[2] * t12))
+                    * (t23
+                        * ((s.x[1] * t14 - t20 * t10) * t69
+                            + (t20 * t18 - t7 * t14) * t71
+                            + (t7 * t10 - s.x[1] * t18) * t78)));
+        let out_f1 = t4 + t7 * t7 + t20 * t20 - k[11];
+        let out_f2 = t18 * t18 + t10 * t10 + t14 * t14 - k[11];
+        let out_f3 = t17 * t17 + t15 * t15 + t13 * t13 - k[11];
+        let out_det_phi_x = t22;
         if !(out_f1.abs() <= self.tol[0]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -902,417 +724,273 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.thdd[0] * k[7];
-        let t1 = s.th[0].sin();
-        let t2 = s.th[0].cos();
-        let t3 = s.thd[0] * t1;
-        let t4 = k[0] * (s.thdd[0] * t2 - s.thd[0] * t3);
-        let t5 = k[0] * t2;
-        let t6 = k[43] - t5;
-        let t7 = s.th[1].sin();
-        let t8 = s.th[1].cos();
-        let t9 = t8 * k[24];
-        let t10 = t6 - t9;
-        let t11 = s.th[2].sin();
-        let t12 = s.th[2].cos();
-        let t13 = k[21] + t12 * k[22];
-        let t14 = k[21] + t8 * k[22];
-        let t15 = t12 * k[24];
-        let t16 = t6 - t15;
-        let t17 = t13 * t10 + t14 * t16;
-        let t18 = t17 * t17;
-        let t19 = k[0] * t1;
-        let t20 = k[0] * t11;
-        let t21 = t19 - t20;
-        let t22 = k[0] * t7;
-        let t23 = t19 - t22;
-        let t24 = t14 * t21 + t13 * t23;
-        let t25 = t23 * t16 - t10 * t21;
-        let t26 = t18 * (t24 * t24 + t25 * t25 + t18);
-        let t27 = T::from_f64(1.0) / t26;
-        let t28 = t18 * t27;
-        let t29 = t7 - t11;
-        let t30 = k[46] * (t7 * t11);
-        let t31 = t28
-            * ((T::from_f64(0.5) * (t16 * t16 + t13 * t13)
-                + T::from_f64(0.5) * (t21 * t21))
-                * (t8 * (k[44] + (t2 + t12) * k[45])
-                    + (t1 * (t29 * k[47]) + (k[48] - k[45] * (t2 * t12) - t30))));
-        let t32 = t28
-            * ((T::from_f64(0.5) * (t10 * t10 + t14 * t14)
-                + T::from_f64(0.5) * (t23 * t23))
-                * (t12 * (k[44] + (t2 + t8) * k[45])
-                    + (t1 * (k[46] * t29) + (k[48] - k[45] * (t2 * t8) - t30))));
-        let t33 = t10 * t31 + t16 * t32;
-        let t34 = -t17;
-        let t35 = t14 * t31 - t13 * t32;
-        let t36 = t23 * t31 + t21 * t32;
-        let t37 = k[39] - (t33 * t33 + t35 * t35 + t36 * t36);
-        let t38 = t34 * (t27 * t37).sqrt();
-        let t39 = t33 - t24 * t38;
-        let t40 = t35 - t25 * t38;
-        let t41 = t40 - t14;
-        let t42 = t36 - t34 * t38;
-        let t43 = t42 - t21;
-        let t44 = t41 * t43;
-        let t45 = t42 - t23;
-        let t46 = t13 + t40;
-        let t47 = t45 * t46;
-        let t48 = t44 - t47;
-        let t49 = t39 - t16;
-        let t50 = t45 * t49;
-        let t51 = t39 - t10;
-        let t52 = t51 * t43;
-        let t53 = t50 - t52;
-        let t54 = t51 * t46;
-        let t55 = t41 * t49;
-        let t56 = t54 - t55;
-        let t57 = t39 * t48 + t40 * t53 + t42 * t56;
-        let t58 = T::from_f64(1.0) / t57;
-        let t59 = t55 - t54;
-        let t60 = t52 - t50;
-        let t61 = k[42] + t5;
-        let t62 = t61 + t39;
-        let t63 = k[20] + k[0] * t62;
-        let t64 = t42 - t19;
-        let t65 = t1 * t63 + k[0] * (t2 * t64);
-        let t66 = s.thd[0] * t65;
-        let t67 = t39 * t43 - t42 * t49;
-        let t68 = k[20] - k[24] * t62;
-        let t69 = k[22] * t40;
-        let t70 = t68 + t69;
-        let t71 = t7 * t70 + k[0] * (t8 * t64);
-        let t72 = s.thd[1] * t71;
-        let t73 = t42 * t51 - t39 * t45;
-        let t74 = t68 - t69;
-        let t75 = t11 * t74 + k[0] * (t12 * t64);
-        let t76 = s.thd[2] * t75;
-        let t77 = t58 * (t60 * t66 - t67 * t72 - t73 * t76);
-        let t78 = t47 - t44;
-        let t79 = t42 * t46 - t40 * t43;
-        let t80 = t40 * t45 - t42 * t41;
-        let t81 = t58 * (t78 * t66 - t79 * t72 - t80 * t76);
-        let t82 = t40 * t49 - t39 * t46;
-        let t83 = t39 * t41 - t40 * t51;
-        let t84 = t58 * (t59 * t66 - t82 * t72 - t83 * t76);
-        let t85 = s.thd[0] * t2;
-        let t86 = t77 * t77 + t81 * (t3 * k[0] + t81) + t84 * (t85 * k[0] + t84)
-            + (s.thdd[0] * t65
-                + s.thd[0]
-                    * (t85 * t63 + t1 * (k[0] * t81) + k[0] * (t2 * t84 - t3 * t64)));
-        let t87 = s.thd[1] * t7;
-        let t88 = s.thd[1] * t8;
-        let t89 = k[22] * t77;
-        let t90 = k[24] * t81;
-        let t91 = t81 * (t81 - t87 * k[24]) + t77 * (t87 * k[22] + t77)
-            + t84 * (t88 * k[0] + t84)
-            + (s.thdd[1] * t71
-                + s.thd[1]
-                    * (t88 * t70 + t7 * (t89 - t90) + k[0] * (t8 * t84 - t87 * t64)));
-        let t92 = s.thd[2] * t11;
-        let t93 = s.thd[2] * t12;
-        let t94 = t81 * (t81 - t92 * k[24]) + t77 * (t77 - t92 * k[22])
-            + t84 * (t93 * k[0] + t84)
-            + (s.thdd[2] * t75
-                + s.thd[2]
-                    * (t93 * t74 - t11 * (t90 + t89) + k[0] * (t12 * t84 - t92 * t64)));
-        let t95 = t58 * (t59 * t86 - t82 * t91 - t83 * t94);
-        let t96 = t4 + t95;
-        let t97 = k[41] * (T::from_f64(2.0) * (k[8] * t96 - t4));
-        let t98 = k[0] * t3;
-        let t99 = t98 + t81;
-        let t100 = k[11] * t99;
-        let t101 = (t62 - t61) * k[11];
-        let t102 = (t19 + t64) * k[11];
-        let t103 = T::from_f64(1.0) / (t101 * t101 + t102 * t102);
-        let t104 = T::from_f64(2.0) * t101;
-        let t105 = k[0] * t85;
-        let t106 = t105 + t84;
-        let t107 = k[11] * t106;
-        let t108 = T::from_f64(2.0) * t102;
-        let t109 = t100 * t104 + t107 * t108;
-        let t110 = t101 * t103;
-        let t111 = t110 * t103;
-        let t112 = t100 * t103 - t109 * t111;
-        let t113 = t102 * t103;
-        let t114 = k[14] * (T::from_f64(2.0) * (t100 * t113 - t107 * t110));
-        let t115 = t113 * t103;
-        let t116 = t107 * t103 - t109 * t115;
-        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t1);
-        let t118 = t58 * (t78 * t86 - t79 * t91 - t80 * t94);
-        let t119 = t117 + t118;
-        let t120 = k[14]
-            * (T::from_f64(2.0)
-                * (t100 * t116 + t113 * (k[11] * t119)
-                    - (t107 * t112 + t110 * (k[11] * t96))));
-        let t121 = k[8] * t97 - k[11] * (t112 * t114 + t110 * t120);
-        let t122 = k[41] * (T::from_f64(2.0) * (k[8] * t106 - t105));
-        let t123 = k[0] * (k[8] * t122 - k[11] * (t110 * t114) - t122);
-        let t124 = k[41] * (T::from_f64(2.0) * (k[8] * t99 - t98));
-        let t125 = k[0] * (k[11] * (t113 * t114) + k[8] * t124 - t124);
-        let t126 = k[41] * (T::from_f64(2.0) * (k[8] * t119 - t117));
-        let t127 = k[11] * (t116 * t114 + t113 * t120) + k[8] * t126;
-        let t128 = t100 * t114;
-        let t129 = t107 * t114;
-        let t130 = t111 * t129 - t115 * t128;
-        let t131 = k[11] * (t103 * t128 + t108 * t130) - k[18];
-        let t132 = t104 * t130 - t103 * t129;
-        let t133 = t92 * k[24];
-        let t134 = t81 - t133;
-        let t135 = k[11] * t134;
-        let t136 = t92 * k[22];
-        let t137 = t77 - t136;
-        let t138 = k[11] * t137;
-        let t139 = T::from_f64(0.8660254037844386) * t135 - T::from_f64(0.5) * t138;
-        let t140 = (k[23] + t15 + t62) * k[11];
-        let t141 = t46 * k[11];
-        let t142 = T::from_f64(0.8660254037844386) * t140 - T::from_f64(0.5) * t141;
-        let t143 = (T::from_f64(1.0) - t142 * t142).sqrt();
-        let t144 = T::from_f64(1.0) / t143;
-        let t145 = k[14] * (T::from_f64(2.0) * (t139 * t144));
-        let t146 = t144 * t144;
-        let t147 = T::from_f64(1.0) / (T::from_f64(2.0) * t143);
-        let t148 = T::from_f64(2.0) * t142;
-        let t149 = t146 * (t147 * (t139 * t148));
-        let t150 = s.thdd[2] * t11 + t12 * (s.thd[2] * s.thd[2]);
-        let t151 = k[24] * t150;
-        let t152 = t118 - t151;
-        let t153 = k[11] * t152;
-        let t154 = t58 * (t60 * t86 - t67 * t91 - t73 * t94);
-        let t155 = k[22] * t150;
-        let t156 = t154 - t155;
-        let t157 = k[11] * t156;
-        let t158 = t145 * t149
-            + t144
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t144
-                            * (T::from_f64(0.8660254037844386) * t153
-                                - T::from_f64(0.5) * t157) + t139 * t149)));
-        let t159 = T::from_f64(-0.5) * t135 - T::from_f64(0.8660254037844386) * t138;
-        let t160 = (t20 + t64) * k[11];
-        let t161 = T::from_f64(-0.5) * t140 - T::from_f64(0.8660254037844386) * t141;
-        let t162 = T::from_f64(1.0) / (t161 * t161 + t160 * t160);
-        let t163 = t160 * t162;
-        let t164 = k[0] * t93;
-        let t165 = t164 + t84;
-        let t166 = k[11] * t165;
-        let t167 = t161 * t162;
-        let t168 = k[14] * (T::from_f64(2.0) * (t159 * t163 - t166 * t167));
-        let t169 = t163 * t162;
-        let t170 = T::from_f64(2.0) * t161;
-        let t171 = T::from_f64(2.0) * t160;
-        let t172 = t159 * t170 + t166 * t171;
-        let t173 = t166 * t162 - t169 * t172;
-        let t174 = k[0] * (s.thdd[2] * t12 - s.thd[2] * t92);
-        let t175 = t174 + t95;
-        let t176 = t167 * t162;
-        let t177 = t159 * t162 - t176 * t172;
-        let t178 = k[14]
-            * (T::from_f64(2.0)
-                * (t163
-                    * (T::from_f64(-0.5) * t153 - T::from_f64(0.8660254037844386) * t157)
-                    + t159 * t173 - (t167 * (k[11] * t175) + t166 * t177)));
-        let t179 = t168 * t173 + t163 * t178;
-        let t180 = k[41] * (T::from_f64(2.0) * (t151 + k[8] * t152));
-        let t181 = k[11]
-            * (T::from_f64(0.8660254037844386) * t158 - T::from_f64(0.5) * t179)
-            + k[8] * t180;
-        let t182 = t87 * k[24];
-        let t183 = t81 - t182;
-        let t184 = k[11] * t183;
-        let t185 = t87 * k[22];
-        let t186 = t185 + t77;
-        let t187 = k[11] * t186;
-        let t188 = T::from_f64(-0.8660254037844386) * t184 - T::from_f64(0.5) * t187;
-        let t189 = (k[23] + t9 + t62) * k[11];
-        let t190 = t41 * k[11];
-        let t191 = T::from_f64(-0.8660254037844386) * t189 - T::from_f64(0.5) * t190;
-        let t192 = T::from_f64(2.0) * t191;
-        let t193 = (T::from_f64(1.0) - t191 * t191).sqrt();
-        let t194 = T::from_f64(1.0) / (T::from_f64(2.0) * t193);
-        let t195 = T::from_f64(1.0) / t193;
-        let t196 = t195 * t195;
-        let t197 = t188 * t192 * t194 * t196;
-        let t198 = k[14] * (T::from_f64(2.0) * (t188 * t195));
-        let t199 = s.thdd[1] * t7 + t8 * (s.thd[1] * s.thd[1]);
-        let t200 = k[24] * t199;
-        let t201 = t118 - t200;
-        let t202 = k[11] * t201;
-        let t203 = k[22] * t199;
-        let t204 = t203 + t154;
-        let t205 = k[11] * t204;
-        let t206 = t197 * t198
-            + t195
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t188 * t197
-                            + t195
-                                * (T::from_f64(-0.8660254037844386) * t202
-                                    - T::from_f64(0.5) * t205))));
-        let t207 = k[0] * t88;
-        let t208 = t207 + t84;
-        let t209 = k[11] * t208;
-        let t210 = T::from_f64(0.8660254037844386) * t190 - T::from_f64(0.5) * t189;
-        let t211 = (t22 + t64) * k[11];
-        let t212 = T::from_f64(1.0) / (t210 * t210 + t211 * t211);
-        let t213 = T::from_f64(0.8660254037844386) * t187 - T::from_f64(0.5) * t184;
-        let t214 = T::from_f64(2.0) * t210;
-        let t215 = T::from_f64(2.0) * t211;
-        let t216 = t213 * t214 + t209 * t215;
-        let t217 = t211 * t212;
-        let t218 = t217 * t212;
-        let t219 = t209 * t212 - t216 * t218;
-        let t220 = t210 * t212;
-        let t221 = k[14] * (T::from_f64(2.0) * (t213 * t217 - t209 * t220));
-        let t222 = t220 * t212;
-        let t223 = t213 * t212 - t216 * t222;
-        let t224 = k[0] * (s.thdd[1] * t8 - s.thd[1] * t87);
-        let t225 = t224 + t95;
-        let t226 = k[14]
-            * (T::from_f64(2.0)
-                * (t213 * t219
-                    + t217
-                        * (T::from_f64(0.8660254037844386) * t205
-                            - T::from_f64(0.5) * t202)
-                    - (t209 * t223 + t220 * (k[11] * t225))));
-        let t227 = t219 * t221 + t217 * t226;
-        let t228 = k[41] * (T::from_f64(2.0) * (t200 + k[8] * t201));
-        let t229 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t206 - T::from_f64(0.5) * t227)
-            + k[8] * t228;
-        let t230 = t139 * t145 * t146 * t147 * t148;
-        let t231 = t166 * t168;
-        let t232 = t159 * t168;
-        let t233 = t231 * t176 - t232 * t169;
-        let t234 = t231 * t162 - t233 * t170;
-        let t235 = T::from_f64(0.8660254037844386) * t230 + T::from_f64(0.5) * t234;
-        let t236 = t209 * t221;
-        let t237 = t212 * t236;
-        let t238 = t213 * t221;
-        let t239 = t222 * t236 - t218 * t238;
-        let t240 = t214 * t239;
-        let t241 = t192 * (t194 * (t196 * (t188 * t198)));
-        let t242 = T::from_f64(0.5) * (t237 - t240)
-            - T::from_f64(0.8660254037844386) * t241;
-        let t243 = t181 + t229 + t127 + k[49] * (T::from_f64(2.0) * t118)
-            - k[11] * (t235 + t242 + t132);
-        let t244 = k[41] * (T::from_f64(2.0) * (t155 + k[8] * t156));
-        let t245 = k[11]
-            * (T::from_f64(-0.5) * t158 - T::from_f64(0.8660254037844386) * t179)
-            + k[8] * t244;
-        let t246 = k[41] * (T::from_f64(2.0) * (k[8] * t204 - t203));
-        let t247 = k[11]
-            * (T::from_f64(0.8660254037844386) * t227 - T::from_f64(0.5) * t206)
-            + k[8] * t246;
-        let t248 = k[11] * t77;
-        let t249 = t40 * k[11];
-        let t250 = T::from_f64(2.0) * t249;
-        let t251 = (T::from_f64(1.0) - t249 * t249).sqrt();
-        let t252 = T::from_f64(1.0) / (T::from_f64(2.0) * t251);
-        let t253 = T::from_f64(1.0) / t251;
-        let t254 = t253 * t253;
-        let t255 = t248 * t250 * t252 * t254;
-        let t256 = k[14] * (T::from_f64(2.0) * (t248 * t253));
-        let t257 = T::from_f64(0.8660254037844386) * t234 - T::from_f64(0.5) * t230;
-        let t258 = T::from_f64(0.8660254037844386) * (t240 - t237)
-            - T::from_f64(0.5) * t241;
-        let t259 = t245 + t247
-            + k[11]
-                * (t255 * t256
-                    + t253
-                        * (k[14]
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
+        let t2 = s.th[1].sin();
+        let t3 = s.th[1].cos();
+        let t4 = k[51] + k[0] * t3;
+        let t5 = T::from_f64(0.5) * t4;
+        let t6 = k[51] + k[0] * t1;
+        let t7 = -t5 - t6;
+        let t8 = s.th[2].sin();
+        let t9 = s.th[2].cos();
+        let t10 = k[51] + k[0] * t9;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = T::from_f64(0.8660254037844386) * t4;
+        let t13 = T::from_f64(0.5) * t10;
+        let t14 = -t13 - t6;
+        let t15 = -(t11 * t7) - t12 * t14;
+        let t16 = t15 * t15;
+        let t17 = k[0] * t0;
+        let t18 = t17 - k[0] * t8;
+        let t19 = t17 - k[0] * t2;
+        let t20 = t12 * t18 + t11 * t19;
+        let t21 = t19 * t14 - t7 * t18;
+        let t22 = t16 * (t20 * t20 + t21 * t21 + t16);
+        let t23 = T::from_f64(1.0) / t22;
+        let t24 = t16 * t23;
+        let t25 = t14 * t14 + t11 * t11 + t18 * t18;
+        let t26 = t7 * t7 + t12 * t12 + t19 * t19;
+        let t27 = t7 * t14 - t12 * t11 + t19 * t18;
+        let t28 = t24 * (T::from_f64(0.5) * t25 * (t26 - t27));
+        let t29 = t24 * (T::from_f64(0.5) * t26 * (t25 - t27));
+        let t30 = t7 * t28 + t14 * t29;
+        let t31 = t12 * t28 - t11 * t29;
+        let t32 = t19 * t28 + t18 * t29;
+        let t33 = k[11] - (t30 * t30 + t31 * t31 + t32 * t32);
+        let t34 = t15 * (t23 * t33).sqrt();
+        let t35 = t30 - t20 * t34;
+        let t36 = t31 - t21 * t34;
+        let t37 = t36 - t12;
+        let t38 = t32 - t15 * t34;
+        let t39 = t38 - t18;
+        let t40 = t38 - t19;
+        let t41 = t11 + t36;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t35 - t14;
+        let t44 = t35 - t7;
+        let t45 = t40 * t43 - t44 * t39;
+        let t46 = t44 * t41 - t37 * t43;
+        let t47 = t35 * t42 + t36 * t45 + t38 * t46;
+        let t48 = T::from_f64(1.0) / t47;
+        let t49 = t6 + t35;
+        let t50 = k[20] + k[0] * t49;
+        let t51 = t38 - t17;
+        let t52 = t0 * t50 + k[0] * (t1 * t51);
+        let t53 = s.thd[0] * t52;
+        let t54 = t35 * t39 - t38 * t43;
+        let t55 = k[23] * t36;
+        let t56 = k[25] * t49;
+        let t57 = t55 - k[46] - t56;
+        let t58 = t2 * t57 + k[0] * (t3 * t51);
+        let t59 = s.thd[1] * t58;
+        let t60 = t38 * t44 - t35 * t40;
+        let t61 = k[20] - t55 - t56;
+        let t62 = t8 * t61 + k[0] * (t9 * t51);
+        let t63 = s.thd[2] * t62;
+        let t64 = t48 * (-(t45 * t53) - t54 * t59 - t60 * t63);
+        let t65 = t64 * t64;
+        let t66 = t38 * t41 - t36 * t39;
+        let t67 = t36 * t40 - t38 * t37;
+        let t68 = t48 * (-(t42 * t53) - t66 * t59 - t67 * t63);
+        let t69 = s.thd[0] * t0;
+        let t70 = t36 * t43 - t35 * t41;
+        let t71 = t35 * t37 - t36 * t44;
+        let t72 = t48 * (-(t46 * t53) - t70 * t59 - t71 * t63);
+        let t73 = s.thd[0] * t1;
+        let t74 = t1 * t72;
+        let t75 = t65 + t68 * (t69 * k[0] + t68) + t72 * (t73 * k[0] + t72)
+            + (s.thdd[0] * t52
+                + s.thd[0] * (t73 * t50 + t0 * (k[0] * t68) + k[0] * (t74 - t69 * t51)));
+        let t76 = s.thd[1] * t2;
+        let t77 = s.thd[1] * t3;
+        let t78 = k[23] * t64;
+        let t79 = k[25] * t68;
+        let t80 = t3 * t72;
+        let t81 = t68 * (t68 - t76 * k[25]) + t64 * (t76 * k[23] + t64)
+            + t72 * (t77 * k[0] + t72)
+            + (s.thdd[1] * t58
+                + s.thd[1] * (t77 * t57 + t2 * (t78 - t79) + k[0] * (t80 - t76 * t51)));
+        let t82 = s.thd[2] * t8;
+        let t83 = s.thd[2] * t9;
+        let t84 = t9 * t72;
+        let t85 = t68 * (t68 - t82 * k[25]) + t64 * (t64 - t82 * k[23])
+            + t72 * (t83 * k[0] + t72)
+            + (s.thdd[2] * t62
+                + s.thd[2] * (t83 * t61 + t8 * (-t78 - t79) + k[0] * (t84 - t82 * t51)));
+        let t86 = t48 * (-(t46 * t75) - t70 * t81 - t71 * t85);
+        let t87 = k[7] * t86 - k[8];
+        let t88 = t48 * (-(t42 * t75) - t66 * t81 - t67 * t85);
+        let t89 = t0 * t88;
+        let t90 = T::from_f64(1.0) / (k[11] - t36 * t36);
+        let t91 = t74 + t0 * t68;
+        let t92 = s.thdd[2] * t8;
+        let t93 = k[0] * (s.thd[2] * t83 + t92);
+        let t94 = t88 - T::from_f64(0.5) * t93;
+        let t95 = T::from_f64(0.8660254037844386) * (t13 + t49) - T::from_f64(0.5) * t41;
+        let t96 = T::from_f64(1.0) / (k[11] - t95 * t95);
+        let t97 = k[12] * t96;
+        let t98 = k[0] * t82;
+        let t99 = t68 - T::from_f64(0.5) * t98;
+        let t100 = t64 - T::from_f64(0.8660254037844386) * t98;
+        let t101 = T::from_f64(0.8660254037844386) * t99 - T::from_f64(0.5) * t100;
+        let t102 = T::from_f64(2.0) * t95;
+        let t103 = t96 * t96;
+        let t104 = t101 * t102 * t103;
+        let t105 = k[12] * t104;
+        let t106 = t95 * t101;
+        let t107 = k[12] * (T::from_f64(2.0) * (t96 * t106));
+        let t108 = t101 * (t96 * t107);
+        let t109 = t48 * (-(t45 * t75) - t54 * t81 - t60 * t85);
+        let t110 = t109 - T::from_f64(0.8660254037844386) * t93;
+        let t111 = t108
+            + t95
+                * (t104 * t107
+                    + t96
+                        * (k[12]
                             * (T::from_f64(2.0)
-                                * (t248 * t255 + t253 * (k[11] * t154)))))
-            + k[8] * (k[41] * (T::from_f64(2.0) * (k[8] * t154)))
-            + k[49] * (T::from_f64(2.0) * t154)
-            - k[11] * (t257 + t258 + t250 * (t252 * (t254 * (t248 * t256))));
-        let t260 = k[41] * (T::from_f64(2.0) * (k[8] * t175 - t174));
-        let t261 = k[8] * t260 - k[11] * (t168 * t177 + t167 * t178);
-        let t262 = k[41] * (T::from_f64(2.0) * (k[8] * t225 - t224));
-        let t263 = k[8] * t262 - k[11] * (t223 * t221 + t220 * t226);
-        let t264 = k[11] * (t232 * t162 + t233 * t171) - k[18];
-        let t265 = k[11] * (t212 * t238 + t215 * t239) - k[18];
-        let t266 = t261 + t263 + t121 + k[49] * (T::from_f64(2.0) * t95)
-            - (t264 + t265 + t131 - k[38]);
-        let t267 = s.thdd[1] * k[7];
-        let t268 = k[41] * (T::from_f64(2.0) * (k[8] * t208 - t207));
-        let t269 = k[0] * (k[8] * t268 - k[11] * (t220 * t221) - t268);
-        let t270 = t217 * t221;
-        let t271 = t195 * t198;
-        let t272 = k[41] * (T::from_f64(2.0) * (k[8] * t186 - t185));
-        let t273 = k[41] * (T::from_f64(2.0) * (t182 + k[8] * t183));
-        let t274 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (k[11]
-                    * (T::from_f64(0.8660254037844386) * t270 - T::from_f64(0.5) * t271)
-                    + k[8] * t272 - t272)
-                + T::from_f64(0.5)
-                    * (t273
-                        - (k[11]
-                            * (T::from_f64(-0.8660254037844386) * t271
-                                - T::from_f64(0.5) * t270) + k[8] * t273)));
-        let t275 = s.thdd[2] * k[7];
-        let t276 = k[41] * (T::from_f64(2.0) * (k[8] * t165 - t164));
-        let t277 = k[0] * (k[8] * t276 - k[11] * (t167 * t168) - t276);
-        let t278 = k[41] * (T::from_f64(2.0) * (t136 + k[8] * t137));
-        let t279 = t144 * t145;
-        let t280 = t163 * t168;
-        let t281 = k[41] * (T::from_f64(2.0) * (t133 + k[8] * t134));
-        let t282 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (t278
-                    - (k[11]
-                        * (T::from_f64(-0.5) * t279
-                            - T::from_f64(0.8660254037844386) * t280) + k[8] * t278))
-                + T::from_f64(0.5)
-                    * (t281
-                        - (k[11]
-                            * (T::from_f64(0.8660254037844386) * t279
-                                - T::from_f64(0.5) * t280) + k[8] * t281)));
-        let out_tau1 = t0
-            + (t0
-                + (t2 * (k[0] * (t121 - t97)) - t3 * t123
-                    + (t85 * t125 + t1 * (k[0] * (t127 - t126)))))
-            - (t2 * (k[16] + s.thd[0] * t125 + k[0] * (k[17] + t131))
-                - t1 * (s.thd[0] * t123 - k[0] * (k[11] * t132)))
-            - t65 * (t58 * (t48 * t243 + t53 * t259 + t56 * t266))
+                                * (t106 * t104
+                                    + t96
+                                        * (t101 * t101
+                                            + t95
+                                                * (T::from_f64(0.8660254037844386) * t94
+                                                    - T::from_f64(0.5) * t110))))));
+        let t112 = k[0] * t83 + t72;
+        let t113 = t102
+            * (t103 * (k[12] * (t99 * t99 + t100 * t100 + t112 * t112) - t106 * t107));
+        let t114 = s.thdd[1] * t2;
+        let t115 = k[0] * (s.thd[1] * t77 + t114);
+        let t116 = t88 - T::from_f64(0.5) * t115;
+        let t117 = -(T::from_f64(0.8660254037844386) * (t5 + t49))
+            - T::from_f64(0.5) * t37;
+        let t118 = T::from_f64(1.0) / (k[11] - t117 * t117);
+        let t119 = k[12] * t118;
+        let t120 = k[0] * t76;
+        let t121 = t68 - T::from_f64(0.5) * t120;
+        let t122 = T::from_f64(0.8660254037844386) * t120 + t64;
+        let t123 = -(T::from_f64(0.8660254037844386) * t121) - T::from_f64(0.5) * t122;
+        let t124 = T::from_f64(2.0) * t117;
+        let t125 = t118 * t118;
+        let t126 = t123 * t124 * t125;
+        let t127 = k[12] * t126;
+        let t128 = t117 * t123;
+        let t129 = k[12] * (T::from_f64(2.0) * (t118 * t128));
+        let t130 = t123 * (t118 * t129);
+        let t131 = T::from_f64(0.8660254037844386) * t115 + t109;
+        let t132 = t130
+            + t117
+                * (t126 * t129
+                    + t118
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t128 * t126
+                                    + t118
+                                        * (t123 * t123
+                                            + t117
+                                                * (-(T::from_f64(0.8660254037844386) * t116)
+                                                    - T::from_f64(0.5) * t131))))));
+        let t133 = k[0] * t77 + t72;
+        let t134 = t130
+            - t124
+                * (t125
+                    * (k[12] * (t121 * t121 + t122 * t122 + t133 * t133) - t128 * t129));
+        let t135 = s.thdd[0] * t0;
+        let t136 = s.thd[0] * s.thd[0];
+        let t137 = s.thd[2] * s.thd[2];
+        let t138 = t92 + t9 * t137;
+        let t139 = s.thd[1] * s.thd[1];
+        let t140 = t3 * t139;
+        let t141 = T::from_f64(2.0) * t94 * t97 + T::from_f64(2.0) * t99 * t105
+            - T::from_f64(0.8660254037844386) * t111
+            - T::from_f64(0.8660254037844386) * (t113 - t108)
+            + (T::from_f64(2.0) * t116 * t119 + T::from_f64(2.0) * t121 * t127
+                + T::from_f64(0.8660254037844386) * t132
+                - T::from_f64(0.8660254037844386) * t134
+                + (k[9] * (t135 + t1 * t136)
+                    + (k[27] * (t114 + (t138 + t140)) + k[28] * t88)
+                    + t90
+                        * (s.thd[0] * (t73 * k[17] + k[14] * (t90 * (t36 * (t0 * t64))))
+                            + (t135 * k[17] + k[13] * t88
+                                + k[16] * (t90 * (t36 * (t68 * t64)))))));
+        let t142 = k[13] * t109;
+        let t143 = T::from_f64(2.0) * t110 * t97 + T::from_f64(2.0) * t100 * t105
+            + T::from_f64(0.5) * t111 - T::from_f64(0.5) * (t108 - t113)
+            + (T::from_f64(2.0) * t131 * t119 + T::from_f64(2.0) * t122 * t127
+                + T::from_f64(0.5) * t132 - T::from_f64(0.5) * t134
+                + (k[30] * (t138 - t140 - t114) + k[28] * t109
+                    + t90
+                        * (t142
+                            + t36
+                                * (t90
+                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t91)
+                                        + (t36 * (-t142 - k[16] * (t90 * (t36 * t65)))
+                                            - k[13] * (t68 * t68 + t72 * t72)))))));
+        let t144 = s.thdd[2] * t9;
+        let t145 = s.thdd[1] * t3;
+        let t146 = s.thdd[0] * t1;
+        let t147 = T::from_f64(2.0) * (k[0] * (t144 - s.thd[2] * t82) + t86) * t97
+            + T::from_f64(2.0) * t112 * t105
+            + (T::from_f64(2.0) * (k[0] * (t145 - s.thd[1] * t76) + t86) * t119
+                + T::from_f64(2.0) * t133 * t127
+                + (k[31]
+                    + k[32] * (t8 * t137 - t144 + t2 * t139 - t145 + t0 * t136 - t146)
+                    + k[28] * t86
+                    + t90
+                        * (s.thd[0] * (k[14] * (t90 * (t36 * (t1 * t64))) - t69 * k[17])
+                            + (t146 * k[17] + k[13] * t86
+                                + k[16] * (t90 * (t36 * (t64 * t72)))))));
+        let t148 = k[33] * t88;
+        let t149 = T::from_f64(0.25) * t36;
+        let t150 = T::from_f64(0.8660254037844386) * t49;
+        let t151 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
+        let t152 = T::from_f64(1.0) / (t36 * (-t149 - t150) + t151);
+        let t153 = k[37] * t49;
+        let t154 = k[29] * t36;
+        let t155 = k[36] * t49;
+        let t156 = t2 * t64;
+        let t157 = k[29] * t109;
+        let t158 = k[26] * t88;
+        let t159 = T::from_f64(1.0) / (t151 + t36 * (t150 - t149));
+        let t160 = t8 * t64;
+        let out_tau1 = t1 * t87 + (s.thdd[0] * k[10] + k[7] * t89)
+            + t90
+                * (t64 * (t36 * (t90 * (s.thd[0] * k[15] + k[14] * t91)))
+                    + (s.thdd[0] * k[18] + k[17] * (t89 + t1 * t86)))
+            - t52 * (t48 * (t42 * t141 + t45 * t143 + t46 * t147))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t267
-            + (t267
-                + (t8 * (k[0] * (t263 - t262)) - t87 * t269
-                    + (t88 * t274
-                        + t7
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t247 - t246)
-                                    + T::from_f64(0.5) * (t228 - t229))))))
-            - (t8 * (k[16] + s.thd[1] * t274 + k[0] * (k[17] + t265))
-                - t7
-                    * (s.thd[1] * t269
-                        + k[0]
-                            * (T::from_f64(0.5) * (k[11] * t242)
-                                - T::from_f64(0.8660254037844386) * (k[11] * t258))))
-            - t71 * (t58 * (t79 * t243 + t67 * t259 + t82 * t266))
+        let out_tau2 = t2 * (t148 + k[34] * t109) + (s.thdd[1] * k[35] + t3 * t87)
+            + t152
+                * (t152
+                    * (t68
+                        * (t2
+                            * (t68 * (k[41] * t36 + k[38] * t49)
+                                + t64 * (k[42] * t36 + k[39] * t49))
+                            + (s.thd[1] * (k[40] * t36 + t153)
+                                + t3 * (t72 * (t154 + t155))))
+                        + t64
+                            * (t36 * (s.thd[1] * k[43] + k[44] * t156 + k[26] * t80)
+                                + t49 * (s.thd[1] * k[40] + k[45] * t156 + k[29] * t80)))
+                    + (t2 * (t157 - t158) + (s.thdd[1] * k[18] + k[17] * (t3 * t86))))
+            - t58 * (t48 * (t66 * t141 + t54 * t143 + t70 * t147))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t275
-            + (t275
-                + (t12 * (k[0] * (t261 - t260)) - t92 * t277
-                    + (t93 * t282
-                        + t11
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t244 - t245)
-                                    + T::from_f64(0.5) * (t180 - t181))))))
-            - (t12 * (k[16] + s.thd[2] * t282 + k[0] * (k[17] + t264))
-                - t11
-                    * (s.thd[2] * t277
-                        + k[0]
-                            * (T::from_f64(0.8660254037844386) * (k[11] * t257)
-                                + T::from_f64(0.5) * (k[11] * t235))))
-            - t75 * (t58 * (t80 * t243 + t73 * t259 + t83 * t266))
+        let out_tau3 = t8 * (t148 + k[47] * t109) + (s.thdd[2] * k[35] + t9 * t87)
+            + t159
+                * (t159
+                    * (t68
+                        * (t8
+                            * (t68 * (k[44] * t36 + k[38] * t49)
+                                + t64 * (k[42] * t36 + k[48] * t49))
+                            + (s.thd[2] * (t153 + k[49] * t36)
+                                + t9 * (t72 * (t155 - t154))))
+                        + t64
+                            * (t36 * (s.thd[2] * k[43] + k[41] * t160 + k[26] * t84)
+                                + t49 * (s.thd[2] * k[49] + k[45] * t160 - k[29] * t84)))
+                    + (t8 * (-t158 - t157) + (s.thdd[2] * k[18] + k[17] * (t9 * t86))))
+            - t62 * (t48 * (t67 * t141 + t60 * t143 + t71 * t147))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t26;
-        let out_height = t37;
-        let out_det_phi_x = t57;
+        let out_gram_z = t22;
+        let out_height = t33;
+        let out_det_phi_x = t47;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -1349,417 +1027,273 @@ impl<T: Real> PaperForm<T> {
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = s.thdd[0] * k[7];
-        let t1 = s.th[0].sin();
-        let t2 = s.th[0].cos();
-        let t3 = s.thd[0] * t1;
-        let t4 = k[0] * (s.thdd[0] * t2 - s.thd[0] * t3);
-        let t5 = k[0] * t2;
-        let t6 = k[43] - t5;
-        let t7 = s.th[1].sin();
-        let t8 = s.th[1].cos();
-        let t9 = t8 * k[24];
-        let t10 = t6 - t9;
-        let t11 = s.th[2].sin();
-        let t12 = s.th[2].cos();
-        let t13 = k[21] + t12 * k[22];
-        let t14 = k[21] + t8 * k[22];
-        let t15 = t12 * k[24];
-        let t16 = t6 - t15;
-        let t17 = t13 * t10 + t14 * t16;
-        let t18 = t17 * t17;
-        let t19 = k[0] * t1;
-        let t20 = k[0] * t11;
-        let t21 = t19 - t20;
-        let t22 = k[0] * t7;
-        let t23 = t19 - t22;
-        let t24 = t14 * t21 + t13 * t23;
-        let t25 = t23 * t16 - t10 * t21;
-        let t26 = t18 * (t24 * t24 + t25 * t25 + t18);
-        let t27 = T::from_f64(1.0) / t26;
-        let t28 = t18 * t27;
-        let t29 = t7 - t11;
-        let t30 = k[46] * (t7 * t11);
-        let t31 = t28
-            * ((T::from_f64(0.5) * (t16 * t16 + t13 * t13)
-                + T::from_f64(0.5) * (t21 * t21))
-                * (t8 * (k[44] + (t2 + t12) * k[45])
-                    + (t1 * (t29 * k[47]) + (k[48] - k[45] * (t2 * t12) - t30))));
-        let t32 = t28
-            * ((T::from_f64(0.5) * (t10 * t10 + t14 * t14)
-                + T::from_f64(0.5) * (t23 * t23))
-                * (t12 * (k[44] + (t2 + t8) * k[45])
-                    + (t1 * (k[46] * t29) + (k[48] - k[45] * (t2 * t8) - t30))));
-        let t33 = t10 * t31 + t16 * t32;
-        let t34 = -t17;
-        let t35 = t14 * t31 - t13 * t32;
-        let t36 = t23 * t31 + t21 * t32;
-        let t37 = k[39] - (t33 * t33 + t35 * t35 + t36 * t36);
-        let t38 = t34 * (t27 * t37).sqrt();
-        let t39 = t33 - t24 * t38;
-        let t40 = t35 - t25 * t38;
-        let t41 = t40 - t14;
-        let t42 = t36 - t34 * t38;
-        let t43 = t42 - t21;
-        let t44 = t41 * t43;
-        let t45 = t42 - t23;
-        let t46 = t13 + t40;
-        let t47 = t45 * t46;
-        let t48 = t44 - t47;
-        let t49 = t39 - t16;
-        let t50 = t45 * t49;
-        let t51 = t39 - t10;
-        let t52 = t51 * t43;
-        let t53 = t50 - t52;
-        let t54 = t51 * t46;
-        let t55 = t41 * t49;
-        let t56 = t54 - t55;
-        let t57 = t39 * t48 + t40 * t53 + t42 * t56;
-        let t58 = T::from_f64(1.0) / t57;
-        let t59 = t55 - t54;
-        let t60 = t52 - t50;
-        let t61 = k[42] + t5;
-        let t62 = t61 + t39;
-        let t63 = k[20] + k[0] * t62;
-        let t64 = t42 - t19;
-        let t65 = t1 * t63 + k[0] * (t2 * t64);
-        let t66 = s.thd[0] * t65;
-        let t67 = t39 * t43 - t42 * t49;
-        let t68 = k[20] - k[24] * t62;
-        let t69 = k[22] * t40;
-        let t70 = t68 + t69;
-        let t71 = t7 * t70 + k[0] * (t8 * t64);
-        let t72 = s.thd[1] * t71;
-        let t73 = t42 * t51 - t39 * t45;
-        let t74 = t68 - t69;
-        let t75 = t11 * t74 + k[0] * (t12 * t64);
-        let t76 = s.thd[2] * t75;
-        let t77 = t58 * (t60 * t66 - t67 * t72 - t73 * t76);
-        let t78 = t47 - t44;
-        let t79 = t42 * t46 - t40 * t43;
-        let t80 = t40 * t45 - t42 * t41;
-        let t81 = t58 * (t78 * t66 - t79 * t72 - t80 * t76);
-        let t82 = t40 * t49 - t39 * t46;
-        let t83 = t39 * t41 - t40 * t51;
-        let t84 = t58 * (t59 * t66 - t82 * t72 - t83 * t76);
-        let t85 = s.thd[0] * t2;
-        let t86 = t77 * t77 + t81 * (t3 * k[0] + t81) + t84 * (t85 * k[0] + t84)
-            + (s.thdd[0] * t65
-                + s.thd[0]
-                    * (t85 * t63 + t1 * (k[0] * t81) + k[0] * (t2 * t84 - t3 * t64)));
-        let t87 = s.thd[1] * t7;
-        let t88 = s.thd[1] * t8;
-        let t89 = k[22] * t77;
-        let t90 = k[24] * t81;
-        let t91 = t81 * (t81 - t87 * k[24]) + t77 * (t87 * k[22] + t77)
-            + t84 * (t88 * k[0] + t84)
-            + (s.thdd[1] * t71
-                + s.thd[1]
-                    * (t88 * t70 + t7 * (t89 - t90) + k[0] * (t8 * t84 - t87 * t64)));
-        let t92 = s.thd[2] * t11;
-        let t93 = s.thd[2] * t12;
-        let t94 = t81 * (t81 - t92 * k[24]) + t77 * (t77 - t92 * k[22])
-            + t84 * (t93 * k[0] + t84)
-            + (s.thdd[2] * t75
-                + s.thd[2]
-                    * (t93 * t74 - t11 * (t90 + t89) + k[0] * (t12 * t84 - t92 * t64)));
-        let t95 = t58 * (t59 * t86 - t82 * t91 - t83 * t94);
-        let t96 = t4 + t95;
-        let t97 = k[41] * (T::from_f64(2.0) * (k[8] * t96 - t4));
-        let t98 = k[0] * t3;
-        let t99 = t98 + t81;
-        let t100 = k[11] * t99;
-        let t101 = (t62 - t61) * k[11];
-        let t102 = (t19 + t64) * k[11];
-        let t103 = T::from_f64(1.0) / (t101 * t101 + t102 * t102);
-        let t104 = T::from_f64(2.0) * t101;
-        let t105 = k[0] * t85;
-        let t106 = t105 + t84;
-        let t107 = k[11] * t106;
-        let t108 = T::from_f64(2.0) * t102;
-        let t109 = t100 * t104 + t107 * t108;
-        let t110 = t101 * t103;
-        let t111 = t110 * t103;
-        let t112 = t100 * t103 - t109 * t111;
-        let t113 = t102 * t103;
-        let t114 = k[14] * (T::from_f64(2.0) * (t100 * t113 - t107 * t110));
-        let t115 = t113 * t103;
-        let t116 = t107 * t103 - t109 * t115;
-        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t1);
-        let t118 = t58 * (t78 * t86 - t79 * t91 - t80 * t94);
-        let t119 = t117 + t118;
-        let t120 = k[14]
-            * (T::from_f64(2.0)
-                * (t100 * t116 + t113 * (k[11] * t119)
-                    - (t107 * t112 + t110 * (k[11] * t96))));
-        let t121 = k[8] * t97 - k[11] * (t112 * t114 + t110 * t120);
-        let t122 = k[41] * (T::from_f64(2.0) * (k[8] * t106 - t105));
-        let t123 = k[0] * (k[8] * t122 - k[11] * (t110 * t114) - t122);
-        let t124 = k[41] * (T::from_f64(2.0) * (k[8] * t99 - t98));
-        let t125 = k[0] * (k[11] * (t113 * t114) + k[8] * t124 - t124);
-        let t126 = k[41] * (T::from_f64(2.0) * (k[8] * t119 - t117));
-        let t127 = k[11] * (t116 * t114 + t113 * t120) + k[8] * t126;
-        let t128 = t100 * t114;
-        let t129 = t107 * t114;
-        let t130 = t111 * t129 - t115 * t128;
-        let t131 = k[11] * (t103 * t128 + t108 * t130) - k[18];
-        let t132 = t104 * t130 - t103 * t129;
-        let t133 = t92 * k[24];
-        let t134 = t81 - t133;
-        let t135 = k[11] * t134;
-        let t136 = t92 * k[22];
-        let t137 = t77 - t136;
-        let t138 = k[11] * t137;
-        let t139 = T::from_f64(0.8660254037844386) * t135 - T::from_f64(0.5) * t138;
-        let t140 = (k[23] + t15 + t62) * k[11];
-        let t141 = t46 * k[11];
-        let t142 = T::from_f64(0.8660254037844386) * t140 - T::from_f64(0.5) * t141;
-        let t143 = (T::from_f64(1.0) - t142 * t142).sqrt();
-        let t144 = T::from_f64(1.0) / t143;
-        let t145 = k[14] * (T::from_f64(2.0) * (t139 * t144));
-        let t146 = t144 * t144;
-        let t147 = T::from_f64(1.0) / (T::from_f64(2.0) * t143);
-        let t148 = T::from_f64(2.0) * t142;
-        let t149 = t146 * (t147 * (t139 * t148));
-        let t150 = s.thdd[2] * t11 + t12 * (s.thd[2] * s.thd[2]);
-        let t151 = k[24] * t150;
-        let t152 = t118 - t151;
-        let t153 = k[11] * t152;
-        let t154 = t58 * (t60 * t86 - t67 * t91 - t73 * t94);
-        let t155 = k[22] * t150;
-        let t156 = t154 - t155;
-        let t157 = k[11] * t156;
-        let t158 = t145 * t149
-            + t144
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t144
-                            * (T::from_f64(0.8660254037844386) * t153
-                                - T::from_f64(0.5) * t157) + t139 * t149)));
-        let t159 = T::from_f64(-0.5) * t135 - T::from_f64(0.8660254037844386) * t138;
-        let t160 = (t20 + t64) * k[11];
-        let t161 = T::from_f64(-0.5) * t140 - T::from_f64(0.8660254037844386) * t141;
-        let t162 = T::from_f64(1.0) / (t161 * t161 + t160 * t160);
-        let t163 = t160 * t162;
-        let t164 = k[0] * t93;
-        let t165 = t164 + t84;
-        let t166 = k[11] * t165;
-        let t167 = t161 * t162;
-        let t168 = k[14] * (T::from_f64(2.0) * (t159 * t163 - t166 * t167));
-        let t169 = t163 * t162;
-        let t170 = T::from_f64(2.0) * t161;
-        let t171 = T::from_f64(2.0) * t160;
-        let t172 = t159 * t170 + t166 * t171;
-        let t173 = t166 * t162 - t169 * t172;
-        let t174 = k[0] * (s.thdd[2] * t12 - s.thd[2] * t92);
-        let t175 = t174 + t95;
-        let t176 = t167 * t162;
-        let t177 = t159 * t162 - t176 * t172;
-        let t178 = k[14]
-            * (T::from_f64(2.0)
-                * (t163
-                    * (T::from_f64(-0.5) * t153 - T::from_f64(0.8660254037844386) * t157)
-                    + t159 * t173 - (t167 * (k[11] * t175) + t166 * t177)));
-        let t179 = t168 * t173 + t163 * t178;
-        let t180 = k[41] * (T::from_f64(2.0) * (t151 + k[8] * t152));
-        let t181 = k[11]
-            * (T::from_f64(0.8660254037844386) * t158 - T::from_f64(0.5) * t179)
-            + k[8] * t180;
-        let t182 = t87 * k[24];
-        let t183 = t81 - t182;
-        let t184 = k[11] * t183;
-        let t185 = t87 * k[22];
-        let t186 = t185 + t77;
-        let t187 = k[11] * t186;
-        let t188 = T::from_f64(-0.8660254037844386) * t184 - T::from_f64(0.5) * t187;
-        let t189 = (k[23] + t9 + t62) * k[11];
-        let t190 = t41 * k[11];
-        let t191 = T::from_f64(-0.8660254037844386) * t189 - T::from_f64(0.5) * t190;
-        let t192 = T::from_f64(2.0) * t191;
-        let t193 = (T::from_f64(1.0) - t191 * t191).sqrt();
-        let t194 = T::from_f64(1.0) / (T::from_f64(2.0) * t193);
-        let t195 = T::from_f64(1.0) / t193;
-        let t196 = t195 * t195;
-        let t197 = t188 * t192 * t194 * t196;
-        let t198 = k[14] * (T::from_f64(2.0) * (t188 * t195));
-        let t199 = s.thdd[1] * t7 + t8 * (s.thd[1] * s.thd[1]);
-        let t200 = k[24] * t199;
-        let t201 = t118 - t200;
-        let t202 = k[11] * t201;
-        let t203 = k[22] * t199;
-        let t204 = t203 + t154;
-        let t205 = k[11] * t204;
-        let t206 = t197 * t198
-            + t195
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t188 * t197
-                            + t195
-                                * (T::from_f64(-0.8660254037844386) * t202
-                                    - T::from_f64(0.5) * t205))));
-        let t207 = k[0] * t88;
-        let t208 = t207 + t84;
-        let t209 = k[11] * t208;
-        let t210 = T::from_f64(0.8660254037844386) * t190 - T::from_f64(0.5) * t189;
-        let t211 = (t22 + t64) * k[11];
-        let t212 = T::from_f64(1.0) / (t210 * t210 + t211 * t211);
-        let t213 = T::from_f64(0.8660254037844386) * t187 - T::from_f64(0.5) * t184;
-        let t214 = T::from_f64(2.0) * t210;
-        let t215 = T::from_f64(2.0) * t211;
-        let t216 = t213 * t214 + t209 * t215;
-        let t217 = t211 * t212;
-        let t218 = t217 * t212;
-        let t219 = t209 * t212 - t216 * t218;
-        let t220 = t210 * t212;
-        let t221 = k[14] * (T::from_f64(2.0) * (t213 * t217 - t209 * t220));
-        let t222 = t220 * t212;
-        let t223 = t213 * t212 - t216 * t222;
-        let t224 = k[0] * (s.thdd[1] * t8 - s.thd[1] * t87);
-        let t225 = t224 + t95;
-        let t226 = k[14]
-            * (T::from_f64(2.0)
-                * (t213 * t219
-                    + t217
-                        * (T::from_f64(0.8660254037844386) * t205
-                            - T::from_f64(0.5) * t202)
-                    - (t209 * t223 + t220 * (k[11] * t225))));
-        let t227 = t219 * t221 + t217 * t226;
-        let t228 = k[41] * (T::from_f64(2.0) * (t200 + k[8] * t201));
-        let t229 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t206 - T::from_f64(0.5) * t227)
-            + k[8] * t228;
-        let t230 = t139 * t145 * t146 * t147 * t148;
-        let t231 = t166 * t168;
-        let t232 = t159 * t168;
-        let t233 = t231 * t176 - t232 * t169;
-        let t234 = t231 * t162 - t233 * t170;
-        let t235 = T::from_f64(0.8660254037844386) * t230 + T::from_f64(0.5) * t234;
-        let t236 = t209 * t221;
-        let t237 = t212 * t236;
-        let t238 = t213 * t221;
-        let t239 = t222 * t236 - t218 * t238;
-        let t240 = t214 * t239;
-        let t241 = t192 * (t194 * (t196 * (t188 * t198)));
-        let t242 = T::from_f64(0.5) * (t237 - t240)
-            - T::from_f64(0.8660254037844386) * t241;
-        let t243 = t181 + t229 + t127 + k[49] * (T::from_f64(2.0) * t118)
-            - k[11] * (t235 + t242 + t132);
-        let t244 = k[41] * (T::from_f64(2.0) * (t155 + k[8] * t156));
-        let t245 = k[11]
-            * (T::from_f64(-0.5) * t158 - T::from_f64(0.8660254037844386) * t179)
-            + k[8] * t244;
-        let t246 = k[41] * (T::from_f64(2.0) * (k[8] * t204 - t203));
-        let t247 = k[11]
-            * (T::from_f64(0.8660254037844386) * t227 - T::from_f64(0.5) * t206)
-            + k[8] * t246;
-        let t248 = k[11] * t77;
-        let t249 = t40 * k[11];
-        let t250 = T::from_f64(2.0) * t249;
-        let t251 = (T::from_f64(1.0) - t249 * t249).sqrt();
-        let t252 = T::from_f64(1.0) / (T::from_f64(2.0) * t251);
-        let t253 = T::from_f64(1.0) / t251;
-        let t254 = t253 * t253;
-        let t255 = t248 * t250 * t252 * t254;
-        let t256 = k[14] * (T::from_f64(2.0) * (t248 * t253));
-        let t257 = T::from_f64(0.8660254037844386) * t234 - T::from_f64(0.5) * t230;
-        let t258 = T::from_f64(0.8660254037844386) * (t240 - t237)
-            - T::from_f64(0.5) * t241;
-        let t259 = t245 + t247
-            + k[11]
-                * (t255 * t256
-                    + t253
-                        * (k[14]
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
+        let t2 = s.th[1].sin();
+        let t3 = s.th[1].cos();
+        let t4 = k[51] + k[0] * t3;
+        let t5 = T::from_f64(0.5) * t4;
+        let t6 = k[51] + k[0] * t1;
+        let t7 = -t5 - t6;
+        let t8 = s.th[2].sin();
+        let t9 = s.th[2].cos();
+        let t10 = k[51] + k[0] * t9;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = T::from_f64(0.8660254037844386) * t4;
+        let t13 = T::from_f64(0.5) * t10;
+        let t14 = -t13 - t6;
+        let t15 = -(t11 * t7) - t12 * t14;
+        let t16 = t15 * t15;
+        let t17 = k[0] * t0;
+        let t18 = t17 - k[0] * t8;
+        let t19 = t17 - k[0] * t2;
+        let t20 = t12 * t18 + t11 * t19;
+        let t21 = t19 * t14 - t7 * t18;
+        let t22 = t16 * (t20 * t20 + t21 * t21 + t16);
+        let t23 = T::from_f64(1.0) / t22;
+        let t24 = t16 * t23;
+        let t25 = t14 * t14 + t11 * t11 + t18 * t18;
+        let t26 = t7 * t7 + t12 * t12 + t19 * t19;
+        let t27 = t7 * t14 - t12 * t11 + t19 * t18;
+        let t28 = t24 * (T::from_f64(0.5) * t25 * (t26 - t27));
+        let t29 = t24 * (T::from_f64(0.5) * t26 * (t25 - t27));
+        let t30 = t7 * t28 + t14 * t29;
+        let t31 = t12 * t28 - t11 * t29;
+        let t32 = t19 * t28 + t18 * t29;
+        let t33 = k[11] - (t30 * t30 + t31 * t31 + t32 * t32);
+        let t34 = t15 * (t23 * t33).sqrt();
+        let t35 = t30 - t20 * t34;
+        let t36 = t31 - t21 * t34;
+        let t37 = t36 - t12;
+        let t38 = t32 - t15 * t34;
+        let t39 = t38 - t18;
+        let t40 = t38 - t19;
+        let t41 = t11 + t36;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t35 - t14;
+        let t44 = t35 - t7;
+        let t45 = t40 * t43 - t44 * t39;
+        let t46 = t44 * t41 - t37 * t43;
+        let t47 = t35 * t42 + t36 * t45 + t38 * t46;
+        let t48 = T::from_f64(1.0) / t47;
+        let t49 = t6 + t35;
+        let t50 = k[20] + k[0] * t49;
+        let t51 = t38 - t17;
+        let t52 = t0 * t50 + k[0] * (t1 * t51);
+        let t53 = s.thd[0] * t52;
+        let t54 = t35 * t39 - t38 * t43;
+        let t55 = k[23] * t36;
+        let t56 = k[25] * t49;
+        let t57 = t55 - k[46] - t56;
+        let t58 = t2 * t57 + k[0] * (t3 * t51);
+        let t59 = s.thd[1] * t58;
+        let t60 = t38 * t44 - t35 * t40;
+        let t61 = k[20] - t55 - t56;
+        let t62 = t8 * t61 + k[0] * (t9 * t51);
+        let t63 = s.thd[2] * t62;
+        let t64 = t48 * (-(t45 * t53) - t54 * t59 - t60 * t63);
+        let t65 = t64 * t64;
+        let t66 = t38 * t41 - t36 * t39;
+        let t67 = t36 * t40 - t38 * t37;
+        let t68 = t48 * (-(t42 * t53) - t66 * t59 - t67 * t63);
+        let t69 = s.thd[0] * t0;
+        let t70 = t36 * t43 - t35 * t41;
+        let t71 = t35 * t37 - t36 * t44;
+        let t72 = t48 * (-(t46 * t53) - t70 * t59 - t71 * t63);
+        let t73 = s.thd[0] * t1;
+        let t74 = t1 * t72;
+        let t75 = t65 + t68 * (t69 * k[0] + t68) + t72 * (t73 * k[0] + t72)
+            + (s.thdd[0] * t52
+                + s.thd[0] * (t73 * t50 + t0 * (k[0] * t68) + k[0] * (t74 - t69 * t51)));
+        let t76 = s.thd[1] * t2;
+        let t77 = s.thd[1] * t3;
+        let t78 = k[23] * t64;
+        let t79 = k[25] * t68;
+        let t80 = t3 * t72;
+        let t81 = t68 * (t68 - t76 * k[25]) + t64 * (t76 * k[23] + t64)
+            + t72 * (t77 * k[0] + t72)
+            + (s.thdd[1] * t58
+                + s.thd[1] * (t77 * t57 + t2 * (t78 - t79) + k[0] * (t80 - t76 * t51)));
+        let t82 = s.thd[2] * t8;
+        let t83 = s.thd[2] * t9;
+        let t84 = t9 * t72;
+        let t85 = t68 * (t68 - t82 * k[25]) + t64 * (t64 - t82 * k[23])
+            + t72 * (t83 * k[0] + t72)
+            + (s.thdd[2] * t62
+                + s.thd[2] * (t83 * t61 + t8 * (-t78 - t79) + k[0] * (t84 - t82 * t51)));
+        let t86 = t48 * (-(t46 * t75) - t70 * t81 - t71 * t85);
+        let t87 = k[7] * t86 - k[8];
+        let t88 = t48 * (-(t42 * t75) - t66 * t81 - t67 * t85);
+        let t89 = t0 * t88;
+        let t90 = T::from_f64(1.0) / (k[11] - t36 * t36);
+        let t91 = t74 + t0 * t68;
+        let t92 = s.thdd[2] * t8;
+        let t93 = k[0] * (s.thd[2] * t83 + t92);
+        let t94 = t88 - T::from_f64(0.5) * t93;
+        let t95 = T::from_f64(0.8660254037844386) * (t13 + t49) - T::from_f64(0.5) * t41;
+        let t96 = T::from_f64(1.0) / (k[11] - t95 * t95);
+        let t97 = k[12] * t96;
+        let t98 = k[0] * t82;
+        let t99 = t68 - T::from_f64(0.5) * t98;
+        let t100 = t64 - T::from_f64(0.8660254037844386) * t98;
+        let t101 = T::from_f64(0.8660254037844386) * t99 - T::from_f64(0.5) * t100;
+        let t102 = T::from_f64(2.0) * t95;
+        let t103 = t96 * t96;
+        let t104 = t101 * t102 * t103;
+        let t105 = k[12] * t104;
+        let t106 = t95 * t101;
+        let t107 = k[12] * (T::from_f64(2.0) * (t96 * t106));
+        let t108 = t101 * (t96 * t107);
+        let t109 = t48 * (-(t45 * t75) - t54 * t81 - t60 * t85);
+        let t110 = t109 - T::from_f64(0.8660254037844386) * t93;
+        let t111 = t108
+            + t95
+                * (t104 * t107
+                    + t96
+                        * (k[12]
                             * (T::from_f64(2.0)
-                                * (t248 * t255 + t253 * (k[11] * t154)))))
-            + k[8] * (k[41] * (T::from_f64(2.0) * (k[8] * t154)))
-            + k[49] * (T::from_f64(2.0) * t154)
-            - k[11] * (t257 + t258 + t250 * (t252 * (t254 * (t248 * t256))));
-        let t260 = k[41] * (T::from_f64(2.0) * (k[8] * t175 - t174));
-        let t261 = k[8] * t260 - k[11] * (t168 * t177 + t167 * t178);
-        let t262 = k[41] * (T::from_f64(2.0) * (k[8] * t225 - t224));
-        let t263 = k[8] * t262 - k[11] * (t223 * t221 + t220 * t226);
-        let t264 = k[11] * (t232 * t162 + t233 * t171) - k[18];
-        let t265 = k[11] * (t212 * t238 + t215 * t239) - k[18];
-        let t266 = t261 + t263 + t121 + k[49] * (T::from_f64(2.0) * t95)
-            - (t264 + t265 + t131 - k[38]);
-        let t267 = s.thdd[1] * k[7];
-        let t268 = k[41] * (T::from_f64(2.0) * (k[8] * t208 - t207));
-        let t269 = k[0] * (k[8] * t268 - k[11] * (t220 * t221) - t268);
-        let t270 = t217 * t221;
-        let t271 = t195 * t198;
-        let t272 = k[41] * (T::from_f64(2.0) * (k[8] * t186 - t185));
-        let t273 = k[41] * (T::from_f64(2.0) * (t182 + k[8] * t183));
-        let t274 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (k[11]
-                    * (T::from_f64(0.8660254037844386) * t270 - T::from_f64(0.5) * t271)
-                    + k[8] * t272 - t272)
-                + T::from_f64(0.5)
-                    * (t273
-                        - (k[11]
-                            * (T::from_f64(-0.8660254037844386) * t271
-                                - T::from_f64(0.5) * t270) + k[8] * t273)));
-        let t275 = s.thdd[2] * k[7];
-        let t276 = k[41] * (T::from_f64(2.0) * (k[8] * t165 - t164));
-        let t277 = k[0] * (k[8] * t276 - k[11] * (t167 * t168) - t276);
-        let t278 = k[41] * (T::from_f64(2.0) * (t136 + k[8] * t137));
-        let t279 = t144 * t145;
-        let t280 = t163 * t168;
-        let t281 = k[41] * (T::from_f64(2.0) * (t133 + k[8] * t134));
-        let t282 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (t278
-                    - (k[11]
-                        * (T::from_f64(-0.5) * t279
-                            - T::from_f64(0.8660254037844386) * t280) + k[8] * t278))
-                + T::from_f64(0.5)
-                    * (t281
-                        - (k[11]
-                            * (T::from_f64(0.8660254037844386) * t279
-                                - T::from_f64(0.5) * t280) + k[8] * t281)));
-        let out_tau1 = t0
-            + (t0
-                + (t2 * (k[0] * (t121 - t97)) - t3 * t123
-                    + (t85 * t125 + t1 * (k[0] * (t127 - t126)))))
-            - (t2 * (k[16] + s.thd[0] * t125 + k[0] * (k[17] + t131))
-                - t1 * (s.thd[0] * t123 - k[0] * (k[11] * t132)))
-            - t65 * (t58 * (t48 * t243 + t53 * t259 + t56 * t266))
+                                * (t106 * t104
+                                    + t96
+                                        * (t101 * t101
+                                            + t95
+                                                * (T::from_f64(0.8660254037844386) * t94
+                                                    - T::from_f64(0.5) * t110))))));
+        let t112 = k[0] * t83 + t72;
+        let t113 = t102
+            * (t103 * (k[12] * (t99 * t99 + t100 * t100 + t112 * t112) - t106 * t107));
+        let t114 = s.thdd[1] * t2;
+        let t115 = k[0] * (s.thd[1] * t77 + t114);
+        let t116 = t88 - T::from_f64(0.5) * t115;
+        let t117 = -(T::from_f64(0.8660254037844386) * (t5 + t49))
+            - T::from_f64(0.5) * t37;
+        let t118 = T::from_f64(1.0) / (k[11] - t117 * t117);
+        let t119 = k[12] * t118;
+        let t120 = k[0] * t76;
+        let t121 = t68 - T::from_f64(0.5) * t120;
+        let t122 = T::from_f64(0.8660254037844386) * t120 + t64;
+        let t123 = -(T::from_f64(0.8660254037844386) * t121) - T::from_f64(0.5) * t122;
+        let t124 = T::from_f64(2.0) * t117;
+        let t125 = t118 * t118;
+        let t126 = t123 * t124 * t125;
+        let t127 = k[12] * t126;
+        let t128 = t117 * t123;
+        let t129 = k[12] * (T::from_f64(2.0) * (t118 * t128));
+        let t130 = t123 * (t118 * t129);
+        let t131 = T::from_f64(0.8660254037844386) * t115 + t109;
+        let t132 = t130
+            + t117
+                * (t126 * t129
+                    + t118
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t128 * t126
+                                    + t118
+                                        * (t123 * t123
+                                            + t117
+                                                * (-(T::from_f64(0.8660254037844386) * t116)
+                                                    - T::from_f64(0.5) * t131))))));
+        let t133 = k[0] * t77 + t72;
+        let t134 = t130
+            - t124
+                * (t125
+                    * (k[12] * (t121 * t121 + t122 * t122 + t133 * t133) - t128 * t129));
+        let t135 = s.thdd[0] * t0;
+        let t136 = s.thd[0] * s.thd[0];
+        let t137 = s.thd[2] * s.thd[2];
+        let t138 = t92 + t9 * t137;
+        let t139 = s.thd[1] * s.thd[1];
+        let t140 = t3 * t139;
+        let t141 = T::from_f64(2.0) * t94 * t97 + T::from_f64(2.0) * t99 * t105
+            - T::from_f64(0.8660254037844386) * t111
+            - T::from_f64(0.8660254037844386) * (t113 - t108)
+            + (T::from_f64(2.0) * t116 * t119 + T::from_f64(2.0) * t121 * t127
+                + T::from_f64(0.8660254037844386) * t132
+                - T::from_f64(0.8660254037844386) * t134
+                + (k[9] * (t135 + t1 * t136)
+                    + (k[27] * (t114 + (t138 + t140)) + k[28] * t88)
+                    + t90
+                        * (s.thd[0] * (t73 * k[17] + k[14] * (t90 * (t36 * (t0 * t64))))
+                            + (t135 * k[17] + k[13] * t88
+                                + k[16] * (t90 * (t36 * (t68 * t64)))))));
+        let t142 = k[13] * t109;
+        let t143 = T::from_f64(2.0) * t110 * t97 + T::from_f64(2.0) * t100 * t105
+            + T::from_f64(0.5) * t111 - T::from_f64(0.5) * (t108 - t113)
+            + (T::from_f64(2.0) * t131 * t119 + T::from_f64(2.0) * t122 * t127
+                + T::from_f64(0.5) * t132 - T::from_f64(0.5) * t134
+                + (k[30] * (t138 - t140 - t114) + k[28] * t109
+                    + t90
+                        * (t142
+                            + t36
+                                * (t90
+                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t91)
+                                        + (t36 * (-t142 - k[16] * (t90 * (t36 * t65)))
+                                            - k[13] * (t68 * t68 + t72 * t72)))))));
+        let t144 = s.thdd[2] * t9;
+        let t145 = s.thdd[1] * t3;
+        let t146 = s.thdd[0] * t1;
+        let t147 = T::from_f64(2.0) * (k[0] * (t144 - s.thd[2] * t82) + t86) * t97
+            + T::from_f64(2.0) * t112 * t105
+            + (T::from_f64(2.0) * (k[0] * (t145 - s.thd[1] * t76) + t86) * t119
+                + T::from_f64(2.0) * t133 * t127
+                + (k[31]
+                    + k[32] * (t8 * t137 - t144 + t2 * t139 - t145 + t0 * t136 - t146)
+                    + k[28] * t86
+                    + t90
+                        * (s.thd[0] * (k[14] * (t90 * (t36 * (t1 * t64))) - t69 * k[17])
+                            + (t146 * k[17] + k[13] * t86
+                                + k[16] * (t90 * (t36 * (t64 * t72)))))));
+        let t148 = k[33] * t88;
+        let t149 = T::from_f64(0.25) * t36;
+        let t150 = T::from_f64(0.8660254037844386) * t49;
+        let t151 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
+        let t152 = T::from_f64(1.0) / (t36 * (-t149 - t150) + t151);
+        let t153 = k[37] * t49;
+        let t154 = k[29] * t36;
+        let t155 = k[36] * t49;
+        let t156 = t2 * t64;
+        let t157 = k[29] * t109;
+        let t158 = k[26] * t88;
+        let t159 = T::from_f64(1.0) / (t151 + t36 * (t150 - t149));
+        let t160 = t8 * t64;
+        let out_tau1 = t1 * t87 + (s.thdd[0] * k[10] + k[7] * t89)
+            + t90
+                * (t64 * (t36 * (t90 * (s.thd[0] * k[15] + k[14] * t91)))
+                    + (s.thdd[0] * k[18] + k[17] * (t89 + t1 * t86)))
+            - t52 * (t48 * (t42 * t141 + t45 * t143 + t46 * t147))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t267
-            + (t267
-                + (t8 * (k[0] * (t263 - t262)) - t87 * t269
-                    + (t88 * t274
-                        + t7
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t247 - t246)
-                                    + T::from_f64(0.5) * (t228 - t229))))))
-            - (t8 * (k[16] + s.thd[1] * t274 + k[0] * (k[17] + t265))
-                - t7
-                    * (s.thd[1] * t269
-                        + k[0]
-                            * (T::from_f64(0.5) * (k[11] * t242)
-                                - T::from_f64(0.8660254037844386) * (k[11] * t258))))
-            - t71 * (t58 * (t79 * t243 + t67 * t259 + t82 * t266))
+        let out_tau2 = t2 * (t148 + k[34] * t109) + (s.thdd[1] * k[35] + t3 * t87)
+            + t152
+                * (t152
+                    * (t68
+                        * (t2
+                            * (t68 * (k[41] * t36 + k[38] * t49)
+                                + t64 * (k[42] * t36 + k[39] * t49))
+                            + (s.thd[1] * (k[40] * t36 + t153)
+                                + t3 * (t72 * (t154 + t155))))
+                        + t64
+                            * (t36 * (s.thd[1] * k[43] + k[44] * t156 + k[26] * t80)
+                                + t49 * (s.thd[1] * k[40] + k[45] * t156 + k[29] * t80)))
+                    + (t2 * (t157 - t158) + (s.thdd[1] * k[18] + k[17] * (t3 * t86))))
+            - t58 * (t48 * (t66 * t141 + t54 * t143 + t70 * t147))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t275
-            + (t275
-                + (t12 * (k[0] * (t261 - t260)) - t92 * t277
-                    + (t93 * t282
-                        + t11
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t244 - t245)
-                                    + T::from_f64(0.5) * (t180 - t181))))))
-            - (t12 * (k[16] + s.thd[2] * t282 + k[0] * (k[17] + t264))
-                - t11
-                    * (s.thd[2] * t277
-                        + k[0]
-                            * (T::from_f64(0.8660254037844386) * (k[11] * t257)
-                                + T::from_f64(0.5) * (k[11] * t235))))
-            - t75 * (t58 * (t80 * t243 + t73 * t259 + t83 * t266))
+        let out_tau3 = t8 * (t148 + k[47] * t109) + (s.thdd[2] * k[35] + t9 * t87)
+            + t159
+                * (t159
+                    * (t68
+                        * (t8
+                            * (t68 * (k[44] * t36 + k[38] * t49)
+                                + t64 * (k[42] * t36 + k[48] * t49))
+                            + (s.thd[2] * (t153 + k[49] * t36)
+                                + t9 * (t72 * (t155 - t154))))
+                        + t64
+                            * (t36 * (s.thd[2] * k[43] + k[41] * t160 + k[26] * t84)
+                                + t49 * (s.thd[2] * k[49] + k[45] * t160 - k[29] * t84)))
+                    + (t8 * (-t158 - t157) + (s.thdd[2] * k[18] + k[17] * (t9 * t86))))
+            - t62 * (t48 * (t67 * t141 + t60 * t143 + t71 * t147))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t26;
-        let out_height = t37;
-        let out_det_phi_x = t57;
+        let out_gram_z = t22;
+        let out_height = t33;
+        let out_det_phi_x = t47;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -1785,9 +1319,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t62, t40, t64],
-                xd: [t81, t77, t84],
-                xdd: [t118, t154, t95],
+                x: [t49, t36, t51],
+                xd: [t68, t64, t72],
+                xdd: [t88, t109, t86],
             },
         ))
     }
@@ -1804,417 +1338,273 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.thdd[0] * k[7];
-        let t1 = s.th[0].sin();
-        let t2 = s.th[0].cos();
-        let t3 = s.thd[0] * t1;
-        let t4 = k[0] * (s.thdd[0] * t2 - s.thd[0] * t3);
-        let t5 = k[0] * t2;
-        let t6 = k[43] - t5;
-        let t7 = s.th[1].sin();
-        let t8 = s.th[1].cos();
-        let t9 = t8 * k[24];
-        let t10 = t6 - t9;
-        let t11 = s.th[2].sin();
-        let t12 = s.th[2].cos();
-        let t13 = k[21] + t12 * k[22];
-        let t14 = k[21] + t8 * k[22];
-        let t15 = t12 * k[24];
-        let t16 = t6 - t15;
-        let t17 = t13 * t10 + t14 * t16;
-        let t18 = t17 * t17;
-        let t19 = k[0] * t1;
-        let t20 = k[0] * t11;
-        let t21 = t19 - t20;
-        let t22 = k[0] * t7;
-        let t23 = t19 - t22;
-        let t24 = t14 * t21 + t13 * t23;
-        let t25 = t23 * t16 - t10 * t21;
-        let t26 = t18 * (t24 * t24 + t25 * t25 + t18);
-        let t27 = T::from_f64(1.0) / t26;
-        let t28 = t18 * t27;
-        let t29 = t7 - t11;
-        let t30 = k[46] * (t7 * t11);
-        let t31 = t28
-            * ((T::from_f64(0.5) * (t16 * t16 + t13 * t13)
-                + T::from_f64(0.5) * (t21 * t21))
-                * (t8 * (k[44] + (t2 + t12) * k[45])
-                    + (t1 * (t29 * k[47]) + (k[48] - k[45] * (t2 * t12) - t30))));
-        let t32 = t28
-            * ((T::from_f64(0.5) * (t10 * t10 + t14 * t14)
-                + T::from_f64(0.5) * (t23 * t23))
-                * (t12 * (k[44] + (t2 + t8) * k[45])
-                    + (t1 * (k[46] * t29) + (k[48] - k[45] * (t2 * t8) - t30))));
-        let t33 = t10 * t31 + t16 * t32;
-        let t34 = -t17;
-        let t35 = t14 * t31 - t13 * t32;
-        let t36 = t23 * t31 + t21 * t32;
-        let t37 = k[39] - (t33 * t33 + t35 * t35 + t36 * t36);
-        let t38 = t34 * (t27 * t37).sqrt();
-        let t39 = t33 - t24 * t38;
-        let t40 = t35 - t25 * t38;
-        let t41 = t40 - t14;
-        let t42 = t36 - t34 * t38;
-        let t43 = t42 - t21;
-        let t44 = t41 * t43;
-        let t45 = t42 - t23;
-        let t46 = t13 + t40;
-        let t47 = t45 * t46;
-        let t48 = t44 - t47;
-        let t49 = t39 - t16;
-        let t50 = t45 * t49;
-        let t51 = t39 - t10;
-        let t52 = t51 * t43;
-        let t53 = t50 - t52;
-        let t54 = t51 * t46;
-        let t55 = t41 * t49;
-        let t56 = t54 - t55;
-        let t57 = t39 * t48 + t40 * t53 + t42 * t56;
-        let t58 = T::from_f64(1.0) / t57;
-        let t59 = t55 - t54;
-        let t60 = t52 - t50;
-        let t61 = k[42] + t5;
-        let t62 = t61 + t39;
-        let t63 = k[20] + k[0] * t62;
-        let t64 = t42 - t19;
-        let t65 = t1 * t63 + k[0] * (t2 * t64);
-        let t66 = s.thd[0] * t65;
-        let t67 = t39 * t43 - t42 * t49;
-        let t68 = k[20] - k[24] * t62;
-        let t69 = k[22] * t40;
-        let t70 = t68 + t69;
-        let t71 = t7 * t70 + k[0] * (t8 * t64);
-        let t72 = s.thd[1] * t71;
-        let t73 = t42 * t51 - t39 * t45;
-        let t74 = t68 - t69;
-        let t75 = t11 * t74 + k[0] * (t12 * t64);
-        let t76 = s.thd[2] * t75;
-        let t77 = t58 * (t60 * t66 - t67 * t72 - t73 * t76);
-        let t78 = t47 - t44;
-        let t79 = t42 * t46 - t40 * t43;
-        let t80 = t40 * t45 - t42 * t41;
-        let t81 = t58 * (t78 * t66 - t79 * t72 - t80 * t76);
-        let t82 = t40 * t49 - t39 * t46;
-        let t83 = t39 * t41 - t40 * t51;
-        let t84 = t58 * (t59 * t66 - t82 * t72 - t83 * t76);
-        let t85 = s.thd[0] * t2;
-        let t86 = t77 * t77 + t81 * (t3 * k[0] + t81) + t84 * (t85 * k[0] + t84)
-            + (s.thdd[0] * t65
-                + s.thd[0]
-                    * (t85 * t63 + t1 * (k[0] * t81) + k[0] * (t2 * t84 - t3 * t64)));
-        let t87 = s.thd[1] * t7;
-        let t88 = s.thd[1] * t8;
-        let t89 = k[22] * t77;
-        let t90 = k[24] * t81;
-        let t91 = t81 * (t81 - t87 * k[24]) + t77 * (t87 * k[22] + t77)
-            + t84 * (t88 * k[0] + t84)
-            + (s.thdd[1] * t71
-                + s.thd[1]
-                    * (t88 * t70 + t7 * (t89 - t90) + k[0] * (t8 * t84 - t87 * t64)));
-        let t92 = s.thd[2] * t11;
-        let t93 = s.thd[2] * t12;
-        let t94 = t81 * (t81 - t92 * k[24]) + t77 * (t77 - t92 * k[22])
-            + t84 * (t93 * k[0] + t84)
-            + (s.thdd[2] * t75
-                + s.thd[2]
-                    * (t93 * t74 - t11 * (t90 + t89) + k[0] * (t12 * t84 - t92 * t64)));
-        let t95 = t58 * (t59 * t86 - t82 * t91 - t83 * t94);
-        let t96 = t4 + t95;
-        let t97 = k[41] * (T::from_f64(2.0) * (k[8] * t96 - t4));
-        let t98 = k[0] * t3;
-        let t99 = t98 + t81;
-        let t100 = k[11] * t99;
-        let t101 = (t62 - t61) * k[11];
-        let t102 = (t19 + t64) * k[11];
-        let t103 = T::from_f64(1.0) / (t101 * t101 + t102 * t102);
-        let t104 = T::from_f64(2.0) * t101;
-        let t105 = k[0] * t85;
-        let t106 = t105 + t84;
-        let t107 = k[11] * t106;
-        let t108 = T::from_f64(2.0) * t102;
-        let t109 = t100 * t104 + t107 * t108;
-        let t110 = t101 * t103;
-        let t111 = t110 * t103;
-        let t112 = t100 * t103 - t109 * t111;
-        let t113 = t102 * t103;
-        let t114 = k[14] * (T::from_f64(2.0) * (t100 * t113 - t107 * t110));
-        let t115 = t113 * t103;
-        let t116 = t107 * t103 - t109 * t115;
-        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t1);
-        let t118 = t58 * (t78 * t86 - t79 * t91 - t80 * t94);
-        let t119 = t117 + t118;
-        let t120 = k[14]
-            * (T::from_f64(2.0)
-                * (t100 * t116 + t113 * (k[11] * t119)
-                    - (t107 * t112 + t110 * (k[11] * t96))));
-        let t121 = k[8] * t97 - k[11] * (t112 * t114 + t110 * t120);
-        let t122 = k[41] * (T::from_f64(2.0) * (k[8] * t106 - t105));
-        let t123 = k[0] * (k[8] * t122 - k[11] * (t110 * t114) - t122);
-        let t124 = k[41] * (T::from_f64(2.0) * (k[8] * t99 - t98));
-        let t125 = k[0] * (k[11] * (t113 * t114) + k[8] * t124 - t124);
-        let t126 = k[41] * (T::from_f64(2.0) * (k[8] * t119 - t117));
-        let t127 = k[11] * (t116 * t114 + t113 * t120) + k[8] * t126;
-        let t128 = t100 * t114;
-        let t129 = t107 * t114;
-        let t130 = t111 * t129 - t115 * t128;
-        let t131 = k[11] * (t103 * t128 + t108 * t130) - k[18];
-        let t132 = t104 * t130 - t103 * t129;
-        let t133 = t92 * k[24];
-        let t134 = t81 - t133;
-        let t135 = k[11] * t134;
-        let t136 = t92 * k[22];
-        let t137 = t77 - t136;
-        let t138 = k[11] * t137;
-        let t139 = T::from_f64(0.8660254037844386) * t135 - T::from_f64(0.5) * t138;
-        let t140 = (k[23] + t15 + t62) * k[11];
-        let t141 = t46 * k[11];
-        let t142 = T::from_f64(0.8660254037844386) * t140 - T::from_f64(0.5) * t141;
-        let t143 = (T::from_f64(1.0) - t142 * t142).sqrt();
-        let t144 = T::from_f64(1.0) / t143;
-        let t145 = k[14] * (T::from_f64(2.0) * (t139 * t144));
-        let t146 = t144 * t144;
-        let t147 = T::from_f64(1.0) / (T::from_f64(2.0) * t143);
-        let t148 = T::from_f64(2.0) * t142;
-        let t149 = t146 * (t147 * (t139 * t148));
-        let t150 = s.thdd[2] * t11 + t12 * (s.thd[2] * s.thd[2]);
-        let t151 = k[24] * t150;
-        let t152 = t118 - t151;
-        let t153 = k[11] * t152;
-        let t154 = t58 * (t60 * t86 - t67 * t91 - t73 * t94);
-        let t155 = k[22] * t150;
-        let t156 = t154 - t155;
-        let t157 = k[11] * t156;
-        let t158 = t145 * t149
-            + t144
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t144
-                            * (T::from_f64(0.8660254037844386) * t153
-                                - T::from_f64(0.5) * t157) + t139 * t149)));
-        let t159 = T::from_f64(-0.5) * t135 - T::from_f64(0.8660254037844386) * t138;
-        let t160 = (t20 + t64) * k[11];
-        let t161 = T::from_f64(-0.5) * t140 - T::from_f64(0.8660254037844386) * t141;
-        let t162 = T::from_f64(1.0) / (t161 * t161 + t160 * t160);
-        let t163 = t160 * t162;
-        let t164 = k[0] * t93;
-        let t165 = t164 + t84;
-        let t166 = k[11] * t165;
-        let t167 = t161 * t162;
-        let t168 = k[14] * (T::from_f64(2.0) * (t159 * t163 - t166 * t167));
-        let t169 = t163 * t162;
-        let t170 = T::from_f64(2.0) * t161;
-        let t171 = T::from_f64(2.0) * t160;
-        let t172 = t159 * t170 + t166 * t171;
-        let t173 = t166 * t162 - t169 * t172;
-        let t174 = k[0] * (s.thdd[2] * t12 - s.thd[2] * t92);
-        let t175 = t174 + t95;
-        let t176 = t167 * t162;
-        let t177 = t159 * t162 - t176 * t172;
-        let t178 = k[14]
-            * (T::from_f64(2.0)
-                * (t163
-                    * (T::from_f64(-0.5) * t153 - T::from_f64(0.8660254037844386) * t157)
-                    + t159 * t173 - (t167 * (k[11] * t175) + t166 * t177)));
-        let t179 = t168 * t173 + t163 * t178;
-        let t180 = k[41] * (T::from_f64(2.0) * (t151 + k[8] * t152));
-        let t181 = k[11]
-            * (T::from_f64(0.8660254037844386) * t158 - T::from_f64(0.5) * t179)
-            + k[8] * t180;
-        let t182 = t87 * k[24];
-        let t183 = t81 - t182;
-        let t184 = k[11] * t183;
-        let t185 = t87 * k[22];
-        let t186 = t185 + t77;
-        let t187 = k[11] * t186;
-        let t188 = T::from_f64(-0.8660254037844386) * t184 - T::from_f64(0.5) * t187;
-        let t189 = (k[23] + t9 + t62) * k[11];
-        let t190 = t41 * k[11];
-        let t191 = T::from_f64(-0.8660254037844386) * t189 - T::from_f64(0.5) * t190;
-        let t192 = T::from_f64(2.0) * t191;
-        let t193 = (T::from_f64(1.0) - t191 * t191).sqrt();
-        let t194 = T::from_f64(1.0) / (T::from_f64(2.0) * t193);
-        let t195 = T::from_f64(1.0) / t193;
-        let t196 = t195 * t195;
-        let t197 = t188 * t192 * t194 * t196;
-        let t198 = k[14] * (T::from_f64(2.0) * (t188 * t195));
-        let t199 = s.thdd[1] * t7 + t8 * (s.thd[1] * s.thd[1]);
-        let t200 = k[24] * t199;
-        let t201 = t118 - t200;
-        let t202 = k[11] * t201;
-        let t203 = k[22] * t199;
-        let t204 = t203 + t154;
-        let t205 = k[11] * t204;
-        let t206 = t197 * t198
-            + t195
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t188 * t197
-                            + t195
-                                * (T::from_f64(-0.8660254037844386) * t202
-                                    - T::from_f64(0.5) * t205))));
-        let t207 = k[0] * t88;
-        let t208 = t207 + t84;
-        let t209 = k[11] * t208;
-        let t210 = T::from_f64(0.8660254037844386) * t190 - T::from_f64(0.5) * t189;
-        let t211 = (t22 + t64) * k[11];
-        let t212 = T::from_f64(1.0) / (t210 * t210 + t211 * t211);
-        let t213 = T::from_f64(0.8660254037844386) * t187 - T::from_f64(0.5) * t184;
-        let t214 = T::from_f64(2.0) * t210;
-        let t215 = T::from_f64(2.0) * t211;
-        let t216 = t213 * t214 + t209 * t215;
-        let t217 = t211 * t212;
-        let t218 = t217 * t212;
-        let t219 = t209 * t212 - t216 * t218;
-        let t220 = t210 * t212;
-        let t221 = k[14] * (T::from_f64(2.0) * (t213 * t217 - t209 * t220));
-        let t222 = t220 * t212;
-        let t223 = t213 * t212 - t216 * t222;
-        let t224 = k[0] * (s.thdd[1] * t8 - s.thd[1] * t87);
-        let t225 = t224 + t95;
-        let t226 = k[14]
-            * (T::from_f64(2.0)
-                * (t213 * t219
-                    + t217
-                        * (T::from_f64(0.8660254037844386) * t205
-                            - T::from_f64(0.5) * t202)
-                    - (t209 * t223 + t220 * (k[11] * t225))));
-        let t227 = t219 * t221 + t217 * t226;
-        let t228 = k[41] * (T::from_f64(2.0) * (t200 + k[8] * t201));
-        let t229 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t206 - T::from_f64(0.5) * t227)
-            + k[8] * t228;
-        let t230 = t139 * t145 * t146 * t147 * t148;
-        let t231 = t166 * t168;
-        let t232 = t159 * t168;
-        let t233 = t231 * t176 - t232 * t169;
-        let t234 = t231 * t162 - t233 * t170;
-        let t235 = T::from_f64(0.8660254037844386) * t230 + T::from_f64(0.5) * t234;
-        let t236 = t209 * t221;
-        let t237 = t212 * t236;
-        let t238 = t213 * t221;
-        let t239 = t222 * t236 - t218 * t238;
-        let t240 = t214 * t239;
-        let t241 = t192 * (t194 * (t196 * (t188 * t198)));
-        let t242 = T::from_f64(0.5) * (t237 - t240)
-            - T::from_f64(0.8660254037844386) * t241;
-        let t243 = t181 + t229 + t127 + k[49] * (T::from_f64(2.0) * t118)
-            - k[11] * (t235 + t242 + t132) - h_ext[0];
-        let t244 = k[41] * (T::from_f64(2.0) * (t155 + k[8] * t156));
-        let t245 = k[11]
-            * (T::from_f64(-0.5) * t158 - T::from_f64(0.8660254037844386) * t179)
-            + k[8] * t244;
-        let t246 = k[41] * (T::from_f64(2.0) * (k[8] * t204 - t203));
-        let t247 = k[11]
-            * (T::from_f64(0.8660254037844386) * t227 - T::from_f64(0.5) * t206)
-            + k[8] * t246;
-        let t248 = k[11] * t77;
-        let t249 = t40 * k[11];
-        let t250 = T::from_f64(2.0) * t249;
-        let t251 = (T::from_f64(1.0) - t249 * t249).sqrt();
-        let t252 = T::from_f64(1.0) / (T::from_f64(2.0) * t251);
-        let t253 = T::from_f64(1.0) / t251;
-        let t254 = t253 * t253;
-        let t255 = t248 * t250 * t252 * t254;
-        let t256 = k[14] * (T::from_f64(2.0) * (t248 * t253));
-        let t257 = T::from_f64(0.8660254037844386) * t234 - T::from_f64(0.5) * t230;
-        let t258 = T::from_f64(0.8660254037844386) * (t240 - t237)
-            - T::from_f64(0.5) * t241;
-        let t259 = t245 + t247
-            + k[11]
-                * (t255 * t256
-                    + t253
-                        * (k[14]
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
+        let t2 = s.th[1].sin();
+        let t3 = s.th[1].cos();
+        let t4 = k[51] + k[0] * t3;
+        let t5 = T::from_f64(0.5) * t4;
+        let t6 = k[51] + k[0] * t1;
+        let t7 = -t5 - t6;
+        let t8 = s.th[2].sin();
+        let t9 = s.th[2].cos();
+        let t10 = k[51] + k[0] * t9;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = T::from_f64(0.8660254037844386) * t4;
+        let t13 = T::from_f64(0.5) * t10;
+        let t14 = -t13 - t6;
+        let t15 = -(t11 * t7) - t12 * t14;
+        let t16 = t15 * t15;
+        let t17 = k[0] * t0;
+        let t18 = t17 - k[0] * t8;
+        let t19 = t17 - k[0] * t2;
+        let t20 = t12 * t18 + t11 * t19;
+        let t21 = t19 * t14 - t7 * t18;
+        let t22 = t16 * (t20 * t20 + t21 * t21 + t16);
+        let t23 = T::from_f64(1.0) / t22;
+        let t24 = t16 * t23;
+        let t25 = t14 * t14 + t11 * t11 + t18 * t18;
+        let t26 = t7 * t7 + t12 * t12 + t19 * t19;
+        let t27 = t7 * t14 - t12 * t11 + t19 * t18;
+        let t28 = t24 * (T::from_f64(0.5) * t25 * (t26 - t27));
+        let t29 = t24 * (T::from_f64(0.5) * t26 * (t25 - t27));
+        let t30 = t7 * t28 + t14 * t29;
+        let t31 = t12 * t28 - t11 * t29;
+        let t32 = t19 * t28 + t18 * t29;
+        let t33 = k[11] - (t30 * t30 + t31 * t31 + t32 * t32);
+        let t34 = t15 * (t23 * t33).sqrt();
+        let t35 = t30 - t20 * t34;
+        let t36 = t31 - t21 * t34;
+        let t37 = t36 - t12;
+        let t38 = t32 - t15 * t34;
+        let t39 = t38 - t18;
+        let t40 = t38 - t19;
+        let t41 = t11 + t36;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t35 - t14;
+        let t44 = t35 - t7;
+        let t45 = t40 * t43 - t44 * t39;
+        let t46 = t44 * t41 - t37 * t43;
+        let t47 = t35 * t42 + t36 * t45 + t38 * t46;
+        let t48 = T::from_f64(1.0) / t47;
+        let t49 = t6 + t35;
+        let t50 = k[20] + k[0] * t49;
+        let t51 = t38 - t17;
+        let t52 = t0 * t50 + k[0] * (t1 * t51);
+        let t53 = s.thd[0] * t52;
+        let t54 = t35 * t39 - t38 * t43;
+        let t55 = k[23] * t36;
+        let t56 = k[25] * t49;
+        let t57 = t55 - k[46] - t56;
+        let t58 = t2 * t57 + k[0] * (t3 * t51);
+        let t59 = s.thd[1] * t58;
+        let t60 = t38 * t44 - t35 * t40;
+        let t61 = k[20] - t55 - t56;
+        let t62 = t8 * t61 + k[0] * (t9 * t51);
+        let t63 = s.thd[2] * t62;
+        let t64 = t48 * (-(t45 * t53) - t54 * t59 - t60 * t63);
+        let t65 = t64 * t64;
+        let t66 = t38 * t41 - t36 * t39;
+        let t67 = t36 * t40 - t38 * t37;
+        let t68 = t48 * (-(t42 * t53) - t66 * t59 - t67 * t63);
+        let t69 = s.thd[0] * t0;
+        let t70 = t36 * t43 - t35 * t41;
+        let t71 = t35 * t37 - t36 * t44;
+        let t72 = t48 * (-(t46 * t53) - t70 * t59 - t71 * t63);
+        let t73 = s.thd[0] * t1;
+        let t74 = t1 * t72;
+        let t75 = t65 + t68 * (t69 * k[0] + t68) + t72 * (t73 * k[0] + t72)
+            + (s.thdd[0] * t52
+                + s.thd[0] * (t73 * t50 + t0 * (k[0] * t68) + k[0] * (t74 - t69 * t51)));
+        let t76 = s.thd[1] * t2;
+        let t77 = s.thd[1] * t3;
+        let t78 = k[23] * t64;
+        let t79 = k[25] * t68;
+        let t80 = t3 * t72;
+        let t81 = t68 * (t68 - t76 * k[25]) + t64 * (t76 * k[23] + t64)
+            + t72 * (t77 * k[0] + t72)
+            + (s.thdd[1] * t58
+                + s.thd[1] * (t77 * t57 + t2 * (t78 - t79) + k[0] * (t80 - t76 * t51)));
+        let t82 = s.thd[2] * t8;
+        let t83 = s.thd[2] * t9;
+        let t84 = t9 * t72;
+        let t85 = t68 * (t68 - t82 * k[25]) + t64 * (t64 - t82 * k[23])
+            + t72 * (t83 * k[0] + t72)
+            + (s.thdd[2] * t62
+                + s.thd[2] * (t83 * t61 + t8 * (-t78 - t79) + k[0] * (t84 - t82 * t51)));
+        let t86 = t48 * (-(t46 * t75) - t70 * t81 - t71 * t85);
+        let t87 = k[7] * t86 - k[8];
+        let t88 = t48 * (-(t42 * t75) - t66 * t81 - t67 * t85);
+        let t89 = t0 * t88;
+        let t90 = T::from_f64(1.0) / (k[11] - t36 * t36);
+        let t91 = t74 + t0 * t68;
+        let t92 = s.thdd[2] * t8;
+        let t93 = k[0] * (s.thd[2] * t83 + t92);
+        let t94 = t88 - T::from_f64(0.5) * t93;
+        let t95 = T::from_f64(0.8660254037844386) * (t13 + t49) - T::from_f64(0.5) * t41;
+        let t96 = T::from_f64(1.0) / (k[11] - t95 * t95);
+        let t97 = k[12] * t96;
+        let t98 = k[0] * t82;
+        let t99 = t68 - T::from_f64(0.5) * t98;
+        let t100 = t64 - T::from_f64(0.8660254037844386) * t98;
+        let t101 = T::from_f64(0.8660254037844386) * t99 - T::from_f64(0.5) * t100;
+        let t102 = T::from_f64(2.0) * t95;
+        let t103 = t96 * t96;
+        let t104 = t101 * t102 * t103;
+        let t105 = k[12] * t104;
+        let t106 = t95 * t101;
+        let t107 = k[12] * (T::from_f64(2.0) * (t96 * t106));
+        let t108 = t101 * (t96 * t107);
+        let t109 = t48 * (-(t45 * t75) - t54 * t81 - t60 * t85);
+        let t110 = t109 - T::from_f64(0.8660254037844386) * t93;
+        let t111 = t108
+            + t95
+                * (t104 * t107
+                    + t96
+                        * (k[12]
                             * (T::from_f64(2.0)
-                                * (t248 * t255 + t253 * (k[11] * t154)))))
-            + k[8] * (k[41] * (T::from_f64(2.0) * (k[8] * t154)))
-            + k[49] * (T::from_f64(2.0) * t154)
-            - k[11] * (t257 + t258 + t250 * (t252 * (t254 * (t248 * t256)))) - h_ext[1];
-        let t260 = k[41] * (T::from_f64(2.0) * (k[8] * t175 - t174));
-        let t261 = k[8] * t260 - k[11] * (t168 * t177 + t167 * t178);
-        let t262 = k[41] * (T::from_f64(2.0) * (k[8] * t225 - t224));
-        let t263 = k[8] * t262 - k[11] * (t223 * t221 + t220 * t226);
-        let t264 = k[11] * (t232 * t162 + t233 * t171) - k[18];
-        let t265 = k[11] * (t212 * t238 + t215 * t239) - k[18];
-        let t266 = t261 + t263 + t121 + k[49] * (T::from_f64(2.0) * t95)
-            - (t264 + t265 + t131 - k[38]) - h_ext[2];
-        let t267 = s.thdd[1] * k[7];
-        let t268 = k[41] * (T::from_f64(2.0) * (k[8] * t208 - t207));
-        let t269 = k[0] * (k[8] * t268 - k[11] * (t220 * t221) - t268);
-        let t270 = t217 * t221;
-        let t271 = t195 * t198;
-        let t272 = k[41] * (T::from_f64(2.0) * (k[8] * t186 - t185));
-        let t273 = k[41] * (T::from_f64(2.0) * (t182 + k[8] * t183));
-        let t274 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (k[11]
-                    * (T::from_f64(0.8660254037844386) * t270 - T::from_f64(0.5) * t271)
-                    + k[8] * t272 - t272)
-                + T::from_f64(0.5)
-                    * (t273
-                        - (k[11]
-                            * (T::from_f64(-0.8660254037844386) * t271
-                                - T::from_f64(0.5) * t270) + k[8] * t273)));
-        let t275 = s.thdd[2] * k[7];
-        let t276 = k[41] * (T::from_f64(2.0) * (k[8] * t165 - t164));
-        let t277 = k[0] * (k[8] * t276 - k[11] * (t167 * t168) - t276);
-        let t278 = k[41] * (T::from_f64(2.0) * (t136 + k[8] * t137));
-        let t279 = t144 * t145;
-        let t280 = t163 * t168;
-        let t281 = k[41] * (T::from_f64(2.0) * (t133 + k[8] * t134));
-        let t282 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (t278
-                    - (k[11]
-                        * (T::from_f64(-0.5) * t279
-                            - T::from_f64(0.8660254037844386) * t280) + k[8] * t278))
-                + T::from_f64(0.5)
-                    * (t281
-                        - (k[11]
-                            * (T::from_f64(0.8660254037844386) * t279
-                                - T::from_f64(0.5) * t280) + k[8] * t281)));
-        let out_tau1 = t0
-            + (t0
-                + (t2 * (k[0] * (t121 - t97)) - t3 * t123
-                    + (t85 * t125 + t1 * (k[0] * (t127 - t126)))))
-            - (t2 * (k[16] + s.thd[0] * t125 + k[0] * (k[17] + t131))
-                - t1 * (s.thd[0] * t123 - k[0] * (k[11] * t132)))
-            - t65 * (t58 * (t48 * t243 + t53 * t259 + t56 * t266))
+                                * (t106 * t104
+                                    + t96
+                                        * (t101 * t101
+                                            + t95
+                                                * (T::from_f64(0.8660254037844386) * t94
+                                                    - T::from_f64(0.5) * t110))))));
+        let t112 = k[0] * t83 + t72;
+        let t113 = t102
+            * (t103 * (k[12] * (t99 * t99 + t100 * t100 + t112 * t112) - t106 * t107));
+        let t114 = s.thdd[1] * t2;
+        let t115 = k[0] * (s.thd[1] * t77 + t114);
+        let t116 = t88 - T::from_f64(0.5) * t115;
+        let t117 = -(T::from_f64(0.8660254037844386) * (t5 + t49))
+            - T::from_f64(0.5) * t37;
+        let t118 = T::from_f64(1.0) / (k[11] - t117 * t117);
+        let t119 = k[12] * t118;
+        let t120 = k[0] * t76;
+        let t121 = t68 - T::from_f64(0.5) * t120;
+        let t122 = T::from_f64(0.8660254037844386) * t120 + t64;
+        let t123 = -(T::from_f64(0.8660254037844386) * t121) - T::from_f64(0.5) * t122;
+        let t124 = T::from_f64(2.0) * t117;
+        let t125 = t118 * t118;
+        let t126 = t123 * t124 * t125;
+        let t127 = k[12] * t126;
+        let t128 = t117 * t123;
+        let t129 = k[12] * (T::from_f64(2.0) * (t118 * t128));
+        let t130 = t123 * (t118 * t129);
+        let t131 = T::from_f64(0.8660254037844386) * t115 + t109;
+        let t132 = t130
+            + t117
+                * (t126 * t129
+                    + t118
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t128 * t126
+                                    + t118
+                                        * (t123 * t123
+                                            + t117
+                                                * (-(T::from_f64(0.8660254037844386) * t116)
+                                                    - T::from_f64(0.5) * t131))))));
+        let t133 = k[0] * t77 + t72;
+        let t134 = t130
+            - t124
+                * (t125
+                    * (k[12] * (t121 * t121 + t122 * t122 + t133 * t133) - t128 * t129));
+        let t135 = s.thdd[0] * t0;
+        let t136 = s.thd[0] * s.thd[0];
+        let t137 = s.thd[2] * s.thd[2];
+        let t138 = t92 + t9 * t137;
+        let t139 = s.thd[1] * s.thd[1];
+        let t140 = t3 * t139;
+        let t141 = T::from_f64(2.0) * t94 * t97 + T::from_f64(2.0) * t99 * t105
+            - T::from_f64(0.8660254037844386) * t111
+            - T::from_f64(0.8660254037844386) * (t113 - t108)
+            + (T::from_f64(2.0) * t116 * t119 + T::from_f64(2.0) * t121 * t127
+                + T::from_f64(0.8660254037844386) * t132
+                - T::from_f64(0.8660254037844386) * t134
+                + (k[9] * (t135 + t1 * t136)
+                    + (k[27] * (t114 + (t138 + t140)) + k[28] * t88)
+                    + t90
+                        * (s.thd[0] * (t73 * k[17] + k[14] * (t90 * (t36 * (t0 * t64))))
+                            + (t135 * k[17] + k[13] * t88
+                                + k[16] * (t90 * (t36 * (t68 * t64))))))) - h_ext[0];
+        let t142 = k[13] * t109;
+        let t143 = T::from_f64(2.0) * t110 * t97 + T::from_f64(2.0) * t100 * t105
+            + T::from_f64(0.5) * t111 - T::from_f64(0.5) * (t108 - t113)
+            + (T::from_f64(2.0) * t131 * t119 + T::from_f64(2.0) * t122 * t127
+                + T::from_f64(0.5) * t132 - T::from_f64(0.5) * t134
+                + (k[30] * (t138 - t140 - t114) + k[28] * t109
+                    + t90
+                        * (t142
+                            + t36
+                                * (t90
+                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t91)
+                                        + (t36 * (-t142 - k[16] * (t90 * (t36 * t65)))
+                                            - k[13] * (t68 * t68 + t72 * t72))))))) - h_ext[1];
+        let t144 = s.thdd[2] * t9;
+        let t145 = s.thdd[1] * t3;
+        let t146 = s.thdd[0] * t1;
+        let t147 = T::from_f64(2.0) * (k[0] * (t144 - s.thd[2] * t82) + t86) * t97
+            + T::from_f64(2.0) * t112 * t105
+            + (T::from_f64(2.0) * (k[0] * (t145 - s.thd[1] * t76) + t86) * t119
+                + T::from_f64(2.0) * t133 * t127
+                + (k[31]
+                    + k[32] * (t8 * t137 - t144 + t2 * t139 - t145 + t0 * t136 - t146)
+                    + k[28] * t86
+                    + t90
+                        * (s.thd[0] * (k[14] * (t90 * (t36 * (t1 * t64))) - t69 * k[17])
+                            + (t146 * k[17] + k[13] * t86
+                                + k[16] * (t90 * (t36 * (t64 * t72))))))) - h_ext[2];
+        let t148 = k[33] * t88;
+        let t149 = T::from_f64(0.25) * t36;
+        let t150 = T::from_f64(0.8660254037844386) * t49;
+        let t151 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
+        let t152 = T::from_f64(1.0) / (t36 * (-t149 - t150) + t151);
+        let t153 = k[37] * t49;
+        let t154 = k[29] * t36;
+        let t155 = k[36] * t49;
+        let t156 = t2 * t64;
+        let t157 = k[29] * t109;
+        let t158 = k[26] * t88;
+        let t159 = T::from_f64(1.0) / (t151 + t36 * (t150 - t149));
+        let t160 = t8 * t64;
+        let out_tau1 = t1 * t87 + (s.thdd[0] * k[10] + k[7] * t89)
+            + t90
+                * (t64 * (t36 * (t90 * (s.thd[0] * k[15] + k[14] * t91)))
+                    + (s.thdd[0] * k[18] + k[17] * (t89 + t1 * t86)))
+            - t52 * (t48 * (t42 * t141 + t45 * t143 + t46 * t147))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t267
-            + (t267
-                + (t8 * (k[0] * (t263 - t262)) - t87 * t269
-                    + (t88 * t274
-                        + t7
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t247 - t246)
-                                    + T::from_f64(0.5) * (t228 - t229))))))
-            - (t8 * (k[16] + s.thd[1] * t274 + k[0] * (k[17] + t265))
-                - t7
-                    * (s.thd[1] * t269
-                        + k[0]
-                            * (T::from_f64(0.5) * (k[11] * t242)
-                                - T::from_f64(0.8660254037844386) * (k[11] * t258))))
-            - t71 * (t58 * (t79 * t243 + t67 * t259 + t82 * t266))
+        let out_tau2 = t2 * (t148 + k[34] * t109) + (s.thdd[1] * k[35] + t3 * t87)
+            + t152
+                * (t152
+                    * (t68
+                        * (t2
+                            * (t68 * (k[41] * t36 + k[38] * t49)
+                                + t64 * (k[42] * t36 + k[39] * t49))
+                            + (s.thd[1] * (k[40] * t36 + t153)
+                                + t3 * (t72 * (t154 + t155))))
+                        + t64
+                            * (t36 * (s.thd[1] * k[43] + k[44] * t156 + k[26] * t80)
+                                + t49 * (s.thd[1] * k[40] + k[45] * t156 + k[29] * t80)))
+                    + (t2 * (t157 - t158) + (s.thdd[1] * k[18] + k[17] * (t3 * t86))))
+            - t58 * (t48 * (t66 * t141 + t54 * t143 + t70 * t147))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t275
-            + (t275
-                + (t12 * (k[0] * (t261 - t260)) - t92 * t277
-                    + (t93 * t282
-                        + t11
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t244 - t245)
-                                    + T::from_f64(0.5) * (t180 - t181))))))
-            - (t12 * (k[16] + s.thd[2] * t282 + k[0] * (k[17] + t264))
-                - t11
-                    * (s.thd[2] * t277
-                        + k[0]
-                            * (T::from_f64(0.8660254037844386) * (k[11] * t257)
-                                + T::from_f64(0.5) * (k[11] * t235))))
-            - t75 * (t58 * (t80 * t243 + t73 * t259 + t83 * t266))
+        let out_tau3 = t8 * (t148 + k[47] * t109) + (s.thdd[2] * k[35] + t9 * t87)
+            + t159
+                * (t159
+                    * (t68
+                        * (t8
+                            * (t68 * (k[44] * t36 + k[38] * t49)
+                                + t64 * (k[42] * t36 + k[48] * t49))
+                            + (s.thd[2] * (t153 + k[49] * t36)
+                                + t9 * (t72 * (t155 - t154))))
+                        + t64
+                            * (t36 * (s.thd[2] * k[43] + k[41] * t160 + k[26] * t84)
+                                + t49 * (s.thd[2] * k[49] + k[45] * t160 - k[29] * t84)))
+                    + (t8 * (-t158 - t157) + (s.thdd[2] * k[18] + k[17] * (t9 * t86))))
+            - t62 * (t48 * (t67 * t141 + t60 * t143 + t71 * t147))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t26;
-        let out_height = t37;
-        let out_det_phi_x = t57;
+        let out_gram_z = t22;
+        let out_height = t33;
+        let out_det_phi_x = t47;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -2266,417 +1656,273 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = s.thdd[0] * k[7];
-        let t1 = s.th[0].sin();
-        let t2 = s.th[0].cos();
-        let t3 = s.thd[0] * t1;
-        let t4 = k[0] * (s.thdd[0] * t2 - s.thd[0] * t3);
-        let t5 = k[0] * t2;
-        let t6 = k[43] - t5;
-        let t7 = s.th[1].sin();
-        let t8 = s.th[1].cos();
-        let t9 = t8 * k[24];
-        let t10 = t6 - t9;
-        let t11 = s.th[2].sin();
-        let t12 = s.th[2].cos();
-        let t13 = k[21] + t12 * k[22];
-        let t14 = k[21] + t8 * k[22];
-        let t15 = t12 * k[24];
-        let t16 = t6 - t15;
-        let t17 = t13 * t10 + t14 * t16;
-        let t18 = t17 * t17;
-        let t19 = k[0] * t1;
-        let t20 = k[0] * t11;
-        let t21 = t19 - t20;
-        let t22 = k[0] * t7;
-        let t23 = t19 - t22;
-        let t24 = t14 * t21 + t13 * t23;
-        let t25 = t23 * t16 - t10 * t21;
-        let t26 = t18 * (t24 * t24 + t25 * t25 + t18);
-        let t27 = T::from_f64(1.0) / t26;
-        let t28 = t18 * t27;
-        let t29 = t7 - t11;
-        let t30 = k[46] * (t7 * t11);
-        let t31 = t28
-            * ((T::from_f64(0.5) * (t16 * t16 + t13 * t13)
-                + T::from_f64(0.5) * (t21 * t21))
-                * (t8 * (k[44] + (t2 + t12) * k[45])
-                    + (t1 * (t29 * k[47]) + (k[48] - k[45] * (t2 * t12) - t30))));
-        let t32 = t28
-            * ((T::from_f64(0.5) * (t10 * t10 + t14 * t14)
-                + T::from_f64(0.5) * (t23 * t23))
-                * (t12 * (k[44] + (t2 + t8) * k[45])
-                    + (t1 * (k[46] * t29) + (k[48] - k[45] * (t2 * t8) - t30))));
-        let t33 = t10 * t31 + t16 * t32;
-        let t34 = -t17;
-        let t35 = t14 * t31 - t13 * t32;
-        let t36 = t23 * t31 + t21 * t32;
-        let t37 = k[39] - (t33 * t33 + t35 * t35 + t36 * t36);
-        let t38 = t34 * (t27 * t37).sqrt();
-        let t39 = t33 - t24 * t38;
-        let t40 = t35 - t25 * t38;
-        let t41 = t40 - t14;
-        let t42 = t36 - t34 * t38;
-        let t43 = t42 - t21;
-        let t44 = t41 * t43;
-        let t45 = t42 - t23;
-        let t46 = t13 + t40;
-        let t47 = t45 * t46;
-        let t48 = t44 - t47;
-        let t49 = t39 - t16;
-        let t50 = t45 * t49;
-        let t51 = t39 - t10;
-        let t52 = t51 * t43;
-        let t53 = t50 - t52;
-        let t54 = t51 * t46;
-        let t55 = t41 * t49;
-        let t56 = t54 - t55;
-        let t57 = t39 * t48 + t40 * t53 + t42 * t56;
-        let t58 = T::from_f64(1.0) / t57;
-        let t59 = t55 - t54;
-        let t60 = t52 - t50;
-        let t61 = k[42] + t5;
-        let t62 = t61 + t39;
-        let t63 = k[20] + k[0] * t62;
-        let t64 = t42 - t19;
-        let t65 = t1 * t63 + k[0] * (t2 * t64);
-        let t66 = s.thd[0] * t65;
-        let t67 = t39 * t43 - t42 * t49;
-        let t68 = k[20] - k[24] * t62;
-        let t69 = k[22] * t40;
-        let t70 = t68 + t69;
-        let t71 = t7 * t70 + k[0] * (t8 * t64);
-        let t72 = s.thd[1] * t71;
-        let t73 = t42 * t51 - t39 * t45;
-        let t74 = t68 - t69;
-        let t75 = t11 * t74 + k[0] * (t12 * t64);
-        let t76 = s.thd[2] * t75;
-        let t77 = t58 * (t60 * t66 - t67 * t72 - t73 * t76);
-        let t78 = t47 - t44;
-        let t79 = t42 * t46 - t40 * t43;
-        let t80 = t40 * t45 - t42 * t41;
-        let t81 = t58 * (t78 * t66 - t79 * t72 - t80 * t76);
-        let t82 = t40 * t49 - t39 * t46;
-        let t83 = t39 * t41 - t40 * t51;
-        let t84 = t58 * (t59 * t66 - t82 * t72 - t83 * t76);
-        let t85 = s.thd[0] * t2;
-        let t86 = t77 * t77 + t81 * (t3 * k[0] + t81) + t84 * (t85 * k[0] + t84)
-            + (s.thdd[0] * t65
-                + s.thd[0]
-                    * (t85 * t63 + t1 * (k[0] * t81) + k[0] * (t2 * t84 - t3 * t64)));
-        let t87 = s.thd[1] * t7;
-        let t88 = s.thd[1] * t8;
-        let t89 = k[22] * t77;
-        let t90 = k[24] * t81;
-        let t91 = t81 * (t81 - t87 * k[24]) + t77 * (t87 * k[22] + t77)
-            + t84 * (t88 * k[0] + t84)
-            + (s.thdd[1] * t71
-                + s.thd[1]
-                    * (t88 * t70 + t7 * (t89 - t90) + k[0] * (t8 * t84 - t87 * t64)));
-        let t92 = s.thd[2] * t11;
-        let t93 = s.thd[2] * t12;
-        let t94 = t81 * (t81 - t92 * k[24]) + t77 * (t77 - t92 * k[22])
-            + t84 * (t93 * k[0] + t84)
-            + (s.thdd[2] * t75
-                + s.thd[2]
-                    * (t93 * t74 - t11 * (t90 + t89) + k[0] * (t12 * t84 - t92 * t64)));
-        let t95 = t58 * (t59 * t86 - t82 * t91 - t83 * t94);
-        let t96 = t4 + t95;
-        let t97 = k[41] * (T::from_f64(2.0) * (k[8] * t96 - t4));
-        let t98 = k[0] * t3;
-        let t99 = t98 + t81;
-        let t100 = k[11] * t99;
-        let t101 = (t62 - t61) * k[11];
-        let t102 = (t19 + t64) * k[11];
-        let t103 = T::from_f64(1.0) / (t101 * t101 + t102 * t102);
-        let t104 = T::from_f64(2.0) * t101;
-        let t105 = k[0] * t85;
-        let t106 = t105 + t84;
-        let t107 = k[11] * t106;
-        let t108 = T::from_f64(2.0) * t102;
-        let t109 = t100 * t104 + t107 * t108;
-        let t110 = t101 * t103;
-        let t111 = t110 * t103;
-        let t112 = t100 * t103 - t109 * t111;
-        let t113 = t102 * t103;
-        let t114 = k[14] * (T::from_f64(2.0) * (t100 * t113 - t107 * t110));
-        let t115 = t113 * t103;
-        let t116 = t107 * t103 - t109 * t115;
-        let t117 = k[0] * (s.thd[0] * t85 + s.thdd[0] * t1);
-        let t118 = t58 * (t78 * t86 - t79 * t91 - t80 * t94);
-        let t119 = t117 + t118;
-        let t120 = k[14]
-            * (T::from_f64(2.0)
-                * (t100 * t116 + t113 * (k[11] * t119)
-                    - (t107 * t112 + t110 * (k[11] * t96))));
-        let t121 = k[8] * t97 - k[11] * (t112 * t114 + t110 * t120);
-        let t122 = k[41] * (T::from_f64(2.0) * (k[8] * t106 - t105));
-        let t123 = k[0] * (k[8] * t122 - k[11] * (t110 * t114) - t122);
-        let t124 = k[41] * (T::from_f64(2.0) * (k[8] * t99 - t98));
-        let t125 = k[0] * (k[11] * (t113 * t114) + k[8] * t124 - t124);
-        let t126 = k[41] * (T::from_f64(2.0) * (k[8] * t119 - t117));
-        let t127 = k[11] * (t116 * t114 + t113 * t120) + k[8] * t126;
-        let t128 = t100 * t114;
-        let t129 = t107 * t114;
-        let t130 = t111 * t129 - t115 * t128;
-        let t131 = k[11] * (t103 * t128 + t108 * t130) - k[18];
-        let t132 = t104 * t130 - t103 * t129;
-        let t133 = t92 * k[24];
-        let t134 = t81 - t133;
-        let t135 = k[11] * t134;
-        let t136 = t92 * k[22];
-        let t137 = t77 - t136;
-        let t138 = k[11] * t137;
-        let t139 = T::from_f64(0.8660254037844386) * t135 - T::from_f64(0.5) * t138;
-        let t140 = (k[23] + t15 + t62) * k[11];
-        let t141 = t46 * k[11];
-        let t142 = T::from_f64(0.8660254037844386) * t140 - T::from_f64(0.5) * t141;
-        let t143 = (T::from_f64(1.0) - t142 * t142).sqrt();
-        let t144 = T::from_f64(1.0) / t143;
-        let t145 = k[14] * (T::from_f64(2.0) * (t139 * t144));
-        let t146 = t144 * t144;
-        let t147 = T::from_f64(1.0) / (T::from_f64(2.0) * t143);
-        let t148 = T::from_f64(2.0) * t142;
-        let t149 = t146 * (t147 * (t139 * t148));
-        let t150 = s.thdd[2] * t11 + t12 * (s.thd[2] * s.thd[2]);
-        let t151 = k[24] * t150;
-        let t152 = t118 - t151;
-        let t153 = k[11] * t152;
-        let t154 = t58 * (t60 * t86 - t67 * t91 - t73 * t94);
-        let t155 = k[22] * t150;
-        let t156 = t154 - t155;
-        let t157 = k[11] * t156;
-        let t158 = t145 * t149
-            + t144
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t144
-                            * (T::from_f64(0.8660254037844386) * t153
-                                - T::from_f64(0.5) * t157) + t139 * t149)));
-        let t159 = T::from_f64(-0.5) * t135 - T::from_f64(0.8660254037844386) * t138;
-        let t160 = (t20 + t64) * k[11];
-        let t161 = T::from_f64(-0.5) * t140 - T::from_f64(0.8660254037844386) * t141;
-        let t162 = T::from_f64(1.0) / (t161 * t161 + t160 * t160);
-        let t163 = t160 * t162;
-        let t164 = k[0] * t93;
-        let t165 = t164 + t84;
-        let t166 = k[11] * t165;
-        let t167 = t161 * t162;
-        let t168 = k[14] * (T::from_f64(2.0) * (t159 * t163 - t166 * t167));
-        let t169 = t163 * t162;
-        let t170 = T::from_f64(2.0) * t161;
-        let t171 = T::from_f64(2.0) * t160;
-        let t172 = t159 * t170 + t166 * t171;
-        let t173 = t166 * t162 - t169 * t172;
-        let t174 = k[0] * (s.thdd[2] * t12 - s.thd[2] * t92);
-        let t175 = t174 + t95;
-        let t176 = t167 * t162;
-        let t177 = t159 * t162 - t176 * t172;
-        let t178 = k[14]
-            * (T::from_f64(2.0)
-                * (t163
-                    * (T::from_f64(-0.5) * t153 - T::from_f64(0.8660254037844386) * t157)
-                    + t159 * t173 - (t167 * (k[11] * t175) + t166 * t177)));
-        let t179 = t168 * t173 + t163 * t178;
-        let t180 = k[41] * (T::from_f64(2.0) * (t151 + k[8] * t152));
-        let t181 = k[11]
-            * (T::from_f64(0.8660254037844386) * t158 - T::from_f64(0.5) * t179)
-            + k[8] * t180;
-        let t182 = t87 * k[24];
-        let t183 = t81 - t182;
-        let t184 = k[11] * t183;
-        let t185 = t87 * k[22];
-        let t186 = t185 + t77;
-        let t187 = k[11] * t186;
-        let t188 = T::from_f64(-0.8660254037844386) * t184 - T::from_f64(0.5) * t187;
-        let t189 = (k[23] + t9 + t62) * k[11];
-        let t190 = t41 * k[11];
-        let t191 = T::from_f64(-0.8660254037844386) * t189 - T::from_f64(0.5) * t190;
-        let t192 = T::from_f64(2.0) * t191;
-        let t193 = (T::from_f64(1.0) - t191 * t191).sqrt();
-        let t194 = T::from_f64(1.0) / (T::from_f64(2.0) * t193);
-        let t195 = T::from_f64(1.0) / t193;
-        let t196 = t195 * t195;
-        let t197 = t188 * t192 * t194 * t196;
-        let t198 = k[14] * (T::from_f64(2.0) * (t188 * t195));
-        let t199 = s.thdd[1] * t7 + t8 * (s.thd[1] * s.thd[1]);
-        let t200 = k[24] * t199;
-        let t201 = t118 - t200;
-        let t202 = k[11] * t201;
-        let t203 = k[22] * t199;
-        let t204 = t203 + t154;
-        let t205 = k[11] * t204;
-        let t206 = t197 * t198
-            + t195
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t188 * t197
-                            + t195
-                                * (T::from_f64(-0.8660254037844386) * t202
-                                    - T::from_f64(0.5) * t205))));
-        let t207 = k[0] * t88;
-        let t208 = t207 + t84;
-        let t209 = k[11] * t208;
-        let t210 = T::from_f64(0.8660254037844386) * t190 - T::from_f64(0.5) * t189;
-        let t211 = (t22 + t64) * k[11];
-        let t212 = T::from_f64(1.0) / (t210 * t210 + t211 * t211);
-        let t213 = T::from_f64(0.8660254037844386) * t187 - T::from_f64(0.5) * t184;
-        let t214 = T::from_f64(2.0) * t210;
-        let t215 = T::from_f64(2.0) * t211;
-        let t216 = t213 * t214 + t209 * t215;
-        let t217 = t211 * t212;
-        let t218 = t217 * t212;
-        let t219 = t209 * t212 - t216 * t218;
-        let t220 = t210 * t212;
-        let t221 = k[14] * (T::from_f64(2.0) * (t213 * t217 - t209 * t220));
-        let t222 = t220 * t212;
-        let t223 = t213 * t212 - t216 * t222;
-        let t224 = k[0] * (s.thdd[1] * t8 - s.thd[1] * t87);
-        let t225 = t224 + t95;
-        let t226 = k[14]
-            * (T::from_f64(2.0)
-                * (t213 * t219
-                    + t217
-                        * (T::from_f64(0.8660254037844386) * t205
-                            - T::from_f64(0.5) * t202)
-                    - (t209 * t223 + t220 * (k[11] * t225))));
-        let t227 = t219 * t221 + t217 * t226;
-        let t228 = k[41] * (T::from_f64(2.0) * (t200 + k[8] * t201));
-        let t229 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t206 - T::from_f64(0.5) * t227)
-            + k[8] * t228;
-        let t230 = t139 * t145 * t146 * t147 * t148;
-        let t231 = t166 * t168;
-        let t232 = t159 * t168;
-        let t233 = t231 * t176 - t232 * t169;
-        let t234 = t231 * t162 - t233 * t170;
-        let t235 = T::from_f64(0.8660254037844386) * t230 + T::from_f64(0.5) * t234;
-        let t236 = t209 * t221;
-        let t237 = t212 * t236;
-        let t238 = t213 * t221;
-        let t239 = t222 * t236 - t218 * t238;
-        let t240 = t214 * t239;
-        let t241 = t192 * (t194 * (t196 * (t188 * t198)));
-        let t242 = T::from_f64(0.5) * (t237 - t240)
-            - T::from_f64(0.8660254037844386) * t241;
-        let t243 = t181 + t229 + t127 + k[49] * (T::from_f64(2.0) * t118)
-            - k[11] * (t235 + t242 + t132) - h_ext[0];
-        let t244 = k[41] * (T::from_f64(2.0) * (t155 + k[8] * t156));
-        let t245 = k[11]
-            * (T::from_f64(-0.5) * t158 - T::from_f64(0.8660254037844386) * t179)
-            + k[8] * t244;
-        let t246 = k[41] * (T::from_f64(2.0) * (k[8] * t204 - t203));
-        let t247 = k[11]
-            * (T::from_f64(0.8660254037844386) * t227 - T::from_f64(0.5) * t206)
-            + k[8] * t246;
-        let t248 = k[11] * t77;
-        let t249 = t40 * k[11];
-        let t250 = T::from_f64(2.0) * t249;
-        let t251 = (T::from_f64(1.0) - t249 * t249).sqrt();
-        let t252 = T::from_f64(1.0) / (T::from_f64(2.0) * t251);
-        let t253 = T::from_f64(1.0) / t251;
-        let t254 = t253 * t253;
-        let t255 = t248 * t250 * t252 * t254;
-        let t256 = k[14] * (T::from_f64(2.0) * (t248 * t253));
-        let t257 = T::from_f64(0.8660254037844386) * t234 - T::from_f64(0.5) * t230;
-        let t258 = T::from_f64(0.8660254037844386) * (t240 - t237)
-            - T::from_f64(0.5) * t241;
-        let t259 = t245 + t247
-            + k[11]
-                * (t255 * t256
-                    + t253
-                        * (k[14]
+        let t0 = s.th[0].sin();
+        let t1 = s.th[0].cos();
+        let t2 = s.th[1].sin();
+        let t3 = s.th[1].cos();
+        let t4 = k[51] + k[0] * t3;
+        let t5 = T::from_f64(0.5) * t4;
+        let t6 = k[51] + k[0] * t1;
+        let t7 = -t5 - t6;
+        let t8 = s.th[2].sin();
+        let t9 = s.th[2].cos();
+        let t10 = k[51] + k[0] * t9;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = T::from_f64(0.8660254037844386) * t4;
+        let t13 = T::from_f64(0.5) * t10;
+        let t14 = -t13 - t6;
+        let t15 = -(t11 * t7) - t12 * t14;
+        let t16 = t15 * t15;
+        let t17 = k[0] * t0;
+        let t18 = t17 - k[0] * t8;
+        let t19 = t17 - k[0] * t2;
+        let t20 = t12 * t18 + t11 * t19;
+        let t21 = t19 * t14 - t7 * t18;
+        let t22 = t16 * (t20 * t20 + t21 * t21 + t16);
+        let t23 = T::from_f64(1.0) / t22;
+        let t24 = t16 * t23;
+        let t25 = t14 * t14 + t11 * t11 + t18 * t18;
+        let t26 = t7 * t7 + t12 * t12 + t19 * t19;
+        let t27 = t7 * t14 - t12 * t11 + t19 * t18;
+        let t28 = t24 * (T::from_f64(0.5) * t25 * (t26 - t27));
+        let t29 = t24 * (T::from_f64(0.5) * t26 * (t25 - t27));
+        let t30 = t7 * t28 + t14 * t29;
+        let t31 = t12 * t28 - t11 * t29;
+        let t32 = t19 * t28 + t18 * t29;
+        let t33 = k[11] - (t30 * t30 + t31 * t31 + t32 * t32);
+        let t34 = t15 * (t23 * t33).sqrt();
+        let t35 = t30 - t20 * t34;
+        let t36 = t31 - t21 * t34;
+        let t37 = t36 - t12;
+        let t38 = t32 - t15 * t34;
+        let t39 = t38 - t18;
+        let t40 = t38 - t19;
+        let t41 = t11 + t36;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t35 - t14;
+        let t44 = t35 - t7;
+        let t45 = t40 * t43 - t44 * t39;
+        let t46 = t44 * t41 - t37 * t43;
+        let t47 = t35 * t42 + t36 * t45 + t38 * t46;
+        let t48 = T::from_f64(1.0) / t47;
+        let t49 = t6 + t35;
+        let t50 = k[20] + k[0] * t49;
+        let t51 = t38 - t17;
+        let t52 = t0 * t50 + k[0] * (t1 * t51);
+        let t53 = s.thd[0] * t52;
+        let t54 = t35 * t39 - t38 * t43;
+        let t55 = k[23] * t36;
+        let t56 = k[25] * t49;
+        let t57 = t55 - k[46] - t56;
+        let t58 = t2 * t57 + k[0] * (t3 * t51);
+        let t59 = s.thd[1] * t58;
+        let t60 = t38 * t44 - t35 * t40;
+        let t61 = k[20] - t55 - t56;
+        let t62 = t8 * t61 + k[0] * (t9 * t51);
+        let t63 = s.thd[2] * t62;
+        let t64 = t48 * (-(t45 * t53) - t54 * t59 - t60 * t63);
+        let t65 = t64 * t64;
+        let t66 = t38 * t41 - t36 * t39;
+        let t67 = t36 * t40 - t38 * t37;
+        let t68 = t48 * (-(t42 * t53) - t66 * t59 - t67 * t63);
+        let t69 = s.thd[0] * t0;
+        let t70 = t36 * t43 - t35 * t41;
+        let t71 = t35 * t37 - t36 * t44;
+        let t72 = t48 * (-(t46 * t53) - t70 * t59 - t71 * t63);
+        let t73 = s.thd[0] * t1;
+        let t74 = t1 * t72;
+        let t75 = t65 + t68 * (t69 * k[0] + t68) + t72 * (t73 * k[0] + t72)
+            + (s.thdd[0] * t52
+                + s.thd[0] * (t73 * t50 + t0 * (k[0] * t68) + k[0] * (t74 - t69 * t51)));
+        let t76 = s.thd[1] * t2;
+        let t77 = s.thd[1] * t3;
+        let t78 = k[23] * t64;
+        let t79 = k[25] * t68;
+        let t80 = t3 * t72;
+        let t81 = t68 * (t68 - t76 * k[25]) + t64 * (t76 * k[23] + t64)
+            + t72 * (t77 * k[0] + t72)
+            + (s.thdd[1] * t58
+                + s.thd[1] * (t77 * t57 + t2 * (t78 - t79) + k[0] * (t80 - t76 * t51)));
+        let t82 = s.thd[2] * t8;
+        let t83 = s.thd[2] * t9;
+        let t84 = t9 * t72;
+        let t85 = t68 * (t68 - t82 * k[25]) + t64 * (t64 - t82 * k[23])
+            + t72 * (t83 * k[0] + t72)
+            + (s.thdd[2] * t62
+                + s.thd[2] * (t83 * t61 + t8 * (-t78 - t79) + k[0] * (t84 - t82 * t51)));
+        let t86 = t48 * (-(t46 * t75) - t70 * t81 - t71 * t85);
+        let t87 = k[7] * t86 - k[8];
+        let t88 = t48 * (-(t42 * t75) - t66 * t81 - t67 * t85);
+        let t89 = t0 * t88;
+        let t90 = T::from_f64(1.0) / (k[11] - t36 * t36);
+        let t91 = t74 + t0 * t68;
+        let t92 = s.thdd[2] * t8;
+        let t93 = k[0] * (s.thd[2] * t83 + t92);
+        let t94 = t88 - T::from_f64(0.5) * t93;
+        let t95 = T::from_f64(0.8660254037844386) * (t13 + t49) - T::from_f64(0.5) * t41;
+        let t96 = T::from_f64(1.0) / (k[11] - t95 * t95);
+        let t97 = k[12] * t96;
+        let t98 = k[0] * t82;
+        let t99 = t68 - T::from_f64(0.5) * t98;
+        let t100 = t64 - T::from_f64(0.8660254037844386) * t98;
+        let t101 = T::from_f64(0.8660254037844386) * t99 - T::from_f64(0.5) * t100;
+        let t102 = T::from_f64(2.0) * t95;
+        let t103 = t96 * t96;
+        let t104 = t101 * t102 * t103;
+        let t105 = k[12] * t104;
+        let t106 = t95 * t101;
+        let t107 = k[12] * (T::from_f64(2.0) * (t96 * t106));
+        let t108 = t101 * (t96 * t107);
+        let t109 = t48 * (-(t45 * t75) - t54 * t81 - t60 * t85);
+        let t110 = t109 - T::from_f64(0.8660254037844386) * t93;
+        let t111 = t108
+            + t95
+                * (t104 * t107
+                    + t96
+                        * (k[12]
                             * (T::from_f64(2.0)
-                                * (t248 * t255 + t253 * (k[11] * t154)))))
-            + k[8] * (k[41] * (T::from_f64(2.0) * (k[8] * t154)))
-            + k[49] * (T::from_f64(2.0) * t154)
-            - k[11] * (t257 + t258 + t250 * (t252 * (t254 * (t248 * t256)))) - h_ext[1];
-        let t260 = k[41] * (T::from_f64(2.0) * (k[8] * t175 - t174));
-        let t261 = k[8] * t260 - k[11] * (t168 * t177 + t167 * t178);
-        let t262 = k[41] * (T::from_f64(2.0) * (k[8] * t225 - t224));
-        let t263 = k[8] * t262 - k[11] * (t223 * t221 + t220 * t226);
-        let t264 = k[11] * (t232 * t162 + t233 * t171) - k[18];
-        let t265 = k[11] * (t212 * t238 + t215 * t239) - k[18];
-        let t266 = t261 + t263 + t121 + k[49] * (T::from_f64(2.0) * t95)
-            - (t264 + t265 + t131 - k[38]) - h_ext[2];
-        let t267 = s.thdd[1] * k[7];
-        let t268 = k[41] * (T::from_f64(2.0) * (k[8] * t208 - t207));
-        let t269 = k[0] * (k[8] * t268 - k[11] * (t220 * t221) - t268);
-        let t270 = t217 * t221;
-        let t271 = t195 * t198;
-        let t272 = k[41] * (T::from_f64(2.0) * (k[8] * t186 - t185));
-        let t273 = k[41] * (T::from_f64(2.0) * (t182 + k[8] * t183));
-        let t274 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (k[11]
-                    * (T::from_f64(0.8660254037844386) * t270 - T::from_f64(0.5) * t271)
-                    + k[8] * t272 - t272)
-                + T::from_f64(0.5)
-                    * (t273
-                        - (k[11]
-                            * (T::from_f64(-0.8660254037844386) * t271
-                                - T::from_f64(0.5) * t270) + k[8] * t273)));
-        let t275 = s.thdd[2] * k[7];
-        let t276 = k[41] * (T::from_f64(2.0) * (k[8] * t165 - t164));
-        let t277 = k[0] * (k[8] * t276 - k[11] * (t167 * t168) - t276);
-        let t278 = k[41] * (T::from_f64(2.0) * (t136 + k[8] * t137));
-        let t279 = t144 * t145;
-        let t280 = t163 * t168;
-        let t281 = k[41] * (T::from_f64(2.0) * (t133 + k[8] * t134));
-        let t282 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (t278
-                    - (k[11]
-                        * (T::from_f64(-0.5) * t279
-                            - T::from_f64(0.8660254037844386) * t280) + k[8] * t278))
-                + T::from_f64(0.5)
-                    * (t281
-                        - (k[11]
-                            * (T::from_f64(0.8660254037844386) * t279
-                                - T::from_f64(0.5) * t280) + k[8] * t281)));
-        let out_tau1 = t0
-            + (t0
-                + (t2 * (k[0] * (t121 - t97)) - t3 * t123
-                    + (t85 * t125 + t1 * (k[0] * (t127 - t126)))))
-            - (t2 * (k[16] + s.thd[0] * t125 + k[0] * (k[17] + t131))
-                - t1 * (s.thd[0] * t123 - k[0] * (k[11] * t132)))
-            - t65 * (t58 * (t48 * t243 + t53 * t259 + t56 * t266))
+                                * (t106 * t104
+                                    + t96
+                                        * (t101 * t101
+                                            + t95
+                                                * (T::from_f64(0.8660254037844386) * t94
+                                                    - T::from_f64(0.5) * t110))))));
+        let t112 = k[0] * t83 + t72;
+        let t113 = t102
+            * (t103 * (k[12] * (t99 * t99 + t100 * t100 + t112 * t112) - t106 * t107));
+        let t114 = s.thdd[1] * t2;
+        let t115 = k[0] * (s.thd[1] * t77 + t114);
+        let t116 = t88 - T::from_f64(0.5) * t115;
+        let t117 = -(T::from_f64(0.8660254037844386) * (t5 + t49))
+            - T::from_f64(0.5) * t37;
+        let t118 = T::from_f64(1.0) / (k[11] - t117 * t117);
+        let t119 = k[12] * t118;
+        let t120 = k[0] * t76;
+        let t121 = t68 - T::from_f64(0.5) * t120;
+        let t122 = T::from_f64(0.8660254037844386) * t120 + t64;
+        let t123 = -(T::from_f64(0.8660254037844386) * t121) - T::from_f64(0.5) * t122;
+        let t124 = T::from_f64(2.0) * t117;
+        let t125 = t118 * t118;
+        let t126 = t123 * t124 * t125;
+        let t127 = k[12] * t126;
+        let t128 = t117 * t123;
+        let t129 = k[12] * (T::from_f64(2.0) * (t118 * t128));
+        let t130 = t123 * (t118 * t129);
+        let t131 = T::from_f64(0.8660254037844386) * t115 + t109;
+        let t132 = t130
+            + t117
+                * (t126 * t129
+                    + t118
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t128 * t126
+                                    + t118
+                                        * (t123 * t123
+                                            + t117
+                                                * (-(T::from_f64(0.8660254037844386) * t116)
+                                                    - T::from_f64(0.5) * t131))))));
+        let t133 = k[0] * t77 + t72;
+        let t134 = t130
+            - t124
+                * (t125
+                    * (k[12] * (t121 * t121 + t122 * t122 + t133 * t133) - t128 * t129));
+        let t135 = s.thdd[0] * t0;
+        let t136 = s.thd[0] * s.thd[0];
+        let t137 = s.thd[2] * s.thd[2];
+        let t138 = t92 + t9 * t137;
+        let t139 = s.thd[1] * s.thd[1];
+        let t140 = t3 * t139;
+        let t141 = T::from_f64(2.0) * t94 * t97 + T::from_f64(2.0) * t99 * t105
+            - T::from_f64(0.8660254037844386) * t111
+            - T::from_f64(0.8660254037844386) * (t113 - t108)
+            + (T::from_f64(2.0) * t116 * t119 + T::from_f64(2.0) * t121 * t127
+                + T::from_f64(0.8660254037844386) * t132
+                - T::from_f64(0.8660254037844386) * t134
+                + (k[9] * (t135 + t1 * t136)
+                    + (k[27] * (t114 + (t138 + t140)) + k[28] * t88)
+                    + t90
+                        * (s.thd[0] * (t73 * k[17] + k[14] * (t90 * (t36 * (t0 * t64))))
+                            + (t135 * k[17] + k[13] * t88
+                                + k[16] * (t90 * (t36 * (t68 * t64))))))) - h_ext[0];
+        let t142 = k[13] * t109;
+        let t143 = T::from_f64(2.0) * t110 * t97 + T::from_f64(2.0) * t100 * t105
+            + T::from_f64(0.5) * t111 - T::from_f64(0.5) * (t108 - t113)
+            + (T::from_f64(2.0) * t131 * t119 + T::from_f64(2.0) * t122 * t127
+                + T::from_f64(0.5) * t132 - T::from_f64(0.5) * t134
+                + (k[30] * (t138 - t140 - t114) + k[28] * t109
+                    + t90
+                        * (t142
+                            + t36
+                                * (t90
+                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t91)
+                                        + (t36 * (-t142 - k[16] * (t90 * (t36 * t65)))
+                                            - k[13] * (t68 * t68 + t72 * t72))))))) - h_ext[1];
+        let t144 = s.thdd[2] * t9;
+        let t145 = s.thdd[1] * t3;
+        let t146 = s.thdd[0] * t1;
+        let t147 = T::from_f64(2.0) * (k[0] * (t144 - s.thd[2] * t82) + t86) * t97
+            + T::from_f64(2.0) * t112 * t105
+            + (T::from_f64(2.0) * (k[0] * (t145 - s.thd[1] * t76) + t86) * t119
+                + T::from_f64(2.0) * t133 * t127
+                + (k[31]
+                    + k[32] * (t8 * t137 - t144 + t2 * t139 - t145 + t0 * t136 - t146)
+                    + k[28] * t86
+                    + t90
+                        * (s.thd[0] * (k[14] * (t90 * (t36 * (t1 * t64))) - t69 * k[17])
+                            + (t146 * k[17] + k[13] * t86
+                                + k[16] * (t90 * (t36 * (t64 * t72))))))) - h_ext[2];
+        let t148 = k[33] * t88;
+        let t149 = T::from_f64(0.25) * t36;
+        let t150 = T::from_f64(0.8660254037844386) * t49;
+        let t151 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
+        let t152 = T::from_f64(1.0) / (t36 * (-t149 - t150) + t151);
+        let t153 = k[37] * t49;
+        let t154 = k[29] * t36;
+        let t155 = k[36] * t49;
+        let t156 = t2 * t64;
+        let t157 = k[29] * t109;
+        let t158 = k[26] * t88;
+        let t159 = T::from_f64(1.0) / (t151 + t36 * (t150 - t149));
+        let t160 = t8 * t64;
+        let out_tau1 = t1 * t87 + (s.thdd[0] * k[10] + k[7] * t89)
+            + t90
+                * (t64 * (t36 * (t90 * (s.thd[0] * k[15] + k[14] * t91)))
+                    + (s.thdd[0] * k[18] + k[17] * (t89 + t1 * t86)))
+            - t52 * (t48 * (t42 * t141 + t45 * t143 + t46 * t147))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t267
-            + (t267
-                + (t8 * (k[0] * (t263 - t262)) - t87 * t269
-                    + (t88 * t274
-                        + t7
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t247 - t246)
-                                    + T::from_f64(0.5) * (t228 - t229))))))
-            - (t8 * (k[16] + s.thd[1] * t274 + k[0] * (k[17] + t265))
-                - t7
-                    * (s.thd[1] * t269
-                        + k[0]
-                            * (T::from_f64(0.5) * (k[11] * t242)
-                                - T::from_f64(0.8660254037844386) * (k[11] * t258))))
-            - t71 * (t58 * (t79 * t243 + t67 * t259 + t82 * t266))
+        let out_tau2 = t2 * (t148 + k[34] * t109) + (s.thdd[1] * k[35] + t3 * t87)
+            + t152
+                * (t152
+                    * (t68
+                        * (t2
+                            * (t68 * (k[41] * t36 + k[38] * t49)
+                                + t64 * (k[42] * t36 + k[39] * t49))
+                            + (s.thd[1] * (k[40] * t36 + t153)
+                                + t3 * (t72 * (t154 + t155))))
+                        + t64
+                            * (t36 * (s.thd[1] * k[43] + k[44] * t156 + k[26] * t80)
+                                + t49 * (s.thd[1] * k[40] + k[45] * t156 + k[29] * t80)))
+                    + (t2 * (t157 - t158) + (s.thdd[1] * k[18] + k[17] * (t3 * t86))))
+            - t58 * (t48 * (t66 * t141 + t54 * t143 + t70 * t147))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t275
-            + (t275
-                + (t12 * (k[0] * (t261 - t260)) - t92 * t277
-                    + (t93 * t282
-                        + t11
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t244 - t245)
-                                    + T::from_f64(0.5) * (t180 - t181))))))
-            - (t12 * (k[16] + s.thd[2] * t282 + k[0] * (k[17] + t264))
-                - t11
-                    * (s.thd[2] * t277
-                        + k[0]
-                            * (T::from_f64(0.8660254037844386) * (k[11] * t257)
-                                + T::from_f64(0.5) * (k[11] * t235))))
-            - t75 * (t58 * (t80 * t243 + t73 * t259 + t83 * t266))
+        let out_tau3 = t8 * (t148 + k[47] * t109) + (s.thdd[2] * k[35] + t9 * t87)
+            + t159
+                * (t159
+                    * (t68
+                        * (t8
+                            * (t68 * (k[44] * t36 + k[38] * t49)
+                                + t64 * (k[42] * t36 + k[48] * t49))
+                            + (s.thd[2] * (t153 + k[49] * t36)
+                                + t9 * (t72 * (t155 - t154))))
+                        + t64
+                            * (t36 * (s.thd[2] * k[43] + k[41] * t160 + k[26] * t84)
+                                + t49 * (s.thd[2] * k[49] + k[45] * t160 - k[29] * t84)))
+                    + (t8 * (-t158 - t157) + (s.thdd[2] * k[18] + k[17] * (t9 * t86))))
+            - t62 * (t48 * (t67 * t141 + t60 * t143 + t71 * t147))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t26;
-        let out_height = t37;
-        let out_det_phi_x = t57;
+        let out_gram_z = t22;
+        let out_height = t33;
+        let out_det_phi_x = t47;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -2716,9 +1962,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t62, t40, t64],
-                xd: [t81, t77, t84],
-                xdd: [t118, t154, t95],
+                x: [t49, t36, t51],
+                xd: [t68, t64, t72],
+                xdd: [t88, t109, t86],
             },
         ))
     }
@@ -2731,376 +1977,262 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn tau_cartesian(&self, s: &CartesianState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.x[2] * s.x[2];
-        let t1 = s.x[0] - k[42];
-        let t2 = t1 * t1;
-        let t3 = t0 + t2;
-        let t4 = T::from_f64(1.0) / t3;
-        let t5 = s.x[1] * s.x[1];
-        let t6 = (t0 + (t5 + t2) + k[46] - k[39]) * k[51];
-        let t7 = t0.sqrt();
-        let t8 = t3 - t6 * t6;
-        let t9 = t8.sqrt();
-        let t10 = t4 * (t1 * t6 + t7 * t9);
-        let t11 = s.x[0] + k[19] - k[0] * t10;
-        let t12 = s.x[2] / t7;
-        let t13 = t4 * (t1 * (t12 * t9) - s.x[2] * t6);
-        let t14 = s.x[2] + k[0] * t13;
-        let t15 = k[20] + s.x[0] * k[0];
-        let t16 = t15 * t13 + k[0] * (s.x[2] * t10);
-        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t11 + s.xd[2] * t14) / t16;
-        let t18 = t10 * t17;
-        let t19 = t13 * t17;
-        let t20 = s.xd[1] * s.xd[1];
-        let t21 = (t17
-            * (s.xd[0] * k[0] * t13 - t15 * t18 + k[0] * (s.xd[2] * t10 + s.x[2] * t19))
-            - (t20 + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t11 + s.xd[0] * (s.xd[0] - k[0] * t19))
-                + (s.xdd[2] * t14 + s.xd[2] * (s.xd[2] - k[0] * t18)))) / t16;
-        let t22 = k[7] * t21;
-        let t23 = k[0] * t18;
-        let t24 = s.xd[2] - t23;
-        let t25 = k[41] * (T::from_f64(2.0) * (t23 + k[8] * t24));
-        let t26 = (s.x[0] - (k[42] + k[0] * t10)) * k[11];
-        let t27 = (s.x[2] + k[0] * t13) * k[11];
-        let t28 = T::from_f64(1.0) / (t26 * t26 + t27 * t27);
-        let t29 = t26 * t28;
-        let t30 = k[0] * t19;
-        let t31 = s.xd[0] - t30;
-        let t32 = k[11] * t31;
-        let t33 = t27 * t28;
-        let t34 = k[11] * t24;
-        let t35 = k[14] * (T::from_f64(2.0) * (t32 * t33 - t34 * t29));
-        let t36 = k[0] * (k[8] * t25 - k[11] * (t29 * t35) - t25);
-        let t37 = k[0] * (t10 * t21 - t17 * t19);
-        let t38 = s.xdd[2] + t37;
-        let t39 = k[41] * (T::from_f64(2.0) * (k[8] * t38 - t37));
-        let t40 = T::from_f64(2.0) * t26;
-        let t41 = T::from_f64(2.0) * t27;
-        let t42 = t32 * t40 + t34 * t41;
-        let t43 = t29 * t28;
-        let t44 = t32 * t28 - t42 * t43;
-        let t45 = t33 * t28;
-        let t46 = t34 * t28 - t42 * t45;
-        let t47 = k[0] * (t17 * t18 + t13 * t21);
-        let t48 = s.xdd[0] + t47;
-        let t49 = k[14]
-            * (T::from_f64(2.0)
-                * (t32 * t46 + t33 * (k[11] * t48) - (t34 * t44 + t29 * (k[11] * t38))));
-        let t50 = k[8] * t39 - k[11] * (t44 * t35 + t29 * t49);
-        let t51 = k[41] * (T::from_f64(2.0) * (k[8] * t48 - t47));
-        let t52 = k[11] * (t46 * t35 + t33 * t49) + k[8] * t51;
-        let t53 = k[41] * (T::from_f64(2.0) * (t30 + k[8] * t31));
-        let t54 = k[0] * (k[11] * (t33 * t35) + k[8] * t53 - t53);
-        let t55 = t32 * t35;
-        let t56 = t34 * t35;
-        let t57 = t43 * t56 - t45 * t55;
-        let t58 = k[11] * (t28 * t55 + t41 * t57) - k[18];
-        let t59 = t40 * t57 - t28 * t56;
-        let t60 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t61 = s.x[0] * T::from_f64(0.5);
-        let t62 = t60 - t61 - k[42];
-        let t63 = t0 + t62 * t62;
-        let t64 = T::from_f64(1.0) / t63;
-        let t65 = s.x[0] * (s.x[0] - k[19]);
-        let t66 = t0 + k[53];
-        let t67 = (t65 + (s.x[1] * (s.x[1] + k[52]) + t66)) * k[51];
-        let t68 = t63 - t67 * t67;
-        let t69 = t68.sqrt();
-        let t70 = t64 * (t62 * t67 + t7 * t69);
-        let t71 = s.x[1] - k[21] - k[22] * t70;
-        let t72 = k[19] - t61 - t60;
-        let t73 = t0 + t72 * t72;
-        let t74 = T::from_f64(1.0) / t73;
-        let t75 = (t65 + (t66 + s.x[1] * (s.x[1] - k[52]))) * k[51];
-        let t76 = t73 - t75 * t75;
-        let t77 = t76.sqrt();
-        let t78 = t74 * (t72 * (t12 * t77) - s.x[2] * t75);
-        let t79 = s.x[2] + k[0] * t78;
-        let t80 = t64 * (t62 * (t12 * t69) - s.x[2] * t67);
-        let t81 = s.x[2] + k[0] * t80;
-        let t82 = t74 * (t72 * t75 + t7 * t77);
-        let t83 = s.x[1] + (k[21] + k[22] * t82);
-        let t84 = t71 * t79 - t81 * t83;
-        let t85 = s.x[0] + (k[23] + k[24] * t82);
-        let t86 = s.x[0] + k[23] + k[24] * t70;
-        let t87 = t81 * t85 - t86 * t79;
-        let t88 = t86 * t83 - t71 * t85;
-        let t89 = t11 * t84 + s.x[1] * t87 + t14 * t88;
-        let t90 = T::from_f64(1.0) / t89;
-        let t91 = s.x[0] * k[25];
-        let t92 = s.x[1] * k[26];
-        let t93 = t91 - t92;
-        let t94 = (T::from_f64(1.0) - t93 * t93).sqrt();
-        let t95 = T::from_f64(1.0) / t94;
-        let t96 = s.xd[0] * k[27];
-        let t97 = s.xd[1] * k[28];
-        let t98 = t95 * (t96 - t97);
-        let t99 = t95 * t95;
-        let t100 = T::from_f64(1.0) / (T::from_f64(2.0) * t94);
-        let t101 = s.xd[0] * k[25];
-        let t102 = s.xd[1] * k[26];
-        let t103 = t101 - t102;
-        let t104 = T::from_f64(2.0) * t93;
-        let t105 = t99 * (t100 * (t103 * t104));
-        let t106 = s.xdd[0] * k[25];
-        let t107 = s.xdd[1] * k[26];
-        let t108 = t98 * t105
-            + t95 * (k[14] * (T::from_f64(2.0) * (t95 * (t106 - t107) + t103 * t105)));
-        let t109 = k[20] - s.x[0] * k[24];
-        let t110 = s.x[1] * k[22];
-        let t111 = t109 - t110;
-        let t112 = t111 * t78 + k[0] * (s.x[2] * t82);
-        let t113 = (s.xd[0] * t85 + s.xd[1] * t83 + s.xd[2] * t79) / t112;
-        let t114 = t78 * t113;
-        let t115 = k[0] * t114;
-        let t116 = T::from_f64(0.5) * t115;
-        let t117 = s.xd[0] + t116;
-        let t118 = T::from_f64(0.8660254037844386) * t115;
-        let t119 = s.xd[1] + t118;
-        let t120 = T::from_f64(-0.5) * (k[11] * t117)
-            - T::from_f64(0.8660254037844386) * (k[11] * t119);
-        let t121 = (s.x[2] + k[0] * t78) * k[11];
-        let t122 = k[42] + k[0] * t82;
-        let t123 = T::from_f64(-0.5) * ((s.x[0] + T::from_f64(0.5) * t122) * k[11])
-            - T::from_f64(0.8660254037844386)
-                * ((s.x[1] + T::from_f64(0.8660254037844386) * t122) * k[11]);
-        let t124 = T::from_f64(1.0) / (t123 * t123 + t121 * t121);
-        let t125 = t121 * t124;
-        let t126 = t82 * t113;
-        let t127 = k[0] * t126;
-        let t128 = s.xd[2] - t127;
-        let t129 = k[11] * t128;
-        let t130 = t123 * t124;
-        let t131 = k[14] * (T::from_f64(2.0) * (t120 * t125 - t129 * t130));
-        let t132 = t125 * t124;
-        let t133 = T::from_f64(2.0) * t123;
-        let t134 = T::from_f64(2.0) * t121;
-        let t135 = t120 * t133 + t129 * t134;
-        let t136 = t129 * t124 - t132 * t135;
-        let t137 = s.xd[0] * k[24];
-        let t138 = s.xd[1] * k[22];
-        let t139 = (t113
-            * ((-t137 - t138) * t78 - t111 * t126
-                + k[0] * (s.xd[2] * t82 + s.x[2] * t114))
-            - (s.xdd[0] * t85 + s.xd[0] * (s.xd[0] + k[24] * t114)
-                + (s.xdd[1] * t83 + s.xd[1] * (s.xd[1] + k[22] * t114))
-                + (s.xdd[2] * t79 + s.xd[2] * (s.xd[2] - k[0] * t126)))) / t112;
-        let t140 = k[0] * (t113 * t126 + t78 * t139);
-        let t141 = T::from_f64(0.5) * t140;
-        let t142 = s.xdd[0] - t141;
-        let t143 = T::from_f64(0.8660254037844386) * t140;
-        let t144 = s.xdd[1] - t143;
-        let t145 = k[0] * (t82 * t139 - t113 * t114);
-        let t146 = s.xdd[2] + t145;
-        let t147 = t130 * t124;
-        let t148 = t120 * t124 - t147 * t135;
-        let t149 = k[14]
-            * (T::from_f64(2.0)
-                * (t125
-                    * (T::from_f64(-0.5) * (k[11] * t142)
-                        - T::from_f64(0.8660254037844386) * (k[11] * t144)) + t120 * t136
-                    - (t130 * (k[11] * t146) + t129 * t148)));
-        let t150 = t131 * t136 + t125 * t149;
-        let t151 = k[41] * (T::from_f64(2.0) * (t141 + k[8] * t142));
-        let t152 = k[11]
-            * (T::from_f64(0.8660254037844386) * t108 - T::from_f64(0.5) * t150)
-            + k[8] * t151;
-        let t153 = -t91 - t92;
-        let t154 = (T::from_f64(1.0) - t153 * t153).sqrt();
-        let t155 = T::from_f64(1.0) / (T::from_f64(2.0) * t154);
-        let t156 = -t101 - t102;
-        let t157 = T::from_f64(2.0) * t153;
-        let t158 = T::from_f64(1.0) / t154;
-        let t159 = t158 * t158;
-        let t160 = t155 * (t156 * t157) * t159;
-        let t161 = t158 * (-t96 - t97);
-        let t162 = t160 * t161
-            + t158 * (k[14] * (T::from_f64(2.0) * (t156 * t160 - t158 * (t106 + t107))));
-        let t163 = t109 + t110;
-        let t164 = t163 * t80 + k[0] * (s.x[2] * t70);
-        let t165 = (s.xd[0] * t86 + s.xd[1] * t71 + s.xd[2] * t81) / t164;
-        let t166 = t70 * t165;
-        let t167 = k[0] * t166;
-        let t168 = s.xd[2] - t167;
-        let t169 = k[11] * t168;
-        let t170 = k[42] + k[0] * t70;
-        let t171 = T::from_f64(0.8660254037844386)
-            * ((s.x[1] - T::from_f64(0.8660254037844386) * t170) * k[11])
-            - T::from_f64(0.5) * ((s.x[0] + T::from_f64(0.5) * t170) * k[11]);
-        let t172 = (s.x[2] + k[0] * t80) * k[11];
-        let t173 = T::from_f64(1.0) / (t171 * t171 + t172 * t172);
-        let t174 = t80 * t165;
-        let t175 = k[0] * t174;
-        let t176 = T::from_f64(0.8660254037844386) * t175;
-        let t177 = s.xd[1] - t176;
-        let t178 = T::from_f64(0.5) * t175;
-        let t179 = s.xd[0] + t178;
-        let t180 = T::from_f64(0.8660254037844386) * (k[11] * t177)
-            - T::from_f64(0.5) * (k[11] * t179);
-        let t181 = T::from_f64(2.0) * t171;
-        let t182 = T::from_f64(2.0) * t172;
-        let t183 = t180 * t181 + t169 * t182;
-        let t184 = t172 * t173;
-        let t185 = t184 * t173;
-        let t186 = t169 * t173 - t183 * t185;
-        let t187 = t171 * t173;
-        let t188 = k[14] * (T::from_f64(2.0) * (t180 * t184 - t169 * t187));
-        let t189 = (t165
-            * ((t138 - t137) * t80 - t163 * t166
-                + k[0] * (s.xd[2] * t70 + s.x[2] * t174))
-            - (s.xdd[0] * t86 + s.xd[0] * (s.xd[0] + k[24] * t174)
-                + (s.xdd[1] * t71 + s.xd[1] * (s.xd[1] - k[22] * t174))
-                + (s.xdd[2] * t81 + s.xd[2] * (s.xd[2] - k[0] * t166)))) / t164;
-        let t190 = k[0] * (t165 * t166 + t80 * t189);
-        let t191 = T::from_f64(0.8660254037844386) * t190;
-        let t192 = s.xdd[1] + t191;
-        let t193 = T::from_f64(0.5) * t190;
-        let t194 = s.xdd[0] - t193;
-        let t195 = t187 * t173;
-        let t196 = t180 * t173 - t183 * t195;
-        let t197 = k[0] * (t70 * t189 - t165 * t174);
-        let t198 = s.xdd[2] + t197;
-        let t199 = k[14]
-            * (T::from_f64(2.0)
-                * (t180 * t186
-                    + t184
-                        * (T::from_f64(0.8660254037844386) * (k[11] * t192)
-                            - T::from_f64(0.5) * (k[11] * t194))
-                    - (t169 * t196 + t187 * (k[11] * t198))));
-        let t200 = t186 * t188 + t184 * t199;
-        let t201 = k[41] * (T::from_f64(2.0) * (t193 + k[8] * t194));
-        let t202 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t162 - T::from_f64(0.5) * t200)
-            + k[8] * t201;
-        let t203 = t103 * t98 * t99 * t100 * t104;
-        let t204 = t129 * t131;
-        let t205 = t120 * t131;
-        let t206 = t204 * t147 - t205 * t132;
-        let t207 = t204 * t124 - t206 * t133;
-        let t208 = T::from_f64(0.8660254037844386) * t203 + T::from_f64(0.5) * t207;
-        let t209 = t169 * t188;
-        let t210 = t173 * t209;
-        let t211 = t180 * t188;
-        let t212 = t195 * t209 - t185 * t211;
-        let t213 = t181 * t212;
-        let t214 = t157 * (t155 * (t159 * (t156 * t161)));
-        let t215 = T::from_f64(0.5) * (t210 - t213)
-            - T::from_f64(0.8660254037844386) * t214;
-        let t216 = s.xdd[0] * k[30] + (t152 + t202 + t52) - k[11] * (t208 + t215 + t59);
-        let t217 = (T::from_f64(1.0) - t5 * k[33]).sqrt();
-        let t218 = T::from_f64(1.0) / t217;
-        let t219 = T::from_f64(1.0) / (T::from_f64(2.0) * t217);
-        let t220 = s.x[1] * t20;
-        let t221 = k[41] * (T::from_f64(2.0) * (t143 + k[8] * t144));
-        let t222 = k[11]
-            * (T::from_f64(-0.5) * t108 - T::from_f64(0.8660254037844386) * t150)
-            + k[8] * t221;
-        let t223 = k[41] * (T::from_f64(2.0) * (k[8] * t192 - t191));
-        let t224 = k[11]
-            * (T::from_f64(0.8660254037844386) * t200 - T::from_f64(0.5) * t162)
-            + k[8] * t223;
-        let t225 = k[11]
-            * (T::from_f64(0.8660254037844386) * t207 - T::from_f64(0.5) * t203);
-        let t226 = k[11]
-            * (T::from_f64(0.8660254037844386) * (t213 - t210)
-                - T::from_f64(0.5) * t214);
-        let t227 = s.xdd[1] * k[30]
-            + (s.xdd[1] * k[36]
-                + (t218 * (t218 * (k[34] * (t219 * (t218 * t220)) + s.xdd[1] * k[35]))
-                    + (t222 + t224)))
-            - (k[37] * (t219 * (t218 * t218 * t218 * t220)) + (t225 + t226));
-        let t228 = k[41] * (T::from_f64(2.0) * (k[8] * t146 - t145));
-        let t229 = k[8] * t228 - k[11] * (t131 * t148 + t130 * t149);
-        let t230 = k[41] * (T::from_f64(2.0) * (k[8] * t198 - t197));
-        let t231 = k[8] * t230 - k[11] * (t196 * t188 + t187 * t199);
-        let t232 = k[11] * (t205 * t124 + t206 * t134) - k[18];
-        let t233 = k[11] * (t173 * t211 + t182 * t212) - k[18];
-        let t234 = s.xdd[2] * k[30] + (t229 + t231 + t50) - (t232 + t233 + t58 - k[38]);
-        let t235 = k[7] * t189;
-        let t236 = k[41] * (T::from_f64(2.0) * (t167 + k[8] * t168));
-        let t237 = k[0] * (k[8] * t236 - k[11] * (t187 * t188) - t236);
-        let t238 = t184 * t188;
-        let t239 = t158 * t161;
-        let t240 = k[41] * (T::from_f64(2.0) * (t176 + k[8] * t177));
-        let t241 = k[41] * (T::from_f64(2.0) * (k[8] * t179 - t178));
-        let t242 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (k[11]
-                    * (T::from_f64(0.8660254037844386) * t238 - T::from_f64(0.5) * t239)
-                    + k[8] * t240 - t240)
-                + T::from_f64(0.5)
-                    * (t241
-                        - (k[11]
-                            * (T::from_f64(-0.8660254037844386) * t239
-                                - T::from_f64(0.5) * t238) + k[8] * t241)));
-        let t243 = k[7] * t139;
-        let t244 = k[41] * (T::from_f64(2.0) * (t127 + k[8] * t128));
-        let t245 = k[0] * (k[8] * t244 - k[11] * (t130 * t131) - t244);
-        let t246 = k[41] * (T::from_f64(2.0) * (k[8] * t119 - t118));
-        let t247 = t95 * t98;
-        let t248 = t125 * t131;
-        let t249 = k[41] * (T::from_f64(2.0) * (k[8] * t117 - t116));
-        let t250 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (t246
-                    - (k[11]
-                        * (T::from_f64(-0.5) * t247
-                            - T::from_f64(0.8660254037844386) * t248) + k[8] * t246))
-                + T::from_f64(0.5)
-                    * (t249
-                        - (k[11]
-                            * (T::from_f64(0.8660254037844386) * t247
-                                - T::from_f64(0.5) * t248) + k[8] * t249)));
-        let out_tau1 = t22
-            + (t22
-                + (t19 * t36 + t10 * (k[0] * (t50 - t39))
-                    + (t13 * (k[0] * (t52 - t51)) - t18 * t54)))
-            - (t10 * (k[16] - t17 * t54 + k[0] * (k[17] + t58))
-                + t13 * (t17 * t36 + k[0] * (k[11] * t59)))
-            - t16 * (t90 * (t216 * t84 + t227 * t87 + t234 * t88))
-            - (k[1] * t17 + k[4] * t17.sign());
-        let out_tau2 = t235
-            + (t235
-                + (t174 * t237 + t70 * (k[0] * (t231 - t230))
-                    + (t80
-                        * (k[0]
-                            * (T::from_f64(0.8660254037844386) * (t224 - t223)
-                                + T::from_f64(0.5) * (t201 - t202))) - t166 * t242)))
-            - (t70 * (k[16] - t165 * t242 + k[0] * (k[17] + t233))
-                - t80
-                    * (k[0]
-                        * (T::from_f64(0.5) * (k[11] * t215)
-                            - T::from_f64(0.8660254037844386) * t226) - t165 * t237))
-            - t164
-                * (t90
-                    * (t216 * (t14 * t83 - s.x[1] * t79) + t227 * (t11 * t79 - t14 * t85)
-                        + t234 * (s.x[1] * t85 - t11 * t83)))
-            - (k[2] * t165 + k[5] * t165.sign());
-        let out_tau3 = t243
-            + (t243
-                + (t114 * t245 + t82 * (k[0] * (t229 - t228))
-                    + (t78
-                        * (k[0]
-                            * (T::from_f64(0.8660254037844386) * (t221 - t222)
-                                + T::from_f64(0.5) * (t151 - t152))) - t126 * t250)))
-            - (t82 * (k[16] - t113 * t250 + k[0] * (k[17] + t232))
-                - t78
-                    * (k[0]
-                        * (T::from_f64(0.8660254037844386) * t225
-                            + T::from_f64(0.5) * (k[11] * t208)) - t113 * t245))
-            - t112
-                * (t90
-                    * (t216 * (s.x[1] * t81 - t14 * t71) + t227 * (t14 * t86 - t11 * t81)
-                        + t234 * (t11 * t71 - s.x[1] * t86)))
-            - (k[3] * t113 + k[6] * t113.sign());
-        let out_disc1 = t8;
-        let out_disc2 = t68;
-        let out_disc3 = t76;
-        let out_pivot1 = t16;
-        let out_pivot2 = t164;
-        let out_pivot3 = t112;
-        let out_det_phi_x = t89;
+        let t0 = s.xdd[2] * k[7] - k[8];
+        let t1 = s.x[2] * s.x[2];
+        let t2 = s.x[0] - k[51];
+        let t3 = t2 * t2;
+        let t4 = t1 + t3;
+        let t5 = T::from_f64(1.0) / t4;
+        let t6 = s.x[1] * s.x[1];
+        let t7 = (k[53] + (t1 + (t6 + t3)) - k[11]) * k[54];
+        let t8 = t1.sqrt();
+        let t9 = t4 - t7 * t7;
+        let t10 = t9.sqrt();
+        let t11 = t5 * (t2 * t7 + t8 * t10);
+        let t12 = s.x[2] / t8;
+        let t13 = t5 * (t2 * (t12 * t10) - s.x[2] * t7);
+        let t14 = s.xdd[0] * t13;
+        let t15 = s.x[0] + (k[19] - k[0] * t11);
+        let t16 = s.x[2] + k[0] * t13;
+        let t17 = k[20] + s.x[0] * k[0];
+        let t18 = t17 * t13 + k[0] * (s.x[2] * t11);
+        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t15 + s.xd[2] * t16) / t18;
+        let t20 = t11 * t19;
+        let t21 = s.xd[2] * t11;
+        let t22 = t13 * t19;
+        let t23 = s.xd[1] * s.xd[1];
+        let t24 = (t19 * (s.xd[0] * k[0] * t13 - t17 * t20 + k[0] * (t21 + s.x[2] * t22))
+            - (t23 + s.x[1] * s.xdd[1]
+                + (s.xdd[0] * t15 + s.xd[0] * (s.xd[0] - k[0] * t22))
+                + (s.xdd[2] * t16 + s.xd[2] * (s.xd[2] - k[0] * t20)))) / t18;
+        let t25 = T::from_f64(1.0) / (k[11] - t6);
+        let t26 = t21 + s.xd[0] * t13;
+        let t27 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t28 = s.x[0] * T::from_f64(0.5);
+        let t29 = t27 - t28 - k[51];
+        let t30 = t1 + t29 * t29;
+        let t31 = T::from_f64(1.0) / t30;
+        let t32 = s.x[0] * (s.x[0] - k[19]);
+        let t33 = t1 + k[56];
+        let t34 = (t32 + (s.x[1] * (s.x[1] + k[55]) + t33)) * k[54];
+        let t35 = t30 - t34 * t34;
+        let t36 = t35.sqrt();
+        let t37 = t31 * (t29 * t34 + t8 * t36);
+        let t38 = s.x[1] + (k[22] - k[23] * t37);
+        let t39 = k[19] - t28 - t27;
+        let t40 = t1 + t39 * t39;
+        let t41 = T::from_f64(1.0) / t40;
+        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[55]))) * k[54];
+        let t43 = t40 - t42 * t42;
+        let t44 = t43.sqrt();
+        let t45 = t41 * (t39 * (t12 * t44) - s.x[2] * t42);
+        let t46 = s.x[2] + k[0] * t45;
+        let t47 = t31 * (t29 * (t12 * t36) - s.x[2] * t34);
+        let t48 = s.x[2] + k[0] * t47;
+        let t49 = t41 * (t39 * t42 + t8 * t44);
+        let t50 = s.x[1] + (k[21] + k[23] * t49);
+        let t51 = t38 * t46 - t48 * t50;
+        let t52 = s.x[0] + (k[24] + k[25] * t49);
+        let t53 = s.x[0] + (k[24] + k[25] * t37);
+        let t54 = t48 * t52 - t53 * t46;
+        let t55 = t53 * t50 - t38 * t52;
+        let t56 = t15 * t51 + s.x[1] * t54 + t16 * t55;
+        let t57 = T::from_f64(1.0) / t56;
+        let t58 = s.x[1] * k[23];
+        let t59 = s.x[0] * k[25];
+        let t60 = k[20] - t58 - t59;
+        let t61 = t60 * t45 + k[0] * (s.x[2] * t49);
+        let t62 = (s.xd[0] * t52 + s.xd[1] * t50 + s.xd[2] * t46) / t61;
+        let t63 = t49 * t62;
+        let t64 = s.xd[1] * k[23];
+        let t65 = s.xd[0] * k[25];
+        let t66 = s.xd[2] * t49;
+        let t67 = t45 * t62;
+        let t68 = (t62 * ((-t64 - t65) * t45 - t60 * t63 + k[0] * (t66 + s.x[2] * t67))
+            - (s.xdd[0] * t52 + s.xd[0] * (s.xd[0] + k[25] * t67)
+                + (s.xdd[1] * t50 + s.xd[1] * (s.xd[1] + k[23] * t67))
+                + (s.xdd[2] * t46 + s.xd[2] * (s.xd[2] - k[0] * t63)))) / t61;
+        let t69 = t45 * t68;
+        let t70 = k[0] * (t62 * t63 + t69);
+        let t71 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t72 = s.x[1] * T::from_f64(0.5);
+        let t73 = t71 - t72;
+        let t74 = T::from_f64(1.0) / (k[11] - t73 * t73);
+        let t75 = k[12] * t74;
+        let t76 = k[0] * t67;
+        let t77 = s.xd[0] + T::from_f64(0.5) * t76;
+        let t78 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t79 = s.xd[1] * T::from_f64(0.5);
+        let t80 = t78 - t79;
+        let t81 = t73 * t80;
+        let t82 = T::from_f64(2.0) * (t74 * t81);
+        let t83 = t74 * t82;
+        let t84 = k[12] * t83;
+        let t85 = t80 * t84;
+        let t86 = k[12] * t82;
+        let t87 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t88 = s.xdd[1] * T::from_f64(0.5);
+        let t89 = t85
+            + t73
+                * (t83 * t86
+                    + t74
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t81 * t83 + t74 * (t80 * t80 + t73 * (t87 - t88))))));
+        let t90 = s.xd[1] + T::from_f64(0.8660254037844386) * t76;
+        let t91 = s.xd[2] - k[0] * t63;
+        let t92 = T::from_f64(2.0) * t73
+            * (t74 * t74 * (k[12] * (t77 * t77 + t90 * t90 + t91 * t91) - t81 * t86));
+        let t93 = t58 - k[46] - t59;
+        let t94 = t93 * t47 + k[0] * (s.x[2] * t37);
+        let t95 = (s.xd[0] * t53 + s.xd[1] * t38 + s.xd[2] * t48) / t94;
+        let t96 = t37 * t95;
+        let t97 = s.xd[2] * t37;
+        let t98 = t47 * t95;
+        let t99 = (t95 * ((t64 - t65) * t47 - t93 * t96 + k[0] * (t97 + s.x[2] * t98))
+            - (s.xdd[0] * t53 + s.xd[0] * (s.xd[0] + k[25] * t98)
+                + (s.xdd[1] * t38 + s.xd[1] * (s.xd[1] - k[23] * t98))
+                + (s.xdd[2] * t48 + s.xd[2] * (s.xd[2] - k[0] * t96)))) / t94;
+        let t100 = t47 * t99;
+        let t101 = k[0] * (t95 * t96 + t100);
+        let t102 = -t71 - t72;
+        let t103 = T::from_f64(1.0) / (k[11] - t102 * t102);
+        let t104 = k[12] * t103;
+        let t105 = k[0] * t98;
+        let t106 = s.xd[0] + T::from_f64(0.5) * t105;
+        let t107 = -t78 - t79;
+        let t108 = t102 * t107;
+        let t109 = T::from_f64(2.0) * (t103 * t108);
+        let t110 = t103 * t109;
+        let t111 = k[12] * t110;
+        let t112 = t107 * t111;
+        let t113 = k[12] * t109;
+        let t114 = t112
+            + t102
+                * (t110 * t113
+                    + t103
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t108 * t110
+                                    + t103 * (t107 * t107 - t102 * (t87 + t88))))));
+        let t115 = s.xd[1] - T::from_f64(0.8660254037844386) * t105;
+        let t116 = s.xd[2] - k[0] * t96;
+        let t117 = t112
+            - T::from_f64(2.0) * t102
+                * (t103 * t103
+                    * (k[12] * (t106 * t106 + t115 * t115 + t116 * t116) - t108 * t113));
+        let t118 = t62 * t62;
+        let t119 = t69 + t49 * t118;
+        let t120 = t95 * t95;
+        let t121 = t37 * t120;
+        let t122 = t13 * t24;
+        let t123 = t19 * t19;
+        let t124 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t70) * t75
+            + T::from_f64(2.0) * t77 * t84 - T::from_f64(0.8660254037844386) * t89
+            - T::from_f64(0.8660254037844386) * (t92 - t85)
+            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t101) * t104
+                + T::from_f64(2.0) * t106 * t111 + T::from_f64(0.8660254037844386) * t114
+                - T::from_f64(0.8660254037844386) * t117
+                + (s.xdd[0] * k[28] + k[27] * (t100 + (t119 + t121))
+                    + k[9] * (t122 + t11 * t123)
+                    + t25
+                        * (k[16] * (t25 * (s.x[1] * (s.xd[0] * s.xd[1])))
+                            + (s.xdd[0] * k[13] + k[17] * t122)
+                            - t19
+                                * (k[14] * (t25 * (s.x[1] * (s.xd[1] * t13)))
+                                    - k[17] * t20))));
+        let t125 = s.xdd[1] * k[13];
+        let t126 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t70)
+            * t75 + T::from_f64(2.0) * t90 * t84 + T::from_f64(0.5) * t89
+            - T::from_f64(0.5) * (t85 - t92)
+            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t101)
+                * t104 + T::from_f64(2.0) * t115 * t111 + T::from_f64(0.5) * t114
+                - T::from_f64(0.5) * t117
+                + (s.xdd[1] * k[28] + k[30] * (t119 - t121 - t100)
+                    + t25
+                        * (t125
+                            + s.x[1]
+                                * (t25
+                                    * (s.x[1] * (-t125 - t25 * (s.x[1] * t23) * k[16])
+                                        - k[13] * (s.xd[0] * s.xd[0] + s.xd[2] * s.xd[2])
+                                        - t19 * (k[18] * t19 - k[14] * t26))))));
+        let t127 = t49 * t68;
+        let t128 = t37 * t99;
+        let t129 = t11 * t24;
+        let t130 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t127 - t62 * t67)) * t75
+            + T::from_f64(2.0) * t91 * t84
+            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t128 - t95 * t98)) * t104
+                + T::from_f64(2.0) * t116 * t111
+                + (s.xdd[2] * k[28]
+                    + (k[31]
+                        + k[32]
+                            * (t45 * t118 - t127 + t47 * t120 - t128 + t13 * t123
+                                - t129))
+                    + t25
+                        * (k[16] * (t25 * (s.x[1] * (s.xd[1] * s.xd[2])))
+                            + (s.xdd[2] * k[13] + k[17] * t129)
+                            - t19
+                                * (k[17] * t22
+                                    + k[14] * (t25 * (s.x[1] * (s.xd[1] * t11)))))));
+        let t131 = s.xdd[0] * k[33];
+        let t132 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
+        let t133 = s.x[1] * T::from_f64(0.25);
+        let t134 = T::from_f64(1.0) / (t132 - s.x[1] * (t133 + t71));
+        let t135 = s.x[1] * k[29];
+        let t136 = s.x[0] * k[36];
+        let t137 = s.x[0] * k[37];
+        let t138 = s.xd[1] * t47;
+        let t139 = s.xdd[1] * k[29];
+        let t140 = s.xdd[0] * k[26];
+        let t141 = T::from_f64(1.0) / (t132 + s.x[1] * (t71 - t133));
+        let t142 = s.xd[1] * t45;
+        let out_tau1 = t0 * t11 + (k[7] * t14 + k[10] * t24)
+            + t25
+                * (s.xd[1] * (s.x[1] * (t25 * (k[14] * t26 - k[15] * t19)))
+                    + (k[17] * (t14 + s.xdd[2] * t11) + k[18] * t24))
+            - t18 * (t57 * (t124 * t51 + t126 * t54 + t130 * t55))
+            - (k[1] * t19 + k[4] * t19.sign());
+        let out_tau2 = (t131 + s.xdd[1] * k[34]) * t47 + (t0 * t37 + k[35] * t99)
+            + t134
+                * (t134
+                    * (s.xd[0]
+                        * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t47
+                            + (s.xd[2] * (t135 + t136) * t37
+                                - (s.x[1] * k[40] + t137) * t95))
+                        + s.xd[1]
+                            * (s.x[1] * (k[44] * t138 - k[43] * t95 + k[26] * t97)
+                                + s.x[0] * (k[45] * t138 - k[40] * t95 + k[29] * t97)))
+                    + ((t139 - t140) * t47 + (k[17] * (s.xdd[2] * t37) + k[18] * t99)))
+            - t94
+                * (t57
+                    * (t124 * (t16 * t50 - s.x[1] * t46) + t126 * (t15 * t46 - t16 * t52)
+                        + t130 * (s.x[1] * t52 - t15 * t50)))
+            - (k[2] * t95 + k[5] * t95.sign());
+        let out_tau3 = (t131 + s.xdd[1] * k[47]) * t45 + (t0 * t49 + k[35] * t68)
+            + t141
+                * (t141
+                    * (s.xd[0]
+                        * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t45
+                            + (s.xd[2] * (t136 - t135) * t49
+                                - (t137 + s.x[1] * k[49]) * t62))
+                        + s.xd[1]
+                            * (s.x[1] * (k[41] * t142 - k[43] * t62 + k[26] * t66)
+                                + s.x[0] * (k[45] * t142 - k[49] * t62 - k[29] * t66)))
+                    + (k[17] * (s.xdd[2] * t49) + k[18] * t68 - (t140 + t139) * t45))
+            - t61
+                * (t57
+                    * (t124 * (s.x[1] * t48 - t16 * t38) + t126 * (t16 * t53 - t15 * t48)
+                        + t130 * (t15 * t38 - s.x[1] * t53)))
+            - (k[3] * t62 + k[6] * t62.sign());
+        let out_disc1 = t9;
+        let out_disc2 = t35;
+        let out_disc3 = t43;
+        let out_pivot1 = t18;
+        let out_pivot2 = t94;
+        let out_pivot3 = t61;
+        let out_det_phi_x = t56;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() {
@@ -3165,376 +2297,262 @@ impl<T: Real> PaperForm<T> {
         s: &CartesianState<T>,
     ) -> Result<([T; 3], JointState<T>), Error> {
         let k = &self.k;
-        let t0 = s.x[2] * s.x[2];
-        let t1 = s.x[0] - k[42];
-        let t2 = t1 * t1;
-        let t3 = t0 + t2;
-        let t4 = T::from_f64(1.0) / t3;
-        let t5 = s.x[1] * s.x[1];
-        let t6 = (t0 + (t5 + t2) + k[46] - k[39]) * k[51];
-        let t7 = t0.sqrt();
-        let t8 = t3 - t6 * t6;
-        let t9 = t8.sqrt();
-        let t10 = t4 * (t1 * t6 + t7 * t9);
-        let t11 = s.x[0] + k[19] - k[0] * t10;
-        let t12 = s.x[2] / t7;
-        let t13 = t4 * (t1 * (t12 * t9) - s.x[2] * t6);
-        let t14 = s.x[2] + k[0] * t13;
-        let t15 = k[20] + s.x[0] * k[0];
-        let t16 = t15 * t13 + k[0] * (s.x[2] * t10);
-        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t11 + s.xd[2] * t14) / t16;
-        let t18 = t10 * t17;
-        let t19 = t13 * t17;
-        let t20 = s.xd[1] * s.xd[1];
-        let t21 = (t17
-            * (s.xd[0] * k[0] * t13 - t15 * t18 + k[0] * (s.xd[2] * t10 + s.x[2] * t19))
-            - (t20 + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t11 + s.xd[0] * (s.xd[0] - k[0] * t19))
-                + (s.xdd[2] * t14 + s.xd[2] * (s.xd[2] - k[0] * t18)))) / t16;
-        let t22 = k[7] * t21;
-        let t23 = k[0] * t18;
-        let t24 = s.xd[2] - t23;
-        let t25 = k[41] * (T::from_f64(2.0) * (t23 + k[8] * t24));
-        let t26 = (s.x[0] - (k[42] + k[0] * t10)) * k[11];
-        let t27 = (s.x[2] + k[0] * t13) * k[11];
-        let t28 = T::from_f64(1.0) / (t26 * t26 + t27 * t27);
-        let t29 = t26 * t28;
-        let t30 = k[0] * t19;
-        let t31 = s.xd[0] - t30;
-        let t32 = k[11] * t31;
-        let t33 = t27 * t28;
-        let t34 = k[11] * t24;
-        let t35 = k[14] * (T::from_f64(2.0) * (t32 * t33 - t34 * t29));
-        let t36 = k[0] * (k[8] * t25 - k[11] * (t29 * t35) - t25);
-        let t37 = k[0] * (t10 * t21 - t17 * t19);
-        let t38 = s.xdd[2] + t37;
-        let t39 = k[41] * (T::from_f64(2.0) * (k[8] * t38 - t37));
-        let t40 = T::from_f64(2.0) * t26;
-        let t41 = T::from_f64(2.0) * t27;
-        let t42 = t32 * t40 + t34 * t41;
-        let t43 = t29 * t28;
-        let t44 = t32 * t28 - t42 * t43;
-        let t45 = t33 * t28;
-        let t46 = t34 * t28 - t42 * t45;
-        let t47 = k[0] * (t17 * t18 + t13 * t21);
-        let t48 = s.xdd[0] + t47;
-        let t49 = k[14]
-            * (T::from_f64(2.0)
-                * (t32 * t46 + t33 * (k[11] * t48) - (t34 * t44 + t29 * (k[11] * t38))));
-        let t50 = k[8] * t39 - k[11] * (t44 * t35 + t29 * t49);
-        let t51 = k[41] * (T::from_f64(2.0) * (k[8] * t48 - t47));
-        let t52 = k[11] * (t46 * t35 + t33 * t49) + k[8] * t51;
-        let t53 = k[41] * (T::from_f64(2.0) * (t30 + k[8] * t31));
-        let t54 = k[0] * (k[11] * (t33 * t35) + k[8] * t53 - t53);
-        let t55 = t32 * t35;
-        let t56 = t34 * t35;
-        let t57 = t43 * t56 - t45 * t55;
-        let t58 = k[11] * (t28 * t55 + t41 * t57) - k[18];
-        let t59 = t40 * t57 - t28 * t56;
-        let t60 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t61 = s.x[0] * T::from_f64(0.5);
-        let t62 = t60 - t61 - k[42];
-        let t63 = t0 + t62 * t62;
-        let t64 = T::from_f64(1.0) / t63;
-        let t65 = s.x[0] * (s.x[0] - k[19]);
-        let t66 = t0 + k[53];
-        let t67 = (t65 + (s.x[1] * (s.x[1] + k[52]) + t66)) * k[51];
-        let t68 = t63 - t67 * t67;
-        let t69 = t68.sqrt();
-        let t70 = t64 * (t62 * t67 + t7 * t69);
-        let t71 = s.x[1] - k[21] - k[22] * t70;
-        let t72 = k[19] - t61 - t60;
-        let t73 = t0 + t72 * t72;
-        let t74 = T::from_f64(1.0) / t73;
-        let t75 = (t65 + (t66 + s.x[1] * (s.x[1] - k[52]))) * k[51];
-        let t76 = t73 - t75 * t75;
-        let t77 = t76.sqrt();
-        let t78 = t74 * (t72 * (t12 * t77) - s.x[2] * t75);
-        let t79 = s.x[2] + k[0] * t78;
-        let t80 = t64 * (t62 * (t12 * t69) - s.x[2] * t67);
-        let t81 = s.x[2] + k[0] * t80;
-        let t82 = t74 * (t72 * t75 + t7 * t77);
-        let t83 = s.x[1] + (k[21] + k[22] * t82);
-        let t84 = t71 * t79 - t81 * t83;
-        let t85 = s.x[0] + (k[23] + k[24] * t82);
-        let t86 = s.x[0] + k[23] + k[24] * t70;
-        let t87 = t81 * t85 - t86 * t79;
-        let t88 = t86 * t83 - t71 * t85;
-        let t89 = t11 * t84 + s.x[1] * t87 + t14 * t88;
-        let t90 = T::from_f64(1.0) / t89;
-        let t91 = s.x[0] * k[25];
-        let t92 = s.x[1] * k[26];
-        let t93 = t91 - t92;
-        let t94 = (T::from_f64(1.0) - t93 * t93).sqrt();
-        let t95 = T::from_f64(1.0) / t94;
-        let t96 = s.xd[0] * k[27];
-        let t97 = s.xd[1] * k[28];
-        let t98 = t95 * (t96 - t97);
-        let t99 = t95 * t95;
-        let t100 = T::from_f64(1.0) / (T::from_f64(2.0) * t94);
-        let t101 = s.xd[0] * k[25];
-        let t102 = s.xd[1] * k[26];
-        let t103 = t101 - t102;
-        let t104 = T::from_f64(2.0) * t93;
-        let t105 = t99 * (t100 * (t103 * t104));
-        let t106 = s.xdd[0] * k[25];
-        let t107 = s.xdd[1] * k[26];
-        let t108 = t98 * t105
-            + t95 * (k[14] * (T::from_f64(2.0) * (t95 * (t106 - t107) + t103 * t105)));
-        let t109 = k[20] - s.x[0] * k[24];
-        let t110 = s.x[1] * k[22];
-        let t111 = t109 - t110;
-        let t112 = t111 * t78 + k[0] * (s.x[2] * t82);
-        let t113 = (s.xd[0] * t85 + s.xd[1] * t83 + s.xd[2] * t79) / t112;
-        let t114 = t78 * t113;
-        let t115 = k[0] * t114;
-        let t116 = T::from_f64(0.5) * t115;
-        let t117 = s.xd[0] + t116;
-        let t118 = T::from_f64(0.8660254037844386) * t115;
-        let t119 = s.xd[1] + t118;
-        let t120 = T::from_f64(-0.5) * (k[11] * t117)
-            - T::from_f64(0.8660254037844386) * (k[11] * t119);
-        let t121 = (s.x[2] + k[0] * t78) * k[11];
-        let t122 = k[42] + k[0] * t82;
-        let t123 = T::from_f64(-0.5) * ((s.x[0] + T::from_f64(0.5) * t122) * k[11])
-            - T::from_f64(0.8660254037844386)
-                * ((s.x[1] + T::from_f64(0.8660254037844386) * t122) * k[11]);
-        let t124 = T::from_f64(1.0) / (t123 * t123 + t121 * t121);
-        let t125 = t121 * t124;
-        let t126 = t82 * t113;
-        let t127 = k[0] * t126;
-        let t128 = s.xd[2] - t127;
-        let t129 = k[11] * t128;
-        let t130 = t123 * t124;
-        let t131 = k[14] * (T::from_f64(2.0) * (t120 * t125 - t129 * t130));
-        let t132 = t125 * t124;
-        let t133 = T::from_f64(2.0) * t123;
-        let t134 = T::from_f64(2.0) * t121;
-        let t135 = t120 * t133 + t129 * t134;
-        let t136 = t129 * t124 - t132 * t135;
-        let t137 = s.xd[0] * k[24];
-        let t138 = s.xd[1] * k[22];
-        let t139 = (t113
-            * ((-t137 - t138) * t78 - t111 * t126
-                + k[0] * (s.xd[2] * t82 + s.x[2] * t114))
-            - (s.xdd[0] * t85 + s.xd[0] * (s.xd[0] + k[24] * t114)
-                + (s.xdd[1] * t83 + s.xd[1] * (s.xd[1] + k[22] * t114))
-                + (s.xdd[2] * t79 + s.xd[2] * (s.xd[2] - k[0] * t126)))) / t112;
-        let t140 = k[0] * (t113 * t126 + t78 * t139);
-        let t141 = T::from_f64(0.5) * t140;
-        let t142 = s.xdd[0] - t141;
-        let t143 = T::from_f64(0.8660254037844386) * t140;
-        let t144 = s.xdd[1] - t143;
-        let t145 = k[0] * (t82 * t139 - t113 * t114);
-        let t146 = s.xdd[2] + t145;
-        let t147 = t130 * t124;
-        let t148 = t120 * t124 - t147 * t135;
-        let t149 = k[14]
-            * (T::from_f64(2.0)
-                * (t125
-                    * (T::from_f64(-0.5) * (k[11] * t142)
-                        - T::from_f64(0.8660254037844386) * (k[11] * t144)) + t120 * t136
-                    - (t130 * (k[11] * t146) + t129 * t148)));
-        let t150 = t131 * t136 + t125 * t149;
-        let t151 = k[41] * (T::from_f64(2.0) * (t141 + k[8] * t142));
-        let t152 = k[11]
-            * (T::from_f64(0.8660254037844386) * t108 - T::from_f64(0.5) * t150)
-            + k[8] * t151;
-        let t153 = -t91 - t92;
-        let t154 = (T::from_f64(1.0) - t153 * t153).sqrt();
-        let t155 = T::from_f64(1.0) / (T::from_f64(2.0) * t154);
-        let t156 = -t101 - t102;
-        let t157 = T::from_f64(2.0) * t153;
-        let t158 = T::from_f64(1.0) / t154;
-        let t159 = t158 * t158;
-        let t160 = t155 * (t156 * t157) * t159;
-        let t161 = t158 * (-t96 - t97);
-        let t162 = t160 * t161
-            + t158 * (k[14] * (T::from_f64(2.0) * (t156 * t160 - t158 * (t106 + t107))));
-        let t163 = t109 + t110;
-        let t164 = t163 * t80 + k[0] * (s.x[2] * t70);
-        let t165 = (s.xd[0] * t86 + s.xd[1] * t71 + s.xd[2] * t81) / t164;
-        let t166 = t70 * t165;
-        let t167 = k[0] * t166;
-        let t168 = s.xd[2] - t167;
-        let t169 = k[11] * t168;
-        let t170 = k[42] + k[0] * t70;
-        let t171 = T::from_f64(0.8660254037844386)
-            * ((s.x[1] - T::from_f64(0.8660254037844386) * t170) * k[11])
-            - T::from_f64(0.5) * ((s.x[0] + T::from_f64(0.5) * t170) * k[11]);
-        let t172 = (s.x[2] + k[0] * t80) * k[11];
-        let t173 = T::from_f64(1.0) / (t171 * t171 + t172 * t172);
-        let t174 = t80 * t165;
-        let t175 = k[0] * t174;
-        let t176 = T::from_f64(0.8660254037844386) * t175;
-        let t177 = s.xd[1] - t176;
-        let t178 = T::from_f64(0.5) * t175;
-        let t179 = s.xd[0] + t178;
-        let t180 = T::from_f64(0.8660254037844386) * (k[11] * t177)
-            - T::from_f64(0.5) * (k[11] * t179);
-        let t181 = T::from_f64(2.0) * t171;
-        let t182 = T::from_f64(2.0) * t172;
-        let t183 = t180 * t181 + t169 * t182;
-        let t184 = t172 * t173;
-        let t185 = t184 * t173;
-        let t186 = t169 * t173 - t183 * t185;
-        let t187 = t171 * t173;
-        let t188 = k[14] * (T::from_f64(2.0) * (t180 * t184 - t169 * t187));
-        let t189 = (t165
-            * ((t138 - t137) * t80 - t163 * t166
-                + k[0] * (s.xd[2] * t70 + s.x[2] * t174))
-            - (s.xdd[0] * t86 + s.xd[0] * (s.xd[0] + k[24] * t174)
-                + (s.xdd[1] * t71 + s.xd[1] * (s.xd[1] - k[22] * t174))
-                + (s.xdd[2] * t81 + s.xd[2] * (s.xd[2] - k[0] * t166)))) / t164;
-        let t190 = k[0] * (t165 * t166 + t80 * t189);
-        let t191 = T::from_f64(0.8660254037844386) * t190;
-        let t192 = s.xdd[1] + t191;
-        let t193 = T::from_f64(0.5) * t190;
-        let t194 = s.xdd[0] - t193;
-        let t195 = t187 * t173;
-        let t196 = t180 * t173 - t183 * t195;
-        let t197 = k[0] * (t70 * t189 - t165 * t174);
-        let t198 = s.xdd[2] + t197;
-        let t199 = k[14]
-            * (T::from_f64(2.0)
-                * (t180 * t186
-                    + t184
-                        * (T::from_f64(0.8660254037844386) * (k[11] * t192)
-                            - T::from_f64(0.5) * (k[11] * t194))
-                    - (t169 * t196 + t187 * (k[11] * t198))));
-        let t200 = t186 * t188 + t184 * t199;
-        let t201 = k[41] * (T::from_f64(2.0) * (t193 + k[8] * t194));
-        let t202 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t162 - T::from_f64(0.5) * t200)
-            + k[8] * t201;
-        let t203 = t103 * t98 * t99 * t100 * t104;
-        let t204 = t129 * t131;
-        let t205 = t120 * t131;
-        let t206 = t204 * t147 - t205 * t132;
-        let t207 = t204 * t124 - t206 * t133;
-        let t208 = T::from_f64(0.8660254037844386) * t203 + T::from_f64(0.5) * t207;
-        let t209 = t169 * t188;
-        let t210 = t173 * t209;
-        let t211 = t180 * t188;
-        let t212 = t195 * t209 - t185 * t211;
-        let t213 = t181 * t212;
-        let t214 = t157 * (t155 * (t159 * (t156 * t161)));
-        let t215 = T::from_f64(0.5) * (t210 - t213)
-            - T::from_f64(0.8660254037844386) * t214;
-        let t216 = s.xdd[0] * k[30] + (t152 + t202 + t52) - k[11] * (t208 + t215 + t59);
-        let t217 = (T::from_f64(1.0) - t5 * k[33]).sqrt();
-        let t218 = T::from_f64(1.0) / t217;
-        let t219 = T::from_f64(1.0) / (T::from_f64(2.0) * t217);
-        let t220 = s.x[1] * t20;
-        let t221 = k[41] * (T::from_f64(2.0) * (t143 + k[8] * t144));
-        let t222 = k[11]
-            * (T::from_f64(-0.5) * t108 - T::from_f64(0.8660254037844386) * t150)
-            + k[8] * t221;
-        let t223 = k[41] * (T::from_f64(2.0) * (k[8] * t192 - t191));
-        let t224 = k[11]
-            * (T::from_f64(0.8660254037844386) * t200 - T::from_f64(0.5) * t162)
-            + k[8] * t223;
-        let t225 = k[11]
-            * (T::from_f64(0.8660254037844386) * t207 - T::from_f64(0.5) * t203);
-        let t226 = k[11]
-            * (T::from_f64(0.8660254037844386) * (t213 - t210)
-                - T::from_f64(0.5) * t214);
-        let t227 = s.xdd[1] * k[30]
-            + (s.xdd[1] * k[36]
-                + (t218 * (t218 * (k[34] * (t219 * (t218 * t220)) + s.xdd[1] * k[35]))
-                    + (t222 + t224)))
-            - (k[37] * (t219 * (t218 * t218 * t218 * t220)) + (t225 + t226));
-        let t228 = k[41] * (T::from_f64(2.0) * (k[8] * t146 - t145));
-        let t229 = k[8] * t228 - k[11] * (t131 * t148 + t130 * t149);
-        let t230 = k[41] * (T::from_f64(2.0) * (k[8] * t198 - t197));
-        let t231 = k[8] * t230 - k[11] * (t196 * t188 + t187 * t199);
-        let t232 = k[11] * (t205 * t124 + t206 * t134) - k[18];
-        let t233 = k[11] * (t173 * t211 + t182 * t212) - k[18];
-        let t234 = s.xdd[2] * k[30] + (t229 + t231 + t50) - (t232 + t233 + t58 - k[38]);
-        let t235 = k[7] * t189;
-        let t236 = k[41] * (T::from_f64(2.0) * (t167 + k[8] * t168));
-        let t237 = k[0] * (k[8] * t236 - k[11] * (t187 * t188) - t236);
-        let t238 = t184 * t188;
-        let t239 = t158 * t161;
-        let t240 = k[41] * (T::from_f64(2.0) * (t176 + k[8] * t177));
-        let t241 = k[41] * (T::from_f64(2.0) * (k[8] * t179 - t178));
-        let t242 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (k[11]
-                    * (T::from_f64(0.8660254037844386) * t238 - T::from_f64(0.5) * t239)
-                    + k[8] * t240 - t240)
-                + T::from_f64(0.5)
-                    * (t241
-                        - (k[11]
-                            * (T::from_f64(-0.8660254037844386) * t239
-                                - T::from_f64(0.5) * t238) + k[8] * t241)));
-        let t243 = k[7] * t139;
-        let t244 = k[41] * (T::from_f64(2.0) * (t127 + k[8] * t128));
-        let t245 = k[0] * (k[8] * t244 - k[11] * (t130 * t131) - t244);
-        let t246 = k[41] * (T::from_f64(2.0) * (k[8] * t119 - t118));
-        let t247 = t95 * t98;
-        let t248 = t125 * t131;
-        let t249 = k[41] * (T::from_f64(2.0) * (k[8] * t117 - t116));
-        let t250 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (t246
-                    - (k[11]
-                        * (T::from_f64(-0.5) * t247
-                            - T::from_f64(0.8660254037844386) * t248) + k[8] * t246))
-                + T::from_f64(0.5)
-                    * (t249
-                        - (k[11]
-                            * (T::from_f64(0.8660254037844386) * t247
-                                - T::from_f64(0.5) * t248) + k[8] * t249)));
-        let out_tau1 = t22
-            + (t22
-                + (t19 * t36 + t10 * (k[0] * (t50 - t39))
-                    + (t13 * (k[0] * (t52 - t51)) - t18 * t54)))
-            - (t10 * (k[16] - t17 * t54 + k[0] * (k[17] + t58))
-                + t13 * (t17 * t36 + k[0] * (k[11] * t59)))
-            - t16 * (t90 * (t216 * t84 + t227 * t87 + t234 * t88))
-            - (k[1] * t17 + k[4] * t17.sign());
-        let out_tau2 = t235
-            + (t235
-                + (t174 * t237 + t70 * (k[0] * (t231 - t230))
-                    + (t80
-                        * (k[0]
-                            * (T::from_f64(0.8660254037844386) * (t224 - t223)
-                                + T::from_f64(0.5) * (t201 - t202))) - t166 * t242)))
-            - (t70 * (k[16] - t165 * t242 + k[0] * (k[17] + t233))
-                - t80
-                    * (k[0]
-                        * (T::from_f64(0.5) * (k[11] * t215)
-                            - T::from_f64(0.8660254037844386) * t226) - t165 * t237))
-            - t164
-                * (t90
-                    * (t216 * (t14 * t83 - s.x[1] * t79) + t227 * (t11 * t79 - t14 * t85)
-                        + t234 * (s.x[1] * t85 - t11 * t83)))
-            - (k[2] * t165 + k[5] * t165.sign());
-        let out_tau3 = t243
-            + (t243
-                + (t114 * t245 + t82 * (k[0] * (t229 - t228))
-                    + (t78
-                        * (k[0]
-                            * (T::from_f64(0.8660254037844386) * (t221 - t222)
-                                + T::from_f64(0.5) * (t151 - t152))) - t126 * t250)))
-            - (t82 * (k[16] - t113 * t250 + k[0] * (k[17] + t232))
-                - t78
-                    * (k[0]
-                        * (T::from_f64(0.8660254037844386) * t225
-                            + T::from_f64(0.5) * (k[11] * t208)) - t113 * t245))
-            - t112
-                * (t90
-                    * (t216 * (s.x[1] * t81 - t14 * t71) + t227 * (t14 * t86 - t11 * t81)
-                        + t234 * (t11 * t71 - s.x[1] * t86)))
-            - (k[3] * t113 + k[6] * t113.sign());
-        let out_disc1 = t8;
-        let out_disc2 = t68;
-        let out_disc3 = t76;
-        let out_pivot1 = t16;
-        let out_pivot2 = t164;
-        let out_pivot3 = t112;
-        let out_det_phi_x = t89;
+        let t0 = s.xdd[2] * k[7] - k[8];
+        let t1 = s.x[2] * s.x[2];
+        let t2 = s.x[0] - k[51];
+        let t3 = t2 * t2;
+        let t4 = t1 + t3;
+        let t5 = T::from_f64(1.0) / t4;
+        let t6 = s.x[1] * s.x[1];
+        let t7 = (k[53] + (t1 + (t6 + t3)) - k[11]) * k[54];
+        let t8 = t1.sqrt();
+        let t9 = t4 - t7 * t7;
+        let t10 = t9.sqrt();
+        let t11 = t5 * (t2 * t7 + t8 * t10);
+        let t12 = s.x[2] / t8;
+        let t13 = t5 * (t2 * (t12 * t10) - s.x[2] * t7);
+        let t14 = s.xdd[0] * t13;
+        let t15 = s.x[0] + (k[19] - k[0] * t11);
+        let t16 = s.x[2] + k[0] * t13;
+        let t17 = k[20] + s.x[0] * k[0];
+        let t18 = t17 * t13 + k[0] * (s.x[2] * t11);
+        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t15 + s.xd[2] * t16) / t18;
+        let t20 = t11 * t19;
+        let t21 = s.xd[2] * t11;
+        let t22 = t13 * t19;
+        let t23 = s.xd[1] * s.xd[1];
+        let t24 = (t19 * (s.xd[0] * k[0] * t13 - t17 * t20 + k[0] * (t21 + s.x[2] * t22))
+            - (t23 + s.x[1] * s.xdd[1]
+                + (s.xdd[0] * t15 + s.xd[0] * (s.xd[0] - k[0] * t22))
+                + (s.xdd[2] * t16 + s.xd[2] * (s.xd[2] - k[0] * t20)))) / t18;
+        let t25 = T::from_f64(1.0) / (k[11] - t6);
+        let t26 = t21 + s.xd[0] * t13;
+        let t27 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t28 = s.x[0] * T::from_f64(0.5);
+        let t29 = t27 - t28 - k[51];
+        let t30 = t1 + t29 * t29;
+        let t31 = T::from_f64(1.0) / t30;
+        let t32 = s.x[0] * (s.x[0] - k[19]);
+        let t33 = t1 + k[56];
+        let t34 = (t32 + (s.x[1] * (s.x[1] + k[55]) + t33)) * k[54];
+        let t35 = t30 - t34 * t34;
+        let t36 = t35.sqrt();
+        let t37 = t31 * (t29 * t34 + t8 * t36);
+        let t38 = s.x[1] + (k[22] - k[23] * t37);
+        let t39 = k[19] - t28 - t27;
+        let t40 = t1 + t39 * t39;
+        let t41 = T::from_f64(1.0) / t40;
+        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[55]))) * k[54];
+        let t43 = t40 - t42 * t42;
+        let t44 = t43.sqrt();
+        let t45 = t41 * (t39 * (t12 * t44) - s.x[2] * t42);
+        let t46 = s.x[2] + k[0] * t45;
+        let t47 = t31 * (t29 * (t12 * t36) - s.x[2] * t34);
+        let t48 = s.x[2] + k[0] * t47;
+        let t49 = t41 * (t39 * t42 + t8 * t44);
+        let t50 = s.x[1] + (k[21] + k[23] * t49);
+        let t51 = t38 * t46 - t48 * t50;
+        let t52 = s.x[0] + (k[24] + k[25] * t49);
+        let t53 = s.x[0] + (k[24] + k[25] * t37);
+        let t54 = t48 * t52 - t53 * t46;
+        let t55 = t53 * t50 - t38 * t52;
+        let t56 = t15 * t51 + s.x[1] * t54 + t16 * t55;
+        let t57 = T::from_f64(1.0) / t56;
+        let t58 = s.x[1] * k[23];
+        let t59 = s.x[0] * k[25];
+        let t60 = k[20] - t58 - t59;
+        let t61 = t60 * t45 + k[0] * (s.x[2] * t49);
+        let t62 = (s.xd[0] * t52 + s.xd[1] * t50 + s.xd[2] * t46) / t61;
+        let t63 = t49 * t62;
+        let t64 = s.xd[1] * k[23];
+        let t65 = s.xd[0] * k[25];
+        let t66 = s.xd[2] * t49;
+        let t67 = t45 * t62;
+        let t68 = (t62 * ((-t64 - t65) * t45 - t60 * t63 + k[0] * (t66 + s.x[2] * t67))
+            - (s.xdd[0] * t52 + s.xd[0] * (s.xd[0] + k[25] * t67)
+                + (s.xdd[1] * t50 + s.xd[1] * (s.xd[1] + k[23] * t67))
+                + (s.xdd[2] * t46 + s.xd[2] * (s.xd[2] - k[0] * t63)))) / t61;
+        let t69 = t45 * t68;
+        let t70 = k[0] * (t62 * t63 + t69);
+        let t71 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t72 = s.x[1] * T::from_f64(0.5);
+        let t73 = t71 - t72;
+        let t74 = T::from_f64(1.0) / (k[11] - t73 * t73);
+        let t75 = k[12] * t74;
+        let t76 = k[0] * t67;
+        let t77 = s.xd[0] + T::from_f64(0.5) * t76;
+        let t78 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t79 = s.xd[1] * T::from_f64(0.5);
+        let t80 = t78 - t79;
+        let t81 = t73 * t80;
+        let t82 = T::from_f64(2.0) * (t74 * t81);
+        let t83 = t74 * t82;
+        let t84 = k[12] * t83;
+        let t85 = t80 * t84;
+        let t86 = k[12] * t82;
+        let t87 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t88 = s.xdd[1] * T::from_f64(0.5);
+        let t89 = t85
+            + t73
+                * (t83 * t86
+                    + t74
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t81 * t83 + t74 * (t80 * t80 + t73 * (t87 - t88))))));
+        let t90 = s.xd[1] + T::from_f64(0.8660254037844386) * t76;
+        let t91 = s.xd[2] - k[0] * t63;
+        let t92 = T::from_f64(2.0) * t73
+            * (t74 * t74 * (k[12] * (t77 * t77 + t90 * t90 + t91 * t91) - t81 * t86));
+        let t93 = t58 - k[46] - t59;
+        let t94 = t93 * t47 + k[0] * (s.x[2] * t37);
+        let t95 = (s.xd[0] * t53 + s.xd[1] * t38 + s.xd[2] * t48) / t94;
+        let t96 = t37 * t95;
+        let t97 = s.xd[2] * t37;
+        let t98 = t47 * t95;
+        let t99 = (t95 * ((t64 - t65) * t47 - t93 * t96 + k[0] * (t97 + s.x[2] * t98))
+            - (s.xdd[0] * t53 + s.xd[0] * (s.xd[0] + k[25] * t98)
+                + (s.xdd[1] * t38 + s.xd[1] * (s.xd[1] - k[23] * t98))
+                + (s.xdd[2] * t48 + s.xd[2] * (s.xd[2] - k[0] * t96)))) / t94;
+        let t100 = t47 * t99;
+        let t101 = k[0] * (t95 * t96 + t100);
+        let t102 = -t71 - t72;
+        let t103 = T::from_f64(1.0) / (k[11] - t102 * t102);
+        let t104 = k[12] * t103;
+        let t105 = k[0] * t98;
+        let t106 = s.xd[0] + T::from_f64(0.5) * t105;
+        let t107 = -t78 - t79;
+        let t108 = t102 * t107;
+        let t109 = T::from_f64(2.0) * (t103 * t108);
+        let t110 = t103 * t109;
+        let t111 = k[12] * t110;
+        let t112 = t107 * t111;
+        let t113 = k[12] * t109;
+        let t114 = t112
+            + t102
+                * (t110 * t113
+                    + t103
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t108 * t110
+                                    + t103 * (t107 * t107 - t102 * (t87 + t88))))));
+        let t115 = s.xd[1] - T::from_f64(0.8660254037844386) * t105;
+        let t116 = s.xd[2] - k[0] * t96;
+        let t117 = t112
+            - T::from_f64(2.0) * t102
+                * (t103 * t103
+                    * (k[12] * (t106 * t106 + t115 * t115 + t116 * t116) - t108 * t113));
+        let t118 = t62 * t62;
+        let t119 = t69 + t49 * t118;
+        let t120 = t95 * t95;
+        let t121 = t37 * t120;
+        let t122 = t13 * t24;
+        let t123 = t19 * t19;
+        let t124 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t70) * t75
+            + T::from_f64(2.0) * t77 * t84 - T::from_f64(0.8660254037844386) * t89
+            - T::from_f64(0.8660254037844386) * (t92 - t85)
+            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t101) * t104
+                + T::from_f64(2.0) * t106 * t111 + T::from_f64(0.8660254037844386) * t114
+                - T::from_f64(0.8660254037844386) * t117
+                + (s.xdd[0] * k[28] + k[27] * (t100 + (t119 + t121))
+                    + k[9] * (t122 + t11 * t123)
+                    + t25
+                        * (k[16] * (t25 * (s.x[1] * (s.xd[0] * s.xd[1])))
+                            + (s.xdd[0] * k[13] + k[17] * t122)
+                            - t19
+                                * (k[14] * (t25 * (s.x[1] * (s.xd[1] * t13)))
+                                    - k[17] * t20))));
+        let t125 = s.xdd[1] * k[13];
+        let t126 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t70)
+            * t75 + T::from_f64(2.0) * t90 * t84 + T::from_f64(0.5) * t89
+            - T::from_f64(0.5) * (t85 - t92)
+            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t101)
+                * t104 + T::from_f64(2.0) * t115 * t111 + T::from_f64(0.5) * t114
+                - T::from_f64(0.5) * t117
+                + (s.xdd[1] * k[28] + k[30] * (t119 - t121 - t100)
+                    + t25
+                        * (t125
+                            + s.x[1]
+                                * (t25
+                                    * (s.x[1] * (-t125 - t25 * (s.x[1] * t23) * k[16])
+                                        - k[13] * (s.xd[0] * s.xd[0] + s.xd[2] * s.xd[2])
+                                        - t19 * (k[18] * t19 - k[14] * t26))))));
+        let t127 = t49 * t68;
+        let t128 = t37 * t99;
+        let t129 = t11 * t24;
+        let t130 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t127 - t62 * t67)) * t75
+            + T::from_f64(2.0) * t91 * t84
+            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t128 - t95 * t98)) * t104
+                + T::from_f64(2.0) * t116 * t111
+                + (s.xdd[2] * k[28]
+                    + (k[31]
+                        + k[32]
+                            * (t45 * t118 - t127 + t47 * t120 - t128 + t13 * t123
+                                - t129))
+                    + t25
+                        * (k[16] * (t25 * (s.x[1] * (s.xd[1] * s.xd[2])))
+                            + (s.xdd[2] * k[13] + k[17] * t129)
+                            - t19
+                                * (k[17] * t22
+                                    + k[14] * (t25 * (s.x[1] * (s.xd[1] * t11)))))));
+        let t131 = s.xdd[0] * k[33];
+        let t132 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
+        let t133 = s.x[1] * T::from_f64(0.25);
+        let t134 = T::from_f64(1.0) / (t132 - s.x[1] * (t133 + t71));
+        let t135 = s.x[1] * k[29];
+        let t136 = s.x[0] * k[36];
+        let t137 = s.x[0] * k[37];
+        let t138 = s.xd[1] * t47;
+        let t139 = s.xdd[1] * k[29];
+        let t140 = s.xdd[0] * k[26];
+        let t141 = T::from_f64(1.0) / (t132 + s.x[1] * (t71 - t133));
+        let t142 = s.xd[1] * t45;
+        let out_tau1 = t0 * t11 + (k[7] * t14 + k[10] * t24)
+            + t25
+                * (s.xd[1] * (s.x[1] * (t25 * (k[14] * t26 - k[15] * t19)))
+                    + (k[17] * (t14 + s.xdd[2] * t11) + k[18] * t24))
+            - t18 * (t57 * (t124 * t51 + t126 * t54 + t130 * t55))
+            - (k[1] * t19 + k[4] * t19.sign());
+        let out_tau2 = (t131 + s.xdd[1] * k[34]) * t47 + (t0 * t37 + k[35] * t99)
+            + t134
+                * (t134
+                    * (s.xd[0]
+                        * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t47
+                            + (s.xd[2] * (t135 + t136) * t37
+                                - (s.x[1] * k[40] + t137) * t95))
+                        + s.xd[1]
+                            * (s.x[1] * (k[44] * t138 - k[43] * t95 + k[26] * t97)
+                                + s.x[0] * (k[45] * t138 - k[40] * t95 + k[29] * t97)))
+                    + ((t139 - t140) * t47 + (k[17] * (s.xdd[2] * t37) + k[18] * t99)))
+            - t94
+                * (t57
+                    * (t124 * (t16 * t50 - s.x[1] * t46) + t126 * (t15 * t46 - t16 * t52)
+                        + t130 * (s.x[1] * t52 - t15 * t50)))
+            - (k[2] * t95 + k[5] * t95.sign());
+        let out_tau3 = (t131 + s.xdd[1] * k[47]) * t45 + (t0 * t49 + k[35] * t68)
+            + t141
+                * (t141
+                    * (s.xd[0]
+                        * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t45
+                            + (s.xd[2] * (t136 - t135) * t49
+                                - (t137 + s.x[1] * k[49]) * t62))
+                        + s.xd[1]
+                            * (s.x[1] * (k[41] * t142 - k[43] * t62 + k[26] * t66)
+                                + s.x[0] * (k[45] * t142 - k[49] * t62 - k[29] * t66)))
+                    + (k[17] * (s.xdd[2] * t49) + k[18] * t68 - (t140 + t139) * t45))
+            - t61
+                * (t57
+                    * (t124 * (s.x[1] * t48 - t16 * t38) + t126 * (t16 * t53 - t15 * t48)
+                        + t130 * (t15 * t38 - s.x[1] * t53)))
+            - (k[3] * t62 + k[6] * t62.sign());
+        let out_disc1 = t9;
+        let out_disc2 = t35;
+        let out_disc3 = t43;
+        let out_pivot1 = t18;
+        let out_pivot2 = t94;
+        let out_pivot3 = t61;
+        let out_det_phi_x = t56;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() {
@@ -3588,9 +2606,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             JointState {
-                th: [t13.atan2(t10), t80.atan2(t70), t78.atan2(t82)],
-                thd: [-t17, -t165, -t113],
-                thdd: [t21, t189, t139],
+                th: [t13.atan2(t11), t47.atan2(t37), t45.atan2(t49)],
+                thd: [-t19, -t95, -t62],
+                thdd: [t24, t99, t68],
             },
         ))
     }
@@ -3607,378 +2625,262 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.x[2] * s.x[2];
-        let t1 = s.x[0] - k[42];
-        let t2 = t1 * t1;
-        let t3 = t0 + t2;
-        let t4 = T::from_f64(1.0) / t3;
-        let t5 = s.x[1] * s.x[1];
-        let t6 = (t0 + (t5 + t2) + k[46] - k[39]) * k[51];
-        let t7 = t0.sqrt();
-        let t8 = t3 - t6 * t6;
-        let t9 = t8.sqrt();
-        let t10 = t4 * (t1 * t6 + t7 * t9);
-        let t11 = s.x[0] + k[19] - k[0] * t10;
-        let t12 = s.x[2] / t7;
-        let t13 = t4 * (t1 * (t12 * t9) - s.x[2] * t6);
-        let t14 = s.x[2] + k[0] * t13;
-        let t15 = k[20] + s.x[0] * k[0];
-        let t16 = t15 * t13 + k[0] * (s.x[2] * t10);
-        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t11 + s.xd[2] * t14) / t16;
-        let t18 = t10 * t17;
-        let t19 = t13 * t17;
-        let t20 = s.xd[1] * s.xd[1];
-        let t21 = (t17
-            * (s.xd[0] * k[0] * t13 - t15 * t18 + k[0] * (s.xd[2] * t10 + s.x[2] * t19))
-            - (t20 + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t11 + s.xd[0] * (s.xd[0] - k[0] * t19))
-                + (s.xdd[2] * t14 + s.xd[2] * (s.xd[2] - k[0] * t18)))) / t16;
-        let t22 = k[7] * t21;
-        let t23 = k[0] * t18;
-        let t24 = s.xd[2] - t23;
-        let t25 = k[41] * (T::from_f64(2.0) * (t23 + k[8] * t24));
-        let t26 = (s.x[0] - (k[42] + k[0] * t10)) * k[11];
-        let t27 = (s.x[2] + k[0] * t13) * k[11];
-        let t28 = T::from_f64(1.0) / (t26 * t26 + t27 * t27);
-        let t29 = t26 * t28;
-        let t30 = k[0] * t19;
-        let t31 = s.xd[0] - t30;
-        let t32 = k[11] * t31;
-        let t33 = t27 * t28;
-        let t34 = k[11] * t24;
-        let t35 = k[14] * (T::from_f64(2.0) * (t32 * t33 - t34 * t29));
-        let t36 = k[0] * (k[8] * t25 - k[11] * (t29 * t35) - t25);
-        let t37 = k[0] * (t10 * t21 - t17 * t19);
-        let t38 = s.xdd[2] + t37;
-        let t39 = k[41] * (T::from_f64(2.0) * (k[8] * t38 - t37));
-        let t40 = T::from_f64(2.0) * t26;
-        let t41 = T::from_f64(2.0) * t27;
-        let t42 = t32 * t40 + t34 * t41;
-        let t43 = t29 * t28;
-        let t44 = t32 * t28 - t42 * t43;
-        let t45 = t33 * t28;
-        let t46 = t34 * t28 - t42 * t45;
-        let t47 = k[0] * (t17 * t18 + t13 * t21);
-        let t48 = s.xdd[0] + t47;
-        let t49 = k[14]
-            * (T::from_f64(2.0)
-                * (t32 * t46 + t33 * (k[11] * t48) - (t34 * t44 + t29 * (k[11] * t38))));
-        let t50 = k[8] * t39 - k[11] * (t44 * t35 + t29 * t49);
-        let t51 = k[41] * (T::from_f64(2.0) * (k[8] * t48 - t47));
-        let t52 = k[11] * (t46 * t35 + t33 * t49) + k[8] * t51;
-        let t53 = k[41] * (T::from_f64(2.0) * (t30 + k[8] * t31));
-        let t54 = k[0] * (k[11] * (t33 * t35) + k[8] * t53 - t53);
-        let t55 = t32 * t35;
-        let t56 = t34 * t35;
-        let t57 = t43 * t56 - t45 * t55;
-        let t58 = k[11] * (t28 * t55 + t41 * t57) - k[18];
-        let t59 = t40 * t57 - t28 * t56;
-        let t60 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t61 = s.x[0] * T::from_f64(0.5);
-        let t62 = t60 - t61 - k[42];
-        let t63 = t0 + t62 * t62;
-        let t64 = T::from_f64(1.0) / t63;
-        let t65 = s.x[0] * (s.x[0] - k[19]);
-        let t66 = t0 + k[53];
-        let t67 = (t65 + (s.x[1] * (s.x[1] + k[52]) + t66)) * k[51];
-        let t68 = t63 - t67 * t67;
-        let t69 = t68.sqrt();
-        let t70 = t64 * (t62 * t67 + t7 * t69);
-        let t71 = s.x[1] - k[21] - k[22] * t70;
-        let t72 = k[19] - t61 - t60;
-        let t73 = t0 + t72 * t72;
-        let t74 = T::from_f64(1.0) / t73;
-        let t75 = (t65 + (t66 + s.x[1] * (s.x[1] - k[52]))) * k[51];
-        let t76 = t73 - t75 * t75;
-        let t77 = t76.sqrt();
-        let t78 = t74 * (t72 * (t12 * t77) - s.x[2] * t75);
-        let t79 = s.x[2] + k[0] * t78;
-        let t80 = t64 * (t62 * (t12 * t69) - s.x[2] * t67);
-        let t81 = s.x[2] + k[0] * t80;
-        let t82 = t74 * (t72 * t75 + t7 * t77);
-        let t83 = s.x[1] + (k[21] + k[22] * t82);
-        let t84 = t71 * t79 - t81 * t83;
-        let t85 = s.x[0] + (k[23] + k[24] * t82);
-        let t86 = s.x[0] + k[23] + k[24] * t70;
-        let t87 = t81 * t85 - t86 * t79;
-        let t88 = t86 * t83 - t71 * t85;
-        let t89 = t11 * t84 + s.x[1] * t87 + t14 * t88;
-        let t90 = T::from_f64(1.0) / t89;
-        let t91 = s.x[0] * k[25];
-        let t92 = s.x[1] * k[26];
-        let t93 = t91 - t92;
-        let t94 = (T::from_f64(1.0) - t93 * t93).sqrt();
-        let t95 = T::from_f64(1.0) / t94;
-        let t96 = s.xd[0] * k[27];
-        let t97 = s.xd[1] * k[28];
-        let t98 = t95 * (t96 - t97);
-        let t99 = t95 * t95;
-        let t100 = T::from_f64(1.0) / (T::from_f64(2.0) * t94);
-        let t101 = s.xd[0] * k[25];
-        let t102 = s.xd[1] * k[26];
-        let t103 = t101 - t102;
-        let t104 = T::from_f64(2.0) * t93;
-        let t105 = t99 * (t100 * (t103 * t104));
-        let t106 = s.xdd[0] * k[25];
-        let t107 = s.xdd[1] * k[26];
-        let t108 = t98 * t105
-            + t95 * (k[14] * (T::from_f64(2.0) * (t95 * (t106 - t107) + t103 * t105)));
-        let t109 = k[20] - s.x[0] * k[24];
-        let t110 = s.x[1] * k[22];
-        let t111 = t109 - t110;
-        let t112 = t111 * t78 + k[0] * (s.x[2] * t82);
-        let t113 = (s.xd[0] * t85 + s.xd[1] * t83 + s.xd[2] * t79) / t112;
-        let t114 = t78 * t113;
-        let t115 = k[0] * t114;
-        let t116 = T::from_f64(0.5) * t115;
-        let t117 = s.xd[0] + t116;
-        let t118 = T::from_f64(0.8660254037844386) * t115;
-        let t119 = s.xd[1] + t118;
-        let t120 = T::from_f64(-0.5) * (k[11] * t117)
-            - T::from_f64(0.8660254037844386) * (k[11] * t119);
-        let t121 = (s.x[2] + k[0] * t78) * k[11];
-        let t122 = k[42] + k[0] * t82;
-        let t123 = T::from_f64(-0.5) * ((s.x[0] + T::from_f64(0.5) * t122) * k[11])
-            - T::from_f64(0.8660254037844386)
-                * ((s.x[1] + T::from_f64(0.8660254037844386) * t122) * k[11]);
-        let t124 = T::from_f64(1.0) / (t123 * t123 + t121 * t121);
-        let t125 = t121 * t124;
-        let t126 = t82 * t113;
-        let t127 = k[0] * t126;
-        let t128 = s.xd[2] - t127;
-        let t129 = k[11] * t128;
-        let t130 = t123 * t124;
-        let t131 = k[14] * (T::from_f64(2.0) * (t120 * t125 - t129 * t130));
-        let t132 = t125 * t124;
-        let t133 = T::from_f64(2.0) * t123;
-        let t134 = T::from_f64(2.0) * t121;
-        let t135 = t120 * t133 + t129 * t134;
-        let t136 = t129 * t124 - t132 * t135;
-        let t137 = s.xd[0] * k[24];
-        let t138 = s.xd[1] * k[22];
-        let t139 = (t113
-            * ((-t137 - t138) * t78 - t111 * t126
-                + k[0] * (s.xd[2] * t82 + s.x[2] * t114))
-            - (s.xdd[0] * t85 + s.xd[0] * (s.xd[0] + k[24] * t114)
-                + (s.xdd[1] * t83 + s.xd[1] * (s.xd[1] + k[22] * t114))
-                + (s.xdd[2] * t79 + s.xd[2] * (s.xd[2] - k[0] * t126)))) / t112;
-        let t140 = k[0] * (t113 * t126 + t78 * t139);
-        let t141 = T::from_f64(0.5) * t140;
-        let t142 = s.xdd[0] - t141;
-        let t143 = T::from_f64(0.8660254037844386) * t140;
-        let t144 = s.xdd[1] - t143;
-        let t145 = k[0] * (t82 * t139 - t113 * t114);
-        let t146 = s.xdd[2] + t145;
-        let t147 = t130 * t124;
-        let t148 = t120 * t124 - t147 * t135;
-        let t149 = k[14]
-            * (T::from_f64(2.0)
-                * (t125
-                    * (T::from_f64(-0.5) * (k[11] * t142)
-                        - T::from_f64(0.8660254037844386) * (k[11] * t144)) + t120 * t136
-                    - (t130 * (k[11] * t146) + t129 * t148)));
-        let t150 = t131 * t136 + t125 * t149;
-        let t151 = k[41] * (T::from_f64(2.0) * (t141 + k[8] * t142));
-        let t152 = k[11]
-            * (T::from_f64(0.8660254037844386) * t108 - T::from_f64(0.5) * t150)
-            + k[8] * t151;
-        let t153 = -t91 - t92;
-        let t154 = (T::from_f64(1.0) - t153 * t153).sqrt();
-        let t155 = T::from_f64(1.0) / (T::from_f64(2.0) * t154);
-        let t156 = -t101 - t102;
-        let t157 = T::from_f64(2.0) * t153;
-        let t158 = T::from_f64(1.0) / t154;
-        let t159 = t158 * t158;
-        let t160 = t155 * (t156 * t157) * t159;
-        let t161 = t158 * (-t96 - t97);
-        let t162 = t160 * t161
-            + t158 * (k[14] * (T::from_f64(2.0) * (t156 * t160 - t158 * (t106 + t107))));
-        let t163 = t109 + t110;
-        let t164 = t163 * t80 + k[0] * (s.x[2] * t70);
-        let t165 = (s.xd[0] * t86 + s.xd[1] * t71 + s.xd[2] * t81) / t164;
-        let t166 = t70 * t165;
-        let t167 = k[0] * t166;
-        let t168 = s.xd[2] - t167;
-        let t169 = k[11] * t168;
-        let t170 = k[42] + k[0] * t70;
-        let t171 = T::from_f64(0.8660254037844386)
-            * ((s.x[1] - T::from_f64(0.8660254037844386) * t170) * k[11])
-            - T::from_f64(0.5) * ((s.x[0] + T::from_f64(0.5) * t170) * k[11]);
-        let t172 = (s.x[2] + k[0] * t80) * k[11];
-        let t173 = T::from_f64(1.0) / (t171 * t171 + t172 * t172);
-        let t174 = t80 * t165;
-        let t175 = k[0] * t174;
-        let t176 = T::from_f64(0.8660254037844386) * t175;
-        let t177 = s.xd[1] - t176;
-        let t178 = T::from_f64(0.5) * t175;
-        let t179 = s.xd[0] + t178;
-        let t180 = T::from_f64(0.8660254037844386) * (k[11] * t177)
-            - T::from_f64(0.5) * (k[11] * t179);
-        let t181 = T::from_f64(2.0) * t171;
-        let t182 = T::from_f64(2.0) * t172;
-        let t183 = t180 * t181 + t169 * t182;
-        let t184 = t172 * t173;
-        let t185 = t184 * t173;
-        let t186 = t169 * t173 - t183 * t185;
-        let t187 = t171 * t173;
-        let t188 = k[14] * (T::from_f64(2.0) * (t180 * t184 - t169 * t187));
-        let t189 = (t165
-            * ((t138 - t137) * t80 - t163 * t166
-                + k[0] * (s.xd[2] * t70 + s.x[2] * t174))
-            - (s.xdd[0] * t86 + s.xd[0] * (s.xd[0] + k[24] * t174)
-                + (s.xdd[1] * t71 + s.xd[1] * (s.xd[1] - k[22] * t174))
-                + (s.xdd[2] * t81 + s.xd[2] * (s.xd[2] - k[0] * t166)))) / t164;
-        let t190 = k[0] * (t165 * t166 + t80 * t189);
-        let t191 = T::from_f64(0.8660254037844386) * t190;
-        let t192 = s.xdd[1] + t191;
-        let t193 = T::from_f64(0.5) * t190;
-        let t194 = s.xdd[0] - t193;
-        let t195 = t187 * t173;
-        let t196 = t180 * t173 - t183 * t195;
-        let t197 = k[0] * (t70 * t189 - t165 * t174);
-        let t198 = s.xdd[2] + t197;
-        let t199 = k[14]
-            * (T::from_f64(2.0)
-                * (t180 * t186
-                    + t184
-                        * (T::from_f64(0.8660254037844386) * (k[11] * t192)
-                            - T::from_f64(0.5) * (k[11] * t194))
-                    - (t169 * t196 + t187 * (k[11] * t198))));
-        let t200 = t186 * t188 + t184 * t199;
-        let t201 = k[41] * (T::from_f64(2.0) * (t193 + k[8] * t194));
-        let t202 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t162 - T::from_f64(0.5) * t200)
-            + k[8] * t201;
-        let t203 = t103 * t98 * t99 * t100 * t104;
-        let t204 = t129 * t131;
-        let t205 = t120 * t131;
-        let t206 = t204 * t147 - t205 * t132;
-        let t207 = t204 * t124 - t206 * t133;
-        let t208 = T::from_f64(0.8660254037844386) * t203 + T::from_f64(0.5) * t207;
-        let t209 = t169 * t188;
-        let t210 = t173 * t209;
-        let t211 = t180 * t188;
-        let t212 = t195 * t209 - t185 * t211;
-        let t213 = t181 * t212;
-        let t214 = t157 * (t155 * (t159 * (t156 * t161)));
-        let t215 = T::from_f64(0.5) * (t210 - t213)
-            - T::from_f64(0.8660254037844386) * t214;
-        let t216 = s.xdd[0] * k[30] + (t152 + t202 + t52) - k[11] * (t208 + t215 + t59)
-            - h_ext[0];
-        let t217 = (T::from_f64(1.0) - t5 * k[33]).sqrt();
-        let t218 = T::from_f64(1.0) / t217;
-        let t219 = T::from_f64(1.0) / (T::from_f64(2.0) * t217);
-        let t220 = s.x[1] * t20;
-        let t221 = k[41] * (T::from_f64(2.0) * (t143 + k[8] * t144));
-        let t222 = k[11]
-            * (T::from_f64(-0.5) * t108 - T::from_f64(0.8660254037844386) * t150)
-            + k[8] * t221;
-        let t223 = k[41] * (T::from_f64(2.0) * (k[8] * t192 - t191));
-        let t224 = k[11]
-            * (T::from_f64(0.8660254037844386) * t200 - T::from_f64(0.5) * t162)
-            + k[8] * t223;
-        let t225 = k[11]
-            * (T::from_f64(0.8660254037844386) * t207 - T::from_f64(0.5) * t203);
-        let t226 = k[11]
-            * (T::from_f64(0.8660254037844386) * (t213 - t210)
-                - T::from_f64(0.5) * t214);
-        let t227 = s.xdd[1] * k[30]
-            + (s.xdd[1] * k[36]
-                + (t218 * (t218 * (k[34] * (t219 * (t218 * t220)) + s.xdd[1] * k[35]))
-                    + (t222 + t224)))
-            - (k[37] * (t219 * (t218 * t218 * t218 * t220)) + (t225 + t226)) - h_ext[1];
-        let t228 = k[41] * (T::from_f64(2.0) * (k[8] * t146 - t145));
-        let t229 = k[8] * t228 - k[11] * (t131 * t148 + t130 * t149);
-        let t230 = k[41] * (T::from_f64(2.0) * (k[8] * t198 - t197));
-        let t231 = k[8] * t230 - k[11] * (t196 * t188 + t187 * t199);
-        let t232 = k[11] * (t205 * t124 + t206 * t134) - k[18];
-        let t233 = k[11] * (t173 * t211 + t182 * t212) - k[18];
-        let t234 = s.xdd[2] * k[30] + (t229 + t231 + t50) - (t232 + t233 + t58 - k[38])
-            - h_ext[2];
-        let t235 = k[7] * t189;
-        let t236 = k[41] * (T::from_f64(2.0) * (t167 + k[8] * t168));
-        let t237 = k[0] * (k[8] * t236 - k[11] * (t187 * t188) - t236);
-        let t238 = t184 * t188;
-        let t239 = t158 * t161;
-        let t240 = k[41] * (T::from_f64(2.0) * (t176 + k[8] * t177));
-        let t241 = k[41] * (T::from_f64(2.0) * (k[8] * t179 - t178));
-        let t242 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (k[11]
-                    * (T::from_f64(0.8660254037844386) * t238 - T::from_f64(0.5) * t239)
-                    + k[8] * t240 - t240)
-                + T::from_f64(0.5)
-                    * (t241
-                        - (k[11]
-                            * (T::from_f64(-0.8660254037844386) * t239
-                                - T::from_f64(0.5) * t238) + k[8] * t241)));
-        let t243 = k[7] * t139;
-        let t244 = k[41] * (T::from_f64(2.0) * (t127 + k[8] * t128));
-        let t245 = k[0] * (k[8] * t244 - k[11] * (t130 * t131) - t244);
-        let t246 = k[41] * (T::from_f64(2.0) * (k[8] * t119 - t118));
-        let t247 = t95 * t98;
-        let t248 = t125 * t131;
-        let t249 = k[41] * (T::from_f64(2.0) * (k[8] * t117 - t116));
-        let t250 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (t246
-                    - (k[11]
-                        * (T::from_f64(-0.5) * t247
-                            - T::from_f64(0.8660254037844386) * t248) + k[8] * t246))
-                + T::from_f64(0.5)
-                    * (t249
-                        - (k[11]
-                            * (T::from_f64(0.8660254037844386) * t247
-                                - T::from_f64(0.5) * t248) + k[8] * t249)));
-        let out_tau1 = t22
-            + (t22
-                + (t19 * t36 + t10 * (k[0] * (t50 - t39))
-                    + (t13 * (k[0] * (t52 - t51)) - t18 * t54)))
-            - (t10 * (k[16] - t17 * t54 + k[0] * (k[17] + t58))
-                + t13 * (t17 * t36 + k[0] * (k[11] * t59)))
-            - t16 * (t90 * (t84 * t216 + t87 * t227 + t88 * t234))
-            - (k[1] * t17 + k[4] * t17.sign());
-        let out_tau2 = t235
-            + (t235
-                + (t174 * t237 + t70 * (k[0] * (t231 - t230))
-                    + (t80
-                        * (k[0]
-                            * (T::from_f64(0.8660254037844386) * (t224 - t223)
-                                + T::from_f64(0.5) * (t201 - t202))) - t166 * t242)))
-            - (t70 * (k[16] - t165 * t242 + k[0] * (k[17] + t233))
-                - t80
-                    * (k[0]
-                        * (T::from_f64(0.5) * (k[11] * t215)
-                            - T::from_f64(0.8660254037844386) * t226) - t165 * t237))
-            - t164
-                * (t90
-                    * ((t14 * t83 - s.x[1] * t79) * t216 + (t11 * t79 - t14 * t85) * t227
-                        + (s.x[1] * t85 - t11 * t83) * t234))
-            - (k[2] * t165 + k[5] * t165.sign());
-        let out_tau3 = t243
-            + (t243
-                + (t114 * t245 + t82 * (k[0] * (t229 - t228))
-                    + (t78
-                        * (k[0]
-                            * (T::from_f64(0.8660254037844386) * (t221 - t222)
-                                + T::from_f64(0.5) * (t151 - t152))) - t126 * t250)))
-            - (t82 * (k[16] - t113 * t250 + k[0] * (k[17] + t232))
-                - t78
-                    * (k[0]
-                        * (T::from_f64(0.8660254037844386) * t225
-                            + T::from_f64(0.5) * (k[11] * t208)) - t113 * t245))
-            - t112
-                * (t90
-                    * ((s.x[1] * t81 - t14 * t71) * t216 + (t14 * t86 - t11 * t81) * t227
-                        + (t11 * t71 - s.x[1] * t86) * t234))
-            - (k[3] * t113 + k[6] * t113.sign());
-        let out_disc1 = t8;
-        let out_disc2 = t68;
-        let out_disc3 = t76;
-        let out_pivot1 = t16;
-        let out_pivot2 = t164;
-        let out_pivot3 = t112;
-        let out_det_phi_x = t89;
+        let t0 = s.xdd[2] * k[7] - k[8];
+        let t1 = s.x[2] * s.x[2];
+        let t2 = s.x[0] - k[51];
+        let t3 = t2 * t2;
+        let t4 = t1 + t3;
+        let t5 = T::from_f64(1.0) / t4;
+        let t6 = s.x[1] * s.x[1];
+        let t7 = (k[53] + (t1 + (t6 + t3)) - k[11]) * k[54];
+        let t8 = t1.sqrt();
+        let t9 = t4 - t7 * t7;
+        let t10 = t9.sqrt();
+        let t11 = t5 * (t2 * t7 + t8 * t10);
+        let t12 = s.x[2] / t8;
+        let t13 = t5 * (t2 * (t12 * t10) - s.x[2] * t7);
+        let t14 = s.xdd[0] * t13;
+        let t15 = s.x[0] + (k[19] - k[0] * t11);
+        let t16 = s.x[2] + k[0] * t13;
+        let t17 = k[20] + s.x[0] * k[0];
+        let t18 = t17 * t13 + k[0] * (s.x[2] * t11);
+        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t15 + s.xd[2] * t16) / t18;
+        let t20 = t11 * t19;
+        let t21 = s.xd[2] * t11;
+        let t22 = t13 * t19;
+        let t23 = s.xd[1] * s.xd[1];
+        let t24 = (t19 * (s.xd[0] * k[0] * t13 - t17 * t20 + k[0] * (t21 + s.x[2] * t22))
+            - (t23 + s.x[1] * s.xdd[1]
+                + (s.xdd[0] * t15 + s.xd[0] * (s.xd[0] - k[0] * t22))
+                + (s.xdd[2] * t16 + s.xd[2] * (s.xd[2] - k[0] * t20)))) / t18;
+        let t25 = T::from_f64(1.0) / (k[11] - t6);
+        let t26 = t21 + s.xd[0] * t13;
+        let t27 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t28 = s.x[0] * T::from_f64(0.5);
+        let t29 = t27 - t28 - k[51];
+        let t30 = t1 + t29 * t29;
+        let t31 = T::from_f64(1.0) / t30;
+        let t32 = s.x[0] * (s.x[0] - k[19]);
+        let t33 = t1 + k[56];
+        let t34 = (t32 + (s.x[1] * (s.x[1] + k[55]) + t33)) * k[54];
+        let t35 = t30 - t34 * t34;
+        let t36 = t35.sqrt();
+        let t37 = t31 * (t29 * t34 + t8 * t36);
+        let t38 = s.x[1] + (k[22] - k[23] * t37);
+        let t39 = k[19] - t28 - t27;
+        let t40 = t1 + t39 * t39;
+        let t41 = T::from_f64(1.0) / t40;
+        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[55]))) * k[54];
+        let t43 = t40 - t42 * t42;
+        let t44 = t43.sqrt();
+        let t45 = t41 * (t39 * (t12 * t44) - s.x[2] * t42);
+        let t46 = s.x[2] + k[0] * t45;
+        let t47 = t31 * (t29 * (t12 * t36) - s.x[2] * t34);
+        let t48 = s.x[2] + k[0] * t47;
+        let t49 = t41 * (t39 * t42 + t8 * t44);
+        let t50 = s.x[1] + (k[21] + k[23] * t49);
+        let t51 = t38 * t46 - t48 * t50;
+        let t52 = s.x[0] + (k[24] + k[25] * t49);
+        let t53 = s.x[0] + (k[24] + k[25] * t37);
+        let t54 = t48 * t52 - t53 * t46;
+        let t55 = t53 * t50 - t38 * t52;
+        let t56 = t15 * t51 + s.x[1] * t54 + t16 * t55;
+        let t57 = T::from_f64(1.0) / t56;
+        let t58 = s.x[1] * k[23];
+        let t59 = s.x[0] * k[25];
+        let t60 = k[20] - t58 - t59;
+        let t61 = t60 * t45 + k[0] * (s.x[2] * t49);
+        let t62 = (s.xd[0] * t52 + s.xd[1] * t50 + s.xd[2] * t46) / t61;
+        let t63 = t49 * t62;
+        let t64 = s.xd[1] * k[23];
+        let t65 = s.xd[0] * k[25];
+        let t66 = s.xd[2] * t49;
+        let t67 = t45 * t62;
+        let t68 = (t62 * ((-t64 - t65) * t45 - t60 * t63 + k[0] * (t66 + s.x[2] * t67))
+            - (s.xdd[0] * t52 + s.xd[0] * (s.xd[0] + k[25] * t67)
+                + (s.xdd[1] * t50 + s.xd[1] * (s.xd[1] + k[23] * t67))
+                + (s.xdd[2] * t46 + s.xd[2] * (s.xd[2] - k[0] * t63)))) / t61;
+        let t69 = t45 * t68;
+        let t70 = k[0] * (t62 * t63 + t69);
+        let t71 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t72 = s.x[1] * T::from_f64(0.5);
+        let t73 = t71 - t72;
+        let t74 = T::from_f64(1.0) / (k[11] - t73 * t73);
+        let t75 = k[12] * t74;
+        let t76 = k[0] * t67;
+        let t77 = s.xd[0] + T::from_f64(0.5) * t76;
+        let t78 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t79 = s.xd[1] * T::from_f64(0.5);
+        let t80 = t78 - t79;
+        let t81 = t73 * t80;
+        let t82 = T::from_f64(2.0) * (t74 * t81);
+        let t83 = t74 * t82;
+        let t84 = k[12] * t83;
+        let t85 = t80 * t84;
+        let t86 = k[12] * t82;
+        let t87 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t88 = s.xdd[1] * T::from_f64(0.5);
+        let t89 = t85
+            + t73
+                * (t83 * t86
+                    + t74
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t81 * t83 + t74 * (t80 * t80 + t73 * (t87 - t88))))));
+        let t90 = s.xd[1] + T::from_f64(0.8660254037844386) * t76;
+        let t91 = s.xd[2] - k[0] * t63;
+        let t92 = T::from_f64(2.0) * t73
+            * (t74 * t74 * (k[12] * (t77 * t77 + t90 * t90 + t91 * t91) - t81 * t86));
+        let t93 = t58 - k[46] - t59;
+        let t94 = t93 * t47 + k[0] * (s.x[2] * t37);
+        let t95 = (s.xd[0] * t53 + s.xd[1] * t38 + s.xd[2] * t48) / t94;
+        let t96 = t37 * t95;
+        let t97 = s.xd[2] * t37;
+        let t98 = t47 * t95;
+        let t99 = (t95 * ((t64 - t65) * t47 - t93 * t96 + k[0] * (t97 + s.x[2] * t98))
+            - (s.xdd[0] * t53 + s.xd[0] * (s.xd[0] + k[25] * t98)
+                + (s.xdd[1] * t38 + s.xd[1] * (s.xd[1] - k[23] * t98))
+                + (s.xdd[2] * t48 + s.xd[2] * (s.xd[2] - k[0] * t96)))) / t94;
+        let t100 = t47 * t99;
+        let t101 = k[0] * (t95 * t96 + t100);
+        let t102 = -t71 - t72;
+        let t103 = T::from_f64(1.0) / (k[11] - t102 * t102);
+        let t104 = k[12] * t103;
+        let t105 = k[0] * t98;
+        let t106 = s.xd[0] + T::from_f64(0.5) * t105;
+        let t107 = -t78 - t79;
+        let t108 = t102 * t107;
+        let t109 = T::from_f64(2.0) * (t103 * t108);
+        let t110 = t103 * t109;
+        let t111 = k[12] * t110;
+        let t112 = t107 * t111;
+        let t113 = k[12] * t109;
+        let t114 = t112
+            + t102
+                * (t110 * t113
+                    + t103
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t108 * t110
+                                    + t103 * (t107 * t107 - t102 * (t87 + t88))))));
+        let t115 = s.xd[1] - T::from_f64(0.8660254037844386) * t105;
+        let t116 = s.xd[2] - k[0] * t96;
+        let t117 = t112
+            - T::from_f64(2.0) * t102
+                * (t103 * t103
+                    * (k[12] * (t106 * t106 + t115 * t115 + t116 * t116) - t108 * t113));
+        let t118 = t62 * t62;
+        let t119 = t69 + t49 * t118;
+        let t120 = t95 * t95;
+        let t121 = t37 * t120;
+        let t122 = t13 * t24;
+        let t123 = t19 * t19;
+        let t124 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t70) * t75
+            + T::from_f64(2.0) * t77 * t84 - T::from_f64(0.8660254037844386) * t89
+            - T::from_f64(0.8660254037844386) * (t92 - t85)
+            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t101) * t104
+                + T::from_f64(2.0) * t106 * t111 + T::from_f64(0.8660254037844386) * t114
+                - T::from_f64(0.8660254037844386) * t117
+                + (s.xdd[0] * k[28] + k[27] * (t100 + (t119 + t121))
+                    + k[9] * (t122 + t11 * t123)
+                    + t25
+                        * (k[16] * (t25 * (s.x[1] * (s.xd[0] * s.xd[1])))
+                            + (s.xdd[0] * k[13] + k[17] * t122)
+                            - t19
+                                * (k[14] * (t25 * (s.x[1] * (s.xd[1] * t13)))
+                                    - k[17] * t20)))) - h_ext[0];
+        let t125 = s.xdd[1] * k[13];
+        let t126 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t70)
+            * t75 + T::from_f64(2.0) * t90 * t84 + T::from_f64(0.5) * t89
+            - T::from_f64(0.5) * (t85 - t92)
+            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t101)
+                * t104 + T::from_f64(2.0) * t115 * t111 + T::from_f64(0.5) * t114
+                - T::from_f64(0.5) * t117
+                + (s.xdd[1] * k[28] + k[30] * (t119 - t121 - t100)
+                    + t25
+                        * (t125
+                            + s.x[1]
+                                * (t25
+                                    * (s.x[1] * (-t125 - t25 * (s.x[1] * t23) * k[16])
+                                        - k[13] * (s.xd[0] * s.xd[0] + s.xd[2] * s.xd[2])
+                                        - t19 * (k[18] * t19 - k[14] * t26)))))) - h_ext[1];
+        let t127 = t49 * t68;
+        let t128 = t37 * t99;
+        let t129 = t11 * t24;
+        let t130 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t127 - t62 * t67)) * t75
+            + T::from_f64(2.0) * t91 * t84
+            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t128 - t95 * t98)) * t104
+                + T::from_f64(2.0) * t116 * t111
+                + (s.xdd[2] * k[28]
+                    + (k[31]
+                        + k[32]
+                            * (t45 * t118 - t127 + t47 * t120 - t128 + t13 * t123
+                                - t129))
+                    + t25
+                        * (k[16] * (t25 * (s.x[1] * (s.xd[1] * s.xd[2])))
+                            + (s.xdd[2] * k[13] + k[17] * t129)
+                            - t19
+                                * (k[17] * t22
+                                    + k[14] * (t25 * (s.x[1] * (s.xd[1] * t11))))))) - h_ext[2];
+        let t131 = s.xdd[0] * k[33];
+        let t132 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
+        let t133 = s.x[1] * T::from_f64(0.25);
+        let t134 = T::from_f64(1.0) / (t132 - s.x[1] * (t133 + t71));
+        let t135 = s.x[1] * k[29];
+        let t136 = s.x[0] * k[36];
+        let t137 = s.x[0] * k[37];
+        let t138 = s.xd[1] * t47;
+        let t139 = s.xdd[1] * k[29];
+        let t140 = s.xdd[0] * k[26];
+        let t141 = T::from_f64(1.0) / (t132 + s.x[1] * (t71 - t133));
+        let t142 = s.xd[1] * t45;
+        let out_tau1 = t0 * t11 + (k[7] * t14 + k[10] * t24)
+            + t25
+                * (s.xd[1] * (s.x[1] * (t25 * (k[14] * t26 - k[15] * t19)))
+                    + (k[17] * (t14 + s.xdd[2] * t11) + k[18] * t24))
+            - t18 * (t57 * (t51 * t124 + t54 * t126 + t55 * t130))
+            - (k[1] * t19 + k[4] * t19.sign());
+        let out_tau2 = (t131 + s.xdd[1] * k[34]) * t47 + (t0 * t37 + k[35] * t99)
+            + t134
+                * (t134
+                    * (s.xd[0]
+                        * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t47
+                            + (s.xd[2] * (t135 + t136) * t37
+                                - (s.x[1] * k[40] + t137) * t95))
+                        + s.xd[1]
+                            * (s.x[1] * (k[44] * t138 - k[43] * t95 + k[26] * t97)
+                                + s.x[0] * (k[45] * t138 - k[40] * t95 + k[29] * t97)))
+                    + ((t139 - t140) * t47 + (k[17] * (s.xdd[2] * t37) + k[18] * t99)))
+            - t94
+                * (t57
+                    * ((t16 * t50 - s.x[1] * t46) * t124 + (t15 * t46 - t16 * t52) * t126
+                        + (s.x[1] * t52 - t15 * t50) * t130))
+            - (k[2] * t95 + k[5] * t95.sign());
+        let out_tau3 = (t131 + s.xdd[1] * k[47]) * t45 + (t0 * t49 + k[35] * t68)
+            + t141
+                * (t141
+                    * (s.xd[0]
+                        * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t45
+                            + (s.xd[2] * (t136 - t135) * t49
+                                - (t137 + s.x[1] * k[49]) * t62))
+                        + s.xd[1]
+                            * (s.x[1] * (k[41] * t142 - k[43] * t62 + k[26] * t66)
+                                + s.x[0] * (k[45] * t142 - k[49] * t62 - k[29] * t66)))
+                    + (k[17] * (s.xdd[2] * t49) + k[18] * t68 - (t140 + t139) * t45))
+            - t61
+                * (t57
+                    * ((s.x[1] * t48 - t16 * t38) * t124 + (t16 * t53 - t15 * t48) * t126
+                        + (t15 * t38 - s.x[1] * t53) * t130))
+            - (k[3] * t62 + k[6] * t62.sign());
+        let out_disc1 = t9;
+        let out_disc2 = t35;
+        let out_disc3 = t43;
+        let out_pivot1 = t18;
+        let out_pivot2 = t94;
+        let out_pivot3 = t61;
+        let out_det_phi_x = t56;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -4074,378 +2976,262 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], JointState<T>), Error> {
         let k = &self.k;
-        let t0 = s.x[2] * s.x[2];
-        let t1 = s.x[0] - k[42];
-        let t2 = t1 * t1;
-        let t3 = t0 + t2;
-        let t4 = T::from_f64(1.0) / t3;
-        let t5 = s.x[1] * s.x[1];
-        let t6 = (t0 + (t5 + t2) + k[46] - k[39]) * k[51];
-        let t7 = t0.sqrt();
-        let t8 = t3 - t6 * t6;
-        let t9 = t8.sqrt();
-        let t10 = t4 * (t1 * t6 + t7 * t9);
-        let t11 = s.x[0] + k[19] - k[0] * t10;
-        let t12 = s.x[2] / t7;
-        let t13 = t4 * (t1 * (t12 * t9) - s.x[2] * t6);
-        let t14 = s.x[2] + k[0] * t13;
-        let t15 = k[20] + s.x[0] * k[0];
-        let t16 = t15 * t13 + k[0] * (s.x[2] * t10);
-        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t11 + s.xd[2] * t14) / t16;
-        let t18 = t10 * t17;
-        let t19 = t13 * t17;
-        let t20 = s.xd[1] * s.xd[1];
-        let t21 = (t17
-            * (s.xd[0] * k[0] * t13 - t15 * t18 + k[0] * (s.xd[2] * t10 + s.x[2] * t19))
-            - (t20 + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t11 + s.xd[0] * (s.xd[0] - k[0] * t19))
-                + (s.xdd[2] * t14 + s.xd[2] * (s.xd[2] - k[0] * t18)))) / t16;
-        let t22 = k[7] * t21;
-        let t23 = k[0] * t18;
-        let t24 = s.xd[2] - t23;
-        let t25 = k[41] * (T::from_f64(2.0) * (t23 + k[8] * t24));
-        let t26 = (s.x[0] - (k[42] + k[0] * t10)) * k[11];
-        let t27 = (s.x[2] + k[0] * t13) * k[11];
-        let t28 = T::from_f64(1.0) / (t26 * t26 + t27 * t27);
-        let t29 = t26 * t28;
-        let t30 = k[0] * t19;
-        let t31 = s.xd[0] - t30;
-        let t32 = k[11] * t31;
-        let t33 = t27 * t28;
-        let t34 = k[11] * t24;
-        let t35 = k[14] * (T::from_f64(2.0) * (t32 * t33 - t34 * t29));
-        let t36 = k[0] * (k[8] * t25 - k[11] * (t29 * t35) - t25);
-        let t37 = k[0] * (t10 * t21 - t17 * t19);
-        let t38 = s.xdd[2] + t37;
-        let t39 = k[41] * (T::from_f64(2.0) * (k[8] * t38 - t37));
-        let t40 = T::from_f64(2.0) * t26;
-        let t41 = T::from_f64(2.0) * t27;
-        let t42 = t32 * t40 + t34 * t41;
-        let t43 = t29 * t28;
-        let t44 = t32 * t28 - t42 * t43;
-        let t45 = t33 * t28;
-        let t46 = t34 * t28 - t42 * t45;
-        let t47 = k[0] * (t17 * t18 + t13 * t21);
-        let t48 = s.xdd[0] + t47;
-        let t49 = k[14]
-            * (T::from_f64(2.0)
-                * (t32 * t46 + t33 * (k[11] * t48) - (t34 * t44 + t29 * (k[11] * t38))));
-        let t50 = k[8] * t39 - k[11] * (t44 * t35 + t29 * t49);
-        let t51 = k[41] * (T::from_f64(2.0) * (k[8] * t48 - t47));
-        let t52 = k[11] * (t46 * t35 + t33 * t49) + k[8] * t51;
-        let t53 = k[41] * (T::from_f64(2.0) * (t30 + k[8] * t31));
-        let t54 = k[0] * (k[11] * (t33 * t35) + k[8] * t53 - t53);
-        let t55 = t32 * t35;
-        let t56 = t34 * t35;
-        let t57 = t43 * t56 - t45 * t55;
-        let t58 = k[11] * (t28 * t55 + t41 * t57) - k[18];
-        let t59 = t40 * t57 - t28 * t56;
-        let t60 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t61 = s.x[0] * T::from_f64(0.5);
-        let t62 = t60 - t61 - k[42];
-        let t63 = t0 + t62 * t62;
-        let t64 = T::from_f64(1.0) / t63;
-        let t65 = s.x[0] * (s.x[0] - k[19]);
-        let t66 = t0 + k[53];
-        let t67 = (t65 + (s.x[1] * (s.x[1] + k[52]) + t66)) * k[51];
-        let t68 = t63 - t67 * t67;
-        let t69 = t68.sqrt();
-        let t70 = t64 * (t62 * t67 + t7 * t69);
-        let t71 = s.x[1] - k[21] - k[22] * t70;
-        let t72 = k[19] - t61 - t60;
-        let t73 = t0 + t72 * t72;
-        let t74 = T::from_f64(1.0) / t73;
-        let t75 = (t65 + (t66 + s.x[1] * (s.x[1] - k[52]))) * k[51];
-        let t76 = t73 - t75 * t75;
-        let t77 = t76.sqrt();
-        let t78 = t74 * (t72 * (t12 * t77) - s.x[2] * t75);
-        let t79 = s.x[2] + k[0] * t78;
-        let t80 = t64 * (t62 * (t12 * t69) - s.x[2] * t67);
-        let t81 = s.x[2] + k[0] * t80;
-        let t82 = t74 * (t72 * t75 + t7 * t77);
-        let t83 = s.x[1] + (k[21] + k[22] * t82);
-        let t84 = t71 * t79 - t81 * t83;
-        let t85 = s.x[0] + (k[23] + k[24] * t82);
-        let t86 = s.x[0] + k[23] + k[24] * t70;
-        let t87 = t81 * t85 - t86 * t79;
-        let t88 = t86 * t83 - t71 * t85;
-        let t89 = t11 * t84 + s.x[1] * t87 + t14 * t88;
-        let t90 = T::from_f64(1.0) / t89;
-        let t91 = s.x[0] * k[25];
-        let t92 = s.x[1] * k[26];
-        let t93 = t91 - t92;
-        let t94 = (T::from_f64(1.0) - t93 * t93).sqrt();
-        let t95 = T::from_f64(1.0) / t94;
-        let t96 = s.xd[0] * k[27];
-        let t97 = s.xd[1] * k[28];
-        let t98 = t95 * (t96 - t97);
-        let t99 = t95 * t95;
-        let t100 = T::from_f64(1.0) / (T::from_f64(2.0) * t94);
-        let t101 = s.xd[0] * k[25];
-        let t102 = s.xd[1] * k[26];
-        let t103 = t101 - t102;
-        let t104 = T::from_f64(2.0) * t93;
-        let t105 = t99 * (t100 * (t103 * t104));
-        let t106 = s.xdd[0] * k[25];
-        let t107 = s.xdd[1] * k[26];
-        let t108 = t98 * t105
-            + t95 * (k[14] * (T::from_f64(2.0) * (t95 * (t106 - t107) + t103 * t105)));
-        let t109 = k[20] - s.x[0] * k[24];
-        let t110 = s.x[1] * k[22];
-        let t111 = t109 - t110;
-        let t112 = t111 * t78 + k[0] * (s.x[2] * t82);
-        let t113 = (s.xd[0] * t85 + s.xd[1] * t83 + s.xd[2] * t79) / t112;
-        let t114 = t78 * t113;
-        let t115 = k[0] * t114;
-        let t116 = T::from_f64(0.5) * t115;
-        let t117 = s.xd[0] + t116;
-        let t118 = T::from_f64(0.8660254037844386) * t115;
-        let t119 = s.xd[1] + t118;
-        let t120 = T::from_f64(-0.5) * (k[11] * t117)
-            - T::from_f64(0.8660254037844386) * (k[11] * t119);
-        let t121 = (s.x[2] + k[0] * t78) * k[11];
-        let t122 = k[42] + k[0] * t82;
-        let t123 = T::from_f64(-0.5) * ((s.x[0] + T::from_f64(0.5) * t122) * k[11])
-            - T::from_f64(0.8660254037844386)
-                * ((s.x[1] + T::from_f64(0.8660254037844386) * t122) * k[11]);
-        let t124 = T::from_f64(1.0) / (t123 * t123 + t121 * t121);
-        let t125 = t121 * t124;
-        let t126 = t82 * t113;
-        let t127 = k[0] * t126;
-        let t128 = s.xd[2] - t127;
-        let t129 = k[11] * t128;
-        let t130 = t123 * t124;
-        let t131 = k[14] * (T::from_f64(2.0) * (t120 * t125 - t129 * t130));
-        let t132 = t125 * t124;
-        let t133 = T::from_f64(2.0) * t123;
-        let t134 = T::from_f64(2.0) * t121;
-        let t135 = t120 * t133 + t129 * t134;
-        let t136 = t129 * t124 - t132 * t135;
-        let t137 = s.xd[0] * k[24];
-        let t138 = s.xd[1] * k[22];
-        let t139 = (t113
-            * ((-t137 - t138) * t78 - t111 * t126
-                + k[0] * (s.xd[2] * t82 + s.x[2] * t114))
-            - (s.xdd[0] * t85 + s.xd[0] * (s.xd[0] + k[24] * t114)
-                + (s.xdd[1] * t83 + s.xd[1] * (s.xd[1] + k[22] * t114))
-                + (s.xdd[2] * t79 + s.xd[2] * (s.xd[2] - k[0] * t126)))) / t112;
-        let t140 = k[0] * (t113 * t126 + t78 * t139);
-        let t141 = T::from_f64(0.5) * t140;
-        let t142 = s.xdd[0] - t141;
-        let t143 = T::from_f64(0.8660254037844386) * t140;
-        let t144 = s.xdd[1] - t143;
-        let t145 = k[0] * (t82 * t139 - t113 * t114);
-        let t146 = s.xdd[2] + t145;
-        let t147 = t130 * t124;
-        let t148 = t120 * t124 - t147 * t135;
-        let t149 = k[14]
-            * (T::from_f64(2.0)
-                * (t125
-                    * (T::from_f64(-0.5) * (k[11] * t142)
-                        - T::from_f64(0.8660254037844386) * (k[11] * t144)) + t120 * t136
-                    - (t130 * (k[11] * t146) + t129 * t148)));
-        let t150 = t131 * t136 + t125 * t149;
-        let t151 = k[41] * (T::from_f64(2.0) * (t141 + k[8] * t142));
-        let t152 = k[11]
-            * (T::from_f64(0.8660254037844386) * t108 - T::from_f64(0.5) * t150)
-            + k[8] * t151;
-        let t153 = -t91 - t92;
-        let t154 = (T::from_f64(1.0) - t153 * t153).sqrt();
-        let t155 = T::from_f64(1.0) / (T::from_f64(2.0) * t154);
-        let t156 = -t101 - t102;
-        let t157 = T::from_f64(2.0) * t153;
-        let t158 = T::from_f64(1.0) / t154;
-        let t159 = t158 * t158;
-        let t160 = t155 * (t156 * t157) * t159;
-        let t161 = t158 * (-t96 - t97);
-        let t162 = t160 * t161
-            + t158 * (k[14] * (T::from_f64(2.0) * (t156 * t160 - t158 * (t106 + t107))));
-        let t163 = t109 + t110;
-        let t164 = t163 * t80 + k[0] * (s.x[2] * t70);
-        let t165 = (s.xd[0] * t86 + s.xd[1] * t71 + s.xd[2] * t81) / t164;
-        let t166 = t70 * t165;
-        let t167 = k[0] * t166;
-        let t168 = s.xd[2] - t167;
-        let t169 = k[11] * t168;
-        let t170 = k[42] + k[0] * t70;
-        let t171 = T::from_f64(0.8660254037844386)
-            * ((s.x[1] - T::from_f64(0.8660254037844386) * t170) * k[11])
-            - T::from_f64(0.5) * ((s.x[0] + T::from_f64(0.5) * t170) * k[11]);
-        let t172 = (s.x[2] + k[0] * t80) * k[11];
-        let t173 = T::from_f64(1.0) / (t171 * t171 + t172 * t172);
-        let t174 = t80 * t165;
-        let t175 = k[0] * t174;
-        let t176 = T::from_f64(0.8660254037844386) * t175;
-        let t177 = s.xd[1] - t176;
-        let t178 = T::from_f64(0.5) * t175;
-        let t179 = s.xd[0] + t178;
-        let t180 = T::from_f64(0.8660254037844386) * (k[11] * t177)
-            - T::from_f64(0.5) * (k[11] * t179);
-        let t181 = T::from_f64(2.0) * t171;
-        let t182 = T::from_f64(2.0) * t172;
-        let t183 = t180 * t181 + t169 * t182;
-        let t184 = t172 * t173;
-        let t185 = t184 * t173;
-        let t186 = t169 * t173 - t183 * t185;
-        let t187 = t171 * t173;
-        let t188 = k[14] * (T::from_f64(2.0) * (t180 * t184 - t169 * t187));
-        let t189 = (t165
-            * ((t138 - t137) * t80 - t163 * t166
-                + k[0] * (s.xd[2] * t70 + s.x[2] * t174))
-            - (s.xdd[0] * t86 + s.xd[0] * (s.xd[0] + k[24] * t174)
-                + (s.xdd[1] * t71 + s.xd[1] * (s.xd[1] - k[22] * t174))
-                + (s.xdd[2] * t81 + s.xd[2] * (s.xd[2] - k[0] * t166)))) / t164;
-        let t190 = k[0] * (t165 * t166 + t80 * t189);
-        let t191 = T::from_f64(0.8660254037844386) * t190;
-        let t192 = s.xdd[1] + t191;
-        let t193 = T::from_f64(0.5) * t190;
-        let t194 = s.xdd[0] - t193;
-        let t195 = t187 * t173;
-        let t196 = t180 * t173 - t183 * t195;
-        let t197 = k[0] * (t70 * t189 - t165 * t174);
-        let t198 = s.xdd[2] + t197;
-        let t199 = k[14]
-            * (T::from_f64(2.0)
-                * (t180 * t186
-                    + t184
-                        * (T::from_f64(0.8660254037844386) * (k[11] * t192)
-                            - T::from_f64(0.5) * (k[11] * t194))
-                    - (t169 * t196 + t187 * (k[11] * t198))));
-        let t200 = t186 * t188 + t184 * t199;
-        let t201 = k[41] * (T::from_f64(2.0) * (t193 + k[8] * t194));
-        let t202 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t162 - T::from_f64(0.5) * t200)
-            + k[8] * t201;
-        let t203 = t103 * t98 * t99 * t100 * t104;
-        let t204 = t129 * t131;
-        let t205 = t120 * t131;
-        let t206 = t204 * t147 - t205 * t132;
-        let t207 = t204 * t124 - t206 * t133;
-        let t208 = T::from_f64(0.8660254037844386) * t203 + T::from_f64(0.5) * t207;
-        let t209 = t169 * t188;
-        let t210 = t173 * t209;
-        let t211 = t180 * t188;
-        let t212 = t195 * t209 - t185 * t211;
-        let t213 = t181 * t212;
-        let t214 = t157 * (t155 * (t159 * (t156 * t161)));
-        let t215 = T::from_f64(0.5) * (t210 - t213)
-            - T::from_f64(0.8660254037844386) * t214;
-        let t216 = s.xdd[0] * k[30] + (t152 + t202 + t52) - k[11] * (t208 + t215 + t59)
-            - h_ext[0];
-        let t217 = (T::from_f64(1.0) - t5 * k[33]).sqrt();
-        let t218 = T::from_f64(1.0) / t217;
-        let t219 = T::from_f64(1.0) / (T::from_f64(2.0) * t217);
-        let t220 = s.x[1] * t20;
-        let t221 = k[41] * (T::from_f64(2.0) * (t143 + k[8] * t144));
-        let t222 = k[11]
-            * (T::from_f64(-0.5) * t108 - T::from_f64(0.8660254037844386) * t150)
-            + k[8] * t221;
-        let t223 = k[41] * (T::from_f64(2.0) * (k[8] * t192 - t191));
-        let t224 = k[11]
-            * (T::from_f64(0.8660254037844386) * t200 - T::from_f64(0.5) * t162)
-            + k[8] * t223;
-        let t225 = k[11]
-            * (T::from_f64(0.8660254037844386) * t207 - T::from_f64(0.5) * t203);
-        let t226 = k[11]
-            * (T::from_f64(0.8660254037844386) * (t213 - t210)
-                - T::from_f64(0.5) * t214);
-        let t227 = s.xdd[1] * k[30]
-            + (s.xdd[1] * k[36]
-                + (t218 * (t218 * (k[34] * (t219 * (t218 * t220)) + s.xdd[1] * k[35]))
-                    + (t222 + t224)))
-            - (k[37] * (t219 * (t218 * t218 * t218 * t220)) + (t225 + t226)) - h_ext[1];
-        let t228 = k[41] * (T::from_f64(2.0) * (k[8] * t146 - t145));
-        let t229 = k[8] * t228 - k[11] * (t131 * t148 + t130 * t149);
-        let t230 = k[41] * (T::from_f64(2.0) * (k[8] * t198 - t197));
-        let t231 = k[8] * t230 - k[11] * (t196 * t188 + t187 * t199);
-        let t232 = k[11] * (t205 * t124 + t206 * t134) - k[18];
-        let t233 = k[11] * (t173 * t211 + t182 * t212) - k[18];
-        let t234 = s.xdd[2] * k[30] + (t229 + t231 + t50) - (t232 + t233 + t58 - k[38])
-            - h_ext[2];
-        let t235 = k[7] * t189;
-        let t236 = k[41] * (T::from_f64(2.0) * (t167 + k[8] * t168));
-        let t237 = k[0] * (k[8] * t236 - k[11] * (t187 * t188) - t236);
-        let t238 = t184 * t188;
-        let t239 = t158 * t161;
-        let t240 = k[41] * (T::from_f64(2.0) * (t176 + k[8] * t177));
-        let t241 = k[41] * (T::from_f64(2.0) * (k[8] * t179 - t178));
-        let t242 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (k[11]
-                    * (T::from_f64(0.8660254037844386) * t238 - T::from_f64(0.5) * t239)
-                    + k[8] * t240 - t240)
-                + T::from_f64(0.5)
-                    * (t241
-                        - (k[11]
-                            * (T::from_f64(-0.8660254037844386) * t239
-                                - T::from_f64(0.5) * t238) + k[8] * t241)));
-        let t243 = k[7] * t139;
-        let t244 = k[41] * (T::from_f64(2.0) * (t127 + k[8] * t128));
-        let t245 = k[0] * (k[8] * t244 - k[11] * (t130 * t131) - t244);
-        let t246 = k[41] * (T::from_f64(2.0) * (k[8] * t119 - t118));
-        let t247 = t95 * t98;
-        let t248 = t125 * t131;
-        let t249 = k[41] * (T::from_f64(2.0) * (k[8] * t117 - t116));
-        let t250 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (t246
-                    - (k[11]
-                        * (T::from_f64(-0.5) * t247
-                            - T::from_f64(0.8660254037844386) * t248) + k[8] * t246))
-                + T::from_f64(0.5)
-                    * (t249
-                        - (k[11]
-                            * (T::from_f64(0.8660254037844386) * t247
-                                - T::from_f64(0.5) * t248) + k[8] * t249)));
-        let out_tau1 = t22
-            + (t22
-                + (t19 * t36 + t10 * (k[0] * (t50 - t39))
-                    + (t13 * (k[0] * (t52 - t51)) - t18 * t54)))
-            - (t10 * (k[16] - t17 * t54 + k[0] * (k[17] + t58))
-                + t13 * (t17 * t36 + k[0] * (k[11] * t59)))
-            - t16 * (t90 * (t84 * t216 + t87 * t227 + t88 * t234))
-            - (k[1] * t17 + k[4] * t17.sign());
-        let out_tau2 = t235
-            + (t235
-                + (t174 * t237 + t70 * (k[0] * (t231 - t230))
-                    + (t80
-                        * (k[0]
-                            * (T::from_f64(0.8660254037844386) * (t224 - t223)
-                                + T::from_f64(0.5) * (t201 - t202))) - t166 * t242)))
-            - (t70 * (k[16] - t165 * t242 + k[0] * (k[17] + t233))
-                - t80
-                    * (k[0]
-                        * (T::from_f64(0.5) * (k[11] * t215)
-                            - T::from_f64(0.8660254037844386) * t226) - t165 * t237))
-            - t164
-                * (t90
-                    * ((t14 * t83 - s.x[1] * t79) * t216 + (t11 * t79 - t14 * t85) * t227
-                        + (s.x[1] * t85 - t11 * t83) * t234))
-            - (k[2] * t165 + k[5] * t165.sign());
-        let out_tau3 = t243
-            + (t243
-                + (t114 * t245 + t82 * (k[0] * (t229 - t228))
-                    + (t78
-                        * (k[0]
-                            * (T::from_f64(0.8660254037844386) * (t221 - t222)
-                                + T::from_f64(0.5) * (t151 - t152))) - t126 * t250)))
-            - (t82 * (k[16] - t113 * t250 + k[0] * (k[17] + t232))
-                - t78
-                    * (k[0]
-                        * (T::from_f64(0.8660254037844386) * t225
-                            + T::from_f64(0.5) * (k[11] * t208)) - t113 * t245))
-            - t112
-                * (t90
-                    * ((s.x[1] * t81 - t14 * t71) * t216 + (t14 * t86 - t11 * t81) * t227
-                        + (t11 * t71 - s.x[1] * t86) * t234))
-            - (k[3] * t113 + k[6] * t113.sign());
-        let out_disc1 = t8;
-        let out_disc2 = t68;
-        let out_disc3 = t76;
-        let out_pivot1 = t16;
-        let out_pivot2 = t164;
-        let out_pivot3 = t112;
-        let out_det_phi_x = t89;
+        let t0 = s.xdd[2] * k[7] - k[8];
+        let t1 = s.x[2] * s.x[2];
+        let t2 = s.x[0] - k[51];
+        let t3 = t2 * t2;
+        let t4 = t1 + t3;
+        let t5 = T::from_f64(1.0) / t4;
+        let t6 = s.x[1] * s.x[1];
+        let t7 = (k[53] + (t1 + (t6 + t3)) - k[11]) * k[54];
+        let t8 = t1.sqrt();
+        let t9 = t4 - t7 * t7;
+        let t10 = t9.sqrt();
+        let t11 = t5 * (t2 * t7 + t8 * t10);
+        let t12 = s.x[2] / t8;
+        let t13 = t5 * (t2 * (t12 * t10) - s.x[2] * t7);
+        let t14 = s.xdd[0] * t13;
+        let t15 = s.x[0] + (k[19] - k[0] * t11);
+        let t16 = s.x[2] + k[0] * t13;
+        let t17 = k[20] + s.x[0] * k[0];
+        let t18 = t17 * t13 + k[0] * (s.x[2] * t11);
+        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t15 + s.xd[2] * t16) / t18;
+        let t20 = t11 * t19;
+        let t21 = s.xd[2] * t11;
+        let t22 = t13 * t19;
+        let t23 = s.xd[1] * s.xd[1];
+        let t24 = (t19 * (s.xd[0] * k[0] * t13 - t17 * t20 + k[0] * (t21 + s.x[2] * t22))
+            - (t23 + s.x[1] * s.xdd[1]
+                + (s.xdd[0] * t15 + s.xd[0] * (s.xd[0] - k[0] * t22))
+                + (s.xdd[2] * t16 + s.xd[2] * (s.xd[2] - k[0] * t20)))) / t18;
+        let t25 = T::from_f64(1.0) / (k[11] - t6);
+        let t26 = t21 + s.xd[0] * t13;
+        let t27 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t28 = s.x[0] * T::from_f64(0.5);
+        let t29 = t27 - t28 - k[51];
+        let t30 = t1 + t29 * t29;
+        let t31 = T::from_f64(1.0) / t30;
+        let t32 = s.x[0] * (s.x[0] - k[19]);
+        let t33 = t1 + k[56];
+        let t34 = (t32 + (s.x[1] * (s.x[1] + k[55]) + t33)) * k[54];
+        let t35 = t30 - t34 * t34;
+        let t36 = t35.sqrt();
+        let t37 = t31 * (t29 * t34 + t8 * t36);
+        let t38 = s.x[1] + (k[22] - k[23] * t37);
+        let t39 = k[19] - t28 - t27;
+        let t40 = t1 + t39 * t39;
+        let t41 = T::from_f64(1.0) / t40;
+        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[55]))) * k[54];
+        let t43 = t40 - t42 * t42;
+        let t44 = t43.sqrt();
+        let t45 = t41 * (t39 * (t12 * t44) - s.x[2] * t42);
+        let t46 = s.x[2] + k[0] * t45;
+        let t47 = t31 * (t29 * (t12 * t36) - s.x[2] * t34);
+        let t48 = s.x[2] + k[0] * t47;
+        let t49 = t41 * (t39 * t42 + t8 * t44);
+        let t50 = s.x[1] + (k[21] + k[23] * t49);
+        let t51 = t38 * t46 - t48 * t50;
+        let t52 = s.x[0] + (k[24] + k[25] * t49);
+        let t53 = s.x[0] + (k[24] + k[25] * t37);
+        let t54 = t48 * t52 - t53 * t46;
+        let t55 = t53 * t50 - t38 * t52;
+        let t56 = t15 * t51 + s.x[1] * t54 + t16 * t55;
+        let t57 = T::from_f64(1.0) / t56;
+        let t58 = s.x[1] * k[23];
+        let t59 = s.x[0] * k[25];
+        let t60 = k[20] - t58 - t59;
+        let t61 = t60 * t45 + k[0] * (s.x[2] * t49);
+        let t62 = (s.xd[0] * t52 + s.xd[1] * t50 + s.xd[2] * t46) / t61;
+        let t63 = t49 * t62;
+        let t64 = s.xd[1] * k[23];
+        let t65 = s.xd[0] * k[25];
+        let t66 = s.xd[2] * t49;
+        let t67 = t45 * t62;
+        let t68 = (t62 * ((-t64 - t65) * t45 - t60 * t63 + k[0] * (t66 + s.x[2] * t67))
+            - (s.xdd[0] * t52 + s.xd[0] * (s.xd[0] + k[25] * t67)
+                + (s.xdd[1] * t50 + s.xd[1] * (s.xd[1] + k[23] * t67))
+                + (s.xdd[2] * t46 + s.xd[2] * (s.xd[2] - k[0] * t63)))) / t61;
+        let t69 = t45 * t68;
+        let t70 = k[0] * (t62 * t63 + t69);
+        let t71 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t72 = s.x[1] * T::from_f64(0.5);
+        let t73 = t71 - t72;
+        let t74 = T::from_f64(1.0) / (k[11] - t73 * t73);
+        let t75 = k[12] * t74;
+        let t76 = k[0] * t67;
+        let t77 = s.xd[0] + T::from_f64(0.5) * t76;
+        let t78 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t79 = s.xd[1] * T::from_f64(0.5);
+        let t80 = t78 - t79;
+        let t81 = t73 * t80;
+        let t82 = T::from_f64(2.0) * (t74 * t81);
+        let t83 = t74 * t82;
+        let t84 = k[12] * t83;
+        let t85 = t80 * t84;
+        let t86 = k[12] * t82;
+        let t87 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t88 = s.xdd[1] * T::from_f64(0.5);
+        let t89 = t85
+            + t73
+                * (t83 * t86
+                    + t74
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t81 * t83 + t74 * (t80 * t80 + t73 * (t87 - t88))))));
+        let t90 = s.xd[1] + T::from_f64(0.8660254037844386) * t76;
+        let t91 = s.xd[2] - k[0] * t63;
+        let t92 = T::from_f64(2.0) * t73
+            * (t74 * t74 * (k[12] * (t77 * t77 + t90 * t90 + t91 * t91) - t81 * t86));
+        let t93 = t58 - k[46] - t59;
+        let t94 = t93 * t47 + k[0] * (s.x[2] * t37);
+        let t95 = (s.xd[0] * t53 + s.xd[1] * t38 + s.xd[2] * t48) / t94;
+        let t96 = t37 * t95;
+        let t97 = s.xd[2] * t37;
+        let t98 = t47 * t95;
+        let t99 = (t95 * ((t64 - t65) * t47 - t93 * t96 + k[0] * (t97 + s.x[2] * t98))
+            - (s.xdd[0] * t53 + s.xd[0] * (s.xd[0] + k[25] * t98)
+                + (s.xdd[1] * t38 + s.xd[1] * (s.xd[1] - k[23] * t98))
+                + (s.xdd[2] * t48 + s.xd[2] * (s.xd[2] - k[0] * t96)))) / t94;
+        let t100 = t47 * t99;
+        let t101 = k[0] * (t95 * t96 + t100);
+        let t102 = -t71 - t72;
+        let t103 = T::from_f64(1.0) / (k[11] - t102 * t102);
+        let t104 = k[12] * t103;
+        let t105 = k[0] * t98;
+        let t106 = s.xd[0] + T::from_f64(0.5) * t105;
+        let t107 = -t78 - t79;
+        let t108 = t102 * t107;
+        let t109 = T::from_f64(2.0) * (t103 * t108);
+        let t110 = t103 * t109;
+        let t111 = k[12] * t110;
+        let t112 = t107 * t111;
+        let t113 = k[12] * t109;
+        let t114 = t112
+            + t102
+                * (t110 * t113
+                    + t103
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t108 * t110
+                                    + t103 * (t107 * t107 - t102 * (t87 + t88))))));
+        let t115 = s.xd[1] - T::from_f64(0.8660254037844386) * t105;
+        let t116 = s.xd[2] - k[0] * t96;
+        let t117 = t112
+            - T::from_f64(2.0) * t102
+                * (t103 * t103
+                    * (k[12] * (t106 * t106 + t115 * t115 + t116 * t116) - t108 * t113));
+        let t118 = t62 * t62;
+        let t119 = t69 + t49 * t118;
+        let t120 = t95 * t95;
+        let t121 = t37 * t120;
+        let t122 = t13 * t24;
+        let t123 = t19 * t19;
+        let t124 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t70) * t75
+            + T::from_f64(2.0) * t77 * t84 - T::from_f64(0.8660254037844386) * t89
+            - T::from_f64(0.8660254037844386) * (t92 - t85)
+            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t101) * t104
+                + T::from_f64(2.0) * t106 * t111 + T::from_f64(0.8660254037844386) * t114
+                - T::from_f64(0.8660254037844386) * t117
+                + (s.xdd[0] * k[28] + k[27] * (t100 + (t119 + t121))
+                    + k[9] * (t122 + t11 * t123)
+                    + t25
+                        * (k[16] * (t25 * (s.x[1] * (s.xd[0] * s.xd[1])))
+                            + (s.xdd[0] * k[13] + k[17] * t122)
+                            - t19
+                                * (k[14] * (t25 * (s.x[1] * (s.xd[1] * t13)))
+                                    - k[17] * t20)))) - h_ext[0];
+        let t125 = s.xdd[1] * k[13];
+        let t126 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t70)
+            * t75 + T::from_f64(2.0) * t90 * t84 + T::from_f64(0.5) * t89
+            - T::from_f64(0.5) * (t85 - t92)
+            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t101)
+                * t104 + T::from_f64(2.0) * t115 * t111 + T::from_f64(0.5) * t114
+                - T::from_f64(0.5) * t117
+                + (s.xdd[1] * k[28] + k[30] * (t119 - t121 - t100)
+                    + t25
+                        * (t125
+                            + s.x[1]
+                                * (t25
+                                    * (s.x[1] * (-t125 - t25 * (s.x[1] * t23) * k[16])
+                                        - k[13] * (s.xd[0] * s.xd[0] + s.xd[2] * s.xd[2])
+                                        - t19 * (k[18] * t19 - k[14] * t26)))))) - h_ext[1];
+        let t127 = t49 * t68;
+        let t128 = t37 * t99;
+        let t129 = t11 * t24;
+        let t130 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t127 - t62 * t67)) * t75
+            + T::from_f64(2.0) * t91 * t84
+            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t128 - t95 * t98)) * t104
+                + T::from_f64(2.0) * t116 * t111
+                + (s.xdd[2] * k[28]
+                    + (k[31]
+                        + k[32]
+                            * (t45 * t118 - t127 + t47 * t120 - t128 + t13 * t123
+                                - t129))
+                    + t25
+                        * (k[16] * (t25 * (s.x[1] * (s.xd[1] * s.xd[2])))
+                            + (s.xdd[2] * k[13] + k[17] * t129)
+                            - t19
+                                * (k[17] * t22
+                                    + k[14] * (t25 * (s.x[1] * (s.xd[1] * t11))))))) - h_ext[2];
+        let t131 = s.xdd[0] * k[33];
+        let t132 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
+        let t133 = s.x[1] * T::from_f64(0.25);
+        let t134 = T::from_f64(1.0) / (t132 - s.x[1] * (t133 + t71));
+        let t135 = s.x[1] * k[29];
+        let t136 = s.x[0] * k[36];
+        let t137 = s.x[0] * k[37];
+        let t138 = s.xd[1] * t47;
+        let t139 = s.xdd[1] * k[29];
+        let t140 = s.xdd[0] * k[26];
+        let t141 = T::from_f64(1.0) / (t132 + s.x[1] * (t71 - t133));
+        let t142 = s.xd[1] * t45;
+        let out_tau1 = t0 * t11 + (k[7] * t14 + k[10] * t24)
+            + t25
+                * (s.xd[1] * (s.x[1] * (t25 * (k[14] * t26 - k[15] * t19)))
+                    + (k[17] * (t14 + s.xdd[2] * t11) + k[18] * t24))
+            - t18 * (t57 * (t51 * t124 + t54 * t126 + t55 * t130))
+            - (k[1] * t19 + k[4] * t19.sign());
+        let out_tau2 = (t131 + s.xdd[1] * k[34]) * t47 + (t0 * t37 + k[35] * t99)
+            + t134
+                * (t134
+                    * (s.xd[0]
+                        * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t47
+                            + (s.xd[2] * (t135 + t136) * t37
+                                - (s.x[1] * k[40] + t137) * t95))
+                        + s.xd[1]
+                            * (s.x[1] * (k[44] * t138 - k[43] * t95 + k[26] * t97)
+                                + s.x[0] * (k[45] * t138 - k[40] * t95 + k[29] * t97)))
+                    + ((t139 - t140) * t47 + (k[17] * (s.xdd[2] * t37) + k[18] * t99)))
+            - t94
+                * (t57
+                    * ((t16 * t50 - s.x[1] * t46) * t124 + (t15 * t46 - t16 * t52) * t126
+                        + (s.x[1] * t52 - t15 * t50) * t130))
+            - (k[2] * t95 + k[5] * t95.sign());
+        let out_tau3 = (t131 + s.xdd[1] * k[47]) * t45 + (t0 * t49 + k[35] * t68)
+            + t141
+                * (t141
+                    * (s.xd[0]
+                        * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t45
+                            + (s.xd[2] * (t136 - t135) * t49
+                                - (t137 + s.x[1] * k[49]) * t62))
+                        + s.xd[1]
+                            * (s.x[1] * (k[41] * t142 - k[43] * t62 + k[26] * t66)
+                                + s.x[0] * (k[45] * t142 - k[49] * t62 - k[29] * t66)))
+                    + (k[17] * (s.xdd[2] * t49) + k[18] * t68 - (t140 + t139) * t45))
+            - t61
+                * (t57
+                    * ((s.x[1] * t48 - t16 * t38) * t124 + (t16 * t53 - t15 * t48) * t126
+                        + (t15 * t38 - s.x[1] * t53) * t130))
+            - (k[3] * t62 + k[6] * t62.sign());
+        let out_disc1 = t9;
+        let out_disc2 = t35;
+        let out_disc3 = t43;
+        let out_pivot1 = t18;
+        let out_pivot2 = t94;
+        let out_pivot3 = t61;
+        let out_det_phi_x = t56;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -4529,9 +3315,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             JointState {
-                th: [t13.atan2(t10), t80.atan2(t70), t78.atan2(t82)],
-                thd: [-t17, -t165, -t113],
-                thdd: [t21, t189, t139],
+                th: [t13.atan2(t11), t47.atan2(t37), t45.atan2(t49)],
+                thd: [-t19, -t95, -t62],
+                thdd: [t24, t99, t68],
             },
         ))
     }
@@ -4551,661 +3337,458 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = thd[0] * t0;
-        let t3 = k[0] * (thd[0] * t2);
-        let t4 = k[0] * t1;
-        let t5 = k[43] - t4;
-        let t6 = th[1].sin();
-        let t7 = th[1].cos();
-        let t8 = t7 * k[24];
-        let t9 = t5 - t8;
-        let t10 = th[2].sin();
-        let t11 = th[2].cos();
-        let t12 = k[21] + t11 * k[22];
-        let t13 = k[21] + t7 * k[22];
-        let t14 = t11 * k[24];
-        let t15 = t5 - t14;
-        let t16 = t12 * t9 + t13 * t15;
-        let t17 = t16 * t16;
-        let t18 = k[0] * t0;
-        let t19 = k[0] * t10;
-        let t20 = t18 - t19;
-        let t21 = k[0] * t6;
-        let t22 = t18 - t21;
-        let t23 = t13 * t20 + t12 * t22;
-        let t24 = t22 * t15 - t9 * t20;
-        let t25 = t17 * (t23 * t23 + t24 * t24 + t17);
-        let t26 = T::from_f64(1.0) / t25;
-        let t27 = t17 * t26;
-        let t28 = t6 - t10;
-        let t29 = k[46] * (t6 * t10);
-        let t30 = t27
-            * ((T::from_f64(0.5) * (t15 * t15 + t12 * t12)
-                + T::from_f64(0.5) * (t20 * t20))
-                * (t7 * (k[44] + (t1 + t11) * k[45])
-                    + (t0 * (t28 * k[47]) + (k[48] - k[45] * (t1 * t11) - t29))));
-        let t31 = t27
-            * ((T::from_f64(0.5) * (t9 * t9 + t13 * t13)
-                + T::from_f64(0.5) * (t22 * t22))
-                * (t11 * (k[44] + (t1 + t7) * k[45])
-                    + (t0 * (k[46] * t28) + (k[48] - k[45] * (t1 * t7) - t29))));
-        let t32 = t9 * t30 + t15 * t31;
-        let t33 = -t16;
-        let t34 = t13 * t30 - t12 * t31;
-        let t35 = t22 * t30 + t20 * t31;
-        let t36 = k[39] - (t32 * t32 + t34 * t34 + t35 * t35);
-        let t37 = t33 * (t26 * t36).sqrt();
-        let t38 = t32 - t23 * t37;
-        let t39 = t34 - t24 * t37;
-        let t40 = t39 - t13;
-        let t41 = t35 - t33 * t37;
-        let t42 = t41 - t20;
-        let t43 = t40 * t42;
-        let t44 = t41 - t22;
-        let t45 = t12 + t39;
-        let t46 = t44 * t45;
-        let t47 = t43 - t46;
-        let t48 = t38 - t15;
-        let t49 = t44 * t48;
-        let t50 = t38 - t9;
-        let t51 = t50 * t42;
-        let t52 = t49 - t51;
-        let t53 = t50 * t45;
-        let t54 = t40 * t48;
-        let t55 = t53 - t54;
-        let t56 = t38 * t47 + t39 * t52 + t41 * t55;
-        let t57 = T::from_f64(1.0) / t56;
-        let t58 = t54 - t53;
-        let t59 = t51 - t49;
-        let t60 = k[42] + t4;
-        let t61 = t60 + t38;
-        let t62 = k[20] + k[0] * t61;
-        let t63 = t41 - t18;
-        let t64 = t0 * t62 + k[0] * (t1 * t63);
-        let t65 = thd[0] * t64;
-        let t66 = t38 * t42 - t41 * t48;
-        let t67 = k[20] - k[24] * t61;
-        let t68 = k[22] * t39;
-        let t69 = t67 + t68;
-        let t70 = t6 * t69 + k[0] * (t7 * t63);
-        let t71 = thd[1] * t70;
-        let t72 = t41 * t50 - t38 * t44;
-        let t73 = t67 - t68;
-        let t74 = t10 * t73 + k[0] * (t11 * t63);
-        let t75 = thd[2] * t74;
-        let t76 = t57 * (t59 * t65 - t66 * t71 - t72 * t75);
-        let t77 = t46 - t43;
-        let t78 = t41 * t45 - t39 * t42;
-        let t79 = t39 * t44 - t41 * t40;
-        let t80 = t57 * (t77 * t65 - t78 * t71 - t79 * t75);
-        let t81 = t39 * t48;
-        let t82 = t38 * t45;
-        let t83 = t81 - t82;
-        let t84 = t38 * t40;
-        let t85 = t39 * t50;
-        let t86 = t84 - t85;
-        let t87 = t57 * (t58 * t65 - t83 * t71 - t86 * t75);
-        let t88 = thd[0] * t1;
-        let t89 = t76 * t76 + t80 * (t2 * k[0] + t80) + t87 * (t88 * k[0] + t87);
-        let t90 = thd[0]
-            * (t88 * t62 + t0 * (k[0] * t80) + k[0] * (t1 * t87 - t2 * t63));
-        let t91 = t89 + t90;
-        let t92 = thd[1] * t6;
-        let t93 = thd[1] * t7;
-        let t94 = t80 * (t80 - t92 * k[24]) + t76 * (t92 * k[22] + t76)
-            + t87 * (t93 * k[0] + t87);
-        let t95 = k[22] * t76;
-        let t96 = k[24] * t80;
-        let t97 = thd[1]
-            * (t93 * t69 + t6 * (t95 - t96) + k[0] * (t7 * t87 - t92 * t63));
-        let t98 = t94 + t97;
-        let t99 = thd[2] * t10;
-        let t100 = thd[2] * t11;
-        let t101 = t80 * (t80 - t99 * k[24]) + t76 * (t76 - t99 * k[22])
-            + t87 * (t100 * k[0] + t87);
-        let t102 = thd[2]
-            * (t100 * t73 - t10 * (t96 + t95) + k[0] * (t11 * t87 - t99 * t63));
-        let t103 = t101 + t102;
-        let t104 = t57 * (t58 * t91 - t83 * t98 - t86 * t103);
-        let t105 = t104 - t3;
-        let t106 = k[41] * (T::from_f64(2.0) * (t3 + k[8] * t105));
-        let t107 = k[0] * t2;
-        let t108 = t107 + t80;
-        let t109 = k[11] * t108;
-        let t110 = (t61 - t60) * k[11];
-        let t111 = (t18 + t63) * k[11];
-        let t112 = T::from_f64(1.0) / (t110 * t110 + t111 * t111);
-        let t113 = T::from_f64(2.0) * t110;
-        let t114 = k[0] * t88;
-        let t115 = t114 + t87;
-        let t116 = k[11] * t115;
-        let t117 = T::from_f64(2.0) * t111;
-        let t118 = t109 * t113 + t116 * t117;
-        let t119 = t110 * t112;
-        let t120 = t119 * t112;
-        let t121 = t109 * t112 - t118 * t120;
-        let t122 = t111 * t112;
-        let t123 = k[14] * (T::from_f64(2.0) * (t109 * t122 - t116 * t119));
-        let t124 = t122 * t112;
-        let t125 = t116 * t112 - t118 * t124;
-        let t126 = k[0] * (thd[0] * t88);
-        let t127 = t57 * (t77 * t91 - t78 * t98 - t79 * t103);
-        let t128 = t126 + t127;
-        let t129 = k[14]
-            * (T::from_f64(2.0)
-                * (t109 * t125 + t122 * (k[11] * t128)
-                    - (t116 * t121 + t119 * (k[11] * t105))));
-        let t130 = k[8] * t106 - k[11] * (t121 * t123 + t119 * t129);
-        let t131 = k[41] * (T::from_f64(2.0) * (k[8] * t115 - t114));
-        let t132 = k[0] * (k[8] * t131 - k[11] * (t119 * t123) - t131);
-        let t133 = k[41] * (T::from_f64(2.0) * (k[8] * t108 - t107));
-        let t134 = k[0] * (k[11] * (t122 * t123) + k[8] * t133 - t133);
-        let t135 = k[41] * (T::from_f64(2.0) * (k[8] * t128 - t126));
-        let t136 = k[11] * (t125 * t123 + t122 * t129) + k[8] * t135;
-        let t137 = t109 * t123;
-        let t138 = t116 * t123;
-        let t139 = t120 * t138 - t124 * t137;
-        let t140 = k[11] * (t112 * t137 + t117 * t139) - k[18];
-        let t141 = t113 * t139 - t112 * t138;
-        let t142 = t99 * k[24];
-        let t143 = t80 - t142;
-        let t144 = k[11] * t143;
-        let t145 = t99 * k[22];
-        let t146 = t76 - t145;
-        let t147 = k[11] * t146;
-        let t148 = T::from_f64(0.8660254037844386) * t144 - T::from_f64(0.5) * t147;
-        let t149 = (k[23] + t14 + t61) * k[11];
-        let t150 = t45 * k[11];
-        let t151 = T::from_f64(0.8660254037844386) * t149 - T::from_f64(0.5) * t150;
-        let t152 = (T::from_f64(1.0) - t151 * t151).sqrt();
-        let t153 = T::from_f64(1.0) / t152;
-        let t154 = k[14] * (T::from_f64(2.0) * (t148 * t153));
-        let t155 = t153 * t153;
-        let t156 = T::from_f64(1.0) / (T::from_f64(2.0) * t152);
-        let t157 = T::from_f64(2.0) * t151;
-        let t158 = t155 * (t156 * (t148 * t157));
-        let t159 = t11 * (thd[2] * thd[2]);
-        let t160 = k[24] * t159;
-        let t161 = t127 - t160;
-        let t162 = k[11] * t161;
-        let t163 = t57 * (t59 * t91 - t66 * t98 - t72 * t103);
-        let t164 = k[22] * t159;
-        let t165 = t163 - t164;
-        let t166 = k[11] * t165;
-        let t167 = t154 * t158
-            + t153
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t148 * t158
-                            + t153
-                                * (T::from_f64(0.8660254037844386) * t162
-                                    - T::from_f64(0.5) * t166))));
-        let t168 = T::from_f64(-0.5) * t144 - T::from_f64(0.8660254037844386) * t147;
-        let t169 = (t19 + t63) * k[11];
-        let t170 = T::from_f64(-0.5) * t149 - T::from_f64(0.8660254037844386) * t150;
-        let t171 = T::from_f64(1.0) / (t170 * t170 + t169 * t169);
-        let t172 = t169 * t171;
-        let t173 = k[0] * t100;
-        let t174 = t173 + t87;
-        let t175 = k[11] * t174;
-        let t176 = t170 * t171;
-        let t177 = k[14] * (T::from_f64(2.0) * (t168 * t172 - t175 * t176));
-        let t178 = t172 * t171;
-        let t179 = T::from_f64(2.0) * t170;
-        let t180 = T::from_f64(2.0) * t169;
-        let t181 = t168 * t179 + t175 * t180;
-        let t182 = t175 * t171 - t178 * t181;
-        let t183 = t176 * t171;
-        let t184 = t168 * t171 - t183 * t181;
-        let t185 = k[0] * (thd[2] * t99);
-        let t186 = t104 - t185;
-        let t187 = k[14]
-            * (T::from_f64(2.0)
-                * (t168 * t182
-                    + t172
-                        * (T::from_f64(-0.5) * t162
-                            - T::from_f64(0.8660254037844386) * t166)
-                    - (t175 * t184 + t176 * (k[11] * t186))));
-        let t188 = t177 * t182 + t172 * t187;
-        let t189 = k[41] * (T::from_f64(2.0) * (t160 + k[8] * t161));
-        let t190 = k[11]
-            * (T::from_f64(0.8660254037844386) * t167 - T::from_f64(0.5) * t188)
-            + k[8] * t189;
-        let t191 = t92 * k[24];
-        let t192 = t80 - t191;
-        let t193 = k[11] * t192;
-        let t194 = t92 * k[22];
-        let t195 = t194 + t76;
-        let t196 = k[11] * t195;
-        let t197 = T::from_f64(-0.8660254037844386) * t193 - T::from_f64(0.5) * t196;
-        let t198 = (k[23] + t8 + t61) * k[11];
-        let t199 = t40 * k[11];
-        let t200 = T::from_f64(-0.8660254037844386) * t198 - T::from_f64(0.5) * t199;
-        let t201 = T::from_f64(2.0) * t200;
-        let t202 = (T::from_f64(1.0) - t200 * t200).sqrt();
-        let t203 = T::from_f64(1.0) / (T::from_f64(2.0) * t202);
-        let t204 = T::from_f64(1.0) / t202;
-        let t205 = t204 * t204;
-        let t206 = t197 * t201 * t203 * t205;
-        let t207 = k[14] * (T::from_f64(2.0) * (t197 * t204));
-        let t208 = t7 * (thd[1] * thd[1]);
-        let t209 = k[24] * t208;
-        let t210 = t127 - t209;
-        let t211 = k[11] * t210;
-        let t212 = k[22] * t208;
-        let t213 = t212 + t163;
-        let t214 = k[11] * t213;
-        let t215 = t206 * t207
-            + t204
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t197 * t206
-                            + t204
-                                * (T::from_f64(-0.8660254037844386) * t211
-                                    - T::from_f64(0.5) * t214))));
-        let t216 = k[0] * t93;
-        let t217 = t216 + t87;
-        let t218 = k[11] * t217;
-        let t219 = T::from_f64(0.8660254037844386) * t199 - T::from_f64(0.5) * t198;
-        let t220 = (t21 + t63) * k[11];
-        let t221 = T::from_f64(1.0) / (t219 * t219 + t220 * t220);
-        let t222 = T::from_f64(0.8660254037844386) * t196 - T::from_f64(0.5) * t193;
-        let t223 = T::from_f64(2.0) * t219;
-        let t224 = T::from_f64(2.0) * t220;
-        let t225 = t222 * t223 + t218 * t224;
-        let t226 = t220 * t221;
-        let t227 = t226 * t221;
-        let t228 = t218 * t221 - t225 * t227;
-        let t229 = t219 * t221;
-        let t230 = k[14] * (T::from_f64(2.0) * (t222 * t226 - t218 * t229));
-        let t231 = t229 * t221;
-        let t232 = t222 * t221 - t225 * t231;
-        let t233 = k[0] * (thd[1] * t92);
-        let t234 = t104 - t233;
-        let t235 = k[14]
-            * (T::from_f64(2.0)
-                * (t222 * t228
-                    + t226
-                        * (T::from_f64(0.8660254037844386) * t214
-                            - T::from_f64(0.5) * t211)
-                    - (t218 * t232 + t229 * (k[11] * t234))));
-        let t236 = t228 * t230 + t226 * t235;
-        let t237 = k[41] * (T::from_f64(2.0) * (t209 + k[8] * t210));
-        let t238 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t215 - T::from_f64(0.5) * t236)
-            + k[8] * t237;
-        let t239 = t148 * t154 * t155 * t156 * t157;
-        let t240 = t175 * t177;
-        let t241 = t168 * t177;
-        let t242 = t240 * t183 - t241 * t178;
-        let t243 = t240 * t171 - t242 * t179;
-        let t244 = T::from_f64(0.8660254037844386) * t239 + T::from_f64(0.5) * t243;
-        let t245 = t218 * t230;
-        let t246 = t221 * t245;
-        let t247 = t222 * t230;
-        let t248 = t231 * t245 - t227 * t247;
-        let t249 = t223 * t248;
-        let t250 = t201 * (t203 * (t205 * (t197 * t207)));
-        let t251 = T::from_f64(0.5) * (t246 - t249)
-            - T::from_f64(0.8660254037844386) * t250;
-        let t252 = t190 + t238 + t136 + k[49] * (T::from_f64(2.0) * t127)
-            - k[11] * (t244 + t251 + t141);
-        let t253 = k[41] * (T::from_f64(2.0) * (t164 + k[8] * t165));
-        let t254 = k[11]
-            * (T::from_f64(-0.5) * t167 - T::from_f64(0.8660254037844386) * t188)
-            + k[8] * t253;
-        let t255 = k[41] * (T::from_f64(2.0) * (k[8] * t213 - t212));
-        let t256 = k[11]
-            * (T::from_f64(0.8660254037844386) * t236 - T::from_f64(0.5) * t215)
-            + k[8] * t255;
-        let t257 = k[11] * t76;
-        let t258 = t39 * k[11];
-        let t259 = T::from_f64(2.0) * t258;
-        let t260 = (T::from_f64(1.0) - t258 * t258).sqrt();
-        let t261 = T::from_f64(1.0) / (T::from_f64(2.0) * t260);
-        let t262 = T::from_f64(1.0) / t260;
-        let t263 = t262 * t262;
-        let t264 = t257 * t259 * t261 * t263;
-        let t265 = k[14] * (T::from_f64(2.0) * (t257 * t262));
-        let t266 = T::from_f64(0.8660254037844386) * t243 - T::from_f64(0.5) * t239;
-        let t267 = T::from_f64(0.8660254037844386) * (t249 - t246)
-            - T::from_f64(0.5) * t250;
-        let t268 = t254 + t256
-            + k[11]
-                * (t264 * t265
-                    + t262
-                        * (k[14]
+        let t2 = k[0] * t1;
+        let t3 = k[59] - t2;
+        let t4 = th[1].sin();
+        let t5 = th[1].cos();
+        let t6 = t5 * k[25];
+        let t7 = t3 - t6;
+        let t8 = th[2].sin();
+        let t9 = th[2].cos();
+        let t10 = k[21] + t9 * k[23];
+        let t11 = k[21] + t5 * k[23];
+        let t12 = t9 * k[25];
+        let t13 = t3 - t12;
+        let t14 = t10 * t7 + t11 * t13;
+        let t15 = t14 * t14;
+        let t16 = k[0] * (t0 - t8);
+        let t17 = k[0] * (t0 - t4);
+        let t18 = t11 * t16 + t10 * t17;
+        let t19 = t17 * t13 - t7 * t16;
+        let t20 = t15 * (t18 * t18 + t19 * t19 + t15);
+        let t21 = T::from_f64(1.0) / t20;
+        let t22 = t15 * t21;
+        let t23 = t4 - t8;
+        let t24 = k[53] * (t4 * t8);
+        let t25 = t22
+            * ((T::from_f64(0.5) * (t13 * t13 + t10 * t10)
+                + T::from_f64(0.5) * (t16 * t16))
+                * (t5 * (k[60] + (t1 + t9) * k[61])
+                    + (t0 * (t23 * k[62]) + (k[63] - k[61] * (t1 * t9) - t24))));
+        let t26 = t22
+            * ((T::from_f64(0.5) * (t7 * t7 + t11 * t11)
+                + T::from_f64(0.5) * (t17 * t17))
+                * (t9 * (k[60] + (t1 + t5) * k[61])
+                    + (t0 * (k[53] * t23) + (k[63] - k[61] * (t1 * t5) - t24))));
+        let t27 = t7 * t25 + t13 * t26;
+        let t28 = -t14;
+        let t29 = t11 * t25 - t10 * t26;
+        let t30 = t17 * t25 + t16 * t26;
+        let t31 = k[11] - (t27 * t27 + t29 * t29 + t30 * t30);
+        let t32 = t28 * (t21 * t31).sqrt();
+        let t33 = t27 - t18 * t32;
+        let t34 = t29 - t19 * t32;
+        let t35 = t34 - t11;
+        let t36 = t30 - t28 * t32;
+        let t37 = t36 - t16;
+        let t38 = t35 * t37;
+        let t39 = t36 - t17;
+        let t40 = t10 + t34;
+        let t41 = t39 * t40;
+        let t42 = t38 - t41;
+        let t43 = t33 - t13;
+        let t44 = t39 * t43;
+        let t45 = t33 - t7;
+        let t46 = t45 * t37;
+        let t47 = t44 - t46;
+        let t48 = t45 * t40;
+        let t49 = t35 * t43;
+        let t50 = t48 - t49;
+        let t51 = t33 * t42 + t34 * t47 + t36 * t50;
+        let t52 = T::from_f64(1.0) / t51;
+        let t53 = t49 - t48;
+        let t54 = t46 - t44;
+        let t55 = k[51] + t2 + t33;
+        let t56 = k[20] + k[0] * t55;
+        let t57 = t36 - k[0] * t0;
+        let t58 = t0 * t56 + k[0] * (t1 * t57);
+        let t59 = thd[0] * t58;
+        let t60 = t33 * t37 - t36 * t43;
+        let t61 = k[23] * t34;
+        let t62 = k[25] * t55;
+        let t63 = t61 - k[46] - t62;
+        let t64 = t4 * t63 + k[0] * (t5 * t57);
+        let t65 = thd[1] * t64;
+        let t66 = t36 * t45 - t33 * t39;
+        let t67 = k[20] - t61 - t62;
+        let t68 = t8 * t67 + k[0] * (t9 * t57);
+        let t69 = thd[2] * t68;
+        let t70 = t52 * (t54 * t59 - t60 * t65 - t66 * t69);
+        let t71 = t70 * t70;
+        let t72 = t41 - t38;
+        let t73 = t36 * t40 - t34 * t37;
+        let t74 = t34 * t39 - t36 * t35;
+        let t75 = t52 * (t72 * t59 - t73 * t65 - t74 * t69);
+        let t76 = thd[0] * t0;
+        let t77 = t34 * t43;
+        let t78 = t33 * t40;
+        let t79 = t77 - t78;
+        let t80 = t33 * t35;
+        let t81 = t34 * t45;
+        let t82 = t80 - t81;
+        let t83 = t52 * (t53 * t59 - t79 * t65 - t82 * t69);
+        let t84 = thd[0] * t1;
+        let t85 = t71 + t75 * (t76 * k[0] + t75) + t83 * (t84 * k[0] + t83);
+        let t86 = t1 * t83;
+        let t87 = thd[0] * (t84 * t56 + t0 * (k[0] * t75) + k[0] * (t86 - t76 * t57));
+        let t88 = t85 + t87;
+        let t89 = thd[1] * t4;
+        let t90 = thd[1] * t5;
+        let t91 = t75 * (t75 - t89 * k[25]) + t70 * (t89 * k[23] + t70)
+            + t83 * (t90 * k[0] + t83);
+        let t92 = k[23] * t70;
+        let t93 = k[25] * t75;
+        let t94 = t5 * t83;
+        let t95 = thd[1] * (t90 * t63 + t4 * (t92 - t93) + k[0] * (t94 - t89 * t57));
+        let t96 = t91 + t95;
+        let t97 = thd[2] * t8;
+        let t98 = thd[2] * t9;
+        let t99 = t75 * (t75 - t97 * k[25]) + t70 * (t70 - t97 * k[23])
+            + t83 * (t98 * k[0] + t83);
+        let t100 = t9 * t83;
+        let t101 = thd[2] * (t98 * t67 - t8 * (t92 + t93) + k[0] * (t100 - t97 * t57));
+        let t102 = t99 + t101;
+        let t103 = t52 * (t53 * t88 - t79 * t96 - t82 * t102);
+        let t104 = k[7] * t103 - k[8];
+        let t105 = t52 * (t72 * t88 - t73 * t96 - t74 * t102);
+        let t106 = t0 * t105;
+        let t107 = T::from_f64(1.0) / (k[11] - t34 * t34);
+        let t108 = t86 + t0 * t75;
+        let t109 = t75 - t97 * k[25];
+        let t110 = t70 - t97 * k[23];
+        let t111 = T::from_f64(0.8660254037844386) * t109 - T::from_f64(0.5) * t110;
+        let t112 = T::from_f64(0.8660254037844386) * (k[24] + t12 + t55)
+            - T::from_f64(0.5) * t40;
+        let t113 = T::from_f64(2.0) * t112;
+        let t114 = T::from_f64(1.0) / (k[11] - t112 * t112);
+        let t115 = t114 * t114;
+        let t116 = t111 * t113 * t115;
+        let t117 = k[12] * t116;
+        let t118 = k[12] * t114;
+        let t119 = thd[2] * thd[2];
+        let t120 = t9 * t119;
+        let t121 = t105 - k[25] * t120;
+        let t122 = t112 * t111;
+        let t123 = k[12] * (T::from_f64(2.0) * (t114 * t122));
+        let t124 = t111 * (t114 * t123);
+        let t125 = t52 * (t54 * t88 - t60 * t96 - t66 * t102);
+        let t126 = t125 - t120 * k[23];
+        let t127 = t124
+            + t112
+                * (t116 * t123
+                    + t114
+                        * (k[12]
                             * (T::from_f64(2.0)
-                                * (t257 * t264 + t262 * (k[11] * t163)))))
-            + k[8] * (k[41] * (T::from_f64(2.0) * (k[8] * t163)))
-            + k[49] * (T::from_f64(2.0) * t163)
-            - k[11] * (t266 + t267 + t259 * (t261 * (t263 * (t257 * t265))));
-        let t269 = k[41] * (T::from_f64(2.0) * (t185 + k[8] * t186));
-        let t270 = k[8] * t269 - k[11] * (t177 * t184 + t176 * t187);
-        let t271 = k[41] * (T::from_f64(2.0) * (t233 + k[8] * t234));
-        let t272 = k[8] * t271 - k[11] * (t232 * t230 + t229 * t235);
-        let t273 = k[11] * (t241 * t171 + t242 * t180) - k[18];
-        let t274 = k[11] * (t221 * t247 + t224 * t248) - k[18];
-        let t275 = t270 + t272 + t130 + k[49] * (T::from_f64(2.0) * t104)
-            - (t273 + t274 + t140 - k[38]);
-        let t276 = tau[0]
+                                * (t122 * t116
+                                    + t114
+                                        * (t111 * t111
+                                            + t112
+                                                * (T::from_f64(0.8660254037844386) * t121
+                                                    - T::from_f64(0.5) * t126))))));
+        let t128 = k[0] * t98 + t83;
+        let t129 = t113
+            * (t115 * (k[12] * (t109 * t109 + t110 * t110 + t128 * t128) - t122 * t123));
+        let t130 = t75 - t89 * k[25];
+        let t131 = t89 * k[23] + t70;
+        let t132 = T::from_f64(-0.8660254037844386) * t130 - T::from_f64(0.5) * t131;
+        let t133 = T::from_f64(-0.8660254037844386) * (k[24] + t6 + t55)
+            - T::from_f64(0.5) * t35;
+        let t134 = T::from_f64(2.0) * t133;
+        let t135 = T::from_f64(1.0) / (k[11] - t133 * t133);
+        let t136 = t135 * t135;
+        let t137 = t132 * t134 * t136;
+        let t138 = k[12] * t137;
+        let t139 = k[12] * t135;
+        let t140 = thd[1] * thd[1];
+        let t141 = t5 * t140;
+        let t142 = t105 - k[25] * t141;
+        let t143 = t133 * t132;
+        let t144 = k[12] * (T::from_f64(2.0) * (t135 * t143));
+        let t145 = t132 * (t135 * t144);
+        let t146 = t141 * k[23] + t125;
+        let t147 = t145
+            + t133
+                * (t137 * t144
+                    + t135
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t143 * t137
+                                    + t135
+                                        * (t132 * t132
+                                            + t133
+                                                * (T::from_f64(-0.8660254037844386) * t142
+                                                    - T::from_f64(0.5) * t146))))));
+        let t148 = k[0] * t90 + t83;
+        let t149 = t145
+            - t134
+                * (t136
+                    * (k[12] * (t130 * t130 + t131 * t131 + t148 * t148) - t143 * t144));
+        let t150 = thd[0] * thd[0];
+        let t151 = T::from_f64(2.0) * t109 * t117 + t118 * (T::from_f64(2.0) * t121)
+            - T::from_f64(0.8660254037844386) * t127
+            - T::from_f64(0.8660254037844386) * (t129 - t124)
+            + (T::from_f64(2.0) * t130 * t138 + t139 * (T::from_f64(2.0) * t142)
+                + T::from_f64(0.8660254037844386) * t147
+                - T::from_f64(0.8660254037844386) * t149
+                + (k[9] * (t1 * t150) + (k[27] * (t120 + t141) + k[28] * t105)
+                    + t107
+                        * (thd[0] * (t84 * k[17] + k[14] * (t107 * (t34 * (t0 * t70))))
+                            + (k[16] * (t107 * (t34 * (t75 * t70))) + k[13] * t105))));
+        let t152 = k[13] * t125;
+        let t153 = T::from_f64(2.0) * t110 * t117 + t118 * (T::from_f64(2.0) * t126)
+            + T::from_f64(0.5) * t127 - T::from_f64(0.5) * (t124 - t129)
+            + (T::from_f64(2.0) * t131 * t138 + t139 * (T::from_f64(2.0) * t146)
+                + T::from_f64(0.5) * t147 - T::from_f64(0.5) * t149
+                + (k[30] * (t120 - t141) + k[28] * t125
+                    + t107
+                        * (t152
+                            + t34
+                                * (t107
+                                    * (t34 * (-t152 - k[16] * (t107 * (t34 * t71)))
+                                        - k[13] * (t75 * t75 + t83 * t83)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t108))))));
+        let t154 = T::from_f64(2.0) * t128 * t117
+            + t118 * (T::from_f64(2.0) * (t103 - k[0] * (thd[2] * t97)))
+            + (T::from_f64(2.0) * t148 * t138
+                + t139 * (T::from_f64(2.0) * (t103 - k[0] * (thd[1] * t89)))
+                + (k[31] + k[32] * (t0 * t150 + (t8 * t119 + t4 * t140)) + k[28] * t103
+                    + t107
+                        * (thd[0] * (k[14] * (t107 * (t34 * (t1 * t70))) - t76 * k[17])
+                            + (k[16] * (t107 * (t34 * (t70 * t83))) + k[13] * t103))));
+        let t155 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * (k[0] * (t130 - t106)) - t2 * t132
-                    + (t88 * t134 + t0 * (k[0] * (t136 - t135)))
-                    - (t1 * (k[16] + thd[0] * t134 + k[0] * (k[17] + t140))
-                        - t0 * (thd[0] * t132 - k[0] * (k[11] * t141)))
-                    - t64 * (t57 * (t47 * t252 + t52 * t268 + t55 * t275))));
-        let t277 = t64 * t57;
-        let t278 = t55 * t277;
-        let t279 = k[11] * t278;
-        let t280 = t47 * t277;
-        let t281 = k[11] * t280;
-        let t282 = T::from_f64(0.5) * t281;
-        let t283 = t52 * t277;
-        let t284 = k[11] * t283;
-        let t285 = T::from_f64(0.8660254037844386) * t284;
-        let t286 = T::from_f64(2.0) * (k[14] * (t176 * t279 + t172 * (t282 + t285)));
-        let t287 = T::from_f64(2.0) * (k[41] * (k[8] * t278));
-        let t288 = k[8] * t287;
-        let t289 = k[11] * (t176 * t286) + t288;
-        let t290 = T::from_f64(2.0) * (k[14] * (t229 * t279 + t226 * (t282 - t285)));
-        let t291 = k[11] * (t229 * t290) + t288;
-        let t292 = T::from_f64(2.0) * (k[41] * (k[8] * (t4 - t278) - t4));
-        let t293 = t18 - t280;
-        let t294 = T::from_f64(2.0)
-            * (k[14] * (t119 * (k[11] * (t278 - t4)) + t122 * (k[11] * t293)));
-        let t295 = k[8] * t292 - k[11] * (t119 * t294);
-        let t296 = t57 * (-(t289 + T::from_f64(2.0) * (k[49] * t278) + t291) + t295);
-        let t297 = T::from_f64(0.5) * t284;
-        let t298 = T::from_f64(0.8660254037844386) * t281;
-        let t299 = t153 * (T::from_f64(2.0) * (k[14] * (t153 * (t297 - t298))));
-        let t300 = t172 * t286;
-        let t301 = k[11]
-            * (T::from_f64(-0.5) * t299 - T::from_f64(0.8660254037844386) * t300);
-        let t302 = T::from_f64(2.0) * (k[41] * (k[8] * t283));
-        let t303 = k[8] * t302;
-        let t304 = t226 * t290;
-        let t305 = t204 * (T::from_f64(2.0) * (k[14] * (t204 * (t298 + t297))));
-        let t306 = k[11]
-            * (T::from_f64(0.8660254037844386) * t304 - T::from_f64(0.5) * t305) - t303;
-        let t307 = t57
-            * (t301 - t303 - T::from_f64(2.0) * (k[49] * t283) + t306
-                - k[11] * (t262 * (T::from_f64(2.0) * (k[14] * (t262 * t284)))) - t303);
-        let t308 = k[11]
-            * (T::from_f64(0.8660254037844386) * t299 - T::from_f64(0.5) * t300);
-        let t309 = T::from_f64(2.0) * (k[41] * (k[8] * t280));
-        let t310 = k[8] * t309;
-        let t311 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t305 - T::from_f64(0.5) * t304);
-        let t312 = T::from_f64(2.0) * (k[41] * (k[8] * t293 - t18));
-        let t313 = k[11] * (t122 * t294) + k[8] * t312;
-        let t314 = t57
-            * (t308 - t310 - T::from_f64(2.0) * (k[49] * t280) + (t311 - t310) + t313);
-        let t315 = t64 * (t58 * t296 - t52 * t307 - t47 * t314)
-            + t1 * (k[0] * (t295 - t292)) + t0 * (k[0] * (t313 - t312)) + k[56];
-        let t316 = T::from_f64(1.0) / t315;
-        let t317 = t82 - t81;
-        let t318 = t70 * (t317 * t296 - t66 * t307 - t78 * t314)
-            + t7 * (k[0] * (t287 - t291))
-            + t6
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * (t302 + t306)
-                        + T::from_f64(0.5) * (t310 - t311 - t309)));
-        let t319 = t318 * t316;
-        let t320 = k[0] * t7;
-        let t321 = t70 * t57;
-        let t322 = t83 * t321;
-        let t323 = T::from_f64(2.0) * (k[41] * (k[8] * (t320 - t322) - t320));
-        let t324 = t6 * k[22];
-        let t325 = t66 * t321;
-        let t326 = t324 - t325;
-        let t327 = k[11] * t326;
-        let t328 = t6 * k[24];
-        let t329 = t78 * t321;
-        let t330 = t328 + t329;
-        let t331 = k[57] * t330;
-        let t332 = T::from_f64(2.0)
-            * (k[14]
-                * (t229 * (k[11] * (t322 - t320))
-                    + t226
-                        * (T::from_f64(0.8660254037844386) * t327
-                            - T::from_f64(0.5) * t331)));
-        let t333 = k[8] * t323 - k[11] * (t229 * t332);
-        let t334 = k[11] * t322;
-        let t335 = k[11] * t329;
-        let t336 = k[11] * t325;
-        let t337 = T::from_f64(2.0)
-            * (k[14]
-                * (t176 * t334
-                    + t172
-                        * (T::from_f64(0.5) * t335
-                            + T::from_f64(0.8660254037844386) * t336)));
-        let t338 = T::from_f64(2.0) * (k[41] * (k[8] * t322));
-        let t339 = k[8] * t338;
-        let t340 = k[11] * (t176 * t337) + t339;
-        let t341 = T::from_f64(2.0) * (k[14] * (t119 * t334 - t122 * t335));
-        let t342 = t57
-            * (t333 - (t340 + T::from_f64(2.0) * (k[49] * t322))
-                + (k[57] * (t119 * t341) - t339));
-        let t343 = t153
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t153
-                        * (T::from_f64(0.5) * t336
-                            - T::from_f64(0.8660254037844386) * t335))));
-        let t344 = t172 * t337;
-        let t345 = k[11]
-            * (T::from_f64(-0.5) * t343 - T::from_f64(0.8660254037844386) * t344);
-        let t346 = T::from_f64(2.0) * (k[41] * (k[8] * t325));
-        let t347 = k[8] * t346;
-        let t348 = t226 * t332;
-        let t349 = t204
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t204
-                        * (T::from_f64(-0.8660254037844386) * t331
-                            - T::from_f64(0.5) * t327))));
-        let t350 = T::from_f64(2.0) * (k[41] * (k[8] * t326 - t324));
-        let t351 = k[11]
-            * (T::from_f64(0.8660254037844386) * t348 - T::from_f64(0.5) * t349)
-            + k[8] * t350;
-        let t352 = t57
-            * (t345 - t347 - T::from_f64(2.0) * (k[49] * t325) + t351
-                - k[11] * (t262 * (T::from_f64(2.0) * (k[14] * (t262 * t336)))) - t347);
-        let t353 = k[11]
-            * (T::from_f64(0.8660254037844386) * t343 - T::from_f64(0.5) * t344);
-        let t354 = T::from_f64(2.0) * (k[41] * (k[8] * t329));
-        let t355 = k[8] * t354;
-        let t356 = T::from_f64(2.0) * (k[41] * (t328 - k[8] * t330));
-        let t357 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t349 - T::from_f64(0.5) * t348)
-            + k[8] * t356;
-        let t358 = t57
-            * (t353 - t355 - T::from_f64(2.0) * (k[49] * t329) + t357
-                + (k[11] * (t122 * t341) - t355));
-        let t359 = k[56]
-            + (t70 * (t317 * t342 - t66 * t352 - t78 * t358)
-                + t7 * (k[0] * (t333 - t323))
-                + t6
-                    * (k[0]
-                        * (T::from_f64(0.8660254037844386) * (t351 - t350)
-                            + T::from_f64(0.5) * (t356 - t357)))) - t318 * t319;
-        let t360 = T::from_f64(1.0) / t359;
-        let t361 = k[41] * (T::from_f64(2.0) * (k[8] * t217 - t216));
-        let t362 = k[0] * (k[8] * t361 - k[11] * (t229 * t230) - t361);
-        let t363 = t226 * t230;
-        let t364 = t204 * t207;
-        let t365 = k[41] * (T::from_f64(2.0) * (k[8] * t195 - t194));
-        let t366 = k[41] * (T::from_f64(2.0) * (t191 + k[8] * t192));
-        let t367 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (k[11]
-                    * (T::from_f64(0.8660254037844386) * t363 - T::from_f64(0.5) * t364)
-                    + k[8] * t365 - t365)
-                + T::from_f64(0.5)
-                    * (t366
-                        - (k[11]
-                            * (T::from_f64(-0.8660254037844386) * t364
-                                - T::from_f64(0.5) * t363) + k[8] * t366)));
-        let t368 = tau[1]
+                + (t1 * t104 + k[7] * t106
+                    + t107
+                        * (t70 * (t34 * (t107 * (thd[0] * k[15] + k[14] * t108)))
+                            + k[17] * (t106 + t1 * t103))
+                    - t58 * (t52 * (t42 * t151 + t47 * t153 + t50 * t154))));
+        let t156 = k[17] * t107;
+        let t157 = t58 * t52;
+        let t158 = t50 * t157;
+        let t159 = t107 * t158;
+        let t160 = T::from_f64(2.0) * (t118 * t158);
+        let t161 = T::from_f64(2.0) * (t139 * t158);
+        let t162 = t52
+            * (t1 * t156 - k[13] * t159 + t1 * k[7] - k[28] * t158 - t160 - t161);
+        let t163 = t47 * t157;
+        let t164 = t42 * t157;
+        let t165 = T::from_f64(0.5) * t163;
+        let t166 = t133
+            * (t135
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t135
+                            * (t133
+                                * (T::from_f64(-0.8660254037844386) * t164 - t165))))));
+        let t167 = T::from_f64(-2.0) * (t139 * t163) - T::from_f64(0.5) * t166;
+        let t168 = t107 * t163;
+        let t169 = t112
+            * (t114
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t114
+                            * (t112
+                                * (T::from_f64(0.8660254037844386) * t164 - t165))))));
+        let t170 = T::from_f64(2.0) * (t118 * t163) + T::from_f64(0.5) * t169;
+        let t171 = t52
+            * (t167
+                + (k[13] * (t34 * (t107 * (t34 * t168)) - t168) - k[28] * t163 - t170));
+        let t172 = t107 * t164;
+        let t173 = T::from_f64(0.8660254037844386) * t169;
+        let t174 = T::from_f64(2.0) * (t118 * t164);
+        let t175 = T::from_f64(2.0) * (t139 * t164)
+            + T::from_f64(0.8660254037844386) * t166;
+        let t176 = t52
+            * (t0 * (k[7] + t156) - k[13] * t172 - k[28] * t164 + (t173 - t174) - t175);
+        let t177 = k[32] * t158;
+        let t178 = k[10] + (t58 * (t53 * t162 - t47 * t171 - t42 * t176) + k[18] * t107)
+            + t1 * (t177 - k[17] * t159) - t0 * (k[17] * t172 + k[9] * t164);
+        let t179 = T::from_f64(1.0) / t178;
+        let t180 = t78 - t77;
+        let t181 = k[30] * t163;
+        let t182 = k[27] * t164;
+        let t183 = t64 * (t180 * t162 - t60 * t171 - t73 * t176)
+            + t5 * (t177 - k[0] * t161)
+            + t4
+                * (t181 - t182
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t167
+                            + T::from_f64(0.5) * t175));
+        let t184 = t183 * t179;
+        let t185 = k[11] - T::from_f64(0.7499999999999999) * (t55 * t55);
+        let t186 = T::from_f64(0.25) * t34;
+        let t187 = T::from_f64(0.8660254037844386) * t55;
+        let t188 = T::from_f64(1.0) / (t185 - t34 * (t186 + t187));
+        let t189 = t64 * t52;
+        let t190 = t79 * t189;
+        let t191 = T::from_f64(2.0) * (t118 * t190);
+        let t192 = T::from_f64(2.0) * (t139 * t190);
+        let t193 = t52
+            * (t5 * (k[17] * t188) - k[13] * (t107 * t190) + t5 * k[7] - k[28] * t190
+                - t191 - t192);
+        let t194 = t60 * t189;
+        let t195 = t73 * t189;
+        let t196 = T::from_f64(0.5) * t194;
+        let t197 = t133
+            * (t135
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t135
+                            * (t133
+                                * (T::from_f64(-0.8660254037844386) * t195 - t196))))));
+        let t198 = T::from_f64(-2.0) * (t139 * t194) - T::from_f64(0.5) * t197;
+        let t199 = t4 * t188;
+        let t200 = t107 * t194;
+        let t201 = t112
+            * (t114
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t114
+                            * (t112
+                                * (T::from_f64(0.8660254037844386) * t195 - t196))))));
+        let t202 = T::from_f64(2.0) * (t118 * t194) + T::from_f64(0.5) * t201;
+        let t203 = t52
+            * (t198
+                + (k[29] * t199 + k[13] * (t34 * (t107 * (t34 * t200)) - t200)
+                    + t4 * k[34] - k[28] * t194 - t202));
+        let t204 = T::from_f64(0.8660254037844386) * t201;
+        let t205 = T::from_f64(2.0) * (t118 * t195);
+        let t206 = T::from_f64(2.0) * (t139 * t195)
+            + T::from_f64(0.8660254037844386) * t197;
+        let t207 = t52
+            * (t4 * k[33] - (k[26] * t199 + k[13] * (t107 * t195)) - k[28] * t195
+                + (t204 - t205) - t206);
+        let t208 = k[32] * t190;
+        let t209 = k[30] * t194;
+        let t210 = k[27] * t195;
+        let t211 = k[35] + (t64 * (t180 * t193 - t60 * t203 - t73 * t207) + k[18] * t188)
+            + t5 * (t208 - k[0] * t192)
+            + t4
+                * (t209 - t210
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t198
+                            + T::from_f64(0.5) * t206)) - t183 * t184;
+        let t212 = T::from_f64(1.0) / t211;
+        let t213 = k[33] * t105;
+        let t214 = k[37] * t55;
+        let t215 = k[29] * t34;
+        let t216 = k[36] * t55;
+        let t217 = t4 * t70;
+        let t218 = k[29] * t125;
+        let t219 = k[26] * t105;
+        let t220 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t7 * (k[0] * (t272 - t271)) - t92 * t362
-                    + (t93 * t367
-                        + t6
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t256 - t255)
-                                    + T::from_f64(0.5) * (t237 - t238))))
-                    - (t7 * (k[16] + thd[1] * t367 + k[0] * (k[17] + t274))
-                        - t6
-                            * (thd[1] * t362
-                                + k[0]
-                                    * (T::from_f64(0.5) * (k[11] * t251)
-                                        - T::from_f64(0.8660254037844386) * (k[11] * t267))))
-                    - t70 * (t57 * (t78 * t252 + t66 * t268 + t83 * t275))))
-            - t276 * t319;
-        let t369 = t85 - t84;
-        let t370 = t74 * (t369 * t296 - t72 * t307 - t79 * t314)
-            + t11 * (k[0] * (t287 - t289))
-            + t10
+                + (t4 * (t213 + k[34] * t125) + t5 * t104
+                    + t188
+                        * (t188
+                            * (t75
+                                * (t4
+                                    * (t75 * (k[41] * t34 + k[38] * t55)
+                                        + t70 * (k[42] * t34 + k[39] * t55))
+                                    + (thd[1] * (k[40] * t34 + t214)
+                                        + t5 * (t83 * (t215 + t216))))
+                                + t70
+                                    * (t34 * (thd[1] * k[43] + k[44] * t217 + k[26] * t94)
+                                        + t55 * (thd[1] * k[40] + k[45] * t217 + k[29] * t94)))
+                            + (t4 * (t218 - t219) + k[17] * (t5 * t103)))
+                    - t64 * (t52 * (t73 * t151 + t60 * t153 + t79 * t154))))
+            - t155 * t184;
+        let t221 = t81 - t80;
+        let t222 = t68 * (t221 * t162 - t66 * t171 - t74 * t176)
+            + t9 * (t177 - k[0] * t160)
+            + t8
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * (t303 - t301 - t302)
-                        + T::from_f64(0.5) * (t310 - t308 - t309)));
-        let t371 = t370 * t316;
-        let t372 = t74 * (t369 * t342 - t72 * t352 - t79 * t358)
-            + t11 * (k[0] * (t338 - t340))
-            + t10
+                    * (T::from_f64(0.8660254037844386) * t170
+                        + T::from_f64(0.5) * (t174 - t173)) - (t181 + t182));
+        let t223 = t222 * t179;
+        let t224 = t68 * (t221 * t193 - t66 * t203 - t74 * t207)
+            + t9 * (t208 - k[0] * t191)
+            + t8
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * (t347 - t345 - t346)
-                        + T::from_f64(0.5) * (t355 - t353 - t354))) - t318 * t371;
-        let t373 = t360 * t372;
-        let t374 = k[0] * t11;
-        let t375 = t74 * t57;
-        let t376 = t86 * t375;
-        let t377 = T::from_f64(2.0) * (k[41] * (k[8] * (t374 - t376) - t374));
-        let t378 = t79 * t375;
-        let t379 = t10 * k[24];
-        let t380 = -t378 - t379;
-        let t381 = k[11] * t380;
-        let t382 = t72 * t375;
-        let t383 = t10 * k[22];
-        let t384 = -t382 - t383;
-        let t385 = k[11] * t384;
-        let t386 = T::from_f64(2.0)
-            * (k[14]
-                * (t176 * (k[11] * (t376 - t374))
-                    + t172
-                        * (T::from_f64(-0.5) * t381
-                            - T::from_f64(0.8660254037844386) * t385)));
-        let t387 = k[8] * t377 - k[11] * (t176 * t386);
-        let t388 = k[11] * t376;
-        let t389 = k[11] * t378;
-        let t390 = k[11] * t382;
-        let t391 = T::from_f64(2.0)
-            * (k[14]
-                * (t229 * t388
-                    + t226
-                        * (T::from_f64(0.5) * t389
-                            - T::from_f64(0.8660254037844386) * t390)));
-        let t392 = k[8] * (T::from_f64(2.0) * (k[41] * (k[8] * t376)));
-        let t393 = T::from_f64(2.0) * (k[14] * (t119 * t388 - t122 * t389));
-        let t394 = t153
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t153
-                        * (T::from_f64(0.8660254037844386) * t381
-                            - T::from_f64(0.5) * t385))));
-        let t395 = t172 * t386;
-        let t396 = T::from_f64(2.0) * (k[41] * (t383 + k[8] * t384));
-        let t397 = k[11]
-            * (T::from_f64(-0.5) * t394 - T::from_f64(0.8660254037844386) * t395)
-            + k[8] * t396;
-        let t398 = t226 * t391;
-        let t399 = t204
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t204
-                        * (T::from_f64(0.8660254037844386) * t389
-                            + T::from_f64(0.5) * t390))));
-        let t400 = k[8] * (T::from_f64(2.0) * (k[41] * (k[8] * t382)));
-        let t401 = T::from_f64(2.0) * (k[41] * (t379 + k[8] * t380));
-        let t402 = k[11]
-            * (T::from_f64(0.8660254037844386) * t394 - T::from_f64(0.5) * t395)
-            + k[8] * t401;
-        let t403 = k[8] * (T::from_f64(2.0) * (k[41] * (k[8] * t378)));
-        let t404 = k[56]
-            + (t74
-                * (t369
-                    * (t57
-                        * (t387 - T::from_f64(2.0) * (k[49] * t376)
-                            - (k[11] * (t229 * t391) + t392)
-                            - (k[11] * (t119 * t393) + t392)))
-                    - t72
-                        * (t57
-                            * (t397 - T::from_f64(2.0) * (k[49] * t382)
-                                + (k[11]
-                                    * (T::from_f64(0.8660254037844386) * t398
-                                        - T::from_f64(0.5) * t399) - t400)
-                                - k[11]
-                                    * (t262 * (T::from_f64(2.0) * (k[14] * (t262 * t390))))
-                                - t400))
-                    - t79
-                        * (t57
-                            * (t402 - T::from_f64(2.0) * (k[49] * t378)
-                                + (k[11]
-                                    * (T::from_f64(-0.8660254037844386) * t399
-                                        - T::from_f64(0.5) * t398) - t403)
-                                + (k[11] * (t122 * t393) - t403))))
-                + t11 * (k[0] * (t387 - t377))
-                + t10
-                    * (k[0]
-                        * (T::from_f64(0.8660254037844386) * (t396 - t397)
-                            + T::from_f64(0.5) * (t401 - t402)))) - t370 * t371
-            - t372 * t373;
-        let t405 = k[41] * (T::from_f64(2.0) * (k[8] * t174 - t173));
-        let t406 = k[0] * (k[8] * t405 - k[11] * (t176 * t177) - t405);
-        let t407 = k[41] * (T::from_f64(2.0) * (t145 + k[8] * t146));
-        let t408 = t153 * t154;
-        let t409 = t172 * t177;
-        let t410 = k[41] * (T::from_f64(2.0) * (t142 + k[8] * t143));
-        let t411 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (t407
-                    - (k[11]
-                        * (T::from_f64(-0.5) * t408
-                            - T::from_f64(0.8660254037844386) * t409) + k[8] * t407))
-                + T::from_f64(0.5)
-                    * (t410
-                        - (k[11]
-                            * (T::from_f64(0.8660254037844386) * t408
-                                - T::from_f64(0.5) * t409) + k[8] * t410)));
-        let t412 = T::from_f64(1.0) / t404
+                    * (T::from_f64(0.8660254037844386) * t202
+                        + T::from_f64(0.5) * (t205 - t204)) - (t209 + t210))
+            - t183 * t223;
+        let t225 = t212 * t224;
+        let t226 = T::from_f64(1.0) / (t185 + t34 * (t187 - t186));
+        let t227 = t68 * t52;
+        let t228 = t82 * t227;
+        let t229 = T::from_f64(2.0) * (t118 * t228);
+        let t230 = t66 * t227;
+        let t231 = t74 * t227;
+        let t232 = T::from_f64(0.5) * t230;
+        let t233 = t133
+            * (t135
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t135
+                            * (t133
+                                * (T::from_f64(-0.8660254037844386) * t231 - t232))))));
+        let t234 = t107 * t230;
+        let t235 = t8 * t226;
+        let t236 = t112
+            * (t114
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t114
+                            * (t112
+                                * (T::from_f64(0.8660254037844386) * t231 - t232))))));
+        let t237 = T::from_f64(2.0) * (t118 * t230) + T::from_f64(0.5) * t236;
+        let t238 = T::from_f64(0.8660254037844386) * t236;
+        let t239 = T::from_f64(2.0) * (t118 * t231);
+        let t240 = k[35]
+            + (t68
+                * (t221
+                    * (t52
+                        * (t9 * (k[17] * t226) - k[13] * (t107 * t228) + t9 * k[7]
+                            - k[28] * t228 - t229 - T::from_f64(2.0) * (t139 * t228)))
+                    - t66
+                        * (t52
+                            * (T::from_f64(-2.0) * (t139 * t230)
+                                - T::from_f64(0.5) * t233
+                                + (k[13] * (t34 * (t107 * (t34 * t234)) - t234)
+                                    - k[29] * t235 + t8 * k[47] - k[28] * t230 - t237)))
+                    - t74
+                        * (t52
+                            * (T::from_f64(-2.0) * (t139 * t231)
+                                - T::from_f64(0.8660254037844386) * t233
+                                + (t8 * k[33] - (k[26] * t235 + k[13] * (t107 * t231))
+                                    - k[28] * t231 + (t238 - t239))))) + k[18] * t226)
+            + t9 * (k[32] * t228 - k[0] * t229)
+            + t8
+                * (k[0]
+                    * (T::from_f64(0.8660254037844386) * t237
+                        + T::from_f64(0.5) * (t239 - t238))
+                    - (k[30] * t230 + k[27] * t231)) - t222 * t223 - t224 * t225;
+        let t241 = t8 * t70;
+        let t242 = T::from_f64(1.0) / t240
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t11 * (k[0] * (t270 - t269)) - t99 * t406
-                        + (t100 * t411
-                            + t10
-                                * (k[0]
-                                    * (T::from_f64(0.8660254037844386) * (t253 - t254)
-                                        + T::from_f64(0.5) * (t189 - t190))))
-                        - (t11 * (k[16] + thd[2] * t411 + k[0] * (k[17] + t273))
-                            - t10
-                                * (thd[2] * t406
-                                    + k[0]
-                                        * (T::from_f64(0.8660254037844386) * (k[11] * t266)
-                                            + T::from_f64(0.5) * (k[11] * t244))))
-                        - t74 * (t57 * (t79 * t252 + t72 * t268 + t86 * t275))))
-                - t276 * t371 - t373 * t368);
-        let t413 = t360 * t368 - t373 * t412;
-        let t414 = t276 * t316 - t319 * t413 - t371 * t412;
-        let out_acc1 = t414;
-        let out_acc2 = t413;
-        let out_acc3 = t412;
-        let out_gram_z = t25;
-        let out_height = t36;
-        let out_det_phi_x = t56;
-        let out_pd1 = t315;
-        let out_pd2 = t359;
-        let out_pd3 = t404;
+                    + (t8 * (t213 + k[47] * t125) + t9 * t104
+                        + t226
+                            * (t226
+                                * (t75
+                                    * (t8
+                                        * (t75 * (k[44] * t34 + k[38] * t55)
+                                            + t70 * (k[42] * t34 + k[48] * t55))
+                                        + (thd[2] * (t214 + k[49] * t34)
+                                            + t9 * (t83 * (t216 - t215))))
+                                    + t70
+                                        * (t34 * (thd[2] * k[43] + k[41] * t241 + k[26] * t100)
+                                            + t55 * (thd[2] * k[49] + k[45] * t241 - k[29] * t100)))
+                                + (k[17] * (t9 * t103) - t8 * (t219 + t218)))
+                        - t68 * (t52 * (t74 * t151 + t66 * t153 + t82 * t154))))
+                - t155 * t223 - t225 * t220);
+        let t243 = t212 * t220 - t225 * t242;
+        let t244 = t155 * t179 - t184 * t243 - t223 * t242;
+        let out_acc1 = t244;
+        let out_acc2 = t243;
+        let out_acc3 = t242;
+        let out_gram_z = t20;
+        let out_height = t31;
+        let out_det_phi_x = t51;
+        let out_pd1 = t178;
+        let out_pd2 = t211;
+        let out_pd3 = t240;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -5299,661 +3882,458 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = thd[0] * t0;
-        let t3 = k[0] * (thd[0] * t2);
-        let t4 = k[0] * t1;
-        let t5 = k[43] - t4;
-        let t6 = th[1].sin();
-        let t7 = th[1].cos();
-        let t8 = t7 * k[24];
-        let t9 = t5 - t8;
-        let t10 = th[2].sin();
-        let t11 = th[2].cos();
-        let t12 = k[21] + t11 * k[22];
-        let t13 = k[21] + t7 * k[22];
-        let t14 = t11 * k[24];
-        let t15 = t5 - t14;
-        let t16 = t12 * t9 + t13 * t15;
-        let t17 = t16 * t16;
-        let t18 = k[0] * t0;
-        let t19 = k[0] * t10;
-        let t20 = t18 - t19;
-        let t21 = k[0] * t6;
-        let t22 = t18 - t21;
-        let t23 = t13 * t20 + t12 * t22;
-        let t24 = t22 * t15 - t9 * t20;
-        let t25 = t17 * (t23 * t23 + t24 * t24 + t17);
-        let t26 = T::from_f64(1.0) / t25;
-        let t27 = t17 * t26;
-        let t28 = t6 - t10;
-        let t29 = k[46] * (t6 * t10);
-        let t30 = t27
-            * ((T::from_f64(0.5) * (t15 * t15 + t12 * t12)
-                + T::from_f64(0.5) * (t20 * t20))
-                * (t7 * (k[44] + (t1 + t11) * k[45])
-                    + (t0 * (t28 * k[47]) + (k[48] - k[45] * (t1 * t11) - t29))));
-        let t31 = t27
-            * ((T::from_f64(0.5) * (t9 * t9 + t13 * t13)
-                + T::from_f64(0.5) * (t22 * t22))
-                * (t11 * (k[44] + (t1 + t7) * k[45])
-                    + (t0 * (k[46] * t28) + (k[48] - k[45] * (t1 * t7) - t29))));
-        let t32 = t9 * t30 + t15 * t31;
-        let t33 = -t16;
-        let t34 = t13 * t30 - t12 * t31;
-        let t35 = t22 * t30 + t20 * t31;
-        let t36 = k[39] - (t32 * t32 + t34 * t34 + t35 * t35);
-        let t37 = t33 * (t26 * t36).sqrt();
-        let t38 = t32 - t23 * t37;
-        let t39 = t34 - t24 * t37;
-        let t40 = t39 - t13;
-        let t41 = t35 - t33 * t37;
-        let t42 = t41 - t20;
-        let t43 = t40 * t42;
-        let t44 = t41 - t22;
-        let t45 = t12 + t39;
-        let t46 = t44 * t45;
-        let t47 = t43 - t46;
-        let t48 = t38 - t15;
-        let t49 = t44 * t48;
-        let t50 = t38 - t9;
-        let t51 = t50 * t42;
-        let t52 = t49 - t51;
-        let t53 = t50 * t45;
-        let t54 = t40 * t48;
-        let t55 = t53 - t54;
-        let t56 = t38 * t47 + t39 * t52 + t41 * t55;
-        let t57 = T::from_f64(1.0) / t56;
-        let t58 = t54 - t53;
-        let t59 = t51 - t49;
-        let t60 = k[42] + t4;
-        let t61 = t60 + t38;
-        let t62 = k[20] + k[0] * t61;
-        let t63 = t41 - t18;
-        let t64 = t0 * t62 + k[0] * (t1 * t63);
-        let t65 = thd[0] * t64;
-        let t66 = t38 * t42 - t41 * t48;
-        let t67 = k[20] - k[24] * t61;
-        let t68 = k[22] * t39;
-        let t69 = t67 + t68;
-        let t70 = t6 * t69 + k[0] * (t7 * t63);
-        let t71 = thd[1] * t70;
-        let t72 = t41 * t50 - t38 * t44;
-        let t73 = t67 - t68;
-        let t74 = t10 * t73 + k[0] * (t11 * t63);
-        let t75 = thd[2] * t74;
-        let t76 = t57 * (t59 * t65 - t66 * t71 - t72 * t75);
-        let t77 = t46 - t43;
-        let t78 = t41 * t45 - t39 * t42;
-        let t79 = t39 * t44 - t41 * t40;
-        let t80 = t57 * (t77 * t65 - t78 * t71 - t79 * t75);
-        let t81 = t39 * t48;
-        let t82 = t38 * t45;
-        let t83 = t81 - t82;
-        let t84 = t38 * t40;
-        let t85 = t39 * t50;
-        let t86 = t84 - t85;
-        let t87 = t57 * (t58 * t65 - t83 * t71 - t86 * t75);
-        let t88 = thd[0] * t1;
-        let t89 = t76 * t76 + t80 * (t2 * k[0] + t80) + t87 * (t88 * k[0] + t87);
-        let t90 = thd[0]
-            * (t88 * t62 + t0 * (k[0] * t80) + k[0] * (t1 * t87 - t2 * t63));
-        let t91 = t89 + t90;
-        let t92 = thd[1] * t6;
-        let t93 = thd[1] * t7;
-        let t94 = t80 * (t80 - t92 * k[24]) + t76 * (t92 * k[22] + t76)
-            + t87 * (t93 * k[0] + t87);
-        let t95 = k[22] * t76;
-        let t96 = k[24] * t80;
-        let t97 = thd[1]
-            * (t93 * t69 + t6 * (t95 - t96) + k[0] * (t7 * t87 - t92 * t63));
-        let t98 = t94 + t97;
-        let t99 = thd[2] * t10;
-        let t100 = thd[2] * t11;
-        let t101 = t80 * (t80 - t99 * k[24]) + t76 * (t76 - t99 * k[22])
-            + t87 * (t100 * k[0] + t87);
-        let t102 = thd[2]
-            * (t100 * t73 - t10 * (t96 + t95) + k[0] * (t11 * t87 - t99 * t63));
-        let t103 = t101 + t102;
-        let t104 = t57 * (t58 * t91 - t83 * t98 - t86 * t103);
-        let t105 = t104 - t3;
-        let t106 = k[41] * (T::from_f64(2.0) * (t3 + k[8] * t105));
-        let t107 = k[0] * t2;
-        let t108 = t107 + t80;
-        let t109 = k[11] * t108;
-        let t110 = (t61 - t60) * k[11];
-        let t111 = (t18 + t63) * k[11];
-        let t112 = T::from_f64(1.0) / (t110 * t110 + t111 * t111);
-        let t113 = T::from_f64(2.0) * t110;
-        let t114 = k[0] * t88;
-        let t115 = t114 + t87;
-        let t116 = k[11] * t115;
-        let t117 = T::from_f64(2.0) * t111;
-        let t118 = t109 * t113 + t116 * t117;
-        let t119 = t110 * t112;
-        let t120 = t119 * t112;
-        let t121 = t109 * t112 - t118 * t120;
-        let t122 = t111 * t112;
-        let t123 = k[14] * (T::from_f64(2.0) * (t109 * t122 - t116 * t119));
-        let t124 = t122 * t112;
-        let t125 = t116 * t112 - t118 * t124;
-        let t126 = k[0] * (thd[0] * t88);
-        let t127 = t57 * (t77 * t91 - t78 * t98 - t79 * t103);
-        let t128 = t126 + t127;
-        let t129 = k[14]
-            * (T::from_f64(2.0)
-                * (t109 * t125 + t122 * (k[11] * t128)
-                    - (t116 * t121 + t119 * (k[11] * t105))));
-        let t130 = k[8] * t106 - k[11] * (t121 * t123 + t119 * t129);
-        let t131 = k[41] * (T::from_f64(2.0) * (k[8] * t115 - t114));
-        let t132 = k[0] * (k[8] * t131 - k[11] * (t119 * t123) - t131);
-        let t133 = k[41] * (T::from_f64(2.0) * (k[8] * t108 - t107));
-        let t134 = k[0] * (k[11] * (t122 * t123) + k[8] * t133 - t133);
-        let t135 = k[41] * (T::from_f64(2.0) * (k[8] * t128 - t126));
-        let t136 = k[11] * (t125 * t123 + t122 * t129) + k[8] * t135;
-        let t137 = t109 * t123;
-        let t138 = t116 * t123;
-        let t139 = t120 * t138 - t124 * t137;
-        let t140 = k[11] * (t112 * t137 + t117 * t139) - k[18];
-        let t141 = t113 * t139 - t112 * t138;
-        let t142 = t99 * k[24];
-        let t143 = t80 - t142;
-        let t144 = k[11] * t143;
-        let t145 = t99 * k[22];
-        let t146 = t76 - t145;
-        let t147 = k[11] * t146;
-        let t148 = T::from_f64(0.8660254037844386) * t144 - T::from_f64(0.5) * t147;
-        let t149 = (k[23] + t14 + t61) * k[11];
-        let t150 = t45 * k[11];
-        let t151 = T::from_f64(0.8660254037844386) * t149 - T::from_f64(0.5) * t150;
-        let t152 = (T::from_f64(1.0) - t151 * t151).sqrt();
-        let t153 = T::from_f64(1.0) / t152;
-        let t154 = k[14] * (T::from_f64(2.0) * (t148 * t153));
-        let t155 = t153 * t153;
-        let t156 = T::from_f64(1.0) / (T::from_f64(2.0) * t152);
-        let t157 = T::from_f64(2.0) * t151;
-        let t158 = t155 * (t156 * (t148 * t157));
-        let t159 = t11 * (thd[2] * thd[2]);
-        let t160 = k[24] * t159;
-        let t161 = t127 - t160;
-        let t162 = k[11] * t161;
-        let t163 = t57 * (t59 * t91 - t66 * t98 - t72 * t103);
-        let t164 = k[22] * t159;
-        let t165 = t163 - t164;
-        let t166 = k[11] * t165;
-        let t167 = t154 * t158
-            + t153
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t148 * t158
-                            + t153
-                                * (T::from_f64(0.8660254037844386) * t162
-                                    - T::from_f64(0.5) * t166))));
-        let t168 = T::from_f64(-0.5) * t144 - T::from_f64(0.8660254037844386) * t147;
-        let t169 = (t19 + t63) * k[11];
-        let t170 = T::from_f64(-0.5) * t149 - T::from_f64(0.8660254037844386) * t150;
-        let t171 = T::from_f64(1.0) / (t170 * t170 + t169 * t169);
-        let t172 = t169 * t171;
-        let t173 = k[0] * t100;
-        let t174 = t173 + t87;
-        let t175 = k[11] * t174;
-        let t176 = t170 * t171;
-        let t177 = k[14] * (T::from_f64(2.0) * (t168 * t172 - t175 * t176));
-        let t178 = t172 * t171;
-        let t179 = T::from_f64(2.0) * t170;
-        let t180 = T::from_f64(2.0) * t169;
-        let t181 = t168 * t179 + t175 * t180;
-        let t182 = t175 * t171 - t178 * t181;
-        let t183 = t176 * t171;
-        let t184 = t168 * t171 - t183 * t181;
-        let t185 = k[0] * (thd[2] * t99);
-        let t186 = t104 - t185;
-        let t187 = k[14]
-            * (T::from_f64(2.0)
-                * (t168 * t182
-                    + t172
-                        * (T::from_f64(-0.5) * t162
-                            - T::from_f64(0.8660254037844386) * t166)
-                    - (t175 * t184 + t176 * (k[11] * t186))));
-        let t188 = t177 * t182 + t172 * t187;
-        let t189 = k[41] * (T::from_f64(2.0) * (t160 + k[8] * t161));
-        let t190 = k[11]
-            * (T::from_f64(0.8660254037844386) * t167 - T::from_f64(0.5) * t188)
-            + k[8] * t189;
-        let t191 = t92 * k[24];
-        let t192 = t80 - t191;
-        let t193 = k[11] * t192;
-        let t194 = t92 * k[22];
-        let t195 = t194 + t76;
-        let t196 = k[11] * t195;
-        let t197 = T::from_f64(-0.8660254037844386) * t193 - T::from_f64(0.5) * t196;
-        let t198 = (k[23] + t8 + t61) * k[11];
-        let t199 = t40 * k[11];
-        let t200 = T::from_f64(-0.8660254037844386) * t198 - T::from_f64(0.5) * t199;
-        let t201 = T::from_f64(2.0) * t200;
-        let t202 = (T::from_f64(1.0) - t200 * t200).sqrt();
-        let t203 = T::from_f64(1.0) / (T::from_f64(2.0) * t202);
-        let t204 = T::from_f64(1.0) / t202;
-        let t205 = t204 * t204;
-        let t206 = t197 * t201 * t203 * t205;
-        let t207 = k[14] * (T::from_f64(2.0) * (t197 * t204));
-        let t208 = t7 * (thd[1] * thd[1]);
-        let t209 = k[24] * t208;
-        let t210 = t127 - t209;
-        let t211 = k[11] * t210;
-        let t212 = k[22] * t208;
-        let t213 = t212 + t163;
-        let t214 = k[11] * t213;
-        let t215 = t206 * t207
-            + t204
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t197 * t206
-                            + t204
-                                * (T::from_f64(-0.8660254037844386) * t211
-                                    - T::from_f64(0.5) * t214))));
-        let t216 = k[0] * t93;
-        let t217 = t216 + t87;
-        let t218 = k[11] * t217;
-        let t219 = T::from_f64(0.8660254037844386) * t199 - T::from_f64(0.5) * t198;
-        let t220 = (t21 + t63) * k[11];
-        let t221 = T::from_f64(1.0) / (t219 * t219 + t220 * t220);
-        let t222 = T::from_f64(0.8660254037844386) * t196 - T::from_f64(0.5) * t193;
-        let t223 = T::from_f64(2.0) * t219;
-        let t224 = T::from_f64(2.0) * t220;
-        let t225 = t222 * t223 + t218 * t224;
-        let t226 = t220 * t221;
-        let t227 = t226 * t221;
-        let t228 = t218 * t221 - t225 * t227;
-        let t229 = t219 * t221;
-        let t230 = k[14] * (T::from_f64(2.0) * (t222 * t226 - t218 * t229));
-        let t231 = t229 * t221;
-        let t232 = t222 * t221 - t225 * t231;
-        let t233 = k[0] * (thd[1] * t92);
-        let t234 = t104 - t233;
-        let t235 = k[14]
-            * (T::from_f64(2.0)
-                * (t222 * t228
-                    + t226
-                        * (T::from_f64(0.8660254037844386) * t214
-                            - T::from_f64(0.5) * t211)
-                    - (t218 * t232 + t229 * (k[11] * t234))));
-        let t236 = t228 * t230 + t226 * t235;
-        let t237 = k[41] * (T::from_f64(2.0) * (t209 + k[8] * t210));
-        let t238 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t215 - T::from_f64(0.5) * t236)
-            + k[8] * t237;
-        let t239 = t148 * t154 * t155 * t156 * t157;
-        let t240 = t175 * t177;
-        let t241 = t168 * t177;
-        let t242 = t240 * t183 - t241 * t178;
-        let t243 = t240 * t171 - t242 * t179;
-        let t244 = T::from_f64(0.8660254037844386) * t239 + T::from_f64(0.5) * t243;
-        let t245 = t218 * t230;
-        let t246 = t221 * t245;
-        let t247 = t222 * t230;
-        let t248 = t231 * t245 - t227 * t247;
-        let t249 = t223 * t248;
-        let t250 = t201 * (t203 * (t205 * (t197 * t207)));
-        let t251 = T::from_f64(0.5) * (t246 - t249)
-            - T::from_f64(0.8660254037844386) * t250;
-        let t252 = t190 + t238 + t136 + k[49] * (T::from_f64(2.0) * t127)
-            - k[11] * (t244 + t251 + t141);
-        let t253 = k[41] * (T::from_f64(2.0) * (t164 + k[8] * t165));
-        let t254 = k[11]
-            * (T::from_f64(-0.5) * t167 - T::from_f64(0.8660254037844386) * t188)
-            + k[8] * t253;
-        let t255 = k[41] * (T::from_f64(2.0) * (k[8] * t213 - t212));
-        let t256 = k[11]
-            * (T::from_f64(0.8660254037844386) * t236 - T::from_f64(0.5) * t215)
-            + k[8] * t255;
-        let t257 = k[11] * t76;
-        let t258 = t39 * k[11];
-        let t259 = T::from_f64(2.0) * t258;
-        let t260 = (T::from_f64(1.0) - t258 * t258).sqrt();
-        let t261 = T::from_f64(1.0) / (T::from_f64(2.0) * t260);
-        let t262 = T::from_f64(1.0) / t260;
-        let t263 = t262 * t262;
-        let t264 = t257 * t259 * t261 * t263;
-        let t265 = k[14] * (T::from_f64(2.0) * (t257 * t262));
-        let t266 = T::from_f64(0.8660254037844386) * t243 - T::from_f64(0.5) * t239;
-        let t267 = T::from_f64(0.8660254037844386) * (t249 - t246)
-            - T::from_f64(0.5) * t250;
-        let t268 = t254 + t256
-            + k[11]
-                * (t264 * t265
-                    + t262
-                        * (k[14]
+        let t2 = k[0] * t1;
+        let t3 = k[59] - t2;
+        let t4 = th[1].sin();
+        let t5 = th[1].cos();
+        let t6 = t5 * k[25];
+        let t7 = t3 - t6;
+        let t8 = th[2].sin();
+        let t9 = th[2].cos();
+        let t10 = k[21] + t9 * k[23];
+        let t11 = k[21] + t5 * k[23];
+        let t12 = t9 * k[25];
+        let t13 = t3 - t12;
+        let t14 = t10 * t7 + t11 * t13;
+        let t15 = t14 * t14;
+        let t16 = k[0] * (t0 - t8);
+        let t17 = k[0] * (t0 - t4);
+        let t18 = t11 * t16 + t10 * t17;
+        let t19 = t17 * t13 - t7 * t16;
+        let t20 = t15 * (t18 * t18 + t19 * t19 + t15);
+        let t21 = T::from_f64(1.0) / t20;
+        let t22 = t15 * t21;
+        let t23 = t4 - t8;
+        let t24 = k[53] * (t4 * t8);
+        let t25 = t22
+            * ((T::from_f64(0.5) * (t13 * t13 + t10 * t10)
+                + T::from_f64(0.5) * (t16 * t16))
+                * (t5 * (k[60] + (t1 + t9) * k[61])
+                    + (t0 * (t23 * k[62]) + (k[63] - k[61] * (t1 * t9) - t24))));
+        let t26 = t22
+            * ((T::from_f64(0.5) * (t7 * t7 + t11 * t11)
+                + T::from_f64(0.5) * (t17 * t17))
+                * (t9 * (k[60] + (t1 + t5) * k[61])
+                    + (t0 * (k[53] * t23) + (k[63] - k[61] * (t1 * t5) - t24))));
+        let t27 = t7 * t25 + t13 * t26;
+        let t28 = -t14;
+        let t29 = t11 * t25 - t10 * t26;
+        let t30 = t17 * t25 + t16 * t26;
+        let t31 = k[11] - (t27 * t27 + t29 * t29 + t30 * t30);
+        let t32 = t28 * (t21 * t31).sqrt();
+        let t33 = t27 - t18 * t32;
+        let t34 = t29 - t19 * t32;
+        let t35 = t34 - t11;
+        let t36 = t30 - t28 * t32;
+        let t37 = t36 - t16;
+        let t38 = t35 * t37;
+        let t39 = t36 - t17;
+        let t40 = t10 + t34;
+        let t41 = t39 * t40;
+        let t42 = t38 - t41;
+        let t43 = t33 - t13;
+        let t44 = t39 * t43;
+        let t45 = t33 - t7;
+        let t46 = t45 * t37;
+        let t47 = t44 - t46;
+        let t48 = t45 * t40;
+        let t49 = t35 * t43;
+        let t50 = t48 - t49;
+        let t51 = t33 * t42 + t34 * t47 + t36 * t50;
+        let t52 = T::from_f64(1.0) / t51;
+        let t53 = t49 - t48;
+        let t54 = t46 - t44;
+        let t55 = k[51] + t2 + t33;
+        let t56 = k[20] + k[0] * t55;
+        let t57 = t36 - k[0] * t0;
+        let t58 = t0 * t56 + k[0] * (t1 * t57);
+        let t59 = thd[0] * t58;
+        let t60 = t33 * t37 - t36 * t43;
+        let t61 = k[23] * t34;
+        let t62 = k[25] * t55;
+        let t63 = t61 - k[46] - t62;
+        let t64 = t4 * t63 + k[0] * (t5 * t57);
+        let t65 = thd[1] * t64;
+        let t66 = t36 * t45 - t33 * t39;
+        let t67 = k[20] - t61 - t62;
+        let t68 = t8 * t67 + k[0] * (t9 * t57);
+        let t69 = thd[2] * t68;
+        let t70 = t52 * (t54 * t59 - t60 * t65 - t66 * t69);
+        let t71 = t70 * t70;
+        let t72 = t41 - t38;
+        let t73 = t36 * t40 - t34 * t37;
+        let t74 = t34 * t39 - t36 * t35;
+        let t75 = t52 * (t72 * t59 - t73 * t65 - t74 * t69);
+        let t76 = thd[0] * t0;
+        let t77 = t34 * t43;
+        let t78 = t33 * t40;
+        let t79 = t77 - t78;
+        let t80 = t33 * t35;
+        let t81 = t34 * t45;
+        let t82 = t80 - t81;
+        let t83 = t52 * (t53 * t59 - t79 * t65 - t82 * t69);
+        let t84 = thd[0] * t1;
+        let t85 = t71 + t75 * (t76 * k[0] + t75) + t83 * (t84 * k[0] + t83);
+        let t86 = t1 * t83;
+        let t87 = thd[0] * (t84 * t56 + t0 * (k[0] * t75) + k[0] * (t86 - t76 * t57));
+        let t88 = t85 + t87;
+        let t89 = thd[1] * t4;
+        let t90 = thd[1] * t5;
+        let t91 = t75 * (t75 - t89 * k[25]) + t70 * (t89 * k[23] + t70)
+            + t83 * (t90 * k[0] + t83);
+        let t92 = k[23] * t70;
+        let t93 = k[25] * t75;
+        let t94 = t5 * t83;
+        let t95 = thd[1] * (t90 * t63 + t4 * (t92 - t93) + k[0] * (t94 - t89 * t57));
+        let t96 = t91 + t95;
+        let t97 = thd[2] * t8;
+        let t98 = thd[2] * t9;
+        let t99 = t75 * (t75 - t97 * k[25]) + t70 * (t70 - t97 * k[23])
+            + t83 * (t98 * k[0] + t83);
+        let t100 = t9 * t83;
+        let t101 = thd[2] * (t98 * t67 - t8 * (t92 + t93) + k[0] * (t100 - t97 * t57));
+        let t102 = t99 + t101;
+        let t103 = t52 * (t53 * t88 - t79 * t96 - t82 * t102);
+        let t104 = k[7] * t103 - k[8];
+        let t105 = t52 * (t72 * t88 - t73 * t96 - t74 * t102);
+        let t106 = t0 * t105;
+        let t107 = T::from_f64(1.0) / (k[11] - t34 * t34);
+        let t108 = t86 + t0 * t75;
+        let t109 = t75 - t97 * k[25];
+        let t110 = t70 - t97 * k[23];
+        let t111 = T::from_f64(0.8660254037844386) * t109 - T::from_f64(0.5) * t110;
+        let t112 = T::from_f64(0.8660254037844386) * (k[24] + t12 + t55)
+            - T::from_f64(0.5) * t40;
+        let t113 = T::from_f64(2.0) * t112;
+        let t114 = T::from_f64(1.0) / (k[11] - t112 * t112);
+        let t115 = t114 * t114;
+        let t116 = t111 * t113 * t115;
+        let t117 = k[12] * t116;
+        let t118 = k[12] * t114;
+        let t119 = thd[2] * thd[2];
+        let t120 = t9 * t119;
+        let t121 = t105 - k[25] * t120;
+        let t122 = t112 * t111;
+        let t123 = k[12] * (T::from_f64(2.0) * (t114 * t122));
+        let t124 = t111 * (t114 * t123);
+        let t125 = t52 * (t54 * t88 - t60 * t96 - t66 * t102);
+        let t126 = t125 - t120 * k[23];
+        let t127 = t124
+            + t112
+                * (t116 * t123
+                    + t114
+                        * (k[12]
                             * (T::from_f64(2.0)
-                                * (t257 * t264 + t262 * (k[11] * t163)))))
-            + k[8] * (k[41] * (T::from_f64(2.0) * (k[8] * t163)))
-            + k[49] * (T::from_f64(2.0) * t163)
-            - k[11] * (t266 + t267 + t259 * (t261 * (t263 * (t257 * t265))));
-        let t269 = k[41] * (T::from_f64(2.0) * (t185 + k[8] * t186));
-        let t270 = k[8] * t269 - k[11] * (t177 * t184 + t176 * t187);
-        let t271 = k[41] * (T::from_f64(2.0) * (t233 + k[8] * t234));
-        let t272 = k[8] * t271 - k[11] * (t232 * t230 + t229 * t235);
-        let t273 = k[11] * (t241 * t171 + t242 * t180) - k[18];
-        let t274 = k[11] * (t221 * t247 + t224 * t248) - k[18];
-        let t275 = t270 + t272 + t130 + k[49] * (T::from_f64(2.0) * t104)
-            - (t273 + t274 + t140 - k[38]);
-        let t276 = tau[0]
+                                * (t122 * t116
+                                    + t114
+                                        * (t111 * t111
+                                            + t112
+                                                * (T::from_f64(0.8660254037844386) * t121
+                                                    - T::from_f64(0.5) * t126))))));
+        let t128 = k[0] * t98 + t83;
+        let t129 = t113
+            * (t115 * (k[12] * (t109 * t109 + t110 * t110 + t128 * t128) - t122 * t123));
+        let t130 = t75 - t89 * k[25];
+        let t131 = t89 * k[23] + t70;
+        let t132 = T::from_f64(-0.8660254037844386) * t130 - T::from_f64(0.5) * t131;
+        let t133 = T::from_f64(-0.8660254037844386) * (k[24] + t6 + t55)
+            - T::from_f64(0.5) * t35;
+        let t134 = T::from_f64(2.0) * t133;
+        let t135 = T::from_f64(1.0) / (k[11] - t133 * t133);
+        let t136 = t135 * t135;
+        let t137 = t132 * t134 * t136;
+        let t138 = k[12] * t137;
+        let t139 = k[12] * t135;
+        let t140 = thd[1] * thd[1];
+        let t141 = t5 * t140;
+        let t142 = t105 - k[25] * t141;
+        let t143 = t133 * t132;
+        let t144 = k[12] * (T::from_f64(2.0) * (t135 * t143));
+        let t145 = t132 * (t135 * t144);
+        let t146 = t141 * k[23] + t125;
+        let t147 = t145
+            + t133
+                * (t137 * t144
+                    + t135
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t143 * t137
+                                    + t135
+                                        * (t132 * t132
+                                            + t133
+                                                * (T::from_f64(-0.8660254037844386) * t142
+                                                    - T::from_f64(0.5) * t146))))));
+        let t148 = k[0] * t90 + t83;
+        let t149 = t145
+            - t134
+                * (t136
+                    * (k[12] * (t130 * t130 + t131 * t131 + t148 * t148) - t143 * t144));
+        let t150 = thd[0] * thd[0];
+        let t151 = T::from_f64(2.0) * t109 * t117 + t118 * (T::from_f64(2.0) * t121)
+            - T::from_f64(0.8660254037844386) * t127
+            - T::from_f64(0.8660254037844386) * (t129 - t124)
+            + (T::from_f64(2.0) * t130 * t138 + t139 * (T::from_f64(2.0) * t142)
+                + T::from_f64(0.8660254037844386) * t147
+                - T::from_f64(0.8660254037844386) * t149
+                + (k[9] * (t1 * t150) + (k[27] * (t120 + t141) + k[28] * t105)
+                    + t107
+                        * (thd[0] * (t84 * k[17] + k[14] * (t107 * (t34 * (t0 * t70))))
+                            + (k[16] * (t107 * (t34 * (t75 * t70))) + k[13] * t105))));
+        let t152 = k[13] * t125;
+        let t153 = T::from_f64(2.0) * t110 * t117 + t118 * (T::from_f64(2.0) * t126)
+            + T::from_f64(0.5) * t127 - T::from_f64(0.5) * (t124 - t129)
+            + (T::from_f64(2.0) * t131 * t138 + t139 * (T::from_f64(2.0) * t146)
+                + T::from_f64(0.5) * t147 - T::from_f64(0.5) * t149
+                + (k[30] * (t120 - t141) + k[28] * t125
+                    + t107
+                        * (t152
+                            + t34
+                                * (t107
+                                    * (t34 * (-t152 - k[16] * (t107 * (t34 * t71)))
+                                        - k[13] * (t75 * t75 + t83 * t83)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t108))))));
+        let t154 = T::from_f64(2.0) * t128 * t117
+            + t118 * (T::from_f64(2.0) * (t103 - k[0] * (thd[2] * t97)))
+            + (T::from_f64(2.0) * t148 * t138
+                + t139 * (T::from_f64(2.0) * (t103 - k[0] * (thd[1] * t89)))
+                + (k[31] + k[32] * (t0 * t150 + (t8 * t119 + t4 * t140)) + k[28] * t103
+                    + t107
+                        * (thd[0] * (k[14] * (t107 * (t34 * (t1 * t70))) - t76 * k[17])
+                            + (k[16] * (t107 * (t34 * (t70 * t83))) + k[13] * t103))));
+        let t155 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * (k[0] * (t130 - t106)) - t2 * t132
-                    + (t88 * t134 + t0 * (k[0] * (t136 - t135)))
-                    - (t1 * (k[16] + thd[0] * t134 + k[0] * (k[17] + t140))
-                        - t0 * (thd[0] * t132 - k[0] * (k[11] * t141)))
-                    - t64 * (t57 * (t47 * t252 + t52 * t268 + t55 * t275))));
-        let t277 = t64 * t57;
-        let t278 = t55 * t277;
-        let t279 = k[11] * t278;
-        let t280 = t47 * t277;
-        let t281 = k[11] * t280;
-        let t282 = T::from_f64(0.5) * t281;
-        let t283 = t52 * t277;
-        let t284 = k[11] * t283;
-        let t285 = T::from_f64(0.8660254037844386) * t284;
-        let t286 = T::from_f64(2.0) * (k[14] * (t176 * t279 + t172 * (t282 + t285)));
-        let t287 = T::from_f64(2.0) * (k[41] * (k[8] * t278));
-        let t288 = k[8] * t287;
-        let t289 = k[11] * (t176 * t286) + t288;
-        let t290 = T::from_f64(2.0) * (k[14] * (t229 * t279 + t226 * (t282 - t285)));
-        let t291 = k[11] * (t229 * t290) + t288;
-        let t292 = T::from_f64(2.0) * (k[41] * (k[8] * (t4 - t278) - t4));
-        let t293 = t18 - t280;
-        let t294 = T::from_f64(2.0)
-            * (k[14] * (t119 * (k[11] * (t278 - t4)) + t122 * (k[11] * t293)));
-        let t295 = k[8] * t292 - k[11] * (t119 * t294);
-        let t296 = t57 * (-(t289 + T::from_f64(2.0) * (k[49] * t278) + t291) + t295);
-        let t297 = T::from_f64(0.5) * t284;
-        let t298 = T::from_f64(0.8660254037844386) * t281;
-        let t299 = t153 * (T::from_f64(2.0) * (k[14] * (t153 * (t297 - t298))));
-        let t300 = t172 * t286;
-        let t301 = k[11]
-            * (T::from_f64(-0.5) * t299 - T::from_f64(0.8660254037844386) * t300);
-        let t302 = T::from_f64(2.0) * (k[41] * (k[8] * t283));
-        let t303 = k[8] * t302;
-        let t304 = t226 * t290;
-        let t305 = t204 * (T::from_f64(2.0) * (k[14] * (t204 * (t298 + t297))));
-        let t306 = k[11]
-            * (T::from_f64(0.8660254037844386) * t304 - T::from_f64(0.5) * t305) - t303;
-        let t307 = t57
-            * (t301 - t303 - T::from_f64(2.0) * (k[49] * t283) + t306
-                - k[11] * (t262 * (T::from_f64(2.0) * (k[14] * (t262 * t284)))) - t303);
-        let t308 = k[11]
-            * (T::from_f64(0.8660254037844386) * t299 - T::from_f64(0.5) * t300);
-        let t309 = T::from_f64(2.0) * (k[41] * (k[8] * t280));
-        let t310 = k[8] * t309;
-        let t311 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t305 - T::from_f64(0.5) * t304);
-        let t312 = T::from_f64(2.0) * (k[41] * (k[8] * t293 - t18));
-        let t313 = k[11] * (t122 * t294) + k[8] * t312;
-        let t314 = t57
-            * (t308 - t310 - T::from_f64(2.0) * (k[49] * t280) + (t311 - t310) + t313);
-        let t315 = t64 * (t58 * t296 - t52 * t307 - t47 * t314)
-            + t1 * (k[0] * (t295 - t292)) + t0 * (k[0] * (t313 - t312)) + k[56];
-        let t316 = T::from_f64(1.0) / t315;
-        let t317 = t82 - t81;
-        let t318 = t70 * (t317 * t296 - t66 * t307 - t78 * t314)
-            + t7 * (k[0] * (t287 - t291))
-            + t6
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * (t302 + t306)
-                        + T::from_f64(0.5) * (t310 - t311 - t309)));
-        let t319 = t318 * t316;
-        let t320 = k[0] * t7;
-        let t321 = t70 * t57;
-        let t322 = t83 * t321;
-        let t323 = T::from_f64(2.0) * (k[41] * (k[8] * (t320 - t322) - t320));
-        let t324 = t6 * k[22];
-        let t325 = t66 * t321;
-        let t326 = t324 - t325;
-        let t327 = k[11] * t326;
-        let t328 = t6 * k[24];
-        let t329 = t78 * t321;
-        let t330 = t328 + t329;
-        let t331 = k[57] * t330;
-        let t332 = T::from_f64(2.0)
-            * (k[14]
-                * (t229 * (k[11] * (t322 - t320))
-                    + t226
-                        * (T::from_f64(0.8660254037844386) * t327
-                            - T::from_f64(0.5) * t331)));
-        let t333 = k[8] * t323 - k[11] * (t229 * t332);
-        let t334 = k[11] * t322;
-        let t335 = k[11] * t329;
-        let t336 = k[11] * t325;
-        let t337 = T::from_f64(2.0)
-            * (k[14]
-                * (t176 * t334
-                    + t172
-                        * (T::from_f64(0.5) * t335
-                            + T::from_f64(0.8660254037844386) * t336)));
-        let t338 = T::from_f64(2.0) * (k[41] * (k[8] * t322));
-        let t339 = k[8] * t338;
-        let t340 = k[11] * (t176 * t337) + t339;
-        let t341 = T::from_f64(2.0) * (k[14] * (t119 * t334 - t122 * t335));
-        let t342 = t57
-            * (t333 - (t340 + T::from_f64(2.0) * (k[49] * t322))
-                + (k[57] * (t119 * t341) - t339));
-        let t343 = t153
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t153
-                        * (T::from_f64(0.5) * t336
-                            - T::from_f64(0.8660254037844386) * t335))));
-        let t344 = t172 * t337;
-        let t345 = k[11]
-            * (T::from_f64(-0.5) * t343 - T::from_f64(0.8660254037844386) * t344);
-        let t346 = T::from_f64(2.0) * (k[41] * (k[8] * t325));
-        let t347 = k[8] * t346;
-        let t348 = t226 * t332;
-        let t349 = t204
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t204
-                        * (T::from_f64(-0.8660254037844386) * t331
-                            - T::from_f64(0.5) * t327))));
-        let t350 = T::from_f64(2.0) * (k[41] * (k[8] * t326 - t324));
-        let t351 = k[11]
-            * (T::from_f64(0.8660254037844386) * t348 - T::from_f64(0.5) * t349)
-            + k[8] * t350;
-        let t352 = t57
-            * (t345 - t347 - T::from_f64(2.0) * (k[49] * t325) + t351
-                - k[11] * (t262 * (T::from_f64(2.0) * (k[14] * (t262 * t336)))) - t347);
-        let t353 = k[11]
-            * (T::from_f64(0.8660254037844386) * t343 - T::from_f64(0.5) * t344);
-        let t354 = T::from_f64(2.0) * (k[41] * (k[8] * t329));
-        let t355 = k[8] * t354;
-        let t356 = T::from_f64(2.0) * (k[41] * (t328 - k[8] * t330));
-        let t357 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t349 - T::from_f64(0.5) * t348)
-            + k[8] * t356;
-        let t358 = t57
-            * (t353 - t355 - T::from_f64(2.0) * (k[49] * t329) + t357
-                + (k[11] * (t122 * t341) - t355));
-        let t359 = k[56]
-            + (t70 * (t317 * t342 - t66 * t352 - t78 * t358)
-                + t7 * (k[0] * (t333 - t323))
-                + t6
-                    * (k[0]
-                        * (T::from_f64(0.8660254037844386) * (t351 - t350)
-                            + T::from_f64(0.5) * (t356 - t357)))) - t318 * t319;
-        let t360 = T::from_f64(1.0) / t359;
-        let t361 = k[41] * (T::from_f64(2.0) * (k[8] * t217 - t216));
-        let t362 = k[0] * (k[8] * t361 - k[11] * (t229 * t230) - t361);
-        let t363 = t226 * t230;
-        let t364 = t204 * t207;
-        let t365 = k[41] * (T::from_f64(2.0) * (k[8] * t195 - t194));
-        let t366 = k[41] * (T::from_f64(2.0) * (t191 + k[8] * t192));
-        let t367 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (k[11]
-                    * (T::from_f64(0.8660254037844386) * t363 - T::from_f64(0.5) * t364)
-                    + k[8] * t365 - t365)
-                + T::from_f64(0.5)
-                    * (t366
-                        - (k[11]
-                            * (T::from_f64(-0.8660254037844386) * t364
-                                - T::from_f64(0.5) * t363) + k[8] * t366)));
-        let t368 = tau[1]
+                + (t1 * t104 + k[7] * t106
+                    + t107
+                        * (t70 * (t34 * (t107 * (thd[0] * k[15] + k[14] * t108)))
+                            + k[17] * (t106 + t1 * t103))
+                    - t58 * (t52 * (t42 * t151 + t47 * t153 + t50 * t154))));
+        let t156 = k[17] * t107;
+        let t157 = t58 * t52;
+        let t158 = t50 * t157;
+        let t159 = t107 * t158;
+        let t160 = T::from_f64(2.0) * (t118 * t158);
+        let t161 = T::from_f64(2.0) * (t139 * t158);
+        let t162 = t52
+            * (t1 * t156 - k[13] * t159 + t1 * k[7] - k[28] * t158 - t160 - t161);
+        let t163 = t47 * t157;
+        let t164 = t42 * t157;
+        let t165 = T::from_f64(0.5) * t163;
+        let t166 = t133
+            * (t135
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t135
+                            * (t133
+                                * (T::from_f64(-0.8660254037844386) * t164 - t165))))));
+        let t167 = T::from_f64(-2.0) * (t139 * t163) - T::from_f64(0.5) * t166;
+        let t168 = t107 * t163;
+        let t169 = t112
+            * (t114
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t114
+                            * (t112
+                                * (T::from_f64(0.8660254037844386) * t164 - t165))))));
+        let t170 = T::from_f64(2.0) * (t118 * t163) + T::from_f64(0.5) * t169;
+        let t171 = t52
+            * (t167
+                + (k[13] * (t34 * (t107 * (t34 * t168)) - t168) - k[28] * t163 - t170));
+        let t172 = t107 * t164;
+        let t173 = T::from_f64(0.8660254037844386) * t169;
+        let t174 = T::from_f64(2.0) * (t118 * t164);
+        let t175 = T::from_f64(2.0) * (t139 * t164)
+            + T::from_f64(0.8660254037844386) * t166;
+        let t176 = t52
+            * (t0 * (k[7] + t156) - k[13] * t172 - k[28] * t164 + (t173 - t174) - t175);
+        let t177 = k[32] * t158;
+        let t178 = k[10] + (t58 * (t53 * t162 - t47 * t171 - t42 * t176) + k[18] * t107)
+            + t1 * (t177 - k[17] * t159) - t0 * (k[17] * t172 + k[9] * t164);
+        let t179 = T::from_f64(1.0) / t178;
+        let t180 = t78 - t77;
+        let t181 = k[30] * t163;
+        let t182 = k[27] * t164;
+        let t183 = t64 * (t180 * t162 - t60 * t171 - t73 * t176)
+            + t5 * (t177 - k[0] * t161)
+            + t4
+                * (t181 - t182
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t167
+                            + T::from_f64(0.5) * t175));
+        let t184 = t183 * t179;
+        let t185 = k[11] - T::from_f64(0.7499999999999999) * (t55 * t55);
+        let t186 = T::from_f64(0.25) * t34;
+        let t187 = T::from_f64(0.8660254037844386) * t55;
+        let t188 = T::from_f64(1.0) / (t185 - t34 * (t186 + t187));
+        let t189 = t64 * t52;
+        let t190 = t79 * t189;
+        let t191 = T::from_f64(2.0) * (t118 * t190);
+        let t192 = T::from_f64(2.0) * (t139 * t190);
+        let t193 = t52
+            * (t5 * (k[17] * t188) - k[13] * (t107 * t190) + t5 * k[7] - k[28] * t190
+                - t191 - t192);
+        let t194 = t60 * t189;
+        let t195 = t73 * t189;
+        let t196 = T::from_f64(0.5) * t194;
+        let t197 = t133
+            * (t135
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t135
+                            * (t133
+                                * (T::from_f64(-0.8660254037844386) * t195 - t196))))));
+        let t198 = T::from_f64(-2.0) * (t139 * t194) - T::from_f64(0.5) * t197;
+        let t199 = t4 * t188;
+        let t200 = t107 * t194;
+        let t201 = t112
+            * (t114
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t114
+                            * (t112
+                                * (T::from_f64(0.8660254037844386) * t195 - t196))))));
+        let t202 = T::from_f64(2.0) * (t118 * t194) + T::from_f64(0.5) * t201;
+        let t203 = t52
+            * (t198
+                + (k[29] * t199 + k[13] * (t34 * (t107 * (t34 * t200)) - t200)
+                    + t4 * k[34] - k[28] * t194 - t202));
+        let t204 = T::from_f64(0.8660254037844386) * t201;
+        let t205 = T::from_f64(2.0) * (t118 * t195);
+        let t206 = T::from_f64(2.0) * (t139 * t195)
+            + T::from_f64(0.8660254037844386) * t197;
+        let t207 = t52
+            * (t4 * k[33] - (k[26] * t199 + k[13] * (t107 * t195)) - k[28] * t195
+                + (t204 - t205) - t206);
+        let t208 = k[32] * t190;
+        let t209 = k[30] * t194;
+        let t210 = k[27] * t195;
+        let t211 = k[35] + (t64 * (t180 * t193 - t60 * t203 - t73 * t207) + k[18] * t188)
+            + t5 * (t208 - k[0] * t192)
+            + t4
+                * (t209 - t210
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t198
+                            + T::from_f64(0.5) * t206)) - t183 * t184;
+        let t212 = T::from_f64(1.0) / t211;
+        let t213 = k[33] * t105;
+        let t214 = k[37] * t55;
+        let t215 = k[29] * t34;
+        let t216 = k[36] * t55;
+        let t217 = t4 * t70;
+        let t218 = k[29] * t125;
+        let t219 = k[26] * t105;
+        let t220 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t7 * (k[0] * (t272 - t271)) - t92 * t362
-                    + (t93 * t367
-                        + t6
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t256 - t255)
-                                    + T::from_f64(0.5) * (t237 - t238))))
-                    - (t7 * (k[16] + thd[1] * t367 + k[0] * (k[17] + t274))
-                        - t6
-                            * (thd[1] * t362
-                                + k[0]
-                                    * (T::from_f64(0.5) * (k[11] * t251)
-                                        - T::from_f64(0.8660254037844386) * (k[11] * t267))))
-                    - t70 * (t57 * (t78 * t252 + t66 * t268 + t83 * t275))))
-            - t276 * t319;
-        let t369 = t85 - t84;
-        let t370 = t74 * (t369 * t296 - t72 * t307 - t79 * t314)
-            + t11 * (k[0] * (t287 - t289))
-            + t10
+                + (t4 * (t213 + k[34] * t125) + t5 * t104
+                    + t188
+                        * (t188
+                            * (t75
+                                * (t4
+                                    * (t75 * (k[41] * t34 + k[38] * t55)
+                                        + t70 * (k[42] * t34 + k[39] * t55))
+                                    + (thd[1] * (k[40] * t34 + t214)
+                                        + t5 * (t83 * (t215 + t216))))
+                                + t70
+                                    * (t34 * (thd[1] * k[43] + k[44] * t217 + k[26] * t94)
+                                        + t55 * (thd[1] * k[40] + k[45] * t217 + k[29] * t94)))
+                            + (t4 * (t218 - t219) + k[17] * (t5 * t103)))
+                    - t64 * (t52 * (t73 * t151 + t60 * t153 + t79 * t154))))
+            - t155 * t184;
+        let t221 = t81 - t80;
+        let t222 = t68 * (t221 * t162 - t66 * t171 - t74 * t176)
+            + t9 * (t177 - k[0] * t160)
+            + t8
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * (t303 - t301 - t302)
-                        + T::from_f64(0.5) * (t310 - t308 - t309)));
-        let t371 = t370 * t316;
-        let t372 = t74 * (t369 * t342 - t72 * t352 - t79 * t358)
-            + t11 * (k[0] * (t338 - t340))
-            + t10
+                    * (T::from_f64(0.8660254037844386) * t170
+                        + T::from_f64(0.5) * (t174 - t173)) - (t181 + t182));
+        let t223 = t222 * t179;
+        let t224 = t68 * (t221 * t193 - t66 * t203 - t74 * t207)
+            + t9 * (t208 - k[0] * t191)
+            + t8
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * (t347 - t345 - t346)
-                        + T::from_f64(0.5) * (t355 - t353 - t354))) - t318 * t371;
-        let t373 = t360 * t372;
-        let t374 = k[0] * t11;
-        let t375 = t74 * t57;
-        let t376 = t86 * t375;
-        let t377 = T::from_f64(2.0) * (k[41] * (k[8] * (t374 - t376) - t374));
-        let t378 = t79 * t375;
-        let t379 = t10 * k[24];
-        let t380 = -t378 - t379;
-        let t381 = k[11] * t380;
-        let t382 = t72 * t375;
-        let t383 = t10 * k[22];
-        let t384 = -t382 - t383;
-        let t385 = k[11] * t384;
-        let t386 = T::from_f64(2.0)
-            * (k[14]
-                * (t176 * (k[11] * (t376 - t374))
-                    + t172
-                        * (T::from_f64(-0.5) * t381
-                            - T::from_f64(0.8660254037844386) * t385)));
-        let t387 = k[8] * t377 - k[11] * (t176 * t386);
-        let t388 = k[11] * t376;
-        let t389 = k[11] * t378;
-        let t390 = k[11] * t382;
-        let t391 = T::from_f64(2.0)
-            * (k[14]
-                * (t229 * t388
-                    + t226
-                        * (T::from_f64(0.5) * t389
-                            - T::from_f64(0.8660254037844386) * t390)));
-        let t392 = k[8] * (T::from_f64(2.0) * (k[41] * (k[8] * t376)));
-        let t393 = T::from_f64(2.0) * (k[14] * (t119 * t388 - t122 * t389));
-        let t394 = t153
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t153
-                        * (T::from_f64(0.8660254037844386) * t381
-                            - T::from_f64(0.5) * t385))));
-        let t395 = t172 * t386;
-        let t396 = T::from_f64(2.0) * (k[41] * (t383 + k[8] * t384));
-        let t397 = k[11]
-            * (T::from_f64(-0.5) * t394 - T::from_f64(0.8660254037844386) * t395)
-            + k[8] * t396;
-        let t398 = t226 * t391;
-        let t399 = t204
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t204
-                        * (T::from_f64(0.8660254037844386) * t389
-                            + T::from_f64(0.5) * t390))));
-        let t400 = k[8] * (T::from_f64(2.0) * (k[41] * (k[8] * t382)));
-        let t401 = T::from_f64(2.0) * (k[41] * (t379 + k[8] * t380));
-        let t402 = k[11]
-            * (T::from_f64(0.8660254037844386) * t394 - T::from_f64(0.5) * t395)
-            + k[8] * t401;
-        let t403 = k[8] * (T::from_f64(2.0) * (k[41] * (k[8] * t378)));
-        let t404 = k[56]
-            + (t74
-                * (t369
-                    * (t57
-                        * (t387 - T::from_f64(2.0) * (k[49] * t376)
-                            - (k[11] * (t229 * t391) + t392)
-                            - (k[11] * (t119 * t393) + t392)))
-                    - t72
-                        * (t57
-                            * (t397 - T::from_f64(2.0) * (k[49] * t382)
-                                + (k[11]
-                                    * (T::from_f64(0.8660254037844386) * t398
-                                        - T::from_f64(0.5) * t399) - t400)
-                                - k[11]
-                                    * (t262 * (T::from_f64(2.0) * (k[14] * (t262 * t390))))
-                                - t400))
-                    - t79
-                        * (t57
-                            * (t402 - T::from_f64(2.0) * (k[49] * t378)
-                                + (k[11]
-                                    * (T::from_f64(-0.8660254037844386) * t399
-                                        - T::from_f64(0.5) * t398) - t403)
-                                + (k[11] * (t122 * t393) - t403))))
-                + t11 * (k[0] * (t387 - t377))
-                + t10
-                    * (k[0]
-                        * (T::from_f64(0.8660254037844386) * (t396 - t397)
-                            + T::from_f64(0.5) * (t401 - t402)))) - t370 * t371
-            - t372 * t373;
-        let t405 = k[41] * (T::from_f64(2.0) * (k[8] * t174 - t173));
-        let t406 = k[0] * (k[8] * t405 - k[11] * (t176 * t177) - t405);
-        let t407 = k[41] * (T::from_f64(2.0) * (t145 + k[8] * t146));
-        let t408 = t153 * t154;
-        let t409 = t172 * t177;
-        let t410 = k[41] * (T::from_f64(2.0) * (t142 + k[8] * t143));
-        let t411 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (t407
-                    - (k[11]
-                        * (T::from_f64(-0.5) * t408
-                            - T::from_f64(0.8660254037844386) * t409) + k[8] * t407))
-                + T::from_f64(0.5)
-                    * (t410
-                        - (k[11]
-                            * (T::from_f64(0.8660254037844386) * t408
-                                - T::from_f64(0.5) * t409) + k[8] * t410)));
-        let t412 = T::from_f64(1.0) / t404
+                    * (T::from_f64(0.8660254037844386) * t202
+                        + T::from_f64(0.5) * (t205 - t204)) - (t209 + t210))
+            - t183 * t223;
+        let t225 = t212 * t224;
+        let t226 = T::from_f64(1.0) / (t185 + t34 * (t187 - t186));
+        let t227 = t68 * t52;
+        let t228 = t82 * t227;
+        let t229 = T::from_f64(2.0) * (t118 * t228);
+        let t230 = t66 * t227;
+        let t231 = t74 * t227;
+        let t232 = T::from_f64(0.5) * t230;
+        let t233 = t133
+            * (t135
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t135
+                            * (t133
+                                * (T::from_f64(-0.8660254037844386) * t231 - t232))))));
+        let t234 = t107 * t230;
+        let t235 = t8 * t226;
+        let t236 = t112
+            * (t114
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t114
+                            * (t112
+                                * (T::from_f64(0.8660254037844386) * t231 - t232))))));
+        let t237 = T::from_f64(2.0) * (t118 * t230) + T::from_f64(0.5) * t236;
+        let t238 = T::from_f64(0.8660254037844386) * t236;
+        let t239 = T::from_f64(2.0) * (t118 * t231);
+        let t240 = k[35]
+            + (t68
+                * (t221
+                    * (t52
+                        * (t9 * (k[17] * t226) - k[13] * (t107 * t228) + t9 * k[7]
+                            - k[28] * t228 - t229 - T::from_f64(2.0) * (t139 * t228)))
+                    - t66
+                        * (t52
+                            * (T::from_f64(-2.0) * (t139 * t230)
+                                - T::from_f64(0.5) * t233
+                                + (k[13] * (t34 * (t107 * (t34 * t234)) - t234)
+                                    - k[29] * t235 + t8 * k[47] - k[28] * t230 - t237)))
+                    - t74
+                        * (t52
+                            * (T::from_f64(-2.0) * (t139 * t231)
+                                - T::from_f64(0.8660254037844386) * t233
+                                + (t8 * k[33] - (k[26] * t235 + k[13] * (t107 * t231))
+                                    - k[28] * t231 + (t238 - t239))))) + k[18] * t226)
+            + t9 * (k[32] * t228 - k[0] * t229)
+            + t8
+                * (k[0]
+                    * (T::from_f64(0.8660254037844386) * t237
+                        + T::from_f64(0.5) * (t239 - t238))
+                    - (k[30] * t230 + k[27] * t231)) - t222 * t223 - t224 * t225;
+        let t241 = t8 * t70;
+        let t242 = T::from_f64(1.0) / t240
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t11 * (k[0] * (t270 - t269)) - t99 * t406
-                        + (t100 * t411
-                            + t10
-                                * (k[0]
-                                    * (T::from_f64(0.8660254037844386) * (t253 - t254)
-                                        + T::from_f64(0.5) * (t189 - t190))))
-                        - (t11 * (k[16] + thd[2] * t411 + k[0] * (k[17] + t273))
-                            - t10
-                                * (thd[2] * t406
-                                    + k[0]
-                                        * (T::from_f64(0.8660254037844386) * (k[11] * t266)
-                                            + T::from_f64(0.5) * (k[11] * t244))))
-                        - t74 * (t57 * (t79 * t252 + t72 * t268 + t86 * t275))))
-                - t276 * t371 - t373 * t368);
-        let t413 = t360 * t368 - t373 * t412;
-        let t414 = t276 * t316 - t319 * t413 - t371 * t412;
-        let out_acc1 = t414;
-        let out_acc2 = t413;
-        let out_acc3 = t412;
-        let out_gram_z = t25;
-        let out_height = t36;
-        let out_det_phi_x = t56;
-        let out_pd1 = t315;
-        let out_pd2 = t359;
-        let out_pd3 = t404;
+                    + (t8 * (t213 + k[47] * t125) + t9 * t104
+                        + t226
+                            * (t226
+                                * (t75
+                                    * (t8
+                                        * (t75 * (k[44] * t34 + k[38] * t55)
+                                            + t70 * (k[42] * t34 + k[48] * t55))
+                                        + (thd[2] * (t214 + k[49] * t34)
+                                            + t9 * (t83 * (t216 - t215))))
+                                    + t70
+                                        * (t34 * (thd[2] * k[43] + k[41] * t241 + k[26] * t100)
+                                            + t55 * (thd[2] * k[49] + k[45] * t241 - k[29] * t100)))
+                                + (k[17] * (t9 * t103) - t8 * (t219 + t218)))
+                        - t68 * (t52 * (t74 * t151 + t66 * t153 + t82 * t154))))
+                - t155 * t223 - t225 * t220);
+        let t243 = t212 * t220 - t225 * t242;
+        let t244 = t155 * t179 - t184 * t243 - t223 * t242;
+        let out_acc1 = t244;
+        let out_acc2 = t243;
+        let out_acc3 = t242;
+        let out_gram_z = t20;
+        let out_height = t31;
+        let out_det_phi_x = t51;
+        let out_pd1 = t178;
+        let out_pd2 = t211;
+        let out_pd3 = t240;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -6029,18 +4409,18 @@ impl<T: Real> PaperForm<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t415 = t89 + (t90 + t64 * t414);
-        let t416 = t94 + (t97 + t70 * t413);
-        let t417 = t101 + (t102 + t74 * t412);
+        let t245 = t85 + (t87 + t58 * t244);
+        let t246 = t91 + (t95 + t64 * t243);
+        let t247 = t99 + (t101 + t68 * t242);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t61, t39, t63],
-                xd: [t80, t76, t87],
+                x: [t55, t34, t57],
+                xd: [t75, t70, t83],
                 xdd: [
-                    t57 * (t77 * t415 - t78 * t416 - t79 * t417),
-                    t57 * (t59 * t415 - t66 * t416 - t72 * t417),
-                    t57 * (t58 * t415 - t83 * t416 - t86 * t417),
+                    t52 * (t72 * t245 - t73 * t246 - t74 * t247),
+                    t52 * (t54 * t245 - t60 * t246 - t66 * t247),
+                    t52 * (t53 * t245 - t79 * t246 - t82 * t247),
                 ],
             },
         ))
@@ -6062,661 +4442,460 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = thd[0] * t0;
-        let t3 = k[0] * (thd[0] * t2);
-        let t4 = k[0] * t1;
-        let t5 = k[43] - t4;
-        let t6 = th[1].sin();
-        let t7 = th[1].cos();
-        let t8 = t7 * k[24];
-        let t9 = t5 - t8;
-        let t10 = th[2].sin();
-        let t11 = th[2].cos();
-        let t12 = k[21] + t11 * k[22];
-        let t13 = k[21] + t7 * k[22];
-        let t14 = t11 * k[24];
-        let t15 = t5 - t14;
-        let t16 = t12 * t9 + t13 * t15;
-        let t17 = t16 * t16;
-        let t18 = k[0] * t0;
-        let t19 = k[0] * t10;
-        let t20 = t18 - t19;
-        let t21 = k[0] * t6;
-        let t22 = t18 - t21;
-        let t23 = t13 * t20 + t12 * t22;
-        let t24 = t22 * t15 - t9 * t20;
-        let t25 = t17 * (t23 * t23 + t24 * t24 + t17);
-        let t26 = T::from_f64(1.0) / t25;
-        let t27 = t17 * t26;
-        let t28 = t6 - t10;
-        let t29 = k[46] * (t6 * t10);
-        let t30 = t27
-            * ((T::from_f64(0.5) * (t15 * t15 + t12 * t12)
-                + T::from_f64(0.5) * (t20 * t20))
-                * (t7 * (k[44] + (t1 + t11) * k[45])
-                    + (t0 * (t28 * k[47]) + (k[48] - k[45] * (t1 * t11) - t29))));
-        let t31 = t27
-            * ((T::from_f64(0.5) * (t9 * t9 + t13 * t13)
-                + T::from_f64(0.5) * (t22 * t22))
-                * (t11 * (k[44] + (t1 + t7) * k[45])
-                    + (t0 * (k[46] * t28) + (k[48] - k[45] * (t1 * t7) - t29))));
-        let t32 = t9 * t30 + t15 * t31;
-        let t33 = -t16;
-        let t34 = t13 * t30 - t12 * t31;
-        let t35 = t22 * t30 + t20 * t31;
-        let t36 = k[39] - (t32 * t32 + t34 * t34 + t35 * t35);
-        let t37 = t33 * (t26 * t36).sqrt();
-        let t38 = t32 - t23 * t37;
-        let t39 = t34 - t24 * t37;
-        let t40 = t39 - t13;
-        let t41 = t35 - t33 * t37;
-        let t42 = t41 - t20;
-        let t43 = t40 * t42;
-        let t44 = t41 - t22;
-        let t45 = t12 + t39;
-        let t46 = t44 * t45;
-        let t47 = t43 - t46;
-        let t48 = t38 - t15;
-        let t49 = t44 * t48;
-        let t50 = t38 - t9;
-        let t51 = t50 * t42;
-        let t52 = t49 - t51;
-        let t53 = t50 * t45;
-        let t54 = t40 * t48;
-        let t55 = t53 - t54;
-        let t56 = t38 * t47 + t39 * t52 + t41 * t55;
-        let t57 = T::from_f64(1.0) / t56;
-        let t58 = t54 - t53;
-        let t59 = t51 - t49;
-        let t60 = k[42] + t4;
-        let t61 = t60 + t38;
-        let t62 = k[20] + k[0] * t61;
-        let t63 = t41 - t18;
-        let t64 = t0 * t62 + k[0] * (t1 * t63);
-        let t65 = thd[0] * t64;
-        let t66 = t38 * t42 - t41 * t48;
-        let t67 = k[20] - k[24] * t61;
-        let t68 = k[22] * t39;
-        let t69 = t67 + t68;
-        let t70 = t6 * t69 + k[0] * (t7 * t63);
-        let t71 = thd[1] * t70;
-        let t72 = t41 * t50 - t38 * t44;
-        let t73 = t67 - t68;
-        let t74 = t10 * t73 + k[0] * (t11 * t63);
-        let t75 = thd[2] * t74;
-        let t76 = t57 * (t59 * t65 - t66 * t71 - t72 * t75);
-        let t77 = t46 - t43;
-        let t78 = t41 * t45 - t39 * t42;
-        let t79 = t39 * t44 - t41 * t40;
-        let t80 = t57 * (t77 * t65 - t78 * t71 - t79 * t75);
-        let t81 = t39 * t48;
-        let t82 = t38 * t45;
-        let t83 = t81 - t82;
-        let t84 = t38 * t40;
-        let t85 = t39 * t50;
-        let t86 = t84 - t85;
-        let t87 = t57 * (t58 * t65 - t83 * t71 - t86 * t75);
-        let t88 = thd[0] * t1;
-        let t89 = t76 * t76 + t80 * (t2 * k[0] + t80) + t87 * (t88 * k[0] + t87);
-        let t90 = thd[0]
-            * (t88 * t62 + t0 * (k[0] * t80) + k[0] * (t1 * t87 - t2 * t63));
-        let t91 = t89 + t90;
-        let t92 = thd[1] * t6;
-        let t93 = thd[1] * t7;
-        let t94 = t80 * (t80 - t92 * k[24]) + t76 * (t92 * k[22] + t76)
-            + t87 * (t93 * k[0] + t87);
-        let t95 = k[22] * t76;
-        let t96 = k[24] * t80;
-        let t97 = thd[1]
-            * (t93 * t69 + t6 * (t95 - t96) + k[0] * (t7 * t87 - t92 * t63));
-        let t98 = t94 + t97;
-        let t99 = thd[2] * t10;
-        let t100 = thd[2] * t11;
-        let t101 = t80 * (t80 - t99 * k[24]) + t76 * (t76 - t99 * k[22])
-            + t87 * (t100 * k[0] + t87);
-        let t102 = thd[2]
-            * (t100 * t73 - t10 * (t96 + t95) + k[0] * (t11 * t87 - t99 * t63));
-        let t103 = t101 + t102;
-        let t104 = t57 * (t58 * t91 - t83 * t98 - t86 * t103);
-        let t105 = t104 - t3;
-        let t106 = k[41] * (T::from_f64(2.0) * (t3 + k[8] * t105));
-        let t107 = k[0] * t2;
-        let t108 = t107 + t80;
-        let t109 = k[11] * t108;
-        let t110 = (t61 - t60) * k[11];
-        let t111 = (t18 + t63) * k[11];
-        let t112 = T::from_f64(1.0) / (t110 * t110 + t111 * t111);
-        let t113 = T::from_f64(2.0) * t110;
-        let t114 = k[0] * t88;
-        let t115 = t114 + t87;
-        let t116 = k[11] * t115;
-        let t117 = T::from_f64(2.0) * t111;
-        let t118 = t109 * t113 + t116 * t117;
-        let t119 = t110 * t112;
-        let t120 = t119 * t112;
-        let t121 = t109 * t112 - t118 * t120;
-        let t122 = t111 * t112;
-        let t123 = k[14] * (T::from_f64(2.0) * (t109 * t122 - t116 * t119));
-        let t124 = t122 * t112;
-        let t125 = t116 * t112 - t118 * t124;
-        let t126 = k[0] * (thd[0] * t88);
-        let t127 = t57 * (t77 * t91 - t78 * t98 - t79 * t103);
-        let t128 = t126 + t127;
-        let t129 = k[14]
-            * (T::from_f64(2.0)
-                * (t109 * t125 + t122 * (k[11] * t128)
-                    - (t116 * t121 + t119 * (k[11] * t105))));
-        let t130 = k[8] * t106 - k[11] * (t121 * t123 + t119 * t129);
-        let t131 = k[41] * (T::from_f64(2.0) * (k[8] * t115 - t114));
-        let t132 = k[0] * (k[8] * t131 - k[11] * (t119 * t123) - t131);
-        let t133 = k[41] * (T::from_f64(2.0) * (k[8] * t108 - t107));
-        let t134 = k[0] * (k[11] * (t122 * t123) + k[8] * t133 - t133);
-        let t135 = k[41] * (T::from_f64(2.0) * (k[8] * t128 - t126));
-        let t136 = k[11] * (t125 * t123 + t122 * t129) + k[8] * t135;
-        let t137 = t109 * t123;
-        let t138 = t116 * t123;
-        let t139 = t120 * t138 - t124 * t137;
-        let t140 = k[11] * (t112 * t137 + t117 * t139) - k[18];
-        let t141 = t113 * t139 - t112 * t138;
-        let t142 = t99 * k[24];
-        let t143 = t80 - t142;
-        let t144 = k[11] * t143;
-        let t145 = t99 * k[22];
-        let t146 = t76 - t145;
-        let t147 = k[11] * t146;
-        let t148 = T::from_f64(0.8660254037844386) * t144 - T::from_f64(0.5) * t147;
-        let t149 = (k[23] + t14 + t61) * k[11];
-        let t150 = t45 * k[11];
-        let t151 = T::from_f64(0.8660254037844386) * t149 - T::from_f64(0.5) * t150;
-        let t152 = (T::from_f64(1.0) - t151 * t151).sqrt();
-        let t153 = T::from_f64(1.0) / t152;
-        let t154 = k[14] * (T::from_f64(2.0) * (t148 * t153));
-        let t155 = t153 * t153;
-        let t156 = T::from_f64(1.0) / (T::from_f64(2.0) * t152);
-        let t157 = T::from_f64(2.0) * t151;
-        let t158 = t155 * (t156 * (t148 * t157));
-        let t159 = t11 * (thd[2] * thd[2]);
-        let t160 = k[24] * t159;
-        let t161 = t127 - t160;
-        let t162 = k[11] * t161;
-        let t163 = t57 * (t59 * t91 - t66 * t98 - t72 * t103);
-        let t164 = k[22] * t159;
-        let t165 = t163 - t164;
-        let t166 = k[11] * t165;
-        let t167 = t154 * t158
-            + t153
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t148 * t158
-                            + t153
-                                * (T::from_f64(0.8660254037844386) * t162
-                                    - T::from_f64(0.5) * t166))));
-        let t168 = T::from_f64(-0.5) * t144 - T::from_f64(0.8660254037844386) * t147;
-        let t169 = (t19 + t63) * k[11];
-        let t170 = T::from_f64(-0.5) * t149 - T::from_f64(0.8660254037844386) * t150;
-        let t171 = T::from_f64(1.0) / (t170 * t170 + t169 * t169);
-        let t172 = t169 * t171;
-        let t173 = k[0] * t100;
-        let t174 = t173 + t87;
-        let t175 = k[11] * t174;
-        let t176 = t170 * t171;
-        let t177 = k[14] * (T::from_f64(2.0) * (t168 * t172 - t175 * t176));
-        let t178 = t172 * t171;
-        let t179 = T::from_f64(2.0) * t170;
-        let t180 = T::from_f64(2.0) * t169;
-        let t181 = t168 * t179 + t175 * t180;
-        let t182 = t175 * t171 - t178 * t181;
-        let t183 = t176 * t171;
-        let t184 = t168 * t171 - t183 * t181;
-        let t185 = k[0] * (thd[2] * t99);
-        let t186 = t104 - t185;
-        let t187 = k[14]
-            * (T::from_f64(2.0)
-                * (t168 * t182
-                    + t172
-                        * (T::from_f64(-0.5) * t162
-                            - T::from_f64(0.8660254037844386) * t166)
-                    - (t175 * t184 + t176 * (k[11] * t186))));
-        let t188 = t177 * t182 + t172 * t187;
-        let t189 = k[41] * (T::from_f64(2.0) * (t160 + k[8] * t161));
-        let t190 = k[11]
-            * (T::from_f64(0.8660254037844386) * t167 - T::from_f64(0.5) * t188)
-            + k[8] * t189;
-        let t191 = t92 * k[24];
-        let t192 = t80 - t191;
-        let t193 = k[11] * t192;
-        let t194 = t92 * k[22];
-        let t195 = t194 + t76;
-        let t196 = k[11] * t195;
-        let t197 = T::from_f64(-0.8660254037844386) * t193 - T::from_f64(0.5) * t196;
-        let t198 = (k[23] + t8 + t61) * k[11];
-        let t199 = t40 * k[11];
-        let t200 = T::from_f64(-0.8660254037844386) * t198 - T::from_f64(0.5) * t199;
-        let t201 = T::from_f64(2.0) * t200;
-        let t202 = (T::from_f64(1.0) - t200 * t200).sqrt();
-        let t203 = T::from_f64(1.0) / (T::from_f64(2.0) * t202);
-        let t204 = T::from_f64(1.0) / t202;
-        let t205 = t204 * t204;
-        let t206 = t197 * t201 * t203 * t205;
-        let t207 = k[14] * (T::from_f64(2.0) * (t197 * t204));
-        let t208 = t7 * (thd[1] * thd[1]);
-        let t209 = k[24] * t208;
-        let t210 = t127 - t209;
-        let t211 = k[11] * t210;
-        let t212 = k[22] * t208;
-        let t213 = t212 + t163;
-        let t214 = k[11] * t213;
-        let t215 = t206 * t207
-            + t204
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t197 * t206
-                            + t204
-                                * (T::from_f64(-0.8660254037844386) * t211
-                                    - T::from_f64(0.5) * t214))));
-        let t216 = k[0] * t93;
-        let t217 = t216 + t87;
-        let t218 = k[11] * t217;
-        let t219 = T::from_f64(0.8660254037844386) * t199 - T::from_f64(0.5) * t198;
-        let t220 = (t21 + t63) * k[11];
-        let t221 = T::from_f64(1.0) / (t219 * t219 + t220 * t220);
-        let t222 = T::from_f64(0.8660254037844386) * t196 - T::from_f64(0.5) * t193;
-        let t223 = T::from_f64(2.0) * t219;
-        let t224 = T::from_f64(2.0) * t220;
-        let t225 = t222 * t223 + t218 * t224;
-        let t226 = t220 * t221;
-        let t227 = t226 * t221;
-        let t228 = t218 * t221 - t225 * t227;
-        let t229 = t219 * t221;
-        let t230 = k[14] * (T::from_f64(2.0) * (t222 * t226 - t218 * t229));
-        let t231 = t229 * t221;
-        let t232 = t222 * t221 - t225 * t231;
-        let t233 = k[0] * (thd[1] * t92);
-        let t234 = t104 - t233;
-        let t235 = k[14]
-            * (T::from_f64(2.0)
-                * (t222 * t228
-                    + t226
-                        * (T::from_f64(0.8660254037844386) * t214
-                            - T::from_f64(0.5) * t211)
-                    - (t218 * t232 + t229 * (k[11] * t234))));
-        let t236 = t228 * t230 + t226 * t235;
-        let t237 = k[41] * (T::from_f64(2.0) * (t209 + k[8] * t210));
-        let t238 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t215 - T::from_f64(0.5) * t236)
-            + k[8] * t237;
-        let t239 = t148 * t154 * t155 * t156 * t157;
-        let t240 = t175 * t177;
-        let t241 = t168 * t177;
-        let t242 = t240 * t183 - t241 * t178;
-        let t243 = t240 * t171 - t242 * t179;
-        let t244 = T::from_f64(0.8660254037844386) * t239 + T::from_f64(0.5) * t243;
-        let t245 = t218 * t230;
-        let t246 = t221 * t245;
-        let t247 = t222 * t230;
-        let t248 = t231 * t245 - t227 * t247;
-        let t249 = t223 * t248;
-        let t250 = t201 * (t203 * (t205 * (t197 * t207)));
-        let t251 = T::from_f64(0.5) * (t246 - t249)
-            - T::from_f64(0.8660254037844386) * t250;
-        let t252 = t190 + t238 + t136 + k[49] * (T::from_f64(2.0) * t127)
-            - k[11] * (t244 + t251 + t141) - h_ext[0];
-        let t253 = k[41] * (T::from_f64(2.0) * (t164 + k[8] * t165));
-        let t254 = k[11]
-            * (T::from_f64(-0.5) * t167 - T::from_f64(0.8660254037844386) * t188)
-            + k[8] * t253;
-        let t255 = k[41] * (T::from_f64(2.0) * (k[8] * t213 - t212));
-        let t256 = k[11]
-            * (T::from_f64(0.8660254037844386) * t236 - T::from_f64(0.5) * t215)
-            + k[8] * t255;
-        let t257 = k[11] * t76;
-        let t258 = t39 * k[11];
-        let t259 = T::from_f64(2.0) * t258;
-        let t260 = (T::from_f64(1.0) - t258 * t258).sqrt();
-        let t261 = T::from_f64(1.0) / (T::from_f64(2.0) * t260);
-        let t262 = T::from_f64(1.0) / t260;
-        let t263 = t262 * t262;
-        let t264 = t257 * t259 * t261 * t263;
-        let t265 = k[14] * (T::from_f64(2.0) * (t257 * t262));
-        let t266 = T::from_f64(0.8660254037844386) * t243 - T::from_f64(0.5) * t239;
-        let t267 = T::from_f64(0.8660254037844386) * (t249 - t246)
-            - T::from_f64(0.5) * t250;
-        let t268 = t254 + t256
-            + k[11]
-                * (t264 * t265
-                    + t262
-                        * (k[14]
+        let t2 = k[0] * t1;
+        let t3 = k[59] - t2;
+        let t4 = th[1].sin();
+        let t5 = th[1].cos();
+        let t6 = t5 * k[25];
+        let t7 = t3 - t6;
+        let t8 = th[2].sin();
+        let t9 = th[2].cos();
+        let t10 = k[21] + t9 * k[23];
+        let t11 = k[21] + t5 * k[23];
+        let t12 = t9 * k[25];
+        let t13 = t3 - t12;
+        let t14 = t10 * t7 + t11 * t13;
+        let t15 = t14 * t14;
+        let t16 = k[0] * (t0 - t8);
+        let t17 = k[0] * (t0 - t4);
+        let t18 = t11 * t16 + t10 * t17;
+        let t19 = t17 * t13 - t7 * t16;
+        let t20 = t15 * (t18 * t18 + t19 * t19 + t15);
+        let t21 = T::from_f64(1.0) / t20;
+        let t22 = t15 * t21;
+        let t23 = t4 - t8;
+        let t24 = k[53] * (t4 * t8);
+        let t25 = t22
+            * ((T::from_f64(0.5) * (t13 * t13 + t10 * t10)
+                + T::from_f64(0.5) * (t16 * t16))
+                * (t5 * (k[60] + (t1 + t9) * k[61])
+                    + (t0 * (t23 * k[62]) + (k[63] - k[61] * (t1 * t9) - t24))));
+        let t26 = t22
+            * ((T::from_f64(0.5) * (t7 * t7 + t11 * t11)
+                + T::from_f64(0.5) * (t17 * t17))
+                * (t9 * (k[60] + (t1 + t5) * k[61])
+                    + (t0 * (k[53] * t23) + (k[63] - k[61] * (t1 * t5) - t24))));
+        let t27 = t7 * t25 + t13 * t26;
+        let t28 = -t14;
+        let t29 = t11 * t25 - t10 * t26;
+        let t30 = t17 * t25 + t16 * t26;
+        let t31 = k[11] - (t27 * t27 + t29 * t29 + t30 * t30);
+        let t32 = t28 * (t21 * t31).sqrt();
+        let t33 = t27 - t18 * t32;
+        let t34 = t29 - t19 * t32;
+        let t35 = t34 - t11;
+        let t36 = t30 - t28 * t32;
+        let t37 = t36 - t16;
+        let t38 = t35 * t37;
+        let t39 = t36 - t17;
+        let t40 = t10 + t34;
+        let t41 = t39 * t40;
+        let t42 = t38 - t41;
+        let t43 = t33 - t13;
+        let t44 = t39 * t43;
+        let t45 = t33 - t7;
+        let t46 = t45 * t37;
+        let t47 = t44 - t46;
+        let t48 = t45 * t40;
+        let t49 = t35 * t43;
+        let t50 = t48 - t49;
+        let t51 = t33 * t42 + t34 * t47 + t36 * t50;
+        let t52 = T::from_f64(1.0) / t51;
+        let t53 = t49 - t48;
+        let t54 = t46 - t44;
+        let t55 = k[51] + t2 + t33;
+        let t56 = k[20] + k[0] * t55;
+        let t57 = t36 - k[0] * t0;
+        let t58 = t0 * t56 + k[0] * (t1 * t57);
+        let t59 = thd[0] * t58;
+        let t60 = t33 * t37 - t36 * t43;
+        let t61 = k[23] * t34;
+        let t62 = k[25] * t55;
+        let t63 = t61 - k[46] - t62;
+        let t64 = t4 * t63 + k[0] * (t5 * t57);
+        let t65 = thd[1] * t64;
+        let t66 = t36 * t45 - t33 * t39;
+        let t67 = k[20] - t61 - t62;
+        let t68 = t8 * t67 + k[0] * (t9 * t57);
+        let t69 = thd[2] * t68;
+        let t70 = t52 * (t54 * t59 - t60 * t65 - t66 * t69);
+        let t71 = t70 * t70;
+        let t72 = t41 - t38;
+        let t73 = t36 * t40 - t34 * t37;
+        let t74 = t34 * t39 - t36 * t35;
+        let t75 = t52 * (t72 * t59 - t73 * t65 - t74 * t69);
+        let t76 = thd[0] * t0;
+        let t77 = t34 * t43;
+        let t78 = t33 * t40;
+        let t79 = t77 - t78;
+        let t80 = t33 * t35;
+        let t81 = t34 * t45;
+        let t82 = t80 - t81;
+        let t83 = t52 * (t53 * t59 - t79 * t65 - t82 * t69);
+        let t84 = thd[0] * t1;
+        let t85 = t71 + t75 * (t76 * k[0] + t75) + t83 * (t84 * k[0] + t83);
+        let t86 = t1 * t83;
+        let t87 = thd[0] * (t84 * t56 + t0 * (k[0] * t75) + k[0] * (t86 - t76 * t57));
+        let t88 = t85 + t87;
+        let t89 = thd[1] * t4;
+        let t90 = thd[1] * t5;
+        let t91 = t75 * (t75 - t89 * k[25]) + t70 * (t89 * k[23] + t70)
+            + t83 * (t90 * k[0] + t83);
+        let t92 = k[23] * t70;
+        let t93 = k[25] * t75;
+        let t94 = t5 * t83;
+        let t95 = thd[1] * (t90 * t63 + t4 * (t92 - t93) + k[0] * (t94 - t89 * t57));
+        let t96 = t91 + t95;
+        let t97 = thd[2] * t8;
+        let t98 = thd[2] * t9;
+        let t99 = t75 * (t75 - t97 * k[25]) + t70 * (t70 - t97 * k[23])
+            + t83 * (t98 * k[0] + t83);
+        let t100 = t9 * t83;
+        let t101 = thd[2] * (t98 * t67 - t8 * (t92 + t93) + k[0] * (t100 - t97 * t57));
+        let t102 = t99 + t101;
+        let t103 = t52 * (t53 * t88 - t79 * t96 - t82 * t102);
+        let t104 = k[7] * t103 - k[8];
+        let t105 = t52 * (t72 * t88 - t73 * t96 - t74 * t102);
+        let t106 = t0 * t105;
+        let t107 = T::from_f64(1.0) / (k[11] - t34 * t34);
+        let t108 = t86 + t0 * t75;
+        let t109 = t75 - t97 * k[25];
+        let t110 = t70 - t97 * k[23];
+        let t111 = T::from_f64(0.8660254037844386) * t109 - T::from_f64(0.5) * t110;
+        let t112 = T::from_f64(0.8660254037844386) * (k[24] + t12 + t55)
+            - T::from_f64(0.5) * t40;
+        let t113 = T::from_f64(2.0) * t112;
+        let t114 = T::from_f64(1.0) / (k[11] - t112 * t112);
+        let t115 = t114 * t114;
+        let t116 = t111 * t113 * t115;
+        let t117 = k[12] * t116;
+        let t118 = k[12] * t114;
+        let t119 = thd[2] * thd[2];
+        let t120 = t9 * t119;
+        let t121 = t105 - k[25] * t120;
+        let t122 = t112 * t111;
+        let t123 = k[12] * (T::from_f64(2.0) * (t114 * t122));
+        let t124 = t111 * (t114 * t123);
+        let t125 = t52 * (t54 * t88 - t60 * t96 - t66 * t102);
+        let t126 = t125 - t120 * k[23];
+        let t127 = t124
+            + t112
+                * (t116 * t123
+                    + t114
+                        * (k[12]
                             * (T::from_f64(2.0)
-                                * (t257 * t264 + t262 * (k[11] * t163)))))
-            + k[8] * (k[41] * (T::from_f64(2.0) * (k[8] * t163)))
-            + k[49] * (T::from_f64(2.0) * t163)
-            - k[11] * (t266 + t267 + t259 * (t261 * (t263 * (t257 * t265)))) - h_ext[1];
-        let t269 = k[41] * (T::from_f64(2.0) * (t185 + k[8] * t186));
-        let t270 = k[8] * t269 - k[11] * (t177 * t184 + t176 * t187);
-        let t271 = k[41] * (T::from_f64(2.0) * (t233 + k[8] * t234));
-        let t272 = k[8] * t271 - k[11] * (t232 * t230 + t229 * t235);
-        let t273 = k[11] * (t241 * t171 + t242 * t180) - k[18];
-        let t274 = k[11] * (t221 * t247 + t224 * t248) - k[18];
-        let t275 = t270 + t272 + t130 + k[49] * (T::from_f64(2.0) * t104)
-            - (t273 + t274 + t140 - k[38]) - h_ext[2];
-        let t276 = tau[0]
+                                * (t122 * t116
+                                    + t114
+                                        * (t111 * t111
+                                            + t112
+                                                * (T::from_f64(0.8660254037844386) * t121
+                                                    - T::from_f64(0.5) * t126))))));
+        let t128 = k[0] * t98 + t83;
+        let t129 = t113
+            * (t115 * (k[12] * (t109 * t109 + t110 * t110 + t128 * t128) - t122 * t123));
+        let t130 = t75 - t89 * k[25];
+        let t131 = t89 * k[23] + t70;
+        let t132 = T::from_f64(-0.8660254037844386) * t130 - T::from_f64(0.5) * t131;
+        let t133 = T::from_f64(-0.8660254037844386) * (k[24] + t6 + t55)
+            - T::from_f64(0.5) * t35;
+        let t134 = T::from_f64(2.0) * t133;
+        let t135 = T::from_f64(1.0) / (k[11] - t133 * t133);
+        let t136 = t135 * t135;
+        let t137 = t132 * t134 * t136;
+        let t138 = k[12] * t137;
+        let t139 = k[12] * t135;
+        let t140 = thd[1] * thd[1];
+        let t141 = t5 * t140;
+        let t142 = t105 - k[25] * t141;
+        let t143 = t133 * t132;
+        let t144 = k[12] * (T::from_f64(2.0) * (t135 * t143));
+        let t145 = t132 * (t135 * t144);
+        let t146 = t141 * k[23] + t125;
+        let t147 = t145
+            + t133
+                * (t137 * t144
+                    + t135
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t143 * t137
+                                    + t135
+                                        * (t132 * t132
+                                            + t133
+                                                * (T::from_f64(-0.8660254037844386) * t142
+                                                    - T::from_f64(0.5) * t146))))));
+        let t148 = k[0] * t90 + t83;
+        let t149 = t145
+            - t134
+                * (t136
+                    * (k[12] * (t130 * t130 + t131 * t131 + t148 * t148) - t143 * t144));
+        let t150 = thd[0] * thd[0];
+        let t151 = T::from_f64(2.0) * t109 * t117 + t118 * (T::from_f64(2.0) * t121)
+            - T::from_f64(0.8660254037844386) * t127
+            - T::from_f64(0.8660254037844386) * (t129 - t124)
+            + (T::from_f64(2.0) * t130 * t138 + t139 * (T::from_f64(2.0) * t142)
+                + T::from_f64(0.8660254037844386) * t147
+                - T::from_f64(0.8660254037844386) * t149
+                + (k[9] * (t1 * t150) + (k[27] * (t120 + t141) + k[28] * t105)
+                    + t107
+                        * (thd[0] * (t84 * k[17] + k[14] * (t107 * (t34 * (t0 * t70))))
+                            + (k[16] * (t107 * (t34 * (t75 * t70))) + k[13] * t105))))
+            - h_ext[0];
+        let t152 = k[13] * t125;
+        let t153 = T::from_f64(2.0) * t110 * t117 + t118 * (T::from_f64(2.0) * t126)
+            + T::from_f64(0.5) * t127 - T::from_f64(0.5) * (t124 - t129)
+            + (T::from_f64(2.0) * t131 * t138 + t139 * (T::from_f64(2.0) * t146)
+                + T::from_f64(0.5) * t147 - T::from_f64(0.5) * t149
+                + (k[30] * (t120 - t141) + k[28] * t125
+                    + t107
+                        * (t152
+                            + t34
+                                * (t107
+                                    * (t34 * (-t152 - k[16] * (t107 * (t34 * t71)))
+                                        - k[13] * (t75 * t75 + t83 * t83)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t108)))))) - h_ext[1];
+        let t154 = T::from_f64(2.0) * t128 * t117
+            + t118 * (T::from_f64(2.0) * (t103 - k[0] * (thd[2] * t97)))
+            + (T::from_f64(2.0) * t148 * t138
+                + t139 * (T::from_f64(2.0) * (t103 - k[0] * (thd[1] * t89)))
+                + (k[31] + k[32] * (t0 * t150 + (t8 * t119 + t4 * t140)) + k[28] * t103
+                    + t107
+                        * (thd[0] * (k[14] * (t107 * (t34 * (t1 * t70))) - t76 * k[17])
+                            + (k[16] * (t107 * (t34 * (t70 * t83))) + k[13] * t103))))
+            - h_ext[2];
+        let t155 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * (k[0] * (t130 - t106)) - t2 * t132
-                    + (t88 * t134 + t0 * (k[0] * (t136 - t135)))
-                    - (t1 * (k[16] + thd[0] * t134 + k[0] * (k[17] + t140))
-                        - t0 * (thd[0] * t132 - k[0] * (k[11] * t141)))
-                    - t64 * (t57 * (t47 * t252 + t52 * t268 + t55 * t275))));
-        let t277 = t64 * t57;
-        let t278 = t55 * t277;
-        let t279 = k[11] * t278;
-        let t280 = t47 * t277;
-        let t281 = k[11] * t280;
-        let t282 = T::from_f64(0.5) * t281;
-        let t283 = t52 * t277;
-        let t284 = k[11] * t283;
-        let t285 = T::from_f64(0.8660254037844386) * t284;
-        let t286 = T::from_f64(2.0) * (k[14] * (t176 * t279 + t172 * (t282 + t285)));
-        let t287 = T::from_f64(2.0) * (k[41] * (k[8] * t278));
-        let t288 = k[8] * t287;
-        let t289 = k[11] * (t176 * t286) + t288;
-        let t290 = T::from_f64(2.0) * (k[14] * (t229 * t279 + t226 * (t282 - t285)));
-        let t291 = k[11] * (t229 * t290) + t288;
-        let t292 = T::from_f64(2.0) * (k[41] * (k[8] * (t4 - t278) - t4));
-        let t293 = t18 - t280;
-        let t294 = T::from_f64(2.0)
-            * (k[14] * (t119 * (k[11] * (t278 - t4)) + t122 * (k[11] * t293)));
-        let t295 = k[8] * t292 - k[11] * (t119 * t294);
-        let t296 = t57 * (-(t289 + T::from_f64(2.0) * (k[49] * t278) + t291) + t295);
-        let t297 = T::from_f64(0.5) * t284;
-        let t298 = T::from_f64(0.8660254037844386) * t281;
-        let t299 = t153 * (T::from_f64(2.0) * (k[14] * (t153 * (t297 - t298))));
-        let t300 = t172 * t286;
-        let t301 = k[11]
-            * (T::from_f64(-0.5) * t299 - T::from_f64(0.8660254037844386) * t300);
-        let t302 = T::from_f64(2.0) * (k[41] * (k[8] * t283));
-        let t303 = k[8] * t302;
-        let t304 = t226 * t290;
-        let t305 = t204 * (T::from_f64(2.0) * (k[14] * (t204 * (t298 + t297))));
-        let t306 = k[11]
-            * (T::from_f64(0.8660254037844386) * t304 - T::from_f64(0.5) * t305) - t303;
-        let t307 = t57
-            * (t301 - t303 - T::from_f64(2.0) * (k[49] * t283) + t306
-                - k[11] * (t262 * (T::from_f64(2.0) * (k[14] * (t262 * t284)))) - t303);
-        let t308 = k[11]
-            * (T::from_f64(0.8660254037844386) * t299 - T::from_f64(0.5) * t300);
-        let t309 = T::from_f64(2.0) * (k[41] * (k[8] * t280));
-        let t310 = k[8] * t309;
-        let t311 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t305 - T::from_f64(0.5) * t304);
-        let t312 = T::from_f64(2.0) * (k[41] * (k[8] * t293 - t18));
-        let t313 = k[11] * (t122 * t294) + k[8] * t312;
-        let t314 = t57
-            * (t308 - t310 - T::from_f64(2.0) * (k[49] * t280) + (t311 - t310) + t313);
-        let t315 = t64 * (t58 * t296 - t52 * t307 - t47 * t314)
-            + t1 * (k[0] * (t295 - t292)) + t0 * (k[0] * (t313 - t312)) + k[56];
-        let t316 = T::from_f64(1.0) / t315;
-        let t317 = t82 - t81;
-        let t318 = t70 * (t317 * t296 - t66 * t307 - t78 * t314)
-            + t7 * (k[0] * (t287 - t291))
-            + t6
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * (t302 + t306)
-                        + T::from_f64(0.5) * (t310 - t311 - t309)));
-        let t319 = t318 * t316;
-        let t320 = k[0] * t7;
-        let t321 = t70 * t57;
-        let t322 = t83 * t321;
-        let t323 = T::from_f64(2.0) * (k[41] * (k[8] * (t320 - t322) - t320));
-        let t324 = t6 * k[22];
-        let t325 = t66 * t321;
-        let t326 = t324 - t325;
-        let t327 = k[11] * t326;
-        let t328 = t6 * k[24];
-        let t329 = t78 * t321;
-        let t330 = t328 + t329;
-        let t331 = k[57] * t330;
-        let t332 = T::from_f64(2.0)
-            * (k[14]
-                * (t229 * (k[11] * (t322 - t320))
-                    + t226
-                        * (T::from_f64(0.8660254037844386) * t327
-                            - T::from_f64(0.5) * t331)));
-        let t333 = k[8] * t323 - k[11] * (t229 * t332);
-        let t334 = k[11] * t322;
-        let t335 = k[11] * t329;
-        let t336 = k[11] * t325;
-        let t337 = T::from_f64(2.0)
-            * (k[14]
-                * (t176 * t334
-                    + t172
-                        * (T::from_f64(0.5) * t335
-                            + T::from_f64(0.8660254037844386) * t336)));
-        let t338 = T::from_f64(2.0) * (k[41] * (k[8] * t322));
-        let t339 = k[8] * t338;
-        let t340 = k[11] * (t176 * t337) + t339;
-        let t341 = T::from_f64(2.0) * (k[14] * (t119 * t334 - t122 * t335));
-        let t342 = t57
-            * (t333 - (t340 + T::from_f64(2.0) * (k[49] * t322))
-                + (k[57] * (t119 * t341) - t339));
-        let t343 = t153
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t153
-                        * (T::from_f64(0.5) * t336
-                            - T::from_f64(0.8660254037844386) * t335))));
-        let t344 = t172 * t337;
-        let t345 = k[11]
-            * (T::from_f64(-0.5) * t343 - T::from_f64(0.8660254037844386) * t344);
-        let t346 = T::from_f64(2.0) * (k[41] * (k[8] * t325));
-        let t347 = k[8] * t346;
-        let t348 = t226 * t332;
-        let t349 = t204
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t204
-                        * (T::from_f64(-0.8660254037844386) * t331
-                            - T::from_f64(0.5) * t327))));
-        let t350 = T::from_f64(2.0) * (k[41] * (k[8] * t326 - t324));
-        let t351 = k[11]
-            * (T::from_f64(0.8660254037844386) * t348 - T::from_f64(0.5) * t349)
-            + k[8] * t350;
-        let t352 = t57
-            * (t345 - t347 - T::from_f64(2.0) * (k[49] * t325) + t351
-                - k[11] * (t262 * (T::from_f64(2.0) * (k[14] * (t262 * t336)))) - t347);
-        let t353 = k[11]
-            * (T::from_f64(0.8660254037844386) * t343 - T::from_f64(0.5) * t344);
-        let t354 = T::from_f64(2.0) * (k[41] * (k[8] * t329));
-        let t355 = k[8] * t354;
-        let t356 = T::from_f64(2.0) * (k[41] * (t328 - k[8] * t330));
-        let t357 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t349 - T::from_f64(0.5) * t348)
-            + k[8] * t356;
-        let t358 = t57
-            * (t353 - t355 - T::from_f64(2.0) * (k[49] * t329) + t357
-                + (k[11] * (t122 * t341) - t355));
-        let t359 = k[56]
-            + (t70 * (t317 * t342 - t66 * t352 - t78 * t358)
-                + t7 * (k[0] * (t333 - t323))
-                + t6
-                    * (k[0]
-                        * (T::from_f64(0.8660254037844386) * (t351 - t350)
-                            + T::from_f64(0.5) * (t356 - t357)))) - t318 * t319;
-        let t360 = T::from_f64(1.0) / t359;
-        let t361 = k[41] * (T::from_f64(2.0) * (k[8] * t217 - t216));
-        let t362 = k[0] * (k[8] * t361 - k[11] * (t229 * t230) - t361);
-        let t363 = t226 * t230;
-        let t364 = t204 * t207;
-        let t365 = k[41] * (T::from_f64(2.0) * (k[8] * t195 - t194));
-        let t366 = k[41] * (T::from_f64(2.0) * (t191 + k[8] * t192));
-        let t367 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (k[11]
-                    * (T::from_f64(0.8660254037844386) * t363 - T::from_f64(0.5) * t364)
-                    + k[8] * t365 - t365)
-                + T::from_f64(0.5)
-                    * (t366
-                        - (k[11]
-                            * (T::from_f64(-0.8660254037844386) * t364
-                                - T::from_f64(0.5) * t363) + k[8] * t366)));
-        let t368 = tau[1]
+                + (t1 * t104 + k[7] * t106
+                    + t107
+                        * (t70 * (t34 * (t107 * (thd[0] * k[15] + k[14] * t108)))
+                            + k[17] * (t106 + t1 * t103))
+                    - t58 * (t52 * (t42 * t151 + t47 * t153 + t50 * t154))));
+        let t156 = k[17] * t107;
+        let t157 = t58 * t52;
+        let t158 = t50 * t157;
+        let t159 = t107 * t158;
+        let t160 = T::from_f64(2.0) * (t118 * t158);
+        let t161 = T::from_f64(2.0) * (t139 * t158);
+        let t162 = t52
+            * (t1 * t156 - k[13] * t159 + t1 * k[7] - k[28] * t158 - t160 - t161);
+        let t163 = t47 * t157;
+        let t164 = t42 * t157;
+        let t165 = T::from_f64(0.5) * t163;
+        let t166 = t133
+            * (t135
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t135
+                            * (t133
+                                * (T::from_f64(-0.8660254037844386) * t164 - t165))))));
+        let t167 = T::from_f64(-2.0) * (t139 * t163) - T::from_f64(0.5) * t166;
+        let t168 = t107 * t163;
+        let t169 = t112
+            * (t114
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t114
+                            * (t112
+                                * (T::from_f64(0.8660254037844386) * t164 - t165))))));
+        let t170 = T::from_f64(2.0) * (t118 * t163) + T::from_f64(0.5) * t169;
+        let t171 = t52
+            * (t167
+                + (k[13] * (t34 * (t107 * (t34 * t168)) - t168) - k[28] * t163 - t170));
+        let t172 = t107 * t164;
+        let t173 = T::from_f64(0.8660254037844386) * t169;
+        let t174 = T::from_f64(2.0) * (t118 * t164);
+        let t175 = T::from_f64(2.0) * (t139 * t164)
+            + T::from_f64(0.8660254037844386) * t166;
+        let t176 = t52
+            * (t0 * (k[7] + t156) - k[13] * t172 - k[28] * t164 + (t173 - t174) - t175);
+        let t177 = k[32] * t158;
+        let t178 = k[10] + (t58 * (t53 * t162 - t47 * t171 - t42 * t176) + k[18] * t107)
+            + t1 * (t177 - k[17] * t159) - t0 * (k[17] * t172 + k[9] * t164);
+        let t179 = T::from_f64(1.0) / t178;
+        let t180 = t78 - t77;
+        let t181 = k[30] * t163;
+        let t182 = k[27] * t164;
+        let t183 = t64 * (t180 * t162 - t60 * t171 - t73 * t176)
+            + t5 * (t177 - k[0] * t161)
+            + t4
+                * (t181 - t182
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t167
+                            + T::from_f64(0.5) * t175));
+        let t184 = t183 * t179;
+        let t185 = k[11] - T::from_f64(0.7499999999999999) * (t55 * t55);
+        let t186 = T::from_f64(0.25) * t34;
+        let t187 = T::from_f64(0.8660254037844386) * t55;
+        let t188 = T::from_f64(1.0) / (t185 - t34 * (t186 + t187));
+        let t189 = t64 * t52;
+        let t190 = t79 * t189;
+        let t191 = T::from_f64(2.0) * (t118 * t190);
+        let t192 = T::from_f64(2.0) * (t139 * t190);
+        let t193 = t52
+            * (t5 * (k[17] * t188) - k[13] * (t107 * t190) + t5 * k[7] - k[28] * t190
+                - t191 - t192);
+        let t194 = t60 * t189;
+        let t195 = t73 * t189;
+        let t196 = T::from_f64(0.5) * t194;
+        let t197 = t133
+            * (t135
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t135
+                            * (t133
+                                * (T::from_f64(-0.8660254037844386) * t195 - t196))))));
+        let t198 = T::from_f64(-2.0) * (t139 * t194) - T::from_f64(0.5) * t197;
+        let t199 = t4 * t188;
+        let t200 = t107 * t194;
+        let t201 = t112
+            * (t114
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t114
+                            * (t112
+                                * (T::from_f64(0.8660254037844386) * t195 - t196))))));
+        let t202 = T::from_f64(2.0) * (t118 * t194) + T::from_f64(0.5) * t201;
+        let t203 = t52
+            * (t198
+                + (k[29] * t199 + k[13] * (t34 * (t107 * (t34 * t200)) - t200)
+                    + t4 * k[34] - k[28] * t194 - t202));
+        let t204 = T::from_f64(0.8660254037844386) * t201;
+        let t205 = T::from_f64(2.0) * (t118 * t195);
+        let t206 = T::from_f64(2.0) * (t139 * t195)
+            + T::from_f64(0.8660254037844386) * t197;
+        let t207 = t52
+            * (t4 * k[33] - (k[26] * t199 + k[13] * (t107 * t195)) - k[28] * t195
+                + (t204 - t205) - t206);
+        let t208 = k[32] * t190;
+        let t209 = k[30] * t194;
+        let t210 = k[27] * t195;
+        let t211 = k[35] + (t64 * (t180 * t193 - t60 * t203 - t73 * t207) + k[18] * t188)
+            + t5 * (t208 - k[0] * t192)
+            + t4
+                * (t209 - t210
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t198
+                            + T::from_f64(0.5) * t206)) - t183 * t184;
+        let t212 = T::from_f64(1.0) / t211;
+        let t213 = k[33] * t105;
+        let t214 = k[37] * t55;
+        let t215 = k[29] * t34;
+        let t216 = k[36] * t55;
+        let t217 = t4 * t70;
+        let t218 = k[29] * t125;
+        let t219 = k[26] * t105;
+        let t220 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t7 * (k[0] * (t272 - t271)) - t92 * t362
-                    + (t93 * t367
-                        + t6
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t256 - t255)
-                                    + T::from_f64(0.5) * (t237 - t238))))
-                    - (t7 * (k[16] + thd[1] * t367 + k[0] * (k[17] + t274))
-                        - t6
-                            * (thd[1] * t362
-                                + k[0]
-                                    * (T::from_f64(0.5) * (k[11] * t251)
-                                        - T::from_f64(0.8660254037844386) * (k[11] * t267))))
-                    - t70 * (t57 * (t78 * t252 + t66 * t268 + t83 * t275))))
-            - t276 * t319;
-        let t369 = t85 - t84;
-        let t370 = t74 * (t369 * t296 - t72 * t307 - t79 * t314)
-            + t11 * (k[0] * (t287 - t289))
-            + t10
+                + (t4 * (t213 + k[34] * t125) + t5 * t104
+                    + t188
+                        * (t188
+                            * (t75
+                                * (t4
+                                    * (t75 * (k[41] * t34 + k[38] * t55)
+                                        + t70 * (k[42] * t34 + k[39] * t55))
+                                    + (thd[1] * (k[40] * t34 + t214)
+                                        + t5 * (t83 * (t215 + t216))))
+                                + t70
+                                    * (t34 * (thd[1] * k[43] + k[44] * t217 + k[26] * t94)
+                                        + t55 * (thd[1] * k[40] + k[45] * t217 + k[29] * t94)))
+                            + (t4 * (t218 - t219) + k[17] * (t5 * t103)))
+                    - t64 * (t52 * (t73 * t151 + t60 * t153 + t79 * t154))))
+            - t155 * t184;
+        let t221 = t81 - t80;
+        let t222 = t68 * (t221 * t162 - t66 * t171 - t74 * t176)
+            + t9 * (t177 - k[0] * t160)
+            + t8
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * (t303 - t301 - t302)
-                        + T::from_f64(0.5) * (t310 - t308 - t309)));
-        let t371 = t370 * t316;
-        let t372 = t74 * (t369 * t342 - t72 * t352 - t79 * t358)
-            + t11 * (k[0] * (t338 - t340))
-            + t10
+                    * (T::from_f64(0.8660254037844386) * t170
+                        + T::from_f64(0.5) * (t174 - t173)) - (t181 + t182));
+        let t223 = t222 * t179;
+        let t224 = t68 * (t221 * t193 - t66 * t203 - t74 * t207)
+            + t9 * (t208 - k[0] * t191)
+            + t8
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * (t347 - t345 - t346)
-                        + T::from_f64(0.5) * (t355 - t353 - t354))) - t318 * t371;
-        let t373 = t360 * t372;
-        let t374 = k[0] * t11;
-        let t375 = t74 * t57;
-        let t376 = t86 * t375;
-        let t377 = T::from_f64(2.0) * (k[41] * (k[8] * (t374 - t376) - t374));
-        let t378 = t79 * t375;
-        let t379 = t10 * k[24];
-        let t380 = -t378 - t379;
-        let t381 = k[11] * t380;
-        let t382 = t72 * t375;
-        let t383 = t10 * k[22];
-        let t384 = -t382 - t383;
-        let t385 = k[11] * t384;
-        let t386 = T::from_f64(2.0)
-            * (k[14]
-                * (t176 * (k[11] * (t376 - t374))
-                    + t172
-                        * (T::from_f64(-0.5) * t381
-                            - T::from_f64(0.8660254037844386) * t385)));
-        let t387 = k[8] * t377 - k[11] * (t176 * t386);
-        let t388 = k[11] * t376;
-        let t389 = k[11] * t378;
-        let t390 = k[11] * t382;
-        let t391 = T::from_f64(2.0)
-            * (k[14]
-                * (t229 * t388
-                    + t226
-                        * (T::from_f64(0.5) * t389
-                            - T::from_f64(0.8660254037844386) * t390)));
-        let t392 = k[8] * (T::from_f64(2.0) * (k[41] * (k[8] * t376)));
-        let t393 = T::from_f64(2.0) * (k[14] * (t119 * t388 - t122 * t389));
-        let t394 = t153
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t153
-                        * (T::from_f64(0.8660254037844386) * t381
-                            - T::from_f64(0.5) * t385))));
-        let t395 = t172 * t386;
-        let t396 = T::from_f64(2.0) * (k[41] * (t383 + k[8] * t384));
-        let t397 = k[11]
-            * (T::from_f64(-0.5) * t394 - T::from_f64(0.8660254037844386) * t395)
-            + k[8] * t396;
-        let t398 = t226 * t391;
-        let t399 = t204
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t204
-                        * (T::from_f64(0.8660254037844386) * t389
-                            + T::from_f64(0.5) * t390))));
-        let t400 = k[8] * (T::from_f64(2.0) * (k[41] * (k[8] * t382)));
-        let t401 = T::from_f64(2.0) * (k[41] * (t379 + k[8] * t380));
-        let t402 = k[11]
-            * (T::from_f64(0.8660254037844386) * t394 - T::from_f64(0.5) * t395)
-            + k[8] * t401;
-        let t403 = k[8] * (T::from_f64(2.0) * (k[41] * (k[8] * t378)));
-        let t404 = k[56]
-            + (t74
-                * (t369
-                    * (t57
-                        * (t387 - T::from_f64(2.0) * (k[49] * t376)
-                            - (k[11] * (t229 * t391) + t392)
-                            - (k[11] * (t119 * t393) + t392)))
-                    - t72
-                        * (t57
-                            * (t397 - T::from_f64(2.0) * (k[49] * t382)
-                                + (k[11]
-                                    * (T::from_f64(0.8660254037844386) * t398
-                                        - T::from_f64(0.5) * t399) - t400)
-                                - k[11]
-                                    * (t262 * (T::from_f64(2.0) * (k[14] * (t262 * t390))))
-                                - t400))
-                    - t79
-                        * (t57
-                            * (t402 - T::from_f64(2.0) * (k[49] * t378)
-                                + (k[11]
-                                    * (T::from_f64(-0.8660254037844386) * t399
-                                        - T::from_f64(0.5) * t398) - t403)
-                                + (k[11] * (t122 * t393) - t403))))
-                + t11 * (k[0] * (t387 - t377))
-                + t10
-                    * (k[0]
-                        * (T::from_f64(0.8660254037844386) * (t396 - t397)
-                            + T::from_f64(0.5) * (t401 - t402)))) - t370 * t371
-            - t372 * t373;
-        let t405 = k[41] * (T::from_f64(2.0) * (k[8] * t174 - t173));
-        let t406 = k[0] * (k[8] * t405 - k[11] * (t176 * t177) - t405);
-        let t407 = k[41] * (T::from_f64(2.0) * (t145 + k[8] * t146));
-        let t408 = t153 * t154;
-        let t409 = t172 * t177;
-        let t410 = k[41] * (T::from_f64(2.0) * (t142 + k[8] * t143));
-        let t411 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (t407
-                    - (k[11]
-                        * (T::from_f64(-0.5) * t408
-                            - T::from_f64(0.8660254037844386) * t409) + k[8] * t407))
-                + T::from_f64(0.5)
-                    * (t410
-                        - (k[11]
-                            * (T::from_f64(0.8660254037844386) * t408
-                                - T::from_f64(0.5) * t409) + k[8] * t410)));
-        let t412 = T::from_f64(1.0) / t404
+                    * (T::from_f64(0.8660254037844386) * t202
+                        + T::from_f64(0.5) * (t205 - t204)) - (t209 + t210))
+            - t183 * t223;
+        let t225 = t212 * t224;
+        let t226 = T::from_f64(1.0) / (t185 + t34 * (t187 - t186));
+        let t227 = t68 * t52;
+        let t228 = t82 * t227;
+        let t229 = T::from_f64(2.0) * (t118 * t228);
+        let t230 = t66 * t227;
+        let t231 = t74 * t227;
+        let t232 = T::from_f64(0.5) * t230;
+        let t233 = t133
+            * (t135
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t135
+                            * (t133
+                                * (T::from_f64(-0.8660254037844386) * t231 - t232))))));
+        let t234 = t107 * t230;
+        let t235 = t8 * t226;
+        let t236 = t112
+            * (t114
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t114
+                            * (t112
+                                * (T::from_f64(0.8660254037844386) * t231 - t232))))));
+        let t237 = T::from_f64(2.0) * (t118 * t230) + T::from_f64(0.5) * t236;
+        let t238 = T::from_f64(0.8660254037844386) * t236;
+        let t239 = T::from_f64(2.0) * (t118 * t231);
+        let t240 = k[35]
+            + (t68
+                * (t221
+                    * (t52
+                        * (t9 * (k[17] * t226) - k[13] * (t107 * t228) + t9 * k[7]
+                            - k[28] * t228 - t229 - T::from_f64(2.0) * (t139 * t228)))
+                    - t66
+                        * (t52
+                            * (T::from_f64(-2.0) * (t139 * t230)
+                                - T::from_f64(0.5) * t233
+                                + (k[13] * (t34 * (t107 * (t34 * t234)) - t234)
+                                    - k[29] * t235 + t8 * k[47] - k[28] * t230 - t237)))
+                    - t74
+                        * (t52
+                            * (T::from_f64(-2.0) * (t139 * t231)
+                                - T::from_f64(0.8660254037844386) * t233
+                                + (t8 * k[33] - (k[26] * t235 + k[13] * (t107 * t231))
+                                    - k[28] * t231 + (t238 - t239))))) + k[18] * t226)
+            + t9 * (k[32] * t228 - k[0] * t229)
+            + t8
+                * (k[0]
+                    * (T::from_f64(0.8660254037844386) * t237
+                        + T::from_f64(0.5) * (t239 - t238))
+                    - (k[30] * t230 + k[27] * t231)) - t222 * t223 - t224 * t225;
+        let t241 = t8 * t70;
+        let t242 = T::from_f64(1.0) / t240
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t11 * (k[0] * (t270 - t269)) - t99 * t406
-                        + (t100 * t411
-                            + t10
-                                * (k[0]
-                                    * (T::from_f64(0.8660254037844386) * (t253 - t254)
-                                        + T::from_f64(0.5) * (t189 - t190))))
-                        - (t11 * (k[16] + thd[2] * t411 + k[0] * (k[17] + t273))
-                            - t10
-                                * (thd[2] * t406
-                                    + k[0]
-                                        * (T::from_f64(0.8660254037844386) * (k[11] * t266)
-                                            + T::from_f64(0.5) * (k[11] * t244))))
-                        - t74 * (t57 * (t79 * t252 + t72 * t268 + t86 * t275))))
-                - t276 * t371 - t373 * t368);
-        let t413 = t360 * t368 - t373 * t412;
-        let t414 = t276 * t316 - t319 * t413 - t371 * t412;
-        let out_acc1 = t414;
-        let out_acc2 = t413;
-        let out_acc3 = t412;
-        let out_gram_z = t25;
-        let out_height = t36;
-        let out_det_phi_x = t56;
-        let out_pd1 = t315;
-        let out_pd2 = t359;
-        let out_pd3 = t404;
+                    + (t8 * (t213 + k[47] * t125) + t9 * t104
+                        + t226
+                            * (t226
+                                * (t75
+                                    * (t8
+                                        * (t75 * (k[44] * t34 + k[38] * t55)
+                                            + t70 * (k[42] * t34 + k[48] * t55))
+                                        + (thd[2] * (t214 + k[49] * t34)
+                                            + t9 * (t83 * (t216 - t215))))
+                                    + t70
+                                        * (t34 * (thd[2] * k[43] + k[41] * t241 + k[26] * t100)
+                                            + t55 * (thd[2] * k[49] + k[45] * t241 - k[29] * t100)))
+                                + (k[17] * (t9 * t103) - t8 * (t219 + t218)))
+                        - t68 * (t52 * (t74 * t151 + t66 * t153 + t82 * t154))))
+                - t155 * t223 - t225 * t220);
+        let t243 = t212 * t220 - t225 * t242;
+        let t244 = t155 * t179 - t184 * t243 - t223 * t242;
+        let out_acc1 = t244;
+        let out_acc2 = t243;
+        let out_acc3 = t242;
+        let out_gram_z = t20;
+        let out_height = t31;
+        let out_det_phi_x = t51;
+        let out_pd1 = t178;
+        let out_pd2 = t211;
+        let out_pd3 = t240;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -6823,661 +5002,460 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = thd[0] * t0;
-        let t3 = k[0] * (thd[0] * t2);
-        let t4 = k[0] * t1;
-        let t5 = k[43] - t4;
-        let t6 = th[1].sin();
-        let t7 = th[1].cos();
-        let t8 = t7 * k[24];
-        let t9 = t5 - t8;
-        let t10 = th[2].sin();
-        let t11 = th[2].cos();
-        let t12 = k[21] + t11 * k[22];
-        let t13 = k[21] + t7 * k[22];
-        let t14 = t11 * k[24];
-        let t15 = t5 - t14;
-        let t16 = t12 * t9 + t13 * t15;
-        let t17 = t16 * t16;
-        let t18 = k[0] * t0;
-        let t19 = k[0] * t10;
-        let t20 = t18 - t19;
-        let t21 = k[0] * t6;
-        let t22 = t18 - t21;
-        let t23 = t13 * t20 + t12 * t22;
-        let t24 = t22 * t15 - t9 * t20;
-        let t25 = t17 * (t23 * t23 + t24 * t24 + t17);
-        let t26 = T::from_f64(1.0) / t25;
-        let t27 = t17 * t26;
-        let t28 = t6 - t10;
-        let t29 = k[46] * (t6 * t10);
-        let t30 = t27
-            * ((T::from_f64(0.5) * (t15 * t15 + t12 * t12)
-                + T::from_f64(0.5) * (t20 * t20))
-                * (t7 * (k[44] + (t1 + t11) * k[45])
-                    + (t0 * (t28 * k[47]) + (k[48] - k[45] * (t1 * t11) - t29))));
-        let t31 = t27
-            * ((T::from_f64(0.5) * (t9 * t9 + t13 * t13)
-                + T::from_f64(0.5) * (t22 * t22))
-                * (t11 * (k[44] + (t1 + t7) * k[45])
-                    + (t0 * (k[46] * t28) + (k[48] - k[45] * (t1 * t7) - t29))));
-        let t32 = t9 * t30 + t15 * t31;
-        let t33 = -t16;
-        let t34 = t13 * t30 - t12 * t31;
-        let t35 = t22 * t30 + t20 * t31;
-        let t36 = k[39] - (t32 * t32 + t34 * t34 + t35 * t35);
-        let t37 = t33 * (t26 * t36).sqrt();
-        let t38 = t32 - t23 * t37;
-        let t39 = t34 - t24 * t37;
-        let t40 = t39 - t13;
-        let t41 = t35 - t33 * t37;
-        let t42 = t41 - t20;
-        let t43 = t40 * t42;
-        let t44 = t41 - t22;
-        let t45 = t12 + t39;
-        let t46 = t44 * t45;
-        let t47 = t43 - t46;
-        let t48 = t38 - t15;
-        let t49 = t44 * t48;
-        let t50 = t38 - t9;
-        let t51 = t50 * t42;
-        let t52 = t49 - t51;
-        let t53 = t50 * t45;
-        let t54 = t40 * t48;
-        let t55 = t53 - t54;
-        let t56 = t38 * t47 + t39 * t52 + t41 * t55;
-        let t57 = T::from_f64(1.0) / t56;
-        let t58 = t54 - t53;
-        let t59 = t51 - t49;
-        let t60 = k[42] + t4;
-        let t61 = t60 + t38;
-        let t62 = k[20] + k[0] * t61;
-        let t63 = t41 - t18;
-        let t64 = t0 * t62 + k[0] * (t1 * t63);
-        let t65 = thd[0] * t64;
-        let t66 = t38 * t42 - t41 * t48;
-        let t67 = k[20] - k[24] * t61;
-        let t68 = k[22] * t39;
-        let t69 = t67 + t68;
-        let t70 = t6 * t69 + k[0] * (t7 * t63);
-        let t71 = thd[1] * t70;
-        let t72 = t41 * t50 - t38 * t44;
-        let t73 = t67 - t68;
-        let t74 = t10 * t73 + k[0] * (t11 * t63);
-        let t75 = thd[2] * t74;
-        let t76 = t57 * (t59 * t65 - t66 * t71 - t72 * t75);
-        let t77 = t46 - t43;
-        let t78 = t41 * t45 - t39 * t42;
-        let t79 = t39 * t44 - t41 * t40;
-        let t80 = t57 * (t77 * t65 - t78 * t71 - t79 * t75);
-        let t81 = t39 * t48;
-        let t82 = t38 * t45;
-        let t83 = t81 - t82;
-        let t84 = t38 * t40;
-        let t85 = t39 * t50;
-        let t86 = t84 - t85;
-        let t87 = t57 * (t58 * t65 - t83 * t71 - t86 * t75);
-        let t88 = thd[0] * t1;
-        let t89 = t76 * t76 + t80 * (t2 * k[0] + t80) + t87 * (t88 * k[0] + t87);
-        let t90 = thd[0]
-            * (t88 * t62 + t0 * (k[0] * t80) + k[0] * (t1 * t87 - t2 * t63));
-        let t91 = t89 + t90;
-        let t92 = thd[1] * t6;
-        let t93 = thd[1] * t7;
-        let t94 = t80 * (t80 - t92 * k[24]) + t76 * (t92 * k[22] + t76)
-            + t87 * (t93 * k[0] + t87);
-        let t95 = k[22] * t76;
-        let t96 = k[24] * t80;
-        let t97 = thd[1]
-            * (t93 * t69 + t6 * (t95 - t96) + k[0] * (t7 * t87 - t92 * t63));
-        let t98 = t94 + t97;
-        let t99 = thd[2] * t10;
-        let t100 = thd[2] * t11;
-        let t101 = t80 * (t80 - t99 * k[24]) + t76 * (t76 - t99 * k[22])
-            + t87 * (t100 * k[0] + t87);
-        let t102 = thd[2]
-            * (t100 * t73 - t10 * (t96 + t95) + k[0] * (t11 * t87 - t99 * t63));
-        let t103 = t101 + t102;
-        let t104 = t57 * (t58 * t91 - t83 * t98 - t86 * t103);
-        let t105 = t104 - t3;
-        let t106 = k[41] * (T::from_f64(2.0) * (t3 + k[8] * t105));
-        let t107 = k[0] * t2;
-        let t108 = t107 + t80;
-        let t109 = k[11] * t108;
-        let t110 = (t61 - t60) * k[11];
-        let t111 = (t18 + t63) * k[11];
-        let t112 = T::from_f64(1.0) / (t110 * t110 + t111 * t111);
-        let t113 = T::from_f64(2.0) * t110;
-        let t114 = k[0] * t88;
-        let t115 = t114 + t87;
-        let t116 = k[11] * t115;
-        let t117 = T::from_f64(2.0) * t111;
-        let t118 = t109 * t113 + t116 * t117;
-        let t119 = t110 * t112;
-        let t120 = t119 * t112;
-        let t121 = t109 * t112 - t118 * t120;
-        let t122 = t111 * t112;
-        let t123 = k[14] * (T::from_f64(2.0) * (t109 * t122 - t116 * t119));
-        let t124 = t122 * t112;
-        let t125 = t116 * t112 - t118 * t124;
-        let t126 = k[0] * (thd[0] * t88);
-        let t127 = t57 * (t77 * t91 - t78 * t98 - t79 * t103);
-        let t128 = t126 + t127;
-        let t129 = k[14]
-            * (T::from_f64(2.0)
-                * (t109 * t125 + t122 * (k[11] * t128)
-                    - (t116 * t121 + t119 * (k[11] * t105))));
-        let t130 = k[8] * t106 - k[11] * (t121 * t123 + t119 * t129);
-        let t131 = k[41] * (T::from_f64(2.0) * (k[8] * t115 - t114));
-        let t132 = k[0] * (k[8] * t131 - k[11] * (t119 * t123) - t131);
-        let t133 = k[41] * (T::from_f64(2.0) * (k[8] * t108 - t107));
-        let t134 = k[0] * (k[11] * (t122 * t123) + k[8] * t133 - t133);
-        let t135 = k[41] * (T::from_f64(2.0) * (k[8] * t128 - t126));
-        let t136 = k[11] * (t125 * t123 + t122 * t129) + k[8] * t135;
-        let t137 = t109 * t123;
-        let t138 = t116 * t123;
-        let t139 = t120 * t138 - t124 * t137;
-        let t140 = k[11] * (t112 * t137 + t117 * t139) - k[18];
-        let t141 = t113 * t139 - t112 * t138;
-        let t142 = t99 * k[24];
-        let t143 = t80 - t142;
-        let t144 = k[11] * t143;
-        let t145 = t99 * k[22];
-        let t146 = t76 - t145;
-        let t147 = k[11] * t146;
-        let t148 = T::from_f64(0.8660254037844386) * t144 - T::from_f64(0.5) * t147;
-        let t149 = (k[23] + t14 + t61) * k[11];
-        let t150 = t45 * k[11];
-        let t151 = T::from_f64(0.8660254037844386) * t149 - T::from_f64(0.5) * t150;
-        let t152 = (T::from_f64(1.0) - t151 * t151).sqrt();
-        let t153 = T::from_f64(1.0) / t152;
-        let t154 = k[14] * (T::from_f64(2.0) * (t148 * t153));
-        let t155 = t153 * t153;
-        let t156 = T::from_f64(1.0) / (T::from_f64(2.0) * t152);
-        let t157 = T::from_f64(2.0) * t151;
-        let t158 = t155 * (t156 * (t148 * t157));
-        let t159 = t11 * (thd[2] * thd[2]);
-        let t160 = k[24] * t159;
-        let t161 = t127 - t160;
-        let t162 = k[11] * t161;
-        let t163 = t57 * (t59 * t91 - t66 * t98 - t72 * t103);
-        let t164 = k[22] * t159;
-        let t165 = t163 - t164;
-        let t166 = k[11] * t165;
-        let t167 = t154 * t158
-            + t153
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t148 * t158
-                            + t153
-                                * (T::from_f64(0.8660254037844386) * t162
-                                    - T::from_f64(0.5) * t166))));
-        let t168 = T::from_f64(-0.5) * t144 - T::from_f64(0.8660254037844386) * t147;
-        let t169 = (t19 + t63) * k[11];
-        let t170 = T::from_f64(-0.5) * t149 - T::from_f64(0.8660254037844386) * t150;
-        let t171 = T::from_f64(1.0) / (t170 * t170 + t169 * t169);
-        let t172 = t169 * t171;
-        let t173 = k[0] * t100;
-        let t174 = t173 + t87;
-        let t175 = k[11] * t174;
-        let t176 = t170 * t171;
-        let t177 = k[14] * (T::from_f64(2.0) * (t168 * t172 - t175 * t176));
-        let t178 = t172 * t171;
-        let t179 = T::from_f64(2.0) * t170;
-        let t180 = T::from_f64(2.0) * t169;
-        let t181 = t168 * t179 + t175 * t180;
-        let t182 = t175 * t171 - t178 * t181;
-        let t183 = t176 * t171;
-        let t184 = t168 * t171 - t183 * t181;
-        let t185 = k[0] * (thd[2] * t99);
-        let t186 = t104 - t185;
-        let t187 = k[14]
-            * (T::from_f64(2.0)
-                * (t168 * t182
-                    + t172
-                        * (T::from_f64(-0.5) * t162
-                            - T::from_f64(0.8660254037844386) * t166)
-                    - (t175 * t184 + t176 * (k[11] * t186))));
-        let t188 = t177 * t182 + t172 * t187;
-        let t189 = k[41] * (T::from_f64(2.0) * (t160 + k[8] * t161));
-        let t190 = k[11]
-            * (T::from_f64(0.8660254037844386) * t167 - T::from_f64(0.5) * t188)
-            + k[8] * t189;
-        let t191 = t92 * k[24];
-        let t192 = t80 - t191;
-        let t193 = k[11] * t192;
-        let t194 = t92 * k[22];
-        let t195 = t194 + t76;
-        let t196 = k[11] * t195;
-        let t197 = T::from_f64(-0.8660254037844386) * t193 - T::from_f64(0.5) * t196;
-        let t198 = (k[23] + t8 + t61) * k[11];
-        let t199 = t40 * k[11];
-        let t200 = T::from_f64(-0.8660254037844386) * t198 - T::from_f64(0.5) * t199;
-        let t201 = T::from_f64(2.0) * t200;
-        let t202 = (T::from_f64(1.0) - t200 * t200).sqrt();
-        let t203 = T::from_f64(1.0) / (T::from_f64(2.0) * t202);
-        let t204 = T::from_f64(1.0) / t202;
-        let t205 = t204 * t204;
-        let t206 = t197 * t201 * t203 * t205;
-        let t207 = k[14] * (T::from_f64(2.0) * (t197 * t204));
-        let t208 = t7 * (thd[1] * thd[1]);
-        let t209 = k[24] * t208;
-        let t210 = t127 - t209;
-        let t211 = k[11] * t210;
-        let t212 = k[22] * t208;
-        let t213 = t212 + t163;
-        let t214 = k[11] * t213;
-        let t215 = t206 * t207
-            + t204
-                * (k[14]
-                    * (T::from_f64(2.0)
-                        * (t197 * t206
-                            + t204
-                                * (T::from_f64(-0.8660254037844386) * t211
-                                    - T::from_f64(0.5) * t214))));
-        let t216 = k[0] * t93;
-        let t217 = t216 + t87;
-        let t218 = k[11] * t217;
-        let t219 = T::from_f64(0.8660254037844386) * t199 - T::from_f64(0.5) * t198;
-        let t220 = (t21 + t63) * k[11];
-        let t221 = T::from_f64(1.0) / (t219 * t219 + t220 * t220);
-        let t222 = T::from_f64(0.8660254037844386) * t196 - T::from_f64(0.5) * t193;
-        let t223 = T::from_f64(2.0) * t219;
-        let t224 = T::from_f64(2.0) * t220;
-        let t225 = t222 * t223 + t218 * t224;
-        let t226 = t220 * t221;
-        let t227 = t226 * t221;
-        let t228 = t218 * t221 - t225 * t227;
-        let t229 = t219 * t221;
-        let t230 = k[14] * (T::from_f64(2.0) * (t222 * t226 - t218 * t229));
-        let t231 = t229 * t221;
-        let t232 = t222 * t221 - t225 * t231;
-        let t233 = k[0] * (thd[1] * t92);
-        let t234 = t104 - t233;
-        let t235 = k[14]
-            * (T::from_f64(2.0)
-                * (t222 * t228
-                    + t226
-                        * (T::from_f64(0.8660254037844386) * t214
-                            - T::from_f64(0.5) * t211)
-                    - (t218 * t232 + t229 * (k[11] * t234))));
-        let t236 = t228 * t230 + t226 * t235;
-        let t237 = k[41] * (T::from_f64(2.0) * (t209 + k[8] * t210));
-        let t238 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t215 - T::from_f64(0.5) * t236)
-            + k[8] * t237;
-        let t239 = t148 * t154 * t155 * t156 * t157;
-        let t240 = t175 * t177;
-        let t241 = t168 * t177;
-        let t242 = t240 * t183 - t241 * t178;
-        let t243 = t240 * t171 - t242 * t179;
-        let t244 = T::from_f64(0.8660254037844386) * t239 + T::from_f64(0.5) * t243;
-        let t245 = t218 * t230;
-        let t246 = t221 * t245;
-        let t247 = t222 * t230;
-        let t248 = t231 * t245 - t227 * t247;
-        let t249 = t223 * t248;
-        let t250 = t201 * (t203 * (t205 * (t197 * t207)));
-        let t251 = T::from_f64(0.5) * (t246 - t249)
-            - T::from_f64(0.8660254037844386) * t250;
-        let t252 = t190 + t238 + t136 + k[49] * (T::from_f64(2.0) * t127)
-            - k[11] * (t244 + t251 + t141) - h_ext[0];
-        let t253 = k[41] * (T::from_f64(2.0) * (t164 + k[8] * t165));
-        let t254 = k[11]
-            * (T::from_f64(-0.5) * t167 - T::from_f64(0.8660254037844386) * t188)
-            + k[8] * t253;
-        let t255 = k[41] * (T::from_f64(2.0) * (k[8] * t213 - t212));
-        let t256 = k[11]
-            * (T::from_f64(0.8660254037844386) * t236 - T::from_f64(0.5) * t215)
-            + k[8] * t255;
-        let t257 = k[11] * t76;
-        let t258 = t39 * k[11];
-        let t259 = T::from_f64(2.0) * t258;
-        let t260 = (T::from_f64(1.0) - t258 * t258).sqrt();
-        let t261 = T::from_f64(1.0) / (T::from_f64(2.0) * t260);
-        let t262 = T::from_f64(1.0) / t260;
-        let t263 = t262 * t262;
-        let t264 = t257 * t259 * t261 * t263;
-        let t265 = k[14] * (T::from_f64(2.0) * (t257 * t262));
-        let t266 = T::from_f64(0.8660254037844386) * t243 - T::from_f64(0.5) * t239;
-        let t267 = T::from_f64(0.8660254037844386) * (t249 - t246)
-            - T::from_f64(0.5) * t250;
-        let t268 = t254 + t256
-            + k[11]
-                * (t264 * t265
-                    + t262
-                        * (k[14]
+        let t2 = k[0] * t1;
+        let t3 = k[59] - t2;
+        let t4 = th[1].sin();
+        let t5 = th[1].cos();
+        let t6 = t5 * k[25];
+        let t7 = t3 - t6;
+        let t8 = th[2].sin();
+        let t9 = th[2].cos();
+        let t10 = k[21] + t9 * k[23];
+        let t11 = k[21] + t5 * k[23];
+        let t12 = t9 * k[25];
+        let t13 = t3 - t12;
+        let t14 = t10 * t7 + t11 * t13;
+        let t15 = t14 * t14;
+        let t16 = k[0] * (t0 - t8);
+        let t17 = k[0] * (t0 - t4);
+        let t18 = t11 * t16 + t10 * t17;
+        let t19 = t17 * t13 - t7 * t16;
+        let t20 = t15 * (t18 * t18 + t19 * t19 + t15);
+        let t21 = T::from_f64(1.0) / t20;
+        let t22 = t15 * t21;
+        let t23 = t4 - t8;
+        let t24 = k[53] * (t4 * t8);
+        let t25 = t22
+            * ((T::from_f64(0.5) * (t13 * t13 + t10 * t10)
+                + T::from_f64(0.5) * (t16 * t16))
+                * (t5 * (k[60] + (t1 + t9) * k[61])
+                    + (t0 * (t23 * k[62]) + (k[63] - k[61] * (t1 * t9) - t24))));
+        let t26 = t22
+            * ((T::from_f64(0.5) * (t7 * t7 + t11 * t11)
+                + T::from_f64(0.5) * (t17 * t17))
+                * (t9 * (k[60] + (t1 + t5) * k[61])
+                    + (t0 * (k[53] * t23) + (k[63] - k[61] * (t1 * t5) - t24))));
+        let t27 = t7 * t25 + t13 * t26;
+        let t28 = -t14;
+        let t29 = t11 * t25 - t10 * t26;
+        let t30 = t17 * t25 + t16 * t26;
+        let t31 = k[11] - (t27 * t27 + t29 * t29 + t30 * t30);
+        let t32 = t28 * (t21 * t31).sqrt();
+        let t33 = t27 - t18 * t32;
+        let t34 = t29 - t19 * t32;
+        let t35 = t34 - t11;
+        let t36 = t30 - t28 * t32;
+        let t37 = t36 - t16;
+        let t38 = t35 * t37;
+        let t39 = t36 - t17;
+        let t40 = t10 + t34;
+        let t41 = t39 * t40;
+        let t42 = t38 - t41;
+        let t43 = t33 - t13;
+        let t44 = t39 * t43;
+        let t45 = t33 - t7;
+        let t46 = t45 * t37;
+        let t47 = t44 - t46;
+        let t48 = t45 * t40;
+        let t49 = t35 * t43;
+        let t50 = t48 - t49;
+        let t51 = t33 * t42 + t34 * t47 + t36 * t50;
+        let t52 = T::from_f64(1.0) / t51;
+        let t53 = t49 - t48;
+        let t54 = t46 - t44;
+        let t55 = k[51] + t2 + t33;
+        let t56 = k[20] + k[0] * t55;
+        let t57 = t36 - k[0] * t0;
+        let t58 = t0 * t56 + k[0] * (t1 * t57);
+        let t59 = thd[0] * t58;
+        let t60 = t33 * t37 - t36 * t43;
+        let t61 = k[23] * t34;
+        let t62 = k[25] * t55;
+        let t63 = t61 - k[46] - t62;
+        let t64 = t4 * t63 + k[0] * (t5 * t57);
+        let t65 = thd[1] * t64;
+        let t66 = t36 * t45 - t33 * t39;
+        let t67 = k[20] - t61 - t62;
+        let t68 = t8 * t67 + k[0] * (t9 * t57);
+        let t69 = thd[2] * t68;
+        let t70 = t52 * (t54 * t59 - t60 * t65 - t66 * t69);
+        let t71 = t70 * t70;
+        let t72 = t41 - t38;
+        let t73 = t36 * t40 - t34 * t37;
+        let t74 = t34 * t39 - t36 * t35;
+        let t75 = t52 * (t72 * t59 - t73 * t65 - t74 * t69);
+        let t76 = thd[0] * t0;
+        let t77 = t34 * t43;
+        let t78 = t33 * t40;
+        let t79 = t77 - t78;
+        let t80 = t33 * t35;
+        let t81 = t34 * t45;
+        let t82 = t80 - t81;
+        let t83 = t52 * (t53 * t59 - t79 * t65 - t82 * t69);
+        let t84 = thd[0] * t1;
+        let t85 = t71 + t75 * (t76 * k[0] + t75) + t83 * (t84 * k[0] + t83);
+        let t86 = t1 * t83;
+        let t87 = thd[0] * (t84 * t56 + t0 * (k[0] * t75) + k[0] * (t86 - t76 * t57));
+        let t88 = t85 + t87;
+        let t89 = thd[1] * t4;
+        let t90 = thd[1] * t5;
+        let t91 = t75 * (t75 - t89 * k[25]) + t70 * (t89 * k[23] + t70)
+            + t83 * (t90 * k[0] + t83);
+        let t92 = k[23] * t70;
+        let t93 = k[25] * t75;
+        let t94 = t5 * t83;
+        let t95 = thd[1] * (t90 * t63 + t4 * (t92 - t93) + k[0] * (t94 - t89 * t57));
+        let t96 = t91 + t95;
+        let t97 = thd[2] * t8;
+        let t98 = thd[2] * t9;
+        let t99 = t75 * (t75 - t97 * k[25]) + t70 * (t70 - t97 * k[23])
+            + t83 * (t98 * k[0] + t83);
+        let t100 = t9 * t83;
+        let t101 = thd[2] * (t98 * t67 - t8 * (t92 + t93) + k[0] * (t100 - t97 * t57));
+        let t102 = t99 + t101;
+        let t103 = t52 * (t53 * t88 - t79 * t96 - t82 * t102);
+        let t104 = k[7] * t103 - k[8];
+        let t105 = t52 * (t72 * t88 - t73 * t96 - t74 * t102);
+        let t106 = t0 * t105;
+        let t107 = T::from_f64(1.0) / (k[11] - t34 * t34);
+        let t108 = t86 + t0 * t75;
+        let t109 = t75 - t97 * k[25];
+        let t110 = t70 - t97 * k[23];
+        let t111 = T::from_f64(0.8660254037844386) * t109 - T::from_f64(0.5) * t110;
+        let t112 = T::from_f64(0.8660254037844386) * (k[24] + t12 + t55)
+            - T::from_f64(0.5) * t40;
+        let t113 = T::from_f64(2.0) * t112;
+        let t114 = T::from_f64(1.0) / (k[11] - t112 * t112);
+        let t115 = t114 * t114;
+        let t116 = t111 * t113 * t115;
+        let t117 = k[12] * t116;
+        let t118 = k[12] * t114;
+        let t119 = thd[2] * thd[2];
+        let t120 = t9 * t119;
+        let t121 = t105 - k[25] * t120;
+        let t122 = t112 * t111;
+        let t123 = k[12] * (T::from_f64(2.0) * (t114 * t122));
+        let t124 = t111 * (t114 * t123);
+        let t125 = t52 * (t54 * t88 - t60 * t96 - t66 * t102);
+        let t126 = t125 - t120 * k[23];
+        let t127 = t124
+            + t112
+                * (t116 * t123
+                    + t114
+                        * (k[12]
                             * (T::from_f64(2.0)
-                                * (t257 * t264 + t262 * (k[11] * t163)))))
-            + k[8] * (k[41] * (T::from_f64(2.0) * (k[8] * t163)))
-            + k[49] * (T::from_f64(2.0) * t163)
-            - k[11] * (t266 + t267 + t259 * (t261 * (t263 * (t257 * t265)))) - h_ext[1];
-        let t269 = k[41] * (T::from_f64(2.0) * (t185 + k[8] * t186));
-        let t270 = k[8] * t269 - k[11] * (t177 * t184 + t176 * t187);
-        let t271 = k[41] * (T::from_f64(2.0) * (t233 + k[8] * t234));
-        let t272 = k[8] * t271 - k[11] * (t232 * t230 + t229 * t235);
-        let t273 = k[11] * (t241 * t171 + t242 * t180) - k[18];
-        let t274 = k[11] * (t221 * t247 + t224 * t248) - k[18];
-        let t275 = t270 + t272 + t130 + k[49] * (T::from_f64(2.0) * t104)
-            - (t273 + t274 + t140 - k[38]) - h_ext[2];
-        let t276 = tau[0]
+                                * (t122 * t116
+                                    + t114
+                                        * (t111 * t111
+                                            + t112
+                                                * (T::from_f64(0.8660254037844386) * t121
+                                                    - T::from_f64(0.5) * t126))))));
+        let t128 = k[0] * t98 + t83;
+        let t129 = t113
+            * (t115 * (k[12] * (t109 * t109 + t110 * t110 + t128 * t128) - t122 * t123));
+        let t130 = t75 - t89 * k[25];
+        let t131 = t89 * k[23] + t70;
+        let t132 = T::from_f64(-0.8660254037844386) * t130 - T::from_f64(0.5) * t131;
+        let t133 = T::from_f64(-0.8660254037844386) * (k[24] + t6 + t55)
+            - T::from_f64(0.5) * t35;
+        let t134 = T::from_f64(2.0) * t133;
+        let t135 = T::from_f64(1.0) / (k[11] - t133 * t133);
+        let t136 = t135 * t135;
+        let t137 = t132 * t134 * t136;
+        let t138 = k[12] * t137;
+        let t139 = k[12] * t135;
+        let t140 = thd[1] * thd[1];
+        let t141 = t5 * t140;
+        let t142 = t105 - k[25] * t141;
+        let t143 = t133 * t132;
+        let t144 = k[12] * (T::from_f64(2.0) * (t135 * t143));
+        let t145 = t132 * (t135 * t144);
+        let t146 = t141 * k[23] + t125;
+        let t147 = t145
+            + t133
+                * (t137 * t144
+                    + t135
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t143 * t137
+                                    + t135
+                                        * (t132 * t132
+                                            + t133
+                                                * (T::from_f64(-0.8660254037844386) * t142
+                                                    - T::from_f64(0.5) * t146))))));
+        let t148 = k[0] * t90 + t83;
+        let t149 = t145
+            - t134
+                * (t136
+                    * (k[12] * (t130 * t130 + t131 * t131 + t148 * t148) - t143 * t144));
+        let t150 = thd[0] * thd[0];
+        let t151 = T::from_f64(2.0) * t109 * t117 + t118 * (T::from_f64(2.0) * t121)
+            - T::from_f64(0.8660254037844386) * t127
+            - T::from_f64(0.8660254037844386) * (t129 - t124)
+            + (T::from_f64(2.0) * t130 * t138 + t139 * (T::from_f64(2.0) * t142)
+                + T::from_f64(0.8660254037844386) * t147
+                - T::from_f64(0.8660254037844386) * t149
+                + (k[9] * (t1 * t150) + (k[27] * (t120 + t141) + k[28] * t105)
+                    + t107
+                        * (thd[0] * (t84 * k[17] + k[14] * (t107 * (t34 * (t0 * t70))))
+                            + (k[16] * (t107 * (t34 * (t75 * t70))) + k[13] * t105))))
+            - h_ext[0];
+        let t152 = k[13] * t125;
+        let t153 = T::from_f64(2.0) * t110 * t117 + t118 * (T::from_f64(2.0) * t126)
+            + T::from_f64(0.5) * t127 - T::from_f64(0.5) * (t124 - t129)
+            + (T::from_f64(2.0) * t131 * t138 + t139 * (T::from_f64(2.0) * t146)
+                + T::from_f64(0.5) * t147 - T::from_f64(0.5) * t149
+                + (k[30] * (t120 - t141) + k[28] * t125
+                    + t107
+                        * (t152
+                            + t34
+                                * (t107
+                                    * (t34 * (-t152 - k[16] * (t107 * (t34 * t71)))
+                                        - k[13] * (t75 * t75 + t83 * t83)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t108)))))) - h_ext[1];
+        let t154 = T::from_f64(2.0) * t128 * t117
+            + t118 * (T::from_f64(2.0) * (t103 - k[0] * (thd[2] * t97)))
+            + (T::from_f64(2.0) * t148 * t138
+                + t139 * (T::from_f64(2.0) * (t103 - k[0] * (thd[1] * t89)))
+                + (k[31] + k[32] * (t0 * t150 + (t8 * t119 + t4 * t140)) + k[28] * t103
+                    + t107
+                        * (thd[0] * (k[14] * (t107 * (t34 * (t1 * t70))) - t76 * k[17])
+                            + (k[16] * (t107 * (t34 * (t70 * t83))) + k[13] * t103))))
+            - h_ext[2];
+        let t155 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * (k[0] * (t130 - t106)) - t2 * t132
-                    + (t88 * t134 + t0 * (k[0] * (t136 - t135)))
-                    - (t1 * (k[16] + thd[0] * t134 + k[0] * (k[17] + t140))
-                        - t0 * (thd[0] * t132 - k[0] * (k[11] * t141)))
-                    - t64 * (t57 * (t47 * t252 + t52 * t268 + t55 * t275))));
-        let t277 = t64 * t57;
-        let t278 = t55 * t277;
-        let t279 = k[11] * t278;
-        let t280 = t47 * t277;
-        let t281 = k[11] * t280;
-        let t282 = T::from_f64(0.5) * t281;
-        let t283 = t52 * t277;
-        let t284 = k[11] * t283;
-        let t285 = T::from_f64(0.8660254037844386) * t284;
-        let t286 = T::from_f64(2.0) * (k[14] * (t176 * t279 + t172 * (t282 + t285)));
-        let t287 = T::from_f64(2.0) * (k[41] * (k[8] * t278));
-        let t288 = k[8] * t287;
-        let t289 = k[11] * (t176 * t286) + t288;
-        let t290 = T::from_f64(2.0) * (k[14] * (t229 * t279 + t226 * (t282 - t285)));
-        let t291 = k[11] * (t229 * t290) + t288;
-        let t292 = T::from_f64(2.0) * (k[41] * (k[8] * (t4 - t278) - t4));
-        let t293 = t18 - t280;
-        let t294 = T::from_f64(2.0)
-            * (k[14] * (t119 * (k[11] * (t278 - t4)) + t122 * (k[11] * t293)));
-        let t295 = k[8] * t292 - k[11] * (t119 * t294);
-        let t296 = t57 * (-(t289 + T::from_f64(2.0) * (k[49] * t278) + t291) + t295);
-        let t297 = T::from_f64(0.5) * t284;
-        let t298 = T::from_f64(0.8660254037844386) * t281;
-        let t299 = t153 * (T::from_f64(2.0) * (k[14] * (t153 * (t297 - t298))));
-        let t300 = t172 * t286;
-        let t301 = k[11]
-            * (T::from_f64(-0.5) * t299 - T::from_f64(0.8660254037844386) * t300);
-        let t302 = T::from_f64(2.0) * (k[41] * (k[8] * t283));
-        let t303 = k[8] * t302;
-        let t304 = t226 * t290;
-        let t305 = t204 * (T::from_f64(2.0) * (k[14] * (t204 * (t298 + t297))));
-        let t306 = k[11]
-            * (T::from_f64(0.8660254037844386) * t304 - T::from_f64(0.5) * t305) - t303;
-        let t307 = t57
-            * (t301 - t303 - T::from_f64(2.0) * (k[49] * t283) + t306
-                - k[11] * (t262 * (T::from_f64(2.0) * (k[14] * (t262 * t284)))) - t303);
-        let t308 = k[11]
-            * (T::from_f64(0.8660254037844386) * t299 - T::from_f64(0.5) * t300);
-        let t309 = T::from_f64(2.0) * (k[41] * (k[8] * t280));
-        let t310 = k[8] * t309;
-        let t311 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t305 - T::from_f64(0.5) * t304);
-        let t312 = T::from_f64(2.0) * (k[41] * (k[8] * t293 - t18));
-        let t313 = k[11] * (t122 * t294) + k[8] * t312;
-        let t314 = t57
-            * (t308 - t310 - T::from_f64(2.0) * (k[49] * t280) + (t311 - t310) + t313);
-        let t315 = t64 * (t58 * t296 - t52 * t307 - t47 * t314)
-            + t1 * (k[0] * (t295 - t292)) + t0 * (k[0] * (t313 - t312)) + k[56];
-        let t316 = T::from_f64(1.0) / t315;
-        let t317 = t82 - t81;
-        let t318 = t70 * (t317 * t296 - t66 * t307 - t78 * t314)
-            + t7 * (k[0] * (t287 - t291))
-            + t6
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * (t302 + t306)
-                        + T::from_f64(0.5) * (t310 - t311 - t309)));
-        let t319 = t318 * t316;
-        let t320 = k[0] * t7;
-        let t321 = t70 * t57;
-        let t322 = t83 * t321;
-        let t323 = T::from_f64(2.0) * (k[41] * (k[8] * (t320 - t322) - t320));
-        let t324 = t6 * k[22];
-        let t325 = t66 * t321;
-        let t326 = t324 - t325;
-        let t327 = k[11] * t326;
-        let t328 = t6 * k[24];
-        let t329 = t78 * t321;
-        let t330 = t328 + t329;
-        let t331 = k[57] * t330;
-        let t332 = T::from_f64(2.0)
-            * (k[14]
-                * (t229 * (k[11] * (t322 - t320))
-                    + t226
-                        * (T::from_f64(0.8660254037844386) * t327
-                            - T::from_f64(0.5) * t331)));
-        let t333 = k[8] * t323 - k[11] * (t229 * t332);
-        let t334 = k[11] * t322;
-        let t335 = k[11] * t329;
-        let t336 = k[11] * t325;
-        let t337 = T::from_f64(2.0)
-            * (k[14]
-                * (t176 * t334
-                    + t172
-                        * (T::from_f64(0.5) * t335
-                            + T::from_f64(0.8660254037844386) * t336)));
-        let t338 = T::from_f64(2.0) * (k[41] * (k[8] * t322));
-        let t339 = k[8] * t338;
-        let t340 = k[11] * (t176 * t337) + t339;
-        let t341 = T::from_f64(2.0) * (k[14] * (t119 * t334 - t122 * t335));
-        let t342 = t57
-            * (t333 - (t340 + T::from_f64(2.0) * (k[49] * t322))
-                + (k[57] * (t119 * t341) - t339));
-        let t343 = t153
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t153
-                        * (T::from_f64(0.5) * t336
-                            - T::from_f64(0.8660254037844386) * t335))));
-        let t344 = t172 * t337;
-        let t345 = k[11]
-            * (T::from_f64(-0.5) * t343 - T::from_f64(0.8660254037844386) * t344);
-        let t346 = T::from_f64(2.0) * (k[41] * (k[8] * t325));
-        let t347 = k[8] * t346;
-        let t348 = t226 * t332;
-        let t349 = t204
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t204
-                        * (T::from_f64(-0.8660254037844386) * t331
-                            - T::from_f64(0.5) * t327))));
-        let t350 = T::from_f64(2.0) * (k[41] * (k[8] * t326 - t324));
-        let t351 = k[11]
-            * (T::from_f64(0.8660254037844386) * t348 - T::from_f64(0.5) * t349)
-            + k[8] * t350;
-        let t352 = t57
-            * (t345 - t347 - T::from_f64(2.0) * (k[49] * t325) + t351
-                - k[11] * (t262 * (T::from_f64(2.0) * (k[14] * (t262 * t336)))) - t347);
-        let t353 = k[11]
-            * (T::from_f64(0.8660254037844386) * t343 - T::from_f64(0.5) * t344);
-        let t354 = T::from_f64(2.0) * (k[41] * (k[8] * t329));
-        let t355 = k[8] * t354;
-        let t356 = T::from_f64(2.0) * (k[41] * (t328 - k[8] * t330));
-        let t357 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t349 - T::from_f64(0.5) * t348)
-            + k[8] * t356;
-        let t358 = t57
-            * (t353 - t355 - T::from_f64(2.0) * (k[49] * t329) + t357
-                + (k[11] * (t122 * t341) - t355));
-        let t359 = k[56]
-            + (t70 * (t317 * t342 - t66 * t352 - t78 * t358)
-                + t7 * (k[0] * (t333 - t323))
-                + t6
-                    * (k[0]
-                        * (T::from_f64(0.8660254037844386) * (t351 - t350)
-                            + T::from_f64(0.5) * (t356 - t357)))) - t318 * t319;
-        let t360 = T::from_f64(1.0) / t359;
-        let t361 = k[41] * (T::from_f64(2.0) * (k[8] * t217 - t216));
-        let t362 = k[0] * (k[8] * t361 - k[11] * (t229 * t230) - t361);
-        let t363 = t226 * t230;
-        let t364 = t204 * t207;
-        let t365 = k[41] * (T::from_f64(2.0) * (k[8] * t195 - t194));
-        let t366 = k[41] * (T::from_f64(2.0) * (t191 + k[8] * t192));
-        let t367 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (k[11]
-                    * (T::from_f64(0.8660254037844386) * t363 - T::from_f64(0.5) * t364)
-                    + k[8] * t365 - t365)
-                + T::from_f64(0.5)
-                    * (t366
-                        - (k[11]
-                            * (T::from_f64(-0.8660254037844386) * t364
-                                - T::from_f64(0.5) * t363) + k[8] * t366)));
-        let t368 = tau[1]
+                + (t1 * t104 + k[7] * t106
+                    + t107
+                        * (t70 * (t34 * (t107 * (thd[0] * k[15] + k[14] * t108)))
+                            + k[17] * (t106 + t1 * t103))
+                    - t58 * (t52 * (t42 * t151 + t47 * t153 + t50 * t154))));
+        let t156 = k[17] * t107;
+        let t157 = t58 * t52;
+        let t158 = t50 * t157;
+        let t159 = t107 * t158;
+        let t160 = T::from_f64(2.0) * (t118 * t158);
+        let t161 = T::from_f64(2.0) * (t139 * t158);
+        let t162 = t52
+            * (t1 * t156 - k[13] * t159 + t1 * k[7] - k[28] * t158 - t160 - t161);
+        let t163 = t47 * t157;
+        let t164 = t42 * t157;
+        let t165 = T::from_f64(0.5) * t163;
+        let t166 = t133
+            * (t135
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t135
+                            * (t133
+                                * (T::from_f64(-0.8660254037844386) * t164 - t165))))));
+        let t167 = T::from_f64(-2.0) * (t139 * t163) - T::from_f64(0.5) * t166;
+        let t168 = t107 * t163;
+        let t169 = t112
+            * (t114
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t114
+                            * (t112
+                                * (T::from_f64(0.8660254037844386) * t164 - t165))))));
+        let t170 = T::from_f64(2.0) * (t118 * t163) + T::from_f64(0.5) * t169;
+        let t171 = t52
+            * (t167
+                + (k[13] * (t34 * (t107 * (t34 * t168)) - t168) - k[28] * t163 - t170));
+        let t172 = t107 * t164;
+        let t173 = T::from_f64(0.8660254037844386) * t169;
+        let t174 = T::from_f64(2.0) * (t118 * t164);
+        let t175 = T::from_f64(2.0) * (t139 * t164)
+            + T::from_f64(0.8660254037844386) * t166;
+        let t176 = t52
+            * (t0 * (k[7] + t156) - k[13] * t172 - k[28] * t164 + (t173 - t174) - t175);
+        let t177 = k[32] * t158;
+        let t178 = k[10] + (t58 * (t53 * t162 - t47 * t171 - t42 * t176) + k[18] * t107)
+            + t1 * (t177 - k[17] * t159) - t0 * (k[17] * t172 + k[9] * t164);
+        let t179 = T::from_f64(1.0) / t178;
+        let t180 = t78 - t77;
+        let t181 = k[30] * t163;
+        let t182 = k[27] * t164;
+        let t183 = t64 * (t180 * t162 - t60 * t171 - t73 * t176)
+            + t5 * (t177 - k[0] * t161)
+            + t4
+                * (t181 - t182
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t167
+                            + T::from_f64(0.5) * t175));
+        let t184 = t183 * t179;
+        let t185 = k[11] - T::from_f64(0.7499999999999999) * (t55 * t55);
+        let t186 = T::from_f64(0.25) * t34;
+        let t187 = T::from_f64(0.8660254037844386) * t55;
+        let t188 = T::from_f64(1.0) / (t185 - t34 * (t186 + t187));
+        let t189 = t64 * t52;
+        let t190 = t79 * t189;
+        let t191 = T::from_f64(2.0) * (t118 * t190);
+        let t192 = T::from_f64(2.0) * (t139 * t190);
+        let t193 = t52
+            * (t5 * (k[17] * t188) - k[13] * (t107 * t190) + t5 * k[7] - k[28] * t190
+                - t191 - t192);
+        let t194 = t60 * t189;
+        let t195 = t73 * t189;
+        let t196 = T::from_f64(0.5) * t194;
+        let t197 = t133
+            * (t135
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t135
+                            * (t133
+                                * (T::from_f64(-0.8660254037844386) * t195 - t196))))));
+        let t198 = T::from_f64(-2.0) * (t139 * t194) - T::from_f64(0.5) * t197;
+        let t199 = t4 * t188;
+        let t200 = t107 * t194;
+        let t201 = t112
+            * (t114
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t114
+                            * (t112
+                                * (T::from_f64(0.8660254037844386) * t195 - t196))))));
+        let t202 = T::from_f64(2.0) * (t118 * t194) + T::from_f64(0.5) * t201;
+        let t203 = t52
+            * (t198
+                + (k[29] * t199 + k[13] * (t34 * (t107 * (t34 * t200)) - t200)
+                    + t4 * k[34] - k[28] * t194 - t202));
+        let t204 = T::from_f64(0.8660254037844386) * t201;
+        let t205 = T::from_f64(2.0) * (t118 * t195);
+        let t206 = T::from_f64(2.0) * (t139 * t195)
+            + T::from_f64(0.8660254037844386) * t197;
+        let t207 = t52
+            * (t4 * k[33] - (k[26] * t199 + k[13] * (t107 * t195)) - k[28] * t195
+                + (t204 - t205) - t206);
+        let t208 = k[32] * t190;
+        let t209 = k[30] * t194;
+        let t210 = k[27] * t195;
+        let t211 = k[35] + (t64 * (t180 * t193 - t60 * t203 - t73 * t207) + k[18] * t188)
+            + t5 * (t208 - k[0] * t192)
+            + t4
+                * (t209 - t210
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t198
+                            + T::from_f64(0.5) * t206)) - t183 * t184;
+        let t212 = T::from_f64(1.0) / t211;
+        let t213 = k[33] * t105;
+        let t214 = k[37] * t55;
+        let t215 = k[29] * t34;
+        let t216 = k[36] * t55;
+        let t217 = t4 * t70;
+        let t218 = k[29] * t125;
+        let t219 = k[26] * t105;
+        let t220 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t7 * (k[0] * (t272 - t271)) - t92 * t362
-                    + (t93 * t367
-                        + t6
-                            * (k[0]
-                                * (T::from_f64(0.8660254037844386) * (t256 - t255)
-                                    + T::from_f64(0.5) * (t237 - t238))))
-                    - (t7 * (k[16] + thd[1] * t367 + k[0] * (k[17] + t274))
-                        - t6
-                            * (thd[1] * t362
-                                + k[0]
-                                    * (T::from_f64(0.5) * (k[11] * t251)
-                                        - T::from_f64(0.8660254037844386) * (k[11] * t267))))
-                    - t70 * (t57 * (t78 * t252 + t66 * t268 + t83 * t275))))
-            - t276 * t319;
-        let t369 = t85 - t84;
-        let t370 = t74 * (t369 * t296 - t72 * t307 - t79 * t314)
-            + t11 * (k[0] * (t287 - t289))
-            + t10
+                + (t4 * (t213 + k[34] * t125) + t5 * t104
+                    + t188
+                        * (t188
+                            * (t75
+                                * (t4
+                                    * (t75 * (k[41] * t34 + k[38] * t55)
+                                        + t70 * (k[42] * t34 + k[39] * t55))
+                                    + (thd[1] * (k[40] * t34 + t214)
+                                        + t5 * (t83 * (t215 + t216))))
+                                + t70
+                                    * (t34 * (thd[1] * k[43] + k[44] * t217 + k[26] * t94)
+                                        + t55 * (thd[1] * k[40] + k[45] * t217 + k[29] * t94)))
+                            + (t4 * (t218 - t219) + k[17] * (t5 * t103)))
+                    - t64 * (t52 * (t73 * t151 + t60 * t153 + t79 * t154))))
+            - t155 * t184;
+        let t221 = t81 - t80;
+        let t222 = t68 * (t221 * t162 - t66 * t171 - t74 * t176)
+            + t9 * (t177 - k[0] * t160)
+            + t8
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * (t303 - t301 - t302)
-                        + T::from_f64(0.5) * (t310 - t308 - t309)));
-        let t371 = t370 * t316;
-        let t372 = t74 * (t369 * t342 - t72 * t352 - t79 * t358)
-            + t11 * (k[0] * (t338 - t340))
-            + t10
+                    * (T::from_f64(0.8660254037844386) * t170
+                        + T::from_f64(0.5) * (t174 - t173)) - (t181 + t182));
+        let t223 = t222 * t179;
+        let t224 = t68 * (t221 * t193 - t66 * t203 - t74 * t207)
+            + t9 * (t208 - k[0] * t191)
+            + t8
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * (t347 - t345 - t346)
-                        + T::from_f64(0.5) * (t355 - t353 - t354))) - t318 * t371;
-        let t373 = t360 * t372;
-        let t374 = k[0] * t11;
-        let t375 = t74 * t57;
-        let t376 = t86 * t375;
-        let t377 = T::from_f64(2.0) * (k[41] * (k[8] * (t374 - t376) - t374));
-        let t378 = t79 * t375;
-        let t379 = t10 * k[24];
-        let t380 = -t378 - t379;
-        let t381 = k[11] * t380;
-        let t382 = t72 * t375;
-        let t383 = t10 * k[22];
-        let t384 = -t382 - t383;
-        let t385 = k[11] * t384;
-        let t386 = T::from_f64(2.0)
-            * (k[14]
-                * (t176 * (k[11] * (t376 - t374))
-                    + t172
-                        * (T::from_f64(-0.5) * t381
-                            - T::from_f64(0.8660254037844386) * t385)));
-        let t387 = k[8] * t377 - k[11] * (t176 * t386);
-        let t388 = k[11] * t376;
-        let t389 = k[11] * t378;
-        let t390 = k[11] * t382;
-        let t391 = T::from_f64(2.0)
-            * (k[14]
-                * (t229 * t388
-                    + t226
-                        * (T::from_f64(0.5) * t389
-                            - T::from_f64(0.8660254037844386) * t390)));
-        let t392 = k[8] * (T::from_f64(2.0) * (k[41] * (k[8] * t376)));
-        let t393 = T::from_f64(2.0) * (k[14] * (t119 * t388 - t122 * t389));
-        let t394 = t153
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t153
-                        * (T::from_f64(0.8660254037844386) * t381
-                            - T::from_f64(0.5) * t385))));
-        let t395 = t172 * t386;
-        let t396 = T::from_f64(2.0) * (k[41] * (t383 + k[8] * t384));
-        let t397 = k[11]
-            * (T::from_f64(-0.5) * t394 - T::from_f64(0.8660254037844386) * t395)
-            + k[8] * t396;
-        let t398 = t226 * t391;
-        let t399 = t204
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t204
-                        * (T::from_f64(0.8660254037844386) * t389
-                            + T::from_f64(0.5) * t390))));
-        let t400 = k[8] * (T::from_f64(2.0) * (k[41] * (k[8] * t382)));
-        let t401 = T::from_f64(2.0) * (k[41] * (t379 + k[8] * t380));
-        let t402 = k[11]
-            * (T::from_f64(0.8660254037844386) * t394 - T::from_f64(0.5) * t395)
-            + k[8] * t401;
-        let t403 = k[8] * (T::from_f64(2.0) * (k[41] * (k[8] * t378)));
-        let t404 = k[56]
-            + (t74
-                * (t369
-                    * (t57
-                        * (t387 - T::from_f64(2.0) * (k[49] * t376)
-                            - (k[11] * (t229 * t391) + t392)
-                            - (k[11] * (t119 * t393) + t392)))
-                    - t72
-                        * (t57
-                            * (t397 - T::from_f64(2.0) * (k[49] * t382)
-                                + (k[11]
-                                    * (T::from_f64(0.8660254037844386) * t398
-                                        - T::from_f64(0.5) * t399) - t400)
-                                - k[11]
-                                    * (t262 * (T::from_f64(2.0) * (k[14] * (t262 * t390))))
-                                - t400))
-                    - t79
-                        * (t57
-                            * (t402 - T::from_f64(2.0) * (k[49] * t378)
-                                + (k[11]
-                                    * (T::from_f64(-0.8660254037844386) * t399
-                                        - T::from_f64(0.5) * t398) - t403)
-                                + (k[11] * (t122 * t393) - t403))))
-                + t11 * (k[0] * (t387 - t377))
-                + t10
-                    * (k[0]
-                        * (T::from_f64(0.8660254037844386) * (t396 - t397)
-                            + T::from_f64(0.5) * (t401 - t402)))) - t370 * t371
-            - t372 * t373;
-        let t405 = k[41] * (T::from_f64(2.0) * (k[8] * t174 - t173));
-        let t406 = k[0] * (k[8] * t405 - k[11] * (t176 * t177) - t405);
-        let t407 = k[41] * (T::from_f64(2.0) * (t145 + k[8] * t146));
-        let t408 = t153 * t154;
-        let t409 = t172 * t177;
-        let t410 = k[41] * (T::from_f64(2.0) * (t142 + k[8] * t143));
-        let t411 = k[0]
-            * (T::from_f64(0.8660254037844386)
-                * (t407
-                    - (k[11]
-                        * (T::from_f64(-0.5) * t408
-                            - T::from_f64(0.8660254037844386) * t409) + k[8] * t407))
-                + T::from_f64(0.5)
-                    * (t410
-                        - (k[11]
-                            * (T::from_f64(0.8660254037844386) * t408
-                                - T::from_f64(0.5) * t409) + k[8] * t410)));
-        let t412 = T::from_f64(1.0) / t404
+                    * (T::from_f64(0.8660254037844386) * t202
+                        + T::from_f64(0.5) * (t205 - t204)) - (t209 + t210))
+            - t183 * t223;
+        let t225 = t212 * t224;
+        let t226 = T::from_f64(1.0) / (t185 + t34 * (t187 - t186));
+        let t227 = t68 * t52;
+        let t228 = t82 * t227;
+        let t229 = T::from_f64(2.0) * (t118 * t228);
+        let t230 = t66 * t227;
+        let t231 = t74 * t227;
+        let t232 = T::from_f64(0.5) * t230;
+        let t233 = t133
+            * (t135
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t135
+                            * (t133
+                                * (T::from_f64(-0.8660254037844386) * t231 - t232))))));
+        let t234 = t107 * t230;
+        let t235 = t8 * t226;
+        let t236 = t112
+            * (t114
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t114
+                            * (t112
+                                * (T::from_f64(0.8660254037844386) * t231 - t232))))));
+        let t237 = T::from_f64(2.0) * (t118 * t230) + T::from_f64(0.5) * t236;
+        let t238 = T::from_f64(0.8660254037844386) * t236;
+        let t239 = T::from_f64(2.0) * (t118 * t231);
+        let t240 = k[35]
+            + (t68
+                * (t221
+                    * (t52
+                        * (t9 * (k[17] * t226) - k[13] * (t107 * t228) + t9 * k[7]
+                            - k[28] * t228 - t229 - T::from_f64(2.0) * (t139 * t228)))
+                    - t66
+                        * (t52
+                            * (T::from_f64(-2.0) * (t139 * t230)
+                                - T::from_f64(0.5) * t233
+                                + (k[13] * (t34 * (t107 * (t34 * t234)) - t234)
+                                    - k[29] * t235 + t8 * k[47] - k[28] * t230 - t237)))
+                    - t74
+                        * (t52
+                            * (T::from_f64(-2.0) * (t139 * t231)
+                                - T::from_f64(0.8660254037844386) * t233
+                                + (t8 * k[33] - (k[26] * t235 + k[13] * (t107 * t231))
+                                    - k[28] * t231 + (t238 - t239))))) + k[18] * t226)
+            + t9 * (k[32] * t228 - k[0] * t229)
+            + t8
+                * (k[0]
+                    * (T::from_f64(0.8660254037844386) * t237
+                        + T::from_f64(0.5) * (t239 - t238))
+                    - (k[30] * t230 + k[27] * t231)) - t222 * t223 - t224 * t225;
+        let t241 = t8 * t70;
+        let t242 = T::from_f64(1.0) / t240
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t11 * (k[0] * (t270 - t269)) - t99 * t406
-                        + (t100 * t411
-                            + t10
-                                * (k[0]
-                                    * (T::from_f64(0.8660254037844386) * (t253 - t254)
-                                        + T::from_f64(0.5) * (t189 - t190))))
-                        - (t11 * (k[16] + thd[2] * t411 + k[0] * (k[17] + t273))
-                            - t10
-                                * (thd[2] * t406
-                                    + k[0]
-                                        * (T::from_f64(0.8660254037844386) * (k[11] * t266)
-                                            + T::from_f64(0.5) * (k[11] * t244))))
-                        - t74 * (t57 * (t79 * t252 + t72 * t268 + t86 * t275))))
-                - t276 * t371 - t373 * t368);
-        let t413 = t360 * t368 - t373 * t412;
-        let t414 = t276 * t316 - t319 * t413 - t371 * t412;
-        let out_acc1 = t414;
-        let out_acc2 = t413;
-        let out_acc3 = t412;
-        let out_gram_z = t25;
-        let out_height = t36;
-        let out_det_phi_x = t56;
-        let out_pd1 = t315;
-        let out_pd2 = t359;
-        let out_pd3 = t404;
+                    + (t8 * (t213 + k[47] * t125) + t9 * t104
+                        + t226
+                            * (t226
+                                * (t75
+                                    * (t8
+                                        * (t75 * (k[44] * t34 + k[38] * t55)
+                                            + t70 * (k[42] * t34 + k[48] * t55))
+                                        + (thd[2] * (t214 + k[49] * t34)
+                                            + t9 * (t83 * (t216 - t215))))
+                                    + t70
+                                        * (t34 * (thd[2] * k[43] + k[41] * t241 + k[26] * t100)
+                                            + t55 * (thd[2] * k[49] + k[45] * t241 - k[29] * t100)))
+                                + (k[17] * (t9 * t103) - t8 * (t219 + t218)))
+                        - t68 * (t52 * (t74 * t151 + t66 * t153 + t82 * t154))))
+                - t155 * t223 - t225 * t220);
+        let t243 = t212 * t220 - t225 * t242;
+        let t244 = t155 * t179 - t184 * t243 - t223 * t242;
+        let out_acc1 = t244;
+        let out_acc2 = t243;
+        let out_acc3 = t242;
+        let out_gram_z = t20;
+        let out_height = t31;
+        let out_det_phi_x = t51;
+        let out_pd1 = t178;
+        let out_pd2 = t211;
+        let out_pd3 = t240;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -7565,18 +5543,18 @@ impl<T: Real> PaperForm<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t415 = t89 + (t90 + t64 * t414);
-        let t416 = t94 + (t97 + t70 * t413);
-        let t417 = t101 + (t102 + t74 * t412);
+        let t245 = t85 + (t87 + t58 * t244);
+        let t246 = t91 + (t95 + t64 * t243);
+        let t247 = t99 + (t101 + t68 * t242);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t61, t39, t63],
-                xd: [t80, t76, t87],
+                x: [t55, t34, t57],
+                xd: [t75, t70, t83],
                 xdd: [
-                    t57 * (t77 * t415 - t78 * t416 - t79 * t417),
-                    t57 * (t59 * t415 - t66 * t416 - t72 * t417),
-                    t57 * (t58 * t415 - t83 * t416 - t86 * t417),
+                    t52 * (t72 * t245 - t73 * t246 - t74 * t247),
+                    t52 * (t54 * t245 - t60 * t246 - t66 * t247),
+                    t52 * (t53 * t245 - t79 * t246 - t82 * t247),
                 ],
             },
         ))
@@ -7593,339 +5571,252 @@ impl<T: Real> PaperForm<T> {
         let t0 = th[0].sin();
         let t1 = th[0].cos();
         let t2 = k[0] * t1;
-        let t3 = k[42] + t2;
-        let t4 = k[43] - t2;
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
-        let t7 = t6 * k[24];
-        let t8 = t4 - t7;
-        let t9 = th[2].sin();
-        let t10 = th[2].cos();
-        let t11 = k[21] + t10 * k[22];
-        let t12 = k[21] + t6 * k[22];
-        let t13 = t10 * k[24];
-        let t14 = t4 - t13;
-        let t15 = t11 * t8 + t12 * t14;
-        let t16 = t15 * t15;
-        let t17 = k[0] * t0;
-        let t18 = k[0] * t9;
-        let t19 = t17 - t18;
-        let t20 = k[0] * t5;
-        let t21 = t17 - t20;
-        let t22 = t12 * t19 + t11 * t21;
-        let t23 = t21 * t14 - t8 * t19;
-        let t24 = t16 * (t22 * t22 + t23 * t23 + t16);
-        let t25 = T::from_f64(1.0) / t24;
-        let t26 = t16 * t25;
-        let t27 = t5 - t9;
-        let t28 = k[46] * (t5 * t9);
-        let t29 = t26
-            * ((T::from_f64(0.5) * (t14 * t14 + t11 * t11)
-                + T::from_f64(0.5) * (t19 * t19))
-                * (t6 * (k[44] + (t1 + t10) * k[45])
-                    + (t0 * (t27 * k[47]) + (k[48] - k[45] * (t1 * t10) - t28))));
-        let t30 = t26
-            * ((T::from_f64(0.5) * (t8 * t8 + t12 * t12)
-                + T::from_f64(0.5) * (t21 * t21))
-                * (t10 * (k[44] + (t1 + t6) * k[45])
-                    + (t0 * (k[46] * t27) + (k[48] - k[45] * (t1 * t6) - t28))));
-        let t31 = t8 * t29 + t14 * t30;
-        let t32 = -t15;
-        let t33 = t12 * t29 - t11 * t30;
-        let t34 = t21 * t29 + t19 * t30;
-        let t35 = k[39] - (t31 * t31 + t33 * t33 + t34 * t34);
-        let t36 = t32 * (t25 * t35).sqrt();
-        let t37 = t31 - t22 * t36;
-        let t38 = t3 + t37;
-        let t39 = t34 - t32 * t36;
-        let t40 = t39 - t17;
-        let t41 = t0 * (k[20] + k[0] * t38) + k[0] * (t1 * t40);
-        let t42 = t37 - t8;
-        let t43 = t33 - t23 * t36;
-        let t44 = t11 + t43;
-        let t45 = t43 - t12;
-        let t46 = t37 - t14;
-        let t47 = t42 * t44 - t45 * t46;
-        let t48 = t39 - t19;
-        let t49 = t39 - t21;
-        let t50 = t45 * t48 - t49 * t44;
-        let t51 = t49 * t46 - t42 * t48;
-        let t52 = t37 * t50 + t43 * t51 + t39 * t47;
-        let t53 = T::from_f64(1.0) / t52;
-        let t54 = (k[23] + t13 + t38) * k[11];
-        let t55 = t44 * k[11];
-        let t56 = T::from_f64(-0.5) * t54 - T::from_f64(0.8660254037844386) * t55;
-        let t57 = (t18 + t40) * k[11];
-        let t58 = t56 * t56 + t57 * t57;
-        let t59 = t56 / t58;
-        let t60 = t41 * t53;
-        let t61 = t47 * t60;
-        let t62 = k[11] * t61;
-        let t63 = t57 / t58;
-        let t64 = t50 * t60;
-        let t65 = k[11] * t64;
-        let t66 = T::from_f64(0.5) * t65;
-        let t67 = t51 * t60;
-        let t68 = k[11] * t67;
-        let t69 = T::from_f64(0.8660254037844386) * t68;
-        let t70 = T::from_f64(2.0) * (k[14] * (t59 * t62 + t63 * (t66 + t69)));
-        let t71 = T::from_f64(2.0) * (k[41] * (k[8] * t61));
-        let t72 = k[8] * t71;
-        let t73 = k[11] * (t59 * t70) + t72;
-        let t74 = t45 * k[11];
-        let t75 = (k[23] + t7 + t38) * k[11];
-        let t76 = T::from_f64(0.8660254037844386) * t74 - T::from_f64(0.5) * t75;
-        let t77 = (t20 + t40) * k[11];
-        let t78 = t76 * t76 + t77 * t77;
-        let t79 = t76 / t78;
-        let t80 = t77 / t78;
-        let t81 = T::from_f64(2.0) * (k[14] * (t79 * t62 + t80 * (t66 - t69)));
-        let t82 = k[11] * (t79 * t81) + t72;
-        let t83 = T::from_f64(2.0) * (k[41] * (k[8] * (t2 - t61) - t2));
-        let t84 = (t38 - t3) * k[11];
-        let t85 = (t17 + t40) * k[11];
-        let t86 = t84 * t84 + t85 * t85;
-        let t87 = t84 / t86;
-        let t88 = t85 / t86;
-        let t89 = t17 - t64;
-        let t90 = T::from_f64(2.0)
-            * (k[14] * (t87 * (k[11] * (t61 - t2)) + t88 * (k[11] * t89)));
-        let t91 = k[8] * t83 - k[11] * (t87 * t90);
-        let t92 = t53 * (-(t73 + T::from_f64(2.0) * (k[49] * t61) + t82) + t91);
-        let t93 = T::from_f64(0.8660254037844386) * t54 - T::from_f64(0.5) * t55;
-        let t94 = T::from_f64(1.0) / (T::from_f64(1.0) - t93 * t93).sqrt();
-        let t95 = T::from_f64(0.5) * t68;
-        let t96 = T::from_f64(0.8660254037844386) * t65;
-        let t97 = t94 * (T::from_f64(2.0) * (k[14] * (t94 * (t95 - t96))));
-        let t98 = t63 * t70;
-        let t99 = k[11]
-            * (T::from_f64(-0.5) * t97 - T::from_f64(0.8660254037844386) * t98);
-        let t100 = T::from_f64(2.0) * (k[41] * (k[8] * t67));
-        let t101 = k[8] * t100;
-        let t102 = t80 * t81;
-        let t103 = T::from_f64(-0.8660254037844386) * t75 - T::from_f64(0.5) * t74;
-        let t104 = T::from_f64(1.0) / (T::from_f64(1.0) - t103 * t103).sqrt();
-        let t105 = t104 * (T::from_f64(2.0) * (k[14] * (t104 * (t96 + t95))));
-        let t106 = k[11]
-            * (T::from_f64(0.8660254037844386) * t102 - T::from_f64(0.5) * t105) - t101;
-        let t107 = t43 * k[11];
-        let t108 = T::from_f64(1.0) / (T::from_f64(1.0) - t107 * t107).sqrt();
-        let t109 = t53
-            * (t99 - t101 - T::from_f64(2.0) * (k[49] * t67) + t106
-                - k[11] * (t108 * (T::from_f64(2.0) * (k[14] * (t108 * t68)))) - t101);
-        let t110 = k[11]
-            * (T::from_f64(0.8660254037844386) * t97 - T::from_f64(0.5) * t98);
-        let t111 = T::from_f64(2.0) * (k[41] * (k[8] * t64));
-        let t112 = k[8] * t111;
-        let t113 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t105 - T::from_f64(0.5) * t102);
-        let t114 = T::from_f64(2.0) * (k[41] * (k[8] * t89 - t17));
-        let t115 = k[11] * (t88 * t90) + k[8] * t114;
-        let t116 = t53
-            * (t110 - t112 - T::from_f64(2.0) * (k[49] * t64) + (t113 - t112) + t115);
-        let t117 = k[20] - k[24] * t38;
-        let t118 = k[22] * t43;
-        let t119 = t5 * (t117 + t118) + k[0] * (t6 * t40);
-        let t120 = t37 * t44;
-        let t121 = t43 * t46;
-        let t122 = t120 - t121;
-        let t123 = t37 * t48 - t39 * t46;
-        let t124 = t39 * t44 - t43 * t48;
-        let t125 = t119 * (t122 * t92 - t123 * t109 - t124 * t116)
-            + t6 * (k[0] * (t71 - t82))
-            + t5
+        let t3 = k[59] - t2;
+        let t4 = th[1].sin();
+        let t5 = th[1].cos();
+        let t6 = t5 * k[25];
+        let t7 = t3 - t6;
+        let t8 = th[2].sin();
+        let t9 = th[2].cos();
+        let t10 = k[21] + t9 * k[23];
+        let t11 = k[21] + t5 * k[23];
+        let t12 = t9 * k[25];
+        let t13 = t3 - t12;
+        let t14 = t10 * t7 + t11 * t13;
+        let t15 = t14 * t14;
+        let t16 = k[0] * (t0 - t8);
+        let t17 = k[0] * (t0 - t4);
+        let t18 = t11 * t16 + t10 * t17;
+        let t19 = t17 * t13 - t7 * t16;
+        let t20 = t15 * (t18 * t18 + t19 * t19 + t15);
+        let t21 = T::from_f64(1.0) / t20;
+        let t22 = t15 * t21;
+        let t23 = t4 - t8;
+        let t24 = k[53] * (t4 * t8);
+        let t25 = t22
+            * ((T::from_f64(0.5) * (t13 * t13 + t10 * t10)
+                + T::from_f64(0.5) * (t16 * t16))
+                * (t5 * (k[60] + (t1 + t9) * k[61])
+                    + (t0 * (t23 * k[62]) + (k[63] - k[61] * (t1 * t9) - t24))));
+        let t26 = t22
+            * ((T::from_f64(0.5) * (t7 * t7 + t11 * t11)
+                + T::from_f64(0.5) * (t17 * t17))
+                * (t9 * (k[60] + (t1 + t5) * k[61])
+                    + (t0 * (k[53] * t23) + (k[63] - k[61] * (t1 * t5) - t24))));
+        let t27 = t7 * t25 + t13 * t26;
+        let t28 = -t14;
+        let t29 = t11 * t25 - t10 * t26;
+        let t30 = t17 * t25 + t16 * t26;
+        let t31 = k[11] - (t27 * t27 + t29 * t29 + t30 * t30);
+        let t32 = t28 * (t21 * t31).sqrt();
+        let t33 = t27 - t18 * t32;
+        let t34 = k[51] + t2 + t33;
+        let t35 = t30 - t28 * t32;
+        let t36 = t35 - k[0] * t0;
+        let t37 = t0 * (k[20] + k[0] * t34) + k[0] * (t1 * t36);
+        let t38 = t33 - t7;
+        let t39 = t29 - t19 * t32;
+        let t40 = t10 + t39;
+        let t41 = t39 - t11;
+        let t42 = t33 - t13;
+        let t43 = t38 * t40 - t41 * t42;
+        let t44 = t35 - t16;
+        let t45 = t35 - t17;
+        let t46 = t41 * t44 - t45 * t40;
+        let t47 = t45 * t42 - t38 * t44;
+        let t48 = t33 * t46 + t39 * t47 + t35 * t43;
+        let t49 = T::from_f64(1.0) / t48;
+        let t50 = T::from_f64(1.0) / (k[11] - t39 * t39);
+        let t51 = k[17] * t50;
+        let t52 = t37 * t49;
+        let t53 = t43 * t52;
+        let t54 = t50 * t53;
+        let t55 = T::from_f64(0.8660254037844386) * (k[24] + t12 + t34)
+            - T::from_f64(0.5) * t40;
+        let t56 = T::from_f64(1.0) / (k[11] - t55 * t55);
+        let t57 = k[12] * t56;
+        let t58 = T::from_f64(2.0) * (t57 * t53);
+        let t59 = T::from_f64(-0.8660254037844386) * (k[24] + t6 + t34)
+            - T::from_f64(0.5) * t41;
+        let t60 = T::from_f64(1.0) / (k[11] - t59 * t59);
+        let t61 = k[12] * t60;
+        let t62 = T::from_f64(2.0) * (t61 * t53);
+        let t63 = t49 * (t1 * t51 - k[13] * t54 + t1 * k[7] - k[28] * t53 - t58 - t62);
+        let t64 = t47 * t52;
+        let t65 = t46 * t52;
+        let t66 = T::from_f64(0.5) * t64;
+        let t67 = t59
+            * (t60
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t60
+                            * (t59 * (T::from_f64(-0.8660254037844386) * t65 - t66))))));
+        let t68 = T::from_f64(-2.0) * (t61 * t64) - T::from_f64(0.5) * t67;
+        let t69 = t50 * t64;
+        let t70 = t55
+            * (t56
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t56
+                            * (t55 * (T::from_f64(0.8660254037844386) * t65 - t66))))));
+        let t71 = T::from_f64(2.0) * (t57 * t64) + T::from_f64(0.5) * t70;
+        let t72 = t49
+            * (t68 + (k[13] * (t39 * (t50 * (t39 * t69)) - t69) - k[28] * t64 - t71));
+        let t73 = t50 * t65;
+        let t74 = T::from_f64(0.8660254037844386) * t70;
+        let t75 = T::from_f64(2.0) * (t57 * t65);
+        let t76 = T::from_f64(2.0) * (t61 * t65) + T::from_f64(0.8660254037844386) * t67;
+        let t77 = t49
+            * (t0 * (k[7] + t51) - k[13] * t73 - k[28] * t65 + (t74 - t75) - t76);
+        let t78 = k[32] * t53;
+        let t79 = k[23] * t39;
+        let t80 = k[25] * t34;
+        let t81 = t4 * (t79 - k[46] - t80) + k[0] * (t5 * t36);
+        let t82 = t33 * t40;
+        let t83 = t39 * t42;
+        let t84 = t82 - t83;
+        let t85 = t33 * t44 - t35 * t42;
+        let t86 = t35 * t40 - t39 * t44;
+        let t87 = k[30] * t64;
+        let t88 = k[27] * t65;
+        let t89 = t81 * (t84 * t63 - t85 * t72 - t86 * t77) + t5 * (t78 - k[0] * t62)
+            + t4
+                * (t87 - t88
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t68
+                            + T::from_f64(0.5) * t76));
+        let t90 = t8 * (k[20] - t79 - t80) + k[0] * (t9 * t36);
+        let t91 = t39 * t38;
+        let t92 = t33 * t41;
+        let t93 = t91 - t92;
+        let t94 = t35 * t38 - t33 * t45;
+        let t95 = t39 * t45 - t35 * t41;
+        let t96 = t90 * (t93 * t63 - t94 * t72 - t95 * t77) + t9 * (t78 - k[0] * t58)
+            + t8
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * (t100 + t106)
-                        + T::from_f64(0.5) * (t112 - t113 - t111)));
-        let t126 = t9 * (t117 - t118) + k[0] * (t10 * t40);
-        let t127 = t43 * t42;
-        let t128 = t37 * t45;
-        let t129 = t127 - t128;
-        let t130 = t39 * t42 - t37 * t49;
-        let t131 = t43 * t49 - t39 * t45;
-        let t132 = t126 * (t129 * t92 - t130 * t109 - t131 * t116)
-            + t10 * (k[0] * (t71 - t73))
-            + t9
+                    * (T::from_f64(0.8660254037844386) * t71
+                        + T::from_f64(0.5) * (t75 - t74)) - (t87 + t88));
+        let t97 = k[11] - T::from_f64(0.7499999999999999) * (t34 * t34);
+        let t98 = T::from_f64(0.25) * t39;
+        let t99 = T::from_f64(0.8660254037844386) * t34;
+        let t100 = T::from_f64(1.0) / (t97 - t39 * (t98 + t99));
+        let t101 = t81 * t49;
+        let t102 = (t83 - t82) * t101;
+        let t103 = T::from_f64(2.0) * (t57 * t102);
+        let t104 = T::from_f64(2.0) * (t61 * t102);
+        let t105 = t49
+            * (t5 * (k[17] * t100) - k[13] * (t50 * t102) + t5 * k[7] - k[28] * t102
+                - t103 - t104);
+        let t106 = t85 * t101;
+        let t107 = t86 * t101;
+        let t108 = T::from_f64(0.5) * t106;
+        let t109 = t59
+            * (t60
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t60
+                            * (t59
+                                * (T::from_f64(-0.8660254037844386) * t107 - t108))))));
+        let t110 = T::from_f64(-2.0) * (t61 * t106) - T::from_f64(0.5) * t109;
+        let t111 = t4 * t100;
+        let t112 = t50 * t106;
+        let t113 = t55
+            * (t56
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t56
+                            * (t55
+                                * (T::from_f64(0.8660254037844386) * t107 - t108))))));
+        let t114 = T::from_f64(2.0) * (t57 * t106) + T::from_f64(0.5) * t113;
+        let t115 = t49
+            * (t110
+                + (k[29] * t111 + k[13] * (t39 * (t50 * (t39 * t112)) - t112)
+                    + t4 * k[34] - k[28] * t106 - t114));
+        let t116 = T::from_f64(0.8660254037844386) * t113;
+        let t117 = T::from_f64(2.0) * (t57 * t107);
+        let t118 = T::from_f64(2.0) * (t61 * t107)
+            + T::from_f64(0.8660254037844386) * t109;
+        let t119 = t49
+            * (t4 * k[33] - (k[26] * t111 + k[13] * (t50 * t107)) - k[28] * t107
+                + (t116 - t117) - t118);
+        let t120 = k[32] * t102;
+        let t121 = k[30] * t106;
+        let t122 = k[27] * t107;
+        let t123 = t90 * (t93 * t105 - t94 * t115 - t95 * t119)
+            + t9 * (t120 - k[0] * t103)
+            + t8
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * (t101 - t99 - t100)
-                        + T::from_f64(0.5) * (t112 - t110 - t111)));
-        let t133 = k[0] * t6;
-        let t134 = t119 * t53;
-        let t135 = (t121 - t120) * t134;
-        let t136 = T::from_f64(2.0) * (k[41] * (k[8] * (t133 - t135) - t133));
-        let t137 = t5 * k[22];
-        let t138 = t123 * t134;
-        let t139 = t137 - t138;
-        let t140 = k[11] * t139;
-        let t141 = t5 * k[24];
-        let t142 = t124 * t134;
-        let t143 = t141 + t142;
-        let t144 = k[57] * t143;
-        let t145 = T::from_f64(2.0)
-            * (k[14]
-                * (t79 * (k[11] * (t135 - t133))
-                    + t80
-                        * (T::from_f64(0.8660254037844386) * t140
-                            - T::from_f64(0.5) * t144)));
-        let t146 = k[8] * t136 - k[11] * (t79 * t145);
-        let t147 = k[11] * t135;
-        let t148 = k[11] * t142;
-        let t149 = k[11] * t138;
-        let t150 = T::from_f64(2.0)
-            * (k[14]
-                * (t59 * t147
-                    + t63
-                        * (T::from_f64(0.5) * t148
-                            + T::from_f64(0.8660254037844386) * t149)));
-        let t151 = T::from_f64(2.0) * (k[41] * (k[8] * t135));
-        let t152 = k[8] * t151;
-        let t153 = k[11] * (t59 * t150) + t152;
-        let t154 = T::from_f64(2.0) * (k[14] * (t87 * t147 - t88 * t148));
-        let t155 = t53
-            * (t146 - (t153 + T::from_f64(2.0) * (k[49] * t135))
-                + (k[57] * (t87 * t154) - t152));
-        let t156 = t94
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t94
-                        * (T::from_f64(0.5) * t149
-                            - T::from_f64(0.8660254037844386) * t148))));
-        let t157 = t63 * t150;
-        let t158 = k[11]
-            * (T::from_f64(-0.5) * t156 - T::from_f64(0.8660254037844386) * t157);
-        let t159 = T::from_f64(2.0) * (k[41] * (k[8] * t138));
-        let t160 = k[8] * t159;
-        let t161 = t80 * t145;
-        let t162 = t104
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t104
-                        * (T::from_f64(-0.8660254037844386) * t144
-                            - T::from_f64(0.5) * t140))));
-        let t163 = T::from_f64(2.0) * (k[41] * (k[8] * t139 - t137));
-        let t164 = k[11]
-            * (T::from_f64(0.8660254037844386) * t161 - T::from_f64(0.5) * t162)
-            + k[8] * t163;
-        let t165 = t53
-            * (t158 - t160 - T::from_f64(2.0) * (k[49] * t138) + t164
-                - k[11] * (t108 * (T::from_f64(2.0) * (k[14] * (t108 * t149)))) - t160);
-        let t166 = k[11]
-            * (T::from_f64(0.8660254037844386) * t156 - T::from_f64(0.5) * t157);
-        let t167 = T::from_f64(2.0) * (k[41] * (k[8] * t142));
-        let t168 = k[8] * t167;
-        let t169 = T::from_f64(2.0) * (k[41] * (t141 - k[8] * t143));
-        let t170 = k[11]
-            * (T::from_f64(-0.8660254037844386) * t162 - T::from_f64(0.5) * t161)
-            + k[8] * t169;
-        let t171 = t53
-            * (t166 - t168 - T::from_f64(2.0) * (k[49] * t142) + t170
-                + (k[11] * (t88 * t154) - t168));
-        let t172 = t126 * (t129 * t155 - t130 * t165 - t131 * t171)
-            + t10 * (k[0] * (t151 - t153))
-            + t9
+                    * (T::from_f64(0.8660254037844386) * t114
+                        + T::from_f64(0.5) * (t117 - t116)) - (t121 + t122));
+        let t124 = T::from_f64(1.0) / (t97 + t39 * (t99 - t98));
+        let t125 = t90 * t49;
+        let t126 = (t92 - t91) * t125;
+        let t127 = T::from_f64(2.0) * (t57 * t126);
+        let t128 = t94 * t125;
+        let t129 = t95 * t125;
+        let t130 = T::from_f64(0.5) * t128;
+        let t131 = t59
+            * (t60
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t60
+                            * (t59
+                                * (T::from_f64(-0.8660254037844386) * t129 - t130))))));
+        let t132 = t50 * t128;
+        let t133 = t8 * t124;
+        let t134 = t55
+            * (t56
+                * (T::from_f64(2.0)
+                    * (k[12]
+                        * (t56
+                            * (t55
+                                * (T::from_f64(0.8660254037844386) * t129 - t130))))));
+        let t135 = T::from_f64(2.0) * (t57 * t128) + T::from_f64(0.5) * t134;
+        let t136 = T::from_f64(0.8660254037844386) * t134;
+        let t137 = T::from_f64(2.0) * (t57 * t129);
+        let out_a11 = k[10]
+            + (t37 * (-(t43 * t63) - t47 * t72 - t46 * t77) + k[18] * t50)
+            + t1 * (t78 - k[17] * t54) - t0 * (k[17] * t73 + k[9] * t65);
+        let out_a12 = t89;
+        let out_a13 = t96;
+        let out_a21 = t89;
+        let out_a22 = k[35]
+            + (t81 * (t84 * t105 - t85 * t115 - t86 * t119) + k[18] * t100)
+            + t5 * (t120 - k[0] * t104)
+            + t4
+                * (t121 - t122
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t110
+                            + T::from_f64(0.5) * t118));
+        let out_a23 = t123;
+        let out_a31 = t96;
+        let out_a32 = t123;
+        let out_a33 = k[35]
+            + (t90
+                * (t93
+                    * (t49
+                        * (t9 * (k[17] * t124) - k[13] * (t50 * t126) + t9 * k[7]
+                            - k[28] * t126 - t127 - T::from_f64(2.0) * (t61 * t126)))
+                    - t94
+                        * (t49
+                            * (T::from_f64(-2.0) * (t61 * t128) - T::from_f64(0.5) * t131
+                                + (k[13] * (t39 * (t50 * (t39 * t132)) - t132)
+                                    - k[29] * t133 + t8 * k[47] - k[28] * t128 - t135)))
+                    - t95
+                        * (t49
+                            * (T::from_f64(-2.0) * (t61 * t129)
+                                - T::from_f64(0.8660254037844386) * t131
+                                + (t8 * k[33] - (k[26] * t133 + k[13] * (t50 * t129))
+                                    - k[28] * t129 + (t136 - t137))))) + k[18] * t124)
+            + t9 * (k[32] * t126 - k[0] * t127)
+            + t8
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * (t160 - t158 - t159)
-                        + T::from_f64(0.5) * (t168 - t166 - t167)));
-        let t173 = k[0] * t10;
-        let t174 = t126 * t53;
-        let t175 = (t128 - t127) * t174;
-        let t176 = T::from_f64(2.0) * (k[41] * (k[8] * (t173 - t175) - t173));
-        let t177 = t131 * t174;
-        let t178 = t9 * k[24];
-        let t179 = -t177 - t178;
-        let t180 = k[11] * t179;
-        let t181 = t130 * t174;
-        let t182 = t9 * k[22];
-        let t183 = -t181 - t182;
-        let t184 = k[11] * t183;
-        let t185 = T::from_f64(2.0)
-            * (k[14]
-                * (t59 * (k[11] * (t175 - t173))
-                    + t63
-                        * (T::from_f64(-0.5) * t180
-                            - T::from_f64(0.8660254037844386) * t184)));
-        let t186 = k[8] * t176 - k[11] * (t59 * t185);
-        let t187 = k[11] * t175;
-        let t188 = k[11] * t177;
-        let t189 = k[11] * t181;
-        let t190 = T::from_f64(2.0)
-            * (k[14]
-                * (t79 * t187
-                    + t80
-                        * (T::from_f64(0.5) * t188
-                            - T::from_f64(0.8660254037844386) * t189)));
-        let t191 = k[8] * (T::from_f64(2.0) * (k[41] * (k[8] * t175)));
-        let t192 = T::from_f64(2.0) * (k[14] * (t87 * t187 - t88 * t188));
-        let t193 = t94
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t94
-                        * (T::from_f64(0.8660254037844386) * t180
-                            - T::from_f64(0.5) * t184))));
-        let t194 = t63 * t185;
-        let t195 = T::from_f64(2.0) * (k[41] * (t182 + k[8] * t183));
-        let t196 = k[11]
-            * (T::from_f64(-0.5) * t193 - T::from_f64(0.8660254037844386) * t194)
-            + k[8] * t195;
-        let t197 = t80 * t190;
-        let t198 = t104
-            * (T::from_f64(2.0)
-                * (k[14]
-                    * (t104
-                        * (T::from_f64(0.8660254037844386) * t188
-                            + T::from_f64(0.5) * t189))));
-        let t199 = k[8] * (T::from_f64(2.0) * (k[41] * (k[8] * t181)));
-        let t200 = T::from_f64(2.0) * (k[41] * (t178 + k[8] * t179));
-        let t201 = k[11]
-            * (T::from_f64(0.8660254037844386) * t193 - T::from_f64(0.5) * t194)
-            + k[8] * t200;
-        let t202 = k[8] * (T::from_f64(2.0) * (k[41] * (k[8] * t177)));
-        let out_a11 = t41 * (-(t47 * t92) - t51 * t109 - t50 * t116)
-            + t1 * (k[0] * (t91 - t83)) + t0 * (k[0] * (t115 - t114)) + k[56];
-        let out_a12 = t125;
-        let out_a13 = t132;
-        let out_a21 = t125;
-        let out_a22 = k[56]
-            + (t119 * (t122 * t155 - t123 * t165 - t124 * t171)
-                + t6 * (k[0] * (t146 - t136))
-                + t5
-                    * (k[0]
-                        * (T::from_f64(0.8660254037844386) * (t164 - t163)
-                            + T::from_f64(0.5) * (t169 - t170))));
-        let out_a23 = t172;
-        let out_a31 = t132;
-        let out_a32 = t172;
-        let out_a33 = k[56]
-            + (t126
-                * (t129
-                    * (t53
-                        * (t186 - T::from_f64(2.0) * (k[49] * t175)
-                            - (k[11] * (t79 * t190) + t191)
-                            - (k[11] * (t87 * t192) + t191)))
-                    - t130
-                        * (t53
-                            * (t196 - T::from_f64(2.0) * (k[49] * t181)
-                                + (k[11]
-                                    * (T::from_f64(0.8660254037844386) * t197
-                                        - T::from_f64(0.5) * t198) - t199)
-                                - k[11]
-                                    * (t108 * (T::from_f64(2.0) * (k[14] * (t108 * t189))))
-                                - t199))
-                    - t131
-                        * (t53
-                            * (t201 - T::from_f64(2.0) * (k[49] * t177)
-                                + (k[11]
-                                    * (T::from_f64(-0.8660254037844386) * t198
-                                        - T::from_f64(0.5) * t197) - t202)
-                                + (k[11] * (t88 * t192) - t202))))
-                + t10 * (k[0] * (t186 - t176))
-                + t9
-                    * (k[0]
-                        * (T::from_f64(0.8660254037844386) * (t195 - t196)
-                            + T::from_f64(0.5) * (t200 - t201))));
-        let out_gram_z = t24;
-        let out_height = t35;
-        let out_det_phi_x = t52;
+                    * (T::from_f64(0.8660254037844386) * t135
+                        + T::from_f64(0.5) * (t137 - t136))
+                    - (k[30] * t128 + k[27] * t129));
+        let out_gram_z = t20;
+        let out_height = t31;
+        let out_det_phi_x = t48;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
@@ -7980,161 +5871,130 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = k[0] * t1;
-        let t3 = k[43] - t2;
-        let t4 = th[1].sin();
-        let t5 = th[1].cos();
-        let t6 = t5 * k[24];
-        let t7 = t3 - t6;
-        let t8 = th[2].sin();
-        let t9 = th[2].cos();
-        let t10 = k[21] + t9 * k[22];
-        let t11 = k[21] + t5 * k[22];
-        let t12 = t9 * k[24];
-        let t13 = t3 - t12;
-        let t14 = t10 * t7 + t11 * t13;
-        let t15 = t14 * t14;
-        let t16 = k[0] * t0;
-        let t17 = k[0] * t8;
-        let t18 = t16 - t17;
-        let t19 = k[0] * t4;
-        let t20 = t16 - t19;
-        let t21 = t11 * t18 + t10 * t20;
-        let t22 = t20 * t13 - t7 * t18;
-        let t23 = t15 * (t21 * t21 + t22 * t22 + t15);
-        let t24 = T::from_f64(1.0) / t23;
-        let t25 = t15 * t24;
-        let t26 = t4 - t8;
-        let t27 = k[46] * (t4 * t8);
-        let t28 = t25
-            * ((T::from_f64(0.5) * (t13 * t13 + t10 * t10)
-                + T::from_f64(0.5) * (t18 * t18))
-                * (t5 * (k[44] + (t1 + t9) * k[45])
-                    + (t0 * (t26 * k[47]) + (k[48] - k[45] * (t1 * t9) - t27))));
-        let t29 = t25
-            * ((T::from_f64(0.5) * (t7 * t7 + t11 * t11)
-                + T::from_f64(0.5) * (t20 * t20))
-                * (t9 * (k[44] + (t1 + t5) * k[45])
-                    + (t0 * (k[46] * t26) + (k[48] - k[45] * (t1 * t5) - t27))));
-        let t30 = t7 * t28 + t13 * t29;
-        let t31 = -t14;
-        let t32 = t11 * t28 - t10 * t29;
-        let t33 = t20 * t28 + t18 * t29;
-        let t34 = k[39] - (t30 * t30 + t32 * t32 + t33 * t33);
-        let t35 = t31 * (t24 * t34).sqrt();
-        let t36 = t30 - t21 * t35;
-        let t37 = t32 - t22 * t35;
-        let t38 = t37 - t11;
-        let t39 = t33 - t31 * t35;
-        let t40 = t39 - t18;
-        let t41 = t38 * t40;
-        let t42 = t39 - t20;
-        let t43 = t10 + t37;
-        let t44 = t42 * t43;
-        let t45 = t36 - t13;
-        let t46 = t42 * t45;
-        let t47 = t36 - t7;
-        let t48 = t47 * t40;
-        let t49 = t47 * t43;
-        let t50 = t38 * t45;
-        let t51 = t36 * (t41 - t44) + t37 * (t46 - t48) + t39 * (t49 - t50);
-        let t52 = T::from_f64(1.0) / t51;
-        let t53 = k[42] + t2;
-        let t54 = t53 + t36;
-        let t55 = t39 - t16;
-        let t56 = thd[0] * (t0 * (k[20] + k[0] * t54) + k[0] * (t1 * t55));
-        let t57 = k[20] - k[24] * t54;
-        let t58 = k[22] * t37;
-        let t59 = thd[1] * (t4 * (t57 + t58) + k[0] * (t5 * t55));
-        let t60 = thd[2] * (t8 * (t57 - t58) + k[0] * (t9 * t55));
-        let t61 = t52
-            * ((t48 - t46) * t56 - (t36 * t40 - t39 * t45) * t59
-                - (t39 * t47 - t36 * t42) * t60);
-        let t62 = t52
-            * ((t44 - t41) * t56 - (t39 * t43 - t37 * t40) * t59
-                - (t37 * t42 - t39 * t38) * t60);
-        let t63 = t52
-            * ((t50 - t49) * t56 - (t37 * t45 - t36 * t43) * t59
-                - (t36 * t38 - t37 * t47) * t60);
-        let t64 = k[0] * (thd[0] * t0);
-        let t65 = t64 + t62;
-        let t66 = k[8] * t65 - t64;
-        let t67 = k[8] * t61;
-        let t68 = k[0] * (thd[0] * t1);
-        let t69 = t68 + t63;
-        let t70 = k[8] * t69 - t68;
-        let t71 = t16 + t55;
-        let t72 = t71 * k[11];
-        let t73 = (t54 - t53) * k[11];
-        let t74 = t73 * t73 + t72 * t72;
-        let t75 = k[11] * t65 * (t72 / t74) - k[11] * t69 * (t73 / t74);
-        let t76 = t37 * k[11];
-        let t77 = k[11] * t61
-            * (T::from_f64(1.0) / (T::from_f64(1.0) - t76 * t76).sqrt());
-        let t78 = thd[1] * t4;
-        let t79 = t78 * k[24];
-        let t80 = t62 - t79;
-        let t81 = t79 + k[8] * t80;
-        let t82 = t78 * k[22];
-        let t83 = t82 + t61;
-        let t84 = k[8] * t83 - t82;
-        let t85 = k[0] * (thd[1] * t5);
-        let t86 = t85 + t63;
-        let t87 = k[8] * t86 - t85;
-        let t88 = k[11] * t83;
-        let t89 = k[11] * t80;
-        let t90 = t19 + t55;
-        let t91 = t90 * k[11];
-        let t92 = t38 * k[11];
-        let t93 = (k[23] + t6 + t54) * k[11];
-        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
-        let t95 = t94 * t94 + t91 * t91;
-        let t96 = (T::from_f64(0.8660254037844386) * t88 - T::from_f64(0.5) * t89)
-            * (t91 / t95) - k[11] * t86 * (t94 / t95);
-        let t97 = T::from_f64(-0.8660254037844386) * t93 - T::from_f64(0.5) * t92;
-        let t98 = (T::from_f64(-0.8660254037844386) * t89 - T::from_f64(0.5) * t88)
-            * (T::from_f64(1.0) / (T::from_f64(1.0) - t97 * t97).sqrt());
-        let t99 = thd[2] * t8;
-        let t100 = t99 * k[24];
-        let t101 = t62 - t100;
-        let t102 = t100 + k[8] * t101;
-        let t103 = t99 * k[22];
-        let t104 = t61 - t103;
-        let t105 = t103 + k[8] * t104;
-        let t106 = k[0] * (thd[2] * t9);
-        let t107 = t106 + t63;
-        let t108 = k[8] * t107 - t106;
-        let t109 = k[11] * t101;
-        let t110 = k[11] * t104;
-        let t111 = t17 + t55;
-        let t112 = t111 * k[11];
-        let t113 = (k[23] + t12 + t54) * k[11];
-        let t114 = t43 * k[11];
-        let t115 = T::from_f64(-0.5) * t113 - T::from_f64(0.8660254037844386) * t114;
-        let t116 = t115 * t115 + t112 * t112;
-        let t117 = (T::from_f64(-0.5) * t109 - T::from_f64(0.8660254037844386) * t110)
-            * (t112 / t116) - k[11] * t107 * (t115 / t116);
-        let t118 = T::from_f64(0.8660254037844386) * t113 - T::from_f64(0.5) * t114;
-        let t119 = (T::from_f64(0.8660254037844386) * t109 - T::from_f64(0.5) * t110)
-            * (T::from_f64(1.0) / (T::from_f64(1.0) - t118 * t118).sqrt());
-        let out_kinetic = thd[2] * (thd[2] * k[7])
-            + (thd[1] * (thd[1] * k[7])
-                + (thd[0] * (thd[0] * k[7])
-                    + k[49] * (t61 * t61 + t62 * t62 + t63 * t63)))
-            + k[41] * (t66 * t66 + t67 * t67 + t70 * t70)
-            + k[14] * (t75 * t75 + t77 * t77)
-            + k[41] * (t81 * t81 + t84 * t84 + t87 * t87)
-            + k[14] * (t96 * t96 + t98 * t98)
-            + k[41] * (t102 * t102 + t105 * t105 + t108 * t108)
-            + k[14] * (t117 * t117 + t119 * t119);
-        let out_potential = k[60]
-            * (k[30] * t55 - k[61] * t0 + k[59] * (k[8] * t71 - t16) - k[61] * t4
-                + k[59] * (k[8] * t90 - t19) - k[61] * t8 + k[59] * (k[8] * t111 - t17));
-        let out_gram_z = t23;
-        let out_height = t34;
-        let out_det_phi_x = t51;
+        let t0 = th[2].sin();
+        let t1 = th[2].cos();
+        let t2 = k[51] + k[0] * t1;
+        let t3 = T::from_f64(0.5) * t2;
+        let t4 = th[0].sin();
+        let t5 = th[0].cos();
+        let t6 = k[51] + k[0] * t5;
+        let t7 = th[1].sin();
+        let t8 = th[1].cos();
+        let t9 = k[51] + k[0] * t8;
+        let t10 = T::from_f64(0.5) * t9;
+        let t11 = -t10 - t6;
+        let t12 = T::from_f64(0.8660254037844386) * t2;
+        let t13 = T::from_f64(0.8660254037844386) * t9;
+        let t14 = -t3 - t6;
+        let t15 = -(t12 * t11) - t13 * t14;
+        let t16 = t15 * t15;
+        let t17 = k[0] * t4;
+        let t18 = k[0] * t0;
+        let t19 = t17 - t18;
+        let t20 = k[0] * t7;
+        let t21 = t17 - t20;
+        let t22 = t13 * t19 + t12 * t21;
+        let t23 = t21 * t14 - t11 * t19;
+        let t24 = t16 * (t22 * t22 + t23 * t23 + t16);
+        let t25 = T::from_f64(1.0) / t24;
+        let t26 = t16 * t25;
+        let t27 = t14 * t14 + t12 * t12 + t19 * t19;
+        let t28 = t11 * t11 + t13 * t13 + t21 * t21;
+        let t29 = t11 * t14 - t13 * t12 + t21 * t19;
+        let t30 = t26 * (T::from_f64(0.5) * t27 * (t28 - t29));
+        let t31 = t26 * (T::from_f64(0.5) * t28 * (t27 - t29));
+        let t32 = t11 * t30 + t14 * t31;
+        let t33 = t13 * t30 - t12 * t31;
+        let t34 = t21 * t30 + t19 * t31;
+        let t35 = k[11] - (t32 * t32 + t33 * t33 + t34 * t34);
+        let t36 = t15 * (t25 * t35).sqrt();
+        let t37 = t32 - t22 * t36;
+        let t38 = t6 + t37;
+        let t39 = t33 - t23 * t36;
+        let t40 = t12 + t39;
+        let t41 = T::from_f64(0.8660254037844386) * (t3 + t38) - T::from_f64(0.5) * t40;
+        let t42 = T::from_f64(1.0) / (k[11] - t41 * t41);
+        let t43 = t39 - t13;
+        let t44 = t34 - t15 * t36;
+        let t45 = t44 - t19;
+        let t46 = t44 - t21;
+        let t47 = t43 * t45 - t46 * t40;
+        let t48 = t37 - t14;
+        let t49 = t37 - t11;
+        let t50 = t46 * t48 - t49 * t45;
+        let t51 = t49 * t40 - t43 * t48;
+        let t52 = t37 * t47 + t39 * t50 + t44 * t51;
+        let t53 = T::from_f64(1.0) / t52;
+        let t54 = t44 - t17;
+        let t55 = thd[0] * (t4 * (k[20] + k[0] * t38) + k[0] * (t5 * t54));
+        let t56 = k[23] * t39;
+        let t57 = k[25] * t38;
+        let t58 = thd[1] * (t7 * (t56 - k[46] - t57) + k[0] * (t8 * t54));
+        let t59 = thd[2] * (t0 * (k[20] - t56 - t57) + k[0] * (t1 * t54));
+        let t60 = t53
+            * (-(t47 * t55) - (t44 * t40 - t39 * t45) * t58
+                - (t39 * t46 - t44 * t43) * t59);
+        let t61 = k[0] * (thd[2] * t0);
+        let t62 = T::from_f64(0.5) * t61;
+        let t63 = t60 - t62;
+        let t64 = t53
+            * (-(t50 * t55) - (t37 * t45 - t44 * t48) * t58
+                - (t44 * t49 - t37 * t46) * t59);
+        let t65 = T::from_f64(0.8660254037844386) * t61;
+        let t66 = t64 - t65;
+        let t67 = k[0] * (thd[2] * t1);
+        let t68 = t53
+            * (-(t51 * t55) - (t39 * t48 - t37 * t40) * t58
+                - (t37 * t43 - t39 * t49) * t59);
+        let t69 = t67 + t68;
+        let t70 = t42
+            * (t41 * (T::from_f64(0.8660254037844386) * t63 - T::from_f64(0.5) * t66));
+        let t71 = -(T::from_f64(0.8660254037844386) * (t10 + t38))
+            - T::from_f64(0.5) * t43;
+        let t72 = T::from_f64(1.0) / (k[11] - t71 * t71);
+        let t73 = k[0] * (thd[1] * t7);
+        let t74 = T::from_f64(0.5) * t73;
+        let t75 = t60 - t74;
+        let t76 = T::from_f64(0.8660254037844386) * t73;
+        let t77 = t76 + t64;
+        let t78 = k[0] * (thd[1] * t8);
+        let t79 = t78 + t68;
+        let t80 = t72
+            * (t71
+                * (-(T::from_f64(0.8660254037844386) * t75) - T::from_f64(0.5) * t77));
+        let t81 = t64 * t64;
+        let t82 = k[0] * (thd[0] * t4);
+        let t83 = t82 + t60;
+        let t84 = k[71] * t83 - t82;
+        let t85 = k[71] * t64;
+        let t86 = k[0] * (thd[0] * t5);
+        let t87 = t86 + t68;
+        let t88 = k[71] * t87 - t86;
+        let t89 = t74 + k[71] * t75;
+        let t90 = k[71] * t77 - t76;
+        let t91 = k[71] * t79 - t78;
+        let t92 = t62 + k[71] * t63;
+        let t93 = t65 + k[71] * t66;
+        let t94 = k[71] * t69 - t67;
+        let t95 = T::from_f64(1.0) / (k[11] - t39 * t39);
+        let t96 = t95 * (t39 * t64);
+        let out_kinetic = k[12] * (t42 * (t63 * t63 + t66 * t66 + t69 * t69) - t70 * t70)
+            + (k[12] * (t72 * (t75 * t75 + t77 * t77 + t79 * t79) - t80 * t80)
+                + (thd[2] * (thd[2] * k[70])
+                    + (thd[1] * (thd[1] * k[70])
+                        + (thd[0] * (thd[0] * k[70])
+                            + k[68] * (t68 * t68 + (t81 + t60 * t60))))
+                    + k[72] * (t84 * t84 + t85 * t85 + t88 * t88)
+                    + k[72] * (t89 * t89 + t90 * t90 + t91 * t91)
+                    + k[72] * (t92 * t92 + t93 * t93 + t94 * t94)
+                    + k[12] * (t95 * (t81 + t83 * t83 + t87 * t87) - t96 * t96)));
+        let out_potential = k[66]
+            * (k[67] * t54 - k[69] * t4 + k[65] * (k[71] * (t17 + t54) - t17)
+                - k[69] * t7 + k[65] * (k[71] * (t20 + t54) - t20) - k[69] * t0
+                + k[65] * (k[71] * (t18 + t54) - t18));
+        let out_gram_z = t24;
+        let out_height = t35;
+        let out_det_phi_x = t52;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -8185,405 +6045,379 @@ impl<T: Real> PaperForm<T> {
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
         let t2 = k[0] * t1;
-        let t3 = k[43] - t2;
+        let t3 = k[59] - t2;
         let t4 = s.th[1].sin();
         let t5 = s.th[1].cos();
-        let t6 = t5 * k[24];
+        let t6 = t5 * k[25];
         let t7 = t3 - t6;
         let t8 = s.th[2].sin();
         let t9 = s.th[2].cos();
-        let t10 = k[21] + t9 * k[22];
-        let t11 = k[21] + t5 * k[22];
-        let t12 = t9 * k[24];
+        let t10 = k[21] + t9 * k[23];
+        let t11 = k[21] + t5 * k[23];
+        let t12 = t9 * k[25];
         let t13 = t3 - t12;
         let t14 = t10 * t7 + t11 * t13;
         let t15 = t14 * t14;
-        let t16 = k[0] * t0;
-        let t17 = k[0] * t8;
-        let t18 = t16 - t17;
-        let t19 = k[0] * t4;
-        let t20 = t16 - t19;
-        let t21 = t11 * t18 + t10 * t20;
-        let t22 = t20 * t13 - t7 * t18;
-        let t23 = t15 * (t21 * t21 + t22 * t22 + t15);
-        let t24 = T::from_f64(1.0) / t23;
-        let t25 = t15 * t24;
-        let t26 = t4 - t8;
-        let t27 = k[46] * (t4 * t8);
-        let t28 = t25
+        let t16 = k[0] * (t0 - t8);
+        let t17 = k[0] * (t0 - t4);
+        let t18 = t11 * t16 + t10 * t17;
+        let t19 = t17 * t13 - t7 * t16;
+        let t20 = t15 * (t18 * t18 + t19 * t19 + t15);
+        let t21 = T::from_f64(1.0) / t20;
+        let t22 = t15 * t21;
+        let t23 = t4 - t8;
+        let t24 = k[53] * (t4 * t8);
+        let t25 = t22
             * ((T::from_f64(0.5) * (t13 * t13 + t10 * t10)
-                + T::from_f64(0.5) * (t18 * t18))
-                * (t5 * (k[44] + (t1 + t9) * k[45])
-                    + (t0 * (t26 * k[47]) + (k[48] - k[45] * (t1 * t9) - t27))));
-        let t29 = t25
+                + T::from_f64(0.5) * (t16 * t16))
+                * (t5 * (k[60] + (t1 + t9) * k[61])
+                    + (t0 * (t23 * k[62]) + (k[63] - k[61] * (t1 * t9) - t24))));
+        let t26 = t22
             * ((T::from_f64(0.5) * (t7 * t7 + t11 * t11)
-                + T::from_f64(0.5) * (t20 * t20))
-                * (t9 * (k[44] + (t1 + t5) * k[45])
-                    + (t0 * (k[46] * t26) + (k[48] - k[45] * (t1 * t5) - t27))));
-        let t30 = t7 * t28 + t13 * t29;
-        let t31 = -t14;
-        let t32 = t11 * t28 - t10 * t29;
-        let t33 = t20 * t28 + t18 * t29;
-        let t34 = k[39] - (t30 * t30 + t32 * t32 + t33 * t33);
-        let t35 = t31 * (t24 * t34).sqrt();
-        let t36 = t30 - t21 * t35;
-        let t37 = t32 - t22 * t35;
-        let t38 = t37 - t11;
-        let t39 = t33 - t31 * t35;
-        let t40 = t39 - t18;
-        let t41 = t38 * t40;
-        let t42 = t39 - t20;
-        let t43 = t10 + t37;
-        let t44 = t42 * t43;
-        let t45 = t41 - t44;
-        let t46 = t36 - t13;
-        let t47 = t42 * t46;
-        let t48 = t36 - t7;
-        let t49 = t48 * t40;
-        let t50 = t47 - t49;
-        let t51 = t48 * t43;
-        let t52 = t38 * t46;
-        let t53 = t51 - t52;
-        let t54 = t36 * t45 + t37 * t50 + t39 * t53;
-        let t55 = T::from_f64(1.0) / t54;
-        let t56 = t44 - t41;
-        let t57 = t49 - t47;
-        let t58 = k[42] + t2;
-        let t59 = t58 + t36;
-        let t60 = k[20] + k[0] * t59;
-        let t61 = t39 - t16;
-        let t62 = t0 * t60 + k[0] * (t1 * t61);
-        let t63 = s.thd[0] * t62;
-        let t64 = t36 * t40 - t39 * t46;
-        let t65 = k[20] - k[24] * t59;
-        let t66 = k[22] * t37;
-        let t67 = t65 + t66;
-        let t68 = t4 * t67 + k[0] * (t5 * t61);
-        let t69 = s.thd[1] * t68;
-        let t70 = t39 * t48 - t36 * t42;
-        let t71 = t65 - t66;
-        let t72 = t8 * t71 + k[0] * (t9 * t61);
-        let t73 = s.thd[2] * t72;
-        let t74 = t55 * (t57 * t63 - t64 * t69 - t70 * t73);
-        let t75 = t39 * t43 - t37 * t40;
-        let t76 = t37 * t42 - t39 * t38;
-        let t77 = t55 * (t56 * t63 - t75 * t69 - t76 * t73);
-        let t78 = s.thd[0] * t0;
-        let t79 = t52 - t51;
-        let t80 = t37 * t46 - t36 * t43;
-        let t81 = t36 * t38 - t37 * t48;
-        let t82 = t55 * (t79 * t63 - t80 * t69 - t81 * t73);
-        let t83 = s.thd[0] * t1;
-        let t84 = t74 * t74 + t77 * (t78 * k[0] + t77) + t82 * (t83 * k[0] + t82)
-            + (s.thdd[0] * t62
-                + s.thd[0]
-                    * (t83 * t60 + t0 * (k[0] * t77) + k[0] * (t1 * t82 - t78 * t61)));
-        let t85 = s.thd[1] * t4;
-        let t86 = s.thd[1] * t5;
-        let t87 = k[22] * t74;
-        let t88 = k[24] * t77;
-        let t89 = t77 * (t77 - t85 * k[24]) + t74 * (t85 * k[22] + t74)
-            + t82 * (t86 * k[0] + t82)
-            + (s.thdd[1] * t68
-                + s.thd[1]
-                    * (t86 * t67 + t4 * (t87 - t88) + k[0] * (t5 * t82 - t85 * t61)));
-        let t90 = s.thd[2] * t8;
-        let t91 = s.thd[2] * t9;
-        let t92 = t77 * (t77 - t90 * k[24]) + t74 * (t74 - t90 * k[22])
-            + t82 * (t91 * k[0] + t82)
-            + (s.thdd[2] * t72
-                + s.thd[2]
-                    * (t91 * t71 - t8 * (t88 + t87) + k[0] * (t9 * t82 - t90 * t61)));
-        let t93 = t55 * (t56 * t84 - t75 * t89 - t76 * t92);
-        let t94 = T::from_f64(-2.0) * t93;
-        let t95 = t62 * t55;
-        let t96 = t45 * t95;
-        let t97 = t55 * (t57 * t84 - t64 * t89 - t70 * t92);
-        let t98 = T::from_f64(2.0) * t97;
-        let t99 = t50 * t95;
-        let t100 = t55 * (t79 * t84 - t80 * t89 - t81 * t92);
-        let t101 = T::from_f64(2.0) * t100;
-        let t102 = t53 * t95;
-        let t103 = T::from_f64(0.5) * (t94 * t96 - t98 * t99 - t101 * t102)
-            - k[60] * t102;
-        let t104 = k[11] * (k[0] * t78 + t77);
-        let t105 = k[11] * (k[0] * t83 + t82);
-        let t106 = (t59 - t58) * k[11];
-        let t107 = (t16 + t61) * k[11];
-        let t108 = T::from_f64(1.0) / (t106 * t106 + t107 * t107);
-        let t109 = T::from_f64(2.0) * t106;
-        let t110 = T::from_f64(2.0) * t107;
-        let t111 = t104 * t109 + t105 * t110;
-        let t112 = t107 * t108;
-        let t113 = t112 * t108;
-        let t114 = t105 * t108 - t111 * t113;
-        let t115 = s.thdd[0] * t0;
-        let t116 = k[0] * (s.thd[0] * t83 + t115) + t93;
-        let t117 = k[11] * t116;
-        let t118 = t106 * t108;
-        let t119 = t118 * t108;
-        let t120 = t104 * t108 - t111 * t119;
-        let t121 = s.thdd[0] * t1;
-        let t122 = k[0] * (t121 - s.thd[0] * t78) + t100;
-        let t123 = k[11] * t122;
-        let t124 = T::from_f64(2.0)
-            * (t104 * t114 + t112 * t117 - (t105 * t120 + t118 * t123));
-        let t125 = k[11] * (t102 - t2);
-        let t126 = t16 - t96;
-        let t127 = k[11] * t126;
-        let t128 = k[11] * t74;
-        let t129 = t37 * k[11];
-        let t130 = (T::from_f64(1.0) - t129 * t129).sqrt();
-        let t131 = T::from_f64(1.0) / t130;
-        let t132 = k[11] * t97;
-        let t133 = T::from_f64(2.0)
-            * (t128
-                * (t128 * (T::from_f64(2.0) * t129)
-                    * (T::from_f64(1.0) / (T::from_f64(2.0) * t130)) * (t131 * t131))
-                + t131 * t132);
-        let t134 = k[11] * t99;
-        let t135 = k[11] * (t85 * k[22] + t74);
-        let t136 = k[11] * (t77 - t85 * k[24]);
-        let t137 = T::from_f64(0.8660254037844386) * t135 - T::from_f64(0.5) * t136;
-        let t138 = k[11] * (k[0] * t86 + t82);
-        let t139 = t38 * k[11];
-        let t140 = (k[23] + t6 + t59) * k[11];
-        let t141 = T::from_f64(0.8660254037844386) * t139 - T::from_f64(0.5) * t140;
-        let t142 = (t19 + t61) * k[11];
-        let t143 = T::from_f64(1.0) / (t141 * t141 + t142 * t142);
-        let t144 = T::from_f64(2.0) * t141;
-        let t145 = T::from_f64(2.0) * t142;
-        let t146 = t137 * t144 + t138 * t145;
-        let t147 = t142 * t143;
-        let t148 = t147 * t143;
-        let t149 = t138 * t143 - t146 * t148;
-        let t150 = s.thd[1] * s.thd[1];
-        let t151 = s.thdd[1] * t4 + t5 * t150;
-        let t152 = k[22] * t151 + t97;
-        let t153 = k[11] * t152;
-        let t154 = t93 - k[24] * t151;
-        let t155 = k[11] * t154;
-        let t156 = t141 * t143;
-        let t157 = t156 * t143;
-        let t158 = t137 * t143 - t146 * t157;
-        let t159 = s.thdd[1] * t5;
-        let t160 = k[0] * (t159 - s.thd[1] * t85) + t100;
-        let t161 = k[11] * t160;
-        let t162 = T::from_f64(2.0)
-            * (t137 * t149
-                + t147
-                    * (T::from_f64(0.8660254037844386) * t153 - T::from_f64(0.5) * t155)
-                - (t138 * t158 + t156 * t161));
-        let t163 = k[11] * t102;
-        let t164 = k[11] * t96;
-        let t165 = T::from_f64(0.5) * t164;
-        let t166 = T::from_f64(0.8660254037844386) * t134;
-        let t167 = t165 - t166;
-        let t168 = T::from_f64(-0.8660254037844386) * t136 - T::from_f64(0.5) * t135;
-        let t169 = T::from_f64(-0.8660254037844386) * t140 - T::from_f64(0.5) * t139;
-        let t170 = T::from_f64(2.0) * t169;
-        let t171 = (T::from_f64(1.0) - t169 * t169).sqrt();
-        let t172 = T::from_f64(1.0) / (T::from_f64(2.0) * t171);
-        let t173 = T::from_f64(1.0) / t171;
-        let t174 = t173 * t173;
-        let t175 = t168 * t170 * t172 * t174;
-        let t176 = T::from_f64(2.0)
-            * (t168 * t175
-                + t173
-                    * (T::from_f64(-0.8660254037844386) * t155
-                        - T::from_f64(0.5) * t153));
-        let t177 = T::from_f64(0.8660254037844386) * t164;
-        let t178 = T::from_f64(0.5) * t134;
-        let t179 = t177 + t178;
-        let t180 = (t17 + t61) * k[11];
-        let t181 = (k[23] + t12 + t59) * k[11];
-        let t182 = t43 * k[11];
-        let t183 = T::from_f64(-0.5) * t181 - T::from_f64(0.8660254037844386) * t182;
-        let t184 = T::from_f64(1.0) / (t183 * t183 + t180 * t180);
-        let t185 = t180 * t184;
-        let t186 = s.thdd[2] * t8 + t9 * (s.thd[2] * s.thd[2]);
-        let t187 = t93 - k[24] * t186;
-        let t188 = k[11] * t187;
-        let t189 = t97 - k[22] * t186;
-        let t190 = k[11] * t189;
-        let t191 = k[11] * (t77 - t90 * k[24]);
-        let t192 = k[11] * (t74 - t90 * k[22]);
-        let t193 = T::from_f64(-0.5) * t191 - T::from_f64(0.8660254037844386) * t192;
-        let t194 = k[11] * (k[0] * t91 + t82);
-        let t195 = t185 * t184;
-        let t196 = T::from_f64(2.0) * t183;
-        let t197 = T::from_f64(2.0) * t180;
-        let t198 = t193 * t196 + t194 * t197;
-        let t199 = t194 * t184 - t195 * t198;
-        let t200 = t183 * t184;
-        let t201 = k[0] * (s.thdd[2] * t9 - s.thd[2] * t90);
-        let t202 = t201 + t100;
-        let t203 = k[11] * t202;
-        let t204 = t200 * t184;
-        let t205 = t193 * t184 - t204 * t198;
-        let t206 = T::from_f64(2.0)
-            * (t185 * (T::from_f64(-0.5) * t188 - T::from_f64(0.8660254037844386) * t190)
-                + t193 * t199 - (t200 * t203 + t194 * t205));
-        let t207 = t165 + t166;
-        let t208 = T::from_f64(0.8660254037844386) * t181 - T::from_f64(0.5) * t182;
-        let t209 = (T::from_f64(1.0) - t208 * t208).sqrt();
-        let t210 = T::from_f64(1.0) / t209;
-        let t211 = T::from_f64(0.8660254037844386) * t191 - T::from_f64(0.5) * t192;
-        let t212 = t210 * t210;
-        let t213 = T::from_f64(1.0) / (T::from_f64(2.0) * t209);
-        let t214 = T::from_f64(2.0) * t208;
-        let t215 = t212 * (t213 * (t211 * t214));
-        let t216 = T::from_f64(2.0)
-            * (t210 * (T::from_f64(0.8660254037844386) * t188 - T::from_f64(0.5) * t190)
-                + t211 * t215);
-        let t217 = t178 - t177;
-        let t218 = T::from_f64(2.0) * (t104 * t112 - t105 * t118);
-        let t219 = k[11] * (t96 - t16);
-        let t220 = t109 * t219 + t110 * t125;
-        let t221 = T::from_f64(2.0) * (t137 * t147 - t138 * t156);
-        let t222 = t144 * (t166 - t165) + t145 * t163;
-        let t223 = T::from_f64(2.0) * (t168 * t173);
-        let t224 = T::from_f64(2.0) * (t193 * t185 - t194 * t200);
-        let t225 = t197 * t163;
-        let t226 = t196 * t207;
-        let t227 = T::from_f64(2.0) * (t211 * t210);
-        let t228 = t2 - t102;
-        let t229 = T::from_f64(0.5) * (T::from_f64(2.0) * t201);
-        let t230 = t4 * t150;
-        let t231 = k[0] * (t230 - t159);
-        let t232 = t186 * k[24];
-        let t233 = k[24] * t151;
-        let t234 = s.thd[0] * s.thd[0];
-        let t235 = t0 * t234;
-        let t236 = k[0] * (t235 - t121);
-        let t237 = k[22] * t151;
-        let t238 = t186 * k[22];
-        let t239 = (t115 + t1 * t234) * k[0];
-        let t240 = T::from_f64(0.5) * (T::from_f64(-2.0) * (t132 + t153));
-        let t241 = T::from_f64(0.5) * (T::from_f64(2.0) * t190);
-        let t242 = T::from_f64(2.0) * (T::from_f64(0.5) * t163);
-        let t243 = T::from_f64(2.0) * t178;
-        let t244 = T::from_f64(2.0) * t165;
-        let t245 = t68 * t55;
-        let t246 = t75 * t245;
-        let t247 = t64 * t245;
-        let t248 = t80 * t245;
-        let t249 = T::from_f64(0.5) * (t94 * t246 - t98 * t247 - t101 * t248)
-            - k[60] * t248;
-        let t250 = k[11] * t248;
-        let t251 = k[11] * t246;
-        let t252 = k[11] * t247;
-        let t253 = k[0] * t5;
-        let t254 = k[11] * (t248 - t253);
-        let t255 = t4 * k[22];
-        let t256 = t255 - t247;
-        let t257 = k[11] * t256;
-        let t258 = t4 * k[24];
-        let t259 = t258 + t246;
-        let t260 = k[57] * t259;
-        let t261 = T::from_f64(0.5) * t260;
-        let t262 = T::from_f64(0.8660254037844386) * t257 - t261;
-        let t263 = T::from_f64(0.5) * t257;
-        let t264 = T::from_f64(-0.8660254037844386) * t260 - t263;
-        let t265 = T::from_f64(0.5) * t251;
-        let t266 = t265 + T::from_f64(0.8660254037844386) * t252;
-        let t267 = T::from_f64(0.5) * t252;
-        let t268 = T::from_f64(0.8660254037844386) * t251;
-        let t269 = t267 - t268;
-        let t270 = t109 * t251 + t110 * t250;
-        let t271 = k[11] * (t247 - t255);
-        let t272 = T::from_f64(0.8660254037844386) * t271;
-        let t273 = k[11] * (t246 + t258);
-        let t274 = T::from_f64(0.5) * t273;
-        let t275 = t144 * (t272 - t274) + t145 * t254;
-        let t276 = t197 * t250;
-        let t277 = t196 * t266;
-        let t278 = t253 - t248;
-        let t279 = T::from_f64(2.0) * (T::from_f64(0.5) * t250);
-        let t280 = T::from_f64(2.0) * t267;
-        let t281 = T::from_f64(2.0) * t265;
-        let t282 = t72 * t55;
-        let t283 = t76 * t282;
-        let t284 = t70 * t282;
-        let t285 = t81 * t282;
-        let t286 = T::from_f64(0.5) * (t94 * t283 - t98 * t284 - t101 * t285)
-            - k[60] * t285;
-        let t287 = k[11] * t285;
-        let t288 = k[11] * t283;
-        let t289 = k[11] * t284;
-        let t290 = T::from_f64(0.5) * t288;
-        let t291 = T::from_f64(0.8660254037844386) * t289;
-        let t292 = t290 - t291;
-        let t293 = T::from_f64(0.5) * t289;
-        let t294 = T::from_f64(0.8660254037844386) * t288 + t293;
-        let t295 = k[0] * t9;
-        let t296 = k[11] * (t285 - t295);
-        let t297 = t283 + t8 * k[24];
-        let t298 = -t297;
-        let t299 = k[11] * t298;
-        let t300 = t284 + t8 * k[22];
-        let t301 = -t300;
-        let t302 = k[11] * t301;
-        let t303 = T::from_f64(-0.5) * t299 - T::from_f64(0.8660254037844386) * t302;
-        let t304 = T::from_f64(0.5) * t302;
-        let t305 = T::from_f64(0.8660254037844386) * t299 - t304;
-        let t306 = t109 * t288 + t110 * t287;
-        let t307 = t144 * (t291 - t290) + t145 * t287;
-        let t308 = t197 * t296;
-        let t309 = k[11] * t297;
-        let t310 = k[11] * t300;
-        let t311 = T::from_f64(0.5) * t309 + T::from_f64(0.8660254037844386) * t310;
-        let t312 = t196 * t311;
-        let t313 = t295 - t285;
-        let t314 = T::from_f64(2.0) * (T::from_f64(0.5) * t287);
-        let t315 = T::from_f64(2.0) * t293;
-        let t316 = T::from_f64(2.0) * t290;
-        let out_y1_1 = t103;
-        let out_y1_2 = t103;
+                + T::from_f64(0.5) * (t17 * t17))
+                * (t9 * (k[60] + (t1 + t5) * k[61])
+                    + (t0 * (k[53] * t23) + (k[63] - k[61] * (t1 * t5) - t24))));
+        let t27 = t7 * t25 + t13 * t26;
+        let t28 = -t14;
+        let t29 = t11 * t25 - t10 * t26;
+        let t30 = t17 * t25 + t16 * t26;
+        let t31 = k[11] - (t27 * t27 + t29 * t29 + t30 * t30);
+        let t32 = t28 * (t21 * t31).sqrt();
+        let t33 = t27 - t18 * t32;
+        let t34 = t29 - t19 * t32;
+        let t35 = t34 - t11;
+        let t36 = t30 - t28 * t32;
+        let t37 = t36 - t16;
+        let t38 = t35 * t37;
+        let t39 = t36 - t17;
+        let t40 = t10 + t34;
+        let t41 = t39 * t40;
+        let t42 = t38 - t41;
+        let t43 = t33 - t13;
+        let t44 = t39 * t43;
+        let t45 = t33 - t7;
+        let t46 = t45 * t37;
+        let t47 = t44 - t46;
+        let t48 = t45 * t40;
+        let t49 = t35 * t43;
+        let t50 = t48 - t49;
+        let t51 = t33 * t42 + t34 * t47 + t36 * t50;
+        let t52 = T::from_f64(1.0) / t51;
+        let t53 = t49 - t48;
+        let t54 = t46 - t44;
+        let t55 = k[51] + t2 + t33;
+        let t56 = k[20] + k[0] * t55;
+        let t57 = t36 - k[0] * t0;
+        let t58 = t0 * t56 + k[0] * (t1 * t57);
+        let t59 = s.thd[0] * t58;
+        let t60 = t33 * t37 - t36 * t43;
+        let t61 = k[23] * t34;
+        let t62 = k[25] * t55;
+        let t63 = t61 - k[46] - t62;
+        let t64 = t4 * t63 + k[0] * (t5 * t57);
+        let t65 = s.thd[1] * t64;
+        let t66 = t36 * t45 - t33 * t39;
+        let t67 = k[20] - t61 - t62;
+        let t68 = t8 * t67 + k[0] * (t9 * t57);
+        let t69 = s.thd[2] * t68;
+        let t70 = t52 * (t54 * t59 - t60 * t65 - t66 * t69);
+        let t71 = t70 * t70;
+        let t72 = t41 - t38;
+        let t73 = t36 * t40 - t34 * t37;
+        let t74 = t34 * t39 - t36 * t35;
+        let t75 = t52 * (t72 * t59 - t73 * t65 - t74 * t69);
+        let t76 = s.thd[0] * t0;
+        let t77 = t34 * t43 - t33 * t40;
+        let t78 = t33 * t35 - t34 * t45;
+        let t79 = t52 * (t53 * t59 - t77 * t65 - t78 * t69);
+        let t80 = s.thd[0] * t1;
+        let t81 = t1 * t79;
+        let t82 = t71 + t75 * (t76 * k[0] + t75) + t79 * (t80 * k[0] + t79)
+            + (s.thdd[0] * t58
+                + s.thd[0] * (t80 * t56 + t0 * (k[0] * t75) + k[0] * (t81 - t76 * t57)));
+        let t83 = s.thd[1] * t4;
+        let t84 = s.thd[1] * t5;
+        let t85 = k[23] * t70;
+        let t86 = k[25] * t75;
+        let t87 = t5 * t79;
+        let t88 = t75 * (t75 - t83 * k[25]) + t70 * (t83 * k[23] + t70)
+            + t79 * (t84 * k[0] + t79)
+            + (s.thdd[1] * t64
+                + s.thd[1] * (t84 * t63 + t4 * (t85 - t86) + k[0] * (t87 - t83 * t57)));
+        let t89 = s.thd[2] * t8;
+        let t90 = s.thd[2] * t9;
+        let t91 = t9 * t79;
+        let t92 = t75 * (t75 - t89 * k[25]) + t70 * (t70 - t89 * k[23])
+            + t79 * (t90 * k[0] + t79)
+            + (s.thdd[2] * t68
+                + s.thd[2] * (t90 * t67 - t8 * (t85 + t86) + k[0] * (t91 - t89 * t57)));
+        let t93 = t52 * (t53 * t82 - t77 * t88 - t78 * t92);
+        let t94 = t58 * t52;
+        let t95 = t50 * t94;
+        let t96 = t52 * (t54 * t82 - t60 * t88 - t66 * t92);
+        let t97 = t47 * t94;
+        let t98 = t52 * (t72 * t82 - t73 * t88 - t74 * t92);
+        let t99 = t42 * t94;
+        let t100 = t93 * t95 + t96 * t97 + t98 * t99;
+        let t101 = T::from_f64(0.5) * (T::from_f64(2.0) * -t100) - k[66] * t95;
+        let t102 = t75 - t89 * k[25];
+        let t103 = t70 - t89 * k[23];
+        let t104 = T::from_f64(0.8660254037844386) * t102 - T::from_f64(0.5) * t103;
+        let t105 = T::from_f64(0.8660254037844386) * (k[24] + t12 + t55)
+            - T::from_f64(0.5) * t40;
+        let t106 = T::from_f64(2.0) * t105;
+        let t107 = T::from_f64(1.0) / (k[11] - t105 * t105);
+        let t108 = t107 * t107;
+        let t109 = t104 * t106 * t108;
+        let t110 = T::from_f64(-2.0) * t102;
+        let t111 = T::from_f64(2.0) * t103;
+        let t112 = k[0] * t90 + t79;
+        let t113 = T::from_f64(2.0) * t112;
+        let t114 = t105 * t104;
+        let t115 = s.thd[2] * s.thd[2];
+        let t116 = s.thdd[2] * t8 + t9 * t115;
+        let t117 = t98 - k[25] * t116;
+        let t118 = t96 - t116 * k[23];
+        let t119 = T::from_f64(2.0)
+            * (t114 * t109
+                + t107
+                    * (t104 * t104
+                        + t105
+                            * (T::from_f64(0.8660254037844386) * t117
+                                - T::from_f64(0.5) * t118)));
+        let t120 = T::from_f64(0.8660254037844386) * t99;
+        let t121 = T::from_f64(0.5) * t97;
+        let t122 = t120 - t121;
+        let t123 = t105 * t122;
+        let t124 = T::from_f64(-2.0) * t117;
+        let t125 = T::from_f64(2.0) * t118;
+        let t126 = s.thdd[2] * t9;
+        let t127 = T::from_f64(2.0) * (k[0] * (t126 - s.thd[2] * t89) + t93);
+        let t128 = t102 * t102 + t103 * t103 + t112 * t112;
+        let t129 = t108 * (t106 * t122);
+        let t130 = T::from_f64(2.0) * (t107 * t114);
+        let t131 = t75 - t83 * k[25];
+        let t132 = t83 * k[23] + t70;
+        let t133 = T::from_f64(-0.8660254037844386) * t131 - T::from_f64(0.5) * t132;
+        let t134 = T::from_f64(-0.8660254037844386) * (k[24] + t6 + t55)
+            - T::from_f64(0.5) * t35;
+        let t135 = T::from_f64(2.0) * t134;
+        let t136 = T::from_f64(1.0) / (k[11] - t134 * t134);
+        let t137 = t136 * t136;
+        let t138 = t133 * t135 * t137;
+        let t139 = T::from_f64(-2.0) * t131;
+        let t140 = T::from_f64(2.0) * t132;
+        let t141 = k[0] * t84 + t79;
+        let t142 = T::from_f64(2.0) * t141;
+        let t143 = t134 * t133;
+        let t144 = s.thdd[1] * t4;
+        let t145 = s.thd[1] * s.thd[1];
+        let t146 = t5 * t145;
+        let t147 = t144 + t146;
+        let t148 = t98 - k[25] * t147;
+        let t149 = k[23] * t147 + t96;
+        let t150 = T::from_f64(2.0)
+            * (t143 * t138
+                + t136
+                    * (t133 * t133
+                        + t134
+                            * (T::from_f64(-0.8660254037844386) * t148
+                                - T::from_f64(0.5) * t149)));
+        let t151 = t120 + t121;
+        let t152 = t134 * -t151;
+        let t153 = T::from_f64(-2.0) * t148;
+        let t154 = T::from_f64(2.0) * t149;
+        let t155 = s.thdd[1] * t5;
+        let t156 = T::from_f64(2.0) * (k[0] * (t155 - s.thd[1] * t83) + t93);
+        let t157 = t131 * t131 + t132 * t132 + t141 * t141;
+        let t158 = t137 * (t135 * t151);
+        let t159 = T::from_f64(2.0) * (t136 * t143);
+        let t160 = T::from_f64(1.0) / (k[11] - t34 * t34);
+        let t161 = t160 * t97;
+        let t162 = t160 * (t34 * t161);
+        let t163 = s.thd[0] * t162;
+        let t164 = t81 + t0 * t75;
+        let t165 = t160 * (t34 * t71);
+        let t166 = t34 * t162;
+        let t167 = t165 * t166;
+        let t168 = s.thdd[0] * t1;
+        let t169 = t160 * t95;
+        let t170 = s.thd[0] * t169;
+        let t171 = s.thdd[0] * t0;
+        let t172 = t160 * t99;
+        let t173 = s.thd[0] * t172;
+        let t174 = t75 * t75 + t79 * t79;
+        let t175 = t0 * t98 + t1 * t93;
+        let t176 = t160 * (t34 * (t70 * t160));
+        let t177 = t160 * (t34 * (t70 * t79));
+        let t178 = t160 * (t34 * (t75 * t70));
+        let t179 = t160 * (t34 * (t1 * t70));
+        let t180 = t160 * (t34 * (t0 * t70));
+        let t181 = t144 + (t116 + t146);
+        let t182 = t181 * t99;
+        let t183 = s.thd[0] * s.thd[0];
+        let t184 = t171 + t1 * t183;
+        let t185 = s.thdd[0] * k[0] - t184 * t99;
+        let t186 = t116 - t146 - t144;
+        let t187 = t186 * t97;
+        let t188 = t8 * t115 - t126 + t4 * t145 - t155 + t0 * t183 - t168;
+        let t189 = t188 * t95;
+        let t190 = k[0] * t175;
+        let t191 = t190 - t100 - t100 - t100;
+        let t192 = t64 * t52;
+        let t193 = t77 * t192;
+        let t194 = t60 * t192;
+        let t195 = t73 * t192;
+        let t196 = t93 * t193 + t96 * t194 + t98 * t195;
+        let t197 = T::from_f64(0.5) * (T::from_f64(2.0) * -t196) - k[66] * t193;
+        let t198 = T::from_f64(0.8660254037844386) * t195;
+        let t199 = T::from_f64(0.5) * t194;
+        let t200 = t198 - t199;
+        let t201 = t105 * t200;
+        let t202 = t108 * (t106 * t200);
+        let t203 = t198 + t199;
+        let t204 = t134 * -t203;
+        let t205 = t137 * (t135 * t203);
+        let t206 = k[11] - T::from_f64(0.7499999999999999) * (t55 * t55);
+        let t207 = T::from_f64(0.25) * t34;
+        let t208 = T::from_f64(0.8660254037844386) * t55;
+        let t209 = T::from_f64(1.0) / (t206 - t34 * (t207 + t208));
+        let t210 = k[0] * (s.thdd[1] * t209);
+        let t211 = t209 * t209;
+        let t212 = t70 * t211;
+        let t213 = t34 * t212;
+        let t214 = k[0] * (s.thd[1] * t213);
+        let t215 = t4 * t70;
+        let t216 = t75 * t211;
+        let t217 = t4 * t216;
+        let t218 = t70 * t217;
+        let t219 = k[0] * (t34 * t218);
+        let t220 = s.thd[1] * t216;
+        let t221 = k[0] * (t55 * t220);
+        let t222 = k[0] * (t55 * t218);
+        let t223 = t79 * (t5 * t216);
+        let t224 = t75 * t217;
+        let t225 = t55 * t212;
+        let t226 = k[0] * (t34 * t220 + s.thd[1] * t225);
+        let t227 = t160 * t194;
+        let t228 = t160 * (t34 * t227);
+        let t229 = s.thd[0] * t228;
+        let t230 = t34 * t228;
+        let t231 = t165 * t230;
+        let t232 = t160 * t193;
+        let t233 = s.thd[0] * t232;
+        let t234 = t160 * t195;
+        let t235 = s.thd[0] * t234;
+        let t236 = t4 * t209;
+        let t237 = t5 * t93;
+        let t238 = s.thdd[1] * k[25] + t181 * t195;
+        let t239 = t184 * t195;
+        let t240 = t186 * t194;
+        let t241 = t188 * t193;
+        let t242 = T::from_f64(0.5) * (k[0] * (t4 * t98));
+        let t243 = T::from_f64(0.8660254037844386) * (k[0] * (t4 * t96)) + k[0] * t237;
+        let t244 = t243 - t242 - t196 - t196 - t196;
+        let t245 = t68 * t52;
+        let t246 = t78 * t245;
+        let t247 = t66 * t245;
+        let t248 = t74 * t245;
+        let t249 = t93 * t246 + t96 * t247 + t98 * t248;
+        let t250 = T::from_f64(0.5) * (T::from_f64(2.0) * -t249) - k[66] * t246;
+        let t251 = T::from_f64(0.8660254037844386) * t248;
+        let t252 = T::from_f64(0.5) * t247;
+        let t253 = t251 - t252;
+        let t254 = t105 * t253;
+        let t255 = t108 * (t106 * t253);
+        let t256 = t251 + t252;
+        let t257 = t134 * -t256;
+        let t258 = t137 * (t135 * t256);
+        let t259 = T::from_f64(1.0) / (t206 + t34 * (t208 - t207));
+        let t260 = k[0] * (s.thdd[2] * t259);
+        let t261 = t259 * t259;
+        let t262 = t70 * t261;
+        let t263 = t34 * t262;
+        let t264 = k[0] * (s.thd[2] * t263);
+        let t265 = t75 * t261;
+        let t266 = t8 * t265;
+        let t267 = t70 * t266;
+        let t268 = k[0] * (t34 * t267);
+        let t269 = t8 * t70;
+        let t270 = s.thd[2] * t265;
+        let t271 = k[0] * (t55 * t270);
+        let t272 = t79 * (t9 * t265);
+        let t273 = t75 * t266;
+        let t274 = k[0] * (t55 * t267);
+        let t275 = t55 * t262;
+        let t276 = k[0] * (t34 * t270 + s.thd[2] * t275);
+        let t277 = t160 * t247;
+        let t278 = t160 * (t34 * t277);
+        let t279 = s.thd[0] * t278;
+        let t280 = t34 * t278;
+        let t281 = t165 * t280;
+        let t282 = t160 * t246;
+        let t283 = s.thd[0] * t282;
+        let t284 = t160 * t248;
+        let t285 = s.thd[0] * t284;
+        let t286 = t8 * t259;
+        let t287 = t9 * t93;
+        let t288 = s.thdd[2] * k[25] + t181 * t248;
+        let t289 = t184 * t248;
+        let t290 = s.thdd[2] * k[23] + t186 * t247;
+        let t291 = t188 * t246;
+        let t292 = T::from_f64(0.8660254037844386) * (k[0] * (t8 * t96))
+            + T::from_f64(0.5) * (k[0] * (t8 * t98));
+        let t293 = k[0] * t287;
+        let t294 = t293 - t292 - t249 - t249 - t249;
+        let out_y1_1 = t101;
+        let out_y1_2 = t101;
         let out_y1_3 = T::from_f64(0.0);
-        let out_y1_4 = k[63] * t1;
+        let out_y1_4 = k[76] * t1;
         let out_y1_5 = s.thdd[0];
         let out_y1_6 = s.thdd[0];
         let out_y1_7 = s.thdd[0];
-        let out_y1_8 = k[62]
-            * (k[62]
+        let out_y1_8 = k[73]
+            * (k[73]
                 * (T::from_f64(0.5)
-                    * (t124 * (t118 * t125 + t112 * t127) - t133 * (t131 * t134)
-                        + t162 * (t156 * t163 + t147 * t167) + t176 * (t173 * t179)
-                        + t206 * (t200 * t163 + t185 * t207) + t216 * (t210 * t217)
-                        + t218
-                            * (t120 * t125 + t114 * t127
-                                + t105 * (t119 * t220 - t108 * t219)
-                                + t104 * (t108 * t125 - t113 * t220))
-                        + t221
-                            * (t158 * t163 + t149 * t167
-                                + t138 * (t157 * t222 + t143 * t167)
-                                + t137 * (t143 * t163 - t148 * t222))
-                        + t223 * (t175 * t179 + t168 * (t174 * (t172 * (t170 * -t179))))
-                        + t224
-                            * (t205 * t163 + t199 * t207
-                                + t194 * (t204 * (t225 - t226) + t184 * t207)
-                                + t193 * (t195 * (t226 - t225) + t184 * t163))
-                        + t227
-                            * (t215 * t217
-                                + t211 * (t212 * (t213 * (t214 * (t177 - t178))))))
+                    * (t109 * (t110 * t99 - t111 * t97 - t113 * t95)
+                        + t119 * (t107 * t123)
+                        + t107 * (t124 * t99 - t125 * t97 - t127 * t95) + t128 * t129
+                        + t130 * (t109 * t123 - t114 * t129)
+                        + t138 * (t139 * t99 - t140 * t97 - t142 * t95)
+                        + t150 * (t136 * t152)
+                        + t136 * (t153 * t99 - t154 * t97 - t156 * t95) - t157 * t158
+                        + t159 * (t138 * t152 + t143 * t158)
+                        + k[53] * (T::from_f64(2.0) * (s.thd[0] * t163))
+                        + k[74] * (T::from_f64(2.0) * (t164 * t163))
+                        + T::from_f64(4.0) * t167
+                        + k[74]
+                            * (k[0] * (s.thdd[0] * t160) - t168 * t169 + t76 * t170
+                                - t171 * t172 - t80 * t173)
+                        + T::from_f64(2.0)
+                            * (t174 * t162 - t93 * t169 + t96 * (t166 - t161)
+                                - t98 * t172 + k[0] * (t160 * t175)
+                                + T::from_f64(2.0)
+                                    * (t167
+                                        + (k[0] * (t164 * t176) - (t177 * t169 + t178 * t172)
+                                            - t167))
+                                + k[74]
+                                    * (k[0] * (s.thd[0] * t176) - (t179 * t170 + t180 * t173))))
                     * T::from_f64(0.3333333333333333)))
-            + (s.thdd[0] * k[46] - t1 * k[64]);
-        let out_y1_9 = k[11]
-            * (k[60] * (t228 - t102 - t102) + t102 * (t229 - t231) - t96 * (t232 + t233)
-                + t228 * t236 + t99 * (t237 - t238) - t126 * t239 - t122 * (t1 * k[0])
-                - t116 * (t0 * k[0]));
+            + (s.thdd[0] * k[53] - t1 * k[77]);
+        let out_y1_9 = k[78]
+            * (k[66] * (t2 - (t95 + t95) - t95) - k[25] * t182 - k[0] * t185
+                - k[23] * t187 - k[0] * t189 - s.thdd[0] * k[53]
+                - T::from_f64(2.0) * (T::from_f64(0.5) * t190));
         let out_y1_10 = T::from_f64(0.5)
-            * (k[11]
-                * (t102 * (T::from_f64(0.5) * (T::from_f64(-2.0) * (t161 + t203)))
-                    + t96 * (T::from_f64(0.5) * (T::from_f64(-2.0) * (t155 + t188)))
-                    + t228 * (T::from_f64(0.5) * (T::from_f64(2.0) * t123))
-                    + t99 * (t240 - t241)
-                    + t126 * (T::from_f64(0.5) * (T::from_f64(2.0) * t117)) - t202 * t242
-                    - t189 * t243 - t187 * t244 - t160 * t242 - t152 * t243 - t154 * t244
-                    + t122 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[11] * t228)))
-                    - t97 * t243
-                    + t116 * (T::from_f64(2.0) * (T::from_f64(0.5) * t127))));
+            * (k[78]
+                * (t182 * k[79] + t191 * k[78] + t185 * k[80] + t187 * k[81]
+                    + t189 * k[80]
+                    + k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t187)))
+                    + k[0]
+                        * (T::from_f64(2.0)
+                            * (T::from_f64(0.5) * (k[78] * t189)
+                                + T::from_f64(0.5) * (k[78] * t185)))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t191))
+                    + k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t182)))));
         let out_y1_11 = T::from_f64(0.0);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
@@ -8591,60 +6425,80 @@ impl<T: Real> PaperForm<T> {
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t249;
-        let out_y2_2 = t249;
+        let out_y2_1 = t197;
+        let out_y2_2 = t197;
         let out_y2_3 = T::from_f64(0.0);
-        let out_y2_4 = k[63] * t5;
+        let out_y2_4 = k[76] * t5;
         let out_y2_5 = s.thdd[1];
         let out_y2_6 = s.thdd[1];
         let out_y2_7 = s.thdd[1];
-        let out_y2_8 = k[62]
-            * (k[62]
+        let out_y2_8 = k[73]
+            * (k[73]
                 * (T::from_f64(0.3333333333333333)
                     * (T::from_f64(0.5)
-                        * (t124 * (t118 * t250 - t112 * t251) - t133 * (t131 * t252)
-                            + t162 * (t156 * t254 + t147 * t262) + t176 * (t173 * t264)
-                            + t206 * (t200 * t250 + t185 * t266) + t216 * (t210 * t269)
-                            + t218
-                                * (t120 * t250 - t114 * t251
-                                    + t105 * (t119 * t270 - t108 * t251)
-                                    + t104 * (t108 * t250 - t113 * t270))
-                            + t221
-                                * (t158 * t254 + t149 * t262
-                                    + t138 * (t157 * t275 + t143 * (t274 - t272))
-                                    + t137 * (t143 * t254 - t148 * t275))
-                            + t223
-                                * (t175 * t264
-                                    + t168
-                                        * (t174
-                                            * (t172
-                                                * (t170
-                                                    * (T::from_f64(-0.8660254037844386) * t273
-                                                        - T::from_f64(0.5) * t271)))))
-                            + t224
-                                * (t205 * t250 + t199 * t266
-                                    + t194 * (t204 * (t276 - t277) + t184 * t266)
-                                    + t193 * (t195 * (t277 - t276) + t184 * t250))
-                            + t227
-                                * (t215 * t269
-                                    + t211 * (t212 * (t213 * (t214 * (t268 - t267)))))))))
-            + (s.thdd[1] * k[46] - t5 * k[64]);
-        let out_y2_9 = k[11]
-            * (k[60] * (t278 - t248 - t248) + t231 * t278 - t237 * t256 - t233 * t259
-                + t248 * (t229 - t236) - t238 * t247 + t246 * (t239 - t232)
-                - t160 * (t5 * k[0]) - t152 * (t4 * k[22]) + t154 * (t4 * k[24]));
+                        * (t109 * (t110 * t195 - t111 * t194 - t113 * t193)
+                            + t119 * (t107 * t201)
+                            + t107 * (t124 * t195 - t125 * t194 - t127 * t193)
+                            + t128 * t202 + t130 * (t109 * t201 - t114 * t202)
+                            + t138 * (t139 * t195 - t140 * t194 - t142 * t193)
+                            + t150 * (t136 * t204)
+                            + t136 * (t153 * t195 - t154 * t194 - t156 * t193)
+                            - t157 * t205 + t159 * (t138 * t204 + t143 * t205)
+                            + k[75] * (T::from_f64(0.8660254037844386) * t210)
+                            + T::from_f64(0.5)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t214)
+                                    + T::from_f64(2.0)
+                                        * (T::from_f64(0.8660254037844386) * (k[0] * (t215 * t213))
+                                            + k[0] * (t87 * t213) - T::from_f64(0.5) * t219)
+                                    + k[0] * (T::from_f64(0.5) * t214))
+                            + T::from_f64(1.4999999999999998)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t221)
+                                    + T::from_f64(2.0)
+                                        * (T::from_f64(0.8660254037844386) * t222
+                                            + k[0] * (t55 * t223)
+                                            - T::from_f64(0.5) * (k[0] * (t55 * t224)))
+                                    + k[0] * (T::from_f64(0.5) * t221))
+                            + T::from_f64(0.8660254037844386)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t226)
+                                    + T::from_f64(2.0)
+                                        * (T::from_f64(0.8660254037844386) * t219
+                                            + (T::from_f64(0.8660254037844386) * (k[0] * (t215 * t225))
+                                                + k[0] * (t87 * t225 + t34 * t223))
+                                            - T::from_f64(0.5) * (k[0] * (t34 * t224))
+                                            - T::from_f64(0.5) * t222)
+                                    + k[0] * (T::from_f64(0.5) * t226))
+                            + k[0] * (T::from_f64(0.5) * t210)
+                            + k[53] * (T::from_f64(2.0) * (s.thd[0] * t229))
+                            + k[74] * (T::from_f64(2.0) * (t164 * t229))
+                            + T::from_f64(4.0) * t231
+                            + k[74]
+                                * (t76 * t233 - t168 * t232 - t171 * t234 - t80 * t235)
+                            + T::from_f64(2.0)
+                                * (t174 * t228 - t93 * t232 + t96 * (t230 - t227)
+                                    - t98 * t234 - T::from_f64(0.5) * (k[0] * (t98 * t236))
+                                    + T::from_f64(0.8660254037844386) * (k[0] * (t96 * t236))
+                                    + k[0] * (t209 * t237)
+                                    + T::from_f64(2.0)
+                                        * (t231 - (t177 * t232 + t178 * t234 + t231))
+                                    - k[74] * (t179 * t233 + t180 * t235))))))
+            + (s.thdd[1] * k[53] - t5 * k[77]);
+        let out_y2_9 = k[78]
+            * (k[66] * (k[0] * t5 - (t193 + t193) - t193) - k[25] * t238 + k[0] * t239
+                - k[23] * t240 - s.thdd[1] * k[82] - k[0] * t241 - s.thdd[1] * k[82]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t242 - t243))
+                - s.thdd[1] * k[83]);
         let out_y2_10 = T::from_f64(0.5)
-            * (k[11]
-                * (t278 * (T::from_f64(0.5) * (T::from_f64(2.0) * t161))
-                    + t256 * (T::from_f64(0.5) * (T::from_f64(2.0) * t153))
-                    - t259 * (T::from_f64(0.5) * (T::from_f64(2.0) * t155))
-                    + t248 * (T::from_f64(0.5) * (T::from_f64(-2.0) * (t123 + t203)))
-                    + t247 * (T::from_f64(0.5) * (T::from_f64(-2.0) * (t132 + t190)))
-                    + t246 * (T::from_f64(0.5) * (T::from_f64(-2.0) * (t117 + t188)))
-                    - t202 * t279 - t189 * t280 - t187 * t281
-                    + t160 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[11] * t278)))
-                    + t152 * (T::from_f64(2.0) * t263) + t154 * (T::from_f64(2.0) * t261)
-                    - t122 * t279 - t97 * t280 - t116 * t281));
+            * (k[78]
+                * (k[78] * t244 + k[79] * t238 - k[80] * t239 + k[81] * t240
+                    + s.thdd[1] * k[84] + k[80] * t241
+                    + k[23]
+                        * (s.thdd[1] * k[81]
+                            + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t240)))
+                    + k[0]
+                        * (T::from_f64(2.0)
+                            * (T::from_f64(0.5) * (k[78] * (t241 - t239))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t244))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[85] * t238)))));
         let out_y2_11 = T::from_f64(0.0);
         let out_y2_12 = T::from_f64(0.0);
         let out_y2_13 = s.thd[1];
@@ -8652,60 +6506,78 @@ impl<T: Real> PaperForm<T> {
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t286;
-        let out_y3_2 = t286;
+        let out_y3_1 = t250;
+        let out_y3_2 = t250;
         let out_y3_3 = T::from_f64(0.0);
-        let out_y3_4 = k[63] * t9;
+        let out_y3_4 = k[76] * t9;
         let out_y3_5 = s.thdd[2];
         let out_y3_6 = s.thdd[2];
         let out_y3_7 = s.thdd[2];
-        let out_y3_8 = k[62]
-            * (k[62]
+        let out_y3_8 = k[73]
+            * (k[73]
                 * (T::from_f64(0.3333333333333333)
                     * (T::from_f64(0.5)
-                        * (t124 * (t118 * t287 - t112 * t288) - t133 * (t131 * t289)
-                            + t162 * (t156 * t287 + t147 * t292) + t176 * (t173 * t294)
-                            + t206 * (t200 * t296 + t185 * t303) + t216 * (t210 * t305)
-                            + t218
-                                * (t120 * t287 - t114 * t288
-                                    + t105 * (t119 * t306 - t108 * t288)
-                                    + t104 * (t108 * t287 - t113 * t306))
-                            + t221
-                                * (t158 * t287 + t149 * t292
-                                    + t138 * (t157 * t307 + t143 * t292)
-                                    + t137 * (t143 * t287 - t148 * t307))
-                            + t223
-                                * (t175 * t294 + t168 * (t174 * (t172 * (t170 * -t294))))
-                            + t224
-                                * (t205 * t296 + t199 * t303
-                                    + t194 * (t204 * (t308 - t312) + t184 * t311)
-                                    + t193 * (t195 * (t312 - t308) + t184 * t296))
-                            + t227
-                                * (t215 * t305
-                                    + t211
-                                        * (t212
-                                            * (t213
-                                                * (t214
-                                                    * (T::from_f64(0.8660254037844386) * t309
-                                                        - T::from_f64(0.5) * t310)))))))))
-            + (s.thdd[2] * k[46] - t9 * k[64]);
-        let out_y3_9 = k[11]
-            * (k[60] * (t313 - (t285 + t285)) - t229 * t313 + t238 * t301 + t232 * t298
-                - t285 * (k[0] * (t230 + t235 - t121 - t159)) + t237 * t284
-                + t283 * (t239 - t233) - t202 * (t9 * k[0]) + t189 * (t8 * k[22])
-                + t187 * (t8 * k[24]));
+                        * (t109 * (t110 * t248 - t111 * t247 - t113 * t246)
+                            + t119 * (t107 * t254)
+                            + t107 * (t124 * t248 - t125 * t247 - t127 * t246)
+                            + t128 * t255 + t130 * (t109 * t254 - t114 * t255)
+                            + t138 * (t139 * t248 - t140 * t247 - t142 * t246)
+                            + t150 * (t136 * t257)
+                            + t136 * (t153 * t248 - t154 * t247 - t156 * t246)
+                            - t157 * t258 + t159 * (t138 * t257 + t143 * t258)
+                            + k[75] * (T::from_f64(0.8660254037844386) * t260)
+                            + T::from_f64(0.5)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t264)
+                                    + T::from_f64(2.0)
+                                        * (k[0] * (t91 * t263) - T::from_f64(0.5) * t268
+                                            - T::from_f64(0.8660254037844386) * (k[0] * (t269 * t263)))
+                                    + k[0] * (T::from_f64(0.5) * t264))
+                            + T::from_f64(1.4999999999999998)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t271)
+                                    + T::from_f64(2.0)
+                                        * (k[0] * (t55 * t272)
+                                            - T::from_f64(0.5) * (k[0] * (t55 * t273))
+                                            - T::from_f64(0.8660254037844386) * t274)
+                                    + k[0] * (T::from_f64(0.5) * t271))
+                            + T::from_f64(0.8660254037844386)
+                                * (T::from_f64(2.0)
+                                    * (T::from_f64(0.5) * t274
+                                        + (T::from_f64(0.5) * (k[0] * (t34 * t273))
+                                            + (T::from_f64(0.8660254037844386)
+                                                * (k[0] * (t269 * t275) + t268)
+                                                - k[0] * (t91 * t275 + t34 * t272))))
+                                    - k[75] * (T::from_f64(0.8660254037844386) * t276)
+                                    - k[0] * (T::from_f64(0.5) * t276))
+                            + k[0] * (T::from_f64(0.5) * t260)
+                            + k[53] * (T::from_f64(2.0) * (s.thd[0] * t279))
+                            + k[74] * (T::from_f64(2.0) * (t164 * t279))
+                            + T::from_f64(4.0) * t281
+                            + k[74]
+                                * (t76 * t283 - t168 * t282 - t171 * t284 - t80 * t285)
+                            + T::from_f64(2.0)
+                                * (t174 * t278 - t93 * t282 + t96 * (t280 - t277)
+                                    - t98 * t284 - T::from_f64(0.5) * (k[0] * (t98 * t286))
+                                    - T::from_f64(0.8660254037844386) * (k[0] * (t96 * t286))
+                                    + k[0] * (t259 * t287)
+                                    + T::from_f64(2.0)
+                                        * (t281 - (t177 * t282 + t178 * t284 + t281))
+                                    - k[74] * (t179 * t283 + t180 * t285))))))
+            + (s.thdd[2] * k[53] - t9 * k[77]);
+        let out_y3_9 = k[78]
+            * (k[66] * (k[0] * t9 - (t246 + t246) - t246) - k[25] * t288 + k[0] * t289
+                - k[23] * t290 - k[0] * t291 - s.thdd[2] * k[82]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t292 - t293))
+                - s.thdd[2] * k[83]);
         let out_y3_10 = T::from_f64(0.5)
-            * (k[11]
-                * (t313 * (T::from_f64(0.5) * (T::from_f64(2.0) * t203)) - t300 * t241
-                    - t297 * (T::from_f64(0.5) * (T::from_f64(2.0) * t188))
-                    + t285 * (T::from_f64(0.5) * (T::from_f64(-2.0) * (t123 + t161)))
-                    + t284 * t240
-                    + t283 * (T::from_f64(0.5) * (T::from_f64(-2.0) * (t117 + t155)))
-                    + t202 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[11] * t313)))
-                    + t189 * (T::from_f64(2.0) * t304)
-                    + t187 * (T::from_f64(2.0) * (T::from_f64(0.5) * t299)) - t160 * t314
-                    - t152 * t315 - t154 * t316 - t122 * t314 - t97 * t315
-                    - t116 * t316));
+            * (k[78]
+                * (k[78] * t294 + k[79] * t288 - k[80] * t289 + k[81] * t290
+                    + k[80] * t291
+                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[85] * t290)))
+                    + k[0]
+                        * (T::from_f64(2.0)
+                            * (T::from_f64(0.5) * (k[78] * (t291 - t289))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t294))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[85] * t288)))));
         let out_y3_11 = T::from_f64(0.0);
         let out_y3_12 = T::from_f64(0.0);
         let out_y3_13 = T::from_f64(0.0);
@@ -8713,9 +6585,9 @@ impl<T: Real> PaperForm<T> {
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_gram_z = t23;
-        let out_height = t34;
-        let out_det_phi_x = t54;
+        let out_gram_z = t20;
+        let out_height = t31;
+        let out_det_phi_x = t51;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -8821,18 +6693,18 @@ impl<T: Real> PaperForm<T> {
         let t0 = s.xdd[0] * T::from_f64(2.0);
         let t1 = s.th[1].sin();
         let t2 = s.th[1].cos();
-        let t3 = s.x[1] - k[21] - t2 * k[22];
+        let t3 = s.x[1] + (k[22] - t2 * k[23]);
         let t4 = s.th[2].sin();
         let t5 = s.th[2].cos();
         let t6 = s.x[2] + t4 * k[0];
         let t7 = s.x[2] + t1 * k[0];
-        let t8 = s.x[1] + (k[21] + t5 * k[22]);
+        let t8 = s.x[1] + (k[21] + t5 * k[23]);
         let t9 = t3 * t6 - t7 * t8;
         let t10 = s.th[0].sin();
         let t11 = s.th[0].cos();
-        let t12 = s.x[0] + k[19] - t11 * k[0];
-        let t13 = s.x[0] + (k[23] + t5 * k[24]);
-        let t14 = s.x[0] + k[23] + t2 * k[24];
+        let t12 = s.x[0] + (k[19] - t11 * k[0]);
+        let t13 = s.x[0] + (k[24] + t5 * k[25]);
+        let t14 = s.x[0] + (k[24] + t2 * k[25]);
         let t15 = t7 * t13 - t14 * t6;
         let t16 = s.x[2] + t10 * k[0];
         let t17 = t14 * t8 - t3 * t13;
@@ -8842,299 +6714,222 @@ impl<T: Real> PaperForm<T> {
         let t21 = t9 * t20;
         let t22 = s.xdd[1] * T::from_f64(2.0);
         let t23 = t15 * t20;
-        let t24 = s.xdd[2] * T::from_f64(2.0);
-        let t25 = t17 * t20;
-        let t26 = T::from_f64(0.5) * (-(t0 * t21) - t22 * t23 - t24 * t25) - k[60] * t25;
-        let t27 = s.thd[0] * t10;
-        let t28 = (s.xd[0] + k[0] * t27) * k[11];
-        let t29 = s.thd[0] * t11;
-        let t30 = (s.xd[2] + k[0] * t29) * k[11];
-        let t31 = k[0] * t11;
-        let t32 = (s.x[0] - (k[42] + t31)) * k[11];
-        let t33 = s.x[2] * k[11];
-        let t34 = t33 + t10 * k[13];
-        let t35 = T::from_f64(1.0) / (t32 * t32 + t34 * t34);
-        let t36 = t32 * T::from_f64(2.0);
-        let t37 = t34 * T::from_f64(2.0);
-        let t38 = t28 * t36 + t30 * t37;
-        let t39 = t34 * t35;
-        let t40 = t39 * t35;
-        let t41 = t30 * t35 - t38 * t40;
-        let t42 = s.thdd[0] * t10;
-        let t43 = s.xdd[0] + k[0] * (s.thd[0] * t29 + t42);
-        let t44 = t32 * t35;
-        let t45 = t44 * t35;
-        let t46 = t28 * t35 - t38 * t45;
-        let t47 = s.thdd[0] * t11;
-        let t48 = s.xdd[2] + k[0] * (t47 - s.thd[0] * t27);
-        let t49 = T::from_f64(2.0)
-            * (t28 * t41 + t39 * (k[11] * t43) - (t30 * t46 + t44 * (k[11] * t48)));
-        let t50 = k[11] * (t25 - t31);
-        let t51 = k[0] * t10;
-        let t52 = t51 - t21;
-        let t53 = k[11] * t52;
-        let t54 = s.x[1] * s.x[1];
-        let t55 = (T::from_f64(1.0) - t54 * k[33]).sqrt();
-        let t56 = T::from_f64(1.0) / t55;
-        let t57 = t56
-            * (k[66]
-                * (T::from_f64(1.0) / (T::from_f64(2.0) * t55)
-                    * (t56 * (s.x[1] * (s.xd[1] * s.xd[1])))) + s.xdd[1] * k[65]);
-        let t58 = k[11] * t23;
-        let t59 = s.xd[1] * k[25];
-        let t60 = s.xd[0] * k[26];
-        let t61 = s.thd[1] * t1;
-        let t62 = t59 - t60 + t61 * k[13];
-        let t63 = k[11] * (s.xd[2] + k[0] * (s.thd[1] * t2));
-        let t64 = s.x[1] * k[25];
-        let t65 = s.x[0] * k[26];
-        let t66 = t64 + (k[12] - t65) - t2 * k[13];
-        let t67 = t33 + t1 * k[13];
-        let t68 = T::from_f64(1.0) / (t66 * t66 + t67 * t67);
-        let t69 = t66 * T::from_f64(2.0);
-        let t70 = t67 * T::from_f64(2.0);
-        let t71 = t62 * t69 + t63 * t70;
-        let t72 = t67 * t68;
-        let t73 = t72 * t68;
-        let t74 = t63 * t68 - t71 * t73;
-        let t75 = s.xdd[1] * k[25];
-        let t76 = s.xdd[0] * k[26];
-        let t77 = s.thd[1] * s.thd[1];
-        let t78 = s.thdd[1] * t1 + t2 * t77;
-        let t79 = t66 * t68;
-        let t80 = t79 * t68;
-        let t81 = t62 * t68 - t71 * t80;
-        let t82 = s.thdd[1] * t2;
-        let t83 = s.xdd[2] + k[0] * (t82 - s.thd[1] * t61);
-        let t84 = T::from_f64(2.0)
-            * (t62 * t74 + t72 * (t75 - t76 + k[13] * t78)
-                - (t63 * t81 + t79 * (k[11] * t83)));
-        let t85 = k[11] * t25;
-        let t86 = k[11] * t21;
-        let t87 = T::from_f64(0.5) * t86;
-        let t88 = T::from_f64(0.8660254037844386) * t58;
-        let t89 = t87 - t88;
-        let t90 = s.xd[0] * k[25];
-        let t91 = s.xd[1] * k[26];
-        let t92 = -t90 - t91;
-        let t93 = s.x[0] * k[25];
-        let t94 = s.x[1] * k[26];
-        let t95 = -t93 - t94;
-        let t96 = t95 * T::from_f64(2.0);
-        let t97 = (T::from_f64(1.0) - t95 * t95).sqrt();
-        let t98 = T::from_f64(1.0) / (T::from_f64(2.0) * t97);
-        let t99 = T::from_f64(1.0) / t97;
-        let t100 = t99 * t99;
-        let t101 = t92 * t96 * t98 * t100;
-        let t102 = s.xdd[0] * k[25];
-        let t103 = s.xdd[1] * k[26];
-        let t104 = T::from_f64(2.0) * (t92 * t101 - t99 * (t102 + t103));
-        let t105 = T::from_f64(0.8660254037844386) * t86;
-        let t106 = T::from_f64(0.5) * t58;
-        let t107 = t105 + t106;
-        let t108 = t33 + t4 * k[13];
-        let t109 = k[12] - t65 - t64 - t5 * k[13];
-        let t110 = T::from_f64(1.0) / (t109 * t109 + t108 * t108);
-        let t111 = t108 * t110;
-        let t112 = s.thd[2] * s.thd[2];
-        let t113 = s.thdd[2] * t4 + t5 * t112;
-        let t114 = s.thd[2] * t4;
-        let t115 = t114 * k[13] - (t60 + t59);
-        let t116 = k[11] * (s.xd[2] + k[0] * (s.thd[2] * t5));
-        let t117 = t111 * t110;
-        let t118 = T::from_f64(2.0) * t109;
-        let t119 = t108 * T::from_f64(2.0);
-        let t120 = t115 * t118 + t116 * t119;
-        let t121 = t116 * t110 - t117 * t120;
-        let t122 = t109 * t110;
-        let t123 = s.thdd[2] * t5;
-        let t124 = s.xdd[2] + k[0] * (t123 - s.thd[2] * t114);
-        let t125 = t122 * t110;
-        let t126 = t115 * t110 - t125 * t120;
-        let t127 = T::from_f64(2.0)
-            * (t111 * (k[13] * t113 - (t76 + t75)) + t115 * t121
-                - (t122 * (k[11] * t124) + t116 * t126));
-        let t128 = t87 + t88;
-        let t129 = t93 - t94;
-        let t130 = (T::from_f64(1.0) - t129 * t129).sqrt();
-        let t131 = T::from_f64(1.0) / t130;
-        let t132 = t90 - t91;
-        let t133 = t131 * t131;
-        let t134 = T::from_f64(1.0) / (T::from_f64(2.0) * t130);
-        let t135 = T::from_f64(2.0) * t129;
-        let t136 = t133 * (t134 * (t132 * t135));
-        let t137 = T::from_f64(2.0) * (t131 * (t102 - t103) + t132 * t136);
-        let t138 = t106 - t105;
-        let t139 = (t28 * t39 - t30 * t44) * T::from_f64(2.0);
-        let t140 = k[11] * (t21 - t51);
-        let t141 = t36 * t140 + t37 * t50;
-        let t142 = T::from_f64(2.0) * (t62 * t72 - t63 * t79);
-        let t143 = t69 * (t88 - t87) + t70 * t85;
-        let t144 = T::from_f64(2.0) * (t92 * t99);
-        let t145 = T::from_f64(2.0) * (t115 * t111 - t116 * t122);
-        let t146 = t119 * t85;
-        let t147 = t118 * t128;
-        let t148 = T::from_f64(2.0) * (t132 * t131);
-        let t149 = t31 - t25;
-        let t150 = t4 * t112;
-        let t151 = t1 * t77 - t82;
-        let t152 = t113 * k[24];
-        let t153 = k[24] * t78;
-        let t154 = s.thd[0] * s.thd[0];
-        let t155 = t10 * t154 - t47;
-        let t156 = k[0] * t155;
-        let t157 = k[22] * t78;
-        let t158 = t113 * k[22];
-        let t159 = t42 + t11 * t154;
-        let t160 = t159 * k[0];
-        let t161 = s.xdd[2] * k[11];
-        let t162 = t161 - t151 * k[13];
-        let t163 = t150 - t123;
-        let t164 = t161 - t163 * k[13];
-        let t165 = s.xdd[0] * k[11];
-        let t166 = t78 * k[67];
-        let t167 = t165 - t166;
-        let t168 = t113 * k[67];
-        let t169 = t165 - t168;
-        let t170 = t161 - t155 * k[13];
-        let t171 = t78 * k[68];
-        let t172 = s.xdd[1] * k[65];
-        let t173 = t171 + t172;
-        let t174 = s.xdd[1] * k[11];
-        let t175 = t113 * k[68];
-        let t176 = t174 - t175;
-        let t177 = t159 * k[13];
-        let t178 = T::from_f64(2.0) * (T::from_f64(0.5) * t85);
-        let t179 = s.xdd[1] - k[22] * t113;
-        let t180 = T::from_f64(2.0) * t106;
-        let t181 = s.xdd[0] - k[24] * t113;
-        let t182 = T::from_f64(2.0) * t87;
-        let t183 = s.xdd[1] + k[22] * t78;
-        let t184 = s.xdd[0] - k[24] * t78;
-        let t185 = k[69] + s.x[0] * k[24];
-        let t186 = s.x[1] * k[22];
-        let t187 = t19 * (t1 * (t185 - t186) - k[0] * (s.x[2] * t2));
-        let t188 = (s.x[1] * t13 - t12 * t8) * t187;
-        let t189 = (t16 * t8 - s.x[1] * t6) * t187;
-        let t190 = (t12 * t6 - t16 * t13) * t187;
-        let t191 = k[60] * t188
-            + T::from_f64(0.5) * (t0 * t189 + t22 * t190 + t24 * t188);
-        let t192 = k[11] * t189;
-        let t193 = k[11] * t188;
-        let t194 = k[11] * t190;
-        let t195 = t1 * k[22] + t190;
-        let t196 = k[11] * t195;
-        let t197 = t1 * k[24];
-        let t198 = t189 - t197;
-        let t199 = k[11] * t198;
-        let t200 = T::from_f64(0.5) * t199;
-        let t201 = T::from_f64(0.8660254037844386) * t196 - t200;
-        let t202 = k[0] * t2 + t188;
-        let t203 = k[11] * t202;
-        let t204 = T::from_f64(0.8660254037844386) * t199;
-        let t205 = T::from_f64(0.5) * t196;
-        let t206 = t204 + t205;
-        let t207 = T::from_f64(0.5) * t192;
-        let t208 = t207 + T::from_f64(0.8660254037844386) * t194;
-        let t209 = -t208;
-        let t210 = T::from_f64(0.8660254037844386) * t192;
-        let t211 = T::from_f64(0.5) * t194;
-        let t212 = t210 - t211;
-        let t213 = t36 * t192 + t37 * t193;
-        let t214 = k[57] * t195;
-        let t215 = T::from_f64(0.8660254037844386) * t214;
-        let t216 = T::from_f64(0.5) * (k[11] * (t197 - t189));
-        let t217 = k[57] * t202;
-        let t218 = t69 * (t215 - t216) + t70 * t217;
-        let t219 = t118 * t208;
-        let t220 = t119 * t193;
-        let t221 = k[0] * t151;
-        let t222 = t163 * k[0];
-        let t223 = t177 + s.xdd[0] * k[65];
-        let t224 = T::from_f64(2.0) * (T::from_f64(0.5) * t193);
-        let t225 = T::from_f64(2.0) * t211;
-        let t226 = T::from_f64(2.0) * t207;
-        let t227 = t19 * (t4 * (t186 + t185) - k[0] * (s.x[2] * t5));
-        let t228 = (t12 * t3 - s.x[1] * t14) * t227;
-        let t229 = (s.x[1] * t7 - t16 * t3) * t227;
-        let t230 = (t16 * t14 - t12 * t7) * t227;
-        let t231 = k[60] * t228
-            + T::from_f64(0.5) * (t0 * t229 + t22 * t230 + t24 * t228);
-        let t232 = k[11] * t229;
-        let t233 = k[11] * t228;
-        let t234 = k[11] * t230;
-        let t235 = T::from_f64(0.8660254037844386) * t234;
-        let t236 = T::from_f64(0.5) * t232;
-        let t237 = t235 - t236;
-        let t238 = T::from_f64(0.5) * t234;
-        let t239 = T::from_f64(0.8660254037844386) * t232 + t238;
-        let t240 = t4 * k[24];
-        let t241 = k[11] * (t240 - t229);
-        let t242 = T::from_f64(0.5) * t241;
-        let t243 = t4 * k[22];
-        let t244 = t230 - t243;
-        let t245 = k[11] * t244;
-        let t246 = t242 - T::from_f64(0.8660254037844386) * t245;
-        let t247 = k[0] * t5;
-        let t248 = t247 + t228;
-        let t249 = k[11] * t248;
-        let t250 = t229 - t240;
-        let t251 = k[11] * t250;
-        let t252 = T::from_f64(0.5) * t245;
-        let t253 = T::from_f64(0.8660254037844386) * t251 - t252;
-        let t254 = t36 * t232 + t37 * t233;
-        let t255 = t69 * (t236 - t235);
-        let t256 = t70 * t233;
-        let t257 = k[57] * (t228 + t247);
-        let t258 = t119 * t257;
-        let t259 = k[11] * (t243 - t230);
-        let t260 = t242 + T::from_f64(0.8660254037844386) * t259;
-        let t261 = t118 * t260;
-        let t262 = T::from_f64(2.0) * (T::from_f64(0.5) * t233);
-        let t263 = T::from_f64(2.0) * t238;
-        let t264 = T::from_f64(2.0) * t236;
-        let out_y1_1 = t26;
-        let out_y1_2 = t26;
+        let t24 = t22 * t23;
+        let t25 = s.xdd[2] * T::from_f64(2.0);
+        let t26 = t17 * t20;
+        let t27 = T::from_f64(0.5) * (-(t0 * t21) - t24 - t25 * t26) - k[66] * t26;
+        let t28 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t29 = s.x[1] * T::from_f64(0.5);
+        let t30 = t28 - t29;
+        let t31 = T::from_f64(1.0) / (k[11] - t30 * t30);
+        let t32 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t33 = s.xd[1] * T::from_f64(0.5);
+        let t34 = t32 - t33;
+        let t35 = t30 * t34;
+        let t36 = T::from_f64(2.0) * (t31 * t35);
+        let t37 = t31 * t36;
+        let t38 = s.thd[2] * t4;
+        let t39 = s.xd[0] - t38 * k[25];
+        let t40 = t39 * T::from_f64(2.0);
+        let t41 = s.xd[1] - t38 * k[23];
+        let t42 = t41 * T::from_f64(2.0);
+        let t43 = s.xd[2] + k[0] * (s.thd[2] * t5);
+        let t44 = t43 * T::from_f64(2.0);
+        let t45 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t46 = s.xdd[1] * T::from_f64(0.5);
+        let t47 = T::from_f64(2.0) * (t35 * t37 + t31 * (t34 * t34 + t30 * (t45 - t46)));
+        let t48 = T::from_f64(0.8660254037844386) * t21;
+        let t49 = T::from_f64(0.5) * t23;
+        let t50 = t48 - t49;
+        let t51 = t30 * t50;
+        let t52 = s.thd[2] * s.thd[2];
+        let t53 = s.thdd[2] * t4 + t5 * t52;
+        let t54 = s.xdd[0] - k[25] * t53;
+        let t55 = T::from_f64(2.0) * t54;
+        let t56 = s.xdd[1] - t53 * k[23];
+        let t57 = T::from_f64(2.0) * t56;
+        let t58 = s.thdd[2] * t5;
+        let t59 = s.xdd[2] + k[0] * (t58 - s.thd[2] * t38);
+        let t60 = T::from_f64(2.0) * t59;
+        let t61 = t39 * t39 + t41 * t41 + t43 * t43;
+        let t62 = t31 * t31;
+        let t63 = T::from_f64(2.0) * t30;
+        let t64 = t62 * (t63 * t50);
+        let t65 = -t28 - t29;
+        let t66 = T::from_f64(1.0) / (k[11] - t65 * t65);
+        let t67 = -t32 - t33;
+        let t68 = t65 * t67;
+        let t69 = T::from_f64(2.0) * (t66 * t68);
+        let t70 = t66 * t69;
+        let t71 = s.thd[1] * t1;
+        let t72 = s.xd[0] - t71 * k[25];
+        let t73 = t72 * T::from_f64(2.0);
+        let t74 = s.xd[1] + t71 * k[23];
+        let t75 = t74 * T::from_f64(2.0);
+        let t76 = s.xd[2] + k[0] * (s.thd[1] * t2);
+        let t77 = t76 * T::from_f64(2.0);
+        let t78 = T::from_f64(2.0) * (t68 * t70 + t66 * (t67 * t67 - t65 * (t45 + t46)));
+        let t79 = t48 + t49;
+        let t80 = t65 * -t79;
+        let t81 = s.thd[1] * s.thd[1];
+        let t82 = s.thdd[1] * t1 + t2 * t81;
+        let t83 = s.xdd[0] - k[25] * t82;
+        let t84 = T::from_f64(2.0) * t83;
+        let t85 = s.xdd[1] + k[23] * t82;
+        let t86 = T::from_f64(2.0) * t85;
+        let t87 = s.thdd[1] * t2;
+        let t88 = s.xdd[2] + k[0] * (t87 - s.thd[1] * t71);
+        let t89 = T::from_f64(2.0) * t88;
+        let t90 = t72 * t72 + t74 * t74 + t76 * t76;
+        let t91 = t66 * t66;
+        let t92 = t65 * T::from_f64(2.0);
+        let t93 = t91 * (t92 * t79);
+        let t94 = s.x[1] * T::from_f64(2.0);
+        let t95 = s.x[1] * s.x[1];
+        let t96 = T::from_f64(1.0) / (k[11] - t95);
+        let t97 = t96 * t96;
+        let t98 = s.xd[1] * t94 * t97;
+        let t99 = s.thd[0] * t10;
+        let t100 = s.xd[0] + k[0] * t99;
+        let t101 = t100 * T::from_f64(2.0);
+        let t102 = k[0] * t10 - t21;
+        let t103 = s.xd[1] * T::from_f64(2.0);
+        let t104 = s.thd[0] * t11;
+        let t105 = s.xd[2] + k[0] * t104;
+        let t106 = t105 * T::from_f64(2.0);
+        let t107 = k[0] * t11;
+        let t108 = t107 - t26;
+        let t109 = s.xd[1] * s.xd[1];
+        let t110 = T::from_f64(2.0)
+            * (t96
+                * (t109
+                    + s.x[1] * (s.xdd[1] + T::from_f64(2.0) * (t96 * (s.x[1] * t109)))));
+        let t111 = s.thdd[0] * t10;
+        let t112 = s.xdd[0] + k[0] * (s.thd[0] * t104 + t111);
+        let t113 = T::from_f64(2.0) * t112;
+        let t114 = s.thdd[0] * t11;
+        let t115 = s.xdd[2] + k[0] * (t114 - s.thd[0] * t99);
+        let t116 = T::from_f64(2.0) * t115;
+        let t117 = t109 + t100 * t100 + t105 * t105;
+        let t118 = t4 * t52;
+        let t119 = t1 * t81;
+        let t120 = t53 * k[25];
+        let t121 = t82 * k[25];
+        let t122 = s.thd[0] * s.thd[0];
+        let t123 = t10 * t122 - t114;
+        let t124 = k[0] * t123;
+        let t125 = t82 * k[23];
+        let t126 = t53 * k[23];
+        let t127 = t111 + t11 * t122;
+        let t128 = t127 * k[0];
+        let t129 = s.xdd[2] * k[78];
+        let t130 = t119 - t87;
+        let t131 = t129 - t130 * k[80];
+        let t132 = t118 - t58;
+        let t133 = t129 - t132 * k[80];
+        let t134 = s.xdd[0] * k[78];
+        let t135 = t82 * k[79];
+        let t136 = t134 - t135;
+        let t137 = t53 * k[79];
+        let t138 = t134 - t137;
+        let t139 = t129 - t123 * k[80];
+        let t140 = t82 * k[81];
+        let t141 = s.xdd[1] * k[86];
+        let t142 = t140 + t141;
+        let t143 = s.xdd[1] * k[78];
+        let t144 = t53 * k[81];
+        let t145 = t143 - t144;
+        let t146 = t127 * k[80];
+        let t147 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t26));
+        let t148 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t23));
+        let t149 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t21));
+        let t150 = k[46] + s.x[0] * k[25];
+        let t151 = s.x[1] * k[23];
+        let t152 = t19 * (t1 * (t150 - t151) - k[0] * (s.x[2] * t2));
+        let t153 = (s.x[1] * t13 - t12 * t8) * t152;
+        let t154 = (t12 * t6 - t16 * t13) * t152;
+        let t155 = t22 * t154;
+        let t156 = (t16 * t8 - s.x[1] * t6) * t152;
+        let t157 = k[66] * t153 + T::from_f64(0.5) * (t155 + t0 * t156 + t25 * t153);
+        let t158 = T::from_f64(0.5) * t154 - T::from_f64(0.8660254037844386) * t156;
+        let t159 = t30 * t158;
+        let t160 = t62 * (t63 * t158);
+        let t161 = t1 * k[25];
+        let t162 = t156 - t161;
+        let t163 = t1 * k[23];
+        let t164 = t163 + t154;
+        let t165 = k[0] * t2;
+        let t166 = t165 + t153;
+        let t167 = t65
+            * (T::from_f64(0.8660254037844386) * t162 + T::from_f64(0.5) * t164);
+        let t168 = t91
+            * (t92
+                * (T::from_f64(0.8660254037844386) * (t161 - t156)
+                    + T::from_f64(-0.5) * (t154 + t163)));
+        let t169 = t130 * k[0];
+        let t170 = t132 * k[0];
+        let t171 = t146 + s.xdd[0] * k[86];
+        let t172 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t153));
+        let t173 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t154));
+        let t174 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t156));
+        let t175 = t19 * (t4 * (t151 + t150) - k[0] * (s.x[2] * t5));
+        let t176 = (t12 * t3 - s.x[1] * t14) * t175;
+        let t177 = (t16 * t14 - t12 * t7) * t175;
+        let t178 = t22 * t177;
+        let t179 = (s.x[1] * t7 - t16 * t3) * t175;
+        let t180 = k[66] * t176 + T::from_f64(0.5) * (t178 + t0 * t179 + t25 * t176);
+        let t181 = t4 * k[25];
+        let t182 = t179 - t181;
+        let t183 = t4 * k[23];
+        let t184 = t177 - t183;
+        let t185 = k[0] * t5;
+        let t186 = t185 + t176;
+        let t187 = T::from_f64(0.8660254037844386) * (t181 - t179);
+        let t188 = t30 * (t187 + T::from_f64(0.5) * t184);
+        let t189 = t62 * (t63 * (t187 - T::from_f64(0.5) * (t183 - t177)));
+        let t190 = T::from_f64(0.8660254037844386) * t179 + T::from_f64(0.5) * t177;
+        let t191 = t65 * t190;
+        let t192 = t91 * (t92 * t190);
+        let t193 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t176));
+        let t194 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t177));
+        let t195 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t179));
+        let out_y1_1 = t27;
+        let out_y1_2 = t27;
         let out_y1_3 = T::from_f64(0.0);
-        let out_y1_4 = k[63] * t11;
+        let out_y1_4 = k[76] * t11;
         let out_y1_5 = s.thdd[0];
         let out_y1_6 = s.thdd[0];
         let out_y1_7 = s.thdd[0];
-        let out_y1_8 = s.thdd[0] * k[46] - t11 * k[64]
-            + k[62]
-                * (k[62]
+        let out_y1_8 = s.thdd[0] * k[53] - t11 * k[77]
+            + k[73]
+                * (k[73]
                     * (T::from_f64(0.3333333333333333)
                         * (T::from_f64(0.5)
-                            * (t49 * (t44 * t50 + t39 * t53) - t57 * (t56 * t58)
-                                + t84 * (t79 * t85 + t72 * t89) + t104 * (t99 * t107)
-                                + t127 * (t122 * t85 + t111 * t128) + t137 * (t131 * t138)
-                                + t139
-                                    * (t46 * t50 + t41 * t53 + t30 * (t45 * t141 - t35 * t140)
-                                        + t28 * (t35 * t50 - t40 * t141))
-                                + t142
-                                    * (t81 * t85 + t74 * t89 + t63 * (t80 * t143 + t68 * t89)
-                                        + t62 * (t68 * t85 - t73 * t143))
-                                + t144
-                                    * (t101 * t107 + t92 * (t100 * (t98 * (t96 * -t107))))
-                                + t145
-                                    * (t126 * t85 + t121 * t128
-                                        + t116 * (t125 * (t146 - t147) + t110 * t128)
-                                        + t115 * (t117 * (t147 - t146) + t110 * t85))
-                                + t148
-                                    * (t136 * t138
-                                        + t132 * (t133 * (t134 * (t135 * (t105 - t106)))))))));
-        let out_y1_9 = k[11]
-            * (k[60] * (t149 - t25 - t25) + k[0] * (t123 - t150 - t151) * t25
-                - (t152 + t153) * t21 + t156 * t149 + (t157 - t158) * t23 - t160 * t52
-                - t48 * (t11 * k[0]) - t43 * (t10 * k[0]));
+                            * (t37 * (-t40 * t21 - t42 * t23 - t44 * t26)
+                                + t47 * (t31 * t51)
+                                + t31 * (-t55 * t21 - t57 * t23 - t60 * t26) + t61 * t64
+                                + t36 * (t37 * t51 - t35 * t64)
+                                + t70 * (-t73 * t21 - t75 * t23 - t77 * t26)
+                                + t78 * (t66 * t80)
+                                + t66 * (-t84 * t21 - t86 * t23 - t89 * t26) - t90 * t93
+                                + t69 * (t70 * t80 + t68 * t93)
+                                + t98 * (t101 * t102 - t103 * t23 + t106 * t108)
+                                + t110 * (t96 * (s.x[1] * t23))
+                                + t96 * (t113 * t102 - t24 + t116 * t108)
+                                + t117 * (t97 * (t94 * t23))))));
+        let out_y1_9 = k[78]
+            * (k[66] * (t107 - (t26 + t26) - t26)
+                - k[0] * (t118 + t119 - t87 - t58) * t26 - (t120 + t121) * t21
+                + t124 * t108 + (t125 - t126) * t23 - t128 * t102 - t115 * (t11 * k[0])
+                - t112 * (t10 * k[0]));
         let out_y1_10 = T::from_f64(0.5)
-            * (k[11]
-                * ((-t162 - t164) * t25 + (-t167 - t169) * t21 + t170 * t149
-                    + (-t173 - t176) * t23 + (t165 + t177) * t52 - t124 * t178
-                    - t179 * t180 - t181 * t182 - t83 * t178 - t183 * t180 - t184 * t182
-                    + t48 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[11] * t149)))
-                    - s.xdd[1] * t180
-                    + t43 * (T::from_f64(2.0) * (T::from_f64(0.5) * t53))));
+            * (k[78]
+                * ((-t131 - t133) * t26 + (-t136 - t138) * t21 + t139 * t108
+                    + (-t142 - t145) * t23 + (t134 + t146) * t102 - t59 * t147
+                    - t56 * t148 - t54 * t149 - t88 * t147 - t85 * t148 - t83 * t149
+                    + t115 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t108)))
+                    - s.xdd[1] * t148
+                    + t112 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t102)))));
         let out_y1_11 = T::from_f64(0.0);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
@@ -9142,52 +6937,44 @@ impl<T: Real> PaperForm<T> {
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t191;
-        let out_y2_2 = t191;
+        let out_y2_1 = t157;
+        let out_y2_2 = t157;
         let out_y2_3 = T::from_f64(0.0);
-        let out_y2_4 = k[63] * t2;
+        let out_y2_4 = k[76] * t2;
         let out_y2_5 = s.thdd[1];
         let out_y2_6 = s.thdd[1];
         let out_y2_7 = s.thdd[1];
-        let out_y2_8 = s.thdd[1] * k[46] - t2 * k[64]
-            + k[62]
-                * (k[62]
+        let out_y2_8 = s.thdd[1] * k[53] - t2 * k[77]
+            + k[73]
+                * (k[73]
                     * (T::from_f64(0.3333333333333333)
                         * (T::from_f64(0.5)
-                            * (t49 * (t39 * t192 - t44 * t193) + t57 * (t56 * t194)
-                                + t84 * (t72 * t201 - t79 * t203) + t104 * (t99 * -t206)
-                                + t127 * (t111 * t209 - t122 * t193) + t137 * (t131 * t212)
-                                + t139
-                                    * (t41 * t192 - t46 * t193 + t30 * (t35 * t192 - t45 * t213)
-                                        + t28 * (t40 * t213 - t35 * t193))
-                                + t142
-                                    * (t74 * t201 - t81 * t203
-                                        + t63 * (t80 * t218 + t68 * (t216 - t215))
-                                        + t62 * (t68 * t217 - t73 * t218))
-                                + t144
-                                    * (t92
-                                        * (t100 * (t98 * (t96 * (t204 - T::from_f64(0.5) * t214))))
-                                        - t101 * t206)
-                                + t145
-                                    * (t121 * t209 - t126 * t193
-                                        + t116 * (t125 * (t219 - t220) - t110 * t208)
-                                        + t115 * (t117 * (t220 - t219) - t110 * t193))
-                                + t148
-                                    * (t136 * t212
-                                        + t132 * (t133 * (t134 * (t135 * (t211 - t210)))))))));
-        let out_y2_9 = k[11]
-            * (t184 * (t1 * k[24])
-                + (k[60] * (t188 + (t188 + t202)) + t221 * t202 - t157 * t195
-                    + t153 * t198 + (t222 + t156) * t188 + t158 * t190
-                    + (t152 - t160) * t189 - t83 * (t2 * k[0]) - t183 * (t1 * k[22])));
+                            * (t37 * (t40 * t156 + t42 * t154 + t44 * t153)
+                                + t47 * (t31 * t159)
+                                + t31 * (t55 * t156 + t57 * t154 + t60 * t153) + t61 * t160
+                                + t36 * (t37 * t159 - t35 * t160)
+                                + t70 * (t73 * t162 + t75 * t164 + t77 * t166)
+                                + t78 * (t66 * t167)
+                                + t66 * (t84 * t162 + t86 * t164 + t89 * t166) - t90 * t168
+                                + t69 * (t70 * t167 + t68 * t168)
+                                + t98 * (t103 * t154 + t101 * t156 + t106 * t153)
+                                - t110 * (t96 * (s.x[1] * t154))
+                                + t96 * (t155 + t113 * t156 + t116 * t153)
+                                - t117 * (t97 * (t94 * t154))))));
+        let out_y2_9 = k[78]
+            * (t83 * (t1 * k[25])
+                + (k[66] * (t153 + (t165 + (t153 + t153))) + t169 * t166 - t125 * t164
+                    + t121 * t162 + (t170 + t124) * t153 + t126 * t154
+                    + (t120 - t128) * t156 - t88 * (t2 * k[0]) - t85 * (t1 * k[23])));
         let out_y2_10 = T::from_f64(0.5)
-            * (k[11]
-                * (t162 * t202 + (t174 + t171) * t195 + t167 * t198
-                    + (t170 + t164) * t188 + (t172 - t175) * t190 + (t223 - t168) * t189
-                    + t124 * t224 + t179 * t225 + t181 * t226
-                    + t83 * (T::from_f64(2.0) * (T::from_f64(0.5) * t203))
-                    + t183 * (T::from_f64(2.0) * t205) + t184 * (T::from_f64(2.0) * t200)
-                    + t48 * t224 + s.xdd[1] * t225 + t43 * t226));
+            * (k[78]
+                * (t131 * t166 + (t143 + t140) * t164 + t136 * t162
+                    + (t139 + t133) * t153 + (t141 - t144) * t154 + (t171 - t137) * t156
+                    + t59 * t172 + t56 * t173 + t54 * t174
+                    + t88 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t166)))
+                    + t85 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t164)))
+                    + t83 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t162)))
+                    + t115 * t172 + s.xdd[1] * t173 + t112 * t174));
         let out_y2_11 = T::from_f64(0.0);
         let out_y2_12 = T::from_f64(0.0);
         let out_y2_13 = s.thd[1];
@@ -9195,56 +6982,45 @@ impl<T: Real> PaperForm<T> {
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t231;
-        let out_y3_2 = t231;
+        let out_y3_1 = t180;
+        let out_y3_2 = t180;
         let out_y3_3 = T::from_f64(0.0);
-        let out_y3_4 = k[63] * t5;
+        let out_y3_4 = k[76] * t5;
         let out_y3_5 = s.thdd[2];
         let out_y3_6 = s.thdd[2];
         let out_y3_7 = s.thdd[2];
-        let out_y3_8 = s.thdd[2] * k[46] - t5 * k[64]
-            + k[62]
-                * (k[62]
+        let out_y3_8 = s.thdd[2] * k[53] - t5 * k[77]
+            + k[73]
+                * (k[73]
                     * (T::from_f64(0.3333333333333333)
                         * (T::from_f64(0.5)
-                            * (t49 * (t39 * t232 - t44 * t233) + t57 * (t56 * t234)
-                                + t84 * (t72 * t237 - t79 * t233) + t104 * (t99 * -t239)
-                                + t127 * (t111 * t246 - t122 * t249) + t137 * (t131 * t253)
-                                + t139
-                                    * (t41 * t232 - t46 * t233 + t30 * (t35 * t232 - t45 * t254)
-                                        + t28 * (t40 * t254 - t35 * t233))
-                                + t142
-                                    * (t74 * t237 - t81 * t233
-                                        + t63 * (t80 * (t255 - t256) + t68 * t237)
-                                        + t62 * (t73 * (t256 - t255) - t68 * t233))
-                                + t144 * (t92 * (t100 * (t98 * (t96 * t239))) - t101 * t239)
-                                + t145
-                                    * (t121 * t246 - t126 * t249
-                                        + t116 * (t125 * (t258 - t261) + t110 * t260)
-                                        + t115 * (t117 * (t261 - t258) + t110 * t257))
-                                + t148
-                                    * (t136 * t253
-                                        + t132
-                                            * (t133
-                                                * (t134
-                                                    * (t135
-                                                        * (T::from_f64(0.8660254037844386) * t241
-                                                            - T::from_f64(0.5) * t259)))))))));
-        let out_y3_9 = k[11]
-            * (t181 * (t4 * k[24])
-                + (t179 * (t4 * k[22])
-                    + (k[60] * (t248 + (t228 + t228)) + t222 * t248 + t158 * t244
-                        + t152 * t250 + (t221 + t156) * t228 - t157 * t230
-                        + (t153 - t160) * t229 - t124 * (t5 * k[0]))));
+                            * (t37 * (t40 * t182 + t42 * t184 + t44 * t186)
+                                + t47 * (t31 * t188)
+                                + t31 * (t55 * t182 + t57 * t184 + t60 * t186) + t61 * t189
+                                + t36 * (t37 * t188 - t35 * t189)
+                                + t70 * (t73 * t179 + t75 * t177 + t77 * t176)
+                                + t78 * (t66 * t191)
+                                + t66 * (t84 * t179 + t86 * t177 + t89 * t176) + t90 * t192
+                                + t69 * (t70 * t191 - t68 * t192)
+                                + t98 * (t103 * t177 + t101 * t179 + t106 * t176)
+                                - t110 * (t96 * (s.x[1] * t177))
+                                + t96 * (t178 + t113 * t179 + t116 * t176)
+                                - t117 * (t97 * (t94 * t177))))));
+        let out_y3_9 = k[78]
+            * (t54 * (t4 * k[25])
+                + (t56 * (t4 * k[23])
+                    + (k[66] * (t176 + (t185 + (t176 + t176))) + t170 * t186
+                        + t126 * t184 + t120 * t182 + (t169 + t124) * t176 - t125 * t177
+                        + (t121 - t128) * t179 - t59 * (t5 * k[0]))));
         let out_y3_10 = T::from_f64(0.5)
-            * (k[11]
-                * (t164 * t248 + t176 * t244 + t169 * t250 + (t170 + t162) * t228
-                    + t173 * t230 + (t223 - t166) * t229
-                    + t124 * (T::from_f64(2.0) * (T::from_f64(0.5) * t249))
-                    + t179 * (T::from_f64(2.0) * t252)
-                    + t181 * (T::from_f64(2.0) * (T::from_f64(0.5) * t251)) + t83 * t262
-                    + t183 * t263 + t184 * t264 + t48 * t262 + s.xdd[1] * t263
-                    + t43 * t264));
+            * (k[78]
+                * (t133 * t186 + t145 * t184 + t138 * t182 + (t139 + t131) * t176
+                    + t142 * t177 + (t171 - t135) * t179
+                    + t59 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t186)))
+                    + t56 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t184)))
+                    + t54 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t182)))
+                    + t88 * t193 + t85 * t194 + t83 * t195 + t115 * t193
+                    + s.xdd[1] * t194 + t112 * t195));
         let out_y3_11 = T::from_f64(0.0);
         let out_y3_12 = T::from_f64(0.0);
         let out_y3_13 = T::from_f64(0.0);
@@ -9252,9 +7028,9 @@ impl<T: Real> PaperForm<T> {
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_f1 = t54 + t12 * t12 + t16 * t16 - k[39];
-        let out_f2 = t14 * t14 + t3 * t3 + t7 * t7 - k[39];
-        let out_f3 = t13 * t13 + t8 * t8 + t6 * t6 - k[39];
+        let out_f1 = t95 + t12 * t12 + t16 * t16 - k[11];
+        let out_f2 = t14 * t14 + t3 * t3 + t7 * t7 - k[11];
+        let out_f3 = t13 * t13 + t8 * t8 + t6 * t6 - k[11];
         let out_det_phi_x = t18;
         if !(out_f1.abs() <= self.tol[0]) {
             return Err(
