@@ -24,10 +24,10 @@ fn graph_sizes_of_each_model() {
         let dag = dag.per_eval;
         // Each model needs exactly the three sines and cosines of the joint angles.
         assert_eq!((dag[Op::Sin], dag[Op::Cos]), (3, 3), "{model}");
-        // Only the rates of M_fp's passive angles enter the Lagrangian, so the
-        // angles themselves drop out; the rate of asin(u_t) leaves one square
-        // root per arm.
+        // M_fp's passive angles enter through their rates only, written in
+        // their rational form on the manifold (codegen models::paper): no
+        // inverse trigonometric function and no square root is left.
         assert_eq!(dag[Op::Asin] + dag[Op::Acos] + dag[Op::Atan2], 0, "{model}");
-        assert_eq!(dag[Op::Sqrt], if model == Model::PaperForm { 3 } else { 0 }, "{model}");
+        assert_eq!(dag[Op::Sqrt], 0, "{model}");
     }
 }
