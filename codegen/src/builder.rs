@@ -236,7 +236,7 @@ impl Builder {
         self.models
             .iter()
             .map(|&model| {
-                let optimized = pipeline::derive(model)?.optimize(&self.options)?;
+                let optimized = pipeline::optimized(model, &self.options)?;
                 let mut program = optimized.elaborate(folded.as_deref())?;
                 if selftest {
                     program.selftest = Some(optimized.selftest(&robot)?);

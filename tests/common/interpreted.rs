@@ -13,6 +13,7 @@ use delta_runtime::geometry::{consistency_tol, singular_tol};
 use delta_runtime::kinematics::{cartesian_to_mixed, joint_to_mixed};
 use delta_runtime::real::all_finite;
 use delta_runtime::{CartesianState, Error, InverseDynamics, JointState, MixedState, Params};
+use std::sync::Arc;
 
 /// Which stage of a model to evaluate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,7 +26,7 @@ pub enum Stage {
 
 enum Graphs {
     Derived(Derived),
-    Optimized(Optimized),
+    Optimized(Arc<Optimized>),
 }
 
 impl Graphs {
@@ -56,10 +57,11 @@ impl Interpreted {
     /// The graphs of `model` at `stage`, for `params` (validated).
     pub fn at_stage(model: Model, params: &Params, stage: Stage) -> Result<Self, String> {
         params.validate().map_err(|e| Error::from(e).to_string())?;
-        let derived = pipeline::derive(model).map_err(|e| e.to_string())?;
         let graphs = match stage {
-            Stage::Derived => Graphs::Derived(derived),
-            Stage::Optimized => Graphs::Optimized(derived.optimize(&Options::default()).map_err(|e| e.to_string())?),
+            Stage::Derived => Graphs::Derived(pipeline::derive(model).map_err(|e| e.to_string())?),
+            Stage::Optimized => {
+                Graphs::Optimized(pipeline::optimized(model, &Options::default()).map_err(|e| e.to_string())?)
+            }
         };
         Ok(Interpreted { params: *params, values: params.fields().map(|(_, v)| v).to_vec(), graphs })
     }

@@ -28,7 +28,7 @@ use std::time::Duration;
 pub(crate) use validate::Case;
 
 /// How to optimise.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Options {
     /// Rule groups to run.
     pub groups: Vec<Group>,

@@ -36,6 +36,7 @@ use crate::ops::{dag_counts_where, tree_counts_where, OpCounts};
 use crate::optimize::{optimize, OptimizeError, Options, Report};
 use crate::signature::{param_index, Factor, Form, Kind, OutputKind, Signature, Test, PARAMS};
 use std::fmt;
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// Why a stage failed.
 #[derive(Clone, Debug, PartialEq)]
@@ -161,6 +162,31 @@ pub fn derive(model: Model) -> Result<Derived, PipelineError> {
         check_linear(e).map_err(|m| PipelineError::Elaborate(model, format!("{}: {m}", e.signature.name)))?;
     }
     Ok(Derived { model, entries })
+}
+
+/// [`derive()`] then [`Derived::optimize`], done once per process for each
+/// model and set of options, and shared: the result depends on nothing else
+/// (the generator is deterministic), and a program that writes several
+/// builds of one model (a build script writing the `f64` and `f32` Rust,
+/// the tests writing every C variant) would otherwise run the e-graph again
+/// for each, about ten seconds for M_fp. Threads asking for the same model
+/// at once wait for the one that computes it.
+pub fn optimized(model: Model, opts: &Options) -> Result<Arc<Optimized>, PipelineError> {
+    type Slot = Arc<OnceLock<Result<Arc<Optimized>, PipelineError>>>;
+    static DONE: Mutex<Vec<(Model, Options, Slot)>> = Mutex::new(Vec::new());
+    let slot = {
+        // A panic elsewhere while the lock was held leaves the list whole.
+        let mut done = DONE.lock().unwrap_or_else(|e| e.into_inner());
+        match done.iter().find(|(m, o, _)| *m == model && o == opts) {
+            Some((_, _, slot)) => slot.clone(),
+            None => {
+                let slot = Slot::default();
+                done.push((model, opts.clone(), slot.clone()));
+                slot
+            }
+        }
+    };
+    slot.get_or_init(|| derive(model)?.optimize(opts).map(Arc::new)).clone()
 }
 
 /// That the regressor reproduces the torques, `Y phi = tau`, on consistent
