@@ -76,15 +76,7 @@ pub struct Factorized {
 
 /// Factorises `a`.
 pub fn factorize(g: &mut Graph, a: [[Id; 3]; 3]) -> Factorized {
-    let minor = |g: &mut Graph, r0: usize, r1: usize, c0: usize, c1: usize| {
-        let p = g.mul(a[r0][c0], a[r1][c1]);
-        let q = g.mul(a[r0][c1], a[r1][c0]);
-        g.sub(p, q)
-    };
-    // Cofactor C[r][c]; the inverse is C^T / det. The cyclic choice of rows
-    // and columns carries the sign.
-    let cof: [[Id; 3]; 3] =
-        std::array::from_fn(|r| std::array::from_fn(|c| minor(g, (r + 1) % 3, (r + 2) % 3, (c + 1) % 3, (c + 2) % 3)));
+    let cof = cofactors(g, a);
     let mut det = g.constant(0.0);
     for c in 0..3 {
         let t = g.mul(a[0][c], cof[0][c]);
@@ -93,6 +85,24 @@ pub fn factorize(g: &mut Graph, a: [[Id; 3]; 3]) -> Factorized {
     let one = g.constant(1.0);
     let inv = g.div(one, det);
     Factorized { cof, det, inv }
+}
+
+/// Factorises `a` whose determinant `det` and reciprocal `inv` are known in
+/// a cheaper or shorter form than the cofactor expansion (forward
+/// kinematics has them: see `models::kinematics`).
+pub fn factorize_known(g: &mut Graph, a: [[Id; 3]; 3], det: Id, inv: Id) -> Factorized {
+    Factorized { cof: cofactors(g, a), det, inv }
+}
+
+/// The cofactors `C[r][c]` of `a`; the inverse is `C^T / det`. The cyclic
+/// choice of rows and columns carries the sign.
+fn cofactors(g: &mut Graph, a: [[Id; 3]; 3]) -> [[Id; 3]; 3] {
+    let minor = |g: &mut Graph, r0: usize, r1: usize, c0: usize, c1: usize| {
+        let p = g.mul(a[r0][c0], a[r1][c1]);
+        let q = g.mul(a[r0][c1], a[r1][c0]);
+        g.sub(p, q)
+    };
+    std::array::from_fn(|r| std::array::from_fn(|c| minor(g, (r + 1) % 3, (r + 2) % 3, (c + 1) % 3, (c + 2) % 3)))
 }
 
 impl Factorized {

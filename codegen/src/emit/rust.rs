@@ -363,9 +363,17 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
         #[doc = #doc]
         // Inlined into the caller's loop: one call per control tick, and the
         // straight-line body then schedules with the caller's state loads.
-        // The guards: `!(a <= tol)` lets a NaN fail the check.
+        // The guards: `!(a <= tol)` lets a NaN fail the check. Where the
+        // e-graph proved two terms equal, their difference can stay as
+        // `t - t`: zero for a finite `t` and NaN otherwise, which the output
+        // guards rely on, so it is not folded to zero (clippy's `eq_op`).
         #[inline(always)]
-        #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::neg_cmp_op_on_partial_ord)]
+        #[allow(
+            clippy::approx_constant,
+            clippy::excessive_precision,
+            clippy::neg_cmp_op_on_partial_ord,
+            clippy::eq_op
+        )]
         pub fn #name(&self, #state_arg #(#args),*) -> #ret {
             #prologue
             #bind_k

@@ -20,11 +20,23 @@
 //!
 //! Forward kinematics intersects the three spheres of radius `l2` around the
 //! shrunk elbows, on the branch with the lower `z`: with `a = j'_2 - j'_1`,
-//! `b = j'_3 - j'_1`, `n = a x b`, the point is `j'_1 + alpha a + beta b + t n`
-//! where `(alpha, beta)` solve the Gram system and
-//! `t = -n_z sqrt(h / (|n|^2 n_z^2))`, `h = l2^2 - |alpha a + beta b|^2`
-//! (negative: the rods cannot meet). One reciprocal, of `|n|^2 n_z^2`, gives
-//! both denominators.
+//! `b = j'_3 - j'_1`, `n = a x b` and `G = |n|^2`, the rod vector of arm 1 is
+//! `d_1 = y_0 + t n`. Its part in the plane of the elbows is the circumcentre
+//! offset `y_0 = N / G`, `N = (|b|^2 (|a|^2 - a.b) a + |a|^2 (|b|^2 - a.b) b) / 2`;
+//! its height is `t = -sgn(n_z) sqrt(h / G)` with `h = l2^2 - |y_0|^2`
+//! (negative: the rods cannot meet). In terms of the polynomial
+//! `H = G^2 h = l2^2 G^2 - |N|^2` and `r = sqrt(H G)`,
+//!
+//! ```text
+//! d_1 = (N + T n) / G,   T = t G = -sgn(n_z) r / G
+//! ```
+//!
+//! The rods are the rows of `Phi_x` (`d_2 = d_1 - a`, `d_3 = d_1 - b`), and
+//! its determinant is `d_1 . n = T` (`N` lies in the plane of `a` and `b`),
+//! with the reciprocal `1 / T = -sgn(n_z) r / H`. So the reciprocal of `G`
+//! runs beside the circumcentre, the one of `H` beside the square root, and
+//! no cofactor expansion stands between the square root and the solves:
+//! this is the longest dependency chain of every joint-space entry point.
 
 use super::arms::{elbow, ARM_AXES};
 use super::Symbols;
@@ -70,12 +82,16 @@ pub struct ForwardSolution<'c> {
     /// construction, so `d_1` comes first and the others differ from it by
     /// the elbow differences, with no cancellation left to find.
     pub d: [Vec3<'c>; 3],
-    /// `|n|^2 n_z^2`, the one denominator: zero when the elbows are collinear
-    /// (`n = 0`) or their plane is vertical (`n_z = 0`, the two solutions
-    /// level, so that no branch is the lower one).
+    /// `|n|^2 n_z^2`: zero when the elbows are collinear (`n = 0`) or their
+    /// plane is vertical (`n_z = 0`, the two solutions level, so that no
+    /// branch is the lower one).
     pub denominator: Expr<'c>,
-    /// The height term `h` (negative: the rods cannot meet).
+    /// The height term `H = |n|^4 h` (negative: the rods cannot meet).
     pub height: Expr<'c>,
+    /// `det [d_1; d_2; d_3]`, the determinant of `Phi_x`, as `T`.
+    pub det: Expr<'c>,
+    /// Its reciprocal, as `-sgn(n_z) r / H`.
+    pub inv_det: Expr<'c>,
 }
 
 /// Forward kinematics at the joint angles of `sym` (the lower-z branch).
@@ -85,19 +101,17 @@ pub fn forward<'c>(sym: &Symbols<'c>) -> ForwardSolution<'c> {
     let n = a.cross(b);
     let gram = n.norm2();
     let (aa, bb, ab) = (a.norm2(), b.norm2(), a.dot(b));
-    // One division serves both 1/|n|^2 and the 1/(|n|^2 n_z^2) under the
-    // root: the two would otherwise sit one after the other on the longest
-    // dependency chain of the whole entry point.
-    let nz2 = n.z * n.z;
-    let denominator = gram * nz2;
-    let q = 1.0 / denominator;
-    let inv = q * nz2;
-    let alpha = 0.5 * bb * (aa - ab) * inv;
-    let beta = 0.5 * aa * (bb - ab) * inv;
-    let y0 = a * alpha + b * beta;
+    let centre = a * (0.5 * bb * (aa - ab)) + b * (0.5 * aa * (bb - ab));
     let l2 = sym.p("l2");
-    let height = l2 * l2 - y0.norm2();
-    let t = -(n.z * (height * q).sqrt());
-    let d1 = y0 + n * t;
-    ForwardSolution { x: j[0] + d1, d: [d1, d1 - a, d1 - b], denominator, height }
+    let height = l2 * l2 * (gram * gram) - centre.norm2();
+    let root = (height * gram).sqrt();
+    // Written as products with reciprocals, not as quotients, so that each
+    // division depends only on a value that is ready before the square
+    // root; and with the signs where they are free (in subtractions).
+    let inv_gram = 1.0 / gram;
+    let minus_det = n.z.sign() * root * inv_gram;
+    let det = -minus_det;
+    let inv_det = n.z.sign() * root * (1.0 / (centre.norm2() - l2 * l2 * (gram * gram)));
+    let d1 = (centre - n * minus_det) * inv_gram;
+    ForwardSolution { x: j[0] + d1, d: [d1, d1 - a, d1 - b], denominator: gram * (n.z * n.z), height, det, inv_det }
 }

@@ -14,7 +14,7 @@ mod simplified;
 use crate::diff::time_derivative;
 use crate::dsl::{Ctx, Expr, Vec3};
 use crate::graph::{Graph, Id};
-use crate::mechanics::{equations, factorize, phi_x, torques, Coordinates, Equations};
+use crate::mechanics::{equations, factorize, factorize_known, phi_x, torques, Coordinates, Equations};
 use crate::signature::{self as sig, Form, Group, Kind, Signature};
 use std::collections::HashMap;
 use std::fmt;
@@ -201,18 +201,15 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
     let tangents = (0..6).map(|k| (coords.q[k], coords.qd[k])).collect();
     let sym = Symbols { ctx: &ctx, x, xd, th, thd, tangents };
 
-    let (t, v) = match model {
-        Model::Simplified => simplified::energies(&sym),
-        Model::Full => full::energies(&sym),
-        Model::PaperForm => paper::energies(&sym),
-    };
-    let energies = [t.id(), v.id()];
     // The Lagrangian in parts whose Euler-Lagrange terms are simplified one
     // by one (M_fp: see models::paper); E is their sum.
-    let parts: Vec<Id> = match model {
-        Model::PaperForm => paper::lagrangian_parts(&sym).into_iter().map(Expr::id).collect(),
-        _ => vec![(t - v).id()],
+    let (t, v, parts) = match model {
+        Model::Simplified => whole(simplified::energies(&sym)),
+        Model::Full => whole(full::energies(&sym)),
+        Model::PaperForm => paper::energies_and_parts(&sym),
     };
+    let energies = [t.id(), v.id()];
+    let parts: Vec<Id> = parts.into_iter().map(Expr::id).collect();
     let constraints = arms::constraints(&sym).map(Expr::id);
     let h_ext = signature.groups().any(|g| *g == sig::H_EXT).then(|| a3(sig::H_EXT).map(Expr::id));
     let derived: Vec<Equations> =
@@ -331,7 +328,11 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
                 }
             }
             let pe = Equations { e: eq.e, phi };
-            let f = ctx.with_graph(|g| factorize(g, phi_x(&pe)));
+            // Forward kinematics has the determinant of the rods and its
+            // reciprocal in a shorter form (models::kinematics); the tests
+            // hold it to the cofactor expansion.
+            let (det, inv) = (fk.det.id(), fk.inv_det.id());
+            let f = ctx.with_graph(|g| factorize_known(g, phi_x(&pe), det, inv));
             // Phi_x xd = -Phi_th thd, and Phi_x xdd = -(Fddot with xdd = 0),
             // with the factorisation the multiplier solve uses too.
             let rhs: [Id; 3] = std::array::from_fn(|i| (-(ctx.expr(phi[i][3 + i]) * thd[i])).id());
@@ -506,6 +507,11 @@ fn regressor(g: &mut Graph, tau: [Id; 3], param: impl Fn(&str) -> Id) -> Result<
 /// inputs and parameters (polynomials that agree there are the same
 /// polynomial, to any practical certainty); `Err(k)` names the first that
 /// does not.
+/// `(T, V)` with the Lagrangian as one part.
+fn whole<'c>((t, v): (Expr<'c>, Expr<'c>)) -> (Expr<'c>, Expr<'c>, Vec<Expr<'c>>) {
+    (t, v, vec![t - v])
+}
+
 fn same_values(g: &Graph, a: &[Id], b: &[Id]) -> Result<(), usize> {
     let mut next = crate::graph::sample_sequence(0x9e37_79b9_7f4a_7c15, 0.2);
     for _ in 0..3 {
@@ -529,6 +535,37 @@ fn subst_rows(ctx: &Ctx, phi: &[[Id; 6]; 3], map: &HashMap<Id, Id>) -> [[Id; 6];
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Evaluates the named outputs of `m` at the D3-1200 and `inputs` (by
+    /// name; the others zero).
+    fn eval_named(m: &ModelGraph, names: &[&str], inputs: &[(&str, f64)]) -> Vec<f64> {
+        let params = delta_runtime::Params::d3_1200().fields();
+        let p: Vec<f64> = m.graph.params().iter().map(|n| params.iter().find(|f| f.0 == n).unwrap().1).collect();
+        let v: Vec<f64> =
+            m.graph.inputs().iter().map(|n| inputs.iter().find(|i| i.0 == n).map_or(0.0, |i| i.1)).collect();
+        let roots: Vec<Id> = names.iter().map(|n| m.named(n).unwrap()).collect();
+        m.graph.eval(&roots, &v, &p)
+    }
+
+    #[test]
+    fn forward_kinematics_gives_the_determinant_of_the_cofactor_expansion() {
+        // The joint form takes det Phi_x and its reciprocal from forward
+        // kinematics (t |n|^2 and t / h); the mixed form expands the
+        // cofactors of the rods it computes from x and th. At the pose
+        // forward kinematics finds, the two must agree.
+        let joint = build(Model::Full, &Signature::of(Form::Joint, false), None).unwrap();
+        let mixed = build(Model::Full, &Signature::of(Form::Mixed, false), None).unwrap();
+        for th in [[0.4, 0.4, 0.4], [0.1, 0.7, -0.2], [1.2, 0.3, 0.9], [-0.3, -0.1, 0.5]] {
+            let angles = [("th1", th[0]), ("th2", th[1]), ("th3", th[2])];
+            let v = eval_named(&joint, &["det_phi_x", "x", "y", "z"], &angles);
+            assert!(v.iter().all(|e| e.is_finite()), "{th:?}: {v:?}");
+            let mut state = angles.to_vec();
+            state.extend([("x", v[1]), ("y", v[2]), ("z", v[3])]);
+            let w = eval_named(&mixed, &["det_phi_x", "F1", "F2", "F3"], &state);
+            assert!(w[1..].iter().all(|f| f.abs() < 1e-12), "{th:?}: not on the constraints: {w:?}");
+            assert!((v[0] - w[0]).abs() <= 1e-12 * w[0].abs(), "{th:?}: {} against {}", v[0], w[0]);
+        }
+    }
 
     #[test]
     fn the_regressor_passes_its_numeric_check_and_a_wrong_column_fails_it() {

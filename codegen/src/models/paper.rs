@@ -38,20 +38,16 @@ use super::full::{passive_link, platform_and_active_links};
 use super::Symbols;
 use crate::dsl::Expr;
 
-/// `(T_fp, V_fp)`.
-pub fn energies<'c>(s: &Symbols<'c>) -> (Expr<'c>, Expr<'c>) {
-    let (t, v, [r1, r2, r3]) = pieces(s);
-    (t + r1 + r2 + r3, v)
-}
-
-/// The Lagrangian `T_fp - V_fp` as four parts, whose Euler-Lagrange terms are
-/// derived and simplified one by one: the polynomial part (everything but the
-/// passive links' rotation), then each arm's rotational term, which carries
-/// its own reciprocal `1/D_i` (expanded together, the three would mix their
-/// arms' polynomials in the base frame).
-pub fn lagrangian_parts<'c>(s: &Symbols<'c>) -> Vec<Expr<'c>> {
+/// `(T_fp, V_fp)`, and the Lagrangian `T_fp - V_fp` as four parts whose
+/// Euler-Lagrange terms are derived and simplified one by one: the
+/// polynomial part (everything but the passive links' rotation), then each
+/// arm's rotational term, which carries its own reciprocal `1/D_i`
+/// (expanded together, the three would mix their arms' polynomials in the
+/// base frame).
+pub fn energies_and_parts<'c>(s: &Symbols<'c>) -> (Expr<'c>, Expr<'c>, Vec<Expr<'c>>) {
     let (t, v, rotation) = pieces(s);
-    std::iter::once(t - v).chain(rotation).collect()
+    let [r1, r2, r3] = rotation;
+    (t + r1 + r2 + r3, v, std::iter::once(t - v).chain(rotation).collect())
 }
 
 /// The kinetic energy but the passive links' rotation, the potential energy,

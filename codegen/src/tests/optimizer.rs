@@ -163,7 +163,7 @@ fn optimised_models_meet_their_operation_targets() {
     // M_f at most 194 per evaluation; the joint friction adds its own
     // FRICTION_OPS (a sign per joint among them).
     for (model, target) in [(Model::Simplified, 126), (Model::Full, 194)] {
-        let o = pipeline::derive(model).unwrap().optimize(&Options::default()).unwrap();
+        let o = pipeline::optimized(model, &Options::default()).unwrap();
         let per_eval = o.counts("tau_mixed").unwrap().0.per_eval;
         assert!(per_eval.total() <= target + FRICTION_OPS, "{model}: {per_eval}");
         assert_eq!(per_eval[Op::Sign], 3, "{model}: {per_eval}");
@@ -172,7 +172,7 @@ fn optimised_models_meet_their_operation_targets() {
     // Issue 11: M_fp at most 500, with its rotational terms in their rational
     // form on the manifold (models::paper): one reciprocal per arm besides
     // the determinant's, and no inverse trigonometric function left.
-    let o = pipeline::derive(Model::PaperForm).unwrap().optimize(&Options::default()).unwrap();
+    let o = pipeline::optimized(Model::PaperForm, &Options::default()).unwrap();
     let per_eval = o.counts("tau_mixed").unwrap().0.per_eval;
     assert!(per_eval.total() <= 500 + FRICTION_OPS, "M_fp: {per_eval}");
     assert_eq!((per_eval[Op::Asin], per_eval[Op::Atan2], per_eval[Op::Div]), (0, 0, 4), "M_fp: {per_eval}");
@@ -183,13 +183,13 @@ fn joint_and_cartesian_forms_hold_their_counts() {
     // Issue 10's targets are M_f 300, M_s 260, M_fp 900: M_fp meets its
     // (740 and 707); for M_s and M_f these are today's counts, so that a
     // change that loses ground fails. The Cartesian torque path has no
-    // trigonometric call, and the joint form one reciprocal in its forward
-    // kinematics and one for Phi_x. With the joint friction's FRICTION_OPS
-    // included.
+    // trigonometric call, and the joint form two reciprocals, both in its
+    // forward kinematics (of |n|^2, and of H, which gives 1 / det Phi_x).
+    // With the joint friction's FRICTION_OPS included.
     let limits = [(Model::Simplified, 311, 296), (Model::Full, 359, 344), (Model::PaperForm, 740, 707)]
         .map(|(m, j, c)| (m, j + FRICTION_OPS, c + FRICTION_OPS));
     for (model, joint, cartesian) in limits {
-        let o = pipeline::derive(model).unwrap().optimize(&Options::default()).unwrap();
+        let o = pipeline::optimized(model, &Options::default()).unwrap();
         let j = o.counts("tau_joint").unwrap().0.per_eval;
         let c = o.counts("tau_cartesian").unwrap().0.per_eval;
         assert!(j.total() <= joint, "{model} joint: {j}");

@@ -172,7 +172,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
         if !(s.xd[0].is_finite() && s.xd[1].is_finite() && s.xd[2].is_finite()) {
@@ -287,7 +288,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_mixed_with_force(
         &self,
@@ -418,7 +420,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
@@ -427,123 +430,124 @@ impl<T: Real> Full<T> {
         let t2 = s.th[1].sin();
         let t3 = s.th[1].cos();
         let t4 = k[26] + k[0] * t3;
-        let t5 = k[26] + k[0] * t1;
-        let t6 = -(T::from_f64(0.5) * t4) - t5;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
         let t7 = s.th[2].sin();
         let t8 = s.th[2].cos();
-        let t9 = k[26] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t4;
-        let t12 = -(T::from_f64(0.5) * t9) - t5;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t2;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[24] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t29 - t19 * t32;
-        let t35 = t34 - t11;
-        let t36 = t30 - t13 * t32;
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[26] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[26] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
+        let t19 = t18 * t18;
+        let t20 = t13 * t13 + t17 * t17 + t19;
+        let t21 = k[24] * (t20 * t20);
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
+        let t31 = t21 - t30;
+        let t32 = (t20 * t31).sqrt() * t18.sign();
+        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
+        let t34 = T::from_f64(1.0) / t20;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t27 - t13 * t35);
         let t37 = t36 - t16;
-        let t38 = t36 - t17;
-        let t39 = t10 + t34;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t33 - t12;
-        let t42 = t33 - t6;
-        let t43 = t38 * t41 - t42 * t37;
-        let t44 = t42 * t39 - t35 * t41;
-        let t45 = t33 * t40 + t34 * t43 + t36 * t44;
-        let t46 = T::from_f64(1.0) / t45;
-        let t47 = t5 + t33;
+        let t38 = t34 * (t28 - t17 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t15;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t29 - t18 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = t14 + t36;
         let t48 = k[11] + k[0] * t47;
-        let t49 = t36 - t15;
+        let t49 = t43 - t6;
         let t50 = t0 * t48 + k[0] * (t1 * t49);
         let t51 = s.thd[0] * t50;
-        let t52 = t33 * t37 - t36 * t41;
+        let t52 = t36 * t45 - t43 * t41;
         let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t34;
+        let t54 = k[14] * t38;
         let t55 = t53 + t54;
         let t56 = t2 * t55 + k[0] * (t3 * t49);
         let t57 = s.thd[1] * t56;
-        let t58 = t36 * t42 - t33 * t38;
+        let t58 = t43 * t37 - t36 * t44;
         let t59 = t53 - t54;
         let t60 = t7 * t59 + k[0] * (t8 * t49);
         let t61 = s.thd[2] * t60;
-        let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t39 - t34 * t37;
-        let t64 = t34 * t38 - t36 * t35;
-        let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t0;
-        let t67 = t34 * t41 - t33 * t39;
-        let t68 = t33 * t35 - t34 * t42;
-        let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
+        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t40 * t45 - t44 * t39;
+        let t64 = t43 * t39 - t38 * t45;
+        let t65 = t38 * t44 - t43 * t40;
+        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
+        let t67 = s.thd[0] * t0;
+        let t68 = t38 * t41 - t36 * t39;
+        let t69 = t36 * t40 - t38 * t37;
+        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
+        let t71 = s.thd[0] * t1;
+        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70)
             + (s.thdd[0] * t50
                 + s.thd[0]
-                    * (t70 * t48 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t49)));
-        let t72 = s.thd[1] * t2;
-        let t73 = s.thd[1] * t3;
-        let t74 = k[14] * t62;
-        let t75 = k[16] * t65;
-        let t76 = t65 * (t65 - t72 * k[16]) + t62 * (t72 * k[14] + t62)
-            + t69 * (t73 * k[0] + t69)
+                    * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49)));
+        let t73 = s.thd[1] * t2;
+        let t74 = s.thd[1] * t3;
+        let t75 = k[14] * t62;
+        let t76 = k[16] * t66;
+        let t77 = t66 * (t66 - t73 * k[16]) + t62 * (t73 * k[14] + t62)
+            + t70 * (t74 * k[0] + t70)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t2 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t49)));
-        let t77 = s.thd[2] * t7;
-        let t78 = s.thd[2] * t8;
-        let t79 = t65 * (t65 - t77 * k[16]) + t62 * (t62 - t77 * k[14])
-            + t69 * (t78 * k[0] + t69)
+                    * (t74 * t55 + t2 * (t75 - t76) + k[0] * (t3 * t70 - t73 * t49)));
+        let t78 = s.thd[2] * t7;
+        let t79 = s.thd[2] * t8;
+        let t80 = t66 * (t66 - t78 * k[16]) + t62 * (t62 - t78 * k[14])
+            + t70 * (t79 * k[0] + t70)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t49)));
-        let t80 = t46 * (-(t44 * t71) - t67 * t76 - t68 * t79);
-        let t81 = k[7] * t80 - k[8];
-        let t82 = t46 * (-(t40 * t71) - t63 * t76 - t64 * t79);
-        let t83 = s.thd[0] * s.thd[0];
-        let t84 = s.thdd[1] * t2;
-        let t85 = s.thd[2] * s.thd[2];
-        let t86 = s.thdd[2] * t7 + t8 * t85;
-        let t87 = s.thd[1] * s.thd[1];
-        let t88 = t3 * t87;
-        let t89 = k[7] * (s.thdd[0] * t0 + t1 * t83)
-            + (k[17] * t82 - (t84 + t86 + t88) * k[18]);
-        let t90 = t46 * (-(t43 * t71) - t52 * t76 - t58 * t79);
-        let t91 = k[17] * t90 - (t86 - t84 - t88) * k[19];
-        let t92 = k[20]
+                    * (t79 * t59 + t7 * (-t76 - t75) + k[0] * (t8 * t70 - t78 * t49)));
+        let t81 = t33 * (-(t42 * t72) - t68 * t77 - t69 * t80);
+        let t82 = k[7] * t81 - k[8];
+        let t83 = t33 * (-(t63 * t72) - t64 * t77 - t65 * t80);
+        let t84 = s.thd[0] * s.thd[0];
+        let t85 = s.thdd[1] * t2;
+        let t86 = s.thd[2] * s.thd[2];
+        let t87 = s.thdd[2] * t7 + t8 * t86;
+        let t88 = s.thd[1] * s.thd[1];
+        let t89 = t3 * t88;
+        let t90 = k[7] * (s.thdd[0] * t0 + t1 * t84)
+            + (k[17] * t83 - (t85 + t87 + t89) * k[18]);
+        let t91 = t33 * (-(t46 * t72) - t52 * t77 - t58 * t80);
+        let t92 = k[17] * t91 - (t87 - t85 - t89) * k[19];
+        let t93 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t85) - t2 * t87)
-                    - t0 * t83) + k[17] * t80;
-        let t93 = k[21] * t82;
-        let out_tau1 = t1 * t81 + (s.thdd[0] * k[9] + k[7] * (t0 * t82))
-            - t50 * (t46 * (t40 * t89 + t43 * t91 + t44 * t92))
+                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t86) - t2 * t88)
+                    - t0 * t84) + k[17] * t81;
+        let t94 = k[21] * t83;
+        let out_tau1 = t1 * t82 + (s.thdd[0] * k[9] + k[7] * (t0 * t83))
+            - t50 * (t33 * (t63 * t90 + t46 * t92 + t42 * t93))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t93 + k[19] * t90) + (s.thdd[1] * k[22] + t3 * t81)
-            - t56 * (t46 * (t63 * t89 + t52 * t91 + t67 * t92))
+        let out_tau2 = t2 * (t94 + k[19] * t91) + (s.thdd[1] * k[22] + t3 * t82)
+            - t56 * (t33 * (t64 * t90 + t52 * t92 + t68 * t93))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t93 + k[23] * t90) + (s.thdd[2] * k[22] + t8 * t81)
-            - t60 * (t46 * (t64 * t89 + t58 * t91 + t68 * t92))
+        let out_tau3 = t7 * (t94 + k[23] * t91) + (s.thdd[2] * k[22] + t8 * t82)
+            - t60 * (t33 * (t65 * t90 + t58 * t92 + t69 * t93))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t20;
+        let out_gram_z = t19 * t20;
         let out_height = t31;
-        let out_det_phi_x = t45;
+        let out_det_phi_x = -t35;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -573,7 +577,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_joint_and_cartesian(
         &self,
@@ -585,123 +590,124 @@ impl<T: Real> Full<T> {
         let t2 = s.th[1].sin();
         let t3 = s.th[1].cos();
         let t4 = k[26] + k[0] * t3;
-        let t5 = k[26] + k[0] * t1;
-        let t6 = -(T::from_f64(0.5) * t4) - t5;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
         let t7 = s.th[2].sin();
         let t8 = s.th[2].cos();
-        let t9 = k[26] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t4;
-        let t12 = -(T::from_f64(0.5) * t9) - t5;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t2;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[24] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t29 - t19 * t32;
-        let t35 = t34 - t11;
-        let t36 = t30 - t13 * t32;
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[26] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[26] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
+        let t19 = t18 * t18;
+        let t20 = t13 * t13 + t17 * t17 + t19;
+        let t21 = k[24] * (t20 * t20);
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
+        let t31 = t21 - t30;
+        let t32 = (t20 * t31).sqrt() * t18.sign();
+        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
+        let t34 = T::from_f64(1.0) / t20;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t27 - t13 * t35);
         let t37 = t36 - t16;
-        let t38 = t36 - t17;
-        let t39 = t10 + t34;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t33 - t12;
-        let t42 = t33 - t6;
-        let t43 = t38 * t41 - t42 * t37;
-        let t44 = t42 * t39 - t35 * t41;
-        let t45 = t33 * t40 + t34 * t43 + t36 * t44;
-        let t46 = T::from_f64(1.0) / t45;
-        let t47 = t5 + t33;
+        let t38 = t34 * (t28 - t17 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t15;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t29 - t18 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = t14 + t36;
         let t48 = k[11] + k[0] * t47;
-        let t49 = t36 - t15;
+        let t49 = t43 - t6;
         let t50 = t0 * t48 + k[0] * (t1 * t49);
         let t51 = s.thd[0] * t50;
-        let t52 = t33 * t37 - t36 * t41;
+        let t52 = t36 * t45 - t43 * t41;
         let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t34;
+        let t54 = k[14] * t38;
         let t55 = t53 + t54;
         let t56 = t2 * t55 + k[0] * (t3 * t49);
         let t57 = s.thd[1] * t56;
-        let t58 = t36 * t42 - t33 * t38;
+        let t58 = t43 * t37 - t36 * t44;
         let t59 = t53 - t54;
         let t60 = t7 * t59 + k[0] * (t8 * t49);
         let t61 = s.thd[2] * t60;
-        let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t39 - t34 * t37;
-        let t64 = t34 * t38 - t36 * t35;
-        let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t0;
-        let t67 = t34 * t41 - t33 * t39;
-        let t68 = t33 * t35 - t34 * t42;
-        let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
+        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t40 * t45 - t44 * t39;
+        let t64 = t43 * t39 - t38 * t45;
+        let t65 = t38 * t44 - t43 * t40;
+        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
+        let t67 = s.thd[0] * t0;
+        let t68 = t38 * t41 - t36 * t39;
+        let t69 = t36 * t40 - t38 * t37;
+        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
+        let t71 = s.thd[0] * t1;
+        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70)
             + (s.thdd[0] * t50
                 + s.thd[0]
-                    * (t70 * t48 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t49)));
-        let t72 = s.thd[1] * t2;
-        let t73 = s.thd[1] * t3;
-        let t74 = k[14] * t62;
-        let t75 = k[16] * t65;
-        let t76 = t65 * (t65 - t72 * k[16]) + t62 * (t72 * k[14] + t62)
-            + t69 * (t73 * k[0] + t69)
+                    * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49)));
+        let t73 = s.thd[1] * t2;
+        let t74 = s.thd[1] * t3;
+        let t75 = k[14] * t62;
+        let t76 = k[16] * t66;
+        let t77 = t66 * (t66 - t73 * k[16]) + t62 * (t73 * k[14] + t62)
+            + t70 * (t74 * k[0] + t70)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t2 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t49)));
-        let t77 = s.thd[2] * t7;
-        let t78 = s.thd[2] * t8;
-        let t79 = t65 * (t65 - t77 * k[16]) + t62 * (t62 - t77 * k[14])
-            + t69 * (t78 * k[0] + t69)
+                    * (t74 * t55 + t2 * (t75 - t76) + k[0] * (t3 * t70 - t73 * t49)));
+        let t78 = s.thd[2] * t7;
+        let t79 = s.thd[2] * t8;
+        let t80 = t66 * (t66 - t78 * k[16]) + t62 * (t62 - t78 * k[14])
+            + t70 * (t79 * k[0] + t70)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t49)));
-        let t80 = t46 * (-(t44 * t71) - t67 * t76 - t68 * t79);
-        let t81 = k[7] * t80 - k[8];
-        let t82 = t46 * (-(t40 * t71) - t63 * t76 - t64 * t79);
-        let t83 = s.thd[0] * s.thd[0];
-        let t84 = s.thdd[1] * t2;
-        let t85 = s.thd[2] * s.thd[2];
-        let t86 = s.thdd[2] * t7 + t8 * t85;
-        let t87 = s.thd[1] * s.thd[1];
-        let t88 = t3 * t87;
-        let t89 = k[7] * (s.thdd[0] * t0 + t1 * t83)
-            + (k[17] * t82 - (t84 + t86 + t88) * k[18]);
-        let t90 = t46 * (-(t43 * t71) - t52 * t76 - t58 * t79);
-        let t91 = k[17] * t90 - (t86 - t84 - t88) * k[19];
-        let t92 = k[20]
+                    * (t79 * t59 + t7 * (-t76 - t75) + k[0] * (t8 * t70 - t78 * t49)));
+        let t81 = t33 * (-(t42 * t72) - t68 * t77 - t69 * t80);
+        let t82 = k[7] * t81 - k[8];
+        let t83 = t33 * (-(t63 * t72) - t64 * t77 - t65 * t80);
+        let t84 = s.thd[0] * s.thd[0];
+        let t85 = s.thdd[1] * t2;
+        let t86 = s.thd[2] * s.thd[2];
+        let t87 = s.thdd[2] * t7 + t8 * t86;
+        let t88 = s.thd[1] * s.thd[1];
+        let t89 = t3 * t88;
+        let t90 = k[7] * (s.thdd[0] * t0 + t1 * t84)
+            + (k[17] * t83 - (t85 + t87 + t89) * k[18]);
+        let t91 = t33 * (-(t46 * t72) - t52 * t77 - t58 * t80);
+        let t92 = k[17] * t91 - (t87 - t85 - t89) * k[19];
+        let t93 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t85) - t2 * t87)
-                    - t0 * t83) + k[17] * t80;
-        let t93 = k[21] * t82;
-        let out_tau1 = t1 * t81 + (s.thdd[0] * k[9] + k[7] * (t0 * t82))
-            - t50 * (t46 * (t40 * t89 + t43 * t91 + t44 * t92))
+                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t86) - t2 * t88)
+                    - t0 * t84) + k[17] * t81;
+        let t94 = k[21] * t83;
+        let out_tau1 = t1 * t82 + (s.thdd[0] * k[9] + k[7] * (t0 * t83))
+            - t50 * (t33 * (t63 * t90 + t46 * t92 + t42 * t93))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t93 + k[19] * t90) + (s.thdd[1] * k[22] + t3 * t81)
-            - t56 * (t46 * (t63 * t89 + t52 * t91 + t67 * t92))
+        let out_tau2 = t2 * (t94 + k[19] * t91) + (s.thdd[1] * k[22] + t3 * t82)
+            - t56 * (t33 * (t64 * t90 + t52 * t92 + t68 * t93))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t93 + k[23] * t90) + (s.thdd[2] * k[22] + t8 * t81)
-            - t60 * (t46 * (t64 * t89 + t58 * t91 + t68 * t92))
+        let out_tau3 = t7 * (t94 + k[23] * t91) + (s.thdd[2] * k[22] + t8 * t82)
+            - t60 * (t33 * (t65 * t90 + t58 * t92 + t69 * t93))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t20;
+        let out_gram_z = t19 * t20;
         let out_height = t31;
-        let out_det_phi_x = t45;
+        let out_det_phi_x = -t35;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -727,9 +733,9 @@ impl<T: Real> Full<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t47, t34, t49],
-                xd: [t65, t62, t69],
-                xdd: [t82, t90, t80],
+                x: [t47, t38, t49],
+                xd: [t66, t62, t70],
+                xdd: [t83, t91, t81],
             },
         ))
     }
@@ -738,7 +744,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_joint_with_force(
         &self,
@@ -751,123 +758,124 @@ impl<T: Real> Full<T> {
         let t2 = s.th[1].sin();
         let t3 = s.th[1].cos();
         let t4 = k[26] + k[0] * t3;
-        let t5 = k[26] + k[0] * t1;
-        let t6 = -(T::from_f64(0.5) * t4) - t5;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
         let t7 = s.th[2].sin();
         let t8 = s.th[2].cos();
-        let t9 = k[26] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t4;
-        let t12 = -(T::from_f64(0.5) * t9) - t5;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t2;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[24] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t29 - t19 * t32;
-        let t35 = t34 - t11;
-        let t36 = t30 - t13 * t32;
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[26] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[26] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
+        let t19 = t18 * t18;
+        let t20 = t13 * t13 + t17 * t17 + t19;
+        let t21 = k[24] * (t20 * t20);
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
+        let t31 = t21 - t30;
+        let t32 = (t20 * t31).sqrt() * t18.sign();
+        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
+        let t34 = T::from_f64(1.0) / t20;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t27 - t13 * t35);
         let t37 = t36 - t16;
-        let t38 = t36 - t17;
-        let t39 = t10 + t34;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t33 - t12;
-        let t42 = t33 - t6;
-        let t43 = t38 * t41 - t42 * t37;
-        let t44 = t42 * t39 - t35 * t41;
-        let t45 = t33 * t40 + t34 * t43 + t36 * t44;
-        let t46 = T::from_f64(1.0) / t45;
-        let t47 = t5 + t33;
+        let t38 = t34 * (t28 - t17 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t15;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t29 - t18 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = t14 + t36;
         let t48 = k[11] + k[0] * t47;
-        let t49 = t36 - t15;
+        let t49 = t43 - t6;
         let t50 = t0 * t48 + k[0] * (t1 * t49);
         let t51 = s.thd[0] * t50;
-        let t52 = t33 * t37 - t36 * t41;
+        let t52 = t36 * t45 - t43 * t41;
         let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t34;
+        let t54 = k[14] * t38;
         let t55 = t53 + t54;
         let t56 = t2 * t55 + k[0] * (t3 * t49);
         let t57 = s.thd[1] * t56;
-        let t58 = t36 * t42 - t33 * t38;
+        let t58 = t43 * t37 - t36 * t44;
         let t59 = t53 - t54;
         let t60 = t7 * t59 + k[0] * (t8 * t49);
         let t61 = s.thd[2] * t60;
-        let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t39 - t34 * t37;
-        let t64 = t34 * t38 - t36 * t35;
-        let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t0;
-        let t67 = t34 * t41 - t33 * t39;
-        let t68 = t33 * t35 - t34 * t42;
-        let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
+        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t40 * t45 - t44 * t39;
+        let t64 = t43 * t39 - t38 * t45;
+        let t65 = t38 * t44 - t43 * t40;
+        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
+        let t67 = s.thd[0] * t0;
+        let t68 = t38 * t41 - t36 * t39;
+        let t69 = t36 * t40 - t38 * t37;
+        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
+        let t71 = s.thd[0] * t1;
+        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70)
             + (s.thdd[0] * t50
                 + s.thd[0]
-                    * (t70 * t48 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t49)));
-        let t72 = s.thd[1] * t2;
-        let t73 = s.thd[1] * t3;
-        let t74 = k[14] * t62;
-        let t75 = k[16] * t65;
-        let t76 = t65 * (t65 - t72 * k[16]) + t62 * (t72 * k[14] + t62)
-            + t69 * (t73 * k[0] + t69)
+                    * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49)));
+        let t73 = s.thd[1] * t2;
+        let t74 = s.thd[1] * t3;
+        let t75 = k[14] * t62;
+        let t76 = k[16] * t66;
+        let t77 = t66 * (t66 - t73 * k[16]) + t62 * (t73 * k[14] + t62)
+            + t70 * (t74 * k[0] + t70)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t2 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t49)));
-        let t77 = s.thd[2] * t7;
-        let t78 = s.thd[2] * t8;
-        let t79 = t65 * (t65 - t77 * k[16]) + t62 * (t62 - t77 * k[14])
-            + t69 * (t78 * k[0] + t69)
+                    * (t74 * t55 + t2 * (t75 - t76) + k[0] * (t3 * t70 - t73 * t49)));
+        let t78 = s.thd[2] * t7;
+        let t79 = s.thd[2] * t8;
+        let t80 = t66 * (t66 - t78 * k[16]) + t62 * (t62 - t78 * k[14])
+            + t70 * (t79 * k[0] + t70)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t49)));
-        let t80 = t46 * (-(t44 * t71) - t67 * t76 - t68 * t79);
-        let t81 = k[7] * t80 - k[8];
-        let t82 = t46 * (-(t40 * t71) - t63 * t76 - t64 * t79);
-        let t83 = s.thd[0] * s.thd[0];
-        let t84 = s.thdd[1] * t2;
-        let t85 = s.thd[2] * s.thd[2];
-        let t86 = s.thdd[2] * t7 + t8 * t85;
-        let t87 = s.thd[1] * s.thd[1];
-        let t88 = t3 * t87;
-        let t89 = k[7] * (s.thdd[0] * t0 + t1 * t83)
-            + (k[17] * t82 - (t84 + t86 + t88) * k[18]) - h_ext[0];
-        let t90 = t46 * (-(t43 * t71) - t52 * t76 - t58 * t79);
-        let t91 = k[17] * t90 - (t86 - t84 - t88) * k[19] - h_ext[1];
-        let t92 = k[20]
+                    * (t79 * t59 + t7 * (-t76 - t75) + k[0] * (t8 * t70 - t78 * t49)));
+        let t81 = t33 * (-(t42 * t72) - t68 * t77 - t69 * t80);
+        let t82 = k[7] * t81 - k[8];
+        let t83 = t33 * (-(t63 * t72) - t64 * t77 - t65 * t80);
+        let t84 = s.thd[0] * s.thd[0];
+        let t85 = s.thdd[1] * t2;
+        let t86 = s.thd[2] * s.thd[2];
+        let t87 = s.thdd[2] * t7 + t8 * t86;
+        let t88 = s.thd[1] * s.thd[1];
+        let t89 = t3 * t88;
+        let t90 = k[7] * (s.thdd[0] * t0 + t1 * t84)
+            + (k[17] * t83 - (t85 + t87 + t89) * k[18]) - h_ext[0];
+        let t91 = t33 * (-(t46 * t72) - t52 * t77 - t58 * t80);
+        let t92 = k[17] * t91 - (t87 - t85 - t89) * k[19] - h_ext[1];
+        let t93 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t85) - t2 * t87)
-                    - t0 * t83) + k[17] * t80 - h_ext[2];
-        let t93 = k[21] * t82;
-        let out_tau1 = t1 * t81 + (s.thdd[0] * k[9] + k[7] * (t0 * t82))
-            - t50 * (t46 * (t40 * t89 + t43 * t91 + t44 * t92))
+                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t86) - t2 * t88)
+                    - t0 * t84) + k[17] * t81 - h_ext[2];
+        let t94 = k[21] * t83;
+        let out_tau1 = t1 * t82 + (s.thdd[0] * k[9] + k[7] * (t0 * t83))
+            - t50 * (t33 * (t63 * t90 + t46 * t92 + t42 * t93))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t93 + k[19] * t90) + (s.thdd[1] * k[22] + t3 * t81)
-            - t56 * (t46 * (t63 * t89 + t52 * t91 + t67 * t92))
+        let out_tau2 = t2 * (t94 + k[19] * t91) + (s.thdd[1] * k[22] + t3 * t82)
+            - t56 * (t33 * (t64 * t90 + t52 * t92 + t68 * t93))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t93 + k[23] * t90) + (s.thdd[2] * k[22] + t8 * t81)
-            - t60 * (t46 * (t64 * t89 + t58 * t91 + t68 * t92))
+        let out_tau3 = t7 * (t94 + k[23] * t91) + (s.thdd[2] * k[22] + t8 * t82)
+            - t60 * (t33 * (t65 * t90 + t58 * t92 + t69 * t93))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t20;
+        let out_gram_z = t19 * t20;
         let out_height = t31;
-        let out_det_phi_x = t45;
+        let out_det_phi_x = -t35;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -911,7 +919,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_joint_with_force_and_cartesian(
         &self,
@@ -924,123 +933,124 @@ impl<T: Real> Full<T> {
         let t2 = s.th[1].sin();
         let t3 = s.th[1].cos();
         let t4 = k[26] + k[0] * t3;
-        let t5 = k[26] + k[0] * t1;
-        let t6 = -(T::from_f64(0.5) * t4) - t5;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
         let t7 = s.th[2].sin();
         let t8 = s.th[2].cos();
-        let t9 = k[26] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t4;
-        let t12 = -(T::from_f64(0.5) * t9) - t5;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t2;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[24] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t29 - t19 * t32;
-        let t35 = t34 - t11;
-        let t36 = t30 - t13 * t32;
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[26] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[26] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
+        let t19 = t18 * t18;
+        let t20 = t13 * t13 + t17 * t17 + t19;
+        let t21 = k[24] * (t20 * t20);
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
+        let t31 = t21 - t30;
+        let t32 = (t20 * t31).sqrt() * t18.sign();
+        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
+        let t34 = T::from_f64(1.0) / t20;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t27 - t13 * t35);
         let t37 = t36 - t16;
-        let t38 = t36 - t17;
-        let t39 = t10 + t34;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t33 - t12;
-        let t42 = t33 - t6;
-        let t43 = t38 * t41 - t42 * t37;
-        let t44 = t42 * t39 - t35 * t41;
-        let t45 = t33 * t40 + t34 * t43 + t36 * t44;
-        let t46 = T::from_f64(1.0) / t45;
-        let t47 = t5 + t33;
+        let t38 = t34 * (t28 - t17 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t15;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t29 - t18 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = t14 + t36;
         let t48 = k[11] + k[0] * t47;
-        let t49 = t36 - t15;
+        let t49 = t43 - t6;
         let t50 = t0 * t48 + k[0] * (t1 * t49);
         let t51 = s.thd[0] * t50;
-        let t52 = t33 * t37 - t36 * t41;
+        let t52 = t36 * t45 - t43 * t41;
         let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t34;
+        let t54 = k[14] * t38;
         let t55 = t53 + t54;
         let t56 = t2 * t55 + k[0] * (t3 * t49);
         let t57 = s.thd[1] * t56;
-        let t58 = t36 * t42 - t33 * t38;
+        let t58 = t43 * t37 - t36 * t44;
         let t59 = t53 - t54;
         let t60 = t7 * t59 + k[0] * (t8 * t49);
         let t61 = s.thd[2] * t60;
-        let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t39 - t34 * t37;
-        let t64 = t34 * t38 - t36 * t35;
-        let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t0;
-        let t67 = t34 * t41 - t33 * t39;
-        let t68 = t33 * t35 - t34 * t42;
-        let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
+        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t40 * t45 - t44 * t39;
+        let t64 = t43 * t39 - t38 * t45;
+        let t65 = t38 * t44 - t43 * t40;
+        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
+        let t67 = s.thd[0] * t0;
+        let t68 = t38 * t41 - t36 * t39;
+        let t69 = t36 * t40 - t38 * t37;
+        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
+        let t71 = s.thd[0] * t1;
+        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70)
             + (s.thdd[0] * t50
                 + s.thd[0]
-                    * (t70 * t48 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t49)));
-        let t72 = s.thd[1] * t2;
-        let t73 = s.thd[1] * t3;
-        let t74 = k[14] * t62;
-        let t75 = k[16] * t65;
-        let t76 = t65 * (t65 - t72 * k[16]) + t62 * (t72 * k[14] + t62)
-            + t69 * (t73 * k[0] + t69)
+                    * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49)));
+        let t73 = s.thd[1] * t2;
+        let t74 = s.thd[1] * t3;
+        let t75 = k[14] * t62;
+        let t76 = k[16] * t66;
+        let t77 = t66 * (t66 - t73 * k[16]) + t62 * (t73 * k[14] + t62)
+            + t70 * (t74 * k[0] + t70)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t2 * (t74 - t75) + k[0] * (t3 * t69 - t72 * t49)));
-        let t77 = s.thd[2] * t7;
-        let t78 = s.thd[2] * t8;
-        let t79 = t65 * (t65 - t77 * k[16]) + t62 * (t62 - t77 * k[14])
-            + t69 * (t78 * k[0] + t69)
+                    * (t74 * t55 + t2 * (t75 - t76) + k[0] * (t3 * t70 - t73 * t49)));
+        let t78 = s.thd[2] * t7;
+        let t79 = s.thd[2] * t8;
+        let t80 = t66 * (t66 - t78 * k[16]) + t62 * (t62 - t78 * k[14])
+            + t70 * (t79 * k[0] + t70)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t49)));
-        let t80 = t46 * (-(t44 * t71) - t67 * t76 - t68 * t79);
-        let t81 = k[7] * t80 - k[8];
-        let t82 = t46 * (-(t40 * t71) - t63 * t76 - t64 * t79);
-        let t83 = s.thd[0] * s.thd[0];
-        let t84 = s.thdd[1] * t2;
-        let t85 = s.thd[2] * s.thd[2];
-        let t86 = s.thdd[2] * t7 + t8 * t85;
-        let t87 = s.thd[1] * s.thd[1];
-        let t88 = t3 * t87;
-        let t89 = k[7] * (s.thdd[0] * t0 + t1 * t83)
-            + (k[17] * t82 - (t84 + t86 + t88) * k[18]) - h_ext[0];
-        let t90 = t46 * (-(t43 * t71) - t52 * t76 - t58 * t79);
-        let t91 = k[17] * t90 - (t86 - t84 - t88) * k[19] - h_ext[1];
-        let t92 = k[20]
+                    * (t79 * t59 + t7 * (-t76 - t75) + k[0] * (t8 * t70 - t78 * t49)));
+        let t81 = t33 * (-(t42 * t72) - t68 * t77 - t69 * t80);
+        let t82 = k[7] * t81 - k[8];
+        let t83 = t33 * (-(t63 * t72) - t64 * t77 - t65 * t80);
+        let t84 = s.thd[0] * s.thd[0];
+        let t85 = s.thdd[1] * t2;
+        let t86 = s.thd[2] * s.thd[2];
+        let t87 = s.thdd[2] * t7 + t8 * t86;
+        let t88 = s.thd[1] * s.thd[1];
+        let t89 = t3 * t88;
+        let t90 = k[7] * (s.thdd[0] * t0 + t1 * t84)
+            + (k[17] * t83 - (t85 + t87 + t89) * k[18]) - h_ext[0];
+        let t91 = t33 * (-(t46 * t72) - t52 * t77 - t58 * t80);
+        let t92 = k[17] * t91 - (t87 - t85 - t89) * k[19] - h_ext[1];
+        let t93 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t85) - t2 * t87)
-                    - t0 * t83) + k[17] * t80 - h_ext[2];
-        let t93 = k[21] * t82;
-        let out_tau1 = t1 * t81 + (s.thdd[0] * k[9] + k[7] * (t0 * t82))
-            - t50 * (t46 * (t40 * t89 + t43 * t91 + t44 * t92))
+                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t86) - t2 * t88)
+                    - t0 * t84) + k[17] * t81 - h_ext[2];
+        let t94 = k[21] * t83;
+        let out_tau1 = t1 * t82 + (s.thdd[0] * k[9] + k[7] * (t0 * t83))
+            - t50 * (t33 * (t63 * t90 + t46 * t92 + t42 * t93))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t93 + k[19] * t90) + (s.thdd[1] * k[22] + t3 * t81)
-            - t56 * (t46 * (t63 * t89 + t52 * t91 + t67 * t92))
+        let out_tau2 = t2 * (t94 + k[19] * t91) + (s.thdd[1] * k[22] + t3 * t82)
+            - t56 * (t33 * (t64 * t90 + t52 * t92 + t68 * t93))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t93 + k[23] * t90) + (s.thdd[2] * k[22] + t8 * t81)
-            - t60 * (t46 * (t64 * t89 + t58 * t91 + t68 * t92))
+        let out_tau3 = t7 * (t94 + k[23] * t91) + (s.thdd[2] * k[22] + t8 * t82)
+            - t60 * (t33 * (t65 * t90 + t58 * t92 + t69 * t93))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t20;
+        let out_gram_z = t19 * t20;
         let out_height = t31;
-        let out_det_phi_x = t45;
+        let out_det_phi_x = -t35;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -1080,9 +1090,9 @@ impl<T: Real> Full<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t47, t34, t49],
-                xd: [t65, t62, t69],
-                xdd: [t82, t90, t80],
+                x: [t47, t38, t49],
+                xd: [t66, t62, t70],
+                xdd: [t83, t91, t81],
             },
         ))
     }
@@ -1091,7 +1101,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_cartesian(&self, s: &CartesianState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
@@ -1269,7 +1280,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_cartesian_and_joint(
         &self,
@@ -1457,7 +1469,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_cartesian_with_force(
         &self,
@@ -1669,7 +1682,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_cartesian_with_force_and_joint(
         &self,
@@ -1888,7 +1902,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn forward_joint(
         &self,
@@ -1902,175 +1917,176 @@ impl<T: Real> Full<T> {
         let t2 = th[1].sin();
         let t3 = th[1].cos();
         let t4 = k[26] + k[0] * t3;
-        let t5 = k[26] + k[0] * t1;
-        let t6 = -(T::from_f64(0.5) * t4) - t5;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
         let t7 = th[2].sin();
         let t8 = th[2].cos();
-        let t9 = k[26] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t4;
-        let t12 = -(T::from_f64(0.5) * t9) - t5;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t2;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[24] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t29 - t19 * t32;
-        let t35 = t34 - t11;
-        let t36 = t30 - t13 * t32;
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[26] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[26] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
+        let t19 = t18 * t18;
+        let t20 = t13 * t13 + t17 * t17 + t19;
+        let t21 = k[24] * (t20 * t20);
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
+        let t31 = t21 - t30;
+        let t32 = (t20 * t31).sqrt() * t18.sign();
+        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
+        let t34 = T::from_f64(1.0) / t20;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t27 - t13 * t35);
         let t37 = t36 - t16;
-        let t38 = t36 - t17;
-        let t39 = t10 + t34;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t33 - t12;
-        let t42 = t33 - t6;
-        let t43 = t38 * t41 - t42 * t37;
-        let t44 = t42 * t39 - t35 * t41;
-        let t45 = t33 * t40 + t34 * t43 + t36 * t44;
-        let t46 = T::from_f64(1.0) / t45;
-        let t47 = t5 + t33;
+        let t38 = t34 * (t28 - t17 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t15;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t29 - t18 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = t14 + t36;
         let t48 = k[11] + k[0] * t47;
-        let t49 = t36 - t15;
+        let t49 = t43 - t6;
         let t50 = t0 * t48 + k[0] * (t1 * t49);
         let t51 = thd[0] * t50;
-        let t52 = t33 * t37 - t36 * t41;
+        let t52 = t36 * t45 - t43 * t41;
         let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t34;
+        let t54 = k[14] * t38;
         let t55 = t53 + t54;
         let t56 = t2 * t55 + k[0] * (t3 * t49);
         let t57 = thd[1] * t56;
-        let t58 = t36 * t42 - t33 * t38;
+        let t58 = t43 * t37 - t36 * t44;
         let t59 = t53 - t54;
         let t60 = t7 * t59 + k[0] * (t8 * t49);
         let t61 = thd[2] * t60;
-        let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t39 - t34 * t37;
-        let t64 = t34 * t38 - t36 * t35;
-        let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
-        let t66 = thd[0] * t0;
-        let t67 = t34 * t41 - t33 * t39;
-        let t68 = t33 * t35 - t34 * t42;
-        let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
-        let t70 = thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69);
-        let t72 = thd[0]
-            * (t70 * t48 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t49));
-        let t73 = t71 + t72;
-        let t74 = thd[1] * t2;
-        let t75 = thd[1] * t3;
-        let t76 = t65 * (t65 - t74 * k[16]) + t62 * (t74 * k[14] + t62)
-            + t69 * (t75 * k[0] + t69);
-        let t77 = k[14] * t62;
-        let t78 = k[16] * t65;
-        let t79 = thd[1]
-            * (t75 * t55 + t2 * (t77 - t78) + k[0] * (t3 * t69 - t74 * t49));
-        let t80 = t76 + t79;
-        let t81 = thd[2] * t7;
-        let t82 = thd[2] * t8;
-        let t83 = t65 * (t65 - t81 * k[16]) + t62 * (t62 - t81 * k[14])
-            + t69 * (t82 * k[0] + t69);
-        let t84 = thd[2]
-            * (t82 * t59 + t7 * (-t78 - t77) + k[0] * (t8 * t69 - t81 * t49));
-        let t85 = t83 + t84;
-        let t86 = t46 * (-(t44 * t73) - t67 * t80 - t68 * t85);
-        let t87 = k[7] * t86 - k[8];
-        let t88 = t46 * (-(t40 * t73) - t63 * t80 - t64 * t85);
-        let t89 = thd[0] * thd[0];
-        let t90 = thd[2] * thd[2];
-        let t91 = t8 * t90;
-        let t92 = thd[1] * thd[1];
-        let t93 = t3 * t92;
-        let t94 = k[7] * (t1 * t89) + (k[17] * t88 - k[18] * (t91 + t93));
-        let t95 = t46 * (-(t43 * t73) - t52 * t80 - t58 * t85);
-        let t96 = k[17] * t95 - k[19] * (t91 - t93);
-        let t97 = k[20] + k[7] * (-(t7 * t90) - t2 * t92 - t0 * t89) + k[17] * t86;
-        let t98 = tau[0]
+        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t40 * t45 - t44 * t39;
+        let t64 = t43 * t39 - t38 * t45;
+        let t65 = t38 * t44 - t43 * t40;
+        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
+        let t67 = thd[0] * t0;
+        let t68 = t38 * t41 - t36 * t39;
+        let t69 = t36 * t40 - t38 * t37;
+        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
+        let t71 = thd[0] * t1;
+        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70);
+        let t73 = thd[0]
+            * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49));
+        let t74 = t72 + t73;
+        let t75 = thd[1] * t2;
+        let t76 = thd[1] * t3;
+        let t77 = t66 * (t66 - t75 * k[16]) + t62 * (t75 * k[14] + t62)
+            + t70 * (t76 * k[0] + t70);
+        let t78 = k[14] * t62;
+        let t79 = k[16] * t66;
+        let t80 = thd[1]
+            * (t76 * t55 + t2 * (t78 - t79) + k[0] * (t3 * t70 - t75 * t49));
+        let t81 = t77 + t80;
+        let t82 = thd[2] * t7;
+        let t83 = thd[2] * t8;
+        let t84 = t66 * (t66 - t82 * k[16]) + t62 * (t62 - t82 * k[14])
+            + t70 * (t83 * k[0] + t70);
+        let t85 = thd[2]
+            * (t83 * t59 + t7 * (-t79 - t78) + k[0] * (t8 * t70 - t82 * t49));
+        let t86 = t84 + t85;
+        let t87 = t33 * (-(t42 * t74) - t68 * t81 - t69 * t86);
+        let t88 = k[7] * t87 - k[8];
+        let t89 = t33 * (-(t63 * t74) - t64 * t81 - t65 * t86);
+        let t90 = thd[0] * thd[0];
+        let t91 = thd[2] * thd[2];
+        let t92 = t8 * t91;
+        let t93 = thd[1] * thd[1];
+        let t94 = t3 * t93;
+        let t95 = k[7] * (t1 * t90) + (k[17] * t89 - k[18] * (t92 + t94));
+        let t96 = t33 * (-(t46 * t74) - t52 * t81 - t58 * t86);
+        let t97 = k[17] * t96 - k[19] * (t92 - t94);
+        let t98 = k[20] + k[7] * (-(t7 * t91) - t2 * t93 - t0 * t90) + k[17] * t87;
+        let t99 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t87 + k[7] * (t0 * t88)
-                    - t50 * (t46 * (t40 * t94 + t43 * t96 + t44 * t97))));
-        let t99 = t50 * t46;
-        let t100 = t43 * t99;
-        let t101 = t46 * (k[17] * t100);
-        let t102 = t44 * t99;
-        let t103 = t46 * (t1 * k[7] - k[17] * t102);
-        let t104 = t40 * t99;
-        let t105 = t46 * (t0 * k[7] - k[17] * t104);
-        let t106 = k[7] * t102;
-        let t107 = k[9] + t50 * (t43 * t101 - t44 * t103 - t40 * t105) - t1 * t106
-            - t0 * (k[7] * t104);
-        let t108 = T::from_f64(1.0) / t107;
-        let t109 = k[18] * t104;
-        let t110 = k[19] * t100;
-        let t111 = t56 * (t52 * t101 - t67 * t103 - t63 * t105) - t3 * t106
-            + t2 * (t109 - t110);
-        let t112 = t111 * t108;
-        let t113 = t56 * t46;
-        let t114 = t67 * t113;
-        let t115 = t46 * (t3 * k[7] - k[17] * t114);
-        let t116 = t52 * t113;
-        let t117 = t46 * (t2 * k[19] - k[17] * t116);
-        let t118 = t63 * t113;
-        let t119 = t46 * (t2 * k[21] - k[17] * t118);
-        let t120 = k[7] * t114;
-        let t121 = k[18] * t118;
-        let t122 = k[19] * t116;
-        let t123 = k[22] + t56 * (-(t67 * t115) - t52 * t117 - t63 * t119) - t3 * t120
-            + t2 * (t121 - t122) - t111 * t112;
-        let t124 = T::from_f64(1.0) / t123;
-        let t125 = k[21] * t88;
-        let t126 = tau[1]
+                + (t1 * t88 + k[7] * (t0 * t89)
+                    - t50 * (t33 * (t63 * t95 + t46 * t97 + t42 * t98))));
+        let t100 = t33 * t50;
+        let t101 = t46 * t100;
+        let t102 = t33 * (k[17] * t101);
+        let t103 = t42 * t100;
+        let t104 = t33 * (t1 * k[7] - k[17] * t103);
+        let t105 = t63 * t100;
+        let t106 = t33 * (t0 * k[7] - k[17] * t105);
+        let t107 = k[7] * t103;
+        let t108 = k[9] + t50 * (t46 * t102 - t42 * t104 - t63 * t106) - t1 * t107
+            - t0 * (k[7] * t105);
+        let t109 = T::from_f64(1.0) / t108;
+        let t110 = k[18] * t105;
+        let t111 = k[19] * t101;
+        let t112 = t56 * (t52 * t102 - t68 * t104 - t64 * t106) - t3 * t107
+            + t2 * (t110 - t111);
+        let t113 = t112 * t109;
+        let t114 = t33 * t56;
+        let t115 = t68 * t114;
+        let t116 = t33 * (t3 * k[7] - k[17] * t115);
+        let t117 = t52 * t114;
+        let t118 = t33 * (t2 * k[19] - k[17] * t117);
+        let t119 = t64 * t114;
+        let t120 = t33 * (t2 * k[21] - k[17] * t119);
+        let t121 = k[7] * t115;
+        let t122 = k[18] * t119;
+        let t123 = k[19] * t117;
+        let t124 = k[22] + t56 * (-(t68 * t116) - t52 * t118 - t64 * t120) - t3 * t121
+            + t2 * (t122 - t123) - t112 * t113;
+        let t125 = T::from_f64(1.0) / t124;
+        let t126 = k[21] * t89;
+        let t127 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t125 + k[19] * t95) + t3 * t87
-                    - t56 * (t46 * (t63 * t94 + t52 * t96 + t67 * t97)))) - t98 * t112;
-        let t127 = t60 * (t58 * t101 - t68 * t103 - t64 * t105) - t8 * t106
-            + t7 * (t110 + t109);
-        let t128 = t127 * t108;
-        let t129 = t60 * (-(t68 * t115) - t58 * t117 - t64 * t119) - t8 * t120
-            + t7 * (t122 + t121) - t111 * t128;
-        let t130 = t124 * t129;
-        let t131 = t60 * t46;
-        let t132 = t68 * t131;
-        let t133 = t58 * t131;
-        let t134 = t64 * t131;
-        let t135 = k[22]
+                + (t2 * (t126 + k[19] * t96) + t3 * t88
+                    - t56 * (t33 * (t64 * t95 + t52 * t97 + t68 * t98)))) - t99 * t113;
+        let t128 = t60 * (t58 * t102 - t69 * t104 - t65 * t106) - t8 * t107
+            + t7 * (t111 + t110);
+        let t129 = t128 * t109;
+        let t130 = t60 * (-(t69 * t116) - t58 * t118 - t65 * t120) - t8 * t121
+            + t7 * (t123 + t122) - t112 * t129;
+        let t131 = t125 * t130;
+        let t132 = t33 * t60;
+        let t133 = t69 * t132;
+        let t134 = t58 * t132;
+        let t135 = t65 * t132;
+        let t136 = k[22]
             + t60
-                * (-(t68 * (t46 * (t8 * k[7] - k[17] * t132)))
-                    - t58 * (t46 * (t7 * k[23] - k[17] * t133))
-                    - t64 * (t46 * (t7 * k[21] - k[17] * t134))) - t8 * (k[7] * t132)
-            + t7 * (k[19] * t133 + k[18] * t134) - t127 * t128 - t129 * t130;
-        let t136 = T::from_f64(1.0) / t135
+                * (-(t69 * (t33 * (t8 * k[7] - k[17] * t133)))
+                    - t58 * (t33 * (t7 * k[23] - k[17] * t134))
+                    - t65 * (t33 * (t7 * k[21] - k[17] * t135))) - t8 * (k[7] * t133)
+            + t7 * (k[19] * t134 + k[18] * t135) - t128 * t129 - t130 * t131;
+        let t137 = T::from_f64(1.0) / t136
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t125 + k[23] * t95) + t8 * t87
-                        - t60 * (t46 * (t64 * t94 + t58 * t96 + t68 * t97))))
-                - t98 * t128 - t130 * t126);
-        let t137 = t124 * t126 - t130 * t136;
-        let t138 = t98 * t108 - t112 * t137 - t128 * t136;
-        let out_acc1 = t138;
-        let out_acc2 = t137;
-        let out_acc3 = t136;
-        let out_gram_z = t20;
+                    + (t7 * (t126 + k[23] * t96) + t8 * t88
+                        - t60 * (t33 * (t65 * t95 + t58 * t97 + t69 * t98))))
+                - t99 * t129 - t131 * t127);
+        let t138 = t125 * t127 - t131 * t137;
+        let t139 = t99 * t109 - t113 * t138 - t129 * t137;
+        let out_acc1 = t139;
+        let out_acc2 = t138;
+        let out_acc3 = t137;
+        let out_gram_z = t19 * t20;
         let out_height = t31;
-        let out_det_phi_x = t45;
-        let out_pd1 = t107;
-        let out_pd2 = t123;
-        let out_pd3 = t135;
+        let out_det_phi_x = -t35;
+        let out_pd1 = t108;
+        let out_pd2 = t124;
+        let out_pd3 = t136;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2153,7 +2169,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn forward_joint_and_cartesian(
         &self,
@@ -2167,175 +2184,176 @@ impl<T: Real> Full<T> {
         let t2 = th[1].sin();
         let t3 = th[1].cos();
         let t4 = k[26] + k[0] * t3;
-        let t5 = k[26] + k[0] * t1;
-        let t6 = -(T::from_f64(0.5) * t4) - t5;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
         let t7 = th[2].sin();
         let t8 = th[2].cos();
-        let t9 = k[26] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t4;
-        let t12 = -(T::from_f64(0.5) * t9) - t5;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t2;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[24] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t29 - t19 * t32;
-        let t35 = t34 - t11;
-        let t36 = t30 - t13 * t32;
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[26] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[26] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
+        let t19 = t18 * t18;
+        let t20 = t13 * t13 + t17 * t17 + t19;
+        let t21 = k[24] * (t20 * t20);
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
+        let t31 = t21 - t30;
+        let t32 = (t20 * t31).sqrt() * t18.sign();
+        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
+        let t34 = T::from_f64(1.0) / t20;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t27 - t13 * t35);
         let t37 = t36 - t16;
-        let t38 = t36 - t17;
-        let t39 = t10 + t34;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t33 - t12;
-        let t42 = t33 - t6;
-        let t43 = t38 * t41 - t42 * t37;
-        let t44 = t42 * t39 - t35 * t41;
-        let t45 = t33 * t40 + t34 * t43 + t36 * t44;
-        let t46 = T::from_f64(1.0) / t45;
-        let t47 = t5 + t33;
+        let t38 = t34 * (t28 - t17 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t15;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t29 - t18 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = t14 + t36;
         let t48 = k[11] + k[0] * t47;
-        let t49 = t36 - t15;
+        let t49 = t43 - t6;
         let t50 = t0 * t48 + k[0] * (t1 * t49);
         let t51 = thd[0] * t50;
-        let t52 = t33 * t37 - t36 * t41;
+        let t52 = t36 * t45 - t43 * t41;
         let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t34;
+        let t54 = k[14] * t38;
         let t55 = t53 + t54;
         let t56 = t2 * t55 + k[0] * (t3 * t49);
         let t57 = thd[1] * t56;
-        let t58 = t36 * t42 - t33 * t38;
+        let t58 = t43 * t37 - t36 * t44;
         let t59 = t53 - t54;
         let t60 = t7 * t59 + k[0] * (t8 * t49);
         let t61 = thd[2] * t60;
-        let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t39 - t34 * t37;
-        let t64 = t34 * t38 - t36 * t35;
-        let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
-        let t66 = thd[0] * t0;
-        let t67 = t34 * t41 - t33 * t39;
-        let t68 = t33 * t35 - t34 * t42;
-        let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
-        let t70 = thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69);
-        let t72 = thd[0]
-            * (t70 * t48 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t49));
-        let t73 = t71 + t72;
-        let t74 = thd[1] * t2;
-        let t75 = thd[1] * t3;
-        let t76 = t65 * (t65 - t74 * k[16]) + t62 * (t74 * k[14] + t62)
-            + t69 * (t75 * k[0] + t69);
-        let t77 = k[14] * t62;
-        let t78 = k[16] * t65;
-        let t79 = thd[1]
-            * (t75 * t55 + t2 * (t77 - t78) + k[0] * (t3 * t69 - t74 * t49));
-        let t80 = t76 + t79;
-        let t81 = thd[2] * t7;
-        let t82 = thd[2] * t8;
-        let t83 = t65 * (t65 - t81 * k[16]) + t62 * (t62 - t81 * k[14])
-            + t69 * (t82 * k[0] + t69);
-        let t84 = thd[2]
-            * (t82 * t59 + t7 * (-t78 - t77) + k[0] * (t8 * t69 - t81 * t49));
-        let t85 = t83 + t84;
-        let t86 = t46 * (-(t44 * t73) - t67 * t80 - t68 * t85);
-        let t87 = k[7] * t86 - k[8];
-        let t88 = t46 * (-(t40 * t73) - t63 * t80 - t64 * t85);
-        let t89 = thd[0] * thd[0];
-        let t90 = thd[2] * thd[2];
-        let t91 = t8 * t90;
-        let t92 = thd[1] * thd[1];
-        let t93 = t3 * t92;
-        let t94 = k[7] * (t1 * t89) + (k[17] * t88 - k[18] * (t91 + t93));
-        let t95 = t46 * (-(t43 * t73) - t52 * t80 - t58 * t85);
-        let t96 = k[17] * t95 - k[19] * (t91 - t93);
-        let t97 = k[20] + k[7] * (-(t7 * t90) - t2 * t92 - t0 * t89) + k[17] * t86;
-        let t98 = tau[0]
+        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t40 * t45 - t44 * t39;
+        let t64 = t43 * t39 - t38 * t45;
+        let t65 = t38 * t44 - t43 * t40;
+        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
+        let t67 = thd[0] * t0;
+        let t68 = t38 * t41 - t36 * t39;
+        let t69 = t36 * t40 - t38 * t37;
+        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
+        let t71 = thd[0] * t1;
+        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70);
+        let t73 = thd[0]
+            * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49));
+        let t74 = t72 + t73;
+        let t75 = thd[1] * t2;
+        let t76 = thd[1] * t3;
+        let t77 = t66 * (t66 - t75 * k[16]) + t62 * (t75 * k[14] + t62)
+            + t70 * (t76 * k[0] + t70);
+        let t78 = k[14] * t62;
+        let t79 = k[16] * t66;
+        let t80 = thd[1]
+            * (t76 * t55 + t2 * (t78 - t79) + k[0] * (t3 * t70 - t75 * t49));
+        let t81 = t77 + t80;
+        let t82 = thd[2] * t7;
+        let t83 = thd[2] * t8;
+        let t84 = t66 * (t66 - t82 * k[16]) + t62 * (t62 - t82 * k[14])
+            + t70 * (t83 * k[0] + t70);
+        let t85 = thd[2]
+            * (t83 * t59 + t7 * (-t79 - t78) + k[0] * (t8 * t70 - t82 * t49));
+        let t86 = t84 + t85;
+        let t87 = t33 * (-(t42 * t74) - t68 * t81 - t69 * t86);
+        let t88 = k[7] * t87 - k[8];
+        let t89 = t33 * (-(t63 * t74) - t64 * t81 - t65 * t86);
+        let t90 = thd[0] * thd[0];
+        let t91 = thd[2] * thd[2];
+        let t92 = t8 * t91;
+        let t93 = thd[1] * thd[1];
+        let t94 = t3 * t93;
+        let t95 = k[7] * (t1 * t90) + (k[17] * t89 - k[18] * (t92 + t94));
+        let t96 = t33 * (-(t46 * t74) - t52 * t81 - t58 * t86);
+        let t97 = k[17] * t96 - k[19] * (t92 - t94);
+        let t98 = k[20] + k[7] * (-(t7 * t91) - t2 * t93 - t0 * t90) + k[17] * t87;
+        let t99 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t87 + k[7] * (t0 * t88)
-                    - t50 * (t46 * (t40 * t94 + t43 * t96 + t44 * t97))));
-        let t99 = t50 * t46;
-        let t100 = t43 * t99;
-        let t101 = t46 * (k[17] * t100);
-        let t102 = t44 * t99;
-        let t103 = t46 * (t1 * k[7] - k[17] * t102);
-        let t104 = t40 * t99;
-        let t105 = t46 * (t0 * k[7] - k[17] * t104);
-        let t106 = k[7] * t102;
-        let t107 = k[9] + t50 * (t43 * t101 - t44 * t103 - t40 * t105) - t1 * t106
-            - t0 * (k[7] * t104);
-        let t108 = T::from_f64(1.0) / t107;
-        let t109 = k[18] * t104;
-        let t110 = k[19] * t100;
-        let t111 = t56 * (t52 * t101 - t67 * t103 - t63 * t105) - t3 * t106
-            + t2 * (t109 - t110);
-        let t112 = t111 * t108;
-        let t113 = t56 * t46;
-        let t114 = t67 * t113;
-        let t115 = t46 * (t3 * k[7] - k[17] * t114);
-        let t116 = t52 * t113;
-        let t117 = t46 * (t2 * k[19] - k[17] * t116);
-        let t118 = t63 * t113;
-        let t119 = t46 * (t2 * k[21] - k[17] * t118);
-        let t120 = k[7] * t114;
-        let t121 = k[18] * t118;
-        let t122 = k[19] * t116;
-        let t123 = k[22] + t56 * (-(t67 * t115) - t52 * t117 - t63 * t119) - t3 * t120
-            + t2 * (t121 - t122) - t111 * t112;
-        let t124 = T::from_f64(1.0) / t123;
-        let t125 = k[21] * t88;
-        let t126 = tau[1]
+                + (t1 * t88 + k[7] * (t0 * t89)
+                    - t50 * (t33 * (t63 * t95 + t46 * t97 + t42 * t98))));
+        let t100 = t33 * t50;
+        let t101 = t46 * t100;
+        let t102 = t33 * (k[17] * t101);
+        let t103 = t42 * t100;
+        let t104 = t33 * (t1 * k[7] - k[17] * t103);
+        let t105 = t63 * t100;
+        let t106 = t33 * (t0 * k[7] - k[17] * t105);
+        let t107 = k[7] * t103;
+        let t108 = k[9] + t50 * (t46 * t102 - t42 * t104 - t63 * t106) - t1 * t107
+            - t0 * (k[7] * t105);
+        let t109 = T::from_f64(1.0) / t108;
+        let t110 = k[18] * t105;
+        let t111 = k[19] * t101;
+        let t112 = t56 * (t52 * t102 - t68 * t104 - t64 * t106) - t3 * t107
+            + t2 * (t110 - t111);
+        let t113 = t112 * t109;
+        let t114 = t33 * t56;
+        let t115 = t68 * t114;
+        let t116 = t33 * (t3 * k[7] - k[17] * t115);
+        let t117 = t52 * t114;
+        let t118 = t33 * (t2 * k[19] - k[17] * t117);
+        let t119 = t64 * t114;
+        let t120 = t33 * (t2 * k[21] - k[17] * t119);
+        let t121 = k[7] * t115;
+        let t122 = k[18] * t119;
+        let t123 = k[19] * t117;
+        let t124 = k[22] + t56 * (-(t68 * t116) - t52 * t118 - t64 * t120) - t3 * t121
+            + t2 * (t122 - t123) - t112 * t113;
+        let t125 = T::from_f64(1.0) / t124;
+        let t126 = k[21] * t89;
+        let t127 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t125 + k[19] * t95) + t3 * t87
-                    - t56 * (t46 * (t63 * t94 + t52 * t96 + t67 * t97)))) - t98 * t112;
-        let t127 = t60 * (t58 * t101 - t68 * t103 - t64 * t105) - t8 * t106
-            + t7 * (t110 + t109);
-        let t128 = t127 * t108;
-        let t129 = t60 * (-(t68 * t115) - t58 * t117 - t64 * t119) - t8 * t120
-            + t7 * (t122 + t121) - t111 * t128;
-        let t130 = t124 * t129;
-        let t131 = t60 * t46;
-        let t132 = t68 * t131;
-        let t133 = t58 * t131;
-        let t134 = t64 * t131;
-        let t135 = k[22]
+                + (t2 * (t126 + k[19] * t96) + t3 * t88
+                    - t56 * (t33 * (t64 * t95 + t52 * t97 + t68 * t98)))) - t99 * t113;
+        let t128 = t60 * (t58 * t102 - t69 * t104 - t65 * t106) - t8 * t107
+            + t7 * (t111 + t110);
+        let t129 = t128 * t109;
+        let t130 = t60 * (-(t69 * t116) - t58 * t118 - t65 * t120) - t8 * t121
+            + t7 * (t123 + t122) - t112 * t129;
+        let t131 = t125 * t130;
+        let t132 = t33 * t60;
+        let t133 = t69 * t132;
+        let t134 = t58 * t132;
+        let t135 = t65 * t132;
+        let t136 = k[22]
             + t60
-                * (-(t68 * (t46 * (t8 * k[7] - k[17] * t132)))
-                    - t58 * (t46 * (t7 * k[23] - k[17] * t133))
-                    - t64 * (t46 * (t7 * k[21] - k[17] * t134))) - t8 * (k[7] * t132)
-            + t7 * (k[19] * t133 + k[18] * t134) - t127 * t128 - t129 * t130;
-        let t136 = T::from_f64(1.0) / t135
+                * (-(t69 * (t33 * (t8 * k[7] - k[17] * t133)))
+                    - t58 * (t33 * (t7 * k[23] - k[17] * t134))
+                    - t65 * (t33 * (t7 * k[21] - k[17] * t135))) - t8 * (k[7] * t133)
+            + t7 * (k[19] * t134 + k[18] * t135) - t128 * t129 - t130 * t131;
+        let t137 = T::from_f64(1.0) / t136
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t125 + k[23] * t95) + t8 * t87
-                        - t60 * (t46 * (t64 * t94 + t58 * t96 + t68 * t97))))
-                - t98 * t128 - t130 * t126);
-        let t137 = t124 * t126 - t130 * t136;
-        let t138 = t98 * t108 - t112 * t137 - t128 * t136;
-        let out_acc1 = t138;
-        let out_acc2 = t137;
-        let out_acc3 = t136;
-        let out_gram_z = t20;
+                    + (t7 * (t126 + k[23] * t96) + t8 * t88
+                        - t60 * (t33 * (t65 * t95 + t58 * t97 + t69 * t98))))
+                - t99 * t129 - t131 * t127);
+        let t138 = t125 * t127 - t131 * t137;
+        let t139 = t99 * t109 - t113 * t138 - t129 * t137;
+        let out_acc1 = t139;
+        let out_acc2 = t138;
+        let out_acc3 = t137;
+        let out_gram_z = t19 * t20;
         let out_height = t31;
-        let out_det_phi_x = t45;
-        let out_pd1 = t107;
-        let out_pd2 = t123;
-        let out_pd3 = t135;
+        let out_det_phi_x = -t35;
+        let out_pd1 = t108;
+        let out_pd2 = t124;
+        let out_pd3 = t136;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2411,18 +2429,18 @@ impl<T: Real> Full<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t139 = t71 + (t72 + t50 * t138);
-        let t140 = t76 + (t79 + t56 * t137);
-        let t141 = t83 + (t84 + t60 * t136);
+        let t140 = t72 + (t73 + t50 * t139);
+        let t141 = t77 + (t80 + t56 * t138);
+        let t142 = t84 + (t85 + t60 * t137);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t47, t34, t49],
-                xd: [t65, t62, t69],
+                x: [t47, t38, t49],
+                xd: [t66, t62, t70],
                 xdd: [
-                    t46 * (-(t40 * t139) - t63 * t140 - t64 * t141),
-                    t46 * (-(t43 * t139) - t52 * t140 - t58 * t141),
-                    t46 * (-(t44 * t139) - t67 * t140 - t68 * t141),
+                    t33 * (-(t63 * t140) - t64 * t141 - t65 * t142),
+                    t33 * (-(t46 * t140) - t52 * t141 - t58 * t142),
+                    t33 * (-(t42 * t140) - t68 * t141 - t69 * t142),
                 ],
             },
         ))
@@ -2432,7 +2450,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn forward_joint_with_force(
         &self,
@@ -2447,176 +2466,177 @@ impl<T: Real> Full<T> {
         let t2 = th[1].sin();
         let t3 = th[1].cos();
         let t4 = k[26] + k[0] * t3;
-        let t5 = k[26] + k[0] * t1;
-        let t6 = -(T::from_f64(0.5) * t4) - t5;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
         let t7 = th[2].sin();
         let t8 = th[2].cos();
-        let t9 = k[26] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t4;
-        let t12 = -(T::from_f64(0.5) * t9) - t5;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t2;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[24] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t29 - t19 * t32;
-        let t35 = t34 - t11;
-        let t36 = t30 - t13 * t32;
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[26] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[26] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
+        let t19 = t18 * t18;
+        let t20 = t13 * t13 + t17 * t17 + t19;
+        let t21 = k[24] * (t20 * t20);
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
+        let t31 = t21 - t30;
+        let t32 = (t20 * t31).sqrt() * t18.sign();
+        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
+        let t34 = T::from_f64(1.0) / t20;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t27 - t13 * t35);
         let t37 = t36 - t16;
-        let t38 = t36 - t17;
-        let t39 = t10 + t34;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t33 - t12;
-        let t42 = t33 - t6;
-        let t43 = t38 * t41 - t42 * t37;
-        let t44 = t42 * t39 - t35 * t41;
-        let t45 = t33 * t40 + t34 * t43 + t36 * t44;
-        let t46 = T::from_f64(1.0) / t45;
-        let t47 = t5 + t33;
+        let t38 = t34 * (t28 - t17 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t15;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t29 - t18 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = t14 + t36;
         let t48 = k[11] + k[0] * t47;
-        let t49 = t36 - t15;
+        let t49 = t43 - t6;
         let t50 = t0 * t48 + k[0] * (t1 * t49);
         let t51 = thd[0] * t50;
-        let t52 = t33 * t37 - t36 * t41;
+        let t52 = t36 * t45 - t43 * t41;
         let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t34;
+        let t54 = k[14] * t38;
         let t55 = t53 + t54;
         let t56 = t2 * t55 + k[0] * (t3 * t49);
         let t57 = thd[1] * t56;
-        let t58 = t36 * t42 - t33 * t38;
+        let t58 = t43 * t37 - t36 * t44;
         let t59 = t53 - t54;
         let t60 = t7 * t59 + k[0] * (t8 * t49);
         let t61 = thd[2] * t60;
-        let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t39 - t34 * t37;
-        let t64 = t34 * t38 - t36 * t35;
-        let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
-        let t66 = thd[0] * t0;
-        let t67 = t34 * t41 - t33 * t39;
-        let t68 = t33 * t35 - t34 * t42;
-        let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
-        let t70 = thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69);
-        let t72 = thd[0]
-            * (t70 * t48 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t49));
-        let t73 = t71 + t72;
-        let t74 = thd[1] * t2;
-        let t75 = thd[1] * t3;
-        let t76 = t65 * (t65 - t74 * k[16]) + t62 * (t74 * k[14] + t62)
-            + t69 * (t75 * k[0] + t69);
-        let t77 = k[14] * t62;
-        let t78 = k[16] * t65;
-        let t79 = thd[1]
-            * (t75 * t55 + t2 * (t77 - t78) + k[0] * (t3 * t69 - t74 * t49));
-        let t80 = t76 + t79;
-        let t81 = thd[2] * t7;
-        let t82 = thd[2] * t8;
-        let t83 = t65 * (t65 - t81 * k[16]) + t62 * (t62 - t81 * k[14])
-            + t69 * (t82 * k[0] + t69);
-        let t84 = thd[2]
-            * (t82 * t59 + t7 * (-t78 - t77) + k[0] * (t8 * t69 - t81 * t49));
-        let t85 = t83 + t84;
-        let t86 = t46 * (-(t44 * t73) - t67 * t80 - t68 * t85);
-        let t87 = k[7] * t86 - k[8];
-        let t88 = t46 * (-(t40 * t73) - t63 * t80 - t64 * t85);
-        let t89 = thd[0] * thd[0];
-        let t90 = thd[2] * thd[2];
-        let t91 = t8 * t90;
-        let t92 = thd[1] * thd[1];
-        let t93 = t3 * t92;
-        let t94 = k[7] * (t1 * t89) + (k[17] * t88 - k[18] * (t91 + t93)) - h_ext[0];
-        let t95 = t46 * (-(t43 * t73) - t52 * t80 - t58 * t85);
-        let t96 = k[17] * t95 - k[19] * (t91 - t93) - h_ext[1];
-        let t97 = k[20] + k[7] * (-(t7 * t90) - t2 * t92 - t0 * t89) + k[17] * t86
+        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t40 * t45 - t44 * t39;
+        let t64 = t43 * t39 - t38 * t45;
+        let t65 = t38 * t44 - t43 * t40;
+        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
+        let t67 = thd[0] * t0;
+        let t68 = t38 * t41 - t36 * t39;
+        let t69 = t36 * t40 - t38 * t37;
+        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
+        let t71 = thd[0] * t1;
+        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70);
+        let t73 = thd[0]
+            * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49));
+        let t74 = t72 + t73;
+        let t75 = thd[1] * t2;
+        let t76 = thd[1] * t3;
+        let t77 = t66 * (t66 - t75 * k[16]) + t62 * (t75 * k[14] + t62)
+            + t70 * (t76 * k[0] + t70);
+        let t78 = k[14] * t62;
+        let t79 = k[16] * t66;
+        let t80 = thd[1]
+            * (t76 * t55 + t2 * (t78 - t79) + k[0] * (t3 * t70 - t75 * t49));
+        let t81 = t77 + t80;
+        let t82 = thd[2] * t7;
+        let t83 = thd[2] * t8;
+        let t84 = t66 * (t66 - t82 * k[16]) + t62 * (t62 - t82 * k[14])
+            + t70 * (t83 * k[0] + t70);
+        let t85 = thd[2]
+            * (t83 * t59 + t7 * (-t79 - t78) + k[0] * (t8 * t70 - t82 * t49));
+        let t86 = t84 + t85;
+        let t87 = t33 * (-(t42 * t74) - t68 * t81 - t69 * t86);
+        let t88 = k[7] * t87 - k[8];
+        let t89 = t33 * (-(t63 * t74) - t64 * t81 - t65 * t86);
+        let t90 = thd[0] * thd[0];
+        let t91 = thd[2] * thd[2];
+        let t92 = t8 * t91;
+        let t93 = thd[1] * thd[1];
+        let t94 = t3 * t93;
+        let t95 = k[7] * (t1 * t90) + (k[17] * t89 - k[18] * (t92 + t94)) - h_ext[0];
+        let t96 = t33 * (-(t46 * t74) - t52 * t81 - t58 * t86);
+        let t97 = k[17] * t96 - k[19] * (t92 - t94) - h_ext[1];
+        let t98 = k[20] + k[7] * (-(t7 * t91) - t2 * t93 - t0 * t90) + k[17] * t87
             - h_ext[2];
-        let t98 = tau[0]
+        let t99 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t87 + k[7] * (t0 * t88)
-                    - t50 * (t46 * (t40 * t94 + t43 * t96 + t44 * t97))));
-        let t99 = t50 * t46;
-        let t100 = t43 * t99;
-        let t101 = t46 * (k[17] * t100);
-        let t102 = t44 * t99;
-        let t103 = t46 * (t1 * k[7] - k[17] * t102);
-        let t104 = t40 * t99;
-        let t105 = t46 * (t0 * k[7] - k[17] * t104);
-        let t106 = k[7] * t102;
-        let t107 = k[9] + t50 * (t43 * t101 - t44 * t103 - t40 * t105) - t1 * t106
-            - t0 * (k[7] * t104);
-        let t108 = T::from_f64(1.0) / t107;
-        let t109 = k[18] * t104;
-        let t110 = k[19] * t100;
-        let t111 = t56 * (t52 * t101 - t67 * t103 - t63 * t105) - t3 * t106
-            + t2 * (t109 - t110);
-        let t112 = t111 * t108;
-        let t113 = t56 * t46;
-        let t114 = t67 * t113;
-        let t115 = t46 * (t3 * k[7] - k[17] * t114);
-        let t116 = t52 * t113;
-        let t117 = t46 * (t2 * k[19] - k[17] * t116);
-        let t118 = t63 * t113;
-        let t119 = t46 * (t2 * k[21] - k[17] * t118);
-        let t120 = k[7] * t114;
-        let t121 = k[18] * t118;
-        let t122 = k[19] * t116;
-        let t123 = k[22] + t56 * (-(t67 * t115) - t52 * t117 - t63 * t119) - t3 * t120
-            + t2 * (t121 - t122) - t111 * t112;
-        let t124 = T::from_f64(1.0) / t123;
-        let t125 = k[21] * t88;
-        let t126 = tau[1]
+                + (t1 * t88 + k[7] * (t0 * t89)
+                    - t50 * (t33 * (t63 * t95 + t46 * t97 + t42 * t98))));
+        let t100 = t33 * t50;
+        let t101 = t46 * t100;
+        let t102 = t33 * (k[17] * t101);
+        let t103 = t42 * t100;
+        let t104 = t33 * (t1 * k[7] - k[17] * t103);
+        let t105 = t63 * t100;
+        let t106 = t33 * (t0 * k[7] - k[17] * t105);
+        let t107 = k[7] * t103;
+        let t108 = k[9] + t50 * (t46 * t102 - t42 * t104 - t63 * t106) - t1 * t107
+            - t0 * (k[7] * t105);
+        let t109 = T::from_f64(1.0) / t108;
+        let t110 = k[18] * t105;
+        let t111 = k[19] * t101;
+        let t112 = t56 * (t52 * t102 - t68 * t104 - t64 * t106) - t3 * t107
+            + t2 * (t110 - t111);
+        let t113 = t112 * t109;
+        let t114 = t33 * t56;
+        let t115 = t68 * t114;
+        let t116 = t33 * (t3 * k[7] - k[17] * t115);
+        let t117 = t52 * t114;
+        let t118 = t33 * (t2 * k[19] - k[17] * t117);
+        let t119 = t64 * t114;
+        let t120 = t33 * (t2 * k[21] - k[17] * t119);
+        let t121 = k[7] * t115;
+        let t122 = k[18] * t119;
+        let t123 = k[19] * t117;
+        let t124 = k[22] + t56 * (-(t68 * t116) - t52 * t118 - t64 * t120) - t3 * t121
+            + t2 * (t122 - t123) - t112 * t113;
+        let t125 = T::from_f64(1.0) / t124;
+        let t126 = k[21] * t89;
+        let t127 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t125 + k[19] * t95) + t3 * t87
-                    - t56 * (t46 * (t63 * t94 + t52 * t96 + t67 * t97)))) - t98 * t112;
-        let t127 = t60 * (t58 * t101 - t68 * t103 - t64 * t105) - t8 * t106
-            + t7 * (t110 + t109);
-        let t128 = t127 * t108;
-        let t129 = t60 * (-(t68 * t115) - t58 * t117 - t64 * t119) - t8 * t120
-            + t7 * (t122 + t121) - t111 * t128;
-        let t130 = t124 * t129;
-        let t131 = t60 * t46;
-        let t132 = t68 * t131;
-        let t133 = t58 * t131;
-        let t134 = t64 * t131;
-        let t135 = k[22]
+                + (t2 * (t126 + k[19] * t96) + t3 * t88
+                    - t56 * (t33 * (t64 * t95 + t52 * t97 + t68 * t98)))) - t99 * t113;
+        let t128 = t60 * (t58 * t102 - t69 * t104 - t65 * t106) - t8 * t107
+            + t7 * (t111 + t110);
+        let t129 = t128 * t109;
+        let t130 = t60 * (-(t69 * t116) - t58 * t118 - t65 * t120) - t8 * t121
+            + t7 * (t123 + t122) - t112 * t129;
+        let t131 = t125 * t130;
+        let t132 = t33 * t60;
+        let t133 = t69 * t132;
+        let t134 = t58 * t132;
+        let t135 = t65 * t132;
+        let t136 = k[22]
             + t60
-                * (-(t68 * (t46 * (t8 * k[7] - k[17] * t132)))
-                    - t58 * (t46 * (t7 * k[23] - k[17] * t133))
-                    - t64 * (t46 * (t7 * k[21] - k[17] * t134))) - t8 * (k[7] * t132)
-            + t7 * (k[19] * t133 + k[18] * t134) - t127 * t128 - t129 * t130;
-        let t136 = T::from_f64(1.0) / t135
+                * (-(t69 * (t33 * (t8 * k[7] - k[17] * t133)))
+                    - t58 * (t33 * (t7 * k[23] - k[17] * t134))
+                    - t65 * (t33 * (t7 * k[21] - k[17] * t135))) - t8 * (k[7] * t133)
+            + t7 * (k[19] * t134 + k[18] * t135) - t128 * t129 - t130 * t131;
+        let t137 = T::from_f64(1.0) / t136
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t125 + k[23] * t95) + t8 * t87
-                        - t60 * (t46 * (t64 * t94 + t58 * t96 + t68 * t97))))
-                - t98 * t128 - t130 * t126);
-        let t137 = t124 * t126 - t130 * t136;
-        let t138 = t98 * t108 - t112 * t137 - t128 * t136;
-        let out_acc1 = t138;
-        let out_acc2 = t137;
-        let out_acc3 = t136;
-        let out_gram_z = t20;
+                    + (t7 * (t126 + k[23] * t96) + t8 * t88
+                        - t60 * (t33 * (t65 * t95 + t58 * t97 + t69 * t98))))
+                - t99 * t129 - t131 * t127);
+        let t138 = t125 * t127 - t131 * t137;
+        let t139 = t99 * t109 - t113 * t138 - t129 * t137;
+        let out_acc1 = t139;
+        let out_acc2 = t138;
+        let out_acc3 = t137;
+        let out_gram_z = t19 * t20;
         let out_height = t31;
-        let out_det_phi_x = t45;
-        let out_pd1 = t107;
-        let out_pd2 = t123;
-        let out_pd3 = t135;
+        let out_det_phi_x = -t35;
+        let out_pd1 = t108;
+        let out_pd2 = t124;
+        let out_pd3 = t136;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2711,7 +2731,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn forward_joint_with_force_and_cartesian(
         &self,
@@ -2726,176 +2747,177 @@ impl<T: Real> Full<T> {
         let t2 = th[1].sin();
         let t3 = th[1].cos();
         let t4 = k[26] + k[0] * t3;
-        let t5 = k[26] + k[0] * t1;
-        let t6 = -(T::from_f64(0.5) * t4) - t5;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
         let t7 = th[2].sin();
         let t8 = th[2].cos();
-        let t9 = k[26] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t4;
-        let t12 = -(T::from_f64(0.5) * t9) - t5;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t2;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[24] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t29 - t19 * t32;
-        let t35 = t34 - t11;
-        let t36 = t30 - t13 * t32;
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[26] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[26] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
+        let t19 = t18 * t18;
+        let t20 = t13 * t13 + t17 * t17 + t19;
+        let t21 = k[24] * (t20 * t20);
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
+        let t31 = t21 - t30;
+        let t32 = (t20 * t31).sqrt() * t18.sign();
+        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
+        let t34 = T::from_f64(1.0) / t20;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t27 - t13 * t35);
         let t37 = t36 - t16;
-        let t38 = t36 - t17;
-        let t39 = t10 + t34;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t33 - t12;
-        let t42 = t33 - t6;
-        let t43 = t38 * t41 - t42 * t37;
-        let t44 = t42 * t39 - t35 * t41;
-        let t45 = t33 * t40 + t34 * t43 + t36 * t44;
-        let t46 = T::from_f64(1.0) / t45;
-        let t47 = t5 + t33;
+        let t38 = t34 * (t28 - t17 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t15;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t29 - t18 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = t14 + t36;
         let t48 = k[11] + k[0] * t47;
-        let t49 = t36 - t15;
+        let t49 = t43 - t6;
         let t50 = t0 * t48 + k[0] * (t1 * t49);
         let t51 = thd[0] * t50;
-        let t52 = t33 * t37 - t36 * t41;
+        let t52 = t36 * t45 - t43 * t41;
         let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t34;
+        let t54 = k[14] * t38;
         let t55 = t53 + t54;
         let t56 = t2 * t55 + k[0] * (t3 * t49);
         let t57 = thd[1] * t56;
-        let t58 = t36 * t42 - t33 * t38;
+        let t58 = t43 * t37 - t36 * t44;
         let t59 = t53 - t54;
         let t60 = t7 * t59 + k[0] * (t8 * t49);
         let t61 = thd[2] * t60;
-        let t62 = t46 * (-(t43 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t39 - t34 * t37;
-        let t64 = t34 * t38 - t36 * t35;
-        let t65 = t46 * (-(t40 * t51) - t63 * t57 - t64 * t61);
-        let t66 = thd[0] * t0;
-        let t67 = t34 * t41 - t33 * t39;
-        let t68 = t33 * t35 - t34 * t42;
-        let t69 = t46 * (-(t44 * t51) - t67 * t57 - t68 * t61);
-        let t70 = thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69);
-        let t72 = thd[0]
-            * (t70 * t48 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t49));
-        let t73 = t71 + t72;
-        let t74 = thd[1] * t2;
-        let t75 = thd[1] * t3;
-        let t76 = t65 * (t65 - t74 * k[16]) + t62 * (t74 * k[14] + t62)
-            + t69 * (t75 * k[0] + t69);
-        let t77 = k[14] * t62;
-        let t78 = k[16] * t65;
-        let t79 = thd[1]
-            * (t75 * t55 + t2 * (t77 - t78) + k[0] * (t3 * t69 - t74 * t49));
-        let t80 = t76 + t79;
-        let t81 = thd[2] * t7;
-        let t82 = thd[2] * t8;
-        let t83 = t65 * (t65 - t81 * k[16]) + t62 * (t62 - t81 * k[14])
-            + t69 * (t82 * k[0] + t69);
-        let t84 = thd[2]
-            * (t82 * t59 + t7 * (-t78 - t77) + k[0] * (t8 * t69 - t81 * t49));
-        let t85 = t83 + t84;
-        let t86 = t46 * (-(t44 * t73) - t67 * t80 - t68 * t85);
-        let t87 = k[7] * t86 - k[8];
-        let t88 = t46 * (-(t40 * t73) - t63 * t80 - t64 * t85);
-        let t89 = thd[0] * thd[0];
-        let t90 = thd[2] * thd[2];
-        let t91 = t8 * t90;
-        let t92 = thd[1] * thd[1];
-        let t93 = t3 * t92;
-        let t94 = k[7] * (t1 * t89) + (k[17] * t88 - k[18] * (t91 + t93)) - h_ext[0];
-        let t95 = t46 * (-(t43 * t73) - t52 * t80 - t58 * t85);
-        let t96 = k[17] * t95 - k[19] * (t91 - t93) - h_ext[1];
-        let t97 = k[20] + k[7] * (-(t7 * t90) - t2 * t92 - t0 * t89) + k[17] * t86
+        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t40 * t45 - t44 * t39;
+        let t64 = t43 * t39 - t38 * t45;
+        let t65 = t38 * t44 - t43 * t40;
+        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
+        let t67 = thd[0] * t0;
+        let t68 = t38 * t41 - t36 * t39;
+        let t69 = t36 * t40 - t38 * t37;
+        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
+        let t71 = thd[0] * t1;
+        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70);
+        let t73 = thd[0]
+            * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49));
+        let t74 = t72 + t73;
+        let t75 = thd[1] * t2;
+        let t76 = thd[1] * t3;
+        let t77 = t66 * (t66 - t75 * k[16]) + t62 * (t75 * k[14] + t62)
+            + t70 * (t76 * k[0] + t70);
+        let t78 = k[14] * t62;
+        let t79 = k[16] * t66;
+        let t80 = thd[1]
+            * (t76 * t55 + t2 * (t78 - t79) + k[0] * (t3 * t70 - t75 * t49));
+        let t81 = t77 + t80;
+        let t82 = thd[2] * t7;
+        let t83 = thd[2] * t8;
+        let t84 = t66 * (t66 - t82 * k[16]) + t62 * (t62 - t82 * k[14])
+            + t70 * (t83 * k[0] + t70);
+        let t85 = thd[2]
+            * (t83 * t59 + t7 * (-t79 - t78) + k[0] * (t8 * t70 - t82 * t49));
+        let t86 = t84 + t85;
+        let t87 = t33 * (-(t42 * t74) - t68 * t81 - t69 * t86);
+        let t88 = k[7] * t87 - k[8];
+        let t89 = t33 * (-(t63 * t74) - t64 * t81 - t65 * t86);
+        let t90 = thd[0] * thd[0];
+        let t91 = thd[2] * thd[2];
+        let t92 = t8 * t91;
+        let t93 = thd[1] * thd[1];
+        let t94 = t3 * t93;
+        let t95 = k[7] * (t1 * t90) + (k[17] * t89 - k[18] * (t92 + t94)) - h_ext[0];
+        let t96 = t33 * (-(t46 * t74) - t52 * t81 - t58 * t86);
+        let t97 = k[17] * t96 - k[19] * (t92 - t94) - h_ext[1];
+        let t98 = k[20] + k[7] * (-(t7 * t91) - t2 * t93 - t0 * t90) + k[17] * t87
             - h_ext[2];
-        let t98 = tau[0]
+        let t99 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t87 + k[7] * (t0 * t88)
-                    - t50 * (t46 * (t40 * t94 + t43 * t96 + t44 * t97))));
-        let t99 = t50 * t46;
-        let t100 = t43 * t99;
-        let t101 = t46 * (k[17] * t100);
-        let t102 = t44 * t99;
-        let t103 = t46 * (t1 * k[7] - k[17] * t102);
-        let t104 = t40 * t99;
-        let t105 = t46 * (t0 * k[7] - k[17] * t104);
-        let t106 = k[7] * t102;
-        let t107 = k[9] + t50 * (t43 * t101 - t44 * t103 - t40 * t105) - t1 * t106
-            - t0 * (k[7] * t104);
-        let t108 = T::from_f64(1.0) / t107;
-        let t109 = k[18] * t104;
-        let t110 = k[19] * t100;
-        let t111 = t56 * (t52 * t101 - t67 * t103 - t63 * t105) - t3 * t106
-            + t2 * (t109 - t110);
-        let t112 = t111 * t108;
-        let t113 = t56 * t46;
-        let t114 = t67 * t113;
-        let t115 = t46 * (t3 * k[7] - k[17] * t114);
-        let t116 = t52 * t113;
-        let t117 = t46 * (t2 * k[19] - k[17] * t116);
-        let t118 = t63 * t113;
-        let t119 = t46 * (t2 * k[21] - k[17] * t118);
-        let t120 = k[7] * t114;
-        let t121 = k[18] * t118;
-        let t122 = k[19] * t116;
-        let t123 = k[22] + t56 * (-(t67 * t115) - t52 * t117 - t63 * t119) - t3 * t120
-            + t2 * (t121 - t122) - t111 * t112;
-        let t124 = T::from_f64(1.0) / t123;
-        let t125 = k[21] * t88;
-        let t126 = tau[1]
+                + (t1 * t88 + k[7] * (t0 * t89)
+                    - t50 * (t33 * (t63 * t95 + t46 * t97 + t42 * t98))));
+        let t100 = t33 * t50;
+        let t101 = t46 * t100;
+        let t102 = t33 * (k[17] * t101);
+        let t103 = t42 * t100;
+        let t104 = t33 * (t1 * k[7] - k[17] * t103);
+        let t105 = t63 * t100;
+        let t106 = t33 * (t0 * k[7] - k[17] * t105);
+        let t107 = k[7] * t103;
+        let t108 = k[9] + t50 * (t46 * t102 - t42 * t104 - t63 * t106) - t1 * t107
+            - t0 * (k[7] * t105);
+        let t109 = T::from_f64(1.0) / t108;
+        let t110 = k[18] * t105;
+        let t111 = k[19] * t101;
+        let t112 = t56 * (t52 * t102 - t68 * t104 - t64 * t106) - t3 * t107
+            + t2 * (t110 - t111);
+        let t113 = t112 * t109;
+        let t114 = t33 * t56;
+        let t115 = t68 * t114;
+        let t116 = t33 * (t3 * k[7] - k[17] * t115);
+        let t117 = t52 * t114;
+        let t118 = t33 * (t2 * k[19] - k[17] * t117);
+        let t119 = t64 * t114;
+        let t120 = t33 * (t2 * k[21] - k[17] * t119);
+        let t121 = k[7] * t115;
+        let t122 = k[18] * t119;
+        let t123 = k[19] * t117;
+        let t124 = k[22] + t56 * (-(t68 * t116) - t52 * t118 - t64 * t120) - t3 * t121
+            + t2 * (t122 - t123) - t112 * t113;
+        let t125 = T::from_f64(1.0) / t124;
+        let t126 = k[21] * t89;
+        let t127 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t125 + k[19] * t95) + t3 * t87
-                    - t56 * (t46 * (t63 * t94 + t52 * t96 + t67 * t97)))) - t98 * t112;
-        let t127 = t60 * (t58 * t101 - t68 * t103 - t64 * t105) - t8 * t106
-            + t7 * (t110 + t109);
-        let t128 = t127 * t108;
-        let t129 = t60 * (-(t68 * t115) - t58 * t117 - t64 * t119) - t8 * t120
-            + t7 * (t122 + t121) - t111 * t128;
-        let t130 = t124 * t129;
-        let t131 = t60 * t46;
-        let t132 = t68 * t131;
-        let t133 = t58 * t131;
-        let t134 = t64 * t131;
-        let t135 = k[22]
+                + (t2 * (t126 + k[19] * t96) + t3 * t88
+                    - t56 * (t33 * (t64 * t95 + t52 * t97 + t68 * t98)))) - t99 * t113;
+        let t128 = t60 * (t58 * t102 - t69 * t104 - t65 * t106) - t8 * t107
+            + t7 * (t111 + t110);
+        let t129 = t128 * t109;
+        let t130 = t60 * (-(t69 * t116) - t58 * t118 - t65 * t120) - t8 * t121
+            + t7 * (t123 + t122) - t112 * t129;
+        let t131 = t125 * t130;
+        let t132 = t33 * t60;
+        let t133 = t69 * t132;
+        let t134 = t58 * t132;
+        let t135 = t65 * t132;
+        let t136 = k[22]
             + t60
-                * (-(t68 * (t46 * (t8 * k[7] - k[17] * t132)))
-                    - t58 * (t46 * (t7 * k[23] - k[17] * t133))
-                    - t64 * (t46 * (t7 * k[21] - k[17] * t134))) - t8 * (k[7] * t132)
-            + t7 * (k[19] * t133 + k[18] * t134) - t127 * t128 - t129 * t130;
-        let t136 = T::from_f64(1.0) / t135
+                * (-(t69 * (t33 * (t8 * k[7] - k[17] * t133)))
+                    - t58 * (t33 * (t7 * k[23] - k[17] * t134))
+                    - t65 * (t33 * (t7 * k[21] - k[17] * t135))) - t8 * (k[7] * t133)
+            + t7 * (k[19] * t134 + k[18] * t135) - t128 * t129 - t130 * t131;
+        let t137 = T::from_f64(1.0) / t136
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t125 + k[23] * t95) + t8 * t87
-                        - t60 * (t46 * (t64 * t94 + t58 * t96 + t68 * t97))))
-                - t98 * t128 - t130 * t126);
-        let t137 = t124 * t126 - t130 * t136;
-        let t138 = t98 * t108 - t112 * t137 - t128 * t136;
-        let out_acc1 = t138;
-        let out_acc2 = t137;
-        let out_acc3 = t136;
-        let out_gram_z = t20;
+                    + (t7 * (t126 + k[23] * t96) + t8 * t88
+                        - t60 * (t33 * (t65 * t95 + t58 * t97 + t69 * t98))))
+                - t99 * t129 - t131 * t127);
+        let t138 = t125 * t127 - t131 * t137;
+        let t139 = t99 * t109 - t113 * t138 - t129 * t137;
+        let out_acc1 = t139;
+        let out_acc2 = t138;
+        let out_acc3 = t137;
+        let out_gram_z = t19 * t20;
         let out_height = t31;
-        let out_det_phi_x = t45;
-        let out_pd1 = t107;
-        let out_pd2 = t123;
-        let out_pd3 = t135;
+        let out_det_phi_x = -t35;
+        let out_pd1 = t108;
+        let out_pd2 = t124;
+        let out_pd3 = t136;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2983,18 +3005,18 @@ impl<T: Real> Full<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t139 = t71 + (t72 + t50 * t138);
-        let t140 = t76 + (t79 + t56 * t137);
-        let t141 = t83 + (t84 + t60 * t136);
+        let t140 = t72 + (t73 + t50 * t139);
+        let t141 = t77 + (t80 + t56 * t138);
+        let t142 = t84 + (t85 + t60 * t137);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t47, t34, t49],
-                xd: [t65, t62, t69],
+                x: [t47, t38, t49],
+                xd: [t66, t62, t70],
                 xdd: [
-                    t46 * (-(t40 * t139) - t63 * t140 - t64 * t141),
-                    t46 * (-(t43 * t139) - t52 * t140 - t58 * t141),
-                    t46 * (-(t44 * t139) - t67 * t140 - t68 * t141),
+                    t33 * (-(t63 * t140) - t64 * t141 - t65 * t142),
+                    t33 * (-(t46 * t140) - t52 * t141 - t58 * t142),
+                    t33 * (-(t42 * t140) - t68 * t141 - t69 * t142),
                 ],
             },
         ))
@@ -3004,7 +3026,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
         let k = &self.k;
@@ -3014,109 +3037,110 @@ impl<T: Real> Full<T> {
         let t3 = th[1].sin();
         let t4 = th[1].cos();
         let t5 = k[26] + k[0] * t4;
-        let t6 = -(T::from_f64(0.5) * t5) - t2;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = k[26] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t5;
-        let t12 = -(T::from_f64(0.5) * t9) - t2;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t3;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
+        let t6 = T::from_f64(0.8660254037844386) * t5;
+        let t7 = k[0] * t0;
+        let t8 = th[2].sin();
+        let t9 = th[2].cos();
+        let t10 = t7 - k[0] * t8;
+        let t11 = k[26] + k[0] * t9;
+        let t12 = T::from_f64(0.8660254037844386) * t11;
+        let t13 = t7 - k[0] * t3;
+        let t14 = t6 * t10 + t12 * t13;
+        let t15 = -(T::from_f64(0.5) * t11) - t2;
+        let t16 = -(T::from_f64(0.5) * t5) - t2;
+        let t17 = t13 * t15 - t16 * t10;
+        let t18 = -(t12 * t16) - t6 * t15;
+        let t19 = t18 * t18;
+        let t20 = t14 * t14 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[24] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t2 + t33;
-        let t35 = t30 - t13 * t32;
-        let t36 = t35 - t15;
-        let t37 = t0 * (k[11] + k[0] * t34) + k[0] * (t1 * t36);
-        let t38 = t35 - t17;
-        let t39 = t33 - t12;
-        let t40 = t33 - t6;
-        let t41 = t35 - t16;
-        let t42 = t38 * t39 - t40 * t41;
-        let t43 = t29 - t19 * t32;
-        let t44 = t43 - t11;
-        let t45 = t10 + t43;
-        let t46 = t44 * t41 - t38 * t45;
-        let t47 = t40 * t45 - t44 * t39;
-        let t48 = t33 * t46 + t43 * t42 + t35 * t47;
-        let t49 = T::from_f64(1.0) / t48;
-        let t50 = t37 * t49;
-        let t51 = t42 * t50;
-        let t52 = t49 * (k[17] * t51);
-        let t53 = t47 * t50;
-        let t54 = t49 * (t1 * k[7] - k[17] * t53);
-        let t55 = t46 * t50;
-        let t56 = t49 * (t0 * k[7] - k[17] * t55);
-        let t57 = k[7] * t53;
-        let t58 = k[11] - k[16] * t34;
-        let t59 = k[14] * t43;
-        let t60 = t3 * (t58 + t59) + k[0] * (t4 * t36);
-        let t61 = t33 * t41 - t35 * t39;
-        let t62 = t43 * t39 - t33 * t45;
-        let t63 = t35 * t45 - t43 * t41;
-        let t64 = k[18] * t55;
-        let t65 = k[19] * t51;
-        let t66 = t60 * (t61 * t52 - t62 * t54 - t63 * t56) - t4 * t57
-            + t3 * (t64 - t65);
-        let t67 = t7 * (t58 - t59) + k[0] * (t8 * t36);
-        let t68 = t35 * t40 - t33 * t38;
-        let t69 = t33 * t44 - t43 * t40;
-        let t70 = t43 * t38 - t35 * t44;
-        let t71 = t67 * (t68 * t52 - t69 * t54 - t70 * t56) - t8 * t57
-            + t7 * (t65 + t64);
-        let t72 = t60 * t49;
-        let t73 = t62 * t72;
-        let t74 = t49 * (t4 * k[7] - k[17] * t73);
-        let t75 = t61 * t72;
-        let t76 = t49 * (t3 * k[19] - k[17] * t75);
-        let t77 = t63 * t72;
-        let t78 = t49 * (t3 * k[21] - k[17] * t77);
-        let t79 = k[7] * t73;
-        let t80 = k[18] * t77;
-        let t81 = k[19] * t75;
-        let t82 = t67 * (-(t69 * t74) - t68 * t76 - t70 * t78) - t8 * t79
-            + t7 * (t81 + t80);
-        let t83 = t67 * t49;
-        let t84 = t69 * t83;
-        let t85 = t68 * t83;
-        let t86 = t70 * t83;
-        let out_a11 = k[9] + t37 * (t42 * t52 - t47 * t54 - t46 * t56) - t1 * t57
-            - t0 * (k[7] * t55);
-        let out_a12 = t66;
-        let out_a13 = t71;
-        let out_a21 = t66;
-        let out_a22 = k[22] + t60 * (-(t62 * t74) - t61 * t76 - t63 * t78) - t4 * t79
-            + t3 * (t80 - t81);
-        let out_a23 = t82;
-        let out_a31 = t71;
-        let out_a32 = t82;
+        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
+        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
+        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = k[24] * (t20 * t20);
+        let t29 = t6 * t25 - t12 * t26;
+        let t30 = t13 * t25 + t10 * t26;
+        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
+        let t32 = t28 - t31;
+        let t33 = (t20 * t32).sqrt() * t18.sign();
+        let t34 = t21 * t33;
+        let t35 = t21 * (t27 - t14 * t34);
+        let t36 = t2 + t35;
+        let t37 = t21 * (t30 - t18 * t34);
+        let t38 = t37 - t7;
+        let t39 = t0 * (k[11] + k[0] * t36) + k[0] * (t1 * t38);
+        let t40 = t37 - t13;
+        let t41 = t35 - t15;
+        let t42 = t35 - t16;
+        let t43 = t37 - t10;
+        let t44 = t40 * t41 - t42 * t43;
+        let t45 = t33 * (T::from_f64(1.0) / (t31 - t28));
+        let t46 = t45 * t39;
+        let t47 = t44 * t46;
+        let t48 = t45 * (k[17] * t47);
+        let t49 = t21 * (t29 - t17 * t34);
+        let t50 = t12 + t49;
+        let t51 = t49 - t6;
+        let t52 = t42 * t50 - t51 * t41;
+        let t53 = t52 * t46;
+        let t54 = t45 * (t1 * k[7] - k[17] * t53);
+        let t55 = t51 * t43 - t40 * t50;
+        let t56 = t55 * t46;
+        let t57 = t45 * (t0 * k[7] - k[17] * t56);
+        let t58 = k[7] * t53;
+        let t59 = k[11] - k[16] * t36;
+        let t60 = k[14] * t49;
+        let t61 = t3 * (t59 + t60) + k[0] * (t4 * t38);
+        let t62 = t35 * t43 - t37 * t41;
+        let t63 = t49 * t41 - t35 * t50;
+        let t64 = t37 * t50 - t49 * t43;
+        let t65 = k[18] * t56;
+        let t66 = k[19] * t47;
+        let t67 = t61 * (t62 * t48 - t63 * t54 - t64 * t57) - t4 * t58
+            + t3 * (t65 - t66);
+        let t68 = t8 * (t59 - t60) + k[0] * (t9 * t38);
+        let t69 = t37 * t42 - t35 * t40;
+        let t70 = t35 * t51 - t49 * t42;
+        let t71 = t49 * t40 - t37 * t51;
+        let t72 = t68 * (t69 * t48 - t70 * t54 - t71 * t57) - t9 * t58
+            + t8 * (t66 + t65);
+        let t73 = t45 * t61;
+        let t74 = t63 * t73;
+        let t75 = t45 * (t4 * k[7] - k[17] * t74);
+        let t76 = t62 * t73;
+        let t77 = t45 * (t3 * k[19] - k[17] * t76);
+        let t78 = t64 * t73;
+        let t79 = t45 * (t3 * k[21] - k[17] * t78);
+        let t80 = k[7] * t74;
+        let t81 = k[18] * t78;
+        let t82 = k[19] * t76;
+        let t83 = t68 * (-(t70 * t75) - t69 * t77 - t71 * t79) - t9 * t80
+            + t8 * (t82 + t81);
+        let t84 = t45 * t68;
+        let t85 = t70 * t84;
+        let t86 = t69 * t84;
+        let t87 = t71 * t84;
+        let out_a11 = k[9] + t39 * (t44 * t48 - t52 * t54 - t55 * t57) - t1 * t58
+            - t0 * (k[7] * t56);
+        let out_a12 = t67;
+        let out_a13 = t72;
+        let out_a21 = t67;
+        let out_a22 = k[22] + t61 * (-(t63 * t75) - t62 * t77 - t64 * t79) - t4 * t80
+            + t3 * (t81 - t82);
+        let out_a23 = t83;
+        let out_a31 = t72;
+        let out_a32 = t83;
         let out_a33 = k[22]
-            + t67
-                * (-(t69 * (t49 * (t8 * k[7] - k[17] * t84)))
-                    - t68 * (t49 * (t7 * k[23] - k[17] * t85))
-                    - t70 * (t49 * (t7 * k[21] - k[17] * t86))) - t8 * (k[7] * t84)
-            + t7 * (k[19] * t85 + k[18] * t86);
-        let out_gram_z = t20;
-        let out_height = t31;
-        let out_det_phi_x = t48;
+            + t68
+                * (-(t70 * (t45 * (t9 * k[7] - k[17] * t85)))
+                    - t69 * (t45 * (t8 * k[23] - k[17] * t86))
+                    - t71 * (t45 * (t8 * k[21] - k[17] * t87))) - t9 * (k[7] * t85)
+            + t8 * (k[19] * t86 + k[18] * t87);
+        let out_gram_z = t19 * t20;
+        let out_height = t32;
+        let out_det_phi_x = -t34;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
@@ -3167,128 +3191,127 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
         let k = &self.k;
         let t0 = th[1].sin();
         let t1 = th[1].cos();
         let t2 = k[26] + k[0] * t1;
-        let t3 = th[0].sin();
-        let t4 = th[0].cos();
-        let t5 = k[26] + k[0] * t4;
-        let t6 = -(T::from_f64(0.5) * t2) - t5;
+        let t3 = T::from_f64(0.8660254037844386) * t2;
+        let t4 = th[0].sin();
+        let t5 = th[0].cos();
+        let t6 = k[0] * t4;
         let t7 = th[2].sin();
         let t8 = th[2].cos();
-        let t9 = k[26] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t2;
-        let t12 = -(T::from_f64(0.5) * t9) - t5;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t3;
-        let t16 = k[0] * t7;
-        let t17 = t15 - t16;
-        let t18 = k[0] * t0;
-        let t19 = t15 - t18;
-        let t20 = t11 * t17 + t10 * t19;
-        let t21 = t19 * t12 - t6 * t17;
-        let t22 = t14 * (t20 * t20 + t21 * t21 + t14);
-        let t23 = T::from_f64(1.0) / t22;
-        let t24 = t14 * t23;
-        let t25 = t12 * t12 + t10 * t10 + t17 * t17;
-        let t26 = t6 * t6 + t11 * t11 + t19 * t19;
-        let t27 = t6 * t12 - t11 * t10 + t19 * t17;
-        let t28 = t24 * (T::from_f64(0.5) * t25 * (t26 - t27));
-        let t29 = t24 * (T::from_f64(0.5) * t26 * (t25 - t27));
-        let t30 = t6 * t28 + t12 * t29;
-        let t31 = t11 * t28 - t10 * t29;
-        let t32 = t19 * t28 + t17 * t29;
-        let t33 = k[24] - (t30 * t30 + t31 * t31 + t32 * t32);
-        let t34 = t13 * (t23 * t33).sqrt();
-        let t35 = t30 - t20 * t34;
-        let t36 = t31 - t21 * t34;
-        let t37 = t36 - t11;
-        let t38 = t32 - t13 * t34;
-        let t39 = t38 - t17;
-        let t40 = t38 - t19;
-        let t41 = t10 + t36;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t35 - t12;
-        let t44 = t35 - t6;
-        let t45 = t40 * t43 - t44 * t39;
-        let t46 = t44 * t41 - t37 * t43;
-        let t47 = t35 * t42 + t36 * t45 + t38 * t46;
-        let t48 = T::from_f64(1.0) / t47;
-        let t49 = t5 + t35;
-        let t50 = t38 - t15;
-        let t51 = thd[0] * (t3 * (k[11] + k[0] * t49) + k[0] * (t4 * t50));
-        let t52 = k[11] - k[16] * t49;
-        let t53 = k[14] * t36;
-        let t54 = thd[1] * (t0 * (t52 + t53) + k[0] * (t1 * t50));
-        let t55 = thd[2] * (t7 * (t52 - t53) + k[0] * (t8 * t50));
-        let t56 = t48
-            * (-(t45 * t51) - (t35 * t39 - t38 * t43) * t54
-                - (t38 * t44 - t35 * t40) * t55);
-        let t57 = t48
-            * (-(t42 * t51) - (t38 * t41 - t36 * t39) * t54
-                - (t36 * t40 - t38 * t37) * t55);
-        let t58 = t48
-            * (-(t46 * t51) - (t36 * t43 - t35 * t41) * t54
-                - (t35 * t37 - t36 * t44) * t55);
-        let t59 = k[0] * (thd[0] * t3);
-        let t60 = t59 + t57;
-        let t61 = k[41] * t60 - t59;
-        let t62 = k[41] * t56;
-        let t63 = k[0] * (thd[0] * t4);
-        let t64 = t63 + t58;
-        let t65 = k[41] * t64 - t63;
-        let t66 = k[42] * t60;
-        let t67 = k[42] * t56;
-        let t68 = k[42] * t64;
-        let t69 = k[0] * (thd[1] * t0);
-        let t70 = T::from_f64(0.5) * t69;
-        let t71 = t57 - t70;
-        let t72 = t70 + k[41] * t71;
-        let t73 = T::from_f64(0.8660254037844386) * t69;
-        let t74 = t73 + t56;
-        let t75 = k[41] * t74 - t73;
-        let t76 = k[0] * (thd[1] * t1);
-        let t77 = t76 + t58;
-        let t78 = k[41] * t77 - t76;
-        let t79 = k[42] * t71;
-        let t80 = k[42] * t74;
-        let t81 = k[42] * t77;
-        let t82 = k[0] * (thd[2] * t7);
-        let t83 = T::from_f64(0.5) * t82;
-        let t84 = t57 - t83;
-        let t85 = t83 + k[41] * t84;
-        let t86 = T::from_f64(0.8660254037844386) * t82;
-        let t87 = t56 - t86;
-        let t88 = t86 + k[41] * t87;
-        let t89 = k[0] * (thd[2] * t8);
-        let t90 = t89 + t58;
-        let t91 = k[41] * t90 - t89;
-        let t92 = k[42] * t84;
-        let t93 = k[42] * t87;
-        let t94 = k[42] * t90;
+        let t9 = k[0] * t7;
+        let t10 = t6 - t9;
+        let t11 = k[26] + k[0] * t8;
+        let t12 = T::from_f64(0.8660254037844386) * t11;
+        let t13 = k[0] * t0;
+        let t14 = t6 - t13;
+        let t15 = t3 * t10 + t12 * t14;
+        let t16 = k[26] + k[0] * t5;
+        let t17 = -(T::from_f64(0.5) * t11) - t16;
+        let t18 = -(T::from_f64(0.5) * t2) - t16;
+        let t19 = t14 * t17 - t18 * t10;
+        let t20 = -(t12 * t18) - t3 * t17;
+        let t21 = t20 * t20;
+        let t22 = t15 * t15 + t19 * t19 + t21;
+        let t23 = k[24] * (t22 * t22);
+        let t24 = t17 * t17 + t12 * t12 + t10 * t10;
+        let t25 = t18 * t18 + t3 * t3 + t14 * t14;
+        let t26 = t18 * t17 - t3 * t12 + t14 * t10;
+        let t27 = T::from_f64(0.5) * t24 * (t25 - t26);
+        let t28 = T::from_f64(0.5) * t25 * (t24 - t26);
+        let t29 = t18 * t27 + t17 * t28;
+        let t30 = t3 * t27 - t12 * t28;
+        let t31 = t14 * t27 + t10 * t28;
+        let t32 = t29 * t29 + t30 * t30 + t31 * t31;
+        let t33 = t23 - t32;
+        let t34 = (t22 * t33).sqrt() * t20.sign();
+        let t35 = t34 * (T::from_f64(1.0) / (t32 - t23));
+        let t36 = T::from_f64(1.0) / t22;
+        let t37 = t36 * t34;
+        let t38 = t36 * (t31 - t20 * t37);
+        let t39 = t38 - t14;
+        let t40 = t36 * (t29 - t15 * t37);
+        let t41 = t40 - t17;
+        let t42 = t40 - t18;
+        let t43 = t38 - t10;
+        let t44 = t16 + t40;
+        let t45 = t38 - t6;
+        let t46 = thd[0] * (t4 * (k[11] + k[0] * t44) + k[0] * (t5 * t45));
+        let t47 = k[11] - k[16] * t44;
+        let t48 = t36 * (t30 - t19 * t37);
+        let t49 = k[14] * t48;
+        let t50 = thd[1] * (t0 * (t47 + t49) + k[0] * (t1 * t45));
+        let t51 = thd[2] * (t7 * (t47 - t49) + k[0] * (t8 * t45));
+        let t52 = t35
+            * (-((t39 * t41 - t42 * t43) * t46) - (t40 * t43 - t38 * t41) * t50
+                - (t38 * t42 - t40 * t39) * t51);
+        let t53 = t48 - t3;
+        let t54 = t12 + t48;
+        let t55 = t35
+            * (-((t53 * t43 - t39 * t54) * t46) - (t38 * t54 - t48 * t43) * t50
+                - (t48 * t39 - t38 * t53) * t51);
+        let t56 = t35
+            * (-((t42 * t54 - t53 * t41) * t46) - (t48 * t41 - t40 * t54) * t50
+                - (t40 * t53 - t48 * t42) * t51);
+        let t57 = k[0] * (thd[0] * t4);
+        let t58 = t57 + t55;
+        let t59 = k[41] * t58 - t57;
+        let t60 = k[41] * t52;
+        let t61 = k[0] * (thd[0] * t5);
+        let t62 = t61 + t56;
+        let t63 = k[41] * t62 - t61;
+        let t64 = k[42] * t58;
+        let t65 = k[42] * t52;
+        let t66 = k[42] * t62;
+        let t67 = k[0] * (thd[1] * t0);
+        let t68 = T::from_f64(0.5) * t67;
+        let t69 = t55 - t68;
+        let t70 = t68 + k[41] * t69;
+        let t71 = T::from_f64(0.8660254037844386) * t67;
+        let t72 = t71 + t52;
+        let t73 = k[41] * t72 - t71;
+        let t74 = k[0] * (thd[1] * t1);
+        let t75 = t74 + t56;
+        let t76 = k[41] * t75 - t74;
+        let t77 = k[42] * t69;
+        let t78 = k[42] * t72;
+        let t79 = k[42] * t75;
+        let t80 = k[0] * (thd[2] * t7);
+        let t81 = T::from_f64(0.5) * t80;
+        let t82 = t55 - t81;
+        let t83 = t81 + k[41] * t82;
+        let t84 = T::from_f64(0.8660254037844386) * t80;
+        let t85 = t52 - t84;
+        let t86 = t84 + k[41] * t85;
+        let t87 = k[0] * (thd[2] * t8);
+        let t88 = t87 + t56;
+        let t89 = k[41] * t88 - t87;
+        let t90 = k[42] * t82;
+        let t91 = k[42] * t85;
+        let t92 = k[42] * t88;
         let out_kinetic = thd[2] * (thd[2] * k[40])
             + (thd[1] * (thd[1] * k[40])
                 + (thd[0] * (thd[0] * k[40])
-                    + k[38] * (t56 * t56 + t57 * t57 + t58 * t58)))
-            + k[43] * (t61 * t61 + t62 * t62 + t65 * t65)
-            + k[44] * (t66 * t66 + t67 * t67 + t68 * t68)
-            + k[43] * (t72 * t72 + t75 * t75 + t78 * t78)
-            + k[44] * (t79 * t79 + t80 * t80 + t81 * t81)
-            + k[43] * (t85 * t85 + t88 * t88 + t91 * t91)
-            + k[44] * (t92 * t92 + t93 * t93 + t94 * t94);
+                    + k[38] * (t52 * t52 + t55 * t55 + t56 * t56)))
+            + k[43] * (t59 * t59 + t60 * t60 + t63 * t63)
+            + k[44] * (t64 * t64 + t65 * t65 + t66 * t66)
+            + k[43] * (t70 * t70 + t73 * t73 + t76 * t76)
+            + k[44] * (t77 * t77 + t78 * t78 + t79 * t79)
+            + k[43] * (t83 * t83 + t86 * t86 + t89 * t89)
+            + k[44] * (t90 * t90 + t91 * t91 + t92 * t92);
         let out_potential = k[36]
-            * (k[37] * t50 - k[39] * t3 + k[35] * (k[41] * (t15 + t50) - t15)
-                - k[39] * t0 + k[35] * (k[41] * (t18 + t50) - t18) - k[39] * t7
-                + k[35] * (k[41] * (t16 + t50) - t16));
-        let out_gram_z = t22;
+            * (k[37] * t45 - k[39] * t4 + k[35] * (k[41] * (t6 + t45) - t6) - k[39] * t0
+                + k[35] * (k[41] * (t13 + t45) - t13) - k[39] * t7
+                + k[35] * (k[41] * (t9 + t45) - t9));
+        let out_gram_z = t21 * t22;
         let out_height = t33;
-        let out_det_phi_x = t47;
+        let out_det_phi_x = -t37;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -3332,277 +3355,274 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
-        let t2 = k[0] * t1;
-        let t3 = k[45] - t2;
-        let t4 = s.th[1].sin();
-        let t5 = s.th[1].cos();
-        let t6 = t3 - t5 * k[16];
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = k[12] + t8 * k[14];
-        let t10 = k[12] + t5 * k[14];
-        let t11 = t3 - t8 * k[16];
-        let t12 = t9 * t6 + t10 * t11;
-        let t13 = t12 * t12;
-        let t14 = k[0] * (t0 - t7);
-        let t15 = k[0] * (t0 - t4);
-        let t16 = t10 * t14 + t9 * t15;
-        let t17 = t15 * t11 - t6 * t14;
-        let t18 = t13 * (t16 * t16 + t17 * t17 + t13);
-        let t19 = T::from_f64(1.0) / t18;
-        let t20 = t13 * t19;
-        let t21 = t4 - t7;
-        let t22 = k[28] * (t4 * t7);
-        let t23 = t20
-            * ((T::from_f64(0.5) * (t11 * t11 + t9 * t9)
-                + T::from_f64(0.5) * (t14 * t14))
-                * (t5 * (k[46] + (t1 + t8) * k[47])
-                    + (t0 * (t21 * k[48]) + (k[49] - k[47] * (t1 * t8) - t22))));
-        let t24 = t20
-            * ((T::from_f64(0.5) * (t6 * t6 + t10 * t10)
-                + T::from_f64(0.5) * (t15 * t15))
-                * (t8 * (k[46] + (t1 + t5) * k[47])
-                    + (t0 * (k[28] * t21) + (k[49] - k[47] * (t1 * t5) - t22))));
-        let t25 = t6 * t23 + t11 * t24;
-        let t26 = -t12;
-        let t27 = t10 * t23 - t9 * t24;
-        let t28 = t15 * t23 + t14 * t24;
-        let t29 = k[24] - (t25 * t25 + t27 * t27 + t28 * t28);
-        let t30 = t26 * (t19 * t29).sqrt();
-        let t31 = t25 - t16 * t30;
-        let t32 = t27 - t17 * t30;
-        let t33 = t32 - t10;
-        let t34 = t28 - t26 * t30;
-        let t35 = t34 - t14;
-        let t36 = t33 * t35;
-        let t37 = t34 - t15;
-        let t38 = t9 + t32;
-        let t39 = t37 * t38;
-        let t40 = t36 - t39;
-        let t41 = t31 - t11;
-        let t42 = t37 * t41;
-        let t43 = t31 - t6;
-        let t44 = t43 * t35;
-        let t45 = t42 - t44;
-        let t46 = t43 * t38;
-        let t47 = t33 * t41;
-        let t48 = t46 - t47;
-        let t49 = t31 * t40 + t32 * t45 + t34 * t48;
-        let t50 = T::from_f64(1.0) / t49;
-        let t51 = t47 - t46;
-        let t52 = t44 - t42;
-        let t53 = k[26] + t2 + t31;
-        let t54 = k[11] + k[0] * t53;
-        let t55 = t34 - k[0] * t0;
-        let t56 = t0 * t54 + k[0] * (t1 * t55);
-        let t57 = s.thd[0] * t56;
-        let t58 = t31 * t35 - t34 * t41;
-        let t59 = k[11] - k[16] * t53;
-        let t60 = k[14] * t32;
-        let t61 = t59 + t60;
-        let t62 = t4 * t61 + k[0] * (t5 * t55);
-        let t63 = s.thd[1] * t62;
-        let t64 = t34 * t43 - t31 * t37;
-        let t65 = t59 - t60;
-        let t66 = t7 * t65 + k[0] * (t8 * t55);
-        let t67 = s.thd[2] * t66;
-        let t68 = t50 * (t52 * t57 - t58 * t63 - t64 * t67);
-        let t69 = t39 - t36;
-        let t70 = t34 * t38 - t32 * t35;
-        let t71 = t32 * t37 - t34 * t33;
-        let t72 = t50 * (t69 * t57 - t70 * t63 - t71 * t67);
-        let t73 = s.thd[0] * t0;
-        let t74 = t32 * t41 - t31 * t38;
-        let t75 = t31 * t33 - t32 * t43;
-        let t76 = t50 * (t51 * t57 - t74 * t63 - t75 * t67);
-        let t77 = s.thd[0] * t1;
-        let t78 = t68 * t68 + t72 * (t73 * k[0] + t72) + t76 * (t77 * k[0] + t76)
-            + (s.thdd[0] * t56
+        let t0 = s.th[1].sin();
+        let t1 = s.th[1].cos();
+        let t2 = k[12] + t1 * k[14];
+        let t3 = s.th[0].sin();
+        let t4 = s.th[0].cos();
+        let t5 = s.th[2].sin();
+        let t6 = s.th[2].cos();
+        let t7 = k[0] * (t3 - t5);
+        let t8 = k[12] + t6 * k[14];
+        let t9 = k[0] * (t3 - t0);
+        let t10 = t2 * t7 + t8 * t9;
+        let t11 = k[0] * t4;
+        let t12 = k[45] - t11;
+        let t13 = t12 - t6 * k[16];
+        let t14 = t12 - t1 * k[16];
+        let t15 = t9 * t13 - t14 * t7;
+        let t16 = t8 * t14 + t2 * t13;
+        let t17 = t16 * t16;
+        let t18 = t10 * t10 + t15 * t15 + t17;
+        let t19 = k[24] * (t18 * t18);
+        let t20 = t0 - t5;
+        let t21 = k[28] * (t0 * t5);
+        let t22 = (T::from_f64(0.5) * (t13 * t13 + t8 * t8)
+            + T::from_f64(0.5) * (t7 * t7))
+            * (t1 * (k[46] + (t4 + t6) * k[47])
+                + (t3 * (t20 * k[48]) + (k[49] - k[47] * (t4 * t6) - t21)));
+        let t23 = (T::from_f64(0.5) * (t14 * t14 + t2 * t2)
+            + T::from_f64(0.5) * (t9 * t9))
+            * (t6 * (k[46] + (t4 + t1) * k[47])
+                + (t3 * (k[28] * t20) + (k[49] - k[47] * (t4 * t1) - t21)));
+        let t24 = t14 * t22 + t13 * t23;
+        let t25 = t2 * t22 - t8 * t23;
+        let t26 = t9 * t22 + t7 * t23;
+        let t27 = t24 * t24 + t25 * t25 + t26 * t26;
+        let t28 = t19 - t27;
+        let t29 = -t16;
+        let t30 = (t18 * t28).sqrt() * t29.sign();
+        let t31 = t30 * (T::from_f64(1.0) / (t27 - t19));
+        let t32 = T::from_f64(1.0) / t18;
+        let t33 = t32 * t30;
+        let t34 = t32 * (t25 - t15 * t33);
+        let t35 = t34 - t2;
+        let t36 = t32 * (t24 - t10 * t33);
+        let t37 = t36 - t13;
+        let t38 = t35 * t37;
+        let t39 = t36 - t14;
+        let t40 = t8 + t34;
+        let t41 = t39 * t40;
+        let t42 = t38 - t41;
+        let t43 = t32 * (t26 - t29 * t33);
+        let t44 = t43 - t7;
+        let t45 = t39 * t44;
+        let t46 = t43 - t9;
+        let t47 = t46 * t37;
+        let t48 = t45 - t47;
+        let t49 = k[26] + t11 + t36;
+        let t50 = k[11] + k[0] * t49;
+        let t51 = t43 - k[0] * t3;
+        let t52 = t3 * t50 + k[0] * (t4 * t51);
+        let t53 = s.thd[0] * t52;
+        let t54 = t36 * t44 - t43 * t37;
+        let t55 = k[11] - k[16] * t49;
+        let t56 = k[14] * t34;
+        let t57 = t55 + t56;
+        let t58 = t0 * t57 + k[0] * (t1 * t51);
+        let t59 = s.thd[1] * t58;
+        let t60 = t43 * t39 - t36 * t46;
+        let t61 = t55 - t56;
+        let t62 = t5 * t61 + k[0] * (t6 * t51);
+        let t63 = s.thd[2] * t62;
+        let t64 = t31 * (t48 * t53 - t54 * t59 - t60 * t63);
+        let t65 = t46 * t40;
+        let t66 = t35 * t44;
+        let t67 = t65 - t66;
+        let t68 = t43 * t40 - t34 * t44;
+        let t69 = t34 * t46 - t43 * t35;
+        let t70 = t31 * (t67 * t53 - t68 * t59 - t69 * t63);
+        let t71 = s.thd[0] * t3;
+        let t72 = t34 * t37 - t36 * t40;
+        let t73 = t36 * t35 - t34 * t39;
+        let t74 = t31 * (t42 * t53 - t72 * t59 - t73 * t63);
+        let t75 = s.thd[0] * t4;
+        let t76 = t64 * t64 + t70 * (t71 * k[0] + t70) + t74 * (t75 * k[0] + t74)
+            + (s.thdd[0] * t52
                 + s.thd[0]
-                    * (t77 * t54 + t0 * (k[0] * t72) + k[0] * (t1 * t76 - t73 * t55)));
-        let t79 = s.thd[1] * t4;
-        let t80 = s.thd[1] * t5;
-        let t81 = k[14] * t68;
-        let t82 = k[16] * t72;
-        let t83 = t72 * (t72 - t79 * k[16]) + t68 * (t79 * k[14] + t68)
-            + t76 * (t80 * k[0] + t76)
-            + (s.thdd[1] * t62
+                    * (t75 * t50 + t3 * (k[0] * t70) + k[0] * (t4 * t74 - t71 * t51)));
+        let t77 = s.thd[1] * t0;
+        let t78 = s.thd[1] * t1;
+        let t79 = k[14] * t64;
+        let t80 = k[16] * t70;
+        let t81 = t70 * (t70 - t77 * k[16]) + t64 * (t77 * k[14] + t64)
+            + t74 * (t78 * k[0] + t74)
+            + (s.thdd[1] * t58
                 + s.thd[1]
-                    * (t80 * t61 + t4 * (t81 - t82) + k[0] * (t5 * t76 - t79 * t55)));
-        let t84 = s.thd[2] * t7;
-        let t85 = s.thd[2] * t8;
-        let t86 = t72 * (t72 - t84 * k[16]) + t68 * (t68 - t84 * k[14])
-            + t76 * (t85 * k[0] + t76)
-            + (s.thdd[2] * t66
+                    * (t78 * t57 + t0 * (t79 - t80) + k[0] * (t1 * t74 - t77 * t51)));
+        let t82 = s.thd[2] * t5;
+        let t83 = s.thd[2] * t6;
+        let t84 = t70 * (t70 - t82 * k[16]) + t64 * (t64 - t82 * k[14])
+            + t74 * (t83 * k[0] + t74)
+            + (s.thdd[2] * t62
                 + s.thd[2]
-                    * (t85 * t65 - t7 * (t82 + t81) + k[0] * (t8 * t76 - t84 * t55)));
-        let t87 = t50 * (t51 * t78 - t74 * t83 - t75 * t86);
-        let t88 = t56 * t50;
-        let t89 = t48 * t88;
-        let t90 = t50 * (t69 * t78 - t70 * t83 - t71 * t86);
-        let t91 = t40 * t88;
-        let t92 = t87 * t89 + t90 * t91;
-        let t93 = t50 * (t52 * t78 - t58 * t83 - t64 * t86);
-        let t94 = t45 * t88;
-        let t95 = t93 * t94;
-        let t96 = t92 + t95;
-        let t97 = T::from_f64(0.5) * (T::from_f64(2.0) * -t96) - k[36] * t89;
-        let t98 = s.thdd[1] * t4;
-        let t99 = s.thd[2] * s.thd[2];
-        let t100 = s.thdd[2] * t7 + t8 * t99;
-        let t101 = s.thd[1] * s.thd[1];
-        let t102 = t5 * t101;
-        let t103 = t98 + t100 + t102;
-        let t104 = t103 * t91;
-        let t105 = s.thdd[0] * t1
-            + (s.thdd[1] * t5 + (s.thdd[2] * t8 - t7 * t99) - t4 * t101);
-        let t106 = s.thd[0] * s.thd[0];
-        let t107 = t0 * t106;
-        let t108 = s.thdd[0] * t0 + t1 * t106;
-        let t109 = s.thdd[0] * k[0] - (t105 - t107) * t89 - t108 * t91;
-        let t110 = t100 - t98 - t102;
-        let t111 = t110 * t94;
-        let t112 = k[0] * (t0 * t90 + t1 * t87);
-        let t113 = t112 - t92 - t96 - t96 - t95;
+                    * (t83 * t61 - t5 * (t80 + t79) + k[0] * (t6 * t74 - t82 * t51)));
+        let t85 = t31 * (t42 * t76 - t72 * t81 - t73 * t84);
+        let t86 = t31 * t52;
+        let t87 = (t41 - t38) * t86;
+        let t88 = t31 * (t67 * t76 - t68 * t81 - t69 * t84);
+        let t89 = (t66 - t65) * t86;
+        let t90 = t85 * t87 + t88 * t89;
+        let t91 = t31 * (t48 * t76 - t54 * t81 - t60 * t84);
+        let t92 = (t47 - t45) * t86;
+        let t93 = t91 * t92;
+        let t94 = t90 + t93;
+        let t95 = T::from_f64(0.5) * (T::from_f64(2.0) * -t94) - k[36] * t87;
+        let t96 = s.thdd[1] * t0;
+        let t97 = s.thd[2] * s.thd[2];
+        let t98 = s.thdd[2] * t5 + t6 * t97;
+        let t99 = s.thd[1] * s.thd[1];
+        let t100 = t1 * t99;
+        let t101 = t96 + t98 + t100;
+        let t102 = t101 * t89;
+        let t103 = s.thdd[0] * t4
+            + (s.thdd[1] * t1 + (s.thdd[2] * t6 - t5 * t97) - t0 * t99);
+        let t104 = s.thd[0] * s.thd[0];
+        let t105 = t3 * t104;
+        let t106 = s.thdd[0] * t3 + t4 * t104;
+        let t107 = s.thdd[0] * k[0] - (t103 - t105) * t87 - t106 * t89;
+        let t108 = t98 - t96 - t100;
+        let t109 = t108 * t92;
+        let t110 = k[0] * (t3 * t88 + t4 * t85);
+        let t111 = t110 - t90 - t94 - t94 - t93;
+        let t112 = k[42] * t109;
+        let t113 = k[42] * t107;
         let t114 = k[42] * t111;
-        let t115 = k[42] * t109;
-        let t116 = k[42] * t113;
-        let t117 = k[42] * t104;
-        let t118 = t62 * t50;
-        let t119 = t74 * t118;
-        let t120 = t70 * t118;
-        let t121 = t87 * t119 + t90 * t120;
-        let t122 = t58 * t118;
-        let t123 = t93 * t122;
-        let t124 = t121 + t123;
-        let t125 = T::from_f64(0.5) * (T::from_f64(2.0) * -t124) - k[36] * t119;
-        let t126 = s.thdd[1] * k[16] + t103 * t120;
-        let t127 = t107 - t105;
-        let t128 = t127 * t119 - t108 * t120;
-        let t129 = t110 * t122;
-        let t130 = T::from_f64(0.5) * (k[0] * (t4 * t90));
-        let t131 = T::from_f64(0.8660254037844386) * (k[0] * (t4 * t93))
-            + k[0] * (t5 * t87);
-        let t132 = t131 - t130 - t121 - t124 - t124 - t123;
-        let t133 = k[42] * t129;
-        let t134 = k[42] * t128;
-        let t135 = k[42] * t132;
-        let t136 = k[42] * t126;
-        let t137 = t66 * t50;
-        let t138 = t75 * t137;
-        let t139 = t71 * t137;
-        let t140 = t87 * t138 + t90 * t139;
-        let t141 = t64 * t137;
-        let t142 = t93 * t141;
-        let t143 = t140 + t142;
-        let t144 = T::from_f64(0.5) * (T::from_f64(2.0) * -t143) - k[36] * t138;
-        let t145 = s.thdd[2] * k[16] + t103 * t139;
-        let t146 = t127 * t138 - t108 * t139;
-        let t147 = s.thdd[2] * k[14] + t110 * t141;
-        let t148 = T::from_f64(0.8660254037844386) * (k[0] * (t7 * t93))
-            + T::from_f64(0.5) * (k[0] * (t7 * t90));
-        let t149 = k[0] * (t8 * t87);
-        let t150 = t149 - t148 - t140 - t143 - t143 - t142;
-        let t151 = k[42] * t147;
-        let t152 = k[42] * t146;
-        let t153 = k[42] * t150;
-        let t154 = k[42] * t145;
-        let out_y1_1 = t97;
-        let out_y1_2 = t97;
+        let t115 = k[42] * t102;
+        let t116 = t31 * t58;
+        let t117 = t72 * t116;
+        let t118 = t68 * t116;
+        let t119 = t85 * t117 + t88 * t118;
+        let t120 = t54 * t116;
+        let t121 = t91 * t120;
+        let t122 = t119 + t121;
+        let t123 = T::from_f64(0.5) * (T::from_f64(2.0) * -t122) - k[36] * t117;
+        let t124 = s.thdd[1] * k[16] + t101 * t118;
+        let t125 = t105 - t103;
+        let t126 = t125 * t117 - t106 * t118;
+        let t127 = t108 * t120;
+        let t128 = T::from_f64(0.5) * (k[0] * (t0 * t88));
+        let t129 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t91))
+            + k[0] * (t1 * t85);
+        let t130 = t129 - t128 - t119 - t122 - t122 - t121;
+        let t131 = k[42] * t127;
+        let t132 = k[42] * t126;
+        let t133 = k[42] * t130;
+        let t134 = k[42] * t124;
+        let t135 = t31 * t62;
+        let t136 = t73 * t135;
+        let t137 = t69 * t135;
+        let t138 = t85 * t136 + t88 * t137;
+        let t139 = t60 * t135;
+        let t140 = t91 * t139;
+        let t141 = t138 + t140;
+        let t142 = T::from_f64(0.5) * (T::from_f64(2.0) * -t141) - k[36] * t136;
+        let t143 = s.thdd[2] * k[16] + t101 * t137;
+        let t144 = t125 * t136 - t106 * t137;
+        let t145 = s.thdd[2] * k[14] + t108 * t139;
+        let t146 = T::from_f64(0.8660254037844386) * (k[0] * (t5 * t91))
+            + T::from_f64(0.5) * (k[0] * (t5 * t88));
+        let t147 = k[0] * (t6 * t85);
+        let t148 = t147 - t146 - t138 - t141 - t141 - t140;
+        let t149 = k[42] * t145;
+        let t150 = k[42] * t144;
+        let t151 = k[42] * t148;
+        let t152 = k[42] * t143;
+        let out_y1_1 = t95;
+        let out_y1_2 = t95;
         let out_y1_3 = T::from_f64(0.0);
-        let out_y1_4 = k[50] * t1;
+        let out_y1_4 = k[50] * t4;
         let out_y1_5 = s.thdd[0];
         let out_y1_6 = s.thdd[0];
         let out_y1_7 = s.thdd[0];
-        let out_y1_8 = s.thdd[0] * k[28] - t1 * k[51];
+        let out_y1_8 = s.thdd[0] * k[28] - t4 * k[51];
         let out_y1_9 = k[42]
-            * (k[36] * (t2 - (t89 + t89) - t89) - k[16] * t104 - k[0] * t109
-                - k[14] * t111 - s.thdd[0] * k[28]
-                - T::from_f64(2.0) * (T::from_f64(0.5) * t112));
+            * (k[36] * (t11 - (t87 + t87) - t87) - k[16] * t102 - k[0] * t107
+                - k[14] * t109 - s.thdd[0] * k[28]
+                - T::from_f64(2.0) * (T::from_f64(0.5) * t110));
         let out_y1_10 = T::from_f64(0.5)
             * (k[42]
-                * (t113 * k[42] + t104 * k[54] + t109 * k[53] + t111 * k[58]
-                    + k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * t114))
-                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t115))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * t116)
-                    + k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * t117))));
+                * (t111 * k[42] + t102 * k[54] + t107 * k[53] + t109 * k[58]
+                    + k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * t112))
+                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t113))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * t114)
+                    + k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * t115))));
         let out_y1_11 = T::from_f64(0.5)
-            * (k[57] * t114 + k[55] * t115 + k[53] * t117 + k[52] * t116);
+            * (k[57] * t112 + k[55] * t113 + k[53] * t115 + k[52] * t114);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
         let out_y1_14 = T::from_f64(0.0);
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t125;
-        let out_y2_2 = t125;
+        let out_y2_1 = t123;
+        let out_y2_2 = t123;
         let out_y2_3 = T::from_f64(0.0);
-        let out_y2_4 = k[50] * t5;
+        let out_y2_4 = k[50] * t1;
         let out_y2_5 = s.thdd[1];
         let out_y2_6 = s.thdd[1];
         let out_y2_7 = s.thdd[1];
-        let out_y2_8 = s.thdd[1] * k[28] - t5 * k[51];
+        let out_y2_8 = s.thdd[1] * k[28] - t1 * k[51];
         let out_y2_9 = k[42]
-            * (k[36] * (k[0] * t5 - (t119 + t119) - t119) - k[16] * t126 - k[0] * t128
-                - k[14] * t129 - s.thdd[1] * k[59] - s.thdd[1] * k[59]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t130 - t131))
+            * (k[36] * (k[0] * t1 - (t117 + t117) - t117) - k[16] * t124 - k[0] * t126
+                - k[14] * t127 - s.thdd[1] * k[59] - s.thdd[1] * k[59]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t128 - t129))
                 - s.thdd[1] * k[60]);
         let out_y2_10 = T::from_f64(0.5)
             * (k[42]
-                * (k[42] * t132 + k[54] * t126 + k[53] * t128 + k[58] * t129
+                * (k[42] * t130 + k[54] * t124 + k[53] * t126 + k[58] * t127
                     + s.thdd[1] * k[61]
                     + k[14]
                         * (s.thdd[1] * k[58]
-                            + T::from_f64(2.0) * (T::from_f64(0.5) * t133))
-                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t134))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * t135)
-                    + k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * t136))));
+                            + T::from_f64(2.0) * (T::from_f64(0.5) * t131))
+                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t132))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * t133)
+                    + k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * t134))));
         let out_y2_11 = T::from_f64(0.5)
-            * (k[57] * (s.thdd[1] * k[56] + t133) + k[55] * t134 + k[53] * t136
-                + k[52] * t135);
+            * (k[57] * (s.thdd[1] * k[56] + t131) + k[55] * t132 + k[53] * t134
+                + k[52] * t133);
         let out_y2_12 = T::from_f64(0.0);
         let out_y2_13 = s.thd[1];
         let out_y2_14 = T::from_f64(0.0);
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t144;
-        let out_y3_2 = t144;
+        let out_y3_1 = t142;
+        let out_y3_2 = t142;
         let out_y3_3 = T::from_f64(0.0);
-        let out_y3_4 = k[50] * t8;
+        let out_y3_4 = k[50] * t6;
         let out_y3_5 = s.thdd[2];
         let out_y3_6 = s.thdd[2];
         let out_y3_7 = s.thdd[2];
-        let out_y3_8 = s.thdd[2] * k[28] - t8 * k[51];
+        let out_y3_8 = s.thdd[2] * k[28] - t6 * k[51];
         let out_y3_9 = k[42]
-            * (k[36] * (k[0] * t8 - (t138 + t138) - t138) - k[16] * t145 - k[0] * t146
-                - k[14] * t147 - s.thdd[2] * k[59]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t148 - t149))
+            * (k[36] * (k[0] * t6 - (t136 + t136) - t136) - k[16] * t143 - k[0] * t144
+                - k[14] * t145 - s.thdd[2] * k[59]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t146 - t147))
                 - s.thdd[2] * k[60]);
         let out_y3_10 = T::from_f64(0.5)
             * (k[42]
-                * (k[42] * t150 + k[54] * t145 + k[53] * t146 + k[58] * t147
-                    + k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * t151))
-                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t152))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * t153)
-                    + k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * t154))));
+                * (k[42] * t148 + k[54] * t143 + k[53] * t144 + k[58] * t145
+                    + k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * t149))
+                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t150))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * t151)
+                    + k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * t152))));
         let out_y3_11 = T::from_f64(0.5)
-            * (k[57] * t151 + k[55] * t152 + k[53] * t154 + k[52] * t153);
+            * (k[57] * t149 + k[55] * t150 + k[53] * t152 + k[52] * t151);
         let out_y3_12 = T::from_f64(0.0);
         let out_y3_13 = T::from_f64(0.0);
         let out_y3_14 = s.thd[2];
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_gram_z = t18;
-        let out_height = t29;
-        let out_det_phi_x = t49;
+        let out_gram_z = t17 * t18;
+        let out_height = t28;
+        let out_det_phi_x = -t33;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -3701,7 +3721,8 @@ impl<T: Real> Full<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn regressor_mixed(&self, s: &MixedState<T>) -> Result<[T; 51], Error> {
         if !(s.xd[0].is_finite() && s.xd[1].is_finite() && s.xd[2].is_finite()) {

@@ -215,7 +215,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
@@ -459,7 +460,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_mixed_with_force(
         &self,
@@ -720,7 +722,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
@@ -729,268 +732,269 @@ impl<T: Real> PaperForm<T> {
         let t2 = s.th[1].sin();
         let t3 = s.th[1].cos();
         let t4 = k[51] + k[0] * t3;
-        let t5 = T::from_f64(0.5) * t4;
-        let t6 = k[51] + k[0] * t1;
-        let t7 = -t5 - t6;
-        let t8 = s.th[2].sin();
-        let t9 = s.th[2].cos();
-        let t10 = k[51] + k[0] * t9;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[51] + k[0] * t8;
         let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = T::from_f64(0.8660254037844386) * t4;
-        let t13 = T::from_f64(0.5) * t10;
-        let t14 = -t13 - t6;
-        let t15 = -(t11 * t7) - t12 * t14;
-        let t16 = t15 * t15;
-        let t17 = k[0] * t0;
-        let t18 = t17 - k[0] * t8;
-        let t19 = t17 - k[0] * t2;
-        let t20 = t12 * t18 + t11 * t19;
-        let t21 = t19 * t14 - t7 * t18;
-        let t22 = t16 * (t20 * t20 + t21 * t21 + t16);
-        let t23 = T::from_f64(1.0) / t22;
-        let t24 = t16 * t23;
-        let t25 = t14 * t14 + t11 * t11 + t18 * t18;
-        let t26 = t7 * t7 + t12 * t12 + t19 * t19;
-        let t27 = t7 * t14 - t12 * t11 + t19 * t18;
-        let t28 = t24 * (T::from_f64(0.5) * t25 * (t26 - t27));
-        let t29 = t24 * (T::from_f64(0.5) * t26 * (t25 - t27));
-        let t30 = t7 * t28 + t14 * t29;
-        let t31 = t12 * t28 - t11 * t29;
-        let t32 = t19 * t28 + t18 * t29;
-        let t33 = k[11] - (t30 * t30 + t31 * t31 + t32 * t32);
-        let t34 = t15 * (t23 * t33).sqrt();
-        let t35 = t30 - t20 * t34;
-        let t36 = t31 - t21 * t34;
-        let t37 = t36 - t12;
-        let t38 = t32 - t15 * t34;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = T::from_f64(0.5) * t10;
+        let t15 = k[51] + k[0] * t1;
+        let t16 = -t14 - t15;
+        let t17 = T::from_f64(0.5) * t4;
+        let t18 = -t17 - t15;
+        let t19 = t12 * t16 - t18 * t9;
+        let t20 = -(t11 * t18) - t5 * t16;
+        let t21 = t20 * t20;
+        let t22 = t13 * t13 + t19 * t19 + t21;
+        let t23 = k[11] * (t22 * t22);
+        let t24 = t16 * t16 + t11 * t11 + t9 * t9;
+        let t25 = t18 * t18 + t5 * t5 + t12 * t12;
+        let t26 = t18 * t16 - t5 * t11 + t12 * t9;
+        let t27 = T::from_f64(0.5) * t24 * (t25 - t26);
+        let t28 = T::from_f64(0.5) * t25 * (t24 - t26);
+        let t29 = t18 * t27 + t16 * t28;
+        let t30 = t5 * t27 - t11 * t28;
+        let t31 = t12 * t27 + t9 * t28;
+        let t32 = t29 * t29 + t30 * t30 + t31 * t31;
+        let t33 = t23 - t32;
+        let t34 = (t22 * t33).sqrt() * t20.sign();
+        let t35 = t34 * (T::from_f64(1.0) / (t32 - t23));
+        let t36 = T::from_f64(1.0) / t22;
+        let t37 = t36 * t34;
+        let t38 = t36 * (t29 - t13 * t37);
         let t39 = t38 - t18;
-        let t40 = t38 - t19;
-        let t41 = t11 + t36;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t35 - t14;
-        let t44 = t35 - t7;
-        let t45 = t40 * t43 - t44 * t39;
-        let t46 = t44 * t41 - t37 * t43;
-        let t47 = t35 * t42 + t36 * t45 + t38 * t46;
-        let t48 = T::from_f64(1.0) / t47;
-        let t49 = t6 + t35;
+        let t40 = t36 * (t30 - t19 * t37);
+        let t41 = t11 + t40;
+        let t42 = t40 - t5;
+        let t43 = t38 - t16;
+        let t44 = t39 * t41 - t42 * t43;
+        let t45 = t36 * (t31 - t20 * t37);
+        let t46 = t45 - t12;
+        let t47 = t45 - t9;
+        let t48 = t46 * t43 - t39 * t47;
+        let t49 = t15 + t38;
         let t50 = k[20] + k[0] * t49;
-        let t51 = t38 - t17;
+        let t51 = t45 - t6;
         let t52 = t0 * t50 + k[0] * (t1 * t51);
         let t53 = s.thd[0] * t52;
-        let t54 = t35 * t39 - t38 * t43;
-        let t55 = k[23] * t36;
+        let t54 = t38 * t47 - t45 * t43;
+        let t55 = k[23] * t40;
         let t56 = k[25] * t49;
         let t57 = t55 - k[46] - t56;
         let t58 = t2 * t57 + k[0] * (t3 * t51);
         let t59 = s.thd[1] * t58;
-        let t60 = t38 * t44 - t35 * t40;
+        let t60 = t45 * t39 - t38 * t46;
         let t61 = k[20] - t55 - t56;
-        let t62 = t8 * t61 + k[0] * (t9 * t51);
+        let t62 = t7 * t61 + k[0] * (t8 * t51);
         let t63 = s.thd[2] * t62;
-        let t64 = t48 * (-(t45 * t53) - t54 * t59 - t60 * t63);
+        let t64 = t35 * (-(t48 * t53) - t54 * t59 - t60 * t63);
         let t65 = t64 * t64;
-        let t66 = t38 * t41 - t36 * t39;
-        let t67 = t36 * t40 - t38 * t37;
-        let t68 = t48 * (-(t42 * t53) - t66 * t59 - t67 * t63);
-        let t69 = s.thd[0] * t0;
-        let t70 = t36 * t43 - t35 * t41;
-        let t71 = t35 * t37 - t36 * t44;
-        let t72 = t48 * (-(t46 * t53) - t70 * t59 - t71 * t63);
-        let t73 = s.thd[0] * t1;
-        let t74 = t1 * t72;
-        let t75 = t65 + t68 * (t69 * k[0] + t68) + t72 * (t73 * k[0] + t72)
+        let t66 = t42 * t47 - t46 * t41;
+        let t67 = t45 * t41 - t40 * t47;
+        let t68 = t40 * t46 - t45 * t42;
+        let t69 = t35 * (-(t66 * t53) - t67 * t59 - t68 * t63);
+        let t70 = s.thd[0] * t0;
+        let t71 = t40 * t43 - t38 * t41;
+        let t72 = t38 * t42 - t40 * t39;
+        let t73 = t35 * (-(t44 * t53) - t71 * t59 - t72 * t63);
+        let t74 = s.thd[0] * t1;
+        let t75 = t1 * t73;
+        let t76 = t65 + t69 * (t70 * k[0] + t69) + t73 * (t74 * k[0] + t73)
             + (s.thdd[0] * t52
-                + s.thd[0] * (t73 * t50 + t0 * (k[0] * t68) + k[0] * (t74 - t69 * t51)));
-        let t76 = s.thd[1] * t2;
-        let t77 = s.thd[1] * t3;
-        let t78 = k[23] * t64;
-        let t79 = k[25] * t68;
-        let t80 = t3 * t72;
-        let t81 = t68 * (t68 - t76 * k[25]) + t64 * (t76 * k[23] + t64)
-            + t72 * (t77 * k[0] + t72)
+                + s.thd[0] * (t74 * t50 + t0 * (k[0] * t69) + k[0] * (t75 - t70 * t51)));
+        let t77 = s.thd[1] * t2;
+        let t78 = s.thd[1] * t3;
+        let t79 = k[23] * t64;
+        let t80 = k[25] * t69;
+        let t81 = t3 * t73;
+        let t82 = t69 * (t69 - t77 * k[25]) + t64 * (t77 * k[23] + t64)
+            + t73 * (t78 * k[0] + t73)
             + (s.thdd[1] * t58
-                + s.thd[1] * (t77 * t57 + t2 * (t78 - t79) + k[0] * (t80 - t76 * t51)));
-        let t82 = s.thd[2] * t8;
-        let t83 = s.thd[2] * t9;
-        let t84 = t9 * t72;
-        let t85 = t68 * (t68 - t82 * k[25]) + t64 * (t64 - t82 * k[23])
-            + t72 * (t83 * k[0] + t72)
+                + s.thd[1] * (t78 * t57 + t2 * (t79 - t80) + k[0] * (t81 - t77 * t51)));
+        let t83 = s.thd[2] * t7;
+        let t84 = s.thd[2] * t8;
+        let t85 = t8 * t73;
+        let t86 = t69 * (t69 - t83 * k[25]) + t64 * (t64 - t83 * k[23])
+            + t73 * (t84 * k[0] + t73)
             + (s.thdd[2] * t62
-                + s.thd[2] * (t83 * t61 + t8 * (-t78 - t79) + k[0] * (t84 - t82 * t51)));
-        let t86 = t48 * (-(t46 * t75) - t70 * t81 - t71 * t85);
-        let t87 = k[7] * t86 - k[8];
-        let t88 = t48 * (-(t42 * t75) - t66 * t81 - t67 * t85);
-        let t89 = t0 * t88;
-        let t90 = T::from_f64(1.0) / (k[11] - t36 * t36);
-        let t91 = t74 + t0 * t68;
-        let t92 = s.thdd[2] * t8;
-        let t93 = k[0] * (s.thd[2] * t83 + t92);
-        let t94 = t88 - T::from_f64(0.5) * t93;
-        let t95 = T::from_f64(0.8660254037844386) * (t13 + t49) - T::from_f64(0.5) * t41;
-        let t96 = T::from_f64(1.0) / (k[11] - t95 * t95);
-        let t97 = k[12] * t96;
-        let t98 = k[0] * t82;
-        let t99 = t68 - T::from_f64(0.5) * t98;
-        let t100 = t64 - T::from_f64(0.8660254037844386) * t98;
-        let t101 = T::from_f64(0.8660254037844386) * t99 - T::from_f64(0.5) * t100;
-        let t102 = T::from_f64(2.0) * t95;
-        let t103 = t96 * t96;
-        let t104 = t101 * t102 * t103;
-        let t105 = k[12] * t104;
-        let t106 = t95 * t101;
-        let t107 = k[12] * (T::from_f64(2.0) * (t96 * t106));
-        let t108 = t101 * (t96 * t107);
-        let t109 = t48 * (-(t45 * t75) - t54 * t81 - t60 * t85);
-        let t110 = t109 - T::from_f64(0.8660254037844386) * t93;
-        let t111 = t108
-            + t95
-                * (t104 * t107
-                    + t96
+                + s.thd[2] * (t84 * t61 + t7 * (-t79 - t80) + k[0] * (t85 - t83 * t51)));
+        let t87 = t35 * (-(t44 * t76) - t71 * t82 - t72 * t86);
+        let t88 = k[7] * t87 - k[8];
+        let t89 = t35 * (-(t66 * t76) - t67 * t82 - t68 * t86);
+        let t90 = t0 * t89;
+        let t91 = T::from_f64(1.0) / (k[11] - t40 * t40);
+        let t92 = t75 + t0 * t69;
+        let t93 = s.thdd[2] * t7;
+        let t94 = k[0] * (s.thd[2] * t84 + t93);
+        let t95 = t89 - T::from_f64(0.5) * t94;
+        let t96 = T::from_f64(0.8660254037844386) * (t14 + t49) - T::from_f64(0.5) * t41;
+        let t97 = T::from_f64(1.0) / (k[11] - t96 * t96);
+        let t98 = k[12] * t97;
+        let t99 = k[0] * t83;
+        let t100 = t69 - T::from_f64(0.5) * t99;
+        let t101 = t64 - T::from_f64(0.8660254037844386) * t99;
+        let t102 = T::from_f64(0.8660254037844386) * t100 - T::from_f64(0.5) * t101;
+        let t103 = T::from_f64(2.0) * t96;
+        let t104 = t97 * t97;
+        let t105 = t102 * t103 * t104;
+        let t106 = k[12] * t105;
+        let t107 = t96 * t102;
+        let t108 = k[12] * (T::from_f64(2.0) * (t97 * t107));
+        let t109 = t102 * (t97 * t108);
+        let t110 = t35 * (-(t48 * t76) - t54 * t82 - t60 * t86);
+        let t111 = t110 - T::from_f64(0.8660254037844386) * t94;
+        let t112 = t109
+            + t96
+                * (t105 * t108
+                    + t97
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t106 * t104
-                                    + t96
-                                        * (t101 * t101
-                                            + t95
-                                                * (T::from_f64(0.8660254037844386) * t94
-                                                    - T::from_f64(0.5) * t110))))));
-        let t112 = k[0] * t83 + t72;
-        let t113 = t102
-            * (t103 * (k[12] * (t99 * t99 + t100 * t100 + t112 * t112) - t106 * t107));
-        let t114 = s.thdd[1] * t2;
-        let t115 = k[0] * (s.thd[1] * t77 + t114);
-        let t116 = t88 - T::from_f64(0.5) * t115;
-        let t117 = -(T::from_f64(0.8660254037844386) * (t5 + t49))
-            - T::from_f64(0.5) * t37;
-        let t118 = T::from_f64(1.0) / (k[11] - t117 * t117);
-        let t119 = k[12] * t118;
-        let t120 = k[0] * t76;
-        let t121 = t68 - T::from_f64(0.5) * t120;
-        let t122 = T::from_f64(0.8660254037844386) * t120 + t64;
-        let t123 = -(T::from_f64(0.8660254037844386) * t121) - T::from_f64(0.5) * t122;
-        let t124 = T::from_f64(2.0) * t117;
-        let t125 = t118 * t118;
-        let t126 = t123 * t124 * t125;
-        let t127 = k[12] * t126;
-        let t128 = t117 * t123;
-        let t129 = k[12] * (T::from_f64(2.0) * (t118 * t128));
-        let t130 = t123 * (t118 * t129);
-        let t131 = T::from_f64(0.8660254037844386) * t115 + t109;
-        let t132 = t130
-            + t117
-                * (t126 * t129
-                    + t118
+                                * (t107 * t105
+                                    + t97
+                                        * (t102 * t102
+                                            + t96
+                                                * (T::from_f64(0.8660254037844386) * t95
+                                                    - T::from_f64(0.5) * t111))))));
+        let t113 = k[0] * t84 + t73;
+        let t114 = t103
+            * (t104 * (k[12] * (t100 * t100 + t101 * t101 + t113 * t113) - t107 * t108));
+        let t115 = s.thdd[1] * t2;
+        let t116 = k[0] * (s.thd[1] * t78 + t115);
+        let t117 = t89 - T::from_f64(0.5) * t116;
+        let t118 = -(T::from_f64(0.8660254037844386) * (t17 + t49))
+            - T::from_f64(0.5) * t42;
+        let t119 = T::from_f64(1.0) / (k[11] - t118 * t118);
+        let t120 = k[12] * t119;
+        let t121 = k[0] * t77;
+        let t122 = t69 - T::from_f64(0.5) * t121;
+        let t123 = T::from_f64(0.8660254037844386) * t121 + t64;
+        let t124 = -(T::from_f64(0.8660254037844386) * t122) - T::from_f64(0.5) * t123;
+        let t125 = T::from_f64(2.0) * t118;
+        let t126 = t119 * t119;
+        let t127 = t124 * t125 * t126;
+        let t128 = k[12] * t127;
+        let t129 = t118 * t124;
+        let t130 = k[12] * (T::from_f64(2.0) * (t119 * t129));
+        let t131 = t124 * (t119 * t130);
+        let t132 = T::from_f64(0.8660254037844386) * t116 + t110;
+        let t133 = t131
+            + t118
+                * (t127 * t130
+                    + t119
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t128 * t126
-                                    + t118
-                                        * (t123 * t123
-                                            + t117
-                                                * (-(T::from_f64(0.8660254037844386) * t116)
-                                                    - T::from_f64(0.5) * t131))))));
-        let t133 = k[0] * t77 + t72;
-        let t134 = t130
-            - t124
-                * (t125
-                    * (k[12] * (t121 * t121 + t122 * t122 + t133 * t133) - t128 * t129));
-        let t135 = s.thdd[0] * t0;
-        let t136 = s.thd[0] * s.thd[0];
-        let t137 = s.thd[2] * s.thd[2];
-        let t138 = t92 + t9 * t137;
-        let t139 = s.thd[1] * s.thd[1];
-        let t140 = t3 * t139;
-        let t141 = T::from_f64(2.0) * t94 * t97 + T::from_f64(2.0) * t99 * t105
-            - T::from_f64(0.8660254037844386) * t111
-            - T::from_f64(0.8660254037844386) * (t113 - t108)
-            + (T::from_f64(2.0) * t116 * t119 + T::from_f64(2.0) * t121 * t127
-                + T::from_f64(0.8660254037844386) * t132
-                - T::from_f64(0.8660254037844386) * t134
-                + (k[9] * (t135 + t1 * t136)
-                    + (k[27] * (t114 + (t138 + t140)) + k[28] * t88)
-                    + t90
-                        * (s.thd[0] * (t73 * k[17] + k[14] * (t90 * (t36 * (t0 * t64))))
-                            + (t135 * k[17] + k[13] * t88
-                                + k[16] * (t90 * (t36 * (t68 * t64)))))));
-        let t142 = k[13] * t109;
-        let t143 = T::from_f64(2.0) * t110 * t97 + T::from_f64(2.0) * t100 * t105
-            + T::from_f64(0.5) * t111 - T::from_f64(0.5) * (t108 - t113)
-            + (T::from_f64(2.0) * t131 * t119 + T::from_f64(2.0) * t122 * t127
-                + T::from_f64(0.5) * t132 - T::from_f64(0.5) * t134
-                + (k[30] * (t138 - t140 - t114) + k[28] * t109
-                    + t90
-                        * (t142
-                            + t36
-                                * (t90
-                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t91)
-                                        + (t36 * (-t142 - k[16] * (t90 * (t36 * t65)))
-                                            - k[13] * (t68 * t68 + t72 * t72)))))));
-        let t144 = s.thdd[2] * t9;
-        let t145 = s.thdd[1] * t3;
-        let t146 = s.thdd[0] * t1;
-        let t147 = T::from_f64(2.0) * (k[0] * (t144 - s.thd[2] * t82) + t86) * t97
-            + T::from_f64(2.0) * t112 * t105
-            + (T::from_f64(2.0) * (k[0] * (t145 - s.thd[1] * t76) + t86) * t119
-                + T::from_f64(2.0) * t133 * t127
+                                * (t129 * t127
+                                    + t119
+                                        * (t124 * t124
+                                            + t118
+                                                * (-(T::from_f64(0.8660254037844386) * t117)
+                                                    - T::from_f64(0.5) * t132))))));
+        let t134 = k[0] * t78 + t73;
+        let t135 = t131
+            - t125
+                * (t126
+                    * (k[12] * (t122 * t122 + t123 * t123 + t134 * t134) - t129 * t130));
+        let t136 = s.thdd[0] * t0;
+        let t137 = s.thd[0] * s.thd[0];
+        let t138 = s.thd[2] * s.thd[2];
+        let t139 = t93 + t8 * t138;
+        let t140 = s.thd[1] * s.thd[1];
+        let t141 = t3 * t140;
+        let t142 = T::from_f64(2.0) * t95 * t98 + T::from_f64(2.0) * t100 * t106
+            - T::from_f64(0.8660254037844386) * t112
+            - T::from_f64(0.8660254037844386) * (t114 - t109)
+            + (T::from_f64(2.0) * t117 * t120 + T::from_f64(2.0) * t122 * t128
+                + T::from_f64(0.8660254037844386) * t133
+                - T::from_f64(0.8660254037844386) * t135
+                + (k[9] * (t136 + t1 * t137)
+                    + (k[27] * (t115 + (t139 + t141)) + k[28] * t89)
+                    + t91
+                        * (s.thd[0] * (t74 * k[17] + k[14] * (t91 * (t40 * (t0 * t64))))
+                            + (t136 * k[17] + k[13] * t89
+                                + k[16] * (t91 * (t40 * (t69 * t64)))))));
+        let t143 = k[13] * t110;
+        let t144 = T::from_f64(2.0) * t111 * t98 + T::from_f64(2.0) * t101 * t106
+            + T::from_f64(0.5) * t112 - T::from_f64(0.5) * (t109 - t114)
+            + (T::from_f64(2.0) * t132 * t120 + T::from_f64(2.0) * t123 * t128
+                + T::from_f64(0.5) * t133 - T::from_f64(0.5) * t135
+                + (k[30] * (t139 - t141 - t115) + k[28] * t110
+                    + t91
+                        * (t143
+                            + t40
+                                * (t91
+                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t92)
+                                        + (t40 * (-t143 - k[16] * (t91 * (t40 * t65)))
+                                            - k[13] * (t69 * t69 + t73 * t73)))))));
+        let t145 = s.thdd[2] * t8;
+        let t146 = s.thdd[1] * t3;
+        let t147 = s.thdd[0] * t1;
+        let t148 = T::from_f64(2.0) * (k[0] * (t145 - s.thd[2] * t83) + t87) * t98
+            + T::from_f64(2.0) * t113 * t106
+            + (T::from_f64(2.0) * (k[0] * (t146 - s.thd[1] * t77) + t87) * t120
+                + T::from_f64(2.0) * t134 * t128
                 + (k[31]
-                    + k[32] * (t8 * t137 - t144 + t2 * t139 - t145 + t0 * t136 - t146)
-                    + k[28] * t86
-                    + t90
-                        * (s.thd[0] * (k[14] * (t90 * (t36 * (t1 * t64))) - t69 * k[17])
-                            + (t146 * k[17] + k[13] * t86
-                                + k[16] * (t90 * (t36 * (t64 * t72)))))));
-        let t148 = k[33] * t88;
-        let t149 = T::from_f64(0.25) * t36;
-        let t150 = T::from_f64(0.8660254037844386) * t49;
-        let t151 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
-        let t152 = T::from_f64(1.0) / (t36 * (-t149 - t150) + t151);
-        let t153 = k[37] * t49;
-        let t154 = k[29] * t36;
-        let t155 = k[36] * t49;
-        let t156 = t2 * t64;
-        let t157 = k[29] * t109;
-        let t158 = k[26] * t88;
-        let t159 = T::from_f64(1.0) / (t151 + t36 * (t150 - t149));
-        let t160 = t8 * t64;
-        let out_tau1 = t1 * t87 + (s.thdd[0] * k[10] + k[7] * t89)
-            + t90
-                * (t64 * (t36 * (t90 * (s.thd[0] * k[15] + k[14] * t91)))
-                    + (s.thdd[0] * k[18] + k[17] * (t89 + t1 * t86)))
-            - t52 * (t48 * (t42 * t141 + t45 * t143 + t46 * t147))
+                    + k[32] * (t7 * t138 - t145 + t2 * t140 - t146 + t0 * t137 - t147)
+                    + k[28] * t87
+                    + t91
+                        * (s.thd[0] * (k[14] * (t91 * (t40 * (t1 * t64))) - t70 * k[17])
+                            + (t147 * k[17] + k[13] * t87
+                                + k[16] * (t91 * (t40 * (t64 * t73)))))));
+        let t149 = k[33] * t89;
+        let t150 = T::from_f64(0.25) * t40;
+        let t151 = T::from_f64(0.8660254037844386) * t49;
+        let t152 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
+        let t153 = T::from_f64(1.0) / (t40 * (-t150 - t151) + t152);
+        let t154 = k[37] * t49;
+        let t155 = k[29] * t40;
+        let t156 = k[36] * t49;
+        let t157 = t2 * t64;
+        let t158 = k[29] * t110;
+        let t159 = k[26] * t89;
+        let t160 = T::from_f64(1.0) / (t152 + t40 * (t151 - t150));
+        let t161 = t7 * t64;
+        let out_tau1 = t1 * t88 + (s.thdd[0] * k[10] + k[7] * t90)
+            + t91
+                * (t64 * (t40 * (t91 * (s.thd[0] * k[15] + k[14] * t92)))
+                    + (s.thdd[0] * k[18] + k[17] * (t90 + t1 * t87)))
+            - t52 * (t35 * (t66 * t142 + t48 * t144 + t44 * t148))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t148 + k[34] * t109) + (s.thdd[1] * k[35] + t3 * t87)
-            + t152
-                * (t152
-                    * (t68
+        let out_tau2 = t2 * (t149 + k[34] * t110) + (s.thdd[1] * k[35] + t3 * t88)
+            + t153
+                * (t153
+                    * (t69
                         * (t2
-                            * (t68 * (k[41] * t36 + k[38] * t49)
-                                + t64 * (k[42] * t36 + k[39] * t49))
-                            + (s.thd[1] * (k[40] * t36 + t153)
-                                + t3 * (t72 * (t154 + t155))))
+                            * (t69 * (k[41] * t40 + k[38] * t49)
+                                + t64 * (k[42] * t40 + k[39] * t49))
+                            + (s.thd[1] * (k[40] * t40 + t154)
+                                + t3 * (t73 * (t155 + t156))))
                         + t64
-                            * (t36 * (s.thd[1] * k[43] + k[44] * t156 + k[26] * t80)
-                                + t49 * (s.thd[1] * k[40] + k[45] * t156 + k[29] * t80)))
-                    + (t2 * (t157 - t158) + (s.thdd[1] * k[18] + k[17] * (t3 * t86))))
-            - t58 * (t48 * (t66 * t141 + t54 * t143 + t70 * t147))
+                            * (t40 * (s.thd[1] * k[43] + k[44] * t157 + k[26] * t81)
+                                + t49 * (s.thd[1] * k[40] + k[45] * t157 + k[29] * t81)))
+                    + (t2 * (t158 - t159) + (s.thdd[1] * k[18] + k[17] * (t3 * t87))))
+            - t58 * (t35 * (t67 * t142 + t54 * t144 + t71 * t148))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t8 * (t148 + k[47] * t109) + (s.thdd[2] * k[35] + t9 * t87)
-            + t159
-                * (t159
-                    * (t68
-                        * (t8
-                            * (t68 * (k[44] * t36 + k[38] * t49)
-                                + t64 * (k[42] * t36 + k[48] * t49))
-                            + (s.thd[2] * (t153 + k[49] * t36)
-                                + t9 * (t72 * (t155 - t154))))
+        let out_tau3 = t7 * (t149 + k[47] * t110) + (s.thdd[2] * k[35] + t8 * t88)
+            + t160
+                * (t160
+                    * (t69
+                        * (t7
+                            * (t69 * (k[44] * t40 + k[38] * t49)
+                                + t64 * (k[42] * t40 + k[48] * t49))
+                            + (s.thd[2] * (t154 + k[49] * t40)
+                                + t8 * (t73 * (t156 - t155))))
                         + t64
-                            * (t36 * (s.thd[2] * k[43] + k[41] * t160 + k[26] * t84)
-                                + t49 * (s.thd[2] * k[49] + k[45] * t160 - k[29] * t84)))
-                    + (t8 * (-t158 - t157) + (s.thdd[2] * k[18] + k[17] * (t9 * t86))))
-            - t62 * (t48 * (t67 * t141 + t60 * t143 + t71 * t147))
+                            * (t40 * (s.thd[2] * k[43] + k[41] * t161 + k[26] * t85)
+                                + t49 * (s.thd[2] * k[49] + k[45] * t161 - k[29] * t85)))
+                    + (t7 * (-t159 - t158) + (s.thdd[2] * k[18] + k[17] * (t8 * t87))))
+            - t62 * (t35 * (t68 * t142 + t60 * t144 + t72 * t148))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t22;
+        let out_gram_z = t21 * t22;
         let out_height = t33;
-        let out_det_phi_x = t47;
+        let out_det_phi_x = -t37;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -1020,7 +1024,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_joint_and_cartesian(
         &self,
@@ -1032,268 +1037,269 @@ impl<T: Real> PaperForm<T> {
         let t2 = s.th[1].sin();
         let t3 = s.th[1].cos();
         let t4 = k[51] + k[0] * t3;
-        let t5 = T::from_f64(0.5) * t4;
-        let t6 = k[51] + k[0] * t1;
-        let t7 = -t5 - t6;
-        let t8 = s.th[2].sin();
-        let t9 = s.th[2].cos();
-        let t10 = k[51] + k[0] * t9;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[51] + k[0] * t8;
         let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = T::from_f64(0.8660254037844386) * t4;
-        let t13 = T::from_f64(0.5) * t10;
-        let t14 = -t13 - t6;
-        let t15 = -(t11 * t7) - t12 * t14;
-        let t16 = t15 * t15;
-        let t17 = k[0] * t0;
-        let t18 = t17 - k[0] * t8;
-        let t19 = t17 - k[0] * t2;
-        let t20 = t12 * t18 + t11 * t19;
-        let t21 = t19 * t14 - t7 * t18;
-        let t22 = t16 * (t20 * t20 + t21 * t21 + t16);
-        let t23 = T::from_f64(1.0) / t22;
-        let t24 = t16 * t23;
-        let t25 = t14 * t14 + t11 * t11 + t18 * t18;
-        let t26 = t7 * t7 + t12 * t12 + t19 * t19;
-        let t27 = t7 * t14 - t12 * t11 + t19 * t18;
-        let t28 = t24 * (T::from_f64(0.5) * t25 * (t26 - t27));
-        let t29 = t24 * (T::from_f64(0.5) * t26 * (t25 - t27));
-        let t30 = t7 * t28 + t14 * t29;
-        let t31 = t12 * t28 - t11 * t29;
-        let t32 = t19 * t28 + t18 * t29;
-        let t33 = k[11] - (t30 * t30 + t31 * t31 + t32 * t32);
-        let t34 = t15 * (t23 * t33).sqrt();
-        let t35 = t30 - t20 * t34;
-        let t36 = t31 - t21 * t34;
-        let t37 = t36 - t12;
-        let t38 = t32 - t15 * t34;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = T::from_f64(0.5) * t10;
+        let t15 = k[51] + k[0] * t1;
+        let t16 = -t14 - t15;
+        let t17 = T::from_f64(0.5) * t4;
+        let t18 = -t17 - t15;
+        let t19 = t12 * t16 - t18 * t9;
+        let t20 = -(t11 * t18) - t5 * t16;
+        let t21 = t20 * t20;
+        let t22 = t13 * t13 + t19 * t19 + t21;
+        let t23 = k[11] * (t22 * t22);
+        let t24 = t16 * t16 + t11 * t11 + t9 * t9;
+        let t25 = t18 * t18 + t5 * t5 + t12 * t12;
+        let t26 = t18 * t16 - t5 * t11 + t12 * t9;
+        let t27 = T::from_f64(0.5) * t24 * (t25 - t26);
+        let t28 = T::from_f64(0.5) * t25 * (t24 - t26);
+        let t29 = t18 * t27 + t16 * t28;
+        let t30 = t5 * t27 - t11 * t28;
+        let t31 = t12 * t27 + t9 * t28;
+        let t32 = t29 * t29 + t30 * t30 + t31 * t31;
+        let t33 = t23 - t32;
+        let t34 = (t22 * t33).sqrt() * t20.sign();
+        let t35 = t34 * (T::from_f64(1.0) / (t32 - t23));
+        let t36 = T::from_f64(1.0) / t22;
+        let t37 = t36 * t34;
+        let t38 = t36 * (t29 - t13 * t37);
         let t39 = t38 - t18;
-        let t40 = t38 - t19;
-        let t41 = t11 + t36;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t35 - t14;
-        let t44 = t35 - t7;
-        let t45 = t40 * t43 - t44 * t39;
-        let t46 = t44 * t41 - t37 * t43;
-        let t47 = t35 * t42 + t36 * t45 + t38 * t46;
-        let t48 = T::from_f64(1.0) / t47;
-        let t49 = t6 + t35;
+        let t40 = t36 * (t30 - t19 * t37);
+        let t41 = t11 + t40;
+        let t42 = t40 - t5;
+        let t43 = t38 - t16;
+        let t44 = t39 * t41 - t42 * t43;
+        let t45 = t36 * (t31 - t20 * t37);
+        let t46 = t45 - t12;
+        let t47 = t45 - t9;
+        let t48 = t46 * t43 - t39 * t47;
+        let t49 = t15 + t38;
         let t50 = k[20] + k[0] * t49;
-        let t51 = t38 - t17;
+        let t51 = t45 - t6;
         let t52 = t0 * t50 + k[0] * (t1 * t51);
         let t53 = s.thd[0] * t52;
-        let t54 = t35 * t39 - t38 * t43;
-        let t55 = k[23] * t36;
+        let t54 = t38 * t47 - t45 * t43;
+        let t55 = k[23] * t40;
         let t56 = k[25] * t49;
         let t57 = t55 - k[46] - t56;
         let t58 = t2 * t57 + k[0] * (t3 * t51);
         let t59 = s.thd[1] * t58;
-        let t60 = t38 * t44 - t35 * t40;
+        let t60 = t45 * t39 - t38 * t46;
         let t61 = k[20] - t55 - t56;
-        let t62 = t8 * t61 + k[0] * (t9 * t51);
+        let t62 = t7 * t61 + k[0] * (t8 * t51);
         let t63 = s.thd[2] * t62;
-        let t64 = t48 * (-(t45 * t53) - t54 * t59 - t60 * t63);
+        let t64 = t35 * (-(t48 * t53) - t54 * t59 - t60 * t63);
         let t65 = t64 * t64;
-        let t66 = t38 * t41 - t36 * t39;
-        let t67 = t36 * t40 - t38 * t37;
-        let t68 = t48 * (-(t42 * t53) - t66 * t59 - t67 * t63);
-        let t69 = s.thd[0] * t0;
-        let t70 = t36 * t43 - t35 * t41;
-        let t71 = t35 * t37 - t36 * t44;
-        let t72 = t48 * (-(t46 * t53) - t70 * t59 - t71 * t63);
-        let t73 = s.thd[0] * t1;
-        let t74 = t1 * t72;
-        let t75 = t65 + t68 * (t69 * k[0] + t68) + t72 * (t73 * k[0] + t72)
+        let t66 = t42 * t47 - t46 * t41;
+        let t67 = t45 * t41 - t40 * t47;
+        let t68 = t40 * t46 - t45 * t42;
+        let t69 = t35 * (-(t66 * t53) - t67 * t59 - t68 * t63);
+        let t70 = s.thd[0] * t0;
+        let t71 = t40 * t43 - t38 * t41;
+        let t72 = t38 * t42 - t40 * t39;
+        let t73 = t35 * (-(t44 * t53) - t71 * t59 - t72 * t63);
+        let t74 = s.thd[0] * t1;
+        let t75 = t1 * t73;
+        let t76 = t65 + t69 * (t70 * k[0] + t69) + t73 * (t74 * k[0] + t73)
             + (s.thdd[0] * t52
-                + s.thd[0] * (t73 * t50 + t0 * (k[0] * t68) + k[0] * (t74 - t69 * t51)));
-        let t76 = s.thd[1] * t2;
-        let t77 = s.thd[1] * t3;
-        let t78 = k[23] * t64;
-        let t79 = k[25] * t68;
-        let t80 = t3 * t72;
-        let t81 = t68 * (t68 - t76 * k[25]) + t64 * (t76 * k[23] + t64)
-            + t72 * (t77 * k[0] + t72)
+                + s.thd[0] * (t74 * t50 + t0 * (k[0] * t69) + k[0] * (t75 - t70 * t51)));
+        let t77 = s.thd[1] * t2;
+        let t78 = s.thd[1] * t3;
+        let t79 = k[23] * t64;
+        let t80 = k[25] * t69;
+        let t81 = t3 * t73;
+        let t82 = t69 * (t69 - t77 * k[25]) + t64 * (t77 * k[23] + t64)
+            + t73 * (t78 * k[0] + t73)
             + (s.thdd[1] * t58
-                + s.thd[1] * (t77 * t57 + t2 * (t78 - t79) + k[0] * (t80 - t76 * t51)));
-        let t82 = s.thd[2] * t8;
-        let t83 = s.thd[2] * t9;
-        let t84 = t9 * t72;
-        let t85 = t68 * (t68 - t82 * k[25]) + t64 * (t64 - t82 * k[23])
-            + t72 * (t83 * k[0] + t72)
+                + s.thd[1] * (t78 * t57 + t2 * (t79 - t80) + k[0] * (t81 - t77 * t51)));
+        let t83 = s.thd[2] * t7;
+        let t84 = s.thd[2] * t8;
+        let t85 = t8 * t73;
+        let t86 = t69 * (t69 - t83 * k[25]) + t64 * (t64 - t83 * k[23])
+            + t73 * (t84 * k[0] + t73)
             + (s.thdd[2] * t62
-                + s.thd[2] * (t83 * t61 + t8 * (-t78 - t79) + k[0] * (t84 - t82 * t51)));
-        let t86 = t48 * (-(t46 * t75) - t70 * t81 - t71 * t85);
-        let t87 = k[7] * t86 - k[8];
-        let t88 = t48 * (-(t42 * t75) - t66 * t81 - t67 * t85);
-        let t89 = t0 * t88;
-        let t90 = T::from_f64(1.0) / (k[11] - t36 * t36);
-        let t91 = t74 + t0 * t68;
-        let t92 = s.thdd[2] * t8;
-        let t93 = k[0] * (s.thd[2] * t83 + t92);
-        let t94 = t88 - T::from_f64(0.5) * t93;
-        let t95 = T::from_f64(0.8660254037844386) * (t13 + t49) - T::from_f64(0.5) * t41;
-        let t96 = T::from_f64(1.0) / (k[11] - t95 * t95);
-        let t97 = k[12] * t96;
-        let t98 = k[0] * t82;
-        let t99 = t68 - T::from_f64(0.5) * t98;
-        let t100 = t64 - T::from_f64(0.8660254037844386) * t98;
-        let t101 = T::from_f64(0.8660254037844386) * t99 - T::from_f64(0.5) * t100;
-        let t102 = T::from_f64(2.0) * t95;
-        let t103 = t96 * t96;
-        let t104 = t101 * t102 * t103;
-        let t105 = k[12] * t104;
-        let t106 = t95 * t101;
-        let t107 = k[12] * (T::from_f64(2.0) * (t96 * t106));
-        let t108 = t101 * (t96 * t107);
-        let t109 = t48 * (-(t45 * t75) - t54 * t81 - t60 * t85);
-        let t110 = t109 - T::from_f64(0.8660254037844386) * t93;
-        let t111 = t108
-            + t95
-                * (t104 * t107
-                    + t96
+                + s.thd[2] * (t84 * t61 + t7 * (-t79 - t80) + k[0] * (t85 - t83 * t51)));
+        let t87 = t35 * (-(t44 * t76) - t71 * t82 - t72 * t86);
+        let t88 = k[7] * t87 - k[8];
+        let t89 = t35 * (-(t66 * t76) - t67 * t82 - t68 * t86);
+        let t90 = t0 * t89;
+        let t91 = T::from_f64(1.0) / (k[11] - t40 * t40);
+        let t92 = t75 + t0 * t69;
+        let t93 = s.thdd[2] * t7;
+        let t94 = k[0] * (s.thd[2] * t84 + t93);
+        let t95 = t89 - T::from_f64(0.5) * t94;
+        let t96 = T::from_f64(0.8660254037844386) * (t14 + t49) - T::from_f64(0.5) * t41;
+        let t97 = T::from_f64(1.0) / (k[11] - t96 * t96);
+        let t98 = k[12] * t97;
+        let t99 = k[0] * t83;
+        let t100 = t69 - T::from_f64(0.5) * t99;
+        let t101 = t64 - T::from_f64(0.8660254037844386) * t99;
+        let t102 = T::from_f64(0.8660254037844386) * t100 - T::from_f64(0.5) * t101;
+        let t103 = T::from_f64(2.0) * t96;
+        let t104 = t97 * t97;
+        let t105 = t102 * t103 * t104;
+        let t106 = k[12] * t105;
+        let t107 = t96 * t102;
+        let t108 = k[12] * (T::from_f64(2.0) * (t97 * t107));
+        let t109 = t102 * (t97 * t108);
+        let t110 = t35 * (-(t48 * t76) - t54 * t82 - t60 * t86);
+        let t111 = t110 - T::from_f64(0.8660254037844386) * t94;
+        let t112 = t109
+            + t96
+                * (t105 * t108
+                    + t97
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t106 * t104
-                                    + t96
-                                        * (t101 * t101
-                                            + t95
-                                                * (T::from_f64(0.8660254037844386) * t94
-                                                    - T::from_f64(0.5) * t110))))));
-        let t112 = k[0] * t83 + t72;
-        let t113 = t102
-            * (t103 * (k[12] * (t99 * t99 + t100 * t100 + t112 * t112) - t106 * t107));
-        let t114 = s.thdd[1] * t2;
-        let t115 = k[0] * (s.thd[1] * t77 + t114);
-        let t116 = t88 - T::from_f64(0.5) * t115;
-        let t117 = -(T::from_f64(0.8660254037844386) * (t5 + t49))
-            - T::from_f64(0.5) * t37;
-        let t118 = T::from_f64(1.0) / (k[11] - t117 * t117);
-        let t119 = k[12] * t118;
-        let t120 = k[0] * t76;
-        let t121 = t68 - T::from_f64(0.5) * t120;
-        let t122 = T::from_f64(0.8660254037844386) * t120 + t64;
-        let t123 = -(T::from_f64(0.8660254037844386) * t121) - T::from_f64(0.5) * t122;
-        let t124 = T::from_f64(2.0) * t117;
-        let t125 = t118 * t118;
-        let t126 = t123 * t124 * t125;
-        let t127 = k[12] * t126;
-        let t128 = t117 * t123;
-        let t129 = k[12] * (T::from_f64(2.0) * (t118 * t128));
-        let t130 = t123 * (t118 * t129);
-        let t131 = T::from_f64(0.8660254037844386) * t115 + t109;
-        let t132 = t130
-            + t117
-                * (t126 * t129
-                    + t118
+                                * (t107 * t105
+                                    + t97
+                                        * (t102 * t102
+                                            + t96
+                                                * (T::from_f64(0.8660254037844386) * t95
+                                                    - T::from_f64(0.5) * t111))))));
+        let t113 = k[0] * t84 + t73;
+        let t114 = t103
+            * (t104 * (k[12] * (t100 * t100 + t101 * t101 + t113 * t113) - t107 * t108));
+        let t115 = s.thdd[1] * t2;
+        let t116 = k[0] * (s.thd[1] * t78 + t115);
+        let t117 = t89 - T::from_f64(0.5) * t116;
+        let t118 = -(T::from_f64(0.8660254037844386) * (t17 + t49))
+            - T::from_f64(0.5) * t42;
+        let t119 = T::from_f64(1.0) / (k[11] - t118 * t118);
+        let t120 = k[12] * t119;
+        let t121 = k[0] * t77;
+        let t122 = t69 - T::from_f64(0.5) * t121;
+        let t123 = T::from_f64(0.8660254037844386) * t121 + t64;
+        let t124 = -(T::from_f64(0.8660254037844386) * t122) - T::from_f64(0.5) * t123;
+        let t125 = T::from_f64(2.0) * t118;
+        let t126 = t119 * t119;
+        let t127 = t124 * t125 * t126;
+        let t128 = k[12] * t127;
+        let t129 = t118 * t124;
+        let t130 = k[12] * (T::from_f64(2.0) * (t119 * t129));
+        let t131 = t124 * (t119 * t130);
+        let t132 = T::from_f64(0.8660254037844386) * t116 + t110;
+        let t133 = t131
+            + t118
+                * (t127 * t130
+                    + t119
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t128 * t126
-                                    + t118
-                                        * (t123 * t123
-                                            + t117
-                                                * (-(T::from_f64(0.8660254037844386) * t116)
-                                                    - T::from_f64(0.5) * t131))))));
-        let t133 = k[0] * t77 + t72;
-        let t134 = t130
-            - t124
-                * (t125
-                    * (k[12] * (t121 * t121 + t122 * t122 + t133 * t133) - t128 * t129));
-        let t135 = s.thdd[0] * t0;
-        let t136 = s.thd[0] * s.thd[0];
-        let t137 = s.thd[2] * s.thd[2];
-        let t138 = t92 + t9 * t137;
-        let t139 = s.thd[1] * s.thd[1];
-        let t140 = t3 * t139;
-        let t141 = T::from_f64(2.0) * t94 * t97 + T::from_f64(2.0) * t99 * t105
-            - T::from_f64(0.8660254037844386) * t111
-            - T::from_f64(0.8660254037844386) * (t113 - t108)
-            + (T::from_f64(2.0) * t116 * t119 + T::from_f64(2.0) * t121 * t127
-                + T::from_f64(0.8660254037844386) * t132
-                - T::from_f64(0.8660254037844386) * t134
-                + (k[9] * (t135 + t1 * t136)
-                    + (k[27] * (t114 + (t138 + t140)) + k[28] * t88)
-                    + t90
-                        * (s.thd[0] * (t73 * k[17] + k[14] * (t90 * (t36 * (t0 * t64))))
-                            + (t135 * k[17] + k[13] * t88
-                                + k[16] * (t90 * (t36 * (t68 * t64)))))));
-        let t142 = k[13] * t109;
-        let t143 = T::from_f64(2.0) * t110 * t97 + T::from_f64(2.0) * t100 * t105
-            + T::from_f64(0.5) * t111 - T::from_f64(0.5) * (t108 - t113)
-            + (T::from_f64(2.0) * t131 * t119 + T::from_f64(2.0) * t122 * t127
-                + T::from_f64(0.5) * t132 - T::from_f64(0.5) * t134
-                + (k[30] * (t138 - t140 - t114) + k[28] * t109
-                    + t90
-                        * (t142
-                            + t36
-                                * (t90
-                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t91)
-                                        + (t36 * (-t142 - k[16] * (t90 * (t36 * t65)))
-                                            - k[13] * (t68 * t68 + t72 * t72)))))));
-        let t144 = s.thdd[2] * t9;
-        let t145 = s.thdd[1] * t3;
-        let t146 = s.thdd[0] * t1;
-        let t147 = T::from_f64(2.0) * (k[0] * (t144 - s.thd[2] * t82) + t86) * t97
-            + T::from_f64(2.0) * t112 * t105
-            + (T::from_f64(2.0) * (k[0] * (t145 - s.thd[1] * t76) + t86) * t119
-                + T::from_f64(2.0) * t133 * t127
+                                * (t129 * t127
+                                    + t119
+                                        * (t124 * t124
+                                            + t118
+                                                * (-(T::from_f64(0.8660254037844386) * t117)
+                                                    - T::from_f64(0.5) * t132))))));
+        let t134 = k[0] * t78 + t73;
+        let t135 = t131
+            - t125
+                * (t126
+                    * (k[12] * (t122 * t122 + t123 * t123 + t134 * t134) - t129 * t130));
+        let t136 = s.thdd[0] * t0;
+        let t137 = s.thd[0] * s.thd[0];
+        let t138 = s.thd[2] * s.thd[2];
+        let t139 = t93 + t8 * t138;
+        let t140 = s.thd[1] * s.thd[1];
+        let t141 = t3 * t140;
+        let t142 = T::from_f64(2.0) * t95 * t98 + T::from_f64(2.0) * t100 * t106
+            - T::from_f64(0.8660254037844386) * t112
+            - T::from_f64(0.8660254037844386) * (t114 - t109)
+            + (T::from_f64(2.0) * t117 * t120 + T::from_f64(2.0) * t122 * t128
+                + T::from_f64(0.8660254037844386) * t133
+                - T::from_f64(0.8660254037844386) * t135
+                + (k[9] * (t136 + t1 * t137)
+                    + (k[27] * (t115 + (t139 + t141)) + k[28] * t89)
+                    + t91
+                        * (s.thd[0] * (t74 * k[17] + k[14] * (t91 * (t40 * (t0 * t64))))
+                            + (t136 * k[17] + k[13] * t89
+                                + k[16] * (t91 * (t40 * (t69 * t64)))))));
+        let t143 = k[13] * t110;
+        let t144 = T::from_f64(2.0) * t111 * t98 + T::from_f64(2.0) * t101 * t106
+            + T::from_f64(0.5) * t112 - T::from_f64(0.5) * (t109 - t114)
+            + (T::from_f64(2.0) * t132 * t120 + T::from_f64(2.0) * t123 * t128
+                + T::from_f64(0.5) * t133 - T::from_f64(0.5) * t135
+                + (k[30] * (t139 - t141 - t115) + k[28] * t110
+                    + t91
+                        * (t143
+                            + t40
+                                * (t91
+                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t92)
+                                        + (t40 * (-t143 - k[16] * (t91 * (t40 * t65)))
+                                            - k[13] * (t69 * t69 + t73 * t73)))))));
+        let t145 = s.thdd[2] * t8;
+        let t146 = s.thdd[1] * t3;
+        let t147 = s.thdd[0] * t1;
+        let t148 = T::from_f64(2.0) * (k[0] * (t145 - s.thd[2] * t83) + t87) * t98
+            + T::from_f64(2.0) * t113 * t106
+            + (T::from_f64(2.0) * (k[0] * (t146 - s.thd[1] * t77) + t87) * t120
+                + T::from_f64(2.0) * t134 * t128
                 + (k[31]
-                    + k[32] * (t8 * t137 - t144 + t2 * t139 - t145 + t0 * t136 - t146)
-                    + k[28] * t86
-                    + t90
-                        * (s.thd[0] * (k[14] * (t90 * (t36 * (t1 * t64))) - t69 * k[17])
-                            + (t146 * k[17] + k[13] * t86
-                                + k[16] * (t90 * (t36 * (t64 * t72)))))));
-        let t148 = k[33] * t88;
-        let t149 = T::from_f64(0.25) * t36;
-        let t150 = T::from_f64(0.8660254037844386) * t49;
-        let t151 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
-        let t152 = T::from_f64(1.0) / (t36 * (-t149 - t150) + t151);
-        let t153 = k[37] * t49;
-        let t154 = k[29] * t36;
-        let t155 = k[36] * t49;
-        let t156 = t2 * t64;
-        let t157 = k[29] * t109;
-        let t158 = k[26] * t88;
-        let t159 = T::from_f64(1.0) / (t151 + t36 * (t150 - t149));
-        let t160 = t8 * t64;
-        let out_tau1 = t1 * t87 + (s.thdd[0] * k[10] + k[7] * t89)
-            + t90
-                * (t64 * (t36 * (t90 * (s.thd[0] * k[15] + k[14] * t91)))
-                    + (s.thdd[0] * k[18] + k[17] * (t89 + t1 * t86)))
-            - t52 * (t48 * (t42 * t141 + t45 * t143 + t46 * t147))
+                    + k[32] * (t7 * t138 - t145 + t2 * t140 - t146 + t0 * t137 - t147)
+                    + k[28] * t87
+                    + t91
+                        * (s.thd[0] * (k[14] * (t91 * (t40 * (t1 * t64))) - t70 * k[17])
+                            + (t147 * k[17] + k[13] * t87
+                                + k[16] * (t91 * (t40 * (t64 * t73)))))));
+        let t149 = k[33] * t89;
+        let t150 = T::from_f64(0.25) * t40;
+        let t151 = T::from_f64(0.8660254037844386) * t49;
+        let t152 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
+        let t153 = T::from_f64(1.0) / (t40 * (-t150 - t151) + t152);
+        let t154 = k[37] * t49;
+        let t155 = k[29] * t40;
+        let t156 = k[36] * t49;
+        let t157 = t2 * t64;
+        let t158 = k[29] * t110;
+        let t159 = k[26] * t89;
+        let t160 = T::from_f64(1.0) / (t152 + t40 * (t151 - t150));
+        let t161 = t7 * t64;
+        let out_tau1 = t1 * t88 + (s.thdd[0] * k[10] + k[7] * t90)
+            + t91
+                * (t64 * (t40 * (t91 * (s.thd[0] * k[15] + k[14] * t92)))
+                    + (s.thdd[0] * k[18] + k[17] * (t90 + t1 * t87)))
+            - t52 * (t35 * (t66 * t142 + t48 * t144 + t44 * t148))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t148 + k[34] * t109) + (s.thdd[1] * k[35] + t3 * t87)
-            + t152
-                * (t152
-                    * (t68
+        let out_tau2 = t2 * (t149 + k[34] * t110) + (s.thdd[1] * k[35] + t3 * t88)
+            + t153
+                * (t153
+                    * (t69
                         * (t2
-                            * (t68 * (k[41] * t36 + k[38] * t49)
-                                + t64 * (k[42] * t36 + k[39] * t49))
-                            + (s.thd[1] * (k[40] * t36 + t153)
-                                + t3 * (t72 * (t154 + t155))))
+                            * (t69 * (k[41] * t40 + k[38] * t49)
+                                + t64 * (k[42] * t40 + k[39] * t49))
+                            + (s.thd[1] * (k[40] * t40 + t154)
+                                + t3 * (t73 * (t155 + t156))))
                         + t64
-                            * (t36 * (s.thd[1] * k[43] + k[44] * t156 + k[26] * t80)
-                                + t49 * (s.thd[1] * k[40] + k[45] * t156 + k[29] * t80)))
-                    + (t2 * (t157 - t158) + (s.thdd[1] * k[18] + k[17] * (t3 * t86))))
-            - t58 * (t48 * (t66 * t141 + t54 * t143 + t70 * t147))
+                            * (t40 * (s.thd[1] * k[43] + k[44] * t157 + k[26] * t81)
+                                + t49 * (s.thd[1] * k[40] + k[45] * t157 + k[29] * t81)))
+                    + (t2 * (t158 - t159) + (s.thdd[1] * k[18] + k[17] * (t3 * t87))))
+            - t58 * (t35 * (t67 * t142 + t54 * t144 + t71 * t148))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t8 * (t148 + k[47] * t109) + (s.thdd[2] * k[35] + t9 * t87)
-            + t159
-                * (t159
-                    * (t68
-                        * (t8
-                            * (t68 * (k[44] * t36 + k[38] * t49)
-                                + t64 * (k[42] * t36 + k[48] * t49))
-                            + (s.thd[2] * (t153 + k[49] * t36)
-                                + t9 * (t72 * (t155 - t154))))
+        let out_tau3 = t7 * (t149 + k[47] * t110) + (s.thdd[2] * k[35] + t8 * t88)
+            + t160
+                * (t160
+                    * (t69
+                        * (t7
+                            * (t69 * (k[44] * t40 + k[38] * t49)
+                                + t64 * (k[42] * t40 + k[48] * t49))
+                            + (s.thd[2] * (t154 + k[49] * t40)
+                                + t8 * (t73 * (t156 - t155))))
                         + t64
-                            * (t36 * (s.thd[2] * k[43] + k[41] * t160 + k[26] * t84)
-                                + t49 * (s.thd[2] * k[49] + k[45] * t160 - k[29] * t84)))
-                    + (t8 * (-t158 - t157) + (s.thdd[2] * k[18] + k[17] * (t9 * t86))))
-            - t62 * (t48 * (t67 * t141 + t60 * t143 + t71 * t147))
+                            * (t40 * (s.thd[2] * k[43] + k[41] * t161 + k[26] * t85)
+                                + t49 * (s.thd[2] * k[49] + k[45] * t161 - k[29] * t85)))
+                    + (t7 * (-t159 - t158) + (s.thdd[2] * k[18] + k[17] * (t8 * t87))))
+            - t62 * (t35 * (t68 * t142 + t60 * t144 + t72 * t148))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t22;
+        let out_gram_z = t21 * t22;
         let out_height = t33;
-        let out_det_phi_x = t47;
+        let out_det_phi_x = -t37;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -1319,9 +1325,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t49, t36, t51],
-                xd: [t68, t64, t72],
-                xdd: [t88, t109, t86],
+                x: [t49, t40, t51],
+                xd: [t69, t64, t73],
+                xdd: [t89, t110, t87],
             },
         ))
     }
@@ -1330,7 +1336,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_joint_with_force(
         &self,
@@ -1343,268 +1350,269 @@ impl<T: Real> PaperForm<T> {
         let t2 = s.th[1].sin();
         let t3 = s.th[1].cos();
         let t4 = k[51] + k[0] * t3;
-        let t5 = T::from_f64(0.5) * t4;
-        let t6 = k[51] + k[0] * t1;
-        let t7 = -t5 - t6;
-        let t8 = s.th[2].sin();
-        let t9 = s.th[2].cos();
-        let t10 = k[51] + k[0] * t9;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[51] + k[0] * t8;
         let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = T::from_f64(0.8660254037844386) * t4;
-        let t13 = T::from_f64(0.5) * t10;
-        let t14 = -t13 - t6;
-        let t15 = -(t11 * t7) - t12 * t14;
-        let t16 = t15 * t15;
-        let t17 = k[0] * t0;
-        let t18 = t17 - k[0] * t8;
-        let t19 = t17 - k[0] * t2;
-        let t20 = t12 * t18 + t11 * t19;
-        let t21 = t19 * t14 - t7 * t18;
-        let t22 = t16 * (t20 * t20 + t21 * t21 + t16);
-        let t23 = T::from_f64(1.0) / t22;
-        let t24 = t16 * t23;
-        let t25 = t14 * t14 + t11 * t11 + t18 * t18;
-        let t26 = t7 * t7 + t12 * t12 + t19 * t19;
-        let t27 = t7 * t14 - t12 * t11 + t19 * t18;
-        let t28 = t24 * (T::from_f64(0.5) * t25 * (t26 - t27));
-        let t29 = t24 * (T::from_f64(0.5) * t26 * (t25 - t27));
-        let t30 = t7 * t28 + t14 * t29;
-        let t31 = t12 * t28 - t11 * t29;
-        let t32 = t19 * t28 + t18 * t29;
-        let t33 = k[11] - (t30 * t30 + t31 * t31 + t32 * t32);
-        let t34 = t15 * (t23 * t33).sqrt();
-        let t35 = t30 - t20 * t34;
-        let t36 = t31 - t21 * t34;
-        let t37 = t36 - t12;
-        let t38 = t32 - t15 * t34;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = T::from_f64(0.5) * t10;
+        let t15 = k[51] + k[0] * t1;
+        let t16 = -t14 - t15;
+        let t17 = T::from_f64(0.5) * t4;
+        let t18 = -t17 - t15;
+        let t19 = t12 * t16 - t18 * t9;
+        let t20 = -(t11 * t18) - t5 * t16;
+        let t21 = t20 * t20;
+        let t22 = t13 * t13 + t19 * t19 + t21;
+        let t23 = k[11] * (t22 * t22);
+        let t24 = t16 * t16 + t11 * t11 + t9 * t9;
+        let t25 = t18 * t18 + t5 * t5 + t12 * t12;
+        let t26 = t18 * t16 - t5 * t11 + t12 * t9;
+        let t27 = T::from_f64(0.5) * t24 * (t25 - t26);
+        let t28 = T::from_f64(0.5) * t25 * (t24 - t26);
+        let t29 = t18 * t27 + t16 * t28;
+        let t30 = t5 * t27 - t11 * t28;
+        let t31 = t12 * t27 + t9 * t28;
+        let t32 = t29 * t29 + t30 * t30 + t31 * t31;
+        let t33 = t23 - t32;
+        let t34 = (t22 * t33).sqrt() * t20.sign();
+        let t35 = t34 * (T::from_f64(1.0) / (t32 - t23));
+        let t36 = T::from_f64(1.0) / t22;
+        let t37 = t36 * t34;
+        let t38 = t36 * (t29 - t13 * t37);
         let t39 = t38 - t18;
-        let t40 = t38 - t19;
-        let t41 = t11 + t36;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t35 - t14;
-        let t44 = t35 - t7;
-        let t45 = t40 * t43 - t44 * t39;
-        let t46 = t44 * t41 - t37 * t43;
-        let t47 = t35 * t42 + t36 * t45 + t38 * t46;
-        let t48 = T::from_f64(1.0) / t47;
-        let t49 = t6 + t35;
+        let t40 = t36 * (t30 - t19 * t37);
+        let t41 = t11 + t40;
+        let t42 = t40 - t5;
+        let t43 = t38 - t16;
+        let t44 = t39 * t41 - t42 * t43;
+        let t45 = t36 * (t31 - t20 * t37);
+        let t46 = t45 - t12;
+        let t47 = t45 - t9;
+        let t48 = t46 * t43 - t39 * t47;
+        let t49 = t15 + t38;
         let t50 = k[20] + k[0] * t49;
-        let t51 = t38 - t17;
+        let t51 = t45 - t6;
         let t52 = t0 * t50 + k[0] * (t1 * t51);
         let t53 = s.thd[0] * t52;
-        let t54 = t35 * t39 - t38 * t43;
-        let t55 = k[23] * t36;
+        let t54 = t38 * t47 - t45 * t43;
+        let t55 = k[23] * t40;
         let t56 = k[25] * t49;
         let t57 = t55 - k[46] - t56;
         let t58 = t2 * t57 + k[0] * (t3 * t51);
         let t59 = s.thd[1] * t58;
-        let t60 = t38 * t44 - t35 * t40;
+        let t60 = t45 * t39 - t38 * t46;
         let t61 = k[20] - t55 - t56;
-        let t62 = t8 * t61 + k[0] * (t9 * t51);
+        let t62 = t7 * t61 + k[0] * (t8 * t51);
         let t63 = s.thd[2] * t62;
-        let t64 = t48 * (-(t45 * t53) - t54 * t59 - t60 * t63);
+        let t64 = t35 * (-(t48 * t53) - t54 * t59 - t60 * t63);
         let t65 = t64 * t64;
-        let t66 = t38 * t41 - t36 * t39;
-        let t67 = t36 * t40 - t38 * t37;
-        let t68 = t48 * (-(t42 * t53) - t66 * t59 - t67 * t63);
-        let t69 = s.thd[0] * t0;
-        let t70 = t36 * t43 - t35 * t41;
-        let t71 = t35 * t37 - t36 * t44;
-        let t72 = t48 * (-(t46 * t53) - t70 * t59 - t71 * t63);
-        let t73 = s.thd[0] * t1;
-        let t74 = t1 * t72;
-        let t75 = t65 + t68 * (t69 * k[0] + t68) + t72 * (t73 * k[0] + t72)
+        let t66 = t42 * t47 - t46 * t41;
+        let t67 = t45 * t41 - t40 * t47;
+        let t68 = t40 * t46 - t45 * t42;
+        let t69 = t35 * (-(t66 * t53) - t67 * t59 - t68 * t63);
+        let t70 = s.thd[0] * t0;
+        let t71 = t40 * t43 - t38 * t41;
+        let t72 = t38 * t42 - t40 * t39;
+        let t73 = t35 * (-(t44 * t53) - t71 * t59 - t72 * t63);
+        let t74 = s.thd[0] * t1;
+        let t75 = t1 * t73;
+        let t76 = t65 + t69 * (t70 * k[0] + t69) + t73 * (t74 * k[0] + t73)
             + (s.thdd[0] * t52
-                + s.thd[0] * (t73 * t50 + t0 * (k[0] * t68) + k[0] * (t74 - t69 * t51)));
-        let t76 = s.thd[1] * t2;
-        let t77 = s.thd[1] * t3;
-        let t78 = k[23] * t64;
-        let t79 = k[25] * t68;
-        let t80 = t3 * t72;
-        let t81 = t68 * (t68 - t76 * k[25]) + t64 * (t76 * k[23] + t64)
-            + t72 * (t77 * k[0] + t72)
+                + s.thd[0] * (t74 * t50 + t0 * (k[0] * t69) + k[0] * (t75 - t70 * t51)));
+        let t77 = s.thd[1] * t2;
+        let t78 = s.thd[1] * t3;
+        let t79 = k[23] * t64;
+        let t80 = k[25] * t69;
+        let t81 = t3 * t73;
+        let t82 = t69 * (t69 - t77 * k[25]) + t64 * (t77 * k[23] + t64)
+            + t73 * (t78 * k[0] + t73)
             + (s.thdd[1] * t58
-                + s.thd[1] * (t77 * t57 + t2 * (t78 - t79) + k[0] * (t80 - t76 * t51)));
-        let t82 = s.thd[2] * t8;
-        let t83 = s.thd[2] * t9;
-        let t84 = t9 * t72;
-        let t85 = t68 * (t68 - t82 * k[25]) + t64 * (t64 - t82 * k[23])
-            + t72 * (t83 * k[0] + t72)
+                + s.thd[1] * (t78 * t57 + t2 * (t79 - t80) + k[0] * (t81 - t77 * t51)));
+        let t83 = s.thd[2] * t7;
+        let t84 = s.thd[2] * t8;
+        let t85 = t8 * t73;
+        let t86 = t69 * (t69 - t83 * k[25]) + t64 * (t64 - t83 * k[23])
+            + t73 * (t84 * k[0] + t73)
             + (s.thdd[2] * t62
-                + s.thd[2] * (t83 * t61 + t8 * (-t78 - t79) + k[0] * (t84 - t82 * t51)));
-        let t86 = t48 * (-(t46 * t75) - t70 * t81 - t71 * t85);
-        let t87 = k[7] * t86 - k[8];
-        let t88 = t48 * (-(t42 * t75) - t66 * t81 - t67 * t85);
-        let t89 = t0 * t88;
-        let t90 = T::from_f64(1.0) / (k[11] - t36 * t36);
-        let t91 = t74 + t0 * t68;
-        let t92 = s.thdd[2] * t8;
-        let t93 = k[0] * (s.thd[2] * t83 + t92);
-        let t94 = t88 - T::from_f64(0.5) * t93;
-        let t95 = T::from_f64(0.8660254037844386) * (t13 + t49) - T::from_f64(0.5) * t41;
-        let t96 = T::from_f64(1.0) / (k[11] - t95 * t95);
-        let t97 = k[12] * t96;
-        let t98 = k[0] * t82;
-        let t99 = t68 - T::from_f64(0.5) * t98;
-        let t100 = t64 - T::from_f64(0.8660254037844386) * t98;
-        let t101 = T::from_f64(0.8660254037844386) * t99 - T::from_f64(0.5) * t100;
-        let t102 = T::from_f64(2.0) * t95;
-        let t103 = t96 * t96;
-        let t104 = t101 * t102 * t103;
-        let t105 = k[12] * t104;
-        let t106 = t95 * t101;
-        let t107 = k[12] * (T::from_f64(2.0) * (t96 * t106));
-        let t108 = t101 * (t96 * t107);
-        let t109 = t48 * (-(t45 * t75) - t54 * t81 - t60 * t85);
-        let t110 = t109 - T::from_f64(0.8660254037844386) * t93;
-        let t111 = t108
-            + t95
-                * (t104 * t107
-                    + t96
+                + s.thd[2] * (t84 * t61 + t7 * (-t79 - t80) + k[0] * (t85 - t83 * t51)));
+        let t87 = t35 * (-(t44 * t76) - t71 * t82 - t72 * t86);
+        let t88 = k[7] * t87 - k[8];
+        let t89 = t35 * (-(t66 * t76) - t67 * t82 - t68 * t86);
+        let t90 = t0 * t89;
+        let t91 = T::from_f64(1.0) / (k[11] - t40 * t40);
+        let t92 = t75 + t0 * t69;
+        let t93 = s.thdd[2] * t7;
+        let t94 = k[0] * (s.thd[2] * t84 + t93);
+        let t95 = t89 - T::from_f64(0.5) * t94;
+        let t96 = T::from_f64(0.8660254037844386) * (t14 + t49) - T::from_f64(0.5) * t41;
+        let t97 = T::from_f64(1.0) / (k[11] - t96 * t96);
+        let t98 = k[12] * t97;
+        let t99 = k[0] * t83;
+        let t100 = t69 - T::from_f64(0.5) * t99;
+        let t101 = t64 - T::from_f64(0.8660254037844386) * t99;
+        let t102 = T::from_f64(0.8660254037844386) * t100 - T::from_f64(0.5) * t101;
+        let t103 = T::from_f64(2.0) * t96;
+        let t104 = t97 * t97;
+        let t105 = t102 * t103 * t104;
+        let t106 = k[12] * t105;
+        let t107 = t96 * t102;
+        let t108 = k[12] * (T::from_f64(2.0) * (t97 * t107));
+        let t109 = t102 * (t97 * t108);
+        let t110 = t35 * (-(t48 * t76) - t54 * t82 - t60 * t86);
+        let t111 = t110 - T::from_f64(0.8660254037844386) * t94;
+        let t112 = t109
+            + t96
+                * (t105 * t108
+                    + t97
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t106 * t104
-                                    + t96
-                                        * (t101 * t101
-                                            + t95
-                                                * (T::from_f64(0.8660254037844386) * t94
-                                                    - T::from_f64(0.5) * t110))))));
-        let t112 = k[0] * t83 + t72;
-        let t113 = t102
-            * (t103 * (k[12] * (t99 * t99 + t100 * t100 + t112 * t112) - t106 * t107));
-        let t114 = s.thdd[1] * t2;
-        let t115 = k[0] * (s.thd[1] * t77 + t114);
-        let t116 = t88 - T::from_f64(0.5) * t115;
-        let t117 = -(T::from_f64(0.8660254037844386) * (t5 + t49))
-            - T::from_f64(0.5) * t37;
-        let t118 = T::from_f64(1.0) / (k[11] - t117 * t117);
-        let t119 = k[12] * t118;
-        let t120 = k[0] * t76;
-        let t121 = t68 - T::from_f64(0.5) * t120;
-        let t122 = T::from_f64(0.8660254037844386) * t120 + t64;
-        let t123 = -(T::from_f64(0.8660254037844386) * t121) - T::from_f64(0.5) * t122;
-        let t124 = T::from_f64(2.0) * t117;
-        let t125 = t118 * t118;
-        let t126 = t123 * t124 * t125;
-        let t127 = k[12] * t126;
-        let t128 = t117 * t123;
-        let t129 = k[12] * (T::from_f64(2.0) * (t118 * t128));
-        let t130 = t123 * (t118 * t129);
-        let t131 = T::from_f64(0.8660254037844386) * t115 + t109;
-        let t132 = t130
-            + t117
-                * (t126 * t129
-                    + t118
+                                * (t107 * t105
+                                    + t97
+                                        * (t102 * t102
+                                            + t96
+                                                * (T::from_f64(0.8660254037844386) * t95
+                                                    - T::from_f64(0.5) * t111))))));
+        let t113 = k[0] * t84 + t73;
+        let t114 = t103
+            * (t104 * (k[12] * (t100 * t100 + t101 * t101 + t113 * t113) - t107 * t108));
+        let t115 = s.thdd[1] * t2;
+        let t116 = k[0] * (s.thd[1] * t78 + t115);
+        let t117 = t89 - T::from_f64(0.5) * t116;
+        let t118 = -(T::from_f64(0.8660254037844386) * (t17 + t49))
+            - T::from_f64(0.5) * t42;
+        let t119 = T::from_f64(1.0) / (k[11] - t118 * t118);
+        let t120 = k[12] * t119;
+        let t121 = k[0] * t77;
+        let t122 = t69 - T::from_f64(0.5) * t121;
+        let t123 = T::from_f64(0.8660254037844386) * t121 + t64;
+        let t124 = -(T::from_f64(0.8660254037844386) * t122) - T::from_f64(0.5) * t123;
+        let t125 = T::from_f64(2.0) * t118;
+        let t126 = t119 * t119;
+        let t127 = t124 * t125 * t126;
+        let t128 = k[12] * t127;
+        let t129 = t118 * t124;
+        let t130 = k[12] * (T::from_f64(2.0) * (t119 * t129));
+        let t131 = t124 * (t119 * t130);
+        let t132 = T::from_f64(0.8660254037844386) * t116 + t110;
+        let t133 = t131
+            + t118
+                * (t127 * t130
+                    + t119
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t128 * t126
-                                    + t118
-                                        * (t123 * t123
-                                            + t117
-                                                * (-(T::from_f64(0.8660254037844386) * t116)
-                                                    - T::from_f64(0.5) * t131))))));
-        let t133 = k[0] * t77 + t72;
-        let t134 = t130
-            - t124
-                * (t125
-                    * (k[12] * (t121 * t121 + t122 * t122 + t133 * t133) - t128 * t129));
-        let t135 = s.thdd[0] * t0;
-        let t136 = s.thd[0] * s.thd[0];
-        let t137 = s.thd[2] * s.thd[2];
-        let t138 = t92 + t9 * t137;
-        let t139 = s.thd[1] * s.thd[1];
-        let t140 = t3 * t139;
-        let t141 = T::from_f64(2.0) * t94 * t97 + T::from_f64(2.0) * t99 * t105
-            - T::from_f64(0.8660254037844386) * t111
-            - T::from_f64(0.8660254037844386) * (t113 - t108)
-            + (T::from_f64(2.0) * t116 * t119 + T::from_f64(2.0) * t121 * t127
-                + T::from_f64(0.8660254037844386) * t132
-                - T::from_f64(0.8660254037844386) * t134
-                + (k[9] * (t135 + t1 * t136)
-                    + (k[27] * (t114 + (t138 + t140)) + k[28] * t88)
-                    + t90
-                        * (s.thd[0] * (t73 * k[17] + k[14] * (t90 * (t36 * (t0 * t64))))
-                            + (t135 * k[17] + k[13] * t88
-                                + k[16] * (t90 * (t36 * (t68 * t64))))))) - h_ext[0];
-        let t142 = k[13] * t109;
-        let t143 = T::from_f64(2.0) * t110 * t97 + T::from_f64(2.0) * t100 * t105
-            + T::from_f64(0.5) * t111 - T::from_f64(0.5) * (t108 - t113)
-            + (T::from_f64(2.0) * t131 * t119 + T::from_f64(2.0) * t122 * t127
-                + T::from_f64(0.5) * t132 - T::from_f64(0.5) * t134
-                + (k[30] * (t138 - t140 - t114) + k[28] * t109
-                    + t90
-                        * (t142
-                            + t36
-                                * (t90
-                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t91)
-                                        + (t36 * (-t142 - k[16] * (t90 * (t36 * t65)))
-                                            - k[13] * (t68 * t68 + t72 * t72))))))) - h_ext[1];
-        let t144 = s.thdd[2] * t9;
-        let t145 = s.thdd[1] * t3;
-        let t146 = s.thdd[0] * t1;
-        let t147 = T::from_f64(2.0) * (k[0] * (t144 - s.thd[2] * t82) + t86) * t97
-            + T::from_f64(2.0) * t112 * t105
-            + (T::from_f64(2.0) * (k[0] * (t145 - s.thd[1] * t76) + t86) * t119
-                + T::from_f64(2.0) * t133 * t127
+                                * (t129 * t127
+                                    + t119
+                                        * (t124 * t124
+                                            + t118
+                                                * (-(T::from_f64(0.8660254037844386) * t117)
+                                                    - T::from_f64(0.5) * t132))))));
+        let t134 = k[0] * t78 + t73;
+        let t135 = t131
+            - t125
+                * (t126
+                    * (k[12] * (t122 * t122 + t123 * t123 + t134 * t134) - t129 * t130));
+        let t136 = s.thdd[0] * t0;
+        let t137 = s.thd[0] * s.thd[0];
+        let t138 = s.thd[2] * s.thd[2];
+        let t139 = t93 + t8 * t138;
+        let t140 = s.thd[1] * s.thd[1];
+        let t141 = t3 * t140;
+        let t142 = T::from_f64(2.0) * t95 * t98 + T::from_f64(2.0) * t100 * t106
+            - T::from_f64(0.8660254037844386) * t112
+            - T::from_f64(0.8660254037844386) * (t114 - t109)
+            + (T::from_f64(2.0) * t117 * t120 + T::from_f64(2.0) * t122 * t128
+                + T::from_f64(0.8660254037844386) * t133
+                - T::from_f64(0.8660254037844386) * t135
+                + (k[9] * (t136 + t1 * t137)
+                    + (k[27] * (t115 + (t139 + t141)) + k[28] * t89)
+                    + t91
+                        * (s.thd[0] * (t74 * k[17] + k[14] * (t91 * (t40 * (t0 * t64))))
+                            + (t136 * k[17] + k[13] * t89
+                                + k[16] * (t91 * (t40 * (t69 * t64))))))) - h_ext[0];
+        let t143 = k[13] * t110;
+        let t144 = T::from_f64(2.0) * t111 * t98 + T::from_f64(2.0) * t101 * t106
+            + T::from_f64(0.5) * t112 - T::from_f64(0.5) * (t109 - t114)
+            + (T::from_f64(2.0) * t132 * t120 + T::from_f64(2.0) * t123 * t128
+                + T::from_f64(0.5) * t133 - T::from_f64(0.5) * t135
+                + (k[30] * (t139 - t141 - t115) + k[28] * t110
+                    + t91
+                        * (t143
+                            + t40
+                                * (t91
+                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t92)
+                                        + (t40 * (-t143 - k[16] * (t91 * (t40 * t65)))
+                                            - k[13] * (t69 * t69 + t73 * t73))))))) - h_ext[1];
+        let t145 = s.thdd[2] * t8;
+        let t146 = s.thdd[1] * t3;
+        let t147 = s.thdd[0] * t1;
+        let t148 = T::from_f64(2.0) * (k[0] * (t145 - s.thd[2] * t83) + t87) * t98
+            + T::from_f64(2.0) * t113 * t106
+            + (T::from_f64(2.0) * (k[0] * (t146 - s.thd[1] * t77) + t87) * t120
+                + T::from_f64(2.0) * t134 * t128
                 + (k[31]
-                    + k[32] * (t8 * t137 - t144 + t2 * t139 - t145 + t0 * t136 - t146)
-                    + k[28] * t86
-                    + t90
-                        * (s.thd[0] * (k[14] * (t90 * (t36 * (t1 * t64))) - t69 * k[17])
-                            + (t146 * k[17] + k[13] * t86
-                                + k[16] * (t90 * (t36 * (t64 * t72))))))) - h_ext[2];
-        let t148 = k[33] * t88;
-        let t149 = T::from_f64(0.25) * t36;
-        let t150 = T::from_f64(0.8660254037844386) * t49;
-        let t151 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
-        let t152 = T::from_f64(1.0) / (t36 * (-t149 - t150) + t151);
-        let t153 = k[37] * t49;
-        let t154 = k[29] * t36;
-        let t155 = k[36] * t49;
-        let t156 = t2 * t64;
-        let t157 = k[29] * t109;
-        let t158 = k[26] * t88;
-        let t159 = T::from_f64(1.0) / (t151 + t36 * (t150 - t149));
-        let t160 = t8 * t64;
-        let out_tau1 = t1 * t87 + (s.thdd[0] * k[10] + k[7] * t89)
-            + t90
-                * (t64 * (t36 * (t90 * (s.thd[0] * k[15] + k[14] * t91)))
-                    + (s.thdd[0] * k[18] + k[17] * (t89 + t1 * t86)))
-            - t52 * (t48 * (t42 * t141 + t45 * t143 + t46 * t147))
+                    + k[32] * (t7 * t138 - t145 + t2 * t140 - t146 + t0 * t137 - t147)
+                    + k[28] * t87
+                    + t91
+                        * (s.thd[0] * (k[14] * (t91 * (t40 * (t1 * t64))) - t70 * k[17])
+                            + (t147 * k[17] + k[13] * t87
+                                + k[16] * (t91 * (t40 * (t64 * t73))))))) - h_ext[2];
+        let t149 = k[33] * t89;
+        let t150 = T::from_f64(0.25) * t40;
+        let t151 = T::from_f64(0.8660254037844386) * t49;
+        let t152 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
+        let t153 = T::from_f64(1.0) / (t40 * (-t150 - t151) + t152);
+        let t154 = k[37] * t49;
+        let t155 = k[29] * t40;
+        let t156 = k[36] * t49;
+        let t157 = t2 * t64;
+        let t158 = k[29] * t110;
+        let t159 = k[26] * t89;
+        let t160 = T::from_f64(1.0) / (t152 + t40 * (t151 - t150));
+        let t161 = t7 * t64;
+        let out_tau1 = t1 * t88 + (s.thdd[0] * k[10] + k[7] * t90)
+            + t91
+                * (t64 * (t40 * (t91 * (s.thd[0] * k[15] + k[14] * t92)))
+                    + (s.thdd[0] * k[18] + k[17] * (t90 + t1 * t87)))
+            - t52 * (t35 * (t66 * t142 + t48 * t144 + t44 * t148))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t148 + k[34] * t109) + (s.thdd[1] * k[35] + t3 * t87)
-            + t152
-                * (t152
-                    * (t68
+        let out_tau2 = t2 * (t149 + k[34] * t110) + (s.thdd[1] * k[35] + t3 * t88)
+            + t153
+                * (t153
+                    * (t69
                         * (t2
-                            * (t68 * (k[41] * t36 + k[38] * t49)
-                                + t64 * (k[42] * t36 + k[39] * t49))
-                            + (s.thd[1] * (k[40] * t36 + t153)
-                                + t3 * (t72 * (t154 + t155))))
+                            * (t69 * (k[41] * t40 + k[38] * t49)
+                                + t64 * (k[42] * t40 + k[39] * t49))
+                            + (s.thd[1] * (k[40] * t40 + t154)
+                                + t3 * (t73 * (t155 + t156))))
                         + t64
-                            * (t36 * (s.thd[1] * k[43] + k[44] * t156 + k[26] * t80)
-                                + t49 * (s.thd[1] * k[40] + k[45] * t156 + k[29] * t80)))
-                    + (t2 * (t157 - t158) + (s.thdd[1] * k[18] + k[17] * (t3 * t86))))
-            - t58 * (t48 * (t66 * t141 + t54 * t143 + t70 * t147))
+                            * (t40 * (s.thd[1] * k[43] + k[44] * t157 + k[26] * t81)
+                                + t49 * (s.thd[1] * k[40] + k[45] * t157 + k[29] * t81)))
+                    + (t2 * (t158 - t159) + (s.thdd[1] * k[18] + k[17] * (t3 * t87))))
+            - t58 * (t35 * (t67 * t142 + t54 * t144 + t71 * t148))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t8 * (t148 + k[47] * t109) + (s.thdd[2] * k[35] + t9 * t87)
-            + t159
-                * (t159
-                    * (t68
-                        * (t8
-                            * (t68 * (k[44] * t36 + k[38] * t49)
-                                + t64 * (k[42] * t36 + k[48] * t49))
-                            + (s.thd[2] * (t153 + k[49] * t36)
-                                + t9 * (t72 * (t155 - t154))))
+        let out_tau3 = t7 * (t149 + k[47] * t110) + (s.thdd[2] * k[35] + t8 * t88)
+            + t160
+                * (t160
+                    * (t69
+                        * (t7
+                            * (t69 * (k[44] * t40 + k[38] * t49)
+                                + t64 * (k[42] * t40 + k[48] * t49))
+                            + (s.thd[2] * (t154 + k[49] * t40)
+                                + t8 * (t73 * (t156 - t155))))
                         + t64
-                            * (t36 * (s.thd[2] * k[43] + k[41] * t160 + k[26] * t84)
-                                + t49 * (s.thd[2] * k[49] + k[45] * t160 - k[29] * t84)))
-                    + (t8 * (-t158 - t157) + (s.thdd[2] * k[18] + k[17] * (t9 * t86))))
-            - t62 * (t48 * (t67 * t141 + t60 * t143 + t71 * t147))
+                            * (t40 * (s.thd[2] * k[43] + k[41] * t161 + k[26] * t85)
+                                + t49 * (s.thd[2] * k[49] + k[45] * t161 - k[29] * t85)))
+                    + (t7 * (-t159 - t158) + (s.thdd[2] * k[18] + k[17] * (t8 * t87))))
+            - t62 * (t35 * (t68 * t142 + t60 * t144 + t72 * t148))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t22;
+        let out_gram_z = t21 * t22;
         let out_height = t33;
-        let out_det_phi_x = t47;
+        let out_det_phi_x = -t37;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -1648,7 +1656,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_joint_with_force_and_cartesian(
         &self,
@@ -1661,268 +1670,269 @@ impl<T: Real> PaperForm<T> {
         let t2 = s.th[1].sin();
         let t3 = s.th[1].cos();
         let t4 = k[51] + k[0] * t3;
-        let t5 = T::from_f64(0.5) * t4;
-        let t6 = k[51] + k[0] * t1;
-        let t7 = -t5 - t6;
-        let t8 = s.th[2].sin();
-        let t9 = s.th[2].cos();
-        let t10 = k[51] + k[0] * t9;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[51] + k[0] * t8;
         let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = T::from_f64(0.8660254037844386) * t4;
-        let t13 = T::from_f64(0.5) * t10;
-        let t14 = -t13 - t6;
-        let t15 = -(t11 * t7) - t12 * t14;
-        let t16 = t15 * t15;
-        let t17 = k[0] * t0;
-        let t18 = t17 - k[0] * t8;
-        let t19 = t17 - k[0] * t2;
-        let t20 = t12 * t18 + t11 * t19;
-        let t21 = t19 * t14 - t7 * t18;
-        let t22 = t16 * (t20 * t20 + t21 * t21 + t16);
-        let t23 = T::from_f64(1.0) / t22;
-        let t24 = t16 * t23;
-        let t25 = t14 * t14 + t11 * t11 + t18 * t18;
-        let t26 = t7 * t7 + t12 * t12 + t19 * t19;
-        let t27 = t7 * t14 - t12 * t11 + t19 * t18;
-        let t28 = t24 * (T::from_f64(0.5) * t25 * (t26 - t27));
-        let t29 = t24 * (T::from_f64(0.5) * t26 * (t25 - t27));
-        let t30 = t7 * t28 + t14 * t29;
-        let t31 = t12 * t28 - t11 * t29;
-        let t32 = t19 * t28 + t18 * t29;
-        let t33 = k[11] - (t30 * t30 + t31 * t31 + t32 * t32);
-        let t34 = t15 * (t23 * t33).sqrt();
-        let t35 = t30 - t20 * t34;
-        let t36 = t31 - t21 * t34;
-        let t37 = t36 - t12;
-        let t38 = t32 - t15 * t34;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = T::from_f64(0.5) * t10;
+        let t15 = k[51] + k[0] * t1;
+        let t16 = -t14 - t15;
+        let t17 = T::from_f64(0.5) * t4;
+        let t18 = -t17 - t15;
+        let t19 = t12 * t16 - t18 * t9;
+        let t20 = -(t11 * t18) - t5 * t16;
+        let t21 = t20 * t20;
+        let t22 = t13 * t13 + t19 * t19 + t21;
+        let t23 = k[11] * (t22 * t22);
+        let t24 = t16 * t16 + t11 * t11 + t9 * t9;
+        let t25 = t18 * t18 + t5 * t5 + t12 * t12;
+        let t26 = t18 * t16 - t5 * t11 + t12 * t9;
+        let t27 = T::from_f64(0.5) * t24 * (t25 - t26);
+        let t28 = T::from_f64(0.5) * t25 * (t24 - t26);
+        let t29 = t18 * t27 + t16 * t28;
+        let t30 = t5 * t27 - t11 * t28;
+        let t31 = t12 * t27 + t9 * t28;
+        let t32 = t29 * t29 + t30 * t30 + t31 * t31;
+        let t33 = t23 - t32;
+        let t34 = (t22 * t33).sqrt() * t20.sign();
+        let t35 = t34 * (T::from_f64(1.0) / (t32 - t23));
+        let t36 = T::from_f64(1.0) / t22;
+        let t37 = t36 * t34;
+        let t38 = t36 * (t29 - t13 * t37);
         let t39 = t38 - t18;
-        let t40 = t38 - t19;
-        let t41 = t11 + t36;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t35 - t14;
-        let t44 = t35 - t7;
-        let t45 = t40 * t43 - t44 * t39;
-        let t46 = t44 * t41 - t37 * t43;
-        let t47 = t35 * t42 + t36 * t45 + t38 * t46;
-        let t48 = T::from_f64(1.0) / t47;
-        let t49 = t6 + t35;
+        let t40 = t36 * (t30 - t19 * t37);
+        let t41 = t11 + t40;
+        let t42 = t40 - t5;
+        let t43 = t38 - t16;
+        let t44 = t39 * t41 - t42 * t43;
+        let t45 = t36 * (t31 - t20 * t37);
+        let t46 = t45 - t12;
+        let t47 = t45 - t9;
+        let t48 = t46 * t43 - t39 * t47;
+        let t49 = t15 + t38;
         let t50 = k[20] + k[0] * t49;
-        let t51 = t38 - t17;
+        let t51 = t45 - t6;
         let t52 = t0 * t50 + k[0] * (t1 * t51);
         let t53 = s.thd[0] * t52;
-        let t54 = t35 * t39 - t38 * t43;
-        let t55 = k[23] * t36;
+        let t54 = t38 * t47 - t45 * t43;
+        let t55 = k[23] * t40;
         let t56 = k[25] * t49;
         let t57 = t55 - k[46] - t56;
         let t58 = t2 * t57 + k[0] * (t3 * t51);
         let t59 = s.thd[1] * t58;
-        let t60 = t38 * t44 - t35 * t40;
+        let t60 = t45 * t39 - t38 * t46;
         let t61 = k[20] - t55 - t56;
-        let t62 = t8 * t61 + k[0] * (t9 * t51);
+        let t62 = t7 * t61 + k[0] * (t8 * t51);
         let t63 = s.thd[2] * t62;
-        let t64 = t48 * (-(t45 * t53) - t54 * t59 - t60 * t63);
+        let t64 = t35 * (-(t48 * t53) - t54 * t59 - t60 * t63);
         let t65 = t64 * t64;
-        let t66 = t38 * t41 - t36 * t39;
-        let t67 = t36 * t40 - t38 * t37;
-        let t68 = t48 * (-(t42 * t53) - t66 * t59 - t67 * t63);
-        let t69 = s.thd[0] * t0;
-        let t70 = t36 * t43 - t35 * t41;
-        let t71 = t35 * t37 - t36 * t44;
-        let t72 = t48 * (-(t46 * t53) - t70 * t59 - t71 * t63);
-        let t73 = s.thd[0] * t1;
-        let t74 = t1 * t72;
-        let t75 = t65 + t68 * (t69 * k[0] + t68) + t72 * (t73 * k[0] + t72)
+        let t66 = t42 * t47 - t46 * t41;
+        let t67 = t45 * t41 - t40 * t47;
+        let t68 = t40 * t46 - t45 * t42;
+        let t69 = t35 * (-(t66 * t53) - t67 * t59 - t68 * t63);
+        let t70 = s.thd[0] * t0;
+        let t71 = t40 * t43 - t38 * t41;
+        let t72 = t38 * t42 - t40 * t39;
+        let t73 = t35 * (-(t44 * t53) - t71 * t59 - t72 * t63);
+        let t74 = s.thd[0] * t1;
+        let t75 = t1 * t73;
+        let t76 = t65 + t69 * (t70 * k[0] + t69) + t73 * (t74 * k[0] + t73)
             + (s.thdd[0] * t52
-                + s.thd[0] * (t73 * t50 + t0 * (k[0] * t68) + k[0] * (t74 - t69 * t51)));
-        let t76 = s.thd[1] * t2;
-        let t77 = s.thd[1] * t3;
-        let t78 = k[23] * t64;
-        let t79 = k[25] * t68;
-        let t80 = t3 * t72;
-        let t81 = t68 * (t68 - t76 * k[25]) + t64 * (t76 * k[23] + t64)
-            + t72 * (t77 * k[0] + t72)
+                + s.thd[0] * (t74 * t50 + t0 * (k[0] * t69) + k[0] * (t75 - t70 * t51)));
+        let t77 = s.thd[1] * t2;
+        let t78 = s.thd[1] * t3;
+        let t79 = k[23] * t64;
+        let t80 = k[25] * t69;
+        let t81 = t3 * t73;
+        let t82 = t69 * (t69 - t77 * k[25]) + t64 * (t77 * k[23] + t64)
+            + t73 * (t78 * k[0] + t73)
             + (s.thdd[1] * t58
-                + s.thd[1] * (t77 * t57 + t2 * (t78 - t79) + k[0] * (t80 - t76 * t51)));
-        let t82 = s.thd[2] * t8;
-        let t83 = s.thd[2] * t9;
-        let t84 = t9 * t72;
-        let t85 = t68 * (t68 - t82 * k[25]) + t64 * (t64 - t82 * k[23])
-            + t72 * (t83 * k[0] + t72)
+                + s.thd[1] * (t78 * t57 + t2 * (t79 - t80) + k[0] * (t81 - t77 * t51)));
+        let t83 = s.thd[2] * t7;
+        let t84 = s.thd[2] * t8;
+        let t85 = t8 * t73;
+        let t86 = t69 * (t69 - t83 * k[25]) + t64 * (t64 - t83 * k[23])
+            + t73 * (t84 * k[0] + t73)
             + (s.thdd[2] * t62
-                + s.thd[2] * (t83 * t61 + t8 * (-t78 - t79) + k[0] * (t84 - t82 * t51)));
-        let t86 = t48 * (-(t46 * t75) - t70 * t81 - t71 * t85);
-        let t87 = k[7] * t86 - k[8];
-        let t88 = t48 * (-(t42 * t75) - t66 * t81 - t67 * t85);
-        let t89 = t0 * t88;
-        let t90 = T::from_f64(1.0) / (k[11] - t36 * t36);
-        let t91 = t74 + t0 * t68;
-        let t92 = s.thdd[2] * t8;
-        let t93 = k[0] * (s.thd[2] * t83 + t92);
-        let t94 = t88 - T::from_f64(0.5) * t93;
-        let t95 = T::from_f64(0.8660254037844386) * (t13 + t49) - T::from_f64(0.5) * t41;
-        let t96 = T::from_f64(1.0) / (k[11] - t95 * t95);
-        let t97 = k[12] * t96;
-        let t98 = k[0] * t82;
-        let t99 = t68 - T::from_f64(0.5) * t98;
-        let t100 = t64 - T::from_f64(0.8660254037844386) * t98;
-        let t101 = T::from_f64(0.8660254037844386) * t99 - T::from_f64(0.5) * t100;
-        let t102 = T::from_f64(2.0) * t95;
-        let t103 = t96 * t96;
-        let t104 = t101 * t102 * t103;
-        let t105 = k[12] * t104;
-        let t106 = t95 * t101;
-        let t107 = k[12] * (T::from_f64(2.0) * (t96 * t106));
-        let t108 = t101 * (t96 * t107);
-        let t109 = t48 * (-(t45 * t75) - t54 * t81 - t60 * t85);
-        let t110 = t109 - T::from_f64(0.8660254037844386) * t93;
-        let t111 = t108
-            + t95
-                * (t104 * t107
-                    + t96
+                + s.thd[2] * (t84 * t61 + t7 * (-t79 - t80) + k[0] * (t85 - t83 * t51)));
+        let t87 = t35 * (-(t44 * t76) - t71 * t82 - t72 * t86);
+        let t88 = k[7] * t87 - k[8];
+        let t89 = t35 * (-(t66 * t76) - t67 * t82 - t68 * t86);
+        let t90 = t0 * t89;
+        let t91 = T::from_f64(1.0) / (k[11] - t40 * t40);
+        let t92 = t75 + t0 * t69;
+        let t93 = s.thdd[2] * t7;
+        let t94 = k[0] * (s.thd[2] * t84 + t93);
+        let t95 = t89 - T::from_f64(0.5) * t94;
+        let t96 = T::from_f64(0.8660254037844386) * (t14 + t49) - T::from_f64(0.5) * t41;
+        let t97 = T::from_f64(1.0) / (k[11] - t96 * t96);
+        let t98 = k[12] * t97;
+        let t99 = k[0] * t83;
+        let t100 = t69 - T::from_f64(0.5) * t99;
+        let t101 = t64 - T::from_f64(0.8660254037844386) * t99;
+        let t102 = T::from_f64(0.8660254037844386) * t100 - T::from_f64(0.5) * t101;
+        let t103 = T::from_f64(2.0) * t96;
+        let t104 = t97 * t97;
+        let t105 = t102 * t103 * t104;
+        let t106 = k[12] * t105;
+        let t107 = t96 * t102;
+        let t108 = k[12] * (T::from_f64(2.0) * (t97 * t107));
+        let t109 = t102 * (t97 * t108);
+        let t110 = t35 * (-(t48 * t76) - t54 * t82 - t60 * t86);
+        let t111 = t110 - T::from_f64(0.8660254037844386) * t94;
+        let t112 = t109
+            + t96
+                * (t105 * t108
+                    + t97
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t106 * t104
-                                    + t96
-                                        * (t101 * t101
-                                            + t95
-                                                * (T::from_f64(0.8660254037844386) * t94
-                                                    - T::from_f64(0.5) * t110))))));
-        let t112 = k[0] * t83 + t72;
-        let t113 = t102
-            * (t103 * (k[12] * (t99 * t99 + t100 * t100 + t112 * t112) - t106 * t107));
-        let t114 = s.thdd[1] * t2;
-        let t115 = k[0] * (s.thd[1] * t77 + t114);
-        let t116 = t88 - T::from_f64(0.5) * t115;
-        let t117 = -(T::from_f64(0.8660254037844386) * (t5 + t49))
-            - T::from_f64(0.5) * t37;
-        let t118 = T::from_f64(1.0) / (k[11] - t117 * t117);
-        let t119 = k[12] * t118;
-        let t120 = k[0] * t76;
-        let t121 = t68 - T::from_f64(0.5) * t120;
-        let t122 = T::from_f64(0.8660254037844386) * t120 + t64;
-        let t123 = -(T::from_f64(0.8660254037844386) * t121) - T::from_f64(0.5) * t122;
-        let t124 = T::from_f64(2.0) * t117;
-        let t125 = t118 * t118;
-        let t126 = t123 * t124 * t125;
-        let t127 = k[12] * t126;
-        let t128 = t117 * t123;
-        let t129 = k[12] * (T::from_f64(2.0) * (t118 * t128));
-        let t130 = t123 * (t118 * t129);
-        let t131 = T::from_f64(0.8660254037844386) * t115 + t109;
-        let t132 = t130
-            + t117
-                * (t126 * t129
-                    + t118
+                                * (t107 * t105
+                                    + t97
+                                        * (t102 * t102
+                                            + t96
+                                                * (T::from_f64(0.8660254037844386) * t95
+                                                    - T::from_f64(0.5) * t111))))));
+        let t113 = k[0] * t84 + t73;
+        let t114 = t103
+            * (t104 * (k[12] * (t100 * t100 + t101 * t101 + t113 * t113) - t107 * t108));
+        let t115 = s.thdd[1] * t2;
+        let t116 = k[0] * (s.thd[1] * t78 + t115);
+        let t117 = t89 - T::from_f64(0.5) * t116;
+        let t118 = -(T::from_f64(0.8660254037844386) * (t17 + t49))
+            - T::from_f64(0.5) * t42;
+        let t119 = T::from_f64(1.0) / (k[11] - t118 * t118);
+        let t120 = k[12] * t119;
+        let t121 = k[0] * t77;
+        let t122 = t69 - T::from_f64(0.5) * t121;
+        let t123 = T::from_f64(0.8660254037844386) * t121 + t64;
+        let t124 = -(T::from_f64(0.8660254037844386) * t122) - T::from_f64(0.5) * t123;
+        let t125 = T::from_f64(2.0) * t118;
+        let t126 = t119 * t119;
+        let t127 = t124 * t125 * t126;
+        let t128 = k[12] * t127;
+        let t129 = t118 * t124;
+        let t130 = k[12] * (T::from_f64(2.0) * (t119 * t129));
+        let t131 = t124 * (t119 * t130);
+        let t132 = T::from_f64(0.8660254037844386) * t116 + t110;
+        let t133 = t131
+            + t118
+                * (t127 * t130
+                    + t119
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t128 * t126
-                                    + t118
-                                        * (t123 * t123
-                                            + t117
-                                                * (-(T::from_f64(0.8660254037844386) * t116)
-                                                    - T::from_f64(0.5) * t131))))));
-        let t133 = k[0] * t77 + t72;
-        let t134 = t130
-            - t124
-                * (t125
-                    * (k[12] * (t121 * t121 + t122 * t122 + t133 * t133) - t128 * t129));
-        let t135 = s.thdd[0] * t0;
-        let t136 = s.thd[0] * s.thd[0];
-        let t137 = s.thd[2] * s.thd[2];
-        let t138 = t92 + t9 * t137;
-        let t139 = s.thd[1] * s.thd[1];
-        let t140 = t3 * t139;
-        let t141 = T::from_f64(2.0) * t94 * t97 + T::from_f64(2.0) * t99 * t105
-            - T::from_f64(0.8660254037844386) * t111
-            - T::from_f64(0.8660254037844386) * (t113 - t108)
-            + (T::from_f64(2.0) * t116 * t119 + T::from_f64(2.0) * t121 * t127
-                + T::from_f64(0.8660254037844386) * t132
-                - T::from_f64(0.8660254037844386) * t134
-                + (k[9] * (t135 + t1 * t136)
-                    + (k[27] * (t114 + (t138 + t140)) + k[28] * t88)
-                    + t90
-                        * (s.thd[0] * (t73 * k[17] + k[14] * (t90 * (t36 * (t0 * t64))))
-                            + (t135 * k[17] + k[13] * t88
-                                + k[16] * (t90 * (t36 * (t68 * t64))))))) - h_ext[0];
-        let t142 = k[13] * t109;
-        let t143 = T::from_f64(2.0) * t110 * t97 + T::from_f64(2.0) * t100 * t105
-            + T::from_f64(0.5) * t111 - T::from_f64(0.5) * (t108 - t113)
-            + (T::from_f64(2.0) * t131 * t119 + T::from_f64(2.0) * t122 * t127
-                + T::from_f64(0.5) * t132 - T::from_f64(0.5) * t134
-                + (k[30] * (t138 - t140 - t114) + k[28] * t109
-                    + t90
-                        * (t142
-                            + t36
-                                * (t90
-                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t91)
-                                        + (t36 * (-t142 - k[16] * (t90 * (t36 * t65)))
-                                            - k[13] * (t68 * t68 + t72 * t72))))))) - h_ext[1];
-        let t144 = s.thdd[2] * t9;
-        let t145 = s.thdd[1] * t3;
-        let t146 = s.thdd[0] * t1;
-        let t147 = T::from_f64(2.0) * (k[0] * (t144 - s.thd[2] * t82) + t86) * t97
-            + T::from_f64(2.0) * t112 * t105
-            + (T::from_f64(2.0) * (k[0] * (t145 - s.thd[1] * t76) + t86) * t119
-                + T::from_f64(2.0) * t133 * t127
+                                * (t129 * t127
+                                    + t119
+                                        * (t124 * t124
+                                            + t118
+                                                * (-(T::from_f64(0.8660254037844386) * t117)
+                                                    - T::from_f64(0.5) * t132))))));
+        let t134 = k[0] * t78 + t73;
+        let t135 = t131
+            - t125
+                * (t126
+                    * (k[12] * (t122 * t122 + t123 * t123 + t134 * t134) - t129 * t130));
+        let t136 = s.thdd[0] * t0;
+        let t137 = s.thd[0] * s.thd[0];
+        let t138 = s.thd[2] * s.thd[2];
+        let t139 = t93 + t8 * t138;
+        let t140 = s.thd[1] * s.thd[1];
+        let t141 = t3 * t140;
+        let t142 = T::from_f64(2.0) * t95 * t98 + T::from_f64(2.0) * t100 * t106
+            - T::from_f64(0.8660254037844386) * t112
+            - T::from_f64(0.8660254037844386) * (t114 - t109)
+            + (T::from_f64(2.0) * t117 * t120 + T::from_f64(2.0) * t122 * t128
+                + T::from_f64(0.8660254037844386) * t133
+                - T::from_f64(0.8660254037844386) * t135
+                + (k[9] * (t136 + t1 * t137)
+                    + (k[27] * (t115 + (t139 + t141)) + k[28] * t89)
+                    + t91
+                        * (s.thd[0] * (t74 * k[17] + k[14] * (t91 * (t40 * (t0 * t64))))
+                            + (t136 * k[17] + k[13] * t89
+                                + k[16] * (t91 * (t40 * (t69 * t64))))))) - h_ext[0];
+        let t143 = k[13] * t110;
+        let t144 = T::from_f64(2.0) * t111 * t98 + T::from_f64(2.0) * t101 * t106
+            + T::from_f64(0.5) * t112 - T::from_f64(0.5) * (t109 - t114)
+            + (T::from_f64(2.0) * t132 * t120 + T::from_f64(2.0) * t123 * t128
+                + T::from_f64(0.5) * t133 - T::from_f64(0.5) * t135
+                + (k[30] * (t139 - t141 - t115) + k[28] * t110
+                    + t91
+                        * (t143
+                            + t40
+                                * (t91
+                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t92)
+                                        + (t40 * (-t143 - k[16] * (t91 * (t40 * t65)))
+                                            - k[13] * (t69 * t69 + t73 * t73))))))) - h_ext[1];
+        let t145 = s.thdd[2] * t8;
+        let t146 = s.thdd[1] * t3;
+        let t147 = s.thdd[0] * t1;
+        let t148 = T::from_f64(2.0) * (k[0] * (t145 - s.thd[2] * t83) + t87) * t98
+            + T::from_f64(2.0) * t113 * t106
+            + (T::from_f64(2.0) * (k[0] * (t146 - s.thd[1] * t77) + t87) * t120
+                + T::from_f64(2.0) * t134 * t128
                 + (k[31]
-                    + k[32] * (t8 * t137 - t144 + t2 * t139 - t145 + t0 * t136 - t146)
-                    + k[28] * t86
-                    + t90
-                        * (s.thd[0] * (k[14] * (t90 * (t36 * (t1 * t64))) - t69 * k[17])
-                            + (t146 * k[17] + k[13] * t86
-                                + k[16] * (t90 * (t36 * (t64 * t72))))))) - h_ext[2];
-        let t148 = k[33] * t88;
-        let t149 = T::from_f64(0.25) * t36;
-        let t150 = T::from_f64(0.8660254037844386) * t49;
-        let t151 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
-        let t152 = T::from_f64(1.0) / (t36 * (-t149 - t150) + t151);
-        let t153 = k[37] * t49;
-        let t154 = k[29] * t36;
-        let t155 = k[36] * t49;
-        let t156 = t2 * t64;
-        let t157 = k[29] * t109;
-        let t158 = k[26] * t88;
-        let t159 = T::from_f64(1.0) / (t151 + t36 * (t150 - t149));
-        let t160 = t8 * t64;
-        let out_tau1 = t1 * t87 + (s.thdd[0] * k[10] + k[7] * t89)
-            + t90
-                * (t64 * (t36 * (t90 * (s.thd[0] * k[15] + k[14] * t91)))
-                    + (s.thdd[0] * k[18] + k[17] * (t89 + t1 * t86)))
-            - t52 * (t48 * (t42 * t141 + t45 * t143 + t46 * t147))
+                    + k[32] * (t7 * t138 - t145 + t2 * t140 - t146 + t0 * t137 - t147)
+                    + k[28] * t87
+                    + t91
+                        * (s.thd[0] * (k[14] * (t91 * (t40 * (t1 * t64))) - t70 * k[17])
+                            + (t147 * k[17] + k[13] * t87
+                                + k[16] * (t91 * (t40 * (t64 * t73))))))) - h_ext[2];
+        let t149 = k[33] * t89;
+        let t150 = T::from_f64(0.25) * t40;
+        let t151 = T::from_f64(0.8660254037844386) * t49;
+        let t152 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
+        let t153 = T::from_f64(1.0) / (t40 * (-t150 - t151) + t152);
+        let t154 = k[37] * t49;
+        let t155 = k[29] * t40;
+        let t156 = k[36] * t49;
+        let t157 = t2 * t64;
+        let t158 = k[29] * t110;
+        let t159 = k[26] * t89;
+        let t160 = T::from_f64(1.0) / (t152 + t40 * (t151 - t150));
+        let t161 = t7 * t64;
+        let out_tau1 = t1 * t88 + (s.thdd[0] * k[10] + k[7] * t90)
+            + t91
+                * (t64 * (t40 * (t91 * (s.thd[0] * k[15] + k[14] * t92)))
+                    + (s.thdd[0] * k[18] + k[17] * (t90 + t1 * t87)))
+            - t52 * (t35 * (t66 * t142 + t48 * t144 + t44 * t148))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t148 + k[34] * t109) + (s.thdd[1] * k[35] + t3 * t87)
-            + t152
-                * (t152
-                    * (t68
+        let out_tau2 = t2 * (t149 + k[34] * t110) + (s.thdd[1] * k[35] + t3 * t88)
+            + t153
+                * (t153
+                    * (t69
                         * (t2
-                            * (t68 * (k[41] * t36 + k[38] * t49)
-                                + t64 * (k[42] * t36 + k[39] * t49))
-                            + (s.thd[1] * (k[40] * t36 + t153)
-                                + t3 * (t72 * (t154 + t155))))
+                            * (t69 * (k[41] * t40 + k[38] * t49)
+                                + t64 * (k[42] * t40 + k[39] * t49))
+                            + (s.thd[1] * (k[40] * t40 + t154)
+                                + t3 * (t73 * (t155 + t156))))
                         + t64
-                            * (t36 * (s.thd[1] * k[43] + k[44] * t156 + k[26] * t80)
-                                + t49 * (s.thd[1] * k[40] + k[45] * t156 + k[29] * t80)))
-                    + (t2 * (t157 - t158) + (s.thdd[1] * k[18] + k[17] * (t3 * t86))))
-            - t58 * (t48 * (t66 * t141 + t54 * t143 + t70 * t147))
+                            * (t40 * (s.thd[1] * k[43] + k[44] * t157 + k[26] * t81)
+                                + t49 * (s.thd[1] * k[40] + k[45] * t157 + k[29] * t81)))
+                    + (t2 * (t158 - t159) + (s.thdd[1] * k[18] + k[17] * (t3 * t87))))
+            - t58 * (t35 * (t67 * t142 + t54 * t144 + t71 * t148))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t8 * (t148 + k[47] * t109) + (s.thdd[2] * k[35] + t9 * t87)
-            + t159
-                * (t159
-                    * (t68
-                        * (t8
-                            * (t68 * (k[44] * t36 + k[38] * t49)
-                                + t64 * (k[42] * t36 + k[48] * t49))
-                            + (s.thd[2] * (t153 + k[49] * t36)
-                                + t9 * (t72 * (t155 - t154))))
+        let out_tau3 = t7 * (t149 + k[47] * t110) + (s.thdd[2] * k[35] + t8 * t88)
+            + t160
+                * (t160
+                    * (t69
+                        * (t7
+                            * (t69 * (k[44] * t40 + k[38] * t49)
+                                + t64 * (k[42] * t40 + k[48] * t49))
+                            + (s.thd[2] * (t154 + k[49] * t40)
+                                + t8 * (t73 * (t156 - t155))))
                         + t64
-                            * (t36 * (s.thd[2] * k[43] + k[41] * t160 + k[26] * t84)
-                                + t49 * (s.thd[2] * k[49] + k[45] * t160 - k[29] * t84)))
-                    + (t8 * (-t158 - t157) + (s.thdd[2] * k[18] + k[17] * (t9 * t86))))
-            - t62 * (t48 * (t67 * t141 + t60 * t143 + t71 * t147))
+                            * (t40 * (s.thd[2] * k[43] + k[41] * t161 + k[26] * t85)
+                                + t49 * (s.thd[2] * k[49] + k[45] * t161 - k[29] * t85)))
+                    + (t7 * (-t159 - t158) + (s.thdd[2] * k[18] + k[17] * (t8 * t87))))
+            - t62 * (t35 * (t68 * t142 + t60 * t144 + t72 * t148))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t22;
+        let out_gram_z = t21 * t22;
         let out_height = t33;
-        let out_det_phi_x = t47;
+        let out_det_phi_x = -t37;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -1962,9 +1972,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t49, t36, t51],
-                xd: [t68, t64, t72],
-                xdd: [t88, t109, t86],
+                x: [t49, t40, t51],
+                xd: [t69, t64, t73],
+                xdd: [t89, t110, t87],
             },
         ))
     }
@@ -1973,7 +1983,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_cartesian(&self, s: &CartesianState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
@@ -2290,7 +2301,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_cartesian_and_joint(
         &self,
@@ -2617,7 +2629,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_cartesian_with_force(
         &self,
@@ -2968,7 +2981,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_cartesian_with_force_and_joint(
         &self,
@@ -3326,7 +3340,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn forward_joint(
         &self,
@@ -3337,458 +3352,458 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = k[0] * t1;
-        let t3 = k[59] - t2;
-        let t4 = th[1].sin();
-        let t5 = th[1].cos();
-        let t6 = t5 * k[25];
-        let t7 = t3 - t6;
-        let t8 = th[2].sin();
-        let t9 = th[2].cos();
-        let t10 = k[21] + t9 * k[23];
-        let t11 = k[21] + t5 * k[23];
-        let t12 = t9 * k[25];
-        let t13 = t3 - t12;
-        let t14 = t10 * t7 + t11 * t13;
-        let t15 = t14 * t14;
-        let t16 = k[0] * (t0 - t8);
-        let t17 = k[0] * (t0 - t4);
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t13 - t7 * t16;
-        let t20 = t15 * (t18 * t18 + t19 * t19 + t15);
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t21;
-        let t23 = t4 - t8;
-        let t24 = k[53] * (t4 * t8);
-        let t25 = t22
-            * ((T::from_f64(0.5) * (t13 * t13 + t10 * t10)
-                + T::from_f64(0.5) * (t16 * t16))
-                * (t5 * (k[60] + (t1 + t9) * k[61])
-                    + (t0 * (t23 * k[62]) + (k[63] - k[61] * (t1 * t9) - t24))));
-        let t26 = t22
-            * ((T::from_f64(0.5) * (t7 * t7 + t11 * t11)
-                + T::from_f64(0.5) * (t17 * t17))
-                * (t9 * (k[60] + (t1 + t5) * k[61])
-                    + (t0 * (k[53] * t23) + (k[63] - k[61] * (t1 * t5) - t24))));
-        let t27 = t7 * t25 + t13 * t26;
-        let t28 = -t14;
-        let t29 = t11 * t25 - t10 * t26;
-        let t30 = t17 * t25 + t16 * t26;
-        let t31 = k[11] - (t27 * t27 + t29 * t29 + t30 * t30);
-        let t32 = t28 * (t21 * t31).sqrt();
-        let t33 = t27 - t18 * t32;
-        let t34 = t29 - t19 * t32;
-        let t35 = t34 - t11;
-        let t36 = t30 - t28 * t32;
-        let t37 = t36 - t16;
-        let t38 = t35 * t37;
-        let t39 = t36 - t17;
-        let t40 = t10 + t34;
-        let t41 = t39 * t40;
-        let t42 = t38 - t41;
-        let t43 = t33 - t13;
-        let t44 = t39 * t43;
-        let t45 = t33 - t7;
-        let t46 = t45 * t37;
-        let t47 = t44 - t46;
-        let t48 = t45 * t40;
-        let t49 = t35 * t43;
-        let t50 = t48 - t49;
-        let t51 = t33 * t42 + t34 * t47 + t36 * t50;
-        let t52 = T::from_f64(1.0) / t51;
-        let t53 = t49 - t48;
-        let t54 = t46 - t44;
-        let t55 = k[51] + t2 + t33;
-        let t56 = k[20] + k[0] * t55;
-        let t57 = t36 - k[0] * t0;
-        let t58 = t0 * t56 + k[0] * (t1 * t57);
-        let t59 = thd[0] * t58;
-        let t60 = t33 * t37 - t36 * t43;
-        let t61 = k[23] * t34;
-        let t62 = k[25] * t55;
-        let t63 = t61 - k[46] - t62;
-        let t64 = t4 * t63 + k[0] * (t5 * t57);
-        let t65 = thd[1] * t64;
-        let t66 = t36 * t45 - t33 * t39;
-        let t67 = k[20] - t61 - t62;
-        let t68 = t8 * t67 + k[0] * (t9 * t57);
-        let t69 = thd[2] * t68;
-        let t70 = t52 * (t54 * t59 - t60 * t65 - t66 * t69);
-        let t71 = t70 * t70;
-        let t72 = t41 - t38;
-        let t73 = t36 * t40 - t34 * t37;
-        let t74 = t34 * t39 - t36 * t35;
-        let t75 = t52 * (t72 * t59 - t73 * t65 - t74 * t69);
-        let t76 = thd[0] * t0;
-        let t77 = t34 * t43;
-        let t78 = t33 * t40;
-        let t79 = t77 - t78;
-        let t80 = t33 * t35;
-        let t81 = t34 * t45;
-        let t82 = t80 - t81;
-        let t83 = t52 * (t53 * t59 - t79 * t65 - t82 * t69);
-        let t84 = thd[0] * t1;
-        let t85 = t71 + t75 * (t76 * k[0] + t75) + t83 * (t84 * k[0] + t83);
-        let t86 = t1 * t83;
-        let t87 = thd[0] * (t84 * t56 + t0 * (k[0] * t75) + k[0] * (t86 - t76 * t57));
-        let t88 = t85 + t87;
-        let t89 = thd[1] * t4;
-        let t90 = thd[1] * t5;
-        let t91 = t75 * (t75 - t89 * k[25]) + t70 * (t89 * k[23] + t70)
-            + t83 * (t90 * k[0] + t83);
-        let t92 = k[23] * t70;
-        let t93 = k[25] * t75;
-        let t94 = t5 * t83;
-        let t95 = thd[1] * (t90 * t63 + t4 * (t92 - t93) + k[0] * (t94 - t89 * t57));
-        let t96 = t91 + t95;
-        let t97 = thd[2] * t8;
-        let t98 = thd[2] * t9;
-        let t99 = t75 * (t75 - t97 * k[25]) + t70 * (t70 - t97 * k[23])
-            + t83 * (t98 * k[0] + t83);
-        let t100 = t9 * t83;
-        let t101 = thd[2] * (t98 * t67 - t8 * (t92 + t93) + k[0] * (t100 - t97 * t57));
-        let t102 = t99 + t101;
-        let t103 = t52 * (t53 * t88 - t79 * t96 - t82 * t102);
-        let t104 = k[7] * t103 - k[8];
-        let t105 = t52 * (t72 * t88 - t73 * t96 - t74 * t102);
-        let t106 = t0 * t105;
-        let t107 = T::from_f64(1.0) / (k[11] - t34 * t34);
-        let t108 = t86 + t0 * t75;
-        let t109 = t75 - t97 * k[25];
-        let t110 = t70 - t97 * k[23];
-        let t111 = T::from_f64(0.8660254037844386) * t109 - T::from_f64(0.5) * t110;
-        let t112 = T::from_f64(0.8660254037844386) * (k[24] + t12 + t55)
-            - T::from_f64(0.5) * t40;
-        let t113 = T::from_f64(2.0) * t112;
-        let t114 = T::from_f64(1.0) / (k[11] - t112 * t112);
-        let t115 = t114 * t114;
-        let t116 = t111 * t113 * t115;
-        let t117 = k[12] * t116;
-        let t118 = k[12] * t114;
-        let t119 = thd[2] * thd[2];
-        let t120 = t9 * t119;
-        let t121 = t105 - k[25] * t120;
-        let t122 = t112 * t111;
-        let t123 = k[12] * (T::from_f64(2.0) * (t114 * t122));
-        let t124 = t111 * (t114 * t123);
-        let t125 = t52 * (t54 * t88 - t60 * t96 - t66 * t102);
-        let t126 = t125 - t120 * k[23];
-        let t127 = t124
-            + t112
-                * (t116 * t123
-                    + t114
+        let t2 = th[1].sin();
+        let t3 = th[1].cos();
+        let t4 = k[21] + t3 * k[23];
+        let t5 = th[2].sin();
+        let t6 = th[2].cos();
+        let t7 = k[0] * (t0 - t5);
+        let t8 = k[21] + t6 * k[23];
+        let t9 = k[0] * (t0 - t2);
+        let t10 = t4 * t7 + t8 * t9;
+        let t11 = k[0] * t1;
+        let t12 = k[59] - t11;
+        let t13 = t6 * k[25];
+        let t14 = t12 - t13;
+        let t15 = t3 * k[25];
+        let t16 = t12 - t15;
+        let t17 = t9 * t14 - t16 * t7;
+        let t18 = t8 * t16 + t4 * t14;
+        let t19 = t18 * t18;
+        let t20 = t10 * t10 + t17 * t17 + t19;
+        let t21 = k[11] * (t20 * t20);
+        let t22 = t2 - t5;
+        let t23 = k[53] * (t2 * t5);
+        let t24 = (T::from_f64(0.5) * (t14 * t14 + t8 * t8)
+            + T::from_f64(0.5) * (t7 * t7))
+            * (t3 * (k[60] + (t1 + t6) * k[61])
+                + (t0 * (t22 * k[62]) + (k[63] - k[61] * (t1 * t6) - t23)));
+        let t25 = (T::from_f64(0.5) * (t16 * t16 + t4 * t4)
+            + T::from_f64(0.5) * (t9 * t9))
+            * (t6 * (k[60] + (t1 + t3) * k[61])
+                + (t0 * (k[53] * t22) + (k[63] - k[61] * (t1 * t3) - t23)));
+        let t26 = t16 * t24 + t14 * t25;
+        let t27 = t4 * t24 - t8 * t25;
+        let t28 = t9 * t24 + t7 * t25;
+        let t29 = t26 * t26 + t27 * t27 + t28 * t28;
+        let t30 = t21 - t29;
+        let t31 = -t18;
+        let t32 = (t20 * t30).sqrt() * t31.sign();
+        let t33 = t32 * (T::from_f64(1.0) / (t29 - t21));
+        let t34 = T::from_f64(1.0) / t20;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t27 - t17 * t35);
+        let t37 = t36 - t4;
+        let t38 = t34 * (t26 - t10 * t35);
+        let t39 = t38 - t14;
+        let t40 = t37 * t39;
+        let t41 = t38 - t16;
+        let t42 = t8 + t36;
+        let t43 = t41 * t42;
+        let t44 = t40 - t43;
+        let t45 = t34 * (t28 - t31 * t35);
+        let t46 = t45 - t7;
+        let t47 = t41 * t46;
+        let t48 = t45 - t9;
+        let t49 = t48 * t39;
+        let t50 = t47 - t49;
+        let t51 = k[51] + t11 + t38;
+        let t52 = k[20] + k[0] * t51;
+        let t53 = t45 - k[0] * t0;
+        let t54 = t0 * t52 + k[0] * (t1 * t53);
+        let t55 = thd[0] * t54;
+        let t56 = t38 * t46 - t45 * t39;
+        let t57 = k[23] * t36;
+        let t58 = k[25] * t51;
+        let t59 = t57 - k[46] - t58;
+        let t60 = t2 * t59 + k[0] * (t3 * t53);
+        let t61 = thd[1] * t60;
+        let t62 = t45 * t41 - t38 * t48;
+        let t63 = k[20] - t57 - t58;
+        let t64 = t5 * t63 + k[0] * (t6 * t53);
+        let t65 = thd[2] * t64;
+        let t66 = t33 * (t50 * t55 - t56 * t61 - t62 * t65);
+        let t67 = t66 * t66;
+        let t68 = t48 * t42;
+        let t69 = t37 * t46;
+        let t70 = t68 - t69;
+        let t71 = t45 * t42 - t36 * t46;
+        let t72 = t36 * t48 - t45 * t37;
+        let t73 = t33 * (t70 * t55 - t71 * t61 - t72 * t65);
+        let t74 = thd[0] * t0;
+        let t75 = t36 * t39;
+        let t76 = t38 * t42;
+        let t77 = t75 - t76;
+        let t78 = t38 * t37;
+        let t79 = t36 * t41;
+        let t80 = t78 - t79;
+        let t81 = t33 * (t44 * t55 - t77 * t61 - t80 * t65);
+        let t82 = thd[0] * t1;
+        let t83 = t67 + t73 * (t74 * k[0] + t73) + t81 * (t82 * k[0] + t81);
+        let t84 = t1 * t81;
+        let t85 = thd[0] * (t82 * t52 + t0 * (k[0] * t73) + k[0] * (t84 - t74 * t53));
+        let t86 = t83 + t85;
+        let t87 = thd[1] * t2;
+        let t88 = thd[1] * t3;
+        let t89 = t73 * (t73 - t87 * k[25]) + t66 * (t87 * k[23] + t66)
+            + t81 * (t88 * k[0] + t81);
+        let t90 = k[23] * t66;
+        let t91 = k[25] * t73;
+        let t92 = t3 * t81;
+        let t93 = thd[1] * (t88 * t59 + t2 * (t90 - t91) + k[0] * (t92 - t87 * t53));
+        let t94 = t89 + t93;
+        let t95 = thd[2] * t5;
+        let t96 = thd[2] * t6;
+        let t97 = t73 * (t73 - t95 * k[25]) + t66 * (t66 - t95 * k[23])
+            + t81 * (t96 * k[0] + t81);
+        let t98 = t6 * t81;
+        let t99 = thd[2] * (t96 * t63 - t5 * (t90 + t91) + k[0] * (t98 - t95 * t53));
+        let t100 = t97 + t99;
+        let t101 = t33 * (t44 * t86 - t77 * t94 - t80 * t100);
+        let t102 = k[7] * t101 - k[8];
+        let t103 = t33 * (t70 * t86 - t71 * t94 - t72 * t100);
+        let t104 = t0 * t103;
+        let t105 = T::from_f64(1.0) / (k[11] - t36 * t36);
+        let t106 = t84 + t0 * t73;
+        let t107 = t69 - t68;
+        let t108 = t73 - t95 * k[25];
+        let t109 = t66 - t95 * k[23];
+        let t110 = T::from_f64(0.8660254037844386) * t108 - T::from_f64(0.5) * t109;
+        let t111 = T::from_f64(0.8660254037844386) * (k[24] + t13 + t51)
+            - T::from_f64(0.5) * t42;
+        let t112 = T::from_f64(2.0) * t111;
+        let t113 = T::from_f64(1.0) / (k[11] - t111 * t111);
+        let t114 = t113 * t113;
+        let t115 = t110 * t112 * t114;
+        let t116 = k[12] * t115;
+        let t117 = k[12] * t113;
+        let t118 = thd[2] * thd[2];
+        let t119 = t6 * t118;
+        let t120 = t103 - k[25] * t119;
+        let t121 = t111 * t110;
+        let t122 = k[12] * (T::from_f64(2.0) * (t113 * t121));
+        let t123 = t110 * (t113 * t122);
+        let t124 = t33 * (t50 * t86 - t56 * t94 - t62 * t100);
+        let t125 = t124 - t119 * k[23];
+        let t126 = t123
+            + t111
+                * (t115 * t122
+                    + t113
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t122 * t116
-                                    + t114
-                                        * (t111 * t111
-                                            + t112
-                                                * (T::from_f64(0.8660254037844386) * t121
-                                                    - T::from_f64(0.5) * t126))))));
-        let t128 = k[0] * t98 + t83;
-        let t129 = t113
-            * (t115 * (k[12] * (t109 * t109 + t110 * t110 + t128 * t128) - t122 * t123));
-        let t130 = t75 - t89 * k[25];
-        let t131 = t89 * k[23] + t70;
-        let t132 = T::from_f64(-0.8660254037844386) * t130 - T::from_f64(0.5) * t131;
-        let t133 = T::from_f64(-0.8660254037844386) * (k[24] + t6 + t55)
-            - T::from_f64(0.5) * t35;
-        let t134 = T::from_f64(2.0) * t133;
-        let t135 = T::from_f64(1.0) / (k[11] - t133 * t133);
-        let t136 = t135 * t135;
-        let t137 = t132 * t134 * t136;
-        let t138 = k[12] * t137;
-        let t139 = k[12] * t135;
-        let t140 = thd[1] * thd[1];
-        let t141 = t5 * t140;
-        let t142 = t105 - k[25] * t141;
-        let t143 = t133 * t132;
-        let t144 = k[12] * (T::from_f64(2.0) * (t135 * t143));
-        let t145 = t132 * (t135 * t144);
-        let t146 = t141 * k[23] + t125;
-        let t147 = t145
-            + t133
-                * (t137 * t144
-                    + t135
+                                * (t121 * t115
+                                    + t113
+                                        * (t110 * t110
+                                            + t111
+                                                * (T::from_f64(0.8660254037844386) * t120
+                                                    - T::from_f64(0.5) * t125))))));
+        let t127 = k[0] * t96 + t81;
+        let t128 = t112
+            * (t114 * (k[12] * (t108 * t108 + t109 * t109 + t127 * t127) - t121 * t122));
+        let t129 = t73 - t87 * k[25];
+        let t130 = t87 * k[23] + t66;
+        let t131 = T::from_f64(-0.8660254037844386) * t129 - T::from_f64(0.5) * t130;
+        let t132 = T::from_f64(-0.8660254037844386) * (k[24] + t15 + t51)
+            - T::from_f64(0.5) * t37;
+        let t133 = T::from_f64(2.0) * t132;
+        let t134 = T::from_f64(1.0) / (k[11] - t132 * t132);
+        let t135 = t134 * t134;
+        let t136 = t131 * t133 * t135;
+        let t137 = k[12] * t136;
+        let t138 = k[12] * t134;
+        let t139 = thd[1] * thd[1];
+        let t140 = t3 * t139;
+        let t141 = t103 - k[25] * t140;
+        let t142 = t132 * t131;
+        let t143 = k[12] * (T::from_f64(2.0) * (t134 * t142));
+        let t144 = t131 * (t134 * t143);
+        let t145 = t140 * k[23] + t124;
+        let t146 = t144
+            + t132
+                * (t136 * t143
+                    + t134
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t143 * t137
-                                    + t135
-                                        * (t132 * t132
-                                            + t133
-                                                * (T::from_f64(-0.8660254037844386) * t142
-                                                    - T::from_f64(0.5) * t146))))));
-        let t148 = k[0] * t90 + t83;
-        let t149 = t145
-            - t134
-                * (t136
-                    * (k[12] * (t130 * t130 + t131 * t131 + t148 * t148) - t143 * t144));
-        let t150 = thd[0] * thd[0];
-        let t151 = T::from_f64(2.0) * t109 * t117 + t118 * (T::from_f64(2.0) * t121)
-            - T::from_f64(0.8660254037844386) * t127
-            - T::from_f64(0.8660254037844386) * (t129 - t124)
-            + (T::from_f64(2.0) * t130 * t138 + t139 * (T::from_f64(2.0) * t142)
-                + T::from_f64(0.8660254037844386) * t147
-                - T::from_f64(0.8660254037844386) * t149
-                + (k[9] * (t1 * t150) + (k[27] * (t120 + t141) + k[28] * t105)
-                    + t107
-                        * (thd[0] * (t84 * k[17] + k[14] * (t107 * (t34 * (t0 * t70))))
-                            + (k[16] * (t107 * (t34 * (t75 * t70))) + k[13] * t105))));
-        let t152 = k[13] * t125;
-        let t153 = T::from_f64(2.0) * t110 * t117 + t118 * (T::from_f64(2.0) * t126)
-            + T::from_f64(0.5) * t127 - T::from_f64(0.5) * (t124 - t129)
-            + (T::from_f64(2.0) * t131 * t138 + t139 * (T::from_f64(2.0) * t146)
-                + T::from_f64(0.5) * t147 - T::from_f64(0.5) * t149
-                + (k[30] * (t120 - t141) + k[28] * t125
-                    + t107
+                                * (t142 * t136
+                                    + t134
+                                        * (t131 * t131
+                                            + t132
+                                                * (T::from_f64(-0.8660254037844386) * t141
+                                                    - T::from_f64(0.5) * t145))))));
+        let t147 = k[0] * t88 + t81;
+        let t148 = t144
+            - t133
+                * (t135
+                    * (k[12] * (t129 * t129 + t130 * t130 + t147 * t147) - t142 * t143));
+        let t149 = thd[0] * thd[0];
+        let t150 = T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
+            - T::from_f64(0.8660254037844386) * t126
+            - T::from_f64(0.8660254037844386) * (t128 - t123)
+            + (T::from_f64(2.0) * t129 * t137 + t138 * (T::from_f64(2.0) * t141)
+                + T::from_f64(0.8660254037844386) * t146
+                - T::from_f64(0.8660254037844386) * t148
+                + (k[9] * (t1 * t149) + (k[27] * (t119 + t140) + k[28] * t103)
+                    + t105
+                        * (thd[0] * (t82 * k[17] + k[14] * (t105 * (t36 * (t0 * t66))))
+                            + (k[16] * (t105 * (t36 * (t73 * t66))) + k[13] * t103))));
+        let t151 = t49 - t47;
+        let t152 = k[13] * t124;
+        let t153 = T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t125)
+            + T::from_f64(0.5) * t126 - T::from_f64(0.5) * (t123 - t128)
+            + (T::from_f64(2.0) * t130 * t137 + t138 * (T::from_f64(2.0) * t145)
+                + T::from_f64(0.5) * t146 - T::from_f64(0.5) * t148
+                + (k[30] * (t119 - t140) + k[28] * t124
+                    + t105
                         * (t152
-                            + t34
-                                * (t107
-                                    * (t34 * (-t152 - k[16] * (t107 * (t34 * t71)))
-                                        - k[13] * (t75 * t75 + t83 * t83)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t108))))));
-        let t154 = T::from_f64(2.0) * t128 * t117
-            + t118 * (T::from_f64(2.0) * (t103 - k[0] * (thd[2] * t97)))
-            + (T::from_f64(2.0) * t148 * t138
-                + t139 * (T::from_f64(2.0) * (t103 - k[0] * (thd[1] * t89)))
-                + (k[31] + k[32] * (t0 * t150 + (t8 * t119 + t4 * t140)) + k[28] * t103
-                    + t107
-                        * (thd[0] * (k[14] * (t107 * (t34 * (t1 * t70))) - t76 * k[17])
-                            + (k[16] * (t107 * (t34 * (t70 * t83))) + k[13] * t103))));
-        let t155 = tau[0]
+                            + t36
+                                * (t105
+                                    * (t36 * (-t152 - k[16] * (t105 * (t36 * t67)))
+                                        - k[13] * (t73 * t73 + t81 * t81)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t106))))));
+        let t154 = t43 - t40;
+        let t155 = T::from_f64(2.0) * t127 * t116
+            + t117 * (T::from_f64(2.0) * (t101 - k[0] * (thd[2] * t95)))
+            + (T::from_f64(2.0) * t147 * t137
+                + t138 * (T::from_f64(2.0) * (t101 - k[0] * (thd[1] * t87)))
+                + (k[31] + k[32] * (t0 * t149 + (t5 * t118 + t2 * t139)) + k[28] * t101
+                    + t105
+                        * (thd[0] * (k[14] * (t105 * (t36 * (t1 * t66))) - t74 * k[17])
+                            + (k[16] * (t105 * (t36 * (t66 * t81))) + k[13] * t101))));
+        let t156 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t104 + k[7] * t106
-                    + t107
-                        * (t70 * (t34 * (t107 * (thd[0] * k[15] + k[14] * t108)))
-                            + k[17] * (t106 + t1 * t103))
-                    - t58 * (t52 * (t42 * t151 + t47 * t153 + t50 * t154))));
-        let t156 = k[17] * t107;
-        let t157 = t58 * t52;
-        let t158 = t50 * t157;
-        let t159 = t107 * t158;
-        let t160 = T::from_f64(2.0) * (t118 * t158);
-        let t161 = T::from_f64(2.0) * (t139 * t158);
-        let t162 = t52
-            * (t1 * t156 - k[13] * t159 + t1 * k[7] - k[28] * t158 - t160 - t161);
-        let t163 = t47 * t157;
-        let t164 = t42 * t157;
-        let t165 = T::from_f64(0.5) * t163;
-        let t166 = t133
-            * (t135
+                + (t1 * t102 + k[7] * t104
+                    + t105
+                        * (t66 * (t36 * (t105 * (thd[0] * k[15] + k[14] * t106)))
+                            + k[17] * (t104 + t1 * t101))
+                    - t54 * (t33 * (t107 * t150 + t151 * t153 + t154 * t155))));
+        let t157 = k[17] * t105;
+        let t158 = t33 * t54;
+        let t159 = t154 * t158;
+        let t160 = t105 * t159;
+        let t161 = T::from_f64(2.0) * (t117 * t159);
+        let t162 = T::from_f64(2.0) * (t138 * t159);
+        let t163 = t33
+            * (t1 * t157 - k[13] * t160 + t1 * k[7] - k[28] * t159 - t161 - t162);
+        let t164 = t151 * t158;
+        let t165 = t107 * t158;
+        let t166 = T::from_f64(0.5) * t164;
+        let t167 = t132
+            * (t134
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t135
-                            * (t133
-                                * (T::from_f64(-0.8660254037844386) * t164 - t165))))));
-        let t167 = T::from_f64(-2.0) * (t139 * t163) - T::from_f64(0.5) * t166;
-        let t168 = t107 * t163;
-        let t169 = t112
-            * (t114
+                        * (t134
+                            * (t132
+                                * (T::from_f64(-0.8660254037844386) * t165 - t166))))));
+        let t168 = T::from_f64(-2.0) * (t138 * t164) - T::from_f64(0.5) * t167;
+        let t169 = t105 * t164;
+        let t170 = t111
+            * (t113
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t114
-                            * (t112
-                                * (T::from_f64(0.8660254037844386) * t164 - t165))))));
-        let t170 = T::from_f64(2.0) * (t118 * t163) + T::from_f64(0.5) * t169;
-        let t171 = t52
-            * (t167
-                + (k[13] * (t34 * (t107 * (t34 * t168)) - t168) - k[28] * t163 - t170));
-        let t172 = t107 * t164;
-        let t173 = T::from_f64(0.8660254037844386) * t169;
-        let t174 = T::from_f64(2.0) * (t118 * t164);
-        let t175 = T::from_f64(2.0) * (t139 * t164)
-            + T::from_f64(0.8660254037844386) * t166;
-        let t176 = t52
-            * (t0 * (k[7] + t156) - k[13] * t172 - k[28] * t164 + (t173 - t174) - t175);
-        let t177 = k[32] * t158;
-        let t178 = k[10] + (t58 * (t53 * t162 - t47 * t171 - t42 * t176) + k[18] * t107)
-            + t1 * (t177 - k[17] * t159) - t0 * (k[17] * t172 + k[9] * t164);
-        let t179 = T::from_f64(1.0) / t178;
-        let t180 = t78 - t77;
-        let t181 = k[30] * t163;
-        let t182 = k[27] * t164;
-        let t183 = t64 * (t180 * t162 - t60 * t171 - t73 * t176)
-            + t5 * (t177 - k[0] * t161)
-            + t4
-                * (t181 - t182
+                        * (t113
+                            * (t111
+                                * (T::from_f64(0.8660254037844386) * t165 - t166))))));
+        let t171 = T::from_f64(2.0) * (t117 * t164) + T::from_f64(0.5) * t170;
+        let t172 = t33
+            * (t168
+                + (k[13] * (t36 * (t105 * (t36 * t169)) - t169) - k[28] * t164 - t171));
+        let t173 = t105 * t165;
+        let t174 = T::from_f64(0.8660254037844386) * t170;
+        let t175 = T::from_f64(2.0) * (t117 * t165);
+        let t176 = T::from_f64(2.0) * (t138 * t165)
+            + T::from_f64(0.8660254037844386) * t167;
+        let t177 = t33
+            * (t0 * (k[7] + t157) - k[13] * t173 - k[28] * t165 + (t174 - t175) - t176);
+        let t178 = k[32] * t159;
+        let t179 = k[10]
+            + (t54 * (t44 * t163 - t151 * t172 - t107 * t177) + k[18] * t105)
+            + t1 * (t178 - k[17] * t160) - t0 * (k[17] * t173 + k[9] * t165);
+        let t180 = T::from_f64(1.0) / t179;
+        let t181 = t76 - t75;
+        let t182 = k[30] * t164;
+        let t183 = k[27] * t165;
+        let t184 = t60 * (t181 * t163 - t56 * t172 - t71 * t177)
+            + t3 * (t178 - k[0] * t162)
+            + t2
+                * (t182 - t183
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t167
-                            + T::from_f64(0.5) * t175));
-        let t184 = t183 * t179;
-        let t185 = k[11] - T::from_f64(0.7499999999999999) * (t55 * t55);
-        let t186 = T::from_f64(0.25) * t34;
-        let t187 = T::from_f64(0.8660254037844386) * t55;
-        let t188 = T::from_f64(1.0) / (t185 - t34 * (t186 + t187));
-        let t189 = t64 * t52;
-        let t190 = t79 * t189;
-        let t191 = T::from_f64(2.0) * (t118 * t190);
-        let t192 = T::from_f64(2.0) * (t139 * t190);
-        let t193 = t52
-            * (t5 * (k[17] * t188) - k[13] * (t107 * t190) + t5 * k[7] - k[28] * t190
-                - t191 - t192);
-        let t194 = t60 * t189;
-        let t195 = t73 * t189;
-        let t196 = T::from_f64(0.5) * t194;
-        let t197 = t133
-            * (t135
+                        * (T::from_f64(0.8660254037844386) * t168
+                            + T::from_f64(0.5) * t176));
+        let t185 = t184 * t180;
+        let t186 = k[11] - T::from_f64(0.7499999999999999) * (t51 * t51);
+        let t187 = T::from_f64(0.25) * t36;
+        let t188 = T::from_f64(0.8660254037844386) * t51;
+        let t189 = T::from_f64(1.0) / (t186 - t36 * (t187 + t188));
+        let t190 = t33 * t60;
+        let t191 = t77 * t190;
+        let t192 = T::from_f64(2.0) * (t117 * t191);
+        let t193 = T::from_f64(2.0) * (t138 * t191);
+        let t194 = t33
+            * (t3 * (k[17] * t189) - k[13] * (t105 * t191) + t3 * k[7] - k[28] * t191
+                - t192 - t193);
+        let t195 = t56 * t190;
+        let t196 = t71 * t190;
+        let t197 = T::from_f64(0.5) * t195;
+        let t198 = t132
+            * (t134
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t135
-                            * (t133
-                                * (T::from_f64(-0.8660254037844386) * t195 - t196))))));
-        let t198 = T::from_f64(-2.0) * (t139 * t194) - T::from_f64(0.5) * t197;
-        let t199 = t4 * t188;
-        let t200 = t107 * t194;
-        let t201 = t112
-            * (t114
+                        * (t134
+                            * (t132
+                                * (T::from_f64(-0.8660254037844386) * t196 - t197))))));
+        let t199 = T::from_f64(-2.0) * (t138 * t195) - T::from_f64(0.5) * t198;
+        let t200 = t2 * t189;
+        let t201 = t105 * t195;
+        let t202 = t111
+            * (t113
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t114
-                            * (t112
-                                * (T::from_f64(0.8660254037844386) * t195 - t196))))));
-        let t202 = T::from_f64(2.0) * (t118 * t194) + T::from_f64(0.5) * t201;
-        let t203 = t52
-            * (t198
-                + (k[29] * t199 + k[13] * (t34 * (t107 * (t34 * t200)) - t200)
-                    + t4 * k[34] - k[28] * t194 - t202));
-        let t204 = T::from_f64(0.8660254037844386) * t201;
-        let t205 = T::from_f64(2.0) * (t118 * t195);
-        let t206 = T::from_f64(2.0) * (t139 * t195)
-            + T::from_f64(0.8660254037844386) * t197;
-        let t207 = t52
-            * (t4 * k[33] - (k[26] * t199 + k[13] * (t107 * t195)) - k[28] * t195
-                + (t204 - t205) - t206);
-        let t208 = k[32] * t190;
-        let t209 = k[30] * t194;
-        let t210 = k[27] * t195;
-        let t211 = k[35] + (t64 * (t180 * t193 - t60 * t203 - t73 * t207) + k[18] * t188)
-            + t5 * (t208 - k[0] * t192)
-            + t4
-                * (t209 - t210
+                        * (t113
+                            * (t111
+                                * (T::from_f64(0.8660254037844386) * t196 - t197))))));
+        let t203 = T::from_f64(2.0) * (t117 * t195) + T::from_f64(0.5) * t202;
+        let t204 = t33
+            * (t199
+                + (k[29] * t200 + k[13] * (t36 * (t105 * (t36 * t201)) - t201)
+                    + t2 * k[34] - k[28] * t195 - t203));
+        let t205 = T::from_f64(0.8660254037844386) * t202;
+        let t206 = T::from_f64(2.0) * (t117 * t196);
+        let t207 = T::from_f64(2.0) * (t138 * t196)
+            + T::from_f64(0.8660254037844386) * t198;
+        let t208 = t33
+            * (t2 * k[33] - (k[26] * t200 + k[13] * (t105 * t196)) - k[28] * t196
+                + (t205 - t206) - t207);
+        let t209 = k[32] * t191;
+        let t210 = k[30] * t195;
+        let t211 = k[27] * t196;
+        let t212 = k[35] + (t60 * (t181 * t194 - t56 * t204 - t71 * t208) + k[18] * t189)
+            + t3 * (t209 - k[0] * t193)
+            + t2
+                * (t210 - t211
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t198
-                            + T::from_f64(0.5) * t206)) - t183 * t184;
-        let t212 = T::from_f64(1.0) / t211;
-        let t213 = k[33] * t105;
-        let t214 = k[37] * t55;
-        let t215 = k[29] * t34;
-        let t216 = k[36] * t55;
-        let t217 = t4 * t70;
-        let t218 = k[29] * t125;
-        let t219 = k[26] * t105;
-        let t220 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t199
+                            + T::from_f64(0.5) * t207)) - t184 * t185;
+        let t213 = T::from_f64(1.0) / t212;
+        let t214 = k[33] * t103;
+        let t215 = k[37] * t51;
+        let t216 = k[29] * t36;
+        let t217 = k[36] * t51;
+        let t218 = t2 * t66;
+        let t219 = k[29] * t124;
+        let t220 = k[26] * t103;
+        let t221 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t4 * (t213 + k[34] * t125) + t5 * t104
-                    + t188
-                        * (t188
-                            * (t75
-                                * (t4
-                                    * (t75 * (k[41] * t34 + k[38] * t55)
-                                        + t70 * (k[42] * t34 + k[39] * t55))
-                                    + (thd[1] * (k[40] * t34 + t214)
-                                        + t5 * (t83 * (t215 + t216))))
-                                + t70
-                                    * (t34 * (thd[1] * k[43] + k[44] * t217 + k[26] * t94)
-                                        + t55 * (thd[1] * k[40] + k[45] * t217 + k[29] * t94)))
-                            + (t4 * (t218 - t219) + k[17] * (t5 * t103)))
-                    - t64 * (t52 * (t73 * t151 + t60 * t153 + t79 * t154))))
-            - t155 * t184;
-        let t221 = t81 - t80;
-        let t222 = t68 * (t221 * t162 - t66 * t171 - t74 * t176)
-            + t9 * (t177 - k[0] * t160)
-            + t8
+                + (t2 * (t214 + k[34] * t124) + t3 * t102
+                    + t189
+                        * (t189
+                            * (t73
+                                * (t2
+                                    * (t73 * (k[41] * t36 + k[38] * t51)
+                                        + t66 * (k[42] * t36 + k[39] * t51))
+                                    + (thd[1] * (k[40] * t36 + t215)
+                                        + t3 * (t81 * (t216 + t217))))
+                                + t66
+                                    * (t36 * (thd[1] * k[43] + k[44] * t218 + k[26] * t92)
+                                        + t51 * (thd[1] * k[40] + k[45] * t218 + k[29] * t92)))
+                            + (t2 * (t219 - t220) + k[17] * (t3 * t101)))
+                    - t60 * (t33 * (t71 * t150 + t56 * t153 + t77 * t155))))
+            - t156 * t185;
+        let t222 = t79 - t78;
+        let t223 = t64 * (t222 * t163 - t62 * t172 - t72 * t177)
+            + t6 * (t178 - k[0] * t161)
+            + t5
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t170
-                        + T::from_f64(0.5) * (t174 - t173)) - (t181 + t182));
-        let t223 = t222 * t179;
-        let t224 = t68 * (t221 * t193 - t66 * t203 - t74 * t207)
-            + t9 * (t208 - k[0] * t191)
-            + t8
+                    * (T::from_f64(0.8660254037844386) * t171
+                        + T::from_f64(0.5) * (t175 - t174)) - (t182 + t183));
+        let t224 = t223 * t180;
+        let t225 = t64 * (t222 * t194 - t62 * t204 - t72 * t208)
+            + t6 * (t209 - k[0] * t192)
+            + t5
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t202
-                        + T::from_f64(0.5) * (t205 - t204)) - (t209 + t210))
-            - t183 * t223;
-        let t225 = t212 * t224;
-        let t226 = T::from_f64(1.0) / (t185 + t34 * (t187 - t186));
-        let t227 = t68 * t52;
-        let t228 = t82 * t227;
-        let t229 = T::from_f64(2.0) * (t118 * t228);
-        let t230 = t66 * t227;
-        let t231 = t74 * t227;
-        let t232 = T::from_f64(0.5) * t230;
-        let t233 = t133
-            * (t135
+                    * (T::from_f64(0.8660254037844386) * t203
+                        + T::from_f64(0.5) * (t206 - t205)) - (t210 + t211))
+            - t184 * t224;
+        let t226 = t213 * t225;
+        let t227 = T::from_f64(1.0) / (t186 + t36 * (t188 - t187));
+        let t228 = t33 * t64;
+        let t229 = t80 * t228;
+        let t230 = T::from_f64(2.0) * (t117 * t229);
+        let t231 = t62 * t228;
+        let t232 = t72 * t228;
+        let t233 = T::from_f64(0.5) * t231;
+        let t234 = t132
+            * (t134
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t135
-                            * (t133
-                                * (T::from_f64(-0.8660254037844386) * t231 - t232))))));
-        let t234 = t107 * t230;
-        let t235 = t8 * t226;
-        let t236 = t112
-            * (t114
+                        * (t134
+                            * (t132
+                                * (T::from_f64(-0.8660254037844386) * t232 - t233))))));
+        let t235 = t105 * t231;
+        let t236 = t5 * t227;
+        let t237 = t111
+            * (t113
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t114
-                            * (t112
-                                * (T::from_f64(0.8660254037844386) * t231 - t232))))));
-        let t237 = T::from_f64(2.0) * (t118 * t230) + T::from_f64(0.5) * t236;
-        let t238 = T::from_f64(0.8660254037844386) * t236;
-        let t239 = T::from_f64(2.0) * (t118 * t231);
-        let t240 = k[35]
-            + (t68
-                * (t221
-                    * (t52
-                        * (t9 * (k[17] * t226) - k[13] * (t107 * t228) + t9 * k[7]
-                            - k[28] * t228 - t229 - T::from_f64(2.0) * (t139 * t228)))
-                    - t66
-                        * (t52
-                            * (T::from_f64(-2.0) * (t139 * t230)
-                                - T::from_f64(0.5) * t233
-                                + (k[13] * (t34 * (t107 * (t34 * t234)) - t234)
-                                    - k[29] * t235 + t8 * k[47] - k[28] * t230 - t237)))
-                    - t74
-                        * (t52
-                            * (T::from_f64(-2.0) * (t139 * t231)
-                                - T::from_f64(0.8660254037844386) * t233
-                                + (t8 * k[33] - (k[26] * t235 + k[13] * (t107 * t231))
-                                    - k[28] * t231 + (t238 - t239))))) + k[18] * t226)
-            + t9 * (k[32] * t228 - k[0] * t229)
-            + t8
+                        * (t113
+                            * (t111
+                                * (T::from_f64(0.8660254037844386) * t232 - t233))))));
+        let t238 = T::from_f64(2.0) * (t117 * t231) + T::from_f64(0.5) * t237;
+        let t239 = T::from_f64(0.8660254037844386) * t237;
+        let t240 = T::from_f64(2.0) * (t117 * t232);
+        let t241 = k[35]
+            + (t64
+                * (t222
+                    * (t33
+                        * (t6 * (k[17] * t227) - k[13] * (t105 * t229) + t6 * k[7]
+                            - k[28] * t229 - t230 - T::from_f64(2.0) * (t138 * t229)))
+                    - t62
+                        * (t33
+                            * (T::from_f64(-2.0) * (t138 * t231)
+                                - T::from_f64(0.5) * t234
+                                + (k[13] * (t36 * (t105 * (t36 * t235)) - t235)
+                                    - k[29] * t236 + t5 * k[47] - k[28] * t231 - t238)))
+                    - t72
+                        * (t33
+                            * (T::from_f64(-2.0) * (t138 * t232)
+                                - T::from_f64(0.8660254037844386) * t234
+                                + (t5 * k[33] - (k[26] * t236 + k[13] * (t105 * t232))
+                                    - k[28] * t232 + (t239 - t240))))) + k[18] * t227)
+            + t6 * (k[32] * t229 - k[0] * t230)
+            + t5
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t237
-                        + T::from_f64(0.5) * (t239 - t238))
-                    - (k[30] * t230 + k[27] * t231)) - t222 * t223 - t224 * t225;
-        let t241 = t8 * t70;
-        let t242 = T::from_f64(1.0) / t240
+                    * (T::from_f64(0.8660254037844386) * t238
+                        + T::from_f64(0.5) * (t240 - t239))
+                    - (k[30] * t231 + k[27] * t232)) - t223 * t224 - t225 * t226;
+        let t242 = t5 * t66;
+        let t243 = T::from_f64(1.0) / t241
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t8 * (t213 + k[47] * t125) + t9 * t104
-                        + t226
-                            * (t226
-                                * (t75
-                                    * (t8
-                                        * (t75 * (k[44] * t34 + k[38] * t55)
-                                            + t70 * (k[42] * t34 + k[48] * t55))
-                                        + (thd[2] * (t214 + k[49] * t34)
-                                            + t9 * (t83 * (t216 - t215))))
-                                    + t70
-                                        * (t34 * (thd[2] * k[43] + k[41] * t241 + k[26] * t100)
-                                            + t55 * (thd[2] * k[49] + k[45] * t241 - k[29] * t100)))
-                                + (k[17] * (t9 * t103) - t8 * (t219 + t218)))
-                        - t68 * (t52 * (t74 * t151 + t66 * t153 + t82 * t154))))
-                - t155 * t223 - t225 * t220);
-        let t243 = t212 * t220 - t225 * t242;
-        let t244 = t155 * t179 - t184 * t243 - t223 * t242;
-        let out_acc1 = t244;
-        let out_acc2 = t243;
-        let out_acc3 = t242;
-        let out_gram_z = t20;
-        let out_height = t31;
-        let out_det_phi_x = t51;
-        let out_pd1 = t178;
-        let out_pd2 = t211;
-        let out_pd3 = t240;
+                    + (t5 * (t214 + k[47] * t124) + t6 * t102
+                        + t227
+                            * (t227
+                                * (t73
+                                    * (t5
+                                        * (t73 * (k[44] * t36 + k[38] * t51)
+                                            + t66 * (k[42] * t36 + k[48] * t51))
+                                        + (thd[2] * (t215 + k[49] * t36)
+                                            + t6 * (t81 * (t217 - t216))))
+                                    + t66
+                                        * (t36 * (thd[2] * k[43] + k[41] * t242 + k[26] * t98)
+                                            + t51 * (thd[2] * k[49] + k[45] * t242 - k[29] * t98)))
+                                + (k[17] * (t6 * t101) - t5 * (t220 + t219)))
+                        - t64 * (t33 * (t72 * t150 + t62 * t153 + t80 * t155))))
+                - t156 * t224 - t226 * t221);
+        let t244 = t213 * t221 - t226 * t243;
+        let t245 = t156 * t180 - t185 * t244 - t224 * t243;
+        let out_acc1 = t245;
+        let out_acc2 = t244;
+        let out_acc3 = t243;
+        let out_gram_z = t19 * t20;
+        let out_height = t30;
+        let out_det_phi_x = -t35;
+        let out_pd1 = t179;
+        let out_pd2 = t212;
+        let out_pd3 = t241;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -3871,7 +3886,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn forward_joint_and_cartesian(
         &self,
@@ -3882,458 +3898,458 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = k[0] * t1;
-        let t3 = k[59] - t2;
-        let t4 = th[1].sin();
-        let t5 = th[1].cos();
-        let t6 = t5 * k[25];
-        let t7 = t3 - t6;
-        let t8 = th[2].sin();
-        let t9 = th[2].cos();
-        let t10 = k[21] + t9 * k[23];
-        let t11 = k[21] + t5 * k[23];
-        let t12 = t9 * k[25];
-        let t13 = t3 - t12;
-        let t14 = t10 * t7 + t11 * t13;
-        let t15 = t14 * t14;
-        let t16 = k[0] * (t0 - t8);
-        let t17 = k[0] * (t0 - t4);
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t13 - t7 * t16;
-        let t20 = t15 * (t18 * t18 + t19 * t19 + t15);
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t21;
-        let t23 = t4 - t8;
-        let t24 = k[53] * (t4 * t8);
-        let t25 = t22
-            * ((T::from_f64(0.5) * (t13 * t13 + t10 * t10)
-                + T::from_f64(0.5) * (t16 * t16))
-                * (t5 * (k[60] + (t1 + t9) * k[61])
-                    + (t0 * (t23 * k[62]) + (k[63] - k[61] * (t1 * t9) - t24))));
-        let t26 = t22
-            * ((T::from_f64(0.5) * (t7 * t7 + t11 * t11)
-                + T::from_f64(0.5) * (t17 * t17))
-                * (t9 * (k[60] + (t1 + t5) * k[61])
-                    + (t0 * (k[53] * t23) + (k[63] - k[61] * (t1 * t5) - t24))));
-        let t27 = t7 * t25 + t13 * t26;
-        let t28 = -t14;
-        let t29 = t11 * t25 - t10 * t26;
-        let t30 = t17 * t25 + t16 * t26;
-        let t31 = k[11] - (t27 * t27 + t29 * t29 + t30 * t30);
-        let t32 = t28 * (t21 * t31).sqrt();
-        let t33 = t27 - t18 * t32;
-        let t34 = t29 - t19 * t32;
-        let t35 = t34 - t11;
-        let t36 = t30 - t28 * t32;
-        let t37 = t36 - t16;
-        let t38 = t35 * t37;
-        let t39 = t36 - t17;
-        let t40 = t10 + t34;
-        let t41 = t39 * t40;
-        let t42 = t38 - t41;
-        let t43 = t33 - t13;
-        let t44 = t39 * t43;
-        let t45 = t33 - t7;
-        let t46 = t45 * t37;
-        let t47 = t44 - t46;
-        let t48 = t45 * t40;
-        let t49 = t35 * t43;
-        let t50 = t48 - t49;
-        let t51 = t33 * t42 + t34 * t47 + t36 * t50;
-        let t52 = T::from_f64(1.0) / t51;
-        let t53 = t49 - t48;
-        let t54 = t46 - t44;
-        let t55 = k[51] + t2 + t33;
-        let t56 = k[20] + k[0] * t55;
-        let t57 = t36 - k[0] * t0;
-        let t58 = t0 * t56 + k[0] * (t1 * t57);
-        let t59 = thd[0] * t58;
-        let t60 = t33 * t37 - t36 * t43;
-        let t61 = k[23] * t34;
-        let t62 = k[25] * t55;
-        let t63 = t61 - k[46] - t62;
-        let t64 = t4 * t63 + k[0] * (t5 * t57);
-        let t65 = thd[1] * t64;
-        let t66 = t36 * t45 - t33 * t39;
-        let t67 = k[20] - t61 - t62;
-        let t68 = t8 * t67 + k[0] * (t9 * t57);
-        let t69 = thd[2] * t68;
-        let t70 = t52 * (t54 * t59 - t60 * t65 - t66 * t69);
-        let t71 = t70 * t70;
-        let t72 = t41 - t38;
-        let t73 = t36 * t40 - t34 * t37;
-        let t74 = t34 * t39 - t36 * t35;
-        let t75 = t52 * (t72 * t59 - t73 * t65 - t74 * t69);
-        let t76 = thd[0] * t0;
-        let t77 = t34 * t43;
-        let t78 = t33 * t40;
-        let t79 = t77 - t78;
-        let t80 = t33 * t35;
-        let t81 = t34 * t45;
-        let t82 = t80 - t81;
-        let t83 = t52 * (t53 * t59 - t79 * t65 - t82 * t69);
-        let t84 = thd[0] * t1;
-        let t85 = t71 + t75 * (t76 * k[0] + t75) + t83 * (t84 * k[0] + t83);
-        let t86 = t1 * t83;
-        let t87 = thd[0] * (t84 * t56 + t0 * (k[0] * t75) + k[0] * (t86 - t76 * t57));
-        let t88 = t85 + t87;
-        let t89 = thd[1] * t4;
-        let t90 = thd[1] * t5;
-        let t91 = t75 * (t75 - t89 * k[25]) + t70 * (t89 * k[23] + t70)
-            + t83 * (t90 * k[0] + t83);
-        let t92 = k[23] * t70;
-        let t93 = k[25] * t75;
-        let t94 = t5 * t83;
-        let t95 = thd[1] * (t90 * t63 + t4 * (t92 - t93) + k[0] * (t94 - t89 * t57));
-        let t96 = t91 + t95;
-        let t97 = thd[2] * t8;
-        let t98 = thd[2] * t9;
-        let t99 = t75 * (t75 - t97 * k[25]) + t70 * (t70 - t97 * k[23])
-            + t83 * (t98 * k[0] + t83);
-        let t100 = t9 * t83;
-        let t101 = thd[2] * (t98 * t67 - t8 * (t92 + t93) + k[0] * (t100 - t97 * t57));
-        let t102 = t99 + t101;
-        let t103 = t52 * (t53 * t88 - t79 * t96 - t82 * t102);
-        let t104 = k[7] * t103 - k[8];
-        let t105 = t52 * (t72 * t88 - t73 * t96 - t74 * t102);
-        let t106 = t0 * t105;
-        let t107 = T::from_f64(1.0) / (k[11] - t34 * t34);
-        let t108 = t86 + t0 * t75;
-        let t109 = t75 - t97 * k[25];
-        let t110 = t70 - t97 * k[23];
-        let t111 = T::from_f64(0.8660254037844386) * t109 - T::from_f64(0.5) * t110;
-        let t112 = T::from_f64(0.8660254037844386) * (k[24] + t12 + t55)
-            - T::from_f64(0.5) * t40;
-        let t113 = T::from_f64(2.0) * t112;
-        let t114 = T::from_f64(1.0) / (k[11] - t112 * t112);
-        let t115 = t114 * t114;
-        let t116 = t111 * t113 * t115;
-        let t117 = k[12] * t116;
-        let t118 = k[12] * t114;
-        let t119 = thd[2] * thd[2];
-        let t120 = t9 * t119;
-        let t121 = t105 - k[25] * t120;
-        let t122 = t112 * t111;
-        let t123 = k[12] * (T::from_f64(2.0) * (t114 * t122));
-        let t124 = t111 * (t114 * t123);
-        let t125 = t52 * (t54 * t88 - t60 * t96 - t66 * t102);
-        let t126 = t125 - t120 * k[23];
-        let t127 = t124
-            + t112
-                * (t116 * t123
-                    + t114
+        let t2 = th[1].sin();
+        let t3 = th[1].cos();
+        let t4 = k[21] + t3 * k[23];
+        let t5 = th[2].sin();
+        let t6 = th[2].cos();
+        let t7 = k[0] * (t0 - t5);
+        let t8 = k[21] + t6 * k[23];
+        let t9 = k[0] * (t0 - t2);
+        let t10 = t4 * t7 + t8 * t9;
+        let t11 = k[0] * t1;
+        let t12 = k[59] - t11;
+        let t13 = t6 * k[25];
+        let t14 = t12 - t13;
+        let t15 = t3 * k[25];
+        let t16 = t12 - t15;
+        let t17 = t9 * t14 - t16 * t7;
+        let t18 = t8 * t16 + t4 * t14;
+        let t19 = t18 * t18;
+        let t20 = t10 * t10 + t17 * t17 + t19;
+        let t21 = k[11] * (t20 * t20);
+        let t22 = t2 - t5;
+        let t23 = k[53] * (t2 * t5);
+        let t24 = (T::from_f64(0.5) * (t14 * t14 + t8 * t8)
+            + T::from_f64(0.5) * (t7 * t7))
+            * (t3 * (k[60] + (t1 + t6) * k[61])
+                + (t0 * (t22 * k[62]) + (k[63] - k[61] * (t1 * t6) - t23)));
+        let t25 = (T::from_f64(0.5) * (t16 * t16 + t4 * t4)
+            + T::from_f64(0.5) * (t9 * t9))
+            * (t6 * (k[60] + (t1 + t3) * k[61])
+                + (t0 * (k[53] * t22) + (k[63] - k[61] * (t1 * t3) - t23)));
+        let t26 = t16 * t24 + t14 * t25;
+        let t27 = t4 * t24 - t8 * t25;
+        let t28 = t9 * t24 + t7 * t25;
+        let t29 = t26 * t26 + t27 * t27 + t28 * t28;
+        let t30 = t21 - t29;
+        let t31 = -t18;
+        let t32 = (t20 * t30).sqrt() * t31.sign();
+        let t33 = t32 * (T::from_f64(1.0) / (t29 - t21));
+        let t34 = T::from_f64(1.0) / t20;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t27 - t17 * t35);
+        let t37 = t36 - t4;
+        let t38 = t34 * (t26 - t10 * t35);
+        let t39 = t38 - t14;
+        let t40 = t37 * t39;
+        let t41 = t38 - t16;
+        let t42 = t8 + t36;
+        let t43 = t41 * t42;
+        let t44 = t40 - t43;
+        let t45 = t34 * (t28 - t31 * t35);
+        let t46 = t45 - t7;
+        let t47 = t41 * t46;
+        let t48 = t45 - t9;
+        let t49 = t48 * t39;
+        let t50 = t47 - t49;
+        let t51 = k[51] + t11 + t38;
+        let t52 = k[20] + k[0] * t51;
+        let t53 = t45 - k[0] * t0;
+        let t54 = t0 * t52 + k[0] * (t1 * t53);
+        let t55 = thd[0] * t54;
+        let t56 = t38 * t46 - t45 * t39;
+        let t57 = k[23] * t36;
+        let t58 = k[25] * t51;
+        let t59 = t57 - k[46] - t58;
+        let t60 = t2 * t59 + k[0] * (t3 * t53);
+        let t61 = thd[1] * t60;
+        let t62 = t45 * t41 - t38 * t48;
+        let t63 = k[20] - t57 - t58;
+        let t64 = t5 * t63 + k[0] * (t6 * t53);
+        let t65 = thd[2] * t64;
+        let t66 = t33 * (t50 * t55 - t56 * t61 - t62 * t65);
+        let t67 = t66 * t66;
+        let t68 = t48 * t42;
+        let t69 = t37 * t46;
+        let t70 = t68 - t69;
+        let t71 = t45 * t42 - t36 * t46;
+        let t72 = t36 * t48 - t45 * t37;
+        let t73 = t33 * (t70 * t55 - t71 * t61 - t72 * t65);
+        let t74 = thd[0] * t0;
+        let t75 = t36 * t39;
+        let t76 = t38 * t42;
+        let t77 = t75 - t76;
+        let t78 = t38 * t37;
+        let t79 = t36 * t41;
+        let t80 = t78 - t79;
+        let t81 = t33 * (t44 * t55 - t77 * t61 - t80 * t65);
+        let t82 = thd[0] * t1;
+        let t83 = t67 + t73 * (t74 * k[0] + t73) + t81 * (t82 * k[0] + t81);
+        let t84 = t1 * t81;
+        let t85 = thd[0] * (t82 * t52 + t0 * (k[0] * t73) + k[0] * (t84 - t74 * t53));
+        let t86 = t83 + t85;
+        let t87 = thd[1] * t2;
+        let t88 = thd[1] * t3;
+        let t89 = t73 * (t73 - t87 * k[25]) + t66 * (t87 * k[23] + t66)
+            + t81 * (t88 * k[0] + t81);
+        let t90 = k[23] * t66;
+        let t91 = k[25] * t73;
+        let t92 = t3 * t81;
+        let t93 = thd[1] * (t88 * t59 + t2 * (t90 - t91) + k[0] * (t92 - t87 * t53));
+        let t94 = t89 + t93;
+        let t95 = thd[2] * t5;
+        let t96 = thd[2] * t6;
+        let t97 = t73 * (t73 - t95 * k[25]) + t66 * (t66 - t95 * k[23])
+            + t81 * (t96 * k[0] + t81);
+        let t98 = t6 * t81;
+        let t99 = thd[2] * (t96 * t63 - t5 * (t90 + t91) + k[0] * (t98 - t95 * t53));
+        let t100 = t97 + t99;
+        let t101 = t33 * (t44 * t86 - t77 * t94 - t80 * t100);
+        let t102 = k[7] * t101 - k[8];
+        let t103 = t33 * (t70 * t86 - t71 * t94 - t72 * t100);
+        let t104 = t0 * t103;
+        let t105 = T::from_f64(1.0) / (k[11] - t36 * t36);
+        let t106 = t84 + t0 * t73;
+        let t107 = t69 - t68;
+        let t108 = t73 - t95 * k[25];
+        let t109 = t66 - t95 * k[23];
+        let t110 = T::from_f64(0.8660254037844386) * t108 - T::from_f64(0.5) * t109;
+        let t111 = T::from_f64(0.8660254037844386) * (k[24] + t13 + t51)
+            - T::from_f64(0.5) * t42;
+        let t112 = T::from_f64(2.0) * t111;
+        let t113 = T::from_f64(1.0) / (k[11] - t111 * t111);
+        let t114 = t113 * t113;
+        let t115 = t110 * t112 * t114;
+        let t116 = k[12] * t115;
+        let t117 = k[12] * t113;
+        let t118 = thd[2] * thd[2];
+        let t119 = t6 * t118;
+        let t120 = t103 - k[25] * t119;
+        let t121 = t111 * t110;
+        let t122 = k[12] * (T::from_f64(2.0) * (t113 * t121));
+        let t123 = t110 * (t113 * t122);
+        let t124 = t33 * (t50 * t86 - t56 * t94 - t62 * t100);
+        let t125 = t124 - t119 * k[23];
+        let t126 = t123
+            + t111
+                * (t115 * t122
+                    + t113
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t122 * t116
-                                    + t114
-                                        * (t111 * t111
-                                            + t112
-                                                * (T::from_f64(0.8660254037844386) * t121
-                                                    - T::from_f64(0.5) * t126))))));
-        let t128 = k[0] * t98 + t83;
-        let t129 = t113
-            * (t115 * (k[12] * (t109 * t109 + t110 * t110 + t128 * t128) - t122 * t123));
-        let t130 = t75 - t89 * k[25];
-        let t131 = t89 * k[23] + t70;
-        let t132 = T::from_f64(-0.8660254037844386) * t130 - T::from_f64(0.5) * t131;
-        let t133 = T::from_f64(-0.8660254037844386) * (k[24] + t6 + t55)
-            - T::from_f64(0.5) * t35;
-        let t134 = T::from_f64(2.0) * t133;
-        let t135 = T::from_f64(1.0) / (k[11] - t133 * t133);
-        let t136 = t135 * t135;
-        let t137 = t132 * t134 * t136;
-        let t138 = k[12] * t137;
-        let t139 = k[12] * t135;
-        let t140 = thd[1] * thd[1];
-        let t141 = t5 * t140;
-        let t142 = t105 - k[25] * t141;
-        let t143 = t133 * t132;
-        let t144 = k[12] * (T::from_f64(2.0) * (t135 * t143));
-        let t145 = t132 * (t135 * t144);
-        let t146 = t141 * k[23] + t125;
-        let t147 = t145
-            + t133
-                * (t137 * t144
-                    + t135
+                                * (t121 * t115
+                                    + t113
+                                        * (t110 * t110
+                                            + t111
+                                                * (T::from_f64(0.8660254037844386) * t120
+                                                    - T::from_f64(0.5) * t125))))));
+        let t127 = k[0] * t96 + t81;
+        let t128 = t112
+            * (t114 * (k[12] * (t108 * t108 + t109 * t109 + t127 * t127) - t121 * t122));
+        let t129 = t73 - t87 * k[25];
+        let t130 = t87 * k[23] + t66;
+        let t131 = T::from_f64(-0.8660254037844386) * t129 - T::from_f64(0.5) * t130;
+        let t132 = T::from_f64(-0.8660254037844386) * (k[24] + t15 + t51)
+            - T::from_f64(0.5) * t37;
+        let t133 = T::from_f64(2.0) * t132;
+        let t134 = T::from_f64(1.0) / (k[11] - t132 * t132);
+        let t135 = t134 * t134;
+        let t136 = t131 * t133 * t135;
+        let t137 = k[12] * t136;
+        let t138 = k[12] * t134;
+        let t139 = thd[1] * thd[1];
+        let t140 = t3 * t139;
+        let t141 = t103 - k[25] * t140;
+        let t142 = t132 * t131;
+        let t143 = k[12] * (T::from_f64(2.0) * (t134 * t142));
+        let t144 = t131 * (t134 * t143);
+        let t145 = t140 * k[23] + t124;
+        let t146 = t144
+            + t132
+                * (t136 * t143
+                    + t134
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t143 * t137
-                                    + t135
-                                        * (t132 * t132
-                                            + t133
-                                                * (T::from_f64(-0.8660254037844386) * t142
-                                                    - T::from_f64(0.5) * t146))))));
-        let t148 = k[0] * t90 + t83;
-        let t149 = t145
-            - t134
-                * (t136
-                    * (k[12] * (t130 * t130 + t131 * t131 + t148 * t148) - t143 * t144));
-        let t150 = thd[0] * thd[0];
-        let t151 = T::from_f64(2.0) * t109 * t117 + t118 * (T::from_f64(2.0) * t121)
-            - T::from_f64(0.8660254037844386) * t127
-            - T::from_f64(0.8660254037844386) * (t129 - t124)
-            + (T::from_f64(2.0) * t130 * t138 + t139 * (T::from_f64(2.0) * t142)
-                + T::from_f64(0.8660254037844386) * t147
-                - T::from_f64(0.8660254037844386) * t149
-                + (k[9] * (t1 * t150) + (k[27] * (t120 + t141) + k[28] * t105)
-                    + t107
-                        * (thd[0] * (t84 * k[17] + k[14] * (t107 * (t34 * (t0 * t70))))
-                            + (k[16] * (t107 * (t34 * (t75 * t70))) + k[13] * t105))));
-        let t152 = k[13] * t125;
-        let t153 = T::from_f64(2.0) * t110 * t117 + t118 * (T::from_f64(2.0) * t126)
-            + T::from_f64(0.5) * t127 - T::from_f64(0.5) * (t124 - t129)
-            + (T::from_f64(2.0) * t131 * t138 + t139 * (T::from_f64(2.0) * t146)
-                + T::from_f64(0.5) * t147 - T::from_f64(0.5) * t149
-                + (k[30] * (t120 - t141) + k[28] * t125
-                    + t107
+                                * (t142 * t136
+                                    + t134
+                                        * (t131 * t131
+                                            + t132
+                                                * (T::from_f64(-0.8660254037844386) * t141
+                                                    - T::from_f64(0.5) * t145))))));
+        let t147 = k[0] * t88 + t81;
+        let t148 = t144
+            - t133
+                * (t135
+                    * (k[12] * (t129 * t129 + t130 * t130 + t147 * t147) - t142 * t143));
+        let t149 = thd[0] * thd[0];
+        let t150 = T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
+            - T::from_f64(0.8660254037844386) * t126
+            - T::from_f64(0.8660254037844386) * (t128 - t123)
+            + (T::from_f64(2.0) * t129 * t137 + t138 * (T::from_f64(2.0) * t141)
+                + T::from_f64(0.8660254037844386) * t146
+                - T::from_f64(0.8660254037844386) * t148
+                + (k[9] * (t1 * t149) + (k[27] * (t119 + t140) + k[28] * t103)
+                    + t105
+                        * (thd[0] * (t82 * k[17] + k[14] * (t105 * (t36 * (t0 * t66))))
+                            + (k[16] * (t105 * (t36 * (t73 * t66))) + k[13] * t103))));
+        let t151 = t49 - t47;
+        let t152 = k[13] * t124;
+        let t153 = T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t125)
+            + T::from_f64(0.5) * t126 - T::from_f64(0.5) * (t123 - t128)
+            + (T::from_f64(2.0) * t130 * t137 + t138 * (T::from_f64(2.0) * t145)
+                + T::from_f64(0.5) * t146 - T::from_f64(0.5) * t148
+                + (k[30] * (t119 - t140) + k[28] * t124
+                    + t105
                         * (t152
-                            + t34
-                                * (t107
-                                    * (t34 * (-t152 - k[16] * (t107 * (t34 * t71)))
-                                        - k[13] * (t75 * t75 + t83 * t83)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t108))))));
-        let t154 = T::from_f64(2.0) * t128 * t117
-            + t118 * (T::from_f64(2.0) * (t103 - k[0] * (thd[2] * t97)))
-            + (T::from_f64(2.0) * t148 * t138
-                + t139 * (T::from_f64(2.0) * (t103 - k[0] * (thd[1] * t89)))
-                + (k[31] + k[32] * (t0 * t150 + (t8 * t119 + t4 * t140)) + k[28] * t103
-                    + t107
-                        * (thd[0] * (k[14] * (t107 * (t34 * (t1 * t70))) - t76 * k[17])
-                            + (k[16] * (t107 * (t34 * (t70 * t83))) + k[13] * t103))));
-        let t155 = tau[0]
+                            + t36
+                                * (t105
+                                    * (t36 * (-t152 - k[16] * (t105 * (t36 * t67)))
+                                        - k[13] * (t73 * t73 + t81 * t81)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t106))))));
+        let t154 = t43 - t40;
+        let t155 = T::from_f64(2.0) * t127 * t116
+            + t117 * (T::from_f64(2.0) * (t101 - k[0] * (thd[2] * t95)))
+            + (T::from_f64(2.0) * t147 * t137
+                + t138 * (T::from_f64(2.0) * (t101 - k[0] * (thd[1] * t87)))
+                + (k[31] + k[32] * (t0 * t149 + (t5 * t118 + t2 * t139)) + k[28] * t101
+                    + t105
+                        * (thd[0] * (k[14] * (t105 * (t36 * (t1 * t66))) - t74 * k[17])
+                            + (k[16] * (t105 * (t36 * (t66 * t81))) + k[13] * t101))));
+        let t156 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t104 + k[7] * t106
-                    + t107
-                        * (t70 * (t34 * (t107 * (thd[0] * k[15] + k[14] * t108)))
-                            + k[17] * (t106 + t1 * t103))
-                    - t58 * (t52 * (t42 * t151 + t47 * t153 + t50 * t154))));
-        let t156 = k[17] * t107;
-        let t157 = t58 * t52;
-        let t158 = t50 * t157;
-        let t159 = t107 * t158;
-        let t160 = T::from_f64(2.0) * (t118 * t158);
-        let t161 = T::from_f64(2.0) * (t139 * t158);
-        let t162 = t52
-            * (t1 * t156 - k[13] * t159 + t1 * k[7] - k[28] * t158 - t160 - t161);
-        let t163 = t47 * t157;
-        let t164 = t42 * t157;
-        let t165 = T::from_f64(0.5) * t163;
-        let t166 = t133
-            * (t135
+                + (t1 * t102 + k[7] * t104
+                    + t105
+                        * (t66 * (t36 * (t105 * (thd[0] * k[15] + k[14] * t106)))
+                            + k[17] * (t104 + t1 * t101))
+                    - t54 * (t33 * (t107 * t150 + t151 * t153 + t154 * t155))));
+        let t157 = k[17] * t105;
+        let t158 = t33 * t54;
+        let t159 = t154 * t158;
+        let t160 = t105 * t159;
+        let t161 = T::from_f64(2.0) * (t117 * t159);
+        let t162 = T::from_f64(2.0) * (t138 * t159);
+        let t163 = t33
+            * (t1 * t157 - k[13] * t160 + t1 * k[7] - k[28] * t159 - t161 - t162);
+        let t164 = t151 * t158;
+        let t165 = t107 * t158;
+        let t166 = T::from_f64(0.5) * t164;
+        let t167 = t132
+            * (t134
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t135
-                            * (t133
-                                * (T::from_f64(-0.8660254037844386) * t164 - t165))))));
-        let t167 = T::from_f64(-2.0) * (t139 * t163) - T::from_f64(0.5) * t166;
-        let t168 = t107 * t163;
-        let t169 = t112
-            * (t114
+                        * (t134
+                            * (t132
+                                * (T::from_f64(-0.8660254037844386) * t165 - t166))))));
+        let t168 = T::from_f64(-2.0) * (t138 * t164) - T::from_f64(0.5) * t167;
+        let t169 = t105 * t164;
+        let t170 = t111
+            * (t113
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t114
-                            * (t112
-                                * (T::from_f64(0.8660254037844386) * t164 - t165))))));
-        let t170 = T::from_f64(2.0) * (t118 * t163) + T::from_f64(0.5) * t169;
-        let t171 = t52
-            * (t167
-                + (k[13] * (t34 * (t107 * (t34 * t168)) - t168) - k[28] * t163 - t170));
-        let t172 = t107 * t164;
-        let t173 = T::from_f64(0.8660254037844386) * t169;
-        let t174 = T::from_f64(2.0) * (t118 * t164);
-        let t175 = T::from_f64(2.0) * (t139 * t164)
-            + T::from_f64(0.8660254037844386) * t166;
-        let t176 = t52
-            * (t0 * (k[7] + t156) - k[13] * t172 - k[28] * t164 + (t173 - t174) - t175);
-        let t177 = k[32] * t158;
-        let t178 = k[10] + (t58 * (t53 * t162 - t47 * t171 - t42 * t176) + k[18] * t107)
-            + t1 * (t177 - k[17] * t159) - t0 * (k[17] * t172 + k[9] * t164);
-        let t179 = T::from_f64(1.0) / t178;
-        let t180 = t78 - t77;
-        let t181 = k[30] * t163;
-        let t182 = k[27] * t164;
-        let t183 = t64 * (t180 * t162 - t60 * t171 - t73 * t176)
-            + t5 * (t177 - k[0] * t161)
-            + t4
-                * (t181 - t182
+                        * (t113
+                            * (t111
+                                * (T::from_f64(0.8660254037844386) * t165 - t166))))));
+        let t171 = T::from_f64(2.0) * (t117 * t164) + T::from_f64(0.5) * t170;
+        let t172 = t33
+            * (t168
+                + (k[13] * (t36 * (t105 * (t36 * t169)) - t169) - k[28] * t164 - t171));
+        let t173 = t105 * t165;
+        let t174 = T::from_f64(0.8660254037844386) * t170;
+        let t175 = T::from_f64(2.0) * (t117 * t165);
+        let t176 = T::from_f64(2.0) * (t138 * t165)
+            + T::from_f64(0.8660254037844386) * t167;
+        let t177 = t33
+            * (t0 * (k[7] + t157) - k[13] * t173 - k[28] * t165 + (t174 - t175) - t176);
+        let t178 = k[32] * t159;
+        let t179 = k[10]
+            + (t54 * (t44 * t163 - t151 * t172 - t107 * t177) + k[18] * t105)
+            + t1 * (t178 - k[17] * t160) - t0 * (k[17] * t173 + k[9] * t165);
+        let t180 = T::from_f64(1.0) / t179;
+        let t181 = t76 - t75;
+        let t182 = k[30] * t164;
+        let t183 = k[27] * t165;
+        let t184 = t60 * (t181 * t163 - t56 * t172 - t71 * t177)
+            + t3 * (t178 - k[0] * t162)
+            + t2
+                * (t182 - t183
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t167
-                            + T::from_f64(0.5) * t175));
-        let t184 = t183 * t179;
-        let t185 = k[11] - T::from_f64(0.7499999999999999) * (t55 * t55);
-        let t186 = T::from_f64(0.25) * t34;
-        let t187 = T::from_f64(0.8660254037844386) * t55;
-        let t188 = T::from_f64(1.0) / (t185 - t34 * (t186 + t187));
-        let t189 = t64 * t52;
-        let t190 = t79 * t189;
-        let t191 = T::from_f64(2.0) * (t118 * t190);
-        let t192 = T::from_f64(2.0) * (t139 * t190);
-        let t193 = t52
-            * (t5 * (k[17] * t188) - k[13] * (t107 * t190) + t5 * k[7] - k[28] * t190
-                - t191 - t192);
-        let t194 = t60 * t189;
-        let t195 = t73 * t189;
-        let t196 = T::from_f64(0.5) * t194;
-        let t197 = t133
-            * (t135
+                        * (T::from_f64(0.8660254037844386) * t168
+                            + T::from_f64(0.5) * t176));
+        let t185 = t184 * t180;
+        let t186 = k[11] - T::from_f64(0.7499999999999999) * (t51 * t51);
+        let t187 = T::from_f64(0.25) * t36;
+        let t188 = T::from_f64(0.8660254037844386) * t51;
+        let t189 = T::from_f64(1.0) / (t186 - t36 * (t187 + t188));
+        let t190 = t33 * t60;
+        let t191 = t77 * t190;
+        let t192 = T::from_f64(2.0) * (t117 * t191);
+        let t193 = T::from_f64(2.0) * (t138 * t191);
+        let t194 = t33
+            * (t3 * (k[17] * t189) - k[13] * (t105 * t191) + t3 * k[7] - k[28] * t191
+                - t192 - t193);
+        let t195 = t56 * t190;
+        let t196 = t71 * t190;
+        let t197 = T::from_f64(0.5) * t195;
+        let t198 = t132
+            * (t134
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t135
-                            * (t133
-                                * (T::from_f64(-0.8660254037844386) * t195 - t196))))));
-        let t198 = T::from_f64(-2.0) * (t139 * t194) - T::from_f64(0.5) * t197;
-        let t199 = t4 * t188;
-        let t200 = t107 * t194;
-        let t201 = t112
-            * (t114
+                        * (t134
+                            * (t132
+                                * (T::from_f64(-0.8660254037844386) * t196 - t197))))));
+        let t199 = T::from_f64(-2.0) * (t138 * t195) - T::from_f64(0.5) * t198;
+        let t200 = t2 * t189;
+        let t201 = t105 * t195;
+        let t202 = t111
+            * (t113
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t114
-                            * (t112
-                                * (T::from_f64(0.8660254037844386) * t195 - t196))))));
-        let t202 = T::from_f64(2.0) * (t118 * t194) + T::from_f64(0.5) * t201;
-        let t203 = t52
-            * (t198
-                + (k[29] * t199 + k[13] * (t34 * (t107 * (t34 * t200)) - t200)
-                    + t4 * k[34] - k[28] * t194 - t202));
-        let t204 = T::from_f64(0.8660254037844386) * t201;
-        let t205 = T::from_f64(2.0) * (t118 * t195);
-        let t206 = T::from_f64(2.0) * (t139 * t195)
-            + T::from_f64(0.8660254037844386) * t197;
-        let t207 = t52
-            * (t4 * k[33] - (k[26] * t199 + k[13] * (t107 * t195)) - k[28] * t195
-                + (t204 - t205) - t206);
-        let t208 = k[32] * t190;
-        let t209 = k[30] * t194;
-        let t210 = k[27] * t195;
-        let t211 = k[35] + (t64 * (t180 * t193 - t60 * t203 - t73 * t207) + k[18] * t188)
-            + t5 * (t208 - k[0] * t192)
-            + t4
-                * (t209 - t210
+                        * (t113
+                            * (t111
+                                * (T::from_f64(0.8660254037844386) * t196 - t197))))));
+        let t203 = T::from_f64(2.0) * (t117 * t195) + T::from_f64(0.5) * t202;
+        let t204 = t33
+            * (t199
+                + (k[29] * t200 + k[13] * (t36 * (t105 * (t36 * t201)) - t201)
+                    + t2 * k[34] - k[28] * t195 - t203));
+        let t205 = T::from_f64(0.8660254037844386) * t202;
+        let t206 = T::from_f64(2.0) * (t117 * t196);
+        let t207 = T::from_f64(2.0) * (t138 * t196)
+            + T::from_f64(0.8660254037844386) * t198;
+        let t208 = t33
+            * (t2 * k[33] - (k[26] * t200 + k[13] * (t105 * t196)) - k[28] * t196
+                + (t205 - t206) - t207);
+        let t209 = k[32] * t191;
+        let t210 = k[30] * t195;
+        let t211 = k[27] * t196;
+        let t212 = k[35] + (t60 * (t181 * t194 - t56 * t204 - t71 * t208) + k[18] * t189)
+            + t3 * (t209 - k[0] * t193)
+            + t2
+                * (t210 - t211
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t198
-                            + T::from_f64(0.5) * t206)) - t183 * t184;
-        let t212 = T::from_f64(1.0) / t211;
-        let t213 = k[33] * t105;
-        let t214 = k[37] * t55;
-        let t215 = k[29] * t34;
-        let t216 = k[36] * t55;
-        let t217 = t4 * t70;
-        let t218 = k[29] * t125;
-        let t219 = k[26] * t105;
-        let t220 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t199
+                            + T::from_f64(0.5) * t207)) - t184 * t185;
+        let t213 = T::from_f64(1.0) / t212;
+        let t214 = k[33] * t103;
+        let t215 = k[37] * t51;
+        let t216 = k[29] * t36;
+        let t217 = k[36] * t51;
+        let t218 = t2 * t66;
+        let t219 = k[29] * t124;
+        let t220 = k[26] * t103;
+        let t221 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t4 * (t213 + k[34] * t125) + t5 * t104
-                    + t188
-                        * (t188
-                            * (t75
-                                * (t4
-                                    * (t75 * (k[41] * t34 + k[38] * t55)
-                                        + t70 * (k[42] * t34 + k[39] * t55))
-                                    + (thd[1] * (k[40] * t34 + t214)
-                                        + t5 * (t83 * (t215 + t216))))
-                                + t70
-                                    * (t34 * (thd[1] * k[43] + k[44] * t217 + k[26] * t94)
-                                        + t55 * (thd[1] * k[40] + k[45] * t217 + k[29] * t94)))
-                            + (t4 * (t218 - t219) + k[17] * (t5 * t103)))
-                    - t64 * (t52 * (t73 * t151 + t60 * t153 + t79 * t154))))
-            - t155 * t184;
-        let t221 = t81 - t80;
-        let t222 = t68 * (t221 * t162 - t66 * t171 - t74 * t176)
-            + t9 * (t177 - k[0] * t160)
-            + t8
+                + (t2 * (t214 + k[34] * t124) + t3 * t102
+                    + t189
+                        * (t189
+                            * (t73
+                                * (t2
+                                    * (t73 * (k[41] * t36 + k[38] * t51)
+                                        + t66 * (k[42] * t36 + k[39] * t51))
+                                    + (thd[1] * (k[40] * t36 + t215)
+                                        + t3 * (t81 * (t216 + t217))))
+                                + t66
+                                    * (t36 * (thd[1] * k[43] + k[44] * t218 + k[26] * t92)
+                                        + t51 * (thd[1] * k[40] + k[45] * t218 + k[29] * t92)))
+                            + (t2 * (t219 - t220) + k[17] * (t3 * t101)))
+                    - t60 * (t33 * (t71 * t150 + t56 * t153 + t77 * t155))))
+            - t156 * t185;
+        let t222 = t79 - t78;
+        let t223 = t64 * (t222 * t163 - t62 * t172 - t72 * t177)
+            + t6 * (t178 - k[0] * t161)
+            + t5
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t170
-                        + T::from_f64(0.5) * (t174 - t173)) - (t181 + t182));
-        let t223 = t222 * t179;
-        let t224 = t68 * (t221 * t193 - t66 * t203 - t74 * t207)
-            + t9 * (t208 - k[0] * t191)
-            + t8
+                    * (T::from_f64(0.8660254037844386) * t171
+                        + T::from_f64(0.5) * (t175 - t174)) - (t182 + t183));
+        let t224 = t223 * t180;
+        let t225 = t64 * (t222 * t194 - t62 * t204 - t72 * t208)
+            + t6 * (t209 - k[0] * t192)
+            + t5
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t202
-                        + T::from_f64(0.5) * (t205 - t204)) - (t209 + t210))
-            - t183 * t223;
-        let t225 = t212 * t224;
-        let t226 = T::from_f64(1.0) / (t185 + t34 * (t187 - t186));
-        let t227 = t68 * t52;
-        let t228 = t82 * t227;
-        let t229 = T::from_f64(2.0) * (t118 * t228);
-        let t230 = t66 * t227;
-        let t231 = t74 * t227;
-        let t232 = T::from_f64(0.5) * t230;
-        let t233 = t133
-            * (t135
+                    * (T::from_f64(0.8660254037844386) * t203
+                        + T::from_f64(0.5) * (t206 - t205)) - (t210 + t211))
+            - t184 * t224;
+        let t226 = t213 * t225;
+        let t227 = T::from_f64(1.0) / (t186 + t36 * (t188 - t187));
+        let t228 = t33 * t64;
+        let t229 = t80 * t228;
+        let t230 = T::from_f64(2.0) * (t117 * t229);
+        let t231 = t62 * t228;
+        let t232 = t72 * t228;
+        let t233 = T::from_f64(0.5) * t231;
+        let t234 = t132
+            * (t134
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t135
-                            * (t133
-                                * (T::from_f64(-0.8660254037844386) * t231 - t232))))));
-        let t234 = t107 * t230;
-        let t235 = t8 * t226;
-        let t236 = t112
-            * (t114
+                        * (t134
+                            * (t132
+                                * (T::from_f64(-0.8660254037844386) * t232 - t233))))));
+        let t235 = t105 * t231;
+        let t236 = t5 * t227;
+        let t237 = t111
+            * (t113
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t114
-                            * (t112
-                                * (T::from_f64(0.8660254037844386) * t231 - t232))))));
-        let t237 = T::from_f64(2.0) * (t118 * t230) + T::from_f64(0.5) * t236;
-        let t238 = T::from_f64(0.8660254037844386) * t236;
-        let t239 = T::from_f64(2.0) * (t118 * t231);
-        let t240 = k[35]
-            + (t68
-                * (t221
-                    * (t52
-                        * (t9 * (k[17] * t226) - k[13] * (t107 * t228) + t9 * k[7]
-                            - k[28] * t228 - t229 - T::from_f64(2.0) * (t139 * t228)))
-                    - t66
-                        * (t52
-                            * (T::from_f64(-2.0) * (t139 * t230)
-                                - T::from_f64(0.5) * t233
-                                + (k[13] * (t34 * (t107 * (t34 * t234)) - t234)
-                                    - k[29] * t235 + t8 * k[47] - k[28] * t230 - t237)))
-                    - t74
-                        * (t52
-                            * (T::from_f64(-2.0) * (t139 * t231)
-                                - T::from_f64(0.8660254037844386) * t233
-                                + (t8 * k[33] - (k[26] * t235 + k[13] * (t107 * t231))
-                                    - k[28] * t231 + (t238 - t239))))) + k[18] * t226)
-            + t9 * (k[32] * t228 - k[0] * t229)
-            + t8
+                        * (t113
+                            * (t111
+                                * (T::from_f64(0.8660254037844386) * t232 - t233))))));
+        let t238 = T::from_f64(2.0) * (t117 * t231) + T::from_f64(0.5) * t237;
+        let t239 = T::from_f64(0.8660254037844386) * t237;
+        let t240 = T::from_f64(2.0) * (t117 * t232);
+        let t241 = k[35]
+            + (t64
+                * (t222
+                    * (t33
+                        * (t6 * (k[17] * t227) - k[13] * (t105 * t229) + t6 * k[7]
+                            - k[28] * t229 - t230 - T::from_f64(2.0) * (t138 * t229)))
+                    - t62
+                        * (t33
+                            * (T::from_f64(-2.0) * (t138 * t231)
+                                - T::from_f64(0.5) * t234
+                                + (k[13] * (t36 * (t105 * (t36 * t235)) - t235)
+                                    - k[29] * t236 + t5 * k[47] - k[28] * t231 - t238)))
+                    - t72
+                        * (t33
+                            * (T::from_f64(-2.0) * (t138 * t232)
+                                - T::from_f64(0.8660254037844386) * t234
+                                + (t5 * k[33] - (k[26] * t236 + k[13] * (t105 * t232))
+                                    - k[28] * t232 + (t239 - t240))))) + k[18] * t227)
+            + t6 * (k[32] * t229 - k[0] * t230)
+            + t5
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t237
-                        + T::from_f64(0.5) * (t239 - t238))
-                    - (k[30] * t230 + k[27] * t231)) - t222 * t223 - t224 * t225;
-        let t241 = t8 * t70;
-        let t242 = T::from_f64(1.0) / t240
+                    * (T::from_f64(0.8660254037844386) * t238
+                        + T::from_f64(0.5) * (t240 - t239))
+                    - (k[30] * t231 + k[27] * t232)) - t223 * t224 - t225 * t226;
+        let t242 = t5 * t66;
+        let t243 = T::from_f64(1.0) / t241
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t8 * (t213 + k[47] * t125) + t9 * t104
-                        + t226
-                            * (t226
-                                * (t75
-                                    * (t8
-                                        * (t75 * (k[44] * t34 + k[38] * t55)
-                                            + t70 * (k[42] * t34 + k[48] * t55))
-                                        + (thd[2] * (t214 + k[49] * t34)
-                                            + t9 * (t83 * (t216 - t215))))
-                                    + t70
-                                        * (t34 * (thd[2] * k[43] + k[41] * t241 + k[26] * t100)
-                                            + t55 * (thd[2] * k[49] + k[45] * t241 - k[29] * t100)))
-                                + (k[17] * (t9 * t103) - t8 * (t219 + t218)))
-                        - t68 * (t52 * (t74 * t151 + t66 * t153 + t82 * t154))))
-                - t155 * t223 - t225 * t220);
-        let t243 = t212 * t220 - t225 * t242;
-        let t244 = t155 * t179 - t184 * t243 - t223 * t242;
-        let out_acc1 = t244;
-        let out_acc2 = t243;
-        let out_acc3 = t242;
-        let out_gram_z = t20;
-        let out_height = t31;
-        let out_det_phi_x = t51;
-        let out_pd1 = t178;
-        let out_pd2 = t211;
-        let out_pd3 = t240;
+                    + (t5 * (t214 + k[47] * t124) + t6 * t102
+                        + t227
+                            * (t227
+                                * (t73
+                                    * (t5
+                                        * (t73 * (k[44] * t36 + k[38] * t51)
+                                            + t66 * (k[42] * t36 + k[48] * t51))
+                                        + (thd[2] * (t215 + k[49] * t36)
+                                            + t6 * (t81 * (t217 - t216))))
+                                    + t66
+                                        * (t36 * (thd[2] * k[43] + k[41] * t242 + k[26] * t98)
+                                            + t51 * (thd[2] * k[49] + k[45] * t242 - k[29] * t98)))
+                                + (k[17] * (t6 * t101) - t5 * (t220 + t219)))
+                        - t64 * (t33 * (t72 * t150 + t62 * t153 + t80 * t155))))
+                - t156 * t224 - t226 * t221);
+        let t244 = t213 * t221 - t226 * t243;
+        let t245 = t156 * t180 - t185 * t244 - t224 * t243;
+        let out_acc1 = t245;
+        let out_acc2 = t244;
+        let out_acc3 = t243;
+        let out_gram_z = t19 * t20;
+        let out_height = t30;
+        let out_det_phi_x = -t35;
+        let out_pd1 = t179;
+        let out_pd2 = t212;
+        let out_pd3 = t241;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -4409,18 +4425,18 @@ impl<T: Real> PaperForm<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t245 = t85 + (t87 + t58 * t244);
-        let t246 = t91 + (t95 + t64 * t243);
-        let t247 = t99 + (t101 + t68 * t242);
+        let t246 = t83 + (t85 + t54 * t245);
+        let t247 = t89 + (t93 + t60 * t244);
+        let t248 = t97 + (t99 + t64 * t243);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t55, t34, t57],
-                xd: [t75, t70, t83],
+                x: [t51, t36, t53],
+                xd: [t73, t66, t81],
                 xdd: [
-                    t52 * (t72 * t245 - t73 * t246 - t74 * t247),
-                    t52 * (t54 * t245 - t60 * t246 - t66 * t247),
-                    t52 * (t53 * t245 - t79 * t246 - t82 * t247),
+                    t33 * (t70 * t246 - t71 * t247 - t72 * t248),
+                    t33 * (t50 * t246 - t56 * t247 - t62 * t248),
+                    t33 * (t44 * t246 - t77 * t247 - t80 * t248),
                 ],
             },
         ))
@@ -4430,7 +4446,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn forward_joint_with_force(
         &self,
@@ -4442,460 +4459,460 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = k[0] * t1;
-        let t3 = k[59] - t2;
-        let t4 = th[1].sin();
-        let t5 = th[1].cos();
-        let t6 = t5 * k[25];
-        let t7 = t3 - t6;
-        let t8 = th[2].sin();
-        let t9 = th[2].cos();
-        let t10 = k[21] + t9 * k[23];
-        let t11 = k[21] + t5 * k[23];
-        let t12 = t9 * k[25];
-        let t13 = t3 - t12;
-        let t14 = t10 * t7 + t11 * t13;
-        let t15 = t14 * t14;
-        let t16 = k[0] * (t0 - t8);
-        let t17 = k[0] * (t0 - t4);
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t13 - t7 * t16;
-        let t20 = t15 * (t18 * t18 + t19 * t19 + t15);
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t21;
-        let t23 = t4 - t8;
-        let t24 = k[53] * (t4 * t8);
-        let t25 = t22
-            * ((T::from_f64(0.5) * (t13 * t13 + t10 * t10)
-                + T::from_f64(0.5) * (t16 * t16))
-                * (t5 * (k[60] + (t1 + t9) * k[61])
-                    + (t0 * (t23 * k[62]) + (k[63] - k[61] * (t1 * t9) - t24))));
-        let t26 = t22
-            * ((T::from_f64(0.5) * (t7 * t7 + t11 * t11)
-                + T::from_f64(0.5) * (t17 * t17))
-                * (t9 * (k[60] + (t1 + t5) * k[61])
-                    + (t0 * (k[53] * t23) + (k[63] - k[61] * (t1 * t5) - t24))));
-        let t27 = t7 * t25 + t13 * t26;
-        let t28 = -t14;
-        let t29 = t11 * t25 - t10 * t26;
-        let t30 = t17 * t25 + t16 * t26;
-        let t31 = k[11] - (t27 * t27 + t29 * t29 + t30 * t30);
-        let t32 = t28 * (t21 * t31).sqrt();
-        let t33 = t27 - t18 * t32;
-        let t34 = t29 - t19 * t32;
-        let t35 = t34 - t11;
-        let t36 = t30 - t28 * t32;
-        let t37 = t36 - t16;
-        let t38 = t35 * t37;
-        let t39 = t36 - t17;
-        let t40 = t10 + t34;
-        let t41 = t39 * t40;
-        let t42 = t38 - t41;
-        let t43 = t33 - t13;
-        let t44 = t39 * t43;
-        let t45 = t33 - t7;
-        let t46 = t45 * t37;
-        let t47 = t44 - t46;
-        let t48 = t45 * t40;
-        let t49 = t35 * t43;
-        let t50 = t48 - t49;
-        let t51 = t33 * t42 + t34 * t47 + t36 * t50;
-        let t52 = T::from_f64(1.0) / t51;
-        let t53 = t49 - t48;
-        let t54 = t46 - t44;
-        let t55 = k[51] + t2 + t33;
-        let t56 = k[20] + k[0] * t55;
-        let t57 = t36 - k[0] * t0;
-        let t58 = t0 * t56 + k[0] * (t1 * t57);
-        let t59 = thd[0] * t58;
-        let t60 = t33 * t37 - t36 * t43;
-        let t61 = k[23] * t34;
-        let t62 = k[25] * t55;
-        let t63 = t61 - k[46] - t62;
-        let t64 = t4 * t63 + k[0] * (t5 * t57);
-        let t65 = thd[1] * t64;
-        let t66 = t36 * t45 - t33 * t39;
-        let t67 = k[20] - t61 - t62;
-        let t68 = t8 * t67 + k[0] * (t9 * t57);
-        let t69 = thd[2] * t68;
-        let t70 = t52 * (t54 * t59 - t60 * t65 - t66 * t69);
-        let t71 = t70 * t70;
-        let t72 = t41 - t38;
-        let t73 = t36 * t40 - t34 * t37;
-        let t74 = t34 * t39 - t36 * t35;
-        let t75 = t52 * (t72 * t59 - t73 * t65 - t74 * t69);
-        let t76 = thd[0] * t0;
-        let t77 = t34 * t43;
-        let t78 = t33 * t40;
-        let t79 = t77 - t78;
-        let t80 = t33 * t35;
-        let t81 = t34 * t45;
-        let t82 = t80 - t81;
-        let t83 = t52 * (t53 * t59 - t79 * t65 - t82 * t69);
-        let t84 = thd[0] * t1;
-        let t85 = t71 + t75 * (t76 * k[0] + t75) + t83 * (t84 * k[0] + t83);
-        let t86 = t1 * t83;
-        let t87 = thd[0] * (t84 * t56 + t0 * (k[0] * t75) + k[0] * (t86 - t76 * t57));
-        let t88 = t85 + t87;
-        let t89 = thd[1] * t4;
-        let t90 = thd[1] * t5;
-        let t91 = t75 * (t75 - t89 * k[25]) + t70 * (t89 * k[23] + t70)
-            + t83 * (t90 * k[0] + t83);
-        let t92 = k[23] * t70;
-        let t93 = k[25] * t75;
-        let t94 = t5 * t83;
-        let t95 = thd[1] * (t90 * t63 + t4 * (t92 - t93) + k[0] * (t94 - t89 * t57));
-        let t96 = t91 + t95;
-        let t97 = thd[2] * t8;
-        let t98 = thd[2] * t9;
-        let t99 = t75 * (t75 - t97 * k[25]) + t70 * (t70 - t97 * k[23])
-            + t83 * (t98 * k[0] + t83);
-        let t100 = t9 * t83;
-        let t101 = thd[2] * (t98 * t67 - t8 * (t92 + t93) + k[0] * (t100 - t97 * t57));
-        let t102 = t99 + t101;
-        let t103 = t52 * (t53 * t88 - t79 * t96 - t82 * t102);
-        let t104 = k[7] * t103 - k[8];
-        let t105 = t52 * (t72 * t88 - t73 * t96 - t74 * t102);
-        let t106 = t0 * t105;
-        let t107 = T::from_f64(1.0) / (k[11] - t34 * t34);
-        let t108 = t86 + t0 * t75;
-        let t109 = t75 - t97 * k[25];
-        let t110 = t70 - t97 * k[23];
-        let t111 = T::from_f64(0.8660254037844386) * t109 - T::from_f64(0.5) * t110;
-        let t112 = T::from_f64(0.8660254037844386) * (k[24] + t12 + t55)
-            - T::from_f64(0.5) * t40;
-        let t113 = T::from_f64(2.0) * t112;
-        let t114 = T::from_f64(1.0) / (k[11] - t112 * t112);
-        let t115 = t114 * t114;
-        let t116 = t111 * t113 * t115;
-        let t117 = k[12] * t116;
-        let t118 = k[12] * t114;
-        let t119 = thd[2] * thd[2];
-        let t120 = t9 * t119;
-        let t121 = t105 - k[25] * t120;
-        let t122 = t112 * t111;
-        let t123 = k[12] * (T::from_f64(2.0) * (t114 * t122));
-        let t124 = t111 * (t114 * t123);
-        let t125 = t52 * (t54 * t88 - t60 * t96 - t66 * t102);
-        let t126 = t125 - t120 * k[23];
-        let t127 = t124
-            + t112
-                * (t116 * t123
-                    + t114
+        let t2 = th[1].sin();
+        let t3 = th[1].cos();
+        let t4 = k[21] + t3 * k[23];
+        let t5 = th[2].sin();
+        let t6 = th[2].cos();
+        let t7 = k[0] * (t0 - t5);
+        let t8 = k[21] + t6 * k[23];
+        let t9 = k[0] * (t0 - t2);
+        let t10 = t4 * t7 + t8 * t9;
+        let t11 = k[0] * t1;
+        let t12 = k[59] - t11;
+        let t13 = t6 * k[25];
+        let t14 = t12 - t13;
+        let t15 = t3 * k[25];
+        let t16 = t12 - t15;
+        let t17 = t9 * t14 - t16 * t7;
+        let t18 = t8 * t16 + t4 * t14;
+        let t19 = t18 * t18;
+        let t20 = t10 * t10 + t17 * t17 + t19;
+        let t21 = k[11] * (t20 * t20);
+        let t22 = t2 - t5;
+        let t23 = k[53] * (t2 * t5);
+        let t24 = (T::from_f64(0.5) * (t14 * t14 + t8 * t8)
+            + T::from_f64(0.5) * (t7 * t7))
+            * (t3 * (k[60] + (t1 + t6) * k[61])
+                + (t0 * (t22 * k[62]) + (k[63] - k[61] * (t1 * t6) - t23)));
+        let t25 = (T::from_f64(0.5) * (t16 * t16 + t4 * t4)
+            + T::from_f64(0.5) * (t9 * t9))
+            * (t6 * (k[60] + (t1 + t3) * k[61])
+                + (t0 * (k[53] * t22) + (k[63] - k[61] * (t1 * t3) - t23)));
+        let t26 = t16 * t24 + t14 * t25;
+        let t27 = t4 * t24 - t8 * t25;
+        let t28 = t9 * t24 + t7 * t25;
+        let t29 = t26 * t26 + t27 * t27 + t28 * t28;
+        let t30 = t21 - t29;
+        let t31 = -t18;
+        let t32 = (t20 * t30).sqrt() * t31.sign();
+        let t33 = t32 * (T::from_f64(1.0) / (t29 - t21));
+        let t34 = T::from_f64(1.0) / t20;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t27 - t17 * t35);
+        let t37 = t36 - t4;
+        let t38 = t34 * (t26 - t10 * t35);
+        let t39 = t38 - t14;
+        let t40 = t37 * t39;
+        let t41 = t38 - t16;
+        let t42 = t8 + t36;
+        let t43 = t41 * t42;
+        let t44 = t40 - t43;
+        let t45 = t34 * (t28 - t31 * t35);
+        let t46 = t45 - t7;
+        let t47 = t41 * t46;
+        let t48 = t45 - t9;
+        let t49 = t48 * t39;
+        let t50 = t47 - t49;
+        let t51 = k[51] + t11 + t38;
+        let t52 = k[20] + k[0] * t51;
+        let t53 = t45 - k[0] * t0;
+        let t54 = t0 * t52 + k[0] * (t1 * t53);
+        let t55 = thd[0] * t54;
+        let t56 = t38 * t46 - t45 * t39;
+        let t57 = k[23] * t36;
+        let t58 = k[25] * t51;
+        let t59 = t57 - k[46] - t58;
+        let t60 = t2 * t59 + k[0] * (t3 * t53);
+        let t61 = thd[1] * t60;
+        let t62 = t45 * t41 - t38 * t48;
+        let t63 = k[20] - t57 - t58;
+        let t64 = t5 * t63 + k[0] * (t6 * t53);
+        let t65 = thd[2] * t64;
+        let t66 = t33 * (t50 * t55 - t56 * t61 - t62 * t65);
+        let t67 = t66 * t66;
+        let t68 = t48 * t42;
+        let t69 = t37 * t46;
+        let t70 = t68 - t69;
+        let t71 = t45 * t42 - t36 * t46;
+        let t72 = t36 * t48 - t45 * t37;
+        let t73 = t33 * (t70 * t55 - t71 * t61 - t72 * t65);
+        let t74 = thd[0] * t0;
+        let t75 = t36 * t39;
+        let t76 = t38 * t42;
+        let t77 = t75 - t76;
+        let t78 = t38 * t37;
+        let t79 = t36 * t41;
+        let t80 = t78 - t79;
+        let t81 = t33 * (t44 * t55 - t77 * t61 - t80 * t65);
+        let t82 = thd[0] * t1;
+        let t83 = t67 + t73 * (t74 * k[0] + t73) + t81 * (t82 * k[0] + t81);
+        let t84 = t1 * t81;
+        let t85 = thd[0] * (t82 * t52 + t0 * (k[0] * t73) + k[0] * (t84 - t74 * t53));
+        let t86 = t83 + t85;
+        let t87 = thd[1] * t2;
+        let t88 = thd[1] * t3;
+        let t89 = t73 * (t73 - t87 * k[25]) + t66 * (t87 * k[23] + t66)
+            + t81 * (t88 * k[0] + t81);
+        let t90 = k[23] * t66;
+        let t91 = k[25] * t73;
+        let t92 = t3 * t81;
+        let t93 = thd[1] * (t88 * t59 + t2 * (t90 - t91) + k[0] * (t92 - t87 * t53));
+        let t94 = t89 + t93;
+        let t95 = thd[2] * t5;
+        let t96 = thd[2] * t6;
+        let t97 = t73 * (t73 - t95 * k[25]) + t66 * (t66 - t95 * k[23])
+            + t81 * (t96 * k[0] + t81);
+        let t98 = t6 * t81;
+        let t99 = thd[2] * (t96 * t63 - t5 * (t90 + t91) + k[0] * (t98 - t95 * t53));
+        let t100 = t97 + t99;
+        let t101 = t33 * (t44 * t86 - t77 * t94 - t80 * t100);
+        let t102 = k[7] * t101 - k[8];
+        let t103 = t33 * (t70 * t86 - t71 * t94 - t72 * t100);
+        let t104 = t0 * t103;
+        let t105 = T::from_f64(1.0) / (k[11] - t36 * t36);
+        let t106 = t84 + t0 * t73;
+        let t107 = t69 - t68;
+        let t108 = t73 - t95 * k[25];
+        let t109 = t66 - t95 * k[23];
+        let t110 = T::from_f64(0.8660254037844386) * t108 - T::from_f64(0.5) * t109;
+        let t111 = T::from_f64(0.8660254037844386) * (k[24] + t13 + t51)
+            - T::from_f64(0.5) * t42;
+        let t112 = T::from_f64(2.0) * t111;
+        let t113 = T::from_f64(1.0) / (k[11] - t111 * t111);
+        let t114 = t113 * t113;
+        let t115 = t110 * t112 * t114;
+        let t116 = k[12] * t115;
+        let t117 = k[12] * t113;
+        let t118 = thd[2] * thd[2];
+        let t119 = t6 * t118;
+        let t120 = t103 - k[25] * t119;
+        let t121 = t111 * t110;
+        let t122 = k[12] * (T::from_f64(2.0) * (t113 * t121));
+        let t123 = t110 * (t113 * t122);
+        let t124 = t33 * (t50 * t86 - t56 * t94 - t62 * t100);
+        let t125 = t124 - t119 * k[23];
+        let t126 = t123
+            + t111
+                * (t115 * t122
+                    + t113
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t122 * t116
-                                    + t114
-                                        * (t111 * t111
-                                            + t112
-                                                * (T::from_f64(0.8660254037844386) * t121
-                                                    - T::from_f64(0.5) * t126))))));
-        let t128 = k[0] * t98 + t83;
-        let t129 = t113
-            * (t115 * (k[12] * (t109 * t109 + t110 * t110 + t128 * t128) - t122 * t123));
-        let t130 = t75 - t89 * k[25];
-        let t131 = t89 * k[23] + t70;
-        let t132 = T::from_f64(-0.8660254037844386) * t130 - T::from_f64(0.5) * t131;
-        let t133 = T::from_f64(-0.8660254037844386) * (k[24] + t6 + t55)
-            - T::from_f64(0.5) * t35;
-        let t134 = T::from_f64(2.0) * t133;
-        let t135 = T::from_f64(1.0) / (k[11] - t133 * t133);
-        let t136 = t135 * t135;
-        let t137 = t132 * t134 * t136;
-        let t138 = k[12] * t137;
-        let t139 = k[12] * t135;
-        let t140 = thd[1] * thd[1];
-        let t141 = t5 * t140;
-        let t142 = t105 - k[25] * t141;
-        let t143 = t133 * t132;
-        let t144 = k[12] * (T::from_f64(2.0) * (t135 * t143));
-        let t145 = t132 * (t135 * t144);
-        let t146 = t141 * k[23] + t125;
-        let t147 = t145
-            + t133
-                * (t137 * t144
-                    + t135
+                                * (t121 * t115
+                                    + t113
+                                        * (t110 * t110
+                                            + t111
+                                                * (T::from_f64(0.8660254037844386) * t120
+                                                    - T::from_f64(0.5) * t125))))));
+        let t127 = k[0] * t96 + t81;
+        let t128 = t112
+            * (t114 * (k[12] * (t108 * t108 + t109 * t109 + t127 * t127) - t121 * t122));
+        let t129 = t73 - t87 * k[25];
+        let t130 = t87 * k[23] + t66;
+        let t131 = T::from_f64(-0.8660254037844386) * t129 - T::from_f64(0.5) * t130;
+        let t132 = T::from_f64(-0.8660254037844386) * (k[24] + t15 + t51)
+            - T::from_f64(0.5) * t37;
+        let t133 = T::from_f64(2.0) * t132;
+        let t134 = T::from_f64(1.0) / (k[11] - t132 * t132);
+        let t135 = t134 * t134;
+        let t136 = t131 * t133 * t135;
+        let t137 = k[12] * t136;
+        let t138 = k[12] * t134;
+        let t139 = thd[1] * thd[1];
+        let t140 = t3 * t139;
+        let t141 = t103 - k[25] * t140;
+        let t142 = t132 * t131;
+        let t143 = k[12] * (T::from_f64(2.0) * (t134 * t142));
+        let t144 = t131 * (t134 * t143);
+        let t145 = t140 * k[23] + t124;
+        let t146 = t144
+            + t132
+                * (t136 * t143
+                    + t134
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t143 * t137
-                                    + t135
-                                        * (t132 * t132
-                                            + t133
-                                                * (T::from_f64(-0.8660254037844386) * t142
-                                                    - T::from_f64(0.5) * t146))))));
-        let t148 = k[0] * t90 + t83;
-        let t149 = t145
-            - t134
-                * (t136
-                    * (k[12] * (t130 * t130 + t131 * t131 + t148 * t148) - t143 * t144));
-        let t150 = thd[0] * thd[0];
-        let t151 = T::from_f64(2.0) * t109 * t117 + t118 * (T::from_f64(2.0) * t121)
-            - T::from_f64(0.8660254037844386) * t127
-            - T::from_f64(0.8660254037844386) * (t129 - t124)
-            + (T::from_f64(2.0) * t130 * t138 + t139 * (T::from_f64(2.0) * t142)
-                + T::from_f64(0.8660254037844386) * t147
-                - T::from_f64(0.8660254037844386) * t149
-                + (k[9] * (t1 * t150) + (k[27] * (t120 + t141) + k[28] * t105)
-                    + t107
-                        * (thd[0] * (t84 * k[17] + k[14] * (t107 * (t34 * (t0 * t70))))
-                            + (k[16] * (t107 * (t34 * (t75 * t70))) + k[13] * t105))))
+                                * (t142 * t136
+                                    + t134
+                                        * (t131 * t131
+                                            + t132
+                                                * (T::from_f64(-0.8660254037844386) * t141
+                                                    - T::from_f64(0.5) * t145))))));
+        let t147 = k[0] * t88 + t81;
+        let t148 = t144
+            - t133
+                * (t135
+                    * (k[12] * (t129 * t129 + t130 * t130 + t147 * t147) - t142 * t143));
+        let t149 = thd[0] * thd[0];
+        let t150 = T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
+            - T::from_f64(0.8660254037844386) * t126
+            - T::from_f64(0.8660254037844386) * (t128 - t123)
+            + (T::from_f64(2.0) * t129 * t137 + t138 * (T::from_f64(2.0) * t141)
+                + T::from_f64(0.8660254037844386) * t146
+                - T::from_f64(0.8660254037844386) * t148
+                + (k[9] * (t1 * t149) + (k[27] * (t119 + t140) + k[28] * t103)
+                    + t105
+                        * (thd[0] * (t82 * k[17] + k[14] * (t105 * (t36 * (t0 * t66))))
+                            + (k[16] * (t105 * (t36 * (t73 * t66))) + k[13] * t103))))
             - h_ext[0];
-        let t152 = k[13] * t125;
-        let t153 = T::from_f64(2.0) * t110 * t117 + t118 * (T::from_f64(2.0) * t126)
-            + T::from_f64(0.5) * t127 - T::from_f64(0.5) * (t124 - t129)
-            + (T::from_f64(2.0) * t131 * t138 + t139 * (T::from_f64(2.0) * t146)
-                + T::from_f64(0.5) * t147 - T::from_f64(0.5) * t149
-                + (k[30] * (t120 - t141) + k[28] * t125
-                    + t107
+        let t151 = t49 - t47;
+        let t152 = k[13] * t124;
+        let t153 = T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t125)
+            + T::from_f64(0.5) * t126 - T::from_f64(0.5) * (t123 - t128)
+            + (T::from_f64(2.0) * t130 * t137 + t138 * (T::from_f64(2.0) * t145)
+                + T::from_f64(0.5) * t146 - T::from_f64(0.5) * t148
+                + (k[30] * (t119 - t140) + k[28] * t124
+                    + t105
                         * (t152
-                            + t34
-                                * (t107
-                                    * (t34 * (-t152 - k[16] * (t107 * (t34 * t71)))
-                                        - k[13] * (t75 * t75 + t83 * t83)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t108)))))) - h_ext[1];
-        let t154 = T::from_f64(2.0) * t128 * t117
-            + t118 * (T::from_f64(2.0) * (t103 - k[0] * (thd[2] * t97)))
-            + (T::from_f64(2.0) * t148 * t138
-                + t139 * (T::from_f64(2.0) * (t103 - k[0] * (thd[1] * t89)))
-                + (k[31] + k[32] * (t0 * t150 + (t8 * t119 + t4 * t140)) + k[28] * t103
-                    + t107
-                        * (thd[0] * (k[14] * (t107 * (t34 * (t1 * t70))) - t76 * k[17])
-                            + (k[16] * (t107 * (t34 * (t70 * t83))) + k[13] * t103))))
+                            + t36
+                                * (t105
+                                    * (t36 * (-t152 - k[16] * (t105 * (t36 * t67)))
+                                        - k[13] * (t73 * t73 + t81 * t81)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t106)))))) - h_ext[1];
+        let t154 = t43 - t40;
+        let t155 = T::from_f64(2.0) * t127 * t116
+            + t117 * (T::from_f64(2.0) * (t101 - k[0] * (thd[2] * t95)))
+            + (T::from_f64(2.0) * t147 * t137
+                + t138 * (T::from_f64(2.0) * (t101 - k[0] * (thd[1] * t87)))
+                + (k[31] + k[32] * (t0 * t149 + (t5 * t118 + t2 * t139)) + k[28] * t101
+                    + t105
+                        * (thd[0] * (k[14] * (t105 * (t36 * (t1 * t66))) - t74 * k[17])
+                            + (k[16] * (t105 * (t36 * (t66 * t81))) + k[13] * t101))))
             - h_ext[2];
-        let t155 = tau[0]
+        let t156 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t104 + k[7] * t106
-                    + t107
-                        * (t70 * (t34 * (t107 * (thd[0] * k[15] + k[14] * t108)))
-                            + k[17] * (t106 + t1 * t103))
-                    - t58 * (t52 * (t42 * t151 + t47 * t153 + t50 * t154))));
-        let t156 = k[17] * t107;
-        let t157 = t58 * t52;
-        let t158 = t50 * t157;
-        let t159 = t107 * t158;
-        let t160 = T::from_f64(2.0) * (t118 * t158);
-        let t161 = T::from_f64(2.0) * (t139 * t158);
-        let t162 = t52
-            * (t1 * t156 - k[13] * t159 + t1 * k[7] - k[28] * t158 - t160 - t161);
-        let t163 = t47 * t157;
-        let t164 = t42 * t157;
-        let t165 = T::from_f64(0.5) * t163;
-        let t166 = t133
-            * (t135
+                + (t1 * t102 + k[7] * t104
+                    + t105
+                        * (t66 * (t36 * (t105 * (thd[0] * k[15] + k[14] * t106)))
+                            + k[17] * (t104 + t1 * t101))
+                    - t54 * (t33 * (t107 * t150 + t151 * t153 + t154 * t155))));
+        let t157 = k[17] * t105;
+        let t158 = t33 * t54;
+        let t159 = t154 * t158;
+        let t160 = t105 * t159;
+        let t161 = T::from_f64(2.0) * (t117 * t159);
+        let t162 = T::from_f64(2.0) * (t138 * t159);
+        let t163 = t33
+            * (t1 * t157 - k[13] * t160 + t1 * k[7] - k[28] * t159 - t161 - t162);
+        let t164 = t151 * t158;
+        let t165 = t107 * t158;
+        let t166 = T::from_f64(0.5) * t164;
+        let t167 = t132
+            * (t134
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t135
-                            * (t133
-                                * (T::from_f64(-0.8660254037844386) * t164 - t165))))));
-        let t167 = T::from_f64(-2.0) * (t139 * t163) - T::from_f64(0.5) * t166;
-        let t168 = t107 * t163;
-        let t169 = t112
-            * (t114
+                        * (t134
+                            * (t132
+                                * (T::from_f64(-0.8660254037844386) * t165 - t166))))));
+        let t168 = T::from_f64(-2.0) * (t138 * t164) - T::from_f64(0.5) * t167;
+        let t169 = t105 * t164;
+        let t170 = t111
+            * (t113
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t114
-                            * (t112
-                                * (T::from_f64(0.8660254037844386) * t164 - t165))))));
-        let t170 = T::from_f64(2.0) * (t118 * t163) + T::from_f64(0.5) * t169;
-        let t171 = t52
-            * (t167
-                + (k[13] * (t34 * (t107 * (t34 * t168)) - t168) - k[28] * t163 - t170));
-        let t172 = t107 * t164;
-        let t173 = T::from_f64(0.8660254037844386) * t169;
-        let t174 = T::from_f64(2.0) * (t118 * t164);
-        let t175 = T::from_f64(2.0) * (t139 * t164)
-            + T::from_f64(0.8660254037844386) * t166;
-        let t176 = t52
-            * (t0 * (k[7] + t156) - k[13] * t172 - k[28] * t164 + (t173 - t174) - t175);
-        let t177 = k[32] * t158;
-        let t178 = k[10] + (t58 * (t53 * t162 - t47 * t171 - t42 * t176) + k[18] * t107)
-            + t1 * (t177 - k[17] * t159) - t0 * (k[17] * t172 + k[9] * t164);
-        let t179 = T::from_f64(1.0) / t178;
-        let t180 = t78 - t77;
-        let t181 = k[30] * t163;
-        let t182 = k[27] * t164;
-        let t183 = t64 * (t180 * t162 - t60 * t171 - t73 * t176)
-            + t5 * (t177 - k[0] * t161)
-            + t4
-                * (t181 - t182
+                        * (t113
+                            * (t111
+                                * (T::from_f64(0.8660254037844386) * t165 - t166))))));
+        let t171 = T::from_f64(2.0) * (t117 * t164) + T::from_f64(0.5) * t170;
+        let t172 = t33
+            * (t168
+                + (k[13] * (t36 * (t105 * (t36 * t169)) - t169) - k[28] * t164 - t171));
+        let t173 = t105 * t165;
+        let t174 = T::from_f64(0.8660254037844386) * t170;
+        let t175 = T::from_f64(2.0) * (t117 * t165);
+        let t176 = T::from_f64(2.0) * (t138 * t165)
+            + T::from_f64(0.8660254037844386) * t167;
+        let t177 = t33
+            * (t0 * (k[7] + t157) - k[13] * t173 - k[28] * t165 + (t174 - t175) - t176);
+        let t178 = k[32] * t159;
+        let t179 = k[10]
+            + (t54 * (t44 * t163 - t151 * t172 - t107 * t177) + k[18] * t105)
+            + t1 * (t178 - k[17] * t160) - t0 * (k[17] * t173 + k[9] * t165);
+        let t180 = T::from_f64(1.0) / t179;
+        let t181 = t76 - t75;
+        let t182 = k[30] * t164;
+        let t183 = k[27] * t165;
+        let t184 = t60 * (t181 * t163 - t56 * t172 - t71 * t177)
+            + t3 * (t178 - k[0] * t162)
+            + t2
+                * (t182 - t183
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t167
-                            + T::from_f64(0.5) * t175));
-        let t184 = t183 * t179;
-        let t185 = k[11] - T::from_f64(0.7499999999999999) * (t55 * t55);
-        let t186 = T::from_f64(0.25) * t34;
-        let t187 = T::from_f64(0.8660254037844386) * t55;
-        let t188 = T::from_f64(1.0) / (t185 - t34 * (t186 + t187));
-        let t189 = t64 * t52;
-        let t190 = t79 * t189;
-        let t191 = T::from_f64(2.0) * (t118 * t190);
-        let t192 = T::from_f64(2.0) * (t139 * t190);
-        let t193 = t52
-            * (t5 * (k[17] * t188) - k[13] * (t107 * t190) + t5 * k[7] - k[28] * t190
-                - t191 - t192);
-        let t194 = t60 * t189;
-        let t195 = t73 * t189;
-        let t196 = T::from_f64(0.5) * t194;
-        let t197 = t133
-            * (t135
+                        * (T::from_f64(0.8660254037844386) * t168
+                            + T::from_f64(0.5) * t176));
+        let t185 = t184 * t180;
+        let t186 = k[11] - T::from_f64(0.7499999999999999) * (t51 * t51);
+        let t187 = T::from_f64(0.25) * t36;
+        let t188 = T::from_f64(0.8660254037844386) * t51;
+        let t189 = T::from_f64(1.0) / (t186 - t36 * (t187 + t188));
+        let t190 = t33 * t60;
+        let t191 = t77 * t190;
+        let t192 = T::from_f64(2.0) * (t117 * t191);
+        let t193 = T::from_f64(2.0) * (t138 * t191);
+        let t194 = t33
+            * (t3 * (k[17] * t189) - k[13] * (t105 * t191) + t3 * k[7] - k[28] * t191
+                - t192 - t193);
+        let t195 = t56 * t190;
+        let t196 = t71 * t190;
+        let t197 = T::from_f64(0.5) * t195;
+        let t198 = t132
+            * (t134
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t135
-                            * (t133
-                                * (T::from_f64(-0.8660254037844386) * t195 - t196))))));
-        let t198 = T::from_f64(-2.0) * (t139 * t194) - T::from_f64(0.5) * t197;
-        let t199 = t4 * t188;
-        let t200 = t107 * t194;
-        let t201 = t112
-            * (t114
+                        * (t134
+                            * (t132
+                                * (T::from_f64(-0.8660254037844386) * t196 - t197))))));
+        let t199 = T::from_f64(-2.0) * (t138 * t195) - T::from_f64(0.5) * t198;
+        let t200 = t2 * t189;
+        let t201 = t105 * t195;
+        let t202 = t111
+            * (t113
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t114
-                            * (t112
-                                * (T::from_f64(0.8660254037844386) * t195 - t196))))));
-        let t202 = T::from_f64(2.0) * (t118 * t194) + T::from_f64(0.5) * t201;
-        let t203 = t52
-            * (t198
-                + (k[29] * t199 + k[13] * (t34 * (t107 * (t34 * t200)) - t200)
-                    + t4 * k[34] - k[28] * t194 - t202));
-        let t204 = T::from_f64(0.8660254037844386) * t201;
-        let t205 = T::from_f64(2.0) * (t118 * t195);
-        let t206 = T::from_f64(2.0) * (t139 * t195)
-            + T::from_f64(0.8660254037844386) * t197;
-        let t207 = t52
-            * (t4 * k[33] - (k[26] * t199 + k[13] * (t107 * t195)) - k[28] * t195
-                + (t204 - t205) - t206);
-        let t208 = k[32] * t190;
-        let t209 = k[30] * t194;
-        let t210 = k[27] * t195;
-        let t211 = k[35] + (t64 * (t180 * t193 - t60 * t203 - t73 * t207) + k[18] * t188)
-            + t5 * (t208 - k[0] * t192)
-            + t4
-                * (t209 - t210
+                        * (t113
+                            * (t111
+                                * (T::from_f64(0.8660254037844386) * t196 - t197))))));
+        let t203 = T::from_f64(2.0) * (t117 * t195) + T::from_f64(0.5) * t202;
+        let t204 = t33
+            * (t199
+                + (k[29] * t200 + k[13] * (t36 * (t105 * (t36 * t201)) - t201)
+                    + t2 * k[34] - k[28] * t195 - t203));
+        let t205 = T::from_f64(0.8660254037844386) * t202;
+        let t206 = T::from_f64(2.0) * (t117 * t196);
+        let t207 = T::from_f64(2.0) * (t138 * t196)
+            + T::from_f64(0.8660254037844386) * t198;
+        let t208 = t33
+            * (t2 * k[33] - (k[26] * t200 + k[13] * (t105 * t196)) - k[28] * t196
+                + (t205 - t206) - t207);
+        let t209 = k[32] * t191;
+        let t210 = k[30] * t195;
+        let t211 = k[27] * t196;
+        let t212 = k[35] + (t60 * (t181 * t194 - t56 * t204 - t71 * t208) + k[18] * t189)
+            + t3 * (t209 - k[0] * t193)
+            + t2
+                * (t210 - t211
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t198
-                            + T::from_f64(0.5) * t206)) - t183 * t184;
-        let t212 = T::from_f64(1.0) / t211;
-        let t213 = k[33] * t105;
-        let t214 = k[37] * t55;
-        let t215 = k[29] * t34;
-        let t216 = k[36] * t55;
-        let t217 = t4 * t70;
-        let t218 = k[29] * t125;
-        let t219 = k[26] * t105;
-        let t220 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t199
+                            + T::from_f64(0.5) * t207)) - t184 * t185;
+        let t213 = T::from_f64(1.0) / t212;
+        let t214 = k[33] * t103;
+        let t215 = k[37] * t51;
+        let t216 = k[29] * t36;
+        let t217 = k[36] * t51;
+        let t218 = t2 * t66;
+        let t219 = k[29] * t124;
+        let t220 = k[26] * t103;
+        let t221 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t4 * (t213 + k[34] * t125) + t5 * t104
-                    + t188
-                        * (t188
-                            * (t75
-                                * (t4
-                                    * (t75 * (k[41] * t34 + k[38] * t55)
-                                        + t70 * (k[42] * t34 + k[39] * t55))
-                                    + (thd[1] * (k[40] * t34 + t214)
-                                        + t5 * (t83 * (t215 + t216))))
-                                + t70
-                                    * (t34 * (thd[1] * k[43] + k[44] * t217 + k[26] * t94)
-                                        + t55 * (thd[1] * k[40] + k[45] * t217 + k[29] * t94)))
-                            + (t4 * (t218 - t219) + k[17] * (t5 * t103)))
-                    - t64 * (t52 * (t73 * t151 + t60 * t153 + t79 * t154))))
-            - t155 * t184;
-        let t221 = t81 - t80;
-        let t222 = t68 * (t221 * t162 - t66 * t171 - t74 * t176)
-            + t9 * (t177 - k[0] * t160)
-            + t8
+                + (t2 * (t214 + k[34] * t124) + t3 * t102
+                    + t189
+                        * (t189
+                            * (t73
+                                * (t2
+                                    * (t73 * (k[41] * t36 + k[38] * t51)
+                                        + t66 * (k[42] * t36 + k[39] * t51))
+                                    + (thd[1] * (k[40] * t36 + t215)
+                                        + t3 * (t81 * (t216 + t217))))
+                                + t66
+                                    * (t36 * (thd[1] * k[43] + k[44] * t218 + k[26] * t92)
+                                        + t51 * (thd[1] * k[40] + k[45] * t218 + k[29] * t92)))
+                            + (t2 * (t219 - t220) + k[17] * (t3 * t101)))
+                    - t60 * (t33 * (t71 * t150 + t56 * t153 + t77 * t155))))
+            - t156 * t185;
+        let t222 = t79 - t78;
+        let t223 = t64 * (t222 * t163 - t62 * t172 - t72 * t177)
+            + t6 * (t178 - k[0] * t161)
+            + t5
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t170
-                        + T::from_f64(0.5) * (t174 - t173)) - (t181 + t182));
-        let t223 = t222 * t179;
-        let t224 = t68 * (t221 * t193 - t66 * t203 - t74 * t207)
-            + t9 * (t208 - k[0] * t191)
-            + t8
+                    * (T::from_f64(0.8660254037844386) * t171
+                        + T::from_f64(0.5) * (t175 - t174)) - (t182 + t183));
+        let t224 = t223 * t180;
+        let t225 = t64 * (t222 * t194 - t62 * t204 - t72 * t208)
+            + t6 * (t209 - k[0] * t192)
+            + t5
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t202
-                        + T::from_f64(0.5) * (t205 - t204)) - (t209 + t210))
-            - t183 * t223;
-        let t225 = t212 * t224;
-        let t226 = T::from_f64(1.0) / (t185 + t34 * (t187 - t186));
-        let t227 = t68 * t52;
-        let t228 = t82 * t227;
-        let t229 = T::from_f64(2.0) * (t118 * t228);
-        let t230 = t66 * t227;
-        let t231 = t74 * t227;
-        let t232 = T::from_f64(0.5) * t230;
-        let t233 = t133
-            * (t135
+                    * (T::from_f64(0.8660254037844386) * t203
+                        + T::from_f64(0.5) * (t206 - t205)) - (t210 + t211))
+            - t184 * t224;
+        let t226 = t213 * t225;
+        let t227 = T::from_f64(1.0) / (t186 + t36 * (t188 - t187));
+        let t228 = t33 * t64;
+        let t229 = t80 * t228;
+        let t230 = T::from_f64(2.0) * (t117 * t229);
+        let t231 = t62 * t228;
+        let t232 = t72 * t228;
+        let t233 = T::from_f64(0.5) * t231;
+        let t234 = t132
+            * (t134
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t135
-                            * (t133
-                                * (T::from_f64(-0.8660254037844386) * t231 - t232))))));
-        let t234 = t107 * t230;
-        let t235 = t8 * t226;
-        let t236 = t112
-            * (t114
+                        * (t134
+                            * (t132
+                                * (T::from_f64(-0.8660254037844386) * t232 - t233))))));
+        let t235 = t105 * t231;
+        let t236 = t5 * t227;
+        let t237 = t111
+            * (t113
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t114
-                            * (t112
-                                * (T::from_f64(0.8660254037844386) * t231 - t232))))));
-        let t237 = T::from_f64(2.0) * (t118 * t230) + T::from_f64(0.5) * t236;
-        let t238 = T::from_f64(0.8660254037844386) * t236;
-        let t239 = T::from_f64(2.0) * (t118 * t231);
-        let t240 = k[35]
-            + (t68
-                * (t221
-                    * (t52
-                        * (t9 * (k[17] * t226) - k[13] * (t107 * t228) + t9 * k[7]
-                            - k[28] * t228 - t229 - T::from_f64(2.0) * (t139 * t228)))
-                    - t66
-                        * (t52
-                            * (T::from_f64(-2.0) * (t139 * t230)
-                                - T::from_f64(0.5) * t233
-                                + (k[13] * (t34 * (t107 * (t34 * t234)) - t234)
-                                    - k[29] * t235 + t8 * k[47] - k[28] * t230 - t237)))
-                    - t74
-                        * (t52
-                            * (T::from_f64(-2.0) * (t139 * t231)
-                                - T::from_f64(0.8660254037844386) * t233
-                                + (t8 * k[33] - (k[26] * t235 + k[13] * (t107 * t231))
-                                    - k[28] * t231 + (t238 - t239))))) + k[18] * t226)
-            + t9 * (k[32] * t228 - k[0] * t229)
-            + t8
+                        * (t113
+                            * (t111
+                                * (T::from_f64(0.8660254037844386) * t232 - t233))))));
+        let t238 = T::from_f64(2.0) * (t117 * t231) + T::from_f64(0.5) * t237;
+        let t239 = T::from_f64(0.8660254037844386) * t237;
+        let t240 = T::from_f64(2.0) * (t117 * t232);
+        let t241 = k[35]
+            + (t64
+                * (t222
+                    * (t33
+                        * (t6 * (k[17] * t227) - k[13] * (t105 * t229) + t6 * k[7]
+                            - k[28] * t229 - t230 - T::from_f64(2.0) * (t138 * t229)))
+                    - t62
+                        * (t33
+                            * (T::from_f64(-2.0) * (t138 * t231)
+                                - T::from_f64(0.5) * t234
+                                + (k[13] * (t36 * (t105 * (t36 * t235)) - t235)
+                                    - k[29] * t236 + t5 * k[47] - k[28] * t231 - t238)))
+                    - t72
+                        * (t33
+                            * (T::from_f64(-2.0) * (t138 * t232)
+                                - T::from_f64(0.8660254037844386) * t234
+                                + (t5 * k[33] - (k[26] * t236 + k[13] * (t105 * t232))
+                                    - k[28] * t232 + (t239 - t240))))) + k[18] * t227)
+            + t6 * (k[32] * t229 - k[0] * t230)
+            + t5
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t237
-                        + T::from_f64(0.5) * (t239 - t238))
-                    - (k[30] * t230 + k[27] * t231)) - t222 * t223 - t224 * t225;
-        let t241 = t8 * t70;
-        let t242 = T::from_f64(1.0) / t240
+                    * (T::from_f64(0.8660254037844386) * t238
+                        + T::from_f64(0.5) * (t240 - t239))
+                    - (k[30] * t231 + k[27] * t232)) - t223 * t224 - t225 * t226;
+        let t242 = t5 * t66;
+        let t243 = T::from_f64(1.0) / t241
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t8 * (t213 + k[47] * t125) + t9 * t104
-                        + t226
-                            * (t226
-                                * (t75
-                                    * (t8
-                                        * (t75 * (k[44] * t34 + k[38] * t55)
-                                            + t70 * (k[42] * t34 + k[48] * t55))
-                                        + (thd[2] * (t214 + k[49] * t34)
-                                            + t9 * (t83 * (t216 - t215))))
-                                    + t70
-                                        * (t34 * (thd[2] * k[43] + k[41] * t241 + k[26] * t100)
-                                            + t55 * (thd[2] * k[49] + k[45] * t241 - k[29] * t100)))
-                                + (k[17] * (t9 * t103) - t8 * (t219 + t218)))
-                        - t68 * (t52 * (t74 * t151 + t66 * t153 + t82 * t154))))
-                - t155 * t223 - t225 * t220);
-        let t243 = t212 * t220 - t225 * t242;
-        let t244 = t155 * t179 - t184 * t243 - t223 * t242;
-        let out_acc1 = t244;
-        let out_acc2 = t243;
-        let out_acc3 = t242;
-        let out_gram_z = t20;
-        let out_height = t31;
-        let out_det_phi_x = t51;
-        let out_pd1 = t178;
-        let out_pd2 = t211;
-        let out_pd3 = t240;
+                    + (t5 * (t214 + k[47] * t124) + t6 * t102
+                        + t227
+                            * (t227
+                                * (t73
+                                    * (t5
+                                        * (t73 * (k[44] * t36 + k[38] * t51)
+                                            + t66 * (k[42] * t36 + k[48] * t51))
+                                        + (thd[2] * (t215 + k[49] * t36)
+                                            + t6 * (t81 * (t217 - t216))))
+                                    + t66
+                                        * (t36 * (thd[2] * k[43] + k[41] * t242 + k[26] * t98)
+                                            + t51 * (thd[2] * k[49] + k[45] * t242 - k[29] * t98)))
+                                + (k[17] * (t6 * t101) - t5 * (t220 + t219)))
+                        - t64 * (t33 * (t72 * t150 + t62 * t153 + t80 * t155))))
+                - t156 * t224 - t226 * t221);
+        let t244 = t213 * t221 - t226 * t243;
+        let t245 = t156 * t180 - t185 * t244 - t224 * t243;
+        let out_acc1 = t245;
+        let out_acc2 = t244;
+        let out_acc3 = t243;
+        let out_gram_z = t19 * t20;
+        let out_height = t30;
+        let out_det_phi_x = -t35;
+        let out_pd1 = t179;
+        let out_pd2 = t212;
+        let out_pd3 = t241;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -4990,7 +5007,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn forward_joint_with_force_and_cartesian(
         &self,
@@ -5002,460 +5020,460 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = k[0] * t1;
-        let t3 = k[59] - t2;
-        let t4 = th[1].sin();
-        let t5 = th[1].cos();
-        let t6 = t5 * k[25];
-        let t7 = t3 - t6;
-        let t8 = th[2].sin();
-        let t9 = th[2].cos();
-        let t10 = k[21] + t9 * k[23];
-        let t11 = k[21] + t5 * k[23];
-        let t12 = t9 * k[25];
-        let t13 = t3 - t12;
-        let t14 = t10 * t7 + t11 * t13;
-        let t15 = t14 * t14;
-        let t16 = k[0] * (t0 - t8);
-        let t17 = k[0] * (t0 - t4);
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t13 - t7 * t16;
-        let t20 = t15 * (t18 * t18 + t19 * t19 + t15);
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t21;
-        let t23 = t4 - t8;
-        let t24 = k[53] * (t4 * t8);
-        let t25 = t22
-            * ((T::from_f64(0.5) * (t13 * t13 + t10 * t10)
-                + T::from_f64(0.5) * (t16 * t16))
-                * (t5 * (k[60] + (t1 + t9) * k[61])
-                    + (t0 * (t23 * k[62]) + (k[63] - k[61] * (t1 * t9) - t24))));
-        let t26 = t22
-            * ((T::from_f64(0.5) * (t7 * t7 + t11 * t11)
-                + T::from_f64(0.5) * (t17 * t17))
-                * (t9 * (k[60] + (t1 + t5) * k[61])
-                    + (t0 * (k[53] * t23) + (k[63] - k[61] * (t1 * t5) - t24))));
-        let t27 = t7 * t25 + t13 * t26;
-        let t28 = -t14;
-        let t29 = t11 * t25 - t10 * t26;
-        let t30 = t17 * t25 + t16 * t26;
-        let t31 = k[11] - (t27 * t27 + t29 * t29 + t30 * t30);
-        let t32 = t28 * (t21 * t31).sqrt();
-        let t33 = t27 - t18 * t32;
-        let t34 = t29 - t19 * t32;
-        let t35 = t34 - t11;
-        let t36 = t30 - t28 * t32;
-        let t37 = t36 - t16;
-        let t38 = t35 * t37;
-        let t39 = t36 - t17;
-        let t40 = t10 + t34;
-        let t41 = t39 * t40;
-        let t42 = t38 - t41;
-        let t43 = t33 - t13;
-        let t44 = t39 * t43;
-        let t45 = t33 - t7;
-        let t46 = t45 * t37;
-        let t47 = t44 - t46;
-        let t48 = t45 * t40;
-        let t49 = t35 * t43;
-        let t50 = t48 - t49;
-        let t51 = t33 * t42 + t34 * t47 + t36 * t50;
-        let t52 = T::from_f64(1.0) / t51;
-        let t53 = t49 - t48;
-        let t54 = t46 - t44;
-        let t55 = k[51] + t2 + t33;
-        let t56 = k[20] + k[0] * t55;
-        let t57 = t36 - k[0] * t0;
-        let t58 = t0 * t56 + k[0] * (t1 * t57);
-        let t59 = thd[0] * t58;
-        let t60 = t33 * t37 - t36 * t43;
-        let t61 = k[23] * t34;
-        let t62 = k[25] * t55;
-        let t63 = t61 - k[46] - t62;
-        let t64 = t4 * t63 + k[0] * (t5 * t57);
-        let t65 = thd[1] * t64;
-        let t66 = t36 * t45 - t33 * t39;
-        let t67 = k[20] - t61 - t62;
-        let t68 = t8 * t67 + k[0] * (t9 * t57);
-        let t69 = thd[2] * t68;
-        let t70 = t52 * (t54 * t59 - t60 * t65 - t66 * t69);
-        let t71 = t70 * t70;
-        let t72 = t41 - t38;
-        let t73 = t36 * t40 - t34 * t37;
-        let t74 = t34 * t39 - t36 * t35;
-        let t75 = t52 * (t72 * t59 - t73 * t65 - t74 * t69);
-        let t76 = thd[0] * t0;
-        let t77 = t34 * t43;
-        let t78 = t33 * t40;
-        let t79 = t77 - t78;
-        let t80 = t33 * t35;
-        let t81 = t34 * t45;
-        let t82 = t80 - t81;
-        let t83 = t52 * (t53 * t59 - t79 * t65 - t82 * t69);
-        let t84 = thd[0] * t1;
-        let t85 = t71 + t75 * (t76 * k[0] + t75) + t83 * (t84 * k[0] + t83);
-        let t86 = t1 * t83;
-        let t87 = thd[0] * (t84 * t56 + t0 * (k[0] * t75) + k[0] * (t86 - t76 * t57));
-        let t88 = t85 + t87;
-        let t89 = thd[1] * t4;
-        let t90 = thd[1] * t5;
-        let t91 = t75 * (t75 - t89 * k[25]) + t70 * (t89 * k[23] + t70)
-            + t83 * (t90 * k[0] + t83);
-        let t92 = k[23] * t70;
-        let t93 = k[25] * t75;
-        let t94 = t5 * t83;
-        let t95 = thd[1] * (t90 * t63 + t4 * (t92 - t93) + k[0] * (t94 - t89 * t57));
-        let t96 = t91 + t95;
-        let t97 = thd[2] * t8;
-        let t98 = thd[2] * t9;
-        let t99 = t75 * (t75 - t97 * k[25]) + t70 * (t70 - t97 * k[23])
-            + t83 * (t98 * k[0] + t83);
-        let t100 = t9 * t83;
-        let t101 = thd[2] * (t98 * t67 - t8 * (t92 + t93) + k[0] * (t100 - t97 * t57));
-        let t102 = t99 + t101;
-        let t103 = t52 * (t53 * t88 - t79 * t96 - t82 * t102);
-        let t104 = k[7] * t103 - k[8];
-        let t105 = t52 * (t72 * t88 - t73 * t96 - t74 * t102);
-        let t106 = t0 * t105;
-        let t107 = T::from_f64(1.0) / (k[11] - t34 * t34);
-        let t108 = t86 + t0 * t75;
-        let t109 = t75 - t97 * k[25];
-        let t110 = t70 - t97 * k[23];
-        let t111 = T::from_f64(0.8660254037844386) * t109 - T::from_f64(0.5) * t110;
-        let t112 = T::from_f64(0.8660254037844386) * (k[24] + t12 + t55)
-            - T::from_f64(0.5) * t40;
-        let t113 = T::from_f64(2.0) * t112;
-        let t114 = T::from_f64(1.0) / (k[11] - t112 * t112);
-        let t115 = t114 * t114;
-        let t116 = t111 * t113 * t115;
-        let t117 = k[12] * t116;
-        let t118 = k[12] * t114;
-        let t119 = thd[2] * thd[2];
-        let t120 = t9 * t119;
-        let t121 = t105 - k[25] * t120;
-        let t122 = t112 * t111;
-        let t123 = k[12] * (T::from_f64(2.0) * (t114 * t122));
-        let t124 = t111 * (t114 * t123);
-        let t125 = t52 * (t54 * t88 - t60 * t96 - t66 * t102);
-        let t126 = t125 - t120 * k[23];
-        let t127 = t124
-            + t112
-                * (t116 * t123
-                    + t114
+        let t2 = th[1].sin();
+        let t3 = th[1].cos();
+        let t4 = k[21] + t3 * k[23];
+        let t5 = th[2].sin();
+        let t6 = th[2].cos();
+        let t7 = k[0] * (t0 - t5);
+        let t8 = k[21] + t6 * k[23];
+        let t9 = k[0] * (t0 - t2);
+        let t10 = t4 * t7 + t8 * t9;
+        let t11 = k[0] * t1;
+        let t12 = k[59] - t11;
+        let t13 = t6 * k[25];
+        let t14 = t12 - t13;
+        let t15 = t3 * k[25];
+        let t16 = t12 - t15;
+        let t17 = t9 * t14 - t16 * t7;
+        let t18 = t8 * t16 + t4 * t14;
+        let t19 = t18 * t18;
+        let t20 = t10 * t10 + t17 * t17 + t19;
+        let t21 = k[11] * (t20 * t20);
+        let t22 = t2 - t5;
+        let t23 = k[53] * (t2 * t5);
+        let t24 = (T::from_f64(0.5) * (t14 * t14 + t8 * t8)
+            + T::from_f64(0.5) * (t7 * t7))
+            * (t3 * (k[60] + (t1 + t6) * k[61])
+                + (t0 * (t22 * k[62]) + (k[63] - k[61] * (t1 * t6) - t23)));
+        let t25 = (T::from_f64(0.5) * (t16 * t16 + t4 * t4)
+            + T::from_f64(0.5) * (t9 * t9))
+            * (t6 * (k[60] + (t1 + t3) * k[61])
+                + (t0 * (k[53] * t22) + (k[63] - k[61] * (t1 * t3) - t23)));
+        let t26 = t16 * t24 + t14 * t25;
+        let t27 = t4 * t24 - t8 * t25;
+        let t28 = t9 * t24 + t7 * t25;
+        let t29 = t26 * t26 + t27 * t27 + t28 * t28;
+        let t30 = t21 - t29;
+        let t31 = -t18;
+        let t32 = (t20 * t30).sqrt() * t31.sign();
+        let t33 = t32 * (T::from_f64(1.0) / (t29 - t21));
+        let t34 = T::from_f64(1.0) / t20;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t27 - t17 * t35);
+        let t37 = t36 - t4;
+        let t38 = t34 * (t26 - t10 * t35);
+        let t39 = t38 - t14;
+        let t40 = t37 * t39;
+        let t41 = t38 - t16;
+        let t42 = t8 + t36;
+        let t43 = t41 * t42;
+        let t44 = t40 - t43;
+        let t45 = t34 * (t28 - t31 * t35);
+        let t46 = t45 - t7;
+        let t47 = t41 * t46;
+        let t48 = t45 - t9;
+        let t49 = t48 * t39;
+        let t50 = t47 - t49;
+        let t51 = k[51] + t11 + t38;
+        let t52 = k[20] + k[0] * t51;
+        let t53 = t45 - k[0] * t0;
+        let t54 = t0 * t52 + k[0] * (t1 * t53);
+        let t55 = thd[0] * t54;
+        let t56 = t38 * t46 - t45 * t39;
+        let t57 = k[23] * t36;
+        let t58 = k[25] * t51;
+        let t59 = t57 - k[46] - t58;
+        let t60 = t2 * t59 + k[0] * (t3 * t53);
+        let t61 = thd[1] * t60;
+        let t62 = t45 * t41 - t38 * t48;
+        let t63 = k[20] - t57 - t58;
+        let t64 = t5 * t63 + k[0] * (t6 * t53);
+        let t65 = thd[2] * t64;
+        let t66 = t33 * (t50 * t55 - t56 * t61 - t62 * t65);
+        let t67 = t66 * t66;
+        let t68 = t48 * t42;
+        let t69 = t37 * t46;
+        let t70 = t68 - t69;
+        let t71 = t45 * t42 - t36 * t46;
+        let t72 = t36 * t48 - t45 * t37;
+        let t73 = t33 * (t70 * t55 - t71 * t61 - t72 * t65);
+        let t74 = thd[0] * t0;
+        let t75 = t36 * t39;
+        let t76 = t38 * t42;
+        let t77 = t75 - t76;
+        let t78 = t38 * t37;
+        let t79 = t36 * t41;
+        let t80 = t78 - t79;
+        let t81 = t33 * (t44 * t55 - t77 * t61 - t80 * t65);
+        let t82 = thd[0] * t1;
+        let t83 = t67 + t73 * (t74 * k[0] + t73) + t81 * (t82 * k[0] + t81);
+        let t84 = t1 * t81;
+        let t85 = thd[0] * (t82 * t52 + t0 * (k[0] * t73) + k[0] * (t84 - t74 * t53));
+        let t86 = t83 + t85;
+        let t87 = thd[1] * t2;
+        let t88 = thd[1] * t3;
+        let t89 = t73 * (t73 - t87 * k[25]) + t66 * (t87 * k[23] + t66)
+            + t81 * (t88 * k[0] + t81);
+        let t90 = k[23] * t66;
+        let t91 = k[25] * t73;
+        let t92 = t3 * t81;
+        let t93 = thd[1] * (t88 * t59 + t2 * (t90 - t91) + k[0] * (t92 - t87 * t53));
+        let t94 = t89 + t93;
+        let t95 = thd[2] * t5;
+        let t96 = thd[2] * t6;
+        let t97 = t73 * (t73 - t95 * k[25]) + t66 * (t66 - t95 * k[23])
+            + t81 * (t96 * k[0] + t81);
+        let t98 = t6 * t81;
+        let t99 = thd[2] * (t96 * t63 - t5 * (t90 + t91) + k[0] * (t98 - t95 * t53));
+        let t100 = t97 + t99;
+        let t101 = t33 * (t44 * t86 - t77 * t94 - t80 * t100);
+        let t102 = k[7] * t101 - k[8];
+        let t103 = t33 * (t70 * t86 - t71 * t94 - t72 * t100);
+        let t104 = t0 * t103;
+        let t105 = T::from_f64(1.0) / (k[11] - t36 * t36);
+        let t106 = t84 + t0 * t73;
+        let t107 = t69 - t68;
+        let t108 = t73 - t95 * k[25];
+        let t109 = t66 - t95 * k[23];
+        let t110 = T::from_f64(0.8660254037844386) * t108 - T::from_f64(0.5) * t109;
+        let t111 = T::from_f64(0.8660254037844386) * (k[24] + t13 + t51)
+            - T::from_f64(0.5) * t42;
+        let t112 = T::from_f64(2.0) * t111;
+        let t113 = T::from_f64(1.0) / (k[11] - t111 * t111);
+        let t114 = t113 * t113;
+        let t115 = t110 * t112 * t114;
+        let t116 = k[12] * t115;
+        let t117 = k[12] * t113;
+        let t118 = thd[2] * thd[2];
+        let t119 = t6 * t118;
+        let t120 = t103 - k[25] * t119;
+        let t121 = t111 * t110;
+        let t122 = k[12] * (T::from_f64(2.0) * (t113 * t121));
+        let t123 = t110 * (t113 * t122);
+        let t124 = t33 * (t50 * t86 - t56 * t94 - t62 * t100);
+        let t125 = t124 - t119 * k[23];
+        let t126 = t123
+            + t111
+                * (t115 * t122
+                    + t113
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t122 * t116
-                                    + t114
-                                        * (t111 * t111
-                                            + t112
-                                                * (T::from_f64(0.8660254037844386) * t121
-                                                    - T::from_f64(0.5) * t126))))));
-        let t128 = k[0] * t98 + t83;
-        let t129 = t113
-            * (t115 * (k[12] * (t109 * t109 + t110 * t110 + t128 * t128) - t122 * t123));
-        let t130 = t75 - t89 * k[25];
-        let t131 = t89 * k[23] + t70;
-        let t132 = T::from_f64(-0.8660254037844386) * t130 - T::from_f64(0.5) * t131;
-        let t133 = T::from_f64(-0.8660254037844386) * (k[24] + t6 + t55)
-            - T::from_f64(0.5) * t35;
-        let t134 = T::from_f64(2.0) * t133;
-        let t135 = T::from_f64(1.0) / (k[11] - t133 * t133);
-        let t136 = t135 * t135;
-        let t137 = t132 * t134 * t136;
-        let t138 = k[12] * t137;
-        let t139 = k[12] * t135;
-        let t140 = thd[1] * thd[1];
-        let t141 = t5 * t140;
-        let t142 = t105 - k[25] * t141;
-        let t143 = t133 * t132;
-        let t144 = k[12] * (T::from_f64(2.0) * (t135 * t143));
-        let t145 = t132 * (t135 * t144);
-        let t146 = t141 * k[23] + t125;
-        let t147 = t145
-            + t133
-                * (t137 * t144
-                    + t135
+                                * (t121 * t115
+                                    + t113
+                                        * (t110 * t110
+                                            + t111
+                                                * (T::from_f64(0.8660254037844386) * t120
+                                                    - T::from_f64(0.5) * t125))))));
+        let t127 = k[0] * t96 + t81;
+        let t128 = t112
+            * (t114 * (k[12] * (t108 * t108 + t109 * t109 + t127 * t127) - t121 * t122));
+        let t129 = t73 - t87 * k[25];
+        let t130 = t87 * k[23] + t66;
+        let t131 = T::from_f64(-0.8660254037844386) * t129 - T::from_f64(0.5) * t130;
+        let t132 = T::from_f64(-0.8660254037844386) * (k[24] + t15 + t51)
+            - T::from_f64(0.5) * t37;
+        let t133 = T::from_f64(2.0) * t132;
+        let t134 = T::from_f64(1.0) / (k[11] - t132 * t132);
+        let t135 = t134 * t134;
+        let t136 = t131 * t133 * t135;
+        let t137 = k[12] * t136;
+        let t138 = k[12] * t134;
+        let t139 = thd[1] * thd[1];
+        let t140 = t3 * t139;
+        let t141 = t103 - k[25] * t140;
+        let t142 = t132 * t131;
+        let t143 = k[12] * (T::from_f64(2.0) * (t134 * t142));
+        let t144 = t131 * (t134 * t143);
+        let t145 = t140 * k[23] + t124;
+        let t146 = t144
+            + t132
+                * (t136 * t143
+                    + t134
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t143 * t137
-                                    + t135
-                                        * (t132 * t132
-                                            + t133
-                                                * (T::from_f64(-0.8660254037844386) * t142
-                                                    - T::from_f64(0.5) * t146))))));
-        let t148 = k[0] * t90 + t83;
-        let t149 = t145
-            - t134
-                * (t136
-                    * (k[12] * (t130 * t130 + t131 * t131 + t148 * t148) - t143 * t144));
-        let t150 = thd[0] * thd[0];
-        let t151 = T::from_f64(2.0) * t109 * t117 + t118 * (T::from_f64(2.0) * t121)
-            - T::from_f64(0.8660254037844386) * t127
-            - T::from_f64(0.8660254037844386) * (t129 - t124)
-            + (T::from_f64(2.0) * t130 * t138 + t139 * (T::from_f64(2.0) * t142)
-                + T::from_f64(0.8660254037844386) * t147
-                - T::from_f64(0.8660254037844386) * t149
-                + (k[9] * (t1 * t150) + (k[27] * (t120 + t141) + k[28] * t105)
-                    + t107
-                        * (thd[0] * (t84 * k[17] + k[14] * (t107 * (t34 * (t0 * t70))))
-                            + (k[16] * (t107 * (t34 * (t75 * t70))) + k[13] * t105))))
+                                * (t142 * t136
+                                    + t134
+                                        * (t131 * t131
+                                            + t132
+                                                * (T::from_f64(-0.8660254037844386) * t141
+                                                    - T::from_f64(0.5) * t145))))));
+        let t147 = k[0] * t88 + t81;
+        let t148 = t144
+            - t133
+                * (t135
+                    * (k[12] * (t129 * t129 + t130 * t130 + t147 * t147) - t142 * t143));
+        let t149 = thd[0] * thd[0];
+        let t150 = T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
+            - T::from_f64(0.8660254037844386) * t126
+            - T::from_f64(0.8660254037844386) * (t128 - t123)
+            + (T::from_f64(2.0) * t129 * t137 + t138 * (T::from_f64(2.0) * t141)
+                + T::from_f64(0.8660254037844386) * t146
+                - T::from_f64(0.8660254037844386) * t148
+                + (k[9] * (t1 * t149) + (k[27] * (t119 + t140) + k[28] * t103)
+                    + t105
+                        * (thd[0] * (t82 * k[17] + k[14] * (t105 * (t36 * (t0 * t66))))
+                            + (k[16] * (t105 * (t36 * (t73 * t66))) + k[13] * t103))))
             - h_ext[0];
-        let t152 = k[13] * t125;
-        let t153 = T::from_f64(2.0) * t110 * t117 + t118 * (T::from_f64(2.0) * t126)
-            + T::from_f64(0.5) * t127 - T::from_f64(0.5) * (t124 - t129)
-            + (T::from_f64(2.0) * t131 * t138 + t139 * (T::from_f64(2.0) * t146)
-                + T::from_f64(0.5) * t147 - T::from_f64(0.5) * t149
-                + (k[30] * (t120 - t141) + k[28] * t125
-                    + t107
+        let t151 = t49 - t47;
+        let t152 = k[13] * t124;
+        let t153 = T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t125)
+            + T::from_f64(0.5) * t126 - T::from_f64(0.5) * (t123 - t128)
+            + (T::from_f64(2.0) * t130 * t137 + t138 * (T::from_f64(2.0) * t145)
+                + T::from_f64(0.5) * t146 - T::from_f64(0.5) * t148
+                + (k[30] * (t119 - t140) + k[28] * t124
+                    + t105
                         * (t152
-                            + t34
-                                * (t107
-                                    * (t34 * (-t152 - k[16] * (t107 * (t34 * t71)))
-                                        - k[13] * (t75 * t75 + t83 * t83)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t108)))))) - h_ext[1];
-        let t154 = T::from_f64(2.0) * t128 * t117
-            + t118 * (T::from_f64(2.0) * (t103 - k[0] * (thd[2] * t97)))
-            + (T::from_f64(2.0) * t148 * t138
-                + t139 * (T::from_f64(2.0) * (t103 - k[0] * (thd[1] * t89)))
-                + (k[31] + k[32] * (t0 * t150 + (t8 * t119 + t4 * t140)) + k[28] * t103
-                    + t107
-                        * (thd[0] * (k[14] * (t107 * (t34 * (t1 * t70))) - t76 * k[17])
-                            + (k[16] * (t107 * (t34 * (t70 * t83))) + k[13] * t103))))
+                            + t36
+                                * (t105
+                                    * (t36 * (-t152 - k[16] * (t105 * (t36 * t67)))
+                                        - k[13] * (t73 * t73 + t81 * t81)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t106)))))) - h_ext[1];
+        let t154 = t43 - t40;
+        let t155 = T::from_f64(2.0) * t127 * t116
+            + t117 * (T::from_f64(2.0) * (t101 - k[0] * (thd[2] * t95)))
+            + (T::from_f64(2.0) * t147 * t137
+                + t138 * (T::from_f64(2.0) * (t101 - k[0] * (thd[1] * t87)))
+                + (k[31] + k[32] * (t0 * t149 + (t5 * t118 + t2 * t139)) + k[28] * t101
+                    + t105
+                        * (thd[0] * (k[14] * (t105 * (t36 * (t1 * t66))) - t74 * k[17])
+                            + (k[16] * (t105 * (t36 * (t66 * t81))) + k[13] * t101))))
             - h_ext[2];
-        let t155 = tau[0]
+        let t156 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t104 + k[7] * t106
-                    + t107
-                        * (t70 * (t34 * (t107 * (thd[0] * k[15] + k[14] * t108)))
-                            + k[17] * (t106 + t1 * t103))
-                    - t58 * (t52 * (t42 * t151 + t47 * t153 + t50 * t154))));
-        let t156 = k[17] * t107;
-        let t157 = t58 * t52;
-        let t158 = t50 * t157;
-        let t159 = t107 * t158;
-        let t160 = T::from_f64(2.0) * (t118 * t158);
-        let t161 = T::from_f64(2.0) * (t139 * t158);
-        let t162 = t52
-            * (t1 * t156 - k[13] * t159 + t1 * k[7] - k[28] * t158 - t160 - t161);
-        let t163 = t47 * t157;
-        let t164 = t42 * t157;
-        let t165 = T::from_f64(0.5) * t163;
-        let t166 = t133
-            * (t135
+                + (t1 * t102 + k[7] * t104
+                    + t105
+                        * (t66 * (t36 * (t105 * (thd[0] * k[15] + k[14] * t106)))
+                            + k[17] * (t104 + t1 * t101))
+                    - t54 * (t33 * (t107 * t150 + t151 * t153 + t154 * t155))));
+        let t157 = k[17] * t105;
+        let t158 = t33 * t54;
+        let t159 = t154 * t158;
+        let t160 = t105 * t159;
+        let t161 = T::from_f64(2.0) * (t117 * t159);
+        let t162 = T::from_f64(2.0) * (t138 * t159);
+        let t163 = t33
+            * (t1 * t157 - k[13] * t160 + t1 * k[7] - k[28] * t159 - t161 - t162);
+        let t164 = t151 * t158;
+        let t165 = t107 * t158;
+        let t166 = T::from_f64(0.5) * t164;
+        let t167 = t132
+            * (t134
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t135
-                            * (t133
-                                * (T::from_f64(-0.8660254037844386) * t164 - t165))))));
-        let t167 = T::from_f64(-2.0) * (t139 * t163) - T::from_f64(0.5) * t166;
-        let t168 = t107 * t163;
-        let t169 = t112
-            * (t114
+                        * (t134
+                            * (t132
+                                * (T::from_f64(-0.8660254037844386) * t165 - t166))))));
+        let t168 = T::from_f64(-2.0) * (t138 * t164) - T::from_f64(0.5) * t167;
+        let t169 = t105 * t164;
+        let t170 = t111
+            * (t113
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t114
-                            * (t112
-                                * (T::from_f64(0.8660254037844386) * t164 - t165))))));
-        let t170 = T::from_f64(2.0) * (t118 * t163) + T::from_f64(0.5) * t169;
-        let t171 = t52
-            * (t167
-                + (k[13] * (t34 * (t107 * (t34 * t168)) - t168) - k[28] * t163 - t170));
-        let t172 = t107 * t164;
-        let t173 = T::from_f64(0.8660254037844386) * t169;
-        let t174 = T::from_f64(2.0) * (t118 * t164);
-        let t175 = T::from_f64(2.0) * (t139 * t164)
-            + T::from_f64(0.8660254037844386) * t166;
-        let t176 = t52
-            * (t0 * (k[7] + t156) - k[13] * t172 - k[28] * t164 + (t173 - t174) - t175);
-        let t177 = k[32] * t158;
-        let t178 = k[10] + (t58 * (t53 * t162 - t47 * t171 - t42 * t176) + k[18] * t107)
-            + t1 * (t177 - k[17] * t159) - t0 * (k[17] * t172 + k[9] * t164);
-        let t179 = T::from_f64(1.0) / t178;
-        let t180 = t78 - t77;
-        let t181 = k[30] * t163;
-        let t182 = k[27] * t164;
-        let t183 = t64 * (t180 * t162 - t60 * t171 - t73 * t176)
-            + t5 * (t177 - k[0] * t161)
-            + t4
-                * (t181 - t182
+                        * (t113
+                            * (t111
+                                * (T::from_f64(0.8660254037844386) * t165 - t166))))));
+        let t171 = T::from_f64(2.0) * (t117 * t164) + T::from_f64(0.5) * t170;
+        let t172 = t33
+            * (t168
+                + (k[13] * (t36 * (t105 * (t36 * t169)) - t169) - k[28] * t164 - t171));
+        let t173 = t105 * t165;
+        let t174 = T::from_f64(0.8660254037844386) * t170;
+        let t175 = T::from_f64(2.0) * (t117 * t165);
+        let t176 = T::from_f64(2.0) * (t138 * t165)
+            + T::from_f64(0.8660254037844386) * t167;
+        let t177 = t33
+            * (t0 * (k[7] + t157) - k[13] * t173 - k[28] * t165 + (t174 - t175) - t176);
+        let t178 = k[32] * t159;
+        let t179 = k[10]
+            + (t54 * (t44 * t163 - t151 * t172 - t107 * t177) + k[18] * t105)
+            + t1 * (t178 - k[17] * t160) - t0 * (k[17] * t173 + k[9] * t165);
+        let t180 = T::from_f64(1.0) / t179;
+        let t181 = t76 - t75;
+        let t182 = k[30] * t164;
+        let t183 = k[27] * t165;
+        let t184 = t60 * (t181 * t163 - t56 * t172 - t71 * t177)
+            + t3 * (t178 - k[0] * t162)
+            + t2
+                * (t182 - t183
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t167
-                            + T::from_f64(0.5) * t175));
-        let t184 = t183 * t179;
-        let t185 = k[11] - T::from_f64(0.7499999999999999) * (t55 * t55);
-        let t186 = T::from_f64(0.25) * t34;
-        let t187 = T::from_f64(0.8660254037844386) * t55;
-        let t188 = T::from_f64(1.0) / (t185 - t34 * (t186 + t187));
-        let t189 = t64 * t52;
-        let t190 = t79 * t189;
-        let t191 = T::from_f64(2.0) * (t118 * t190);
-        let t192 = T::from_f64(2.0) * (t139 * t190);
-        let t193 = t52
-            * (t5 * (k[17] * t188) - k[13] * (t107 * t190) + t5 * k[7] - k[28] * t190
-                - t191 - t192);
-        let t194 = t60 * t189;
-        let t195 = t73 * t189;
-        let t196 = T::from_f64(0.5) * t194;
-        let t197 = t133
-            * (t135
+                        * (T::from_f64(0.8660254037844386) * t168
+                            + T::from_f64(0.5) * t176));
+        let t185 = t184 * t180;
+        let t186 = k[11] - T::from_f64(0.7499999999999999) * (t51 * t51);
+        let t187 = T::from_f64(0.25) * t36;
+        let t188 = T::from_f64(0.8660254037844386) * t51;
+        let t189 = T::from_f64(1.0) / (t186 - t36 * (t187 + t188));
+        let t190 = t33 * t60;
+        let t191 = t77 * t190;
+        let t192 = T::from_f64(2.0) * (t117 * t191);
+        let t193 = T::from_f64(2.0) * (t138 * t191);
+        let t194 = t33
+            * (t3 * (k[17] * t189) - k[13] * (t105 * t191) + t3 * k[7] - k[28] * t191
+                - t192 - t193);
+        let t195 = t56 * t190;
+        let t196 = t71 * t190;
+        let t197 = T::from_f64(0.5) * t195;
+        let t198 = t132
+            * (t134
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t135
-                            * (t133
-                                * (T::from_f64(-0.8660254037844386) * t195 - t196))))));
-        let t198 = T::from_f64(-2.0) * (t139 * t194) - T::from_f64(0.5) * t197;
-        let t199 = t4 * t188;
-        let t200 = t107 * t194;
-        let t201 = t112
-            * (t114
+                        * (t134
+                            * (t132
+                                * (T::from_f64(-0.8660254037844386) * t196 - t197))))));
+        let t199 = T::from_f64(-2.0) * (t138 * t195) - T::from_f64(0.5) * t198;
+        let t200 = t2 * t189;
+        let t201 = t105 * t195;
+        let t202 = t111
+            * (t113
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t114
-                            * (t112
-                                * (T::from_f64(0.8660254037844386) * t195 - t196))))));
-        let t202 = T::from_f64(2.0) * (t118 * t194) + T::from_f64(0.5) * t201;
-        let t203 = t52
-            * (t198
-                + (k[29] * t199 + k[13] * (t34 * (t107 * (t34 * t200)) - t200)
-                    + t4 * k[34] - k[28] * t194 - t202));
-        let t204 = T::from_f64(0.8660254037844386) * t201;
-        let t205 = T::from_f64(2.0) * (t118 * t195);
-        let t206 = T::from_f64(2.0) * (t139 * t195)
-            + T::from_f64(0.8660254037844386) * t197;
-        let t207 = t52
-            * (t4 * k[33] - (k[26] * t199 + k[13] * (t107 * t195)) - k[28] * t195
-                + (t204 - t205) - t206);
-        let t208 = k[32] * t190;
-        let t209 = k[30] * t194;
-        let t210 = k[27] * t195;
-        let t211 = k[35] + (t64 * (t180 * t193 - t60 * t203 - t73 * t207) + k[18] * t188)
-            + t5 * (t208 - k[0] * t192)
-            + t4
-                * (t209 - t210
+                        * (t113
+                            * (t111
+                                * (T::from_f64(0.8660254037844386) * t196 - t197))))));
+        let t203 = T::from_f64(2.0) * (t117 * t195) + T::from_f64(0.5) * t202;
+        let t204 = t33
+            * (t199
+                + (k[29] * t200 + k[13] * (t36 * (t105 * (t36 * t201)) - t201)
+                    + t2 * k[34] - k[28] * t195 - t203));
+        let t205 = T::from_f64(0.8660254037844386) * t202;
+        let t206 = T::from_f64(2.0) * (t117 * t196);
+        let t207 = T::from_f64(2.0) * (t138 * t196)
+            + T::from_f64(0.8660254037844386) * t198;
+        let t208 = t33
+            * (t2 * k[33] - (k[26] * t200 + k[13] * (t105 * t196)) - k[28] * t196
+                + (t205 - t206) - t207);
+        let t209 = k[32] * t191;
+        let t210 = k[30] * t195;
+        let t211 = k[27] * t196;
+        let t212 = k[35] + (t60 * (t181 * t194 - t56 * t204 - t71 * t208) + k[18] * t189)
+            + t3 * (t209 - k[0] * t193)
+            + t2
+                * (t210 - t211
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t198
-                            + T::from_f64(0.5) * t206)) - t183 * t184;
-        let t212 = T::from_f64(1.0) / t211;
-        let t213 = k[33] * t105;
-        let t214 = k[37] * t55;
-        let t215 = k[29] * t34;
-        let t216 = k[36] * t55;
-        let t217 = t4 * t70;
-        let t218 = k[29] * t125;
-        let t219 = k[26] * t105;
-        let t220 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t199
+                            + T::from_f64(0.5) * t207)) - t184 * t185;
+        let t213 = T::from_f64(1.0) / t212;
+        let t214 = k[33] * t103;
+        let t215 = k[37] * t51;
+        let t216 = k[29] * t36;
+        let t217 = k[36] * t51;
+        let t218 = t2 * t66;
+        let t219 = k[29] * t124;
+        let t220 = k[26] * t103;
+        let t221 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t4 * (t213 + k[34] * t125) + t5 * t104
-                    + t188
-                        * (t188
-                            * (t75
-                                * (t4
-                                    * (t75 * (k[41] * t34 + k[38] * t55)
-                                        + t70 * (k[42] * t34 + k[39] * t55))
-                                    + (thd[1] * (k[40] * t34 + t214)
-                                        + t5 * (t83 * (t215 + t216))))
-                                + t70
-                                    * (t34 * (thd[1] * k[43] + k[44] * t217 + k[26] * t94)
-                                        + t55 * (thd[1] * k[40] + k[45] * t217 + k[29] * t94)))
-                            + (t4 * (t218 - t219) + k[17] * (t5 * t103)))
-                    - t64 * (t52 * (t73 * t151 + t60 * t153 + t79 * t154))))
-            - t155 * t184;
-        let t221 = t81 - t80;
-        let t222 = t68 * (t221 * t162 - t66 * t171 - t74 * t176)
-            + t9 * (t177 - k[0] * t160)
-            + t8
+                + (t2 * (t214 + k[34] * t124) + t3 * t102
+                    + t189
+                        * (t189
+                            * (t73
+                                * (t2
+                                    * (t73 * (k[41] * t36 + k[38] * t51)
+                                        + t66 * (k[42] * t36 + k[39] * t51))
+                                    + (thd[1] * (k[40] * t36 + t215)
+                                        + t3 * (t81 * (t216 + t217))))
+                                + t66
+                                    * (t36 * (thd[1] * k[43] + k[44] * t218 + k[26] * t92)
+                                        + t51 * (thd[1] * k[40] + k[45] * t218 + k[29] * t92)))
+                            + (t2 * (t219 - t220) + k[17] * (t3 * t101)))
+                    - t60 * (t33 * (t71 * t150 + t56 * t153 + t77 * t155))))
+            - t156 * t185;
+        let t222 = t79 - t78;
+        let t223 = t64 * (t222 * t163 - t62 * t172 - t72 * t177)
+            + t6 * (t178 - k[0] * t161)
+            + t5
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t170
-                        + T::from_f64(0.5) * (t174 - t173)) - (t181 + t182));
-        let t223 = t222 * t179;
-        let t224 = t68 * (t221 * t193 - t66 * t203 - t74 * t207)
-            + t9 * (t208 - k[0] * t191)
-            + t8
+                    * (T::from_f64(0.8660254037844386) * t171
+                        + T::from_f64(0.5) * (t175 - t174)) - (t182 + t183));
+        let t224 = t223 * t180;
+        let t225 = t64 * (t222 * t194 - t62 * t204 - t72 * t208)
+            + t6 * (t209 - k[0] * t192)
+            + t5
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t202
-                        + T::from_f64(0.5) * (t205 - t204)) - (t209 + t210))
-            - t183 * t223;
-        let t225 = t212 * t224;
-        let t226 = T::from_f64(1.0) / (t185 + t34 * (t187 - t186));
-        let t227 = t68 * t52;
-        let t228 = t82 * t227;
-        let t229 = T::from_f64(2.0) * (t118 * t228);
-        let t230 = t66 * t227;
-        let t231 = t74 * t227;
-        let t232 = T::from_f64(0.5) * t230;
-        let t233 = t133
-            * (t135
+                    * (T::from_f64(0.8660254037844386) * t203
+                        + T::from_f64(0.5) * (t206 - t205)) - (t210 + t211))
+            - t184 * t224;
+        let t226 = t213 * t225;
+        let t227 = T::from_f64(1.0) / (t186 + t36 * (t188 - t187));
+        let t228 = t33 * t64;
+        let t229 = t80 * t228;
+        let t230 = T::from_f64(2.0) * (t117 * t229);
+        let t231 = t62 * t228;
+        let t232 = t72 * t228;
+        let t233 = T::from_f64(0.5) * t231;
+        let t234 = t132
+            * (t134
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t135
-                            * (t133
-                                * (T::from_f64(-0.8660254037844386) * t231 - t232))))));
-        let t234 = t107 * t230;
-        let t235 = t8 * t226;
-        let t236 = t112
-            * (t114
+                        * (t134
+                            * (t132
+                                * (T::from_f64(-0.8660254037844386) * t232 - t233))))));
+        let t235 = t105 * t231;
+        let t236 = t5 * t227;
+        let t237 = t111
+            * (t113
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t114
-                            * (t112
-                                * (T::from_f64(0.8660254037844386) * t231 - t232))))));
-        let t237 = T::from_f64(2.0) * (t118 * t230) + T::from_f64(0.5) * t236;
-        let t238 = T::from_f64(0.8660254037844386) * t236;
-        let t239 = T::from_f64(2.0) * (t118 * t231);
-        let t240 = k[35]
-            + (t68
-                * (t221
-                    * (t52
-                        * (t9 * (k[17] * t226) - k[13] * (t107 * t228) + t9 * k[7]
-                            - k[28] * t228 - t229 - T::from_f64(2.0) * (t139 * t228)))
-                    - t66
-                        * (t52
-                            * (T::from_f64(-2.0) * (t139 * t230)
-                                - T::from_f64(0.5) * t233
-                                + (k[13] * (t34 * (t107 * (t34 * t234)) - t234)
-                                    - k[29] * t235 + t8 * k[47] - k[28] * t230 - t237)))
-                    - t74
-                        * (t52
-                            * (T::from_f64(-2.0) * (t139 * t231)
-                                - T::from_f64(0.8660254037844386) * t233
-                                + (t8 * k[33] - (k[26] * t235 + k[13] * (t107 * t231))
-                                    - k[28] * t231 + (t238 - t239))))) + k[18] * t226)
-            + t9 * (k[32] * t228 - k[0] * t229)
-            + t8
+                        * (t113
+                            * (t111
+                                * (T::from_f64(0.8660254037844386) * t232 - t233))))));
+        let t238 = T::from_f64(2.0) * (t117 * t231) + T::from_f64(0.5) * t237;
+        let t239 = T::from_f64(0.8660254037844386) * t237;
+        let t240 = T::from_f64(2.0) * (t117 * t232);
+        let t241 = k[35]
+            + (t64
+                * (t222
+                    * (t33
+                        * (t6 * (k[17] * t227) - k[13] * (t105 * t229) + t6 * k[7]
+                            - k[28] * t229 - t230 - T::from_f64(2.0) * (t138 * t229)))
+                    - t62
+                        * (t33
+                            * (T::from_f64(-2.0) * (t138 * t231)
+                                - T::from_f64(0.5) * t234
+                                + (k[13] * (t36 * (t105 * (t36 * t235)) - t235)
+                                    - k[29] * t236 + t5 * k[47] - k[28] * t231 - t238)))
+                    - t72
+                        * (t33
+                            * (T::from_f64(-2.0) * (t138 * t232)
+                                - T::from_f64(0.8660254037844386) * t234
+                                + (t5 * k[33] - (k[26] * t236 + k[13] * (t105 * t232))
+                                    - k[28] * t232 + (t239 - t240))))) + k[18] * t227)
+            + t6 * (k[32] * t229 - k[0] * t230)
+            + t5
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t237
-                        + T::from_f64(0.5) * (t239 - t238))
-                    - (k[30] * t230 + k[27] * t231)) - t222 * t223 - t224 * t225;
-        let t241 = t8 * t70;
-        let t242 = T::from_f64(1.0) / t240
+                    * (T::from_f64(0.8660254037844386) * t238
+                        + T::from_f64(0.5) * (t240 - t239))
+                    - (k[30] * t231 + k[27] * t232)) - t223 * t224 - t225 * t226;
+        let t242 = t5 * t66;
+        let t243 = T::from_f64(1.0) / t241
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t8 * (t213 + k[47] * t125) + t9 * t104
-                        + t226
-                            * (t226
-                                * (t75
-                                    * (t8
-                                        * (t75 * (k[44] * t34 + k[38] * t55)
-                                            + t70 * (k[42] * t34 + k[48] * t55))
-                                        + (thd[2] * (t214 + k[49] * t34)
-                                            + t9 * (t83 * (t216 - t215))))
-                                    + t70
-                                        * (t34 * (thd[2] * k[43] + k[41] * t241 + k[26] * t100)
-                                            + t55 * (thd[2] * k[49] + k[45] * t241 - k[29] * t100)))
-                                + (k[17] * (t9 * t103) - t8 * (t219 + t218)))
-                        - t68 * (t52 * (t74 * t151 + t66 * t153 + t82 * t154))))
-                - t155 * t223 - t225 * t220);
-        let t243 = t212 * t220 - t225 * t242;
-        let t244 = t155 * t179 - t184 * t243 - t223 * t242;
-        let out_acc1 = t244;
-        let out_acc2 = t243;
-        let out_acc3 = t242;
-        let out_gram_z = t20;
-        let out_height = t31;
-        let out_det_phi_x = t51;
-        let out_pd1 = t178;
-        let out_pd2 = t211;
-        let out_pd3 = t240;
+                    + (t5 * (t214 + k[47] * t124) + t6 * t102
+                        + t227
+                            * (t227
+                                * (t73
+                                    * (t5
+                                        * (t73 * (k[44] * t36 + k[38] * t51)
+                                            + t66 * (k[42] * t36 + k[48] * t51))
+                                        + (thd[2] * (t215 + k[49] * t36)
+                                            + t6 * (t81 * (t217 - t216))))
+                                    + t66
+                                        * (t36 * (thd[2] * k[43] + k[41] * t242 + k[26] * t98)
+                                            + t51 * (thd[2] * k[49] + k[45] * t242 - k[29] * t98)))
+                                + (k[17] * (t6 * t101) - t5 * (t220 + t219)))
+                        - t64 * (t33 * (t72 * t150 + t62 * t153 + t80 * t155))))
+                - t156 * t224 - t226 * t221);
+        let t244 = t213 * t221 - t226 * t243;
+        let t245 = t156 * t180 - t185 * t244 - t224 * t243;
+        let out_acc1 = t245;
+        let out_acc2 = t244;
+        let out_acc3 = t243;
+        let out_gram_z = t19 * t20;
+        let out_height = t30;
+        let out_det_phi_x = -t35;
+        let out_pd1 = t179;
+        let out_pd2 = t212;
+        let out_pd3 = t241;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -5543,18 +5561,18 @@ impl<T: Real> PaperForm<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t245 = t85 + (t87 + t58 * t244);
-        let t246 = t91 + (t95 + t64 * t243);
-        let t247 = t99 + (t101 + t68 * t242);
+        let t246 = t83 + (t85 + t54 * t245);
+        let t247 = t89 + (t93 + t60 * t244);
+        let t248 = t97 + (t99 + t64 * t243);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t55, t34, t57],
-                xd: [t75, t70, t83],
+                x: [t51, t36, t53],
+                xd: [t73, t66, t81],
                 xdd: [
-                    t52 * (t72 * t245 - t73 * t246 - t74 * t247),
-                    t52 * (t54 * t245 - t60 * t246 - t66 * t247),
-                    t52 * (t53 * t245 - t79 * t246 - t82 * t247),
+                    t33 * (t70 * t246 - t71 * t247 - t72 * t248),
+                    t33 * (t50 * t246 - t56 * t247 - t62 * t248),
+                    t33 * (t44 * t246 - t77 * t247 - t80 * t248),
                 ],
             },
         ))
@@ -5564,259 +5582,259 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
         let t2 = k[0] * t1;
-        let t3 = k[59] - t2;
-        let t4 = th[1].sin();
-        let t5 = th[1].cos();
-        let t6 = t5 * k[25];
-        let t7 = t3 - t6;
-        let t8 = th[2].sin();
-        let t9 = th[2].cos();
-        let t10 = k[21] + t9 * k[23];
-        let t11 = k[21] + t5 * k[23];
-        let t12 = t9 * k[25];
-        let t13 = t3 - t12;
-        let t14 = t10 * t7 + t11 * t13;
-        let t15 = t14 * t14;
-        let t16 = k[0] * (t0 - t8);
-        let t17 = k[0] * (t0 - t4);
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t13 - t7 * t16;
-        let t20 = t15 * (t18 * t18 + t19 * t19 + t15);
+        let t3 = th[1].sin();
+        let t4 = th[1].cos();
+        let t5 = k[21] + t4 * k[23];
+        let t6 = th[2].sin();
+        let t7 = th[2].cos();
+        let t8 = k[0] * (t0 - t6);
+        let t9 = k[21] + t7 * k[23];
+        let t10 = k[0] * (t0 - t3);
+        let t11 = t5 * t8 + t9 * t10;
+        let t12 = k[59] - t2;
+        let t13 = t7 * k[25];
+        let t14 = t12 - t13;
+        let t15 = t4 * k[25];
+        let t16 = t12 - t15;
+        let t17 = t10 * t14 - t16 * t8;
+        let t18 = t9 * t16 + t5 * t14;
+        let t19 = t18 * t18;
+        let t20 = t11 * t11 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t21;
-        let t23 = t4 - t8;
-        let t24 = k[53] * (t4 * t8);
-        let t25 = t22
-            * ((T::from_f64(0.5) * (t13 * t13 + t10 * t10)
-                + T::from_f64(0.5) * (t16 * t16))
-                * (t5 * (k[60] + (t1 + t9) * k[61])
-                    + (t0 * (t23 * k[62]) + (k[63] - k[61] * (t1 * t9) - t24))));
-        let t26 = t22
-            * ((T::from_f64(0.5) * (t7 * t7 + t11 * t11)
-                + T::from_f64(0.5) * (t17 * t17))
-                * (t9 * (k[60] + (t1 + t5) * k[61])
-                    + (t0 * (k[53] * t23) + (k[63] - k[61] * (t1 * t5) - t24))));
-        let t27 = t7 * t25 + t13 * t26;
-        let t28 = -t14;
-        let t29 = t11 * t25 - t10 * t26;
-        let t30 = t17 * t25 + t16 * t26;
-        let t31 = k[11] - (t27 * t27 + t29 * t29 + t30 * t30);
-        let t32 = t28 * (t21 * t31).sqrt();
-        let t33 = t27 - t18 * t32;
-        let t34 = k[51] + t2 + t33;
-        let t35 = t30 - t28 * t32;
-        let t36 = t35 - k[0] * t0;
-        let t37 = t0 * (k[20] + k[0] * t34) + k[0] * (t1 * t36);
-        let t38 = t33 - t7;
-        let t39 = t29 - t19 * t32;
-        let t40 = t10 + t39;
-        let t41 = t39 - t11;
-        let t42 = t33 - t13;
-        let t43 = t38 * t40 - t41 * t42;
-        let t44 = t35 - t16;
-        let t45 = t35 - t17;
-        let t46 = t41 * t44 - t45 * t40;
-        let t47 = t45 * t42 - t38 * t44;
-        let t48 = t33 * t46 + t39 * t47 + t35 * t43;
-        let t49 = T::from_f64(1.0) / t48;
-        let t50 = T::from_f64(1.0) / (k[11] - t39 * t39);
-        let t51 = k[17] * t50;
-        let t52 = t37 * t49;
-        let t53 = t43 * t52;
-        let t54 = t50 * t53;
-        let t55 = T::from_f64(0.8660254037844386) * (k[24] + t12 + t34)
-            - T::from_f64(0.5) * t40;
-        let t56 = T::from_f64(1.0) / (k[11] - t55 * t55);
-        let t57 = k[12] * t56;
-        let t58 = T::from_f64(2.0) * (t57 * t53);
-        let t59 = T::from_f64(-0.8660254037844386) * (k[24] + t6 + t34)
-            - T::from_f64(0.5) * t41;
-        let t60 = T::from_f64(1.0) / (k[11] - t59 * t59);
-        let t61 = k[12] * t60;
-        let t62 = T::from_f64(2.0) * (t61 * t53);
-        let t63 = t49 * (t1 * t51 - k[13] * t54 + t1 * k[7] - k[28] * t53 - t58 - t62);
-        let t64 = t47 * t52;
-        let t65 = t46 * t52;
-        let t66 = T::from_f64(0.5) * t64;
-        let t67 = t59
-            * (t60
+        let t22 = t3 - t6;
+        let t23 = k[53] * (t3 * t6);
+        let t24 = (T::from_f64(0.5) * (t14 * t14 + t9 * t9)
+            + T::from_f64(0.5) * (t8 * t8))
+            * (t4 * (k[60] + (t1 + t7) * k[61])
+                + (t0 * (t22 * k[62]) + (k[63] - k[61] * (t1 * t7) - t23)));
+        let t25 = (T::from_f64(0.5) * (t16 * t16 + t5 * t5)
+            + T::from_f64(0.5) * (t10 * t10))
+            * (t7 * (k[60] + (t1 + t4) * k[61])
+                + (t0 * (k[53] * t22) + (k[63] - k[61] * (t1 * t4) - t23)));
+        let t26 = t16 * t24 + t14 * t25;
+        let t27 = k[11] * (t20 * t20);
+        let t28 = t5 * t24 - t9 * t25;
+        let t29 = t10 * t24 + t8 * t25;
+        let t30 = t26 * t26 + t28 * t28 + t29 * t29;
+        let t31 = t27 - t30;
+        let t32 = -t18;
+        let t33 = (t20 * t31).sqrt() * t32.sign();
+        let t34 = t21 * t33;
+        let t35 = t21 * (t26 - t11 * t34);
+        let t36 = k[51] + t2 + t35;
+        let t37 = t21 * (t29 - t32 * t34);
+        let t38 = t37 - k[0] * t0;
+        let t39 = t0 * (k[20] + k[0] * t36) + k[0] * (t1 * t38);
+        let t40 = t35 - t16;
+        let t41 = t21 * (t28 - t17 * t34);
+        let t42 = t9 + t41;
+        let t43 = t41 - t5;
+        let t44 = t35 - t14;
+        let t45 = t40 * t42 - t43 * t44;
+        let t46 = t33 * (T::from_f64(1.0) / (t30 - t27));
+        let t47 = T::from_f64(1.0) / (k[11] - t41 * t41);
+        let t48 = k[17] * t47;
+        let t49 = t46 * t39;
+        let t50 = t45 * t49;
+        let t51 = t47 * t50;
+        let t52 = T::from_f64(0.8660254037844386) * (k[24] + t13 + t36)
+            - T::from_f64(0.5) * t42;
+        let t53 = T::from_f64(1.0) / (k[11] - t52 * t52);
+        let t54 = k[12] * t53;
+        let t55 = T::from_f64(2.0) * (t54 * t50);
+        let t56 = T::from_f64(-0.8660254037844386) * (k[24] + t15 + t36)
+            - T::from_f64(0.5) * t43;
+        let t57 = T::from_f64(1.0) / (k[11] - t56 * t56);
+        let t58 = k[12] * t57;
+        let t59 = T::from_f64(2.0) * (t58 * t50);
+        let t60 = t46 * (t1 * t48 - k[13] * t51 + t1 * k[7] - k[28] * t50 - t55 - t59);
+        let t61 = t37 - t10;
+        let t62 = t37 - t8;
+        let t63 = t61 * t44 - t40 * t62;
+        let t64 = t63 * t49;
+        let t65 = t43 * t62 - t61 * t42;
+        let t66 = t65 * t49;
+        let t67 = T::from_f64(0.5) * t64;
+        let t68 = t56
+            * (t57
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t60
-                            * (t59 * (T::from_f64(-0.8660254037844386) * t65 - t66))))));
-        let t68 = T::from_f64(-2.0) * (t61 * t64) - T::from_f64(0.5) * t67;
-        let t69 = t50 * t64;
-        let t70 = t55
-            * (t56
+                        * (t57
+                            * (t56 * (T::from_f64(-0.8660254037844386) * t66 - t67))))));
+        let t69 = T::from_f64(-2.0) * (t58 * t64) - T::from_f64(0.5) * t68;
+        let t70 = t47 * t64;
+        let t71 = t52
+            * (t53
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t56
-                            * (t55 * (T::from_f64(0.8660254037844386) * t65 - t66))))));
-        let t71 = T::from_f64(2.0) * (t57 * t64) + T::from_f64(0.5) * t70;
-        let t72 = t49
-            * (t68 + (k[13] * (t39 * (t50 * (t39 * t69)) - t69) - k[28] * t64 - t71));
-        let t73 = t50 * t65;
-        let t74 = T::from_f64(0.8660254037844386) * t70;
-        let t75 = T::from_f64(2.0) * (t57 * t65);
-        let t76 = T::from_f64(2.0) * (t61 * t65) + T::from_f64(0.8660254037844386) * t67;
-        let t77 = t49
-            * (t0 * (k[7] + t51) - k[13] * t73 - k[28] * t65 + (t74 - t75) - t76);
-        let t78 = k[32] * t53;
-        let t79 = k[23] * t39;
-        let t80 = k[25] * t34;
-        let t81 = t4 * (t79 - k[46] - t80) + k[0] * (t5 * t36);
-        let t82 = t33 * t40;
-        let t83 = t39 * t42;
-        let t84 = t82 - t83;
-        let t85 = t33 * t44 - t35 * t42;
-        let t86 = t35 * t40 - t39 * t44;
-        let t87 = k[30] * t64;
-        let t88 = k[27] * t65;
-        let t89 = t81 * (t84 * t63 - t85 * t72 - t86 * t77) + t5 * (t78 - k[0] * t62)
-            + t4
-                * (t87 - t88
+                        * (t53
+                            * (t52 * (T::from_f64(0.8660254037844386) * t66 - t67))))));
+        let t72 = T::from_f64(2.0) * (t54 * t64) + T::from_f64(0.5) * t71;
+        let t73 = t46
+            * (t69 + (k[13] * (t41 * (t47 * (t41 * t70)) - t70) - k[28] * t64 - t72));
+        let t74 = t47 * t66;
+        let t75 = T::from_f64(0.8660254037844386) * t71;
+        let t76 = T::from_f64(2.0) * (t54 * t66);
+        let t77 = T::from_f64(2.0) * (t58 * t66) + T::from_f64(0.8660254037844386) * t68;
+        let t78 = t46
+            * (t0 * (k[7] + t48) - k[13] * t74 - k[28] * t66 + (t75 - t76) - t77);
+        let t79 = k[32] * t50;
+        let t80 = k[23] * t41;
+        let t81 = k[25] * t36;
+        let t82 = t3 * (t80 - k[46] - t81) + k[0] * (t4 * t38);
+        let t83 = t35 * t42;
+        let t84 = t41 * t44;
+        let t85 = t83 - t84;
+        let t86 = t35 * t62 - t37 * t44;
+        let t87 = t37 * t42 - t41 * t62;
+        let t88 = k[30] * t64;
+        let t89 = k[27] * t66;
+        let t90 = t82 * (t85 * t60 - t86 * t73 - t87 * t78) + t4 * (t79 - k[0] * t59)
+            + t3
+                * (t88 - t89
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t68
-                            + T::from_f64(0.5) * t76));
-        let t90 = t8 * (k[20] - t79 - t80) + k[0] * (t9 * t36);
-        let t91 = t39 * t38;
-        let t92 = t33 * t41;
-        let t93 = t91 - t92;
-        let t94 = t35 * t38 - t33 * t45;
-        let t95 = t39 * t45 - t35 * t41;
-        let t96 = t90 * (t93 * t63 - t94 * t72 - t95 * t77) + t9 * (t78 - k[0] * t58)
-            + t8
+                        * (T::from_f64(0.8660254037844386) * t69
+                            + T::from_f64(0.5) * t77));
+        let t91 = t6 * (k[20] - t80 - t81) + k[0] * (t7 * t38);
+        let t92 = t41 * t40;
+        let t93 = t35 * t43;
+        let t94 = t92 - t93;
+        let t95 = t37 * t40 - t35 * t61;
+        let t96 = t41 * t61 - t37 * t43;
+        let t97 = t91 * (t94 * t60 - t95 * t73 - t96 * t78) + t7 * (t79 - k[0] * t55)
+            + t6
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t71
-                        + T::from_f64(0.5) * (t75 - t74)) - (t87 + t88));
-        let t97 = k[11] - T::from_f64(0.7499999999999999) * (t34 * t34);
-        let t98 = T::from_f64(0.25) * t39;
-        let t99 = T::from_f64(0.8660254037844386) * t34;
-        let t100 = T::from_f64(1.0) / (t97 - t39 * (t98 + t99));
-        let t101 = t81 * t49;
-        let t102 = (t83 - t82) * t101;
-        let t103 = T::from_f64(2.0) * (t57 * t102);
-        let t104 = T::from_f64(2.0) * (t61 * t102);
-        let t105 = t49
-            * (t5 * (k[17] * t100) - k[13] * (t50 * t102) + t5 * k[7] - k[28] * t102
-                - t103 - t104);
-        let t106 = t85 * t101;
-        let t107 = t86 * t101;
-        let t108 = T::from_f64(0.5) * t106;
-        let t109 = t59
-            * (t60
+                    * (T::from_f64(0.8660254037844386) * t72
+                        + T::from_f64(0.5) * (t76 - t75)) - (t88 + t89));
+        let t98 = k[11] - T::from_f64(0.7499999999999999) * (t36 * t36);
+        let t99 = T::from_f64(0.25) * t41;
+        let t100 = T::from_f64(0.8660254037844386) * t36;
+        let t101 = T::from_f64(1.0) / (t98 - t41 * (t99 + t100));
+        let t102 = t46 * t82;
+        let t103 = (t84 - t83) * t102;
+        let t104 = T::from_f64(2.0) * (t54 * t103);
+        let t105 = T::from_f64(2.0) * (t58 * t103);
+        let t106 = t46
+            * (t4 * (k[17] * t101) - k[13] * (t47 * t103) + t4 * k[7] - k[28] * t103
+                - t104 - t105);
+        let t107 = t86 * t102;
+        let t108 = t87 * t102;
+        let t109 = T::from_f64(0.5) * t107;
+        let t110 = t56
+            * (t57
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t60
-                            * (t59
-                                * (T::from_f64(-0.8660254037844386) * t107 - t108))))));
-        let t110 = T::from_f64(-2.0) * (t61 * t106) - T::from_f64(0.5) * t109;
-        let t111 = t4 * t100;
-        let t112 = t50 * t106;
-        let t113 = t55
-            * (t56
+                        * (t57
+                            * (t56
+                                * (T::from_f64(-0.8660254037844386) * t108 - t109))))));
+        let t111 = T::from_f64(-2.0) * (t58 * t107) - T::from_f64(0.5) * t110;
+        let t112 = t3 * t101;
+        let t113 = t47 * t107;
+        let t114 = t52
+            * (t53
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t56
-                            * (t55
-                                * (T::from_f64(0.8660254037844386) * t107 - t108))))));
-        let t114 = T::from_f64(2.0) * (t57 * t106) + T::from_f64(0.5) * t113;
-        let t115 = t49
-            * (t110
-                + (k[29] * t111 + k[13] * (t39 * (t50 * (t39 * t112)) - t112)
-                    + t4 * k[34] - k[28] * t106 - t114));
-        let t116 = T::from_f64(0.8660254037844386) * t113;
-        let t117 = T::from_f64(2.0) * (t57 * t107);
-        let t118 = T::from_f64(2.0) * (t61 * t107)
-            + T::from_f64(0.8660254037844386) * t109;
-        let t119 = t49
-            * (t4 * k[33] - (k[26] * t111 + k[13] * (t50 * t107)) - k[28] * t107
-                + (t116 - t117) - t118);
-        let t120 = k[32] * t102;
-        let t121 = k[30] * t106;
-        let t122 = k[27] * t107;
-        let t123 = t90 * (t93 * t105 - t94 * t115 - t95 * t119)
-            + t9 * (t120 - k[0] * t103)
-            + t8
+                        * (t53
+                            * (t52
+                                * (T::from_f64(0.8660254037844386) * t108 - t109))))));
+        let t115 = T::from_f64(2.0) * (t54 * t107) + T::from_f64(0.5) * t114;
+        let t116 = t46
+            * (t111
+                + (k[29] * t112 + k[13] * (t41 * (t47 * (t41 * t113)) - t113)
+                    + t3 * k[34] - k[28] * t107 - t115));
+        let t117 = T::from_f64(0.8660254037844386) * t114;
+        let t118 = T::from_f64(2.0) * (t54 * t108);
+        let t119 = T::from_f64(2.0) * (t58 * t108)
+            + T::from_f64(0.8660254037844386) * t110;
+        let t120 = t46
+            * (t3 * k[33] - (k[26] * t112 + k[13] * (t47 * t108)) - k[28] * t108
+                + (t117 - t118) - t119);
+        let t121 = k[32] * t103;
+        let t122 = k[30] * t107;
+        let t123 = k[27] * t108;
+        let t124 = t91 * (t94 * t106 - t95 * t116 - t96 * t120)
+            + t7 * (t121 - k[0] * t104)
+            + t6
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t114
-                        + T::from_f64(0.5) * (t117 - t116)) - (t121 + t122));
-        let t124 = T::from_f64(1.0) / (t97 + t39 * (t99 - t98));
-        let t125 = t90 * t49;
-        let t126 = (t92 - t91) * t125;
-        let t127 = T::from_f64(2.0) * (t57 * t126);
-        let t128 = t94 * t125;
-        let t129 = t95 * t125;
-        let t130 = T::from_f64(0.5) * t128;
-        let t131 = t59
-            * (t60
+                    * (T::from_f64(0.8660254037844386) * t115
+                        + T::from_f64(0.5) * (t118 - t117)) - (t122 + t123));
+        let t125 = T::from_f64(1.0) / (t98 + t41 * (t100 - t99));
+        let t126 = t46 * t91;
+        let t127 = (t93 - t92) * t126;
+        let t128 = T::from_f64(2.0) * (t54 * t127);
+        let t129 = t95 * t126;
+        let t130 = t96 * t126;
+        let t131 = T::from_f64(0.5) * t129;
+        let t132 = t56
+            * (t57
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t60
-                            * (t59
-                                * (T::from_f64(-0.8660254037844386) * t129 - t130))))));
-        let t132 = t50 * t128;
-        let t133 = t8 * t124;
-        let t134 = t55
-            * (t56
+                        * (t57
+                            * (t56
+                                * (T::from_f64(-0.8660254037844386) * t130 - t131))))));
+        let t133 = t47 * t129;
+        let t134 = t6 * t125;
+        let t135 = t52
+            * (t53
                 * (T::from_f64(2.0)
                     * (k[12]
-                        * (t56
-                            * (t55
-                                * (T::from_f64(0.8660254037844386) * t129 - t130))))));
-        let t135 = T::from_f64(2.0) * (t57 * t128) + T::from_f64(0.5) * t134;
-        let t136 = T::from_f64(0.8660254037844386) * t134;
-        let t137 = T::from_f64(2.0) * (t57 * t129);
+                        * (t53
+                            * (t52
+                                * (T::from_f64(0.8660254037844386) * t130 - t131))))));
+        let t136 = T::from_f64(2.0) * (t54 * t129) + T::from_f64(0.5) * t135;
+        let t137 = T::from_f64(0.8660254037844386) * t135;
+        let t138 = T::from_f64(2.0) * (t54 * t130);
         let out_a11 = k[10]
-            + (t37 * (-(t43 * t63) - t47 * t72 - t46 * t77) + k[18] * t50)
-            + t1 * (t78 - k[17] * t54) - t0 * (k[17] * t73 + k[9] * t65);
-        let out_a12 = t89;
-        let out_a13 = t96;
-        let out_a21 = t89;
+            + (t39 * (-(t45 * t60) - t63 * t73 - t65 * t78) + k[18] * t47)
+            + t1 * (t79 - k[17] * t51) - t0 * (k[17] * t74 + k[9] * t66);
+        let out_a12 = t90;
+        let out_a13 = t97;
+        let out_a21 = t90;
         let out_a22 = k[35]
-            + (t81 * (t84 * t105 - t85 * t115 - t86 * t119) + k[18] * t100)
-            + t5 * (t120 - k[0] * t104)
-            + t4
-                * (t121 - t122
+            + (t82 * (t85 * t106 - t86 * t116 - t87 * t120) + k[18] * t101)
+            + t4 * (t121 - k[0] * t105)
+            + t3
+                * (t122 - t123
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t110
-                            + T::from_f64(0.5) * t118));
-        let out_a23 = t123;
-        let out_a31 = t96;
-        let out_a32 = t123;
+                        * (T::from_f64(0.8660254037844386) * t111
+                            + T::from_f64(0.5) * t119));
+        let out_a23 = t124;
+        let out_a31 = t97;
+        let out_a32 = t124;
         let out_a33 = k[35]
-            + (t90
-                * (t93
-                    * (t49
-                        * (t9 * (k[17] * t124) - k[13] * (t50 * t126) + t9 * k[7]
-                            - k[28] * t126 - t127 - T::from_f64(2.0) * (t61 * t126)))
-                    - t94
-                        * (t49
-                            * (T::from_f64(-2.0) * (t61 * t128) - T::from_f64(0.5) * t131
-                                + (k[13] * (t39 * (t50 * (t39 * t132)) - t132)
-                                    - k[29] * t133 + t8 * k[47] - k[28] * t128 - t135)))
+            + (t91
+                * (t94
+                    * (t46
+                        * (t7 * (k[17] * t125) - k[13] * (t47 * t127) + t7 * k[7]
+                            - k[28] * t127 - t128 - T::from_f64(2.0) * (t58 * t127)))
                     - t95
-                        * (t49
-                            * (T::from_f64(-2.0) * (t61 * t129)
-                                - T::from_f64(0.8660254037844386) * t131
-                                + (t8 * k[33] - (k[26] * t133 + k[13] * (t50 * t129))
-                                    - k[28] * t129 + (t136 - t137))))) + k[18] * t124)
-            + t9 * (k[32] * t126 - k[0] * t127)
-            + t8
+                        * (t46
+                            * (T::from_f64(-2.0) * (t58 * t129) - T::from_f64(0.5) * t132
+                                + (k[13] * (t41 * (t47 * (t41 * t133)) - t133)
+                                    - k[29] * t134 + t6 * k[47] - k[28] * t129 - t136)))
+                    - t96
+                        * (t46
+                            * (T::from_f64(-2.0) * (t58 * t130)
+                                - T::from_f64(0.8660254037844386) * t132
+                                + (t6 * k[33] - (k[26] * t134 + k[13] * (t47 * t130))
+                                    - k[28] * t130 + (t137 - t138))))) + k[18] * t125)
+            + t7 * (k[32] * t127 - k[0] * t128)
+            + t6
                 * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t135
-                        + T::from_f64(0.5) * (t137 - t136))
-                    - (k[30] * t128 + k[27] * t129));
-        let out_gram_z = t20;
+                    * (T::from_f64(0.8660254037844386) * t136
+                        + T::from_f64(0.5) * (t138 - t137))
+                    - (k[30] * t129 + k[27] * t130));
+        let out_gram_z = t19 * t20;
         let out_height = t31;
-        let out_det_phi_x = t48;
+        let out_det_phi_x = -t34;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
@@ -5867,7 +5885,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
         let k = &self.k;
@@ -5881,120 +5900,118 @@ impl<T: Real> PaperForm<T> {
         let t7 = th[1].sin();
         let t8 = th[1].cos();
         let t9 = k[51] + k[0] * t8;
-        let t10 = T::from_f64(0.5) * t9;
-        let t11 = -t10 - t6;
-        let t12 = T::from_f64(0.8660254037844386) * t2;
-        let t13 = T::from_f64(0.8660254037844386) * t9;
-        let t14 = -t3 - t6;
-        let t15 = -(t12 * t11) - t13 * t14;
-        let t16 = t15 * t15;
-        let t17 = k[0] * t4;
-        let t18 = k[0] * t0;
-        let t19 = t17 - t18;
-        let t20 = k[0] * t7;
-        let t21 = t17 - t20;
-        let t22 = t13 * t19 + t12 * t21;
-        let t23 = t21 * t14 - t11 * t19;
-        let t24 = t16 * (t22 * t22 + t23 * t23 + t16);
+        let t10 = T::from_f64(0.8660254037844386) * t9;
+        let t11 = k[0] * t4;
+        let t12 = k[0] * t0;
+        let t13 = t11 - t12;
+        let t14 = T::from_f64(0.8660254037844386) * t2;
+        let t15 = k[0] * t7;
+        let t16 = t11 - t15;
+        let t17 = t10 * t13 + t14 * t16;
+        let t18 = -t3 - t6;
+        let t19 = T::from_f64(0.5) * t9;
+        let t20 = -t19 - t6;
+        let t21 = t16 * t18 - t20 * t13;
+        let t22 = -(t14 * t20) - t10 * t18;
+        let t23 = t22 * t22;
+        let t24 = t17 * t17 + t21 * t21 + t23;
         let t25 = T::from_f64(1.0) / t24;
-        let t26 = t16 * t25;
-        let t27 = t14 * t14 + t12 * t12 + t19 * t19;
-        let t28 = t11 * t11 + t13 * t13 + t21 * t21;
-        let t29 = t11 * t14 - t13 * t12 + t21 * t19;
-        let t30 = t26 * (T::from_f64(0.5) * t27 * (t28 - t29));
-        let t31 = t26 * (T::from_f64(0.5) * t28 * (t27 - t29));
-        let t32 = t11 * t30 + t14 * t31;
-        let t33 = t13 * t30 - t12 * t31;
-        let t34 = t21 * t30 + t19 * t31;
-        let t35 = k[11] - (t32 * t32 + t33 * t33 + t34 * t34);
-        let t36 = t15 * (t25 * t35).sqrt();
-        let t37 = t32 - t22 * t36;
-        let t38 = t6 + t37;
-        let t39 = t33 - t23 * t36;
-        let t40 = t12 + t39;
-        let t41 = T::from_f64(0.8660254037844386) * (t3 + t38) - T::from_f64(0.5) * t40;
-        let t42 = T::from_f64(1.0) / (k[11] - t41 * t41);
-        let t43 = t39 - t13;
-        let t44 = t34 - t15 * t36;
-        let t45 = t44 - t19;
-        let t46 = t44 - t21;
-        let t47 = t43 * t45 - t46 * t40;
-        let t48 = t37 - t14;
-        let t49 = t37 - t11;
-        let t50 = t46 * t48 - t49 * t45;
-        let t51 = t49 * t40 - t43 * t48;
-        let t52 = t37 * t47 + t39 * t50 + t44 * t51;
-        let t53 = T::from_f64(1.0) / t52;
-        let t54 = t44 - t17;
-        let t55 = thd[0] * (t4 * (k[20] + k[0] * t38) + k[0] * (t5 * t54));
-        let t56 = k[23] * t39;
-        let t57 = k[25] * t38;
-        let t58 = thd[1] * (t7 * (t56 - k[46] - t57) + k[0] * (t8 * t54));
-        let t59 = thd[2] * (t0 * (k[20] - t56 - t57) + k[0] * (t1 * t54));
-        let t60 = t53
-            * (-(t47 * t55) - (t44 * t40 - t39 * t45) * t58
-                - (t39 * t46 - t44 * t43) * t59);
-        let t61 = k[0] * (thd[2] * t0);
-        let t62 = T::from_f64(0.5) * t61;
-        let t63 = t60 - t62;
-        let t64 = t53
-            * (-(t50 * t55) - (t37 * t45 - t44 * t48) * t58
-                - (t44 * t49 - t37 * t46) * t59);
-        let t65 = T::from_f64(0.8660254037844386) * t61;
-        let t66 = t64 - t65;
-        let t67 = k[0] * (thd[2] * t1);
-        let t68 = t53
-            * (-(t51 * t55) - (t39 * t48 - t37 * t40) * t58
-                - (t37 * t43 - t39 * t49) * t59);
-        let t69 = t67 + t68;
-        let t70 = t42
-            * (t41 * (T::from_f64(0.8660254037844386) * t63 - T::from_f64(0.5) * t66));
-        let t71 = -(T::from_f64(0.8660254037844386) * (t10 + t38))
-            - T::from_f64(0.5) * t43;
-        let t72 = T::from_f64(1.0) / (k[11] - t71 * t71);
-        let t73 = k[0] * (thd[1] * t7);
-        let t74 = T::from_f64(0.5) * t73;
-        let t75 = t60 - t74;
-        let t76 = T::from_f64(0.8660254037844386) * t73;
-        let t77 = t76 + t64;
-        let t78 = k[0] * (thd[1] * t8);
-        let t79 = t78 + t68;
-        let t80 = t72
-            * (t71
-                * (-(T::from_f64(0.8660254037844386) * t75) - T::from_f64(0.5) * t77));
-        let t81 = t64 * t64;
-        let t82 = k[0] * (thd[0] * t4);
-        let t83 = t82 + t60;
-        let t84 = k[71] * t83 - t82;
-        let t85 = k[71] * t64;
-        let t86 = k[0] * (thd[0] * t5);
-        let t87 = t86 + t68;
-        let t88 = k[71] * t87 - t86;
-        let t89 = t74 + k[71] * t75;
-        let t90 = k[71] * t77 - t76;
-        let t91 = k[71] * t79 - t78;
-        let t92 = t62 + k[71] * t63;
-        let t93 = t65 + k[71] * t66;
-        let t94 = k[71] * t69 - t67;
-        let t95 = T::from_f64(1.0) / (k[11] - t39 * t39);
-        let t96 = t95 * (t39 * t64);
-        let out_kinetic = k[12] * (t42 * (t63 * t63 + t66 * t66 + t69 * t69) - t70 * t70)
-            + (k[12] * (t72 * (t75 * t75 + t77 * t77 + t79 * t79) - t80 * t80)
+        let t26 = t18 * t18 + t14 * t14 + t13 * t13;
+        let t27 = t20 * t20 + t10 * t10 + t16 * t16;
+        let t28 = t20 * t18 - t10 * t14 + t16 * t13;
+        let t29 = T::from_f64(0.5) * t26 * (t27 - t28);
+        let t30 = T::from_f64(0.5) * t27 * (t26 - t28);
+        let t31 = t20 * t29 + t18 * t30;
+        let t32 = k[11] * (t24 * t24);
+        let t33 = t10 * t29 - t14 * t30;
+        let t34 = t16 * t29 + t13 * t30;
+        let t35 = t31 * t31 + t33 * t33 + t34 * t34;
+        let t36 = t32 - t35;
+        let t37 = (t24 * t36).sqrt() * t22.sign();
+        let t38 = t25 * t37;
+        let t39 = t25 * (t31 - t17 * t38);
+        let t40 = t6 + t39;
+        let t41 = t25 * (t33 - t21 * t38);
+        let t42 = t14 + t41;
+        let t43 = T::from_f64(0.8660254037844386) * (t3 + t40) - T::from_f64(0.5) * t42;
+        let t44 = T::from_f64(1.0) / (k[11] - t43 * t43);
+        let t45 = t37 * (T::from_f64(1.0) / (t35 - t32));
+        let t46 = t41 - t10;
+        let t47 = t25 * (t34 - t22 * t38);
+        let t48 = t47 - t13;
+        let t49 = t47 - t16;
+        let t50 = t47 - t11;
+        let t51 = thd[0] * (t4 * (k[20] + k[0] * t40) + k[0] * (t5 * t50));
+        let t52 = k[23] * t41;
+        let t53 = k[25] * t40;
+        let t54 = thd[1] * (t7 * (t52 - k[46] - t53) + k[0] * (t8 * t50));
+        let t55 = thd[2] * (t0 * (k[20] - t52 - t53) + k[0] * (t1 * t50));
+        let t56 = t45
+            * (-((t46 * t48 - t49 * t42) * t51) - (t47 * t42 - t41 * t48) * t54
+                - (t41 * t49 - t47 * t46) * t55);
+        let t57 = k[0] * (thd[2] * t0);
+        let t58 = T::from_f64(0.5) * t57;
+        let t59 = t56 - t58;
+        let t60 = t39 - t18;
+        let t61 = t39 - t20;
+        let t62 = t45
+            * (-((t49 * t60 - t61 * t48) * t51) - (t39 * t48 - t47 * t60) * t54
+                - (t47 * t61 - t39 * t49) * t55);
+        let t63 = T::from_f64(0.8660254037844386) * t57;
+        let t64 = t62 - t63;
+        let t65 = k[0] * (thd[2] * t1);
+        let t66 = t45
+            * (-((t61 * t42 - t46 * t60) * t51) - (t41 * t60 - t39 * t42) * t54
+                - (t39 * t46 - t41 * t61) * t55);
+        let t67 = t65 + t66;
+        let t68 = t44
+            * (t43 * (T::from_f64(0.8660254037844386) * t59 - T::from_f64(0.5) * t64));
+        let t69 = -(T::from_f64(0.8660254037844386) * (t19 + t40))
+            - T::from_f64(0.5) * t46;
+        let t70 = T::from_f64(1.0) / (k[11] - t69 * t69);
+        let t71 = k[0] * (thd[1] * t7);
+        let t72 = T::from_f64(0.5) * t71;
+        let t73 = t56 - t72;
+        let t74 = T::from_f64(0.8660254037844386) * t71;
+        let t75 = t74 + t62;
+        let t76 = k[0] * (thd[1] * t8);
+        let t77 = t76 + t66;
+        let t78 = t70
+            * (t69
+                * (-(T::from_f64(0.8660254037844386) * t73) - T::from_f64(0.5) * t75));
+        let t79 = t62 * t62;
+        let t80 = k[0] * (thd[0] * t4);
+        let t81 = t80 + t56;
+        let t82 = k[71] * t81 - t80;
+        let t83 = k[71] * t62;
+        let t84 = k[0] * (thd[0] * t5);
+        let t85 = t84 + t66;
+        let t86 = k[71] * t85 - t84;
+        let t87 = t72 + k[71] * t73;
+        let t88 = k[71] * t75 - t74;
+        let t89 = k[71] * t77 - t76;
+        let t90 = t58 + k[71] * t59;
+        let t91 = t63 + k[71] * t64;
+        let t92 = k[71] * t67 - t65;
+        let t93 = T::from_f64(1.0) / (k[11] - t41 * t41);
+        let t94 = t93 * (t41 * t62);
+        let out_kinetic = k[12] * (t44 * (t59 * t59 + t64 * t64 + t67 * t67) - t68 * t68)
+            + (k[12] * (t70 * (t73 * t73 + t75 * t75 + t77 * t77) - t78 * t78)
                 + (thd[2] * (thd[2] * k[70])
                     + (thd[1] * (thd[1] * k[70])
                         + (thd[0] * (thd[0] * k[70])
-                            + k[68] * (t68 * t68 + (t81 + t60 * t60))))
-                    + k[72] * (t84 * t84 + t85 * t85 + t88 * t88)
-                    + k[72] * (t89 * t89 + t90 * t90 + t91 * t91)
-                    + k[72] * (t92 * t92 + t93 * t93 + t94 * t94)
-                    + k[12] * (t95 * (t81 + t83 * t83 + t87 * t87) - t96 * t96)));
+                            + k[68] * (t66 * t66 + (t79 + t56 * t56))))
+                    + k[72] * (t82 * t82 + t83 * t83 + t86 * t86)
+                    + k[72] * (t87 * t87 + t88 * t88 + t89 * t89)
+                    + k[72] * (t90 * t90 + t91 * t91 + t92 * t92)
+                    + k[12] * (t93 * (t79 + t81 * t81 + t85 * t85) - t94 * t94)));
         let out_potential = k[66]
-            * (k[67] * t54 - k[69] * t4 + k[65] * (k[71] * (t17 + t54) - t17)
-                - k[69] * t7 + k[65] * (k[71] * (t20 + t54) - t20) - k[69] * t0
-                + k[65] * (k[71] * (t18 + t54) - t18));
-        let out_gram_z = t24;
-        let out_height = t35;
-        let out_det_phi_x = t52;
+            * (k[67] * t50 - k[69] * t4 + k[65] * (k[71] * (t11 + t50) - t11)
+                - k[69] * t7 + k[65] * (k[71] * (t15 + t50) - t15) - k[69] * t0
+                + k[65] * (k[71] * (t12 + t50) - t12));
+        let out_gram_z = t23 * t24;
+        let out_height = t36;
+        let out_det_phi_x = -t38;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -6038,386 +6055,385 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
-        let t2 = k[0] * t1;
-        let t3 = k[59] - t2;
-        let t4 = s.th[1].sin();
-        let t5 = s.th[1].cos();
-        let t6 = t5 * k[25];
-        let t7 = t3 - t6;
-        let t8 = s.th[2].sin();
-        let t9 = s.th[2].cos();
-        let t10 = k[21] + t9 * k[23];
-        let t11 = k[21] + t5 * k[23];
-        let t12 = t9 * k[25];
-        let t13 = t3 - t12;
-        let t14 = t10 * t7 + t11 * t13;
-        let t15 = t14 * t14;
-        let t16 = k[0] * (t0 - t8);
-        let t17 = k[0] * (t0 - t4);
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t13 - t7 * t16;
-        let t20 = t15 * (t18 * t18 + t19 * t19 + t15);
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t21;
-        let t23 = t4 - t8;
-        let t24 = k[53] * (t4 * t8);
-        let t25 = t22
-            * ((T::from_f64(0.5) * (t13 * t13 + t10 * t10)
-                + T::from_f64(0.5) * (t16 * t16))
-                * (t5 * (k[60] + (t1 + t9) * k[61])
-                    + (t0 * (t23 * k[62]) + (k[63] - k[61] * (t1 * t9) - t24))));
-        let t26 = t22
-            * ((T::from_f64(0.5) * (t7 * t7 + t11 * t11)
-                + T::from_f64(0.5) * (t17 * t17))
-                * (t9 * (k[60] + (t1 + t5) * k[61])
-                    + (t0 * (k[53] * t23) + (k[63] - k[61] * (t1 * t5) - t24))));
-        let t27 = t7 * t25 + t13 * t26;
-        let t28 = -t14;
-        let t29 = t11 * t25 - t10 * t26;
-        let t30 = t17 * t25 + t16 * t26;
-        let t31 = k[11] - (t27 * t27 + t29 * t29 + t30 * t30);
-        let t32 = t28 * (t21 * t31).sqrt();
-        let t33 = t27 - t18 * t32;
-        let t34 = t29 - t19 * t32;
-        let t35 = t34 - t11;
-        let t36 = t30 - t28 * t32;
-        let t37 = t36 - t16;
-        let t38 = t35 * t37;
-        let t39 = t36 - t17;
-        let t40 = t10 + t34;
-        let t41 = t39 * t40;
-        let t42 = t38 - t41;
-        let t43 = t33 - t13;
-        let t44 = t39 * t43;
-        let t45 = t33 - t7;
-        let t46 = t45 * t37;
-        let t47 = t44 - t46;
-        let t48 = t45 * t40;
-        let t49 = t35 * t43;
-        let t50 = t48 - t49;
-        let t51 = t33 * t42 + t34 * t47 + t36 * t50;
-        let t52 = T::from_f64(1.0) / t51;
-        let t53 = t49 - t48;
-        let t54 = t46 - t44;
-        let t55 = k[51] + t2 + t33;
-        let t56 = k[20] + k[0] * t55;
-        let t57 = t36 - k[0] * t0;
-        let t58 = t0 * t56 + k[0] * (t1 * t57);
-        let t59 = s.thd[0] * t58;
-        let t60 = t33 * t37 - t36 * t43;
-        let t61 = k[23] * t34;
-        let t62 = k[25] * t55;
-        let t63 = t61 - k[46] - t62;
-        let t64 = t4 * t63 + k[0] * (t5 * t57);
-        let t65 = s.thd[1] * t64;
-        let t66 = t36 * t45 - t33 * t39;
-        let t67 = k[20] - t61 - t62;
-        let t68 = t8 * t67 + k[0] * (t9 * t57);
-        let t69 = s.thd[2] * t68;
-        let t70 = t52 * (t54 * t59 - t60 * t65 - t66 * t69);
-        let t71 = t70 * t70;
-        let t72 = t41 - t38;
-        let t73 = t36 * t40 - t34 * t37;
-        let t74 = t34 * t39 - t36 * t35;
-        let t75 = t52 * (t72 * t59 - t73 * t65 - t74 * t69);
-        let t76 = s.thd[0] * t0;
-        let t77 = t34 * t43 - t33 * t40;
-        let t78 = t33 * t35 - t34 * t45;
-        let t79 = t52 * (t53 * t59 - t77 * t65 - t78 * t69);
-        let t80 = s.thd[0] * t1;
-        let t81 = t1 * t79;
-        let t82 = t71 + t75 * (t76 * k[0] + t75) + t79 * (t80 * k[0] + t79)
-            + (s.thdd[0] * t58
-                + s.thd[0] * (t80 * t56 + t0 * (k[0] * t75) + k[0] * (t81 - t76 * t57)));
-        let t83 = s.thd[1] * t4;
-        let t84 = s.thd[1] * t5;
-        let t85 = k[23] * t70;
-        let t86 = k[25] * t75;
-        let t87 = t5 * t79;
-        let t88 = t75 * (t75 - t83 * k[25]) + t70 * (t83 * k[23] + t70)
-            + t79 * (t84 * k[0] + t79)
-            + (s.thdd[1] * t64
-                + s.thd[1] * (t84 * t63 + t4 * (t85 - t86) + k[0] * (t87 - t83 * t57)));
-        let t89 = s.thd[2] * t8;
-        let t90 = s.thd[2] * t9;
-        let t91 = t9 * t79;
-        let t92 = t75 * (t75 - t89 * k[25]) + t70 * (t70 - t89 * k[23])
-            + t79 * (t90 * k[0] + t79)
-            + (s.thdd[2] * t68
-                + s.thd[2] * (t90 * t67 - t8 * (t85 + t86) + k[0] * (t91 - t89 * t57)));
-        let t93 = t52 * (t53 * t82 - t77 * t88 - t78 * t92);
-        let t94 = t58 * t52;
-        let t95 = t50 * t94;
-        let t96 = t52 * (t54 * t82 - t60 * t88 - t66 * t92);
-        let t97 = t47 * t94;
-        let t98 = t52 * (t72 * t82 - t73 * t88 - t74 * t92);
-        let t99 = t42 * t94;
-        let t100 = t93 * t95 + t96 * t97 + t98 * t99;
-        let t101 = T::from_f64(0.5) * (T::from_f64(2.0) * -t100) - k[66] * t95;
-        let t102 = t75 - t89 * k[25];
-        let t103 = t70 - t89 * k[23];
-        let t104 = T::from_f64(0.8660254037844386) * t102 - T::from_f64(0.5) * t103;
-        let t105 = T::from_f64(0.8660254037844386) * (k[24] + t12 + t55)
-            - T::from_f64(0.5) * t40;
-        let t106 = T::from_f64(2.0) * t105;
-        let t107 = T::from_f64(1.0) / (k[11] - t105 * t105);
-        let t108 = t107 * t107;
-        let t109 = t104 * t106 * t108;
-        let t110 = T::from_f64(-2.0) * t102;
-        let t111 = T::from_f64(2.0) * t103;
-        let t112 = k[0] * t90 + t79;
-        let t113 = T::from_f64(2.0) * t112;
-        let t114 = t105 * t104;
-        let t115 = s.thd[2] * s.thd[2];
-        let t116 = s.thdd[2] * t8 + t9 * t115;
-        let t117 = t98 - k[25] * t116;
-        let t118 = t96 - t116 * k[23];
-        let t119 = T::from_f64(2.0)
-            * (t114 * t109
-                + t107
-                    * (t104 * t104
-                        + t105
-                            * (T::from_f64(0.8660254037844386) * t117
-                                - T::from_f64(0.5) * t118)));
-        let t120 = T::from_f64(0.8660254037844386) * t99;
-        let t121 = T::from_f64(0.5) * t97;
-        let t122 = t120 - t121;
-        let t123 = t105 * t122;
-        let t124 = T::from_f64(-2.0) * t117;
-        let t125 = T::from_f64(2.0) * t118;
-        let t126 = s.thdd[2] * t9;
-        let t127 = T::from_f64(2.0) * (k[0] * (t126 - s.thd[2] * t89) + t93);
-        let t128 = t102 * t102 + t103 * t103 + t112 * t112;
-        let t129 = t108 * (t106 * t122);
-        let t130 = T::from_f64(2.0) * (t107 * t114);
-        let t131 = t75 - t83 * k[25];
-        let t132 = t83 * k[23] + t70;
-        let t133 = T::from_f64(-0.8660254037844386) * t131 - T::from_f64(0.5) * t132;
-        let t134 = T::from_f64(-0.8660254037844386) * (k[24] + t6 + t55)
-            - T::from_f64(0.5) * t35;
-        let t135 = T::from_f64(2.0) * t134;
-        let t136 = T::from_f64(1.0) / (k[11] - t134 * t134);
-        let t137 = t136 * t136;
-        let t138 = t133 * t135 * t137;
-        let t139 = T::from_f64(-2.0) * t131;
-        let t140 = T::from_f64(2.0) * t132;
-        let t141 = k[0] * t84 + t79;
-        let t142 = T::from_f64(2.0) * t141;
-        let t143 = t134 * t133;
-        let t144 = s.thdd[1] * t4;
-        let t145 = s.thd[1] * s.thd[1];
-        let t146 = t5 * t145;
-        let t147 = t144 + t146;
-        let t148 = t98 - k[25] * t147;
-        let t149 = k[23] * t147 + t96;
-        let t150 = T::from_f64(2.0)
-            * (t143 * t138
-                + t136
-                    * (t133 * t133
-                        + t134
-                            * (T::from_f64(-0.8660254037844386) * t148
-                                - T::from_f64(0.5) * t149)));
-        let t151 = t120 + t121;
-        let t152 = t134 * -t151;
-        let t153 = T::from_f64(-2.0) * t148;
-        let t154 = T::from_f64(2.0) * t149;
-        let t155 = s.thdd[1] * t5;
-        let t156 = T::from_f64(2.0) * (k[0] * (t155 - s.thd[1] * t83) + t93);
-        let t157 = t131 * t131 + t132 * t132 + t141 * t141;
-        let t158 = t137 * (t135 * t151);
-        let t159 = T::from_f64(2.0) * (t136 * t143);
-        let t160 = T::from_f64(1.0) / (k[11] - t34 * t34);
-        let t161 = t160 * t97;
-        let t162 = t160 * (t34 * t161);
-        let t163 = s.thd[0] * t162;
-        let t164 = t81 + t0 * t75;
-        let t165 = t160 * (t34 * t71);
-        let t166 = t34 * t162;
-        let t167 = t165 * t166;
-        let t168 = s.thdd[0] * t1;
-        let t169 = t160 * t95;
-        let t170 = s.thd[0] * t169;
-        let t171 = s.thdd[0] * t0;
-        let t172 = t160 * t99;
-        let t173 = s.thd[0] * t172;
-        let t174 = t75 * t75 + t79 * t79;
-        let t175 = t0 * t98 + t1 * t93;
-        let t176 = t160 * (t34 * (t70 * t160));
-        let t177 = t160 * (t34 * (t70 * t79));
-        let t178 = t160 * (t34 * (t75 * t70));
-        let t179 = t160 * (t34 * (t1 * t70));
-        let t180 = t160 * (t34 * (t0 * t70));
-        let t181 = t144 + (t116 + t146);
-        let t182 = t181 * t99;
-        let t183 = s.thd[0] * s.thd[0];
-        let t184 = t171 + t1 * t183;
-        let t185 = s.thdd[0] * k[0] - t184 * t99;
-        let t186 = t116 - t146 - t144;
-        let t187 = t186 * t97;
-        let t188 = t8 * t115 - t126 + t4 * t145 - t155 + t0 * t183 - t168;
-        let t189 = t188 * t95;
-        let t190 = k[0] * t175;
-        let t191 = t190 - t100 - t100 - t100;
-        let t192 = t64 * t52;
-        let t193 = t77 * t192;
-        let t194 = t60 * t192;
-        let t195 = t73 * t192;
-        let t196 = t93 * t193 + t96 * t194 + t98 * t195;
-        let t197 = T::from_f64(0.5) * (T::from_f64(2.0) * -t196) - k[66] * t193;
-        let t198 = T::from_f64(0.8660254037844386) * t195;
-        let t199 = T::from_f64(0.5) * t194;
-        let t200 = t198 - t199;
-        let t201 = t105 * t200;
-        let t202 = t108 * (t106 * t200);
-        let t203 = t198 + t199;
-        let t204 = t134 * -t203;
-        let t205 = t137 * (t135 * t203);
-        let t206 = k[11] - T::from_f64(0.7499999999999999) * (t55 * t55);
-        let t207 = T::from_f64(0.25) * t34;
-        let t208 = T::from_f64(0.8660254037844386) * t55;
-        let t209 = T::from_f64(1.0) / (t206 - t34 * (t207 + t208));
-        let t210 = k[0] * (s.thdd[1] * t209);
-        let t211 = t209 * t209;
-        let t212 = t70 * t211;
-        let t213 = t34 * t212;
-        let t214 = k[0] * (s.thd[1] * t213);
-        let t215 = t4 * t70;
-        let t216 = t75 * t211;
-        let t217 = t4 * t216;
-        let t218 = t70 * t217;
-        let t219 = k[0] * (t34 * t218);
-        let t220 = s.thd[1] * t216;
-        let t221 = k[0] * (t55 * t220);
-        let t222 = k[0] * (t55 * t218);
-        let t223 = t79 * (t5 * t216);
-        let t224 = t75 * t217;
-        let t225 = t55 * t212;
-        let t226 = k[0] * (t34 * t220 + s.thd[1] * t225);
-        let t227 = t160 * t194;
-        let t228 = t160 * (t34 * t227);
-        let t229 = s.thd[0] * t228;
-        let t230 = t34 * t228;
-        let t231 = t165 * t230;
-        let t232 = t160 * t193;
+        let t0 = s.th[1].sin();
+        let t1 = s.th[1].cos();
+        let t2 = k[21] + t1 * k[23];
+        let t3 = s.th[0].sin();
+        let t4 = s.th[0].cos();
+        let t5 = s.th[2].sin();
+        let t6 = s.th[2].cos();
+        let t7 = k[0] * (t3 - t5);
+        let t8 = k[21] + t6 * k[23];
+        let t9 = k[0] * (t3 - t0);
+        let t10 = t2 * t7 + t8 * t9;
+        let t11 = k[0] * t4;
+        let t12 = k[59] - t11;
+        let t13 = t6 * k[25];
+        let t14 = t12 - t13;
+        let t15 = t1 * k[25];
+        let t16 = t12 - t15;
+        let t17 = t9 * t14 - t16 * t7;
+        let t18 = t8 * t16 + t2 * t14;
+        let t19 = t18 * t18;
+        let t20 = t10 * t10 + t17 * t17 + t19;
+        let t21 = k[11] * (t20 * t20);
+        let t22 = t0 - t5;
+        let t23 = k[53] * (t0 * t5);
+        let t24 = (T::from_f64(0.5) * (t14 * t14 + t8 * t8)
+            + T::from_f64(0.5) * (t7 * t7))
+            * (t1 * (k[60] + (t4 + t6) * k[61])
+                + (t3 * (t22 * k[62]) + (k[63] - k[61] * (t4 * t6) - t23)));
+        let t25 = (T::from_f64(0.5) * (t16 * t16 + t2 * t2)
+            + T::from_f64(0.5) * (t9 * t9))
+            * (t6 * (k[60] + (t4 + t1) * k[61])
+                + (t3 * (k[53] * t22) + (k[63] - k[61] * (t4 * t1) - t23)));
+        let t26 = t16 * t24 + t14 * t25;
+        let t27 = t2 * t24 - t8 * t25;
+        let t28 = t9 * t24 + t7 * t25;
+        let t29 = t26 * t26 + t27 * t27 + t28 * t28;
+        let t30 = t21 - t29;
+        let t31 = -t18;
+        let t32 = (t20 * t30).sqrt() * t31.sign();
+        let t33 = t32 * (T::from_f64(1.0) / (t29 - t21));
+        let t34 = T::from_f64(1.0) / t20;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t27 - t17 * t35);
+        let t37 = t36 - t2;
+        let t38 = t34 * (t26 - t10 * t35);
+        let t39 = t38 - t14;
+        let t40 = t37 * t39;
+        let t41 = t38 - t16;
+        let t42 = t8 + t36;
+        let t43 = t41 * t42;
+        let t44 = t40 - t43;
+        let t45 = t34 * (t28 - t31 * t35);
+        let t46 = t45 - t7;
+        let t47 = t41 * t46;
+        let t48 = t45 - t9;
+        let t49 = t48 * t39;
+        let t50 = t47 - t49;
+        let t51 = k[51] + t11 + t38;
+        let t52 = k[20] + k[0] * t51;
+        let t53 = t45 - k[0] * t3;
+        let t54 = t3 * t52 + k[0] * (t4 * t53);
+        let t55 = s.thd[0] * t54;
+        let t56 = t38 * t46 - t45 * t39;
+        let t57 = k[23] * t36;
+        let t58 = k[25] * t51;
+        let t59 = t57 - k[46] - t58;
+        let t60 = t0 * t59 + k[0] * (t1 * t53);
+        let t61 = s.thd[1] * t60;
+        let t62 = t45 * t41 - t38 * t48;
+        let t63 = k[20] - t57 - t58;
+        let t64 = t5 * t63 + k[0] * (t6 * t53);
+        let t65 = s.thd[2] * t64;
+        let t66 = t33 * (t50 * t55 - t56 * t61 - t62 * t65);
+        let t67 = t66 * t66;
+        let t68 = t48 * t42;
+        let t69 = t37 * t46;
+        let t70 = t68 - t69;
+        let t71 = t45 * t42 - t36 * t46;
+        let t72 = t36 * t48 - t45 * t37;
+        let t73 = t33 * (t70 * t55 - t71 * t61 - t72 * t65);
+        let t74 = s.thd[0] * t3;
+        let t75 = t36 * t39 - t38 * t42;
+        let t76 = t38 * t37 - t36 * t41;
+        let t77 = t33 * (t44 * t55 - t75 * t61 - t76 * t65);
+        let t78 = s.thd[0] * t4;
+        let t79 = t4 * t77;
+        let t80 = t67 + t73 * (t74 * k[0] + t73) + t77 * (t78 * k[0] + t77)
+            + (s.thdd[0] * t54
+                + s.thd[0] * (t78 * t52 + t3 * (k[0] * t73) + k[0] * (t79 - t74 * t53)));
+        let t81 = s.thd[1] * t0;
+        let t82 = s.thd[1] * t1;
+        let t83 = k[23] * t66;
+        let t84 = k[25] * t73;
+        let t85 = t1 * t77;
+        let t86 = t73 * (t73 - t81 * k[25]) + t66 * (t81 * k[23] + t66)
+            + t77 * (t82 * k[0] + t77)
+            + (s.thdd[1] * t60
+                + s.thd[1] * (t82 * t59 + t0 * (t83 - t84) + k[0] * (t85 - t81 * t53)));
+        let t87 = s.thd[2] * t5;
+        let t88 = s.thd[2] * t6;
+        let t89 = t6 * t77;
+        let t90 = t73 * (t73 - t87 * k[25]) + t66 * (t66 - t87 * k[23])
+            + t77 * (t88 * k[0] + t77)
+            + (s.thdd[2] * t64
+                + s.thd[2] * (t88 * t63 - t5 * (t83 + t84) + k[0] * (t89 - t87 * t53)));
+        let t91 = t33 * (t44 * t80 - t75 * t86 - t76 * t90);
+        let t92 = t33 * t54;
+        let t93 = (t43 - t40) * t92;
+        let t94 = t33 * (t50 * t80 - t56 * t86 - t62 * t90);
+        let t95 = (t49 - t47) * t92;
+        let t96 = t33 * (t70 * t80 - t71 * t86 - t72 * t90);
+        let t97 = (t69 - t68) * t92;
+        let t98 = t91 * t93 + t94 * t95 + t96 * t97;
+        let t99 = T::from_f64(0.5) * (T::from_f64(2.0) * -t98) - k[66] * t93;
+        let t100 = t73 - t87 * k[25];
+        let t101 = t66 - t87 * k[23];
+        let t102 = T::from_f64(0.8660254037844386) * t100 - T::from_f64(0.5) * t101;
+        let t103 = T::from_f64(0.8660254037844386) * (k[24] + t13 + t51)
+            - T::from_f64(0.5) * t42;
+        let t104 = T::from_f64(2.0) * t103;
+        let t105 = T::from_f64(1.0) / (k[11] - t103 * t103);
+        let t106 = t105 * t105;
+        let t107 = t102 * t104 * t106;
+        let t108 = T::from_f64(-2.0) * t100;
+        let t109 = T::from_f64(2.0) * t101;
+        let t110 = k[0] * t88 + t77;
+        let t111 = T::from_f64(2.0) * t110;
+        let t112 = t103 * t102;
+        let t113 = s.thd[2] * s.thd[2];
+        let t114 = s.thdd[2] * t5 + t6 * t113;
+        let t115 = t96 - k[25] * t114;
+        let t116 = t94 - t114 * k[23];
+        let t117 = T::from_f64(2.0)
+            * (t112 * t107
+                + t105
+                    * (t102 * t102
+                        + t103
+                            * (T::from_f64(0.8660254037844386) * t115
+                                - T::from_f64(0.5) * t116)));
+        let t118 = T::from_f64(0.8660254037844386) * t97;
+        let t119 = T::from_f64(0.5) * t95;
+        let t120 = t118 - t119;
+        let t121 = t103 * t120;
+        let t122 = T::from_f64(-2.0) * t115;
+        let t123 = T::from_f64(2.0) * t116;
+        let t124 = s.thdd[2] * t6;
+        let t125 = T::from_f64(2.0) * (k[0] * (t124 - s.thd[2] * t87) + t91);
+        let t126 = t100 * t100 + t101 * t101 + t110 * t110;
+        let t127 = t106 * (t104 * t120);
+        let t128 = T::from_f64(2.0) * (t105 * t112);
+        let t129 = t73 - t81 * k[25];
+        let t130 = t81 * k[23] + t66;
+        let t131 = T::from_f64(-0.8660254037844386) * t129 - T::from_f64(0.5) * t130;
+        let t132 = T::from_f64(-0.8660254037844386) * (k[24] + t15 + t51)
+            - T::from_f64(0.5) * t37;
+        let t133 = T::from_f64(2.0) * t132;
+        let t134 = T::from_f64(1.0) / (k[11] - t132 * t132);
+        let t135 = t134 * t134;
+        let t136 = t131 * t133 * t135;
+        let t137 = T::from_f64(-2.0) * t129;
+        let t138 = T::from_f64(2.0) * t130;
+        let t139 = k[0] * t82 + t77;
+        let t140 = T::from_f64(2.0) * t139;
+        let t141 = t132 * t131;
+        let t142 = s.thdd[1] * t0;
+        let t143 = s.thd[1] * s.thd[1];
+        let t144 = t1 * t143;
+        let t145 = t142 + t144;
+        let t146 = t96 - k[25] * t145;
+        let t147 = k[23] * t145 + t94;
+        let t148 = T::from_f64(2.0)
+            * (t141 * t136
+                + t134
+                    * (t131 * t131
+                        + t132
+                            * (T::from_f64(-0.8660254037844386) * t146
+                                - T::from_f64(0.5) * t147)));
+        let t149 = t118 + t119;
+        let t150 = t132 * -t149;
+        let t151 = T::from_f64(-2.0) * t146;
+        let t152 = T::from_f64(2.0) * t147;
+        let t153 = s.thdd[1] * t1;
+        let t154 = T::from_f64(2.0) * (k[0] * (t153 - s.thd[1] * t81) + t91);
+        let t155 = t129 * t129 + t130 * t130 + t139 * t139;
+        let t156 = t135 * (t133 * t149);
+        let t157 = T::from_f64(2.0) * (t134 * t141);
+        let t158 = T::from_f64(1.0) / (k[11] - t36 * t36);
+        let t159 = t158 * t95;
+        let t160 = t158 * (t36 * t159);
+        let t161 = s.thd[0] * t160;
+        let t162 = t79 + t3 * t73;
+        let t163 = t158 * (t36 * t67);
+        let t164 = t36 * t160;
+        let t165 = t163 * t164;
+        let t166 = s.thdd[0] * t4;
+        let t167 = t158 * t93;
+        let t168 = s.thd[0] * t167;
+        let t169 = s.thdd[0] * t3;
+        let t170 = t158 * t97;
+        let t171 = s.thd[0] * t170;
+        let t172 = t73 * t73 + t77 * t77;
+        let t173 = t3 * t96 + t4 * t91;
+        let t174 = t158 * (t36 * (t66 * t158));
+        let t175 = t158 * (t36 * (t66 * t77));
+        let t176 = t158 * (t36 * (t73 * t66));
+        let t177 = t158 * (t36 * (t4 * t66));
+        let t178 = t158 * (t36 * (t3 * t66));
+        let t179 = t142 + (t114 + t144);
+        let t180 = t179 * t97;
+        let t181 = s.thd[0] * s.thd[0];
+        let t182 = t169 + t4 * t181;
+        let t183 = s.thdd[0] * k[0] - t182 * t97;
+        let t184 = t114 - t144 - t142;
+        let t185 = t184 * t95;
+        let t186 = t5 * t113 - t124 + t0 * t143 - t153 + t3 * t181 - t166;
+        let t187 = t186 * t93;
+        let t188 = k[0] * t173;
+        let t189 = t188 - t98 - t98 - t98;
+        let t190 = t33 * t60;
+        let t191 = t75 * t190;
+        let t192 = t56 * t190;
+        let t193 = t71 * t190;
+        let t194 = t91 * t191 + t94 * t192 + t96 * t193;
+        let t195 = T::from_f64(0.5) * (T::from_f64(2.0) * -t194) - k[66] * t191;
+        let t196 = T::from_f64(0.8660254037844386) * t193;
+        let t197 = T::from_f64(0.5) * t192;
+        let t198 = t196 - t197;
+        let t199 = t103 * t198;
+        let t200 = t106 * (t104 * t198);
+        let t201 = t196 + t197;
+        let t202 = t132 * -t201;
+        let t203 = t135 * (t133 * t201);
+        let t204 = k[11] - T::from_f64(0.7499999999999999) * (t51 * t51);
+        let t205 = T::from_f64(0.25) * t36;
+        let t206 = T::from_f64(0.8660254037844386) * t51;
+        let t207 = T::from_f64(1.0) / (t204 - t36 * (t205 + t206));
+        let t208 = k[0] * (s.thdd[1] * t207);
+        let t209 = t207 * t207;
+        let t210 = t66 * t209;
+        let t211 = t36 * t210;
+        let t212 = k[0] * (s.thd[1] * t211);
+        let t213 = t0 * t66;
+        let t214 = t73 * t209;
+        let t215 = t0 * t214;
+        let t216 = t66 * t215;
+        let t217 = k[0] * (t36 * t216);
+        let t218 = s.thd[1] * t214;
+        let t219 = k[0] * (t51 * t218);
+        let t220 = k[0] * (t51 * t216);
+        let t221 = t77 * (t1 * t214);
+        let t222 = t73 * t215;
+        let t223 = t51 * t210;
+        let t224 = k[0] * (t36 * t218 + s.thd[1] * t223);
+        let t225 = t158 * t192;
+        let t226 = t158 * (t36 * t225);
+        let t227 = s.thd[0] * t226;
+        let t228 = t36 * t226;
+        let t229 = t163 * t228;
+        let t230 = t158 * t191;
+        let t231 = s.thd[0] * t230;
+        let t232 = t158 * t193;
         let t233 = s.thd[0] * t232;
-        let t234 = t160 * t195;
-        let t235 = s.thd[0] * t234;
-        let t236 = t4 * t209;
-        let t237 = t5 * t93;
-        let t238 = s.thdd[1] * k[25] + t181 * t195;
-        let t239 = t184 * t195;
-        let t240 = t186 * t194;
-        let t241 = t188 * t193;
-        let t242 = T::from_f64(0.5) * (k[0] * (t4 * t98));
-        let t243 = T::from_f64(0.8660254037844386) * (k[0] * (t4 * t96)) + k[0] * t237;
-        let t244 = t243 - t242 - t196 - t196 - t196;
-        let t245 = t68 * t52;
-        let t246 = t78 * t245;
-        let t247 = t66 * t245;
-        let t248 = t74 * t245;
-        let t249 = t93 * t246 + t96 * t247 + t98 * t248;
-        let t250 = T::from_f64(0.5) * (T::from_f64(2.0) * -t249) - k[66] * t246;
-        let t251 = T::from_f64(0.8660254037844386) * t248;
-        let t252 = T::from_f64(0.5) * t247;
-        let t253 = t251 - t252;
-        let t254 = t105 * t253;
-        let t255 = t108 * (t106 * t253);
-        let t256 = t251 + t252;
-        let t257 = t134 * -t256;
-        let t258 = t137 * (t135 * t256);
-        let t259 = T::from_f64(1.0) / (t206 + t34 * (t208 - t207));
-        let t260 = k[0] * (s.thdd[2] * t259);
-        let t261 = t259 * t259;
-        let t262 = t70 * t261;
-        let t263 = t34 * t262;
-        let t264 = k[0] * (s.thd[2] * t263);
-        let t265 = t75 * t261;
-        let t266 = t8 * t265;
-        let t267 = t70 * t266;
-        let t268 = k[0] * (t34 * t267);
-        let t269 = t8 * t70;
-        let t270 = s.thd[2] * t265;
-        let t271 = k[0] * (t55 * t270);
-        let t272 = t79 * (t9 * t265);
-        let t273 = t75 * t266;
-        let t274 = k[0] * (t55 * t267);
-        let t275 = t55 * t262;
-        let t276 = k[0] * (t34 * t270 + s.thd[2] * t275);
-        let t277 = t160 * t247;
-        let t278 = t160 * (t34 * t277);
-        let t279 = s.thd[0] * t278;
-        let t280 = t34 * t278;
-        let t281 = t165 * t280;
-        let t282 = t160 * t246;
+        let t234 = t0 * t207;
+        let t235 = t1 * t91;
+        let t236 = s.thdd[1] * k[25] + t179 * t193;
+        let t237 = t182 * t193;
+        let t238 = t184 * t192;
+        let t239 = t186 * t191;
+        let t240 = T::from_f64(0.5) * (k[0] * (t0 * t96));
+        let t241 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t94)) + k[0] * t235;
+        let t242 = t241 - t240 - t194 - t194 - t194;
+        let t243 = t33 * t64;
+        let t244 = t76 * t243;
+        let t245 = t62 * t243;
+        let t246 = t72 * t243;
+        let t247 = t91 * t244 + t94 * t245 + t96 * t246;
+        let t248 = T::from_f64(0.5) * (T::from_f64(2.0) * -t247) - k[66] * t244;
+        let t249 = T::from_f64(0.8660254037844386) * t246;
+        let t250 = T::from_f64(0.5) * t245;
+        let t251 = t249 - t250;
+        let t252 = t103 * t251;
+        let t253 = t106 * (t104 * t251);
+        let t254 = t249 + t250;
+        let t255 = t132 * -t254;
+        let t256 = t135 * (t133 * t254);
+        let t257 = T::from_f64(1.0) / (t204 + t36 * (t206 - t205));
+        let t258 = k[0] * (s.thdd[2] * t257);
+        let t259 = t257 * t257;
+        let t260 = t66 * t259;
+        let t261 = t36 * t260;
+        let t262 = k[0] * (s.thd[2] * t261);
+        let t263 = t73 * t259;
+        let t264 = t5 * t263;
+        let t265 = t66 * t264;
+        let t266 = t36 * t265;
+        let t267 = t5 * t66;
+        let t268 = s.thd[2] * t263;
+        let t269 = k[0] * (t51 * t268);
+        let t270 = t77 * (t6 * t263);
+        let t271 = t73 * t264;
+        let t272 = k[0] * (t51 * t265);
+        let t273 = t51 * t260;
+        let t274 = k[0] * (t36 * t268 + s.thd[2] * t273);
+        let t275 = t158 * t245;
+        let t276 = t158 * (t36 * t275);
+        let t277 = s.thd[0] * t276;
+        let t278 = t36 * t276;
+        let t279 = t163 * t278;
+        let t280 = t158 * t244;
+        let t281 = s.thd[0] * t280;
+        let t282 = t158 * t246;
         let t283 = s.thd[0] * t282;
-        let t284 = t160 * t248;
-        let t285 = s.thd[0] * t284;
-        let t286 = t8 * t259;
-        let t287 = t9 * t93;
-        let t288 = s.thdd[2] * k[25] + t181 * t248;
-        let t289 = t184 * t248;
-        let t290 = s.thdd[2] * k[23] + t186 * t247;
-        let t291 = t188 * t246;
-        let t292 = T::from_f64(0.8660254037844386) * (k[0] * (t8 * t96))
-            + T::from_f64(0.5) * (k[0] * (t8 * t98));
-        let t293 = k[0] * t287;
-        let t294 = t293 - t292 - t249 - t249 - t249;
-        let out_y1_1 = t101;
-        let out_y1_2 = t101;
+        let t284 = t5 * t257;
+        let t285 = t6 * t91;
+        let t286 = s.thdd[2] * k[25] + t179 * t246;
+        let t287 = t182 * t246;
+        let t288 = s.thdd[2] * k[23] + t184 * t245;
+        let t289 = t186 * t244;
+        let t290 = T::from_f64(0.8660254037844386) * (k[0] * (t5 * t94))
+            + T::from_f64(0.5) * (k[0] * (t5 * t96));
+        let t291 = k[0] * t285;
+        let t292 = t291 - t290 - t247 - t247 - t247;
+        let out_y1_1 = t99;
+        let out_y1_2 = t99;
         let out_y1_3 = T::from_f64(0.0);
-        let out_y1_4 = k[76] * t1;
+        let out_y1_4 = k[76] * t4;
         let out_y1_5 = s.thdd[0];
         let out_y1_6 = s.thdd[0];
         let out_y1_7 = s.thdd[0];
         let out_y1_8 = k[73]
             * (k[73]
                 * (T::from_f64(0.5)
-                    * (t109 * (t110 * t99 - t111 * t97 - t113 * t95)
-                        + t119 * (t107 * t123)
-                        + t107 * (t124 * t99 - t125 * t97 - t127 * t95) + t128 * t129
-                        + t130 * (t109 * t123 - t114 * t129)
-                        + t138 * (t139 * t99 - t140 * t97 - t142 * t95)
-                        + t150 * (t136 * t152)
-                        + t136 * (t153 * t99 - t154 * t97 - t156 * t95) - t157 * t158
-                        + t159 * (t138 * t152 + t143 * t158)
-                        + k[53] * (T::from_f64(2.0) * (s.thd[0] * t163))
-                        + k[74] * (T::from_f64(2.0) * (t164 * t163))
-                        + T::from_f64(4.0) * t167
+                    * (t107 * (t108 * t97 - t109 * t95 - t111 * t93)
+                        + t117 * (t105 * t121)
+                        + t105 * (t122 * t97 - t123 * t95 - t125 * t93) + t126 * t127
+                        + t128
+                            * (t107 * t121 + t105 * (t102 * (t119 + t120 - t118))
+                                - t112 * t127)
+                        + t136 * (t137 * t97 - t138 * t95 - t140 * t93)
+                        + t148 * (t134 * t150)
+                        + t134 * (t151 * t97 - t152 * t95 - t154 * t93) - t155 * t156
+                        + t157
+                            * (t136 * t150 + t134 * (t131 * (t149 - t149)) + t141 * t156)
+                        + k[53] * (T::from_f64(2.0) * (s.thd[0] * t161))
+                        + k[74] * (T::from_f64(2.0) * (t162 * t161))
+                        + T::from_f64(4.0) * t165
                         + k[74]
-                            * (k[0] * (s.thdd[0] * t160) - t168 * t169 + t76 * t170
-                                - t171 * t172 - t80 * t173)
+                            * (k[0] * (s.thdd[0] * t158) - t166 * t167 + t74 * t168
+                                - t169 * t170 - t78 * t171)
                         + T::from_f64(2.0)
-                            * (t174 * t162 - t93 * t169 + t96 * (t166 - t161)
-                                - t98 * t172 + k[0] * (t160 * t175)
+                            * (t172 * t160 - t91 * t167 + t94 * (t164 - t159)
+                                - t96 * t170 + k[0] * (t158 * t173)
                                 + T::from_f64(2.0)
-                                    * (t167
-                                        + (k[0] * (t164 * t176) - (t177 * t169 + t178 * t172)
-                                            - t167))
+                                    * (t165
+                                        + (k[0] * (t162 * t174) - (t175 * t167 + t176 * t170)
+                                            - t165))
                                 + k[74]
-                                    * (k[0] * (s.thd[0] * t176) - (t179 * t170 + t180 * t173))))
+                                    * (k[0] * (s.thd[0] * t174) - (t177 * t168 + t178 * t171))))
                     * T::from_f64(0.3333333333333333)))
-            + (s.thdd[0] * k[53] - t1 * k[77]);
+            + (s.thdd[0] * k[53] - t4 * k[77]);
         let out_y1_9 = k[78]
-            * (k[66] * (t2 - (t95 + t95) - t95) - k[25] * t182 - k[0] * t185
-                - k[23] * t187 - k[0] * t189 - s.thdd[0] * k[53]
-                - T::from_f64(2.0) * (T::from_f64(0.5) * t190));
+            * (k[66] * (t11 - (t93 + t93) - t93) - k[25] * t180 - k[0] * t183
+                - k[23] * t185 - k[0] * t187 - s.thdd[0] * k[53]
+                - T::from_f64(2.0) * (T::from_f64(0.5) * t188));
         let out_y1_10 = T::from_f64(0.5)
             * (k[78]
-                * (t182 * k[79] + t191 * k[78] + t185 * k[80] + t187 * k[81]
-                    + t189 * k[80]
-                    + k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t187)))
+                * (t180 * k[79] + t189 * k[78] + t183 * k[80] + t185 * k[81]
+                    + t187 * k[80]
+                    + k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t185)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[78] * t189)
-                                + T::from_f64(0.5) * (k[78] * t185)))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t191))
-                    + k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t182)))));
+                            * (T::from_f64(0.5) * (k[78] * t187 + k[78] * t183)))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t189))
+                    + k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t180)))));
         let out_y1_11 = T::from_f64(0.0);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
@@ -6425,10 +6441,10 @@ impl<T: Real> PaperForm<T> {
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t197;
-        let out_y2_2 = t197;
+        let out_y2_1 = t195;
+        let out_y2_2 = t195;
         let out_y2_3 = T::from_f64(0.0);
-        let out_y2_4 = k[76] * t5;
+        let out_y2_4 = k[76] * t1;
         let out_y2_5 = s.thdd[1];
         let out_y2_6 = s.thdd[1];
         let out_y2_7 = s.thdd[1];
@@ -6436,69 +6452,75 @@ impl<T: Real> PaperForm<T> {
             * (k[73]
                 * (T::from_f64(0.3333333333333333)
                     * (T::from_f64(0.5)
-                        * (t109 * (t110 * t195 - t111 * t194 - t113 * t193)
-                            + t119 * (t107 * t201)
-                            + t107 * (t124 * t195 - t125 * t194 - t127 * t193)
-                            + t128 * t202 + t130 * (t109 * t201 - t114 * t202)
-                            + t138 * (t139 * t195 - t140 * t194 - t142 * t193)
-                            + t150 * (t136 * t204)
-                            + t136 * (t153 * t195 - t154 * t194 - t156 * t193)
-                            - t157 * t205 + t159 * (t138 * t204 + t143 * t205)
-                            + k[75] * (T::from_f64(0.8660254037844386) * t210)
+                        * (t107 * (t108 * t193 - t109 * t192 - t111 * t191)
+                            + t117 * (t105 * t199)
+                            + t105 * (t122 * t193 - t123 * t192 - t125 * t191)
+                            + t126 * t200
+                            + t128
+                                * (t107 * t199 + t105 * (t102 * (t197 + t198 - t196))
+                                    - t112 * t200)
+                            + t136 * (t137 * t193 - t138 * t192 - t140 * t191)
+                            + t148 * (t134 * t202)
+                            + t134 * (t151 * t193 - t152 * t192 - t154 * t191)
+                            - t155 * t203
+                            + t157
+                                * (t136 * t202 + t134 * (t131 * (t201 - t201))
+                                    + t141 * t203)
+                            + k[75] * (T::from_f64(0.8660254037844386) * t208)
                             + T::from_f64(0.5)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t214)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t212)
                                     + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * (k[0] * (t215 * t213))
-                                            + k[0] * (t87 * t213) - T::from_f64(0.5) * t219)
-                                    + k[0] * (T::from_f64(0.5) * t214))
+                                        * (T::from_f64(0.8660254037844386) * (k[0] * (t213 * t211))
+                                            + k[0] * (t85 * t211) - T::from_f64(0.5) * t217)
+                                    + k[0] * (T::from_f64(0.5) * t212))
                             + T::from_f64(1.4999999999999998)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t221)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t219)
                                     + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * t222
-                                            + k[0] * (t55 * t223)
-                                            - T::from_f64(0.5) * (k[0] * (t55 * t224)))
-                                    + k[0] * (T::from_f64(0.5) * t221))
+                                        * (T::from_f64(0.8660254037844386) * t220
+                                            + k[0] * (t51 * t221)
+                                            - T::from_f64(0.5) * (k[0] * (t51 * t222)))
+                                    + k[0] * (T::from_f64(0.5) * t219))
                             + T::from_f64(0.8660254037844386)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t226)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t224)
                                     + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * t219
-                                            + (T::from_f64(0.8660254037844386) * (k[0] * (t215 * t225))
-                                                + k[0] * (t87 * t225 + t34 * t223))
-                                            - T::from_f64(0.5) * (k[0] * (t34 * t224))
-                                            - T::from_f64(0.5) * t222)
-                                    + k[0] * (T::from_f64(0.5) * t226))
-                            + k[0] * (T::from_f64(0.5) * t210)
-                            + k[53] * (T::from_f64(2.0) * (s.thd[0] * t229))
-                            + k[74] * (T::from_f64(2.0) * (t164 * t229))
-                            + T::from_f64(4.0) * t231
+                                        * (T::from_f64(0.8660254037844386) * t217
+                                            + (T::from_f64(0.8660254037844386) * (k[0] * (t213 * t223))
+                                                + k[0] * (t85 * t223 + t36 * t221))
+                                            - T::from_f64(0.5) * (k[0] * (t36 * t222))
+                                            - T::from_f64(0.5) * t220)
+                                    + k[0] * (T::from_f64(0.5) * t224))
+                            + k[0] * (T::from_f64(0.5) * t208)
+                            + k[53] * (T::from_f64(2.0) * (s.thd[0] * t227))
+                            + k[74] * (T::from_f64(2.0) * (t162 * t227))
+                            + T::from_f64(4.0) * t229
                             + k[74]
-                                * (t76 * t233 - t168 * t232 - t171 * t234 - t80 * t235)
+                                * (t74 * t231 - t166 * t230 - t169 * t232 - t78 * t233)
                             + T::from_f64(2.0)
-                                * (t174 * t228 - t93 * t232 + t96 * (t230 - t227)
-                                    - t98 * t234 - T::from_f64(0.5) * (k[0] * (t98 * t236))
-                                    + T::from_f64(0.8660254037844386) * (k[0] * (t96 * t236))
-                                    + k[0] * (t209 * t237)
+                                * (t172 * t226 - t91 * t230 + t94 * (t228 - t225)
+                                    - t96 * t232 - T::from_f64(0.5) * (k[0] * (t96 * t234))
+                                    + T::from_f64(0.8660254037844386) * (k[0] * (t94 * t234))
+                                    + k[0] * (t207 * t235)
                                     + T::from_f64(2.0)
-                                        * (t231 - (t177 * t232 + t178 * t234 + t231))
-                                    - k[74] * (t179 * t233 + t180 * t235))))))
-            + (s.thdd[1] * k[53] - t5 * k[77]);
+                                        * (t229 - (t175 * t230 + t176 * t232 + t229))
+                                    - k[74] * (t177 * t231 + t178 * t233))))))
+            + (s.thdd[1] * k[53] - t1 * k[77]);
         let out_y2_9 = k[78]
-            * (k[66] * (k[0] * t5 - (t193 + t193) - t193) - k[25] * t238 + k[0] * t239
-                - k[23] * t240 - s.thdd[1] * k[82] - k[0] * t241 - s.thdd[1] * k[82]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t242 - t243))
+            * (k[66] * (k[0] * t1 - (t191 + t191) - t191) - k[25] * t236 + k[0] * t237
+                - k[23] * t238 - s.thdd[1] * k[82] - k[0] * t239 - s.thdd[1] * k[82]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t240 - t241))
                 - s.thdd[1] * k[83]);
         let out_y2_10 = T::from_f64(0.5)
             * (k[78]
-                * (k[78] * t244 + k[79] * t238 - k[80] * t239 + k[81] * t240
-                    + s.thdd[1] * k[84] + k[80] * t241
+                * (k[78] * t242 + k[79] * t236 - k[80] * t237 + k[81] * t238
+                    + s.thdd[1] * k[84] + k[80] * t239
                     + k[23]
                         * (s.thdd[1] * k[81]
-                            + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t240)))
+                            + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t238)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[78] * (t241 - t239))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t244))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[85] * t238)))));
+                            * (T::from_f64(0.5) * (k[78] * (t239 - t237))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t242))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[85] * t236)))));
         let out_y2_11 = T::from_f64(0.0);
         let out_y2_12 = T::from_f64(0.0);
         let out_y2_13 = s.thd[1];
@@ -6506,10 +6528,10 @@ impl<T: Real> PaperForm<T> {
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t250;
-        let out_y3_2 = t250;
+        let out_y3_1 = t248;
+        let out_y3_2 = t248;
         let out_y3_3 = T::from_f64(0.0);
-        let out_y3_4 = k[76] * t9;
+        let out_y3_4 = k[76] * t6;
         let out_y3_5 = s.thdd[2];
         let out_y3_6 = s.thdd[2];
         let out_y3_7 = s.thdd[2];
@@ -6517,67 +6539,73 @@ impl<T: Real> PaperForm<T> {
             * (k[73]
                 * (T::from_f64(0.3333333333333333)
                     * (T::from_f64(0.5)
-                        * (t109 * (t110 * t248 - t111 * t247 - t113 * t246)
-                            + t119 * (t107 * t254)
-                            + t107 * (t124 * t248 - t125 * t247 - t127 * t246)
-                            + t128 * t255 + t130 * (t109 * t254 - t114 * t255)
-                            + t138 * (t139 * t248 - t140 * t247 - t142 * t246)
-                            + t150 * (t136 * t257)
-                            + t136 * (t153 * t248 - t154 * t247 - t156 * t246)
-                            - t157 * t258 + t159 * (t138 * t257 + t143 * t258)
-                            + k[75] * (T::from_f64(0.8660254037844386) * t260)
+                        * (t107 * (t108 * t246 - t109 * t245 - t111 * t244)
+                            + t117 * (t105 * t252)
+                            + t105 * (t122 * t246 - t123 * t245 - t125 * t244)
+                            + t126 * t253
+                            + t128
+                                * (t107 * t252 + t105 * (t102 * (t250 + t251 - t249))
+                                    - t112 * t253)
+                            + t136 * (t137 * t246 - t138 * t245 - t140 * t244)
+                            + t148 * (t134 * t255)
+                            + t134 * (t151 * t246 - t152 * t245 - t154 * t244)
+                            - t155 * t256
+                            + t157
+                                * (t136 * t255 + t134 * (t131 * (t254 - t254))
+                                    + t141 * t256)
+                            + k[75] * (T::from_f64(0.8660254037844386) * t258)
                             + T::from_f64(0.5)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t264)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t262)
                                     + T::from_f64(2.0)
-                                        * (k[0] * (t91 * t263) - T::from_f64(0.5) * t268
-                                            - T::from_f64(0.8660254037844386) * (k[0] * (t269 * t263)))
-                                    + k[0] * (T::from_f64(0.5) * t264))
+                                        * (k[0] * (t89 * t261) - T::from_f64(0.5) * (k[0] * t266)
+                                            - T::from_f64(0.8660254037844386) * (k[0] * (t267 * t261)))
+                                    + k[0] * (T::from_f64(0.5) * t262))
                             + T::from_f64(1.4999999999999998)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t271)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t269)
                                     + T::from_f64(2.0)
-                                        * (k[0] * (t55 * t272)
-                                            - T::from_f64(0.5) * (k[0] * (t55 * t273))
-                                            - T::from_f64(0.8660254037844386) * t274)
-                                    + k[0] * (T::from_f64(0.5) * t271))
+                                        * (k[0] * (t51 * t270)
+                                            - T::from_f64(0.5) * (k[0] * (t51 * t271))
+                                            - T::from_f64(0.8660254037844386) * t272)
+                                    + k[0] * (T::from_f64(0.5) * t269))
                             + T::from_f64(0.8660254037844386)
                                 * (T::from_f64(2.0)
-                                    * (T::from_f64(0.5) * t274
-                                        + (T::from_f64(0.5) * (k[0] * (t34 * t273))
+                                    * (T::from_f64(0.5) * t272
+                                        + (T::from_f64(0.5) * (k[0] * (t36 * t271))
                                             + (T::from_f64(0.8660254037844386)
-                                                * (k[0] * (t269 * t275) + t268)
-                                                - k[0] * (t91 * t275 + t34 * t272))))
-                                    - k[75] * (T::from_f64(0.8660254037844386) * t276)
-                                    - k[0] * (T::from_f64(0.5) * t276))
-                            + k[0] * (T::from_f64(0.5) * t260)
-                            + k[53] * (T::from_f64(2.0) * (s.thd[0] * t279))
-                            + k[74] * (T::from_f64(2.0) * (t164 * t279))
-                            + T::from_f64(4.0) * t281
+                                                * (k[0] * (t267 * t273 + t266))
+                                                - k[0] * (t89 * t273 + t36 * t270))))
+                                    - k[75] * (T::from_f64(0.8660254037844386) * t274)
+                                    - k[0] * (T::from_f64(0.5) * t274))
+                            + k[0] * (T::from_f64(0.5) * t258)
+                            + k[53] * (T::from_f64(2.0) * (s.thd[0] * t277))
+                            + k[74] * (T::from_f64(2.0) * (t162 * t277))
+                            + T::from_f64(4.0) * t279
                             + k[74]
-                                * (t76 * t283 - t168 * t282 - t171 * t284 - t80 * t285)
+                                * (t74 * t281 - t166 * t280 - t169 * t282 - t78 * t283)
                             + T::from_f64(2.0)
-                                * (t174 * t278 - t93 * t282 + t96 * (t280 - t277)
-                                    - t98 * t284 - T::from_f64(0.5) * (k[0] * (t98 * t286))
-                                    - T::from_f64(0.8660254037844386) * (k[0] * (t96 * t286))
-                                    + k[0] * (t259 * t287)
+                                * (t172 * t276 - t91 * t280 + t94 * (t278 - t275)
+                                    - t96 * t282 - T::from_f64(0.5) * (k[0] * (t96 * t284))
+                                    - T::from_f64(0.8660254037844386) * (k[0] * (t94 * t284))
+                                    + k[0] * (t257 * t285)
                                     + T::from_f64(2.0)
-                                        * (t281 - (t177 * t282 + t178 * t284 + t281))
-                                    - k[74] * (t179 * t283 + t180 * t285))))))
-            + (s.thdd[2] * k[53] - t9 * k[77]);
+                                        * (t279 - (t175 * t280 + t176 * t282 + t279))
+                                    - k[74] * (t177 * t281 + t178 * t283))))))
+            + (s.thdd[2] * k[53] - t6 * k[77]);
         let out_y3_9 = k[78]
-            * (k[66] * (k[0] * t9 - (t246 + t246) - t246) - k[25] * t288 + k[0] * t289
-                - k[23] * t290 - k[0] * t291 - s.thdd[2] * k[82]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t292 - t293))
+            * (k[66] * (k[0] * t6 - (t244 + t244) - t244) - k[25] * t286 + k[0] * t287
+                - k[23] * t288 - k[0] * t289 - s.thdd[2] * k[82]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t290 - t291))
                 - s.thdd[2] * k[83]);
         let out_y3_10 = T::from_f64(0.5)
             * (k[78]
-                * (k[78] * t294 + k[79] * t288 - k[80] * t289 + k[81] * t290
-                    + k[80] * t291
-                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[85] * t290)))
+                * (k[78] * t292 + k[79] * t286 - k[80] * t287 + k[81] * t288
+                    + k[80] * t289
+                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[85] * t288)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[78] * (t291 - t289))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t294))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[85] * t288)))));
+                            * (T::from_f64(0.5) * (k[78] * (t289 - t287))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t292))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[85] * t286)))));
         let out_y3_11 = T::from_f64(0.0);
         let out_y3_12 = T::from_f64(0.0);
         let out_y3_13 = T::from_f64(0.0);
@@ -6585,9 +6613,9 @@ impl<T: Real> PaperForm<T> {
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_gram_z = t20;
-        let out_height = t31;
-        let out_det_phi_x = t51;
+        let out_gram_z = t19 * t20;
+        let out_height = t30;
+        let out_det_phi_x = -t35;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -6686,7 +6714,8 @@ impl<T: Real> PaperForm<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn regressor_mixed(&self, s: &MixedState<T>) -> Result<[T; 51], Error> {
         let k = &self.k;

@@ -134,7 +134,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
         if !(s.xd[0].is_finite() && s.xd[1].is_finite() && s.xd[2].is_finite()) {
@@ -236,7 +237,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_mixed_with_force(
         &self,
@@ -354,7 +356,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
@@ -364,109 +367,110 @@ impl<T: Real> Simplified<T> {
         let t3 = s.th[1].sin();
         let t4 = s.th[1].cos();
         let t5 = k[20] + k[0] * t4;
-        let t6 = -(T::from_f64(0.5) * t5) - t2;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = k[20] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t5;
-        let t12 = -(T::from_f64(0.5) * t9) - t2;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t3;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
+        let t6 = T::from_f64(0.8660254037844386) * t5;
+        let t7 = k[0] * t0;
+        let t8 = s.th[2].sin();
+        let t9 = s.th[2].cos();
+        let t10 = t7 - k[0] * t8;
+        let t11 = k[20] + k[0] * t9;
+        let t12 = T::from_f64(0.8660254037844386) * t11;
+        let t13 = t7 - k[0] * t3;
+        let t14 = t6 * t10 + t12 * t13;
+        let t15 = -(T::from_f64(0.5) * t11) - t2;
+        let t16 = -(T::from_f64(0.5) * t5) - t2;
+        let t17 = t13 * t15 - t16 * t10;
+        let t18 = -(t12 * t16) - t6 * t15;
+        let t19 = t18 * t18;
+        let t20 = t14 * t14 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t2 + t33;
-        let t35 = k[10] + k[0] * t34;
-        let t36 = t30 - t13 * t32;
-        let t37 = t36 - t15;
-        let t38 = t0 * t35 + k[0] * (t1 * t37);
-        let t39 = t29 - t19 * t32;
-        let t40 = t39 - t11;
-        let t41 = t36 - t16;
-        let t42 = t36 - t17;
-        let t43 = t10 + t39;
-        let t44 = t40 * t41 - t42 * t43;
-        let t45 = t33 - t12;
-        let t46 = t33 - t6;
-        let t47 = t42 * t45 - t46 * t41;
-        let t48 = t46 * t43 - t40 * t45;
-        let t49 = t33 * t44 + t39 * t47 + t36 * t48;
-        let t50 = T::from_f64(1.0) / t49;
-        let t51 = s.thd[0] * t38;
-        let t52 = t33 * t41 - t36 * t45;
-        let t53 = k[10] - k[15] * t34;
-        let t54 = k[13] * t39;
+        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
+        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
+        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = k[18] * (t20 * t20);
+        let t29 = t6 * t25 - t12 * t26;
+        let t30 = t13 * t25 + t10 * t26;
+        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
+        let t32 = t28 - t31;
+        let t33 = (t20 * t32).sqrt() * t18.sign();
+        let t34 = t21 * t33;
+        let t35 = t21 * (t27 - t14 * t34);
+        let t36 = t2 + t35;
+        let t37 = k[10] + k[0] * t36;
+        let t38 = t21 * (t30 - t18 * t34);
+        let t39 = t38 - t7;
+        let t40 = t0 * t37 + k[0] * (t1 * t39);
+        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
+        let t42 = t21 * (t29 - t17 * t34);
+        let t43 = t42 - t6;
+        let t44 = t38 - t10;
+        let t45 = t38 - t13;
+        let t46 = t12 + t42;
+        let t47 = t43 * t44 - t45 * t46;
+        let t48 = t35 - t15;
+        let t49 = t35 - t16;
+        let t50 = t45 * t48 - t49 * t44;
+        let t51 = s.thd[0] * t40;
+        let t52 = t35 * t44 - t38 * t48;
+        let t53 = k[10] - k[15] * t36;
+        let t54 = k[13] * t42;
         let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t37);
+        let t56 = t3 * t55 + k[0] * (t4 * t39);
         let t57 = s.thd[1] * t56;
-        let t58 = t36 * t46 - t33 * t42;
+        let t58 = t38 * t49 - t35 * t45;
         let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t37);
+        let t60 = t8 * t59 + k[0] * (t9 * t39);
         let t61 = s.thd[2] * t60;
-        let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t43 - t39 * t41;
-        let t64 = t39 * t42 - t36 * t40;
-        let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
+        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t38 * t46 - t42 * t44;
+        let t64 = t42 * t45 - t38 * t43;
+        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
         let t66 = s.thd[0] * t0;
-        let t67 = t39 * t45 - t33 * t43;
-        let t68 = t33 * t40 - t39 * t46;
-        let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
-            + (s.thdd[0] * t38
+        let t67 = t49 * t46 - t43 * t48;
+        let t68 = t42 * t48 - t35 * t46;
+        let t69 = t35 * t43 - t42 * t49;
+        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
+        let t71 = s.thd[0] * t1;
+        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70)
+            + (s.thdd[0] * t40
                 + s.thd[0]
-                    * (t70 * t35 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t37)));
-        let t72 = s.thd[1] * t3;
-        let t73 = s.thd[1] * t4;
-        let t74 = k[13] * t62;
-        let t75 = k[15] * t65;
-        let t76 = t65 * (t65 - t72 * k[15]) + t62 * (t72 * k[13] + t62)
-            + t69 * (t73 * k[0] + t69)
+                    * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39)));
+        let t73 = s.thd[1] * t3;
+        let t74 = s.thd[1] * t4;
+        let t75 = k[13] * t62;
+        let t76 = k[15] * t65;
+        let t77 = t65 * (t65 - t73 * k[15]) + t62 * (t73 * k[13] + t62)
+            + t70 * (t74 * k[0] + t70)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t3 * (t74 - t75) + k[0] * (t4 * t69 - t72 * t37)));
-        let t77 = s.thd[2] * t7;
+                    * (t74 * t55 + t3 * (t75 - t76) + k[0] * (t4 * t70 - t73 * t39)));
         let t78 = s.thd[2] * t8;
-        let t79 = t65 * (t65 - t77 * k[15]) + t62 * (t62 - t77 * k[13])
-            + t69 * (t78 * k[0] + t69)
+        let t79 = s.thd[2] * t9;
+        let t80 = t65 * (t65 - t78 * k[15]) + t62 * (t62 - t78 * k[13])
+            + t70 * (t79 * k[0] + t70)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t37)));
-        let t80 = t50 * (-(t44 * t71) - t63 * t76 - t64 * t79);
-        let t81 = k[16] * t80;
-        let t82 = t50 * (-(t47 * t71) - t52 * t76 - t58 * t79);
-        let t83 = k[16] * t82;
-        let t84 = t50 * (-(t48 * t71) - t67 * t76 - t68 * t79);
-        let t85 = k[17] + k[16] * t84;
+                    * (t79 * t59 + t8 * (-t76 - t75) + k[0] * (t9 * t70 - t78 * t39)));
+        let t81 = t41 * (-(t47 * t72) - t63 * t77 - t64 * t80);
+        let t82 = k[16] * t81;
+        let t83 = t41 * (-(t50 * t72) - t52 * t77 - t58 * t80);
+        let t84 = k[16] * t83;
+        let t85 = t41 * (-(t67 * t72) - t68 * t77 - t69 * t80);
+        let t86 = k[17] + k[16] * t85;
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            - t38 * (t50 * (t44 * t81 + t47 * t83 + t48 * t85))
+            - t40 * (t41 * (t47 * t82 + t50 * t84 + t67 * t86))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
         let out_tau2 = s.thdd[1] * k[7] - t4 * k[8]
-            - t56 * (t50 * (t63 * t81 + t52 * t83 + t67 * t85))
+            - t56 * (t41 * (t63 * t82 + t52 * t84 + t68 * t86))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = s.thdd[2] * k[7] - t8 * k[8]
-            - t60 * (t50 * (t64 * t81 + t58 * t83 + t68 * t85))
+        let out_tau3 = s.thdd[2] * k[7] - t9 * k[8]
+            - t60 * (t41 * (t64 * t82 + t58 * t84 + t69 * t86))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t20;
-        let out_height = t31;
-        let out_det_phi_x = t49;
+        let out_gram_z = t19 * t20;
+        let out_height = t32;
+        let out_det_phi_x = -t34;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -496,7 +500,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_joint_and_cartesian(
         &self,
@@ -509,109 +514,110 @@ impl<T: Real> Simplified<T> {
         let t3 = s.th[1].sin();
         let t4 = s.th[1].cos();
         let t5 = k[20] + k[0] * t4;
-        let t6 = -(T::from_f64(0.5) * t5) - t2;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = k[20] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t5;
-        let t12 = -(T::from_f64(0.5) * t9) - t2;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t3;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
+        let t6 = T::from_f64(0.8660254037844386) * t5;
+        let t7 = k[0] * t0;
+        let t8 = s.th[2].sin();
+        let t9 = s.th[2].cos();
+        let t10 = t7 - k[0] * t8;
+        let t11 = k[20] + k[0] * t9;
+        let t12 = T::from_f64(0.8660254037844386) * t11;
+        let t13 = t7 - k[0] * t3;
+        let t14 = t6 * t10 + t12 * t13;
+        let t15 = -(T::from_f64(0.5) * t11) - t2;
+        let t16 = -(T::from_f64(0.5) * t5) - t2;
+        let t17 = t13 * t15 - t16 * t10;
+        let t18 = -(t12 * t16) - t6 * t15;
+        let t19 = t18 * t18;
+        let t20 = t14 * t14 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t2 + t33;
-        let t35 = k[10] + k[0] * t34;
-        let t36 = t30 - t13 * t32;
-        let t37 = t36 - t15;
-        let t38 = t0 * t35 + k[0] * (t1 * t37);
-        let t39 = t29 - t19 * t32;
-        let t40 = t39 - t11;
-        let t41 = t36 - t16;
-        let t42 = t36 - t17;
-        let t43 = t10 + t39;
-        let t44 = t40 * t41 - t42 * t43;
-        let t45 = t33 - t12;
-        let t46 = t33 - t6;
-        let t47 = t42 * t45 - t46 * t41;
-        let t48 = t46 * t43 - t40 * t45;
-        let t49 = t33 * t44 + t39 * t47 + t36 * t48;
-        let t50 = T::from_f64(1.0) / t49;
-        let t51 = s.thd[0] * t38;
-        let t52 = t33 * t41 - t36 * t45;
-        let t53 = k[10] - k[15] * t34;
-        let t54 = k[13] * t39;
+        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
+        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
+        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = k[18] * (t20 * t20);
+        let t29 = t6 * t25 - t12 * t26;
+        let t30 = t13 * t25 + t10 * t26;
+        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
+        let t32 = t28 - t31;
+        let t33 = (t20 * t32).sqrt() * t18.sign();
+        let t34 = t21 * t33;
+        let t35 = t21 * (t27 - t14 * t34);
+        let t36 = t2 + t35;
+        let t37 = k[10] + k[0] * t36;
+        let t38 = t21 * (t30 - t18 * t34);
+        let t39 = t38 - t7;
+        let t40 = t0 * t37 + k[0] * (t1 * t39);
+        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
+        let t42 = t21 * (t29 - t17 * t34);
+        let t43 = t42 - t6;
+        let t44 = t38 - t10;
+        let t45 = t38 - t13;
+        let t46 = t12 + t42;
+        let t47 = t43 * t44 - t45 * t46;
+        let t48 = t35 - t15;
+        let t49 = t35 - t16;
+        let t50 = t45 * t48 - t49 * t44;
+        let t51 = s.thd[0] * t40;
+        let t52 = t35 * t44 - t38 * t48;
+        let t53 = k[10] - k[15] * t36;
+        let t54 = k[13] * t42;
         let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t37);
+        let t56 = t3 * t55 + k[0] * (t4 * t39);
         let t57 = s.thd[1] * t56;
-        let t58 = t36 * t46 - t33 * t42;
+        let t58 = t38 * t49 - t35 * t45;
         let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t37);
+        let t60 = t8 * t59 + k[0] * (t9 * t39);
         let t61 = s.thd[2] * t60;
-        let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t43 - t39 * t41;
-        let t64 = t39 * t42 - t36 * t40;
-        let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
+        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t38 * t46 - t42 * t44;
+        let t64 = t42 * t45 - t38 * t43;
+        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
         let t66 = s.thd[0] * t0;
-        let t67 = t39 * t45 - t33 * t43;
-        let t68 = t33 * t40 - t39 * t46;
-        let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
-            + (s.thdd[0] * t38
+        let t67 = t49 * t46 - t43 * t48;
+        let t68 = t42 * t48 - t35 * t46;
+        let t69 = t35 * t43 - t42 * t49;
+        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
+        let t71 = s.thd[0] * t1;
+        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70)
+            + (s.thdd[0] * t40
                 + s.thd[0]
-                    * (t70 * t35 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t37)));
-        let t72 = s.thd[1] * t3;
-        let t73 = s.thd[1] * t4;
-        let t74 = k[13] * t62;
-        let t75 = k[15] * t65;
-        let t76 = t65 * (t65 - t72 * k[15]) + t62 * (t72 * k[13] + t62)
-            + t69 * (t73 * k[0] + t69)
+                    * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39)));
+        let t73 = s.thd[1] * t3;
+        let t74 = s.thd[1] * t4;
+        let t75 = k[13] * t62;
+        let t76 = k[15] * t65;
+        let t77 = t65 * (t65 - t73 * k[15]) + t62 * (t73 * k[13] + t62)
+            + t70 * (t74 * k[0] + t70)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t3 * (t74 - t75) + k[0] * (t4 * t69 - t72 * t37)));
-        let t77 = s.thd[2] * t7;
+                    * (t74 * t55 + t3 * (t75 - t76) + k[0] * (t4 * t70 - t73 * t39)));
         let t78 = s.thd[2] * t8;
-        let t79 = t65 * (t65 - t77 * k[15]) + t62 * (t62 - t77 * k[13])
-            + t69 * (t78 * k[0] + t69)
+        let t79 = s.thd[2] * t9;
+        let t80 = t65 * (t65 - t78 * k[15]) + t62 * (t62 - t78 * k[13])
+            + t70 * (t79 * k[0] + t70)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t37)));
-        let t80 = t50 * (-(t44 * t71) - t63 * t76 - t64 * t79);
-        let t81 = k[16] * t80;
-        let t82 = t50 * (-(t47 * t71) - t52 * t76 - t58 * t79);
-        let t83 = k[16] * t82;
-        let t84 = t50 * (-(t48 * t71) - t67 * t76 - t68 * t79);
-        let t85 = k[17] + k[16] * t84;
+                    * (t79 * t59 + t8 * (-t76 - t75) + k[0] * (t9 * t70 - t78 * t39)));
+        let t81 = t41 * (-(t47 * t72) - t63 * t77 - t64 * t80);
+        let t82 = k[16] * t81;
+        let t83 = t41 * (-(t50 * t72) - t52 * t77 - t58 * t80);
+        let t84 = k[16] * t83;
+        let t85 = t41 * (-(t67 * t72) - t68 * t77 - t69 * t80);
+        let t86 = k[17] + k[16] * t85;
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            - t38 * (t50 * (t44 * t81 + t47 * t83 + t48 * t85))
+            - t40 * (t41 * (t47 * t82 + t50 * t84 + t67 * t86))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
         let out_tau2 = s.thdd[1] * k[7] - t4 * k[8]
-            - t56 * (t50 * (t63 * t81 + t52 * t83 + t67 * t85))
+            - t56 * (t41 * (t63 * t82 + t52 * t84 + t68 * t86))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = s.thdd[2] * k[7] - t8 * k[8]
-            - t60 * (t50 * (t64 * t81 + t58 * t83 + t68 * t85))
+        let out_tau3 = s.thdd[2] * k[7] - t9 * k[8]
+            - t60 * (t41 * (t64 * t82 + t58 * t84 + t69 * t86))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t20;
-        let out_height = t31;
-        let out_det_phi_x = t49;
+        let out_gram_z = t19 * t20;
+        let out_height = t32;
+        let out_det_phi_x = -t34;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -637,9 +643,9 @@ impl<T: Real> Simplified<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t34, t39, t37],
-                xd: [t65, t62, t69],
-                xdd: [t80, t82, t84],
+                x: [t36, t42, t39],
+                xd: [t65, t62, t70],
+                xdd: [t81, t83, t85],
             },
         ))
     }
@@ -648,7 +654,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_joint_with_force(
         &self,
@@ -662,109 +669,110 @@ impl<T: Real> Simplified<T> {
         let t3 = s.th[1].sin();
         let t4 = s.th[1].cos();
         let t5 = k[20] + k[0] * t4;
-        let t6 = -(T::from_f64(0.5) * t5) - t2;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = k[20] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t5;
-        let t12 = -(T::from_f64(0.5) * t9) - t2;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t3;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
+        let t6 = T::from_f64(0.8660254037844386) * t5;
+        let t7 = k[0] * t0;
+        let t8 = s.th[2].sin();
+        let t9 = s.th[2].cos();
+        let t10 = t7 - k[0] * t8;
+        let t11 = k[20] + k[0] * t9;
+        let t12 = T::from_f64(0.8660254037844386) * t11;
+        let t13 = t7 - k[0] * t3;
+        let t14 = t6 * t10 + t12 * t13;
+        let t15 = -(T::from_f64(0.5) * t11) - t2;
+        let t16 = -(T::from_f64(0.5) * t5) - t2;
+        let t17 = t13 * t15 - t16 * t10;
+        let t18 = -(t12 * t16) - t6 * t15;
+        let t19 = t18 * t18;
+        let t20 = t14 * t14 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t2 + t33;
-        let t35 = k[10] + k[0] * t34;
-        let t36 = t30 - t13 * t32;
-        let t37 = t36 - t15;
-        let t38 = t0 * t35 + k[0] * (t1 * t37);
-        let t39 = t29 - t19 * t32;
-        let t40 = t39 - t11;
-        let t41 = t36 - t16;
-        let t42 = t36 - t17;
-        let t43 = t10 + t39;
-        let t44 = t40 * t41 - t42 * t43;
-        let t45 = t33 - t12;
-        let t46 = t33 - t6;
-        let t47 = t42 * t45 - t46 * t41;
-        let t48 = t46 * t43 - t40 * t45;
-        let t49 = t33 * t44 + t39 * t47 + t36 * t48;
-        let t50 = T::from_f64(1.0) / t49;
-        let t51 = s.thd[0] * t38;
-        let t52 = t33 * t41 - t36 * t45;
-        let t53 = k[10] - k[15] * t34;
-        let t54 = k[13] * t39;
+        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
+        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
+        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = k[18] * (t20 * t20);
+        let t29 = t6 * t25 - t12 * t26;
+        let t30 = t13 * t25 + t10 * t26;
+        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
+        let t32 = t28 - t31;
+        let t33 = (t20 * t32).sqrt() * t18.sign();
+        let t34 = t21 * t33;
+        let t35 = t21 * (t27 - t14 * t34);
+        let t36 = t2 + t35;
+        let t37 = k[10] + k[0] * t36;
+        let t38 = t21 * (t30 - t18 * t34);
+        let t39 = t38 - t7;
+        let t40 = t0 * t37 + k[0] * (t1 * t39);
+        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
+        let t42 = t21 * (t29 - t17 * t34);
+        let t43 = t42 - t6;
+        let t44 = t38 - t10;
+        let t45 = t38 - t13;
+        let t46 = t12 + t42;
+        let t47 = t43 * t44 - t45 * t46;
+        let t48 = t35 - t15;
+        let t49 = t35 - t16;
+        let t50 = t45 * t48 - t49 * t44;
+        let t51 = s.thd[0] * t40;
+        let t52 = t35 * t44 - t38 * t48;
+        let t53 = k[10] - k[15] * t36;
+        let t54 = k[13] * t42;
         let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t37);
+        let t56 = t3 * t55 + k[0] * (t4 * t39);
         let t57 = s.thd[1] * t56;
-        let t58 = t36 * t46 - t33 * t42;
+        let t58 = t38 * t49 - t35 * t45;
         let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t37);
+        let t60 = t8 * t59 + k[0] * (t9 * t39);
         let t61 = s.thd[2] * t60;
-        let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t43 - t39 * t41;
-        let t64 = t39 * t42 - t36 * t40;
-        let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
+        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t38 * t46 - t42 * t44;
+        let t64 = t42 * t45 - t38 * t43;
+        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
         let t66 = s.thd[0] * t0;
-        let t67 = t39 * t45 - t33 * t43;
-        let t68 = t33 * t40 - t39 * t46;
-        let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
-            + (s.thdd[0] * t38
+        let t67 = t49 * t46 - t43 * t48;
+        let t68 = t42 * t48 - t35 * t46;
+        let t69 = t35 * t43 - t42 * t49;
+        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
+        let t71 = s.thd[0] * t1;
+        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70)
+            + (s.thdd[0] * t40
                 + s.thd[0]
-                    * (t70 * t35 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t37)));
-        let t72 = s.thd[1] * t3;
-        let t73 = s.thd[1] * t4;
-        let t74 = k[13] * t62;
-        let t75 = k[15] * t65;
-        let t76 = t65 * (t65 - t72 * k[15]) + t62 * (t72 * k[13] + t62)
-            + t69 * (t73 * k[0] + t69)
+                    * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39)));
+        let t73 = s.thd[1] * t3;
+        let t74 = s.thd[1] * t4;
+        let t75 = k[13] * t62;
+        let t76 = k[15] * t65;
+        let t77 = t65 * (t65 - t73 * k[15]) + t62 * (t73 * k[13] + t62)
+            + t70 * (t74 * k[0] + t70)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t3 * (t74 - t75) + k[0] * (t4 * t69 - t72 * t37)));
-        let t77 = s.thd[2] * t7;
+                    * (t74 * t55 + t3 * (t75 - t76) + k[0] * (t4 * t70 - t73 * t39)));
         let t78 = s.thd[2] * t8;
-        let t79 = t65 * (t65 - t77 * k[15]) + t62 * (t62 - t77 * k[13])
-            + t69 * (t78 * k[0] + t69)
+        let t79 = s.thd[2] * t9;
+        let t80 = t65 * (t65 - t78 * k[15]) + t62 * (t62 - t78 * k[13])
+            + t70 * (t79 * k[0] + t70)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t37)));
-        let t80 = t50 * (-(t44 * t71) - t63 * t76 - t64 * t79);
-        let t81 = k[16] * t80 - h_ext[0];
-        let t82 = t50 * (-(t47 * t71) - t52 * t76 - t58 * t79);
-        let t83 = k[16] * t82 - h_ext[1];
-        let t84 = t50 * (-(t48 * t71) - t67 * t76 - t68 * t79);
-        let t85 = k[17] + k[16] * t84 - h_ext[2];
+                    * (t79 * t59 + t8 * (-t76 - t75) + k[0] * (t9 * t70 - t78 * t39)));
+        let t81 = t41 * (-(t47 * t72) - t63 * t77 - t64 * t80);
+        let t82 = k[16] * t81 - h_ext[0];
+        let t83 = t41 * (-(t50 * t72) - t52 * t77 - t58 * t80);
+        let t84 = k[16] * t83 - h_ext[1];
+        let t85 = t41 * (-(t67 * t72) - t68 * t77 - t69 * t80);
+        let t86 = k[17] + k[16] * t85 - h_ext[2];
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            - t38 * (t50 * (t44 * t81 + t47 * t83 + t48 * t85))
+            - t40 * (t41 * (t47 * t82 + t50 * t84 + t67 * t86))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
         let out_tau2 = s.thdd[1] * k[7] - t4 * k[8]
-            - t56 * (t50 * (t63 * t81 + t52 * t83 + t67 * t85))
+            - t56 * (t41 * (t63 * t82 + t52 * t84 + t68 * t86))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = s.thdd[2] * k[7] - t8 * k[8]
-            - t60 * (t50 * (t64 * t81 + t58 * t83 + t68 * t85))
+        let out_tau3 = s.thdd[2] * k[7] - t9 * k[8]
+            - t60 * (t41 * (t64 * t82 + t58 * t84 + t69 * t86))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t20;
-        let out_height = t31;
-        let out_det_phi_x = t49;
+        let out_gram_z = t19 * t20;
+        let out_height = t32;
+        let out_det_phi_x = -t34;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -808,7 +816,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_joint_with_force_and_cartesian(
         &self,
@@ -822,109 +831,110 @@ impl<T: Real> Simplified<T> {
         let t3 = s.th[1].sin();
         let t4 = s.th[1].cos();
         let t5 = k[20] + k[0] * t4;
-        let t6 = -(T::from_f64(0.5) * t5) - t2;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = k[20] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t5;
-        let t12 = -(T::from_f64(0.5) * t9) - t2;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t3;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
+        let t6 = T::from_f64(0.8660254037844386) * t5;
+        let t7 = k[0] * t0;
+        let t8 = s.th[2].sin();
+        let t9 = s.th[2].cos();
+        let t10 = t7 - k[0] * t8;
+        let t11 = k[20] + k[0] * t9;
+        let t12 = T::from_f64(0.8660254037844386) * t11;
+        let t13 = t7 - k[0] * t3;
+        let t14 = t6 * t10 + t12 * t13;
+        let t15 = -(T::from_f64(0.5) * t11) - t2;
+        let t16 = -(T::from_f64(0.5) * t5) - t2;
+        let t17 = t13 * t15 - t16 * t10;
+        let t18 = -(t12 * t16) - t6 * t15;
+        let t19 = t18 * t18;
+        let t20 = t14 * t14 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t2 + t33;
-        let t35 = k[10] + k[0] * t34;
-        let t36 = t30 - t13 * t32;
-        let t37 = t36 - t15;
-        let t38 = t0 * t35 + k[0] * (t1 * t37);
-        let t39 = t29 - t19 * t32;
-        let t40 = t39 - t11;
-        let t41 = t36 - t16;
-        let t42 = t36 - t17;
-        let t43 = t10 + t39;
-        let t44 = t40 * t41 - t42 * t43;
-        let t45 = t33 - t12;
-        let t46 = t33 - t6;
-        let t47 = t42 * t45 - t46 * t41;
-        let t48 = t46 * t43 - t40 * t45;
-        let t49 = t33 * t44 + t39 * t47 + t36 * t48;
-        let t50 = T::from_f64(1.0) / t49;
-        let t51 = s.thd[0] * t38;
-        let t52 = t33 * t41 - t36 * t45;
-        let t53 = k[10] - k[15] * t34;
-        let t54 = k[13] * t39;
+        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
+        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
+        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = k[18] * (t20 * t20);
+        let t29 = t6 * t25 - t12 * t26;
+        let t30 = t13 * t25 + t10 * t26;
+        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
+        let t32 = t28 - t31;
+        let t33 = (t20 * t32).sqrt() * t18.sign();
+        let t34 = t21 * t33;
+        let t35 = t21 * (t27 - t14 * t34);
+        let t36 = t2 + t35;
+        let t37 = k[10] + k[0] * t36;
+        let t38 = t21 * (t30 - t18 * t34);
+        let t39 = t38 - t7;
+        let t40 = t0 * t37 + k[0] * (t1 * t39);
+        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
+        let t42 = t21 * (t29 - t17 * t34);
+        let t43 = t42 - t6;
+        let t44 = t38 - t10;
+        let t45 = t38 - t13;
+        let t46 = t12 + t42;
+        let t47 = t43 * t44 - t45 * t46;
+        let t48 = t35 - t15;
+        let t49 = t35 - t16;
+        let t50 = t45 * t48 - t49 * t44;
+        let t51 = s.thd[0] * t40;
+        let t52 = t35 * t44 - t38 * t48;
+        let t53 = k[10] - k[15] * t36;
+        let t54 = k[13] * t42;
         let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t37);
+        let t56 = t3 * t55 + k[0] * (t4 * t39);
         let t57 = s.thd[1] * t56;
-        let t58 = t36 * t46 - t33 * t42;
+        let t58 = t38 * t49 - t35 * t45;
         let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t37);
+        let t60 = t8 * t59 + k[0] * (t9 * t39);
         let t61 = s.thd[2] * t60;
-        let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t43 - t39 * t41;
-        let t64 = t39 * t42 - t36 * t40;
-        let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
+        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t38 * t46 - t42 * t44;
+        let t64 = t42 * t45 - t38 * t43;
+        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
         let t66 = s.thd[0] * t0;
-        let t67 = t39 * t45 - t33 * t43;
-        let t68 = t33 * t40 - t39 * t46;
-        let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
-        let t70 = s.thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69)
-            + (s.thdd[0] * t38
+        let t67 = t49 * t46 - t43 * t48;
+        let t68 = t42 * t48 - t35 * t46;
+        let t69 = t35 * t43 - t42 * t49;
+        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
+        let t71 = s.thd[0] * t1;
+        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70)
+            + (s.thdd[0] * t40
                 + s.thd[0]
-                    * (t70 * t35 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t37)));
-        let t72 = s.thd[1] * t3;
-        let t73 = s.thd[1] * t4;
-        let t74 = k[13] * t62;
-        let t75 = k[15] * t65;
-        let t76 = t65 * (t65 - t72 * k[15]) + t62 * (t72 * k[13] + t62)
-            + t69 * (t73 * k[0] + t69)
+                    * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39)));
+        let t73 = s.thd[1] * t3;
+        let t74 = s.thd[1] * t4;
+        let t75 = k[13] * t62;
+        let t76 = k[15] * t65;
+        let t77 = t65 * (t65 - t73 * k[15]) + t62 * (t73 * k[13] + t62)
+            + t70 * (t74 * k[0] + t70)
             + (s.thdd[1] * t56
                 + s.thd[1]
-                    * (t73 * t55 + t3 * (t74 - t75) + k[0] * (t4 * t69 - t72 * t37)));
-        let t77 = s.thd[2] * t7;
+                    * (t74 * t55 + t3 * (t75 - t76) + k[0] * (t4 * t70 - t73 * t39)));
         let t78 = s.thd[2] * t8;
-        let t79 = t65 * (t65 - t77 * k[15]) + t62 * (t62 - t77 * k[13])
-            + t69 * (t78 * k[0] + t69)
+        let t79 = s.thd[2] * t9;
+        let t80 = t65 * (t65 - t78 * k[15]) + t62 * (t62 - t78 * k[13])
+            + t70 * (t79 * k[0] + t70)
             + (s.thdd[2] * t60
                 + s.thd[2]
-                    * (t78 * t59 + t7 * (-t75 - t74) + k[0] * (t8 * t69 - t77 * t37)));
-        let t80 = t50 * (-(t44 * t71) - t63 * t76 - t64 * t79);
-        let t81 = k[16] * t80 - h_ext[0];
-        let t82 = t50 * (-(t47 * t71) - t52 * t76 - t58 * t79);
-        let t83 = k[16] * t82 - h_ext[1];
-        let t84 = t50 * (-(t48 * t71) - t67 * t76 - t68 * t79);
-        let t85 = k[17] + k[16] * t84 - h_ext[2];
+                    * (t79 * t59 + t8 * (-t76 - t75) + k[0] * (t9 * t70 - t78 * t39)));
+        let t81 = t41 * (-(t47 * t72) - t63 * t77 - t64 * t80);
+        let t82 = k[16] * t81 - h_ext[0];
+        let t83 = t41 * (-(t50 * t72) - t52 * t77 - t58 * t80);
+        let t84 = k[16] * t83 - h_ext[1];
+        let t85 = t41 * (-(t67 * t72) - t68 * t77 - t69 * t80);
+        let t86 = k[17] + k[16] * t85 - h_ext[2];
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            - t38 * (t50 * (t44 * t81 + t47 * t83 + t48 * t85))
+            - t40 * (t41 * (t47 * t82 + t50 * t84 + t67 * t86))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
         let out_tau2 = s.thdd[1] * k[7] - t4 * k[8]
-            - t56 * (t50 * (t63 * t81 + t52 * t83 + t67 * t85))
+            - t56 * (t41 * (t63 * t82 + t52 * t84 + t68 * t86))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = s.thdd[2] * k[7] - t8 * k[8]
-            - t60 * (t50 * (t64 * t81 + t58 * t83 + t68 * t85))
+        let out_tau3 = s.thdd[2] * k[7] - t9 * k[8]
+            - t60 * (t41 * (t64 * t82 + t58 * t84 + t69 * t86))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t20;
-        let out_height = t31;
-        let out_det_phi_x = t49;
+        let out_gram_z = t19 * t20;
+        let out_height = t32;
+        let out_det_phi_x = -t34;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -964,9 +974,9 @@ impl<T: Real> Simplified<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t34, t39, t37],
-                xd: [t65, t62, t69],
-                xdd: [t80, t82, t84],
+                x: [t36, t42, t39],
+                xd: [t65, t62, t70],
+                xdd: [t81, t83, t85],
             },
         ))
     }
@@ -975,7 +985,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_cartesian(&self, s: &CartesianState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
@@ -1140,7 +1151,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_cartesian_and_joint(
         &self,
@@ -1315,7 +1327,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_cartesian_with_force(
         &self,
@@ -1514,7 +1527,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn tau_cartesian_with_force_and_joint(
         &self,
@@ -1720,7 +1734,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn forward_joint(
         &self,
@@ -1735,141 +1750,142 @@ impl<T: Real> Simplified<T> {
         let t3 = th[1].sin();
         let t4 = th[1].cos();
         let t5 = k[20] + k[0] * t4;
-        let t6 = -(T::from_f64(0.5) * t5) - t2;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = k[20] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t5;
-        let t12 = -(T::from_f64(0.5) * t9) - t2;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t3;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
+        let t6 = T::from_f64(0.8660254037844386) * t5;
+        let t7 = k[0] * t0;
+        let t8 = th[2].sin();
+        let t9 = th[2].cos();
+        let t10 = t7 - k[0] * t8;
+        let t11 = k[20] + k[0] * t9;
+        let t12 = T::from_f64(0.8660254037844386) * t11;
+        let t13 = t7 - k[0] * t3;
+        let t14 = t6 * t10 + t12 * t13;
+        let t15 = -(T::from_f64(0.5) * t11) - t2;
+        let t16 = -(T::from_f64(0.5) * t5) - t2;
+        let t17 = t13 * t15 - t16 * t10;
+        let t18 = -(t12 * t16) - t6 * t15;
+        let t19 = t18 * t18;
+        let t20 = t14 * t14 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t2 + t33;
-        let t35 = k[10] + k[0] * t34;
-        let t36 = t30 - t13 * t32;
-        let t37 = t36 - t15;
-        let t38 = t0 * t35 + k[0] * (t1 * t37);
-        let t39 = t29 - t19 * t32;
-        let t40 = t39 - t11;
-        let t41 = t36 - t16;
-        let t42 = t36 - t17;
-        let t43 = t10 + t39;
-        let t44 = t40 * t41 - t42 * t43;
-        let t45 = t33 - t12;
-        let t46 = t33 - t6;
-        let t47 = t42 * t45 - t46 * t41;
-        let t48 = t46 * t43 - t40 * t45;
-        let t49 = t33 * t44 + t39 * t47 + t36 * t48;
-        let t50 = T::from_f64(1.0) / t49;
-        let t51 = thd[0] * t38;
-        let t52 = t33 * t41 - t36 * t45;
-        let t53 = k[10] - k[15] * t34;
-        let t54 = k[13] * t39;
+        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
+        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
+        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = k[18] * (t20 * t20);
+        let t29 = t6 * t25 - t12 * t26;
+        let t30 = t13 * t25 + t10 * t26;
+        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
+        let t32 = t28 - t31;
+        let t33 = (t20 * t32).sqrt() * t18.sign();
+        let t34 = t21 * t33;
+        let t35 = t21 * (t27 - t14 * t34);
+        let t36 = t2 + t35;
+        let t37 = k[10] + k[0] * t36;
+        let t38 = t21 * (t30 - t18 * t34);
+        let t39 = t38 - t7;
+        let t40 = t0 * t37 + k[0] * (t1 * t39);
+        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
+        let t42 = t21 * (t29 - t17 * t34);
+        let t43 = t42 - t6;
+        let t44 = t38 - t10;
+        let t45 = t38 - t13;
+        let t46 = t12 + t42;
+        let t47 = t43 * t44 - t45 * t46;
+        let t48 = t35 - t15;
+        let t49 = t35 - t16;
+        let t50 = t45 * t48 - t49 * t44;
+        let t51 = thd[0] * t40;
+        let t52 = t35 * t44 - t38 * t48;
+        let t53 = k[10] - k[15] * t36;
+        let t54 = k[13] * t42;
         let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t37);
+        let t56 = t3 * t55 + k[0] * (t4 * t39);
         let t57 = thd[1] * t56;
-        let t58 = t36 * t46 - t33 * t42;
+        let t58 = t38 * t49 - t35 * t45;
         let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t37);
+        let t60 = t8 * t59 + k[0] * (t9 * t39);
         let t61 = thd[2] * t60;
-        let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t43 - t39 * t41;
-        let t64 = t39 * t42 - t36 * t40;
-        let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
+        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t38 * t46 - t42 * t44;
+        let t64 = t42 * t45 - t38 * t43;
+        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
         let t66 = thd[0] * t0;
-        let t67 = t39 * t45 - t33 * t43;
-        let t68 = t33 * t40 - t39 * t46;
-        let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
-        let t70 = thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69);
-        let t72 = thd[0]
-            * (t70 * t35 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t37));
-        let t73 = t71 + t72;
-        let t74 = thd[1] * t3;
-        let t75 = thd[1] * t4;
-        let t76 = t65 * (t65 - t74 * k[15]) + t62 * (t74 * k[13] + t62)
-            + t69 * (t75 * k[0] + t69);
-        let t77 = k[13] * t62;
-        let t78 = k[15] * t65;
-        let t79 = thd[1]
-            * (t75 * t55 + t3 * (t77 - t78) + k[0] * (t4 * t69 - t74 * t37));
-        let t80 = t76 + t79;
-        let t81 = thd[2] * t7;
+        let t67 = t49 * t46 - t43 * t48;
+        let t68 = t42 * t48 - t35 * t46;
+        let t69 = t35 * t43 - t42 * t49;
+        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
+        let t71 = thd[0] * t1;
+        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70);
+        let t73 = thd[0]
+            * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39));
+        let t74 = t72 + t73;
+        let t75 = thd[1] * t3;
+        let t76 = thd[1] * t4;
+        let t77 = t65 * (t65 - t75 * k[15]) + t62 * (t75 * k[13] + t62)
+            + t70 * (t76 * k[0] + t70);
+        let t78 = k[13] * t62;
+        let t79 = k[15] * t65;
+        let t80 = thd[1]
+            * (t76 * t55 + t3 * (t78 - t79) + k[0] * (t4 * t70 - t75 * t39));
+        let t81 = t77 + t80;
         let t82 = thd[2] * t8;
-        let t83 = t65 * (t65 - t81 * k[15]) + t62 * (t62 - t81 * k[13])
-            + t69 * (t82 * k[0] + t69);
-        let t84 = thd[2]
-            * (t82 * t59 + t7 * (-t78 - t77) + k[0] * (t8 * t69 - t81 * t37));
-        let t85 = t83 + t84;
-        let t86 = k[16] * (t50 * (-(t44 * t73) - t63 * t80 - t64 * t85));
-        let t87 = k[16] * (t50 * (-(t47 * t73) - t52 * t80 - t58 * t85));
-        let t88 = k[17] + k[16] * (t50 * (-(t48 * t73) - t67 * t80 - t68 * t85));
-        let t89 = tau[0]
+        let t83 = thd[2] * t9;
+        let t84 = t65 * (t65 - t82 * k[15]) + t62 * (t62 - t82 * k[13])
+            + t70 * (t83 * k[0] + t70);
+        let t85 = thd[2]
+            * (t83 * t59 + t8 * (-t79 - t78) + k[0] * (t9 * t70 - t82 * t39));
+        let t86 = t84 + t85;
+        let t87 = k[16] * (t41 * (-(t47 * t74) - t63 * t81 - t64 * t86));
+        let t88 = k[16] * (t41 * (-(t50 * t74) - t52 * t81 - t58 * t86));
+        let t89 = k[17] + k[16] * (t41 * (-(t67 * t74) - t68 * t81 - t69 * t86));
+        let t90 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (-(t1 * k[8]) - t38 * (t50 * (t44 * t86 + t47 * t87 + t48 * t88))));
-        let t90 = t38 * t50;
-        let t91 = t50 * (k[16] * (t48 * t90));
-        let t92 = t50 * (k[16] * (t47 * t90));
-        let t93 = t50 * (k[16] * (t44 * t90));
-        let t94 = k[7] + t38 * (t48 * t91 + t47 * t92 + t44 * t93);
-        let t95 = T::from_f64(1.0) / t94;
-        let t96 = t56 * (t67 * t91 + t52 * t92 + t63 * t93);
-        let t97 = t96 * t95;
-        let t98 = t56 * t50;
-        let t99 = t50 * (k[16] * (t67 * t98));
-        let t100 = t50 * (k[16] * (t52 * t98));
-        let t101 = t50 * (k[16] * (t63 * t98));
-        let t102 = k[7] + t56 * (t67 * t99 + t52 * t100 + t63 * t101) - t96 * t97;
-        let t103 = T::from_f64(1.0) / t102;
-        let t104 = tau[1]
+                + (-(t1 * k[8]) - t40 * (t41 * (t47 * t87 + t50 * t88 + t67 * t89))));
+        let t91 = t41 * t40;
+        let t92 = t41 * (k[16] * (t67 * t91));
+        let t93 = t41 * (k[16] * (t50 * t91));
+        let t94 = t41 * (k[16] * (t47 * t91));
+        let t95 = k[7] + t40 * (t67 * t92 + t50 * t93 + t47 * t94);
+        let t96 = T::from_f64(1.0) / t95;
+        let t97 = t56 * (t68 * t92 + t52 * t93 + t63 * t94);
+        let t98 = t97 * t96;
+        let t99 = t41 * t56;
+        let t100 = t41 * (k[16] * (t68 * t99));
+        let t101 = t41 * (k[16] * (t52 * t99));
+        let t102 = t41 * (k[16] * (t63 * t99));
+        let t103 = k[7] + t56 * (t68 * t100 + t52 * t101 + t63 * t102) - t97 * t98;
+        let t104 = T::from_f64(1.0) / t103;
+        let t105 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (-(t4 * k[8]) - t56 * (t50 * (t63 * t86 + t52 * t87 + t67 * t88))))
-            - t89 * t97;
-        let t105 = t60 * (t68 * t91 + t58 * t92 + t64 * t93);
-        let t106 = t105 * t95;
-        let t107 = t60 * (t68 * t99 + t58 * t100 + t64 * t101) - t96 * t106;
-        let t108 = t103 * t107;
-        let t109 = t60 * t50;
-        let t110 = k[7]
+                + (-(t4 * k[8]) - t56 * (t41 * (t63 * t87 + t52 * t88 + t68 * t89))))
+            - t90 * t98;
+        let t106 = t60 * (t69 * t92 + t58 * t93 + t64 * t94);
+        let t107 = t106 * t96;
+        let t108 = t60 * (t69 * t100 + t58 * t101 + t64 * t102) - t97 * t107;
+        let t109 = t104 * t108;
+        let t110 = t41 * t60;
+        let t111 = k[7]
             + t60
-                * (t68 * (t50 * (k[16] * (t68 * t109)))
-                    + t58 * (t50 * (k[16] * (t58 * t109)))
-                    + t64 * (t50 * (k[16] * (t64 * t109)))) - t105 * t106 - t107 * t108;
-        let t111 = T::from_f64(1.0) / t110
+                * (t69 * (t41 * (k[16] * (t69 * t110)))
+                    + t58 * (t41 * (k[16] * (t58 * t110)))
+                    + t64 * (t41 * (k[16] * (t64 * t110)))) - t106 * t107 - t108 * t109;
+        let t112 = T::from_f64(1.0) / t111
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (-(t8 * k[8]) - t60 * (t50 * (t64 * t86 + t58 * t87 + t68 * t88))))
-                - t89 * t106 - t108 * t104);
-        let t112 = t103 * t104 - t108 * t111;
-        let t113 = t89 * t95 - t97 * t112 - t106 * t111;
-        let out_acc1 = t113;
-        let out_acc2 = t112;
-        let out_acc3 = t111;
-        let out_gram_z = t20;
-        let out_height = t31;
-        let out_det_phi_x = t49;
-        let out_pd1 = t94;
-        let out_pd2 = t102;
-        let out_pd3 = t110;
+                    + (-(t9 * k[8]) - t60 * (t41 * (t64 * t87 + t58 * t88 + t69 * t89))))
+                - t90 * t107 - t109 * t105);
+        let t113 = t104 * t105 - t109 * t112;
+        let t114 = t90 * t96 - t98 * t113 - t107 * t112;
+        let out_acc1 = t114;
+        let out_acc2 = t113;
+        let out_acc3 = t112;
+        let out_gram_z = t19 * t20;
+        let out_height = t32;
+        let out_det_phi_x = -t34;
+        let out_pd1 = t95;
+        let out_pd2 = t103;
+        let out_pd3 = t111;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -1952,7 +1968,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn forward_joint_and_cartesian(
         &self,
@@ -1967,141 +1984,142 @@ impl<T: Real> Simplified<T> {
         let t3 = th[1].sin();
         let t4 = th[1].cos();
         let t5 = k[20] + k[0] * t4;
-        let t6 = -(T::from_f64(0.5) * t5) - t2;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = k[20] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t5;
-        let t12 = -(T::from_f64(0.5) * t9) - t2;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t3;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
+        let t6 = T::from_f64(0.8660254037844386) * t5;
+        let t7 = k[0] * t0;
+        let t8 = th[2].sin();
+        let t9 = th[2].cos();
+        let t10 = t7 - k[0] * t8;
+        let t11 = k[20] + k[0] * t9;
+        let t12 = T::from_f64(0.8660254037844386) * t11;
+        let t13 = t7 - k[0] * t3;
+        let t14 = t6 * t10 + t12 * t13;
+        let t15 = -(T::from_f64(0.5) * t11) - t2;
+        let t16 = -(T::from_f64(0.5) * t5) - t2;
+        let t17 = t13 * t15 - t16 * t10;
+        let t18 = -(t12 * t16) - t6 * t15;
+        let t19 = t18 * t18;
+        let t20 = t14 * t14 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t2 + t33;
-        let t35 = k[10] + k[0] * t34;
-        let t36 = t30 - t13 * t32;
-        let t37 = t36 - t15;
-        let t38 = t0 * t35 + k[0] * (t1 * t37);
-        let t39 = t29 - t19 * t32;
-        let t40 = t39 - t11;
-        let t41 = t36 - t16;
-        let t42 = t36 - t17;
-        let t43 = t10 + t39;
-        let t44 = t40 * t41 - t42 * t43;
-        let t45 = t33 - t12;
-        let t46 = t33 - t6;
-        let t47 = t42 * t45 - t46 * t41;
-        let t48 = t46 * t43 - t40 * t45;
-        let t49 = t33 * t44 + t39 * t47 + t36 * t48;
-        let t50 = T::from_f64(1.0) / t49;
-        let t51 = thd[0] * t38;
-        let t52 = t33 * t41 - t36 * t45;
-        let t53 = k[10] - k[15] * t34;
-        let t54 = k[13] * t39;
+        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
+        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
+        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = k[18] * (t20 * t20);
+        let t29 = t6 * t25 - t12 * t26;
+        let t30 = t13 * t25 + t10 * t26;
+        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
+        let t32 = t28 - t31;
+        let t33 = (t20 * t32).sqrt() * t18.sign();
+        let t34 = t21 * t33;
+        let t35 = t21 * (t27 - t14 * t34);
+        let t36 = t2 + t35;
+        let t37 = k[10] + k[0] * t36;
+        let t38 = t21 * (t30 - t18 * t34);
+        let t39 = t38 - t7;
+        let t40 = t0 * t37 + k[0] * (t1 * t39);
+        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
+        let t42 = t21 * (t29 - t17 * t34);
+        let t43 = t42 - t6;
+        let t44 = t38 - t10;
+        let t45 = t38 - t13;
+        let t46 = t12 + t42;
+        let t47 = t43 * t44 - t45 * t46;
+        let t48 = t35 - t15;
+        let t49 = t35 - t16;
+        let t50 = t45 * t48 - t49 * t44;
+        let t51 = thd[0] * t40;
+        let t52 = t35 * t44 - t38 * t48;
+        let t53 = k[10] - k[15] * t36;
+        let t54 = k[13] * t42;
         let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t37);
+        let t56 = t3 * t55 + k[0] * (t4 * t39);
         let t57 = thd[1] * t56;
-        let t58 = t36 * t46 - t33 * t42;
+        let t58 = t38 * t49 - t35 * t45;
         let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t37);
+        let t60 = t8 * t59 + k[0] * (t9 * t39);
         let t61 = thd[2] * t60;
-        let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t43 - t39 * t41;
-        let t64 = t39 * t42 - t36 * t40;
-        let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
+        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t38 * t46 - t42 * t44;
+        let t64 = t42 * t45 - t38 * t43;
+        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
         let t66 = thd[0] * t0;
-        let t67 = t39 * t45 - t33 * t43;
-        let t68 = t33 * t40 - t39 * t46;
-        let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
-        let t70 = thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69);
-        let t72 = thd[0]
-            * (t70 * t35 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t37));
-        let t73 = t71 + t72;
-        let t74 = thd[1] * t3;
-        let t75 = thd[1] * t4;
-        let t76 = t65 * (t65 - t74 * k[15]) + t62 * (t74 * k[13] + t62)
-            + t69 * (t75 * k[0] + t69);
-        let t77 = k[13] * t62;
-        let t78 = k[15] * t65;
-        let t79 = thd[1]
-            * (t75 * t55 + t3 * (t77 - t78) + k[0] * (t4 * t69 - t74 * t37));
-        let t80 = t76 + t79;
-        let t81 = thd[2] * t7;
+        let t67 = t49 * t46 - t43 * t48;
+        let t68 = t42 * t48 - t35 * t46;
+        let t69 = t35 * t43 - t42 * t49;
+        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
+        let t71 = thd[0] * t1;
+        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70);
+        let t73 = thd[0]
+            * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39));
+        let t74 = t72 + t73;
+        let t75 = thd[1] * t3;
+        let t76 = thd[1] * t4;
+        let t77 = t65 * (t65 - t75 * k[15]) + t62 * (t75 * k[13] + t62)
+            + t70 * (t76 * k[0] + t70);
+        let t78 = k[13] * t62;
+        let t79 = k[15] * t65;
+        let t80 = thd[1]
+            * (t76 * t55 + t3 * (t78 - t79) + k[0] * (t4 * t70 - t75 * t39));
+        let t81 = t77 + t80;
         let t82 = thd[2] * t8;
-        let t83 = t65 * (t65 - t81 * k[15]) + t62 * (t62 - t81 * k[13])
-            + t69 * (t82 * k[0] + t69);
-        let t84 = thd[2]
-            * (t82 * t59 + t7 * (-t78 - t77) + k[0] * (t8 * t69 - t81 * t37));
-        let t85 = t83 + t84;
-        let t86 = k[16] * (t50 * (-(t44 * t73) - t63 * t80 - t64 * t85));
-        let t87 = k[16] * (t50 * (-(t47 * t73) - t52 * t80 - t58 * t85));
-        let t88 = k[17] + k[16] * (t50 * (-(t48 * t73) - t67 * t80 - t68 * t85));
-        let t89 = tau[0]
+        let t83 = thd[2] * t9;
+        let t84 = t65 * (t65 - t82 * k[15]) + t62 * (t62 - t82 * k[13])
+            + t70 * (t83 * k[0] + t70);
+        let t85 = thd[2]
+            * (t83 * t59 + t8 * (-t79 - t78) + k[0] * (t9 * t70 - t82 * t39));
+        let t86 = t84 + t85;
+        let t87 = k[16] * (t41 * (-(t47 * t74) - t63 * t81 - t64 * t86));
+        let t88 = k[16] * (t41 * (-(t50 * t74) - t52 * t81 - t58 * t86));
+        let t89 = k[17] + k[16] * (t41 * (-(t67 * t74) - t68 * t81 - t69 * t86));
+        let t90 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (-(t1 * k[8]) - t38 * (t50 * (t44 * t86 + t47 * t87 + t48 * t88))));
-        let t90 = t38 * t50;
-        let t91 = t50 * (k[16] * (t48 * t90));
-        let t92 = t50 * (k[16] * (t47 * t90));
-        let t93 = t50 * (k[16] * (t44 * t90));
-        let t94 = k[7] + t38 * (t48 * t91 + t47 * t92 + t44 * t93);
-        let t95 = T::from_f64(1.0) / t94;
-        let t96 = t56 * (t67 * t91 + t52 * t92 + t63 * t93);
-        let t97 = t96 * t95;
-        let t98 = t56 * t50;
-        let t99 = t50 * (k[16] * (t67 * t98));
-        let t100 = t50 * (k[16] * (t52 * t98));
-        let t101 = t50 * (k[16] * (t63 * t98));
-        let t102 = k[7] + t56 * (t67 * t99 + t52 * t100 + t63 * t101) - t96 * t97;
-        let t103 = T::from_f64(1.0) / t102;
-        let t104 = tau[1]
+                + (-(t1 * k[8]) - t40 * (t41 * (t47 * t87 + t50 * t88 + t67 * t89))));
+        let t91 = t41 * t40;
+        let t92 = t41 * (k[16] * (t67 * t91));
+        let t93 = t41 * (k[16] * (t50 * t91));
+        let t94 = t41 * (k[16] * (t47 * t91));
+        let t95 = k[7] + t40 * (t67 * t92 + t50 * t93 + t47 * t94);
+        let t96 = T::from_f64(1.0) / t95;
+        let t97 = t56 * (t68 * t92 + t52 * t93 + t63 * t94);
+        let t98 = t97 * t96;
+        let t99 = t41 * t56;
+        let t100 = t41 * (k[16] * (t68 * t99));
+        let t101 = t41 * (k[16] * (t52 * t99));
+        let t102 = t41 * (k[16] * (t63 * t99));
+        let t103 = k[7] + t56 * (t68 * t100 + t52 * t101 + t63 * t102) - t97 * t98;
+        let t104 = T::from_f64(1.0) / t103;
+        let t105 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (-(t4 * k[8]) - t56 * (t50 * (t63 * t86 + t52 * t87 + t67 * t88))))
-            - t89 * t97;
-        let t105 = t60 * (t68 * t91 + t58 * t92 + t64 * t93);
-        let t106 = t105 * t95;
-        let t107 = t60 * (t68 * t99 + t58 * t100 + t64 * t101) - t96 * t106;
-        let t108 = t103 * t107;
-        let t109 = t60 * t50;
-        let t110 = k[7]
+                + (-(t4 * k[8]) - t56 * (t41 * (t63 * t87 + t52 * t88 + t68 * t89))))
+            - t90 * t98;
+        let t106 = t60 * (t69 * t92 + t58 * t93 + t64 * t94);
+        let t107 = t106 * t96;
+        let t108 = t60 * (t69 * t100 + t58 * t101 + t64 * t102) - t97 * t107;
+        let t109 = t104 * t108;
+        let t110 = t41 * t60;
+        let t111 = k[7]
             + t60
-                * (t68 * (t50 * (k[16] * (t68 * t109)))
-                    + t58 * (t50 * (k[16] * (t58 * t109)))
-                    + t64 * (t50 * (k[16] * (t64 * t109)))) - t105 * t106 - t107 * t108;
-        let t111 = T::from_f64(1.0) / t110
+                * (t69 * (t41 * (k[16] * (t69 * t110)))
+                    + t58 * (t41 * (k[16] * (t58 * t110)))
+                    + t64 * (t41 * (k[16] * (t64 * t110)))) - t106 * t107 - t108 * t109;
+        let t112 = T::from_f64(1.0) / t111
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (-(t8 * k[8]) - t60 * (t50 * (t64 * t86 + t58 * t87 + t68 * t88))))
-                - t89 * t106 - t108 * t104);
-        let t112 = t103 * t104 - t108 * t111;
-        let t113 = t89 * t95 - t97 * t112 - t106 * t111;
-        let out_acc1 = t113;
-        let out_acc2 = t112;
-        let out_acc3 = t111;
-        let out_gram_z = t20;
-        let out_height = t31;
-        let out_det_phi_x = t49;
-        let out_pd1 = t94;
-        let out_pd2 = t102;
-        let out_pd3 = t110;
+                    + (-(t9 * k[8]) - t60 * (t41 * (t64 * t87 + t58 * t88 + t69 * t89))))
+                - t90 * t107 - t109 * t105);
+        let t113 = t104 * t105 - t109 * t112;
+        let t114 = t90 * t96 - t98 * t113 - t107 * t112;
+        let out_acc1 = t114;
+        let out_acc2 = t113;
+        let out_acc3 = t112;
+        let out_gram_z = t19 * t20;
+        let out_height = t32;
+        let out_det_phi_x = -t34;
+        let out_pd1 = t95;
+        let out_pd2 = t103;
+        let out_pd3 = t111;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2177,18 +2195,18 @@ impl<T: Real> Simplified<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t114 = t71 + (t72 + t38 * t113);
-        let t115 = t76 + (t79 + t56 * t112);
-        let t116 = t83 + (t84 + t60 * t111);
+        let t115 = t72 + (t73 + t40 * t114);
+        let t116 = t77 + (t80 + t56 * t113);
+        let t117 = t84 + (t85 + t60 * t112);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t34, t39, t37],
-                xd: [t65, t62, t69],
+                x: [t36, t42, t39],
+                xd: [t65, t62, t70],
                 xdd: [
-                    t50 * (-(t44 * t114) - t63 * t115 - t64 * t116),
-                    t50 * (-(t47 * t114) - t52 * t115 - t58 * t116),
-                    t50 * (-(t48 * t114) - t67 * t115 - t68 * t116),
+                    t41 * (-(t47 * t115) - t63 * t116 - t64 * t117),
+                    t41 * (-(t50 * t115) - t52 * t116 - t58 * t117),
+                    t41 * (-(t67 * t115) - t68 * t116 - t69 * t117),
                 ],
             },
         ))
@@ -2198,7 +2216,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn forward_joint_with_force(
         &self,
@@ -2214,142 +2233,143 @@ impl<T: Real> Simplified<T> {
         let t3 = th[1].sin();
         let t4 = th[1].cos();
         let t5 = k[20] + k[0] * t4;
-        let t6 = -(T::from_f64(0.5) * t5) - t2;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = k[20] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t5;
-        let t12 = -(T::from_f64(0.5) * t9) - t2;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t3;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
+        let t6 = T::from_f64(0.8660254037844386) * t5;
+        let t7 = k[0] * t0;
+        let t8 = th[2].sin();
+        let t9 = th[2].cos();
+        let t10 = t7 - k[0] * t8;
+        let t11 = k[20] + k[0] * t9;
+        let t12 = T::from_f64(0.8660254037844386) * t11;
+        let t13 = t7 - k[0] * t3;
+        let t14 = t6 * t10 + t12 * t13;
+        let t15 = -(T::from_f64(0.5) * t11) - t2;
+        let t16 = -(T::from_f64(0.5) * t5) - t2;
+        let t17 = t13 * t15 - t16 * t10;
+        let t18 = -(t12 * t16) - t6 * t15;
+        let t19 = t18 * t18;
+        let t20 = t14 * t14 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t2 + t33;
-        let t35 = k[10] + k[0] * t34;
-        let t36 = t30 - t13 * t32;
-        let t37 = t36 - t15;
-        let t38 = t0 * t35 + k[0] * (t1 * t37);
-        let t39 = t29 - t19 * t32;
-        let t40 = t39 - t11;
-        let t41 = t36 - t16;
-        let t42 = t36 - t17;
-        let t43 = t10 + t39;
-        let t44 = t40 * t41 - t42 * t43;
-        let t45 = t33 - t12;
-        let t46 = t33 - t6;
-        let t47 = t42 * t45 - t46 * t41;
-        let t48 = t46 * t43 - t40 * t45;
-        let t49 = t33 * t44 + t39 * t47 + t36 * t48;
-        let t50 = T::from_f64(1.0) / t49;
-        let t51 = thd[0] * t38;
-        let t52 = t33 * t41 - t36 * t45;
-        let t53 = k[10] - k[15] * t34;
-        let t54 = k[13] * t39;
+        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
+        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
+        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = k[18] * (t20 * t20);
+        let t29 = t6 * t25 - t12 * t26;
+        let t30 = t13 * t25 + t10 * t26;
+        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
+        let t32 = t28 - t31;
+        let t33 = (t20 * t32).sqrt() * t18.sign();
+        let t34 = t21 * t33;
+        let t35 = t21 * (t27 - t14 * t34);
+        let t36 = t2 + t35;
+        let t37 = k[10] + k[0] * t36;
+        let t38 = t21 * (t30 - t18 * t34);
+        let t39 = t38 - t7;
+        let t40 = t0 * t37 + k[0] * (t1 * t39);
+        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
+        let t42 = t21 * (t29 - t17 * t34);
+        let t43 = t42 - t6;
+        let t44 = t38 - t10;
+        let t45 = t38 - t13;
+        let t46 = t12 + t42;
+        let t47 = t43 * t44 - t45 * t46;
+        let t48 = t35 - t15;
+        let t49 = t35 - t16;
+        let t50 = t45 * t48 - t49 * t44;
+        let t51 = thd[0] * t40;
+        let t52 = t35 * t44 - t38 * t48;
+        let t53 = k[10] - k[15] * t36;
+        let t54 = k[13] * t42;
         let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t37);
+        let t56 = t3 * t55 + k[0] * (t4 * t39);
         let t57 = thd[1] * t56;
-        let t58 = t36 * t46 - t33 * t42;
+        let t58 = t38 * t49 - t35 * t45;
         let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t37);
+        let t60 = t8 * t59 + k[0] * (t9 * t39);
         let t61 = thd[2] * t60;
-        let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t43 - t39 * t41;
-        let t64 = t39 * t42 - t36 * t40;
-        let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
+        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t38 * t46 - t42 * t44;
+        let t64 = t42 * t45 - t38 * t43;
+        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
         let t66 = thd[0] * t0;
-        let t67 = t39 * t45 - t33 * t43;
-        let t68 = t33 * t40 - t39 * t46;
-        let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
-        let t70 = thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69);
-        let t72 = thd[0]
-            * (t70 * t35 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t37));
-        let t73 = t71 + t72;
-        let t74 = thd[1] * t3;
-        let t75 = thd[1] * t4;
-        let t76 = t65 * (t65 - t74 * k[15]) + t62 * (t74 * k[13] + t62)
-            + t69 * (t75 * k[0] + t69);
-        let t77 = k[13] * t62;
-        let t78 = k[15] * t65;
-        let t79 = thd[1]
-            * (t75 * t55 + t3 * (t77 - t78) + k[0] * (t4 * t69 - t74 * t37));
-        let t80 = t76 + t79;
-        let t81 = thd[2] * t7;
+        let t67 = t49 * t46 - t43 * t48;
+        let t68 = t42 * t48 - t35 * t46;
+        let t69 = t35 * t43 - t42 * t49;
+        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
+        let t71 = thd[0] * t1;
+        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70);
+        let t73 = thd[0]
+            * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39));
+        let t74 = t72 + t73;
+        let t75 = thd[1] * t3;
+        let t76 = thd[1] * t4;
+        let t77 = t65 * (t65 - t75 * k[15]) + t62 * (t75 * k[13] + t62)
+            + t70 * (t76 * k[0] + t70);
+        let t78 = k[13] * t62;
+        let t79 = k[15] * t65;
+        let t80 = thd[1]
+            * (t76 * t55 + t3 * (t78 - t79) + k[0] * (t4 * t70 - t75 * t39));
+        let t81 = t77 + t80;
         let t82 = thd[2] * t8;
-        let t83 = t65 * (t65 - t81 * k[15]) + t62 * (t62 - t81 * k[13])
-            + t69 * (t82 * k[0] + t69);
-        let t84 = thd[2]
-            * (t82 * t59 + t7 * (-t78 - t77) + k[0] * (t8 * t69 - t81 * t37));
-        let t85 = t83 + t84;
-        let t86 = k[16] * (t50 * (-(t44 * t73) - t63 * t80 - t64 * t85)) - h_ext[0];
-        let t87 = k[16] * (t50 * (-(t47 * t73) - t52 * t80 - t58 * t85)) - h_ext[1];
-        let t88 = k[17] + k[16] * (t50 * (-(t48 * t73) - t67 * t80 - t68 * t85))
+        let t83 = thd[2] * t9;
+        let t84 = t65 * (t65 - t82 * k[15]) + t62 * (t62 - t82 * k[13])
+            + t70 * (t83 * k[0] + t70);
+        let t85 = thd[2]
+            * (t83 * t59 + t8 * (-t79 - t78) + k[0] * (t9 * t70 - t82 * t39));
+        let t86 = t84 + t85;
+        let t87 = k[16] * (t41 * (-(t47 * t74) - t63 * t81 - t64 * t86)) - h_ext[0];
+        let t88 = k[16] * (t41 * (-(t50 * t74) - t52 * t81 - t58 * t86)) - h_ext[1];
+        let t89 = k[17] + k[16] * (t41 * (-(t67 * t74) - t68 * t81 - t69 * t86))
             - h_ext[2];
-        let t89 = tau[0]
+        let t90 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (-(t1 * k[8]) - t38 * (t50 * (t44 * t86 + t47 * t87 + t48 * t88))));
-        let t90 = t38 * t50;
-        let t91 = t50 * (k[16] * (t48 * t90));
-        let t92 = t50 * (k[16] * (t47 * t90));
-        let t93 = t50 * (k[16] * (t44 * t90));
-        let t94 = k[7] + t38 * (t48 * t91 + t47 * t92 + t44 * t93);
-        let t95 = T::from_f64(1.0) / t94;
-        let t96 = t56 * (t67 * t91 + t52 * t92 + t63 * t93);
-        let t97 = t96 * t95;
-        let t98 = t56 * t50;
-        let t99 = t50 * (k[16] * (t67 * t98));
-        let t100 = t50 * (k[16] * (t52 * t98));
-        let t101 = t50 * (k[16] * (t63 * t98));
-        let t102 = k[7] + t56 * (t67 * t99 + t52 * t100 + t63 * t101) - t96 * t97;
-        let t103 = T::from_f64(1.0) / t102;
-        let t104 = tau[1]
+                + (-(t1 * k[8]) - t40 * (t41 * (t47 * t87 + t50 * t88 + t67 * t89))));
+        let t91 = t41 * t40;
+        let t92 = t41 * (k[16] * (t67 * t91));
+        let t93 = t41 * (k[16] * (t50 * t91));
+        let t94 = t41 * (k[16] * (t47 * t91));
+        let t95 = k[7] + t40 * (t67 * t92 + t50 * t93 + t47 * t94);
+        let t96 = T::from_f64(1.0) / t95;
+        let t97 = t56 * (t68 * t92 + t52 * t93 + t63 * t94);
+        let t98 = t97 * t96;
+        let t99 = t41 * t56;
+        let t100 = t41 * (k[16] * (t68 * t99));
+        let t101 = t41 * (k[16] * (t52 * t99));
+        let t102 = t41 * (k[16] * (t63 * t99));
+        let t103 = k[7] + t56 * (t68 * t100 + t52 * t101 + t63 * t102) - t97 * t98;
+        let t104 = T::from_f64(1.0) / t103;
+        let t105 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (-(t4 * k[8]) - t56 * (t50 * (t63 * t86 + t52 * t87 + t67 * t88))))
-            - t89 * t97;
-        let t105 = t60 * (t68 * t91 + t58 * t92 + t64 * t93);
-        let t106 = t105 * t95;
-        let t107 = t60 * (t68 * t99 + t58 * t100 + t64 * t101) - t96 * t106;
-        let t108 = t103 * t107;
-        let t109 = t60 * t50;
-        let t110 = k[7]
+                + (-(t4 * k[8]) - t56 * (t41 * (t63 * t87 + t52 * t88 + t68 * t89))))
+            - t90 * t98;
+        let t106 = t60 * (t69 * t92 + t58 * t93 + t64 * t94);
+        let t107 = t106 * t96;
+        let t108 = t60 * (t69 * t100 + t58 * t101 + t64 * t102) - t97 * t107;
+        let t109 = t104 * t108;
+        let t110 = t41 * t60;
+        let t111 = k[7]
             + t60
-                * (t68 * (t50 * (k[16] * (t68 * t109)))
-                    + t58 * (t50 * (k[16] * (t58 * t109)))
-                    + t64 * (t50 * (k[16] * (t64 * t109)))) - t105 * t106 - t107 * t108;
-        let t111 = T::from_f64(1.0) / t110
+                * (t69 * (t41 * (k[16] * (t69 * t110)))
+                    + t58 * (t41 * (k[16] * (t58 * t110)))
+                    + t64 * (t41 * (k[16] * (t64 * t110)))) - t106 * t107 - t108 * t109;
+        let t112 = T::from_f64(1.0) / t111
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (-(t8 * k[8]) - t60 * (t50 * (t64 * t86 + t58 * t87 + t68 * t88))))
-                - t89 * t106 - t108 * t104);
-        let t112 = t103 * t104 - t108 * t111;
-        let t113 = t89 * t95 - t97 * t112 - t106 * t111;
-        let out_acc1 = t113;
-        let out_acc2 = t112;
-        let out_acc3 = t111;
-        let out_gram_z = t20;
-        let out_height = t31;
-        let out_det_phi_x = t49;
-        let out_pd1 = t94;
-        let out_pd2 = t102;
-        let out_pd3 = t110;
+                    + (-(t9 * k[8]) - t60 * (t41 * (t64 * t87 + t58 * t88 + t69 * t89))))
+                - t90 * t107 - t109 * t105);
+        let t113 = t104 * t105 - t109 * t112;
+        let t114 = t90 * t96 - t98 * t113 - t107 * t112;
+        let out_acc1 = t114;
+        let out_acc2 = t113;
+        let out_acc3 = t112;
+        let out_gram_z = t19 * t20;
+        let out_height = t32;
+        let out_det_phi_x = -t34;
+        let out_pd1 = t95;
+        let out_pd2 = t103;
+        let out_pd3 = t111;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2444,7 +2464,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn forward_joint_with_force_and_cartesian(
         &self,
@@ -2460,142 +2481,143 @@ impl<T: Real> Simplified<T> {
         let t3 = th[1].sin();
         let t4 = th[1].cos();
         let t5 = k[20] + k[0] * t4;
-        let t6 = -(T::from_f64(0.5) * t5) - t2;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = k[20] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t5;
-        let t12 = -(T::from_f64(0.5) * t9) - t2;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t3;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
+        let t6 = T::from_f64(0.8660254037844386) * t5;
+        let t7 = k[0] * t0;
+        let t8 = th[2].sin();
+        let t9 = th[2].cos();
+        let t10 = t7 - k[0] * t8;
+        let t11 = k[20] + k[0] * t9;
+        let t12 = T::from_f64(0.8660254037844386) * t11;
+        let t13 = t7 - k[0] * t3;
+        let t14 = t6 * t10 + t12 * t13;
+        let t15 = -(T::from_f64(0.5) * t11) - t2;
+        let t16 = -(T::from_f64(0.5) * t5) - t2;
+        let t17 = t13 * t15 - t16 * t10;
+        let t18 = -(t12 * t16) - t6 * t15;
+        let t19 = t18 * t18;
+        let t20 = t14 * t14 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t2 + t33;
-        let t35 = k[10] + k[0] * t34;
-        let t36 = t30 - t13 * t32;
-        let t37 = t36 - t15;
-        let t38 = t0 * t35 + k[0] * (t1 * t37);
-        let t39 = t29 - t19 * t32;
-        let t40 = t39 - t11;
-        let t41 = t36 - t16;
-        let t42 = t36 - t17;
-        let t43 = t10 + t39;
-        let t44 = t40 * t41 - t42 * t43;
-        let t45 = t33 - t12;
-        let t46 = t33 - t6;
-        let t47 = t42 * t45 - t46 * t41;
-        let t48 = t46 * t43 - t40 * t45;
-        let t49 = t33 * t44 + t39 * t47 + t36 * t48;
-        let t50 = T::from_f64(1.0) / t49;
-        let t51 = thd[0] * t38;
-        let t52 = t33 * t41 - t36 * t45;
-        let t53 = k[10] - k[15] * t34;
-        let t54 = k[13] * t39;
+        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
+        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
+        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = k[18] * (t20 * t20);
+        let t29 = t6 * t25 - t12 * t26;
+        let t30 = t13 * t25 + t10 * t26;
+        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
+        let t32 = t28 - t31;
+        let t33 = (t20 * t32).sqrt() * t18.sign();
+        let t34 = t21 * t33;
+        let t35 = t21 * (t27 - t14 * t34);
+        let t36 = t2 + t35;
+        let t37 = k[10] + k[0] * t36;
+        let t38 = t21 * (t30 - t18 * t34);
+        let t39 = t38 - t7;
+        let t40 = t0 * t37 + k[0] * (t1 * t39);
+        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
+        let t42 = t21 * (t29 - t17 * t34);
+        let t43 = t42 - t6;
+        let t44 = t38 - t10;
+        let t45 = t38 - t13;
+        let t46 = t12 + t42;
+        let t47 = t43 * t44 - t45 * t46;
+        let t48 = t35 - t15;
+        let t49 = t35 - t16;
+        let t50 = t45 * t48 - t49 * t44;
+        let t51 = thd[0] * t40;
+        let t52 = t35 * t44 - t38 * t48;
+        let t53 = k[10] - k[15] * t36;
+        let t54 = k[13] * t42;
         let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t37);
+        let t56 = t3 * t55 + k[0] * (t4 * t39);
         let t57 = thd[1] * t56;
-        let t58 = t36 * t46 - t33 * t42;
+        let t58 = t38 * t49 - t35 * t45;
         let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t37);
+        let t60 = t8 * t59 + k[0] * (t9 * t39);
         let t61 = thd[2] * t60;
-        let t62 = t50 * (-(t47 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t36 * t43 - t39 * t41;
-        let t64 = t39 * t42 - t36 * t40;
-        let t65 = t50 * (-(t44 * t51) - t63 * t57 - t64 * t61);
+        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
+        let t63 = t38 * t46 - t42 * t44;
+        let t64 = t42 * t45 - t38 * t43;
+        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
         let t66 = thd[0] * t0;
-        let t67 = t39 * t45 - t33 * t43;
-        let t68 = t33 * t40 - t39 * t46;
-        let t69 = t50 * (-(t48 * t51) - t67 * t57 - t68 * t61);
-        let t70 = thd[0] * t1;
-        let t71 = t62 * t62 + t65 * (t66 * k[0] + t65) + t69 * (t70 * k[0] + t69);
-        let t72 = thd[0]
-            * (t70 * t35 + t0 * (k[0] * t65) + k[0] * (t1 * t69 - t66 * t37));
-        let t73 = t71 + t72;
-        let t74 = thd[1] * t3;
-        let t75 = thd[1] * t4;
-        let t76 = t65 * (t65 - t74 * k[15]) + t62 * (t74 * k[13] + t62)
-            + t69 * (t75 * k[0] + t69);
-        let t77 = k[13] * t62;
-        let t78 = k[15] * t65;
-        let t79 = thd[1]
-            * (t75 * t55 + t3 * (t77 - t78) + k[0] * (t4 * t69 - t74 * t37));
-        let t80 = t76 + t79;
-        let t81 = thd[2] * t7;
+        let t67 = t49 * t46 - t43 * t48;
+        let t68 = t42 * t48 - t35 * t46;
+        let t69 = t35 * t43 - t42 * t49;
+        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
+        let t71 = thd[0] * t1;
+        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70);
+        let t73 = thd[0]
+            * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39));
+        let t74 = t72 + t73;
+        let t75 = thd[1] * t3;
+        let t76 = thd[1] * t4;
+        let t77 = t65 * (t65 - t75 * k[15]) + t62 * (t75 * k[13] + t62)
+            + t70 * (t76 * k[0] + t70);
+        let t78 = k[13] * t62;
+        let t79 = k[15] * t65;
+        let t80 = thd[1]
+            * (t76 * t55 + t3 * (t78 - t79) + k[0] * (t4 * t70 - t75 * t39));
+        let t81 = t77 + t80;
         let t82 = thd[2] * t8;
-        let t83 = t65 * (t65 - t81 * k[15]) + t62 * (t62 - t81 * k[13])
-            + t69 * (t82 * k[0] + t69);
-        let t84 = thd[2]
-            * (t82 * t59 + t7 * (-t78 - t77) + k[0] * (t8 * t69 - t81 * t37));
-        let t85 = t83 + t84;
-        let t86 = k[16] * (t50 * (-(t44 * t73) - t63 * t80 - t64 * t85)) - h_ext[0];
-        let t87 = k[16] * (t50 * (-(t47 * t73) - t52 * t80 - t58 * t85)) - h_ext[1];
-        let t88 = k[17] + k[16] * (t50 * (-(t48 * t73) - t67 * t80 - t68 * t85))
+        let t83 = thd[2] * t9;
+        let t84 = t65 * (t65 - t82 * k[15]) + t62 * (t62 - t82 * k[13])
+            + t70 * (t83 * k[0] + t70);
+        let t85 = thd[2]
+            * (t83 * t59 + t8 * (-t79 - t78) + k[0] * (t9 * t70 - t82 * t39));
+        let t86 = t84 + t85;
+        let t87 = k[16] * (t41 * (-(t47 * t74) - t63 * t81 - t64 * t86)) - h_ext[0];
+        let t88 = k[16] * (t41 * (-(t50 * t74) - t52 * t81 - t58 * t86)) - h_ext[1];
+        let t89 = k[17] + k[16] * (t41 * (-(t67 * t74) - t68 * t81 - t69 * t86))
             - h_ext[2];
-        let t89 = tau[0]
+        let t90 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (-(t1 * k[8]) - t38 * (t50 * (t44 * t86 + t47 * t87 + t48 * t88))));
-        let t90 = t38 * t50;
-        let t91 = t50 * (k[16] * (t48 * t90));
-        let t92 = t50 * (k[16] * (t47 * t90));
-        let t93 = t50 * (k[16] * (t44 * t90));
-        let t94 = k[7] + t38 * (t48 * t91 + t47 * t92 + t44 * t93);
-        let t95 = T::from_f64(1.0) / t94;
-        let t96 = t56 * (t67 * t91 + t52 * t92 + t63 * t93);
-        let t97 = t96 * t95;
-        let t98 = t56 * t50;
-        let t99 = t50 * (k[16] * (t67 * t98));
-        let t100 = t50 * (k[16] * (t52 * t98));
-        let t101 = t50 * (k[16] * (t63 * t98));
-        let t102 = k[7] + t56 * (t67 * t99 + t52 * t100 + t63 * t101) - t96 * t97;
-        let t103 = T::from_f64(1.0) / t102;
-        let t104 = tau[1]
+                + (-(t1 * k[8]) - t40 * (t41 * (t47 * t87 + t50 * t88 + t67 * t89))));
+        let t91 = t41 * t40;
+        let t92 = t41 * (k[16] * (t67 * t91));
+        let t93 = t41 * (k[16] * (t50 * t91));
+        let t94 = t41 * (k[16] * (t47 * t91));
+        let t95 = k[7] + t40 * (t67 * t92 + t50 * t93 + t47 * t94);
+        let t96 = T::from_f64(1.0) / t95;
+        let t97 = t56 * (t68 * t92 + t52 * t93 + t63 * t94);
+        let t98 = t97 * t96;
+        let t99 = t41 * t56;
+        let t100 = t41 * (k[16] * (t68 * t99));
+        let t101 = t41 * (k[16] * (t52 * t99));
+        let t102 = t41 * (k[16] * (t63 * t99));
+        let t103 = k[7] + t56 * (t68 * t100 + t52 * t101 + t63 * t102) - t97 * t98;
+        let t104 = T::from_f64(1.0) / t103;
+        let t105 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (-(t4 * k[8]) - t56 * (t50 * (t63 * t86 + t52 * t87 + t67 * t88))))
-            - t89 * t97;
-        let t105 = t60 * (t68 * t91 + t58 * t92 + t64 * t93);
-        let t106 = t105 * t95;
-        let t107 = t60 * (t68 * t99 + t58 * t100 + t64 * t101) - t96 * t106;
-        let t108 = t103 * t107;
-        let t109 = t60 * t50;
-        let t110 = k[7]
+                + (-(t4 * k[8]) - t56 * (t41 * (t63 * t87 + t52 * t88 + t68 * t89))))
+            - t90 * t98;
+        let t106 = t60 * (t69 * t92 + t58 * t93 + t64 * t94);
+        let t107 = t106 * t96;
+        let t108 = t60 * (t69 * t100 + t58 * t101 + t64 * t102) - t97 * t107;
+        let t109 = t104 * t108;
+        let t110 = t41 * t60;
+        let t111 = k[7]
             + t60
-                * (t68 * (t50 * (k[16] * (t68 * t109)))
-                    + t58 * (t50 * (k[16] * (t58 * t109)))
-                    + t64 * (t50 * (k[16] * (t64 * t109)))) - t105 * t106 - t107 * t108;
-        let t111 = T::from_f64(1.0) / t110
+                * (t69 * (t41 * (k[16] * (t69 * t110)))
+                    + t58 * (t41 * (k[16] * (t58 * t110)))
+                    + t64 * (t41 * (k[16] * (t64 * t110)))) - t106 * t107 - t108 * t109;
+        let t112 = T::from_f64(1.0) / t111
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (-(t8 * k[8]) - t60 * (t50 * (t64 * t86 + t58 * t87 + t68 * t88))))
-                - t89 * t106 - t108 * t104);
-        let t112 = t103 * t104 - t108 * t111;
-        let t113 = t89 * t95 - t97 * t112 - t106 * t111;
-        let out_acc1 = t113;
-        let out_acc2 = t112;
-        let out_acc3 = t111;
-        let out_gram_z = t20;
-        let out_height = t31;
-        let out_det_phi_x = t49;
-        let out_pd1 = t94;
-        let out_pd2 = t102;
-        let out_pd3 = t110;
+                    + (-(t9 * k[8]) - t60 * (t41 * (t64 * t87 + t58 * t88 + t69 * t89))))
+                - t90 * t107 - t109 * t105);
+        let t113 = t104 * t105 - t109 * t112;
+        let t114 = t90 * t96 - t98 * t113 - t107 * t112;
+        let out_acc1 = t114;
+        let out_acc2 = t113;
+        let out_acc3 = t112;
+        let out_gram_z = t19 * t20;
+        let out_height = t32;
+        let out_det_phi_x = -t34;
+        let out_pd1 = t95;
+        let out_pd2 = t103;
+        let out_pd3 = t111;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2683,18 +2705,18 @@ impl<T: Real> Simplified<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t114 = t71 + (t72 + t38 * t113);
-        let t115 = t76 + (t79 + t56 * t112);
-        let t116 = t83 + (t84 + t60 * t111);
+        let t115 = t72 + (t73 + t40 * t114);
+        let t116 = t77 + (t80 + t56 * t113);
+        let t117 = t84 + (t85 + t60 * t112);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t34, t39, t37],
-                xd: [t65, t62, t69],
+                x: [t36, t42, t39],
+                xd: [t65, t62, t70],
                 xdd: [
-                    t50 * (-(t44 * t114) - t63 * t115 - t64 * t116),
-                    t50 * (-(t47 * t114) - t52 * t115 - t58 * t116),
-                    t50 * (-(t48 * t114) - t67 * t115 - t68 * t116),
+                    t41 * (-(t47 * t115) - t63 * t116 - t64 * t117),
+                    t41 * (-(t50 * t115) - t52 * t116 - t58 * t117),
+                    t41 * (-(t67 * t115) - t68 * t116 - t69 * t117),
                 ],
             },
         ))
@@ -2704,7 +2726,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
         let k = &self.k;
@@ -2714,88 +2737,89 @@ impl<T: Real> Simplified<T> {
         let t3 = th[1].sin();
         let t4 = th[1].cos();
         let t5 = k[20] + k[0] * t4;
-        let t6 = -(T::from_f64(0.5) * t5) - t2;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = k[20] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t5;
-        let t12 = -(T::from_f64(0.5) * t9) - t2;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t0;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t3;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
+        let t6 = T::from_f64(0.8660254037844386) * t5;
+        let t7 = k[0] * t0;
+        let t8 = th[2].sin();
+        let t9 = th[2].cos();
+        let t10 = t7 - k[0] * t8;
+        let t11 = k[20] + k[0] * t9;
+        let t12 = T::from_f64(0.8660254037844386) * t11;
+        let t13 = t7 - k[0] * t3;
+        let t14 = t6 * t10 + t12 * t13;
+        let t15 = -(T::from_f64(0.5) * t11) - t2;
+        let t16 = -(T::from_f64(0.5) * t5) - t2;
+        let t17 = t13 * t15 - t16 * t10;
+        let t18 = -(t12 * t16) - t6 * t15;
+        let t19 = t18 * t18;
+        let t20 = t14 * t14 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t2 + t33;
-        let t35 = t30 - t13 * t32;
-        let t36 = t35 - t15;
-        let t37 = t0 * (k[10] + k[0] * t34) + k[0] * (t1 * t36);
-        let t38 = t33 - t6;
-        let t39 = t29 - t19 * t32;
-        let t40 = t10 + t39;
-        let t41 = t39 - t11;
-        let t42 = t33 - t12;
-        let t43 = t38 * t40 - t41 * t42;
-        let t44 = t35 - t16;
-        let t45 = t35 - t17;
-        let t46 = t41 * t44 - t45 * t40;
-        let t47 = t45 * t42 - t38 * t44;
-        let t48 = t33 * t46 + t39 * t47 + t35 * t43;
-        let t49 = T::from_f64(1.0) / t48;
-        let t50 = t37 * t49;
-        let t51 = t49 * (k[16] * (t43 * t50));
-        let t52 = t49 * (k[16] * (t47 * t50));
-        let t53 = t49 * (k[16] * (t46 * t50));
-        let t54 = k[10] - k[15] * t34;
-        let t55 = k[13] * t39;
-        let t56 = t3 * (t54 + t55) + k[0] * (t4 * t36);
-        let t57 = t39 * t42 - t33 * t40;
-        let t58 = t33 * t44 - t35 * t42;
-        let t59 = t35 * t40 - t39 * t44;
-        let t60 = t56 * (t57 * t51 + t58 * t52 + t59 * t53);
-        let t61 = t7 * (t54 - t55) + k[0] * (t8 * t36);
-        let t62 = t33 * t41 - t39 * t38;
-        let t63 = t35 * t38 - t33 * t45;
-        let t64 = t39 * t45 - t35 * t41;
-        let t65 = t61 * (t62 * t51 + t63 * t52 + t64 * t53);
-        let t66 = t56 * t49;
-        let t67 = t49 * (k[16] * (t57 * t66));
-        let t68 = t49 * (k[16] * (t58 * t66));
-        let t69 = t49 * (k[16] * (t59 * t66));
-        let t70 = t61 * (t62 * t67 + t63 * t68 + t64 * t69);
-        let t71 = t61 * t49;
-        let out_a11 = k[7] + t37 * (t43 * t51 + t47 * t52 + t46 * t53);
-        let out_a12 = t60;
-        let out_a13 = t65;
-        let out_a21 = t60;
-        let out_a22 = k[7] + t56 * (t57 * t67 + t58 * t68 + t59 * t69);
-        let out_a23 = t70;
-        let out_a31 = t65;
-        let out_a32 = t70;
+        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
+        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
+        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = k[18] * (t20 * t20);
+        let t29 = t6 * t25 - t12 * t26;
+        let t30 = t13 * t25 + t10 * t26;
+        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
+        let t32 = t28 - t31;
+        let t33 = (t20 * t32).sqrt() * t18.sign();
+        let t34 = t21 * t33;
+        let t35 = t21 * (t27 - t14 * t34);
+        let t36 = t2 + t35;
+        let t37 = t21 * (t30 - t18 * t34);
+        let t38 = t37 - t7;
+        let t39 = t0 * (k[10] + k[0] * t36) + k[0] * (t1 * t38);
+        let t40 = t35 - t16;
+        let t41 = t21 * (t29 - t17 * t34);
+        let t42 = t12 + t41;
+        let t43 = t41 - t6;
+        let t44 = t35 - t15;
+        let t45 = t40 * t42 - t43 * t44;
+        let t46 = t33 * (T::from_f64(1.0) / (t31 - t28));
+        let t47 = t46 * t39;
+        let t48 = t46 * (k[16] * (t45 * t47));
+        let t49 = t37 - t13;
+        let t50 = t37 - t10;
+        let t51 = t49 * t44 - t40 * t50;
+        let t52 = t46 * (k[16] * (t51 * t47));
+        let t53 = t43 * t50 - t49 * t42;
+        let t54 = t46 * (k[16] * (t53 * t47));
+        let t55 = k[10] - k[15] * t36;
+        let t56 = k[13] * t41;
+        let t57 = t3 * (t55 + t56) + k[0] * (t4 * t38);
+        let t58 = t41 * t44 - t35 * t42;
+        let t59 = t35 * t50 - t37 * t44;
+        let t60 = t37 * t42 - t41 * t50;
+        let t61 = t57 * (t58 * t48 + t59 * t52 + t60 * t54);
+        let t62 = t8 * (t55 - t56) + k[0] * (t9 * t38);
+        let t63 = t35 * t43 - t41 * t40;
+        let t64 = t37 * t40 - t35 * t49;
+        let t65 = t41 * t49 - t37 * t43;
+        let t66 = t62 * (t63 * t48 + t64 * t52 + t65 * t54);
+        let t67 = t46 * t57;
+        let t68 = t46 * (k[16] * (t58 * t67));
+        let t69 = t46 * (k[16] * (t59 * t67));
+        let t70 = t46 * (k[16] * (t60 * t67));
+        let t71 = t62 * (t63 * t68 + t64 * t69 + t65 * t70);
+        let t72 = t46 * t62;
+        let out_a11 = k[7] + t39 * (t45 * t48 + t51 * t52 + t53 * t54);
+        let out_a12 = t61;
+        let out_a13 = t66;
+        let out_a21 = t61;
+        let out_a22 = k[7] + t57 * (t58 * t68 + t59 * t69 + t60 * t70);
+        let out_a23 = t71;
+        let out_a31 = t66;
+        let out_a32 = t71;
         let out_a33 = k[7]
-            + t61
-                * (t62 * (t49 * (k[16] * (t62 * t71)))
-                    + t63 * (t49 * (k[16] * (t63 * t71)))
-                    + t64 * (t49 * (k[16] * (t64 * t71))));
-        let out_gram_z = t20;
-        let out_height = t31;
-        let out_det_phi_x = t48;
+            + t62
+                * (t63 * (t46 * (k[16] * (t63 * t72)))
+                    + t64 * (t46 * (k[16] * (t64 * t72)))
+                    + t65 * (t46 * (k[16] * (t65 * t72))));
+        let out_gram_z = t19 * t20;
+        let out_height = t32;
+        let out_det_phi_x = -t34;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
@@ -2846,79 +2870,78 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
         let k = &self.k;
         let t0 = th[1].sin();
         let t1 = th[1].cos();
         let t2 = k[20] + k[0] * t1;
-        let t3 = th[0].sin();
-        let t4 = th[0].cos();
-        let t5 = k[20] + k[0] * t4;
-        let t6 = -(T::from_f64(0.5) * t2) - t5;
+        let t3 = T::from_f64(0.8660254037844386) * t2;
+        let t4 = th[0].sin();
+        let t5 = th[0].cos();
+        let t6 = k[0] * t4;
         let t7 = th[2].sin();
         let t8 = th[2].cos();
-        let t9 = k[20] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = T::from_f64(0.8660254037844386) * t2;
-        let t12 = -(T::from_f64(0.5) * t9) - t5;
-        let t13 = -(t10 * t6) - t11 * t12;
-        let t14 = t13 * t13;
-        let t15 = k[0] * t3;
-        let t16 = t15 - k[0] * t7;
-        let t17 = t15 - k[0] * t0;
-        let t18 = t11 * t16 + t10 * t17;
-        let t19 = t17 * t12 - t6 * t16;
-        let t20 = t14 * (t18 * t18 + t19 * t19 + t14);
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t14 * t21;
-        let t23 = t12 * t12 + t10 * t10 + t16 * t16;
-        let t24 = t6 * t6 + t11 * t11 + t17 * t17;
-        let t25 = t6 * t12 - t11 * t10 + t17 * t16;
-        let t26 = t22 * (T::from_f64(0.5) * t23 * (t24 - t25));
-        let t27 = t22 * (T::from_f64(0.5) * t24 * (t23 - t25));
-        let t28 = t6 * t26 + t12 * t27;
-        let t29 = t11 * t26 - t10 * t27;
-        let t30 = t17 * t26 + t16 * t27;
-        let t31 = k[18] - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = t13 * (t21 * t31).sqrt();
-        let t33 = t28 - t18 * t32;
-        let t34 = t29 - t19 * t32;
-        let t35 = t34 - t11;
-        let t36 = t30 - t13 * t32;
-        let t37 = t36 - t16;
-        let t38 = t36 - t17;
-        let t39 = t10 + t34;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t33 - t12;
-        let t42 = t33 - t6;
-        let t43 = t38 * t41 - t42 * t37;
-        let t44 = t42 * t39 - t35 * t41;
-        let t45 = t33 * t40 + t34 * t43 + t36 * t44;
-        let t46 = T::from_f64(1.0) / t45;
-        let t47 = t5 + t33;
-        let t48 = t36 - t15;
-        let t49 = thd[0] * (t3 * (k[10] + k[0] * t47) + k[0] * (t4 * t48));
-        let t50 = k[10] - k[15] * t47;
-        let t51 = k[13] * t34;
-        let t52 = thd[1] * (t0 * (t50 + t51) + k[0] * (t1 * t48));
-        let t53 = thd[2] * (t7 * (t50 - t51) + k[0] * (t8 * t48));
-        let t54 = t46
-            * (-(t43 * t49) - (t33 * t37 - t36 * t41) * t52
-                - (t36 * t42 - t33 * t38) * t53);
-        let t55 = t46
-            * (-(t40 * t49) - (t36 * t39 - t34 * t37) * t52
-                - (t34 * t38 - t36 * t35) * t53);
-        let t56 = t46
-            * (-(t44 * t49) - (t34 * t41 - t33 * t39) * t52
-                - (t33 * t35 - t34 * t42) * t53);
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[20] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t0;
+        let t13 = t3 * t9 + t11 * t12;
+        let t14 = k[20] + k[0] * t5;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t2) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t3 * t15;
+        let t19 = t18 * t18;
+        let t20 = t13 * t13 + t17 * t17 + t19;
+        let t21 = k[18] * (t20 * t20);
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t3 * t3 + t12 * t12;
+        let t24 = t16 * t15 - t3 * t11 + t12 * t9;
+        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
+        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
+        let t27 = t16 * t25 + t15 * t26;
+        let t28 = t3 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
+        let t31 = t21 - t30;
+        let t32 = (t20 * t31).sqrt() * t18.sign();
+        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
+        let t34 = T::from_f64(1.0) / t20;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t29 - t18 * t35);
+        let t37 = t36 - t12;
+        let t38 = t34 * (t27 - t13 * t35);
+        let t39 = t38 - t15;
+        let t40 = t38 - t16;
+        let t41 = t36 - t9;
+        let t42 = t14 + t38;
+        let t43 = t36 - t6;
+        let t44 = thd[0] * (t4 * (k[10] + k[0] * t42) + k[0] * (t5 * t43));
+        let t45 = k[10] - k[15] * t42;
+        let t46 = t34 * (t28 - t17 * t35);
+        let t47 = k[13] * t46;
+        let t48 = thd[1] * (t0 * (t45 + t47) + k[0] * (t1 * t43));
+        let t49 = thd[2] * (t7 * (t45 - t47) + k[0] * (t8 * t43));
+        let t50 = t33
+            * (-((t37 * t39 - t40 * t41) * t44) - (t38 * t41 - t36 * t39) * t48
+                - (t36 * t40 - t38 * t37) * t49);
+        let t51 = t46 - t3;
+        let t52 = t11 + t46;
+        let t53 = t33
+            * (-((t51 * t41 - t37 * t52) * t44) - (t36 * t52 - t46 * t41) * t48
+                - (t46 * t37 - t36 * t51) * t49);
+        let t54 = t33
+            * (-((t40 * t52 - t51 * t39) * t44) - (t46 * t39 - t38 * t52) * t48
+                - (t38 * t51 - t46 * t40) * t49);
         let out_kinetic = (thd[0] * thd[0] + thd[1] * thd[1] + thd[2] * thd[2]) * k[31]
-            + k[30] * (t54 * t54 + t55 * t55 + t56 * t56);
-        let out_potential = k[29] * (k[16] * t48 - (t3 + t0 + t7) * k[32]);
-        let out_gram_z = t20;
+            + k[30] * (t50 * t50 + t53 * t53 + t54 * t54);
+        let out_potential = k[29] * (k[16] * t43 - (t4 + t0 + t7) * k[32]);
+        let out_gram_z = t19 * t20;
         let out_height = t31;
-        let out_det_phi_x = t45;
+        let out_det_phi_x = -t35;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2962,144 +2985,143 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
-        let t2 = k[0] * t1;
-        let t3 = k[33] - t2;
-        let t4 = s.th[1].sin();
-        let t5 = s.th[1].cos();
-        let t6 = t3 - t5 * k[15];
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = k[11] + t8 * k[13];
-        let t10 = k[11] + t5 * k[13];
-        let t11 = t3 - t8 * k[15];
-        let t12 = t9 * t6 + t10 * t11;
-        let t13 = t12 * t12;
-        let t14 = k[0] * (t0 - t7);
-        let t15 = k[0] * (t0 - t4);
-        let t16 = t10 * t14 + t9 * t15;
-        let t17 = t15 * t11 - t6 * t14;
-        let t18 = t13 * (t16 * t16 + t17 * t17 + t13);
-        let t19 = T::from_f64(1.0) / t18;
-        let t20 = t13 * t19;
-        let t21 = t4 - t7;
-        let t22 = k[22] * (t4 * t7);
-        let t23 = t20
-            * ((T::from_f64(0.5) * (t11 * t11 + t9 * t9)
-                + T::from_f64(0.5) * (t14 * t14))
-                * (t5 * (k[34] + (t1 + t8) * k[35])
-                    + (t0 * (t21 * k[36]) + (k[37] - k[35] * (t1 * t8) - t22))));
-        let t24 = t20
-            * ((T::from_f64(0.5) * (t6 * t6 + t10 * t10)
-                + T::from_f64(0.5) * (t15 * t15))
-                * (t8 * (k[34] + (t1 + t5) * k[35])
-                    + (t0 * (k[22] * t21) + (k[37] - k[35] * (t1 * t5) - t22))));
-        let t25 = t6 * t23 + t11 * t24;
-        let t26 = -t12;
-        let t27 = t10 * t23 - t9 * t24;
-        let t28 = t15 * t23 + t14 * t24;
-        let t29 = k[18] - (t25 * t25 + t27 * t27 + t28 * t28);
-        let t30 = t26 * (t19 * t29).sqrt();
-        let t31 = t25 - t16 * t30;
-        let t32 = t27 - t17 * t30;
-        let t33 = t32 - t10;
-        let t34 = t28 - t26 * t30;
-        let t35 = t34 - t14;
-        let t36 = t33 * t35;
-        let t37 = t34 - t15;
-        let t38 = t9 + t32;
-        let t39 = t37 * t38;
-        let t40 = t36 - t39;
-        let t41 = t31 - t11;
-        let t42 = t37 * t41;
-        let t43 = t31 - t6;
-        let t44 = t43 * t35;
+        let t0 = s.th[1].sin();
+        let t1 = s.th[1].cos();
+        let t2 = k[11] + t1 * k[13];
+        let t3 = s.th[0].sin();
+        let t4 = s.th[0].cos();
+        let t5 = s.th[2].sin();
+        let t6 = s.th[2].cos();
+        let t7 = k[0] * (t3 - t5);
+        let t8 = k[11] + t6 * k[13];
+        let t9 = k[0] * (t3 - t0);
+        let t10 = t2 * t7 + t8 * t9;
+        let t11 = k[0] * t4;
+        let t12 = k[33] - t11;
+        let t13 = t12 - t6 * k[15];
+        let t14 = t12 - t1 * k[15];
+        let t15 = t9 * t13 - t14 * t7;
+        let t16 = t8 * t14 + t2 * t13;
+        let t17 = t16 * t16;
+        let t18 = t10 * t10 + t15 * t15 + t17;
+        let t19 = k[18] * (t18 * t18);
+        let t20 = t0 - t5;
+        let t21 = k[22] * (t0 * t5);
+        let t22 = (T::from_f64(0.5) * (t13 * t13 + t8 * t8)
+            + T::from_f64(0.5) * (t7 * t7))
+            * (t1 * (k[34] + (t4 + t6) * k[35])
+                + (t3 * (t20 * k[36]) + (k[37] - k[35] * (t4 * t6) - t21)));
+        let t23 = (T::from_f64(0.5) * (t14 * t14 + t2 * t2)
+            + T::from_f64(0.5) * (t9 * t9))
+            * (t6 * (k[34] + (t4 + t1) * k[35])
+                + (t3 * (k[22] * t20) + (k[37] - k[35] * (t4 * t1) - t21)));
+        let t24 = t14 * t22 + t13 * t23;
+        let t25 = t2 * t22 - t8 * t23;
+        let t26 = t9 * t22 + t7 * t23;
+        let t27 = t24 * t24 + t25 * t25 + t26 * t26;
+        let t28 = t19 - t27;
+        let t29 = -t16;
+        let t30 = (t18 * t28).sqrt() * t29.sign();
+        let t31 = t30 * (T::from_f64(1.0) / (t27 - t19));
+        let t32 = T::from_f64(1.0) / t18;
+        let t33 = t32 * t30;
+        let t34 = t32 * (t24 - t10 * t33);
+        let t35 = t32 * (t25 - t15 * t33);
+        let t36 = t35 - t2;
+        let t37 = t34 - t14;
+        let t38 = t34 * t36 - t35 * t37;
+        let t39 = t32 * (t26 - t29 * t33);
+        let t40 = t39 - t9;
+        let t41 = t8 + t35;
+        let t42 = t40 * t41;
+        let t43 = t39 - t7;
+        let t44 = t36 * t43;
         let t45 = t42 - t44;
-        let t46 = t43 * t38;
-        let t47 = t33 * t41;
-        let t48 = t46 - t47;
-        let t49 = t31 * t40 + t32 * t45 + t34 * t48;
-        let t50 = T::from_f64(1.0) / t49;
-        let t51 = t31 * t33 - t32 * t43;
-        let t52 = t39 - t36;
-        let t53 = k[20] + t2 + t31;
-        let t54 = k[10] + k[0] * t53;
-        let t55 = t34 - k[0] * t0;
-        let t56 = t0 * t54 + k[0] * (t1 * t55);
-        let t57 = s.thd[0] * t56;
-        let t58 = t34 * t38 - t32 * t35;
-        let t59 = k[10] - k[15] * t53;
-        let t60 = k[13] * t32;
-        let t61 = t59 + t60;
-        let t62 = t4 * t61 + k[0] * (t5 * t55);
-        let t63 = s.thd[1] * t62;
-        let t64 = t32 * t37 - t34 * t33;
-        let t65 = t59 - t60;
-        let t66 = t7 * t65 + k[0] * (t8 * t55);
-        let t67 = s.thd[2] * t66;
-        let t68 = t50 * (t52 * t57 - t58 * t63 - t64 * t67);
-        let t69 = s.thd[2] * t7;
-        let t70 = t44 - t42;
-        let t71 = t31 * t35 - t34 * t41;
-        let t72 = t34 * t43 - t31 * t37;
-        let t73 = t50 * (t70 * t57 - t71 * t63 - t72 * t67);
-        let t74 = t32 * t41 - t31 * t38;
-        let t75 = t50 * ((t47 - t46) * t57 - t74 * t63 - t51 * t67);
-        let t76 = s.thd[2] * t8;
-        let t77 = k[15] * t68;
-        let t78 = k[13] * t73;
-        let t79 = t68 * (t68 - t69 * k[15]) + t73 * (t73 - t69 * k[13])
-            + t75 * (t76 * k[0] + t75)
-            + (s.thdd[2] * t66
+        let t46 = k[20] + t11 + t34;
+        let t47 = k[10] + k[0] * t46;
+        let t48 = t39 - k[0] * t3;
+        let t49 = t3 * t47 + k[0] * (t4 * t48);
+        let t50 = s.thd[0] * t49;
+        let t51 = t39 * t41 - t35 * t43;
+        let t52 = k[10] - k[15] * t46;
+        let t53 = k[13] * t35;
+        let t54 = t52 + t53;
+        let t55 = t0 * t54 + k[0] * (t1 * t48);
+        let t56 = s.thd[1] * t55;
+        let t57 = t35 * t40 - t39 * t36;
+        let t58 = t52 - t53;
+        let t59 = t5 * t58 + k[0] * (t6 * t48);
+        let t60 = s.thd[2] * t59;
+        let t61 = t31 * (t45 * t50 - t51 * t56 - t57 * t60);
+        let t62 = s.thd[2] * t5;
+        let t63 = t37 * t43;
+        let t64 = t34 - t13;
+        let t65 = t40 * t64;
+        let t66 = t63 - t65;
+        let t67 = t34 * t43 - t39 * t64;
+        let t68 = t39 * t37 - t34 * t40;
+        let t69 = t31 * (t66 * t50 - t67 * t56 - t68 * t60);
+        let t70 = t36 * t64;
+        let t71 = t37 * t41;
+        let t72 = t70 - t71;
+        let t73 = t35 * t64 - t34 * t41;
+        let t74 = t31 * (t72 * t50 - t73 * t56 - t38 * t60);
+        let t75 = s.thd[2] * t6;
+        let t76 = k[15] * t61;
+        let t77 = k[13] * t69;
+        let t78 = t61 * (t61 - t62 * k[15]) + t69 * (t69 - t62 * k[13])
+            + t74 * (t75 * k[0] + t74)
+            + (s.thdd[2] * t59
                 + s.thd[2]
-                    * (t76 * t65 - t7 * (t77 + t78) + k[0] * (t8 * t75 - t69 * t55)));
-        let t80 = s.thd[0] * t0;
-        let t81 = s.thd[0] * t1;
-        let t82 = t73 * t73 + t68 * (t80 * k[0] + t68) + t75 * (t81 * k[0] + t75)
-            + (s.thdd[0] * t56
+                    * (t75 * t58 - t5 * (t76 + t77) + k[0] * (t6 * t74 - t62 * t48)));
+        let t79 = s.thd[0] * t3;
+        let t80 = s.thd[0] * t4;
+        let t81 = t69 * t69 + t61 * (t79 * k[0] + t61) + t74 * (t80 * k[0] + t74)
+            + (s.thdd[0] * t49
                 + s.thd[0]
-                    * (t81 * t54 + t0 * (k[0] * t68) + k[0] * (t1 * t75 - t80 * t55)));
-        let t83 = s.thd[1] * t4;
-        let t84 = s.thd[1] * t5;
-        let t85 = t68 * (t68 - t83 * k[15]) + t73 * (t83 * k[13] + t73)
-            + t75 * (t84 * k[0] + t75)
-            + (s.thdd[1] * t62
+                    * (t80 * t47 + t3 * (k[0] * t61) + k[0] * (t4 * t74 - t79 * t48)));
+        let t82 = s.thd[1] * t0;
+        let t83 = s.thd[1] * t1;
+        let t84 = t61 * (t61 - t82 * k[15]) + t69 * (t82 * k[13] + t69)
+            + t74 * (t83 * k[0] + t74)
+            + (s.thdd[1] * t55
                 + s.thd[1]
-                    * (t84 * t61 + t4 * (t78 - t77) + k[0] * (t5 * t75 - t83 * t55)));
-        let t86 = t50 * (t51 * t79) + t50 * (t48 * t82 + t74 * t85);
-        let t87 = t56 * t50;
-        let t88 = t48 * t87;
-        let t89 = t50 * (t70 * t82 - t71 * t85 - t72 * t79);
-        let t90 = t50 * (t52 * t82 - t58 * t85 - t64 * t79);
-        let t91 = T::from_f64(0.5)
-            * (T::from_f64(2.0) * (t86 * t88 - t89 * (t45 * t87) - t90 * (t40 * t87)))
-            - k[29] * t88;
-        let t92 = t1 * k[39];
-        let t93 = t62 * t50;
-        let t94 = t74 * t93;
-        let t95 = T::from_f64(0.5)
-            * (T::from_f64(2.0) * (t86 * t94 - t89 * (t71 * t93) - t90 * (t58 * t93)))
-            - k[29] * t94;
-        let t96 = t5 * k[39];
-        let t97 = t66 * t50;
-        let t98 = t51 * t97;
-        let t99 = T::from_f64(0.5)
-            * (T::from_f64(2.0) * (t86 * t98 - t89 * (t72 * t97) - t90 * (t64 * t97)))
-            - k[29] * t98;
-        let t100 = t8 * k[39];
-        let out_y1_1 = t91;
-        let out_y1_2 = t91;
-        let out_y1_3 = s.thdd[0] * k[38] - t92;
+                    * (t83 * t54 + t0 * (t77 - t76) + k[0] * (t1 * t74 - t82 * t48)));
+        let t85 = t31 * (t38 * t78 - (t72 * t81 - t73 * t84));
+        let t86 = t31 * t49;
+        let t87 = (t71 - t70) * t86;
+        let t88 = t31 * (t66 * t81 - t67 * t84 - t68 * t78);
+        let t89 = t31 * (t45 * t81 - t51 * t84 - t57 * t78);
+        let t90 = T::from_f64(0.5)
+            * (T::from_f64(2.0)
+                * (t85 * t87 - t88 * ((t65 - t63) * t86) - t89 * ((t44 - t42) * t86)))
+            - k[29] * t87;
+        let t91 = t4 * k[39];
+        let t92 = t31 * t55;
+        let t93 = t73 * t92;
+        let t94 = T::from_f64(0.5)
+            * (T::from_f64(2.0) * (t85 * t93 - t88 * (t67 * t92) - t89 * (t51 * t92)))
+            - k[29] * t93;
+        let t95 = t1 * k[39];
+        let t96 = t31 * t59;
+        let t97 = t38 * t96;
+        let t98 = T::from_f64(0.5)
+            * (T::from_f64(2.0) * (t85 * t97 - t88 * (t68 * t96) - t89 * (t57 * t96)))
+            - k[29] * t97;
+        let t99 = t6 * k[39];
+        let out_y1_1 = t90;
+        let out_y1_2 = t90;
+        let out_y1_3 = s.thdd[0] * k[38] - t91;
         let out_y1_4 = T::from_f64(0.0);
         let out_y1_5 = T::from_f64(0.0);
         let out_y1_6 = T::from_f64(0.0);
         let out_y1_7 = T::from_f64(0.0);
-        let out_y1_8 = s.thdd[0] * k[35] - t92 + T::from_f64(1.5) * t91;
+        let out_y1_8 = s.thdd[0] * k[35] - t91 + T::from_f64(1.5) * t90;
         let out_y1_9 = T::from_f64(0.0);
         let out_y1_10 = T::from_f64(0.0);
         let out_y1_11 = T::from_f64(0.0);
@@ -3109,14 +3131,14 @@ impl<T: Real> Simplified<T> {
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t95;
-        let out_y2_2 = t95;
-        let out_y2_3 = s.thdd[1] * k[38] - t96;
+        let out_y2_1 = t94;
+        let out_y2_2 = t94;
+        let out_y2_3 = s.thdd[1] * k[38] - t95;
         let out_y2_4 = T::from_f64(0.0);
         let out_y2_5 = T::from_f64(0.0);
         let out_y2_6 = T::from_f64(0.0);
         let out_y2_7 = T::from_f64(0.0);
-        let out_y2_8 = s.thdd[1] * k[35] - t96 + T::from_f64(1.5) * t95;
+        let out_y2_8 = s.thdd[1] * k[35] - t95 + T::from_f64(1.5) * t94;
         let out_y2_9 = T::from_f64(0.0);
         let out_y2_10 = T::from_f64(0.0);
         let out_y2_11 = T::from_f64(0.0);
@@ -3126,14 +3148,14 @@ impl<T: Real> Simplified<T> {
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t99;
-        let out_y3_2 = t99;
-        let out_y3_3 = s.thdd[2] * k[38] - t100;
+        let out_y3_1 = t98;
+        let out_y3_2 = t98;
+        let out_y3_3 = s.thdd[2] * k[38] - t99;
         let out_y3_4 = T::from_f64(0.0);
         let out_y3_5 = T::from_f64(0.0);
         let out_y3_6 = T::from_f64(0.0);
         let out_y3_7 = T::from_f64(0.0);
-        let out_y3_8 = s.thdd[2] * k[35] - t100 + T::from_f64(1.5) * t99;
+        let out_y3_8 = s.thdd[2] * k[35] - t99 + T::from_f64(1.5) * t98;
         let out_y3_9 = T::from_f64(0.0);
         let out_y3_10 = T::from_f64(0.0);
         let out_y3_11 = T::from_f64(0.0);
@@ -3143,9 +3165,9 @@ impl<T: Real> Simplified<T> {
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_gram_z = t18;
-        let out_height = t29;
-        let out_det_phi_x = t49;
+        let out_gram_z = t17 * t18;
+        let out_height = t28;
+        let out_det_phi_x = -t33;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -3244,7 +3266,8 @@ impl<T: Real> Simplified<T> {
     #[allow(
         clippy::approx_constant,
         clippy::excessive_precision,
-        clippy::neg_cmp_op_on_partial_ord
+        clippy::neg_cmp_op_on_partial_ord,
+        clippy::eq_op
     )]
     pub fn regressor_mixed(&self, s: &MixedState<T>) -> Result<[T; 51], Error> {
         if !(s.xd[0].is_finite() && s.xd[1].is_finite() && s.xd[2].is_finite()) {
