@@ -5,6 +5,7 @@
 //! --nocapture` prints the measured figures).
 
 use delta_generated::{Full, PaperForm, Simplified};
+use delta_runtime::geometry::{ARM_COS, ARM_SIN};
 use delta_runtime::sample::{consistent_states, singularity_margins, Limits};
 use delta_runtime::{CartesianState, Error, ForwardDynamics, InverseDynamics, JointState, MixedState, Params};
 
@@ -102,10 +103,8 @@ fn float_build_stays_within_its_stated_bound() {
     // poses within 2.6 degrees of it (|Y_i| > 0.999 l2), which no other
     // model has.
     let gimbal = |s: &MixedState<f64>| {
-        (0..3).any(|i| {
-            let a = 2.0 * std::f64::consts::PI * i as f64 / 3.0;
-            (s.x[1] * a.cos() - s.x[0] * a.sin()).abs() > 0.999 * p.l2
-        })
+        // Y_i = x . e_t,i, with e_t,i = (-sin alpha_i, cos alpha_i, 0).
+        (0..3).any(|i| (s.x[1] * ARM_COS[i] - s.x[0] * ARM_SIN[i]).abs() > 0.999 * p.l2)
     };
     let band_fp: Vec<MixedState<f64>> = band.iter().filter(|s| !gimbal(s)).cloned().collect();
     println!("M_fp's band leaves out {} poses near its angles' own singularity", band.len() - band_fp.len());
