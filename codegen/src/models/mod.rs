@@ -503,15 +503,15 @@ fn regressor(g: &mut Graph, tau: [Id; 3], param: impl Fn(&str) -> Id) -> Result<
     Ok(y)
 }
 
-/// Whether `a[k]` and `b[k]` agree at a few pseudo-random points of the
-/// inputs and parameters (polynomials that agree there are the same
-/// polynomial, to any practical certainty); `Err(k)` names the first that
-/// does not.
 /// `(T, V)` with the Lagrangian as one part.
 fn whole<'c>((t, v): (Expr<'c>, Expr<'c>)) -> (Expr<'c>, Expr<'c>, Vec<Expr<'c>>) {
     (t, v, vec![t - v])
 }
 
+/// Whether `a[k]` and `b[k]` agree at a few pseudo-random points of the
+/// inputs and parameters (polynomials that agree there are the same
+/// polynomial, to any practical certainty); `Err(k)` names the first that
+/// does not.
 fn same_values(g: &Graph, a: &[Id], b: &[Id]) -> Result<(), usize> {
     let mut next = crate::graph::sample_sequence(0x9e37_79b9_7f4a_7c15, 0.2);
     for _ in 0..3 {
@@ -549,10 +549,11 @@ mod tests {
 
     #[test]
     fn forward_kinematics_gives_the_determinant_of_the_cofactor_expansion() {
-        // The joint form takes det Phi_x and its reciprocal from forward
-        // kinematics (t |n|^2 and t / h); the mixed form expands the
-        // cofactors of the rods it computes from x and th. At the pose
-        // forward kinematics finds, the two must agree.
+        // The joint form takes det Phi_x from forward kinematics (T, see
+        // models::kinematics); the mixed form expands the cofactors of the
+        // rods it computes from x and th. At the pose forward kinematics
+        // finds, the two must agree. The reciprocal is held by the joint
+        // torques' agreement with the hand-derived runtime (tests/).
         let joint = build(Model::Full, &Signature::of(Form::Joint, false), None).unwrap();
         let mixed = build(Model::Full, &Signature::of(Form::Mixed, false), None).unwrap();
         for th in [[0.4, 0.4, 0.4], [0.1, 0.7, -0.2], [1.2, 0.3, 0.9], [-0.3, -0.1, 0.5]] {
