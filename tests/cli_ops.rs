@@ -86,7 +86,13 @@ fn forward_dynamics_entry_points_are_counted() {
         let stages = &v["stages"];
         assert!(stages["runtime"].is_null(), "no hand-derived {entry}");
         let total = |s: &str| stages[s]["total"].as_u64().unwrap();
-        assert!(total("egraph") < total("dag"), "{entry}: the optimiser shrinks it");
+        // The energies are written with the short kinematics already and
+        // leave the e-graph nothing to find; the optimiser then keeps what
+        // it was given, and never returns anything costlier.
+        match entry {
+            "energy" => assert!(total("egraph") <= total("dag"), "{entry}: the optimiser grew it"),
+            _ => assert!(total("egraph") < total("dag"), "{entry}: the optimiser shrinks it"),
+        }
         // The counting scalar sees exactly what the optimiser counted.
         assert_eq!(total("emitted_counted"), total("egraph_with_checks"), "{entry}");
     }

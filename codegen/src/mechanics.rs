@@ -72,6 +72,8 @@ pub struct Factorized {
     /// The determinant.
     pub det: Id,
     inv: Id,
+    /// `-1 / det`, where it is known without a negation.
+    minus_inv: Option<Id>,
 }
 
 /// Factorises `a`.
@@ -84,14 +86,24 @@ pub fn factorize(g: &mut Graph, a: [[Id; 3]; 3]) -> Factorized {
     }
     let one = g.constant(1.0);
     let inv = g.div(one, det);
-    Factorized { cof, det, inv }
+    Factorized { cof, det, inv, minus_inv: None }
 }
 
-/// Factorises `a` whose determinant `det` and reciprocal `inv` are known in
-/// a cheaper or shorter form than the cofactor expansion (forward
-/// kinematics has them: see `models::kinematics`).
-pub fn factorize_known(g: &mut Graph, a: [[Id; 3]; 3], det: Id, inv: Id) -> Factorized {
-    Factorized { cof: cofactors(g, a), det, inv }
+/// What a matrix's geometry gives in a cheaper or shorter form than the
+/// cofactor expansion (forward kinematics has it: see `models::kinematics`).
+pub struct Known {
+    /// The determinant.
+    pub det: Id,
+    /// Its reciprocal.
+    pub inv: Id,
+    /// Minus its reciprocal.
+    pub minus_inv: Id,
+}
+
+/// Factorises `a` with what is known of it: the cofactors are expanded, the
+/// determinant and its reciprocals taken as given.
+pub fn factorize_known(g: &mut Graph, a: [[Id; 3]; 3], k: Known) -> Factorized {
+    Factorized { cof: cofactors(g, a), det: k.det, inv: k.inv, minus_inv: Some(k.minus_inv) }
 }
 
 /// The cofactors `C[r][c]` of `a`; the inverse is `C^T / det`. The cyclic
@@ -106,24 +118,38 @@ fn cofactors(g: &mut Graph, a: [[Id; 3]; 3]) -> [[Id; 3]; 3] {
 }
 
 impl Factorized {
-    /// `x` with `a x = b`: `x_i = sum_r C[r][i] b_r / det`.
-    pub fn solve(&self, g: &mut Graph, b: [Id; 3]) -> [Id; 3] {
-        self.combine(g, b, |cof, r, i| cof[r][i])
+    /// `x` with `a x = -b` (`x_i = -sum_r C[r][i] b_r / det`), with `-1 / det` where it is known, so that
+    /// the negation is paid once (or not at all) rather than per term.
+    pub fn solve_negated(&self, g: &mut Graph, b: [Id; 3]) -> [Id; 3] {
+        let minus_inv = self.minus_inv.unwrap_or_else(|| g.neg(self.inv));
+        self.combine(g, b, minus_inv, |cof, r, i| cof[r][i])
     }
 
     /// `x` with `a^T x = b`: `x_i = sum_r C[i][r] b_r / det`.
     pub fn solve_transposed(&self, g: &mut Graph, b: [Id; 3]) -> [Id; 3] {
-        self.combine(g, b, |cof, r, i| cof[i][r])
+        self.combine(g, b, self.inv, |cof, r, i| cof[i][r])
     }
 
-    fn combine(&self, g: &mut Graph, b: [Id; 3], pick: impl Fn(&[[Id; 3]; 3], usize, usize) -> Id) -> [Id; 3] {
+    /// `x` with `a^T x = -b` (as [`Factorized::solve_negated`]).
+    pub fn solve_transposed_negated(&self, g: &mut Graph, b: [Id; 3]) -> [Id; 3] {
+        let minus_inv = self.minus_inv.unwrap_or_else(|| g.neg(self.inv));
+        self.combine(g, b, minus_inv, |cof, r, i| cof[i][r])
+    }
+
+    fn combine(
+        &self,
+        g: &mut Graph,
+        b: [Id; 3],
+        scale: Id,
+        pick: impl Fn(&[[Id; 3]; 3], usize, usize) -> Id,
+    ) -> [Id; 3] {
         std::array::from_fn(|i| {
             let mut s = g.constant(0.0);
             for (r, &br) in b.iter().enumerate() {
                 let t = g.mul(pick(&self.cof, r, i), br);
                 s = g.add(s, t);
             }
-            g.mul(s, self.inv)
+            g.mul(s, scale)
         })
     }
 }
@@ -135,12 +161,17 @@ pub fn torques(g: &mut Graph, eq: &Equations, phi_x: &Factorized, h_ext: Option<
         Some(h) => g.sub(eq.e[r], h[r]),
         None => eq.e[r],
     });
-    let lambda = phi_x.solve_transposed(g, b);
+    // With `-1 / det` known, the multipliers' negatives cost no negation.
+    let negated = phi_x.minus_inv.is_some();
+    let lambda = match negated {
+        true => phi_x.solve_transposed_negated(g, b),
+        false => phi_x.solve_transposed(g, b),
+    };
     std::array::from_fn(|j| {
         let mut t = eq.e[3 + j];
         for (i, &l) in lambda.iter().enumerate() {
             let p = g.mul(eq.phi[i][3 + j], l);
-            t = g.sub(t, p);
+            t = if negated { g.add(t, p) } else { g.sub(t, p) };
         }
         t
     })
@@ -229,23 +260,35 @@ mod tests {
 
     #[test]
     fn one_factorisation_solves_a_3x3_system_and_its_transpose() {
-        let mut g = Graph::new();
         let m = [[2.0, -1.0, 0.5], [0.3, 4.0, -2.0], [1.0, 1.0, 3.0]];
-        let a: [[Id; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|c| g.input(&format!("a{r}{c}"))));
-        let b: [Id; 3] = std::array::from_fn(|r| g.input(&format!("b{r}")));
-        let f = factorize(&mut g, a);
-        let x = f.solve(&mut g, b);
-        let y = f.solve_transposed(&mut g, b);
-        let mut inputs: Vec<f64> = m.iter().flatten().copied().collect();
-        inputs.extend([1.0, -2.0, 0.5]);
-        let v = g.eval(&[f.det, x[0], x[1], x[2], y[0], y[1], y[2]], &inputs, &[]);
         let want_det = 2.0 * (12.0 + 2.0) + 1.0 * (0.9 + 2.0) + 0.5 * (0.3 - 4.0);
-        assert!((v[0] - want_det).abs() < 1e-12);
-        for r in 0..3 {
-            let ax: f64 = (0..3).map(|c| m[r][c] * v[1 + c]).sum();
-            let aty: f64 = (0..3).map(|c| m[c][r] * v[4 + c]).sum();
-            assert!((ax - inputs[9 + r]).abs() < 1e-12, "row {r}");
-            assert!((aty - inputs[9 + r]).abs() < 1e-12, "transposed row {r}");
+        // Both the expansion and a factorisation told its reciprocals,
+        // which must not differ in what they solve.
+        for told in [false, true] {
+            let mut g = Graph::new();
+            let a: [[Id; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|c| g.input(&format!("a{r}{c}"))));
+            let b: [Id; 3] = std::array::from_fn(|r| g.input(&format!("b{r}")));
+            let mut f = factorize(&mut g, a);
+            if told {
+                let det = g.constant(want_det);
+                let (inv, minus_inv) = (g.constant(1.0 / want_det), g.constant(-1.0 / want_det));
+                f = factorize_known(&mut g, a, Known { det, inv, minus_inv });
+            }
+            let x = f.solve_negated(&mut g, b);
+            let y = f.solve_transposed(&mut g, b);
+            let z = f.solve_transposed_negated(&mut g, b);
+            let mut inputs: Vec<f64> = m.iter().flatten().copied().collect();
+            inputs.extend([1.0, -2.0, 0.5]);
+            let v = g.eval(&[f.det, x[0], x[1], x[2], y[0], y[1], y[2], z[0], z[1], z[2]], &inputs, &[]);
+            assert!((v[0] - want_det).abs() < 1e-12);
+            for r in 0..3 {
+                let ax: f64 = (0..3).map(|c| m[r][c] * v[1 + c]).sum();
+                let aty: f64 = (0..3).map(|c| m[c][r] * v[4 + c]).sum();
+                let atz: f64 = (0..3).map(|c| m[c][r] * v[7 + c]).sum();
+                assert!((ax + inputs[9 + r]).abs() < 1e-12, "row {r}, told {told}");
+                assert!((aty - inputs[9 + r]).abs() < 1e-12, "transposed row {r}, told {told}");
+                assert!((atz + inputs[9 + r]).abs() < 1e-12, "negated transposed row {r}, told {told}");
+            }
         }
     }
 }

@@ -38,11 +38,12 @@
 //! no cofactor expansion stands between the square root and the solves:
 //! this is the longest dependency chain of every joint-space entry point.
 
-use super::arms::{elbow, ARM_AXES};
+use super::arms::{elbow, radial, ARM_AXES};
 use super::Symbols;
 use crate::dsl::{Expr, Vec3};
 
-/// One arm's inverse kinematics: `(sin th, cos th, D)`.
+/// One arm's inverse kinematics: `(sin th, cos th, D)`, and the terms of
+/// the constraint that the rate maps reuse.
 pub struct ArmSolution<'c> {
     /// `sin th_i`.
     pub s: Expr<'c>,
@@ -50,6 +51,10 @@ pub struct ArmSolution<'c> {
     pub c: Expr<'c>,
     /// The discriminant `D = R^2 - K^2`: negative when the arm cannot reach.
     pub disc: Expr<'c>,
+    /// `K`, the constraint's right-hand side `A cos th - z sin th`.
+    pub k: Expr<'c>,
+    /// `sgn(z) sqrt(D)`, which is `A sin th + z cos th` (see [`rates`]).
+    pub signed_root: Expr<'c>,
 }
 
 /// Inverse kinematics of the three arms at the platform position `x`.
@@ -68,9 +73,63 @@ pub fn inverse<'c>(sym: &Symbols<'c>, x: Vec3<'c>) -> [ArmSolution<'c>; 3] {
         let disc = r2 - k * k;
         let root = disc.sqrt();
         let inv = 1.0 / r2;
+        let signed_root = sgn_z * root;
         let c = (k * a + root * abs_z) * inv;
-        let s = (sgn_z * root * a - k * z) * inv;
-        ArmSolution { s, c, disc }
+        let s = (signed_root * a - k * z) * inv;
+        ArmSolution { s, c, disc, k, signed_root }
+    })
+}
+
+/// One arm's rate maps: the pivot `Phi_th,ii` and the joint rate and
+/// acceleration of a Cartesian motion.
+pub struct ArmRates<'c> {
+    /// `Phi_th,ii`: zero where the rod lies in line with the arm (`D = 0`,
+    /// the workspace boundary).
+    pub pivot: Expr<'c>,
+    /// `thd_i`.
+    pub thd: Expr<'c>,
+    /// `thdd_i`.
+    pub thdd: Expr<'c>,
+}
+
+/// The rate maps of the three arms at the solution `arms` of inverse
+/// kinematics, with the rods `d_i = x - j'_i` (the rows of `Phi_x`).
+///
+/// They are the halved constraints' time derivatives, written with what
+/// inverse kinematics has at hand. With `u = l1 (cos th e_r - sin th e_z)`
+/// the elbow offset, `j' = dj/dth = -l1 (sin th e_r + cos th e_z)` and
+/// `j'' = -u`:
+///
+/// - the pivot `-d . j' = l1 (A sin th + z cos th)`, and inserting the
+///   solution, `A sin th + z cos th = sgn(z) sqrt(D) (A^2 + z^2) / R^2 =
+///   sgn(z) sqrt(D)`;
+/// - `d . xd + pivot thd = 0`;
+/// - `|w|^2 + d . xdd + (d . u) thd^2 + pivot thdd = 0` with the rod's
+///   velocity `w = xd - j' thd`, where `|w|^2 = |xd|^2 + 2 l1 thd P + l1^2
+///   thd^2`, `P = sin th (e_r . xd) + cos th zd`, and `d . u = l1 K - l1^2`
+///   by the constraint, so that the acceleration's numerator is
+///   `|xd|^2 + d . xdd + l1 thd (2 P + K thd)`.
+///
+/// The derived maps expand the same terms without the constraint, which
+/// cancels nothing they can see; the model's build holds the two to each
+/// other at reachable states.
+pub fn rates<'c>(
+    sym: &Symbols<'c>,
+    arms: &[ArmSolution<'c>; 3],
+    rods: &[Vec3<'c>; 3],
+    xd: Vec3<'c>,
+    xdd: Vec3<'c>,
+) -> [ArmRates<'c>; 3] {
+    let l1 = sym.p("l1");
+    let speed2 = xd.norm2();
+    std::array::from_fn(|i| {
+        let (arm, d) = (&arms[i], rods[i]);
+        let pivot = l1 * arm.signed_root;
+        let thd = -d.dot(xd) / pivot;
+        let radial = radial(sym, i).dot(xd);
+        let p = arm.s * radial + arm.c * xd.z;
+        let thdd = -(speed2 + d.dot(xdd) + l1 * thd * (2.0 * p + arm.k * thd)) / pivot;
+        ArmRates { pivot, thd, thdd }
     })
 }
 
@@ -92,6 +151,8 @@ pub struct ForwardSolution<'c> {
     pub det: Expr<'c>,
     /// Its reciprocal, as `-sgn(n_z) r / H`.
     pub inv_det: Expr<'c>,
+    /// Minus the reciprocal, `sgn(n_z) r / H`.
+    pub minus_inv_det: Expr<'c>,
 }
 
 /// Forward kinematics at the joint angles of `sym` (the lower-z branch).
@@ -111,7 +172,54 @@ pub fn forward<'c>(sym: &Symbols<'c>) -> ForwardSolution<'c> {
     let inv_gram = 1.0 / gram;
     let minus_det = n.z.sign() * root * inv_gram;
     let det = -minus_det;
-    let inv_det = n.z.sign() * root * (1.0 / (centre.norm2() - l2 * l2 * (gram * gram)));
+    let minus_inv_det = n.z.sign() * root * (1.0 / height);
+    let inv_det = -minus_inv_det;
     let d1 = (centre - n * minus_det) * inv_gram;
-    ForwardSolution { x: j[0] + d1, d: [d1, d1 - a, d1 - b], denominator: gram * (n.z * n.z), height, det, inv_det }
+    ForwardSolution {
+        x: j[0] + d1,
+        d: [d1, d1 - a, d1 - b],
+        denominator: gram * (n.z * n.z),
+        height,
+        det,
+        inv_det,
+        minus_inv_det,
+    }
+}
+
+/// The pivots `Phi_th,ii = -d_i . j'_i = l1 (sin th_i (d_i . e_r) + cos th_i
+/// d_z)` at the joint angles of `sym`, with the rods `d_i`: written with
+/// `d_i . e_r`, which [`joint_accelerations`] shares.
+pub fn joint_pivots<'c>(sym: &Symbols<'c>, rods: &[Vec3<'c>; 3]) -> [Expr<'c>; 3] {
+    let l1 = sym.p("l1");
+    std::array::from_fn(|i| l1 * (sym.th[i].sin() * rods[i].dot(radial(sym, i)) + sym.th[i].cos() * rods[i].z))
+}
+
+/// The platform acceleration's right-hand sides in the joint form: the
+/// halved constraints' second time derivatives at `xdd = 0`, `|w_i|^2 +
+/// (d_i . u_i) thd_i^2 + pivot_i thdd_i`, so that `Phi_x xdd = -rhs`.
+///
+/// With the rod's velocity `w = xd + l1 thd (sin th e_r + cos th e_z)` and
+/// the elbow offset `u = l1 (cos th e_r - sin th e_z)` (see [`rates`]),
+/// `|w|^2 = |xd|^2 + l1 thd (2 (sin th (e_r . xd) + cos th zd) + l1 thd)`
+/// and `d . u = l1 (cos th (d . e_r) - sin th d_z)`, which gather into
+/// `|xd|^2 + l1 thd (2 (sin th (e_r . xd) + cos th zd) + thd (l1 + cos th
+/// (d . e_r) - sin th d_z))`: the squares of the three rods' velocities
+/// share `|xd|^2`. The derived ones expand `|w|^2` into the products of its
+/// parts; the model's build holds the two to each other.
+pub fn joint_accelerations<'c>(
+    sym: &Symbols<'c>,
+    rods: &[Vec3<'c>; 3],
+    pivots: &[Expr<'c>; 3],
+    xd: Vec3<'c>,
+    thdd: [Expr<'c>; 3],
+) -> [Expr<'c>; 3] {
+    let l1 = sym.p("l1");
+    let speed2 = xd.norm2();
+    std::array::from_fn(|i| {
+        let (s, c, er) = (sym.th[i].sin(), sym.th[i].cos(), radial(sym, i));
+        let (d, thd) = (rods[i], sym.thd[i]);
+        let lever = s * er.dot(xd) + c * xd.z;
+        let reach = l1 + c * d.dot(er) - s * d.z;
+        speed2 + l1 * thd * (2.0 * lever + thd * reach) + pivots[i] * thdd[i]
+    })
 }

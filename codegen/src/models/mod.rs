@@ -14,7 +14,7 @@ mod simplified;
 use crate::diff::time_derivative;
 use crate::dsl::{Ctx, Expr, Vec3};
 use crate::graph::{Graph, Id};
-use crate::mechanics::{equations, factorize, factorize_known, phi_x, torques, Coordinates, Equations};
+use crate::mechanics::{equations, factorize, factorize_known, phi_x, torques, Coordinates, Equations, Known};
 use crate::signature::{self as sig, Form, Group, Kind, Signature};
 use std::collections::HashMap;
 use std::fmt;
@@ -279,25 +279,36 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
             }
             let phi = subst_rows(&ctx, &eq.phi, &map);
             // Phi_th is diagonal: thd_i = -(Phi_x,i . xd) / Phi_th,ii, and
-            // thdd_i from Fddot_i with thdd_i = 0, likewise.
+            // thdd_i from Fddot_i with thdd_i = 0, likewise. Written with
+            // the terms of inverse kinematics (kinematics::rates), and held
+            // here to the maps derived from the constraints.
+            let row = |i: usize| Vec3::new(ctx.expr(phi[i][0]), ctx.expr(phi[i][1]), ctx.expr(phi[i][2]));
+            let rods = [row(0), row(1), row(2)];
+            let rates = kinematics::rates(&sym, &arms, &rods, xd, xdd);
             let pivot: [Expr<'_>; 3] = std::array::from_fn(|i| ctx.expr(phi[i][3 + i]));
-            let rate: [Expr<'_>; 3] = std::array::from_fn(|i| {
-                let row = Vec3::new(ctx.expr(phi[i][0]), ctx.expr(phi[i][1]), ctx.expr(phi[i][2]));
-                -(row.dot(xd)) / pivot[i]
-            });
+            let rate: [Expr<'_>; 3] = std::array::from_fn(|i| -(rods[i].dot(xd)) / pivot[i]);
             let mut with_rates = map.clone();
             for i in 0..3 {
                 with_rates.insert(thd[i].id(), rate[i].id());
                 with_rates.insert(thdd[i].id(), ctx.constant(0.0).id());
             }
             let rest = ctx.with_graph(|g| g.substitute(&fddot, &with_rates));
-            for i in 0..3 {
-                let acc = -ctx.expr(rest[i]) / pivot[i];
-                map.insert(thd[i].id(), rate[i].id());
-                map.insert(thdd[i].id(), acc.id());
-                named.push((name("pivot", i), pivot[i].id()));
-                named.push((name("thd", i), rate[i].id()));
-                named.push((name("thdd", i), acc.id()));
+            let derived: Vec<Id> =
+                (0..3).flat_map(|i| [pivot[i].id(), rate[i].id(), (-ctx.expr(rest[i]) / pivot[i]).id()]).collect();
+            let written: Vec<Id> = rates.iter().flat_map(|r| [r.pivot.id(), r.thd.id(), r.thdd.id()]).collect();
+            ctx.with_graph(|g| same_values_at(g, &derived, &written, &cartesian_states())).map_err(|k| {
+                format!("{}: the rate map of arm {} ({}) is not the derived one", signature.name, k / 3 + 1, k % 3)
+            })?;
+            let mut phi = phi;
+            for (i, r) in rates.iter().enumerate() {
+                // The multiplier's torque `Phi_th,ii lambda_i` takes the
+                // short pivot too.
+                phi[i][3 + i] = r.pivot.id();
+                map.insert(thd[i].id(), r.thd.id());
+                map.insert(thdd[i].id(), r.thdd.id());
+                named.push((name("pivot", i), r.pivot.id()));
+                named.push((name("thd", i), r.thd.id()));
+                named.push((name("thdd", i), r.thdd.id()));
             }
             let e = ctx.with_graph(|g| g.substitute(&eq.e, &map));
             let eq = Equations { e: std::array::from_fn(|k| e[k]), phi };
@@ -327,24 +338,41 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
                     *entry = v.id();
                 }
             }
+            // The pivots, with the rods' radial parts that the
+            // acceleration terms share, and held to the derived ones.
+            let pivots = kinematics::joint_pivots(&sym, &fk.d);
+            let derived: Vec<Id> = (0..3).map(|i| phi[i][3 + i]).collect();
+            ctx.with_graph(|g| same_values_at(g, &derived, &pivots.map(Expr::id), &joint_states()))
+                .map_err(|k| format!("{}: the pivot of arm {} is not the derived one", signature.name, k + 1))?;
+            for (i, p) in pivots.iter().enumerate() {
+                phi[i][3 + i] = p.id();
+            }
             let pe = Equations { e: eq.e, phi };
             // Forward kinematics has the determinant of the rods and its
-            // reciprocal in a shorter form (models::kinematics); the tests
-            // hold it to the cofactor expansion.
-            let (det, inv) = (fk.det.id(), fk.inv_det.id());
-            let f = ctx.with_graph(|g| factorize_known(g, phi_x(&pe), det, inv));
+            // reciprocals in a shorter form (models::kinematics); the tests
+            // hold it to the cofactor expansion. Minus the reciprocal spares
+            // the solves below and the multipliers their negations. The
+            // cofactors stay the expansion of the rods: `d_2 x d_3 = n - d_1
+            // x b - a x d_1` would be 3 operations cheaper, but a difference
+            // of terms that can be far larger than it.
+            let known = Known { det: fk.det.id(), inv: fk.inv_det.id(), minus_inv: fk.minus_inv_det.id() };
+            let f = ctx.with_graph(|g| factorize_known(g, phi_x(&pe), known));
             // Phi_x xd = -Phi_th thd, and Phi_x xdd = -(Fddot with xdd = 0),
             // with the factorisation the multiplier solve uses too.
-            let rhs: [Id; 3] = std::array::from_fn(|i| (-(ctx.expr(phi[i][3 + i]) * thd[i])).id());
-            let vel = ctx.with_graph(|g| f.solve(g, rhs));
+            let rhs: [Id; 3] = std::array::from_fn(|i| (ctx.expr(phi[i][3 + i]) * thd[i]).id());
+            let vel = ctx.with_graph(|g| f.solve_negated(g, rhs));
             let mut with_vel = map.clone();
             for ((v, a), value) in xd.to_array().iter().zip(xdd.to_array()).zip(vel) {
                 with_vel.insert(v.id(), value);
                 with_vel.insert(a.id(), ctx.constant(0.0).id());
             }
             let rest = ctx.with_graph(|g| g.substitute(&fddot, &with_vel));
-            let rhs: [Id; 3] = std::array::from_fn(|i| (-ctx.expr(rest[i])).id());
-            let acc = ctx.with_graph(|g| f.solve(g, rhs));
+            let vel_v = Vec3::new(ctx.expr(vel[0]), ctx.expr(vel[1]), ctx.expr(vel[2]));
+            let written = kinematics::joint_accelerations(&sym, &fk.d, &pivots, vel_v, thdd).map(Expr::id);
+            ctx.with_graph(|g| same_values_at(g, &rest, &written, &joint_states())).map_err(|k| {
+                format!("{}: the acceleration term of arm {} is not the derived one", signature.name, k + 1)
+            })?;
+            let acc = ctx.with_graph(|g| f.solve_negated(g, written));
             for k in 0..3 {
                 map.insert(xd.to_array()[k].id(), vel[k]);
                 map.insert(xdd.to_array()[k].id(), acc[k]);
@@ -523,6 +551,52 @@ fn same_values(g: &Graph, a: &[Id], b: &[Id]) -> Result<(), usize> {
         }
     }
     Ok(())
+}
+
+/// Whether `a[k]` and `b[k]` agree at `states` (inputs by name, the others
+/// zero) of the D3-1200 and of a robot of other proportions, for identities
+/// that hold where the kinematics are defined rather than at any point
+/// (such as inverse kinematics' rate maps against the derived ones);
+/// `Err(k)` names the first that does not, or is not finite.
+fn same_values_at(g: &Graph, a: &[Id], b: &[Id], states: &[Vec<(&str, f64)>]) -> Result<(), usize> {
+    let d3 = delta_runtime::Params::d3_1200();
+    let mut other = d3;
+    other.l1 *= 1.3;
+    other.r_e *= 0.7;
+    for params in [d3, other] {
+        let fields = params.fields();
+        let p: Vec<f64> = g.params().iter().map(|n| fields.iter().find(|f| f.0 == n).map_or(0.0, |f| f.1)).collect();
+        for state in states {
+            let v: Vec<f64> = g.inputs().iter().map(|n| state.iter().find(|i| i.0 == n).map_or(0.0, |i| i.1)).collect();
+            let (va, vb) = (g.eval(a, &v, &p), g.eval(b, &v, &p));
+            if let Some(k) = va.iter().zip(&vb).position(|(p, q)| !((p - q).abs() <= 1e-10 * (1.0 + p.abs()))) {
+                return Err(k);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Reachable states in the Cartesian inputs, for [`same_values_at`].
+fn cartesian_states() -> Vec<Vec<(&'static str, f64)>> {
+    let states: [[f64; 9]; 3] = [
+        [0.05, -0.1, -0.9, 0.3, -0.7, 0.4, 2.0, -1.5, 3.0],
+        [-0.2, 0.15, -1.0, -1.1, 0.2, -0.5, -4.0, 0.5, 1.0],
+        [0.25, 0.2, -0.75, 0.6, 0.9, 1.3, 0.7, 2.5, -2.0],
+    ];
+    let slots = || sig::X.slots.iter().chain(&sig::XD.slots).chain(&sig::XDD.slots).copied();
+    states.iter().map(|s| slots().zip(s.iter().copied()).collect()).collect()
+}
+
+/// Joint states with a forward-kinematics solution, for [`same_values_at`].
+fn joint_states() -> Vec<Vec<(&'static str, f64)>> {
+    let states: [[f64; 9]; 3] = [
+        [0.4, 0.4, 0.4, 1.5, -2.0, 0.7, 10.0, -4.0, 3.0],
+        [0.1, 0.7, -0.2, -0.3, 0.8, 2.2, -6.0, 12.0, 0.5],
+        [1.2, 0.3, 0.9, 2.5, 1.0, -1.7, 1.0, 2.0, -8.0],
+    ];
+    let slots = || sig::TH.slots.iter().chain(&sig::THD.slots).chain(&sig::THDD.slots).copied();
+    states.iter().map(|s| slots().zip(s.iter().copied()).collect()).collect()
 }
 
 /// The rows of `phi` with `map` substituted.

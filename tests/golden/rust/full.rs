@@ -446,108 +446,94 @@ impl<T: Real> Full<T> {
         let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
         let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = k[24] * (t20 * t20);
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
-        let t31 = t21 - t30;
-        let t32 = (t20 * t31).sqrt() * t18.sign();
-        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
-        let t34 = T::from_f64(1.0) / t20;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t27 - t13 * t35);
-        let t37 = t36 - t16;
-        let t38 = t34 * (t28 - t17 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t15;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t29 - t18 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = t14 + t36;
-        let t48 = k[11] + k[0] * t47;
-        let t49 = t43 - t6;
-        let t50 = t0 * t48 + k[0] * (t1 * t49);
-        let t51 = s.thd[0] * t50;
-        let t52 = t36 * t45 - t43 * t41;
-        let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t38;
-        let t55 = t53 + t54;
-        let t56 = t2 * t55 + k[0] * (t3 * t49);
-        let t57 = s.thd[1] * t56;
-        let t58 = t43 * t37 - t36 * t44;
-        let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t49);
-        let t61 = s.thd[2] * t60;
-        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t40 * t45 - t44 * t39;
-        let t64 = t43 * t39 - t38 * t45;
-        let t65 = t38 * t44 - t43 * t40;
-        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
-        let t67 = s.thd[0] * t0;
-        let t68 = t38 * t41 - t36 * t39;
-        let t69 = t36 * t40 - t38 * t37;
-        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
-        let t71 = s.thd[0] * t1;
-        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70)
-            + (s.thdd[0] * t50
-                + s.thd[0]
-                    * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49)));
-        let t73 = s.thd[1] * t2;
-        let t74 = s.thd[1] * t3;
-        let t75 = k[14] * t62;
-        let t76 = k[16] * t66;
-        let t77 = t66 * (t66 - t73 * k[16]) + t62 * (t73 * k[14] + t62)
-            + t70 * (t74 * k[0] + t70)
-            + (s.thdd[1] * t56
-                + s.thd[1]
-                    * (t74 * t55 + t2 * (t75 - t76) + k[0] * (t3 * t70 - t73 * t49)));
-        let t78 = s.thd[2] * t7;
-        let t79 = s.thd[2] * t8;
-        let t80 = t66 * (t66 - t78 * k[16]) + t62 * (t62 - t78 * k[14])
-            + t70 * (t79 * k[0] + t70)
-            + (s.thdd[2] * t60
-                + s.thd[2]
-                    * (t79 * t59 + t7 * (-t76 - t75) + k[0] * (t8 * t70 - t78 * t49)));
-        let t81 = t33 * (-(t42 * t72) - t68 * t77 - t69 * t80);
-        let t82 = k[7] * t81 - k[8];
-        let t83 = t33 * (-(t63 * t72) - t64 * t77 - t65 * t80);
-        let t84 = s.thd[0] * s.thd[0];
-        let t85 = s.thdd[1] * t2;
-        let t86 = s.thd[2] * s.thd[2];
-        let t87 = s.thdd[2] * t7 + t8 * t86;
-        let t88 = s.thd[1] * s.thd[1];
-        let t89 = t3 * t88;
-        let t90 = k[7] * (s.thdd[0] * t0 + t1 * t84)
-            + (k[17] * t83 - (t85 + t87 + t89) * k[18]);
-        let t91 = t33 * (-(t46 * t72) - t52 * t77 - t58 * t80);
-        let t92 = k[17] * t91 - (t87 - t85 - t89) * k[19];
-        let t93 = k[20]
+        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
+        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
+        let t26 = t16 * t24 + t15 * t25;
+        let t27 = t5 * t24 - t11 * t25;
+        let t28 = t12 * t24 + t9 * t25;
+        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
+        let t30 = (t20 * t29).sqrt() * t18.sign();
+        let t31 = t30 * (T::from_f64(1.0) / t29);
+        let t32 = T::from_f64(1.0) / t20;
+        let t33 = t32 * t30;
+        let t34 = t32 * (t26 - t13 * t33);
+        let t35 = t34 - t16;
+        let t36 = t32 * (t27 - t17 * t33);
+        let t37 = t11 + t36;
+        let t38 = t36 - t5;
+        let t39 = t34 - t15;
+        let t40 = t35 * t37 - t38 * t39;
+        let t41 = t32 * (t28 - t18 * t33);
+        let t42 = t41 - t12;
+        let t43 = t41 - t9;
+        let t44 = t42 * t39 - t35 * t43;
+        let t45 = k[0] * (t0 * t34 + t1 * t41);
+        let t46 = s.thd[0] * t45;
+        let t47 = t34 * t43 - t41 * t39;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
+        let t49 = k[0] * (t2 * t48 + t3 * t42);
+        let t50 = s.thd[1] * t49;
+        let t51 = t41 * t35 - t34 * t42;
+        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
+        let t53 = k[0] * (t7 * t52 + t8 * t43);
+        let t54 = s.thd[2] * t53;
+        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t38 * t43 - t42 * t37;
+        let t57 = t41 * t37 - t36 * t43;
+        let t58 = t36 * t42 - t41 * t38;
+        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
+        let t60 = t36 * t39 - t34 * t37;
+        let t61 = t34 * t38 - t36 * t35;
+        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
+        let t64 = t63
+            + s.thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
+                    + s.thd[0] * (k[0] + t1 * t34 - t0 * t41)) + s.thdd[0] * t45;
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t59;
+        let t67 = t63
+            + s.thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t42)) + s.thdd[1] * t49;
+        let t68 = t63
+            + s.thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t43)) + s.thdd[2] * t53;
+        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
+        let t70 = k[7] * t69 - k[8];
+        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
+        let t72 = s.thd[0] * s.thd[0];
+        let t73 = s.thdd[1] * t2;
+        let t74 = s.thd[2] * s.thd[2];
+        let t75 = s.thdd[2] * t7 + t8 * t74;
+        let t76 = s.thd[1] * s.thd[1];
+        let t77 = t3 * t76;
+        let t78 = k[7] * (s.thdd[0] * t0 + t1 * t72)
+            + (k[17] * t71 - (t73 + t75 + t77) * k[18]);
+        let t79 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
+        let t80 = k[17] * t79 - (t75 - t73 - t77) * k[19];
+        let t81 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t86) - t2 * t88)
-                    - t0 * t84) + k[17] * t81;
-        let t94 = k[21] * t83;
-        let out_tau1 = t1 * t82 + (s.thdd[0] * k[9] + k[7] * (t0 * t83))
-            - t50 * (t33 * (t63 * t90 + t46 * t92 + t42 * t93))
+                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t74) - t2 * t76)
+                    - t0 * t72) + k[17] * t69;
+        let t82 = k[21] * t71;
+        let out_tau1 = t1 * t70 + (s.thdd[0] * k[9] + k[7] * (t0 * t71))
+            + t45 * (t31 * (t56 * t78 + t44 * t80 + t40 * t81))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t94 + k[19] * t91) + (s.thdd[1] * k[22] + t3 * t82)
-            - t56 * (t33 * (t64 * t90 + t52 * t92 + t68 * t93))
+        let out_tau2 = t2 * (t82 + k[19] * t79) + (s.thdd[1] * k[22] + t3 * t70)
+            + t49 * (t31 * (t57 * t78 + t47 * t80 + t60 * t81))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t94 + k[23] * t91) + (s.thdd[2] * k[22] + t8 * t82)
-            - t60 * (t33 * (t65 * t90 + t58 * t92 + t69 * t93))
+        let out_tau3 = t7 * (t82 + k[23] * t79) + (s.thdd[2] * k[22] + t8 * t70)
+            + t53 * (t31 * (t58 * t78 + t51 * t80 + t61 * t81))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t19 * t20;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
+        let out_height = t29;
+        let out_det_phi_x = -t33;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -606,108 +592,94 @@ impl<T: Real> Full<T> {
         let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
         let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = k[24] * (t20 * t20);
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
-        let t31 = t21 - t30;
-        let t32 = (t20 * t31).sqrt() * t18.sign();
-        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
-        let t34 = T::from_f64(1.0) / t20;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t27 - t13 * t35);
-        let t37 = t36 - t16;
-        let t38 = t34 * (t28 - t17 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t15;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t29 - t18 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = t14 + t36;
-        let t48 = k[11] + k[0] * t47;
-        let t49 = t43 - t6;
-        let t50 = t0 * t48 + k[0] * (t1 * t49);
-        let t51 = s.thd[0] * t50;
-        let t52 = t36 * t45 - t43 * t41;
-        let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t38;
-        let t55 = t53 + t54;
-        let t56 = t2 * t55 + k[0] * (t3 * t49);
-        let t57 = s.thd[1] * t56;
-        let t58 = t43 * t37 - t36 * t44;
-        let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t49);
-        let t61 = s.thd[2] * t60;
-        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t40 * t45 - t44 * t39;
-        let t64 = t43 * t39 - t38 * t45;
-        let t65 = t38 * t44 - t43 * t40;
-        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
-        let t67 = s.thd[0] * t0;
-        let t68 = t38 * t41 - t36 * t39;
-        let t69 = t36 * t40 - t38 * t37;
-        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
-        let t71 = s.thd[0] * t1;
-        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70)
-            + (s.thdd[0] * t50
-                + s.thd[0]
-                    * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49)));
-        let t73 = s.thd[1] * t2;
-        let t74 = s.thd[1] * t3;
-        let t75 = k[14] * t62;
-        let t76 = k[16] * t66;
-        let t77 = t66 * (t66 - t73 * k[16]) + t62 * (t73 * k[14] + t62)
-            + t70 * (t74 * k[0] + t70)
-            + (s.thdd[1] * t56
-                + s.thd[1]
-                    * (t74 * t55 + t2 * (t75 - t76) + k[0] * (t3 * t70 - t73 * t49)));
-        let t78 = s.thd[2] * t7;
-        let t79 = s.thd[2] * t8;
-        let t80 = t66 * (t66 - t78 * k[16]) + t62 * (t62 - t78 * k[14])
-            + t70 * (t79 * k[0] + t70)
-            + (s.thdd[2] * t60
-                + s.thd[2]
-                    * (t79 * t59 + t7 * (-t76 - t75) + k[0] * (t8 * t70 - t78 * t49)));
-        let t81 = t33 * (-(t42 * t72) - t68 * t77 - t69 * t80);
-        let t82 = k[7] * t81 - k[8];
-        let t83 = t33 * (-(t63 * t72) - t64 * t77 - t65 * t80);
-        let t84 = s.thd[0] * s.thd[0];
-        let t85 = s.thdd[1] * t2;
-        let t86 = s.thd[2] * s.thd[2];
-        let t87 = s.thdd[2] * t7 + t8 * t86;
-        let t88 = s.thd[1] * s.thd[1];
-        let t89 = t3 * t88;
-        let t90 = k[7] * (s.thdd[0] * t0 + t1 * t84)
-            + (k[17] * t83 - (t85 + t87 + t89) * k[18]);
-        let t91 = t33 * (-(t46 * t72) - t52 * t77 - t58 * t80);
-        let t92 = k[17] * t91 - (t87 - t85 - t89) * k[19];
-        let t93 = k[20]
+        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
+        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
+        let t26 = t16 * t24 + t15 * t25;
+        let t27 = t5 * t24 - t11 * t25;
+        let t28 = t12 * t24 + t9 * t25;
+        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
+        let t30 = (t20 * t29).sqrt() * t18.sign();
+        let t31 = t30 * (T::from_f64(1.0) / t29);
+        let t32 = T::from_f64(1.0) / t20;
+        let t33 = t32 * t30;
+        let t34 = t32 * (t26 - t13 * t33);
+        let t35 = t34 - t16;
+        let t36 = t32 * (t27 - t17 * t33);
+        let t37 = t11 + t36;
+        let t38 = t36 - t5;
+        let t39 = t34 - t15;
+        let t40 = t35 * t37 - t38 * t39;
+        let t41 = t32 * (t28 - t18 * t33);
+        let t42 = t41 - t12;
+        let t43 = t41 - t9;
+        let t44 = t42 * t39 - t35 * t43;
+        let t45 = k[0] * (t0 * t34 + t1 * t41);
+        let t46 = s.thd[0] * t45;
+        let t47 = t34 * t43 - t41 * t39;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
+        let t49 = k[0] * (t2 * t48 + t3 * t42);
+        let t50 = s.thd[1] * t49;
+        let t51 = t41 * t35 - t34 * t42;
+        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
+        let t53 = k[0] * (t7 * t52 + t8 * t43);
+        let t54 = s.thd[2] * t53;
+        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t38 * t43 - t42 * t37;
+        let t57 = t41 * t37 - t36 * t43;
+        let t58 = t36 * t42 - t41 * t38;
+        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
+        let t60 = t36 * t39 - t34 * t37;
+        let t61 = t34 * t38 - t36 * t35;
+        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
+        let t64 = t63
+            + s.thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
+                    + s.thd[0] * (k[0] + t1 * t34 - t0 * t41)) + s.thdd[0] * t45;
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t59;
+        let t67 = t63
+            + s.thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t42)) + s.thdd[1] * t49;
+        let t68 = t63
+            + s.thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t43)) + s.thdd[2] * t53;
+        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
+        let t70 = k[7] * t69 - k[8];
+        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
+        let t72 = s.thd[0] * s.thd[0];
+        let t73 = s.thdd[1] * t2;
+        let t74 = s.thd[2] * s.thd[2];
+        let t75 = s.thdd[2] * t7 + t8 * t74;
+        let t76 = s.thd[1] * s.thd[1];
+        let t77 = t3 * t76;
+        let t78 = k[7] * (s.thdd[0] * t0 + t1 * t72)
+            + (k[17] * t71 - (t73 + t75 + t77) * k[18]);
+        let t79 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
+        let t80 = k[17] * t79 - (t75 - t73 - t77) * k[19];
+        let t81 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t86) - t2 * t88)
-                    - t0 * t84) + k[17] * t81;
-        let t94 = k[21] * t83;
-        let out_tau1 = t1 * t82 + (s.thdd[0] * k[9] + k[7] * (t0 * t83))
-            - t50 * (t33 * (t63 * t90 + t46 * t92 + t42 * t93))
+                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t74) - t2 * t76)
+                    - t0 * t72) + k[17] * t69;
+        let t82 = k[21] * t71;
+        let out_tau1 = t1 * t70 + (s.thdd[0] * k[9] + k[7] * (t0 * t71))
+            + t45 * (t31 * (t56 * t78 + t44 * t80 + t40 * t81))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t94 + k[19] * t91) + (s.thdd[1] * k[22] + t3 * t82)
-            - t56 * (t33 * (t64 * t90 + t52 * t92 + t68 * t93))
+        let out_tau2 = t2 * (t82 + k[19] * t79) + (s.thdd[1] * k[22] + t3 * t70)
+            + t49 * (t31 * (t57 * t78 + t47 * t80 + t60 * t81))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t94 + k[23] * t91) + (s.thdd[2] * k[22] + t8 * t82)
-            - t60 * (t33 * (t65 * t90 + t58 * t92 + t69 * t93))
+        let out_tau3 = t7 * (t82 + k[23] * t79) + (s.thdd[2] * k[22] + t8 * t70)
+            + t53 * (t31 * (t58 * t78 + t51 * t80 + t61 * t81))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t19 * t20;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
+        let out_height = t29;
+        let out_det_phi_x = -t33;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -733,9 +705,9 @@ impl<T: Real> Full<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t47, t38, t49],
-                xd: [t66, t62, t70],
-                xdd: [t83, t91, t81],
+                x: [t14 + t34, t36, t41 - t6],
+                xd: [t59, t55, t62],
+                xdd: [t71, t79, t69],
             },
         ))
     }
@@ -774,108 +746,94 @@ impl<T: Real> Full<T> {
         let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
         let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = k[24] * (t20 * t20);
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
-        let t31 = t21 - t30;
-        let t32 = (t20 * t31).sqrt() * t18.sign();
-        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
-        let t34 = T::from_f64(1.0) / t20;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t27 - t13 * t35);
-        let t37 = t36 - t16;
-        let t38 = t34 * (t28 - t17 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t15;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t29 - t18 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = t14 + t36;
-        let t48 = k[11] + k[0] * t47;
-        let t49 = t43 - t6;
-        let t50 = t0 * t48 + k[0] * (t1 * t49);
-        let t51 = s.thd[0] * t50;
-        let t52 = t36 * t45 - t43 * t41;
-        let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t38;
-        let t55 = t53 + t54;
-        let t56 = t2 * t55 + k[0] * (t3 * t49);
-        let t57 = s.thd[1] * t56;
-        let t58 = t43 * t37 - t36 * t44;
-        let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t49);
-        let t61 = s.thd[2] * t60;
-        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t40 * t45 - t44 * t39;
-        let t64 = t43 * t39 - t38 * t45;
-        let t65 = t38 * t44 - t43 * t40;
-        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
-        let t67 = s.thd[0] * t0;
-        let t68 = t38 * t41 - t36 * t39;
-        let t69 = t36 * t40 - t38 * t37;
-        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
-        let t71 = s.thd[0] * t1;
-        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70)
-            + (s.thdd[0] * t50
-                + s.thd[0]
-                    * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49)));
-        let t73 = s.thd[1] * t2;
-        let t74 = s.thd[1] * t3;
-        let t75 = k[14] * t62;
-        let t76 = k[16] * t66;
-        let t77 = t66 * (t66 - t73 * k[16]) + t62 * (t73 * k[14] + t62)
-            + t70 * (t74 * k[0] + t70)
-            + (s.thdd[1] * t56
-                + s.thd[1]
-                    * (t74 * t55 + t2 * (t75 - t76) + k[0] * (t3 * t70 - t73 * t49)));
-        let t78 = s.thd[2] * t7;
-        let t79 = s.thd[2] * t8;
-        let t80 = t66 * (t66 - t78 * k[16]) + t62 * (t62 - t78 * k[14])
-            + t70 * (t79 * k[0] + t70)
-            + (s.thdd[2] * t60
-                + s.thd[2]
-                    * (t79 * t59 + t7 * (-t76 - t75) + k[0] * (t8 * t70 - t78 * t49)));
-        let t81 = t33 * (-(t42 * t72) - t68 * t77 - t69 * t80);
-        let t82 = k[7] * t81 - k[8];
-        let t83 = t33 * (-(t63 * t72) - t64 * t77 - t65 * t80);
-        let t84 = s.thd[0] * s.thd[0];
-        let t85 = s.thdd[1] * t2;
-        let t86 = s.thd[2] * s.thd[2];
-        let t87 = s.thdd[2] * t7 + t8 * t86;
-        let t88 = s.thd[1] * s.thd[1];
-        let t89 = t3 * t88;
-        let t90 = k[7] * (s.thdd[0] * t0 + t1 * t84)
-            + (k[17] * t83 - (t85 + t87 + t89) * k[18]) - h_ext[0];
-        let t91 = t33 * (-(t46 * t72) - t52 * t77 - t58 * t80);
-        let t92 = k[17] * t91 - (t87 - t85 - t89) * k[19] - h_ext[1];
-        let t93 = k[20]
+        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
+        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
+        let t26 = t16 * t24 + t15 * t25;
+        let t27 = t5 * t24 - t11 * t25;
+        let t28 = t12 * t24 + t9 * t25;
+        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
+        let t30 = (t20 * t29).sqrt() * t18.sign();
+        let t31 = t30 * (T::from_f64(1.0) / t29);
+        let t32 = T::from_f64(1.0) / t20;
+        let t33 = t32 * t30;
+        let t34 = t32 * (t26 - t13 * t33);
+        let t35 = t34 - t16;
+        let t36 = t32 * (t27 - t17 * t33);
+        let t37 = t11 + t36;
+        let t38 = t36 - t5;
+        let t39 = t34 - t15;
+        let t40 = t35 * t37 - t38 * t39;
+        let t41 = t32 * (t28 - t18 * t33);
+        let t42 = t41 - t12;
+        let t43 = t41 - t9;
+        let t44 = t42 * t39 - t35 * t43;
+        let t45 = k[0] * (t0 * t34 + t1 * t41);
+        let t46 = s.thd[0] * t45;
+        let t47 = t34 * t43 - t41 * t39;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
+        let t49 = k[0] * (t2 * t48 + t3 * t42);
+        let t50 = s.thd[1] * t49;
+        let t51 = t41 * t35 - t34 * t42;
+        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
+        let t53 = k[0] * (t7 * t52 + t8 * t43);
+        let t54 = s.thd[2] * t53;
+        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t38 * t43 - t42 * t37;
+        let t57 = t41 * t37 - t36 * t43;
+        let t58 = t36 * t42 - t41 * t38;
+        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
+        let t60 = t36 * t39 - t34 * t37;
+        let t61 = t34 * t38 - t36 * t35;
+        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
+        let t64 = t63
+            + s.thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
+                    + s.thd[0] * (k[0] + t1 * t34 - t0 * t41)) + s.thdd[0] * t45;
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t59;
+        let t67 = t63
+            + s.thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t42)) + s.thdd[1] * t49;
+        let t68 = t63
+            + s.thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t43)) + s.thdd[2] * t53;
+        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
+        let t70 = k[7] * t69 - k[8];
+        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
+        let t72 = s.thd[0] * s.thd[0];
+        let t73 = s.thdd[1] * t2;
+        let t74 = s.thd[2] * s.thd[2];
+        let t75 = s.thdd[2] * t7 + t8 * t74;
+        let t76 = s.thd[1] * s.thd[1];
+        let t77 = t3 * t76;
+        let t78 = k[7] * (s.thdd[0] * t0 + t1 * t72)
+            + (k[17] * t71 - (t73 + t75 + t77) * k[18]) - h_ext[0];
+        let t79 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
+        let t80 = k[17] * t79 - (t75 - t73 - t77) * k[19] - h_ext[1];
+        let t81 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t86) - t2 * t88)
-                    - t0 * t84) + k[17] * t81 - h_ext[2];
-        let t94 = k[21] * t83;
-        let out_tau1 = t1 * t82 + (s.thdd[0] * k[9] + k[7] * (t0 * t83))
-            - t50 * (t33 * (t63 * t90 + t46 * t92 + t42 * t93))
+                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t74) - t2 * t76)
+                    - t0 * t72) + k[17] * t69 - h_ext[2];
+        let t82 = k[21] * t71;
+        let out_tau1 = t1 * t70 + (s.thdd[0] * k[9] + k[7] * (t0 * t71))
+            + t45 * (t31 * (t56 * t78 + t44 * t80 + t40 * t81))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t94 + k[19] * t91) + (s.thdd[1] * k[22] + t3 * t82)
-            - t56 * (t33 * (t64 * t90 + t52 * t92 + t68 * t93))
+        let out_tau2 = t2 * (t82 + k[19] * t79) + (s.thdd[1] * k[22] + t3 * t70)
+            + t49 * (t31 * (t57 * t78 + t47 * t80 + t60 * t81))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t94 + k[23] * t91) + (s.thdd[2] * k[22] + t8 * t82)
-            - t60 * (t33 * (t65 * t90 + t58 * t92 + t69 * t93))
+        let out_tau3 = t7 * (t82 + k[23] * t79) + (s.thdd[2] * k[22] + t8 * t70)
+            + t53 * (t31 * (t58 * t78 + t51 * t80 + t61 * t81))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t19 * t20;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
+        let out_height = t29;
+        let out_det_phi_x = -t33;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -949,108 +907,94 @@ impl<T: Real> Full<T> {
         let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
         let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = k[24] * (t20 * t20);
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
-        let t31 = t21 - t30;
-        let t32 = (t20 * t31).sqrt() * t18.sign();
-        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
-        let t34 = T::from_f64(1.0) / t20;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t27 - t13 * t35);
-        let t37 = t36 - t16;
-        let t38 = t34 * (t28 - t17 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t15;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t29 - t18 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = t14 + t36;
-        let t48 = k[11] + k[0] * t47;
-        let t49 = t43 - t6;
-        let t50 = t0 * t48 + k[0] * (t1 * t49);
-        let t51 = s.thd[0] * t50;
-        let t52 = t36 * t45 - t43 * t41;
-        let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t38;
-        let t55 = t53 + t54;
-        let t56 = t2 * t55 + k[0] * (t3 * t49);
-        let t57 = s.thd[1] * t56;
-        let t58 = t43 * t37 - t36 * t44;
-        let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t49);
-        let t61 = s.thd[2] * t60;
-        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t40 * t45 - t44 * t39;
-        let t64 = t43 * t39 - t38 * t45;
-        let t65 = t38 * t44 - t43 * t40;
-        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
-        let t67 = s.thd[0] * t0;
-        let t68 = t38 * t41 - t36 * t39;
-        let t69 = t36 * t40 - t38 * t37;
-        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
-        let t71 = s.thd[0] * t1;
-        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70)
-            + (s.thdd[0] * t50
-                + s.thd[0]
-                    * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49)));
-        let t73 = s.thd[1] * t2;
-        let t74 = s.thd[1] * t3;
-        let t75 = k[14] * t62;
-        let t76 = k[16] * t66;
-        let t77 = t66 * (t66 - t73 * k[16]) + t62 * (t73 * k[14] + t62)
-            + t70 * (t74 * k[0] + t70)
-            + (s.thdd[1] * t56
-                + s.thd[1]
-                    * (t74 * t55 + t2 * (t75 - t76) + k[0] * (t3 * t70 - t73 * t49)));
-        let t78 = s.thd[2] * t7;
-        let t79 = s.thd[2] * t8;
-        let t80 = t66 * (t66 - t78 * k[16]) + t62 * (t62 - t78 * k[14])
-            + t70 * (t79 * k[0] + t70)
-            + (s.thdd[2] * t60
-                + s.thd[2]
-                    * (t79 * t59 + t7 * (-t76 - t75) + k[0] * (t8 * t70 - t78 * t49)));
-        let t81 = t33 * (-(t42 * t72) - t68 * t77 - t69 * t80);
-        let t82 = k[7] * t81 - k[8];
-        let t83 = t33 * (-(t63 * t72) - t64 * t77 - t65 * t80);
-        let t84 = s.thd[0] * s.thd[0];
-        let t85 = s.thdd[1] * t2;
-        let t86 = s.thd[2] * s.thd[2];
-        let t87 = s.thdd[2] * t7 + t8 * t86;
-        let t88 = s.thd[1] * s.thd[1];
-        let t89 = t3 * t88;
-        let t90 = k[7] * (s.thdd[0] * t0 + t1 * t84)
-            + (k[17] * t83 - (t85 + t87 + t89) * k[18]) - h_ext[0];
-        let t91 = t33 * (-(t46 * t72) - t52 * t77 - t58 * t80);
-        let t92 = k[17] * t91 - (t87 - t85 - t89) * k[19] - h_ext[1];
-        let t93 = k[20]
+        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
+        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
+        let t26 = t16 * t24 + t15 * t25;
+        let t27 = t5 * t24 - t11 * t25;
+        let t28 = t12 * t24 + t9 * t25;
+        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
+        let t30 = (t20 * t29).sqrt() * t18.sign();
+        let t31 = t30 * (T::from_f64(1.0) / t29);
+        let t32 = T::from_f64(1.0) / t20;
+        let t33 = t32 * t30;
+        let t34 = t32 * (t26 - t13 * t33);
+        let t35 = t34 - t16;
+        let t36 = t32 * (t27 - t17 * t33);
+        let t37 = t11 + t36;
+        let t38 = t36 - t5;
+        let t39 = t34 - t15;
+        let t40 = t35 * t37 - t38 * t39;
+        let t41 = t32 * (t28 - t18 * t33);
+        let t42 = t41 - t12;
+        let t43 = t41 - t9;
+        let t44 = t42 * t39 - t35 * t43;
+        let t45 = k[0] * (t0 * t34 + t1 * t41);
+        let t46 = s.thd[0] * t45;
+        let t47 = t34 * t43 - t41 * t39;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
+        let t49 = k[0] * (t2 * t48 + t3 * t42);
+        let t50 = s.thd[1] * t49;
+        let t51 = t41 * t35 - t34 * t42;
+        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
+        let t53 = k[0] * (t7 * t52 + t8 * t43);
+        let t54 = s.thd[2] * t53;
+        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t38 * t43 - t42 * t37;
+        let t57 = t41 * t37 - t36 * t43;
+        let t58 = t36 * t42 - t41 * t38;
+        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
+        let t60 = t36 * t39 - t34 * t37;
+        let t61 = t34 * t38 - t36 * t35;
+        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
+        let t64 = t63
+            + s.thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
+                    + s.thd[0] * (k[0] + t1 * t34 - t0 * t41)) + s.thdd[0] * t45;
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t59;
+        let t67 = t63
+            + s.thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t42)) + s.thdd[1] * t49;
+        let t68 = t63
+            + s.thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t43)) + s.thdd[2] * t53;
+        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
+        let t70 = k[7] * t69 - k[8];
+        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
+        let t72 = s.thd[0] * s.thd[0];
+        let t73 = s.thdd[1] * t2;
+        let t74 = s.thd[2] * s.thd[2];
+        let t75 = s.thdd[2] * t7 + t8 * t74;
+        let t76 = s.thd[1] * s.thd[1];
+        let t77 = t3 * t76;
+        let t78 = k[7] * (s.thdd[0] * t0 + t1 * t72)
+            + (k[17] * t71 - (t73 + t75 + t77) * k[18]) - h_ext[0];
+        let t79 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
+        let t80 = k[17] * t79 - (t75 - t73 - t77) * k[19] - h_ext[1];
+        let t81 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t86) - t2 * t88)
-                    - t0 * t84) + k[17] * t81 - h_ext[2];
-        let t94 = k[21] * t83;
-        let out_tau1 = t1 * t82 + (s.thdd[0] * k[9] + k[7] * (t0 * t83))
-            - t50 * (t33 * (t63 * t90 + t46 * t92 + t42 * t93))
+                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t74) - t2 * t76)
+                    - t0 * t72) + k[17] * t69 - h_ext[2];
+        let t82 = k[21] * t71;
+        let out_tau1 = t1 * t70 + (s.thdd[0] * k[9] + k[7] * (t0 * t71))
+            + t45 * (t31 * (t56 * t78 + t44 * t80 + t40 * t81))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t94 + k[19] * t91) + (s.thdd[1] * k[22] + t3 * t82)
-            - t56 * (t33 * (t64 * t90 + t52 * t92 + t68 * t93))
+        let out_tau2 = t2 * (t82 + k[19] * t79) + (s.thdd[1] * k[22] + t3 * t70)
+            + t49 * (t31 * (t57 * t78 + t47 * t80 + t60 * t81))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t94 + k[23] * t91) + (s.thdd[2] * k[22] + t8 * t82)
-            - t60 * (t33 * (t65 * t90 + t58 * t92 + t69 * t93))
+        let out_tau3 = t7 * (t82 + k[23] * t79) + (s.thdd[2] * k[22] + t8 * t70)
+            + t53 * (t31 * (t58 * t78 + t51 * t80 + t61 * t81))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t19 * t20;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
+        let out_height = t29;
+        let out_det_phi_x = -t33;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -1090,9 +1034,9 @@ impl<T: Real> Full<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t47, t38, t49],
-                xd: [t66, t62, t70],
-                xdd: [t83, t91, t81],
+                x: [t14 + t34, t36, t41 - t6],
+                xd: [t59, t55, t62],
+                xdd: [t71, t79, t69],
             },
         ))
     }
@@ -1118,111 +1062,98 @@ impl<T: Real> Full<T> {
         let t9 = t8.sqrt();
         let t10 = t5 * (t2 * t6 + t7 * t9);
         let t11 = s.x[2] / t7;
-        let t12 = t5 * (t2 * (t11 * t9) - s.x[2] * t6);
-        let t13 = s.x[0] + (k[10] - k[0] * t10);
-        let t14 = s.x[2] + k[0] * t12;
-        let t15 = k[11] + s.x[0] * k[0];
-        let t16 = t15 * t12 + k[0] * (s.x[2] * t10);
-        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t13 + s.xd[2] * t14) / t16;
-        let t18 = t10 * t17;
-        let t19 = t12 * t17;
-        let t20 = (t17
-            * (s.xd[0] * k[0] * t12 - t15 * t18 + k[0] * (s.xd[2] * t10 + s.x[2] * t19))
-            - (s.xd[1] * s.xd[1] + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t13 + s.xd[0] * (s.xd[0] - k[0] * t19))
-                + (s.xdd[2] * t14 + s.xd[2] * (s.xd[2] - k[0] * t18)))) / t16;
-        let t21 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t22 = s.x[0] * T::from_f64(0.5);
-        let t23 = t21 - t22 - k[26];
-        let t24 = t1 + t23 * t23;
-        let t25 = T::from_f64(1.0) / t24;
-        let t26 = s.x[0] * (s.x[0] - k[10]);
-        let t27 = t1 + k[31];
-        let t28 = (t26 + (s.x[1] * (s.x[1] + k[30]) + t27)) * k[29];
-        let t29 = t24 - t28 * t28;
-        let t30 = t29.sqrt();
-        let t31 = t25 * (t23 * t28 + t7 * t30);
-        let t32 = s.x[1] + (k[13] - k[14] * t31);
-        let t33 = k[10] - t22 - t21;
-        let t34 = t1 + t33 * t33;
-        let t35 = T::from_f64(1.0) / t34;
-        let t36 = (t26 + (t27 + s.x[1] * (s.x[1] - k[30]))) * k[29];
-        let t37 = t34 - t36 * t36;
-        let t38 = t37.sqrt();
-        let t39 = t35 * (t33 * (t11 * t38) - s.x[2] * t36);
+        let t12 = t11 * t9;
+        let t13 = t5 * (t2 * t12 - s.x[2] * t6);
+        let t14 = s.x[0] + (k[10] - k[0] * t10);
+        let t15 = s.x[2] + k[0] * t13;
+        let t16 = k[0] * t12;
+        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t14 + s.xd[2] * t15) / t16;
+        let t18 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t19 = (k[0] * t17
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t10) - t6 * t17)
+            - (t18 + (s.x[1] * s.xdd[1] + s.xdd[0] * t14 + s.xdd[2] * t15))) / t16;
+        let t20 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t21 = s.x[0] * T::from_f64(0.5);
+        let t22 = t20 - t21 - k[26];
+        let t23 = t1 + t22 * t22;
+        let t24 = T::from_f64(1.0) / t23;
+        let t25 = s.x[0] * (s.x[0] - k[10]);
+        let t26 = t1 + k[31];
+        let t27 = (t25 + (s.x[1] * (s.x[1] + k[30]) + t26)) * k[29];
+        let t28 = t23 - t27 * t27;
+        let t29 = t28.sqrt();
+        let t30 = t24 * (t22 * t27 + t7 * t29);
+        let t31 = s.x[1] + (k[13] - k[14] * t30);
+        let t32 = k[10] - t21 - t20;
+        let t33 = t1 + t32 * t32;
+        let t34 = T::from_f64(1.0) / t33;
+        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[30]))) * k[29];
+        let t36 = t33 - t35 * t35;
+        let t37 = t36.sqrt();
+        let t38 = t11 * t37;
+        let t39 = t34 * (t32 * t38 - s.x[2] * t35);
         let t40 = s.x[2] + k[0] * t39;
-        let t41 = t25 * (t23 * (t11 * t30) - s.x[2] * t28);
-        let t42 = s.x[2] + k[0] * t41;
-        let t43 = t35 * (t33 * t36 + t7 * t38);
-        let t44 = s.x[1] + (k[12] + k[14] * t43);
-        let t45 = t32 * t40 - t42 * t44;
-        let t46 = s.x[0] + (k[15] + k[16] * t43);
-        let t47 = s.x[0] + (k[15] + k[16] * t31);
-        let t48 = t42 * t46 - t47 * t40;
-        let t49 = t47 * t44 - t32 * t46;
-        let t50 = t13 * t45 + s.x[1] * t48 + t14 * t49;
-        let t51 = T::from_f64(1.0) / t50;
-        let t52 = k[11] - s.x[0] * k[16];
-        let t53 = s.x[1] * k[14];
-        let t54 = t52 + t53;
-        let t55 = t54 * t41 + k[0] * (s.x[2] * t31);
-        let t56 = (s.xd[0] * t47 + s.xd[1] * t32 + s.xd[2] * t42) / t55;
-        let t57 = s.xd[1] * k[14];
-        let t58 = s.xd[0] * k[16];
-        let t59 = t31 * t56;
-        let t60 = t41 * t56;
-        let t61 = (t56
-            * ((t57 - t58) * t41 - t54 * t59 + k[0] * (s.xd[2] * t31 + s.x[2] * t60))
-            - (s.xdd[0] * t47 + s.xd[0] * (s.xd[0] + k[16] * t60)
-                + (s.xdd[1] * t32 + s.xd[1] * (s.xd[1] - k[14] * t60))
-                + (s.xdd[2] * t42 + s.xd[2] * (s.xd[2] - k[0] * t59)))) / t55;
-        let t62 = t41 * t61;
-        let t63 = t52 - t53;
-        let t64 = t63 * t39 + k[0] * (s.x[2] * t43);
-        let t65 = (s.xd[0] * t46 + s.xd[1] * t44 + s.xd[2] * t40) / t64;
-        let t66 = t43 * t65;
-        let t67 = t39 * t65;
-        let t68 = (t65
-            * ((-t58 - t57) * t39 - t63 * t66 + k[0] * (s.xd[2] * t43 + s.x[2] * t67))
-            - (s.xdd[0] * t46 + s.xd[0] * (s.xd[0] + k[16] * t67)
-                + (s.xdd[1] * t44 + s.xd[1] * (s.xd[1] + k[14] * t67))
-                + (s.xdd[2] * t40 + s.xd[2] * (s.xd[2] - k[0] * t66)))) / t64;
-        let t69 = t65 * t65;
-        let t70 = t39 * t68 + t43 * t69;
-        let t71 = t56 * t56;
-        let t72 = t31 * t71;
-        let t73 = t17 * t17;
-        let t74 = s.xdd[0] * k[17] - k[18] * (t62 + t70 + t72)
-            + k[7] * (t12 * t20 + t10 * t73);
-        let t75 = s.xdd[1] * k[17] - k[19] * (t70 - t62 - t72);
-        let t76 = s.xdd[2] * k[17]
+        let t41 = t11 * t29;
+        let t42 = t24 * (t22 * t41 - s.x[2] * t27);
+        let t43 = s.x[2] + k[0] * t42;
+        let t44 = t34 * (t32 * t35 + t7 * t37);
+        let t45 = s.x[1] + (k[12] + k[14] * t44);
+        let t46 = t31 * t40 - t43 * t45;
+        let t47 = s.x[0] + (k[15] + k[16] * t44);
+        let t48 = s.x[0] + (k[15] + k[16] * t30);
+        let t49 = t43 * t47 - t48 * t40;
+        let t50 = t48 * t45 - t31 * t47;
+        let t51 = t14 * t46 + s.x[1] * t49 + t15 * t50;
+        let t52 = T::from_f64(1.0) / t51;
+        let t53 = k[0] * t41;
+        let t54 = (s.xd[0] * t48 + s.xd[1] * t31 + s.xd[2] * t43) / t53;
+        let t55 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t56 = s.xd[0] * T::from_f64(0.5);
+        let t57 = (k[0] * t54
+            * (T::from_f64(2.0) * (t42 * (t55 - t56) + s.xd[2] * t30) - t27 * t54)
+            - (t18 + (s.xdd[0] * t48 + s.xdd[1] * t31 + s.xdd[2] * t43))) / t53;
+        let t58 = t42 * t57;
+        let t59 = k[0] * t38;
+        let t60 = (s.xd[0] * t47 + s.xd[1] * t45 + s.xd[2] * t40) / t59;
+        let t61 = (k[0] * t60
+            * (T::from_f64(2.0) * (s.xd[2] * t44 - t39 * (t56 + t55)) - t35 * t60)
+            - (t18 + (s.xdd[0] * t47 + s.xdd[1] * t45 + s.xdd[2] * t40))) / t59;
+        let t62 = t60 * t60;
+        let t63 = t39 * t61 + t44 * t62;
+        let t64 = t54 * t54;
+        let t65 = t30 * t64;
+        let t66 = t17 * t17;
+        let t67 = s.xdd[0] * k[17] - k[18] * (t58 + t63 + t65)
+            + k[7] * (t13 * t19 + t10 * t66);
+        let t68 = s.xdd[1] * k[17] - k[19] * (t63 - t58 - t65);
+        let t69 = s.xdd[2] * k[17]
             + (k[20]
                 + k[7]
-                    * (t10 * t20 + (t31 * t61 + (t43 * t68 - t39 * t69) - t41 * t71)
-                        - t12 * t73));
-        let t77 = s.xdd[0] * k[21];
-        let out_tau1 = t0 * t10 + (k[7] * (s.xdd[0] * t12) + k[9] * t20)
-            - t16 * (t51 * (t74 * t45 + t75 * t48 + t76 * t49))
+                    * (t10 * t19 + (t30 * t57 + (t44 * t61 - t39 * t62) - t42 * t64)
+                        - t13 * t66));
+        let t70 = s.xdd[0] * k[21];
+        let out_tau1 = t0 * t10 + (k[7] * (s.xdd[0] * t13) + k[9] * t19)
+            - t16 * (t52 * (t67 * t46 + t68 * t49 + t69 * t50))
             - (k[1] * t17 + k[4] * t17.sign());
-        let out_tau2 = (t77 + s.xdd[1] * k[19]) * t41 + (t0 * t31 + k[22] * t61)
-            - t55
-                * (t51
-                    * (t74 * (t14 * t44 - s.x[1] * t40) + t75 * (t13 * t40 - t14 * t46)
-                        + t76 * (s.x[1] * t46 - t13 * t44)))
-            - (k[2] * t56 + k[5] * t56.sign());
-        let out_tau3 = (t77 + s.xdd[1] * k[23]) * t39 + (t0 * t43 + k[22] * t68)
-            - t64
-                * (t51
-                    * (t74 * (s.x[1] * t42 - t14 * t32) + t75 * (t14 * t47 - t13 * t42)
-                        + t76 * (t13 * t32 - s.x[1] * t47)))
-            - (k[3] * t65 + k[6] * t65.sign());
+        let out_tau2 = (t70 + s.xdd[1] * k[19]) * t42 + (t0 * t30 + k[22] * t57)
+            - t53
+                * (t52
+                    * (t67 * (t15 * t45 - s.x[1] * t40) + t68 * (t14 * t40 - t15 * t47)
+                        + t69 * (s.x[1] * t47 - t14 * t45)))
+            - (k[2] * t54 + k[5] * t54.sign());
+        let out_tau3 = (t70 + s.xdd[1] * k[23]) * t39 + (t0 * t44 + k[22] * t61)
+            - t59
+                * (t52
+                    * (t67 * (s.x[1] * t43 - t15 * t31) + t68 * (t15 * t48 - t14 * t43)
+                        + t69 * (t14 * t31 - s.x[1] * t48)))
+            - (k[3] * t60 + k[6] * t60.sign());
         let out_disc1 = t8;
-        let out_disc2 = t29;
-        let out_disc3 = t37;
+        let out_disc2 = t28;
+        let out_disc3 = t36;
         let out_pivot1 = t16;
-        let out_pivot2 = t55;
-        let out_pivot3 = t64;
-        let out_det_phi_x = t50;
+        let out_pivot2 = t53;
+        let out_pivot3 = t59;
+        let out_det_phi_x = t51;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() {
@@ -1300,111 +1231,98 @@ impl<T: Real> Full<T> {
         let t9 = t8.sqrt();
         let t10 = t5 * (t2 * t6 + t7 * t9);
         let t11 = s.x[2] / t7;
-        let t12 = t5 * (t2 * (t11 * t9) - s.x[2] * t6);
-        let t13 = s.x[0] + (k[10] - k[0] * t10);
-        let t14 = s.x[2] + k[0] * t12;
-        let t15 = k[11] + s.x[0] * k[0];
-        let t16 = t15 * t12 + k[0] * (s.x[2] * t10);
-        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t13 + s.xd[2] * t14) / t16;
-        let t18 = t10 * t17;
-        let t19 = t12 * t17;
-        let t20 = (t17
-            * (s.xd[0] * k[0] * t12 - t15 * t18 + k[0] * (s.xd[2] * t10 + s.x[2] * t19))
-            - (s.xd[1] * s.xd[1] + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t13 + s.xd[0] * (s.xd[0] - k[0] * t19))
-                + (s.xdd[2] * t14 + s.xd[2] * (s.xd[2] - k[0] * t18)))) / t16;
-        let t21 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t22 = s.x[0] * T::from_f64(0.5);
-        let t23 = t21 - t22 - k[26];
-        let t24 = t1 + t23 * t23;
-        let t25 = T::from_f64(1.0) / t24;
-        let t26 = s.x[0] * (s.x[0] - k[10]);
-        let t27 = t1 + k[31];
-        let t28 = (t26 + (s.x[1] * (s.x[1] + k[30]) + t27)) * k[29];
-        let t29 = t24 - t28 * t28;
-        let t30 = t29.sqrt();
-        let t31 = t25 * (t23 * t28 + t7 * t30);
-        let t32 = s.x[1] + (k[13] - k[14] * t31);
-        let t33 = k[10] - t22 - t21;
-        let t34 = t1 + t33 * t33;
-        let t35 = T::from_f64(1.0) / t34;
-        let t36 = (t26 + (t27 + s.x[1] * (s.x[1] - k[30]))) * k[29];
-        let t37 = t34 - t36 * t36;
-        let t38 = t37.sqrt();
-        let t39 = t35 * (t33 * (t11 * t38) - s.x[2] * t36);
+        let t12 = t11 * t9;
+        let t13 = t5 * (t2 * t12 - s.x[2] * t6);
+        let t14 = s.x[0] + (k[10] - k[0] * t10);
+        let t15 = s.x[2] + k[0] * t13;
+        let t16 = k[0] * t12;
+        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t14 + s.xd[2] * t15) / t16;
+        let t18 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t19 = (k[0] * t17
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t10) - t6 * t17)
+            - (t18 + (s.x[1] * s.xdd[1] + s.xdd[0] * t14 + s.xdd[2] * t15))) / t16;
+        let t20 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t21 = s.x[0] * T::from_f64(0.5);
+        let t22 = t20 - t21 - k[26];
+        let t23 = t1 + t22 * t22;
+        let t24 = T::from_f64(1.0) / t23;
+        let t25 = s.x[0] * (s.x[0] - k[10]);
+        let t26 = t1 + k[31];
+        let t27 = (t25 + (s.x[1] * (s.x[1] + k[30]) + t26)) * k[29];
+        let t28 = t23 - t27 * t27;
+        let t29 = t28.sqrt();
+        let t30 = t24 * (t22 * t27 + t7 * t29);
+        let t31 = s.x[1] + (k[13] - k[14] * t30);
+        let t32 = k[10] - t21 - t20;
+        let t33 = t1 + t32 * t32;
+        let t34 = T::from_f64(1.0) / t33;
+        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[30]))) * k[29];
+        let t36 = t33 - t35 * t35;
+        let t37 = t36.sqrt();
+        let t38 = t11 * t37;
+        let t39 = t34 * (t32 * t38 - s.x[2] * t35);
         let t40 = s.x[2] + k[0] * t39;
-        let t41 = t25 * (t23 * (t11 * t30) - s.x[2] * t28);
-        let t42 = s.x[2] + k[0] * t41;
-        let t43 = t35 * (t33 * t36 + t7 * t38);
-        let t44 = s.x[1] + (k[12] + k[14] * t43);
-        let t45 = t32 * t40 - t42 * t44;
-        let t46 = s.x[0] + (k[15] + k[16] * t43);
-        let t47 = s.x[0] + (k[15] + k[16] * t31);
-        let t48 = t42 * t46 - t47 * t40;
-        let t49 = t47 * t44 - t32 * t46;
-        let t50 = t13 * t45 + s.x[1] * t48 + t14 * t49;
-        let t51 = T::from_f64(1.0) / t50;
-        let t52 = k[11] - s.x[0] * k[16];
-        let t53 = s.x[1] * k[14];
-        let t54 = t52 + t53;
-        let t55 = t54 * t41 + k[0] * (s.x[2] * t31);
-        let t56 = (s.xd[0] * t47 + s.xd[1] * t32 + s.xd[2] * t42) / t55;
-        let t57 = s.xd[1] * k[14];
-        let t58 = s.xd[0] * k[16];
-        let t59 = t31 * t56;
-        let t60 = t41 * t56;
-        let t61 = (t56
-            * ((t57 - t58) * t41 - t54 * t59 + k[0] * (s.xd[2] * t31 + s.x[2] * t60))
-            - (s.xdd[0] * t47 + s.xd[0] * (s.xd[0] + k[16] * t60)
-                + (s.xdd[1] * t32 + s.xd[1] * (s.xd[1] - k[14] * t60))
-                + (s.xdd[2] * t42 + s.xd[2] * (s.xd[2] - k[0] * t59)))) / t55;
-        let t62 = t41 * t61;
-        let t63 = t52 - t53;
-        let t64 = t63 * t39 + k[0] * (s.x[2] * t43);
-        let t65 = (s.xd[0] * t46 + s.xd[1] * t44 + s.xd[2] * t40) / t64;
-        let t66 = t43 * t65;
-        let t67 = t39 * t65;
-        let t68 = (t65
-            * ((-t58 - t57) * t39 - t63 * t66 + k[0] * (s.xd[2] * t43 + s.x[2] * t67))
-            - (s.xdd[0] * t46 + s.xd[0] * (s.xd[0] + k[16] * t67)
-                + (s.xdd[1] * t44 + s.xd[1] * (s.xd[1] + k[14] * t67))
-                + (s.xdd[2] * t40 + s.xd[2] * (s.xd[2] - k[0] * t66)))) / t64;
-        let t69 = t65 * t65;
-        let t70 = t39 * t68 + t43 * t69;
-        let t71 = t56 * t56;
-        let t72 = t31 * t71;
-        let t73 = t17 * t17;
-        let t74 = s.xdd[0] * k[17] - k[18] * (t62 + t70 + t72)
-            + k[7] * (t12 * t20 + t10 * t73);
-        let t75 = s.xdd[1] * k[17] - k[19] * (t70 - t62 - t72);
-        let t76 = s.xdd[2] * k[17]
+        let t41 = t11 * t29;
+        let t42 = t24 * (t22 * t41 - s.x[2] * t27);
+        let t43 = s.x[2] + k[0] * t42;
+        let t44 = t34 * (t32 * t35 + t7 * t37);
+        let t45 = s.x[1] + (k[12] + k[14] * t44);
+        let t46 = t31 * t40 - t43 * t45;
+        let t47 = s.x[0] + (k[15] + k[16] * t44);
+        let t48 = s.x[0] + (k[15] + k[16] * t30);
+        let t49 = t43 * t47 - t48 * t40;
+        let t50 = t48 * t45 - t31 * t47;
+        let t51 = t14 * t46 + s.x[1] * t49 + t15 * t50;
+        let t52 = T::from_f64(1.0) / t51;
+        let t53 = k[0] * t41;
+        let t54 = (s.xd[0] * t48 + s.xd[1] * t31 + s.xd[2] * t43) / t53;
+        let t55 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t56 = s.xd[0] * T::from_f64(0.5);
+        let t57 = (k[0] * t54
+            * (T::from_f64(2.0) * (t42 * (t55 - t56) + s.xd[2] * t30) - t27 * t54)
+            - (t18 + (s.xdd[0] * t48 + s.xdd[1] * t31 + s.xdd[2] * t43))) / t53;
+        let t58 = t42 * t57;
+        let t59 = k[0] * t38;
+        let t60 = (s.xd[0] * t47 + s.xd[1] * t45 + s.xd[2] * t40) / t59;
+        let t61 = (k[0] * t60
+            * (T::from_f64(2.0) * (s.xd[2] * t44 - t39 * (t56 + t55)) - t35 * t60)
+            - (t18 + (s.xdd[0] * t47 + s.xdd[1] * t45 + s.xdd[2] * t40))) / t59;
+        let t62 = t60 * t60;
+        let t63 = t39 * t61 + t44 * t62;
+        let t64 = t54 * t54;
+        let t65 = t30 * t64;
+        let t66 = t17 * t17;
+        let t67 = s.xdd[0] * k[17] - k[18] * (t58 + t63 + t65)
+            + k[7] * (t13 * t19 + t10 * t66);
+        let t68 = s.xdd[1] * k[17] - k[19] * (t63 - t58 - t65);
+        let t69 = s.xdd[2] * k[17]
             + (k[20]
                 + k[7]
-                    * (t10 * t20 + (t31 * t61 + (t43 * t68 - t39 * t69) - t41 * t71)
-                        - t12 * t73));
-        let t77 = s.xdd[0] * k[21];
-        let out_tau1 = t0 * t10 + (k[7] * (s.xdd[0] * t12) + k[9] * t20)
-            - t16 * (t51 * (t74 * t45 + t75 * t48 + t76 * t49))
+                    * (t10 * t19 + (t30 * t57 + (t44 * t61 - t39 * t62) - t42 * t64)
+                        - t13 * t66));
+        let t70 = s.xdd[0] * k[21];
+        let out_tau1 = t0 * t10 + (k[7] * (s.xdd[0] * t13) + k[9] * t19)
+            - t16 * (t52 * (t67 * t46 + t68 * t49 + t69 * t50))
             - (k[1] * t17 + k[4] * t17.sign());
-        let out_tau2 = (t77 + s.xdd[1] * k[19]) * t41 + (t0 * t31 + k[22] * t61)
-            - t55
-                * (t51
-                    * (t74 * (t14 * t44 - s.x[1] * t40) + t75 * (t13 * t40 - t14 * t46)
-                        + t76 * (s.x[1] * t46 - t13 * t44)))
-            - (k[2] * t56 + k[5] * t56.sign());
-        let out_tau3 = (t77 + s.xdd[1] * k[23]) * t39 + (t0 * t43 + k[22] * t68)
-            - t64
-                * (t51
-                    * (t74 * (s.x[1] * t42 - t14 * t32) + t75 * (t14 * t47 - t13 * t42)
-                        + t76 * (t13 * t32 - s.x[1] * t47)))
-            - (k[3] * t65 + k[6] * t65.sign());
+        let out_tau2 = (t70 + s.xdd[1] * k[19]) * t42 + (t0 * t30 + k[22] * t57)
+            - t53
+                * (t52
+                    * (t67 * (t15 * t45 - s.x[1] * t40) + t68 * (t14 * t40 - t15 * t47)
+                        + t69 * (s.x[1] * t47 - t14 * t45)))
+            - (k[2] * t54 + k[5] * t54.sign());
+        let out_tau3 = (t70 + s.xdd[1] * k[23]) * t39 + (t0 * t44 + k[22] * t61)
+            - t59
+                * (t52
+                    * (t67 * (s.x[1] * t43 - t15 * t31) + t68 * (t15 * t48 - t14 * t43)
+                        + t69 * (t14 * t31 - s.x[1] * t48)))
+            - (k[3] * t60 + k[6] * t60.sign());
         let out_disc1 = t8;
-        let out_disc2 = t29;
-        let out_disc3 = t37;
+        let out_disc2 = t28;
+        let out_disc3 = t36;
         let out_pivot1 = t16;
-        let out_pivot2 = t55;
-        let out_pivot3 = t64;
-        let out_det_phi_x = t50;
+        let out_pivot2 = t53;
+        let out_pivot3 = t59;
+        let out_det_phi_x = t51;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() {
@@ -1458,9 +1376,9 @@ impl<T: Real> Full<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             JointState {
-                th: [t12.atan2(t10), t41.atan2(t31), t39.atan2(t43)],
-                thd: [-t17, -t56, -t65],
-                thdd: [t20, t61, t68],
+                th: [t13.atan2(t10), t42.atan2(t30), t39.atan2(t44)],
+                thd: [-t17, -t54, -t60],
+                thdd: [t19, t57, t61],
             },
         ))
     }
@@ -1490,111 +1408,98 @@ impl<T: Real> Full<T> {
         let t9 = t8.sqrt();
         let t10 = t5 * (t2 * t6 + t7 * t9);
         let t11 = s.x[2] / t7;
-        let t12 = t5 * (t2 * (t11 * t9) - s.x[2] * t6);
-        let t13 = s.x[0] + (k[10] - k[0] * t10);
-        let t14 = s.x[2] + k[0] * t12;
-        let t15 = k[11] + s.x[0] * k[0];
-        let t16 = t15 * t12 + k[0] * (s.x[2] * t10);
-        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t13 + s.xd[2] * t14) / t16;
-        let t18 = t10 * t17;
-        let t19 = t12 * t17;
-        let t20 = (t17
-            * (s.xd[0] * k[0] * t12 - t15 * t18 + k[0] * (s.xd[2] * t10 + s.x[2] * t19))
-            - (s.xd[1] * s.xd[1] + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t13 + s.xd[0] * (s.xd[0] - k[0] * t19))
-                + (s.xdd[2] * t14 + s.xd[2] * (s.xd[2] - k[0] * t18)))) / t16;
-        let t21 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t22 = s.x[0] * T::from_f64(0.5);
-        let t23 = t21 - t22 - k[26];
-        let t24 = t1 + t23 * t23;
-        let t25 = T::from_f64(1.0) / t24;
-        let t26 = s.x[0] * (s.x[0] - k[10]);
-        let t27 = t1 + k[31];
-        let t28 = (t26 + (s.x[1] * (s.x[1] + k[30]) + t27)) * k[29];
-        let t29 = t24 - t28 * t28;
-        let t30 = t29.sqrt();
-        let t31 = t25 * (t23 * t28 + t7 * t30);
-        let t32 = s.x[1] + (k[13] - k[14] * t31);
-        let t33 = k[10] - t22 - t21;
-        let t34 = t1 + t33 * t33;
-        let t35 = T::from_f64(1.0) / t34;
-        let t36 = (t26 + (t27 + s.x[1] * (s.x[1] - k[30]))) * k[29];
-        let t37 = t34 - t36 * t36;
-        let t38 = t37.sqrt();
-        let t39 = t35 * (t33 * (t11 * t38) - s.x[2] * t36);
+        let t12 = t11 * t9;
+        let t13 = t5 * (t2 * t12 - s.x[2] * t6);
+        let t14 = s.x[0] + (k[10] - k[0] * t10);
+        let t15 = s.x[2] + k[0] * t13;
+        let t16 = k[0] * t12;
+        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t14 + s.xd[2] * t15) / t16;
+        let t18 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t19 = (k[0] * t17
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t10) - t6 * t17)
+            - (t18 + (s.x[1] * s.xdd[1] + s.xdd[0] * t14 + s.xdd[2] * t15))) / t16;
+        let t20 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t21 = s.x[0] * T::from_f64(0.5);
+        let t22 = t20 - t21 - k[26];
+        let t23 = t1 + t22 * t22;
+        let t24 = T::from_f64(1.0) / t23;
+        let t25 = s.x[0] * (s.x[0] - k[10]);
+        let t26 = t1 + k[31];
+        let t27 = (t25 + (s.x[1] * (s.x[1] + k[30]) + t26)) * k[29];
+        let t28 = t23 - t27 * t27;
+        let t29 = t28.sqrt();
+        let t30 = t24 * (t22 * t27 + t7 * t29);
+        let t31 = s.x[1] + (k[13] - k[14] * t30);
+        let t32 = k[10] - t21 - t20;
+        let t33 = t1 + t32 * t32;
+        let t34 = T::from_f64(1.0) / t33;
+        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[30]))) * k[29];
+        let t36 = t33 - t35 * t35;
+        let t37 = t36.sqrt();
+        let t38 = t11 * t37;
+        let t39 = t34 * (t32 * t38 - s.x[2] * t35);
         let t40 = s.x[2] + k[0] * t39;
-        let t41 = t25 * (t23 * (t11 * t30) - s.x[2] * t28);
-        let t42 = s.x[2] + k[0] * t41;
-        let t43 = t35 * (t33 * t36 + t7 * t38);
-        let t44 = s.x[1] + (k[12] + k[14] * t43);
-        let t45 = t32 * t40 - t42 * t44;
-        let t46 = s.x[0] + (k[15] + k[16] * t43);
-        let t47 = s.x[0] + (k[15] + k[16] * t31);
-        let t48 = t42 * t46 - t47 * t40;
-        let t49 = t47 * t44 - t32 * t46;
-        let t50 = t13 * t45 + s.x[1] * t48 + t14 * t49;
-        let t51 = T::from_f64(1.0) / t50;
-        let t52 = k[11] - s.x[0] * k[16];
-        let t53 = s.x[1] * k[14];
-        let t54 = t52 + t53;
-        let t55 = t54 * t41 + k[0] * (s.x[2] * t31);
-        let t56 = (s.xd[0] * t47 + s.xd[1] * t32 + s.xd[2] * t42) / t55;
-        let t57 = s.xd[1] * k[14];
-        let t58 = s.xd[0] * k[16];
-        let t59 = t31 * t56;
-        let t60 = t41 * t56;
-        let t61 = (t56
-            * ((t57 - t58) * t41 - t54 * t59 + k[0] * (s.xd[2] * t31 + s.x[2] * t60))
-            - (s.xdd[0] * t47 + s.xd[0] * (s.xd[0] + k[16] * t60)
-                + (s.xdd[1] * t32 + s.xd[1] * (s.xd[1] - k[14] * t60))
-                + (s.xdd[2] * t42 + s.xd[2] * (s.xd[2] - k[0] * t59)))) / t55;
-        let t62 = t41 * t61;
-        let t63 = t52 - t53;
-        let t64 = t63 * t39 + k[0] * (s.x[2] * t43);
-        let t65 = (s.xd[0] * t46 + s.xd[1] * t44 + s.xd[2] * t40) / t64;
-        let t66 = t43 * t65;
-        let t67 = t39 * t65;
-        let t68 = (t65
-            * ((-t58 - t57) * t39 - t63 * t66 + k[0] * (s.xd[2] * t43 + s.x[2] * t67))
-            - (s.xdd[0] * t46 + s.xd[0] * (s.xd[0] + k[16] * t67)
-                + (s.xdd[1] * t44 + s.xd[1] * (s.xd[1] + k[14] * t67))
-                + (s.xdd[2] * t40 + s.xd[2] * (s.xd[2] - k[0] * t66)))) / t64;
-        let t69 = t65 * t65;
-        let t70 = t39 * t68 + t43 * t69;
-        let t71 = t56 * t56;
-        let t72 = t31 * t71;
-        let t73 = t17 * t17;
-        let t74 = s.xdd[0] * k[17] - k[18] * (t62 + t70 + t72)
-            + k[7] * (t12 * t20 + t10 * t73) - h_ext[0];
-        let t75 = s.xdd[1] * k[17] - k[19] * (t70 - t62 - t72) - h_ext[1];
-        let t76 = s.xdd[2] * k[17]
+        let t41 = t11 * t29;
+        let t42 = t24 * (t22 * t41 - s.x[2] * t27);
+        let t43 = s.x[2] + k[0] * t42;
+        let t44 = t34 * (t32 * t35 + t7 * t37);
+        let t45 = s.x[1] + (k[12] + k[14] * t44);
+        let t46 = t31 * t40 - t43 * t45;
+        let t47 = s.x[0] + (k[15] + k[16] * t44);
+        let t48 = s.x[0] + (k[15] + k[16] * t30);
+        let t49 = t43 * t47 - t48 * t40;
+        let t50 = t48 * t45 - t31 * t47;
+        let t51 = t14 * t46 + s.x[1] * t49 + t15 * t50;
+        let t52 = T::from_f64(1.0) / t51;
+        let t53 = k[0] * t41;
+        let t54 = (s.xd[0] * t48 + s.xd[1] * t31 + s.xd[2] * t43) / t53;
+        let t55 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t56 = s.xd[0] * T::from_f64(0.5);
+        let t57 = (k[0] * t54
+            * (T::from_f64(2.0) * (t42 * (t55 - t56) + s.xd[2] * t30) - t27 * t54)
+            - (t18 + (s.xdd[0] * t48 + s.xdd[1] * t31 + s.xdd[2] * t43))) / t53;
+        let t58 = t42 * t57;
+        let t59 = k[0] * t38;
+        let t60 = (s.xd[0] * t47 + s.xd[1] * t45 + s.xd[2] * t40) / t59;
+        let t61 = (k[0] * t60
+            * (T::from_f64(2.0) * (s.xd[2] * t44 - t39 * (t56 + t55)) - t35 * t60)
+            - (t18 + (s.xdd[0] * t47 + s.xdd[1] * t45 + s.xdd[2] * t40))) / t59;
+        let t62 = t60 * t60;
+        let t63 = t39 * t61 + t44 * t62;
+        let t64 = t54 * t54;
+        let t65 = t30 * t64;
+        let t66 = t17 * t17;
+        let t67 = s.xdd[0] * k[17] - k[18] * (t58 + t63 + t65)
+            + k[7] * (t13 * t19 + t10 * t66) - h_ext[0];
+        let t68 = s.xdd[1] * k[17] - k[19] * (t63 - t58 - t65) - h_ext[1];
+        let t69 = s.xdd[2] * k[17]
             + (k[20]
                 + k[7]
-                    * (t10 * t20 + (t31 * t61 + (t43 * t68 - t39 * t69) - t41 * t71)
-                        - t12 * t73)) - h_ext[2];
-        let t77 = s.xdd[0] * k[21];
-        let out_tau1 = t0 * t10 + (k[7] * (s.xdd[0] * t12) + k[9] * t20)
-            - t16 * (t51 * (t45 * t74 + t48 * t75 + t49 * t76))
+                    * (t10 * t19 + (t30 * t57 + (t44 * t61 - t39 * t62) - t42 * t64)
+                        - t13 * t66)) - h_ext[2];
+        let t70 = s.xdd[0] * k[21];
+        let out_tau1 = t0 * t10 + (k[7] * (s.xdd[0] * t13) + k[9] * t19)
+            - t16 * (t52 * (t46 * t67 + t49 * t68 + t50 * t69))
             - (k[1] * t17 + k[4] * t17.sign());
-        let out_tau2 = (t77 + s.xdd[1] * k[19]) * t41 + (t0 * t31 + k[22] * t61)
-            - t55
-                * (t51
-                    * ((t14 * t44 - s.x[1] * t40) * t74 + (t13 * t40 - t14 * t46) * t75
-                        + (s.x[1] * t46 - t13 * t44) * t76))
-            - (k[2] * t56 + k[5] * t56.sign());
-        let out_tau3 = (t77 + s.xdd[1] * k[23]) * t39 + (t0 * t43 + k[22] * t68)
-            - t64
-                * (t51
-                    * ((s.x[1] * t42 - t14 * t32) * t74 + (t14 * t47 - t13 * t42) * t75
-                        + (t13 * t32 - s.x[1] * t47) * t76))
-            - (k[3] * t65 + k[6] * t65.sign());
+        let out_tau2 = (t70 + s.xdd[1] * k[19]) * t42 + (t0 * t30 + k[22] * t57)
+            - t53
+                * (t52
+                    * ((t15 * t45 - s.x[1] * t40) * t67 + (t14 * t40 - t15 * t47) * t68
+                        + (s.x[1] * t47 - t14 * t45) * t69))
+            - (k[2] * t54 + k[5] * t54.sign());
+        let out_tau3 = (t70 + s.xdd[1] * k[23]) * t39 + (t0 * t44 + k[22] * t61)
+            - t59
+                * (t52
+                    * ((s.x[1] * t43 - t15 * t31) * t67 + (t15 * t48 - t14 * t43) * t68
+                        + (t14 * t31 - s.x[1] * t48) * t69))
+            - (k[3] * t60 + k[6] * t60.sign());
         let out_disc1 = t8;
-        let out_disc2 = t29;
-        let out_disc3 = t37;
+        let out_disc2 = t28;
+        let out_disc3 = t36;
         let out_pivot1 = t16;
-        let out_pivot2 = t55;
-        let out_pivot3 = t64;
-        let out_det_phi_x = t50;
+        let out_pivot2 = t53;
+        let out_pivot3 = t59;
+        let out_det_phi_x = t51;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -1703,111 +1608,98 @@ impl<T: Real> Full<T> {
         let t9 = t8.sqrt();
         let t10 = t5 * (t2 * t6 + t7 * t9);
         let t11 = s.x[2] / t7;
-        let t12 = t5 * (t2 * (t11 * t9) - s.x[2] * t6);
-        let t13 = s.x[0] + (k[10] - k[0] * t10);
-        let t14 = s.x[2] + k[0] * t12;
-        let t15 = k[11] + s.x[0] * k[0];
-        let t16 = t15 * t12 + k[0] * (s.x[2] * t10);
-        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t13 + s.xd[2] * t14) / t16;
-        let t18 = t10 * t17;
-        let t19 = t12 * t17;
-        let t20 = (t17
-            * (s.xd[0] * k[0] * t12 - t15 * t18 + k[0] * (s.xd[2] * t10 + s.x[2] * t19))
-            - (s.xd[1] * s.xd[1] + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t13 + s.xd[0] * (s.xd[0] - k[0] * t19))
-                + (s.xdd[2] * t14 + s.xd[2] * (s.xd[2] - k[0] * t18)))) / t16;
-        let t21 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t22 = s.x[0] * T::from_f64(0.5);
-        let t23 = t21 - t22 - k[26];
-        let t24 = t1 + t23 * t23;
-        let t25 = T::from_f64(1.0) / t24;
-        let t26 = s.x[0] * (s.x[0] - k[10]);
-        let t27 = t1 + k[31];
-        let t28 = (t26 + (s.x[1] * (s.x[1] + k[30]) + t27)) * k[29];
-        let t29 = t24 - t28 * t28;
-        let t30 = t29.sqrt();
-        let t31 = t25 * (t23 * t28 + t7 * t30);
-        let t32 = s.x[1] + (k[13] - k[14] * t31);
-        let t33 = k[10] - t22 - t21;
-        let t34 = t1 + t33 * t33;
-        let t35 = T::from_f64(1.0) / t34;
-        let t36 = (t26 + (t27 + s.x[1] * (s.x[1] - k[30]))) * k[29];
-        let t37 = t34 - t36 * t36;
-        let t38 = t37.sqrt();
-        let t39 = t35 * (t33 * (t11 * t38) - s.x[2] * t36);
+        let t12 = t11 * t9;
+        let t13 = t5 * (t2 * t12 - s.x[2] * t6);
+        let t14 = s.x[0] + (k[10] - k[0] * t10);
+        let t15 = s.x[2] + k[0] * t13;
+        let t16 = k[0] * t12;
+        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t14 + s.xd[2] * t15) / t16;
+        let t18 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t19 = (k[0] * t17
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t10) - t6 * t17)
+            - (t18 + (s.x[1] * s.xdd[1] + s.xdd[0] * t14 + s.xdd[2] * t15))) / t16;
+        let t20 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t21 = s.x[0] * T::from_f64(0.5);
+        let t22 = t20 - t21 - k[26];
+        let t23 = t1 + t22 * t22;
+        let t24 = T::from_f64(1.0) / t23;
+        let t25 = s.x[0] * (s.x[0] - k[10]);
+        let t26 = t1 + k[31];
+        let t27 = (t25 + (s.x[1] * (s.x[1] + k[30]) + t26)) * k[29];
+        let t28 = t23 - t27 * t27;
+        let t29 = t28.sqrt();
+        let t30 = t24 * (t22 * t27 + t7 * t29);
+        let t31 = s.x[1] + (k[13] - k[14] * t30);
+        let t32 = k[10] - t21 - t20;
+        let t33 = t1 + t32 * t32;
+        let t34 = T::from_f64(1.0) / t33;
+        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[30]))) * k[29];
+        let t36 = t33 - t35 * t35;
+        let t37 = t36.sqrt();
+        let t38 = t11 * t37;
+        let t39 = t34 * (t32 * t38 - s.x[2] * t35);
         let t40 = s.x[2] + k[0] * t39;
-        let t41 = t25 * (t23 * (t11 * t30) - s.x[2] * t28);
-        let t42 = s.x[2] + k[0] * t41;
-        let t43 = t35 * (t33 * t36 + t7 * t38);
-        let t44 = s.x[1] + (k[12] + k[14] * t43);
-        let t45 = t32 * t40 - t42 * t44;
-        let t46 = s.x[0] + (k[15] + k[16] * t43);
-        let t47 = s.x[0] + (k[15] + k[16] * t31);
-        let t48 = t42 * t46 - t47 * t40;
-        let t49 = t47 * t44 - t32 * t46;
-        let t50 = t13 * t45 + s.x[1] * t48 + t14 * t49;
-        let t51 = T::from_f64(1.0) / t50;
-        let t52 = k[11] - s.x[0] * k[16];
-        let t53 = s.x[1] * k[14];
-        let t54 = t52 + t53;
-        let t55 = t54 * t41 + k[0] * (s.x[2] * t31);
-        let t56 = (s.xd[0] * t47 + s.xd[1] * t32 + s.xd[2] * t42) / t55;
-        let t57 = s.xd[1] * k[14];
-        let t58 = s.xd[0] * k[16];
-        let t59 = t31 * t56;
-        let t60 = t41 * t56;
-        let t61 = (t56
-            * ((t57 - t58) * t41 - t54 * t59 + k[0] * (s.xd[2] * t31 + s.x[2] * t60))
-            - (s.xdd[0] * t47 + s.xd[0] * (s.xd[0] + k[16] * t60)
-                + (s.xdd[1] * t32 + s.xd[1] * (s.xd[1] - k[14] * t60))
-                + (s.xdd[2] * t42 + s.xd[2] * (s.xd[2] - k[0] * t59)))) / t55;
-        let t62 = t41 * t61;
-        let t63 = t52 - t53;
-        let t64 = t63 * t39 + k[0] * (s.x[2] * t43);
-        let t65 = (s.xd[0] * t46 + s.xd[1] * t44 + s.xd[2] * t40) / t64;
-        let t66 = t43 * t65;
-        let t67 = t39 * t65;
-        let t68 = (t65
-            * ((-t58 - t57) * t39 - t63 * t66 + k[0] * (s.xd[2] * t43 + s.x[2] * t67))
-            - (s.xdd[0] * t46 + s.xd[0] * (s.xd[0] + k[16] * t67)
-                + (s.xdd[1] * t44 + s.xd[1] * (s.xd[1] + k[14] * t67))
-                + (s.xdd[2] * t40 + s.xd[2] * (s.xd[2] - k[0] * t66)))) / t64;
-        let t69 = t65 * t65;
-        let t70 = t39 * t68 + t43 * t69;
-        let t71 = t56 * t56;
-        let t72 = t31 * t71;
-        let t73 = t17 * t17;
-        let t74 = s.xdd[0] * k[17] - k[18] * (t62 + t70 + t72)
-            + k[7] * (t12 * t20 + t10 * t73) - h_ext[0];
-        let t75 = s.xdd[1] * k[17] - k[19] * (t70 - t62 - t72) - h_ext[1];
-        let t76 = s.xdd[2] * k[17]
+        let t41 = t11 * t29;
+        let t42 = t24 * (t22 * t41 - s.x[2] * t27);
+        let t43 = s.x[2] + k[0] * t42;
+        let t44 = t34 * (t32 * t35 + t7 * t37);
+        let t45 = s.x[1] + (k[12] + k[14] * t44);
+        let t46 = t31 * t40 - t43 * t45;
+        let t47 = s.x[0] + (k[15] + k[16] * t44);
+        let t48 = s.x[0] + (k[15] + k[16] * t30);
+        let t49 = t43 * t47 - t48 * t40;
+        let t50 = t48 * t45 - t31 * t47;
+        let t51 = t14 * t46 + s.x[1] * t49 + t15 * t50;
+        let t52 = T::from_f64(1.0) / t51;
+        let t53 = k[0] * t41;
+        let t54 = (s.xd[0] * t48 + s.xd[1] * t31 + s.xd[2] * t43) / t53;
+        let t55 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t56 = s.xd[0] * T::from_f64(0.5);
+        let t57 = (k[0] * t54
+            * (T::from_f64(2.0) * (t42 * (t55 - t56) + s.xd[2] * t30) - t27 * t54)
+            - (t18 + (s.xdd[0] * t48 + s.xdd[1] * t31 + s.xdd[2] * t43))) / t53;
+        let t58 = t42 * t57;
+        let t59 = k[0] * t38;
+        let t60 = (s.xd[0] * t47 + s.xd[1] * t45 + s.xd[2] * t40) / t59;
+        let t61 = (k[0] * t60
+            * (T::from_f64(2.0) * (s.xd[2] * t44 - t39 * (t56 + t55)) - t35 * t60)
+            - (t18 + (s.xdd[0] * t47 + s.xdd[1] * t45 + s.xdd[2] * t40))) / t59;
+        let t62 = t60 * t60;
+        let t63 = t39 * t61 + t44 * t62;
+        let t64 = t54 * t54;
+        let t65 = t30 * t64;
+        let t66 = t17 * t17;
+        let t67 = s.xdd[0] * k[17] - k[18] * (t58 + t63 + t65)
+            + k[7] * (t13 * t19 + t10 * t66) - h_ext[0];
+        let t68 = s.xdd[1] * k[17] - k[19] * (t63 - t58 - t65) - h_ext[1];
+        let t69 = s.xdd[2] * k[17]
             + (k[20]
                 + k[7]
-                    * (t10 * t20 + (t31 * t61 + (t43 * t68 - t39 * t69) - t41 * t71)
-                        - t12 * t73)) - h_ext[2];
-        let t77 = s.xdd[0] * k[21];
-        let out_tau1 = t0 * t10 + (k[7] * (s.xdd[0] * t12) + k[9] * t20)
-            - t16 * (t51 * (t45 * t74 + t48 * t75 + t49 * t76))
+                    * (t10 * t19 + (t30 * t57 + (t44 * t61 - t39 * t62) - t42 * t64)
+                        - t13 * t66)) - h_ext[2];
+        let t70 = s.xdd[0] * k[21];
+        let out_tau1 = t0 * t10 + (k[7] * (s.xdd[0] * t13) + k[9] * t19)
+            - t16 * (t52 * (t46 * t67 + t49 * t68 + t50 * t69))
             - (k[1] * t17 + k[4] * t17.sign());
-        let out_tau2 = (t77 + s.xdd[1] * k[19]) * t41 + (t0 * t31 + k[22] * t61)
-            - t55
-                * (t51
-                    * ((t14 * t44 - s.x[1] * t40) * t74 + (t13 * t40 - t14 * t46) * t75
-                        + (s.x[1] * t46 - t13 * t44) * t76))
-            - (k[2] * t56 + k[5] * t56.sign());
-        let out_tau3 = (t77 + s.xdd[1] * k[23]) * t39 + (t0 * t43 + k[22] * t68)
-            - t64
-                * (t51
-                    * ((s.x[1] * t42 - t14 * t32) * t74 + (t14 * t47 - t13 * t42) * t75
-                        + (t13 * t32 - s.x[1] * t47) * t76))
-            - (k[3] * t65 + k[6] * t65.sign());
+        let out_tau2 = (t70 + s.xdd[1] * k[19]) * t42 + (t0 * t30 + k[22] * t57)
+            - t53
+                * (t52
+                    * ((t15 * t45 - s.x[1] * t40) * t67 + (t14 * t40 - t15 * t47) * t68
+                        + (s.x[1] * t47 - t14 * t45) * t69))
+            - (k[2] * t54 + k[5] * t54.sign());
+        let out_tau3 = (t70 + s.xdd[1] * k[23]) * t39 + (t0 * t44 + k[22] * t61)
+            - t59
+                * (t52
+                    * ((s.x[1] * t43 - t15 * t31) * t67 + (t15 * t48 - t14 * t43) * t68
+                        + (t14 * t31 - s.x[1] * t48) * t69))
+            - (k[3] * t60 + k[6] * t60.sign());
         let out_disc1 = t8;
-        let out_disc2 = t29;
-        let out_disc3 = t37;
+        let out_disc2 = t28;
+        let out_disc3 = t36;
         let out_pivot1 = t16;
-        let out_pivot2 = t55;
-        let out_pivot3 = t64;
-        let out_det_phi_x = t50;
+        let out_pivot2 = t53;
+        let out_pivot3 = t59;
+        let out_det_phi_x = t51;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -1891,9 +1783,9 @@ impl<T: Real> Full<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             JointState {
-                th: [t12.atan2(t10), t41.atan2(t31), t39.atan2(t43)],
-                thd: [-t17, -t56, -t65],
-                thdd: [t20, t61, t68],
+                th: [t13.atan2(t10), t42.atan2(t30), t39.atan2(t44)],
+                thd: [-t17, -t54, -t60],
+                thdd: [t19, t57, t61],
             },
         ))
     }
@@ -1933,160 +1825,146 @@ impl<T: Real> Full<T> {
         let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
         let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = k[24] * (t20 * t20);
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
-        let t31 = t21 - t30;
-        let t32 = (t20 * t31).sqrt() * t18.sign();
-        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
-        let t34 = T::from_f64(1.0) / t20;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t27 - t13 * t35);
-        let t37 = t36 - t16;
-        let t38 = t34 * (t28 - t17 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t15;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t29 - t18 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = t14 + t36;
-        let t48 = k[11] + k[0] * t47;
-        let t49 = t43 - t6;
-        let t50 = t0 * t48 + k[0] * (t1 * t49);
-        let t51 = thd[0] * t50;
-        let t52 = t36 * t45 - t43 * t41;
-        let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t38;
-        let t55 = t53 + t54;
-        let t56 = t2 * t55 + k[0] * (t3 * t49);
-        let t57 = thd[1] * t56;
-        let t58 = t43 * t37 - t36 * t44;
-        let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t49);
-        let t61 = thd[2] * t60;
-        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t40 * t45 - t44 * t39;
-        let t64 = t43 * t39 - t38 * t45;
-        let t65 = t38 * t44 - t43 * t40;
-        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
-        let t67 = thd[0] * t0;
-        let t68 = t38 * t41 - t36 * t39;
-        let t69 = t36 * t40 - t38 * t37;
-        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
-        let t71 = thd[0] * t1;
-        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70);
-        let t73 = thd[0]
-            * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49));
-        let t74 = t72 + t73;
-        let t75 = thd[1] * t2;
-        let t76 = thd[1] * t3;
-        let t77 = t66 * (t66 - t75 * k[16]) + t62 * (t75 * k[14] + t62)
-            + t70 * (t76 * k[0] + t70);
-        let t78 = k[14] * t62;
-        let t79 = k[16] * t66;
-        let t80 = thd[1]
-            * (t76 * t55 + t2 * (t78 - t79) + k[0] * (t3 * t70 - t75 * t49));
-        let t81 = t77 + t80;
-        let t82 = thd[2] * t7;
-        let t83 = thd[2] * t8;
-        let t84 = t66 * (t66 - t82 * k[16]) + t62 * (t62 - t82 * k[14])
-            + t70 * (t83 * k[0] + t70);
-        let t85 = thd[2]
-            * (t83 * t59 + t7 * (-t79 - t78) + k[0] * (t8 * t70 - t82 * t49));
-        let t86 = t84 + t85;
-        let t87 = t33 * (-(t42 * t74) - t68 * t81 - t69 * t86);
-        let t88 = k[7] * t87 - k[8];
-        let t89 = t33 * (-(t63 * t74) - t64 * t81 - t65 * t86);
-        let t90 = thd[0] * thd[0];
-        let t91 = thd[2] * thd[2];
-        let t92 = t8 * t91;
-        let t93 = thd[1] * thd[1];
-        let t94 = t3 * t93;
-        let t95 = k[7] * (t1 * t90) + (k[17] * t89 - k[18] * (t92 + t94));
-        let t96 = t33 * (-(t46 * t74) - t52 * t81 - t58 * t86);
-        let t97 = k[17] * t96 - k[19] * (t92 - t94);
-        let t98 = k[20] + k[7] * (-(t7 * t91) - t2 * t93 - t0 * t90) + k[17] * t87;
-        let t99 = tau[0]
+        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
+        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
+        let t26 = t16 * t24 + t15 * t25;
+        let t27 = t5 * t24 - t11 * t25;
+        let t28 = t12 * t24 + t9 * t25;
+        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
+        let t30 = (t20 * t29).sqrt() * t18.sign();
+        let t31 = t30 * (T::from_f64(1.0) / t29);
+        let t32 = T::from_f64(1.0) / t20;
+        let t33 = t32 * t30;
+        let t34 = t32 * (t26 - t13 * t33);
+        let t35 = t34 - t16;
+        let t36 = t32 * (t27 - t17 * t33);
+        let t37 = t11 + t36;
+        let t38 = t36 - t5;
+        let t39 = t34 - t15;
+        let t40 = t35 * t37 - t38 * t39;
+        let t41 = t32 * (t28 - t18 * t33);
+        let t42 = t41 - t12;
+        let t43 = t41 - t9;
+        let t44 = t42 * t39 - t35 * t43;
+        let t45 = k[0] * (t0 * t34 + t1 * t41);
+        let t46 = thd[0] * t45;
+        let t47 = t34 * t43 - t41 * t39;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
+        let t49 = k[0] * (t2 * t48 + t3 * t42);
+        let t50 = thd[1] * t49;
+        let t51 = t41 * t35 - t34 * t42;
+        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
+        let t53 = k[0] * (t7 * t52 + t8 * t43);
+        let t54 = thd[2] * t53;
+        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t38 * t43 - t42 * t37;
+        let t57 = t41 * t37 - t36 * t43;
+        let t58 = t36 * t42 - t41 * t38;
+        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
+        let t60 = t36 * t39 - t34 * t37;
+        let t61 = t34 * t38 - t36 * t35;
+        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
+        let t64 = t63
+            + thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
+                    + thd[0] * (k[0] + t1 * t34 - t0 * t41));
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t59;
+        let t67 = t63
+            + thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + thd[1] * (k[0] + t3 * t48 - t2 * t42));
+        let t68 = t63
+            + thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + thd[2] * (k[0] + t8 * t52 - t7 * t43));
+        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
+        let t70 = k[7] * t69 - k[8];
+        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
+        let t72 = thd[0] * thd[0];
+        let t73 = thd[2] * thd[2];
+        let t74 = t8 * t73;
+        let t75 = thd[1] * thd[1];
+        let t76 = t3 * t75;
+        let t77 = k[7] * (t1 * t72) + (k[17] * t71 - k[18] * (t74 + t76));
+        let t78 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
+        let t79 = k[17] * t78 - k[19] * (t74 - t76);
+        let t80 = k[20] + k[7] * (-(t7 * t73) - t2 * t75 - t0 * t72) + k[17] * t69;
+        let t81 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t88 + k[7] * (t0 * t89)
-                    - t50 * (t33 * (t63 * t95 + t46 * t97 + t42 * t98))));
-        let t100 = t33 * t50;
-        let t101 = t46 * t100;
-        let t102 = t33 * (k[17] * t101);
-        let t103 = t42 * t100;
-        let t104 = t33 * (t1 * k[7] - k[17] * t103);
-        let t105 = t63 * t100;
-        let t106 = t33 * (t0 * k[7] - k[17] * t105);
-        let t107 = k[7] * t103;
-        let t108 = k[9] + t50 * (t46 * t102 - t42 * t104 - t63 * t106) - t1 * t107
-            - t0 * (k[7] * t105);
-        let t109 = T::from_f64(1.0) / t108;
-        let t110 = k[18] * t105;
-        let t111 = k[19] * t101;
-        let t112 = t56 * (t52 * t102 - t68 * t104 - t64 * t106) - t3 * t107
-            + t2 * (t110 - t111);
-        let t113 = t112 * t109;
-        let t114 = t33 * t56;
-        let t115 = t68 * t114;
-        let t116 = t33 * (t3 * k[7] - k[17] * t115);
-        let t117 = t52 * t114;
-        let t118 = t33 * (t2 * k[19] - k[17] * t117);
-        let t119 = t64 * t114;
-        let t120 = t33 * (t2 * k[21] - k[17] * t119);
-        let t121 = k[7] * t115;
-        let t122 = k[18] * t119;
-        let t123 = k[19] * t117;
-        let t124 = k[22] + t56 * (-(t68 * t116) - t52 * t118 - t64 * t120) - t3 * t121
-            + t2 * (t122 - t123) - t112 * t113;
-        let t125 = T::from_f64(1.0) / t124;
-        let t126 = k[21] * t89;
-        let t127 = tau[1]
+                + (t1 * t70 + k[7] * (t0 * t71)
+                    + t45 * (t31 * (t56 * t77 + t44 * t79 + t40 * t80))));
+        let t82 = t31 * t45;
+        let t83 = t40 * t82;
+        let t84 = t31 * (t1 * k[7] + k[17] * t83);
+        let t85 = t44 * t82;
+        let t86 = t31 * (k[17] * t85);
+        let t87 = t56 * t82;
+        let t88 = t31 * (t0 * k[7] + k[17] * t87);
+        let t89 = k[7] * t83;
+        let t90 = k[9] + t45 * (t40 * t84 + t44 * t86 + t56 * t88) + t1 * t89
+            + t0 * (k[7] * t87);
+        let t91 = T::from_f64(1.0) / t90;
+        let t92 = k[19] * t85;
+        let t93 = k[18] * t87;
+        let t94 = t49 * (t60 * t84 + t47 * t86 + t57 * t88) + t3 * t89
+            + t2 * (t92 - t93);
+        let t95 = t94 * t91;
+        let t96 = t31 * t49;
+        let t97 = t60 * t96;
+        let t98 = t31 * (t3 * k[7] + k[17] * t97);
+        let t99 = t47 * t96;
+        let t100 = t31 * (t2 * k[19] + k[17] * t99);
+        let t101 = t57 * t96;
+        let t102 = t31 * (t2 * k[21] + k[17] * t101);
+        let t103 = k[7] * t97;
+        let t104 = k[19] * t99;
+        let t105 = k[18] * t101;
+        let t106 = k[22] + t49 * (t60 * t98 + t47 * t100 + t57 * t102) + t3 * t103
+            + t2 * (t104 - t105) - t94 * t95;
+        let t107 = T::from_f64(1.0) / t106;
+        let t108 = k[21] * t71;
+        let t109 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t126 + k[19] * t96) + t3 * t88
-                    - t56 * (t33 * (t64 * t95 + t52 * t97 + t68 * t98)))) - t99 * t113;
-        let t128 = t60 * (t58 * t102 - t69 * t104 - t65 * t106) - t8 * t107
-            + t7 * (t111 + t110);
-        let t129 = t128 * t109;
-        let t130 = t60 * (-(t69 * t116) - t58 * t118 - t65 * t120) - t8 * t121
-            + t7 * (t123 + t122) - t112 * t129;
-        let t131 = t125 * t130;
-        let t132 = t33 * t60;
-        let t133 = t69 * t132;
-        let t134 = t58 * t132;
-        let t135 = t65 * t132;
-        let t136 = k[22]
-            + t60
-                * (-(t69 * (t33 * (t8 * k[7] - k[17] * t133)))
-                    - t58 * (t33 * (t7 * k[23] - k[17] * t134))
-                    - t65 * (t33 * (t7 * k[21] - k[17] * t135))) - t8 * (k[7] * t133)
-            + t7 * (k[19] * t134 + k[18] * t135) - t128 * t129 - t130 * t131;
-        let t137 = T::from_f64(1.0) / t136
+                + (t2 * (t108 + k[19] * t78) + t3 * t70
+                    + t49 * (t31 * (t57 * t77 + t47 * t79 + t60 * t80)))) - t81 * t95;
+        let t110 = t53 * (t61 * t84 + t51 * t86 + t58 * t88) + t8 * t89
+            + t7 * (-t92 - t93);
+        let t111 = t110 * t91;
+        let t112 = t53 * (t61 * t98 + t51 * t100 + t58 * t102) + t8 * t103
+            + t7 * (-t104 - t105) - t94 * t111;
+        let t113 = t107 * t112;
+        let t114 = t31 * t53;
+        let t115 = t61 * t114;
+        let t116 = t51 * t114;
+        let t117 = t58 * t114;
+        let t118 = k[22]
+            + t53
+                * (t61 * (t31 * (t8 * k[7] + k[17] * t115))
+                    + t51 * (t31 * (t7 * k[23] + k[17] * t116))
+                    + t58 * (t31 * (t7 * k[21] + k[17] * t117))) + t8 * (k[7] * t115)
+            + t7 * (-(k[19] * t116) - k[18] * t117) - t110 * t111 - t112 * t113;
+        let t119 = T::from_f64(1.0) / t118
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t126 + k[23] * t96) + t8 * t88
-                        - t60 * (t33 * (t65 * t95 + t58 * t97 + t69 * t98))))
-                - t99 * t129 - t131 * t127);
-        let t138 = t125 * t127 - t131 * t137;
-        let t139 = t99 * t109 - t113 * t138 - t129 * t137;
-        let out_acc1 = t139;
-        let out_acc2 = t138;
-        let out_acc3 = t137;
+                    + (t7 * (t108 + k[23] * t78) + t8 * t70
+                        + t53 * (t31 * (t58 * t77 + t51 * t79 + t61 * t80))))
+                - t81 * t111 - t113 * t109);
+        let t120 = t107 * t109 - t113 * t119;
+        let t121 = t81 * t91 - t95 * t120 - t111 * t119;
+        let out_acc1 = t121;
+        let out_acc2 = t120;
+        let out_acc3 = t119;
         let out_gram_z = t19 * t20;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
-        let out_pd1 = t108;
-        let out_pd2 = t124;
-        let out_pd3 = t136;
+        let out_height = t29;
+        let out_det_phi_x = -t33;
+        let out_pd1 = t90;
+        let out_pd2 = t106;
+        let out_pd3 = t118;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2200,160 +2078,146 @@ impl<T: Real> Full<T> {
         let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
         let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = k[24] * (t20 * t20);
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
-        let t31 = t21 - t30;
-        let t32 = (t20 * t31).sqrt() * t18.sign();
-        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
-        let t34 = T::from_f64(1.0) / t20;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t27 - t13 * t35);
-        let t37 = t36 - t16;
-        let t38 = t34 * (t28 - t17 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t15;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t29 - t18 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = t14 + t36;
-        let t48 = k[11] + k[0] * t47;
-        let t49 = t43 - t6;
-        let t50 = t0 * t48 + k[0] * (t1 * t49);
-        let t51 = thd[0] * t50;
-        let t52 = t36 * t45 - t43 * t41;
-        let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t38;
-        let t55 = t53 + t54;
-        let t56 = t2 * t55 + k[0] * (t3 * t49);
-        let t57 = thd[1] * t56;
-        let t58 = t43 * t37 - t36 * t44;
-        let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t49);
-        let t61 = thd[2] * t60;
-        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t40 * t45 - t44 * t39;
-        let t64 = t43 * t39 - t38 * t45;
-        let t65 = t38 * t44 - t43 * t40;
-        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
-        let t67 = thd[0] * t0;
-        let t68 = t38 * t41 - t36 * t39;
-        let t69 = t36 * t40 - t38 * t37;
-        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
-        let t71 = thd[0] * t1;
-        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70);
-        let t73 = thd[0]
-            * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49));
-        let t74 = t72 + t73;
-        let t75 = thd[1] * t2;
-        let t76 = thd[1] * t3;
-        let t77 = t66 * (t66 - t75 * k[16]) + t62 * (t75 * k[14] + t62)
-            + t70 * (t76 * k[0] + t70);
-        let t78 = k[14] * t62;
-        let t79 = k[16] * t66;
-        let t80 = thd[1]
-            * (t76 * t55 + t2 * (t78 - t79) + k[0] * (t3 * t70 - t75 * t49));
-        let t81 = t77 + t80;
-        let t82 = thd[2] * t7;
-        let t83 = thd[2] * t8;
-        let t84 = t66 * (t66 - t82 * k[16]) + t62 * (t62 - t82 * k[14])
-            + t70 * (t83 * k[0] + t70);
-        let t85 = thd[2]
-            * (t83 * t59 + t7 * (-t79 - t78) + k[0] * (t8 * t70 - t82 * t49));
-        let t86 = t84 + t85;
-        let t87 = t33 * (-(t42 * t74) - t68 * t81 - t69 * t86);
-        let t88 = k[7] * t87 - k[8];
-        let t89 = t33 * (-(t63 * t74) - t64 * t81 - t65 * t86);
-        let t90 = thd[0] * thd[0];
-        let t91 = thd[2] * thd[2];
-        let t92 = t8 * t91;
-        let t93 = thd[1] * thd[1];
-        let t94 = t3 * t93;
-        let t95 = k[7] * (t1 * t90) + (k[17] * t89 - k[18] * (t92 + t94));
-        let t96 = t33 * (-(t46 * t74) - t52 * t81 - t58 * t86);
-        let t97 = k[17] * t96 - k[19] * (t92 - t94);
-        let t98 = k[20] + k[7] * (-(t7 * t91) - t2 * t93 - t0 * t90) + k[17] * t87;
-        let t99 = tau[0]
+        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
+        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
+        let t26 = t16 * t24 + t15 * t25;
+        let t27 = t5 * t24 - t11 * t25;
+        let t28 = t12 * t24 + t9 * t25;
+        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
+        let t30 = (t20 * t29).sqrt() * t18.sign();
+        let t31 = t30 * (T::from_f64(1.0) / t29);
+        let t32 = T::from_f64(1.0) / t20;
+        let t33 = t32 * t30;
+        let t34 = t32 * (t26 - t13 * t33);
+        let t35 = t34 - t16;
+        let t36 = t32 * (t27 - t17 * t33);
+        let t37 = t11 + t36;
+        let t38 = t36 - t5;
+        let t39 = t34 - t15;
+        let t40 = t35 * t37 - t38 * t39;
+        let t41 = t32 * (t28 - t18 * t33);
+        let t42 = t41 - t12;
+        let t43 = t41 - t9;
+        let t44 = t42 * t39 - t35 * t43;
+        let t45 = k[0] * (t0 * t34 + t1 * t41);
+        let t46 = thd[0] * t45;
+        let t47 = t34 * t43 - t41 * t39;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
+        let t49 = k[0] * (t2 * t48 + t3 * t42);
+        let t50 = thd[1] * t49;
+        let t51 = t41 * t35 - t34 * t42;
+        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
+        let t53 = k[0] * (t7 * t52 + t8 * t43);
+        let t54 = thd[2] * t53;
+        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t38 * t43 - t42 * t37;
+        let t57 = t41 * t37 - t36 * t43;
+        let t58 = t36 * t42 - t41 * t38;
+        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
+        let t60 = t36 * t39 - t34 * t37;
+        let t61 = t34 * t38 - t36 * t35;
+        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
+        let t64 = t63
+            + thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
+                    + thd[0] * (k[0] + t1 * t34 - t0 * t41));
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t59;
+        let t67 = t63
+            + thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + thd[1] * (k[0] + t3 * t48 - t2 * t42));
+        let t68 = t63
+            + thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + thd[2] * (k[0] + t8 * t52 - t7 * t43));
+        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
+        let t70 = k[7] * t69 - k[8];
+        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
+        let t72 = thd[0] * thd[0];
+        let t73 = thd[2] * thd[2];
+        let t74 = t8 * t73;
+        let t75 = thd[1] * thd[1];
+        let t76 = t3 * t75;
+        let t77 = k[7] * (t1 * t72) + (k[17] * t71 - k[18] * (t74 + t76));
+        let t78 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
+        let t79 = k[17] * t78 - k[19] * (t74 - t76);
+        let t80 = k[20] + k[7] * (-(t7 * t73) - t2 * t75 - t0 * t72) + k[17] * t69;
+        let t81 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t88 + k[7] * (t0 * t89)
-                    - t50 * (t33 * (t63 * t95 + t46 * t97 + t42 * t98))));
-        let t100 = t33 * t50;
-        let t101 = t46 * t100;
-        let t102 = t33 * (k[17] * t101);
-        let t103 = t42 * t100;
-        let t104 = t33 * (t1 * k[7] - k[17] * t103);
-        let t105 = t63 * t100;
-        let t106 = t33 * (t0 * k[7] - k[17] * t105);
-        let t107 = k[7] * t103;
-        let t108 = k[9] + t50 * (t46 * t102 - t42 * t104 - t63 * t106) - t1 * t107
-            - t0 * (k[7] * t105);
-        let t109 = T::from_f64(1.0) / t108;
-        let t110 = k[18] * t105;
-        let t111 = k[19] * t101;
-        let t112 = t56 * (t52 * t102 - t68 * t104 - t64 * t106) - t3 * t107
-            + t2 * (t110 - t111);
-        let t113 = t112 * t109;
-        let t114 = t33 * t56;
-        let t115 = t68 * t114;
-        let t116 = t33 * (t3 * k[7] - k[17] * t115);
-        let t117 = t52 * t114;
-        let t118 = t33 * (t2 * k[19] - k[17] * t117);
-        let t119 = t64 * t114;
-        let t120 = t33 * (t2 * k[21] - k[17] * t119);
-        let t121 = k[7] * t115;
-        let t122 = k[18] * t119;
-        let t123 = k[19] * t117;
-        let t124 = k[22] + t56 * (-(t68 * t116) - t52 * t118 - t64 * t120) - t3 * t121
-            + t2 * (t122 - t123) - t112 * t113;
-        let t125 = T::from_f64(1.0) / t124;
-        let t126 = k[21] * t89;
-        let t127 = tau[1]
+                + (t1 * t70 + k[7] * (t0 * t71)
+                    + t45 * (t31 * (t56 * t77 + t44 * t79 + t40 * t80))));
+        let t82 = t31 * t45;
+        let t83 = t40 * t82;
+        let t84 = t31 * (t1 * k[7] + k[17] * t83);
+        let t85 = t44 * t82;
+        let t86 = t31 * (k[17] * t85);
+        let t87 = t56 * t82;
+        let t88 = t31 * (t0 * k[7] + k[17] * t87);
+        let t89 = k[7] * t83;
+        let t90 = k[9] + t45 * (t40 * t84 + t44 * t86 + t56 * t88) + t1 * t89
+            + t0 * (k[7] * t87);
+        let t91 = T::from_f64(1.0) / t90;
+        let t92 = k[19] * t85;
+        let t93 = k[18] * t87;
+        let t94 = t49 * (t60 * t84 + t47 * t86 + t57 * t88) + t3 * t89
+            + t2 * (t92 - t93);
+        let t95 = t94 * t91;
+        let t96 = t31 * t49;
+        let t97 = t60 * t96;
+        let t98 = t31 * (t3 * k[7] + k[17] * t97);
+        let t99 = t47 * t96;
+        let t100 = t31 * (t2 * k[19] + k[17] * t99);
+        let t101 = t57 * t96;
+        let t102 = t31 * (t2 * k[21] + k[17] * t101);
+        let t103 = k[7] * t97;
+        let t104 = k[19] * t99;
+        let t105 = k[18] * t101;
+        let t106 = k[22] + t49 * (t60 * t98 + t47 * t100 + t57 * t102) + t3 * t103
+            + t2 * (t104 - t105) - t94 * t95;
+        let t107 = T::from_f64(1.0) / t106;
+        let t108 = k[21] * t71;
+        let t109 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t126 + k[19] * t96) + t3 * t88
-                    - t56 * (t33 * (t64 * t95 + t52 * t97 + t68 * t98)))) - t99 * t113;
-        let t128 = t60 * (t58 * t102 - t69 * t104 - t65 * t106) - t8 * t107
-            + t7 * (t111 + t110);
-        let t129 = t128 * t109;
-        let t130 = t60 * (-(t69 * t116) - t58 * t118 - t65 * t120) - t8 * t121
-            + t7 * (t123 + t122) - t112 * t129;
-        let t131 = t125 * t130;
-        let t132 = t33 * t60;
-        let t133 = t69 * t132;
-        let t134 = t58 * t132;
-        let t135 = t65 * t132;
-        let t136 = k[22]
-            + t60
-                * (-(t69 * (t33 * (t8 * k[7] - k[17] * t133)))
-                    - t58 * (t33 * (t7 * k[23] - k[17] * t134))
-                    - t65 * (t33 * (t7 * k[21] - k[17] * t135))) - t8 * (k[7] * t133)
-            + t7 * (k[19] * t134 + k[18] * t135) - t128 * t129 - t130 * t131;
-        let t137 = T::from_f64(1.0) / t136
+                + (t2 * (t108 + k[19] * t78) + t3 * t70
+                    + t49 * (t31 * (t57 * t77 + t47 * t79 + t60 * t80)))) - t81 * t95;
+        let t110 = t53 * (t61 * t84 + t51 * t86 + t58 * t88) + t8 * t89
+            + t7 * (-t92 - t93);
+        let t111 = t110 * t91;
+        let t112 = t53 * (t61 * t98 + t51 * t100 + t58 * t102) + t8 * t103
+            + t7 * (-t104 - t105) - t94 * t111;
+        let t113 = t107 * t112;
+        let t114 = t31 * t53;
+        let t115 = t61 * t114;
+        let t116 = t51 * t114;
+        let t117 = t58 * t114;
+        let t118 = k[22]
+            + t53
+                * (t61 * (t31 * (t8 * k[7] + k[17] * t115))
+                    + t51 * (t31 * (t7 * k[23] + k[17] * t116))
+                    + t58 * (t31 * (t7 * k[21] + k[17] * t117))) + t8 * (k[7] * t115)
+            + t7 * (-(k[19] * t116) - k[18] * t117) - t110 * t111 - t112 * t113;
+        let t119 = T::from_f64(1.0) / t118
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t126 + k[23] * t96) + t8 * t88
-                        - t60 * (t33 * (t65 * t95 + t58 * t97 + t69 * t98))))
-                - t99 * t129 - t131 * t127);
-        let t138 = t125 * t127 - t131 * t137;
-        let t139 = t99 * t109 - t113 * t138 - t129 * t137;
-        let out_acc1 = t139;
-        let out_acc2 = t138;
-        let out_acc3 = t137;
+                    + (t7 * (t108 + k[23] * t78) + t8 * t70
+                        + t53 * (t31 * (t58 * t77 + t51 * t79 + t61 * t80))))
+                - t81 * t111 - t113 * t109);
+        let t120 = t107 * t109 - t113 * t119;
+        let t121 = t81 * t91 - t95 * t120 - t111 * t119;
+        let out_acc1 = t121;
+        let out_acc2 = t120;
+        let out_acc3 = t119;
         let out_gram_z = t19 * t20;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
-        let out_pd1 = t108;
-        let out_pd2 = t124;
-        let out_pd3 = t136;
+        let out_height = t29;
+        let out_det_phi_x = -t33;
+        let out_pd1 = t90;
+        let out_pd2 = t106;
+        let out_pd3 = t118;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2429,18 +2293,18 @@ impl<T: Real> Full<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t140 = t72 + (t73 + t50 * t139);
-        let t141 = t77 + (t80 + t56 * t138);
-        let t142 = t84 + (t85 + t60 * t137);
+        let t122 = t64 + t45 * t121;
+        let t123 = t67 + t49 * t120;
+        let t124 = t68 + t53 * t119;
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t47, t38, t49],
-                xd: [t66, t62, t70],
+                x: [t14 + t34, t36, t41 - t6],
+                xd: [t59, t55, t62],
                 xdd: [
-                    t33 * (-(t63 * t140) - t64 * t141 - t65 * t142),
-                    t33 * (-(t46 * t140) - t52 * t141 - t58 * t142),
-                    t33 * (-(t42 * t140) - t68 * t141 - t69 * t142),
+                    t31 * (t56 * t122 + t57 * t123 + t58 * t124),
+                    t31 * (t44 * t122 + t47 * t123 + t51 * t124),
+                    t31 * (t40 * t122 + t60 * t123 + t61 * t124),
                 ],
             },
         ))
@@ -2482,161 +2346,147 @@ impl<T: Real> Full<T> {
         let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
         let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = k[24] * (t20 * t20);
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
-        let t31 = t21 - t30;
-        let t32 = (t20 * t31).sqrt() * t18.sign();
-        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
-        let t34 = T::from_f64(1.0) / t20;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t27 - t13 * t35);
-        let t37 = t36 - t16;
-        let t38 = t34 * (t28 - t17 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t15;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t29 - t18 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = t14 + t36;
-        let t48 = k[11] + k[0] * t47;
-        let t49 = t43 - t6;
-        let t50 = t0 * t48 + k[0] * (t1 * t49);
-        let t51 = thd[0] * t50;
-        let t52 = t36 * t45 - t43 * t41;
-        let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t38;
-        let t55 = t53 + t54;
-        let t56 = t2 * t55 + k[0] * (t3 * t49);
-        let t57 = thd[1] * t56;
-        let t58 = t43 * t37 - t36 * t44;
-        let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t49);
-        let t61 = thd[2] * t60;
-        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t40 * t45 - t44 * t39;
-        let t64 = t43 * t39 - t38 * t45;
-        let t65 = t38 * t44 - t43 * t40;
-        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
-        let t67 = thd[0] * t0;
-        let t68 = t38 * t41 - t36 * t39;
-        let t69 = t36 * t40 - t38 * t37;
-        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
-        let t71 = thd[0] * t1;
-        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70);
-        let t73 = thd[0]
-            * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49));
-        let t74 = t72 + t73;
-        let t75 = thd[1] * t2;
-        let t76 = thd[1] * t3;
-        let t77 = t66 * (t66 - t75 * k[16]) + t62 * (t75 * k[14] + t62)
-            + t70 * (t76 * k[0] + t70);
-        let t78 = k[14] * t62;
-        let t79 = k[16] * t66;
-        let t80 = thd[1]
-            * (t76 * t55 + t2 * (t78 - t79) + k[0] * (t3 * t70 - t75 * t49));
-        let t81 = t77 + t80;
-        let t82 = thd[2] * t7;
-        let t83 = thd[2] * t8;
-        let t84 = t66 * (t66 - t82 * k[16]) + t62 * (t62 - t82 * k[14])
-            + t70 * (t83 * k[0] + t70);
-        let t85 = thd[2]
-            * (t83 * t59 + t7 * (-t79 - t78) + k[0] * (t8 * t70 - t82 * t49));
-        let t86 = t84 + t85;
-        let t87 = t33 * (-(t42 * t74) - t68 * t81 - t69 * t86);
-        let t88 = k[7] * t87 - k[8];
-        let t89 = t33 * (-(t63 * t74) - t64 * t81 - t65 * t86);
-        let t90 = thd[0] * thd[0];
-        let t91 = thd[2] * thd[2];
-        let t92 = t8 * t91;
-        let t93 = thd[1] * thd[1];
-        let t94 = t3 * t93;
-        let t95 = k[7] * (t1 * t90) + (k[17] * t89 - k[18] * (t92 + t94)) - h_ext[0];
-        let t96 = t33 * (-(t46 * t74) - t52 * t81 - t58 * t86);
-        let t97 = k[17] * t96 - k[19] * (t92 - t94) - h_ext[1];
-        let t98 = k[20] + k[7] * (-(t7 * t91) - t2 * t93 - t0 * t90) + k[17] * t87
+        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
+        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
+        let t26 = t16 * t24 + t15 * t25;
+        let t27 = t5 * t24 - t11 * t25;
+        let t28 = t12 * t24 + t9 * t25;
+        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
+        let t30 = (t20 * t29).sqrt() * t18.sign();
+        let t31 = t30 * (T::from_f64(1.0) / t29);
+        let t32 = T::from_f64(1.0) / t20;
+        let t33 = t32 * t30;
+        let t34 = t32 * (t26 - t13 * t33);
+        let t35 = t34 - t16;
+        let t36 = t32 * (t27 - t17 * t33);
+        let t37 = t11 + t36;
+        let t38 = t36 - t5;
+        let t39 = t34 - t15;
+        let t40 = t35 * t37 - t38 * t39;
+        let t41 = t32 * (t28 - t18 * t33);
+        let t42 = t41 - t12;
+        let t43 = t41 - t9;
+        let t44 = t42 * t39 - t35 * t43;
+        let t45 = k[0] * (t0 * t34 + t1 * t41);
+        let t46 = thd[0] * t45;
+        let t47 = t34 * t43 - t41 * t39;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
+        let t49 = k[0] * (t2 * t48 + t3 * t42);
+        let t50 = thd[1] * t49;
+        let t51 = t41 * t35 - t34 * t42;
+        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
+        let t53 = k[0] * (t7 * t52 + t8 * t43);
+        let t54 = thd[2] * t53;
+        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t38 * t43 - t42 * t37;
+        let t57 = t41 * t37 - t36 * t43;
+        let t58 = t36 * t42 - t41 * t38;
+        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
+        let t60 = t36 * t39 - t34 * t37;
+        let t61 = t34 * t38 - t36 * t35;
+        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
+        let t64 = t63
+            + thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
+                    + thd[0] * (k[0] + t1 * t34 - t0 * t41));
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t59;
+        let t67 = t63
+            + thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + thd[1] * (k[0] + t3 * t48 - t2 * t42));
+        let t68 = t63
+            + thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + thd[2] * (k[0] + t8 * t52 - t7 * t43));
+        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
+        let t70 = k[7] * t69 - k[8];
+        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
+        let t72 = thd[0] * thd[0];
+        let t73 = thd[2] * thd[2];
+        let t74 = t8 * t73;
+        let t75 = thd[1] * thd[1];
+        let t76 = t3 * t75;
+        let t77 = k[7] * (t1 * t72) + (k[17] * t71 - k[18] * (t74 + t76)) - h_ext[0];
+        let t78 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
+        let t79 = k[17] * t78 - k[19] * (t74 - t76) - h_ext[1];
+        let t80 = k[20] + k[7] * (-(t7 * t73) - t2 * t75 - t0 * t72) + k[17] * t69
             - h_ext[2];
-        let t99 = tau[0]
+        let t81 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t88 + k[7] * (t0 * t89)
-                    - t50 * (t33 * (t63 * t95 + t46 * t97 + t42 * t98))));
-        let t100 = t33 * t50;
-        let t101 = t46 * t100;
-        let t102 = t33 * (k[17] * t101);
-        let t103 = t42 * t100;
-        let t104 = t33 * (t1 * k[7] - k[17] * t103);
-        let t105 = t63 * t100;
-        let t106 = t33 * (t0 * k[7] - k[17] * t105);
-        let t107 = k[7] * t103;
-        let t108 = k[9] + t50 * (t46 * t102 - t42 * t104 - t63 * t106) - t1 * t107
-            - t0 * (k[7] * t105);
-        let t109 = T::from_f64(1.0) / t108;
-        let t110 = k[18] * t105;
-        let t111 = k[19] * t101;
-        let t112 = t56 * (t52 * t102 - t68 * t104 - t64 * t106) - t3 * t107
-            + t2 * (t110 - t111);
-        let t113 = t112 * t109;
-        let t114 = t33 * t56;
-        let t115 = t68 * t114;
-        let t116 = t33 * (t3 * k[7] - k[17] * t115);
-        let t117 = t52 * t114;
-        let t118 = t33 * (t2 * k[19] - k[17] * t117);
-        let t119 = t64 * t114;
-        let t120 = t33 * (t2 * k[21] - k[17] * t119);
-        let t121 = k[7] * t115;
-        let t122 = k[18] * t119;
-        let t123 = k[19] * t117;
-        let t124 = k[22] + t56 * (-(t68 * t116) - t52 * t118 - t64 * t120) - t3 * t121
-            + t2 * (t122 - t123) - t112 * t113;
-        let t125 = T::from_f64(1.0) / t124;
-        let t126 = k[21] * t89;
-        let t127 = tau[1]
+                + (t1 * t70 + k[7] * (t0 * t71)
+                    + t45 * (t31 * (t56 * t77 + t44 * t79 + t40 * t80))));
+        let t82 = t31 * t45;
+        let t83 = t40 * t82;
+        let t84 = t31 * (t1 * k[7] + k[17] * t83);
+        let t85 = t44 * t82;
+        let t86 = t31 * (k[17] * t85);
+        let t87 = t56 * t82;
+        let t88 = t31 * (t0 * k[7] + k[17] * t87);
+        let t89 = k[7] * t83;
+        let t90 = k[9] + t45 * (t40 * t84 + t44 * t86 + t56 * t88) + t1 * t89
+            + t0 * (k[7] * t87);
+        let t91 = T::from_f64(1.0) / t90;
+        let t92 = k[19] * t85;
+        let t93 = k[18] * t87;
+        let t94 = t49 * (t60 * t84 + t47 * t86 + t57 * t88) + t3 * t89
+            + t2 * (t92 - t93);
+        let t95 = t94 * t91;
+        let t96 = t31 * t49;
+        let t97 = t60 * t96;
+        let t98 = t31 * (t3 * k[7] + k[17] * t97);
+        let t99 = t47 * t96;
+        let t100 = t31 * (t2 * k[19] + k[17] * t99);
+        let t101 = t57 * t96;
+        let t102 = t31 * (t2 * k[21] + k[17] * t101);
+        let t103 = k[7] * t97;
+        let t104 = k[19] * t99;
+        let t105 = k[18] * t101;
+        let t106 = k[22] + t49 * (t60 * t98 + t47 * t100 + t57 * t102) + t3 * t103
+            + t2 * (t104 - t105) - t94 * t95;
+        let t107 = T::from_f64(1.0) / t106;
+        let t108 = k[21] * t71;
+        let t109 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t126 + k[19] * t96) + t3 * t88
-                    - t56 * (t33 * (t64 * t95 + t52 * t97 + t68 * t98)))) - t99 * t113;
-        let t128 = t60 * (t58 * t102 - t69 * t104 - t65 * t106) - t8 * t107
-            + t7 * (t111 + t110);
-        let t129 = t128 * t109;
-        let t130 = t60 * (-(t69 * t116) - t58 * t118 - t65 * t120) - t8 * t121
-            + t7 * (t123 + t122) - t112 * t129;
-        let t131 = t125 * t130;
-        let t132 = t33 * t60;
-        let t133 = t69 * t132;
-        let t134 = t58 * t132;
-        let t135 = t65 * t132;
-        let t136 = k[22]
-            + t60
-                * (-(t69 * (t33 * (t8 * k[7] - k[17] * t133)))
-                    - t58 * (t33 * (t7 * k[23] - k[17] * t134))
-                    - t65 * (t33 * (t7 * k[21] - k[17] * t135))) - t8 * (k[7] * t133)
-            + t7 * (k[19] * t134 + k[18] * t135) - t128 * t129 - t130 * t131;
-        let t137 = T::from_f64(1.0) / t136
+                + (t2 * (t108 + k[19] * t78) + t3 * t70
+                    + t49 * (t31 * (t57 * t77 + t47 * t79 + t60 * t80)))) - t81 * t95;
+        let t110 = t53 * (t61 * t84 + t51 * t86 + t58 * t88) + t8 * t89
+            + t7 * (-t92 - t93);
+        let t111 = t110 * t91;
+        let t112 = t53 * (t61 * t98 + t51 * t100 + t58 * t102) + t8 * t103
+            + t7 * (-t104 - t105) - t94 * t111;
+        let t113 = t107 * t112;
+        let t114 = t31 * t53;
+        let t115 = t61 * t114;
+        let t116 = t51 * t114;
+        let t117 = t58 * t114;
+        let t118 = k[22]
+            + t53
+                * (t61 * (t31 * (t8 * k[7] + k[17] * t115))
+                    + t51 * (t31 * (t7 * k[23] + k[17] * t116))
+                    + t58 * (t31 * (t7 * k[21] + k[17] * t117))) + t8 * (k[7] * t115)
+            + t7 * (-(k[19] * t116) - k[18] * t117) - t110 * t111 - t112 * t113;
+        let t119 = T::from_f64(1.0) / t118
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t126 + k[23] * t96) + t8 * t88
-                        - t60 * (t33 * (t65 * t95 + t58 * t97 + t69 * t98))))
-                - t99 * t129 - t131 * t127);
-        let t138 = t125 * t127 - t131 * t137;
-        let t139 = t99 * t109 - t113 * t138 - t129 * t137;
-        let out_acc1 = t139;
-        let out_acc2 = t138;
-        let out_acc3 = t137;
+                    + (t7 * (t108 + k[23] * t78) + t8 * t70
+                        + t53 * (t31 * (t58 * t77 + t51 * t79 + t61 * t80))))
+                - t81 * t111 - t113 * t109);
+        let t120 = t107 * t109 - t113 * t119;
+        let t121 = t81 * t91 - t95 * t120 - t111 * t119;
+        let out_acc1 = t121;
+        let out_acc2 = t120;
+        let out_acc3 = t119;
         let out_gram_z = t19 * t20;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
-        let out_pd1 = t108;
-        let out_pd2 = t124;
-        let out_pd3 = t136;
+        let out_height = t29;
+        let out_det_phi_x = -t33;
+        let out_pd1 = t90;
+        let out_pd2 = t106;
+        let out_pd3 = t118;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2763,161 +2613,147 @@ impl<T: Real> Full<T> {
         let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
         let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = k[24] * (t20 * t20);
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
-        let t31 = t21 - t30;
-        let t32 = (t20 * t31).sqrt() * t18.sign();
-        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
-        let t34 = T::from_f64(1.0) / t20;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t27 - t13 * t35);
-        let t37 = t36 - t16;
-        let t38 = t34 * (t28 - t17 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t15;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t29 - t18 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = t14 + t36;
-        let t48 = k[11] + k[0] * t47;
-        let t49 = t43 - t6;
-        let t50 = t0 * t48 + k[0] * (t1 * t49);
-        let t51 = thd[0] * t50;
-        let t52 = t36 * t45 - t43 * t41;
-        let t53 = k[11] - k[16] * t47;
-        let t54 = k[14] * t38;
-        let t55 = t53 + t54;
-        let t56 = t2 * t55 + k[0] * (t3 * t49);
-        let t57 = thd[1] * t56;
-        let t58 = t43 * t37 - t36 * t44;
-        let t59 = t53 - t54;
-        let t60 = t7 * t59 + k[0] * (t8 * t49);
-        let t61 = thd[2] * t60;
-        let t62 = t33 * (-(t46 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t40 * t45 - t44 * t39;
-        let t64 = t43 * t39 - t38 * t45;
-        let t65 = t38 * t44 - t43 * t40;
-        let t66 = t33 * (-(t63 * t51) - t64 * t57 - t65 * t61);
-        let t67 = thd[0] * t0;
-        let t68 = t38 * t41 - t36 * t39;
-        let t69 = t36 * t40 - t38 * t37;
-        let t70 = t33 * (-(t42 * t51) - t68 * t57 - t69 * t61);
-        let t71 = thd[0] * t1;
-        let t72 = t62 * t62 + t66 * (t67 * k[0] + t66) + t70 * (t71 * k[0] + t70);
-        let t73 = thd[0]
-            * (t71 * t48 + t0 * (k[0] * t66) + k[0] * (t1 * t70 - t67 * t49));
-        let t74 = t72 + t73;
-        let t75 = thd[1] * t2;
-        let t76 = thd[1] * t3;
-        let t77 = t66 * (t66 - t75 * k[16]) + t62 * (t75 * k[14] + t62)
-            + t70 * (t76 * k[0] + t70);
-        let t78 = k[14] * t62;
-        let t79 = k[16] * t66;
-        let t80 = thd[1]
-            * (t76 * t55 + t2 * (t78 - t79) + k[0] * (t3 * t70 - t75 * t49));
-        let t81 = t77 + t80;
-        let t82 = thd[2] * t7;
-        let t83 = thd[2] * t8;
-        let t84 = t66 * (t66 - t82 * k[16]) + t62 * (t62 - t82 * k[14])
-            + t70 * (t83 * k[0] + t70);
-        let t85 = thd[2]
-            * (t83 * t59 + t7 * (-t79 - t78) + k[0] * (t8 * t70 - t82 * t49));
-        let t86 = t84 + t85;
-        let t87 = t33 * (-(t42 * t74) - t68 * t81 - t69 * t86);
-        let t88 = k[7] * t87 - k[8];
-        let t89 = t33 * (-(t63 * t74) - t64 * t81 - t65 * t86);
-        let t90 = thd[0] * thd[0];
-        let t91 = thd[2] * thd[2];
-        let t92 = t8 * t91;
-        let t93 = thd[1] * thd[1];
-        let t94 = t3 * t93;
-        let t95 = k[7] * (t1 * t90) + (k[17] * t89 - k[18] * (t92 + t94)) - h_ext[0];
-        let t96 = t33 * (-(t46 * t74) - t52 * t81 - t58 * t86);
-        let t97 = k[17] * t96 - k[19] * (t92 - t94) - h_ext[1];
-        let t98 = k[20] + k[7] * (-(t7 * t91) - t2 * t93 - t0 * t90) + k[17] * t87
+        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
+        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
+        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
+        let t26 = t16 * t24 + t15 * t25;
+        let t27 = t5 * t24 - t11 * t25;
+        let t28 = t12 * t24 + t9 * t25;
+        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
+        let t30 = (t20 * t29).sqrt() * t18.sign();
+        let t31 = t30 * (T::from_f64(1.0) / t29);
+        let t32 = T::from_f64(1.0) / t20;
+        let t33 = t32 * t30;
+        let t34 = t32 * (t26 - t13 * t33);
+        let t35 = t34 - t16;
+        let t36 = t32 * (t27 - t17 * t33);
+        let t37 = t11 + t36;
+        let t38 = t36 - t5;
+        let t39 = t34 - t15;
+        let t40 = t35 * t37 - t38 * t39;
+        let t41 = t32 * (t28 - t18 * t33);
+        let t42 = t41 - t12;
+        let t43 = t41 - t9;
+        let t44 = t42 * t39 - t35 * t43;
+        let t45 = k[0] * (t0 * t34 + t1 * t41);
+        let t46 = thd[0] * t45;
+        let t47 = t34 * t43 - t41 * t39;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
+        let t49 = k[0] * (t2 * t48 + t3 * t42);
+        let t50 = thd[1] * t49;
+        let t51 = t41 * t35 - t34 * t42;
+        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
+        let t53 = k[0] * (t7 * t52 + t8 * t43);
+        let t54 = thd[2] * t53;
+        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t38 * t43 - t42 * t37;
+        let t57 = t41 * t37 - t36 * t43;
+        let t58 = t36 * t42 - t41 * t38;
+        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
+        let t60 = t36 * t39 - t34 * t37;
+        let t61 = t34 * t38 - t36 * t35;
+        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
+        let t64 = t63
+            + thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
+                    + thd[0] * (k[0] + t1 * t34 - t0 * t41));
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t59;
+        let t67 = t63
+            + thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + thd[1] * (k[0] + t3 * t48 - t2 * t42));
+        let t68 = t63
+            + thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + thd[2] * (k[0] + t8 * t52 - t7 * t43));
+        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
+        let t70 = k[7] * t69 - k[8];
+        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
+        let t72 = thd[0] * thd[0];
+        let t73 = thd[2] * thd[2];
+        let t74 = t8 * t73;
+        let t75 = thd[1] * thd[1];
+        let t76 = t3 * t75;
+        let t77 = k[7] * (t1 * t72) + (k[17] * t71 - k[18] * (t74 + t76)) - h_ext[0];
+        let t78 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
+        let t79 = k[17] * t78 - k[19] * (t74 - t76) - h_ext[1];
+        let t80 = k[20] + k[7] * (-(t7 * t73) - t2 * t75 - t0 * t72) + k[17] * t69
             - h_ext[2];
-        let t99 = tau[0]
+        let t81 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t88 + k[7] * (t0 * t89)
-                    - t50 * (t33 * (t63 * t95 + t46 * t97 + t42 * t98))));
-        let t100 = t33 * t50;
-        let t101 = t46 * t100;
-        let t102 = t33 * (k[17] * t101);
-        let t103 = t42 * t100;
-        let t104 = t33 * (t1 * k[7] - k[17] * t103);
-        let t105 = t63 * t100;
-        let t106 = t33 * (t0 * k[7] - k[17] * t105);
-        let t107 = k[7] * t103;
-        let t108 = k[9] + t50 * (t46 * t102 - t42 * t104 - t63 * t106) - t1 * t107
-            - t0 * (k[7] * t105);
-        let t109 = T::from_f64(1.0) / t108;
-        let t110 = k[18] * t105;
-        let t111 = k[19] * t101;
-        let t112 = t56 * (t52 * t102 - t68 * t104 - t64 * t106) - t3 * t107
-            + t2 * (t110 - t111);
-        let t113 = t112 * t109;
-        let t114 = t33 * t56;
-        let t115 = t68 * t114;
-        let t116 = t33 * (t3 * k[7] - k[17] * t115);
-        let t117 = t52 * t114;
-        let t118 = t33 * (t2 * k[19] - k[17] * t117);
-        let t119 = t64 * t114;
-        let t120 = t33 * (t2 * k[21] - k[17] * t119);
-        let t121 = k[7] * t115;
-        let t122 = k[18] * t119;
-        let t123 = k[19] * t117;
-        let t124 = k[22] + t56 * (-(t68 * t116) - t52 * t118 - t64 * t120) - t3 * t121
-            + t2 * (t122 - t123) - t112 * t113;
-        let t125 = T::from_f64(1.0) / t124;
-        let t126 = k[21] * t89;
-        let t127 = tau[1]
+                + (t1 * t70 + k[7] * (t0 * t71)
+                    + t45 * (t31 * (t56 * t77 + t44 * t79 + t40 * t80))));
+        let t82 = t31 * t45;
+        let t83 = t40 * t82;
+        let t84 = t31 * (t1 * k[7] + k[17] * t83);
+        let t85 = t44 * t82;
+        let t86 = t31 * (k[17] * t85);
+        let t87 = t56 * t82;
+        let t88 = t31 * (t0 * k[7] + k[17] * t87);
+        let t89 = k[7] * t83;
+        let t90 = k[9] + t45 * (t40 * t84 + t44 * t86 + t56 * t88) + t1 * t89
+            + t0 * (k[7] * t87);
+        let t91 = T::from_f64(1.0) / t90;
+        let t92 = k[19] * t85;
+        let t93 = k[18] * t87;
+        let t94 = t49 * (t60 * t84 + t47 * t86 + t57 * t88) + t3 * t89
+            + t2 * (t92 - t93);
+        let t95 = t94 * t91;
+        let t96 = t31 * t49;
+        let t97 = t60 * t96;
+        let t98 = t31 * (t3 * k[7] + k[17] * t97);
+        let t99 = t47 * t96;
+        let t100 = t31 * (t2 * k[19] + k[17] * t99);
+        let t101 = t57 * t96;
+        let t102 = t31 * (t2 * k[21] + k[17] * t101);
+        let t103 = k[7] * t97;
+        let t104 = k[19] * t99;
+        let t105 = k[18] * t101;
+        let t106 = k[22] + t49 * (t60 * t98 + t47 * t100 + t57 * t102) + t3 * t103
+            + t2 * (t104 - t105) - t94 * t95;
+        let t107 = T::from_f64(1.0) / t106;
+        let t108 = k[21] * t71;
+        let t109 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t126 + k[19] * t96) + t3 * t88
-                    - t56 * (t33 * (t64 * t95 + t52 * t97 + t68 * t98)))) - t99 * t113;
-        let t128 = t60 * (t58 * t102 - t69 * t104 - t65 * t106) - t8 * t107
-            + t7 * (t111 + t110);
-        let t129 = t128 * t109;
-        let t130 = t60 * (-(t69 * t116) - t58 * t118 - t65 * t120) - t8 * t121
-            + t7 * (t123 + t122) - t112 * t129;
-        let t131 = t125 * t130;
-        let t132 = t33 * t60;
-        let t133 = t69 * t132;
-        let t134 = t58 * t132;
-        let t135 = t65 * t132;
-        let t136 = k[22]
-            + t60
-                * (-(t69 * (t33 * (t8 * k[7] - k[17] * t133)))
-                    - t58 * (t33 * (t7 * k[23] - k[17] * t134))
-                    - t65 * (t33 * (t7 * k[21] - k[17] * t135))) - t8 * (k[7] * t133)
-            + t7 * (k[19] * t134 + k[18] * t135) - t128 * t129 - t130 * t131;
-        let t137 = T::from_f64(1.0) / t136
+                + (t2 * (t108 + k[19] * t78) + t3 * t70
+                    + t49 * (t31 * (t57 * t77 + t47 * t79 + t60 * t80)))) - t81 * t95;
+        let t110 = t53 * (t61 * t84 + t51 * t86 + t58 * t88) + t8 * t89
+            + t7 * (-t92 - t93);
+        let t111 = t110 * t91;
+        let t112 = t53 * (t61 * t98 + t51 * t100 + t58 * t102) + t8 * t103
+            + t7 * (-t104 - t105) - t94 * t111;
+        let t113 = t107 * t112;
+        let t114 = t31 * t53;
+        let t115 = t61 * t114;
+        let t116 = t51 * t114;
+        let t117 = t58 * t114;
+        let t118 = k[22]
+            + t53
+                * (t61 * (t31 * (t8 * k[7] + k[17] * t115))
+                    + t51 * (t31 * (t7 * k[23] + k[17] * t116))
+                    + t58 * (t31 * (t7 * k[21] + k[17] * t117))) + t8 * (k[7] * t115)
+            + t7 * (-(k[19] * t116) - k[18] * t117) - t110 * t111 - t112 * t113;
+        let t119 = T::from_f64(1.0) / t118
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t126 + k[23] * t96) + t8 * t88
-                        - t60 * (t33 * (t65 * t95 + t58 * t97 + t69 * t98))))
-                - t99 * t129 - t131 * t127);
-        let t138 = t125 * t127 - t131 * t137;
-        let t139 = t99 * t109 - t113 * t138 - t129 * t137;
-        let out_acc1 = t139;
-        let out_acc2 = t138;
-        let out_acc3 = t137;
+                    + (t7 * (t108 + k[23] * t78) + t8 * t70
+                        + t53 * (t31 * (t58 * t77 + t51 * t79 + t61 * t80))))
+                - t81 * t111 - t113 * t109);
+        let t120 = t107 * t109 - t113 * t119;
+        let t121 = t81 * t91 - t95 * t120 - t111 * t119;
+        let out_acc1 = t121;
+        let out_acc2 = t120;
+        let out_acc3 = t119;
         let out_gram_z = t19 * t20;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
-        let out_pd1 = t108;
-        let out_pd2 = t124;
-        let out_pd3 = t136;
+        let out_height = t29;
+        let out_det_phi_x = -t33;
+        let out_pd1 = t90;
+        let out_pd2 = t106;
+        let out_pd3 = t118;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -3005,18 +2841,18 @@ impl<T: Real> Full<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t140 = t72 + (t73 + t50 * t139);
-        let t141 = t77 + (t80 + t56 * t138);
-        let t142 = t84 + (t85 + t60 * t137);
+        let t122 = t64 + t45 * t121;
+        let t123 = t67 + t49 * t120;
+        let t124 = t68 + t53 * t119;
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t47, t38, t49],
-                xd: [t66, t62, t70],
+                x: [t14 + t34, t36, t41 - t6],
+                xd: [t59, t55, t62],
                 xdd: [
-                    t33 * (-(t63 * t140) - t64 * t141 - t65 * t142),
-                    t33 * (-(t46 * t140) - t52 * t141 - t58 * t142),
-                    t33 * (-(t42 * t140) - t68 * t141 - t69 * t142),
+                    t31 * (t56 * t122 + t57 * t123 + t58 * t124),
+                    t31 * (t44 * t122 + t47 * t123 + t51 * t124),
+                    t31 * (t40 * t122 + t60 * t123 + t61 * t124),
                 ],
             },
         ))
@@ -3033,114 +2869,112 @@ impl<T: Real> Full<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = k[26] + k[0] * t1;
-        let t3 = th[1].sin();
-        let t4 = th[1].cos();
-        let t5 = k[26] + k[0] * t4;
-        let t6 = T::from_f64(0.8660254037844386) * t5;
-        let t7 = k[0] * t0;
-        let t8 = th[2].sin();
-        let t9 = th[2].cos();
-        let t10 = t7 - k[0] * t8;
-        let t11 = k[26] + k[0] * t9;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = t7 - k[0] * t3;
-        let t14 = t6 * t10 + t12 * t13;
-        let t15 = -(T::from_f64(0.5) * t11) - t2;
-        let t16 = -(T::from_f64(0.5) * t5) - t2;
-        let t17 = t13 * t15 - t16 * t10;
-        let t18 = -(t12 * t16) - t6 * t15;
+        let t2 = th[1].sin();
+        let t3 = th[1].cos();
+        let t4 = k[26] + k[0] * t3;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = th[2].sin();
+        let t8 = th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[26] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[26] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
-        let t20 = t14 * t14 + t17 * t17 + t19;
+        let t20 = t13 * t13 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
-        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
-        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
         let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
         let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
         let t27 = t16 * t25 + t15 * t26;
-        let t28 = k[24] * (t20 * t20);
-        let t29 = t6 * t25 - t12 * t26;
-        let t30 = t13 * t25 + t10 * t26;
-        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
-        let t32 = t28 - t31;
-        let t33 = (t20 * t32).sqrt() * t18.sign();
-        let t34 = t21 * t33;
-        let t35 = t21 * (t27 - t14 * t34);
-        let t36 = t2 + t35;
-        let t37 = t21 * (t30 - t18 * t34);
-        let t38 = t37 - t7;
-        let t39 = t0 * (k[11] + k[0] * t36) + k[0] * (t1 * t38);
-        let t40 = t37 - t13;
-        let t41 = t35 - t15;
-        let t42 = t35 - t16;
-        let t43 = t37 - t10;
-        let t44 = t40 * t41 - t42 * t43;
-        let t45 = t33 * (T::from_f64(1.0) / (t31 - t28));
-        let t46 = t45 * t39;
-        let t47 = t44 * t46;
-        let t48 = t45 * (k[17] * t47);
-        let t49 = t21 * (t29 - t17 * t34);
-        let t50 = t12 + t49;
-        let t51 = t49 - t6;
-        let t52 = t42 * t50 - t51 * t41;
-        let t53 = t52 * t46;
-        let t54 = t45 * (t1 * k[7] - k[17] * t53);
-        let t55 = t51 * t43 - t40 * t50;
-        let t56 = t55 * t46;
-        let t57 = t45 * (t0 * k[7] - k[17] * t56);
-        let t58 = k[7] * t53;
-        let t59 = k[11] - k[16] * t36;
-        let t60 = k[14] * t49;
-        let t61 = t3 * (t59 + t60) + k[0] * (t4 * t38);
-        let t62 = t35 * t43 - t37 * t41;
-        let t63 = t49 * t41 - t35 * t50;
-        let t64 = t37 * t50 - t49 * t43;
-        let t65 = k[18] * t56;
-        let t66 = k[19] * t47;
-        let t67 = t61 * (t62 * t48 - t63 * t54 - t64 * t57) - t4 * t58
-            + t3 * (t65 - t66);
-        let t68 = t8 * (t59 - t60) + k[0] * (t9 * t38);
-        let t69 = t37 * t42 - t35 * t40;
-        let t70 = t35 * t51 - t49 * t42;
-        let t71 = t49 * t40 - t37 * t51;
-        let t72 = t68 * (t69 * t48 - t70 * t54 - t71 * t57) - t9 * t58
-            + t8 * (t66 + t65);
-        let t73 = t45 * t61;
-        let t74 = t63 * t73;
-        let t75 = t45 * (t4 * k[7] - k[17] * t74);
-        let t76 = t62 * t73;
-        let t77 = t45 * (t3 * k[19] - k[17] * t76);
-        let t78 = t64 * t73;
-        let t79 = t45 * (t3 * k[21] - k[17] * t78);
-        let t80 = k[7] * t74;
-        let t81 = k[18] * t78;
-        let t82 = k[19] * t76;
-        let t83 = t68 * (-(t70 * t75) - t69 * t77 - t71 * t79) - t9 * t80
-            + t8 * (t82 + t81);
-        let t84 = t45 * t68;
-        let t85 = t70 * t84;
-        let t86 = t69 * t84;
-        let t87 = t71 * t84;
-        let out_a11 = k[9] + t39 * (t44 * t48 - t52 * t54 - t55 * t57) - t1 * t58
-            - t0 * (k[7] * t56);
-        let out_a12 = t67;
-        let out_a13 = t72;
-        let out_a21 = t67;
-        let out_a22 = k[22] + t61 * (-(t63 * t75) - t62 * t77 - t64 * t79) - t4 * t80
-            + t3 * (t81 - t82);
-        let out_a23 = t83;
-        let out_a31 = t72;
-        let out_a32 = t83;
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = k[24] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
+        let t31 = (t20 * t30).sqrt() * t18.sign();
+        let t32 = t21 * t31;
+        let t33 = t21 * (t27 - t13 * t32);
+        let t34 = t21 * (t29 - t18 * t32);
+        let t35 = k[0] * (t0 * t33 + t1 * t34);
+        let t36 = t33 - t16;
+        let t37 = t21 * (t28 - t17 * t32);
+        let t38 = t11 + t37;
+        let t39 = t37 - t5;
+        let t40 = t33 - t15;
+        let t41 = t36 * t38 - t39 * t40;
+        let t42 = t31 * (T::from_f64(1.0) / t30);
+        let t43 = t42 * t35;
+        let t44 = t41 * t43;
+        let t45 = t42 * (t1 * k[7] + k[17] * t44);
+        let t46 = t34 - t12;
+        let t47 = t34 - t9;
+        let t48 = t46 * t40 - t36 * t47;
+        let t49 = t48 * t43;
+        let t50 = t42 * (k[17] * t49);
+        let t51 = t39 * t47 - t46 * t38;
+        let t52 = t51 * t43;
+        let t53 = t42 * (t0 * k[7] + k[17] * t52);
+        let t54 = k[7] * t44;
+        let t55 = k[0]
+            * (t2 * (T::from_f64(0.8660254037844386) * t39 - T::from_f64(0.5) * t36)
+                + t3 * t46);
+        let t56 = t37 * t40 - t33 * t38;
+        let t57 = t33 * t47 - t34 * t40;
+        let t58 = t34 * t38 - t37 * t47;
+        let t59 = k[19] * t49;
+        let t60 = k[18] * t52;
+        let t61 = t55 * (t56 * t45 + t57 * t50 + t58 * t53) + t3 * t54
+            + t2 * (t59 - t60);
+        let t62 = k[0]
+            * (t7 * (-(T::from_f64(0.5) * t40) - T::from_f64(0.8660254037844386) * t38)
+                + t8 * t47);
+        let t63 = t33 * t39 - t37 * t36;
+        let t64 = t34 * t36 - t33 * t46;
+        let t65 = t37 * t46 - t34 * t39;
+        let t66 = t62 * (t63 * t45 + t64 * t50 + t65 * t53) + t8 * t54
+            + t7 * (-t59 - t60);
+        let t67 = t42 * t55;
+        let t68 = t56 * t67;
+        let t69 = t42 * (t3 * k[7] + k[17] * t68);
+        let t70 = t57 * t67;
+        let t71 = t42 * (t2 * k[19] + k[17] * t70);
+        let t72 = t58 * t67;
+        let t73 = t42 * (t2 * k[21] + k[17] * t72);
+        let t74 = k[7] * t68;
+        let t75 = k[19] * t70;
+        let t76 = k[18] * t72;
+        let t77 = t62 * (t63 * t69 + t64 * t71 + t65 * t73) + t8 * t74
+            + t7 * (-t75 - t76);
+        let t78 = t42 * t62;
+        let t79 = t63 * t78;
+        let t80 = t64 * t78;
+        let t81 = t65 * t78;
+        let out_a11 = k[9] + t35 * (t41 * t45 + t48 * t50 + t51 * t53) + t1 * t54
+            + t0 * (k[7] * t52);
+        let out_a12 = t61;
+        let out_a13 = t66;
+        let out_a21 = t61;
+        let out_a22 = k[22] + t55 * (t56 * t69 + t57 * t71 + t58 * t73) + t3 * t74
+            + t2 * (t75 - t76);
+        let out_a23 = t77;
+        let out_a31 = t66;
+        let out_a32 = t77;
         let out_a33 = k[22]
-            + t68
-                * (-(t70 * (t45 * (t9 * k[7] - k[17] * t85)))
-                    - t69 * (t45 * (t8 * k[23] - k[17] * t86))
-                    - t71 * (t45 * (t8 * k[21] - k[17] * t87))) - t9 * (k[7] * t85)
-            + t8 * (k[19] * t86 + k[18] * t87);
+            + t62
+                * (t63 * (t42 * (t8 * k[7] + k[17] * t79))
+                    + t64 * (t42 * (t7 * k[23] + k[17] * t80))
+                    + t65 * (t42 * (t7 * k[21] + k[17] * t81))) + t8 * (k[7] * t79)
+            + t7 * (-(k[19] * t80) - k[18] * t81);
         let out_gram_z = t19 * t20;
-        let out_height = t32;
-        let out_det_phi_x = -t34;
+        let out_height = t30;
+        let out_det_phi_x = -t32;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
@@ -3219,99 +3053,101 @@ impl<T: Real> Full<T> {
         let t20 = -(t12 * t18) - t3 * t17;
         let t21 = t20 * t20;
         let t22 = t15 * t15 + t19 * t19 + t21;
-        let t23 = k[24] * (t22 * t22);
-        let t24 = t17 * t17 + t12 * t12 + t10 * t10;
-        let t25 = t18 * t18 + t3 * t3 + t14 * t14;
-        let t26 = t18 * t17 - t3 * t12 + t14 * t10;
-        let t27 = T::from_f64(0.5) * t24 * (t25 - t26);
-        let t28 = T::from_f64(0.5) * t25 * (t24 - t26);
-        let t29 = t18 * t27 + t17 * t28;
-        let t30 = t3 * t27 - t12 * t28;
-        let t31 = t14 * t27 + t10 * t28;
-        let t32 = t29 * t29 + t30 * t30 + t31 * t31;
-        let t33 = t23 - t32;
-        let t34 = (t22 * t33).sqrt() * t20.sign();
-        let t35 = t34 * (T::from_f64(1.0) / (t32 - t23));
-        let t36 = T::from_f64(1.0) / t22;
-        let t37 = t36 * t34;
-        let t38 = t36 * (t31 - t20 * t37);
-        let t39 = t38 - t14;
-        let t40 = t36 * (t29 - t15 * t37);
-        let t41 = t40 - t17;
-        let t42 = t40 - t18;
-        let t43 = t38 - t10;
-        let t44 = t16 + t40;
-        let t45 = t38 - t6;
-        let t46 = thd[0] * (t4 * (k[11] + k[0] * t44) + k[0] * (t5 * t45));
-        let t47 = k[11] - k[16] * t44;
-        let t48 = t36 * (t30 - t19 * t37);
-        let t49 = k[14] * t48;
-        let t50 = thd[1] * (t0 * (t47 + t49) + k[0] * (t1 * t45));
-        let t51 = thd[2] * (t7 * (t47 - t49) + k[0] * (t8 * t45));
-        let t52 = t35
-            * (-((t39 * t41 - t42 * t43) * t46) - (t40 * t43 - t38 * t41) * t50
-                - (t38 * t42 - t40 * t39) * t51);
-        let t53 = t48 - t3;
-        let t54 = t12 + t48;
-        let t55 = t35
-            * (-((t53 * t43 - t39 * t54) * t46) - (t38 * t54 - t48 * t43) * t50
-                - (t48 * t39 - t38 * t53) * t51);
-        let t56 = t35
-            * (-((t42 * t54 - t53 * t41) * t46) - (t48 * t41 - t40 * t54) * t50
-                - (t40 * t53 - t48 * t42) * t51);
-        let t57 = k[0] * (thd[0] * t4);
-        let t58 = t57 + t55;
-        let t59 = k[41] * t58 - t57;
-        let t60 = k[41] * t52;
-        let t61 = k[0] * (thd[0] * t5);
-        let t62 = t61 + t56;
-        let t63 = k[41] * t62 - t61;
-        let t64 = k[42] * t58;
-        let t65 = k[42] * t52;
-        let t66 = k[42] * t62;
-        let t67 = k[0] * (thd[1] * t0);
-        let t68 = T::from_f64(0.5) * t67;
-        let t69 = t55 - t68;
-        let t70 = t68 + k[41] * t69;
-        let t71 = T::from_f64(0.8660254037844386) * t67;
-        let t72 = t71 + t52;
-        let t73 = k[41] * t72 - t71;
-        let t74 = k[0] * (thd[1] * t1);
-        let t75 = t74 + t56;
-        let t76 = k[41] * t75 - t74;
-        let t77 = k[42] * t69;
-        let t78 = k[42] * t72;
-        let t79 = k[42] * t75;
-        let t80 = k[0] * (thd[2] * t7);
-        let t81 = T::from_f64(0.5) * t80;
-        let t82 = t55 - t81;
-        let t83 = t81 + k[41] * t82;
-        let t84 = T::from_f64(0.8660254037844386) * t80;
-        let t85 = t52 - t84;
-        let t86 = t84 + k[41] * t85;
-        let t87 = k[0] * (thd[2] * t8);
-        let t88 = t87 + t56;
-        let t89 = k[41] * t88 - t87;
-        let t90 = k[42] * t82;
-        let t91 = k[42] * t85;
-        let t92 = k[42] * t88;
+        let t23 = t17 * t17 + t12 * t12 + t10 * t10;
+        let t24 = t18 * t18 + t3 * t3 + t14 * t14;
+        let t25 = t18 * t17 - t3 * t12 + t14 * t10;
+        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
+        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
+        let t28 = t18 * t26 + t17 * t27;
+        let t29 = t3 * t26 - t12 * t27;
+        let t30 = t14 * t26 + t10 * t27;
+        let t31 = k[24] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = (t22 * t31).sqrt() * t20.sign();
+        let t33 = t32 * (T::from_f64(1.0) / t31);
+        let t34 = T::from_f64(1.0) / t22;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t30 - t20 * t35);
+        let t37 = t36 - t14;
+        let t38 = t34 * (t28 - t15 * t35);
+        let t39 = t38 - t17;
+        let t40 = t38 - t18;
+        let t41 = t36 - t10;
+        let t42 = thd[0] * (k[0] * (t4 * t38 + t5 * t36));
+        let t43 = t34 * (t29 - t19 * t35);
+        let t44 = t43 - t3;
+        let t45 = thd[1]
+            * (k[0]
+                * (t0 * (T::from_f64(0.8660254037844386) * t44 - T::from_f64(0.5) * t40)
+                    + t1 * t37));
+        let t46 = t12 + t43;
+        let t47 = thd[2]
+            * (k[0]
+                * (t7
+                    * (-(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t46)
+                    + t8 * t41));
+        let t48 = t33
+            * ((t37 * t39 - t40 * t41) * t42 + (t38 * t41 - t36 * t39) * t45
+                + (t36 * t40 - t38 * t37) * t47);
+        let t49 = t33
+            * ((t44 * t41 - t37 * t46) * t42 + (t36 * t46 - t43 * t41) * t45
+                + (t43 * t37 - t36 * t44) * t47);
+        let t50 = t33
+            * ((t40 * t46 - t44 * t39) * t42 + (t43 * t39 - t38 * t46) * t45
+                + (t38 * t44 - t43 * t40) * t47);
+        let t51 = k[0] * (thd[0] * t4);
+        let t52 = t51 + t49;
+        let t53 = k[41] * t52 - t51;
+        let t54 = k[41] * t48;
+        let t55 = k[0] * (thd[0] * t5);
+        let t56 = t55 + t50;
+        let t57 = k[41] * t56 - t55;
+        let t58 = k[42] * t52;
+        let t59 = k[42] * t48;
+        let t60 = k[42] * t56;
+        let t61 = k[0] * (thd[1] * t0);
+        let t62 = T::from_f64(0.5) * t61;
+        let t63 = t49 - t62;
+        let t64 = t62 + k[41] * t63;
+        let t65 = T::from_f64(0.8660254037844386) * t61;
+        let t66 = t65 + t48;
+        let t67 = k[41] * t66 - t65;
+        let t68 = k[0] * (thd[1] * t1);
+        let t69 = t68 + t50;
+        let t70 = k[41] * t69 - t68;
+        let t71 = k[42] * t63;
+        let t72 = k[42] * t66;
+        let t73 = k[42] * t69;
+        let t74 = k[0] * (thd[2] * t7);
+        let t75 = T::from_f64(0.5) * t74;
+        let t76 = t49 - t75;
+        let t77 = t75 + k[41] * t76;
+        let t78 = T::from_f64(0.8660254037844386) * t74;
+        let t79 = t48 - t78;
+        let t80 = t78 + k[41] * t79;
+        let t81 = k[0] * (thd[2] * t8);
+        let t82 = t81 + t50;
+        let t83 = k[41] * t82 - t81;
+        let t84 = k[42] * t76;
+        let t85 = k[42] * t79;
+        let t86 = k[42] * t82;
+        let t87 = t36 - t6;
         let out_kinetic = thd[2] * (thd[2] * k[40])
             + (thd[1] * (thd[1] * k[40])
                 + (thd[0] * (thd[0] * k[40])
-                    + k[38] * (t52 * t52 + t55 * t55 + t56 * t56)))
-            + k[43] * (t59 * t59 + t60 * t60 + t63 * t63)
-            + k[44] * (t64 * t64 + t65 * t65 + t66 * t66)
-            + k[43] * (t70 * t70 + t73 * t73 + t76 * t76)
-            + k[44] * (t77 * t77 + t78 * t78 + t79 * t79)
-            + k[43] * (t83 * t83 + t86 * t86 + t89 * t89)
-            + k[44] * (t90 * t90 + t91 * t91 + t92 * t92);
+                    + k[38] * (t48 * t48 + t49 * t49 + t50 * t50)))
+            + k[43] * (t53 * t53 + t54 * t54 + t57 * t57)
+            + k[44] * (t58 * t58 + t59 * t59 + t60 * t60)
+            + k[43] * (t64 * t64 + t67 * t67 + t70 * t70)
+            + k[44] * (t71 * t71 + t72 * t72 + t73 * t73)
+            + k[43] * (t77 * t77 + t80 * t80 + t83 * t83)
+            + k[44] * (t84 * t84 + t85 * t85 + t86 * t86);
         let out_potential = k[36]
-            * (k[37] * t45 - k[39] * t4 + k[35] * (k[41] * (t6 + t45) - t6) - k[39] * t0
-                + k[35] * (k[41] * (t13 + t45) - t13) - k[39] * t7
-                + k[35] * (k[41] * (t9 + t45) - t9));
+            * (k[37] * t87 - k[39] * t4 + k[35] * (k[41] * (t6 + t87) - t6) - k[39] * t0
+                + k[35] * (k[41] * (t13 + t87) - t13) - k[39] * t7
+                + k[35] * (k[41] * (t9 + t87) - t9));
         let out_gram_z = t21 * t22;
-        let out_height = t33;
-        let out_det_phi_x = -t37;
+        let out_height = t31;
+        let out_det_phi_x = -t35;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -3379,7 +3215,7 @@ impl<T: Real> Full<T> {
         let t16 = t8 * t14 + t2 * t13;
         let t17 = t16 * t16;
         let t18 = t10 * t10 + t15 * t15 + t17;
-        let t19 = k[24] * (t18 * t18);
+        let t19 = T::from_f64(1.0) / t18;
         let t20 = t0 - t5;
         let t21 = k[28] * (t0 * t5);
         let t22 = (T::from_f64(0.5) * (t13 * t13 + t8 * t8)
@@ -3393,148 +3229,129 @@ impl<T: Real> Full<T> {
         let t24 = t14 * t22 + t13 * t23;
         let t25 = t2 * t22 - t8 * t23;
         let t26 = t9 * t22 + t7 * t23;
-        let t27 = t24 * t24 + t25 * t25 + t26 * t26;
-        let t28 = t19 - t27;
-        let t29 = -t16;
-        let t30 = (t18 * t28).sqrt() * t29.sign();
-        let t31 = t30 * (T::from_f64(1.0) / (t27 - t19));
-        let t32 = T::from_f64(1.0) / t18;
-        let t33 = t32 * t30;
-        let t34 = t32 * (t25 - t15 * t33);
-        let t35 = t34 - t2;
-        let t36 = t32 * (t24 - t10 * t33);
-        let t37 = t36 - t13;
-        let t38 = t35 * t37;
-        let t39 = t36 - t14;
-        let t40 = t8 + t34;
-        let t41 = t39 * t40;
-        let t42 = t38 - t41;
-        let t43 = t32 * (t26 - t29 * t33);
-        let t44 = t43 - t7;
-        let t45 = t39 * t44;
-        let t46 = t43 - t9;
-        let t47 = t46 * t37;
-        let t48 = t45 - t47;
-        let t49 = k[26] + t11 + t36;
-        let t50 = k[11] + k[0] * t49;
-        let t51 = t43 - k[0] * t3;
-        let t52 = t3 * t50 + k[0] * (t4 * t51);
-        let t53 = s.thd[0] * t52;
-        let t54 = t36 * t44 - t43 * t37;
-        let t55 = k[11] - k[16] * t49;
-        let t56 = k[14] * t34;
-        let t57 = t55 + t56;
-        let t58 = t0 * t57 + k[0] * (t1 * t51);
-        let t59 = s.thd[1] * t58;
-        let t60 = t43 * t39 - t36 * t46;
-        let t61 = t55 - t56;
-        let t62 = t5 * t61 + k[0] * (t6 * t51);
-        let t63 = s.thd[2] * t62;
-        let t64 = t31 * (t48 * t53 - t54 * t59 - t60 * t63);
-        let t65 = t46 * t40;
-        let t66 = t35 * t44;
-        let t67 = t65 - t66;
-        let t68 = t43 * t40 - t34 * t44;
-        let t69 = t34 * t46 - t43 * t35;
-        let t70 = t31 * (t67 * t53 - t68 * t59 - t69 * t63);
-        let t71 = s.thd[0] * t3;
-        let t72 = t34 * t37 - t36 * t40;
-        let t73 = t36 * t35 - t34 * t39;
-        let t74 = t31 * (t42 * t53 - t72 * t59 - t73 * t63);
-        let t75 = s.thd[0] * t4;
-        let t76 = t64 * t64 + t70 * (t71 * k[0] + t70) + t74 * (t75 * k[0] + t74)
-            + (s.thdd[0] * t52
-                + s.thd[0]
-                    * (t75 * t50 + t3 * (k[0] * t70) + k[0] * (t4 * t74 - t71 * t51)));
-        let t77 = s.thd[1] * t0;
-        let t78 = s.thd[1] * t1;
-        let t79 = k[14] * t64;
-        let t80 = k[16] * t70;
-        let t81 = t70 * (t70 - t77 * k[16]) + t64 * (t77 * k[14] + t64)
-            + t74 * (t78 * k[0] + t74)
-            + (s.thdd[1] * t58
-                + s.thd[1]
-                    * (t78 * t57 + t0 * (t79 - t80) + k[0] * (t1 * t74 - t77 * t51)));
-        let t82 = s.thd[2] * t5;
-        let t83 = s.thd[2] * t6;
-        let t84 = t70 * (t70 - t82 * k[16]) + t64 * (t64 - t82 * k[14])
-            + t74 * (t83 * k[0] + t74)
-            + (s.thdd[2] * t62
-                + s.thd[2]
-                    * (t83 * t61 - t5 * (t80 + t79) + k[0] * (t6 * t74 - t82 * t51)));
-        let t85 = t31 * (t42 * t76 - t72 * t81 - t73 * t84);
-        let t86 = t31 * t52;
-        let t87 = (t41 - t38) * t86;
-        let t88 = t31 * (t67 * t76 - t68 * t81 - t69 * t84);
-        let t89 = (t66 - t65) * t86;
-        let t90 = t85 * t87 + t88 * t89;
-        let t91 = t31 * (t48 * t76 - t54 * t81 - t60 * t84);
-        let t92 = (t47 - t45) * t86;
-        let t93 = t91 * t92;
-        let t94 = t90 + t93;
-        let t95 = T::from_f64(0.5) * (T::from_f64(2.0) * -t94) - k[36] * t87;
-        let t96 = s.thdd[1] * t0;
-        let t97 = s.thd[2] * s.thd[2];
-        let t98 = s.thdd[2] * t5 + t6 * t97;
-        let t99 = s.thd[1] * s.thd[1];
-        let t100 = t1 * t99;
-        let t101 = t96 + t98 + t100;
-        let t102 = t101 * t89;
-        let t103 = s.thdd[0] * t4
-            + (s.thdd[1] * t1 + (s.thdd[2] * t6 - t5 * t97) - t0 * t99);
-        let t104 = s.thd[0] * s.thd[0];
-        let t105 = t3 * t104;
-        let t106 = s.thdd[0] * t3 + t4 * t104;
-        let t107 = s.thdd[0] * k[0] - (t103 - t105) * t87 - t106 * t89;
-        let t108 = t98 - t96 - t100;
-        let t109 = t108 * t92;
-        let t110 = k[0] * (t3 * t88 + t4 * t85);
-        let t111 = t110 - t90 - t94 - t94 - t93;
-        let t112 = k[42] * t109;
-        let t113 = k[42] * t107;
-        let t114 = k[42] * t111;
-        let t115 = k[42] * t102;
-        let t116 = t31 * t58;
-        let t117 = t72 * t116;
-        let t118 = t68 * t116;
-        let t119 = t85 * t117 + t88 * t118;
-        let t120 = t54 * t116;
-        let t121 = t91 * t120;
+        let t27 = k[24] * (t18 * t18) - (t24 * t24 + t25 * t25 + t26 * t26);
+        let t28 = -t16;
+        let t29 = (t18 * t27).sqrt() * t28.sign();
+        let t30 = t19 * t29;
+        let t31 = t19 * (t24 - t10 * t30);
+        let t32 = t31 - t14;
+        let t33 = t19 * (t25 - t15 * t30);
+        let t34 = t8 + t33;
+        let t35 = t33 - t2;
+        let t36 = t31 - t13;
+        let t37 = t32 * t34 - t35 * t36;
+        let t38 = t29 * (T::from_f64(1.0) / t27);
+        let t39 = t19 * (t26 - t28 * t30);
+        let t40 = k[0] * (t3 * t31 + t4 * t39);
+        let t41 = t38 * t40;
+        let t42 = t37 * t41;
+        let t43 = t39 - t9;
+        let t44 = t39 - t7;
+        let t45 = t43 * t36 - t32 * t44;
+        let t46 = s.thd[0] * t40;
+        let t47 = t31 * t44 - t39 * t36;
+        let t48 = T::from_f64(0.8660254037844386) * t35 - T::from_f64(0.5) * t32;
+        let t49 = k[0] * (t0 * t48 + t1 * t43);
+        let t50 = s.thd[1] * t49;
+        let t51 = t39 * t32 - t31 * t43;
+        let t52 = T::from_f64(-0.5) * t36 - T::from_f64(0.8660254037844386) * t34;
+        let t53 = k[0] * (t5 * t52 + t6 * t44);
+        let t54 = s.thd[2] * t53;
+        let t55 = t38 * (t45 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t35 * t44 - t43 * t34;
+        let t57 = t39 * t34 - t33 * t44;
+        let t58 = t33 * t43 - t39 * t35;
+        let t59 = t38 * (t56 * t46 + t57 * t50 + t58 * t54);
+        let t60 = t33 * t36 - t31 * t34;
+        let t61 = t31 * t35 - t33 * t32;
+        let t62 = t38 * (t37 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
+        let t64 = t63
+            + s.thd[0] * k[0]
+                * (T::from_f64(2.0) * (t4 * t62 + t3 * t59)
+                    + s.thd[0] * (k[0] + t4 * t31 - t3 * t39)) + s.thdd[0] * t40;
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t59;
+        let t67 = t63
+            + s.thd[1] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * (t65 - t66))
+                    + s.thd[1] * (k[0] + t1 * t48 - t0 * t43)) + s.thdd[1] * t49;
+        let t68 = t63
+            + s.thd[2] * k[0]
+                * (T::from_f64(2.0) * (t6 * t62 - t5 * (t66 + t65))
+                    + s.thd[2] * (k[0] + t6 * t52 - t5 * t44)) + s.thdd[2] * t53;
+        let t69 = t38 * (t45 * t64 + t47 * t67 + t51 * t68);
+        let t70 = t45 * t41;
+        let t71 = t69 * t70;
+        let t72 = t38 * (t37 * t64 + t60 * t67 + t61 * t68);
+        let t73 = t38 * (t56 * t64 + t57 * t67 + t58 * t68);
+        let t74 = t56 * t41;
+        let t75 = t72 * t42 + t73 * t74;
+        let t76 = t71 + t75;
+        let t77 = k[36] * t42 + T::from_f64(0.5) * (T::from_f64(2.0) * t76);
+        let t78 = s.thdd[1] * t0;
+        let t79 = s.thd[2] * s.thd[2];
+        let t80 = s.thdd[2] * t5 + t6 * t79;
+        let t81 = s.thd[1] * s.thd[1];
+        let t82 = t1 * t81;
+        let t83 = t78 + t80 + t82;
+        let t84 = t83 * t74;
+        let t85 = s.thd[0] * s.thd[0];
+        let t86 = s.thdd[0] * t4
+            + (s.thdd[1] * t1 + (s.thdd[2] * t6 - t5 * t79) - t0 * t81) - t3 * t85;
+        let t87 = s.thdd[0] * t3 + t4 * t85;
+        let t88 = s.thdd[0] * k[0] + t86 * t42 + t87 * t74;
+        let t89 = t80 - t78 - t82;
+        let t90 = t89 * t70;
+        let t91 = k[0] * (t3 * t73 + t4 * t72);
+        let t92 = t71 + (t76 + (t76 + (t75 + t91)));
+        let t93 = k[42] * t90;
+        let t94 = k[42] * t88;
+        let t95 = k[42] * t92;
+        let t96 = k[42] * t84;
+        let t97 = t38 * t49;
+        let t98 = t60 * t97;
+        let t99 = t47 * t97;
+        let t100 = t69 * t99;
+        let t101 = t57 * t97;
+        let t102 = t72 * t98 + t73 * t101;
+        let t103 = t100 + t102;
+        let t104 = k[36] * t98 + T::from_f64(0.5) * (T::from_f64(2.0) * t103);
+        let t105 = t83 * t101;
+        let t106 = s.thdd[1] * k[16];
+        let t107 = t105 - t106;
+        let t108 = t86 * t98 + t87 * t101;
+        let t109 = t89 * t99;
+        let t110 = T::from_f64(0.5) * (k[0] * (t0 * t73));
+        let t111 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t69))
+            + k[0] * (t1 * t72);
+        let t112 = t100 + (t103 + (t103 + (t102 + (t111 - t110))));
+        let t113 = k[42] * t109;
+        let t114 = k[42] * t108;
+        let t115 = k[42] * t112;
+        let t116 = t38 * t53;
+        let t117 = t61 * t116;
+        let t118 = t51 * t116;
+        let t119 = t69 * t118;
+        let t120 = t58 * t116;
+        let t121 = t72 * t117 + t73 * t120;
         let t122 = t119 + t121;
-        let t123 = T::from_f64(0.5) * (T::from_f64(2.0) * -t122) - k[36] * t117;
-        let t124 = s.thdd[1] * k[16] + t101 * t118;
-        let t125 = t105 - t103;
-        let t126 = t125 * t117 - t106 * t118;
-        let t127 = t108 * t120;
-        let t128 = T::from_f64(0.5) * (k[0] * (t0 * t88));
-        let t129 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t91))
-            + k[0] * (t1 * t85);
-        let t130 = t129 - t128 - t119 - t122 - t122 - t121;
-        let t131 = k[42] * t127;
-        let t132 = k[42] * t126;
-        let t133 = k[42] * t130;
-        let t134 = k[42] * t124;
-        let t135 = t31 * t62;
-        let t136 = t73 * t135;
-        let t137 = t69 * t135;
-        let t138 = t85 * t136 + t88 * t137;
-        let t139 = t60 * t135;
-        let t140 = t91 * t139;
-        let t141 = t138 + t140;
-        let t142 = T::from_f64(0.5) * (T::from_f64(2.0) * -t141) - k[36] * t136;
-        let t143 = s.thdd[2] * k[16] + t101 * t137;
-        let t144 = t125 * t136 - t106 * t137;
-        let t145 = s.thdd[2] * k[14] + t108 * t139;
-        let t146 = T::from_f64(0.8660254037844386) * (k[0] * (t5 * t91))
-            + T::from_f64(0.5) * (k[0] * (t5 * t88));
-        let t147 = k[0] * (t6 * t85);
-        let t148 = t147 - t146 - t138 - t141 - t141 - t140;
-        let t149 = k[42] * t145;
-        let t150 = k[42] * t144;
-        let t151 = k[42] * t148;
-        let t152 = k[42] * t143;
-        let out_y1_1 = t95;
-        let out_y1_2 = t95;
+        let t123 = k[36] * t117 + T::from_f64(0.5) * (T::from_f64(2.0) * t122);
+        let t124 = t83 * t120;
+        let t125 = s.thdd[2] * k[16];
+        let t126 = t124 - t125;
+        let t127 = t86 * t117 + t87 * t120;
+        let t128 = t89 * t118;
+        let t129 = s.thdd[2] * k[14];
+        let t130 = t128 - t129;
+        let t131 = T::from_f64(0.8660254037844386) * (k[0] * (t5 * t69))
+            + T::from_f64(0.5) * (k[0] * (t5 * t73));
+        let t132 = k[0] * (t6 * t72);
+        let t133 = t119 + (t122 + (t122 + (t121 + (t132 - t131))));
+        let t134 = k[42] * t127;
+        let t135 = k[42] * t133;
+        let out_y1_1 = t77;
+        let out_y1_2 = t77;
         let out_y1_3 = T::from_f64(0.0);
         let out_y1_4 = k[50] * t4;
         let out_y1_5 = s.thdd[0];
@@ -3542,26 +3359,26 @@ impl<T: Real> Full<T> {
         let out_y1_7 = s.thdd[0];
         let out_y1_8 = s.thdd[0] * k[28] - t4 * k[51];
         let out_y1_9 = k[42]
-            * (k[36] * (t11 - (t87 + t87) - t87) - k[16] * t102 - k[0] * t107
-                - k[14] * t109 - s.thdd[0] * k[28]
-                - T::from_f64(2.0) * (T::from_f64(0.5) * t110));
+            * (k[36] * (t42 + (t11 + (t42 + t42))) + k[16] * t84 - k[0] * t88
+                + k[14] * t90 - s.thdd[0] * k[28]
+                - T::from_f64(2.0) * (T::from_f64(0.5) * t91));
         let out_y1_10 = T::from_f64(0.5)
             * (k[42]
-                * (t111 * k[42] + t102 * k[54] + t107 * k[53] + t109 * k[58]
-                    + k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * t112))
-                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t113))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * t114)
-                    + k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * t115))));
+                * (t92 * k[42] - t84 * k[54] + t88 * k[53] - t90 * k[58]
+                    - k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * t93))
+                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t94))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * t95)
+                    - k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * t96))));
         let out_y1_11 = T::from_f64(0.5)
-            * (k[57] * t112 + k[55] * t113 + k[53] * t115 + k[52] * t114);
+            * (k[55] * t94 - k[57] * t93 - k[53] * t96 + k[52] * t95);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
         let out_y1_14 = T::from_f64(0.0);
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t123;
-        let out_y2_2 = t123;
+        let out_y2_1 = t104;
+        let out_y2_2 = t104;
         let out_y2_3 = T::from_f64(0.0);
         let out_y2_4 = k[50] * t1;
         let out_y2_5 = s.thdd[1];
@@ -3569,31 +3386,31 @@ impl<T: Real> Full<T> {
         let out_y2_7 = s.thdd[1];
         let out_y2_8 = s.thdd[1] * k[28] - t1 * k[51];
         let out_y2_9 = k[42]
-            * (k[36] * (k[0] * t1 - (t117 + t117) - t117) - k[16] * t124 - k[0] * t126
-                - k[14] * t127 - s.thdd[1] * k[59] - s.thdd[1] * k[59]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t128 - t129))
+            * (k[36] * (t98 + (k[0] * t1 + (t98 + t98))) + k[16] * t107 - k[0] * t108
+                + k[14] * t109 - s.thdd[1] * k[59] - s.thdd[1] * k[59]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t110 - t111))
                 - s.thdd[1] * k[60]);
         let out_y2_10 = T::from_f64(0.5)
             * (k[42]
-                * (k[42] * t130 + k[54] * t124 + k[53] * t126 + k[58] * t127
+                * (k[42] * t112 - k[54] * t107 + k[53] * t108 - k[58] * t109
                     + s.thdd[1] * k[61]
                     + k[14]
                         * (s.thdd[1] * k[58]
-                            + T::from_f64(2.0) * (T::from_f64(0.5) * t131))
-                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t132))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * t133)
-                    + k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * t134))));
+                            - T::from_f64(2.0) * (T::from_f64(0.5) * t113))
+                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t114))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * t115)
+                    - k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[42] * t107)))));
         let out_y2_11 = T::from_f64(0.5)
-            * (k[57] * (s.thdd[1] * k[56] + t131) + k[55] * t132 + k[53] * t134
-                + k[52] * t133);
+            * (k[57] * (s.thdd[1] * k[56] - t113) + k[55] * t114
+                + k[53] * (k[42] * (t106 - t105)) + k[52] * t115);
         let out_y2_12 = T::from_f64(0.0);
         let out_y2_13 = s.thd[1];
         let out_y2_14 = T::from_f64(0.0);
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t142;
-        let out_y3_2 = t142;
+        let out_y3_1 = t123;
+        let out_y3_2 = t123;
         let out_y3_3 = T::from_f64(0.0);
         let out_y3_4 = k[50] * t6;
         let out_y3_5 = s.thdd[2];
@@ -3601,19 +3418,20 @@ impl<T: Real> Full<T> {
         let out_y3_7 = s.thdd[2];
         let out_y3_8 = s.thdd[2] * k[28] - t6 * k[51];
         let out_y3_9 = k[42]
-            * (k[36] * (k[0] * t6 - (t136 + t136) - t136) - k[16] * t143 - k[0] * t144
-                - k[14] * t145 - s.thdd[2] * k[59]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t146 - t147))
+            * (k[36] * (t117 + (k[0] * t6 + (t117 + t117))) + k[16] * t126 - k[0] * t127
+                + k[14] * t130 - s.thdd[2] * k[59]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t131 - t132))
                 - s.thdd[2] * k[60]);
         let out_y3_10 = T::from_f64(0.5)
             * (k[42]
-                * (k[42] * t148 + k[54] * t143 + k[53] * t144 + k[58] * t145
-                    + k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * t149))
-                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t150))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * t151)
-                    + k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * t152))));
+                * (k[42] * t133 - k[54] * t126 + k[53] * t127 - k[58] * t130
+                    - k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[42] * t130)))
+                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t134))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * t135)
+                    - k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[42] * t126)))));
         let out_y3_11 = T::from_f64(0.5)
-            * (k[57] * t149 + k[55] * t150 + k[53] * t152 + k[52] * t151);
+            * (k[57] * (k[42] * (t129 - t128)) + k[55] * t134
+                + k[53] * (k[42] * (t125 - t124)) + k[52] * t135);
         let out_y3_12 = T::from_f64(0.0);
         let out_y3_13 = T::from_f64(0.0);
         let out_y3_14 = s.thd[2];
@@ -3621,8 +3439,8 @@ impl<T: Real> Full<T> {
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
         let out_gram_z = t17 * t18;
-        let out_height = t28;
-        let out_det_phi_x = -t33;
+        let out_height = t27;
+        let out_det_phi_x = -t30;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },

@@ -4,7 +4,7 @@
 //
 // Per evaluation, the torques: 129 +, 61 -, 301 *, 4 /, 3 neg, 3 sin, 3 cos, 3 other (507 in all).
 // The input checks (constraint residuals) add: 6 +, 3 -, 8 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (17 in all).
-// Prepared once per robot: 144 operations.
+// Prepared once per robot: 143 operations.
 
 use delta_runtime::geometry::{consistency_tol, singular_tol};
 use delta_runtime::{
@@ -17,12 +17,12 @@ use delta_runtime::{
 ///
 /// Per evaluation, the torques: 129 +, 61 -, 301 *, 4 /, 3 neg, 3 sin, 3 cos, 3 other (507 in all).
 /// The input checks (constraint residuals) add: 6 +, 3 -, 8 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (17 in all).
-/// Prepared once per robot: 144 operations.
+/// Prepared once per robot: 143 operations.
 #[derive(Clone, Copy, Debug)]
 #[allow(dead_code)]
 pub struct PaperForm<T> {
     params: Params,
-    k: [T; 87],
+    k: [T; 86],
     tol: [T; 6],
 }
 #[allow(dead_code)]
@@ -40,13 +40,13 @@ impl<T: Real> PaperForm<T> {
                 singular_tol::<T>() * k[52],
                 -(singular_tol::<T>() * k[57]),
                 singular_tol::<T>() * k[58],
-                singular_tol::<T>() * k[64],
+                singular_tol::<T>() * k[59],
             ],
             k,
         })
     }
     /// The coefficients, each distinct one once.
-    fn prepare(p: &Params) -> [T; 87] {
+    fn prepare(p: &Params) -> [T; 86] {
         let p_i1 = T::from_f64(p.i1);
         let p_i2 = T::from_f64(p.i2);
         let p_i3 = T::from_f64(p.i3);
@@ -176,11 +176,6 @@ impl<T: Real> PaperForm<T> {
             p37 + p19 * p19 - p12,
             p_l2 * p38,
             p_l1 * p_l2,
-            p41,
-            -p_l1 * (T::from_f64(3.0) * p19),
-            p_l1 * p23,
-            -p37,
-            p37 + (p41 * p41 - p21 * p21),
             p10 + (p_i2 + (p_i1 + p_l1 * (p_l1 * (p_m2 + (p_m1 + p28))))),
             p_m2,
             p_g,
@@ -191,18 +186,22 @@ impl<T: Real> PaperForm<T> {
             p2,
             p24,
             p_l2,
-            p40,
-            p_l1 * T::from_f64(1.7320508075688772),
+            p41,
+            -p_l1 * (T::from_f64(3.0) * p19),
+            p_l1 * p23,
+            -p37,
+            p37 + (p41 * p41 - p21 * p21),
             -p_g,
+            p40,
             p_l1 * p_g,
             p1,
+            p_l1 * T::from_f64(1.7320508075688772),
             T::from_f64(0.5) * p42,
             p42,
             p43,
             p22 * p22,
             p23 * p23,
             p22 * p43,
-            -p1,
             p0,
         ]
     }
@@ -750,251 +749,250 @@ impl<T: Real> PaperForm<T> {
         let t20 = -(t11 * t18) - t5 * t16;
         let t21 = t20 * t20;
         let t22 = t13 * t13 + t19 * t19 + t21;
-        let t23 = k[11] * (t22 * t22);
-        let t24 = t16 * t16 + t11 * t11 + t9 * t9;
-        let t25 = t18 * t18 + t5 * t5 + t12 * t12;
-        let t26 = t18 * t16 - t5 * t11 + t12 * t9;
-        let t27 = T::from_f64(0.5) * t24 * (t25 - t26);
-        let t28 = T::from_f64(0.5) * t25 * (t24 - t26);
-        let t29 = t18 * t27 + t16 * t28;
-        let t30 = t5 * t27 - t11 * t28;
-        let t31 = t12 * t27 + t9 * t28;
-        let t32 = t29 * t29 + t30 * t30 + t31 * t31;
-        let t33 = t23 - t32;
-        let t34 = (t22 * t33).sqrt() * t20.sign();
-        let t35 = t34 * (T::from_f64(1.0) / (t32 - t23));
-        let t36 = T::from_f64(1.0) / t22;
-        let t37 = t36 * t34;
-        let t38 = t36 * (t29 - t13 * t37);
-        let t39 = t38 - t18;
-        let t40 = t36 * (t30 - t19 * t37);
-        let t41 = t11 + t40;
-        let t42 = t40 - t5;
-        let t43 = t38 - t16;
-        let t44 = t39 * t41 - t42 * t43;
-        let t45 = t36 * (t31 - t20 * t37);
-        let t46 = t45 - t12;
-        let t47 = t45 - t9;
-        let t48 = t46 * t43 - t39 * t47;
-        let t49 = t15 + t38;
-        let t50 = k[20] + k[0] * t49;
-        let t51 = t45 - t6;
-        let t52 = t0 * t50 + k[0] * (t1 * t51);
-        let t53 = s.thd[0] * t52;
-        let t54 = t38 * t47 - t45 * t43;
-        let t55 = k[23] * t40;
-        let t56 = k[25] * t49;
-        let t57 = t55 - k[46] - t56;
-        let t58 = t2 * t57 + k[0] * (t3 * t51);
-        let t59 = s.thd[1] * t58;
-        let t60 = t45 * t39 - t38 * t46;
-        let t61 = k[20] - t55 - t56;
-        let t62 = t7 * t61 + k[0] * (t8 * t51);
-        let t63 = s.thd[2] * t62;
-        let t64 = t35 * (-(t48 * t53) - t54 * t59 - t60 * t63);
-        let t65 = t64 * t64;
-        let t66 = t42 * t47 - t46 * t41;
-        let t67 = t45 * t41 - t40 * t47;
-        let t68 = t40 * t46 - t45 * t42;
-        let t69 = t35 * (-(t66 * t53) - t67 * t59 - t68 * t63);
-        let t70 = s.thd[0] * t0;
-        let t71 = t40 * t43 - t38 * t41;
-        let t72 = t38 * t42 - t40 * t39;
-        let t73 = t35 * (-(t44 * t53) - t71 * t59 - t72 * t63);
-        let t74 = s.thd[0] * t1;
-        let t75 = t1 * t73;
-        let t76 = t65 + t69 * (t70 * k[0] + t69) + t73 * (t74 * k[0] + t73)
-            + (s.thdd[0] * t52
-                + s.thd[0] * (t74 * t50 + t0 * (k[0] * t69) + k[0] * (t75 - t70 * t51)));
-        let t77 = s.thd[1] * t2;
-        let t78 = s.thd[1] * t3;
-        let t79 = k[23] * t64;
-        let t80 = k[25] * t69;
-        let t81 = t3 * t73;
-        let t82 = t69 * (t69 - t77 * k[25]) + t64 * (t77 * k[23] + t64)
-            + t73 * (t78 * k[0] + t73)
-            + (s.thdd[1] * t58
-                + s.thd[1] * (t78 * t57 + t2 * (t79 - t80) + k[0] * (t81 - t77 * t51)));
-        let t83 = s.thd[2] * t7;
-        let t84 = s.thd[2] * t8;
-        let t85 = t8 * t73;
-        let t86 = t69 * (t69 - t83 * k[25]) + t64 * (t64 - t83 * k[23])
-            + t73 * (t84 * k[0] + t73)
-            + (s.thdd[2] * t62
-                + s.thd[2] * (t84 * t61 + t7 * (-t79 - t80) + k[0] * (t85 - t83 * t51)));
-        let t87 = t35 * (-(t44 * t76) - t71 * t82 - t72 * t86);
-        let t88 = k[7] * t87 - k[8];
-        let t89 = t35 * (-(t66 * t76) - t67 * t82 - t68 * t86);
-        let t90 = t0 * t89;
-        let t91 = T::from_f64(1.0) / (k[11] - t40 * t40);
-        let t92 = t75 + t0 * t69;
-        let t93 = s.thdd[2] * t7;
-        let t94 = k[0] * (s.thd[2] * t84 + t93);
-        let t95 = t89 - T::from_f64(0.5) * t94;
-        let t96 = T::from_f64(0.8660254037844386) * (t14 + t49) - T::from_f64(0.5) * t41;
-        let t97 = T::from_f64(1.0) / (k[11] - t96 * t96);
+        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
+        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
+        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
+        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
+        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
+        let t28 = t18 * t26 + t16 * t27;
+        let t29 = t5 * t26 - t11 * t27;
+        let t30 = t12 * t26 + t9 * t27;
+        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = (t22 * t31).sqrt() * t20.sign();
+        let t33 = t32 * (T::from_f64(1.0) / t31);
+        let t34 = T::from_f64(1.0) / t22;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t28 - t13 * t35);
+        let t37 = t36 - t18;
+        let t38 = t34 * (t29 - t19 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t16;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t30 - t20 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = k[0] * (t0 * t36 + t1 * t43);
+        let t48 = s.thd[0] * t47;
+        let t49 = t36 * t45 - t43 * t41;
+        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
+        let t51 = k[0] * (t2 * t50 + t3 * t44);
+        let t52 = s.thd[1] * t51;
+        let t53 = t43 * t37 - t36 * t44;
+        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
+        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t56 = s.thd[2] * t55;
+        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t58 = t57 * t57;
+        let t59 = t40 * t45 - t44 * t39;
+        let t60 = t43 * t39 - t38 * t45;
+        let t61 = t38 * t44 - t43 * t40;
+        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t63 = t62 * t62;
+        let t64 = t38 * t41 - t36 * t39;
+        let t65 = t36 * t40 - t38 * t37;
+        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
+        let t67 = t66 * t66;
+        let t68 = t58 + t63 + t67;
+        let t69 = t1 * t66 + t0 * t62;
+        let t70 = t68
+            + s.thd[0] * k[0]
+                * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t36 - t0 * t43))
+            + s.thdd[0] * t47;
+        let t71 = t3 * t66;
+        let t72 = T::from_f64(0.8660254037844386) * t57;
+        let t73 = T::from_f64(0.5) * t62;
+        let t74 = t68
+            + s.thd[1] * k[0]
+                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
+                    + s.thd[1] * (k[0] + t3 * t50 - t2 * t44)) + s.thdd[1] * t51;
+        let t75 = t8 * t66;
+        let t76 = t68
+            + s.thd[2] * k[0]
+                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
+                    + s.thd[2] * (k[0] + t8 * t54 - t7 * t45)) + s.thdd[2] * t55;
+        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
+        let t78 = k[7] * t77 - k[8];
+        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
+        let t80 = t0 * t79;
+        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
+        let t82 = s.thd[2] * t8;
+        let t83 = s.thdd[2] * t7;
+        let t84 = k[0] * (s.thd[2] * t82 + t83);
+        let t85 = t79 - T::from_f64(0.5) * t84;
+        let t86 = t15 + t36;
+        let t87 = T::from_f64(0.8660254037844386) * (t14 + t86) - T::from_f64(0.5) * t39;
+        let t88 = T::from_f64(1.0) / (k[11] - t87 * t87);
+        let t89 = k[12] * t88;
+        let t90 = s.thd[2] * t7;
+        let t91 = k[0] * t90;
+        let t92 = t62 - T::from_f64(0.5) * t91;
+        let t93 = t57 - T::from_f64(0.8660254037844386) * t91;
+        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
+        let t95 = T::from_f64(2.0) * t87;
+        let t96 = t88 * t88;
+        let t97 = t94 * t95 * t96;
         let t98 = k[12] * t97;
-        let t99 = k[0] * t83;
-        let t100 = t69 - T::from_f64(0.5) * t99;
-        let t101 = t64 - T::from_f64(0.8660254037844386) * t99;
-        let t102 = T::from_f64(0.8660254037844386) * t100 - T::from_f64(0.5) * t101;
-        let t103 = T::from_f64(2.0) * t96;
-        let t104 = t97 * t97;
-        let t105 = t102 * t103 * t104;
-        let t106 = k[12] * t105;
-        let t107 = t96 * t102;
-        let t108 = k[12] * (T::from_f64(2.0) * (t97 * t107));
-        let t109 = t102 * (t97 * t108);
-        let t110 = t35 * (-(t48 * t76) - t54 * t82 - t60 * t86);
-        let t111 = t110 - T::from_f64(0.8660254037844386) * t94;
-        let t112 = t109
-            + t96
-                * (t105 * t108
-                    + t97
+        let t99 = t87 * t94;
+        let t100 = k[12] * (T::from_f64(2.0) * (t88 * t99));
+        let t101 = t94 * (t88 * t100);
+        let t102 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
+        let t103 = t102 - T::from_f64(0.8660254037844386) * t84;
+        let t104 = t101
+            + t87
+                * (t97 * t100
+                    + t88
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t107 * t105
-                                    + t97
-                                        * (t102 * t102
-                                            + t96
-                                                * (T::from_f64(0.8660254037844386) * t95
-                                                    - T::from_f64(0.5) * t111))))));
-        let t113 = k[0] * t84 + t73;
-        let t114 = t103
-            * (t104 * (k[12] * (t100 * t100 + t101 * t101 + t113 * t113) - t107 * t108));
-        let t115 = s.thdd[1] * t2;
-        let t116 = k[0] * (s.thd[1] * t78 + t115);
-        let t117 = t89 - T::from_f64(0.5) * t116;
-        let t118 = -(T::from_f64(0.8660254037844386) * (t17 + t49))
-            - T::from_f64(0.5) * t42;
-        let t119 = T::from_f64(1.0) / (k[11] - t118 * t118);
-        let t120 = k[12] * t119;
-        let t121 = k[0] * t77;
-        let t122 = t69 - T::from_f64(0.5) * t121;
-        let t123 = T::from_f64(0.8660254037844386) * t121 + t64;
-        let t124 = -(T::from_f64(0.8660254037844386) * t122) - T::from_f64(0.5) * t123;
-        let t125 = T::from_f64(2.0) * t118;
-        let t126 = t119 * t119;
-        let t127 = t124 * t125 * t126;
-        let t128 = k[12] * t127;
-        let t129 = t118 * t124;
-        let t130 = k[12] * (T::from_f64(2.0) * (t119 * t129));
-        let t131 = t124 * (t119 * t130);
-        let t132 = T::from_f64(0.8660254037844386) * t116 + t110;
-        let t133 = t131
-            + t118
-                * (t127 * t130
-                    + t119
+                                * (t99 * t97
+                                    + t88
+                                        * (t94 * t94
+                                            + t87
+                                                * (T::from_f64(0.8660254037844386) * t85
+                                                    - T::from_f64(0.5) * t103))))));
+        let t105 = k[0] * t82 + t66;
+        let t106 = t95
+            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
+        let t107 = s.thd[1] * t3;
+        let t108 = s.thdd[1] * t2;
+        let t109 = k[0] * (s.thd[1] * t107 + t108);
+        let t110 = t79 - T::from_f64(0.5) * t109;
+        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t86))
+            - T::from_f64(0.5) * t40;
+        let t112 = T::from_f64(1.0) / (k[11] - t111 * t111);
+        let t113 = k[12] * t112;
+        let t114 = s.thd[1] * t2;
+        let t115 = k[0] * t114;
+        let t116 = t62 - T::from_f64(0.5) * t115;
+        let t117 = T::from_f64(0.8660254037844386) * t115 + t57;
+        let t118 = -(T::from_f64(0.8660254037844386) * t116) - T::from_f64(0.5) * t117;
+        let t119 = T::from_f64(2.0) * t111;
+        let t120 = t112 * t112;
+        let t121 = t118 * t119 * t120;
+        let t122 = k[12] * t121;
+        let t123 = t111 * t118;
+        let t124 = k[12] * (T::from_f64(2.0) * (t112 * t123));
+        let t125 = t118 * (t112 * t124);
+        let t126 = T::from_f64(0.8660254037844386) * t109 + t102;
+        let t127 = t125
+            + t111
+                * (t121 * t124
+                    + t112
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t129 * t127
-                                    + t119
-                                        * (t124 * t124
-                                            + t118
-                                                * (-(T::from_f64(0.8660254037844386) * t117)
-                                                    - T::from_f64(0.5) * t132))))));
-        let t134 = k[0] * t78 + t73;
-        let t135 = t131
-            - t125
-                * (t126
-                    * (k[12] * (t122 * t122 + t123 * t123 + t134 * t134) - t129 * t130));
-        let t136 = s.thdd[0] * t0;
-        let t137 = s.thd[0] * s.thd[0];
-        let t138 = s.thd[2] * s.thd[2];
-        let t139 = t93 + t8 * t138;
-        let t140 = s.thd[1] * s.thd[1];
-        let t141 = t3 * t140;
-        let t142 = T::from_f64(2.0) * t95 * t98 + T::from_f64(2.0) * t100 * t106
-            - T::from_f64(0.8660254037844386) * t112
-            - T::from_f64(0.8660254037844386) * (t114 - t109)
-            + (T::from_f64(2.0) * t117 * t120 + T::from_f64(2.0) * t122 * t128
-                + T::from_f64(0.8660254037844386) * t133
-                - T::from_f64(0.8660254037844386) * t135
-                + (k[9] * (t136 + t1 * t137)
-                    + (k[27] * (t115 + (t139 + t141)) + k[28] * t89)
-                    + t91
-                        * (s.thd[0] * (t74 * k[17] + k[14] * (t91 * (t40 * (t0 * t64))))
-                            + (t136 * k[17] + k[13] * t89
-                                + k[16] * (t91 * (t40 * (t69 * t64)))))));
-        let t143 = k[13] * t110;
-        let t144 = T::from_f64(2.0) * t111 * t98 + T::from_f64(2.0) * t101 * t106
-            + T::from_f64(0.5) * t112 - T::from_f64(0.5) * (t109 - t114)
-            + (T::from_f64(2.0) * t132 * t120 + T::from_f64(2.0) * t123 * t128
-                + T::from_f64(0.5) * t133 - T::from_f64(0.5) * t135
-                + (k[30] * (t139 - t141 - t115) + k[28] * t110
-                    + t91
-                        * (t143
-                            + t40
-                                * (t91
-                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t92)
-                                        + (t40 * (-t143 - k[16] * (t91 * (t40 * t65)))
-                                            - k[13] * (t69 * t69 + t73 * t73)))))));
-        let t145 = s.thdd[2] * t8;
-        let t146 = s.thdd[1] * t3;
-        let t147 = s.thdd[0] * t1;
-        let t148 = T::from_f64(2.0) * (k[0] * (t145 - s.thd[2] * t83) + t87) * t98
-            + T::from_f64(2.0) * t113 * t106
-            + (T::from_f64(2.0) * (k[0] * (t146 - s.thd[1] * t77) + t87) * t120
-                + T::from_f64(2.0) * t134 * t128
+                                * (t123 * t121
+                                    + t112
+                                        * (t118 * t118
+                                            + t111
+                                                * (-(T::from_f64(0.8660254037844386) * t110)
+                                                    - T::from_f64(0.5) * t126))))));
+        let t128 = k[0] * t107 + t66;
+        let t129 = t125
+            - t119
+                * (t120
+                    * (k[12] * (t116 * t116 + t117 * t117 + t128 * t128) - t123 * t124));
+        let t130 = s.thdd[0] * t0;
+        let t131 = s.thd[0] * s.thd[0];
+        let t132 = s.thd[2] * s.thd[2];
+        let t133 = t83 + t8 * t132;
+        let t134 = s.thd[1] * s.thd[1];
+        let t135 = t3 * t134;
+        let t136 = T::from_f64(2.0) * t85 * t89 + T::from_f64(2.0) * t92 * t98
+            - T::from_f64(0.8660254037844386) * t104
+            - T::from_f64(0.8660254037844386) * (t106 - t101)
+            + (T::from_f64(2.0) * t110 * t113 + T::from_f64(2.0) * t116 * t122
+                + T::from_f64(0.8660254037844386) * t127
+                - T::from_f64(0.8660254037844386) * t129
+                + (k[9] * (t130 + t1 * t131)
+                    + (k[27] * (t108 + (t133 + t135)) + k[28] * t79)
+                    + t81
+                        * (s.thd[0]
+                            * (s.thd[0] * t1 * k[17]
+                                + k[14] * (t81 * (t38 * (t0 * t57))))
+                            + (t130 * k[17] + k[13] * t79
+                                + k[16] * (t81 * (t38 * (t62 * t57)))))));
+        let t137 = k[13] * t102;
+        let t138 = T::from_f64(2.0) * t103 * t89 + T::from_f64(2.0) * t93 * t98
+            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
+            + (T::from_f64(2.0) * t126 * t113 + T::from_f64(2.0) * t117 * t122
+                + T::from_f64(0.5) * t127 - T::from_f64(0.5) * t129
+                + (k[30] * (t133 - t135 - t108) + k[28] * t102
+                    + t81
+                        * (t137
+                            + t38
+                                * (t81
+                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t69)
+                                        + (t38 * (-t137 - k[16] * (t81 * (t38 * t58)))
+                                            - k[13] * (t63 + t67)))))));
+        let t139 = s.thdd[2] * t8;
+        let t140 = s.thdd[1] * t3;
+        let t141 = s.thdd[0] * t1;
+        let t142 = T::from_f64(2.0) * (k[0] * (t139 - s.thd[2] * t90) + t77) * t89
+            + T::from_f64(2.0) * t105 * t98
+            + (T::from_f64(2.0) * (k[0] * (t140 - s.thd[1] * t114) + t77) * t113
+                + T::from_f64(2.0) * t128 * t122
                 + (k[31]
-                    + k[32] * (t7 * t138 - t145 + t2 * t140 - t146 + t0 * t137 - t147)
-                    + k[28] * t87
-                    + t91
-                        * (s.thd[0] * (k[14] * (t91 * (t40 * (t1 * t64))) - t70 * k[17])
-                            + (t147 * k[17] + k[13] * t87
-                                + k[16] * (t91 * (t40 * (t64 * t73)))))));
-        let t149 = k[33] * t89;
-        let t150 = T::from_f64(0.25) * t40;
-        let t151 = T::from_f64(0.8660254037844386) * t49;
-        let t152 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
-        let t153 = T::from_f64(1.0) / (t40 * (-t150 - t151) + t152);
-        let t154 = k[37] * t49;
-        let t155 = k[29] * t40;
-        let t156 = k[36] * t49;
-        let t157 = t2 * t64;
-        let t158 = k[29] * t110;
-        let t159 = k[26] * t89;
-        let t160 = T::from_f64(1.0) / (t152 + t40 * (t151 - t150));
-        let t161 = t7 * t64;
-        let out_tau1 = t1 * t88 + (s.thdd[0] * k[10] + k[7] * t90)
-            + t91
-                * (t64 * (t40 * (t91 * (s.thd[0] * k[15] + k[14] * t92)))
-                    + (s.thdd[0] * k[18] + k[17] * (t90 + t1 * t87)))
-            - t52 * (t35 * (t66 * t142 + t48 * t144 + t44 * t148))
+                    + k[32] * (t7 * t132 - t139 + t2 * t134 - t140 + t0 * t131 - t141)
+                    + k[28] * t77
+                    + t81
+                        * (s.thd[0]
+                            * (k[14] * (t81 * (t38 * (t1 * t57)))
+                                - s.thd[0] * t0 * k[17])
+                            + (t141 * k[17] + k[13] * t77
+                                + k[16] * (t81 * (t38 * (t57 * t66)))))));
+        let t143 = k[33] * t79;
+        let t144 = T::from_f64(0.25) * t38;
+        let t145 = T::from_f64(0.8660254037844386) * t86;
+        let t146 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
+        let t147 = T::from_f64(1.0) / (t38 * (-t144 - t145) + t146);
+        let t148 = k[37] * t86;
+        let t149 = k[29] * t38;
+        let t150 = k[36] * t86;
+        let t151 = t2 * t57;
+        let t152 = k[29] * t102;
+        let t153 = k[26] * t79;
+        let t154 = T::from_f64(1.0) / (t146 + t38 * (t145 - t144));
+        let t155 = t7 * t57;
+        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
+            + t81
+                * (t57 * (t38 * (t81 * (s.thd[0] * k[15] + k[14] * t69)))
+                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
+            + t47 * (t33 * (t59 * t136 + t46 * t138 + t42 * t142))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t149 + k[34] * t110) + (s.thdd[1] * k[35] + t3 * t88)
-            + t153
-                * (t153
-                    * (t69
+        let out_tau2 = t2 * (t143 + k[34] * t102) + (s.thdd[1] * k[35] + t3 * t78)
+            + t147
+                * (t147
+                    * (t62
                         * (t2
-                            * (t69 * (k[41] * t40 + k[38] * t49)
-                                + t64 * (k[42] * t40 + k[39] * t49))
-                            + (s.thd[1] * (k[40] * t40 + t154)
-                                + t3 * (t73 * (t155 + t156))))
-                        + t64
-                            * (t40 * (s.thd[1] * k[43] + k[44] * t157 + k[26] * t81)
-                                + t49 * (s.thd[1] * k[40] + k[45] * t157 + k[29] * t81)))
-                    + (t2 * (t158 - t159) + (s.thdd[1] * k[18] + k[17] * (t3 * t87))))
-            - t58 * (t35 * (t67 * t142 + t54 * t144 + t71 * t148))
+                            * (t62 * (k[41] * t38 + k[38] * t86)
+                                + t57 * (k[42] * t38 + k[39] * t86))
+                            + (s.thd[1] * (k[40] * t38 + t148)
+                                + t3 * (t66 * (t149 + t150))))
+                        + t57
+                            * (t38 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
+                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
+                    + (t2 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t3 * t77))))
+            + t51 * (t33 * (t60 * t136 + t49 * t138 + t64 * t142))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t149 + k[47] * t110) + (s.thdd[2] * k[35] + t8 * t88)
-            + t160
-                * (t160
-                    * (t69
+        let out_tau3 = t7 * (t143 + k[47] * t102) + (s.thdd[2] * k[35] + t8 * t78)
+            + t154
+                * (t154
+                    * (t62
                         * (t7
-                            * (t69 * (k[44] * t40 + k[38] * t49)
-                                + t64 * (k[42] * t40 + k[48] * t49))
-                            + (s.thd[2] * (t154 + k[49] * t40)
-                                + t8 * (t73 * (t156 - t155))))
-                        + t64
-                            * (t40 * (s.thd[2] * k[43] + k[41] * t161 + k[26] * t85)
-                                + t49 * (s.thd[2] * k[49] + k[45] * t161 - k[29] * t85)))
-                    + (t7 * (-t159 - t158) + (s.thdd[2] * k[18] + k[17] * (t8 * t87))))
-            - t62 * (t35 * (t68 * t142 + t60 * t144 + t72 * t148))
+                            * (t62 * (k[44] * t38 + k[38] * t86)
+                                + t57 * (k[42] * t38 + k[48] * t86))
+                            + (s.thd[2] * (t148 + k[49] * t38)
+                                + t8 * (t66 * (t150 - t149))))
+                        + t57
+                            * (t38 * (s.thd[2] * k[43] + k[41] * t155 + k[26] * t75)
+                                + t86 * (s.thd[2] * k[49] + k[45] * t155 - k[29] * t75)))
+                    + (t7 * (-t153 - t152) + (s.thdd[2] * k[18] + k[17] * (t8 * t77))))
+            + t55 * (t33 * (t61 * t136 + t53 * t138 + t65 * t142))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t21 * t22;
-        let out_height = t33;
-        let out_det_phi_x = -t37;
+        let out_height = t31;
+        let out_det_phi_x = -t35;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -1055,251 +1053,250 @@ impl<T: Real> PaperForm<T> {
         let t20 = -(t11 * t18) - t5 * t16;
         let t21 = t20 * t20;
         let t22 = t13 * t13 + t19 * t19 + t21;
-        let t23 = k[11] * (t22 * t22);
-        let t24 = t16 * t16 + t11 * t11 + t9 * t9;
-        let t25 = t18 * t18 + t5 * t5 + t12 * t12;
-        let t26 = t18 * t16 - t5 * t11 + t12 * t9;
-        let t27 = T::from_f64(0.5) * t24 * (t25 - t26);
-        let t28 = T::from_f64(0.5) * t25 * (t24 - t26);
-        let t29 = t18 * t27 + t16 * t28;
-        let t30 = t5 * t27 - t11 * t28;
-        let t31 = t12 * t27 + t9 * t28;
-        let t32 = t29 * t29 + t30 * t30 + t31 * t31;
-        let t33 = t23 - t32;
-        let t34 = (t22 * t33).sqrt() * t20.sign();
-        let t35 = t34 * (T::from_f64(1.0) / (t32 - t23));
-        let t36 = T::from_f64(1.0) / t22;
-        let t37 = t36 * t34;
-        let t38 = t36 * (t29 - t13 * t37);
-        let t39 = t38 - t18;
-        let t40 = t36 * (t30 - t19 * t37);
-        let t41 = t11 + t40;
-        let t42 = t40 - t5;
-        let t43 = t38 - t16;
-        let t44 = t39 * t41 - t42 * t43;
-        let t45 = t36 * (t31 - t20 * t37);
-        let t46 = t45 - t12;
-        let t47 = t45 - t9;
-        let t48 = t46 * t43 - t39 * t47;
-        let t49 = t15 + t38;
-        let t50 = k[20] + k[0] * t49;
-        let t51 = t45 - t6;
-        let t52 = t0 * t50 + k[0] * (t1 * t51);
-        let t53 = s.thd[0] * t52;
-        let t54 = t38 * t47 - t45 * t43;
-        let t55 = k[23] * t40;
-        let t56 = k[25] * t49;
-        let t57 = t55 - k[46] - t56;
-        let t58 = t2 * t57 + k[0] * (t3 * t51);
-        let t59 = s.thd[1] * t58;
-        let t60 = t45 * t39 - t38 * t46;
-        let t61 = k[20] - t55 - t56;
-        let t62 = t7 * t61 + k[0] * (t8 * t51);
-        let t63 = s.thd[2] * t62;
-        let t64 = t35 * (-(t48 * t53) - t54 * t59 - t60 * t63);
-        let t65 = t64 * t64;
-        let t66 = t42 * t47 - t46 * t41;
-        let t67 = t45 * t41 - t40 * t47;
-        let t68 = t40 * t46 - t45 * t42;
-        let t69 = t35 * (-(t66 * t53) - t67 * t59 - t68 * t63);
-        let t70 = s.thd[0] * t0;
-        let t71 = t40 * t43 - t38 * t41;
-        let t72 = t38 * t42 - t40 * t39;
-        let t73 = t35 * (-(t44 * t53) - t71 * t59 - t72 * t63);
-        let t74 = s.thd[0] * t1;
-        let t75 = t1 * t73;
-        let t76 = t65 + t69 * (t70 * k[0] + t69) + t73 * (t74 * k[0] + t73)
-            + (s.thdd[0] * t52
-                + s.thd[0] * (t74 * t50 + t0 * (k[0] * t69) + k[0] * (t75 - t70 * t51)));
-        let t77 = s.thd[1] * t2;
-        let t78 = s.thd[1] * t3;
-        let t79 = k[23] * t64;
-        let t80 = k[25] * t69;
-        let t81 = t3 * t73;
-        let t82 = t69 * (t69 - t77 * k[25]) + t64 * (t77 * k[23] + t64)
-            + t73 * (t78 * k[0] + t73)
-            + (s.thdd[1] * t58
-                + s.thd[1] * (t78 * t57 + t2 * (t79 - t80) + k[0] * (t81 - t77 * t51)));
-        let t83 = s.thd[2] * t7;
-        let t84 = s.thd[2] * t8;
-        let t85 = t8 * t73;
-        let t86 = t69 * (t69 - t83 * k[25]) + t64 * (t64 - t83 * k[23])
-            + t73 * (t84 * k[0] + t73)
-            + (s.thdd[2] * t62
-                + s.thd[2] * (t84 * t61 + t7 * (-t79 - t80) + k[0] * (t85 - t83 * t51)));
-        let t87 = t35 * (-(t44 * t76) - t71 * t82 - t72 * t86);
-        let t88 = k[7] * t87 - k[8];
-        let t89 = t35 * (-(t66 * t76) - t67 * t82 - t68 * t86);
-        let t90 = t0 * t89;
-        let t91 = T::from_f64(1.0) / (k[11] - t40 * t40);
-        let t92 = t75 + t0 * t69;
-        let t93 = s.thdd[2] * t7;
-        let t94 = k[0] * (s.thd[2] * t84 + t93);
-        let t95 = t89 - T::from_f64(0.5) * t94;
-        let t96 = T::from_f64(0.8660254037844386) * (t14 + t49) - T::from_f64(0.5) * t41;
-        let t97 = T::from_f64(1.0) / (k[11] - t96 * t96);
+        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
+        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
+        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
+        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
+        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
+        let t28 = t18 * t26 + t16 * t27;
+        let t29 = t5 * t26 - t11 * t27;
+        let t30 = t12 * t26 + t9 * t27;
+        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = (t22 * t31).sqrt() * t20.sign();
+        let t33 = t32 * (T::from_f64(1.0) / t31);
+        let t34 = T::from_f64(1.0) / t22;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t28 - t13 * t35);
+        let t37 = t36 - t18;
+        let t38 = t34 * (t29 - t19 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t16;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t30 - t20 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = k[0] * (t0 * t36 + t1 * t43);
+        let t48 = s.thd[0] * t47;
+        let t49 = t36 * t45 - t43 * t41;
+        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
+        let t51 = k[0] * (t2 * t50 + t3 * t44);
+        let t52 = s.thd[1] * t51;
+        let t53 = t43 * t37 - t36 * t44;
+        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
+        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t56 = s.thd[2] * t55;
+        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t58 = t57 * t57;
+        let t59 = t40 * t45 - t44 * t39;
+        let t60 = t43 * t39 - t38 * t45;
+        let t61 = t38 * t44 - t43 * t40;
+        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t63 = t62 * t62;
+        let t64 = t38 * t41 - t36 * t39;
+        let t65 = t36 * t40 - t38 * t37;
+        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
+        let t67 = t66 * t66;
+        let t68 = t58 + t63 + t67;
+        let t69 = t1 * t66 + t0 * t62;
+        let t70 = t68
+            + s.thd[0] * k[0]
+                * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t36 - t0 * t43))
+            + s.thdd[0] * t47;
+        let t71 = t3 * t66;
+        let t72 = T::from_f64(0.8660254037844386) * t57;
+        let t73 = T::from_f64(0.5) * t62;
+        let t74 = t68
+            + s.thd[1] * k[0]
+                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
+                    + s.thd[1] * (k[0] + t3 * t50 - t2 * t44)) + s.thdd[1] * t51;
+        let t75 = t8 * t66;
+        let t76 = t68
+            + s.thd[2] * k[0]
+                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
+                    + s.thd[2] * (k[0] + t8 * t54 - t7 * t45)) + s.thdd[2] * t55;
+        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
+        let t78 = k[7] * t77 - k[8];
+        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
+        let t80 = t0 * t79;
+        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
+        let t82 = s.thd[2] * t8;
+        let t83 = s.thdd[2] * t7;
+        let t84 = k[0] * (s.thd[2] * t82 + t83);
+        let t85 = t79 - T::from_f64(0.5) * t84;
+        let t86 = t15 + t36;
+        let t87 = T::from_f64(0.8660254037844386) * (t14 + t86) - T::from_f64(0.5) * t39;
+        let t88 = T::from_f64(1.0) / (k[11] - t87 * t87);
+        let t89 = k[12] * t88;
+        let t90 = s.thd[2] * t7;
+        let t91 = k[0] * t90;
+        let t92 = t62 - T::from_f64(0.5) * t91;
+        let t93 = t57 - T::from_f64(0.8660254037844386) * t91;
+        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
+        let t95 = T::from_f64(2.0) * t87;
+        let t96 = t88 * t88;
+        let t97 = t94 * t95 * t96;
         let t98 = k[12] * t97;
-        let t99 = k[0] * t83;
-        let t100 = t69 - T::from_f64(0.5) * t99;
-        let t101 = t64 - T::from_f64(0.8660254037844386) * t99;
-        let t102 = T::from_f64(0.8660254037844386) * t100 - T::from_f64(0.5) * t101;
-        let t103 = T::from_f64(2.0) * t96;
-        let t104 = t97 * t97;
-        let t105 = t102 * t103 * t104;
-        let t106 = k[12] * t105;
-        let t107 = t96 * t102;
-        let t108 = k[12] * (T::from_f64(2.0) * (t97 * t107));
-        let t109 = t102 * (t97 * t108);
-        let t110 = t35 * (-(t48 * t76) - t54 * t82 - t60 * t86);
-        let t111 = t110 - T::from_f64(0.8660254037844386) * t94;
-        let t112 = t109
-            + t96
-                * (t105 * t108
-                    + t97
+        let t99 = t87 * t94;
+        let t100 = k[12] * (T::from_f64(2.0) * (t88 * t99));
+        let t101 = t94 * (t88 * t100);
+        let t102 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
+        let t103 = t102 - T::from_f64(0.8660254037844386) * t84;
+        let t104 = t101
+            + t87
+                * (t97 * t100
+                    + t88
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t107 * t105
-                                    + t97
-                                        * (t102 * t102
-                                            + t96
-                                                * (T::from_f64(0.8660254037844386) * t95
-                                                    - T::from_f64(0.5) * t111))))));
-        let t113 = k[0] * t84 + t73;
-        let t114 = t103
-            * (t104 * (k[12] * (t100 * t100 + t101 * t101 + t113 * t113) - t107 * t108));
-        let t115 = s.thdd[1] * t2;
-        let t116 = k[0] * (s.thd[1] * t78 + t115);
-        let t117 = t89 - T::from_f64(0.5) * t116;
-        let t118 = -(T::from_f64(0.8660254037844386) * (t17 + t49))
-            - T::from_f64(0.5) * t42;
-        let t119 = T::from_f64(1.0) / (k[11] - t118 * t118);
-        let t120 = k[12] * t119;
-        let t121 = k[0] * t77;
-        let t122 = t69 - T::from_f64(0.5) * t121;
-        let t123 = T::from_f64(0.8660254037844386) * t121 + t64;
-        let t124 = -(T::from_f64(0.8660254037844386) * t122) - T::from_f64(0.5) * t123;
-        let t125 = T::from_f64(2.0) * t118;
-        let t126 = t119 * t119;
-        let t127 = t124 * t125 * t126;
-        let t128 = k[12] * t127;
-        let t129 = t118 * t124;
-        let t130 = k[12] * (T::from_f64(2.0) * (t119 * t129));
-        let t131 = t124 * (t119 * t130);
-        let t132 = T::from_f64(0.8660254037844386) * t116 + t110;
-        let t133 = t131
-            + t118
-                * (t127 * t130
-                    + t119
+                                * (t99 * t97
+                                    + t88
+                                        * (t94 * t94
+                                            + t87
+                                                * (T::from_f64(0.8660254037844386) * t85
+                                                    - T::from_f64(0.5) * t103))))));
+        let t105 = k[0] * t82 + t66;
+        let t106 = t95
+            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
+        let t107 = s.thd[1] * t3;
+        let t108 = s.thdd[1] * t2;
+        let t109 = k[0] * (s.thd[1] * t107 + t108);
+        let t110 = t79 - T::from_f64(0.5) * t109;
+        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t86))
+            - T::from_f64(0.5) * t40;
+        let t112 = T::from_f64(1.0) / (k[11] - t111 * t111);
+        let t113 = k[12] * t112;
+        let t114 = s.thd[1] * t2;
+        let t115 = k[0] * t114;
+        let t116 = t62 - T::from_f64(0.5) * t115;
+        let t117 = T::from_f64(0.8660254037844386) * t115 + t57;
+        let t118 = -(T::from_f64(0.8660254037844386) * t116) - T::from_f64(0.5) * t117;
+        let t119 = T::from_f64(2.0) * t111;
+        let t120 = t112 * t112;
+        let t121 = t118 * t119 * t120;
+        let t122 = k[12] * t121;
+        let t123 = t111 * t118;
+        let t124 = k[12] * (T::from_f64(2.0) * (t112 * t123));
+        let t125 = t118 * (t112 * t124);
+        let t126 = T::from_f64(0.8660254037844386) * t109 + t102;
+        let t127 = t125
+            + t111
+                * (t121 * t124
+                    + t112
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t129 * t127
-                                    + t119
-                                        * (t124 * t124
-                                            + t118
-                                                * (-(T::from_f64(0.8660254037844386) * t117)
-                                                    - T::from_f64(0.5) * t132))))));
-        let t134 = k[0] * t78 + t73;
-        let t135 = t131
-            - t125
-                * (t126
-                    * (k[12] * (t122 * t122 + t123 * t123 + t134 * t134) - t129 * t130));
-        let t136 = s.thdd[0] * t0;
-        let t137 = s.thd[0] * s.thd[0];
-        let t138 = s.thd[2] * s.thd[2];
-        let t139 = t93 + t8 * t138;
-        let t140 = s.thd[1] * s.thd[1];
-        let t141 = t3 * t140;
-        let t142 = T::from_f64(2.0) * t95 * t98 + T::from_f64(2.0) * t100 * t106
-            - T::from_f64(0.8660254037844386) * t112
-            - T::from_f64(0.8660254037844386) * (t114 - t109)
-            + (T::from_f64(2.0) * t117 * t120 + T::from_f64(2.0) * t122 * t128
-                + T::from_f64(0.8660254037844386) * t133
-                - T::from_f64(0.8660254037844386) * t135
-                + (k[9] * (t136 + t1 * t137)
-                    + (k[27] * (t115 + (t139 + t141)) + k[28] * t89)
-                    + t91
-                        * (s.thd[0] * (t74 * k[17] + k[14] * (t91 * (t40 * (t0 * t64))))
-                            + (t136 * k[17] + k[13] * t89
-                                + k[16] * (t91 * (t40 * (t69 * t64)))))));
-        let t143 = k[13] * t110;
-        let t144 = T::from_f64(2.0) * t111 * t98 + T::from_f64(2.0) * t101 * t106
-            + T::from_f64(0.5) * t112 - T::from_f64(0.5) * (t109 - t114)
-            + (T::from_f64(2.0) * t132 * t120 + T::from_f64(2.0) * t123 * t128
-                + T::from_f64(0.5) * t133 - T::from_f64(0.5) * t135
-                + (k[30] * (t139 - t141 - t115) + k[28] * t110
-                    + t91
-                        * (t143
-                            + t40
-                                * (t91
-                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t92)
-                                        + (t40 * (-t143 - k[16] * (t91 * (t40 * t65)))
-                                            - k[13] * (t69 * t69 + t73 * t73)))))));
-        let t145 = s.thdd[2] * t8;
-        let t146 = s.thdd[1] * t3;
-        let t147 = s.thdd[0] * t1;
-        let t148 = T::from_f64(2.0) * (k[0] * (t145 - s.thd[2] * t83) + t87) * t98
-            + T::from_f64(2.0) * t113 * t106
-            + (T::from_f64(2.0) * (k[0] * (t146 - s.thd[1] * t77) + t87) * t120
-                + T::from_f64(2.0) * t134 * t128
+                                * (t123 * t121
+                                    + t112
+                                        * (t118 * t118
+                                            + t111
+                                                * (-(T::from_f64(0.8660254037844386) * t110)
+                                                    - T::from_f64(0.5) * t126))))));
+        let t128 = k[0] * t107 + t66;
+        let t129 = t125
+            - t119
+                * (t120
+                    * (k[12] * (t116 * t116 + t117 * t117 + t128 * t128) - t123 * t124));
+        let t130 = s.thdd[0] * t0;
+        let t131 = s.thd[0] * s.thd[0];
+        let t132 = s.thd[2] * s.thd[2];
+        let t133 = t83 + t8 * t132;
+        let t134 = s.thd[1] * s.thd[1];
+        let t135 = t3 * t134;
+        let t136 = T::from_f64(2.0) * t85 * t89 + T::from_f64(2.0) * t92 * t98
+            - T::from_f64(0.8660254037844386) * t104
+            - T::from_f64(0.8660254037844386) * (t106 - t101)
+            + (T::from_f64(2.0) * t110 * t113 + T::from_f64(2.0) * t116 * t122
+                + T::from_f64(0.8660254037844386) * t127
+                - T::from_f64(0.8660254037844386) * t129
+                + (k[9] * (t130 + t1 * t131)
+                    + (k[27] * (t108 + (t133 + t135)) + k[28] * t79)
+                    + t81
+                        * (s.thd[0]
+                            * (s.thd[0] * t1 * k[17]
+                                + k[14] * (t81 * (t38 * (t0 * t57))))
+                            + (t130 * k[17] + k[13] * t79
+                                + k[16] * (t81 * (t38 * (t62 * t57)))))));
+        let t137 = k[13] * t102;
+        let t138 = T::from_f64(2.0) * t103 * t89 + T::from_f64(2.0) * t93 * t98
+            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
+            + (T::from_f64(2.0) * t126 * t113 + T::from_f64(2.0) * t117 * t122
+                + T::from_f64(0.5) * t127 - T::from_f64(0.5) * t129
+                + (k[30] * (t133 - t135 - t108) + k[28] * t102
+                    + t81
+                        * (t137
+                            + t38
+                                * (t81
+                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t69)
+                                        + (t38 * (-t137 - k[16] * (t81 * (t38 * t58)))
+                                            - k[13] * (t63 + t67)))))));
+        let t139 = s.thdd[2] * t8;
+        let t140 = s.thdd[1] * t3;
+        let t141 = s.thdd[0] * t1;
+        let t142 = T::from_f64(2.0) * (k[0] * (t139 - s.thd[2] * t90) + t77) * t89
+            + T::from_f64(2.0) * t105 * t98
+            + (T::from_f64(2.0) * (k[0] * (t140 - s.thd[1] * t114) + t77) * t113
+                + T::from_f64(2.0) * t128 * t122
                 + (k[31]
-                    + k[32] * (t7 * t138 - t145 + t2 * t140 - t146 + t0 * t137 - t147)
-                    + k[28] * t87
-                    + t91
-                        * (s.thd[0] * (k[14] * (t91 * (t40 * (t1 * t64))) - t70 * k[17])
-                            + (t147 * k[17] + k[13] * t87
-                                + k[16] * (t91 * (t40 * (t64 * t73)))))));
-        let t149 = k[33] * t89;
-        let t150 = T::from_f64(0.25) * t40;
-        let t151 = T::from_f64(0.8660254037844386) * t49;
-        let t152 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
-        let t153 = T::from_f64(1.0) / (t40 * (-t150 - t151) + t152);
-        let t154 = k[37] * t49;
-        let t155 = k[29] * t40;
-        let t156 = k[36] * t49;
-        let t157 = t2 * t64;
-        let t158 = k[29] * t110;
-        let t159 = k[26] * t89;
-        let t160 = T::from_f64(1.0) / (t152 + t40 * (t151 - t150));
-        let t161 = t7 * t64;
-        let out_tau1 = t1 * t88 + (s.thdd[0] * k[10] + k[7] * t90)
-            + t91
-                * (t64 * (t40 * (t91 * (s.thd[0] * k[15] + k[14] * t92)))
-                    + (s.thdd[0] * k[18] + k[17] * (t90 + t1 * t87)))
-            - t52 * (t35 * (t66 * t142 + t48 * t144 + t44 * t148))
+                    + k[32] * (t7 * t132 - t139 + t2 * t134 - t140 + t0 * t131 - t141)
+                    + k[28] * t77
+                    + t81
+                        * (s.thd[0]
+                            * (k[14] * (t81 * (t38 * (t1 * t57)))
+                                - s.thd[0] * t0 * k[17])
+                            + (t141 * k[17] + k[13] * t77
+                                + k[16] * (t81 * (t38 * (t57 * t66)))))));
+        let t143 = k[33] * t79;
+        let t144 = T::from_f64(0.25) * t38;
+        let t145 = T::from_f64(0.8660254037844386) * t86;
+        let t146 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
+        let t147 = T::from_f64(1.0) / (t38 * (-t144 - t145) + t146);
+        let t148 = k[37] * t86;
+        let t149 = k[29] * t38;
+        let t150 = k[36] * t86;
+        let t151 = t2 * t57;
+        let t152 = k[29] * t102;
+        let t153 = k[26] * t79;
+        let t154 = T::from_f64(1.0) / (t146 + t38 * (t145 - t144));
+        let t155 = t7 * t57;
+        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
+            + t81
+                * (t57 * (t38 * (t81 * (s.thd[0] * k[15] + k[14] * t69)))
+                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
+            + t47 * (t33 * (t59 * t136 + t46 * t138 + t42 * t142))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t149 + k[34] * t110) + (s.thdd[1] * k[35] + t3 * t88)
-            + t153
-                * (t153
-                    * (t69
+        let out_tau2 = t2 * (t143 + k[34] * t102) + (s.thdd[1] * k[35] + t3 * t78)
+            + t147
+                * (t147
+                    * (t62
                         * (t2
-                            * (t69 * (k[41] * t40 + k[38] * t49)
-                                + t64 * (k[42] * t40 + k[39] * t49))
-                            + (s.thd[1] * (k[40] * t40 + t154)
-                                + t3 * (t73 * (t155 + t156))))
-                        + t64
-                            * (t40 * (s.thd[1] * k[43] + k[44] * t157 + k[26] * t81)
-                                + t49 * (s.thd[1] * k[40] + k[45] * t157 + k[29] * t81)))
-                    + (t2 * (t158 - t159) + (s.thdd[1] * k[18] + k[17] * (t3 * t87))))
-            - t58 * (t35 * (t67 * t142 + t54 * t144 + t71 * t148))
+                            * (t62 * (k[41] * t38 + k[38] * t86)
+                                + t57 * (k[42] * t38 + k[39] * t86))
+                            + (s.thd[1] * (k[40] * t38 + t148)
+                                + t3 * (t66 * (t149 + t150))))
+                        + t57
+                            * (t38 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
+                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
+                    + (t2 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t3 * t77))))
+            + t51 * (t33 * (t60 * t136 + t49 * t138 + t64 * t142))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t149 + k[47] * t110) + (s.thdd[2] * k[35] + t8 * t88)
-            + t160
-                * (t160
-                    * (t69
+        let out_tau3 = t7 * (t143 + k[47] * t102) + (s.thdd[2] * k[35] + t8 * t78)
+            + t154
+                * (t154
+                    * (t62
                         * (t7
-                            * (t69 * (k[44] * t40 + k[38] * t49)
-                                + t64 * (k[42] * t40 + k[48] * t49))
-                            + (s.thd[2] * (t154 + k[49] * t40)
-                                + t8 * (t73 * (t156 - t155))))
-                        + t64
-                            * (t40 * (s.thd[2] * k[43] + k[41] * t161 + k[26] * t85)
-                                + t49 * (s.thd[2] * k[49] + k[45] * t161 - k[29] * t85)))
-                    + (t7 * (-t159 - t158) + (s.thdd[2] * k[18] + k[17] * (t8 * t87))))
-            - t62 * (t35 * (t68 * t142 + t60 * t144 + t72 * t148))
+                            * (t62 * (k[44] * t38 + k[38] * t86)
+                                + t57 * (k[42] * t38 + k[48] * t86))
+                            + (s.thd[2] * (t148 + k[49] * t38)
+                                + t8 * (t66 * (t150 - t149))))
+                        + t57
+                            * (t38 * (s.thd[2] * k[43] + k[41] * t155 + k[26] * t75)
+                                + t86 * (s.thd[2] * k[49] + k[45] * t155 - k[29] * t75)))
+                    + (t7 * (-t153 - t152) + (s.thdd[2] * k[18] + k[17] * (t8 * t77))))
+            + t55 * (t33 * (t61 * t136 + t53 * t138 + t65 * t142))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t21 * t22;
-        let out_height = t33;
-        let out_det_phi_x = -t37;
+        let out_height = t31;
+        let out_det_phi_x = -t35;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -1325,9 +1322,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t49, t40, t51],
-                xd: [t69, t64, t73],
-                xdd: [t89, t110, t87],
+                x: [t86, t38, t43 - t6],
+                xd: [t62, t57, t66],
+                xdd: [t79, t102, t77],
             },
         ))
     }
@@ -1368,251 +1365,250 @@ impl<T: Real> PaperForm<T> {
         let t20 = -(t11 * t18) - t5 * t16;
         let t21 = t20 * t20;
         let t22 = t13 * t13 + t19 * t19 + t21;
-        let t23 = k[11] * (t22 * t22);
-        let t24 = t16 * t16 + t11 * t11 + t9 * t9;
-        let t25 = t18 * t18 + t5 * t5 + t12 * t12;
-        let t26 = t18 * t16 - t5 * t11 + t12 * t9;
-        let t27 = T::from_f64(0.5) * t24 * (t25 - t26);
-        let t28 = T::from_f64(0.5) * t25 * (t24 - t26);
-        let t29 = t18 * t27 + t16 * t28;
-        let t30 = t5 * t27 - t11 * t28;
-        let t31 = t12 * t27 + t9 * t28;
-        let t32 = t29 * t29 + t30 * t30 + t31 * t31;
-        let t33 = t23 - t32;
-        let t34 = (t22 * t33).sqrt() * t20.sign();
-        let t35 = t34 * (T::from_f64(1.0) / (t32 - t23));
-        let t36 = T::from_f64(1.0) / t22;
-        let t37 = t36 * t34;
-        let t38 = t36 * (t29 - t13 * t37);
-        let t39 = t38 - t18;
-        let t40 = t36 * (t30 - t19 * t37);
-        let t41 = t11 + t40;
-        let t42 = t40 - t5;
-        let t43 = t38 - t16;
-        let t44 = t39 * t41 - t42 * t43;
-        let t45 = t36 * (t31 - t20 * t37);
-        let t46 = t45 - t12;
-        let t47 = t45 - t9;
-        let t48 = t46 * t43 - t39 * t47;
-        let t49 = t15 + t38;
-        let t50 = k[20] + k[0] * t49;
-        let t51 = t45 - t6;
-        let t52 = t0 * t50 + k[0] * (t1 * t51);
-        let t53 = s.thd[0] * t52;
-        let t54 = t38 * t47 - t45 * t43;
-        let t55 = k[23] * t40;
-        let t56 = k[25] * t49;
-        let t57 = t55 - k[46] - t56;
-        let t58 = t2 * t57 + k[0] * (t3 * t51);
-        let t59 = s.thd[1] * t58;
-        let t60 = t45 * t39 - t38 * t46;
-        let t61 = k[20] - t55 - t56;
-        let t62 = t7 * t61 + k[0] * (t8 * t51);
-        let t63 = s.thd[2] * t62;
-        let t64 = t35 * (-(t48 * t53) - t54 * t59 - t60 * t63);
-        let t65 = t64 * t64;
-        let t66 = t42 * t47 - t46 * t41;
-        let t67 = t45 * t41 - t40 * t47;
-        let t68 = t40 * t46 - t45 * t42;
-        let t69 = t35 * (-(t66 * t53) - t67 * t59 - t68 * t63);
-        let t70 = s.thd[0] * t0;
-        let t71 = t40 * t43 - t38 * t41;
-        let t72 = t38 * t42 - t40 * t39;
-        let t73 = t35 * (-(t44 * t53) - t71 * t59 - t72 * t63);
-        let t74 = s.thd[0] * t1;
-        let t75 = t1 * t73;
-        let t76 = t65 + t69 * (t70 * k[0] + t69) + t73 * (t74 * k[0] + t73)
-            + (s.thdd[0] * t52
-                + s.thd[0] * (t74 * t50 + t0 * (k[0] * t69) + k[0] * (t75 - t70 * t51)));
-        let t77 = s.thd[1] * t2;
-        let t78 = s.thd[1] * t3;
-        let t79 = k[23] * t64;
-        let t80 = k[25] * t69;
-        let t81 = t3 * t73;
-        let t82 = t69 * (t69 - t77 * k[25]) + t64 * (t77 * k[23] + t64)
-            + t73 * (t78 * k[0] + t73)
-            + (s.thdd[1] * t58
-                + s.thd[1] * (t78 * t57 + t2 * (t79 - t80) + k[0] * (t81 - t77 * t51)));
-        let t83 = s.thd[2] * t7;
-        let t84 = s.thd[2] * t8;
-        let t85 = t8 * t73;
-        let t86 = t69 * (t69 - t83 * k[25]) + t64 * (t64 - t83 * k[23])
-            + t73 * (t84 * k[0] + t73)
-            + (s.thdd[2] * t62
-                + s.thd[2] * (t84 * t61 + t7 * (-t79 - t80) + k[0] * (t85 - t83 * t51)));
-        let t87 = t35 * (-(t44 * t76) - t71 * t82 - t72 * t86);
-        let t88 = k[7] * t87 - k[8];
-        let t89 = t35 * (-(t66 * t76) - t67 * t82 - t68 * t86);
-        let t90 = t0 * t89;
-        let t91 = T::from_f64(1.0) / (k[11] - t40 * t40);
-        let t92 = t75 + t0 * t69;
-        let t93 = s.thdd[2] * t7;
-        let t94 = k[0] * (s.thd[2] * t84 + t93);
-        let t95 = t89 - T::from_f64(0.5) * t94;
-        let t96 = T::from_f64(0.8660254037844386) * (t14 + t49) - T::from_f64(0.5) * t41;
-        let t97 = T::from_f64(1.0) / (k[11] - t96 * t96);
+        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
+        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
+        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
+        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
+        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
+        let t28 = t18 * t26 + t16 * t27;
+        let t29 = t5 * t26 - t11 * t27;
+        let t30 = t12 * t26 + t9 * t27;
+        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = (t22 * t31).sqrt() * t20.sign();
+        let t33 = t32 * (T::from_f64(1.0) / t31);
+        let t34 = T::from_f64(1.0) / t22;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t28 - t13 * t35);
+        let t37 = t36 - t18;
+        let t38 = t34 * (t29 - t19 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t16;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t30 - t20 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = k[0] * (t0 * t36 + t1 * t43);
+        let t48 = s.thd[0] * t47;
+        let t49 = t36 * t45 - t43 * t41;
+        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
+        let t51 = k[0] * (t2 * t50 + t3 * t44);
+        let t52 = s.thd[1] * t51;
+        let t53 = t43 * t37 - t36 * t44;
+        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
+        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t56 = s.thd[2] * t55;
+        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t58 = t57 * t57;
+        let t59 = t40 * t45 - t44 * t39;
+        let t60 = t43 * t39 - t38 * t45;
+        let t61 = t38 * t44 - t43 * t40;
+        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t63 = t62 * t62;
+        let t64 = t38 * t41 - t36 * t39;
+        let t65 = t36 * t40 - t38 * t37;
+        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
+        let t67 = t66 * t66;
+        let t68 = t58 + t63 + t67;
+        let t69 = t1 * t66 + t0 * t62;
+        let t70 = t68
+            + s.thd[0] * k[0]
+                * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t36 - t0 * t43))
+            + s.thdd[0] * t47;
+        let t71 = t3 * t66;
+        let t72 = T::from_f64(0.8660254037844386) * t57;
+        let t73 = T::from_f64(0.5) * t62;
+        let t74 = t68
+            + s.thd[1] * k[0]
+                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
+                    + s.thd[1] * (k[0] + t3 * t50 - t2 * t44)) + s.thdd[1] * t51;
+        let t75 = t8 * t66;
+        let t76 = t68
+            + s.thd[2] * k[0]
+                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
+                    + s.thd[2] * (k[0] + t8 * t54 - t7 * t45)) + s.thdd[2] * t55;
+        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
+        let t78 = k[7] * t77 - k[8];
+        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
+        let t80 = t0 * t79;
+        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
+        let t82 = s.thd[2] * t8;
+        let t83 = s.thdd[2] * t7;
+        let t84 = k[0] * (s.thd[2] * t82 + t83);
+        let t85 = t79 - T::from_f64(0.5) * t84;
+        let t86 = t15 + t36;
+        let t87 = T::from_f64(0.8660254037844386) * (t14 + t86) - T::from_f64(0.5) * t39;
+        let t88 = T::from_f64(1.0) / (k[11] - t87 * t87);
+        let t89 = k[12] * t88;
+        let t90 = s.thd[2] * t7;
+        let t91 = k[0] * t90;
+        let t92 = t62 - T::from_f64(0.5) * t91;
+        let t93 = t57 - T::from_f64(0.8660254037844386) * t91;
+        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
+        let t95 = T::from_f64(2.0) * t87;
+        let t96 = t88 * t88;
+        let t97 = t94 * t95 * t96;
         let t98 = k[12] * t97;
-        let t99 = k[0] * t83;
-        let t100 = t69 - T::from_f64(0.5) * t99;
-        let t101 = t64 - T::from_f64(0.8660254037844386) * t99;
-        let t102 = T::from_f64(0.8660254037844386) * t100 - T::from_f64(0.5) * t101;
-        let t103 = T::from_f64(2.0) * t96;
-        let t104 = t97 * t97;
-        let t105 = t102 * t103 * t104;
-        let t106 = k[12] * t105;
-        let t107 = t96 * t102;
-        let t108 = k[12] * (T::from_f64(2.0) * (t97 * t107));
-        let t109 = t102 * (t97 * t108);
-        let t110 = t35 * (-(t48 * t76) - t54 * t82 - t60 * t86);
-        let t111 = t110 - T::from_f64(0.8660254037844386) * t94;
-        let t112 = t109
-            + t96
-                * (t105 * t108
-                    + t97
+        let t99 = t87 * t94;
+        let t100 = k[12] * (T::from_f64(2.0) * (t88 * t99));
+        let t101 = t94 * (t88 * t100);
+        let t102 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
+        let t103 = t102 - T::from_f64(0.8660254037844386) * t84;
+        let t104 = t101
+            + t87
+                * (t97 * t100
+                    + t88
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t107 * t105
-                                    + t97
-                                        * (t102 * t102
-                                            + t96
-                                                * (T::from_f64(0.8660254037844386) * t95
-                                                    - T::from_f64(0.5) * t111))))));
-        let t113 = k[0] * t84 + t73;
-        let t114 = t103
-            * (t104 * (k[12] * (t100 * t100 + t101 * t101 + t113 * t113) - t107 * t108));
-        let t115 = s.thdd[1] * t2;
-        let t116 = k[0] * (s.thd[1] * t78 + t115);
-        let t117 = t89 - T::from_f64(0.5) * t116;
-        let t118 = -(T::from_f64(0.8660254037844386) * (t17 + t49))
-            - T::from_f64(0.5) * t42;
-        let t119 = T::from_f64(1.0) / (k[11] - t118 * t118);
-        let t120 = k[12] * t119;
-        let t121 = k[0] * t77;
-        let t122 = t69 - T::from_f64(0.5) * t121;
-        let t123 = T::from_f64(0.8660254037844386) * t121 + t64;
-        let t124 = -(T::from_f64(0.8660254037844386) * t122) - T::from_f64(0.5) * t123;
-        let t125 = T::from_f64(2.0) * t118;
-        let t126 = t119 * t119;
-        let t127 = t124 * t125 * t126;
-        let t128 = k[12] * t127;
-        let t129 = t118 * t124;
-        let t130 = k[12] * (T::from_f64(2.0) * (t119 * t129));
-        let t131 = t124 * (t119 * t130);
-        let t132 = T::from_f64(0.8660254037844386) * t116 + t110;
-        let t133 = t131
-            + t118
-                * (t127 * t130
-                    + t119
+                                * (t99 * t97
+                                    + t88
+                                        * (t94 * t94
+                                            + t87
+                                                * (T::from_f64(0.8660254037844386) * t85
+                                                    - T::from_f64(0.5) * t103))))));
+        let t105 = k[0] * t82 + t66;
+        let t106 = t95
+            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
+        let t107 = s.thd[1] * t3;
+        let t108 = s.thdd[1] * t2;
+        let t109 = k[0] * (s.thd[1] * t107 + t108);
+        let t110 = t79 - T::from_f64(0.5) * t109;
+        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t86))
+            - T::from_f64(0.5) * t40;
+        let t112 = T::from_f64(1.0) / (k[11] - t111 * t111);
+        let t113 = k[12] * t112;
+        let t114 = s.thd[1] * t2;
+        let t115 = k[0] * t114;
+        let t116 = t62 - T::from_f64(0.5) * t115;
+        let t117 = T::from_f64(0.8660254037844386) * t115 + t57;
+        let t118 = -(T::from_f64(0.8660254037844386) * t116) - T::from_f64(0.5) * t117;
+        let t119 = T::from_f64(2.0) * t111;
+        let t120 = t112 * t112;
+        let t121 = t118 * t119 * t120;
+        let t122 = k[12] * t121;
+        let t123 = t111 * t118;
+        let t124 = k[12] * (T::from_f64(2.0) * (t112 * t123));
+        let t125 = t118 * (t112 * t124);
+        let t126 = T::from_f64(0.8660254037844386) * t109 + t102;
+        let t127 = t125
+            + t111
+                * (t121 * t124
+                    + t112
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t129 * t127
-                                    + t119
-                                        * (t124 * t124
-                                            + t118
-                                                * (-(T::from_f64(0.8660254037844386) * t117)
-                                                    - T::from_f64(0.5) * t132))))));
-        let t134 = k[0] * t78 + t73;
-        let t135 = t131
-            - t125
-                * (t126
-                    * (k[12] * (t122 * t122 + t123 * t123 + t134 * t134) - t129 * t130));
-        let t136 = s.thdd[0] * t0;
-        let t137 = s.thd[0] * s.thd[0];
-        let t138 = s.thd[2] * s.thd[2];
-        let t139 = t93 + t8 * t138;
-        let t140 = s.thd[1] * s.thd[1];
-        let t141 = t3 * t140;
-        let t142 = T::from_f64(2.0) * t95 * t98 + T::from_f64(2.0) * t100 * t106
-            - T::from_f64(0.8660254037844386) * t112
-            - T::from_f64(0.8660254037844386) * (t114 - t109)
-            + (T::from_f64(2.0) * t117 * t120 + T::from_f64(2.0) * t122 * t128
-                + T::from_f64(0.8660254037844386) * t133
-                - T::from_f64(0.8660254037844386) * t135
-                + (k[9] * (t136 + t1 * t137)
-                    + (k[27] * (t115 + (t139 + t141)) + k[28] * t89)
-                    + t91
-                        * (s.thd[0] * (t74 * k[17] + k[14] * (t91 * (t40 * (t0 * t64))))
-                            + (t136 * k[17] + k[13] * t89
-                                + k[16] * (t91 * (t40 * (t69 * t64))))))) - h_ext[0];
-        let t143 = k[13] * t110;
-        let t144 = T::from_f64(2.0) * t111 * t98 + T::from_f64(2.0) * t101 * t106
-            + T::from_f64(0.5) * t112 - T::from_f64(0.5) * (t109 - t114)
-            + (T::from_f64(2.0) * t132 * t120 + T::from_f64(2.0) * t123 * t128
-                + T::from_f64(0.5) * t133 - T::from_f64(0.5) * t135
-                + (k[30] * (t139 - t141 - t115) + k[28] * t110
-                    + t91
-                        * (t143
-                            + t40
-                                * (t91
-                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t92)
-                                        + (t40 * (-t143 - k[16] * (t91 * (t40 * t65)))
-                                            - k[13] * (t69 * t69 + t73 * t73))))))) - h_ext[1];
-        let t145 = s.thdd[2] * t8;
-        let t146 = s.thdd[1] * t3;
-        let t147 = s.thdd[0] * t1;
-        let t148 = T::from_f64(2.0) * (k[0] * (t145 - s.thd[2] * t83) + t87) * t98
-            + T::from_f64(2.0) * t113 * t106
-            + (T::from_f64(2.0) * (k[0] * (t146 - s.thd[1] * t77) + t87) * t120
-                + T::from_f64(2.0) * t134 * t128
+                                * (t123 * t121
+                                    + t112
+                                        * (t118 * t118
+                                            + t111
+                                                * (-(T::from_f64(0.8660254037844386) * t110)
+                                                    - T::from_f64(0.5) * t126))))));
+        let t128 = k[0] * t107 + t66;
+        let t129 = t125
+            - t119
+                * (t120
+                    * (k[12] * (t116 * t116 + t117 * t117 + t128 * t128) - t123 * t124));
+        let t130 = s.thdd[0] * t0;
+        let t131 = s.thd[0] * s.thd[0];
+        let t132 = s.thd[2] * s.thd[2];
+        let t133 = t83 + t8 * t132;
+        let t134 = s.thd[1] * s.thd[1];
+        let t135 = t3 * t134;
+        let t136 = T::from_f64(2.0) * t85 * t89 + T::from_f64(2.0) * t92 * t98
+            - T::from_f64(0.8660254037844386) * t104
+            - T::from_f64(0.8660254037844386) * (t106 - t101)
+            + (T::from_f64(2.0) * t110 * t113 + T::from_f64(2.0) * t116 * t122
+                + T::from_f64(0.8660254037844386) * t127
+                - T::from_f64(0.8660254037844386) * t129
+                + (k[9] * (t130 + t1 * t131)
+                    + (k[27] * (t108 + (t133 + t135)) + k[28] * t79)
+                    + t81
+                        * (s.thd[0]
+                            * (s.thd[0] * t1 * k[17]
+                                + k[14] * (t81 * (t38 * (t0 * t57))))
+                            + (t130 * k[17] + k[13] * t79
+                                + k[16] * (t81 * (t38 * (t62 * t57))))))) - h_ext[0];
+        let t137 = k[13] * t102;
+        let t138 = T::from_f64(2.0) * t103 * t89 + T::from_f64(2.0) * t93 * t98
+            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
+            + (T::from_f64(2.0) * t126 * t113 + T::from_f64(2.0) * t117 * t122
+                + T::from_f64(0.5) * t127 - T::from_f64(0.5) * t129
+                + (k[30] * (t133 - t135 - t108) + k[28] * t102
+                    + t81
+                        * (t137
+                            + t38
+                                * (t81
+                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t69)
+                                        + (t38 * (-t137 - k[16] * (t81 * (t38 * t58)))
+                                            - k[13] * (t63 + t67))))))) - h_ext[1];
+        let t139 = s.thdd[2] * t8;
+        let t140 = s.thdd[1] * t3;
+        let t141 = s.thdd[0] * t1;
+        let t142 = T::from_f64(2.0) * (k[0] * (t139 - s.thd[2] * t90) + t77) * t89
+            + T::from_f64(2.0) * t105 * t98
+            + (T::from_f64(2.0) * (k[0] * (t140 - s.thd[1] * t114) + t77) * t113
+                + T::from_f64(2.0) * t128 * t122
                 + (k[31]
-                    + k[32] * (t7 * t138 - t145 + t2 * t140 - t146 + t0 * t137 - t147)
-                    + k[28] * t87
-                    + t91
-                        * (s.thd[0] * (k[14] * (t91 * (t40 * (t1 * t64))) - t70 * k[17])
-                            + (t147 * k[17] + k[13] * t87
-                                + k[16] * (t91 * (t40 * (t64 * t73))))))) - h_ext[2];
-        let t149 = k[33] * t89;
-        let t150 = T::from_f64(0.25) * t40;
-        let t151 = T::from_f64(0.8660254037844386) * t49;
-        let t152 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
-        let t153 = T::from_f64(1.0) / (t40 * (-t150 - t151) + t152);
-        let t154 = k[37] * t49;
-        let t155 = k[29] * t40;
-        let t156 = k[36] * t49;
-        let t157 = t2 * t64;
-        let t158 = k[29] * t110;
-        let t159 = k[26] * t89;
-        let t160 = T::from_f64(1.0) / (t152 + t40 * (t151 - t150));
-        let t161 = t7 * t64;
-        let out_tau1 = t1 * t88 + (s.thdd[0] * k[10] + k[7] * t90)
-            + t91
-                * (t64 * (t40 * (t91 * (s.thd[0] * k[15] + k[14] * t92)))
-                    + (s.thdd[0] * k[18] + k[17] * (t90 + t1 * t87)))
-            - t52 * (t35 * (t66 * t142 + t48 * t144 + t44 * t148))
+                    + k[32] * (t7 * t132 - t139 + t2 * t134 - t140 + t0 * t131 - t141)
+                    + k[28] * t77
+                    + t81
+                        * (s.thd[0]
+                            * (k[14] * (t81 * (t38 * (t1 * t57)))
+                                - s.thd[0] * t0 * k[17])
+                            + (t141 * k[17] + k[13] * t77
+                                + k[16] * (t81 * (t38 * (t57 * t66))))))) - h_ext[2];
+        let t143 = k[33] * t79;
+        let t144 = T::from_f64(0.25) * t38;
+        let t145 = T::from_f64(0.8660254037844386) * t86;
+        let t146 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
+        let t147 = T::from_f64(1.0) / (t38 * (-t144 - t145) + t146);
+        let t148 = k[37] * t86;
+        let t149 = k[29] * t38;
+        let t150 = k[36] * t86;
+        let t151 = t2 * t57;
+        let t152 = k[29] * t102;
+        let t153 = k[26] * t79;
+        let t154 = T::from_f64(1.0) / (t146 + t38 * (t145 - t144));
+        let t155 = t7 * t57;
+        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
+            + t81
+                * (t57 * (t38 * (t81 * (s.thd[0] * k[15] + k[14] * t69)))
+                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
+            + t47 * (t33 * (t59 * t136 + t46 * t138 + t42 * t142))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t149 + k[34] * t110) + (s.thdd[1] * k[35] + t3 * t88)
-            + t153
-                * (t153
-                    * (t69
+        let out_tau2 = t2 * (t143 + k[34] * t102) + (s.thdd[1] * k[35] + t3 * t78)
+            + t147
+                * (t147
+                    * (t62
                         * (t2
-                            * (t69 * (k[41] * t40 + k[38] * t49)
-                                + t64 * (k[42] * t40 + k[39] * t49))
-                            + (s.thd[1] * (k[40] * t40 + t154)
-                                + t3 * (t73 * (t155 + t156))))
-                        + t64
-                            * (t40 * (s.thd[1] * k[43] + k[44] * t157 + k[26] * t81)
-                                + t49 * (s.thd[1] * k[40] + k[45] * t157 + k[29] * t81)))
-                    + (t2 * (t158 - t159) + (s.thdd[1] * k[18] + k[17] * (t3 * t87))))
-            - t58 * (t35 * (t67 * t142 + t54 * t144 + t71 * t148))
+                            * (t62 * (k[41] * t38 + k[38] * t86)
+                                + t57 * (k[42] * t38 + k[39] * t86))
+                            + (s.thd[1] * (k[40] * t38 + t148)
+                                + t3 * (t66 * (t149 + t150))))
+                        + t57
+                            * (t38 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
+                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
+                    + (t2 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t3 * t77))))
+            + t51 * (t33 * (t60 * t136 + t49 * t138 + t64 * t142))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t149 + k[47] * t110) + (s.thdd[2] * k[35] + t8 * t88)
-            + t160
-                * (t160
-                    * (t69
+        let out_tau3 = t7 * (t143 + k[47] * t102) + (s.thdd[2] * k[35] + t8 * t78)
+            + t154
+                * (t154
+                    * (t62
                         * (t7
-                            * (t69 * (k[44] * t40 + k[38] * t49)
-                                + t64 * (k[42] * t40 + k[48] * t49))
-                            + (s.thd[2] * (t154 + k[49] * t40)
-                                + t8 * (t73 * (t156 - t155))))
-                        + t64
-                            * (t40 * (s.thd[2] * k[43] + k[41] * t161 + k[26] * t85)
-                                + t49 * (s.thd[2] * k[49] + k[45] * t161 - k[29] * t85)))
-                    + (t7 * (-t159 - t158) + (s.thdd[2] * k[18] + k[17] * (t8 * t87))))
-            - t62 * (t35 * (t68 * t142 + t60 * t144 + t72 * t148))
+                            * (t62 * (k[44] * t38 + k[38] * t86)
+                                + t57 * (k[42] * t38 + k[48] * t86))
+                            + (s.thd[2] * (t148 + k[49] * t38)
+                                + t8 * (t66 * (t150 - t149))))
+                        + t57
+                            * (t38 * (s.thd[2] * k[43] + k[41] * t155 + k[26] * t75)
+                                + t86 * (s.thd[2] * k[49] + k[45] * t155 - k[29] * t75)))
+                    + (t7 * (-t153 - t152) + (s.thdd[2] * k[18] + k[17] * (t8 * t77))))
+            + t55 * (t33 * (t61 * t136 + t53 * t138 + t65 * t142))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t21 * t22;
-        let out_height = t33;
-        let out_det_phi_x = -t37;
+        let out_height = t31;
+        let out_det_phi_x = -t35;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -1688,251 +1684,250 @@ impl<T: Real> PaperForm<T> {
         let t20 = -(t11 * t18) - t5 * t16;
         let t21 = t20 * t20;
         let t22 = t13 * t13 + t19 * t19 + t21;
-        let t23 = k[11] * (t22 * t22);
-        let t24 = t16 * t16 + t11 * t11 + t9 * t9;
-        let t25 = t18 * t18 + t5 * t5 + t12 * t12;
-        let t26 = t18 * t16 - t5 * t11 + t12 * t9;
-        let t27 = T::from_f64(0.5) * t24 * (t25 - t26);
-        let t28 = T::from_f64(0.5) * t25 * (t24 - t26);
-        let t29 = t18 * t27 + t16 * t28;
-        let t30 = t5 * t27 - t11 * t28;
-        let t31 = t12 * t27 + t9 * t28;
-        let t32 = t29 * t29 + t30 * t30 + t31 * t31;
-        let t33 = t23 - t32;
-        let t34 = (t22 * t33).sqrt() * t20.sign();
-        let t35 = t34 * (T::from_f64(1.0) / (t32 - t23));
-        let t36 = T::from_f64(1.0) / t22;
-        let t37 = t36 * t34;
-        let t38 = t36 * (t29 - t13 * t37);
-        let t39 = t38 - t18;
-        let t40 = t36 * (t30 - t19 * t37);
-        let t41 = t11 + t40;
-        let t42 = t40 - t5;
-        let t43 = t38 - t16;
-        let t44 = t39 * t41 - t42 * t43;
-        let t45 = t36 * (t31 - t20 * t37);
-        let t46 = t45 - t12;
-        let t47 = t45 - t9;
-        let t48 = t46 * t43 - t39 * t47;
-        let t49 = t15 + t38;
-        let t50 = k[20] + k[0] * t49;
-        let t51 = t45 - t6;
-        let t52 = t0 * t50 + k[0] * (t1 * t51);
-        let t53 = s.thd[0] * t52;
-        let t54 = t38 * t47 - t45 * t43;
-        let t55 = k[23] * t40;
-        let t56 = k[25] * t49;
-        let t57 = t55 - k[46] - t56;
-        let t58 = t2 * t57 + k[0] * (t3 * t51);
-        let t59 = s.thd[1] * t58;
-        let t60 = t45 * t39 - t38 * t46;
-        let t61 = k[20] - t55 - t56;
-        let t62 = t7 * t61 + k[0] * (t8 * t51);
-        let t63 = s.thd[2] * t62;
-        let t64 = t35 * (-(t48 * t53) - t54 * t59 - t60 * t63);
-        let t65 = t64 * t64;
-        let t66 = t42 * t47 - t46 * t41;
-        let t67 = t45 * t41 - t40 * t47;
-        let t68 = t40 * t46 - t45 * t42;
-        let t69 = t35 * (-(t66 * t53) - t67 * t59 - t68 * t63);
-        let t70 = s.thd[0] * t0;
-        let t71 = t40 * t43 - t38 * t41;
-        let t72 = t38 * t42 - t40 * t39;
-        let t73 = t35 * (-(t44 * t53) - t71 * t59 - t72 * t63);
-        let t74 = s.thd[0] * t1;
-        let t75 = t1 * t73;
-        let t76 = t65 + t69 * (t70 * k[0] + t69) + t73 * (t74 * k[0] + t73)
-            + (s.thdd[0] * t52
-                + s.thd[0] * (t74 * t50 + t0 * (k[0] * t69) + k[0] * (t75 - t70 * t51)));
-        let t77 = s.thd[1] * t2;
-        let t78 = s.thd[1] * t3;
-        let t79 = k[23] * t64;
-        let t80 = k[25] * t69;
-        let t81 = t3 * t73;
-        let t82 = t69 * (t69 - t77 * k[25]) + t64 * (t77 * k[23] + t64)
-            + t73 * (t78 * k[0] + t73)
-            + (s.thdd[1] * t58
-                + s.thd[1] * (t78 * t57 + t2 * (t79 - t80) + k[0] * (t81 - t77 * t51)));
-        let t83 = s.thd[2] * t7;
-        let t84 = s.thd[2] * t8;
-        let t85 = t8 * t73;
-        let t86 = t69 * (t69 - t83 * k[25]) + t64 * (t64 - t83 * k[23])
-            + t73 * (t84 * k[0] + t73)
-            + (s.thdd[2] * t62
-                + s.thd[2] * (t84 * t61 + t7 * (-t79 - t80) + k[0] * (t85 - t83 * t51)));
-        let t87 = t35 * (-(t44 * t76) - t71 * t82 - t72 * t86);
-        let t88 = k[7] * t87 - k[8];
-        let t89 = t35 * (-(t66 * t76) - t67 * t82 - t68 * t86);
-        let t90 = t0 * t89;
-        let t91 = T::from_f64(1.0) / (k[11] - t40 * t40);
-        let t92 = t75 + t0 * t69;
-        let t93 = s.thdd[2] * t7;
-        let t94 = k[0] * (s.thd[2] * t84 + t93);
-        let t95 = t89 - T::from_f64(0.5) * t94;
-        let t96 = T::from_f64(0.8660254037844386) * (t14 + t49) - T::from_f64(0.5) * t41;
-        let t97 = T::from_f64(1.0) / (k[11] - t96 * t96);
+        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
+        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
+        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
+        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
+        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
+        let t28 = t18 * t26 + t16 * t27;
+        let t29 = t5 * t26 - t11 * t27;
+        let t30 = t12 * t26 + t9 * t27;
+        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = (t22 * t31).sqrt() * t20.sign();
+        let t33 = t32 * (T::from_f64(1.0) / t31);
+        let t34 = T::from_f64(1.0) / t22;
+        let t35 = t34 * t32;
+        let t36 = t34 * (t28 - t13 * t35);
+        let t37 = t36 - t18;
+        let t38 = t34 * (t29 - t19 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t16;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t30 - t20 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = k[0] * (t0 * t36 + t1 * t43);
+        let t48 = s.thd[0] * t47;
+        let t49 = t36 * t45 - t43 * t41;
+        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
+        let t51 = k[0] * (t2 * t50 + t3 * t44);
+        let t52 = s.thd[1] * t51;
+        let t53 = t43 * t37 - t36 * t44;
+        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
+        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t56 = s.thd[2] * t55;
+        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t58 = t57 * t57;
+        let t59 = t40 * t45 - t44 * t39;
+        let t60 = t43 * t39 - t38 * t45;
+        let t61 = t38 * t44 - t43 * t40;
+        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t63 = t62 * t62;
+        let t64 = t38 * t41 - t36 * t39;
+        let t65 = t36 * t40 - t38 * t37;
+        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
+        let t67 = t66 * t66;
+        let t68 = t58 + t63 + t67;
+        let t69 = t1 * t66 + t0 * t62;
+        let t70 = t68
+            + s.thd[0] * k[0]
+                * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t36 - t0 * t43))
+            + s.thdd[0] * t47;
+        let t71 = t3 * t66;
+        let t72 = T::from_f64(0.8660254037844386) * t57;
+        let t73 = T::from_f64(0.5) * t62;
+        let t74 = t68
+            + s.thd[1] * k[0]
+                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
+                    + s.thd[1] * (k[0] + t3 * t50 - t2 * t44)) + s.thdd[1] * t51;
+        let t75 = t8 * t66;
+        let t76 = t68
+            + s.thd[2] * k[0]
+                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
+                    + s.thd[2] * (k[0] + t8 * t54 - t7 * t45)) + s.thdd[2] * t55;
+        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
+        let t78 = k[7] * t77 - k[8];
+        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
+        let t80 = t0 * t79;
+        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
+        let t82 = s.thd[2] * t8;
+        let t83 = s.thdd[2] * t7;
+        let t84 = k[0] * (s.thd[2] * t82 + t83);
+        let t85 = t79 - T::from_f64(0.5) * t84;
+        let t86 = t15 + t36;
+        let t87 = T::from_f64(0.8660254037844386) * (t14 + t86) - T::from_f64(0.5) * t39;
+        let t88 = T::from_f64(1.0) / (k[11] - t87 * t87);
+        let t89 = k[12] * t88;
+        let t90 = s.thd[2] * t7;
+        let t91 = k[0] * t90;
+        let t92 = t62 - T::from_f64(0.5) * t91;
+        let t93 = t57 - T::from_f64(0.8660254037844386) * t91;
+        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
+        let t95 = T::from_f64(2.0) * t87;
+        let t96 = t88 * t88;
+        let t97 = t94 * t95 * t96;
         let t98 = k[12] * t97;
-        let t99 = k[0] * t83;
-        let t100 = t69 - T::from_f64(0.5) * t99;
-        let t101 = t64 - T::from_f64(0.8660254037844386) * t99;
-        let t102 = T::from_f64(0.8660254037844386) * t100 - T::from_f64(0.5) * t101;
-        let t103 = T::from_f64(2.0) * t96;
-        let t104 = t97 * t97;
-        let t105 = t102 * t103 * t104;
-        let t106 = k[12] * t105;
-        let t107 = t96 * t102;
-        let t108 = k[12] * (T::from_f64(2.0) * (t97 * t107));
-        let t109 = t102 * (t97 * t108);
-        let t110 = t35 * (-(t48 * t76) - t54 * t82 - t60 * t86);
-        let t111 = t110 - T::from_f64(0.8660254037844386) * t94;
-        let t112 = t109
-            + t96
-                * (t105 * t108
-                    + t97
+        let t99 = t87 * t94;
+        let t100 = k[12] * (T::from_f64(2.0) * (t88 * t99));
+        let t101 = t94 * (t88 * t100);
+        let t102 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
+        let t103 = t102 - T::from_f64(0.8660254037844386) * t84;
+        let t104 = t101
+            + t87
+                * (t97 * t100
+                    + t88
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t107 * t105
-                                    + t97
-                                        * (t102 * t102
-                                            + t96
-                                                * (T::from_f64(0.8660254037844386) * t95
-                                                    - T::from_f64(0.5) * t111))))));
-        let t113 = k[0] * t84 + t73;
-        let t114 = t103
-            * (t104 * (k[12] * (t100 * t100 + t101 * t101 + t113 * t113) - t107 * t108));
-        let t115 = s.thdd[1] * t2;
-        let t116 = k[0] * (s.thd[1] * t78 + t115);
-        let t117 = t89 - T::from_f64(0.5) * t116;
-        let t118 = -(T::from_f64(0.8660254037844386) * (t17 + t49))
-            - T::from_f64(0.5) * t42;
-        let t119 = T::from_f64(1.0) / (k[11] - t118 * t118);
-        let t120 = k[12] * t119;
-        let t121 = k[0] * t77;
-        let t122 = t69 - T::from_f64(0.5) * t121;
-        let t123 = T::from_f64(0.8660254037844386) * t121 + t64;
-        let t124 = -(T::from_f64(0.8660254037844386) * t122) - T::from_f64(0.5) * t123;
-        let t125 = T::from_f64(2.0) * t118;
-        let t126 = t119 * t119;
-        let t127 = t124 * t125 * t126;
-        let t128 = k[12] * t127;
-        let t129 = t118 * t124;
-        let t130 = k[12] * (T::from_f64(2.0) * (t119 * t129));
-        let t131 = t124 * (t119 * t130);
-        let t132 = T::from_f64(0.8660254037844386) * t116 + t110;
-        let t133 = t131
-            + t118
-                * (t127 * t130
-                    + t119
+                                * (t99 * t97
+                                    + t88
+                                        * (t94 * t94
+                                            + t87
+                                                * (T::from_f64(0.8660254037844386) * t85
+                                                    - T::from_f64(0.5) * t103))))));
+        let t105 = k[0] * t82 + t66;
+        let t106 = t95
+            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
+        let t107 = s.thd[1] * t3;
+        let t108 = s.thdd[1] * t2;
+        let t109 = k[0] * (s.thd[1] * t107 + t108);
+        let t110 = t79 - T::from_f64(0.5) * t109;
+        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t86))
+            - T::from_f64(0.5) * t40;
+        let t112 = T::from_f64(1.0) / (k[11] - t111 * t111);
+        let t113 = k[12] * t112;
+        let t114 = s.thd[1] * t2;
+        let t115 = k[0] * t114;
+        let t116 = t62 - T::from_f64(0.5) * t115;
+        let t117 = T::from_f64(0.8660254037844386) * t115 + t57;
+        let t118 = -(T::from_f64(0.8660254037844386) * t116) - T::from_f64(0.5) * t117;
+        let t119 = T::from_f64(2.0) * t111;
+        let t120 = t112 * t112;
+        let t121 = t118 * t119 * t120;
+        let t122 = k[12] * t121;
+        let t123 = t111 * t118;
+        let t124 = k[12] * (T::from_f64(2.0) * (t112 * t123));
+        let t125 = t118 * (t112 * t124);
+        let t126 = T::from_f64(0.8660254037844386) * t109 + t102;
+        let t127 = t125
+            + t111
+                * (t121 * t124
+                    + t112
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t129 * t127
-                                    + t119
-                                        * (t124 * t124
-                                            + t118
-                                                * (-(T::from_f64(0.8660254037844386) * t117)
-                                                    - T::from_f64(0.5) * t132))))));
-        let t134 = k[0] * t78 + t73;
-        let t135 = t131
-            - t125
-                * (t126
-                    * (k[12] * (t122 * t122 + t123 * t123 + t134 * t134) - t129 * t130));
-        let t136 = s.thdd[0] * t0;
-        let t137 = s.thd[0] * s.thd[0];
-        let t138 = s.thd[2] * s.thd[2];
-        let t139 = t93 + t8 * t138;
-        let t140 = s.thd[1] * s.thd[1];
-        let t141 = t3 * t140;
-        let t142 = T::from_f64(2.0) * t95 * t98 + T::from_f64(2.0) * t100 * t106
-            - T::from_f64(0.8660254037844386) * t112
-            - T::from_f64(0.8660254037844386) * (t114 - t109)
-            + (T::from_f64(2.0) * t117 * t120 + T::from_f64(2.0) * t122 * t128
-                + T::from_f64(0.8660254037844386) * t133
-                - T::from_f64(0.8660254037844386) * t135
-                + (k[9] * (t136 + t1 * t137)
-                    + (k[27] * (t115 + (t139 + t141)) + k[28] * t89)
-                    + t91
-                        * (s.thd[0] * (t74 * k[17] + k[14] * (t91 * (t40 * (t0 * t64))))
-                            + (t136 * k[17] + k[13] * t89
-                                + k[16] * (t91 * (t40 * (t69 * t64))))))) - h_ext[0];
-        let t143 = k[13] * t110;
-        let t144 = T::from_f64(2.0) * t111 * t98 + T::from_f64(2.0) * t101 * t106
-            + T::from_f64(0.5) * t112 - T::from_f64(0.5) * (t109 - t114)
-            + (T::from_f64(2.0) * t132 * t120 + T::from_f64(2.0) * t123 * t128
-                + T::from_f64(0.5) * t133 - T::from_f64(0.5) * t135
-                + (k[30] * (t139 - t141 - t115) + k[28] * t110
-                    + t91
-                        * (t143
-                            + t40
-                                * (t91
-                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t92)
-                                        + (t40 * (-t143 - k[16] * (t91 * (t40 * t65)))
-                                            - k[13] * (t69 * t69 + t73 * t73))))))) - h_ext[1];
-        let t145 = s.thdd[2] * t8;
-        let t146 = s.thdd[1] * t3;
-        let t147 = s.thdd[0] * t1;
-        let t148 = T::from_f64(2.0) * (k[0] * (t145 - s.thd[2] * t83) + t87) * t98
-            + T::from_f64(2.0) * t113 * t106
-            + (T::from_f64(2.0) * (k[0] * (t146 - s.thd[1] * t77) + t87) * t120
-                + T::from_f64(2.0) * t134 * t128
+                                * (t123 * t121
+                                    + t112
+                                        * (t118 * t118
+                                            + t111
+                                                * (-(T::from_f64(0.8660254037844386) * t110)
+                                                    - T::from_f64(0.5) * t126))))));
+        let t128 = k[0] * t107 + t66;
+        let t129 = t125
+            - t119
+                * (t120
+                    * (k[12] * (t116 * t116 + t117 * t117 + t128 * t128) - t123 * t124));
+        let t130 = s.thdd[0] * t0;
+        let t131 = s.thd[0] * s.thd[0];
+        let t132 = s.thd[2] * s.thd[2];
+        let t133 = t83 + t8 * t132;
+        let t134 = s.thd[1] * s.thd[1];
+        let t135 = t3 * t134;
+        let t136 = T::from_f64(2.0) * t85 * t89 + T::from_f64(2.0) * t92 * t98
+            - T::from_f64(0.8660254037844386) * t104
+            - T::from_f64(0.8660254037844386) * (t106 - t101)
+            + (T::from_f64(2.0) * t110 * t113 + T::from_f64(2.0) * t116 * t122
+                + T::from_f64(0.8660254037844386) * t127
+                - T::from_f64(0.8660254037844386) * t129
+                + (k[9] * (t130 + t1 * t131)
+                    + (k[27] * (t108 + (t133 + t135)) + k[28] * t79)
+                    + t81
+                        * (s.thd[0]
+                            * (s.thd[0] * t1 * k[17]
+                                + k[14] * (t81 * (t38 * (t0 * t57))))
+                            + (t130 * k[17] + k[13] * t79
+                                + k[16] * (t81 * (t38 * (t62 * t57))))))) - h_ext[0];
+        let t137 = k[13] * t102;
+        let t138 = T::from_f64(2.0) * t103 * t89 + T::from_f64(2.0) * t93 * t98
+            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
+            + (T::from_f64(2.0) * t126 * t113 + T::from_f64(2.0) * t117 * t122
+                + T::from_f64(0.5) * t127 - T::from_f64(0.5) * t129
+                + (k[30] * (t133 - t135 - t108) + k[28] * t102
+                    + t81
+                        * (t137
+                            + t38
+                                * (t81
+                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t69)
+                                        + (t38 * (-t137 - k[16] * (t81 * (t38 * t58)))
+                                            - k[13] * (t63 + t67))))))) - h_ext[1];
+        let t139 = s.thdd[2] * t8;
+        let t140 = s.thdd[1] * t3;
+        let t141 = s.thdd[0] * t1;
+        let t142 = T::from_f64(2.0) * (k[0] * (t139 - s.thd[2] * t90) + t77) * t89
+            + T::from_f64(2.0) * t105 * t98
+            + (T::from_f64(2.0) * (k[0] * (t140 - s.thd[1] * t114) + t77) * t113
+                + T::from_f64(2.0) * t128 * t122
                 + (k[31]
-                    + k[32] * (t7 * t138 - t145 + t2 * t140 - t146 + t0 * t137 - t147)
-                    + k[28] * t87
-                    + t91
-                        * (s.thd[0] * (k[14] * (t91 * (t40 * (t1 * t64))) - t70 * k[17])
-                            + (t147 * k[17] + k[13] * t87
-                                + k[16] * (t91 * (t40 * (t64 * t73))))))) - h_ext[2];
-        let t149 = k[33] * t89;
-        let t150 = T::from_f64(0.25) * t40;
-        let t151 = T::from_f64(0.8660254037844386) * t49;
-        let t152 = k[11] - T::from_f64(0.7499999999999999) * (t49 * t49);
-        let t153 = T::from_f64(1.0) / (t40 * (-t150 - t151) + t152);
-        let t154 = k[37] * t49;
-        let t155 = k[29] * t40;
-        let t156 = k[36] * t49;
-        let t157 = t2 * t64;
-        let t158 = k[29] * t110;
-        let t159 = k[26] * t89;
-        let t160 = T::from_f64(1.0) / (t152 + t40 * (t151 - t150));
-        let t161 = t7 * t64;
-        let out_tau1 = t1 * t88 + (s.thdd[0] * k[10] + k[7] * t90)
-            + t91
-                * (t64 * (t40 * (t91 * (s.thd[0] * k[15] + k[14] * t92)))
-                    + (s.thdd[0] * k[18] + k[17] * (t90 + t1 * t87)))
-            - t52 * (t35 * (t66 * t142 + t48 * t144 + t44 * t148))
+                    + k[32] * (t7 * t132 - t139 + t2 * t134 - t140 + t0 * t131 - t141)
+                    + k[28] * t77
+                    + t81
+                        * (s.thd[0]
+                            * (k[14] * (t81 * (t38 * (t1 * t57)))
+                                - s.thd[0] * t0 * k[17])
+                            + (t141 * k[17] + k[13] * t77
+                                + k[16] * (t81 * (t38 * (t57 * t66))))))) - h_ext[2];
+        let t143 = k[33] * t79;
+        let t144 = T::from_f64(0.25) * t38;
+        let t145 = T::from_f64(0.8660254037844386) * t86;
+        let t146 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
+        let t147 = T::from_f64(1.0) / (t38 * (-t144 - t145) + t146);
+        let t148 = k[37] * t86;
+        let t149 = k[29] * t38;
+        let t150 = k[36] * t86;
+        let t151 = t2 * t57;
+        let t152 = k[29] * t102;
+        let t153 = k[26] * t79;
+        let t154 = T::from_f64(1.0) / (t146 + t38 * (t145 - t144));
+        let t155 = t7 * t57;
+        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
+            + t81
+                * (t57 * (t38 * (t81 * (s.thd[0] * k[15] + k[14] * t69)))
+                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
+            + t47 * (t33 * (t59 * t136 + t46 * t138 + t42 * t142))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t149 + k[34] * t110) + (s.thdd[1] * k[35] + t3 * t88)
-            + t153
-                * (t153
-                    * (t69
+        let out_tau2 = t2 * (t143 + k[34] * t102) + (s.thdd[1] * k[35] + t3 * t78)
+            + t147
+                * (t147
+                    * (t62
                         * (t2
-                            * (t69 * (k[41] * t40 + k[38] * t49)
-                                + t64 * (k[42] * t40 + k[39] * t49))
-                            + (s.thd[1] * (k[40] * t40 + t154)
-                                + t3 * (t73 * (t155 + t156))))
-                        + t64
-                            * (t40 * (s.thd[1] * k[43] + k[44] * t157 + k[26] * t81)
-                                + t49 * (s.thd[1] * k[40] + k[45] * t157 + k[29] * t81)))
-                    + (t2 * (t158 - t159) + (s.thdd[1] * k[18] + k[17] * (t3 * t87))))
-            - t58 * (t35 * (t67 * t142 + t54 * t144 + t71 * t148))
+                            * (t62 * (k[41] * t38 + k[38] * t86)
+                                + t57 * (k[42] * t38 + k[39] * t86))
+                            + (s.thd[1] * (k[40] * t38 + t148)
+                                + t3 * (t66 * (t149 + t150))))
+                        + t57
+                            * (t38 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
+                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
+                    + (t2 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t3 * t77))))
+            + t51 * (t33 * (t60 * t136 + t49 * t138 + t64 * t142))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t149 + k[47] * t110) + (s.thdd[2] * k[35] + t8 * t88)
-            + t160
-                * (t160
-                    * (t69
+        let out_tau3 = t7 * (t143 + k[47] * t102) + (s.thdd[2] * k[35] + t8 * t78)
+            + t154
+                * (t154
+                    * (t62
                         * (t7
-                            * (t69 * (k[44] * t40 + k[38] * t49)
-                                + t64 * (k[42] * t40 + k[48] * t49))
-                            + (s.thd[2] * (t154 + k[49] * t40)
-                                + t8 * (t73 * (t156 - t155))))
-                        + t64
-                            * (t40 * (s.thd[2] * k[43] + k[41] * t161 + k[26] * t85)
-                                + t49 * (s.thd[2] * k[49] + k[45] * t161 - k[29] * t85)))
-                    + (t7 * (-t159 - t158) + (s.thdd[2] * k[18] + k[17] * (t8 * t87))))
-            - t62 * (t35 * (t68 * t142 + t60 * t144 + t72 * t148))
+                            * (t62 * (k[44] * t38 + k[38] * t86)
+                                + t57 * (k[42] * t38 + k[48] * t86))
+                            + (s.thd[2] * (t148 + k[49] * t38)
+                                + t8 * (t66 * (t150 - t149))))
+                        + t57
+                            * (t38 * (s.thd[2] * k[43] + k[41] * t155 + k[26] * t75)
+                                + t86 * (s.thd[2] * k[49] + k[45] * t155 - k[29] * t75)))
+                    + (t7 * (-t153 - t152) + (s.thdd[2] * k[18] + k[17] * (t8 * t77))))
+            + t55 * (t33 * (t61 * t136 + t53 * t138 + t65 * t142))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t21 * t22;
-        let out_height = t33;
-        let out_det_phi_x = -t37;
+        let out_height = t31;
+        let out_det_phi_x = -t35;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -1972,9 +1967,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t49, t40, t51],
-                xd: [t69, t64, t73],
-                xdd: [t89, t110, t87],
+                x: [t86, t38, t43 - t6],
+                xd: [t62, t57, t66],
+                xdd: [t79, t102, t77],
             },
         ))
     }
@@ -2001,23 +1996,21 @@ impl<T: Real> PaperForm<T> {
         let t10 = t9.sqrt();
         let t11 = t5 * (t2 * t7 + t8 * t10);
         let t12 = s.x[2] / t8;
-        let t13 = t5 * (t2 * (t12 * t10) - s.x[2] * t7);
-        let t14 = s.xdd[0] * t13;
-        let t15 = s.x[0] + (k[19] - k[0] * t11);
-        let t16 = s.x[2] + k[0] * t13;
-        let t17 = k[20] + s.x[0] * k[0];
-        let t18 = t17 * t13 + k[0] * (s.x[2] * t11);
-        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t15 + s.xd[2] * t16) / t18;
-        let t20 = t11 * t19;
-        let t21 = s.xd[2] * t11;
-        let t22 = t13 * t19;
-        let t23 = s.xd[1] * s.xd[1];
-        let t24 = (t19 * (s.xd[0] * k[0] * t13 - t17 * t20 + k[0] * (t21 + s.x[2] * t22))
-            - (t23 + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t15 + s.xd[0] * (s.xd[0] - k[0] * t22))
-                + (s.xdd[2] * t16 + s.xd[2] * (s.xd[2] - k[0] * t20)))) / t18;
-        let t25 = T::from_f64(1.0) / (k[11] - t6);
-        let t26 = t21 + s.xd[0] * t13;
+        let t13 = t12 * t10;
+        let t14 = t5 * (t2 * t13 - s.x[2] * t7);
+        let t15 = s.xdd[0] * t14;
+        let t16 = s.x[0] + (k[19] - k[0] * t11);
+        let t17 = s.x[2] + k[0] * t14;
+        let t18 = k[0] * t13;
+        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t16 + s.xd[2] * t17) / t18;
+        let t20 = s.xd[0] * t14 + s.xd[2] * t11;
+        let t21 = s.xd[0] * s.xd[0];
+        let t22 = s.xd[1] * s.xd[1];
+        let t23 = s.xd[2] * s.xd[2];
+        let t24 = t21 + t22 + t23;
+        let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
+            - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
+        let t26 = T::from_f64(1.0) / (k[11] - t6);
         let t27 = s.x[1] * T::from_f64(0.8660254037844386);
         let t28 = s.x[0] * T::from_f64(0.5);
         let t29 = t27 - t28 - k[51];
@@ -2036,214 +2029,210 @@ impl<T: Real> PaperForm<T> {
         let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[55]))) * k[54];
         let t43 = t40 - t42 * t42;
         let t44 = t43.sqrt();
-        let t45 = t41 * (t39 * (t12 * t44) - s.x[2] * t42);
-        let t46 = s.x[2] + k[0] * t45;
-        let t47 = t31 * (t29 * (t12 * t36) - s.x[2] * t34);
-        let t48 = s.x[2] + k[0] * t47;
-        let t49 = t41 * (t39 * t42 + t8 * t44);
-        let t50 = s.x[1] + (k[21] + k[23] * t49);
-        let t51 = t38 * t46 - t48 * t50;
-        let t52 = s.x[0] + (k[24] + k[25] * t49);
-        let t53 = s.x[0] + (k[24] + k[25] * t37);
-        let t54 = t48 * t52 - t53 * t46;
-        let t55 = t53 * t50 - t38 * t52;
-        let t56 = t15 * t51 + s.x[1] * t54 + t16 * t55;
-        let t57 = T::from_f64(1.0) / t56;
-        let t58 = s.x[1] * k[23];
-        let t59 = s.x[0] * k[25];
-        let t60 = k[20] - t58 - t59;
-        let t61 = t60 * t45 + k[0] * (s.x[2] * t49);
-        let t62 = (s.xd[0] * t52 + s.xd[1] * t50 + s.xd[2] * t46) / t61;
-        let t63 = t49 * t62;
-        let t64 = s.xd[1] * k[23];
-        let t65 = s.xd[0] * k[25];
-        let t66 = s.xd[2] * t49;
-        let t67 = t45 * t62;
-        let t68 = (t62 * ((-t64 - t65) * t45 - t60 * t63 + k[0] * (t66 + s.x[2] * t67))
-            - (s.xdd[0] * t52 + s.xd[0] * (s.xd[0] + k[25] * t67)
-                + (s.xdd[1] * t50 + s.xd[1] * (s.xd[1] + k[23] * t67))
-                + (s.xdd[2] * t46 + s.xd[2] * (s.xd[2] - k[0] * t63)))) / t61;
-        let t69 = t45 * t68;
-        let t70 = k[0] * (t62 * t63 + t69);
-        let t71 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t72 = s.x[1] * T::from_f64(0.5);
-        let t73 = t71 - t72;
-        let t74 = T::from_f64(1.0) / (k[11] - t73 * t73);
-        let t75 = k[12] * t74;
-        let t76 = k[0] * t67;
-        let t77 = s.xd[0] + T::from_f64(0.5) * t76;
-        let t78 = s.xd[0] * T::from_f64(0.8660254037844386);
-        let t79 = s.xd[1] * T::from_f64(0.5);
-        let t80 = t78 - t79;
-        let t81 = t73 * t80;
-        let t82 = T::from_f64(2.0) * (t74 * t81);
-        let t83 = t74 * t82;
-        let t84 = k[12] * t83;
-        let t85 = t80 * t84;
-        let t86 = k[12] * t82;
-        let t87 = s.xdd[0] * T::from_f64(0.8660254037844386);
-        let t88 = s.xdd[1] * T::from_f64(0.5);
-        let t89 = t85
-            + t73
-                * (t83 * t86
-                    + t74
+        let t45 = t12 * t44;
+        let t46 = t41 * (t39 * t45 - s.x[2] * t42);
+        let t47 = s.x[2] + k[0] * t46;
+        let t48 = t12 * t36;
+        let t49 = t31 * (t29 * t48 - s.x[2] * t34);
+        let t50 = s.x[2] + k[0] * t49;
+        let t51 = t41 * (t39 * t42 + t8 * t44);
+        let t52 = s.x[1] + (k[21] + k[23] * t51);
+        let t53 = t38 * t47 - t50 * t52;
+        let t54 = s.x[0] + (k[24] + k[25] * t51);
+        let t55 = s.x[0] + (k[24] + k[25] * t37);
+        let t56 = t50 * t54 - t55 * t47;
+        let t57 = t55 * t52 - t38 * t54;
+        let t58 = t16 * t53 + s.x[1] * t56 + t17 * t57;
+        let t59 = T::from_f64(1.0) / t58;
+        let t60 = k[0] * t45;
+        let t61 = (s.xd[0] * t54 + s.xd[1] * t52 + s.xd[2] * t47) / t60;
+        let t62 = t51 * t61;
+        let t63 = s.xd[2] * t51;
+        let t64 = s.xd[0] * T::from_f64(0.5);
+        let t65 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t66 = (k[0] * t61
+            * (T::from_f64(2.0) * (t63 - t46 * (t64 + t65)) - t42 * t61)
+            - (t24 + (s.xdd[0] * t54 + s.xdd[1] * t52 + s.xdd[2] * t47))) / t60;
+        let t67 = t46 * t66;
+        let t68 = k[0] * (t61 * t62 + t67);
+        let t69 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t70 = s.x[1] * T::from_f64(0.5);
+        let t71 = t69 - t70;
+        let t72 = T::from_f64(1.0) / (k[11] - t71 * t71);
+        let t73 = k[12] * t72;
+        let t74 = t46 * t61;
+        let t75 = k[0] * t74;
+        let t76 = s.xd[0] + T::from_f64(0.5) * t75;
+        let t77 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t78 = s.xd[1] * T::from_f64(0.5);
+        let t79 = t77 - t78;
+        let t80 = t71 * t79;
+        let t81 = T::from_f64(2.0) * (t72 * t80);
+        let t82 = t72 * t81;
+        let t83 = k[12] * t82;
+        let t84 = t79 * t83;
+        let t85 = k[12] * t81;
+        let t86 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t87 = s.xdd[1] * T::from_f64(0.5);
+        let t88 = t84
+            + t71
+                * (t82 * t85
+                    + t72
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t81 * t83 + t74 * (t80 * t80 + t73 * (t87 - t88))))));
-        let t90 = s.xd[1] + T::from_f64(0.8660254037844386) * t76;
-        let t91 = s.xd[2] - k[0] * t63;
-        let t92 = T::from_f64(2.0) * t73
-            * (t74 * t74 * (k[12] * (t77 * t77 + t90 * t90 + t91 * t91) - t81 * t86));
-        let t93 = t58 - k[46] - t59;
-        let t94 = t93 * t47 + k[0] * (s.x[2] * t37);
-        let t95 = (s.xd[0] * t53 + s.xd[1] * t38 + s.xd[2] * t48) / t94;
-        let t96 = t37 * t95;
-        let t97 = s.xd[2] * t37;
-        let t98 = t47 * t95;
-        let t99 = (t95 * ((t64 - t65) * t47 - t93 * t96 + k[0] * (t97 + s.x[2] * t98))
-            - (s.xdd[0] * t53 + s.xd[0] * (s.xd[0] + k[25] * t98)
-                + (s.xdd[1] * t38 + s.xd[1] * (s.xd[1] - k[23] * t98))
-                + (s.xdd[2] * t48 + s.xd[2] * (s.xd[2] - k[0] * t96)))) / t94;
-        let t100 = t47 * t99;
-        let t101 = k[0] * (t95 * t96 + t100);
-        let t102 = -t71 - t72;
-        let t103 = T::from_f64(1.0) / (k[11] - t102 * t102);
-        let t104 = k[12] * t103;
-        let t105 = k[0] * t98;
-        let t106 = s.xd[0] + T::from_f64(0.5) * t105;
-        let t107 = -t78 - t79;
-        let t108 = t102 * t107;
-        let t109 = T::from_f64(2.0) * (t103 * t108);
-        let t110 = t103 * t109;
-        let t111 = k[12] * t110;
-        let t112 = t107 * t111;
-        let t113 = k[12] * t109;
-        let t114 = t112
-            + t102
-                * (t110 * t113
-                    + t103
+                                * (t80 * t82 + t72 * (t79 * t79 + t71 * (t86 - t87))))));
+        let t89 = s.xd[1] + T::from_f64(0.8660254037844386) * t75;
+        let t90 = s.xd[2] - k[0] * t62;
+        let t91 = T::from_f64(2.0) * t71
+            * (t72 * t72 * (k[12] * (t76 * t76 + t89 * t89 + t90 * t90) - t80 * t85));
+        let t92 = k[0] * t48;
+        let t93 = (s.xd[0] * t55 + s.xd[1] * t38 + s.xd[2] * t50) / t92;
+        let t94 = t37 * t93;
+        let t95 = s.xd[2] * t37;
+        let t96 = (k[0] * t93
+            * (T::from_f64(2.0) * (t49 * (t65 - t64) + t95) - t34 * t93)
+            - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t38 + s.xdd[2] * t50))) / t92;
+        let t97 = t49 * t96;
+        let t98 = k[0] * (t93 * t94 + t97);
+        let t99 = -t69 - t70;
+        let t100 = T::from_f64(1.0) / (k[11] - t99 * t99);
+        let t101 = k[12] * t100;
+        let t102 = t49 * t93;
+        let t103 = k[0] * t102;
+        let t104 = s.xd[0] + T::from_f64(0.5) * t103;
+        let t105 = -t77 - t78;
+        let t106 = t99 * t105;
+        let t107 = T::from_f64(2.0) * (t100 * t106);
+        let t108 = t100 * t107;
+        let t109 = k[12] * t108;
+        let t110 = t105 * t109;
+        let t111 = k[12] * t107;
+        let t112 = t110
+            + t99
+                * (t108 * t111
+                    + t100
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t108 * t110
-                                    + t103 * (t107 * t107 - t102 * (t87 + t88))))));
-        let t115 = s.xd[1] - T::from_f64(0.8660254037844386) * t105;
-        let t116 = s.xd[2] - k[0] * t96;
-        let t117 = t112
-            - T::from_f64(2.0) * t102
-                * (t103 * t103
-                    * (k[12] * (t106 * t106 + t115 * t115 + t116 * t116) - t108 * t113));
-        let t118 = t62 * t62;
-        let t119 = t69 + t49 * t118;
-        let t120 = t95 * t95;
-        let t121 = t37 * t120;
-        let t122 = t13 * t24;
-        let t123 = t19 * t19;
-        let t124 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t70) * t75
-            + T::from_f64(2.0) * t77 * t84 - T::from_f64(0.8660254037844386) * t89
-            - T::from_f64(0.8660254037844386) * (t92 - t85)
-            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t101) * t104
-                + T::from_f64(2.0) * t106 * t111 + T::from_f64(0.8660254037844386) * t114
-                - T::from_f64(0.8660254037844386) * t117
-                + (s.xdd[0] * k[28] + k[27] * (t100 + (t119 + t121))
-                    + k[9] * (t122 + t11 * t123)
-                    + t25
-                        * (k[16] * (t25 * (s.x[1] * (s.xd[0] * s.xd[1])))
-                            + (s.xdd[0] * k[13] + k[17] * t122)
+                                * (t106 * t108
+                                    + t100 * (t105 * t105 - t99 * (t86 + t87))))));
+        let t113 = s.xd[1] - T::from_f64(0.8660254037844386) * t103;
+        let t114 = s.xd[2] - k[0] * t94;
+        let t115 = t110
+            - T::from_f64(2.0) * t99
+                * (t100 * t100
+                    * (k[12] * (t104 * t104 + t113 * t113 + t114 * t114) - t106 * t111));
+        let t116 = t61 * t61;
+        let t117 = t67 + t51 * t116;
+        let t118 = t93 * t93;
+        let t119 = t37 * t118;
+        let t120 = t14 * t25;
+        let t121 = t19 * t19;
+        let t122 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t68) * t73
+            + T::from_f64(2.0) * t76 * t83 - T::from_f64(0.8660254037844386) * t88
+            - T::from_f64(0.8660254037844386) * (t91 - t84)
+            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t98) * t101
+                + T::from_f64(2.0) * t104 * t109 + T::from_f64(0.8660254037844386) * t112
+                - T::from_f64(0.8660254037844386) * t115
+                + (s.xdd[0] * k[28] + k[27] * (t97 + (t117 + t119))
+                    + k[9] * (t120 + t11 * t121)
+                    + t26
+                        * (k[16] * (t26 * (s.x[1] * (s.xd[0] * s.xd[1])))
+                            + (s.xdd[0] * k[13] + k[17] * t120)
                             - t19
-                                * (k[14] * (t25 * (s.x[1] * (s.xd[1] * t13)))
-                                    - k[17] * t20))));
-        let t125 = s.xdd[1] * k[13];
-        let t126 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t70)
-            * t75 + T::from_f64(2.0) * t90 * t84 + T::from_f64(0.5) * t89
-            - T::from_f64(0.5) * (t85 - t92)
-            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t101)
-                * t104 + T::from_f64(2.0) * t115 * t111 + T::from_f64(0.5) * t114
-                - T::from_f64(0.5) * t117
-                + (s.xdd[1] * k[28] + k[30] * (t119 - t121 - t100)
-                    + t25
-                        * (t125
+                                * (k[14] * (t26 * (s.x[1] * (s.xd[1] * t14)))
+                                    - k[17] * (t11 * t19)))));
+        let t123 = s.xdd[1] * k[13];
+        let t124 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t68)
+            * t73 + T::from_f64(2.0) * t89 * t83 + T::from_f64(0.5) * t88
+            - T::from_f64(0.5) * (t84 - t91)
+            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t98)
+                * t101 + T::from_f64(2.0) * t113 * t109 + T::from_f64(0.5) * t112
+                - T::from_f64(0.5) * t115
+                + (s.xdd[1] * k[28] + k[30] * (t117 - t119 - t97)
+                    + t26
+                        * (t123
                             + s.x[1]
-                                * (t25
-                                    * (s.x[1] * (-t125 - t25 * (s.x[1] * t23) * k[16])
-                                        - k[13] * (s.xd[0] * s.xd[0] + s.xd[2] * s.xd[2])
-                                        - t19 * (k[18] * t19 - k[14] * t26))))));
-        let t127 = t49 * t68;
-        let t128 = t37 * t99;
-        let t129 = t11 * t24;
-        let t130 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t127 - t62 * t67)) * t75
-            + T::from_f64(2.0) * t91 * t84
-            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t128 - t95 * t98)) * t104
-                + T::from_f64(2.0) * t116 * t111
+                                * (t26
+                                    * (s.x[1] * (-t123 - t26 * (s.x[1] * t22) * k[16])
+                                        - k[13] * (t21 + t23)
+                                        - t19 * (k[18] * t19 - k[14] * t20))))));
+        let t125 = t51 * t66;
+        let t126 = t37 * t96;
+        let t127 = t11 * t25;
+        let t128 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t125 - t61 * t74)) * t73
+            + T::from_f64(2.0) * t90 * t83
+            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t126 - t93 * t102)) * t101
+                + T::from_f64(2.0) * t114 * t109
                 + (s.xdd[2] * k[28]
                     + (k[31]
                         + k[32]
-                            * (t45 * t118 - t127 + t47 * t120 - t128 + t13 * t123
-                                - t129))
-                    + t25
-                        * (k[16] * (t25 * (s.x[1] * (s.xd[1] * s.xd[2])))
-                            + (s.xdd[2] * k[13] + k[17] * t129)
+                            * (t46 * t116 - t125 + t49 * t118 - t126 + t14 * t121
+                                - t127))
+                    + t26
+                        * (k[16] * (t26 * (s.x[1] * (s.xd[1] * s.xd[2])))
+                            + (s.xdd[2] * k[13] + k[17] * t127)
                             - t19
-                                * (k[17] * t22
-                                    + k[14] * (t25 * (s.x[1] * (s.xd[1] * t11)))))));
-        let t131 = s.xdd[0] * k[33];
-        let t132 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
-        let t133 = s.x[1] * T::from_f64(0.25);
-        let t134 = T::from_f64(1.0) / (t132 - s.x[1] * (t133 + t71));
-        let t135 = s.x[1] * k[29];
-        let t136 = s.x[0] * k[36];
-        let t137 = s.x[0] * k[37];
-        let t138 = s.xd[1] * t47;
-        let t139 = s.xdd[1] * k[29];
-        let t140 = s.xdd[0] * k[26];
-        let t141 = T::from_f64(1.0) / (t132 + s.x[1] * (t71 - t133));
-        let t142 = s.xd[1] * t45;
-        let out_tau1 = t0 * t11 + (k[7] * t14 + k[10] * t24)
-            + t25
-                * (s.xd[1] * (s.x[1] * (t25 * (k[14] * t26 - k[15] * t19)))
-                    + (k[17] * (t14 + s.xdd[2] * t11) + k[18] * t24))
-            - t18 * (t57 * (t124 * t51 + t126 * t54 + t130 * t55))
+                                * (k[17] * (t14 * t19)
+                                    + k[14] * (t26 * (s.x[1] * (s.xd[1] * t11)))))));
+        let t129 = s.xdd[0] * k[33];
+        let t130 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
+        let t131 = s.x[1] * T::from_f64(0.25);
+        let t132 = T::from_f64(1.0) / (t130 - s.x[1] * (t131 + t69));
+        let t133 = s.x[1] * k[29];
+        let t134 = s.x[0] * k[36];
+        let t135 = s.x[0] * k[37];
+        let t136 = s.xd[1] * t49;
+        let t137 = s.xdd[1] * k[29];
+        let t138 = s.xdd[0] * k[26];
+        let t139 = T::from_f64(1.0) / (t130 + s.x[1] * (t69 - t131));
+        let t140 = s.xd[1] * t46;
+        let out_tau1 = t0 * t11 + (k[7] * t15 + k[10] * t25)
+            + t26
+                * (s.xd[1] * (s.x[1] * (t26 * (k[14] * t20 - k[15] * t19)))
+                    + (k[17] * (t15 + s.xdd[2] * t11) + k[18] * t25))
+            - t18 * (t59 * (t122 * t53 + t124 * t56 + t128 * t57))
             - (k[1] * t19 + k[4] * t19.sign());
-        let out_tau2 = (t131 + s.xdd[1] * k[34]) * t47 + (t0 * t37 + k[35] * t99)
-            + t134
-                * (t134
+        let out_tau2 = (t129 + s.xdd[1] * k[34]) * t49 + (t0 * t37 + k[35] * t96)
+            + t132
+                * (t132
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t47
-                            + (s.xd[2] * (t135 + t136) * t37
-                                - (s.x[1] * k[40] + t137) * t95))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t49
+                            + (s.xd[2] * (t133 + t134) * t37
+                                - (s.x[1] * k[40] + t135) * t93))
                         + s.xd[1]
-                            * (s.x[1] * (k[44] * t138 - k[43] * t95 + k[26] * t97)
-                                + s.x[0] * (k[45] * t138 - k[40] * t95 + k[29] * t97)))
-                    + ((t139 - t140) * t47 + (k[17] * (s.xdd[2] * t37) + k[18] * t99)))
-            - t94
-                * (t57
-                    * (t124 * (t16 * t50 - s.x[1] * t46) + t126 * (t15 * t46 - t16 * t52)
-                        + t130 * (s.x[1] * t52 - t15 * t50)))
-            - (k[2] * t95 + k[5] * t95.sign());
-        let out_tau3 = (t131 + s.xdd[1] * k[47]) * t45 + (t0 * t49 + k[35] * t68)
-            + t141
-                * (t141
+                            * (s.x[1] * (k[44] * t136 - k[43] * t93 + k[26] * t95)
+                                + s.x[0] * (k[45] * t136 - k[40] * t93 + k[29] * t95)))
+                    + ((t137 - t138) * t49 + (k[17] * (s.xdd[2] * t37) + k[18] * t96)))
+            - t92
+                * (t59
+                    * (t122 * (t17 * t52 - s.x[1] * t47) + t124 * (t16 * t47 - t17 * t54)
+                        + t128 * (s.x[1] * t54 - t16 * t52)))
+            - (k[2] * t93 + k[5] * t93.sign());
+        let out_tau3 = (t129 + s.xdd[1] * k[47]) * t46 + (t0 * t51 + k[35] * t66)
+            + t139
+                * (t139
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t45
-                            + (s.xd[2] * (t136 - t135) * t49
-                                - (t137 + s.x[1] * k[49]) * t62))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t46
+                            + (s.xd[2] * (t134 - t133) * t51
+                                - (t135 + s.x[1] * k[49]) * t61))
                         + s.xd[1]
-                            * (s.x[1] * (k[41] * t142 - k[43] * t62 + k[26] * t66)
-                                + s.x[0] * (k[45] * t142 - k[49] * t62 - k[29] * t66)))
-                    + (k[17] * (s.xdd[2] * t49) + k[18] * t68 - (t140 + t139) * t45))
-            - t61
-                * (t57
-                    * (t124 * (s.x[1] * t48 - t16 * t38) + t126 * (t16 * t53 - t15 * t48)
-                        + t130 * (t15 * t38 - s.x[1] * t53)))
-            - (k[3] * t62 + k[6] * t62.sign());
+                            * (s.x[1] * (k[41] * t140 - k[43] * t61 + k[26] * t63)
+                                + s.x[0] * (k[45] * t140 - k[49] * t61 - k[29] * t63)))
+                    + (k[17] * (s.xdd[2] * t51) + k[18] * t66 - (t138 + t137) * t46))
+            - t60
+                * (t59
+                    * (t122 * (s.x[1] * t50 - t17 * t38) + t124 * (t17 * t55 - t16 * t50)
+                        + t128 * (t16 * t38 - s.x[1] * t55)))
+            - (k[3] * t61 + k[6] * t61.sign());
         let out_disc1 = t9;
         let out_disc2 = t35;
         let out_disc3 = t43;
         let out_pivot1 = t18;
-        let out_pivot2 = t94;
-        let out_pivot3 = t61;
-        let out_det_phi_x = t56;
+        let out_pivot2 = t92;
+        let out_pivot3 = t60;
+        let out_det_phi_x = t58;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() {
@@ -2322,23 +2311,21 @@ impl<T: Real> PaperForm<T> {
         let t10 = t9.sqrt();
         let t11 = t5 * (t2 * t7 + t8 * t10);
         let t12 = s.x[2] / t8;
-        let t13 = t5 * (t2 * (t12 * t10) - s.x[2] * t7);
-        let t14 = s.xdd[0] * t13;
-        let t15 = s.x[0] + (k[19] - k[0] * t11);
-        let t16 = s.x[2] + k[0] * t13;
-        let t17 = k[20] + s.x[0] * k[0];
-        let t18 = t17 * t13 + k[0] * (s.x[2] * t11);
-        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t15 + s.xd[2] * t16) / t18;
-        let t20 = t11 * t19;
-        let t21 = s.xd[2] * t11;
-        let t22 = t13 * t19;
-        let t23 = s.xd[1] * s.xd[1];
-        let t24 = (t19 * (s.xd[0] * k[0] * t13 - t17 * t20 + k[0] * (t21 + s.x[2] * t22))
-            - (t23 + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t15 + s.xd[0] * (s.xd[0] - k[0] * t22))
-                + (s.xdd[2] * t16 + s.xd[2] * (s.xd[2] - k[0] * t20)))) / t18;
-        let t25 = T::from_f64(1.0) / (k[11] - t6);
-        let t26 = t21 + s.xd[0] * t13;
+        let t13 = t12 * t10;
+        let t14 = t5 * (t2 * t13 - s.x[2] * t7);
+        let t15 = s.xdd[0] * t14;
+        let t16 = s.x[0] + (k[19] - k[0] * t11);
+        let t17 = s.x[2] + k[0] * t14;
+        let t18 = k[0] * t13;
+        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t16 + s.xd[2] * t17) / t18;
+        let t20 = s.xd[0] * t14 + s.xd[2] * t11;
+        let t21 = s.xd[0] * s.xd[0];
+        let t22 = s.xd[1] * s.xd[1];
+        let t23 = s.xd[2] * s.xd[2];
+        let t24 = t21 + t22 + t23;
+        let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
+            - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
+        let t26 = T::from_f64(1.0) / (k[11] - t6);
         let t27 = s.x[1] * T::from_f64(0.8660254037844386);
         let t28 = s.x[0] * T::from_f64(0.5);
         let t29 = t27 - t28 - k[51];
@@ -2357,214 +2344,210 @@ impl<T: Real> PaperForm<T> {
         let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[55]))) * k[54];
         let t43 = t40 - t42 * t42;
         let t44 = t43.sqrt();
-        let t45 = t41 * (t39 * (t12 * t44) - s.x[2] * t42);
-        let t46 = s.x[2] + k[0] * t45;
-        let t47 = t31 * (t29 * (t12 * t36) - s.x[2] * t34);
-        let t48 = s.x[2] + k[0] * t47;
-        let t49 = t41 * (t39 * t42 + t8 * t44);
-        let t50 = s.x[1] + (k[21] + k[23] * t49);
-        let t51 = t38 * t46 - t48 * t50;
-        let t52 = s.x[0] + (k[24] + k[25] * t49);
-        let t53 = s.x[0] + (k[24] + k[25] * t37);
-        let t54 = t48 * t52 - t53 * t46;
-        let t55 = t53 * t50 - t38 * t52;
-        let t56 = t15 * t51 + s.x[1] * t54 + t16 * t55;
-        let t57 = T::from_f64(1.0) / t56;
-        let t58 = s.x[1] * k[23];
-        let t59 = s.x[0] * k[25];
-        let t60 = k[20] - t58 - t59;
-        let t61 = t60 * t45 + k[0] * (s.x[2] * t49);
-        let t62 = (s.xd[0] * t52 + s.xd[1] * t50 + s.xd[2] * t46) / t61;
-        let t63 = t49 * t62;
-        let t64 = s.xd[1] * k[23];
-        let t65 = s.xd[0] * k[25];
-        let t66 = s.xd[2] * t49;
-        let t67 = t45 * t62;
-        let t68 = (t62 * ((-t64 - t65) * t45 - t60 * t63 + k[0] * (t66 + s.x[2] * t67))
-            - (s.xdd[0] * t52 + s.xd[0] * (s.xd[0] + k[25] * t67)
-                + (s.xdd[1] * t50 + s.xd[1] * (s.xd[1] + k[23] * t67))
-                + (s.xdd[2] * t46 + s.xd[2] * (s.xd[2] - k[0] * t63)))) / t61;
-        let t69 = t45 * t68;
-        let t70 = k[0] * (t62 * t63 + t69);
-        let t71 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t72 = s.x[1] * T::from_f64(0.5);
-        let t73 = t71 - t72;
-        let t74 = T::from_f64(1.0) / (k[11] - t73 * t73);
-        let t75 = k[12] * t74;
-        let t76 = k[0] * t67;
-        let t77 = s.xd[0] + T::from_f64(0.5) * t76;
-        let t78 = s.xd[0] * T::from_f64(0.8660254037844386);
-        let t79 = s.xd[1] * T::from_f64(0.5);
-        let t80 = t78 - t79;
-        let t81 = t73 * t80;
-        let t82 = T::from_f64(2.0) * (t74 * t81);
-        let t83 = t74 * t82;
-        let t84 = k[12] * t83;
-        let t85 = t80 * t84;
-        let t86 = k[12] * t82;
-        let t87 = s.xdd[0] * T::from_f64(0.8660254037844386);
-        let t88 = s.xdd[1] * T::from_f64(0.5);
-        let t89 = t85
-            + t73
-                * (t83 * t86
-                    + t74
+        let t45 = t12 * t44;
+        let t46 = t41 * (t39 * t45 - s.x[2] * t42);
+        let t47 = s.x[2] + k[0] * t46;
+        let t48 = t12 * t36;
+        let t49 = t31 * (t29 * t48 - s.x[2] * t34);
+        let t50 = s.x[2] + k[0] * t49;
+        let t51 = t41 * (t39 * t42 + t8 * t44);
+        let t52 = s.x[1] + (k[21] + k[23] * t51);
+        let t53 = t38 * t47 - t50 * t52;
+        let t54 = s.x[0] + (k[24] + k[25] * t51);
+        let t55 = s.x[0] + (k[24] + k[25] * t37);
+        let t56 = t50 * t54 - t55 * t47;
+        let t57 = t55 * t52 - t38 * t54;
+        let t58 = t16 * t53 + s.x[1] * t56 + t17 * t57;
+        let t59 = T::from_f64(1.0) / t58;
+        let t60 = k[0] * t45;
+        let t61 = (s.xd[0] * t54 + s.xd[1] * t52 + s.xd[2] * t47) / t60;
+        let t62 = t51 * t61;
+        let t63 = s.xd[2] * t51;
+        let t64 = s.xd[0] * T::from_f64(0.5);
+        let t65 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t66 = (k[0] * t61
+            * (T::from_f64(2.0) * (t63 - t46 * (t64 + t65)) - t42 * t61)
+            - (t24 + (s.xdd[0] * t54 + s.xdd[1] * t52 + s.xdd[2] * t47))) / t60;
+        let t67 = t46 * t66;
+        let t68 = k[0] * (t61 * t62 + t67);
+        let t69 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t70 = s.x[1] * T::from_f64(0.5);
+        let t71 = t69 - t70;
+        let t72 = T::from_f64(1.0) / (k[11] - t71 * t71);
+        let t73 = k[12] * t72;
+        let t74 = t46 * t61;
+        let t75 = k[0] * t74;
+        let t76 = s.xd[0] + T::from_f64(0.5) * t75;
+        let t77 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t78 = s.xd[1] * T::from_f64(0.5);
+        let t79 = t77 - t78;
+        let t80 = t71 * t79;
+        let t81 = T::from_f64(2.0) * (t72 * t80);
+        let t82 = t72 * t81;
+        let t83 = k[12] * t82;
+        let t84 = t79 * t83;
+        let t85 = k[12] * t81;
+        let t86 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t87 = s.xdd[1] * T::from_f64(0.5);
+        let t88 = t84
+            + t71
+                * (t82 * t85
+                    + t72
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t81 * t83 + t74 * (t80 * t80 + t73 * (t87 - t88))))));
-        let t90 = s.xd[1] + T::from_f64(0.8660254037844386) * t76;
-        let t91 = s.xd[2] - k[0] * t63;
-        let t92 = T::from_f64(2.0) * t73
-            * (t74 * t74 * (k[12] * (t77 * t77 + t90 * t90 + t91 * t91) - t81 * t86));
-        let t93 = t58 - k[46] - t59;
-        let t94 = t93 * t47 + k[0] * (s.x[2] * t37);
-        let t95 = (s.xd[0] * t53 + s.xd[1] * t38 + s.xd[2] * t48) / t94;
-        let t96 = t37 * t95;
-        let t97 = s.xd[2] * t37;
-        let t98 = t47 * t95;
-        let t99 = (t95 * ((t64 - t65) * t47 - t93 * t96 + k[0] * (t97 + s.x[2] * t98))
-            - (s.xdd[0] * t53 + s.xd[0] * (s.xd[0] + k[25] * t98)
-                + (s.xdd[1] * t38 + s.xd[1] * (s.xd[1] - k[23] * t98))
-                + (s.xdd[2] * t48 + s.xd[2] * (s.xd[2] - k[0] * t96)))) / t94;
-        let t100 = t47 * t99;
-        let t101 = k[0] * (t95 * t96 + t100);
-        let t102 = -t71 - t72;
-        let t103 = T::from_f64(1.0) / (k[11] - t102 * t102);
-        let t104 = k[12] * t103;
-        let t105 = k[0] * t98;
-        let t106 = s.xd[0] + T::from_f64(0.5) * t105;
-        let t107 = -t78 - t79;
-        let t108 = t102 * t107;
-        let t109 = T::from_f64(2.0) * (t103 * t108);
-        let t110 = t103 * t109;
-        let t111 = k[12] * t110;
-        let t112 = t107 * t111;
-        let t113 = k[12] * t109;
-        let t114 = t112
-            + t102
-                * (t110 * t113
-                    + t103
+                                * (t80 * t82 + t72 * (t79 * t79 + t71 * (t86 - t87))))));
+        let t89 = s.xd[1] + T::from_f64(0.8660254037844386) * t75;
+        let t90 = s.xd[2] - k[0] * t62;
+        let t91 = T::from_f64(2.0) * t71
+            * (t72 * t72 * (k[12] * (t76 * t76 + t89 * t89 + t90 * t90) - t80 * t85));
+        let t92 = k[0] * t48;
+        let t93 = (s.xd[0] * t55 + s.xd[1] * t38 + s.xd[2] * t50) / t92;
+        let t94 = t37 * t93;
+        let t95 = s.xd[2] * t37;
+        let t96 = (k[0] * t93
+            * (T::from_f64(2.0) * (t49 * (t65 - t64) + t95) - t34 * t93)
+            - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t38 + s.xdd[2] * t50))) / t92;
+        let t97 = t49 * t96;
+        let t98 = k[0] * (t93 * t94 + t97);
+        let t99 = -t69 - t70;
+        let t100 = T::from_f64(1.0) / (k[11] - t99 * t99);
+        let t101 = k[12] * t100;
+        let t102 = t49 * t93;
+        let t103 = k[0] * t102;
+        let t104 = s.xd[0] + T::from_f64(0.5) * t103;
+        let t105 = -t77 - t78;
+        let t106 = t99 * t105;
+        let t107 = T::from_f64(2.0) * (t100 * t106);
+        let t108 = t100 * t107;
+        let t109 = k[12] * t108;
+        let t110 = t105 * t109;
+        let t111 = k[12] * t107;
+        let t112 = t110
+            + t99
+                * (t108 * t111
+                    + t100
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t108 * t110
-                                    + t103 * (t107 * t107 - t102 * (t87 + t88))))));
-        let t115 = s.xd[1] - T::from_f64(0.8660254037844386) * t105;
-        let t116 = s.xd[2] - k[0] * t96;
-        let t117 = t112
-            - T::from_f64(2.0) * t102
-                * (t103 * t103
-                    * (k[12] * (t106 * t106 + t115 * t115 + t116 * t116) - t108 * t113));
-        let t118 = t62 * t62;
-        let t119 = t69 + t49 * t118;
-        let t120 = t95 * t95;
-        let t121 = t37 * t120;
-        let t122 = t13 * t24;
-        let t123 = t19 * t19;
-        let t124 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t70) * t75
-            + T::from_f64(2.0) * t77 * t84 - T::from_f64(0.8660254037844386) * t89
-            - T::from_f64(0.8660254037844386) * (t92 - t85)
-            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t101) * t104
-                + T::from_f64(2.0) * t106 * t111 + T::from_f64(0.8660254037844386) * t114
-                - T::from_f64(0.8660254037844386) * t117
-                + (s.xdd[0] * k[28] + k[27] * (t100 + (t119 + t121))
-                    + k[9] * (t122 + t11 * t123)
-                    + t25
-                        * (k[16] * (t25 * (s.x[1] * (s.xd[0] * s.xd[1])))
-                            + (s.xdd[0] * k[13] + k[17] * t122)
+                                * (t106 * t108
+                                    + t100 * (t105 * t105 - t99 * (t86 + t87))))));
+        let t113 = s.xd[1] - T::from_f64(0.8660254037844386) * t103;
+        let t114 = s.xd[2] - k[0] * t94;
+        let t115 = t110
+            - T::from_f64(2.0) * t99
+                * (t100 * t100
+                    * (k[12] * (t104 * t104 + t113 * t113 + t114 * t114) - t106 * t111));
+        let t116 = t61 * t61;
+        let t117 = t67 + t51 * t116;
+        let t118 = t93 * t93;
+        let t119 = t37 * t118;
+        let t120 = t14 * t25;
+        let t121 = t19 * t19;
+        let t122 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t68) * t73
+            + T::from_f64(2.0) * t76 * t83 - T::from_f64(0.8660254037844386) * t88
+            - T::from_f64(0.8660254037844386) * (t91 - t84)
+            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t98) * t101
+                + T::from_f64(2.0) * t104 * t109 + T::from_f64(0.8660254037844386) * t112
+                - T::from_f64(0.8660254037844386) * t115
+                + (s.xdd[0] * k[28] + k[27] * (t97 + (t117 + t119))
+                    + k[9] * (t120 + t11 * t121)
+                    + t26
+                        * (k[16] * (t26 * (s.x[1] * (s.xd[0] * s.xd[1])))
+                            + (s.xdd[0] * k[13] + k[17] * t120)
                             - t19
-                                * (k[14] * (t25 * (s.x[1] * (s.xd[1] * t13)))
-                                    - k[17] * t20))));
-        let t125 = s.xdd[1] * k[13];
-        let t126 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t70)
-            * t75 + T::from_f64(2.0) * t90 * t84 + T::from_f64(0.5) * t89
-            - T::from_f64(0.5) * (t85 - t92)
-            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t101)
-                * t104 + T::from_f64(2.0) * t115 * t111 + T::from_f64(0.5) * t114
-                - T::from_f64(0.5) * t117
-                + (s.xdd[1] * k[28] + k[30] * (t119 - t121 - t100)
-                    + t25
-                        * (t125
+                                * (k[14] * (t26 * (s.x[1] * (s.xd[1] * t14)))
+                                    - k[17] * (t11 * t19)))));
+        let t123 = s.xdd[1] * k[13];
+        let t124 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t68)
+            * t73 + T::from_f64(2.0) * t89 * t83 + T::from_f64(0.5) * t88
+            - T::from_f64(0.5) * (t84 - t91)
+            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t98)
+                * t101 + T::from_f64(2.0) * t113 * t109 + T::from_f64(0.5) * t112
+                - T::from_f64(0.5) * t115
+                + (s.xdd[1] * k[28] + k[30] * (t117 - t119 - t97)
+                    + t26
+                        * (t123
                             + s.x[1]
-                                * (t25
-                                    * (s.x[1] * (-t125 - t25 * (s.x[1] * t23) * k[16])
-                                        - k[13] * (s.xd[0] * s.xd[0] + s.xd[2] * s.xd[2])
-                                        - t19 * (k[18] * t19 - k[14] * t26))))));
-        let t127 = t49 * t68;
-        let t128 = t37 * t99;
-        let t129 = t11 * t24;
-        let t130 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t127 - t62 * t67)) * t75
-            + T::from_f64(2.0) * t91 * t84
-            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t128 - t95 * t98)) * t104
-                + T::from_f64(2.0) * t116 * t111
+                                * (t26
+                                    * (s.x[1] * (-t123 - t26 * (s.x[1] * t22) * k[16])
+                                        - k[13] * (t21 + t23)
+                                        - t19 * (k[18] * t19 - k[14] * t20))))));
+        let t125 = t51 * t66;
+        let t126 = t37 * t96;
+        let t127 = t11 * t25;
+        let t128 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t125 - t61 * t74)) * t73
+            + T::from_f64(2.0) * t90 * t83
+            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t126 - t93 * t102)) * t101
+                + T::from_f64(2.0) * t114 * t109
                 + (s.xdd[2] * k[28]
                     + (k[31]
                         + k[32]
-                            * (t45 * t118 - t127 + t47 * t120 - t128 + t13 * t123
-                                - t129))
-                    + t25
-                        * (k[16] * (t25 * (s.x[1] * (s.xd[1] * s.xd[2])))
-                            + (s.xdd[2] * k[13] + k[17] * t129)
+                            * (t46 * t116 - t125 + t49 * t118 - t126 + t14 * t121
+                                - t127))
+                    + t26
+                        * (k[16] * (t26 * (s.x[1] * (s.xd[1] * s.xd[2])))
+                            + (s.xdd[2] * k[13] + k[17] * t127)
                             - t19
-                                * (k[17] * t22
-                                    + k[14] * (t25 * (s.x[1] * (s.xd[1] * t11)))))));
-        let t131 = s.xdd[0] * k[33];
-        let t132 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
-        let t133 = s.x[1] * T::from_f64(0.25);
-        let t134 = T::from_f64(1.0) / (t132 - s.x[1] * (t133 + t71));
-        let t135 = s.x[1] * k[29];
-        let t136 = s.x[0] * k[36];
-        let t137 = s.x[0] * k[37];
-        let t138 = s.xd[1] * t47;
-        let t139 = s.xdd[1] * k[29];
-        let t140 = s.xdd[0] * k[26];
-        let t141 = T::from_f64(1.0) / (t132 + s.x[1] * (t71 - t133));
-        let t142 = s.xd[1] * t45;
-        let out_tau1 = t0 * t11 + (k[7] * t14 + k[10] * t24)
-            + t25
-                * (s.xd[1] * (s.x[1] * (t25 * (k[14] * t26 - k[15] * t19)))
-                    + (k[17] * (t14 + s.xdd[2] * t11) + k[18] * t24))
-            - t18 * (t57 * (t124 * t51 + t126 * t54 + t130 * t55))
+                                * (k[17] * (t14 * t19)
+                                    + k[14] * (t26 * (s.x[1] * (s.xd[1] * t11)))))));
+        let t129 = s.xdd[0] * k[33];
+        let t130 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
+        let t131 = s.x[1] * T::from_f64(0.25);
+        let t132 = T::from_f64(1.0) / (t130 - s.x[1] * (t131 + t69));
+        let t133 = s.x[1] * k[29];
+        let t134 = s.x[0] * k[36];
+        let t135 = s.x[0] * k[37];
+        let t136 = s.xd[1] * t49;
+        let t137 = s.xdd[1] * k[29];
+        let t138 = s.xdd[0] * k[26];
+        let t139 = T::from_f64(1.0) / (t130 + s.x[1] * (t69 - t131));
+        let t140 = s.xd[1] * t46;
+        let out_tau1 = t0 * t11 + (k[7] * t15 + k[10] * t25)
+            + t26
+                * (s.xd[1] * (s.x[1] * (t26 * (k[14] * t20 - k[15] * t19)))
+                    + (k[17] * (t15 + s.xdd[2] * t11) + k[18] * t25))
+            - t18 * (t59 * (t122 * t53 + t124 * t56 + t128 * t57))
             - (k[1] * t19 + k[4] * t19.sign());
-        let out_tau2 = (t131 + s.xdd[1] * k[34]) * t47 + (t0 * t37 + k[35] * t99)
-            + t134
-                * (t134
+        let out_tau2 = (t129 + s.xdd[1] * k[34]) * t49 + (t0 * t37 + k[35] * t96)
+            + t132
+                * (t132
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t47
-                            + (s.xd[2] * (t135 + t136) * t37
-                                - (s.x[1] * k[40] + t137) * t95))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t49
+                            + (s.xd[2] * (t133 + t134) * t37
+                                - (s.x[1] * k[40] + t135) * t93))
                         + s.xd[1]
-                            * (s.x[1] * (k[44] * t138 - k[43] * t95 + k[26] * t97)
-                                + s.x[0] * (k[45] * t138 - k[40] * t95 + k[29] * t97)))
-                    + ((t139 - t140) * t47 + (k[17] * (s.xdd[2] * t37) + k[18] * t99)))
-            - t94
-                * (t57
-                    * (t124 * (t16 * t50 - s.x[1] * t46) + t126 * (t15 * t46 - t16 * t52)
-                        + t130 * (s.x[1] * t52 - t15 * t50)))
-            - (k[2] * t95 + k[5] * t95.sign());
-        let out_tau3 = (t131 + s.xdd[1] * k[47]) * t45 + (t0 * t49 + k[35] * t68)
-            + t141
-                * (t141
+                            * (s.x[1] * (k[44] * t136 - k[43] * t93 + k[26] * t95)
+                                + s.x[0] * (k[45] * t136 - k[40] * t93 + k[29] * t95)))
+                    + ((t137 - t138) * t49 + (k[17] * (s.xdd[2] * t37) + k[18] * t96)))
+            - t92
+                * (t59
+                    * (t122 * (t17 * t52 - s.x[1] * t47) + t124 * (t16 * t47 - t17 * t54)
+                        + t128 * (s.x[1] * t54 - t16 * t52)))
+            - (k[2] * t93 + k[5] * t93.sign());
+        let out_tau3 = (t129 + s.xdd[1] * k[47]) * t46 + (t0 * t51 + k[35] * t66)
+            + t139
+                * (t139
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t45
-                            + (s.xd[2] * (t136 - t135) * t49
-                                - (t137 + s.x[1] * k[49]) * t62))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t46
+                            + (s.xd[2] * (t134 - t133) * t51
+                                - (t135 + s.x[1] * k[49]) * t61))
                         + s.xd[1]
-                            * (s.x[1] * (k[41] * t142 - k[43] * t62 + k[26] * t66)
-                                + s.x[0] * (k[45] * t142 - k[49] * t62 - k[29] * t66)))
-                    + (k[17] * (s.xdd[2] * t49) + k[18] * t68 - (t140 + t139) * t45))
-            - t61
-                * (t57
-                    * (t124 * (s.x[1] * t48 - t16 * t38) + t126 * (t16 * t53 - t15 * t48)
-                        + t130 * (t15 * t38 - s.x[1] * t53)))
-            - (k[3] * t62 + k[6] * t62.sign());
+                            * (s.x[1] * (k[41] * t140 - k[43] * t61 + k[26] * t63)
+                                + s.x[0] * (k[45] * t140 - k[49] * t61 - k[29] * t63)))
+                    + (k[17] * (s.xdd[2] * t51) + k[18] * t66 - (t138 + t137) * t46))
+            - t60
+                * (t59
+                    * (t122 * (s.x[1] * t50 - t17 * t38) + t124 * (t17 * t55 - t16 * t50)
+                        + t128 * (t16 * t38 - s.x[1] * t55)))
+            - (k[3] * t61 + k[6] * t61.sign());
         let out_disc1 = t9;
         let out_disc2 = t35;
         let out_disc3 = t43;
         let out_pivot1 = t18;
-        let out_pivot2 = t94;
-        let out_pivot3 = t61;
-        let out_det_phi_x = t56;
+        let out_pivot2 = t92;
+        let out_pivot3 = t60;
+        let out_det_phi_x = t58;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() {
@@ -2618,9 +2601,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             JointState {
-                th: [t13.atan2(t11), t47.atan2(t37), t45.atan2(t49)],
-                thd: [-t19, -t95, -t62],
-                thdd: [t24, t99, t68],
+                th: [t14.atan2(t11), t49.atan2(t37), t46.atan2(t51)],
+                thd: [-t19, -t93, -t61],
+                thdd: [t25, t96, t66],
             },
         ))
     }
@@ -2651,23 +2634,21 @@ impl<T: Real> PaperForm<T> {
         let t10 = t9.sqrt();
         let t11 = t5 * (t2 * t7 + t8 * t10);
         let t12 = s.x[2] / t8;
-        let t13 = t5 * (t2 * (t12 * t10) - s.x[2] * t7);
-        let t14 = s.xdd[0] * t13;
-        let t15 = s.x[0] + (k[19] - k[0] * t11);
-        let t16 = s.x[2] + k[0] * t13;
-        let t17 = k[20] + s.x[0] * k[0];
-        let t18 = t17 * t13 + k[0] * (s.x[2] * t11);
-        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t15 + s.xd[2] * t16) / t18;
-        let t20 = t11 * t19;
-        let t21 = s.xd[2] * t11;
-        let t22 = t13 * t19;
-        let t23 = s.xd[1] * s.xd[1];
-        let t24 = (t19 * (s.xd[0] * k[0] * t13 - t17 * t20 + k[0] * (t21 + s.x[2] * t22))
-            - (t23 + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t15 + s.xd[0] * (s.xd[0] - k[0] * t22))
-                + (s.xdd[2] * t16 + s.xd[2] * (s.xd[2] - k[0] * t20)))) / t18;
-        let t25 = T::from_f64(1.0) / (k[11] - t6);
-        let t26 = t21 + s.xd[0] * t13;
+        let t13 = t12 * t10;
+        let t14 = t5 * (t2 * t13 - s.x[2] * t7);
+        let t15 = s.xdd[0] * t14;
+        let t16 = s.x[0] + (k[19] - k[0] * t11);
+        let t17 = s.x[2] + k[0] * t14;
+        let t18 = k[0] * t13;
+        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t16 + s.xd[2] * t17) / t18;
+        let t20 = s.xd[0] * t14 + s.xd[2] * t11;
+        let t21 = s.xd[0] * s.xd[0];
+        let t22 = s.xd[1] * s.xd[1];
+        let t23 = s.xd[2] * s.xd[2];
+        let t24 = t21 + t22 + t23;
+        let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
+            - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
+        let t26 = T::from_f64(1.0) / (k[11] - t6);
         let t27 = s.x[1] * T::from_f64(0.8660254037844386);
         let t28 = s.x[0] * T::from_f64(0.5);
         let t29 = t27 - t28 - k[51];
@@ -2686,214 +2667,210 @@ impl<T: Real> PaperForm<T> {
         let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[55]))) * k[54];
         let t43 = t40 - t42 * t42;
         let t44 = t43.sqrt();
-        let t45 = t41 * (t39 * (t12 * t44) - s.x[2] * t42);
-        let t46 = s.x[2] + k[0] * t45;
-        let t47 = t31 * (t29 * (t12 * t36) - s.x[2] * t34);
-        let t48 = s.x[2] + k[0] * t47;
-        let t49 = t41 * (t39 * t42 + t8 * t44);
-        let t50 = s.x[1] + (k[21] + k[23] * t49);
-        let t51 = t38 * t46 - t48 * t50;
-        let t52 = s.x[0] + (k[24] + k[25] * t49);
-        let t53 = s.x[0] + (k[24] + k[25] * t37);
-        let t54 = t48 * t52 - t53 * t46;
-        let t55 = t53 * t50 - t38 * t52;
-        let t56 = t15 * t51 + s.x[1] * t54 + t16 * t55;
-        let t57 = T::from_f64(1.0) / t56;
-        let t58 = s.x[1] * k[23];
-        let t59 = s.x[0] * k[25];
-        let t60 = k[20] - t58 - t59;
-        let t61 = t60 * t45 + k[0] * (s.x[2] * t49);
-        let t62 = (s.xd[0] * t52 + s.xd[1] * t50 + s.xd[2] * t46) / t61;
-        let t63 = t49 * t62;
-        let t64 = s.xd[1] * k[23];
-        let t65 = s.xd[0] * k[25];
-        let t66 = s.xd[2] * t49;
-        let t67 = t45 * t62;
-        let t68 = (t62 * ((-t64 - t65) * t45 - t60 * t63 + k[0] * (t66 + s.x[2] * t67))
-            - (s.xdd[0] * t52 + s.xd[0] * (s.xd[0] + k[25] * t67)
-                + (s.xdd[1] * t50 + s.xd[1] * (s.xd[1] + k[23] * t67))
-                + (s.xdd[2] * t46 + s.xd[2] * (s.xd[2] - k[0] * t63)))) / t61;
-        let t69 = t45 * t68;
-        let t70 = k[0] * (t62 * t63 + t69);
-        let t71 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t72 = s.x[1] * T::from_f64(0.5);
-        let t73 = t71 - t72;
-        let t74 = T::from_f64(1.0) / (k[11] - t73 * t73);
-        let t75 = k[12] * t74;
-        let t76 = k[0] * t67;
-        let t77 = s.xd[0] + T::from_f64(0.5) * t76;
-        let t78 = s.xd[0] * T::from_f64(0.8660254037844386);
-        let t79 = s.xd[1] * T::from_f64(0.5);
-        let t80 = t78 - t79;
-        let t81 = t73 * t80;
-        let t82 = T::from_f64(2.0) * (t74 * t81);
-        let t83 = t74 * t82;
-        let t84 = k[12] * t83;
-        let t85 = t80 * t84;
-        let t86 = k[12] * t82;
-        let t87 = s.xdd[0] * T::from_f64(0.8660254037844386);
-        let t88 = s.xdd[1] * T::from_f64(0.5);
-        let t89 = t85
-            + t73
-                * (t83 * t86
-                    + t74
+        let t45 = t12 * t44;
+        let t46 = t41 * (t39 * t45 - s.x[2] * t42);
+        let t47 = s.x[2] + k[0] * t46;
+        let t48 = t12 * t36;
+        let t49 = t31 * (t29 * t48 - s.x[2] * t34);
+        let t50 = s.x[2] + k[0] * t49;
+        let t51 = t41 * (t39 * t42 + t8 * t44);
+        let t52 = s.x[1] + (k[21] + k[23] * t51);
+        let t53 = t38 * t47 - t50 * t52;
+        let t54 = s.x[0] + (k[24] + k[25] * t51);
+        let t55 = s.x[0] + (k[24] + k[25] * t37);
+        let t56 = t50 * t54 - t55 * t47;
+        let t57 = t55 * t52 - t38 * t54;
+        let t58 = t16 * t53 + s.x[1] * t56 + t17 * t57;
+        let t59 = T::from_f64(1.0) / t58;
+        let t60 = k[0] * t45;
+        let t61 = (s.xd[0] * t54 + s.xd[1] * t52 + s.xd[2] * t47) / t60;
+        let t62 = t51 * t61;
+        let t63 = s.xd[2] * t51;
+        let t64 = s.xd[0] * T::from_f64(0.5);
+        let t65 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t66 = (k[0] * t61
+            * (T::from_f64(2.0) * (t63 - t46 * (t64 + t65)) - t42 * t61)
+            - (t24 + (s.xdd[0] * t54 + s.xdd[1] * t52 + s.xdd[2] * t47))) / t60;
+        let t67 = t46 * t66;
+        let t68 = k[0] * (t61 * t62 + t67);
+        let t69 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t70 = s.x[1] * T::from_f64(0.5);
+        let t71 = t69 - t70;
+        let t72 = T::from_f64(1.0) / (k[11] - t71 * t71);
+        let t73 = k[12] * t72;
+        let t74 = t46 * t61;
+        let t75 = k[0] * t74;
+        let t76 = s.xd[0] + T::from_f64(0.5) * t75;
+        let t77 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t78 = s.xd[1] * T::from_f64(0.5);
+        let t79 = t77 - t78;
+        let t80 = t71 * t79;
+        let t81 = T::from_f64(2.0) * (t72 * t80);
+        let t82 = t72 * t81;
+        let t83 = k[12] * t82;
+        let t84 = t79 * t83;
+        let t85 = k[12] * t81;
+        let t86 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t87 = s.xdd[1] * T::from_f64(0.5);
+        let t88 = t84
+            + t71
+                * (t82 * t85
+                    + t72
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t81 * t83 + t74 * (t80 * t80 + t73 * (t87 - t88))))));
-        let t90 = s.xd[1] + T::from_f64(0.8660254037844386) * t76;
-        let t91 = s.xd[2] - k[0] * t63;
-        let t92 = T::from_f64(2.0) * t73
-            * (t74 * t74 * (k[12] * (t77 * t77 + t90 * t90 + t91 * t91) - t81 * t86));
-        let t93 = t58 - k[46] - t59;
-        let t94 = t93 * t47 + k[0] * (s.x[2] * t37);
-        let t95 = (s.xd[0] * t53 + s.xd[1] * t38 + s.xd[2] * t48) / t94;
-        let t96 = t37 * t95;
-        let t97 = s.xd[2] * t37;
-        let t98 = t47 * t95;
-        let t99 = (t95 * ((t64 - t65) * t47 - t93 * t96 + k[0] * (t97 + s.x[2] * t98))
-            - (s.xdd[0] * t53 + s.xd[0] * (s.xd[0] + k[25] * t98)
-                + (s.xdd[1] * t38 + s.xd[1] * (s.xd[1] - k[23] * t98))
-                + (s.xdd[2] * t48 + s.xd[2] * (s.xd[2] - k[0] * t96)))) / t94;
-        let t100 = t47 * t99;
-        let t101 = k[0] * (t95 * t96 + t100);
-        let t102 = -t71 - t72;
-        let t103 = T::from_f64(1.0) / (k[11] - t102 * t102);
-        let t104 = k[12] * t103;
-        let t105 = k[0] * t98;
-        let t106 = s.xd[0] + T::from_f64(0.5) * t105;
-        let t107 = -t78 - t79;
-        let t108 = t102 * t107;
-        let t109 = T::from_f64(2.0) * (t103 * t108);
-        let t110 = t103 * t109;
-        let t111 = k[12] * t110;
-        let t112 = t107 * t111;
-        let t113 = k[12] * t109;
-        let t114 = t112
-            + t102
-                * (t110 * t113
-                    + t103
+                                * (t80 * t82 + t72 * (t79 * t79 + t71 * (t86 - t87))))));
+        let t89 = s.xd[1] + T::from_f64(0.8660254037844386) * t75;
+        let t90 = s.xd[2] - k[0] * t62;
+        let t91 = T::from_f64(2.0) * t71
+            * (t72 * t72 * (k[12] * (t76 * t76 + t89 * t89 + t90 * t90) - t80 * t85));
+        let t92 = k[0] * t48;
+        let t93 = (s.xd[0] * t55 + s.xd[1] * t38 + s.xd[2] * t50) / t92;
+        let t94 = t37 * t93;
+        let t95 = s.xd[2] * t37;
+        let t96 = (k[0] * t93
+            * (T::from_f64(2.0) * (t49 * (t65 - t64) + t95) - t34 * t93)
+            - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t38 + s.xdd[2] * t50))) / t92;
+        let t97 = t49 * t96;
+        let t98 = k[0] * (t93 * t94 + t97);
+        let t99 = -t69 - t70;
+        let t100 = T::from_f64(1.0) / (k[11] - t99 * t99);
+        let t101 = k[12] * t100;
+        let t102 = t49 * t93;
+        let t103 = k[0] * t102;
+        let t104 = s.xd[0] + T::from_f64(0.5) * t103;
+        let t105 = -t77 - t78;
+        let t106 = t99 * t105;
+        let t107 = T::from_f64(2.0) * (t100 * t106);
+        let t108 = t100 * t107;
+        let t109 = k[12] * t108;
+        let t110 = t105 * t109;
+        let t111 = k[12] * t107;
+        let t112 = t110
+            + t99
+                * (t108 * t111
+                    + t100
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t108 * t110
-                                    + t103 * (t107 * t107 - t102 * (t87 + t88))))));
-        let t115 = s.xd[1] - T::from_f64(0.8660254037844386) * t105;
-        let t116 = s.xd[2] - k[0] * t96;
-        let t117 = t112
-            - T::from_f64(2.0) * t102
-                * (t103 * t103
-                    * (k[12] * (t106 * t106 + t115 * t115 + t116 * t116) - t108 * t113));
-        let t118 = t62 * t62;
-        let t119 = t69 + t49 * t118;
-        let t120 = t95 * t95;
-        let t121 = t37 * t120;
-        let t122 = t13 * t24;
-        let t123 = t19 * t19;
-        let t124 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t70) * t75
-            + T::from_f64(2.0) * t77 * t84 - T::from_f64(0.8660254037844386) * t89
-            - T::from_f64(0.8660254037844386) * (t92 - t85)
-            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t101) * t104
-                + T::from_f64(2.0) * t106 * t111 + T::from_f64(0.8660254037844386) * t114
-                - T::from_f64(0.8660254037844386) * t117
-                + (s.xdd[0] * k[28] + k[27] * (t100 + (t119 + t121))
-                    + k[9] * (t122 + t11 * t123)
-                    + t25
-                        * (k[16] * (t25 * (s.x[1] * (s.xd[0] * s.xd[1])))
-                            + (s.xdd[0] * k[13] + k[17] * t122)
+                                * (t106 * t108
+                                    + t100 * (t105 * t105 - t99 * (t86 + t87))))));
+        let t113 = s.xd[1] - T::from_f64(0.8660254037844386) * t103;
+        let t114 = s.xd[2] - k[0] * t94;
+        let t115 = t110
+            - T::from_f64(2.0) * t99
+                * (t100 * t100
+                    * (k[12] * (t104 * t104 + t113 * t113 + t114 * t114) - t106 * t111));
+        let t116 = t61 * t61;
+        let t117 = t67 + t51 * t116;
+        let t118 = t93 * t93;
+        let t119 = t37 * t118;
+        let t120 = t14 * t25;
+        let t121 = t19 * t19;
+        let t122 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t68) * t73
+            + T::from_f64(2.0) * t76 * t83 - T::from_f64(0.8660254037844386) * t88
+            - T::from_f64(0.8660254037844386) * (t91 - t84)
+            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t98) * t101
+                + T::from_f64(2.0) * t104 * t109 + T::from_f64(0.8660254037844386) * t112
+                - T::from_f64(0.8660254037844386) * t115
+                + (s.xdd[0] * k[28] + k[27] * (t97 + (t117 + t119))
+                    + k[9] * (t120 + t11 * t121)
+                    + t26
+                        * (k[16] * (t26 * (s.x[1] * (s.xd[0] * s.xd[1])))
+                            + (s.xdd[0] * k[13] + k[17] * t120)
                             - t19
-                                * (k[14] * (t25 * (s.x[1] * (s.xd[1] * t13)))
-                                    - k[17] * t20)))) - h_ext[0];
-        let t125 = s.xdd[1] * k[13];
-        let t126 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t70)
-            * t75 + T::from_f64(2.0) * t90 * t84 + T::from_f64(0.5) * t89
-            - T::from_f64(0.5) * (t85 - t92)
-            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t101)
-                * t104 + T::from_f64(2.0) * t115 * t111 + T::from_f64(0.5) * t114
-                - T::from_f64(0.5) * t117
-                + (s.xdd[1] * k[28] + k[30] * (t119 - t121 - t100)
-                    + t25
-                        * (t125
+                                * (k[14] * (t26 * (s.x[1] * (s.xd[1] * t14)))
+                                    - k[17] * (t11 * t19))))) - h_ext[0];
+        let t123 = s.xdd[1] * k[13];
+        let t124 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t68)
+            * t73 + T::from_f64(2.0) * t89 * t83 + T::from_f64(0.5) * t88
+            - T::from_f64(0.5) * (t84 - t91)
+            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t98)
+                * t101 + T::from_f64(2.0) * t113 * t109 + T::from_f64(0.5) * t112
+                - T::from_f64(0.5) * t115
+                + (s.xdd[1] * k[28] + k[30] * (t117 - t119 - t97)
+                    + t26
+                        * (t123
                             + s.x[1]
-                                * (t25
-                                    * (s.x[1] * (-t125 - t25 * (s.x[1] * t23) * k[16])
-                                        - k[13] * (s.xd[0] * s.xd[0] + s.xd[2] * s.xd[2])
-                                        - t19 * (k[18] * t19 - k[14] * t26)))))) - h_ext[1];
-        let t127 = t49 * t68;
-        let t128 = t37 * t99;
-        let t129 = t11 * t24;
-        let t130 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t127 - t62 * t67)) * t75
-            + T::from_f64(2.0) * t91 * t84
-            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t128 - t95 * t98)) * t104
-                + T::from_f64(2.0) * t116 * t111
+                                * (t26
+                                    * (s.x[1] * (-t123 - t26 * (s.x[1] * t22) * k[16])
+                                        - k[13] * (t21 + t23)
+                                        - t19 * (k[18] * t19 - k[14] * t20)))))) - h_ext[1];
+        let t125 = t51 * t66;
+        let t126 = t37 * t96;
+        let t127 = t11 * t25;
+        let t128 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t125 - t61 * t74)) * t73
+            + T::from_f64(2.0) * t90 * t83
+            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t126 - t93 * t102)) * t101
+                + T::from_f64(2.0) * t114 * t109
                 + (s.xdd[2] * k[28]
                     + (k[31]
                         + k[32]
-                            * (t45 * t118 - t127 + t47 * t120 - t128 + t13 * t123
-                                - t129))
-                    + t25
-                        * (k[16] * (t25 * (s.x[1] * (s.xd[1] * s.xd[2])))
-                            + (s.xdd[2] * k[13] + k[17] * t129)
+                            * (t46 * t116 - t125 + t49 * t118 - t126 + t14 * t121
+                                - t127))
+                    + t26
+                        * (k[16] * (t26 * (s.x[1] * (s.xd[1] * s.xd[2])))
+                            + (s.xdd[2] * k[13] + k[17] * t127)
                             - t19
-                                * (k[17] * t22
-                                    + k[14] * (t25 * (s.x[1] * (s.xd[1] * t11))))))) - h_ext[2];
-        let t131 = s.xdd[0] * k[33];
-        let t132 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
-        let t133 = s.x[1] * T::from_f64(0.25);
-        let t134 = T::from_f64(1.0) / (t132 - s.x[1] * (t133 + t71));
-        let t135 = s.x[1] * k[29];
-        let t136 = s.x[0] * k[36];
-        let t137 = s.x[0] * k[37];
-        let t138 = s.xd[1] * t47;
-        let t139 = s.xdd[1] * k[29];
-        let t140 = s.xdd[0] * k[26];
-        let t141 = T::from_f64(1.0) / (t132 + s.x[1] * (t71 - t133));
-        let t142 = s.xd[1] * t45;
-        let out_tau1 = t0 * t11 + (k[7] * t14 + k[10] * t24)
-            + t25
-                * (s.xd[1] * (s.x[1] * (t25 * (k[14] * t26 - k[15] * t19)))
-                    + (k[17] * (t14 + s.xdd[2] * t11) + k[18] * t24))
-            - t18 * (t57 * (t51 * t124 + t54 * t126 + t55 * t130))
+                                * (k[17] * (t14 * t19)
+                                    + k[14] * (t26 * (s.x[1] * (s.xd[1] * t11))))))) - h_ext[2];
+        let t129 = s.xdd[0] * k[33];
+        let t130 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
+        let t131 = s.x[1] * T::from_f64(0.25);
+        let t132 = T::from_f64(1.0) / (t130 - s.x[1] * (t131 + t69));
+        let t133 = s.x[1] * k[29];
+        let t134 = s.x[0] * k[36];
+        let t135 = s.x[0] * k[37];
+        let t136 = s.xd[1] * t49;
+        let t137 = s.xdd[1] * k[29];
+        let t138 = s.xdd[0] * k[26];
+        let t139 = T::from_f64(1.0) / (t130 + s.x[1] * (t69 - t131));
+        let t140 = s.xd[1] * t46;
+        let out_tau1 = t0 * t11 + (k[7] * t15 + k[10] * t25)
+            + t26
+                * (s.xd[1] * (s.x[1] * (t26 * (k[14] * t20 - k[15] * t19)))
+                    + (k[17] * (t15 + s.xdd[2] * t11) + k[18] * t25))
+            - t18 * (t59 * (t53 * t122 + t56 * t124 + t57 * t128))
             - (k[1] * t19 + k[4] * t19.sign());
-        let out_tau2 = (t131 + s.xdd[1] * k[34]) * t47 + (t0 * t37 + k[35] * t99)
-            + t134
-                * (t134
+        let out_tau2 = (t129 + s.xdd[1] * k[34]) * t49 + (t0 * t37 + k[35] * t96)
+            + t132
+                * (t132
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t47
-                            + (s.xd[2] * (t135 + t136) * t37
-                                - (s.x[1] * k[40] + t137) * t95))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t49
+                            + (s.xd[2] * (t133 + t134) * t37
+                                - (s.x[1] * k[40] + t135) * t93))
                         + s.xd[1]
-                            * (s.x[1] * (k[44] * t138 - k[43] * t95 + k[26] * t97)
-                                + s.x[0] * (k[45] * t138 - k[40] * t95 + k[29] * t97)))
-                    + ((t139 - t140) * t47 + (k[17] * (s.xdd[2] * t37) + k[18] * t99)))
-            - t94
-                * (t57
-                    * ((t16 * t50 - s.x[1] * t46) * t124 + (t15 * t46 - t16 * t52) * t126
-                        + (s.x[1] * t52 - t15 * t50) * t130))
-            - (k[2] * t95 + k[5] * t95.sign());
-        let out_tau3 = (t131 + s.xdd[1] * k[47]) * t45 + (t0 * t49 + k[35] * t68)
-            + t141
-                * (t141
+                            * (s.x[1] * (k[44] * t136 - k[43] * t93 + k[26] * t95)
+                                + s.x[0] * (k[45] * t136 - k[40] * t93 + k[29] * t95)))
+                    + ((t137 - t138) * t49 + (k[17] * (s.xdd[2] * t37) + k[18] * t96)))
+            - t92
+                * (t59
+                    * ((t17 * t52 - s.x[1] * t47) * t122 + (t16 * t47 - t17 * t54) * t124
+                        + (s.x[1] * t54 - t16 * t52) * t128))
+            - (k[2] * t93 + k[5] * t93.sign());
+        let out_tau3 = (t129 + s.xdd[1] * k[47]) * t46 + (t0 * t51 + k[35] * t66)
+            + t139
+                * (t139
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t45
-                            + (s.xd[2] * (t136 - t135) * t49
-                                - (t137 + s.x[1] * k[49]) * t62))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t46
+                            + (s.xd[2] * (t134 - t133) * t51
+                                - (t135 + s.x[1] * k[49]) * t61))
                         + s.xd[1]
-                            * (s.x[1] * (k[41] * t142 - k[43] * t62 + k[26] * t66)
-                                + s.x[0] * (k[45] * t142 - k[49] * t62 - k[29] * t66)))
-                    + (k[17] * (s.xdd[2] * t49) + k[18] * t68 - (t140 + t139) * t45))
-            - t61
-                * (t57
-                    * ((s.x[1] * t48 - t16 * t38) * t124 + (t16 * t53 - t15 * t48) * t126
-                        + (t15 * t38 - s.x[1] * t53) * t130))
-            - (k[3] * t62 + k[6] * t62.sign());
+                            * (s.x[1] * (k[41] * t140 - k[43] * t61 + k[26] * t63)
+                                + s.x[0] * (k[45] * t140 - k[49] * t61 - k[29] * t63)))
+                    + (k[17] * (s.xdd[2] * t51) + k[18] * t66 - (t138 + t137) * t46))
+            - t60
+                * (t59
+                    * ((s.x[1] * t50 - t17 * t38) * t122 + (t17 * t55 - t16 * t50) * t124
+                        + (t16 * t38 - s.x[1] * t55) * t128))
+            - (k[3] * t61 + k[6] * t61.sign());
         let out_disc1 = t9;
         let out_disc2 = t35;
         let out_disc3 = t43;
         let out_pivot1 = t18;
-        let out_pivot2 = t94;
-        let out_pivot3 = t61;
-        let out_det_phi_x = t56;
+        let out_pivot2 = t92;
+        let out_pivot3 = t60;
+        let out_det_phi_x = t58;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -3003,23 +2980,21 @@ impl<T: Real> PaperForm<T> {
         let t10 = t9.sqrt();
         let t11 = t5 * (t2 * t7 + t8 * t10);
         let t12 = s.x[2] / t8;
-        let t13 = t5 * (t2 * (t12 * t10) - s.x[2] * t7);
-        let t14 = s.xdd[0] * t13;
-        let t15 = s.x[0] + (k[19] - k[0] * t11);
-        let t16 = s.x[2] + k[0] * t13;
-        let t17 = k[20] + s.x[0] * k[0];
-        let t18 = t17 * t13 + k[0] * (s.x[2] * t11);
-        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t15 + s.xd[2] * t16) / t18;
-        let t20 = t11 * t19;
-        let t21 = s.xd[2] * t11;
-        let t22 = t13 * t19;
-        let t23 = s.xd[1] * s.xd[1];
-        let t24 = (t19 * (s.xd[0] * k[0] * t13 - t17 * t20 + k[0] * (t21 + s.x[2] * t22))
-            - (t23 + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t15 + s.xd[0] * (s.xd[0] - k[0] * t22))
-                + (s.xdd[2] * t16 + s.xd[2] * (s.xd[2] - k[0] * t20)))) / t18;
-        let t25 = T::from_f64(1.0) / (k[11] - t6);
-        let t26 = t21 + s.xd[0] * t13;
+        let t13 = t12 * t10;
+        let t14 = t5 * (t2 * t13 - s.x[2] * t7);
+        let t15 = s.xdd[0] * t14;
+        let t16 = s.x[0] + (k[19] - k[0] * t11);
+        let t17 = s.x[2] + k[0] * t14;
+        let t18 = k[0] * t13;
+        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t16 + s.xd[2] * t17) / t18;
+        let t20 = s.xd[0] * t14 + s.xd[2] * t11;
+        let t21 = s.xd[0] * s.xd[0];
+        let t22 = s.xd[1] * s.xd[1];
+        let t23 = s.xd[2] * s.xd[2];
+        let t24 = t21 + t22 + t23;
+        let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
+            - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
+        let t26 = T::from_f64(1.0) / (k[11] - t6);
         let t27 = s.x[1] * T::from_f64(0.8660254037844386);
         let t28 = s.x[0] * T::from_f64(0.5);
         let t29 = t27 - t28 - k[51];
@@ -3038,214 +3013,210 @@ impl<T: Real> PaperForm<T> {
         let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[55]))) * k[54];
         let t43 = t40 - t42 * t42;
         let t44 = t43.sqrt();
-        let t45 = t41 * (t39 * (t12 * t44) - s.x[2] * t42);
-        let t46 = s.x[2] + k[0] * t45;
-        let t47 = t31 * (t29 * (t12 * t36) - s.x[2] * t34);
-        let t48 = s.x[2] + k[0] * t47;
-        let t49 = t41 * (t39 * t42 + t8 * t44);
-        let t50 = s.x[1] + (k[21] + k[23] * t49);
-        let t51 = t38 * t46 - t48 * t50;
-        let t52 = s.x[0] + (k[24] + k[25] * t49);
-        let t53 = s.x[0] + (k[24] + k[25] * t37);
-        let t54 = t48 * t52 - t53 * t46;
-        let t55 = t53 * t50 - t38 * t52;
-        let t56 = t15 * t51 + s.x[1] * t54 + t16 * t55;
-        let t57 = T::from_f64(1.0) / t56;
-        let t58 = s.x[1] * k[23];
-        let t59 = s.x[0] * k[25];
-        let t60 = k[20] - t58 - t59;
-        let t61 = t60 * t45 + k[0] * (s.x[2] * t49);
-        let t62 = (s.xd[0] * t52 + s.xd[1] * t50 + s.xd[2] * t46) / t61;
-        let t63 = t49 * t62;
-        let t64 = s.xd[1] * k[23];
-        let t65 = s.xd[0] * k[25];
-        let t66 = s.xd[2] * t49;
-        let t67 = t45 * t62;
-        let t68 = (t62 * ((-t64 - t65) * t45 - t60 * t63 + k[0] * (t66 + s.x[2] * t67))
-            - (s.xdd[0] * t52 + s.xd[0] * (s.xd[0] + k[25] * t67)
-                + (s.xdd[1] * t50 + s.xd[1] * (s.xd[1] + k[23] * t67))
-                + (s.xdd[2] * t46 + s.xd[2] * (s.xd[2] - k[0] * t63)))) / t61;
-        let t69 = t45 * t68;
-        let t70 = k[0] * (t62 * t63 + t69);
-        let t71 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t72 = s.x[1] * T::from_f64(0.5);
-        let t73 = t71 - t72;
-        let t74 = T::from_f64(1.0) / (k[11] - t73 * t73);
-        let t75 = k[12] * t74;
-        let t76 = k[0] * t67;
-        let t77 = s.xd[0] + T::from_f64(0.5) * t76;
-        let t78 = s.xd[0] * T::from_f64(0.8660254037844386);
-        let t79 = s.xd[1] * T::from_f64(0.5);
-        let t80 = t78 - t79;
-        let t81 = t73 * t80;
-        let t82 = T::from_f64(2.0) * (t74 * t81);
-        let t83 = t74 * t82;
-        let t84 = k[12] * t83;
-        let t85 = t80 * t84;
-        let t86 = k[12] * t82;
-        let t87 = s.xdd[0] * T::from_f64(0.8660254037844386);
-        let t88 = s.xdd[1] * T::from_f64(0.5);
-        let t89 = t85
-            + t73
-                * (t83 * t86
-                    + t74
+        let t45 = t12 * t44;
+        let t46 = t41 * (t39 * t45 - s.x[2] * t42);
+        let t47 = s.x[2] + k[0] * t46;
+        let t48 = t12 * t36;
+        let t49 = t31 * (t29 * t48 - s.x[2] * t34);
+        let t50 = s.x[2] + k[0] * t49;
+        let t51 = t41 * (t39 * t42 + t8 * t44);
+        let t52 = s.x[1] + (k[21] + k[23] * t51);
+        let t53 = t38 * t47 - t50 * t52;
+        let t54 = s.x[0] + (k[24] + k[25] * t51);
+        let t55 = s.x[0] + (k[24] + k[25] * t37);
+        let t56 = t50 * t54 - t55 * t47;
+        let t57 = t55 * t52 - t38 * t54;
+        let t58 = t16 * t53 + s.x[1] * t56 + t17 * t57;
+        let t59 = T::from_f64(1.0) / t58;
+        let t60 = k[0] * t45;
+        let t61 = (s.xd[0] * t54 + s.xd[1] * t52 + s.xd[2] * t47) / t60;
+        let t62 = t51 * t61;
+        let t63 = s.xd[2] * t51;
+        let t64 = s.xd[0] * T::from_f64(0.5);
+        let t65 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t66 = (k[0] * t61
+            * (T::from_f64(2.0) * (t63 - t46 * (t64 + t65)) - t42 * t61)
+            - (t24 + (s.xdd[0] * t54 + s.xdd[1] * t52 + s.xdd[2] * t47))) / t60;
+        let t67 = t46 * t66;
+        let t68 = k[0] * (t61 * t62 + t67);
+        let t69 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t70 = s.x[1] * T::from_f64(0.5);
+        let t71 = t69 - t70;
+        let t72 = T::from_f64(1.0) / (k[11] - t71 * t71);
+        let t73 = k[12] * t72;
+        let t74 = t46 * t61;
+        let t75 = k[0] * t74;
+        let t76 = s.xd[0] + T::from_f64(0.5) * t75;
+        let t77 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t78 = s.xd[1] * T::from_f64(0.5);
+        let t79 = t77 - t78;
+        let t80 = t71 * t79;
+        let t81 = T::from_f64(2.0) * (t72 * t80);
+        let t82 = t72 * t81;
+        let t83 = k[12] * t82;
+        let t84 = t79 * t83;
+        let t85 = k[12] * t81;
+        let t86 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t87 = s.xdd[1] * T::from_f64(0.5);
+        let t88 = t84
+            + t71
+                * (t82 * t85
+                    + t72
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t81 * t83 + t74 * (t80 * t80 + t73 * (t87 - t88))))));
-        let t90 = s.xd[1] + T::from_f64(0.8660254037844386) * t76;
-        let t91 = s.xd[2] - k[0] * t63;
-        let t92 = T::from_f64(2.0) * t73
-            * (t74 * t74 * (k[12] * (t77 * t77 + t90 * t90 + t91 * t91) - t81 * t86));
-        let t93 = t58 - k[46] - t59;
-        let t94 = t93 * t47 + k[0] * (s.x[2] * t37);
-        let t95 = (s.xd[0] * t53 + s.xd[1] * t38 + s.xd[2] * t48) / t94;
-        let t96 = t37 * t95;
-        let t97 = s.xd[2] * t37;
-        let t98 = t47 * t95;
-        let t99 = (t95 * ((t64 - t65) * t47 - t93 * t96 + k[0] * (t97 + s.x[2] * t98))
-            - (s.xdd[0] * t53 + s.xd[0] * (s.xd[0] + k[25] * t98)
-                + (s.xdd[1] * t38 + s.xd[1] * (s.xd[1] - k[23] * t98))
-                + (s.xdd[2] * t48 + s.xd[2] * (s.xd[2] - k[0] * t96)))) / t94;
-        let t100 = t47 * t99;
-        let t101 = k[0] * (t95 * t96 + t100);
-        let t102 = -t71 - t72;
-        let t103 = T::from_f64(1.0) / (k[11] - t102 * t102);
-        let t104 = k[12] * t103;
-        let t105 = k[0] * t98;
-        let t106 = s.xd[0] + T::from_f64(0.5) * t105;
-        let t107 = -t78 - t79;
-        let t108 = t102 * t107;
-        let t109 = T::from_f64(2.0) * (t103 * t108);
-        let t110 = t103 * t109;
-        let t111 = k[12] * t110;
-        let t112 = t107 * t111;
-        let t113 = k[12] * t109;
-        let t114 = t112
-            + t102
-                * (t110 * t113
-                    + t103
+                                * (t80 * t82 + t72 * (t79 * t79 + t71 * (t86 - t87))))));
+        let t89 = s.xd[1] + T::from_f64(0.8660254037844386) * t75;
+        let t90 = s.xd[2] - k[0] * t62;
+        let t91 = T::from_f64(2.0) * t71
+            * (t72 * t72 * (k[12] * (t76 * t76 + t89 * t89 + t90 * t90) - t80 * t85));
+        let t92 = k[0] * t48;
+        let t93 = (s.xd[0] * t55 + s.xd[1] * t38 + s.xd[2] * t50) / t92;
+        let t94 = t37 * t93;
+        let t95 = s.xd[2] * t37;
+        let t96 = (k[0] * t93
+            * (T::from_f64(2.0) * (t49 * (t65 - t64) + t95) - t34 * t93)
+            - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t38 + s.xdd[2] * t50))) / t92;
+        let t97 = t49 * t96;
+        let t98 = k[0] * (t93 * t94 + t97);
+        let t99 = -t69 - t70;
+        let t100 = T::from_f64(1.0) / (k[11] - t99 * t99);
+        let t101 = k[12] * t100;
+        let t102 = t49 * t93;
+        let t103 = k[0] * t102;
+        let t104 = s.xd[0] + T::from_f64(0.5) * t103;
+        let t105 = -t77 - t78;
+        let t106 = t99 * t105;
+        let t107 = T::from_f64(2.0) * (t100 * t106);
+        let t108 = t100 * t107;
+        let t109 = k[12] * t108;
+        let t110 = t105 * t109;
+        let t111 = k[12] * t107;
+        let t112 = t110
+            + t99
+                * (t108 * t111
+                    + t100
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t108 * t110
-                                    + t103 * (t107 * t107 - t102 * (t87 + t88))))));
-        let t115 = s.xd[1] - T::from_f64(0.8660254037844386) * t105;
-        let t116 = s.xd[2] - k[0] * t96;
-        let t117 = t112
-            - T::from_f64(2.0) * t102
-                * (t103 * t103
-                    * (k[12] * (t106 * t106 + t115 * t115 + t116 * t116) - t108 * t113));
-        let t118 = t62 * t62;
-        let t119 = t69 + t49 * t118;
-        let t120 = t95 * t95;
-        let t121 = t37 * t120;
-        let t122 = t13 * t24;
-        let t123 = t19 * t19;
-        let t124 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t70) * t75
-            + T::from_f64(2.0) * t77 * t84 - T::from_f64(0.8660254037844386) * t89
-            - T::from_f64(0.8660254037844386) * (t92 - t85)
-            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t101) * t104
-                + T::from_f64(2.0) * t106 * t111 + T::from_f64(0.8660254037844386) * t114
-                - T::from_f64(0.8660254037844386) * t117
-                + (s.xdd[0] * k[28] + k[27] * (t100 + (t119 + t121))
-                    + k[9] * (t122 + t11 * t123)
-                    + t25
-                        * (k[16] * (t25 * (s.x[1] * (s.xd[0] * s.xd[1])))
-                            + (s.xdd[0] * k[13] + k[17] * t122)
+                                * (t106 * t108
+                                    + t100 * (t105 * t105 - t99 * (t86 + t87))))));
+        let t113 = s.xd[1] - T::from_f64(0.8660254037844386) * t103;
+        let t114 = s.xd[2] - k[0] * t94;
+        let t115 = t110
+            - T::from_f64(2.0) * t99
+                * (t100 * t100
+                    * (k[12] * (t104 * t104 + t113 * t113 + t114 * t114) - t106 * t111));
+        let t116 = t61 * t61;
+        let t117 = t67 + t51 * t116;
+        let t118 = t93 * t93;
+        let t119 = t37 * t118;
+        let t120 = t14 * t25;
+        let t121 = t19 * t19;
+        let t122 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t68) * t73
+            + T::from_f64(2.0) * t76 * t83 - T::from_f64(0.8660254037844386) * t88
+            - T::from_f64(0.8660254037844386) * (t91 - t84)
+            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t98) * t101
+                + T::from_f64(2.0) * t104 * t109 + T::from_f64(0.8660254037844386) * t112
+                - T::from_f64(0.8660254037844386) * t115
+                + (s.xdd[0] * k[28] + k[27] * (t97 + (t117 + t119))
+                    + k[9] * (t120 + t11 * t121)
+                    + t26
+                        * (k[16] * (t26 * (s.x[1] * (s.xd[0] * s.xd[1])))
+                            + (s.xdd[0] * k[13] + k[17] * t120)
                             - t19
-                                * (k[14] * (t25 * (s.x[1] * (s.xd[1] * t13)))
-                                    - k[17] * t20)))) - h_ext[0];
-        let t125 = s.xdd[1] * k[13];
-        let t126 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t70)
-            * t75 + T::from_f64(2.0) * t90 * t84 + T::from_f64(0.5) * t89
-            - T::from_f64(0.5) * (t85 - t92)
-            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t101)
-                * t104 + T::from_f64(2.0) * t115 * t111 + T::from_f64(0.5) * t114
-                - T::from_f64(0.5) * t117
-                + (s.xdd[1] * k[28] + k[30] * (t119 - t121 - t100)
-                    + t25
-                        * (t125
+                                * (k[14] * (t26 * (s.x[1] * (s.xd[1] * t14)))
+                                    - k[17] * (t11 * t19))))) - h_ext[0];
+        let t123 = s.xdd[1] * k[13];
+        let t124 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t68)
+            * t73 + T::from_f64(2.0) * t89 * t83 + T::from_f64(0.5) * t88
+            - T::from_f64(0.5) * (t84 - t91)
+            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t98)
+                * t101 + T::from_f64(2.0) * t113 * t109 + T::from_f64(0.5) * t112
+                - T::from_f64(0.5) * t115
+                + (s.xdd[1] * k[28] + k[30] * (t117 - t119 - t97)
+                    + t26
+                        * (t123
                             + s.x[1]
-                                * (t25
-                                    * (s.x[1] * (-t125 - t25 * (s.x[1] * t23) * k[16])
-                                        - k[13] * (s.xd[0] * s.xd[0] + s.xd[2] * s.xd[2])
-                                        - t19 * (k[18] * t19 - k[14] * t26)))))) - h_ext[1];
-        let t127 = t49 * t68;
-        let t128 = t37 * t99;
-        let t129 = t11 * t24;
-        let t130 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t127 - t62 * t67)) * t75
-            + T::from_f64(2.0) * t91 * t84
-            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t128 - t95 * t98)) * t104
-                + T::from_f64(2.0) * t116 * t111
+                                * (t26
+                                    * (s.x[1] * (-t123 - t26 * (s.x[1] * t22) * k[16])
+                                        - k[13] * (t21 + t23)
+                                        - t19 * (k[18] * t19 - k[14] * t20)))))) - h_ext[1];
+        let t125 = t51 * t66;
+        let t126 = t37 * t96;
+        let t127 = t11 * t25;
+        let t128 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t125 - t61 * t74)) * t73
+            + T::from_f64(2.0) * t90 * t83
+            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t126 - t93 * t102)) * t101
+                + T::from_f64(2.0) * t114 * t109
                 + (s.xdd[2] * k[28]
                     + (k[31]
                         + k[32]
-                            * (t45 * t118 - t127 + t47 * t120 - t128 + t13 * t123
-                                - t129))
-                    + t25
-                        * (k[16] * (t25 * (s.x[1] * (s.xd[1] * s.xd[2])))
-                            + (s.xdd[2] * k[13] + k[17] * t129)
+                            * (t46 * t116 - t125 + t49 * t118 - t126 + t14 * t121
+                                - t127))
+                    + t26
+                        * (k[16] * (t26 * (s.x[1] * (s.xd[1] * s.xd[2])))
+                            + (s.xdd[2] * k[13] + k[17] * t127)
                             - t19
-                                * (k[17] * t22
-                                    + k[14] * (t25 * (s.x[1] * (s.xd[1] * t11))))))) - h_ext[2];
-        let t131 = s.xdd[0] * k[33];
-        let t132 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
-        let t133 = s.x[1] * T::from_f64(0.25);
-        let t134 = T::from_f64(1.0) / (t132 - s.x[1] * (t133 + t71));
-        let t135 = s.x[1] * k[29];
-        let t136 = s.x[0] * k[36];
-        let t137 = s.x[0] * k[37];
-        let t138 = s.xd[1] * t47;
-        let t139 = s.xdd[1] * k[29];
-        let t140 = s.xdd[0] * k[26];
-        let t141 = T::from_f64(1.0) / (t132 + s.x[1] * (t71 - t133));
-        let t142 = s.xd[1] * t45;
-        let out_tau1 = t0 * t11 + (k[7] * t14 + k[10] * t24)
-            + t25
-                * (s.xd[1] * (s.x[1] * (t25 * (k[14] * t26 - k[15] * t19)))
-                    + (k[17] * (t14 + s.xdd[2] * t11) + k[18] * t24))
-            - t18 * (t57 * (t51 * t124 + t54 * t126 + t55 * t130))
+                                * (k[17] * (t14 * t19)
+                                    + k[14] * (t26 * (s.x[1] * (s.xd[1] * t11))))))) - h_ext[2];
+        let t129 = s.xdd[0] * k[33];
+        let t130 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
+        let t131 = s.x[1] * T::from_f64(0.25);
+        let t132 = T::from_f64(1.0) / (t130 - s.x[1] * (t131 + t69));
+        let t133 = s.x[1] * k[29];
+        let t134 = s.x[0] * k[36];
+        let t135 = s.x[0] * k[37];
+        let t136 = s.xd[1] * t49;
+        let t137 = s.xdd[1] * k[29];
+        let t138 = s.xdd[0] * k[26];
+        let t139 = T::from_f64(1.0) / (t130 + s.x[1] * (t69 - t131));
+        let t140 = s.xd[1] * t46;
+        let out_tau1 = t0 * t11 + (k[7] * t15 + k[10] * t25)
+            + t26
+                * (s.xd[1] * (s.x[1] * (t26 * (k[14] * t20 - k[15] * t19)))
+                    + (k[17] * (t15 + s.xdd[2] * t11) + k[18] * t25))
+            - t18 * (t59 * (t53 * t122 + t56 * t124 + t57 * t128))
             - (k[1] * t19 + k[4] * t19.sign());
-        let out_tau2 = (t131 + s.xdd[1] * k[34]) * t47 + (t0 * t37 + k[35] * t99)
-            + t134
-                * (t134
+        let out_tau2 = (t129 + s.xdd[1] * k[34]) * t49 + (t0 * t37 + k[35] * t96)
+            + t132
+                * (t132
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t47
-                            + (s.xd[2] * (t135 + t136) * t37
-                                - (s.x[1] * k[40] + t137) * t95))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t49
+                            + (s.xd[2] * (t133 + t134) * t37
+                                - (s.x[1] * k[40] + t135) * t93))
                         + s.xd[1]
-                            * (s.x[1] * (k[44] * t138 - k[43] * t95 + k[26] * t97)
-                                + s.x[0] * (k[45] * t138 - k[40] * t95 + k[29] * t97)))
-                    + ((t139 - t140) * t47 + (k[17] * (s.xdd[2] * t37) + k[18] * t99)))
-            - t94
-                * (t57
-                    * ((t16 * t50 - s.x[1] * t46) * t124 + (t15 * t46 - t16 * t52) * t126
-                        + (s.x[1] * t52 - t15 * t50) * t130))
-            - (k[2] * t95 + k[5] * t95.sign());
-        let out_tau3 = (t131 + s.xdd[1] * k[47]) * t45 + (t0 * t49 + k[35] * t68)
-            + t141
-                * (t141
+                            * (s.x[1] * (k[44] * t136 - k[43] * t93 + k[26] * t95)
+                                + s.x[0] * (k[45] * t136 - k[40] * t93 + k[29] * t95)))
+                    + ((t137 - t138) * t49 + (k[17] * (s.xdd[2] * t37) + k[18] * t96)))
+            - t92
+                * (t59
+                    * ((t17 * t52 - s.x[1] * t47) * t122 + (t16 * t47 - t17 * t54) * t124
+                        + (s.x[1] * t54 - t16 * t52) * t128))
+            - (k[2] * t93 + k[5] * t93.sign());
+        let out_tau3 = (t129 + s.xdd[1] * k[47]) * t46 + (t0 * t51 + k[35] * t66)
+            + t139
+                * (t139
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t45
-                            + (s.xd[2] * (t136 - t135) * t49
-                                - (t137 + s.x[1] * k[49]) * t62))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t46
+                            + (s.xd[2] * (t134 - t133) * t51
+                                - (t135 + s.x[1] * k[49]) * t61))
                         + s.xd[1]
-                            * (s.x[1] * (k[41] * t142 - k[43] * t62 + k[26] * t66)
-                                + s.x[0] * (k[45] * t142 - k[49] * t62 - k[29] * t66)))
-                    + (k[17] * (s.xdd[2] * t49) + k[18] * t68 - (t140 + t139) * t45))
-            - t61
-                * (t57
-                    * ((s.x[1] * t48 - t16 * t38) * t124 + (t16 * t53 - t15 * t48) * t126
-                        + (t15 * t38 - s.x[1] * t53) * t130))
-            - (k[3] * t62 + k[6] * t62.sign());
+                            * (s.x[1] * (k[41] * t140 - k[43] * t61 + k[26] * t63)
+                                + s.x[0] * (k[45] * t140 - k[49] * t61 - k[29] * t63)))
+                    + (k[17] * (s.xdd[2] * t51) + k[18] * t66 - (t138 + t137) * t46))
+            - t60
+                * (t59
+                    * ((s.x[1] * t50 - t17 * t38) * t122 + (t17 * t55 - t16 * t50) * t124
+                        + (t16 * t38 - s.x[1] * t55) * t128))
+            - (k[3] * t61 + k[6] * t61.sign());
         let out_disc1 = t9;
         let out_disc2 = t35;
         let out_disc3 = t43;
         let out_pivot1 = t18;
-        let out_pivot2 = t94;
-        let out_pivot3 = t61;
-        let out_det_phi_x = t56;
+        let out_pivot2 = t92;
+        let out_pivot3 = t60;
+        let out_det_phi_x = t58;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -3329,9 +3300,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             JointState {
-                th: [t13.atan2(t11), t47.atan2(t37), t45.atan2(t49)],
-                thd: [-t19, -t95, -t62],
-                thdd: [t24, t99, t68],
+                th: [t14.atan2(t11), t49.atan2(t37), t46.atan2(t51)],
+                thd: [-t19, -t93, -t61],
+                thdd: [t25, t96, t66],
             },
         ))
     }
@@ -3354,138 +3325,149 @@ impl<T: Real> PaperForm<T> {
         let t1 = th[0].cos();
         let t2 = th[1].sin();
         let t3 = th[1].cos();
-        let t4 = k[21] + t3 * k[23];
-        let t5 = th[2].sin();
-        let t6 = th[2].cos();
-        let t7 = k[0] * (t0 - t5);
-        let t8 = k[21] + t6 * k[23];
-        let t9 = k[0] * (t0 - t2);
-        let t10 = t4 * t7 + t8 * t9;
-        let t11 = k[0] * t1;
-        let t12 = k[59] - t11;
-        let t13 = t6 * k[25];
-        let t14 = t12 - t13;
-        let t15 = t3 * k[25];
-        let t16 = t12 - t15;
-        let t17 = t9 * t14 - t16 * t7;
-        let t18 = t8 * t16 + t4 * t14;
-        let t19 = t18 * t18;
-        let t20 = t10 * t10 + t17 * t17 + t19;
-        let t21 = k[11] * (t20 * t20);
-        let t22 = t2 - t5;
-        let t23 = k[53] * (t2 * t5);
-        let t24 = (T::from_f64(0.5) * (t14 * t14 + t8 * t8)
-            + T::from_f64(0.5) * (t7 * t7))
-            * (t3 * (k[60] + (t1 + t6) * k[61])
-                + (t0 * (t22 * k[62]) + (k[63] - k[61] * (t1 * t6) - t23)));
-        let t25 = (T::from_f64(0.5) * (t16 * t16 + t4 * t4)
-            + T::from_f64(0.5) * (t9 * t9))
-            * (t6 * (k[60] + (t1 + t3) * k[61])
-                + (t0 * (k[53] * t22) + (k[63] - k[61] * (t1 * t3) - t23)));
-        let t26 = t16 * t24 + t14 * t25;
-        let t27 = t4 * t24 - t8 * t25;
-        let t28 = t9 * t24 + t7 * t25;
-        let t29 = t26 * t26 + t27 * t27 + t28 * t28;
-        let t30 = t21 - t29;
-        let t31 = -t18;
-        let t32 = (t20 * t30).sqrt() * t31.sign();
-        let t33 = t32 * (T::from_f64(1.0) / (t29 - t21));
-        let t34 = T::from_f64(1.0) / t20;
+        let t4 = k[51] + k[0] * t3;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = th[2].sin();
+        let t8 = th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[51] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = T::from_f64(0.5) * t10;
+        let t15 = k[51] + k[0] * t1;
+        let t16 = -t14 - t15;
+        let t17 = T::from_f64(0.5) * t4;
+        let t18 = -t17 - t15;
+        let t19 = t12 * t16 - t18 * t9;
+        let t20 = -(t11 * t18) - t5 * t16;
+        let t21 = t20 * t20;
+        let t22 = t13 * t13 + t19 * t19 + t21;
+        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
+        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
+        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
+        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
+        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
+        let t28 = t18 * t26 + t16 * t27;
+        let t29 = t5 * t26 - t11 * t27;
+        let t30 = t12 * t26 + t9 * t27;
+        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = (t22 * t31).sqrt() * t20.sign();
+        let t33 = t32 * (T::from_f64(1.0) / t31);
+        let t34 = T::from_f64(1.0) / t22;
         let t35 = t34 * t32;
-        let t36 = t34 * (t27 - t17 * t35);
-        let t37 = t36 - t4;
-        let t38 = t34 * (t26 - t10 * t35);
-        let t39 = t38 - t14;
-        let t40 = t37 * t39;
-        let t41 = t38 - t16;
-        let t42 = t8 + t36;
-        let t43 = t41 * t42;
-        let t44 = t40 - t43;
-        let t45 = t34 * (t28 - t31 * t35);
-        let t46 = t45 - t7;
-        let t47 = t41 * t46;
-        let t48 = t45 - t9;
-        let t49 = t48 * t39;
-        let t50 = t47 - t49;
-        let t51 = k[51] + t11 + t38;
-        let t52 = k[20] + k[0] * t51;
-        let t53 = t45 - k[0] * t0;
-        let t54 = t0 * t52 + k[0] * (t1 * t53);
-        let t55 = thd[0] * t54;
-        let t56 = t38 * t46 - t45 * t39;
-        let t57 = k[23] * t36;
-        let t58 = k[25] * t51;
-        let t59 = t57 - k[46] - t58;
-        let t60 = t2 * t59 + k[0] * (t3 * t53);
-        let t61 = thd[1] * t60;
-        let t62 = t45 * t41 - t38 * t48;
-        let t63 = k[20] - t57 - t58;
-        let t64 = t5 * t63 + k[0] * (t6 * t53);
-        let t65 = thd[2] * t64;
-        let t66 = t33 * (t50 * t55 - t56 * t61 - t62 * t65);
+        let t36 = t34 * (t28 - t13 * t35);
+        let t37 = t36 - t18;
+        let t38 = t34 * (t29 - t19 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t16;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t30 - t20 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = k[0] * (t0 * t36 + t1 * t43);
+        let t48 = thd[0] * t47;
+        let t49 = t36 * t45 - t43 * t41;
+        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
+        let t51 = k[0] * (t2 * t50 + t3 * t44);
+        let t52 = thd[1] * t51;
+        let t53 = t43 * t37 - t36 * t44;
+        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
+        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t56 = thd[2] * t55;
+        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t58 = t57 * t57;
+        let t59 = t40 * t45 - t44 * t39;
+        let t60 = t43 * t39 - t38 * t45;
+        let t61 = t38 * t44 - t43 * t40;
+        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t63 = t62 * t62;
+        let t64 = t38 * t41 - t36 * t39;
+        let t65 = t36 * t40 - t38 * t37;
+        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
         let t67 = t66 * t66;
-        let t68 = t48 * t42;
-        let t69 = t37 * t46;
-        let t70 = t68 - t69;
-        let t71 = t45 * t42 - t36 * t46;
-        let t72 = t36 * t48 - t45 * t37;
-        let t73 = t33 * (t70 * t55 - t71 * t61 - t72 * t65);
-        let t74 = thd[0] * t0;
-        let t75 = t36 * t39;
-        let t76 = t38 * t42;
-        let t77 = t75 - t76;
-        let t78 = t38 * t37;
-        let t79 = t36 * t41;
-        let t80 = t78 - t79;
-        let t81 = t33 * (t44 * t55 - t77 * t61 - t80 * t65);
-        let t82 = thd[0] * t1;
-        let t83 = t67 + t73 * (t74 * k[0] + t73) + t81 * (t82 * k[0] + t81);
-        let t84 = t1 * t81;
-        let t85 = thd[0] * (t82 * t52 + t0 * (k[0] * t73) + k[0] * (t84 - t74 * t53));
-        let t86 = t83 + t85;
-        let t87 = thd[1] * t2;
-        let t88 = thd[1] * t3;
-        let t89 = t73 * (t73 - t87 * k[25]) + t66 * (t87 * k[23] + t66)
-            + t81 * (t88 * k[0] + t81);
-        let t90 = k[23] * t66;
-        let t91 = k[25] * t73;
-        let t92 = t3 * t81;
-        let t93 = thd[1] * (t88 * t59 + t2 * (t90 - t91) + k[0] * (t92 - t87 * t53));
-        let t94 = t89 + t93;
-        let t95 = thd[2] * t5;
-        let t96 = thd[2] * t6;
-        let t97 = t73 * (t73 - t95 * k[25]) + t66 * (t66 - t95 * k[23])
-            + t81 * (t96 * k[0] + t81);
-        let t98 = t6 * t81;
-        let t99 = thd[2] * (t96 * t63 - t5 * (t90 + t91) + k[0] * (t98 - t95 * t53));
-        let t100 = t97 + t99;
-        let t101 = t33 * (t44 * t86 - t77 * t94 - t80 * t100);
-        let t102 = k[7] * t101 - k[8];
-        let t103 = t33 * (t70 * t86 - t71 * t94 - t72 * t100);
-        let t104 = t0 * t103;
-        let t105 = T::from_f64(1.0) / (k[11] - t36 * t36);
-        let t106 = t84 + t0 * t73;
-        let t107 = t69 - t68;
-        let t108 = t73 - t95 * k[25];
-        let t109 = t66 - t95 * k[23];
-        let t110 = T::from_f64(0.8660254037844386) * t108 - T::from_f64(0.5) * t109;
-        let t111 = T::from_f64(0.8660254037844386) * (k[24] + t13 + t51)
-            - T::from_f64(0.5) * t42;
+        let t68 = t58 + t63 + t67;
+        let t69 = t1 * t66 + t0 * t62;
+        let t70 = t68
+            + thd[0] * k[0]
+                * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t36 - t0 * t43));
+        let t71 = t3 * t66;
+        let t72 = T::from_f64(0.8660254037844386) * t57;
+        let t73 = T::from_f64(0.5) * t62;
+        let t74 = t68
+            + thd[1] * k[0]
+                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
+                    + thd[1] * (k[0] + t3 * t50 - t2 * t44));
+        let t75 = t8 * t66;
+        let t76 = t68
+            + thd[2] * k[0]
+                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
+                    + thd[2] * (k[0] + t8 * t54 - t7 * t45));
+        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
+        let t78 = k[7] * t77 - k[8];
+        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
+        let t80 = t0 * t79;
+        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
+        let t82 = thd[2] * t7;
+        let t83 = k[0] * t82;
+        let t84 = t62 - T::from_f64(0.5) * t83;
+        let t85 = t57 - T::from_f64(0.8660254037844386) * t83;
+        let t86 = T::from_f64(0.8660254037844386) * t84 - T::from_f64(0.5) * t85;
+        let t87 = t15 + t36;
+        let t88 = T::from_f64(0.8660254037844386) * (t14 + t87) - T::from_f64(0.5) * t39;
+        let t89 = T::from_f64(2.0) * t88;
+        let t90 = T::from_f64(1.0) / (k[11] - t88 * t88);
+        let t91 = t90 * t90;
+        let t92 = t86 * t89 * t91;
+        let t93 = k[12] * t92;
+        let t94 = k[12] * t90;
+        let t95 = thd[2] * t8;
+        let t96 = k[0] * (thd[2] * t95);
+        let t97 = t79 - T::from_f64(0.5) * t96;
+        let t98 = t88 * t86;
+        let t99 = k[12] * (T::from_f64(2.0) * (t90 * t98));
+        let t100 = t86 * (t90 * t99);
+        let t101 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
+        let t102 = t101 - T::from_f64(0.8660254037844386) * t96;
+        let t103 = t100
+            + t88
+                * (t92 * t99
+                    + t90
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t98 * t92
+                                    + t90
+                                        * (t86 * t86
+                                            + t88
+                                                * (T::from_f64(0.8660254037844386) * t97
+                                                    - T::from_f64(0.5) * t102))))));
+        let t104 = k[0] * t95 + t66;
+        let t105 = t89
+            * (t91 * (k[12] * (t84 * t84 + t85 * t85 + t104 * t104) - t98 * t99));
+        let t106 = thd[1] * t2;
+        let t107 = k[0] * t106;
+        let t108 = t62 - T::from_f64(0.5) * t107;
+        let t109 = T::from_f64(0.8660254037844386) * t107 + t57;
+        let t110 = -(T::from_f64(0.8660254037844386) * t108) - T::from_f64(0.5) * t109;
+        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t87))
+            - T::from_f64(0.5) * t40;
         let t112 = T::from_f64(2.0) * t111;
         let t113 = T::from_f64(1.0) / (k[11] - t111 * t111);
         let t114 = t113 * t113;
         let t115 = t110 * t112 * t114;
         let t116 = k[12] * t115;
         let t117 = k[12] * t113;
-        let t118 = thd[2] * thd[2];
-        let t119 = t6 * t118;
-        let t120 = t103 - k[25] * t119;
+        let t118 = thd[1] * t3;
+        let t119 = k[0] * (thd[1] * t118);
+        let t120 = t79 - T::from_f64(0.5) * t119;
         let t121 = t111 * t110;
         let t122 = k[12] * (T::from_f64(2.0) * (t113 * t121));
         let t123 = t110 * (t113 * t122);
-        let t124 = t33 * (t50 * t86 - t56 * t94 - t62 * t100);
-        let t125 = t124 - t119 * k[23];
-        let t126 = t123
+        let t124 = T::from_f64(0.8660254037844386) * t119 + t101;
+        let t125 = t123
             + t111
                 * (t115 * t122
                     + t113
@@ -3495,315 +3477,264 @@ impl<T: Real> PaperForm<T> {
                                     + t113
                                         * (t110 * t110
                                             + t111
-                                                * (T::from_f64(0.8660254037844386) * t120
-                                                    - T::from_f64(0.5) * t125))))));
-        let t127 = k[0] * t96 + t81;
-        let t128 = t112
-            * (t114 * (k[12] * (t108 * t108 + t109 * t109 + t127 * t127) - t121 * t122));
-        let t129 = t73 - t87 * k[25];
-        let t130 = t87 * k[23] + t66;
-        let t131 = T::from_f64(-0.8660254037844386) * t129 - T::from_f64(0.5) * t130;
-        let t132 = T::from_f64(-0.8660254037844386) * (k[24] + t15 + t51)
-            - T::from_f64(0.5) * t37;
-        let t133 = T::from_f64(2.0) * t132;
-        let t134 = T::from_f64(1.0) / (k[11] - t132 * t132);
-        let t135 = t134 * t134;
-        let t136 = t131 * t133 * t135;
-        let t137 = k[12] * t136;
-        let t138 = k[12] * t134;
-        let t139 = thd[1] * thd[1];
-        let t140 = t3 * t139;
-        let t141 = t103 - k[25] * t140;
-        let t142 = t132 * t131;
-        let t143 = k[12] * (T::from_f64(2.0) * (t134 * t142));
-        let t144 = t131 * (t134 * t143);
-        let t145 = t140 * k[23] + t124;
-        let t146 = t144
-            + t132
-                * (t136 * t143
-                    + t134
-                        * (k[12]
-                            * (T::from_f64(2.0)
-                                * (t142 * t136
-                                    + t134
-                                        * (t131 * t131
-                                            + t132
-                                                * (T::from_f64(-0.8660254037844386) * t141
-                                                    - T::from_f64(0.5) * t145))))));
-        let t147 = k[0] * t88 + t81;
-        let t148 = t144
-            - t133
-                * (t135
-                    * (k[12] * (t129 * t129 + t130 * t130 + t147 * t147) - t142 * t143));
-        let t149 = thd[0] * thd[0];
-        let t150 = T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
-            - T::from_f64(0.8660254037844386) * t126
-            - T::from_f64(0.8660254037844386) * (t128 - t123)
-            + (T::from_f64(2.0) * t129 * t137 + t138 * (T::from_f64(2.0) * t141)
-                + T::from_f64(0.8660254037844386) * t146
-                - T::from_f64(0.8660254037844386) * t148
-                + (k[9] * (t1 * t149) + (k[27] * (t119 + t140) + k[28] * t103)
-                    + t105
-                        * (thd[0] * (t82 * k[17] + k[14] * (t105 * (t36 * (t0 * t66))))
-                            + (k[16] * (t105 * (t36 * (t73 * t66))) + k[13] * t103))));
-        let t151 = t49 - t47;
-        let t152 = k[13] * t124;
-        let t153 = T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t125)
-            + T::from_f64(0.5) * t126 - T::from_f64(0.5) * (t123 - t128)
-            + (T::from_f64(2.0) * t130 * t137 + t138 * (T::from_f64(2.0) * t145)
-                + T::from_f64(0.5) * t146 - T::from_f64(0.5) * t148
-                + (k[30] * (t119 - t140) + k[28] * t124
-                    + t105
-                        * (t152
-                            + t36
-                                * (t105
-                                    * (t36 * (-t152 - k[16] * (t105 * (t36 * t67)))
-                                        - k[13] * (t73 * t73 + t81 * t81)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t106))))));
-        let t154 = t43 - t40;
-        let t155 = T::from_f64(2.0) * t127 * t116
-            + t117 * (T::from_f64(2.0) * (t101 - k[0] * (thd[2] * t95)))
-            + (T::from_f64(2.0) * t147 * t137
-                + t138 * (T::from_f64(2.0) * (t101 - k[0] * (thd[1] * t87)))
-                + (k[31] + k[32] * (t0 * t149 + (t5 * t118 + t2 * t139)) + k[28] * t101
-                    + t105
-                        * (thd[0] * (k[14] * (t105 * (t36 * (t1 * t66))) - t74 * k[17])
-                            + (k[16] * (t105 * (t36 * (t66 * t81))) + k[13] * t101))));
-        let t156 = tau[0]
+                                                * (-(T::from_f64(0.8660254037844386) * t120)
+                                                    - T::from_f64(0.5) * t124))))));
+        let t126 = k[0] * t118 + t66;
+        let t127 = t123
+            - t112
+                * (t114
+                    * (k[12] * (t108 * t108 + t109 * t109 + t126 * t126) - t121 * t122));
+        let t128 = thd[0] * thd[0];
+        let t129 = thd[2] * thd[2];
+        let t130 = t8 * t129;
+        let t131 = thd[1] * thd[1];
+        let t132 = t3 * t131;
+        let t133 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
+            - T::from_f64(0.8660254037844386) * t103
+            - T::from_f64(0.8660254037844386) * (t105 - t100)
+            + (T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
+                + T::from_f64(0.8660254037844386) * t125
+                - T::from_f64(0.8660254037844386) * t127
+                + (k[9] * (t1 * t128) + (k[27] * (t130 + t132) + k[28] * t79)
+                    + t81
+                        * (thd[0]
+                            * (thd[0] * t1 * k[17] + k[14] * (t81 * (t38 * (t0 * t57))))
+                            + (k[16] * (t81 * (t38 * (t62 * t57))) + k[13] * t79))));
+        let t134 = k[13] * t101;
+        let t135 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
+            + T::from_f64(0.5) * t103 - T::from_f64(0.5) * (t100 - t105)
+            + (T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t124)
+                + T::from_f64(0.5) * t125 - T::from_f64(0.5) * t127
+                + (k[30] * (t130 - t132) + k[28] * t101
+                    + t81
+                        * (t134
+                            + t38
+                                * (t81
+                                    * (thd[0] * (-(thd[0] * k[18]) - k[14] * t69)
+                                        + (t38 * (-t134 - k[16] * (t81 * (t38 * t58)))
+                                            - k[13] * (t63 + t67)))))));
+        let t136 = T::from_f64(2.0) * t104 * t93
+            + t94 * (T::from_f64(2.0) * (t77 - k[0] * (thd[2] * t82)))
+            + (T::from_f64(2.0) * t126 * t116
+                + t117 * (T::from_f64(2.0) * (t77 - k[0] * (thd[1] * t106)))
+                + (k[31] + k[32] * (t0 * t128 + (t7 * t129 + t2 * t131)) + k[28] * t77
+                    + t81
+                        * (thd[0]
+                            * (k[14] * (t81 * (t38 * (t1 * t57))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t81 * (t38 * (t57 * t66))) + k[13] * t77))));
+        let t137 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t102 + k[7] * t104
-                    + t105
-                        * (t66 * (t36 * (t105 * (thd[0] * k[15] + k[14] * t106)))
-                            + k[17] * (t104 + t1 * t101))
-                    - t54 * (t33 * (t107 * t150 + t151 * t153 + t154 * t155))));
-        let t157 = k[17] * t105;
-        let t158 = t33 * t54;
-        let t159 = t154 * t158;
-        let t160 = t105 * t159;
-        let t161 = T::from_f64(2.0) * (t117 * t159);
-        let t162 = T::from_f64(2.0) * (t138 * t159);
-        let t163 = t33
-            * (t1 * t157 - k[13] * t160 + t1 * k[7] - k[28] * t159 - t161 - t162);
-        let t164 = t151 * t158;
-        let t165 = t107 * t158;
-        let t166 = T::from_f64(0.5) * t164;
-        let t167 = t132
-            * (t134
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t134
-                            * (t132
-                                * (T::from_f64(-0.8660254037844386) * t165 - t166))))));
-        let t168 = T::from_f64(-2.0) * (t138 * t164) - T::from_f64(0.5) * t167;
-        let t169 = t105 * t164;
-        let t170 = t111
-            * (t113
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t113
-                            * (t111
-                                * (T::from_f64(0.8660254037844386) * t165 - t166))))));
-        let t171 = T::from_f64(2.0) * (t117 * t164) + T::from_f64(0.5) * t170;
-        let t172 = t33
-            * (t168
-                + (k[13] * (t36 * (t105 * (t36 * t169)) - t169) - k[28] * t164 - t171));
-        let t173 = t105 * t165;
-        let t174 = T::from_f64(0.8660254037844386) * t170;
-        let t175 = T::from_f64(2.0) * (t117 * t165);
-        let t176 = T::from_f64(2.0) * (t138 * t165)
-            + T::from_f64(0.8660254037844386) * t167;
-        let t177 = t33
-            * (t0 * (k[7] + t157) - k[13] * t173 - k[28] * t165 + (t174 - t175) - t176);
-        let t178 = k[32] * t159;
-        let t179 = k[10]
-            + (t54 * (t44 * t163 - t151 * t172 - t107 * t177) + k[18] * t105)
-            + t1 * (t178 - k[17] * t160) - t0 * (k[17] * t173 + k[9] * t165);
-        let t180 = T::from_f64(1.0) / t179;
-        let t181 = t76 - t75;
-        let t182 = k[30] * t164;
-        let t183 = k[27] * t165;
-        let t184 = t60 * (t181 * t163 - t56 * t172 - t71 * t177)
-            + t3 * (t178 - k[0] * t162)
+                + (t1 * t78 + k[7] * t80
+                    + t81
+                        * (t57 * (t38 * (t81 * (thd[0] * k[15] + k[14] * t69)))
+                            + k[17] * (t80 + t1 * t77))
+                    + t47 * (t33 * (t59 * t133 + t46 * t135 + t42 * t136))));
+        let t138 = t33 * t47;
+        let t139 = t42 * t138;
+        let t140 = T::from_f64(2.0) * (t117 * t139);
+        let t141 = k[17] * t81;
+        let t142 = t81 * t139;
+        let t143 = T::from_f64(2.0) * (t94 * t139);
+        let t144 = t33
+            * (t140 + (t1 * t141 + k[13] * t142 + t1 * k[7] + k[28] * t139 + t143));
+        let t145 = t46 * t138;
+        let t146 = t59 * t138;
+        let t147 = T::from_f64(0.8660254037844386) * t146;
+        let t148 = T::from_f64(0.5) * t145;
+        let t149 = t111
+            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t147 + t148))))));
+        let t150 = T::from_f64(2.0) * (t117 * t145) - T::from_f64(0.5) * t149;
+        let t151 = t81 * t145;
+        let t152 = T::from_f64(2.0) * (t94 * t145);
+        let t153 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t148 - t147))))));
+        let t154 = T::from_f64(0.5) * t153;
+        let t155 = t33
+            * (t150
+                + (k[13] * (t151 - t38 * (t81 * (t38 * t151))) + k[28] * t145
+                    + (t152 - t154)));
+        let t156 = T::from_f64(2.0) * (t117 * t146);
+        let t157 = T::from_f64(0.8660254037844386) * t149;
+        let t158 = t81 * t146;
+        let t159 = T::from_f64(2.0) * (t94 * t146)
+            + T::from_f64(0.8660254037844386) * t153;
+        let t160 = t33
+            * (t156 - t157 + (k[13] * t158 + t0 * (k[7] + t141) + k[28] * t146 + t159));
+        let t161 = k[32] * t139;
+        let t162 = k[10] + (t47 * (t42 * t144 + t46 * t155 + t59 * t160) + k[18] * t81)
+            + t1 * (k[17] * t142 - t161) + t0 * (k[17] * t158 + k[9] * t146);
+        let t163 = T::from_f64(1.0) / t162;
+        let t164 = k[27] * t146;
+        let t165 = k[30] * t145;
+        let t166 = t51 * (t64 * t144 + t49 * t155 + t60 * t160)
+            + t3 * (k[0] * t140 - t161)
             + t2
-                * (t182 - t183
+                * (t164 - t165
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t168
-                            + T::from_f64(0.5) * t176));
-        let t185 = t184 * t180;
-        let t186 = k[11] - T::from_f64(0.7499999999999999) * (t51 * t51);
-        let t187 = T::from_f64(0.25) * t36;
-        let t188 = T::from_f64(0.8660254037844386) * t51;
-        let t189 = T::from_f64(1.0) / (t186 - t36 * (t187 + t188));
-        let t190 = t33 * t60;
-        let t191 = t77 * t190;
-        let t192 = T::from_f64(2.0) * (t117 * t191);
-        let t193 = T::from_f64(2.0) * (t138 * t191);
-        let t194 = t33
-            * (t3 * (k[17] * t189) - k[13] * (t105 * t191) + t3 * k[7] - k[28] * t191
-                - t192 - t193);
-        let t195 = t56 * t190;
-        let t196 = t71 * t190;
-        let t197 = T::from_f64(0.5) * t195;
-        let t198 = t132
-            * (t134
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t134
-                            * (t132
-                                * (T::from_f64(-0.8660254037844386) * t196 - t197))))));
-        let t199 = T::from_f64(-2.0) * (t138 * t195) - T::from_f64(0.5) * t198;
-        let t200 = t2 * t189;
-        let t201 = t105 * t195;
-        let t202 = t111
-            * (t113
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t113
-                            * (t111
-                                * (T::from_f64(0.8660254037844386) * t196 - t197))))));
-        let t203 = T::from_f64(2.0) * (t117 * t195) + T::from_f64(0.5) * t202;
-        let t204 = t33
-            * (t199
-                + (k[29] * t200 + k[13] * (t36 * (t105 * (t36 * t201)) - t201)
-                    + t2 * k[34] - k[28] * t195 - t203));
-        let t205 = T::from_f64(0.8660254037844386) * t202;
-        let t206 = T::from_f64(2.0) * (t117 * t196);
-        let t207 = T::from_f64(2.0) * (t138 * t196)
-            + T::from_f64(0.8660254037844386) * t198;
-        let t208 = t33
-            * (t2 * k[33] - (k[26] * t200 + k[13] * (t105 * t196)) - k[28] * t196
-                + (t205 - t206) - t207);
-        let t209 = k[32] * t191;
-        let t210 = k[30] * t195;
-        let t211 = k[27] * t196;
-        let t212 = k[35] + (t60 * (t181 * t194 - t56 * t204 - t71 * t208) + k[18] * t189)
-            + t3 * (t209 - k[0] * t193)
+                        * (T::from_f64(0.8660254037844386) * t150
+                            + T::from_f64(0.5) * (t157 - t156)));
+        let t167 = t166 * t163;
+        let t168 = t33 * t51;
+        let t169 = t64 * t168;
+        let t170 = T::from_f64(2.0) * (t117 * t169);
+        let t171 = T::from_f64(0.25) * t38;
+        let t172 = T::from_f64(0.8660254037844386) * t87;
+        let t173 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
+        let t174 = T::from_f64(1.0) / (t38 * (-t171 - t172) + t173);
+        let t175 = T::from_f64(2.0) * (t94 * t169);
+        let t176 = t33
+            * (t170
+                + (t3 * (k[17] * t174) + k[13] * (t81 * t169) + t3 * k[7] + k[28] * t169
+                    + t175));
+        let t177 = t49 * t168;
+        let t178 = t60 * t168;
+        let t179 = T::from_f64(0.8660254037844386) * t178;
+        let t180 = T::from_f64(0.5) * t177;
+        let t181 = t111
+            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t179 + t180))))));
+        let t182 = T::from_f64(2.0) * (t117 * t177) - T::from_f64(0.5) * t181;
+        let t183 = t2 * t174;
+        let t184 = t81 * t177;
+        let t185 = T::from_f64(2.0) * (t94 * t177);
+        let t186 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t180 - t179))))));
+        let t187 = T::from_f64(0.5) * t186;
+        let t188 = t33
+            * (t182
+                + (k[29] * t183 + k[13] * (t184 - t38 * (t81 * (t38 * t184)))
+                    + t2 * k[34] + k[28] * t177 + (t185 - t187)));
+        let t189 = T::from_f64(2.0) * (t117 * t178);
+        let t190 = T::from_f64(0.8660254037844386) * t181;
+        let t191 = T::from_f64(2.0) * (t94 * t178)
+            + T::from_f64(0.8660254037844386) * t186;
+        let t192 = t33
+            * (t189 - t190
+                + (k[13] * (t81 * t178) - k[26] * t183 + t2 * k[33] + k[28] * t178
+                    + t191));
+        let t193 = k[32] * t169;
+        let t194 = k[27] * t178;
+        let t195 = k[30] * t177;
+        let t196 = k[35] + (t51 * (t64 * t176 + t49 * t188 + t60 * t192) + k[18] * t174)
+            + t3 * (k[0] * t170 - t193)
             + t2
-                * (t210 - t211
+                * (t194 - t195
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t199
-                            + T::from_f64(0.5) * t207)) - t184 * t185;
-        let t213 = T::from_f64(1.0) / t212;
-        let t214 = k[33] * t103;
-        let t215 = k[37] * t51;
-        let t216 = k[29] * t36;
-        let t217 = k[36] * t51;
-        let t218 = t2 * t66;
-        let t219 = k[29] * t124;
-        let t220 = k[26] * t103;
-        let t221 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t182
+                            + T::from_f64(0.5) * (t190 - t189))) - t166 * t167;
+        let t197 = T::from_f64(1.0) / t196;
+        let t198 = k[33] * t79;
+        let t199 = k[37] * t87;
+        let t200 = k[29] * t38;
+        let t201 = k[36] * t87;
+        let t202 = t2 * t57;
+        let t203 = k[29] * t101;
+        let t204 = k[26] * t79;
+        let t205 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t214 + k[34] * t124) + t3 * t102
-                    + t189
-                        * (t189
-                            * (t73
+                + (t2 * (t198 + k[34] * t101) + t3 * t78
+                    + t174
+                        * (t174
+                            * (t62
                                 * (t2
-                                    * (t73 * (k[41] * t36 + k[38] * t51)
-                                        + t66 * (k[42] * t36 + k[39] * t51))
-                                    + (thd[1] * (k[40] * t36 + t215)
-                                        + t3 * (t81 * (t216 + t217))))
-                                + t66
-                                    * (t36 * (thd[1] * k[43] + k[44] * t218 + k[26] * t92)
-                                        + t51 * (thd[1] * k[40] + k[45] * t218 + k[29] * t92)))
-                            + (t2 * (t219 - t220) + k[17] * (t3 * t101)))
-                    - t60 * (t33 * (t71 * t150 + t56 * t153 + t77 * t155))))
-            - t156 * t185;
-        let t222 = t79 - t78;
-        let t223 = t64 * (t222 * t163 - t62 * t172 - t72 * t177)
-            + t6 * (t178 - k[0] * t161)
-            + t5
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t171
-                        + T::from_f64(0.5) * (t175 - t174)) - (t182 + t183));
-        let t224 = t223 * t180;
-        let t225 = t64 * (t222 * t194 - t62 * t204 - t72 * t208)
-            + t6 * (t209 - k[0] * t192)
-            + t5
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t203
-                        + T::from_f64(0.5) * (t206 - t205)) - (t210 + t211))
-            - t184 * t224;
-        let t226 = t213 * t225;
-        let t227 = T::from_f64(1.0) / (t186 + t36 * (t188 - t187));
-        let t228 = t33 * t64;
-        let t229 = t80 * t228;
-        let t230 = T::from_f64(2.0) * (t117 * t229);
-        let t231 = t62 * t228;
-        let t232 = t72 * t228;
-        let t233 = T::from_f64(0.5) * t231;
-        let t234 = t132
-            * (t134
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t134
-                            * (t132
-                                * (T::from_f64(-0.8660254037844386) * t232 - t233))))));
-        let t235 = t105 * t231;
-        let t236 = t5 * t227;
-        let t237 = t111
-            * (t113
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t113
-                            * (t111
-                                * (T::from_f64(0.8660254037844386) * t232 - t233))))));
-        let t238 = T::from_f64(2.0) * (t117 * t231) + T::from_f64(0.5) * t237;
-        let t239 = T::from_f64(0.8660254037844386) * t237;
-        let t240 = T::from_f64(2.0) * (t117 * t232);
-        let t241 = k[35]
-            + (t64
-                * (t222
+                                    * (t62 * (k[41] * t38 + k[38] * t87)
+                                        + t57 * (k[42] * t38 + k[39] * t87))
+                                    + (thd[1] * (k[40] * t38 + t199)
+                                        + t3 * (t66 * (t200 + t201))))
+                                + t57
+                                    * (t38 * (thd[1] * k[43] + k[44] * t202 + k[26] * t71)
+                                        + t87 * (thd[1] * k[40] + k[45] * t202 + k[29] * t71)))
+                            + (t2 * (t203 - t204) + k[17] * (t3 * t77)))
+                    + t51 * (t33 * (t60 * t133 + t49 * t135 + t64 * t136))))
+            - t137 * t167;
+        let t206 = t55 * (t65 * t144 + t53 * t155 + t61 * t160)
+            + t8 * (k[0] * t143 - t161)
+            + t7
+                * (t165 + t164
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t154 - t152)
+                            - T::from_f64(0.5) * t159));
+        let t207 = t206 * t163;
+        let t208 = t55 * (t65 * t176 + t53 * t188 + t61 * t192)
+            + t8 * (k[0] * t175 - t193)
+            + t7
+                * (t195 + t194
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t187 - t185)
+                            - T::from_f64(0.5) * t191)) - t166 * t207;
+        let t209 = t197 * t208;
+        let t210 = t33 * t55;
+        let t211 = t65 * t210;
+        let t212 = T::from_f64(1.0) / (t173 + t38 * (t172 - t171));
+        let t213 = T::from_f64(2.0) * (t94 * t211);
+        let t214 = t53 * t210;
+        let t215 = t61 * t210;
+        let t216 = T::from_f64(0.8660254037844386) * t215;
+        let t217 = T::from_f64(0.5) * t214;
+        let t218 = t111
+            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t216 + t217))))));
+        let t219 = t81 * t214;
+        let t220 = t7 * t212;
+        let t221 = T::from_f64(2.0) * (t94 * t214);
+        let t222 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t217 - t216))))));
+        let t223 = T::from_f64(0.5) * t222;
+        let t224 = T::from_f64(2.0) * (t94 * t215)
+            + T::from_f64(0.8660254037844386) * t222;
+        let t225 = k[35]
+            + (t55
+                * (t65
                     * (t33
-                        * (t6 * (k[17] * t227) - k[13] * (t105 * t229) + t6 * k[7]
-                            - k[28] * t229 - t230 - T::from_f64(2.0) * (t138 * t229)))
-                    - t62
+                        * (T::from_f64(2.0) * (t117 * t211)
+                            + (t8 * (k[17] * t212) + k[13] * (t81 * t211) + t8 * k[7]
+                                + k[28] * t211 + t213)))
+                    + t53
                         * (t33
-                            * (T::from_f64(-2.0) * (t138 * t231)
-                                - T::from_f64(0.5) * t234
-                                + (k[13] * (t36 * (t105 * (t36 * t235)) - t235)
-                                    - k[29] * t236 + t5 * k[47] - k[28] * t231 - t238)))
-                    - t72
+                            * (T::from_f64(2.0) * (t117 * t214) - T::from_f64(0.5) * t218
+                                + (k[13] * (t219 - t38 * (t81 * (t38 * t219)))
+                                    - k[29] * t220 + t7 * k[47] + k[28] * t214
+                                    + (t221 - t223))))
+                    + t61
                         * (t33
-                            * (T::from_f64(-2.0) * (t138 * t232)
-                                - T::from_f64(0.8660254037844386) * t234
-                                + (t5 * k[33] - (k[26] * t236 + k[13] * (t105 * t232))
-                                    - k[28] * t232 + (t239 - t240))))) + k[18] * t227)
-            + t6 * (k[32] * t229 - k[0] * t230)
-            + t5
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t238
-                        + T::from_f64(0.5) * (t240 - t239))
-                    - (k[30] * t231 + k[27] * t232)) - t223 * t224 - t225 * t226;
-        let t242 = t5 * t66;
-        let t243 = T::from_f64(1.0) / t241
+                            * (T::from_f64(2.0) * (t117 * t215)
+                                - T::from_f64(0.8660254037844386) * t218
+                                + (k[13] * (t81 * t215) - k[26] * t220 + t7 * k[33]
+                                    + k[28] * t215 + t224)))) + k[18] * t212)
+            + t8 * (k[0] * t213 - k[32] * t211)
+            + t7
+                * (k[30] * t214 + k[27] * t215
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t223 - t221)
+                            - T::from_f64(0.5) * t224)) - t206 * t207 - t208 * t209;
+        let t226 = t7 * t57;
+        let t227 = T::from_f64(1.0) / t225
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t5 * (t214 + k[47] * t124) + t6 * t102
-                        + t227
-                            * (t227
-                                * (t73
-                                    * (t5
-                                        * (t73 * (k[44] * t36 + k[38] * t51)
-                                            + t66 * (k[42] * t36 + k[48] * t51))
-                                        + (thd[2] * (t215 + k[49] * t36)
-                                            + t6 * (t81 * (t217 - t216))))
-                                    + t66
-                                        * (t36 * (thd[2] * k[43] + k[41] * t242 + k[26] * t98)
-                                            + t51 * (thd[2] * k[49] + k[45] * t242 - k[29] * t98)))
-                                + (k[17] * (t6 * t101) - t5 * (t220 + t219)))
-                        - t64 * (t33 * (t72 * t150 + t62 * t153 + t80 * t155))))
-                - t156 * t224 - t226 * t221);
-        let t244 = t213 * t221 - t226 * t243;
-        let t245 = t156 * t180 - t185 * t244 - t224 * t243;
-        let out_acc1 = t245;
-        let out_acc2 = t244;
-        let out_acc3 = t243;
-        let out_gram_z = t19 * t20;
-        let out_height = t30;
+                    + (t7 * (t198 + k[47] * t101) + t8 * t78
+                        + t212
+                            * (t212
+                                * (t62
+                                    * (t7
+                                        * (t62 * (k[44] * t38 + k[38] * t87)
+                                            + t57 * (k[42] * t38 + k[48] * t87))
+                                        + (thd[2] * (t199 + k[49] * t38)
+                                            + t8 * (t66 * (t201 - t200))))
+                                    + t57
+                                        * (t38 * (thd[2] * k[43] + k[41] * t226 + k[26] * t75)
+                                            + t87 * (thd[2] * k[49] + k[45] * t226 - k[29] * t75)))
+                                + (t7 * (-t204 - t203) + k[17] * (t8 * t77)))
+                        + t55 * (t33 * (t61 * t133 + t53 * t135 + t65 * t136))))
+                - t137 * t207 - t209 * t205);
+        let t228 = t197 * t205 - t209 * t227;
+        let t229 = t137 * t163 - t167 * t228 - t207 * t227;
+        let out_acc1 = t229;
+        let out_acc2 = t228;
+        let out_acc3 = t227;
+        let out_gram_z = t21 * t22;
+        let out_height = t31;
         let out_det_phi_x = -t35;
-        let out_pd1 = t179;
-        let out_pd2 = t212;
-        let out_pd3 = t241;
+        let out_pd1 = t162;
+        let out_pd2 = t196;
+        let out_pd3 = t225;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -3900,138 +3831,149 @@ impl<T: Real> PaperForm<T> {
         let t1 = th[0].cos();
         let t2 = th[1].sin();
         let t3 = th[1].cos();
-        let t4 = k[21] + t3 * k[23];
-        let t5 = th[2].sin();
-        let t6 = th[2].cos();
-        let t7 = k[0] * (t0 - t5);
-        let t8 = k[21] + t6 * k[23];
-        let t9 = k[0] * (t0 - t2);
-        let t10 = t4 * t7 + t8 * t9;
-        let t11 = k[0] * t1;
-        let t12 = k[59] - t11;
-        let t13 = t6 * k[25];
-        let t14 = t12 - t13;
-        let t15 = t3 * k[25];
-        let t16 = t12 - t15;
-        let t17 = t9 * t14 - t16 * t7;
-        let t18 = t8 * t16 + t4 * t14;
-        let t19 = t18 * t18;
-        let t20 = t10 * t10 + t17 * t17 + t19;
-        let t21 = k[11] * (t20 * t20);
-        let t22 = t2 - t5;
-        let t23 = k[53] * (t2 * t5);
-        let t24 = (T::from_f64(0.5) * (t14 * t14 + t8 * t8)
-            + T::from_f64(0.5) * (t7 * t7))
-            * (t3 * (k[60] + (t1 + t6) * k[61])
-                + (t0 * (t22 * k[62]) + (k[63] - k[61] * (t1 * t6) - t23)));
-        let t25 = (T::from_f64(0.5) * (t16 * t16 + t4 * t4)
-            + T::from_f64(0.5) * (t9 * t9))
-            * (t6 * (k[60] + (t1 + t3) * k[61])
-                + (t0 * (k[53] * t22) + (k[63] - k[61] * (t1 * t3) - t23)));
-        let t26 = t16 * t24 + t14 * t25;
-        let t27 = t4 * t24 - t8 * t25;
-        let t28 = t9 * t24 + t7 * t25;
-        let t29 = t26 * t26 + t27 * t27 + t28 * t28;
-        let t30 = t21 - t29;
-        let t31 = -t18;
-        let t32 = (t20 * t30).sqrt() * t31.sign();
-        let t33 = t32 * (T::from_f64(1.0) / (t29 - t21));
-        let t34 = T::from_f64(1.0) / t20;
+        let t4 = k[51] + k[0] * t3;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = th[2].sin();
+        let t8 = th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[51] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = T::from_f64(0.5) * t10;
+        let t15 = k[51] + k[0] * t1;
+        let t16 = -t14 - t15;
+        let t17 = T::from_f64(0.5) * t4;
+        let t18 = -t17 - t15;
+        let t19 = t12 * t16 - t18 * t9;
+        let t20 = -(t11 * t18) - t5 * t16;
+        let t21 = t20 * t20;
+        let t22 = t13 * t13 + t19 * t19 + t21;
+        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
+        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
+        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
+        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
+        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
+        let t28 = t18 * t26 + t16 * t27;
+        let t29 = t5 * t26 - t11 * t27;
+        let t30 = t12 * t26 + t9 * t27;
+        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = (t22 * t31).sqrt() * t20.sign();
+        let t33 = t32 * (T::from_f64(1.0) / t31);
+        let t34 = T::from_f64(1.0) / t22;
         let t35 = t34 * t32;
-        let t36 = t34 * (t27 - t17 * t35);
-        let t37 = t36 - t4;
-        let t38 = t34 * (t26 - t10 * t35);
-        let t39 = t38 - t14;
-        let t40 = t37 * t39;
-        let t41 = t38 - t16;
-        let t42 = t8 + t36;
-        let t43 = t41 * t42;
-        let t44 = t40 - t43;
-        let t45 = t34 * (t28 - t31 * t35);
-        let t46 = t45 - t7;
-        let t47 = t41 * t46;
-        let t48 = t45 - t9;
-        let t49 = t48 * t39;
-        let t50 = t47 - t49;
-        let t51 = k[51] + t11 + t38;
-        let t52 = k[20] + k[0] * t51;
-        let t53 = t45 - k[0] * t0;
-        let t54 = t0 * t52 + k[0] * (t1 * t53);
-        let t55 = thd[0] * t54;
-        let t56 = t38 * t46 - t45 * t39;
-        let t57 = k[23] * t36;
-        let t58 = k[25] * t51;
-        let t59 = t57 - k[46] - t58;
-        let t60 = t2 * t59 + k[0] * (t3 * t53);
-        let t61 = thd[1] * t60;
-        let t62 = t45 * t41 - t38 * t48;
-        let t63 = k[20] - t57 - t58;
-        let t64 = t5 * t63 + k[0] * (t6 * t53);
-        let t65 = thd[2] * t64;
-        let t66 = t33 * (t50 * t55 - t56 * t61 - t62 * t65);
+        let t36 = t34 * (t28 - t13 * t35);
+        let t37 = t36 - t18;
+        let t38 = t34 * (t29 - t19 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t16;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t30 - t20 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = k[0] * (t0 * t36 + t1 * t43);
+        let t48 = thd[0] * t47;
+        let t49 = t36 * t45 - t43 * t41;
+        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
+        let t51 = k[0] * (t2 * t50 + t3 * t44);
+        let t52 = thd[1] * t51;
+        let t53 = t43 * t37 - t36 * t44;
+        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
+        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t56 = thd[2] * t55;
+        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t58 = t57 * t57;
+        let t59 = t40 * t45 - t44 * t39;
+        let t60 = t43 * t39 - t38 * t45;
+        let t61 = t38 * t44 - t43 * t40;
+        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t63 = t62 * t62;
+        let t64 = t38 * t41 - t36 * t39;
+        let t65 = t36 * t40 - t38 * t37;
+        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
         let t67 = t66 * t66;
-        let t68 = t48 * t42;
-        let t69 = t37 * t46;
-        let t70 = t68 - t69;
-        let t71 = t45 * t42 - t36 * t46;
-        let t72 = t36 * t48 - t45 * t37;
-        let t73 = t33 * (t70 * t55 - t71 * t61 - t72 * t65);
-        let t74 = thd[0] * t0;
-        let t75 = t36 * t39;
-        let t76 = t38 * t42;
-        let t77 = t75 - t76;
-        let t78 = t38 * t37;
-        let t79 = t36 * t41;
-        let t80 = t78 - t79;
-        let t81 = t33 * (t44 * t55 - t77 * t61 - t80 * t65);
-        let t82 = thd[0] * t1;
-        let t83 = t67 + t73 * (t74 * k[0] + t73) + t81 * (t82 * k[0] + t81);
-        let t84 = t1 * t81;
-        let t85 = thd[0] * (t82 * t52 + t0 * (k[0] * t73) + k[0] * (t84 - t74 * t53));
-        let t86 = t83 + t85;
-        let t87 = thd[1] * t2;
-        let t88 = thd[1] * t3;
-        let t89 = t73 * (t73 - t87 * k[25]) + t66 * (t87 * k[23] + t66)
-            + t81 * (t88 * k[0] + t81);
-        let t90 = k[23] * t66;
-        let t91 = k[25] * t73;
-        let t92 = t3 * t81;
-        let t93 = thd[1] * (t88 * t59 + t2 * (t90 - t91) + k[0] * (t92 - t87 * t53));
-        let t94 = t89 + t93;
-        let t95 = thd[2] * t5;
-        let t96 = thd[2] * t6;
-        let t97 = t73 * (t73 - t95 * k[25]) + t66 * (t66 - t95 * k[23])
-            + t81 * (t96 * k[0] + t81);
-        let t98 = t6 * t81;
-        let t99 = thd[2] * (t96 * t63 - t5 * (t90 + t91) + k[0] * (t98 - t95 * t53));
-        let t100 = t97 + t99;
-        let t101 = t33 * (t44 * t86 - t77 * t94 - t80 * t100);
-        let t102 = k[7] * t101 - k[8];
-        let t103 = t33 * (t70 * t86 - t71 * t94 - t72 * t100);
-        let t104 = t0 * t103;
-        let t105 = T::from_f64(1.0) / (k[11] - t36 * t36);
-        let t106 = t84 + t0 * t73;
-        let t107 = t69 - t68;
-        let t108 = t73 - t95 * k[25];
-        let t109 = t66 - t95 * k[23];
-        let t110 = T::from_f64(0.8660254037844386) * t108 - T::from_f64(0.5) * t109;
-        let t111 = T::from_f64(0.8660254037844386) * (k[24] + t13 + t51)
-            - T::from_f64(0.5) * t42;
+        let t68 = t58 + t63 + t67;
+        let t69 = t1 * t66 + t0 * t62;
+        let t70 = t68
+            + thd[0] * k[0]
+                * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t36 - t0 * t43));
+        let t71 = t3 * t66;
+        let t72 = T::from_f64(0.8660254037844386) * t57;
+        let t73 = T::from_f64(0.5) * t62;
+        let t74 = t68
+            + thd[1] * k[0]
+                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
+                    + thd[1] * (k[0] + t3 * t50 - t2 * t44));
+        let t75 = t8 * t66;
+        let t76 = t68
+            + thd[2] * k[0]
+                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
+                    + thd[2] * (k[0] + t8 * t54 - t7 * t45));
+        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
+        let t78 = k[7] * t77 - k[8];
+        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
+        let t80 = t0 * t79;
+        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
+        let t82 = thd[2] * t7;
+        let t83 = k[0] * t82;
+        let t84 = t62 - T::from_f64(0.5) * t83;
+        let t85 = t57 - T::from_f64(0.8660254037844386) * t83;
+        let t86 = T::from_f64(0.8660254037844386) * t84 - T::from_f64(0.5) * t85;
+        let t87 = t15 + t36;
+        let t88 = T::from_f64(0.8660254037844386) * (t14 + t87) - T::from_f64(0.5) * t39;
+        let t89 = T::from_f64(2.0) * t88;
+        let t90 = T::from_f64(1.0) / (k[11] - t88 * t88);
+        let t91 = t90 * t90;
+        let t92 = t86 * t89 * t91;
+        let t93 = k[12] * t92;
+        let t94 = k[12] * t90;
+        let t95 = thd[2] * t8;
+        let t96 = k[0] * (thd[2] * t95);
+        let t97 = t79 - T::from_f64(0.5) * t96;
+        let t98 = t88 * t86;
+        let t99 = k[12] * (T::from_f64(2.0) * (t90 * t98));
+        let t100 = t86 * (t90 * t99);
+        let t101 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
+        let t102 = t101 - T::from_f64(0.8660254037844386) * t96;
+        let t103 = t100
+            + t88
+                * (t92 * t99
+                    + t90
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t98 * t92
+                                    + t90
+                                        * (t86 * t86
+                                            + t88
+                                                * (T::from_f64(0.8660254037844386) * t97
+                                                    - T::from_f64(0.5) * t102))))));
+        let t104 = k[0] * t95 + t66;
+        let t105 = t89
+            * (t91 * (k[12] * (t84 * t84 + t85 * t85 + t104 * t104) - t98 * t99));
+        let t106 = thd[1] * t2;
+        let t107 = k[0] * t106;
+        let t108 = t62 - T::from_f64(0.5) * t107;
+        let t109 = T::from_f64(0.8660254037844386) * t107 + t57;
+        let t110 = -(T::from_f64(0.8660254037844386) * t108) - T::from_f64(0.5) * t109;
+        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t87))
+            - T::from_f64(0.5) * t40;
         let t112 = T::from_f64(2.0) * t111;
         let t113 = T::from_f64(1.0) / (k[11] - t111 * t111);
         let t114 = t113 * t113;
         let t115 = t110 * t112 * t114;
         let t116 = k[12] * t115;
         let t117 = k[12] * t113;
-        let t118 = thd[2] * thd[2];
-        let t119 = t6 * t118;
-        let t120 = t103 - k[25] * t119;
+        let t118 = thd[1] * t3;
+        let t119 = k[0] * (thd[1] * t118);
+        let t120 = t79 - T::from_f64(0.5) * t119;
         let t121 = t111 * t110;
         let t122 = k[12] * (T::from_f64(2.0) * (t113 * t121));
         let t123 = t110 * (t113 * t122);
-        let t124 = t33 * (t50 * t86 - t56 * t94 - t62 * t100);
-        let t125 = t124 - t119 * k[23];
-        let t126 = t123
+        let t124 = T::from_f64(0.8660254037844386) * t119 + t101;
+        let t125 = t123
             + t111
                 * (t115 * t122
                     + t113
@@ -4041,315 +3983,264 @@ impl<T: Real> PaperForm<T> {
                                     + t113
                                         * (t110 * t110
                                             + t111
-                                                * (T::from_f64(0.8660254037844386) * t120
-                                                    - T::from_f64(0.5) * t125))))));
-        let t127 = k[0] * t96 + t81;
-        let t128 = t112
-            * (t114 * (k[12] * (t108 * t108 + t109 * t109 + t127 * t127) - t121 * t122));
-        let t129 = t73 - t87 * k[25];
-        let t130 = t87 * k[23] + t66;
-        let t131 = T::from_f64(-0.8660254037844386) * t129 - T::from_f64(0.5) * t130;
-        let t132 = T::from_f64(-0.8660254037844386) * (k[24] + t15 + t51)
-            - T::from_f64(0.5) * t37;
-        let t133 = T::from_f64(2.0) * t132;
-        let t134 = T::from_f64(1.0) / (k[11] - t132 * t132);
-        let t135 = t134 * t134;
-        let t136 = t131 * t133 * t135;
-        let t137 = k[12] * t136;
-        let t138 = k[12] * t134;
-        let t139 = thd[1] * thd[1];
-        let t140 = t3 * t139;
-        let t141 = t103 - k[25] * t140;
-        let t142 = t132 * t131;
-        let t143 = k[12] * (T::from_f64(2.0) * (t134 * t142));
-        let t144 = t131 * (t134 * t143);
-        let t145 = t140 * k[23] + t124;
-        let t146 = t144
-            + t132
-                * (t136 * t143
-                    + t134
-                        * (k[12]
-                            * (T::from_f64(2.0)
-                                * (t142 * t136
-                                    + t134
-                                        * (t131 * t131
-                                            + t132
-                                                * (T::from_f64(-0.8660254037844386) * t141
-                                                    - T::from_f64(0.5) * t145))))));
-        let t147 = k[0] * t88 + t81;
-        let t148 = t144
-            - t133
-                * (t135
-                    * (k[12] * (t129 * t129 + t130 * t130 + t147 * t147) - t142 * t143));
-        let t149 = thd[0] * thd[0];
-        let t150 = T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
-            - T::from_f64(0.8660254037844386) * t126
-            - T::from_f64(0.8660254037844386) * (t128 - t123)
-            + (T::from_f64(2.0) * t129 * t137 + t138 * (T::from_f64(2.0) * t141)
-                + T::from_f64(0.8660254037844386) * t146
-                - T::from_f64(0.8660254037844386) * t148
-                + (k[9] * (t1 * t149) + (k[27] * (t119 + t140) + k[28] * t103)
-                    + t105
-                        * (thd[0] * (t82 * k[17] + k[14] * (t105 * (t36 * (t0 * t66))))
-                            + (k[16] * (t105 * (t36 * (t73 * t66))) + k[13] * t103))));
-        let t151 = t49 - t47;
-        let t152 = k[13] * t124;
-        let t153 = T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t125)
-            + T::from_f64(0.5) * t126 - T::from_f64(0.5) * (t123 - t128)
-            + (T::from_f64(2.0) * t130 * t137 + t138 * (T::from_f64(2.0) * t145)
-                + T::from_f64(0.5) * t146 - T::from_f64(0.5) * t148
-                + (k[30] * (t119 - t140) + k[28] * t124
-                    + t105
-                        * (t152
-                            + t36
-                                * (t105
-                                    * (t36 * (-t152 - k[16] * (t105 * (t36 * t67)))
-                                        - k[13] * (t73 * t73 + t81 * t81)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t106))))));
-        let t154 = t43 - t40;
-        let t155 = T::from_f64(2.0) * t127 * t116
-            + t117 * (T::from_f64(2.0) * (t101 - k[0] * (thd[2] * t95)))
-            + (T::from_f64(2.0) * t147 * t137
-                + t138 * (T::from_f64(2.0) * (t101 - k[0] * (thd[1] * t87)))
-                + (k[31] + k[32] * (t0 * t149 + (t5 * t118 + t2 * t139)) + k[28] * t101
-                    + t105
-                        * (thd[0] * (k[14] * (t105 * (t36 * (t1 * t66))) - t74 * k[17])
-                            + (k[16] * (t105 * (t36 * (t66 * t81))) + k[13] * t101))));
-        let t156 = tau[0]
+                                                * (-(T::from_f64(0.8660254037844386) * t120)
+                                                    - T::from_f64(0.5) * t124))))));
+        let t126 = k[0] * t118 + t66;
+        let t127 = t123
+            - t112
+                * (t114
+                    * (k[12] * (t108 * t108 + t109 * t109 + t126 * t126) - t121 * t122));
+        let t128 = thd[0] * thd[0];
+        let t129 = thd[2] * thd[2];
+        let t130 = t8 * t129;
+        let t131 = thd[1] * thd[1];
+        let t132 = t3 * t131;
+        let t133 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
+            - T::from_f64(0.8660254037844386) * t103
+            - T::from_f64(0.8660254037844386) * (t105 - t100)
+            + (T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
+                + T::from_f64(0.8660254037844386) * t125
+                - T::from_f64(0.8660254037844386) * t127
+                + (k[9] * (t1 * t128) + (k[27] * (t130 + t132) + k[28] * t79)
+                    + t81
+                        * (thd[0]
+                            * (thd[0] * t1 * k[17] + k[14] * (t81 * (t38 * (t0 * t57))))
+                            + (k[16] * (t81 * (t38 * (t62 * t57))) + k[13] * t79))));
+        let t134 = k[13] * t101;
+        let t135 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
+            + T::from_f64(0.5) * t103 - T::from_f64(0.5) * (t100 - t105)
+            + (T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t124)
+                + T::from_f64(0.5) * t125 - T::from_f64(0.5) * t127
+                + (k[30] * (t130 - t132) + k[28] * t101
+                    + t81
+                        * (t134
+                            + t38
+                                * (t81
+                                    * (thd[0] * (-(thd[0] * k[18]) - k[14] * t69)
+                                        + (t38 * (-t134 - k[16] * (t81 * (t38 * t58)))
+                                            - k[13] * (t63 + t67)))))));
+        let t136 = T::from_f64(2.0) * t104 * t93
+            + t94 * (T::from_f64(2.0) * (t77 - k[0] * (thd[2] * t82)))
+            + (T::from_f64(2.0) * t126 * t116
+                + t117 * (T::from_f64(2.0) * (t77 - k[0] * (thd[1] * t106)))
+                + (k[31] + k[32] * (t0 * t128 + (t7 * t129 + t2 * t131)) + k[28] * t77
+                    + t81
+                        * (thd[0]
+                            * (k[14] * (t81 * (t38 * (t1 * t57))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t81 * (t38 * (t57 * t66))) + k[13] * t77))));
+        let t137 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t102 + k[7] * t104
-                    + t105
-                        * (t66 * (t36 * (t105 * (thd[0] * k[15] + k[14] * t106)))
-                            + k[17] * (t104 + t1 * t101))
-                    - t54 * (t33 * (t107 * t150 + t151 * t153 + t154 * t155))));
-        let t157 = k[17] * t105;
-        let t158 = t33 * t54;
-        let t159 = t154 * t158;
-        let t160 = t105 * t159;
-        let t161 = T::from_f64(2.0) * (t117 * t159);
-        let t162 = T::from_f64(2.0) * (t138 * t159);
-        let t163 = t33
-            * (t1 * t157 - k[13] * t160 + t1 * k[7] - k[28] * t159 - t161 - t162);
-        let t164 = t151 * t158;
-        let t165 = t107 * t158;
-        let t166 = T::from_f64(0.5) * t164;
-        let t167 = t132
-            * (t134
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t134
-                            * (t132
-                                * (T::from_f64(-0.8660254037844386) * t165 - t166))))));
-        let t168 = T::from_f64(-2.0) * (t138 * t164) - T::from_f64(0.5) * t167;
-        let t169 = t105 * t164;
-        let t170 = t111
-            * (t113
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t113
-                            * (t111
-                                * (T::from_f64(0.8660254037844386) * t165 - t166))))));
-        let t171 = T::from_f64(2.0) * (t117 * t164) + T::from_f64(0.5) * t170;
-        let t172 = t33
-            * (t168
-                + (k[13] * (t36 * (t105 * (t36 * t169)) - t169) - k[28] * t164 - t171));
-        let t173 = t105 * t165;
-        let t174 = T::from_f64(0.8660254037844386) * t170;
-        let t175 = T::from_f64(2.0) * (t117 * t165);
-        let t176 = T::from_f64(2.0) * (t138 * t165)
-            + T::from_f64(0.8660254037844386) * t167;
-        let t177 = t33
-            * (t0 * (k[7] + t157) - k[13] * t173 - k[28] * t165 + (t174 - t175) - t176);
-        let t178 = k[32] * t159;
-        let t179 = k[10]
-            + (t54 * (t44 * t163 - t151 * t172 - t107 * t177) + k[18] * t105)
-            + t1 * (t178 - k[17] * t160) - t0 * (k[17] * t173 + k[9] * t165);
-        let t180 = T::from_f64(1.0) / t179;
-        let t181 = t76 - t75;
-        let t182 = k[30] * t164;
-        let t183 = k[27] * t165;
-        let t184 = t60 * (t181 * t163 - t56 * t172 - t71 * t177)
-            + t3 * (t178 - k[0] * t162)
+                + (t1 * t78 + k[7] * t80
+                    + t81
+                        * (t57 * (t38 * (t81 * (thd[0] * k[15] + k[14] * t69)))
+                            + k[17] * (t80 + t1 * t77))
+                    + t47 * (t33 * (t59 * t133 + t46 * t135 + t42 * t136))));
+        let t138 = t33 * t47;
+        let t139 = t42 * t138;
+        let t140 = T::from_f64(2.0) * (t117 * t139);
+        let t141 = k[17] * t81;
+        let t142 = t81 * t139;
+        let t143 = T::from_f64(2.0) * (t94 * t139);
+        let t144 = t33
+            * (t140 + (t1 * t141 + k[13] * t142 + t1 * k[7] + k[28] * t139 + t143));
+        let t145 = t46 * t138;
+        let t146 = t59 * t138;
+        let t147 = T::from_f64(0.8660254037844386) * t146;
+        let t148 = T::from_f64(0.5) * t145;
+        let t149 = t111
+            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t147 + t148))))));
+        let t150 = T::from_f64(2.0) * (t117 * t145) - T::from_f64(0.5) * t149;
+        let t151 = t81 * t145;
+        let t152 = T::from_f64(2.0) * (t94 * t145);
+        let t153 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t148 - t147))))));
+        let t154 = T::from_f64(0.5) * t153;
+        let t155 = t33
+            * (t150
+                + (k[13] * (t151 - t38 * (t81 * (t38 * t151))) + k[28] * t145
+                    + (t152 - t154)));
+        let t156 = T::from_f64(2.0) * (t117 * t146);
+        let t157 = T::from_f64(0.8660254037844386) * t149;
+        let t158 = t81 * t146;
+        let t159 = T::from_f64(2.0) * (t94 * t146)
+            + T::from_f64(0.8660254037844386) * t153;
+        let t160 = t33
+            * (t156 - t157 + (k[13] * t158 + t0 * (k[7] + t141) + k[28] * t146 + t159));
+        let t161 = k[32] * t139;
+        let t162 = k[10] + (t47 * (t42 * t144 + t46 * t155 + t59 * t160) + k[18] * t81)
+            + t1 * (k[17] * t142 - t161) + t0 * (k[17] * t158 + k[9] * t146);
+        let t163 = T::from_f64(1.0) / t162;
+        let t164 = k[27] * t146;
+        let t165 = k[30] * t145;
+        let t166 = t51 * (t64 * t144 + t49 * t155 + t60 * t160)
+            + t3 * (k[0] * t140 - t161)
             + t2
-                * (t182 - t183
+                * (t164 - t165
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t168
-                            + T::from_f64(0.5) * t176));
-        let t185 = t184 * t180;
-        let t186 = k[11] - T::from_f64(0.7499999999999999) * (t51 * t51);
-        let t187 = T::from_f64(0.25) * t36;
-        let t188 = T::from_f64(0.8660254037844386) * t51;
-        let t189 = T::from_f64(1.0) / (t186 - t36 * (t187 + t188));
-        let t190 = t33 * t60;
-        let t191 = t77 * t190;
-        let t192 = T::from_f64(2.0) * (t117 * t191);
-        let t193 = T::from_f64(2.0) * (t138 * t191);
-        let t194 = t33
-            * (t3 * (k[17] * t189) - k[13] * (t105 * t191) + t3 * k[7] - k[28] * t191
-                - t192 - t193);
-        let t195 = t56 * t190;
-        let t196 = t71 * t190;
-        let t197 = T::from_f64(0.5) * t195;
-        let t198 = t132
-            * (t134
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t134
-                            * (t132
-                                * (T::from_f64(-0.8660254037844386) * t196 - t197))))));
-        let t199 = T::from_f64(-2.0) * (t138 * t195) - T::from_f64(0.5) * t198;
-        let t200 = t2 * t189;
-        let t201 = t105 * t195;
-        let t202 = t111
-            * (t113
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t113
-                            * (t111
-                                * (T::from_f64(0.8660254037844386) * t196 - t197))))));
-        let t203 = T::from_f64(2.0) * (t117 * t195) + T::from_f64(0.5) * t202;
-        let t204 = t33
-            * (t199
-                + (k[29] * t200 + k[13] * (t36 * (t105 * (t36 * t201)) - t201)
-                    + t2 * k[34] - k[28] * t195 - t203));
-        let t205 = T::from_f64(0.8660254037844386) * t202;
-        let t206 = T::from_f64(2.0) * (t117 * t196);
-        let t207 = T::from_f64(2.0) * (t138 * t196)
-            + T::from_f64(0.8660254037844386) * t198;
-        let t208 = t33
-            * (t2 * k[33] - (k[26] * t200 + k[13] * (t105 * t196)) - k[28] * t196
-                + (t205 - t206) - t207);
-        let t209 = k[32] * t191;
-        let t210 = k[30] * t195;
-        let t211 = k[27] * t196;
-        let t212 = k[35] + (t60 * (t181 * t194 - t56 * t204 - t71 * t208) + k[18] * t189)
-            + t3 * (t209 - k[0] * t193)
+                        * (T::from_f64(0.8660254037844386) * t150
+                            + T::from_f64(0.5) * (t157 - t156)));
+        let t167 = t166 * t163;
+        let t168 = t33 * t51;
+        let t169 = t64 * t168;
+        let t170 = T::from_f64(2.0) * (t117 * t169);
+        let t171 = T::from_f64(0.25) * t38;
+        let t172 = T::from_f64(0.8660254037844386) * t87;
+        let t173 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
+        let t174 = T::from_f64(1.0) / (t38 * (-t171 - t172) + t173);
+        let t175 = T::from_f64(2.0) * (t94 * t169);
+        let t176 = t33
+            * (t170
+                + (t3 * (k[17] * t174) + k[13] * (t81 * t169) + t3 * k[7] + k[28] * t169
+                    + t175));
+        let t177 = t49 * t168;
+        let t178 = t60 * t168;
+        let t179 = T::from_f64(0.8660254037844386) * t178;
+        let t180 = T::from_f64(0.5) * t177;
+        let t181 = t111
+            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t179 + t180))))));
+        let t182 = T::from_f64(2.0) * (t117 * t177) - T::from_f64(0.5) * t181;
+        let t183 = t2 * t174;
+        let t184 = t81 * t177;
+        let t185 = T::from_f64(2.0) * (t94 * t177);
+        let t186 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t180 - t179))))));
+        let t187 = T::from_f64(0.5) * t186;
+        let t188 = t33
+            * (t182
+                + (k[29] * t183 + k[13] * (t184 - t38 * (t81 * (t38 * t184)))
+                    + t2 * k[34] + k[28] * t177 + (t185 - t187)));
+        let t189 = T::from_f64(2.0) * (t117 * t178);
+        let t190 = T::from_f64(0.8660254037844386) * t181;
+        let t191 = T::from_f64(2.0) * (t94 * t178)
+            + T::from_f64(0.8660254037844386) * t186;
+        let t192 = t33
+            * (t189 - t190
+                + (k[13] * (t81 * t178) - k[26] * t183 + t2 * k[33] + k[28] * t178
+                    + t191));
+        let t193 = k[32] * t169;
+        let t194 = k[27] * t178;
+        let t195 = k[30] * t177;
+        let t196 = k[35] + (t51 * (t64 * t176 + t49 * t188 + t60 * t192) + k[18] * t174)
+            + t3 * (k[0] * t170 - t193)
             + t2
-                * (t210 - t211
+                * (t194 - t195
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t199
-                            + T::from_f64(0.5) * t207)) - t184 * t185;
-        let t213 = T::from_f64(1.0) / t212;
-        let t214 = k[33] * t103;
-        let t215 = k[37] * t51;
-        let t216 = k[29] * t36;
-        let t217 = k[36] * t51;
-        let t218 = t2 * t66;
-        let t219 = k[29] * t124;
-        let t220 = k[26] * t103;
-        let t221 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t182
+                            + T::from_f64(0.5) * (t190 - t189))) - t166 * t167;
+        let t197 = T::from_f64(1.0) / t196;
+        let t198 = k[33] * t79;
+        let t199 = k[37] * t87;
+        let t200 = k[29] * t38;
+        let t201 = k[36] * t87;
+        let t202 = t2 * t57;
+        let t203 = k[29] * t101;
+        let t204 = k[26] * t79;
+        let t205 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t214 + k[34] * t124) + t3 * t102
-                    + t189
-                        * (t189
-                            * (t73
+                + (t2 * (t198 + k[34] * t101) + t3 * t78
+                    + t174
+                        * (t174
+                            * (t62
                                 * (t2
-                                    * (t73 * (k[41] * t36 + k[38] * t51)
-                                        + t66 * (k[42] * t36 + k[39] * t51))
-                                    + (thd[1] * (k[40] * t36 + t215)
-                                        + t3 * (t81 * (t216 + t217))))
-                                + t66
-                                    * (t36 * (thd[1] * k[43] + k[44] * t218 + k[26] * t92)
-                                        + t51 * (thd[1] * k[40] + k[45] * t218 + k[29] * t92)))
-                            + (t2 * (t219 - t220) + k[17] * (t3 * t101)))
-                    - t60 * (t33 * (t71 * t150 + t56 * t153 + t77 * t155))))
-            - t156 * t185;
-        let t222 = t79 - t78;
-        let t223 = t64 * (t222 * t163 - t62 * t172 - t72 * t177)
-            + t6 * (t178 - k[0] * t161)
-            + t5
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t171
-                        + T::from_f64(0.5) * (t175 - t174)) - (t182 + t183));
-        let t224 = t223 * t180;
-        let t225 = t64 * (t222 * t194 - t62 * t204 - t72 * t208)
-            + t6 * (t209 - k[0] * t192)
-            + t5
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t203
-                        + T::from_f64(0.5) * (t206 - t205)) - (t210 + t211))
-            - t184 * t224;
-        let t226 = t213 * t225;
-        let t227 = T::from_f64(1.0) / (t186 + t36 * (t188 - t187));
-        let t228 = t33 * t64;
-        let t229 = t80 * t228;
-        let t230 = T::from_f64(2.0) * (t117 * t229);
-        let t231 = t62 * t228;
-        let t232 = t72 * t228;
-        let t233 = T::from_f64(0.5) * t231;
-        let t234 = t132
-            * (t134
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t134
-                            * (t132
-                                * (T::from_f64(-0.8660254037844386) * t232 - t233))))));
-        let t235 = t105 * t231;
-        let t236 = t5 * t227;
-        let t237 = t111
-            * (t113
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t113
-                            * (t111
-                                * (T::from_f64(0.8660254037844386) * t232 - t233))))));
-        let t238 = T::from_f64(2.0) * (t117 * t231) + T::from_f64(0.5) * t237;
-        let t239 = T::from_f64(0.8660254037844386) * t237;
-        let t240 = T::from_f64(2.0) * (t117 * t232);
-        let t241 = k[35]
-            + (t64
-                * (t222
+                                    * (t62 * (k[41] * t38 + k[38] * t87)
+                                        + t57 * (k[42] * t38 + k[39] * t87))
+                                    + (thd[1] * (k[40] * t38 + t199)
+                                        + t3 * (t66 * (t200 + t201))))
+                                + t57
+                                    * (t38 * (thd[1] * k[43] + k[44] * t202 + k[26] * t71)
+                                        + t87 * (thd[1] * k[40] + k[45] * t202 + k[29] * t71)))
+                            + (t2 * (t203 - t204) + k[17] * (t3 * t77)))
+                    + t51 * (t33 * (t60 * t133 + t49 * t135 + t64 * t136))))
+            - t137 * t167;
+        let t206 = t55 * (t65 * t144 + t53 * t155 + t61 * t160)
+            + t8 * (k[0] * t143 - t161)
+            + t7
+                * (t165 + t164
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t154 - t152)
+                            - T::from_f64(0.5) * t159));
+        let t207 = t206 * t163;
+        let t208 = t55 * (t65 * t176 + t53 * t188 + t61 * t192)
+            + t8 * (k[0] * t175 - t193)
+            + t7
+                * (t195 + t194
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t187 - t185)
+                            - T::from_f64(0.5) * t191)) - t166 * t207;
+        let t209 = t197 * t208;
+        let t210 = t33 * t55;
+        let t211 = t65 * t210;
+        let t212 = T::from_f64(1.0) / (t173 + t38 * (t172 - t171));
+        let t213 = T::from_f64(2.0) * (t94 * t211);
+        let t214 = t53 * t210;
+        let t215 = t61 * t210;
+        let t216 = T::from_f64(0.8660254037844386) * t215;
+        let t217 = T::from_f64(0.5) * t214;
+        let t218 = t111
+            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t216 + t217))))));
+        let t219 = t81 * t214;
+        let t220 = t7 * t212;
+        let t221 = T::from_f64(2.0) * (t94 * t214);
+        let t222 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t217 - t216))))));
+        let t223 = T::from_f64(0.5) * t222;
+        let t224 = T::from_f64(2.0) * (t94 * t215)
+            + T::from_f64(0.8660254037844386) * t222;
+        let t225 = k[35]
+            + (t55
+                * (t65
                     * (t33
-                        * (t6 * (k[17] * t227) - k[13] * (t105 * t229) + t6 * k[7]
-                            - k[28] * t229 - t230 - T::from_f64(2.0) * (t138 * t229)))
-                    - t62
+                        * (T::from_f64(2.0) * (t117 * t211)
+                            + (t8 * (k[17] * t212) + k[13] * (t81 * t211) + t8 * k[7]
+                                + k[28] * t211 + t213)))
+                    + t53
                         * (t33
-                            * (T::from_f64(-2.0) * (t138 * t231)
-                                - T::from_f64(0.5) * t234
-                                + (k[13] * (t36 * (t105 * (t36 * t235)) - t235)
-                                    - k[29] * t236 + t5 * k[47] - k[28] * t231 - t238)))
-                    - t72
+                            * (T::from_f64(2.0) * (t117 * t214) - T::from_f64(0.5) * t218
+                                + (k[13] * (t219 - t38 * (t81 * (t38 * t219)))
+                                    - k[29] * t220 + t7 * k[47] + k[28] * t214
+                                    + (t221 - t223))))
+                    + t61
                         * (t33
-                            * (T::from_f64(-2.0) * (t138 * t232)
-                                - T::from_f64(0.8660254037844386) * t234
-                                + (t5 * k[33] - (k[26] * t236 + k[13] * (t105 * t232))
-                                    - k[28] * t232 + (t239 - t240))))) + k[18] * t227)
-            + t6 * (k[32] * t229 - k[0] * t230)
-            + t5
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t238
-                        + T::from_f64(0.5) * (t240 - t239))
-                    - (k[30] * t231 + k[27] * t232)) - t223 * t224 - t225 * t226;
-        let t242 = t5 * t66;
-        let t243 = T::from_f64(1.0) / t241
+                            * (T::from_f64(2.0) * (t117 * t215)
+                                - T::from_f64(0.8660254037844386) * t218
+                                + (k[13] * (t81 * t215) - k[26] * t220 + t7 * k[33]
+                                    + k[28] * t215 + t224)))) + k[18] * t212)
+            + t8 * (k[0] * t213 - k[32] * t211)
+            + t7
+                * (k[30] * t214 + k[27] * t215
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t223 - t221)
+                            - T::from_f64(0.5) * t224)) - t206 * t207 - t208 * t209;
+        let t226 = t7 * t57;
+        let t227 = T::from_f64(1.0) / t225
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t5 * (t214 + k[47] * t124) + t6 * t102
-                        + t227
-                            * (t227
-                                * (t73
-                                    * (t5
-                                        * (t73 * (k[44] * t36 + k[38] * t51)
-                                            + t66 * (k[42] * t36 + k[48] * t51))
-                                        + (thd[2] * (t215 + k[49] * t36)
-                                            + t6 * (t81 * (t217 - t216))))
-                                    + t66
-                                        * (t36 * (thd[2] * k[43] + k[41] * t242 + k[26] * t98)
-                                            + t51 * (thd[2] * k[49] + k[45] * t242 - k[29] * t98)))
-                                + (k[17] * (t6 * t101) - t5 * (t220 + t219)))
-                        - t64 * (t33 * (t72 * t150 + t62 * t153 + t80 * t155))))
-                - t156 * t224 - t226 * t221);
-        let t244 = t213 * t221 - t226 * t243;
-        let t245 = t156 * t180 - t185 * t244 - t224 * t243;
-        let out_acc1 = t245;
-        let out_acc2 = t244;
-        let out_acc3 = t243;
-        let out_gram_z = t19 * t20;
-        let out_height = t30;
+                    + (t7 * (t198 + k[47] * t101) + t8 * t78
+                        + t212
+                            * (t212
+                                * (t62
+                                    * (t7
+                                        * (t62 * (k[44] * t38 + k[38] * t87)
+                                            + t57 * (k[42] * t38 + k[48] * t87))
+                                        + (thd[2] * (t199 + k[49] * t38)
+                                            + t8 * (t66 * (t201 - t200))))
+                                    + t57
+                                        * (t38 * (thd[2] * k[43] + k[41] * t226 + k[26] * t75)
+                                            + t87 * (thd[2] * k[49] + k[45] * t226 - k[29] * t75)))
+                                + (t7 * (-t204 - t203) + k[17] * (t8 * t77)))
+                        + t55 * (t33 * (t61 * t133 + t53 * t135 + t65 * t136))))
+                - t137 * t207 - t209 * t205);
+        let t228 = t197 * t205 - t209 * t227;
+        let t229 = t137 * t163 - t167 * t228 - t207 * t227;
+        let out_acc1 = t229;
+        let out_acc2 = t228;
+        let out_acc3 = t227;
+        let out_gram_z = t21 * t22;
+        let out_height = t31;
         let out_det_phi_x = -t35;
-        let out_pd1 = t179;
-        let out_pd2 = t212;
-        let out_pd3 = t241;
+        let out_pd1 = t162;
+        let out_pd2 = t196;
+        let out_pd3 = t225;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -4425,18 +4316,18 @@ impl<T: Real> PaperForm<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t246 = t83 + (t85 + t54 * t245);
-        let t247 = t89 + (t93 + t60 * t244);
-        let t248 = t97 + (t99 + t64 * t243);
+        let t230 = t70 + t47 * t229;
+        let t231 = t74 + t51 * t228;
+        let t232 = t76 + t55 * t227;
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t51, t36, t53],
-                xd: [t73, t66, t81],
+                x: [t87, t38, t43 - t6],
+                xd: [t62, t57, t66],
                 xdd: [
-                    t33 * (t70 * t246 - t71 * t247 - t72 * t248),
-                    t33 * (t50 * t246 - t56 * t247 - t62 * t248),
-                    t33 * (t44 * t246 - t77 * t247 - t80 * t248),
+                    t33 * (t59 * t230 + t60 * t231 + t61 * t232),
+                    t33 * (t46 * t230 + t49 * t231 + t53 * t232),
+                    t33 * (t42 * t230 + t64 * t231 + t65 * t232),
                 ],
             },
         ))
@@ -4461,138 +4352,149 @@ impl<T: Real> PaperForm<T> {
         let t1 = th[0].cos();
         let t2 = th[1].sin();
         let t3 = th[1].cos();
-        let t4 = k[21] + t3 * k[23];
-        let t5 = th[2].sin();
-        let t6 = th[2].cos();
-        let t7 = k[0] * (t0 - t5);
-        let t8 = k[21] + t6 * k[23];
-        let t9 = k[0] * (t0 - t2);
-        let t10 = t4 * t7 + t8 * t9;
-        let t11 = k[0] * t1;
-        let t12 = k[59] - t11;
-        let t13 = t6 * k[25];
-        let t14 = t12 - t13;
-        let t15 = t3 * k[25];
-        let t16 = t12 - t15;
-        let t17 = t9 * t14 - t16 * t7;
-        let t18 = t8 * t16 + t4 * t14;
-        let t19 = t18 * t18;
-        let t20 = t10 * t10 + t17 * t17 + t19;
-        let t21 = k[11] * (t20 * t20);
-        let t22 = t2 - t5;
-        let t23 = k[53] * (t2 * t5);
-        let t24 = (T::from_f64(0.5) * (t14 * t14 + t8 * t8)
-            + T::from_f64(0.5) * (t7 * t7))
-            * (t3 * (k[60] + (t1 + t6) * k[61])
-                + (t0 * (t22 * k[62]) + (k[63] - k[61] * (t1 * t6) - t23)));
-        let t25 = (T::from_f64(0.5) * (t16 * t16 + t4 * t4)
-            + T::from_f64(0.5) * (t9 * t9))
-            * (t6 * (k[60] + (t1 + t3) * k[61])
-                + (t0 * (k[53] * t22) + (k[63] - k[61] * (t1 * t3) - t23)));
-        let t26 = t16 * t24 + t14 * t25;
-        let t27 = t4 * t24 - t8 * t25;
-        let t28 = t9 * t24 + t7 * t25;
-        let t29 = t26 * t26 + t27 * t27 + t28 * t28;
-        let t30 = t21 - t29;
-        let t31 = -t18;
-        let t32 = (t20 * t30).sqrt() * t31.sign();
-        let t33 = t32 * (T::from_f64(1.0) / (t29 - t21));
-        let t34 = T::from_f64(1.0) / t20;
+        let t4 = k[51] + k[0] * t3;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = th[2].sin();
+        let t8 = th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[51] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = T::from_f64(0.5) * t10;
+        let t15 = k[51] + k[0] * t1;
+        let t16 = -t14 - t15;
+        let t17 = T::from_f64(0.5) * t4;
+        let t18 = -t17 - t15;
+        let t19 = t12 * t16 - t18 * t9;
+        let t20 = -(t11 * t18) - t5 * t16;
+        let t21 = t20 * t20;
+        let t22 = t13 * t13 + t19 * t19 + t21;
+        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
+        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
+        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
+        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
+        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
+        let t28 = t18 * t26 + t16 * t27;
+        let t29 = t5 * t26 - t11 * t27;
+        let t30 = t12 * t26 + t9 * t27;
+        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = (t22 * t31).sqrt() * t20.sign();
+        let t33 = t32 * (T::from_f64(1.0) / t31);
+        let t34 = T::from_f64(1.0) / t22;
         let t35 = t34 * t32;
-        let t36 = t34 * (t27 - t17 * t35);
-        let t37 = t36 - t4;
-        let t38 = t34 * (t26 - t10 * t35);
-        let t39 = t38 - t14;
-        let t40 = t37 * t39;
-        let t41 = t38 - t16;
-        let t42 = t8 + t36;
-        let t43 = t41 * t42;
-        let t44 = t40 - t43;
-        let t45 = t34 * (t28 - t31 * t35);
-        let t46 = t45 - t7;
-        let t47 = t41 * t46;
-        let t48 = t45 - t9;
-        let t49 = t48 * t39;
-        let t50 = t47 - t49;
-        let t51 = k[51] + t11 + t38;
-        let t52 = k[20] + k[0] * t51;
-        let t53 = t45 - k[0] * t0;
-        let t54 = t0 * t52 + k[0] * (t1 * t53);
-        let t55 = thd[0] * t54;
-        let t56 = t38 * t46 - t45 * t39;
-        let t57 = k[23] * t36;
-        let t58 = k[25] * t51;
-        let t59 = t57 - k[46] - t58;
-        let t60 = t2 * t59 + k[0] * (t3 * t53);
-        let t61 = thd[1] * t60;
-        let t62 = t45 * t41 - t38 * t48;
-        let t63 = k[20] - t57 - t58;
-        let t64 = t5 * t63 + k[0] * (t6 * t53);
-        let t65 = thd[2] * t64;
-        let t66 = t33 * (t50 * t55 - t56 * t61 - t62 * t65);
+        let t36 = t34 * (t28 - t13 * t35);
+        let t37 = t36 - t18;
+        let t38 = t34 * (t29 - t19 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t16;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t30 - t20 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = k[0] * (t0 * t36 + t1 * t43);
+        let t48 = thd[0] * t47;
+        let t49 = t36 * t45 - t43 * t41;
+        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
+        let t51 = k[0] * (t2 * t50 + t3 * t44);
+        let t52 = thd[1] * t51;
+        let t53 = t43 * t37 - t36 * t44;
+        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
+        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t56 = thd[2] * t55;
+        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t58 = t57 * t57;
+        let t59 = t40 * t45 - t44 * t39;
+        let t60 = t43 * t39 - t38 * t45;
+        let t61 = t38 * t44 - t43 * t40;
+        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t63 = t62 * t62;
+        let t64 = t38 * t41 - t36 * t39;
+        let t65 = t36 * t40 - t38 * t37;
+        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
         let t67 = t66 * t66;
-        let t68 = t48 * t42;
-        let t69 = t37 * t46;
-        let t70 = t68 - t69;
-        let t71 = t45 * t42 - t36 * t46;
-        let t72 = t36 * t48 - t45 * t37;
-        let t73 = t33 * (t70 * t55 - t71 * t61 - t72 * t65);
-        let t74 = thd[0] * t0;
-        let t75 = t36 * t39;
-        let t76 = t38 * t42;
-        let t77 = t75 - t76;
-        let t78 = t38 * t37;
-        let t79 = t36 * t41;
-        let t80 = t78 - t79;
-        let t81 = t33 * (t44 * t55 - t77 * t61 - t80 * t65);
-        let t82 = thd[0] * t1;
-        let t83 = t67 + t73 * (t74 * k[0] + t73) + t81 * (t82 * k[0] + t81);
-        let t84 = t1 * t81;
-        let t85 = thd[0] * (t82 * t52 + t0 * (k[0] * t73) + k[0] * (t84 - t74 * t53));
-        let t86 = t83 + t85;
-        let t87 = thd[1] * t2;
-        let t88 = thd[1] * t3;
-        let t89 = t73 * (t73 - t87 * k[25]) + t66 * (t87 * k[23] + t66)
-            + t81 * (t88 * k[0] + t81);
-        let t90 = k[23] * t66;
-        let t91 = k[25] * t73;
-        let t92 = t3 * t81;
-        let t93 = thd[1] * (t88 * t59 + t2 * (t90 - t91) + k[0] * (t92 - t87 * t53));
-        let t94 = t89 + t93;
-        let t95 = thd[2] * t5;
-        let t96 = thd[2] * t6;
-        let t97 = t73 * (t73 - t95 * k[25]) + t66 * (t66 - t95 * k[23])
-            + t81 * (t96 * k[0] + t81);
-        let t98 = t6 * t81;
-        let t99 = thd[2] * (t96 * t63 - t5 * (t90 + t91) + k[0] * (t98 - t95 * t53));
-        let t100 = t97 + t99;
-        let t101 = t33 * (t44 * t86 - t77 * t94 - t80 * t100);
-        let t102 = k[7] * t101 - k[8];
-        let t103 = t33 * (t70 * t86 - t71 * t94 - t72 * t100);
-        let t104 = t0 * t103;
-        let t105 = T::from_f64(1.0) / (k[11] - t36 * t36);
-        let t106 = t84 + t0 * t73;
-        let t107 = t69 - t68;
-        let t108 = t73 - t95 * k[25];
-        let t109 = t66 - t95 * k[23];
-        let t110 = T::from_f64(0.8660254037844386) * t108 - T::from_f64(0.5) * t109;
-        let t111 = T::from_f64(0.8660254037844386) * (k[24] + t13 + t51)
-            - T::from_f64(0.5) * t42;
+        let t68 = t58 + t63 + t67;
+        let t69 = t1 * t66 + t0 * t62;
+        let t70 = t68
+            + thd[0] * k[0]
+                * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t36 - t0 * t43));
+        let t71 = t3 * t66;
+        let t72 = T::from_f64(0.8660254037844386) * t57;
+        let t73 = T::from_f64(0.5) * t62;
+        let t74 = t68
+            + thd[1] * k[0]
+                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
+                    + thd[1] * (k[0] + t3 * t50 - t2 * t44));
+        let t75 = t8 * t66;
+        let t76 = t68
+            + thd[2] * k[0]
+                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
+                    + thd[2] * (k[0] + t8 * t54 - t7 * t45));
+        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
+        let t78 = k[7] * t77 - k[8];
+        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
+        let t80 = t0 * t79;
+        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
+        let t82 = thd[2] * t7;
+        let t83 = k[0] * t82;
+        let t84 = t62 - T::from_f64(0.5) * t83;
+        let t85 = t57 - T::from_f64(0.8660254037844386) * t83;
+        let t86 = T::from_f64(0.8660254037844386) * t84 - T::from_f64(0.5) * t85;
+        let t87 = t15 + t36;
+        let t88 = T::from_f64(0.8660254037844386) * (t14 + t87) - T::from_f64(0.5) * t39;
+        let t89 = T::from_f64(2.0) * t88;
+        let t90 = T::from_f64(1.0) / (k[11] - t88 * t88);
+        let t91 = t90 * t90;
+        let t92 = t86 * t89 * t91;
+        let t93 = k[12] * t92;
+        let t94 = k[12] * t90;
+        let t95 = thd[2] * t8;
+        let t96 = k[0] * (thd[2] * t95);
+        let t97 = t79 - T::from_f64(0.5) * t96;
+        let t98 = t88 * t86;
+        let t99 = k[12] * (T::from_f64(2.0) * (t90 * t98));
+        let t100 = t86 * (t90 * t99);
+        let t101 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
+        let t102 = t101 - T::from_f64(0.8660254037844386) * t96;
+        let t103 = t100
+            + t88
+                * (t92 * t99
+                    + t90
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t98 * t92
+                                    + t90
+                                        * (t86 * t86
+                                            + t88
+                                                * (T::from_f64(0.8660254037844386) * t97
+                                                    - T::from_f64(0.5) * t102))))));
+        let t104 = k[0] * t95 + t66;
+        let t105 = t89
+            * (t91 * (k[12] * (t84 * t84 + t85 * t85 + t104 * t104) - t98 * t99));
+        let t106 = thd[1] * t2;
+        let t107 = k[0] * t106;
+        let t108 = t62 - T::from_f64(0.5) * t107;
+        let t109 = T::from_f64(0.8660254037844386) * t107 + t57;
+        let t110 = -(T::from_f64(0.8660254037844386) * t108) - T::from_f64(0.5) * t109;
+        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t87))
+            - T::from_f64(0.5) * t40;
         let t112 = T::from_f64(2.0) * t111;
         let t113 = T::from_f64(1.0) / (k[11] - t111 * t111);
         let t114 = t113 * t113;
         let t115 = t110 * t112 * t114;
         let t116 = k[12] * t115;
         let t117 = k[12] * t113;
-        let t118 = thd[2] * thd[2];
-        let t119 = t6 * t118;
-        let t120 = t103 - k[25] * t119;
+        let t118 = thd[1] * t3;
+        let t119 = k[0] * (thd[1] * t118);
+        let t120 = t79 - T::from_f64(0.5) * t119;
         let t121 = t111 * t110;
         let t122 = k[12] * (T::from_f64(2.0) * (t113 * t121));
         let t123 = t110 * (t113 * t122);
-        let t124 = t33 * (t50 * t86 - t56 * t94 - t62 * t100);
-        let t125 = t124 - t119 * k[23];
-        let t126 = t123
+        let t124 = T::from_f64(0.8660254037844386) * t119 + t101;
+        let t125 = t123
             + t111
                 * (t115 * t122
                     + t113
@@ -4602,317 +4504,266 @@ impl<T: Real> PaperForm<T> {
                                     + t113
                                         * (t110 * t110
                                             + t111
-                                                * (T::from_f64(0.8660254037844386) * t120
-                                                    - T::from_f64(0.5) * t125))))));
-        let t127 = k[0] * t96 + t81;
-        let t128 = t112
-            * (t114 * (k[12] * (t108 * t108 + t109 * t109 + t127 * t127) - t121 * t122));
-        let t129 = t73 - t87 * k[25];
-        let t130 = t87 * k[23] + t66;
-        let t131 = T::from_f64(-0.8660254037844386) * t129 - T::from_f64(0.5) * t130;
-        let t132 = T::from_f64(-0.8660254037844386) * (k[24] + t15 + t51)
-            - T::from_f64(0.5) * t37;
-        let t133 = T::from_f64(2.0) * t132;
-        let t134 = T::from_f64(1.0) / (k[11] - t132 * t132);
-        let t135 = t134 * t134;
-        let t136 = t131 * t133 * t135;
-        let t137 = k[12] * t136;
-        let t138 = k[12] * t134;
-        let t139 = thd[1] * thd[1];
-        let t140 = t3 * t139;
-        let t141 = t103 - k[25] * t140;
-        let t142 = t132 * t131;
-        let t143 = k[12] * (T::from_f64(2.0) * (t134 * t142));
-        let t144 = t131 * (t134 * t143);
-        let t145 = t140 * k[23] + t124;
-        let t146 = t144
-            + t132
-                * (t136 * t143
-                    + t134
-                        * (k[12]
-                            * (T::from_f64(2.0)
-                                * (t142 * t136
-                                    + t134
-                                        * (t131 * t131
-                                            + t132
-                                                * (T::from_f64(-0.8660254037844386) * t141
-                                                    - T::from_f64(0.5) * t145))))));
-        let t147 = k[0] * t88 + t81;
-        let t148 = t144
-            - t133
-                * (t135
-                    * (k[12] * (t129 * t129 + t130 * t130 + t147 * t147) - t142 * t143));
-        let t149 = thd[0] * thd[0];
-        let t150 = T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
-            - T::from_f64(0.8660254037844386) * t126
-            - T::from_f64(0.8660254037844386) * (t128 - t123)
-            + (T::from_f64(2.0) * t129 * t137 + t138 * (T::from_f64(2.0) * t141)
-                + T::from_f64(0.8660254037844386) * t146
-                - T::from_f64(0.8660254037844386) * t148
-                + (k[9] * (t1 * t149) + (k[27] * (t119 + t140) + k[28] * t103)
-                    + t105
-                        * (thd[0] * (t82 * k[17] + k[14] * (t105 * (t36 * (t0 * t66))))
-                            + (k[16] * (t105 * (t36 * (t73 * t66))) + k[13] * t103))))
+                                                * (-(T::from_f64(0.8660254037844386) * t120)
+                                                    - T::from_f64(0.5) * t124))))));
+        let t126 = k[0] * t118 + t66;
+        let t127 = t123
+            - t112
+                * (t114
+                    * (k[12] * (t108 * t108 + t109 * t109 + t126 * t126) - t121 * t122));
+        let t128 = thd[0] * thd[0];
+        let t129 = thd[2] * thd[2];
+        let t130 = t8 * t129;
+        let t131 = thd[1] * thd[1];
+        let t132 = t3 * t131;
+        let t133 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
+            - T::from_f64(0.8660254037844386) * t103
+            - T::from_f64(0.8660254037844386) * (t105 - t100)
+            + (T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
+                + T::from_f64(0.8660254037844386) * t125
+                - T::from_f64(0.8660254037844386) * t127
+                + (k[9] * (t1 * t128) + (k[27] * (t130 + t132) + k[28] * t79)
+                    + t81
+                        * (thd[0]
+                            * (thd[0] * t1 * k[17] + k[14] * (t81 * (t38 * (t0 * t57))))
+                            + (k[16] * (t81 * (t38 * (t62 * t57))) + k[13] * t79))))
             - h_ext[0];
-        let t151 = t49 - t47;
-        let t152 = k[13] * t124;
-        let t153 = T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t125)
-            + T::from_f64(0.5) * t126 - T::from_f64(0.5) * (t123 - t128)
-            + (T::from_f64(2.0) * t130 * t137 + t138 * (T::from_f64(2.0) * t145)
-                + T::from_f64(0.5) * t146 - T::from_f64(0.5) * t148
-                + (k[30] * (t119 - t140) + k[28] * t124
-                    + t105
-                        * (t152
-                            + t36
-                                * (t105
-                                    * (t36 * (-t152 - k[16] * (t105 * (t36 * t67)))
-                                        - k[13] * (t73 * t73 + t81 * t81)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t106)))))) - h_ext[1];
-        let t154 = t43 - t40;
-        let t155 = T::from_f64(2.0) * t127 * t116
-            + t117 * (T::from_f64(2.0) * (t101 - k[0] * (thd[2] * t95)))
-            + (T::from_f64(2.0) * t147 * t137
-                + t138 * (T::from_f64(2.0) * (t101 - k[0] * (thd[1] * t87)))
-                + (k[31] + k[32] * (t0 * t149 + (t5 * t118 + t2 * t139)) + k[28] * t101
-                    + t105
-                        * (thd[0] * (k[14] * (t105 * (t36 * (t1 * t66))) - t74 * k[17])
-                            + (k[16] * (t105 * (t36 * (t66 * t81))) + k[13] * t101))))
+        let t134 = k[13] * t101;
+        let t135 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
+            + T::from_f64(0.5) * t103 - T::from_f64(0.5) * (t100 - t105)
+            + (T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t124)
+                + T::from_f64(0.5) * t125 - T::from_f64(0.5) * t127
+                + (k[30] * (t130 - t132) + k[28] * t101
+                    + t81
+                        * (t134
+                            + t38
+                                * (t81
+                                    * (thd[0] * (-(thd[0] * k[18]) - k[14] * t69)
+                                        + (t38 * (-t134 - k[16] * (t81 * (t38 * t58)))
+                                            - k[13] * (t63 + t67))))))) - h_ext[1];
+        let t136 = T::from_f64(2.0) * t104 * t93
+            + t94 * (T::from_f64(2.0) * (t77 - k[0] * (thd[2] * t82)))
+            + (T::from_f64(2.0) * t126 * t116
+                + t117 * (T::from_f64(2.0) * (t77 - k[0] * (thd[1] * t106)))
+                + (k[31] + k[32] * (t0 * t128 + (t7 * t129 + t2 * t131)) + k[28] * t77
+                    + t81
+                        * (thd[0]
+                            * (k[14] * (t81 * (t38 * (t1 * t57))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t81 * (t38 * (t57 * t66))) + k[13] * t77))))
             - h_ext[2];
-        let t156 = tau[0]
+        let t137 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t102 + k[7] * t104
-                    + t105
-                        * (t66 * (t36 * (t105 * (thd[0] * k[15] + k[14] * t106)))
-                            + k[17] * (t104 + t1 * t101))
-                    - t54 * (t33 * (t107 * t150 + t151 * t153 + t154 * t155))));
-        let t157 = k[17] * t105;
-        let t158 = t33 * t54;
-        let t159 = t154 * t158;
-        let t160 = t105 * t159;
-        let t161 = T::from_f64(2.0) * (t117 * t159);
-        let t162 = T::from_f64(2.0) * (t138 * t159);
-        let t163 = t33
-            * (t1 * t157 - k[13] * t160 + t1 * k[7] - k[28] * t159 - t161 - t162);
-        let t164 = t151 * t158;
-        let t165 = t107 * t158;
-        let t166 = T::from_f64(0.5) * t164;
-        let t167 = t132
-            * (t134
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t134
-                            * (t132
-                                * (T::from_f64(-0.8660254037844386) * t165 - t166))))));
-        let t168 = T::from_f64(-2.0) * (t138 * t164) - T::from_f64(0.5) * t167;
-        let t169 = t105 * t164;
-        let t170 = t111
-            * (t113
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t113
-                            * (t111
-                                * (T::from_f64(0.8660254037844386) * t165 - t166))))));
-        let t171 = T::from_f64(2.0) * (t117 * t164) + T::from_f64(0.5) * t170;
-        let t172 = t33
-            * (t168
-                + (k[13] * (t36 * (t105 * (t36 * t169)) - t169) - k[28] * t164 - t171));
-        let t173 = t105 * t165;
-        let t174 = T::from_f64(0.8660254037844386) * t170;
-        let t175 = T::from_f64(2.0) * (t117 * t165);
-        let t176 = T::from_f64(2.0) * (t138 * t165)
-            + T::from_f64(0.8660254037844386) * t167;
-        let t177 = t33
-            * (t0 * (k[7] + t157) - k[13] * t173 - k[28] * t165 + (t174 - t175) - t176);
-        let t178 = k[32] * t159;
-        let t179 = k[10]
-            + (t54 * (t44 * t163 - t151 * t172 - t107 * t177) + k[18] * t105)
-            + t1 * (t178 - k[17] * t160) - t0 * (k[17] * t173 + k[9] * t165);
-        let t180 = T::from_f64(1.0) / t179;
-        let t181 = t76 - t75;
-        let t182 = k[30] * t164;
-        let t183 = k[27] * t165;
-        let t184 = t60 * (t181 * t163 - t56 * t172 - t71 * t177)
-            + t3 * (t178 - k[0] * t162)
+                + (t1 * t78 + k[7] * t80
+                    + t81
+                        * (t57 * (t38 * (t81 * (thd[0] * k[15] + k[14] * t69)))
+                            + k[17] * (t80 + t1 * t77))
+                    + t47 * (t33 * (t59 * t133 + t46 * t135 + t42 * t136))));
+        let t138 = t33 * t47;
+        let t139 = t42 * t138;
+        let t140 = T::from_f64(2.0) * (t117 * t139);
+        let t141 = k[17] * t81;
+        let t142 = t81 * t139;
+        let t143 = T::from_f64(2.0) * (t94 * t139);
+        let t144 = t33
+            * (t140 + (t1 * t141 + k[13] * t142 + t1 * k[7] + k[28] * t139 + t143));
+        let t145 = t46 * t138;
+        let t146 = t59 * t138;
+        let t147 = T::from_f64(0.8660254037844386) * t146;
+        let t148 = T::from_f64(0.5) * t145;
+        let t149 = t111
+            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t147 + t148))))));
+        let t150 = T::from_f64(2.0) * (t117 * t145) - T::from_f64(0.5) * t149;
+        let t151 = t81 * t145;
+        let t152 = T::from_f64(2.0) * (t94 * t145);
+        let t153 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t148 - t147))))));
+        let t154 = T::from_f64(0.5) * t153;
+        let t155 = t33
+            * (t150
+                + (k[13] * (t151 - t38 * (t81 * (t38 * t151))) + k[28] * t145
+                    + (t152 - t154)));
+        let t156 = T::from_f64(2.0) * (t117 * t146);
+        let t157 = T::from_f64(0.8660254037844386) * t149;
+        let t158 = t81 * t146;
+        let t159 = T::from_f64(2.0) * (t94 * t146)
+            + T::from_f64(0.8660254037844386) * t153;
+        let t160 = t33
+            * (t156 - t157 + (k[13] * t158 + t0 * (k[7] + t141) + k[28] * t146 + t159));
+        let t161 = k[32] * t139;
+        let t162 = k[10] + (t47 * (t42 * t144 + t46 * t155 + t59 * t160) + k[18] * t81)
+            + t1 * (k[17] * t142 - t161) + t0 * (k[17] * t158 + k[9] * t146);
+        let t163 = T::from_f64(1.0) / t162;
+        let t164 = k[27] * t146;
+        let t165 = k[30] * t145;
+        let t166 = t51 * (t64 * t144 + t49 * t155 + t60 * t160)
+            + t3 * (k[0] * t140 - t161)
             + t2
-                * (t182 - t183
+                * (t164 - t165
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t168
-                            + T::from_f64(0.5) * t176));
-        let t185 = t184 * t180;
-        let t186 = k[11] - T::from_f64(0.7499999999999999) * (t51 * t51);
-        let t187 = T::from_f64(0.25) * t36;
-        let t188 = T::from_f64(0.8660254037844386) * t51;
-        let t189 = T::from_f64(1.0) / (t186 - t36 * (t187 + t188));
-        let t190 = t33 * t60;
-        let t191 = t77 * t190;
-        let t192 = T::from_f64(2.0) * (t117 * t191);
-        let t193 = T::from_f64(2.0) * (t138 * t191);
-        let t194 = t33
-            * (t3 * (k[17] * t189) - k[13] * (t105 * t191) + t3 * k[7] - k[28] * t191
-                - t192 - t193);
-        let t195 = t56 * t190;
-        let t196 = t71 * t190;
-        let t197 = T::from_f64(0.5) * t195;
-        let t198 = t132
-            * (t134
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t134
-                            * (t132
-                                * (T::from_f64(-0.8660254037844386) * t196 - t197))))));
-        let t199 = T::from_f64(-2.0) * (t138 * t195) - T::from_f64(0.5) * t198;
-        let t200 = t2 * t189;
-        let t201 = t105 * t195;
-        let t202 = t111
-            * (t113
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t113
-                            * (t111
-                                * (T::from_f64(0.8660254037844386) * t196 - t197))))));
-        let t203 = T::from_f64(2.0) * (t117 * t195) + T::from_f64(0.5) * t202;
-        let t204 = t33
-            * (t199
-                + (k[29] * t200 + k[13] * (t36 * (t105 * (t36 * t201)) - t201)
-                    + t2 * k[34] - k[28] * t195 - t203));
-        let t205 = T::from_f64(0.8660254037844386) * t202;
-        let t206 = T::from_f64(2.0) * (t117 * t196);
-        let t207 = T::from_f64(2.0) * (t138 * t196)
-            + T::from_f64(0.8660254037844386) * t198;
-        let t208 = t33
-            * (t2 * k[33] - (k[26] * t200 + k[13] * (t105 * t196)) - k[28] * t196
-                + (t205 - t206) - t207);
-        let t209 = k[32] * t191;
-        let t210 = k[30] * t195;
-        let t211 = k[27] * t196;
-        let t212 = k[35] + (t60 * (t181 * t194 - t56 * t204 - t71 * t208) + k[18] * t189)
-            + t3 * (t209 - k[0] * t193)
+                        * (T::from_f64(0.8660254037844386) * t150
+                            + T::from_f64(0.5) * (t157 - t156)));
+        let t167 = t166 * t163;
+        let t168 = t33 * t51;
+        let t169 = t64 * t168;
+        let t170 = T::from_f64(2.0) * (t117 * t169);
+        let t171 = T::from_f64(0.25) * t38;
+        let t172 = T::from_f64(0.8660254037844386) * t87;
+        let t173 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
+        let t174 = T::from_f64(1.0) / (t38 * (-t171 - t172) + t173);
+        let t175 = T::from_f64(2.0) * (t94 * t169);
+        let t176 = t33
+            * (t170
+                + (t3 * (k[17] * t174) + k[13] * (t81 * t169) + t3 * k[7] + k[28] * t169
+                    + t175));
+        let t177 = t49 * t168;
+        let t178 = t60 * t168;
+        let t179 = T::from_f64(0.8660254037844386) * t178;
+        let t180 = T::from_f64(0.5) * t177;
+        let t181 = t111
+            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t179 + t180))))));
+        let t182 = T::from_f64(2.0) * (t117 * t177) - T::from_f64(0.5) * t181;
+        let t183 = t2 * t174;
+        let t184 = t81 * t177;
+        let t185 = T::from_f64(2.0) * (t94 * t177);
+        let t186 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t180 - t179))))));
+        let t187 = T::from_f64(0.5) * t186;
+        let t188 = t33
+            * (t182
+                + (k[29] * t183 + k[13] * (t184 - t38 * (t81 * (t38 * t184)))
+                    + t2 * k[34] + k[28] * t177 + (t185 - t187)));
+        let t189 = T::from_f64(2.0) * (t117 * t178);
+        let t190 = T::from_f64(0.8660254037844386) * t181;
+        let t191 = T::from_f64(2.0) * (t94 * t178)
+            + T::from_f64(0.8660254037844386) * t186;
+        let t192 = t33
+            * (t189 - t190
+                + (k[13] * (t81 * t178) - k[26] * t183 + t2 * k[33] + k[28] * t178
+                    + t191));
+        let t193 = k[32] * t169;
+        let t194 = k[27] * t178;
+        let t195 = k[30] * t177;
+        let t196 = k[35] + (t51 * (t64 * t176 + t49 * t188 + t60 * t192) + k[18] * t174)
+            + t3 * (k[0] * t170 - t193)
             + t2
-                * (t210 - t211
+                * (t194 - t195
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t199
-                            + T::from_f64(0.5) * t207)) - t184 * t185;
-        let t213 = T::from_f64(1.0) / t212;
-        let t214 = k[33] * t103;
-        let t215 = k[37] * t51;
-        let t216 = k[29] * t36;
-        let t217 = k[36] * t51;
-        let t218 = t2 * t66;
-        let t219 = k[29] * t124;
-        let t220 = k[26] * t103;
-        let t221 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t182
+                            + T::from_f64(0.5) * (t190 - t189))) - t166 * t167;
+        let t197 = T::from_f64(1.0) / t196;
+        let t198 = k[33] * t79;
+        let t199 = k[37] * t87;
+        let t200 = k[29] * t38;
+        let t201 = k[36] * t87;
+        let t202 = t2 * t57;
+        let t203 = k[29] * t101;
+        let t204 = k[26] * t79;
+        let t205 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t214 + k[34] * t124) + t3 * t102
-                    + t189
-                        * (t189
-                            * (t73
+                + (t2 * (t198 + k[34] * t101) + t3 * t78
+                    + t174
+                        * (t174
+                            * (t62
                                 * (t2
-                                    * (t73 * (k[41] * t36 + k[38] * t51)
-                                        + t66 * (k[42] * t36 + k[39] * t51))
-                                    + (thd[1] * (k[40] * t36 + t215)
-                                        + t3 * (t81 * (t216 + t217))))
-                                + t66
-                                    * (t36 * (thd[1] * k[43] + k[44] * t218 + k[26] * t92)
-                                        + t51 * (thd[1] * k[40] + k[45] * t218 + k[29] * t92)))
-                            + (t2 * (t219 - t220) + k[17] * (t3 * t101)))
-                    - t60 * (t33 * (t71 * t150 + t56 * t153 + t77 * t155))))
-            - t156 * t185;
-        let t222 = t79 - t78;
-        let t223 = t64 * (t222 * t163 - t62 * t172 - t72 * t177)
-            + t6 * (t178 - k[0] * t161)
-            + t5
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t171
-                        + T::from_f64(0.5) * (t175 - t174)) - (t182 + t183));
-        let t224 = t223 * t180;
-        let t225 = t64 * (t222 * t194 - t62 * t204 - t72 * t208)
-            + t6 * (t209 - k[0] * t192)
-            + t5
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t203
-                        + T::from_f64(0.5) * (t206 - t205)) - (t210 + t211))
-            - t184 * t224;
-        let t226 = t213 * t225;
-        let t227 = T::from_f64(1.0) / (t186 + t36 * (t188 - t187));
-        let t228 = t33 * t64;
-        let t229 = t80 * t228;
-        let t230 = T::from_f64(2.0) * (t117 * t229);
-        let t231 = t62 * t228;
-        let t232 = t72 * t228;
-        let t233 = T::from_f64(0.5) * t231;
-        let t234 = t132
-            * (t134
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t134
-                            * (t132
-                                * (T::from_f64(-0.8660254037844386) * t232 - t233))))));
-        let t235 = t105 * t231;
-        let t236 = t5 * t227;
-        let t237 = t111
-            * (t113
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t113
-                            * (t111
-                                * (T::from_f64(0.8660254037844386) * t232 - t233))))));
-        let t238 = T::from_f64(2.0) * (t117 * t231) + T::from_f64(0.5) * t237;
-        let t239 = T::from_f64(0.8660254037844386) * t237;
-        let t240 = T::from_f64(2.0) * (t117 * t232);
-        let t241 = k[35]
-            + (t64
-                * (t222
+                                    * (t62 * (k[41] * t38 + k[38] * t87)
+                                        + t57 * (k[42] * t38 + k[39] * t87))
+                                    + (thd[1] * (k[40] * t38 + t199)
+                                        + t3 * (t66 * (t200 + t201))))
+                                + t57
+                                    * (t38 * (thd[1] * k[43] + k[44] * t202 + k[26] * t71)
+                                        + t87 * (thd[1] * k[40] + k[45] * t202 + k[29] * t71)))
+                            + (t2 * (t203 - t204) + k[17] * (t3 * t77)))
+                    + t51 * (t33 * (t60 * t133 + t49 * t135 + t64 * t136))))
+            - t137 * t167;
+        let t206 = t55 * (t65 * t144 + t53 * t155 + t61 * t160)
+            + t8 * (k[0] * t143 - t161)
+            + t7
+                * (t165 + t164
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t154 - t152)
+                            - T::from_f64(0.5) * t159));
+        let t207 = t206 * t163;
+        let t208 = t55 * (t65 * t176 + t53 * t188 + t61 * t192)
+            + t8 * (k[0] * t175 - t193)
+            + t7
+                * (t195 + t194
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t187 - t185)
+                            - T::from_f64(0.5) * t191)) - t166 * t207;
+        let t209 = t197 * t208;
+        let t210 = t33 * t55;
+        let t211 = t65 * t210;
+        let t212 = T::from_f64(1.0) / (t173 + t38 * (t172 - t171));
+        let t213 = T::from_f64(2.0) * (t94 * t211);
+        let t214 = t53 * t210;
+        let t215 = t61 * t210;
+        let t216 = T::from_f64(0.8660254037844386) * t215;
+        let t217 = T::from_f64(0.5) * t214;
+        let t218 = t111
+            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t216 + t217))))));
+        let t219 = t81 * t214;
+        let t220 = t7 * t212;
+        let t221 = T::from_f64(2.0) * (t94 * t214);
+        let t222 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t217 - t216))))));
+        let t223 = T::from_f64(0.5) * t222;
+        let t224 = T::from_f64(2.0) * (t94 * t215)
+            + T::from_f64(0.8660254037844386) * t222;
+        let t225 = k[35]
+            + (t55
+                * (t65
                     * (t33
-                        * (t6 * (k[17] * t227) - k[13] * (t105 * t229) + t6 * k[7]
-                            - k[28] * t229 - t230 - T::from_f64(2.0) * (t138 * t229)))
-                    - t62
+                        * (T::from_f64(2.0) * (t117 * t211)
+                            + (t8 * (k[17] * t212) + k[13] * (t81 * t211) + t8 * k[7]
+                                + k[28] * t211 + t213)))
+                    + t53
                         * (t33
-                            * (T::from_f64(-2.0) * (t138 * t231)
-                                - T::from_f64(0.5) * t234
-                                + (k[13] * (t36 * (t105 * (t36 * t235)) - t235)
-                                    - k[29] * t236 + t5 * k[47] - k[28] * t231 - t238)))
-                    - t72
+                            * (T::from_f64(2.0) * (t117 * t214) - T::from_f64(0.5) * t218
+                                + (k[13] * (t219 - t38 * (t81 * (t38 * t219)))
+                                    - k[29] * t220 + t7 * k[47] + k[28] * t214
+                                    + (t221 - t223))))
+                    + t61
                         * (t33
-                            * (T::from_f64(-2.0) * (t138 * t232)
-                                - T::from_f64(0.8660254037844386) * t234
-                                + (t5 * k[33] - (k[26] * t236 + k[13] * (t105 * t232))
-                                    - k[28] * t232 + (t239 - t240))))) + k[18] * t227)
-            + t6 * (k[32] * t229 - k[0] * t230)
-            + t5
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t238
-                        + T::from_f64(0.5) * (t240 - t239))
-                    - (k[30] * t231 + k[27] * t232)) - t223 * t224 - t225 * t226;
-        let t242 = t5 * t66;
-        let t243 = T::from_f64(1.0) / t241
+                            * (T::from_f64(2.0) * (t117 * t215)
+                                - T::from_f64(0.8660254037844386) * t218
+                                + (k[13] * (t81 * t215) - k[26] * t220 + t7 * k[33]
+                                    + k[28] * t215 + t224)))) + k[18] * t212)
+            + t8 * (k[0] * t213 - k[32] * t211)
+            + t7
+                * (k[30] * t214 + k[27] * t215
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t223 - t221)
+                            - T::from_f64(0.5) * t224)) - t206 * t207 - t208 * t209;
+        let t226 = t7 * t57;
+        let t227 = T::from_f64(1.0) / t225
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t5 * (t214 + k[47] * t124) + t6 * t102
-                        + t227
-                            * (t227
-                                * (t73
-                                    * (t5
-                                        * (t73 * (k[44] * t36 + k[38] * t51)
-                                            + t66 * (k[42] * t36 + k[48] * t51))
-                                        + (thd[2] * (t215 + k[49] * t36)
-                                            + t6 * (t81 * (t217 - t216))))
-                                    + t66
-                                        * (t36 * (thd[2] * k[43] + k[41] * t242 + k[26] * t98)
-                                            + t51 * (thd[2] * k[49] + k[45] * t242 - k[29] * t98)))
-                                + (k[17] * (t6 * t101) - t5 * (t220 + t219)))
-                        - t64 * (t33 * (t72 * t150 + t62 * t153 + t80 * t155))))
-                - t156 * t224 - t226 * t221);
-        let t244 = t213 * t221 - t226 * t243;
-        let t245 = t156 * t180 - t185 * t244 - t224 * t243;
-        let out_acc1 = t245;
-        let out_acc2 = t244;
-        let out_acc3 = t243;
-        let out_gram_z = t19 * t20;
-        let out_height = t30;
+                    + (t7 * (t198 + k[47] * t101) + t8 * t78
+                        + t212
+                            * (t212
+                                * (t62
+                                    * (t7
+                                        * (t62 * (k[44] * t38 + k[38] * t87)
+                                            + t57 * (k[42] * t38 + k[48] * t87))
+                                        + (thd[2] * (t199 + k[49] * t38)
+                                            + t8 * (t66 * (t201 - t200))))
+                                    + t57
+                                        * (t38 * (thd[2] * k[43] + k[41] * t226 + k[26] * t75)
+                                            + t87 * (thd[2] * k[49] + k[45] * t226 - k[29] * t75)))
+                                + (t7 * (-t204 - t203) + k[17] * (t8 * t77)))
+                        + t55 * (t33 * (t61 * t133 + t53 * t135 + t65 * t136))))
+                - t137 * t207 - t209 * t205);
+        let t228 = t197 * t205 - t209 * t227;
+        let t229 = t137 * t163 - t167 * t228 - t207 * t227;
+        let out_acc1 = t229;
+        let out_acc2 = t228;
+        let out_acc3 = t227;
+        let out_gram_z = t21 * t22;
+        let out_height = t31;
         let out_det_phi_x = -t35;
-        let out_pd1 = t179;
-        let out_pd2 = t212;
-        let out_pd3 = t241;
+        let out_pd1 = t162;
+        let out_pd2 = t196;
+        let out_pd3 = t225;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -5022,138 +4873,149 @@ impl<T: Real> PaperForm<T> {
         let t1 = th[0].cos();
         let t2 = th[1].sin();
         let t3 = th[1].cos();
-        let t4 = k[21] + t3 * k[23];
-        let t5 = th[2].sin();
-        let t6 = th[2].cos();
-        let t7 = k[0] * (t0 - t5);
-        let t8 = k[21] + t6 * k[23];
-        let t9 = k[0] * (t0 - t2);
-        let t10 = t4 * t7 + t8 * t9;
-        let t11 = k[0] * t1;
-        let t12 = k[59] - t11;
-        let t13 = t6 * k[25];
-        let t14 = t12 - t13;
-        let t15 = t3 * k[25];
-        let t16 = t12 - t15;
-        let t17 = t9 * t14 - t16 * t7;
-        let t18 = t8 * t16 + t4 * t14;
-        let t19 = t18 * t18;
-        let t20 = t10 * t10 + t17 * t17 + t19;
-        let t21 = k[11] * (t20 * t20);
-        let t22 = t2 - t5;
-        let t23 = k[53] * (t2 * t5);
-        let t24 = (T::from_f64(0.5) * (t14 * t14 + t8 * t8)
-            + T::from_f64(0.5) * (t7 * t7))
-            * (t3 * (k[60] + (t1 + t6) * k[61])
-                + (t0 * (t22 * k[62]) + (k[63] - k[61] * (t1 * t6) - t23)));
-        let t25 = (T::from_f64(0.5) * (t16 * t16 + t4 * t4)
-            + T::from_f64(0.5) * (t9 * t9))
-            * (t6 * (k[60] + (t1 + t3) * k[61])
-                + (t0 * (k[53] * t22) + (k[63] - k[61] * (t1 * t3) - t23)));
-        let t26 = t16 * t24 + t14 * t25;
-        let t27 = t4 * t24 - t8 * t25;
-        let t28 = t9 * t24 + t7 * t25;
-        let t29 = t26 * t26 + t27 * t27 + t28 * t28;
-        let t30 = t21 - t29;
-        let t31 = -t18;
-        let t32 = (t20 * t30).sqrt() * t31.sign();
-        let t33 = t32 * (T::from_f64(1.0) / (t29 - t21));
-        let t34 = T::from_f64(1.0) / t20;
+        let t4 = k[51] + k[0] * t3;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = th[2].sin();
+        let t8 = th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[51] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = T::from_f64(0.5) * t10;
+        let t15 = k[51] + k[0] * t1;
+        let t16 = -t14 - t15;
+        let t17 = T::from_f64(0.5) * t4;
+        let t18 = -t17 - t15;
+        let t19 = t12 * t16 - t18 * t9;
+        let t20 = -(t11 * t18) - t5 * t16;
+        let t21 = t20 * t20;
+        let t22 = t13 * t13 + t19 * t19 + t21;
+        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
+        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
+        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
+        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
+        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
+        let t28 = t18 * t26 + t16 * t27;
+        let t29 = t5 * t26 - t11 * t27;
+        let t30 = t12 * t26 + t9 * t27;
+        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
+        let t32 = (t22 * t31).sqrt() * t20.sign();
+        let t33 = t32 * (T::from_f64(1.0) / t31);
+        let t34 = T::from_f64(1.0) / t22;
         let t35 = t34 * t32;
-        let t36 = t34 * (t27 - t17 * t35);
-        let t37 = t36 - t4;
-        let t38 = t34 * (t26 - t10 * t35);
-        let t39 = t38 - t14;
-        let t40 = t37 * t39;
-        let t41 = t38 - t16;
-        let t42 = t8 + t36;
-        let t43 = t41 * t42;
-        let t44 = t40 - t43;
-        let t45 = t34 * (t28 - t31 * t35);
-        let t46 = t45 - t7;
-        let t47 = t41 * t46;
-        let t48 = t45 - t9;
-        let t49 = t48 * t39;
-        let t50 = t47 - t49;
-        let t51 = k[51] + t11 + t38;
-        let t52 = k[20] + k[0] * t51;
-        let t53 = t45 - k[0] * t0;
-        let t54 = t0 * t52 + k[0] * (t1 * t53);
-        let t55 = thd[0] * t54;
-        let t56 = t38 * t46 - t45 * t39;
-        let t57 = k[23] * t36;
-        let t58 = k[25] * t51;
-        let t59 = t57 - k[46] - t58;
-        let t60 = t2 * t59 + k[0] * (t3 * t53);
-        let t61 = thd[1] * t60;
-        let t62 = t45 * t41 - t38 * t48;
-        let t63 = k[20] - t57 - t58;
-        let t64 = t5 * t63 + k[0] * (t6 * t53);
-        let t65 = thd[2] * t64;
-        let t66 = t33 * (t50 * t55 - t56 * t61 - t62 * t65);
+        let t36 = t34 * (t28 - t13 * t35);
+        let t37 = t36 - t18;
+        let t38 = t34 * (t29 - t19 * t35);
+        let t39 = t11 + t38;
+        let t40 = t38 - t5;
+        let t41 = t36 - t16;
+        let t42 = t37 * t39 - t40 * t41;
+        let t43 = t34 * (t30 - t20 * t35);
+        let t44 = t43 - t12;
+        let t45 = t43 - t9;
+        let t46 = t44 * t41 - t37 * t45;
+        let t47 = k[0] * (t0 * t36 + t1 * t43);
+        let t48 = thd[0] * t47;
+        let t49 = t36 * t45 - t43 * t41;
+        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
+        let t51 = k[0] * (t2 * t50 + t3 * t44);
+        let t52 = thd[1] * t51;
+        let t53 = t43 * t37 - t36 * t44;
+        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
+        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t56 = thd[2] * t55;
+        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t58 = t57 * t57;
+        let t59 = t40 * t45 - t44 * t39;
+        let t60 = t43 * t39 - t38 * t45;
+        let t61 = t38 * t44 - t43 * t40;
+        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t63 = t62 * t62;
+        let t64 = t38 * t41 - t36 * t39;
+        let t65 = t36 * t40 - t38 * t37;
+        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
         let t67 = t66 * t66;
-        let t68 = t48 * t42;
-        let t69 = t37 * t46;
-        let t70 = t68 - t69;
-        let t71 = t45 * t42 - t36 * t46;
-        let t72 = t36 * t48 - t45 * t37;
-        let t73 = t33 * (t70 * t55 - t71 * t61 - t72 * t65);
-        let t74 = thd[0] * t0;
-        let t75 = t36 * t39;
-        let t76 = t38 * t42;
-        let t77 = t75 - t76;
-        let t78 = t38 * t37;
-        let t79 = t36 * t41;
-        let t80 = t78 - t79;
-        let t81 = t33 * (t44 * t55 - t77 * t61 - t80 * t65);
-        let t82 = thd[0] * t1;
-        let t83 = t67 + t73 * (t74 * k[0] + t73) + t81 * (t82 * k[0] + t81);
-        let t84 = t1 * t81;
-        let t85 = thd[0] * (t82 * t52 + t0 * (k[0] * t73) + k[0] * (t84 - t74 * t53));
-        let t86 = t83 + t85;
-        let t87 = thd[1] * t2;
-        let t88 = thd[1] * t3;
-        let t89 = t73 * (t73 - t87 * k[25]) + t66 * (t87 * k[23] + t66)
-            + t81 * (t88 * k[0] + t81);
-        let t90 = k[23] * t66;
-        let t91 = k[25] * t73;
-        let t92 = t3 * t81;
-        let t93 = thd[1] * (t88 * t59 + t2 * (t90 - t91) + k[0] * (t92 - t87 * t53));
-        let t94 = t89 + t93;
-        let t95 = thd[2] * t5;
-        let t96 = thd[2] * t6;
-        let t97 = t73 * (t73 - t95 * k[25]) + t66 * (t66 - t95 * k[23])
-            + t81 * (t96 * k[0] + t81);
-        let t98 = t6 * t81;
-        let t99 = thd[2] * (t96 * t63 - t5 * (t90 + t91) + k[0] * (t98 - t95 * t53));
-        let t100 = t97 + t99;
-        let t101 = t33 * (t44 * t86 - t77 * t94 - t80 * t100);
-        let t102 = k[7] * t101 - k[8];
-        let t103 = t33 * (t70 * t86 - t71 * t94 - t72 * t100);
-        let t104 = t0 * t103;
-        let t105 = T::from_f64(1.0) / (k[11] - t36 * t36);
-        let t106 = t84 + t0 * t73;
-        let t107 = t69 - t68;
-        let t108 = t73 - t95 * k[25];
-        let t109 = t66 - t95 * k[23];
-        let t110 = T::from_f64(0.8660254037844386) * t108 - T::from_f64(0.5) * t109;
-        let t111 = T::from_f64(0.8660254037844386) * (k[24] + t13 + t51)
-            - T::from_f64(0.5) * t42;
+        let t68 = t58 + t63 + t67;
+        let t69 = t1 * t66 + t0 * t62;
+        let t70 = t68
+            + thd[0] * k[0]
+                * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t36 - t0 * t43));
+        let t71 = t3 * t66;
+        let t72 = T::from_f64(0.8660254037844386) * t57;
+        let t73 = T::from_f64(0.5) * t62;
+        let t74 = t68
+            + thd[1] * k[0]
+                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
+                    + thd[1] * (k[0] + t3 * t50 - t2 * t44));
+        let t75 = t8 * t66;
+        let t76 = t68
+            + thd[2] * k[0]
+                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
+                    + thd[2] * (k[0] + t8 * t54 - t7 * t45));
+        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
+        let t78 = k[7] * t77 - k[8];
+        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
+        let t80 = t0 * t79;
+        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
+        let t82 = thd[2] * t7;
+        let t83 = k[0] * t82;
+        let t84 = t62 - T::from_f64(0.5) * t83;
+        let t85 = t57 - T::from_f64(0.8660254037844386) * t83;
+        let t86 = T::from_f64(0.8660254037844386) * t84 - T::from_f64(0.5) * t85;
+        let t87 = t15 + t36;
+        let t88 = T::from_f64(0.8660254037844386) * (t14 + t87) - T::from_f64(0.5) * t39;
+        let t89 = T::from_f64(2.0) * t88;
+        let t90 = T::from_f64(1.0) / (k[11] - t88 * t88);
+        let t91 = t90 * t90;
+        let t92 = t86 * t89 * t91;
+        let t93 = k[12] * t92;
+        let t94 = k[12] * t90;
+        let t95 = thd[2] * t8;
+        let t96 = k[0] * (thd[2] * t95);
+        let t97 = t79 - T::from_f64(0.5) * t96;
+        let t98 = t88 * t86;
+        let t99 = k[12] * (T::from_f64(2.0) * (t90 * t98));
+        let t100 = t86 * (t90 * t99);
+        let t101 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
+        let t102 = t101 - T::from_f64(0.8660254037844386) * t96;
+        let t103 = t100
+            + t88
+                * (t92 * t99
+                    + t90
+                        * (k[12]
+                            * (T::from_f64(2.0)
+                                * (t98 * t92
+                                    + t90
+                                        * (t86 * t86
+                                            + t88
+                                                * (T::from_f64(0.8660254037844386) * t97
+                                                    - T::from_f64(0.5) * t102))))));
+        let t104 = k[0] * t95 + t66;
+        let t105 = t89
+            * (t91 * (k[12] * (t84 * t84 + t85 * t85 + t104 * t104) - t98 * t99));
+        let t106 = thd[1] * t2;
+        let t107 = k[0] * t106;
+        let t108 = t62 - T::from_f64(0.5) * t107;
+        let t109 = T::from_f64(0.8660254037844386) * t107 + t57;
+        let t110 = -(T::from_f64(0.8660254037844386) * t108) - T::from_f64(0.5) * t109;
+        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t87))
+            - T::from_f64(0.5) * t40;
         let t112 = T::from_f64(2.0) * t111;
         let t113 = T::from_f64(1.0) / (k[11] - t111 * t111);
         let t114 = t113 * t113;
         let t115 = t110 * t112 * t114;
         let t116 = k[12] * t115;
         let t117 = k[12] * t113;
-        let t118 = thd[2] * thd[2];
-        let t119 = t6 * t118;
-        let t120 = t103 - k[25] * t119;
+        let t118 = thd[1] * t3;
+        let t119 = k[0] * (thd[1] * t118);
+        let t120 = t79 - T::from_f64(0.5) * t119;
         let t121 = t111 * t110;
         let t122 = k[12] * (T::from_f64(2.0) * (t113 * t121));
         let t123 = t110 * (t113 * t122);
-        let t124 = t33 * (t50 * t86 - t56 * t94 - t62 * t100);
-        let t125 = t124 - t119 * k[23];
-        let t126 = t123
+        let t124 = T::from_f64(0.8660254037844386) * t119 + t101;
+        let t125 = t123
             + t111
                 * (t115 * t122
                     + t113
@@ -5163,317 +5025,266 @@ impl<T: Real> PaperForm<T> {
                                     + t113
                                         * (t110 * t110
                                             + t111
-                                                * (T::from_f64(0.8660254037844386) * t120
-                                                    - T::from_f64(0.5) * t125))))));
-        let t127 = k[0] * t96 + t81;
-        let t128 = t112
-            * (t114 * (k[12] * (t108 * t108 + t109 * t109 + t127 * t127) - t121 * t122));
-        let t129 = t73 - t87 * k[25];
-        let t130 = t87 * k[23] + t66;
-        let t131 = T::from_f64(-0.8660254037844386) * t129 - T::from_f64(0.5) * t130;
-        let t132 = T::from_f64(-0.8660254037844386) * (k[24] + t15 + t51)
-            - T::from_f64(0.5) * t37;
-        let t133 = T::from_f64(2.0) * t132;
-        let t134 = T::from_f64(1.0) / (k[11] - t132 * t132);
-        let t135 = t134 * t134;
-        let t136 = t131 * t133 * t135;
-        let t137 = k[12] * t136;
-        let t138 = k[12] * t134;
-        let t139 = thd[1] * thd[1];
-        let t140 = t3 * t139;
-        let t141 = t103 - k[25] * t140;
-        let t142 = t132 * t131;
-        let t143 = k[12] * (T::from_f64(2.0) * (t134 * t142));
-        let t144 = t131 * (t134 * t143);
-        let t145 = t140 * k[23] + t124;
-        let t146 = t144
-            + t132
-                * (t136 * t143
-                    + t134
-                        * (k[12]
-                            * (T::from_f64(2.0)
-                                * (t142 * t136
-                                    + t134
-                                        * (t131 * t131
-                                            + t132
-                                                * (T::from_f64(-0.8660254037844386) * t141
-                                                    - T::from_f64(0.5) * t145))))));
-        let t147 = k[0] * t88 + t81;
-        let t148 = t144
-            - t133
-                * (t135
-                    * (k[12] * (t129 * t129 + t130 * t130 + t147 * t147) - t142 * t143));
-        let t149 = thd[0] * thd[0];
-        let t150 = T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
-            - T::from_f64(0.8660254037844386) * t126
-            - T::from_f64(0.8660254037844386) * (t128 - t123)
-            + (T::from_f64(2.0) * t129 * t137 + t138 * (T::from_f64(2.0) * t141)
-                + T::from_f64(0.8660254037844386) * t146
-                - T::from_f64(0.8660254037844386) * t148
-                + (k[9] * (t1 * t149) + (k[27] * (t119 + t140) + k[28] * t103)
-                    + t105
-                        * (thd[0] * (t82 * k[17] + k[14] * (t105 * (t36 * (t0 * t66))))
-                            + (k[16] * (t105 * (t36 * (t73 * t66))) + k[13] * t103))))
+                                                * (-(T::from_f64(0.8660254037844386) * t120)
+                                                    - T::from_f64(0.5) * t124))))));
+        let t126 = k[0] * t118 + t66;
+        let t127 = t123
+            - t112
+                * (t114
+                    * (k[12] * (t108 * t108 + t109 * t109 + t126 * t126) - t121 * t122));
+        let t128 = thd[0] * thd[0];
+        let t129 = thd[2] * thd[2];
+        let t130 = t8 * t129;
+        let t131 = thd[1] * thd[1];
+        let t132 = t3 * t131;
+        let t133 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
+            - T::from_f64(0.8660254037844386) * t103
+            - T::from_f64(0.8660254037844386) * (t105 - t100)
+            + (T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
+                + T::from_f64(0.8660254037844386) * t125
+                - T::from_f64(0.8660254037844386) * t127
+                + (k[9] * (t1 * t128) + (k[27] * (t130 + t132) + k[28] * t79)
+                    + t81
+                        * (thd[0]
+                            * (thd[0] * t1 * k[17] + k[14] * (t81 * (t38 * (t0 * t57))))
+                            + (k[16] * (t81 * (t38 * (t62 * t57))) + k[13] * t79))))
             - h_ext[0];
-        let t151 = t49 - t47;
-        let t152 = k[13] * t124;
-        let t153 = T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t125)
-            + T::from_f64(0.5) * t126 - T::from_f64(0.5) * (t123 - t128)
-            + (T::from_f64(2.0) * t130 * t137 + t138 * (T::from_f64(2.0) * t145)
-                + T::from_f64(0.5) * t146 - T::from_f64(0.5) * t148
-                + (k[30] * (t119 - t140) + k[28] * t124
-                    + t105
-                        * (t152
-                            + t36
-                                * (t105
-                                    * (t36 * (-t152 - k[16] * (t105 * (t36 * t67)))
-                                        - k[13] * (t73 * t73 + t81 * t81)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t106)))))) - h_ext[1];
-        let t154 = t43 - t40;
-        let t155 = T::from_f64(2.0) * t127 * t116
-            + t117 * (T::from_f64(2.0) * (t101 - k[0] * (thd[2] * t95)))
-            + (T::from_f64(2.0) * t147 * t137
-                + t138 * (T::from_f64(2.0) * (t101 - k[0] * (thd[1] * t87)))
-                + (k[31] + k[32] * (t0 * t149 + (t5 * t118 + t2 * t139)) + k[28] * t101
-                    + t105
-                        * (thd[0] * (k[14] * (t105 * (t36 * (t1 * t66))) - t74 * k[17])
-                            + (k[16] * (t105 * (t36 * (t66 * t81))) + k[13] * t101))))
+        let t134 = k[13] * t101;
+        let t135 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
+            + T::from_f64(0.5) * t103 - T::from_f64(0.5) * (t100 - t105)
+            + (T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t124)
+                + T::from_f64(0.5) * t125 - T::from_f64(0.5) * t127
+                + (k[30] * (t130 - t132) + k[28] * t101
+                    + t81
+                        * (t134
+                            + t38
+                                * (t81
+                                    * (thd[0] * (-(thd[0] * k[18]) - k[14] * t69)
+                                        + (t38 * (-t134 - k[16] * (t81 * (t38 * t58)))
+                                            - k[13] * (t63 + t67))))))) - h_ext[1];
+        let t136 = T::from_f64(2.0) * t104 * t93
+            + t94 * (T::from_f64(2.0) * (t77 - k[0] * (thd[2] * t82)))
+            + (T::from_f64(2.0) * t126 * t116
+                + t117 * (T::from_f64(2.0) * (t77 - k[0] * (thd[1] * t106)))
+                + (k[31] + k[32] * (t0 * t128 + (t7 * t129 + t2 * t131)) + k[28] * t77
+                    + t81
+                        * (thd[0]
+                            * (k[14] * (t81 * (t38 * (t1 * t57))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t81 * (t38 * (t57 * t66))) + k[13] * t77))))
             - h_ext[2];
-        let t156 = tau[0]
+        let t137 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t102 + k[7] * t104
-                    + t105
-                        * (t66 * (t36 * (t105 * (thd[0] * k[15] + k[14] * t106)))
-                            + k[17] * (t104 + t1 * t101))
-                    - t54 * (t33 * (t107 * t150 + t151 * t153 + t154 * t155))));
-        let t157 = k[17] * t105;
-        let t158 = t33 * t54;
-        let t159 = t154 * t158;
-        let t160 = t105 * t159;
-        let t161 = T::from_f64(2.0) * (t117 * t159);
-        let t162 = T::from_f64(2.0) * (t138 * t159);
-        let t163 = t33
-            * (t1 * t157 - k[13] * t160 + t1 * k[7] - k[28] * t159 - t161 - t162);
-        let t164 = t151 * t158;
-        let t165 = t107 * t158;
-        let t166 = T::from_f64(0.5) * t164;
-        let t167 = t132
-            * (t134
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t134
-                            * (t132
-                                * (T::from_f64(-0.8660254037844386) * t165 - t166))))));
-        let t168 = T::from_f64(-2.0) * (t138 * t164) - T::from_f64(0.5) * t167;
-        let t169 = t105 * t164;
-        let t170 = t111
-            * (t113
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t113
-                            * (t111
-                                * (T::from_f64(0.8660254037844386) * t165 - t166))))));
-        let t171 = T::from_f64(2.0) * (t117 * t164) + T::from_f64(0.5) * t170;
-        let t172 = t33
-            * (t168
-                + (k[13] * (t36 * (t105 * (t36 * t169)) - t169) - k[28] * t164 - t171));
-        let t173 = t105 * t165;
-        let t174 = T::from_f64(0.8660254037844386) * t170;
-        let t175 = T::from_f64(2.0) * (t117 * t165);
-        let t176 = T::from_f64(2.0) * (t138 * t165)
-            + T::from_f64(0.8660254037844386) * t167;
-        let t177 = t33
-            * (t0 * (k[7] + t157) - k[13] * t173 - k[28] * t165 + (t174 - t175) - t176);
-        let t178 = k[32] * t159;
-        let t179 = k[10]
-            + (t54 * (t44 * t163 - t151 * t172 - t107 * t177) + k[18] * t105)
-            + t1 * (t178 - k[17] * t160) - t0 * (k[17] * t173 + k[9] * t165);
-        let t180 = T::from_f64(1.0) / t179;
-        let t181 = t76 - t75;
-        let t182 = k[30] * t164;
-        let t183 = k[27] * t165;
-        let t184 = t60 * (t181 * t163 - t56 * t172 - t71 * t177)
-            + t3 * (t178 - k[0] * t162)
+                + (t1 * t78 + k[7] * t80
+                    + t81
+                        * (t57 * (t38 * (t81 * (thd[0] * k[15] + k[14] * t69)))
+                            + k[17] * (t80 + t1 * t77))
+                    + t47 * (t33 * (t59 * t133 + t46 * t135 + t42 * t136))));
+        let t138 = t33 * t47;
+        let t139 = t42 * t138;
+        let t140 = T::from_f64(2.0) * (t117 * t139);
+        let t141 = k[17] * t81;
+        let t142 = t81 * t139;
+        let t143 = T::from_f64(2.0) * (t94 * t139);
+        let t144 = t33
+            * (t140 + (t1 * t141 + k[13] * t142 + t1 * k[7] + k[28] * t139 + t143));
+        let t145 = t46 * t138;
+        let t146 = t59 * t138;
+        let t147 = T::from_f64(0.8660254037844386) * t146;
+        let t148 = T::from_f64(0.5) * t145;
+        let t149 = t111
+            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t147 + t148))))));
+        let t150 = T::from_f64(2.0) * (t117 * t145) - T::from_f64(0.5) * t149;
+        let t151 = t81 * t145;
+        let t152 = T::from_f64(2.0) * (t94 * t145);
+        let t153 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t148 - t147))))));
+        let t154 = T::from_f64(0.5) * t153;
+        let t155 = t33
+            * (t150
+                + (k[13] * (t151 - t38 * (t81 * (t38 * t151))) + k[28] * t145
+                    + (t152 - t154)));
+        let t156 = T::from_f64(2.0) * (t117 * t146);
+        let t157 = T::from_f64(0.8660254037844386) * t149;
+        let t158 = t81 * t146;
+        let t159 = T::from_f64(2.0) * (t94 * t146)
+            + T::from_f64(0.8660254037844386) * t153;
+        let t160 = t33
+            * (t156 - t157 + (k[13] * t158 + t0 * (k[7] + t141) + k[28] * t146 + t159));
+        let t161 = k[32] * t139;
+        let t162 = k[10] + (t47 * (t42 * t144 + t46 * t155 + t59 * t160) + k[18] * t81)
+            + t1 * (k[17] * t142 - t161) + t0 * (k[17] * t158 + k[9] * t146);
+        let t163 = T::from_f64(1.0) / t162;
+        let t164 = k[27] * t146;
+        let t165 = k[30] * t145;
+        let t166 = t51 * (t64 * t144 + t49 * t155 + t60 * t160)
+            + t3 * (k[0] * t140 - t161)
             + t2
-                * (t182 - t183
+                * (t164 - t165
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t168
-                            + T::from_f64(0.5) * t176));
-        let t185 = t184 * t180;
-        let t186 = k[11] - T::from_f64(0.7499999999999999) * (t51 * t51);
-        let t187 = T::from_f64(0.25) * t36;
-        let t188 = T::from_f64(0.8660254037844386) * t51;
-        let t189 = T::from_f64(1.0) / (t186 - t36 * (t187 + t188));
-        let t190 = t33 * t60;
-        let t191 = t77 * t190;
-        let t192 = T::from_f64(2.0) * (t117 * t191);
-        let t193 = T::from_f64(2.0) * (t138 * t191);
-        let t194 = t33
-            * (t3 * (k[17] * t189) - k[13] * (t105 * t191) + t3 * k[7] - k[28] * t191
-                - t192 - t193);
-        let t195 = t56 * t190;
-        let t196 = t71 * t190;
-        let t197 = T::from_f64(0.5) * t195;
-        let t198 = t132
-            * (t134
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t134
-                            * (t132
-                                * (T::from_f64(-0.8660254037844386) * t196 - t197))))));
-        let t199 = T::from_f64(-2.0) * (t138 * t195) - T::from_f64(0.5) * t198;
-        let t200 = t2 * t189;
-        let t201 = t105 * t195;
-        let t202 = t111
-            * (t113
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t113
-                            * (t111
-                                * (T::from_f64(0.8660254037844386) * t196 - t197))))));
-        let t203 = T::from_f64(2.0) * (t117 * t195) + T::from_f64(0.5) * t202;
-        let t204 = t33
-            * (t199
-                + (k[29] * t200 + k[13] * (t36 * (t105 * (t36 * t201)) - t201)
-                    + t2 * k[34] - k[28] * t195 - t203));
-        let t205 = T::from_f64(0.8660254037844386) * t202;
-        let t206 = T::from_f64(2.0) * (t117 * t196);
-        let t207 = T::from_f64(2.0) * (t138 * t196)
-            + T::from_f64(0.8660254037844386) * t198;
-        let t208 = t33
-            * (t2 * k[33] - (k[26] * t200 + k[13] * (t105 * t196)) - k[28] * t196
-                + (t205 - t206) - t207);
-        let t209 = k[32] * t191;
-        let t210 = k[30] * t195;
-        let t211 = k[27] * t196;
-        let t212 = k[35] + (t60 * (t181 * t194 - t56 * t204 - t71 * t208) + k[18] * t189)
-            + t3 * (t209 - k[0] * t193)
+                        * (T::from_f64(0.8660254037844386) * t150
+                            + T::from_f64(0.5) * (t157 - t156)));
+        let t167 = t166 * t163;
+        let t168 = t33 * t51;
+        let t169 = t64 * t168;
+        let t170 = T::from_f64(2.0) * (t117 * t169);
+        let t171 = T::from_f64(0.25) * t38;
+        let t172 = T::from_f64(0.8660254037844386) * t87;
+        let t173 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
+        let t174 = T::from_f64(1.0) / (t38 * (-t171 - t172) + t173);
+        let t175 = T::from_f64(2.0) * (t94 * t169);
+        let t176 = t33
+            * (t170
+                + (t3 * (k[17] * t174) + k[13] * (t81 * t169) + t3 * k[7] + k[28] * t169
+                    + t175));
+        let t177 = t49 * t168;
+        let t178 = t60 * t168;
+        let t179 = T::from_f64(0.8660254037844386) * t178;
+        let t180 = T::from_f64(0.5) * t177;
+        let t181 = t111
+            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t179 + t180))))));
+        let t182 = T::from_f64(2.0) * (t117 * t177) - T::from_f64(0.5) * t181;
+        let t183 = t2 * t174;
+        let t184 = t81 * t177;
+        let t185 = T::from_f64(2.0) * (t94 * t177);
+        let t186 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t180 - t179))))));
+        let t187 = T::from_f64(0.5) * t186;
+        let t188 = t33
+            * (t182
+                + (k[29] * t183 + k[13] * (t184 - t38 * (t81 * (t38 * t184)))
+                    + t2 * k[34] + k[28] * t177 + (t185 - t187)));
+        let t189 = T::from_f64(2.0) * (t117 * t178);
+        let t190 = T::from_f64(0.8660254037844386) * t181;
+        let t191 = T::from_f64(2.0) * (t94 * t178)
+            + T::from_f64(0.8660254037844386) * t186;
+        let t192 = t33
+            * (t189 - t190
+                + (k[13] * (t81 * t178) - k[26] * t183 + t2 * k[33] + k[28] * t178
+                    + t191));
+        let t193 = k[32] * t169;
+        let t194 = k[27] * t178;
+        let t195 = k[30] * t177;
+        let t196 = k[35] + (t51 * (t64 * t176 + t49 * t188 + t60 * t192) + k[18] * t174)
+            + t3 * (k[0] * t170 - t193)
             + t2
-                * (t210 - t211
+                * (t194 - t195
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t199
-                            + T::from_f64(0.5) * t207)) - t184 * t185;
-        let t213 = T::from_f64(1.0) / t212;
-        let t214 = k[33] * t103;
-        let t215 = k[37] * t51;
-        let t216 = k[29] * t36;
-        let t217 = k[36] * t51;
-        let t218 = t2 * t66;
-        let t219 = k[29] * t124;
-        let t220 = k[26] * t103;
-        let t221 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t182
+                            + T::from_f64(0.5) * (t190 - t189))) - t166 * t167;
+        let t197 = T::from_f64(1.0) / t196;
+        let t198 = k[33] * t79;
+        let t199 = k[37] * t87;
+        let t200 = k[29] * t38;
+        let t201 = k[36] * t87;
+        let t202 = t2 * t57;
+        let t203 = k[29] * t101;
+        let t204 = k[26] * t79;
+        let t205 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t214 + k[34] * t124) + t3 * t102
-                    + t189
-                        * (t189
-                            * (t73
+                + (t2 * (t198 + k[34] * t101) + t3 * t78
+                    + t174
+                        * (t174
+                            * (t62
                                 * (t2
-                                    * (t73 * (k[41] * t36 + k[38] * t51)
-                                        + t66 * (k[42] * t36 + k[39] * t51))
-                                    + (thd[1] * (k[40] * t36 + t215)
-                                        + t3 * (t81 * (t216 + t217))))
-                                + t66
-                                    * (t36 * (thd[1] * k[43] + k[44] * t218 + k[26] * t92)
-                                        + t51 * (thd[1] * k[40] + k[45] * t218 + k[29] * t92)))
-                            + (t2 * (t219 - t220) + k[17] * (t3 * t101)))
-                    - t60 * (t33 * (t71 * t150 + t56 * t153 + t77 * t155))))
-            - t156 * t185;
-        let t222 = t79 - t78;
-        let t223 = t64 * (t222 * t163 - t62 * t172 - t72 * t177)
-            + t6 * (t178 - k[0] * t161)
-            + t5
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t171
-                        + T::from_f64(0.5) * (t175 - t174)) - (t182 + t183));
-        let t224 = t223 * t180;
-        let t225 = t64 * (t222 * t194 - t62 * t204 - t72 * t208)
-            + t6 * (t209 - k[0] * t192)
-            + t5
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t203
-                        + T::from_f64(0.5) * (t206 - t205)) - (t210 + t211))
-            - t184 * t224;
-        let t226 = t213 * t225;
-        let t227 = T::from_f64(1.0) / (t186 + t36 * (t188 - t187));
-        let t228 = t33 * t64;
-        let t229 = t80 * t228;
-        let t230 = T::from_f64(2.0) * (t117 * t229);
-        let t231 = t62 * t228;
-        let t232 = t72 * t228;
-        let t233 = T::from_f64(0.5) * t231;
-        let t234 = t132
-            * (t134
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t134
-                            * (t132
-                                * (T::from_f64(-0.8660254037844386) * t232 - t233))))));
-        let t235 = t105 * t231;
-        let t236 = t5 * t227;
-        let t237 = t111
-            * (t113
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t113
-                            * (t111
-                                * (T::from_f64(0.8660254037844386) * t232 - t233))))));
-        let t238 = T::from_f64(2.0) * (t117 * t231) + T::from_f64(0.5) * t237;
-        let t239 = T::from_f64(0.8660254037844386) * t237;
-        let t240 = T::from_f64(2.0) * (t117 * t232);
-        let t241 = k[35]
-            + (t64
-                * (t222
+                                    * (t62 * (k[41] * t38 + k[38] * t87)
+                                        + t57 * (k[42] * t38 + k[39] * t87))
+                                    + (thd[1] * (k[40] * t38 + t199)
+                                        + t3 * (t66 * (t200 + t201))))
+                                + t57
+                                    * (t38 * (thd[1] * k[43] + k[44] * t202 + k[26] * t71)
+                                        + t87 * (thd[1] * k[40] + k[45] * t202 + k[29] * t71)))
+                            + (t2 * (t203 - t204) + k[17] * (t3 * t77)))
+                    + t51 * (t33 * (t60 * t133 + t49 * t135 + t64 * t136))))
+            - t137 * t167;
+        let t206 = t55 * (t65 * t144 + t53 * t155 + t61 * t160)
+            + t8 * (k[0] * t143 - t161)
+            + t7
+                * (t165 + t164
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t154 - t152)
+                            - T::from_f64(0.5) * t159));
+        let t207 = t206 * t163;
+        let t208 = t55 * (t65 * t176 + t53 * t188 + t61 * t192)
+            + t8 * (k[0] * t175 - t193)
+            + t7
+                * (t195 + t194
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t187 - t185)
+                            - T::from_f64(0.5) * t191)) - t166 * t207;
+        let t209 = t197 * t208;
+        let t210 = t33 * t55;
+        let t211 = t65 * t210;
+        let t212 = T::from_f64(1.0) / (t173 + t38 * (t172 - t171));
+        let t213 = T::from_f64(2.0) * (t94 * t211);
+        let t214 = t53 * t210;
+        let t215 = t61 * t210;
+        let t216 = T::from_f64(0.8660254037844386) * t215;
+        let t217 = T::from_f64(0.5) * t214;
+        let t218 = t111
+            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t216 + t217))))));
+        let t219 = t81 * t214;
+        let t220 = t7 * t212;
+        let t221 = T::from_f64(2.0) * (t94 * t214);
+        let t222 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t217 - t216))))));
+        let t223 = T::from_f64(0.5) * t222;
+        let t224 = T::from_f64(2.0) * (t94 * t215)
+            + T::from_f64(0.8660254037844386) * t222;
+        let t225 = k[35]
+            + (t55
+                * (t65
                     * (t33
-                        * (t6 * (k[17] * t227) - k[13] * (t105 * t229) + t6 * k[7]
-                            - k[28] * t229 - t230 - T::from_f64(2.0) * (t138 * t229)))
-                    - t62
+                        * (T::from_f64(2.0) * (t117 * t211)
+                            + (t8 * (k[17] * t212) + k[13] * (t81 * t211) + t8 * k[7]
+                                + k[28] * t211 + t213)))
+                    + t53
                         * (t33
-                            * (T::from_f64(-2.0) * (t138 * t231)
-                                - T::from_f64(0.5) * t234
-                                + (k[13] * (t36 * (t105 * (t36 * t235)) - t235)
-                                    - k[29] * t236 + t5 * k[47] - k[28] * t231 - t238)))
-                    - t72
+                            * (T::from_f64(2.0) * (t117 * t214) - T::from_f64(0.5) * t218
+                                + (k[13] * (t219 - t38 * (t81 * (t38 * t219)))
+                                    - k[29] * t220 + t7 * k[47] + k[28] * t214
+                                    + (t221 - t223))))
+                    + t61
                         * (t33
-                            * (T::from_f64(-2.0) * (t138 * t232)
-                                - T::from_f64(0.8660254037844386) * t234
-                                + (t5 * k[33] - (k[26] * t236 + k[13] * (t105 * t232))
-                                    - k[28] * t232 + (t239 - t240))))) + k[18] * t227)
-            + t6 * (k[32] * t229 - k[0] * t230)
-            + t5
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t238
-                        + T::from_f64(0.5) * (t240 - t239))
-                    - (k[30] * t231 + k[27] * t232)) - t223 * t224 - t225 * t226;
-        let t242 = t5 * t66;
-        let t243 = T::from_f64(1.0) / t241
+                            * (T::from_f64(2.0) * (t117 * t215)
+                                - T::from_f64(0.8660254037844386) * t218
+                                + (k[13] * (t81 * t215) - k[26] * t220 + t7 * k[33]
+                                    + k[28] * t215 + t224)))) + k[18] * t212)
+            + t8 * (k[0] * t213 - k[32] * t211)
+            + t7
+                * (k[30] * t214 + k[27] * t215
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t223 - t221)
+                            - T::from_f64(0.5) * t224)) - t206 * t207 - t208 * t209;
+        let t226 = t7 * t57;
+        let t227 = T::from_f64(1.0) / t225
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t5 * (t214 + k[47] * t124) + t6 * t102
-                        + t227
-                            * (t227
-                                * (t73
-                                    * (t5
-                                        * (t73 * (k[44] * t36 + k[38] * t51)
-                                            + t66 * (k[42] * t36 + k[48] * t51))
-                                        + (thd[2] * (t215 + k[49] * t36)
-                                            + t6 * (t81 * (t217 - t216))))
-                                    + t66
-                                        * (t36 * (thd[2] * k[43] + k[41] * t242 + k[26] * t98)
-                                            + t51 * (thd[2] * k[49] + k[45] * t242 - k[29] * t98)))
-                                + (k[17] * (t6 * t101) - t5 * (t220 + t219)))
-                        - t64 * (t33 * (t72 * t150 + t62 * t153 + t80 * t155))))
-                - t156 * t224 - t226 * t221);
-        let t244 = t213 * t221 - t226 * t243;
-        let t245 = t156 * t180 - t185 * t244 - t224 * t243;
-        let out_acc1 = t245;
-        let out_acc2 = t244;
-        let out_acc3 = t243;
-        let out_gram_z = t19 * t20;
-        let out_height = t30;
+                    + (t7 * (t198 + k[47] * t101) + t8 * t78
+                        + t212
+                            * (t212
+                                * (t62
+                                    * (t7
+                                        * (t62 * (k[44] * t38 + k[38] * t87)
+                                            + t57 * (k[42] * t38 + k[48] * t87))
+                                        + (thd[2] * (t199 + k[49] * t38)
+                                            + t8 * (t66 * (t201 - t200))))
+                                    + t57
+                                        * (t38 * (thd[2] * k[43] + k[41] * t226 + k[26] * t75)
+                                            + t87 * (thd[2] * k[49] + k[45] * t226 - k[29] * t75)))
+                                + (t7 * (-t204 - t203) + k[17] * (t8 * t77)))
+                        + t55 * (t33 * (t61 * t133 + t53 * t135 + t65 * t136))))
+                - t137 * t207 - t209 * t205);
+        let t228 = t197 * t205 - t209 * t227;
+        let t229 = t137 * t163 - t167 * t228 - t207 * t227;
+        let out_acc1 = t229;
+        let out_acc2 = t228;
+        let out_acc3 = t227;
+        let out_gram_z = t21 * t22;
+        let out_height = t31;
         let out_det_phi_x = -t35;
-        let out_pd1 = t179;
-        let out_pd2 = t212;
-        let out_pd3 = t241;
+        let out_pd1 = t162;
+        let out_pd2 = t196;
+        let out_pd3 = t225;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -5561,18 +5372,18 @@ impl<T: Real> PaperForm<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t246 = t83 + (t85 + t54 * t245);
-        let t247 = t89 + (t93 + t60 * t244);
-        let t248 = t97 + (t99 + t64 * t243);
+        let t230 = t70 + t47 * t229;
+        let t231 = t74 + t51 * t228;
+        let t232 = t76 + t55 * t227;
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t51, t36, t53],
-                xd: [t73, t66, t81],
+                x: [t87, t38, t43 - t6],
+                xd: [t62, t57, t66],
                 xdd: [
-                    t33 * (t70 * t246 - t71 * t247 - t72 * t248),
-                    t33 * (t50 * t246 - t56 * t247 - t62 * t248),
-                    t33 * (t44 * t246 - t77 * t247 - t80 * t248),
+                    t33 * (t59 * t230 + t60 * t231 + t61 * t232),
+                    t33 * (t46 * t230 + t49 * t231 + t53 * t232),
+                    t33 * (t42 * t230 + t64 * t231 + t65 * t232),
                 ],
             },
         ))
@@ -5589,251 +5400,226 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = k[0] * t1;
-        let t3 = th[1].sin();
-        let t4 = th[1].cos();
-        let t5 = k[21] + t4 * k[23];
-        let t6 = th[2].sin();
-        let t7 = th[2].cos();
-        let t8 = k[0] * (t0 - t6);
-        let t9 = k[21] + t7 * k[23];
-        let t10 = k[0] * (t0 - t3);
-        let t11 = t5 * t8 + t9 * t10;
-        let t12 = k[59] - t2;
-        let t13 = t7 * k[25];
-        let t14 = t12 - t13;
-        let t15 = t4 * k[25];
-        let t16 = t12 - t15;
-        let t17 = t10 * t14 - t16 * t8;
-        let t18 = t9 * t16 + t5 * t14;
-        let t19 = t18 * t18;
-        let t20 = t11 * t11 + t17 * t17 + t19;
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t3 - t6;
-        let t23 = k[53] * (t3 * t6);
-        let t24 = (T::from_f64(0.5) * (t14 * t14 + t9 * t9)
-            + T::from_f64(0.5) * (t8 * t8))
-            * (t4 * (k[60] + (t1 + t7) * k[61])
-                + (t0 * (t22 * k[62]) + (k[63] - k[61] * (t1 * t7) - t23)));
-        let t25 = (T::from_f64(0.5) * (t16 * t16 + t5 * t5)
-            + T::from_f64(0.5) * (t10 * t10))
-            * (t7 * (k[60] + (t1 + t4) * k[61])
-                + (t0 * (k[53] * t22) + (k[63] - k[61] * (t1 * t4) - t23)));
-        let t26 = t16 * t24 + t14 * t25;
-        let t27 = k[11] * (t20 * t20);
-        let t28 = t5 * t24 - t9 * t25;
-        let t29 = t10 * t24 + t8 * t25;
-        let t30 = t26 * t26 + t28 * t28 + t29 * t29;
-        let t31 = t27 - t30;
-        let t32 = -t18;
-        let t33 = (t20 * t31).sqrt() * t32.sign();
-        let t34 = t21 * t33;
-        let t35 = t21 * (t26 - t11 * t34);
-        let t36 = k[51] + t2 + t35;
-        let t37 = t21 * (t29 - t32 * t34);
-        let t38 = t37 - k[0] * t0;
-        let t39 = t0 * (k[20] + k[0] * t36) + k[0] * (t1 * t38);
-        let t40 = t35 - t16;
-        let t41 = t21 * (t28 - t17 * t34);
-        let t42 = t9 + t41;
-        let t43 = t41 - t5;
-        let t44 = t35 - t14;
-        let t45 = t40 * t42 - t43 * t44;
-        let t46 = t33 * (T::from_f64(1.0) / (t30 - t27));
-        let t47 = T::from_f64(1.0) / (k[11] - t41 * t41);
-        let t48 = k[17] * t47;
-        let t49 = t46 * t39;
-        let t50 = t45 * t49;
-        let t51 = t47 * t50;
-        let t52 = T::from_f64(0.8660254037844386) * (k[24] + t13 + t36)
-            - T::from_f64(0.5) * t42;
-        let t53 = T::from_f64(1.0) / (k[11] - t52 * t52);
-        let t54 = k[12] * t53;
-        let t55 = T::from_f64(2.0) * (t54 * t50);
-        let t56 = T::from_f64(-0.8660254037844386) * (k[24] + t15 + t36)
-            - T::from_f64(0.5) * t43;
-        let t57 = T::from_f64(1.0) / (k[11] - t56 * t56);
-        let t58 = k[12] * t57;
-        let t59 = T::from_f64(2.0) * (t58 * t50);
-        let t60 = t46 * (t1 * t48 - k[13] * t51 + t1 * k[7] - k[28] * t50 - t55 - t59);
-        let t61 = t37 - t10;
-        let t62 = t37 - t8;
-        let t63 = t61 * t44 - t40 * t62;
-        let t64 = t63 * t49;
-        let t65 = t43 * t62 - t61 * t42;
-        let t66 = t65 * t49;
-        let t67 = T::from_f64(0.5) * t64;
-        let t68 = t56
-            * (t57
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t57
-                            * (t56 * (T::from_f64(-0.8660254037844386) * t66 - t67))))));
-        let t69 = T::from_f64(-2.0) * (t58 * t64) - T::from_f64(0.5) * t68;
-        let t70 = t47 * t64;
-        let t71 = t52
-            * (t53
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t53
-                            * (t52 * (T::from_f64(0.8660254037844386) * t66 - t67))))));
-        let t72 = T::from_f64(2.0) * (t54 * t64) + T::from_f64(0.5) * t71;
-        let t73 = t46
-            * (t69 + (k[13] * (t41 * (t47 * (t41 * t70)) - t70) - k[28] * t64 - t72));
-        let t74 = t47 * t66;
-        let t75 = T::from_f64(0.8660254037844386) * t71;
-        let t76 = T::from_f64(2.0) * (t54 * t66);
-        let t77 = T::from_f64(2.0) * (t58 * t66) + T::from_f64(0.8660254037844386) * t68;
-        let t78 = t46
-            * (t0 * (k[7] + t48) - k[13] * t74 - k[28] * t66 + (t75 - t76) - t77);
-        let t79 = k[32] * t50;
-        let t80 = k[23] * t41;
-        let t81 = k[25] * t36;
-        let t82 = t3 * (t80 - k[46] - t81) + k[0] * (t4 * t38);
-        let t83 = t35 * t42;
-        let t84 = t41 * t44;
-        let t85 = t83 - t84;
-        let t86 = t35 * t62 - t37 * t44;
-        let t87 = t37 * t42 - t41 * t62;
-        let t88 = k[30] * t64;
-        let t89 = k[27] * t66;
-        let t90 = t82 * (t85 * t60 - t86 * t73 - t87 * t78) + t4 * (t79 - k[0] * t59)
-            + t3
-                * (t88 - t89
+        let t2 = th[1].sin();
+        let t3 = th[1].cos();
+        let t4 = k[51] + k[0] * t3;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = th[2].sin();
+        let t8 = th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[51] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = T::from_f64(0.5) * t10;
+        let t15 = k[51] + k[0] * t1;
+        let t16 = -t14 - t15;
+        let t17 = T::from_f64(0.5) * t4;
+        let t18 = -t17 - t15;
+        let t19 = t12 * t16 - t18 * t9;
+        let t20 = -(t11 * t18) - t5 * t16;
+        let t21 = t20 * t20;
+        let t22 = t13 * t13 + t19 * t19 + t21;
+        let t23 = T::from_f64(1.0) / t22;
+        let t24 = t16 * t16 + t11 * t11 + t9 * t9;
+        let t25 = t18 * t18 + t5 * t5 + t12 * t12;
+        let t26 = t18 * t16 - t5 * t11 + t12 * t9;
+        let t27 = T::from_f64(0.5) * t24 * (t25 - t26);
+        let t28 = T::from_f64(0.5) * t25 * (t24 - t26);
+        let t29 = t18 * t27 + t16 * t28;
+        let t30 = t5 * t27 - t11 * t28;
+        let t31 = t12 * t27 + t9 * t28;
+        let t32 = k[11] * (t22 * t22) - (t29 * t29 + t30 * t30 + t31 * t31);
+        let t33 = (t22 * t32).sqrt() * t20.sign();
+        let t34 = t23 * t33;
+        let t35 = t23 * (t29 - t13 * t34);
+        let t36 = t23 * (t31 - t20 * t34);
+        let t37 = k[0] * (t0 * t35 + t1 * t36);
+        let t38 = t35 - t18;
+        let t39 = t23 * (t30 - t19 * t34);
+        let t40 = t11 + t39;
+        let t41 = t39 - t5;
+        let t42 = t35 - t16;
+        let t43 = t38 * t40 - t41 * t42;
+        let t44 = t33 * (T::from_f64(1.0) / t32);
+        let t45 = t15 + t35;
+        let t46 = -(T::from_f64(0.8660254037844386) * (t17 + t45))
+            - T::from_f64(0.5) * t41;
+        let t47 = T::from_f64(1.0) / (k[11] - t46 * t46);
+        let t48 = k[12] * t47;
+        let t49 = t44 * t37;
+        let t50 = t43 * t49;
+        let t51 = T::from_f64(2.0) * (t48 * t50);
+        let t52 = T::from_f64(1.0) / (k[11] - t39 * t39);
+        let t53 = k[17] * t52;
+        let t54 = t52 * t50;
+        let t55 = T::from_f64(0.8660254037844386) * (t14 + t45) - T::from_f64(0.5) * t40;
+        let t56 = T::from_f64(1.0) / (k[11] - t55 * t55);
+        let t57 = k[12] * t56;
+        let t58 = T::from_f64(2.0) * (t57 * t50);
+        let t59 = t44 * (t51 + (t1 * t53 + k[13] * t54 + t1 * k[7] + k[28] * t50 + t58));
+        let t60 = t36 - t12;
+        let t61 = t36 - t9;
+        let t62 = t60 * t42 - t38 * t61;
+        let t63 = t62 * t49;
+        let t64 = t41 * t61 - t60 * t40;
+        let t65 = t64 * t49;
+        let t66 = T::from_f64(0.8660254037844386) * t65;
+        let t67 = T::from_f64(0.5) * t63;
+        let t68 = t46
+            * (t47 * (T::from_f64(2.0) * (k[12] * (t47 * (t46 * (t66 + t67))))));
+        let t69 = T::from_f64(2.0) * (t48 * t63) - T::from_f64(0.5) * t68;
+        let t70 = t52 * t63;
+        let t71 = T::from_f64(2.0) * (t57 * t63);
+        let t72 = t55
+            * (t56 * (T::from_f64(2.0) * (k[12] * (t56 * (t55 * (t67 - t66))))));
+        let t73 = T::from_f64(0.5) * t72;
+        let t74 = t44
+            * (t69
+                + (k[13] * (t70 - t39 * (t52 * (t39 * t70))) + k[28] * t63
+                    + (t71 - t73)));
+        let t75 = T::from_f64(2.0) * (t48 * t65);
+        let t76 = T::from_f64(0.8660254037844386) * t68;
+        let t77 = t52 * t65;
+        let t78 = T::from_f64(2.0) * (t57 * t65) + T::from_f64(0.8660254037844386) * t72;
+        let t79 = t44
+            * (t75 - t76 + (k[13] * t77 + t0 * (k[7] + t53) + k[28] * t65 + t78));
+        let t80 = k[32] * t50;
+        let t81 = k[0]
+            * (t2 * (T::from_f64(0.8660254037844386) * t41 - T::from_f64(0.5) * t38)
+                + t3 * t60);
+        let t82 = t39 * t42 - t35 * t40;
+        let t83 = t35 * t61 - t36 * t42;
+        let t84 = t36 * t40 - t39 * t61;
+        let t85 = k[27] * t65;
+        let t86 = k[30] * t63;
+        let t87 = t81 * (t82 * t59 + t83 * t74 + t84 * t79) + t3 * (k[0] * t51 - t80)
+            + t2
+                * (t85 - t86
                     + k[0]
                         * (T::from_f64(0.8660254037844386) * t69
-                            + T::from_f64(0.5) * t77));
-        let t91 = t6 * (k[20] - t80 - t81) + k[0] * (t7 * t38);
-        let t92 = t41 * t40;
-        let t93 = t35 * t43;
-        let t94 = t92 - t93;
-        let t95 = t37 * t40 - t35 * t61;
-        let t96 = t41 * t61 - t37 * t43;
-        let t97 = t91 * (t94 * t60 - t95 * t73 - t96 * t78) + t7 * (t79 - k[0] * t55)
-            + t6
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t72
-                        + T::from_f64(0.5) * (t76 - t75)) - (t88 + t89));
-        let t98 = k[11] - T::from_f64(0.7499999999999999) * (t36 * t36);
-        let t99 = T::from_f64(0.25) * t41;
-        let t100 = T::from_f64(0.8660254037844386) * t36;
-        let t101 = T::from_f64(1.0) / (t98 - t41 * (t99 + t100));
-        let t102 = t46 * t82;
-        let t103 = (t84 - t83) * t102;
-        let t104 = T::from_f64(2.0) * (t54 * t103);
-        let t105 = T::from_f64(2.0) * (t58 * t103);
-        let t106 = t46
-            * (t4 * (k[17] * t101) - k[13] * (t47 * t103) + t4 * k[7] - k[28] * t103
-                - t104 - t105);
-        let t107 = t86 * t102;
-        let t108 = t87 * t102;
-        let t109 = T::from_f64(0.5) * t107;
-        let t110 = t56
-            * (t57
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t57
-                            * (t56
-                                * (T::from_f64(-0.8660254037844386) * t108 - t109))))));
-        let t111 = T::from_f64(-2.0) * (t58 * t107) - T::from_f64(0.5) * t110;
-        let t112 = t3 * t101;
-        let t113 = t47 * t107;
-        let t114 = t52
-            * (t53
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t53
-                            * (t52
-                                * (T::from_f64(0.8660254037844386) * t108 - t109))))));
-        let t115 = T::from_f64(2.0) * (t54 * t107) + T::from_f64(0.5) * t114;
-        let t116 = t46
-            * (t111
-                + (k[29] * t112 + k[13] * (t41 * (t47 * (t41 * t113)) - t113)
-                    + t3 * k[34] - k[28] * t107 - t115));
-        let t117 = T::from_f64(0.8660254037844386) * t114;
-        let t118 = T::from_f64(2.0) * (t54 * t108);
-        let t119 = T::from_f64(2.0) * (t58 * t108)
-            + T::from_f64(0.8660254037844386) * t110;
-        let t120 = t46
-            * (t3 * k[33] - (k[26] * t112 + k[13] * (t47 * t108)) - k[28] * t108
-                + (t117 - t118) - t119);
-        let t121 = k[32] * t103;
-        let t122 = k[30] * t107;
-        let t123 = k[27] * t108;
-        let t124 = t91 * (t94 * t106 - t95 * t116 - t96 * t120)
-            + t7 * (t121 - k[0] * t104)
-            + t6
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t115
-                        + T::from_f64(0.5) * (t118 - t117)) - (t122 + t123));
-        let t125 = T::from_f64(1.0) / (t98 + t41 * (t100 - t99));
-        let t126 = t46 * t91;
-        let t127 = (t93 - t92) * t126;
-        let t128 = T::from_f64(2.0) * (t54 * t127);
-        let t129 = t95 * t126;
-        let t130 = t96 * t126;
-        let t131 = T::from_f64(0.5) * t129;
-        let t132 = t56
-            * (t57
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t57
-                            * (t56
-                                * (T::from_f64(-0.8660254037844386) * t130 - t131))))));
-        let t133 = t47 * t129;
-        let t134 = t6 * t125;
-        let t135 = t52
-            * (t53
-                * (T::from_f64(2.0)
-                    * (k[12]
-                        * (t53
-                            * (t52
-                                * (T::from_f64(0.8660254037844386) * t130 - t131))))));
-        let t136 = T::from_f64(2.0) * (t54 * t129) + T::from_f64(0.5) * t135;
-        let t137 = T::from_f64(0.8660254037844386) * t135;
-        let t138 = T::from_f64(2.0) * (t54 * t130);
-        let out_a11 = k[10]
-            + (t39 * (-(t45 * t60) - t63 * t73 - t65 * t78) + k[18] * t47)
-            + t1 * (t79 - k[17] * t51) - t0 * (k[17] * t74 + k[9] * t66);
-        let out_a12 = t90;
-        let out_a13 = t97;
-        let out_a21 = t90;
-        let out_a22 = k[35]
-            + (t82 * (t85 * t106 - t86 * t116 - t87 * t120) + k[18] * t101)
-            + t4 * (t121 - k[0] * t105)
-            + t3
-                * (t122 - t123
+                            + T::from_f64(0.5) * (t76 - t75)));
+        let t88 = k[0]
+            * (t7 * (-(T::from_f64(0.5) * t42) - T::from_f64(0.8660254037844386) * t40)
+                + t8 * t61);
+        let t89 = t35 * t41 - t39 * t38;
+        let t90 = t36 * t38 - t35 * t60;
+        let t91 = t39 * t60 - t36 * t41;
+        let t92 = t88 * (t89 * t59 + t90 * t74 + t91 * t79) + t8 * (k[0] * t58 - t80)
+            + t7
+                * (t86 + t85
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t111
-                            + T::from_f64(0.5) * t119));
-        let out_a23 = t124;
-        let out_a31 = t97;
-        let out_a32 = t124;
+                        * (T::from_f64(0.8660254037844386) * (t73 - t71)
+                            - T::from_f64(0.5) * t78));
+        let t93 = t44 * t81;
+        let t94 = t82 * t93;
+        let t95 = T::from_f64(2.0) * (t48 * t94);
+        let t96 = T::from_f64(0.25) * t39;
+        let t97 = T::from_f64(0.8660254037844386) * t45;
+        let t98 = k[11] - T::from_f64(0.7499999999999999) * (t45 * t45);
+        let t99 = T::from_f64(1.0) / (t39 * (-t96 - t97) + t98);
+        let t100 = T::from_f64(2.0) * (t57 * t94);
+        let t101 = t44
+            * (t95
+                + (t3 * (k[17] * t99) + k[13] * (t52 * t94) + t3 * k[7] + k[28] * t94
+                    + t100));
+        let t102 = t83 * t93;
+        let t103 = t84 * t93;
+        let t104 = T::from_f64(0.8660254037844386) * t103;
+        let t105 = T::from_f64(0.5) * t102;
+        let t106 = t46
+            * (t47 * (T::from_f64(2.0) * (k[12] * (t47 * (t46 * (t104 + t105))))));
+        let t107 = T::from_f64(2.0) * (t48 * t102) - T::from_f64(0.5) * t106;
+        let t108 = t2 * t99;
+        let t109 = t52 * t102;
+        let t110 = T::from_f64(2.0) * (t57 * t102);
+        let t111 = t55
+            * (t56 * (T::from_f64(2.0) * (k[12] * (t56 * (t55 * (t105 - t104))))));
+        let t112 = T::from_f64(0.5) * t111;
+        let t113 = t44
+            * (t107
+                + (k[29] * t108 + k[13] * (t109 - t39 * (t52 * (t39 * t109)))
+                    + t2 * k[34] + k[28] * t102 + (t110 - t112)));
+        let t114 = T::from_f64(2.0) * (t48 * t103);
+        let t115 = T::from_f64(0.8660254037844386) * t106;
+        let t116 = T::from_f64(2.0) * (t57 * t103)
+            + T::from_f64(0.8660254037844386) * t111;
+        let t117 = t44
+            * (t114 - t115
+                + (k[13] * (t52 * t103) - k[26] * t108 + t2 * k[33] + k[28] * t103
+                    + t116));
+        let t118 = k[32] * t94;
+        let t119 = k[27] * t103;
+        let t120 = k[30] * t102;
+        let t121 = t88 * (t89 * t101 + t90 * t113 + t91 * t117)
+            + t8 * (k[0] * t100 - t118)
+            + t7
+                * (t120 + t119
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t112 - t110)
+                            - T::from_f64(0.5) * t116));
+        let t122 = t44 * t88;
+        let t123 = t89 * t122;
+        let t124 = T::from_f64(1.0) / (t98 + t39 * (t97 - t96));
+        let t125 = T::from_f64(2.0) * (t57 * t123);
+        let t126 = t90 * t122;
+        let t127 = t91 * t122;
+        let t128 = T::from_f64(0.8660254037844386) * t127;
+        let t129 = T::from_f64(0.5) * t126;
+        let t130 = t46
+            * (t47 * (T::from_f64(2.0) * (k[12] * (t47 * (t46 * (t128 + t129))))));
+        let t131 = t52 * t126;
+        let t132 = t7 * t124;
+        let t133 = T::from_f64(2.0) * (t57 * t126);
+        let t134 = t55
+            * (t56 * (T::from_f64(2.0) * (k[12] * (t56 * (t55 * (t129 - t128))))));
+        let t135 = T::from_f64(0.5) * t134;
+        let t136 = T::from_f64(2.0) * (t57 * t127)
+            + T::from_f64(0.8660254037844386) * t134;
+        let out_a11 = k[10] + (t37 * (t43 * t59 + t62 * t74 + t64 * t79) + k[18] * t52)
+            + t1 * (k[17] * t54 - t80) + t0 * (k[17] * t77 + k[9] * t65);
+        let out_a12 = t87;
+        let out_a13 = t92;
+        let out_a21 = t87;
+        let out_a22 = k[35]
+            + (t81 * (t82 * t101 + t83 * t113 + t84 * t117) + k[18] * t99)
+            + t3 * (k[0] * t95 - t118)
+            + t2
+                * (t119 - t120
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t107
+                            + T::from_f64(0.5) * (t115 - t114)));
+        let out_a23 = t121;
+        let out_a31 = t92;
+        let out_a32 = t121;
         let out_a33 = k[35]
-            + (t91
-                * (t94
-                    * (t46
-                        * (t7 * (k[17] * t125) - k[13] * (t47 * t127) + t7 * k[7]
-                            - k[28] * t127 - t128 - T::from_f64(2.0) * (t58 * t127)))
-                    - t95
-                        * (t46
-                            * (T::from_f64(-2.0) * (t58 * t129) - T::from_f64(0.5) * t132
-                                + (k[13] * (t41 * (t47 * (t41 * t133)) - t133)
-                                    - k[29] * t134 + t6 * k[47] - k[28] * t129 - t136)))
-                    - t96
-                        * (t46
-                            * (T::from_f64(-2.0) * (t58 * t130)
-                                - T::from_f64(0.8660254037844386) * t132
-                                + (t6 * k[33] - (k[26] * t134 + k[13] * (t47 * t130))
-                                    - k[28] * t130 + (t137 - t138))))) + k[18] * t125)
-            + t7 * (k[32] * t127 - k[0] * t128)
-            + t6
-                * (k[0]
-                    * (T::from_f64(0.8660254037844386) * t136
-                        + T::from_f64(0.5) * (t138 - t137))
-                    - (k[30] * t129 + k[27] * t130));
-        let out_gram_z = t19 * t20;
-        let out_height = t31;
+            + (t88
+                * (t89
+                    * (t44
+                        * (T::from_f64(2.0) * (t48 * t123)
+                            + (t8 * (k[17] * t124) + k[13] * (t52 * t123) + t8 * k[7]
+                                + k[28] * t123 + t125)))
+                    + t90
+                        * (t44
+                            * (T::from_f64(2.0) * (t48 * t126) - T::from_f64(0.5) * t130
+                                + (k[13] * (t131 - t39 * (t52 * (t39 * t131)))
+                                    - k[29] * t132 + t7 * k[47] + k[28] * t126
+                                    + (t133 - t135))))
+                    + t91
+                        * (t44
+                            * (T::from_f64(2.0) * (t48 * t127)
+                                - T::from_f64(0.8660254037844386) * t130
+                                + (k[13] * (t52 * t127) - k[26] * t132 + t7 * k[33]
+                                    + k[28] * t127 + t136)))) + k[18] * t124)
+            + t8 * (k[0] * t125 - k[32] * t123)
+            + t7
+                * (k[30] * t126 + k[27] * t127
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t135 - t133)
+                            - T::from_f64(0.5) * t136));
+        let out_gram_z = t21 * t22;
+        let out_height = t32;
         let out_det_phi_x = -t34;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
@@ -5922,96 +5708,99 @@ impl<T: Real> PaperForm<T> {
         let t29 = T::from_f64(0.5) * t26 * (t27 - t28);
         let t30 = T::from_f64(0.5) * t27 * (t26 - t28);
         let t31 = t20 * t29 + t18 * t30;
-        let t32 = k[11] * (t24 * t24);
-        let t33 = t10 * t29 - t14 * t30;
-        let t34 = t16 * t29 + t13 * t30;
-        let t35 = t31 * t31 + t33 * t33 + t34 * t34;
-        let t36 = t32 - t35;
-        let t37 = (t24 * t36).sqrt() * t22.sign();
-        let t38 = t25 * t37;
-        let t39 = t25 * (t31 - t17 * t38);
-        let t40 = t6 + t39;
-        let t41 = t25 * (t33 - t21 * t38);
-        let t42 = t14 + t41;
-        let t43 = T::from_f64(0.8660254037844386) * (t3 + t40) - T::from_f64(0.5) * t42;
-        let t44 = T::from_f64(1.0) / (k[11] - t43 * t43);
-        let t45 = t37 * (T::from_f64(1.0) / (t35 - t32));
-        let t46 = t41 - t10;
-        let t47 = t25 * (t34 - t22 * t38);
-        let t48 = t47 - t13;
-        let t49 = t47 - t16;
-        let t50 = t47 - t11;
-        let t51 = thd[0] * (t4 * (k[20] + k[0] * t40) + k[0] * (t5 * t50));
-        let t52 = k[23] * t41;
-        let t53 = k[25] * t40;
-        let t54 = thd[1] * (t7 * (t52 - k[46] - t53) + k[0] * (t8 * t50));
-        let t55 = thd[2] * (t0 * (k[20] - t52 - t53) + k[0] * (t1 * t50));
-        let t56 = t45
-            * (-((t46 * t48 - t49 * t42) * t51) - (t47 * t42 - t41 * t48) * t54
-                - (t41 * t49 - t47 * t46) * t55);
-        let t57 = k[0] * (thd[2] * t0);
-        let t58 = T::from_f64(0.5) * t57;
-        let t59 = t56 - t58;
-        let t60 = t39 - t18;
-        let t61 = t39 - t20;
-        let t62 = t45
-            * (-((t49 * t60 - t61 * t48) * t51) - (t39 * t48 - t47 * t60) * t54
-                - (t47 * t61 - t39 * t49) * t55);
-        let t63 = T::from_f64(0.8660254037844386) * t57;
-        let t64 = t62 - t63;
-        let t65 = k[0] * (thd[2] * t1);
-        let t66 = t45
-            * (-((t61 * t42 - t46 * t60) * t51) - (t41 * t60 - t39 * t42) * t54
-                - (t39 * t46 - t41 * t61) * t55);
-        let t67 = t65 + t66;
-        let t68 = t44
-            * (t43 * (T::from_f64(0.8660254037844386) * t59 - T::from_f64(0.5) * t64));
-        let t69 = -(T::from_f64(0.8660254037844386) * (t19 + t40))
-            - T::from_f64(0.5) * t46;
-        let t70 = T::from_f64(1.0) / (k[11] - t69 * t69);
-        let t71 = k[0] * (thd[1] * t7);
-        let t72 = T::from_f64(0.5) * t71;
-        let t73 = t56 - t72;
-        let t74 = T::from_f64(0.8660254037844386) * t71;
-        let t75 = t74 + t62;
-        let t76 = k[0] * (thd[1] * t8);
-        let t77 = t76 + t66;
-        let t78 = t70
-            * (t69
-                * (-(T::from_f64(0.8660254037844386) * t73) - T::from_f64(0.5) * t75));
-        let t79 = t62 * t62;
-        let t80 = k[0] * (thd[0] * t4);
-        let t81 = t80 + t56;
-        let t82 = k[71] * t81 - t80;
-        let t83 = k[71] * t62;
-        let t84 = k[0] * (thd[0] * t5);
-        let t85 = t84 + t66;
-        let t86 = k[71] * t85 - t84;
-        let t87 = t72 + k[71] * t73;
-        let t88 = k[71] * t75 - t74;
-        let t89 = k[71] * t77 - t76;
-        let t90 = t58 + k[71] * t59;
-        let t91 = t63 + k[71] * t64;
-        let t92 = k[71] * t67 - t65;
-        let t93 = T::from_f64(1.0) / (k[11] - t41 * t41);
-        let t94 = t93 * (t41 * t62);
-        let out_kinetic = k[12] * (t44 * (t59 * t59 + t64 * t64 + t67 * t67) - t68 * t68)
-            + (k[12] * (t70 * (t73 * t73 + t75 * t75 + t77 * t77) - t78 * t78)
-                + (thd[2] * (thd[2] * k[70])
-                    + (thd[1] * (thd[1] * k[70])
-                        + (thd[0] * (thd[0] * k[70])
-                            + k[68] * (t66 * t66 + (t79 + t56 * t56))))
-                    + k[72] * (t82 * t82 + t83 * t83 + t86 * t86)
-                    + k[72] * (t87 * t87 + t88 * t88 + t89 * t89)
-                    + k[72] * (t90 * t90 + t91 * t91 + t92 * t92)
-                    + k[12] * (t93 * (t79 + t81 * t81 + t85 * t85) - t94 * t94)));
-        let out_potential = k[66]
-            * (k[67] * t50 - k[69] * t4 + k[65] * (k[71] * (t11 + t50) - t11)
-                - k[69] * t7 + k[65] * (k[71] * (t15 + t50) - t15) - k[69] * t0
-                + k[65] * (k[71] * (t12 + t50) - t12));
+        let t32 = t10 * t29 - t14 * t30;
+        let t33 = t16 * t29 + t13 * t30;
+        let t34 = k[11] * (t24 * t24) - (t31 * t31 + t32 * t32 + t33 * t33);
+        let t35 = (t24 * t34).sqrt() * t22.sign();
+        let t36 = t25 * t35;
+        let t37 = t25 * (t31 - t17 * t36);
+        let t38 = t6 + t37;
+        let t39 = t25 * (t32 - t21 * t36);
+        let t40 = t14 + t39;
+        let t41 = T::from_f64(0.8660254037844386) * (t3 + t38) - T::from_f64(0.5) * t40;
+        let t42 = T::from_f64(1.0) / (k[11] - t41 * t41);
+        let t43 = t35 * (T::from_f64(1.0) / t34);
+        let t44 = t39 - t10;
+        let t45 = t25 * (t33 - t22 * t36);
+        let t46 = t45 - t13;
+        let t47 = t45 - t16;
+        let t48 = thd[0] * (k[0] * (t4 * t37 + t5 * t45));
+        let t49 = t37 - t20;
+        let t50 = thd[1]
+            * (k[0]
+                * (t7 * (T::from_f64(0.8660254037844386) * t44 - T::from_f64(0.5) * t49)
+                    + t8 * t47));
+        let t51 = t37 - t18;
+        let t52 = thd[2]
+            * (k[0]
+                * (t0
+                    * (-(T::from_f64(0.5) * t51) - T::from_f64(0.8660254037844386) * t40)
+                    + t1 * t46));
+        let t53 = t43
+            * ((t44 * t46 - t47 * t40) * t48 + (t45 * t40 - t39 * t46) * t50
+                + (t39 * t47 - t45 * t44) * t52);
+        let t54 = k[0] * (thd[2] * t0);
+        let t55 = T::from_f64(0.5) * t54;
+        let t56 = t53 - t55;
+        let t57 = t43
+            * ((t47 * t51 - t49 * t46) * t48 + (t37 * t46 - t45 * t51) * t50
+                + (t45 * t49 - t37 * t47) * t52);
+        let t58 = T::from_f64(0.8660254037844386) * t54;
+        let t59 = t57 - t58;
+        let t60 = k[0] * (thd[2] * t1);
+        let t61 = t43
+            * ((t49 * t40 - t44 * t51) * t48 + (t39 * t51 - t37 * t40) * t50
+                + (t37 * t44 - t39 * t49) * t52);
+        let t62 = t60 + t61;
+        let t63 = t42
+            * (t41 * (T::from_f64(0.8660254037844386) * t56 - T::from_f64(0.5) * t59));
+        let t64 = -(T::from_f64(0.8660254037844386) * (t19 + t38))
+            - T::from_f64(0.5) * t44;
+        let t65 = T::from_f64(1.0) / (k[11] - t64 * t64);
+        let t66 = k[0] * (thd[1] * t7);
+        let t67 = T::from_f64(0.5) * t66;
+        let t68 = t53 - t67;
+        let t69 = T::from_f64(0.8660254037844386) * t66;
+        let t70 = t69 + t57;
+        let t71 = k[0] * (thd[1] * t8);
+        let t72 = t71 + t61;
+        let t73 = t65
+            * (t64
+                * (-(T::from_f64(0.8660254037844386) * t68) - T::from_f64(0.5) * t70));
+        let t74 = t57 * t57;
+        let t75 = k[0] * (thd[0] * t4);
+        let t76 = t75 + t53;
+        let t77 = k[66] * t76 - t75;
+        let t78 = k[66] * t57;
+        let t79 = k[0] * (thd[0] * t5);
+        let t80 = t79 + t61;
+        let t81 = k[66] * t80 - t79;
+        let t82 = t67 + k[66] * t68;
+        let t83 = k[66] * t70 - t69;
+        let t84 = k[66] * t72 - t71;
+        let t85 = t55 + k[66] * t56;
+        let t86 = t58 + k[66] * t59;
+        let t87 = k[66] * t62 - t60;
+        let t88 = T::from_f64(1.0) / (k[11] - t39 * t39);
+        let t89 = t88 * (t39 * t57);
+        let t90 = t45 - t11;
+        let out_kinetic = k[12] * (t42 * (t56 * t56 + t59 * t59 + t62 * t62) - t63 * t63)
+            + (k[12] * (t65 * (t68 * t68 + t70 * t70 + t72 * t72) - t73 * t73)
+                + (thd[2] * (thd[2] * k[65])
+                    + (thd[1] * (thd[1] * k[65])
+                        + (thd[0] * (thd[0] * k[65])
+                            + k[63] * (t74 + t53 * t53 + t61 * t61)))
+                    + k[67] * (t77 * t77 + t78 * t78 + t81 * t81)
+                    + k[67] * (t82 * t82 + t83 * t83 + t84 * t84)
+                    + k[67] * (t85 * t85 + t86 * t86 + t87 * t87)
+                    + k[12] * (t88 * (t74 + t76 * t76 + t80 * t80) - t89 * t89)));
+        let out_potential = k[61]
+            * (k[62] * t90 - k[64] * t4 + k[60] * (k[66] * (t11 + t90) - t11)
+                - k[64] * t7 + k[60] * (k[66] * (t15 + t90) - t15) - k[64] * t0
+                + k[60] * (k[66] * (t12 + t90) - t12));
         let out_gram_z = t23 * t24;
-        let out_height = t36;
-        let out_det_phi_x = -t38;
+        let out_height = t34;
+        let out_det_phi_x = -t36;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -6072,7 +5861,7 @@ impl<T: Real> PaperForm<T> {
         let t9 = k[0] * (t3 - t0);
         let t10 = t2 * t7 + t8 * t9;
         let t11 = k[0] * t4;
-        let t12 = k[59] - t11;
+        let t12 = k[69] - t11;
         let t13 = t6 * k[25];
         let t14 = t12 - t13;
         let t15 = t1 * k[25];
@@ -6081,359 +5870,346 @@ impl<T: Real> PaperForm<T> {
         let t18 = t8 * t16 + t2 * t14;
         let t19 = t18 * t18;
         let t20 = t10 * t10 + t17 * t17 + t19;
-        let t21 = k[11] * (t20 * t20);
+        let t21 = T::from_f64(1.0) / t20;
         let t22 = t0 - t5;
         let t23 = k[53] * (t0 * t5);
         let t24 = (T::from_f64(0.5) * (t14 * t14 + t8 * t8)
             + T::from_f64(0.5) * (t7 * t7))
-            * (t1 * (k[60] + (t4 + t6) * k[61])
-                + (t3 * (t22 * k[62]) + (k[63] - k[61] * (t4 * t6) - t23)));
+            * (t1 * (k[70] + (t4 + t6) * k[71])
+                + (t3 * (t22 * k[72]) + (k[73] - k[71] * (t4 * t6) - t23)));
         let t25 = (T::from_f64(0.5) * (t16 * t16 + t2 * t2)
             + T::from_f64(0.5) * (t9 * t9))
-            * (t6 * (k[60] + (t4 + t1) * k[61])
-                + (t3 * (k[53] * t22) + (k[63] - k[61] * (t4 * t1) - t23)));
+            * (t6 * (k[70] + (t4 + t1) * k[71])
+                + (t3 * (k[53] * t22) + (k[73] - k[71] * (t4 * t1) - t23)));
         let t26 = t16 * t24 + t14 * t25;
         let t27 = t2 * t24 - t8 * t25;
         let t28 = t9 * t24 + t7 * t25;
-        let t29 = t26 * t26 + t27 * t27 + t28 * t28;
-        let t30 = t21 - t29;
-        let t31 = -t18;
-        let t32 = (t20 * t30).sqrt() * t31.sign();
-        let t33 = t32 * (T::from_f64(1.0) / (t29 - t21));
-        let t34 = T::from_f64(1.0) / t20;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t27 - t17 * t35);
-        let t37 = t36 - t2;
-        let t38 = t34 * (t26 - t10 * t35);
-        let t39 = t38 - t14;
-        let t40 = t37 * t39;
-        let t41 = t38 - t16;
-        let t42 = t8 + t36;
-        let t43 = t41 * t42;
-        let t44 = t40 - t43;
-        let t45 = t34 * (t28 - t31 * t35);
-        let t46 = t45 - t7;
-        let t47 = t41 * t46;
-        let t48 = t45 - t9;
-        let t49 = t48 * t39;
-        let t50 = t47 - t49;
-        let t51 = k[51] + t11 + t38;
-        let t52 = k[20] + k[0] * t51;
-        let t53 = t45 - k[0] * t3;
-        let t54 = t3 * t52 + k[0] * (t4 * t53);
-        let t55 = s.thd[0] * t54;
-        let t56 = t38 * t46 - t45 * t39;
-        let t57 = k[23] * t36;
-        let t58 = k[25] * t51;
-        let t59 = t57 - k[46] - t58;
-        let t60 = t0 * t59 + k[0] * (t1 * t53);
-        let t61 = s.thd[1] * t60;
-        let t62 = t45 * t41 - t38 * t48;
-        let t63 = k[20] - t57 - t58;
-        let t64 = t5 * t63 + k[0] * (t6 * t53);
-        let t65 = s.thd[2] * t64;
-        let t66 = t33 * (t50 * t55 - t56 * t61 - t62 * t65);
+        let t29 = k[11] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
+        let t30 = -t18;
+        let t31 = (t20 * t29).sqrt() * t30.sign();
+        let t32 = t21 * t31;
+        let t33 = t21 * (t26 - t10 * t32);
+        let t34 = t33 - t16;
+        let t35 = t21 * (t27 - t17 * t32);
+        let t36 = t8 + t35;
+        let t37 = t35 - t2;
+        let t38 = t33 - t14;
+        let t39 = t34 * t36 - t37 * t38;
+        let t40 = t31 * (T::from_f64(1.0) / t29);
+        let t41 = t21 * (t28 - t30 * t32);
+        let t42 = k[0] * (t3 * t33 + t4 * t41);
+        let t43 = t40 * t42;
+        let t44 = t39 * t43;
+        let t45 = t41 - t9;
+        let t46 = t41 - t7;
+        let t47 = t45 * t38 - t34 * t46;
+        let t48 = s.thd[0] * t42;
+        let t49 = t33 * t46 - t41 * t38;
+        let t50 = T::from_f64(0.8660254037844386) * t37 - T::from_f64(0.5) * t34;
+        let t51 = k[0] * (t0 * t50 + t1 * t45);
+        let t52 = s.thd[1] * t51;
+        let t53 = t41 * t34 - t33 * t45;
+        let t54 = T::from_f64(-0.5) * t38 - T::from_f64(0.8660254037844386) * t36;
+        let t55 = k[0] * (t5 * t54 + t6 * t46);
+        let t56 = s.thd[2] * t55;
+        let t57 = t40 * (t47 * t48 + t49 * t52 + t53 * t56);
+        let t58 = t57 * t57;
+        let t59 = t37 * t46 - t45 * t36;
+        let t60 = t41 * t36 - t35 * t46;
+        let t61 = t35 * t45 - t41 * t37;
+        let t62 = t40 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t63 = t62 * t62;
+        let t64 = t35 * t38 - t33 * t36;
+        let t65 = t33 * t37 - t35 * t34;
+        let t66 = t40 * (t39 * t48 + t64 * t52 + t65 * t56);
         let t67 = t66 * t66;
-        let t68 = t48 * t42;
-        let t69 = t37 * t46;
-        let t70 = t68 - t69;
-        let t71 = t45 * t42 - t36 * t46;
-        let t72 = t36 * t48 - t45 * t37;
-        let t73 = t33 * (t70 * t55 - t71 * t61 - t72 * t65);
-        let t74 = s.thd[0] * t3;
-        let t75 = t36 * t39 - t38 * t42;
-        let t76 = t38 * t37 - t36 * t41;
-        let t77 = t33 * (t44 * t55 - t75 * t61 - t76 * t65);
-        let t78 = s.thd[0] * t4;
-        let t79 = t4 * t77;
-        let t80 = t67 + t73 * (t74 * k[0] + t73) + t77 * (t78 * k[0] + t77)
-            + (s.thdd[0] * t54
-                + s.thd[0] * (t78 * t52 + t3 * (k[0] * t73) + k[0] * (t79 - t74 * t53)));
-        let t81 = s.thd[1] * t0;
-        let t82 = s.thd[1] * t1;
-        let t83 = k[23] * t66;
-        let t84 = k[25] * t73;
-        let t85 = t1 * t77;
-        let t86 = t73 * (t73 - t81 * k[25]) + t66 * (t81 * k[23] + t66)
-            + t77 * (t82 * k[0] + t77)
-            + (s.thdd[1] * t60
-                + s.thd[1] * (t82 * t59 + t0 * (t83 - t84) + k[0] * (t85 - t81 * t53)));
-        let t87 = s.thd[2] * t5;
-        let t88 = s.thd[2] * t6;
-        let t89 = t6 * t77;
-        let t90 = t73 * (t73 - t87 * k[25]) + t66 * (t66 - t87 * k[23])
-            + t77 * (t88 * k[0] + t77)
-            + (s.thdd[2] * t64
-                + s.thd[2] * (t88 * t63 - t5 * (t83 + t84) + k[0] * (t89 - t87 * t53)));
-        let t91 = t33 * (t44 * t80 - t75 * t86 - t76 * t90);
-        let t92 = t33 * t54;
-        let t93 = (t43 - t40) * t92;
-        let t94 = t33 * (t50 * t80 - t56 * t86 - t62 * t90);
-        let t95 = (t49 - t47) * t92;
-        let t96 = t33 * (t70 * t80 - t71 * t86 - t72 * t90);
-        let t97 = (t69 - t68) * t92;
-        let t98 = t91 * t93 + t94 * t95 + t96 * t97;
-        let t99 = T::from_f64(0.5) * (T::from_f64(2.0) * -t98) - k[66] * t93;
-        let t100 = t73 - t87 * k[25];
-        let t101 = t66 - t87 * k[23];
-        let t102 = T::from_f64(0.8660254037844386) * t100 - T::from_f64(0.5) * t101;
-        let t103 = T::from_f64(0.8660254037844386) * (k[24] + t13 + t51)
-            - T::from_f64(0.5) * t42;
-        let t104 = T::from_f64(2.0) * t103;
-        let t105 = T::from_f64(1.0) / (k[11] - t103 * t103);
-        let t106 = t105 * t105;
-        let t107 = t102 * t104 * t106;
-        let t108 = T::from_f64(-2.0) * t100;
-        let t109 = T::from_f64(2.0) * t101;
-        let t110 = k[0] * t88 + t77;
-        let t111 = T::from_f64(2.0) * t110;
-        let t112 = t103 * t102;
-        let t113 = s.thd[2] * s.thd[2];
-        let t114 = s.thdd[2] * t5 + t6 * t113;
-        let t115 = t96 - k[25] * t114;
-        let t116 = t94 - t114 * k[23];
-        let t117 = T::from_f64(2.0)
-            * (t112 * t107
-                + t105
-                    * (t102 * t102
-                        + t103
-                            * (T::from_f64(0.8660254037844386) * t115
-                                - T::from_f64(0.5) * t116)));
-        let t118 = T::from_f64(0.8660254037844386) * t97;
-        let t119 = T::from_f64(0.5) * t95;
-        let t120 = t118 - t119;
-        let t121 = t103 * t120;
-        let t122 = T::from_f64(-2.0) * t115;
-        let t123 = T::from_f64(2.0) * t116;
-        let t124 = s.thdd[2] * t6;
-        let t125 = T::from_f64(2.0) * (k[0] * (t124 - s.thd[2] * t87) + t91);
-        let t126 = t100 * t100 + t101 * t101 + t110 * t110;
-        let t127 = t106 * (t104 * t120);
-        let t128 = T::from_f64(2.0) * (t105 * t112);
-        let t129 = t73 - t81 * k[25];
-        let t130 = t81 * k[23] + t66;
-        let t131 = T::from_f64(-0.8660254037844386) * t129 - T::from_f64(0.5) * t130;
-        let t132 = T::from_f64(-0.8660254037844386) * (k[24] + t15 + t51)
+        let t68 = t58 + t63 + t67;
+        let t69 = t4 * t66 + t3 * t62;
+        let t70 = t68
+            + s.thd[0] * k[0]
+                * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t4 * t33 - t3 * t41))
+            + s.thdd[0] * t42;
+        let t71 = t1 * t66;
+        let t72 = T::from_f64(0.8660254037844386) * t57;
+        let t73 = T::from_f64(0.5) * t62;
+        let t74 = t68
+            + s.thd[1] * k[0]
+                * (T::from_f64(2.0) * (t71 + t0 * (t72 - t73))
+                    + s.thd[1] * (k[0] + t1 * t50 - t0 * t45)) + s.thdd[1] * t51;
+        let t75 = t6 * t66;
+        let t76 = t68
+            + s.thd[2] * k[0]
+                * (T::from_f64(2.0) * (t75 - t5 * (t73 + t72))
+                    + s.thd[2] * (k[0] + t6 * t54 - t5 * t46)) + s.thdd[2] * t55;
+        let t77 = t40 * (t39 * t70 + t64 * t74 + t65 * t76);
+        let t78 = t40 * (t47 * t70 + t49 * t74 + t53 * t76);
+        let t79 = t47 * t43;
+        let t80 = t40 * (t59 * t70 + t60 * t74 + t61 * t76);
+        let t81 = t59 * t43;
+        let t82 = t77 * t44 + t78 * t79 + t80 * t81;
+        let t83 = k[61] * t44 + T::from_f64(0.5) * (T::from_f64(2.0) * t82);
+        let t84 = s.thd[2] * t5;
+        let t85 = t62 - t84 * k[25];
+        let t86 = t57 - t84 * k[23];
+        let t87 = T::from_f64(0.8660254037844386) * t85 - T::from_f64(0.5) * t86;
+        let t88 = k[51] + t11 + t33;
+        let t89 = T::from_f64(0.8660254037844386) * (k[24] + t13 + t88)
+            - T::from_f64(0.5) * t36;
+        let t90 = T::from_f64(2.0) * t89;
+        let t91 = T::from_f64(1.0) / (k[11] - t89 * t89);
+        let t92 = t91 * t91;
+        let t93 = t87 * t90 * t92;
+        let t94 = T::from_f64(2.0) * t85;
+        let t95 = T::from_f64(2.0) * t86;
+        let t96 = k[0] * (s.thd[2] * t6) + t66;
+        let t97 = T::from_f64(2.0) * t96;
+        let t98 = t89 * t87;
+        let t99 = s.thd[2] * s.thd[2];
+        let t100 = s.thdd[2] * t5 + t6 * t99;
+        let t101 = t80 - k[25] * t100;
+        let t102 = t78 - t100 * k[23];
+        let t103 = T::from_f64(2.0)
+            * (t98 * t93
+                + t91
+                    * (t87 * t87
+                        + t89
+                            * (T::from_f64(0.8660254037844386) * t101
+                                - T::from_f64(0.5) * t102)));
+        let t104 = T::from_f64(0.5) * t79;
+        let t105 = T::from_f64(0.8660254037844386) * t81;
+        let t106 = t104 - t105;
+        let t107 = t89 * t106;
+        let t108 = T::from_f64(2.0) * t101;
+        let t109 = T::from_f64(2.0) * t102;
+        let t110 = s.thdd[2] * t6;
+        let t111 = T::from_f64(2.0) * (k[0] * (t110 - s.thd[2] * t84) + t77);
+        let t112 = t85 * t85 + t86 * t86 + t96 * t96;
+        let t113 = t92 * (t90 * t106);
+        let t114 = T::from_f64(2.0) * (t91 * t98);
+        let t115 = s.thd[1] * t0;
+        let t116 = t62 - t115 * k[25];
+        let t117 = t115 * k[23] + t57;
+        let t118 = T::from_f64(-0.8660254037844386) * t116 - T::from_f64(0.5) * t117;
+        let t119 = T::from_f64(-0.8660254037844386) * (k[24] + t15 + t88)
             - T::from_f64(0.5) * t37;
-        let t133 = T::from_f64(2.0) * t132;
-        let t134 = T::from_f64(1.0) / (k[11] - t132 * t132);
-        let t135 = t134 * t134;
-        let t136 = t131 * t133 * t135;
-        let t137 = T::from_f64(-2.0) * t129;
-        let t138 = T::from_f64(2.0) * t130;
-        let t139 = k[0] * t82 + t77;
-        let t140 = T::from_f64(2.0) * t139;
-        let t141 = t132 * t131;
-        let t142 = s.thdd[1] * t0;
-        let t143 = s.thd[1] * s.thd[1];
-        let t144 = t1 * t143;
-        let t145 = t142 + t144;
-        let t146 = t96 - k[25] * t145;
-        let t147 = k[23] * t145 + t94;
-        let t148 = T::from_f64(2.0)
-            * (t141 * t136
-                + t134
-                    * (t131 * t131
-                        + t132
-                            * (T::from_f64(-0.8660254037844386) * t146
-                                - T::from_f64(0.5) * t147)));
-        let t149 = t118 + t119;
-        let t150 = t132 * -t149;
-        let t151 = T::from_f64(-2.0) * t146;
-        let t152 = T::from_f64(2.0) * t147;
-        let t153 = s.thdd[1] * t1;
-        let t154 = T::from_f64(2.0) * (k[0] * (t153 - s.thd[1] * t81) + t91);
-        let t155 = t129 * t129 + t130 * t130 + t139 * t139;
-        let t156 = t135 * (t133 * t149);
-        let t157 = T::from_f64(2.0) * (t134 * t141);
-        let t158 = T::from_f64(1.0) / (k[11] - t36 * t36);
-        let t159 = t158 * t95;
-        let t160 = t158 * (t36 * t159);
-        let t161 = s.thd[0] * t160;
-        let t162 = t79 + t3 * t73;
-        let t163 = t158 * (t36 * t67);
-        let t164 = t36 * t160;
-        let t165 = t163 * t164;
-        let t166 = s.thdd[0] * t4;
-        let t167 = t158 * t93;
-        let t168 = s.thd[0] * t167;
-        let t169 = s.thdd[0] * t3;
-        let t170 = t158 * t97;
-        let t171 = s.thd[0] * t170;
-        let t172 = t73 * t73 + t77 * t77;
-        let t173 = t3 * t96 + t4 * t91;
-        let t174 = t158 * (t36 * (t66 * t158));
-        let t175 = t158 * (t36 * (t66 * t77));
-        let t176 = t158 * (t36 * (t73 * t66));
-        let t177 = t158 * (t36 * (t4 * t66));
-        let t178 = t158 * (t36 * (t3 * t66));
-        let t179 = t142 + (t114 + t144);
-        let t180 = t179 * t97;
-        let t181 = s.thd[0] * s.thd[0];
-        let t182 = t169 + t4 * t181;
-        let t183 = s.thdd[0] * k[0] - t182 * t97;
-        let t184 = t114 - t144 - t142;
-        let t185 = t184 * t95;
-        let t186 = t5 * t113 - t124 + t0 * t143 - t153 + t3 * t181 - t166;
-        let t187 = t186 * t93;
-        let t188 = k[0] * t173;
-        let t189 = t188 - t98 - t98 - t98;
-        let t190 = t33 * t60;
-        let t191 = t75 * t190;
-        let t192 = t56 * t190;
-        let t193 = t71 * t190;
-        let t194 = t91 * t191 + t94 * t192 + t96 * t193;
-        let t195 = T::from_f64(0.5) * (T::from_f64(2.0) * -t194) - k[66] * t191;
-        let t196 = T::from_f64(0.8660254037844386) * t193;
-        let t197 = T::from_f64(0.5) * t192;
-        let t198 = t196 - t197;
-        let t199 = t103 * t198;
-        let t200 = t106 * (t104 * t198);
-        let t201 = t196 + t197;
-        let t202 = t132 * -t201;
-        let t203 = t135 * (t133 * t201);
-        let t204 = k[11] - T::from_f64(0.7499999999999999) * (t51 * t51);
-        let t205 = T::from_f64(0.25) * t36;
-        let t206 = T::from_f64(0.8660254037844386) * t51;
-        let t207 = T::from_f64(1.0) / (t204 - t36 * (t205 + t206));
-        let t208 = k[0] * (s.thdd[1] * t207);
-        let t209 = t207 * t207;
-        let t210 = t66 * t209;
-        let t211 = t36 * t210;
-        let t212 = k[0] * (s.thd[1] * t211);
-        let t213 = t0 * t66;
-        let t214 = t73 * t209;
-        let t215 = t0 * t214;
-        let t216 = t66 * t215;
-        let t217 = k[0] * (t36 * t216);
-        let t218 = s.thd[1] * t214;
-        let t219 = k[0] * (t51 * t218);
-        let t220 = k[0] * (t51 * t216);
-        let t221 = t77 * (t1 * t214);
-        let t222 = t73 * t215;
-        let t223 = t51 * t210;
-        let t224 = k[0] * (t36 * t218 + s.thd[1] * t223);
-        let t225 = t158 * t192;
-        let t226 = t158 * (t36 * t225);
-        let t227 = s.thd[0] * t226;
-        let t228 = t36 * t226;
-        let t229 = t163 * t228;
-        let t230 = t158 * t191;
-        let t231 = s.thd[0] * t230;
-        let t232 = t158 * t193;
-        let t233 = s.thd[0] * t232;
-        let t234 = t0 * t207;
-        let t235 = t1 * t91;
-        let t236 = s.thdd[1] * k[25] + t179 * t193;
-        let t237 = t182 * t193;
-        let t238 = t184 * t192;
-        let t239 = t186 * t191;
-        let t240 = T::from_f64(0.5) * (k[0] * (t0 * t96));
-        let t241 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t94)) + k[0] * t235;
-        let t242 = t241 - t240 - t194 - t194 - t194;
-        let t243 = t33 * t64;
-        let t244 = t76 * t243;
-        let t245 = t62 * t243;
-        let t246 = t72 * t243;
-        let t247 = t91 * t244 + t94 * t245 + t96 * t246;
-        let t248 = T::from_f64(0.5) * (T::from_f64(2.0) * -t247) - k[66] * t244;
-        let t249 = T::from_f64(0.8660254037844386) * t246;
-        let t250 = T::from_f64(0.5) * t245;
-        let t251 = t249 - t250;
-        let t252 = t103 * t251;
-        let t253 = t106 * (t104 * t251);
-        let t254 = t249 + t250;
-        let t255 = t132 * -t254;
-        let t256 = t135 * (t133 * t254);
-        let t257 = T::from_f64(1.0) / (t204 + t36 * (t206 - t205));
-        let t258 = k[0] * (s.thdd[2] * t257);
-        let t259 = t257 * t257;
-        let t260 = t66 * t259;
-        let t261 = t36 * t260;
-        let t262 = k[0] * (s.thd[2] * t261);
-        let t263 = t73 * t259;
-        let t264 = t5 * t263;
-        let t265 = t66 * t264;
-        let t266 = t36 * t265;
-        let t267 = t5 * t66;
-        let t268 = s.thd[2] * t263;
-        let t269 = k[0] * (t51 * t268);
-        let t270 = t77 * (t6 * t263);
-        let t271 = t73 * t264;
-        let t272 = k[0] * (t51 * t265);
-        let t273 = t51 * t260;
-        let t274 = k[0] * (t36 * t268 + s.thd[2] * t273);
-        let t275 = t158 * t245;
-        let t276 = t158 * (t36 * t275);
-        let t277 = s.thd[0] * t276;
-        let t278 = t36 * t276;
-        let t279 = t163 * t278;
-        let t280 = t158 * t244;
-        let t281 = s.thd[0] * t280;
-        let t282 = t158 * t246;
-        let t283 = s.thd[0] * t282;
-        let t284 = t5 * t257;
-        let t285 = t6 * t91;
-        let t286 = s.thdd[2] * k[25] + t179 * t246;
-        let t287 = t182 * t246;
-        let t288 = s.thdd[2] * k[23] + t184 * t245;
-        let t289 = t186 * t244;
-        let t290 = T::from_f64(0.8660254037844386) * (k[0] * (t5 * t94))
-            + T::from_f64(0.5) * (k[0] * (t5 * t96));
-        let t291 = k[0] * t285;
-        let t292 = t291 - t290 - t247 - t247 - t247;
-        let out_y1_1 = t99;
-        let out_y1_2 = t99;
+        let t120 = T::from_f64(2.0) * t119;
+        let t121 = T::from_f64(1.0) / (k[11] - t119 * t119);
+        let t122 = t121 * t121;
+        let t123 = t118 * t120 * t122;
+        let t124 = T::from_f64(2.0) * t116;
+        let t125 = T::from_f64(2.0) * t117;
+        let t126 = k[0] * (s.thd[1] * t1) + t66;
+        let t127 = T::from_f64(2.0) * t126;
+        let t128 = t119 * t118;
+        let t129 = s.thdd[1] * t0;
+        let t130 = s.thd[1] * s.thd[1];
+        let t131 = t1 * t130;
+        let t132 = t129 + t131;
+        let t133 = t80 - k[25] * t132;
+        let t134 = k[23] * t132 + t78;
+        let t135 = T::from_f64(2.0)
+            * (t128 * t123
+                + t121
+                    * (t118 * t118
+                        + t119
+                            * (T::from_f64(-0.8660254037844386) * t133
+                                - T::from_f64(0.5) * t134)));
+        let t136 = t105 + t104;
+        let t137 = t119 * t136;
+        let t138 = T::from_f64(2.0) * t133;
+        let t139 = T::from_f64(2.0) * t134;
+        let t140 = s.thdd[1] * t1;
+        let t141 = T::from_f64(2.0) * (k[0] * (t140 - s.thd[1] * t115) + t77);
+        let t142 = t116 * t116 + t117 * t117 + t126 * t126;
+        let t143 = t122 * (t120 * t136);
+        let t144 = T::from_f64(2.0) * (t121 * t128);
+        let t145 = T::from_f64(1.0) / (k[11] - t35 * t35);
+        let t146 = t145 * t79;
+        let t147 = t145 * (t35 * t146);
+        let t148 = s.thd[0] * t147;
+        let t149 = t145 * (t35 * t58);
+        let t150 = t35 * t147;
+        let t151 = t149 * t150;
+        let t152 = s.thdd[0] * t4;
+        let t153 = t145 * t44;
+        let t154 = s.thd[0] * t3;
+        let t155 = s.thd[0] * t153;
+        let t156 = s.thdd[0] * t3;
+        let t157 = t145 * t81;
+        let t158 = s.thd[0] * t4;
+        let t159 = s.thd[0] * t157;
+        let t160 = t63 + t67;
+        let t161 = t3 * t80 + t4 * t77;
+        let t162 = t145 * (t35 * (t57 * t66));
+        let t163 = t145 * (t35 * (t62 * t57));
+        let t164 = t145 * (t35 * (t57 * t145));
+        let t165 = t145 * (t35 * (t4 * t57));
+        let t166 = t145 * (t35 * (t3 * t57));
+        let t167 = t129 + (t100 + t131);
+        let t168 = t167 * t81;
+        let t169 = s.thd[0] * s.thd[0];
+        let t170 = t156 + t4 * t169;
+        let t171 = s.thdd[0] * k[0] + t170 * t81;
+        let t172 = t100 - t131 - t129;
+        let t173 = t172 * t79;
+        let t174 = t5 * t99 - t110 + t0 * t130 - t140 + t3 * t169 - t152;
+        let t175 = t174 * t44;
+        let t176 = k[0] * t161;
+        let t177 = t82 + (t82 + (t82 + t176));
+        let t178 = t40 * t51;
+        let t179 = t64 * t178;
+        let t180 = t49 * t178;
+        let t181 = t60 * t178;
+        let t182 = t77 * t179 + t78 * t180 + t80 * t181;
+        let t183 = k[61] * t179 + T::from_f64(0.5) * (T::from_f64(2.0) * t182);
+        let t184 = T::from_f64(0.5) * t180;
+        let t185 = T::from_f64(0.8660254037844386) * t181;
+        let t186 = t184 - t185;
+        let t187 = t89 * t186;
+        let t188 = t92 * (t90 * t186);
+        let t189 = t185 + t184;
+        let t190 = t119 * t189;
+        let t191 = t122 * (t120 * t189);
+        let t192 = k[11] - T::from_f64(0.7499999999999999) * (t88 * t88);
+        let t193 = T::from_f64(0.25) * t35;
+        let t194 = T::from_f64(0.8660254037844386) * t88;
+        let t195 = T::from_f64(1.0) / (t192 - t35 * (t193 + t194));
+        let t196 = k[0] * (s.thdd[1] * t195);
+        let t197 = t195 * t195;
+        let t198 = t57 * t197;
+        let t199 = t35 * t198;
+        let t200 = k[0] * (s.thd[1] * t199);
+        let t201 = t0 * t57;
+        let t202 = t62 * t197;
+        let t203 = t0 * t202;
+        let t204 = t57 * t203;
+        let t205 = k[0] * (t35 * t204);
+        let t206 = s.thd[1] * t202;
+        let t207 = k[0] * (t88 * t206);
+        let t208 = k[0] * (t88 * t204);
+        let t209 = t66 * (t1 * t202);
+        let t210 = t62 * t203;
+        let t211 = t88 * t198;
+        let t212 = k[0] * (t35 * t206 + s.thd[1] * t211);
+        let t213 = t145 * t180;
+        let t214 = t145 * (t35 * t213);
+        let t215 = s.thd[0] * t214;
+        let t216 = t35 * t214;
+        let t217 = t149 * t216;
+        let t218 = t145 * t179;
+        let t219 = s.thd[0] * t218;
+        let t220 = t145 * t181;
+        let t221 = s.thd[0] * t220;
+        let t222 = t0 * t195;
+        let t223 = t1 * t77;
+        let t224 = t167 * t181 - s.thdd[1] * k[25];
+        let t225 = t170 * t181;
+        let t226 = t172 * t180;
+        let t227 = t174 * t179;
+        let t228 = T::from_f64(0.5) * (k[0] * (t0 * t80));
+        let t229 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t78)) + k[0] * t223;
+        let t230 = t182 + (t182 + (t182 + (t229 - t228)));
+        let t231 = t40 * t55;
+        let t232 = t65 * t231;
+        let t233 = t53 * t231;
+        let t234 = t61 * t231;
+        let t235 = t77 * t232 + t78 * t233 + t80 * t234;
+        let t236 = k[61] * t232 + T::from_f64(0.5) * (T::from_f64(2.0) * t235);
+        let t237 = T::from_f64(0.5) * t233;
+        let t238 = T::from_f64(0.8660254037844386) * t234;
+        let t239 = t237 - t238;
+        let t240 = t89 * t239;
+        let t241 = t92 * (t90 * t239);
+        let t242 = t238 + t237;
+        let t243 = t119 * t242;
+        let t244 = t122 * (t120 * t242);
+        let t245 = T::from_f64(1.0) / (t192 + t35 * (t194 - t193));
+        let t246 = k[0] * (s.thdd[2] * t245);
+        let t247 = t245 * t245;
+        let t248 = t57 * t247;
+        let t249 = t35 * t248;
+        let t250 = k[0] * (s.thd[2] * t249);
+        let t251 = t62 * t247;
+        let t252 = t5 * t251;
+        let t253 = t57 * t252;
+        let t254 = t35 * t253;
+        let t255 = t5 * t57;
+        let t256 = s.thd[2] * t251;
+        let t257 = k[0] * (t88 * t256);
+        let t258 = t66 * (t6 * t251);
+        let t259 = t62 * t252;
+        let t260 = k[0] * (t88 * t253);
+        let t261 = t88 * t248;
+        let t262 = k[0] * (t35 * t256 + s.thd[2] * t261);
+        let t263 = t145 * t233;
+        let t264 = t145 * (t35 * t263);
+        let t265 = s.thd[0] * t264;
+        let t266 = t35 * t264;
+        let t267 = t149 * t266;
+        let t268 = t145 * t232;
+        let t269 = s.thd[0] * t268;
+        let t270 = t145 * t234;
+        let t271 = s.thd[0] * t270;
+        let t272 = t5 * t245;
+        let t273 = t6 * t77;
+        let t274 = t167 * t234 - s.thdd[2] * k[25];
+        let t275 = t170 * t234;
+        let t276 = t172 * t233 - s.thdd[2] * k[23];
+        let t277 = t174 * t232;
+        let t278 = T::from_f64(0.8660254037844386) * (k[0] * (t5 * t78))
+            + T::from_f64(0.5) * (k[0] * (t5 * t80));
+        let t279 = k[0] * t273;
+        let t280 = t235 + (t235 + (t235 + (t279 - t278)));
+        let out_y1_1 = t83;
+        let out_y1_2 = t83;
         let out_y1_3 = T::from_f64(0.0);
-        let out_y1_4 = k[76] * t4;
+        let out_y1_4 = k[74] * t4;
         let out_y1_5 = s.thdd[0];
         let out_y1_6 = s.thdd[0];
         let out_y1_7 = s.thdd[0];
-        let out_y1_8 = k[73]
-            * (k[73]
+        let out_y1_8 = k[68]
+            * (k[68]
                 * (T::from_f64(0.5)
-                    * (t107 * (t108 * t97 - t109 * t95 - t111 * t93)
-                        + t117 * (t105 * t121)
-                        + t105 * (t122 * t97 - t123 * t95 - t125 * t93) + t126 * t127
-                        + t128
-                            * (t107 * t121 + t105 * (t102 * (t119 + t120 - t118))
-                                - t112 * t127)
-                        + t136 * (t137 * t97 - t138 * t95 - t140 * t93)
-                        + t148 * (t134 * t150)
-                        + t134 * (t151 * t97 - t152 * t95 - t154 * t93) - t155 * t156
-                        + t157
-                            * (t136 * t150 + t134 * (t131 * (t149 - t149)) + t141 * t156)
-                        + k[53] * (T::from_f64(2.0) * (s.thd[0] * t161))
-                        + k[74] * (T::from_f64(2.0) * (t162 * t161))
-                        + T::from_f64(4.0) * t165
-                        + k[74]
-                            * (k[0] * (s.thdd[0] * t158) - t166 * t167 + t74 * t168
-                                - t169 * t170 - t78 * t171)
+                    * (t93 * (t94 * t81 + t95 * t79 + t97 * t44) + t103 * (t91 * t107)
+                        + t91 * (t108 * t81 + t109 * t79 + t111 * t44) + t112 * t113
+                        + t114
+                            * (t93 * t107 + t91 * (t87 * (t105 + (t106 - t104)))
+                                - t98 * t113)
+                        + t123 * (t124 * t81 + t125 * t79 + t127 * t44)
+                        + t135 * (t121 * t137)
+                        + t121 * (t138 * t81 + t139 * t79 + t141 * t44) + t142 * t143
+                        + t144
+                            * (t123 * t137 + t121 * (t118 * (t136 - t136)) - t128 * t143)
+                        - k[53] * (T::from_f64(2.0) * (s.thd[0] * t148))
+                        - k[75] * (T::from_f64(2.0) * (t69 * t148))
+                        - T::from_f64(4.0) * t151
+                        + k[75]
+                            * (k[0] * (s.thdd[0] * t145) + t152 * t153 - t154 * t155
+                                + t156 * t157 + t158 * t159)
                         + T::from_f64(2.0)
-                            * (t172 * t160 - t91 * t167 + t94 * (t164 - t159)
-                                - t96 * t170 + k[0] * (t158 * t173)
+                            * (t77 * t153 - t160 * t147 + t78 * (t146 - t150)
+                                + t80 * t157 + k[0] * (t145 * t161)
                                 + T::from_f64(2.0)
-                                    * (t165
-                                        + (k[0] * (t162 * t174) - (t175 * t167 + t176 * t170)
-                                            - t165))
-                                + k[74]
-                                    * (k[0] * (s.thd[0] * t174) - (t177 * t168 + t178 * t171))))
+                                    * (t151 + (t162 * t153 + t163 * t157 + k[0] * (t69 * t164))
+                                        - t151)
+                                + k[75]
+                                    * (t165 * t155 + t166 * t159 + k[0] * (s.thd[0] * t164))))
                     * T::from_f64(0.3333333333333333)))
-            + (s.thdd[0] * k[53] - t4 * k[77]);
-        let out_y1_9 = k[78]
-            * (k[66] * (t11 - (t93 + t93) - t93) - k[25] * t180 - k[0] * t183
-                - k[23] * t185 - k[0] * t187 - s.thdd[0] * k[53]
-                - T::from_f64(2.0) * (T::from_f64(0.5) * t188));
+            + (s.thdd[0] * k[53] - t4 * k[76]);
+        let out_y1_9 = k[77]
+            * (k[61] * (t44 + (t11 + (t44 + t44))) + k[25] * t168 - k[0] * t171
+                + k[23] * t173 + k[0] * t175 - s.thdd[0] * k[53]
+                - T::from_f64(2.0) * (T::from_f64(0.5) * t176));
         let out_y1_10 = T::from_f64(0.5)
-            * (k[78]
-                * (t180 * k[79] + t189 * k[78] + t183 * k[80] + t185 * k[81]
-                    + t187 * k[80]
-                    + k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t185)))
+            * (k[77]
+                * (t177 * k[77] - t168 * k[79] + t171 * k[80] - t173 * k[81]
+                    - t175 * k[80]
+                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t173)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[78] * t187 + k[78] * t183)))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t189))
-                    + k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t180)))));
+                            * (T::from_f64(0.5) * (k[77] * (t171 - t175))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t177))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t168)))));
         let out_y1_11 = T::from_f64(0.0);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
@@ -6441,86 +6217,86 @@ impl<T: Real> PaperForm<T> {
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t195;
-        let out_y2_2 = t195;
+        let out_y2_1 = t183;
+        let out_y2_2 = t183;
         let out_y2_3 = T::from_f64(0.0);
-        let out_y2_4 = k[76] * t1;
+        let out_y2_4 = k[74] * t1;
         let out_y2_5 = s.thdd[1];
         let out_y2_6 = s.thdd[1];
         let out_y2_7 = s.thdd[1];
-        let out_y2_8 = k[73]
-            * (k[73]
+        let out_y2_8 = k[68]
+            * (k[68]
                 * (T::from_f64(0.3333333333333333)
                     * (T::from_f64(0.5)
-                        * (t107 * (t108 * t193 - t109 * t192 - t111 * t191)
-                            + t117 * (t105 * t199)
-                            + t105 * (t122 * t193 - t123 * t192 - t125 * t191)
-                            + t126 * t200
-                            + t128
-                                * (t107 * t199 + t105 * (t102 * (t197 + t198 - t196))
-                                    - t112 * t200)
-                            + t136 * (t137 * t193 - t138 * t192 - t140 * t191)
-                            + t148 * (t134 * t202)
-                            + t134 * (t151 * t193 - t152 * t192 - t154 * t191)
-                            - t155 * t203
-                            + t157
-                                * (t136 * t202 + t134 * (t131 * (t201 - t201))
-                                    + t141 * t203)
-                            + k[75] * (T::from_f64(0.8660254037844386) * t208)
+                        * (t93 * (t94 * t181 + t95 * t180 + t97 * t179)
+                            + t103 * (t91 * t187)
+                            + t91 * (t108 * t181 + t109 * t180 + t111 * t179)
+                            + t112 * t188
+                            + t114
+                                * (t93 * t187 + t91 * (t87 * (t185 + (t186 - t184)))
+                                    - t98 * t188)
+                            + t123 * (t124 * t181 + t125 * t180 + t127 * t179)
+                            + t135 * (t121 * t190)
+                            + t121 * (t138 * t181 + t139 * t180 + t141 * t179)
+                            + t142 * t191
+                            + t144
+                                * (t123 * t190 + t121 * (t118 * (t189 - t189))
+                                    - t128 * t191)
+                            + k[78] * (T::from_f64(0.8660254037844386) * t196)
                             + T::from_f64(0.5)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t212)
+                                * (k[78] * (T::from_f64(0.8660254037844386) * t200)
                                     + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * (k[0] * (t213 * t211))
-                                            + k[0] * (t85 * t211) - T::from_f64(0.5) * t217)
-                                    + k[0] * (T::from_f64(0.5) * t212))
+                                        * (T::from_f64(0.8660254037844386) * (k[0] * (t201 * t199))
+                                            + k[0] * (t71 * t199) - T::from_f64(0.5) * t205)
+                                    + k[0] * (T::from_f64(0.5) * t200))
                             + T::from_f64(1.4999999999999998)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t219)
+                                * (k[78] * (T::from_f64(0.8660254037844386) * t207)
                                     + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * t220
-                                            + k[0] * (t51 * t221)
-                                            - T::from_f64(0.5) * (k[0] * (t51 * t222)))
-                                    + k[0] * (T::from_f64(0.5) * t219))
+                                        * (T::from_f64(0.8660254037844386) * t208
+                                            + k[0] * (t88 * t209)
+                                            - T::from_f64(0.5) * (k[0] * (t88 * t210)))
+                                    + k[0] * (T::from_f64(0.5) * t207))
                             + T::from_f64(0.8660254037844386)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t224)
+                                * (k[78] * (T::from_f64(0.8660254037844386) * t212)
                                     + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * t217
-                                            + (T::from_f64(0.8660254037844386) * (k[0] * (t213 * t223))
-                                                + k[0] * (t85 * t223 + t36 * t221))
-                                            - T::from_f64(0.5) * (k[0] * (t36 * t222))
-                                            - T::from_f64(0.5) * t220)
-                                    + k[0] * (T::from_f64(0.5) * t224))
-                            + k[0] * (T::from_f64(0.5) * t208)
-                            + k[53] * (T::from_f64(2.0) * (s.thd[0] * t227))
-                            + k[74] * (T::from_f64(2.0) * (t162 * t227))
-                            + T::from_f64(4.0) * t229
-                            + k[74]
-                                * (t74 * t231 - t166 * t230 - t169 * t232 - t78 * t233)
+                                        * (T::from_f64(0.8660254037844386) * t205
+                                            + (T::from_f64(0.8660254037844386) * (k[0] * (t201 * t211))
+                                                + k[0] * (t71 * t211 + t35 * t209))
+                                            - T::from_f64(0.5) * (k[0] * (t35 * t210))
+                                            - T::from_f64(0.5) * t208)
+                                    + k[0] * (T::from_f64(0.5) * t212))
+                            + k[0] * (T::from_f64(0.5) * t196)
+                            - k[53] * (T::from_f64(2.0) * (s.thd[0] * t215))
+                            - k[75] * (T::from_f64(2.0) * (t69 * t215))
+                            - T::from_f64(4.0) * t217
+                            + k[75]
+                                * (t152 * t218 - t154 * t219 + t156 * t220 + t158 * t221)
                             + T::from_f64(2.0)
-                                * (t172 * t226 - t91 * t230 + t94 * (t228 - t225)
-                                    - t96 * t232 - T::from_f64(0.5) * (k[0] * (t96 * t234))
-                                    + T::from_f64(0.8660254037844386) * (k[0] * (t94 * t234))
-                                    + k[0] * (t207 * t235)
+                                * (t77 * t218 - t160 * t214 + t78 * (t213 - t216)
+                                    + t80 * t220 - T::from_f64(0.5) * (k[0] * (t80 * t222))
+                                    + T::from_f64(0.8660254037844386) * (k[0] * (t78 * t222))
+                                    + k[0] * (t195 * t223)
                                     + T::from_f64(2.0)
-                                        * (t229 - (t175 * t230 + t176 * t232 + t229))
-                                    - k[74] * (t177 * t231 + t178 * t233))))))
-            + (s.thdd[1] * k[53] - t1 * k[77]);
-        let out_y2_9 = k[78]
-            * (k[66] * (k[0] * t1 - (t191 + t191) - t191) - k[25] * t236 + k[0] * t237
-                - k[23] * t238 - s.thdd[1] * k[82] - k[0] * t239 - s.thdd[1] * k[82]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t240 - t241))
+                                        * (t217 + (t162 * t218 + t163 * t220) - t217)
+                                    + k[75] * (t165 * t219 + t166 * t221))))))
+            + (s.thdd[1] * k[53] - t1 * k[76]);
+        let out_y2_9 = k[77]
+            * (k[61] * (t179 + (k[0] * t1 + (t179 + t179))) + k[25] * t224 - k[0] * t225
+                + k[23] * t226 - s.thdd[1] * k[82] + k[0] * t227 - s.thdd[1] * k[82]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t228 - t229))
                 - s.thdd[1] * k[83]);
         let out_y2_10 = T::from_f64(0.5)
-            * (k[78]
-                * (k[78] * t242 + k[79] * t236 - k[80] * t237 + k[81] * t238
-                    + s.thdd[1] * k[84] + k[80] * t239
+            * (k[77]
+                * (k[77] * t230 - k[79] * t224 + k[80] * t225 - k[81] * t226
+                    + s.thdd[1] * k[84] - k[80] * t227
                     + k[23]
                         * (s.thdd[1] * k[81]
-                            + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t238)))
+                            - T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t226)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[78] * (t239 - t237))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t242))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[85] * t236)))));
+                            * (T::from_f64(0.5) * (k[77] * (t225 - t227))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t230))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t224)))));
         let out_y2_11 = T::from_f64(0.0);
         let out_y2_12 = T::from_f64(0.0);
         let out_y2_13 = s.thd[1];
@@ -6528,84 +6304,84 @@ impl<T: Real> PaperForm<T> {
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t248;
-        let out_y3_2 = t248;
+        let out_y3_1 = t236;
+        let out_y3_2 = t236;
         let out_y3_3 = T::from_f64(0.0);
-        let out_y3_4 = k[76] * t6;
+        let out_y3_4 = k[74] * t6;
         let out_y3_5 = s.thdd[2];
         let out_y3_6 = s.thdd[2];
         let out_y3_7 = s.thdd[2];
-        let out_y3_8 = k[73]
-            * (k[73]
+        let out_y3_8 = k[68]
+            * (k[68]
                 * (T::from_f64(0.3333333333333333)
                     * (T::from_f64(0.5)
-                        * (t107 * (t108 * t246 - t109 * t245 - t111 * t244)
-                            + t117 * (t105 * t252)
-                            + t105 * (t122 * t246 - t123 * t245 - t125 * t244)
-                            + t126 * t253
-                            + t128
-                                * (t107 * t252 + t105 * (t102 * (t250 + t251 - t249))
-                                    - t112 * t253)
-                            + t136 * (t137 * t246 - t138 * t245 - t140 * t244)
-                            + t148 * (t134 * t255)
-                            + t134 * (t151 * t246 - t152 * t245 - t154 * t244)
-                            - t155 * t256
-                            + t157
-                                * (t136 * t255 + t134 * (t131 * (t254 - t254))
-                                    + t141 * t256)
-                            + k[75] * (T::from_f64(0.8660254037844386) * t258)
+                        * (t93 * (t94 * t234 + t95 * t233 + t97 * t232)
+                            + t103 * (t91 * t240)
+                            + t91 * (t108 * t234 + t109 * t233 + t111 * t232)
+                            + t112 * t241
+                            + t114
+                                * (t93 * t240 + t91 * (t87 * (t238 + (t239 - t237)))
+                                    - t98 * t241)
+                            + t123 * (t124 * t234 + t125 * t233 + t127 * t232)
+                            + t135 * (t121 * t243)
+                            + t121 * (t138 * t234 + t139 * t233 + t141 * t232)
+                            + t142 * t244
+                            + t144
+                                * (t123 * t243 + t121 * (t118 * (t242 - t242))
+                                    - t128 * t244)
+                            + k[78] * (T::from_f64(0.8660254037844386) * t246)
                             + T::from_f64(0.5)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t262)
+                                * (k[78] * (T::from_f64(0.8660254037844386) * t250)
                                     + T::from_f64(2.0)
-                                        * (k[0] * (t89 * t261) - T::from_f64(0.5) * (k[0] * t266)
-                                            - T::from_f64(0.8660254037844386) * (k[0] * (t267 * t261)))
-                                    + k[0] * (T::from_f64(0.5) * t262))
+                                        * (k[0] * (t75 * t249) - T::from_f64(0.5) * (k[0] * t254)
+                                            - T::from_f64(0.8660254037844386) * (k[0] * (t255 * t249)))
+                                    + k[0] * (T::from_f64(0.5) * t250))
                             + T::from_f64(1.4999999999999998)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t269)
+                                * (k[78] * (T::from_f64(0.8660254037844386) * t257)
                                     + T::from_f64(2.0)
-                                        * (k[0] * (t51 * t270)
-                                            - T::from_f64(0.5) * (k[0] * (t51 * t271))
-                                            - T::from_f64(0.8660254037844386) * t272)
-                                    + k[0] * (T::from_f64(0.5) * t269))
+                                        * (k[0] * (t88 * t258)
+                                            - T::from_f64(0.5) * (k[0] * (t88 * t259))
+                                            - T::from_f64(0.8660254037844386) * t260)
+                                    + k[0] * (T::from_f64(0.5) * t257))
                             + T::from_f64(0.8660254037844386)
                                 * (T::from_f64(2.0)
-                                    * (T::from_f64(0.5) * t272
-                                        + (T::from_f64(0.5) * (k[0] * (t36 * t271))
+                                    * (T::from_f64(0.5) * t260
+                                        + (T::from_f64(0.5) * (k[0] * (t35 * t259))
                                             + (T::from_f64(0.8660254037844386)
-                                                * (k[0] * (t267 * t273 + t266))
-                                                - k[0] * (t89 * t273 + t36 * t270))))
-                                    - k[75] * (T::from_f64(0.8660254037844386) * t274)
-                                    - k[0] * (T::from_f64(0.5) * t274))
-                            + k[0] * (T::from_f64(0.5) * t258)
-                            + k[53] * (T::from_f64(2.0) * (s.thd[0] * t277))
-                            + k[74] * (T::from_f64(2.0) * (t162 * t277))
-                            + T::from_f64(4.0) * t279
-                            + k[74]
-                                * (t74 * t281 - t166 * t280 - t169 * t282 - t78 * t283)
+                                                * (k[0] * (t255 * t261 + t254))
+                                                - k[0] * (t75 * t261 + t35 * t258))))
+                                    - k[78] * (T::from_f64(0.8660254037844386) * t262)
+                                    - k[0] * (T::from_f64(0.5) * t262))
+                            + k[0] * (T::from_f64(0.5) * t246)
+                            - k[53] * (T::from_f64(2.0) * (s.thd[0] * t265))
+                            - k[75] * (T::from_f64(2.0) * (t69 * t265))
+                            - T::from_f64(4.0) * t267
+                            + k[75]
+                                * (t152 * t268 - t154 * t269 + t156 * t270 + t158 * t271)
                             + T::from_f64(2.0)
-                                * (t172 * t276 - t91 * t280 + t94 * (t278 - t275)
-                                    - t96 * t282 - T::from_f64(0.5) * (k[0] * (t96 * t284))
-                                    - T::from_f64(0.8660254037844386) * (k[0] * (t94 * t284))
-                                    + k[0] * (t257 * t285)
+                                * (t77 * t268 - t160 * t264 + t78 * (t263 - t266)
+                                    + t80 * t270 - T::from_f64(0.5) * (k[0] * (t80 * t272))
+                                    - T::from_f64(0.8660254037844386) * (k[0] * (t78 * t272))
+                                    + k[0] * (t245 * t273)
                                     + T::from_f64(2.0)
-                                        * (t279 - (t175 * t280 + t176 * t282 + t279))
-                                    - k[74] * (t177 * t281 + t178 * t283))))))
-            + (s.thdd[2] * k[53] - t6 * k[77]);
-        let out_y3_9 = k[78]
-            * (k[66] * (k[0] * t6 - (t244 + t244) - t244) - k[25] * t286 + k[0] * t287
-                - k[23] * t288 - k[0] * t289 - s.thdd[2] * k[82]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t290 - t291))
+                                        * (t267 + (t162 * t268 + t163 * t270) - t267)
+                                    + k[75] * (t165 * t269 + t166 * t271))))))
+            + (s.thdd[2] * k[53] - t6 * k[76]);
+        let out_y3_9 = k[77]
+            * (k[61] * (t232 + (k[0] * t6 + (t232 + t232))) + k[25] * t274 - k[0] * t275
+                + k[23] * t276 + k[0] * t277 - s.thdd[2] * k[82]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t278 - t279))
                 - s.thdd[2] * k[83]);
         let out_y3_10 = T::from_f64(0.5)
-            * (k[78]
-                * (k[78] * t292 + k[79] * t286 - k[80] * t287 + k[81] * t288
-                    + k[80] * t289
-                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[85] * t288)))
+            * (k[77]
+                * (k[77] * t280 - k[79] * t274 + k[80] * t275 - k[81] * t276
+                    - k[80] * t277
+                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t276)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[78] * (t289 - t287))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t292))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[85] * t286)))));
+                            * (T::from_f64(0.5) * (k[77] * (t275 - t277))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t280))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t274)))));
         let out_y3_11 = T::from_f64(0.0);
         let out_y3_12 = T::from_f64(0.0);
         let out_y3_13 = T::from_f64(0.0);
@@ -6614,8 +6390,8 @@ impl<T: Real> PaperForm<T> {
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
         let out_gram_z = t19 * t20;
-        let out_height = t30;
-        let out_det_phi_x = -t35;
+        let out_height = t29;
+        let out_det_phi_x = -t32;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -6746,7 +6522,7 @@ impl<T: Real> PaperForm<T> {
         let t24 = t22 * t23;
         let t25 = s.xdd[2] * T::from_f64(2.0);
         let t26 = t17 * t20;
-        let t27 = T::from_f64(0.5) * (-(t0 * t21) - t24 - t25 * t26) - k[66] * t26;
+        let t27 = T::from_f64(0.5) * (-(t0 * t21) - t24 - t25 * t26) - k[61] * t26;
         let t28 = s.x[0] * T::from_f64(0.8660254037844386);
         let t29 = s.x[1] * T::from_f64(0.5);
         let t30 = t28 - t29;
@@ -6851,27 +6627,27 @@ impl<T: Real> PaperForm<T> {
         let t126 = t53 * k[23];
         let t127 = t111 + t11 * t122;
         let t128 = t127 * k[0];
-        let t129 = s.xdd[2] * k[78];
+        let t129 = s.xdd[2] * k[77];
         let t130 = t119 - t87;
         let t131 = t129 - t130 * k[80];
         let t132 = t118 - t58;
         let t133 = t129 - t132 * k[80];
-        let t134 = s.xdd[0] * k[78];
+        let t134 = s.xdd[0] * k[77];
         let t135 = t82 * k[79];
         let t136 = t134 - t135;
         let t137 = t53 * k[79];
         let t138 = t134 - t137;
         let t139 = t129 - t123 * k[80];
         let t140 = t82 * k[81];
-        let t141 = s.xdd[1] * k[86];
+        let t141 = s.xdd[1] * k[85];
         let t142 = t140 + t141;
-        let t143 = s.xdd[1] * k[78];
+        let t143 = s.xdd[1] * k[77];
         let t144 = t53 * k[81];
         let t145 = t143 - t144;
         let t146 = t127 * k[80];
-        let t147 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t26));
-        let t148 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t23));
-        let t149 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t21));
+        let t147 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t26));
+        let t148 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t23));
+        let t149 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t21));
         let t150 = k[46] + s.x[0] * k[25];
         let t151 = s.x[1] * k[23];
         let t152 = t19 * (t1 * (t150 - t151) - k[0] * (s.x[2] * t2));
@@ -6879,7 +6655,7 @@ impl<T: Real> PaperForm<T> {
         let t154 = (t12 * t6 - t16 * t13) * t152;
         let t155 = t22 * t154;
         let t156 = (t16 * t8 - s.x[1] * t6) * t152;
-        let t157 = k[66] * t153 + T::from_f64(0.5) * (t155 + t0 * t156 + t25 * t153);
+        let t157 = k[61] * t153 + T::from_f64(0.5) * (t155 + t0 * t156 + t25 * t153);
         let t158 = T::from_f64(0.5) * t154 - T::from_f64(0.8660254037844386) * t156;
         let t159 = t30 * t158;
         let t160 = t62 * (t63 * t158);
@@ -6897,16 +6673,16 @@ impl<T: Real> PaperForm<T> {
                     + T::from_f64(-0.5) * (t154 + t163)));
         let t169 = t130 * k[0];
         let t170 = t132 * k[0];
-        let t171 = t146 + s.xdd[0] * k[86];
-        let t172 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t153));
-        let t173 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t154));
-        let t174 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t156));
+        let t171 = t146 + s.xdd[0] * k[85];
+        let t172 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t153));
+        let t173 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t154));
+        let t174 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t156));
         let t175 = t19 * (t4 * (t151 + t150) - k[0] * (s.x[2] * t5));
         let t176 = (t12 * t3 - s.x[1] * t14) * t175;
         let t177 = (t16 * t14 - t12 * t7) * t175;
         let t178 = t22 * t177;
         let t179 = (s.x[1] * t7 - t16 * t3) * t175;
-        let t180 = k[66] * t176 + T::from_f64(0.5) * (t178 + t0 * t179 + t25 * t176);
+        let t180 = k[61] * t176 + T::from_f64(0.5) * (t178 + t0 * t179 + t25 * t176);
         let t181 = t4 * k[25];
         let t182 = t179 - t181;
         let t183 = t4 * k[23];
@@ -6919,19 +6695,19 @@ impl<T: Real> PaperForm<T> {
         let t190 = T::from_f64(0.8660254037844386) * t179 + T::from_f64(0.5) * t177;
         let t191 = t65 * t190;
         let t192 = t91 * (t92 * t190);
-        let t193 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t176));
-        let t194 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t177));
-        let t195 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t179));
+        let t193 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t176));
+        let t194 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t177));
+        let t195 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t179));
         let out_y1_1 = t27;
         let out_y1_2 = t27;
         let out_y1_3 = T::from_f64(0.0);
-        let out_y1_4 = k[76] * t11;
+        let out_y1_4 = k[74] * t11;
         let out_y1_5 = s.thdd[0];
         let out_y1_6 = s.thdd[0];
         let out_y1_7 = s.thdd[0];
-        let out_y1_8 = s.thdd[0] * k[53] - t11 * k[77]
-            + k[73]
-                * (k[73]
+        let out_y1_8 = s.thdd[0] * k[53] - t11 * k[76]
+            + k[68]
+                * (k[68]
                     * (T::from_f64(0.3333333333333333)
                         * (T::from_f64(0.5)
                             * (t37 * (-t40 * t21 - t42 * t23 - t44 * t26)
@@ -6946,19 +6722,19 @@ impl<T: Real> PaperForm<T> {
                                 + t110 * (t96 * (s.x[1] * t23))
                                 + t96 * (t113 * t102 - t24 + t116 * t108)
                                 + t117 * (t97 * (t94 * t23))))));
-        let out_y1_9 = k[78]
-            * (k[66] * (t107 - (t26 + t26) - t26)
+        let out_y1_9 = k[77]
+            * (k[61] * (t107 - (t26 + t26) - t26)
                 - k[0] * (t118 + t119 - t87 - t58) * t26 - (t120 + t121) * t21
                 + t124 * t108 + (t125 - t126) * t23 - t128 * t102 - t115 * (t11 * k[0])
                 - t112 * (t10 * k[0]));
         let out_y1_10 = T::from_f64(0.5)
-            * (k[78]
+            * (k[77]
                 * ((-t131 - t133) * t26 + (-t136 - t138) * t21 + t139 * t108
                     + (-t142 - t145) * t23 + (t134 + t146) * t102 - t59 * t147
                     - t56 * t148 - t54 * t149 - t88 * t147 - t85 * t148 - t83 * t149
-                    + t115 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t108)))
+                    + t115 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t108)))
                     - s.xdd[1] * t148
-                    + t112 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t102)))));
+                    + t112 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t102)))));
         let out_y1_11 = T::from_f64(0.0);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
@@ -6969,13 +6745,13 @@ impl<T: Real> PaperForm<T> {
         let out_y2_1 = t157;
         let out_y2_2 = t157;
         let out_y2_3 = T::from_f64(0.0);
-        let out_y2_4 = k[76] * t2;
+        let out_y2_4 = k[74] * t2;
         let out_y2_5 = s.thdd[1];
         let out_y2_6 = s.thdd[1];
         let out_y2_7 = s.thdd[1];
-        let out_y2_8 = s.thdd[1] * k[53] - t2 * k[77]
-            + k[73]
-                * (k[73]
+        let out_y2_8 = s.thdd[1] * k[53] - t2 * k[76]
+            + k[68]
+                * (k[68]
                     * (T::from_f64(0.3333333333333333)
                         * (T::from_f64(0.5)
                             * (t37 * (t40 * t156 + t42 * t154 + t44 * t153)
@@ -6990,19 +6766,19 @@ impl<T: Real> PaperForm<T> {
                                 - t110 * (t96 * (s.x[1] * t154))
                                 + t96 * (t155 + t113 * t156 + t116 * t153)
                                 - t117 * (t97 * (t94 * t154))))));
-        let out_y2_9 = k[78]
+        let out_y2_9 = k[77]
             * (t83 * (t1 * k[25])
-                + (k[66] * (t153 + (t165 + (t153 + t153))) + t169 * t166 - t125 * t164
+                + (k[61] * (t153 + (t165 + (t153 + t153))) + t169 * t166 - t125 * t164
                     + t121 * t162 + (t170 + t124) * t153 + t126 * t154
                     + (t120 - t128) * t156 - t88 * (t2 * k[0]) - t85 * (t1 * k[23])));
         let out_y2_10 = T::from_f64(0.5)
-            * (k[78]
+            * (k[77]
                 * (t131 * t166 + (t143 + t140) * t164 + t136 * t162
                     + (t139 + t133) * t153 + (t141 - t144) * t154 + (t171 - t137) * t156
                     + t59 * t172 + t56 * t173 + t54 * t174
-                    + t88 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t166)))
-                    + t85 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t164)))
-                    + t83 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t162)))
+                    + t88 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t166)))
+                    + t85 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t164)))
+                    + t83 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t162)))
                     + t115 * t172 + s.xdd[1] * t173 + t112 * t174));
         let out_y2_11 = T::from_f64(0.0);
         let out_y2_12 = T::from_f64(0.0);
@@ -7014,13 +6790,13 @@ impl<T: Real> PaperForm<T> {
         let out_y3_1 = t180;
         let out_y3_2 = t180;
         let out_y3_3 = T::from_f64(0.0);
-        let out_y3_4 = k[76] * t5;
+        let out_y3_4 = k[74] * t5;
         let out_y3_5 = s.thdd[2];
         let out_y3_6 = s.thdd[2];
         let out_y3_7 = s.thdd[2];
-        let out_y3_8 = s.thdd[2] * k[53] - t5 * k[77]
-            + k[73]
-                * (k[73]
+        let out_y3_8 = s.thdd[2] * k[53] - t5 * k[76]
+            + k[68]
+                * (k[68]
                     * (T::from_f64(0.3333333333333333)
                         * (T::from_f64(0.5)
                             * (t37 * (t40 * t182 + t42 * t184 + t44 * t186)
@@ -7035,19 +6811,19 @@ impl<T: Real> PaperForm<T> {
                                 - t110 * (t96 * (s.x[1] * t177))
                                 + t96 * (t178 + t113 * t179 + t116 * t176)
                                 - t117 * (t97 * (t94 * t177))))));
-        let out_y3_9 = k[78]
+        let out_y3_9 = k[77]
             * (t54 * (t4 * k[25])
                 + (t56 * (t4 * k[23])
-                    + (k[66] * (t176 + (t185 + (t176 + t176))) + t170 * t186
+                    + (k[61] * (t176 + (t185 + (t176 + t176))) + t170 * t186
                         + t126 * t184 + t120 * t182 + (t169 + t124) * t176 - t125 * t177
                         + (t121 - t128) * t179 - t59 * (t5 * k[0]))));
         let out_y3_10 = T::from_f64(0.5)
-            * (k[78]
+            * (k[77]
                 * (t133 * t186 + t145 * t184 + t138 * t182 + (t139 + t131) * t176
                     + t142 * t177 + (t171 - t135) * t179
-                    + t59 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t186)))
-                    + t56 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t184)))
-                    + t54 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[78] * t182)))
+                    + t59 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t186)))
+                    + t56 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t184)))
+                    + t54 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t182)))
                     + t88 * t193 + t85 * t194 + t83 * t195 + t115 * t193
                     + s.xdd[1] * t194 + t112 * t195));
         let out_y3_11 = T::from_f64(0.0);

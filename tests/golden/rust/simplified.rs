@@ -363,114 +363,100 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = k[20] + k[0] * t1;
-        let t3 = s.th[1].sin();
-        let t4 = s.th[1].cos();
-        let t5 = k[20] + k[0] * t4;
-        let t6 = T::from_f64(0.8660254037844386) * t5;
-        let t7 = k[0] * t0;
-        let t8 = s.th[2].sin();
-        let t9 = s.th[2].cos();
-        let t10 = t7 - k[0] * t8;
-        let t11 = k[20] + k[0] * t9;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = t7 - k[0] * t3;
-        let t14 = t6 * t10 + t12 * t13;
-        let t15 = -(T::from_f64(0.5) * t11) - t2;
-        let t16 = -(T::from_f64(0.5) * t5) - t2;
-        let t17 = t13 * t15 - t16 * t10;
-        let t18 = -(t12 * t16) - t6 * t15;
+        let t2 = s.th[1].sin();
+        let t3 = s.th[1].cos();
+        let t4 = k[20] + k[0] * t3;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[20] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[20] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
-        let t20 = t14 * t14 + t17 * t17 + t19;
+        let t20 = t13 * t13 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
-        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
-        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
         let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
         let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
         let t27 = t16 * t25 + t15 * t26;
-        let t28 = k[18] * (t20 * t20);
-        let t29 = t6 * t25 - t12 * t26;
-        let t30 = t13 * t25 + t10 * t26;
-        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
-        let t32 = t28 - t31;
-        let t33 = (t20 * t32).sqrt() * t18.sign();
-        let t34 = t21 * t33;
-        let t35 = t21 * (t27 - t14 * t34);
-        let t36 = t2 + t35;
-        let t37 = k[10] + k[0] * t36;
-        let t38 = t21 * (t30 - t18 * t34);
-        let t39 = t38 - t7;
-        let t40 = t0 * t37 + k[0] * (t1 * t39);
-        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
-        let t42 = t21 * (t29 - t17 * t34);
-        let t43 = t42 - t6;
-        let t44 = t38 - t10;
-        let t45 = t38 - t13;
-        let t46 = t12 + t42;
-        let t47 = t43 * t44 - t45 * t46;
-        let t48 = t35 - t15;
-        let t49 = t35 - t16;
-        let t50 = t45 * t48 - t49 * t44;
-        let t51 = s.thd[0] * t40;
-        let t52 = t35 * t44 - t38 * t48;
-        let t53 = k[10] - k[15] * t36;
-        let t54 = k[13] * t42;
-        let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t39);
-        let t57 = s.thd[1] * t56;
-        let t58 = t38 * t49 - t35 * t45;
-        let t59 = t53 - t54;
-        let t60 = t8 * t59 + k[0] * (t9 * t39);
-        let t61 = s.thd[2] * t60;
-        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t38 * t46 - t42 * t44;
-        let t64 = t42 * t45 - t38 * t43;
-        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t0;
-        let t67 = t49 * t46 - t43 * t48;
-        let t68 = t42 * t48 - t35 * t46;
-        let t69 = t35 * t43 - t42 * t49;
-        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
-        let t71 = s.thd[0] * t1;
-        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70)
-            + (s.thdd[0] * t40
-                + s.thd[0]
-                    * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39)));
-        let t73 = s.thd[1] * t3;
-        let t74 = s.thd[1] * t4;
-        let t75 = k[13] * t62;
-        let t76 = k[15] * t65;
-        let t77 = t65 * (t65 - t73 * k[15]) + t62 * (t73 * k[13] + t62)
-            + t70 * (t74 * k[0] + t70)
-            + (s.thdd[1] * t56
-                + s.thd[1]
-                    * (t74 * t55 + t3 * (t75 - t76) + k[0] * (t4 * t70 - t73 * t39)));
-        let t78 = s.thd[2] * t8;
-        let t79 = s.thd[2] * t9;
-        let t80 = t65 * (t65 - t78 * k[15]) + t62 * (t62 - t78 * k[13])
-            + t70 * (t79 * k[0] + t70)
-            + (s.thdd[2] * t60
-                + s.thd[2]
-                    * (t79 * t59 + t8 * (-t76 - t75) + k[0] * (t9 * t70 - t78 * t39)));
-        let t81 = t41 * (-(t47 * t72) - t63 * t77 - t64 * t80);
-        let t82 = k[16] * t81;
-        let t83 = t41 * (-(t50 * t72) - t52 * t77 - t58 * t80);
-        let t84 = k[16] * t83;
-        let t85 = t41 * (-(t67 * t72) - t68 * t77 - t69 * t80);
-        let t86 = k[17] + k[16] * t85;
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
+        let t31 = (t20 * t30).sqrt() * t18.sign();
+        let t32 = t21 * t31;
+        let t33 = t21 * (t27 - t13 * t32);
+        let t34 = t21 * (t29 - t18 * t32);
+        let t35 = k[0] * (t0 * t33 + t1 * t34);
+        let t36 = t31 * (T::from_f64(1.0) / t30);
+        let t37 = t21 * (t28 - t17 * t32);
+        let t38 = t37 - t5;
+        let t39 = t34 - t9;
+        let t40 = t34 - t12;
+        let t41 = t11 + t37;
+        let t42 = t38 * t39 - t40 * t41;
+        let t43 = t33 - t15;
+        let t44 = t33 - t16;
+        let t45 = t40 * t43 - t44 * t39;
+        let t46 = s.thd[0] * t35;
+        let t47 = t33 * t39 - t34 * t43;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
+        let t49 = k[0] * (t2 * t48 + t3 * t40);
+        let t50 = s.thd[1] * t49;
+        let t51 = t34 * t44 - t33 * t40;
+        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
+        let t53 = k[0] * (t7 * t52 + t8 * t39);
+        let t54 = s.thd[2] * t53;
+        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t34 * t41 - t37 * t39;
+        let t57 = t37 * t40 - t34 * t38;
+        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
+        let t59 = t44 * t41 - t38 * t43;
+        let t60 = t37 * t43 - t33 * t41;
+        let t61 = t33 * t38 - t37 * t44;
+        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
+        let t64 = t63
+            + s.thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
+                    + s.thd[0] * (k[0] + t1 * t33 - t0 * t34)) + s.thdd[0] * t35;
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t58;
+        let t67 = t63
+            + s.thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t40)) + s.thdd[1] * t49;
+        let t68 = t63
+            + s.thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t39)) + s.thdd[2] * t53;
+        let t69 = t36 * (t42 * t64 + t56 * t67 + t57 * t68);
+        let t70 = k[16] * t69;
+        let t71 = t36 * (t45 * t64 + t47 * t67 + t51 * t68);
+        let t72 = k[16] * t71;
+        let t73 = t36 * (t59 * t64 + t60 * t67 + t61 * t68);
+        let t74 = k[17] + k[16] * t73;
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            - t40 * (t41 * (t47 * t82 + t50 * t84 + t67 * t86))
+            + t35 * (t36 * (t42 * t70 + t45 * t72 + t59 * t74))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = s.thdd[1] * k[7] - t4 * k[8]
-            - t56 * (t41 * (t63 * t82 + t52 * t84 + t68 * t86))
+        let out_tau2 = s.thdd[1] * k[7] - t3 * k[8]
+            + t49 * (t36 * (t56 * t70 + t47 * t72 + t60 * t74))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = s.thdd[2] * k[7] - t9 * k[8]
-            - t60 * (t41 * (t64 * t82 + t58 * t84 + t69 * t86))
+        let out_tau3 = s.thdd[2] * k[7] - t8 * k[8]
+            + t53 * (t36 * (t57 * t70 + t51 * t72 + t61 * t74))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t19 * t20;
-        let out_height = t32;
-        let out_det_phi_x = -t34;
+        let out_height = t30;
+        let out_det_phi_x = -t32;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -510,114 +496,100 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = k[20] + k[0] * t1;
-        let t3 = s.th[1].sin();
-        let t4 = s.th[1].cos();
-        let t5 = k[20] + k[0] * t4;
-        let t6 = T::from_f64(0.8660254037844386) * t5;
-        let t7 = k[0] * t0;
-        let t8 = s.th[2].sin();
-        let t9 = s.th[2].cos();
-        let t10 = t7 - k[0] * t8;
-        let t11 = k[20] + k[0] * t9;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = t7 - k[0] * t3;
-        let t14 = t6 * t10 + t12 * t13;
-        let t15 = -(T::from_f64(0.5) * t11) - t2;
-        let t16 = -(T::from_f64(0.5) * t5) - t2;
-        let t17 = t13 * t15 - t16 * t10;
-        let t18 = -(t12 * t16) - t6 * t15;
+        let t2 = s.th[1].sin();
+        let t3 = s.th[1].cos();
+        let t4 = k[20] + k[0] * t3;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[20] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[20] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
-        let t20 = t14 * t14 + t17 * t17 + t19;
+        let t20 = t13 * t13 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
-        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
-        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
         let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
         let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
         let t27 = t16 * t25 + t15 * t26;
-        let t28 = k[18] * (t20 * t20);
-        let t29 = t6 * t25 - t12 * t26;
-        let t30 = t13 * t25 + t10 * t26;
-        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
-        let t32 = t28 - t31;
-        let t33 = (t20 * t32).sqrt() * t18.sign();
-        let t34 = t21 * t33;
-        let t35 = t21 * (t27 - t14 * t34);
-        let t36 = t2 + t35;
-        let t37 = k[10] + k[0] * t36;
-        let t38 = t21 * (t30 - t18 * t34);
-        let t39 = t38 - t7;
-        let t40 = t0 * t37 + k[0] * (t1 * t39);
-        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
-        let t42 = t21 * (t29 - t17 * t34);
-        let t43 = t42 - t6;
-        let t44 = t38 - t10;
-        let t45 = t38 - t13;
-        let t46 = t12 + t42;
-        let t47 = t43 * t44 - t45 * t46;
-        let t48 = t35 - t15;
-        let t49 = t35 - t16;
-        let t50 = t45 * t48 - t49 * t44;
-        let t51 = s.thd[0] * t40;
-        let t52 = t35 * t44 - t38 * t48;
-        let t53 = k[10] - k[15] * t36;
-        let t54 = k[13] * t42;
-        let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t39);
-        let t57 = s.thd[1] * t56;
-        let t58 = t38 * t49 - t35 * t45;
-        let t59 = t53 - t54;
-        let t60 = t8 * t59 + k[0] * (t9 * t39);
-        let t61 = s.thd[2] * t60;
-        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t38 * t46 - t42 * t44;
-        let t64 = t42 * t45 - t38 * t43;
-        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t0;
-        let t67 = t49 * t46 - t43 * t48;
-        let t68 = t42 * t48 - t35 * t46;
-        let t69 = t35 * t43 - t42 * t49;
-        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
-        let t71 = s.thd[0] * t1;
-        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70)
-            + (s.thdd[0] * t40
-                + s.thd[0]
-                    * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39)));
-        let t73 = s.thd[1] * t3;
-        let t74 = s.thd[1] * t4;
-        let t75 = k[13] * t62;
-        let t76 = k[15] * t65;
-        let t77 = t65 * (t65 - t73 * k[15]) + t62 * (t73 * k[13] + t62)
-            + t70 * (t74 * k[0] + t70)
-            + (s.thdd[1] * t56
-                + s.thd[1]
-                    * (t74 * t55 + t3 * (t75 - t76) + k[0] * (t4 * t70 - t73 * t39)));
-        let t78 = s.thd[2] * t8;
-        let t79 = s.thd[2] * t9;
-        let t80 = t65 * (t65 - t78 * k[15]) + t62 * (t62 - t78 * k[13])
-            + t70 * (t79 * k[0] + t70)
-            + (s.thdd[2] * t60
-                + s.thd[2]
-                    * (t79 * t59 + t8 * (-t76 - t75) + k[0] * (t9 * t70 - t78 * t39)));
-        let t81 = t41 * (-(t47 * t72) - t63 * t77 - t64 * t80);
-        let t82 = k[16] * t81;
-        let t83 = t41 * (-(t50 * t72) - t52 * t77 - t58 * t80);
-        let t84 = k[16] * t83;
-        let t85 = t41 * (-(t67 * t72) - t68 * t77 - t69 * t80);
-        let t86 = k[17] + k[16] * t85;
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
+        let t31 = (t20 * t30).sqrt() * t18.sign();
+        let t32 = t21 * t31;
+        let t33 = t21 * (t27 - t13 * t32);
+        let t34 = t21 * (t29 - t18 * t32);
+        let t35 = k[0] * (t0 * t33 + t1 * t34);
+        let t36 = t31 * (T::from_f64(1.0) / t30);
+        let t37 = t21 * (t28 - t17 * t32);
+        let t38 = t37 - t5;
+        let t39 = t34 - t9;
+        let t40 = t34 - t12;
+        let t41 = t11 + t37;
+        let t42 = t38 * t39 - t40 * t41;
+        let t43 = t33 - t15;
+        let t44 = t33 - t16;
+        let t45 = t40 * t43 - t44 * t39;
+        let t46 = s.thd[0] * t35;
+        let t47 = t33 * t39 - t34 * t43;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
+        let t49 = k[0] * (t2 * t48 + t3 * t40);
+        let t50 = s.thd[1] * t49;
+        let t51 = t34 * t44 - t33 * t40;
+        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
+        let t53 = k[0] * (t7 * t52 + t8 * t39);
+        let t54 = s.thd[2] * t53;
+        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t34 * t41 - t37 * t39;
+        let t57 = t37 * t40 - t34 * t38;
+        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
+        let t59 = t44 * t41 - t38 * t43;
+        let t60 = t37 * t43 - t33 * t41;
+        let t61 = t33 * t38 - t37 * t44;
+        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
+        let t64 = t63
+            + s.thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
+                    + s.thd[0] * (k[0] + t1 * t33 - t0 * t34)) + s.thdd[0] * t35;
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t58;
+        let t67 = t63
+            + s.thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t40)) + s.thdd[1] * t49;
+        let t68 = t63
+            + s.thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t39)) + s.thdd[2] * t53;
+        let t69 = t36 * (t42 * t64 + t56 * t67 + t57 * t68);
+        let t70 = k[16] * t69;
+        let t71 = t36 * (t45 * t64 + t47 * t67 + t51 * t68);
+        let t72 = k[16] * t71;
+        let t73 = t36 * (t59 * t64 + t60 * t67 + t61 * t68);
+        let t74 = k[17] + k[16] * t73;
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            - t40 * (t41 * (t47 * t82 + t50 * t84 + t67 * t86))
+            + t35 * (t36 * (t42 * t70 + t45 * t72 + t59 * t74))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = s.thdd[1] * k[7] - t4 * k[8]
-            - t56 * (t41 * (t63 * t82 + t52 * t84 + t68 * t86))
+        let out_tau2 = s.thdd[1] * k[7] - t3 * k[8]
+            + t49 * (t36 * (t56 * t70 + t47 * t72 + t60 * t74))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = s.thdd[2] * k[7] - t9 * k[8]
-            - t60 * (t41 * (t64 * t82 + t58 * t84 + t69 * t86))
+        let out_tau3 = s.thdd[2] * k[7] - t8 * k[8]
+            + t53 * (t36 * (t57 * t70 + t51 * t72 + t61 * t74))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t19 * t20;
-        let out_height = t32;
-        let out_det_phi_x = -t34;
+        let out_height = t30;
+        let out_det_phi_x = -t32;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
@@ -643,9 +615,9 @@ impl<T: Real> Simplified<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t36, t42, t39],
-                xd: [t65, t62, t70],
-                xdd: [t81, t83, t85],
+                x: [t14 + t33, t37, t34 - t6],
+                xd: [t58, t55, t62],
+                xdd: [t69, t71, t73],
             },
         ))
     }
@@ -665,114 +637,100 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = k[20] + k[0] * t1;
-        let t3 = s.th[1].sin();
-        let t4 = s.th[1].cos();
-        let t5 = k[20] + k[0] * t4;
-        let t6 = T::from_f64(0.8660254037844386) * t5;
-        let t7 = k[0] * t0;
-        let t8 = s.th[2].sin();
-        let t9 = s.th[2].cos();
-        let t10 = t7 - k[0] * t8;
-        let t11 = k[20] + k[0] * t9;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = t7 - k[0] * t3;
-        let t14 = t6 * t10 + t12 * t13;
-        let t15 = -(T::from_f64(0.5) * t11) - t2;
-        let t16 = -(T::from_f64(0.5) * t5) - t2;
-        let t17 = t13 * t15 - t16 * t10;
-        let t18 = -(t12 * t16) - t6 * t15;
+        let t2 = s.th[1].sin();
+        let t3 = s.th[1].cos();
+        let t4 = k[20] + k[0] * t3;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[20] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[20] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
-        let t20 = t14 * t14 + t17 * t17 + t19;
+        let t20 = t13 * t13 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
-        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
-        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
         let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
         let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
         let t27 = t16 * t25 + t15 * t26;
-        let t28 = k[18] * (t20 * t20);
-        let t29 = t6 * t25 - t12 * t26;
-        let t30 = t13 * t25 + t10 * t26;
-        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
-        let t32 = t28 - t31;
-        let t33 = (t20 * t32).sqrt() * t18.sign();
-        let t34 = t21 * t33;
-        let t35 = t21 * (t27 - t14 * t34);
-        let t36 = t2 + t35;
-        let t37 = k[10] + k[0] * t36;
-        let t38 = t21 * (t30 - t18 * t34);
-        let t39 = t38 - t7;
-        let t40 = t0 * t37 + k[0] * (t1 * t39);
-        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
-        let t42 = t21 * (t29 - t17 * t34);
-        let t43 = t42 - t6;
-        let t44 = t38 - t10;
-        let t45 = t38 - t13;
-        let t46 = t12 + t42;
-        let t47 = t43 * t44 - t45 * t46;
-        let t48 = t35 - t15;
-        let t49 = t35 - t16;
-        let t50 = t45 * t48 - t49 * t44;
-        let t51 = s.thd[0] * t40;
-        let t52 = t35 * t44 - t38 * t48;
-        let t53 = k[10] - k[15] * t36;
-        let t54 = k[13] * t42;
-        let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t39);
-        let t57 = s.thd[1] * t56;
-        let t58 = t38 * t49 - t35 * t45;
-        let t59 = t53 - t54;
-        let t60 = t8 * t59 + k[0] * (t9 * t39);
-        let t61 = s.thd[2] * t60;
-        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t38 * t46 - t42 * t44;
-        let t64 = t42 * t45 - t38 * t43;
-        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t0;
-        let t67 = t49 * t46 - t43 * t48;
-        let t68 = t42 * t48 - t35 * t46;
-        let t69 = t35 * t43 - t42 * t49;
-        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
-        let t71 = s.thd[0] * t1;
-        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70)
-            + (s.thdd[0] * t40
-                + s.thd[0]
-                    * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39)));
-        let t73 = s.thd[1] * t3;
-        let t74 = s.thd[1] * t4;
-        let t75 = k[13] * t62;
-        let t76 = k[15] * t65;
-        let t77 = t65 * (t65 - t73 * k[15]) + t62 * (t73 * k[13] + t62)
-            + t70 * (t74 * k[0] + t70)
-            + (s.thdd[1] * t56
-                + s.thd[1]
-                    * (t74 * t55 + t3 * (t75 - t76) + k[0] * (t4 * t70 - t73 * t39)));
-        let t78 = s.thd[2] * t8;
-        let t79 = s.thd[2] * t9;
-        let t80 = t65 * (t65 - t78 * k[15]) + t62 * (t62 - t78 * k[13])
-            + t70 * (t79 * k[0] + t70)
-            + (s.thdd[2] * t60
-                + s.thd[2]
-                    * (t79 * t59 + t8 * (-t76 - t75) + k[0] * (t9 * t70 - t78 * t39)));
-        let t81 = t41 * (-(t47 * t72) - t63 * t77 - t64 * t80);
-        let t82 = k[16] * t81 - h_ext[0];
-        let t83 = t41 * (-(t50 * t72) - t52 * t77 - t58 * t80);
-        let t84 = k[16] * t83 - h_ext[1];
-        let t85 = t41 * (-(t67 * t72) - t68 * t77 - t69 * t80);
-        let t86 = k[17] + k[16] * t85 - h_ext[2];
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
+        let t31 = (t20 * t30).sqrt() * t18.sign();
+        let t32 = t21 * t31;
+        let t33 = t21 * (t27 - t13 * t32);
+        let t34 = t21 * (t29 - t18 * t32);
+        let t35 = k[0] * (t0 * t33 + t1 * t34);
+        let t36 = t31 * (T::from_f64(1.0) / t30);
+        let t37 = t21 * (t28 - t17 * t32);
+        let t38 = t37 - t5;
+        let t39 = t34 - t9;
+        let t40 = t34 - t12;
+        let t41 = t11 + t37;
+        let t42 = t38 * t39 - t40 * t41;
+        let t43 = t33 - t15;
+        let t44 = t33 - t16;
+        let t45 = t40 * t43 - t44 * t39;
+        let t46 = s.thd[0] * t35;
+        let t47 = t33 * t39 - t34 * t43;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
+        let t49 = k[0] * (t2 * t48 + t3 * t40);
+        let t50 = s.thd[1] * t49;
+        let t51 = t34 * t44 - t33 * t40;
+        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
+        let t53 = k[0] * (t7 * t52 + t8 * t39);
+        let t54 = s.thd[2] * t53;
+        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t34 * t41 - t37 * t39;
+        let t57 = t37 * t40 - t34 * t38;
+        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
+        let t59 = t44 * t41 - t38 * t43;
+        let t60 = t37 * t43 - t33 * t41;
+        let t61 = t33 * t38 - t37 * t44;
+        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
+        let t64 = t63
+            + s.thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
+                    + s.thd[0] * (k[0] + t1 * t33 - t0 * t34)) + s.thdd[0] * t35;
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t58;
+        let t67 = t63
+            + s.thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t40)) + s.thdd[1] * t49;
+        let t68 = t63
+            + s.thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t39)) + s.thdd[2] * t53;
+        let t69 = t36 * (t42 * t64 + t56 * t67 + t57 * t68);
+        let t70 = k[16] * t69 - h_ext[0];
+        let t71 = t36 * (t45 * t64 + t47 * t67 + t51 * t68);
+        let t72 = k[16] * t71 - h_ext[1];
+        let t73 = t36 * (t59 * t64 + t60 * t67 + t61 * t68);
+        let t74 = k[17] + k[16] * t73 - h_ext[2];
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            - t40 * (t41 * (t47 * t82 + t50 * t84 + t67 * t86))
+            + t35 * (t36 * (t42 * t70 + t45 * t72 + t59 * t74))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = s.thdd[1] * k[7] - t4 * k[8]
-            - t56 * (t41 * (t63 * t82 + t52 * t84 + t68 * t86))
+        let out_tau2 = s.thdd[1] * k[7] - t3 * k[8]
+            + t49 * (t36 * (t56 * t70 + t47 * t72 + t60 * t74))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = s.thdd[2] * k[7] - t9 * k[8]
-            - t60 * (t41 * (t64 * t82 + t58 * t84 + t69 * t86))
+        let out_tau3 = s.thdd[2] * k[7] - t8 * k[8]
+            + t53 * (t36 * (t57 * t70 + t51 * t72 + t61 * t74))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t19 * t20;
-        let out_height = t32;
-        let out_det_phi_x = -t34;
+        let out_height = t30;
+        let out_det_phi_x = -t32;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -827,114 +785,100 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = k[20] + k[0] * t1;
-        let t3 = s.th[1].sin();
-        let t4 = s.th[1].cos();
-        let t5 = k[20] + k[0] * t4;
-        let t6 = T::from_f64(0.8660254037844386) * t5;
-        let t7 = k[0] * t0;
-        let t8 = s.th[2].sin();
-        let t9 = s.th[2].cos();
-        let t10 = t7 - k[0] * t8;
-        let t11 = k[20] + k[0] * t9;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = t7 - k[0] * t3;
-        let t14 = t6 * t10 + t12 * t13;
-        let t15 = -(T::from_f64(0.5) * t11) - t2;
-        let t16 = -(T::from_f64(0.5) * t5) - t2;
-        let t17 = t13 * t15 - t16 * t10;
-        let t18 = -(t12 * t16) - t6 * t15;
+        let t2 = s.th[1].sin();
+        let t3 = s.th[1].cos();
+        let t4 = k[20] + k[0] * t3;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = s.th[2].sin();
+        let t8 = s.th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[20] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[20] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
-        let t20 = t14 * t14 + t17 * t17 + t19;
+        let t20 = t13 * t13 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
-        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
-        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
         let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
         let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
         let t27 = t16 * t25 + t15 * t26;
-        let t28 = k[18] * (t20 * t20);
-        let t29 = t6 * t25 - t12 * t26;
-        let t30 = t13 * t25 + t10 * t26;
-        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
-        let t32 = t28 - t31;
-        let t33 = (t20 * t32).sqrt() * t18.sign();
-        let t34 = t21 * t33;
-        let t35 = t21 * (t27 - t14 * t34);
-        let t36 = t2 + t35;
-        let t37 = k[10] + k[0] * t36;
-        let t38 = t21 * (t30 - t18 * t34);
-        let t39 = t38 - t7;
-        let t40 = t0 * t37 + k[0] * (t1 * t39);
-        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
-        let t42 = t21 * (t29 - t17 * t34);
-        let t43 = t42 - t6;
-        let t44 = t38 - t10;
-        let t45 = t38 - t13;
-        let t46 = t12 + t42;
-        let t47 = t43 * t44 - t45 * t46;
-        let t48 = t35 - t15;
-        let t49 = t35 - t16;
-        let t50 = t45 * t48 - t49 * t44;
-        let t51 = s.thd[0] * t40;
-        let t52 = t35 * t44 - t38 * t48;
-        let t53 = k[10] - k[15] * t36;
-        let t54 = k[13] * t42;
-        let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t39);
-        let t57 = s.thd[1] * t56;
-        let t58 = t38 * t49 - t35 * t45;
-        let t59 = t53 - t54;
-        let t60 = t8 * t59 + k[0] * (t9 * t39);
-        let t61 = s.thd[2] * t60;
-        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t38 * t46 - t42 * t44;
-        let t64 = t42 * t45 - t38 * t43;
-        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
-        let t66 = s.thd[0] * t0;
-        let t67 = t49 * t46 - t43 * t48;
-        let t68 = t42 * t48 - t35 * t46;
-        let t69 = t35 * t43 - t42 * t49;
-        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
-        let t71 = s.thd[0] * t1;
-        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70)
-            + (s.thdd[0] * t40
-                + s.thd[0]
-                    * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39)));
-        let t73 = s.thd[1] * t3;
-        let t74 = s.thd[1] * t4;
-        let t75 = k[13] * t62;
-        let t76 = k[15] * t65;
-        let t77 = t65 * (t65 - t73 * k[15]) + t62 * (t73 * k[13] + t62)
-            + t70 * (t74 * k[0] + t70)
-            + (s.thdd[1] * t56
-                + s.thd[1]
-                    * (t74 * t55 + t3 * (t75 - t76) + k[0] * (t4 * t70 - t73 * t39)));
-        let t78 = s.thd[2] * t8;
-        let t79 = s.thd[2] * t9;
-        let t80 = t65 * (t65 - t78 * k[15]) + t62 * (t62 - t78 * k[13])
-            + t70 * (t79 * k[0] + t70)
-            + (s.thdd[2] * t60
-                + s.thd[2]
-                    * (t79 * t59 + t8 * (-t76 - t75) + k[0] * (t9 * t70 - t78 * t39)));
-        let t81 = t41 * (-(t47 * t72) - t63 * t77 - t64 * t80);
-        let t82 = k[16] * t81 - h_ext[0];
-        let t83 = t41 * (-(t50 * t72) - t52 * t77 - t58 * t80);
-        let t84 = k[16] * t83 - h_ext[1];
-        let t85 = t41 * (-(t67 * t72) - t68 * t77 - t69 * t80);
-        let t86 = k[17] + k[16] * t85 - h_ext[2];
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
+        let t31 = (t20 * t30).sqrt() * t18.sign();
+        let t32 = t21 * t31;
+        let t33 = t21 * (t27 - t13 * t32);
+        let t34 = t21 * (t29 - t18 * t32);
+        let t35 = k[0] * (t0 * t33 + t1 * t34);
+        let t36 = t31 * (T::from_f64(1.0) / t30);
+        let t37 = t21 * (t28 - t17 * t32);
+        let t38 = t37 - t5;
+        let t39 = t34 - t9;
+        let t40 = t34 - t12;
+        let t41 = t11 + t37;
+        let t42 = t38 * t39 - t40 * t41;
+        let t43 = t33 - t15;
+        let t44 = t33 - t16;
+        let t45 = t40 * t43 - t44 * t39;
+        let t46 = s.thd[0] * t35;
+        let t47 = t33 * t39 - t34 * t43;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
+        let t49 = k[0] * (t2 * t48 + t3 * t40);
+        let t50 = s.thd[1] * t49;
+        let t51 = t34 * t44 - t33 * t40;
+        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
+        let t53 = k[0] * (t7 * t52 + t8 * t39);
+        let t54 = s.thd[2] * t53;
+        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t34 * t41 - t37 * t39;
+        let t57 = t37 * t40 - t34 * t38;
+        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
+        let t59 = t44 * t41 - t38 * t43;
+        let t60 = t37 * t43 - t33 * t41;
+        let t61 = t33 * t38 - t37 * t44;
+        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
+        let t64 = t63
+            + s.thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
+                    + s.thd[0] * (k[0] + t1 * t33 - t0 * t34)) + s.thdd[0] * t35;
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t58;
+        let t67 = t63
+            + s.thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t40)) + s.thdd[1] * t49;
+        let t68 = t63
+            + s.thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t39)) + s.thdd[2] * t53;
+        let t69 = t36 * (t42 * t64 + t56 * t67 + t57 * t68);
+        let t70 = k[16] * t69 - h_ext[0];
+        let t71 = t36 * (t45 * t64 + t47 * t67 + t51 * t68);
+        let t72 = k[16] * t71 - h_ext[1];
+        let t73 = t36 * (t59 * t64 + t60 * t67 + t61 * t68);
+        let t74 = k[17] + k[16] * t73 - h_ext[2];
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            - t40 * (t41 * (t47 * t82 + t50 * t84 + t67 * t86))
+            + t35 * (t36 * (t42 * t70 + t45 * t72 + t59 * t74))
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = s.thdd[1] * k[7] - t4 * k[8]
-            - t56 * (t41 * (t63 * t82 + t52 * t84 + t68 * t86))
+        let out_tau2 = s.thdd[1] * k[7] - t3 * k[8]
+            + t49 * (t36 * (t56 * t70 + t47 * t72 + t60 * t74))
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = s.thdd[2] * k[7] - t9 * k[8]
-            - t60 * (t41 * (t64 * t82 + t58 * t84 + t69 * t86))
+        let out_tau3 = s.thdd[2] * k[7] - t8 * k[8]
+            + t53 * (t36 * (t57 * t70 + t51 * t72 + t61 * t74))
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t19 * t20;
-        let out_height = t32;
-        let out_det_phi_x = -t34;
+        let out_height = t30;
+        let out_det_phi_x = -t32;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -974,9 +918,9 @@ impl<T: Real> Simplified<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t36, t42, t39],
-                xd: [t65, t62, t70],
-                xdd: [t81, t83, t85],
+                x: [t14 + t33, t37, t34 - t6],
+                xd: [t58, t55, t62],
+                xdd: [t69, t71, t73],
             },
         ))
     }
@@ -1002,98 +946,85 @@ impl<T: Real> Simplified<T> {
         let t9 = t4 * (t1 * t5 + t6 * t8);
         let t10 = s.x[0] + (k[9] - k[0] * t9);
         let t11 = s.x[2] / t6;
-        let t12 = t4 * (t1 * (t11 * t8) - s.x[2] * t5);
-        let t13 = s.x[2] + k[0] * t12;
-        let t14 = k[10] + s.x[0] * k[0];
-        let t15 = t14 * t12 + k[0] * (s.x[2] * t9);
-        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t13) / t15;
-        let t17 = t9 * t16;
-        let t18 = t12 * t16;
-        let t19 = (t16
-            * (s.xd[0] * k[0] * t12 - t14 * t17 + k[0] * (s.xd[2] * t9 + s.x[2] * t18))
-            - (s.xd[1] * s.xd[1] + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t10 + s.xd[0] * (s.xd[0] - k[0] * t18))
-                + (s.xdd[2] * t13 + s.xd[2] * (s.xd[2] - k[0] * t17)))) / t15;
-        let t20 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t21 = s.x[0] * T::from_f64(0.5);
-        let t22 = t20 - t21 - k[20];
-        let t23 = t0 + t22 * t22;
-        let t24 = T::from_f64(1.0) / t23;
-        let t25 = s.x[0] * (s.x[0] - k[9]);
-        let t26 = t0 + k[25];
-        let t27 = (t25 + (s.x[1] * (s.x[1] + k[24]) + t26)) * k[23];
-        let t28 = t23 - t27 * t27;
-        let t29 = t28.sqrt();
-        let t30 = t24 * (t22 * t27 + t6 * t29);
-        let t31 = s.x[1] + (k[12] - k[13] * t30);
-        let t32 = k[9] - t21 - t20;
-        let t33 = t0 + t32 * t32;
-        let t34 = T::from_f64(1.0) / t33;
-        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[24]))) * k[23];
-        let t36 = t33 - t35 * t35;
-        let t37 = t36.sqrt();
-        let t38 = t34 * (t32 * (t11 * t37) - s.x[2] * t35);
+        let t12 = t11 * t8;
+        let t13 = t4 * (t1 * t12 - s.x[2] * t5);
+        let t14 = s.x[2] + k[0] * t13;
+        let t15 = k[0] * t12;
+        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t14) / t15;
+        let t17 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t18 = (k[0] * t16
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t9) - t5 * t16)
+            - (t17 + (s.x[1] * s.xdd[1] + s.xdd[0] * t10 + s.xdd[2] * t14))) / t15;
+        let t19 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t20 = s.x[0] * T::from_f64(0.5);
+        let t21 = t19 - t20 - k[20];
+        let t22 = t0 + t21 * t21;
+        let t23 = T::from_f64(1.0) / t22;
+        let t24 = s.x[0] * (s.x[0] - k[9]);
+        let t25 = t0 + k[25];
+        let t26 = (t24 + (s.x[1] * (s.x[1] + k[24]) + t25)) * k[23];
+        let t27 = t22 - t26 * t26;
+        let t28 = t27.sqrt();
+        let t29 = t23 * (t21 * t26 + t6 * t28);
+        let t30 = s.x[1] + (k[12] - k[13] * t29);
+        let t31 = k[9] - t20 - t19;
+        let t32 = t0 + t31 * t31;
+        let t33 = T::from_f64(1.0) / t32;
+        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[24]))) * k[23];
+        let t35 = t32 - t34 * t34;
+        let t36 = t35.sqrt();
+        let t37 = t11 * t36;
+        let t38 = t33 * (t31 * t37 - s.x[2] * t34);
         let t39 = s.x[2] + k[0] * t38;
-        let t40 = t24 * (t22 * (t11 * t29) - s.x[2] * t27);
-        let t41 = s.x[2] + k[0] * t40;
-        let t42 = t34 * (t32 * t35 + t6 * t37);
-        let t43 = s.x[1] + (k[11] + k[13] * t42);
-        let t44 = t31 * t39 - t41 * t43;
-        let t45 = s.x[0] + (k[14] + k[15] * t42);
-        let t46 = s.x[0] + (k[14] + k[15] * t30);
-        let t47 = t41 * t45 - t46 * t39;
-        let t48 = t46 * t43 - t31 * t45;
-        let t49 = t10 * t44 + s.x[1] * t47 + t13 * t48;
-        let t50 = T::from_f64(1.0) / t49;
-        let t51 = s.xdd[0] * k[16];
-        let t52 = s.xdd[1] * k[16];
-        let t53 = k[17] + s.xdd[2] * k[16];
-        let t54 = k[10] - s.x[0] * k[15];
-        let t55 = s.x[1] * k[13];
-        let t56 = t54 + t55;
-        let t57 = t56 * t40 + k[0] * (s.x[2] * t30);
-        let t58 = (s.xd[0] * t46 + s.xd[1] * t31 + s.xd[2] * t41) / t57;
-        let t59 = s.xd[1] * k[13];
-        let t60 = s.xd[0] * k[15];
-        let t61 = t30 * t58;
-        let t62 = t40 * t58;
-        let t63 = (t58
-            * ((t59 - t60) * t40 - t56 * t61 + k[0] * (s.xd[2] * t30 + s.x[2] * t62))
-            - (s.xdd[0] * t46 + s.xd[0] * (s.xd[0] + k[15] * t62)
-                + (s.xdd[1] * t31 + s.xd[1] * (s.xd[1] - k[13] * t62))
-                + (s.xdd[2] * t41 + s.xd[2] * (s.xd[2] - k[0] * t61)))) / t57;
-        let t64 = t54 - t55;
-        let t65 = t64 * t38 + k[0] * (s.x[2] * t42);
-        let t66 = (s.xd[0] * t45 + s.xd[1] * t43 + s.xd[2] * t39) / t65;
-        let t67 = t42 * t66;
-        let t68 = t38 * t66;
-        let t69 = (t66
-            * ((-t60 - t59) * t38 - t64 * t67 + k[0] * (s.xd[2] * t42 + s.x[2] * t68))
-            - (s.xdd[0] * t45 + s.xd[0] * (s.xd[0] + k[15] * t68)
-                + (s.xdd[1] * t43 + s.xd[1] * (s.xd[1] + k[13] * t68))
-                + (s.xdd[2] * t39 + s.xd[2] * (s.xd[2] - k[0] * t67)))) / t65;
-        let out_tau1 = k[7] * t19 - k[8] * t9
-            - t15 * (t50 * (t51 * t44 + t52 * t47 + t53 * t48))
+        let t40 = t11 * t28;
+        let t41 = t23 * (t21 * t40 - s.x[2] * t26);
+        let t42 = s.x[2] + k[0] * t41;
+        let t43 = t33 * (t31 * t34 + t6 * t36);
+        let t44 = s.x[1] + (k[11] + k[13] * t43);
+        let t45 = t30 * t39 - t42 * t44;
+        let t46 = s.x[0] + (k[14] + k[15] * t43);
+        let t47 = s.x[0] + (k[14] + k[15] * t29);
+        let t48 = t42 * t46 - t47 * t39;
+        let t49 = t47 * t44 - t30 * t46;
+        let t50 = t10 * t45 + s.x[1] * t48 + t14 * t49;
+        let t51 = T::from_f64(1.0) / t50;
+        let t52 = s.xdd[0] * k[16];
+        let t53 = s.xdd[1] * k[16];
+        let t54 = k[17] + s.xdd[2] * k[16];
+        let t55 = k[0] * t40;
+        let t56 = (s.xd[0] * t47 + s.xd[1] * t30 + s.xd[2] * t42) / t55;
+        let t57 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t58 = s.xd[0] * T::from_f64(0.5);
+        let t59 = (k[0] * t56
+            * (T::from_f64(2.0) * (t41 * (t57 - t58) + s.xd[2] * t29) - t26 * t56)
+            - (t17 + (s.xdd[0] * t47 + s.xdd[1] * t30 + s.xdd[2] * t42))) / t55;
+        let t60 = k[0] * t37;
+        let t61 = (s.xd[0] * t46 + s.xd[1] * t44 + s.xd[2] * t39) / t60;
+        let t62 = (k[0] * t61
+            * (T::from_f64(2.0) * (s.xd[2] * t43 - t38 * (t58 + t57)) - t34 * t61)
+            - (t17 + (s.xdd[0] * t46 + s.xdd[1] * t44 + s.xdd[2] * t39))) / t60;
+        let out_tau1 = k[7] * t18 - k[8] * t9
+            - t15 * (t51 * (t52 * t45 + t53 * t48 + t54 * t49))
             - (k[1] * t16 + k[4] * t16.sign());
-        let out_tau2 = k[7] * t63 - k[8] * t30
-            - t57
-                * (t50
-                    * (t51 * (t13 * t43 - s.x[1] * t39) + t52 * (t10 * t39 - t13 * t45)
-                        + t53 * (s.x[1] * t45 - t10 * t43)))
-            - (k[2] * t58 + k[5] * t58.sign());
-        let out_tau3 = k[7] * t69 - k[8] * t42
-            - t65
-                * (t50
-                    * (t51 * (s.x[1] * t41 - t13 * t31) + t52 * (t13 * t46 - t10 * t41)
-                        + t53 * (t10 * t31 - s.x[1] * t46)))
-            - (k[3] * t66 + k[6] * t66.sign());
+        let out_tau2 = k[7] * t59 - k[8] * t29
+            - t55
+                * (t51
+                    * (t52 * (t14 * t44 - s.x[1] * t39) + t53 * (t10 * t39 - t14 * t46)
+                        + t54 * (s.x[1] * t46 - t10 * t44)))
+            - (k[2] * t56 + k[5] * t56.sign());
+        let out_tau3 = k[7] * t62 - k[8] * t43
+            - t60
+                * (t51
+                    * (t52 * (s.x[1] * t42 - t14 * t30) + t53 * (t14 * t47 - t10 * t42)
+                        + t54 * (t10 * t30 - s.x[1] * t47)))
+            - (k[3] * t61 + k[6] * t61.sign());
         let out_disc1 = t7;
-        let out_disc2 = t28;
-        let out_disc3 = t36;
+        let out_disc2 = t27;
+        let out_disc3 = t35;
         let out_pivot1 = t15;
-        let out_pivot2 = t57;
-        let out_pivot3 = t65;
-        let out_det_phi_x = t49;
+        let out_pivot2 = t55;
+        let out_pivot3 = t60;
+        let out_det_phi_x = t50;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() {
@@ -1171,98 +1102,85 @@ impl<T: Real> Simplified<T> {
         let t9 = t4 * (t1 * t5 + t6 * t8);
         let t10 = s.x[0] + (k[9] - k[0] * t9);
         let t11 = s.x[2] / t6;
-        let t12 = t4 * (t1 * (t11 * t8) - s.x[2] * t5);
-        let t13 = s.x[2] + k[0] * t12;
-        let t14 = k[10] + s.x[0] * k[0];
-        let t15 = t14 * t12 + k[0] * (s.x[2] * t9);
-        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t13) / t15;
-        let t17 = t9 * t16;
-        let t18 = t12 * t16;
-        let t19 = (t16
-            * (s.xd[0] * k[0] * t12 - t14 * t17 + k[0] * (s.xd[2] * t9 + s.x[2] * t18))
-            - (s.xd[1] * s.xd[1] + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t10 + s.xd[0] * (s.xd[0] - k[0] * t18))
-                + (s.xdd[2] * t13 + s.xd[2] * (s.xd[2] - k[0] * t17)))) / t15;
-        let t20 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t21 = s.x[0] * T::from_f64(0.5);
-        let t22 = t20 - t21 - k[20];
-        let t23 = t0 + t22 * t22;
-        let t24 = T::from_f64(1.0) / t23;
-        let t25 = s.x[0] * (s.x[0] - k[9]);
-        let t26 = t0 + k[25];
-        let t27 = (t25 + (s.x[1] * (s.x[1] + k[24]) + t26)) * k[23];
-        let t28 = t23 - t27 * t27;
-        let t29 = t28.sqrt();
-        let t30 = t24 * (t22 * t27 + t6 * t29);
-        let t31 = s.x[1] + (k[12] - k[13] * t30);
-        let t32 = k[9] - t21 - t20;
-        let t33 = t0 + t32 * t32;
-        let t34 = T::from_f64(1.0) / t33;
-        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[24]))) * k[23];
-        let t36 = t33 - t35 * t35;
-        let t37 = t36.sqrt();
-        let t38 = t34 * (t32 * (t11 * t37) - s.x[2] * t35);
+        let t12 = t11 * t8;
+        let t13 = t4 * (t1 * t12 - s.x[2] * t5);
+        let t14 = s.x[2] + k[0] * t13;
+        let t15 = k[0] * t12;
+        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t14) / t15;
+        let t17 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t18 = (k[0] * t16
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t9) - t5 * t16)
+            - (t17 + (s.x[1] * s.xdd[1] + s.xdd[0] * t10 + s.xdd[2] * t14))) / t15;
+        let t19 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t20 = s.x[0] * T::from_f64(0.5);
+        let t21 = t19 - t20 - k[20];
+        let t22 = t0 + t21 * t21;
+        let t23 = T::from_f64(1.0) / t22;
+        let t24 = s.x[0] * (s.x[0] - k[9]);
+        let t25 = t0 + k[25];
+        let t26 = (t24 + (s.x[1] * (s.x[1] + k[24]) + t25)) * k[23];
+        let t27 = t22 - t26 * t26;
+        let t28 = t27.sqrt();
+        let t29 = t23 * (t21 * t26 + t6 * t28);
+        let t30 = s.x[1] + (k[12] - k[13] * t29);
+        let t31 = k[9] - t20 - t19;
+        let t32 = t0 + t31 * t31;
+        let t33 = T::from_f64(1.0) / t32;
+        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[24]))) * k[23];
+        let t35 = t32 - t34 * t34;
+        let t36 = t35.sqrt();
+        let t37 = t11 * t36;
+        let t38 = t33 * (t31 * t37 - s.x[2] * t34);
         let t39 = s.x[2] + k[0] * t38;
-        let t40 = t24 * (t22 * (t11 * t29) - s.x[2] * t27);
-        let t41 = s.x[2] + k[0] * t40;
-        let t42 = t34 * (t32 * t35 + t6 * t37);
-        let t43 = s.x[1] + (k[11] + k[13] * t42);
-        let t44 = t31 * t39 - t41 * t43;
-        let t45 = s.x[0] + (k[14] + k[15] * t42);
-        let t46 = s.x[0] + (k[14] + k[15] * t30);
-        let t47 = t41 * t45 - t46 * t39;
-        let t48 = t46 * t43 - t31 * t45;
-        let t49 = t10 * t44 + s.x[1] * t47 + t13 * t48;
-        let t50 = T::from_f64(1.0) / t49;
-        let t51 = s.xdd[0] * k[16];
-        let t52 = s.xdd[1] * k[16];
-        let t53 = k[17] + s.xdd[2] * k[16];
-        let t54 = k[10] - s.x[0] * k[15];
-        let t55 = s.x[1] * k[13];
-        let t56 = t54 + t55;
-        let t57 = t56 * t40 + k[0] * (s.x[2] * t30);
-        let t58 = (s.xd[0] * t46 + s.xd[1] * t31 + s.xd[2] * t41) / t57;
-        let t59 = s.xd[1] * k[13];
-        let t60 = s.xd[0] * k[15];
-        let t61 = t30 * t58;
-        let t62 = t40 * t58;
-        let t63 = (t58
-            * ((t59 - t60) * t40 - t56 * t61 + k[0] * (s.xd[2] * t30 + s.x[2] * t62))
-            - (s.xdd[0] * t46 + s.xd[0] * (s.xd[0] + k[15] * t62)
-                + (s.xdd[1] * t31 + s.xd[1] * (s.xd[1] - k[13] * t62))
-                + (s.xdd[2] * t41 + s.xd[2] * (s.xd[2] - k[0] * t61)))) / t57;
-        let t64 = t54 - t55;
-        let t65 = t64 * t38 + k[0] * (s.x[2] * t42);
-        let t66 = (s.xd[0] * t45 + s.xd[1] * t43 + s.xd[2] * t39) / t65;
-        let t67 = t42 * t66;
-        let t68 = t38 * t66;
-        let t69 = (t66
-            * ((-t60 - t59) * t38 - t64 * t67 + k[0] * (s.xd[2] * t42 + s.x[2] * t68))
-            - (s.xdd[0] * t45 + s.xd[0] * (s.xd[0] + k[15] * t68)
-                + (s.xdd[1] * t43 + s.xd[1] * (s.xd[1] + k[13] * t68))
-                + (s.xdd[2] * t39 + s.xd[2] * (s.xd[2] - k[0] * t67)))) / t65;
-        let out_tau1 = k[7] * t19 - k[8] * t9
-            - t15 * (t50 * (t51 * t44 + t52 * t47 + t53 * t48))
+        let t40 = t11 * t28;
+        let t41 = t23 * (t21 * t40 - s.x[2] * t26);
+        let t42 = s.x[2] + k[0] * t41;
+        let t43 = t33 * (t31 * t34 + t6 * t36);
+        let t44 = s.x[1] + (k[11] + k[13] * t43);
+        let t45 = t30 * t39 - t42 * t44;
+        let t46 = s.x[0] + (k[14] + k[15] * t43);
+        let t47 = s.x[0] + (k[14] + k[15] * t29);
+        let t48 = t42 * t46 - t47 * t39;
+        let t49 = t47 * t44 - t30 * t46;
+        let t50 = t10 * t45 + s.x[1] * t48 + t14 * t49;
+        let t51 = T::from_f64(1.0) / t50;
+        let t52 = s.xdd[0] * k[16];
+        let t53 = s.xdd[1] * k[16];
+        let t54 = k[17] + s.xdd[2] * k[16];
+        let t55 = k[0] * t40;
+        let t56 = (s.xd[0] * t47 + s.xd[1] * t30 + s.xd[2] * t42) / t55;
+        let t57 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t58 = s.xd[0] * T::from_f64(0.5);
+        let t59 = (k[0] * t56
+            * (T::from_f64(2.0) * (t41 * (t57 - t58) + s.xd[2] * t29) - t26 * t56)
+            - (t17 + (s.xdd[0] * t47 + s.xdd[1] * t30 + s.xdd[2] * t42))) / t55;
+        let t60 = k[0] * t37;
+        let t61 = (s.xd[0] * t46 + s.xd[1] * t44 + s.xd[2] * t39) / t60;
+        let t62 = (k[0] * t61
+            * (T::from_f64(2.0) * (s.xd[2] * t43 - t38 * (t58 + t57)) - t34 * t61)
+            - (t17 + (s.xdd[0] * t46 + s.xdd[1] * t44 + s.xdd[2] * t39))) / t60;
+        let out_tau1 = k[7] * t18 - k[8] * t9
+            - t15 * (t51 * (t52 * t45 + t53 * t48 + t54 * t49))
             - (k[1] * t16 + k[4] * t16.sign());
-        let out_tau2 = k[7] * t63 - k[8] * t30
-            - t57
-                * (t50
-                    * (t51 * (t13 * t43 - s.x[1] * t39) + t52 * (t10 * t39 - t13 * t45)
-                        + t53 * (s.x[1] * t45 - t10 * t43)))
-            - (k[2] * t58 + k[5] * t58.sign());
-        let out_tau3 = k[7] * t69 - k[8] * t42
-            - t65
-                * (t50
-                    * (t51 * (s.x[1] * t41 - t13 * t31) + t52 * (t13 * t46 - t10 * t41)
-                        + t53 * (t10 * t31 - s.x[1] * t46)))
-            - (k[3] * t66 + k[6] * t66.sign());
+        let out_tau2 = k[7] * t59 - k[8] * t29
+            - t55
+                * (t51
+                    * (t52 * (t14 * t44 - s.x[1] * t39) + t53 * (t10 * t39 - t14 * t46)
+                        + t54 * (s.x[1] * t46 - t10 * t44)))
+            - (k[2] * t56 + k[5] * t56.sign());
+        let out_tau3 = k[7] * t62 - k[8] * t43
+            - t60
+                * (t51
+                    * (t52 * (s.x[1] * t42 - t14 * t30) + t53 * (t14 * t47 - t10 * t42)
+                        + t54 * (t10 * t30 - s.x[1] * t47)))
+            - (k[3] * t61 + k[6] * t61.sign());
         let out_disc1 = t7;
-        let out_disc2 = t28;
-        let out_disc3 = t36;
+        let out_disc2 = t27;
+        let out_disc3 = t35;
         let out_pivot1 = t15;
-        let out_pivot2 = t57;
-        let out_pivot3 = t65;
-        let out_det_phi_x = t49;
+        let out_pivot2 = t55;
+        let out_pivot3 = t60;
+        let out_det_phi_x = t50;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() {
@@ -1316,9 +1234,9 @@ impl<T: Real> Simplified<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             JointState {
-                th: [t12.atan2(t9), t40.atan2(t30), t38.atan2(t42)],
-                thd: [-t16, -t58, -t66],
-                thdd: [t19, t63, t69],
+                th: [t13.atan2(t9), t41.atan2(t29), t38.atan2(t43)],
+                thd: [-t16, -t56, -t61],
+                thdd: [t18, t59, t62],
             },
         ))
     }
@@ -1348,98 +1266,85 @@ impl<T: Real> Simplified<T> {
         let t9 = t4 * (t1 * t5 + t6 * t8);
         let t10 = s.x[0] + (k[9] - k[0] * t9);
         let t11 = s.x[2] / t6;
-        let t12 = t4 * (t1 * (t11 * t8) - s.x[2] * t5);
-        let t13 = s.x[2] + k[0] * t12;
-        let t14 = k[10] + s.x[0] * k[0];
-        let t15 = t14 * t12 + k[0] * (s.x[2] * t9);
-        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t13) / t15;
-        let t17 = t9 * t16;
-        let t18 = t12 * t16;
-        let t19 = (t16
-            * (s.xd[0] * k[0] * t12 - t14 * t17 + k[0] * (s.xd[2] * t9 + s.x[2] * t18))
-            - (s.xd[1] * s.xd[1] + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t10 + s.xd[0] * (s.xd[0] - k[0] * t18))
-                + (s.xdd[2] * t13 + s.xd[2] * (s.xd[2] - k[0] * t17)))) / t15;
-        let t20 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t21 = s.x[0] * T::from_f64(0.5);
-        let t22 = t20 - t21 - k[20];
-        let t23 = t0 + t22 * t22;
-        let t24 = T::from_f64(1.0) / t23;
-        let t25 = s.x[0] * (s.x[0] - k[9]);
-        let t26 = t0 + k[25];
-        let t27 = (t25 + (s.x[1] * (s.x[1] + k[24]) + t26)) * k[23];
-        let t28 = t23 - t27 * t27;
-        let t29 = t28.sqrt();
-        let t30 = t24 * (t22 * t27 + t6 * t29);
-        let t31 = s.x[1] + (k[12] - k[13] * t30);
-        let t32 = k[9] - t21 - t20;
-        let t33 = t0 + t32 * t32;
-        let t34 = T::from_f64(1.0) / t33;
-        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[24]))) * k[23];
-        let t36 = t33 - t35 * t35;
-        let t37 = t36.sqrt();
-        let t38 = t34 * (t32 * (t11 * t37) - s.x[2] * t35);
+        let t12 = t11 * t8;
+        let t13 = t4 * (t1 * t12 - s.x[2] * t5);
+        let t14 = s.x[2] + k[0] * t13;
+        let t15 = k[0] * t12;
+        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t14) / t15;
+        let t17 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t18 = (k[0] * t16
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t9) - t5 * t16)
+            - (t17 + (s.x[1] * s.xdd[1] + s.xdd[0] * t10 + s.xdd[2] * t14))) / t15;
+        let t19 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t20 = s.x[0] * T::from_f64(0.5);
+        let t21 = t19 - t20 - k[20];
+        let t22 = t0 + t21 * t21;
+        let t23 = T::from_f64(1.0) / t22;
+        let t24 = s.x[0] * (s.x[0] - k[9]);
+        let t25 = t0 + k[25];
+        let t26 = (t24 + (s.x[1] * (s.x[1] + k[24]) + t25)) * k[23];
+        let t27 = t22 - t26 * t26;
+        let t28 = t27.sqrt();
+        let t29 = t23 * (t21 * t26 + t6 * t28);
+        let t30 = s.x[1] + (k[12] - k[13] * t29);
+        let t31 = k[9] - t20 - t19;
+        let t32 = t0 + t31 * t31;
+        let t33 = T::from_f64(1.0) / t32;
+        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[24]))) * k[23];
+        let t35 = t32 - t34 * t34;
+        let t36 = t35.sqrt();
+        let t37 = t11 * t36;
+        let t38 = t33 * (t31 * t37 - s.x[2] * t34);
         let t39 = s.x[2] + k[0] * t38;
-        let t40 = t24 * (t22 * (t11 * t29) - s.x[2] * t27);
-        let t41 = s.x[2] + k[0] * t40;
-        let t42 = t34 * (t32 * t35 + t6 * t37);
-        let t43 = s.x[1] + (k[11] + k[13] * t42);
-        let t44 = t31 * t39 - t41 * t43;
-        let t45 = s.x[0] + (k[14] + k[15] * t42);
-        let t46 = s.x[0] + (k[14] + k[15] * t30);
-        let t47 = t41 * t45 - t46 * t39;
-        let t48 = t46 * t43 - t31 * t45;
-        let t49 = t10 * t44 + s.x[1] * t47 + t13 * t48;
-        let t50 = T::from_f64(1.0) / t49;
-        let t51 = s.xdd[0] * k[16] - h_ext[0];
-        let t52 = s.xdd[1] * k[16] - h_ext[1];
-        let t53 = k[17] + s.xdd[2] * k[16] - h_ext[2];
-        let t54 = k[10] - s.x[0] * k[15];
-        let t55 = s.x[1] * k[13];
-        let t56 = t54 + t55;
-        let t57 = t56 * t40 + k[0] * (s.x[2] * t30);
-        let t58 = (s.xd[0] * t46 + s.xd[1] * t31 + s.xd[2] * t41) / t57;
-        let t59 = s.xd[1] * k[13];
-        let t60 = s.xd[0] * k[15];
-        let t61 = t30 * t58;
-        let t62 = t40 * t58;
-        let t63 = (t58
-            * ((t59 - t60) * t40 - t56 * t61 + k[0] * (s.xd[2] * t30 + s.x[2] * t62))
-            - (s.xdd[0] * t46 + s.xd[0] * (s.xd[0] + k[15] * t62)
-                + (s.xdd[1] * t31 + s.xd[1] * (s.xd[1] - k[13] * t62))
-                + (s.xdd[2] * t41 + s.xd[2] * (s.xd[2] - k[0] * t61)))) / t57;
-        let t64 = t54 - t55;
-        let t65 = t64 * t38 + k[0] * (s.x[2] * t42);
-        let t66 = (s.xd[0] * t45 + s.xd[1] * t43 + s.xd[2] * t39) / t65;
-        let t67 = t42 * t66;
-        let t68 = t38 * t66;
-        let t69 = (t66
-            * ((-t60 - t59) * t38 - t64 * t67 + k[0] * (s.xd[2] * t42 + s.x[2] * t68))
-            - (s.xdd[0] * t45 + s.xd[0] * (s.xd[0] + k[15] * t68)
-                + (s.xdd[1] * t43 + s.xd[1] * (s.xd[1] + k[13] * t68))
-                + (s.xdd[2] * t39 + s.xd[2] * (s.xd[2] - k[0] * t67)))) / t65;
-        let out_tau1 = k[7] * t19 - k[8] * t9
-            - t15 * (t50 * (t44 * t51 + t47 * t52 + t48 * t53))
+        let t40 = t11 * t28;
+        let t41 = t23 * (t21 * t40 - s.x[2] * t26);
+        let t42 = s.x[2] + k[0] * t41;
+        let t43 = t33 * (t31 * t34 + t6 * t36);
+        let t44 = s.x[1] + (k[11] + k[13] * t43);
+        let t45 = t30 * t39 - t42 * t44;
+        let t46 = s.x[0] + (k[14] + k[15] * t43);
+        let t47 = s.x[0] + (k[14] + k[15] * t29);
+        let t48 = t42 * t46 - t47 * t39;
+        let t49 = t47 * t44 - t30 * t46;
+        let t50 = t10 * t45 + s.x[1] * t48 + t14 * t49;
+        let t51 = T::from_f64(1.0) / t50;
+        let t52 = s.xdd[0] * k[16] - h_ext[0];
+        let t53 = s.xdd[1] * k[16] - h_ext[1];
+        let t54 = k[17] + s.xdd[2] * k[16] - h_ext[2];
+        let t55 = k[0] * t40;
+        let t56 = (s.xd[0] * t47 + s.xd[1] * t30 + s.xd[2] * t42) / t55;
+        let t57 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t58 = s.xd[0] * T::from_f64(0.5);
+        let t59 = (k[0] * t56
+            * (T::from_f64(2.0) * (t41 * (t57 - t58) + s.xd[2] * t29) - t26 * t56)
+            - (t17 + (s.xdd[0] * t47 + s.xdd[1] * t30 + s.xdd[2] * t42))) / t55;
+        let t60 = k[0] * t37;
+        let t61 = (s.xd[0] * t46 + s.xd[1] * t44 + s.xd[2] * t39) / t60;
+        let t62 = (k[0] * t61
+            * (T::from_f64(2.0) * (s.xd[2] * t43 - t38 * (t58 + t57)) - t34 * t61)
+            - (t17 + (s.xdd[0] * t46 + s.xdd[1] * t44 + s.xdd[2] * t39))) / t60;
+        let out_tau1 = k[7] * t18 - k[8] * t9
+            - t15 * (t51 * (t45 * t52 + t48 * t53 + t49 * t54))
             - (k[1] * t16 + k[4] * t16.sign());
-        let out_tau2 = k[7] * t63 - k[8] * t30
-            - t57
-                * (t50
-                    * ((t13 * t43 - s.x[1] * t39) * t51 + (t10 * t39 - t13 * t45) * t52
-                        + (s.x[1] * t45 - t10 * t43) * t53))
-            - (k[2] * t58 + k[5] * t58.sign());
-        let out_tau3 = k[7] * t69 - k[8] * t42
-            - t65
-                * (t50
-                    * ((s.x[1] * t41 - t13 * t31) * t51 + (t13 * t46 - t10 * t41) * t52
-                        + (t10 * t31 - s.x[1] * t46) * t53))
-            - (k[3] * t66 + k[6] * t66.sign());
+        let out_tau2 = k[7] * t59 - k[8] * t29
+            - t55
+                * (t51
+                    * ((t14 * t44 - s.x[1] * t39) * t52 + (t10 * t39 - t14 * t46) * t53
+                        + (s.x[1] * t46 - t10 * t44) * t54))
+            - (k[2] * t56 + k[5] * t56.sign());
+        let out_tau3 = k[7] * t62 - k[8] * t43
+            - t60
+                * (t51
+                    * ((s.x[1] * t42 - t14 * t30) * t52 + (t14 * t47 - t10 * t42) * t53
+                        + (t10 * t30 - s.x[1] * t47) * t54))
+            - (k[3] * t61 + k[6] * t61.sign());
         let out_disc1 = t7;
-        let out_disc2 = t28;
-        let out_disc3 = t36;
+        let out_disc2 = t27;
+        let out_disc3 = t35;
         let out_pivot1 = t15;
-        let out_pivot2 = t57;
-        let out_pivot3 = t65;
-        let out_det_phi_x = t49;
+        let out_pivot2 = t55;
+        let out_pivot3 = t60;
+        let out_det_phi_x = t50;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -1548,98 +1453,85 @@ impl<T: Real> Simplified<T> {
         let t9 = t4 * (t1 * t5 + t6 * t8);
         let t10 = s.x[0] + (k[9] - k[0] * t9);
         let t11 = s.x[2] / t6;
-        let t12 = t4 * (t1 * (t11 * t8) - s.x[2] * t5);
-        let t13 = s.x[2] + k[0] * t12;
-        let t14 = k[10] + s.x[0] * k[0];
-        let t15 = t14 * t12 + k[0] * (s.x[2] * t9);
-        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t13) / t15;
-        let t17 = t9 * t16;
-        let t18 = t12 * t16;
-        let t19 = (t16
-            * (s.xd[0] * k[0] * t12 - t14 * t17 + k[0] * (s.xd[2] * t9 + s.x[2] * t18))
-            - (s.xd[1] * s.xd[1] + s.x[1] * s.xdd[1]
-                + (s.xdd[0] * t10 + s.xd[0] * (s.xd[0] - k[0] * t18))
-                + (s.xdd[2] * t13 + s.xd[2] * (s.xd[2] - k[0] * t17)))) / t15;
-        let t20 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t21 = s.x[0] * T::from_f64(0.5);
-        let t22 = t20 - t21 - k[20];
-        let t23 = t0 + t22 * t22;
-        let t24 = T::from_f64(1.0) / t23;
-        let t25 = s.x[0] * (s.x[0] - k[9]);
-        let t26 = t0 + k[25];
-        let t27 = (t25 + (s.x[1] * (s.x[1] + k[24]) + t26)) * k[23];
-        let t28 = t23 - t27 * t27;
-        let t29 = t28.sqrt();
-        let t30 = t24 * (t22 * t27 + t6 * t29);
-        let t31 = s.x[1] + (k[12] - k[13] * t30);
-        let t32 = k[9] - t21 - t20;
-        let t33 = t0 + t32 * t32;
-        let t34 = T::from_f64(1.0) / t33;
-        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[24]))) * k[23];
-        let t36 = t33 - t35 * t35;
-        let t37 = t36.sqrt();
-        let t38 = t34 * (t32 * (t11 * t37) - s.x[2] * t35);
+        let t12 = t11 * t8;
+        let t13 = t4 * (t1 * t12 - s.x[2] * t5);
+        let t14 = s.x[2] + k[0] * t13;
+        let t15 = k[0] * t12;
+        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t14) / t15;
+        let t17 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t18 = (k[0] * t16
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t9) - t5 * t16)
+            - (t17 + (s.x[1] * s.xdd[1] + s.xdd[0] * t10 + s.xdd[2] * t14))) / t15;
+        let t19 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t20 = s.x[0] * T::from_f64(0.5);
+        let t21 = t19 - t20 - k[20];
+        let t22 = t0 + t21 * t21;
+        let t23 = T::from_f64(1.0) / t22;
+        let t24 = s.x[0] * (s.x[0] - k[9]);
+        let t25 = t0 + k[25];
+        let t26 = (t24 + (s.x[1] * (s.x[1] + k[24]) + t25)) * k[23];
+        let t27 = t22 - t26 * t26;
+        let t28 = t27.sqrt();
+        let t29 = t23 * (t21 * t26 + t6 * t28);
+        let t30 = s.x[1] + (k[12] - k[13] * t29);
+        let t31 = k[9] - t20 - t19;
+        let t32 = t0 + t31 * t31;
+        let t33 = T::from_f64(1.0) / t32;
+        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[24]))) * k[23];
+        let t35 = t32 - t34 * t34;
+        let t36 = t35.sqrt();
+        let t37 = t11 * t36;
+        let t38 = t33 * (t31 * t37 - s.x[2] * t34);
         let t39 = s.x[2] + k[0] * t38;
-        let t40 = t24 * (t22 * (t11 * t29) - s.x[2] * t27);
-        let t41 = s.x[2] + k[0] * t40;
-        let t42 = t34 * (t32 * t35 + t6 * t37);
-        let t43 = s.x[1] + (k[11] + k[13] * t42);
-        let t44 = t31 * t39 - t41 * t43;
-        let t45 = s.x[0] + (k[14] + k[15] * t42);
-        let t46 = s.x[0] + (k[14] + k[15] * t30);
-        let t47 = t41 * t45 - t46 * t39;
-        let t48 = t46 * t43 - t31 * t45;
-        let t49 = t10 * t44 + s.x[1] * t47 + t13 * t48;
-        let t50 = T::from_f64(1.0) / t49;
-        let t51 = s.xdd[0] * k[16] - h_ext[0];
-        let t52 = s.xdd[1] * k[16] - h_ext[1];
-        let t53 = k[17] + s.xdd[2] * k[16] - h_ext[2];
-        let t54 = k[10] - s.x[0] * k[15];
-        let t55 = s.x[1] * k[13];
-        let t56 = t54 + t55;
-        let t57 = t56 * t40 + k[0] * (s.x[2] * t30);
-        let t58 = (s.xd[0] * t46 + s.xd[1] * t31 + s.xd[2] * t41) / t57;
-        let t59 = s.xd[1] * k[13];
-        let t60 = s.xd[0] * k[15];
-        let t61 = t30 * t58;
-        let t62 = t40 * t58;
-        let t63 = (t58
-            * ((t59 - t60) * t40 - t56 * t61 + k[0] * (s.xd[2] * t30 + s.x[2] * t62))
-            - (s.xdd[0] * t46 + s.xd[0] * (s.xd[0] + k[15] * t62)
-                + (s.xdd[1] * t31 + s.xd[1] * (s.xd[1] - k[13] * t62))
-                + (s.xdd[2] * t41 + s.xd[2] * (s.xd[2] - k[0] * t61)))) / t57;
-        let t64 = t54 - t55;
-        let t65 = t64 * t38 + k[0] * (s.x[2] * t42);
-        let t66 = (s.xd[0] * t45 + s.xd[1] * t43 + s.xd[2] * t39) / t65;
-        let t67 = t42 * t66;
-        let t68 = t38 * t66;
-        let t69 = (t66
-            * ((-t60 - t59) * t38 - t64 * t67 + k[0] * (s.xd[2] * t42 + s.x[2] * t68))
-            - (s.xdd[0] * t45 + s.xd[0] * (s.xd[0] + k[15] * t68)
-                + (s.xdd[1] * t43 + s.xd[1] * (s.xd[1] + k[13] * t68))
-                + (s.xdd[2] * t39 + s.xd[2] * (s.xd[2] - k[0] * t67)))) / t65;
-        let out_tau1 = k[7] * t19 - k[8] * t9
-            - t15 * (t50 * (t44 * t51 + t47 * t52 + t48 * t53))
+        let t40 = t11 * t28;
+        let t41 = t23 * (t21 * t40 - s.x[2] * t26);
+        let t42 = s.x[2] + k[0] * t41;
+        let t43 = t33 * (t31 * t34 + t6 * t36);
+        let t44 = s.x[1] + (k[11] + k[13] * t43);
+        let t45 = t30 * t39 - t42 * t44;
+        let t46 = s.x[0] + (k[14] + k[15] * t43);
+        let t47 = s.x[0] + (k[14] + k[15] * t29);
+        let t48 = t42 * t46 - t47 * t39;
+        let t49 = t47 * t44 - t30 * t46;
+        let t50 = t10 * t45 + s.x[1] * t48 + t14 * t49;
+        let t51 = T::from_f64(1.0) / t50;
+        let t52 = s.xdd[0] * k[16] - h_ext[0];
+        let t53 = s.xdd[1] * k[16] - h_ext[1];
+        let t54 = k[17] + s.xdd[2] * k[16] - h_ext[2];
+        let t55 = k[0] * t40;
+        let t56 = (s.xd[0] * t47 + s.xd[1] * t30 + s.xd[2] * t42) / t55;
+        let t57 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t58 = s.xd[0] * T::from_f64(0.5);
+        let t59 = (k[0] * t56
+            * (T::from_f64(2.0) * (t41 * (t57 - t58) + s.xd[2] * t29) - t26 * t56)
+            - (t17 + (s.xdd[0] * t47 + s.xdd[1] * t30 + s.xdd[2] * t42))) / t55;
+        let t60 = k[0] * t37;
+        let t61 = (s.xd[0] * t46 + s.xd[1] * t44 + s.xd[2] * t39) / t60;
+        let t62 = (k[0] * t61
+            * (T::from_f64(2.0) * (s.xd[2] * t43 - t38 * (t58 + t57)) - t34 * t61)
+            - (t17 + (s.xdd[0] * t46 + s.xdd[1] * t44 + s.xdd[2] * t39))) / t60;
+        let out_tau1 = k[7] * t18 - k[8] * t9
+            - t15 * (t51 * (t45 * t52 + t48 * t53 + t49 * t54))
             - (k[1] * t16 + k[4] * t16.sign());
-        let out_tau2 = k[7] * t63 - k[8] * t30
-            - t57
-                * (t50
-                    * ((t13 * t43 - s.x[1] * t39) * t51 + (t10 * t39 - t13 * t45) * t52
-                        + (s.x[1] * t45 - t10 * t43) * t53))
-            - (k[2] * t58 + k[5] * t58.sign());
-        let out_tau3 = k[7] * t69 - k[8] * t42
-            - t65
-                * (t50
-                    * ((s.x[1] * t41 - t13 * t31) * t51 + (t13 * t46 - t10 * t41) * t52
-                        + (t10 * t31 - s.x[1] * t46) * t53))
-            - (k[3] * t66 + k[6] * t66.sign());
+        let out_tau2 = k[7] * t59 - k[8] * t29
+            - t55
+                * (t51
+                    * ((t14 * t44 - s.x[1] * t39) * t52 + (t10 * t39 - t14 * t46) * t53
+                        + (s.x[1] * t46 - t10 * t44) * t54))
+            - (k[2] * t56 + k[5] * t56.sign());
+        let out_tau3 = k[7] * t62 - k[8] * t43
+            - t60
+                * (t51
+                    * ((s.x[1] * t42 - t14 * t30) * t52 + (t14 * t47 - t10 * t42) * t53
+                        + (t10 * t30 - s.x[1] * t47) * t54))
+            - (k[3] * t61 + k[6] * t61.sign());
         let out_disc1 = t7;
-        let out_disc2 = t28;
-        let out_disc3 = t36;
+        let out_disc2 = t27;
+        let out_disc3 = t35;
         let out_pivot1 = t15;
-        let out_pivot2 = t57;
-        let out_pivot3 = t65;
-        let out_det_phi_x = t49;
+        let out_pivot2 = t55;
+        let out_pivot3 = t60;
+        let out_det_phi_x = t50;
         if !(out_disc1 >= self.tol[3]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -1723,9 +1615,9 @@ impl<T: Real> Simplified<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             JointState {
-                th: [t12.atan2(t9), t40.atan2(t30), t38.atan2(t42)],
-                thd: [-t16, -t58, -t66],
-                thdd: [t19, t63, t69],
+                th: [t13.atan2(t9), t41.atan2(t29), t38.atan2(t43)],
+                thd: [-t16, -t56, -t61],
+                thdd: [t18, t59, t62],
             },
         ))
     }
@@ -1746,146 +1638,132 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = k[20] + k[0] * t1;
-        let t3 = th[1].sin();
-        let t4 = th[1].cos();
-        let t5 = k[20] + k[0] * t4;
-        let t6 = T::from_f64(0.8660254037844386) * t5;
-        let t7 = k[0] * t0;
-        let t8 = th[2].sin();
-        let t9 = th[2].cos();
-        let t10 = t7 - k[0] * t8;
-        let t11 = k[20] + k[0] * t9;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = t7 - k[0] * t3;
-        let t14 = t6 * t10 + t12 * t13;
-        let t15 = -(T::from_f64(0.5) * t11) - t2;
-        let t16 = -(T::from_f64(0.5) * t5) - t2;
-        let t17 = t13 * t15 - t16 * t10;
-        let t18 = -(t12 * t16) - t6 * t15;
+        let t2 = th[1].sin();
+        let t3 = th[1].cos();
+        let t4 = k[20] + k[0] * t3;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = th[2].sin();
+        let t8 = th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[20] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[20] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
-        let t20 = t14 * t14 + t17 * t17 + t19;
+        let t20 = t13 * t13 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
-        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
-        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
         let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
         let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
         let t27 = t16 * t25 + t15 * t26;
-        let t28 = k[18] * (t20 * t20);
-        let t29 = t6 * t25 - t12 * t26;
-        let t30 = t13 * t25 + t10 * t26;
-        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
-        let t32 = t28 - t31;
-        let t33 = (t20 * t32).sqrt() * t18.sign();
-        let t34 = t21 * t33;
-        let t35 = t21 * (t27 - t14 * t34);
-        let t36 = t2 + t35;
-        let t37 = k[10] + k[0] * t36;
-        let t38 = t21 * (t30 - t18 * t34);
-        let t39 = t38 - t7;
-        let t40 = t0 * t37 + k[0] * (t1 * t39);
-        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
-        let t42 = t21 * (t29 - t17 * t34);
-        let t43 = t42 - t6;
-        let t44 = t38 - t10;
-        let t45 = t38 - t13;
-        let t46 = t12 + t42;
-        let t47 = t43 * t44 - t45 * t46;
-        let t48 = t35 - t15;
-        let t49 = t35 - t16;
-        let t50 = t45 * t48 - t49 * t44;
-        let t51 = thd[0] * t40;
-        let t52 = t35 * t44 - t38 * t48;
-        let t53 = k[10] - k[15] * t36;
-        let t54 = k[13] * t42;
-        let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t39);
-        let t57 = thd[1] * t56;
-        let t58 = t38 * t49 - t35 * t45;
-        let t59 = t53 - t54;
-        let t60 = t8 * t59 + k[0] * (t9 * t39);
-        let t61 = thd[2] * t60;
-        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t38 * t46 - t42 * t44;
-        let t64 = t42 * t45 - t38 * t43;
-        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
-        let t66 = thd[0] * t0;
-        let t67 = t49 * t46 - t43 * t48;
-        let t68 = t42 * t48 - t35 * t46;
-        let t69 = t35 * t43 - t42 * t49;
-        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
-        let t71 = thd[0] * t1;
-        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70);
-        let t73 = thd[0]
-            * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39));
-        let t74 = t72 + t73;
-        let t75 = thd[1] * t3;
-        let t76 = thd[1] * t4;
-        let t77 = t65 * (t65 - t75 * k[15]) + t62 * (t75 * k[13] + t62)
-            + t70 * (t76 * k[0] + t70);
-        let t78 = k[13] * t62;
-        let t79 = k[15] * t65;
-        let t80 = thd[1]
-            * (t76 * t55 + t3 * (t78 - t79) + k[0] * (t4 * t70 - t75 * t39));
-        let t81 = t77 + t80;
-        let t82 = thd[2] * t8;
-        let t83 = thd[2] * t9;
-        let t84 = t65 * (t65 - t82 * k[15]) + t62 * (t62 - t82 * k[13])
-            + t70 * (t83 * k[0] + t70);
-        let t85 = thd[2]
-            * (t83 * t59 + t8 * (-t79 - t78) + k[0] * (t9 * t70 - t82 * t39));
-        let t86 = t84 + t85;
-        let t87 = k[16] * (t41 * (-(t47 * t74) - t63 * t81 - t64 * t86));
-        let t88 = k[16] * (t41 * (-(t50 * t74) - t52 * t81 - t58 * t86));
-        let t89 = k[17] + k[16] * (t41 * (-(t67 * t74) - t68 * t81 - t69 * t86));
-        let t90 = tau[0]
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
+        let t31 = (t20 * t30).sqrt() * t18.sign();
+        let t32 = t21 * t31;
+        let t33 = t21 * (t27 - t13 * t32);
+        let t34 = t21 * (t29 - t18 * t32);
+        let t35 = k[0] * (t0 * t33 + t1 * t34);
+        let t36 = t31 * (T::from_f64(1.0) / t30);
+        let t37 = t21 * (t28 - t17 * t32);
+        let t38 = t37 - t5;
+        let t39 = t34 - t9;
+        let t40 = t34 - t12;
+        let t41 = t11 + t37;
+        let t42 = t38 * t39 - t40 * t41;
+        let t43 = t33 - t15;
+        let t44 = t33 - t16;
+        let t45 = t40 * t43 - t44 * t39;
+        let t46 = thd[0] * t35;
+        let t47 = t33 * t39 - t34 * t43;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
+        let t49 = k[0] * (t2 * t48 + t3 * t40);
+        let t50 = thd[1] * t49;
+        let t51 = t34 * t44 - t33 * t40;
+        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
+        let t53 = k[0] * (t7 * t52 + t8 * t39);
+        let t54 = thd[2] * t53;
+        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t34 * t41 - t37 * t39;
+        let t57 = t37 * t40 - t34 * t38;
+        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
+        let t59 = t44 * t41 - t38 * t43;
+        let t60 = t37 * t43 - t33 * t41;
+        let t61 = t33 * t38 - t37 * t44;
+        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
+        let t64 = t63
+            + thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
+                    + thd[0] * (k[0] + t1 * t33 - t0 * t34));
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t58;
+        let t67 = t63
+            + thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + thd[1] * (k[0] + t3 * t48 - t2 * t40));
+        let t68 = t63
+            + thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + thd[2] * (k[0] + t8 * t52 - t7 * t39));
+        let t69 = k[16] * (t36 * (t42 * t64 + t56 * t67 + t57 * t68));
+        let t70 = k[16] * (t36 * (t45 * t64 + t47 * t67 + t51 * t68));
+        let t71 = k[17] + k[16] * (t36 * (t59 * t64 + t60 * t67 + t61 * t68));
+        let t72 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (-(t1 * k[8]) - t40 * (t41 * (t47 * t87 + t50 * t88 + t67 * t89))));
-        let t91 = t41 * t40;
-        let t92 = t41 * (k[16] * (t67 * t91));
-        let t93 = t41 * (k[16] * (t50 * t91));
-        let t94 = t41 * (k[16] * (t47 * t91));
-        let t95 = k[7] + t40 * (t67 * t92 + t50 * t93 + t47 * t94);
-        let t96 = T::from_f64(1.0) / t95;
-        let t97 = t56 * (t68 * t92 + t52 * t93 + t63 * t94);
-        let t98 = t97 * t96;
-        let t99 = t41 * t56;
-        let t100 = t41 * (k[16] * (t68 * t99));
-        let t101 = t41 * (k[16] * (t52 * t99));
-        let t102 = t41 * (k[16] * (t63 * t99));
-        let t103 = k[7] + t56 * (t68 * t100 + t52 * t101 + t63 * t102) - t97 * t98;
-        let t104 = T::from_f64(1.0) / t103;
-        let t105 = tau[1]
+                + (t35 * (t36 * (t42 * t69 + t45 * t70 + t59 * t71)) - t1 * k[8]));
+        let t73 = t36 * t35;
+        let t74 = t36 * (k[16] * (t59 * t73));
+        let t75 = t36 * (k[16] * (t45 * t73));
+        let t76 = t36 * (k[16] * (t42 * t73));
+        let t77 = k[7] + t35 * (t59 * t74 + t45 * t75 + t42 * t76);
+        let t78 = T::from_f64(1.0) / t77;
+        let t79 = t49 * (t60 * t74 + t47 * t75 + t56 * t76);
+        let t80 = t79 * t78;
+        let t81 = t36 * t49;
+        let t82 = t36 * (k[16] * (t60 * t81));
+        let t83 = t36 * (k[16] * (t47 * t81));
+        let t84 = t36 * (k[16] * (t56 * t81));
+        let t85 = k[7] + t49 * (t60 * t82 + t47 * t83 + t56 * t84) - t79 * t80;
+        let t86 = T::from_f64(1.0) / t85;
+        let t87 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (-(t4 * k[8]) - t56 * (t41 * (t63 * t87 + t52 * t88 + t68 * t89))))
-            - t90 * t98;
-        let t106 = t60 * (t69 * t92 + t58 * t93 + t64 * t94);
-        let t107 = t106 * t96;
-        let t108 = t60 * (t69 * t100 + t58 * t101 + t64 * t102) - t97 * t107;
-        let t109 = t104 * t108;
-        let t110 = t41 * t60;
-        let t111 = k[7]
-            + t60
-                * (t69 * (t41 * (k[16] * (t69 * t110)))
-                    + t58 * (t41 * (k[16] * (t58 * t110)))
-                    + t64 * (t41 * (k[16] * (t64 * t110)))) - t106 * t107 - t108 * t109;
-        let t112 = T::from_f64(1.0) / t111
+                + (t49 * (t36 * (t56 * t69 + t47 * t70 + t60 * t71)) - t3 * k[8]))
+            - t72 * t80;
+        let t88 = t53 * (t61 * t74 + t51 * t75 + t57 * t76);
+        let t89 = t88 * t78;
+        let t90 = t53 * (t61 * t82 + t51 * t83 + t57 * t84) - t79 * t89;
+        let t91 = t86 * t90;
+        let t92 = t36 * t53;
+        let t93 = k[7]
+            + t53
+                * (t61 * (t36 * (k[16] * (t61 * t92)))
+                    + t51 * (t36 * (k[16] * (t51 * t92)))
+                    + t57 * (t36 * (k[16] * (t57 * t92)))) - t88 * t89 - t90 * t91;
+        let t94 = T::from_f64(1.0) / t93
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (-(t9 * k[8]) - t60 * (t41 * (t64 * t87 + t58 * t88 + t69 * t89))))
-                - t90 * t107 - t109 * t105);
-        let t113 = t104 * t105 - t109 * t112;
-        let t114 = t90 * t96 - t98 * t113 - t107 * t112;
-        let out_acc1 = t114;
-        let out_acc2 = t113;
-        let out_acc3 = t112;
+                    + (t53 * (t36 * (t57 * t69 + t51 * t70 + t61 * t71)) - t8 * k[8]))
+                - t72 * t89 - t91 * t87);
+        let t95 = t86 * t87 - t91 * t94;
+        let t96 = t72 * t78 - t80 * t95 - t89 * t94;
+        let out_acc1 = t96;
+        let out_acc2 = t95;
+        let out_acc3 = t94;
         let out_gram_z = t19 * t20;
-        let out_height = t32;
-        let out_det_phi_x = -t34;
-        let out_pd1 = t95;
-        let out_pd2 = t103;
-        let out_pd3 = t111;
+        let out_height = t30;
+        let out_det_phi_x = -t32;
+        let out_pd1 = t77;
+        let out_pd2 = t85;
+        let out_pd3 = t93;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -1980,146 +1858,132 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = k[20] + k[0] * t1;
-        let t3 = th[1].sin();
-        let t4 = th[1].cos();
-        let t5 = k[20] + k[0] * t4;
-        let t6 = T::from_f64(0.8660254037844386) * t5;
-        let t7 = k[0] * t0;
-        let t8 = th[2].sin();
-        let t9 = th[2].cos();
-        let t10 = t7 - k[0] * t8;
-        let t11 = k[20] + k[0] * t9;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = t7 - k[0] * t3;
-        let t14 = t6 * t10 + t12 * t13;
-        let t15 = -(T::from_f64(0.5) * t11) - t2;
-        let t16 = -(T::from_f64(0.5) * t5) - t2;
-        let t17 = t13 * t15 - t16 * t10;
-        let t18 = -(t12 * t16) - t6 * t15;
+        let t2 = th[1].sin();
+        let t3 = th[1].cos();
+        let t4 = k[20] + k[0] * t3;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = th[2].sin();
+        let t8 = th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[20] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[20] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
-        let t20 = t14 * t14 + t17 * t17 + t19;
+        let t20 = t13 * t13 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
-        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
-        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
         let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
         let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
         let t27 = t16 * t25 + t15 * t26;
-        let t28 = k[18] * (t20 * t20);
-        let t29 = t6 * t25 - t12 * t26;
-        let t30 = t13 * t25 + t10 * t26;
-        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
-        let t32 = t28 - t31;
-        let t33 = (t20 * t32).sqrt() * t18.sign();
-        let t34 = t21 * t33;
-        let t35 = t21 * (t27 - t14 * t34);
-        let t36 = t2 + t35;
-        let t37 = k[10] + k[0] * t36;
-        let t38 = t21 * (t30 - t18 * t34);
-        let t39 = t38 - t7;
-        let t40 = t0 * t37 + k[0] * (t1 * t39);
-        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
-        let t42 = t21 * (t29 - t17 * t34);
-        let t43 = t42 - t6;
-        let t44 = t38 - t10;
-        let t45 = t38 - t13;
-        let t46 = t12 + t42;
-        let t47 = t43 * t44 - t45 * t46;
-        let t48 = t35 - t15;
-        let t49 = t35 - t16;
-        let t50 = t45 * t48 - t49 * t44;
-        let t51 = thd[0] * t40;
-        let t52 = t35 * t44 - t38 * t48;
-        let t53 = k[10] - k[15] * t36;
-        let t54 = k[13] * t42;
-        let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t39);
-        let t57 = thd[1] * t56;
-        let t58 = t38 * t49 - t35 * t45;
-        let t59 = t53 - t54;
-        let t60 = t8 * t59 + k[0] * (t9 * t39);
-        let t61 = thd[2] * t60;
-        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t38 * t46 - t42 * t44;
-        let t64 = t42 * t45 - t38 * t43;
-        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
-        let t66 = thd[0] * t0;
-        let t67 = t49 * t46 - t43 * t48;
-        let t68 = t42 * t48 - t35 * t46;
-        let t69 = t35 * t43 - t42 * t49;
-        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
-        let t71 = thd[0] * t1;
-        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70);
-        let t73 = thd[0]
-            * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39));
-        let t74 = t72 + t73;
-        let t75 = thd[1] * t3;
-        let t76 = thd[1] * t4;
-        let t77 = t65 * (t65 - t75 * k[15]) + t62 * (t75 * k[13] + t62)
-            + t70 * (t76 * k[0] + t70);
-        let t78 = k[13] * t62;
-        let t79 = k[15] * t65;
-        let t80 = thd[1]
-            * (t76 * t55 + t3 * (t78 - t79) + k[0] * (t4 * t70 - t75 * t39));
-        let t81 = t77 + t80;
-        let t82 = thd[2] * t8;
-        let t83 = thd[2] * t9;
-        let t84 = t65 * (t65 - t82 * k[15]) + t62 * (t62 - t82 * k[13])
-            + t70 * (t83 * k[0] + t70);
-        let t85 = thd[2]
-            * (t83 * t59 + t8 * (-t79 - t78) + k[0] * (t9 * t70 - t82 * t39));
-        let t86 = t84 + t85;
-        let t87 = k[16] * (t41 * (-(t47 * t74) - t63 * t81 - t64 * t86));
-        let t88 = k[16] * (t41 * (-(t50 * t74) - t52 * t81 - t58 * t86));
-        let t89 = k[17] + k[16] * (t41 * (-(t67 * t74) - t68 * t81 - t69 * t86));
-        let t90 = tau[0]
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
+        let t31 = (t20 * t30).sqrt() * t18.sign();
+        let t32 = t21 * t31;
+        let t33 = t21 * (t27 - t13 * t32);
+        let t34 = t21 * (t29 - t18 * t32);
+        let t35 = k[0] * (t0 * t33 + t1 * t34);
+        let t36 = t31 * (T::from_f64(1.0) / t30);
+        let t37 = t21 * (t28 - t17 * t32);
+        let t38 = t37 - t5;
+        let t39 = t34 - t9;
+        let t40 = t34 - t12;
+        let t41 = t11 + t37;
+        let t42 = t38 * t39 - t40 * t41;
+        let t43 = t33 - t15;
+        let t44 = t33 - t16;
+        let t45 = t40 * t43 - t44 * t39;
+        let t46 = thd[0] * t35;
+        let t47 = t33 * t39 - t34 * t43;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
+        let t49 = k[0] * (t2 * t48 + t3 * t40);
+        let t50 = thd[1] * t49;
+        let t51 = t34 * t44 - t33 * t40;
+        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
+        let t53 = k[0] * (t7 * t52 + t8 * t39);
+        let t54 = thd[2] * t53;
+        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t34 * t41 - t37 * t39;
+        let t57 = t37 * t40 - t34 * t38;
+        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
+        let t59 = t44 * t41 - t38 * t43;
+        let t60 = t37 * t43 - t33 * t41;
+        let t61 = t33 * t38 - t37 * t44;
+        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
+        let t64 = t63
+            + thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
+                    + thd[0] * (k[0] + t1 * t33 - t0 * t34));
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t58;
+        let t67 = t63
+            + thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + thd[1] * (k[0] + t3 * t48 - t2 * t40));
+        let t68 = t63
+            + thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + thd[2] * (k[0] + t8 * t52 - t7 * t39));
+        let t69 = k[16] * (t36 * (t42 * t64 + t56 * t67 + t57 * t68));
+        let t70 = k[16] * (t36 * (t45 * t64 + t47 * t67 + t51 * t68));
+        let t71 = k[17] + k[16] * (t36 * (t59 * t64 + t60 * t67 + t61 * t68));
+        let t72 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (-(t1 * k[8]) - t40 * (t41 * (t47 * t87 + t50 * t88 + t67 * t89))));
-        let t91 = t41 * t40;
-        let t92 = t41 * (k[16] * (t67 * t91));
-        let t93 = t41 * (k[16] * (t50 * t91));
-        let t94 = t41 * (k[16] * (t47 * t91));
-        let t95 = k[7] + t40 * (t67 * t92 + t50 * t93 + t47 * t94);
-        let t96 = T::from_f64(1.0) / t95;
-        let t97 = t56 * (t68 * t92 + t52 * t93 + t63 * t94);
-        let t98 = t97 * t96;
-        let t99 = t41 * t56;
-        let t100 = t41 * (k[16] * (t68 * t99));
-        let t101 = t41 * (k[16] * (t52 * t99));
-        let t102 = t41 * (k[16] * (t63 * t99));
-        let t103 = k[7] + t56 * (t68 * t100 + t52 * t101 + t63 * t102) - t97 * t98;
-        let t104 = T::from_f64(1.0) / t103;
-        let t105 = tau[1]
+                + (t35 * (t36 * (t42 * t69 + t45 * t70 + t59 * t71)) - t1 * k[8]));
+        let t73 = t36 * t35;
+        let t74 = t36 * (k[16] * (t59 * t73));
+        let t75 = t36 * (k[16] * (t45 * t73));
+        let t76 = t36 * (k[16] * (t42 * t73));
+        let t77 = k[7] + t35 * (t59 * t74 + t45 * t75 + t42 * t76);
+        let t78 = T::from_f64(1.0) / t77;
+        let t79 = t49 * (t60 * t74 + t47 * t75 + t56 * t76);
+        let t80 = t79 * t78;
+        let t81 = t36 * t49;
+        let t82 = t36 * (k[16] * (t60 * t81));
+        let t83 = t36 * (k[16] * (t47 * t81));
+        let t84 = t36 * (k[16] * (t56 * t81));
+        let t85 = k[7] + t49 * (t60 * t82 + t47 * t83 + t56 * t84) - t79 * t80;
+        let t86 = T::from_f64(1.0) / t85;
+        let t87 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (-(t4 * k[8]) - t56 * (t41 * (t63 * t87 + t52 * t88 + t68 * t89))))
-            - t90 * t98;
-        let t106 = t60 * (t69 * t92 + t58 * t93 + t64 * t94);
-        let t107 = t106 * t96;
-        let t108 = t60 * (t69 * t100 + t58 * t101 + t64 * t102) - t97 * t107;
-        let t109 = t104 * t108;
-        let t110 = t41 * t60;
-        let t111 = k[7]
-            + t60
-                * (t69 * (t41 * (k[16] * (t69 * t110)))
-                    + t58 * (t41 * (k[16] * (t58 * t110)))
-                    + t64 * (t41 * (k[16] * (t64 * t110)))) - t106 * t107 - t108 * t109;
-        let t112 = T::from_f64(1.0) / t111
+                + (t49 * (t36 * (t56 * t69 + t47 * t70 + t60 * t71)) - t3 * k[8]))
+            - t72 * t80;
+        let t88 = t53 * (t61 * t74 + t51 * t75 + t57 * t76);
+        let t89 = t88 * t78;
+        let t90 = t53 * (t61 * t82 + t51 * t83 + t57 * t84) - t79 * t89;
+        let t91 = t86 * t90;
+        let t92 = t36 * t53;
+        let t93 = k[7]
+            + t53
+                * (t61 * (t36 * (k[16] * (t61 * t92)))
+                    + t51 * (t36 * (k[16] * (t51 * t92)))
+                    + t57 * (t36 * (k[16] * (t57 * t92)))) - t88 * t89 - t90 * t91;
+        let t94 = T::from_f64(1.0) / t93
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (-(t9 * k[8]) - t60 * (t41 * (t64 * t87 + t58 * t88 + t69 * t89))))
-                - t90 * t107 - t109 * t105);
-        let t113 = t104 * t105 - t109 * t112;
-        let t114 = t90 * t96 - t98 * t113 - t107 * t112;
-        let out_acc1 = t114;
-        let out_acc2 = t113;
-        let out_acc3 = t112;
+                    + (t53 * (t36 * (t57 * t69 + t51 * t70 + t61 * t71)) - t8 * k[8]))
+                - t72 * t89 - t91 * t87);
+        let t95 = t86 * t87 - t91 * t94;
+        let t96 = t72 * t78 - t80 * t95 - t89 * t94;
+        let out_acc1 = t96;
+        let out_acc2 = t95;
+        let out_acc3 = t94;
         let out_gram_z = t19 * t20;
-        let out_height = t32;
-        let out_det_phi_x = -t34;
-        let out_pd1 = t95;
-        let out_pd2 = t103;
-        let out_pd3 = t111;
+        let out_height = t30;
+        let out_det_phi_x = -t32;
+        let out_pd1 = t77;
+        let out_pd2 = t85;
+        let out_pd3 = t93;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2195,18 +2059,18 @@ impl<T: Real> Simplified<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t115 = t72 + (t73 + t40 * t114);
-        let t116 = t77 + (t80 + t56 * t113);
-        let t117 = t84 + (t85 + t60 * t112);
+        let t97 = t64 + t35 * t96;
+        let t98 = t67 + t49 * t95;
+        let t99 = t68 + t53 * t94;
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t36, t42, t39],
-                xd: [t65, t62, t70],
+                x: [t14 + t33, t37, t34 - t6],
+                xd: [t58, t55, t62],
                 xdd: [
-                    t41 * (-(t47 * t115) - t63 * t116 - t64 * t117),
-                    t41 * (-(t50 * t115) - t52 * t116 - t58 * t117),
-                    t41 * (-(t67 * t115) - t68 * t116 - t69 * t117),
+                    t36 * (t42 * t97 + t56 * t98 + t57 * t99),
+                    t36 * (t45 * t97 + t47 * t98 + t51 * t99),
+                    t36 * (t59 * t97 + t60 * t98 + t61 * t99),
                 ],
             },
         ))
@@ -2229,147 +2093,132 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = k[20] + k[0] * t1;
-        let t3 = th[1].sin();
-        let t4 = th[1].cos();
-        let t5 = k[20] + k[0] * t4;
-        let t6 = T::from_f64(0.8660254037844386) * t5;
-        let t7 = k[0] * t0;
-        let t8 = th[2].sin();
-        let t9 = th[2].cos();
-        let t10 = t7 - k[0] * t8;
-        let t11 = k[20] + k[0] * t9;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = t7 - k[0] * t3;
-        let t14 = t6 * t10 + t12 * t13;
-        let t15 = -(T::from_f64(0.5) * t11) - t2;
-        let t16 = -(T::from_f64(0.5) * t5) - t2;
-        let t17 = t13 * t15 - t16 * t10;
-        let t18 = -(t12 * t16) - t6 * t15;
+        let t2 = th[1].sin();
+        let t3 = th[1].cos();
+        let t4 = k[20] + k[0] * t3;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = th[2].sin();
+        let t8 = th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[20] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[20] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
-        let t20 = t14 * t14 + t17 * t17 + t19;
+        let t20 = t13 * t13 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
-        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
-        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
         let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
         let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
         let t27 = t16 * t25 + t15 * t26;
-        let t28 = k[18] * (t20 * t20);
-        let t29 = t6 * t25 - t12 * t26;
-        let t30 = t13 * t25 + t10 * t26;
-        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
-        let t32 = t28 - t31;
-        let t33 = (t20 * t32).sqrt() * t18.sign();
-        let t34 = t21 * t33;
-        let t35 = t21 * (t27 - t14 * t34);
-        let t36 = t2 + t35;
-        let t37 = k[10] + k[0] * t36;
-        let t38 = t21 * (t30 - t18 * t34);
-        let t39 = t38 - t7;
-        let t40 = t0 * t37 + k[0] * (t1 * t39);
-        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
-        let t42 = t21 * (t29 - t17 * t34);
-        let t43 = t42 - t6;
-        let t44 = t38 - t10;
-        let t45 = t38 - t13;
-        let t46 = t12 + t42;
-        let t47 = t43 * t44 - t45 * t46;
-        let t48 = t35 - t15;
-        let t49 = t35 - t16;
-        let t50 = t45 * t48 - t49 * t44;
-        let t51 = thd[0] * t40;
-        let t52 = t35 * t44 - t38 * t48;
-        let t53 = k[10] - k[15] * t36;
-        let t54 = k[13] * t42;
-        let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t39);
-        let t57 = thd[1] * t56;
-        let t58 = t38 * t49 - t35 * t45;
-        let t59 = t53 - t54;
-        let t60 = t8 * t59 + k[0] * (t9 * t39);
-        let t61 = thd[2] * t60;
-        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t38 * t46 - t42 * t44;
-        let t64 = t42 * t45 - t38 * t43;
-        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
-        let t66 = thd[0] * t0;
-        let t67 = t49 * t46 - t43 * t48;
-        let t68 = t42 * t48 - t35 * t46;
-        let t69 = t35 * t43 - t42 * t49;
-        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
-        let t71 = thd[0] * t1;
-        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70);
-        let t73 = thd[0]
-            * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39));
-        let t74 = t72 + t73;
-        let t75 = thd[1] * t3;
-        let t76 = thd[1] * t4;
-        let t77 = t65 * (t65 - t75 * k[15]) + t62 * (t75 * k[13] + t62)
-            + t70 * (t76 * k[0] + t70);
-        let t78 = k[13] * t62;
-        let t79 = k[15] * t65;
-        let t80 = thd[1]
-            * (t76 * t55 + t3 * (t78 - t79) + k[0] * (t4 * t70 - t75 * t39));
-        let t81 = t77 + t80;
-        let t82 = thd[2] * t8;
-        let t83 = thd[2] * t9;
-        let t84 = t65 * (t65 - t82 * k[15]) + t62 * (t62 - t82 * k[13])
-            + t70 * (t83 * k[0] + t70);
-        let t85 = thd[2]
-            * (t83 * t59 + t8 * (-t79 - t78) + k[0] * (t9 * t70 - t82 * t39));
-        let t86 = t84 + t85;
-        let t87 = k[16] * (t41 * (-(t47 * t74) - t63 * t81 - t64 * t86)) - h_ext[0];
-        let t88 = k[16] * (t41 * (-(t50 * t74) - t52 * t81 - t58 * t86)) - h_ext[1];
-        let t89 = k[17] + k[16] * (t41 * (-(t67 * t74) - t68 * t81 - t69 * t86))
-            - h_ext[2];
-        let t90 = tau[0]
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
+        let t31 = (t20 * t30).sqrt() * t18.sign();
+        let t32 = t21 * t31;
+        let t33 = t21 * (t27 - t13 * t32);
+        let t34 = t21 * (t29 - t18 * t32);
+        let t35 = k[0] * (t0 * t33 + t1 * t34);
+        let t36 = t31 * (T::from_f64(1.0) / t30);
+        let t37 = t21 * (t28 - t17 * t32);
+        let t38 = t37 - t5;
+        let t39 = t34 - t9;
+        let t40 = t34 - t12;
+        let t41 = t11 + t37;
+        let t42 = t38 * t39 - t40 * t41;
+        let t43 = t33 - t15;
+        let t44 = t33 - t16;
+        let t45 = t40 * t43 - t44 * t39;
+        let t46 = thd[0] * t35;
+        let t47 = t33 * t39 - t34 * t43;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
+        let t49 = k[0] * (t2 * t48 + t3 * t40);
+        let t50 = thd[1] * t49;
+        let t51 = t34 * t44 - t33 * t40;
+        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
+        let t53 = k[0] * (t7 * t52 + t8 * t39);
+        let t54 = thd[2] * t53;
+        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t34 * t41 - t37 * t39;
+        let t57 = t37 * t40 - t34 * t38;
+        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
+        let t59 = t44 * t41 - t38 * t43;
+        let t60 = t37 * t43 - t33 * t41;
+        let t61 = t33 * t38 - t37 * t44;
+        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
+        let t64 = t63
+            + thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
+                    + thd[0] * (k[0] + t1 * t33 - t0 * t34));
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t58;
+        let t67 = t63
+            + thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + thd[1] * (k[0] + t3 * t48 - t2 * t40));
+        let t68 = t63
+            + thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + thd[2] * (k[0] + t8 * t52 - t7 * t39));
+        let t69 = k[16] * (t36 * (t42 * t64 + t56 * t67 + t57 * t68)) - h_ext[0];
+        let t70 = k[16] * (t36 * (t45 * t64 + t47 * t67 + t51 * t68)) - h_ext[1];
+        let t71 = k[17] + k[16] * (t36 * (t59 * t64 + t60 * t67 + t61 * t68)) - h_ext[2];
+        let t72 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (-(t1 * k[8]) - t40 * (t41 * (t47 * t87 + t50 * t88 + t67 * t89))));
-        let t91 = t41 * t40;
-        let t92 = t41 * (k[16] * (t67 * t91));
-        let t93 = t41 * (k[16] * (t50 * t91));
-        let t94 = t41 * (k[16] * (t47 * t91));
-        let t95 = k[7] + t40 * (t67 * t92 + t50 * t93 + t47 * t94);
-        let t96 = T::from_f64(1.0) / t95;
-        let t97 = t56 * (t68 * t92 + t52 * t93 + t63 * t94);
-        let t98 = t97 * t96;
-        let t99 = t41 * t56;
-        let t100 = t41 * (k[16] * (t68 * t99));
-        let t101 = t41 * (k[16] * (t52 * t99));
-        let t102 = t41 * (k[16] * (t63 * t99));
-        let t103 = k[7] + t56 * (t68 * t100 + t52 * t101 + t63 * t102) - t97 * t98;
-        let t104 = T::from_f64(1.0) / t103;
-        let t105 = tau[1]
+                + (t35 * (t36 * (t42 * t69 + t45 * t70 + t59 * t71)) - t1 * k[8]));
+        let t73 = t36 * t35;
+        let t74 = t36 * (k[16] * (t59 * t73));
+        let t75 = t36 * (k[16] * (t45 * t73));
+        let t76 = t36 * (k[16] * (t42 * t73));
+        let t77 = k[7] + t35 * (t59 * t74 + t45 * t75 + t42 * t76);
+        let t78 = T::from_f64(1.0) / t77;
+        let t79 = t49 * (t60 * t74 + t47 * t75 + t56 * t76);
+        let t80 = t79 * t78;
+        let t81 = t36 * t49;
+        let t82 = t36 * (k[16] * (t60 * t81));
+        let t83 = t36 * (k[16] * (t47 * t81));
+        let t84 = t36 * (k[16] * (t56 * t81));
+        let t85 = k[7] + t49 * (t60 * t82 + t47 * t83 + t56 * t84) - t79 * t80;
+        let t86 = T::from_f64(1.0) / t85;
+        let t87 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (-(t4 * k[8]) - t56 * (t41 * (t63 * t87 + t52 * t88 + t68 * t89))))
-            - t90 * t98;
-        let t106 = t60 * (t69 * t92 + t58 * t93 + t64 * t94);
-        let t107 = t106 * t96;
-        let t108 = t60 * (t69 * t100 + t58 * t101 + t64 * t102) - t97 * t107;
-        let t109 = t104 * t108;
-        let t110 = t41 * t60;
-        let t111 = k[7]
-            + t60
-                * (t69 * (t41 * (k[16] * (t69 * t110)))
-                    + t58 * (t41 * (k[16] * (t58 * t110)))
-                    + t64 * (t41 * (k[16] * (t64 * t110)))) - t106 * t107 - t108 * t109;
-        let t112 = T::from_f64(1.0) / t111
+                + (t49 * (t36 * (t56 * t69 + t47 * t70 + t60 * t71)) - t3 * k[8]))
+            - t72 * t80;
+        let t88 = t53 * (t61 * t74 + t51 * t75 + t57 * t76);
+        let t89 = t88 * t78;
+        let t90 = t53 * (t61 * t82 + t51 * t83 + t57 * t84) - t79 * t89;
+        let t91 = t86 * t90;
+        let t92 = t36 * t53;
+        let t93 = k[7]
+            + t53
+                * (t61 * (t36 * (k[16] * (t61 * t92)))
+                    + t51 * (t36 * (k[16] * (t51 * t92)))
+                    + t57 * (t36 * (k[16] * (t57 * t92)))) - t88 * t89 - t90 * t91;
+        let t94 = T::from_f64(1.0) / t93
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (-(t9 * k[8]) - t60 * (t41 * (t64 * t87 + t58 * t88 + t69 * t89))))
-                - t90 * t107 - t109 * t105);
-        let t113 = t104 * t105 - t109 * t112;
-        let t114 = t90 * t96 - t98 * t113 - t107 * t112;
-        let out_acc1 = t114;
-        let out_acc2 = t113;
-        let out_acc3 = t112;
+                    + (t53 * (t36 * (t57 * t69 + t51 * t70 + t61 * t71)) - t8 * k[8]))
+                - t72 * t89 - t91 * t87);
+        let t95 = t86 * t87 - t91 * t94;
+        let t96 = t72 * t78 - t80 * t95 - t89 * t94;
+        let out_acc1 = t96;
+        let out_acc2 = t95;
+        let out_acc3 = t94;
         let out_gram_z = t19 * t20;
-        let out_height = t32;
-        let out_det_phi_x = -t34;
-        let out_pd1 = t95;
-        let out_pd2 = t103;
-        let out_pd3 = t111;
+        let out_height = t30;
+        let out_det_phi_x = -t32;
+        let out_pd1 = t77;
+        let out_pd2 = t85;
+        let out_pd3 = t93;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2477,147 +2326,132 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = k[20] + k[0] * t1;
-        let t3 = th[1].sin();
-        let t4 = th[1].cos();
-        let t5 = k[20] + k[0] * t4;
-        let t6 = T::from_f64(0.8660254037844386) * t5;
-        let t7 = k[0] * t0;
-        let t8 = th[2].sin();
-        let t9 = th[2].cos();
-        let t10 = t7 - k[0] * t8;
-        let t11 = k[20] + k[0] * t9;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = t7 - k[0] * t3;
-        let t14 = t6 * t10 + t12 * t13;
-        let t15 = -(T::from_f64(0.5) * t11) - t2;
-        let t16 = -(T::from_f64(0.5) * t5) - t2;
-        let t17 = t13 * t15 - t16 * t10;
-        let t18 = -(t12 * t16) - t6 * t15;
+        let t2 = th[1].sin();
+        let t3 = th[1].cos();
+        let t4 = k[20] + k[0] * t3;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = th[2].sin();
+        let t8 = th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[20] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[20] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
-        let t20 = t14 * t14 + t17 * t17 + t19;
+        let t20 = t13 * t13 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
-        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
-        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
         let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
         let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
         let t27 = t16 * t25 + t15 * t26;
-        let t28 = k[18] * (t20 * t20);
-        let t29 = t6 * t25 - t12 * t26;
-        let t30 = t13 * t25 + t10 * t26;
-        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
-        let t32 = t28 - t31;
-        let t33 = (t20 * t32).sqrt() * t18.sign();
-        let t34 = t21 * t33;
-        let t35 = t21 * (t27 - t14 * t34);
-        let t36 = t2 + t35;
-        let t37 = k[10] + k[0] * t36;
-        let t38 = t21 * (t30 - t18 * t34);
-        let t39 = t38 - t7;
-        let t40 = t0 * t37 + k[0] * (t1 * t39);
-        let t41 = t33 * (T::from_f64(1.0) / (t31 - t28));
-        let t42 = t21 * (t29 - t17 * t34);
-        let t43 = t42 - t6;
-        let t44 = t38 - t10;
-        let t45 = t38 - t13;
-        let t46 = t12 + t42;
-        let t47 = t43 * t44 - t45 * t46;
-        let t48 = t35 - t15;
-        let t49 = t35 - t16;
-        let t50 = t45 * t48 - t49 * t44;
-        let t51 = thd[0] * t40;
-        let t52 = t35 * t44 - t38 * t48;
-        let t53 = k[10] - k[15] * t36;
-        let t54 = k[13] * t42;
-        let t55 = t53 + t54;
-        let t56 = t3 * t55 + k[0] * (t4 * t39);
-        let t57 = thd[1] * t56;
-        let t58 = t38 * t49 - t35 * t45;
-        let t59 = t53 - t54;
-        let t60 = t8 * t59 + k[0] * (t9 * t39);
-        let t61 = thd[2] * t60;
-        let t62 = t41 * (-(t50 * t51) - t52 * t57 - t58 * t61);
-        let t63 = t38 * t46 - t42 * t44;
-        let t64 = t42 * t45 - t38 * t43;
-        let t65 = t41 * (-(t47 * t51) - t63 * t57 - t64 * t61);
-        let t66 = thd[0] * t0;
-        let t67 = t49 * t46 - t43 * t48;
-        let t68 = t42 * t48 - t35 * t46;
-        let t69 = t35 * t43 - t42 * t49;
-        let t70 = t41 * (-(t67 * t51) - t68 * t57 - t69 * t61);
-        let t71 = thd[0] * t1;
-        let t72 = t62 * t62 + t65 * (t66 * k[0] + t65) + t70 * (t71 * k[0] + t70);
-        let t73 = thd[0]
-            * (t71 * t37 + t0 * (k[0] * t65) + k[0] * (t1 * t70 - t66 * t39));
-        let t74 = t72 + t73;
-        let t75 = thd[1] * t3;
-        let t76 = thd[1] * t4;
-        let t77 = t65 * (t65 - t75 * k[15]) + t62 * (t75 * k[13] + t62)
-            + t70 * (t76 * k[0] + t70);
-        let t78 = k[13] * t62;
-        let t79 = k[15] * t65;
-        let t80 = thd[1]
-            * (t76 * t55 + t3 * (t78 - t79) + k[0] * (t4 * t70 - t75 * t39));
-        let t81 = t77 + t80;
-        let t82 = thd[2] * t8;
-        let t83 = thd[2] * t9;
-        let t84 = t65 * (t65 - t82 * k[15]) + t62 * (t62 - t82 * k[13])
-            + t70 * (t83 * k[0] + t70);
-        let t85 = thd[2]
-            * (t83 * t59 + t8 * (-t79 - t78) + k[0] * (t9 * t70 - t82 * t39));
-        let t86 = t84 + t85;
-        let t87 = k[16] * (t41 * (-(t47 * t74) - t63 * t81 - t64 * t86)) - h_ext[0];
-        let t88 = k[16] * (t41 * (-(t50 * t74) - t52 * t81 - t58 * t86)) - h_ext[1];
-        let t89 = k[17] + k[16] * (t41 * (-(t67 * t74) - t68 * t81 - t69 * t86))
-            - h_ext[2];
-        let t90 = tau[0]
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
+        let t31 = (t20 * t30).sqrt() * t18.sign();
+        let t32 = t21 * t31;
+        let t33 = t21 * (t27 - t13 * t32);
+        let t34 = t21 * (t29 - t18 * t32);
+        let t35 = k[0] * (t0 * t33 + t1 * t34);
+        let t36 = t31 * (T::from_f64(1.0) / t30);
+        let t37 = t21 * (t28 - t17 * t32);
+        let t38 = t37 - t5;
+        let t39 = t34 - t9;
+        let t40 = t34 - t12;
+        let t41 = t11 + t37;
+        let t42 = t38 * t39 - t40 * t41;
+        let t43 = t33 - t15;
+        let t44 = t33 - t16;
+        let t45 = t40 * t43 - t44 * t39;
+        let t46 = thd[0] * t35;
+        let t47 = t33 * t39 - t34 * t43;
+        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
+        let t49 = k[0] * (t2 * t48 + t3 * t40);
+        let t50 = thd[1] * t49;
+        let t51 = t34 * t44 - t33 * t40;
+        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
+        let t53 = k[0] * (t7 * t52 + t8 * t39);
+        let t54 = thd[2] * t53;
+        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
+        let t56 = t34 * t41 - t37 * t39;
+        let t57 = t37 * t40 - t34 * t38;
+        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
+        let t59 = t44 * t41 - t38 * t43;
+        let t60 = t37 * t43 - t33 * t41;
+        let t61 = t33 * t38 - t37 * t44;
+        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
+        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
+        let t64 = t63
+            + thd[0] * k[0]
+                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
+                    + thd[0] * (k[0] + t1 * t33 - t0 * t34));
+        let t65 = T::from_f64(0.8660254037844386) * t55;
+        let t66 = T::from_f64(0.5) * t58;
+        let t67 = t63
+            + thd[1] * k[0]
+                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
+                    + thd[1] * (k[0] + t3 * t48 - t2 * t40));
+        let t68 = t63
+            + thd[2] * k[0]
+                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
+                    + thd[2] * (k[0] + t8 * t52 - t7 * t39));
+        let t69 = k[16] * (t36 * (t42 * t64 + t56 * t67 + t57 * t68)) - h_ext[0];
+        let t70 = k[16] * (t36 * (t45 * t64 + t47 * t67 + t51 * t68)) - h_ext[1];
+        let t71 = k[17] + k[16] * (t36 * (t59 * t64 + t60 * t67 + t61 * t68)) - h_ext[2];
+        let t72 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (-(t1 * k[8]) - t40 * (t41 * (t47 * t87 + t50 * t88 + t67 * t89))));
-        let t91 = t41 * t40;
-        let t92 = t41 * (k[16] * (t67 * t91));
-        let t93 = t41 * (k[16] * (t50 * t91));
-        let t94 = t41 * (k[16] * (t47 * t91));
-        let t95 = k[7] + t40 * (t67 * t92 + t50 * t93 + t47 * t94);
-        let t96 = T::from_f64(1.0) / t95;
-        let t97 = t56 * (t68 * t92 + t52 * t93 + t63 * t94);
-        let t98 = t97 * t96;
-        let t99 = t41 * t56;
-        let t100 = t41 * (k[16] * (t68 * t99));
-        let t101 = t41 * (k[16] * (t52 * t99));
-        let t102 = t41 * (k[16] * (t63 * t99));
-        let t103 = k[7] + t56 * (t68 * t100 + t52 * t101 + t63 * t102) - t97 * t98;
-        let t104 = T::from_f64(1.0) / t103;
-        let t105 = tau[1]
+                + (t35 * (t36 * (t42 * t69 + t45 * t70 + t59 * t71)) - t1 * k[8]));
+        let t73 = t36 * t35;
+        let t74 = t36 * (k[16] * (t59 * t73));
+        let t75 = t36 * (k[16] * (t45 * t73));
+        let t76 = t36 * (k[16] * (t42 * t73));
+        let t77 = k[7] + t35 * (t59 * t74 + t45 * t75 + t42 * t76);
+        let t78 = T::from_f64(1.0) / t77;
+        let t79 = t49 * (t60 * t74 + t47 * t75 + t56 * t76);
+        let t80 = t79 * t78;
+        let t81 = t36 * t49;
+        let t82 = t36 * (k[16] * (t60 * t81));
+        let t83 = t36 * (k[16] * (t47 * t81));
+        let t84 = t36 * (k[16] * (t56 * t81));
+        let t85 = k[7] + t49 * (t60 * t82 + t47 * t83 + t56 * t84) - t79 * t80;
+        let t86 = T::from_f64(1.0) / t85;
+        let t87 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (-(t4 * k[8]) - t56 * (t41 * (t63 * t87 + t52 * t88 + t68 * t89))))
-            - t90 * t98;
-        let t106 = t60 * (t69 * t92 + t58 * t93 + t64 * t94);
-        let t107 = t106 * t96;
-        let t108 = t60 * (t69 * t100 + t58 * t101 + t64 * t102) - t97 * t107;
-        let t109 = t104 * t108;
-        let t110 = t41 * t60;
-        let t111 = k[7]
-            + t60
-                * (t69 * (t41 * (k[16] * (t69 * t110)))
-                    + t58 * (t41 * (k[16] * (t58 * t110)))
-                    + t64 * (t41 * (k[16] * (t64 * t110)))) - t106 * t107 - t108 * t109;
-        let t112 = T::from_f64(1.0) / t111
+                + (t49 * (t36 * (t56 * t69 + t47 * t70 + t60 * t71)) - t3 * k[8]))
+            - t72 * t80;
+        let t88 = t53 * (t61 * t74 + t51 * t75 + t57 * t76);
+        let t89 = t88 * t78;
+        let t90 = t53 * (t61 * t82 + t51 * t83 + t57 * t84) - t79 * t89;
+        let t91 = t86 * t90;
+        let t92 = t36 * t53;
+        let t93 = k[7]
+            + t53
+                * (t61 * (t36 * (k[16] * (t61 * t92)))
+                    + t51 * (t36 * (k[16] * (t51 * t92)))
+                    + t57 * (t36 * (k[16] * (t57 * t92)))) - t88 * t89 - t90 * t91;
+        let t94 = T::from_f64(1.0) / t93
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (-(t9 * k[8]) - t60 * (t41 * (t64 * t87 + t58 * t88 + t69 * t89))))
-                - t90 * t107 - t109 * t105);
-        let t113 = t104 * t105 - t109 * t112;
-        let t114 = t90 * t96 - t98 * t113 - t107 * t112;
-        let out_acc1 = t114;
-        let out_acc2 = t113;
-        let out_acc3 = t112;
+                    + (t53 * (t36 * (t57 * t69 + t51 * t70 + t61 * t71)) - t8 * k[8]))
+                - t72 * t89 - t91 * t87);
+        let t95 = t86 * t87 - t91 * t94;
+        let t96 = t72 * t78 - t80 * t95 - t89 * t94;
+        let out_acc1 = t96;
+        let out_acc2 = t95;
+        let out_acc3 = t94;
         let out_gram_z = t19 * t20;
-        let out_height = t32;
-        let out_det_phi_x = -t34;
-        let out_pd1 = t95;
-        let out_pd2 = t103;
-        let out_pd3 = t111;
+        let out_height = t30;
+        let out_det_phi_x = -t32;
+        let out_pd1 = t77;
+        let out_pd2 = t85;
+        let out_pd3 = t93;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2705,18 +2539,18 @@ impl<T: Real> Simplified<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t115 = t72 + (t73 + t40 * t114);
-        let t116 = t77 + (t80 + t56 * t113);
-        let t117 = t84 + (t85 + t60 * t112);
+        let t97 = t64 + t35 * t96;
+        let t98 = t67 + t49 * t95;
+        let t99 = t68 + t53 * t94;
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t36, t42, t39],
-                xd: [t65, t62, t70],
+                x: [t14 + t33, t37, t34 - t6],
+                xd: [t58, t55, t62],
                 xdd: [
-                    t41 * (-(t47 * t115) - t63 * t116 - t64 * t117),
-                    t41 * (-(t50 * t115) - t52 * t116 - t58 * t117),
-                    t41 * (-(t67 * t115) - t68 * t116 - t69 * t117),
+                    t36 * (t42 * t97 + t56 * t98 + t57 * t99),
+                    t36 * (t45 * t97 + t47 * t98 + t51 * t99),
+                    t36 * (t59 * t97 + t60 * t98 + t61 * t99),
                 ],
             },
         ))
@@ -2733,93 +2567,91 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = k[20] + k[0] * t1;
-        let t3 = th[1].sin();
-        let t4 = th[1].cos();
-        let t5 = k[20] + k[0] * t4;
-        let t6 = T::from_f64(0.8660254037844386) * t5;
-        let t7 = k[0] * t0;
-        let t8 = th[2].sin();
-        let t9 = th[2].cos();
-        let t10 = t7 - k[0] * t8;
-        let t11 = k[20] + k[0] * t9;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = t7 - k[0] * t3;
-        let t14 = t6 * t10 + t12 * t13;
-        let t15 = -(T::from_f64(0.5) * t11) - t2;
-        let t16 = -(T::from_f64(0.5) * t5) - t2;
-        let t17 = t13 * t15 - t16 * t10;
-        let t18 = -(t12 * t16) - t6 * t15;
+        let t2 = th[1].sin();
+        let t3 = th[1].cos();
+        let t4 = k[20] + k[0] * t3;
+        let t5 = T::from_f64(0.8660254037844386) * t4;
+        let t6 = k[0] * t0;
+        let t7 = th[2].sin();
+        let t8 = th[2].cos();
+        let t9 = t6 - k[0] * t7;
+        let t10 = k[20] + k[0] * t8;
+        let t11 = T::from_f64(0.8660254037844386) * t10;
+        let t12 = t6 - k[0] * t2;
+        let t13 = t5 * t9 + t11 * t12;
+        let t14 = k[20] + k[0] * t1;
+        let t15 = -(T::from_f64(0.5) * t10) - t14;
+        let t16 = -(T::from_f64(0.5) * t4) - t14;
+        let t17 = t12 * t15 - t16 * t9;
+        let t18 = -(t11 * t16) - t5 * t15;
         let t19 = t18 * t18;
-        let t20 = t14 * t14 + t17 * t17 + t19;
+        let t20 = t13 * t13 + t17 * t17 + t19;
         let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t12 * t12 + t10 * t10;
-        let t23 = t16 * t16 + t6 * t6 + t13 * t13;
-        let t24 = t16 * t15 - t6 * t12 + t13 * t10;
+        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
+        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
         let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
         let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
         let t27 = t16 * t25 + t15 * t26;
-        let t28 = k[18] * (t20 * t20);
-        let t29 = t6 * t25 - t12 * t26;
-        let t30 = t13 * t25 + t10 * t26;
-        let t31 = t27 * t27 + t29 * t29 + t30 * t30;
-        let t32 = t28 - t31;
-        let t33 = (t20 * t32).sqrt() * t18.sign();
-        let t34 = t21 * t33;
-        let t35 = t21 * (t27 - t14 * t34);
-        let t36 = t2 + t35;
-        let t37 = t21 * (t30 - t18 * t34);
-        let t38 = t37 - t7;
-        let t39 = t0 * (k[10] + k[0] * t36) + k[0] * (t1 * t38);
-        let t40 = t35 - t16;
-        let t41 = t21 * (t29 - t17 * t34);
-        let t42 = t12 + t41;
-        let t43 = t41 - t6;
-        let t44 = t35 - t15;
-        let t45 = t40 * t42 - t43 * t44;
-        let t46 = t33 * (T::from_f64(1.0) / (t31 - t28));
-        let t47 = t46 * t39;
-        let t48 = t46 * (k[16] * (t45 * t47));
-        let t49 = t37 - t13;
-        let t50 = t37 - t10;
-        let t51 = t49 * t44 - t40 * t50;
-        let t52 = t46 * (k[16] * (t51 * t47));
-        let t53 = t43 * t50 - t49 * t42;
-        let t54 = t46 * (k[16] * (t53 * t47));
-        let t55 = k[10] - k[15] * t36;
-        let t56 = k[13] * t41;
-        let t57 = t3 * (t55 + t56) + k[0] * (t4 * t38);
-        let t58 = t41 * t44 - t35 * t42;
-        let t59 = t35 * t50 - t37 * t44;
-        let t60 = t37 * t42 - t41 * t50;
-        let t61 = t57 * (t58 * t48 + t59 * t52 + t60 * t54);
-        let t62 = t8 * (t55 - t56) + k[0] * (t9 * t38);
-        let t63 = t35 * t43 - t41 * t40;
-        let t64 = t37 * t40 - t35 * t49;
-        let t65 = t41 * t49 - t37 * t43;
-        let t66 = t62 * (t63 * t48 + t64 * t52 + t65 * t54);
-        let t67 = t46 * t57;
-        let t68 = t46 * (k[16] * (t58 * t67));
-        let t69 = t46 * (k[16] * (t59 * t67));
-        let t70 = t46 * (k[16] * (t60 * t67));
-        let t71 = t62 * (t63 * t68 + t64 * t69 + t65 * t70);
-        let t72 = t46 * t62;
-        let out_a11 = k[7] + t39 * (t45 * t48 + t51 * t52 + t53 * t54);
-        let out_a12 = t61;
-        let out_a13 = t66;
-        let out_a21 = t61;
-        let out_a22 = k[7] + t57 * (t58 * t68 + t59 * t69 + t60 * t70);
-        let out_a23 = t71;
-        let out_a31 = t66;
-        let out_a32 = t71;
+        let t28 = t5 * t25 - t11 * t26;
+        let t29 = t12 * t25 + t9 * t26;
+        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
+        let t31 = (t20 * t30).sqrt() * t18.sign();
+        let t32 = t21 * t31;
+        let t33 = t21 * (t27 - t13 * t32);
+        let t34 = t21 * (t29 - t18 * t32);
+        let t35 = k[0] * (t0 * t33 + t1 * t34);
+        let t36 = t33 - t16;
+        let t37 = t21 * (t28 - t17 * t32);
+        let t38 = t11 + t37;
+        let t39 = t37 - t5;
+        let t40 = t33 - t15;
+        let t41 = t36 * t38 - t39 * t40;
+        let t42 = t31 * (T::from_f64(1.0) / t30);
+        let t43 = t42 * t35;
+        let t44 = t42 * (k[16] * (t41 * t43));
+        let t45 = t34 - t12;
+        let t46 = t34 - t9;
+        let t47 = t45 * t40 - t36 * t46;
+        let t48 = t42 * (k[16] * (t47 * t43));
+        let t49 = t39 * t46 - t45 * t38;
+        let t50 = t42 * (k[16] * (t49 * t43));
+        let t51 = k[0]
+            * (t2 * (T::from_f64(0.8660254037844386) * t39 - T::from_f64(0.5) * t36)
+                + t3 * t45);
+        let t52 = t37 * t40 - t33 * t38;
+        let t53 = t33 * t46 - t34 * t40;
+        let t54 = t34 * t38 - t37 * t46;
+        let t55 = t51 * (t52 * t44 + t53 * t48 + t54 * t50);
+        let t56 = k[0]
+            * (t7 * (-(T::from_f64(0.5) * t40) - T::from_f64(0.8660254037844386) * t38)
+                + t8 * t46);
+        let t57 = t33 * t39 - t37 * t36;
+        let t58 = t34 * t36 - t33 * t45;
+        let t59 = t37 * t45 - t34 * t39;
+        let t60 = t56 * (t57 * t44 + t58 * t48 + t59 * t50);
+        let t61 = t42 * t51;
+        let t62 = t42 * (k[16] * (t52 * t61));
+        let t63 = t42 * (k[16] * (t53 * t61));
+        let t64 = t42 * (k[16] * (t54 * t61));
+        let t65 = t56 * (t57 * t62 + t58 * t63 + t59 * t64);
+        let t66 = t42 * t56;
+        let out_a11 = k[7] + t35 * (t41 * t44 + t47 * t48 + t49 * t50);
+        let out_a12 = t55;
+        let out_a13 = t60;
+        let out_a21 = t55;
+        let out_a22 = k[7] + t51 * (t52 * t62 + t53 * t63 + t54 * t64);
+        let out_a23 = t65;
+        let out_a31 = t60;
+        let out_a32 = t65;
         let out_a33 = k[7]
-            + t62
-                * (t63 * (t46 * (k[16] * (t63 * t72)))
-                    + t64 * (t46 * (k[16] * (t64 * t72)))
-                    + t65 * (t46 * (k[16] * (t65 * t72))));
+            + t56
+                * (t57 * (t42 * (k[16] * (t57 * t66)))
+                    + t58 * (t42 * (k[16] * (t58 * t66)))
+                    + t59 * (t42 * (k[16] * (t59 * t66))));
         let out_gram_z = t19 * t20;
-        let out_height = t32;
-        let out_det_phi_x = -t34;
+        let out_height = t30;
+        let out_det_phi_x = -t32;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
@@ -2896,52 +2728,53 @@ impl<T: Real> Simplified<T> {
         let t18 = -(t11 * t16) - t3 * t15;
         let t19 = t18 * t18;
         let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = k[18] * (t20 * t20);
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t3 * t3 + t12 * t12;
-        let t24 = t16 * t15 - t3 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t3 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = t27 * t27 + t28 * t28 + t29 * t29;
-        let t31 = t21 - t30;
-        let t32 = (t20 * t31).sqrt() * t18.sign();
-        let t33 = t32 * (T::from_f64(1.0) / (t30 - t21));
-        let t34 = T::from_f64(1.0) / t20;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t29 - t18 * t35);
-        let t37 = t36 - t12;
-        let t38 = t34 * (t27 - t13 * t35);
-        let t39 = t38 - t15;
-        let t40 = t38 - t16;
-        let t41 = t36 - t9;
-        let t42 = t14 + t38;
-        let t43 = t36 - t6;
-        let t44 = thd[0] * (t4 * (k[10] + k[0] * t42) + k[0] * (t5 * t43));
-        let t45 = k[10] - k[15] * t42;
-        let t46 = t34 * (t28 - t17 * t35);
-        let t47 = k[13] * t46;
-        let t48 = thd[1] * (t0 * (t45 + t47) + k[0] * (t1 * t43));
-        let t49 = thd[2] * (t7 * (t45 - t47) + k[0] * (t8 * t43));
-        let t50 = t33
-            * (-((t37 * t39 - t40 * t41) * t44) - (t38 * t41 - t36 * t39) * t48
-                - (t36 * t40 - t38 * t37) * t49);
-        let t51 = t46 - t3;
-        let t52 = t11 + t46;
-        let t53 = t33
-            * (-((t51 * t41 - t37 * t52) * t44) - (t36 * t52 - t46 * t41) * t48
-                - (t46 * t37 - t36 * t51) * t49);
-        let t54 = t33
-            * (-((t40 * t52 - t51 * t39) * t44) - (t46 * t39 - t38 * t52) * t48
-                - (t38 * t51 - t46 * t40) * t49);
+        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
+        let t22 = t16 * t16 + t3 * t3 + t12 * t12;
+        let t23 = t16 * t15 - t3 * t11 + t12 * t9;
+        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
+        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
+        let t26 = t16 * t24 + t15 * t25;
+        let t27 = t3 * t24 - t11 * t25;
+        let t28 = t12 * t24 + t9 * t25;
+        let t29 = k[18] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
+        let t30 = (t20 * t29).sqrt() * t18.sign();
+        let t31 = t30 * (T::from_f64(1.0) / t29);
+        let t32 = T::from_f64(1.0) / t20;
+        let t33 = t32 * t30;
+        let t34 = t32 * (t28 - t18 * t33);
+        let t35 = t34 - t12;
+        let t36 = t32 * (t26 - t13 * t33);
+        let t37 = t36 - t15;
+        let t38 = t36 - t16;
+        let t39 = t34 - t9;
+        let t40 = thd[0] * (k[0] * (t4 * t36 + t5 * t34));
+        let t41 = t32 * (t27 - t17 * t33);
+        let t42 = t41 - t3;
+        let t43 = thd[1]
+            * (k[0]
+                * (t0 * (T::from_f64(0.8660254037844386) * t42 - T::from_f64(0.5) * t38)
+                    + t1 * t35));
+        let t44 = t11 + t41;
+        let t45 = thd[2]
+            * (k[0]
+                * (t7
+                    * (-(T::from_f64(0.5) * t37) - T::from_f64(0.8660254037844386) * t44)
+                    + t8 * t39));
+        let t46 = t31
+            * ((t35 * t37 - t38 * t39) * t40 + (t36 * t39 - t34 * t37) * t43
+                + (t34 * t38 - t36 * t35) * t45);
+        let t47 = t31
+            * ((t42 * t39 - t35 * t44) * t40 + (t34 * t44 - t41 * t39) * t43
+                + (t41 * t35 - t34 * t42) * t45);
+        let t48 = t31
+            * ((t38 * t44 - t42 * t37) * t40 + (t41 * t37 - t36 * t44) * t43
+                + (t36 * t42 - t41 * t38) * t45);
         let out_kinetic = (thd[0] * thd[0] + thd[1] * thd[1] + thd[2] * thd[2]) * k[31]
-            + k[30] * (t50 * t50 + t53 * t53 + t54 * t54);
-        let out_potential = k[29] * (k[16] * t43 - (t4 + t0 + t7) * k[32]);
+            + k[30] * (t46 * t46 + t47 * t47 + t48 * t48);
+        let out_potential = k[29] * (k[16] * (t34 - t6) - (t4 + t0 + t7) * k[32]);
         let out_gram_z = t19 * t20;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
+        let out_height = t29;
+        let out_det_phi_x = -t33;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -3001,127 +2834,108 @@ impl<T: Real> Simplified<T> {
         let t8 = k[11] + t6 * k[13];
         let t9 = k[0] * (t3 - t0);
         let t10 = t2 * t7 + t8 * t9;
-        let t11 = k[0] * t4;
-        let t12 = k[33] - t11;
-        let t13 = t12 - t6 * k[15];
-        let t14 = t12 - t1 * k[15];
-        let t15 = t9 * t13 - t14 * t7;
-        let t16 = t8 * t14 + t2 * t13;
-        let t17 = t16 * t16;
-        let t18 = t10 * t10 + t15 * t15 + t17;
-        let t19 = k[18] * (t18 * t18);
-        let t20 = t0 - t5;
-        let t21 = k[22] * (t0 * t5);
-        let t22 = (T::from_f64(0.5) * (t13 * t13 + t8 * t8)
+        let t11 = k[33] - k[0] * t4;
+        let t12 = t11 - t6 * k[15];
+        let t13 = t11 - t1 * k[15];
+        let t14 = t9 * t12 - t13 * t7;
+        let t15 = t8 * t13 + t2 * t12;
+        let t16 = t15 * t15;
+        let t17 = t10 * t10 + t14 * t14 + t16;
+        let t18 = T::from_f64(1.0) / t17;
+        let t19 = t0 - t5;
+        let t20 = k[22] * (t0 * t5);
+        let t21 = (T::from_f64(0.5) * (t12 * t12 + t8 * t8)
             + T::from_f64(0.5) * (t7 * t7))
             * (t1 * (k[34] + (t4 + t6) * k[35])
-                + (t3 * (t20 * k[36]) + (k[37] - k[35] * (t4 * t6) - t21)));
-        let t23 = (T::from_f64(0.5) * (t14 * t14 + t2 * t2)
+                + (t3 * (t19 * k[36]) + (k[37] - k[35] * (t4 * t6) - t20)));
+        let t22 = (T::from_f64(0.5) * (t13 * t13 + t2 * t2)
             + T::from_f64(0.5) * (t9 * t9))
             * (t6 * (k[34] + (t4 + t1) * k[35])
-                + (t3 * (k[22] * t20) + (k[37] - k[35] * (t4 * t1) - t21)));
-        let t24 = t14 * t22 + t13 * t23;
-        let t25 = t2 * t22 - t8 * t23;
-        let t26 = t9 * t22 + t7 * t23;
-        let t27 = t24 * t24 + t25 * t25 + t26 * t26;
-        let t28 = t19 - t27;
-        let t29 = -t16;
-        let t30 = (t18 * t28).sqrt() * t29.sign();
-        let t31 = t30 * (T::from_f64(1.0) / (t27 - t19));
-        let t32 = T::from_f64(1.0) / t18;
-        let t33 = t32 * t30;
-        let t34 = t32 * (t24 - t10 * t33);
-        let t35 = t32 * (t25 - t15 * t33);
-        let t36 = t35 - t2;
-        let t37 = t34 - t14;
-        let t38 = t34 * t36 - t35 * t37;
-        let t39 = t32 * (t26 - t29 * t33);
-        let t40 = t39 - t9;
-        let t41 = t8 + t35;
-        let t42 = t40 * t41;
-        let t43 = t39 - t7;
-        let t44 = t36 * t43;
-        let t45 = t42 - t44;
-        let t46 = k[20] + t11 + t34;
-        let t47 = k[10] + k[0] * t46;
-        let t48 = t39 - k[0] * t3;
-        let t49 = t3 * t47 + k[0] * (t4 * t48);
-        let t50 = s.thd[0] * t49;
-        let t51 = t39 * t41 - t35 * t43;
-        let t52 = k[10] - k[15] * t46;
-        let t53 = k[13] * t35;
-        let t54 = t52 + t53;
-        let t55 = t0 * t54 + k[0] * (t1 * t48);
-        let t56 = s.thd[1] * t55;
-        let t57 = t35 * t40 - t39 * t36;
-        let t58 = t52 - t53;
-        let t59 = t5 * t58 + k[0] * (t6 * t48);
-        let t60 = s.thd[2] * t59;
-        let t61 = t31 * (t45 * t50 - t51 * t56 - t57 * t60);
-        let t62 = s.thd[2] * t5;
-        let t63 = t37 * t43;
-        let t64 = t34 - t13;
-        let t65 = t40 * t64;
-        let t66 = t63 - t65;
-        let t67 = t34 * t43 - t39 * t64;
-        let t68 = t39 * t37 - t34 * t40;
-        let t69 = t31 * (t66 * t50 - t67 * t56 - t68 * t60);
-        let t70 = t36 * t64;
-        let t71 = t37 * t41;
-        let t72 = t70 - t71;
-        let t73 = t35 * t64 - t34 * t41;
-        let t74 = t31 * (t72 * t50 - t73 * t56 - t38 * t60);
-        let t75 = s.thd[2] * t6;
-        let t76 = k[15] * t61;
-        let t77 = k[13] * t69;
-        let t78 = t61 * (t61 - t62 * k[15]) + t69 * (t69 - t62 * k[13])
-            + t74 * (t75 * k[0] + t74)
-            + (s.thdd[2] * t59
-                + s.thd[2]
-                    * (t75 * t58 - t5 * (t76 + t77) + k[0] * (t6 * t74 - t62 * t48)));
-        let t79 = s.thd[0] * t3;
-        let t80 = s.thd[0] * t4;
-        let t81 = t69 * t69 + t61 * (t79 * k[0] + t61) + t74 * (t80 * k[0] + t74)
-            + (s.thdd[0] * t49
-                + s.thd[0]
-                    * (t80 * t47 + t3 * (k[0] * t61) + k[0] * (t4 * t74 - t79 * t48)));
-        let t82 = s.thd[1] * t0;
-        let t83 = s.thd[1] * t1;
-        let t84 = t61 * (t61 - t82 * k[15]) + t69 * (t82 * k[13] + t69)
-            + t74 * (t83 * k[0] + t74)
-            + (s.thdd[1] * t55
-                + s.thd[1]
-                    * (t83 * t54 + t0 * (t77 - t76) + k[0] * (t1 * t74 - t82 * t48)));
-        let t85 = t31 * (t38 * t78 - (t72 * t81 - t73 * t84));
-        let t86 = t31 * t49;
-        let t87 = (t71 - t70) * t86;
-        let t88 = t31 * (t66 * t81 - t67 * t84 - t68 * t78);
-        let t89 = t31 * (t45 * t81 - t51 * t84 - t57 * t78);
-        let t90 = T::from_f64(0.5)
-            * (T::from_f64(2.0)
-                * (t85 * t87 - t88 * ((t65 - t63) * t86) - t89 * ((t44 - t42) * t86)))
-            - k[29] * t87;
-        let t91 = t4 * k[39];
-        let t92 = t31 * t55;
-        let t93 = t73 * t92;
-        let t94 = T::from_f64(0.5)
-            * (T::from_f64(2.0) * (t85 * t93 - t88 * (t67 * t92) - t89 * (t51 * t92)))
-            - k[29] * t93;
-        let t95 = t1 * k[39];
-        let t96 = t31 * t59;
-        let t97 = t38 * t96;
-        let t98 = T::from_f64(0.5)
-            * (T::from_f64(2.0) * (t85 * t97 - t88 * (t68 * t96) - t89 * (t57 * t96)))
-            - k[29] * t97;
-        let t99 = t6 * k[39];
-        let out_y1_1 = t90;
-        let out_y1_2 = t90;
-        let out_y1_3 = s.thdd[0] * k[38] - t91;
+                + (t3 * (k[22] * t19) + (k[37] - k[35] * (t4 * t1) - t20)));
+        let t23 = t13 * t21 + t12 * t22;
+        let t24 = t2 * t21 - t8 * t22;
+        let t25 = t9 * t21 + t7 * t22;
+        let t26 = k[18] * (t17 * t17) - (t23 * t23 + t24 * t24 + t25 * t25);
+        let t27 = -t15;
+        let t28 = (t17 * t26).sqrt() * t27.sign();
+        let t29 = t18 * t28;
+        let t30 = t18 * (t23 - t10 * t29);
+        let t31 = t30 - t13;
+        let t32 = t18 * (t24 - t14 * t29);
+        let t33 = t8 + t32;
+        let t34 = t32 - t2;
+        let t35 = t30 - t12;
+        let t36 = t31 * t33 - t34 * t35;
+        let t37 = t28 * (T::from_f64(1.0) / t26);
+        let t38 = t18 * (t25 - t27 * t29);
+        let t39 = k[0] * (t3 * t30 + t4 * t38);
+        let t40 = t37 * t39;
+        let t41 = t36 * t40;
+        let t42 = t38 - t9;
+        let t43 = t38 - t7;
+        let t44 = t42 * t35 - t31 * t43;
+        let t45 = s.thd[0] * t39;
+        let t46 = t30 * t43 - t38 * t35;
+        let t47 = T::from_f64(0.8660254037844386) * t34 - T::from_f64(0.5) * t31;
+        let t48 = k[0] * (t0 * t47 + t1 * t42);
+        let t49 = s.thd[1] * t48;
+        let t50 = t38 * t31 - t30 * t42;
+        let t51 = T::from_f64(-0.5) * t35 - T::from_f64(0.8660254037844386) * t33;
+        let t52 = k[0] * (t5 * t51 + t6 * t43);
+        let t53 = s.thd[2] * t52;
+        let t54 = t37 * (t44 * t45 + t46 * t49 + t50 * t53);
+        let t55 = t34 * t43 - t42 * t33;
+        let t56 = t38 * t33 - t32 * t43;
+        let t57 = t32 * t42 - t38 * t34;
+        let t58 = t37 * (t55 * t45 + t56 * t49 + t57 * t53);
+        let t59 = t32 * t35 - t30 * t33;
+        let t60 = t30 * t34 - t32 * t31;
+        let t61 = t37 * (t36 * t45 + t59 * t49 + t60 * t53);
+        let t62 = t54 * t54 + t58 * t58 + t61 * t61;
+        let t63 = t62
+            + s.thd[0] * k[0]
+                * (T::from_f64(2.0) * (t4 * t61 + t3 * t58)
+                    + s.thd[0] * (k[0] + t4 * t30 - t3 * t38)) + s.thdd[0] * t39;
+        let t64 = T::from_f64(0.8660254037844386) * t54;
+        let t65 = T::from_f64(0.5) * t58;
+        let t66 = t62
+            + s.thd[1] * k[0]
+                * (T::from_f64(2.0) * (t1 * t61 + t0 * (t64 - t65))
+                    + s.thd[1] * (k[0] + t1 * t47 - t0 * t42)) + s.thdd[1] * t48;
+        let t67 = t62
+            + s.thd[2] * k[0]
+                * (T::from_f64(2.0) * (t6 * t61 - t5 * (t65 + t64))
+                    + s.thd[2] * (k[0] + t6 * t51 - t5 * t43)) + s.thdd[2] * t52;
+        let t68 = t37 * (t36 * t63 + t59 * t66 + t60 * t67);
+        let t69 = t37 * (t44 * t63 + t46 * t66 + t50 * t67);
+        let t70 = t37 * (t55 * t63 + t56 * t66 + t57 * t67);
+        let t71 = k[29] * t41
+            + T::from_f64(0.5)
+                * (T::from_f64(2.0)
+                    * (t68 * t41 + t69 * (t44 * t40) + t70 * (t55 * t40)));
+        let t72 = t4 * k[39];
+        let t73 = t37 * t48;
+        let t74 = t59 * t73;
+        let t75 = k[29] * t74
+            + T::from_f64(0.5)
+                * (T::from_f64(2.0)
+                    * (t68 * t74 + t69 * (t46 * t73) + t70 * (t56 * t73)));
+        let t76 = t1 * k[39];
+        let t77 = t37 * t52;
+        let t78 = t60 * t77;
+        let t79 = k[29] * t78
+            + T::from_f64(0.5)
+                * (T::from_f64(2.0)
+                    * (t68 * t78 + t69 * (t50 * t77) + t70 * (t57 * t77)));
+        let t80 = t6 * k[39];
+        let out_y1_1 = t71;
+        let out_y1_2 = t71;
+        let out_y1_3 = s.thdd[0] * k[38] - t72;
         let out_y1_4 = T::from_f64(0.0);
         let out_y1_5 = T::from_f64(0.0);
         let out_y1_6 = T::from_f64(0.0);
         let out_y1_7 = T::from_f64(0.0);
-        let out_y1_8 = s.thdd[0] * k[35] - t91 + T::from_f64(1.5) * t90;
+        let out_y1_8 = s.thdd[0] * k[35] - t72 + T::from_f64(1.5) * t71;
         let out_y1_9 = T::from_f64(0.0);
         let out_y1_10 = T::from_f64(0.0);
         let out_y1_11 = T::from_f64(0.0);
@@ -3131,14 +2945,14 @@ impl<T: Real> Simplified<T> {
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t94;
-        let out_y2_2 = t94;
-        let out_y2_3 = s.thdd[1] * k[38] - t95;
+        let out_y2_1 = t75;
+        let out_y2_2 = t75;
+        let out_y2_3 = s.thdd[1] * k[38] - t76;
         let out_y2_4 = T::from_f64(0.0);
         let out_y2_5 = T::from_f64(0.0);
         let out_y2_6 = T::from_f64(0.0);
         let out_y2_7 = T::from_f64(0.0);
-        let out_y2_8 = s.thdd[1] * k[35] - t95 + T::from_f64(1.5) * t94;
+        let out_y2_8 = s.thdd[1] * k[35] - t76 + T::from_f64(1.5) * t75;
         let out_y2_9 = T::from_f64(0.0);
         let out_y2_10 = T::from_f64(0.0);
         let out_y2_11 = T::from_f64(0.0);
@@ -3148,14 +2962,14 @@ impl<T: Real> Simplified<T> {
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t98;
-        let out_y3_2 = t98;
-        let out_y3_3 = s.thdd[2] * k[38] - t99;
+        let out_y3_1 = t79;
+        let out_y3_2 = t79;
+        let out_y3_3 = s.thdd[2] * k[38] - t80;
         let out_y3_4 = T::from_f64(0.0);
         let out_y3_5 = T::from_f64(0.0);
         let out_y3_6 = T::from_f64(0.0);
         let out_y3_7 = T::from_f64(0.0);
-        let out_y3_8 = s.thdd[2] * k[35] - t99 + T::from_f64(1.5) * t98;
+        let out_y3_8 = s.thdd[2] * k[35] - t80 + T::from_f64(1.5) * t79;
         let out_y3_9 = T::from_f64(0.0);
         let out_y3_10 = T::from_f64(0.0);
         let out_y3_11 = T::from_f64(0.0);
@@ -3165,9 +2979,9 @@ impl<T: Real> Simplified<T> {
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_gram_z = t17 * t18;
-        let out_height = t28;
-        let out_det_phi_x = -t33;
+        let out_gram_z = t16 * t17;
+        let out_height = t26;
+        let out_det_phi_x = -t29;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
