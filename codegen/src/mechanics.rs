@@ -118,11 +118,12 @@ fn cofactors(g: &mut Graph, a: [[Id; 3]; 3]) -> [[Id; 3]; 3] {
 }
 
 impl Factorized {
-    /// `x` with `a x = -b` (`x_i = -sum_r C[r][i] b_r / det`), with `-1 / det` where it is known, so that
-    /// the negation is paid once (or not at all) rather than per term.
+    /// `x` with `a x = -b` (`x_i = -sum_r C[r][i] b_r / det`), scaled by
+    /// `-1 / det` so that the negation is paid once (or not at all, where it
+    /// is known) rather than per term.
     pub fn solve_negated(&self, g: &mut Graph, b: [Id; 3]) -> [Id; 3] {
-        let minus_inv = self.minus_inv.unwrap_or_else(|| g.neg(self.inv));
-        self.combine(g, b, minus_inv, |cof, r, i| cof[r][i])
+        let scale = self.minus_inv(g);
+        self.combine(g, b, scale, |cof, r, i| cof[r][i])
     }
 
     /// `x` with `a^T x = b`: `x_i = sum_r C[i][r] b_r / det`.
@@ -132,8 +133,13 @@ impl Factorized {
 
     /// `x` with `a^T x = -b` (as [`Factorized::solve_negated`]).
     pub fn solve_transposed_negated(&self, g: &mut Graph, b: [Id; 3]) -> [Id; 3] {
-        let minus_inv = self.minus_inv.unwrap_or_else(|| g.neg(self.inv));
-        self.combine(g, b, minus_inv, |cof, r, i| cof[i][r])
+        let scale = self.minus_inv(g);
+        self.combine(g, b, scale, |cof, r, i| cof[i][r])
+    }
+
+    /// `-1 / det`: the known one, or the reciprocal negated.
+    fn minus_inv(&self, g: &mut Graph) -> Id {
+        self.minus_inv.unwrap_or_else(|| g.neg(self.inv))
     }
 
     fn combine(

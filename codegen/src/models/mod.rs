@@ -297,7 +297,8 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
                 (0..3).flat_map(|i| [pivot[i].id(), rate[i].id(), (-ctx.expr(rest[i]) / pivot[i]).id()]).collect();
             let written: Vec<Id> = rates.iter().flat_map(|r| [r.pivot.id(), r.thd.id(), r.thdd.id()]).collect();
             ctx.with_graph(|g| same_values_at(g, &derived, &written, &cartesian_states())).map_err(|k| {
-                format!("{}: the rate map of arm {} ({}) is not the derived one", signature.name, k / 3 + 1, k % 3)
+                let map = ["pivot", "thd", "thdd"][k % 3];
+                format!("{}: the rate map {map} of arm {} is not the derived one", signature.name, k / 3 + 1)
             })?;
             let mut phi = phi;
             for (i, r) in rates.iter().enumerate() {
@@ -545,10 +546,7 @@ fn same_values(g: &Graph, a: &[Id], b: &[Id]) -> Result<(), usize> {
     for _ in 0..3 {
         let inputs: Vec<f64> = g.inputs().iter().map(|_| next()).collect();
         let params: Vec<f64> = g.params().iter().map(|_| next()).collect();
-        let (va, vb) = (g.eval(a, &inputs, &params), g.eval(b, &inputs, &params));
-        if let Some(k) = va.iter().zip(&vb).position(|(p, q)| !((p - q).abs() <= 1e-12 * (1.0 + p.abs()))) {
-            return Err(k);
-        }
+        first_difference(g, a, b, &inputs, &params, 1e-12)?;
     }
     Ok(())
 }
@@ -568,13 +566,20 @@ fn same_values_at(g: &Graph, a: &[Id], b: &[Id], states: &[Vec<(&str, f64)>]) ->
         let p: Vec<f64> = g.params().iter().map(|n| fields.iter().find(|f| f.0 == n).map_or(0.0, |f| f.1)).collect();
         for state in states {
             let v: Vec<f64> = g.inputs().iter().map(|n| state.iter().find(|i| i.0 == n).map_or(0.0, |i| i.1)).collect();
-            let (va, vb) = (g.eval(a, &v, &p), g.eval(b, &v, &p));
-            if let Some(k) = va.iter().zip(&vb).position(|(p, q)| !((p - q).abs() <= 1e-10 * (1.0 + p.abs()))) {
-                return Err(k);
-            }
+            first_difference(g, a, b, &v, &p, 1e-10)?;
         }
     }
     Ok(())
+}
+
+/// `Err(k)` for the first `k` where `a[k]` and `b[k]` differ at one point
+/// by more than `tol` relative (or either is not finite).
+fn first_difference(g: &Graph, a: &[Id], b: &[Id], inputs: &[f64], params: &[f64], tol: f64) -> Result<(), usize> {
+    let (va, vb) = (g.eval(a, inputs, params), g.eval(b, inputs, params));
+    match va.iter().zip(&vb).position(|(p, q)| !((p - q).abs() <= tol * (1.0 + p.abs()))) {
+        Some(k) => Err(k),
+        None => Ok(()),
+    }
 }
 
 /// Reachable states in the Cartesian inputs, for [`same_values_at`].
