@@ -92,6 +92,8 @@ pub fn factorize(g: &mut Graph, a: [[Id; 3]; 3]) -> Factorized {
 /// What a matrix's geometry gives in a cheaper or shorter form than the
 /// cofactor expansion (forward kinematics has it: see `models::kinematics`).
 pub struct Known {
+    /// The cofactors `C[r][c]`, as [`factorize`] would expand them.
+    pub cof: [[Id; 3]; 3],
     /// The determinant.
     pub det: Id,
     /// Its reciprocal.
@@ -100,15 +102,15 @@ pub struct Known {
     pub minus_inv: Id,
 }
 
-/// Factorises `a` with what is known of it: the cofactors are expanded, the
-/// determinant and its reciprocals taken as given.
-pub fn factorize_known(g: &mut Graph, a: [[Id; 3]; 3], k: Known) -> Factorized {
-    Factorized { cof: cofactors(g, a), det: k.det, inv: k.inv, minus_inv: Some(k.minus_inv) }
+/// A matrix factorised by what is known of it: nothing is expanded. The
+/// caller holds its cofactors to the expansion ([`cofactors`]).
+pub fn factorize_known(k: Known) -> Factorized {
+    Factorized { cof: k.cof, det: k.det, inv: k.inv, minus_inv: Some(k.minus_inv) }
 }
 
 /// The cofactors `C[r][c]` of `a`; the inverse is `C^T / det`. The cyclic
 /// choice of rows and columns carries the sign.
-fn cofactors(g: &mut Graph, a: [[Id; 3]; 3]) -> [[Id; 3]; 3] {
+pub fn cofactors(g: &mut Graph, a: [[Id; 3]; 3]) -> [[Id; 3]; 3] {
     let minor = |g: &mut Graph, r0: usize, r1: usize, c0: usize, c1: usize| {
         let p = g.mul(a[r0][c0], a[r1][c1]);
         let q = g.mul(a[r0][c1], a[r1][c0]);
@@ -131,10 +133,16 @@ impl Factorized {
         self.combine(g, b, self.inv, |cof, r, i| cof[i][r])
     }
 
-    /// `x` with `a^T x = -b` (as [`Factorized::solve_negated`]).
-    pub fn solve_transposed_negated(&self, g: &mut Graph, b: [Id; 3]) -> [Id; 3] {
-        let scale = self.minus_inv(g);
-        self.combine(g, b, scale, |cof, r, i| cof[i][r])
+    /// `C^T b` (`y_i = sum_r C[r][i] b_r`): `det` times the solution of `a y
+    /// = b`, for a caller that has folded the scale into `b`.
+    pub fn adjugate_times(&self, g: &mut Graph, b: [Id; 3]) -> [Id; 3] {
+        self.combine_unscaled(g, b, |cof, r, i| cof[r][i])
+    }
+
+    /// `C b` (`y_i = sum_r C[i][r] b_r`): `det` times the solution of `a^T y
+    /// = b`.
+    pub fn adjugate_transposed_times(&self, g: &mut Graph, b: [Id; 3]) -> [Id; 3] {
+        self.combine_unscaled(g, b, |cof, r, i| cof[i][r])
     }
 
     /// `-1 / det`: the known one, or the reciprocal negated.
@@ -149,13 +157,17 @@ impl Factorized {
         scale: Id,
         pick: impl Fn(&[[Id; 3]; 3], usize, usize) -> Id,
     ) -> [Id; 3] {
+        self.combine_unscaled(g, b, pick).map(|s| g.mul(s, scale))
+    }
+
+    fn combine_unscaled(&self, g: &mut Graph, b: [Id; 3], pick: impl Fn(&[[Id; 3]; 3], usize, usize) -> Id) -> [Id; 3] {
         std::array::from_fn(|i| {
             let mut s = g.constant(0.0);
             for (r, &br) in b.iter().enumerate() {
                 let t = g.mul(pick(&self.cof, r, i), br);
                 s = g.add(s, t);
             }
-            g.mul(s, scale)
+            s
         })
     }
 }
@@ -163,23 +175,50 @@ impl Factorized {
 /// The constrained solve on top of `E` and `Phi`: `Phi_x^T lambda = E_x - h`,
 /// `tau = E_th - Phi_th^T lambda`, with `Phi_x` factorised as `phi_x`.
 pub fn torques(g: &mut Graph, eq: &Equations, phi_x: &Factorized, h_ext: Option<[Id; 3]>) -> [Id; 3] {
-    let b: [Id; 3] = std::array::from_fn(|r| match h_ext {
-        Some(h) => g.sub(eq.e[r], h[r]),
-        None => eq.e[r],
-    });
-    // With `-1 / det` known, the multipliers' negatives cost no negation.
-    let negated = phi_x.minus_inv.is_some();
-    let lambda = match negated {
-        true => phi_x.solve_transposed_negated(g, b),
-        false => phi_x.solve_transposed(g, b),
-    };
+    let b = generalized_forces(g, eq, h_ext);
+    let lambda = phi_x.solve_transposed(g, b);
     std::array::from_fn(|j| {
         let mut t = eq.e[3 + j];
         for (i, &l) in lambda.iter().enumerate() {
             let p = g.mul(eq.phi[i][3 + j], l);
-            t = if negated { g.add(t, p) } else { g.sub(t, p) };
+            t = g.sub(t, p);
         }
         t
+    })
+}
+
+/// [`torques`] for a diagonal `Phi_th` whose entries come multiplied by `-1
+/// / det Phi_x` as `scaled`: `tau_j = E_th_j + scaled_j (C (E_x - h))_j`.
+/// The multipliers are never formed, and the products `scaled` serve other
+/// solves with `Phi_x` too (the joint form's velocities). An error if an
+/// off-diagonal entry of `Phi_th` is not the constant zero.
+pub fn torques_scaled(
+    g: &mut Graph,
+    eq: &Equations,
+    phi_x: &Factorized,
+    h_ext: Option<[Id; 3]>,
+    scaled: [Id; 3],
+) -> Result<[Id; 3], String> {
+    for (i, row) in eq.phi.iter().enumerate() {
+        for j in (0..3).filter(|&j| j != i) {
+            if g.const_value(row[3 + j]) != Some(0.0) {
+                return Err(format!("Phi_th is not diagonal: constraint {} depends on th{}", i + 1, j + 1));
+            }
+        }
+    }
+    let b = generalized_forces(g, eq, h_ext);
+    let c = phi_x.adjugate_transposed_times(g, b);
+    Ok(std::array::from_fn(|j| {
+        let p = g.mul(scaled[j], c[j]);
+        g.add(eq.e[3 + j], p)
+    }))
+}
+
+/// `E_x - h`, the right-hand side of the multipliers' equations.
+fn generalized_forces(g: &mut Graph, eq: &Equations, h_ext: Option<[Id; 3]>) -> [Id; 3] {
+    std::array::from_fn(|r| match h_ext {
+        Some(h) => g.sub(eq.e[r], h[r]),
+        None => eq.e[r],
     })
 }
 
@@ -278,22 +317,28 @@ mod tests {
             if told {
                 let det = g.constant(want_det);
                 let (inv, minus_inv) = (g.constant(1.0 / want_det), g.constant(-1.0 / want_det));
-                f = factorize_known(&mut g, a, Known { det, inv, minus_inv });
+                let cof = cofactors(&mut g, a);
+                f = factorize_known(Known { cof, det, inv, minus_inv });
             }
             let x = f.solve_negated(&mut g, b);
             let y = f.solve_transposed(&mut g, b);
-            let z = f.solve_transposed_negated(&mut g, b);
+            // The adjugate's products are det times the solutions.
+            let z = f.adjugate_transposed_times(&mut g, b);
+            let w = f.adjugate_times(&mut g, b);
             let mut inputs: Vec<f64> = m.iter().flatten().copied().collect();
             inputs.extend([1.0, -2.0, 0.5]);
-            let v = g.eval(&[f.det, x[0], x[1], x[2], y[0], y[1], y[2], z[0], z[1], z[2]], &inputs, &[]);
+            let out = [f.det, x[0], x[1], x[2], y[0], y[1], y[2], z[0], z[1], z[2], w[0], w[1], w[2]];
+            let v = g.eval(&out, &inputs, &[]);
             assert!((v[0] - want_det).abs() < 1e-12);
             for r in 0..3 {
                 let ax: f64 = (0..3).map(|c| m[r][c] * v[1 + c]).sum();
                 let aty: f64 = (0..3).map(|c| m[c][r] * v[4 + c]).sum();
                 let atz: f64 = (0..3).map(|c| m[c][r] * v[7 + c]).sum();
+                let aw: f64 = (0..3).map(|c| m[r][c] * v[10 + c]).sum();
                 assert!((ax + inputs[9 + r]).abs() < 1e-12, "row {r}, told {told}");
                 assert!((aty - inputs[9 + r]).abs() < 1e-12, "transposed row {r}, told {told}");
-                assert!((atz + inputs[9 + r]).abs() < 1e-12, "negated transposed row {r}, told {told}");
+                assert!((atz - want_det * inputs[9 + r]).abs() < 1e-12, "adjugate transposed row {r}, told {told}");
+                assert!((aw - want_det * inputs[9 + r]).abs() < 1e-12, "adjugate row {r}, told {told}");
             }
         }
     }

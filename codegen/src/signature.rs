@@ -461,11 +461,11 @@ fn form_checks(form: Form) -> (Vec<Output>, Vec<Guard>) {
         }
         Form::Joint => {
             outputs.push(out("gram_z", Check));
-            outputs.push(out("height", Check));
+            outputs.push(out("fk_disc", Check));
             outputs.push(out("reach_8", Scale));
             let tol = Some((Factor::Singular, "reach_8"));
             guards.push(guard("gram_z", Test::AbsAbove, tol, Status::Singular, None));
-            guards.push(guard("height", Test::AtLeast, None, Status::Unreachable, None));
+            guards.push(guard("fk_disc", Test::AtLeast, None, Status::Unreachable, None));
         }
     }
     outputs.push(out("det_phi_x", Check));
@@ -506,7 +506,7 @@ impl Signature {
     /// each arm's inverse-kinematics discriminant (reachable) and joint
     /// pivot `l1 (d_i . w_i)` (not singular, relative to `l1 l2`); the joint
     /// form checks the forward-kinematics denominator `|n|^2 n_z^2` (not
-    /// singular, relative to `(r + l1)^8`) and height (reachable). The joint and
+    /// singular, relative to `(r + l1)^8`) and discriminant (reachable). The joint and
     /// Cartesian forms return the other half of the state on request.
     pub fn of(form: Form, with_force: bool) -> Signature {
         let state = state_words(form);
@@ -806,7 +806,7 @@ mod tests {
         assert!(pd.iter().all(|g| g.status == Status::Singular));
         // The joint checks come before the pivots, the finite results last.
         let names: Vec<&str> = f.guards.iter().map(|g| g.output.as_str()).collect();
-        assert_eq!(names, ["gram_z", "height", "det_phi_x", "pd1", "pd2", "pd3", "acc1", "acc2", "acc3"]);
+        assert_eq!(names, ["gram_z", "fk_disc", "det_phi_x", "pd1", "pd2", "pd3", "acc1", "acc2", "acc3"]);
         let m = Signature::mass();
         assert_eq!(m.outputs_of(OutputKind::Primary).count(), 9);
         assert_eq!(m.state_groups().len(), 0);

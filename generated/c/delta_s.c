@@ -41,15 +41,12 @@ int delta_s_prepare(const delta_params *p, delta_s_coeffs *k)
             const delta_real q1 = (p_l1 * (0.5 * (p_m1 + p_m2)));
             const delta_real q2 = (p_r_e - p_r_f);
             const delta_real q3 = (p_r_f - p_r_e);
-            const delta_real q4 = (q3 * 0.8660254037844386);
-            const delta_real q5 = (p_l1 * 0.5);
-            const delta_real q6 = (p_m0 + p_m_p);
-            const delta_real q7 = (q6 + (p_m2 * 1.5));
-            const delta_real q8 = (p_l2 * p_l2);
-            const delta_real q9 = (p_l2 * q8);
-            const delta_real q10 = ((p_l1 + p_r_f) - p_r_e);
-            const delta_real q11 = (p_l1 * p_l1);
-            const delta_real q12 = (q2 * 1.5);
+            const delta_real q4 = (p_m0 + p_m_p);
+            const delta_real q5 = (q4 + (p_m2 * 1.5));
+            const delta_real q6 = (p_l2 * p_l2);
+            const delta_real q7 = (p_l2 * q6);
+            const delta_real q8 = ((p_l1 + p_r_f) - p_r_e);
+            const delta_real q9 = (p_l1 * p_l1);
             k->c[0] = p_l1;
             k->c[1] = p_fv1;
             k->c[2] = p_fv2;
@@ -61,43 +58,41 @@ int delta_s_prepare(const delta_params *p, delta_s_coeffs *k)
             k->c[8] = (p_g * q1);
             k->c[9] = q2;
             k->c[10] = (p_l1 * q2);
-            k->c[11] = q4;
+            k->c[11] = (q3 * 0.8660254037844386);
             k->c[12] = (q2 * 0.8660254037844386);
             k->c[13] = (p_l1 * 0.8660254037844386);
             k->c[14] = (0.5 * q3);
-            k->c[15] = q5;
-            k->c[16] = q7;
-            k->c[17] = (p_g * q7);
-            k->c[18] = q8;
-            k->c[19] = q9;
+            k->c[15] = (p_l1 * 0.5);
+            k->c[16] = q5;
+            k->c[17] = (p_g * q5);
+            k->c[18] = q6;
+            k->c[19] = q7;
             k->c[20] = q3;
-            k->c[21] = (((((((q10 * q10) * q10) * q10) * q10) * q10) * q10) * q10);
-            k->c[22] = q11;
-            k->c[23] = (1.0 / (p_l1 + p_l1));
-            k->c[24] = (q2 * 1.7320508075688772);
-            k->c[25] = ((q11 + (q2 * q2)) - q8);
-            k->c[26] = (p_l2 * q9);
-            k->c[27] = (p_l1 * p_l2);
-            k->c[28] = ((p_i2 + (p_i1 + (p_l1 * (p_l1 * (p_m2 + (p_m1 + q6)))))) + (p_kr * (p_kr * p_i3)));
-            k->c[29] = p_g;
-            k->c[30] = (0.5 * q7);
-            k->c[31] = q0;
-            k->c[32] = q1;
-            k->c[33] = q12;
-            k->c[34] = ((-p_l1) * (3.0 * q2));
-            k->c[35] = (p_l1 * q5);
-            k->c[36] = (-q11);
-            k->c[37] = (q11 + ((q12 * q12) - (q4 * q4)));
-            k->c[38] = (q11 * 0.3333333333333333);
-            k->c[39] = (0.5 * (p_l1 * p_g));
-            k->c[40] = (p_l1 * q3);
+            k->c[21] = (q2 * 1.5);
+            k->c[22] = (((((((q8 * q8) * q8) * q8) * q8) * q8) * q8) * q8);
+            k->c[23] = (-p_l1);
+            k->c[24] = q9;
+            k->c[25] = (1.0 / (p_l1 * 2.0));
+            k->c[26] = (q2 * 1.7320508075688772);
+            k->c[27] = ((q9 + (q2 * q2)) - q6);
+            k->c[28] = (p_l2 * q7);
+            k->c[29] = (p_l1 * p_l2);
+            k->c[30] = ((p_i2 + (p_i1 + (p_l1 * (p_l1 * (p_m2 + (p_m1 + q4)))))) + (p_kr * (p_kr * p_i3)));
+            k->c[31] = p_g;
+            k->c[32] = q0;
+            k->c[33] = (0.5 * q5);
+            k->c[34] = q1;
+            k->c[35] = (q9 * 0.3333333333333333);
+            k->c[36] = (0.5 * (p_l1 * p_g));
+            k->c[37] = (0.5 * q9);
+            k->c[38] = (p_l1 * q3);
         }
-        k->c[41] = 1.4901161193847656e-8 * k->c[18];
-        k->c[42] = 2.220446049250313e-13 * k->c[19];
-        k->c[43] = 2.220446049250313e-13 * k->c[21];
-        k->c[44] = (-2.220446049250313e-13) * k->c[26];
-        k->c[45] = 2.220446049250313e-13 * k->c[27];
-        k->c[46] = 2.220446049250313e-13 * k->c[28];
+        k->c[39] = 1.4901161193847656e-8 * k->c[18];
+        k->c[40] = 2.220446049250313e-13 * k->c[19];
+        k->c[41] = 2.220446049250313e-13 * k->c[22];
+        k->c[42] = (-2.220446049250313e-13) * k->c[28];
+        k->c[43] = 2.220446049250313e-13 * k->c[29];
+        k->c[44] = 2.220446049250313e-13 * k->c[30];
     }
     return status;
 }
@@ -142,25 +137,25 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
         const delta_real f2 = ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - k->c[18]);
         const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k->c[18]);
         const delta_real det_phi_x = t17;
-        if (!(fabs(f1) <= k->c[41])) {
+        if (!(fabs(f1) <= k->c[39])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
                 status = DELTA_EINCONSISTENT;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(f2) <= k->c[41])) {
+        } else if (!(fabs(f2) <= k->c[39])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
                 status = DELTA_EINCONSISTENT;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(f3) <= k->c[41])) {
+        } else if (!(fabs(f3) <= k->c[39])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
                 status = DELTA_EINCONSISTENT;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(det_phi_x) > k->c[42])) {
+        } else if (!(fabs(det_phi_x) > k->c[40])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
                 status = DELTA_ESINGULAR;
             } else {
@@ -218,25 +213,25 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
         const delta_real f2 = ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - k->c[18]);
         const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k->c[18]);
         const delta_real det_phi_x = t17;
-        if (!(fabs(f1) <= k->c[41])) {
+        if (!(fabs(f1) <= k->c[39])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
                 status = DELTA_EINCONSISTENT;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(f2) <= k->c[41])) {
+        } else if (!(fabs(f2) <= k->c[39])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
                 status = DELTA_EINCONSISTENT;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(f3) <= k->c[41])) {
+        } else if (!(fabs(f3) <= k->c[39])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
                 status = DELTA_EINCONSISTENT;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(det_phi_x) > k->c[42])) {
+        } else if (!(fabs(det_phi_x) > k->c[40])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
                 status = DELTA_ESINGULAR;
             } else {
@@ -263,98 +258,95 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
     } else {
         const delta_real t0 = sin(th[0]);
         const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[1]);
-        const delta_real t3 = cos(th[1]);
-        const delta_real t4 = (k->c[20] + (k->c[0] * t3));
-        const delta_real t5 = (0.8660254037844386 * t4);
-        const delta_real t6 = (k->c[0] * t0);
-        const delta_real t7 = sin(th[2]);
-        const delta_real t8 = cos(th[2]);
-        const delta_real t9 = (t6 - (k->c[0] * t7));
-        const delta_real t10 = (k->c[20] + (k->c[0] * t8));
-        const delta_real t11 = (0.8660254037844386 * t10);
-        const delta_real t12 = (t6 - (k->c[0] * t2));
-        const delta_real t13 = ((t5 * t9) + (t11 * t12));
-        const delta_real t14 = (k->c[20] + (k->c[0] * t1));
-        const delta_real t15 = ((-(0.5 * t10)) - t14);
-        const delta_real t16 = ((-(0.5 * t4)) - t14);
-        const delta_real t17 = ((t12 * t15) - (t16 * t9));
-        const delta_real t18 = ((-(t11 * t16)) - (t5 * t15));
-        const delta_real t19 = (t18 * t18);
-        const delta_real t20 = (((t13 * t13) + (t17 * t17)) + t19);
-        const delta_real t21 = (1.0 / t20);
-        const delta_real t22 = (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-        const delta_real t23 = (((t16 * t16) + (t5 * t5)) + (t12 * t12));
-        const delta_real t24 = (((t16 * t15) - (t5 * t11)) + (t12 * t9));
-        const delta_real t25 = ((0.5 * t22) * (t23 - t24));
-        const delta_real t26 = ((0.5 * t23) * (t22 - t24));
-        const delta_real t27 = ((t16 * t25) + (t15 * t26));
-        const delta_real t28 = ((t5 * t25) - (t11 * t26));
-        const delta_real t29 = ((t12 * t25) + (t9 * t26));
-        const delta_real t30 = ((k->c[18] * (t20 * t20)) - (((t27 * t27) + (t28 * t28)) + (t29 * t29)));
-        const delta_real t31 = (sqrt((t20 * t30)) * delta_sign(t18));
-        const delta_real t32 = (t21 * t31);
-        const delta_real t33 = (t21 * (t27 - (t13 * t32)));
-        const delta_real t34 = (t21 * (t29 - (t18 * t32)));
-        const delta_real t35 = (k->c[0] * ((t0 * t33) + (t1 * t34)));
-        const delta_real t36 = (t31 * (1.0 / t30));
-        const delta_real t37 = (t21 * (t28 - (t17 * t32)));
-        const delta_real t38 = (t37 - t5);
-        const delta_real t39 = (t34 - t9);
-        const delta_real t40 = (t34 - t12);
-        const delta_real t41 = (t11 + t37);
-        const delta_real t42 = ((t38 * t39) - (t40 * t41));
-        const delta_real t43 = (t33 - t15);
-        const delta_real t44 = (t33 - t16);
-        const delta_real t45 = ((t40 * t43) - (t44 * t39));
-        const delta_real t46 = (thd[0] * t35);
-        const delta_real t47 = ((t33 * t39) - (t34 * t43));
-        const delta_real t48 = ((0.8660254037844386 * t38) - (0.5 * t44));
-        const delta_real t49 = (k->c[0] * ((t2 * t48) + (t3 * t40)));
-        const delta_real t50 = (thd[1] * t49);
-        const delta_real t51 = ((t34 * t44) - (t33 * t40));
-        const delta_real t52 = ((-(0.5 * t43)) - (0.8660254037844386 * t41));
-        const delta_real t53 = (k->c[0] * ((t7 * t52) + (t8 * t39)));
-        const delta_real t54 = (thd[2] * t53);
-        const delta_real t55 = (t36 * (((t45 * t46) + (t47 * t50)) + (t51 * t54)));
-        const delta_real t56 = ((t34 * t41) - (t37 * t39));
-        const delta_real t57 = ((t37 * t40) - (t34 * t38));
-        const delta_real t58 = (t36 * (((t42 * t46) + (t56 * t50)) + (t57 * t54)));
-        const delta_real t59 = ((t44 * t41) - (t38 * t43));
-        const delta_real t60 = ((t37 * t43) - (t33 * t41));
-        const delta_real t61 = ((t33 * t38) - (t37 * t44));
-        const delta_real t62 = (t36 * (((t59 * t46) + (t60 * t50)) + (t61 * t54)));
-        const delta_real t63 = (((t55 * t55) + (t58 * t58)) + (t62 * t62));
-        const delta_real t64 = ((t63 + ((thd[0] * k->c[0]) * ((2.0 * ((t1 * t62) + (t0 * t58))) + (thd[0] * ((k->c[0] + (t1 * t33)) - (t0 * t34)))))) + (thdd[0] * t35));
-        const delta_real t65 = (0.8660254037844386 * t55);
-        const delta_real t66 = (0.5 * t58);
-        const delta_real t67 = ((t63 + ((thd[1] * k->c[0]) * ((2.0 * ((t3 * t62) + (t2 * (t65 - t66)))) + (thd[1] * ((k->c[0] + (t3 * t48)) - (t2 * t40)))))) + (thdd[1] * t49));
-        const delta_real t68 = ((t63 + ((thd[2] * k->c[0]) * ((2.0 * ((t8 * t62) + (t7 * ((-t66) - t65)))) + (thd[2] * ((k->c[0] + (t8 * t52)) - (t7 * t39)))))) + (thdd[2] * t53));
-        const delta_real t69 = (t36 * (((t42 * t64) + (t56 * t67)) + (t57 * t68)));
-        const delta_real t70 = (k->c[16] * t69);
-        const delta_real t71 = (t36 * (((t45 * t64) + (t47 * t67)) + (t51 * t68)));
-        const delta_real t72 = (k->c[16] * t71);
-        const delta_real t73 = (t36 * (((t59 * t64) + (t60 * t67)) + (t61 * t68)));
-        const delta_real t74 = (k->c[17] + (k->c[16] * t73));
-        const delta_real tau1 = ((((thdd[0] * k->c[7]) - (t1 * k->c[8])) + (t35 * (t36 * (((t42 * t70) + (t45 * t72)) + (t59 * t74))))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
-        const delta_real tau2 = ((((thdd[1] * k->c[7]) - (t3 * k->c[8])) + (t49 * (t36 * (((t56 * t70) + (t47 * t72)) + (t60 * t74))))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
-        const delta_real tau3 = ((((thdd[2] * k->c[7]) - (t8 * k->c[8])) + (t53 * (t36 * (((t57 * t70) + (t51 * t72)) + (t61 * t74))))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
-        const delta_real gram_z = (t19 * t20);
-        const delta_real height = t30;
-        const delta_real det_phi_x = (-t32);
-        if (!(fabs(gram_z) > k->c[43])) {
+        const delta_real t2 = sin(th[2]);
+        const delta_real t3 = cos(th[2]);
+        const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
+        const delta_real t5 = sin(th[1]);
+        const delta_real t6 = cos(th[1]);
+        const delta_real t7 = (t6 * k->c[15]);
+        const delta_real t8 = (k->c[0] * t1);
+        const delta_real t9 = (k->c[21] - t8);
+        const delta_real t10 = (k->c[11] + (t6 * k->c[13]));
+        const delta_real t11 = (t9 - (t3 * k->c[15]));
+        const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
+        const delta_real t13 = (0.5 / t12);
+        const delta_real t14 = (t9 - t7);
+        const delta_real t15 = (k->c[0] * (t0 - t5));
+        const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+        const delta_real t17 = (k->c[0] * (t0 - t2));
+        const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+        const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
+        const delta_real t20 = ((t10 * t17) + (t4 * t15));
+        const delta_real t21 = ((t15 * t11) - (t14 * t17));
+        const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
+        const delta_real t23 = ((t20 * t19) + (t21 * t22));
+        const delta_real t24 = (t12 * t12);
+        const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
+        const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
+        const delta_real t27 = (delta_sign(t12) * sqrt(t26));
+        const delta_real t28 = ((t23 + t27) * (1.0 / t25));
+        const delta_real t29 = (t20 * t28);
+        const delta_real t30 = (t19 - t29);
+        const delta_real t31 = (t12 * t28);
+        const delta_real t32 = ((t0 * t30) - (t1 * t31));
+        const delta_real t33 = (t27 * (1.0 / t26));
+        const delta_real t34 = (k->c[0] * t33);
+        const delta_real t35 = (t32 * t34);
+        const delta_real t36 = (t22 - (t21 * t28));
+        const delta_real t37 = ((t17 * t36) - (t4 * t31));
+        const delta_real t38 = ((t10 * t31) + (t15 * t36));
+        const delta_real t39 = ((t20 - t37) + t38);
+        const delta_real t40 = ((t11 * t31) + (t17 * t30));
+        const delta_real t41 = ((t15 * t30) + (t14 * t31));
+        const delta_real t42 = ((t21 + t40) - t41);
+        const delta_real t43 = (thd[0] * t35);
+        const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+        const delta_real t45 = (t31 + t15);
+        const delta_real t46 = ((t5 * t44) - (t6 * t45));
+        const delta_real t47 = (t46 * t34);
+        const delta_real t48 = (thd[1] * t47);
+        const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+        const delta_real t50 = (t31 + t17);
+        const delta_real t51 = ((t2 * t49) - (t3 * t50));
+        const delta_real t52 = (t51 * t34);
+        const delta_real t53 = (thd[2] * t52);
+        const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+        const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+        const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
+        const delta_real t57 = ((t14 * t36) - (t10 * t30));
+        const delta_real t58 = ((t12 - t56) - t57);
+        const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+        const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+        const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
+        const delta_real t62 = (0.8660254037844386 * t54);
+        const delta_real t63 = (0.5 * t55);
+        const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+        const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+        const delta_real t66 = (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
+        const delta_real t67 = (k->c[16] * t66);
+        const delta_real t68 = (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
+        const delta_real t69 = (k->c[16] * t68);
+        const delta_real t70 = (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
+        const delta_real t71 = (k->c[17] + (k->c[16] * t70));
+        const delta_real tau1 = ((((thdd[0] * k->c[7]) - (t1 * k->c[8])) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
+        const delta_real tau2 = ((((thdd[1] * k->c[7]) - (t6 * k->c[8])) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
+        const delta_real tau3 = ((((thdd[2] * k->c[7]) - (t3 * k->c[8])) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
+        const delta_real gram_z = (t24 * t25);
+        const delta_real fk_disc = t26;
+        const delta_real det_phi_x = (-t27);
+        if (!(fabs(gram_z) > k->c[41])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(height >= 0.0)) {
+        } else if (!(fk_disc >= 0.0)) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
                 status = DELTA_EUNREACHABLE;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(det_phi_x) > k->c[42])) {
+        } else if (!(fabs(det_phi_x) > k->c[40])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
                 status = DELTA_ESINGULAR;
             } else {
@@ -367,15 +359,15 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
             tau[1] = tau2;
             tau[2] = tau3;
             if (cart != NULL) {
-                cart->x[0] = (t14 + t33);
-                cart->x[1] = t37;
-                cart->x[2] = (t34 - t6);
-                cart->xd[0] = t58;
-                cart->xd[1] = t55;
-                cart->xd[2] = t62;
-                cart->xdd[0] = t69;
-                cart->xdd[1] = t71;
-                cart->xdd[2] = t73;
+                cart->x[0] = ((k->c[20] + t8) + t30);
+                cart->x[1] = t36;
+                cart->x[2] = ((k->c[23] * t0) - t31);
+                cart->xd[0] = t55;
+                cart->xd[1] = t54;
+                cart->xd[2] = t59;
+                cart->xdd[0] = t66;
+                cart->xdd[1] = t68;
+                cart->xdd[2] = t70;
             }
         }
     }
@@ -393,98 +385,95 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
     } else {
         const delta_real t0 = sin(th[0]);
         const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[1]);
-        const delta_real t3 = cos(th[1]);
-        const delta_real t4 = (k->c[20] + (k->c[0] * t3));
-        const delta_real t5 = (0.8660254037844386 * t4);
-        const delta_real t6 = (k->c[0] * t0);
-        const delta_real t7 = sin(th[2]);
-        const delta_real t8 = cos(th[2]);
-        const delta_real t9 = (t6 - (k->c[0] * t7));
-        const delta_real t10 = (k->c[20] + (k->c[0] * t8));
-        const delta_real t11 = (0.8660254037844386 * t10);
-        const delta_real t12 = (t6 - (k->c[0] * t2));
-        const delta_real t13 = ((t5 * t9) + (t11 * t12));
-        const delta_real t14 = (k->c[20] + (k->c[0] * t1));
-        const delta_real t15 = ((-(0.5 * t10)) - t14);
-        const delta_real t16 = ((-(0.5 * t4)) - t14);
-        const delta_real t17 = ((t12 * t15) - (t16 * t9));
-        const delta_real t18 = ((-(t11 * t16)) - (t5 * t15));
-        const delta_real t19 = (t18 * t18);
-        const delta_real t20 = (((t13 * t13) + (t17 * t17)) + t19);
-        const delta_real t21 = (1.0 / t20);
-        const delta_real t22 = (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-        const delta_real t23 = (((t16 * t16) + (t5 * t5)) + (t12 * t12));
-        const delta_real t24 = (((t16 * t15) - (t5 * t11)) + (t12 * t9));
-        const delta_real t25 = ((0.5 * t22) * (t23 - t24));
-        const delta_real t26 = ((0.5 * t23) * (t22 - t24));
-        const delta_real t27 = ((t16 * t25) + (t15 * t26));
-        const delta_real t28 = ((t5 * t25) - (t11 * t26));
-        const delta_real t29 = ((t12 * t25) + (t9 * t26));
-        const delta_real t30 = ((k->c[18] * (t20 * t20)) - (((t27 * t27) + (t28 * t28)) + (t29 * t29)));
-        const delta_real t31 = (sqrt((t20 * t30)) * delta_sign(t18));
-        const delta_real t32 = (t21 * t31);
-        const delta_real t33 = (t21 * (t27 - (t13 * t32)));
-        const delta_real t34 = (t21 * (t29 - (t18 * t32)));
-        const delta_real t35 = (k->c[0] * ((t0 * t33) + (t1 * t34)));
-        const delta_real t36 = (t31 * (1.0 / t30));
-        const delta_real t37 = (t21 * (t28 - (t17 * t32)));
-        const delta_real t38 = (t37 - t5);
-        const delta_real t39 = (t34 - t9);
-        const delta_real t40 = (t34 - t12);
-        const delta_real t41 = (t11 + t37);
-        const delta_real t42 = ((t38 * t39) - (t40 * t41));
-        const delta_real t43 = (t33 - t15);
-        const delta_real t44 = (t33 - t16);
-        const delta_real t45 = ((t40 * t43) - (t44 * t39));
-        const delta_real t46 = (thd[0] * t35);
-        const delta_real t47 = ((t33 * t39) - (t34 * t43));
-        const delta_real t48 = ((0.8660254037844386 * t38) - (0.5 * t44));
-        const delta_real t49 = (k->c[0] * ((t2 * t48) + (t3 * t40)));
-        const delta_real t50 = (thd[1] * t49);
-        const delta_real t51 = ((t34 * t44) - (t33 * t40));
-        const delta_real t52 = ((-(0.5 * t43)) - (0.8660254037844386 * t41));
-        const delta_real t53 = (k->c[0] * ((t7 * t52) + (t8 * t39)));
-        const delta_real t54 = (thd[2] * t53);
-        const delta_real t55 = (t36 * (((t45 * t46) + (t47 * t50)) + (t51 * t54)));
-        const delta_real t56 = ((t34 * t41) - (t37 * t39));
-        const delta_real t57 = ((t37 * t40) - (t34 * t38));
-        const delta_real t58 = (t36 * (((t42 * t46) + (t56 * t50)) + (t57 * t54)));
-        const delta_real t59 = ((t44 * t41) - (t38 * t43));
-        const delta_real t60 = ((t37 * t43) - (t33 * t41));
-        const delta_real t61 = ((t33 * t38) - (t37 * t44));
-        const delta_real t62 = (t36 * (((t59 * t46) + (t60 * t50)) + (t61 * t54)));
-        const delta_real t63 = (((t55 * t55) + (t58 * t58)) + (t62 * t62));
-        const delta_real t64 = ((t63 + ((thd[0] * k->c[0]) * ((2.0 * ((t1 * t62) + (t0 * t58))) + (thd[0] * ((k->c[0] + (t1 * t33)) - (t0 * t34)))))) + (thdd[0] * t35));
-        const delta_real t65 = (0.8660254037844386 * t55);
-        const delta_real t66 = (0.5 * t58);
-        const delta_real t67 = ((t63 + ((thd[1] * k->c[0]) * ((2.0 * ((t3 * t62) + (t2 * (t65 - t66)))) + (thd[1] * ((k->c[0] + (t3 * t48)) - (t2 * t40)))))) + (thdd[1] * t49));
-        const delta_real t68 = ((t63 + ((thd[2] * k->c[0]) * ((2.0 * ((t8 * t62) + (t7 * ((-t66) - t65)))) + (thd[2] * ((k->c[0] + (t8 * t52)) - (t7 * t39)))))) + (thdd[2] * t53));
-        const delta_real t69 = (t36 * (((t42 * t64) + (t56 * t67)) + (t57 * t68)));
-        const delta_real t70 = ((k->c[16] * t69) - h_ext[0]);
-        const delta_real t71 = (t36 * (((t45 * t64) + (t47 * t67)) + (t51 * t68)));
-        const delta_real t72 = ((k->c[16] * t71) - h_ext[1]);
-        const delta_real t73 = (t36 * (((t59 * t64) + (t60 * t67)) + (t61 * t68)));
-        const delta_real t74 = ((k->c[17] + (k->c[16] * t73)) - h_ext[2]);
-        const delta_real tau1 = ((((thdd[0] * k->c[7]) - (t1 * k->c[8])) + (t35 * (t36 * (((t42 * t70) + (t45 * t72)) + (t59 * t74))))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
-        const delta_real tau2 = ((((thdd[1] * k->c[7]) - (t3 * k->c[8])) + (t49 * (t36 * (((t56 * t70) + (t47 * t72)) + (t60 * t74))))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
-        const delta_real tau3 = ((((thdd[2] * k->c[7]) - (t8 * k->c[8])) + (t53 * (t36 * (((t57 * t70) + (t51 * t72)) + (t61 * t74))))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
-        const delta_real gram_z = (t19 * t20);
-        const delta_real height = t30;
-        const delta_real det_phi_x = (-t32);
-        if (!(fabs(gram_z) > k->c[43])) {
+        const delta_real t2 = sin(th[2]);
+        const delta_real t3 = cos(th[2]);
+        const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
+        const delta_real t5 = sin(th[1]);
+        const delta_real t6 = cos(th[1]);
+        const delta_real t7 = (t6 * k->c[15]);
+        const delta_real t8 = (k->c[0] * t1);
+        const delta_real t9 = (k->c[21] - t8);
+        const delta_real t10 = (k->c[11] + (t6 * k->c[13]));
+        const delta_real t11 = (t9 - (t3 * k->c[15]));
+        const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
+        const delta_real t13 = (0.5 / t12);
+        const delta_real t14 = (t9 - t7);
+        const delta_real t15 = (k->c[0] * (t0 - t5));
+        const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+        const delta_real t17 = (k->c[0] * (t0 - t2));
+        const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+        const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
+        const delta_real t20 = ((t10 * t17) + (t4 * t15));
+        const delta_real t21 = ((t15 * t11) - (t14 * t17));
+        const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
+        const delta_real t23 = ((t20 * t19) + (t21 * t22));
+        const delta_real t24 = (t12 * t12);
+        const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
+        const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
+        const delta_real t27 = (delta_sign(t12) * sqrt(t26));
+        const delta_real t28 = ((t23 + t27) * (1.0 / t25));
+        const delta_real t29 = (t20 * t28);
+        const delta_real t30 = (t19 - t29);
+        const delta_real t31 = (t12 * t28);
+        const delta_real t32 = ((t0 * t30) - (t1 * t31));
+        const delta_real t33 = (t27 * (1.0 / t26));
+        const delta_real t34 = (k->c[0] * t33);
+        const delta_real t35 = (t32 * t34);
+        const delta_real t36 = (t22 - (t21 * t28));
+        const delta_real t37 = ((t17 * t36) - (t4 * t31));
+        const delta_real t38 = ((t10 * t31) + (t15 * t36));
+        const delta_real t39 = ((t20 - t37) + t38);
+        const delta_real t40 = ((t11 * t31) + (t17 * t30));
+        const delta_real t41 = ((t15 * t30) + (t14 * t31));
+        const delta_real t42 = ((t21 + t40) - t41);
+        const delta_real t43 = (thd[0] * t35);
+        const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+        const delta_real t45 = (t31 + t15);
+        const delta_real t46 = ((t5 * t44) - (t6 * t45));
+        const delta_real t47 = (t46 * t34);
+        const delta_real t48 = (thd[1] * t47);
+        const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+        const delta_real t50 = (t31 + t17);
+        const delta_real t51 = ((t2 * t49) - (t3 * t50));
+        const delta_real t52 = (t51 * t34);
+        const delta_real t53 = (thd[2] * t52);
+        const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+        const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+        const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
+        const delta_real t57 = ((t14 * t36) - (t10 * t30));
+        const delta_real t58 = ((t12 - t56) - t57);
+        const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+        const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+        const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
+        const delta_real t62 = (0.8660254037844386 * t54);
+        const delta_real t63 = (0.5 * t55);
+        const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+        const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+        const delta_real t66 = (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
+        const delta_real t67 = ((k->c[16] * t66) - h_ext[0]);
+        const delta_real t68 = (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
+        const delta_real t69 = ((k->c[16] * t68) - h_ext[1]);
+        const delta_real t70 = (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
+        const delta_real t71 = ((k->c[17] + (k->c[16] * t70)) - h_ext[2]);
+        const delta_real tau1 = ((((thdd[0] * k->c[7]) - (t1 * k->c[8])) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
+        const delta_real tau2 = ((((thdd[1] * k->c[7]) - (t6 * k->c[8])) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
+        const delta_real tau3 = ((((thdd[2] * k->c[7]) - (t3 * k->c[8])) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
+        const delta_real gram_z = (t24 * t25);
+        const delta_real fk_disc = t26;
+        const delta_real det_phi_x = (-t27);
+        if (!(fabs(gram_z) > k->c[41])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(height >= 0.0)) {
+        } else if (!(fk_disc >= 0.0)) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
                 status = DELTA_EUNREACHABLE;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(det_phi_x) > k->c[42])) {
+        } else if (!(fabs(det_phi_x) > k->c[40])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
                 status = DELTA_ESINGULAR;
             } else {
@@ -497,15 +486,15 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
             tau[1] = tau2;
             tau[2] = tau3;
             if (cart != NULL) {
-                cart->x[0] = (t14 + t33);
-                cart->x[1] = t37;
-                cart->x[2] = (t34 - t6);
-                cart->xd[0] = t58;
-                cart->xd[1] = t55;
-                cart->xd[2] = t62;
-                cart->xdd[0] = t69;
-                cart->xdd[1] = t71;
-                cart->xdd[2] = t73;
+                cart->x[0] = ((k->c[20] + t8) + t30);
+                cart->x[1] = t36;
+                cart->x[2] = ((k->c[23] * t0) - t31);
+                cart->xd[0] = t55;
+                cart->xd[1] = t54;
+                cart->xd[2] = t59;
+                cart->xdd[0] = t66;
+                cart->xdd[1] = t68;
+                cart->xdd[2] = t70;
             }
         }
     }
@@ -525,7 +514,7 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
         const delta_real t2 = (t1 * t1);
         const delta_real t3 = (t0 + t2);
         const delta_real t4 = (1.0 / t3);
-        const delta_real t5 = ((((t0 + ((x[1] * x[1]) + t2)) + k->c[22]) - k->c[18]) * k->c[23]);
+        const delta_real t5 = ((((t0 + ((x[1] * x[1]) + t2)) + k->c[24]) - k->c[18]) * k->c[25]);
         const delta_real t6 = sqrt(t0);
         const delta_real t7 = (t3 - (t5 * t5));
         const delta_real t8 = sqrt(t7);
@@ -545,8 +534,8 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
         const delta_real t22 = (t0 + (t21 * t21));
         const delta_real t23 = (1.0 / t22);
         const delta_real t24 = (x[0] * (x[0] - k->c[9]));
-        const delta_real t25 = (t0 + k->c[25]);
-        const delta_real t26 = ((t24 + ((x[1] * (x[1] + k->c[24])) + t25)) * k->c[23]);
+        const delta_real t25 = (t0 + k->c[27]);
+        const delta_real t26 = ((t24 + ((x[1] * (x[1] + k->c[26])) + t25)) * k->c[25]);
         const delta_real t27 = (t22 - (t26 * t26));
         const delta_real t28 = sqrt(t27);
         const delta_real t29 = (t23 * ((t21 * t26) + (t6 * t28)));
@@ -554,7 +543,7 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
         const delta_real t31 = ((k->c[9] - t20) - t19);
         const delta_real t32 = (t0 + (t31 * t31));
         const delta_real t33 = (1.0 / t32);
-        const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - k->c[24])))) * k->c[23]);
+        const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - k->c[26])))) * k->c[25]);
         const delta_real t35 = (t32 - (t34 * t34));
         const delta_real t36 = sqrt(t35);
         const delta_real t37 = (t11 * t36);
@@ -593,43 +582,43 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
         const delta_real pivot2 = t55;
         const delta_real pivot3 = t60;
         const delta_real det_phi_x = t50;
-        if (!(disc1 >= k->c[44])) {
+        if (!(disc1 >= k->c[42])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
                 status = DELTA_EUNREACHABLE;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(disc2 >= k->c[44])) {
+        } else if (!(disc2 >= k->c[42])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
                 status = DELTA_EUNREACHABLE;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(disc3 >= k->c[44])) {
+        } else if (!(disc3 >= k->c[42])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
                 status = DELTA_EUNREACHABLE;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(pivot1) > k->c[45])) {
+        } else if (!(fabs(pivot1) > k->c[43])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(pivot2) > k->c[45])) {
+        } else if (!(fabs(pivot2) > k->c[43])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(pivot3) > k->c[45])) {
+        } else if (!(fabs(pivot3) > k->c[43])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(det_phi_x) > k->c[42])) {
+        } else if (!(fabs(det_phi_x) > k->c[40])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
                 status = DELTA_ESINGULAR;
             } else {
@@ -671,7 +660,7 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
         const delta_real t2 = (t1 * t1);
         const delta_real t3 = (t0 + t2);
         const delta_real t4 = (1.0 / t3);
-        const delta_real t5 = ((((t0 + ((x[1] * x[1]) + t2)) + k->c[22]) - k->c[18]) * k->c[23]);
+        const delta_real t5 = ((((t0 + ((x[1] * x[1]) + t2)) + k->c[24]) - k->c[18]) * k->c[25]);
         const delta_real t6 = sqrt(t0);
         const delta_real t7 = (t3 - (t5 * t5));
         const delta_real t8 = sqrt(t7);
@@ -691,8 +680,8 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
         const delta_real t22 = (t0 + (t21 * t21));
         const delta_real t23 = (1.0 / t22);
         const delta_real t24 = (x[0] * (x[0] - k->c[9]));
-        const delta_real t25 = (t0 + k->c[25]);
-        const delta_real t26 = ((t24 + ((x[1] * (x[1] + k->c[24])) + t25)) * k->c[23]);
+        const delta_real t25 = (t0 + k->c[27]);
+        const delta_real t26 = ((t24 + ((x[1] * (x[1] + k->c[26])) + t25)) * k->c[25]);
         const delta_real t27 = (t22 - (t26 * t26));
         const delta_real t28 = sqrt(t27);
         const delta_real t29 = (t23 * ((t21 * t26) + (t6 * t28)));
@@ -700,7 +689,7 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
         const delta_real t31 = ((k->c[9] - t20) - t19);
         const delta_real t32 = (t0 + (t31 * t31));
         const delta_real t33 = (1.0 / t32);
-        const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - k->c[24])))) * k->c[23]);
+        const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - k->c[26])))) * k->c[25]);
         const delta_real t35 = (t32 - (t34 * t34));
         const delta_real t36 = sqrt(t35);
         const delta_real t37 = (t11 * t36);
@@ -739,43 +728,43 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
         const delta_real pivot2 = t55;
         const delta_real pivot3 = t60;
         const delta_real det_phi_x = t50;
-        if (!(disc1 >= k->c[44])) {
+        if (!(disc1 >= k->c[42])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
                 status = DELTA_EUNREACHABLE;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(disc2 >= k->c[44])) {
+        } else if (!(disc2 >= k->c[42])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
                 status = DELTA_EUNREACHABLE;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(disc3 >= k->c[44])) {
+        } else if (!(disc3 >= k->c[42])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
                 status = DELTA_EUNREACHABLE;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(pivot1) > k->c[45])) {
+        } else if (!(fabs(pivot1) > k->c[43])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(pivot2) > k->c[45])) {
+        } else if (!(fabs(pivot2) > k->c[43])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(pivot3) > k->c[45])) {
+        } else if (!(fabs(pivot3) > k->c[43])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(det_phi_x) > k->c[42])) {
+        } else if (!(fabs(det_phi_x) > k->c[40])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
                 status = DELTA_ESINGULAR;
             } else {
@@ -813,141 +802,140 @@ int delta_s_forward_joint(const delta_s_coeffs *k,
     } else {
         const delta_real t0 = sin(th[0]);
         const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[1]);
-        const delta_real t3 = cos(th[1]);
-        const delta_real t4 = (k->c[20] + (k->c[0] * t3));
-        const delta_real t5 = (0.8660254037844386 * t4);
-        const delta_real t6 = (k->c[0] * t0);
-        const delta_real t7 = sin(th[2]);
-        const delta_real t8 = cos(th[2]);
-        const delta_real t9 = (t6 - (k->c[0] * t7));
-        const delta_real t10 = (k->c[20] + (k->c[0] * t8));
-        const delta_real t11 = (0.8660254037844386 * t10);
-        const delta_real t12 = (t6 - (k->c[0] * t2));
-        const delta_real t13 = ((t5 * t9) + (t11 * t12));
-        const delta_real t14 = (k->c[20] + (k->c[0] * t1));
-        const delta_real t15 = ((-(0.5 * t10)) - t14);
-        const delta_real t16 = ((-(0.5 * t4)) - t14);
-        const delta_real t17 = ((t12 * t15) - (t16 * t9));
-        const delta_real t18 = ((-(t11 * t16)) - (t5 * t15));
-        const delta_real t19 = (t18 * t18);
-        const delta_real t20 = (((t13 * t13) + (t17 * t17)) + t19);
-        const delta_real t21 = (1.0 / t20);
-        const delta_real t22 = (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-        const delta_real t23 = (((t16 * t16) + (t5 * t5)) + (t12 * t12));
-        const delta_real t24 = (((t16 * t15) - (t5 * t11)) + (t12 * t9));
-        const delta_real t25 = ((0.5 * t22) * (t23 - t24));
-        const delta_real t26 = ((0.5 * t23) * (t22 - t24));
-        const delta_real t27 = ((t16 * t25) + (t15 * t26));
-        const delta_real t28 = ((t5 * t25) - (t11 * t26));
-        const delta_real t29 = ((t12 * t25) + (t9 * t26));
-        const delta_real t30 = ((k->c[18] * (t20 * t20)) - (((t27 * t27) + (t28 * t28)) + (t29 * t29)));
-        const delta_real t31 = (sqrt((t20 * t30)) * delta_sign(t18));
-        const delta_real t32 = (t21 * t31);
-        const delta_real t33 = (t21 * (t27 - (t13 * t32)));
-        const delta_real t34 = (t21 * (t29 - (t18 * t32)));
-        const delta_real t35 = (k->c[0] * ((t0 * t33) + (t1 * t34)));
-        const delta_real t36 = (t31 * (1.0 / t30));
-        const delta_real t37 = (t21 * (t28 - (t17 * t32)));
-        const delta_real t38 = (t37 - t5);
-        const delta_real t39 = (t34 - t9);
-        const delta_real t40 = (t34 - t12);
-        const delta_real t41 = (t11 + t37);
-        const delta_real t42 = ((t38 * t39) - (t40 * t41));
-        const delta_real t43 = (t33 - t15);
-        const delta_real t44 = (t33 - t16);
-        const delta_real t45 = ((t40 * t43) - (t44 * t39));
-        const delta_real t46 = (thd[0] * t35);
-        const delta_real t47 = ((t33 * t39) - (t34 * t43));
-        const delta_real t48 = ((0.8660254037844386 * t38) - (0.5 * t44));
-        const delta_real t49 = (k->c[0] * ((t2 * t48) + (t3 * t40)));
-        const delta_real t50 = (thd[1] * t49);
-        const delta_real t51 = ((t34 * t44) - (t33 * t40));
-        const delta_real t52 = ((-(0.5 * t43)) - (0.8660254037844386 * t41));
-        const delta_real t53 = (k->c[0] * ((t7 * t52) + (t8 * t39)));
-        const delta_real t54 = (thd[2] * t53);
-        const delta_real t55 = (t36 * (((t45 * t46) + (t47 * t50)) + (t51 * t54)));
-        const delta_real t56 = ((t34 * t41) - (t37 * t39));
-        const delta_real t57 = ((t37 * t40) - (t34 * t38));
-        const delta_real t58 = (t36 * (((t42 * t46) + (t56 * t50)) + (t57 * t54)));
-        const delta_real t59 = ((t44 * t41) - (t38 * t43));
-        const delta_real t60 = ((t37 * t43) - (t33 * t41));
-        const delta_real t61 = ((t33 * t38) - (t37 * t44));
-        const delta_real t62 = (t36 * (((t59 * t46) + (t60 * t50)) + (t61 * t54)));
-        const delta_real t63 = (((t55 * t55) + (t58 * t58)) + (t62 * t62));
-        const delta_real t64 = (t63 + ((thd[0] * k->c[0]) * ((2.0 * ((t1 * t62) + (t0 * t58))) + (thd[0] * ((k->c[0] + (t1 * t33)) - (t0 * t34))))));
-        const delta_real t65 = (0.8660254037844386 * t55);
-        const delta_real t66 = (0.5 * t58);
-        const delta_real t67 = (t63 + ((thd[1] * k->c[0]) * ((2.0 * ((t3 * t62) + (t2 * (t65 - t66)))) + (thd[1] * ((k->c[0] + (t3 * t48)) - (t2 * t40))))));
-        const delta_real t68 = (t63 + ((thd[2] * k->c[0]) * ((2.0 * ((t8 * t62) + (t7 * ((-t66) - t65)))) + (thd[2] * ((k->c[0] + (t8 * t52)) - (t7 * t39))))));
-        const delta_real t69 = (k->c[16] * (t36 * (((t42 * t64) + (t56 * t67)) + (t57 * t68))));
-        const delta_real t70 = (k->c[16] * (t36 * (((t45 * t64) + (t47 * t67)) + (t51 * t68))));
-        const delta_real t71 = (k->c[17] + (k->c[16] * (t36 * (((t59 * t64) + (t60 * t67)) + (t61 * t68)))));
-        const delta_real t72 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((t35 * (t36 * (((t42 * t69) + (t45 * t70)) + (t59 * t71)))) - (t1 * k->c[8]))));
-        const delta_real t73 = (t36 * t35);
-        const delta_real t74 = (t36 * (k->c[16] * (t59 * t73)));
-        const delta_real t75 = (t36 * (k->c[16] * (t45 * t73)));
-        const delta_real t76 = (t36 * (k->c[16] * (t42 * t73)));
-        const delta_real t77 = (k->c[7] + (t35 * (((t59 * t74) + (t45 * t75)) + (t42 * t76))));
-        const delta_real t78 = (1.0 / t77);
-        const delta_real t79 = (t49 * (((t60 * t74) + (t47 * t75)) + (t56 * t76)));
-        const delta_real t80 = (t79 * t78);
-        const delta_real t81 = (t36 * t49);
-        const delta_real t82 = (t36 * (k->c[16] * (t60 * t81)));
-        const delta_real t83 = (t36 * (k->c[16] * (t47 * t81)));
-        const delta_real t84 = (t36 * (k->c[16] * (t56 * t81)));
-        const delta_real t85 = ((k->c[7] + (t49 * (((t60 * t82) + (t47 * t83)) + (t56 * t84)))) - (t79 * t80));
-        const delta_real t86 = (1.0 / t85);
-        const delta_real t87 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((t49 * (t36 * (((t56 * t69) + (t47 * t70)) + (t60 * t71)))) - (t3 * k->c[8])))) - (t72 * t80));
-        const delta_real t88 = (t53 * (((t61 * t74) + (t51 * t75)) + (t57 * t76)));
-        const delta_real t89 = (t88 * t78);
-        const delta_real t90 = ((t53 * (((t61 * t82) + (t51 * t83)) + (t57 * t84))) - (t79 * t89));
-        const delta_real t91 = (t86 * t90);
-        const delta_real t92 = (t36 * t53);
-        const delta_real t93 = (((k->c[7] + (t53 * (((t61 * (t36 * (k->c[16] * (t61 * t92)))) + (t51 * (t36 * (k->c[16] * (t51 * t92))))) + (t57 * (t36 * (k->c[16] * (t57 * t92))))))) - (t88 * t89)) - (t90 * t91));
-        const delta_real t94 = ((1.0 / t93) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((t53 * (t36 * (((t57 * t69) + (t51 * t70)) + (t61 * t71)))) - (t8 * k->c[8])))) - (t72 * t89)) - (t91 * t87)));
-        const delta_real t95 = ((t86 * t87) - (t91 * t94));
-        const delta_real t96 = (((t72 * t78) - (t80 * t95)) - (t89 * t94));
-        const delta_real acc1 = t96;
-        const delta_real acc2 = t95;
-        const delta_real acc3 = t94;
-        const delta_real gram_z = (t19 * t20);
-        const delta_real height = t30;
-        const delta_real det_phi_x = (-t32);
-        const delta_real pd1 = t77;
-        const delta_real pd2 = t85;
-        const delta_real pd3 = t93;
-        if (!(fabs(gram_z) > k->c[43])) {
+        const delta_real t2 = sin(th[2]);
+        const delta_real t3 = cos(th[2]);
+        const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
+        const delta_real t5 = sin(th[1]);
+        const delta_real t6 = cos(th[1]);
+        const delta_real t7 = (t6 * k->c[15]);
+        const delta_real t8 = (k->c[0] * t1);
+        const delta_real t9 = (k->c[21] - t8);
+        const delta_real t10 = (k->c[11] + (t6 * k->c[13]));
+        const delta_real t11 = (t9 - (t3 * k->c[15]));
+        const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
+        const delta_real t13 = (0.5 / t12);
+        const delta_real t14 = (t9 - t7);
+        const delta_real t15 = (k->c[0] * (t0 - t5));
+        const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+        const delta_real t17 = (k->c[0] * (t0 - t2));
+        const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+        const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
+        const delta_real t20 = ((t10 * t17) + (t4 * t15));
+        const delta_real t21 = ((t15 * t11) - (t14 * t17));
+        const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
+        const delta_real t23 = ((t20 * t19) + (t21 * t22));
+        const delta_real t24 = (t12 * t12);
+        const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
+        const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
+        const delta_real t27 = (delta_sign(t12) * sqrt(t26));
+        const delta_real t28 = ((t23 + t27) * (1.0 / t25));
+        const delta_real t29 = (t20 * t28);
+        const delta_real t30 = (t19 - t29);
+        const delta_real t31 = (t12 * t28);
+        const delta_real t32 = ((t0 * t30) - (t1 * t31));
+        const delta_real t33 = (t27 * (1.0 / t26));
+        const delta_real t34 = (k->c[0] * t33);
+        const delta_real t35 = (t32 * t34);
+        const delta_real t36 = (t22 - (t21 * t28));
+        const delta_real t37 = ((t17 * t36) - (t4 * t31));
+        const delta_real t38 = ((t10 * t31) + (t15 * t36));
+        const delta_real t39 = ((t20 - t37) + t38);
+        const delta_real t40 = ((t11 * t31) + (t17 * t30));
+        const delta_real t41 = ((t15 * t30) + (t14 * t31));
+        const delta_real t42 = ((t21 + t40) - t41);
+        const delta_real t43 = (thd[0] * t35);
+        const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+        const delta_real t45 = (t31 + t15);
+        const delta_real t46 = ((t5 * t44) - (t6 * t45));
+        const delta_real t47 = (t46 * t34);
+        const delta_real t48 = (thd[1] * t47);
+        const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+        const delta_real t50 = (t31 + t17);
+        const delta_real t51 = ((t2 * t49) - (t3 * t50));
+        const delta_real t52 = (t51 * t34);
+        const delta_real t53 = (thd[2] * t52);
+        const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+        const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+        const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
+        const delta_real t57 = ((t14 * t36) - (t10 * t30));
+        const delta_real t58 = ((t12 - t56) - t57);
+        const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+        const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+        const delta_real t61 = (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31)))));
+        const delta_real t62 = (t60 + (k->c[0] * t61));
+        const delta_real t63 = (0.8660254037844386 * t54);
+        const delta_real t64 = (0.5 * t55);
+        const delta_real t65 = (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45)))));
+        const delta_real t66 = (t60 + (k->c[0] * t65));
+        const delta_real t67 = (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50)))));
+        const delta_real t68 = (t60 + (k->c[0] * t67));
+        const delta_real t69 = (k->c[16] * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68))));
+        const delta_real t70 = (k->c[16] * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68))));
+        const delta_real t71 = (k->c[17] + (k->c[16] * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68)))));
+        const delta_real t72 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * k->c[8]))));
+        const delta_real t73 = (t33 * (k->c[16] * (t58 * t35)));
+        const delta_real t74 = (t33 * (k->c[16] * (t42 * t35)));
+        const delta_real t75 = (t33 * (k->c[16] * (t39 * t35)));
+        const delta_real t76 = (k->c[7] + (t32 * (k->c[0] * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
+        const delta_real t77 = (1.0 / t76);
+        const delta_real t78 = (t46 * (k->c[0] * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
+        const delta_real t79 = (t78 * t77);
+        const delta_real t80 = (t33 * (k->c[16] * (t56 * t47)));
+        const delta_real t81 = (-t40);
+        const delta_real t82 = (t33 * (k->c[16] * (t81 * t47)));
+        const delta_real t83 = (t33 * (k->c[16] * (t37 * t47)));
+        const delta_real t84 = ((k->c[7] + (t46 * (k->c[0] * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
+        const delta_real t85 = (1.0 / t84);
+        const delta_real t86 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * k->c[8])))) - (t72 * t79));
+        const delta_real t87 = (t51 * (k->c[0] * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
+        const delta_real t88 = (t87 * t77);
+        const delta_real t89 = ((t51 * (k->c[0] * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
+        const delta_real t90 = (t85 * t89);
+        const delta_real t91 = (-t38);
+        const delta_real t92 = (((k->c[7] + (t51 * (k->c[0] * (((t57 * (t33 * (k->c[16] * (t57 * t52)))) + (t41 * (t33 * (k->c[16] * (t41 * t52))))) + (t91 * (t33 * (k->c[16] * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
+        const delta_real t93 = ((1.0 / t92) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * k->c[8])))) - (t72 * t88)) - (t90 * t86)));
+        const delta_real t94 = ((t85 * t86) - (t90 * t93));
+        const delta_real t95 = (((t72 * t77) - (t79 * t94)) - (t88 * t93));
+        const delta_real acc1 = t95;
+        const delta_real acc2 = t94;
+        const delta_real acc3 = t93;
+        const delta_real gram_z = (t24 * t25);
+        const delta_real fk_disc = t26;
+        const delta_real det_phi_x = (-t27);
+        const delta_real pd1 = t76;
+        const delta_real pd2 = t84;
+        const delta_real pd3 = t92;
+        if (!(fabs(gram_z) > k->c[41])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(height >= 0.0)) {
+        } else if (!(fk_disc >= 0.0)) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
                 status = DELTA_EUNREACHABLE;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(det_phi_x) > k->c[42])) {
+        } else if (!(fabs(det_phi_x) > k->c[40])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(pd1 > k->c[46])) {
+        } else if (!(pd1 > k->c[44])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(pd2 > k->c[46])) {
+        } else if (!(pd2 > k->c[44])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(pd3 > k->c[46])) {
+        } else if (!(pd3 > k->c[44])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
                 status = DELTA_ESINGULAR;
             } else {
@@ -960,18 +948,18 @@ int delta_s_forward_joint(const delta_s_coeffs *k,
             thdd[1] = acc2;
             thdd[2] = acc3;
             if (cart != NULL) {
-                const delta_real t97 = (t64 + (t35 * t96));
-                const delta_real t98 = (t67 + (t49 * t95));
-                const delta_real t99 = (t68 + (t53 * t94));
-                cart->x[0] = (t14 + t33);
-                cart->x[1] = t37;
-                cart->x[2] = (t34 - t6);
-                cart->xd[0] = t58;
-                cart->xd[1] = t55;
-                cart->xd[2] = t62;
-                cart->xdd[0] = (t36 * (((t42 * t97) + (t56 * t98)) + (t57 * t99)));
-                cart->xdd[1] = (t36 * (((t45 * t97) + (t47 * t98)) + (t51 * t99)));
-                cart->xdd[2] = (t36 * (((t59 * t97) + (t60 * t98)) + (t61 * t99)));
+                const delta_real t96 = (t60 + (k->c[0] * (t61 + (t32 * t95))));
+                const delta_real t97 = (t60 + (k->c[0] * (t65 + (t46 * t94))));
+                const delta_real t98 = (t60 + (k->c[0] * (t67 + (t51 * t93))));
+                cart->x[0] = ((k->c[20] + t8) + t30);
+                cart->x[1] = t36;
+                cart->x[2] = ((k->c[23] * t0) - t31);
+                cart->xd[0] = t55;
+                cart->xd[1] = t54;
+                cart->xd[2] = t59;
+                cart->xdd[0] = (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
+                cart->xdd[1] = (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
+                cart->xdd[2] = (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
             }
         }
     }
@@ -989,141 +977,140 @@ int delta_s_forward_joint_ext(const delta_s_coeffs *k,
     } else {
         const delta_real t0 = sin(th[0]);
         const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[1]);
-        const delta_real t3 = cos(th[1]);
-        const delta_real t4 = (k->c[20] + (k->c[0] * t3));
-        const delta_real t5 = (0.8660254037844386 * t4);
-        const delta_real t6 = (k->c[0] * t0);
-        const delta_real t7 = sin(th[2]);
-        const delta_real t8 = cos(th[2]);
-        const delta_real t9 = (t6 - (k->c[0] * t7));
-        const delta_real t10 = (k->c[20] + (k->c[0] * t8));
-        const delta_real t11 = (0.8660254037844386 * t10);
-        const delta_real t12 = (t6 - (k->c[0] * t2));
-        const delta_real t13 = ((t5 * t9) + (t11 * t12));
-        const delta_real t14 = (k->c[20] + (k->c[0] * t1));
-        const delta_real t15 = ((-(0.5 * t10)) - t14);
-        const delta_real t16 = ((-(0.5 * t4)) - t14);
-        const delta_real t17 = ((t12 * t15) - (t16 * t9));
-        const delta_real t18 = ((-(t11 * t16)) - (t5 * t15));
-        const delta_real t19 = (t18 * t18);
-        const delta_real t20 = (((t13 * t13) + (t17 * t17)) + t19);
-        const delta_real t21 = (1.0 / t20);
-        const delta_real t22 = (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-        const delta_real t23 = (((t16 * t16) + (t5 * t5)) + (t12 * t12));
-        const delta_real t24 = (((t16 * t15) - (t5 * t11)) + (t12 * t9));
-        const delta_real t25 = ((0.5 * t22) * (t23 - t24));
-        const delta_real t26 = ((0.5 * t23) * (t22 - t24));
-        const delta_real t27 = ((t16 * t25) + (t15 * t26));
-        const delta_real t28 = ((t5 * t25) - (t11 * t26));
-        const delta_real t29 = ((t12 * t25) + (t9 * t26));
-        const delta_real t30 = ((k->c[18] * (t20 * t20)) - (((t27 * t27) + (t28 * t28)) + (t29 * t29)));
-        const delta_real t31 = (sqrt((t20 * t30)) * delta_sign(t18));
-        const delta_real t32 = (t21 * t31);
-        const delta_real t33 = (t21 * (t27 - (t13 * t32)));
-        const delta_real t34 = (t21 * (t29 - (t18 * t32)));
-        const delta_real t35 = (k->c[0] * ((t0 * t33) + (t1 * t34)));
-        const delta_real t36 = (t31 * (1.0 / t30));
-        const delta_real t37 = (t21 * (t28 - (t17 * t32)));
-        const delta_real t38 = (t37 - t5);
-        const delta_real t39 = (t34 - t9);
-        const delta_real t40 = (t34 - t12);
-        const delta_real t41 = (t11 + t37);
-        const delta_real t42 = ((t38 * t39) - (t40 * t41));
-        const delta_real t43 = (t33 - t15);
-        const delta_real t44 = (t33 - t16);
-        const delta_real t45 = ((t40 * t43) - (t44 * t39));
-        const delta_real t46 = (thd[0] * t35);
-        const delta_real t47 = ((t33 * t39) - (t34 * t43));
-        const delta_real t48 = ((0.8660254037844386 * t38) - (0.5 * t44));
-        const delta_real t49 = (k->c[0] * ((t2 * t48) + (t3 * t40)));
-        const delta_real t50 = (thd[1] * t49);
-        const delta_real t51 = ((t34 * t44) - (t33 * t40));
-        const delta_real t52 = ((-(0.5 * t43)) - (0.8660254037844386 * t41));
-        const delta_real t53 = (k->c[0] * ((t7 * t52) + (t8 * t39)));
-        const delta_real t54 = (thd[2] * t53);
-        const delta_real t55 = (t36 * (((t45 * t46) + (t47 * t50)) + (t51 * t54)));
-        const delta_real t56 = ((t34 * t41) - (t37 * t39));
-        const delta_real t57 = ((t37 * t40) - (t34 * t38));
-        const delta_real t58 = (t36 * (((t42 * t46) + (t56 * t50)) + (t57 * t54)));
-        const delta_real t59 = ((t44 * t41) - (t38 * t43));
-        const delta_real t60 = ((t37 * t43) - (t33 * t41));
-        const delta_real t61 = ((t33 * t38) - (t37 * t44));
-        const delta_real t62 = (t36 * (((t59 * t46) + (t60 * t50)) + (t61 * t54)));
-        const delta_real t63 = (((t55 * t55) + (t58 * t58)) + (t62 * t62));
-        const delta_real t64 = (t63 + ((thd[0] * k->c[0]) * ((2.0 * ((t1 * t62) + (t0 * t58))) + (thd[0] * ((k->c[0] + (t1 * t33)) - (t0 * t34))))));
-        const delta_real t65 = (0.8660254037844386 * t55);
-        const delta_real t66 = (0.5 * t58);
-        const delta_real t67 = (t63 + ((thd[1] * k->c[0]) * ((2.0 * ((t3 * t62) + (t2 * (t65 - t66)))) + (thd[1] * ((k->c[0] + (t3 * t48)) - (t2 * t40))))));
-        const delta_real t68 = (t63 + ((thd[2] * k->c[0]) * ((2.0 * ((t8 * t62) + (t7 * ((-t66) - t65)))) + (thd[2] * ((k->c[0] + (t8 * t52)) - (t7 * t39))))));
-        const delta_real t69 = ((k->c[16] * (t36 * (((t42 * t64) + (t56 * t67)) + (t57 * t68)))) - h_ext[0]);
-        const delta_real t70 = ((k->c[16] * (t36 * (((t45 * t64) + (t47 * t67)) + (t51 * t68)))) - h_ext[1]);
-        const delta_real t71 = ((k->c[17] + (k->c[16] * (t36 * (((t59 * t64) + (t60 * t67)) + (t61 * t68))))) - h_ext[2]);
-        const delta_real t72 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((t35 * (t36 * (((t42 * t69) + (t45 * t70)) + (t59 * t71)))) - (t1 * k->c[8]))));
-        const delta_real t73 = (t36 * t35);
-        const delta_real t74 = (t36 * (k->c[16] * (t59 * t73)));
-        const delta_real t75 = (t36 * (k->c[16] * (t45 * t73)));
-        const delta_real t76 = (t36 * (k->c[16] * (t42 * t73)));
-        const delta_real t77 = (k->c[7] + (t35 * (((t59 * t74) + (t45 * t75)) + (t42 * t76))));
-        const delta_real t78 = (1.0 / t77);
-        const delta_real t79 = (t49 * (((t60 * t74) + (t47 * t75)) + (t56 * t76)));
-        const delta_real t80 = (t79 * t78);
-        const delta_real t81 = (t36 * t49);
-        const delta_real t82 = (t36 * (k->c[16] * (t60 * t81)));
-        const delta_real t83 = (t36 * (k->c[16] * (t47 * t81)));
-        const delta_real t84 = (t36 * (k->c[16] * (t56 * t81)));
-        const delta_real t85 = ((k->c[7] + (t49 * (((t60 * t82) + (t47 * t83)) + (t56 * t84)))) - (t79 * t80));
-        const delta_real t86 = (1.0 / t85);
-        const delta_real t87 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((t49 * (t36 * (((t56 * t69) + (t47 * t70)) + (t60 * t71)))) - (t3 * k->c[8])))) - (t72 * t80));
-        const delta_real t88 = (t53 * (((t61 * t74) + (t51 * t75)) + (t57 * t76)));
-        const delta_real t89 = (t88 * t78);
-        const delta_real t90 = ((t53 * (((t61 * t82) + (t51 * t83)) + (t57 * t84))) - (t79 * t89));
-        const delta_real t91 = (t86 * t90);
-        const delta_real t92 = (t36 * t53);
-        const delta_real t93 = (((k->c[7] + (t53 * (((t61 * (t36 * (k->c[16] * (t61 * t92)))) + (t51 * (t36 * (k->c[16] * (t51 * t92))))) + (t57 * (t36 * (k->c[16] * (t57 * t92))))))) - (t88 * t89)) - (t90 * t91));
-        const delta_real t94 = ((1.0 / t93) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((t53 * (t36 * (((t57 * t69) + (t51 * t70)) + (t61 * t71)))) - (t8 * k->c[8])))) - (t72 * t89)) - (t91 * t87)));
-        const delta_real t95 = ((t86 * t87) - (t91 * t94));
-        const delta_real t96 = (((t72 * t78) - (t80 * t95)) - (t89 * t94));
-        const delta_real acc1 = t96;
-        const delta_real acc2 = t95;
-        const delta_real acc3 = t94;
-        const delta_real gram_z = (t19 * t20);
-        const delta_real height = t30;
-        const delta_real det_phi_x = (-t32);
-        const delta_real pd1 = t77;
-        const delta_real pd2 = t85;
-        const delta_real pd3 = t93;
-        if (!(fabs(gram_z) > k->c[43])) {
+        const delta_real t2 = sin(th[2]);
+        const delta_real t3 = cos(th[2]);
+        const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
+        const delta_real t5 = sin(th[1]);
+        const delta_real t6 = cos(th[1]);
+        const delta_real t7 = (t6 * k->c[15]);
+        const delta_real t8 = (k->c[0] * t1);
+        const delta_real t9 = (k->c[21] - t8);
+        const delta_real t10 = (k->c[11] + (t6 * k->c[13]));
+        const delta_real t11 = (t9 - (t3 * k->c[15]));
+        const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
+        const delta_real t13 = (0.5 / t12);
+        const delta_real t14 = (t9 - t7);
+        const delta_real t15 = (k->c[0] * (t0 - t5));
+        const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+        const delta_real t17 = (k->c[0] * (t0 - t2));
+        const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+        const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
+        const delta_real t20 = ((t10 * t17) + (t4 * t15));
+        const delta_real t21 = ((t15 * t11) - (t14 * t17));
+        const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
+        const delta_real t23 = ((t20 * t19) + (t21 * t22));
+        const delta_real t24 = (t12 * t12);
+        const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
+        const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
+        const delta_real t27 = (delta_sign(t12) * sqrt(t26));
+        const delta_real t28 = ((t23 + t27) * (1.0 / t25));
+        const delta_real t29 = (t20 * t28);
+        const delta_real t30 = (t19 - t29);
+        const delta_real t31 = (t12 * t28);
+        const delta_real t32 = ((t0 * t30) - (t1 * t31));
+        const delta_real t33 = (t27 * (1.0 / t26));
+        const delta_real t34 = (k->c[0] * t33);
+        const delta_real t35 = (t32 * t34);
+        const delta_real t36 = (t22 - (t21 * t28));
+        const delta_real t37 = ((t17 * t36) - (t4 * t31));
+        const delta_real t38 = ((t10 * t31) + (t15 * t36));
+        const delta_real t39 = ((t20 - t37) + t38);
+        const delta_real t40 = ((t11 * t31) + (t17 * t30));
+        const delta_real t41 = ((t15 * t30) + (t14 * t31));
+        const delta_real t42 = ((t21 + t40) - t41);
+        const delta_real t43 = (thd[0] * t35);
+        const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+        const delta_real t45 = (t31 + t15);
+        const delta_real t46 = ((t5 * t44) - (t6 * t45));
+        const delta_real t47 = (t46 * t34);
+        const delta_real t48 = (thd[1] * t47);
+        const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+        const delta_real t50 = (t31 + t17);
+        const delta_real t51 = ((t2 * t49) - (t3 * t50));
+        const delta_real t52 = (t51 * t34);
+        const delta_real t53 = (thd[2] * t52);
+        const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+        const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+        const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
+        const delta_real t57 = ((t14 * t36) - (t10 * t30));
+        const delta_real t58 = ((t12 - t56) - t57);
+        const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+        const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+        const delta_real t61 = (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31)))));
+        const delta_real t62 = (t60 + (k->c[0] * t61));
+        const delta_real t63 = (0.8660254037844386 * t54);
+        const delta_real t64 = (0.5 * t55);
+        const delta_real t65 = (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45)))));
+        const delta_real t66 = (t60 + (k->c[0] * t65));
+        const delta_real t67 = (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50)))));
+        const delta_real t68 = (t60 + (k->c[0] * t67));
+        const delta_real t69 = ((k->c[16] * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68)))) - h_ext[0]);
+        const delta_real t70 = ((k->c[16] * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68)))) - h_ext[1]);
+        const delta_real t71 = ((k->c[17] + (k->c[16] * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68))))) - h_ext[2]);
+        const delta_real t72 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * k->c[8]))));
+        const delta_real t73 = (t33 * (k->c[16] * (t58 * t35)));
+        const delta_real t74 = (t33 * (k->c[16] * (t42 * t35)));
+        const delta_real t75 = (t33 * (k->c[16] * (t39 * t35)));
+        const delta_real t76 = (k->c[7] + (t32 * (k->c[0] * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
+        const delta_real t77 = (1.0 / t76);
+        const delta_real t78 = (t46 * (k->c[0] * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
+        const delta_real t79 = (t78 * t77);
+        const delta_real t80 = (t33 * (k->c[16] * (t56 * t47)));
+        const delta_real t81 = (-t40);
+        const delta_real t82 = (t33 * (k->c[16] * (t81 * t47)));
+        const delta_real t83 = (t33 * (k->c[16] * (t37 * t47)));
+        const delta_real t84 = ((k->c[7] + (t46 * (k->c[0] * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
+        const delta_real t85 = (1.0 / t84);
+        const delta_real t86 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * k->c[8])))) - (t72 * t79));
+        const delta_real t87 = (t51 * (k->c[0] * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
+        const delta_real t88 = (t87 * t77);
+        const delta_real t89 = ((t51 * (k->c[0] * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
+        const delta_real t90 = (t85 * t89);
+        const delta_real t91 = (-t38);
+        const delta_real t92 = (((k->c[7] + (t51 * (k->c[0] * (((t57 * (t33 * (k->c[16] * (t57 * t52)))) + (t41 * (t33 * (k->c[16] * (t41 * t52))))) + (t91 * (t33 * (k->c[16] * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
+        const delta_real t93 = ((1.0 / t92) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * k->c[8])))) - (t72 * t88)) - (t90 * t86)));
+        const delta_real t94 = ((t85 * t86) - (t90 * t93));
+        const delta_real t95 = (((t72 * t77) - (t79 * t94)) - (t88 * t93));
+        const delta_real acc1 = t95;
+        const delta_real acc2 = t94;
+        const delta_real acc3 = t93;
+        const delta_real gram_z = (t24 * t25);
+        const delta_real fk_disc = t26;
+        const delta_real det_phi_x = (-t27);
+        const delta_real pd1 = t76;
+        const delta_real pd2 = t84;
+        const delta_real pd3 = t92;
+        if (!(fabs(gram_z) > k->c[41])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(height >= 0.0)) {
+        } else if (!(fk_disc >= 0.0)) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
                 status = DELTA_EUNREACHABLE;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(det_phi_x) > k->c[42])) {
+        } else if (!(fabs(det_phi_x) > k->c[40])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(pd1 > k->c[46])) {
+        } else if (!(pd1 > k->c[44])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(pd2 > k->c[46])) {
+        } else if (!(pd2 > k->c[44])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(pd3 > k->c[46])) {
+        } else if (!(pd3 > k->c[44])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
                 status = DELTA_ESINGULAR;
             } else {
@@ -1136,18 +1123,18 @@ int delta_s_forward_joint_ext(const delta_s_coeffs *k,
             thdd[1] = acc2;
             thdd[2] = acc3;
             if (cart != NULL) {
-                const delta_real t97 = (t64 + (t35 * t96));
-                const delta_real t98 = (t67 + (t49 * t95));
-                const delta_real t99 = (t68 + (t53 * t94));
-                cart->x[0] = (t14 + t33);
-                cart->x[1] = t37;
-                cart->x[2] = (t34 - t6);
-                cart->xd[0] = t58;
-                cart->xd[1] = t55;
-                cart->xd[2] = t62;
-                cart->xdd[0] = (t36 * (((t42 * t97) + (t56 * t98)) + (t57 * t99)));
-                cart->xdd[1] = (t36 * (((t45 * t97) + (t47 * t98)) + (t51 * t99)));
-                cart->xdd[2] = (t36 * (((t59 * t97) + (t60 * t98)) + (t61 * t99)));
+                const delta_real t96 = (t60 + (k->c[0] * (t61 + (t32 * t95))));
+                const delta_real t97 = (t60 + (k->c[0] * (t65 + (t46 * t94))));
+                const delta_real t98 = (t60 + (k->c[0] * (t67 + (t51 * t93))));
+                cart->x[0] = ((k->c[20] + t8) + t30);
+                cart->x[1] = t36;
+                cart->x[2] = ((k->c[23] * t0) - t31);
+                cart->xd[0] = t55;
+                cart->xd[1] = t54;
+                cart->xd[2] = t59;
+                cart->xdd[0] = (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
+                cart->xdd[1] = (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
+                cart->xdd[2] = (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
             }
         }
     }
@@ -1164,96 +1151,89 @@ int delta_s_mass_joint(const delta_s_coeffs *k,
     } else {
         const delta_real t0 = sin(th[0]);
         const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[1]);
-        const delta_real t3 = cos(th[1]);
-        const delta_real t4 = (k->c[20] + (k->c[0] * t3));
-        const delta_real t5 = (0.8660254037844386 * t4);
-        const delta_real t6 = (k->c[0] * t0);
-        const delta_real t7 = sin(th[2]);
-        const delta_real t8 = cos(th[2]);
-        const delta_real t9 = (t6 - (k->c[0] * t7));
-        const delta_real t10 = (k->c[20] + (k->c[0] * t8));
-        const delta_real t11 = (0.8660254037844386 * t10);
-        const delta_real t12 = (t6 - (k->c[0] * t2));
-        const delta_real t13 = ((t5 * t9) + (t11 * t12));
-        const delta_real t14 = (k->c[20] + (k->c[0] * t1));
-        const delta_real t15 = ((-(0.5 * t10)) - t14);
-        const delta_real t16 = ((-(0.5 * t4)) - t14);
-        const delta_real t17 = ((t12 * t15) - (t16 * t9));
-        const delta_real t18 = ((-(t11 * t16)) - (t5 * t15));
-        const delta_real t19 = (t18 * t18);
-        const delta_real t20 = (((t13 * t13) + (t17 * t17)) + t19);
-        const delta_real t21 = (1.0 / t20);
-        const delta_real t22 = (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-        const delta_real t23 = (((t16 * t16) + (t5 * t5)) + (t12 * t12));
-        const delta_real t24 = (((t16 * t15) - (t5 * t11)) + (t12 * t9));
-        const delta_real t25 = ((0.5 * t22) * (t23 - t24));
-        const delta_real t26 = ((0.5 * t23) * (t22 - t24));
-        const delta_real t27 = ((t16 * t25) + (t15 * t26));
-        const delta_real t28 = ((t5 * t25) - (t11 * t26));
-        const delta_real t29 = ((t12 * t25) + (t9 * t26));
-        const delta_real t30 = ((k->c[18] * (t20 * t20)) - (((t27 * t27) + (t28 * t28)) + (t29 * t29)));
-        const delta_real t31 = (sqrt((t20 * t30)) * delta_sign(t18));
-        const delta_real t32 = (t21 * t31);
-        const delta_real t33 = (t21 * (t27 - (t13 * t32)));
-        const delta_real t34 = (t21 * (t29 - (t18 * t32)));
-        const delta_real t35 = (k->c[0] * ((t0 * t33) + (t1 * t34)));
-        const delta_real t36 = (t33 - t16);
-        const delta_real t37 = (t21 * (t28 - (t17 * t32)));
-        const delta_real t38 = (t11 + t37);
-        const delta_real t39 = (t37 - t5);
-        const delta_real t40 = (t33 - t15);
-        const delta_real t41 = ((t36 * t38) - (t39 * t40));
-        const delta_real t42 = (t31 * (1.0 / t30));
-        const delta_real t43 = (t42 * t35);
-        const delta_real t44 = (t42 * (k->c[16] * (t41 * t43)));
-        const delta_real t45 = (t34 - t12);
-        const delta_real t46 = (t34 - t9);
-        const delta_real t47 = ((t45 * t40) - (t36 * t46));
-        const delta_real t48 = (t42 * (k->c[16] * (t47 * t43)));
-        const delta_real t49 = ((t39 * t46) - (t45 * t38));
-        const delta_real t50 = (t42 * (k->c[16] * (t49 * t43)));
-        const delta_real t51 = (k->c[0] * ((t2 * ((0.8660254037844386 * t39) - (0.5 * t36))) + (t3 * t45)));
-        const delta_real t52 = ((t37 * t40) - (t33 * t38));
-        const delta_real t53 = ((t33 * t46) - (t34 * t40));
-        const delta_real t54 = ((t34 * t38) - (t37 * t46));
-        const delta_real t55 = (t51 * (((t52 * t44) + (t53 * t48)) + (t54 * t50)));
-        const delta_real t56 = (k->c[0] * ((t7 * ((-(0.5 * t40)) - (0.8660254037844386 * t38))) + (t8 * t46)));
-        const delta_real t57 = ((t33 * t39) - (t37 * t36));
-        const delta_real t58 = ((t34 * t36) - (t33 * t45));
-        const delta_real t59 = ((t37 * t45) - (t34 * t39));
-        const delta_real t60 = (t56 * (((t57 * t44) + (t58 * t48)) + (t59 * t50)));
-        const delta_real t61 = (t42 * t51);
-        const delta_real t62 = (t42 * (k->c[16] * (t52 * t61)));
-        const delta_real t63 = (t42 * (k->c[16] * (t53 * t61)));
-        const delta_real t64 = (t42 * (k->c[16] * (t54 * t61)));
-        const delta_real t65 = (t56 * (((t57 * t62) + (t58 * t63)) + (t59 * t64)));
-        const delta_real t66 = (t42 * t56);
-        const delta_real a11 = (k->c[7] + (t35 * (((t41 * t44) + (t47 * t48)) + (t49 * t50))));
-        const delta_real a12 = t55;
-        const delta_real a13 = t60;
-        const delta_real a21 = t55;
-        const delta_real a22 = (k->c[7] + (t51 * (((t52 * t62) + (t53 * t63)) + (t54 * t64))));
-        const delta_real a23 = t65;
-        const delta_real a31 = t60;
-        const delta_real a32 = t65;
-        const delta_real a33 = (k->c[7] + (t56 * (((t57 * (t42 * (k->c[16] * (t57 * t66)))) + (t58 * (t42 * (k->c[16] * (t58 * t66))))) + (t59 * (t42 * (k->c[16] * (t59 * t66)))))));
-        const delta_real gram_z = (t19 * t20);
-        const delta_real height = t30;
-        const delta_real det_phi_x = (-t32);
-        if (!(fabs(gram_z) > k->c[43])) {
+        const delta_real t2 = sin(th[2]);
+        const delta_real t3 = cos(th[2]);
+        const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
+        const delta_real t5 = sin(th[1]);
+        const delta_real t6 = cos(th[1]);
+        const delta_real t7 = (t6 * k->c[15]);
+        const delta_real t8 = (k->c[21] - (k->c[0] * t1));
+        const delta_real t9 = (k->c[11] + (t6 * k->c[13]));
+        const delta_real t10 = (t8 - (t3 * k->c[15]));
+        const delta_real t11 = ((t4 * (t7 - t8)) - (t9 * t10));
+        const delta_real t12 = (0.5 / t11);
+        const delta_real t13 = (t8 - t7);
+        const delta_real t14 = (k->c[0] * (t0 - t5));
+        const delta_real t15 = (((t13 * t13) + (t9 * t9)) + (t14 * t14));
+        const delta_real t16 = (k->c[0] * (t0 - t2));
+        const delta_real t17 = (((t10 * t10) + (t4 * t4)) + (t16 * t16));
+        const delta_real t18 = (t12 * (-((t4 * t15) + (t9 * t17))));
+        const delta_real t19 = ((t9 * t16) + (t4 * t14));
+        const delta_real t20 = ((t14 * t10) - (t13 * t16));
+        const delta_real t21 = (t12 * ((t13 * t17) - (t10 * t15)));
+        const delta_real t22 = ((t19 * t18) + (t20 * t21));
+        const delta_real t23 = (t11 * t11);
+        const delta_real t24 = (((t19 * t19) + (t20 * t20)) + t23);
+        const delta_real t25 = ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - k->c[18])));
+        const delta_real t26 = (delta_sign(t11) * sqrt(t25));
+        const delta_real t27 = ((t22 + t26) * (1.0 / t24));
+        const delta_real t28 = (t19 * t27);
+        const delta_real t29 = (t18 - t28);
+        const delta_real t30 = (t11 * t27);
+        const delta_real t31 = ((t0 * t29) - (t1 * t30));
+        const delta_real t32 = (t21 - (t20 * t27));
+        const delta_real t33 = ((t4 * (t28 - t18)) - (t10 * t32));
+        const delta_real t34 = ((t13 * t32) - (t9 * t29));
+        const delta_real t35 = ((t11 - t33) - t34);
+        const delta_real t36 = (t26 * (1.0 / t25));
+        const delta_real t37 = (k->c[0] * t36);
+        const delta_real t38 = (t31 * t37);
+        const delta_real t39 = (t36 * (k->c[16] * (t35 * t38)));
+        const delta_real t40 = ((t10 * t30) + (t16 * t29));
+        const delta_real t41 = ((t14 * t29) + (t13 * t30));
+        const delta_real t42 = ((t20 + t40) - t41);
+        const delta_real t43 = (t36 * (k->c[16] * (t42 * t38)));
+        const delta_real t44 = ((t16 * t32) - (t4 * t30));
+        const delta_real t45 = ((t9 * t30) + (t14 * t32));
+        const delta_real t46 = ((t19 - t44) + t45);
+        const delta_real t47 = (t36 * (k->c[16] * (t46 * t38)));
+        const delta_real t48 = ((t5 * ((0.8660254037844386 * (t32 - t9)) - (0.5 * (t29 - t13)))) - (t6 * (t30 + t14)));
+        const delta_real t49 = (t48 * (k->c[0] * (((t33 * t39) - (t40 * t43)) + (t44 * t47))));
+        const delta_real t50 = ((t2 * (((-0.5) * (t29 - t10)) - (0.8660254037844386 * (t4 + t32)))) - (t3 * (t30 + t16)));
+        const delta_real t51 = (t50 * (k->c[0] * (((t34 * t39) + (t41 * t43)) - (t45 * t47))));
+        const delta_real t52 = (t48 * t37);
+        const delta_real t53 = (t36 * (k->c[16] * (t33 * t52)));
+        const delta_real t54 = (-t40);
+        const delta_real t55 = (t36 * (k->c[16] * (t54 * t52)));
+        const delta_real t56 = (t36 * (k->c[16] * (t44 * t52)));
+        const delta_real t57 = (t50 * (k->c[0] * (((t34 * t53) + (t41 * t55)) - (t45 * t56))));
+        const delta_real t58 = (t50 * t37);
+        const delta_real t59 = (-t45);
+        const delta_real a11 = (k->c[7] + (t31 * (k->c[0] * (((t35 * t39) + (t42 * t43)) + (t46 * t47)))));
+        const delta_real a12 = t49;
+        const delta_real a13 = t51;
+        const delta_real a21 = t49;
+        const delta_real a22 = (k->c[7] + (t48 * (k->c[0] * (((t33 * t53) + (t54 * t55)) + (t44 * t56)))));
+        const delta_real a23 = t57;
+        const delta_real a31 = t51;
+        const delta_real a32 = t57;
+        const delta_real a33 = (k->c[7] + (t50 * (k->c[0] * (((t34 * (t36 * (k->c[16] * (t34 * t58)))) + (t41 * (t36 * (k->c[16] * (t41 * t58))))) + (t59 * (t36 * (k->c[16] * (t59 * t58))))))));
+        const delta_real gram_z = (t23 * t24);
+        const delta_real fk_disc = t25;
+        const delta_real det_phi_x = (-t26);
+        if (!(fabs(gram_z) > k->c[41])) {
             if (delta_s_finite3(th)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(height >= 0.0)) {
+        } else if (!(fk_disc >= 0.0)) {
             if (delta_s_finite3(th)) {
                 status = DELTA_EUNREACHABLE;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(det_phi_x) > k->c[42])) {
+        } else if (!(fabs(det_phi_x) > k->c[40])) {
             if (delta_s_finite3(th)) {
                 status = DELTA_ESINGULAR;
             } else {
@@ -1284,73 +1264,69 @@ int delta_s_energy_joint(const delta_s_coeffs *k,
     if (!k || !energy) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[1]);
-        const delta_real t1 = cos(th[1]);
-        const delta_real t2 = (k->c[20] + (k->c[0] * t1));
-        const delta_real t3 = (0.8660254037844386 * t2);
-        const delta_real t4 = sin(th[0]);
-        const delta_real t5 = cos(th[0]);
-        const delta_real t6 = (k->c[0] * t4);
-        const delta_real t7 = sin(th[2]);
-        const delta_real t8 = cos(th[2]);
-        const delta_real t9 = (t6 - (k->c[0] * t7));
-        const delta_real t10 = (k->c[20] + (k->c[0] * t8));
-        const delta_real t11 = (0.8660254037844386 * t10);
-        const delta_real t12 = (t6 - (k->c[0] * t0));
-        const delta_real t13 = ((t3 * t9) + (t11 * t12));
-        const delta_real t14 = (k->c[20] + (k->c[0] * t5));
-        const delta_real t15 = ((-(0.5 * t10)) - t14);
-        const delta_real t16 = ((-(0.5 * t2)) - t14);
-        const delta_real t17 = ((t12 * t15) - (t16 * t9));
-        const delta_real t18 = ((-(t11 * t16)) - (t3 * t15));
-        const delta_real t19 = (t18 * t18);
-        const delta_real t20 = (((t13 * t13) + (t17 * t17)) + t19);
-        const delta_real t21 = (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-        const delta_real t22 = (((t16 * t16) + (t3 * t3)) + (t12 * t12));
-        const delta_real t23 = (((t16 * t15) - (t3 * t11)) + (t12 * t9));
-        const delta_real t24 = ((0.5 * t21) * (t22 - t23));
-        const delta_real t25 = ((0.5 * t22) * (t21 - t23));
-        const delta_real t26 = ((t16 * t24) + (t15 * t25));
-        const delta_real t27 = ((t3 * t24) - (t11 * t25));
-        const delta_real t28 = ((t12 * t24) + (t9 * t25));
-        const delta_real t29 = ((k->c[18] * (t20 * t20)) - (((t26 * t26) + (t27 * t27)) + (t28 * t28)));
-        const delta_real t30 = (sqrt((t20 * t29)) * delta_sign(t18));
-        const delta_real t31 = (t30 * (1.0 / t29));
-        const delta_real t32 = (1.0 / t20);
-        const delta_real t33 = (t32 * t30);
-        const delta_real t34 = (t32 * (t28 - (t18 * t33)));
-        const delta_real t35 = (t34 - t12);
-        const delta_real t36 = (t32 * (t26 - (t13 * t33)));
-        const delta_real t37 = (t36 - t15);
-        const delta_real t38 = (t36 - t16);
-        const delta_real t39 = (t34 - t9);
-        const delta_real t40 = (thd[0] * (k->c[0] * ((t4 * t36) + (t5 * t34))));
-        const delta_real t41 = (t32 * (t27 - (t17 * t33)));
-        const delta_real t42 = (t41 - t3);
-        const delta_real t43 = (thd[1] * (k->c[0] * ((t0 * ((0.8660254037844386 * t42) - (0.5 * t38))) + (t1 * t35))));
-        const delta_real t44 = (t11 + t41);
-        const delta_real t45 = (thd[2] * (k->c[0] * ((t7 * ((-(0.5 * t37)) - (0.8660254037844386 * t44))) + (t8 * t39))));
-        const delta_real t46 = (t31 * (((((t35 * t37) - (t38 * t39)) * t40) + (((t36 * t39) - (t34 * t37)) * t43)) + (((t34 * t38) - (t36 * t35)) * t45)));
-        const delta_real t47 = (t31 * (((((t42 * t39) - (t35 * t44)) * t40) + (((t34 * t44) - (t41 * t39)) * t43)) + (((t41 * t35) - (t34 * t42)) * t45)));
-        const delta_real t48 = (t31 * (((((t38 * t44) - (t42 * t37)) * t40) + (((t41 * t37) - (t36 * t44)) * t43)) + (((t36 * t42) - (t41 * t38)) * t45)));
-        const delta_real kinetic = (((((thd[0] * thd[0]) + (thd[1] * thd[1])) + (thd[2] * thd[2])) * k->c[31]) + (k->c[30] * (((t46 * t46) + (t47 * t47)) + (t48 * t48))));
-        const delta_real potential = (k->c[29] * ((k->c[16] * (t34 - t6)) - (((t4 + t0) + t7) * k->c[32])));
-        const delta_real gram_z = (t19 * t20);
-        const delta_real height = t29;
-        const delta_real det_phi_x = (-t33);
-        if (!(fabs(gram_z) > k->c[43])) {
+        const delta_real t0 = sin(th[0]);
+        const delta_real t1 = cos(th[0]);
+        const delta_real t2 = sin(th[1]);
+        const delta_real t3 = cos(th[1]);
+        const delta_real t4 = (k->c[0] * (t0 - t2));
+        const delta_real t5 = (k->c[21] - (k->c[0] * t1));
+        const delta_real t6 = sin(th[2]);
+        const delta_real t7 = cos(th[2]);
+        const delta_real t8 = (t5 - (t7 * k->c[15]));
+        const delta_real t9 = (t3 * k->c[15]);
+        const delta_real t10 = (t5 - t9);
+        const delta_real t11 = (k->c[0] * (t0 - t6));
+        const delta_real t12 = ((t4 * t8) - (t10 * t11));
+        const delta_real t13 = (k->c[11] + (t7 * k->c[13]));
+        const delta_real t14 = (k->c[11] + (t3 * k->c[13]));
+        const delta_real t15 = ((t13 * (t9 - t5)) - (t14 * t8));
+        const delta_real t16 = ((t14 * t11) + (t13 * t4));
+        const delta_real t17 = (0.5 / t15);
+        const delta_real t18 = (((t10 * t10) + (t14 * t14)) + (t4 * t4));
+        const delta_real t19 = (((t8 * t8) + (t13 * t13)) + (t11 * t11));
+        const delta_real t20 = (t17 * (-((t13 * t18) + (t14 * t19))));
+        const delta_real t21 = (t17 * ((t10 * t19) - (t8 * t18)));
+        const delta_real t22 = ((t16 * t20) + (t12 * t21));
+        const delta_real t23 = (t15 * t15);
+        const delta_real t24 = (((t16 * t16) + (t12 * t12)) + t23);
+        const delta_real t25 = ((t22 * t22) - (t24 * (((t20 * t20) + (t21 * t21)) - k->c[18])));
+        const delta_real t26 = (delta_sign(t15) * sqrt(t25));
+        const delta_real t27 = ((t22 + t26) * (1.0 / t24));
+        const delta_real t28 = (t15 * t27);
+        const delta_real t29 = (t16 * t27);
+        const delta_real t30 = (t20 - t29);
+        const delta_real t31 = ((t8 * t28) + (t11 * t30));
+        const delta_real t32 = ((t4 * t30) + (t10 * t28));
+        const delta_real t33 = (k->c[0] * (t26 * (1.0 / t25)));
+        const delta_real t34 = (thd[0] * (((t0 * t30) - (t1 * t28)) * t33));
+        const delta_real t35 = (t21 - (t12 * t27));
+        const delta_real t36 = (thd[1] * (((t2 * ((0.8660254037844386 * (t35 - t14)) - (0.5 * (t30 - t10)))) - (t3 * (t28 + t4))) * t33));
+        const delta_real t37 = (thd[2] * (((t6 * (((-0.5) * (t30 - t8)) - (0.8660254037844386 * (t13 + t35)))) - (t7 * (t28 + t11))) * t33));
+        const delta_real t38 = (((((t12 + t31) - t32) * t34) - (t31 * t36)) + (t32 * t37));
+        const delta_real t39 = ((t11 * t35) - (t13 * t28));
+        const delta_real t40 = ((t14 * t28) + (t4 * t35));
+        const delta_real t41 = (((((t16 - t39) + t40) * t34) + (t39 * t36)) - (t40 * t37));
+        const delta_real t42 = ((t13 * (t29 - t20)) - (t8 * t35));
+        const delta_real t43 = ((t10 * t35) - (t14 * t30));
+        const delta_real t44 = (((((t15 - t42) - t43) * t34) + (t42 * t36)) + (t43 * t37));
+        const delta_real kinetic = (((((thd[0] * thd[0]) + (thd[1] * thd[1])) + (thd[2] * thd[2])) * k->c[32]) + (k->c[33] * (((t38 * t38) + (t41 * t41)) + (t44 * t44))));
+        const delta_real potential = (k->c[31] * ((k->c[16] * ((k->c[23] * t0) - t28)) - (((t0 + t2) + t6) * k->c[34])));
+        const delta_real gram_z = (t23 * t24);
+        const delta_real fk_disc = t25;
+        const delta_real det_phi_x = (-t26);
+        if (!(fabs(gram_z) > k->c[41])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(height >= 0.0)) {
+        } else if (!(fk_disc >= 0.0)) {
             if (delta_s_finite3(th) && delta_s_finite3(thd)) {
                 status = DELTA_EUNREACHABLE;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(det_phi_x) > k->c[42])) {
+        } else if (!(fabs(det_phi_x) > k->c[40])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd)) {
                 status = DELTA_ESINGULAR;
             } else {
@@ -1374,95 +1350,91 @@ int delta_s_regressor_joint(const delta_s_coeffs *k,
     if (!k || !Y) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[1]);
-        const delta_real t1 = cos(th[1]);
+        const delta_real t0 = sin(th[2]);
+        const delta_real t1 = cos(th[2]);
         const delta_real t2 = (k->c[11] + (t1 * k->c[13]));
-        const delta_real t3 = sin(th[0]);
-        const delta_real t4 = cos(th[0]);
-        const delta_real t5 = sin(th[2]);
-        const delta_real t6 = cos(th[2]);
-        const delta_real t7 = (k->c[0] * (t3 - t5));
-        const delta_real t8 = (k->c[11] + (t6 * k->c[13]));
-        const delta_real t9 = (k->c[0] * (t3 - t0));
-        const delta_real t10 = ((t2 * t7) + (t8 * t9));
-        const delta_real t11 = (k->c[33] - (k->c[0] * t4));
-        const delta_real t12 = (t11 - (t6 * k->c[15]));
-        const delta_real t13 = (t11 - (t1 * k->c[15]));
-        const delta_real t14 = ((t9 * t12) - (t13 * t7));
-        const delta_real t15 = ((t8 * t13) + (t2 * t12));
-        const delta_real t16 = (t15 * t15);
-        const delta_real t17 = (((t10 * t10) + (t14 * t14)) + t16);
-        const delta_real t18 = (1.0 / t17);
-        const delta_real t19 = (t0 - t5);
-        const delta_real t20 = (k->c[22] * (t0 * t5));
-        const delta_real t21 = (((0.5 * ((t12 * t12) + (t8 * t8))) + (0.5 * (t7 * t7))) * ((t1 * (k->c[34] + ((t4 + t6) * k->c[35]))) + ((t3 * (t19 * k->c[36])) + ((k->c[37] - (k->c[35] * (t4 * t6))) - t20))));
-        const delta_real t22 = (((0.5 * ((t13 * t13) + (t2 * t2))) + (0.5 * (t9 * t9))) * ((t6 * (k->c[34] + ((t4 + t1) * k->c[35]))) + ((t3 * (k->c[22] * t19)) + ((k->c[37] - (k->c[35] * (t4 * t1))) - t20))));
-        const delta_real t23 = ((t13 * t21) + (t12 * t22));
-        const delta_real t24 = ((t2 * t21) - (t8 * t22));
-        const delta_real t25 = ((t9 * t21) + (t7 * t22));
-        const delta_real t26 = ((k->c[18] * (t17 * t17)) - (((t23 * t23) + (t24 * t24)) + (t25 * t25)));
-        const delta_real t27 = (-t15);
-        const delta_real t28 = (sqrt((t17 * t26)) * delta_sign(t27));
-        const delta_real t29 = (t18 * t28);
-        const delta_real t30 = (t18 * (t23 - (t10 * t29)));
-        const delta_real t31 = (t30 - t13);
-        const delta_real t32 = (t18 * (t24 - (t14 * t29)));
-        const delta_real t33 = (t8 + t32);
-        const delta_real t34 = (t32 - t2);
-        const delta_real t35 = (t30 - t12);
-        const delta_real t36 = ((t31 * t33) - (t34 * t35));
-        const delta_real t37 = (t28 * (1.0 / t26));
-        const delta_real t38 = (t18 * (t25 - (t27 * t29)));
-        const delta_real t39 = (k->c[0] * ((t3 * t30) + (t4 * t38)));
-        const delta_real t40 = (t37 * t39);
-        const delta_real t41 = (t36 * t40);
-        const delta_real t42 = (t38 - t9);
-        const delta_real t43 = (t38 - t7);
-        const delta_real t44 = ((t42 * t35) - (t31 * t43));
-        const delta_real t45 = (thd[0] * t39);
-        const delta_real t46 = ((t30 * t43) - (t38 * t35));
-        const delta_real t47 = ((0.8660254037844386 * t34) - (0.5 * t31));
-        const delta_real t48 = (k->c[0] * ((t0 * t47) + (t1 * t42)));
-        const delta_real t49 = (thd[1] * t48);
-        const delta_real t50 = ((t38 * t31) - (t30 * t42));
-        const delta_real t51 = (((-0.5) * t35) - (0.8660254037844386 * t33));
-        const delta_real t52 = (k->c[0] * ((t5 * t51) + (t6 * t43)));
+        const delta_real t3 = sin(th[1]);
+        const delta_real t4 = cos(th[1]);
+        const delta_real t5 = (t4 * k->c[15]);
+        const delta_real t6 = sin(th[0]);
+        const delta_real t7 = cos(th[0]);
+        const delta_real t8 = (k->c[21] - (k->c[0] * t7));
+        const delta_real t9 = (k->c[11] + (t4 * k->c[13]));
+        const delta_real t10 = (t8 - (t1 * k->c[15]));
+        const delta_real t11 = ((t2 * (t5 - t8)) - (t9 * t10));
+        const delta_real t12 = (k->c[0] * (t6 - t0));
+        const delta_real t13 = (k->c[0] * (t6 - t3));
+        const delta_real t14 = ((t9 * t12) + (t2 * t13));
+        const delta_real t15 = (0.5 / t11);
+        const delta_real t16 = (t8 - t5);
+        const delta_real t17 = (((t16 * t16) + (t9 * t9)) + (t13 * t13));
+        const delta_real t18 = (((t10 * t10) + (t2 * t2)) + (t12 * t12));
+        const delta_real t19 = (t15 * (-((t2 * t17) + (t9 * t18))));
+        const delta_real t20 = ((t13 * t10) - (t16 * t12));
+        const delta_real t21 = (t15 * ((t16 * t18) - (t10 * t17)));
+        const delta_real t22 = ((t14 * t19) + (t20 * t21));
+        const delta_real t23 = (t11 * t11);
+        const delta_real t24 = (((t14 * t14) + (t20 * t20)) + t23);
+        const delta_real t25 = ((t22 * t22) - (t24 * (((t19 * t19) + (t21 * t21)) - k->c[18])));
+        const delta_real t26 = (delta_sign(t11) * sqrt(t25));
+        const delta_real t27 = ((t22 + t26) * (1.0 / t24));
+        const delta_real t28 = (t14 * t27);
+        const delta_real t29 = (t21 - (t20 * t27));
+        const delta_real t30 = ((t2 * (t28 - t19)) - (t10 * t29));
+        const delta_real t31 = (t19 - t28);
+        const delta_real t32 = ((t16 * t29) - (t9 * t31));
+        const delta_real t33 = ((t11 - t30) - t32);
+        const delta_real t34 = (t11 * t27);
+        const delta_real t35 = ((t6 * t31) - (t7 * t34));
+        const delta_real t36 = (t26 * (1.0 / t25));
+        const delta_real t37 = (k->c[0] * t36);
+        const delta_real t38 = (t35 * t37);
+        const delta_real t39 = (t33 * t38);
+        const delta_real t40 = ((t10 * t34) + (t12 * t31));
+        const delta_real t41 = ((t13 * t31) + (t16 * t34));
+        const delta_real t42 = ((t20 + t40) - t41);
+        const delta_real t43 = (thd[0] * t38);
+        const delta_real t44 = ((0.8660254037844386 * (t29 - t9)) - (0.5 * (t31 - t16)));
+        const delta_real t45 = (t34 + t13);
+        const delta_real t46 = ((t3 * t44) - (t4 * t45));
+        const delta_real t47 = (t46 * t37);
+        const delta_real t48 = (thd[1] * t47);
+        const delta_real t49 = (((-0.5) * (t31 - t10)) - (0.8660254037844386 * (t2 + t29)));
+        const delta_real t50 = (t34 + t12);
+        const delta_real t51 = ((t0 * t49) - (t1 * t50));
+        const delta_real t52 = (t51 * t37);
         const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (t37 * (((t44 * t45) + (t46 * t49)) + (t50 * t53)));
-        const delta_real t55 = ((t34 * t43) - (t42 * t33));
-        const delta_real t56 = ((t38 * t33) - (t32 * t43));
-        const delta_real t57 = ((t32 * t42) - (t38 * t34));
-        const delta_real t58 = (t37 * (((t55 * t45) + (t56 * t49)) + (t57 * t53)));
-        const delta_real t59 = ((t32 * t35) - (t30 * t33));
-        const delta_real t60 = ((t30 * t34) - (t32 * t31));
-        const delta_real t61 = (t37 * (((t36 * t45) + (t59 * t49)) + (t60 * t53)));
-        const delta_real t62 = (((t54 * t54) + (t58 * t58)) + (t61 * t61));
-        const delta_real t63 = ((t62 + ((thd[0] * k->c[0]) * ((2.0 * ((t4 * t61) + (t3 * t58))) + (thd[0] * ((k->c[0] + (t4 * t30)) - (t3 * t38)))))) + (thdd[0] * t39));
-        const delta_real t64 = (0.8660254037844386 * t54);
-        const delta_real t65 = (0.5 * t58);
-        const delta_real t66 = ((t62 + ((thd[1] * k->c[0]) * ((2.0 * ((t1 * t61) + (t0 * (t64 - t65)))) + (thd[1] * ((k->c[0] + (t1 * t47)) - (t0 * t42)))))) + (thdd[1] * t48));
-        const delta_real t67 = ((t62 + ((thd[2] * k->c[0]) * ((2.0 * ((t6 * t61) - (t5 * (t65 + t64)))) + (thd[2] * ((k->c[0] + (t6 * t51)) - (t5 * t43)))))) + (thdd[2] * t52));
-        const delta_real t68 = (t37 * (((t36 * t63) + (t59 * t66)) + (t60 * t67)));
-        const delta_real t69 = (t37 * (((t44 * t63) + (t46 * t66)) + (t50 * t67)));
-        const delta_real t70 = (t37 * (((t55 * t63) + (t56 * t66)) + (t57 * t67)));
-        const delta_real t71 = ((k->c[29] * t41) + (0.5 * (2.0 * (((t68 * t41) + (t69 * (t44 * t40))) + (t70 * (t55 * t40))))));
-        const delta_real t72 = (t4 * k->c[39]);
-        const delta_real t73 = (t37 * t48);
-        const delta_real t74 = (t59 * t73);
-        const delta_real t75 = ((k->c[29] * t74) + (0.5 * (2.0 * (((t68 * t74) + (t69 * (t46 * t73))) + (t70 * (t56 * t73))))));
-        const delta_real t76 = (t1 * k->c[39]);
-        const delta_real t77 = (t37 * t52);
-        const delta_real t78 = (t60 * t77);
-        const delta_real t79 = ((k->c[29] * t78) + (0.5 * (2.0 * (((t68 * t78) + (t69 * (t50 * t77))) + (t70 * (t57 * t77))))));
-        const delta_real t80 = (t6 * k->c[39]);
-        const delta_real y1_1 = t71;
-        const delta_real y1_2 = t71;
-        const delta_real y1_3 = ((thdd[0] * k->c[38]) - t72);
+        const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+        const delta_real t55 = ((t12 * t29) - (t2 * t34));
+        const delta_real t56 = ((t9 * t34) + (t13 * t29));
+        const delta_real t57 = ((t14 - t55) + t56);
+        const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+        const delta_real t59 = (((t33 * t43) + (t30 * t48)) + (t32 * t53));
+        const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+        const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t7 * t59) + (t6 * t58))) + (thd[0] * ((k->c[0] + (t7 * t31)) + (t6 * t34))))) + (thdd[0] * t35))));
+        const delta_real t62 = (0.8660254037844386 * t54);
+        const delta_real t63 = (0.5 * t58);
+        const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t4 * t59) + (t3 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t4 * t44)) + (t3 * t45))))) + (thdd[1] * t46))));
+        const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t1 * t59) - (t0 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t1 * t49)) + (t0 * t50))))) + (thdd[2] * t51))));
+        const delta_real t66 = (t36 * (((t33 * t61) + (t30 * t64)) + (t32 * t65)));
+        const delta_real t67 = (t36 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
+        const delta_real t68 = (t36 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
+        const delta_real t69 = ((k->c[31] * t39) + (0.5 * (2.0 * (((t66 * t39) + (t67 * (t42 * t38))) + (t68 * (t57 * t38))))));
+        const delta_real t70 = (t7 * k->c[36]);
+        const delta_real t71 = (t30 * t47);
+        const delta_real t72 = ((k->c[31] * t71) + (0.5 * (2.0 * (((t66 * t71) + (t67 * ((-t40) * t47))) + (t68 * (t55 * t47))))));
+        const delta_real t73 = (t4 * k->c[36]);
+        const delta_real t74 = (t32 * t52);
+        const delta_real t75 = ((k->c[31] * t74) + (0.5 * (2.0 * (((t66 * t74) + (t67 * (t41 * t52))) + (-(t68 * (t56 * t52)))))));
+        const delta_real t76 = (t1 * k->c[36]);
+        const delta_real y1_1 = t69;
+        const delta_real y1_2 = t69;
+        const delta_real y1_3 = ((thdd[0] * k->c[35]) - t70);
         const delta_real y1_4 = 0.0;
         const delta_real y1_5 = 0.0;
         const delta_real y1_6 = 0.0;
         const delta_real y1_7 = 0.0;
-        const delta_real y1_8 = (((thdd[0] * k->c[35]) - t72) + (1.5 * t71));
+        const delta_real y1_8 = (((thdd[0] * k->c[37]) - t70) + (1.5 * t69));
         const delta_real y1_9 = 0.0;
         const delta_real y1_10 = 0.0;
         const delta_real y1_11 = 0.0;
@@ -1472,14 +1444,14 @@ int delta_s_regressor_joint(const delta_s_coeffs *k,
         const delta_real y1_15 = delta_sign(thd[0]);
         const delta_real y1_16 = 0.0;
         const delta_real y1_17 = 0.0;
-        const delta_real y2_1 = t75;
-        const delta_real y2_2 = t75;
-        const delta_real y2_3 = ((thdd[1] * k->c[38]) - t76);
+        const delta_real y2_1 = t72;
+        const delta_real y2_2 = t72;
+        const delta_real y2_3 = ((thdd[1] * k->c[35]) - t73);
         const delta_real y2_4 = 0.0;
         const delta_real y2_5 = 0.0;
         const delta_real y2_6 = 0.0;
         const delta_real y2_7 = 0.0;
-        const delta_real y2_8 = (((thdd[1] * k->c[35]) - t76) + (1.5 * t75));
+        const delta_real y2_8 = (((thdd[1] * k->c[37]) - t73) + (1.5 * t72));
         const delta_real y2_9 = 0.0;
         const delta_real y2_10 = 0.0;
         const delta_real y2_11 = 0.0;
@@ -1489,14 +1461,14 @@ int delta_s_regressor_joint(const delta_s_coeffs *k,
         const delta_real y2_15 = 0.0;
         const delta_real y2_16 = delta_sign(thd[1]);
         const delta_real y2_17 = 0.0;
-        const delta_real y3_1 = t79;
-        const delta_real y3_2 = t79;
-        const delta_real y3_3 = ((thdd[2] * k->c[38]) - t80);
+        const delta_real y3_1 = t75;
+        const delta_real y3_2 = t75;
+        const delta_real y3_3 = ((thdd[2] * k->c[35]) - t76);
         const delta_real y3_4 = 0.0;
         const delta_real y3_5 = 0.0;
         const delta_real y3_6 = 0.0;
         const delta_real y3_7 = 0.0;
-        const delta_real y3_8 = (((thdd[2] * k->c[35]) - t80) + (1.5 * t79));
+        const delta_real y3_8 = (((thdd[2] * k->c[37]) - t76) + (1.5 * t75));
         const delta_real y3_9 = 0.0;
         const delta_real y3_10 = 0.0;
         const delta_real y3_11 = 0.0;
@@ -1506,22 +1478,22 @@ int delta_s_regressor_joint(const delta_s_coeffs *k,
         const delta_real y3_15 = 0.0;
         const delta_real y3_16 = 0.0;
         const delta_real y3_17 = delta_sign(thd[2]);
-        const delta_real gram_z = (t16 * t17);
-        const delta_real height = t26;
-        const delta_real det_phi_x = (-t29);
-        if (!(fabs(gram_z) > k->c[43])) {
+        const delta_real gram_z = (t23 * t24);
+        const delta_real fk_disc = t25;
+        const delta_real det_phi_x = (-t26);
+        if (!(fabs(gram_z) > k->c[41])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
                 status = DELTA_ESINGULAR;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(height >= 0.0)) {
+        } else if (!(fk_disc >= 0.0)) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
                 status = DELTA_EUNREACHABLE;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(det_phi_x) > k->c[42])) {
+        } else if (!(fabs(det_phi_x) > k->c[40])) {
             if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
                 status = DELTA_ESINGULAR;
             } else {
@@ -1619,26 +1591,26 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
         const delta_real t21 = (xdd[1] * 2.0);
         const delta_real t22 = (xdd[2] * 2.0);
         const delta_real t23 = (t17 * t20);
-        const delta_real t24 = ((0.5 * (((-(t0 * (t9 * t20))) - (t21 * (t15 * t20))) - (t22 * t23))) - (k->c[29] * t23));
-        const delta_real t25 = (t11 * k->c[39]);
-        const delta_real t26 = (k->c[40] + (x[0] * k->c[15]));
+        const delta_real t24 = ((0.5 * (((-(t0 * (t9 * t20))) - (t21 * (t15 * t20))) - (t22 * t23))) - (k->c[31] * t23));
+        const delta_real t25 = (t11 * k->c[36]);
+        const delta_real t26 = (k->c[38] + (x[0] * k->c[15]));
         const delta_real t27 = (x[1] * k->c[13]);
         const delta_real t28 = (t19 * ((t1 * (t26 - t27)) - (k->c[0] * (x[2] * t2))));
         const delta_real t29 = (((x[1] * t13) - (t12 * t8)) * t28);
-        const delta_real t30 = ((k->c[29] * t29) + (0.5 * (((t0 * (((t16 * t8) - (x[1] * t6)) * t28)) + (t21 * (((t12 * t6) - (t16 * t13)) * t28))) + (t22 * t29))));
-        const delta_real t31 = (t2 * k->c[39]);
+        const delta_real t30 = ((k->c[31] * t29) + (0.5 * (((t0 * (((t16 * t8) - (x[1] * t6)) * t28)) + (t21 * (((t12 * t6) - (t16 * t13)) * t28))) + (t22 * t29))));
+        const delta_real t31 = (t2 * k->c[36]);
         const delta_real t32 = (t19 * ((t4 * (t27 + t26)) - (k->c[0] * (x[2] * t5))));
         const delta_real t33 = (((t12 * t3) - (x[1] * t14)) * t32);
-        const delta_real t34 = ((k->c[29] * t33) + (0.5 * (((t0 * (((x[1] * t7) - (t16 * t3)) * t32)) + (t21 * (((t16 * t14) - (t12 * t7)) * t32))) + (t22 * t33))));
-        const delta_real t35 = (t5 * k->c[39]);
+        const delta_real t34 = ((k->c[31] * t33) + (0.5 * (((t0 * (((x[1] * t7) - (t16 * t3)) * t32)) + (t21 * (((t16 * t14) - (t12 * t7)) * t32))) + (t22 * t33))));
+        const delta_real t35 = (t5 * k->c[36]);
         const delta_real y1_1 = t24;
         const delta_real y1_2 = t24;
-        const delta_real y1_3 = ((thdd[0] * k->c[38]) - t25);
+        const delta_real y1_3 = ((thdd[0] * k->c[35]) - t25);
         const delta_real y1_4 = 0.0;
         const delta_real y1_5 = 0.0;
         const delta_real y1_6 = 0.0;
         const delta_real y1_7 = 0.0;
-        const delta_real y1_8 = (((thdd[0] * k->c[35]) - t25) + (1.5 * t24));
+        const delta_real y1_8 = (((thdd[0] * k->c[37]) - t25) + (1.5 * t24));
         const delta_real y1_9 = 0.0;
         const delta_real y1_10 = 0.0;
         const delta_real y1_11 = 0.0;
@@ -1650,12 +1622,12 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
         const delta_real y1_17 = 0.0;
         const delta_real y2_1 = t30;
         const delta_real y2_2 = t30;
-        const delta_real y2_3 = ((thdd[1] * k->c[38]) - t31);
+        const delta_real y2_3 = ((thdd[1] * k->c[35]) - t31);
         const delta_real y2_4 = 0.0;
         const delta_real y2_5 = 0.0;
         const delta_real y2_6 = 0.0;
         const delta_real y2_7 = 0.0;
-        const delta_real y2_8 = (((thdd[1] * k->c[35]) - t31) + (1.5 * t30));
+        const delta_real y2_8 = (((thdd[1] * k->c[37]) - t31) + (1.5 * t30));
         const delta_real y2_9 = 0.0;
         const delta_real y2_10 = 0.0;
         const delta_real y2_11 = 0.0;
@@ -1667,12 +1639,12 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
         const delta_real y2_17 = 0.0;
         const delta_real y3_1 = t34;
         const delta_real y3_2 = t34;
-        const delta_real y3_3 = ((thdd[2] * k->c[38]) - t35);
+        const delta_real y3_3 = ((thdd[2] * k->c[35]) - t35);
         const delta_real y3_4 = 0.0;
         const delta_real y3_5 = 0.0;
         const delta_real y3_6 = 0.0;
         const delta_real y3_7 = 0.0;
-        const delta_real y3_8 = (((thdd[2] * k->c[35]) - t35) + (1.5 * t34));
+        const delta_real y3_8 = (((thdd[2] * k->c[37]) - t35) + (1.5 * t34));
         const delta_real y3_9 = 0.0;
         const delta_real y3_10 = 0.0;
         const delta_real y3_11 = 0.0;
@@ -1686,25 +1658,25 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
         const delta_real f2 = ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k->c[18]);
         const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k->c[18]);
         const delta_real det_phi_x = t18;
-        if (!(fabs(f1) <= k->c[41])) {
+        if (!(fabs(f1) <= k->c[39])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
                 status = DELTA_EINCONSISTENT;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(f2) <= k->c[41])) {
+        } else if (!(fabs(f2) <= k->c[39])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
                 status = DELTA_EINCONSISTENT;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(f3) <= k->c[41])) {
+        } else if (!(fabs(f3) <= k->c[39])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
                 status = DELTA_EINCONSISTENT;
             } else {
                 status = DELTA_EINVAL;
             }
-        } else if (!(fabs(det_phi_x) > k->c[42])) {
+        } else if (!(fabs(det_phi_x) > k->c[40])) {
             if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
                 status = DELTA_ESINGULAR;
             } else {
@@ -1841,18 +1813,18 @@ int delta_s_selftest(void)
             if (delta_s_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
                 bad += 1;
             } else {
-                bad += delta_selftest_far(tau[0], 29.112271692503356, 6.36124932642547e-11);
-                bad += delta_selftest_far(tau[1], (-63.612493264254695), 6.36124932642547e-11);
-                bad += delta_selftest_far(tau[2], 11.14191946601118, 6.36124932642547e-11);
-                bad += delta_selftest_far(cart.x[0], 0.08956569320726904, 1e-12);
-                bad += delta_selftest_far(cart.x[1], 0.2269189062449792, 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.6193119623376113), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], 0.7191174570545643, 2.4992707128145763e-12);
+                bad += delta_selftest_far(tau[0], 29.112271692503377, 6.36124932642547e-11);
+                bad += delta_selftest_far(tau[1], (-63.6124932642547), 6.36124932642547e-11);
+                bad += delta_selftest_far(tau[2], 11.141919466011185, 6.36124932642547e-11);
+                bad += delta_selftest_far(cart.x[0], 0.08956569320726915, 1e-12);
+                bad += delta_selftest_far(cart.x[1], 0.22691890624497912, 1e-12);
+                bad += delta_selftest_far(cart.x[2], (-0.6193119623376115), 1e-12);
+                bad += delta_selftest_far(cart.xd[0], 0.7191174570545645, 2.4992707128145763e-12);
                 bad += delta_selftest_far(cart.xd[1], (-2.4992707128145764), 2.4992707128145763e-12);
-                bad += delta_selftest_far(cart.xd[2], (-1.4347323829323628), 2.4992707128145763e-12);
-                bad += delta_selftest_far(cart.xdd[0], (-59.149318244981764), 5.914931824498176e-11);
-                bad += delta_selftest_far(cart.xdd[1], 53.580910811138985, 5.914931824498176e-11);
-                bad += delta_selftest_far(cart.xdd[2], 25.580246026213167, 5.914931824498176e-11);
+                bad += delta_selftest_far(cart.xd[2], (-1.4347323829323626), 2.4992707128145763e-12);
+                bad += delta_selftest_far(cart.xdd[0], (-59.14931824498178), 5.914931824498178e-11);
+                bad += delta_selftest_far(cart.xdd[1], 53.580910811139, 5.914931824498178e-11);
+                bad += delta_selftest_far(cart.xdd[2], 25.580246026213143, 5.914931824498178e-11);
             }
         }
         { /* tau_joint_ext: a consistent state. */
@@ -1865,18 +1837,18 @@ int delta_s_selftest(void)
             if (delta_s_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
                 bad += 1;
             } else {
-                bad += delta_selftest_far(tau[0], 31.937637458512206, 3.55366808530099e-11);
-                bad += delta_selftest_far(tau[1], 35.5366808530099, 3.55366808530099e-11);
-                bad += delta_selftest_far(tau[2], 2.9025504049778634, 3.55366808530099e-11);
-                bad += delta_selftest_far(cart.x[0], 0.23682929285588294, 1e-12);
-                bad += delta_selftest_far(cart.x[1], (-0.11988382146826321), 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.955568469070099), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], (-2.1235384326338687), 2.8758338748279623e-12);
-                bad += delta_selftest_far(cart.xd[1], 0.5384762635843002, 2.8758338748279623e-12);
+                bad += delta_selftest_far(tau[0], 31.937637458512192, 3.553668085300983e-11);
+                bad += delta_selftest_far(tau[1], 35.53668085300983, 3.553668085300983e-11);
+                bad += delta_selftest_far(tau[2], 2.9025504049779194, 3.553668085300983e-11);
+                bad += delta_selftest_far(cart.x[0], 0.23682929285588272, 1e-12);
+                bad += delta_selftest_far(cart.x[1], (-0.11988382146826305), 1e-12);
+                bad += delta_selftest_far(cart.x[2], (-0.9555684690700987), 1e-12);
+                bad += delta_selftest_far(cart.xd[0], (-2.1235384326338678), 2.8758338748279623e-12);
+                bad += delta_selftest_far(cart.xd[1], 0.5384762635842977, 2.8758338748279623e-12);
                 bad += delta_selftest_far(cart.xd[2], 2.875833874827962, 2.8758338748279623e-12);
-                bad += delta_selftest_far(cart.xdd[0], 6.178341496660653, 5.582426908141907e-11);
-                bad += delta_selftest_far(cart.xdd[1], (-37.652253244954395), 5.582426908141907e-11);
-                bad += delta_selftest_far(cart.xdd[2], (-55.82426908141907), 5.582426908141907e-11);
+                bad += delta_selftest_far(cart.xdd[0], 6.178341496660643, 5.582426908141906e-11);
+                bad += delta_selftest_far(cart.xdd[1], (-37.65225324495431), 5.582426908141906e-11);
+                bad += delta_selftest_far(cart.xdd[2], (-55.82426908141906), 5.582426908141906e-11);
             }
         }
         { /* tau_cartesian: a consistent state. */
@@ -1948,18 +1920,18 @@ int delta_s_selftest(void)
             if (delta_s_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
                 bad += 1;
             } else {
-                bad += delta_selftest_far(thdd[0], 19.340559278216293, 4.4697400366601714e-11);
-                bad += delta_selftest_far(thdd[1], 42.03530686264696, 4.4697400366601714e-11);
-                bad += delta_selftest_far(thdd[2], 44.69740036660171, 4.4697400366601714e-11);
+                bad += delta_selftest_far(thdd[0], 19.340559278216322, 4.469740036660175e-11);
+                bad += delta_selftest_far(thdd[1], 42.03530686264683, 4.469740036660175e-11);
+                bad += delta_selftest_far(thdd[2], 44.697400366601755, 4.469740036660175e-11);
                 bad += delta_selftest_far(cart.x[0], (-0.18205654938123872), 1e-12);
-                bad += delta_selftest_far(cart.x[1], (-0.1476874709591779), 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.6644576914006813), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], (-2.476007386485054), 2.770925520033415e-12);
-                bad += delta_selftest_far(cart.xd[1], 2.184873117709296, 2.770925520033415e-12);
-                bad += delta_selftest_far(cart.xd[2], (-2.770925520033415), 2.770925520033415e-12);
-                bad += delta_selftest_far(cart.xdd[0], (-16.0099786688267), 3.200090519725713e-11);
-                bad += delta_selftest_far(cart.xdd[1], 32.00090519725713, 3.200090519725713e-11);
-                bad += delta_selftest_far(cart.xdd[2], (-23.011425596287015), 3.200090519725713e-11);
+                bad += delta_selftest_far(cart.x[1], (-0.14768747095917778), 1e-12);
+                bad += delta_selftest_far(cart.x[2], (-0.664457691400681), 1e-12);
+                bad += delta_selftest_far(cart.xd[0], (-2.476007386485051), 2.7709255200334134e-12);
+                bad += delta_selftest_far(cart.xd[1], 2.1848731177092944, 2.7709255200334134e-12);
+                bad += delta_selftest_far(cart.xd[2], (-2.7709255200334133), 2.7709255200334134e-12);
+                bad += delta_selftest_far(cart.xdd[0], (-16.00997866882672), 3.2000905197257145e-11);
+                bad += delta_selftest_far(cart.xdd[1], 32.00090519725715, 3.2000905197257145e-11);
+                bad += delta_selftest_far(cart.xdd[2], (-23.011425596287026), 3.2000905197257145e-11);
             }
         }
         { /* forward_joint_ext: a consistent state. */
@@ -1972,18 +1944,18 @@ int delta_s_selftest(void)
             if (delta_s_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
                 bad += 1;
             } else {
-                bad += delta_selftest_far(thdd[0], (-111.06233149734348), 1.1106233149734348e-10);
-                bad += delta_selftest_far(thdd[1], 26.598866257668163, 1.1106233149734348e-10);
-                bad += delta_selftest_far(thdd[2], (-67.98564024544805), 1.1106233149734348e-10);
-                bad += delta_selftest_far(cart.x[0], (-0.06866619566467658), 1e-12);
-                bad += delta_selftest_far(cart.x[1], 0.0016279311448252807, 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.5988457341255892), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], (-0.9923301222942442), 2.876332697614379e-12);
-                bad += delta_selftest_far(cart.xd[1], (-0.6901044460401906), 2.876332697614379e-12);
-                bad += delta_selftest_far(cart.xd[2], (-2.876332697614379), 2.876332697614379e-12);
-                bad += delta_selftest_far(cart.xdd[0], 18.748509354415756, 3.666503848301838e-11);
-                bad += delta_selftest_far(cart.xdd[1], (-36.1325711167055), 3.666503848301838e-11);
-                bad += delta_selftest_far(cart.xdd[2], (-36.66503848301838), 3.666503848301838e-11);
+                bad += delta_selftest_far(thdd[0], (-111.06233149734346), 1.1106233149734346e-10);
+                bad += delta_selftest_far(thdd[1], 26.59886625766801, 1.1106233149734346e-10);
+                bad += delta_selftest_far(thdd[2], (-67.98564024544802), 1.1106233149734346e-10);
+                bad += delta_selftest_far(cart.x[0], (-0.06866619566467669), 1e-12);
+                bad += delta_selftest_far(cart.x[1], 0.0016279311448252046, 1e-12);
+                bad += delta_selftest_far(cart.x[2], (-0.5988457341255894), 1e-12);
+                bad += delta_selftest_far(cart.xd[0], (-0.9923301222942447), 2.87633269761438e-12);
+                bad += delta_selftest_far(cart.xd[1], (-0.6901044460401908), 2.87633269761438e-12);
+                bad += delta_selftest_far(cart.xd[2], (-2.87633269761438), 2.87633269761438e-12);
+                bad += delta_selftest_far(cart.xdd[0], 18.748509354415756, 3.666503848301839e-11);
+                bad += delta_selftest_far(cart.xdd[1], (-36.1325711167055), 3.666503848301839e-11);
+                bad += delta_selftest_far(cart.xdd[2], (-36.66503848301839), 3.666503848301839e-11);
             }
         }
         { /* mass_joint: a consistent state. */
@@ -1993,13 +1965,13 @@ int delta_s_selftest(void)
                 bad += 1;
             } else {
                 bad += delta_selftest_far(mass[0], 0.4802343341379759, 1e-12);
-                bad += delta_selftest_far(mass[1], (-0.1935040508171221), 1e-12);
+                bad += delta_selftest_far(mass[1], (-0.19350405081712213), 1e-12);
                 bad += delta_selftest_far(mass[2], (-0.0982395476913284), 1e-12);
-                bad += delta_selftest_far(mass[3], (-0.1935040508171221), 1e-12);
+                bad += delta_selftest_far(mass[3], (-0.19350405081712213), 1e-12);
                 bad += delta_selftest_far(mass[4], 0.5461232887032617, 1e-12);
-                bad += delta_selftest_far(mass[5], (-0.1866116396137365), 1e-12);
+                bad += delta_selftest_far(mass[5], (-0.18661163961373653), 1e-12);
                 bad += delta_selftest_far(mass[6], (-0.0982395476913284), 1e-12);
-                bad += delta_selftest_far(mass[7], (-0.1866116396137365), 1e-12);
+                bad += delta_selftest_far(mass[7], (-0.18661163961373653), 1e-12);
                 bad += delta_selftest_far(mass[8], 0.4773461799239387, 1e-12);
             }
         }
@@ -2010,7 +1982,7 @@ int delta_s_selftest(void)
             if (delta_s_energy_joint(&k, th, thd, energy) != DELTA_OK) {
                 bad += 1;
             } else {
-                bad += delta_selftest_far(energy[0], 2.0148347267582385, 4.803746888322486e-12);
+                bad += delta_selftest_far(energy[0], 2.014834726758239, 4.803746888322486e-12);
                 bad += delta_selftest_far(energy[1], (-4.803746888322486), 4.803746888322486e-12);
             }
         }
@@ -2022,57 +1994,57 @@ int delta_s_selftest(void)
             if (delta_s_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
                 bad += 1;
             } else {
-                bad += delta_selftest_far(Y[0], 11.421005256294581, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[1], 11.421005256294581, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[2], 1.435773603259638, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[3], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[4], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[5], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[6], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[7], 19.829994794095594, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[8], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[9], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[10], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[11], 6.303542179073163, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[12], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[13], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[14], 1.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[15], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[16], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[17], (-3.428585067476243), 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[18], (-3.428585067476243), 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[19], (-1.1290507918284836), 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[20], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[21], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[22], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[23], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[24], (-5.970858457533712), 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[25], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[26], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[27], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[28], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[29], 5.415788977759571, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[30], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[31], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[32], 1.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[33], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[34], (-12.529996864737791), 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[35], (-12.529996864737791), 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[36], (-2.062344049790691), 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[37], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[38], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[39], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[40], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[41], (-21.193065500288217), 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[42], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[43], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[44], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[45], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[46], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[47], 8.21177409411899, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[48], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[49], 0.0, 2.1193065500288216e-11);
-                bad += delta_selftest_far(Y[50], 1.0, 2.1193065500288216e-11);
+                bad += delta_selftest_far(Y[0], 11.421005256294569, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[1], 11.421005256294569, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[2], 1.435773603259638, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[3], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[4], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[5], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[6], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[7], 19.829994794095573, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[8], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[9], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[10], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[11], 6.303542179073163, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[12], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[13], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[14], 1.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[15], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[16], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[17], (-3.4285850674762353), 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[18], (-3.4285850674762353), 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[19], (-1.1290507918284836), 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[20], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[21], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[22], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[23], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[24], (-5.970858457533701), 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[25], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[26], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[27], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[28], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[29], 5.415788977759571, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[30], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[31], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[32], 1.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[33], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[34], (-12.529996864737784), 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[35], (-12.529996864737784), 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[36], (-2.062344049790691), 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[37], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[38], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[39], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[40], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[41], (-21.193065500288206), 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[42], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[43], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[44], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[45], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[46], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[47], 8.21177409411899, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[48], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[49], 0.0, 2.1193065500288207e-11);
+                bad += delta_selftest_far(Y[50], 1.0, 2.1193065500288207e-11);
             }
         }
         { /* regressor_mixed: a consistent state. */

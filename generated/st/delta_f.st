@@ -5,12 +5,12 @@
 (* The coefficients delta_f_prepare computes from the parameters. *)
 TYPE delta_f_coeffs :
 STRUCT
-    c : ARRAY[0..68] OF LREAL;
+    c : ARRAY[0..65] OF LREAL;
 END_STRUCT
 END_TYPE
 
 (* Validates the parameters and computes the coefficients, once per robot.
-   Returns DELTA_OK, or DELTA_EINVAL for invalid parameters. Prepare: 126 operations. *)
+   Returns DELTA_OK, or DELTA_EINVAL for invalid parameters. Prepare: 118 operations. *)
 FUNCTION delta_f_prepare : INT
 VAR_IN_OUT
     p : delta_params;
@@ -20,7 +20,7 @@ VAR
     q0, q1, q2, q3, q4, q5, q6, q7 : LREAL;
     q8, q9, q10, q11, q12, q13, q14, q15 : LREAL;
     q16, q17, q18, q19, q20, q21, q22, q23 : LREAL;
-    q24, q25, q26 : LREAL;
+    q24 : LREAL;
 END_VAR
 IF NOT delta_params_valid(p) THEN
     delta_f_prepare := DELTA_EINVAL;
@@ -39,19 +39,17 @@ ELSE
     q11 := (p.m2 * (q1 * p.a2));
     q12 := (p.r_e - p.r_f);
     q13 := (p.r_f - p.r_e);
-    q14 := (q13 * 0.8660254037844386);
-    q15 := (p.l1 * 0.8660254037844386);
-    q16 := (p.l1 * 0.5);
-    q17 := (p.m0 + p.m_p);
-    q18 := (q1 * (q4 - q3));
-    q19 := (p.l2 * p.l2);
-    q20 := (p.l2 * q19);
-    q21 := ((p.l1 + p.r_f) - p.r_e);
-    q22 := (p.l1 * p.l1);
-    q23 := (p.kr * (p.kr * p.I3));
-    q24 := (q12 * 1.5);
-    q25 := (p.l1 * q1);
-    q26 := (q25 * 0.8660254037844386);
+    q14 := (p.l1 * 0.8660254037844386);
+    q15 := (p.l1 * 0.5);
+    q16 := (p.m0 + p.m_p);
+    q17 := (q1 * (q4 - q3));
+    q18 := (p.l2 * p.l2);
+    q19 := (p.l2 * q18);
+    q20 := ((p.l1 + p.r_f) - p.r_e);
+    q21 := (p.l1 * p.l1);
+    q22 := (p.kr * (p.kr * p.I3));
+    q23 := (p.l1 * q1);
+    q24 := (q23 * 0.8660254037844386);
     k.c[0] := p.l1;
     k.c[1] := p.fv1;
     k.c[2] := p.fv2;
@@ -64,63 +62,60 @@ ELSE
     k.c[9] := (q10 + (p.l1 * (q6 - (p.l1 * (q11 - p.m2)))));
     k.c[10] := q12;
     k.c[11] := (p.l1 * q12);
-    k.c[12] := q14;
+    k.c[12] := (q13 * 0.8660254037844386);
     k.c[13] := (q12 * 0.8660254037844386);
-    k.c[14] := q15;
+    k.c[14] := q14;
     k.c[15] := (0.5 * q13);
-    k.c[16] := q16;
-    k.c[17] := ((q1 * (q1 * (q2 * 3.0))) + q17);
+    k.c[16] := q15;
+    k.c[17] := ((q1 * (q1 * (q2 * 3.0))) + q16);
     k.c[18] := (p.l1 * (q1 * ((q1 * (0.5 * q2)) - (0.5 * q4))));
     k.c[19] := (p.l1 * (q5 * 0.8660254037844386));
-    k.c[20] := (p.g * (q17 + (q11 * 3.0)));
-    k.c[21] := (p.l1 * (0.5 * q18));
+    k.c[20] := (p.g * (q16 + (q11 * 3.0)));
+    k.c[21] := (p.l1 * (0.5 * q17));
     k.c[22] := (q10 + (p.l1 * (p.l1 * (p.m2 + (q1 * (q3 - (q4 * 1.9999999999999998)))))));
-    k.c[23] := (p.l1 * (0.8660254037844386 * q18));
-    k.c[24] := q19;
-    k.c[25] := q20;
+    k.c[23] := (p.l1 * (0.8660254037844386 * q17));
+    k.c[24] := q18;
+    k.c[25] := q19;
     k.c[26] := q13;
-    k.c[27] := (((((((q21 * q21) * q21) * q21) * q21) * q21) * q21) * q21);
-    k.c[28] := q22;
-    k.c[29] := (1.0 / (p.l1 + p.l1));
-    k.c[30] := (q12 * 1.7320508075688772);
-    k.c[31] := ((q22 + (q12 * q12)) - q19);
-    k.c[32] := (p.l2 * q20);
-    k.c[33] := (p.l1 * p.l2);
-    k.c[34] := (q23 + (p.I2 + (p.I1 + (p.l1 * (p.l1 * (p.m2 + (p.m1 + q17)))))));
-    k.c[35] := p.m2;
-    k.c[36] := p.g;
-    k.c[37] := q17;
-    k.c[38] := (0.5 * q17);
+    k.c[27] := (q12 * 1.5);
+    k.c[28] := (((((((q20 * q20) * q20) * q20) * q20) * q20) * q20) * q20);
+    k.c[29] := (-p.l1);
+    k.c[30] := q21;
+    k.c[31] := (1.0 / (p.l1 + p.l1));
+    k.c[32] := (q12 * 1.7320508075688772);
+    k.c[33] := ((q21 + (q12 * q12)) - q18);
+    k.c[34] := (p.l2 * q19);
+    k.c[35] := (p.l1 * p.l2);
+    k.c[36] := (q22 + (p.I2 + (p.I1 + (p.l1 * (p.l1 * (p.m2 + (p.m1 + q16)))))));
+    k.c[37] := p.m2;
+    k.c[38] := p.g;
     k.c[39] := q7;
-    k.c[40] := (0.5 * ((p.I1 + (p.a1 * q7)) + q23));
-    k.c[41] := q9;
-    k.c[42] := q1;
+    k.c[40] := (0.5 * ((p.I1 + (p.a1 * q7)) + q22));
+    k.c[41] := q16;
+    k.c[42] := (0.5 * q16);
     k.c[43] := (0.5 * p.m2);
-    k.c[44] := (p.I2 * 0.5);
-    k.c[45] := q24;
-    k.c[46] := ((-p.l1) * (q12 * 3.0));
-    k.c[47] := (p.l1 * q16);
-    k.c[48] := (-q22);
-    k.c[49] := (q22 + ((q24 * q24) - (q14 * q14)));
-    k.c[50] := (-p.g);
-    k.c[51] := (p.l1 * p.g);
-    k.c[52] := q0;
-    k.c[53] := q25;
-    k.c[54] := (0.5 * q25);
-    k.c[55] := (2.0 * q25);
-    k.c[56] := (q1 * q15);
-    k.c[57] := (q25 * 1.7320508075688772);
-    k.c[58] := q26;
-    k.c[59] := (q15 * q15);
-    k.c[60] := (q16 * q16);
-    k.c[61] := (q15 * q26);
-    k.c[62] := (p.l1 * q13);
-    k.c[63] := 1.4901161193847656E-8 * k.c[24];
-    k.c[64] := 2.220446049250313E-13 * k.c[25];
-    k.c[65] := 2.220446049250313E-13 * k.c[27];
-    k.c[66] := (-2.220446049250313E-13) * k.c[32];
-    k.c[67] := 2.220446049250313E-13 * k.c[33];
-    k.c[68] := 2.220446049250313E-13 * k.c[34];
+    k.c[44] := q9;
+    k.c[45] := (p.I2 * 0.5);
+    k.c[46] := q1;
+    k.c[47] := (-p.g);
+    k.c[48] := (p.l1 * p.g);
+    k.c[49] := q0;
+    k.c[50] := q23;
+    k.c[51] := (0.5 * q23);
+    k.c[52] := (2.0 * q23);
+    k.c[53] := (q1 * q14);
+    k.c[54] := (q23 * 1.7320508075688772);
+    k.c[55] := q24;
+    k.c[56] := (q14 * q14);
+    k.c[57] := (q15 * q15);
+    k.c[58] := (q14 * q24);
+    k.c[59] := (p.l1 * q13);
+    k.c[60] := 1.4901161193847656E-8 * k.c[24];
+    k.c[61] := 2.220446049250313E-13 * k.c[25];
+    k.c[62] := 2.220446049250313E-13 * k.c[28];
+    k.c[63] := (-2.220446049250313E-13) * k.c[34];
+    k.c[64] := 2.220446049250313E-13 * k.c[35];
+    k.c[65] := 2.220446049250313E-13 * k.c[36];
     delta_f_prepare := DELTA_OK;
 END_IF
 END_FUNCTION
@@ -193,25 +188,25 @@ ELSE
     v_f2 := ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - k.c[24]);
     v_f3 := ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - k.c[24]);
     v_det_phi_x := t18;
-    IF NOT (ABS(v_f1) <= k.c[63]) THEN
+    IF NOT (ABS(v_f1) <= k.c[60]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_f2) <= k.c[63]) THEN
+    ELSIF NOT (ABS(v_f2) <= k.c[60]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_f3) <= k.c[63]) THEN
+    ELSIF NOT (ABS(v_f3) <= k.c[60]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_det_phi_x) > k.c[64]) THEN
+    ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_ESINGULAR;
         ELSE
@@ -297,25 +292,25 @@ ELSE
     v_f2 := ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - k.c[24]);
     v_f3 := ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - k.c[24]);
     v_det_phi_x := t18;
-    IF NOT (ABS(v_f1) <= k.c[63]) THEN
+    IF NOT (ABS(v_f1) <= k.c[60]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_f2) <= k.c[63]) THEN
+    ELSIF NOT (ABS(v_f2) <= k.c[60]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_f3) <= k.c[63]) THEN
+    ELSIF NOT (ABS(v_f3) <= k.c[60]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_det_phi_x) > k.c[64]) THEN
+    ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
             status := DELTA_ESINGULAR;
         ELSE
@@ -333,7 +328,7 @@ delta_f_tau_mixed_ext := status;
 END_FUNCTION
 
 (* M_f (full): tau_joint Torques for a joint-space state (no external force).
-   Operations per evaluation: 341 (input checks 2 more). *)
+   Operations per evaluation: 315 (input checks 2 more). *)
 FUNCTION delta_f_tau_joint : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -359,8 +354,7 @@ VAR
     t56, t57, t58, t59, t60, t61, t62, t63 : LREAL;
     t64, t65, t66, t67, t68, t69, t70, t71 : LREAL;
     t72, t73, t74, t75, t76, t77, t78, t79 : LREAL;
-    t80, t81, t82, v_tau1, v_tau2, v_tau3, v_gram_z, v_height : LREAL;
-    v_det_phi_x : LREAL;
+    v_tau1, v_tau2, v_tau3, v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -368,106 +362,103 @@ END_VAR
 status := DELTA_OK;
 t0 := SIN(th[0]);
 t1 := COS(th[0]);
-t2 := SIN(th[1]);
-t3 := COS(th[1]);
-t4 := (k.c[26] + (k.c[0] * t3));
-t5 := (0.8660254037844386 * t4);
-t6 := (k.c[0] * t0);
-t7 := SIN(th[2]);
-t8 := COS(th[2]);
-t9 := (t6 - (k.c[0] * t7));
-t10 := (k.c[26] + (k.c[0] * t8));
-t11 := (0.8660254037844386 * t10);
-t12 := (t6 - (k.c[0] * t2));
-t13 := ((t5 * t9) + (t11 * t12));
-t14 := (k.c[26] + (k.c[0] * t1));
-t15 := ((-(0.5 * t10)) - t14);
-t16 := ((-(0.5 * t4)) - t14);
-t17 := ((t12 * t15) - (t16 * t9));
-t18 := ((-(t11 * t16)) - (t5 * t15));
-t19 := (t18 * t18);
-t20 := (((t13 * t13) + (t17 * t17)) + t19);
-t21 := (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-t22 := (((t16 * t16) + (t5 * t5)) + (t12 * t12));
-t23 := (((t16 * t15) - (t5 * t11)) + (t12 * t9));
-t24 := ((0.5 * t21) * (t22 - t23));
-t25 := ((0.5 * t22) * (t21 - t23));
-t26 := ((t16 * t24) + (t15 * t25));
-t27 := ((t5 * t24) - (t11 * t25));
-t28 := ((t12 * t24) + (t9 * t25));
-t29 := ((k.c[24] * (t20 * t20)) - (((t26 * t26) + (t27 * t27)) + (t28 * t28)));
-t30 := (SQRT((t20 * t29)) * delta_sign(t18));
-t31 := (t30 * (1.0 / t29));
-t32 := (1.0 / t20);
-t33 := (t32 * t30);
-t34 := (t32 * (t26 - (t13 * t33)));
-t35 := (t34 - t16);
-t36 := (t32 * (t27 - (t17 * t33)));
-t37 := (t11 + t36);
-t38 := (t36 - t5);
-t39 := (t34 - t15);
-t40 := ((t35 * t37) - (t38 * t39));
-t41 := (t32 * (t28 - (t18 * t33)));
-t42 := (t41 - t12);
-t43 := (t41 - t9);
-t44 := ((t42 * t39) - (t35 * t43));
-t45 := (k.c[0] * ((t0 * t34) + (t1 * t41)));
-t46 := (thd[0] * t45);
-t47 := ((t34 * t43) - (t41 * t39));
-t48 := ((0.8660254037844386 * t38) - (0.5 * t35));
-t49 := (k.c[0] * ((t2 * t48) + (t3 * t42)));
-t50 := (thd[1] * t49);
-t51 := ((t41 * t35) - (t34 * t42));
-t52 := ((-(0.5 * t39)) - (0.8660254037844386 * t37));
-t53 := (k.c[0] * ((t7 * t52) + (t8 * t43)));
-t54 := (thd[2] * t53);
-t55 := (t31 * (((t44 * t46) + (t47 * t50)) + (t51 * t54)));
-t56 := ((t38 * t43) - (t42 * t37));
-t57 := ((t41 * t37) - (t36 * t43));
-t58 := ((t36 * t42) - (t41 * t38));
-t59 := (t31 * (((t56 * t46) + (t57 * t50)) + (t58 * t54)));
-t60 := ((t36 * t39) - (t34 * t37));
-t61 := ((t34 * t38) - (t36 * t35));
-t62 := (t31 * (((t40 * t46) + (t60 * t50)) + (t61 * t54)));
-t63 := (((t55 * t55) + (t59 * t59)) + (t62 * t62));
-t64 := ((t63 + ((thd[0] * k.c[0]) * ((2.0 * ((t1 * t62) + (t0 * t59))) + (thd[0] * ((k.c[0] + (t1 * t34)) - (t0 * t41)))))) + (thdd[0] * t45));
-t65 := (0.8660254037844386 * t55);
-t66 := (0.5 * t59);
-t67 := ((t63 + ((thd[1] * k.c[0]) * ((2.0 * ((t3 * t62) + (t2 * (t65 - t66)))) + (thd[1] * ((k.c[0] + (t3 * t48)) - (t2 * t42)))))) + (thdd[1] * t49));
-t68 := ((t63 + ((thd[2] * k.c[0]) * ((2.0 * ((t8 * t62) + (t7 * ((-t66) - t65)))) + (thd[2] * ((k.c[0] + (t8 * t52)) - (t7 * t43)))))) + (thdd[2] * t53));
-t69 := (t31 * (((t40 * t64) + (t60 * t67)) + (t61 * t68)));
-t70 := ((k.c[7] * t69) - k.c[8]);
-t71 := (t31 * (((t56 * t64) + (t57 * t67)) + (t58 * t68)));
-t72 := (thd[0] * thd[0]);
-t73 := (thdd[1] * t2);
-t74 := (thd[2] * thd[2]);
-t75 := ((thdd[2] * t7) + (t8 * t74));
-t76 := (thd[1] * thd[1]);
-t77 := (t3 * t76);
-t78 := ((k.c[7] * ((thdd[0] * t0) + (t1 * t72))) + ((k.c[17] * t71) - (((t73 + t75) + t77) * k.c[18])));
-t79 := (t31 * (((t44 * t64) + (t47 * t67)) + (t51 * t68)));
-t80 := ((k.c[17] * t79) - (((t75 - t73) - t77) * k.c[19]));
-t81 := ((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t3) + ((thdd[2] * t8) - (t7 * t74))) - (t2 * t76))) - (t0 * t72)))) + (k.c[17] * t69));
-t82 := (k.c[21] * t71);
-v_tau1 := ((((t1 * t70) + ((thdd[0] * k.c[9]) + (k.c[7] * (t0 * t71)))) + (t45 * (t31 * (((t56 * t78) + (t44 * t80)) + (t40 * t81))))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
-v_tau2 := ((((t2 * (t82 + (k.c[19] * t79))) + ((thdd[1] * k.c[22]) + (t3 * t70))) + (t49 * (t31 * (((t57 * t78) + (t47 * t80)) + (t60 * t81))))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
-v_tau3 := ((((t7 * (t82 + (k.c[23] * t79))) + ((thdd[2] * k.c[22]) + (t8 * t70))) + (t53 * (t31 * (((t58 * t78) + (t51 * t80)) + (t61 * t81))))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
-v_gram_z := (t19 * t20);
-v_height := t29;
-v_det_phi_x := (-t33);
-IF NOT (ABS(v_gram_z) > k.c[65]) THEN
+t2 := SIN(th[2]);
+t3 := COS(th[2]);
+t4 := (k.c[12] + (t3 * k.c[14]));
+t5 := SIN(th[1]);
+t6 := COS(th[1]);
+t7 := (t6 * k.c[16]);
+t8 := (k.c[0] * t1);
+t9 := (k.c[27] - t8);
+t10 := (k.c[12] + (t6 * k.c[14]));
+t11 := (t9 - (t3 * k.c[16]));
+t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+t13 := (k.c[0] * (t0 - t2));
+t14 := (k.c[0] * (t0 - t5));
+t15 := ((t10 * t13) + (t4 * t14));
+t16 := (0.5 / t12);
+t17 := (t9 - t7);
+t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
+t21 := ((t14 * t11) - (t17 * t13));
+t22 := (t16 * ((t17 * t19) - (t11 * t18)));
+t23 := ((t15 * t20) + (t21 * t22));
+t24 := (t12 * t12);
+t25 := (((t15 * t15) + (t21 * t21)) + t24);
+t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
+t27 := (delta_sign(t12) * SQRT(t26));
+t28 := (t27 * (1.0 / t26));
+t29 := ((t23 + t27) * (1.0 / t25));
+t30 := (t15 * t29);
+t31 := (t22 - (t21 * t29));
+t32 := ((t4 * (t30 - t20)) - (t11 * t31));
+t33 := (t20 - t30);
+t34 := ((t17 * t31) - (t10 * t33));
+t35 := ((t12 - t32) - t34);
+t36 := (t12 * t29);
+t37 := ((t11 * t36) + (t13 * t33));
+t38 := ((t14 * t33) + (t17 * t36));
+t39 := ((t21 + t37) - t38);
+t40 := ((t0 * t33) - (t1 * t36));
+t41 := (k.c[0] * t28);
+t42 := (t40 * t41);
+t43 := (thd[0] * t42);
+t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
+t45 := (t36 + t14);
+t46 := ((t5 * t44) - (t6 * t45));
+t47 := (t46 * t41);
+t48 := (thd[1] * t47);
+t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
+t50 := (t36 + t13);
+t51 := ((t2 * t49) - (t3 * t50));
+t52 := (t51 * t41);
+t53 := (thd[2] * t52);
+t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+t55 := ((t13 * t31) - (t4 * t36));
+t56 := ((t10 * t36) + (t14 * t31));
+t57 := ((t15 - t55) + t56);
+t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
+t62 := (0.8660254037844386 * t54);
+t63 := (0.5 * t58);
+t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+t66 := (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
+t67 := ((k.c[7] * t66) - k.c[8]);
+t68 := (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
+t69 := (thd[0] * thd[0]);
+t70 := (thdd[1] * t5);
+t71 := (thd[2] * thd[2]);
+t72 := ((thdd[2] * t2) + (t3 * t71));
+t73 := (thd[1] * thd[1]);
+t74 := (t6 * t73);
+t75 := ((k.c[7] * ((thdd[0] * t0) + (t1 * t69))) + ((k.c[17] * t68) - (((t70 + t72) + t74) * k.c[18])));
+t76 := (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
+t77 := ((k.c[17] * t76) - (((t72 - t70) - t74) * k.c[19]));
+t78 := ((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (k.c[17] * t66));
+t79 := (k.c[21] * t68);
+v_tau1 := ((((t1 * t67) + ((thdd[0] * k.c[9]) + (k.c[7] * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
+v_tau2 := ((((t5 * (t79 + (k.c[19] * t76))) + ((thdd[1] * k.c[22]) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
+v_tau3 := ((((t2 * (t79 + (k.c[23] * t76))) + ((thdd[2] * k.c[22]) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
+v_gram_z := (t24 * t25);
+v_fk_disc := t26;
+v_det_phi_x := (-t27);
+IF NOT (ABS(v_gram_z) > k.c[62]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_height >= 0.0) THEN
+ELSIF NOT (v_fk_disc >= 0.0) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[64]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -480,22 +471,22 @@ ELSE
     tau[1] := v_tau2;
     tau[2] := v_tau3;
     IF with_state THEN
-        x_out[0] := (t14 + t34);
-        x_out[1] := t36;
-        x_out[2] := (t41 - t6);
-        xd_out[0] := t59;
-        xd_out[1] := t55;
-        xd_out[2] := t62;
-        xdd_out[0] := t71;
-        xdd_out[1] := t79;
-        xdd_out[2] := t69;
+        x_out[0] := ((k.c[26] + t8) + t33);
+        x_out[1] := t31;
+        x_out[2] := ((k.c[29] * t0) - t36);
+        xd_out[0] := t58;
+        xd_out[1] := t54;
+        xd_out[2] := t59;
+        xdd_out[0] := t68;
+        xdd_out[1] := t76;
+        xdd_out[2] := t66;
     END_IF
 END_IF
 delta_f_tau_joint := status;
 END_FUNCTION
 
 (* M_f (full): tau_joint_ext Torques for a joint-space state with an external force h_ext on the platform.
-   Operations per evaluation: 344 (input checks 2 more). *)
+   Operations per evaluation: 318 (input checks 2 more). *)
 FUNCTION delta_f_tau_joint_ext : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -522,8 +513,7 @@ VAR
     t56, t57, t58, t59, t60, t61, t62, t63 : LREAL;
     t64, t65, t66, t67, t68, t69, t70, t71 : LREAL;
     t72, t73, t74, t75, t76, t77, t78, t79 : LREAL;
-    t80, t81, t82, v_tau1, v_tau2, v_tau3, v_gram_z, v_height : LREAL;
-    v_det_phi_x : LREAL;
+    v_tau1, v_tau2, v_tau3, v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -531,106 +521,103 @@ END_VAR
 status := DELTA_OK;
 t0 := SIN(th[0]);
 t1 := COS(th[0]);
-t2 := SIN(th[1]);
-t3 := COS(th[1]);
-t4 := (k.c[26] + (k.c[0] * t3));
-t5 := (0.8660254037844386 * t4);
-t6 := (k.c[0] * t0);
-t7 := SIN(th[2]);
-t8 := COS(th[2]);
-t9 := (t6 - (k.c[0] * t7));
-t10 := (k.c[26] + (k.c[0] * t8));
-t11 := (0.8660254037844386 * t10);
-t12 := (t6 - (k.c[0] * t2));
-t13 := ((t5 * t9) + (t11 * t12));
-t14 := (k.c[26] + (k.c[0] * t1));
-t15 := ((-(0.5 * t10)) - t14);
-t16 := ((-(0.5 * t4)) - t14);
-t17 := ((t12 * t15) - (t16 * t9));
-t18 := ((-(t11 * t16)) - (t5 * t15));
-t19 := (t18 * t18);
-t20 := (((t13 * t13) + (t17 * t17)) + t19);
-t21 := (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-t22 := (((t16 * t16) + (t5 * t5)) + (t12 * t12));
-t23 := (((t16 * t15) - (t5 * t11)) + (t12 * t9));
-t24 := ((0.5 * t21) * (t22 - t23));
-t25 := ((0.5 * t22) * (t21 - t23));
-t26 := ((t16 * t24) + (t15 * t25));
-t27 := ((t5 * t24) - (t11 * t25));
-t28 := ((t12 * t24) + (t9 * t25));
-t29 := ((k.c[24] * (t20 * t20)) - (((t26 * t26) + (t27 * t27)) + (t28 * t28)));
-t30 := (SQRT((t20 * t29)) * delta_sign(t18));
-t31 := (t30 * (1.0 / t29));
-t32 := (1.0 / t20);
-t33 := (t32 * t30);
-t34 := (t32 * (t26 - (t13 * t33)));
-t35 := (t34 - t16);
-t36 := (t32 * (t27 - (t17 * t33)));
-t37 := (t11 + t36);
-t38 := (t36 - t5);
-t39 := (t34 - t15);
-t40 := ((t35 * t37) - (t38 * t39));
-t41 := (t32 * (t28 - (t18 * t33)));
-t42 := (t41 - t12);
-t43 := (t41 - t9);
-t44 := ((t42 * t39) - (t35 * t43));
-t45 := (k.c[0] * ((t0 * t34) + (t1 * t41)));
-t46 := (thd[0] * t45);
-t47 := ((t34 * t43) - (t41 * t39));
-t48 := ((0.8660254037844386 * t38) - (0.5 * t35));
-t49 := (k.c[0] * ((t2 * t48) + (t3 * t42)));
-t50 := (thd[1] * t49);
-t51 := ((t41 * t35) - (t34 * t42));
-t52 := ((-(0.5 * t39)) - (0.8660254037844386 * t37));
-t53 := (k.c[0] * ((t7 * t52) + (t8 * t43)));
-t54 := (thd[2] * t53);
-t55 := (t31 * (((t44 * t46) + (t47 * t50)) + (t51 * t54)));
-t56 := ((t38 * t43) - (t42 * t37));
-t57 := ((t41 * t37) - (t36 * t43));
-t58 := ((t36 * t42) - (t41 * t38));
-t59 := (t31 * (((t56 * t46) + (t57 * t50)) + (t58 * t54)));
-t60 := ((t36 * t39) - (t34 * t37));
-t61 := ((t34 * t38) - (t36 * t35));
-t62 := (t31 * (((t40 * t46) + (t60 * t50)) + (t61 * t54)));
-t63 := (((t55 * t55) + (t59 * t59)) + (t62 * t62));
-t64 := ((t63 + ((thd[0] * k.c[0]) * ((2.0 * ((t1 * t62) + (t0 * t59))) + (thd[0] * ((k.c[0] + (t1 * t34)) - (t0 * t41)))))) + (thdd[0] * t45));
-t65 := (0.8660254037844386 * t55);
-t66 := (0.5 * t59);
-t67 := ((t63 + ((thd[1] * k.c[0]) * ((2.0 * ((t3 * t62) + (t2 * (t65 - t66)))) + (thd[1] * ((k.c[0] + (t3 * t48)) - (t2 * t42)))))) + (thdd[1] * t49));
-t68 := ((t63 + ((thd[2] * k.c[0]) * ((2.0 * ((t8 * t62) + (t7 * ((-t66) - t65)))) + (thd[2] * ((k.c[0] + (t8 * t52)) - (t7 * t43)))))) + (thdd[2] * t53));
-t69 := (t31 * (((t40 * t64) + (t60 * t67)) + (t61 * t68)));
-t70 := ((k.c[7] * t69) - k.c[8]);
-t71 := (t31 * (((t56 * t64) + (t57 * t67)) + (t58 * t68)));
-t72 := (thd[0] * thd[0]);
-t73 := (thdd[1] * t2);
-t74 := (thd[2] * thd[2]);
-t75 := ((thdd[2] * t7) + (t8 * t74));
-t76 := (thd[1] * thd[1]);
-t77 := (t3 * t76);
-t78 := (((k.c[7] * ((thdd[0] * t0) + (t1 * t72))) + ((k.c[17] * t71) - (((t73 + t75) + t77) * k.c[18]))) - h_ext[0]);
-t79 := (t31 * (((t44 * t64) + (t47 * t67)) + (t51 * t68)));
-t80 := (((k.c[17] * t79) - (((t75 - t73) - t77) * k.c[19])) - h_ext[1]);
-t81 := (((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t3) + ((thdd[2] * t8) - (t7 * t74))) - (t2 * t76))) - (t0 * t72)))) + (k.c[17] * t69)) - h_ext[2]);
-t82 := (k.c[21] * t71);
-v_tau1 := ((((t1 * t70) + ((thdd[0] * k.c[9]) + (k.c[7] * (t0 * t71)))) + (t45 * (t31 * (((t56 * t78) + (t44 * t80)) + (t40 * t81))))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
-v_tau2 := ((((t2 * (t82 + (k.c[19] * t79))) + ((thdd[1] * k.c[22]) + (t3 * t70))) + (t49 * (t31 * (((t57 * t78) + (t47 * t80)) + (t60 * t81))))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
-v_tau3 := ((((t7 * (t82 + (k.c[23] * t79))) + ((thdd[2] * k.c[22]) + (t8 * t70))) + (t53 * (t31 * (((t58 * t78) + (t51 * t80)) + (t61 * t81))))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
-v_gram_z := (t19 * t20);
-v_height := t29;
-v_det_phi_x := (-t33);
-IF NOT (ABS(v_gram_z) > k.c[65]) THEN
+t2 := SIN(th[2]);
+t3 := COS(th[2]);
+t4 := (k.c[12] + (t3 * k.c[14]));
+t5 := SIN(th[1]);
+t6 := COS(th[1]);
+t7 := (t6 * k.c[16]);
+t8 := (k.c[0] * t1);
+t9 := (k.c[27] - t8);
+t10 := (k.c[12] + (t6 * k.c[14]));
+t11 := (t9 - (t3 * k.c[16]));
+t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+t13 := (k.c[0] * (t0 - t2));
+t14 := (k.c[0] * (t0 - t5));
+t15 := ((t10 * t13) + (t4 * t14));
+t16 := (0.5 / t12);
+t17 := (t9 - t7);
+t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
+t21 := ((t14 * t11) - (t17 * t13));
+t22 := (t16 * ((t17 * t19) - (t11 * t18)));
+t23 := ((t15 * t20) + (t21 * t22));
+t24 := (t12 * t12);
+t25 := (((t15 * t15) + (t21 * t21)) + t24);
+t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
+t27 := (delta_sign(t12) * SQRT(t26));
+t28 := (t27 * (1.0 / t26));
+t29 := ((t23 + t27) * (1.0 / t25));
+t30 := (t15 * t29);
+t31 := (t22 - (t21 * t29));
+t32 := ((t4 * (t30 - t20)) - (t11 * t31));
+t33 := (t20 - t30);
+t34 := ((t17 * t31) - (t10 * t33));
+t35 := ((t12 - t32) - t34);
+t36 := (t12 * t29);
+t37 := ((t11 * t36) + (t13 * t33));
+t38 := ((t14 * t33) + (t17 * t36));
+t39 := ((t21 + t37) - t38);
+t40 := ((t0 * t33) - (t1 * t36));
+t41 := (k.c[0] * t28);
+t42 := (t40 * t41);
+t43 := (thd[0] * t42);
+t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
+t45 := (t36 + t14);
+t46 := ((t5 * t44) - (t6 * t45));
+t47 := (t46 * t41);
+t48 := (thd[1] * t47);
+t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
+t50 := (t36 + t13);
+t51 := ((t2 * t49) - (t3 * t50));
+t52 := (t51 * t41);
+t53 := (thd[2] * t52);
+t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+t55 := ((t13 * t31) - (t4 * t36));
+t56 := ((t10 * t36) + (t14 * t31));
+t57 := ((t15 - t55) + t56);
+t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
+t62 := (0.8660254037844386 * t54);
+t63 := (0.5 * t58);
+t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+t66 := (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
+t67 := ((k.c[7] * t66) - k.c[8]);
+t68 := (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
+t69 := (thd[0] * thd[0]);
+t70 := (thdd[1] * t5);
+t71 := (thd[2] * thd[2]);
+t72 := ((thdd[2] * t2) + (t3 * t71));
+t73 := (thd[1] * thd[1]);
+t74 := (t6 * t73);
+t75 := (((k.c[7] * ((thdd[0] * t0) + (t1 * t69))) + ((k.c[17] * t68) - (((t70 + t72) + t74) * k.c[18]))) - h_ext[0]);
+t76 := (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
+t77 := (((k.c[17] * t76) - (((t72 - t70) - t74) * k.c[19])) - h_ext[1]);
+t78 := (((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (k.c[17] * t66)) - h_ext[2]);
+t79 := (k.c[21] * t68);
+v_tau1 := ((((t1 * t67) + ((thdd[0] * k.c[9]) + (k.c[7] * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
+v_tau2 := ((((t5 * (t79 + (k.c[19] * t76))) + ((thdd[1] * k.c[22]) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
+v_tau3 := ((((t2 * (t79 + (k.c[23] * t76))) + ((thdd[2] * k.c[22]) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
+v_gram_z := (t24 * t25);
+v_fk_disc := t26;
+v_det_phi_x := (-t27);
+IF NOT (ABS(v_gram_z) > k.c[62]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_height >= 0.0) THEN
+ELSIF NOT (v_fk_disc >= 0.0) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[64]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -643,15 +630,15 @@ ELSE
     tau[1] := v_tau2;
     tau[2] := v_tau3;
     IF with_state THEN
-        x_out[0] := (t14 + t34);
-        x_out[1] := t36;
-        x_out[2] := (t41 - t6);
-        xd_out[0] := t59;
-        xd_out[1] := t55;
-        xd_out[2] := t62;
-        xdd_out[0] := t71;
-        xdd_out[1] := t79;
-        xdd_out[2] := t69;
+        x_out[0] := ((k.c[26] + t8) + t33);
+        x_out[1] := t31;
+        x_out[2] := ((k.c[29] * t0) - t36);
+        xd_out[0] := t58;
+        xd_out[1] := t54;
+        xd_out[2] := t59;
+        xdd_out[0] := t68;
+        xdd_out[1] := t76;
+        xdd_out[2] := t66;
     END_IF
 END_IF
 delta_f_tau_joint_ext := status;
@@ -696,7 +683,7 @@ t2 := (x[0] - k.c[26]);
 t3 := (t2 * t2);
 t4 := (t1 + t3);
 t5 := (1.0 / t4);
-t6 := ((((t1 + ((x[1] * x[1]) + t3)) + k.c[28]) - k.c[24]) * k.c[29]);
+t6 := ((((t1 + ((x[1] * x[1]) + t3)) + k.c[30]) - k.c[24]) * k.c[31]);
 t7 := SQRT(t1);
 t8 := (t4 - (t6 * t6));
 t9 := SQRT(t8);
@@ -716,8 +703,8 @@ t22 := ((t20 - t21) - k.c[26]);
 t23 := (t1 + (t22 * t22));
 t24 := (1.0 / t23);
 t25 := (x[0] * (x[0] - k.c[10]));
-t26 := (t1 + k.c[31]);
-t27 := ((t25 + ((x[1] * (x[1] + k.c[30])) + t26)) * k.c[29]);
+t26 := (t1 + k.c[33]);
+t27 := ((t25 + ((x[1] * (x[1] + k.c[32])) + t26)) * k.c[31]);
 t28 := (t23 - (t27 * t27));
 t29 := SQRT(t28);
 t30 := (t24 * ((t22 * t27) + (t7 * t29)));
@@ -725,7 +712,7 @@ t31 := (x[1] + (k.c[13] - (k.c[14] * t30)));
 t32 := ((k.c[10] - t21) - t20);
 t33 := (t1 + (t32 * t32));
 t34 := (1.0 / t33);
-t35 := ((t25 + (t26 + (x[1] * (x[1] - k.c[30])))) * k.c[29]);
+t35 := ((t25 + (t26 + (x[1] * (x[1] - k.c[32])))) * k.c[31]);
 t36 := (t33 - (t35 * t35));
 t37 := SQRT(t36);
 t38 := (t11 * t37);
@@ -771,43 +758,43 @@ v_pivot1 := t16;
 v_pivot2 := t53;
 v_pivot3 := t59;
 v_det_phi_x := t51;
-IF NOT (v_disc1 >= k.c[66]) THEN
+IF NOT (v_disc1 >= k.c[63]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_disc2 >= k.c[66]) THEN
+ELSIF NOT (v_disc2 >= k.c[63]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_disc3 >= k.c[66]) THEN
+ELSIF NOT (v_disc3 >= k.c[63]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_pivot1) > k.c[67]) THEN
+ELSIF NOT (ABS(v_pivot1) > k.c[64]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_pivot2) > k.c[67]) THEN
+ELSIF NOT (ABS(v_pivot2) > k.c[64]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_pivot3) > k.c[67]) THEN
+ELSIF NOT (ABS(v_pivot3) > k.c[64]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[64]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -874,7 +861,7 @@ t2 := (x[0] - k.c[26]);
 t3 := (t2 * t2);
 t4 := (t1 + t3);
 t5 := (1.0 / t4);
-t6 := ((((t1 + ((x[1] * x[1]) + t3)) + k.c[28]) - k.c[24]) * k.c[29]);
+t6 := ((((t1 + ((x[1] * x[1]) + t3)) + k.c[30]) - k.c[24]) * k.c[31]);
 t7 := SQRT(t1);
 t8 := (t4 - (t6 * t6));
 t9 := SQRT(t8);
@@ -894,8 +881,8 @@ t22 := ((t20 - t21) - k.c[26]);
 t23 := (t1 + (t22 * t22));
 t24 := (1.0 / t23);
 t25 := (x[0] * (x[0] - k.c[10]));
-t26 := (t1 + k.c[31]);
-t27 := ((t25 + ((x[1] * (x[1] + k.c[30])) + t26)) * k.c[29]);
+t26 := (t1 + k.c[33]);
+t27 := ((t25 + ((x[1] * (x[1] + k.c[32])) + t26)) * k.c[31]);
 t28 := (t23 - (t27 * t27));
 t29 := SQRT(t28);
 t30 := (t24 * ((t22 * t27) + (t7 * t29)));
@@ -903,7 +890,7 @@ t31 := (x[1] + (k.c[13] - (k.c[14] * t30)));
 t32 := ((k.c[10] - t21) - t20);
 t33 := (t1 + (t32 * t32));
 t34 := (1.0 / t33);
-t35 := ((t25 + (t26 + (x[1] * (x[1] - k.c[30])))) * k.c[29]);
+t35 := ((t25 + (t26 + (x[1] * (x[1] - k.c[32])))) * k.c[31]);
 t36 := (t33 - (t35 * t35));
 t37 := SQRT(t36);
 t38 := (t11 * t37);
@@ -949,43 +936,43 @@ v_pivot1 := t16;
 v_pivot2 := t53;
 v_pivot3 := t59;
 v_det_phi_x := t51;
-IF NOT (v_disc1 >= k.c[66]) THEN
+IF NOT (v_disc1 >= k.c[63]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_disc2 >= k.c[66]) THEN
+ELSIF NOT (v_disc2 >= k.c[63]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_disc3 >= k.c[66]) THEN
+ELSIF NOT (v_disc3 >= k.c[63]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_pivot1) > k.c[67]) THEN
+ELSIF NOT (ABS(v_pivot1) > k.c[64]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_pivot2) > k.c[67]) THEN
+ELSIF NOT (ABS(v_pivot2) > k.c[64]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_pivot3) > k.c[67]) THEN
+ELSIF NOT (ABS(v_pivot3) > k.c[64]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[64]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -1013,7 +1000,7 @@ delta_f_tau_cartesian_ext := status;
 END_FUNCTION
 
 (* M_f (full): forward_joint Joint accelerations for joint angles, rates and motor torques (no external force).
-   Operations per evaluation: 476 (input checks 2 more). *)
+   Operations per evaluation: 451 (input checks 2 more). *)
 FUNCTION delta_f_forward_joint : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -1044,8 +1031,8 @@ VAR
     t96, t97, t98, t99, t100, t101, t102, t103 : LREAL;
     t104, t105, t106, t107, t108, t109, t110, t111 : LREAL;
     t112, t113, t114, t115, t116, t117, t118, t119 : LREAL;
-    t120, t121, t122, t123, t124, v_acc1, v_acc2, v_acc3 : LREAL;
-    v_gram_z, v_height, v_det_phi_x, v_pd1, v_pd2, v_pd3 : LREAL;
+    t120, t121, t122, t123, v_acc1, v_acc2, v_acc3, v_gram_z : LREAL;
+    v_fk_disc, v_det_phi_x, v_pd1, v_pd2, v_pd3 : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -1053,166 +1040,165 @@ END_VAR
 status := DELTA_OK;
 t0 := SIN(th[0]);
 t1 := COS(th[0]);
-t2 := SIN(th[1]);
-t3 := COS(th[1]);
-t4 := (k.c[26] + (k.c[0] * t3));
-t5 := (0.8660254037844386 * t4);
-t6 := (k.c[0] * t0);
-t7 := SIN(th[2]);
-t8 := COS(th[2]);
-t9 := (t6 - (k.c[0] * t7));
-t10 := (k.c[26] + (k.c[0] * t8));
-t11 := (0.8660254037844386 * t10);
-t12 := (t6 - (k.c[0] * t2));
-t13 := ((t5 * t9) + (t11 * t12));
-t14 := (k.c[26] + (k.c[0] * t1));
-t15 := ((-(0.5 * t10)) - t14);
-t16 := ((-(0.5 * t4)) - t14);
-t17 := ((t12 * t15) - (t16 * t9));
-t18 := ((-(t11 * t16)) - (t5 * t15));
-t19 := (t18 * t18);
-t20 := (((t13 * t13) + (t17 * t17)) + t19);
-t21 := (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-t22 := (((t16 * t16) + (t5 * t5)) + (t12 * t12));
-t23 := (((t16 * t15) - (t5 * t11)) + (t12 * t9));
-t24 := ((0.5 * t21) * (t22 - t23));
-t25 := ((0.5 * t22) * (t21 - t23));
-t26 := ((t16 * t24) + (t15 * t25));
-t27 := ((t5 * t24) - (t11 * t25));
-t28 := ((t12 * t24) + (t9 * t25));
-t29 := ((k.c[24] * (t20 * t20)) - (((t26 * t26) + (t27 * t27)) + (t28 * t28)));
-t30 := (SQRT((t20 * t29)) * delta_sign(t18));
-t31 := (t30 * (1.0 / t29));
-t32 := (1.0 / t20);
-t33 := (t32 * t30);
-t34 := (t32 * (t26 - (t13 * t33)));
-t35 := (t34 - t16);
-t36 := (t32 * (t27 - (t17 * t33)));
-t37 := (t11 + t36);
-t38 := (t36 - t5);
-t39 := (t34 - t15);
-t40 := ((t35 * t37) - (t38 * t39));
-t41 := (t32 * (t28 - (t18 * t33)));
-t42 := (t41 - t12);
-t43 := (t41 - t9);
-t44 := ((t42 * t39) - (t35 * t43));
-t45 := (k.c[0] * ((t0 * t34) + (t1 * t41)));
-t46 := (thd[0] * t45);
-t47 := ((t34 * t43) - (t41 * t39));
-t48 := ((0.8660254037844386 * t38) - (0.5 * t35));
-t49 := (k.c[0] * ((t2 * t48) + (t3 * t42)));
-t50 := (thd[1] * t49);
-t51 := ((t41 * t35) - (t34 * t42));
-t52 := ((-(0.5 * t39)) - (0.8660254037844386 * t37));
-t53 := (k.c[0] * ((t7 * t52) + (t8 * t43)));
-t54 := (thd[2] * t53);
-t55 := (t31 * (((t44 * t46) + (t47 * t50)) + (t51 * t54)));
-t56 := ((t38 * t43) - (t42 * t37));
-t57 := ((t41 * t37) - (t36 * t43));
-t58 := ((t36 * t42) - (t41 * t38));
-t59 := (t31 * (((t56 * t46) + (t57 * t50)) + (t58 * t54)));
-t60 := ((t36 * t39) - (t34 * t37));
-t61 := ((t34 * t38) - (t36 * t35));
-t62 := (t31 * (((t40 * t46) + (t60 * t50)) + (t61 * t54)));
-t63 := (((t55 * t55) + (t59 * t59)) + (t62 * t62));
-t64 := (t63 + ((thd[0] * k.c[0]) * ((2.0 * ((t1 * t62) + (t0 * t59))) + (thd[0] * ((k.c[0] + (t1 * t34)) - (t0 * t41))))));
-t65 := (0.8660254037844386 * t55);
-t66 := (0.5 * t59);
-t67 := (t63 + ((thd[1] * k.c[0]) * ((2.0 * ((t3 * t62) + (t2 * (t65 - t66)))) + (thd[1] * ((k.c[0] + (t3 * t48)) - (t2 * t42))))));
-t68 := (t63 + ((thd[2] * k.c[0]) * ((2.0 * ((t8 * t62) + (t7 * ((-t66) - t65)))) + (thd[2] * ((k.c[0] + (t8 * t52)) - (t7 * t43))))));
-t69 := (t31 * (((t40 * t64) + (t60 * t67)) + (t61 * t68)));
+t2 := SIN(th[2]);
+t3 := COS(th[2]);
+t4 := (k.c[12] + (t3 * k.c[14]));
+t5 := SIN(th[1]);
+t6 := COS(th[1]);
+t7 := (t6 * k.c[16]);
+t8 := (k.c[0] * t1);
+t9 := (k.c[27] - t8);
+t10 := (k.c[12] + (t6 * k.c[14]));
+t11 := (t9 - (t3 * k.c[16]));
+t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+t13 := (k.c[0] * (t0 - t2));
+t14 := (k.c[0] * (t0 - t5));
+t15 := ((t10 * t13) + (t4 * t14));
+t16 := (0.5 / t12);
+t17 := (t9 - t7);
+t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
+t21 := ((t14 * t11) - (t17 * t13));
+t22 := (t16 * ((t17 * t19) - (t11 * t18)));
+t23 := ((t15 * t20) + (t21 * t22));
+t24 := (t12 * t12);
+t25 := (((t15 * t15) + (t21 * t21)) + t24);
+t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
+t27 := (delta_sign(t12) * SQRT(t26));
+t28 := (t27 * (1.0 / t26));
+t29 := ((t23 + t27) * (1.0 / t25));
+t30 := (t15 * t29);
+t31 := (t22 - (t21 * t29));
+t32 := ((t4 * (t30 - t20)) - (t11 * t31));
+t33 := (t20 - t30);
+t34 := ((t17 * t31) - (t10 * t33));
+t35 := ((t12 - t32) - t34);
+t36 := (t12 * t29);
+t37 := ((t11 * t36) + (t13 * t33));
+t38 := ((t14 * t33) + (t17 * t36));
+t39 := ((t21 + t37) - t38);
+t40 := ((t0 * t33) - (t1 * t36));
+t41 := (k.c[0] * t28);
+t42 := (t40 * t41);
+t43 := (thd[0] * t42);
+t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
+t45 := (t36 + t14);
+t46 := ((t5 * t44) - (t6 * t45));
+t47 := (t46 * t41);
+t48 := (thd[1] * t47);
+t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
+t50 := (t36 + t13);
+t51 := ((t2 * t49) - (t3 * t50));
+t52 := (t51 * t41);
+t53 := (thd[2] * t52);
+t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+t55 := ((t13 * t31) - (t4 * t36));
+t56 := ((t10 * t36) + (t14 * t31));
+t57 := ((t15 - t55) + t56);
+t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+t61 := (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36)))));
+t62 := (t60 + (k.c[0] * t61));
+t63 := (0.8660254037844386 * t54);
+t64 := (0.5 * t58);
+t65 := (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45)))));
+t66 := (t60 + (k.c[0] * t65));
+t67 := (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50)))));
+t68 := (t60 + (k.c[0] * t67));
+t69 := (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
 t70 := ((k.c[7] * t69) - k.c[8]);
-t71 := (t31 * (((t56 * t64) + (t57 * t67)) + (t58 * t68)));
+t71 := (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
 t72 := (thd[0] * thd[0]);
 t73 := (thd[2] * thd[2]);
-t74 := (t8 * t73);
+t74 := (t3 * t73);
 t75 := (thd[1] * thd[1]);
-t76 := (t3 * t75);
+t76 := (t6 * t75);
 t77 := ((k.c[7] * (t1 * t72)) + ((k.c[17] * t71) - (k.c[18] * (t74 + t76))));
-t78 := (t31 * (((t44 * t64) + (t47 * t67)) + (t51 * t68)));
+t78 := (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
 t79 := ((k.c[17] * t78) - (k.c[19] * (t74 - t76)));
-t80 := ((k.c[20] + (k.c[7] * (((-(t7 * t73)) - (t2 * t75)) - (t0 * t72)))) + (k.c[17] * t69));
-t81 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t70) + (k.c[7] * (t0 * t71))) + (t45 * (t31 * (((t56 * t77) + (t44 * t79)) + (t40 * t80)))))));
-t82 := (t31 * t45);
-t83 := (t40 * t82);
-t84 := (t31 * ((t1 * k.c[7]) + (k.c[17] * t83)));
-t85 := (t44 * t82);
-t86 := (t31 * (k.c[17] * t85));
-t87 := (t56 * t82);
-t88 := (t31 * ((t0 * k.c[7]) + (k.c[17] * t87)));
-t89 := (k.c[7] * t83);
-t90 := (((k.c[9] + (t45 * (((t40 * t84) + (t44 * t86)) + (t56 * t88)))) + (t1 * t89)) + (t0 * (k.c[7] * t87)));
-t91 := (1.0 / t90);
-t92 := (k.c[19] * t85);
-t93 := (k.c[18] * t87);
-t94 := (((t49 * (((t60 * t84) + (t47 * t86)) + (t57 * t88))) + (t3 * t89)) + (t2 * (t92 - t93)));
-t95 := (t94 * t91);
-t96 := (t31 * t49);
-t97 := (t60 * t96);
-t98 := (t31 * ((t3 * k.c[7]) + (k.c[17] * t97)));
-t99 := (t47 * t96);
-t100 := (t31 * ((t2 * k.c[19]) + (k.c[17] * t99)));
-t101 := (t57 * t96);
-t102 := (t31 * ((t2 * k.c[21]) + (k.c[17] * t101)));
-t103 := (k.c[7] * t97);
-t104 := (k.c[19] * t99);
-t105 := (k.c[18] * t101);
-t106 := ((((k.c[22] + (t49 * (((t60 * t98) + (t47 * t100)) + (t57 * t102)))) + (t3 * t103)) + (t2 * (t104 - t105))) - (t94 * t95));
-t107 := (1.0 / t106);
-t108 := (k.c[21] * t71);
-t109 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t2 * (t108 + (k.c[19] * t78))) + (t3 * t70)) + (t49 * (t31 * (((t57 * t77) + (t47 * t79)) + (t60 * t80))))))) - (t81 * t95));
-t110 := (((t53 * (((t61 * t84) + (t51 * t86)) + (t58 * t88))) + (t8 * t89)) + (t7 * ((-t92) - t93)));
-t111 := (t110 * t91);
-t112 := ((((t53 * (((t61 * t98) + (t51 * t100)) + (t58 * t102))) + (t8 * t103)) + (t7 * ((-t104) - t105))) - (t94 * t111));
-t113 := (t107 * t112);
-t114 := (t31 * t53);
-t115 := (t61 * t114);
-t116 := (t51 * t114);
-t117 := (t58 * t114);
-t118 := (((((k.c[22] + (t53 * (((t61 * (t31 * ((t8 * k.c[7]) + (k.c[17] * t115)))) + (t51 * (t31 * ((t7 * k.c[23]) + (k.c[17] * t116))))) + (t58 * (t31 * ((t7 * k.c[21]) + (k.c[17] * t117))))))) + (t8 * (k.c[7] * t115))) + (t7 * ((-(k.c[19] * t116)) - (k.c[18] * t117)))) - (t110 * t111)) - (t112 * t113));
-t119 := ((1.0 / t118) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t7 * (t108 + (k.c[23] * t78))) + (t8 * t70)) + (t53 * (t31 * (((t58 * t77) + (t51 * t79)) + (t61 * t80))))))) - (t81 * t111)) - (t113 * t109)));
-t120 := ((t107 * t109) - (t113 * t119));
-t121 := (((t81 * t91) - (t95 * t120)) - (t111 * t119));
-v_acc1 := t121;
-v_acc2 := t120;
-v_acc3 := t119;
-v_gram_z := (t19 * t20);
-v_height := t29;
-v_det_phi_x := (-t33);
-v_pd1 := t90;
-v_pd2 := t106;
-v_pd3 := t118;
-IF NOT (ABS(v_gram_z) > k.c[65]) THEN
+t80 := ((k.c[20] - (k.c[7] * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (k.c[17] * t69));
+t81 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t70) + (k.c[7] * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
+t82 := (t35 * t42);
+t83 := (t28 * ((t1 * k.c[7]) + (k.c[17] * t82)));
+t84 := (t39 * t42);
+t85 := (t28 * (k.c[17] * t84));
+t86 := (t57 * t42);
+t87 := (t28 * ((t0 * k.c[7]) + (k.c[17] * t86)));
+t88 := (k.c[7] * t82);
+t89 := (((k.c[9] + (t40 * (k.c[0] * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * (k.c[7] * t86)));
+t90 := (1.0 / t89);
+t91 := (k.c[19] * t84);
+t92 := (k.c[18] * t86);
+t93 := (((t46 * (k.c[0] * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
+t94 := (t93 * t90);
+t95 := (t32 * t47);
+t96 := (t28 * ((t6 * k.c[7]) + (k.c[17] * t95)));
+t97 := (-t37);
+t98 := (t97 * t47);
+t99 := (t28 * ((t5 * k.c[19]) + (k.c[17] * t98)));
+t100 := (t55 * t47);
+t101 := (t28 * ((t5 * k.c[21]) + (k.c[17] * t100)));
+t102 := (k.c[7] * t95);
+t103 := (k.c[19] * t98);
+t104 := (k.c[18] * t100);
+t105 := ((((k.c[22] + (t46 * (k.c[0] * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
+t106 := (1.0 / t105);
+t107 := (k.c[21] * t71);
+t108 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t5 * (t107 + (k.c[19] * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
+t109 := (((t51 * (k.c[0] * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
+t110 := (t109 * t90);
+t111 := ((((t51 * (k.c[0] * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
+t112 := (t106 * t111);
+t113 := (t34 * t52);
+t114 := (t38 * t52);
+t115 := (-t56);
+t116 := (t115 * t52);
+t117 := (((((k.c[22] + (t51 * (k.c[0] * (((t34 * (t28 * ((t3 * k.c[7]) + (k.c[17] * t113)))) + (t38 * (t28 * ((t2 * k.c[23]) + (k.c[17] * t114))))) + (t115 * (t28 * ((t2 * k.c[21]) + (k.c[17] * t116)))))))) + (t3 * (k.c[7] * t113))) - (t2 * ((k.c[19] * t114) + (k.c[18] * t116)))) - (t109 * t110)) - (t111 * t112));
+t118 := ((1.0 / t117) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t2 * (t107 + (k.c[23] * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
+t119 := ((t106 * t108) - (t112 * t118));
+t120 := (((t81 * t90) - (t94 * t119)) - (t110 * t118));
+v_acc1 := t120;
+v_acc2 := t119;
+v_acc3 := t118;
+v_gram_z := (t24 * t25);
+v_fk_disc := t26;
+v_det_phi_x := (-t27);
+v_pd1 := t89;
+v_pd2 := t105;
+v_pd3 := t117;
+IF NOT (ABS(v_gram_z) > k.c[62]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_height >= 0.0) THEN
+ELSIF NOT (v_fk_disc >= 0.0) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[64]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_pd1 > k.c[68]) THEN
+ELSIF NOT (v_pd1 > k.c[65]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_pd2 > k.c[68]) THEN
+ELSIF NOT (v_pd2 > k.c[65]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_pd3 > k.c[68]) THEN
+ELSIF NOT (v_pd3 > k.c[65]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -1225,25 +1211,25 @@ ELSE
     thdd[1] := v_acc2;
     thdd[2] := v_acc3;
     IF with_state THEN
-        t122 := (t64 + (t45 * t121));
-        t123 := (t67 + (t49 * t120));
-        t124 := (t68 + (t53 * t119));
-        x_out[0] := (t14 + t34);
-        x_out[1] := t36;
-        x_out[2] := (t41 - t6);
-        xd_out[0] := t59;
-        xd_out[1] := t55;
-        xd_out[2] := t62;
-        xdd_out[0] := (t31 * (((t56 * t122) + (t57 * t123)) + (t58 * t124)));
-        xdd_out[1] := (t31 * (((t44 * t122) + (t47 * t123)) + (t51 * t124)));
-        xdd_out[2] := (t31 * (((t40 * t122) + (t60 * t123)) + (t61 * t124)));
+        t121 := (t60 + (k.c[0] * (t61 + (t40 * t120))));
+        t122 := (t60 + (k.c[0] * (t65 + (t46 * t119))));
+        t123 := (t60 + (k.c[0] * (t67 + (t51 * t118))));
+        x_out[0] := ((k.c[26] + t8) + t33);
+        x_out[1] := t31;
+        x_out[2] := ((k.c[29] * t0) - t36);
+        xd_out[0] := t58;
+        xd_out[1] := t54;
+        xd_out[2] := t59;
+        xdd_out[0] := (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
+        xdd_out[1] := (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
+        xdd_out[2] := (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
     END_IF
 END_IF
 delta_f_forward_joint := status;
 END_FUNCTION
 
 (* M_f (full): forward_joint_ext Joint accelerations for joint angles, rates and motor torques with an external force h_ext on the platform.
-   Operations per evaluation: 479 (input checks 2 more). *)
+   Operations per evaluation: 454 (input checks 2 more). *)
 FUNCTION delta_f_forward_joint_ext : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -1275,8 +1261,8 @@ VAR
     t96, t97, t98, t99, t100, t101, t102, t103 : LREAL;
     t104, t105, t106, t107, t108, t109, t110, t111 : LREAL;
     t112, t113, t114, t115, t116, t117, t118, t119 : LREAL;
-    t120, t121, t122, t123, t124, v_acc1, v_acc2, v_acc3 : LREAL;
-    v_gram_z, v_height, v_det_phi_x, v_pd1, v_pd2, v_pd3 : LREAL;
+    t120, t121, t122, t123, v_acc1, v_acc2, v_acc3, v_gram_z : LREAL;
+    v_fk_disc, v_det_phi_x, v_pd1, v_pd2, v_pd3 : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -1284,166 +1270,165 @@ END_VAR
 status := DELTA_OK;
 t0 := SIN(th[0]);
 t1 := COS(th[0]);
-t2 := SIN(th[1]);
-t3 := COS(th[1]);
-t4 := (k.c[26] + (k.c[0] * t3));
-t5 := (0.8660254037844386 * t4);
-t6 := (k.c[0] * t0);
-t7 := SIN(th[2]);
-t8 := COS(th[2]);
-t9 := (t6 - (k.c[0] * t7));
-t10 := (k.c[26] + (k.c[0] * t8));
-t11 := (0.8660254037844386 * t10);
-t12 := (t6 - (k.c[0] * t2));
-t13 := ((t5 * t9) + (t11 * t12));
-t14 := (k.c[26] + (k.c[0] * t1));
-t15 := ((-(0.5 * t10)) - t14);
-t16 := ((-(0.5 * t4)) - t14);
-t17 := ((t12 * t15) - (t16 * t9));
-t18 := ((-(t11 * t16)) - (t5 * t15));
-t19 := (t18 * t18);
-t20 := (((t13 * t13) + (t17 * t17)) + t19);
-t21 := (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-t22 := (((t16 * t16) + (t5 * t5)) + (t12 * t12));
-t23 := (((t16 * t15) - (t5 * t11)) + (t12 * t9));
-t24 := ((0.5 * t21) * (t22 - t23));
-t25 := ((0.5 * t22) * (t21 - t23));
-t26 := ((t16 * t24) + (t15 * t25));
-t27 := ((t5 * t24) - (t11 * t25));
-t28 := ((t12 * t24) + (t9 * t25));
-t29 := ((k.c[24] * (t20 * t20)) - (((t26 * t26) + (t27 * t27)) + (t28 * t28)));
-t30 := (SQRT((t20 * t29)) * delta_sign(t18));
-t31 := (t30 * (1.0 / t29));
-t32 := (1.0 / t20);
-t33 := (t32 * t30);
-t34 := (t32 * (t26 - (t13 * t33)));
-t35 := (t34 - t16);
-t36 := (t32 * (t27 - (t17 * t33)));
-t37 := (t11 + t36);
-t38 := (t36 - t5);
-t39 := (t34 - t15);
-t40 := ((t35 * t37) - (t38 * t39));
-t41 := (t32 * (t28 - (t18 * t33)));
-t42 := (t41 - t12);
-t43 := (t41 - t9);
-t44 := ((t42 * t39) - (t35 * t43));
-t45 := (k.c[0] * ((t0 * t34) + (t1 * t41)));
-t46 := (thd[0] * t45);
-t47 := ((t34 * t43) - (t41 * t39));
-t48 := ((0.8660254037844386 * t38) - (0.5 * t35));
-t49 := (k.c[0] * ((t2 * t48) + (t3 * t42)));
-t50 := (thd[1] * t49);
-t51 := ((t41 * t35) - (t34 * t42));
-t52 := ((-(0.5 * t39)) - (0.8660254037844386 * t37));
-t53 := (k.c[0] * ((t7 * t52) + (t8 * t43)));
-t54 := (thd[2] * t53);
-t55 := (t31 * (((t44 * t46) + (t47 * t50)) + (t51 * t54)));
-t56 := ((t38 * t43) - (t42 * t37));
-t57 := ((t41 * t37) - (t36 * t43));
-t58 := ((t36 * t42) - (t41 * t38));
-t59 := (t31 * (((t56 * t46) + (t57 * t50)) + (t58 * t54)));
-t60 := ((t36 * t39) - (t34 * t37));
-t61 := ((t34 * t38) - (t36 * t35));
-t62 := (t31 * (((t40 * t46) + (t60 * t50)) + (t61 * t54)));
-t63 := (((t55 * t55) + (t59 * t59)) + (t62 * t62));
-t64 := (t63 + ((thd[0] * k.c[0]) * ((2.0 * ((t1 * t62) + (t0 * t59))) + (thd[0] * ((k.c[0] + (t1 * t34)) - (t0 * t41))))));
-t65 := (0.8660254037844386 * t55);
-t66 := (0.5 * t59);
-t67 := (t63 + ((thd[1] * k.c[0]) * ((2.0 * ((t3 * t62) + (t2 * (t65 - t66)))) + (thd[1] * ((k.c[0] + (t3 * t48)) - (t2 * t42))))));
-t68 := (t63 + ((thd[2] * k.c[0]) * ((2.0 * ((t8 * t62) + (t7 * ((-t66) - t65)))) + (thd[2] * ((k.c[0] + (t8 * t52)) - (t7 * t43))))));
-t69 := (t31 * (((t40 * t64) + (t60 * t67)) + (t61 * t68)));
+t2 := SIN(th[2]);
+t3 := COS(th[2]);
+t4 := (k.c[12] + (t3 * k.c[14]));
+t5 := SIN(th[1]);
+t6 := COS(th[1]);
+t7 := (t6 * k.c[16]);
+t8 := (k.c[0] * t1);
+t9 := (k.c[27] - t8);
+t10 := (k.c[12] + (t6 * k.c[14]));
+t11 := (t9 - (t3 * k.c[16]));
+t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+t13 := (k.c[0] * (t0 - t2));
+t14 := (k.c[0] * (t0 - t5));
+t15 := ((t10 * t13) + (t4 * t14));
+t16 := (0.5 / t12);
+t17 := (t9 - t7);
+t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
+t21 := ((t14 * t11) - (t17 * t13));
+t22 := (t16 * ((t17 * t19) - (t11 * t18)));
+t23 := ((t15 * t20) + (t21 * t22));
+t24 := (t12 * t12);
+t25 := (((t15 * t15) + (t21 * t21)) + t24);
+t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
+t27 := (delta_sign(t12) * SQRT(t26));
+t28 := (t27 * (1.0 / t26));
+t29 := ((t23 + t27) * (1.0 / t25));
+t30 := (t15 * t29);
+t31 := (t22 - (t21 * t29));
+t32 := ((t4 * (t30 - t20)) - (t11 * t31));
+t33 := (t20 - t30);
+t34 := ((t17 * t31) - (t10 * t33));
+t35 := ((t12 - t32) - t34);
+t36 := (t12 * t29);
+t37 := ((t11 * t36) + (t13 * t33));
+t38 := ((t14 * t33) + (t17 * t36));
+t39 := ((t21 + t37) - t38);
+t40 := ((t0 * t33) - (t1 * t36));
+t41 := (k.c[0] * t28);
+t42 := (t40 * t41);
+t43 := (thd[0] * t42);
+t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
+t45 := (t36 + t14);
+t46 := ((t5 * t44) - (t6 * t45));
+t47 := (t46 * t41);
+t48 := (thd[1] * t47);
+t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
+t50 := (t36 + t13);
+t51 := ((t2 * t49) - (t3 * t50));
+t52 := (t51 * t41);
+t53 := (thd[2] * t52);
+t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+t55 := ((t13 * t31) - (t4 * t36));
+t56 := ((t10 * t36) + (t14 * t31));
+t57 := ((t15 - t55) + t56);
+t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+t61 := (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36)))));
+t62 := (t60 + (k.c[0] * t61));
+t63 := (0.8660254037844386 * t54);
+t64 := (0.5 * t58);
+t65 := (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45)))));
+t66 := (t60 + (k.c[0] * t65));
+t67 := (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50)))));
+t68 := (t60 + (k.c[0] * t67));
+t69 := (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
 t70 := ((k.c[7] * t69) - k.c[8]);
-t71 := (t31 * (((t56 * t64) + (t57 * t67)) + (t58 * t68)));
+t71 := (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
 t72 := (thd[0] * thd[0]);
 t73 := (thd[2] * thd[2]);
-t74 := (t8 * t73);
+t74 := (t3 * t73);
 t75 := (thd[1] * thd[1]);
-t76 := (t3 * t75);
+t76 := (t6 * t75);
 t77 := (((k.c[7] * (t1 * t72)) + ((k.c[17] * t71) - (k.c[18] * (t74 + t76)))) - h_ext[0]);
-t78 := (t31 * (((t44 * t64) + (t47 * t67)) + (t51 * t68)));
+t78 := (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
 t79 := (((k.c[17] * t78) - (k.c[19] * (t74 - t76))) - h_ext[1]);
-t80 := (((k.c[20] + (k.c[7] * (((-(t7 * t73)) - (t2 * t75)) - (t0 * t72)))) + (k.c[17] * t69)) - h_ext[2]);
-t81 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t70) + (k.c[7] * (t0 * t71))) + (t45 * (t31 * (((t56 * t77) + (t44 * t79)) + (t40 * t80)))))));
-t82 := (t31 * t45);
-t83 := (t40 * t82);
-t84 := (t31 * ((t1 * k.c[7]) + (k.c[17] * t83)));
-t85 := (t44 * t82);
-t86 := (t31 * (k.c[17] * t85));
-t87 := (t56 * t82);
-t88 := (t31 * ((t0 * k.c[7]) + (k.c[17] * t87)));
-t89 := (k.c[7] * t83);
-t90 := (((k.c[9] + (t45 * (((t40 * t84) + (t44 * t86)) + (t56 * t88)))) + (t1 * t89)) + (t0 * (k.c[7] * t87)));
-t91 := (1.0 / t90);
-t92 := (k.c[19] * t85);
-t93 := (k.c[18] * t87);
-t94 := (((t49 * (((t60 * t84) + (t47 * t86)) + (t57 * t88))) + (t3 * t89)) + (t2 * (t92 - t93)));
-t95 := (t94 * t91);
-t96 := (t31 * t49);
-t97 := (t60 * t96);
-t98 := (t31 * ((t3 * k.c[7]) + (k.c[17] * t97)));
-t99 := (t47 * t96);
-t100 := (t31 * ((t2 * k.c[19]) + (k.c[17] * t99)));
-t101 := (t57 * t96);
-t102 := (t31 * ((t2 * k.c[21]) + (k.c[17] * t101)));
-t103 := (k.c[7] * t97);
-t104 := (k.c[19] * t99);
-t105 := (k.c[18] * t101);
-t106 := ((((k.c[22] + (t49 * (((t60 * t98) + (t47 * t100)) + (t57 * t102)))) + (t3 * t103)) + (t2 * (t104 - t105))) - (t94 * t95));
-t107 := (1.0 / t106);
-t108 := (k.c[21] * t71);
-t109 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t2 * (t108 + (k.c[19] * t78))) + (t3 * t70)) + (t49 * (t31 * (((t57 * t77) + (t47 * t79)) + (t60 * t80))))))) - (t81 * t95));
-t110 := (((t53 * (((t61 * t84) + (t51 * t86)) + (t58 * t88))) + (t8 * t89)) + (t7 * ((-t92) - t93)));
-t111 := (t110 * t91);
-t112 := ((((t53 * (((t61 * t98) + (t51 * t100)) + (t58 * t102))) + (t8 * t103)) + (t7 * ((-t104) - t105))) - (t94 * t111));
-t113 := (t107 * t112);
-t114 := (t31 * t53);
-t115 := (t61 * t114);
-t116 := (t51 * t114);
-t117 := (t58 * t114);
-t118 := (((((k.c[22] + (t53 * (((t61 * (t31 * ((t8 * k.c[7]) + (k.c[17] * t115)))) + (t51 * (t31 * ((t7 * k.c[23]) + (k.c[17] * t116))))) + (t58 * (t31 * ((t7 * k.c[21]) + (k.c[17] * t117))))))) + (t8 * (k.c[7] * t115))) + (t7 * ((-(k.c[19] * t116)) - (k.c[18] * t117)))) - (t110 * t111)) - (t112 * t113));
-t119 := ((1.0 / t118) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t7 * (t108 + (k.c[23] * t78))) + (t8 * t70)) + (t53 * (t31 * (((t58 * t77) + (t51 * t79)) + (t61 * t80))))))) - (t81 * t111)) - (t113 * t109)));
-t120 := ((t107 * t109) - (t113 * t119));
-t121 := (((t81 * t91) - (t95 * t120)) - (t111 * t119));
-v_acc1 := t121;
-v_acc2 := t120;
-v_acc3 := t119;
-v_gram_z := (t19 * t20);
-v_height := t29;
-v_det_phi_x := (-t33);
-v_pd1 := t90;
-v_pd2 := t106;
-v_pd3 := t118;
-IF NOT (ABS(v_gram_z) > k.c[65]) THEN
+t80 := (((k.c[20] - (k.c[7] * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (k.c[17] * t69)) - h_ext[2]);
+t81 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t70) + (k.c[7] * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
+t82 := (t35 * t42);
+t83 := (t28 * ((t1 * k.c[7]) + (k.c[17] * t82)));
+t84 := (t39 * t42);
+t85 := (t28 * (k.c[17] * t84));
+t86 := (t57 * t42);
+t87 := (t28 * ((t0 * k.c[7]) + (k.c[17] * t86)));
+t88 := (k.c[7] * t82);
+t89 := (((k.c[9] + (t40 * (k.c[0] * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * (k.c[7] * t86)));
+t90 := (1.0 / t89);
+t91 := (k.c[19] * t84);
+t92 := (k.c[18] * t86);
+t93 := (((t46 * (k.c[0] * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
+t94 := (t93 * t90);
+t95 := (t32 * t47);
+t96 := (t28 * ((t6 * k.c[7]) + (k.c[17] * t95)));
+t97 := (-t37);
+t98 := (t97 * t47);
+t99 := (t28 * ((t5 * k.c[19]) + (k.c[17] * t98)));
+t100 := (t55 * t47);
+t101 := (t28 * ((t5 * k.c[21]) + (k.c[17] * t100)));
+t102 := (k.c[7] * t95);
+t103 := (k.c[19] * t98);
+t104 := (k.c[18] * t100);
+t105 := ((((k.c[22] + (t46 * (k.c[0] * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
+t106 := (1.0 / t105);
+t107 := (k.c[21] * t71);
+t108 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t5 * (t107 + (k.c[19] * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
+t109 := (((t51 * (k.c[0] * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
+t110 := (t109 * t90);
+t111 := ((((t51 * (k.c[0] * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
+t112 := (t106 * t111);
+t113 := (t34 * t52);
+t114 := (t38 * t52);
+t115 := (-t56);
+t116 := (t115 * t52);
+t117 := (((((k.c[22] + (t51 * (k.c[0] * (((t34 * (t28 * ((t3 * k.c[7]) + (k.c[17] * t113)))) + (t38 * (t28 * ((t2 * k.c[23]) + (k.c[17] * t114))))) + (t115 * (t28 * ((t2 * k.c[21]) + (k.c[17] * t116)))))))) + (t3 * (k.c[7] * t113))) - (t2 * ((k.c[19] * t114) + (k.c[18] * t116)))) - (t109 * t110)) - (t111 * t112));
+t118 := ((1.0 / t117) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t2 * (t107 + (k.c[23] * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
+t119 := ((t106 * t108) - (t112 * t118));
+t120 := (((t81 * t90) - (t94 * t119)) - (t110 * t118));
+v_acc1 := t120;
+v_acc2 := t119;
+v_acc3 := t118;
+v_gram_z := (t24 * t25);
+v_fk_disc := t26;
+v_det_phi_x := (-t27);
+v_pd1 := t89;
+v_pd2 := t105;
+v_pd3 := t117;
+IF NOT (ABS(v_gram_z) > k.c[62]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_height >= 0.0) THEN
+ELSIF NOT (v_fk_disc >= 0.0) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[64]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_pd1 > k.c[68]) THEN
+ELSIF NOT (v_pd1 > k.c[65]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_pd2 > k.c[68]) THEN
+ELSIF NOT (v_pd2 > k.c[65]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_pd3 > k.c[68]) THEN
+ELSIF NOT (v_pd3 > k.c[65]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -1456,25 +1441,25 @@ ELSE
     thdd[1] := v_acc2;
     thdd[2] := v_acc3;
     IF with_state THEN
-        t122 := (t64 + (t45 * t121));
-        t123 := (t67 + (t49 * t120));
-        t124 := (t68 + (t53 * t119));
-        x_out[0] := (t14 + t34);
-        x_out[1] := t36;
-        x_out[2] := (t41 - t6);
-        xd_out[0] := t59;
-        xd_out[1] := t55;
-        xd_out[2] := t62;
-        xdd_out[0] := (t31 * (((t56 * t122) + (t57 * t123)) + (t58 * t124)));
-        xdd_out[1] := (t31 * (((t44 * t122) + (t47 * t123)) + (t51 * t124)));
-        xdd_out[2] := (t31 * (((t40 * t122) + (t60 * t123)) + (t61 * t124)));
+        t121 := (t60 + (k.c[0] * (t61 + (t40 * t120))));
+        t122 := (t60 + (k.c[0] * (t65 + (t46 * t119))));
+        t123 := (t60 + (k.c[0] * (t67 + (t51 * t118))));
+        x_out[0] := ((k.c[26] + t8) + t33);
+        x_out[1] := t31;
+        x_out[2] := ((k.c[29] * t0) - t36);
+        xd_out[0] := t58;
+        xd_out[1] := t54;
+        xd_out[2] := t59;
+        xdd_out[0] := (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
+        xdd_out[1] := (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
+        xdd_out[2] := (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
     END_IF
 END_IF
 delta_f_forward_joint_ext := status;
 END_FUNCTION
 
 (* M_f (full): mass_joint The joint-space mass matrix A = d tau / d thdd at joint angles th.
-   Operations per evaluation: 274 (input checks 2 more). *)
+   Operations per evaluation: 257 (input checks 2 more). *)
 FUNCTION delta_f_mass_joint : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -1493,9 +1478,8 @@ VAR
     t48, t49, t50, t51, t52, t53, t54, t55 : LREAL;
     t56, t57, t58, t59, t60, t61, t62, t63 : LREAL;
     t64, t65, t66, t67, t68, t69, t70, t71 : LREAL;
-    t72, t73, t74, t75, t76, t77, t78, t79 : LREAL;
-    t80, t81, v_a11, v_a12, v_a13, v_a21, v_a22, v_a23 : LREAL;
-    v_a31, v_a32, v_a33, v_gram_z, v_height, v_det_phi_x : LREAL;
+    t72, t73, t74, v_a11, v_a12, v_a13, v_a21, v_a22 : LREAL;
+    v_a23, v_a31, v_a32, v_a33, v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -1503,111 +1487,104 @@ END_VAR
 status := DELTA_OK;
 t0 := SIN(th[0]);
 t1 := COS(th[0]);
-t2 := SIN(th[1]);
-t3 := COS(th[1]);
-t4 := (k.c[26] + (k.c[0] * t3));
-t5 := (0.8660254037844386 * t4);
-t6 := (k.c[0] * t0);
-t7 := SIN(th[2]);
-t8 := COS(th[2]);
-t9 := (t6 - (k.c[0] * t7));
-t10 := (k.c[26] + (k.c[0] * t8));
-t11 := (0.8660254037844386 * t10);
-t12 := (t6 - (k.c[0] * t2));
-t13 := ((t5 * t9) + (t11 * t12));
-t14 := (k.c[26] + (k.c[0] * t1));
-t15 := ((-(0.5 * t10)) - t14);
-t16 := ((-(0.5 * t4)) - t14);
-t17 := ((t12 * t15) - (t16 * t9));
-t18 := ((-(t11 * t16)) - (t5 * t15));
-t19 := (t18 * t18);
-t20 := (((t13 * t13) + (t17 * t17)) + t19);
-t21 := (1.0 / t20);
-t22 := (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-t23 := (((t16 * t16) + (t5 * t5)) + (t12 * t12));
-t24 := (((t16 * t15) - (t5 * t11)) + (t12 * t9));
-t25 := ((0.5 * t22) * (t23 - t24));
-t26 := ((0.5 * t23) * (t22 - t24));
-t27 := ((t16 * t25) + (t15 * t26));
-t28 := ((t5 * t25) - (t11 * t26));
-t29 := ((t12 * t25) + (t9 * t26));
-t30 := ((k.c[24] * (t20 * t20)) - (((t27 * t27) + (t28 * t28)) + (t29 * t29)));
-t31 := (SQRT((t20 * t30)) * delta_sign(t18));
-t32 := (t21 * t31);
-t33 := (t21 * (t27 - (t13 * t32)));
-t34 := (t21 * (t29 - (t18 * t32)));
-t35 := (k.c[0] * ((t0 * t33) + (t1 * t34)));
-t36 := (t33 - t16);
-t37 := (t21 * (t28 - (t17 * t32)));
-t38 := (t11 + t37);
-t39 := (t37 - t5);
-t40 := (t33 - t15);
-t41 := ((t36 * t38) - (t39 * t40));
-t42 := (t31 * (1.0 / t30));
-t43 := (t42 * t35);
-t44 := (t41 * t43);
-t45 := (t42 * ((t1 * k.c[7]) + (k.c[17] * t44)));
-t46 := (t34 - t12);
-t47 := (t34 - t9);
-t48 := ((t46 * t40) - (t36 * t47));
-t49 := (t48 * t43);
-t50 := (t42 * (k.c[17] * t49));
-t51 := ((t39 * t47) - (t46 * t38));
-t52 := (t51 * t43);
-t53 := (t42 * ((t0 * k.c[7]) + (k.c[17] * t52)));
-t54 := (k.c[7] * t44);
-t55 := (k.c[0] * ((t2 * ((0.8660254037844386 * t39) - (0.5 * t36))) + (t3 * t46)));
-t56 := ((t37 * t40) - (t33 * t38));
-t57 := ((t33 * t47) - (t34 * t40));
-t58 := ((t34 * t38) - (t37 * t47));
-t59 := (k.c[19] * t49);
-t60 := (k.c[18] * t52);
-t61 := (((t55 * (((t56 * t45) + (t57 * t50)) + (t58 * t53))) + (t3 * t54)) + (t2 * (t59 - t60)));
-t62 := (k.c[0] * ((t7 * ((-(0.5 * t40)) - (0.8660254037844386 * t38))) + (t8 * t47)));
-t63 := ((t33 * t39) - (t37 * t36));
-t64 := ((t34 * t36) - (t33 * t46));
-t65 := ((t37 * t46) - (t34 * t39));
-t66 := (((t62 * (((t63 * t45) + (t64 * t50)) + (t65 * t53))) + (t8 * t54)) + (t7 * ((-t59) - t60)));
-t67 := (t42 * t55);
-t68 := (t56 * t67);
-t69 := (t42 * ((t3 * k.c[7]) + (k.c[17] * t68)));
-t70 := (t57 * t67);
-t71 := (t42 * ((t2 * k.c[19]) + (k.c[17] * t70)));
-t72 := (t58 * t67);
-t73 := (t42 * ((t2 * k.c[21]) + (k.c[17] * t72)));
-t74 := (k.c[7] * t68);
-t75 := (k.c[19] * t70);
-t76 := (k.c[18] * t72);
-t77 := (((t62 * (((t63 * t69) + (t64 * t71)) + (t65 * t73))) + (t8 * t74)) + (t7 * ((-t75) - t76)));
-t78 := (t42 * t62);
-t79 := (t63 * t78);
-t80 := (t64 * t78);
-t81 := (t65 * t78);
-v_a11 := (((k.c[9] + (t35 * (((t41 * t45) + (t48 * t50)) + (t51 * t53)))) + (t1 * t54)) + (t0 * (k.c[7] * t52)));
-v_a12 := t61;
-v_a13 := t66;
-v_a21 := t61;
-v_a22 := (((k.c[22] + (t55 * (((t56 * t69) + (t57 * t71)) + (t58 * t73)))) + (t3 * t74)) + (t2 * (t75 - t76)));
-v_a23 := t77;
-v_a31 := t66;
-v_a32 := t77;
-v_a33 := (((k.c[22] + (t62 * (((t63 * (t42 * ((t8 * k.c[7]) + (k.c[17] * t79)))) + (t64 * (t42 * ((t7 * k.c[23]) + (k.c[17] * t80))))) + (t65 * (t42 * ((t7 * k.c[21]) + (k.c[17] * t81))))))) + (t8 * (k.c[7] * t79))) + (t7 * ((-(k.c[19] * t80)) - (k.c[18] * t81))));
-v_gram_z := (t19 * t20);
-v_height := t30;
-v_det_phi_x := (-t32);
-IF NOT (ABS(v_gram_z) > k.c[65]) THEN
+t2 := SIN(th[2]);
+t3 := COS(th[2]);
+t4 := (k.c[12] + (t3 * k.c[14]));
+t5 := SIN(th[1]);
+t6 := COS(th[1]);
+t7 := (t6 * k.c[16]);
+t8 := (k.c[27] - (k.c[0] * t1));
+t9 := (k.c[12] + (t6 * k.c[14]));
+t10 := (t8 - (t3 * k.c[16]));
+t11 := ((t4 * (t7 - t8)) - (t9 * t10));
+t12 := (0.5 / t11);
+t13 := (t8 - t7);
+t14 := (k.c[0] * (t0 - t5));
+t15 := (((t13 * t13) + (t9 * t9)) + (t14 * t14));
+t16 := (k.c[0] * (t0 - t2));
+t17 := (((t10 * t10) + (t4 * t4)) + (t16 * t16));
+t18 := (t12 * (-((t4 * t15) + (t9 * t17))));
+t19 := ((t9 * t16) + (t4 * t14));
+t20 := ((t14 * t10) - (t13 * t16));
+t21 := (t12 * ((t13 * t17) - (t10 * t15)));
+t22 := ((t19 * t18) + (t20 * t21));
+t23 := (t11 * t11);
+t24 := (((t19 * t19) + (t20 * t20)) + t23);
+t25 := ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - k.c[24])));
+t26 := (delta_sign(t11) * SQRT(t25));
+t27 := ((t22 + t26) * (1.0 / t24));
+t28 := (t19 * t27);
+t29 := (t18 - t28);
+t30 := (t11 * t27);
+t31 := ((t0 * t29) - (t1 * t30));
+t32 := (t21 - (t20 * t27));
+t33 := ((t4 * (t28 - t18)) - (t10 * t32));
+t34 := ((t13 * t32) - (t9 * t29));
+t35 := ((t11 - t33) - t34);
+t36 := (t26 * (1.0 / t25));
+t37 := (k.c[0] * t36);
+t38 := (t31 * t37);
+t39 := (t35 * t38);
+t40 := (t36 * ((t1 * k.c[7]) + (k.c[17] * t39)));
+t41 := ((t10 * t30) + (t16 * t29));
+t42 := ((t14 * t29) + (t13 * t30));
+t43 := ((t20 + t41) - t42);
+t44 := (t43 * t38);
+t45 := (t36 * (k.c[17] * t44));
+t46 := ((t16 * t32) - (t4 * t30));
+t47 := ((t9 * t30) + (t14 * t32));
+t48 := ((t19 - t46) + t47);
+t49 := (t48 * t38);
+t50 := (t36 * ((t0 * k.c[7]) + (k.c[17] * t49)));
+t51 := (k.c[7] * t39);
+t52 := ((t5 * ((0.8660254037844386 * (t32 - t9)) - (0.5 * (t29 - t13)))) - (t6 * (t30 + t14)));
+t53 := (k.c[19] * t44);
+t54 := (k.c[18] * t49);
+t55 := (((t52 * (k.c[0] * (((t33 * t40) - (t41 * t45)) + (t46 * t50)))) + (t6 * t51)) + (t5 * (t53 - t54)));
+t56 := ((t2 * (((-0.5) * (t29 - t10)) - (0.8660254037844386 * (t4 + t32)))) - (t3 * (t30 + t16)));
+t57 := (((t56 * (k.c[0] * (((t34 * t40) + (t42 * t45)) - (t47 * t50)))) + (t3 * t51)) - (t2 * (t53 + t54)));
+t58 := (t52 * t37);
+t59 := (t33 * t58);
+t60 := (t36 * ((t6 * k.c[7]) + (k.c[17] * t59)));
+t61 := (-t41);
+t62 := (t61 * t58);
+t63 := (t36 * ((t5 * k.c[19]) + (k.c[17] * t62)));
+t64 := (t46 * t58);
+t65 := (t36 * ((t5 * k.c[21]) + (k.c[17] * t64)));
+t66 := (k.c[7] * t59);
+t67 := (k.c[19] * t62);
+t68 := (k.c[18] * t64);
+t69 := (((t56 * (k.c[0] * (((t34 * t60) + (t42 * t63)) - (t47 * t65)))) + (t3 * t66)) - (t2 * (t67 + t68)));
+t70 := (t56 * t37);
+t71 := (t34 * t70);
+t72 := (t42 * t70);
+t73 := (-t47);
+t74 := (t73 * t70);
+v_a11 := (((k.c[9] + (t31 * (k.c[0] * (((t35 * t40) + (t43 * t45)) + (t48 * t50))))) + (t1 * t51)) + (t0 * (k.c[7] * t49)));
+v_a12 := t55;
+v_a13 := t57;
+v_a21 := t55;
+v_a22 := (((k.c[22] + (t52 * (k.c[0] * (((t33 * t60) + (t61 * t63)) + (t46 * t65))))) + (t6 * t66)) + (t5 * (t67 - t68)));
+v_a23 := t69;
+v_a31 := t57;
+v_a32 := t69;
+v_a33 := (((k.c[22] + (t56 * (k.c[0] * (((t34 * (t36 * ((t3 * k.c[7]) + (k.c[17] * t71)))) + (t42 * (t36 * ((t2 * k.c[23]) + (k.c[17] * t72))))) + (t73 * (t36 * ((t2 * k.c[21]) + (k.c[17] * t74)))))))) + (t3 * (k.c[7] * t71))) - (t2 * ((k.c[19] * t72) + (k.c[18] * t74))));
+v_gram_z := (t23 * t24);
+v_fk_disc := t25;
+v_det_phi_x := (-t26);
+IF NOT (ABS(v_gram_z) > k.c[62]) THEN
     IF delta_finite3(th) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_height >= 0.0) THEN
+ELSIF NOT (v_fk_disc >= 0.0) THEN
     IF delta_finite3(th) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[64]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
     IF delta_finite3(th) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -1630,7 +1607,7 @@ delta_f_mass_joint := status;
 END_FUNCTION
 
 (* M_f (full): energy_joint The kinetic and potential energy of the model at joint angles and rates.
-   Operations per evaluation: 299 (input checks 2 more). *)
+   Operations per evaluation: 277 (input checks 2 more). *)
 FUNCTION delta_f_energy_joint : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -1651,119 +1628,117 @@ VAR
     t56, t57, t58, t59, t60, t61, t62, t63 : LREAL;
     t64, t65, t66, t67, t68, t69, t70, t71 : LREAL;
     t72, t73, t74, t75, t76, t77, t78, t79 : LREAL;
-    t80, t81, t82, t83, t84, t85, t86, t87 : LREAL;
-    v_kinetic, v_potential, v_gram_z, v_height, v_det_phi_x : LREAL;
+    t80, t81, t82, t83, t84, t85, v_kinetic, v_potential : LREAL;
+    v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
 END_VAR
 VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[1]);
-t1 := COS(th[1]);
-t2 := (k.c[26] + (k.c[0] * t1));
-t3 := (0.8660254037844386 * t2);
-t4 := SIN(th[0]);
-t5 := COS(th[0]);
-t6 := (k.c[0] * t4);
-t7 := SIN(th[2]);
-t8 := COS(th[2]);
-t9 := (k.c[0] * t7);
-t10 := (t6 - t9);
-t11 := (k.c[26] + (k.c[0] * t8));
-t12 := (0.8660254037844386 * t11);
-t13 := (k.c[0] * t0);
-t14 := (t6 - t13);
-t15 := ((t3 * t10) + (t12 * t14));
-t16 := (k.c[26] + (k.c[0] * t5));
-t17 := ((-(0.5 * t11)) - t16);
-t18 := ((-(0.5 * t2)) - t16);
-t19 := ((t14 * t17) - (t18 * t10));
-t20 := ((-(t12 * t18)) - (t3 * t17));
-t21 := (t20 * t20);
-t22 := (((t15 * t15) + (t19 * t19)) + t21);
-t23 := (((t17 * t17) + (t12 * t12)) + (t10 * t10));
-t24 := (((t18 * t18) + (t3 * t3)) + (t14 * t14));
-t25 := (((t18 * t17) - (t3 * t12)) + (t14 * t10));
-t26 := ((0.5 * t23) * (t24 - t25));
-t27 := ((0.5 * t24) * (t23 - t25));
-t28 := ((t18 * t26) + (t17 * t27));
-t29 := ((t3 * t26) - (t12 * t27));
-t30 := ((t14 * t26) + (t10 * t27));
-t31 := ((k.c[24] * (t22 * t22)) - (((t28 * t28) + (t29 * t29)) + (t30 * t30)));
-t32 := (SQRT((t22 * t31)) * delta_sign(t20));
-t33 := (t32 * (1.0 / t31));
-t34 := (1.0 / t22);
-t35 := (t34 * t32);
-t36 := (t34 * (t30 - (t20 * t35)));
-t37 := (t36 - t14);
-t38 := (t34 * (t28 - (t15 * t35)));
-t39 := (t38 - t17);
-t40 := (t38 - t18);
-t41 := (t36 - t10);
-t42 := (thd[0] * (k.c[0] * ((t4 * t38) + (t5 * t36))));
-t43 := (t34 * (t29 - (t19 * t35)));
-t44 := (t43 - t3);
-t45 := (thd[1] * (k.c[0] * ((t0 * ((0.8660254037844386 * t44) - (0.5 * t40))) + (t1 * t37))));
-t46 := (t12 + t43);
-t47 := (thd[2] * (k.c[0] * ((t7 * ((-(0.5 * t39)) - (0.8660254037844386 * t46))) + (t8 * t41))));
-t48 := (t33 * (((((t37 * t39) - (t40 * t41)) * t42) + (((t38 * t41) - (t36 * t39)) * t45)) + (((t36 * t40) - (t38 * t37)) * t47)));
-t49 := (t33 * (((((t44 * t41) - (t37 * t46)) * t42) + (((t36 * t46) - (t43 * t41)) * t45)) + (((t43 * t37) - (t36 * t44)) * t47)));
-t50 := (t33 * (((((t40 * t46) - (t44 * t39)) * t42) + (((t43 * t39) - (t38 * t46)) * t45)) + (((t38 * t44) - (t43 * t40)) * t47)));
-t51 := (k.c[0] * (thd[0] * t4));
-t52 := (t51 + t49);
-t53 := ((k.c[41] * t52) - t51);
-t54 := (k.c[41] * t48);
-t55 := (k.c[0] * (thd[0] * t5));
-t56 := (t55 + t50);
-t57 := ((k.c[41] * t56) - t55);
-t58 := (k.c[42] * t52);
-t59 := (k.c[42] * t48);
-t60 := (k.c[42] * t56);
-t61 := (k.c[0] * (thd[1] * t0));
-t62 := (0.5 * t61);
-t63 := (t49 - t62);
-t64 := (t62 + (k.c[41] * t63));
-t65 := (0.8660254037844386 * t61);
-t66 := (t65 + t48);
-t67 := ((k.c[41] * t66) - t65);
-t68 := (k.c[0] * (thd[1] * t1));
-t69 := (t68 + t50);
-t70 := ((k.c[41] * t69) - t68);
-t71 := (k.c[42] * t63);
-t72 := (k.c[42] * t66);
-t73 := (k.c[42] * t69);
-t74 := (k.c[0] * (thd[2] * t7));
-t75 := (0.5 * t74);
-t76 := (t49 - t75);
-t77 := (t75 + (k.c[41] * t76));
-t78 := (0.8660254037844386 * t74);
-t79 := (t48 - t78);
-t80 := (t78 + (k.c[41] * t79));
-t81 := (k.c[0] * (thd[2] * t8));
-t82 := (t81 + t50);
-t83 := ((k.c[41] * t82) - t81);
-t84 := (k.c[42] * t76);
-t85 := (k.c[42] * t79);
-t86 := (k.c[42] * t82);
-t87 := (t36 - t6);
-v_kinetic := ((((((((thd[2] * (thd[2] * k.c[40])) + ((thd[1] * (thd[1] * k.c[40])) + ((thd[0] * (thd[0] * k.c[40])) + (k.c[38] * (((t48 * t48) + (t49 * t49)) + (t50 * t50)))))) + (k.c[43] * (((t53 * t53) + (t54 * t54)) + (t57 * t57)))) + (k.c[44] * (((t58 * t58) + (t59 * t59)) + (t60 * t60)))) + (k.c[43] * (((t64 * t64) + (t67 * t67)) + (t70 * t70)))) + (k.c[44] * (((t71 * t71) + (t72 * t72)) + (t73 * t73)))) + (k.c[43] * (((t77 * t77) + (t80 * t80)) + (t83 * t83)))) + (k.c[44] * (((t84 * t84) + (t85 * t85)) + (t86 * t86))));
-v_potential := (k.c[36] * (((((((k.c[37] * t87) - (k.c[39] * t4)) + (k.c[35] * ((k.c[41] * (t6 + t87)) - t6))) - (k.c[39] * t0)) + (k.c[35] * ((k.c[41] * (t13 + t87)) - t13))) - (k.c[39] * t7)) + (k.c[35] * ((k.c[41] * (t9 + t87)) - t9))));
-v_gram_z := (t21 * t22);
-v_height := t31;
-v_det_phi_x := (-t35);
-IF NOT (ABS(v_gram_z) > k.c[65]) THEN
+t0 := SIN(th[0]);
+t1 := COS(th[0]);
+t2 := (k.c[0] * t0);
+t3 := SIN(th[1]);
+t4 := COS(th[1]);
+t5 := (k.c[0] * t3);
+t6 := (t2 - t5);
+t7 := (k.c[27] - (k.c[0] * t1));
+t8 := SIN(th[2]);
+t9 := COS(th[2]);
+t10 := (t7 - (t9 * k.c[16]));
+t11 := (t4 * k.c[16]);
+t12 := (t7 - t11);
+t13 := (k.c[0] * t8);
+t14 := (t2 - t13);
+t15 := ((t6 * t10) - (t12 * t14));
+t16 := (k.c[12] + (t9 * k.c[14]));
+t17 := (k.c[12] + (t4 * k.c[14]));
+t18 := ((t16 * (t11 - t7)) - (t17 * t10));
+t19 := ((t17 * t14) + (t16 * t6));
+t20 := (0.5 / t18);
+t21 := (((t12 * t12) + (t17 * t17)) + (t6 * t6));
+t22 := (((t10 * t10) + (t16 * t16)) + (t14 * t14));
+t23 := (t20 * (-((t16 * t21) + (t17 * t22))));
+t24 := (t20 * ((t12 * t22) - (t10 * t21)));
+t25 := ((t19 * t23) + (t15 * t24));
+t26 := (t18 * t18);
+t27 := (((t19 * t19) + (t15 * t15)) + t26);
+t28 := ((t25 * t25) - (t27 * (((t23 * t23) + (t24 * t24)) - k.c[24])));
+t29 := (delta_sign(t18) * SQRT(t28));
+t30 := ((t25 + t29) * (1.0 / t27));
+t31 := (t18 * t30);
+t32 := (t19 * t30);
+t33 := (t23 - t32);
+t34 := ((t10 * t31) + (t14 * t33));
+t35 := ((t6 * t33) + (t12 * t31));
+t36 := (k.c[0] * (t29 * (1.0 / t28)));
+t37 := (thd[0] * (((t0 * t33) - (t1 * t31)) * t36));
+t38 := (t24 - (t15 * t30));
+t39 := (thd[1] * (((t3 * ((0.8660254037844386 * (t38 - t17)) - (0.5 * (t33 - t12)))) - (t4 * (t31 + t6))) * t36));
+t40 := (thd[2] * (((t8 * (((-0.5) * (t33 - t10)) - (0.8660254037844386 * (t16 + t38)))) - (t9 * (t31 + t14))) * t36));
+t41 := (((((t15 + t34) - t35) * t37) - (t34 * t39)) + (t35 * t40));
+t42 := ((t14 * t38) - (t16 * t31));
+t43 := ((t17 * t31) + (t6 * t38));
+t44 := (((((t19 - t42) + t43) * t37) + (t42 * t39)) - (t43 * t40));
+t45 := ((t16 * (t32 - t23)) - (t10 * t38));
+t46 := ((t12 * t38) - (t17 * t33));
+t47 := (((((t18 - t45) - t46) * t37) + (t45 * t39)) + (t46 * t40));
+t48 := (k.c[0] * (thd[0] * t0));
+t49 := (t48 + t44);
+t50 := ((k.c[44] * t49) - t48);
+t51 := (k.c[44] * t41);
+t52 := (k.c[0] * (thd[0] * t1));
+t53 := (t52 + t47);
+t54 := ((k.c[44] * t53) - t52);
+t55 := (k.c[46] * t49);
+t56 := (k.c[46] * t41);
+t57 := (k.c[46] * t53);
+t58 := (thd[1] * t3);
+t59 := (t58 * k.c[16]);
+t60 := (t44 - t59);
+t61 := (t59 + (k.c[44] * t60));
+t62 := (t58 * k.c[14]);
+t63 := (t62 + t41);
+t64 := ((k.c[44] * t63) - t62);
+t65 := (k.c[0] * (thd[1] * t4));
+t66 := (t65 + t47);
+t67 := ((k.c[44] * t66) - t65);
+t68 := (k.c[46] * t60);
+t69 := (k.c[46] * t63);
+t70 := (k.c[46] * t66);
+t71 := (thd[2] * t8);
+t72 := (t71 * k.c[16]);
+t73 := (t44 - t72);
+t74 := (t72 + (k.c[44] * t73));
+t75 := (t71 * k.c[14]);
+t76 := (t41 - t75);
+t77 := (t75 + (k.c[44] * t76));
+t78 := (k.c[0] * (thd[2] * t9));
+t79 := (t78 + t47);
+t80 := ((k.c[44] * t79) - t78);
+t81 := (k.c[46] * t73);
+t82 := (k.c[46] * t76);
+t83 := (k.c[46] * t79);
+t84 := (t2 + t31);
+t85 := (-t84);
+v_kinetic := ((((((((thd[2] * (thd[2] * k.c[40])) + ((thd[1] * (thd[1] * k.c[40])) + ((thd[0] * (thd[0] * k.c[40])) + (k.c[42] * (((t41 * t41) + (t44 * t44)) + (t47 * t47)))))) + (k.c[43] * (((t50 * t50) + (t51 * t51)) + (t54 * t54)))) + (k.c[45] * (((t55 * t55) + (t56 * t56)) + (t57 * t57)))) + (k.c[43] * (((t61 * t61) + (t64 * t64)) + (t67 * t67)))) + (k.c[45] * (((t68 * t68) + (t69 * t69)) + (t70 * t70)))) + (k.c[43] * (((t74 * t74) + (t77 * t77)) + (t80 * t80)))) + (k.c[45] * (((t81 * t81) + (t82 * t82)) + (t83 * t83))));
+v_potential := (k.c[38] * (((((((k.c[41] * t85) - (k.c[39] * t0)) + (k.c[37] * ((k.c[44] * (t2 - t84)) - t2))) - (k.c[39] * t3)) + (k.c[37] * ((k.c[44] * (t5 + t85)) - t5))) - (k.c[39] * t8)) + (k.c[37] * ((k.c[44] * (t13 + t85)) - t13))));
+v_gram_z := (t26 * t27);
+v_fk_disc := t28;
+v_det_phi_x := (-t29);
+IF NOT (ABS(v_gram_z) > k.c[62]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_height >= 0.0) THEN
+ELSIF NOT (v_fk_disc >= 0.0) THEN
     IF delta_finite3(th) AND delta_finite3(thd) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[64]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -1779,7 +1754,7 @@ delta_f_energy_joint := status;
 END_FUNCTION
 
 (* M_f (full): regressor_joint The regressor Y of the torques in the standard parameters for a joint-space state: tau_i = sum_k Y[17 i + k] phi_k, columns in the order of delta_runtime::regressor::STANDARD (m0, m_p, m1, m1 a1, m1 a1^2, I1, I3 kr^2, m2, m2 a2, m2 a2^2, I2, fv1..3, fc1..3).
-   Operations per evaluation: 573 (input checks 2 more). *)
+   Operations per evaluation: 535 (input checks 2 more). *)
 FUNCTION delta_f_regressor_joint : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -1807,222 +1782,219 @@ VAR
     t104, t105, t106, t107, t108, t109, t110, t111 : LREAL;
     t112, t113, t114, t115, t116, t117, t118, t119 : LREAL;
     t120, t121, t122, t123, t124, t125, t126, t127 : LREAL;
-    t128, t129, t130, t131, t132, t133, t134, t135 : LREAL;
-    v_y1_1, v_y1_2, v_y1_3, v_y1_4, v_y1_5, v_y1_6, v_y1_7, v_y1_8 : LREAL;
-    v_y1_9, v_y1_10, v_y1_11, v_y1_12, v_y1_13, v_y1_14, v_y1_15, v_y1_16 : LREAL;
-    v_y1_17, v_y2_1, v_y2_2, v_y2_3, v_y2_4, v_y2_5, v_y2_6, v_y2_7 : LREAL;
-    v_y2_8, v_y2_9, v_y2_10, v_y2_11, v_y2_12, v_y2_13, v_y2_14, v_y2_15 : LREAL;
-    v_y2_16, v_y2_17, v_y3_1, v_y3_2, v_y3_3, v_y3_4, v_y3_5, v_y3_6 : LREAL;
-    v_y3_7, v_y3_8, v_y3_9, v_y3_10, v_y3_11, v_y3_12, v_y3_13, v_y3_14 : LREAL;
-    v_y3_15, v_y3_16, v_y3_17, v_gram_z, v_height, v_det_phi_x : LREAL;
+    t128, t129, t130, t131, t132, v_y1_1, v_y1_2, v_y1_3 : LREAL;
+    v_y1_4, v_y1_5, v_y1_6, v_y1_7, v_y1_8, v_y1_9, v_y1_10, v_y1_11 : LREAL;
+    v_y1_12, v_y1_13, v_y1_14, v_y1_15, v_y1_16, v_y1_17, v_y2_1, v_y2_2 : LREAL;
+    v_y2_3, v_y2_4, v_y2_5, v_y2_6, v_y2_7, v_y2_8, v_y2_9, v_y2_10 : LREAL;
+    v_y2_11, v_y2_12, v_y2_13, v_y2_14, v_y2_15, v_y2_16, v_y2_17, v_y3_1 : LREAL;
+    v_y3_2, v_y3_3, v_y3_4, v_y3_5, v_y3_6, v_y3_7, v_y3_8, v_y3_9 : LREAL;
+    v_y3_10, v_y3_11, v_y3_12, v_y3_13, v_y3_14, v_y3_15, v_y3_16, v_y3_17 : LREAL;
+    v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
 END_VAR
 VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[1]);
-t1 := COS(th[1]);
+t0 := SIN(th[2]);
+t1 := COS(th[2]);
 t2 := (k.c[12] + (t1 * k.c[14]));
-t3 := SIN(th[0]);
-t4 := COS(th[0]);
-t5 := SIN(th[2]);
-t6 := COS(th[2]);
-t7 := (k.c[0] * (t3 - t5));
-t8 := (k.c[12] + (t6 * k.c[14]));
-t9 := (k.c[0] * (t3 - t0));
-t10 := ((t2 * t7) + (t8 * t9));
-t11 := (k.c[0] * t4);
-t12 := (k.c[45] - t11);
-t13 := (t12 - (t6 * k.c[16]));
-t14 := (t12 - (t1 * k.c[16]));
-t15 := ((t9 * t13) - (t14 * t7));
-t16 := ((t8 * t14) + (t2 * t13));
-t17 := (t16 * t16);
-t18 := (((t10 * t10) + (t15 * t15)) + t17);
-t19 := (1.0 / t18);
-t20 := (t0 - t5);
-t21 := (k.c[28] * (t0 * t5));
-t22 := (((0.5 * ((t13 * t13) + (t8 * t8))) + (0.5 * (t7 * t7))) * ((t1 * (k.c[46] + ((t4 + t6) * k.c[47]))) + ((t3 * (t20 * k.c[48])) + ((k.c[49] - (k.c[47] * (t4 * t6))) - t21))));
-t23 := (((0.5 * ((t14 * t14) + (t2 * t2))) + (0.5 * (t9 * t9))) * ((t6 * (k.c[46] + ((t4 + t1) * k.c[47]))) + ((t3 * (k.c[28] * t20)) + ((k.c[49] - (k.c[47] * (t4 * t1))) - t21))));
-t24 := ((t14 * t22) + (t13 * t23));
-t25 := ((t2 * t22) - (t8 * t23));
-t26 := ((t9 * t22) + (t7 * t23));
-t27 := ((k.c[24] * (t18 * t18)) - (((t24 * t24) + (t25 * t25)) + (t26 * t26)));
-t28 := (-t16);
-t29 := (SQRT((t18 * t27)) * delta_sign(t28));
-t30 := (t19 * t29);
-t31 := (t19 * (t24 - (t10 * t30)));
-t32 := (t31 - t14);
-t33 := (t19 * (t25 - (t15 * t30)));
-t34 := (t8 + t33);
-t35 := (t33 - t2);
-t36 := (t31 - t13);
-t37 := ((t32 * t34) - (t35 * t36));
-t38 := (t29 * (1.0 / t27));
-t39 := (t19 * (t26 - (t28 * t30)));
-t40 := (k.c[0] * ((t3 * t31) + (t4 * t39)));
-t41 := (t38 * t40);
-t42 := (t37 * t41);
-t43 := (t39 - t9);
-t44 := (t39 - t7);
-t45 := ((t43 * t36) - (t32 * t44));
-t46 := (thd[0] * t40);
-t47 := ((t31 * t44) - (t39 * t36));
-t48 := ((0.8660254037844386 * t35) - (0.5 * t32));
-t49 := (k.c[0] * ((t0 * t48) + (t1 * t43)));
-t50 := (thd[1] * t49);
-t51 := ((t39 * t32) - (t31 * t43));
-t52 := (((-0.5) * t36) - (0.8660254037844386 * t34));
-t53 := (k.c[0] * ((t5 * t52) + (t6 * t44)));
+t3 := SIN(th[1]);
+t4 := COS(th[1]);
+t5 := (t4 * k.c[16]);
+t6 := SIN(th[0]);
+t7 := COS(th[0]);
+t8 := (k.c[0] * t7);
+t9 := (k.c[27] - t8);
+t10 := (k.c[12] + (t4 * k.c[14]));
+t11 := (t9 - (t1 * k.c[16]));
+t12 := ((t2 * (t5 - t9)) - (t10 * t11));
+t13 := (0.5 / t12);
+t14 := (t9 - t5);
+t15 := (k.c[0] * (t6 - t3));
+t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+t17 := (k.c[0] * (t6 - t0));
+t18 := (((t11 * t11) + (t2 * t2)) + (t17 * t17));
+t19 := (t13 * (-((t2 * t16) + (t10 * t18))));
+t20 := ((t10 * t17) + (t2 * t15));
+t21 := ((t15 * t11) - (t14 * t17));
+t22 := (t13 * ((t14 * t18) - (t11 * t16)));
+t23 := ((t20 * t19) + (t21 * t22));
+t24 := (t12 * t12);
+t25 := (((t20 * t20) + (t21 * t21)) + t24);
+t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[24])));
+t27 := (delta_sign(t12) * SQRT(t26));
+t28 := ((t23 + t27) * (1.0 / t25));
+t29 := (t19 - (t20 * t28));
+t30 := (t22 - (t21 * t28));
+t31 := ((t2 * t29) + (t11 * t30));
+t32 := (-t31);
+t33 := ((t14 * t30) - (t10 * t29));
+t34 := ((t12 - t32) - t33);
+t35 := (t12 * t28);
+t36 := ((t6 * t29) - (t7 * t35));
+t37 := (t27 * (1.0 / t26));
+t38 := (k.c[0] * t37);
+t39 := (t36 * t38);
+t40 := (t34 * t39);
+t41 := ((t11 * t35) + (t17 * t29));
+t42 := ((t15 * t29) + (t14 * t35));
+t43 := ((t21 + t41) - t42);
+t44 := (thd[0] * t39);
+t45 := ((0.8660254037844386 * (t30 - t10)) - (0.5 * (t29 - t14)));
+t46 := (t35 + t15);
+t47 := ((t3 * t45) - (t4 * t46));
+t48 := (t47 * t38);
+t49 := (thd[1] * t48);
+t50 := (((-0.5) * (t29 - t11)) - (0.8660254037844386 * (t2 + t30)));
+t51 := (t35 + t17);
+t52 := ((t0 * t50) - (t1 * t51));
+t53 := (t52 * t38);
 t54 := (thd[2] * t53);
-t55 := (t38 * (((t45 * t46) + (t47 * t50)) + (t51 * t54)));
-t56 := ((t35 * t44) - (t43 * t34));
-t57 := ((t39 * t34) - (t33 * t44));
-t58 := ((t33 * t43) - (t39 * t35));
-t59 := (t38 * (((t56 * t46) + (t57 * t50)) + (t58 * t54)));
-t60 := ((t33 * t36) - (t31 * t34));
-t61 := ((t31 * t35) - (t33 * t32));
-t62 := (t38 * (((t37 * t46) + (t60 * t50)) + (t61 * t54)));
-t63 := (((t55 * t55) + (t59 * t59)) + (t62 * t62));
-t64 := ((t63 + ((thd[0] * k.c[0]) * ((2.0 * ((t4 * t62) + (t3 * t59))) + (thd[0] * ((k.c[0] + (t4 * t31)) - (t3 * t39)))))) + (thdd[0] * t40));
-t65 := (0.8660254037844386 * t55);
-t66 := (0.5 * t59);
-t67 := ((t63 + ((thd[1] * k.c[0]) * ((2.0 * ((t1 * t62) + (t0 * (t65 - t66)))) + (thd[1] * ((k.c[0] + (t1 * t48)) - (t0 * t43)))))) + (thdd[1] * t49));
-t68 := ((t63 + ((thd[2] * k.c[0]) * ((2.0 * ((t6 * t62) - (t5 * (t66 + t65)))) + (thd[2] * ((k.c[0] + (t6 * t52)) - (t5 * t44)))))) + (thdd[2] * t53));
-t69 := (t38 * (((t45 * t64) + (t47 * t67)) + (t51 * t68)));
-t70 := (t45 * t41);
-t71 := (t69 * t70);
-t72 := (t38 * (((t37 * t64) + (t60 * t67)) + (t61 * t68)));
-t73 := (t38 * (((t56 * t64) + (t57 * t67)) + (t58 * t68)));
-t74 := (t56 * t41);
-t75 := ((t72 * t42) + (t73 * t74));
-t76 := (t71 + t75);
-t77 := ((k.c[36] * t42) + (0.5 * (2.0 * t76)));
-t78 := (thdd[1] * t0);
-t79 := (thd[2] * thd[2]);
-t80 := ((thdd[2] * t5) + (t6 * t79));
-t81 := (thd[1] * thd[1]);
-t82 := (t1 * t81);
-t83 := ((t78 + t80) + t82);
-t84 := (t83 * t74);
-t85 := (thd[0] * thd[0]);
-t86 := (((thdd[0] * t4) + (((thdd[1] * t1) + ((thdd[2] * t6) - (t5 * t79))) - (t0 * t81))) - (t3 * t85));
-t87 := ((thdd[0] * t3) + (t4 * t85));
-t88 := (((thdd[0] * k.c[0]) + (t86 * t42)) + (t87 * t74));
-t89 := ((t80 - t78) - t82);
-t90 := (t89 * t70);
-t91 := (k.c[0] * ((t3 * t73) + (t4 * t72)));
-t92 := (t71 + (t76 + (t76 + (t75 + t91))));
-t93 := (k.c[42] * t90);
-t94 := (k.c[42] * t88);
-t95 := (k.c[42] * t92);
-t96 := (k.c[42] * t84);
-t97 := (t38 * t49);
-t98 := (t60 * t97);
-t99 := (t47 * t97);
-t100 := (t69 * t99);
-t101 := (t57 * t97);
-t102 := ((t72 * t98) + (t73 * t101));
-t103 := (t100 + t102);
-t104 := ((k.c[36] * t98) + (0.5 * (2.0 * t103)));
-t105 := (t83 * t101);
-t106 := (thdd[1] * k.c[16]);
-t107 := (t105 - t106);
-t108 := ((t86 * t98) + (t87 * t101));
-t109 := (t89 * t99);
-t110 := (0.5 * (k.c[0] * (t0 * t73)));
-t111 := ((0.8660254037844386 * (k.c[0] * (t0 * t69))) + (k.c[0] * (t1 * t72)));
-t112 := (t100 + (t103 + (t103 + (t102 + (t111 - t110)))));
-t113 := (k.c[42] * t109);
-t114 := (k.c[42] * t108);
-t115 := (k.c[42] * t112);
-t116 := (t38 * t53);
-t117 := (t61 * t116);
-t118 := (t51 * t116);
-t119 := (t69 * t118);
-t120 := (t58 * t116);
-t121 := ((t72 * t117) + (t73 * t120));
-t122 := (t119 + t121);
-t123 := ((k.c[36] * t117) + (0.5 * (2.0 * t122)));
-t124 := (t83 * t120);
-t125 := (thdd[2] * k.c[16]);
-t126 := (t124 - t125);
-t127 := ((t86 * t117) + (t87 * t120));
-t128 := (t89 * t118);
-t129 := (thdd[2] * k.c[14]);
-t130 := (t128 - t129);
-t131 := ((0.8660254037844386 * (k.c[0] * (t5 * t69))) + (0.5 * (k.c[0] * (t5 * t73))));
-t132 := (k.c[0] * (t6 * t72));
-t133 := (t119 + (t122 + (t122 + (t121 + (t132 - t131)))));
-t134 := (k.c[42] * t127);
-t135 := (k.c[42] * t133);
-v_y1_1 := t77;
-v_y1_2 := t77;
+t55 := (((t43 * t44) - (t41 * t49)) + (t42 * t54));
+t56 := ((t17 * t30) - (t2 * t35));
+t57 := ((t10 * t35) + (t15 * t30));
+t58 := ((t20 - t56) + t57);
+t59 := (((t58 * t44) + (t56 * t49)) - (t57 * t54));
+t60 := (((t34 * t44) + (t32 * t49)) + (t33 * t54));
+t61 := (((t55 * t55) + (t59 * t59)) + (t60 * t60));
+t62 := (t61 + (k.c[0] * ((thd[0] * ((2.0 * ((t7 * t60) + (t6 * t59))) + (thd[0] * ((k.c[0] + (t7 * t29)) + (t6 * t35))))) + (thdd[0] * t36))));
+t63 := (0.8660254037844386 * t55);
+t64 := (0.5 * t59);
+t65 := (t61 + (k.c[0] * ((thd[1] * ((2.0 * ((t4 * t60) + (t3 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t4 * t45)) + (t3 * t46))))) + (thdd[1] * t47))));
+t66 := (t61 + (k.c[0] * ((thd[2] * ((2.0 * ((t1 * t60) - (t0 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t1 * t50)) + (t0 * t51))))) + (thdd[2] * t52))));
+t67 := (t37 * (((t43 * t62) - (t41 * t65)) + (t42 * t66)));
+t68 := (t43 * t39);
+t69 := (t67 * t68);
+t70 := (t37 * (((t34 * t62) + (t32 * t65)) + (t33 * t66)));
+t71 := (t37 * (((t58 * t62) + (t56 * t65)) - (t57 * t66)));
+t72 := (t58 * t39);
+t73 := ((t70 * t40) + (t71 * t72));
+t74 := (t69 + t73);
+t75 := ((k.c[38] * t40) + (0.5 * (2.0 * t74)));
+t76 := (thdd[1] * t3);
+t77 := (thd[2] * thd[2]);
+t78 := ((thdd[2] * t0) + (t1 * t77));
+t79 := (thd[1] * thd[1]);
+t80 := (t4 * t79);
+t81 := ((t76 + t78) + t80);
+t82 := (t81 * t72);
+t83 := (thd[0] * thd[0]);
+t84 := (((thdd[0] * t7) + (((thdd[1] * t4) + ((thdd[2] * t1) - (t0 * t77))) - (t3 * t79))) - (t6 * t83));
+t85 := ((thdd[0] * t6) + (t7 * t83));
+t86 := (((thdd[0] * k.c[0]) + (t84 * t40)) + (t85 * t72));
+t87 := ((t78 - t76) - t80);
+t88 := (t87 * t68);
+t89 := (k.c[0] * ((t6 * t71) + (t7 * t70)));
+t90 := (t69 + (t74 + (t74 + (t73 + t89))));
+t91 := (k.c[46] * t88);
+t92 := (k.c[46] * t86);
+t93 := (k.c[46] * t90);
+t94 := (k.c[46] * t82);
+t95 := (t32 * t48);
+t96 := ((-t41) * t48);
+t97 := (t67 * t96);
+t98 := (t56 * t48);
+t99 := ((t70 * t95) + (t71 * t98));
+t100 := (t97 + t99);
+t101 := ((k.c[38] * t95) + (0.5 * (2.0 * t100)));
+t102 := (t31 * t48);
+t103 := (t81 * t98);
+t104 := (thdd[1] * k.c[16]);
+t105 := (t103 - t104);
+t106 := ((t84 * t95) + (t85 * t98));
+t107 := (t87 * t96);
+t108 := (0.5 * (k.c[0] * (t3 * t71)));
+t109 := ((0.8660254037844386 * (k.c[0] * (t3 * t67))) + (k.c[0] * (t4 * t70)));
+t110 := (t97 + (t100 + (t100 + (t99 + (t109 - t108)))));
+t111 := (k.c[46] * t107);
+t112 := (k.c[46] * t106);
+t113 := (k.c[46] * t110);
+t114 := (t33 * t53);
+t115 := (t42 * t53);
+t116 := (t67 * t115);
+t117 := ((-t57) * t53);
+t118 := ((t70 * t114) + (t71 * t117));
+t119 := (t116 + t118);
+t120 := ((k.c[38] * t114) + (0.5 * (2.0 * t119)));
+t121 := (t81 * t117);
+t122 := (thdd[2] * k.c[16]);
+t123 := (t121 - t122);
+t124 := ((t84 * t114) + (t85 * t117));
+t125 := (t87 * t115);
+t126 := (thdd[2] * k.c[14]);
+t127 := (t125 - t126);
+t128 := ((0.8660254037844386 * (k.c[0] * (t0 * t67))) + (0.5 * (k.c[0] * (t0 * t71))));
+t129 := (k.c[0] * (t1 * t70));
+t130 := (t116 + (t119 + (t119 + (t118 + (t129 - t128)))));
+t131 := (k.c[46] * t124);
+t132 := (k.c[46] * t130);
+v_y1_1 := t75;
+v_y1_2 := t75;
 v_y1_3 := 0.0;
-v_y1_4 := (k.c[50] * t4);
+v_y1_4 := (k.c[47] * t7);
 v_y1_5 := thdd[0];
 v_y1_6 := thdd[0];
 v_y1_7 := thdd[0];
-v_y1_8 := ((thdd[0] * k.c[28]) - (t4 * k.c[51]));
-v_y1_9 := (k.c[42] * ((((((k.c[36] * (t42 + (t11 + (t42 + t42)))) + (k.c[16] * t84)) - (k.c[0] * t88)) + (k.c[14] * t90)) - (thdd[0] * k.c[28])) - (2.0 * (0.5 * t91))));
-v_y1_10 := (0.5 * (k.c[42] * ((((((((t92 * k.c[42]) - (t84 * k.c[54])) + (t88 * k.c[53])) - (t90 * k.c[58])) - (k.c[14] * (2.0 * (0.5 * t93)))) + (k.c[0] * (2.0 * (0.5 * t94)))) + (2.0 * (0.5 * t95))) - (k.c[16] * (2.0 * (0.5 * t96))))));
-v_y1_11 := (0.5 * ((((k.c[55] * t94) - (k.c[57] * t93)) - (k.c[53] * t96)) + (k.c[52] * t95)));
+v_y1_8 := ((thdd[0] * k.c[30]) - (t7 * k.c[48]));
+v_y1_9 := (k.c[46] * ((((((k.c[38] * (t40 + (t8 + (t40 + t40)))) + (k.c[16] * t82)) - (k.c[0] * t86)) + (k.c[14] * t88)) - (thdd[0] * k.c[30])) - (2.0 * (0.5 * t89))));
+v_y1_10 := (0.5 * (k.c[46] * ((((((((t90 * k.c[46]) - (t82 * k.c[51])) + (t86 * k.c[50])) - (t88 * k.c[55])) - (k.c[14] * (2.0 * (0.5 * t91)))) + (k.c[0] * (2.0 * (0.5 * t92)))) + (2.0 * (0.5 * t93))) - (k.c[16] * (2.0 * (0.5 * t94))))));
+v_y1_11 := (0.5 * ((((k.c[52] * t92) - (k.c[54] * t91)) - (k.c[50] * t94)) + (k.c[49] * t93)));
 v_y1_12 := thd[0];
 v_y1_13 := 0.0;
 v_y1_14 := 0.0;
 v_y1_15 := delta_sign(thd[0]);
 v_y1_16 := 0.0;
 v_y1_17 := 0.0;
-v_y2_1 := t104;
-v_y2_2 := t104;
+v_y2_1 := t101;
+v_y2_2 := t101;
 v_y2_3 := 0.0;
-v_y2_4 := (k.c[50] * t1);
+v_y2_4 := (k.c[47] * t4);
 v_y2_5 := thdd[1];
 v_y2_6 := thdd[1];
 v_y2_7 := thdd[1];
-v_y2_8 := ((thdd[1] * k.c[28]) - (t1 * k.c[51]));
-v_y2_9 := (k.c[42] * ((((((((k.c[36] * (t98 + ((k.c[0] * t1) + (t98 + t98)))) + (k.c[16] * t107)) - (k.c[0] * t108)) + (k.c[14] * t109)) - (thdd[1] * k.c[59])) - (thdd[1] * k.c[59])) + (2.0 * (0.5 * (t110 - t111)))) - (thdd[1] * k.c[60])));
-v_y2_10 := (0.5 * (k.c[42] * (((((((((k.c[42] * t112) - (k.c[54] * t107)) + (k.c[53] * t108)) - (k.c[58] * t109)) + (thdd[1] * k.c[61])) + (k.c[14] * ((thdd[1] * k.c[58]) - (2.0 * (0.5 * t113))))) + (k.c[0] * (2.0 * (0.5 * t114)))) + (2.0 * (0.5 * t115))) - (k.c[16] * (2.0 * (0.5 * (k.c[42] * t107)))))));
-v_y2_11 := (0.5 * ((((k.c[57] * ((thdd[1] * k.c[56]) - t113)) + (k.c[55] * t114)) + (k.c[53] * (k.c[42] * (t106 - t105)))) + (k.c[52] * t115)));
+v_y2_8 := ((thdd[1] * k.c[30]) - (t4 * k.c[48]));
+v_y2_9 := (k.c[46] * ((((((((k.c[38] * (((k.c[0] * t4) - (t102 + t102)) - t102)) + (k.c[16] * t105)) - (k.c[0] * t106)) + (k.c[14] * t107)) - (thdd[1] * k.c[56])) - (thdd[1] * k.c[56])) + (2.0 * (0.5 * (t108 - t109)))) - (thdd[1] * k.c[57])));
+v_y2_10 := (0.5 * (k.c[46] * (((((((((k.c[46] * t110) - (k.c[51] * t105)) + (k.c[50] * t106)) - (k.c[55] * t107)) + (thdd[1] * k.c[58])) + (k.c[14] * ((thdd[1] * k.c[55]) - (2.0 * (0.5 * t111))))) + (k.c[0] * (2.0 * (0.5 * t112)))) + (2.0 * (0.5 * t113))) - (k.c[16] * (2.0 * (0.5 * (k.c[46] * t105)))))));
+v_y2_11 := (0.5 * ((((k.c[54] * ((thdd[1] * k.c[53]) - t111)) + (k.c[52] * t112)) + (k.c[50] * (k.c[46] * (t104 - t103)))) + (k.c[49] * t113)));
 v_y2_12 := 0.0;
 v_y2_13 := thd[1];
 v_y2_14 := 0.0;
 v_y2_15 := 0.0;
 v_y2_16 := delta_sign(thd[1]);
 v_y2_17 := 0.0;
-v_y3_1 := t123;
-v_y3_2 := t123;
+v_y3_1 := t120;
+v_y3_2 := t120;
 v_y3_3 := 0.0;
-v_y3_4 := (k.c[50] * t6);
+v_y3_4 := (k.c[47] * t1);
 v_y3_5 := thdd[2];
 v_y3_6 := thdd[2];
 v_y3_7 := thdd[2];
-v_y3_8 := ((thdd[2] * k.c[28]) - (t6 * k.c[51]));
-v_y3_9 := (k.c[42] * (((((((k.c[36] * (t117 + ((k.c[0] * t6) + (t117 + t117)))) + (k.c[16] * t126)) - (k.c[0] * t127)) + (k.c[14] * t130)) - (thdd[2] * k.c[59])) + (2.0 * (0.5 * (t131 - t132)))) - (thdd[2] * k.c[60])));
-v_y3_10 := (0.5 * (k.c[42] * ((((((((k.c[42] * t133) - (k.c[54] * t126)) + (k.c[53] * t127)) - (k.c[58] * t130)) - (k.c[14] * (2.0 * (0.5 * (k.c[42] * t130))))) + (k.c[0] * (2.0 * (0.5 * t134)))) + (2.0 * (0.5 * t135))) - (k.c[16] * (2.0 * (0.5 * (k.c[42] * t126)))))));
-v_y3_11 := (0.5 * ((((k.c[57] * (k.c[42] * (t129 - t128))) + (k.c[55] * t134)) + (k.c[53] * (k.c[42] * (t125 - t124)))) + (k.c[52] * t135)));
+v_y3_8 := ((thdd[2] * k.c[30]) - (t1 * k.c[48]));
+v_y3_9 := (k.c[46] * (((((((k.c[38] * (t114 + ((k.c[0] * t1) + (t114 + t114)))) + (k.c[16] * t123)) - (k.c[0] * t124)) + (k.c[14] * t127)) - (thdd[2] * k.c[56])) + (2.0 * (0.5 * (t128 - t129)))) - (thdd[2] * k.c[57])));
+v_y3_10 := (0.5 * (k.c[46] * ((((((((k.c[46] * t130) - (k.c[51] * t123)) + (k.c[50] * t124)) - (k.c[55] * t127)) - (k.c[14] * (2.0 * (0.5 * (k.c[46] * t127))))) + (k.c[0] * (2.0 * (0.5 * t131)))) + (2.0 * (0.5 * t132))) - (k.c[16] * (2.0 * (0.5 * (k.c[46] * t123)))))));
+v_y3_11 := (0.5 * ((((k.c[54] * (k.c[46] * (t126 - t125))) + (k.c[52] * t131)) + (k.c[50] * (k.c[46] * (t122 - t121)))) + (k.c[49] * t132)));
 v_y3_12 := 0.0;
 v_y3_13 := 0.0;
 v_y3_14 := thd[2];
 v_y3_15 := 0.0;
 v_y3_16 := 0.0;
 v_y3_17 := delta_sign(thd[2]);
-v_gram_z := (t17 * t18);
-v_height := t27;
-v_det_phi_x := (-t30);
-IF NOT (ABS(v_gram_z) > k.c[65]) THEN
+v_gram_z := (t24 * t25);
+v_fk_disc := t26;
+v_det_phi_x := (-t27);
+IF NOT (ABS(v_gram_z) > k.c[62]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_height >= 0.0) THEN
+ELSIF NOT (v_fk_disc >= 0.0) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[64]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -2160,7 +2132,7 @@ ELSE
     t23 := (t15 * t20);
     t24 := (xdd[2] * 2.0);
     t25 := (t17 * t20);
-    t26 := ((0.5 * (((-(t0 * t21)) - (t22 * t23)) - (t24 * t25))) - (k.c[36] * t25));
+    t26 := ((0.5 * (((-(t0 * t21)) - (t22 * t23)) - (t24 * t25))) - (k.c[38] * t25));
     t27 := (k.c[0] * t11);
     t28 := (thd[2] * thd[2]);
     t29 := (t4 * t28);
@@ -2185,99 +2157,99 @@ ELSE
     t48 := ((k.c[0] * t10) - t21);
     t49 := (xdd[2] + (k.c[0] * (t39 - (thd[0] * (thd[0] * t10)))));
     t50 := (xdd[0] + (k.c[0] * (t45 + (thd[0] * (thd[0] * t11)))));
-    t51 := (xdd[2] * k.c[52]);
+    t51 := (xdd[2] * k.c[49]);
     t52 := (t31 - t32);
-    t53 := (t51 - (k.c[55] * t52));
+    t53 := (t51 - (k.c[52] * t52));
     t54 := (0.5 * t53);
     t55 := (t29 - t33);
-    t56 := (t51 - (k.c[55] * t55));
+    t56 := (t51 - (k.c[52] * t55));
     t57 := (0.5 * t56);
-    t58 := (xdd[0] * k.c[42]);
-    t59 := (t36 * k.c[54]);
+    t58 := (xdd[0] * k.c[46]);
+    t59 := (t36 * k.c[51]);
     t60 := (t58 - t59);
-    t61 := (t34 * k.c[54]);
+    t61 := (t34 * k.c[51]);
     t62 := (t58 - t61);
-    t63 := (t51 - (k.c[55] * t40));
+    t63 := (t51 - (k.c[52] * t40));
     t64 := (0.5 * t63);
-    t65 := (t36 * k.c[58]);
-    t66 := (xdd[1] * k.c[52]);
+    t65 := (t36 * k.c[55]);
+    t66 := (xdd[1] * k.c[49]);
     t67 := (t65 + t66);
-    t68 := (xdd[1] * k.c[42]);
-    t69 := (t34 * k.c[58]);
+    t68 := (xdd[1] * k.c[46]);
+    t69 := (t34 * k.c[55]);
     t70 := (t68 - t69);
-    t71 := (t46 * k.c[53]);
+    t71 := (t46 * k.c[50]);
     t72 := (xdd[2] + (k.c[0] * (t33 - (thd[2] * (thd[2] * t4)))));
-    t73 := (k.c[42] * t25);
+    t73 := (k.c[46] * t25);
     t74 := (2.0 * (0.5 * t73));
     t75 := (xdd[1] - (t34 * k.c[14]));
-    t76 := (k.c[42] * t23);
+    t76 := (k.c[46] * t23);
     t77 := (2.0 * (0.5 * t76));
     t78 := (xdd[0] - (k.c[16] * t34));
-    t79 := (k.c[42] * t21);
+    t79 := (k.c[46] * t21);
     t80 := (2.0 * (0.5 * t79));
     t81 := (xdd[2] + (k.c[0] * (t32 - (thd[1] * (thd[1] * t1)))));
     t82 := (xdd[1] + (k.c[14] * t36));
     t83 := (xdd[0] - (k.c[16] * t36));
-    t84 := (k.c[42] * t42);
-    t85 := (k.c[42] * t48);
-    t86 := (xdd[0] * k.c[52]);
-    t87 := (t86 + (k.c[55] * t46));
-    t88 := (xdd[1] * k.c[52]);
-    t89 := (t86 - (k.c[53] * t36));
-    t90 := (t88 + (k.c[57] * t36));
-    t91 := (t86 - (k.c[53] * t34));
-    t92 := (t88 - (t34 * k.c[57]));
-    t93 := (k.c[62] + (x[0] * k.c[16]));
+    t84 := (k.c[46] * t42);
+    t85 := (k.c[46] * t48);
+    t86 := (xdd[0] * k.c[49]);
+    t87 := (t86 + (k.c[52] * t46));
+    t88 := (xdd[1] * k.c[49]);
+    t89 := (t86 - (k.c[50] * t36));
+    t90 := (t88 + (k.c[54] * t36));
+    t91 := (t86 - (k.c[50] * t34));
+    t92 := (t88 - (t34 * k.c[54]));
+    t93 := (k.c[59] + (x[0] * k.c[16]));
     t94 := (x[1] * k.c[14]);
     t95 := (t19 * ((t1 * (t93 - t94)) - (k.c[0] * (x[2] * t2))));
     t96 := (((x[1] * t13) - (t12 * t8)) * t95);
     t97 := (((t16 * t8) - (x[1] * t6)) * t95);
     t98 := (((t12 * t6) - (t16 * t13)) * t95);
-    t99 := ((k.c[36] * t96) + (0.5 * (((t0 * t97) + (t22 * t98)) + (t24 * t96))));
+    t99 := ((k.c[38] * t96) + (0.5 * (((t0 * t97) + (t22 * t98)) + (t24 * t96))));
     t100 := (k.c[0] * t2);
     t101 := (k.c[0] * t52);
     t102 := (t100 + t96);
     t103 := ((t1 * k.c[14]) + t98);
     t104 := (t97 - (t1 * k.c[16]));
     t105 := (k.c[0] * t55);
-    t106 := (t71 + (xdd[0] * k.c[52]));
-    t107 := (k.c[42] * t96);
+    t106 := (t71 + (xdd[0] * k.c[49]));
+    t107 := (k.c[46] * t96);
     t108 := (2.0 * (0.5 * t107));
-    t109 := (k.c[42] * t98);
+    t109 := (k.c[46] * t98);
     t110 := (2.0 * (0.5 * t109));
-    t111 := (k.c[42] * t97);
+    t111 := (k.c[46] * t97);
     t112 := (2.0 * (0.5 * t111));
-    t113 := (k.c[42] * t102);
-    t114 := (k.c[42] * t103);
-    t115 := (k.c[42] * t104);
+    t113 := (k.c[46] * t102);
+    t114 := (k.c[46] * t103);
+    t115 := (k.c[46] * t104);
     t116 := (t19 * ((t4 * (t94 + t93)) - (k.c[0] * (x[2] * t5))));
     t117 := (((t12 * t3) - (x[1] * t14)) * t116);
     t118 := (((x[1] * t7) - (t16 * t3)) * t116);
     t119 := (((t16 * t14) - (t12 * t7)) * t116);
-    t120 := ((k.c[36] * t117) + (0.5 * (((t0 * t118) + (t22 * t119)) + (t24 * t117))));
+    t120 := ((k.c[38] * t117) + (0.5 * (((t0 * t118) + (t22 * t119)) + (t24 * t117))));
     t121 := (k.c[0] * t5);
     t122 := (t121 + t117);
     t123 := (t119 - (t4 * k.c[14]));
     t124 := (t118 - (t4 * k.c[16]));
-    t125 := (k.c[42] * t122);
-    t126 := (k.c[42] * t123);
-    t127 := (k.c[42] * t124);
-    t128 := (k.c[42] * t117);
+    t125 := (k.c[46] * t122);
+    t126 := (k.c[46] * t123);
+    t127 := (k.c[46] * t124);
+    t128 := (k.c[46] * t117);
     t129 := (2.0 * (0.5 * t128));
-    t130 := (k.c[42] * t119);
+    t130 := (k.c[46] * t119);
     t131 := (2.0 * (0.5 * t130));
-    t132 := (k.c[42] * t118);
+    t132 := (k.c[46] * t118);
     t133 := (2.0 * (0.5 * t132));
     v_y1_1 := t26;
     v_y1_2 := t26;
     v_y1_3 := 0.0;
-    v_y1_4 := (k.c[50] * t11);
+    v_y1_4 := (k.c[47] * t11);
     v_y1_5 := thdd[0];
     v_y1_6 := thdd[0];
     v_y1_7 := thdd[0];
-    v_y1_8 := ((thdd[0] * k.c[28]) - (t11 * k.c[51]));
-    v_y1_9 := (k.c[42] * ((((((((k.c[36] * ((t27 - (t25 + t25)) - t25)) - ((k.c[0] * (((t29 + t31) - t32) - t33)) * t25)) - ((t35 + t37) * t21)) + (t41 * t42)) + ((t43 - t44) * t23)) - (t47 * t48)) - (t49 * (t11 * k.c[0]))) - (t50 * (t10 * k.c[0]))));
-    v_y1_10 := (0.5 * (k.c[42] * ((((((((((((((((-t54) - t57) * t25) + (((-t60) - t62) * t21)) + (t64 * t42)) + (((-t67) - t70) * t23)) + ((t58 + t71) * t48)) - (t72 * t74)) - (t75 * t77)) - (t78 * t80)) - (t81 * t74)) - (t82 * t77)) - (t83 * t80)) + (t49 * (2.0 * (0.5 * t84)))) - (xdd[1] * t77)) + (t50 * (2.0 * (0.5 * t85))))));
+    v_y1_8 := ((thdd[0] * k.c[30]) - (t11 * k.c[48]));
+    v_y1_9 := (k.c[46] * ((((((((k.c[38] * ((t27 - (t25 + t25)) - t25)) - ((k.c[0] * (((t29 + t31) - t32) - t33)) * t25)) - ((t35 + t37) * t21)) + (t41 * t42)) + ((t43 - t44) * t23)) - (t47 * t48)) - (t49 * (t11 * k.c[0]))) - (t50 * (t10 * k.c[0]))));
+    v_y1_10 := (0.5 * (k.c[46] * ((((((((((((((((-t54) - t57) * t25) + (((-t60) - t62) * t21)) + (t64 * t42)) + (((-t67) - t70) * t23)) + ((t58 + t71) * t48)) - (t72 * t74)) - (t75 * t77)) - (t78 * t80)) - (t81 * t74)) - (t82 * t77)) - (t83 * t80)) + (t49 * (2.0 * (0.5 * t84)))) - (xdd[1] * t77)) + (t50 * (2.0 * (0.5 * t85))))));
     v_y1_11 := (0.5 * (((((((((t87 * t85) - (t88 * t76)) + (t63 * t84)) - (t89 * t79)) - (t90 * t76)) - (t53 * t73)) - (t91 * t79)) - (t92 * t76)) - (t56 * t73)));
     v_y1_12 := thd[0];
     v_y1_13 := 0.0;
@@ -2288,13 +2260,13 @@ ELSE
     v_y2_1 := t99;
     v_y2_2 := t99;
     v_y2_3 := 0.0;
-    v_y2_4 := (k.c[50] * t2);
+    v_y2_4 := (k.c[47] * t2);
     v_y2_5 := thdd[1];
     v_y2_6 := thdd[1];
     v_y2_7 := thdd[1];
-    v_y2_8 := ((thdd[1] * k.c[28]) - (t2 * k.c[51]));
-    v_y2_9 := (k.c[42] * ((t83 * (t1 * k.c[16])) + (((((((((k.c[36] * (t96 + (t100 + (t96 + t96)))) + (t101 * t102)) - (t43 * t103)) + (t37 * t104)) + ((t105 + t41) * t96)) + (t44 * t98)) + ((t35 - t47) * t97)) - (t81 * (t2 * k.c[0]))) - (t82 * (t1 * k.c[14])))));
-    v_y2_10 := (0.5 * (k.c[42] * (((((((((((((((t54 * t102) + ((t68 + t65) * t103)) + (t60 * t104)) + ((t64 + t57) * t96)) + ((t66 - t69) * t98)) + ((t106 - t61) * t97)) + (t72 * t108)) + (t75 * t110)) + (t78 * t112)) + (t81 * (2.0 * (0.5 * t113)))) + (t82 * (2.0 * (0.5 * t114)))) + (t83 * (2.0 * (0.5 * t115)))) + (t49 * t108)) + (xdd[1] * t110)) + (t50 * t112))));
+    v_y2_8 := ((thdd[1] * k.c[30]) - (t2 * k.c[48]));
+    v_y2_9 := (k.c[46] * ((t83 * (t1 * k.c[16])) + (((((((((k.c[38] * (t96 + (t100 + (t96 + t96)))) + (t101 * t102)) - (t43 * t103)) + (t37 * t104)) + ((t105 + t41) * t96)) + (t44 * t98)) + ((t35 - t47) * t97)) - (t81 * (t2 * k.c[0]))) - (t82 * (t1 * k.c[14])))));
+    v_y2_10 := (0.5 * (k.c[46] * (((((((((((((((t54 * t102) + ((t68 + t65) * t103)) + (t60 * t104)) + ((t64 + t57) * t96)) + ((t66 - t69) * t98)) + ((t106 - t61) * t97)) + (t72 * t108)) + (t75 * t110)) + (t78 * t112)) + (t81 * (2.0 * (0.5 * t113)))) + (t82 * (2.0 * (0.5 * t114)))) + (t83 * (2.0 * (0.5 * t115)))) + (t49 * t108)) + (xdd[1] * t110)) + (t50 * t112))));
     v_y2_11 := (0.5 * (((((((((t87 * t111) + (t88 * t109)) + (t63 * t107)) + (t89 * t115)) + (t90 * t114)) + (t53 * t113)) + (t91 * t111)) + (t92 * t109)) + (t56 * t107)));
     v_y2_12 := 0.0;
     v_y2_13 := thd[1];
@@ -2305,13 +2277,13 @@ ELSE
     v_y3_1 := t120;
     v_y3_2 := t120;
     v_y3_3 := 0.0;
-    v_y3_4 := (k.c[50] * t5);
+    v_y3_4 := (k.c[47] * t5);
     v_y3_5 := thdd[2];
     v_y3_6 := thdd[2];
     v_y3_7 := thdd[2];
-    v_y3_8 := ((thdd[2] * k.c[28]) - (t5 * k.c[51]));
-    v_y3_9 := (k.c[42] * ((t78 * (t4 * k.c[16])) + ((t75 * (t4 * k.c[14])) + ((((((((k.c[36] * (t117 + (t121 + (t117 + t117)))) + (t105 * t122)) + (t44 * t123)) + (t35 * t124)) + ((t101 + t41) * t117)) - (t43 * t119)) + ((t37 - t47) * t118)) - (t72 * (t5 * k.c[0]))))));
-    v_y3_10 := (0.5 * (k.c[42] * (((((((((((((((t57 * t122) + (t70 * t123)) + (t62 * t124)) + ((t64 + t54) * t117)) + (t67 * t119)) + ((t106 - t59) * t118)) + (t72 * (2.0 * (0.5 * t125)))) + (t75 * (2.0 * (0.5 * t126)))) + (t78 * (2.0 * (0.5 * t127)))) + (t81 * t129)) + (t82 * t131)) + (t83 * t133)) + (t49 * t129)) + (xdd[1] * t131)) + (t50 * t133))));
+    v_y3_8 := ((thdd[2] * k.c[30]) - (t5 * k.c[48]));
+    v_y3_9 := (k.c[46] * ((t78 * (t4 * k.c[16])) + ((t75 * (t4 * k.c[14])) + ((((((((k.c[38] * (t117 + (t121 + (t117 + t117)))) + (t105 * t122)) + (t44 * t123)) + (t35 * t124)) + ((t101 + t41) * t117)) - (t43 * t119)) + ((t37 - t47) * t118)) - (t72 * (t5 * k.c[0]))))));
+    v_y3_10 := (0.5 * (k.c[46] * (((((((((((((((t57 * t122) + (t70 * t123)) + (t62 * t124)) + ((t64 + t54) * t117)) + (t67 * t119)) + ((t106 - t59) * t118)) + (t72 * (2.0 * (0.5 * t125)))) + (t75 * (2.0 * (0.5 * t126)))) + (t78 * (2.0 * (0.5 * t127)))) + (t81 * t129)) + (t82 * t131)) + (t83 * t133)) + (t49 * t129)) + (xdd[1] * t131)) + (t50 * t133))));
     v_y3_11 := (0.5 * (((((((((t87 * t132) + (t88 * t130)) + (t63 * t128)) + (t89 * t132)) + (t90 * t130)) + (t53 * t128)) + (t91 * t127)) + (t92 * t126)) + (t56 * t125)));
     v_y3_12 := 0.0;
     v_y3_13 := 0.0;
@@ -2323,25 +2295,25 @@ ELSE
     v_f2 := ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k.c[24]);
     v_f3 := ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k.c[24]);
     v_det_phi_x := t18;
-    IF NOT (ABS(v_f1) <= k.c[63]) THEN
+    IF NOT (ABS(v_f1) <= k.c[60]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_f2) <= k.c[63]) THEN
+    ELSIF NOT (ABS(v_f2) <= k.c[60]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_f3) <= k.c[63]) THEN
+    ELSIF NOT (ABS(v_f3) <= k.c[60]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_det_phi_x) > k.c[64]) THEN
+    ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_ESINGULAR;
         ELSE
@@ -2534,18 +2506,18 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(tau[0], 22.345181149006113, 5.172954053580014E-11);
-        bad := bad + delta_selftest_far(tau[1], (-51.72954053580014), 5.172954053580014E-11);
-        bad := bad + delta_selftest_far(tau[2], 8.799756119488125, 5.172954053580014E-11);
-        bad := bad + delta_selftest_far(x_out[0], 0.08956569320726904, 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[1], 0.2269189062449792, 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[2], (-0.6193119623376113), 1.0E-12);
-        bad := bad + delta_selftest_far(xd_out[0], 0.7191174570545643, 2.4992707128145763E-12);
+        bad := bad + delta_selftest_far(tau[0], 22.34518114900613, 5.1729540535800146E-11);
+        bad := bad + delta_selftest_far(tau[1], (-51.72954053580015), 5.1729540535800146E-11);
+        bad := bad + delta_selftest_far(tau[2], 8.79975611948813, 5.1729540535800146E-11);
+        bad := bad + delta_selftest_far(x_out[0], 0.08956569320726915, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], 0.22691890624497912, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.6193119623376115), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], 0.7191174570545645, 2.4992707128145763E-12);
         bad := bad + delta_selftest_far(xd_out[1], (-2.4992707128145764), 2.4992707128145763E-12);
-        bad := bad + delta_selftest_far(xd_out[2], (-1.4347323829323628), 2.4992707128145763E-12);
-        bad := bad + delta_selftest_far(xdd_out[0], (-59.149318244981764), 5.914931824498176E-11);
-        bad := bad + delta_selftest_far(xdd_out[1], 53.580910811138985, 5.914931824498176E-11);
-        bad := bad + delta_selftest_far(xdd_out[2], 25.580246026213167, 5.914931824498176E-11);
+        bad := bad + delta_selftest_far(xd_out[2], (-1.4347323829323626), 2.4992707128145763E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-59.14931824498178), 5.914931824498178E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 53.580910811139, 5.914931824498178E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], 25.580246026213143, 5.914931824498178E-11);
     END_IF
     (* tau_joint_ext: a consistent state. *)
     th[0] := 0.2874712706705445;
@@ -2564,18 +2536,18 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(tau[0], 29.084362403347782, 3.120095036543362E-11);
-        bad := bad + delta_selftest_far(tau[1], 31.20095036543362, 3.120095036543362E-11);
-        bad := bad + delta_selftest_far(tau[2], 3.9574572312675658, 3.120095036543362E-11);
-        bad := bad + delta_selftest_far(x_out[0], 0.23682929285588294, 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[1], (-0.11988382146826321), 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[2], (-0.955568469070099), 1.0E-12);
-        bad := bad + delta_selftest_far(xd_out[0], (-2.1235384326338687), 2.8758338748279623E-12);
-        bad := bad + delta_selftest_far(xd_out[1], 0.5384762635843002, 2.8758338748279623E-12);
+        bad := bad + delta_selftest_far(tau[0], 29.084362403347775, 3.120095036543356E-11);
+        bad := bad + delta_selftest_far(tau[1], 31.200950365433563, 3.120095036543356E-11);
+        bad := bad + delta_selftest_far(tau[2], 3.957457231267621, 3.120095036543356E-11);
+        bad := bad + delta_selftest_far(x_out[0], 0.23682929285588272, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], (-0.11988382146826305), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.9555684690700987), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.1235384326338678), 2.8758338748279623E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 0.5384762635842977, 2.8758338748279623E-12);
         bad := bad + delta_selftest_far(xd_out[2], 2.875833874827962, 2.8758338748279623E-12);
-        bad := bad + delta_selftest_far(xdd_out[0], 6.178341496660653, 5.582426908141907E-11);
-        bad := bad + delta_selftest_far(xdd_out[1], (-37.652253244954395), 5.582426908141907E-11);
-        bad := bad + delta_selftest_far(xdd_out[2], (-55.82426908141907), 5.582426908141907E-11);
+        bad := bad + delta_selftest_far(xdd_out[0], 6.178341496660643, 5.582426908141906E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-37.65225324495431), 5.582426908141906E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-55.82426908141906), 5.582426908141906E-11);
     END_IF
     (* tau_cartesian: a consistent state. *)
     x[0] := (-0.0624603815571039);
@@ -2669,18 +2641,18 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(thdd[0], 15.440984055502575, 4.553406311422423E-11);
-        bad := bad + delta_selftest_far(thdd[1], 32.675852793421065, 4.553406311422423E-11);
-        bad := bad + delta_selftest_far(thdd[2], 45.53406311422423, 4.553406311422423E-11);
+        bad := bad + delta_selftest_far(thdd[0], 15.440984055502618, 4.553406311422429E-11);
+        bad := bad + delta_selftest_far(thdd[1], 32.67585279342095, 4.553406311422429E-11);
+        bad := bad + delta_selftest_far(thdd[2], 45.53406311422429, 4.553406311422429E-11);
         bad := bad + delta_selftest_far(x_out[0], (-0.18205654938123872), 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[1], (-0.1476874709591779), 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[2], (-0.6644576914006813), 1.0E-12);
-        bad := bad + delta_selftest_far(xd_out[0], (-2.476007386485054), 2.770925520033415E-12);
-        bad := bad + delta_selftest_far(xd_out[1], 2.184873117709296, 2.770925520033415E-12);
-        bad := bad + delta_selftest_far(xd_out[2], (-2.770925520033415), 2.770925520033415E-12);
-        bad := bad + delta_selftest_far(xdd_out[0], (-15.71631165975528), 3.5105104172720003E-11);
-        bad := bad + delta_selftest_far(xdd_out[1], 35.105104172720004, 3.5105104172720003E-11);
-        bad := bad + delta_selftest_far(xdd_out[2], (-22.277875827781646), 3.5105104172720003E-11);
+        bad := bad + delta_selftest_far(x_out[1], (-0.14768747095917778), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.664457691400681), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.476007386485051), 2.7709255200334134E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 2.1848731177092944, 2.7709255200334134E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.7709255200334133), 2.7709255200334134E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-15.716311659755299), 3.5105104172720016E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 35.10510417272002, 3.5105104172720016E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-22.277875827781664), 3.5105104172720016E-11);
     END_IF
     (* forward_joint_ext: a consistent state. *)
     th[0] := (-0.2321713899297204);
@@ -2699,18 +2671,18 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(thdd[0], (-142.12955578822726), 1.4212955578822727E-10);
-        bad := bad + delta_selftest_far(thdd[1], 28.993434018370493, 1.4212955578822727E-10);
-        bad := bad + delta_selftest_far(thdd[2], (-94.35862168164194), 1.4212955578822727E-10);
-        bad := bad + delta_selftest_far(x_out[0], (-0.06866619566467658), 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[1], 0.0016279311448252807, 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[2], (-0.5988457341255892), 1.0E-12);
-        bad := bad + delta_selftest_far(xd_out[0], (-0.9923301222942442), 2.876332697614379E-12);
-        bad := bad + delta_selftest_far(xd_out[1], (-0.6901044460401906), 2.876332697614379E-12);
-        bad := bad + delta_selftest_far(xd_out[2], (-2.876332697614379), 2.876332697614379E-12);
+        bad := bad + delta_selftest_far(thdd[0], (-142.12955578822724), 1.4212955578822724E-10);
+        bad := bad + delta_selftest_far(thdd[1], 28.993434018370287, 1.4212955578822724E-10);
+        bad := bad + delta_selftest_far(thdd[2], (-94.35862168164189), 1.4212955578822724E-10);
+        bad := bad + delta_selftest_far(x_out[0], (-0.06866619566467669), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], 0.0016279311448252046, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.5988457341255894), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-0.9923301222942447), 2.87633269761438E-12);
+        bad := bad + delta_selftest_far(xd_out[1], (-0.6901044460401908), 2.87633269761438E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.87633269761438), 2.87633269761438E-12);
         bad := bad + delta_selftest_far(xdd_out[0], 24.693319649769737, 4.22510900588365E-11);
         bad := bad + delta_selftest_far(xdd_out[1], (-42.2510900588365), 4.22510900588365E-11);
-        bad := bad + delta_selftest_far(xdd_out[2], (-32.689224406293896), 4.22510900588365E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-32.68922440629389), 4.22510900588365E-11);
     END_IF
     (* mass_joint: a consistent state. *)
     th[0] := 0.5382911458148445;
@@ -2720,13 +2692,13 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(mass[0], 0.4315755656616129, 1.0E-12);
+        bad := bad + delta_selftest_far(mass[0], 0.431575565661613, 1.0E-12);
         bad := bad + delta_selftest_far(mass[1], (-0.1739676886159027), 1.0E-12);
-        bad := bad + delta_selftest_far(mass[2], (-0.08271470798734454), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[2], (-0.08271470798734451), 1.0E-12);
         bad := bad + delta_selftest_far(mass[3], (-0.1739676886159027), 1.0E-12);
-        bad := bad + delta_selftest_far(mass[4], 0.4912689115021092, 1.0E-12);
+        bad := bad + delta_selftest_far(mass[4], 0.4912689115021093, 1.0E-12);
         bad := bad + delta_selftest_far(mass[5], (-0.16742804380190532), 1.0E-12);
-        bad := bad + delta_selftest_far(mass[6], (-0.08271470798734454), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[6], (-0.08271470798734451), 1.0E-12);
         bad := bad + delta_selftest_far(mass[7], (-0.16742804380190532), 1.0E-12);
         bad := bad + delta_selftest_far(mass[8], 0.4288754530482542, 1.0E-12);
     END_IF
@@ -2758,51 +2730,51 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(Y[0], 11.421005256294581, 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[1], 11.421005256294581, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[0], 11.421005256294569, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[1], 11.421005256294569, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[2], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[3], (-5.811482717485478), 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[4], 53.87576773948086, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[5], 53.87576773948086, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[6], 53.87576773948086, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[7], 5.3969738193074415, 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[8], (-2.7643125844466847), 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[9], 38.708547253800404, 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[10], 38.708547253800404, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[8], (-2.764312584446695), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[9], 38.708547253800376, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[10], 38.70854725380036, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[11], 6.303542179073163, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[12], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[13], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[14], 1.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[15], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[16], 0.0, 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[17], (-3.428585067476243), 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[18], (-3.428585067476243), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[17], (-3.428585067476235), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[18], (-3.428585067476235), 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[19], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[20], (-9.23301686851603), 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[21], 12.845650581723135, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[22], 12.845650581723135, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[23], 12.845650581723135, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[24], (-1.6559617126386952), 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[25], (-19.642469471890532), 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[26], 11.17090004310055, 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[27], 11.17090004310055, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[25], (-19.64246947189053), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[26], 11.170900043100579, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[27], 11.170900043100577, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[28], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[29], 5.415788977759571, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[30], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[31], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[32], 1.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[33], 0.0, 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[34], (-12.529996864737791), 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[35], (-12.529996864737791), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[34], (-12.529996864737784), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[35], (-12.529996864737784), 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[36], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[37], (-7.4180892960480715), 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[38], (-14.324315878009129), 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[39], (-14.324315878009129), 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[40], (-14.324315878009129), 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[41], (-4.79614040636306), 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[42], (-8.288320314959451), 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[43], (-31.27699000541582), 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[44], (-31.276990005415815), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[42], (-8.288320314959439), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[43], (-31.2769900054158), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[44], (-31.276990005415804), 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[45], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[46], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[47], 8.21177409411899, 5.3875767739480854E-11);

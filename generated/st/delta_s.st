@@ -5,12 +5,12 @@
 (* The coefficients delta_s_prepare computes from the parameters. *)
 TYPE delta_s_coeffs :
 STRUCT
-    c : ARRAY[0..46] OF LREAL;
+    c : ARRAY[0..44] OF LREAL;
 END_STRUCT
 END_TYPE
 
 (* Validates the parameters and computes the coefficients, once per robot.
-   Returns DELTA_OK, or DELTA_EINVAL for invalid parameters. Prepare: 66 operations. *)
+   Returns DELTA_OK, or DELTA_EINVAL for invalid parameters. Prepare: 59 operations. *)
 FUNCTION delta_s_prepare : INT
 VAR_IN_OUT
     p : delta_params;
@@ -18,7 +18,7 @@ VAR_IN_OUT
 END_VAR
 VAR
     q0, q1, q2, q3, q4, q5, q6, q7 : LREAL;
-    q8, q9, q10, q11, q12 : LREAL;
+    q8, q9 : LREAL;
 END_VAR
 IF NOT delta_params_valid(p) THEN
     delta_s_prepare := DELTA_EINVAL;
@@ -27,15 +27,12 @@ ELSE
     q1 := (p.l1 * (0.5 * (p.m1 + p.m2)));
     q2 := (p.r_e - p.r_f);
     q3 := (p.r_f - p.r_e);
-    q4 := (q3 * 0.8660254037844386);
-    q5 := (p.l1 * 0.5);
-    q6 := (p.m0 + p.m_p);
-    q7 := (q6 + (p.m2 * 1.5));
-    q8 := (p.l2 * p.l2);
-    q9 := (p.l2 * q8);
-    q10 := ((p.l1 + p.r_f) - p.r_e);
-    q11 := (p.l1 * p.l1);
-    q12 := (q2 * 1.5);
+    q4 := (p.m0 + p.m_p);
+    q5 := (q4 + (p.m2 * 1.5));
+    q6 := (p.l2 * p.l2);
+    q7 := (p.l2 * q6);
+    q8 := ((p.l1 + p.r_f) - p.r_e);
+    q9 := (p.l1 * p.l1);
     k.c[0] := p.l1;
     k.c[1] := p.fv1;
     k.c[2] := p.fv2;
@@ -47,42 +44,40 @@ ELSE
     k.c[8] := (p.g * q1);
     k.c[9] := q2;
     k.c[10] := (p.l1 * q2);
-    k.c[11] := q4;
+    k.c[11] := (q3 * 0.8660254037844386);
     k.c[12] := (q2 * 0.8660254037844386);
     k.c[13] := (p.l1 * 0.8660254037844386);
     k.c[14] := (0.5 * q3);
-    k.c[15] := q5;
-    k.c[16] := q7;
-    k.c[17] := (p.g * q7);
-    k.c[18] := q8;
-    k.c[19] := q9;
+    k.c[15] := (p.l1 * 0.5);
+    k.c[16] := q5;
+    k.c[17] := (p.g * q5);
+    k.c[18] := q6;
+    k.c[19] := q7;
     k.c[20] := q3;
-    k.c[21] := (((((((q10 * q10) * q10) * q10) * q10) * q10) * q10) * q10);
-    k.c[22] := q11;
-    k.c[23] := (1.0 / (p.l1 + p.l1));
-    k.c[24] := (q2 * 1.7320508075688772);
-    k.c[25] := ((q11 + (q2 * q2)) - q8);
-    k.c[26] := (p.l2 * q9);
-    k.c[27] := (p.l1 * p.l2);
-    k.c[28] := ((p.I2 + (p.I1 + (p.l1 * (p.l1 * (p.m2 + (p.m1 + q6)))))) + (p.kr * (p.kr * p.I3)));
-    k.c[29] := p.g;
-    k.c[30] := (0.5 * q7);
-    k.c[31] := q0;
-    k.c[32] := q1;
-    k.c[33] := q12;
-    k.c[34] := ((-p.l1) * (3.0 * q2));
-    k.c[35] := (p.l1 * q5);
-    k.c[36] := (-q11);
-    k.c[37] := (q11 + ((q12 * q12) - (q4 * q4)));
-    k.c[38] := (q11 * 0.3333333333333333);
-    k.c[39] := (0.5 * (p.l1 * p.g));
-    k.c[40] := (p.l1 * q3);
-    k.c[41] := 1.4901161193847656E-8 * k.c[18];
-    k.c[42] := 2.220446049250313E-13 * k.c[19];
-    k.c[43] := 2.220446049250313E-13 * k.c[21];
-    k.c[44] := (-2.220446049250313E-13) * k.c[26];
-    k.c[45] := 2.220446049250313E-13 * k.c[27];
-    k.c[46] := 2.220446049250313E-13 * k.c[28];
+    k.c[21] := (q2 * 1.5);
+    k.c[22] := (((((((q8 * q8) * q8) * q8) * q8) * q8) * q8) * q8);
+    k.c[23] := (-p.l1);
+    k.c[24] := q9;
+    k.c[25] := (1.0 / (p.l1 * 2.0));
+    k.c[26] := (q2 * 1.7320508075688772);
+    k.c[27] := ((q9 + (q2 * q2)) - q6);
+    k.c[28] := (p.l2 * q7);
+    k.c[29] := (p.l1 * p.l2);
+    k.c[30] := ((p.I2 + (p.I1 + (p.l1 * (p.l1 * (p.m2 + (p.m1 + q4)))))) + (p.kr * (p.kr * p.I3)));
+    k.c[31] := p.g;
+    k.c[32] := q0;
+    k.c[33] := (0.5 * q5);
+    k.c[34] := q1;
+    k.c[35] := (q9 * 0.3333333333333333);
+    k.c[36] := (0.5 * (p.l1 * p.g));
+    k.c[37] := (0.5 * q9);
+    k.c[38] := (p.l1 * q3);
+    k.c[39] := 1.4901161193847656E-8 * k.c[18];
+    k.c[40] := 2.220446049250313E-13 * k.c[19];
+    k.c[41] := 2.220446049250313E-13 * k.c[22];
+    k.c[42] := (-2.220446049250313E-13) * k.c[28];
+    k.c[43] := 2.220446049250313E-13 * k.c[29];
+    k.c[44] := 2.220446049250313E-13 * k.c[30];
     delta_s_prepare := DELTA_OK;
 END_IF
 END_FUNCTION
@@ -146,25 +141,25 @@ ELSE
     v_f2 := ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - k.c[18]);
     v_f3 := ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k.c[18]);
     v_det_phi_x := t17;
-    IF NOT (ABS(v_f1) <= k.c[41]) THEN
+    IF NOT (ABS(v_f1) <= k.c[39]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_f2) <= k.c[41]) THEN
+    ELSIF NOT (ABS(v_f2) <= k.c[39]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_f3) <= k.c[41]) THEN
+    ELSIF NOT (ABS(v_f3) <= k.c[39]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_det_phi_x) > k.c[42]) THEN
+    ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_ESINGULAR;
         ELSE
@@ -241,25 +236,25 @@ ELSE
     v_f2 := ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - k.c[18]);
     v_f3 := ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k.c[18]);
     v_det_phi_x := t17;
-    IF NOT (ABS(v_f1) <= k.c[41]) THEN
+    IF NOT (ABS(v_f1) <= k.c[39]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_f2) <= k.c[41]) THEN
+    ELSIF NOT (ABS(v_f2) <= k.c[39]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_f3) <= k.c[41]) THEN
+    ELSIF NOT (ABS(v_f3) <= k.c[39]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_det_phi_x) > k.c[42]) THEN
+    ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
             status := DELTA_ESINGULAR;
         ELSE
@@ -277,7 +272,7 @@ delta_s_tau_mixed_ext := status;
 END_FUNCTION
 
 (* M_s (simplified): tau_joint Torques for a joint-space state (no external force).
-   Operations per evaluation: 293 (input checks 2 more). *)
+   Operations per evaluation: 267 (input checks 2 more). *)
 FUNCTION delta_s_tau_joint : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -302,8 +297,7 @@ VAR
     t48, t49, t50, t51, t52, t53, t54, t55 : LREAL;
     t56, t57, t58, t59, t60, t61, t62, t63 : LREAL;
     t64, t65, t66, t67, t68, t69, t70, t71 : LREAL;
-    t72, t73, t74, v_tau1, v_tau2, v_tau3, v_gram_z, v_height : LREAL;
-    v_det_phi_x : LREAL;
+    v_tau1, v_tau2, v_tau3, v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -311,98 +305,95 @@ END_VAR
 status := DELTA_OK;
 t0 := SIN(th[0]);
 t1 := COS(th[0]);
-t2 := SIN(th[1]);
-t3 := COS(th[1]);
-t4 := (k.c[20] + (k.c[0] * t3));
-t5 := (0.8660254037844386 * t4);
-t6 := (k.c[0] * t0);
-t7 := SIN(th[2]);
-t8 := COS(th[2]);
-t9 := (t6 - (k.c[0] * t7));
-t10 := (k.c[20] + (k.c[0] * t8));
-t11 := (0.8660254037844386 * t10);
-t12 := (t6 - (k.c[0] * t2));
-t13 := ((t5 * t9) + (t11 * t12));
-t14 := (k.c[20] + (k.c[0] * t1));
-t15 := ((-(0.5 * t10)) - t14);
-t16 := ((-(0.5 * t4)) - t14);
-t17 := ((t12 * t15) - (t16 * t9));
-t18 := ((-(t11 * t16)) - (t5 * t15));
-t19 := (t18 * t18);
-t20 := (((t13 * t13) + (t17 * t17)) + t19);
-t21 := (1.0 / t20);
-t22 := (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-t23 := (((t16 * t16) + (t5 * t5)) + (t12 * t12));
-t24 := (((t16 * t15) - (t5 * t11)) + (t12 * t9));
-t25 := ((0.5 * t22) * (t23 - t24));
-t26 := ((0.5 * t23) * (t22 - t24));
-t27 := ((t16 * t25) + (t15 * t26));
-t28 := ((t5 * t25) - (t11 * t26));
-t29 := ((t12 * t25) + (t9 * t26));
-t30 := ((k.c[18] * (t20 * t20)) - (((t27 * t27) + (t28 * t28)) + (t29 * t29)));
-t31 := (SQRT((t20 * t30)) * delta_sign(t18));
-t32 := (t21 * t31);
-t33 := (t21 * (t27 - (t13 * t32)));
-t34 := (t21 * (t29 - (t18 * t32)));
-t35 := (k.c[0] * ((t0 * t33) + (t1 * t34)));
-t36 := (t31 * (1.0 / t30));
-t37 := (t21 * (t28 - (t17 * t32)));
-t38 := (t37 - t5);
-t39 := (t34 - t9);
-t40 := (t34 - t12);
-t41 := (t11 + t37);
-t42 := ((t38 * t39) - (t40 * t41));
-t43 := (t33 - t15);
-t44 := (t33 - t16);
-t45 := ((t40 * t43) - (t44 * t39));
-t46 := (thd[0] * t35);
-t47 := ((t33 * t39) - (t34 * t43));
-t48 := ((0.8660254037844386 * t38) - (0.5 * t44));
-t49 := (k.c[0] * ((t2 * t48) + (t3 * t40)));
-t50 := (thd[1] * t49);
-t51 := ((t34 * t44) - (t33 * t40));
-t52 := ((-(0.5 * t43)) - (0.8660254037844386 * t41));
-t53 := (k.c[0] * ((t7 * t52) + (t8 * t39)));
-t54 := (thd[2] * t53);
-t55 := (t36 * (((t45 * t46) + (t47 * t50)) + (t51 * t54)));
-t56 := ((t34 * t41) - (t37 * t39));
-t57 := ((t37 * t40) - (t34 * t38));
-t58 := (t36 * (((t42 * t46) + (t56 * t50)) + (t57 * t54)));
-t59 := ((t44 * t41) - (t38 * t43));
-t60 := ((t37 * t43) - (t33 * t41));
-t61 := ((t33 * t38) - (t37 * t44));
-t62 := (t36 * (((t59 * t46) + (t60 * t50)) + (t61 * t54)));
-t63 := (((t55 * t55) + (t58 * t58)) + (t62 * t62));
-t64 := ((t63 + ((thd[0] * k.c[0]) * ((2.0 * ((t1 * t62) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) - (t0 * t34)))))) + (thdd[0] * t35));
-t65 := (0.8660254037844386 * t55);
-t66 := (0.5 * t58);
-t67 := ((t63 + ((thd[1] * k.c[0]) * ((2.0 * ((t3 * t62) + (t2 * (t65 - t66)))) + (thd[1] * ((k.c[0] + (t3 * t48)) - (t2 * t40)))))) + (thdd[1] * t49));
-t68 := ((t63 + ((thd[2] * k.c[0]) * ((2.0 * ((t8 * t62) + (t7 * ((-t66) - t65)))) + (thd[2] * ((k.c[0] + (t8 * t52)) - (t7 * t39)))))) + (thdd[2] * t53));
-t69 := (t36 * (((t42 * t64) + (t56 * t67)) + (t57 * t68)));
-t70 := (k.c[16] * t69);
-t71 := (t36 * (((t45 * t64) + (t47 * t67)) + (t51 * t68)));
-t72 := (k.c[16] * t71);
-t73 := (t36 * (((t59 * t64) + (t60 * t67)) + (t61 * t68)));
-t74 := (k.c[17] + (k.c[16] * t73));
-v_tau1 := ((((thdd[0] * k.c[7]) - (t1 * k.c[8])) + (t35 * (t36 * (((t42 * t70) + (t45 * t72)) + (t59 * t74))))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
-v_tau2 := ((((thdd[1] * k.c[7]) - (t3 * k.c[8])) + (t49 * (t36 * (((t56 * t70) + (t47 * t72)) + (t60 * t74))))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
-v_tau3 := ((((thdd[2] * k.c[7]) - (t8 * k.c[8])) + (t53 * (t36 * (((t57 * t70) + (t51 * t72)) + (t61 * t74))))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
-v_gram_z := (t19 * t20);
-v_height := t30;
-v_det_phi_x := (-t32);
-IF NOT (ABS(v_gram_z) > k.c[43]) THEN
+t2 := SIN(th[2]);
+t3 := COS(th[2]);
+t4 := (k.c[11] + (t3 * k.c[13]));
+t5 := SIN(th[1]);
+t6 := COS(th[1]);
+t7 := (t6 * k.c[15]);
+t8 := (k.c[0] * t1);
+t9 := (k.c[21] - t8);
+t10 := (k.c[11] + (t6 * k.c[13]));
+t11 := (t9 - (t3 * k.c[15]));
+t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+t13 := (0.5 / t12);
+t14 := (t9 - t7);
+t15 := (k.c[0] * (t0 - t5));
+t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+t17 := (k.c[0] * (t0 - t2));
+t18 := (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+t19 := (t13 * (-((t4 * t16) + (t10 * t18))));
+t20 := ((t10 * t17) + (t4 * t15));
+t21 := ((t15 * t11) - (t14 * t17));
+t22 := (t13 * ((t14 * t18) - (t11 * t16)));
+t23 := ((t20 * t19) + (t21 * t22));
+t24 := (t12 * t12);
+t25 := (((t20 * t20) + (t21 * t21)) + t24);
+t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[18])));
+t27 := (delta_sign(t12) * SQRT(t26));
+t28 := ((t23 + t27) * (1.0 / t25));
+t29 := (t20 * t28);
+t30 := (t19 - t29);
+t31 := (t12 * t28);
+t32 := ((t0 * t30) - (t1 * t31));
+t33 := (t27 * (1.0 / t26));
+t34 := (k.c[0] * t33);
+t35 := (t32 * t34);
+t36 := (t22 - (t21 * t28));
+t37 := ((t17 * t36) - (t4 * t31));
+t38 := ((t10 * t31) + (t15 * t36));
+t39 := ((t20 - t37) + t38);
+t40 := ((t11 * t31) + (t17 * t30));
+t41 := ((t15 * t30) + (t14 * t31));
+t42 := ((t21 + t40) - t41);
+t43 := (thd[0] * t35);
+t44 := ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+t45 := (t31 + t15);
+t46 := ((t5 * t44) - (t6 * t45));
+t47 := (t46 * t34);
+t48 := (thd[1] * t47);
+t49 := (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+t50 := (t31 + t17);
+t51 := ((t2 * t49) - (t3 * t50));
+t52 := (t51 * t34);
+t53 := (thd[2] * t52);
+t54 := (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+t55 := (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+t56 := ((t4 * (t29 - t19)) - (t11 * t36));
+t57 := ((t14 * t36) - (t10 * t30));
+t58 := ((t12 - t56) - t57);
+t59 := (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+t60 := (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k.c[0] + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
+t62 := (0.8660254037844386 * t54);
+t63 := (0.5 * t55);
+t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+t66 := (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
+t67 := (k.c[16] * t66);
+t68 := (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
+t69 := (k.c[16] * t68);
+t70 := (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
+t71 := (k.c[17] + (k.c[16] * t70));
+v_tau1 := ((((thdd[0] * k.c[7]) - (t1 * k.c[8])) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
+v_tau2 := ((((thdd[1] * k.c[7]) - (t6 * k.c[8])) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
+v_tau3 := ((((thdd[2] * k.c[7]) - (t3 * k.c[8])) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
+v_gram_z := (t24 * t25);
+v_fk_disc := t26;
+v_det_phi_x := (-t27);
+IF NOT (ABS(v_gram_z) > k.c[41]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_height >= 0.0) THEN
+ELSIF NOT (v_fk_disc >= 0.0) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[42]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -415,22 +406,22 @@ ELSE
     tau[1] := v_tau2;
     tau[2] := v_tau3;
     IF with_state THEN
-        x_out[0] := (t14 + t33);
-        x_out[1] := t37;
-        x_out[2] := (t34 - t6);
-        xd_out[0] := t58;
-        xd_out[1] := t55;
-        xd_out[2] := t62;
-        xdd_out[0] := t69;
-        xdd_out[1] := t71;
-        xdd_out[2] := t73;
+        x_out[0] := ((k.c[20] + t8) + t30);
+        x_out[1] := t36;
+        x_out[2] := ((k.c[23] * t0) - t31);
+        xd_out[0] := t55;
+        xd_out[1] := t54;
+        xd_out[2] := t59;
+        xdd_out[0] := t66;
+        xdd_out[1] := t68;
+        xdd_out[2] := t70;
     END_IF
 END_IF
 delta_s_tau_joint := status;
 END_FUNCTION
 
 (* M_s (simplified): tau_joint_ext Torques for a joint-space state with an external force h_ext on the platform.
-   Operations per evaluation: 296 (input checks 2 more). *)
+   Operations per evaluation: 270 (input checks 2 more). *)
 FUNCTION delta_s_tau_joint_ext : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -456,8 +447,7 @@ VAR
     t48, t49, t50, t51, t52, t53, t54, t55 : LREAL;
     t56, t57, t58, t59, t60, t61, t62, t63 : LREAL;
     t64, t65, t66, t67, t68, t69, t70, t71 : LREAL;
-    t72, t73, t74, v_tau1, v_tau2, v_tau3, v_gram_z, v_height : LREAL;
-    v_det_phi_x : LREAL;
+    v_tau1, v_tau2, v_tau3, v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -465,98 +455,95 @@ END_VAR
 status := DELTA_OK;
 t0 := SIN(th[0]);
 t1 := COS(th[0]);
-t2 := SIN(th[1]);
-t3 := COS(th[1]);
-t4 := (k.c[20] + (k.c[0] * t3));
-t5 := (0.8660254037844386 * t4);
-t6 := (k.c[0] * t0);
-t7 := SIN(th[2]);
-t8 := COS(th[2]);
-t9 := (t6 - (k.c[0] * t7));
-t10 := (k.c[20] + (k.c[0] * t8));
-t11 := (0.8660254037844386 * t10);
-t12 := (t6 - (k.c[0] * t2));
-t13 := ((t5 * t9) + (t11 * t12));
-t14 := (k.c[20] + (k.c[0] * t1));
-t15 := ((-(0.5 * t10)) - t14);
-t16 := ((-(0.5 * t4)) - t14);
-t17 := ((t12 * t15) - (t16 * t9));
-t18 := ((-(t11 * t16)) - (t5 * t15));
-t19 := (t18 * t18);
-t20 := (((t13 * t13) + (t17 * t17)) + t19);
-t21 := (1.0 / t20);
-t22 := (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-t23 := (((t16 * t16) + (t5 * t5)) + (t12 * t12));
-t24 := (((t16 * t15) - (t5 * t11)) + (t12 * t9));
-t25 := ((0.5 * t22) * (t23 - t24));
-t26 := ((0.5 * t23) * (t22 - t24));
-t27 := ((t16 * t25) + (t15 * t26));
-t28 := ((t5 * t25) - (t11 * t26));
-t29 := ((t12 * t25) + (t9 * t26));
-t30 := ((k.c[18] * (t20 * t20)) - (((t27 * t27) + (t28 * t28)) + (t29 * t29)));
-t31 := (SQRT((t20 * t30)) * delta_sign(t18));
-t32 := (t21 * t31);
-t33 := (t21 * (t27 - (t13 * t32)));
-t34 := (t21 * (t29 - (t18 * t32)));
-t35 := (k.c[0] * ((t0 * t33) + (t1 * t34)));
-t36 := (t31 * (1.0 / t30));
-t37 := (t21 * (t28 - (t17 * t32)));
-t38 := (t37 - t5);
-t39 := (t34 - t9);
-t40 := (t34 - t12);
-t41 := (t11 + t37);
-t42 := ((t38 * t39) - (t40 * t41));
-t43 := (t33 - t15);
-t44 := (t33 - t16);
-t45 := ((t40 * t43) - (t44 * t39));
-t46 := (thd[0] * t35);
-t47 := ((t33 * t39) - (t34 * t43));
-t48 := ((0.8660254037844386 * t38) - (0.5 * t44));
-t49 := (k.c[0] * ((t2 * t48) + (t3 * t40)));
-t50 := (thd[1] * t49);
-t51 := ((t34 * t44) - (t33 * t40));
-t52 := ((-(0.5 * t43)) - (0.8660254037844386 * t41));
-t53 := (k.c[0] * ((t7 * t52) + (t8 * t39)));
-t54 := (thd[2] * t53);
-t55 := (t36 * (((t45 * t46) + (t47 * t50)) + (t51 * t54)));
-t56 := ((t34 * t41) - (t37 * t39));
-t57 := ((t37 * t40) - (t34 * t38));
-t58 := (t36 * (((t42 * t46) + (t56 * t50)) + (t57 * t54)));
-t59 := ((t44 * t41) - (t38 * t43));
-t60 := ((t37 * t43) - (t33 * t41));
-t61 := ((t33 * t38) - (t37 * t44));
-t62 := (t36 * (((t59 * t46) + (t60 * t50)) + (t61 * t54)));
-t63 := (((t55 * t55) + (t58 * t58)) + (t62 * t62));
-t64 := ((t63 + ((thd[0] * k.c[0]) * ((2.0 * ((t1 * t62) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) - (t0 * t34)))))) + (thdd[0] * t35));
-t65 := (0.8660254037844386 * t55);
-t66 := (0.5 * t58);
-t67 := ((t63 + ((thd[1] * k.c[0]) * ((2.0 * ((t3 * t62) + (t2 * (t65 - t66)))) + (thd[1] * ((k.c[0] + (t3 * t48)) - (t2 * t40)))))) + (thdd[1] * t49));
-t68 := ((t63 + ((thd[2] * k.c[0]) * ((2.0 * ((t8 * t62) + (t7 * ((-t66) - t65)))) + (thd[2] * ((k.c[0] + (t8 * t52)) - (t7 * t39)))))) + (thdd[2] * t53));
-t69 := (t36 * (((t42 * t64) + (t56 * t67)) + (t57 * t68)));
-t70 := ((k.c[16] * t69) - h_ext[0]);
-t71 := (t36 * (((t45 * t64) + (t47 * t67)) + (t51 * t68)));
-t72 := ((k.c[16] * t71) - h_ext[1]);
-t73 := (t36 * (((t59 * t64) + (t60 * t67)) + (t61 * t68)));
-t74 := ((k.c[17] + (k.c[16] * t73)) - h_ext[2]);
-v_tau1 := ((((thdd[0] * k.c[7]) - (t1 * k.c[8])) + (t35 * (t36 * (((t42 * t70) + (t45 * t72)) + (t59 * t74))))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
-v_tau2 := ((((thdd[1] * k.c[7]) - (t3 * k.c[8])) + (t49 * (t36 * (((t56 * t70) + (t47 * t72)) + (t60 * t74))))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
-v_tau3 := ((((thdd[2] * k.c[7]) - (t8 * k.c[8])) + (t53 * (t36 * (((t57 * t70) + (t51 * t72)) + (t61 * t74))))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
-v_gram_z := (t19 * t20);
-v_height := t30;
-v_det_phi_x := (-t32);
-IF NOT (ABS(v_gram_z) > k.c[43]) THEN
+t2 := SIN(th[2]);
+t3 := COS(th[2]);
+t4 := (k.c[11] + (t3 * k.c[13]));
+t5 := SIN(th[1]);
+t6 := COS(th[1]);
+t7 := (t6 * k.c[15]);
+t8 := (k.c[0] * t1);
+t9 := (k.c[21] - t8);
+t10 := (k.c[11] + (t6 * k.c[13]));
+t11 := (t9 - (t3 * k.c[15]));
+t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+t13 := (0.5 / t12);
+t14 := (t9 - t7);
+t15 := (k.c[0] * (t0 - t5));
+t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+t17 := (k.c[0] * (t0 - t2));
+t18 := (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+t19 := (t13 * (-((t4 * t16) + (t10 * t18))));
+t20 := ((t10 * t17) + (t4 * t15));
+t21 := ((t15 * t11) - (t14 * t17));
+t22 := (t13 * ((t14 * t18) - (t11 * t16)));
+t23 := ((t20 * t19) + (t21 * t22));
+t24 := (t12 * t12);
+t25 := (((t20 * t20) + (t21 * t21)) + t24);
+t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[18])));
+t27 := (delta_sign(t12) * SQRT(t26));
+t28 := ((t23 + t27) * (1.0 / t25));
+t29 := (t20 * t28);
+t30 := (t19 - t29);
+t31 := (t12 * t28);
+t32 := ((t0 * t30) - (t1 * t31));
+t33 := (t27 * (1.0 / t26));
+t34 := (k.c[0] * t33);
+t35 := (t32 * t34);
+t36 := (t22 - (t21 * t28));
+t37 := ((t17 * t36) - (t4 * t31));
+t38 := ((t10 * t31) + (t15 * t36));
+t39 := ((t20 - t37) + t38);
+t40 := ((t11 * t31) + (t17 * t30));
+t41 := ((t15 * t30) + (t14 * t31));
+t42 := ((t21 + t40) - t41);
+t43 := (thd[0] * t35);
+t44 := ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+t45 := (t31 + t15);
+t46 := ((t5 * t44) - (t6 * t45));
+t47 := (t46 * t34);
+t48 := (thd[1] * t47);
+t49 := (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+t50 := (t31 + t17);
+t51 := ((t2 * t49) - (t3 * t50));
+t52 := (t51 * t34);
+t53 := (thd[2] * t52);
+t54 := (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+t55 := (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+t56 := ((t4 * (t29 - t19)) - (t11 * t36));
+t57 := ((t14 * t36) - (t10 * t30));
+t58 := ((t12 - t56) - t57);
+t59 := (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+t60 := (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k.c[0] + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
+t62 := (0.8660254037844386 * t54);
+t63 := (0.5 * t55);
+t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+t66 := (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
+t67 := ((k.c[16] * t66) - h_ext[0]);
+t68 := (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
+t69 := ((k.c[16] * t68) - h_ext[1]);
+t70 := (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
+t71 := ((k.c[17] + (k.c[16] * t70)) - h_ext[2]);
+v_tau1 := ((((thdd[0] * k.c[7]) - (t1 * k.c[8])) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
+v_tau2 := ((((thdd[1] * k.c[7]) - (t6 * k.c[8])) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
+v_tau3 := ((((thdd[2] * k.c[7]) - (t3 * k.c[8])) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
+v_gram_z := (t24 * t25);
+v_fk_disc := t26;
+v_det_phi_x := (-t27);
+IF NOT (ABS(v_gram_z) > k.c[41]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_height >= 0.0) THEN
+ELSIF NOT (v_fk_disc >= 0.0) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[42]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -569,15 +556,15 @@ ELSE
     tau[1] := v_tau2;
     tau[2] := v_tau3;
     IF with_state THEN
-        x_out[0] := (t14 + t33);
-        x_out[1] := t37;
-        x_out[2] := (t34 - t6);
-        xd_out[0] := t58;
-        xd_out[1] := t55;
-        xd_out[2] := t62;
-        xdd_out[0] := t69;
-        xdd_out[1] := t71;
-        xdd_out[2] := t73;
+        x_out[0] := ((k.c[20] + t8) + t30);
+        x_out[1] := t36;
+        x_out[2] := ((k.c[23] * t0) - t31);
+        xd_out[0] := t55;
+        xd_out[1] := t54;
+        xd_out[2] := t59;
+        xdd_out[0] := t66;
+        xdd_out[1] := t68;
+        xdd_out[2] := t70;
     END_IF
 END_IF
 delta_s_tau_joint_ext := status;
@@ -620,7 +607,7 @@ t1 := (x[0] - k.c[20]);
 t2 := (t1 * t1);
 t3 := (t0 + t2);
 t4 := (1.0 / t3);
-t5 := ((((t0 + ((x[1] * x[1]) + t2)) + k.c[22]) - k.c[18]) * k.c[23]);
+t5 := ((((t0 + ((x[1] * x[1]) + t2)) + k.c[24]) - k.c[18]) * k.c[25]);
 t6 := SQRT(t0);
 t7 := (t3 - (t5 * t5));
 t8 := SQRT(t7);
@@ -640,8 +627,8 @@ t21 := ((t19 - t20) - k.c[20]);
 t22 := (t0 + (t21 * t21));
 t23 := (1.0 / t22);
 t24 := (x[0] * (x[0] - k.c[9]));
-t25 := (t0 + k.c[25]);
-t26 := ((t24 + ((x[1] * (x[1] + k.c[24])) + t25)) * k.c[23]);
+t25 := (t0 + k.c[27]);
+t26 := ((t24 + ((x[1] * (x[1] + k.c[26])) + t25)) * k.c[25]);
 t27 := (t22 - (t26 * t26));
 t28 := SQRT(t27);
 t29 := (t23 * ((t21 * t26) + (t6 * t28)));
@@ -649,7 +636,7 @@ t30 := (x[1] + (k.c[12] - (k.c[13] * t29)));
 t31 := ((k.c[9] - t20) - t19);
 t32 := (t0 + (t31 * t31));
 t33 := (1.0 / t32);
-t34 := ((t24 + (t25 + (x[1] * (x[1] - k.c[24])))) * k.c[23]);
+t34 := ((t24 + (t25 + (x[1] * (x[1] - k.c[26])))) * k.c[25]);
 t35 := (t32 - (t34 * t34));
 t36 := SQRT(t35);
 t37 := (t11 * t36);
@@ -688,43 +675,43 @@ v_pivot1 := t15;
 v_pivot2 := t55;
 v_pivot3 := t60;
 v_det_phi_x := t50;
-IF NOT (v_disc1 >= k.c[44]) THEN
+IF NOT (v_disc1 >= k.c[42]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_disc2 >= k.c[44]) THEN
+ELSIF NOT (v_disc2 >= k.c[42]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_disc3 >= k.c[44]) THEN
+ELSIF NOT (v_disc3 >= k.c[42]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_pivot1) > k.c[45]) THEN
+ELSIF NOT (ABS(v_pivot1) > k.c[43]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_pivot2) > k.c[45]) THEN
+ELSIF NOT (ABS(v_pivot2) > k.c[43]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_pivot3) > k.c[45]) THEN
+ELSIF NOT (ABS(v_pivot3) > k.c[43]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[42]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -789,7 +776,7 @@ t1 := (x[0] - k.c[20]);
 t2 := (t1 * t1);
 t3 := (t0 + t2);
 t4 := (1.0 / t3);
-t5 := ((((t0 + ((x[1] * x[1]) + t2)) + k.c[22]) - k.c[18]) * k.c[23]);
+t5 := ((((t0 + ((x[1] * x[1]) + t2)) + k.c[24]) - k.c[18]) * k.c[25]);
 t6 := SQRT(t0);
 t7 := (t3 - (t5 * t5));
 t8 := SQRT(t7);
@@ -809,8 +796,8 @@ t21 := ((t19 - t20) - k.c[20]);
 t22 := (t0 + (t21 * t21));
 t23 := (1.0 / t22);
 t24 := (x[0] * (x[0] - k.c[9]));
-t25 := (t0 + k.c[25]);
-t26 := ((t24 + ((x[1] * (x[1] + k.c[24])) + t25)) * k.c[23]);
+t25 := (t0 + k.c[27]);
+t26 := ((t24 + ((x[1] * (x[1] + k.c[26])) + t25)) * k.c[25]);
 t27 := (t22 - (t26 * t26));
 t28 := SQRT(t27);
 t29 := (t23 * ((t21 * t26) + (t6 * t28)));
@@ -818,7 +805,7 @@ t30 := (x[1] + (k.c[12] - (k.c[13] * t29)));
 t31 := ((k.c[9] - t20) - t19);
 t32 := (t0 + (t31 * t31));
 t33 := (1.0 / t32);
-t34 := ((t24 + (t25 + (x[1] * (x[1] - k.c[24])))) * k.c[23]);
+t34 := ((t24 + (t25 + (x[1] * (x[1] - k.c[26])))) * k.c[25]);
 t35 := (t32 - (t34 * t34));
 t36 := SQRT(t35);
 t37 := (t11 * t36);
@@ -857,43 +844,43 @@ v_pivot1 := t15;
 v_pivot2 := t55;
 v_pivot3 := t60;
 v_det_phi_x := t50;
-IF NOT (v_disc1 >= k.c[44]) THEN
+IF NOT (v_disc1 >= k.c[42]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_disc2 >= k.c[44]) THEN
+ELSIF NOT (v_disc2 >= k.c[42]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_disc3 >= k.c[44]) THEN
+ELSIF NOT (v_disc3 >= k.c[42]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_pivot1) > k.c[45]) THEN
+ELSIF NOT (ABS(v_pivot1) > k.c[43]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_pivot2) > k.c[45]) THEN
+ELSIF NOT (ABS(v_pivot2) > k.c[43]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_pivot3) > k.c[45]) THEN
+ELSIF NOT (ABS(v_pivot3) > k.c[43]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[42]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
     IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -921,7 +908,7 @@ delta_s_tau_cartesian_ext := status;
 END_FUNCTION
 
 (* M_s (simplified): forward_joint Joint accelerations for joint angles, rates and motor torques (no external force).
-   Operations per evaluation: 382 (input checks 2 more). *)
+   Operations per evaluation: 361 (input checks 2 more). *)
 FUNCTION delta_s_forward_joint : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -949,8 +936,8 @@ VAR
     t72, t73, t74, t75, t76, t77, t78, t79 : LREAL;
     t80, t81, t82, t83, t84, t85, t86, t87 : LREAL;
     t88, t89, t90, t91, t92, t93, t94, t95 : LREAL;
-    t96, t97, t98, t99, v_acc1, v_acc2, v_acc3, v_gram_z : LREAL;
-    v_height, v_det_phi_x, v_pd1, v_pd2, v_pd3 : LREAL;
+    t96, t97, t98, v_acc1, v_acc2, v_acc3, v_gram_z, v_fk_disc : LREAL;
+    v_det_phi_x, v_pd1, v_pd2, v_pd3 : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -958,141 +945,140 @@ END_VAR
 status := DELTA_OK;
 t0 := SIN(th[0]);
 t1 := COS(th[0]);
-t2 := SIN(th[1]);
-t3 := COS(th[1]);
-t4 := (k.c[20] + (k.c[0] * t3));
-t5 := (0.8660254037844386 * t4);
-t6 := (k.c[0] * t0);
-t7 := SIN(th[2]);
-t8 := COS(th[2]);
-t9 := (t6 - (k.c[0] * t7));
-t10 := (k.c[20] + (k.c[0] * t8));
-t11 := (0.8660254037844386 * t10);
-t12 := (t6 - (k.c[0] * t2));
-t13 := ((t5 * t9) + (t11 * t12));
-t14 := (k.c[20] + (k.c[0] * t1));
-t15 := ((-(0.5 * t10)) - t14);
-t16 := ((-(0.5 * t4)) - t14);
-t17 := ((t12 * t15) - (t16 * t9));
-t18 := ((-(t11 * t16)) - (t5 * t15));
-t19 := (t18 * t18);
-t20 := (((t13 * t13) + (t17 * t17)) + t19);
-t21 := (1.0 / t20);
-t22 := (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-t23 := (((t16 * t16) + (t5 * t5)) + (t12 * t12));
-t24 := (((t16 * t15) - (t5 * t11)) + (t12 * t9));
-t25 := ((0.5 * t22) * (t23 - t24));
-t26 := ((0.5 * t23) * (t22 - t24));
-t27 := ((t16 * t25) + (t15 * t26));
-t28 := ((t5 * t25) - (t11 * t26));
-t29 := ((t12 * t25) + (t9 * t26));
-t30 := ((k.c[18] * (t20 * t20)) - (((t27 * t27) + (t28 * t28)) + (t29 * t29)));
-t31 := (SQRT((t20 * t30)) * delta_sign(t18));
-t32 := (t21 * t31);
-t33 := (t21 * (t27 - (t13 * t32)));
-t34 := (t21 * (t29 - (t18 * t32)));
-t35 := (k.c[0] * ((t0 * t33) + (t1 * t34)));
-t36 := (t31 * (1.0 / t30));
-t37 := (t21 * (t28 - (t17 * t32)));
-t38 := (t37 - t5);
-t39 := (t34 - t9);
-t40 := (t34 - t12);
-t41 := (t11 + t37);
-t42 := ((t38 * t39) - (t40 * t41));
-t43 := (t33 - t15);
-t44 := (t33 - t16);
-t45 := ((t40 * t43) - (t44 * t39));
-t46 := (thd[0] * t35);
-t47 := ((t33 * t39) - (t34 * t43));
-t48 := ((0.8660254037844386 * t38) - (0.5 * t44));
-t49 := (k.c[0] * ((t2 * t48) + (t3 * t40)));
-t50 := (thd[1] * t49);
-t51 := ((t34 * t44) - (t33 * t40));
-t52 := ((-(0.5 * t43)) - (0.8660254037844386 * t41));
-t53 := (k.c[0] * ((t7 * t52) + (t8 * t39)));
-t54 := (thd[2] * t53);
-t55 := (t36 * (((t45 * t46) + (t47 * t50)) + (t51 * t54)));
-t56 := ((t34 * t41) - (t37 * t39));
-t57 := ((t37 * t40) - (t34 * t38));
-t58 := (t36 * (((t42 * t46) + (t56 * t50)) + (t57 * t54)));
-t59 := ((t44 * t41) - (t38 * t43));
-t60 := ((t37 * t43) - (t33 * t41));
-t61 := ((t33 * t38) - (t37 * t44));
-t62 := (t36 * (((t59 * t46) + (t60 * t50)) + (t61 * t54)));
-t63 := (((t55 * t55) + (t58 * t58)) + (t62 * t62));
-t64 := (t63 + ((thd[0] * k.c[0]) * ((2.0 * ((t1 * t62) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) - (t0 * t34))))));
-t65 := (0.8660254037844386 * t55);
-t66 := (0.5 * t58);
-t67 := (t63 + ((thd[1] * k.c[0]) * ((2.0 * ((t3 * t62) + (t2 * (t65 - t66)))) + (thd[1] * ((k.c[0] + (t3 * t48)) - (t2 * t40))))));
-t68 := (t63 + ((thd[2] * k.c[0]) * ((2.0 * ((t8 * t62) + (t7 * ((-t66) - t65)))) + (thd[2] * ((k.c[0] + (t8 * t52)) - (t7 * t39))))));
-t69 := (k.c[16] * (t36 * (((t42 * t64) + (t56 * t67)) + (t57 * t68))));
-t70 := (k.c[16] * (t36 * (((t45 * t64) + (t47 * t67)) + (t51 * t68))));
-t71 := (k.c[17] + (k.c[16] * (t36 * (((t59 * t64) + (t60 * t67)) + (t61 * t68)))));
-t72 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((t35 * (t36 * (((t42 * t69) + (t45 * t70)) + (t59 * t71)))) - (t1 * k.c[8]))));
-t73 := (t36 * t35);
-t74 := (t36 * (k.c[16] * (t59 * t73)));
-t75 := (t36 * (k.c[16] * (t45 * t73)));
-t76 := (t36 * (k.c[16] * (t42 * t73)));
-t77 := (k.c[7] + (t35 * (((t59 * t74) + (t45 * t75)) + (t42 * t76))));
-t78 := (1.0 / t77);
-t79 := (t49 * (((t60 * t74) + (t47 * t75)) + (t56 * t76)));
-t80 := (t79 * t78);
-t81 := (t36 * t49);
-t82 := (t36 * (k.c[16] * (t60 * t81)));
-t83 := (t36 * (k.c[16] * (t47 * t81)));
-t84 := (t36 * (k.c[16] * (t56 * t81)));
-t85 := ((k.c[7] + (t49 * (((t60 * t82) + (t47 * t83)) + (t56 * t84)))) - (t79 * t80));
-t86 := (1.0 / t85);
-t87 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((t49 * (t36 * (((t56 * t69) + (t47 * t70)) + (t60 * t71)))) - (t3 * k.c[8])))) - (t72 * t80));
-t88 := (t53 * (((t61 * t74) + (t51 * t75)) + (t57 * t76)));
-t89 := (t88 * t78);
-t90 := ((t53 * (((t61 * t82) + (t51 * t83)) + (t57 * t84))) - (t79 * t89));
-t91 := (t86 * t90);
-t92 := (t36 * t53);
-t93 := (((k.c[7] + (t53 * (((t61 * (t36 * (k.c[16] * (t61 * t92)))) + (t51 * (t36 * (k.c[16] * (t51 * t92))))) + (t57 * (t36 * (k.c[16] * (t57 * t92))))))) - (t88 * t89)) - (t90 * t91));
-t94 := ((1.0 / t93) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((t53 * (t36 * (((t57 * t69) + (t51 * t70)) + (t61 * t71)))) - (t8 * k.c[8])))) - (t72 * t89)) - (t91 * t87)));
-t95 := ((t86 * t87) - (t91 * t94));
-t96 := (((t72 * t78) - (t80 * t95)) - (t89 * t94));
-v_acc1 := t96;
-v_acc2 := t95;
-v_acc3 := t94;
-v_gram_z := (t19 * t20);
-v_height := t30;
-v_det_phi_x := (-t32);
-v_pd1 := t77;
-v_pd2 := t85;
-v_pd3 := t93;
-IF NOT (ABS(v_gram_z) > k.c[43]) THEN
+t2 := SIN(th[2]);
+t3 := COS(th[2]);
+t4 := (k.c[11] + (t3 * k.c[13]));
+t5 := SIN(th[1]);
+t6 := COS(th[1]);
+t7 := (t6 * k.c[15]);
+t8 := (k.c[0] * t1);
+t9 := (k.c[21] - t8);
+t10 := (k.c[11] + (t6 * k.c[13]));
+t11 := (t9 - (t3 * k.c[15]));
+t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+t13 := (0.5 / t12);
+t14 := (t9 - t7);
+t15 := (k.c[0] * (t0 - t5));
+t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+t17 := (k.c[0] * (t0 - t2));
+t18 := (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+t19 := (t13 * (-((t4 * t16) + (t10 * t18))));
+t20 := ((t10 * t17) + (t4 * t15));
+t21 := ((t15 * t11) - (t14 * t17));
+t22 := (t13 * ((t14 * t18) - (t11 * t16)));
+t23 := ((t20 * t19) + (t21 * t22));
+t24 := (t12 * t12);
+t25 := (((t20 * t20) + (t21 * t21)) + t24);
+t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[18])));
+t27 := (delta_sign(t12) * SQRT(t26));
+t28 := ((t23 + t27) * (1.0 / t25));
+t29 := (t20 * t28);
+t30 := (t19 - t29);
+t31 := (t12 * t28);
+t32 := ((t0 * t30) - (t1 * t31));
+t33 := (t27 * (1.0 / t26));
+t34 := (k.c[0] * t33);
+t35 := (t32 * t34);
+t36 := (t22 - (t21 * t28));
+t37 := ((t17 * t36) - (t4 * t31));
+t38 := ((t10 * t31) + (t15 * t36));
+t39 := ((t20 - t37) + t38);
+t40 := ((t11 * t31) + (t17 * t30));
+t41 := ((t15 * t30) + (t14 * t31));
+t42 := ((t21 + t40) - t41);
+t43 := (thd[0] * t35);
+t44 := ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+t45 := (t31 + t15);
+t46 := ((t5 * t44) - (t6 * t45));
+t47 := (t46 * t34);
+t48 := (thd[1] * t47);
+t49 := (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+t50 := (t31 + t17);
+t51 := ((t2 * t49) - (t3 * t50));
+t52 := (t51 * t34);
+t53 := (thd[2] * t52);
+t54 := (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+t55 := (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+t56 := ((t4 * (t29 - t19)) - (t11 * t36));
+t57 := ((t14 * t36) - (t10 * t30));
+t58 := ((t12 - t56) - t57);
+t59 := (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+t60 := (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+t61 := (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k.c[0] + (t1 * t30)) + (t0 * t31)))));
+t62 := (t60 + (k.c[0] * t61));
+t63 := (0.8660254037844386 * t54);
+t64 := (0.5 * t55);
+t65 := (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45)))));
+t66 := (t60 + (k.c[0] * t65));
+t67 := (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50)))));
+t68 := (t60 + (k.c[0] * t67));
+t69 := (k.c[16] * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68))));
+t70 := (k.c[16] * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68))));
+t71 := (k.c[17] + (k.c[16] * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68)))));
+t72 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * k.c[8]))));
+t73 := (t33 * (k.c[16] * (t58 * t35)));
+t74 := (t33 * (k.c[16] * (t42 * t35)));
+t75 := (t33 * (k.c[16] * (t39 * t35)));
+t76 := (k.c[7] + (t32 * (k.c[0] * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
+t77 := (1.0 / t76);
+t78 := (t46 * (k.c[0] * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
+t79 := (t78 * t77);
+t80 := (t33 * (k.c[16] * (t56 * t47)));
+t81 := (-t40);
+t82 := (t33 * (k.c[16] * (t81 * t47)));
+t83 := (t33 * (k.c[16] * (t37 * t47)));
+t84 := ((k.c[7] + (t46 * (k.c[0] * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
+t85 := (1.0 / t84);
+t86 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * k.c[8])))) - (t72 * t79));
+t87 := (t51 * (k.c[0] * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
+t88 := (t87 * t77);
+t89 := ((t51 * (k.c[0] * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
+t90 := (t85 * t89);
+t91 := (-t38);
+t92 := (((k.c[7] + (t51 * (k.c[0] * (((t57 * (t33 * (k.c[16] * (t57 * t52)))) + (t41 * (t33 * (k.c[16] * (t41 * t52))))) + (t91 * (t33 * (k.c[16] * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
+t93 := ((1.0 / t92) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * k.c[8])))) - (t72 * t88)) - (t90 * t86)));
+t94 := ((t85 * t86) - (t90 * t93));
+t95 := (((t72 * t77) - (t79 * t94)) - (t88 * t93));
+v_acc1 := t95;
+v_acc2 := t94;
+v_acc3 := t93;
+v_gram_z := (t24 * t25);
+v_fk_disc := t26;
+v_det_phi_x := (-t27);
+v_pd1 := t76;
+v_pd2 := t84;
+v_pd3 := t92;
+IF NOT (ABS(v_gram_z) > k.c[41]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_height >= 0.0) THEN
+ELSIF NOT (v_fk_disc >= 0.0) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[42]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_pd1 > k.c[46]) THEN
+ELSIF NOT (v_pd1 > k.c[44]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_pd2 > k.c[46]) THEN
+ELSIF NOT (v_pd2 > k.c[44]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_pd3 > k.c[46]) THEN
+ELSIF NOT (v_pd3 > k.c[44]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -1105,25 +1091,25 @@ ELSE
     thdd[1] := v_acc2;
     thdd[2] := v_acc3;
     IF with_state THEN
-        t97 := (t64 + (t35 * t96));
-        t98 := (t67 + (t49 * t95));
-        t99 := (t68 + (t53 * t94));
-        x_out[0] := (t14 + t33);
-        x_out[1] := t37;
-        x_out[2] := (t34 - t6);
-        xd_out[0] := t58;
-        xd_out[1] := t55;
-        xd_out[2] := t62;
-        xdd_out[0] := (t36 * (((t42 * t97) + (t56 * t98)) + (t57 * t99)));
-        xdd_out[1] := (t36 * (((t45 * t97) + (t47 * t98)) + (t51 * t99)));
-        xdd_out[2] := (t36 * (((t59 * t97) + (t60 * t98)) + (t61 * t99)));
+        t96 := (t60 + (k.c[0] * (t61 + (t32 * t95))));
+        t97 := (t60 + (k.c[0] * (t65 + (t46 * t94))));
+        t98 := (t60 + (k.c[0] * (t67 + (t51 * t93))));
+        x_out[0] := ((k.c[20] + t8) + t30);
+        x_out[1] := t36;
+        x_out[2] := ((k.c[23] * t0) - t31);
+        xd_out[0] := t55;
+        xd_out[1] := t54;
+        xd_out[2] := t59;
+        xdd_out[0] := (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
+        xdd_out[1] := (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
+        xdd_out[2] := (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
     END_IF
 END_IF
 delta_s_forward_joint := status;
 END_FUNCTION
 
 (* M_s (simplified): forward_joint_ext Joint accelerations for joint angles, rates and motor torques with an external force h_ext on the platform.
-   Operations per evaluation: 385 (input checks 2 more). *)
+   Operations per evaluation: 364 (input checks 2 more). *)
 FUNCTION delta_s_forward_joint_ext : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -1152,8 +1138,8 @@ VAR
     t72, t73, t74, t75, t76, t77, t78, t79 : LREAL;
     t80, t81, t82, t83, t84, t85, t86, t87 : LREAL;
     t88, t89, t90, t91, t92, t93, t94, t95 : LREAL;
-    t96, t97, t98, t99, v_acc1, v_acc2, v_acc3, v_gram_z : LREAL;
-    v_height, v_det_phi_x, v_pd1, v_pd2, v_pd3 : LREAL;
+    t96, t97, t98, v_acc1, v_acc2, v_acc3, v_gram_z, v_fk_disc : LREAL;
+    v_det_phi_x, v_pd1, v_pd2, v_pd3 : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -1161,141 +1147,140 @@ END_VAR
 status := DELTA_OK;
 t0 := SIN(th[0]);
 t1 := COS(th[0]);
-t2 := SIN(th[1]);
-t3 := COS(th[1]);
-t4 := (k.c[20] + (k.c[0] * t3));
-t5 := (0.8660254037844386 * t4);
-t6 := (k.c[0] * t0);
-t7 := SIN(th[2]);
-t8 := COS(th[2]);
-t9 := (t6 - (k.c[0] * t7));
-t10 := (k.c[20] + (k.c[0] * t8));
-t11 := (0.8660254037844386 * t10);
-t12 := (t6 - (k.c[0] * t2));
-t13 := ((t5 * t9) + (t11 * t12));
-t14 := (k.c[20] + (k.c[0] * t1));
-t15 := ((-(0.5 * t10)) - t14);
-t16 := ((-(0.5 * t4)) - t14);
-t17 := ((t12 * t15) - (t16 * t9));
-t18 := ((-(t11 * t16)) - (t5 * t15));
-t19 := (t18 * t18);
-t20 := (((t13 * t13) + (t17 * t17)) + t19);
-t21 := (1.0 / t20);
-t22 := (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-t23 := (((t16 * t16) + (t5 * t5)) + (t12 * t12));
-t24 := (((t16 * t15) - (t5 * t11)) + (t12 * t9));
-t25 := ((0.5 * t22) * (t23 - t24));
-t26 := ((0.5 * t23) * (t22 - t24));
-t27 := ((t16 * t25) + (t15 * t26));
-t28 := ((t5 * t25) - (t11 * t26));
-t29 := ((t12 * t25) + (t9 * t26));
-t30 := ((k.c[18] * (t20 * t20)) - (((t27 * t27) + (t28 * t28)) + (t29 * t29)));
-t31 := (SQRT((t20 * t30)) * delta_sign(t18));
-t32 := (t21 * t31);
-t33 := (t21 * (t27 - (t13 * t32)));
-t34 := (t21 * (t29 - (t18 * t32)));
-t35 := (k.c[0] * ((t0 * t33) + (t1 * t34)));
-t36 := (t31 * (1.0 / t30));
-t37 := (t21 * (t28 - (t17 * t32)));
-t38 := (t37 - t5);
-t39 := (t34 - t9);
-t40 := (t34 - t12);
-t41 := (t11 + t37);
-t42 := ((t38 * t39) - (t40 * t41));
-t43 := (t33 - t15);
-t44 := (t33 - t16);
-t45 := ((t40 * t43) - (t44 * t39));
-t46 := (thd[0] * t35);
-t47 := ((t33 * t39) - (t34 * t43));
-t48 := ((0.8660254037844386 * t38) - (0.5 * t44));
-t49 := (k.c[0] * ((t2 * t48) + (t3 * t40)));
-t50 := (thd[1] * t49);
-t51 := ((t34 * t44) - (t33 * t40));
-t52 := ((-(0.5 * t43)) - (0.8660254037844386 * t41));
-t53 := (k.c[0] * ((t7 * t52) + (t8 * t39)));
-t54 := (thd[2] * t53);
-t55 := (t36 * (((t45 * t46) + (t47 * t50)) + (t51 * t54)));
-t56 := ((t34 * t41) - (t37 * t39));
-t57 := ((t37 * t40) - (t34 * t38));
-t58 := (t36 * (((t42 * t46) + (t56 * t50)) + (t57 * t54)));
-t59 := ((t44 * t41) - (t38 * t43));
-t60 := ((t37 * t43) - (t33 * t41));
-t61 := ((t33 * t38) - (t37 * t44));
-t62 := (t36 * (((t59 * t46) + (t60 * t50)) + (t61 * t54)));
-t63 := (((t55 * t55) + (t58 * t58)) + (t62 * t62));
-t64 := (t63 + ((thd[0] * k.c[0]) * ((2.0 * ((t1 * t62) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) - (t0 * t34))))));
-t65 := (0.8660254037844386 * t55);
-t66 := (0.5 * t58);
-t67 := (t63 + ((thd[1] * k.c[0]) * ((2.0 * ((t3 * t62) + (t2 * (t65 - t66)))) + (thd[1] * ((k.c[0] + (t3 * t48)) - (t2 * t40))))));
-t68 := (t63 + ((thd[2] * k.c[0]) * ((2.0 * ((t8 * t62) + (t7 * ((-t66) - t65)))) + (thd[2] * ((k.c[0] + (t8 * t52)) - (t7 * t39))))));
-t69 := ((k.c[16] * (t36 * (((t42 * t64) + (t56 * t67)) + (t57 * t68)))) - h_ext[0]);
-t70 := ((k.c[16] * (t36 * (((t45 * t64) + (t47 * t67)) + (t51 * t68)))) - h_ext[1]);
-t71 := ((k.c[17] + (k.c[16] * (t36 * (((t59 * t64) + (t60 * t67)) + (t61 * t68))))) - h_ext[2]);
-t72 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((t35 * (t36 * (((t42 * t69) + (t45 * t70)) + (t59 * t71)))) - (t1 * k.c[8]))));
-t73 := (t36 * t35);
-t74 := (t36 * (k.c[16] * (t59 * t73)));
-t75 := (t36 * (k.c[16] * (t45 * t73)));
-t76 := (t36 * (k.c[16] * (t42 * t73)));
-t77 := (k.c[7] + (t35 * (((t59 * t74) + (t45 * t75)) + (t42 * t76))));
-t78 := (1.0 / t77);
-t79 := (t49 * (((t60 * t74) + (t47 * t75)) + (t56 * t76)));
-t80 := (t79 * t78);
-t81 := (t36 * t49);
-t82 := (t36 * (k.c[16] * (t60 * t81)));
-t83 := (t36 * (k.c[16] * (t47 * t81)));
-t84 := (t36 * (k.c[16] * (t56 * t81)));
-t85 := ((k.c[7] + (t49 * (((t60 * t82) + (t47 * t83)) + (t56 * t84)))) - (t79 * t80));
-t86 := (1.0 / t85);
-t87 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((t49 * (t36 * (((t56 * t69) + (t47 * t70)) + (t60 * t71)))) - (t3 * k.c[8])))) - (t72 * t80));
-t88 := (t53 * (((t61 * t74) + (t51 * t75)) + (t57 * t76)));
-t89 := (t88 * t78);
-t90 := ((t53 * (((t61 * t82) + (t51 * t83)) + (t57 * t84))) - (t79 * t89));
-t91 := (t86 * t90);
-t92 := (t36 * t53);
-t93 := (((k.c[7] + (t53 * (((t61 * (t36 * (k.c[16] * (t61 * t92)))) + (t51 * (t36 * (k.c[16] * (t51 * t92))))) + (t57 * (t36 * (k.c[16] * (t57 * t92))))))) - (t88 * t89)) - (t90 * t91));
-t94 := ((1.0 / t93) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((t53 * (t36 * (((t57 * t69) + (t51 * t70)) + (t61 * t71)))) - (t8 * k.c[8])))) - (t72 * t89)) - (t91 * t87)));
-t95 := ((t86 * t87) - (t91 * t94));
-t96 := (((t72 * t78) - (t80 * t95)) - (t89 * t94));
-v_acc1 := t96;
-v_acc2 := t95;
-v_acc3 := t94;
-v_gram_z := (t19 * t20);
-v_height := t30;
-v_det_phi_x := (-t32);
-v_pd1 := t77;
-v_pd2 := t85;
-v_pd3 := t93;
-IF NOT (ABS(v_gram_z) > k.c[43]) THEN
+t2 := SIN(th[2]);
+t3 := COS(th[2]);
+t4 := (k.c[11] + (t3 * k.c[13]));
+t5 := SIN(th[1]);
+t6 := COS(th[1]);
+t7 := (t6 * k.c[15]);
+t8 := (k.c[0] * t1);
+t9 := (k.c[21] - t8);
+t10 := (k.c[11] + (t6 * k.c[13]));
+t11 := (t9 - (t3 * k.c[15]));
+t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+t13 := (0.5 / t12);
+t14 := (t9 - t7);
+t15 := (k.c[0] * (t0 - t5));
+t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+t17 := (k.c[0] * (t0 - t2));
+t18 := (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+t19 := (t13 * (-((t4 * t16) + (t10 * t18))));
+t20 := ((t10 * t17) + (t4 * t15));
+t21 := ((t15 * t11) - (t14 * t17));
+t22 := (t13 * ((t14 * t18) - (t11 * t16)));
+t23 := ((t20 * t19) + (t21 * t22));
+t24 := (t12 * t12);
+t25 := (((t20 * t20) + (t21 * t21)) + t24);
+t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[18])));
+t27 := (delta_sign(t12) * SQRT(t26));
+t28 := ((t23 + t27) * (1.0 / t25));
+t29 := (t20 * t28);
+t30 := (t19 - t29);
+t31 := (t12 * t28);
+t32 := ((t0 * t30) - (t1 * t31));
+t33 := (t27 * (1.0 / t26));
+t34 := (k.c[0] * t33);
+t35 := (t32 * t34);
+t36 := (t22 - (t21 * t28));
+t37 := ((t17 * t36) - (t4 * t31));
+t38 := ((t10 * t31) + (t15 * t36));
+t39 := ((t20 - t37) + t38);
+t40 := ((t11 * t31) + (t17 * t30));
+t41 := ((t15 * t30) + (t14 * t31));
+t42 := ((t21 + t40) - t41);
+t43 := (thd[0] * t35);
+t44 := ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+t45 := (t31 + t15);
+t46 := ((t5 * t44) - (t6 * t45));
+t47 := (t46 * t34);
+t48 := (thd[1] * t47);
+t49 := (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+t50 := (t31 + t17);
+t51 := ((t2 * t49) - (t3 * t50));
+t52 := (t51 * t34);
+t53 := (thd[2] * t52);
+t54 := (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+t55 := (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+t56 := ((t4 * (t29 - t19)) - (t11 * t36));
+t57 := ((t14 * t36) - (t10 * t30));
+t58 := ((t12 - t56) - t57);
+t59 := (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+t60 := (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+t61 := (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k.c[0] + (t1 * t30)) + (t0 * t31)))));
+t62 := (t60 + (k.c[0] * t61));
+t63 := (0.8660254037844386 * t54);
+t64 := (0.5 * t55);
+t65 := (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45)))));
+t66 := (t60 + (k.c[0] * t65));
+t67 := (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50)))));
+t68 := (t60 + (k.c[0] * t67));
+t69 := ((k.c[16] * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68)))) - h_ext[0]);
+t70 := ((k.c[16] * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68)))) - h_ext[1]);
+t71 := ((k.c[17] + (k.c[16] * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68))))) - h_ext[2]);
+t72 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * k.c[8]))));
+t73 := (t33 * (k.c[16] * (t58 * t35)));
+t74 := (t33 * (k.c[16] * (t42 * t35)));
+t75 := (t33 * (k.c[16] * (t39 * t35)));
+t76 := (k.c[7] + (t32 * (k.c[0] * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
+t77 := (1.0 / t76);
+t78 := (t46 * (k.c[0] * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
+t79 := (t78 * t77);
+t80 := (t33 * (k.c[16] * (t56 * t47)));
+t81 := (-t40);
+t82 := (t33 * (k.c[16] * (t81 * t47)));
+t83 := (t33 * (k.c[16] * (t37 * t47)));
+t84 := ((k.c[7] + (t46 * (k.c[0] * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
+t85 := (1.0 / t84);
+t86 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * k.c[8])))) - (t72 * t79));
+t87 := (t51 * (k.c[0] * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
+t88 := (t87 * t77);
+t89 := ((t51 * (k.c[0] * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
+t90 := (t85 * t89);
+t91 := (-t38);
+t92 := (((k.c[7] + (t51 * (k.c[0] * (((t57 * (t33 * (k.c[16] * (t57 * t52)))) + (t41 * (t33 * (k.c[16] * (t41 * t52))))) + (t91 * (t33 * (k.c[16] * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
+t93 := ((1.0 / t92) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * k.c[8])))) - (t72 * t88)) - (t90 * t86)));
+t94 := ((t85 * t86) - (t90 * t93));
+t95 := (((t72 * t77) - (t79 * t94)) - (t88 * t93));
+v_acc1 := t95;
+v_acc2 := t94;
+v_acc3 := t93;
+v_gram_z := (t24 * t25);
+v_fk_disc := t26;
+v_det_phi_x := (-t27);
+v_pd1 := t76;
+v_pd2 := t84;
+v_pd3 := t92;
+IF NOT (ABS(v_gram_z) > k.c[41]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_height >= 0.0) THEN
+ELSIF NOT (v_fk_disc >= 0.0) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[42]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_pd1 > k.c[46]) THEN
+ELSIF NOT (v_pd1 > k.c[44]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_pd2 > k.c[46]) THEN
+ELSIF NOT (v_pd2 > k.c[44]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_pd3 > k.c[46]) THEN
+ELSIF NOT (v_pd3 > k.c[44]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -1308,25 +1293,25 @@ ELSE
     thdd[1] := v_acc2;
     thdd[2] := v_acc3;
     IF with_state THEN
-        t97 := (t64 + (t35 * t96));
-        t98 := (t67 + (t49 * t95));
-        t99 := (t68 + (t53 * t94));
-        x_out[0] := (t14 + t33);
-        x_out[1] := t37;
-        x_out[2] := (t34 - t6);
-        xd_out[0] := t58;
-        xd_out[1] := t55;
-        xd_out[2] := t62;
-        xdd_out[0] := (t36 * (((t42 * t97) + (t56 * t98)) + (t57 * t99)));
-        xdd_out[1] := (t36 * (((t45 * t97) + (t47 * t98)) + (t51 * t99)));
-        xdd_out[2] := (t36 * (((t59 * t97) + (t60 * t98)) + (t61 * t99)));
+        t96 := (t60 + (k.c[0] * (t61 + (t32 * t95))));
+        t97 := (t60 + (k.c[0] * (t65 + (t46 * t94))));
+        t98 := (t60 + (k.c[0] * (t67 + (t51 * t93))));
+        x_out[0] := ((k.c[20] + t8) + t30);
+        x_out[1] := t36;
+        x_out[2] := ((k.c[23] * t0) - t31);
+        xd_out[0] := t55;
+        xd_out[1] := t54;
+        xd_out[2] := t59;
+        xdd_out[0] := (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
+        xdd_out[1] := (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
+        xdd_out[2] := (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
     END_IF
 END_IF
 delta_s_forward_joint_ext := status;
 END_FUNCTION
 
 (* M_s (simplified): mass_joint The joint-space mass matrix A = d tau / d thdd at joint angles th.
-   Operations per evaluation: 216 (input checks 2 more). *)
+   Operations per evaluation: 202 (input checks 2 more). *)
 FUNCTION delta_s_mass_joint : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -1343,9 +1328,8 @@ VAR
     t32, t33, t34, t35, t36, t37, t38, t39 : LREAL;
     t40, t41, t42, t43, t44, t45, t46, t47 : LREAL;
     t48, t49, t50, t51, t52, t53, t54, t55 : LREAL;
-    t56, t57, t58, t59, t60, t61, t62, t63 : LREAL;
-    t64, t65, t66, v_a11, v_a12, v_a13, v_a21, v_a22 : LREAL;
-    v_a23, v_a31, v_a32, v_a33, v_gram_z, v_height, v_det_phi_x : LREAL;
+    t56, t57, t58, t59, v_a11, v_a12, v_a13, v_a21 : LREAL;
+    v_a22, v_a23, v_a31, v_a32, v_a33, v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -1353,96 +1337,89 @@ END_VAR
 status := DELTA_OK;
 t0 := SIN(th[0]);
 t1 := COS(th[0]);
-t2 := SIN(th[1]);
-t3 := COS(th[1]);
-t4 := (k.c[20] + (k.c[0] * t3));
-t5 := (0.8660254037844386 * t4);
-t6 := (k.c[0] * t0);
-t7 := SIN(th[2]);
-t8 := COS(th[2]);
-t9 := (t6 - (k.c[0] * t7));
-t10 := (k.c[20] + (k.c[0] * t8));
-t11 := (0.8660254037844386 * t10);
-t12 := (t6 - (k.c[0] * t2));
-t13 := ((t5 * t9) + (t11 * t12));
-t14 := (k.c[20] + (k.c[0] * t1));
-t15 := ((-(0.5 * t10)) - t14);
-t16 := ((-(0.5 * t4)) - t14);
-t17 := ((t12 * t15) - (t16 * t9));
-t18 := ((-(t11 * t16)) - (t5 * t15));
-t19 := (t18 * t18);
-t20 := (((t13 * t13) + (t17 * t17)) + t19);
-t21 := (1.0 / t20);
-t22 := (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-t23 := (((t16 * t16) + (t5 * t5)) + (t12 * t12));
-t24 := (((t16 * t15) - (t5 * t11)) + (t12 * t9));
-t25 := ((0.5 * t22) * (t23 - t24));
-t26 := ((0.5 * t23) * (t22 - t24));
-t27 := ((t16 * t25) + (t15 * t26));
-t28 := ((t5 * t25) - (t11 * t26));
-t29 := ((t12 * t25) + (t9 * t26));
-t30 := ((k.c[18] * (t20 * t20)) - (((t27 * t27) + (t28 * t28)) + (t29 * t29)));
-t31 := (SQRT((t20 * t30)) * delta_sign(t18));
-t32 := (t21 * t31);
-t33 := (t21 * (t27 - (t13 * t32)));
-t34 := (t21 * (t29 - (t18 * t32)));
-t35 := (k.c[0] * ((t0 * t33) + (t1 * t34)));
-t36 := (t33 - t16);
-t37 := (t21 * (t28 - (t17 * t32)));
-t38 := (t11 + t37);
-t39 := (t37 - t5);
-t40 := (t33 - t15);
-t41 := ((t36 * t38) - (t39 * t40));
-t42 := (t31 * (1.0 / t30));
-t43 := (t42 * t35);
-t44 := (t42 * (k.c[16] * (t41 * t43)));
-t45 := (t34 - t12);
-t46 := (t34 - t9);
-t47 := ((t45 * t40) - (t36 * t46));
-t48 := (t42 * (k.c[16] * (t47 * t43)));
-t49 := ((t39 * t46) - (t45 * t38));
-t50 := (t42 * (k.c[16] * (t49 * t43)));
-t51 := (k.c[0] * ((t2 * ((0.8660254037844386 * t39) - (0.5 * t36))) + (t3 * t45)));
-t52 := ((t37 * t40) - (t33 * t38));
-t53 := ((t33 * t46) - (t34 * t40));
-t54 := ((t34 * t38) - (t37 * t46));
-t55 := (t51 * (((t52 * t44) + (t53 * t48)) + (t54 * t50)));
-t56 := (k.c[0] * ((t7 * ((-(0.5 * t40)) - (0.8660254037844386 * t38))) + (t8 * t46)));
-t57 := ((t33 * t39) - (t37 * t36));
-t58 := ((t34 * t36) - (t33 * t45));
-t59 := ((t37 * t45) - (t34 * t39));
-t60 := (t56 * (((t57 * t44) + (t58 * t48)) + (t59 * t50)));
-t61 := (t42 * t51);
-t62 := (t42 * (k.c[16] * (t52 * t61)));
-t63 := (t42 * (k.c[16] * (t53 * t61)));
-t64 := (t42 * (k.c[16] * (t54 * t61)));
-t65 := (t56 * (((t57 * t62) + (t58 * t63)) + (t59 * t64)));
-t66 := (t42 * t56);
-v_a11 := (k.c[7] + (t35 * (((t41 * t44) + (t47 * t48)) + (t49 * t50))));
-v_a12 := t55;
-v_a13 := t60;
-v_a21 := t55;
-v_a22 := (k.c[7] + (t51 * (((t52 * t62) + (t53 * t63)) + (t54 * t64))));
-v_a23 := t65;
-v_a31 := t60;
-v_a32 := t65;
-v_a33 := (k.c[7] + (t56 * (((t57 * (t42 * (k.c[16] * (t57 * t66)))) + (t58 * (t42 * (k.c[16] * (t58 * t66))))) + (t59 * (t42 * (k.c[16] * (t59 * t66)))))));
-v_gram_z := (t19 * t20);
-v_height := t30;
-v_det_phi_x := (-t32);
-IF NOT (ABS(v_gram_z) > k.c[43]) THEN
+t2 := SIN(th[2]);
+t3 := COS(th[2]);
+t4 := (k.c[11] + (t3 * k.c[13]));
+t5 := SIN(th[1]);
+t6 := COS(th[1]);
+t7 := (t6 * k.c[15]);
+t8 := (k.c[21] - (k.c[0] * t1));
+t9 := (k.c[11] + (t6 * k.c[13]));
+t10 := (t8 - (t3 * k.c[15]));
+t11 := ((t4 * (t7 - t8)) - (t9 * t10));
+t12 := (0.5 / t11);
+t13 := (t8 - t7);
+t14 := (k.c[0] * (t0 - t5));
+t15 := (((t13 * t13) + (t9 * t9)) + (t14 * t14));
+t16 := (k.c[0] * (t0 - t2));
+t17 := (((t10 * t10) + (t4 * t4)) + (t16 * t16));
+t18 := (t12 * (-((t4 * t15) + (t9 * t17))));
+t19 := ((t9 * t16) + (t4 * t14));
+t20 := ((t14 * t10) - (t13 * t16));
+t21 := (t12 * ((t13 * t17) - (t10 * t15)));
+t22 := ((t19 * t18) + (t20 * t21));
+t23 := (t11 * t11);
+t24 := (((t19 * t19) + (t20 * t20)) + t23);
+t25 := ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - k.c[18])));
+t26 := (delta_sign(t11) * SQRT(t25));
+t27 := ((t22 + t26) * (1.0 / t24));
+t28 := (t19 * t27);
+t29 := (t18 - t28);
+t30 := (t11 * t27);
+t31 := ((t0 * t29) - (t1 * t30));
+t32 := (t21 - (t20 * t27));
+t33 := ((t4 * (t28 - t18)) - (t10 * t32));
+t34 := ((t13 * t32) - (t9 * t29));
+t35 := ((t11 - t33) - t34);
+t36 := (t26 * (1.0 / t25));
+t37 := (k.c[0] * t36);
+t38 := (t31 * t37);
+t39 := (t36 * (k.c[16] * (t35 * t38)));
+t40 := ((t10 * t30) + (t16 * t29));
+t41 := ((t14 * t29) + (t13 * t30));
+t42 := ((t20 + t40) - t41);
+t43 := (t36 * (k.c[16] * (t42 * t38)));
+t44 := ((t16 * t32) - (t4 * t30));
+t45 := ((t9 * t30) + (t14 * t32));
+t46 := ((t19 - t44) + t45);
+t47 := (t36 * (k.c[16] * (t46 * t38)));
+t48 := ((t5 * ((0.8660254037844386 * (t32 - t9)) - (0.5 * (t29 - t13)))) - (t6 * (t30 + t14)));
+t49 := (t48 * (k.c[0] * (((t33 * t39) - (t40 * t43)) + (t44 * t47))));
+t50 := ((t2 * (((-0.5) * (t29 - t10)) - (0.8660254037844386 * (t4 + t32)))) - (t3 * (t30 + t16)));
+t51 := (t50 * (k.c[0] * (((t34 * t39) + (t41 * t43)) - (t45 * t47))));
+t52 := (t48 * t37);
+t53 := (t36 * (k.c[16] * (t33 * t52)));
+t54 := (-t40);
+t55 := (t36 * (k.c[16] * (t54 * t52)));
+t56 := (t36 * (k.c[16] * (t44 * t52)));
+t57 := (t50 * (k.c[0] * (((t34 * t53) + (t41 * t55)) - (t45 * t56))));
+t58 := (t50 * t37);
+t59 := (-t45);
+v_a11 := (k.c[7] + (t31 * (k.c[0] * (((t35 * t39) + (t42 * t43)) + (t46 * t47)))));
+v_a12 := t49;
+v_a13 := t51;
+v_a21 := t49;
+v_a22 := (k.c[7] + (t48 * (k.c[0] * (((t33 * t53) + (t54 * t55)) + (t44 * t56)))));
+v_a23 := t57;
+v_a31 := t51;
+v_a32 := t57;
+v_a33 := (k.c[7] + (t50 * (k.c[0] * (((t34 * (t36 * (k.c[16] * (t34 * t58)))) + (t41 * (t36 * (k.c[16] * (t41 * t58))))) + (t59 * (t36 * (k.c[16] * (t59 * t58))))))));
+v_gram_z := (t23 * t24);
+v_fk_disc := t25;
+v_det_phi_x := (-t26);
+IF NOT (ABS(v_gram_z) > k.c[41]) THEN
     IF delta_finite3(th) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_height >= 0.0) THEN
+ELSIF NOT (v_fk_disc >= 0.0) THEN
     IF delta_finite3(th) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[42]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
     IF delta_finite3(th) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -1465,7 +1442,7 @@ delta_s_mass_joint := status;
 END_FUNCTION
 
 (* M_s (simplified): energy_joint The kinetic and potential energy of the model at joint angles and rates.
-   Operations per evaluation: 188 (input checks 2 more). *)
+   Operations per evaluation: 167 (input checks 2 more). *)
 FUNCTION delta_s_energy_joint : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -1481,80 +1458,76 @@ VAR
     t16, t17, t18, t19, t20, t21, t22, t23 : LREAL;
     t24, t25, t26, t27, t28, t29, t30, t31 : LREAL;
     t32, t33, t34, t35, t36, t37, t38, t39 : LREAL;
-    t40, t41, t42, t43, t44, t45, t46, t47 : LREAL;
-    t48, v_kinetic, v_potential, v_gram_z, v_height, v_det_phi_x : LREAL;
+    t40, t41, t42, t43, t44, v_kinetic, v_potential, v_gram_z : LREAL;
+    v_fk_disc, v_det_phi_x : LREAL;
 END_VAR
 VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[1]);
-t1 := COS(th[1]);
-t2 := (k.c[20] + (k.c[0] * t1));
-t3 := (0.8660254037844386 * t2);
-t4 := SIN(th[0]);
-t5 := COS(th[0]);
-t6 := (k.c[0] * t4);
-t7 := SIN(th[2]);
-t8 := COS(th[2]);
-t9 := (t6 - (k.c[0] * t7));
-t10 := (k.c[20] + (k.c[0] * t8));
-t11 := (0.8660254037844386 * t10);
-t12 := (t6 - (k.c[0] * t0));
-t13 := ((t3 * t9) + (t11 * t12));
-t14 := (k.c[20] + (k.c[0] * t5));
-t15 := ((-(0.5 * t10)) - t14);
-t16 := ((-(0.5 * t2)) - t14);
-t17 := ((t12 * t15) - (t16 * t9));
-t18 := ((-(t11 * t16)) - (t3 * t15));
-t19 := (t18 * t18);
-t20 := (((t13 * t13) + (t17 * t17)) + t19);
-t21 := (((t15 * t15) + (t11 * t11)) + (t9 * t9));
-t22 := (((t16 * t16) + (t3 * t3)) + (t12 * t12));
-t23 := (((t16 * t15) - (t3 * t11)) + (t12 * t9));
-t24 := ((0.5 * t21) * (t22 - t23));
-t25 := ((0.5 * t22) * (t21 - t23));
-t26 := ((t16 * t24) + (t15 * t25));
-t27 := ((t3 * t24) - (t11 * t25));
-t28 := ((t12 * t24) + (t9 * t25));
-t29 := ((k.c[18] * (t20 * t20)) - (((t26 * t26) + (t27 * t27)) + (t28 * t28)));
-t30 := (SQRT((t20 * t29)) * delta_sign(t18));
-t31 := (t30 * (1.0 / t29));
-t32 := (1.0 / t20);
-t33 := (t32 * t30);
-t34 := (t32 * (t28 - (t18 * t33)));
-t35 := (t34 - t12);
-t36 := (t32 * (t26 - (t13 * t33)));
-t37 := (t36 - t15);
-t38 := (t36 - t16);
-t39 := (t34 - t9);
-t40 := (thd[0] * (k.c[0] * ((t4 * t36) + (t5 * t34))));
-t41 := (t32 * (t27 - (t17 * t33)));
-t42 := (t41 - t3);
-t43 := (thd[1] * (k.c[0] * ((t0 * ((0.8660254037844386 * t42) - (0.5 * t38))) + (t1 * t35))));
-t44 := (t11 + t41);
-t45 := (thd[2] * (k.c[0] * ((t7 * ((-(0.5 * t37)) - (0.8660254037844386 * t44))) + (t8 * t39))));
-t46 := (t31 * (((((t35 * t37) - (t38 * t39)) * t40) + (((t36 * t39) - (t34 * t37)) * t43)) + (((t34 * t38) - (t36 * t35)) * t45)));
-t47 := (t31 * (((((t42 * t39) - (t35 * t44)) * t40) + (((t34 * t44) - (t41 * t39)) * t43)) + (((t41 * t35) - (t34 * t42)) * t45)));
-t48 := (t31 * (((((t38 * t44) - (t42 * t37)) * t40) + (((t41 * t37) - (t36 * t44)) * t43)) + (((t36 * t42) - (t41 * t38)) * t45)));
-v_kinetic := (((((thd[0] * thd[0]) + (thd[1] * thd[1])) + (thd[2] * thd[2])) * k.c[31]) + (k.c[30] * (((t46 * t46) + (t47 * t47)) + (t48 * t48))));
-v_potential := (k.c[29] * ((k.c[16] * (t34 - t6)) - (((t4 + t0) + t7) * k.c[32])));
-v_gram_z := (t19 * t20);
-v_height := t29;
-v_det_phi_x := (-t33);
-IF NOT (ABS(v_gram_z) > k.c[43]) THEN
+t0 := SIN(th[0]);
+t1 := COS(th[0]);
+t2 := SIN(th[1]);
+t3 := COS(th[1]);
+t4 := (k.c[0] * (t0 - t2));
+t5 := (k.c[21] - (k.c[0] * t1));
+t6 := SIN(th[2]);
+t7 := COS(th[2]);
+t8 := (t5 - (t7 * k.c[15]));
+t9 := (t3 * k.c[15]);
+t10 := (t5 - t9);
+t11 := (k.c[0] * (t0 - t6));
+t12 := ((t4 * t8) - (t10 * t11));
+t13 := (k.c[11] + (t7 * k.c[13]));
+t14 := (k.c[11] + (t3 * k.c[13]));
+t15 := ((t13 * (t9 - t5)) - (t14 * t8));
+t16 := ((t14 * t11) + (t13 * t4));
+t17 := (0.5 / t15);
+t18 := (((t10 * t10) + (t14 * t14)) + (t4 * t4));
+t19 := (((t8 * t8) + (t13 * t13)) + (t11 * t11));
+t20 := (t17 * (-((t13 * t18) + (t14 * t19))));
+t21 := (t17 * ((t10 * t19) - (t8 * t18)));
+t22 := ((t16 * t20) + (t12 * t21));
+t23 := (t15 * t15);
+t24 := (((t16 * t16) + (t12 * t12)) + t23);
+t25 := ((t22 * t22) - (t24 * (((t20 * t20) + (t21 * t21)) - k.c[18])));
+t26 := (delta_sign(t15) * SQRT(t25));
+t27 := ((t22 + t26) * (1.0 / t24));
+t28 := (t15 * t27);
+t29 := (t16 * t27);
+t30 := (t20 - t29);
+t31 := ((t8 * t28) + (t11 * t30));
+t32 := ((t4 * t30) + (t10 * t28));
+t33 := (k.c[0] * (t26 * (1.0 / t25)));
+t34 := (thd[0] * (((t0 * t30) - (t1 * t28)) * t33));
+t35 := (t21 - (t12 * t27));
+t36 := (thd[1] * (((t2 * ((0.8660254037844386 * (t35 - t14)) - (0.5 * (t30 - t10)))) - (t3 * (t28 + t4))) * t33));
+t37 := (thd[2] * (((t6 * (((-0.5) * (t30 - t8)) - (0.8660254037844386 * (t13 + t35)))) - (t7 * (t28 + t11))) * t33));
+t38 := (((((t12 + t31) - t32) * t34) - (t31 * t36)) + (t32 * t37));
+t39 := ((t11 * t35) - (t13 * t28));
+t40 := ((t14 * t28) + (t4 * t35));
+t41 := (((((t16 - t39) + t40) * t34) + (t39 * t36)) - (t40 * t37));
+t42 := ((t13 * (t29 - t20)) - (t8 * t35));
+t43 := ((t10 * t35) - (t14 * t30));
+t44 := (((((t15 - t42) - t43) * t34) + (t42 * t36)) + (t43 * t37));
+v_kinetic := (((((thd[0] * thd[0]) + (thd[1] * thd[1])) + (thd[2] * thd[2])) * k.c[32]) + (k.c[33] * (((t38 * t38) + (t41 * t41)) + (t44 * t44))));
+v_potential := (k.c[31] * ((k.c[16] * ((k.c[23] * t0) - t28)) - (((t0 + t2) + t6) * k.c[34])));
+v_gram_z := (t23 * t24);
+v_fk_disc := t25;
+v_det_phi_x := (-t26);
+IF NOT (ABS(v_gram_z) > k.c[41]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_height >= 0.0) THEN
+ELSIF NOT (v_fk_disc >= 0.0) THEN
     IF delta_finite3(th) AND delta_finite3(thd) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[42]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -1570,7 +1543,7 @@ delta_s_energy_joint := status;
 END_FUNCTION
 
 (* M_s (simplified): regressor_joint The regressor Y of the torques in the standard parameters for a joint-space state: tau_i = sum_k Y[17 i + k] phi_k, columns in the order of delta_runtime::regressor::STANDARD (m0, m_p, m1, m1 a1, m1 a1^2, I1, I3 kr^2, m2, m2 a2, m2 a2^2, I2, fv1..3, fc1..3).
-   Operations per evaluation: 319 (input checks 2 more). *)
+   Operations per evaluation: 280 (input checks 2 more). *)
 FUNCTION delta_s_regressor_joint : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -1591,108 +1564,104 @@ VAR
     t48, t49, t50, t51, t52, t53, t54, t55 : LREAL;
     t56, t57, t58, t59, t60, t61, t62, t63 : LREAL;
     t64, t65, t66, t67, t68, t69, t70, t71 : LREAL;
-    t72, t73, t74, t75, t76, t77, t78, t79 : LREAL;
-    t80, v_y1_1, v_y1_2, v_y1_3, v_y1_4, v_y1_5, v_y1_6, v_y1_7 : LREAL;
-    v_y1_8, v_y1_9, v_y1_10, v_y1_11, v_y1_12, v_y1_13, v_y1_14, v_y1_15 : LREAL;
-    v_y1_16, v_y1_17, v_y2_1, v_y2_2, v_y2_3, v_y2_4, v_y2_5, v_y2_6 : LREAL;
-    v_y2_7, v_y2_8, v_y2_9, v_y2_10, v_y2_11, v_y2_12, v_y2_13, v_y2_14 : LREAL;
-    v_y2_15, v_y2_16, v_y2_17, v_y3_1, v_y3_2, v_y3_3, v_y3_4, v_y3_5 : LREAL;
-    v_y3_6, v_y3_7, v_y3_8, v_y3_9, v_y3_10, v_y3_11, v_y3_12, v_y3_13 : LREAL;
-    v_y3_14, v_y3_15, v_y3_16, v_y3_17, v_gram_z, v_height, v_det_phi_x : LREAL;
+    t72, t73, t74, t75, t76, v_y1_1, v_y1_2, v_y1_3 : LREAL;
+    v_y1_4, v_y1_5, v_y1_6, v_y1_7, v_y1_8, v_y1_9, v_y1_10, v_y1_11 : LREAL;
+    v_y1_12, v_y1_13, v_y1_14, v_y1_15, v_y1_16, v_y1_17, v_y2_1, v_y2_2 : LREAL;
+    v_y2_3, v_y2_4, v_y2_5, v_y2_6, v_y2_7, v_y2_8, v_y2_9, v_y2_10 : LREAL;
+    v_y2_11, v_y2_12, v_y2_13, v_y2_14, v_y2_15, v_y2_16, v_y2_17, v_y3_1 : LREAL;
+    v_y3_2, v_y3_3, v_y3_4, v_y3_5, v_y3_6, v_y3_7, v_y3_8, v_y3_9 : LREAL;
+    v_y3_10, v_y3_11, v_y3_12, v_y3_13, v_y3_14, v_y3_15, v_y3_16, v_y3_17 : LREAL;
+    v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
 END_VAR
 VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[1]);
-t1 := COS(th[1]);
+t0 := SIN(th[2]);
+t1 := COS(th[2]);
 t2 := (k.c[11] + (t1 * k.c[13]));
-t3 := SIN(th[0]);
-t4 := COS(th[0]);
-t5 := SIN(th[2]);
-t6 := COS(th[2]);
-t7 := (k.c[0] * (t3 - t5));
-t8 := (k.c[11] + (t6 * k.c[13]));
-t9 := (k.c[0] * (t3 - t0));
-t10 := ((t2 * t7) + (t8 * t9));
-t11 := (k.c[33] - (k.c[0] * t4));
-t12 := (t11 - (t6 * k.c[15]));
-t13 := (t11 - (t1 * k.c[15]));
-t14 := ((t9 * t12) - (t13 * t7));
-t15 := ((t8 * t13) + (t2 * t12));
-t16 := (t15 * t15);
-t17 := (((t10 * t10) + (t14 * t14)) + t16);
-t18 := (1.0 / t17);
-t19 := (t0 - t5);
-t20 := (k.c[22] * (t0 * t5));
-t21 := (((0.5 * ((t12 * t12) + (t8 * t8))) + (0.5 * (t7 * t7))) * ((t1 * (k.c[34] + ((t4 + t6) * k.c[35]))) + ((t3 * (t19 * k.c[36])) + ((k.c[37] - (k.c[35] * (t4 * t6))) - t20))));
-t22 := (((0.5 * ((t13 * t13) + (t2 * t2))) + (0.5 * (t9 * t9))) * ((t6 * (k.c[34] + ((t4 + t1) * k.c[35]))) + ((t3 * (k.c[22] * t19)) + ((k.c[37] - (k.c[35] * (t4 * t1))) - t20))));
-t23 := ((t13 * t21) + (t12 * t22));
-t24 := ((t2 * t21) - (t8 * t22));
-t25 := ((t9 * t21) + (t7 * t22));
-t26 := ((k.c[18] * (t17 * t17)) - (((t23 * t23) + (t24 * t24)) + (t25 * t25)));
-t27 := (-t15);
-t28 := (SQRT((t17 * t26)) * delta_sign(t27));
-t29 := (t18 * t28);
-t30 := (t18 * (t23 - (t10 * t29)));
-t31 := (t30 - t13);
-t32 := (t18 * (t24 - (t14 * t29)));
-t33 := (t8 + t32);
-t34 := (t32 - t2);
-t35 := (t30 - t12);
-t36 := ((t31 * t33) - (t34 * t35));
-t37 := (t28 * (1.0 / t26));
-t38 := (t18 * (t25 - (t27 * t29)));
-t39 := (k.c[0] * ((t3 * t30) + (t4 * t38)));
-t40 := (t37 * t39);
-t41 := (t36 * t40);
-t42 := (t38 - t9);
-t43 := (t38 - t7);
-t44 := ((t42 * t35) - (t31 * t43));
-t45 := (thd[0] * t39);
-t46 := ((t30 * t43) - (t38 * t35));
-t47 := ((0.8660254037844386 * t34) - (0.5 * t31));
-t48 := (k.c[0] * ((t0 * t47) + (t1 * t42)));
-t49 := (thd[1] * t48);
-t50 := ((t38 * t31) - (t30 * t42));
-t51 := (((-0.5) * t35) - (0.8660254037844386 * t33));
-t52 := (k.c[0] * ((t5 * t51) + (t6 * t43)));
+t3 := SIN(th[1]);
+t4 := COS(th[1]);
+t5 := (t4 * k.c[15]);
+t6 := SIN(th[0]);
+t7 := COS(th[0]);
+t8 := (k.c[21] - (k.c[0] * t7));
+t9 := (k.c[11] + (t4 * k.c[13]));
+t10 := (t8 - (t1 * k.c[15]));
+t11 := ((t2 * (t5 - t8)) - (t9 * t10));
+t12 := (k.c[0] * (t6 - t0));
+t13 := (k.c[0] * (t6 - t3));
+t14 := ((t9 * t12) + (t2 * t13));
+t15 := (0.5 / t11);
+t16 := (t8 - t5);
+t17 := (((t16 * t16) + (t9 * t9)) + (t13 * t13));
+t18 := (((t10 * t10) + (t2 * t2)) + (t12 * t12));
+t19 := (t15 * (-((t2 * t17) + (t9 * t18))));
+t20 := ((t13 * t10) - (t16 * t12));
+t21 := (t15 * ((t16 * t18) - (t10 * t17)));
+t22 := ((t14 * t19) + (t20 * t21));
+t23 := (t11 * t11);
+t24 := (((t14 * t14) + (t20 * t20)) + t23);
+t25 := ((t22 * t22) - (t24 * (((t19 * t19) + (t21 * t21)) - k.c[18])));
+t26 := (delta_sign(t11) * SQRT(t25));
+t27 := ((t22 + t26) * (1.0 / t24));
+t28 := (t14 * t27);
+t29 := (t21 - (t20 * t27));
+t30 := ((t2 * (t28 - t19)) - (t10 * t29));
+t31 := (t19 - t28);
+t32 := ((t16 * t29) - (t9 * t31));
+t33 := ((t11 - t30) - t32);
+t34 := (t11 * t27);
+t35 := ((t6 * t31) - (t7 * t34));
+t36 := (t26 * (1.0 / t25));
+t37 := (k.c[0] * t36);
+t38 := (t35 * t37);
+t39 := (t33 * t38);
+t40 := ((t10 * t34) + (t12 * t31));
+t41 := ((t13 * t31) + (t16 * t34));
+t42 := ((t20 + t40) - t41);
+t43 := (thd[0] * t38);
+t44 := ((0.8660254037844386 * (t29 - t9)) - (0.5 * (t31 - t16)));
+t45 := (t34 + t13);
+t46 := ((t3 * t44) - (t4 * t45));
+t47 := (t46 * t37);
+t48 := (thd[1] * t47);
+t49 := (((-0.5) * (t31 - t10)) - (0.8660254037844386 * (t2 + t29)));
+t50 := (t34 + t12);
+t51 := ((t0 * t49) - (t1 * t50));
+t52 := (t51 * t37);
 t53 := (thd[2] * t52);
-t54 := (t37 * (((t44 * t45) + (t46 * t49)) + (t50 * t53)));
-t55 := ((t34 * t43) - (t42 * t33));
-t56 := ((t38 * t33) - (t32 * t43));
-t57 := ((t32 * t42) - (t38 * t34));
-t58 := (t37 * (((t55 * t45) + (t56 * t49)) + (t57 * t53)));
-t59 := ((t32 * t35) - (t30 * t33));
-t60 := ((t30 * t34) - (t32 * t31));
-t61 := (t37 * (((t36 * t45) + (t59 * t49)) + (t60 * t53)));
-t62 := (((t54 * t54) + (t58 * t58)) + (t61 * t61));
-t63 := ((t62 + ((thd[0] * k.c[0]) * ((2.0 * ((t4 * t61) + (t3 * t58))) + (thd[0] * ((k.c[0] + (t4 * t30)) - (t3 * t38)))))) + (thdd[0] * t39));
-t64 := (0.8660254037844386 * t54);
-t65 := (0.5 * t58);
-t66 := ((t62 + ((thd[1] * k.c[0]) * ((2.0 * ((t1 * t61) + (t0 * (t64 - t65)))) + (thd[1] * ((k.c[0] + (t1 * t47)) - (t0 * t42)))))) + (thdd[1] * t48));
-t67 := ((t62 + ((thd[2] * k.c[0]) * ((2.0 * ((t6 * t61) - (t5 * (t65 + t64)))) + (thd[2] * ((k.c[0] + (t6 * t51)) - (t5 * t43)))))) + (thdd[2] * t52));
-t68 := (t37 * (((t36 * t63) + (t59 * t66)) + (t60 * t67)));
-t69 := (t37 * (((t44 * t63) + (t46 * t66)) + (t50 * t67)));
-t70 := (t37 * (((t55 * t63) + (t56 * t66)) + (t57 * t67)));
-t71 := ((k.c[29] * t41) + (0.5 * (2.0 * (((t68 * t41) + (t69 * (t44 * t40))) + (t70 * (t55 * t40))))));
-t72 := (t4 * k.c[39]);
-t73 := (t37 * t48);
-t74 := (t59 * t73);
-t75 := ((k.c[29] * t74) + (0.5 * (2.0 * (((t68 * t74) + (t69 * (t46 * t73))) + (t70 * (t56 * t73))))));
-t76 := (t1 * k.c[39]);
-t77 := (t37 * t52);
-t78 := (t60 * t77);
-t79 := ((k.c[29] * t78) + (0.5 * (2.0 * (((t68 * t78) + (t69 * (t50 * t77))) + (t70 * (t57 * t77))))));
-t80 := (t6 * k.c[39]);
-v_y1_1 := t71;
-v_y1_2 := t71;
-v_y1_3 := ((thdd[0] * k.c[38]) - t72);
+t54 := (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+t55 := ((t12 * t29) - (t2 * t34));
+t56 := ((t9 * t34) + (t13 * t29));
+t57 := ((t14 - t55) + t56);
+t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+t59 := (((t33 * t43) + (t30 * t48)) + (t32 * t53));
+t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t7 * t59) + (t6 * t58))) + (thd[0] * ((k.c[0] + (t7 * t31)) + (t6 * t34))))) + (thdd[0] * t35))));
+t62 := (0.8660254037844386 * t54);
+t63 := (0.5 * t58);
+t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t4 * t59) + (t3 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t4 * t44)) + (t3 * t45))))) + (thdd[1] * t46))));
+t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t1 * t59) - (t0 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t1 * t49)) + (t0 * t50))))) + (thdd[2] * t51))));
+t66 := (t36 * (((t33 * t61) + (t30 * t64)) + (t32 * t65)));
+t67 := (t36 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
+t68 := (t36 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
+t69 := ((k.c[31] * t39) + (0.5 * (2.0 * (((t66 * t39) + (t67 * (t42 * t38))) + (t68 * (t57 * t38))))));
+t70 := (t7 * k.c[36]);
+t71 := (t30 * t47);
+t72 := ((k.c[31] * t71) + (0.5 * (2.0 * (((t66 * t71) + (t67 * ((-t40) * t47))) + (t68 * (t55 * t47))))));
+t73 := (t4 * k.c[36]);
+t74 := (t32 * t52);
+t75 := ((k.c[31] * t74) + (0.5 * (2.0 * (((t66 * t74) + (t67 * (t41 * t52))) + (-(t68 * (t56 * t52)))))));
+t76 := (t1 * k.c[36]);
+v_y1_1 := t69;
+v_y1_2 := t69;
+v_y1_3 := ((thdd[0] * k.c[35]) - t70);
 v_y1_4 := 0.0;
 v_y1_5 := 0.0;
 v_y1_6 := 0.0;
 v_y1_7 := 0.0;
-v_y1_8 := (((thdd[0] * k.c[35]) - t72) + (1.5 * t71));
+v_y1_8 := (((thdd[0] * k.c[37]) - t70) + (1.5 * t69));
 v_y1_9 := 0.0;
 v_y1_10 := 0.0;
 v_y1_11 := 0.0;
@@ -1702,14 +1671,14 @@ v_y1_14 := 0.0;
 v_y1_15 := delta_sign(thd[0]);
 v_y1_16 := 0.0;
 v_y1_17 := 0.0;
-v_y2_1 := t75;
-v_y2_2 := t75;
-v_y2_3 := ((thdd[1] * k.c[38]) - t76);
+v_y2_1 := t72;
+v_y2_2 := t72;
+v_y2_3 := ((thdd[1] * k.c[35]) - t73);
 v_y2_4 := 0.0;
 v_y2_5 := 0.0;
 v_y2_6 := 0.0;
 v_y2_7 := 0.0;
-v_y2_8 := (((thdd[1] * k.c[35]) - t76) + (1.5 * t75));
+v_y2_8 := (((thdd[1] * k.c[37]) - t73) + (1.5 * t72));
 v_y2_9 := 0.0;
 v_y2_10 := 0.0;
 v_y2_11 := 0.0;
@@ -1719,14 +1688,14 @@ v_y2_14 := 0.0;
 v_y2_15 := 0.0;
 v_y2_16 := delta_sign(thd[1]);
 v_y2_17 := 0.0;
-v_y3_1 := t79;
-v_y3_2 := t79;
-v_y3_3 := ((thdd[2] * k.c[38]) - t80);
+v_y3_1 := t75;
+v_y3_2 := t75;
+v_y3_3 := ((thdd[2] * k.c[35]) - t76);
 v_y3_4 := 0.0;
 v_y3_5 := 0.0;
 v_y3_6 := 0.0;
 v_y3_7 := 0.0;
-v_y3_8 := (((thdd[2] * k.c[35]) - t80) + (1.5 * t79));
+v_y3_8 := (((thdd[2] * k.c[37]) - t76) + (1.5 * t75));
 v_y3_9 := 0.0;
 v_y3_10 := 0.0;
 v_y3_11 := 0.0;
@@ -1736,22 +1705,22 @@ v_y3_14 := thd[2];
 v_y3_15 := 0.0;
 v_y3_16 := 0.0;
 v_y3_17 := delta_sign(thd[2]);
-v_gram_z := (t16 * t17);
-v_height := t26;
-v_det_phi_x := (-t29);
-IF NOT (ABS(v_gram_z) > k.c[43]) THEN
+v_gram_z := (t23 * t24);
+v_fk_disc := t25;
+v_det_phi_x := (-t26);
+IF NOT (ABS(v_gram_z) > k.c[41]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (v_height >= 0.0) THEN
+ELSIF NOT (v_fk_disc >= 0.0) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         status := DELTA_EINVAL;
     END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[42]) THEN
+ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
     IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
         status := DELTA_ESINGULAR;
     ELSE
@@ -1875,26 +1844,26 @@ ELSE
     t21 := (xdd[1] * 2.0);
     t22 := (xdd[2] * 2.0);
     t23 := (t17 * t20);
-    t24 := ((0.5 * (((-(t0 * (t9 * t20))) - (t21 * (t15 * t20))) - (t22 * t23))) - (k.c[29] * t23));
-    t25 := (t11 * k.c[39]);
-    t26 := (k.c[40] + (x[0] * k.c[15]));
+    t24 := ((0.5 * (((-(t0 * (t9 * t20))) - (t21 * (t15 * t20))) - (t22 * t23))) - (k.c[31] * t23));
+    t25 := (t11 * k.c[36]);
+    t26 := (k.c[38] + (x[0] * k.c[15]));
     t27 := (x[1] * k.c[13]);
     t28 := (t19 * ((t1 * (t26 - t27)) - (k.c[0] * (x[2] * t2))));
     t29 := (((x[1] * t13) - (t12 * t8)) * t28);
-    t30 := ((k.c[29] * t29) + (0.5 * (((t0 * (((t16 * t8) - (x[1] * t6)) * t28)) + (t21 * (((t12 * t6) - (t16 * t13)) * t28))) + (t22 * t29))));
-    t31 := (t2 * k.c[39]);
+    t30 := ((k.c[31] * t29) + (0.5 * (((t0 * (((t16 * t8) - (x[1] * t6)) * t28)) + (t21 * (((t12 * t6) - (t16 * t13)) * t28))) + (t22 * t29))));
+    t31 := (t2 * k.c[36]);
     t32 := (t19 * ((t4 * (t27 + t26)) - (k.c[0] * (x[2] * t5))));
     t33 := (((t12 * t3) - (x[1] * t14)) * t32);
-    t34 := ((k.c[29] * t33) + (0.5 * (((t0 * (((x[1] * t7) - (t16 * t3)) * t32)) + (t21 * (((t16 * t14) - (t12 * t7)) * t32))) + (t22 * t33))));
-    t35 := (t5 * k.c[39]);
+    t34 := ((k.c[31] * t33) + (0.5 * (((t0 * (((x[1] * t7) - (t16 * t3)) * t32)) + (t21 * (((t16 * t14) - (t12 * t7)) * t32))) + (t22 * t33))));
+    t35 := (t5 * k.c[36]);
     v_y1_1 := t24;
     v_y1_2 := t24;
-    v_y1_3 := ((thdd[0] * k.c[38]) - t25);
+    v_y1_3 := ((thdd[0] * k.c[35]) - t25);
     v_y1_4 := 0.0;
     v_y1_5 := 0.0;
     v_y1_6 := 0.0;
     v_y1_7 := 0.0;
-    v_y1_8 := (((thdd[0] * k.c[35]) - t25) + (1.5 * t24));
+    v_y1_8 := (((thdd[0] * k.c[37]) - t25) + (1.5 * t24));
     v_y1_9 := 0.0;
     v_y1_10 := 0.0;
     v_y1_11 := 0.0;
@@ -1906,12 +1875,12 @@ ELSE
     v_y1_17 := 0.0;
     v_y2_1 := t30;
     v_y2_2 := t30;
-    v_y2_3 := ((thdd[1] * k.c[38]) - t31);
+    v_y2_3 := ((thdd[1] * k.c[35]) - t31);
     v_y2_4 := 0.0;
     v_y2_5 := 0.0;
     v_y2_6 := 0.0;
     v_y2_7 := 0.0;
-    v_y2_8 := (((thdd[1] * k.c[35]) - t31) + (1.5 * t30));
+    v_y2_8 := (((thdd[1] * k.c[37]) - t31) + (1.5 * t30));
     v_y2_9 := 0.0;
     v_y2_10 := 0.0;
     v_y2_11 := 0.0;
@@ -1923,12 +1892,12 @@ ELSE
     v_y2_17 := 0.0;
     v_y3_1 := t34;
     v_y3_2 := t34;
-    v_y3_3 := ((thdd[2] * k.c[38]) - t35);
+    v_y3_3 := ((thdd[2] * k.c[35]) - t35);
     v_y3_4 := 0.0;
     v_y3_5 := 0.0;
     v_y3_6 := 0.0;
     v_y3_7 := 0.0;
-    v_y3_8 := (((thdd[2] * k.c[35]) - t35) + (1.5 * t34));
+    v_y3_8 := (((thdd[2] * k.c[37]) - t35) + (1.5 * t34));
     v_y3_9 := 0.0;
     v_y3_10 := 0.0;
     v_y3_11 := 0.0;
@@ -1942,25 +1911,25 @@ ELSE
     v_f2 := ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k.c[18]);
     v_f3 := ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k.c[18]);
     v_det_phi_x := t18;
-    IF NOT (ABS(v_f1) <= k.c[41]) THEN
+    IF NOT (ABS(v_f1) <= k.c[39]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_f2) <= k.c[41]) THEN
+    ELSIF NOT (ABS(v_f2) <= k.c[39]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_f3) <= k.c[41]) THEN
+    ELSIF NOT (ABS(v_f3) <= k.c[39]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             status := DELTA_EINVAL;
         END_IF
-    ELSIF NOT (ABS(v_det_phi_x) > k.c[42]) THEN
+    ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
         IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
             status := DELTA_ESINGULAR;
         ELSE
@@ -2153,18 +2122,18 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(tau[0], 29.112271692503356, 6.36124932642547E-11);
-        bad := bad + delta_selftest_far(tau[1], (-63.612493264254695), 6.36124932642547E-11);
-        bad := bad + delta_selftest_far(tau[2], 11.14191946601118, 6.36124932642547E-11);
-        bad := bad + delta_selftest_far(x_out[0], 0.08956569320726904, 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[1], 0.2269189062449792, 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[2], (-0.6193119623376113), 1.0E-12);
-        bad := bad + delta_selftest_far(xd_out[0], 0.7191174570545643, 2.4992707128145763E-12);
+        bad := bad + delta_selftest_far(tau[0], 29.112271692503377, 6.36124932642547E-11);
+        bad := bad + delta_selftest_far(tau[1], (-63.6124932642547), 6.36124932642547E-11);
+        bad := bad + delta_selftest_far(tau[2], 11.141919466011185, 6.36124932642547E-11);
+        bad := bad + delta_selftest_far(x_out[0], 0.08956569320726915, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], 0.22691890624497912, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.6193119623376115), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], 0.7191174570545645, 2.4992707128145763E-12);
         bad := bad + delta_selftest_far(xd_out[1], (-2.4992707128145764), 2.4992707128145763E-12);
-        bad := bad + delta_selftest_far(xd_out[2], (-1.4347323829323628), 2.4992707128145763E-12);
-        bad := bad + delta_selftest_far(xdd_out[0], (-59.149318244981764), 5.914931824498176E-11);
-        bad := bad + delta_selftest_far(xdd_out[1], 53.580910811138985, 5.914931824498176E-11);
-        bad := bad + delta_selftest_far(xdd_out[2], 25.580246026213167, 5.914931824498176E-11);
+        bad := bad + delta_selftest_far(xd_out[2], (-1.4347323829323626), 2.4992707128145763E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-59.14931824498178), 5.914931824498178E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 53.580910811139, 5.914931824498178E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], 25.580246026213143, 5.914931824498178E-11);
     END_IF
     (* tau_joint_ext: a consistent state. *)
     th[0] := 0.2874712706705445;
@@ -2183,18 +2152,18 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(tau[0], 31.937637458512206, 3.55366808530099E-11);
-        bad := bad + delta_selftest_far(tau[1], 35.5366808530099, 3.55366808530099E-11);
-        bad := bad + delta_selftest_far(tau[2], 2.9025504049778634, 3.55366808530099E-11);
-        bad := bad + delta_selftest_far(x_out[0], 0.23682929285588294, 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[1], (-0.11988382146826321), 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[2], (-0.955568469070099), 1.0E-12);
-        bad := bad + delta_selftest_far(xd_out[0], (-2.1235384326338687), 2.8758338748279623E-12);
-        bad := bad + delta_selftest_far(xd_out[1], 0.5384762635843002, 2.8758338748279623E-12);
+        bad := bad + delta_selftest_far(tau[0], 31.937637458512192, 3.553668085300983E-11);
+        bad := bad + delta_selftest_far(tau[1], 35.53668085300983, 3.553668085300983E-11);
+        bad := bad + delta_selftest_far(tau[2], 2.9025504049779194, 3.553668085300983E-11);
+        bad := bad + delta_selftest_far(x_out[0], 0.23682929285588272, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], (-0.11988382146826305), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.9555684690700987), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.1235384326338678), 2.8758338748279623E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 0.5384762635842977, 2.8758338748279623E-12);
         bad := bad + delta_selftest_far(xd_out[2], 2.875833874827962, 2.8758338748279623E-12);
-        bad := bad + delta_selftest_far(xdd_out[0], 6.178341496660653, 5.582426908141907E-11);
-        bad := bad + delta_selftest_far(xdd_out[1], (-37.652253244954395), 5.582426908141907E-11);
-        bad := bad + delta_selftest_far(xdd_out[2], (-55.82426908141907), 5.582426908141907E-11);
+        bad := bad + delta_selftest_far(xdd_out[0], 6.178341496660643, 5.582426908141906E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-37.65225324495431), 5.582426908141906E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-55.82426908141906), 5.582426908141906E-11);
     END_IF
     (* tau_cartesian: a consistent state. *)
     x[0] := (-0.0624603815571039);
@@ -2288,18 +2257,18 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(thdd[0], 19.340559278216293, 4.4697400366601714E-11);
-        bad := bad + delta_selftest_far(thdd[1], 42.03530686264696, 4.4697400366601714E-11);
-        bad := bad + delta_selftest_far(thdd[2], 44.69740036660171, 4.4697400366601714E-11);
+        bad := bad + delta_selftest_far(thdd[0], 19.340559278216322, 4.469740036660175E-11);
+        bad := bad + delta_selftest_far(thdd[1], 42.03530686264683, 4.469740036660175E-11);
+        bad := bad + delta_selftest_far(thdd[2], 44.697400366601755, 4.469740036660175E-11);
         bad := bad + delta_selftest_far(x_out[0], (-0.18205654938123872), 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[1], (-0.1476874709591779), 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[2], (-0.6644576914006813), 1.0E-12);
-        bad := bad + delta_selftest_far(xd_out[0], (-2.476007386485054), 2.770925520033415E-12);
-        bad := bad + delta_selftest_far(xd_out[1], 2.184873117709296, 2.770925520033415E-12);
-        bad := bad + delta_selftest_far(xd_out[2], (-2.770925520033415), 2.770925520033415E-12);
-        bad := bad + delta_selftest_far(xdd_out[0], (-16.0099786688267), 3.200090519725713E-11);
-        bad := bad + delta_selftest_far(xdd_out[1], 32.00090519725713, 3.200090519725713E-11);
-        bad := bad + delta_selftest_far(xdd_out[2], (-23.011425596287015), 3.200090519725713E-11);
+        bad := bad + delta_selftest_far(x_out[1], (-0.14768747095917778), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.664457691400681), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.476007386485051), 2.7709255200334134E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 2.1848731177092944, 2.7709255200334134E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.7709255200334133), 2.7709255200334134E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-16.00997866882672), 3.2000905197257145E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 32.00090519725715, 3.2000905197257145E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-23.011425596287026), 3.2000905197257145E-11);
     END_IF
     (* forward_joint_ext: a consistent state. *)
     th[0] := (-0.2321713899297204);
@@ -2318,18 +2287,18 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(thdd[0], (-111.06233149734348), 1.1106233149734348E-10);
-        bad := bad + delta_selftest_far(thdd[1], 26.598866257668163, 1.1106233149734348E-10);
-        bad := bad + delta_selftest_far(thdd[2], (-67.98564024544805), 1.1106233149734348E-10);
-        bad := bad + delta_selftest_far(x_out[0], (-0.06866619566467658), 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[1], 0.0016279311448252807, 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[2], (-0.5988457341255892), 1.0E-12);
-        bad := bad + delta_selftest_far(xd_out[0], (-0.9923301222942442), 2.876332697614379E-12);
-        bad := bad + delta_selftest_far(xd_out[1], (-0.6901044460401906), 2.876332697614379E-12);
-        bad := bad + delta_selftest_far(xd_out[2], (-2.876332697614379), 2.876332697614379E-12);
-        bad := bad + delta_selftest_far(xdd_out[0], 18.748509354415756, 3.666503848301838E-11);
-        bad := bad + delta_selftest_far(xdd_out[1], (-36.1325711167055), 3.666503848301838E-11);
-        bad := bad + delta_selftest_far(xdd_out[2], (-36.66503848301838), 3.666503848301838E-11);
+        bad := bad + delta_selftest_far(thdd[0], (-111.06233149734346), 1.1106233149734346E-10);
+        bad := bad + delta_selftest_far(thdd[1], 26.59886625766801, 1.1106233149734346E-10);
+        bad := bad + delta_selftest_far(thdd[2], (-67.98564024544802), 1.1106233149734346E-10);
+        bad := bad + delta_selftest_far(x_out[0], (-0.06866619566467669), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], 0.0016279311448252046, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.5988457341255894), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-0.9923301222942447), 2.87633269761438E-12);
+        bad := bad + delta_selftest_far(xd_out[1], (-0.6901044460401908), 2.87633269761438E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.87633269761438), 2.87633269761438E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], 18.748509354415756, 3.666503848301839E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-36.1325711167055), 3.666503848301839E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-36.66503848301839), 3.666503848301839E-11);
     END_IF
     (* mass_joint: a consistent state. *)
     th[0] := 0.5382911458148445;
@@ -2340,13 +2309,13 @@ ELSE
         bad := bad + 1;
     ELSE
         bad := bad + delta_selftest_far(mass[0], 0.4802343341379759, 1.0E-12);
-        bad := bad + delta_selftest_far(mass[1], (-0.1935040508171221), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[1], (-0.19350405081712213), 1.0E-12);
         bad := bad + delta_selftest_far(mass[2], (-0.0982395476913284), 1.0E-12);
-        bad := bad + delta_selftest_far(mass[3], (-0.1935040508171221), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[3], (-0.19350405081712213), 1.0E-12);
         bad := bad + delta_selftest_far(mass[4], 0.5461232887032617, 1.0E-12);
-        bad := bad + delta_selftest_far(mass[5], (-0.1866116396137365), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[5], (-0.18661163961373653), 1.0E-12);
         bad := bad + delta_selftest_far(mass[6], (-0.0982395476913284), 1.0E-12);
-        bad := bad + delta_selftest_far(mass[7], (-0.1866116396137365), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[7], (-0.18661163961373653), 1.0E-12);
         bad := bad + delta_selftest_far(mass[8], 0.4773461799239387, 1.0E-12);
     END_IF
     (* energy_joint: a consistent state. *)
@@ -2360,7 +2329,7 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(energy[0], 2.0148347267582385, 4.803746888322486E-12);
+        bad := bad + delta_selftest_far(energy[0], 2.014834726758239, 4.803746888322486E-12);
         bad := bad + delta_selftest_far(energy[1], (-4.803746888322486), 4.803746888322486E-12);
     END_IF
     (* regressor_joint: a consistent state. *)
@@ -2377,57 +2346,57 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(Y[0], 11.421005256294581, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[1], 11.421005256294581, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[2], 1.435773603259638, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[3], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[4], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[5], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[6], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[7], 19.829994794095594, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[8], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[9], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[10], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[11], 6.303542179073163, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[12], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[13], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[14], 1.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[15], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[16], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[17], (-3.428585067476243), 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[18], (-3.428585067476243), 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[19], (-1.1290507918284836), 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[20], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[21], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[22], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[23], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[24], (-5.970858457533712), 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[25], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[26], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[27], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[28], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[29], 5.415788977759571, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[30], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[31], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[32], 1.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[33], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[34], (-12.529996864737791), 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[35], (-12.529996864737791), 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[36], (-2.062344049790691), 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[37], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[38], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[39], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[40], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[41], (-21.193065500288217), 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[42], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[43], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[44], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[45], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[46], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[47], 8.21177409411899, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[48], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[49], 0.0, 2.1193065500288216E-11);
-        bad := bad + delta_selftest_far(Y[50], 1.0, 2.1193065500288216E-11);
+        bad := bad + delta_selftest_far(Y[0], 11.421005256294569, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[1], 11.421005256294569, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[2], 1.435773603259638, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[3], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[4], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[5], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[6], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[7], 19.829994794095573, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[8], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[9], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[10], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[11], 6.303542179073163, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[12], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[13], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[14], 1.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[15], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[16], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[17], (-3.4285850674762353), 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[18], (-3.4285850674762353), 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[19], (-1.1290507918284836), 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[20], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[21], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[22], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[23], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[24], (-5.970858457533701), 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[25], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[26], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[27], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[28], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[29], 5.415788977759571, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[30], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[31], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[32], 1.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[33], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[34], (-12.529996864737784), 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[35], (-12.529996864737784), 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[36], (-2.062344049790691), 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[37], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[38], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[39], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[40], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[41], (-21.193065500288206), 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[42], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[43], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[44], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[45], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[46], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[47], 8.21177409411899, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[48], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[49], 0.0, 2.1193065500288207E-11);
+        bad := bad + delta_selftest_far(Y[50], 1.0, 2.1193065500288207E-11);
     END_IF
     (* regressor_mixed: a consistent state. *)
     x[0] := 0.19424678370733317;

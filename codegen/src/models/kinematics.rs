@@ -20,23 +20,35 @@
 //!
 //! Forward kinematics intersects the three spheres of radius `l2` around the
 //! shrunk elbows, on the branch with the lower `z`: with `a = j'_2 - j'_1`,
-//! `b = j'_3 - j'_1`, `n = a x b` and `G = |n|^2`, the rod vector of arm 1 is
-//! `d_1 = y_0 + t n`. Its part in the plane of the elbows is the circumcentre
-//! offset `y_0 = N / G`, `N = (|b|^2 (|a|^2 - a.b) a + |a|^2 (|b|^2 - a.b) b) / 2`;
-//! its height is `t = -sgn(n_z) sqrt(h / G)` with `h = l2^2 - |y_0|^2`
-//! (negative: the rods cannot meet). In terms of the polynomial
-//! `H = G^2 h = l2^2 G^2 - |N|^2` and `r = sqrt(H G)`,
+//! `b = j'_3 - j'_1`, `n = a x b` and `G = |n|^2`, the rod vector of arm 1,
+//! `d_1 = x - j'_1`, satisfies the differences of the constraints, `a . d_1 =
+//! |a|^2 / 2` and `b . d_1 = |b|^2 / 2`. Their solutions are `d_1 = q + mu n`
+//! with the horizontal `q` (`q_z = 0`, so that the two equations are a 2 x 2
+//! system in `q_x`, `q_y` whose determinant is `n_z`):
 //!
 //! ```text
-//! d_1 = (N + T n) / G,   T = t G = -sgn(n_z) r / G
+//! q = (|a|^2 b_y - |b|^2 a_y, |b|^2 a_x - |a|^2 b_x, 0) / (2 n_z)
+//! ```
+//!
+//! and `|d_1|^2 = l2^2` is the quadratic `G mu^2 + 2 (q . n) mu + |q|^2 -
+//! l2^2 = 0`, with the discriminant `Delta = (q . n)^2 - G (|q|^2 - l2^2)`
+//! (negative: the rods cannot meet). The lower branch is
+//!
+//! ```text
+//! d_1 = q - nu n,   nu = (q . n + sgn(n_z) sqrt(Delta)) / G
 //! ```
 //!
 //! The rods are the rows of `Phi_x` (`d_2 = d_1 - a`, `d_3 = d_1 - b`), and
-//! its determinant is `d_1 . n = T` (`N` lies in the plane of `a` and `b`),
-//! with the reciprocal `1 / T = -sgn(n_z) r / H`. So the reciprocal of `G`
-//! runs beside the circumcentre, the one of `H` beside the square root, and
-//! no cofactor expansion stands between the square root and the solves:
-//! this is the longest dependency chain of every joint-space entry point.
+//! its determinant is `d_1 . n = q . n - nu G = -sgn(n_z) sqrt(Delta)`, with
+//! the reciprocal `-sgn(n_z) sqrt(Delta) / Delta`. So the reciprocals of `n_z`
+//! and `G` run beside the dot products, the one of `Delta` beside the square
+//! root, and the determinant takes no cofactor expansion after the square
+//! root: this is the longest dependency chain of every joint-space entry
+//! point. The cofactors are those of rods that share `d_1`: `d_3 x d_1 = d_1
+//! x b`, `d_1 x d_2 = a x d_1`, and `d_2 x d_3 = n - d_1 x b - a x d_1`. `n_z` is bounded away from zero wherever the elbows' horizontal
+//! radii `r + l1 cos th_i` are positive (it is `sqrt(3) / 2` times the sum of
+//! their pairwise products); where it vanishes, the two solutions are level
+//! and the entry points report the pose as singular.
 
 use super::arms::{elbow, radial, ARM_AXES};
 use super::Symbols;
@@ -145,14 +157,19 @@ pub struct ForwardSolution<'c> {
     /// plane is vertical (`n_z = 0`, the two solutions level, so that no
     /// branch is the lower one).
     pub denominator: Expr<'c>,
-    /// The height term `H = |n|^4 h` (negative: the rods cannot meet).
-    pub height: Expr<'c>,
-    /// `det [d_1; d_2; d_3]`, the determinant of `Phi_x`, as `T`.
+    /// The discriminant `Delta` (negative: the rods cannot meet).
+    pub disc: Expr<'c>,
+    /// `det [d_1; d_2; d_3]`, the determinant of `Phi_x`,
+    /// `-sgn(n_z) sqrt(Delta)`.
     pub det: Expr<'c>,
-    /// Its reciprocal, as `-sgn(n_z) r / H`.
+    /// Its reciprocal.
     pub inv_det: Expr<'c>,
-    /// Minus the reciprocal, `sgn(n_z) r / H`.
+    /// Minus the reciprocal, `sgn(n_z) sqrt(Delta) / Delta`.
     pub minus_inv_det: Expr<'c>,
+    /// The cofactors of `Phi_x`, `C[r] = d_(r+1) x d_(r+2)` (indices cyclic):
+    /// `d_3 x d_1 = d_1 x b` and `d_1 x d_2 = a x d_1`, and with those
+    /// `d_2 x d_3 = n - d_1 x b - a x d_1`.
+    pub cofactors: [Vec3<'c>; 3],
 }
 
 /// Forward kinematics at the joint angles of `sym` (the lower-z branch).
@@ -161,55 +178,61 @@ pub fn forward<'c>(sym: &Symbols<'c>) -> ForwardSolution<'c> {
     let (a, b) = (j[1] - j[0], j[2] - j[0]);
     let n = a.cross(b);
     let gram = n.norm2();
-    let (aa, bb, ab) = (a.norm2(), b.norm2(), a.dot(b));
-    let centre = a * (0.5 * bb * (aa - ab)) + b * (0.5 * aa * (bb - ab));
+    let (aa, bb) = (a.norm2(), b.norm2());
+    let half_inv_nz = 0.5 / n.z;
+    let (qx, qy) = ((aa * b.y - bb * a.y) * half_inv_nz, (bb * a.x - aa * b.x) * half_inv_nz);
+    let qn = qx * n.x + qy * n.y;
     let l2 = sym.p("l2");
-    let height = l2 * l2 * (gram * gram) - centre.norm2();
-    let root = (height * gram).sqrt();
+    let disc = qn * qn - gram * (qx * qx + qy * qy - l2 * l2);
     // Written as products with reciprocals, not as quotients, so that each
     // division depends only on a value that is ready before the square
     // root; and with the signs where they are free (in subtractions).
-    let inv_gram = 1.0 / gram;
-    let minus_det = n.z.sign() * root * inv_gram;
-    let det = -minus_det;
-    let minus_inv_det = n.z.sign() * root * (1.0 / height);
-    let inv_det = -minus_inv_det;
-    let d1 = (centre - n * minus_det) * inv_gram;
+    let minus_det = n.z.sign() * disc.sqrt();
+    let minus_inv_det = minus_det * (1.0 / disc);
+    let nu = (qn + minus_det) * (1.0 / gram);
+    let d1 = Vec3::new(qx - n.x * nu, qy - n.y * nu, -(n.z * nu));
+    // The differences from d_1 cancel its squares: each cofactor of the two
+    // rods that share d_1 is one cross product, and the third follows from
+    // a x b. Its rounding error is that of the sum of the three, about
+    // eps l2^2, as for the cross product of the computed d_2 and d_3.
+    let (c1, c2) = (d1.cross(b), a.cross(d1));
     ForwardSolution {
         x: j[0] + d1,
         d: [d1, d1 - a, d1 - b],
         denominator: gram * (n.z * n.z),
-        height,
-        det,
-        inv_det,
+        disc,
+        det: -minus_det,
+        inv_det: -minus_inv_det,
         minus_inv_det,
+        cofactors: [n - c1 - c2, c1, c2],
     }
 }
 
-/// The pivots `Phi_th,ii = -d_i . j'_i = l1 (sin th_i (d_i . e_r) + cos th_i
-/// d_z)` at the joint angles of `sym`, with the rods `d_i`: written with
-/// `d_i . e_r`, which [`joint_accelerations`] shares.
-pub fn joint_pivots<'c>(sym: &Symbols<'c>, rods: &[Vec3<'c>; 3]) -> [Expr<'c>; 3] {
-    let l1 = sym.p("l1");
-    std::array::from_fn(|i| l1 * (sym.th[i].sin() * rods[i].dot(radial(sym, i)) + sym.th[i].cos() * rods[i].z))
+/// The pivots over `l1`, `Phi_th,ii / l1 = -d_i . j'_i / l1 = sin th_i (d_i .
+/// e_r) + cos th_i d_z`, at the joint angles of `sym`, with the rods `d_i`:
+/// written with `d_i . e_r`, which [`joint_accelerations`] shares. The joint
+/// form multiplies them by `l1` only where it scales them anyway.
+pub fn joint_pivots_per_l1<'c>(sym: &Symbols<'c>, rods: &[Vec3<'c>; 3]) -> [Expr<'c>; 3] {
+    std::array::from_fn(|i| sym.th[i].sin() * rods[i].dot(radial(sym, i)) + sym.th[i].cos() * rods[i].z)
 }
 
 /// The platform acceleration's right-hand sides in the joint form: the
 /// halved constraints' second time derivatives at `xdd = 0`, `|w_i|^2 +
-/// (d_i . u_i) thd_i^2 + pivot_i thdd_i`, so that `Phi_x xdd = -rhs`.
+/// (d_i . u_i) thd_i^2 + pivot_i thdd_i`, so that `Phi_x xdd = -rhs`, with
+/// the pivots over `l1` of [`joint_pivots_per_l1`] as `unit`.
 ///
 /// With the rod's velocity `w = xd + l1 thd (sin th e_r + cos th e_z)` and
 /// the elbow offset `u = l1 (cos th e_r - sin th e_z)` (see [`rates`]),
 /// `|w|^2 = |xd|^2 + l1 thd (2 (sin th (e_r . xd) + cos th zd) + l1 thd)`
 /// and `d . u = l1 (cos th (d . e_r) - sin th d_z)`, which gather into
-/// `|xd|^2 + l1 thd (2 (sin th (e_r . xd) + cos th zd) + thd (l1 + cos th
-/// (d . e_r) - sin th d_z))`: the squares of the three rods' velocities
-/// share `|xd|^2`. The derived ones expand `|w|^2` into the products of its
-/// parts; the model's build holds the two to each other.
+/// `|xd|^2 + l1 (thd (2 (sin th (e_r . xd) + cos th zd) + thd (l1 + cos th
+/// (d . e_r) - sin th d_z)) + unit thdd)`: the squares of the three rods'
+/// velocities share `|xd|^2`. The derived ones expand `|w|^2` into the
+/// products of its parts; the model's build holds the two to each other.
 pub fn joint_accelerations<'c>(
     sym: &Symbols<'c>,
     rods: &[Vec3<'c>; 3],
-    pivots: &[Expr<'c>; 3],
+    unit: &[Expr<'c>; 3],
     xd: Vec3<'c>,
     thdd: [Expr<'c>; 3],
 ) -> [Expr<'c>; 3] {
@@ -220,6 +243,6 @@ pub fn joint_accelerations<'c>(
         let (d, thd) = (rods[i], sym.thd[i]);
         let lever = s * er.dot(xd) + c * xd.z;
         let reach = l1 + c * d.dot(er) - s * d.z;
-        speed2 + l1 * thd * (2.0 * lever + thd * reach) + pivots[i] * thdd[i]
+        speed2 + l1 * (thd * (2.0 * lever + thd * reach) + unit[i] * thdd[i])
     })
 }

@@ -14,7 +14,9 @@ mod simplified;
 use crate::diff::time_derivative;
 use crate::dsl::{Ctx, Expr, Vec3};
 use crate::graph::{Graph, Id};
-use crate::mechanics::{equations, factorize, factorize_known, phi_x, torques, Coordinates, Equations, Known};
+use crate::mechanics::{
+    cofactors, equations, factorize, factorize_known, phi_x, torques, torques_scaled, Coordinates, Equations, Known,
+};
 use crate::signature::{self as sig, Form, Group, Kind, Signature};
 use std::collections::HashMap;
 use std::fmt;
@@ -257,7 +259,7 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
 
     // The form's substitution of the other half of the state.
     let mut map: HashMap<Id, Id> = HashMap::new();
-    let (eq, phi_x) = match signature.form {
+    let (eq, phi_x, scaled) = match signature.form {
         Form::Mixed => {
             // The check residuals F_i = |x - j'_i|^2 - l2^2 (MODEL.md's
             // scale), through the Jacobian so that they share its entries:
@@ -267,7 +269,7 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
                 named.push((name("F", i), (d.norm2() - l2 * l2).id()));
             }
             let f = ctx.with_graph(|g| factorize(g, phi_x(&eq)));
-            (eq, f)
+            (eq, f, None)
         }
         Form::Cartesian => {
             let arms = kinematics::inverse(&sym, x);
@@ -314,13 +316,13 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
             let e = ctx.with_graph(|g| g.substitute(&eq.e, &map));
             let eq = Equations { e: std::array::from_fn(|k| e[k]), phi };
             let f = ctx.with_graph(|g| factorize(g, phi_x(&eq)));
-            (eq, f)
+            (eq, f, None)
         }
         Form::Joint => {
             let fk = kinematics::forward(&sym);
             let pos = fk.x;
             named.push(("gram_z".into(), fk.denominator.id()));
-            named.push(("height".into(), fk.height.id()));
+            named.push(("fk_disc".into(), fk.disc.id()));
             for (k, c) in pos.to_array().iter().enumerate() {
                 map.insert(x.to_array()[k].id(), c.id());
             }
@@ -341,7 +343,8 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
             }
             // The pivots, with the rods' radial parts that the
             // acceleration terms share, and held to the derived ones.
-            let pivots = kinematics::joint_pivots(&sym, &fk.d);
+            let unit = kinematics::joint_pivots_per_l1(&sym, &fk.d);
+            let pivots = unit.map(|u| l1 * u);
             let derived: Vec<Id> = (0..3).map(|i| phi[i][3 + i]).collect();
             ctx.with_graph(|g| same_values_at(g, &derived, &pivots.map(Expr::id), &joint_states()))
                 .map_err(|k| format!("{}: the pivot of arm {} is not the derived one", signature.name, k + 1))?;
@@ -349,19 +352,28 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
                 phi[i][3 + i] = p.id();
             }
             let pe = Equations { e: eq.e, phi };
-            // Forward kinematics has the determinant of the rods and its
-            // reciprocals in a shorter form (models::kinematics); the tests
-            // hold it to the cofactor expansion. Minus the reciprocal spares
-            // the solves below and the multipliers their negations. The
-            // cofactors stay the expansion of the rods: `d_2 x d_3 = n - d_1
-            // x b - a x d_1` would be 3 operations cheaper, but a difference
-            // of terms that can be far larger than it.
-            let known = Known { det: fk.det.id(), inv: fk.inv_det.id(), minus_inv: fk.minus_inv_det.id() };
-            let f = ctx.with_graph(|g| factorize_known(g, phi_x(&pe), known));
-            // Phi_x xd = -Phi_th thd, and Phi_x xdd = -(Fddot with xdd = 0),
-            // with the factorisation the multiplier solve uses too.
-            let rhs: [Id; 3] = std::array::from_fn(|i| (ctx.expr(phi[i][3 + i]) * thd[i]).id());
-            let vel = ctx.with_graph(|g| f.solve_negated(g, rhs));
+            // Forward kinematics has the cofactors, the determinant of the
+            // rods and its reciprocals in a shorter form (models::kinematics);
+            // the cofactors are held here to the expansion of the rods, the
+            // determinant in the tests.
+            let cof = fk.cofactors.map(|c| c.to_array().map(Expr::id));
+            let expanded = ctx.with_graph(|g| cofactors(g, phi_x(&pe)));
+            let (expanded, cof_ids): (Vec<Id>, Vec<Id>) =
+                (expanded.iter().flatten().copied().collect(), cof.iter().flatten().copied().collect());
+            ctx.with_graph(|g| same_values_at(g, &expanded, &cof_ids, &joint_states())).map_err(|k| {
+                format!("{}: the cofactor C{}{} is not the expansion of the rods", signature.name, k / 3 + 1, k % 3 + 1)
+            })?;
+            let known = Known { cof, det: fk.det.id(), inv: fk.inv_det.id(), minus_inv: fk.minus_inv_det.id() };
+            let f = factorize_known(known);
+            // The pivots times -1 / det serve twice: Phi_x xd = -Phi_th thd
+            // is xd = C^T (scaled thd), and the multipliers' torques are
+            // scaled_i (C E_x)_i (mechanics::torques_scaled). With l1 in the
+            // one scale, the pivots need no product of their own.
+            let l1_minus_inv = l1 * fk.minus_inv_det;
+            let scaled = unit.map(|u| u * l1_minus_inv);
+            let rhs: [Id; 3] = std::array::from_fn(|i| (scaled[i] * thd[i]).id());
+            let vel = ctx.with_graph(|g| f.adjugate_times(g, rhs));
+            // Phi_x xdd = -(Fddot with xdd = 0), with the same factorisation.
             let mut with_vel = map.clone();
             for ((v, a), value) in xd.to_array().iter().zip(xdd.to_array()).zip(vel) {
                 with_vel.insert(v.id(), value);
@@ -369,7 +381,7 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
             }
             let rest = ctx.with_graph(|g| g.substitute(&fddot, &with_vel));
             let vel_v = Vec3::new(ctx.expr(vel[0]), ctx.expr(vel[1]), ctx.expr(vel[2]));
-            let written = kinematics::joint_accelerations(&sym, &fk.d, &pivots, vel_v, thdd).map(Expr::id);
+            let written = kinematics::joint_accelerations(&sym, &fk.d, &unit, vel_v, thdd).map(Expr::id);
             ctx.with_graph(|g| same_values_at(g, &rest, &written, &joint_states())).map_err(|k| {
                 format!("{}: the acceleration term of arm {} is not the derived one", signature.name, k + 1)
             })?;
@@ -382,10 +394,15 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
                 named.push((sig::XDD.slots[k].into(), acc[k]));
             }
             let e = ctx.with_graph(|g| g.substitute(&eq.e, &map));
-            (Equations { e: std::array::from_fn(|k| e[k]), phi }, f)
+            (Equations { e: std::array::from_fn(|k| e[k]), phi }, f, Some(scaled.map(Expr::id)))
         }
     };
-    let rigid = ctx.with_graph(|g| torques(g, &eq, &phi_x, h_ext));
+    let rigid = match scaled {
+        Some(s) => ctx
+            .with_graph(|g| torques_scaled(g, &eq, &phi_x, h_ext, s))
+            .map_err(|e| format!("{}: {e}", signature.name))?,
+        None => ctx.with_graph(|g| torques(g, &eq, &phi_x, h_ext)),
+    };
     // Joint friction, at the joint rates of the form (derived from xd in the
     // Cartesian form): tau_i += fv_i thd_i + fc_i sign(thd_i).
     let tau: [Id; 3] = std::array::from_fn(|i| {
@@ -628,10 +645,10 @@ mod tests {
 
     #[test]
     fn forward_kinematics_gives_the_determinant_of_the_cofactor_expansion() {
-        // The joint form takes det Phi_x from forward kinematics (T, see
-        // models::kinematics); the mixed form expands the cofactors of the
-        // rods it computes from x and th. At the pose forward kinematics
-        // finds, the two must agree. The reciprocal is held by the joint
+        // The joint form takes det Phi_x from forward kinematics
+        // (-sgn(n_z) sqrt(Delta), see models::kinematics); the mixed form
+        // expands the cofactors of the rods it computes from x and th. At the
+        // pose forward kinematics finds, the two must agree. The reciprocal is held by the joint
         // torques' agreement with the hand-derived runtime (tests/).
         let joint = build(Model::Full, &Signature::of(Form::Joint, false), None).unwrap();
         let mixed = build(Model::Full, &Signature::of(Form::Mixed, false), None).unwrap();

@@ -180,13 +180,13 @@ fn optimised_models_meet_their_operation_targets() {
 
 #[test]
 fn joint_and_cartesian_forms_hold_their_counts() {
-    // Issue 10's targets are M_f 300, M_s 260, M_fp 900: M_fp meets its
-    // (740 and 707); for M_s and M_f these are today's counts, so that a
-    // change that loses ground fails. The Cartesian torque path has no
-    // trigonometric call, and the joint form two reciprocals, both in its
-    // forward kinematics (of |n|^2, and of H, which gives 1 / det Phi_x).
-    // With the joint friction's FRICTION_OPS included.
-    let limits = [(Model::Simplified, 311, 296), (Model::Full, 359, 344), (Model::PaperForm, 740, 707)]
+    // Issue 10's targets are M_f 300, M_s 260, M_fp 900 in both forms; the
+    // limits are today's counts (all within the targets), so that a change
+    // that loses ground fails. The Cartesian torque path has no
+    // trigonometric call, and the joint form three reciprocals, all in its
+    // forward kinematics (of n_z, of |n|^2, and of the discriminant, which
+    // gives 1 / det Phi_x). With the joint friction's FRICTION_OPS included.
+    let limits = [(Model::Simplified, 252, 243), (Model::Full, 300, 291), (Model::PaperForm, 673, 655)]
         .map(|(m, j, c)| (m, j + FRICTION_OPS, c + FRICTION_OPS));
     for (model, joint, cartesian) in limits {
         let o = pipeline::optimized(model, &Options::default()).unwrap();
@@ -196,7 +196,7 @@ fn joint_and_cartesian_forms_hold_their_counts() {
         assert!(c.total() <= cartesian, "{model} Cartesian: {c}");
         assert_eq!((c[Op::Sin], c[Op::Cos]), (0, 0), "{model} Cartesian: {c}");
         if model != Model::PaperForm {
-            assert_eq!(j[Op::Div], 2, "{model} joint: {j}");
+            assert_eq!(j[Op::Div], 3, "{model} joint: {j}");
         }
     }
 }

@@ -4,7 +4,7 @@
 //
 // Per evaluation, the torques: 47 +, 24 -, 98 *, 1 /, 0 neg, 3 sin, 3 cos, 3 other (179 in all).
 // The input checks (constraint residuals) add: 6 +, 3 -, 9 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (18 in all).
-// Prepared once per robot: 126 operations.
+// Prepared once per robot: 118 operations.
 
 use delta_runtime::geometry::{consistency_tol, singular_tol};
 use delta_runtime::{
@@ -17,12 +17,12 @@ use delta_runtime::{
 ///
 /// Per evaluation, the torques: 47 +, 24 -, 98 *, 1 /, 0 neg, 3 sin, 3 cos, 3 other (179 in all).
 /// The input checks (constraint residuals) add: 6 +, 3 -, 9 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (18 in all).
-/// Prepared once per robot: 126 operations.
+/// Prepared once per robot: 118 operations.
 #[derive(Clone, Copy, Debug)]
 #[allow(dead_code)]
 pub struct Full<T> {
     params: Params,
-    k: [T; 63],
+    k: [T; 60],
     tol: [T; 6],
 }
 #[allow(dead_code)]
@@ -37,16 +37,16 @@ impl<T: Real> Full<T> {
             tol: [
                 consistency_tol::<T>() * k[24],
                 singular_tol::<T>() * k[25],
-                singular_tol::<T>() * k[27],
-                -(singular_tol::<T>() * k[32]),
-                singular_tol::<T>() * k[33],
-                singular_tol::<T>() * k[34],
+                singular_tol::<T>() * k[28],
+                -(singular_tol::<T>() * k[34]),
+                singular_tol::<T>() * k[35],
+                singular_tol::<T>() * k[36],
             ],
             k,
         })
     }
     /// The coefficients, each distinct one once.
-    fn prepare(p: &Params) -> [T; 63] {
+    fn prepare(p: &Params) -> [T; 60] {
         let p_i1 = T::from_f64(p.i1);
         let p_i2 = T::from_f64(p.i2);
         let p_i3 = T::from_f64(p.i3);
@@ -82,19 +82,17 @@ impl<T: Real> Full<T> {
         let p11 = p_m2 * (p1 * p_a2);
         let p12 = p_r_e - p_r_f;
         let p13 = p_r_f - p_r_e;
-        let p14 = p13 * T::from_f64(0.8660254037844386);
-        let p15 = p_l1 * T::from_f64(0.8660254037844386);
-        let p16 = p_l1 * T::from_f64(0.5);
-        let p17 = p_m0 + p_m_p;
-        let p18 = p1 * (p4 - p3);
-        let p19 = p_l2 * p_l2;
-        let p20 = p_l2 * p19;
-        let p21 = p_l1 + p_r_f - p_r_e;
-        let p22 = p_l1 * p_l1;
-        let p23 = p_kr * (p_kr * p_i3);
-        let p24 = p12 * T::from_f64(1.5);
-        let p25 = p_l1 * p1;
-        let p26 = p25 * T::from_f64(0.8660254037844386);
+        let p14 = p_l1 * T::from_f64(0.8660254037844386);
+        let p15 = p_l1 * T::from_f64(0.5);
+        let p16 = p_m0 + p_m_p;
+        let p17 = p1 * (p4 - p3);
+        let p18 = p_l2 * p_l2;
+        let p19 = p_l2 * p18;
+        let p20 = p_l1 + p_r_f - p_r_e;
+        let p21 = p_l1 * p_l1;
+        let p22 = p_kr * (p_kr * p_i3);
+        let p23 = p_l1 * p1;
+        let p24 = p23 * T::from_f64(0.8660254037844386);
         [
             p_l1,
             p_fv1,
@@ -108,58 +106,55 @@ impl<T: Real> Full<T> {
             p10 + p_l1 * (p6 - p_l1 * (p11 - p_m2)),
             p12,
             p_l1 * p12,
-            p14,
+            p13 * T::from_f64(0.8660254037844386),
             p12 * T::from_f64(0.8660254037844386),
-            p15,
+            p14,
             T::from_f64(0.5) * p13,
-            p16,
-            p1 * (p1 * (p2 * T::from_f64(3.0))) + p17,
+            p15,
+            p1 * (p1 * (p2 * T::from_f64(3.0))) + p16,
             p_l1 * (p1 * (p1 * (T::from_f64(0.5) * p2) - T::from_f64(0.5) * p4)),
             p_l1 * (p5 * T::from_f64(0.8660254037844386)),
-            p_g * (p17 + p11 * T::from_f64(3.0)),
-            p_l1 * (T::from_f64(0.5) * p18),
+            p_g * (p16 + p11 * T::from_f64(3.0)),
+            p_l1 * (T::from_f64(0.5) * p17),
             p10
                 + p_l1
                     * (p_l1 * (p_m2 + p1 * (p3 - p4 * T::from_f64(1.9999999999999998)))),
-            p_l1 * (T::from_f64(0.8660254037844386) * p18),
+            p_l1 * (T::from_f64(0.8660254037844386) * p17),
+            p18,
             p19,
-            p20,
             p13,
-            p21 * p21 * p21 * p21 * p21 * p21 * p21 * p21,
-            p22,
+            p12 * T::from_f64(1.5),
+            p20 * p20 * p20 * p20 * p20 * p20 * p20 * p20,
+            -p_l1,
+            p21,
             T::from_f64(1.0) / (p_l1 + p_l1),
             p12 * T::from_f64(1.7320508075688772),
-            p22 + p12 * p12 - p19,
-            p_l2 * p20,
+            p21 + p12 * p12 - p18,
+            p_l2 * p19,
             p_l1 * p_l2,
-            p23 + (p_i2 + (p_i1 + p_l1 * (p_l1 * (p_m2 + (p_m1 + p17))))),
+            p22 + (p_i2 + (p_i1 + p_l1 * (p_l1 * (p_m2 + (p_m1 + p16))))),
             p_m2,
             p_g,
-            p17,
-            T::from_f64(0.5) * p17,
             p7,
-            T::from_f64(0.5) * (p_i1 + p_a1 * p7 + p23),
-            p9,
-            p1,
+            T::from_f64(0.5) * (p_i1 + p_a1 * p7 + p22),
+            p16,
+            T::from_f64(0.5) * p16,
             T::from_f64(0.5) * p_m2,
+            p9,
             p_i2 * T::from_f64(0.5),
-            p24,
-            -p_l1 * (p12 * T::from_f64(3.0)),
-            p_l1 * p16,
-            -p22,
-            p22 + (p24 * p24 - p14 * p14),
+            p1,
             -p_g,
             p_l1 * p_g,
             p0,
-            p25,
-            T::from_f64(0.5) * p25,
-            T::from_f64(2.0) * p25,
-            p1 * p15,
-            p25 * T::from_f64(1.7320508075688772),
-            p26,
+            p23,
+            T::from_f64(0.5) * p23,
+            T::from_f64(2.0) * p23,
+            p1 * p14,
+            p23 * T::from_f64(1.7320508075688772),
+            p24,
+            p14 * p14,
             p15 * p15,
-            p16 * p16,
-            p15 * p26,
+            p14 * p24,
             p_l1 * p13,
         ]
     }
@@ -427,119 +422,121 @@ impl<T: Real> Full<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = s.th[1].sin();
-        let t3 = s.th[1].cos();
-        let t4 = k[26] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[26] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[26] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
-        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
-        let t26 = t16 * t24 + t15 * t25;
-        let t27 = t5 * t24 - t11 * t25;
-        let t28 = t12 * t24 + t9 * t25;
-        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = (t20 * t29).sqrt() * t18.sign();
-        let t31 = t30 * (T::from_f64(1.0) / t29);
-        let t32 = T::from_f64(1.0) / t20;
-        let t33 = t32 * t30;
-        let t34 = t32 * (t26 - t13 * t33);
-        let t35 = t34 - t16;
-        let t36 = t32 * (t27 - t17 * t33);
-        let t37 = t11 + t36;
-        let t38 = t36 - t5;
-        let t39 = t34 - t15;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t32 * (t28 - t18 * t33);
-        let t42 = t41 - t12;
-        let t43 = t41 - t9;
-        let t44 = t42 * t39 - t35 * t43;
-        let t45 = k[0] * (t0 * t34 + t1 * t41);
-        let t46 = s.thd[0] * t45;
-        let t47 = t34 * t43 - t41 * t39;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
-        let t49 = k[0] * (t2 * t48 + t3 * t42);
-        let t50 = s.thd[1] * t49;
-        let t51 = t41 * t35 - t34 * t42;
-        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
-        let t53 = k[0] * (t7 * t52 + t8 * t43);
-        let t54 = s.thd[2] * t53;
-        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t38 * t43 - t42 * t37;
-        let t57 = t41 * t37 - t36 * t43;
-        let t58 = t36 * t42 - t41 * t38;
-        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
-        let t60 = t36 * t39 - t34 * t37;
-        let t61 = t34 * t38 - t36 * t35;
-        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
-        let t64 = t63
-            + s.thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
-                    + s.thd[0] * (k[0] + t1 * t34 - t0 * t41)) + s.thdd[0] * t45;
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t59;
-        let t67 = t63
-            + s.thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t42)) + s.thdd[1] * t49;
-        let t68 = t63
-            + s.thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t43)) + s.thdd[2] * t53;
-        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
-        let t70 = k[7] * t69 - k[8];
-        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
-        let t72 = s.thd[0] * s.thd[0];
-        let t73 = s.thdd[1] * t2;
-        let t74 = s.thd[2] * s.thd[2];
-        let t75 = s.thdd[2] * t7 + t8 * t74;
-        let t76 = s.thd[1] * s.thd[1];
-        let t77 = t3 * t76;
-        let t78 = k[7] * (s.thdd[0] * t0 + t1 * t72)
-            + (k[17] * t71 - (t73 + t75 + t77) * k[18]);
-        let t79 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
-        let t80 = k[17] * t79 - (t75 - t73 - t77) * k[19];
-        let t81 = k[20]
+        let t2 = s.th[2].sin();
+        let t3 = s.th[2].cos();
+        let t4 = k[12] + t3 * k[14];
+        let t5 = s.th[1].sin();
+        let t6 = s.th[1].cos();
+        let t7 = t6 * k[16];
+        let t8 = k[0] * t1;
+        let t9 = k[27] - t8;
+        let t10 = k[12] + t6 * k[14];
+        let t11 = t9 - t3 * k[16];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = k[0] * (t0 - t2);
+        let t14 = k[0] * (t0 - t5);
+        let t15 = t10 * t13 + t4 * t14;
+        let t16 = T::from_f64(0.5) / t12;
+        let t17 = t9 - t7;
+        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
+        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
+        let t20 = t16 * -(t4 * t18 + t10 * t19);
+        let t21 = t14 * t11 - t17 * t13;
+        let t22 = t16 * (t17 * t19 - t11 * t18);
+        let t23 = t15 * t20 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t30 = t15 * t29;
+        let t31 = t22 - t21 * t29;
+        let t32 = t4 * (t30 - t20) - t11 * t31;
+        let t33 = t20 - t30;
+        let t34 = t17 * t31 - t10 * t33;
+        let t35 = t12 - t32 - t34;
+        let t36 = t12 * t29;
+        let t37 = t11 * t36 + t13 * t33;
+        let t38 = t14 * t33 + t17 * t36;
+        let t39 = t21 + t37 - t38;
+        let t40 = t0 * t33 - t1 * t36;
+        let t41 = k[0] * t28;
+        let t42 = t40 * t41;
+        let t43 = s.thd[0] * t42;
+        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
+            - T::from_f64(0.5) * (t33 - t17);
+        let t45 = t36 + t14;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t41;
+        let t48 = s.thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t33 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t31);
+        let t50 = t36 + t13;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t41;
+        let t53 = s.thd[2] * t52;
+        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
+        let t55 = t13 * t31 - t4 * t36;
+        let t56 = t10 * t36 + t14 * t31;
+        let t57 = t15 - t55 + t56;
+        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
+        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
+        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
+        let t61 = t60
+            + k[0]
+                * (s.thd[0]
+                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
+                        + s.thd[0] * (k[0] + t1 * t33 + t0 * t36)) + s.thdd[0] * t40);
+        let t62 = T::from_f64(0.8660254037844386) * t54;
+        let t63 = T::from_f64(0.5) * t58;
+        let t64 = t60
+            + k[0]
+                * (s.thd[1]
+                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
+                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
+        let t65 = t60
+            + k[0]
+                * (s.thd[2]
+                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
+                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
+        let t66 = t28 * (t35 * t61 + t32 * t64 + t34 * t65);
+        let t67 = k[7] * t66 - k[8];
+        let t68 = t28 * (t57 * t61 + t55 * t64 - t56 * t65);
+        let t69 = s.thd[0] * s.thd[0];
+        let t70 = s.thdd[1] * t5;
+        let t71 = s.thd[2] * s.thd[2];
+        let t72 = s.thdd[2] * t2 + t3 * t71;
+        let t73 = s.thd[1] * s.thd[1];
+        let t74 = t6 * t73;
+        let t75 = k[7] * (s.thdd[0] * t0 + t1 * t69)
+            + (k[17] * t68 - (t70 + t72 + t74) * k[18]);
+        let t76 = t28 * (t39 * t61 - t37 * t64 + t38 * t65);
+        let t77 = k[17] * t76 - (t72 - t70 - t74) * k[19];
+        let t78 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t74) - t2 * t76)
-                    - t0 * t72) + k[17] * t69;
-        let t82 = k[21] * t71;
-        let out_tau1 = t1 * t70 + (s.thdd[0] * k[9] + k[7] * (t0 * t71))
-            + t45 * (t31 * (t56 * t78 + t44 * t80 + t40 * t81))
+                    + (s.thdd[1] * t6 + (s.thdd[2] * t3 - t2 * t71) - t5 * t73)
+                    - t0 * t69) + k[17] * t66;
+        let t79 = k[21] * t68;
+        let out_tau1 = t1 * t67 + (s.thdd[0] * k[9] + k[7] * (t0 * t68))
+            + t42 * (t57 * t75 + t39 * t77 + t35 * t78)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t82 + k[19] * t79) + (s.thdd[1] * k[22] + t3 * t70)
-            + t49 * (t31 * (t57 * t78 + t47 * t80 + t60 * t81))
+        let out_tau2 = t5 * (t79 + k[19] * t76) + (s.thdd[1] * k[22] + t6 * t67)
+            + t47 * (t55 * t75 - t37 * t77 + t32 * t78)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t82 + k[23] * t79) + (s.thdd[2] * k[22] + t8 * t70)
-            + t53 * (t31 * (t58 * t78 + t51 * t80 + t61 * t81))
+        let out_tau3 = t2 * (t79 + k[23] * t76) + (s.thdd[2] * k[22] + t3 * t67)
+            + t52 * (t38 * t77 - t56 * t75 + t34 * t78)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t19 * t20;
-        let out_height = t29;
-        let out_det_phi_x = -t33;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if s.is_finite() {
                     Error::Unreachable { arm: None }
@@ -573,119 +570,121 @@ impl<T: Real> Full<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = s.th[1].sin();
-        let t3 = s.th[1].cos();
-        let t4 = k[26] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[26] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[26] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
-        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
-        let t26 = t16 * t24 + t15 * t25;
-        let t27 = t5 * t24 - t11 * t25;
-        let t28 = t12 * t24 + t9 * t25;
-        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = (t20 * t29).sqrt() * t18.sign();
-        let t31 = t30 * (T::from_f64(1.0) / t29);
-        let t32 = T::from_f64(1.0) / t20;
-        let t33 = t32 * t30;
-        let t34 = t32 * (t26 - t13 * t33);
-        let t35 = t34 - t16;
-        let t36 = t32 * (t27 - t17 * t33);
-        let t37 = t11 + t36;
-        let t38 = t36 - t5;
-        let t39 = t34 - t15;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t32 * (t28 - t18 * t33);
-        let t42 = t41 - t12;
-        let t43 = t41 - t9;
-        let t44 = t42 * t39 - t35 * t43;
-        let t45 = k[0] * (t0 * t34 + t1 * t41);
-        let t46 = s.thd[0] * t45;
-        let t47 = t34 * t43 - t41 * t39;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
-        let t49 = k[0] * (t2 * t48 + t3 * t42);
-        let t50 = s.thd[1] * t49;
-        let t51 = t41 * t35 - t34 * t42;
-        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
-        let t53 = k[0] * (t7 * t52 + t8 * t43);
-        let t54 = s.thd[2] * t53;
-        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t38 * t43 - t42 * t37;
-        let t57 = t41 * t37 - t36 * t43;
-        let t58 = t36 * t42 - t41 * t38;
-        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
-        let t60 = t36 * t39 - t34 * t37;
-        let t61 = t34 * t38 - t36 * t35;
-        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
-        let t64 = t63
-            + s.thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
-                    + s.thd[0] * (k[0] + t1 * t34 - t0 * t41)) + s.thdd[0] * t45;
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t59;
-        let t67 = t63
-            + s.thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t42)) + s.thdd[1] * t49;
-        let t68 = t63
-            + s.thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t43)) + s.thdd[2] * t53;
-        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
-        let t70 = k[7] * t69 - k[8];
-        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
-        let t72 = s.thd[0] * s.thd[0];
-        let t73 = s.thdd[1] * t2;
-        let t74 = s.thd[2] * s.thd[2];
-        let t75 = s.thdd[2] * t7 + t8 * t74;
-        let t76 = s.thd[1] * s.thd[1];
-        let t77 = t3 * t76;
-        let t78 = k[7] * (s.thdd[0] * t0 + t1 * t72)
-            + (k[17] * t71 - (t73 + t75 + t77) * k[18]);
-        let t79 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
-        let t80 = k[17] * t79 - (t75 - t73 - t77) * k[19];
-        let t81 = k[20]
+        let t2 = s.th[2].sin();
+        let t3 = s.th[2].cos();
+        let t4 = k[12] + t3 * k[14];
+        let t5 = s.th[1].sin();
+        let t6 = s.th[1].cos();
+        let t7 = t6 * k[16];
+        let t8 = k[0] * t1;
+        let t9 = k[27] - t8;
+        let t10 = k[12] + t6 * k[14];
+        let t11 = t9 - t3 * k[16];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = k[0] * (t0 - t2);
+        let t14 = k[0] * (t0 - t5);
+        let t15 = t10 * t13 + t4 * t14;
+        let t16 = T::from_f64(0.5) / t12;
+        let t17 = t9 - t7;
+        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
+        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
+        let t20 = t16 * -(t4 * t18 + t10 * t19);
+        let t21 = t14 * t11 - t17 * t13;
+        let t22 = t16 * (t17 * t19 - t11 * t18);
+        let t23 = t15 * t20 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t30 = t15 * t29;
+        let t31 = t22 - t21 * t29;
+        let t32 = t4 * (t30 - t20) - t11 * t31;
+        let t33 = t20 - t30;
+        let t34 = t17 * t31 - t10 * t33;
+        let t35 = t12 - t32 - t34;
+        let t36 = t12 * t29;
+        let t37 = t11 * t36 + t13 * t33;
+        let t38 = t14 * t33 + t17 * t36;
+        let t39 = t21 + t37 - t38;
+        let t40 = t0 * t33 - t1 * t36;
+        let t41 = k[0] * t28;
+        let t42 = t40 * t41;
+        let t43 = s.thd[0] * t42;
+        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
+            - T::from_f64(0.5) * (t33 - t17);
+        let t45 = t36 + t14;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t41;
+        let t48 = s.thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t33 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t31);
+        let t50 = t36 + t13;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t41;
+        let t53 = s.thd[2] * t52;
+        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
+        let t55 = t13 * t31 - t4 * t36;
+        let t56 = t10 * t36 + t14 * t31;
+        let t57 = t15 - t55 + t56;
+        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
+        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
+        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
+        let t61 = t60
+            + k[0]
+                * (s.thd[0]
+                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
+                        + s.thd[0] * (k[0] + t1 * t33 + t0 * t36)) + s.thdd[0] * t40);
+        let t62 = T::from_f64(0.8660254037844386) * t54;
+        let t63 = T::from_f64(0.5) * t58;
+        let t64 = t60
+            + k[0]
+                * (s.thd[1]
+                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
+                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
+        let t65 = t60
+            + k[0]
+                * (s.thd[2]
+                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
+                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
+        let t66 = t28 * (t35 * t61 + t32 * t64 + t34 * t65);
+        let t67 = k[7] * t66 - k[8];
+        let t68 = t28 * (t57 * t61 + t55 * t64 - t56 * t65);
+        let t69 = s.thd[0] * s.thd[0];
+        let t70 = s.thdd[1] * t5;
+        let t71 = s.thd[2] * s.thd[2];
+        let t72 = s.thdd[2] * t2 + t3 * t71;
+        let t73 = s.thd[1] * s.thd[1];
+        let t74 = t6 * t73;
+        let t75 = k[7] * (s.thdd[0] * t0 + t1 * t69)
+            + (k[17] * t68 - (t70 + t72 + t74) * k[18]);
+        let t76 = t28 * (t39 * t61 - t37 * t64 + t38 * t65);
+        let t77 = k[17] * t76 - (t72 - t70 - t74) * k[19];
+        let t78 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t74) - t2 * t76)
-                    - t0 * t72) + k[17] * t69;
-        let t82 = k[21] * t71;
-        let out_tau1 = t1 * t70 + (s.thdd[0] * k[9] + k[7] * (t0 * t71))
-            + t45 * (t31 * (t56 * t78 + t44 * t80 + t40 * t81))
+                    + (s.thdd[1] * t6 + (s.thdd[2] * t3 - t2 * t71) - t5 * t73)
+                    - t0 * t69) + k[17] * t66;
+        let t79 = k[21] * t68;
+        let out_tau1 = t1 * t67 + (s.thdd[0] * k[9] + k[7] * (t0 * t68))
+            + t42 * (t57 * t75 + t39 * t77 + t35 * t78)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t82 + k[19] * t79) + (s.thdd[1] * k[22] + t3 * t70)
-            + t49 * (t31 * (t57 * t78 + t47 * t80 + t60 * t81))
+        let out_tau2 = t5 * (t79 + k[19] * t76) + (s.thdd[1] * k[22] + t6 * t67)
+            + t47 * (t55 * t75 - t37 * t77 + t32 * t78)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t82 + k[23] * t79) + (s.thdd[2] * k[22] + t8 * t70)
-            + t53 * (t31 * (t58 * t78 + t51 * t80 + t61 * t81))
+        let out_tau3 = t2 * (t79 + k[23] * t76) + (s.thdd[2] * k[22] + t3 * t67)
+            + t52 * (t38 * t77 - t56 * t75 + t34 * t78)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t19 * t20;
-        let out_height = t29;
-        let out_det_phi_x = -t33;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if s.is_finite() {
                     Error::Unreachable { arm: None }
@@ -705,9 +704,9 @@ impl<T: Real> Full<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t14 + t34, t36, t41 - t6],
-                xd: [t59, t55, t62],
-                xdd: [t71, t79, t69],
+                x: [k[26] + t8 + t33, t31, k[29] * t0 - t36],
+                xd: [t58, t54, t59],
+                xdd: [t68, t76, t66],
             },
         ))
     }
@@ -727,113 +726,115 @@ impl<T: Real> Full<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = s.th[1].sin();
-        let t3 = s.th[1].cos();
-        let t4 = k[26] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[26] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[26] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
-        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
-        let t26 = t16 * t24 + t15 * t25;
-        let t27 = t5 * t24 - t11 * t25;
-        let t28 = t12 * t24 + t9 * t25;
-        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = (t20 * t29).sqrt() * t18.sign();
-        let t31 = t30 * (T::from_f64(1.0) / t29);
-        let t32 = T::from_f64(1.0) / t20;
-        let t33 = t32 * t30;
-        let t34 = t32 * (t26 - t13 * t33);
-        let t35 = t34 - t16;
-        let t36 = t32 * (t27 - t17 * t33);
-        let t37 = t11 + t36;
-        let t38 = t36 - t5;
-        let t39 = t34 - t15;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t32 * (t28 - t18 * t33);
-        let t42 = t41 - t12;
-        let t43 = t41 - t9;
-        let t44 = t42 * t39 - t35 * t43;
-        let t45 = k[0] * (t0 * t34 + t1 * t41);
-        let t46 = s.thd[0] * t45;
-        let t47 = t34 * t43 - t41 * t39;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
-        let t49 = k[0] * (t2 * t48 + t3 * t42);
-        let t50 = s.thd[1] * t49;
-        let t51 = t41 * t35 - t34 * t42;
-        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
-        let t53 = k[0] * (t7 * t52 + t8 * t43);
-        let t54 = s.thd[2] * t53;
-        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t38 * t43 - t42 * t37;
-        let t57 = t41 * t37 - t36 * t43;
-        let t58 = t36 * t42 - t41 * t38;
-        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
-        let t60 = t36 * t39 - t34 * t37;
-        let t61 = t34 * t38 - t36 * t35;
-        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
-        let t64 = t63
-            + s.thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
-                    + s.thd[0] * (k[0] + t1 * t34 - t0 * t41)) + s.thdd[0] * t45;
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t59;
-        let t67 = t63
-            + s.thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t42)) + s.thdd[1] * t49;
-        let t68 = t63
-            + s.thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t43)) + s.thdd[2] * t53;
-        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
-        let t70 = k[7] * t69 - k[8];
-        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
-        let t72 = s.thd[0] * s.thd[0];
-        let t73 = s.thdd[1] * t2;
-        let t74 = s.thd[2] * s.thd[2];
-        let t75 = s.thdd[2] * t7 + t8 * t74;
-        let t76 = s.thd[1] * s.thd[1];
-        let t77 = t3 * t76;
-        let t78 = k[7] * (s.thdd[0] * t0 + t1 * t72)
-            + (k[17] * t71 - (t73 + t75 + t77) * k[18]) - h_ext[0];
-        let t79 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
-        let t80 = k[17] * t79 - (t75 - t73 - t77) * k[19] - h_ext[1];
-        let t81 = k[20]
+        let t2 = s.th[2].sin();
+        let t3 = s.th[2].cos();
+        let t4 = k[12] + t3 * k[14];
+        let t5 = s.th[1].sin();
+        let t6 = s.th[1].cos();
+        let t7 = t6 * k[16];
+        let t8 = k[0] * t1;
+        let t9 = k[27] - t8;
+        let t10 = k[12] + t6 * k[14];
+        let t11 = t9 - t3 * k[16];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = k[0] * (t0 - t2);
+        let t14 = k[0] * (t0 - t5);
+        let t15 = t10 * t13 + t4 * t14;
+        let t16 = T::from_f64(0.5) / t12;
+        let t17 = t9 - t7;
+        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
+        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
+        let t20 = t16 * -(t4 * t18 + t10 * t19);
+        let t21 = t14 * t11 - t17 * t13;
+        let t22 = t16 * (t17 * t19 - t11 * t18);
+        let t23 = t15 * t20 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t30 = t15 * t29;
+        let t31 = t22 - t21 * t29;
+        let t32 = t4 * (t30 - t20) - t11 * t31;
+        let t33 = t20 - t30;
+        let t34 = t17 * t31 - t10 * t33;
+        let t35 = t12 - t32 - t34;
+        let t36 = t12 * t29;
+        let t37 = t11 * t36 + t13 * t33;
+        let t38 = t14 * t33 + t17 * t36;
+        let t39 = t21 + t37 - t38;
+        let t40 = t0 * t33 - t1 * t36;
+        let t41 = k[0] * t28;
+        let t42 = t40 * t41;
+        let t43 = s.thd[0] * t42;
+        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
+            - T::from_f64(0.5) * (t33 - t17);
+        let t45 = t36 + t14;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t41;
+        let t48 = s.thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t33 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t31);
+        let t50 = t36 + t13;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t41;
+        let t53 = s.thd[2] * t52;
+        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
+        let t55 = t13 * t31 - t4 * t36;
+        let t56 = t10 * t36 + t14 * t31;
+        let t57 = t15 - t55 + t56;
+        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
+        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
+        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
+        let t61 = t60
+            + k[0]
+                * (s.thd[0]
+                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
+                        + s.thd[0] * (k[0] + t1 * t33 + t0 * t36)) + s.thdd[0] * t40);
+        let t62 = T::from_f64(0.8660254037844386) * t54;
+        let t63 = T::from_f64(0.5) * t58;
+        let t64 = t60
+            + k[0]
+                * (s.thd[1]
+                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
+                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
+        let t65 = t60
+            + k[0]
+                * (s.thd[2]
+                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
+                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
+        let t66 = t28 * (t35 * t61 + t32 * t64 + t34 * t65);
+        let t67 = k[7] * t66 - k[8];
+        let t68 = t28 * (t57 * t61 + t55 * t64 - t56 * t65);
+        let t69 = s.thd[0] * s.thd[0];
+        let t70 = s.thdd[1] * t5;
+        let t71 = s.thd[2] * s.thd[2];
+        let t72 = s.thdd[2] * t2 + t3 * t71;
+        let t73 = s.thd[1] * s.thd[1];
+        let t74 = t6 * t73;
+        let t75 = k[7] * (s.thdd[0] * t0 + t1 * t69)
+            + (k[17] * t68 - (t70 + t72 + t74) * k[18]) - h_ext[0];
+        let t76 = t28 * (t39 * t61 - t37 * t64 + t38 * t65);
+        let t77 = k[17] * t76 - (t72 - t70 - t74) * k[19] - h_ext[1];
+        let t78 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t74) - t2 * t76)
-                    - t0 * t72) + k[17] * t69 - h_ext[2];
-        let t82 = k[21] * t71;
-        let out_tau1 = t1 * t70 + (s.thdd[0] * k[9] + k[7] * (t0 * t71))
-            + t45 * (t31 * (t56 * t78 + t44 * t80 + t40 * t81))
+                    + (s.thdd[1] * t6 + (s.thdd[2] * t3 - t2 * t71) - t5 * t73)
+                    - t0 * t69) + k[17] * t66 - h_ext[2];
+        let t79 = k[21] * t68;
+        let out_tau1 = t1 * t67 + (s.thdd[0] * k[9] + k[7] * (t0 * t68))
+            + t42 * (t57 * t75 + t39 * t77 + t35 * t78)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t82 + k[19] * t79) + (s.thdd[1] * k[22] + t3 * t70)
-            + t49 * (t31 * (t57 * t78 + t47 * t80 + t60 * t81))
+        let out_tau2 = t5 * (t79 + k[19] * t76) + (s.thdd[1] * k[22] + t6 * t67)
+            + t47 * (t55 * t75 - t37 * t77 + t32 * t78)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t82 + k[23] * t79) + (s.thdd[2] * k[22] + t8 * t70)
-            + t53 * (t31 * (t58 * t78 + t51 * t80 + t61 * t81))
+        let out_tau3 = t2 * (t79 + k[23] * t76) + (s.thdd[2] * k[22] + t3 * t67)
+            + t52 * (t38 * t77 - t56 * t75 + t34 * t78)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t19 * t20;
-        let out_height = t29;
-        let out_det_phi_x = -t33;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -845,7 +846,7 @@ impl<T: Real> Full<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -888,113 +889,115 @@ impl<T: Real> Full<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = s.th[1].sin();
-        let t3 = s.th[1].cos();
-        let t4 = k[26] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[26] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[26] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
-        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
-        let t26 = t16 * t24 + t15 * t25;
-        let t27 = t5 * t24 - t11 * t25;
-        let t28 = t12 * t24 + t9 * t25;
-        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = (t20 * t29).sqrt() * t18.sign();
-        let t31 = t30 * (T::from_f64(1.0) / t29);
-        let t32 = T::from_f64(1.0) / t20;
-        let t33 = t32 * t30;
-        let t34 = t32 * (t26 - t13 * t33);
-        let t35 = t34 - t16;
-        let t36 = t32 * (t27 - t17 * t33);
-        let t37 = t11 + t36;
-        let t38 = t36 - t5;
-        let t39 = t34 - t15;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t32 * (t28 - t18 * t33);
-        let t42 = t41 - t12;
-        let t43 = t41 - t9;
-        let t44 = t42 * t39 - t35 * t43;
-        let t45 = k[0] * (t0 * t34 + t1 * t41);
-        let t46 = s.thd[0] * t45;
-        let t47 = t34 * t43 - t41 * t39;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
-        let t49 = k[0] * (t2 * t48 + t3 * t42);
-        let t50 = s.thd[1] * t49;
-        let t51 = t41 * t35 - t34 * t42;
-        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
-        let t53 = k[0] * (t7 * t52 + t8 * t43);
-        let t54 = s.thd[2] * t53;
-        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t38 * t43 - t42 * t37;
-        let t57 = t41 * t37 - t36 * t43;
-        let t58 = t36 * t42 - t41 * t38;
-        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
-        let t60 = t36 * t39 - t34 * t37;
-        let t61 = t34 * t38 - t36 * t35;
-        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
-        let t64 = t63
-            + s.thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
-                    + s.thd[0] * (k[0] + t1 * t34 - t0 * t41)) + s.thdd[0] * t45;
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t59;
-        let t67 = t63
-            + s.thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t42)) + s.thdd[1] * t49;
-        let t68 = t63
-            + s.thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t43)) + s.thdd[2] * t53;
-        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
-        let t70 = k[7] * t69 - k[8];
-        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
-        let t72 = s.thd[0] * s.thd[0];
-        let t73 = s.thdd[1] * t2;
-        let t74 = s.thd[2] * s.thd[2];
-        let t75 = s.thdd[2] * t7 + t8 * t74;
-        let t76 = s.thd[1] * s.thd[1];
-        let t77 = t3 * t76;
-        let t78 = k[7] * (s.thdd[0] * t0 + t1 * t72)
-            + (k[17] * t71 - (t73 + t75 + t77) * k[18]) - h_ext[0];
-        let t79 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
-        let t80 = k[17] * t79 - (t75 - t73 - t77) * k[19] - h_ext[1];
-        let t81 = k[20]
+        let t2 = s.th[2].sin();
+        let t3 = s.th[2].cos();
+        let t4 = k[12] + t3 * k[14];
+        let t5 = s.th[1].sin();
+        let t6 = s.th[1].cos();
+        let t7 = t6 * k[16];
+        let t8 = k[0] * t1;
+        let t9 = k[27] - t8;
+        let t10 = k[12] + t6 * k[14];
+        let t11 = t9 - t3 * k[16];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = k[0] * (t0 - t2);
+        let t14 = k[0] * (t0 - t5);
+        let t15 = t10 * t13 + t4 * t14;
+        let t16 = T::from_f64(0.5) / t12;
+        let t17 = t9 - t7;
+        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
+        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
+        let t20 = t16 * -(t4 * t18 + t10 * t19);
+        let t21 = t14 * t11 - t17 * t13;
+        let t22 = t16 * (t17 * t19 - t11 * t18);
+        let t23 = t15 * t20 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t30 = t15 * t29;
+        let t31 = t22 - t21 * t29;
+        let t32 = t4 * (t30 - t20) - t11 * t31;
+        let t33 = t20 - t30;
+        let t34 = t17 * t31 - t10 * t33;
+        let t35 = t12 - t32 - t34;
+        let t36 = t12 * t29;
+        let t37 = t11 * t36 + t13 * t33;
+        let t38 = t14 * t33 + t17 * t36;
+        let t39 = t21 + t37 - t38;
+        let t40 = t0 * t33 - t1 * t36;
+        let t41 = k[0] * t28;
+        let t42 = t40 * t41;
+        let t43 = s.thd[0] * t42;
+        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
+            - T::from_f64(0.5) * (t33 - t17);
+        let t45 = t36 + t14;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t41;
+        let t48 = s.thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t33 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t31);
+        let t50 = t36 + t13;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t41;
+        let t53 = s.thd[2] * t52;
+        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
+        let t55 = t13 * t31 - t4 * t36;
+        let t56 = t10 * t36 + t14 * t31;
+        let t57 = t15 - t55 + t56;
+        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
+        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
+        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
+        let t61 = t60
+            + k[0]
+                * (s.thd[0]
+                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
+                        + s.thd[0] * (k[0] + t1 * t33 + t0 * t36)) + s.thdd[0] * t40);
+        let t62 = T::from_f64(0.8660254037844386) * t54;
+        let t63 = T::from_f64(0.5) * t58;
+        let t64 = t60
+            + k[0]
+                * (s.thd[1]
+                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
+                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
+        let t65 = t60
+            + k[0]
+                * (s.thd[2]
+                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
+                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
+        let t66 = t28 * (t35 * t61 + t32 * t64 + t34 * t65);
+        let t67 = k[7] * t66 - k[8];
+        let t68 = t28 * (t57 * t61 + t55 * t64 - t56 * t65);
+        let t69 = s.thd[0] * s.thd[0];
+        let t70 = s.thdd[1] * t5;
+        let t71 = s.thd[2] * s.thd[2];
+        let t72 = s.thdd[2] * t2 + t3 * t71;
+        let t73 = s.thd[1] * s.thd[1];
+        let t74 = t6 * t73;
+        let t75 = k[7] * (s.thdd[0] * t0 + t1 * t69)
+            + (k[17] * t68 - (t70 + t72 + t74) * k[18]) - h_ext[0];
+        let t76 = t28 * (t39 * t61 - t37 * t64 + t38 * t65);
+        let t77 = k[17] * t76 - (t72 - t70 - t74) * k[19] - h_ext[1];
+        let t78 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t3 + (s.thdd[2] * t8 - t7 * t74) - t2 * t76)
-                    - t0 * t72) + k[17] * t69 - h_ext[2];
-        let t82 = k[21] * t71;
-        let out_tau1 = t1 * t70 + (s.thdd[0] * k[9] + k[7] * (t0 * t71))
-            + t45 * (t31 * (t56 * t78 + t44 * t80 + t40 * t81))
+                    + (s.thdd[1] * t6 + (s.thdd[2] * t3 - t2 * t71) - t5 * t73)
+                    - t0 * t69) + k[17] * t66 - h_ext[2];
+        let t79 = k[21] * t68;
+        let out_tau1 = t1 * t67 + (s.thdd[0] * k[9] + k[7] * (t0 * t68))
+            + t42 * (t57 * t75 + t39 * t77 + t35 * t78)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t82 + k[19] * t79) + (s.thdd[1] * k[22] + t3 * t70)
-            + t49 * (t31 * (t57 * t78 + t47 * t80 + t60 * t81))
+        let out_tau2 = t5 * (t79 + k[19] * t76) + (s.thdd[1] * k[22] + t6 * t67)
+            + t47 * (t55 * t75 - t37 * t77 + t32 * t78)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t82 + k[23] * t79) + (s.thdd[2] * k[22] + t8 * t70)
-            + t53 * (t31 * (t58 * t78 + t51 * t80 + t61 * t81))
+        let out_tau3 = t2 * (t79 + k[23] * t76) + (s.thdd[2] * k[22] + t3 * t67)
+            + t52 * (t38 * t77 - t56 * t75 + t34 * t78)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t19 * t20;
-        let out_height = t29;
-        let out_det_phi_x = -t33;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -1006,7 +1009,7 @@ impl<T: Real> Full<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -1034,9 +1037,9 @@ impl<T: Real> Full<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t14 + t34, t36, t41 - t6],
-                xd: [t59, t55, t62],
-                xdd: [t71, t79, t69],
+                x: [k[26] + t8 + t33, t31, k[29] * t0 - t36],
+                xd: [t58, t54, t59],
+                xdd: [t68, t76, t66],
             },
         ))
     }
@@ -1056,7 +1059,7 @@ impl<T: Real> Full<T> {
         let t3 = t2 * t2;
         let t4 = t1 + t3;
         let t5 = T::from_f64(1.0) / t4;
-        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[28] - k[24]) * k[29];
+        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[30] - k[24]) * k[31];
         let t7 = t1.sqrt();
         let t8 = t4 - t6 * t6;
         let t9 = t8.sqrt();
@@ -1078,8 +1081,8 @@ impl<T: Real> Full<T> {
         let t23 = t1 + t22 * t22;
         let t24 = T::from_f64(1.0) / t23;
         let t25 = s.x[0] * (s.x[0] - k[10]);
-        let t26 = t1 + k[31];
-        let t27 = (t25 + (s.x[1] * (s.x[1] + k[30]) + t26)) * k[29];
+        let t26 = t1 + k[33];
+        let t27 = (t25 + (s.x[1] * (s.x[1] + k[32]) + t26)) * k[31];
         let t28 = t23 - t27 * t27;
         let t29 = t28.sqrt();
         let t30 = t24 * (t22 * t27 + t7 * t29);
@@ -1087,7 +1090,7 @@ impl<T: Real> Full<T> {
         let t32 = k[10] - t21 - t20;
         let t33 = t1 + t32 * t32;
         let t34 = T::from_f64(1.0) / t33;
-        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[30]))) * k[29];
+        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[32]))) * k[31];
         let t36 = t33 - t35 * t35;
         let t37 = t36.sqrt();
         let t38 = t11 * t37;
@@ -1225,7 +1228,7 @@ impl<T: Real> Full<T> {
         let t3 = t2 * t2;
         let t4 = t1 + t3;
         let t5 = T::from_f64(1.0) / t4;
-        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[28] - k[24]) * k[29];
+        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[30] - k[24]) * k[31];
         let t7 = t1.sqrt();
         let t8 = t4 - t6 * t6;
         let t9 = t8.sqrt();
@@ -1247,8 +1250,8 @@ impl<T: Real> Full<T> {
         let t23 = t1 + t22 * t22;
         let t24 = T::from_f64(1.0) / t23;
         let t25 = s.x[0] * (s.x[0] - k[10]);
-        let t26 = t1 + k[31];
-        let t27 = (t25 + (s.x[1] * (s.x[1] + k[30]) + t26)) * k[29];
+        let t26 = t1 + k[33];
+        let t27 = (t25 + (s.x[1] * (s.x[1] + k[32]) + t26)) * k[31];
         let t28 = t23 - t27 * t27;
         let t29 = t28.sqrt();
         let t30 = t24 * (t22 * t27 + t7 * t29);
@@ -1256,7 +1259,7 @@ impl<T: Real> Full<T> {
         let t32 = k[10] - t21 - t20;
         let t33 = t1 + t32 * t32;
         let t34 = T::from_f64(1.0) / t33;
-        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[30]))) * k[29];
+        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[32]))) * k[31];
         let t36 = t33 - t35 * t35;
         let t37 = t36.sqrt();
         let t38 = t11 * t37;
@@ -1402,7 +1405,7 @@ impl<T: Real> Full<T> {
         let t3 = t2 * t2;
         let t4 = t1 + t3;
         let t5 = T::from_f64(1.0) / t4;
-        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[28] - k[24]) * k[29];
+        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[30] - k[24]) * k[31];
         let t7 = t1.sqrt();
         let t8 = t4 - t6 * t6;
         let t9 = t8.sqrt();
@@ -1424,8 +1427,8 @@ impl<T: Real> Full<T> {
         let t23 = t1 + t22 * t22;
         let t24 = T::from_f64(1.0) / t23;
         let t25 = s.x[0] * (s.x[0] - k[10]);
-        let t26 = t1 + k[31];
-        let t27 = (t25 + (s.x[1] * (s.x[1] + k[30]) + t26)) * k[29];
+        let t26 = t1 + k[33];
+        let t27 = (t25 + (s.x[1] * (s.x[1] + k[32]) + t26)) * k[31];
         let t28 = t23 - t27 * t27;
         let t29 = t28.sqrt();
         let t30 = t24 * (t22 * t27 + t7 * t29);
@@ -1433,7 +1436,7 @@ impl<T: Real> Full<T> {
         let t32 = k[10] - t21 - t20;
         let t33 = t1 + t32 * t32;
         let t34 = T::from_f64(1.0) / t33;
-        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[30]))) * k[29];
+        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[32]))) * k[31];
         let t36 = t33 - t35 * t35;
         let t37 = t36.sqrt();
         let t38 = t11 * t37;
@@ -1602,7 +1605,7 @@ impl<T: Real> Full<T> {
         let t3 = t2 * t2;
         let t4 = t1 + t3;
         let t5 = T::from_f64(1.0) / t4;
-        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[28] - k[24]) * k[29];
+        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[30] - k[24]) * k[31];
         let t7 = t1.sqrt();
         let t8 = t4 - t6 * t6;
         let t9 = t8.sqrt();
@@ -1624,8 +1627,8 @@ impl<T: Real> Full<T> {
         let t23 = t1 + t22 * t22;
         let t24 = T::from_f64(1.0) / t23;
         let t25 = s.x[0] * (s.x[0] - k[10]);
-        let t26 = t1 + k[31];
-        let t27 = (t25 + (s.x[1] * (s.x[1] + k[30]) + t26)) * k[29];
+        let t26 = t1 + k[33];
+        let t27 = (t25 + (s.x[1] * (s.x[1] + k[32]) + t26)) * k[31];
         let t28 = t23 - t27 * t27;
         let t29 = t28.sqrt();
         let t30 = t24 * (t22 * t27 + t7 * t29);
@@ -1633,7 +1636,7 @@ impl<T: Real> Full<T> {
         let t32 = k[10] - t21 - t20;
         let t33 = t1 + t32 * t32;
         let t34 = T::from_f64(1.0) / t33;
-        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[30]))) * k[29];
+        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[32]))) * k[31];
         let t36 = t33 - t35 * t35;
         let t37 = t36.sqrt();
         let t38 = t11 * t37;
@@ -1806,165 +1809,165 @@ impl<T: Real> Full<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
-        let t4 = k[26] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[26] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[26] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
-        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
-        let t26 = t16 * t24 + t15 * t25;
-        let t27 = t5 * t24 - t11 * t25;
-        let t28 = t12 * t24 + t9 * t25;
-        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = (t20 * t29).sqrt() * t18.sign();
-        let t31 = t30 * (T::from_f64(1.0) / t29);
-        let t32 = T::from_f64(1.0) / t20;
-        let t33 = t32 * t30;
-        let t34 = t32 * (t26 - t13 * t33);
-        let t35 = t34 - t16;
-        let t36 = t32 * (t27 - t17 * t33);
-        let t37 = t11 + t36;
-        let t38 = t36 - t5;
-        let t39 = t34 - t15;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t32 * (t28 - t18 * t33);
-        let t42 = t41 - t12;
-        let t43 = t41 - t9;
-        let t44 = t42 * t39 - t35 * t43;
-        let t45 = k[0] * (t0 * t34 + t1 * t41);
-        let t46 = thd[0] * t45;
-        let t47 = t34 * t43 - t41 * t39;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
-        let t49 = k[0] * (t2 * t48 + t3 * t42);
-        let t50 = thd[1] * t49;
-        let t51 = t41 * t35 - t34 * t42;
-        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
-        let t53 = k[0] * (t7 * t52 + t8 * t43);
-        let t54 = thd[2] * t53;
-        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t38 * t43 - t42 * t37;
-        let t57 = t41 * t37 - t36 * t43;
-        let t58 = t36 * t42 - t41 * t38;
-        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
-        let t60 = t36 * t39 - t34 * t37;
-        let t61 = t34 * t38 - t36 * t35;
-        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
-        let t64 = t63
-            + thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
-                    + thd[0] * (k[0] + t1 * t34 - t0 * t41));
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t59;
-        let t67 = t63
-            + thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + thd[1] * (k[0] + t3 * t48 - t2 * t42));
-        let t68 = t63
-            + thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + thd[2] * (k[0] + t8 * t52 - t7 * t43));
-        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
+        let t2 = th[2].sin();
+        let t3 = th[2].cos();
+        let t4 = k[12] + t3 * k[14];
+        let t5 = th[1].sin();
+        let t6 = th[1].cos();
+        let t7 = t6 * k[16];
+        let t8 = k[0] * t1;
+        let t9 = k[27] - t8;
+        let t10 = k[12] + t6 * k[14];
+        let t11 = t9 - t3 * k[16];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = k[0] * (t0 - t2);
+        let t14 = k[0] * (t0 - t5);
+        let t15 = t10 * t13 + t4 * t14;
+        let t16 = T::from_f64(0.5) / t12;
+        let t17 = t9 - t7;
+        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
+        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
+        let t20 = t16 * -(t4 * t18 + t10 * t19);
+        let t21 = t14 * t11 - t17 * t13;
+        let t22 = t16 * (t17 * t19 - t11 * t18);
+        let t23 = t15 * t20 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t30 = t15 * t29;
+        let t31 = t22 - t21 * t29;
+        let t32 = t4 * (t30 - t20) - t11 * t31;
+        let t33 = t20 - t30;
+        let t34 = t17 * t31 - t10 * t33;
+        let t35 = t12 - t32 - t34;
+        let t36 = t12 * t29;
+        let t37 = t11 * t36 + t13 * t33;
+        let t38 = t14 * t33 + t17 * t36;
+        let t39 = t21 + t37 - t38;
+        let t40 = t0 * t33 - t1 * t36;
+        let t41 = k[0] * t28;
+        let t42 = t40 * t41;
+        let t43 = thd[0] * t42;
+        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
+            - T::from_f64(0.5) * (t33 - t17);
+        let t45 = t36 + t14;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t41;
+        let t48 = thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t33 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t31);
+        let t50 = t36 + t13;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t41;
+        let t53 = thd[2] * t52;
+        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
+        let t55 = t13 * t31 - t4 * t36;
+        let t56 = t10 * t36 + t14 * t31;
+        let t57 = t15 - t55 + t56;
+        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
+        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
+        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
+        let t61 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
+                + thd[0] * (k[0] + t1 * t33 + t0 * t36));
+        let t62 = t60 + k[0] * t61;
+        let t63 = T::from_f64(0.8660254037844386) * t54;
+        let t64 = T::from_f64(0.5) * t58;
+        let t65 = thd[1]
+            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
+                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
+        let t66 = t60 + k[0] * t65;
+        let t67 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
+                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
+        let t68 = t60 + k[0] * t67;
+        let t69 = t28 * (t35 * t62 + t32 * t66 + t34 * t68);
         let t70 = k[7] * t69 - k[8];
-        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
+        let t71 = t28 * (t57 * t62 + t55 * t66 - t56 * t68);
         let t72 = thd[0] * thd[0];
         let t73 = thd[2] * thd[2];
-        let t74 = t8 * t73;
+        let t74 = t3 * t73;
         let t75 = thd[1] * thd[1];
-        let t76 = t3 * t75;
+        let t76 = t6 * t75;
         let t77 = k[7] * (t1 * t72) + (k[17] * t71 - k[18] * (t74 + t76));
-        let t78 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
+        let t78 = t28 * (t39 * t62 - t37 * t66 + t38 * t68);
         let t79 = k[17] * t78 - k[19] * (t74 - t76);
-        let t80 = k[20] + k[7] * (-(t7 * t73) - t2 * t75 - t0 * t72) + k[17] * t69;
+        let t80 = k[20] - k[7] * (t2 * t73 + (t5 * t75 + t0 * t72)) + k[17] * t69;
         let t81 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t1 * t70 + k[7] * (t0 * t71)
-                    + t45 * (t31 * (t56 * t77 + t44 * t79 + t40 * t80))));
-        let t82 = t31 * t45;
-        let t83 = t40 * t82;
-        let t84 = t31 * (t1 * k[7] + k[17] * t83);
-        let t85 = t44 * t82;
-        let t86 = t31 * (k[17] * t85);
-        let t87 = t56 * t82;
-        let t88 = t31 * (t0 * k[7] + k[17] * t87);
-        let t89 = k[7] * t83;
-        let t90 = k[9] + t45 * (t40 * t84 + t44 * t86 + t56 * t88) + t1 * t89
-            + t0 * (k[7] * t87);
-        let t91 = T::from_f64(1.0) / t90;
-        let t92 = k[19] * t85;
-        let t93 = k[18] * t87;
-        let t94 = t49 * (t60 * t84 + t47 * t86 + t57 * t88) + t3 * t89
-            + t2 * (t92 - t93);
-        let t95 = t94 * t91;
-        let t96 = t31 * t49;
-        let t97 = t60 * t96;
-        let t98 = t31 * (t3 * k[7] + k[17] * t97);
-        let t99 = t47 * t96;
-        let t100 = t31 * (t2 * k[19] + k[17] * t99);
-        let t101 = t57 * t96;
-        let t102 = t31 * (t2 * k[21] + k[17] * t101);
-        let t103 = k[7] * t97;
-        let t104 = k[19] * t99;
-        let t105 = k[18] * t101;
-        let t106 = k[22] + t49 * (t60 * t98 + t47 * t100 + t57 * t102) + t3 * t103
-            + t2 * (t104 - t105) - t94 * t95;
-        let t107 = T::from_f64(1.0) / t106;
-        let t108 = k[21] * t71;
-        let t109 = tau[1]
+                    + t42 * (t57 * t77 + t39 * t79 + t35 * t80)));
+        let t82 = t35 * t42;
+        let t83 = t28 * (t1 * k[7] + k[17] * t82);
+        let t84 = t39 * t42;
+        let t85 = t28 * (k[17] * t84);
+        let t86 = t57 * t42;
+        let t87 = t28 * (t0 * k[7] + k[17] * t86);
+        let t88 = k[7] * t82;
+        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
+            + t0 * (k[7] * t86);
+        let t90 = T::from_f64(1.0) / t89;
+        let t91 = k[19] * t84;
+        let t92 = k[18] * t86;
+        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
+            + t5 * (t91 - t92);
+        let t94 = t93 * t90;
+        let t95 = t32 * t47;
+        let t96 = t28 * (t6 * k[7] + k[17] * t95);
+        let t97 = -t37;
+        let t98 = t97 * t47;
+        let t99 = t28 * (t5 * k[19] + k[17] * t98);
+        let t100 = t55 * t47;
+        let t101 = t28 * (t5 * k[21] + k[17] * t100);
+        let t102 = k[7] * t95;
+        let t103 = k[19] * t98;
+        let t104 = k[18] * t100;
+        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
+            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
+        let t106 = T::from_f64(1.0) / t105;
+        let t107 = k[21] * t71;
+        let t108 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t108 + k[19] * t78) + t3 * t70
-                    + t49 * (t31 * (t57 * t77 + t47 * t79 + t60 * t80)))) - t81 * t95;
-        let t110 = t53 * (t61 * t84 + t51 * t86 + t58 * t88) + t8 * t89
-            + t7 * (-t92 - t93);
-        let t111 = t110 * t91;
-        let t112 = t53 * (t61 * t98 + t51 * t100 + t58 * t102) + t8 * t103
-            + t7 * (-t104 - t105) - t94 * t111;
-        let t113 = t107 * t112;
-        let t114 = t31 * t53;
-        let t115 = t61 * t114;
-        let t116 = t51 * t114;
-        let t117 = t58 * t114;
-        let t118 = k[22]
-            + t53
-                * (t61 * (t31 * (t8 * k[7] + k[17] * t115))
-                    + t51 * (t31 * (t7 * k[23] + k[17] * t116))
-                    + t58 * (t31 * (t7 * k[21] + k[17] * t117))) + t8 * (k[7] * t115)
-            + t7 * (-(k[19] * t116) - k[18] * t117) - t110 * t111 - t112 * t113;
-        let t119 = T::from_f64(1.0) / t118
+                + (t5 * (t107 + k[19] * t78) + t6 * t70
+                    + t47 * (t55 * t77 - t37 * t79 + t32 * t80))) - t81 * t94;
+        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
+            - t2 * (t91 + t92);
+        let t110 = t109 * t90;
+        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
+            - t2 * (t103 + t104) - t93 * t110;
+        let t112 = t106 * t111;
+        let t113 = t34 * t52;
+        let t114 = t38 * t52;
+        let t115 = -t56;
+        let t116 = t115 * t52;
+        let t117 = k[22]
+            + t51
+                * (k[0]
+                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
+                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
+                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
+            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
+            - t111 * t112;
+        let t118 = T::from_f64(1.0) / t117
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t108 + k[23] * t78) + t8 * t70
-                        + t53 * (t31 * (t58 * t77 + t51 * t79 + t61 * t80))))
-                - t81 * t111 - t113 * t109);
-        let t120 = t107 * t109 - t113 * t119;
-        let t121 = t81 * t91 - t95 * t120 - t111 * t119;
-        let out_acc1 = t121;
-        let out_acc2 = t120;
-        let out_acc3 = t119;
-        let out_gram_z = t19 * t20;
-        let out_height = t29;
-        let out_det_phi_x = -t33;
-        let out_pd1 = t90;
-        let out_pd2 = t106;
-        let out_pd3 = t118;
+                    + (t2 * (t107 + k[23] * t78) + t3 * t70
+                        + t52 * (t38 * t79 - t56 * t77 + t34 * t80))) - t81 * t110
+                - t112 * t108);
+        let t119 = t106 * t108 - t112 * t118;
+        let t120 = t81 * t90 - t94 * t119 - t110 * t118;
+        let out_acc1 = t120;
+        let out_acc2 = t119;
+        let out_acc3 = t118;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
+        let out_pd1 = t89;
+        let out_pd2 = t105;
+        let out_pd3 = t117;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -1977,7 +1980,7 @@ impl<T: Real> Full<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -2059,165 +2062,165 @@ impl<T: Real> Full<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
-        let t4 = k[26] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[26] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[26] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
-        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
-        let t26 = t16 * t24 + t15 * t25;
-        let t27 = t5 * t24 - t11 * t25;
-        let t28 = t12 * t24 + t9 * t25;
-        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = (t20 * t29).sqrt() * t18.sign();
-        let t31 = t30 * (T::from_f64(1.0) / t29);
-        let t32 = T::from_f64(1.0) / t20;
-        let t33 = t32 * t30;
-        let t34 = t32 * (t26 - t13 * t33);
-        let t35 = t34 - t16;
-        let t36 = t32 * (t27 - t17 * t33);
-        let t37 = t11 + t36;
-        let t38 = t36 - t5;
-        let t39 = t34 - t15;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t32 * (t28 - t18 * t33);
-        let t42 = t41 - t12;
-        let t43 = t41 - t9;
-        let t44 = t42 * t39 - t35 * t43;
-        let t45 = k[0] * (t0 * t34 + t1 * t41);
-        let t46 = thd[0] * t45;
-        let t47 = t34 * t43 - t41 * t39;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
-        let t49 = k[0] * (t2 * t48 + t3 * t42);
-        let t50 = thd[1] * t49;
-        let t51 = t41 * t35 - t34 * t42;
-        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
-        let t53 = k[0] * (t7 * t52 + t8 * t43);
-        let t54 = thd[2] * t53;
-        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t38 * t43 - t42 * t37;
-        let t57 = t41 * t37 - t36 * t43;
-        let t58 = t36 * t42 - t41 * t38;
-        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
-        let t60 = t36 * t39 - t34 * t37;
-        let t61 = t34 * t38 - t36 * t35;
-        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
-        let t64 = t63
-            + thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
-                    + thd[0] * (k[0] + t1 * t34 - t0 * t41));
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t59;
-        let t67 = t63
-            + thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + thd[1] * (k[0] + t3 * t48 - t2 * t42));
-        let t68 = t63
-            + thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + thd[2] * (k[0] + t8 * t52 - t7 * t43));
-        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
+        let t2 = th[2].sin();
+        let t3 = th[2].cos();
+        let t4 = k[12] + t3 * k[14];
+        let t5 = th[1].sin();
+        let t6 = th[1].cos();
+        let t7 = t6 * k[16];
+        let t8 = k[0] * t1;
+        let t9 = k[27] - t8;
+        let t10 = k[12] + t6 * k[14];
+        let t11 = t9 - t3 * k[16];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = k[0] * (t0 - t2);
+        let t14 = k[0] * (t0 - t5);
+        let t15 = t10 * t13 + t4 * t14;
+        let t16 = T::from_f64(0.5) / t12;
+        let t17 = t9 - t7;
+        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
+        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
+        let t20 = t16 * -(t4 * t18 + t10 * t19);
+        let t21 = t14 * t11 - t17 * t13;
+        let t22 = t16 * (t17 * t19 - t11 * t18);
+        let t23 = t15 * t20 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t30 = t15 * t29;
+        let t31 = t22 - t21 * t29;
+        let t32 = t4 * (t30 - t20) - t11 * t31;
+        let t33 = t20 - t30;
+        let t34 = t17 * t31 - t10 * t33;
+        let t35 = t12 - t32 - t34;
+        let t36 = t12 * t29;
+        let t37 = t11 * t36 + t13 * t33;
+        let t38 = t14 * t33 + t17 * t36;
+        let t39 = t21 + t37 - t38;
+        let t40 = t0 * t33 - t1 * t36;
+        let t41 = k[0] * t28;
+        let t42 = t40 * t41;
+        let t43 = thd[0] * t42;
+        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
+            - T::from_f64(0.5) * (t33 - t17);
+        let t45 = t36 + t14;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t41;
+        let t48 = thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t33 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t31);
+        let t50 = t36 + t13;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t41;
+        let t53 = thd[2] * t52;
+        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
+        let t55 = t13 * t31 - t4 * t36;
+        let t56 = t10 * t36 + t14 * t31;
+        let t57 = t15 - t55 + t56;
+        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
+        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
+        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
+        let t61 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
+                + thd[0] * (k[0] + t1 * t33 + t0 * t36));
+        let t62 = t60 + k[0] * t61;
+        let t63 = T::from_f64(0.8660254037844386) * t54;
+        let t64 = T::from_f64(0.5) * t58;
+        let t65 = thd[1]
+            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
+                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
+        let t66 = t60 + k[0] * t65;
+        let t67 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
+                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
+        let t68 = t60 + k[0] * t67;
+        let t69 = t28 * (t35 * t62 + t32 * t66 + t34 * t68);
         let t70 = k[7] * t69 - k[8];
-        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
+        let t71 = t28 * (t57 * t62 + t55 * t66 - t56 * t68);
         let t72 = thd[0] * thd[0];
         let t73 = thd[2] * thd[2];
-        let t74 = t8 * t73;
+        let t74 = t3 * t73;
         let t75 = thd[1] * thd[1];
-        let t76 = t3 * t75;
+        let t76 = t6 * t75;
         let t77 = k[7] * (t1 * t72) + (k[17] * t71 - k[18] * (t74 + t76));
-        let t78 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
+        let t78 = t28 * (t39 * t62 - t37 * t66 + t38 * t68);
         let t79 = k[17] * t78 - k[19] * (t74 - t76);
-        let t80 = k[20] + k[7] * (-(t7 * t73) - t2 * t75 - t0 * t72) + k[17] * t69;
+        let t80 = k[20] - k[7] * (t2 * t73 + (t5 * t75 + t0 * t72)) + k[17] * t69;
         let t81 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t1 * t70 + k[7] * (t0 * t71)
-                    + t45 * (t31 * (t56 * t77 + t44 * t79 + t40 * t80))));
-        let t82 = t31 * t45;
-        let t83 = t40 * t82;
-        let t84 = t31 * (t1 * k[7] + k[17] * t83);
-        let t85 = t44 * t82;
-        let t86 = t31 * (k[17] * t85);
-        let t87 = t56 * t82;
-        let t88 = t31 * (t0 * k[7] + k[17] * t87);
-        let t89 = k[7] * t83;
-        let t90 = k[9] + t45 * (t40 * t84 + t44 * t86 + t56 * t88) + t1 * t89
-            + t0 * (k[7] * t87);
-        let t91 = T::from_f64(1.0) / t90;
-        let t92 = k[19] * t85;
-        let t93 = k[18] * t87;
-        let t94 = t49 * (t60 * t84 + t47 * t86 + t57 * t88) + t3 * t89
-            + t2 * (t92 - t93);
-        let t95 = t94 * t91;
-        let t96 = t31 * t49;
-        let t97 = t60 * t96;
-        let t98 = t31 * (t3 * k[7] + k[17] * t97);
-        let t99 = t47 * t96;
-        let t100 = t31 * (t2 * k[19] + k[17] * t99);
-        let t101 = t57 * t96;
-        let t102 = t31 * (t2 * k[21] + k[17] * t101);
-        let t103 = k[7] * t97;
-        let t104 = k[19] * t99;
-        let t105 = k[18] * t101;
-        let t106 = k[22] + t49 * (t60 * t98 + t47 * t100 + t57 * t102) + t3 * t103
-            + t2 * (t104 - t105) - t94 * t95;
-        let t107 = T::from_f64(1.0) / t106;
-        let t108 = k[21] * t71;
-        let t109 = tau[1]
+                    + t42 * (t57 * t77 + t39 * t79 + t35 * t80)));
+        let t82 = t35 * t42;
+        let t83 = t28 * (t1 * k[7] + k[17] * t82);
+        let t84 = t39 * t42;
+        let t85 = t28 * (k[17] * t84);
+        let t86 = t57 * t42;
+        let t87 = t28 * (t0 * k[7] + k[17] * t86);
+        let t88 = k[7] * t82;
+        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
+            + t0 * (k[7] * t86);
+        let t90 = T::from_f64(1.0) / t89;
+        let t91 = k[19] * t84;
+        let t92 = k[18] * t86;
+        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
+            + t5 * (t91 - t92);
+        let t94 = t93 * t90;
+        let t95 = t32 * t47;
+        let t96 = t28 * (t6 * k[7] + k[17] * t95);
+        let t97 = -t37;
+        let t98 = t97 * t47;
+        let t99 = t28 * (t5 * k[19] + k[17] * t98);
+        let t100 = t55 * t47;
+        let t101 = t28 * (t5 * k[21] + k[17] * t100);
+        let t102 = k[7] * t95;
+        let t103 = k[19] * t98;
+        let t104 = k[18] * t100;
+        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
+            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
+        let t106 = T::from_f64(1.0) / t105;
+        let t107 = k[21] * t71;
+        let t108 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t108 + k[19] * t78) + t3 * t70
-                    + t49 * (t31 * (t57 * t77 + t47 * t79 + t60 * t80)))) - t81 * t95;
-        let t110 = t53 * (t61 * t84 + t51 * t86 + t58 * t88) + t8 * t89
-            + t7 * (-t92 - t93);
-        let t111 = t110 * t91;
-        let t112 = t53 * (t61 * t98 + t51 * t100 + t58 * t102) + t8 * t103
-            + t7 * (-t104 - t105) - t94 * t111;
-        let t113 = t107 * t112;
-        let t114 = t31 * t53;
-        let t115 = t61 * t114;
-        let t116 = t51 * t114;
-        let t117 = t58 * t114;
-        let t118 = k[22]
-            + t53
-                * (t61 * (t31 * (t8 * k[7] + k[17] * t115))
-                    + t51 * (t31 * (t7 * k[23] + k[17] * t116))
-                    + t58 * (t31 * (t7 * k[21] + k[17] * t117))) + t8 * (k[7] * t115)
-            + t7 * (-(k[19] * t116) - k[18] * t117) - t110 * t111 - t112 * t113;
-        let t119 = T::from_f64(1.0) / t118
+                + (t5 * (t107 + k[19] * t78) + t6 * t70
+                    + t47 * (t55 * t77 - t37 * t79 + t32 * t80))) - t81 * t94;
+        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
+            - t2 * (t91 + t92);
+        let t110 = t109 * t90;
+        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
+            - t2 * (t103 + t104) - t93 * t110;
+        let t112 = t106 * t111;
+        let t113 = t34 * t52;
+        let t114 = t38 * t52;
+        let t115 = -t56;
+        let t116 = t115 * t52;
+        let t117 = k[22]
+            + t51
+                * (k[0]
+                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
+                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
+                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
+            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
+            - t111 * t112;
+        let t118 = T::from_f64(1.0) / t117
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t108 + k[23] * t78) + t8 * t70
-                        + t53 * (t31 * (t58 * t77 + t51 * t79 + t61 * t80))))
-                - t81 * t111 - t113 * t109);
-        let t120 = t107 * t109 - t113 * t119;
-        let t121 = t81 * t91 - t95 * t120 - t111 * t119;
-        let out_acc1 = t121;
-        let out_acc2 = t120;
-        let out_acc3 = t119;
-        let out_gram_z = t19 * t20;
-        let out_height = t29;
-        let out_det_phi_x = -t33;
-        let out_pd1 = t90;
-        let out_pd2 = t106;
-        let out_pd3 = t118;
+                    + (t2 * (t107 + k[23] * t78) + t3 * t70
+                        + t52 * (t38 * t79 - t56 * t77 + t34 * t80))) - t81 * t110
+                - t112 * t108);
+        let t119 = t106 * t108 - t112 * t118;
+        let t120 = t81 * t90 - t94 * t119 - t110 * t118;
+        let out_acc1 = t120;
+        let out_acc2 = t119;
+        let out_acc3 = t118;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
+        let out_pd1 = t89;
+        let out_pd2 = t105;
+        let out_pd3 = t117;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2230,7 +2233,7 @@ impl<T: Real> Full<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -2293,18 +2296,18 @@ impl<T: Real> Full<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t122 = t64 + t45 * t121;
-        let t123 = t67 + t49 * t120;
-        let t124 = t68 + t53 * t119;
+        let t121 = t60 + k[0] * (t61 + t40 * t120);
+        let t122 = t60 + k[0] * (t65 + t46 * t119);
+        let t123 = t60 + k[0] * (t67 + t51 * t118);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t14 + t34, t36, t41 - t6],
-                xd: [t59, t55, t62],
+                x: [k[26] + t8 + t33, t31, k[29] * t0 - t36],
+                xd: [t58, t54, t59],
                 xdd: [
-                    t31 * (t56 * t122 + t57 * t123 + t58 * t124),
-                    t31 * (t44 * t122 + t47 * t123 + t51 * t124),
-                    t31 * (t40 * t122 + t60 * t123 + t61 * t124),
+                    t28 * (t57 * t121 + t55 * t122 + t115 * t123),
+                    t28 * (t39 * t121 + t97 * t122 + t38 * t123),
+                    t28 * (t35 * t121 + t32 * t122 + t34 * t123),
                 ],
             },
         ))
@@ -2327,166 +2330,166 @@ impl<T: Real> Full<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
-        let t4 = k[26] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[26] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[26] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
-        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
-        let t26 = t16 * t24 + t15 * t25;
-        let t27 = t5 * t24 - t11 * t25;
-        let t28 = t12 * t24 + t9 * t25;
-        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = (t20 * t29).sqrt() * t18.sign();
-        let t31 = t30 * (T::from_f64(1.0) / t29);
-        let t32 = T::from_f64(1.0) / t20;
-        let t33 = t32 * t30;
-        let t34 = t32 * (t26 - t13 * t33);
-        let t35 = t34 - t16;
-        let t36 = t32 * (t27 - t17 * t33);
-        let t37 = t11 + t36;
-        let t38 = t36 - t5;
-        let t39 = t34 - t15;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t32 * (t28 - t18 * t33);
-        let t42 = t41 - t12;
-        let t43 = t41 - t9;
-        let t44 = t42 * t39 - t35 * t43;
-        let t45 = k[0] * (t0 * t34 + t1 * t41);
-        let t46 = thd[0] * t45;
-        let t47 = t34 * t43 - t41 * t39;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
-        let t49 = k[0] * (t2 * t48 + t3 * t42);
-        let t50 = thd[1] * t49;
-        let t51 = t41 * t35 - t34 * t42;
-        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
-        let t53 = k[0] * (t7 * t52 + t8 * t43);
-        let t54 = thd[2] * t53;
-        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t38 * t43 - t42 * t37;
-        let t57 = t41 * t37 - t36 * t43;
-        let t58 = t36 * t42 - t41 * t38;
-        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
-        let t60 = t36 * t39 - t34 * t37;
-        let t61 = t34 * t38 - t36 * t35;
-        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
-        let t64 = t63
-            + thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
-                    + thd[0] * (k[0] + t1 * t34 - t0 * t41));
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t59;
-        let t67 = t63
-            + thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + thd[1] * (k[0] + t3 * t48 - t2 * t42));
-        let t68 = t63
-            + thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + thd[2] * (k[0] + t8 * t52 - t7 * t43));
-        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
+        let t2 = th[2].sin();
+        let t3 = th[2].cos();
+        let t4 = k[12] + t3 * k[14];
+        let t5 = th[1].sin();
+        let t6 = th[1].cos();
+        let t7 = t6 * k[16];
+        let t8 = k[0] * t1;
+        let t9 = k[27] - t8;
+        let t10 = k[12] + t6 * k[14];
+        let t11 = t9 - t3 * k[16];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = k[0] * (t0 - t2);
+        let t14 = k[0] * (t0 - t5);
+        let t15 = t10 * t13 + t4 * t14;
+        let t16 = T::from_f64(0.5) / t12;
+        let t17 = t9 - t7;
+        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
+        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
+        let t20 = t16 * -(t4 * t18 + t10 * t19);
+        let t21 = t14 * t11 - t17 * t13;
+        let t22 = t16 * (t17 * t19 - t11 * t18);
+        let t23 = t15 * t20 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t30 = t15 * t29;
+        let t31 = t22 - t21 * t29;
+        let t32 = t4 * (t30 - t20) - t11 * t31;
+        let t33 = t20 - t30;
+        let t34 = t17 * t31 - t10 * t33;
+        let t35 = t12 - t32 - t34;
+        let t36 = t12 * t29;
+        let t37 = t11 * t36 + t13 * t33;
+        let t38 = t14 * t33 + t17 * t36;
+        let t39 = t21 + t37 - t38;
+        let t40 = t0 * t33 - t1 * t36;
+        let t41 = k[0] * t28;
+        let t42 = t40 * t41;
+        let t43 = thd[0] * t42;
+        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
+            - T::from_f64(0.5) * (t33 - t17);
+        let t45 = t36 + t14;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t41;
+        let t48 = thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t33 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t31);
+        let t50 = t36 + t13;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t41;
+        let t53 = thd[2] * t52;
+        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
+        let t55 = t13 * t31 - t4 * t36;
+        let t56 = t10 * t36 + t14 * t31;
+        let t57 = t15 - t55 + t56;
+        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
+        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
+        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
+        let t61 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
+                + thd[0] * (k[0] + t1 * t33 + t0 * t36));
+        let t62 = t60 + k[0] * t61;
+        let t63 = T::from_f64(0.8660254037844386) * t54;
+        let t64 = T::from_f64(0.5) * t58;
+        let t65 = thd[1]
+            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
+                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
+        let t66 = t60 + k[0] * t65;
+        let t67 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
+                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
+        let t68 = t60 + k[0] * t67;
+        let t69 = t28 * (t35 * t62 + t32 * t66 + t34 * t68);
         let t70 = k[7] * t69 - k[8];
-        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
+        let t71 = t28 * (t57 * t62 + t55 * t66 - t56 * t68);
         let t72 = thd[0] * thd[0];
         let t73 = thd[2] * thd[2];
-        let t74 = t8 * t73;
+        let t74 = t3 * t73;
         let t75 = thd[1] * thd[1];
-        let t76 = t3 * t75;
+        let t76 = t6 * t75;
         let t77 = k[7] * (t1 * t72) + (k[17] * t71 - k[18] * (t74 + t76)) - h_ext[0];
-        let t78 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
+        let t78 = t28 * (t39 * t62 - t37 * t66 + t38 * t68);
         let t79 = k[17] * t78 - k[19] * (t74 - t76) - h_ext[1];
-        let t80 = k[20] + k[7] * (-(t7 * t73) - t2 * t75 - t0 * t72) + k[17] * t69
+        let t80 = k[20] - k[7] * (t2 * t73 + (t5 * t75 + t0 * t72)) + k[17] * t69
             - h_ext[2];
         let t81 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t1 * t70 + k[7] * (t0 * t71)
-                    + t45 * (t31 * (t56 * t77 + t44 * t79 + t40 * t80))));
-        let t82 = t31 * t45;
-        let t83 = t40 * t82;
-        let t84 = t31 * (t1 * k[7] + k[17] * t83);
-        let t85 = t44 * t82;
-        let t86 = t31 * (k[17] * t85);
-        let t87 = t56 * t82;
-        let t88 = t31 * (t0 * k[7] + k[17] * t87);
-        let t89 = k[7] * t83;
-        let t90 = k[9] + t45 * (t40 * t84 + t44 * t86 + t56 * t88) + t1 * t89
-            + t0 * (k[7] * t87);
-        let t91 = T::from_f64(1.0) / t90;
-        let t92 = k[19] * t85;
-        let t93 = k[18] * t87;
-        let t94 = t49 * (t60 * t84 + t47 * t86 + t57 * t88) + t3 * t89
-            + t2 * (t92 - t93);
-        let t95 = t94 * t91;
-        let t96 = t31 * t49;
-        let t97 = t60 * t96;
-        let t98 = t31 * (t3 * k[7] + k[17] * t97);
-        let t99 = t47 * t96;
-        let t100 = t31 * (t2 * k[19] + k[17] * t99);
-        let t101 = t57 * t96;
-        let t102 = t31 * (t2 * k[21] + k[17] * t101);
-        let t103 = k[7] * t97;
-        let t104 = k[19] * t99;
-        let t105 = k[18] * t101;
-        let t106 = k[22] + t49 * (t60 * t98 + t47 * t100 + t57 * t102) + t3 * t103
-            + t2 * (t104 - t105) - t94 * t95;
-        let t107 = T::from_f64(1.0) / t106;
-        let t108 = k[21] * t71;
-        let t109 = tau[1]
+                    + t42 * (t57 * t77 + t39 * t79 + t35 * t80)));
+        let t82 = t35 * t42;
+        let t83 = t28 * (t1 * k[7] + k[17] * t82);
+        let t84 = t39 * t42;
+        let t85 = t28 * (k[17] * t84);
+        let t86 = t57 * t42;
+        let t87 = t28 * (t0 * k[7] + k[17] * t86);
+        let t88 = k[7] * t82;
+        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
+            + t0 * (k[7] * t86);
+        let t90 = T::from_f64(1.0) / t89;
+        let t91 = k[19] * t84;
+        let t92 = k[18] * t86;
+        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
+            + t5 * (t91 - t92);
+        let t94 = t93 * t90;
+        let t95 = t32 * t47;
+        let t96 = t28 * (t6 * k[7] + k[17] * t95);
+        let t97 = -t37;
+        let t98 = t97 * t47;
+        let t99 = t28 * (t5 * k[19] + k[17] * t98);
+        let t100 = t55 * t47;
+        let t101 = t28 * (t5 * k[21] + k[17] * t100);
+        let t102 = k[7] * t95;
+        let t103 = k[19] * t98;
+        let t104 = k[18] * t100;
+        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
+            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
+        let t106 = T::from_f64(1.0) / t105;
+        let t107 = k[21] * t71;
+        let t108 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t108 + k[19] * t78) + t3 * t70
-                    + t49 * (t31 * (t57 * t77 + t47 * t79 + t60 * t80)))) - t81 * t95;
-        let t110 = t53 * (t61 * t84 + t51 * t86 + t58 * t88) + t8 * t89
-            + t7 * (-t92 - t93);
-        let t111 = t110 * t91;
-        let t112 = t53 * (t61 * t98 + t51 * t100 + t58 * t102) + t8 * t103
-            + t7 * (-t104 - t105) - t94 * t111;
-        let t113 = t107 * t112;
-        let t114 = t31 * t53;
-        let t115 = t61 * t114;
-        let t116 = t51 * t114;
-        let t117 = t58 * t114;
-        let t118 = k[22]
-            + t53
-                * (t61 * (t31 * (t8 * k[7] + k[17] * t115))
-                    + t51 * (t31 * (t7 * k[23] + k[17] * t116))
-                    + t58 * (t31 * (t7 * k[21] + k[17] * t117))) + t8 * (k[7] * t115)
-            + t7 * (-(k[19] * t116) - k[18] * t117) - t110 * t111 - t112 * t113;
-        let t119 = T::from_f64(1.0) / t118
+                + (t5 * (t107 + k[19] * t78) + t6 * t70
+                    + t47 * (t55 * t77 - t37 * t79 + t32 * t80))) - t81 * t94;
+        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
+            - t2 * (t91 + t92);
+        let t110 = t109 * t90;
+        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
+            - t2 * (t103 + t104) - t93 * t110;
+        let t112 = t106 * t111;
+        let t113 = t34 * t52;
+        let t114 = t38 * t52;
+        let t115 = -t56;
+        let t116 = t115 * t52;
+        let t117 = k[22]
+            + t51
+                * (k[0]
+                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
+                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
+                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
+            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
+            - t111 * t112;
+        let t118 = T::from_f64(1.0) / t117
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t108 + k[23] * t78) + t8 * t70
-                        + t53 * (t31 * (t58 * t77 + t51 * t79 + t61 * t80))))
-                - t81 * t111 - t113 * t109);
-        let t120 = t107 * t109 - t113 * t119;
-        let t121 = t81 * t91 - t95 * t120 - t111 * t119;
-        let out_acc1 = t121;
-        let out_acc2 = t120;
-        let out_acc3 = t119;
-        let out_gram_z = t19 * t20;
-        let out_height = t29;
-        let out_det_phi_x = -t33;
-        let out_pd1 = t90;
-        let out_pd2 = t106;
-        let out_pd3 = t118;
+                    + (t2 * (t107 + k[23] * t78) + t3 * t70
+                        + t52 * (t38 * t79 - t56 * t77 + t34 * t80))) - t81 * t110
+                - t112 * t108);
+        let t119 = t106 * t108 - t112 * t118;
+        let t120 = t81 * t90 - t94 * t119 - t110 * t118;
+        let out_acc1 = t120;
+        let out_acc2 = t119;
+        let out_acc3 = t118;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
+        let out_pd1 = t89;
+        let out_pd2 = t105;
+        let out_pd3 = t117;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2501,7 +2504,7 @@ impl<T: Real> Full<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -2594,166 +2597,166 @@ impl<T: Real> Full<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
-        let t4 = k[26] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[26] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[26] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t22 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t23 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
-        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
-        let t26 = t16 * t24 + t15 * t25;
-        let t27 = t5 * t24 - t11 * t25;
-        let t28 = t12 * t24 + t9 * t25;
-        let t29 = k[24] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = (t20 * t29).sqrt() * t18.sign();
-        let t31 = t30 * (T::from_f64(1.0) / t29);
-        let t32 = T::from_f64(1.0) / t20;
-        let t33 = t32 * t30;
-        let t34 = t32 * (t26 - t13 * t33);
-        let t35 = t34 - t16;
-        let t36 = t32 * (t27 - t17 * t33);
-        let t37 = t11 + t36;
-        let t38 = t36 - t5;
-        let t39 = t34 - t15;
-        let t40 = t35 * t37 - t38 * t39;
-        let t41 = t32 * (t28 - t18 * t33);
-        let t42 = t41 - t12;
-        let t43 = t41 - t9;
-        let t44 = t42 * t39 - t35 * t43;
-        let t45 = k[0] * (t0 * t34 + t1 * t41);
-        let t46 = thd[0] * t45;
-        let t47 = t34 * t43 - t41 * t39;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t35;
-        let t49 = k[0] * (t2 * t48 + t3 * t42);
-        let t50 = thd[1] * t49;
-        let t51 = t41 * t35 - t34 * t42;
-        let t52 = -(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t37;
-        let t53 = k[0] * (t7 * t52 + t8 * t43);
-        let t54 = thd[2] * t53;
-        let t55 = t31 * (t44 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t38 * t43 - t42 * t37;
-        let t57 = t41 * t37 - t36 * t43;
-        let t58 = t36 * t42 - t41 * t38;
-        let t59 = t31 * (t56 * t46 + t57 * t50 + t58 * t54);
-        let t60 = t36 * t39 - t34 * t37;
-        let t61 = t34 * t38 - t36 * t35;
-        let t62 = t31 * (t40 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
-        let t64 = t63
-            + thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t59)
-                    + thd[0] * (k[0] + t1 * t34 - t0 * t41));
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t59;
-        let t67 = t63
-            + thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + thd[1] * (k[0] + t3 * t48 - t2 * t42));
-        let t68 = t63
-            + thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + thd[2] * (k[0] + t8 * t52 - t7 * t43));
-        let t69 = t31 * (t40 * t64 + t60 * t67 + t61 * t68);
+        let t2 = th[2].sin();
+        let t3 = th[2].cos();
+        let t4 = k[12] + t3 * k[14];
+        let t5 = th[1].sin();
+        let t6 = th[1].cos();
+        let t7 = t6 * k[16];
+        let t8 = k[0] * t1;
+        let t9 = k[27] - t8;
+        let t10 = k[12] + t6 * k[14];
+        let t11 = t9 - t3 * k[16];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = k[0] * (t0 - t2);
+        let t14 = k[0] * (t0 - t5);
+        let t15 = t10 * t13 + t4 * t14;
+        let t16 = T::from_f64(0.5) / t12;
+        let t17 = t9 - t7;
+        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
+        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
+        let t20 = t16 * -(t4 * t18 + t10 * t19);
+        let t21 = t14 * t11 - t17 * t13;
+        let t22 = t16 * (t17 * t19 - t11 * t18);
+        let t23 = t15 * t20 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t30 = t15 * t29;
+        let t31 = t22 - t21 * t29;
+        let t32 = t4 * (t30 - t20) - t11 * t31;
+        let t33 = t20 - t30;
+        let t34 = t17 * t31 - t10 * t33;
+        let t35 = t12 - t32 - t34;
+        let t36 = t12 * t29;
+        let t37 = t11 * t36 + t13 * t33;
+        let t38 = t14 * t33 + t17 * t36;
+        let t39 = t21 + t37 - t38;
+        let t40 = t0 * t33 - t1 * t36;
+        let t41 = k[0] * t28;
+        let t42 = t40 * t41;
+        let t43 = thd[0] * t42;
+        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
+            - T::from_f64(0.5) * (t33 - t17);
+        let t45 = t36 + t14;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t41;
+        let t48 = thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t33 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t31);
+        let t50 = t36 + t13;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t41;
+        let t53 = thd[2] * t52;
+        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
+        let t55 = t13 * t31 - t4 * t36;
+        let t56 = t10 * t36 + t14 * t31;
+        let t57 = t15 - t55 + t56;
+        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
+        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
+        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
+        let t61 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
+                + thd[0] * (k[0] + t1 * t33 + t0 * t36));
+        let t62 = t60 + k[0] * t61;
+        let t63 = T::from_f64(0.8660254037844386) * t54;
+        let t64 = T::from_f64(0.5) * t58;
+        let t65 = thd[1]
+            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
+                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
+        let t66 = t60 + k[0] * t65;
+        let t67 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
+                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
+        let t68 = t60 + k[0] * t67;
+        let t69 = t28 * (t35 * t62 + t32 * t66 + t34 * t68);
         let t70 = k[7] * t69 - k[8];
-        let t71 = t31 * (t56 * t64 + t57 * t67 + t58 * t68);
+        let t71 = t28 * (t57 * t62 + t55 * t66 - t56 * t68);
         let t72 = thd[0] * thd[0];
         let t73 = thd[2] * thd[2];
-        let t74 = t8 * t73;
+        let t74 = t3 * t73;
         let t75 = thd[1] * thd[1];
-        let t76 = t3 * t75;
+        let t76 = t6 * t75;
         let t77 = k[7] * (t1 * t72) + (k[17] * t71 - k[18] * (t74 + t76)) - h_ext[0];
-        let t78 = t31 * (t44 * t64 + t47 * t67 + t51 * t68);
+        let t78 = t28 * (t39 * t62 - t37 * t66 + t38 * t68);
         let t79 = k[17] * t78 - k[19] * (t74 - t76) - h_ext[1];
-        let t80 = k[20] + k[7] * (-(t7 * t73) - t2 * t75 - t0 * t72) + k[17] * t69
+        let t80 = k[20] - k[7] * (t2 * t73 + (t5 * t75 + t0 * t72)) + k[17] * t69
             - h_ext[2];
         let t81 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t1 * t70 + k[7] * (t0 * t71)
-                    + t45 * (t31 * (t56 * t77 + t44 * t79 + t40 * t80))));
-        let t82 = t31 * t45;
-        let t83 = t40 * t82;
-        let t84 = t31 * (t1 * k[7] + k[17] * t83);
-        let t85 = t44 * t82;
-        let t86 = t31 * (k[17] * t85);
-        let t87 = t56 * t82;
-        let t88 = t31 * (t0 * k[7] + k[17] * t87);
-        let t89 = k[7] * t83;
-        let t90 = k[9] + t45 * (t40 * t84 + t44 * t86 + t56 * t88) + t1 * t89
-            + t0 * (k[7] * t87);
-        let t91 = T::from_f64(1.0) / t90;
-        let t92 = k[19] * t85;
-        let t93 = k[18] * t87;
-        let t94 = t49 * (t60 * t84 + t47 * t86 + t57 * t88) + t3 * t89
-            + t2 * (t92 - t93);
-        let t95 = t94 * t91;
-        let t96 = t31 * t49;
-        let t97 = t60 * t96;
-        let t98 = t31 * (t3 * k[7] + k[17] * t97);
-        let t99 = t47 * t96;
-        let t100 = t31 * (t2 * k[19] + k[17] * t99);
-        let t101 = t57 * t96;
-        let t102 = t31 * (t2 * k[21] + k[17] * t101);
-        let t103 = k[7] * t97;
-        let t104 = k[19] * t99;
-        let t105 = k[18] * t101;
-        let t106 = k[22] + t49 * (t60 * t98 + t47 * t100 + t57 * t102) + t3 * t103
-            + t2 * (t104 - t105) - t94 * t95;
-        let t107 = T::from_f64(1.0) / t106;
-        let t108 = k[21] * t71;
-        let t109 = tau[1]
+                    + t42 * (t57 * t77 + t39 * t79 + t35 * t80)));
+        let t82 = t35 * t42;
+        let t83 = t28 * (t1 * k[7] + k[17] * t82);
+        let t84 = t39 * t42;
+        let t85 = t28 * (k[17] * t84);
+        let t86 = t57 * t42;
+        let t87 = t28 * (t0 * k[7] + k[17] * t86);
+        let t88 = k[7] * t82;
+        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
+            + t0 * (k[7] * t86);
+        let t90 = T::from_f64(1.0) / t89;
+        let t91 = k[19] * t84;
+        let t92 = k[18] * t86;
+        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
+            + t5 * (t91 - t92);
+        let t94 = t93 * t90;
+        let t95 = t32 * t47;
+        let t96 = t28 * (t6 * k[7] + k[17] * t95);
+        let t97 = -t37;
+        let t98 = t97 * t47;
+        let t99 = t28 * (t5 * k[19] + k[17] * t98);
+        let t100 = t55 * t47;
+        let t101 = t28 * (t5 * k[21] + k[17] * t100);
+        let t102 = k[7] * t95;
+        let t103 = k[19] * t98;
+        let t104 = k[18] * t100;
+        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
+            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
+        let t106 = T::from_f64(1.0) / t105;
+        let t107 = k[21] * t71;
+        let t108 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t108 + k[19] * t78) + t3 * t70
-                    + t49 * (t31 * (t57 * t77 + t47 * t79 + t60 * t80)))) - t81 * t95;
-        let t110 = t53 * (t61 * t84 + t51 * t86 + t58 * t88) + t8 * t89
-            + t7 * (-t92 - t93);
-        let t111 = t110 * t91;
-        let t112 = t53 * (t61 * t98 + t51 * t100 + t58 * t102) + t8 * t103
-            + t7 * (-t104 - t105) - t94 * t111;
-        let t113 = t107 * t112;
-        let t114 = t31 * t53;
-        let t115 = t61 * t114;
-        let t116 = t51 * t114;
-        let t117 = t58 * t114;
-        let t118 = k[22]
-            + t53
-                * (t61 * (t31 * (t8 * k[7] + k[17] * t115))
-                    + t51 * (t31 * (t7 * k[23] + k[17] * t116))
-                    + t58 * (t31 * (t7 * k[21] + k[17] * t117))) + t8 * (k[7] * t115)
-            + t7 * (-(k[19] * t116) - k[18] * t117) - t110 * t111 - t112 * t113;
-        let t119 = T::from_f64(1.0) / t118
+                + (t5 * (t107 + k[19] * t78) + t6 * t70
+                    + t47 * (t55 * t77 - t37 * t79 + t32 * t80))) - t81 * t94;
+        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
+            - t2 * (t91 + t92);
+        let t110 = t109 * t90;
+        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
+            - t2 * (t103 + t104) - t93 * t110;
+        let t112 = t106 * t111;
+        let t113 = t34 * t52;
+        let t114 = t38 * t52;
+        let t115 = -t56;
+        let t116 = t115 * t52;
+        let t117 = k[22]
+            + t51
+                * (k[0]
+                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
+                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
+                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
+            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
+            - t111 * t112;
+        let t118 = T::from_f64(1.0) / t117
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t108 + k[23] * t78) + t8 * t70
-                        + t53 * (t31 * (t58 * t77 + t51 * t79 + t61 * t80))))
-                - t81 * t111 - t113 * t109);
-        let t120 = t107 * t109 - t113 * t119;
-        let t121 = t81 * t91 - t95 * t120 - t111 * t119;
-        let out_acc1 = t121;
-        let out_acc2 = t120;
-        let out_acc3 = t119;
-        let out_gram_z = t19 * t20;
-        let out_height = t29;
-        let out_det_phi_x = -t33;
-        let out_pd1 = t90;
-        let out_pd2 = t106;
-        let out_pd3 = t118;
+                    + (t2 * (t107 + k[23] * t78) + t3 * t70
+                        + t52 * (t38 * t79 - t56 * t77 + t34 * t80))) - t81 * t110
+                - t112 * t108);
+        let t119 = t106 * t108 - t112 * t118;
+        let t120 = t81 * t90 - t94 * t119 - t110 * t118;
+        let out_acc1 = t120;
+        let out_acc2 = t119;
+        let out_acc3 = t118;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
+        let out_pd1 = t89;
+        let out_pd2 = t105;
+        let out_pd3 = t117;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2768,7 +2771,7 @@ impl<T: Real> Full<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -2841,18 +2844,18 @@ impl<T: Real> Full<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t122 = t64 + t45 * t121;
-        let t123 = t67 + t49 * t120;
-        let t124 = t68 + t53 * t119;
+        let t121 = t60 + k[0] * (t61 + t40 * t120);
+        let t122 = t60 + k[0] * (t65 + t46 * t119);
+        let t123 = t60 + k[0] * (t67 + t51 * t118);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t14 + t34, t36, t41 - t6],
-                xd: [t59, t55, t62],
+                x: [k[26] + t8 + t33, t31, k[29] * t0 - t36],
+                xd: [t58, t54, t59],
                 xdd: [
-                    t31 * (t56 * t122 + t57 * t123 + t58 * t124),
-                    t31 * (t44 * t122 + t47 * t123 + t51 * t124),
-                    t31 * (t40 * t122 + t60 * t123 + t61 * t124),
+                    t28 * (t57 * t121 + t55 * t122 + t115 * t123),
+                    t28 * (t39 * t121 + t97 * t122 + t38 * t123),
+                    t28 * (t35 * t121 + t32 * t122 + t34 * t123),
                 ],
             },
         ))
@@ -2869,112 +2872,106 @@ impl<T: Real> Full<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
-        let t4 = k[26] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[26] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[26] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = k[24] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
-        let t31 = (t20 * t30).sqrt() * t18.sign();
-        let t32 = t21 * t31;
-        let t33 = t21 * (t27 - t13 * t32);
-        let t34 = t21 * (t29 - t18 * t32);
-        let t35 = k[0] * (t0 * t33 + t1 * t34);
-        let t36 = t33 - t16;
-        let t37 = t21 * (t28 - t17 * t32);
-        let t38 = t11 + t37;
-        let t39 = t37 - t5;
-        let t40 = t33 - t15;
-        let t41 = t36 * t38 - t39 * t40;
-        let t42 = t31 * (T::from_f64(1.0) / t30);
-        let t43 = t42 * t35;
-        let t44 = t41 * t43;
-        let t45 = t42 * (t1 * k[7] + k[17] * t44);
-        let t46 = t34 - t12;
-        let t47 = t34 - t9;
-        let t48 = t46 * t40 - t36 * t47;
-        let t49 = t48 * t43;
-        let t50 = t42 * (k[17] * t49);
-        let t51 = t39 * t47 - t46 * t38;
-        let t52 = t51 * t43;
-        let t53 = t42 * (t0 * k[7] + k[17] * t52);
-        let t54 = k[7] * t44;
-        let t55 = k[0]
-            * (t2 * (T::from_f64(0.8660254037844386) * t39 - T::from_f64(0.5) * t36)
-                + t3 * t46);
-        let t56 = t37 * t40 - t33 * t38;
-        let t57 = t33 * t47 - t34 * t40;
-        let t58 = t34 * t38 - t37 * t47;
-        let t59 = k[19] * t49;
-        let t60 = k[18] * t52;
-        let t61 = t55 * (t56 * t45 + t57 * t50 + t58 * t53) + t3 * t54
-            + t2 * (t59 - t60);
-        let t62 = k[0]
-            * (t7 * (-(T::from_f64(0.5) * t40) - T::from_f64(0.8660254037844386) * t38)
-                + t8 * t47);
-        let t63 = t33 * t39 - t37 * t36;
-        let t64 = t34 * t36 - t33 * t46;
-        let t65 = t37 * t46 - t34 * t39;
-        let t66 = t62 * (t63 * t45 + t64 * t50 + t65 * t53) + t8 * t54
-            + t7 * (-t59 - t60);
-        let t67 = t42 * t55;
-        let t68 = t56 * t67;
-        let t69 = t42 * (t3 * k[7] + k[17] * t68);
-        let t70 = t57 * t67;
-        let t71 = t42 * (t2 * k[19] + k[17] * t70);
-        let t72 = t58 * t67;
-        let t73 = t42 * (t2 * k[21] + k[17] * t72);
-        let t74 = k[7] * t68;
-        let t75 = k[19] * t70;
-        let t76 = k[18] * t72;
-        let t77 = t62 * (t63 * t69 + t64 * t71 + t65 * t73) + t8 * t74
-            + t7 * (-t75 - t76);
-        let t78 = t42 * t62;
-        let t79 = t63 * t78;
-        let t80 = t64 * t78;
-        let t81 = t65 * t78;
-        let out_a11 = k[9] + t35 * (t41 * t45 + t48 * t50 + t51 * t53) + t1 * t54
-            + t0 * (k[7] * t52);
-        let out_a12 = t61;
-        let out_a13 = t66;
-        let out_a21 = t61;
-        let out_a22 = k[22] + t55 * (t56 * t69 + t57 * t71 + t58 * t73) + t3 * t74
-            + t2 * (t75 - t76);
-        let out_a23 = t77;
-        let out_a31 = t66;
-        let out_a32 = t77;
+        let t2 = th[2].sin();
+        let t3 = th[2].cos();
+        let t4 = k[12] + t3 * k[14];
+        let t5 = th[1].sin();
+        let t6 = th[1].cos();
+        let t7 = t6 * k[16];
+        let t8 = k[27] - k[0] * t1;
+        let t9 = k[12] + t6 * k[14];
+        let t10 = t8 - t3 * k[16];
+        let t11 = t4 * (t7 - t8) - t9 * t10;
+        let t12 = T::from_f64(0.5) / t11;
+        let t13 = t8 - t7;
+        let t14 = k[0] * (t0 - t5);
+        let t15 = t13 * t13 + t9 * t9 + t14 * t14;
+        let t16 = k[0] * (t0 - t2);
+        let t17 = t10 * t10 + t4 * t4 + t16 * t16;
+        let t18 = t12 * -(t4 * t15 + t9 * t17);
+        let t19 = t9 * t16 + t4 * t14;
+        let t20 = t14 * t10 - t13 * t16;
+        let t21 = t12 * (t13 * t17 - t10 * t15);
+        let t22 = t19 * t18 + t20 * t21;
+        let t23 = t11 * t11;
+        let t24 = t19 * t19 + t20 * t20 + t23;
+        let t25 = t22 * t22 - t24 * (t18 * t18 + t21 * t21 - k[24]);
+        let t26 = t11.sign() * t25.sqrt();
+        let t27 = (t22 + t26) * (T::from_f64(1.0) / t24);
+        let t28 = t19 * t27;
+        let t29 = t18 - t28;
+        let t30 = t11 * t27;
+        let t31 = t0 * t29 - t1 * t30;
+        let t32 = t21 - t20 * t27;
+        let t33 = t4 * (t28 - t18) - t10 * t32;
+        let t34 = t13 * t32 - t9 * t29;
+        let t35 = t11 - t33 - t34;
+        let t36 = t26 * (T::from_f64(1.0) / t25);
+        let t37 = k[0] * t36;
+        let t38 = t31 * t37;
+        let t39 = t35 * t38;
+        let t40 = t36 * (t1 * k[7] + k[17] * t39);
+        let t41 = t10 * t30 + t16 * t29;
+        let t42 = t14 * t29 + t13 * t30;
+        let t43 = t20 + t41 - t42;
+        let t44 = t43 * t38;
+        let t45 = t36 * (k[17] * t44);
+        let t46 = t16 * t32 - t4 * t30;
+        let t47 = t9 * t30 + t14 * t32;
+        let t48 = t19 - t46 + t47;
+        let t49 = t48 * t38;
+        let t50 = t36 * (t0 * k[7] + k[17] * t49);
+        let t51 = k[7] * t39;
+        let t52 = t5
+            * (T::from_f64(0.8660254037844386) * (t32 - t9)
+                - T::from_f64(0.5) * (t29 - t13)) - t6 * (t30 + t14);
+        let t53 = k[19] * t44;
+        let t54 = k[18] * t49;
+        let t55 = t52 * (k[0] * (t33 * t40 - t41 * t45 + t46 * t50)) + t6 * t51
+            + t5 * (t53 - t54);
+        let t56 = t2
+            * (T::from_f64(-0.5) * (t29 - t10)
+                - T::from_f64(0.8660254037844386) * (t4 + t32)) - t3 * (t30 + t16);
+        let t57 = t56 * (k[0] * (t34 * t40 + t42 * t45 - t47 * t50)) + t3 * t51
+            - t2 * (t53 + t54);
+        let t58 = t52 * t37;
+        let t59 = t33 * t58;
+        let t60 = t36 * (t6 * k[7] + k[17] * t59);
+        let t61 = -t41;
+        let t62 = t61 * t58;
+        let t63 = t36 * (t5 * k[19] + k[17] * t62);
+        let t64 = t46 * t58;
+        let t65 = t36 * (t5 * k[21] + k[17] * t64);
+        let t66 = k[7] * t59;
+        let t67 = k[19] * t62;
+        let t68 = k[18] * t64;
+        let t69 = t56 * (k[0] * (t34 * t60 + t42 * t63 - t47 * t65)) + t3 * t66
+            - t2 * (t67 + t68);
+        let t70 = t56 * t37;
+        let t71 = t34 * t70;
+        let t72 = t42 * t70;
+        let t73 = -t47;
+        let t74 = t73 * t70;
+        let out_a11 = k[9] + t31 * (k[0] * (t35 * t40 + t43 * t45 + t48 * t50))
+            + t1 * t51 + t0 * (k[7] * t49);
+        let out_a12 = t55;
+        let out_a13 = t57;
+        let out_a21 = t55;
+        let out_a22 = k[22] + t52 * (k[0] * (t33 * t60 + t61 * t63 + t46 * t65))
+            + t6 * t66 + t5 * (t67 - t68);
+        let out_a23 = t69;
+        let out_a31 = t57;
+        let out_a32 = t69;
         let out_a33 = k[22]
-            + t62
-                * (t63 * (t42 * (t8 * k[7] + k[17] * t79))
-                    + t64 * (t42 * (t7 * k[23] + k[17] * t80))
-                    + t65 * (t42 * (t7 * k[21] + k[17] * t81))) + t8 * (k[7] * t79)
-            + t7 * (-(k[19] * t80) - k[18] * t81);
-        let out_gram_z = t19 * t20;
-        let out_height = t30;
-        let out_det_phi_x = -t32;
+            + t56
+                * (k[0]
+                    * (t34 * (t36 * (t3 * k[7] + k[17] * t71))
+                        + t42 * (t36 * (t2 * k[23] + k[17] * t72))
+                        + t73 * (t36 * (t2 * k[21] + k[17] * t74)))) + t3 * (k[7] * t71)
+            - t2 * (k[19] * t72 + k[18] * t74);
+        let out_gram_z = t23 * t24;
+        let out_fk_disc = t25;
+        let out_det_phi_x = -t26;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
@@ -2984,7 +2981,7 @@ impl<T: Real> Full<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
                     Error::Unreachable { arm: None }
@@ -3030,124 +3027,116 @@ impl<T: Real> Full<T> {
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
         let k = &self.k;
-        let t0 = th[1].sin();
-        let t1 = th[1].cos();
-        let t2 = k[26] + k[0] * t1;
-        let t3 = T::from_f64(0.8660254037844386) * t2;
-        let t4 = th[0].sin();
-        let t5 = th[0].cos();
-        let t6 = k[0] * t4;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = k[0] * t7;
-        let t10 = t6 - t9;
-        let t11 = k[26] + k[0] * t8;
-        let t12 = T::from_f64(0.8660254037844386) * t11;
-        let t13 = k[0] * t0;
-        let t14 = t6 - t13;
-        let t15 = t3 * t10 + t12 * t14;
-        let t16 = k[26] + k[0] * t5;
-        let t17 = -(T::from_f64(0.5) * t11) - t16;
-        let t18 = -(T::from_f64(0.5) * t2) - t16;
-        let t19 = t14 * t17 - t18 * t10;
-        let t20 = -(t12 * t18) - t3 * t17;
-        let t21 = t20 * t20;
-        let t22 = t15 * t15 + t19 * t19 + t21;
-        let t23 = t17 * t17 + t12 * t12 + t10 * t10;
-        let t24 = t18 * t18 + t3 * t3 + t14 * t14;
-        let t25 = t18 * t17 - t3 * t12 + t14 * t10;
-        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
-        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
-        let t28 = t18 * t26 + t17 * t27;
-        let t29 = t3 * t26 - t12 * t27;
-        let t30 = t14 * t26 + t10 * t27;
-        let t31 = k[24] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = (t22 * t31).sqrt() * t20.sign();
-        let t33 = t32 * (T::from_f64(1.0) / t31);
-        let t34 = T::from_f64(1.0) / t22;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t30 - t20 * t35);
-        let t37 = t36 - t14;
-        let t38 = t34 * (t28 - t15 * t35);
-        let t39 = t38 - t17;
-        let t40 = t38 - t18;
-        let t41 = t36 - t10;
-        let t42 = thd[0] * (k[0] * (t4 * t38 + t5 * t36));
-        let t43 = t34 * (t29 - t19 * t35);
-        let t44 = t43 - t3;
-        let t45 = thd[1]
-            * (k[0]
-                * (t0 * (T::from_f64(0.8660254037844386) * t44 - T::from_f64(0.5) * t40)
-                    + t1 * t37));
-        let t46 = t12 + t43;
-        let t47 = thd[2]
-            * (k[0]
-                * (t7
-                    * (-(T::from_f64(0.5) * t39) - T::from_f64(0.8660254037844386) * t46)
-                    + t8 * t41));
-        let t48 = t33
-            * ((t37 * t39 - t40 * t41) * t42 + (t38 * t41 - t36 * t39) * t45
-                + (t36 * t40 - t38 * t37) * t47);
-        let t49 = t33
-            * ((t44 * t41 - t37 * t46) * t42 + (t36 * t46 - t43 * t41) * t45
-                + (t43 * t37 - t36 * t44) * t47);
-        let t50 = t33
-            * ((t40 * t46 - t44 * t39) * t42 + (t43 * t39 - t38 * t46) * t45
-                + (t38 * t44 - t43 * t40) * t47);
-        let t51 = k[0] * (thd[0] * t4);
-        let t52 = t51 + t49;
-        let t53 = k[41] * t52 - t51;
-        let t54 = k[41] * t48;
-        let t55 = k[0] * (thd[0] * t5);
-        let t56 = t55 + t50;
-        let t57 = k[41] * t56 - t55;
-        let t58 = k[42] * t52;
-        let t59 = k[42] * t48;
-        let t60 = k[42] * t56;
-        let t61 = k[0] * (thd[1] * t0);
-        let t62 = T::from_f64(0.5) * t61;
-        let t63 = t49 - t62;
-        let t64 = t62 + k[41] * t63;
-        let t65 = T::from_f64(0.8660254037844386) * t61;
-        let t66 = t65 + t48;
-        let t67 = k[41] * t66 - t65;
-        let t68 = k[0] * (thd[1] * t1);
-        let t69 = t68 + t50;
-        let t70 = k[41] * t69 - t68;
-        let t71 = k[42] * t63;
-        let t72 = k[42] * t66;
-        let t73 = k[42] * t69;
-        let t74 = k[0] * (thd[2] * t7);
-        let t75 = T::from_f64(0.5) * t74;
-        let t76 = t49 - t75;
-        let t77 = t75 + k[41] * t76;
-        let t78 = T::from_f64(0.8660254037844386) * t74;
-        let t79 = t48 - t78;
-        let t80 = t78 + k[41] * t79;
-        let t81 = k[0] * (thd[2] * t8);
-        let t82 = t81 + t50;
-        let t83 = k[41] * t82 - t81;
-        let t84 = k[42] * t76;
-        let t85 = k[42] * t79;
-        let t86 = k[42] * t82;
-        let t87 = t36 - t6;
+        let t0 = th[0].sin();
+        let t1 = th[0].cos();
+        let t2 = k[0] * t0;
+        let t3 = th[1].sin();
+        let t4 = th[1].cos();
+        let t5 = k[0] * t3;
+        let t6 = t2 - t5;
+        let t7 = k[27] - k[0] * t1;
+        let t8 = th[2].sin();
+        let t9 = th[2].cos();
+        let t10 = t7 - t9 * k[16];
+        let t11 = t4 * k[16];
+        let t12 = t7 - t11;
+        let t13 = k[0] * t8;
+        let t14 = t2 - t13;
+        let t15 = t6 * t10 - t12 * t14;
+        let t16 = k[12] + t9 * k[14];
+        let t17 = k[12] + t4 * k[14];
+        let t18 = t16 * (t11 - t7) - t17 * t10;
+        let t19 = t17 * t14 + t16 * t6;
+        let t20 = T::from_f64(0.5) / t18;
+        let t21 = t12 * t12 + t17 * t17 + t6 * t6;
+        let t22 = t10 * t10 + t16 * t16 + t14 * t14;
+        let t23 = t20 * -(t16 * t21 + t17 * t22);
+        let t24 = t20 * (t12 * t22 - t10 * t21);
+        let t25 = t19 * t23 + t15 * t24;
+        let t26 = t18 * t18;
+        let t27 = t19 * t19 + t15 * t15 + t26;
+        let t28 = t25 * t25 - t27 * (t23 * t23 + t24 * t24 - k[24]);
+        let t29 = t18.sign() * t28.sqrt();
+        let t30 = (t25 + t29) * (T::from_f64(1.0) / t27);
+        let t31 = t18 * t30;
+        let t32 = t19 * t30;
+        let t33 = t23 - t32;
+        let t34 = t10 * t31 + t14 * t33;
+        let t35 = t6 * t33 + t12 * t31;
+        let t36 = k[0] * (t29 * (T::from_f64(1.0) / t28));
+        let t37 = thd[0] * ((t0 * t33 - t1 * t31) * t36);
+        let t38 = t24 - t15 * t30;
+        let t39 = thd[1]
+            * ((t3
+                * (T::from_f64(0.8660254037844386) * (t38 - t17)
+                    - T::from_f64(0.5) * (t33 - t12)) - t4 * (t31 + t6)) * t36);
+        let t40 = thd[2]
+            * ((t8
+                * (T::from_f64(-0.5) * (t33 - t10)
+                    - T::from_f64(0.8660254037844386) * (t16 + t38)) - t9 * (t31 + t14))
+                * t36);
+        let t41 = (t15 + t34 - t35) * t37 - t34 * t39 + t35 * t40;
+        let t42 = t14 * t38 - t16 * t31;
+        let t43 = t17 * t31 + t6 * t38;
+        let t44 = (t19 - t42 + t43) * t37 + t42 * t39 - t43 * t40;
+        let t45 = t16 * (t32 - t23) - t10 * t38;
+        let t46 = t12 * t38 - t17 * t33;
+        let t47 = (t18 - t45 - t46) * t37 + t45 * t39 + t46 * t40;
+        let t48 = k[0] * (thd[0] * t0);
+        let t49 = t48 + t44;
+        let t50 = k[44] * t49 - t48;
+        let t51 = k[44] * t41;
+        let t52 = k[0] * (thd[0] * t1);
+        let t53 = t52 + t47;
+        let t54 = k[44] * t53 - t52;
+        let t55 = k[46] * t49;
+        let t56 = k[46] * t41;
+        let t57 = k[46] * t53;
+        let t58 = thd[1] * t3;
+        let t59 = t58 * k[16];
+        let t60 = t44 - t59;
+        let t61 = t59 + k[44] * t60;
+        let t62 = t58 * k[14];
+        let t63 = t62 + t41;
+        let t64 = k[44] * t63 - t62;
+        let t65 = k[0] * (thd[1] * t4);
+        let t66 = t65 + t47;
+        let t67 = k[44] * t66 - t65;
+        let t68 = k[46] * t60;
+        let t69 = k[46] * t63;
+        let t70 = k[46] * t66;
+        let t71 = thd[2] * t8;
+        let t72 = t71 * k[16];
+        let t73 = t44 - t72;
+        let t74 = t72 + k[44] * t73;
+        let t75 = t71 * k[14];
+        let t76 = t41 - t75;
+        let t77 = t75 + k[44] * t76;
+        let t78 = k[0] * (thd[2] * t9);
+        let t79 = t78 + t47;
+        let t80 = k[44] * t79 - t78;
+        let t81 = k[46] * t73;
+        let t82 = k[46] * t76;
+        let t83 = k[46] * t79;
+        let t84 = t2 + t31;
+        let t85 = -t84;
         let out_kinetic = thd[2] * (thd[2] * k[40])
             + (thd[1] * (thd[1] * k[40])
                 + (thd[0] * (thd[0] * k[40])
-                    + k[38] * (t48 * t48 + t49 * t49 + t50 * t50)))
-            + k[43] * (t53 * t53 + t54 * t54 + t57 * t57)
-            + k[44] * (t58 * t58 + t59 * t59 + t60 * t60)
-            + k[43] * (t64 * t64 + t67 * t67 + t70 * t70)
-            + k[44] * (t71 * t71 + t72 * t72 + t73 * t73)
-            + k[43] * (t77 * t77 + t80 * t80 + t83 * t83)
-            + k[44] * (t84 * t84 + t85 * t85 + t86 * t86);
-        let out_potential = k[36]
-            * (k[37] * t87 - k[39] * t4 + k[35] * (k[41] * (t6 + t87) - t6) - k[39] * t0
-                + k[35] * (k[41] * (t13 + t87) - t13) - k[39] * t7
-                + k[35] * (k[41] * (t9 + t87) - t9));
-        let out_gram_z = t21 * t22;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
+                    + k[42] * (t41 * t41 + t44 * t44 + t47 * t47)))
+            + k[43] * (t50 * t50 + t51 * t51 + t54 * t54)
+            + k[45] * (t55 * t55 + t56 * t56 + t57 * t57)
+            + k[43] * (t61 * t61 + t64 * t64 + t67 * t67)
+            + k[45] * (t68 * t68 + t69 * t69 + t70 * t70)
+            + k[43] * (t74 * t74 + t77 * t77 + t80 * t80)
+            + k[45] * (t81 * t81 + t82 * t82 + t83 * t83);
+        let out_potential = k[38]
+            * (k[41] * t85 - k[39] * t0 + k[37] * (k[44] * (t2 - t84) - t2) - k[39] * t3
+                + k[37] * (k[44] * (t5 + t85) - t5) - k[39] * t8
+                + k[37] * (k[44] * (t13 + t85) - t13));
+        let out_gram_z = t26 * t27;
+        let out_fk_disc = t28;
+        let out_det_phi_x = -t29;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -3159,7 +3148,7 @@ impl<T: Real> Full<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -3196,257 +3185,253 @@ impl<T: Real> Full<T> {
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
         let k = &self.k;
-        let t0 = s.th[1].sin();
-        let t1 = s.th[1].cos();
+        let t0 = s.th[2].sin();
+        let t1 = s.th[2].cos();
         let t2 = k[12] + t1 * k[14];
-        let t3 = s.th[0].sin();
-        let t4 = s.th[0].cos();
-        let t5 = s.th[2].sin();
-        let t6 = s.th[2].cos();
-        let t7 = k[0] * (t3 - t5);
-        let t8 = k[12] + t6 * k[14];
-        let t9 = k[0] * (t3 - t0);
-        let t10 = t2 * t7 + t8 * t9;
-        let t11 = k[0] * t4;
-        let t12 = k[45] - t11;
-        let t13 = t12 - t6 * k[16];
-        let t14 = t12 - t1 * k[16];
-        let t15 = t9 * t13 - t14 * t7;
-        let t16 = t8 * t14 + t2 * t13;
-        let t17 = t16 * t16;
-        let t18 = t10 * t10 + t15 * t15 + t17;
-        let t19 = T::from_f64(1.0) / t18;
-        let t20 = t0 - t5;
-        let t21 = k[28] * (t0 * t5);
-        let t22 = (T::from_f64(0.5) * (t13 * t13 + t8 * t8)
-            + T::from_f64(0.5) * (t7 * t7))
-            * (t1 * (k[46] + (t4 + t6) * k[47])
-                + (t3 * (t20 * k[48]) + (k[49] - k[47] * (t4 * t6) - t21)));
-        let t23 = (T::from_f64(0.5) * (t14 * t14 + t2 * t2)
-            + T::from_f64(0.5) * (t9 * t9))
-            * (t6 * (k[46] + (t4 + t1) * k[47])
-                + (t3 * (k[28] * t20) + (k[49] - k[47] * (t4 * t1) - t21)));
-        let t24 = t14 * t22 + t13 * t23;
-        let t25 = t2 * t22 - t8 * t23;
-        let t26 = t9 * t22 + t7 * t23;
-        let t27 = k[24] * (t18 * t18) - (t24 * t24 + t25 * t25 + t26 * t26);
-        let t28 = -t16;
-        let t29 = (t18 * t27).sqrt() * t28.sign();
-        let t30 = t19 * t29;
-        let t31 = t19 * (t24 - t10 * t30);
-        let t32 = t31 - t14;
-        let t33 = t19 * (t25 - t15 * t30);
-        let t34 = t8 + t33;
-        let t35 = t33 - t2;
-        let t36 = t31 - t13;
-        let t37 = t32 * t34 - t35 * t36;
-        let t38 = t29 * (T::from_f64(1.0) / t27);
-        let t39 = t19 * (t26 - t28 * t30);
-        let t40 = k[0] * (t3 * t31 + t4 * t39);
-        let t41 = t38 * t40;
-        let t42 = t37 * t41;
-        let t43 = t39 - t9;
-        let t44 = t39 - t7;
-        let t45 = t43 * t36 - t32 * t44;
-        let t46 = s.thd[0] * t40;
-        let t47 = t31 * t44 - t39 * t36;
-        let t48 = T::from_f64(0.8660254037844386) * t35 - T::from_f64(0.5) * t32;
-        let t49 = k[0] * (t0 * t48 + t1 * t43);
-        let t50 = s.thd[1] * t49;
-        let t51 = t39 * t32 - t31 * t43;
-        let t52 = T::from_f64(-0.5) * t36 - T::from_f64(0.8660254037844386) * t34;
-        let t53 = k[0] * (t5 * t52 + t6 * t44);
+        let t3 = s.th[1].sin();
+        let t4 = s.th[1].cos();
+        let t5 = t4 * k[16];
+        let t6 = s.th[0].sin();
+        let t7 = s.th[0].cos();
+        let t8 = k[0] * t7;
+        let t9 = k[27] - t8;
+        let t10 = k[12] + t4 * k[14];
+        let t11 = t9 - t1 * k[16];
+        let t12 = t2 * (t5 - t9) - t10 * t11;
+        let t13 = T::from_f64(0.5) / t12;
+        let t14 = t9 - t5;
+        let t15 = k[0] * (t6 - t3);
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t17 = k[0] * (t6 - t0);
+        let t18 = t11 * t11 + t2 * t2 + t17 * t17;
+        let t19 = t13 * -(t2 * t16 + t10 * t18);
+        let t20 = t10 * t17 + t2 * t15;
+        let t21 = t15 * t11 - t14 * t17;
+        let t22 = t13 * (t14 * t18 - t11 * t16);
+        let t23 = t20 * t19 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[24]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t29 = t19 - t20 * t28;
+        let t30 = t22 - t21 * t28;
+        let t31 = t2 * t29 + t11 * t30;
+        let t32 = -t31;
+        let t33 = t14 * t30 - t10 * t29;
+        let t34 = t12 - t32 - t33;
+        let t35 = t12 * t28;
+        let t36 = t6 * t29 - t7 * t35;
+        let t37 = t27 * (T::from_f64(1.0) / t26);
+        let t38 = k[0] * t37;
+        let t39 = t36 * t38;
+        let t40 = t34 * t39;
+        let t41 = t11 * t35 + t17 * t29;
+        let t42 = t15 * t29 + t14 * t35;
+        let t43 = t21 + t41 - t42;
+        let t44 = s.thd[0] * t39;
+        let t45 = T::from_f64(0.8660254037844386) * (t30 - t10)
+            - T::from_f64(0.5) * (t29 - t14);
+        let t46 = t35 + t15;
+        let t47 = t3 * t45 - t4 * t46;
+        let t48 = t47 * t38;
+        let t49 = s.thd[1] * t48;
+        let t50 = T::from_f64(-0.5) * (t29 - t11)
+            - T::from_f64(0.8660254037844386) * (t2 + t30);
+        let t51 = t35 + t17;
+        let t52 = t0 * t50 - t1 * t51;
+        let t53 = t52 * t38;
         let t54 = s.thd[2] * t53;
-        let t55 = t38 * (t45 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t35 * t44 - t43 * t34;
-        let t57 = t39 * t34 - t33 * t44;
-        let t58 = t33 * t43 - t39 * t35;
-        let t59 = t38 * (t56 * t46 + t57 * t50 + t58 * t54);
-        let t60 = t33 * t36 - t31 * t34;
-        let t61 = t31 * t35 - t33 * t32;
-        let t62 = t38 * (t37 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t59 * t59 + t62 * t62;
-        let t64 = t63
-            + s.thd[0] * k[0]
-                * (T::from_f64(2.0) * (t4 * t62 + t3 * t59)
-                    + s.thd[0] * (k[0] + t4 * t31 - t3 * t39)) + s.thdd[0] * t40;
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t59;
-        let t67 = t63
-            + s.thd[1] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * (t65 - t66))
-                    + s.thd[1] * (k[0] + t1 * t48 - t0 * t43)) + s.thdd[1] * t49;
-        let t68 = t63
-            + s.thd[2] * k[0]
-                * (T::from_f64(2.0) * (t6 * t62 - t5 * (t66 + t65))
-                    + s.thd[2] * (k[0] + t6 * t52 - t5 * t44)) + s.thdd[2] * t53;
-        let t69 = t38 * (t45 * t64 + t47 * t67 + t51 * t68);
-        let t70 = t45 * t41;
-        let t71 = t69 * t70;
-        let t72 = t38 * (t37 * t64 + t60 * t67 + t61 * t68);
-        let t73 = t38 * (t56 * t64 + t57 * t67 + t58 * t68);
-        let t74 = t56 * t41;
-        let t75 = t72 * t42 + t73 * t74;
-        let t76 = t71 + t75;
-        let t77 = k[36] * t42 + T::from_f64(0.5) * (T::from_f64(2.0) * t76);
-        let t78 = s.thdd[1] * t0;
-        let t79 = s.thd[2] * s.thd[2];
-        let t80 = s.thdd[2] * t5 + t6 * t79;
-        let t81 = s.thd[1] * s.thd[1];
-        let t82 = t1 * t81;
-        let t83 = t78 + t80 + t82;
-        let t84 = t83 * t74;
-        let t85 = s.thd[0] * s.thd[0];
-        let t86 = s.thdd[0] * t4
-            + (s.thdd[1] * t1 + (s.thdd[2] * t6 - t5 * t79) - t0 * t81) - t3 * t85;
-        let t87 = s.thdd[0] * t3 + t4 * t85;
-        let t88 = s.thdd[0] * k[0] + t86 * t42 + t87 * t74;
-        let t89 = t80 - t78 - t82;
-        let t90 = t89 * t70;
-        let t91 = k[0] * (t3 * t73 + t4 * t72);
-        let t92 = t71 + (t76 + (t76 + (t75 + t91)));
-        let t93 = k[42] * t90;
-        let t94 = k[42] * t88;
-        let t95 = k[42] * t92;
-        let t96 = k[42] * t84;
-        let t97 = t38 * t49;
-        let t98 = t60 * t97;
-        let t99 = t47 * t97;
-        let t100 = t69 * t99;
-        let t101 = t57 * t97;
-        let t102 = t72 * t98 + t73 * t101;
-        let t103 = t100 + t102;
-        let t104 = k[36] * t98 + T::from_f64(0.5) * (T::from_f64(2.0) * t103);
-        let t105 = t83 * t101;
-        let t106 = s.thdd[1] * k[16];
-        let t107 = t105 - t106;
-        let t108 = t86 * t98 + t87 * t101;
-        let t109 = t89 * t99;
-        let t110 = T::from_f64(0.5) * (k[0] * (t0 * t73));
-        let t111 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t69))
-            + k[0] * (t1 * t72);
-        let t112 = t100 + (t103 + (t103 + (t102 + (t111 - t110))));
-        let t113 = k[42] * t109;
-        let t114 = k[42] * t108;
-        let t115 = k[42] * t112;
-        let t116 = t38 * t53;
-        let t117 = t61 * t116;
-        let t118 = t51 * t116;
-        let t119 = t69 * t118;
-        let t120 = t58 * t116;
-        let t121 = t72 * t117 + t73 * t120;
-        let t122 = t119 + t121;
-        let t123 = k[36] * t117 + T::from_f64(0.5) * (T::from_f64(2.0) * t122);
-        let t124 = t83 * t120;
-        let t125 = s.thdd[2] * k[16];
-        let t126 = t124 - t125;
-        let t127 = t86 * t117 + t87 * t120;
-        let t128 = t89 * t118;
-        let t129 = s.thdd[2] * k[14];
-        let t130 = t128 - t129;
-        let t131 = T::from_f64(0.8660254037844386) * (k[0] * (t5 * t69))
-            + T::from_f64(0.5) * (k[0] * (t5 * t73));
-        let t132 = k[0] * (t6 * t72);
-        let t133 = t119 + (t122 + (t122 + (t121 + (t132 - t131))));
-        let t134 = k[42] * t127;
-        let t135 = k[42] * t133;
-        let out_y1_1 = t77;
-        let out_y1_2 = t77;
+        let t55 = t43 * t44 - t41 * t49 + t42 * t54;
+        let t56 = t17 * t30 - t2 * t35;
+        let t57 = t10 * t35 + t15 * t30;
+        let t58 = t20 - t56 + t57;
+        let t59 = t58 * t44 + t56 * t49 - t57 * t54;
+        let t60 = t34 * t44 + t32 * t49 + t33 * t54;
+        let t61 = t55 * t55 + t59 * t59 + t60 * t60;
+        let t62 = t61
+            + k[0]
+                * (s.thd[0]
+                    * (T::from_f64(2.0) * (t7 * t60 + t6 * t59)
+                        + s.thd[0] * (k[0] + t7 * t29 + t6 * t35)) + s.thdd[0] * t36);
+        let t63 = T::from_f64(0.8660254037844386) * t55;
+        let t64 = T::from_f64(0.5) * t59;
+        let t65 = t61
+            + k[0]
+                * (s.thd[1]
+                    * (T::from_f64(2.0) * (t4 * t60 + t3 * (t63 - t64))
+                        + s.thd[1] * (k[0] + t4 * t45 + t3 * t46)) + s.thdd[1] * t47);
+        let t66 = t61
+            + k[0]
+                * (s.thd[2]
+                    * (T::from_f64(2.0) * (t1 * t60 - t0 * (t64 + t63))
+                        + s.thd[2] * (k[0] + t1 * t50 + t0 * t51)) + s.thdd[2] * t52);
+        let t67 = t37 * (t43 * t62 - t41 * t65 + t42 * t66);
+        let t68 = t43 * t39;
+        let t69 = t67 * t68;
+        let t70 = t37 * (t34 * t62 + t32 * t65 + t33 * t66);
+        let t71 = t37 * (t58 * t62 + t56 * t65 - t57 * t66);
+        let t72 = t58 * t39;
+        let t73 = t70 * t40 + t71 * t72;
+        let t74 = t69 + t73;
+        let t75 = k[38] * t40 + T::from_f64(0.5) * (T::from_f64(2.0) * t74);
+        let t76 = s.thdd[1] * t3;
+        let t77 = s.thd[2] * s.thd[2];
+        let t78 = s.thdd[2] * t0 + t1 * t77;
+        let t79 = s.thd[1] * s.thd[1];
+        let t80 = t4 * t79;
+        let t81 = t76 + t78 + t80;
+        let t82 = t81 * t72;
+        let t83 = s.thd[0] * s.thd[0];
+        let t84 = s.thdd[0] * t7
+            + (s.thdd[1] * t4 + (s.thdd[2] * t1 - t0 * t77) - t3 * t79) - t6 * t83;
+        let t85 = s.thdd[0] * t6 + t7 * t83;
+        let t86 = s.thdd[0] * k[0] + t84 * t40 + t85 * t72;
+        let t87 = t78 - t76 - t80;
+        let t88 = t87 * t68;
+        let t89 = k[0] * (t6 * t71 + t7 * t70);
+        let t90 = t69 + (t74 + (t74 + (t73 + t89)));
+        let t91 = k[46] * t88;
+        let t92 = k[46] * t86;
+        let t93 = k[46] * t90;
+        let t94 = k[46] * t82;
+        let t95 = t32 * t48;
+        let t96 = -t41 * t48;
+        let t97 = t67 * t96;
+        let t98 = t56 * t48;
+        let t99 = t70 * t95 + t71 * t98;
+        let t100 = t97 + t99;
+        let t101 = k[38] * t95 + T::from_f64(0.5) * (T::from_f64(2.0) * t100);
+        let t102 = t31 * t48;
+        let t103 = t81 * t98;
+        let t104 = s.thdd[1] * k[16];
+        let t105 = t103 - t104;
+        let t106 = t84 * t95 + t85 * t98;
+        let t107 = t87 * t96;
+        let t108 = T::from_f64(0.5) * (k[0] * (t3 * t71));
+        let t109 = T::from_f64(0.8660254037844386) * (k[0] * (t3 * t67))
+            + k[0] * (t4 * t70);
+        let t110 = t97 + (t100 + (t100 + (t99 + (t109 - t108))));
+        let t111 = k[46] * t107;
+        let t112 = k[46] * t106;
+        let t113 = k[46] * t110;
+        let t114 = t33 * t53;
+        let t115 = t42 * t53;
+        let t116 = t67 * t115;
+        let t117 = -t57 * t53;
+        let t118 = t70 * t114 + t71 * t117;
+        let t119 = t116 + t118;
+        let t120 = k[38] * t114 + T::from_f64(0.5) * (T::from_f64(2.0) * t119);
+        let t121 = t81 * t117;
+        let t122 = s.thdd[2] * k[16];
+        let t123 = t121 - t122;
+        let t124 = t84 * t114 + t85 * t117;
+        let t125 = t87 * t115;
+        let t126 = s.thdd[2] * k[14];
+        let t127 = t125 - t126;
+        let t128 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t67))
+            + T::from_f64(0.5) * (k[0] * (t0 * t71));
+        let t129 = k[0] * (t1 * t70);
+        let t130 = t116 + (t119 + (t119 + (t118 + (t129 - t128))));
+        let t131 = k[46] * t124;
+        let t132 = k[46] * t130;
+        let out_y1_1 = t75;
+        let out_y1_2 = t75;
         let out_y1_3 = T::from_f64(0.0);
-        let out_y1_4 = k[50] * t4;
+        let out_y1_4 = k[47] * t7;
         let out_y1_5 = s.thdd[0];
         let out_y1_6 = s.thdd[0];
         let out_y1_7 = s.thdd[0];
-        let out_y1_8 = s.thdd[0] * k[28] - t4 * k[51];
-        let out_y1_9 = k[42]
-            * (k[36] * (t42 + (t11 + (t42 + t42))) + k[16] * t84 - k[0] * t88
-                + k[14] * t90 - s.thdd[0] * k[28]
-                - T::from_f64(2.0) * (T::from_f64(0.5) * t91));
+        let out_y1_8 = s.thdd[0] * k[30] - t7 * k[48];
+        let out_y1_9 = k[46]
+            * (k[38] * (t40 + (t8 + (t40 + t40))) + k[16] * t82 - k[0] * t86
+                + k[14] * t88 - s.thdd[0] * k[30]
+                - T::from_f64(2.0) * (T::from_f64(0.5) * t89));
         let out_y1_10 = T::from_f64(0.5)
-            * (k[42]
-                * (t92 * k[42] - t84 * k[54] + t88 * k[53] - t90 * k[58]
-                    - k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * t93))
-                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t94))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * t95)
-                    - k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * t96))));
+            * (k[46]
+                * (t90 * k[46] - t82 * k[51] + t86 * k[50] - t88 * k[55]
+                    - k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * t91))
+                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t92))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * t93)
+                    - k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * t94))));
         let out_y1_11 = T::from_f64(0.5)
-            * (k[55] * t94 - k[57] * t93 - k[53] * t96 + k[52] * t95);
+            * (k[52] * t92 - k[54] * t91 - k[50] * t94 + k[49] * t93);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
         let out_y1_14 = T::from_f64(0.0);
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t104;
-        let out_y2_2 = t104;
+        let out_y2_1 = t101;
+        let out_y2_2 = t101;
         let out_y2_3 = T::from_f64(0.0);
-        let out_y2_4 = k[50] * t1;
+        let out_y2_4 = k[47] * t4;
         let out_y2_5 = s.thdd[1];
         let out_y2_6 = s.thdd[1];
         let out_y2_7 = s.thdd[1];
-        let out_y2_8 = s.thdd[1] * k[28] - t1 * k[51];
-        let out_y2_9 = k[42]
-            * (k[36] * (t98 + (k[0] * t1 + (t98 + t98))) + k[16] * t107 - k[0] * t108
-                + k[14] * t109 - s.thdd[1] * k[59] - s.thdd[1] * k[59]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t110 - t111))
-                - s.thdd[1] * k[60]);
+        let out_y2_8 = s.thdd[1] * k[30] - t4 * k[48];
+        let out_y2_9 = k[46]
+            * (k[38] * (k[0] * t4 - (t102 + t102) - t102) + k[16] * t105 - k[0] * t106
+                + k[14] * t107 - s.thdd[1] * k[56] - s.thdd[1] * k[56]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t108 - t109))
+                - s.thdd[1] * k[57]);
         let out_y2_10 = T::from_f64(0.5)
-            * (k[42]
-                * (k[42] * t112 - k[54] * t107 + k[53] * t108 - k[58] * t109
-                    + s.thdd[1] * k[61]
+            * (k[46]
+                * (k[46] * t110 - k[51] * t105 + k[50] * t106 - k[55] * t107
+                    + s.thdd[1] * k[58]
                     + k[14]
-                        * (s.thdd[1] * k[58]
-                            - T::from_f64(2.0) * (T::from_f64(0.5) * t113))
-                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t114))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * t115)
-                    - k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[42] * t107)))));
+                        * (s.thdd[1] * k[55]
+                            - T::from_f64(2.0) * (T::from_f64(0.5) * t111))
+                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t112))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * t113)
+                    - k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[46] * t105)))));
         let out_y2_11 = T::from_f64(0.5)
-            * (k[57] * (s.thdd[1] * k[56] - t113) + k[55] * t114
-                + k[53] * (k[42] * (t106 - t105)) + k[52] * t115);
+            * (k[54] * (s.thdd[1] * k[53] - t111) + k[52] * t112
+                + k[50] * (k[46] * (t104 - t103)) + k[49] * t113);
         let out_y2_12 = T::from_f64(0.0);
         let out_y2_13 = s.thd[1];
         let out_y2_14 = T::from_f64(0.0);
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t123;
-        let out_y3_2 = t123;
+        let out_y3_1 = t120;
+        let out_y3_2 = t120;
         let out_y3_3 = T::from_f64(0.0);
-        let out_y3_4 = k[50] * t6;
+        let out_y3_4 = k[47] * t1;
         let out_y3_5 = s.thdd[2];
         let out_y3_6 = s.thdd[2];
         let out_y3_7 = s.thdd[2];
-        let out_y3_8 = s.thdd[2] * k[28] - t6 * k[51];
-        let out_y3_9 = k[42]
-            * (k[36] * (t117 + (k[0] * t6 + (t117 + t117))) + k[16] * t126 - k[0] * t127
-                + k[14] * t130 - s.thdd[2] * k[59]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t131 - t132))
-                - s.thdd[2] * k[60]);
+        let out_y3_8 = s.thdd[2] * k[30] - t1 * k[48];
+        let out_y3_9 = k[46]
+            * (k[38] * (t114 + (k[0] * t1 + (t114 + t114))) + k[16] * t123 - k[0] * t124
+                + k[14] * t127 - s.thdd[2] * k[56]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t128 - t129))
+                - s.thdd[2] * k[57]);
         let out_y3_10 = T::from_f64(0.5)
-            * (k[42]
-                * (k[42] * t133 - k[54] * t126 + k[53] * t127 - k[58] * t130
-                    - k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[42] * t130)))
-                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t134))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * t135)
-                    - k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[42] * t126)))));
+            * (k[46]
+                * (k[46] * t130 - k[51] * t123 + k[50] * t124 - k[55] * t127
+                    - k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[46] * t127)))
+                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t131))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * t132)
+                    - k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[46] * t123)))));
         let out_y3_11 = T::from_f64(0.5)
-            * (k[57] * (k[42] * (t129 - t128)) + k[55] * t134
-                + k[53] * (k[42] * (t125 - t124)) + k[52] * t135);
+            * (k[54] * (k[46] * (t126 - t125)) + k[52] * t131
+                + k[50] * (k[46] * (t122 - t121)) + k[49] * t132);
         let out_y3_12 = T::from_f64(0.0);
         let out_y3_13 = T::from_f64(0.0);
         let out_y3_14 = s.thd[2];
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_gram_z = t17 * t18;
-        let out_height = t27;
-        let out_det_phi_x = -t30;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if s.is_finite() {
                     Error::Unreachable { arm: None }
@@ -3573,7 +3558,7 @@ impl<T: Real> Full<T> {
         let t23 = t15 * t20;
         let t24 = s.xdd[2] * T::from_f64(2.0);
         let t25 = t17 * t20;
-        let t26 = T::from_f64(0.5) * (-(t0 * t21) - t22 * t23 - t24 * t25) - k[36] * t25;
+        let t26 = T::from_f64(0.5) * (-(t0 * t21) - t22 * t23 - t24 * t25) - k[38] * t25;
         let t27 = k[0] * t11;
         let t28 = s.thd[2] * s.thd[2];
         let t29 = t4 * t28;
@@ -3598,104 +3583,104 @@ impl<T: Real> Full<T> {
         let t48 = k[0] * t10 - t21;
         let t49 = s.xdd[2] + k[0] * (t39 - s.thd[0] * (s.thd[0] * t10));
         let t50 = s.xdd[0] + k[0] * (t45 + s.thd[0] * (s.thd[0] * t11));
-        let t51 = s.xdd[2] * k[52];
+        let t51 = s.xdd[2] * k[49];
         let t52 = t31 - t32;
-        let t53 = t51 - k[55] * t52;
+        let t53 = t51 - k[52] * t52;
         let t54 = T::from_f64(0.5) * t53;
         let t55 = t29 - t33;
-        let t56 = t51 - k[55] * t55;
+        let t56 = t51 - k[52] * t55;
         let t57 = T::from_f64(0.5) * t56;
-        let t58 = s.xdd[0] * k[42];
-        let t59 = t36 * k[54];
+        let t58 = s.xdd[0] * k[46];
+        let t59 = t36 * k[51];
         let t60 = t58 - t59;
-        let t61 = t34 * k[54];
+        let t61 = t34 * k[51];
         let t62 = t58 - t61;
-        let t63 = t51 - k[55] * t40;
+        let t63 = t51 - k[52] * t40;
         let t64 = T::from_f64(0.5) * t63;
-        let t65 = t36 * k[58];
-        let t66 = s.xdd[1] * k[52];
+        let t65 = t36 * k[55];
+        let t66 = s.xdd[1] * k[49];
         let t67 = t65 + t66;
-        let t68 = s.xdd[1] * k[42];
-        let t69 = t34 * k[58];
+        let t68 = s.xdd[1] * k[46];
+        let t69 = t34 * k[55];
         let t70 = t68 - t69;
-        let t71 = t46 * k[53];
+        let t71 = t46 * k[50];
         let t72 = s.xdd[2] + k[0] * (t33 - s.thd[2] * (s.thd[2] * t4));
-        let t73 = k[42] * t25;
+        let t73 = k[46] * t25;
         let t74 = T::from_f64(2.0) * (T::from_f64(0.5) * t73);
         let t75 = s.xdd[1] - t34 * k[14];
-        let t76 = k[42] * t23;
+        let t76 = k[46] * t23;
         let t77 = T::from_f64(2.0) * (T::from_f64(0.5) * t76);
         let t78 = s.xdd[0] - k[16] * t34;
-        let t79 = k[42] * t21;
+        let t79 = k[46] * t21;
         let t80 = T::from_f64(2.0) * (T::from_f64(0.5) * t79);
         let t81 = s.xdd[2] + k[0] * (t32 - s.thd[1] * (s.thd[1] * t1));
         let t82 = s.xdd[1] + k[14] * t36;
         let t83 = s.xdd[0] - k[16] * t36;
-        let t84 = k[42] * t42;
-        let t85 = k[42] * t48;
-        let t86 = s.xdd[0] * k[52];
-        let t87 = t86 + k[55] * t46;
-        let t88 = s.xdd[1] * k[52];
-        let t89 = t86 - k[53] * t36;
-        let t90 = t88 + k[57] * t36;
-        let t91 = t86 - k[53] * t34;
-        let t92 = t88 - t34 * k[57];
-        let t93 = k[62] + s.x[0] * k[16];
+        let t84 = k[46] * t42;
+        let t85 = k[46] * t48;
+        let t86 = s.xdd[0] * k[49];
+        let t87 = t86 + k[52] * t46;
+        let t88 = s.xdd[1] * k[49];
+        let t89 = t86 - k[50] * t36;
+        let t90 = t88 + k[54] * t36;
+        let t91 = t86 - k[50] * t34;
+        let t92 = t88 - t34 * k[54];
+        let t93 = k[59] + s.x[0] * k[16];
         let t94 = s.x[1] * k[14];
         let t95 = t19 * (t1 * (t93 - t94) - k[0] * (s.x[2] * t2));
         let t96 = (s.x[1] * t13 - t12 * t8) * t95;
         let t97 = (t16 * t8 - s.x[1] * t6) * t95;
         let t98 = (t12 * t6 - t16 * t13) * t95;
-        let t99 = k[36] * t96 + T::from_f64(0.5) * (t0 * t97 + t22 * t98 + t24 * t96);
+        let t99 = k[38] * t96 + T::from_f64(0.5) * (t0 * t97 + t22 * t98 + t24 * t96);
         let t100 = k[0] * t2;
         let t101 = k[0] * t52;
         let t102 = t100 + t96;
         let t103 = t1 * k[14] + t98;
         let t104 = t97 - t1 * k[16];
         let t105 = k[0] * t55;
-        let t106 = t71 + s.xdd[0] * k[52];
-        let t107 = k[42] * t96;
+        let t106 = t71 + s.xdd[0] * k[49];
+        let t107 = k[46] * t96;
         let t108 = T::from_f64(2.0) * (T::from_f64(0.5) * t107);
-        let t109 = k[42] * t98;
+        let t109 = k[46] * t98;
         let t110 = T::from_f64(2.0) * (T::from_f64(0.5) * t109);
-        let t111 = k[42] * t97;
+        let t111 = k[46] * t97;
         let t112 = T::from_f64(2.0) * (T::from_f64(0.5) * t111);
-        let t113 = k[42] * t102;
-        let t114 = k[42] * t103;
-        let t115 = k[42] * t104;
+        let t113 = k[46] * t102;
+        let t114 = k[46] * t103;
+        let t115 = k[46] * t104;
         let t116 = t19 * (t4 * (t94 + t93) - k[0] * (s.x[2] * t5));
         let t117 = (t12 * t3 - s.x[1] * t14) * t116;
         let t118 = (s.x[1] * t7 - t16 * t3) * t116;
         let t119 = (t16 * t14 - t12 * t7) * t116;
-        let t120 = k[36] * t117
+        let t120 = k[38] * t117
             + T::from_f64(0.5) * (t0 * t118 + t22 * t119 + t24 * t117);
         let t121 = k[0] * t5;
         let t122 = t121 + t117;
         let t123 = t119 - t4 * k[14];
         let t124 = t118 - t4 * k[16];
-        let t125 = k[42] * t122;
-        let t126 = k[42] * t123;
-        let t127 = k[42] * t124;
-        let t128 = k[42] * t117;
+        let t125 = k[46] * t122;
+        let t126 = k[46] * t123;
+        let t127 = k[46] * t124;
+        let t128 = k[46] * t117;
         let t129 = T::from_f64(2.0) * (T::from_f64(0.5) * t128);
-        let t130 = k[42] * t119;
+        let t130 = k[46] * t119;
         let t131 = T::from_f64(2.0) * (T::from_f64(0.5) * t130);
-        let t132 = k[42] * t118;
+        let t132 = k[46] * t118;
         let t133 = T::from_f64(2.0) * (T::from_f64(0.5) * t132);
         let out_y1_1 = t26;
         let out_y1_2 = t26;
         let out_y1_3 = T::from_f64(0.0);
-        let out_y1_4 = k[50] * t11;
+        let out_y1_4 = k[47] * t11;
         let out_y1_5 = s.thdd[0];
         let out_y1_6 = s.thdd[0];
         let out_y1_7 = s.thdd[0];
-        let out_y1_8 = s.thdd[0] * k[28] - t11 * k[51];
-        let out_y1_9 = k[42]
-            * (k[36] * (t27 - (t25 + t25) - t25) - k[0] * (t29 + t31 - t32 - t33) * t25
+        let out_y1_8 = s.thdd[0] * k[30] - t11 * k[48];
+        let out_y1_9 = k[46]
+            * (k[38] * (t27 - (t25 + t25) - t25) - k[0] * (t29 + t31 - t32 - t33) * t25
                 - (t35 + t37) * t21 + t41 * t42 + (t43 - t44) * t23 - t47 * t48
                 - t49 * (t11 * k[0]) - t50 * (t10 * k[0]));
         let out_y1_10 = T::from_f64(0.5)
-            * (k[42]
+            * (k[46]
                 * ((-t54 - t57) * t25 + (-t60 - t62) * t21 + t64 * t42
                     + (-t67 - t70) * t23 + (t58 + t71) * t48 - t72 * t74 - t75 * t77
                     - t78 * t80 - t81 * t74 - t82 * t77 - t83 * t80
@@ -3714,18 +3699,18 @@ impl<T: Real> Full<T> {
         let out_y2_1 = t99;
         let out_y2_2 = t99;
         let out_y2_3 = T::from_f64(0.0);
-        let out_y2_4 = k[50] * t2;
+        let out_y2_4 = k[47] * t2;
         let out_y2_5 = s.thdd[1];
         let out_y2_6 = s.thdd[1];
         let out_y2_7 = s.thdd[1];
-        let out_y2_8 = s.thdd[1] * k[28] - t2 * k[51];
-        let out_y2_9 = k[42]
+        let out_y2_8 = s.thdd[1] * k[30] - t2 * k[48];
+        let out_y2_9 = k[46]
             * (t83 * (t1 * k[16])
-                + (k[36] * (t96 + (t100 + (t96 + t96))) + t101 * t102 - t43 * t103
+                + (k[38] * (t96 + (t100 + (t96 + t96))) + t101 * t102 - t43 * t103
                     + t37 * t104 + (t105 + t41) * t96 + t44 * t98 + (t35 - t47) * t97
                     - t81 * (t2 * k[0]) - t82 * (t1 * k[14])));
         let out_y2_10 = T::from_f64(0.5)
-            * (k[42]
+            * (k[46]
                 * (t54 * t102 + (t68 + t65) * t103 + t60 * t104 + (t64 + t57) * t96
                     + (t66 - t69) * t98 + (t106 - t61) * t97 + t72 * t108 + t75 * t110
                     + t78 * t112 + t81 * (T::from_f64(2.0) * (T::from_f64(0.5) * t113))
@@ -3744,19 +3729,19 @@ impl<T: Real> Full<T> {
         let out_y3_1 = t120;
         let out_y3_2 = t120;
         let out_y3_3 = T::from_f64(0.0);
-        let out_y3_4 = k[50] * t5;
+        let out_y3_4 = k[47] * t5;
         let out_y3_5 = s.thdd[2];
         let out_y3_6 = s.thdd[2];
         let out_y3_7 = s.thdd[2];
-        let out_y3_8 = s.thdd[2] * k[28] - t5 * k[51];
-        let out_y3_9 = k[42]
+        let out_y3_8 = s.thdd[2] * k[30] - t5 * k[48];
+        let out_y3_9 = k[46]
             * (t78 * (t4 * k[16])
                 + (t75 * (t4 * k[14])
-                    + (k[36] * (t117 + (t121 + (t117 + t117))) + t105 * t122 + t44 * t123
+                    + (k[38] * (t117 + (t121 + (t117 + t117))) + t105 * t122 + t44 * t123
                         + t35 * t124 + (t101 + t41) * t117 - t43 * t119
                         + (t37 - t47) * t118 - t72 * (t5 * k[0]))));
         let out_y3_10 = T::from_f64(0.5)
-            * (k[42]
+            * (k[46]
                 * (t57 * t122 + t70 * t123 + t62 * t124 + (t64 + t54) * t117 + t67 * t119
                     + (t106 - t59) * t118
                     + t72 * (T::from_f64(2.0) * (T::from_f64(0.5) * t125))

@@ -4,7 +4,7 @@
 //
 // Per evaluation, the torques: 129 +, 61 -, 301 *, 4 /, 3 neg, 3 sin, 3 cos, 3 other (507 in all).
 // The input checks (constraint residuals) add: 6 +, 3 -, 8 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (17 in all).
-// Prepared once per robot: 143 operations.
+// Prepared once per robot: 135 operations.
 
 use delta_runtime::geometry::{consistency_tol, singular_tol};
 use delta_runtime::{
@@ -17,12 +17,12 @@ use delta_runtime::{
 ///
 /// Per evaluation, the torques: 129 +, 61 -, 301 *, 4 /, 3 neg, 3 sin, 3 cos, 3 other (507 in all).
 /// The input checks (constraint residuals) add: 6 +, 3 -, 8 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (17 in all).
-/// Prepared once per robot: 143 operations.
+/// Prepared once per robot: 135 operations.
 #[derive(Clone, Copy, Debug)]
 #[allow(dead_code)]
 pub struct PaperForm<T> {
     params: Params,
-    k: [T; 86],
+    k: [T; 83],
     tol: [T; 6],
 }
 #[allow(dead_code)]
@@ -37,16 +37,16 @@ impl<T: Real> PaperForm<T> {
             tol: [
                 consistency_tol::<T>() * k[11],
                 singular_tol::<T>() * k[50],
-                singular_tol::<T>() * k[52],
-                -(singular_tol::<T>() * k[57]),
-                singular_tol::<T>() * k[58],
-                singular_tol::<T>() * k[59],
+                singular_tol::<T>() * k[53],
+                -(singular_tol::<T>() * k[59]),
+                singular_tol::<T>() * k[60],
+                singular_tol::<T>() * k[61],
             ],
             k,
         })
     }
     /// The coefficients, each distinct one once.
-    fn prepare(p: &Params) -> [T; 86] {
+    fn prepare(p: &Params) -> [T; 83] {
         let p_i1 = T::from_f64(p.i1);
         let p_i2 = T::from_f64(p.i2);
         let p_i3 = T::from_f64(p.i3);
@@ -89,29 +89,27 @@ impl<T: Real> PaperForm<T> {
         let p18 = p_l1 * p15;
         let p19 = p_r_e - p_r_f;
         let p20 = p_r_f - p_r_e;
-        let p21 = p20 * T::from_f64(0.8660254037844386);
-        let p22 = p_l1 * T::from_f64(0.8660254037844386);
-        let p23 = p_l1 * T::from_f64(0.5);
-        let p24 = p_m2 * T::from_f64(0.5);
-        let p25 = T::from_f64(1.0) - p2;
-        let p26 = p24 * (p_l1 * p25);
-        let p27 = p2 * p26;
-        let p28 = p_m0 + p_m_p;
-        let p29 = p_m2 * (p_l1 * p12);
-        let p30 = p29 * T::from_f64(0.28867513459481287);
-        let p31 = p_l1 * (p_m2 * (T::from_f64(0.8660254037844386) * p25));
-        let p32 = p2 * p31;
-        let p33 = p3 - p4;
-        let p34 = p29 * T::from_f64(0.28867513459481275);
-        let p35 = p_l1 * p30;
-        let p36 = T::from_f64(0.5) * p30;
-        let p37 = p_l1 * p_l1;
-        let p38 = p_l2 * p12;
-        let p39 = p_l1 + p_r_f - p_r_e;
-        let p40 = p_l1 + p_l1;
-        let p41 = p19 * T::from_f64(1.5);
-        let p42 = p_l1 * p1;
-        let p43 = T::from_f64(0.8660254037844386) * p42;
+        let p21 = p_l1 * T::from_f64(0.8660254037844386);
+        let p22 = p_l1 * T::from_f64(0.5);
+        let p23 = p_m2 * T::from_f64(0.5);
+        let p24 = T::from_f64(1.0) - p2;
+        let p25 = p23 * (p_l1 * p24);
+        let p26 = p2 * p25;
+        let p27 = p_m0 + p_m_p;
+        let p28 = p_m2 * (p_l1 * p12);
+        let p29 = p28 * T::from_f64(0.28867513459481287);
+        let p30 = p_l1 * (p_m2 * (T::from_f64(0.8660254037844386) * p24));
+        let p31 = p2 * p30;
+        let p32 = p3 - p4;
+        let p33 = p28 * T::from_f64(0.28867513459481275);
+        let p34 = p_l1 * p29;
+        let p35 = T::from_f64(0.5) * p29;
+        let p36 = p_l1 * p_l1;
+        let p37 = p_l2 * p12;
+        let p38 = p_l1 + p_r_f - p_r_e;
+        let p39 = p_l1 + p_l1;
+        let p40 = p_l1 * p1;
+        let p41 = T::from_f64(0.8660254037844386) * p40;
         [
             p_l1,
             p_fv1,
@@ -134,74 +132,71 @@ impl<T: Real> PaperForm<T> {
             p_l1 * p18,
             p19,
             p_l1 * p19,
-            p21,
+            p20 * T::from_f64(0.8660254037844386),
             p19 * T::from_f64(0.8660254037844386),
-            p22,
+            p21,
             T::from_f64(0.5) * p20,
-            p23,
+            p22,
             p_l1 * p14,
-            p27,
-            p4 + (p4 + p4) + p28,
-            p30,
-            p32,
-            p_g * (p28 + T::from_f64(3.0) * p3),
+            p26,
+            p4 + (p4 + p4) + p27,
+            p29,
+            p31,
+            p_g * (p27 + T::from_f64(3.0) * p3),
             p2 * (p_l1 * (p_m2 - p3)),
-            p_l1 * (T::from_f64(0.5) * p33),
+            p_l1 * (T::from_f64(0.5) * p32),
             p_l1 * (p5 * T::from_f64(0.8660254037844386)),
             p11
                 + (p11
                     + p_l1
-                        * (T::from_f64(0.5) * (p26 - p27)
-                            + T::from_f64(0.8660254037844386) * (p31 - p32))),
-            p29 * T::from_f64(0.4999999999999999),
-            p_l1 * (p29 * T::from_f64(0.4999999999999998)),
+                        * (T::from_f64(0.5) * (p25 - p26)
+                            + T::from_f64(0.8660254037844386) * (p30 - p31))),
+            p28 * T::from_f64(0.4999999999999999),
+            p_l1 * (p28 * T::from_f64(0.4999999999999998)),
             p_l1 * (p13 * T::from_f64(-0.24999999999999994)),
+            p33,
             p34,
-            p35,
-            -p36,
-            p29 * T::from_f64(0.16666666666666663),
-            p14 * p37,
-            p36,
-            T::from_f64(0.8660254037844386) * p30,
-            p_l1 * p20,
-            p_l1 * (T::from_f64(0.8660254037844386) * p33),
-            -p34,
             -p35,
-            p38,
-            p20,
-            p39 * p39 * p39 * p39 * p39 * p39 * p39 * p39,
+            p28 * T::from_f64(0.16666666666666663),
+            p14 * p36,
+            p35,
+            T::from_f64(0.8660254037844386) * p29,
+            p_l1 * p20,
+            p_l1 * (T::from_f64(0.8660254037844386) * p32),
+            -p33,
+            -p34,
             p37,
-            T::from_f64(1.0) / p40,
+            p20,
+            p19 * T::from_f64(1.5),
+            p38 * p38 * p38 * p38 * p38 * p38 * p38 * p38,
+            -p_l1,
+            p36,
+            T::from_f64(1.0) / p39,
             p19 * T::from_f64(1.7320508075688772),
-            p37 + p19 * p19 - p12,
-            p_l2 * p38,
+            p36 + p19 * p19 - p12,
+            p_l2 * p37,
             p_l1 * p_l2,
-            p10 + (p_i2 + (p_i1 + p_l1 * (p_l1 * (p_m2 + (p_m1 + p28))))),
+            p10 + (p_i2 + (p_i1 + p_l1 * (p_l1 * (p_m2 + (p_m1 + p27))))),
             p_m2,
             p_g,
-            p28,
-            T::from_f64(0.5) * p28,
             p6,
             p11,
+            p27,
+            T::from_f64(0.5) * p27,
+            p23,
             p2,
-            p24,
             p_l2,
-            p41,
-            -p_l1 * (T::from_f64(3.0) * p19),
-            p_l1 * p23,
-            -p37,
-            p37 + (p41 * p41 - p21 * p21),
             -p_g,
-            p40,
+            p39,
             p_l1 * p_g,
             p1,
             p_l1 * T::from_f64(1.7320508075688772),
-            T::from_f64(0.5) * p42,
-            p42,
-            p43,
+            T::from_f64(0.5) * p40,
+            p40,
+            p41,
+            p21 * p21,
             p22 * p22,
-            p23 * p23,
-            p22 * p43,
+            p21 * p41,
             p0,
         ]
     }
@@ -728,277 +723,274 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = s.th[1].sin();
-        let t3 = s.th[1].cos();
-        let t4 = k[51] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[51] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = T::from_f64(0.5) * t10;
-        let t15 = k[51] + k[0] * t1;
-        let t16 = -t14 - t15;
-        let t17 = T::from_f64(0.5) * t4;
-        let t18 = -t17 - t15;
-        let t19 = t12 * t16 - t18 * t9;
-        let t20 = -(t11 * t18) - t5 * t16;
-        let t21 = t20 * t20;
-        let t22 = t13 * t13 + t19 * t19 + t21;
-        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
-        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
-        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
-        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
-        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
-        let t28 = t18 * t26 + t16 * t27;
-        let t29 = t5 * t26 - t11 * t27;
-        let t30 = t12 * t26 + t9 * t27;
-        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = (t22 * t31).sqrt() * t20.sign();
-        let t33 = t32 * (T::from_f64(1.0) / t31);
-        let t34 = T::from_f64(1.0) / t22;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t28 - t13 * t35);
-        let t37 = t36 - t18;
-        let t38 = t34 * (t29 - t19 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t16;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t30 - t20 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = k[0] * (t0 * t36 + t1 * t43);
-        let t48 = s.thd[0] * t47;
-        let t49 = t36 * t45 - t43 * t41;
-        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
-        let t51 = k[0] * (t2 * t50 + t3 * t44);
-        let t52 = s.thd[1] * t51;
-        let t53 = t43 * t37 - t36 * t44;
-        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
-        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t2 = s.th[2].sin();
+        let t3 = s.th[2].cos();
+        let t4 = k[21] + t3 * k[23];
+        let t5 = s.th[1].sin();
+        let t6 = s.th[1].cos();
+        let t7 = t6 * k[25];
+        let t8 = k[0] * t1;
+        let t9 = k[52] - t8;
+        let t10 = k[21] + t6 * k[23];
+        let t11 = t3 * k[25];
+        let t12 = t9 - t11;
+        let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
+        let t17 = T::from_f64(0.5) / t13;
+        let t18 = t9 - t7;
+        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
+        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
+        let t21 = t17 * -(t4 * t19 + t10 * t20);
+        let t22 = t15 * t12 - t18 * t14;
+        let t23 = t17 * (t18 * t20 - t12 * t19);
+        let t24 = t16 * t21 + t22 * t23;
+        let t25 = t13 * t13;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t28 = t13.sign() * t27.sqrt();
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
+        let t31 = t16 * t30;
+        let t32 = t23 - t22 * t30;
+        let t33 = t4 * (t31 - t21) - t12 * t32;
+        let t34 = t21 - t31;
+        let t35 = t18 * t32 - t10 * t34;
+        let t36 = t13 - t33 - t35;
+        let t37 = t13 * t30;
+        let t38 = t12 * t37 + t14 * t34;
+        let t39 = t15 * t34 + t18 * t37;
+        let t40 = t22 + t38 - t39;
+        let t41 = t0 * t34 - t1 * t37;
+        let t42 = k[0] * t29;
+        let t43 = t41 * t42;
+        let t44 = s.thd[0] * t43;
+        let t45 = t32 - t10;
+        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
+        let t47 = t37 + t15;
+        let t48 = t5 * t46 - t6 * t47;
+        let t49 = t48 * t42;
+        let t50 = s.thd[1] * t49;
+        let t51 = t4 + t32;
+        let t52 = T::from_f64(-0.5) * (t34 - t12)
+            - T::from_f64(0.8660254037844386) * t51;
+        let t53 = t37 + t14;
+        let t54 = t2 * t52 - t3 * t53;
+        let t55 = t54 * t42;
         let t56 = s.thd[2] * t55;
-        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
         let t58 = t57 * t57;
-        let t59 = t40 * t45 - t44 * t39;
-        let t60 = t43 * t39 - t38 * t45;
-        let t61 = t38 * t44 - t43 * t40;
-        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t59 = t14 * t32 - t4 * t37;
+        let t60 = t10 * t37 + t15 * t32;
+        let t61 = t16 - t59 + t60;
+        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
         let t63 = t62 * t62;
-        let t64 = t38 * t41 - t36 * t39;
-        let t65 = t36 * t40 - t38 * t37;
-        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
-        let t67 = t66 * t66;
-        let t68 = t58 + t63 + t67;
-        let t69 = t1 * t66 + t0 * t62;
-        let t70 = t68
-            + s.thd[0] * k[0]
-                * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t36 - t0 * t43))
-            + s.thdd[0] * t47;
-        let t71 = t3 * t66;
-        let t72 = T::from_f64(0.8660254037844386) * t57;
-        let t73 = T::from_f64(0.5) * t62;
-        let t74 = t68
-            + s.thd[1] * k[0]
-                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
-                    + s.thd[1] * (k[0] + t3 * t50 - t2 * t44)) + s.thdd[1] * t51;
-        let t75 = t8 * t66;
-        let t76 = t68
-            + s.thd[2] * k[0]
-                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
-                    + s.thd[2] * (k[0] + t8 * t54 - t7 * t45)) + s.thdd[2] * t55;
-        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
-        let t78 = k[7] * t77 - k[8];
-        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
-        let t80 = t0 * t79;
-        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
-        let t82 = s.thd[2] * t8;
-        let t83 = s.thdd[2] * t7;
-        let t84 = k[0] * (s.thd[2] * t82 + t83);
-        let t85 = t79 - T::from_f64(0.5) * t84;
-        let t86 = t15 + t36;
-        let t87 = T::from_f64(0.8660254037844386) * (t14 + t86) - T::from_f64(0.5) * t39;
-        let t88 = T::from_f64(1.0) / (k[11] - t87 * t87);
-        let t89 = k[12] * t88;
-        let t90 = s.thd[2] * t7;
-        let t91 = k[0] * t90;
-        let t92 = t62 - T::from_f64(0.5) * t91;
-        let t93 = t57 - T::from_f64(0.8660254037844386) * t91;
-        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
-        let t95 = T::from_f64(2.0) * t87;
-        let t96 = t88 * t88;
-        let t97 = t94 * t95 * t96;
-        let t98 = k[12] * t97;
-        let t99 = t87 * t94;
-        let t100 = k[12] * (T::from_f64(2.0) * (t88 * t99));
-        let t101 = t94 * (t88 * t100);
-        let t102 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
-        let t103 = t102 - T::from_f64(0.8660254037844386) * t84;
-        let t104 = t101
-            + t87
-                * (t97 * t100
-                    + t88
+        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t65 = t64 * t64;
+        let t66 = t58 + t63 + t65;
+        let t67 = t1 * t64 + t0 * t62;
+        let t68 = t66
+            + k[0]
+                * (s.thd[0]
+                    * (T::from_f64(2.0) * t67 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
+                    + s.thdd[0] * t41);
+        let t69 = t6 * t64;
+        let t70 = T::from_f64(0.8660254037844386) * t57;
+        let t71 = T::from_f64(0.5) * t62;
+        let t72 = t66
+            + k[0]
+                * (s.thd[1]
+                    * (T::from_f64(2.0) * (t69 + t5 * (t70 - t71))
+                        + s.thd[1] * (k[0] + t6 * t46 + t5 * t47)) + s.thdd[1] * t48);
+        let t73 = t3 * t64;
+        let t74 = t66
+            + k[0]
+                * (s.thd[2]
+                    * (T::from_f64(2.0) * (t73 - t2 * (t71 + t70))
+                        + s.thd[2] * (k[0] + t3 * t52 + t2 * t53)) + s.thdd[2] * t54);
+        let t75 = t29 * (t36 * t68 + t33 * t72 + t35 * t74);
+        let t76 = k[7] * t75 - k[8];
+        let t77 = t29 * (t61 * t68 + t59 * t72 - t60 * t74);
+        let t78 = t0 * t77;
+        let t79 = T::from_f64(1.0) / (k[11] - t32 * t32);
+        let t80 = s.thd[2] * s.thd[2];
+        let t81 = s.thdd[2] * t2 + t3 * t80;
+        let t82 = t77 - k[25] * t81;
+        let t83 = k[51] + t8 + t34;
+        let t84 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t83)
+            - T::from_f64(0.5) * t51;
+        let t85 = T::from_f64(1.0) / (k[11] - t84 * t84);
+        let t86 = k[12] * t85;
+        let t87 = s.thd[2] * t2;
+        let t88 = t62 - t87 * k[25];
+        let t89 = t57 - t87 * k[23];
+        let t90 = T::from_f64(0.8660254037844386) * t88 - T::from_f64(0.5) * t89;
+        let t91 = T::from_f64(2.0) * t84;
+        let t92 = t85 * t85;
+        let t93 = t90 * t91 * t92;
+        let t94 = k[12] * t93;
+        let t95 = t84 * t90;
+        let t96 = k[12] * (T::from_f64(2.0) * (t85 * t95));
+        let t97 = t90 * (t85 * t96);
+        let t98 = t29 * (t40 * t68 - t38 * t72 + t39 * t74);
+        let t99 = t98 - t81 * k[23];
+        let t100 = t97
+            + t84
+                * (t93 * t96
+                    + t85
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t99 * t97
-                                    + t88
-                                        * (t94 * t94
-                                            + t87
-                                                * (T::from_f64(0.8660254037844386) * t85
-                                                    - T::from_f64(0.5) * t103))))));
-        let t105 = k[0] * t82 + t66;
-        let t106 = t95
-            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
-        let t107 = s.thd[1] * t3;
-        let t108 = s.thdd[1] * t2;
-        let t109 = k[0] * (s.thd[1] * t107 + t108);
-        let t110 = t79 - T::from_f64(0.5) * t109;
-        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t86))
-            - T::from_f64(0.5) * t40;
-        let t112 = T::from_f64(1.0) / (k[11] - t111 * t111);
-        let t113 = k[12] * t112;
-        let t114 = s.thd[1] * t2;
-        let t115 = k[0] * t114;
-        let t116 = t62 - T::from_f64(0.5) * t115;
-        let t117 = T::from_f64(0.8660254037844386) * t115 + t57;
-        let t118 = -(T::from_f64(0.8660254037844386) * t116) - T::from_f64(0.5) * t117;
-        let t119 = T::from_f64(2.0) * t111;
-        let t120 = t112 * t112;
-        let t121 = t118 * t119 * t120;
-        let t122 = k[12] * t121;
-        let t123 = t111 * t118;
-        let t124 = k[12] * (T::from_f64(2.0) * (t112 * t123));
-        let t125 = t118 * (t112 * t124);
-        let t126 = T::from_f64(0.8660254037844386) * t109 + t102;
-        let t127 = t125
-            + t111
-                * (t121 * t124
-                    + t112
+                                * (t95 * t93
+                                    + t85
+                                        * (t90 * t90
+                                            + t84
+                                                * (T::from_f64(0.8660254037844386) * t82
+                                                    - T::from_f64(0.5) * t99))))));
+        let t101 = k[0] * (s.thd[2] * t3) + t64;
+        let t102 = t91
+            * (t92 * (k[12] * (t88 * t88 + t89 * t89 + t101 * t101) - t95 * t96));
+        let t103 = s.thdd[1] * t5;
+        let t104 = s.thd[1] * s.thd[1];
+        let t105 = t6 * t104;
+        let t106 = t103 + t105;
+        let t107 = t77 - k[25] * t106;
+        let t108 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t83)
+            - T::from_f64(0.5) * t45;
+        let t109 = T::from_f64(1.0) / (k[11] - t108 * t108);
+        let t110 = k[12] * t109;
+        let t111 = s.thd[1] * t5;
+        let t112 = t62 - t111 * k[25];
+        let t113 = t111 * k[23] + t57;
+        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
+        let t115 = T::from_f64(2.0) * t108;
+        let t116 = t109 * t109;
+        let t117 = t114 * t115 * t116;
+        let t118 = k[12] * t117;
+        let t119 = t108 * t114;
+        let t120 = k[12] * (T::from_f64(2.0) * (t109 * t119));
+        let t121 = t114 * (t109 * t120);
+        let t122 = k[23] * t106 + t98;
+        let t123 = t121
+            + t108
+                * (t117 * t120
+                    + t109
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t123 * t121
-                                    + t112
-                                        * (t118 * t118
-                                            + t111
-                                                * (-(T::from_f64(0.8660254037844386) * t110)
-                                                    - T::from_f64(0.5) * t126))))));
-        let t128 = k[0] * t107 + t66;
-        let t129 = t125
-            - t119
-                * (t120
-                    * (k[12] * (t116 * t116 + t117 * t117 + t128 * t128) - t123 * t124));
-        let t130 = s.thdd[0] * t0;
-        let t131 = s.thd[0] * s.thd[0];
-        let t132 = s.thd[2] * s.thd[2];
-        let t133 = t83 + t8 * t132;
-        let t134 = s.thd[1] * s.thd[1];
-        let t135 = t3 * t134;
-        let t136 = T::from_f64(2.0) * t85 * t89 + T::from_f64(2.0) * t92 * t98
-            - T::from_f64(0.8660254037844386) * t104
-            - T::from_f64(0.8660254037844386) * (t106 - t101)
-            + (T::from_f64(2.0) * t110 * t113 + T::from_f64(2.0) * t116 * t122
-                + T::from_f64(0.8660254037844386) * t127
-                - T::from_f64(0.8660254037844386) * t129
-                + (k[9] * (t130 + t1 * t131)
-                    + (k[27] * (t108 + (t133 + t135)) + k[28] * t79)
-                    + t81
+                                * (t119 * t117
+                                    + t109
+                                        * (t114 * t114
+                                            + t108
+                                                * (T::from_f64(-0.8660254037844386) * t107
+                                                    - T::from_f64(0.5) * t122))))));
+        let t124 = k[0] * (s.thd[1] * t6) + t64;
+        let t125 = t121
+            - t115
+                * (t116
+                    * (k[12] * (t112 * t112 + t113 * t113 + t124 * t124) - t119 * t120));
+        let t126 = s.thdd[0] * t0;
+        let t127 = s.thd[0] * s.thd[0];
+        let t128 = T::from_f64(2.0) * t82 * t86 + T::from_f64(2.0) * t88 * t94
+            - T::from_f64(0.8660254037844386) * t100
+            - T::from_f64(0.8660254037844386) * (t102 - t97)
+            + (T::from_f64(2.0) * t107 * t110 + T::from_f64(2.0) * t112 * t118
+                + T::from_f64(0.8660254037844386) * t123
+                - T::from_f64(0.8660254037844386) * t125
+                + (k[9] * (t126 + t1 * t127)
+                    + (k[27] * (t103 + (t81 + t105)) + k[28] * t77)
+                    + t79
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
-                                + k[14] * (t81 * (t38 * (t0 * t57))))
-                            + (t130 * k[17] + k[13] * t79
-                                + k[16] * (t81 * (t38 * (t62 * t57)))))));
-        let t137 = k[13] * t102;
-        let t138 = T::from_f64(2.0) * t103 * t89 + T::from_f64(2.0) * t93 * t98
-            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
-            + (T::from_f64(2.0) * t126 * t113 + T::from_f64(2.0) * t117 * t122
-                + T::from_f64(0.5) * t127 - T::from_f64(0.5) * t129
-                + (k[30] * (t133 - t135 - t108) + k[28] * t102
-                    + t81
-                        * (t137
-                            + t38
-                                * (t81
-                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t69)
-                                        + (t38 * (-t137 - k[16] * (t81 * (t38 * t58)))
-                                            - k[13] * (t63 + t67)))))));
-        let t139 = s.thdd[2] * t8;
-        let t140 = s.thdd[1] * t3;
-        let t141 = s.thdd[0] * t1;
-        let t142 = T::from_f64(2.0) * (k[0] * (t139 - s.thd[2] * t90) + t77) * t89
-            + T::from_f64(2.0) * t105 * t98
-            + (T::from_f64(2.0) * (k[0] * (t140 - s.thd[1] * t114) + t77) * t113
-                + T::from_f64(2.0) * t128 * t122
+                                + k[14] * (t79 * (t32 * (t0 * t57))))
+                            + (t126 * k[17] + k[13] * t77
+                                + k[16] * (t79 * (t32 * (t62 * t57)))))));
+        let t129 = k[13] * t98;
+        let t130 = T::from_f64(2.0) * t99 * t86 + T::from_f64(2.0) * t89 * t94
+            + T::from_f64(0.5) * t100 - T::from_f64(0.5) * (t97 - t102)
+            + (T::from_f64(2.0) * t122 * t110 + T::from_f64(2.0) * t113 * t118
+                + T::from_f64(0.5) * t123 - T::from_f64(0.5) * t125
+                + (k[30] * (t81 - t105 - t103) + k[28] * t98
+                    + t79
+                        * (t129
+                            + t32
+                                * (t79
+                                    * (t32 * (-t129 - k[16] * (t79 * (t32 * t58)))
+                                        - k[13] * (t63 + t65)
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t67))))));
+        let t131 = s.thdd[2] * t3;
+        let t132 = s.thdd[1] * t6;
+        let t133 = s.thdd[0] * t1;
+        let t134 = T::from_f64(2.0) * (k[0] * (t131 - s.thd[2] * t87) + t75) * t86
+            + T::from_f64(2.0) * t101 * t94
+            + (T::from_f64(2.0) * (k[0] * (t132 - s.thd[1] * t111) + t75) * t110
+                + T::from_f64(2.0) * t124 * t118
                 + (k[31]
-                    + k[32] * (t7 * t132 - t139 + t2 * t134 - t140 + t0 * t131 - t141)
-                    + k[28] * t77
-                    + t81
+                    + k[32] * (t2 * t80 - t131 + t5 * t104 - t132 + t0 * t127 - t133)
+                    + k[28] * t75
+                    + t79
                         * (s.thd[0]
-                            * (k[14] * (t81 * (t38 * (t1 * t57)))
+                            * (k[14] * (t79 * (t32 * (t1 * t57)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t141 * k[17] + k[13] * t77
-                                + k[16] * (t81 * (t38 * (t57 * t66)))))));
-        let t143 = k[33] * t79;
-        let t144 = T::from_f64(0.25) * t38;
-        let t145 = T::from_f64(0.8660254037844386) * t86;
-        let t146 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
-        let t147 = T::from_f64(1.0) / (t38 * (-t144 - t145) + t146);
-        let t148 = k[37] * t86;
-        let t149 = k[29] * t38;
-        let t150 = k[36] * t86;
-        let t151 = t2 * t57;
-        let t152 = k[29] * t102;
-        let t153 = k[26] * t79;
-        let t154 = T::from_f64(1.0) / (t146 + t38 * (t145 - t144));
-        let t155 = t7 * t57;
-        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
-            + t81
-                * (t57 * (t38 * (t81 * (s.thd[0] * k[15] + k[14] * t69)))
-                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
-            + t47 * (t33 * (t59 * t136 + t46 * t138 + t42 * t142))
+                            + (t133 * k[17] + k[13] * t75
+                                + k[16] * (t79 * (t32 * (t57 * t64)))))));
+        let t135 = k[33] * t77;
+        let t136 = k[11] - T::from_f64(0.7499999999999999) * (t83 * t83);
+        let t137 = T::from_f64(0.25) * t32;
+        let t138 = T::from_f64(0.8660254037844386) * t83;
+        let t139 = T::from_f64(1.0) / (t136 - t32 * (t137 + t138));
+        let t140 = k[37] * t83;
+        let t141 = k[29] * t32;
+        let t142 = k[36] * t83;
+        let t143 = t5 * t57;
+        let t144 = k[29] * t98;
+        let t145 = k[26] * t77;
+        let t146 = T::from_f64(1.0) / (t136 + t32 * (t138 - t137));
+        let t147 = t2 * t57;
+        let out_tau1 = t1 * t76 + (s.thdd[0] * k[10] + k[7] * t78)
+            + t79
+                * (t57 * (t32 * (t79 * (s.thd[0] * k[15] + k[14] * t67)))
+                    + (s.thdd[0] * k[18] + k[17] * (t78 + t1 * t75)))
+            + t43 * (t61 * t128 + t40 * t130 + t36 * t134)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t143 + k[34] * t102) + (s.thdd[1] * k[35] + t3 * t78)
-            + t147
-                * (t147
+        let out_tau2 = t5 * (t135 + k[34] * t98) + (s.thdd[1] * k[35] + t6 * t76)
+            + t139
+                * (t139
+                    * (t62
+                        * (t5
+                            * (t62 * (k[41] * t32 + k[38] * t83)
+                                + t57 * (k[42] * t32 + k[39] * t83))
+                            + (s.thd[1] * (k[40] * t32 + t140)
+                                + t6 * (t64 * (t141 + t142))))
+                        + t57
+                            * (t32 * (s.thd[1] * k[43] + k[44] * t143 + k[26] * t69)
+                                + t83 * (s.thd[1] * k[40] + k[45] * t143 + k[29] * t69)))
+                    + (t5 * (t144 - t145) + (s.thdd[1] * k[18] + k[17] * (t6 * t75))))
+            + t49 * (t59 * t128 - t38 * t130 + t33 * t134)
+            + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
+        let out_tau3 = t2 * (t135 + k[47] * t98) + (s.thdd[2] * k[35] + t3 * t76)
+            + t146
+                * (t146
                     * (t62
                         * (t2
-                            * (t62 * (k[41] * t38 + k[38] * t86)
-                                + t57 * (k[42] * t38 + k[39] * t86))
-                            + (s.thd[1] * (k[40] * t38 + t148)
-                                + t3 * (t66 * (t149 + t150))))
+                            * (t62 * (k[44] * t32 + k[38] * t83)
+                                + t57 * (k[42] * t32 + k[48] * t83))
+                            + (s.thd[2] * (t140 + k[49] * t32)
+                                + t3 * (t64 * (t142 - t141))))
                         + t57
-                            * (t38 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
-                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
-                    + (t2 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t3 * t77))))
-            + t51 * (t33 * (t60 * t136 + t49 * t138 + t64 * t142))
-            + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t143 + k[47] * t102) + (s.thdd[2] * k[35] + t8 * t78)
-            + t154
-                * (t154
-                    * (t62
-                        * (t7
-                            * (t62 * (k[44] * t38 + k[38] * t86)
-                                + t57 * (k[42] * t38 + k[48] * t86))
-                            + (s.thd[2] * (t148 + k[49] * t38)
-                                + t8 * (t66 * (t150 - t149))))
-                        + t57
-                            * (t38 * (s.thd[2] * k[43] + k[41] * t155 + k[26] * t75)
-                                + t86 * (s.thd[2] * k[49] + k[45] * t155 - k[29] * t75)))
-                    + (t7 * (-t153 - t152) + (s.thdd[2] * k[18] + k[17] * (t8 * t77))))
-            + t55 * (t33 * (t61 * t136 + t53 * t138 + t65 * t142))
+                            * (t32 * (s.thd[2] * k[43] + k[41] * t147 + k[26] * t73)
+                                + t83 * (s.thd[2] * k[49] + k[45] * t147 - k[29] * t73)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t75) - t2 * (t145 + t144)))
+            + t55 * (t39 * t130 - t60 * t128 + t35 * t134)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t21 * t22;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
+        let out_gram_z = t25 * t26;
+        let out_fk_disc = t27;
+        let out_det_phi_x = -t28;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if s.is_finite() {
                     Error::Unreachable { arm: None }
@@ -1032,277 +1024,274 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = s.th[1].sin();
-        let t3 = s.th[1].cos();
-        let t4 = k[51] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[51] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = T::from_f64(0.5) * t10;
-        let t15 = k[51] + k[0] * t1;
-        let t16 = -t14 - t15;
-        let t17 = T::from_f64(0.5) * t4;
-        let t18 = -t17 - t15;
-        let t19 = t12 * t16 - t18 * t9;
-        let t20 = -(t11 * t18) - t5 * t16;
-        let t21 = t20 * t20;
-        let t22 = t13 * t13 + t19 * t19 + t21;
-        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
-        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
-        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
-        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
-        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
-        let t28 = t18 * t26 + t16 * t27;
-        let t29 = t5 * t26 - t11 * t27;
-        let t30 = t12 * t26 + t9 * t27;
-        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = (t22 * t31).sqrt() * t20.sign();
-        let t33 = t32 * (T::from_f64(1.0) / t31);
-        let t34 = T::from_f64(1.0) / t22;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t28 - t13 * t35);
-        let t37 = t36 - t18;
-        let t38 = t34 * (t29 - t19 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t16;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t30 - t20 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = k[0] * (t0 * t36 + t1 * t43);
-        let t48 = s.thd[0] * t47;
-        let t49 = t36 * t45 - t43 * t41;
-        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
-        let t51 = k[0] * (t2 * t50 + t3 * t44);
-        let t52 = s.thd[1] * t51;
-        let t53 = t43 * t37 - t36 * t44;
-        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
-        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t2 = s.th[2].sin();
+        let t3 = s.th[2].cos();
+        let t4 = k[21] + t3 * k[23];
+        let t5 = s.th[1].sin();
+        let t6 = s.th[1].cos();
+        let t7 = t6 * k[25];
+        let t8 = k[0] * t1;
+        let t9 = k[52] - t8;
+        let t10 = k[21] + t6 * k[23];
+        let t11 = t3 * k[25];
+        let t12 = t9 - t11;
+        let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
+        let t17 = T::from_f64(0.5) / t13;
+        let t18 = t9 - t7;
+        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
+        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
+        let t21 = t17 * -(t4 * t19 + t10 * t20);
+        let t22 = t15 * t12 - t18 * t14;
+        let t23 = t17 * (t18 * t20 - t12 * t19);
+        let t24 = t16 * t21 + t22 * t23;
+        let t25 = t13 * t13;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t28 = t13.sign() * t27.sqrt();
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
+        let t31 = t16 * t30;
+        let t32 = t23 - t22 * t30;
+        let t33 = t4 * (t31 - t21) - t12 * t32;
+        let t34 = t21 - t31;
+        let t35 = t18 * t32 - t10 * t34;
+        let t36 = t13 - t33 - t35;
+        let t37 = t13 * t30;
+        let t38 = t12 * t37 + t14 * t34;
+        let t39 = t15 * t34 + t18 * t37;
+        let t40 = t22 + t38 - t39;
+        let t41 = t0 * t34 - t1 * t37;
+        let t42 = k[0] * t29;
+        let t43 = t41 * t42;
+        let t44 = s.thd[0] * t43;
+        let t45 = t32 - t10;
+        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
+        let t47 = t37 + t15;
+        let t48 = t5 * t46 - t6 * t47;
+        let t49 = t48 * t42;
+        let t50 = s.thd[1] * t49;
+        let t51 = t4 + t32;
+        let t52 = T::from_f64(-0.5) * (t34 - t12)
+            - T::from_f64(0.8660254037844386) * t51;
+        let t53 = t37 + t14;
+        let t54 = t2 * t52 - t3 * t53;
+        let t55 = t54 * t42;
         let t56 = s.thd[2] * t55;
-        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
         let t58 = t57 * t57;
-        let t59 = t40 * t45 - t44 * t39;
-        let t60 = t43 * t39 - t38 * t45;
-        let t61 = t38 * t44 - t43 * t40;
-        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t59 = t14 * t32 - t4 * t37;
+        let t60 = t10 * t37 + t15 * t32;
+        let t61 = t16 - t59 + t60;
+        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
         let t63 = t62 * t62;
-        let t64 = t38 * t41 - t36 * t39;
-        let t65 = t36 * t40 - t38 * t37;
-        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
-        let t67 = t66 * t66;
-        let t68 = t58 + t63 + t67;
-        let t69 = t1 * t66 + t0 * t62;
-        let t70 = t68
-            + s.thd[0] * k[0]
-                * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t36 - t0 * t43))
-            + s.thdd[0] * t47;
-        let t71 = t3 * t66;
-        let t72 = T::from_f64(0.8660254037844386) * t57;
-        let t73 = T::from_f64(0.5) * t62;
-        let t74 = t68
-            + s.thd[1] * k[0]
-                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
-                    + s.thd[1] * (k[0] + t3 * t50 - t2 * t44)) + s.thdd[1] * t51;
-        let t75 = t8 * t66;
-        let t76 = t68
-            + s.thd[2] * k[0]
-                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
-                    + s.thd[2] * (k[0] + t8 * t54 - t7 * t45)) + s.thdd[2] * t55;
-        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
-        let t78 = k[7] * t77 - k[8];
-        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
-        let t80 = t0 * t79;
-        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
-        let t82 = s.thd[2] * t8;
-        let t83 = s.thdd[2] * t7;
-        let t84 = k[0] * (s.thd[2] * t82 + t83);
-        let t85 = t79 - T::from_f64(0.5) * t84;
-        let t86 = t15 + t36;
-        let t87 = T::from_f64(0.8660254037844386) * (t14 + t86) - T::from_f64(0.5) * t39;
-        let t88 = T::from_f64(1.0) / (k[11] - t87 * t87);
-        let t89 = k[12] * t88;
-        let t90 = s.thd[2] * t7;
-        let t91 = k[0] * t90;
-        let t92 = t62 - T::from_f64(0.5) * t91;
-        let t93 = t57 - T::from_f64(0.8660254037844386) * t91;
-        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
-        let t95 = T::from_f64(2.0) * t87;
-        let t96 = t88 * t88;
-        let t97 = t94 * t95 * t96;
-        let t98 = k[12] * t97;
-        let t99 = t87 * t94;
-        let t100 = k[12] * (T::from_f64(2.0) * (t88 * t99));
-        let t101 = t94 * (t88 * t100);
-        let t102 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
-        let t103 = t102 - T::from_f64(0.8660254037844386) * t84;
-        let t104 = t101
-            + t87
-                * (t97 * t100
-                    + t88
+        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t65 = t64 * t64;
+        let t66 = t58 + t63 + t65;
+        let t67 = t1 * t64 + t0 * t62;
+        let t68 = t66
+            + k[0]
+                * (s.thd[0]
+                    * (T::from_f64(2.0) * t67 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
+                    + s.thdd[0] * t41);
+        let t69 = t6 * t64;
+        let t70 = T::from_f64(0.8660254037844386) * t57;
+        let t71 = T::from_f64(0.5) * t62;
+        let t72 = t66
+            + k[0]
+                * (s.thd[1]
+                    * (T::from_f64(2.0) * (t69 + t5 * (t70 - t71))
+                        + s.thd[1] * (k[0] + t6 * t46 + t5 * t47)) + s.thdd[1] * t48);
+        let t73 = t3 * t64;
+        let t74 = t66
+            + k[0]
+                * (s.thd[2]
+                    * (T::from_f64(2.0) * (t73 - t2 * (t71 + t70))
+                        + s.thd[2] * (k[0] + t3 * t52 + t2 * t53)) + s.thdd[2] * t54);
+        let t75 = t29 * (t36 * t68 + t33 * t72 + t35 * t74);
+        let t76 = k[7] * t75 - k[8];
+        let t77 = t29 * (t61 * t68 + t59 * t72 - t60 * t74);
+        let t78 = t0 * t77;
+        let t79 = T::from_f64(1.0) / (k[11] - t32 * t32);
+        let t80 = s.thd[2] * s.thd[2];
+        let t81 = s.thdd[2] * t2 + t3 * t80;
+        let t82 = t77 - k[25] * t81;
+        let t83 = k[51] + t8 + t34;
+        let t84 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t83)
+            - T::from_f64(0.5) * t51;
+        let t85 = T::from_f64(1.0) / (k[11] - t84 * t84);
+        let t86 = k[12] * t85;
+        let t87 = s.thd[2] * t2;
+        let t88 = t62 - t87 * k[25];
+        let t89 = t57 - t87 * k[23];
+        let t90 = T::from_f64(0.8660254037844386) * t88 - T::from_f64(0.5) * t89;
+        let t91 = T::from_f64(2.0) * t84;
+        let t92 = t85 * t85;
+        let t93 = t90 * t91 * t92;
+        let t94 = k[12] * t93;
+        let t95 = t84 * t90;
+        let t96 = k[12] * (T::from_f64(2.0) * (t85 * t95));
+        let t97 = t90 * (t85 * t96);
+        let t98 = t29 * (t40 * t68 - t38 * t72 + t39 * t74);
+        let t99 = t98 - t81 * k[23];
+        let t100 = t97
+            + t84
+                * (t93 * t96
+                    + t85
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t99 * t97
-                                    + t88
-                                        * (t94 * t94
-                                            + t87
-                                                * (T::from_f64(0.8660254037844386) * t85
-                                                    - T::from_f64(0.5) * t103))))));
-        let t105 = k[0] * t82 + t66;
-        let t106 = t95
-            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
-        let t107 = s.thd[1] * t3;
-        let t108 = s.thdd[1] * t2;
-        let t109 = k[0] * (s.thd[1] * t107 + t108);
-        let t110 = t79 - T::from_f64(0.5) * t109;
-        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t86))
-            - T::from_f64(0.5) * t40;
-        let t112 = T::from_f64(1.0) / (k[11] - t111 * t111);
-        let t113 = k[12] * t112;
-        let t114 = s.thd[1] * t2;
-        let t115 = k[0] * t114;
-        let t116 = t62 - T::from_f64(0.5) * t115;
-        let t117 = T::from_f64(0.8660254037844386) * t115 + t57;
-        let t118 = -(T::from_f64(0.8660254037844386) * t116) - T::from_f64(0.5) * t117;
-        let t119 = T::from_f64(2.0) * t111;
-        let t120 = t112 * t112;
-        let t121 = t118 * t119 * t120;
-        let t122 = k[12] * t121;
-        let t123 = t111 * t118;
-        let t124 = k[12] * (T::from_f64(2.0) * (t112 * t123));
-        let t125 = t118 * (t112 * t124);
-        let t126 = T::from_f64(0.8660254037844386) * t109 + t102;
-        let t127 = t125
-            + t111
-                * (t121 * t124
-                    + t112
+                                * (t95 * t93
+                                    + t85
+                                        * (t90 * t90
+                                            + t84
+                                                * (T::from_f64(0.8660254037844386) * t82
+                                                    - T::from_f64(0.5) * t99))))));
+        let t101 = k[0] * (s.thd[2] * t3) + t64;
+        let t102 = t91
+            * (t92 * (k[12] * (t88 * t88 + t89 * t89 + t101 * t101) - t95 * t96));
+        let t103 = s.thdd[1] * t5;
+        let t104 = s.thd[1] * s.thd[1];
+        let t105 = t6 * t104;
+        let t106 = t103 + t105;
+        let t107 = t77 - k[25] * t106;
+        let t108 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t83)
+            - T::from_f64(0.5) * t45;
+        let t109 = T::from_f64(1.0) / (k[11] - t108 * t108);
+        let t110 = k[12] * t109;
+        let t111 = s.thd[1] * t5;
+        let t112 = t62 - t111 * k[25];
+        let t113 = t111 * k[23] + t57;
+        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
+        let t115 = T::from_f64(2.0) * t108;
+        let t116 = t109 * t109;
+        let t117 = t114 * t115 * t116;
+        let t118 = k[12] * t117;
+        let t119 = t108 * t114;
+        let t120 = k[12] * (T::from_f64(2.0) * (t109 * t119));
+        let t121 = t114 * (t109 * t120);
+        let t122 = k[23] * t106 + t98;
+        let t123 = t121
+            + t108
+                * (t117 * t120
+                    + t109
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t123 * t121
-                                    + t112
-                                        * (t118 * t118
-                                            + t111
-                                                * (-(T::from_f64(0.8660254037844386) * t110)
-                                                    - T::from_f64(0.5) * t126))))));
-        let t128 = k[0] * t107 + t66;
-        let t129 = t125
-            - t119
-                * (t120
-                    * (k[12] * (t116 * t116 + t117 * t117 + t128 * t128) - t123 * t124));
-        let t130 = s.thdd[0] * t0;
-        let t131 = s.thd[0] * s.thd[0];
-        let t132 = s.thd[2] * s.thd[2];
-        let t133 = t83 + t8 * t132;
-        let t134 = s.thd[1] * s.thd[1];
-        let t135 = t3 * t134;
-        let t136 = T::from_f64(2.0) * t85 * t89 + T::from_f64(2.0) * t92 * t98
-            - T::from_f64(0.8660254037844386) * t104
-            - T::from_f64(0.8660254037844386) * (t106 - t101)
-            + (T::from_f64(2.0) * t110 * t113 + T::from_f64(2.0) * t116 * t122
-                + T::from_f64(0.8660254037844386) * t127
-                - T::from_f64(0.8660254037844386) * t129
-                + (k[9] * (t130 + t1 * t131)
-                    + (k[27] * (t108 + (t133 + t135)) + k[28] * t79)
-                    + t81
+                                * (t119 * t117
+                                    + t109
+                                        * (t114 * t114
+                                            + t108
+                                                * (T::from_f64(-0.8660254037844386) * t107
+                                                    - T::from_f64(0.5) * t122))))));
+        let t124 = k[0] * (s.thd[1] * t6) + t64;
+        let t125 = t121
+            - t115
+                * (t116
+                    * (k[12] * (t112 * t112 + t113 * t113 + t124 * t124) - t119 * t120));
+        let t126 = s.thdd[0] * t0;
+        let t127 = s.thd[0] * s.thd[0];
+        let t128 = T::from_f64(2.0) * t82 * t86 + T::from_f64(2.0) * t88 * t94
+            - T::from_f64(0.8660254037844386) * t100
+            - T::from_f64(0.8660254037844386) * (t102 - t97)
+            + (T::from_f64(2.0) * t107 * t110 + T::from_f64(2.0) * t112 * t118
+                + T::from_f64(0.8660254037844386) * t123
+                - T::from_f64(0.8660254037844386) * t125
+                + (k[9] * (t126 + t1 * t127)
+                    + (k[27] * (t103 + (t81 + t105)) + k[28] * t77)
+                    + t79
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
-                                + k[14] * (t81 * (t38 * (t0 * t57))))
-                            + (t130 * k[17] + k[13] * t79
-                                + k[16] * (t81 * (t38 * (t62 * t57)))))));
-        let t137 = k[13] * t102;
-        let t138 = T::from_f64(2.0) * t103 * t89 + T::from_f64(2.0) * t93 * t98
-            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
-            + (T::from_f64(2.0) * t126 * t113 + T::from_f64(2.0) * t117 * t122
-                + T::from_f64(0.5) * t127 - T::from_f64(0.5) * t129
-                + (k[30] * (t133 - t135 - t108) + k[28] * t102
-                    + t81
-                        * (t137
-                            + t38
-                                * (t81
-                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t69)
-                                        + (t38 * (-t137 - k[16] * (t81 * (t38 * t58)))
-                                            - k[13] * (t63 + t67)))))));
-        let t139 = s.thdd[2] * t8;
-        let t140 = s.thdd[1] * t3;
-        let t141 = s.thdd[0] * t1;
-        let t142 = T::from_f64(2.0) * (k[0] * (t139 - s.thd[2] * t90) + t77) * t89
-            + T::from_f64(2.0) * t105 * t98
-            + (T::from_f64(2.0) * (k[0] * (t140 - s.thd[1] * t114) + t77) * t113
-                + T::from_f64(2.0) * t128 * t122
+                                + k[14] * (t79 * (t32 * (t0 * t57))))
+                            + (t126 * k[17] + k[13] * t77
+                                + k[16] * (t79 * (t32 * (t62 * t57)))))));
+        let t129 = k[13] * t98;
+        let t130 = T::from_f64(2.0) * t99 * t86 + T::from_f64(2.0) * t89 * t94
+            + T::from_f64(0.5) * t100 - T::from_f64(0.5) * (t97 - t102)
+            + (T::from_f64(2.0) * t122 * t110 + T::from_f64(2.0) * t113 * t118
+                + T::from_f64(0.5) * t123 - T::from_f64(0.5) * t125
+                + (k[30] * (t81 - t105 - t103) + k[28] * t98
+                    + t79
+                        * (t129
+                            + t32
+                                * (t79
+                                    * (t32 * (-t129 - k[16] * (t79 * (t32 * t58)))
+                                        - k[13] * (t63 + t65)
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t67))))));
+        let t131 = s.thdd[2] * t3;
+        let t132 = s.thdd[1] * t6;
+        let t133 = s.thdd[0] * t1;
+        let t134 = T::from_f64(2.0) * (k[0] * (t131 - s.thd[2] * t87) + t75) * t86
+            + T::from_f64(2.0) * t101 * t94
+            + (T::from_f64(2.0) * (k[0] * (t132 - s.thd[1] * t111) + t75) * t110
+                + T::from_f64(2.0) * t124 * t118
                 + (k[31]
-                    + k[32] * (t7 * t132 - t139 + t2 * t134 - t140 + t0 * t131 - t141)
-                    + k[28] * t77
-                    + t81
+                    + k[32] * (t2 * t80 - t131 + t5 * t104 - t132 + t0 * t127 - t133)
+                    + k[28] * t75
+                    + t79
                         * (s.thd[0]
-                            * (k[14] * (t81 * (t38 * (t1 * t57)))
+                            * (k[14] * (t79 * (t32 * (t1 * t57)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t141 * k[17] + k[13] * t77
-                                + k[16] * (t81 * (t38 * (t57 * t66)))))));
-        let t143 = k[33] * t79;
-        let t144 = T::from_f64(0.25) * t38;
-        let t145 = T::from_f64(0.8660254037844386) * t86;
-        let t146 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
-        let t147 = T::from_f64(1.0) / (t38 * (-t144 - t145) + t146);
-        let t148 = k[37] * t86;
-        let t149 = k[29] * t38;
-        let t150 = k[36] * t86;
-        let t151 = t2 * t57;
-        let t152 = k[29] * t102;
-        let t153 = k[26] * t79;
-        let t154 = T::from_f64(1.0) / (t146 + t38 * (t145 - t144));
-        let t155 = t7 * t57;
-        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
-            + t81
-                * (t57 * (t38 * (t81 * (s.thd[0] * k[15] + k[14] * t69)))
-                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
-            + t47 * (t33 * (t59 * t136 + t46 * t138 + t42 * t142))
+                            + (t133 * k[17] + k[13] * t75
+                                + k[16] * (t79 * (t32 * (t57 * t64)))))));
+        let t135 = k[33] * t77;
+        let t136 = k[11] - T::from_f64(0.7499999999999999) * (t83 * t83);
+        let t137 = T::from_f64(0.25) * t32;
+        let t138 = T::from_f64(0.8660254037844386) * t83;
+        let t139 = T::from_f64(1.0) / (t136 - t32 * (t137 + t138));
+        let t140 = k[37] * t83;
+        let t141 = k[29] * t32;
+        let t142 = k[36] * t83;
+        let t143 = t5 * t57;
+        let t144 = k[29] * t98;
+        let t145 = k[26] * t77;
+        let t146 = T::from_f64(1.0) / (t136 + t32 * (t138 - t137));
+        let t147 = t2 * t57;
+        let out_tau1 = t1 * t76 + (s.thdd[0] * k[10] + k[7] * t78)
+            + t79
+                * (t57 * (t32 * (t79 * (s.thd[0] * k[15] + k[14] * t67)))
+                    + (s.thdd[0] * k[18] + k[17] * (t78 + t1 * t75)))
+            + t43 * (t61 * t128 + t40 * t130 + t36 * t134)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t143 + k[34] * t102) + (s.thdd[1] * k[35] + t3 * t78)
-            + t147
-                * (t147
+        let out_tau2 = t5 * (t135 + k[34] * t98) + (s.thdd[1] * k[35] + t6 * t76)
+            + t139
+                * (t139
+                    * (t62
+                        * (t5
+                            * (t62 * (k[41] * t32 + k[38] * t83)
+                                + t57 * (k[42] * t32 + k[39] * t83))
+                            + (s.thd[1] * (k[40] * t32 + t140)
+                                + t6 * (t64 * (t141 + t142))))
+                        + t57
+                            * (t32 * (s.thd[1] * k[43] + k[44] * t143 + k[26] * t69)
+                                + t83 * (s.thd[1] * k[40] + k[45] * t143 + k[29] * t69)))
+                    + (t5 * (t144 - t145) + (s.thdd[1] * k[18] + k[17] * (t6 * t75))))
+            + t49 * (t59 * t128 - t38 * t130 + t33 * t134)
+            + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
+        let out_tau3 = t2 * (t135 + k[47] * t98) + (s.thdd[2] * k[35] + t3 * t76)
+            + t146
+                * (t146
                     * (t62
                         * (t2
-                            * (t62 * (k[41] * t38 + k[38] * t86)
-                                + t57 * (k[42] * t38 + k[39] * t86))
-                            + (s.thd[1] * (k[40] * t38 + t148)
-                                + t3 * (t66 * (t149 + t150))))
+                            * (t62 * (k[44] * t32 + k[38] * t83)
+                                + t57 * (k[42] * t32 + k[48] * t83))
+                            + (s.thd[2] * (t140 + k[49] * t32)
+                                + t3 * (t64 * (t142 - t141))))
                         + t57
-                            * (t38 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
-                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
-                    + (t2 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t3 * t77))))
-            + t51 * (t33 * (t60 * t136 + t49 * t138 + t64 * t142))
-            + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t143 + k[47] * t102) + (s.thdd[2] * k[35] + t8 * t78)
-            + t154
-                * (t154
-                    * (t62
-                        * (t7
-                            * (t62 * (k[44] * t38 + k[38] * t86)
-                                + t57 * (k[42] * t38 + k[48] * t86))
-                            + (s.thd[2] * (t148 + k[49] * t38)
-                                + t8 * (t66 * (t150 - t149))))
-                        + t57
-                            * (t38 * (s.thd[2] * k[43] + k[41] * t155 + k[26] * t75)
-                                + t86 * (s.thd[2] * k[49] + k[45] * t155 - k[29] * t75)))
-                    + (t7 * (-t153 - t152) + (s.thdd[2] * k[18] + k[17] * (t8 * t77))))
-            + t55 * (t33 * (t61 * t136 + t53 * t138 + t65 * t142))
+                            * (t32 * (s.thd[2] * k[43] + k[41] * t147 + k[26] * t73)
+                                + t83 * (s.thd[2] * k[49] + k[45] * t147 - k[29] * t73)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t75) - t2 * (t145 + t144)))
+            + t55 * (t39 * t130 - t60 * t128 + t35 * t134)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t21 * t22;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
+        let out_gram_z = t25 * t26;
+        let out_fk_disc = t27;
+        let out_det_phi_x = -t28;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if s.is_finite() {
                     Error::Unreachable { arm: None }
@@ -1322,9 +1311,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t86, t38, t43 - t6],
-                xd: [t62, t57, t66],
-                xdd: [t79, t102, t77],
+                x: [t83, t32, k[54] * t0 - t37],
+                xd: [t62, t57, t64],
+                xdd: [t77, t98, t75],
             },
         ))
     }
@@ -1344,271 +1333,269 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = s.th[1].sin();
-        let t3 = s.th[1].cos();
-        let t4 = k[51] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[51] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = T::from_f64(0.5) * t10;
-        let t15 = k[51] + k[0] * t1;
-        let t16 = -t14 - t15;
-        let t17 = T::from_f64(0.5) * t4;
-        let t18 = -t17 - t15;
-        let t19 = t12 * t16 - t18 * t9;
-        let t20 = -(t11 * t18) - t5 * t16;
-        let t21 = t20 * t20;
-        let t22 = t13 * t13 + t19 * t19 + t21;
-        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
-        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
-        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
-        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
-        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
-        let t28 = t18 * t26 + t16 * t27;
-        let t29 = t5 * t26 - t11 * t27;
-        let t30 = t12 * t26 + t9 * t27;
-        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = (t22 * t31).sqrt() * t20.sign();
-        let t33 = t32 * (T::from_f64(1.0) / t31);
-        let t34 = T::from_f64(1.0) / t22;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t28 - t13 * t35);
-        let t37 = t36 - t18;
-        let t38 = t34 * (t29 - t19 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t16;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t30 - t20 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = k[0] * (t0 * t36 + t1 * t43);
-        let t48 = s.thd[0] * t47;
-        let t49 = t36 * t45 - t43 * t41;
-        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
-        let t51 = k[0] * (t2 * t50 + t3 * t44);
-        let t52 = s.thd[1] * t51;
-        let t53 = t43 * t37 - t36 * t44;
-        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
-        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t2 = s.th[2].sin();
+        let t3 = s.th[2].cos();
+        let t4 = k[21] + t3 * k[23];
+        let t5 = s.th[1].sin();
+        let t6 = s.th[1].cos();
+        let t7 = t6 * k[25];
+        let t8 = k[0] * t1;
+        let t9 = k[52] - t8;
+        let t10 = k[21] + t6 * k[23];
+        let t11 = t3 * k[25];
+        let t12 = t9 - t11;
+        let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
+        let t17 = T::from_f64(0.5) / t13;
+        let t18 = t9 - t7;
+        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
+        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
+        let t21 = t17 * -(t4 * t19 + t10 * t20);
+        let t22 = t15 * t12 - t18 * t14;
+        let t23 = t17 * (t18 * t20 - t12 * t19);
+        let t24 = t16 * t21 + t22 * t23;
+        let t25 = t13 * t13;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t28 = t13.sign() * t27.sqrt();
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
+        let t31 = t16 * t30;
+        let t32 = t23 - t22 * t30;
+        let t33 = t4 * (t31 - t21) - t12 * t32;
+        let t34 = t21 - t31;
+        let t35 = t18 * t32 - t10 * t34;
+        let t36 = t13 - t33 - t35;
+        let t37 = t13 * t30;
+        let t38 = t12 * t37 + t14 * t34;
+        let t39 = t15 * t34 + t18 * t37;
+        let t40 = t22 + t38 - t39;
+        let t41 = t0 * t34 - t1 * t37;
+        let t42 = k[0] * t29;
+        let t43 = t41 * t42;
+        let t44 = s.thd[0] * t43;
+        let t45 = t32 - t10;
+        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
+        let t47 = t37 + t15;
+        let t48 = t5 * t46 - t6 * t47;
+        let t49 = t48 * t42;
+        let t50 = s.thd[1] * t49;
+        let t51 = t4 + t32;
+        let t52 = T::from_f64(-0.5) * (t34 - t12)
+            - T::from_f64(0.8660254037844386) * t51;
+        let t53 = t37 + t14;
+        let t54 = t2 * t52 - t3 * t53;
+        let t55 = t54 * t42;
         let t56 = s.thd[2] * t55;
-        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
         let t58 = t57 * t57;
-        let t59 = t40 * t45 - t44 * t39;
-        let t60 = t43 * t39 - t38 * t45;
-        let t61 = t38 * t44 - t43 * t40;
-        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t59 = t14 * t32 - t4 * t37;
+        let t60 = t10 * t37 + t15 * t32;
+        let t61 = t16 - t59 + t60;
+        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
         let t63 = t62 * t62;
-        let t64 = t38 * t41 - t36 * t39;
-        let t65 = t36 * t40 - t38 * t37;
-        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
-        let t67 = t66 * t66;
-        let t68 = t58 + t63 + t67;
-        let t69 = t1 * t66 + t0 * t62;
-        let t70 = t68
-            + s.thd[0] * k[0]
-                * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t36 - t0 * t43))
-            + s.thdd[0] * t47;
-        let t71 = t3 * t66;
-        let t72 = T::from_f64(0.8660254037844386) * t57;
-        let t73 = T::from_f64(0.5) * t62;
-        let t74 = t68
-            + s.thd[1] * k[0]
-                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
-                    + s.thd[1] * (k[0] + t3 * t50 - t2 * t44)) + s.thdd[1] * t51;
-        let t75 = t8 * t66;
-        let t76 = t68
-            + s.thd[2] * k[0]
-                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
-                    + s.thd[2] * (k[0] + t8 * t54 - t7 * t45)) + s.thdd[2] * t55;
-        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
-        let t78 = k[7] * t77 - k[8];
-        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
-        let t80 = t0 * t79;
-        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
-        let t82 = s.thd[2] * t8;
-        let t83 = s.thdd[2] * t7;
-        let t84 = k[0] * (s.thd[2] * t82 + t83);
-        let t85 = t79 - T::from_f64(0.5) * t84;
-        let t86 = t15 + t36;
-        let t87 = T::from_f64(0.8660254037844386) * (t14 + t86) - T::from_f64(0.5) * t39;
-        let t88 = T::from_f64(1.0) / (k[11] - t87 * t87);
-        let t89 = k[12] * t88;
-        let t90 = s.thd[2] * t7;
-        let t91 = k[0] * t90;
-        let t92 = t62 - T::from_f64(0.5) * t91;
-        let t93 = t57 - T::from_f64(0.8660254037844386) * t91;
-        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
-        let t95 = T::from_f64(2.0) * t87;
-        let t96 = t88 * t88;
-        let t97 = t94 * t95 * t96;
-        let t98 = k[12] * t97;
-        let t99 = t87 * t94;
-        let t100 = k[12] * (T::from_f64(2.0) * (t88 * t99));
-        let t101 = t94 * (t88 * t100);
-        let t102 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
-        let t103 = t102 - T::from_f64(0.8660254037844386) * t84;
-        let t104 = t101
-            + t87
-                * (t97 * t100
-                    + t88
+        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t65 = t64 * t64;
+        let t66 = t58 + t63 + t65;
+        let t67 = t1 * t64 + t0 * t62;
+        let t68 = t66
+            + k[0]
+                * (s.thd[0]
+                    * (T::from_f64(2.0) * t67 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
+                    + s.thdd[0] * t41);
+        let t69 = t6 * t64;
+        let t70 = T::from_f64(0.8660254037844386) * t57;
+        let t71 = T::from_f64(0.5) * t62;
+        let t72 = t66
+            + k[0]
+                * (s.thd[1]
+                    * (T::from_f64(2.0) * (t69 + t5 * (t70 - t71))
+                        + s.thd[1] * (k[0] + t6 * t46 + t5 * t47)) + s.thdd[1] * t48);
+        let t73 = t3 * t64;
+        let t74 = t66
+            + k[0]
+                * (s.thd[2]
+                    * (T::from_f64(2.0) * (t73 - t2 * (t71 + t70))
+                        + s.thd[2] * (k[0] + t3 * t52 + t2 * t53)) + s.thdd[2] * t54);
+        let t75 = t29 * (t36 * t68 + t33 * t72 + t35 * t74);
+        let t76 = k[7] * t75 - k[8];
+        let t77 = t29 * (t61 * t68 + t59 * t72 - t60 * t74);
+        let t78 = t0 * t77;
+        let t79 = T::from_f64(1.0) / (k[11] - t32 * t32);
+        let t80 = s.thd[2] * s.thd[2];
+        let t81 = s.thdd[2] * t2 + t3 * t80;
+        let t82 = t77 - k[25] * t81;
+        let t83 = k[51] + t8 + t34;
+        let t84 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t83)
+            - T::from_f64(0.5) * t51;
+        let t85 = T::from_f64(1.0) / (k[11] - t84 * t84);
+        let t86 = k[12] * t85;
+        let t87 = s.thd[2] * t2;
+        let t88 = t62 - t87 * k[25];
+        let t89 = t57 - t87 * k[23];
+        let t90 = T::from_f64(0.8660254037844386) * t88 - T::from_f64(0.5) * t89;
+        let t91 = T::from_f64(2.0) * t84;
+        let t92 = t85 * t85;
+        let t93 = t90 * t91 * t92;
+        let t94 = k[12] * t93;
+        let t95 = t84 * t90;
+        let t96 = k[12] * (T::from_f64(2.0) * (t85 * t95));
+        let t97 = t90 * (t85 * t96);
+        let t98 = t29 * (t40 * t68 - t38 * t72 + t39 * t74);
+        let t99 = t98 - t81 * k[23];
+        let t100 = t97
+            + t84
+                * (t93 * t96
+                    + t85
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t99 * t97
-                                    + t88
-                                        * (t94 * t94
-                                            + t87
-                                                * (T::from_f64(0.8660254037844386) * t85
-                                                    - T::from_f64(0.5) * t103))))));
-        let t105 = k[0] * t82 + t66;
-        let t106 = t95
-            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
-        let t107 = s.thd[1] * t3;
-        let t108 = s.thdd[1] * t2;
-        let t109 = k[0] * (s.thd[1] * t107 + t108);
-        let t110 = t79 - T::from_f64(0.5) * t109;
-        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t86))
-            - T::from_f64(0.5) * t40;
-        let t112 = T::from_f64(1.0) / (k[11] - t111 * t111);
-        let t113 = k[12] * t112;
-        let t114 = s.thd[1] * t2;
-        let t115 = k[0] * t114;
-        let t116 = t62 - T::from_f64(0.5) * t115;
-        let t117 = T::from_f64(0.8660254037844386) * t115 + t57;
-        let t118 = -(T::from_f64(0.8660254037844386) * t116) - T::from_f64(0.5) * t117;
-        let t119 = T::from_f64(2.0) * t111;
-        let t120 = t112 * t112;
-        let t121 = t118 * t119 * t120;
-        let t122 = k[12] * t121;
-        let t123 = t111 * t118;
-        let t124 = k[12] * (T::from_f64(2.0) * (t112 * t123));
-        let t125 = t118 * (t112 * t124);
-        let t126 = T::from_f64(0.8660254037844386) * t109 + t102;
-        let t127 = t125
-            + t111
-                * (t121 * t124
-                    + t112
+                                * (t95 * t93
+                                    + t85
+                                        * (t90 * t90
+                                            + t84
+                                                * (T::from_f64(0.8660254037844386) * t82
+                                                    - T::from_f64(0.5) * t99))))));
+        let t101 = k[0] * (s.thd[2] * t3) + t64;
+        let t102 = t91
+            * (t92 * (k[12] * (t88 * t88 + t89 * t89 + t101 * t101) - t95 * t96));
+        let t103 = s.thdd[1] * t5;
+        let t104 = s.thd[1] * s.thd[1];
+        let t105 = t6 * t104;
+        let t106 = t103 + t105;
+        let t107 = t77 - k[25] * t106;
+        let t108 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t83)
+            - T::from_f64(0.5) * t45;
+        let t109 = T::from_f64(1.0) / (k[11] - t108 * t108);
+        let t110 = k[12] * t109;
+        let t111 = s.thd[1] * t5;
+        let t112 = t62 - t111 * k[25];
+        let t113 = t111 * k[23] + t57;
+        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
+        let t115 = T::from_f64(2.0) * t108;
+        let t116 = t109 * t109;
+        let t117 = t114 * t115 * t116;
+        let t118 = k[12] * t117;
+        let t119 = t108 * t114;
+        let t120 = k[12] * (T::from_f64(2.0) * (t109 * t119));
+        let t121 = t114 * (t109 * t120);
+        let t122 = k[23] * t106 + t98;
+        let t123 = t121
+            + t108
+                * (t117 * t120
+                    + t109
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t123 * t121
-                                    + t112
-                                        * (t118 * t118
-                                            + t111
-                                                * (-(T::from_f64(0.8660254037844386) * t110)
-                                                    - T::from_f64(0.5) * t126))))));
-        let t128 = k[0] * t107 + t66;
-        let t129 = t125
-            - t119
-                * (t120
-                    * (k[12] * (t116 * t116 + t117 * t117 + t128 * t128) - t123 * t124));
-        let t130 = s.thdd[0] * t0;
-        let t131 = s.thd[0] * s.thd[0];
-        let t132 = s.thd[2] * s.thd[2];
-        let t133 = t83 + t8 * t132;
-        let t134 = s.thd[1] * s.thd[1];
-        let t135 = t3 * t134;
-        let t136 = T::from_f64(2.0) * t85 * t89 + T::from_f64(2.0) * t92 * t98
-            - T::from_f64(0.8660254037844386) * t104
-            - T::from_f64(0.8660254037844386) * (t106 - t101)
-            + (T::from_f64(2.0) * t110 * t113 + T::from_f64(2.0) * t116 * t122
-                + T::from_f64(0.8660254037844386) * t127
-                - T::from_f64(0.8660254037844386) * t129
-                + (k[9] * (t130 + t1 * t131)
-                    + (k[27] * (t108 + (t133 + t135)) + k[28] * t79)
-                    + t81
+                                * (t119 * t117
+                                    + t109
+                                        * (t114 * t114
+                                            + t108
+                                                * (T::from_f64(-0.8660254037844386) * t107
+                                                    - T::from_f64(0.5) * t122))))));
+        let t124 = k[0] * (s.thd[1] * t6) + t64;
+        let t125 = t121
+            - t115
+                * (t116
+                    * (k[12] * (t112 * t112 + t113 * t113 + t124 * t124) - t119 * t120));
+        let t126 = s.thdd[0] * t0;
+        let t127 = s.thd[0] * s.thd[0];
+        let t128 = T::from_f64(2.0) * t82 * t86 + T::from_f64(2.0) * t88 * t94
+            - T::from_f64(0.8660254037844386) * t100
+            - T::from_f64(0.8660254037844386) * (t102 - t97)
+            + (T::from_f64(2.0) * t107 * t110 + T::from_f64(2.0) * t112 * t118
+                + T::from_f64(0.8660254037844386) * t123
+                - T::from_f64(0.8660254037844386) * t125
+                + (k[9] * (t126 + t1 * t127)
+                    + (k[27] * (t103 + (t81 + t105)) + k[28] * t77)
+                    + t79
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
-                                + k[14] * (t81 * (t38 * (t0 * t57))))
-                            + (t130 * k[17] + k[13] * t79
-                                + k[16] * (t81 * (t38 * (t62 * t57))))))) - h_ext[0];
-        let t137 = k[13] * t102;
-        let t138 = T::from_f64(2.0) * t103 * t89 + T::from_f64(2.0) * t93 * t98
-            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
-            + (T::from_f64(2.0) * t126 * t113 + T::from_f64(2.0) * t117 * t122
-                + T::from_f64(0.5) * t127 - T::from_f64(0.5) * t129
-                + (k[30] * (t133 - t135 - t108) + k[28] * t102
-                    + t81
-                        * (t137
-                            + t38
-                                * (t81
-                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t69)
-                                        + (t38 * (-t137 - k[16] * (t81 * (t38 * t58)))
-                                            - k[13] * (t63 + t67))))))) - h_ext[1];
-        let t139 = s.thdd[2] * t8;
-        let t140 = s.thdd[1] * t3;
-        let t141 = s.thdd[0] * t1;
-        let t142 = T::from_f64(2.0) * (k[0] * (t139 - s.thd[2] * t90) + t77) * t89
-            + T::from_f64(2.0) * t105 * t98
-            + (T::from_f64(2.0) * (k[0] * (t140 - s.thd[1] * t114) + t77) * t113
-                + T::from_f64(2.0) * t128 * t122
+                                + k[14] * (t79 * (t32 * (t0 * t57))))
+                            + (t126 * k[17] + k[13] * t77
+                                + k[16] * (t79 * (t32 * (t62 * t57))))))) - h_ext[0];
+        let t129 = k[13] * t98;
+        let t130 = T::from_f64(2.0) * t99 * t86 + T::from_f64(2.0) * t89 * t94
+            + T::from_f64(0.5) * t100 - T::from_f64(0.5) * (t97 - t102)
+            + (T::from_f64(2.0) * t122 * t110 + T::from_f64(2.0) * t113 * t118
+                + T::from_f64(0.5) * t123 - T::from_f64(0.5) * t125
+                + (k[30] * (t81 - t105 - t103) + k[28] * t98
+                    + t79
+                        * (t129
+                            + t32
+                                * (t79
+                                    * (t32 * (-t129 - k[16] * (t79 * (t32 * t58)))
+                                        - k[13] * (t63 + t65)
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t67))))))
+            - h_ext[1];
+        let t131 = s.thdd[2] * t3;
+        let t132 = s.thdd[1] * t6;
+        let t133 = s.thdd[0] * t1;
+        let t134 = T::from_f64(2.0) * (k[0] * (t131 - s.thd[2] * t87) + t75) * t86
+            + T::from_f64(2.0) * t101 * t94
+            + (T::from_f64(2.0) * (k[0] * (t132 - s.thd[1] * t111) + t75) * t110
+                + T::from_f64(2.0) * t124 * t118
                 + (k[31]
-                    + k[32] * (t7 * t132 - t139 + t2 * t134 - t140 + t0 * t131 - t141)
-                    + k[28] * t77
-                    + t81
+                    + k[32] * (t2 * t80 - t131 + t5 * t104 - t132 + t0 * t127 - t133)
+                    + k[28] * t75
+                    + t79
                         * (s.thd[0]
-                            * (k[14] * (t81 * (t38 * (t1 * t57)))
+                            * (k[14] * (t79 * (t32 * (t1 * t57)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t141 * k[17] + k[13] * t77
-                                + k[16] * (t81 * (t38 * (t57 * t66))))))) - h_ext[2];
-        let t143 = k[33] * t79;
-        let t144 = T::from_f64(0.25) * t38;
-        let t145 = T::from_f64(0.8660254037844386) * t86;
-        let t146 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
-        let t147 = T::from_f64(1.0) / (t38 * (-t144 - t145) + t146);
-        let t148 = k[37] * t86;
-        let t149 = k[29] * t38;
-        let t150 = k[36] * t86;
-        let t151 = t2 * t57;
-        let t152 = k[29] * t102;
-        let t153 = k[26] * t79;
-        let t154 = T::from_f64(1.0) / (t146 + t38 * (t145 - t144));
-        let t155 = t7 * t57;
-        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
-            + t81
-                * (t57 * (t38 * (t81 * (s.thd[0] * k[15] + k[14] * t69)))
-                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
-            + t47 * (t33 * (t59 * t136 + t46 * t138 + t42 * t142))
+                            + (t133 * k[17] + k[13] * t75
+                                + k[16] * (t79 * (t32 * (t57 * t64))))))) - h_ext[2];
+        let t135 = k[33] * t77;
+        let t136 = k[11] - T::from_f64(0.7499999999999999) * (t83 * t83);
+        let t137 = T::from_f64(0.25) * t32;
+        let t138 = T::from_f64(0.8660254037844386) * t83;
+        let t139 = T::from_f64(1.0) / (t136 - t32 * (t137 + t138));
+        let t140 = k[37] * t83;
+        let t141 = k[29] * t32;
+        let t142 = k[36] * t83;
+        let t143 = t5 * t57;
+        let t144 = k[29] * t98;
+        let t145 = k[26] * t77;
+        let t146 = T::from_f64(1.0) / (t136 + t32 * (t138 - t137));
+        let t147 = t2 * t57;
+        let out_tau1 = t1 * t76 + (s.thdd[0] * k[10] + k[7] * t78)
+            + t79
+                * (t57 * (t32 * (t79 * (s.thd[0] * k[15] + k[14] * t67)))
+                    + (s.thdd[0] * k[18] + k[17] * (t78 + t1 * t75)))
+            + t43 * (t61 * t128 + t40 * t130 + t36 * t134)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t143 + k[34] * t102) + (s.thdd[1] * k[35] + t3 * t78)
-            + t147
-                * (t147
+        let out_tau2 = t5 * (t135 + k[34] * t98) + (s.thdd[1] * k[35] + t6 * t76)
+            + t139
+                * (t139
+                    * (t62
+                        * (t5
+                            * (t62 * (k[41] * t32 + k[38] * t83)
+                                + t57 * (k[42] * t32 + k[39] * t83))
+                            + (s.thd[1] * (k[40] * t32 + t140)
+                                + t6 * (t64 * (t141 + t142))))
+                        + t57
+                            * (t32 * (s.thd[1] * k[43] + k[44] * t143 + k[26] * t69)
+                                + t83 * (s.thd[1] * k[40] + k[45] * t143 + k[29] * t69)))
+                    + (t5 * (t144 - t145) + (s.thdd[1] * k[18] + k[17] * (t6 * t75))))
+            + t49 * (t59 * t128 - t38 * t130 + t33 * t134)
+            + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
+        let out_tau3 = t2 * (t135 + k[47] * t98) + (s.thdd[2] * k[35] + t3 * t76)
+            + t146
+                * (t146
                     * (t62
                         * (t2
-                            * (t62 * (k[41] * t38 + k[38] * t86)
-                                + t57 * (k[42] * t38 + k[39] * t86))
-                            + (s.thd[1] * (k[40] * t38 + t148)
-                                + t3 * (t66 * (t149 + t150))))
+                            * (t62 * (k[44] * t32 + k[38] * t83)
+                                + t57 * (k[42] * t32 + k[48] * t83))
+                            + (s.thd[2] * (t140 + k[49] * t32)
+                                + t3 * (t64 * (t142 - t141))))
                         + t57
-                            * (t38 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
-                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
-                    + (t2 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t3 * t77))))
-            + t51 * (t33 * (t60 * t136 + t49 * t138 + t64 * t142))
-            + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t143 + k[47] * t102) + (s.thdd[2] * k[35] + t8 * t78)
-            + t154
-                * (t154
-                    * (t62
-                        * (t7
-                            * (t62 * (k[44] * t38 + k[38] * t86)
-                                + t57 * (k[42] * t38 + k[48] * t86))
-                            + (s.thd[2] * (t148 + k[49] * t38)
-                                + t8 * (t66 * (t150 - t149))))
-                        + t57
-                            * (t38 * (s.thd[2] * k[43] + k[41] * t155 + k[26] * t75)
-                                + t86 * (s.thd[2] * k[49] + k[45] * t155 - k[29] * t75)))
-                    + (t7 * (-t153 - t152) + (s.thdd[2] * k[18] + k[17] * (t8 * t77))))
-            + t55 * (t33 * (t61 * t136 + t53 * t138 + t65 * t142))
+                            * (t32 * (s.thd[2] * k[43] + k[41] * t147 + k[26] * t73)
+                                + t83 * (s.thd[2] * k[49] + k[45] * t147 - k[29] * t73)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t75) - t2 * (t145 + t144)))
+            + t55 * (t39 * t130 - t60 * t128 + t35 * t134)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t21 * t22;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
+        let out_gram_z = t25 * t26;
+        let out_fk_disc = t27;
+        let out_det_phi_x = -t28;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -1620,7 +1607,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -1663,271 +1650,269 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = s.th[1].sin();
-        let t3 = s.th[1].cos();
-        let t4 = k[51] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[51] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = T::from_f64(0.5) * t10;
-        let t15 = k[51] + k[0] * t1;
-        let t16 = -t14 - t15;
-        let t17 = T::from_f64(0.5) * t4;
-        let t18 = -t17 - t15;
-        let t19 = t12 * t16 - t18 * t9;
-        let t20 = -(t11 * t18) - t5 * t16;
-        let t21 = t20 * t20;
-        let t22 = t13 * t13 + t19 * t19 + t21;
-        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
-        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
-        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
-        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
-        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
-        let t28 = t18 * t26 + t16 * t27;
-        let t29 = t5 * t26 - t11 * t27;
-        let t30 = t12 * t26 + t9 * t27;
-        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = (t22 * t31).sqrt() * t20.sign();
-        let t33 = t32 * (T::from_f64(1.0) / t31);
-        let t34 = T::from_f64(1.0) / t22;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t28 - t13 * t35);
-        let t37 = t36 - t18;
-        let t38 = t34 * (t29 - t19 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t16;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t30 - t20 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = k[0] * (t0 * t36 + t1 * t43);
-        let t48 = s.thd[0] * t47;
-        let t49 = t36 * t45 - t43 * t41;
-        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
-        let t51 = k[0] * (t2 * t50 + t3 * t44);
-        let t52 = s.thd[1] * t51;
-        let t53 = t43 * t37 - t36 * t44;
-        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
-        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t2 = s.th[2].sin();
+        let t3 = s.th[2].cos();
+        let t4 = k[21] + t3 * k[23];
+        let t5 = s.th[1].sin();
+        let t6 = s.th[1].cos();
+        let t7 = t6 * k[25];
+        let t8 = k[0] * t1;
+        let t9 = k[52] - t8;
+        let t10 = k[21] + t6 * k[23];
+        let t11 = t3 * k[25];
+        let t12 = t9 - t11;
+        let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
+        let t17 = T::from_f64(0.5) / t13;
+        let t18 = t9 - t7;
+        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
+        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
+        let t21 = t17 * -(t4 * t19 + t10 * t20);
+        let t22 = t15 * t12 - t18 * t14;
+        let t23 = t17 * (t18 * t20 - t12 * t19);
+        let t24 = t16 * t21 + t22 * t23;
+        let t25 = t13 * t13;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t28 = t13.sign() * t27.sqrt();
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
+        let t31 = t16 * t30;
+        let t32 = t23 - t22 * t30;
+        let t33 = t4 * (t31 - t21) - t12 * t32;
+        let t34 = t21 - t31;
+        let t35 = t18 * t32 - t10 * t34;
+        let t36 = t13 - t33 - t35;
+        let t37 = t13 * t30;
+        let t38 = t12 * t37 + t14 * t34;
+        let t39 = t15 * t34 + t18 * t37;
+        let t40 = t22 + t38 - t39;
+        let t41 = t0 * t34 - t1 * t37;
+        let t42 = k[0] * t29;
+        let t43 = t41 * t42;
+        let t44 = s.thd[0] * t43;
+        let t45 = t32 - t10;
+        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
+        let t47 = t37 + t15;
+        let t48 = t5 * t46 - t6 * t47;
+        let t49 = t48 * t42;
+        let t50 = s.thd[1] * t49;
+        let t51 = t4 + t32;
+        let t52 = T::from_f64(-0.5) * (t34 - t12)
+            - T::from_f64(0.8660254037844386) * t51;
+        let t53 = t37 + t14;
+        let t54 = t2 * t52 - t3 * t53;
+        let t55 = t54 * t42;
         let t56 = s.thd[2] * t55;
-        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
         let t58 = t57 * t57;
-        let t59 = t40 * t45 - t44 * t39;
-        let t60 = t43 * t39 - t38 * t45;
-        let t61 = t38 * t44 - t43 * t40;
-        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t59 = t14 * t32 - t4 * t37;
+        let t60 = t10 * t37 + t15 * t32;
+        let t61 = t16 - t59 + t60;
+        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
         let t63 = t62 * t62;
-        let t64 = t38 * t41 - t36 * t39;
-        let t65 = t36 * t40 - t38 * t37;
-        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
-        let t67 = t66 * t66;
-        let t68 = t58 + t63 + t67;
-        let t69 = t1 * t66 + t0 * t62;
-        let t70 = t68
-            + s.thd[0] * k[0]
-                * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t36 - t0 * t43))
-            + s.thdd[0] * t47;
-        let t71 = t3 * t66;
-        let t72 = T::from_f64(0.8660254037844386) * t57;
-        let t73 = T::from_f64(0.5) * t62;
-        let t74 = t68
-            + s.thd[1] * k[0]
-                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
-                    + s.thd[1] * (k[0] + t3 * t50 - t2 * t44)) + s.thdd[1] * t51;
-        let t75 = t8 * t66;
-        let t76 = t68
-            + s.thd[2] * k[0]
-                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
-                    + s.thd[2] * (k[0] + t8 * t54 - t7 * t45)) + s.thdd[2] * t55;
-        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
-        let t78 = k[7] * t77 - k[8];
-        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
-        let t80 = t0 * t79;
-        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
-        let t82 = s.thd[2] * t8;
-        let t83 = s.thdd[2] * t7;
-        let t84 = k[0] * (s.thd[2] * t82 + t83);
-        let t85 = t79 - T::from_f64(0.5) * t84;
-        let t86 = t15 + t36;
-        let t87 = T::from_f64(0.8660254037844386) * (t14 + t86) - T::from_f64(0.5) * t39;
-        let t88 = T::from_f64(1.0) / (k[11] - t87 * t87);
-        let t89 = k[12] * t88;
-        let t90 = s.thd[2] * t7;
-        let t91 = k[0] * t90;
-        let t92 = t62 - T::from_f64(0.5) * t91;
-        let t93 = t57 - T::from_f64(0.8660254037844386) * t91;
-        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
-        let t95 = T::from_f64(2.0) * t87;
-        let t96 = t88 * t88;
-        let t97 = t94 * t95 * t96;
-        let t98 = k[12] * t97;
-        let t99 = t87 * t94;
-        let t100 = k[12] * (T::from_f64(2.0) * (t88 * t99));
-        let t101 = t94 * (t88 * t100);
-        let t102 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
-        let t103 = t102 - T::from_f64(0.8660254037844386) * t84;
-        let t104 = t101
-            + t87
-                * (t97 * t100
-                    + t88
+        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t65 = t64 * t64;
+        let t66 = t58 + t63 + t65;
+        let t67 = t1 * t64 + t0 * t62;
+        let t68 = t66
+            + k[0]
+                * (s.thd[0]
+                    * (T::from_f64(2.0) * t67 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
+                    + s.thdd[0] * t41);
+        let t69 = t6 * t64;
+        let t70 = T::from_f64(0.8660254037844386) * t57;
+        let t71 = T::from_f64(0.5) * t62;
+        let t72 = t66
+            + k[0]
+                * (s.thd[1]
+                    * (T::from_f64(2.0) * (t69 + t5 * (t70 - t71))
+                        + s.thd[1] * (k[0] + t6 * t46 + t5 * t47)) + s.thdd[1] * t48);
+        let t73 = t3 * t64;
+        let t74 = t66
+            + k[0]
+                * (s.thd[2]
+                    * (T::from_f64(2.0) * (t73 - t2 * (t71 + t70))
+                        + s.thd[2] * (k[0] + t3 * t52 + t2 * t53)) + s.thdd[2] * t54);
+        let t75 = t29 * (t36 * t68 + t33 * t72 + t35 * t74);
+        let t76 = k[7] * t75 - k[8];
+        let t77 = t29 * (t61 * t68 + t59 * t72 - t60 * t74);
+        let t78 = t0 * t77;
+        let t79 = T::from_f64(1.0) / (k[11] - t32 * t32);
+        let t80 = s.thd[2] * s.thd[2];
+        let t81 = s.thdd[2] * t2 + t3 * t80;
+        let t82 = t77 - k[25] * t81;
+        let t83 = k[51] + t8 + t34;
+        let t84 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t83)
+            - T::from_f64(0.5) * t51;
+        let t85 = T::from_f64(1.0) / (k[11] - t84 * t84);
+        let t86 = k[12] * t85;
+        let t87 = s.thd[2] * t2;
+        let t88 = t62 - t87 * k[25];
+        let t89 = t57 - t87 * k[23];
+        let t90 = T::from_f64(0.8660254037844386) * t88 - T::from_f64(0.5) * t89;
+        let t91 = T::from_f64(2.0) * t84;
+        let t92 = t85 * t85;
+        let t93 = t90 * t91 * t92;
+        let t94 = k[12] * t93;
+        let t95 = t84 * t90;
+        let t96 = k[12] * (T::from_f64(2.0) * (t85 * t95));
+        let t97 = t90 * (t85 * t96);
+        let t98 = t29 * (t40 * t68 - t38 * t72 + t39 * t74);
+        let t99 = t98 - t81 * k[23];
+        let t100 = t97
+            + t84
+                * (t93 * t96
+                    + t85
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t99 * t97
-                                    + t88
-                                        * (t94 * t94
-                                            + t87
-                                                * (T::from_f64(0.8660254037844386) * t85
-                                                    - T::from_f64(0.5) * t103))))));
-        let t105 = k[0] * t82 + t66;
-        let t106 = t95
-            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
-        let t107 = s.thd[1] * t3;
-        let t108 = s.thdd[1] * t2;
-        let t109 = k[0] * (s.thd[1] * t107 + t108);
-        let t110 = t79 - T::from_f64(0.5) * t109;
-        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t86))
-            - T::from_f64(0.5) * t40;
-        let t112 = T::from_f64(1.0) / (k[11] - t111 * t111);
-        let t113 = k[12] * t112;
-        let t114 = s.thd[1] * t2;
-        let t115 = k[0] * t114;
-        let t116 = t62 - T::from_f64(0.5) * t115;
-        let t117 = T::from_f64(0.8660254037844386) * t115 + t57;
-        let t118 = -(T::from_f64(0.8660254037844386) * t116) - T::from_f64(0.5) * t117;
-        let t119 = T::from_f64(2.0) * t111;
-        let t120 = t112 * t112;
-        let t121 = t118 * t119 * t120;
-        let t122 = k[12] * t121;
-        let t123 = t111 * t118;
-        let t124 = k[12] * (T::from_f64(2.0) * (t112 * t123));
-        let t125 = t118 * (t112 * t124);
-        let t126 = T::from_f64(0.8660254037844386) * t109 + t102;
-        let t127 = t125
-            + t111
-                * (t121 * t124
-                    + t112
+                                * (t95 * t93
+                                    + t85
+                                        * (t90 * t90
+                                            + t84
+                                                * (T::from_f64(0.8660254037844386) * t82
+                                                    - T::from_f64(0.5) * t99))))));
+        let t101 = k[0] * (s.thd[2] * t3) + t64;
+        let t102 = t91
+            * (t92 * (k[12] * (t88 * t88 + t89 * t89 + t101 * t101) - t95 * t96));
+        let t103 = s.thdd[1] * t5;
+        let t104 = s.thd[1] * s.thd[1];
+        let t105 = t6 * t104;
+        let t106 = t103 + t105;
+        let t107 = t77 - k[25] * t106;
+        let t108 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t83)
+            - T::from_f64(0.5) * t45;
+        let t109 = T::from_f64(1.0) / (k[11] - t108 * t108);
+        let t110 = k[12] * t109;
+        let t111 = s.thd[1] * t5;
+        let t112 = t62 - t111 * k[25];
+        let t113 = t111 * k[23] + t57;
+        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
+        let t115 = T::from_f64(2.0) * t108;
+        let t116 = t109 * t109;
+        let t117 = t114 * t115 * t116;
+        let t118 = k[12] * t117;
+        let t119 = t108 * t114;
+        let t120 = k[12] * (T::from_f64(2.0) * (t109 * t119));
+        let t121 = t114 * (t109 * t120);
+        let t122 = k[23] * t106 + t98;
+        let t123 = t121
+            + t108
+                * (t117 * t120
+                    + t109
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t123 * t121
-                                    + t112
-                                        * (t118 * t118
-                                            + t111
-                                                * (-(T::from_f64(0.8660254037844386) * t110)
-                                                    - T::from_f64(0.5) * t126))))));
-        let t128 = k[0] * t107 + t66;
-        let t129 = t125
-            - t119
-                * (t120
-                    * (k[12] * (t116 * t116 + t117 * t117 + t128 * t128) - t123 * t124));
-        let t130 = s.thdd[0] * t0;
-        let t131 = s.thd[0] * s.thd[0];
-        let t132 = s.thd[2] * s.thd[2];
-        let t133 = t83 + t8 * t132;
-        let t134 = s.thd[1] * s.thd[1];
-        let t135 = t3 * t134;
-        let t136 = T::from_f64(2.0) * t85 * t89 + T::from_f64(2.0) * t92 * t98
-            - T::from_f64(0.8660254037844386) * t104
-            - T::from_f64(0.8660254037844386) * (t106 - t101)
-            + (T::from_f64(2.0) * t110 * t113 + T::from_f64(2.0) * t116 * t122
-                + T::from_f64(0.8660254037844386) * t127
-                - T::from_f64(0.8660254037844386) * t129
-                + (k[9] * (t130 + t1 * t131)
-                    + (k[27] * (t108 + (t133 + t135)) + k[28] * t79)
-                    + t81
+                                * (t119 * t117
+                                    + t109
+                                        * (t114 * t114
+                                            + t108
+                                                * (T::from_f64(-0.8660254037844386) * t107
+                                                    - T::from_f64(0.5) * t122))))));
+        let t124 = k[0] * (s.thd[1] * t6) + t64;
+        let t125 = t121
+            - t115
+                * (t116
+                    * (k[12] * (t112 * t112 + t113 * t113 + t124 * t124) - t119 * t120));
+        let t126 = s.thdd[0] * t0;
+        let t127 = s.thd[0] * s.thd[0];
+        let t128 = T::from_f64(2.0) * t82 * t86 + T::from_f64(2.0) * t88 * t94
+            - T::from_f64(0.8660254037844386) * t100
+            - T::from_f64(0.8660254037844386) * (t102 - t97)
+            + (T::from_f64(2.0) * t107 * t110 + T::from_f64(2.0) * t112 * t118
+                + T::from_f64(0.8660254037844386) * t123
+                - T::from_f64(0.8660254037844386) * t125
+                + (k[9] * (t126 + t1 * t127)
+                    + (k[27] * (t103 + (t81 + t105)) + k[28] * t77)
+                    + t79
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
-                                + k[14] * (t81 * (t38 * (t0 * t57))))
-                            + (t130 * k[17] + k[13] * t79
-                                + k[16] * (t81 * (t38 * (t62 * t57))))))) - h_ext[0];
-        let t137 = k[13] * t102;
-        let t138 = T::from_f64(2.0) * t103 * t89 + T::from_f64(2.0) * t93 * t98
-            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
-            + (T::from_f64(2.0) * t126 * t113 + T::from_f64(2.0) * t117 * t122
-                + T::from_f64(0.5) * t127 - T::from_f64(0.5) * t129
-                + (k[30] * (t133 - t135 - t108) + k[28] * t102
-                    + t81
-                        * (t137
-                            + t38
-                                * (t81
-                                    * (s.thd[0] * (-(s.thd[0] * k[18]) - k[14] * t69)
-                                        + (t38 * (-t137 - k[16] * (t81 * (t38 * t58)))
-                                            - k[13] * (t63 + t67))))))) - h_ext[1];
-        let t139 = s.thdd[2] * t8;
-        let t140 = s.thdd[1] * t3;
-        let t141 = s.thdd[0] * t1;
-        let t142 = T::from_f64(2.0) * (k[0] * (t139 - s.thd[2] * t90) + t77) * t89
-            + T::from_f64(2.0) * t105 * t98
-            + (T::from_f64(2.0) * (k[0] * (t140 - s.thd[1] * t114) + t77) * t113
-                + T::from_f64(2.0) * t128 * t122
+                                + k[14] * (t79 * (t32 * (t0 * t57))))
+                            + (t126 * k[17] + k[13] * t77
+                                + k[16] * (t79 * (t32 * (t62 * t57))))))) - h_ext[0];
+        let t129 = k[13] * t98;
+        let t130 = T::from_f64(2.0) * t99 * t86 + T::from_f64(2.0) * t89 * t94
+            + T::from_f64(0.5) * t100 - T::from_f64(0.5) * (t97 - t102)
+            + (T::from_f64(2.0) * t122 * t110 + T::from_f64(2.0) * t113 * t118
+                + T::from_f64(0.5) * t123 - T::from_f64(0.5) * t125
+                + (k[30] * (t81 - t105 - t103) + k[28] * t98
+                    + t79
+                        * (t129
+                            + t32
+                                * (t79
+                                    * (t32 * (-t129 - k[16] * (t79 * (t32 * t58)))
+                                        - k[13] * (t63 + t65)
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t67))))))
+            - h_ext[1];
+        let t131 = s.thdd[2] * t3;
+        let t132 = s.thdd[1] * t6;
+        let t133 = s.thdd[0] * t1;
+        let t134 = T::from_f64(2.0) * (k[0] * (t131 - s.thd[2] * t87) + t75) * t86
+            + T::from_f64(2.0) * t101 * t94
+            + (T::from_f64(2.0) * (k[0] * (t132 - s.thd[1] * t111) + t75) * t110
+                + T::from_f64(2.0) * t124 * t118
                 + (k[31]
-                    + k[32] * (t7 * t132 - t139 + t2 * t134 - t140 + t0 * t131 - t141)
-                    + k[28] * t77
-                    + t81
+                    + k[32] * (t2 * t80 - t131 + t5 * t104 - t132 + t0 * t127 - t133)
+                    + k[28] * t75
+                    + t79
                         * (s.thd[0]
-                            * (k[14] * (t81 * (t38 * (t1 * t57)))
+                            * (k[14] * (t79 * (t32 * (t1 * t57)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t141 * k[17] + k[13] * t77
-                                + k[16] * (t81 * (t38 * (t57 * t66))))))) - h_ext[2];
-        let t143 = k[33] * t79;
-        let t144 = T::from_f64(0.25) * t38;
-        let t145 = T::from_f64(0.8660254037844386) * t86;
-        let t146 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
-        let t147 = T::from_f64(1.0) / (t38 * (-t144 - t145) + t146);
-        let t148 = k[37] * t86;
-        let t149 = k[29] * t38;
-        let t150 = k[36] * t86;
-        let t151 = t2 * t57;
-        let t152 = k[29] * t102;
-        let t153 = k[26] * t79;
-        let t154 = T::from_f64(1.0) / (t146 + t38 * (t145 - t144));
-        let t155 = t7 * t57;
-        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
-            + t81
-                * (t57 * (t38 * (t81 * (s.thd[0] * k[15] + k[14] * t69)))
-                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
-            + t47 * (t33 * (t59 * t136 + t46 * t138 + t42 * t142))
+                            + (t133 * k[17] + k[13] * t75
+                                + k[16] * (t79 * (t32 * (t57 * t64))))))) - h_ext[2];
+        let t135 = k[33] * t77;
+        let t136 = k[11] - T::from_f64(0.7499999999999999) * (t83 * t83);
+        let t137 = T::from_f64(0.25) * t32;
+        let t138 = T::from_f64(0.8660254037844386) * t83;
+        let t139 = T::from_f64(1.0) / (t136 - t32 * (t137 + t138));
+        let t140 = k[37] * t83;
+        let t141 = k[29] * t32;
+        let t142 = k[36] * t83;
+        let t143 = t5 * t57;
+        let t144 = k[29] * t98;
+        let t145 = k[26] * t77;
+        let t146 = T::from_f64(1.0) / (t136 + t32 * (t138 - t137));
+        let t147 = t2 * t57;
+        let out_tau1 = t1 * t76 + (s.thdd[0] * k[10] + k[7] * t78)
+            + t79
+                * (t57 * (t32 * (t79 * (s.thd[0] * k[15] + k[14] * t67)))
+                    + (s.thdd[0] * k[18] + k[17] * (t78 + t1 * t75)))
+            + t43 * (t61 * t128 + t40 * t130 + t36 * t134)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t2 * (t143 + k[34] * t102) + (s.thdd[1] * k[35] + t3 * t78)
-            + t147
-                * (t147
+        let out_tau2 = t5 * (t135 + k[34] * t98) + (s.thdd[1] * k[35] + t6 * t76)
+            + t139
+                * (t139
+                    * (t62
+                        * (t5
+                            * (t62 * (k[41] * t32 + k[38] * t83)
+                                + t57 * (k[42] * t32 + k[39] * t83))
+                            + (s.thd[1] * (k[40] * t32 + t140)
+                                + t6 * (t64 * (t141 + t142))))
+                        + t57
+                            * (t32 * (s.thd[1] * k[43] + k[44] * t143 + k[26] * t69)
+                                + t83 * (s.thd[1] * k[40] + k[45] * t143 + k[29] * t69)))
+                    + (t5 * (t144 - t145) + (s.thdd[1] * k[18] + k[17] * (t6 * t75))))
+            + t49 * (t59 * t128 - t38 * t130 + t33 * t134)
+            + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
+        let out_tau3 = t2 * (t135 + k[47] * t98) + (s.thdd[2] * k[35] + t3 * t76)
+            + t146
+                * (t146
                     * (t62
                         * (t2
-                            * (t62 * (k[41] * t38 + k[38] * t86)
-                                + t57 * (k[42] * t38 + k[39] * t86))
-                            + (s.thd[1] * (k[40] * t38 + t148)
-                                + t3 * (t66 * (t149 + t150))))
+                            * (t62 * (k[44] * t32 + k[38] * t83)
+                                + t57 * (k[42] * t32 + k[48] * t83))
+                            + (s.thd[2] * (t140 + k[49] * t32)
+                                + t3 * (t64 * (t142 - t141))))
                         + t57
-                            * (t38 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
-                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
-                    + (t2 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t3 * t77))))
-            + t51 * (t33 * (t60 * t136 + t49 * t138 + t64 * t142))
-            + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t7 * (t143 + k[47] * t102) + (s.thdd[2] * k[35] + t8 * t78)
-            + t154
-                * (t154
-                    * (t62
-                        * (t7
-                            * (t62 * (k[44] * t38 + k[38] * t86)
-                                + t57 * (k[42] * t38 + k[48] * t86))
-                            + (s.thd[2] * (t148 + k[49] * t38)
-                                + t8 * (t66 * (t150 - t149))))
-                        + t57
-                            * (t38 * (s.thd[2] * k[43] + k[41] * t155 + k[26] * t75)
-                                + t86 * (s.thd[2] * k[49] + k[45] * t155 - k[29] * t75)))
-                    + (t7 * (-t153 - t152) + (s.thdd[2] * k[18] + k[17] * (t8 * t77))))
-            + t55 * (t33 * (t61 * t136 + t53 * t138 + t65 * t142))
+                            * (t32 * (s.thd[2] * k[43] + k[41] * t147 + k[26] * t73)
+                                + t83 * (s.thd[2] * k[49] + k[45] * t147 - k[29] * t73)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t75) - t2 * (t145 + t144)))
+            + t55 * (t39 * t130 - t60 * t128 + t35 * t134)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t21 * t22;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
+        let out_gram_z = t25 * t26;
+        let out_fk_disc = t27;
+        let out_det_phi_x = -t28;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -1939,7 +1924,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -1967,9 +1952,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t86, t38, t43 - t6],
-                xd: [t62, t57, t66],
-                xdd: [t79, t102, t77],
+                x: [t83, t32, k[54] * t0 - t37],
+                xd: [t62, t57, t64],
+                xdd: [t77, t98, t75],
             },
         ))
     }
@@ -1990,7 +1975,7 @@ impl<T: Real> PaperForm<T> {
         let t4 = t1 + t3;
         let t5 = T::from_f64(1.0) / t4;
         let t6 = s.x[1] * s.x[1];
-        let t7 = (k[53] + (t1 + (t6 + t3)) - k[11]) * k[54];
+        let t7 = (k[55] + (t1 + (t6 + t3)) - k[11]) * k[56];
         let t8 = t1.sqrt();
         let t9 = t4 - t7 * t7;
         let t10 = t9.sqrt();
@@ -2017,8 +2002,8 @@ impl<T: Real> PaperForm<T> {
         let t30 = t1 + t29 * t29;
         let t31 = T::from_f64(1.0) / t30;
         let t32 = s.x[0] * (s.x[0] - k[19]);
-        let t33 = t1 + k[56];
-        let t34 = (t32 + (s.x[1] * (s.x[1] + k[55]) + t33)) * k[54];
+        let t33 = t1 + k[58];
+        let t34 = (t32 + (s.x[1] * (s.x[1] + k[57]) + t33)) * k[56];
         let t35 = t30 - t34 * t34;
         let t36 = t35.sqrt();
         let t37 = t31 * (t29 * t34 + t8 * t36);
@@ -2026,7 +2011,7 @@ impl<T: Real> PaperForm<T> {
         let t39 = k[19] - t28 - t27;
         let t40 = t1 + t39 * t39;
         let t41 = T::from_f64(1.0) / t40;
-        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[55]))) * k[54];
+        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[57]))) * k[56];
         let t43 = t40 - t42 * t42;
         let t44 = t43.sqrt();
         let t45 = t12 * t44;
@@ -2305,7 +2290,7 @@ impl<T: Real> PaperForm<T> {
         let t4 = t1 + t3;
         let t5 = T::from_f64(1.0) / t4;
         let t6 = s.x[1] * s.x[1];
-        let t7 = (k[53] + (t1 + (t6 + t3)) - k[11]) * k[54];
+        let t7 = (k[55] + (t1 + (t6 + t3)) - k[11]) * k[56];
         let t8 = t1.sqrt();
         let t9 = t4 - t7 * t7;
         let t10 = t9.sqrt();
@@ -2332,8 +2317,8 @@ impl<T: Real> PaperForm<T> {
         let t30 = t1 + t29 * t29;
         let t31 = T::from_f64(1.0) / t30;
         let t32 = s.x[0] * (s.x[0] - k[19]);
-        let t33 = t1 + k[56];
-        let t34 = (t32 + (s.x[1] * (s.x[1] + k[55]) + t33)) * k[54];
+        let t33 = t1 + k[58];
+        let t34 = (t32 + (s.x[1] * (s.x[1] + k[57]) + t33)) * k[56];
         let t35 = t30 - t34 * t34;
         let t36 = t35.sqrt();
         let t37 = t31 * (t29 * t34 + t8 * t36);
@@ -2341,7 +2326,7 @@ impl<T: Real> PaperForm<T> {
         let t39 = k[19] - t28 - t27;
         let t40 = t1 + t39 * t39;
         let t41 = T::from_f64(1.0) / t40;
-        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[55]))) * k[54];
+        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[57]))) * k[56];
         let t43 = t40 - t42 * t42;
         let t44 = t43.sqrt();
         let t45 = t12 * t44;
@@ -2628,7 +2613,7 @@ impl<T: Real> PaperForm<T> {
         let t4 = t1 + t3;
         let t5 = T::from_f64(1.0) / t4;
         let t6 = s.x[1] * s.x[1];
-        let t7 = (k[53] + (t1 + (t6 + t3)) - k[11]) * k[54];
+        let t7 = (k[55] + (t1 + (t6 + t3)) - k[11]) * k[56];
         let t8 = t1.sqrt();
         let t9 = t4 - t7 * t7;
         let t10 = t9.sqrt();
@@ -2655,8 +2640,8 @@ impl<T: Real> PaperForm<T> {
         let t30 = t1 + t29 * t29;
         let t31 = T::from_f64(1.0) / t30;
         let t32 = s.x[0] * (s.x[0] - k[19]);
-        let t33 = t1 + k[56];
-        let t34 = (t32 + (s.x[1] * (s.x[1] + k[55]) + t33)) * k[54];
+        let t33 = t1 + k[58];
+        let t34 = (t32 + (s.x[1] * (s.x[1] + k[57]) + t33)) * k[56];
         let t35 = t30 - t34 * t34;
         let t36 = t35.sqrt();
         let t37 = t31 * (t29 * t34 + t8 * t36);
@@ -2664,7 +2649,7 @@ impl<T: Real> PaperForm<T> {
         let t39 = k[19] - t28 - t27;
         let t40 = t1 + t39 * t39;
         let t41 = T::from_f64(1.0) / t40;
-        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[55]))) * k[54];
+        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[57]))) * k[56];
         let t43 = t40 - t42 * t42;
         let t44 = t43.sqrt();
         let t45 = t12 * t44;
@@ -2974,7 +2959,7 @@ impl<T: Real> PaperForm<T> {
         let t4 = t1 + t3;
         let t5 = T::from_f64(1.0) / t4;
         let t6 = s.x[1] * s.x[1];
-        let t7 = (k[53] + (t1 + (t6 + t3)) - k[11]) * k[54];
+        let t7 = (k[55] + (t1 + (t6 + t3)) - k[11]) * k[56];
         let t8 = t1.sqrt();
         let t9 = t4 - t7 * t7;
         let t10 = t9.sqrt();
@@ -3001,8 +2986,8 @@ impl<T: Real> PaperForm<T> {
         let t30 = t1 + t29 * t29;
         let t31 = T::from_f64(1.0) / t30;
         let t32 = s.x[0] * (s.x[0] - k[19]);
-        let t33 = t1 + k[56];
-        let t34 = (t32 + (s.x[1] * (s.x[1] + k[55]) + t33)) * k[54];
+        let t33 = t1 + k[58];
+        let t34 = (t32 + (s.x[1] * (s.x[1] + k[57]) + t33)) * k[56];
         let t35 = t30 - t34 * t34;
         let t36 = t35.sqrt();
         let t37 = t31 * (t29 * t34 + t8 * t36);
@@ -3010,7 +2995,7 @@ impl<T: Real> PaperForm<T> {
         let t39 = k[19] - t28 - t27;
         let t40 = t1 + t39 * t39;
         let t41 = T::from_f64(1.0) / t40;
-        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[55]))) * k[54];
+        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[57]))) * k[56];
         let t43 = t40 - t42 * t42;
         let t44 = t43.sqrt();
         let t45 = t12 * t44;
@@ -3323,115 +3308,114 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
-        let t4 = k[51] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[51] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = T::from_f64(0.5) * t10;
-        let t15 = k[51] + k[0] * t1;
-        let t16 = -t14 - t15;
-        let t17 = T::from_f64(0.5) * t4;
-        let t18 = -t17 - t15;
-        let t19 = t12 * t16 - t18 * t9;
-        let t20 = -(t11 * t18) - t5 * t16;
-        let t21 = t20 * t20;
-        let t22 = t13 * t13 + t19 * t19 + t21;
-        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
-        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
-        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
-        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
-        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
-        let t28 = t18 * t26 + t16 * t27;
-        let t29 = t5 * t26 - t11 * t27;
-        let t30 = t12 * t26 + t9 * t27;
-        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = (t22 * t31).sqrt() * t20.sign();
-        let t33 = t32 * (T::from_f64(1.0) / t31);
-        let t34 = T::from_f64(1.0) / t22;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t28 - t13 * t35);
-        let t37 = t36 - t18;
-        let t38 = t34 * (t29 - t19 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t16;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t30 - t20 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = k[0] * (t0 * t36 + t1 * t43);
-        let t48 = thd[0] * t47;
-        let t49 = t36 * t45 - t43 * t41;
-        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
-        let t51 = k[0] * (t2 * t50 + t3 * t44);
-        let t52 = thd[1] * t51;
-        let t53 = t43 * t37 - t36 * t44;
-        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
-        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t2 = th[2].sin();
+        let t3 = th[2].cos();
+        let t4 = k[21] + t3 * k[23];
+        let t5 = th[1].sin();
+        let t6 = th[1].cos();
+        let t7 = t6 * k[25];
+        let t8 = k[0] * t1;
+        let t9 = k[52] - t8;
+        let t10 = k[21] + t6 * k[23];
+        let t11 = t3 * k[25];
+        let t12 = t9 - t11;
+        let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
+        let t17 = T::from_f64(0.5) / t13;
+        let t18 = t9 - t7;
+        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
+        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
+        let t21 = t17 * -(t4 * t19 + t10 * t20);
+        let t22 = t15 * t12 - t18 * t14;
+        let t23 = t17 * (t18 * t20 - t12 * t19);
+        let t24 = t16 * t21 + t22 * t23;
+        let t25 = t13 * t13;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t28 = t13.sign() * t27.sqrt();
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
+        let t31 = t16 * t30;
+        let t32 = t23 - t22 * t30;
+        let t33 = t4 * (t31 - t21) - t12 * t32;
+        let t34 = t21 - t31;
+        let t35 = t18 * t32 - t10 * t34;
+        let t36 = t13 - t33 - t35;
+        let t37 = t13 * t30;
+        let t38 = t12 * t37 + t14 * t34;
+        let t39 = t15 * t34 + t18 * t37;
+        let t40 = t22 + t38 - t39;
+        let t41 = t0 * t34 - t1 * t37;
+        let t42 = k[0] * t29;
+        let t43 = t41 * t42;
+        let t44 = thd[0] * t43;
+        let t45 = t32 - t10;
+        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
+        let t47 = t37 + t15;
+        let t48 = t5 * t46 - t6 * t47;
+        let t49 = t48 * t42;
+        let t50 = thd[1] * t49;
+        let t51 = t4 + t32;
+        let t52 = T::from_f64(-0.5) * (t34 - t12)
+            - T::from_f64(0.8660254037844386) * t51;
+        let t53 = t37 + t14;
+        let t54 = t2 * t52 - t3 * t53;
+        let t55 = t54 * t42;
         let t56 = thd[2] * t55;
-        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
         let t58 = t57 * t57;
-        let t59 = t40 * t45 - t44 * t39;
-        let t60 = t43 * t39 - t38 * t45;
-        let t61 = t38 * t44 - t43 * t40;
-        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t59 = t14 * t32 - t4 * t37;
+        let t60 = t10 * t37 + t15 * t32;
+        let t61 = t16 - t59 + t60;
+        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
         let t63 = t62 * t62;
-        let t64 = t38 * t41 - t36 * t39;
-        let t65 = t36 * t40 - t38 * t37;
-        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
-        let t67 = t66 * t66;
-        let t68 = t58 + t63 + t67;
-        let t69 = t1 * t66 + t0 * t62;
-        let t70 = t68
-            + thd[0] * k[0]
-                * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t36 - t0 * t43));
-        let t71 = t3 * t66;
-        let t72 = T::from_f64(0.8660254037844386) * t57;
-        let t73 = T::from_f64(0.5) * t62;
-        let t74 = t68
-            + thd[1] * k[0]
-                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
-                    + thd[1] * (k[0] + t3 * t50 - t2 * t44));
-        let t75 = t8 * t66;
-        let t76 = t68
-            + thd[2] * k[0]
-                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
-                    + thd[2] * (k[0] + t8 * t54 - t7 * t45));
-        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
-        let t78 = k[7] * t77 - k[8];
-        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
-        let t80 = t0 * t79;
-        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
-        let t82 = thd[2] * t7;
-        let t83 = k[0] * t82;
-        let t84 = t62 - T::from_f64(0.5) * t83;
-        let t85 = t57 - T::from_f64(0.8660254037844386) * t83;
+        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t65 = t64 * t64;
+        let t66 = t58 + t63 + t65;
+        let t67 = t1 * t64 + t0 * t62;
+        let t68 = thd[0]
+            * (T::from_f64(2.0) * t67 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
+        let t69 = t66 + k[0] * t68;
+        let t70 = t6 * t64;
+        let t71 = T::from_f64(0.8660254037844386) * t57;
+        let t72 = T::from_f64(0.5) * t62;
+        let t73 = thd[1]
+            * (T::from_f64(2.0) * (t70 + t5 * (t71 - t72))
+                + thd[1] * (k[0] + t6 * t46 + t5 * t47));
+        let t74 = t66 + k[0] * t73;
+        let t75 = t3 * t64;
+        let t76 = thd[2]
+            * (T::from_f64(2.0) * (t75 - t2 * (t72 + t71))
+                + thd[2] * (k[0] + t3 * t52 + t2 * t53));
+        let t77 = t66 + k[0] * t76;
+        let t78 = t29 * (t36 * t69 + t33 * t74 + t35 * t77);
+        let t79 = k[7] * t78 - k[8];
+        let t80 = t29 * (t61 * t69 + t59 * t74 - t60 * t77);
+        let t81 = t0 * t80;
+        let t82 = T::from_f64(1.0) / (k[11] - t32 * t32);
+        let t83 = thd[2] * t2;
+        let t84 = t62 - t83 * k[25];
+        let t85 = t57 - t83 * k[23];
         let t86 = T::from_f64(0.8660254037844386) * t84 - T::from_f64(0.5) * t85;
-        let t87 = t15 + t36;
-        let t88 = T::from_f64(0.8660254037844386) * (t14 + t87) - T::from_f64(0.5) * t39;
+        let t87 = k[51] + t8 + t34;
+        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t87)
+            - T::from_f64(0.5) * t51;
         let t89 = T::from_f64(2.0) * t88;
         let t90 = T::from_f64(1.0) / (k[11] - t88 * t88);
         let t91 = t90 * t90;
         let t92 = t86 * t89 * t91;
         let t93 = k[12] * t92;
         let t94 = k[12] * t90;
-        let t95 = thd[2] * t8;
-        let t96 = k[0] * (thd[2] * t95);
-        let t97 = t79 - T::from_f64(0.5) * t96;
+        let t95 = thd[2] * thd[2];
+        let t96 = t3 * t95;
+        let t97 = t80 - k[25] * t96;
         let t98 = t88 * t86;
         let t99 = k[12] * (T::from_f64(2.0) * (t90 * t98));
         let t100 = t86 * (t90 * t99);
-        let t101 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
-        let t102 = t101 - T::from_f64(0.8660254037844386) * t96;
+        let t101 = t29 * (t40 * t69 - t38 * t74 + t39 * t77);
+        let t102 = t101 - t96 * k[23];
         let t103 = t100
             + t88
                 * (t92 * t99
@@ -3444,297 +3428,294 @@ impl<T: Real> PaperForm<T> {
                                             + t88
                                                 * (T::from_f64(0.8660254037844386) * t97
                                                     - T::from_f64(0.5) * t102))))));
-        let t104 = k[0] * t95 + t66;
+        let t104 = k[0] * (thd[2] * t3) + t64;
         let t105 = t89
             * (t91 * (k[12] * (t84 * t84 + t85 * t85 + t104 * t104) - t98 * t99));
-        let t106 = thd[1] * t2;
-        let t107 = k[0] * t106;
-        let t108 = t62 - T::from_f64(0.5) * t107;
-        let t109 = T::from_f64(0.8660254037844386) * t107 + t57;
-        let t110 = -(T::from_f64(0.8660254037844386) * t108) - T::from_f64(0.5) * t109;
-        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t87))
-            - T::from_f64(0.5) * t40;
-        let t112 = T::from_f64(2.0) * t111;
-        let t113 = T::from_f64(1.0) / (k[11] - t111 * t111);
-        let t114 = t113 * t113;
-        let t115 = t110 * t112 * t114;
-        let t116 = k[12] * t115;
-        let t117 = k[12] * t113;
-        let t118 = thd[1] * t3;
-        let t119 = k[0] * (thd[1] * t118);
-        let t120 = t79 - T::from_f64(0.5) * t119;
-        let t121 = t111 * t110;
-        let t122 = k[12] * (T::from_f64(2.0) * (t113 * t121));
-        let t123 = t110 * (t113 * t122);
-        let t124 = T::from_f64(0.8660254037844386) * t119 + t101;
-        let t125 = t123
-            + t111
-                * (t115 * t122
-                    + t113
+        let t106 = thd[1] * t5;
+        let t107 = t62 - t106 * k[25];
+        let t108 = t106 * k[23] + t57;
+        let t109 = T::from_f64(-0.8660254037844386) * t107 - T::from_f64(0.5) * t108;
+        let t110 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t87)
+            - T::from_f64(0.5) * t45;
+        let t111 = T::from_f64(2.0) * t110;
+        let t112 = T::from_f64(1.0) / (k[11] - t110 * t110);
+        let t113 = t112 * t112;
+        let t114 = t109 * t111 * t113;
+        let t115 = k[12] * t114;
+        let t116 = k[12] * t112;
+        let t117 = thd[1] * thd[1];
+        let t118 = t6 * t117;
+        let t119 = t80 - k[25] * t118;
+        let t120 = t110 * t109;
+        let t121 = k[12] * (T::from_f64(2.0) * (t112 * t120));
+        let t122 = t109 * (t112 * t121);
+        let t123 = t118 * k[23] + t101;
+        let t124 = t122
+            + t110
+                * (t114 * t121
+                    + t112
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t121 * t115
-                                    + t113
-                                        * (t110 * t110
-                                            + t111
-                                                * (-(T::from_f64(0.8660254037844386) * t120)
-                                                    - T::from_f64(0.5) * t124))))));
-        let t126 = k[0] * t118 + t66;
-        let t127 = t123
-            - t112
-                * (t114
-                    * (k[12] * (t108 * t108 + t109 * t109 + t126 * t126) - t121 * t122));
-        let t128 = thd[0] * thd[0];
-        let t129 = thd[2] * thd[2];
-        let t130 = t8 * t129;
-        let t131 = thd[1] * thd[1];
-        let t132 = t3 * t131;
-        let t133 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
+                                * (t120 * t114
+                                    + t112
+                                        * (t109 * t109
+                                            + t110
+                                                * (T::from_f64(-0.8660254037844386) * t119
+                                                    - T::from_f64(0.5) * t123))))));
+        let t125 = k[0] * (thd[1] * t6) + t64;
+        let t126 = t122
+            - t111
+                * (t113
+                    * (k[12] * (t107 * t107 + t108 * t108 + t125 * t125) - t120 * t121));
+        let t127 = thd[0] * thd[0];
+        let t128 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
             - T::from_f64(0.8660254037844386) * t103
             - T::from_f64(0.8660254037844386) * (t105 - t100)
-            + (T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
-                + T::from_f64(0.8660254037844386) * t125
-                - T::from_f64(0.8660254037844386) * t127
-                + (k[9] * (t1 * t128) + (k[27] * (t130 + t132) + k[28] * t79)
-                    + t81
+            + (T::from_f64(2.0) * t107 * t115 + t116 * (T::from_f64(2.0) * t119)
+                + T::from_f64(0.8660254037844386) * t124
+                - T::from_f64(0.8660254037844386) * t126
+                + (k[9] * (t1 * t127) + (k[27] * (t96 + t118) + k[28] * t80)
+                    + t82
                         * (thd[0]
-                            * (thd[0] * t1 * k[17] + k[14] * (t81 * (t38 * (t0 * t57))))
-                            + (k[16] * (t81 * (t38 * (t62 * t57))) + k[13] * t79))));
-        let t134 = k[13] * t101;
-        let t135 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
+                            * (thd[0] * t1 * k[17] + k[14] * (t82 * (t32 * (t0 * t57))))
+                            + (k[16] * (t82 * (t32 * (t62 * t57))) + k[13] * t80))));
+        let t129 = k[13] * t101;
+        let t130 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
             + T::from_f64(0.5) * t103 - T::from_f64(0.5) * (t100 - t105)
-            + (T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t124)
-                + T::from_f64(0.5) * t125 - T::from_f64(0.5) * t127
-                + (k[30] * (t130 - t132) + k[28] * t101
-                    + t81
-                        * (t134
-                            + t38
-                                * (t81
-                                    * (thd[0] * (-(thd[0] * k[18]) - k[14] * t69)
-                                        + (t38 * (-t134 - k[16] * (t81 * (t38 * t58)))
-                                            - k[13] * (t63 + t67)))))));
-        let t136 = T::from_f64(2.0) * t104 * t93
-            + t94 * (T::from_f64(2.0) * (t77 - k[0] * (thd[2] * t82)))
-            + (T::from_f64(2.0) * t126 * t116
-                + t117 * (T::from_f64(2.0) * (t77 - k[0] * (thd[1] * t106)))
-                + (k[31] + k[32] * (t0 * t128 + (t7 * t129 + t2 * t131)) + k[28] * t77
-                    + t81
+            + (T::from_f64(2.0) * t108 * t115 + t116 * (T::from_f64(2.0) * t123)
+                + T::from_f64(0.5) * t124 - T::from_f64(0.5) * t126
+                + (k[30] * (t96 - t118) + k[28] * t101
+                    + t82
+                        * (t129
+                            + t32
+                                * (t82
+                                    * (t32 * (-t129 - k[16] * (t82 * (t32 * t58)))
+                                        - k[13] * (t63 + t65)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t67))))));
+        let t131 = T::from_f64(2.0) * t104 * t93
+            + t94 * (T::from_f64(2.0) * (t78 - k[0] * (thd[2] * t83)))
+            + (T::from_f64(2.0) * t125 * t115
+                + t116 * (T::from_f64(2.0) * (t78 - k[0] * (thd[1] * t106)))
+                + (k[31] + k[32] * (t0 * t127 + (t2 * t95 + t5 * t117)) + k[28] * t78
+                    + t82
                         * (thd[0]
-                            * (k[14] * (t81 * (t38 * (t1 * t57))) - thd[0] * t0 * k[17])
-                            + (k[16] * (t81 * (t38 * (t57 * t66))) + k[13] * t77))));
-        let t137 = tau[0]
+                            * (k[14] * (t82 * (t32 * (t1 * t57))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t82 * (t32 * (t57 * t64))) + k[13] * t78))));
+        let t132 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t78 + k[7] * t80
-                    + t81
-                        * (t57 * (t38 * (t81 * (thd[0] * k[15] + k[14] * t69)))
-                            + k[17] * (t80 + t1 * t77))
-                    + t47 * (t33 * (t59 * t133 + t46 * t135 + t42 * t136))));
-        let t138 = t33 * t47;
-        let t139 = t42 * t138;
-        let t140 = T::from_f64(2.0) * (t117 * t139);
-        let t141 = k[17] * t81;
-        let t142 = t81 * t139;
-        let t143 = T::from_f64(2.0) * (t94 * t139);
-        let t144 = t33
-            * (t140 + (t1 * t141 + k[13] * t142 + t1 * k[7] + k[28] * t139 + t143));
-        let t145 = t46 * t138;
-        let t146 = t59 * t138;
-        let t147 = T::from_f64(0.8660254037844386) * t146;
-        let t148 = T::from_f64(0.5) * t145;
-        let t149 = t111
-            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t147 + t148))))));
-        let t150 = T::from_f64(2.0) * (t117 * t145) - T::from_f64(0.5) * t149;
-        let t151 = t81 * t145;
-        let t152 = T::from_f64(2.0) * (t94 * t145);
-        let t153 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t148 - t147))))));
-        let t154 = T::from_f64(0.5) * t153;
-        let t155 = t33
-            * (t150
-                + (k[13] * (t151 - t38 * (t81 * (t38 * t151))) + k[28] * t145
-                    + (t152 - t154)));
-        let t156 = T::from_f64(2.0) * (t117 * t146);
-        let t157 = T::from_f64(0.8660254037844386) * t149;
-        let t158 = t81 * t146;
-        let t159 = T::from_f64(2.0) * (t94 * t146)
-            + T::from_f64(0.8660254037844386) * t153;
-        let t160 = t33
-            * (t156 - t157 + (k[13] * t158 + t0 * (k[7] + t141) + k[28] * t146 + t159));
-        let t161 = k[32] * t139;
-        let t162 = k[10] + (t47 * (t42 * t144 + t46 * t155 + t59 * t160) + k[18] * t81)
-            + t1 * (k[17] * t142 - t161) + t0 * (k[17] * t158 + k[9] * t146);
-        let t163 = T::from_f64(1.0) / t162;
-        let t164 = k[27] * t146;
-        let t165 = k[30] * t145;
-        let t166 = t51 * (t64 * t144 + t49 * t155 + t60 * t160)
-            + t3 * (k[0] * t140 - t161)
-            + t2
-                * (t164 - t165
+                + (t1 * t79 + k[7] * t81
+                    + t82
+                        * (t57 * (t32 * (t82 * (thd[0] * k[15] + k[14] * t67)))
+                            + k[17] * (t81 + t1 * t78))
+                    + t43 * (t61 * t128 + t40 * t130 + t36 * t131)));
+        let t133 = t36 * t43;
+        let t134 = T::from_f64(2.0) * (t116 * t133);
+        let t135 = k[17] * t82;
+        let t136 = t82 * t133;
+        let t137 = T::from_f64(2.0) * (t94 * t133);
+        let t138 = t29
+            * (t134 + (t1 * t135 + k[13] * t136 + t1 * k[7] + k[28] * t133 + t137));
+        let t139 = t40 * t43;
+        let t140 = t61 * t43;
+        let t141 = T::from_f64(0.8660254037844386) * t140;
+        let t142 = T::from_f64(0.5) * t139;
+        let t143 = t110
+            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t141 + t142))))));
+        let t144 = T::from_f64(2.0) * (t116 * t139) - T::from_f64(0.5) * t143;
+        let t145 = t82 * t139;
+        let t146 = T::from_f64(2.0) * (t94 * t139);
+        let t147 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t142 - t141))))));
+        let t148 = T::from_f64(0.5) * t147;
+        let t149 = t29
+            * (t144
+                + (k[13] * (t145 - t32 * (t82 * (t32 * t145))) + k[28] * t139
+                    + (t146 - t148)));
+        let t150 = T::from_f64(2.0) * (t116 * t140);
+        let t151 = T::from_f64(0.8660254037844386) * t143;
+        let t152 = t82 * t140;
+        let t153 = T::from_f64(2.0) * (t94 * t140)
+            + T::from_f64(0.8660254037844386) * t147;
+        let t154 = t29
+            * (t150 - t151 + (k[13] * t152 + t0 * (k[7] + t135) + k[28] * t140 + t153));
+        let t155 = k[32] * t133;
+        let t156 = k[10]
+            + (t41 * (k[0] * (t36 * t138 + t40 * t149 + t61 * t154)) + k[18] * t82)
+            + t1 * (k[17] * t136 - t155) + t0 * (k[17] * t152 + k[9] * t140);
+        let t157 = T::from_f64(1.0) / t156;
+        let t158 = k[27] * t140;
+        let t159 = k[30] * t139;
+        let t160 = t48 * (k[0] * (t33 * t138 - t38 * t149 + t59 * t154))
+            + t6 * (k[0] * t134 - t155)
+            + t5
+                * (t158 - t159
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t150
-                            + T::from_f64(0.5) * (t157 - t156)));
-        let t167 = t166 * t163;
-        let t168 = t33 * t51;
-        let t169 = t64 * t168;
-        let t170 = T::from_f64(2.0) * (t117 * t169);
-        let t171 = T::from_f64(0.25) * t38;
-        let t172 = T::from_f64(0.8660254037844386) * t87;
-        let t173 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
-        let t174 = T::from_f64(1.0) / (t38 * (-t171 - t172) + t173);
-        let t175 = T::from_f64(2.0) * (t94 * t169);
-        let t176 = t33
-            * (t170
-                + (t3 * (k[17] * t174) + k[13] * (t81 * t169) + t3 * k[7] + k[28] * t169
-                    + t175));
-        let t177 = t49 * t168;
-        let t178 = t60 * t168;
-        let t179 = T::from_f64(0.8660254037844386) * t178;
-        let t180 = T::from_f64(0.5) * t177;
-        let t181 = t111
-            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t179 + t180))))));
-        let t182 = T::from_f64(2.0) * (t117 * t177) - T::from_f64(0.5) * t181;
-        let t183 = t2 * t174;
-        let t184 = t81 * t177;
-        let t185 = T::from_f64(2.0) * (t94 * t177);
-        let t186 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t180 - t179))))));
-        let t187 = T::from_f64(0.5) * t186;
-        let t188 = t33
-            * (t182
-                + (k[29] * t183 + k[13] * (t184 - t38 * (t81 * (t38 * t184)))
-                    + t2 * k[34] + k[28] * t177 + (t185 - t187)));
-        let t189 = T::from_f64(2.0) * (t117 * t178);
-        let t190 = T::from_f64(0.8660254037844386) * t181;
-        let t191 = T::from_f64(2.0) * (t94 * t178)
-            + T::from_f64(0.8660254037844386) * t186;
-        let t192 = t33
-            * (t189 - t190
-                + (k[13] * (t81 * t178) - k[26] * t183 + t2 * k[33] + k[28] * t178
-                    + t191));
-        let t193 = k[32] * t169;
-        let t194 = k[27] * t178;
-        let t195 = k[30] * t177;
-        let t196 = k[35] + (t51 * (t64 * t176 + t49 * t188 + t60 * t192) + k[18] * t174)
-            + t3 * (k[0] * t170 - t193)
-            + t2
-                * (t194 - t195
+                        * (T::from_f64(0.8660254037844386) * t144
+                            + T::from_f64(0.5) * (t151 - t150)));
+        let t161 = t160 * t157;
+        let t162 = t33 * t49;
+        let t163 = T::from_f64(2.0) * (t116 * t162);
+        let t164 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
+        let t165 = T::from_f64(0.25) * t32;
+        let t166 = T::from_f64(0.8660254037844386) * t87;
+        let t167 = T::from_f64(1.0) / (t164 - t32 * (t165 + t166));
+        let t168 = T::from_f64(2.0) * (t94 * t162);
+        let t169 = t29
+            * (t163
+                + (t6 * (k[17] * t167) + k[13] * (t82 * t162) + t6 * k[7] + k[28] * t162
+                    + t168));
+        let t170 = -t38;
+        let t171 = t170 * t49;
+        let t172 = t59 * t49;
+        let t173 = T::from_f64(0.8660254037844386) * t172;
+        let t174 = T::from_f64(0.5) * t171;
+        let t175 = t110
+            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t173 + t174))))));
+        let t176 = T::from_f64(2.0) * (t116 * t171) - T::from_f64(0.5) * t175;
+        let t177 = t5 * t167;
+        let t178 = t82 * t171;
+        let t179 = T::from_f64(2.0) * (t94 * t171);
+        let t180 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t174 - t173))))));
+        let t181 = T::from_f64(0.5) * t180;
+        let t182 = t29
+            * (t176
+                + (k[29] * t177 + k[13] * (t178 - t32 * (t82 * (t32 * t178)))
+                    + t5 * k[34] + k[28] * t171 + (t179 - t181)));
+        let t183 = T::from_f64(2.0) * (t116 * t172);
+        let t184 = T::from_f64(0.8660254037844386) * t175;
+        let t185 = T::from_f64(2.0) * (t94 * t172)
+            + T::from_f64(0.8660254037844386) * t180;
+        let t186 = t29
+            * (t183 - t184
+                + (k[13] * (t82 * t172) - k[26] * t177 + t5 * k[33] + k[28] * t172
+                    + t185));
+        let t187 = k[32] * t162;
+        let t188 = k[27] * t172;
+        let t189 = k[30] * t171;
+        let t190 = k[35]
+            + (t48 * (k[0] * (t33 * t169 + t170 * t182 + t59 * t186)) + k[18] * t167)
+            + t6 * (k[0] * t163 - t187)
+            + t5
+                * (t188 - t189
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t182
-                            + T::from_f64(0.5) * (t190 - t189))) - t166 * t167;
-        let t197 = T::from_f64(1.0) / t196;
-        let t198 = k[33] * t79;
-        let t199 = k[37] * t87;
-        let t200 = k[29] * t38;
-        let t201 = k[36] * t87;
-        let t202 = t2 * t57;
-        let t203 = k[29] * t101;
-        let t204 = k[26] * t79;
-        let t205 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t176
+                            + T::from_f64(0.5) * (t184 - t183))) - t160 * t161;
+        let t191 = T::from_f64(1.0) / t190;
+        let t192 = k[33] * t80;
+        let t193 = k[37] * t87;
+        let t194 = k[29] * t32;
+        let t195 = k[36] * t87;
+        let t196 = t5 * t57;
+        let t197 = k[29] * t101;
+        let t198 = k[26] * t80;
+        let t199 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t198 + k[34] * t101) + t3 * t78
-                    + t174
-                        * (t174
+                + (t5 * (t192 + k[34] * t101) + t6 * t79
+                    + t167
+                        * (t167
                             * (t62
-                                * (t2
-                                    * (t62 * (k[41] * t38 + k[38] * t87)
-                                        + t57 * (k[42] * t38 + k[39] * t87))
-                                    + (thd[1] * (k[40] * t38 + t199)
-                                        + t3 * (t66 * (t200 + t201))))
+                                * (t5
+                                    * (t62 * (k[41] * t32 + k[38] * t87)
+                                        + t57 * (k[42] * t32 + k[39] * t87))
+                                    + (thd[1] * (k[40] * t32 + t193)
+                                        + t6 * (t64 * (t194 + t195))))
                                 + t57
-                                    * (t38 * (thd[1] * k[43] + k[44] * t202 + k[26] * t71)
-                                        + t87 * (thd[1] * k[40] + k[45] * t202 + k[29] * t71)))
-                            + (t2 * (t203 - t204) + k[17] * (t3 * t77)))
-                    + t51 * (t33 * (t60 * t133 + t49 * t135 + t64 * t136))))
-            - t137 * t167;
-        let t206 = t55 * (t65 * t144 + t53 * t155 + t61 * t160)
-            + t8 * (k[0] * t143 - t161)
-            + t7
-                * (t165 + t164
+                                    * (t32 * (thd[1] * k[43] + k[44] * t196 + k[26] * t70)
+                                        + t87 * (thd[1] * k[40] + k[45] * t196 + k[29] * t70)))
+                            + (t5 * (t197 - t198) + k[17] * (t6 * t78)))
+                    + t49 * (t59 * t128 - t38 * t130 + t33 * t131))) - t132 * t161;
+        let t200 = t54 * (k[0] * (t35 * t138 + t39 * t149 - t60 * t154))
+            + t3 * (k[0] * t137 - t155)
+            + t2
+                * (t159 + t158
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t154 - t152)
-                            - T::from_f64(0.5) * t159));
-        let t207 = t206 * t163;
-        let t208 = t55 * (t65 * t176 + t53 * t188 + t61 * t192)
-            + t8 * (k[0] * t175 - t193)
-            + t7
-                * (t195 + t194
+                        * (T::from_f64(0.8660254037844386) * (t148 - t146)
+                            - T::from_f64(0.5) * t153));
+        let t201 = t200 * t157;
+        let t202 = t54 * (k[0] * (t35 * t169 + t39 * t182 - t60 * t186))
+            + t3 * (k[0] * t168 - t187)
+            + t2
+                * (t189 + t188
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t187 - t185)
-                            - T::from_f64(0.5) * t191)) - t166 * t207;
-        let t209 = t197 * t208;
-        let t210 = t33 * t55;
-        let t211 = t65 * t210;
-        let t212 = T::from_f64(1.0) / (t173 + t38 * (t172 - t171));
-        let t213 = T::from_f64(2.0) * (t94 * t211);
-        let t214 = t53 * t210;
-        let t215 = t61 * t210;
-        let t216 = T::from_f64(0.8660254037844386) * t215;
-        let t217 = T::from_f64(0.5) * t214;
-        let t218 = t111
-            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t216 + t217))))));
-        let t219 = t81 * t214;
-        let t220 = t7 * t212;
-        let t221 = T::from_f64(2.0) * (t94 * t214);
-        let t222 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t217 - t216))))));
-        let t223 = T::from_f64(0.5) * t222;
-        let t224 = T::from_f64(2.0) * (t94 * t215)
-            + T::from_f64(0.8660254037844386) * t222;
-        let t225 = k[35]
-            + (t55
-                * (t65
-                    * (t33
-                        * (T::from_f64(2.0) * (t117 * t211)
-                            + (t8 * (k[17] * t212) + k[13] * (t81 * t211) + t8 * k[7]
-                                + k[28] * t211 + t213)))
-                    + t53
-                        * (t33
-                            * (T::from_f64(2.0) * (t117 * t214) - T::from_f64(0.5) * t218
-                                + (k[13] * (t219 - t38 * (t81 * (t38 * t219)))
-                                    - k[29] * t220 + t7 * k[47] + k[28] * t214
-                                    + (t221 - t223))))
-                    + t61
-                        * (t33
-                            * (T::from_f64(2.0) * (t117 * t215)
-                                - T::from_f64(0.8660254037844386) * t218
-                                + (k[13] * (t81 * t215) - k[26] * t220 + t7 * k[33]
-                                    + k[28] * t215 + t224)))) + k[18] * t212)
-            + t8 * (k[0] * t213 - k[32] * t211)
-            + t7
-                * (k[30] * t214 + k[27] * t215
+                        * (T::from_f64(0.8660254037844386) * (t181 - t179)
+                            - T::from_f64(0.5) * t185)) - t160 * t201;
+        let t203 = t191 * t202;
+        let t204 = t35 * t55;
+        let t205 = T::from_f64(1.0) / (t164 + t32 * (t166 - t165));
+        let t206 = T::from_f64(2.0) * (t94 * t204);
+        let t207 = t39 * t55;
+        let t208 = -t60;
+        let t209 = t208 * t55;
+        let t210 = T::from_f64(0.8660254037844386) * t209;
+        let t211 = T::from_f64(0.5) * t207;
+        let t212 = t110
+            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t210 + t211))))));
+        let t213 = t82 * t207;
+        let t214 = t2 * t205;
+        let t215 = T::from_f64(2.0) * (t94 * t207);
+        let t216 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t211 - t210))))));
+        let t217 = T::from_f64(0.5) * t216;
+        let t218 = T::from_f64(2.0) * (t94 * t209)
+            + T::from_f64(0.8660254037844386) * t216;
+        let t219 = k[35]
+            + (t54
+                * (k[0]
+                    * (t35
+                        * (t29
+                            * (T::from_f64(2.0) * (t116 * t204)
+                                + (t3 * (k[17] * t205) + k[13] * (t82 * t204) + t3 * k[7]
+                                    + k[28] * t204 + t206)))
+                        + t39
+                            * (t29
+                                * (T::from_f64(2.0) * (t116 * t207)
+                                    - T::from_f64(0.5) * t212
+                                    + (k[13] * (t213 - t32 * (t82 * (t32 * t213)))
+                                        - k[29] * t214 + t2 * k[47] + k[28] * t207
+                                        + (t215 - t217))))
+                        + t208
+                            * (t29
+                                * (T::from_f64(2.0) * (t116 * t209)
+                                    - T::from_f64(0.8660254037844386) * t212
+                                    + (k[13] * (t82 * t209) - k[26] * t214 + t2 * k[33]
+                                        + k[28] * t209 + t218))))) + k[18] * t205)
+            + t3 * (k[0] * t206 - k[32] * t204)
+            + t2
+                * (k[30] * t207 + k[27] * t209
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t223 - t221)
-                            - T::from_f64(0.5) * t224)) - t206 * t207 - t208 * t209;
-        let t226 = t7 * t57;
-        let t227 = T::from_f64(1.0) / t225
+                        * (T::from_f64(0.8660254037844386) * (t217 - t215)
+                            - T::from_f64(0.5) * t218)) - t200 * t201 - t202 * t203;
+        let t220 = t2 * t57;
+        let t221 = T::from_f64(1.0) / t219
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t198 + k[47] * t101) + t8 * t78
-                        + t212
-                            * (t212
+                    + (t2 * (t192 + k[47] * t101) + t3 * t79
+                        + t205
+                            * (t205
                                 * (t62
-                                    * (t7
-                                        * (t62 * (k[44] * t38 + k[38] * t87)
-                                            + t57 * (k[42] * t38 + k[48] * t87))
-                                        + (thd[2] * (t199 + k[49] * t38)
-                                            + t8 * (t66 * (t201 - t200))))
+                                    * (t2
+                                        * (t62 * (k[44] * t32 + k[38] * t87)
+                                            + t57 * (k[42] * t32 + k[48] * t87))
+                                        + (thd[2] * (t193 + k[49] * t32)
+                                            + t3 * (t64 * (t195 - t194))))
                                     + t57
-                                        * (t38 * (thd[2] * k[43] + k[41] * t226 + k[26] * t75)
-                                            + t87 * (thd[2] * k[49] + k[45] * t226 - k[29] * t75)))
-                                + (t7 * (-t204 - t203) + k[17] * (t8 * t77)))
-                        + t55 * (t33 * (t61 * t133 + t53 * t135 + t65 * t136))))
-                - t137 * t207 - t209 * t205);
-        let t228 = t197 * t205 - t209 * t227;
-        let t229 = t137 * t163 - t167 * t228 - t207 * t227;
-        let out_acc1 = t229;
-        let out_acc2 = t228;
-        let out_acc3 = t227;
-        let out_gram_z = t21 * t22;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
-        let out_pd1 = t162;
-        let out_pd2 = t196;
-        let out_pd3 = t225;
+                                        * (t32 * (thd[2] * k[43] + k[41] * t220 + k[26] * t75)
+                                            + t87 * (thd[2] * k[49] + k[45] * t220 - k[29] * t75)))
+                                + (k[17] * (t3 * t78) - t2 * (t198 + t197)))
+                        + t55 * (t39 * t130 - t60 * t128 + t35 * t131))) - t132 * t201
+                - t203 * t199);
+        let t222 = t191 * t199 - t203 * t221;
+        let t223 = t132 * t157 - t161 * t222 - t201 * t221;
+        let out_acc1 = t223;
+        let out_acc2 = t222;
+        let out_acc3 = t221;
+        let out_gram_z = t25 * t26;
+        let out_fk_disc = t27;
+        let out_det_phi_x = -t28;
+        let out_pd1 = t156;
+        let out_pd2 = t190;
+        let out_pd3 = t219;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -3747,7 +3728,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -3829,115 +3810,114 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
-        let t4 = k[51] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[51] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = T::from_f64(0.5) * t10;
-        let t15 = k[51] + k[0] * t1;
-        let t16 = -t14 - t15;
-        let t17 = T::from_f64(0.5) * t4;
-        let t18 = -t17 - t15;
-        let t19 = t12 * t16 - t18 * t9;
-        let t20 = -(t11 * t18) - t5 * t16;
-        let t21 = t20 * t20;
-        let t22 = t13 * t13 + t19 * t19 + t21;
-        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
-        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
-        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
-        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
-        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
-        let t28 = t18 * t26 + t16 * t27;
-        let t29 = t5 * t26 - t11 * t27;
-        let t30 = t12 * t26 + t9 * t27;
-        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = (t22 * t31).sqrt() * t20.sign();
-        let t33 = t32 * (T::from_f64(1.0) / t31);
-        let t34 = T::from_f64(1.0) / t22;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t28 - t13 * t35);
-        let t37 = t36 - t18;
-        let t38 = t34 * (t29 - t19 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t16;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t30 - t20 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = k[0] * (t0 * t36 + t1 * t43);
-        let t48 = thd[0] * t47;
-        let t49 = t36 * t45 - t43 * t41;
-        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
-        let t51 = k[0] * (t2 * t50 + t3 * t44);
-        let t52 = thd[1] * t51;
-        let t53 = t43 * t37 - t36 * t44;
-        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
-        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t2 = th[2].sin();
+        let t3 = th[2].cos();
+        let t4 = k[21] + t3 * k[23];
+        let t5 = th[1].sin();
+        let t6 = th[1].cos();
+        let t7 = t6 * k[25];
+        let t8 = k[0] * t1;
+        let t9 = k[52] - t8;
+        let t10 = k[21] + t6 * k[23];
+        let t11 = t3 * k[25];
+        let t12 = t9 - t11;
+        let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
+        let t17 = T::from_f64(0.5) / t13;
+        let t18 = t9 - t7;
+        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
+        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
+        let t21 = t17 * -(t4 * t19 + t10 * t20);
+        let t22 = t15 * t12 - t18 * t14;
+        let t23 = t17 * (t18 * t20 - t12 * t19);
+        let t24 = t16 * t21 + t22 * t23;
+        let t25 = t13 * t13;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t28 = t13.sign() * t27.sqrt();
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
+        let t31 = t16 * t30;
+        let t32 = t23 - t22 * t30;
+        let t33 = t4 * (t31 - t21) - t12 * t32;
+        let t34 = t21 - t31;
+        let t35 = t18 * t32 - t10 * t34;
+        let t36 = t13 - t33 - t35;
+        let t37 = t13 * t30;
+        let t38 = t12 * t37 + t14 * t34;
+        let t39 = t15 * t34 + t18 * t37;
+        let t40 = t22 + t38 - t39;
+        let t41 = t0 * t34 - t1 * t37;
+        let t42 = k[0] * t29;
+        let t43 = t41 * t42;
+        let t44 = thd[0] * t43;
+        let t45 = t32 - t10;
+        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
+        let t47 = t37 + t15;
+        let t48 = t5 * t46 - t6 * t47;
+        let t49 = t48 * t42;
+        let t50 = thd[1] * t49;
+        let t51 = t4 + t32;
+        let t52 = T::from_f64(-0.5) * (t34 - t12)
+            - T::from_f64(0.8660254037844386) * t51;
+        let t53 = t37 + t14;
+        let t54 = t2 * t52 - t3 * t53;
+        let t55 = t54 * t42;
         let t56 = thd[2] * t55;
-        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
         let t58 = t57 * t57;
-        let t59 = t40 * t45 - t44 * t39;
-        let t60 = t43 * t39 - t38 * t45;
-        let t61 = t38 * t44 - t43 * t40;
-        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t59 = t14 * t32 - t4 * t37;
+        let t60 = t10 * t37 + t15 * t32;
+        let t61 = t16 - t59 + t60;
+        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
         let t63 = t62 * t62;
-        let t64 = t38 * t41 - t36 * t39;
-        let t65 = t36 * t40 - t38 * t37;
-        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
-        let t67 = t66 * t66;
-        let t68 = t58 + t63 + t67;
-        let t69 = t1 * t66 + t0 * t62;
-        let t70 = t68
-            + thd[0] * k[0]
-                * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t36 - t0 * t43));
-        let t71 = t3 * t66;
-        let t72 = T::from_f64(0.8660254037844386) * t57;
-        let t73 = T::from_f64(0.5) * t62;
-        let t74 = t68
-            + thd[1] * k[0]
-                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
-                    + thd[1] * (k[0] + t3 * t50 - t2 * t44));
-        let t75 = t8 * t66;
-        let t76 = t68
-            + thd[2] * k[0]
-                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
-                    + thd[2] * (k[0] + t8 * t54 - t7 * t45));
-        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
-        let t78 = k[7] * t77 - k[8];
-        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
-        let t80 = t0 * t79;
-        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
-        let t82 = thd[2] * t7;
-        let t83 = k[0] * t82;
-        let t84 = t62 - T::from_f64(0.5) * t83;
-        let t85 = t57 - T::from_f64(0.8660254037844386) * t83;
+        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t65 = t64 * t64;
+        let t66 = t58 + t63 + t65;
+        let t67 = t1 * t64 + t0 * t62;
+        let t68 = thd[0]
+            * (T::from_f64(2.0) * t67 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
+        let t69 = t66 + k[0] * t68;
+        let t70 = t6 * t64;
+        let t71 = T::from_f64(0.8660254037844386) * t57;
+        let t72 = T::from_f64(0.5) * t62;
+        let t73 = thd[1]
+            * (T::from_f64(2.0) * (t70 + t5 * (t71 - t72))
+                + thd[1] * (k[0] + t6 * t46 + t5 * t47));
+        let t74 = t66 + k[0] * t73;
+        let t75 = t3 * t64;
+        let t76 = thd[2]
+            * (T::from_f64(2.0) * (t75 - t2 * (t72 + t71))
+                + thd[2] * (k[0] + t3 * t52 + t2 * t53));
+        let t77 = t66 + k[0] * t76;
+        let t78 = t29 * (t36 * t69 + t33 * t74 + t35 * t77);
+        let t79 = k[7] * t78 - k[8];
+        let t80 = t29 * (t61 * t69 + t59 * t74 - t60 * t77);
+        let t81 = t0 * t80;
+        let t82 = T::from_f64(1.0) / (k[11] - t32 * t32);
+        let t83 = thd[2] * t2;
+        let t84 = t62 - t83 * k[25];
+        let t85 = t57 - t83 * k[23];
         let t86 = T::from_f64(0.8660254037844386) * t84 - T::from_f64(0.5) * t85;
-        let t87 = t15 + t36;
-        let t88 = T::from_f64(0.8660254037844386) * (t14 + t87) - T::from_f64(0.5) * t39;
+        let t87 = k[51] + t8 + t34;
+        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t87)
+            - T::from_f64(0.5) * t51;
         let t89 = T::from_f64(2.0) * t88;
         let t90 = T::from_f64(1.0) / (k[11] - t88 * t88);
         let t91 = t90 * t90;
         let t92 = t86 * t89 * t91;
         let t93 = k[12] * t92;
         let t94 = k[12] * t90;
-        let t95 = thd[2] * t8;
-        let t96 = k[0] * (thd[2] * t95);
-        let t97 = t79 - T::from_f64(0.5) * t96;
+        let t95 = thd[2] * thd[2];
+        let t96 = t3 * t95;
+        let t97 = t80 - k[25] * t96;
         let t98 = t88 * t86;
         let t99 = k[12] * (T::from_f64(2.0) * (t90 * t98));
         let t100 = t86 * (t90 * t99);
-        let t101 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
-        let t102 = t101 - T::from_f64(0.8660254037844386) * t96;
+        let t101 = t29 * (t40 * t69 - t38 * t74 + t39 * t77);
+        let t102 = t101 - t96 * k[23];
         let t103 = t100
             + t88
                 * (t92 * t99
@@ -3950,297 +3930,294 @@ impl<T: Real> PaperForm<T> {
                                             + t88
                                                 * (T::from_f64(0.8660254037844386) * t97
                                                     - T::from_f64(0.5) * t102))))));
-        let t104 = k[0] * t95 + t66;
+        let t104 = k[0] * (thd[2] * t3) + t64;
         let t105 = t89
             * (t91 * (k[12] * (t84 * t84 + t85 * t85 + t104 * t104) - t98 * t99));
-        let t106 = thd[1] * t2;
-        let t107 = k[0] * t106;
-        let t108 = t62 - T::from_f64(0.5) * t107;
-        let t109 = T::from_f64(0.8660254037844386) * t107 + t57;
-        let t110 = -(T::from_f64(0.8660254037844386) * t108) - T::from_f64(0.5) * t109;
-        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t87))
-            - T::from_f64(0.5) * t40;
-        let t112 = T::from_f64(2.0) * t111;
-        let t113 = T::from_f64(1.0) / (k[11] - t111 * t111);
-        let t114 = t113 * t113;
-        let t115 = t110 * t112 * t114;
-        let t116 = k[12] * t115;
-        let t117 = k[12] * t113;
-        let t118 = thd[1] * t3;
-        let t119 = k[0] * (thd[1] * t118);
-        let t120 = t79 - T::from_f64(0.5) * t119;
-        let t121 = t111 * t110;
-        let t122 = k[12] * (T::from_f64(2.0) * (t113 * t121));
-        let t123 = t110 * (t113 * t122);
-        let t124 = T::from_f64(0.8660254037844386) * t119 + t101;
-        let t125 = t123
-            + t111
-                * (t115 * t122
-                    + t113
+        let t106 = thd[1] * t5;
+        let t107 = t62 - t106 * k[25];
+        let t108 = t106 * k[23] + t57;
+        let t109 = T::from_f64(-0.8660254037844386) * t107 - T::from_f64(0.5) * t108;
+        let t110 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t87)
+            - T::from_f64(0.5) * t45;
+        let t111 = T::from_f64(2.0) * t110;
+        let t112 = T::from_f64(1.0) / (k[11] - t110 * t110);
+        let t113 = t112 * t112;
+        let t114 = t109 * t111 * t113;
+        let t115 = k[12] * t114;
+        let t116 = k[12] * t112;
+        let t117 = thd[1] * thd[1];
+        let t118 = t6 * t117;
+        let t119 = t80 - k[25] * t118;
+        let t120 = t110 * t109;
+        let t121 = k[12] * (T::from_f64(2.0) * (t112 * t120));
+        let t122 = t109 * (t112 * t121);
+        let t123 = t118 * k[23] + t101;
+        let t124 = t122
+            + t110
+                * (t114 * t121
+                    + t112
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t121 * t115
-                                    + t113
-                                        * (t110 * t110
-                                            + t111
-                                                * (-(T::from_f64(0.8660254037844386) * t120)
-                                                    - T::from_f64(0.5) * t124))))));
-        let t126 = k[0] * t118 + t66;
-        let t127 = t123
-            - t112
-                * (t114
-                    * (k[12] * (t108 * t108 + t109 * t109 + t126 * t126) - t121 * t122));
-        let t128 = thd[0] * thd[0];
-        let t129 = thd[2] * thd[2];
-        let t130 = t8 * t129;
-        let t131 = thd[1] * thd[1];
-        let t132 = t3 * t131;
-        let t133 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
+                                * (t120 * t114
+                                    + t112
+                                        * (t109 * t109
+                                            + t110
+                                                * (T::from_f64(-0.8660254037844386) * t119
+                                                    - T::from_f64(0.5) * t123))))));
+        let t125 = k[0] * (thd[1] * t6) + t64;
+        let t126 = t122
+            - t111
+                * (t113
+                    * (k[12] * (t107 * t107 + t108 * t108 + t125 * t125) - t120 * t121));
+        let t127 = thd[0] * thd[0];
+        let t128 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
             - T::from_f64(0.8660254037844386) * t103
             - T::from_f64(0.8660254037844386) * (t105 - t100)
-            + (T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
-                + T::from_f64(0.8660254037844386) * t125
-                - T::from_f64(0.8660254037844386) * t127
-                + (k[9] * (t1 * t128) + (k[27] * (t130 + t132) + k[28] * t79)
-                    + t81
+            + (T::from_f64(2.0) * t107 * t115 + t116 * (T::from_f64(2.0) * t119)
+                + T::from_f64(0.8660254037844386) * t124
+                - T::from_f64(0.8660254037844386) * t126
+                + (k[9] * (t1 * t127) + (k[27] * (t96 + t118) + k[28] * t80)
+                    + t82
                         * (thd[0]
-                            * (thd[0] * t1 * k[17] + k[14] * (t81 * (t38 * (t0 * t57))))
-                            + (k[16] * (t81 * (t38 * (t62 * t57))) + k[13] * t79))));
-        let t134 = k[13] * t101;
-        let t135 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
+                            * (thd[0] * t1 * k[17] + k[14] * (t82 * (t32 * (t0 * t57))))
+                            + (k[16] * (t82 * (t32 * (t62 * t57))) + k[13] * t80))));
+        let t129 = k[13] * t101;
+        let t130 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
             + T::from_f64(0.5) * t103 - T::from_f64(0.5) * (t100 - t105)
-            + (T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t124)
-                + T::from_f64(0.5) * t125 - T::from_f64(0.5) * t127
-                + (k[30] * (t130 - t132) + k[28] * t101
-                    + t81
-                        * (t134
-                            + t38
-                                * (t81
-                                    * (thd[0] * (-(thd[0] * k[18]) - k[14] * t69)
-                                        + (t38 * (-t134 - k[16] * (t81 * (t38 * t58)))
-                                            - k[13] * (t63 + t67)))))));
-        let t136 = T::from_f64(2.0) * t104 * t93
-            + t94 * (T::from_f64(2.0) * (t77 - k[0] * (thd[2] * t82)))
-            + (T::from_f64(2.0) * t126 * t116
-                + t117 * (T::from_f64(2.0) * (t77 - k[0] * (thd[1] * t106)))
-                + (k[31] + k[32] * (t0 * t128 + (t7 * t129 + t2 * t131)) + k[28] * t77
-                    + t81
+            + (T::from_f64(2.0) * t108 * t115 + t116 * (T::from_f64(2.0) * t123)
+                + T::from_f64(0.5) * t124 - T::from_f64(0.5) * t126
+                + (k[30] * (t96 - t118) + k[28] * t101
+                    + t82
+                        * (t129
+                            + t32
+                                * (t82
+                                    * (t32 * (-t129 - k[16] * (t82 * (t32 * t58)))
+                                        - k[13] * (t63 + t65)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t67))))));
+        let t131 = T::from_f64(2.0) * t104 * t93
+            + t94 * (T::from_f64(2.0) * (t78 - k[0] * (thd[2] * t83)))
+            + (T::from_f64(2.0) * t125 * t115
+                + t116 * (T::from_f64(2.0) * (t78 - k[0] * (thd[1] * t106)))
+                + (k[31] + k[32] * (t0 * t127 + (t2 * t95 + t5 * t117)) + k[28] * t78
+                    + t82
                         * (thd[0]
-                            * (k[14] * (t81 * (t38 * (t1 * t57))) - thd[0] * t0 * k[17])
-                            + (k[16] * (t81 * (t38 * (t57 * t66))) + k[13] * t77))));
-        let t137 = tau[0]
+                            * (k[14] * (t82 * (t32 * (t1 * t57))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t82 * (t32 * (t57 * t64))) + k[13] * t78))));
+        let t132 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t78 + k[7] * t80
-                    + t81
-                        * (t57 * (t38 * (t81 * (thd[0] * k[15] + k[14] * t69)))
-                            + k[17] * (t80 + t1 * t77))
-                    + t47 * (t33 * (t59 * t133 + t46 * t135 + t42 * t136))));
-        let t138 = t33 * t47;
-        let t139 = t42 * t138;
-        let t140 = T::from_f64(2.0) * (t117 * t139);
-        let t141 = k[17] * t81;
-        let t142 = t81 * t139;
-        let t143 = T::from_f64(2.0) * (t94 * t139);
-        let t144 = t33
-            * (t140 + (t1 * t141 + k[13] * t142 + t1 * k[7] + k[28] * t139 + t143));
-        let t145 = t46 * t138;
-        let t146 = t59 * t138;
-        let t147 = T::from_f64(0.8660254037844386) * t146;
-        let t148 = T::from_f64(0.5) * t145;
-        let t149 = t111
-            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t147 + t148))))));
-        let t150 = T::from_f64(2.0) * (t117 * t145) - T::from_f64(0.5) * t149;
-        let t151 = t81 * t145;
-        let t152 = T::from_f64(2.0) * (t94 * t145);
-        let t153 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t148 - t147))))));
-        let t154 = T::from_f64(0.5) * t153;
-        let t155 = t33
-            * (t150
-                + (k[13] * (t151 - t38 * (t81 * (t38 * t151))) + k[28] * t145
-                    + (t152 - t154)));
-        let t156 = T::from_f64(2.0) * (t117 * t146);
-        let t157 = T::from_f64(0.8660254037844386) * t149;
-        let t158 = t81 * t146;
-        let t159 = T::from_f64(2.0) * (t94 * t146)
-            + T::from_f64(0.8660254037844386) * t153;
-        let t160 = t33
-            * (t156 - t157 + (k[13] * t158 + t0 * (k[7] + t141) + k[28] * t146 + t159));
-        let t161 = k[32] * t139;
-        let t162 = k[10] + (t47 * (t42 * t144 + t46 * t155 + t59 * t160) + k[18] * t81)
-            + t1 * (k[17] * t142 - t161) + t0 * (k[17] * t158 + k[9] * t146);
-        let t163 = T::from_f64(1.0) / t162;
-        let t164 = k[27] * t146;
-        let t165 = k[30] * t145;
-        let t166 = t51 * (t64 * t144 + t49 * t155 + t60 * t160)
-            + t3 * (k[0] * t140 - t161)
-            + t2
-                * (t164 - t165
+                + (t1 * t79 + k[7] * t81
+                    + t82
+                        * (t57 * (t32 * (t82 * (thd[0] * k[15] + k[14] * t67)))
+                            + k[17] * (t81 + t1 * t78))
+                    + t43 * (t61 * t128 + t40 * t130 + t36 * t131)));
+        let t133 = t36 * t43;
+        let t134 = T::from_f64(2.0) * (t116 * t133);
+        let t135 = k[17] * t82;
+        let t136 = t82 * t133;
+        let t137 = T::from_f64(2.0) * (t94 * t133);
+        let t138 = t29
+            * (t134 + (t1 * t135 + k[13] * t136 + t1 * k[7] + k[28] * t133 + t137));
+        let t139 = t40 * t43;
+        let t140 = t61 * t43;
+        let t141 = T::from_f64(0.8660254037844386) * t140;
+        let t142 = T::from_f64(0.5) * t139;
+        let t143 = t110
+            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t141 + t142))))));
+        let t144 = T::from_f64(2.0) * (t116 * t139) - T::from_f64(0.5) * t143;
+        let t145 = t82 * t139;
+        let t146 = T::from_f64(2.0) * (t94 * t139);
+        let t147 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t142 - t141))))));
+        let t148 = T::from_f64(0.5) * t147;
+        let t149 = t29
+            * (t144
+                + (k[13] * (t145 - t32 * (t82 * (t32 * t145))) + k[28] * t139
+                    + (t146 - t148)));
+        let t150 = T::from_f64(2.0) * (t116 * t140);
+        let t151 = T::from_f64(0.8660254037844386) * t143;
+        let t152 = t82 * t140;
+        let t153 = T::from_f64(2.0) * (t94 * t140)
+            + T::from_f64(0.8660254037844386) * t147;
+        let t154 = t29
+            * (t150 - t151 + (k[13] * t152 + t0 * (k[7] + t135) + k[28] * t140 + t153));
+        let t155 = k[32] * t133;
+        let t156 = k[10]
+            + (t41 * (k[0] * (t36 * t138 + t40 * t149 + t61 * t154)) + k[18] * t82)
+            + t1 * (k[17] * t136 - t155) + t0 * (k[17] * t152 + k[9] * t140);
+        let t157 = T::from_f64(1.0) / t156;
+        let t158 = k[27] * t140;
+        let t159 = k[30] * t139;
+        let t160 = t48 * (k[0] * (t33 * t138 - t38 * t149 + t59 * t154))
+            + t6 * (k[0] * t134 - t155)
+            + t5
+                * (t158 - t159
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t150
-                            + T::from_f64(0.5) * (t157 - t156)));
-        let t167 = t166 * t163;
-        let t168 = t33 * t51;
-        let t169 = t64 * t168;
-        let t170 = T::from_f64(2.0) * (t117 * t169);
-        let t171 = T::from_f64(0.25) * t38;
-        let t172 = T::from_f64(0.8660254037844386) * t87;
-        let t173 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
-        let t174 = T::from_f64(1.0) / (t38 * (-t171 - t172) + t173);
-        let t175 = T::from_f64(2.0) * (t94 * t169);
-        let t176 = t33
-            * (t170
-                + (t3 * (k[17] * t174) + k[13] * (t81 * t169) + t3 * k[7] + k[28] * t169
-                    + t175));
-        let t177 = t49 * t168;
-        let t178 = t60 * t168;
-        let t179 = T::from_f64(0.8660254037844386) * t178;
-        let t180 = T::from_f64(0.5) * t177;
-        let t181 = t111
-            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t179 + t180))))));
-        let t182 = T::from_f64(2.0) * (t117 * t177) - T::from_f64(0.5) * t181;
-        let t183 = t2 * t174;
-        let t184 = t81 * t177;
-        let t185 = T::from_f64(2.0) * (t94 * t177);
-        let t186 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t180 - t179))))));
-        let t187 = T::from_f64(0.5) * t186;
-        let t188 = t33
-            * (t182
-                + (k[29] * t183 + k[13] * (t184 - t38 * (t81 * (t38 * t184)))
-                    + t2 * k[34] + k[28] * t177 + (t185 - t187)));
-        let t189 = T::from_f64(2.0) * (t117 * t178);
-        let t190 = T::from_f64(0.8660254037844386) * t181;
-        let t191 = T::from_f64(2.0) * (t94 * t178)
-            + T::from_f64(0.8660254037844386) * t186;
-        let t192 = t33
-            * (t189 - t190
-                + (k[13] * (t81 * t178) - k[26] * t183 + t2 * k[33] + k[28] * t178
-                    + t191));
-        let t193 = k[32] * t169;
-        let t194 = k[27] * t178;
-        let t195 = k[30] * t177;
-        let t196 = k[35] + (t51 * (t64 * t176 + t49 * t188 + t60 * t192) + k[18] * t174)
-            + t3 * (k[0] * t170 - t193)
-            + t2
-                * (t194 - t195
+                        * (T::from_f64(0.8660254037844386) * t144
+                            + T::from_f64(0.5) * (t151 - t150)));
+        let t161 = t160 * t157;
+        let t162 = t33 * t49;
+        let t163 = T::from_f64(2.0) * (t116 * t162);
+        let t164 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
+        let t165 = T::from_f64(0.25) * t32;
+        let t166 = T::from_f64(0.8660254037844386) * t87;
+        let t167 = T::from_f64(1.0) / (t164 - t32 * (t165 + t166));
+        let t168 = T::from_f64(2.0) * (t94 * t162);
+        let t169 = t29
+            * (t163
+                + (t6 * (k[17] * t167) + k[13] * (t82 * t162) + t6 * k[7] + k[28] * t162
+                    + t168));
+        let t170 = -t38;
+        let t171 = t170 * t49;
+        let t172 = t59 * t49;
+        let t173 = T::from_f64(0.8660254037844386) * t172;
+        let t174 = T::from_f64(0.5) * t171;
+        let t175 = t110
+            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t173 + t174))))));
+        let t176 = T::from_f64(2.0) * (t116 * t171) - T::from_f64(0.5) * t175;
+        let t177 = t5 * t167;
+        let t178 = t82 * t171;
+        let t179 = T::from_f64(2.0) * (t94 * t171);
+        let t180 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t174 - t173))))));
+        let t181 = T::from_f64(0.5) * t180;
+        let t182 = t29
+            * (t176
+                + (k[29] * t177 + k[13] * (t178 - t32 * (t82 * (t32 * t178)))
+                    + t5 * k[34] + k[28] * t171 + (t179 - t181)));
+        let t183 = T::from_f64(2.0) * (t116 * t172);
+        let t184 = T::from_f64(0.8660254037844386) * t175;
+        let t185 = T::from_f64(2.0) * (t94 * t172)
+            + T::from_f64(0.8660254037844386) * t180;
+        let t186 = t29
+            * (t183 - t184
+                + (k[13] * (t82 * t172) - k[26] * t177 + t5 * k[33] + k[28] * t172
+                    + t185));
+        let t187 = k[32] * t162;
+        let t188 = k[27] * t172;
+        let t189 = k[30] * t171;
+        let t190 = k[35]
+            + (t48 * (k[0] * (t33 * t169 + t170 * t182 + t59 * t186)) + k[18] * t167)
+            + t6 * (k[0] * t163 - t187)
+            + t5
+                * (t188 - t189
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t182
-                            + T::from_f64(0.5) * (t190 - t189))) - t166 * t167;
-        let t197 = T::from_f64(1.0) / t196;
-        let t198 = k[33] * t79;
-        let t199 = k[37] * t87;
-        let t200 = k[29] * t38;
-        let t201 = k[36] * t87;
-        let t202 = t2 * t57;
-        let t203 = k[29] * t101;
-        let t204 = k[26] * t79;
-        let t205 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t176
+                            + T::from_f64(0.5) * (t184 - t183))) - t160 * t161;
+        let t191 = T::from_f64(1.0) / t190;
+        let t192 = k[33] * t80;
+        let t193 = k[37] * t87;
+        let t194 = k[29] * t32;
+        let t195 = k[36] * t87;
+        let t196 = t5 * t57;
+        let t197 = k[29] * t101;
+        let t198 = k[26] * t80;
+        let t199 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t198 + k[34] * t101) + t3 * t78
-                    + t174
-                        * (t174
+                + (t5 * (t192 + k[34] * t101) + t6 * t79
+                    + t167
+                        * (t167
                             * (t62
-                                * (t2
-                                    * (t62 * (k[41] * t38 + k[38] * t87)
-                                        + t57 * (k[42] * t38 + k[39] * t87))
-                                    + (thd[1] * (k[40] * t38 + t199)
-                                        + t3 * (t66 * (t200 + t201))))
+                                * (t5
+                                    * (t62 * (k[41] * t32 + k[38] * t87)
+                                        + t57 * (k[42] * t32 + k[39] * t87))
+                                    + (thd[1] * (k[40] * t32 + t193)
+                                        + t6 * (t64 * (t194 + t195))))
                                 + t57
-                                    * (t38 * (thd[1] * k[43] + k[44] * t202 + k[26] * t71)
-                                        + t87 * (thd[1] * k[40] + k[45] * t202 + k[29] * t71)))
-                            + (t2 * (t203 - t204) + k[17] * (t3 * t77)))
-                    + t51 * (t33 * (t60 * t133 + t49 * t135 + t64 * t136))))
-            - t137 * t167;
-        let t206 = t55 * (t65 * t144 + t53 * t155 + t61 * t160)
-            + t8 * (k[0] * t143 - t161)
-            + t7
-                * (t165 + t164
+                                    * (t32 * (thd[1] * k[43] + k[44] * t196 + k[26] * t70)
+                                        + t87 * (thd[1] * k[40] + k[45] * t196 + k[29] * t70)))
+                            + (t5 * (t197 - t198) + k[17] * (t6 * t78)))
+                    + t49 * (t59 * t128 - t38 * t130 + t33 * t131))) - t132 * t161;
+        let t200 = t54 * (k[0] * (t35 * t138 + t39 * t149 - t60 * t154))
+            + t3 * (k[0] * t137 - t155)
+            + t2
+                * (t159 + t158
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t154 - t152)
-                            - T::from_f64(0.5) * t159));
-        let t207 = t206 * t163;
-        let t208 = t55 * (t65 * t176 + t53 * t188 + t61 * t192)
-            + t8 * (k[0] * t175 - t193)
-            + t7
-                * (t195 + t194
+                        * (T::from_f64(0.8660254037844386) * (t148 - t146)
+                            - T::from_f64(0.5) * t153));
+        let t201 = t200 * t157;
+        let t202 = t54 * (k[0] * (t35 * t169 + t39 * t182 - t60 * t186))
+            + t3 * (k[0] * t168 - t187)
+            + t2
+                * (t189 + t188
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t187 - t185)
-                            - T::from_f64(0.5) * t191)) - t166 * t207;
-        let t209 = t197 * t208;
-        let t210 = t33 * t55;
-        let t211 = t65 * t210;
-        let t212 = T::from_f64(1.0) / (t173 + t38 * (t172 - t171));
-        let t213 = T::from_f64(2.0) * (t94 * t211);
-        let t214 = t53 * t210;
-        let t215 = t61 * t210;
-        let t216 = T::from_f64(0.8660254037844386) * t215;
-        let t217 = T::from_f64(0.5) * t214;
-        let t218 = t111
-            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t216 + t217))))));
-        let t219 = t81 * t214;
-        let t220 = t7 * t212;
-        let t221 = T::from_f64(2.0) * (t94 * t214);
-        let t222 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t217 - t216))))));
-        let t223 = T::from_f64(0.5) * t222;
-        let t224 = T::from_f64(2.0) * (t94 * t215)
-            + T::from_f64(0.8660254037844386) * t222;
-        let t225 = k[35]
-            + (t55
-                * (t65
-                    * (t33
-                        * (T::from_f64(2.0) * (t117 * t211)
-                            + (t8 * (k[17] * t212) + k[13] * (t81 * t211) + t8 * k[7]
-                                + k[28] * t211 + t213)))
-                    + t53
-                        * (t33
-                            * (T::from_f64(2.0) * (t117 * t214) - T::from_f64(0.5) * t218
-                                + (k[13] * (t219 - t38 * (t81 * (t38 * t219)))
-                                    - k[29] * t220 + t7 * k[47] + k[28] * t214
-                                    + (t221 - t223))))
-                    + t61
-                        * (t33
-                            * (T::from_f64(2.0) * (t117 * t215)
-                                - T::from_f64(0.8660254037844386) * t218
-                                + (k[13] * (t81 * t215) - k[26] * t220 + t7 * k[33]
-                                    + k[28] * t215 + t224)))) + k[18] * t212)
-            + t8 * (k[0] * t213 - k[32] * t211)
-            + t7
-                * (k[30] * t214 + k[27] * t215
+                        * (T::from_f64(0.8660254037844386) * (t181 - t179)
+                            - T::from_f64(0.5) * t185)) - t160 * t201;
+        let t203 = t191 * t202;
+        let t204 = t35 * t55;
+        let t205 = T::from_f64(1.0) / (t164 + t32 * (t166 - t165));
+        let t206 = T::from_f64(2.0) * (t94 * t204);
+        let t207 = t39 * t55;
+        let t208 = -t60;
+        let t209 = t208 * t55;
+        let t210 = T::from_f64(0.8660254037844386) * t209;
+        let t211 = T::from_f64(0.5) * t207;
+        let t212 = t110
+            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t210 + t211))))));
+        let t213 = t82 * t207;
+        let t214 = t2 * t205;
+        let t215 = T::from_f64(2.0) * (t94 * t207);
+        let t216 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t211 - t210))))));
+        let t217 = T::from_f64(0.5) * t216;
+        let t218 = T::from_f64(2.0) * (t94 * t209)
+            + T::from_f64(0.8660254037844386) * t216;
+        let t219 = k[35]
+            + (t54
+                * (k[0]
+                    * (t35
+                        * (t29
+                            * (T::from_f64(2.0) * (t116 * t204)
+                                + (t3 * (k[17] * t205) + k[13] * (t82 * t204) + t3 * k[7]
+                                    + k[28] * t204 + t206)))
+                        + t39
+                            * (t29
+                                * (T::from_f64(2.0) * (t116 * t207)
+                                    - T::from_f64(0.5) * t212
+                                    + (k[13] * (t213 - t32 * (t82 * (t32 * t213)))
+                                        - k[29] * t214 + t2 * k[47] + k[28] * t207
+                                        + (t215 - t217))))
+                        + t208
+                            * (t29
+                                * (T::from_f64(2.0) * (t116 * t209)
+                                    - T::from_f64(0.8660254037844386) * t212
+                                    + (k[13] * (t82 * t209) - k[26] * t214 + t2 * k[33]
+                                        + k[28] * t209 + t218))))) + k[18] * t205)
+            + t3 * (k[0] * t206 - k[32] * t204)
+            + t2
+                * (k[30] * t207 + k[27] * t209
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t223 - t221)
-                            - T::from_f64(0.5) * t224)) - t206 * t207 - t208 * t209;
-        let t226 = t7 * t57;
-        let t227 = T::from_f64(1.0) / t225
+                        * (T::from_f64(0.8660254037844386) * (t217 - t215)
+                            - T::from_f64(0.5) * t218)) - t200 * t201 - t202 * t203;
+        let t220 = t2 * t57;
+        let t221 = T::from_f64(1.0) / t219
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t198 + k[47] * t101) + t8 * t78
-                        + t212
-                            * (t212
+                    + (t2 * (t192 + k[47] * t101) + t3 * t79
+                        + t205
+                            * (t205
                                 * (t62
-                                    * (t7
-                                        * (t62 * (k[44] * t38 + k[38] * t87)
-                                            + t57 * (k[42] * t38 + k[48] * t87))
-                                        + (thd[2] * (t199 + k[49] * t38)
-                                            + t8 * (t66 * (t201 - t200))))
+                                    * (t2
+                                        * (t62 * (k[44] * t32 + k[38] * t87)
+                                            + t57 * (k[42] * t32 + k[48] * t87))
+                                        + (thd[2] * (t193 + k[49] * t32)
+                                            + t3 * (t64 * (t195 - t194))))
                                     + t57
-                                        * (t38 * (thd[2] * k[43] + k[41] * t226 + k[26] * t75)
-                                            + t87 * (thd[2] * k[49] + k[45] * t226 - k[29] * t75)))
-                                + (t7 * (-t204 - t203) + k[17] * (t8 * t77)))
-                        + t55 * (t33 * (t61 * t133 + t53 * t135 + t65 * t136))))
-                - t137 * t207 - t209 * t205);
-        let t228 = t197 * t205 - t209 * t227;
-        let t229 = t137 * t163 - t167 * t228 - t207 * t227;
-        let out_acc1 = t229;
-        let out_acc2 = t228;
-        let out_acc3 = t227;
-        let out_gram_z = t21 * t22;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
-        let out_pd1 = t162;
-        let out_pd2 = t196;
-        let out_pd3 = t225;
+                                        * (t32 * (thd[2] * k[43] + k[41] * t220 + k[26] * t75)
+                                            + t87 * (thd[2] * k[49] + k[45] * t220 - k[29] * t75)))
+                                + (k[17] * (t3 * t78) - t2 * (t198 + t197)))
+                        + t55 * (t39 * t130 - t60 * t128 + t35 * t131))) - t132 * t201
+                - t203 * t199);
+        let t222 = t191 * t199 - t203 * t221;
+        let t223 = t132 * t157 - t161 * t222 - t201 * t221;
+        let out_acc1 = t223;
+        let out_acc2 = t222;
+        let out_acc3 = t221;
+        let out_gram_z = t25 * t26;
+        let out_fk_disc = t27;
+        let out_det_phi_x = -t28;
+        let out_pd1 = t156;
+        let out_pd2 = t190;
+        let out_pd3 = t219;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -4253,7 +4230,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -4316,18 +4293,18 @@ impl<T: Real> PaperForm<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t230 = t70 + t47 * t229;
-        let t231 = t74 + t51 * t228;
-        let t232 = t76 + t55 * t227;
+        let t224 = t66 + k[0] * (t68 + t41 * t223);
+        let t225 = t66 + k[0] * (t73 + t48 * t222);
+        let t226 = t66 + k[0] * (t76 + t54 * t221);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t87, t38, t43 - t6],
-                xd: [t62, t57, t66],
+                x: [t87, t32, k[54] * t0 - t37],
+                xd: [t62, t57, t64],
                 xdd: [
-                    t33 * (t59 * t230 + t60 * t231 + t61 * t232),
-                    t33 * (t46 * t230 + t49 * t231 + t53 * t232),
-                    t33 * (t42 * t230 + t64 * t231 + t65 * t232),
+                    t29 * (t61 * t224 + t59 * t225 + t208 * t226),
+                    t29 * (t40 * t224 + t170 * t225 + t39 * t226),
+                    t29 * (t36 * t224 + t33 * t225 + t35 * t226),
                 ],
             },
         ))
@@ -4350,115 +4327,114 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
-        let t4 = k[51] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[51] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = T::from_f64(0.5) * t10;
-        let t15 = k[51] + k[0] * t1;
-        let t16 = -t14 - t15;
-        let t17 = T::from_f64(0.5) * t4;
-        let t18 = -t17 - t15;
-        let t19 = t12 * t16 - t18 * t9;
-        let t20 = -(t11 * t18) - t5 * t16;
-        let t21 = t20 * t20;
-        let t22 = t13 * t13 + t19 * t19 + t21;
-        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
-        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
-        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
-        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
-        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
-        let t28 = t18 * t26 + t16 * t27;
-        let t29 = t5 * t26 - t11 * t27;
-        let t30 = t12 * t26 + t9 * t27;
-        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = (t22 * t31).sqrt() * t20.sign();
-        let t33 = t32 * (T::from_f64(1.0) / t31);
-        let t34 = T::from_f64(1.0) / t22;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t28 - t13 * t35);
-        let t37 = t36 - t18;
-        let t38 = t34 * (t29 - t19 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t16;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t30 - t20 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = k[0] * (t0 * t36 + t1 * t43);
-        let t48 = thd[0] * t47;
-        let t49 = t36 * t45 - t43 * t41;
-        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
-        let t51 = k[0] * (t2 * t50 + t3 * t44);
-        let t52 = thd[1] * t51;
-        let t53 = t43 * t37 - t36 * t44;
-        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
-        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t2 = th[2].sin();
+        let t3 = th[2].cos();
+        let t4 = k[21] + t3 * k[23];
+        let t5 = th[1].sin();
+        let t6 = th[1].cos();
+        let t7 = t6 * k[25];
+        let t8 = k[0] * t1;
+        let t9 = k[52] - t8;
+        let t10 = k[21] + t6 * k[23];
+        let t11 = t3 * k[25];
+        let t12 = t9 - t11;
+        let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
+        let t17 = T::from_f64(0.5) / t13;
+        let t18 = t9 - t7;
+        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
+        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
+        let t21 = t17 * -(t4 * t19 + t10 * t20);
+        let t22 = t15 * t12 - t18 * t14;
+        let t23 = t17 * (t18 * t20 - t12 * t19);
+        let t24 = t16 * t21 + t22 * t23;
+        let t25 = t13 * t13;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t28 = t13.sign() * t27.sqrt();
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
+        let t31 = t16 * t30;
+        let t32 = t23 - t22 * t30;
+        let t33 = t4 * (t31 - t21) - t12 * t32;
+        let t34 = t21 - t31;
+        let t35 = t18 * t32 - t10 * t34;
+        let t36 = t13 - t33 - t35;
+        let t37 = t13 * t30;
+        let t38 = t12 * t37 + t14 * t34;
+        let t39 = t15 * t34 + t18 * t37;
+        let t40 = t22 + t38 - t39;
+        let t41 = t0 * t34 - t1 * t37;
+        let t42 = k[0] * t29;
+        let t43 = t41 * t42;
+        let t44 = thd[0] * t43;
+        let t45 = t32 - t10;
+        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
+        let t47 = t37 + t15;
+        let t48 = t5 * t46 - t6 * t47;
+        let t49 = t48 * t42;
+        let t50 = thd[1] * t49;
+        let t51 = t4 + t32;
+        let t52 = T::from_f64(-0.5) * (t34 - t12)
+            - T::from_f64(0.8660254037844386) * t51;
+        let t53 = t37 + t14;
+        let t54 = t2 * t52 - t3 * t53;
+        let t55 = t54 * t42;
         let t56 = thd[2] * t55;
-        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
         let t58 = t57 * t57;
-        let t59 = t40 * t45 - t44 * t39;
-        let t60 = t43 * t39 - t38 * t45;
-        let t61 = t38 * t44 - t43 * t40;
-        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t59 = t14 * t32 - t4 * t37;
+        let t60 = t10 * t37 + t15 * t32;
+        let t61 = t16 - t59 + t60;
+        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
         let t63 = t62 * t62;
-        let t64 = t38 * t41 - t36 * t39;
-        let t65 = t36 * t40 - t38 * t37;
-        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
-        let t67 = t66 * t66;
-        let t68 = t58 + t63 + t67;
-        let t69 = t1 * t66 + t0 * t62;
-        let t70 = t68
-            + thd[0] * k[0]
-                * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t36 - t0 * t43));
-        let t71 = t3 * t66;
-        let t72 = T::from_f64(0.8660254037844386) * t57;
-        let t73 = T::from_f64(0.5) * t62;
-        let t74 = t68
-            + thd[1] * k[0]
-                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
-                    + thd[1] * (k[0] + t3 * t50 - t2 * t44));
-        let t75 = t8 * t66;
-        let t76 = t68
-            + thd[2] * k[0]
-                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
-                    + thd[2] * (k[0] + t8 * t54 - t7 * t45));
-        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
-        let t78 = k[7] * t77 - k[8];
-        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
-        let t80 = t0 * t79;
-        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
-        let t82 = thd[2] * t7;
-        let t83 = k[0] * t82;
-        let t84 = t62 - T::from_f64(0.5) * t83;
-        let t85 = t57 - T::from_f64(0.8660254037844386) * t83;
+        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t65 = t64 * t64;
+        let t66 = t58 + t63 + t65;
+        let t67 = t1 * t64 + t0 * t62;
+        let t68 = thd[0]
+            * (T::from_f64(2.0) * t67 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
+        let t69 = t66 + k[0] * t68;
+        let t70 = t6 * t64;
+        let t71 = T::from_f64(0.8660254037844386) * t57;
+        let t72 = T::from_f64(0.5) * t62;
+        let t73 = thd[1]
+            * (T::from_f64(2.0) * (t70 + t5 * (t71 - t72))
+                + thd[1] * (k[0] + t6 * t46 + t5 * t47));
+        let t74 = t66 + k[0] * t73;
+        let t75 = t3 * t64;
+        let t76 = thd[2]
+            * (T::from_f64(2.0) * (t75 - t2 * (t72 + t71))
+                + thd[2] * (k[0] + t3 * t52 + t2 * t53));
+        let t77 = t66 + k[0] * t76;
+        let t78 = t29 * (t36 * t69 + t33 * t74 + t35 * t77);
+        let t79 = k[7] * t78 - k[8];
+        let t80 = t29 * (t61 * t69 + t59 * t74 - t60 * t77);
+        let t81 = t0 * t80;
+        let t82 = T::from_f64(1.0) / (k[11] - t32 * t32);
+        let t83 = thd[2] * t2;
+        let t84 = t62 - t83 * k[25];
+        let t85 = t57 - t83 * k[23];
         let t86 = T::from_f64(0.8660254037844386) * t84 - T::from_f64(0.5) * t85;
-        let t87 = t15 + t36;
-        let t88 = T::from_f64(0.8660254037844386) * (t14 + t87) - T::from_f64(0.5) * t39;
+        let t87 = k[51] + t8 + t34;
+        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t87)
+            - T::from_f64(0.5) * t51;
         let t89 = T::from_f64(2.0) * t88;
         let t90 = T::from_f64(1.0) / (k[11] - t88 * t88);
         let t91 = t90 * t90;
         let t92 = t86 * t89 * t91;
         let t93 = k[12] * t92;
         let t94 = k[12] * t90;
-        let t95 = thd[2] * t8;
-        let t96 = k[0] * (thd[2] * t95);
-        let t97 = t79 - T::from_f64(0.5) * t96;
+        let t95 = thd[2] * thd[2];
+        let t96 = t3 * t95;
+        let t97 = t80 - k[25] * t96;
         let t98 = t88 * t86;
         let t99 = k[12] * (T::from_f64(2.0) * (t90 * t98));
         let t100 = t86 * (t90 * t99);
-        let t101 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
-        let t102 = t101 - T::from_f64(0.8660254037844386) * t96;
+        let t101 = t29 * (t40 * t69 - t38 * t74 + t39 * t77);
+        let t102 = t101 - t96 * k[23];
         let t103 = t100
             + t88
                 * (t92 * t99
@@ -4471,299 +4447,296 @@ impl<T: Real> PaperForm<T> {
                                             + t88
                                                 * (T::from_f64(0.8660254037844386) * t97
                                                     - T::from_f64(0.5) * t102))))));
-        let t104 = k[0] * t95 + t66;
+        let t104 = k[0] * (thd[2] * t3) + t64;
         let t105 = t89
             * (t91 * (k[12] * (t84 * t84 + t85 * t85 + t104 * t104) - t98 * t99));
-        let t106 = thd[1] * t2;
-        let t107 = k[0] * t106;
-        let t108 = t62 - T::from_f64(0.5) * t107;
-        let t109 = T::from_f64(0.8660254037844386) * t107 + t57;
-        let t110 = -(T::from_f64(0.8660254037844386) * t108) - T::from_f64(0.5) * t109;
-        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t87))
-            - T::from_f64(0.5) * t40;
-        let t112 = T::from_f64(2.0) * t111;
-        let t113 = T::from_f64(1.0) / (k[11] - t111 * t111);
-        let t114 = t113 * t113;
-        let t115 = t110 * t112 * t114;
-        let t116 = k[12] * t115;
-        let t117 = k[12] * t113;
-        let t118 = thd[1] * t3;
-        let t119 = k[0] * (thd[1] * t118);
-        let t120 = t79 - T::from_f64(0.5) * t119;
-        let t121 = t111 * t110;
-        let t122 = k[12] * (T::from_f64(2.0) * (t113 * t121));
-        let t123 = t110 * (t113 * t122);
-        let t124 = T::from_f64(0.8660254037844386) * t119 + t101;
-        let t125 = t123
-            + t111
-                * (t115 * t122
-                    + t113
+        let t106 = thd[1] * t5;
+        let t107 = t62 - t106 * k[25];
+        let t108 = t106 * k[23] + t57;
+        let t109 = T::from_f64(-0.8660254037844386) * t107 - T::from_f64(0.5) * t108;
+        let t110 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t87)
+            - T::from_f64(0.5) * t45;
+        let t111 = T::from_f64(2.0) * t110;
+        let t112 = T::from_f64(1.0) / (k[11] - t110 * t110);
+        let t113 = t112 * t112;
+        let t114 = t109 * t111 * t113;
+        let t115 = k[12] * t114;
+        let t116 = k[12] * t112;
+        let t117 = thd[1] * thd[1];
+        let t118 = t6 * t117;
+        let t119 = t80 - k[25] * t118;
+        let t120 = t110 * t109;
+        let t121 = k[12] * (T::from_f64(2.0) * (t112 * t120));
+        let t122 = t109 * (t112 * t121);
+        let t123 = t118 * k[23] + t101;
+        let t124 = t122
+            + t110
+                * (t114 * t121
+                    + t112
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t121 * t115
-                                    + t113
-                                        * (t110 * t110
-                                            + t111
-                                                * (-(T::from_f64(0.8660254037844386) * t120)
-                                                    - T::from_f64(0.5) * t124))))));
-        let t126 = k[0] * t118 + t66;
-        let t127 = t123
-            - t112
-                * (t114
-                    * (k[12] * (t108 * t108 + t109 * t109 + t126 * t126) - t121 * t122));
-        let t128 = thd[0] * thd[0];
-        let t129 = thd[2] * thd[2];
-        let t130 = t8 * t129;
-        let t131 = thd[1] * thd[1];
-        let t132 = t3 * t131;
-        let t133 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
+                                * (t120 * t114
+                                    + t112
+                                        * (t109 * t109
+                                            + t110
+                                                * (T::from_f64(-0.8660254037844386) * t119
+                                                    - T::from_f64(0.5) * t123))))));
+        let t125 = k[0] * (thd[1] * t6) + t64;
+        let t126 = t122
+            - t111
+                * (t113
+                    * (k[12] * (t107 * t107 + t108 * t108 + t125 * t125) - t120 * t121));
+        let t127 = thd[0] * thd[0];
+        let t128 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
             - T::from_f64(0.8660254037844386) * t103
             - T::from_f64(0.8660254037844386) * (t105 - t100)
-            + (T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
-                + T::from_f64(0.8660254037844386) * t125
-                - T::from_f64(0.8660254037844386) * t127
-                + (k[9] * (t1 * t128) + (k[27] * (t130 + t132) + k[28] * t79)
-                    + t81
+            + (T::from_f64(2.0) * t107 * t115 + t116 * (T::from_f64(2.0) * t119)
+                + T::from_f64(0.8660254037844386) * t124
+                - T::from_f64(0.8660254037844386) * t126
+                + (k[9] * (t1 * t127) + (k[27] * (t96 + t118) + k[28] * t80)
+                    + t82
                         * (thd[0]
-                            * (thd[0] * t1 * k[17] + k[14] * (t81 * (t38 * (t0 * t57))))
-                            + (k[16] * (t81 * (t38 * (t62 * t57))) + k[13] * t79))))
+                            * (thd[0] * t1 * k[17] + k[14] * (t82 * (t32 * (t0 * t57))))
+                            + (k[16] * (t82 * (t32 * (t62 * t57))) + k[13] * t80))))
             - h_ext[0];
-        let t134 = k[13] * t101;
-        let t135 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
+        let t129 = k[13] * t101;
+        let t130 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
             + T::from_f64(0.5) * t103 - T::from_f64(0.5) * (t100 - t105)
-            + (T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t124)
-                + T::from_f64(0.5) * t125 - T::from_f64(0.5) * t127
-                + (k[30] * (t130 - t132) + k[28] * t101
-                    + t81
-                        * (t134
-                            + t38
-                                * (t81
-                                    * (thd[0] * (-(thd[0] * k[18]) - k[14] * t69)
-                                        + (t38 * (-t134 - k[16] * (t81 * (t38 * t58)))
-                                            - k[13] * (t63 + t67))))))) - h_ext[1];
-        let t136 = T::from_f64(2.0) * t104 * t93
-            + t94 * (T::from_f64(2.0) * (t77 - k[0] * (thd[2] * t82)))
-            + (T::from_f64(2.0) * t126 * t116
-                + t117 * (T::from_f64(2.0) * (t77 - k[0] * (thd[1] * t106)))
-                + (k[31] + k[32] * (t0 * t128 + (t7 * t129 + t2 * t131)) + k[28] * t77
-                    + t81
+            + (T::from_f64(2.0) * t108 * t115 + t116 * (T::from_f64(2.0) * t123)
+                + T::from_f64(0.5) * t124 - T::from_f64(0.5) * t126
+                + (k[30] * (t96 - t118) + k[28] * t101
+                    + t82
+                        * (t129
+                            + t32
+                                * (t82
+                                    * (t32 * (-t129 - k[16] * (t82 * (t32 * t58)))
+                                        - k[13] * (t63 + t65)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t67)))))) - h_ext[1];
+        let t131 = T::from_f64(2.0) * t104 * t93
+            + t94 * (T::from_f64(2.0) * (t78 - k[0] * (thd[2] * t83)))
+            + (T::from_f64(2.0) * t125 * t115
+                + t116 * (T::from_f64(2.0) * (t78 - k[0] * (thd[1] * t106)))
+                + (k[31] + k[32] * (t0 * t127 + (t2 * t95 + t5 * t117)) + k[28] * t78
+                    + t82
                         * (thd[0]
-                            * (k[14] * (t81 * (t38 * (t1 * t57))) - thd[0] * t0 * k[17])
-                            + (k[16] * (t81 * (t38 * (t57 * t66))) + k[13] * t77))))
+                            * (k[14] * (t82 * (t32 * (t1 * t57))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t82 * (t32 * (t57 * t64))) + k[13] * t78))))
             - h_ext[2];
-        let t137 = tau[0]
+        let t132 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t78 + k[7] * t80
-                    + t81
-                        * (t57 * (t38 * (t81 * (thd[0] * k[15] + k[14] * t69)))
-                            + k[17] * (t80 + t1 * t77))
-                    + t47 * (t33 * (t59 * t133 + t46 * t135 + t42 * t136))));
-        let t138 = t33 * t47;
-        let t139 = t42 * t138;
-        let t140 = T::from_f64(2.0) * (t117 * t139);
-        let t141 = k[17] * t81;
-        let t142 = t81 * t139;
-        let t143 = T::from_f64(2.0) * (t94 * t139);
-        let t144 = t33
-            * (t140 + (t1 * t141 + k[13] * t142 + t1 * k[7] + k[28] * t139 + t143));
-        let t145 = t46 * t138;
-        let t146 = t59 * t138;
-        let t147 = T::from_f64(0.8660254037844386) * t146;
-        let t148 = T::from_f64(0.5) * t145;
-        let t149 = t111
-            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t147 + t148))))));
-        let t150 = T::from_f64(2.0) * (t117 * t145) - T::from_f64(0.5) * t149;
-        let t151 = t81 * t145;
-        let t152 = T::from_f64(2.0) * (t94 * t145);
-        let t153 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t148 - t147))))));
-        let t154 = T::from_f64(0.5) * t153;
-        let t155 = t33
-            * (t150
-                + (k[13] * (t151 - t38 * (t81 * (t38 * t151))) + k[28] * t145
-                    + (t152 - t154)));
-        let t156 = T::from_f64(2.0) * (t117 * t146);
-        let t157 = T::from_f64(0.8660254037844386) * t149;
-        let t158 = t81 * t146;
-        let t159 = T::from_f64(2.0) * (t94 * t146)
-            + T::from_f64(0.8660254037844386) * t153;
-        let t160 = t33
-            * (t156 - t157 + (k[13] * t158 + t0 * (k[7] + t141) + k[28] * t146 + t159));
-        let t161 = k[32] * t139;
-        let t162 = k[10] + (t47 * (t42 * t144 + t46 * t155 + t59 * t160) + k[18] * t81)
-            + t1 * (k[17] * t142 - t161) + t0 * (k[17] * t158 + k[9] * t146);
-        let t163 = T::from_f64(1.0) / t162;
-        let t164 = k[27] * t146;
-        let t165 = k[30] * t145;
-        let t166 = t51 * (t64 * t144 + t49 * t155 + t60 * t160)
-            + t3 * (k[0] * t140 - t161)
-            + t2
-                * (t164 - t165
+                + (t1 * t79 + k[7] * t81
+                    + t82
+                        * (t57 * (t32 * (t82 * (thd[0] * k[15] + k[14] * t67)))
+                            + k[17] * (t81 + t1 * t78))
+                    + t43 * (t61 * t128 + t40 * t130 + t36 * t131)));
+        let t133 = t36 * t43;
+        let t134 = T::from_f64(2.0) * (t116 * t133);
+        let t135 = k[17] * t82;
+        let t136 = t82 * t133;
+        let t137 = T::from_f64(2.0) * (t94 * t133);
+        let t138 = t29
+            * (t134 + (t1 * t135 + k[13] * t136 + t1 * k[7] + k[28] * t133 + t137));
+        let t139 = t40 * t43;
+        let t140 = t61 * t43;
+        let t141 = T::from_f64(0.8660254037844386) * t140;
+        let t142 = T::from_f64(0.5) * t139;
+        let t143 = t110
+            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t141 + t142))))));
+        let t144 = T::from_f64(2.0) * (t116 * t139) - T::from_f64(0.5) * t143;
+        let t145 = t82 * t139;
+        let t146 = T::from_f64(2.0) * (t94 * t139);
+        let t147 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t142 - t141))))));
+        let t148 = T::from_f64(0.5) * t147;
+        let t149 = t29
+            * (t144
+                + (k[13] * (t145 - t32 * (t82 * (t32 * t145))) + k[28] * t139
+                    + (t146 - t148)));
+        let t150 = T::from_f64(2.0) * (t116 * t140);
+        let t151 = T::from_f64(0.8660254037844386) * t143;
+        let t152 = t82 * t140;
+        let t153 = T::from_f64(2.0) * (t94 * t140)
+            + T::from_f64(0.8660254037844386) * t147;
+        let t154 = t29
+            * (t150 - t151 + (k[13] * t152 + t0 * (k[7] + t135) + k[28] * t140 + t153));
+        let t155 = k[32] * t133;
+        let t156 = k[10]
+            + (t41 * (k[0] * (t36 * t138 + t40 * t149 + t61 * t154)) + k[18] * t82)
+            + t1 * (k[17] * t136 - t155) + t0 * (k[17] * t152 + k[9] * t140);
+        let t157 = T::from_f64(1.0) / t156;
+        let t158 = k[27] * t140;
+        let t159 = k[30] * t139;
+        let t160 = t48 * (k[0] * (t33 * t138 - t38 * t149 + t59 * t154))
+            + t6 * (k[0] * t134 - t155)
+            + t5
+                * (t158 - t159
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t150
-                            + T::from_f64(0.5) * (t157 - t156)));
-        let t167 = t166 * t163;
-        let t168 = t33 * t51;
-        let t169 = t64 * t168;
-        let t170 = T::from_f64(2.0) * (t117 * t169);
-        let t171 = T::from_f64(0.25) * t38;
-        let t172 = T::from_f64(0.8660254037844386) * t87;
-        let t173 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
-        let t174 = T::from_f64(1.0) / (t38 * (-t171 - t172) + t173);
-        let t175 = T::from_f64(2.0) * (t94 * t169);
-        let t176 = t33
-            * (t170
-                + (t3 * (k[17] * t174) + k[13] * (t81 * t169) + t3 * k[7] + k[28] * t169
-                    + t175));
-        let t177 = t49 * t168;
-        let t178 = t60 * t168;
-        let t179 = T::from_f64(0.8660254037844386) * t178;
-        let t180 = T::from_f64(0.5) * t177;
-        let t181 = t111
-            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t179 + t180))))));
-        let t182 = T::from_f64(2.0) * (t117 * t177) - T::from_f64(0.5) * t181;
-        let t183 = t2 * t174;
-        let t184 = t81 * t177;
-        let t185 = T::from_f64(2.0) * (t94 * t177);
-        let t186 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t180 - t179))))));
-        let t187 = T::from_f64(0.5) * t186;
-        let t188 = t33
-            * (t182
-                + (k[29] * t183 + k[13] * (t184 - t38 * (t81 * (t38 * t184)))
-                    + t2 * k[34] + k[28] * t177 + (t185 - t187)));
-        let t189 = T::from_f64(2.0) * (t117 * t178);
-        let t190 = T::from_f64(0.8660254037844386) * t181;
-        let t191 = T::from_f64(2.0) * (t94 * t178)
-            + T::from_f64(0.8660254037844386) * t186;
-        let t192 = t33
-            * (t189 - t190
-                + (k[13] * (t81 * t178) - k[26] * t183 + t2 * k[33] + k[28] * t178
-                    + t191));
-        let t193 = k[32] * t169;
-        let t194 = k[27] * t178;
-        let t195 = k[30] * t177;
-        let t196 = k[35] + (t51 * (t64 * t176 + t49 * t188 + t60 * t192) + k[18] * t174)
-            + t3 * (k[0] * t170 - t193)
-            + t2
-                * (t194 - t195
+                        * (T::from_f64(0.8660254037844386) * t144
+                            + T::from_f64(0.5) * (t151 - t150)));
+        let t161 = t160 * t157;
+        let t162 = t33 * t49;
+        let t163 = T::from_f64(2.0) * (t116 * t162);
+        let t164 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
+        let t165 = T::from_f64(0.25) * t32;
+        let t166 = T::from_f64(0.8660254037844386) * t87;
+        let t167 = T::from_f64(1.0) / (t164 - t32 * (t165 + t166));
+        let t168 = T::from_f64(2.0) * (t94 * t162);
+        let t169 = t29
+            * (t163
+                + (t6 * (k[17] * t167) + k[13] * (t82 * t162) + t6 * k[7] + k[28] * t162
+                    + t168));
+        let t170 = -t38;
+        let t171 = t170 * t49;
+        let t172 = t59 * t49;
+        let t173 = T::from_f64(0.8660254037844386) * t172;
+        let t174 = T::from_f64(0.5) * t171;
+        let t175 = t110
+            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t173 + t174))))));
+        let t176 = T::from_f64(2.0) * (t116 * t171) - T::from_f64(0.5) * t175;
+        let t177 = t5 * t167;
+        let t178 = t82 * t171;
+        let t179 = T::from_f64(2.0) * (t94 * t171);
+        let t180 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t174 - t173))))));
+        let t181 = T::from_f64(0.5) * t180;
+        let t182 = t29
+            * (t176
+                + (k[29] * t177 + k[13] * (t178 - t32 * (t82 * (t32 * t178)))
+                    + t5 * k[34] + k[28] * t171 + (t179 - t181)));
+        let t183 = T::from_f64(2.0) * (t116 * t172);
+        let t184 = T::from_f64(0.8660254037844386) * t175;
+        let t185 = T::from_f64(2.0) * (t94 * t172)
+            + T::from_f64(0.8660254037844386) * t180;
+        let t186 = t29
+            * (t183 - t184
+                + (k[13] * (t82 * t172) - k[26] * t177 + t5 * k[33] + k[28] * t172
+                    + t185));
+        let t187 = k[32] * t162;
+        let t188 = k[27] * t172;
+        let t189 = k[30] * t171;
+        let t190 = k[35]
+            + (t48 * (k[0] * (t33 * t169 + t170 * t182 + t59 * t186)) + k[18] * t167)
+            + t6 * (k[0] * t163 - t187)
+            + t5
+                * (t188 - t189
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t182
-                            + T::from_f64(0.5) * (t190 - t189))) - t166 * t167;
-        let t197 = T::from_f64(1.0) / t196;
-        let t198 = k[33] * t79;
-        let t199 = k[37] * t87;
-        let t200 = k[29] * t38;
-        let t201 = k[36] * t87;
-        let t202 = t2 * t57;
-        let t203 = k[29] * t101;
-        let t204 = k[26] * t79;
-        let t205 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t176
+                            + T::from_f64(0.5) * (t184 - t183))) - t160 * t161;
+        let t191 = T::from_f64(1.0) / t190;
+        let t192 = k[33] * t80;
+        let t193 = k[37] * t87;
+        let t194 = k[29] * t32;
+        let t195 = k[36] * t87;
+        let t196 = t5 * t57;
+        let t197 = k[29] * t101;
+        let t198 = k[26] * t80;
+        let t199 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t198 + k[34] * t101) + t3 * t78
-                    + t174
-                        * (t174
+                + (t5 * (t192 + k[34] * t101) + t6 * t79
+                    + t167
+                        * (t167
                             * (t62
-                                * (t2
-                                    * (t62 * (k[41] * t38 + k[38] * t87)
-                                        + t57 * (k[42] * t38 + k[39] * t87))
-                                    + (thd[1] * (k[40] * t38 + t199)
-                                        + t3 * (t66 * (t200 + t201))))
+                                * (t5
+                                    * (t62 * (k[41] * t32 + k[38] * t87)
+                                        + t57 * (k[42] * t32 + k[39] * t87))
+                                    + (thd[1] * (k[40] * t32 + t193)
+                                        + t6 * (t64 * (t194 + t195))))
                                 + t57
-                                    * (t38 * (thd[1] * k[43] + k[44] * t202 + k[26] * t71)
-                                        + t87 * (thd[1] * k[40] + k[45] * t202 + k[29] * t71)))
-                            + (t2 * (t203 - t204) + k[17] * (t3 * t77)))
-                    + t51 * (t33 * (t60 * t133 + t49 * t135 + t64 * t136))))
-            - t137 * t167;
-        let t206 = t55 * (t65 * t144 + t53 * t155 + t61 * t160)
-            + t8 * (k[0] * t143 - t161)
-            + t7
-                * (t165 + t164
+                                    * (t32 * (thd[1] * k[43] + k[44] * t196 + k[26] * t70)
+                                        + t87 * (thd[1] * k[40] + k[45] * t196 + k[29] * t70)))
+                            + (t5 * (t197 - t198) + k[17] * (t6 * t78)))
+                    + t49 * (t59 * t128 - t38 * t130 + t33 * t131))) - t132 * t161;
+        let t200 = t54 * (k[0] * (t35 * t138 + t39 * t149 - t60 * t154))
+            + t3 * (k[0] * t137 - t155)
+            + t2
+                * (t159 + t158
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t154 - t152)
-                            - T::from_f64(0.5) * t159));
-        let t207 = t206 * t163;
-        let t208 = t55 * (t65 * t176 + t53 * t188 + t61 * t192)
-            + t8 * (k[0] * t175 - t193)
-            + t7
-                * (t195 + t194
+                        * (T::from_f64(0.8660254037844386) * (t148 - t146)
+                            - T::from_f64(0.5) * t153));
+        let t201 = t200 * t157;
+        let t202 = t54 * (k[0] * (t35 * t169 + t39 * t182 - t60 * t186))
+            + t3 * (k[0] * t168 - t187)
+            + t2
+                * (t189 + t188
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t187 - t185)
-                            - T::from_f64(0.5) * t191)) - t166 * t207;
-        let t209 = t197 * t208;
-        let t210 = t33 * t55;
-        let t211 = t65 * t210;
-        let t212 = T::from_f64(1.0) / (t173 + t38 * (t172 - t171));
-        let t213 = T::from_f64(2.0) * (t94 * t211);
-        let t214 = t53 * t210;
-        let t215 = t61 * t210;
-        let t216 = T::from_f64(0.8660254037844386) * t215;
-        let t217 = T::from_f64(0.5) * t214;
-        let t218 = t111
-            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t216 + t217))))));
-        let t219 = t81 * t214;
-        let t220 = t7 * t212;
-        let t221 = T::from_f64(2.0) * (t94 * t214);
-        let t222 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t217 - t216))))));
-        let t223 = T::from_f64(0.5) * t222;
-        let t224 = T::from_f64(2.0) * (t94 * t215)
-            + T::from_f64(0.8660254037844386) * t222;
-        let t225 = k[35]
-            + (t55
-                * (t65
-                    * (t33
-                        * (T::from_f64(2.0) * (t117 * t211)
-                            + (t8 * (k[17] * t212) + k[13] * (t81 * t211) + t8 * k[7]
-                                + k[28] * t211 + t213)))
-                    + t53
-                        * (t33
-                            * (T::from_f64(2.0) * (t117 * t214) - T::from_f64(0.5) * t218
-                                + (k[13] * (t219 - t38 * (t81 * (t38 * t219)))
-                                    - k[29] * t220 + t7 * k[47] + k[28] * t214
-                                    + (t221 - t223))))
-                    + t61
-                        * (t33
-                            * (T::from_f64(2.0) * (t117 * t215)
-                                - T::from_f64(0.8660254037844386) * t218
-                                + (k[13] * (t81 * t215) - k[26] * t220 + t7 * k[33]
-                                    + k[28] * t215 + t224)))) + k[18] * t212)
-            + t8 * (k[0] * t213 - k[32] * t211)
-            + t7
-                * (k[30] * t214 + k[27] * t215
+                        * (T::from_f64(0.8660254037844386) * (t181 - t179)
+                            - T::from_f64(0.5) * t185)) - t160 * t201;
+        let t203 = t191 * t202;
+        let t204 = t35 * t55;
+        let t205 = T::from_f64(1.0) / (t164 + t32 * (t166 - t165));
+        let t206 = T::from_f64(2.0) * (t94 * t204);
+        let t207 = t39 * t55;
+        let t208 = -t60;
+        let t209 = t208 * t55;
+        let t210 = T::from_f64(0.8660254037844386) * t209;
+        let t211 = T::from_f64(0.5) * t207;
+        let t212 = t110
+            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t210 + t211))))));
+        let t213 = t82 * t207;
+        let t214 = t2 * t205;
+        let t215 = T::from_f64(2.0) * (t94 * t207);
+        let t216 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t211 - t210))))));
+        let t217 = T::from_f64(0.5) * t216;
+        let t218 = T::from_f64(2.0) * (t94 * t209)
+            + T::from_f64(0.8660254037844386) * t216;
+        let t219 = k[35]
+            + (t54
+                * (k[0]
+                    * (t35
+                        * (t29
+                            * (T::from_f64(2.0) * (t116 * t204)
+                                + (t3 * (k[17] * t205) + k[13] * (t82 * t204) + t3 * k[7]
+                                    + k[28] * t204 + t206)))
+                        + t39
+                            * (t29
+                                * (T::from_f64(2.0) * (t116 * t207)
+                                    - T::from_f64(0.5) * t212
+                                    + (k[13] * (t213 - t32 * (t82 * (t32 * t213)))
+                                        - k[29] * t214 + t2 * k[47] + k[28] * t207
+                                        + (t215 - t217))))
+                        + t208
+                            * (t29
+                                * (T::from_f64(2.0) * (t116 * t209)
+                                    - T::from_f64(0.8660254037844386) * t212
+                                    + (k[13] * (t82 * t209) - k[26] * t214 + t2 * k[33]
+                                        + k[28] * t209 + t218))))) + k[18] * t205)
+            + t3 * (k[0] * t206 - k[32] * t204)
+            + t2
+                * (k[30] * t207 + k[27] * t209
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t223 - t221)
-                            - T::from_f64(0.5) * t224)) - t206 * t207 - t208 * t209;
-        let t226 = t7 * t57;
-        let t227 = T::from_f64(1.0) / t225
+                        * (T::from_f64(0.8660254037844386) * (t217 - t215)
+                            - T::from_f64(0.5) * t218)) - t200 * t201 - t202 * t203;
+        let t220 = t2 * t57;
+        let t221 = T::from_f64(1.0) / t219
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t198 + k[47] * t101) + t8 * t78
-                        + t212
-                            * (t212
+                    + (t2 * (t192 + k[47] * t101) + t3 * t79
+                        + t205
+                            * (t205
                                 * (t62
-                                    * (t7
-                                        * (t62 * (k[44] * t38 + k[38] * t87)
-                                            + t57 * (k[42] * t38 + k[48] * t87))
-                                        + (thd[2] * (t199 + k[49] * t38)
-                                            + t8 * (t66 * (t201 - t200))))
+                                    * (t2
+                                        * (t62 * (k[44] * t32 + k[38] * t87)
+                                            + t57 * (k[42] * t32 + k[48] * t87))
+                                        + (thd[2] * (t193 + k[49] * t32)
+                                            + t3 * (t64 * (t195 - t194))))
                                     + t57
-                                        * (t38 * (thd[2] * k[43] + k[41] * t226 + k[26] * t75)
-                                            + t87 * (thd[2] * k[49] + k[45] * t226 - k[29] * t75)))
-                                + (t7 * (-t204 - t203) + k[17] * (t8 * t77)))
-                        + t55 * (t33 * (t61 * t133 + t53 * t135 + t65 * t136))))
-                - t137 * t207 - t209 * t205);
-        let t228 = t197 * t205 - t209 * t227;
-        let t229 = t137 * t163 - t167 * t228 - t207 * t227;
-        let out_acc1 = t229;
-        let out_acc2 = t228;
-        let out_acc3 = t227;
-        let out_gram_z = t21 * t22;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
-        let out_pd1 = t162;
-        let out_pd2 = t196;
-        let out_pd3 = t225;
+                                        * (t32 * (thd[2] * k[43] + k[41] * t220 + k[26] * t75)
+                                            + t87 * (thd[2] * k[49] + k[45] * t220 - k[29] * t75)))
+                                + (k[17] * (t3 * t78) - t2 * (t198 + t197)))
+                        + t55 * (t39 * t130 - t60 * t128 + t35 * t131))) - t132 * t201
+                - t203 * t199);
+        let t222 = t191 * t199 - t203 * t221;
+        let t223 = t132 * t157 - t161 * t222 - t201 * t221;
+        let out_acc1 = t223;
+        let out_acc2 = t222;
+        let out_acc3 = t221;
+        let out_gram_z = t25 * t26;
+        let out_fk_disc = t27;
+        let out_det_phi_x = -t28;
+        let out_pd1 = t156;
+        let out_pd2 = t190;
+        let out_pd3 = t219;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -4778,7 +4751,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -4871,115 +4844,114 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
-        let t4 = k[51] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[51] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = T::from_f64(0.5) * t10;
-        let t15 = k[51] + k[0] * t1;
-        let t16 = -t14 - t15;
-        let t17 = T::from_f64(0.5) * t4;
-        let t18 = -t17 - t15;
-        let t19 = t12 * t16 - t18 * t9;
-        let t20 = -(t11 * t18) - t5 * t16;
-        let t21 = t20 * t20;
-        let t22 = t13 * t13 + t19 * t19 + t21;
-        let t23 = t16 * t16 + t11 * t11 + t9 * t9;
-        let t24 = t18 * t18 + t5 * t5 + t12 * t12;
-        let t25 = t18 * t16 - t5 * t11 + t12 * t9;
-        let t26 = T::from_f64(0.5) * t23 * (t24 - t25);
-        let t27 = T::from_f64(0.5) * t24 * (t23 - t25);
-        let t28 = t18 * t26 + t16 * t27;
-        let t29 = t5 * t26 - t11 * t27;
-        let t30 = t12 * t26 + t9 * t27;
-        let t31 = k[11] * (t22 * t22) - (t28 * t28 + t29 * t29 + t30 * t30);
-        let t32 = (t22 * t31).sqrt() * t20.sign();
-        let t33 = t32 * (T::from_f64(1.0) / t31);
-        let t34 = T::from_f64(1.0) / t22;
-        let t35 = t34 * t32;
-        let t36 = t34 * (t28 - t13 * t35);
-        let t37 = t36 - t18;
-        let t38 = t34 * (t29 - t19 * t35);
-        let t39 = t11 + t38;
-        let t40 = t38 - t5;
-        let t41 = t36 - t16;
-        let t42 = t37 * t39 - t40 * t41;
-        let t43 = t34 * (t30 - t20 * t35);
-        let t44 = t43 - t12;
-        let t45 = t43 - t9;
-        let t46 = t44 * t41 - t37 * t45;
-        let t47 = k[0] * (t0 * t36 + t1 * t43);
-        let t48 = thd[0] * t47;
-        let t49 = t36 * t45 - t43 * t41;
-        let t50 = T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t37;
-        let t51 = k[0] * (t2 * t50 + t3 * t44);
-        let t52 = thd[1] * t51;
-        let t53 = t43 * t37 - t36 * t44;
-        let t54 = -(T::from_f64(0.5) * t41) - T::from_f64(0.8660254037844386) * t39;
-        let t55 = k[0] * (t7 * t54 + t8 * t45);
+        let t2 = th[2].sin();
+        let t3 = th[2].cos();
+        let t4 = k[21] + t3 * k[23];
+        let t5 = th[1].sin();
+        let t6 = th[1].cos();
+        let t7 = t6 * k[25];
+        let t8 = k[0] * t1;
+        let t9 = k[52] - t8;
+        let t10 = k[21] + t6 * k[23];
+        let t11 = t3 * k[25];
+        let t12 = t9 - t11;
+        let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
+        let t17 = T::from_f64(0.5) / t13;
+        let t18 = t9 - t7;
+        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
+        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
+        let t21 = t17 * -(t4 * t19 + t10 * t20);
+        let t22 = t15 * t12 - t18 * t14;
+        let t23 = t17 * (t18 * t20 - t12 * t19);
+        let t24 = t16 * t21 + t22 * t23;
+        let t25 = t13 * t13;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t28 = t13.sign() * t27.sqrt();
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
+        let t31 = t16 * t30;
+        let t32 = t23 - t22 * t30;
+        let t33 = t4 * (t31 - t21) - t12 * t32;
+        let t34 = t21 - t31;
+        let t35 = t18 * t32 - t10 * t34;
+        let t36 = t13 - t33 - t35;
+        let t37 = t13 * t30;
+        let t38 = t12 * t37 + t14 * t34;
+        let t39 = t15 * t34 + t18 * t37;
+        let t40 = t22 + t38 - t39;
+        let t41 = t0 * t34 - t1 * t37;
+        let t42 = k[0] * t29;
+        let t43 = t41 * t42;
+        let t44 = thd[0] * t43;
+        let t45 = t32 - t10;
+        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
+        let t47 = t37 + t15;
+        let t48 = t5 * t46 - t6 * t47;
+        let t49 = t48 * t42;
+        let t50 = thd[1] * t49;
+        let t51 = t4 + t32;
+        let t52 = T::from_f64(-0.5) * (t34 - t12)
+            - T::from_f64(0.8660254037844386) * t51;
+        let t53 = t37 + t14;
+        let t54 = t2 * t52 - t3 * t53;
+        let t55 = t54 * t42;
         let t56 = thd[2] * t55;
-        let t57 = t33 * (t46 * t48 + t49 * t52 + t53 * t56);
+        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
         let t58 = t57 * t57;
-        let t59 = t40 * t45 - t44 * t39;
-        let t60 = t43 * t39 - t38 * t45;
-        let t61 = t38 * t44 - t43 * t40;
-        let t62 = t33 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t59 = t14 * t32 - t4 * t37;
+        let t60 = t10 * t37 + t15 * t32;
+        let t61 = t16 - t59 + t60;
+        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
         let t63 = t62 * t62;
-        let t64 = t38 * t41 - t36 * t39;
-        let t65 = t36 * t40 - t38 * t37;
-        let t66 = t33 * (t42 * t48 + t64 * t52 + t65 * t56);
-        let t67 = t66 * t66;
-        let t68 = t58 + t63 + t67;
-        let t69 = t1 * t66 + t0 * t62;
-        let t70 = t68
-            + thd[0] * k[0]
-                * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t36 - t0 * t43));
-        let t71 = t3 * t66;
-        let t72 = T::from_f64(0.8660254037844386) * t57;
-        let t73 = T::from_f64(0.5) * t62;
-        let t74 = t68
-            + thd[1] * k[0]
-                * (T::from_f64(2.0) * (t71 + t2 * (t72 - t73))
-                    + thd[1] * (k[0] + t3 * t50 - t2 * t44));
-        let t75 = t8 * t66;
-        let t76 = t68
-            + thd[2] * k[0]
-                * (T::from_f64(2.0) * (t75 + t7 * (-t73 - t72))
-                    + thd[2] * (k[0] + t8 * t54 - t7 * t45));
-        let t77 = t33 * (t42 * t70 + t64 * t74 + t65 * t76);
-        let t78 = k[7] * t77 - k[8];
-        let t79 = t33 * (t59 * t70 + t60 * t74 + t61 * t76);
-        let t80 = t0 * t79;
-        let t81 = T::from_f64(1.0) / (k[11] - t38 * t38);
-        let t82 = thd[2] * t7;
-        let t83 = k[0] * t82;
-        let t84 = t62 - T::from_f64(0.5) * t83;
-        let t85 = t57 - T::from_f64(0.8660254037844386) * t83;
+        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t65 = t64 * t64;
+        let t66 = t58 + t63 + t65;
+        let t67 = t1 * t64 + t0 * t62;
+        let t68 = thd[0]
+            * (T::from_f64(2.0) * t67 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
+        let t69 = t66 + k[0] * t68;
+        let t70 = t6 * t64;
+        let t71 = T::from_f64(0.8660254037844386) * t57;
+        let t72 = T::from_f64(0.5) * t62;
+        let t73 = thd[1]
+            * (T::from_f64(2.0) * (t70 + t5 * (t71 - t72))
+                + thd[1] * (k[0] + t6 * t46 + t5 * t47));
+        let t74 = t66 + k[0] * t73;
+        let t75 = t3 * t64;
+        let t76 = thd[2]
+            * (T::from_f64(2.0) * (t75 - t2 * (t72 + t71))
+                + thd[2] * (k[0] + t3 * t52 + t2 * t53));
+        let t77 = t66 + k[0] * t76;
+        let t78 = t29 * (t36 * t69 + t33 * t74 + t35 * t77);
+        let t79 = k[7] * t78 - k[8];
+        let t80 = t29 * (t61 * t69 + t59 * t74 - t60 * t77);
+        let t81 = t0 * t80;
+        let t82 = T::from_f64(1.0) / (k[11] - t32 * t32);
+        let t83 = thd[2] * t2;
+        let t84 = t62 - t83 * k[25];
+        let t85 = t57 - t83 * k[23];
         let t86 = T::from_f64(0.8660254037844386) * t84 - T::from_f64(0.5) * t85;
-        let t87 = t15 + t36;
-        let t88 = T::from_f64(0.8660254037844386) * (t14 + t87) - T::from_f64(0.5) * t39;
+        let t87 = k[51] + t8 + t34;
+        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t87)
+            - T::from_f64(0.5) * t51;
         let t89 = T::from_f64(2.0) * t88;
         let t90 = T::from_f64(1.0) / (k[11] - t88 * t88);
         let t91 = t90 * t90;
         let t92 = t86 * t89 * t91;
         let t93 = k[12] * t92;
         let t94 = k[12] * t90;
-        let t95 = thd[2] * t8;
-        let t96 = k[0] * (thd[2] * t95);
-        let t97 = t79 - T::from_f64(0.5) * t96;
+        let t95 = thd[2] * thd[2];
+        let t96 = t3 * t95;
+        let t97 = t80 - k[25] * t96;
         let t98 = t88 * t86;
         let t99 = k[12] * (T::from_f64(2.0) * (t90 * t98));
         let t100 = t86 * (t90 * t99);
-        let t101 = t33 * (t46 * t70 + t49 * t74 + t53 * t76);
-        let t102 = t101 - T::from_f64(0.8660254037844386) * t96;
+        let t101 = t29 * (t40 * t69 - t38 * t74 + t39 * t77);
+        let t102 = t101 - t96 * k[23];
         let t103 = t100
             + t88
                 * (t92 * t99
@@ -4992,299 +4964,296 @@ impl<T: Real> PaperForm<T> {
                                             + t88
                                                 * (T::from_f64(0.8660254037844386) * t97
                                                     - T::from_f64(0.5) * t102))))));
-        let t104 = k[0] * t95 + t66;
+        let t104 = k[0] * (thd[2] * t3) + t64;
         let t105 = t89
             * (t91 * (k[12] * (t84 * t84 + t85 * t85 + t104 * t104) - t98 * t99));
-        let t106 = thd[1] * t2;
-        let t107 = k[0] * t106;
-        let t108 = t62 - T::from_f64(0.5) * t107;
-        let t109 = T::from_f64(0.8660254037844386) * t107 + t57;
-        let t110 = -(T::from_f64(0.8660254037844386) * t108) - T::from_f64(0.5) * t109;
-        let t111 = -(T::from_f64(0.8660254037844386) * (t17 + t87))
-            - T::from_f64(0.5) * t40;
-        let t112 = T::from_f64(2.0) * t111;
-        let t113 = T::from_f64(1.0) / (k[11] - t111 * t111);
-        let t114 = t113 * t113;
-        let t115 = t110 * t112 * t114;
-        let t116 = k[12] * t115;
-        let t117 = k[12] * t113;
-        let t118 = thd[1] * t3;
-        let t119 = k[0] * (thd[1] * t118);
-        let t120 = t79 - T::from_f64(0.5) * t119;
-        let t121 = t111 * t110;
-        let t122 = k[12] * (T::from_f64(2.0) * (t113 * t121));
-        let t123 = t110 * (t113 * t122);
-        let t124 = T::from_f64(0.8660254037844386) * t119 + t101;
-        let t125 = t123
-            + t111
-                * (t115 * t122
-                    + t113
+        let t106 = thd[1] * t5;
+        let t107 = t62 - t106 * k[25];
+        let t108 = t106 * k[23] + t57;
+        let t109 = T::from_f64(-0.8660254037844386) * t107 - T::from_f64(0.5) * t108;
+        let t110 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t87)
+            - T::from_f64(0.5) * t45;
+        let t111 = T::from_f64(2.0) * t110;
+        let t112 = T::from_f64(1.0) / (k[11] - t110 * t110);
+        let t113 = t112 * t112;
+        let t114 = t109 * t111 * t113;
+        let t115 = k[12] * t114;
+        let t116 = k[12] * t112;
+        let t117 = thd[1] * thd[1];
+        let t118 = t6 * t117;
+        let t119 = t80 - k[25] * t118;
+        let t120 = t110 * t109;
+        let t121 = k[12] * (T::from_f64(2.0) * (t112 * t120));
+        let t122 = t109 * (t112 * t121);
+        let t123 = t118 * k[23] + t101;
+        let t124 = t122
+            + t110
+                * (t114 * t121
+                    + t112
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t121 * t115
-                                    + t113
-                                        * (t110 * t110
-                                            + t111
-                                                * (-(T::from_f64(0.8660254037844386) * t120)
-                                                    - T::from_f64(0.5) * t124))))));
-        let t126 = k[0] * t118 + t66;
-        let t127 = t123
-            - t112
-                * (t114
-                    * (k[12] * (t108 * t108 + t109 * t109 + t126 * t126) - t121 * t122));
-        let t128 = thd[0] * thd[0];
-        let t129 = thd[2] * thd[2];
-        let t130 = t8 * t129;
-        let t131 = thd[1] * thd[1];
-        let t132 = t3 * t131;
-        let t133 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
+                                * (t120 * t114
+                                    + t112
+                                        * (t109 * t109
+                                            + t110
+                                                * (T::from_f64(-0.8660254037844386) * t119
+                                                    - T::from_f64(0.5) * t123))))));
+        let t125 = k[0] * (thd[1] * t6) + t64;
+        let t126 = t122
+            - t111
+                * (t113
+                    * (k[12] * (t107 * t107 + t108 * t108 + t125 * t125) - t120 * t121));
+        let t127 = thd[0] * thd[0];
+        let t128 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
             - T::from_f64(0.8660254037844386) * t103
             - T::from_f64(0.8660254037844386) * (t105 - t100)
-            + (T::from_f64(2.0) * t108 * t116 + t117 * (T::from_f64(2.0) * t120)
-                + T::from_f64(0.8660254037844386) * t125
-                - T::from_f64(0.8660254037844386) * t127
-                + (k[9] * (t1 * t128) + (k[27] * (t130 + t132) + k[28] * t79)
-                    + t81
+            + (T::from_f64(2.0) * t107 * t115 + t116 * (T::from_f64(2.0) * t119)
+                + T::from_f64(0.8660254037844386) * t124
+                - T::from_f64(0.8660254037844386) * t126
+                + (k[9] * (t1 * t127) + (k[27] * (t96 + t118) + k[28] * t80)
+                    + t82
                         * (thd[0]
-                            * (thd[0] * t1 * k[17] + k[14] * (t81 * (t38 * (t0 * t57))))
-                            + (k[16] * (t81 * (t38 * (t62 * t57))) + k[13] * t79))))
+                            * (thd[0] * t1 * k[17] + k[14] * (t82 * (t32 * (t0 * t57))))
+                            + (k[16] * (t82 * (t32 * (t62 * t57))) + k[13] * t80))))
             - h_ext[0];
-        let t134 = k[13] * t101;
-        let t135 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
+        let t129 = k[13] * t101;
+        let t130 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
             + T::from_f64(0.5) * t103 - T::from_f64(0.5) * (t100 - t105)
-            + (T::from_f64(2.0) * t109 * t116 + t117 * (T::from_f64(2.0) * t124)
-                + T::from_f64(0.5) * t125 - T::from_f64(0.5) * t127
-                + (k[30] * (t130 - t132) + k[28] * t101
-                    + t81
-                        * (t134
-                            + t38
-                                * (t81
-                                    * (thd[0] * (-(thd[0] * k[18]) - k[14] * t69)
-                                        + (t38 * (-t134 - k[16] * (t81 * (t38 * t58)))
-                                            - k[13] * (t63 + t67))))))) - h_ext[1];
-        let t136 = T::from_f64(2.0) * t104 * t93
-            + t94 * (T::from_f64(2.0) * (t77 - k[0] * (thd[2] * t82)))
-            + (T::from_f64(2.0) * t126 * t116
-                + t117 * (T::from_f64(2.0) * (t77 - k[0] * (thd[1] * t106)))
-                + (k[31] + k[32] * (t0 * t128 + (t7 * t129 + t2 * t131)) + k[28] * t77
-                    + t81
+            + (T::from_f64(2.0) * t108 * t115 + t116 * (T::from_f64(2.0) * t123)
+                + T::from_f64(0.5) * t124 - T::from_f64(0.5) * t126
+                + (k[30] * (t96 - t118) + k[28] * t101
+                    + t82
+                        * (t129
+                            + t32
+                                * (t82
+                                    * (t32 * (-t129 - k[16] * (t82 * (t32 * t58)))
+                                        - k[13] * (t63 + t65)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t67)))))) - h_ext[1];
+        let t131 = T::from_f64(2.0) * t104 * t93
+            + t94 * (T::from_f64(2.0) * (t78 - k[0] * (thd[2] * t83)))
+            + (T::from_f64(2.0) * t125 * t115
+                + t116 * (T::from_f64(2.0) * (t78 - k[0] * (thd[1] * t106)))
+                + (k[31] + k[32] * (t0 * t127 + (t2 * t95 + t5 * t117)) + k[28] * t78
+                    + t82
                         * (thd[0]
-                            * (k[14] * (t81 * (t38 * (t1 * t57))) - thd[0] * t0 * k[17])
-                            + (k[16] * (t81 * (t38 * (t57 * t66))) + k[13] * t77))))
+                            * (k[14] * (t82 * (t32 * (t1 * t57))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t82 * (t32 * (t57 * t64))) + k[13] * t78))))
             - h_ext[2];
-        let t137 = tau[0]
+        let t132 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t78 + k[7] * t80
-                    + t81
-                        * (t57 * (t38 * (t81 * (thd[0] * k[15] + k[14] * t69)))
-                            + k[17] * (t80 + t1 * t77))
-                    + t47 * (t33 * (t59 * t133 + t46 * t135 + t42 * t136))));
-        let t138 = t33 * t47;
-        let t139 = t42 * t138;
-        let t140 = T::from_f64(2.0) * (t117 * t139);
-        let t141 = k[17] * t81;
-        let t142 = t81 * t139;
-        let t143 = T::from_f64(2.0) * (t94 * t139);
-        let t144 = t33
-            * (t140 + (t1 * t141 + k[13] * t142 + t1 * k[7] + k[28] * t139 + t143));
-        let t145 = t46 * t138;
-        let t146 = t59 * t138;
-        let t147 = T::from_f64(0.8660254037844386) * t146;
-        let t148 = T::from_f64(0.5) * t145;
-        let t149 = t111
-            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t147 + t148))))));
-        let t150 = T::from_f64(2.0) * (t117 * t145) - T::from_f64(0.5) * t149;
-        let t151 = t81 * t145;
-        let t152 = T::from_f64(2.0) * (t94 * t145);
-        let t153 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t148 - t147))))));
-        let t154 = T::from_f64(0.5) * t153;
-        let t155 = t33
-            * (t150
-                + (k[13] * (t151 - t38 * (t81 * (t38 * t151))) + k[28] * t145
-                    + (t152 - t154)));
-        let t156 = T::from_f64(2.0) * (t117 * t146);
-        let t157 = T::from_f64(0.8660254037844386) * t149;
-        let t158 = t81 * t146;
-        let t159 = T::from_f64(2.0) * (t94 * t146)
-            + T::from_f64(0.8660254037844386) * t153;
-        let t160 = t33
-            * (t156 - t157 + (k[13] * t158 + t0 * (k[7] + t141) + k[28] * t146 + t159));
-        let t161 = k[32] * t139;
-        let t162 = k[10] + (t47 * (t42 * t144 + t46 * t155 + t59 * t160) + k[18] * t81)
-            + t1 * (k[17] * t142 - t161) + t0 * (k[17] * t158 + k[9] * t146);
-        let t163 = T::from_f64(1.0) / t162;
-        let t164 = k[27] * t146;
-        let t165 = k[30] * t145;
-        let t166 = t51 * (t64 * t144 + t49 * t155 + t60 * t160)
-            + t3 * (k[0] * t140 - t161)
-            + t2
-                * (t164 - t165
+                + (t1 * t79 + k[7] * t81
+                    + t82
+                        * (t57 * (t32 * (t82 * (thd[0] * k[15] + k[14] * t67)))
+                            + k[17] * (t81 + t1 * t78))
+                    + t43 * (t61 * t128 + t40 * t130 + t36 * t131)));
+        let t133 = t36 * t43;
+        let t134 = T::from_f64(2.0) * (t116 * t133);
+        let t135 = k[17] * t82;
+        let t136 = t82 * t133;
+        let t137 = T::from_f64(2.0) * (t94 * t133);
+        let t138 = t29
+            * (t134 + (t1 * t135 + k[13] * t136 + t1 * k[7] + k[28] * t133 + t137));
+        let t139 = t40 * t43;
+        let t140 = t61 * t43;
+        let t141 = T::from_f64(0.8660254037844386) * t140;
+        let t142 = T::from_f64(0.5) * t139;
+        let t143 = t110
+            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t141 + t142))))));
+        let t144 = T::from_f64(2.0) * (t116 * t139) - T::from_f64(0.5) * t143;
+        let t145 = t82 * t139;
+        let t146 = T::from_f64(2.0) * (t94 * t139);
+        let t147 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t142 - t141))))));
+        let t148 = T::from_f64(0.5) * t147;
+        let t149 = t29
+            * (t144
+                + (k[13] * (t145 - t32 * (t82 * (t32 * t145))) + k[28] * t139
+                    + (t146 - t148)));
+        let t150 = T::from_f64(2.0) * (t116 * t140);
+        let t151 = T::from_f64(0.8660254037844386) * t143;
+        let t152 = t82 * t140;
+        let t153 = T::from_f64(2.0) * (t94 * t140)
+            + T::from_f64(0.8660254037844386) * t147;
+        let t154 = t29
+            * (t150 - t151 + (k[13] * t152 + t0 * (k[7] + t135) + k[28] * t140 + t153));
+        let t155 = k[32] * t133;
+        let t156 = k[10]
+            + (t41 * (k[0] * (t36 * t138 + t40 * t149 + t61 * t154)) + k[18] * t82)
+            + t1 * (k[17] * t136 - t155) + t0 * (k[17] * t152 + k[9] * t140);
+        let t157 = T::from_f64(1.0) / t156;
+        let t158 = k[27] * t140;
+        let t159 = k[30] * t139;
+        let t160 = t48 * (k[0] * (t33 * t138 - t38 * t149 + t59 * t154))
+            + t6 * (k[0] * t134 - t155)
+            + t5
+                * (t158 - t159
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t150
-                            + T::from_f64(0.5) * (t157 - t156)));
-        let t167 = t166 * t163;
-        let t168 = t33 * t51;
-        let t169 = t64 * t168;
-        let t170 = T::from_f64(2.0) * (t117 * t169);
-        let t171 = T::from_f64(0.25) * t38;
-        let t172 = T::from_f64(0.8660254037844386) * t87;
-        let t173 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
-        let t174 = T::from_f64(1.0) / (t38 * (-t171 - t172) + t173);
-        let t175 = T::from_f64(2.0) * (t94 * t169);
-        let t176 = t33
-            * (t170
-                + (t3 * (k[17] * t174) + k[13] * (t81 * t169) + t3 * k[7] + k[28] * t169
-                    + t175));
-        let t177 = t49 * t168;
-        let t178 = t60 * t168;
-        let t179 = T::from_f64(0.8660254037844386) * t178;
-        let t180 = T::from_f64(0.5) * t177;
-        let t181 = t111
-            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t179 + t180))))));
-        let t182 = T::from_f64(2.0) * (t117 * t177) - T::from_f64(0.5) * t181;
-        let t183 = t2 * t174;
-        let t184 = t81 * t177;
-        let t185 = T::from_f64(2.0) * (t94 * t177);
-        let t186 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t180 - t179))))));
-        let t187 = T::from_f64(0.5) * t186;
-        let t188 = t33
-            * (t182
-                + (k[29] * t183 + k[13] * (t184 - t38 * (t81 * (t38 * t184)))
-                    + t2 * k[34] + k[28] * t177 + (t185 - t187)));
-        let t189 = T::from_f64(2.0) * (t117 * t178);
-        let t190 = T::from_f64(0.8660254037844386) * t181;
-        let t191 = T::from_f64(2.0) * (t94 * t178)
-            + T::from_f64(0.8660254037844386) * t186;
-        let t192 = t33
-            * (t189 - t190
-                + (k[13] * (t81 * t178) - k[26] * t183 + t2 * k[33] + k[28] * t178
-                    + t191));
-        let t193 = k[32] * t169;
-        let t194 = k[27] * t178;
-        let t195 = k[30] * t177;
-        let t196 = k[35] + (t51 * (t64 * t176 + t49 * t188 + t60 * t192) + k[18] * t174)
-            + t3 * (k[0] * t170 - t193)
-            + t2
-                * (t194 - t195
+                        * (T::from_f64(0.8660254037844386) * t144
+                            + T::from_f64(0.5) * (t151 - t150)));
+        let t161 = t160 * t157;
+        let t162 = t33 * t49;
+        let t163 = T::from_f64(2.0) * (t116 * t162);
+        let t164 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
+        let t165 = T::from_f64(0.25) * t32;
+        let t166 = T::from_f64(0.8660254037844386) * t87;
+        let t167 = T::from_f64(1.0) / (t164 - t32 * (t165 + t166));
+        let t168 = T::from_f64(2.0) * (t94 * t162);
+        let t169 = t29
+            * (t163
+                + (t6 * (k[17] * t167) + k[13] * (t82 * t162) + t6 * k[7] + k[28] * t162
+                    + t168));
+        let t170 = -t38;
+        let t171 = t170 * t49;
+        let t172 = t59 * t49;
+        let t173 = T::from_f64(0.8660254037844386) * t172;
+        let t174 = T::from_f64(0.5) * t171;
+        let t175 = t110
+            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t173 + t174))))));
+        let t176 = T::from_f64(2.0) * (t116 * t171) - T::from_f64(0.5) * t175;
+        let t177 = t5 * t167;
+        let t178 = t82 * t171;
+        let t179 = T::from_f64(2.0) * (t94 * t171);
+        let t180 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t174 - t173))))));
+        let t181 = T::from_f64(0.5) * t180;
+        let t182 = t29
+            * (t176
+                + (k[29] * t177 + k[13] * (t178 - t32 * (t82 * (t32 * t178)))
+                    + t5 * k[34] + k[28] * t171 + (t179 - t181)));
+        let t183 = T::from_f64(2.0) * (t116 * t172);
+        let t184 = T::from_f64(0.8660254037844386) * t175;
+        let t185 = T::from_f64(2.0) * (t94 * t172)
+            + T::from_f64(0.8660254037844386) * t180;
+        let t186 = t29
+            * (t183 - t184
+                + (k[13] * (t82 * t172) - k[26] * t177 + t5 * k[33] + k[28] * t172
+                    + t185));
+        let t187 = k[32] * t162;
+        let t188 = k[27] * t172;
+        let t189 = k[30] * t171;
+        let t190 = k[35]
+            + (t48 * (k[0] * (t33 * t169 + t170 * t182 + t59 * t186)) + k[18] * t167)
+            + t6 * (k[0] * t163 - t187)
+            + t5
+                * (t188 - t189
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t182
-                            + T::from_f64(0.5) * (t190 - t189))) - t166 * t167;
-        let t197 = T::from_f64(1.0) / t196;
-        let t198 = k[33] * t79;
-        let t199 = k[37] * t87;
-        let t200 = k[29] * t38;
-        let t201 = k[36] * t87;
-        let t202 = t2 * t57;
-        let t203 = k[29] * t101;
-        let t204 = k[26] * t79;
-        let t205 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t176
+                            + T::from_f64(0.5) * (t184 - t183))) - t160 * t161;
+        let t191 = T::from_f64(1.0) / t190;
+        let t192 = k[33] * t80;
+        let t193 = k[37] * t87;
+        let t194 = k[29] * t32;
+        let t195 = k[36] * t87;
+        let t196 = t5 * t57;
+        let t197 = k[29] * t101;
+        let t198 = k[26] * t80;
+        let t199 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t2 * (t198 + k[34] * t101) + t3 * t78
-                    + t174
-                        * (t174
+                + (t5 * (t192 + k[34] * t101) + t6 * t79
+                    + t167
+                        * (t167
                             * (t62
-                                * (t2
-                                    * (t62 * (k[41] * t38 + k[38] * t87)
-                                        + t57 * (k[42] * t38 + k[39] * t87))
-                                    + (thd[1] * (k[40] * t38 + t199)
-                                        + t3 * (t66 * (t200 + t201))))
+                                * (t5
+                                    * (t62 * (k[41] * t32 + k[38] * t87)
+                                        + t57 * (k[42] * t32 + k[39] * t87))
+                                    + (thd[1] * (k[40] * t32 + t193)
+                                        + t6 * (t64 * (t194 + t195))))
                                 + t57
-                                    * (t38 * (thd[1] * k[43] + k[44] * t202 + k[26] * t71)
-                                        + t87 * (thd[1] * k[40] + k[45] * t202 + k[29] * t71)))
-                            + (t2 * (t203 - t204) + k[17] * (t3 * t77)))
-                    + t51 * (t33 * (t60 * t133 + t49 * t135 + t64 * t136))))
-            - t137 * t167;
-        let t206 = t55 * (t65 * t144 + t53 * t155 + t61 * t160)
-            + t8 * (k[0] * t143 - t161)
-            + t7
-                * (t165 + t164
+                                    * (t32 * (thd[1] * k[43] + k[44] * t196 + k[26] * t70)
+                                        + t87 * (thd[1] * k[40] + k[45] * t196 + k[29] * t70)))
+                            + (t5 * (t197 - t198) + k[17] * (t6 * t78)))
+                    + t49 * (t59 * t128 - t38 * t130 + t33 * t131))) - t132 * t161;
+        let t200 = t54 * (k[0] * (t35 * t138 + t39 * t149 - t60 * t154))
+            + t3 * (k[0] * t137 - t155)
+            + t2
+                * (t159 + t158
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t154 - t152)
-                            - T::from_f64(0.5) * t159));
-        let t207 = t206 * t163;
-        let t208 = t55 * (t65 * t176 + t53 * t188 + t61 * t192)
-            + t8 * (k[0] * t175 - t193)
-            + t7
-                * (t195 + t194
+                        * (T::from_f64(0.8660254037844386) * (t148 - t146)
+                            - T::from_f64(0.5) * t153));
+        let t201 = t200 * t157;
+        let t202 = t54 * (k[0] * (t35 * t169 + t39 * t182 - t60 * t186))
+            + t3 * (k[0] * t168 - t187)
+            + t2
+                * (t189 + t188
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t187 - t185)
-                            - T::from_f64(0.5) * t191)) - t166 * t207;
-        let t209 = t197 * t208;
-        let t210 = t33 * t55;
-        let t211 = t65 * t210;
-        let t212 = T::from_f64(1.0) / (t173 + t38 * (t172 - t171));
-        let t213 = T::from_f64(2.0) * (t94 * t211);
-        let t214 = t53 * t210;
-        let t215 = t61 * t210;
-        let t216 = T::from_f64(0.8660254037844386) * t215;
-        let t217 = T::from_f64(0.5) * t214;
-        let t218 = t111
-            * (t113 * (T::from_f64(2.0) * (k[12] * (t113 * (t111 * (t216 + t217))))));
-        let t219 = t81 * t214;
-        let t220 = t7 * t212;
-        let t221 = T::from_f64(2.0) * (t94 * t214);
-        let t222 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t217 - t216))))));
-        let t223 = T::from_f64(0.5) * t222;
-        let t224 = T::from_f64(2.0) * (t94 * t215)
-            + T::from_f64(0.8660254037844386) * t222;
-        let t225 = k[35]
-            + (t55
-                * (t65
-                    * (t33
-                        * (T::from_f64(2.0) * (t117 * t211)
-                            + (t8 * (k[17] * t212) + k[13] * (t81 * t211) + t8 * k[7]
-                                + k[28] * t211 + t213)))
-                    + t53
-                        * (t33
-                            * (T::from_f64(2.0) * (t117 * t214) - T::from_f64(0.5) * t218
-                                + (k[13] * (t219 - t38 * (t81 * (t38 * t219)))
-                                    - k[29] * t220 + t7 * k[47] + k[28] * t214
-                                    + (t221 - t223))))
-                    + t61
-                        * (t33
-                            * (T::from_f64(2.0) * (t117 * t215)
-                                - T::from_f64(0.8660254037844386) * t218
-                                + (k[13] * (t81 * t215) - k[26] * t220 + t7 * k[33]
-                                    + k[28] * t215 + t224)))) + k[18] * t212)
-            + t8 * (k[0] * t213 - k[32] * t211)
-            + t7
-                * (k[30] * t214 + k[27] * t215
+                        * (T::from_f64(0.8660254037844386) * (t181 - t179)
+                            - T::from_f64(0.5) * t185)) - t160 * t201;
+        let t203 = t191 * t202;
+        let t204 = t35 * t55;
+        let t205 = T::from_f64(1.0) / (t164 + t32 * (t166 - t165));
+        let t206 = T::from_f64(2.0) * (t94 * t204);
+        let t207 = t39 * t55;
+        let t208 = -t60;
+        let t209 = t208 * t55;
+        let t210 = T::from_f64(0.8660254037844386) * t209;
+        let t211 = T::from_f64(0.5) * t207;
+        let t212 = t110
+            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t210 + t211))))));
+        let t213 = t82 * t207;
+        let t214 = t2 * t205;
+        let t215 = T::from_f64(2.0) * (t94 * t207);
+        let t216 = t88
+            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t211 - t210))))));
+        let t217 = T::from_f64(0.5) * t216;
+        let t218 = T::from_f64(2.0) * (t94 * t209)
+            + T::from_f64(0.8660254037844386) * t216;
+        let t219 = k[35]
+            + (t54
+                * (k[0]
+                    * (t35
+                        * (t29
+                            * (T::from_f64(2.0) * (t116 * t204)
+                                + (t3 * (k[17] * t205) + k[13] * (t82 * t204) + t3 * k[7]
+                                    + k[28] * t204 + t206)))
+                        + t39
+                            * (t29
+                                * (T::from_f64(2.0) * (t116 * t207)
+                                    - T::from_f64(0.5) * t212
+                                    + (k[13] * (t213 - t32 * (t82 * (t32 * t213)))
+                                        - k[29] * t214 + t2 * k[47] + k[28] * t207
+                                        + (t215 - t217))))
+                        + t208
+                            * (t29
+                                * (T::from_f64(2.0) * (t116 * t209)
+                                    - T::from_f64(0.8660254037844386) * t212
+                                    + (k[13] * (t82 * t209) - k[26] * t214 + t2 * k[33]
+                                        + k[28] * t209 + t218))))) + k[18] * t205)
+            + t3 * (k[0] * t206 - k[32] * t204)
+            + t2
+                * (k[30] * t207 + k[27] * t209
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t223 - t221)
-                            - T::from_f64(0.5) * t224)) - t206 * t207 - t208 * t209;
-        let t226 = t7 * t57;
-        let t227 = T::from_f64(1.0) / t225
+                        * (T::from_f64(0.8660254037844386) * (t217 - t215)
+                            - T::from_f64(0.5) * t218)) - t200 * t201 - t202 * t203;
+        let t220 = t2 * t57;
+        let t221 = T::from_f64(1.0) / t219
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t7 * (t198 + k[47] * t101) + t8 * t78
-                        + t212
-                            * (t212
+                    + (t2 * (t192 + k[47] * t101) + t3 * t79
+                        + t205
+                            * (t205
                                 * (t62
-                                    * (t7
-                                        * (t62 * (k[44] * t38 + k[38] * t87)
-                                            + t57 * (k[42] * t38 + k[48] * t87))
-                                        + (thd[2] * (t199 + k[49] * t38)
-                                            + t8 * (t66 * (t201 - t200))))
+                                    * (t2
+                                        * (t62 * (k[44] * t32 + k[38] * t87)
+                                            + t57 * (k[42] * t32 + k[48] * t87))
+                                        + (thd[2] * (t193 + k[49] * t32)
+                                            + t3 * (t64 * (t195 - t194))))
                                     + t57
-                                        * (t38 * (thd[2] * k[43] + k[41] * t226 + k[26] * t75)
-                                            + t87 * (thd[2] * k[49] + k[45] * t226 - k[29] * t75)))
-                                + (t7 * (-t204 - t203) + k[17] * (t8 * t77)))
-                        + t55 * (t33 * (t61 * t133 + t53 * t135 + t65 * t136))))
-                - t137 * t207 - t209 * t205);
-        let t228 = t197 * t205 - t209 * t227;
-        let t229 = t137 * t163 - t167 * t228 - t207 * t227;
-        let out_acc1 = t229;
-        let out_acc2 = t228;
-        let out_acc3 = t227;
-        let out_gram_z = t21 * t22;
-        let out_height = t31;
-        let out_det_phi_x = -t35;
-        let out_pd1 = t162;
-        let out_pd2 = t196;
-        let out_pd3 = t225;
+                                        * (t32 * (thd[2] * k[43] + k[41] * t220 + k[26] * t75)
+                                            + t87 * (thd[2] * k[49] + k[45] * t220 - k[29] * t75)))
+                                + (k[17] * (t3 * t78) - t2 * (t198 + t197)))
+                        + t55 * (t39 * t130 - t60 * t128 + t35 * t131))) - t132 * t201
+                - t203 * t199);
+        let t222 = t191 * t199 - t203 * t221;
+        let t223 = t132 * t157 - t161 * t222 - t201 * t221;
+        let out_acc1 = t223;
+        let out_acc2 = t222;
+        let out_acc3 = t221;
+        let out_gram_z = t25 * t26;
+        let out_fk_disc = t27;
+        let out_det_phi_x = -t28;
+        let out_pd1 = t156;
+        let out_pd2 = t190;
+        let out_pd3 = t219;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -5299,7 +5268,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -5372,18 +5341,18 @@ impl<T: Real> PaperForm<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t230 = t70 + t47 * t229;
-        let t231 = t74 + t51 * t228;
-        let t232 = t76 + t55 * t227;
+        let t224 = t66 + k[0] * (t68 + t41 * t223);
+        let t225 = t66 + k[0] * (t73 + t48 * t222);
+        let t226 = t66 + k[0] * (t76 + t54 * t221);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t87, t38, t43 - t6],
-                xd: [t62, t57, t66],
+                x: [t87, t32, k[54] * t0 - t37],
+                xd: [t62, t57, t64],
                 xdd: [
-                    t33 * (t59 * t230 + t60 * t231 + t61 * t232),
-                    t33 * (t46 * t230 + t49 * t231 + t53 * t232),
-                    t33 * (t42 * t230 + t64 * t231 + t65 * t232),
+                    t29 * (t61 * t224 + t59 * t225 + t208 * t226),
+                    t29 * (t40 * t224 + t170 * t225 + t39 * t226),
+                    t29 * (t36 * t224 + t33 * t225 + t35 * t226),
                 ],
             },
         ))
@@ -5400,227 +5369,227 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
-        let t4 = k[51] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[51] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = T::from_f64(0.5) * t10;
-        let t15 = k[51] + k[0] * t1;
-        let t16 = -t14 - t15;
-        let t17 = T::from_f64(0.5) * t4;
-        let t18 = -t17 - t15;
-        let t19 = t12 * t16 - t18 * t9;
-        let t20 = -(t11 * t18) - t5 * t16;
-        let t21 = t20 * t20;
-        let t22 = t13 * t13 + t19 * t19 + t21;
-        let t23 = T::from_f64(1.0) / t22;
-        let t24 = t16 * t16 + t11 * t11 + t9 * t9;
-        let t25 = t18 * t18 + t5 * t5 + t12 * t12;
-        let t26 = t18 * t16 - t5 * t11 + t12 * t9;
-        let t27 = T::from_f64(0.5) * t24 * (t25 - t26);
-        let t28 = T::from_f64(0.5) * t25 * (t24 - t26);
-        let t29 = t18 * t27 + t16 * t28;
-        let t30 = t5 * t27 - t11 * t28;
-        let t31 = t12 * t27 + t9 * t28;
-        let t32 = k[11] * (t22 * t22) - (t29 * t29 + t30 * t30 + t31 * t31);
-        let t33 = (t22 * t32).sqrt() * t20.sign();
-        let t34 = t23 * t33;
-        let t35 = t23 * (t29 - t13 * t34);
-        let t36 = t23 * (t31 - t20 * t34);
-        let t37 = k[0] * (t0 * t35 + t1 * t36);
-        let t38 = t35 - t18;
-        let t39 = t23 * (t30 - t19 * t34);
-        let t40 = t11 + t39;
-        let t41 = t39 - t5;
-        let t42 = t35 - t16;
-        let t43 = t38 * t40 - t41 * t42;
-        let t44 = t33 * (T::from_f64(1.0) / t32);
-        let t45 = t15 + t35;
-        let t46 = -(T::from_f64(0.8660254037844386) * (t17 + t45))
-            - T::from_f64(0.5) * t41;
-        let t47 = T::from_f64(1.0) / (k[11] - t46 * t46);
-        let t48 = k[12] * t47;
-        let t49 = t44 * t37;
-        let t50 = t43 * t49;
-        let t51 = T::from_f64(2.0) * (t48 * t50);
-        let t52 = T::from_f64(1.0) / (k[11] - t39 * t39);
-        let t53 = k[17] * t52;
-        let t54 = t52 * t50;
-        let t55 = T::from_f64(0.8660254037844386) * (t14 + t45) - T::from_f64(0.5) * t40;
-        let t56 = T::from_f64(1.0) / (k[11] - t55 * t55);
-        let t57 = k[12] * t56;
-        let t58 = T::from_f64(2.0) * (t57 * t50);
-        let t59 = t44 * (t51 + (t1 * t53 + k[13] * t54 + t1 * k[7] + k[28] * t50 + t58));
-        let t60 = t36 - t12;
-        let t61 = t36 - t9;
-        let t62 = t60 * t42 - t38 * t61;
-        let t63 = t62 * t49;
-        let t64 = t41 * t61 - t60 * t40;
-        let t65 = t64 * t49;
-        let t66 = T::from_f64(0.8660254037844386) * t65;
-        let t67 = T::from_f64(0.5) * t63;
-        let t68 = t46
-            * (t47 * (T::from_f64(2.0) * (k[12] * (t47 * (t46 * (t66 + t67))))));
-        let t69 = T::from_f64(2.0) * (t48 * t63) - T::from_f64(0.5) * t68;
-        let t70 = t52 * t63;
-        let t71 = T::from_f64(2.0) * (t57 * t63);
-        let t72 = t55
-            * (t56 * (T::from_f64(2.0) * (k[12] * (t56 * (t55 * (t67 - t66))))));
-        let t73 = T::from_f64(0.5) * t72;
-        let t74 = t44
-            * (t69
-                + (k[13] * (t70 - t39 * (t52 * (t39 * t70))) + k[28] * t63
-                    + (t71 - t73)));
-        let t75 = T::from_f64(2.0) * (t48 * t65);
-        let t76 = T::from_f64(0.8660254037844386) * t68;
-        let t77 = t52 * t65;
-        let t78 = T::from_f64(2.0) * (t57 * t65) + T::from_f64(0.8660254037844386) * t72;
-        let t79 = t44
-            * (t75 - t76 + (k[13] * t77 + t0 * (k[7] + t53) + k[28] * t65 + t78));
-        let t80 = k[32] * t50;
-        let t81 = k[0]
-            * (t2 * (T::from_f64(0.8660254037844386) * t41 - T::from_f64(0.5) * t38)
-                + t3 * t60);
-        let t82 = t39 * t42 - t35 * t40;
-        let t83 = t35 * t61 - t36 * t42;
-        let t84 = t36 * t40 - t39 * t61;
-        let t85 = k[27] * t65;
-        let t86 = k[30] * t63;
-        let t87 = t81 * (t82 * t59 + t83 * t74 + t84 * t79) + t3 * (k[0] * t51 - t80)
+        let t2 = th[2].sin();
+        let t3 = th[2].cos();
+        let t4 = k[21] + t3 * k[23];
+        let t5 = th[1].sin();
+        let t6 = th[1].cos();
+        let t7 = t6 * k[25];
+        let t8 = k[0] * t1;
+        let t9 = k[52] - t8;
+        let t10 = k[21] + t6 * k[23];
+        let t11 = t3 * k[25];
+        let t12 = t9 - t11;
+        let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t14 = T::from_f64(0.5) / t13;
+        let t15 = t9 - t7;
+        let t16 = k[0] * (t0 - t5);
+        let t17 = t15 * t15 + t10 * t10 + t16 * t16;
+        let t18 = k[0] * (t0 - t2);
+        let t19 = t12 * t12 + t4 * t4 + t18 * t18;
+        let t20 = t14 * -(t4 * t17 + t10 * t19);
+        let t21 = t10 * t18 + t4 * t16;
+        let t22 = t16 * t12 - t15 * t18;
+        let t23 = t14 * (t15 * t19 - t12 * t17);
+        let t24 = t21 * t20 + t22 * t23;
+        let t25 = t13 * t13;
+        let t26 = t21 * t21 + t22 * t22 + t25;
+        let t27 = t24 * t24 - t26 * (t20 * t20 + t23 * t23 - k[11]);
+        let t28 = t13.sign() * t27.sqrt();
+        let t29 = (t24 + t28) * (T::from_f64(1.0) / t26);
+        let t30 = t21 * t29;
+        let t31 = t20 - t30;
+        let t32 = t13 * t29;
+        let t33 = t0 * t31 - t1 * t32;
+        let t34 = t23 - t22 * t29;
+        let t35 = t4 * (t30 - t20) - t12 * t34;
+        let t36 = t15 * t34 - t10 * t31;
+        let t37 = t13 - t35 - t36;
+        let t38 = t28 * (T::from_f64(1.0) / t27);
+        let t39 = k[51] + t8 + t31;
+        let t40 = t34 - t10;
+        let t41 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t39)
+            - T::from_f64(0.5) * t40;
+        let t42 = T::from_f64(1.0) / (k[11] - t41 * t41);
+        let t43 = k[12] * t42;
+        let t44 = k[0] * t38;
+        let t45 = t33 * t44;
+        let t46 = t37 * t45;
+        let t47 = T::from_f64(2.0) * (t43 * t46);
+        let t48 = T::from_f64(1.0) / (k[11] - t34 * t34);
+        let t49 = k[17] * t48;
+        let t50 = t48 * t46;
+        let t51 = t4 + t34;
+        let t52 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t39)
+            - T::from_f64(0.5) * t51;
+        let t53 = T::from_f64(1.0) / (k[11] - t52 * t52);
+        let t54 = k[12] * t53;
+        let t55 = T::from_f64(2.0) * (t54 * t46);
+        let t56 = t38 * (t47 + (t1 * t49 + k[13] * t50 + t1 * k[7] + k[28] * t46 + t55));
+        let t57 = t12 * t32 + t18 * t31;
+        let t58 = t16 * t31 + t15 * t32;
+        let t59 = t22 + t57 - t58;
+        let t60 = t59 * t45;
+        let t61 = t18 * t34 - t4 * t32;
+        let t62 = t10 * t32 + t16 * t34;
+        let t63 = t21 - t61 + t62;
+        let t64 = t63 * t45;
+        let t65 = T::from_f64(0.8660254037844386) * t64;
+        let t66 = T::from_f64(0.5) * t60;
+        let t67 = t41
+            * (t42 * (T::from_f64(2.0) * (k[12] * (t42 * (t41 * (t65 + t66))))));
+        let t68 = T::from_f64(2.0) * (t43 * t60) - T::from_f64(0.5) * t67;
+        let t69 = t48 * t60;
+        let t70 = T::from_f64(2.0) * (t54 * t60);
+        let t71 = t52
+            * (t53 * (T::from_f64(2.0) * (k[12] * (t53 * (t52 * (t66 - t65))))));
+        let t72 = T::from_f64(0.5) * t71;
+        let t73 = t38
+            * (t68
+                + (k[13] * (t69 - t34 * (t48 * (t34 * t69))) + k[28] * t60
+                    + (t70 - t72)));
+        let t74 = T::from_f64(2.0) * (t43 * t64);
+        let t75 = T::from_f64(0.8660254037844386) * t67;
+        let t76 = t48 * t64;
+        let t77 = T::from_f64(2.0) * (t54 * t64) + T::from_f64(0.8660254037844386) * t71;
+        let t78 = t38
+            * (t74 - t75 + (k[13] * t76 + t0 * (k[7] + t49) + k[28] * t64 + t77));
+        let t79 = k[32] * t46;
+        let t80 = t5
+            * (T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * (t31 - t15))
+            - t6 * (t32 + t16);
+        let t81 = k[27] * t64;
+        let t82 = k[30] * t60;
+        let t83 = t80 * (k[0] * (t35 * t56 - t57 * t73 + t61 * t78))
+            + t6 * (k[0] * t47 - t79)
+            + t5
+                * (t81 - t82
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t68
+                            + T::from_f64(0.5) * (t75 - t74)));
+        let t84 = t2
+            * (T::from_f64(-0.5) * (t31 - t12) - T::from_f64(0.8660254037844386) * t51)
+            - t3 * (t32 + t18);
+        let t85 = t84 * (k[0] * (t36 * t56 + t58 * t73 - t62 * t78))
+            + t3 * (k[0] * t55 - t79)
             + t2
-                * (t85 - t86
+                * (t82 + t81
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t69
-                            + T::from_f64(0.5) * (t76 - t75)));
-        let t88 = k[0]
-            * (t7 * (-(T::from_f64(0.5) * t42) - T::from_f64(0.8660254037844386) * t40)
-                + t8 * t61);
-        let t89 = t35 * t41 - t39 * t38;
-        let t90 = t36 * t38 - t35 * t60;
-        let t91 = t39 * t60 - t36 * t41;
-        let t92 = t88 * (t89 * t59 + t90 * t74 + t91 * t79) + t8 * (k[0] * t58 - t80)
-            + t7
-                * (t86 + t85
+                        * (T::from_f64(0.8660254037844386) * (t72 - t70)
+                            - T::from_f64(0.5) * t77));
+        let t86 = t80 * t44;
+        let t87 = t35 * t86;
+        let t88 = T::from_f64(2.0) * (t43 * t87);
+        let t89 = k[11] - T::from_f64(0.7499999999999999) * (t39 * t39);
+        let t90 = T::from_f64(0.25) * t34;
+        let t91 = T::from_f64(0.8660254037844386) * t39;
+        let t92 = T::from_f64(1.0) / (t89 - t34 * (t90 + t91));
+        let t93 = T::from_f64(2.0) * (t54 * t87);
+        let t94 = t38
+            * (t88
+                + (t6 * (k[17] * t92) + k[13] * (t48 * t87) + t6 * k[7] + k[28] * t87
+                    + t93));
+        let t95 = -t57;
+        let t96 = t95 * t86;
+        let t97 = t61 * t86;
+        let t98 = T::from_f64(0.8660254037844386) * t97;
+        let t99 = T::from_f64(0.5) * t96;
+        let t100 = t41
+            * (t42 * (T::from_f64(2.0) * (k[12] * (t42 * (t41 * (t98 + t99))))));
+        let t101 = T::from_f64(2.0) * (t43 * t96) - T::from_f64(0.5) * t100;
+        let t102 = t5 * t92;
+        let t103 = t48 * t96;
+        let t104 = T::from_f64(2.0) * (t54 * t96);
+        let t105 = t52
+            * (t53 * (T::from_f64(2.0) * (k[12] * (t53 * (t52 * (t99 - t98))))));
+        let t106 = T::from_f64(0.5) * t105;
+        let t107 = t38
+            * (t101
+                + (k[29] * t102 + k[13] * (t103 - t34 * (t48 * (t34 * t103)))
+                    + t5 * k[34] + k[28] * t96 + (t104 - t106)));
+        let t108 = T::from_f64(2.0) * (t43 * t97);
+        let t109 = T::from_f64(0.8660254037844386) * t100;
+        let t110 = T::from_f64(2.0) * (t54 * t97)
+            + T::from_f64(0.8660254037844386) * t105;
+        let t111 = t38
+            * (t108 - t109
+                + (k[13] * (t48 * t97) - k[26] * t102 + t5 * k[33] + k[28] * t97
+                    + t110));
+        let t112 = k[32] * t87;
+        let t113 = k[27] * t97;
+        let t114 = k[30] * t96;
+        let t115 = t84 * (k[0] * (t36 * t94 + t58 * t107 - t62 * t111))
+            + t3 * (k[0] * t93 - t112)
+            + t2
+                * (t114 + t113
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t73 - t71)
-                            - T::from_f64(0.5) * t78));
-        let t93 = t44 * t81;
-        let t94 = t82 * t93;
-        let t95 = T::from_f64(2.0) * (t48 * t94);
-        let t96 = T::from_f64(0.25) * t39;
-        let t97 = T::from_f64(0.8660254037844386) * t45;
-        let t98 = k[11] - T::from_f64(0.7499999999999999) * (t45 * t45);
-        let t99 = T::from_f64(1.0) / (t39 * (-t96 - t97) + t98);
-        let t100 = T::from_f64(2.0) * (t57 * t94);
-        let t101 = t44
-            * (t95
-                + (t3 * (k[17] * t99) + k[13] * (t52 * t94) + t3 * k[7] + k[28] * t94
-                    + t100));
-        let t102 = t83 * t93;
-        let t103 = t84 * t93;
-        let t104 = T::from_f64(0.8660254037844386) * t103;
-        let t105 = T::from_f64(0.5) * t102;
-        let t106 = t46
-            * (t47 * (T::from_f64(2.0) * (k[12] * (t47 * (t46 * (t104 + t105))))));
-        let t107 = T::from_f64(2.0) * (t48 * t102) - T::from_f64(0.5) * t106;
-        let t108 = t2 * t99;
-        let t109 = t52 * t102;
-        let t110 = T::from_f64(2.0) * (t57 * t102);
-        let t111 = t55
-            * (t56 * (T::from_f64(2.0) * (k[12] * (t56 * (t55 * (t105 - t104))))));
-        let t112 = T::from_f64(0.5) * t111;
-        let t113 = t44
-            * (t107
-                + (k[29] * t108 + k[13] * (t109 - t39 * (t52 * (t39 * t109)))
-                    + t2 * k[34] + k[28] * t102 + (t110 - t112)));
-        let t114 = T::from_f64(2.0) * (t48 * t103);
-        let t115 = T::from_f64(0.8660254037844386) * t106;
-        let t116 = T::from_f64(2.0) * (t57 * t103)
-            + T::from_f64(0.8660254037844386) * t111;
-        let t117 = t44
-            * (t114 - t115
-                + (k[13] * (t52 * t103) - k[26] * t108 + t2 * k[33] + k[28] * t103
-                    + t116));
-        let t118 = k[32] * t94;
-        let t119 = k[27] * t103;
-        let t120 = k[30] * t102;
-        let t121 = t88 * (t89 * t101 + t90 * t113 + t91 * t117)
-            + t8 * (k[0] * t100 - t118)
-            + t7
-                * (t120 + t119
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t112 - t110)
-                            - T::from_f64(0.5) * t116));
-        let t122 = t44 * t88;
-        let t123 = t89 * t122;
-        let t124 = T::from_f64(1.0) / (t98 + t39 * (t97 - t96));
-        let t125 = T::from_f64(2.0) * (t57 * t123);
-        let t126 = t90 * t122;
-        let t127 = t91 * t122;
-        let t128 = T::from_f64(0.8660254037844386) * t127;
-        let t129 = T::from_f64(0.5) * t126;
-        let t130 = t46
-            * (t47 * (T::from_f64(2.0) * (k[12] * (t47 * (t46 * (t128 + t129))))));
-        let t131 = t52 * t126;
-        let t132 = t7 * t124;
-        let t133 = T::from_f64(2.0) * (t57 * t126);
-        let t134 = t55
-            * (t56 * (T::from_f64(2.0) * (k[12] * (t56 * (t55 * (t129 - t128))))));
-        let t135 = T::from_f64(0.5) * t134;
-        let t136 = T::from_f64(2.0) * (t57 * t127)
-            + T::from_f64(0.8660254037844386) * t134;
-        let out_a11 = k[10] + (t37 * (t43 * t59 + t62 * t74 + t64 * t79) + k[18] * t52)
-            + t1 * (k[17] * t54 - t80) + t0 * (k[17] * t77 + k[9] * t65);
-        let out_a12 = t87;
-        let out_a13 = t92;
-        let out_a21 = t87;
+                        * (T::from_f64(0.8660254037844386) * (t106 - t104)
+                            - T::from_f64(0.5) * t110));
+        let t116 = t84 * t44;
+        let t117 = t36 * t116;
+        let t118 = T::from_f64(1.0) / (t89 + t34 * (t91 - t90));
+        let t119 = T::from_f64(2.0) * (t54 * t117);
+        let t120 = t58 * t116;
+        let t121 = -t62;
+        let t122 = t121 * t116;
+        let t123 = T::from_f64(0.8660254037844386) * t122;
+        let t124 = T::from_f64(0.5) * t120;
+        let t125 = t41
+            * (t42 * (T::from_f64(2.0) * (k[12] * (t42 * (t41 * (t123 + t124))))));
+        let t126 = t48 * t120;
+        let t127 = t2 * t118;
+        let t128 = T::from_f64(2.0) * (t54 * t120);
+        let t129 = t52
+            * (t53 * (T::from_f64(2.0) * (k[12] * (t53 * (t52 * (t124 - t123))))));
+        let t130 = T::from_f64(0.5) * t129;
+        let t131 = T::from_f64(2.0) * (t54 * t122)
+            + T::from_f64(0.8660254037844386) * t129;
+        let out_a11 = k[10]
+            + (t33 * (k[0] * (t37 * t56 + t59 * t73 + t63 * t78)) + k[18] * t48)
+            + t1 * (k[17] * t50 - t79) + t0 * (k[17] * t76 + k[9] * t64);
+        let out_a12 = t83;
+        let out_a13 = t85;
+        let out_a21 = t83;
         let out_a22 = k[35]
-            + (t81 * (t82 * t101 + t83 * t113 + t84 * t117) + k[18] * t99)
-            + t3 * (k[0] * t95 - t118)
-            + t2
-                * (t119 - t120
+            + (t80 * (k[0] * (t35 * t94 + t95 * t107 + t61 * t111)) + k[18] * t92)
+            + t6 * (k[0] * t88 - t112)
+            + t5
+                * (t113 - t114
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t107
-                            + T::from_f64(0.5) * (t115 - t114)));
-        let out_a23 = t121;
-        let out_a31 = t92;
-        let out_a32 = t121;
+                        * (T::from_f64(0.8660254037844386) * t101
+                            + T::from_f64(0.5) * (t109 - t108)));
+        let out_a23 = t115;
+        let out_a31 = t85;
+        let out_a32 = t115;
         let out_a33 = k[35]
-            + (t88
-                * (t89
-                    * (t44
-                        * (T::from_f64(2.0) * (t48 * t123)
-                            + (t8 * (k[17] * t124) + k[13] * (t52 * t123) + t8 * k[7]
-                                + k[28] * t123 + t125)))
-                    + t90
-                        * (t44
-                            * (T::from_f64(2.0) * (t48 * t126) - T::from_f64(0.5) * t130
-                                + (k[13] * (t131 - t39 * (t52 * (t39 * t131)))
-                                    - k[29] * t132 + t7 * k[47] + k[28] * t126
-                                    + (t133 - t135))))
-                    + t91
-                        * (t44
-                            * (T::from_f64(2.0) * (t48 * t127)
-                                - T::from_f64(0.8660254037844386) * t130
-                                + (k[13] * (t52 * t127) - k[26] * t132 + t7 * k[33]
-                                    + k[28] * t127 + t136)))) + k[18] * t124)
-            + t8 * (k[0] * t125 - k[32] * t123)
-            + t7
-                * (k[30] * t126 + k[27] * t127
+            + (t84
+                * (k[0]
+                    * (t36
+                        * (t38
+                            * (T::from_f64(2.0) * (t43 * t117)
+                                + (t3 * (k[17] * t118) + k[13] * (t48 * t117) + t3 * k[7]
+                                    + k[28] * t117 + t119)))
+                        + t58
+                            * (t38
+                                * (T::from_f64(2.0) * (t43 * t120) - T::from_f64(0.5) * t125
+                                    + (k[13] * (t126 - t34 * (t48 * (t34 * t126)))
+                                        - k[29] * t127 + t2 * k[47] + k[28] * t120
+                                        + (t128 - t130))))
+                        + t121
+                            * (t38
+                                * (T::from_f64(2.0) * (t43 * t122)
+                                    - T::from_f64(0.8660254037844386) * t125
+                                    + (k[13] * (t48 * t122) - k[26] * t127 + t2 * k[33]
+                                        + k[28] * t122 + t131))))) + k[18] * t118)
+            + t3 * (k[0] * t119 - k[32] * t117)
+            + t2
+                * (k[30] * t120 + k[27] * t122
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t135 - t133)
-                            - T::from_f64(0.5) * t136));
-        let out_gram_z = t21 * t22;
-        let out_height = t32;
-        let out_det_phi_x = -t34;
+                        * (T::from_f64(0.8660254037844386) * (t130 - t128)
+                            - T::from_f64(0.5) * t131));
+        let out_gram_z = t25 * t26;
+        let out_fk_disc = t27;
+        let out_det_phi_x = -t28;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
@@ -5630,7 +5599,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
                     Error::Unreachable { arm: None }
@@ -5678,129 +5647,122 @@ impl<T: Real> PaperForm<T> {
         let k = &self.k;
         let t0 = th[2].sin();
         let t1 = th[2].cos();
-        let t2 = k[51] + k[0] * t1;
-        let t3 = T::from_f64(0.5) * t2;
-        let t4 = th[0].sin();
-        let t5 = th[0].cos();
-        let t6 = k[51] + k[0] * t5;
+        let t2 = t1 * k[25];
+        let t3 = th[0].sin();
+        let t4 = th[0].cos();
+        let t5 = k[0] * t4;
+        let t6 = k[21] + t1 * k[23];
         let t7 = th[1].sin();
         let t8 = th[1].cos();
-        let t9 = k[51] + k[0] * t8;
-        let t10 = T::from_f64(0.8660254037844386) * t9;
-        let t11 = k[0] * t4;
-        let t12 = k[0] * t0;
-        let t13 = t11 - t12;
-        let t14 = T::from_f64(0.8660254037844386) * t2;
-        let t15 = k[0] * t7;
-        let t16 = t11 - t15;
-        let t17 = t10 * t13 + t14 * t16;
-        let t18 = -t3 - t6;
-        let t19 = T::from_f64(0.5) * t9;
-        let t20 = -t19 - t6;
-        let t21 = t16 * t18 - t20 * t13;
-        let t22 = -(t14 * t20) - t10 * t18;
-        let t23 = t22 * t22;
-        let t24 = t17 * t17 + t21 * t21 + t23;
-        let t25 = T::from_f64(1.0) / t24;
-        let t26 = t18 * t18 + t14 * t14 + t13 * t13;
-        let t27 = t20 * t20 + t10 * t10 + t16 * t16;
-        let t28 = t20 * t18 - t10 * t14 + t16 * t13;
-        let t29 = T::from_f64(0.5) * t26 * (t27 - t28);
-        let t30 = T::from_f64(0.5) * t27 * (t26 - t28);
-        let t31 = t20 * t29 + t18 * t30;
-        let t32 = t10 * t29 - t14 * t30;
-        let t33 = t16 * t29 + t13 * t30;
-        let t34 = k[11] * (t24 * t24) - (t31 * t31 + t32 * t32 + t33 * t33);
-        let t35 = (t24 * t34).sqrt() * t22.sign();
-        let t36 = t25 * t35;
-        let t37 = t25 * (t31 - t17 * t36);
-        let t38 = t6 + t37;
-        let t39 = t25 * (t32 - t21 * t36);
-        let t40 = t14 + t39;
-        let t41 = T::from_f64(0.8660254037844386) * (t3 + t38) - T::from_f64(0.5) * t40;
-        let t42 = T::from_f64(1.0) / (k[11] - t41 * t41);
-        let t43 = t35 * (T::from_f64(1.0) / t34);
-        let t44 = t39 - t10;
-        let t45 = t25 * (t33 - t22 * t36);
-        let t46 = t45 - t13;
-        let t47 = t45 - t16;
-        let t48 = thd[0] * (k[0] * (t4 * t37 + t5 * t45));
-        let t49 = t37 - t20;
-        let t50 = thd[1]
-            * (k[0]
-                * (t7 * (T::from_f64(0.8660254037844386) * t44 - T::from_f64(0.5) * t49)
-                    + t8 * t47));
-        let t51 = t37 - t18;
-        let t52 = thd[2]
-            * (k[0]
-                * (t0
-                    * (-(T::from_f64(0.5) * t51) - T::from_f64(0.8660254037844386) * t40)
-                    + t1 * t46));
-        let t53 = t43
-            * ((t44 * t46 - t47 * t40) * t48 + (t45 * t40 - t39 * t46) * t50
-                + (t39 * t47 - t45 * t44) * t52);
-        let t54 = k[0] * (thd[2] * t0);
-        let t55 = T::from_f64(0.5) * t54;
-        let t56 = t53 - t55;
-        let t57 = t43
-            * ((t47 * t51 - t49 * t46) * t48 + (t37 * t46 - t45 * t51) * t50
-                + (t45 * t49 - t37 * t47) * t52);
-        let t58 = T::from_f64(0.8660254037844386) * t54;
-        let t59 = t57 - t58;
-        let t60 = k[0] * (thd[2] * t1);
-        let t61 = t43
-            * ((t49 * t40 - t44 * t51) * t48 + (t39 * t51 - t37 * t40) * t50
-                + (t37 * t44 - t39 * t49) * t52);
-        let t62 = t60 + t61;
-        let t63 = t42
-            * (t41 * (T::from_f64(0.8660254037844386) * t56 - T::from_f64(0.5) * t59));
-        let t64 = -(T::from_f64(0.8660254037844386) * (t19 + t38))
-            - T::from_f64(0.5) * t44;
-        let t65 = T::from_f64(1.0) / (k[11] - t64 * t64);
-        let t66 = k[0] * (thd[1] * t7);
-        let t67 = T::from_f64(0.5) * t66;
-        let t68 = t53 - t67;
-        let t69 = T::from_f64(0.8660254037844386) * t66;
-        let t70 = t69 + t57;
-        let t71 = k[0] * (thd[1] * t8);
-        let t72 = t71 + t61;
-        let t73 = t65
-            * (t64
-                * (-(T::from_f64(0.8660254037844386) * t68) - T::from_f64(0.5) * t70));
-        let t74 = t57 * t57;
-        let t75 = k[0] * (thd[0] * t4);
-        let t76 = t75 + t53;
-        let t77 = k[66] * t76 - t75;
-        let t78 = k[66] * t57;
-        let t79 = k[0] * (thd[0] * t5);
-        let t80 = t79 + t61;
-        let t81 = k[66] * t80 - t79;
-        let t82 = t67 + k[66] * t68;
-        let t83 = k[66] * t70 - t69;
-        let t84 = k[66] * t72 - t71;
-        let t85 = t55 + k[66] * t56;
-        let t86 = t58 + k[66] * t59;
-        let t87 = k[66] * t62 - t60;
-        let t88 = T::from_f64(1.0) / (k[11] - t39 * t39);
-        let t89 = t88 * (t39 * t57);
-        let t90 = t45 - t11;
-        let out_kinetic = k[12] * (t42 * (t56 * t56 + t59 * t59 + t62 * t62) - t63 * t63)
-            + (k[12] * (t65 * (t68 * t68 + t70 * t70 + t72 * t72) - t73 * t73)
+        let t9 = t8 * k[25];
+        let t10 = k[52] - t5;
+        let t11 = k[21] + t8 * k[23];
+        let t12 = t10 - t2;
+        let t13 = t6 * (t9 - t10) - t11 * t12;
+        let t14 = T::from_f64(0.5) / t13;
+        let t15 = t10 - t9;
+        let t16 = k[0] * t3;
+        let t17 = k[0] * t7;
+        let t18 = t16 - t17;
+        let t19 = t15 * t15 + t11 * t11 + t18 * t18;
+        let t20 = k[0] * t0;
+        let t21 = t16 - t20;
+        let t22 = t12 * t12 + t6 * t6 + t21 * t21;
+        let t23 = t14 * -(t6 * t19 + t11 * t22);
+        let t24 = t11 * t21 + t6 * t18;
+        let t25 = t18 * t12 - t15 * t21;
+        let t26 = t14 * (t15 * t22 - t12 * t19);
+        let t27 = t24 * t23 + t25 * t26;
+        let t28 = t13 * t13;
+        let t29 = t24 * t24 + t25 * t25 + t28;
+        let t30 = t27 * t27 - t29 * (t23 * t23 + t26 * t26 - k[11]);
+        let t31 = t13.sign() * t30.sqrt();
+        let t32 = (t27 + t31) * (T::from_f64(1.0) / t29);
+        let t33 = t24 * t32;
+        let t34 = t23 - t33;
+        let t35 = k[51] + t5 + t34;
+        let t36 = t26 - t25 * t32;
+        let t37 = t6 + t36;
+        let t38 = T::from_f64(0.8660254037844386) * (k[24] + t2 + t35)
+            - T::from_f64(0.5) * t37;
+        let t39 = T::from_f64(1.0) / (k[11] - t38 * t38);
+        let t40 = t13 * t32;
+        let t41 = t21 * t36 - t6 * t40;
+        let t42 = t11 * t40 + t18 * t36;
+        let t43 = k[0] * (t31 * (T::from_f64(1.0) / t30));
+        let t44 = thd[0] * ((t3 * t34 - t4 * t40) * t43);
+        let t45 = t36 - t11;
+        let t46 = thd[1]
+            * ((t7
+                * (T::from_f64(0.8660254037844386) * t45
+                    - T::from_f64(0.5) * (t34 - t15)) - t8 * (t40 + t18)) * t43);
+        let t47 = thd[2]
+            * ((t0
+                * (T::from_f64(-0.5) * (t34 - t12)
+                    - T::from_f64(0.8660254037844386) * t37) - t1 * (t40 + t21)) * t43);
+        let t48 = (t24 - t41 + t42) * t44 + t41 * t46 - t42 * t47;
+        let t49 = thd[2] * t0;
+        let t50 = t49 * k[25];
+        let t51 = t48 - t50;
+        let t52 = t12 * t40 + t21 * t34;
+        let t53 = t18 * t34 + t15 * t40;
+        let t54 = (t25 + t52 - t53) * t44 - t52 * t46 + t53 * t47;
+        let t55 = t49 * k[23];
+        let t56 = t54 - t55;
+        let t57 = k[0] * (thd[2] * t1);
+        let t58 = t6 * (t33 - t23) - t12 * t36;
+        let t59 = t15 * t36 - t11 * t34;
+        let t60 = (t13 - t58 - t59) * t44 + t58 * t46 + t59 * t47;
+        let t61 = t57 + t60;
+        let t62 = t39
+            * (t38 * (T::from_f64(0.8660254037844386) * t51 - T::from_f64(0.5) * t56));
+        let t63 = T::from_f64(-0.8660254037844386) * (k[24] + t9 + t35)
+            - T::from_f64(0.5) * t45;
+        let t64 = T::from_f64(1.0) / (k[11] - t63 * t63);
+        let t65 = thd[1] * t7;
+        let t66 = t65 * k[25];
+        let t67 = t48 - t66;
+        let t68 = t65 * k[23];
+        let t69 = t68 + t54;
+        let t70 = k[0] * (thd[1] * t8);
+        let t71 = t70 + t60;
+        let t72 = t64
+            * (t63 * (T::from_f64(-0.8660254037844386) * t67 - T::from_f64(0.5) * t69));
+        let t73 = t54 * t54;
+        let t74 = k[0] * (thd[0] * t3);
+        let t75 = t74 + t48;
+        let t76 = k[69] * t75 - t74;
+        let t77 = k[69] * t54;
+        let t78 = k[0] * (thd[0] * t4);
+        let t79 = t78 + t60;
+        let t80 = k[69] * t79 - t78;
+        let t81 = t66 + k[69] * t67;
+        let t82 = k[69] * t69 - t68;
+        let t83 = k[69] * t71 - t70;
+        let t84 = t50 + k[69] * t51;
+        let t85 = t55 + k[69] * t56;
+        let t86 = k[69] * t61 - t57;
+        let t87 = T::from_f64(1.0) / (k[11] - t36 * t36);
+        let t88 = t87 * (t36 * t54);
+        let t89 = t16 + t40;
+        let t90 = -t89;
+        let out_kinetic = k[12] * (t39 * (t51 * t51 + t56 * t56 + t61 * t61) - t62 * t62)
+            + (k[12] * (t64 * (t67 * t67 + t69 * t69 + t71 * t71) - t72 * t72)
                 + (thd[2] * (thd[2] * k[65])
                     + (thd[1] * (thd[1] * k[65])
                         + (thd[0] * (thd[0] * k[65])
-                            + k[63] * (t74 + t53 * t53 + t61 * t61)))
-                    + k[67] * (t77 * t77 + t78 * t78 + t81 * t81)
-                    + k[67] * (t82 * t82 + t83 * t83 + t84 * t84)
-                    + k[67] * (t85 * t85 + t86 * t86 + t87 * t87)
-                    + k[12] * (t88 * (t74 + t76 * t76 + t80 * t80) - t89 * t89)));
-        let out_potential = k[61]
-            * (k[62] * t90 - k[64] * t4 + k[60] * (k[66] * (t11 + t90) - t11)
-                - k[64] * t7 + k[60] * (k[66] * (t15 + t90) - t15) - k[64] * t0
-                + k[60] * (k[66] * (t12 + t90) - t12));
-        let out_gram_z = t23 * t24;
-        let out_height = t34;
-        let out_det_phi_x = -t36;
+                            + k[67] * (t73 + t48 * t48 + t60 * t60)))
+                    + k[68] * (t76 * t76 + t77 * t77 + t80 * t80)
+                    + k[68] * (t81 * t81 + t82 * t82 + t83 * t83)
+                    + k[68] * (t84 * t84 + t85 * t85 + t86 * t86)
+                    + k[12] * (t87 * (t73 + t75 * t75 + t79 * t79) - t88 * t88)));
+        let out_potential = k[63]
+            * (k[66] * t90 - k[64] * t3 + k[62] * (k[69] * (t16 - t89) - t16)
+                - k[64] * t7 + k[62] * (k[69] * (t17 + t90) - t17) - k[64] * t0
+                + k[62] * (k[69] * (t20 + t90) - t20));
+        let out_gram_z = t28 * t29;
+        let out_fk_disc = t30;
+        let out_det_phi_x = -t31;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -5812,7 +5774,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -5849,367 +5811,343 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
         let k = &self.k;
-        let t0 = s.th[1].sin();
-        let t1 = s.th[1].cos();
+        let t0 = s.th[2].sin();
+        let t1 = s.th[2].cos();
         let t2 = k[21] + t1 * k[23];
-        let t3 = s.th[0].sin();
-        let t4 = s.th[0].cos();
-        let t5 = s.th[2].sin();
-        let t6 = s.th[2].cos();
-        let t7 = k[0] * (t3 - t5);
-        let t8 = k[21] + t6 * k[23];
-        let t9 = k[0] * (t3 - t0);
-        let t10 = t2 * t7 + t8 * t9;
-        let t11 = k[0] * t4;
-        let t12 = k[69] - t11;
-        let t13 = t6 * k[25];
-        let t14 = t12 - t13;
-        let t15 = t1 * k[25];
-        let t16 = t12 - t15;
-        let t17 = t9 * t14 - t16 * t7;
-        let t18 = t8 * t16 + t2 * t14;
-        let t19 = t18 * t18;
-        let t20 = t10 * t10 + t17 * t17 + t19;
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t0 - t5;
-        let t23 = k[53] * (t0 * t5);
-        let t24 = (T::from_f64(0.5) * (t14 * t14 + t8 * t8)
-            + T::from_f64(0.5) * (t7 * t7))
-            * (t1 * (k[70] + (t4 + t6) * k[71])
-                + (t3 * (t22 * k[72]) + (k[73] - k[71] * (t4 * t6) - t23)));
-        let t25 = (T::from_f64(0.5) * (t16 * t16 + t2 * t2)
-            + T::from_f64(0.5) * (t9 * t9))
-            * (t6 * (k[70] + (t4 + t1) * k[71])
-                + (t3 * (k[53] * t22) + (k[73] - k[71] * (t4 * t1) - t23)));
-        let t26 = t16 * t24 + t14 * t25;
-        let t27 = t2 * t24 - t8 * t25;
-        let t28 = t9 * t24 + t7 * t25;
-        let t29 = k[11] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = -t18;
-        let t31 = (t20 * t29).sqrt() * t30.sign();
-        let t32 = t21 * t31;
-        let t33 = t21 * (t26 - t10 * t32);
-        let t34 = t33 - t16;
-        let t35 = t21 * (t27 - t17 * t32);
-        let t36 = t8 + t35;
-        let t37 = t35 - t2;
-        let t38 = t33 - t14;
-        let t39 = t34 * t36 - t37 * t38;
-        let t40 = t31 * (T::from_f64(1.0) / t29);
-        let t41 = t21 * (t28 - t30 * t32);
-        let t42 = k[0] * (t3 * t33 + t4 * t41);
-        let t43 = t40 * t42;
-        let t44 = t39 * t43;
-        let t45 = t41 - t9;
-        let t46 = t41 - t7;
-        let t47 = t45 * t38 - t34 * t46;
-        let t48 = s.thd[0] * t42;
-        let t49 = t33 * t46 - t41 * t38;
-        let t50 = T::from_f64(0.8660254037844386) * t37 - T::from_f64(0.5) * t34;
-        let t51 = k[0] * (t0 * t50 + t1 * t45);
-        let t52 = s.thd[1] * t51;
-        let t53 = t41 * t34 - t33 * t45;
-        let t54 = T::from_f64(-0.5) * t38 - T::from_f64(0.8660254037844386) * t36;
-        let t55 = k[0] * (t5 * t54 + t6 * t46);
+        let t3 = s.th[1].sin();
+        let t4 = s.th[1].cos();
+        let t5 = t4 * k[25];
+        let t6 = s.th[0].sin();
+        let t7 = s.th[0].cos();
+        let t8 = k[0] * t7;
+        let t9 = k[52] - t8;
+        let t10 = k[21] + t4 * k[23];
+        let t11 = t1 * k[25];
+        let t12 = t9 - t11;
+        let t13 = t2 * (t5 - t9) - t10 * t12;
+        let t14 = T::from_f64(0.5) / t13;
+        let t15 = t9 - t5;
+        let t16 = k[0] * (t6 - t3);
+        let t17 = t15 * t15 + t10 * t10 + t16 * t16;
+        let t18 = k[0] * (t6 - t0);
+        let t19 = t12 * t12 + t2 * t2 + t18 * t18;
+        let t20 = t14 * -(t2 * t17 + t10 * t19);
+        let t21 = t10 * t18 + t2 * t16;
+        let t22 = t16 * t12 - t15 * t18;
+        let t23 = t14 * (t15 * t19 - t12 * t17);
+        let t24 = t21 * t20 + t22 * t23;
+        let t25 = t13 * t13;
+        let t26 = t21 * t21 + t22 * t22 + t25;
+        let t27 = t24 * t24 - t26 * (t20 * t20 + t23 * t23 - k[11]);
+        let t28 = t13.sign() * t27.sqrt();
+        let t29 = (t24 + t28) * (T::from_f64(1.0) / t26);
+        let t30 = t20 - t21 * t29;
+        let t31 = t23 - t22 * t29;
+        let t32 = -(t2 * t30 + t12 * t31);
+        let t33 = t15 * t31 - t10 * t30;
+        let t34 = t13 - t32 - t33;
+        let t35 = t13 * t29;
+        let t36 = t6 * t30 - t7 * t35;
+        let t37 = t28 * (T::from_f64(1.0) / t27);
+        let t38 = k[0] * t37;
+        let t39 = t36 * t38;
+        let t40 = t34 * t39;
+        let t41 = t12 * t35 + t18 * t30;
+        let t42 = t16 * t30 + t15 * t35;
+        let t43 = t22 + t41 - t42;
+        let t44 = s.thd[0] * t39;
+        let t45 = t31 - t10;
+        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t30 - t15);
+        let t47 = t35 + t16;
+        let t48 = t3 * t46 - t4 * t47;
+        let t49 = t48 * t38;
+        let t50 = s.thd[1] * t49;
+        let t51 = t2 + t31;
+        let t52 = T::from_f64(-0.5) * (t30 - t12)
+            - T::from_f64(0.8660254037844386) * t51;
+        let t53 = t35 + t18;
+        let t54 = t0 * t52 - t1 * t53;
+        let t55 = t54 * t38;
         let t56 = s.thd[2] * t55;
-        let t57 = t40 * (t47 * t48 + t49 * t52 + t53 * t56);
+        let t57 = t43 * t44 - t41 * t50 + t42 * t56;
         let t58 = t57 * t57;
-        let t59 = t37 * t46 - t45 * t36;
-        let t60 = t41 * t36 - t35 * t46;
-        let t61 = t35 * t45 - t41 * t37;
-        let t62 = t40 * (t59 * t48 + t60 * t52 + t61 * t56);
+        let t59 = t18 * t31 - t2 * t35;
+        let t60 = t10 * t35 + t16 * t31;
+        let t61 = t21 - t59 + t60;
+        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
         let t63 = t62 * t62;
-        let t64 = t35 * t38 - t33 * t36;
-        let t65 = t33 * t37 - t35 * t34;
-        let t66 = t40 * (t39 * t48 + t64 * t52 + t65 * t56);
-        let t67 = t66 * t66;
-        let t68 = t58 + t63 + t67;
-        let t69 = t4 * t66 + t3 * t62;
-        let t70 = t68
-            + s.thd[0] * k[0]
-                * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t4 * t33 - t3 * t41))
-            + s.thdd[0] * t42;
-        let t71 = t1 * t66;
-        let t72 = T::from_f64(0.8660254037844386) * t57;
-        let t73 = T::from_f64(0.5) * t62;
-        let t74 = t68
-            + s.thd[1] * k[0]
-                * (T::from_f64(2.0) * (t71 + t0 * (t72 - t73))
-                    + s.thd[1] * (k[0] + t1 * t50 - t0 * t45)) + s.thdd[1] * t51;
-        let t75 = t6 * t66;
-        let t76 = t68
-            + s.thd[2] * k[0]
-                * (T::from_f64(2.0) * (t75 - t5 * (t73 + t72))
-                    + s.thd[2] * (k[0] + t6 * t54 - t5 * t46)) + s.thdd[2] * t55;
-        let t77 = t40 * (t39 * t70 + t64 * t74 + t65 * t76);
-        let t78 = t40 * (t47 * t70 + t49 * t74 + t53 * t76);
-        let t79 = t47 * t43;
-        let t80 = t40 * (t59 * t70 + t60 * t74 + t61 * t76);
-        let t81 = t59 * t43;
-        let t82 = t77 * t44 + t78 * t79 + t80 * t81;
-        let t83 = k[61] * t44 + T::from_f64(0.5) * (T::from_f64(2.0) * t82);
-        let t84 = s.thd[2] * t5;
-        let t85 = t62 - t84 * k[25];
-        let t86 = t57 - t84 * k[23];
-        let t87 = T::from_f64(0.8660254037844386) * t85 - T::from_f64(0.5) * t86;
-        let t88 = k[51] + t11 + t33;
-        let t89 = T::from_f64(0.8660254037844386) * (k[24] + t13 + t88)
-            - T::from_f64(0.5) * t36;
-        let t90 = T::from_f64(2.0) * t89;
-        let t91 = T::from_f64(1.0) / (k[11] - t89 * t89);
-        let t92 = t91 * t91;
-        let t93 = t87 * t90 * t92;
-        let t94 = T::from_f64(2.0) * t85;
-        let t95 = T::from_f64(2.0) * t86;
-        let t96 = k[0] * (s.thd[2] * t6) + t66;
-        let t97 = T::from_f64(2.0) * t96;
-        let t98 = t89 * t87;
-        let t99 = s.thd[2] * s.thd[2];
-        let t100 = s.thdd[2] * t5 + t6 * t99;
-        let t101 = t80 - k[25] * t100;
-        let t102 = t78 - t100 * k[23];
-        let t103 = T::from_f64(2.0)
-            * (t98 * t93
-                + t91
-                    * (t87 * t87
-                        + t89
-                            * (T::from_f64(0.8660254037844386) * t101
-                                - T::from_f64(0.5) * t102)));
-        let t104 = T::from_f64(0.5) * t79;
-        let t105 = T::from_f64(0.8660254037844386) * t81;
-        let t106 = t104 - t105;
-        let t107 = t89 * t106;
-        let t108 = T::from_f64(2.0) * t101;
-        let t109 = T::from_f64(2.0) * t102;
-        let t110 = s.thdd[2] * t6;
-        let t111 = T::from_f64(2.0) * (k[0] * (t110 - s.thd[2] * t84) + t77);
-        let t112 = t85 * t85 + t86 * t86 + t96 * t96;
-        let t113 = t92 * (t90 * t106);
-        let t114 = T::from_f64(2.0) * (t91 * t98);
-        let t115 = s.thd[1] * t0;
-        let t116 = t62 - t115 * k[25];
-        let t117 = t115 * k[23] + t57;
-        let t118 = T::from_f64(-0.8660254037844386) * t116 - T::from_f64(0.5) * t117;
-        let t119 = T::from_f64(-0.8660254037844386) * (k[24] + t15 + t88)
-            - T::from_f64(0.5) * t37;
-        let t120 = T::from_f64(2.0) * t119;
-        let t121 = T::from_f64(1.0) / (k[11] - t119 * t119);
-        let t122 = t121 * t121;
-        let t123 = t118 * t120 * t122;
-        let t124 = T::from_f64(2.0) * t116;
-        let t125 = T::from_f64(2.0) * t117;
-        let t126 = k[0] * (s.thd[1] * t1) + t66;
-        let t127 = T::from_f64(2.0) * t126;
-        let t128 = t119 * t118;
-        let t129 = s.thdd[1] * t0;
-        let t130 = s.thd[1] * s.thd[1];
-        let t131 = t1 * t130;
-        let t132 = t129 + t131;
-        let t133 = t80 - k[25] * t132;
-        let t134 = k[23] * t132 + t78;
-        let t135 = T::from_f64(2.0)
-            * (t128 * t123
-                + t121
-                    * (t118 * t118
-                        + t119
-                            * (T::from_f64(-0.8660254037844386) * t133
-                                - T::from_f64(0.5) * t134)));
-        let t136 = t105 + t104;
-        let t137 = t119 * t136;
-        let t138 = T::from_f64(2.0) * t133;
-        let t139 = T::from_f64(2.0) * t134;
-        let t140 = s.thdd[1] * t1;
-        let t141 = T::from_f64(2.0) * (k[0] * (t140 - s.thd[1] * t115) + t77);
-        let t142 = t116 * t116 + t117 * t117 + t126 * t126;
-        let t143 = t122 * (t120 * t136);
-        let t144 = T::from_f64(2.0) * (t121 * t128);
-        let t145 = T::from_f64(1.0) / (k[11] - t35 * t35);
-        let t146 = t145 * t79;
-        let t147 = t145 * (t35 * t146);
-        let t148 = s.thd[0] * t147;
-        let t149 = t145 * (t35 * t58);
-        let t150 = t35 * t147;
-        let t151 = t149 * t150;
-        let t152 = s.thdd[0] * t4;
-        let t153 = t145 * t44;
-        let t154 = s.thd[0] * t3;
-        let t155 = s.thd[0] * t153;
-        let t156 = s.thdd[0] * t3;
-        let t157 = t145 * t81;
-        let t158 = s.thd[0] * t4;
-        let t159 = s.thd[0] * t157;
-        let t160 = t63 + t67;
-        let t161 = t3 * t80 + t4 * t77;
-        let t162 = t145 * (t35 * (t57 * t66));
-        let t163 = t145 * (t35 * (t62 * t57));
-        let t164 = t145 * (t35 * (t57 * t145));
-        let t165 = t145 * (t35 * (t4 * t57));
-        let t166 = t145 * (t35 * (t3 * t57));
-        let t167 = t129 + (t100 + t131);
-        let t168 = t167 * t81;
-        let t169 = s.thd[0] * s.thd[0];
-        let t170 = t156 + t4 * t169;
-        let t171 = s.thdd[0] * k[0] + t170 * t81;
-        let t172 = t100 - t131 - t129;
-        let t173 = t172 * t79;
-        let t174 = t5 * t99 - t110 + t0 * t130 - t140 + t3 * t169 - t152;
-        let t175 = t174 * t44;
-        let t176 = k[0] * t161;
-        let t177 = t82 + (t82 + (t82 + t176));
-        let t178 = t40 * t51;
-        let t179 = t64 * t178;
-        let t180 = t49 * t178;
-        let t181 = t60 * t178;
-        let t182 = t77 * t179 + t78 * t180 + t80 * t181;
-        let t183 = k[61] * t179 + T::from_f64(0.5) * (T::from_f64(2.0) * t182);
-        let t184 = T::from_f64(0.5) * t180;
-        let t185 = T::from_f64(0.8660254037844386) * t181;
-        let t186 = t184 - t185;
-        let t187 = t89 * t186;
-        let t188 = t92 * (t90 * t186);
-        let t189 = t185 + t184;
-        let t190 = t119 * t189;
-        let t191 = t122 * (t120 * t189);
-        let t192 = k[11] - T::from_f64(0.7499999999999999) * (t88 * t88);
-        let t193 = T::from_f64(0.25) * t35;
-        let t194 = T::from_f64(0.8660254037844386) * t88;
-        let t195 = T::from_f64(1.0) / (t192 - t35 * (t193 + t194));
-        let t196 = k[0] * (s.thdd[1] * t195);
-        let t197 = t195 * t195;
-        let t198 = t57 * t197;
-        let t199 = t35 * t198;
-        let t200 = k[0] * (s.thd[1] * t199);
-        let t201 = t0 * t57;
-        let t202 = t62 * t197;
-        let t203 = t0 * t202;
-        let t204 = t57 * t203;
-        let t205 = k[0] * (t35 * t204);
-        let t206 = s.thd[1] * t202;
-        let t207 = k[0] * (t88 * t206);
-        let t208 = k[0] * (t88 * t204);
-        let t209 = t66 * (t1 * t202);
-        let t210 = t62 * t203;
-        let t211 = t88 * t198;
-        let t212 = k[0] * (t35 * t206 + s.thd[1] * t211);
-        let t213 = t145 * t180;
-        let t214 = t145 * (t35 * t213);
-        let t215 = s.thd[0] * t214;
-        let t216 = t35 * t214;
-        let t217 = t149 * t216;
-        let t218 = t145 * t179;
-        let t219 = s.thd[0] * t218;
-        let t220 = t145 * t181;
-        let t221 = s.thd[0] * t220;
-        let t222 = t0 * t195;
-        let t223 = t1 * t77;
-        let t224 = t167 * t181 - s.thdd[1] * k[25];
-        let t225 = t170 * t181;
-        let t226 = t172 * t180;
-        let t227 = t174 * t179;
-        let t228 = T::from_f64(0.5) * (k[0] * (t0 * t80));
-        let t229 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t78)) + k[0] * t223;
-        let t230 = t182 + (t182 + (t182 + (t229 - t228)));
-        let t231 = t40 * t55;
-        let t232 = t65 * t231;
-        let t233 = t53 * t231;
-        let t234 = t61 * t231;
-        let t235 = t77 * t232 + t78 * t233 + t80 * t234;
-        let t236 = k[61] * t232 + T::from_f64(0.5) * (T::from_f64(2.0) * t235);
-        let t237 = T::from_f64(0.5) * t233;
-        let t238 = T::from_f64(0.8660254037844386) * t234;
-        let t239 = t237 - t238;
-        let t240 = t89 * t239;
-        let t241 = t92 * (t90 * t239);
-        let t242 = t238 + t237;
-        let t243 = t119 * t242;
-        let t244 = t122 * (t120 * t242);
-        let t245 = T::from_f64(1.0) / (t192 + t35 * (t194 - t193));
-        let t246 = k[0] * (s.thdd[2] * t245);
-        let t247 = t245 * t245;
-        let t248 = t57 * t247;
-        let t249 = t35 * t248;
-        let t250 = k[0] * (s.thd[2] * t249);
-        let t251 = t62 * t247;
-        let t252 = t5 * t251;
-        let t253 = t57 * t252;
-        let t254 = t35 * t253;
-        let t255 = t5 * t57;
-        let t256 = s.thd[2] * t251;
-        let t257 = k[0] * (t88 * t256);
-        let t258 = t66 * (t6 * t251);
-        let t259 = t62 * t252;
-        let t260 = k[0] * (t88 * t253);
-        let t261 = t88 * t248;
-        let t262 = k[0] * (t35 * t256 + s.thd[2] * t261);
-        let t263 = t145 * t233;
-        let t264 = t145 * (t35 * t263);
-        let t265 = s.thd[0] * t264;
-        let t266 = t35 * t264;
-        let t267 = t149 * t266;
-        let t268 = t145 * t232;
-        let t269 = s.thd[0] * t268;
-        let t270 = t145 * t234;
-        let t271 = s.thd[0] * t270;
-        let t272 = t5 * t245;
-        let t273 = t6 * t77;
-        let t274 = t167 * t234 - s.thdd[2] * k[25];
-        let t275 = t170 * t234;
-        let t276 = t172 * t233 - s.thdd[2] * k[23];
-        let t277 = t174 * t232;
-        let t278 = T::from_f64(0.8660254037844386) * (k[0] * (t5 * t78))
-            + T::from_f64(0.5) * (k[0] * (t5 * t80));
-        let t279 = k[0] * t273;
-        let t280 = t235 + (t235 + (t235 + (t279 - t278)));
-        let out_y1_1 = t83;
-        let out_y1_2 = t83;
+        let t64 = t34 * t44 + t32 * t50 + t33 * t56;
+        let t65 = t64 * t64;
+        let t66 = t58 + t63 + t65;
+        let t67 = t7 * t64 + t6 * t62;
+        let t68 = t66
+            + k[0]
+                * (s.thd[0]
+                    * (T::from_f64(2.0) * t67 + s.thd[0] * (k[0] + t7 * t30 + t6 * t35))
+                    + s.thdd[0] * t36);
+        let t69 = t4 * t64;
+        let t70 = T::from_f64(0.8660254037844386) * t57;
+        let t71 = T::from_f64(0.5) * t62;
+        let t72 = t66
+            + k[0]
+                * (s.thd[1]
+                    * (T::from_f64(2.0) * (t69 + t3 * (t70 - t71))
+                        + s.thd[1] * (k[0] + t4 * t46 + t3 * t47)) + s.thdd[1] * t48);
+        let t73 = t1 * t64;
+        let t74 = t66
+            + k[0]
+                * (s.thd[2]
+                    * (T::from_f64(2.0) * (t73 - t0 * (t71 + t70))
+                        + s.thd[2] * (k[0] + t1 * t52 + t0 * t53)) + s.thdd[2] * t54);
+        let t75 = t37 * (t34 * t68 + t32 * t72 + t33 * t74);
+        let t76 = t37 * (t43 * t68 - t41 * t72 + t42 * t74);
+        let t77 = t43 * t39;
+        let t78 = t37 * (t61 * t68 + t59 * t72 - t60 * t74);
+        let t79 = t61 * t39;
+        let t80 = t75 * t40 + t76 * t77 + t78 * t79;
+        let t81 = k[63] * t40 + T::from_f64(0.5) * (T::from_f64(2.0) * t80);
+        let t82 = s.thd[2] * t0;
+        let t83 = t62 - t82 * k[25];
+        let t84 = t57 - t82 * k[23];
+        let t85 = T::from_f64(0.8660254037844386) * t83 - T::from_f64(0.5) * t84;
+        let t86 = k[51] + t8 + t30;
+        let t87 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t86)
+            - T::from_f64(0.5) * t51;
+        let t88 = T::from_f64(2.0) * t87;
+        let t89 = T::from_f64(1.0) / (k[11] - t87 * t87);
+        let t90 = t89 * t89;
+        let t91 = t85 * t88 * t90;
+        let t92 = T::from_f64(2.0) * t83;
+        let t93 = T::from_f64(2.0) * t84;
+        let t94 = k[0] * (s.thd[2] * t1) + t64;
+        let t95 = T::from_f64(2.0) * t94;
+        let t96 = s.thd[2] * s.thd[2];
+        let t97 = s.thdd[2] * t0 + t1 * t96;
+        let t98 = t78 - k[25] * t97;
+        let t99 = t76 - t97 * k[23];
+        let t100 = T::from_f64(2.0)
+            * (t87 * t85 * t91
+                + t89
+                    * (t85 * t85
+                        + t87
+                            * (T::from_f64(0.8660254037844386) * t98
+                                - T::from_f64(0.5) * t99)));
+        let t101 = T::from_f64(0.5) * t77;
+        let t102 = T::from_f64(0.8660254037844386) * t79;
+        let t103 = t101 - t102;
+        let t104 = T::from_f64(2.0) * t98;
+        let t105 = T::from_f64(2.0) * t99;
+        let t106 = s.thdd[2] * t1;
+        let t107 = T::from_f64(2.0) * (k[0] * (t106 - s.thd[2] * t82) + t75);
+        let t108 = t83 * t83 + t84 * t84 + t94 * t94;
+        let t109 = s.thd[1] * t3;
+        let t110 = t62 - t109 * k[25];
+        let t111 = t109 * k[23] + t57;
+        let t112 = T::from_f64(-0.8660254037844386) * t110 - T::from_f64(0.5) * t111;
+        let t113 = T::from_f64(-0.8660254037844386) * (k[24] + t5 + t86)
+            - T::from_f64(0.5) * t45;
+        let t114 = T::from_f64(2.0) * t113;
+        let t115 = T::from_f64(1.0) / (k[11] - t113 * t113);
+        let t116 = t115 * t115;
+        let t117 = t112 * t114 * t116;
+        let t118 = T::from_f64(2.0) * t110;
+        let t119 = T::from_f64(2.0) * t111;
+        let t120 = k[0] * (s.thd[1] * t4) + t64;
+        let t121 = T::from_f64(2.0) * t120;
+        let t122 = s.thdd[1] * t3;
+        let t123 = s.thd[1] * s.thd[1];
+        let t124 = t4 * t123;
+        let t125 = t122 + t124;
+        let t126 = t78 - k[25] * t125;
+        let t127 = k[23] * t125 + t76;
+        let t128 = T::from_f64(2.0)
+            * (t113 * t112 * t117
+                + t115
+                    * (t112 * t112
+                        + t113
+                            * (T::from_f64(-0.8660254037844386) * t126
+                                - T::from_f64(0.5) * t127)));
+        let t129 = t102 + t101;
+        let t130 = T::from_f64(2.0) * t126;
+        let t131 = T::from_f64(2.0) * t127;
+        let t132 = s.thdd[1] * t4;
+        let t133 = T::from_f64(2.0) * (k[0] * (t132 - s.thd[1] * t109) + t75);
+        let t134 = t110 * t110 + t111 * t111 + t120 * t120;
+        let t135 = T::from_f64(1.0) / (k[11] - t31 * t31);
+        let t136 = t135 * t77;
+        let t137 = t135 * (t31 * t136);
+        let t138 = s.thd[0] * t137;
+        let t139 = t135 * (t31 * t58);
+        let t140 = t31 * t137;
+        let t141 = t139 * t140;
+        let t142 = s.thdd[0] * t7;
+        let t143 = t135 * t40;
+        let t144 = s.thd[0] * t6;
+        let t145 = s.thd[0] * t143;
+        let t146 = s.thdd[0] * t6;
+        let t147 = t135 * t79;
+        let t148 = s.thd[0] * t7;
+        let t149 = s.thd[0] * t147;
+        let t150 = t63 + t65;
+        let t151 = t6 * t78 + t7 * t75;
+        let t152 = t135 * (t31 * (t57 * t64));
+        let t153 = t135 * (t31 * (t62 * t57));
+        let t154 = t135 * (t31 * (t57 * t135));
+        let t155 = t135 * (t31 * (t7 * t57));
+        let t156 = t135 * (t31 * (t6 * t57));
+        let t157 = t122 + (t97 + t124);
+        let t158 = t157 * t79;
+        let t159 = s.thd[0] * s.thd[0];
+        let t160 = t146 + t7 * t159;
+        let t161 = s.thdd[0] * k[0] + t160 * t79;
+        let t162 = t97 - t124 - t122;
+        let t163 = t162 * t77;
+        let t164 = t0 * t96 - t106 + t3 * t123 - t132 + t6 * t159 - t142;
+        let t165 = t164 * t40;
+        let t166 = k[0] * t151;
+        let t167 = t80 + (t80 + (t80 + t166));
+        let t168 = t32 * t49;
+        let t169 = -t41 * t49;
+        let t170 = t59 * t49;
+        let t171 = t75 * t168 + t76 * t169 + t78 * t170;
+        let t172 = k[63] * t168 + T::from_f64(0.5) * (T::from_f64(2.0) * t171);
+        let t173 = T::from_f64(0.5) * t169;
+        let t174 = T::from_f64(0.8660254037844386) * t170;
+        let t175 = t173 - t174;
+        let t176 = t174 + t173;
+        let t177 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
+        let t178 = T::from_f64(0.25) * t31;
+        let t179 = T::from_f64(0.8660254037844386) * t86;
+        let t180 = T::from_f64(1.0) / (t177 - t31 * (t178 + t179));
+        let t181 = k[0] * (s.thdd[1] * t180);
+        let t182 = t180 * t180;
+        let t183 = t57 * t182;
+        let t184 = t31 * t183;
+        let t185 = k[0] * (s.thd[1] * t184);
+        let t186 = t3 * t57;
+        let t187 = t62 * t182;
+        let t188 = t3 * t187;
+        let t189 = t57 * t188;
+        let t190 = k[0] * (t31 * t189);
+        let t191 = s.thd[1] * t187;
+        let t192 = k[0] * (t86 * t191);
+        let t193 = k[0] * (t86 * t189);
+        let t194 = t64 * (t4 * t187);
+        let t195 = t62 * t188;
+        let t196 = t86 * t183;
+        let t197 = k[0] * (t31 * t191 + s.thd[1] * t196);
+        let t198 = t135 * t169;
+        let t199 = t135 * (t31 * t198);
+        let t200 = s.thd[0] * t199;
+        let t201 = t31 * t199;
+        let t202 = t139 * t201;
+        let t203 = t135 * t168;
+        let t204 = s.thd[0] * t203;
+        let t205 = t135 * t170;
+        let t206 = s.thd[0] * t205;
+        let t207 = t3 * t180;
+        let t208 = t4 * t75;
+        let t209 = t157 * t170 - s.thdd[1] * k[25];
+        let t210 = t160 * t170;
+        let t211 = t162 * t169;
+        let t212 = t164 * t168;
+        let t213 = T::from_f64(0.5) * (k[0] * (t3 * t78));
+        let t214 = T::from_f64(0.8660254037844386) * (k[0] * (t3 * t76)) + k[0] * t208;
+        let t215 = t171 + (t171 + (t171 + (t214 - t213)));
+        let t216 = t33 * t55;
+        let t217 = t42 * t55;
+        let t218 = -(t60 * t55);
+        let t219 = t75 * t216 + t76 * t217 + t78 * t218;
+        let t220 = k[63] * t216 + T::from_f64(0.5) * (T::from_f64(2.0) * t219);
+        let t221 = T::from_f64(0.5) * t217;
+        let t222 = T::from_f64(0.8660254037844386) * t218;
+        let t223 = t221 - t222;
+        let t224 = t222 + t221;
+        let t225 = T::from_f64(1.0) / (t177 + t31 * (t179 - t178));
+        let t226 = k[0] * (s.thdd[2] * t225);
+        let t227 = t225 * t225;
+        let t228 = t57 * t227;
+        let t229 = t31 * t228;
+        let t230 = k[0] * (s.thd[2] * t229);
+        let t231 = t62 * t227;
+        let t232 = t0 * t231;
+        let t233 = t57 * t232;
+        let t234 = k[0] * (t31 * t233);
+        let t235 = t0 * t57;
+        let t236 = s.thd[2] * t231;
+        let t237 = k[0] * (t86 * t236);
+        let t238 = t64 * (t1 * t231);
+        let t239 = t62 * t232;
+        let t240 = k[0] * (t86 * t233);
+        let t241 = t86 * t228;
+        let t242 = k[0] * (t31 * t236 + s.thd[2] * t241);
+        let t243 = t135 * t217;
+        let t244 = t135 * (t31 * t243);
+        let t245 = s.thd[0] * t244;
+        let t246 = t31 * t244;
+        let t247 = t139 * t246;
+        let t248 = t135 * t216;
+        let t249 = s.thd[0] * t248;
+        let t250 = t135 * t218;
+        let t251 = s.thd[0] * t250;
+        let t252 = t0 * t225;
+        let t253 = t1 * t75;
+        let t254 = t157 * t218 - s.thdd[2] * k[25];
+        let t255 = t160 * t218;
+        let t256 = t162 * t217 - s.thdd[2] * k[23];
+        let t257 = t164 * t216;
+        let t258 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t76))
+            + T::from_f64(0.5) * (k[0] * (t0 * t78));
+        let t259 = k[0] * t253;
+        let t260 = t219 + (t219 + (t219 + (t259 - t258)));
+        let out_y1_1 = t81;
+        let out_y1_2 = t81;
         let out_y1_3 = T::from_f64(0.0);
-        let out_y1_4 = k[74] * t4;
+        let out_y1_4 = k[71] * t7;
         let out_y1_5 = s.thdd[0];
         let out_y1_6 = s.thdd[0];
         let out_y1_7 = s.thdd[0];
-        let out_y1_8 = k[68]
-            * (k[68]
+        let out_y1_8 = k[70]
+            * (k[70]
                 * (T::from_f64(0.5)
-                    * (t93 * (t94 * t81 + t95 * t79 + t97 * t44) + t103 * (t91 * t107)
-                        + t91 * (t108 * t81 + t109 * t79 + t111 * t44) + t112 * t113
-                        + t114
-                            * (t93 * t107 + t91 * (t87 * (t105 + (t106 - t104)))
-                                - t98 * t113)
-                        + t123 * (t124 * t81 + t125 * t79 + t127 * t44)
-                        + t135 * (t121 * t137)
-                        + t121 * (t138 * t81 + t139 * t79 + t141 * t44) + t142 * t143
-                        + t144
-                            * (t123 * t137 + t121 * (t118 * (t136 - t136)) - t128 * t143)
-                        - k[53] * (T::from_f64(2.0) * (s.thd[0] * t148))
-                        - k[75] * (T::from_f64(2.0) * (t69 * t148))
-                        - T::from_f64(4.0) * t151
-                        + k[75]
-                            * (k[0] * (s.thdd[0] * t145) + t152 * t153 - t154 * t155
-                                + t156 * t157 + t158 * t159)
+                    * (t91 * (t92 * t79 + t93 * t77 + t95 * t40)
+                        + t100 * (t89 * (t87 * t103))
+                        + t89 * (t104 * t79 + t105 * t77 + t107 * t40)
+                        + t108 * (t90 * (t88 * t103))
+                        + t117 * (t118 * t79 + t119 * t77 + t121 * t40)
+                        + t128 * (t115 * (t113 * t129))
+                        + t115 * (t130 * t79 + t131 * t77 + t133 * t40)
+                        + t134 * (t116 * (t114 * t129))
+                        - k[55] * (T::from_f64(2.0) * (s.thd[0] * t138))
+                        - k[72] * (T::from_f64(2.0) * (t67 * t138))
+                        - T::from_f64(4.0) * t141
+                        + k[72]
+                            * (k[0] * (s.thdd[0] * t135) + t142 * t143 - t144 * t145
+                                + t146 * t147 + t148 * t149)
                         + T::from_f64(2.0)
-                            * (t77 * t153 - t160 * t147 + t78 * (t146 - t150)
-                                + t80 * t157 + k[0] * (t145 * t161)
+                            * (t75 * t143 - t150 * t137 + t76 * (t136 - t140)
+                                + t78 * t147 + k[0] * (t135 * t151)
                                 + T::from_f64(2.0)
-                                    * (t151 + (t162 * t153 + t163 * t157 + k[0] * (t69 * t164))
-                                        - t151)
-                                + k[75]
-                                    * (t165 * t155 + t166 * t159 + k[0] * (s.thd[0] * t164))))
+                                    * (t141 + (t152 * t143 + t153 * t147 + k[0] * (t67 * t154))
+                                        - t141)
+                                + k[72]
+                                    * (t155 * t145 + t156 * t149 + k[0] * (s.thd[0] * t154))))
                     * T::from_f64(0.3333333333333333)))
-            + (s.thdd[0] * k[53] - t4 * k[76]);
-        let out_y1_9 = k[77]
-            * (k[61] * (t44 + (t11 + (t44 + t44))) + k[25] * t168 - k[0] * t171
-                + k[23] * t173 + k[0] * t175 - s.thdd[0] * k[53]
-                - T::from_f64(2.0) * (T::from_f64(0.5) * t176));
+            + (s.thdd[0] * k[55] - t7 * k[73]);
+        let out_y1_9 = k[74]
+            * (k[63] * (t40 + (t8 + (t40 + t40))) + k[25] * t158 - k[0] * t161
+                + k[23] * t163 + k[0] * t165 - s.thdd[0] * k[55]
+                - T::from_f64(2.0) * (T::from_f64(0.5) * t166));
         let out_y1_10 = T::from_f64(0.5)
-            * (k[77]
-                * (t177 * k[77] - t168 * k[79] + t171 * k[80] - t173 * k[81]
-                    - t175 * k[80]
-                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t173)))
+            * (k[74]
+                * (t167 * k[74] - t158 * k[76] + t161 * k[77] - t163 * k[78]
+                    - t165 * k[77]
+                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t163)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[77] * (t171 - t175))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t177))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t168)))));
+                            * (T::from_f64(0.5) * (k[74] * (t161 - t165))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t167))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t158)))));
         let out_y1_11 = T::from_f64(0.0);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
@@ -6217,86 +6155,80 @@ impl<T: Real> PaperForm<T> {
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t183;
-        let out_y2_2 = t183;
+        let out_y2_1 = t172;
+        let out_y2_2 = t172;
         let out_y2_3 = T::from_f64(0.0);
-        let out_y2_4 = k[74] * t1;
+        let out_y2_4 = k[71] * t4;
         let out_y2_5 = s.thdd[1];
         let out_y2_6 = s.thdd[1];
         let out_y2_7 = s.thdd[1];
-        let out_y2_8 = k[68]
-            * (k[68]
+        let out_y2_8 = k[70]
+            * (k[70]
                 * (T::from_f64(0.3333333333333333)
                     * (T::from_f64(0.5)
-                        * (t93 * (t94 * t181 + t95 * t180 + t97 * t179)
-                            + t103 * (t91 * t187)
-                            + t91 * (t108 * t181 + t109 * t180 + t111 * t179)
-                            + t112 * t188
-                            + t114
-                                * (t93 * t187 + t91 * (t87 * (t185 + (t186 - t184)))
-                                    - t98 * t188)
-                            + t123 * (t124 * t181 + t125 * t180 + t127 * t179)
-                            + t135 * (t121 * t190)
-                            + t121 * (t138 * t181 + t139 * t180 + t141 * t179)
-                            + t142 * t191
-                            + t144
-                                * (t123 * t190 + t121 * (t118 * (t189 - t189))
-                                    - t128 * t191)
-                            + k[78] * (T::from_f64(0.8660254037844386) * t196)
+                        * (t91 * (t92 * t170 + t93 * t169 + t95 * t168)
+                            + t100 * (t89 * (t87 * t175))
+                            + t89 * (t104 * t170 + t105 * t169 + t107 * t168)
+                            + t108 * (t90 * (t88 * t175))
+                            + t117 * (t118 * t170 + t119 * t169 + t121 * t168)
+                            + t128 * (t115 * (t113 * t176))
+                            + t115 * (t130 * t170 + t131 * t169 + t133 * t168)
+                            + t134 * (t116 * (t114 * t176))
+                            + k[75] * (T::from_f64(0.8660254037844386) * t181)
                             + T::from_f64(0.5)
-                                * (k[78] * (T::from_f64(0.8660254037844386) * t200)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t185)
                                     + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * (k[0] * (t201 * t199))
-                                            + k[0] * (t71 * t199) - T::from_f64(0.5) * t205)
-                                    + k[0] * (T::from_f64(0.5) * t200))
+                                        * (T::from_f64(0.8660254037844386) * (k[0] * (t186 * t184))
+                                            + k[0] * (t69 * t184) - T::from_f64(0.5) * t190)
+                                    + k[0] * (T::from_f64(0.5) * t185))
                             + T::from_f64(1.4999999999999998)
-                                * (k[78] * (T::from_f64(0.8660254037844386) * t207)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t192)
                                     + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * t208
-                                            + k[0] * (t88 * t209)
-                                            - T::from_f64(0.5) * (k[0] * (t88 * t210)))
-                                    + k[0] * (T::from_f64(0.5) * t207))
+                                        * (T::from_f64(0.8660254037844386) * t193
+                                            + k[0] * (t86 * t194)
+                                            - T::from_f64(0.5) * (k[0] * (t86 * t195)))
+                                    + k[0] * (T::from_f64(0.5) * t192))
                             + T::from_f64(0.8660254037844386)
-                                * (k[78] * (T::from_f64(0.8660254037844386) * t212)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t197)
                                     + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * t205
-                                            + (T::from_f64(0.8660254037844386) * (k[0] * (t201 * t211))
-                                                + k[0] * (t71 * t211 + t35 * t209))
-                                            - T::from_f64(0.5) * (k[0] * (t35 * t210))
-                                            - T::from_f64(0.5) * t208)
-                                    + k[0] * (T::from_f64(0.5) * t212))
-                            + k[0] * (T::from_f64(0.5) * t196)
-                            - k[53] * (T::from_f64(2.0) * (s.thd[0] * t215))
-                            - k[75] * (T::from_f64(2.0) * (t69 * t215))
-                            - T::from_f64(4.0) * t217
-                            + k[75]
-                                * (t152 * t218 - t154 * t219 + t156 * t220 + t158 * t221)
+                                        * (T::from_f64(0.8660254037844386) * t190
+                                            + (T::from_f64(0.8660254037844386) * (k[0] * (t186 * t196))
+                                                + k[0] * (t69 * t196 + t31 * t194))
+                                            - T::from_f64(0.5) * (k[0] * (t31 * t195))
+                                            - T::from_f64(0.5) * t193)
+                                    + k[0] * (T::from_f64(0.5) * t197))
+                            + k[0] * (T::from_f64(0.5) * t181)
+                            - k[55] * (T::from_f64(2.0) * (s.thd[0] * t200))
+                            - k[72] * (T::from_f64(2.0) * (t67 * t200))
+                            - T::from_f64(4.0) * t202
+                            + k[72]
+                                * (t142 * t203 - t144 * t204 + t146 * t205 + t148 * t206)
                             + T::from_f64(2.0)
-                                * (t77 * t218 - t160 * t214 + t78 * (t213 - t216)
-                                    + t80 * t220 - T::from_f64(0.5) * (k[0] * (t80 * t222))
-                                    + T::from_f64(0.8660254037844386) * (k[0] * (t78 * t222))
-                                    + k[0] * (t195 * t223)
+                                * (t75 * t203 - t150 * t199 + t76 * (t198 - t201)
+                                    + t78 * t205 - T::from_f64(0.5) * (k[0] * (t78 * t207))
+                                    + T::from_f64(0.8660254037844386) * (k[0] * (t76 * t207))
+                                    + k[0] * (t180 * t208)
                                     + T::from_f64(2.0)
-                                        * (t217 + (t162 * t218 + t163 * t220) - t217)
-                                    + k[75] * (t165 * t219 + t166 * t221))))))
-            + (s.thdd[1] * k[53] - t1 * k[76]);
-        let out_y2_9 = k[77]
-            * (k[61] * (t179 + (k[0] * t1 + (t179 + t179))) + k[25] * t224 - k[0] * t225
-                + k[23] * t226 - s.thdd[1] * k[82] + k[0] * t227 - s.thdd[1] * k[82]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t228 - t229))
-                - s.thdd[1] * k[83]);
+                                        * (t202 + (t152 * t203 + t153 * t205) - t202)
+                                    + k[72] * (t155 * t204 + t156 * t206))))))
+            + (s.thdd[1] * k[55] - t4 * k[73]);
+        let out_y2_9 = k[74]
+            * (k[63] * (t168 + (k[0] * t4 + (t168 + t168))) + k[25] * t209 - k[0] * t210
+                + k[23] * t211 - s.thdd[1] * k[79] + k[0] * t212 - s.thdd[1] * k[79]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t213 - t214))
+                - s.thdd[1] * k[80]);
         let out_y2_10 = T::from_f64(0.5)
-            * (k[77]
-                * (k[77] * t230 - k[79] * t224 + k[80] * t225 - k[81] * t226
-                    + s.thdd[1] * k[84] - k[80] * t227
+            * (k[74]
+                * (k[74] * t215 - k[76] * t209 + k[77] * t210 - k[78] * t211
+                    + s.thdd[1] * k[81] - k[77] * t212
                     + k[23]
-                        * (s.thdd[1] * k[81]
-                            - T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t226)))
+                        * (s.thdd[1] * k[78]
+                            - T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t211)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[77] * (t225 - t227))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t230))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t224)))));
+                            * (T::from_f64(0.5) * (k[74] * (t210 - t212))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t215))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t209)))));
         let out_y2_11 = T::from_f64(0.0);
         let out_y2_12 = T::from_f64(0.0);
         let out_y2_13 = s.thd[1];
@@ -6304,84 +6236,78 @@ impl<T: Real> PaperForm<T> {
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t236;
-        let out_y3_2 = t236;
+        let out_y3_1 = t220;
+        let out_y3_2 = t220;
         let out_y3_3 = T::from_f64(0.0);
-        let out_y3_4 = k[74] * t6;
+        let out_y3_4 = k[71] * t1;
         let out_y3_5 = s.thdd[2];
         let out_y3_6 = s.thdd[2];
         let out_y3_7 = s.thdd[2];
-        let out_y3_8 = k[68]
-            * (k[68]
+        let out_y3_8 = k[70]
+            * (k[70]
                 * (T::from_f64(0.3333333333333333)
                     * (T::from_f64(0.5)
-                        * (t93 * (t94 * t234 + t95 * t233 + t97 * t232)
-                            + t103 * (t91 * t240)
-                            + t91 * (t108 * t234 + t109 * t233 + t111 * t232)
-                            + t112 * t241
-                            + t114
-                                * (t93 * t240 + t91 * (t87 * (t238 + (t239 - t237)))
-                                    - t98 * t241)
-                            + t123 * (t124 * t234 + t125 * t233 + t127 * t232)
-                            + t135 * (t121 * t243)
-                            + t121 * (t138 * t234 + t139 * t233 + t141 * t232)
-                            + t142 * t244
-                            + t144
-                                * (t123 * t243 + t121 * (t118 * (t242 - t242))
-                                    - t128 * t244)
-                            + k[78] * (T::from_f64(0.8660254037844386) * t246)
+                        * (t91 * (t92 * t218 + t93 * t217 + t95 * t216)
+                            + t100 * (t89 * (t87 * t223))
+                            + t89 * (t104 * t218 + t105 * t217 + t107 * t216)
+                            + t108 * (t90 * (t88 * t223))
+                            + t117 * (t118 * t218 + t119 * t217 + t121 * t216)
+                            + t128 * (t115 * (t113 * t224))
+                            + t115 * (t130 * t218 + t131 * t217 + t133 * t216)
+                            + t134 * (t116 * (t114 * t224))
+                            + k[75] * (T::from_f64(0.8660254037844386) * t226)
                             + T::from_f64(0.5)
-                                * (k[78] * (T::from_f64(0.8660254037844386) * t250)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t230)
                                     + T::from_f64(2.0)
-                                        * (k[0] * (t75 * t249) - T::from_f64(0.5) * (k[0] * t254)
-                                            - T::from_f64(0.8660254037844386) * (k[0] * (t255 * t249)))
-                                    + k[0] * (T::from_f64(0.5) * t250))
+                                        * (k[0] * (t73 * t229) - T::from_f64(0.5) * t234
+                                            - T::from_f64(0.8660254037844386) * (k[0] * (t235 * t229)))
+                                    + k[0] * (T::from_f64(0.5) * t230))
                             + T::from_f64(1.4999999999999998)
-                                * (k[78] * (T::from_f64(0.8660254037844386) * t257)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t237)
                                     + T::from_f64(2.0)
-                                        * (k[0] * (t88 * t258)
-                                            - T::from_f64(0.5) * (k[0] * (t88 * t259))
-                                            - T::from_f64(0.8660254037844386) * t260)
-                                    + k[0] * (T::from_f64(0.5) * t257))
+                                        * (k[0] * (t86 * t238)
+                                            - T::from_f64(0.5) * (k[0] * (t86 * t239))
+                                            - T::from_f64(0.8660254037844386) * t240)
+                                    + k[0] * (T::from_f64(0.5) * t237))
                             + T::from_f64(0.8660254037844386)
                                 * (T::from_f64(2.0)
-                                    * (T::from_f64(0.5) * t260
-                                        + (T::from_f64(0.5) * (k[0] * (t35 * t259))
+                                    * (T::from_f64(0.5) * t240
+                                        + (T::from_f64(0.5) * (k[0] * (t31 * t239))
                                             + (T::from_f64(0.8660254037844386)
-                                                * (k[0] * (t255 * t261 + t254))
-                                                - k[0] * (t75 * t261 + t35 * t258))))
-                                    - k[78] * (T::from_f64(0.8660254037844386) * t262)
-                                    - k[0] * (T::from_f64(0.5) * t262))
-                            + k[0] * (T::from_f64(0.5) * t246)
-                            - k[53] * (T::from_f64(2.0) * (s.thd[0] * t265))
-                            - k[75] * (T::from_f64(2.0) * (t69 * t265))
-                            - T::from_f64(4.0) * t267
-                            + k[75]
-                                * (t152 * t268 - t154 * t269 + t156 * t270 + t158 * t271)
+                                                * (k[0] * (t235 * t241) + t234)
+                                                - k[0] * (t73 * t241 + t31 * t238))))
+                                    - k[75] * (T::from_f64(0.8660254037844386) * t242)
+                                    - k[0] * (T::from_f64(0.5) * t242))
+                            + k[0] * (T::from_f64(0.5) * t226)
+                            - k[55] * (T::from_f64(2.0) * (s.thd[0] * t245))
+                            - k[72] * (T::from_f64(2.0) * (t67 * t245))
+                            - T::from_f64(4.0) * t247
+                            + k[72]
+                                * (t142 * t248 - t144 * t249 + t146 * t250 + t148 * t251)
                             + T::from_f64(2.0)
-                                * (t77 * t268 - t160 * t264 + t78 * (t263 - t266)
-                                    + t80 * t270 - T::from_f64(0.5) * (k[0] * (t80 * t272))
-                                    - T::from_f64(0.8660254037844386) * (k[0] * (t78 * t272))
-                                    + k[0] * (t245 * t273)
+                                * (t75 * t248 - t150 * t244 + t76 * (t243 - t246)
+                                    + t78 * t250 - T::from_f64(0.5) * (k[0] * (t78 * t252))
+                                    - T::from_f64(0.8660254037844386) * (k[0] * (t76 * t252))
+                                    + k[0] * (t225 * t253)
                                     + T::from_f64(2.0)
-                                        * (t267 + (t162 * t268 + t163 * t270) - t267)
-                                    + k[75] * (t165 * t269 + t166 * t271))))))
-            + (s.thdd[2] * k[53] - t6 * k[76]);
-        let out_y3_9 = k[77]
-            * (k[61] * (t232 + (k[0] * t6 + (t232 + t232))) + k[25] * t274 - k[0] * t275
-                + k[23] * t276 + k[0] * t277 - s.thdd[2] * k[82]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t278 - t279))
-                - s.thdd[2] * k[83]);
+                                        * (t247 + (t152 * t248 + t153 * t250) - t247)
+                                    + k[72] * (t155 * t249 + t156 * t251))))))
+            + (s.thdd[2] * k[55] - t1 * k[73]);
+        let out_y3_9 = k[74]
+            * (k[63] * (t216 + (k[0] * t1 + (t216 + t216))) + k[25] * t254 - k[0] * t255
+                + k[23] * t256 + k[0] * t257 - s.thdd[2] * k[79]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t258 - t259))
+                - s.thdd[2] * k[80]);
         let out_y3_10 = T::from_f64(0.5)
-            * (k[77]
-                * (k[77] * t280 - k[79] * t274 + k[80] * t275 - k[81] * t276
-                    - k[80] * t277
-                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t276)))
+            * (k[74]
+                * (k[74] * t260 - k[76] * t254 + k[77] * t255 - k[78] * t256
+                    - k[77] * t257
+                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t256)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[77] * (t275 - t277))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t280))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t274)))));
+                            * (T::from_f64(0.5) * (k[74] * (t255 - t257))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t260))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t254)))));
         let out_y3_11 = T::from_f64(0.0);
         let out_y3_12 = T::from_f64(0.0);
         let out_y3_13 = T::from_f64(0.0);
@@ -6389,15 +6315,15 @@ impl<T: Real> PaperForm<T> {
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_gram_z = t19 * t20;
-        let out_height = t29;
-        let out_det_phi_x = -t32;
+        let out_gram_z = t25 * t26;
+        let out_fk_disc = t27;
+        let out_det_phi_x = -t28;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if s.is_finite() {
                     Error::Unreachable { arm: None }
@@ -6522,7 +6448,7 @@ impl<T: Real> PaperForm<T> {
         let t24 = t22 * t23;
         let t25 = s.xdd[2] * T::from_f64(2.0);
         let t26 = t17 * t20;
-        let t27 = T::from_f64(0.5) * (-(t0 * t21) - t24 - t25 * t26) - k[61] * t26;
+        let t27 = T::from_f64(0.5) * (-(t0 * t21) - t24 - t25 * t26) - k[63] * t26;
         let t28 = s.x[0] * T::from_f64(0.8660254037844386);
         let t29 = s.x[1] * T::from_f64(0.5);
         let t30 = t28 - t29;
@@ -6627,27 +6553,27 @@ impl<T: Real> PaperForm<T> {
         let t126 = t53 * k[23];
         let t127 = t111 + t11 * t122;
         let t128 = t127 * k[0];
-        let t129 = s.xdd[2] * k[77];
+        let t129 = s.xdd[2] * k[74];
         let t130 = t119 - t87;
-        let t131 = t129 - t130 * k[80];
+        let t131 = t129 - t130 * k[77];
         let t132 = t118 - t58;
-        let t133 = t129 - t132 * k[80];
-        let t134 = s.xdd[0] * k[77];
-        let t135 = t82 * k[79];
+        let t133 = t129 - t132 * k[77];
+        let t134 = s.xdd[0] * k[74];
+        let t135 = t82 * k[76];
         let t136 = t134 - t135;
-        let t137 = t53 * k[79];
+        let t137 = t53 * k[76];
         let t138 = t134 - t137;
-        let t139 = t129 - t123 * k[80];
-        let t140 = t82 * k[81];
-        let t141 = s.xdd[1] * k[85];
+        let t139 = t129 - t123 * k[77];
+        let t140 = t82 * k[78];
+        let t141 = s.xdd[1] * k[82];
         let t142 = t140 + t141;
-        let t143 = s.xdd[1] * k[77];
-        let t144 = t53 * k[81];
+        let t143 = s.xdd[1] * k[74];
+        let t144 = t53 * k[78];
         let t145 = t143 - t144;
-        let t146 = t127 * k[80];
-        let t147 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t26));
-        let t148 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t23));
-        let t149 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t21));
+        let t146 = t127 * k[77];
+        let t147 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t26));
+        let t148 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t23));
+        let t149 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t21));
         let t150 = k[46] + s.x[0] * k[25];
         let t151 = s.x[1] * k[23];
         let t152 = t19 * (t1 * (t150 - t151) - k[0] * (s.x[2] * t2));
@@ -6655,7 +6581,7 @@ impl<T: Real> PaperForm<T> {
         let t154 = (t12 * t6 - t16 * t13) * t152;
         let t155 = t22 * t154;
         let t156 = (t16 * t8 - s.x[1] * t6) * t152;
-        let t157 = k[61] * t153 + T::from_f64(0.5) * (t155 + t0 * t156 + t25 * t153);
+        let t157 = k[63] * t153 + T::from_f64(0.5) * (t155 + t0 * t156 + t25 * t153);
         let t158 = T::from_f64(0.5) * t154 - T::from_f64(0.8660254037844386) * t156;
         let t159 = t30 * t158;
         let t160 = t62 * (t63 * t158);
@@ -6673,16 +6599,16 @@ impl<T: Real> PaperForm<T> {
                     + T::from_f64(-0.5) * (t154 + t163)));
         let t169 = t130 * k[0];
         let t170 = t132 * k[0];
-        let t171 = t146 + s.xdd[0] * k[85];
-        let t172 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t153));
-        let t173 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t154));
-        let t174 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t156));
+        let t171 = t146 + s.xdd[0] * k[82];
+        let t172 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t153));
+        let t173 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t154));
+        let t174 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t156));
         let t175 = t19 * (t4 * (t151 + t150) - k[0] * (s.x[2] * t5));
         let t176 = (t12 * t3 - s.x[1] * t14) * t175;
         let t177 = (t16 * t14 - t12 * t7) * t175;
         let t178 = t22 * t177;
         let t179 = (s.x[1] * t7 - t16 * t3) * t175;
-        let t180 = k[61] * t176 + T::from_f64(0.5) * (t178 + t0 * t179 + t25 * t176);
+        let t180 = k[63] * t176 + T::from_f64(0.5) * (t178 + t0 * t179 + t25 * t176);
         let t181 = t4 * k[25];
         let t182 = t179 - t181;
         let t183 = t4 * k[23];
@@ -6695,19 +6621,19 @@ impl<T: Real> PaperForm<T> {
         let t190 = T::from_f64(0.8660254037844386) * t179 + T::from_f64(0.5) * t177;
         let t191 = t65 * t190;
         let t192 = t91 * (t92 * t190);
-        let t193 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t176));
-        let t194 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t177));
-        let t195 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t179));
+        let t193 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t176));
+        let t194 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t177));
+        let t195 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t179));
         let out_y1_1 = t27;
         let out_y1_2 = t27;
         let out_y1_3 = T::from_f64(0.0);
-        let out_y1_4 = k[74] * t11;
+        let out_y1_4 = k[71] * t11;
         let out_y1_5 = s.thdd[0];
         let out_y1_6 = s.thdd[0];
         let out_y1_7 = s.thdd[0];
-        let out_y1_8 = s.thdd[0] * k[53] - t11 * k[76]
-            + k[68]
-                * (k[68]
+        let out_y1_8 = s.thdd[0] * k[55] - t11 * k[73]
+            + k[70]
+                * (k[70]
                     * (T::from_f64(0.3333333333333333)
                         * (T::from_f64(0.5)
                             * (t37 * (-t40 * t21 - t42 * t23 - t44 * t26)
@@ -6722,19 +6648,19 @@ impl<T: Real> PaperForm<T> {
                                 + t110 * (t96 * (s.x[1] * t23))
                                 + t96 * (t113 * t102 - t24 + t116 * t108)
                                 + t117 * (t97 * (t94 * t23))))));
-        let out_y1_9 = k[77]
-            * (k[61] * (t107 - (t26 + t26) - t26)
+        let out_y1_9 = k[74]
+            * (k[63] * (t107 - (t26 + t26) - t26)
                 - k[0] * (t118 + t119 - t87 - t58) * t26 - (t120 + t121) * t21
                 + t124 * t108 + (t125 - t126) * t23 - t128 * t102 - t115 * (t11 * k[0])
                 - t112 * (t10 * k[0]));
         let out_y1_10 = T::from_f64(0.5)
-            * (k[77]
+            * (k[74]
                 * ((-t131 - t133) * t26 + (-t136 - t138) * t21 + t139 * t108
                     + (-t142 - t145) * t23 + (t134 + t146) * t102 - t59 * t147
                     - t56 * t148 - t54 * t149 - t88 * t147 - t85 * t148 - t83 * t149
-                    + t115 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t108)))
+                    + t115 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t108)))
                     - s.xdd[1] * t148
-                    + t112 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t102)))));
+                    + t112 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t102)))));
         let out_y1_11 = T::from_f64(0.0);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
@@ -6745,13 +6671,13 @@ impl<T: Real> PaperForm<T> {
         let out_y2_1 = t157;
         let out_y2_2 = t157;
         let out_y2_3 = T::from_f64(0.0);
-        let out_y2_4 = k[74] * t2;
+        let out_y2_4 = k[71] * t2;
         let out_y2_5 = s.thdd[1];
         let out_y2_6 = s.thdd[1];
         let out_y2_7 = s.thdd[1];
-        let out_y2_8 = s.thdd[1] * k[53] - t2 * k[76]
-            + k[68]
-                * (k[68]
+        let out_y2_8 = s.thdd[1] * k[55] - t2 * k[73]
+            + k[70]
+                * (k[70]
                     * (T::from_f64(0.3333333333333333)
                         * (T::from_f64(0.5)
                             * (t37 * (t40 * t156 + t42 * t154 + t44 * t153)
@@ -6766,19 +6692,19 @@ impl<T: Real> PaperForm<T> {
                                 - t110 * (t96 * (s.x[1] * t154))
                                 + t96 * (t155 + t113 * t156 + t116 * t153)
                                 - t117 * (t97 * (t94 * t154))))));
-        let out_y2_9 = k[77]
+        let out_y2_9 = k[74]
             * (t83 * (t1 * k[25])
-                + (k[61] * (t153 + (t165 + (t153 + t153))) + t169 * t166 - t125 * t164
+                + (k[63] * (t153 + (t165 + (t153 + t153))) + t169 * t166 - t125 * t164
                     + t121 * t162 + (t170 + t124) * t153 + t126 * t154
                     + (t120 - t128) * t156 - t88 * (t2 * k[0]) - t85 * (t1 * k[23])));
         let out_y2_10 = T::from_f64(0.5)
-            * (k[77]
+            * (k[74]
                 * (t131 * t166 + (t143 + t140) * t164 + t136 * t162
                     + (t139 + t133) * t153 + (t141 - t144) * t154 + (t171 - t137) * t156
                     + t59 * t172 + t56 * t173 + t54 * t174
-                    + t88 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t166)))
-                    + t85 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t164)))
-                    + t83 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t162)))
+                    + t88 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t166)))
+                    + t85 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t164)))
+                    + t83 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t162)))
                     + t115 * t172 + s.xdd[1] * t173 + t112 * t174));
         let out_y2_11 = T::from_f64(0.0);
         let out_y2_12 = T::from_f64(0.0);
@@ -6790,13 +6716,13 @@ impl<T: Real> PaperForm<T> {
         let out_y3_1 = t180;
         let out_y3_2 = t180;
         let out_y3_3 = T::from_f64(0.0);
-        let out_y3_4 = k[74] * t5;
+        let out_y3_4 = k[71] * t5;
         let out_y3_5 = s.thdd[2];
         let out_y3_6 = s.thdd[2];
         let out_y3_7 = s.thdd[2];
-        let out_y3_8 = s.thdd[2] * k[53] - t5 * k[76]
-            + k[68]
-                * (k[68]
+        let out_y3_8 = s.thdd[2] * k[55] - t5 * k[73]
+            + k[70]
+                * (k[70]
                     * (T::from_f64(0.3333333333333333)
                         * (T::from_f64(0.5)
                             * (t37 * (t40 * t182 + t42 * t184 + t44 * t186)
@@ -6811,19 +6737,19 @@ impl<T: Real> PaperForm<T> {
                                 - t110 * (t96 * (s.x[1] * t177))
                                 + t96 * (t178 + t113 * t179 + t116 * t176)
                                 - t117 * (t97 * (t94 * t177))))));
-        let out_y3_9 = k[77]
+        let out_y3_9 = k[74]
             * (t54 * (t4 * k[25])
                 + (t56 * (t4 * k[23])
-                    + (k[61] * (t176 + (t185 + (t176 + t176))) + t170 * t186
+                    + (k[63] * (t176 + (t185 + (t176 + t176))) + t170 * t186
                         + t126 * t184 + t120 * t182 + (t169 + t124) * t176 - t125 * t177
                         + (t121 - t128) * t179 - t59 * (t5 * k[0]))));
         let out_y3_10 = T::from_f64(0.5)
-            * (k[77]
+            * (k[74]
                 * (t133 * t186 + t145 * t184 + t138 * t182 + (t139 + t131) * t176
                     + t142 * t177 + (t171 - t135) * t179
-                    + t59 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t186)))
-                    + t56 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t184)))
-                    + t54 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[77] * t182)))
+                    + t59 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t186)))
+                    + t56 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t184)))
+                    + t54 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t182)))
                     + t88 * t193 + t85 * t194 + t83 * t195 + t115 * t193
                     + s.xdd[1] * t194 + t112 * t195));
         let out_y3_11 = T::from_f64(0.0);

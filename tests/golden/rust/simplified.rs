@@ -4,7 +4,7 @@
 //
 // Per evaluation, the torques: 31 +, 19 -, 71 *, 1 /, 0 neg, 3 sin, 3 cos, 3 other (131 in all).
 // The input checks (constraint residuals) add: 6 +, 3 -, 9 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (18 in all).
-// Prepared once per robot: 66 operations.
+// Prepared once per robot: 59 operations.
 
 use delta_runtime::geometry::{consistency_tol, singular_tol};
 use delta_runtime::{
@@ -17,12 +17,12 @@ use delta_runtime::{
 ///
 /// Per evaluation, the torques: 31 +, 19 -, 71 *, 1 /, 0 neg, 3 sin, 3 cos, 3 other (131 in all).
 /// The input checks (constraint residuals) add: 6 +, 3 -, 9 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (18 in all).
-/// Prepared once per robot: 66 operations.
+/// Prepared once per robot: 59 operations.
 #[derive(Clone, Copy, Debug)]
 #[allow(dead_code)]
 pub struct Simplified<T> {
     params: Params,
-    k: [T; 41],
+    k: [T; 39],
     tol: [T; 6],
 }
 #[allow(dead_code)]
@@ -37,16 +37,16 @@ impl<T: Real> Simplified<T> {
             tol: [
                 consistency_tol::<T>() * k[18],
                 singular_tol::<T>() * k[19],
-                singular_tol::<T>() * k[21],
-                -(singular_tol::<T>() * k[26]),
-                singular_tol::<T>() * k[27],
-                singular_tol::<T>() * k[28],
+                singular_tol::<T>() * k[22],
+                -(singular_tol::<T>() * k[28]),
+                singular_tol::<T>() * k[29],
+                singular_tol::<T>() * k[30],
             ],
             k,
         })
     }
     /// The coefficients, each distinct one once.
-    fn prepare(p: &Params) -> [T; 41] {
+    fn prepare(p: &Params) -> [T; 39] {
         let p_i1 = T::from_f64(p.i1);
         let p_i2 = T::from_f64(p.i2);
         let p_i3 = T::from_f64(p.i3);
@@ -72,15 +72,12 @@ impl<T: Real> Simplified<T> {
         let p1 = p_l1 * (T::from_f64(0.5) * (p_m1 + p_m2));
         let p2 = p_r_e - p_r_f;
         let p3 = p_r_f - p_r_e;
-        let p4 = p3 * T::from_f64(0.8660254037844386);
-        let p5 = p_l1 * T::from_f64(0.5);
-        let p6 = p_m0 + p_m_p;
-        let p7 = p6 + p_m2 * T::from_f64(1.5);
-        let p8 = p_l2 * p_l2;
-        let p9 = p_l2 * p8;
-        let p10 = p_l1 + p_r_f - p_r_e;
-        let p11 = p_l1 * p_l1;
-        let p12 = p2 * T::from_f64(1.5);
+        let p4 = p_m0 + p_m_p;
+        let p5 = p4 + p_m2 * T::from_f64(1.5);
+        let p6 = p_l2 * p_l2;
+        let p7 = p_l2 * p6;
+        let p8 = p_l1 + p_r_f - p_r_e;
+        let p9 = p_l1 * p_l1;
         [
             p_l1,
             p_fv1,
@@ -93,35 +90,33 @@ impl<T: Real> Simplified<T> {
             p_g * p1,
             p2,
             p_l1 * p2,
-            p4,
+            p3 * T::from_f64(0.8660254037844386),
             p2 * T::from_f64(0.8660254037844386),
             p_l1 * T::from_f64(0.8660254037844386),
             T::from_f64(0.5) * p3,
+            p_l1 * T::from_f64(0.5),
             p5,
+            p_g * p5,
+            p6,
             p7,
-            p_g * p7,
-            p8,
-            p9,
             p3,
-            p10 * p10 * p10 * p10 * p10 * p10 * p10 * p10,
-            p11,
-            T::from_f64(1.0) / (p_l1 + p_l1),
+            p2 * T::from_f64(1.5),
+            p8 * p8 * p8 * p8 * p8 * p8 * p8 * p8,
+            -p_l1,
+            p9,
+            T::from_f64(1.0) / (p_l1 * T::from_f64(2.0)),
             p2 * T::from_f64(1.7320508075688772),
-            p11 + p2 * p2 - p8,
-            p_l2 * p9,
+            p9 + p2 * p2 - p6,
+            p_l2 * p7,
             p_l1 * p_l2,
-            p_i2 + (p_i1 + p_l1 * (p_l1 * (p_m2 + (p_m1 + p6)))) + p_kr * (p_kr * p_i3),
+            p_i2 + (p_i1 + p_l1 * (p_l1 * (p_m2 + (p_m1 + p4)))) + p_kr * (p_kr * p_i3),
             p_g,
-            T::from_f64(0.5) * p7,
             p0,
+            T::from_f64(0.5) * p5,
             p1,
-            p12,
-            -p_l1 * (T::from_f64(3.0) * p2),
-            p_l1 * p5,
-            -p11,
-            p11 + (p12 * p12 - p4 * p4),
-            p11 * T::from_f64(0.3333333333333333),
+            p9 * T::from_f64(0.3333333333333333),
             T::from_f64(0.5) * (p_l1 * p_g),
+            T::from_f64(0.5) * p9,
             p_l1 * p3,
         ]
     }
@@ -363,106 +358,108 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = s.th[1].sin();
-        let t3 = s.th[1].cos();
-        let t4 = k[20] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[20] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[20] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
-        let t31 = (t20 * t30).sqrt() * t18.sign();
-        let t32 = t21 * t31;
-        let t33 = t21 * (t27 - t13 * t32);
-        let t34 = t21 * (t29 - t18 * t32);
-        let t35 = k[0] * (t0 * t33 + t1 * t34);
-        let t36 = t31 * (T::from_f64(1.0) / t30);
-        let t37 = t21 * (t28 - t17 * t32);
-        let t38 = t37 - t5;
-        let t39 = t34 - t9;
-        let t40 = t34 - t12;
-        let t41 = t11 + t37;
-        let t42 = t38 * t39 - t40 * t41;
-        let t43 = t33 - t15;
-        let t44 = t33 - t16;
-        let t45 = t40 * t43 - t44 * t39;
-        let t46 = s.thd[0] * t35;
-        let t47 = t33 * t39 - t34 * t43;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
-        let t49 = k[0] * (t2 * t48 + t3 * t40);
-        let t50 = s.thd[1] * t49;
-        let t51 = t34 * t44 - t33 * t40;
-        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
-        let t53 = k[0] * (t7 * t52 + t8 * t39);
-        let t54 = s.thd[2] * t53;
-        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t34 * t41 - t37 * t39;
-        let t57 = t37 * t40 - t34 * t38;
-        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
-        let t59 = t44 * t41 - t38 * t43;
-        let t60 = t37 * t43 - t33 * t41;
-        let t61 = t33 * t38 - t37 * t44;
-        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
-        let t64 = t63
-            + s.thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
-                    + s.thd[0] * (k[0] + t1 * t33 - t0 * t34)) + s.thdd[0] * t35;
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t58;
-        let t67 = t63
-            + s.thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t40)) + s.thdd[1] * t49;
-        let t68 = t63
-            + s.thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t39)) + s.thdd[2] * t53;
-        let t69 = t36 * (t42 * t64 + t56 * t67 + t57 * t68);
-        let t70 = k[16] * t69;
-        let t71 = t36 * (t45 * t64 + t47 * t67 + t51 * t68);
-        let t72 = k[16] * t71;
-        let t73 = t36 * (t59 * t64 + t60 * t67 + t61 * t68);
-        let t74 = k[17] + k[16] * t73;
+        let t2 = s.th[2].sin();
+        let t3 = s.th[2].cos();
+        let t4 = k[11] + t3 * k[13];
+        let t5 = s.th[1].sin();
+        let t6 = s.th[1].cos();
+        let t7 = t6 * k[15];
+        let t8 = k[0] * t1;
+        let t9 = k[21] - t8;
+        let t10 = k[11] + t6 * k[13];
+        let t11 = t9 - t3 * k[15];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = T::from_f64(0.5) / t12;
+        let t14 = t9 - t7;
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t17 = k[0] * (t0 - t2);
+        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
+        let t19 = t13 * -(t4 * t16 + t10 * t18);
+        let t20 = t10 * t17 + t4 * t15;
+        let t21 = t15 * t11 - t14 * t17;
+        let t22 = t13 * (t14 * t18 - t11 * t16);
+        let t23 = t20 * t19 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t29 = t20 * t28;
+        let t30 = t19 - t29;
+        let t31 = t12 * t28;
+        let t32 = t0 * t30 - t1 * t31;
+        let t33 = t27 * (T::from_f64(1.0) / t26);
+        let t34 = k[0] * t33;
+        let t35 = t32 * t34;
+        let t36 = t22 - t21 * t28;
+        let t37 = t17 * t36 - t4 * t31;
+        let t38 = t10 * t31 + t15 * t36;
+        let t39 = t20 - t37 + t38;
+        let t40 = t11 * t31 + t17 * t30;
+        let t41 = t15 * t30 + t14 * t31;
+        let t42 = t21 + t40 - t41;
+        let t43 = s.thd[0] * t35;
+        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
+            - T::from_f64(0.5) * (t30 - t14);
+        let t45 = t31 + t15;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t34;
+        let t48 = s.thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t30 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t36);
+        let t50 = t31 + t17;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t34;
+        let t53 = s.thd[2] * t52;
+        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
+        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
+        let t56 = t4 * (t29 - t19) - t11 * t36;
+        let t57 = t14 * t36 - t10 * t30;
+        let t58 = t12 - t56 - t57;
+        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
+        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
+        let t61 = t60
+            + k[0]
+                * (s.thd[0]
+                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
+                        + s.thd[0] * (k[0] + t1 * t30 + t0 * t31)) + s.thdd[0] * t32);
+        let t62 = T::from_f64(0.8660254037844386) * t54;
+        let t63 = T::from_f64(0.5) * t55;
+        let t64 = t60
+            + k[0]
+                * (s.thd[1]
+                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
+                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
+        let t65 = t60
+            + k[0]
+                * (s.thd[2]
+                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
+                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
+        let t66 = t33 * (t39 * t61 + t37 * t64 - t38 * t65);
+        let t67 = k[16] * t66;
+        let t68 = t33 * (t42 * t61 - t40 * t64 + t41 * t65);
+        let t69 = k[16] * t68;
+        let t70 = t33 * (t58 * t61 + t56 * t64 + t57 * t65);
+        let t71 = k[17] + k[16] * t70;
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            + t35 * (t36 * (t42 * t70 + t45 * t72 + t59 * t74))
+            + t35 * (t39 * t67 + t42 * t69 + t58 * t71)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = s.thdd[1] * k[7] - t3 * k[8]
-            + t49 * (t36 * (t56 * t70 + t47 * t72 + t60 * t74))
+        let out_tau2 = s.thdd[1] * k[7] - t6 * k[8]
+            + t47 * (t37 * t67 - t40 * t69 + t56 * t71)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = s.thdd[2] * k[7] - t8 * k[8]
-            + t53 * (t36 * (t57 * t70 + t51 * t72 + t61 * t74))
+        let out_tau3 = s.thdd[2] * k[7] - t3 * k[8]
+            + t52 * (t41 * t69 - t38 * t67 + t57 * t71)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t19 * t20;
-        let out_height = t30;
-        let out_det_phi_x = -t32;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if s.is_finite() {
                     Error::Unreachable { arm: None }
@@ -496,106 +493,108 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = s.th[1].sin();
-        let t3 = s.th[1].cos();
-        let t4 = k[20] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[20] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[20] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
-        let t31 = (t20 * t30).sqrt() * t18.sign();
-        let t32 = t21 * t31;
-        let t33 = t21 * (t27 - t13 * t32);
-        let t34 = t21 * (t29 - t18 * t32);
-        let t35 = k[0] * (t0 * t33 + t1 * t34);
-        let t36 = t31 * (T::from_f64(1.0) / t30);
-        let t37 = t21 * (t28 - t17 * t32);
-        let t38 = t37 - t5;
-        let t39 = t34 - t9;
-        let t40 = t34 - t12;
-        let t41 = t11 + t37;
-        let t42 = t38 * t39 - t40 * t41;
-        let t43 = t33 - t15;
-        let t44 = t33 - t16;
-        let t45 = t40 * t43 - t44 * t39;
-        let t46 = s.thd[0] * t35;
-        let t47 = t33 * t39 - t34 * t43;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
-        let t49 = k[0] * (t2 * t48 + t3 * t40);
-        let t50 = s.thd[1] * t49;
-        let t51 = t34 * t44 - t33 * t40;
-        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
-        let t53 = k[0] * (t7 * t52 + t8 * t39);
-        let t54 = s.thd[2] * t53;
-        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t34 * t41 - t37 * t39;
-        let t57 = t37 * t40 - t34 * t38;
-        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
-        let t59 = t44 * t41 - t38 * t43;
-        let t60 = t37 * t43 - t33 * t41;
-        let t61 = t33 * t38 - t37 * t44;
-        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
-        let t64 = t63
-            + s.thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
-                    + s.thd[0] * (k[0] + t1 * t33 - t0 * t34)) + s.thdd[0] * t35;
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t58;
-        let t67 = t63
-            + s.thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t40)) + s.thdd[1] * t49;
-        let t68 = t63
-            + s.thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t39)) + s.thdd[2] * t53;
-        let t69 = t36 * (t42 * t64 + t56 * t67 + t57 * t68);
-        let t70 = k[16] * t69;
-        let t71 = t36 * (t45 * t64 + t47 * t67 + t51 * t68);
-        let t72 = k[16] * t71;
-        let t73 = t36 * (t59 * t64 + t60 * t67 + t61 * t68);
-        let t74 = k[17] + k[16] * t73;
+        let t2 = s.th[2].sin();
+        let t3 = s.th[2].cos();
+        let t4 = k[11] + t3 * k[13];
+        let t5 = s.th[1].sin();
+        let t6 = s.th[1].cos();
+        let t7 = t6 * k[15];
+        let t8 = k[0] * t1;
+        let t9 = k[21] - t8;
+        let t10 = k[11] + t6 * k[13];
+        let t11 = t9 - t3 * k[15];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = T::from_f64(0.5) / t12;
+        let t14 = t9 - t7;
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t17 = k[0] * (t0 - t2);
+        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
+        let t19 = t13 * -(t4 * t16 + t10 * t18);
+        let t20 = t10 * t17 + t4 * t15;
+        let t21 = t15 * t11 - t14 * t17;
+        let t22 = t13 * (t14 * t18 - t11 * t16);
+        let t23 = t20 * t19 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t29 = t20 * t28;
+        let t30 = t19 - t29;
+        let t31 = t12 * t28;
+        let t32 = t0 * t30 - t1 * t31;
+        let t33 = t27 * (T::from_f64(1.0) / t26);
+        let t34 = k[0] * t33;
+        let t35 = t32 * t34;
+        let t36 = t22 - t21 * t28;
+        let t37 = t17 * t36 - t4 * t31;
+        let t38 = t10 * t31 + t15 * t36;
+        let t39 = t20 - t37 + t38;
+        let t40 = t11 * t31 + t17 * t30;
+        let t41 = t15 * t30 + t14 * t31;
+        let t42 = t21 + t40 - t41;
+        let t43 = s.thd[0] * t35;
+        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
+            - T::from_f64(0.5) * (t30 - t14);
+        let t45 = t31 + t15;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t34;
+        let t48 = s.thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t30 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t36);
+        let t50 = t31 + t17;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t34;
+        let t53 = s.thd[2] * t52;
+        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
+        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
+        let t56 = t4 * (t29 - t19) - t11 * t36;
+        let t57 = t14 * t36 - t10 * t30;
+        let t58 = t12 - t56 - t57;
+        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
+        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
+        let t61 = t60
+            + k[0]
+                * (s.thd[0]
+                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
+                        + s.thd[0] * (k[0] + t1 * t30 + t0 * t31)) + s.thdd[0] * t32);
+        let t62 = T::from_f64(0.8660254037844386) * t54;
+        let t63 = T::from_f64(0.5) * t55;
+        let t64 = t60
+            + k[0]
+                * (s.thd[1]
+                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
+                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
+        let t65 = t60
+            + k[0]
+                * (s.thd[2]
+                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
+                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
+        let t66 = t33 * (t39 * t61 + t37 * t64 - t38 * t65);
+        let t67 = k[16] * t66;
+        let t68 = t33 * (t42 * t61 - t40 * t64 + t41 * t65);
+        let t69 = k[16] * t68;
+        let t70 = t33 * (t58 * t61 + t56 * t64 + t57 * t65);
+        let t71 = k[17] + k[16] * t70;
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            + t35 * (t36 * (t42 * t70 + t45 * t72 + t59 * t74))
+            + t35 * (t39 * t67 + t42 * t69 + t58 * t71)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = s.thdd[1] * k[7] - t3 * k[8]
-            + t49 * (t36 * (t56 * t70 + t47 * t72 + t60 * t74))
+        let out_tau2 = s.thdd[1] * k[7] - t6 * k[8]
+            + t47 * (t37 * t67 - t40 * t69 + t56 * t71)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = s.thdd[2] * k[7] - t8 * k[8]
-            + t53 * (t36 * (t57 * t70 + t51 * t72 + t61 * t74))
+        let out_tau3 = s.thdd[2] * k[7] - t3 * k[8]
+            + t52 * (t41 * t69 - t38 * t67 + t57 * t71)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t19 * t20;
-        let out_height = t30;
-        let out_det_phi_x = -t32;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if s.is_finite() {
                     Error::Unreachable { arm: None }
@@ -615,9 +614,9 @@ impl<T: Real> Simplified<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t14 + t33, t37, t34 - t6],
-                xd: [t58, t55, t62],
-                xdd: [t69, t71, t73],
+                x: [k[20] + t8 + t30, t36, k[23] * t0 - t31],
+                xd: [t55, t54, t59],
+                xdd: [t66, t68, t70],
             },
         ))
     }
@@ -637,100 +636,102 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = s.th[1].sin();
-        let t3 = s.th[1].cos();
-        let t4 = k[20] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[20] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[20] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
-        let t31 = (t20 * t30).sqrt() * t18.sign();
-        let t32 = t21 * t31;
-        let t33 = t21 * (t27 - t13 * t32);
-        let t34 = t21 * (t29 - t18 * t32);
-        let t35 = k[0] * (t0 * t33 + t1 * t34);
-        let t36 = t31 * (T::from_f64(1.0) / t30);
-        let t37 = t21 * (t28 - t17 * t32);
-        let t38 = t37 - t5;
-        let t39 = t34 - t9;
-        let t40 = t34 - t12;
-        let t41 = t11 + t37;
-        let t42 = t38 * t39 - t40 * t41;
-        let t43 = t33 - t15;
-        let t44 = t33 - t16;
-        let t45 = t40 * t43 - t44 * t39;
-        let t46 = s.thd[0] * t35;
-        let t47 = t33 * t39 - t34 * t43;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
-        let t49 = k[0] * (t2 * t48 + t3 * t40);
-        let t50 = s.thd[1] * t49;
-        let t51 = t34 * t44 - t33 * t40;
-        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
-        let t53 = k[0] * (t7 * t52 + t8 * t39);
-        let t54 = s.thd[2] * t53;
-        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t34 * t41 - t37 * t39;
-        let t57 = t37 * t40 - t34 * t38;
-        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
-        let t59 = t44 * t41 - t38 * t43;
-        let t60 = t37 * t43 - t33 * t41;
-        let t61 = t33 * t38 - t37 * t44;
-        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
-        let t64 = t63
-            + s.thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
-                    + s.thd[0] * (k[0] + t1 * t33 - t0 * t34)) + s.thdd[0] * t35;
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t58;
-        let t67 = t63
-            + s.thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t40)) + s.thdd[1] * t49;
-        let t68 = t63
-            + s.thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t39)) + s.thdd[2] * t53;
-        let t69 = t36 * (t42 * t64 + t56 * t67 + t57 * t68);
-        let t70 = k[16] * t69 - h_ext[0];
-        let t71 = t36 * (t45 * t64 + t47 * t67 + t51 * t68);
-        let t72 = k[16] * t71 - h_ext[1];
-        let t73 = t36 * (t59 * t64 + t60 * t67 + t61 * t68);
-        let t74 = k[17] + k[16] * t73 - h_ext[2];
+        let t2 = s.th[2].sin();
+        let t3 = s.th[2].cos();
+        let t4 = k[11] + t3 * k[13];
+        let t5 = s.th[1].sin();
+        let t6 = s.th[1].cos();
+        let t7 = t6 * k[15];
+        let t8 = k[0] * t1;
+        let t9 = k[21] - t8;
+        let t10 = k[11] + t6 * k[13];
+        let t11 = t9 - t3 * k[15];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = T::from_f64(0.5) / t12;
+        let t14 = t9 - t7;
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t17 = k[0] * (t0 - t2);
+        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
+        let t19 = t13 * -(t4 * t16 + t10 * t18);
+        let t20 = t10 * t17 + t4 * t15;
+        let t21 = t15 * t11 - t14 * t17;
+        let t22 = t13 * (t14 * t18 - t11 * t16);
+        let t23 = t20 * t19 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t29 = t20 * t28;
+        let t30 = t19 - t29;
+        let t31 = t12 * t28;
+        let t32 = t0 * t30 - t1 * t31;
+        let t33 = t27 * (T::from_f64(1.0) / t26);
+        let t34 = k[0] * t33;
+        let t35 = t32 * t34;
+        let t36 = t22 - t21 * t28;
+        let t37 = t17 * t36 - t4 * t31;
+        let t38 = t10 * t31 + t15 * t36;
+        let t39 = t20 - t37 + t38;
+        let t40 = t11 * t31 + t17 * t30;
+        let t41 = t15 * t30 + t14 * t31;
+        let t42 = t21 + t40 - t41;
+        let t43 = s.thd[0] * t35;
+        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
+            - T::from_f64(0.5) * (t30 - t14);
+        let t45 = t31 + t15;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t34;
+        let t48 = s.thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t30 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t36);
+        let t50 = t31 + t17;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t34;
+        let t53 = s.thd[2] * t52;
+        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
+        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
+        let t56 = t4 * (t29 - t19) - t11 * t36;
+        let t57 = t14 * t36 - t10 * t30;
+        let t58 = t12 - t56 - t57;
+        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
+        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
+        let t61 = t60
+            + k[0]
+                * (s.thd[0]
+                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
+                        + s.thd[0] * (k[0] + t1 * t30 + t0 * t31)) + s.thdd[0] * t32);
+        let t62 = T::from_f64(0.8660254037844386) * t54;
+        let t63 = T::from_f64(0.5) * t55;
+        let t64 = t60
+            + k[0]
+                * (s.thd[1]
+                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
+                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
+        let t65 = t60
+            + k[0]
+                * (s.thd[2]
+                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
+                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
+        let t66 = t33 * (t39 * t61 + t37 * t64 - t38 * t65);
+        let t67 = k[16] * t66 - h_ext[0];
+        let t68 = t33 * (t42 * t61 - t40 * t64 + t41 * t65);
+        let t69 = k[16] * t68 - h_ext[1];
+        let t70 = t33 * (t58 * t61 + t56 * t64 + t57 * t65);
+        let t71 = k[17] + k[16] * t70 - h_ext[2];
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            + t35 * (t36 * (t42 * t70 + t45 * t72 + t59 * t74))
+            + t35 * (t39 * t67 + t42 * t69 + t58 * t71)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = s.thdd[1] * k[7] - t3 * k[8]
-            + t49 * (t36 * (t56 * t70 + t47 * t72 + t60 * t74))
+        let out_tau2 = s.thdd[1] * k[7] - t6 * k[8]
+            + t47 * (t37 * t67 - t40 * t69 + t56 * t71)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = s.thdd[2] * k[7] - t8 * k[8]
-            + t53 * (t36 * (t57 * t70 + t51 * t72 + t61 * t74))
+        let out_tau3 = s.thdd[2] * k[7] - t3 * k[8]
+            + t52 * (t41 * t69 - t38 * t67 + t57 * t71)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t19 * t20;
-        let out_height = t30;
-        let out_det_phi_x = -t32;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -742,7 +743,7 @@ impl<T: Real> Simplified<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -785,100 +786,102 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = s.th[0].sin();
         let t1 = s.th[0].cos();
-        let t2 = s.th[1].sin();
-        let t3 = s.th[1].cos();
-        let t4 = k[20] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[20] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[20] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
-        let t31 = (t20 * t30).sqrt() * t18.sign();
-        let t32 = t21 * t31;
-        let t33 = t21 * (t27 - t13 * t32);
-        let t34 = t21 * (t29 - t18 * t32);
-        let t35 = k[0] * (t0 * t33 + t1 * t34);
-        let t36 = t31 * (T::from_f64(1.0) / t30);
-        let t37 = t21 * (t28 - t17 * t32);
-        let t38 = t37 - t5;
-        let t39 = t34 - t9;
-        let t40 = t34 - t12;
-        let t41 = t11 + t37;
-        let t42 = t38 * t39 - t40 * t41;
-        let t43 = t33 - t15;
-        let t44 = t33 - t16;
-        let t45 = t40 * t43 - t44 * t39;
-        let t46 = s.thd[0] * t35;
-        let t47 = t33 * t39 - t34 * t43;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
-        let t49 = k[0] * (t2 * t48 + t3 * t40);
-        let t50 = s.thd[1] * t49;
-        let t51 = t34 * t44 - t33 * t40;
-        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
-        let t53 = k[0] * (t7 * t52 + t8 * t39);
-        let t54 = s.thd[2] * t53;
-        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t34 * t41 - t37 * t39;
-        let t57 = t37 * t40 - t34 * t38;
-        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
-        let t59 = t44 * t41 - t38 * t43;
-        let t60 = t37 * t43 - t33 * t41;
-        let t61 = t33 * t38 - t37 * t44;
-        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
-        let t64 = t63
-            + s.thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
-                    + s.thd[0] * (k[0] + t1 * t33 - t0 * t34)) + s.thdd[0] * t35;
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t58;
-        let t67 = t63
-            + s.thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + s.thd[1] * (k[0] + t3 * t48 - t2 * t40)) + s.thdd[1] * t49;
-        let t68 = t63
-            + s.thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + s.thd[2] * (k[0] + t8 * t52 - t7 * t39)) + s.thdd[2] * t53;
-        let t69 = t36 * (t42 * t64 + t56 * t67 + t57 * t68);
-        let t70 = k[16] * t69 - h_ext[0];
-        let t71 = t36 * (t45 * t64 + t47 * t67 + t51 * t68);
-        let t72 = k[16] * t71 - h_ext[1];
-        let t73 = t36 * (t59 * t64 + t60 * t67 + t61 * t68);
-        let t74 = k[17] + k[16] * t73 - h_ext[2];
+        let t2 = s.th[2].sin();
+        let t3 = s.th[2].cos();
+        let t4 = k[11] + t3 * k[13];
+        let t5 = s.th[1].sin();
+        let t6 = s.th[1].cos();
+        let t7 = t6 * k[15];
+        let t8 = k[0] * t1;
+        let t9 = k[21] - t8;
+        let t10 = k[11] + t6 * k[13];
+        let t11 = t9 - t3 * k[15];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = T::from_f64(0.5) / t12;
+        let t14 = t9 - t7;
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t17 = k[0] * (t0 - t2);
+        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
+        let t19 = t13 * -(t4 * t16 + t10 * t18);
+        let t20 = t10 * t17 + t4 * t15;
+        let t21 = t15 * t11 - t14 * t17;
+        let t22 = t13 * (t14 * t18 - t11 * t16);
+        let t23 = t20 * t19 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t29 = t20 * t28;
+        let t30 = t19 - t29;
+        let t31 = t12 * t28;
+        let t32 = t0 * t30 - t1 * t31;
+        let t33 = t27 * (T::from_f64(1.0) / t26);
+        let t34 = k[0] * t33;
+        let t35 = t32 * t34;
+        let t36 = t22 - t21 * t28;
+        let t37 = t17 * t36 - t4 * t31;
+        let t38 = t10 * t31 + t15 * t36;
+        let t39 = t20 - t37 + t38;
+        let t40 = t11 * t31 + t17 * t30;
+        let t41 = t15 * t30 + t14 * t31;
+        let t42 = t21 + t40 - t41;
+        let t43 = s.thd[0] * t35;
+        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
+            - T::from_f64(0.5) * (t30 - t14);
+        let t45 = t31 + t15;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t34;
+        let t48 = s.thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t30 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t36);
+        let t50 = t31 + t17;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t34;
+        let t53 = s.thd[2] * t52;
+        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
+        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
+        let t56 = t4 * (t29 - t19) - t11 * t36;
+        let t57 = t14 * t36 - t10 * t30;
+        let t58 = t12 - t56 - t57;
+        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
+        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
+        let t61 = t60
+            + k[0]
+                * (s.thd[0]
+                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
+                        + s.thd[0] * (k[0] + t1 * t30 + t0 * t31)) + s.thdd[0] * t32);
+        let t62 = T::from_f64(0.8660254037844386) * t54;
+        let t63 = T::from_f64(0.5) * t55;
+        let t64 = t60
+            + k[0]
+                * (s.thd[1]
+                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
+                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
+        let t65 = t60
+            + k[0]
+                * (s.thd[2]
+                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
+                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
+        let t66 = t33 * (t39 * t61 + t37 * t64 - t38 * t65);
+        let t67 = k[16] * t66 - h_ext[0];
+        let t68 = t33 * (t42 * t61 - t40 * t64 + t41 * t65);
+        let t69 = k[16] * t68 - h_ext[1];
+        let t70 = t33 * (t58 * t61 + t56 * t64 + t57 * t65);
+        let t71 = k[17] + k[16] * t70 - h_ext[2];
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            + t35 * (t36 * (t42 * t70 + t45 * t72 + t59 * t74))
+            + t35 * (t39 * t67 + t42 * t69 + t58 * t71)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = s.thdd[1] * k[7] - t3 * k[8]
-            + t49 * (t36 * (t56 * t70 + t47 * t72 + t60 * t74))
+        let out_tau2 = s.thdd[1] * k[7] - t6 * k[8]
+            + t47 * (t37 * t67 - t40 * t69 + t56 * t71)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = s.thdd[2] * k[7] - t8 * k[8]
-            + t53 * (t36 * (t57 * t70 + t51 * t72 + t61 * t74))
+        let out_tau3 = s.thdd[2] * k[7] - t3 * k[8]
+            + t52 * (t41 * t69 - t38 * t67 + t57 * t71)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t19 * t20;
-        let out_height = t30;
-        let out_det_phi_x = -t32;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -890,7 +893,7 @@ impl<T: Real> Simplified<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -918,9 +921,9 @@ impl<T: Real> Simplified<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t14 + t33, t37, t34 - t6],
-                xd: [t58, t55, t62],
-                xdd: [t69, t71, t73],
+                x: [k[20] + t8 + t30, t36, k[23] * t0 - t31],
+                xd: [t55, t54, t59],
+                xdd: [t66, t68, t70],
             },
         ))
     }
@@ -939,7 +942,7 @@ impl<T: Real> Simplified<T> {
         let t2 = t1 * t1;
         let t3 = t0 + t2;
         let t4 = T::from_f64(1.0) / t3;
-        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[22] - k[18]) * k[23];
+        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[24] - k[18]) * k[25];
         let t6 = t0.sqrt();
         let t7 = t3 - t5 * t5;
         let t8 = t7.sqrt();
@@ -961,8 +964,8 @@ impl<T: Real> Simplified<T> {
         let t22 = t0 + t21 * t21;
         let t23 = T::from_f64(1.0) / t22;
         let t24 = s.x[0] * (s.x[0] - k[9]);
-        let t25 = t0 + k[25];
-        let t26 = (t24 + (s.x[1] * (s.x[1] + k[24]) + t25)) * k[23];
+        let t25 = t0 + k[27];
+        let t26 = (t24 + (s.x[1] * (s.x[1] + k[26]) + t25)) * k[25];
         let t27 = t22 - t26 * t26;
         let t28 = t27.sqrt();
         let t29 = t23 * (t21 * t26 + t6 * t28);
@@ -970,7 +973,7 @@ impl<T: Real> Simplified<T> {
         let t31 = k[9] - t20 - t19;
         let t32 = t0 + t31 * t31;
         let t33 = T::from_f64(1.0) / t32;
-        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[24]))) * k[23];
+        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[26]))) * k[25];
         let t35 = t32 - t34 * t34;
         let t36 = t35.sqrt();
         let t37 = t11 * t36;
@@ -1095,7 +1098,7 @@ impl<T: Real> Simplified<T> {
         let t2 = t1 * t1;
         let t3 = t0 + t2;
         let t4 = T::from_f64(1.0) / t3;
-        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[22] - k[18]) * k[23];
+        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[24] - k[18]) * k[25];
         let t6 = t0.sqrt();
         let t7 = t3 - t5 * t5;
         let t8 = t7.sqrt();
@@ -1117,8 +1120,8 @@ impl<T: Real> Simplified<T> {
         let t22 = t0 + t21 * t21;
         let t23 = T::from_f64(1.0) / t22;
         let t24 = s.x[0] * (s.x[0] - k[9]);
-        let t25 = t0 + k[25];
-        let t26 = (t24 + (s.x[1] * (s.x[1] + k[24]) + t25)) * k[23];
+        let t25 = t0 + k[27];
+        let t26 = (t24 + (s.x[1] * (s.x[1] + k[26]) + t25)) * k[25];
         let t27 = t22 - t26 * t26;
         let t28 = t27.sqrt();
         let t29 = t23 * (t21 * t26 + t6 * t28);
@@ -1126,7 +1129,7 @@ impl<T: Real> Simplified<T> {
         let t31 = k[9] - t20 - t19;
         let t32 = t0 + t31 * t31;
         let t33 = T::from_f64(1.0) / t32;
-        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[24]))) * k[23];
+        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[26]))) * k[25];
         let t35 = t32 - t34 * t34;
         let t36 = t35.sqrt();
         let t37 = t11 * t36;
@@ -1259,7 +1262,7 @@ impl<T: Real> Simplified<T> {
         let t2 = t1 * t1;
         let t3 = t0 + t2;
         let t4 = T::from_f64(1.0) / t3;
-        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[22] - k[18]) * k[23];
+        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[24] - k[18]) * k[25];
         let t6 = t0.sqrt();
         let t7 = t3 - t5 * t5;
         let t8 = t7.sqrt();
@@ -1281,8 +1284,8 @@ impl<T: Real> Simplified<T> {
         let t22 = t0 + t21 * t21;
         let t23 = T::from_f64(1.0) / t22;
         let t24 = s.x[0] * (s.x[0] - k[9]);
-        let t25 = t0 + k[25];
-        let t26 = (t24 + (s.x[1] * (s.x[1] + k[24]) + t25)) * k[23];
+        let t25 = t0 + k[27];
+        let t26 = (t24 + (s.x[1] * (s.x[1] + k[26]) + t25)) * k[25];
         let t27 = t22 - t26 * t26;
         let t28 = t27.sqrt();
         let t29 = t23 * (t21 * t26 + t6 * t28);
@@ -1290,7 +1293,7 @@ impl<T: Real> Simplified<T> {
         let t31 = k[9] - t20 - t19;
         let t32 = t0 + t31 * t31;
         let t33 = T::from_f64(1.0) / t32;
-        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[24]))) * k[23];
+        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[26]))) * k[25];
         let t35 = t32 - t34 * t34;
         let t36 = t35.sqrt();
         let t37 = t11 * t36;
@@ -1446,7 +1449,7 @@ impl<T: Real> Simplified<T> {
         let t2 = t1 * t1;
         let t3 = t0 + t2;
         let t4 = T::from_f64(1.0) / t3;
-        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[22] - k[18]) * k[23];
+        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[24] - k[18]) * k[25];
         let t6 = t0.sqrt();
         let t7 = t3 - t5 * t5;
         let t8 = t7.sqrt();
@@ -1468,8 +1471,8 @@ impl<T: Real> Simplified<T> {
         let t22 = t0 + t21 * t21;
         let t23 = T::from_f64(1.0) / t22;
         let t24 = s.x[0] * (s.x[0] - k[9]);
-        let t25 = t0 + k[25];
-        let t26 = (t24 + (s.x[1] * (s.x[1] + k[24]) + t25)) * k[23];
+        let t25 = t0 + k[27];
+        let t26 = (t24 + (s.x[1] * (s.x[1] + k[26]) + t25)) * k[25];
         let t27 = t22 - t26 * t26;
         let t28 = t27.sqrt();
         let t29 = t23 * (t21 * t26 + t6 * t28);
@@ -1477,7 +1480,7 @@ impl<T: Real> Simplified<T> {
         let t31 = k[9] - t20 - t19;
         let t32 = t0 + t31 * t31;
         let t33 = T::from_f64(1.0) / t32;
-        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[24]))) * k[23];
+        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[26]))) * k[25];
         let t35 = t32 - t34 * t34;
         let t36 = t35.sqrt();
         let t37 = t11 * t36;
@@ -1638,132 +1641,130 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
-        let t4 = k[20] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[20] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[20] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
-        let t31 = (t20 * t30).sqrt() * t18.sign();
-        let t32 = t21 * t31;
-        let t33 = t21 * (t27 - t13 * t32);
-        let t34 = t21 * (t29 - t18 * t32);
-        let t35 = k[0] * (t0 * t33 + t1 * t34);
-        let t36 = t31 * (T::from_f64(1.0) / t30);
-        let t37 = t21 * (t28 - t17 * t32);
-        let t38 = t37 - t5;
-        let t39 = t34 - t9;
-        let t40 = t34 - t12;
-        let t41 = t11 + t37;
-        let t42 = t38 * t39 - t40 * t41;
-        let t43 = t33 - t15;
-        let t44 = t33 - t16;
-        let t45 = t40 * t43 - t44 * t39;
-        let t46 = thd[0] * t35;
-        let t47 = t33 * t39 - t34 * t43;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
-        let t49 = k[0] * (t2 * t48 + t3 * t40);
-        let t50 = thd[1] * t49;
-        let t51 = t34 * t44 - t33 * t40;
-        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
-        let t53 = k[0] * (t7 * t52 + t8 * t39);
-        let t54 = thd[2] * t53;
-        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t34 * t41 - t37 * t39;
-        let t57 = t37 * t40 - t34 * t38;
-        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
-        let t59 = t44 * t41 - t38 * t43;
-        let t60 = t37 * t43 - t33 * t41;
-        let t61 = t33 * t38 - t37 * t44;
-        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
-        let t64 = t63
-            + thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
-                    + thd[0] * (k[0] + t1 * t33 - t0 * t34));
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t58;
-        let t67 = t63
-            + thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + thd[1] * (k[0] + t3 * t48 - t2 * t40));
-        let t68 = t63
-            + thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + thd[2] * (k[0] + t8 * t52 - t7 * t39));
-        let t69 = k[16] * (t36 * (t42 * t64 + t56 * t67 + t57 * t68));
-        let t70 = k[16] * (t36 * (t45 * t64 + t47 * t67 + t51 * t68));
-        let t71 = k[17] + k[16] * (t36 * (t59 * t64 + t60 * t67 + t61 * t68));
+        let t2 = th[2].sin();
+        let t3 = th[2].cos();
+        let t4 = k[11] + t3 * k[13];
+        let t5 = th[1].sin();
+        let t6 = th[1].cos();
+        let t7 = t6 * k[15];
+        let t8 = k[0] * t1;
+        let t9 = k[21] - t8;
+        let t10 = k[11] + t6 * k[13];
+        let t11 = t9 - t3 * k[15];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = T::from_f64(0.5) / t12;
+        let t14 = t9 - t7;
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t17 = k[0] * (t0 - t2);
+        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
+        let t19 = t13 * -(t4 * t16 + t10 * t18);
+        let t20 = t10 * t17 + t4 * t15;
+        let t21 = t15 * t11 - t14 * t17;
+        let t22 = t13 * (t14 * t18 - t11 * t16);
+        let t23 = t20 * t19 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t29 = t20 * t28;
+        let t30 = t19 - t29;
+        let t31 = t12 * t28;
+        let t32 = t0 * t30 - t1 * t31;
+        let t33 = t27 * (T::from_f64(1.0) / t26);
+        let t34 = k[0] * t33;
+        let t35 = t32 * t34;
+        let t36 = t22 - t21 * t28;
+        let t37 = t17 * t36 - t4 * t31;
+        let t38 = t10 * t31 + t15 * t36;
+        let t39 = t20 - t37 + t38;
+        let t40 = t11 * t31 + t17 * t30;
+        let t41 = t15 * t30 + t14 * t31;
+        let t42 = t21 + t40 - t41;
+        let t43 = thd[0] * t35;
+        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
+            - T::from_f64(0.5) * (t30 - t14);
+        let t45 = t31 + t15;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t34;
+        let t48 = thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t30 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t36);
+        let t50 = t31 + t17;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t34;
+        let t53 = thd[2] * t52;
+        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
+        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
+        let t56 = t4 * (t29 - t19) - t11 * t36;
+        let t57 = t14 * t36 - t10 * t30;
+        let t58 = t12 - t56 - t57;
+        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
+        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
+        let t61 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
+                + thd[0] * (k[0] + t1 * t30 + t0 * t31));
+        let t62 = t60 + k[0] * t61;
+        let t63 = T::from_f64(0.8660254037844386) * t54;
+        let t64 = T::from_f64(0.5) * t55;
+        let t65 = thd[1]
+            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
+                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
+        let t66 = t60 + k[0] * t65;
+        let t67 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
+                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
+        let t68 = t60 + k[0] * t67;
+        let t69 = k[16] * (t33 * (t39 * t62 + t37 * t66 - t38 * t68));
+        let t70 = k[16] * (t33 * (t42 * t62 - t40 * t66 + t41 * t68));
+        let t71 = k[17] + k[16] * (t33 * (t58 * t62 + t56 * t66 + t57 * t68));
         let t72 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t35 * (t36 * (t42 * t69 + t45 * t70 + t59 * t71)) - t1 * k[8]));
-        let t73 = t36 * t35;
-        let t74 = t36 * (k[16] * (t59 * t73));
-        let t75 = t36 * (k[16] * (t45 * t73));
-        let t76 = t36 * (k[16] * (t42 * t73));
-        let t77 = k[7] + t35 * (t59 * t74 + t45 * t75 + t42 * t76);
-        let t78 = T::from_f64(1.0) / t77;
-        let t79 = t49 * (t60 * t74 + t47 * t75 + t56 * t76);
-        let t80 = t79 * t78;
-        let t81 = t36 * t49;
-        let t82 = t36 * (k[16] * (t60 * t81));
-        let t83 = t36 * (k[16] * (t47 * t81));
-        let t84 = t36 * (k[16] * (t56 * t81));
-        let t85 = k[7] + t49 * (t60 * t82 + t47 * t83 + t56 * t84) - t79 * t80;
-        let t86 = T::from_f64(1.0) / t85;
-        let t87 = tau[1]
+                + (t35 * (t39 * t69 + t42 * t70 + t58 * t71) - t1 * k[8]));
+        let t73 = t33 * (k[16] * (t58 * t35));
+        let t74 = t33 * (k[16] * (t42 * t35));
+        let t75 = t33 * (k[16] * (t39 * t35));
+        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
+        let t77 = T::from_f64(1.0) / t76;
+        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
+        let t79 = t78 * t77;
+        let t80 = t33 * (k[16] * (t56 * t47));
+        let t81 = -t40;
+        let t82 = t33 * (k[16] * (t81 * t47));
+        let t83 = t33 * (k[16] * (t37 * t47));
+        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
+        let t85 = T::from_f64(1.0) / t84;
+        let t86 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t49 * (t36 * (t56 * t69 + t47 * t70 + t60 * t71)) - t3 * k[8]))
-            - t72 * t80;
-        let t88 = t53 * (t61 * t74 + t51 * t75 + t57 * t76);
-        let t89 = t88 * t78;
-        let t90 = t53 * (t61 * t82 + t51 * t83 + t57 * t84) - t79 * t89;
-        let t91 = t86 * t90;
-        let t92 = t36 * t53;
-        let t93 = k[7]
-            + t53
-                * (t61 * (t36 * (k[16] * (t61 * t92)))
-                    + t51 * (t36 * (k[16] * (t51 * t92)))
-                    + t57 * (t36 * (k[16] * (t57 * t92)))) - t88 * t89 - t90 * t91;
-        let t94 = T::from_f64(1.0) / t93
+                + (t47 * (t37 * t69 - t40 * t70 + t56 * t71) - t6 * k[8])) - t72 * t79;
+        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
+        let t88 = t87 * t77;
+        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
+        let t90 = t85 * t89;
+        let t91 = -t38;
+        let t92 = k[7]
+            + t51
+                * (k[0]
+                    * (t57 * (t33 * (k[16] * (t57 * t52)))
+                        + t41 * (t33 * (k[16] * (t41 * t52)))
+                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
+        let t93 = T::from_f64(1.0) / t92
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t53 * (t36 * (t57 * t69 + t51 * t70 + t61 * t71)) - t8 * k[8]))
-                - t72 * t89 - t91 * t87);
-        let t95 = t86 * t87 - t91 * t94;
-        let t96 = t72 * t78 - t80 * t95 - t89 * t94;
-        let out_acc1 = t96;
-        let out_acc2 = t95;
-        let out_acc3 = t94;
-        let out_gram_z = t19 * t20;
-        let out_height = t30;
-        let out_det_phi_x = -t32;
-        let out_pd1 = t77;
-        let out_pd2 = t85;
-        let out_pd3 = t93;
+                    + (t52 * (t41 * t70 - t38 * t69 + t57 * t71) - t3 * k[8]))
+                - t72 * t88 - t90 * t86);
+        let t94 = t85 * t86 - t90 * t93;
+        let t95 = t72 * t77 - t79 * t94 - t88 * t93;
+        let out_acc1 = t95;
+        let out_acc2 = t94;
+        let out_acc3 = t93;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
+        let out_pd1 = t76;
+        let out_pd2 = t84;
+        let out_pd3 = t92;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -1776,7 +1777,7 @@ impl<T: Real> Simplified<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -1858,132 +1859,130 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
-        let t4 = k[20] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[20] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[20] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
-        let t31 = (t20 * t30).sqrt() * t18.sign();
-        let t32 = t21 * t31;
-        let t33 = t21 * (t27 - t13 * t32);
-        let t34 = t21 * (t29 - t18 * t32);
-        let t35 = k[0] * (t0 * t33 + t1 * t34);
-        let t36 = t31 * (T::from_f64(1.0) / t30);
-        let t37 = t21 * (t28 - t17 * t32);
-        let t38 = t37 - t5;
-        let t39 = t34 - t9;
-        let t40 = t34 - t12;
-        let t41 = t11 + t37;
-        let t42 = t38 * t39 - t40 * t41;
-        let t43 = t33 - t15;
-        let t44 = t33 - t16;
-        let t45 = t40 * t43 - t44 * t39;
-        let t46 = thd[0] * t35;
-        let t47 = t33 * t39 - t34 * t43;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
-        let t49 = k[0] * (t2 * t48 + t3 * t40);
-        let t50 = thd[1] * t49;
-        let t51 = t34 * t44 - t33 * t40;
-        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
-        let t53 = k[0] * (t7 * t52 + t8 * t39);
-        let t54 = thd[2] * t53;
-        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t34 * t41 - t37 * t39;
-        let t57 = t37 * t40 - t34 * t38;
-        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
-        let t59 = t44 * t41 - t38 * t43;
-        let t60 = t37 * t43 - t33 * t41;
-        let t61 = t33 * t38 - t37 * t44;
-        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
-        let t64 = t63
-            + thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
-                    + thd[0] * (k[0] + t1 * t33 - t0 * t34));
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t58;
-        let t67 = t63
-            + thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + thd[1] * (k[0] + t3 * t48 - t2 * t40));
-        let t68 = t63
-            + thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + thd[2] * (k[0] + t8 * t52 - t7 * t39));
-        let t69 = k[16] * (t36 * (t42 * t64 + t56 * t67 + t57 * t68));
-        let t70 = k[16] * (t36 * (t45 * t64 + t47 * t67 + t51 * t68));
-        let t71 = k[17] + k[16] * (t36 * (t59 * t64 + t60 * t67 + t61 * t68));
+        let t2 = th[2].sin();
+        let t3 = th[2].cos();
+        let t4 = k[11] + t3 * k[13];
+        let t5 = th[1].sin();
+        let t6 = th[1].cos();
+        let t7 = t6 * k[15];
+        let t8 = k[0] * t1;
+        let t9 = k[21] - t8;
+        let t10 = k[11] + t6 * k[13];
+        let t11 = t9 - t3 * k[15];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = T::from_f64(0.5) / t12;
+        let t14 = t9 - t7;
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t17 = k[0] * (t0 - t2);
+        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
+        let t19 = t13 * -(t4 * t16 + t10 * t18);
+        let t20 = t10 * t17 + t4 * t15;
+        let t21 = t15 * t11 - t14 * t17;
+        let t22 = t13 * (t14 * t18 - t11 * t16);
+        let t23 = t20 * t19 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t29 = t20 * t28;
+        let t30 = t19 - t29;
+        let t31 = t12 * t28;
+        let t32 = t0 * t30 - t1 * t31;
+        let t33 = t27 * (T::from_f64(1.0) / t26);
+        let t34 = k[0] * t33;
+        let t35 = t32 * t34;
+        let t36 = t22 - t21 * t28;
+        let t37 = t17 * t36 - t4 * t31;
+        let t38 = t10 * t31 + t15 * t36;
+        let t39 = t20 - t37 + t38;
+        let t40 = t11 * t31 + t17 * t30;
+        let t41 = t15 * t30 + t14 * t31;
+        let t42 = t21 + t40 - t41;
+        let t43 = thd[0] * t35;
+        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
+            - T::from_f64(0.5) * (t30 - t14);
+        let t45 = t31 + t15;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t34;
+        let t48 = thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t30 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t36);
+        let t50 = t31 + t17;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t34;
+        let t53 = thd[2] * t52;
+        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
+        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
+        let t56 = t4 * (t29 - t19) - t11 * t36;
+        let t57 = t14 * t36 - t10 * t30;
+        let t58 = t12 - t56 - t57;
+        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
+        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
+        let t61 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
+                + thd[0] * (k[0] + t1 * t30 + t0 * t31));
+        let t62 = t60 + k[0] * t61;
+        let t63 = T::from_f64(0.8660254037844386) * t54;
+        let t64 = T::from_f64(0.5) * t55;
+        let t65 = thd[1]
+            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
+                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
+        let t66 = t60 + k[0] * t65;
+        let t67 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
+                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
+        let t68 = t60 + k[0] * t67;
+        let t69 = k[16] * (t33 * (t39 * t62 + t37 * t66 - t38 * t68));
+        let t70 = k[16] * (t33 * (t42 * t62 - t40 * t66 + t41 * t68));
+        let t71 = k[17] + k[16] * (t33 * (t58 * t62 + t56 * t66 + t57 * t68));
         let t72 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t35 * (t36 * (t42 * t69 + t45 * t70 + t59 * t71)) - t1 * k[8]));
-        let t73 = t36 * t35;
-        let t74 = t36 * (k[16] * (t59 * t73));
-        let t75 = t36 * (k[16] * (t45 * t73));
-        let t76 = t36 * (k[16] * (t42 * t73));
-        let t77 = k[7] + t35 * (t59 * t74 + t45 * t75 + t42 * t76);
-        let t78 = T::from_f64(1.0) / t77;
-        let t79 = t49 * (t60 * t74 + t47 * t75 + t56 * t76);
-        let t80 = t79 * t78;
-        let t81 = t36 * t49;
-        let t82 = t36 * (k[16] * (t60 * t81));
-        let t83 = t36 * (k[16] * (t47 * t81));
-        let t84 = t36 * (k[16] * (t56 * t81));
-        let t85 = k[7] + t49 * (t60 * t82 + t47 * t83 + t56 * t84) - t79 * t80;
-        let t86 = T::from_f64(1.0) / t85;
-        let t87 = tau[1]
+                + (t35 * (t39 * t69 + t42 * t70 + t58 * t71) - t1 * k[8]));
+        let t73 = t33 * (k[16] * (t58 * t35));
+        let t74 = t33 * (k[16] * (t42 * t35));
+        let t75 = t33 * (k[16] * (t39 * t35));
+        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
+        let t77 = T::from_f64(1.0) / t76;
+        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
+        let t79 = t78 * t77;
+        let t80 = t33 * (k[16] * (t56 * t47));
+        let t81 = -t40;
+        let t82 = t33 * (k[16] * (t81 * t47));
+        let t83 = t33 * (k[16] * (t37 * t47));
+        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
+        let t85 = T::from_f64(1.0) / t84;
+        let t86 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t49 * (t36 * (t56 * t69 + t47 * t70 + t60 * t71)) - t3 * k[8]))
-            - t72 * t80;
-        let t88 = t53 * (t61 * t74 + t51 * t75 + t57 * t76);
-        let t89 = t88 * t78;
-        let t90 = t53 * (t61 * t82 + t51 * t83 + t57 * t84) - t79 * t89;
-        let t91 = t86 * t90;
-        let t92 = t36 * t53;
-        let t93 = k[7]
-            + t53
-                * (t61 * (t36 * (k[16] * (t61 * t92)))
-                    + t51 * (t36 * (k[16] * (t51 * t92)))
-                    + t57 * (t36 * (k[16] * (t57 * t92)))) - t88 * t89 - t90 * t91;
-        let t94 = T::from_f64(1.0) / t93
+                + (t47 * (t37 * t69 - t40 * t70 + t56 * t71) - t6 * k[8])) - t72 * t79;
+        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
+        let t88 = t87 * t77;
+        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
+        let t90 = t85 * t89;
+        let t91 = -t38;
+        let t92 = k[7]
+            + t51
+                * (k[0]
+                    * (t57 * (t33 * (k[16] * (t57 * t52)))
+                        + t41 * (t33 * (k[16] * (t41 * t52)))
+                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
+        let t93 = T::from_f64(1.0) / t92
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t53 * (t36 * (t57 * t69 + t51 * t70 + t61 * t71)) - t8 * k[8]))
-                - t72 * t89 - t91 * t87);
-        let t95 = t86 * t87 - t91 * t94;
-        let t96 = t72 * t78 - t80 * t95 - t89 * t94;
-        let out_acc1 = t96;
-        let out_acc2 = t95;
-        let out_acc3 = t94;
-        let out_gram_z = t19 * t20;
-        let out_height = t30;
-        let out_det_phi_x = -t32;
-        let out_pd1 = t77;
-        let out_pd2 = t85;
-        let out_pd3 = t93;
+                    + (t52 * (t41 * t70 - t38 * t69 + t57 * t71) - t3 * k[8]))
+                - t72 * t88 - t90 * t86);
+        let t94 = t85 * t86 - t90 * t93;
+        let t95 = t72 * t77 - t79 * t94 - t88 * t93;
+        let out_acc1 = t95;
+        let out_acc2 = t94;
+        let out_acc3 = t93;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
+        let out_pd1 = t76;
+        let out_pd2 = t84;
+        let out_pd3 = t92;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -1996,7 +1995,7 @@ impl<T: Real> Simplified<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -2059,18 +2058,18 @@ impl<T: Real> Simplified<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t97 = t64 + t35 * t96;
-        let t98 = t67 + t49 * t95;
-        let t99 = t68 + t53 * t94;
+        let t96 = t60 + k[0] * (t61 + t32 * t95);
+        let t97 = t60 + k[0] * (t65 + t46 * t94);
+        let t98 = t60 + k[0] * (t67 + t51 * t93);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t14 + t33, t37, t34 - t6],
-                xd: [t58, t55, t62],
+                x: [k[20] + t8 + t30, t36, k[23] * t0 - t31],
+                xd: [t55, t54, t59],
                 xdd: [
-                    t36 * (t42 * t97 + t56 * t98 + t57 * t99),
-                    t36 * (t45 * t97 + t47 * t98 + t51 * t99),
-                    t36 * (t59 * t97 + t60 * t98 + t61 * t99),
+                    t33 * (t39 * t96 + t37 * t97 + t91 * t98),
+                    t33 * (t42 * t96 + t81 * t97 + t41 * t98),
+                    t33 * (t58 * t96 + t56 * t97 + t57 * t98),
                 ],
             },
         ))
@@ -2093,132 +2092,130 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
-        let t4 = k[20] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[20] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[20] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
-        let t31 = (t20 * t30).sqrt() * t18.sign();
-        let t32 = t21 * t31;
-        let t33 = t21 * (t27 - t13 * t32);
-        let t34 = t21 * (t29 - t18 * t32);
-        let t35 = k[0] * (t0 * t33 + t1 * t34);
-        let t36 = t31 * (T::from_f64(1.0) / t30);
-        let t37 = t21 * (t28 - t17 * t32);
-        let t38 = t37 - t5;
-        let t39 = t34 - t9;
-        let t40 = t34 - t12;
-        let t41 = t11 + t37;
-        let t42 = t38 * t39 - t40 * t41;
-        let t43 = t33 - t15;
-        let t44 = t33 - t16;
-        let t45 = t40 * t43 - t44 * t39;
-        let t46 = thd[0] * t35;
-        let t47 = t33 * t39 - t34 * t43;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
-        let t49 = k[0] * (t2 * t48 + t3 * t40);
-        let t50 = thd[1] * t49;
-        let t51 = t34 * t44 - t33 * t40;
-        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
-        let t53 = k[0] * (t7 * t52 + t8 * t39);
-        let t54 = thd[2] * t53;
-        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t34 * t41 - t37 * t39;
-        let t57 = t37 * t40 - t34 * t38;
-        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
-        let t59 = t44 * t41 - t38 * t43;
-        let t60 = t37 * t43 - t33 * t41;
-        let t61 = t33 * t38 - t37 * t44;
-        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
-        let t64 = t63
-            + thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
-                    + thd[0] * (k[0] + t1 * t33 - t0 * t34));
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t58;
-        let t67 = t63
-            + thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + thd[1] * (k[0] + t3 * t48 - t2 * t40));
-        let t68 = t63
-            + thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + thd[2] * (k[0] + t8 * t52 - t7 * t39));
-        let t69 = k[16] * (t36 * (t42 * t64 + t56 * t67 + t57 * t68)) - h_ext[0];
-        let t70 = k[16] * (t36 * (t45 * t64 + t47 * t67 + t51 * t68)) - h_ext[1];
-        let t71 = k[17] + k[16] * (t36 * (t59 * t64 + t60 * t67 + t61 * t68)) - h_ext[2];
+        let t2 = th[2].sin();
+        let t3 = th[2].cos();
+        let t4 = k[11] + t3 * k[13];
+        let t5 = th[1].sin();
+        let t6 = th[1].cos();
+        let t7 = t6 * k[15];
+        let t8 = k[0] * t1;
+        let t9 = k[21] - t8;
+        let t10 = k[11] + t6 * k[13];
+        let t11 = t9 - t3 * k[15];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = T::from_f64(0.5) / t12;
+        let t14 = t9 - t7;
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t17 = k[0] * (t0 - t2);
+        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
+        let t19 = t13 * -(t4 * t16 + t10 * t18);
+        let t20 = t10 * t17 + t4 * t15;
+        let t21 = t15 * t11 - t14 * t17;
+        let t22 = t13 * (t14 * t18 - t11 * t16);
+        let t23 = t20 * t19 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t29 = t20 * t28;
+        let t30 = t19 - t29;
+        let t31 = t12 * t28;
+        let t32 = t0 * t30 - t1 * t31;
+        let t33 = t27 * (T::from_f64(1.0) / t26);
+        let t34 = k[0] * t33;
+        let t35 = t32 * t34;
+        let t36 = t22 - t21 * t28;
+        let t37 = t17 * t36 - t4 * t31;
+        let t38 = t10 * t31 + t15 * t36;
+        let t39 = t20 - t37 + t38;
+        let t40 = t11 * t31 + t17 * t30;
+        let t41 = t15 * t30 + t14 * t31;
+        let t42 = t21 + t40 - t41;
+        let t43 = thd[0] * t35;
+        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
+            - T::from_f64(0.5) * (t30 - t14);
+        let t45 = t31 + t15;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t34;
+        let t48 = thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t30 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t36);
+        let t50 = t31 + t17;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t34;
+        let t53 = thd[2] * t52;
+        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
+        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
+        let t56 = t4 * (t29 - t19) - t11 * t36;
+        let t57 = t14 * t36 - t10 * t30;
+        let t58 = t12 - t56 - t57;
+        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
+        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
+        let t61 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
+                + thd[0] * (k[0] + t1 * t30 + t0 * t31));
+        let t62 = t60 + k[0] * t61;
+        let t63 = T::from_f64(0.8660254037844386) * t54;
+        let t64 = T::from_f64(0.5) * t55;
+        let t65 = thd[1]
+            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
+                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
+        let t66 = t60 + k[0] * t65;
+        let t67 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
+                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
+        let t68 = t60 + k[0] * t67;
+        let t69 = k[16] * (t33 * (t39 * t62 + t37 * t66 - t38 * t68)) - h_ext[0];
+        let t70 = k[16] * (t33 * (t42 * t62 - t40 * t66 + t41 * t68)) - h_ext[1];
+        let t71 = k[17] + k[16] * (t33 * (t58 * t62 + t56 * t66 + t57 * t68)) - h_ext[2];
         let t72 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t35 * (t36 * (t42 * t69 + t45 * t70 + t59 * t71)) - t1 * k[8]));
-        let t73 = t36 * t35;
-        let t74 = t36 * (k[16] * (t59 * t73));
-        let t75 = t36 * (k[16] * (t45 * t73));
-        let t76 = t36 * (k[16] * (t42 * t73));
-        let t77 = k[7] + t35 * (t59 * t74 + t45 * t75 + t42 * t76);
-        let t78 = T::from_f64(1.0) / t77;
-        let t79 = t49 * (t60 * t74 + t47 * t75 + t56 * t76);
-        let t80 = t79 * t78;
-        let t81 = t36 * t49;
-        let t82 = t36 * (k[16] * (t60 * t81));
-        let t83 = t36 * (k[16] * (t47 * t81));
-        let t84 = t36 * (k[16] * (t56 * t81));
-        let t85 = k[7] + t49 * (t60 * t82 + t47 * t83 + t56 * t84) - t79 * t80;
-        let t86 = T::from_f64(1.0) / t85;
-        let t87 = tau[1]
+                + (t35 * (t39 * t69 + t42 * t70 + t58 * t71) - t1 * k[8]));
+        let t73 = t33 * (k[16] * (t58 * t35));
+        let t74 = t33 * (k[16] * (t42 * t35));
+        let t75 = t33 * (k[16] * (t39 * t35));
+        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
+        let t77 = T::from_f64(1.0) / t76;
+        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
+        let t79 = t78 * t77;
+        let t80 = t33 * (k[16] * (t56 * t47));
+        let t81 = -t40;
+        let t82 = t33 * (k[16] * (t81 * t47));
+        let t83 = t33 * (k[16] * (t37 * t47));
+        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
+        let t85 = T::from_f64(1.0) / t84;
+        let t86 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t49 * (t36 * (t56 * t69 + t47 * t70 + t60 * t71)) - t3 * k[8]))
-            - t72 * t80;
-        let t88 = t53 * (t61 * t74 + t51 * t75 + t57 * t76);
-        let t89 = t88 * t78;
-        let t90 = t53 * (t61 * t82 + t51 * t83 + t57 * t84) - t79 * t89;
-        let t91 = t86 * t90;
-        let t92 = t36 * t53;
-        let t93 = k[7]
-            + t53
-                * (t61 * (t36 * (k[16] * (t61 * t92)))
-                    + t51 * (t36 * (k[16] * (t51 * t92)))
-                    + t57 * (t36 * (k[16] * (t57 * t92)))) - t88 * t89 - t90 * t91;
-        let t94 = T::from_f64(1.0) / t93
+                + (t47 * (t37 * t69 - t40 * t70 + t56 * t71) - t6 * k[8])) - t72 * t79;
+        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
+        let t88 = t87 * t77;
+        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
+        let t90 = t85 * t89;
+        let t91 = -t38;
+        let t92 = k[7]
+            + t51
+                * (k[0]
+                    * (t57 * (t33 * (k[16] * (t57 * t52)))
+                        + t41 * (t33 * (k[16] * (t41 * t52)))
+                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
+        let t93 = T::from_f64(1.0) / t92
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t53 * (t36 * (t57 * t69 + t51 * t70 + t61 * t71)) - t8 * k[8]))
-                - t72 * t89 - t91 * t87);
-        let t95 = t86 * t87 - t91 * t94;
-        let t96 = t72 * t78 - t80 * t95 - t89 * t94;
-        let out_acc1 = t96;
-        let out_acc2 = t95;
-        let out_acc3 = t94;
-        let out_gram_z = t19 * t20;
-        let out_height = t30;
-        let out_det_phi_x = -t32;
-        let out_pd1 = t77;
-        let out_pd2 = t85;
-        let out_pd3 = t93;
+                    + (t52 * (t41 * t70 - t38 * t69 + t57 * t71) - t3 * k[8]))
+                - t72 * t88 - t90 * t86);
+        let t94 = t85 * t86 - t90 * t93;
+        let t95 = t72 * t77 - t79 * t94 - t88 * t93;
+        let out_acc1 = t95;
+        let out_acc2 = t94;
+        let out_acc3 = t93;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
+        let out_pd1 = t76;
+        let out_pd2 = t84;
+        let out_pd3 = t92;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2233,7 +2230,7 @@ impl<T: Real> Simplified<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -2326,132 +2323,130 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
-        let t4 = k[20] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[20] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[20] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
-        let t31 = (t20 * t30).sqrt() * t18.sign();
-        let t32 = t21 * t31;
-        let t33 = t21 * (t27 - t13 * t32);
-        let t34 = t21 * (t29 - t18 * t32);
-        let t35 = k[0] * (t0 * t33 + t1 * t34);
-        let t36 = t31 * (T::from_f64(1.0) / t30);
-        let t37 = t21 * (t28 - t17 * t32);
-        let t38 = t37 - t5;
-        let t39 = t34 - t9;
-        let t40 = t34 - t12;
-        let t41 = t11 + t37;
-        let t42 = t38 * t39 - t40 * t41;
-        let t43 = t33 - t15;
-        let t44 = t33 - t16;
-        let t45 = t40 * t43 - t44 * t39;
-        let t46 = thd[0] * t35;
-        let t47 = t33 * t39 - t34 * t43;
-        let t48 = T::from_f64(0.8660254037844386) * t38 - T::from_f64(0.5) * t44;
-        let t49 = k[0] * (t2 * t48 + t3 * t40);
-        let t50 = thd[1] * t49;
-        let t51 = t34 * t44 - t33 * t40;
-        let t52 = -(T::from_f64(0.5) * t43) - T::from_f64(0.8660254037844386) * t41;
-        let t53 = k[0] * (t7 * t52 + t8 * t39);
-        let t54 = thd[2] * t53;
-        let t55 = t36 * (t45 * t46 + t47 * t50 + t51 * t54);
-        let t56 = t34 * t41 - t37 * t39;
-        let t57 = t37 * t40 - t34 * t38;
-        let t58 = t36 * (t42 * t46 + t56 * t50 + t57 * t54);
-        let t59 = t44 * t41 - t38 * t43;
-        let t60 = t37 * t43 - t33 * t41;
-        let t61 = t33 * t38 - t37 * t44;
-        let t62 = t36 * (t59 * t46 + t60 * t50 + t61 * t54);
-        let t63 = t55 * t55 + t58 * t58 + t62 * t62;
-        let t64 = t63
-            + thd[0] * k[0]
-                * (T::from_f64(2.0) * (t1 * t62 + t0 * t58)
-                    + thd[0] * (k[0] + t1 * t33 - t0 * t34));
-        let t65 = T::from_f64(0.8660254037844386) * t55;
-        let t66 = T::from_f64(0.5) * t58;
-        let t67 = t63
-            + thd[1] * k[0]
-                * (T::from_f64(2.0) * (t3 * t62 + t2 * (t65 - t66))
-                    + thd[1] * (k[0] + t3 * t48 - t2 * t40));
-        let t68 = t63
-            + thd[2] * k[0]
-                * (T::from_f64(2.0) * (t8 * t62 + t7 * (-t66 - t65))
-                    + thd[2] * (k[0] + t8 * t52 - t7 * t39));
-        let t69 = k[16] * (t36 * (t42 * t64 + t56 * t67 + t57 * t68)) - h_ext[0];
-        let t70 = k[16] * (t36 * (t45 * t64 + t47 * t67 + t51 * t68)) - h_ext[1];
-        let t71 = k[17] + k[16] * (t36 * (t59 * t64 + t60 * t67 + t61 * t68)) - h_ext[2];
+        let t2 = th[2].sin();
+        let t3 = th[2].cos();
+        let t4 = k[11] + t3 * k[13];
+        let t5 = th[1].sin();
+        let t6 = th[1].cos();
+        let t7 = t6 * k[15];
+        let t8 = k[0] * t1;
+        let t9 = k[21] - t8;
+        let t10 = k[11] + t6 * k[13];
+        let t11 = t9 - t3 * k[15];
+        let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t13 = T::from_f64(0.5) / t12;
+        let t14 = t9 - t7;
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t17 = k[0] * (t0 - t2);
+        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
+        let t19 = t13 * -(t4 * t16 + t10 * t18);
+        let t20 = t10 * t17 + t4 * t15;
+        let t21 = t15 * t11 - t14 * t17;
+        let t22 = t13 * (t14 * t18 - t11 * t16);
+        let t23 = t20 * t19 + t21 * t22;
+        let t24 = t12 * t12;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let t27 = t12.sign() * t26.sqrt();
+        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
+        let t29 = t20 * t28;
+        let t30 = t19 - t29;
+        let t31 = t12 * t28;
+        let t32 = t0 * t30 - t1 * t31;
+        let t33 = t27 * (T::from_f64(1.0) / t26);
+        let t34 = k[0] * t33;
+        let t35 = t32 * t34;
+        let t36 = t22 - t21 * t28;
+        let t37 = t17 * t36 - t4 * t31;
+        let t38 = t10 * t31 + t15 * t36;
+        let t39 = t20 - t37 + t38;
+        let t40 = t11 * t31 + t17 * t30;
+        let t41 = t15 * t30 + t14 * t31;
+        let t42 = t21 + t40 - t41;
+        let t43 = thd[0] * t35;
+        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
+            - T::from_f64(0.5) * (t30 - t14);
+        let t45 = t31 + t15;
+        let t46 = t5 * t44 - t6 * t45;
+        let t47 = t46 * t34;
+        let t48 = thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t30 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t36);
+        let t50 = t31 + t17;
+        let t51 = t2 * t49 - t3 * t50;
+        let t52 = t51 * t34;
+        let t53 = thd[2] * t52;
+        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
+        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
+        let t56 = t4 * (t29 - t19) - t11 * t36;
+        let t57 = t14 * t36 - t10 * t30;
+        let t58 = t12 - t56 - t57;
+        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
+        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
+        let t61 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
+                + thd[0] * (k[0] + t1 * t30 + t0 * t31));
+        let t62 = t60 + k[0] * t61;
+        let t63 = T::from_f64(0.8660254037844386) * t54;
+        let t64 = T::from_f64(0.5) * t55;
+        let t65 = thd[1]
+            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
+                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
+        let t66 = t60 + k[0] * t65;
+        let t67 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
+                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
+        let t68 = t60 + k[0] * t67;
+        let t69 = k[16] * (t33 * (t39 * t62 + t37 * t66 - t38 * t68)) - h_ext[0];
+        let t70 = k[16] * (t33 * (t42 * t62 - t40 * t66 + t41 * t68)) - h_ext[1];
+        let t71 = k[17] + k[16] * (t33 * (t58 * t62 + t56 * t66 + t57 * t68)) - h_ext[2];
         let t72 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t35 * (t36 * (t42 * t69 + t45 * t70 + t59 * t71)) - t1 * k[8]));
-        let t73 = t36 * t35;
-        let t74 = t36 * (k[16] * (t59 * t73));
-        let t75 = t36 * (k[16] * (t45 * t73));
-        let t76 = t36 * (k[16] * (t42 * t73));
-        let t77 = k[7] + t35 * (t59 * t74 + t45 * t75 + t42 * t76);
-        let t78 = T::from_f64(1.0) / t77;
-        let t79 = t49 * (t60 * t74 + t47 * t75 + t56 * t76);
-        let t80 = t79 * t78;
-        let t81 = t36 * t49;
-        let t82 = t36 * (k[16] * (t60 * t81));
-        let t83 = t36 * (k[16] * (t47 * t81));
-        let t84 = t36 * (k[16] * (t56 * t81));
-        let t85 = k[7] + t49 * (t60 * t82 + t47 * t83 + t56 * t84) - t79 * t80;
-        let t86 = T::from_f64(1.0) / t85;
-        let t87 = tau[1]
+                + (t35 * (t39 * t69 + t42 * t70 + t58 * t71) - t1 * k[8]));
+        let t73 = t33 * (k[16] * (t58 * t35));
+        let t74 = t33 * (k[16] * (t42 * t35));
+        let t75 = t33 * (k[16] * (t39 * t35));
+        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
+        let t77 = T::from_f64(1.0) / t76;
+        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
+        let t79 = t78 * t77;
+        let t80 = t33 * (k[16] * (t56 * t47));
+        let t81 = -t40;
+        let t82 = t33 * (k[16] * (t81 * t47));
+        let t83 = t33 * (k[16] * (t37 * t47));
+        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
+        let t85 = T::from_f64(1.0) / t84;
+        let t86 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t49 * (t36 * (t56 * t69 + t47 * t70 + t60 * t71)) - t3 * k[8]))
-            - t72 * t80;
-        let t88 = t53 * (t61 * t74 + t51 * t75 + t57 * t76);
-        let t89 = t88 * t78;
-        let t90 = t53 * (t61 * t82 + t51 * t83 + t57 * t84) - t79 * t89;
-        let t91 = t86 * t90;
-        let t92 = t36 * t53;
-        let t93 = k[7]
-            + t53
-                * (t61 * (t36 * (k[16] * (t61 * t92)))
-                    + t51 * (t36 * (k[16] * (t51 * t92)))
-                    + t57 * (t36 * (k[16] * (t57 * t92)))) - t88 * t89 - t90 * t91;
-        let t94 = T::from_f64(1.0) / t93
+                + (t47 * (t37 * t69 - t40 * t70 + t56 * t71) - t6 * k[8])) - t72 * t79;
+        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
+        let t88 = t87 * t77;
+        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
+        let t90 = t85 * t89;
+        let t91 = -t38;
+        let t92 = k[7]
+            + t51
+                * (k[0]
+                    * (t57 * (t33 * (k[16] * (t57 * t52)))
+                        + t41 * (t33 * (k[16] * (t41 * t52)))
+                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
+        let t93 = T::from_f64(1.0) / t92
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t53 * (t36 * (t57 * t69 + t51 * t70 + t61 * t71)) - t8 * k[8]))
-                - t72 * t89 - t91 * t87);
-        let t95 = t86 * t87 - t91 * t94;
-        let t96 = t72 * t78 - t80 * t95 - t89 * t94;
-        let out_acc1 = t96;
-        let out_acc2 = t95;
-        let out_acc3 = t94;
-        let out_gram_z = t19 * t20;
-        let out_height = t30;
-        let out_det_phi_x = -t32;
-        let out_pd1 = t77;
-        let out_pd2 = t85;
-        let out_pd3 = t93;
+                    + (t52 * (t41 * t70 - t38 * t69 + t57 * t71) - t3 * k[8]))
+                - t72 * t88 - t90 * t86);
+        let t94 = t85 * t86 - t90 * t93;
+        let t95 = t72 * t77 - t79 * t94 - t88 * t93;
+        let out_acc1 = t95;
+        let out_acc2 = t94;
+        let out_acc3 = t93;
+        let out_gram_z = t24 * t25;
+        let out_fk_disc = t26;
+        let out_det_phi_x = -t27;
+        let out_pd1 = t76;
+        let out_pd2 = t84;
+        let out_pd3 = t92;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2466,7 +2461,7 @@ impl<T: Real> Simplified<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -2539,18 +2534,18 @@ impl<T: Real> Simplified<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t97 = t64 + t35 * t96;
-        let t98 = t67 + t49 * t95;
-        let t99 = t68 + t53 * t94;
+        let t96 = t60 + k[0] * (t61 + t32 * t95);
+        let t97 = t60 + k[0] * (t65 + t46 * t94);
+        let t98 = t60 + k[0] * (t67 + t51 * t93);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t14 + t33, t37, t34 - t6],
-                xd: [t58, t55, t62],
+                x: [k[20] + t8 + t30, t36, k[23] * t0 - t31],
+                xd: [t55, t54, t59],
                 xdd: [
-                    t36 * (t42 * t97 + t56 * t98 + t57 * t99),
-                    t36 * (t45 * t97 + t47 * t98 + t51 * t99),
-                    t36 * (t59 * t97 + t60 * t98 + t61 * t99),
+                    t33 * (t39 * t96 + t37 * t97 + t91 * t98),
+                    t33 * (t42 * t96 + t81 * t97 + t41 * t98),
+                    t33 * (t58 * t96 + t56 * t97 + t57 * t98),
                 ],
             },
         ))
@@ -2567,91 +2562,85 @@ impl<T: Real> Simplified<T> {
         let k = &self.k;
         let t0 = th[0].sin();
         let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
-        let t4 = k[20] + k[0] * t3;
-        let t5 = T::from_f64(0.8660254037844386) * t4;
-        let t6 = k[0] * t0;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[20] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t2;
-        let t13 = t5 * t9 + t11 * t12;
-        let t14 = k[20] + k[0] * t1;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t4) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t5 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = T::from_f64(1.0) / t20;
-        let t22 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t23 = t16 * t16 + t5 * t5 + t12 * t12;
-        let t24 = t16 * t15 - t5 * t11 + t12 * t9;
-        let t25 = T::from_f64(0.5) * t22 * (t23 - t24);
-        let t26 = T::from_f64(0.5) * t23 * (t22 - t24);
-        let t27 = t16 * t25 + t15 * t26;
-        let t28 = t5 * t25 - t11 * t26;
-        let t29 = t12 * t25 + t9 * t26;
-        let t30 = k[18] * (t20 * t20) - (t27 * t27 + t28 * t28 + t29 * t29);
-        let t31 = (t20 * t30).sqrt() * t18.sign();
-        let t32 = t21 * t31;
-        let t33 = t21 * (t27 - t13 * t32);
-        let t34 = t21 * (t29 - t18 * t32);
-        let t35 = k[0] * (t0 * t33 + t1 * t34);
-        let t36 = t33 - t16;
-        let t37 = t21 * (t28 - t17 * t32);
-        let t38 = t11 + t37;
-        let t39 = t37 - t5;
-        let t40 = t33 - t15;
-        let t41 = t36 * t38 - t39 * t40;
-        let t42 = t31 * (T::from_f64(1.0) / t30);
-        let t43 = t42 * t35;
-        let t44 = t42 * (k[16] * (t41 * t43));
-        let t45 = t34 - t12;
-        let t46 = t34 - t9;
-        let t47 = t45 * t40 - t36 * t46;
-        let t48 = t42 * (k[16] * (t47 * t43));
-        let t49 = t39 * t46 - t45 * t38;
-        let t50 = t42 * (k[16] * (t49 * t43));
-        let t51 = k[0]
-            * (t2 * (T::from_f64(0.8660254037844386) * t39 - T::from_f64(0.5) * t36)
-                + t3 * t45);
-        let t52 = t37 * t40 - t33 * t38;
-        let t53 = t33 * t46 - t34 * t40;
-        let t54 = t34 * t38 - t37 * t46;
-        let t55 = t51 * (t52 * t44 + t53 * t48 + t54 * t50);
-        let t56 = k[0]
-            * (t7 * (-(T::from_f64(0.5) * t40) - T::from_f64(0.8660254037844386) * t38)
-                + t8 * t46);
-        let t57 = t33 * t39 - t37 * t36;
-        let t58 = t34 * t36 - t33 * t45;
-        let t59 = t37 * t45 - t34 * t39;
-        let t60 = t56 * (t57 * t44 + t58 * t48 + t59 * t50);
-        let t61 = t42 * t51;
-        let t62 = t42 * (k[16] * (t52 * t61));
-        let t63 = t42 * (k[16] * (t53 * t61));
-        let t64 = t42 * (k[16] * (t54 * t61));
-        let t65 = t56 * (t57 * t62 + t58 * t63 + t59 * t64);
-        let t66 = t42 * t56;
-        let out_a11 = k[7] + t35 * (t41 * t44 + t47 * t48 + t49 * t50);
-        let out_a12 = t55;
-        let out_a13 = t60;
-        let out_a21 = t55;
-        let out_a22 = k[7] + t51 * (t52 * t62 + t53 * t63 + t54 * t64);
-        let out_a23 = t65;
-        let out_a31 = t60;
-        let out_a32 = t65;
+        let t2 = th[2].sin();
+        let t3 = th[2].cos();
+        let t4 = k[11] + t3 * k[13];
+        let t5 = th[1].sin();
+        let t6 = th[1].cos();
+        let t7 = t6 * k[15];
+        let t8 = k[21] - k[0] * t1;
+        let t9 = k[11] + t6 * k[13];
+        let t10 = t8 - t3 * k[15];
+        let t11 = t4 * (t7 - t8) - t9 * t10;
+        let t12 = T::from_f64(0.5) / t11;
+        let t13 = t8 - t7;
+        let t14 = k[0] * (t0 - t5);
+        let t15 = t13 * t13 + t9 * t9 + t14 * t14;
+        let t16 = k[0] * (t0 - t2);
+        let t17 = t10 * t10 + t4 * t4 + t16 * t16;
+        let t18 = t12 * -(t4 * t15 + t9 * t17);
+        let t19 = t9 * t16 + t4 * t14;
+        let t20 = t14 * t10 - t13 * t16;
+        let t21 = t12 * (t13 * t17 - t10 * t15);
+        let t22 = t19 * t18 + t20 * t21;
+        let t23 = t11 * t11;
+        let t24 = t19 * t19 + t20 * t20 + t23;
+        let t25 = t22 * t22 - t24 * (t18 * t18 + t21 * t21 - k[18]);
+        let t26 = t11.sign() * t25.sqrt();
+        let t27 = (t22 + t26) * (T::from_f64(1.0) / t24);
+        let t28 = t19 * t27;
+        let t29 = t18 - t28;
+        let t30 = t11 * t27;
+        let t31 = t0 * t29 - t1 * t30;
+        let t32 = t21 - t20 * t27;
+        let t33 = t4 * (t28 - t18) - t10 * t32;
+        let t34 = t13 * t32 - t9 * t29;
+        let t35 = t11 - t33 - t34;
+        let t36 = t26 * (T::from_f64(1.0) / t25);
+        let t37 = k[0] * t36;
+        let t38 = t31 * t37;
+        let t39 = t36 * (k[16] * (t35 * t38));
+        let t40 = t10 * t30 + t16 * t29;
+        let t41 = t14 * t29 + t13 * t30;
+        let t42 = t20 + t40 - t41;
+        let t43 = t36 * (k[16] * (t42 * t38));
+        let t44 = t16 * t32 - t4 * t30;
+        let t45 = t9 * t30 + t14 * t32;
+        let t46 = t19 - t44 + t45;
+        let t47 = t36 * (k[16] * (t46 * t38));
+        let t48 = t5
+            * (T::from_f64(0.8660254037844386) * (t32 - t9)
+                - T::from_f64(0.5) * (t29 - t13)) - t6 * (t30 + t14);
+        let t49 = t48 * (k[0] * (t33 * t39 - t40 * t43 + t44 * t47));
+        let t50 = t2
+            * (T::from_f64(-0.5) * (t29 - t10)
+                - T::from_f64(0.8660254037844386) * (t4 + t32)) - t3 * (t30 + t16);
+        let t51 = t50 * (k[0] * (t34 * t39 + t41 * t43 - t45 * t47));
+        let t52 = t48 * t37;
+        let t53 = t36 * (k[16] * (t33 * t52));
+        let t54 = -t40;
+        let t55 = t36 * (k[16] * (t54 * t52));
+        let t56 = t36 * (k[16] * (t44 * t52));
+        let t57 = t50 * (k[0] * (t34 * t53 + t41 * t55 - t45 * t56));
+        let t58 = t50 * t37;
+        let t59 = -t45;
+        let out_a11 = k[7] + t31 * (k[0] * (t35 * t39 + t42 * t43 + t46 * t47));
+        let out_a12 = t49;
+        let out_a13 = t51;
+        let out_a21 = t49;
+        let out_a22 = k[7] + t48 * (k[0] * (t33 * t53 + t54 * t55 + t44 * t56));
+        let out_a23 = t57;
+        let out_a31 = t51;
+        let out_a32 = t57;
         let out_a33 = k[7]
-            + t56
-                * (t57 * (t42 * (k[16] * (t57 * t66)))
-                    + t58 * (t42 * (k[16] * (t58 * t66)))
-                    + t59 * (t42 * (k[16] * (t59 * t66))));
-        let out_gram_z = t19 * t20;
-        let out_height = t30;
-        let out_det_phi_x = -t32;
+            + t50
+                * (k[0]
+                    * (t34 * (t36 * (k[16] * (t34 * t58)))
+                        + t41 * (t36 * (k[16] * (t41 * t58)))
+                        + t59 * (t36 * (k[16] * (t59 * t58)))));
+        let out_gram_z = t23 * t24;
+        let out_fk_disc = t25;
+        let out_det_phi_x = -t26;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
@@ -2661,7 +2650,7 @@ impl<T: Real> Simplified<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
                     Error::Unreachable { arm: None }
@@ -2707,74 +2696,65 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
         let k = &self.k;
-        let t0 = th[1].sin();
-        let t1 = th[1].cos();
-        let t2 = k[20] + k[0] * t1;
-        let t3 = T::from_f64(0.8660254037844386) * t2;
-        let t4 = th[0].sin();
-        let t5 = th[0].cos();
-        let t6 = k[0] * t4;
-        let t7 = th[2].sin();
-        let t8 = th[2].cos();
-        let t9 = t6 - k[0] * t7;
-        let t10 = k[20] + k[0] * t8;
-        let t11 = T::from_f64(0.8660254037844386) * t10;
-        let t12 = t6 - k[0] * t0;
-        let t13 = t3 * t9 + t11 * t12;
-        let t14 = k[20] + k[0] * t5;
-        let t15 = -(T::from_f64(0.5) * t10) - t14;
-        let t16 = -(T::from_f64(0.5) * t2) - t14;
-        let t17 = t12 * t15 - t16 * t9;
-        let t18 = -(t11 * t16) - t3 * t15;
-        let t19 = t18 * t18;
-        let t20 = t13 * t13 + t17 * t17 + t19;
-        let t21 = t15 * t15 + t11 * t11 + t9 * t9;
-        let t22 = t16 * t16 + t3 * t3 + t12 * t12;
-        let t23 = t16 * t15 - t3 * t11 + t12 * t9;
-        let t24 = T::from_f64(0.5) * t21 * (t22 - t23);
-        let t25 = T::from_f64(0.5) * t22 * (t21 - t23);
-        let t26 = t16 * t24 + t15 * t25;
-        let t27 = t3 * t24 - t11 * t25;
-        let t28 = t12 * t24 + t9 * t25;
-        let t29 = k[18] * (t20 * t20) - (t26 * t26 + t27 * t27 + t28 * t28);
-        let t30 = (t20 * t29).sqrt() * t18.sign();
-        let t31 = t30 * (T::from_f64(1.0) / t29);
-        let t32 = T::from_f64(1.0) / t20;
-        let t33 = t32 * t30;
-        let t34 = t32 * (t28 - t18 * t33);
-        let t35 = t34 - t12;
-        let t36 = t32 * (t26 - t13 * t33);
-        let t37 = t36 - t15;
-        let t38 = t36 - t16;
-        let t39 = t34 - t9;
-        let t40 = thd[0] * (k[0] * (t4 * t36 + t5 * t34));
-        let t41 = t32 * (t27 - t17 * t33);
-        let t42 = t41 - t3;
-        let t43 = thd[1]
-            * (k[0]
-                * (t0 * (T::from_f64(0.8660254037844386) * t42 - T::from_f64(0.5) * t38)
-                    + t1 * t35));
-        let t44 = t11 + t41;
-        let t45 = thd[2]
-            * (k[0]
-                * (t7
-                    * (-(T::from_f64(0.5) * t37) - T::from_f64(0.8660254037844386) * t44)
-                    + t8 * t39));
-        let t46 = t31
-            * ((t35 * t37 - t38 * t39) * t40 + (t36 * t39 - t34 * t37) * t43
-                + (t34 * t38 - t36 * t35) * t45);
-        let t47 = t31
-            * ((t42 * t39 - t35 * t44) * t40 + (t34 * t44 - t41 * t39) * t43
-                + (t41 * t35 - t34 * t42) * t45);
-        let t48 = t31
-            * ((t38 * t44 - t42 * t37) * t40 + (t41 * t37 - t36 * t44) * t43
-                + (t36 * t42 - t41 * t38) * t45);
-        let out_kinetic = (thd[0] * thd[0] + thd[1] * thd[1] + thd[2] * thd[2]) * k[31]
-            + k[30] * (t46 * t46 + t47 * t47 + t48 * t48);
-        let out_potential = k[29] * (k[16] * (t34 - t6) - (t4 + t0 + t7) * k[32]);
-        let out_gram_z = t19 * t20;
-        let out_height = t29;
-        let out_det_phi_x = -t33;
+        let t0 = th[0].sin();
+        let t1 = th[0].cos();
+        let t2 = th[1].sin();
+        let t3 = th[1].cos();
+        let t4 = k[0] * (t0 - t2);
+        let t5 = k[21] - k[0] * t1;
+        let t6 = th[2].sin();
+        let t7 = th[2].cos();
+        let t8 = t5 - t7 * k[15];
+        let t9 = t3 * k[15];
+        let t10 = t5 - t9;
+        let t11 = k[0] * (t0 - t6);
+        let t12 = t4 * t8 - t10 * t11;
+        let t13 = k[11] + t7 * k[13];
+        let t14 = k[11] + t3 * k[13];
+        let t15 = t13 * (t9 - t5) - t14 * t8;
+        let t16 = t14 * t11 + t13 * t4;
+        let t17 = T::from_f64(0.5) / t15;
+        let t18 = t10 * t10 + t14 * t14 + t4 * t4;
+        let t19 = t8 * t8 + t13 * t13 + t11 * t11;
+        let t20 = t17 * -(t13 * t18 + t14 * t19);
+        let t21 = t17 * (t10 * t19 - t8 * t18);
+        let t22 = t16 * t20 + t12 * t21;
+        let t23 = t15 * t15;
+        let t24 = t16 * t16 + t12 * t12 + t23;
+        let t25 = t22 * t22 - t24 * (t20 * t20 + t21 * t21 - k[18]);
+        let t26 = t15.sign() * t25.sqrt();
+        let t27 = (t22 + t26) * (T::from_f64(1.0) / t24);
+        let t28 = t15 * t27;
+        let t29 = t16 * t27;
+        let t30 = t20 - t29;
+        let t31 = t8 * t28 + t11 * t30;
+        let t32 = t4 * t30 + t10 * t28;
+        let t33 = k[0] * (t26 * (T::from_f64(1.0) / t25));
+        let t34 = thd[0] * ((t0 * t30 - t1 * t28) * t33);
+        let t35 = t21 - t12 * t27;
+        let t36 = thd[1]
+            * ((t2
+                * (T::from_f64(0.8660254037844386) * (t35 - t14)
+                    - T::from_f64(0.5) * (t30 - t10)) - t3 * (t28 + t4)) * t33);
+        let t37 = thd[2]
+            * ((t6
+                * (T::from_f64(-0.5) * (t30 - t8)
+                    - T::from_f64(0.8660254037844386) * (t13 + t35)) - t7 * (t28 + t11))
+                * t33);
+        let t38 = (t12 + t31 - t32) * t34 - t31 * t36 + t32 * t37;
+        let t39 = t11 * t35 - t13 * t28;
+        let t40 = t14 * t28 + t4 * t35;
+        let t41 = (t16 - t39 + t40) * t34 + t39 * t36 - t40 * t37;
+        let t42 = t13 * (t29 - t20) - t8 * t35;
+        let t43 = t10 * t35 - t14 * t30;
+        let t44 = (t15 - t42 - t43) * t34 + t42 * t36 + t43 * t37;
+        let out_kinetic = (thd[0] * thd[0] + thd[1] * thd[1] + thd[2] * thd[2]) * k[32]
+            + k[33] * (t38 * t38 + t41 * t41 + t44 * t44);
+        let out_potential = k[31]
+            * (k[16] * (k[23] * t0 - t28) - (t0 + t2 + t6) * k[34]);
+        let out_gram_z = t23 * t24;
+        let out_fk_disc = t25;
+        let out_det_phi_x = -t26;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
@@ -2786,7 +2766,7 @@ impl<T: Real> Simplified<T> {
                 },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -2823,119 +2803,114 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
         let k = &self.k;
-        let t0 = s.th[1].sin();
-        let t1 = s.th[1].cos();
+        let t0 = s.th[2].sin();
+        let t1 = s.th[2].cos();
         let t2 = k[11] + t1 * k[13];
-        let t3 = s.th[0].sin();
-        let t4 = s.th[0].cos();
-        let t5 = s.th[2].sin();
-        let t6 = s.th[2].cos();
-        let t7 = k[0] * (t3 - t5);
-        let t8 = k[11] + t6 * k[13];
-        let t9 = k[0] * (t3 - t0);
-        let t10 = t2 * t7 + t8 * t9;
-        let t11 = k[33] - k[0] * t4;
-        let t12 = t11 - t6 * k[15];
-        let t13 = t11 - t1 * k[15];
-        let t14 = t9 * t12 - t13 * t7;
-        let t15 = t8 * t13 + t2 * t12;
-        let t16 = t15 * t15;
-        let t17 = t10 * t10 + t14 * t14 + t16;
-        let t18 = T::from_f64(1.0) / t17;
-        let t19 = t0 - t5;
-        let t20 = k[22] * (t0 * t5);
-        let t21 = (T::from_f64(0.5) * (t12 * t12 + t8 * t8)
-            + T::from_f64(0.5) * (t7 * t7))
-            * (t1 * (k[34] + (t4 + t6) * k[35])
-                + (t3 * (t19 * k[36]) + (k[37] - k[35] * (t4 * t6) - t20)));
-        let t22 = (T::from_f64(0.5) * (t13 * t13 + t2 * t2)
-            + T::from_f64(0.5) * (t9 * t9))
-            * (t6 * (k[34] + (t4 + t1) * k[35])
-                + (t3 * (k[22] * t19) + (k[37] - k[35] * (t4 * t1) - t20)));
-        let t23 = t13 * t21 + t12 * t22;
-        let t24 = t2 * t21 - t8 * t22;
-        let t25 = t9 * t21 + t7 * t22;
-        let t26 = k[18] * (t17 * t17) - (t23 * t23 + t24 * t24 + t25 * t25);
-        let t27 = -t15;
-        let t28 = (t17 * t26).sqrt() * t27.sign();
-        let t29 = t18 * t28;
-        let t30 = t18 * (t23 - t10 * t29);
-        let t31 = t30 - t13;
-        let t32 = t18 * (t24 - t14 * t29);
-        let t33 = t8 + t32;
-        let t34 = t32 - t2;
-        let t35 = t30 - t12;
-        let t36 = t31 * t33 - t34 * t35;
-        let t37 = t28 * (T::from_f64(1.0) / t26);
-        let t38 = t18 * (t25 - t27 * t29);
-        let t39 = k[0] * (t3 * t30 + t4 * t38);
-        let t40 = t37 * t39;
-        let t41 = t36 * t40;
-        let t42 = t38 - t9;
-        let t43 = t38 - t7;
-        let t44 = t42 * t35 - t31 * t43;
-        let t45 = s.thd[0] * t39;
-        let t46 = t30 * t43 - t38 * t35;
-        let t47 = T::from_f64(0.8660254037844386) * t34 - T::from_f64(0.5) * t31;
-        let t48 = k[0] * (t0 * t47 + t1 * t42);
-        let t49 = s.thd[1] * t48;
-        let t50 = t38 * t31 - t30 * t42;
-        let t51 = T::from_f64(-0.5) * t35 - T::from_f64(0.8660254037844386) * t33;
-        let t52 = k[0] * (t5 * t51 + t6 * t43);
+        let t3 = s.th[1].sin();
+        let t4 = s.th[1].cos();
+        let t5 = t4 * k[15];
+        let t6 = s.th[0].sin();
+        let t7 = s.th[0].cos();
+        let t8 = k[21] - k[0] * t7;
+        let t9 = k[11] + t4 * k[13];
+        let t10 = t8 - t1 * k[15];
+        let t11 = t2 * (t5 - t8) - t9 * t10;
+        let t12 = k[0] * (t6 - t0);
+        let t13 = k[0] * (t6 - t3);
+        let t14 = t9 * t12 + t2 * t13;
+        let t15 = T::from_f64(0.5) / t11;
+        let t16 = t8 - t5;
+        let t17 = t16 * t16 + t9 * t9 + t13 * t13;
+        let t18 = t10 * t10 + t2 * t2 + t12 * t12;
+        let t19 = t15 * -(t2 * t17 + t9 * t18);
+        let t20 = t13 * t10 - t16 * t12;
+        let t21 = t15 * (t16 * t18 - t10 * t17);
+        let t22 = t14 * t19 + t20 * t21;
+        let t23 = t11 * t11;
+        let t24 = t14 * t14 + t20 * t20 + t23;
+        let t25 = t22 * t22 - t24 * (t19 * t19 + t21 * t21 - k[18]);
+        let t26 = t11.sign() * t25.sqrt();
+        let t27 = (t22 + t26) * (T::from_f64(1.0) / t24);
+        let t28 = t14 * t27;
+        let t29 = t21 - t20 * t27;
+        let t30 = t2 * (t28 - t19) - t10 * t29;
+        let t31 = t19 - t28;
+        let t32 = t16 * t29 - t9 * t31;
+        let t33 = t11 - t30 - t32;
+        let t34 = t11 * t27;
+        let t35 = t6 * t31 - t7 * t34;
+        let t36 = t26 * (T::from_f64(1.0) / t25);
+        let t37 = k[0] * t36;
+        let t38 = t35 * t37;
+        let t39 = t33 * t38;
+        let t40 = t10 * t34 + t12 * t31;
+        let t41 = t13 * t31 + t16 * t34;
+        let t42 = t20 + t40 - t41;
+        let t43 = s.thd[0] * t38;
+        let t44 = T::from_f64(0.8660254037844386) * (t29 - t9)
+            - T::from_f64(0.5) * (t31 - t16);
+        let t45 = t34 + t13;
+        let t46 = t3 * t44 - t4 * t45;
+        let t47 = t46 * t37;
+        let t48 = s.thd[1] * t47;
+        let t49 = T::from_f64(-0.5) * (t31 - t10)
+            - T::from_f64(0.8660254037844386) * (t2 + t29);
+        let t50 = t34 + t12;
+        let t51 = t0 * t49 - t1 * t50;
+        let t52 = t51 * t37;
         let t53 = s.thd[2] * t52;
-        let t54 = t37 * (t44 * t45 + t46 * t49 + t50 * t53);
-        let t55 = t34 * t43 - t42 * t33;
-        let t56 = t38 * t33 - t32 * t43;
-        let t57 = t32 * t42 - t38 * t34;
-        let t58 = t37 * (t55 * t45 + t56 * t49 + t57 * t53);
-        let t59 = t32 * t35 - t30 * t33;
-        let t60 = t30 * t34 - t32 * t31;
-        let t61 = t37 * (t36 * t45 + t59 * t49 + t60 * t53);
-        let t62 = t54 * t54 + t58 * t58 + t61 * t61;
-        let t63 = t62
-            + s.thd[0] * k[0]
-                * (T::from_f64(2.0) * (t4 * t61 + t3 * t58)
-                    + s.thd[0] * (k[0] + t4 * t30 - t3 * t38)) + s.thdd[0] * t39;
-        let t64 = T::from_f64(0.8660254037844386) * t54;
-        let t65 = T::from_f64(0.5) * t58;
-        let t66 = t62
-            + s.thd[1] * k[0]
-                * (T::from_f64(2.0) * (t1 * t61 + t0 * (t64 - t65))
-                    + s.thd[1] * (k[0] + t1 * t47 - t0 * t42)) + s.thdd[1] * t48;
-        let t67 = t62
-            + s.thd[2] * k[0]
-                * (T::from_f64(2.0) * (t6 * t61 - t5 * (t65 + t64))
-                    + s.thd[2] * (k[0] + t6 * t51 - t5 * t43)) + s.thdd[2] * t52;
-        let t68 = t37 * (t36 * t63 + t59 * t66 + t60 * t67);
-        let t69 = t37 * (t44 * t63 + t46 * t66 + t50 * t67);
-        let t70 = t37 * (t55 * t63 + t56 * t66 + t57 * t67);
-        let t71 = k[29] * t41
+        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
+        let t55 = t12 * t29 - t2 * t34;
+        let t56 = t9 * t34 + t13 * t29;
+        let t57 = t14 - t55 + t56;
+        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
+        let t59 = t33 * t43 + t30 * t48 + t32 * t53;
+        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
+        let t61 = t60
+            + k[0]
+                * (s.thd[0]
+                    * (T::from_f64(2.0) * (t7 * t59 + t6 * t58)
+                        + s.thd[0] * (k[0] + t7 * t31 + t6 * t34)) + s.thdd[0] * t35);
+        let t62 = T::from_f64(0.8660254037844386) * t54;
+        let t63 = T::from_f64(0.5) * t58;
+        let t64 = t60
+            + k[0]
+                * (s.thd[1]
+                    * (T::from_f64(2.0) * (t4 * t59 + t3 * (t62 - t63))
+                        + s.thd[1] * (k[0] + t4 * t44 + t3 * t45)) + s.thdd[1] * t46);
+        let t65 = t60
+            + k[0]
+                * (s.thd[2]
+                    * (T::from_f64(2.0) * (t1 * t59 - t0 * (t63 + t62))
+                        + s.thd[2] * (k[0] + t1 * t49 + t0 * t50)) + s.thdd[2] * t51);
+        let t66 = t36 * (t33 * t61 + t30 * t64 + t32 * t65);
+        let t67 = t36 * (t42 * t61 - t40 * t64 + t41 * t65);
+        let t68 = t36 * (t57 * t61 + t55 * t64 - t56 * t65);
+        let t69 = k[31] * t39
             + T::from_f64(0.5)
                 * (T::from_f64(2.0)
-                    * (t68 * t41 + t69 * (t44 * t40) + t70 * (t55 * t40)));
-        let t72 = t4 * k[39];
-        let t73 = t37 * t48;
-        let t74 = t59 * t73;
-        let t75 = k[29] * t74
+                    * (t66 * t39 + t67 * (t42 * t38) + t68 * (t57 * t38)));
+        let t70 = t7 * k[36];
+        let t71 = t30 * t47;
+        let t72 = k[31] * t71
             + T::from_f64(0.5)
                 * (T::from_f64(2.0)
-                    * (t68 * t74 + t69 * (t46 * t73) + t70 * (t56 * t73)));
-        let t76 = t1 * k[39];
-        let t77 = t37 * t52;
-        let t78 = t60 * t77;
-        let t79 = k[29] * t78
+                    * (t66 * t71 + t67 * (-t40 * t47) + t68 * (t55 * t47)));
+        let t73 = t4 * k[36];
+        let t74 = t32 * t52;
+        let t75 = k[31] * t74
             + T::from_f64(0.5)
                 * (T::from_f64(2.0)
-                    * (t68 * t78 + t69 * (t50 * t77) + t70 * (t57 * t77)));
-        let t80 = t6 * k[39];
-        let out_y1_1 = t71;
-        let out_y1_2 = t71;
-        let out_y1_3 = s.thdd[0] * k[38] - t72;
+                    * (t66 * t74 + t67 * (t41 * t52) + -(t68 * (t56 * t52))));
+        let t76 = t1 * k[36];
+        let out_y1_1 = t69;
+        let out_y1_2 = t69;
+        let out_y1_3 = s.thdd[0] * k[35] - t70;
         let out_y1_4 = T::from_f64(0.0);
         let out_y1_5 = T::from_f64(0.0);
         let out_y1_6 = T::from_f64(0.0);
         let out_y1_7 = T::from_f64(0.0);
-        let out_y1_8 = s.thdd[0] * k[35] - t72 + T::from_f64(1.5) * t71;
+        let out_y1_8 = s.thdd[0] * k[37] - t70 + T::from_f64(1.5) * t69;
         let out_y1_9 = T::from_f64(0.0);
         let out_y1_10 = T::from_f64(0.0);
         let out_y1_11 = T::from_f64(0.0);
@@ -2945,14 +2920,14 @@ impl<T: Real> Simplified<T> {
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t75;
-        let out_y2_2 = t75;
-        let out_y2_3 = s.thdd[1] * k[38] - t76;
+        let out_y2_1 = t72;
+        let out_y2_2 = t72;
+        let out_y2_3 = s.thdd[1] * k[35] - t73;
         let out_y2_4 = T::from_f64(0.0);
         let out_y2_5 = T::from_f64(0.0);
         let out_y2_6 = T::from_f64(0.0);
         let out_y2_7 = T::from_f64(0.0);
-        let out_y2_8 = s.thdd[1] * k[35] - t76 + T::from_f64(1.5) * t75;
+        let out_y2_8 = s.thdd[1] * k[37] - t73 + T::from_f64(1.5) * t72;
         let out_y2_9 = T::from_f64(0.0);
         let out_y2_10 = T::from_f64(0.0);
         let out_y2_11 = T::from_f64(0.0);
@@ -2962,14 +2937,14 @@ impl<T: Real> Simplified<T> {
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t79;
-        let out_y3_2 = t79;
-        let out_y3_3 = s.thdd[2] * k[38] - t80;
+        let out_y3_1 = t75;
+        let out_y3_2 = t75;
+        let out_y3_3 = s.thdd[2] * k[35] - t76;
         let out_y3_4 = T::from_f64(0.0);
         let out_y3_5 = T::from_f64(0.0);
         let out_y3_6 = T::from_f64(0.0);
         let out_y3_7 = T::from_f64(0.0);
-        let out_y3_8 = s.thdd[2] * k[35] - t80 + T::from_f64(1.5) * t79;
+        let out_y3_8 = s.thdd[2] * k[37] - t76 + T::from_f64(1.5) * t75;
         let out_y3_9 = T::from_f64(0.0);
         let out_y3_10 = T::from_f64(0.0);
         let out_y3_11 = T::from_f64(0.0);
@@ -2979,15 +2954,15 @@ impl<T: Real> Simplified<T> {
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_gram_z = t16 * t17;
-        let out_height = t26;
-        let out_det_phi_x = -t29;
+        let out_gram_z = t23 * t24;
+        let out_fk_disc = t25;
+        let out_det_phi_x = -t26;
         if !(out_gram_z.abs() > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
-        if !(out_height >= T::zero()) {
+        if !(out_fk_disc >= T::zero()) {
             return Err(
                 if s.is_finite() {
                     Error::Unreachable { arm: None }
@@ -3113,32 +3088,32 @@ impl<T: Real> Simplified<T> {
         let t22 = s.xdd[2] * T::from_f64(2.0);
         let t23 = t17 * t20;
         let t24 = T::from_f64(0.5) * (-(t0 * (t9 * t20)) - t21 * (t15 * t20) - t22 * t23)
-            - k[29] * t23;
-        let t25 = t11 * k[39];
-        let t26 = k[40] + s.x[0] * k[15];
+            - k[31] * t23;
+        let t25 = t11 * k[36];
+        let t26 = k[38] + s.x[0] * k[15];
         let t27 = s.x[1] * k[13];
         let t28 = t19 * (t1 * (t26 - t27) - k[0] * (s.x[2] * t2));
         let t29 = (s.x[1] * t13 - t12 * t8) * t28;
-        let t30 = k[29] * t29
+        let t30 = k[31] * t29
             + T::from_f64(0.5)
                 * (t0 * ((t16 * t8 - s.x[1] * t6) * t28)
                     + t21 * ((t12 * t6 - t16 * t13) * t28) + t22 * t29);
-        let t31 = t2 * k[39];
+        let t31 = t2 * k[36];
         let t32 = t19 * (t4 * (t27 + t26) - k[0] * (s.x[2] * t5));
         let t33 = (t12 * t3 - s.x[1] * t14) * t32;
-        let t34 = k[29] * t33
+        let t34 = k[31] * t33
             + T::from_f64(0.5)
                 * (t0 * ((s.x[1] * t7 - t16 * t3) * t32)
                     + t21 * ((t16 * t14 - t12 * t7) * t32) + t22 * t33);
-        let t35 = t5 * k[39];
+        let t35 = t5 * k[36];
         let out_y1_1 = t24;
         let out_y1_2 = t24;
-        let out_y1_3 = s.thdd[0] * k[38] - t25;
+        let out_y1_3 = s.thdd[0] * k[35] - t25;
         let out_y1_4 = T::from_f64(0.0);
         let out_y1_5 = T::from_f64(0.0);
         let out_y1_6 = T::from_f64(0.0);
         let out_y1_7 = T::from_f64(0.0);
-        let out_y1_8 = s.thdd[0] * k[35] - t25 + T::from_f64(1.5) * t24;
+        let out_y1_8 = s.thdd[0] * k[37] - t25 + T::from_f64(1.5) * t24;
         let out_y1_9 = T::from_f64(0.0);
         let out_y1_10 = T::from_f64(0.0);
         let out_y1_11 = T::from_f64(0.0);
@@ -3150,12 +3125,12 @@ impl<T: Real> Simplified<T> {
         let out_y1_17 = T::from_f64(0.0);
         let out_y2_1 = t30;
         let out_y2_2 = t30;
-        let out_y2_3 = s.thdd[1] * k[38] - t31;
+        let out_y2_3 = s.thdd[1] * k[35] - t31;
         let out_y2_4 = T::from_f64(0.0);
         let out_y2_5 = T::from_f64(0.0);
         let out_y2_6 = T::from_f64(0.0);
         let out_y2_7 = T::from_f64(0.0);
-        let out_y2_8 = s.thdd[1] * k[35] - t31 + T::from_f64(1.5) * t30;
+        let out_y2_8 = s.thdd[1] * k[37] - t31 + T::from_f64(1.5) * t30;
         let out_y2_9 = T::from_f64(0.0);
         let out_y2_10 = T::from_f64(0.0);
         let out_y2_11 = T::from_f64(0.0);
@@ -3167,12 +3142,12 @@ impl<T: Real> Simplified<T> {
         let out_y2_17 = T::from_f64(0.0);
         let out_y3_1 = t34;
         let out_y3_2 = t34;
-        let out_y3_3 = s.thdd[2] * k[38] - t35;
+        let out_y3_3 = s.thdd[2] * k[35] - t35;
         let out_y3_4 = T::from_f64(0.0);
         let out_y3_5 = T::from_f64(0.0);
         let out_y3_6 = T::from_f64(0.0);
         let out_y3_7 = T::from_f64(0.0);
-        let out_y3_8 = s.thdd[2] * k[35] - t35 + T::from_f64(1.5) * t34;
+        let out_y3_8 = s.thdd[2] * k[37] - t35 + T::from_f64(1.5) * t34;
         let out_y3_9 = T::from_f64(0.0);
         let out_y3_10 = T::from_f64(0.0);
         let out_y3_11 = T::from_f64(0.0);
