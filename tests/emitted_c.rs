@@ -598,6 +598,18 @@ fn emitted_c_reports_unreachable_and_singular_poses_and_leaves_outputs_alone() {
     lines.extend((0..3).map(|m| (m, 1, None, at(zero, th))));
     let (_, rows) = run_forms(&exe, &p, &lines);
     assert_eq!(rows.iter().map(|r| r.0).collect::<Vec<_>>(), [2; 6], "DELTA_ESINGULAR");
+    // Rod 1 tangential, x - j'_1 = l2 e_t,1: M_fp's passive angles of arm 1
+    // are undefined (singular in the mixed and joint forms, where M_s and
+    // M_f are defined), and arm 1's pivot vanishes (singular for every
+    // model in the Cartesian form).
+    let th1: f64 = 1.0;
+    let x = [p.r() + p.l1 * th1.cos(), p.l2, -p.l1 * th1.sin()];
+    let ik = delta_runtime::kinematics::inverse_kinematics(&p, x).expect("arms 2 and 3 reach the pose");
+    let th = [th1, ik[1], ik[2]];
+    let lines: Vec<FormLine> = (0..3).flat_map(|m| (0..3).map(move |form| (m, form, None, at(x, th)))).collect();
+    let (_, rows) = run_forms(&exe, &p, &lines);
+    let statuses: Vec<i32> = rows.iter().map(|r| r.0).collect();
+    assert_eq!(statuses, [0, 0, 2, 0, 0, 2, 2, 2, 2], "M_s, M_f, M_fp in the mixed, joint and Cartesian forms");
 }
 
 /// As for the Rust: each input of each C entry point, one at a time, NaN,

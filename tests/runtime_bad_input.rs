@@ -76,5 +76,9 @@ fn singular_poses_are_reported_not_nan() {
     assert_eq!(s.tau_mixed(&st), Err(Error::Singular));
     assert_eq!(f.tau_joint(&st.joint()), Err(Error::Singular));
     assert_eq!(f.tau_cartesian(&st.cartesian()), Err(Error::Singular));
-    assert_eq!(Error::Singular.to_string(), "singular configuration: the constraint Jacobian cannot be inverted");
+    assert_eq!(
+        Error::Singular.to_string(),
+        "singular configuration: the constraint Jacobian cannot be inverted, or (M_fp) a passive link is \
+         perpendicular to its arm's plane"
+    );
 }

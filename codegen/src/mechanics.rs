@@ -71,9 +71,17 @@ pub struct Factorized {
     cof: [[Id; 3]; 3],
     /// The determinant.
     pub det: Id,
-    inv: Id,
-    /// `-1 / det`, where it is known without a negation.
-    minus_inv: Option<Id>,
+    reciprocal: Reciprocal,
+}
+
+/// The one reciprocal a factorisation holds: the other is its negation,
+/// formed only where a solve asks for it.
+#[derive(Clone, Copy, Debug)]
+enum Reciprocal {
+    /// `1 / det`, from the expansion.
+    Inv(Id),
+    /// `-1 / det`, as forward kinematics has it.
+    MinusInv(Id),
 }
 
 /// Factorises `a`.
@@ -86,7 +94,7 @@ pub fn factorize(g: &mut Graph, a: [[Id; 3]; 3]) -> Factorized {
     }
     let one = g.constant(1.0);
     let inv = g.div(one, det);
-    Factorized { cof, det, inv, minus_inv: None }
+    Factorized { cof, det, reciprocal: Reciprocal::Inv(inv) }
 }
 
 /// What a matrix's geometry gives in a cheaper or shorter form than the
@@ -96,16 +104,15 @@ pub struct Known {
     pub cof: [[Id; 3]; 3],
     /// The determinant.
     pub det: Id,
-    /// Its reciprocal.
-    pub inv: Id,
-    /// Minus its reciprocal.
+    /// Minus its reciprocal (the reciprocal itself is its negation, formed
+    /// only if a solve asks for it).
     pub minus_inv: Id,
 }
 
 /// A matrix factorised by what is known of it: nothing is expanded. The
 /// caller holds its cofactors to the expansion ([`cofactors`]).
 pub fn factorize_known(k: Known) -> Factorized {
-    Factorized { cof: k.cof, det: k.det, inv: k.inv, minus_inv: Some(k.minus_inv) }
+    Factorized { cof: k.cof, det: k.det, reciprocal: Reciprocal::MinusInv(k.minus_inv) }
 }
 
 /// The cofactors `C[r][c]` of `a`; the inverse is `C^T / det`. The cyclic
@@ -130,7 +137,8 @@ impl Factorized {
 
     /// `x` with `a^T x = b`: `x_i = sum_r C[i][r] b_r / det`.
     pub fn solve_transposed(&self, g: &mut Graph, b: [Id; 3]) -> [Id; 3] {
-        self.combine(g, b, self.inv, |cof, r, i| cof[i][r])
+        let scale = self.inv(g);
+        self.combine(g, b, scale, |cof, r, i| cof[i][r])
     }
 
     /// `C^T b` (`y_i = sum_r C[r][i] b_r`): `det` times the solution of `a y
@@ -145,9 +153,20 @@ impl Factorized {
         self.combine_unscaled(g, b, |cof, r, i| cof[i][r])
     }
 
-    /// `-1 / det`: the known one, or the reciprocal negated.
+    /// `1 / det`: the one held, or the other negated.
+    fn inv(&self, g: &mut Graph) -> Id {
+        match self.reciprocal {
+            Reciprocal::Inv(r) => r,
+            Reciprocal::MinusInv(m) => g.neg(m),
+        }
+    }
+
+    /// `-1 / det`: the one held, or the other negated.
     fn minus_inv(&self, g: &mut Graph) -> Id {
-        self.minus_inv.unwrap_or_else(|| g.neg(self.inv))
+        match self.reciprocal {
+            Reciprocal::Inv(r) => g.neg(r),
+            Reciprocal::MinusInv(m) => m,
+        }
     }
 
     fn combine(
@@ -307,8 +326,9 @@ mod tests {
     fn one_factorisation_solves_a_3x3_system_and_its_transpose() {
         let m = [[2.0, -1.0, 0.5], [0.3, 4.0, -2.0], [1.0, 1.0, 3.0]];
         let want_det = 2.0 * (12.0 + 2.0) + 1.0 * (0.9 + 2.0) + 0.5 * (0.3 - 4.0);
-        // Both the expansion and a factorisation told its reciprocals,
-        // which must not differ in what they solve.
+        // Both the expansion and a factorisation told minus its reciprocal
+        // (so that the transposed solve forms the reciprocal itself), which
+        // must not differ in what they solve.
         for told in [false, true] {
             let mut g = Graph::new();
             let a: [[Id; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|c| g.input(&format!("a{r}{c}"))));
@@ -316,9 +336,9 @@ mod tests {
             let mut f = factorize(&mut g, a);
             if told {
                 let det = g.constant(want_det);
-                let (inv, minus_inv) = (g.constant(1.0 / want_det), g.constant(-1.0 / want_det));
+                let minus_inv = g.constant(-1.0 / want_det);
                 let cof = cofactors(&mut g, a);
-                f = factorize_known(Known { cof, det, inv, minus_inv });
+                f = factorize_known(Known { cof, det, minus_inv });
             }
             let x = f.solve_negated(&mut g, b);
             let y = f.solve_transposed(&mut g, b);
@@ -341,5 +361,62 @@ mod tests {
                 assert!((aw - want_det * inputs[9 + r]).abs() < 1e-12, "adjugate row {r}, told {told}");
             }
         }
+    }
+
+    /// Equations of a constrained system with inputs for every entry of
+    /// `E` and `Phi`, and `Phi_th` diagonal unless `coupled`.
+    fn system(g: &mut Graph, coupled: bool) -> Equations {
+        let e: [Id; 6] = std::array::from_fn(|k| g.input(&format!("e{k}")));
+        let phi: [[Id; 6]; 3] = std::array::from_fn(|i| {
+            std::array::from_fn(|k| match k {
+                0..=2 => g.input(&format!("px{i}{k}")),
+                _ if k == 3 + i || coupled => g.input(&format!("pt{i}{k}")),
+                _ => g.constant(0.0),
+            })
+        });
+        Equations { e, phi }
+    }
+
+    #[test]
+    fn scaled_torques_are_the_multipliers_torques() {
+        let mut g = Graph::new();
+        let eq = system(&mut g, false);
+        let h: [Id; 3] = std::array::from_fn(|r| g.input(&format!("h{r}")));
+        let f = factorize(&mut g, phi_x(&eq));
+        let want = torques(&mut g, &eq, &f, Some(h));
+        // scaled_j = Phi_th,jj * (-1 / det), as the joint form forms it.
+        let minus_inv = f.minus_inv(&mut g);
+        let scaled: [Id; 3] = std::array::from_fn(|j| g.mul(eq.phi[j][3 + j], minus_inv));
+        let got = torques_scaled(&mut g, &eq, &f, Some(h), scaled).expect("Phi_th is diagonal");
+        // A well-conditioned Phi_x and unrelated values elsewhere.
+        let mut next = crate::graph::sample_sequence(7, 0.4);
+        let inputs: Vec<f64> = g
+            .inputs()
+            .iter()
+            .map(|n| match n.strip_prefix("px").map(|rc| rc.as_bytes()) {
+                Some([r, c]) if r == c => 3.0 + next(),
+                _ => next(),
+            })
+            .collect();
+        let v = g.eval(&[want, got].concat(), &inputs, &[]);
+        for j in 0..3 {
+            assert!(
+                (v[j] - v[3 + j]).abs() <= 1e-12 * (1.0 + v[j].abs()),
+                "tau{}: {} against {}",
+                j + 1,
+                v[3 + j],
+                v[j]
+            );
+        }
+    }
+
+    #[test]
+    fn scaled_torques_refuse_a_coupled_phi_th() {
+        let mut g = Graph::new();
+        let eq = system(&mut g, true);
+        let f = factorize(&mut g, phi_x(&eq));
+        let scaled = [eq.phi[0][3], eq.phi[1][4], eq.phi[2][5]];
+        let err = torques_scaled(&mut g, &eq, &f, None, scaled).expect_err("Phi_th is coupled");
+        assert!(err.contains("not diagonal") && err.contains("constraint 1 depends on th2"), "{err}");
     }
 }

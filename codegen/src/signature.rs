@@ -656,6 +656,30 @@ impl Signature {
         s
     }
 
+    /// This signature with a model's own singular configurations checked:
+    /// each output of `names` (a [`OutputKind::Check`] the model computes)
+    /// must exceed the singular tolerance times the scale output `scale`,
+    /// else the pose is reported [`Status::Singular`]. They come after the
+    /// form's and the kind's checks and before the results' finiteness, which
+    /// a division by one of them would otherwise fail as an invalid input.
+    /// Outputs already present are not added twice.
+    pub fn with_singular_checks(&self, names: &[String], scale: &str) -> Signature {
+        let mut s = self.clone();
+        let has = |s: &Signature, n: &str| s.outputs.iter().any(|o| o.name == n);
+        let at = |s: &Signature| s.outputs.iter().position(|o| o.kind == OutputKind::State).unwrap_or(s.outputs.len());
+        if !has(&s, scale) {
+            let k = at(&s);
+            s.outputs.insert(k, out(scale, OutputKind::Scale));
+        }
+        for n in names.iter().filter(|n| !has(self, n)) {
+            let k = at(&s);
+            s.outputs.insert(k, out(n.clone(), OutputKind::Check));
+            let k = s.guards.iter().position(|g| g.test == Test::Finite).unwrap_or(s.guards.len());
+            s.guards.insert(k, guard(n.clone(), Test::Above, Some((Factor::Singular, scale)), Status::Singular, None));
+        }
+        s
+    }
+
     /// Every entry point of a model: inverse dynamics in each form, and
     /// forward dynamics, without and with the external force; the mass
     /// matrix; the energies.

@@ -13,7 +13,7 @@ extern "C" {
 
 /* Parameter-only coefficients (each distinct one once, then the
  * tolerances), computed once by delta_fp_prepare. */
-typedef struct { delta_real c[89]; } delta_fp_coeffs;
+typedef struct { delta_real c[90]; } delta_fp_coeffs;
 
 /* Validates the parameters and computes the coefficients.
  * Returns DELTA_OK, or DELTA_EINVAL for invalid parameters or NULL pointers. */

@@ -28,7 +28,9 @@ pub enum Error {
         arm: Option<u8>,
     },
     /// A singular configuration: the constraint Jacobian cannot be inverted
-    /// (the passive links are coplanar, or an arm is fully stretched or folded).
+    /// (the passive links are coplanar, or an arm is fully stretched or
+    /// folded), or, in M_fp, a passive link is perpendicular to its arm's
+    /// plane, where that model's passive angles are undefined.
     Singular,
 }
 
@@ -48,7 +50,11 @@ impl fmt::Display for Error {
             Error::Unreachable { arm: None } => {
                 write!(f, "unreachable pose: the three passive links cannot meet at one platform position")
             }
-            Error::Singular => write!(f, "singular configuration: the constraint Jacobian cannot be inverted"),
+            Error::Singular => write!(
+                f,
+                "singular configuration: the constraint Jacobian cannot be inverted, or (M_fp) a passive link \
+                 is perpendicular to its arm's plane"
+            ),
         }
     }
 }

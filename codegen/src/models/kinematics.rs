@@ -162,9 +162,7 @@ pub struct ForwardSolution<'c> {
     /// `det [d_1; d_2; d_3]`, the determinant of `Phi_x`,
     /// `-sgn(n_z) sqrt(Delta)`.
     pub det: Expr<'c>,
-    /// Its reciprocal.
-    pub inv_det: Expr<'c>,
-    /// Minus the reciprocal, `sgn(n_z) sqrt(Delta) / Delta`.
+    /// Minus its reciprocal, `sgn(n_z) sqrt(Delta) / Delta`.
     pub minus_inv_det: Expr<'c>,
     /// The cofactors of `Phi_x`, `C[r] = d_(r+1) x d_(r+2)` (indices cyclic):
     /// `d_3 x d_1 = d_1 x b` and `d_1 x d_2 = a x d_1`, and with those
@@ -202,7 +200,6 @@ pub fn forward<'c>(sym: &Symbols<'c>) -> ForwardSolution<'c> {
         denominator: gram * (n.z * n.z),
         disc,
         det: -minus_det,
-        inv_det: -minus_inv_det,
         minus_inv_det,
         cofactors: [n - c1 - c2, c1, c2],
     }

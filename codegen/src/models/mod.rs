@@ -295,9 +295,8 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
                 with_rates.insert(thdd[i].id(), ctx.constant(0.0).id());
             }
             let rest = ctx.with_graph(|g| g.substitute(&fddot, &with_rates));
-            let derived: Vec<Id> =
-                (0..3).flat_map(|i| [pivot[i].id(), rate[i].id(), (-ctx.expr(rest[i]) / pivot[i]).id()]).collect();
-            let written: Vec<Id> = rates.iter().flat_map(|r| [r.pivot.id(), r.thd.id(), r.thdd.id()]).collect();
+            let derived = flatten((0..3).map(|i| [pivot[i].id(), rate[i].id(), (-ctx.expr(rest[i]) / pivot[i]).id()]));
+            let written = flatten(rates.iter().map(|r| [r.pivot.id(), r.thd.id(), r.thdd.id()]));
             ctx.with_graph(|g| same_values_at(g, &derived, &written, &cartesian_states())).map_err(|k| {
                 let map = ["pivot", "thd", "thdd"][k % 3];
                 format!("{}: the rate map {map} of arm {} is not the derived one", signature.name, k / 3 + 1)
@@ -332,8 +331,8 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
             // row would recompute x and subtract the elbow again. The
             // identity is checked on the derived rows, not assumed.
             let rods = [0, 1, 2].map(|i| sym.x - arms::elbow(&sym, i));
-            let derived: Vec<Id> = eq.phi.iter().flat_map(|row| row[..3].to_vec()).collect();
-            let rod: Vec<Id> = rods.iter().flat_map(|d| d.to_array().map(Expr::id)).collect();
+            let derived = flatten(eq.phi.iter().map(|row| &row[..3]));
+            let rod = flatten(rods.iter().map(|d| d.to_array().map(Expr::id)));
             ctx.with_graph(|g| same_values(g, &derived, &rod))
                 .map_err(|k| format!("{}: the Jacobian row entry {k} is not x - j'_i", signature.name))?;
             for (row, d) in phi.iter_mut().zip(&fk.d) {
@@ -358,12 +357,10 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
             // determinant in the tests.
             let cof = fk.cofactors.map(|c| c.to_array().map(Expr::id));
             let expanded = ctx.with_graph(|g| cofactors(g, phi_x(&pe)));
-            let (expanded, cof_ids): (Vec<Id>, Vec<Id>) =
-                (expanded.iter().flatten().copied().collect(), cof.iter().flatten().copied().collect());
-            ctx.with_graph(|g| same_values_at(g, &expanded, &cof_ids, &joint_states())).map_err(|k| {
+            ctx.with_graph(|g| same_values_at(g, &flatten(expanded), &flatten(cof), &joint_states())).map_err(|k| {
                 format!("{}: the cofactor C{}{} is not the expansion of the rods", signature.name, k / 3 + 1, k % 3 + 1)
             })?;
-            let known = Known { cof, det: fk.det.id(), inv: fk.inv_det.id(), minus_inv: fk.minus_inv_det.id() };
+            let known = Known { cof, det: fk.det.id(), minus_inv: fk.minus_inv_det.id() };
             let f = factorize_known(known);
             // The pivots times -1 / det serve twice: Phi_x xd = -Phi_th thd
             // is xd = C^T (scaled thd), and the multipliers' torques are
@@ -396,6 +393,20 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
             let e = ctx.with_graph(|g| g.substitute(&eq.e, &map));
             (Equations { e: std::array::from_fn(|k| e[k]), phi }, f, Some(scaled.map(Expr::id)))
         }
+    };
+    // M_fp's kinetic term divides by each arm's D_i (models::paper): where
+    // one vanishes the pose is singular for this model, checked on the rods
+    // of the form.
+    let signature = match model {
+        Model::PaperForm => {
+            let names: Vec<String> = (0..3).map(|i| name("passive", i)).collect();
+            for (i, n) in names.iter().enumerate() {
+                let d = Vec3::new(ctx.expr(eq.phi[i][0]), ctx.expr(eq.phi[i][1]), ctx.expr(eq.phi[i][2]));
+                named.push((n.clone(), paper::out_of_plane(&sym, i, d).1.id()));
+            }
+            signature.with_singular_checks(&names, "l2_sq")
+        }
+        Model::Simplified | Model::Full => signature.clone(),
     };
     let rigid = match scaled {
         Some(s) => ctx
@@ -566,6 +577,12 @@ fn same_values(g: &Graph, a: &[Id], b: &[Id]) -> Result<(), usize> {
         first_difference(g, a, b, &inputs, &params, 1e-12)?;
     }
     Ok(())
+}
+
+/// The entries of `rows`, row after row: the flat lists that
+/// [`same_values`] and [`same_values_at`] compare.
+fn flatten<R: AsRef<[Id]>>(rows: impl IntoIterator<Item = R>) -> Vec<Id> {
+    rows.into_iter().flat_map(|r| r.as_ref().to_vec()).collect()
 }
 
 /// Whether `a[k]` and `b[k]` agree at `states` (inputs by name, the others

@@ -36,7 +36,7 @@
 use super::arms::{elbow, tangential};
 use super::full::{passive_link, platform_and_active_links};
 use super::Symbols;
-use crate::dsl::Expr;
+use crate::dsl::{Expr, Vec3};
 
 /// `(T_fp, V_fp)`, and the Lagrangian `T_fp - V_fp` as four parts whose
 /// Euler-Lagrange terms are derived and simplified one by one: the
@@ -66,12 +66,23 @@ fn pieces<'c>(s: &Symbols<'c>) -> (Expr<'c>, Expr<'c>, [Expr<'c>; 3]) {
 /// `psidot_i^2 + betadot_i^2` in its rational form on the manifold:
 /// `|ddot|^2 / D - (Y Ydot / D)^2`.
 pub fn rotation_on_manifold<'c>(s: &Symbols<'c>, i: usize) -> Expr<'c> {
-    let l2 = s.p("l2");
     let d = s.x - elbow(s, i);
-    let y = d.dot(tangential(s, i));
-    let inv = 1.0 / (l2 * l2 - y * y);
+    let (y, den) = out_of_plane(s, i, d);
+    let inv = 1.0 / den;
     let w = y * s.rate(y) * inv;
     s.velocity(d).norm2() * inv - w * w
+}
+
+/// `(Y_i, D_i)` for arm `i` with the rod `d`: its tangential part `Y = d .
+/// e_t` and `D = l2^2 - Y^2 = l2^2 cos^2 psi_i`, the denominator of the
+/// rotational term. `D_i = 0` (the passive link perpendicular to its arm's
+/// plane, `psi_i` at 90 degrees and `beta_i` undefined) is a singularity of
+/// this model's coordinates: the entry points check `D_i` and report the
+/// pose singular.
+pub fn out_of_plane<'c>(s: &Symbols<'c>, i: usize, d: Vec3<'c>) -> (Expr<'c>, Expr<'c>) {
+    let l2 = s.p("l2");
+    let y = d.dot(tangential(s, i));
+    (y, l2 * l2 - y * y)
 }
 
 /// `psidot_i^2 + betadot_i^2` as the paper writes it, from the angles (the

@@ -23,7 +23,7 @@ use delta_runtime::{
 pub struct PaperForm<T> {
     params: Params,
     k: [T; 83],
-    tol: [T; 6],
+    tol: [T; 7],
 }
 #[allow(dead_code)]
 impl<T: Real> PaperForm<T> {
@@ -37,6 +37,7 @@ impl<T: Real> PaperForm<T> {
             tol: [
                 consistency_tol::<T>() * k[11],
                 singular_tol::<T>() * k[50],
+                singular_tol::<T>() * k[11],
                 singular_tol::<T>() * k[53],
                 -(singular_tol::<T>() * k[59]),
                 singular_tol::<T>() * k[60],
@@ -219,190 +220,196 @@ impl<T: Real> PaperForm<T> {
         let t2 = s.xdd[2] * k[7] - k[8];
         let t3 = s.xdd[0] * t0;
         let t4 = s.x[1] * s.x[1];
-        let t5 = T::from_f64(1.0) / (k[11] - t4);
-        let t6 = s.xd[0] * t0 + s.xd[2] * t1;
-        let t7 = s.x[0] + (k[19] - t1 * k[0]);
-        let t8 = s.th[1].sin();
-        let t9 = s.th[1].cos();
-        let t10 = s.x[1] + (k[22] - t9 * k[23]);
-        let t11 = s.th[2].sin();
-        let t12 = s.th[2].cos();
-        let t13 = s.x[2] + t11 * k[0];
-        let t14 = s.x[2] + t8 * k[0];
-        let t15 = s.x[1] + (k[21] + t12 * k[23]);
-        let t16 = t10 * t13 - t14 * t15;
-        let t17 = s.x[0] + (k[24] + t12 * k[25]);
-        let t18 = s.x[0] + (k[24] + t9 * k[25]);
-        let t19 = t14 * t17 - t18 * t13;
-        let t20 = s.x[2] + t0 * k[0];
-        let t21 = t18 * t15 - t10 * t17;
-        let t22 = t7 * t16 + s.x[1] * t19 + t20 * t21;
-        let t23 = T::from_f64(1.0) / t22;
-        let t24 = s.xdd[0] * k[13];
-        let t25 = s.thd[2] * s.thd[2];
-        let t26 = s.thdd[2] * t11 + t12 * t25;
-        let t27 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t28 = s.x[1] * T::from_f64(0.5);
-        let t29 = t27 - t28;
-        let t30 = T::from_f64(1.0) / (k[11] - t29 * t29);
-        let t31 = s.thd[2] * t11;
-        let t32 = s.xd[0] - t31 * k[25];
-        let t33 = s.xd[0] * T::from_f64(0.8660254037844386);
-        let t34 = s.xd[1] * T::from_f64(0.5);
-        let t35 = t33 - t34;
-        let t36 = t29 * t35;
-        let t37 = T::from_f64(2.0) * (t30 * t36);
+        let t5 = k[11] - t4;
+        let t6 = T::from_f64(1.0) / t5;
+        let t7 = s.xd[0] * t0 + s.xd[2] * t1;
+        let t8 = s.x[0] + (k[19] - t1 * k[0]);
+        let t9 = s.th[1].sin();
+        let t10 = s.th[1].cos();
+        let t11 = s.x[1] + (k[22] - t10 * k[23]);
+        let t12 = s.th[2].sin();
+        let t13 = s.th[2].cos();
+        let t14 = s.x[2] + t12 * k[0];
+        let t15 = s.x[2] + t9 * k[0];
+        let t16 = s.x[1] + (k[21] + t13 * k[23]);
+        let t17 = t11 * t14 - t15 * t16;
+        let t18 = s.x[0] + (k[24] + t13 * k[25]);
+        let t19 = s.x[0] + (k[24] + t10 * k[25]);
+        let t20 = t15 * t18 - t19 * t14;
+        let t21 = s.x[2] + t0 * k[0];
+        let t22 = t19 * t16 - t11 * t18;
+        let t23 = t8 * t17 + s.x[1] * t20 + t21 * t22;
+        let t24 = T::from_f64(1.0) / t23;
+        let t25 = s.xdd[0] * k[13];
+        let t26 = s.thd[2] * s.thd[2];
+        let t27 = s.thdd[2] * t12 + t13 * t26;
+        let t28 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t29 = s.x[1] * T::from_f64(0.5);
+        let t30 = t28 - t29;
+        let t31 = k[11] - t30 * t30;
+        let t32 = T::from_f64(1.0) / t31;
+        let t33 = s.thd[2] * t12;
+        let t34 = s.xd[0] - t33 * k[25];
+        let t35 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t36 = s.xd[1] * T::from_f64(0.5);
+        let t37 = t35 - t36;
         let t38 = t30 * t37;
-        let t39 = k[12] * t38;
-        let t40 = t35 * t39;
-        let t41 = k[12] * t37;
-        let t42 = s.xdd[0] * T::from_f64(0.8660254037844386);
-        let t43 = s.xdd[1] * T::from_f64(0.5);
-        let t44 = t40
-            + t29
-                * (t38 * t41
-                    + t30
+        let t39 = T::from_f64(2.0) * (t32 * t38);
+        let t40 = t32 * t39;
+        let t41 = k[12] * t40;
+        let t42 = t37 * t41;
+        let t43 = k[12] * t39;
+        let t44 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t45 = s.xdd[1] * T::from_f64(0.5);
+        let t46 = t42
+            + t30
+                * (t40 * t43
+                    + t32
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t36 * t38 + t30 * (t35 * t35 + t29 * (t42 - t43))))));
-        let t45 = s.xd[1] - t31 * k[23];
-        let t46 = s.xd[2] + k[0] * (s.thd[2] * t12);
-        let t47 = T::from_f64(2.0) * t29
-            * (t30 * t30 * (k[12] * (t32 * t32 + t45 * t45 + t46 * t46) - t36 * t41));
-        let t48 = s.thdd[1] * t8;
-        let t49 = s.thd[1] * s.thd[1];
-        let t50 = t9 * t49;
-        let t51 = t48 + t50;
-        let t52 = -t27 - t28;
-        let t53 = T::from_f64(1.0) / (k[11] - t52 * t52);
-        let t54 = s.thd[1] * t8;
-        let t55 = s.xd[0] - t54 * k[25];
-        let t56 = -t33 - t34;
-        let t57 = t52 * t56;
-        let t58 = T::from_f64(2.0) * (t53 * t57);
-        let t59 = t53 * t58;
-        let t60 = k[12] * t59;
-        let t61 = t56 * t60;
-        let t62 = k[12] * t58;
-        let t63 = t61
-            + t52
-                * (t59 * t62
-                    + t53
+                                * (t38 * t40 + t32 * (t37 * t37 + t30 * (t44 - t45))))));
+        let t47 = s.xd[1] - t33 * k[23];
+        let t48 = s.xd[2] + k[0] * (s.thd[2] * t13);
+        let t49 = T::from_f64(2.0) * t30
+            * (t32 * t32 * (k[12] * (t34 * t34 + t47 * t47 + t48 * t48) - t38 * t43));
+        let t50 = s.thdd[1] * t9;
+        let t51 = s.thd[1] * s.thd[1];
+        let t52 = t10 * t51;
+        let t53 = t50 + t52;
+        let t54 = -t28 - t29;
+        let t55 = k[11] - t54 * t54;
+        let t56 = T::from_f64(1.0) / t55;
+        let t57 = s.thd[1] * t9;
+        let t58 = s.xd[0] - t57 * k[25];
+        let t59 = -t35 - t36;
+        let t60 = t54 * t59;
+        let t61 = T::from_f64(2.0) * (t56 * t60);
+        let t62 = t56 * t61;
+        let t63 = k[12] * t62;
+        let t64 = t59 * t63;
+        let t65 = k[12] * t61;
+        let t66 = t64
+            + t54
+                * (t62 * t65
+                    + t56
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t57 * t59 + t53 * (t56 * t56 - t52 * (t42 + t43))))));
-        let t64 = s.xd[1] + t54 * k[23];
-        let t65 = s.xd[2] + k[0] * (s.thd[1] * t9);
-        let t66 = t61
-            - t52 * T::from_f64(2.0)
-                * (t53 * t53
-                    * (k[12] * (t55 * t55 + t64 * t64 + t65 * t65) - t57 * t62));
-        let t67 = s.thd[0] * s.thd[0];
-        let t68 = s.thdd[0] * t0 + t1 * t67;
-        let t69 = (t24 - t26 * k[26]) * t30 + t32 * T::from_f64(2.0) * t39
-            - T::from_f64(0.8660254037844386) * t44
-            - T::from_f64(0.8660254037844386) * (t47 - t40)
-            + ((t24 - k[26] * t51) * t53 + t55 * T::from_f64(2.0) * t60
-                + T::from_f64(0.8660254037844386) * t63
-                - T::from_f64(0.8660254037844386) * t66
-                + (k[27] * (t48 + (t26 + t50)) + s.xdd[0] * k[28] + k[9] * t68
-                    + t5
+                                * (t60 * t62 + t56 * (t59 * t59 - t54 * (t44 + t45))))));
+        let t67 = s.xd[1] + t57 * k[23];
+        let t68 = s.xd[2] + k[0] * (s.thd[1] * t10);
+        let t69 = t64
+            - t54 * T::from_f64(2.0)
+                * (t56 * t56
+                    * (k[12] * (t58 * t58 + t67 * t67 + t68 * t68) - t60 * t65));
+        let t70 = s.thd[0] * s.thd[0];
+        let t71 = s.thdd[0] * t0 + t1 * t70;
+        let t72 = (t25 - t27 * k[26]) * t32 + t34 * T::from_f64(2.0) * t41
+            - T::from_f64(0.8660254037844386) * t46
+            - T::from_f64(0.8660254037844386) * (t49 - t42)
+            + ((t25 - k[26] * t53) * t56 + t58 * T::from_f64(2.0) * t63
+                + T::from_f64(0.8660254037844386) * t66
+                - T::from_f64(0.8660254037844386) * t69
+                + (k[27] * (t50 + (t27 + t52)) + s.xdd[0] * k[28] + k[9] * t71
+                    + t6
                         * (s.x[1]
                             * (s.xd[1]
-                                * (t5 * (s.xd[0] * k[16] + s.thd[0] * t0 * k[14])))
-                            + (t24 + t68 * k[17]))));
-        let t70 = s.xdd[1] * k[13];
-        let t71 = (t70 - t26 * k[29]) * t30 + t45 * T::from_f64(2.0) * t39
-            + T::from_f64(0.5) * t44 - T::from_f64(0.5) * (t40 - t47)
-            + ((t70 + t51 * k[29]) * t53 + t64 * T::from_f64(2.0) * t60
-                + T::from_f64(0.5) * t63 - T::from_f64(0.5) * t66
-                + (k[30] * (t26 - t50 - t48) + s.xdd[1] * k[28]
-                    + t5
-                        * (t70
+                                * (t6 * (s.xd[0] * k[16] + s.thd[0] * t0 * k[14])))
+                            + (t25 + t71 * k[17]))));
+        let t73 = s.xdd[1] * k[13];
+        let t74 = (t73 - t27 * k[29]) * t32 + t47 * T::from_f64(2.0) * t41
+            + T::from_f64(0.5) * t46 - T::from_f64(0.5) * (t42 - t49)
+            + ((t73 + t53 * k[29]) * t56 + t67 * T::from_f64(2.0) * t63
+                + T::from_f64(0.5) * t66 - T::from_f64(0.5) * t69
+                + (k[30] * (t27 - t52 - t50) + s.xdd[1] * k[28]
+                    + t6
+                        * (t73
                             + s.x[1]
-                                * (t5
+                                * (t6
                                     * (s.x[1]
-                                        * (-t70 - t5 * (s.x[1] * (s.xd[1] * s.xd[1])) * k[16])
+                                        * (-t73 - t6 * (s.x[1] * (s.xd[1] * s.xd[1])) * k[16])
                                         - k[13] * (s.xd[0] * s.xd[0] + s.xd[2] * s.xd[2])
-                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t6))))));
-        let t72 = s.xdd[2] * k[13];
-        let t73 = t11 * t25 - s.thdd[2] * t12;
-        let t74 = t8 * t49;
-        let t75 = s.thdd[1] * t9;
-        let t76 = t0 * t67;
-        let t77 = s.thdd[0] * t1;
-        let t78 = (t72 - t73 * k[17]) * t30 + t46 * T::from_f64(2.0) * t39
-            + ((t72 - k[17] * (t74 - t75)) * t53 + t65 * T::from_f64(2.0) * t60
-                + (k[31] + k[32] * (t73 + t74 - t75 + t76 - t77) + s.xdd[2] * k[28]
-                    + t5
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t7))))));
+        let t75 = s.xdd[2] * k[13];
+        let t76 = t12 * t26 - s.thdd[2] * t13;
+        let t77 = t9 * t51;
+        let t78 = s.thdd[1] * t10;
+        let t79 = t0 * t70;
+        let t80 = s.thdd[0] * t1;
+        let t81 = (t75 - t76 * k[17]) * t32 + t48 * T::from_f64(2.0) * t41
+            + ((t75 - k[17] * (t77 - t78)) * t56 + t68 * T::from_f64(2.0) * t63
+                + (k[31] + k[32] * (t76 + t77 - t78 + t79 - t80) + s.xdd[2] * k[28]
+                    + t6
                         * (s.x[1]
                             * (s.xd[1]
-                                * (t5 * (s.xd[2] * k[16] + s.thd[0] * t1 * k[14])))
-                            + (t72 - k[17] * (t76 - t77)))));
-        let t79 = s.xdd[0] * k[33];
-        let t80 = s.xd[2] * t9;
-        let t81 = s.thd[1] * k[40];
-        let t82 = t80 * k[29];
-        let t83 = s.xd[1] * t8;
-        let t84 = s.xdd[1] * k[29];
-        let t85 = s.xdd[0] * k[26];
-        let t86 = s.x[1] * k[23];
-        let t87 = s.x[0] * k[25];
-        let t88 = s.xd[2] * t12;
-        let t89 = s.thd[2] * k[49];
-        let t90 = k[29] * t88;
-        let t91 = s.xd[1] * t11;
+                                * (t6 * (s.xd[2] * k[16] + s.thd[0] * t1 * k[14])))
+                            + (t75 - k[17] * (t79 - t80)))));
+        let t82 = s.xdd[0] * k[33];
+        let t83 = s.xd[2] * t10;
+        let t84 = s.thd[1] * k[40];
+        let t85 = t83 * k[29];
+        let t86 = s.xd[1] * t9;
+        let t87 = s.xdd[1] * k[29];
+        let t88 = s.xdd[0] * k[26];
+        let t89 = s.x[1] * k[23];
+        let t90 = s.x[0] * k[25];
+        let t91 = s.xd[2] * t13;
+        let t92 = s.thd[2] * k[49];
+        let t93 = k[29] * t91;
+        let t94 = s.xd[1] * t12;
         let out_tau1 = s.thd[0] * k[1] + k[4] * s.thd[0].sign()
             + (t1 * t2 + (k[7] * t3 + s.thdd[0] * k[10])
-                + t5
-                    * (s.xd[1] * (s.x[1] * (t5 * (s.thd[0] * k[15] + t6 * k[14])))
+                + t6
+                    * (s.xd[1] * (s.x[1] * (t6 * (s.thd[0] * k[15] + t7 * k[14])))
                         + (k[17] * (t3 + s.xdd[2] * t1) + s.thdd[0] * k[18]))
                 - (t0 * (k[20] + s.x[0] * k[0]) + k[0] * (s.x[2] * t1))
-                    * (t23 * (t69 * t16 + t71 * t19 + t78 * t21)));
+                    * (t24 * (t72 * t17 + t74 * t20 + t81 * t22)));
         let out_tau2 = s.thd[1] * k[2] + k[5] * s.thd[1].sign()
-            + (t8 * (t79 + s.xdd[1] * k[34]) + (t9 * t2 + s.thdd[1] * k[35])
-                + t53
-                    * (t53
+            + (t9 * (t82 + s.xdd[1] * k[34]) + (t10 * t2 + s.thdd[1] * k[35])
+                + t56
+                    * (t56
                         * (s.xd[0]
                             * (s.x[0]
-                                * (t80 * k[36] + s.thd[1] * k[37]
-                                    + t8 * (s.xd[0] * k[38] + s.xd[1] * k[39]))
+                                * (t83 * k[36] + s.thd[1] * k[37]
+                                    + t9 * (s.xd[0] * k[38] + s.xd[1] * k[39]))
                                 + s.x[1]
-                                    * (t81 + t82 + t8 * (s.xd[0] * k[41] + s.xd[1] * k[42])))
+                                    * (t84 + t85 + t9 * (s.xd[0] * k[41] + s.xd[1] * k[42])))
                             + s.xd[1]
-                                * (s.x[1] * (s.thd[1] * k[43] + k[44] * t83 + t80 * k[26])
-                                    + s.x[0] * (t81 + k[45] * t83 + t82)))
-                        + (t8 * (t84 - t85)
-                            + (k[17] * (s.xdd[2] * t9) + s.thdd[1] * k[18])))
-                - (t8 * (t86 - k[46] - t87) + k[0] * (s.x[2] * t9))
-                    * (t23
-                        * (t69 * (t20 * t15 - s.x[1] * t13)
-                            + t71 * (t7 * t13 - t20 * t17)
-                            + t78 * (s.x[1] * t17 - t7 * t15))));
+                                * (s.x[1] * (s.thd[1] * k[43] + k[44] * t86 + t83 * k[26])
+                                    + s.x[0] * (t84 + k[45] * t86 + t85)))
+                        + (t9 * (t87 - t88)
+                            + (k[17] * (s.xdd[2] * t10) + s.thdd[1] * k[18])))
+                - (t9 * (t89 - k[46] - t90) + k[0] * (s.x[2] * t10))
+                    * (t24
+                        * (t72 * (t21 * t16 - s.x[1] * t14)
+                            + t74 * (t8 * t14 - t21 * t18)
+                            + t81 * (s.x[1] * t18 - t8 * t16))));
         let out_tau3 = s.thd[2] * k[3] + k[6] * s.thd[2].sign()
-            + (t11 * (t79 + s.xdd[1] * k[47]) + (t12 * t2 + s.thdd[2] * k[35])
-                + t30
-                    * (t30
+            + (t12 * (t82 + s.xdd[1] * k[47]) + (t13 * t2 + s.thdd[2] * k[35])
+                + t32
+                    * (t32
                         * (s.xd[0]
                             * (s.x[0]
-                                * (k[36] * t88 + s.thd[2] * k[37]
-                                    + t11 * (s.xd[0] * k[38] + s.xd[1] * k[48]))
+                                * (k[36] * t91 + s.thd[2] * k[37]
+                                    + t12 * (s.xd[0] * k[38] + s.xd[1] * k[48]))
                                 + s.x[1]
-                                    * (t89 - t90 + t11 * (s.xd[0] * k[44] + s.xd[1] * k[42])))
+                                    * (t92 - t93 + t12 * (s.xd[0] * k[44] + s.xd[1] * k[42])))
                             + s.xd[1]
-                                * (s.x[1] * (s.thd[2] * k[43] + k[41] * t91 + k[26] * t88)
-                                    + s.x[0] * (t89 + k[45] * t91 - t90)))
-                        + (k[17] * (s.xdd[2] * t12) + s.thdd[2] * k[18]
-                            - t11 * (t85 + t84)))
-                - (t11 * (k[20] - t86 - t87) + k[0] * (s.x[2] * t12))
-                    * (t23
-                        * (t69 * (s.x[1] * t14 - t20 * t10)
-                            + t71 * (t20 * t18 - t7 * t14)
-                            + t78 * (t7 * t10 - s.x[1] * t18))));
-        let out_f1 = t4 + t7 * t7 + t20 * t20 - k[11];
-        let out_f2 = t18 * t18 + t10 * t10 + t14 * t14 - k[11];
-        let out_f3 = t17 * t17 + t15 * t15 + t13 * t13 - k[11];
-        let out_det_phi_x = t22;
+                                * (s.x[1] * (s.thd[2] * k[43] + k[41] * t94 + k[26] * t91)
+                                    + s.x[0] * (t92 + k[45] * t94 - t93)))
+                        + (k[17] * (s.xdd[2] * t13) + s.thdd[2] * k[18]
+                            - t12 * (t88 + t87)))
+                - (t12 * (k[20] - t89 - t90) + k[0] * (s.x[2] * t13))
+                    * (t24
+                        * (t72 * (s.x[1] * t15 - t21 * t11)
+                            + t74 * (t21 * t19 - t8 * t15)
+                            + t81 * (t8 * t11 - s.x[1] * t19))));
+        let out_f1 = t4 + t8 * t8 + t21 * t21 - k[11];
+        let out_f2 = t19 * t19 + t11 * t11 + t15 * t15 - k[11];
+        let out_f3 = t18 * t18 + t16 * t16 + t14 * t14 - k[11];
+        let out_det_phi_x = t23;
+        let out_passive1 = t5;
+        let out_passive2 = t55;
+        let out_passive3 = t31;
         if !(out_f1.abs() <= self.tol[0]) {
             return Err(
                 if s.is_finite() {
@@ -444,6 +451,21 @@ impl<T: Real> PaperForm<T> {
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -468,191 +490,197 @@ impl<T: Real> PaperForm<T> {
         let t2 = s.xdd[2] * k[7] - k[8];
         let t3 = s.xdd[0] * t0;
         let t4 = s.x[1] * s.x[1];
-        let t5 = T::from_f64(1.0) / (k[11] - t4);
-        let t6 = s.xd[0] * t0 + s.xd[2] * t1;
-        let t7 = s.x[0] + (k[19] - t1 * k[0]);
-        let t8 = s.th[1].sin();
-        let t9 = s.th[1].cos();
-        let t10 = s.x[1] + (k[22] - t9 * k[23]);
-        let t11 = s.th[2].sin();
-        let t12 = s.th[2].cos();
-        let t13 = s.x[2] + t11 * k[0];
-        let t14 = s.x[2] + t8 * k[0];
-        let t15 = s.x[1] + (k[21] + t12 * k[23]);
-        let t16 = t10 * t13 - t14 * t15;
-        let t17 = s.x[0] + (k[24] + t12 * k[25]);
-        let t18 = s.x[0] + (k[24] + t9 * k[25]);
-        let t19 = t14 * t17 - t18 * t13;
-        let t20 = s.x[2] + t0 * k[0];
-        let t21 = t18 * t15 - t10 * t17;
-        let t22 = t7 * t16 + s.x[1] * t19 + t20 * t21;
-        let t23 = T::from_f64(1.0) / t22;
-        let t24 = s.xdd[0] * k[13];
-        let t25 = s.thd[2] * s.thd[2];
-        let t26 = s.thdd[2] * t11 + t12 * t25;
-        let t27 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t28 = s.x[1] * T::from_f64(0.5);
-        let t29 = t27 - t28;
-        let t30 = T::from_f64(1.0) / (k[11] - t29 * t29);
-        let t31 = s.thd[2] * t11;
-        let t32 = s.xd[0] - t31 * k[25];
-        let t33 = s.xd[0] * T::from_f64(0.8660254037844386);
-        let t34 = s.xd[1] * T::from_f64(0.5);
-        let t35 = t33 - t34;
-        let t36 = t29 * t35;
-        let t37 = T::from_f64(2.0) * (t30 * t36);
+        let t5 = k[11] - t4;
+        let t6 = T::from_f64(1.0) / t5;
+        let t7 = s.xd[0] * t0 + s.xd[2] * t1;
+        let t8 = s.x[0] + (k[19] - t1 * k[0]);
+        let t9 = s.th[1].sin();
+        let t10 = s.th[1].cos();
+        let t11 = s.x[1] + (k[22] - t10 * k[23]);
+        let t12 = s.th[2].sin();
+        let t13 = s.th[2].cos();
+        let t14 = s.x[2] + t12 * k[0];
+        let t15 = s.x[2] + t9 * k[0];
+        let t16 = s.x[1] + (k[21] + t13 * k[23]);
+        let t17 = t11 * t14 - t15 * t16;
+        let t18 = s.x[0] + (k[24] + t13 * k[25]);
+        let t19 = s.x[0] + (k[24] + t10 * k[25]);
+        let t20 = t15 * t18 - t19 * t14;
+        let t21 = s.x[2] + t0 * k[0];
+        let t22 = t19 * t16 - t11 * t18;
+        let t23 = t8 * t17 + s.x[1] * t20 + t21 * t22;
+        let t24 = T::from_f64(1.0) / t23;
+        let t25 = s.xdd[0] * k[13];
+        let t26 = s.thd[2] * s.thd[2];
+        let t27 = s.thdd[2] * t12 + t13 * t26;
+        let t28 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t29 = s.x[1] * T::from_f64(0.5);
+        let t30 = t28 - t29;
+        let t31 = k[11] - t30 * t30;
+        let t32 = T::from_f64(1.0) / t31;
+        let t33 = s.thd[2] * t12;
+        let t34 = s.xd[0] - t33 * k[25];
+        let t35 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t36 = s.xd[1] * T::from_f64(0.5);
+        let t37 = t35 - t36;
         let t38 = t30 * t37;
-        let t39 = k[12] * t38;
-        let t40 = t35 * t39;
-        let t41 = k[12] * t37;
-        let t42 = s.xdd[0] * T::from_f64(0.8660254037844386);
-        let t43 = s.xdd[1] * T::from_f64(0.5);
-        let t44 = t40
-            + t29
-                * (t38 * t41
-                    + t30
+        let t39 = T::from_f64(2.0) * (t32 * t38);
+        let t40 = t32 * t39;
+        let t41 = k[12] * t40;
+        let t42 = t37 * t41;
+        let t43 = k[12] * t39;
+        let t44 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t45 = s.xdd[1] * T::from_f64(0.5);
+        let t46 = t42
+            + t30
+                * (t40 * t43
+                    + t32
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t36 * t38 + t30 * (t35 * t35 + t29 * (t42 - t43))))));
-        let t45 = s.xd[1] - t31 * k[23];
-        let t46 = s.xd[2] + k[0] * (s.thd[2] * t12);
-        let t47 = T::from_f64(2.0) * t29
-            * (t30 * t30 * (k[12] * (t32 * t32 + t45 * t45 + t46 * t46) - t36 * t41));
-        let t48 = s.thdd[1] * t8;
-        let t49 = s.thd[1] * s.thd[1];
-        let t50 = t9 * t49;
-        let t51 = t48 + t50;
-        let t52 = -t27 - t28;
-        let t53 = T::from_f64(1.0) / (k[11] - t52 * t52);
-        let t54 = s.thd[1] * t8;
-        let t55 = s.xd[0] - t54 * k[25];
-        let t56 = -t33 - t34;
-        let t57 = t52 * t56;
-        let t58 = T::from_f64(2.0) * (t53 * t57);
-        let t59 = t53 * t58;
-        let t60 = k[12] * t59;
-        let t61 = t56 * t60;
-        let t62 = k[12] * t58;
-        let t63 = t61
-            + t52
-                * (t59 * t62
-                    + t53
+                                * (t38 * t40 + t32 * (t37 * t37 + t30 * (t44 - t45))))));
+        let t47 = s.xd[1] - t33 * k[23];
+        let t48 = s.xd[2] + k[0] * (s.thd[2] * t13);
+        let t49 = T::from_f64(2.0) * t30
+            * (t32 * t32 * (k[12] * (t34 * t34 + t47 * t47 + t48 * t48) - t38 * t43));
+        let t50 = s.thdd[1] * t9;
+        let t51 = s.thd[1] * s.thd[1];
+        let t52 = t10 * t51;
+        let t53 = t50 + t52;
+        let t54 = -t28 - t29;
+        let t55 = k[11] - t54 * t54;
+        let t56 = T::from_f64(1.0) / t55;
+        let t57 = s.thd[1] * t9;
+        let t58 = s.xd[0] - t57 * k[25];
+        let t59 = -t35 - t36;
+        let t60 = t54 * t59;
+        let t61 = T::from_f64(2.0) * (t56 * t60);
+        let t62 = t56 * t61;
+        let t63 = k[12] * t62;
+        let t64 = t59 * t63;
+        let t65 = k[12] * t61;
+        let t66 = t64
+            + t54
+                * (t62 * t65
+                    + t56
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t57 * t59 + t53 * (t56 * t56 - t52 * (t42 + t43))))));
-        let t64 = s.xd[1] + t54 * k[23];
-        let t65 = s.xd[2] + k[0] * (s.thd[1] * t9);
-        let t66 = t61
-            - t52 * T::from_f64(2.0)
-                * (t53 * t53
-                    * (k[12] * (t55 * t55 + t64 * t64 + t65 * t65) - t57 * t62));
-        let t67 = s.thd[0] * s.thd[0];
-        let t68 = s.thdd[0] * t0 + t1 * t67;
-        let t69 = (t24 - t26 * k[26]) * t30 + t32 * T::from_f64(2.0) * t39
-            - T::from_f64(0.8660254037844386) * t44
-            - T::from_f64(0.8660254037844386) * (t47 - t40)
-            + ((t24 - k[26] * t51) * t53 + t55 * T::from_f64(2.0) * t60
-                + T::from_f64(0.8660254037844386) * t63
-                - T::from_f64(0.8660254037844386) * t66
-                + (k[27] * (t48 + (t26 + t50)) + s.xdd[0] * k[28] + k[9] * t68
-                    + t5
+                                * (t60 * t62 + t56 * (t59 * t59 - t54 * (t44 + t45))))));
+        let t67 = s.xd[1] + t57 * k[23];
+        let t68 = s.xd[2] + k[0] * (s.thd[1] * t10);
+        let t69 = t64
+            - t54 * T::from_f64(2.0)
+                * (t56 * t56
+                    * (k[12] * (t58 * t58 + t67 * t67 + t68 * t68) - t60 * t65));
+        let t70 = s.thd[0] * s.thd[0];
+        let t71 = s.thdd[0] * t0 + t1 * t70;
+        let t72 = (t25 - t27 * k[26]) * t32 + t34 * T::from_f64(2.0) * t41
+            - T::from_f64(0.8660254037844386) * t46
+            - T::from_f64(0.8660254037844386) * (t49 - t42)
+            + ((t25 - k[26] * t53) * t56 + t58 * T::from_f64(2.0) * t63
+                + T::from_f64(0.8660254037844386) * t66
+                - T::from_f64(0.8660254037844386) * t69
+                + (k[27] * (t50 + (t27 + t52)) + s.xdd[0] * k[28] + k[9] * t71
+                    + t6
                         * (s.x[1]
                             * (s.xd[1]
-                                * (t5 * (s.xd[0] * k[16] + s.thd[0] * t0 * k[14])))
-                            + (t24 + t68 * k[17])))) - h_ext[0];
-        let t70 = s.xdd[1] * k[13];
-        let t71 = (t70 - t26 * k[29]) * t30 + t45 * T::from_f64(2.0) * t39
-            + T::from_f64(0.5) * t44 - T::from_f64(0.5) * (t40 - t47)
-            + ((t70 + t51 * k[29]) * t53 + t64 * T::from_f64(2.0) * t60
-                + T::from_f64(0.5) * t63 - T::from_f64(0.5) * t66
-                + (k[30] * (t26 - t50 - t48) + s.xdd[1] * k[28]
-                    + t5
-                        * (t70
+                                * (t6 * (s.xd[0] * k[16] + s.thd[0] * t0 * k[14])))
+                            + (t25 + t71 * k[17])))) - h_ext[0];
+        let t73 = s.xdd[1] * k[13];
+        let t74 = (t73 - t27 * k[29]) * t32 + t47 * T::from_f64(2.0) * t41
+            + T::from_f64(0.5) * t46 - T::from_f64(0.5) * (t42 - t49)
+            + ((t73 + t53 * k[29]) * t56 + t67 * T::from_f64(2.0) * t63
+                + T::from_f64(0.5) * t66 - T::from_f64(0.5) * t69
+                + (k[30] * (t27 - t52 - t50) + s.xdd[1] * k[28]
+                    + t6
+                        * (t73
                             + s.x[1]
-                                * (t5
+                                * (t6
                                     * (s.x[1]
-                                        * (-t70 - t5 * (s.x[1] * (s.xd[1] * s.xd[1])) * k[16])
+                                        * (-t73 - t6 * (s.x[1] * (s.xd[1] * s.xd[1])) * k[16])
                                         - k[13] * (s.xd[0] * s.xd[0] + s.xd[2] * s.xd[2])
-                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t6))))))
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t7))))))
             - h_ext[1];
-        let t72 = s.xdd[2] * k[13];
-        let t73 = t11 * t25 - s.thdd[2] * t12;
-        let t74 = t8 * t49;
-        let t75 = s.thdd[1] * t9;
-        let t76 = t0 * t67;
-        let t77 = s.thdd[0] * t1;
-        let t78 = (t72 - t73 * k[17]) * t30 + t46 * T::from_f64(2.0) * t39
-            + ((t72 - k[17] * (t74 - t75)) * t53 + t65 * T::from_f64(2.0) * t60
-                + (k[31] + k[32] * (t73 + t74 - t75 + t76 - t77) + s.xdd[2] * k[28]
-                    + t5
+        let t75 = s.xdd[2] * k[13];
+        let t76 = t12 * t26 - s.thdd[2] * t13;
+        let t77 = t9 * t51;
+        let t78 = s.thdd[1] * t10;
+        let t79 = t0 * t70;
+        let t80 = s.thdd[0] * t1;
+        let t81 = (t75 - t76 * k[17]) * t32 + t48 * T::from_f64(2.0) * t41
+            + ((t75 - k[17] * (t77 - t78)) * t56 + t68 * T::from_f64(2.0) * t63
+                + (k[31] + k[32] * (t76 + t77 - t78 + t79 - t80) + s.xdd[2] * k[28]
+                    + t6
                         * (s.x[1]
                             * (s.xd[1]
-                                * (t5 * (s.xd[2] * k[16] + s.thd[0] * t1 * k[14])))
-                            + (t72 - k[17] * (t76 - t77))))) - h_ext[2];
-        let t79 = s.xdd[0] * k[33];
-        let t80 = s.xd[2] * t9;
-        let t81 = s.thd[1] * k[40];
-        let t82 = t80 * k[29];
-        let t83 = s.xd[1] * t8;
-        let t84 = s.xdd[1] * k[29];
-        let t85 = s.xdd[0] * k[26];
-        let t86 = s.x[1] * k[23];
-        let t87 = s.x[0] * k[25];
-        let t88 = s.xd[2] * t12;
-        let t89 = s.thd[2] * k[49];
-        let t90 = k[29] * t88;
-        let t91 = s.xd[1] * t11;
+                                * (t6 * (s.xd[2] * k[16] + s.thd[0] * t1 * k[14])))
+                            + (t75 - k[17] * (t79 - t80))))) - h_ext[2];
+        let t82 = s.xdd[0] * k[33];
+        let t83 = s.xd[2] * t10;
+        let t84 = s.thd[1] * k[40];
+        let t85 = t83 * k[29];
+        let t86 = s.xd[1] * t9;
+        let t87 = s.xdd[1] * k[29];
+        let t88 = s.xdd[0] * k[26];
+        let t89 = s.x[1] * k[23];
+        let t90 = s.x[0] * k[25];
+        let t91 = s.xd[2] * t13;
+        let t92 = s.thd[2] * k[49];
+        let t93 = k[29] * t91;
+        let t94 = s.xd[1] * t12;
         let out_tau1 = s.thd[0] * k[1] + k[4] * s.thd[0].sign()
             + (t1 * t2 + (k[7] * t3 + s.thdd[0] * k[10])
-                + t5
-                    * (s.xd[1] * (s.x[1] * (t5 * (s.thd[0] * k[15] + t6 * k[14])))
+                + t6
+                    * (s.xd[1] * (s.x[1] * (t6 * (s.thd[0] * k[15] + t7 * k[14])))
                         + (k[17] * (t3 + s.xdd[2] * t1) + s.thdd[0] * k[18]))
                 - (t0 * (k[20] + s.x[0] * k[0]) + k[0] * (s.x[2] * t1))
-                    * (t23 * (t16 * t69 + t19 * t71 + t21 * t78)));
+                    * (t24 * (t17 * t72 + t20 * t74 + t22 * t81)));
         let out_tau2 = s.thd[1] * k[2] + k[5] * s.thd[1].sign()
-            + (t8 * (t79 + s.xdd[1] * k[34]) + (t9 * t2 + s.thdd[1] * k[35])
-                + t53
-                    * (t53
+            + (t9 * (t82 + s.xdd[1] * k[34]) + (t10 * t2 + s.thdd[1] * k[35])
+                + t56
+                    * (t56
                         * (s.xd[0]
                             * (s.x[0]
-                                * (t80 * k[36] + s.thd[1] * k[37]
-                                    + t8 * (s.xd[0] * k[38] + s.xd[1] * k[39]))
+                                * (t83 * k[36] + s.thd[1] * k[37]
+                                    + t9 * (s.xd[0] * k[38] + s.xd[1] * k[39]))
                                 + s.x[1]
-                                    * (t81 + t82 + t8 * (s.xd[0] * k[41] + s.xd[1] * k[42])))
+                                    * (t84 + t85 + t9 * (s.xd[0] * k[41] + s.xd[1] * k[42])))
                             + s.xd[1]
-                                * (s.x[1] * (s.thd[1] * k[43] + k[44] * t83 + t80 * k[26])
-                                    + s.x[0] * (t81 + k[45] * t83 + t82)))
-                        + (t8 * (t84 - t85)
-                            + (k[17] * (s.xdd[2] * t9) + s.thdd[1] * k[18])))
-                - (t8 * (t86 - k[46] - t87) + k[0] * (s.x[2] * t9))
-                    * (t23
-                        * ((t20 * t15 - s.x[1] * t13) * t69
-                            + (t7 * t13 - t20 * t17) * t71
-                            + (s.x[1] * t17 - t7 * t15) * t78)));
+                                * (s.x[1] * (s.thd[1] * k[43] + k[44] * t86 + t83 * k[26])
+                                    + s.x[0] * (t84 + k[45] * t86 + t85)))
+                        + (t9 * (t87 - t88)
+                            + (k[17] * (s.xdd[2] * t10) + s.thdd[1] * k[18])))
+                - (t9 * (t89 - k[46] - t90) + k[0] * (s.x[2] * t10))
+                    * (t24
+                        * ((t21 * t16 - s.x[1] * t14) * t72
+                            + (t8 * t14 - t21 * t18) * t74
+                            + (s.x[1] * t18 - t8 * t16) * t81)));
         let out_tau3 = s.thd[2] * k[3] + k[6] * s.thd[2].sign()
-            + (t11 * (t79 + s.xdd[1] * k[47]) + (t12 * t2 + s.thdd[2] * k[35])
-                + t30
-                    * (t30
+            + (t12 * (t82 + s.xdd[1] * k[47]) + (t13 * t2 + s.thdd[2] * k[35])
+                + t32
+                    * (t32
                         * (s.xd[0]
                             * (s.x[0]
-                                * (k[36] * t88 + s.thd[2] * k[37]
-                                    + t11 * (s.xd[0] * k[38] + s.xd[1] * k[48]))
+                                * (k[36] * t91 + s.thd[2] * k[37]
+                                    + t12 * (s.xd[0] * k[38] + s.xd[1] * k[48]))
                                 + s.x[1]
-                                    * (t89 - t90 + t11 * (s.xd[0] * k[44] + s.xd[1] * k[42])))
+                                    * (t92 - t93 + t12 * (s.xd[0] * k[44] + s.xd[1] * k[42])))
                             + s.xd[1]
-                                * (s.x[1] * (s.thd[2] * k[43] + k[41] * t91 + k[26] * t88)
-                                    + s.x[0] * (t89 + k[45] * t91 - t90)))
-                        + (k[17] * (s.xdd[2] * t12) + s.thdd[2] * k[18]
-                            - t11 * (t85 + t84)))
-                - (t11 * (k[20] - t86 - t87) + k[0] * (s.x[2] * t12))
-                    * (t23
-                        * ((s.x[1] * t14 - t20 * t10) * t69
-                            + (t20 * t18 - t7 * t14) * t71
-                            + (t7 * t10 - s.x[1] * t18) * t78)));
-        let out_f1 = t4 + t7 * t7 + t20 * t20 - k[11];
-        let out_f2 = t18 * t18 + t10 * t10 + t14 * t14 - k[11];
-        let out_f3 = t17 * t17 + t15 * t15 + t13 * t13 - k[11];
-        let out_det_phi_x = t22;
+                                * (s.x[1] * (s.thd[2] * k[43] + k[41] * t94 + k[26] * t91)
+                                    + s.x[0] * (t92 + k[45] * t94 - t93)))
+                        + (k[17] * (s.xdd[2] * t13) + s.thdd[2] * k[18]
+                            - t12 * (t88 + t87)))
+                - (t12 * (k[20] - t89 - t90) + k[0] * (s.x[2] * t13))
+                    * (t24
+                        * ((s.x[1] * t15 - t21 * t11) * t72
+                            + (t21 * t19 - t8 * t15) * t74
+                            + (t8 * t11 - s.x[1] * t19) * t81)));
+        let out_f1 = t4 + t8 * t8 + t21 * t21 - k[11];
+        let out_f2 = t19 * t19 + t11 * t11 + t15 * t15 - k[11];
+        let out_f3 = t18 * t18 + t16 * t16 + t14 * t14 - k[11];
+        let out_det_phi_x = t23;
+        let out_passive1 = t5;
+        let out_passive2 = t55;
+        let out_passive3 = t31;
         if !(out_f1.abs() <= self.tol[0]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
@@ -696,6 +724,39 @@ impl<T: Real> PaperForm<T> {
             );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -767,225 +828,232 @@ impl<T: Real> PaperForm<T> {
         let t43 = t41 * t42;
         let t44 = s.thd[0] * t43;
         let t45 = t32 - t10;
-        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
-        let t47 = t37 + t15;
-        let t48 = t5 * t46 - t6 * t47;
-        let t49 = t48 * t42;
-        let t50 = s.thd[1] * t49;
-        let t51 = t4 + t32;
-        let t52 = T::from_f64(-0.5) * (t34 - t12)
-            - T::from_f64(0.8660254037844386) * t51;
-        let t53 = t37 + t14;
-        let t54 = t2 * t52 - t3 * t53;
-        let t55 = t54 * t42;
-        let t56 = s.thd[2] * t55;
-        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
-        let t58 = t57 * t57;
-        let t59 = t14 * t32 - t4 * t37;
-        let t60 = t10 * t37 + t15 * t32;
-        let t61 = t16 - t59 + t60;
-        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
-        let t63 = t62 * t62;
-        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t46 = t34 - t18;
+        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
+        let t48 = t37 + t15;
+        let t49 = t5 * t47 - t6 * t48;
+        let t50 = t49 * t42;
+        let t51 = s.thd[1] * t50;
+        let t52 = t34 - t12;
+        let t53 = t4 + t32;
+        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
+        let t55 = t37 + t14;
+        let t56 = t2 * t54 - t3 * t55;
+        let t57 = t56 * t42;
+        let t58 = s.thd[2] * t57;
+        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
+        let t60 = t59 * t59;
+        let t61 = t14 * t32 - t4 * t37;
+        let t62 = t10 * t37 + t15 * t32;
+        let t63 = t16 - t61 + t62;
+        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
         let t65 = t64 * t64;
-        let t66 = t58 + t63 + t65;
-        let t67 = t1 * t64 + t0 * t62;
-        let t68 = t66
+        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
+        let t67 = t66 * t66;
+        let t68 = t60 + t65 + t67;
+        let t69 = t1 * t66 + t0 * t64;
+        let t70 = t68
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * t67 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
+                    * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
                     + s.thdd[0] * t41);
-        let t69 = t6 * t64;
-        let t70 = T::from_f64(0.8660254037844386) * t57;
-        let t71 = T::from_f64(0.5) * t62;
-        let t72 = t66
+        let t71 = t6 * t66;
+        let t72 = T::from_f64(0.8660254037844386) * t59;
+        let t73 = T::from_f64(0.5) * t64;
+        let t74 = t68
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t69 + t5 * (t70 - t71))
-                        + s.thd[1] * (k[0] + t6 * t46 + t5 * t47)) + s.thdd[1] * t48);
-        let t73 = t3 * t64;
-        let t74 = t66
+                    * (T::from_f64(2.0) * (t71 + t5 * (t72 - t73))
+                        + s.thd[1] * (k[0] + t6 * t47 + t5 * t48)) + s.thdd[1] * t49);
+        let t75 = t3 * t66;
+        let t76 = t68
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t73 - t2 * (t71 + t70))
-                        + s.thd[2] * (k[0] + t3 * t52 + t2 * t53)) + s.thdd[2] * t54);
-        let t75 = t29 * (t36 * t68 + t33 * t72 + t35 * t74);
-        let t76 = k[7] * t75 - k[8];
-        let t77 = t29 * (t61 * t68 + t59 * t72 - t60 * t74);
-        let t78 = t0 * t77;
-        let t79 = T::from_f64(1.0) / (k[11] - t32 * t32);
-        let t80 = s.thd[2] * s.thd[2];
-        let t81 = s.thdd[2] * t2 + t3 * t80;
-        let t82 = t77 - k[25] * t81;
-        let t83 = k[51] + t8 + t34;
-        let t84 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t83)
-            - T::from_f64(0.5) * t51;
-        let t85 = T::from_f64(1.0) / (k[11] - t84 * t84);
-        let t86 = k[12] * t85;
-        let t87 = s.thd[2] * t2;
-        let t88 = t62 - t87 * k[25];
-        let t89 = t57 - t87 * k[23];
-        let t90 = T::from_f64(0.8660254037844386) * t88 - T::from_f64(0.5) * t89;
-        let t91 = T::from_f64(2.0) * t84;
-        let t92 = t85 * t85;
-        let t93 = t90 * t91 * t92;
-        let t94 = k[12] * t93;
-        let t95 = t84 * t90;
-        let t96 = k[12] * (T::from_f64(2.0) * (t85 * t95));
-        let t97 = t90 * (t85 * t96);
-        let t98 = t29 * (t40 * t68 - t38 * t72 + t39 * t74);
-        let t99 = t98 - t81 * k[23];
-        let t100 = t97
-            + t84
-                * (t93 * t96
-                    + t85
+                    * (T::from_f64(2.0) * (t75 - t2 * (t73 + t72))
+                        + s.thd[2] * (k[0] + t3 * t54 + t2 * t55)) + s.thdd[2] * t56);
+        let t77 = t29 * (t36 * t70 + t33 * t74 + t35 * t76);
+        let t78 = k[7] * t77 - k[8];
+        let t79 = t29 * (t63 * t70 + t61 * t74 - t62 * t76);
+        let t80 = t0 * t79;
+        let t81 = k[11] - t32 * t32;
+        let t82 = T::from_f64(1.0) / t81;
+        let t83 = s.thd[2] * s.thd[2];
+        let t84 = s.thdd[2] * t2 + t3 * t83;
+        let t85 = t79 - k[25] * t84;
+        let t86 = k[51] + t8 + t34;
+        let t87 = T::from_f64(0.5) * t53;
+        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t86) - t87;
+        let t89 = T::from_f64(1.0) / (k[11] - t88 * t88);
+        let t90 = k[12] * t89;
+        let t91 = s.thd[2] * t2;
+        let t92 = t64 - t91 * k[25];
+        let t93 = t59 - t91 * k[23];
+        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
+        let t95 = T::from_f64(2.0) * t88;
+        let t96 = t89 * t89;
+        let t97 = t94 * t95 * t96;
+        let t98 = k[12] * t97;
+        let t99 = t88 * t94;
+        let t100 = k[12] * (T::from_f64(2.0) * (t89 * t99));
+        let t101 = t94 * (t89 * t100);
+        let t102 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
+        let t103 = t102 - t84 * k[23];
+        let t104 = t101
+            + t88
+                * (t97 * t100
+                    + t89
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t95 * t93
-                                    + t85
-                                        * (t90 * t90
-                                            + t84
-                                                * (T::from_f64(0.8660254037844386) * t82
-                                                    - T::from_f64(0.5) * t99))))));
-        let t101 = k[0] * (s.thd[2] * t3) + t64;
-        let t102 = t91
-            * (t92 * (k[12] * (t88 * t88 + t89 * t89 + t101 * t101) - t95 * t96));
-        let t103 = s.thdd[1] * t5;
-        let t104 = s.thd[1] * s.thd[1];
-        let t105 = t6 * t104;
-        let t106 = t103 + t105;
-        let t107 = t77 - k[25] * t106;
-        let t108 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t83)
-            - T::from_f64(0.5) * t45;
-        let t109 = T::from_f64(1.0) / (k[11] - t108 * t108);
-        let t110 = k[12] * t109;
-        let t111 = s.thd[1] * t5;
-        let t112 = t62 - t111 * k[25];
-        let t113 = t111 * k[23] + t57;
-        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
-        let t115 = T::from_f64(2.0) * t108;
-        let t116 = t109 * t109;
-        let t117 = t114 * t115 * t116;
-        let t118 = k[12] * t117;
-        let t119 = t108 * t114;
-        let t120 = k[12] * (T::from_f64(2.0) * (t109 * t119));
-        let t121 = t114 * (t109 * t120);
-        let t122 = k[23] * t106 + t98;
-        let t123 = t121
-            + t108
-                * (t117 * t120
-                    + t109
+                                * (t99 * t97
+                                    + t89
+                                        * (t94 * t94
+                                            + t88
+                                                * (T::from_f64(0.8660254037844386) * t85
+                                                    - T::from_f64(0.5) * t103))))));
+        let t105 = k[0] * (s.thd[2] * t3) + t66;
+        let t106 = t95
+            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
+        let t107 = s.thdd[1] * t5;
+        let t108 = s.thd[1] * s.thd[1];
+        let t109 = t6 * t108;
+        let t110 = t107 + t109;
+        let t111 = t79 - k[25] * t110;
+        let t112 = T::from_f64(0.5) * t45;
+        let t113 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t112;
+        let t114 = T::from_f64(1.0) / (k[11] - t113 * t113);
+        let t115 = k[12] * t114;
+        let t116 = s.thd[1] * t5;
+        let t117 = t64 - t116 * k[25];
+        let t118 = t116 * k[23] + t59;
+        let t119 = T::from_f64(-0.8660254037844386) * t117 - T::from_f64(0.5) * t118;
+        let t120 = T::from_f64(2.0) * t113;
+        let t121 = t114 * t114;
+        let t122 = t119 * t120 * t121;
+        let t123 = k[12] * t122;
+        let t124 = t113 * t119;
+        let t125 = k[12] * (T::from_f64(2.0) * (t114 * t124));
+        let t126 = t119 * (t114 * t125);
+        let t127 = k[23] * t110 + t102;
+        let t128 = t126
+            + t113
+                * (t122 * t125
+                    + t114
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t119 * t117
-                                    + t109
-                                        * (t114 * t114
-                                            + t108
-                                                * (T::from_f64(-0.8660254037844386) * t107
-                                                    - T::from_f64(0.5) * t122))))));
-        let t124 = k[0] * (s.thd[1] * t6) + t64;
-        let t125 = t121
-            - t115
-                * (t116
-                    * (k[12] * (t112 * t112 + t113 * t113 + t124 * t124) - t119 * t120));
-        let t126 = s.thdd[0] * t0;
-        let t127 = s.thd[0] * s.thd[0];
-        let t128 = T::from_f64(2.0) * t82 * t86 + T::from_f64(2.0) * t88 * t94
-            - T::from_f64(0.8660254037844386) * t100
-            - T::from_f64(0.8660254037844386) * (t102 - t97)
-            + (T::from_f64(2.0) * t107 * t110 + T::from_f64(2.0) * t112 * t118
-                + T::from_f64(0.8660254037844386) * t123
-                - T::from_f64(0.8660254037844386) * t125
-                + (k[9] * (t126 + t1 * t127)
-                    + (k[27] * (t103 + (t81 + t105)) + k[28] * t77)
-                    + t79
+                                * (t124 * t122
+                                    + t114
+                                        * (t119 * t119
+                                            + t113
+                                                * (T::from_f64(-0.8660254037844386) * t111
+                                                    - T::from_f64(0.5) * t127))))));
+        let t129 = k[0] * (s.thd[1] * t6) + t66;
+        let t130 = t126
+            - t120
+                * (t121
+                    * (k[12] * (t117 * t117 + t118 * t118 + t129 * t129) - t124 * t125));
+        let t131 = s.thdd[0] * t0;
+        let t132 = s.thd[0] * s.thd[0];
+        let t133 = T::from_f64(2.0) * t85 * t90 + T::from_f64(2.0) * t92 * t98
+            - T::from_f64(0.8660254037844386) * t104
+            - T::from_f64(0.8660254037844386) * (t106 - t101)
+            + (T::from_f64(2.0) * t111 * t115 + T::from_f64(2.0) * t117 * t123
+                + T::from_f64(0.8660254037844386) * t128
+                - T::from_f64(0.8660254037844386) * t130
+                + (k[9] * (t131 + t1 * t132)
+                    + (k[27] * (t107 + (t84 + t109)) + k[28] * t79)
+                    + t82
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
-                                + k[14] * (t79 * (t32 * (t0 * t57))))
-                            + (t126 * k[17] + k[13] * t77
-                                + k[16] * (t79 * (t32 * (t62 * t57)))))));
-        let t129 = k[13] * t98;
-        let t130 = T::from_f64(2.0) * t99 * t86 + T::from_f64(2.0) * t89 * t94
-            + T::from_f64(0.5) * t100 - T::from_f64(0.5) * (t97 - t102)
-            + (T::from_f64(2.0) * t122 * t110 + T::from_f64(2.0) * t113 * t118
-                + T::from_f64(0.5) * t123 - T::from_f64(0.5) * t125
-                + (k[30] * (t81 - t105 - t103) + k[28] * t98
-                    + t79
-                        * (t129
+                                + k[14] * (t82 * (t32 * (t0 * t59))))
+                            + (t131 * k[17] + k[13] * t79
+                                + k[16] * (t82 * (t32 * (t64 * t59)))))));
+        let t134 = k[13] * t102;
+        let t135 = T::from_f64(2.0) * t103 * t90 + T::from_f64(2.0) * t93 * t98
+            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
+            + (T::from_f64(2.0) * t127 * t115 + T::from_f64(2.0) * t118 * t123
+                + T::from_f64(0.5) * t128 - T::from_f64(0.5) * t130
+                + (k[30] * (t84 - t109 - t107) + k[28] * t102
+                    + t82
+                        * (t134
                             + t32
-                                * (t79
-                                    * (t32 * (-t129 - k[16] * (t79 * (t32 * t58)))
-                                        - k[13] * (t63 + t65)
-                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t67))))));
-        let t131 = s.thdd[2] * t3;
-        let t132 = s.thdd[1] * t6;
-        let t133 = s.thdd[0] * t1;
-        let t134 = T::from_f64(2.0) * (k[0] * (t131 - s.thd[2] * t87) + t75) * t86
-            + T::from_f64(2.0) * t101 * t94
-            + (T::from_f64(2.0) * (k[0] * (t132 - s.thd[1] * t111) + t75) * t110
-                + T::from_f64(2.0) * t124 * t118
+                                * (t82
+                                    * (t32 * (-t134 - k[16] * (t82 * (t32 * t60)))
+                                        - k[13] * (t65 + t67)
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t69))))));
+        let t136 = s.thdd[2] * t3;
+        let t137 = s.thdd[1] * t6;
+        let t138 = s.thdd[0] * t1;
+        let t139 = T::from_f64(2.0) * (k[0] * (t136 - s.thd[2] * t91) + t77) * t90
+            + T::from_f64(2.0) * t105 * t98
+            + (T::from_f64(2.0) * (k[0] * (t137 - s.thd[1] * t116) + t77) * t115
+                + T::from_f64(2.0) * t129 * t123
                 + (k[31]
-                    + k[32] * (t2 * t80 - t131 + t5 * t104 - t132 + t0 * t127 - t133)
-                    + k[28] * t75
-                    + t79
+                    + k[32] * (t2 * t83 - t136 + t5 * t108 - t137 + t0 * t132 - t138)
+                    + k[28] * t77
+                    + t82
                         * (s.thd[0]
-                            * (k[14] * (t79 * (t32 * (t1 * t57)))
+                            * (k[14] * (t82 * (t32 * (t1 * t59)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t133 * k[17] + k[13] * t75
-                                + k[16] * (t79 * (t32 * (t57 * t64)))))));
-        let t135 = k[33] * t77;
-        let t136 = k[11] - T::from_f64(0.7499999999999999) * (t83 * t83);
-        let t137 = T::from_f64(0.25) * t32;
-        let t138 = T::from_f64(0.8660254037844386) * t83;
-        let t139 = T::from_f64(1.0) / (t136 - t32 * (t137 + t138));
-        let t140 = k[37] * t83;
-        let t141 = k[29] * t32;
-        let t142 = k[36] * t83;
-        let t143 = t5 * t57;
-        let t144 = k[29] * t98;
-        let t145 = k[26] * t77;
-        let t146 = T::from_f64(1.0) / (t136 + t32 * (t138 - t137));
-        let t147 = t2 * t57;
-        let out_tau1 = t1 * t76 + (s.thdd[0] * k[10] + k[7] * t78)
-            + t79
-                * (t57 * (t32 * (t79 * (s.thd[0] * k[15] + k[14] * t67)))
-                    + (s.thdd[0] * k[18] + k[17] * (t78 + t1 * t75)))
-            + t43 * (t61 * t128 + t40 * t130 + t36 * t134)
+                            + (t138 * k[17] + k[13] * t77
+                                + k[16] * (t82 * (t32 * (t59 * t66)))))));
+        let t140 = k[33] * t79;
+        let t141 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
+        let t142 = T::from_f64(0.25) * t32;
+        let t143 = T::from_f64(0.8660254037844386) * t86;
+        let t144 = T::from_f64(1.0) / (t141 - t32 * (t142 + t143));
+        let t145 = k[37] * t86;
+        let t146 = k[29] * t32;
+        let t147 = k[36] * t86;
+        let t148 = t5 * t59;
+        let t149 = k[29] * t102;
+        let t150 = k[26] * t79;
+        let t151 = T::from_f64(1.0) / (t141 + t32 * (t143 - t142));
+        let t152 = t2 * t59;
+        let t153 = T::from_f64(-0.8660254037844386) * t46 - t112;
+        let t154 = T::from_f64(0.8660254037844386) * t52 - t87;
+        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
+            + t82
+                * (t59 * (t32 * (t82 * (s.thd[0] * k[15] + k[14] * t69)))
+                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
+            + t43 * (t63 * t133 + t40 * t135 + t36 * t139)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t135 + k[34] * t98) + (s.thdd[1] * k[35] + t6 * t76)
-            + t139
-                * (t139
-                    * (t62
+        let out_tau2 = t5 * (t140 + k[34] * t102) + (s.thdd[1] * k[35] + t6 * t78)
+            + t144
+                * (t144
+                    * (t64
                         * (t5
-                            * (t62 * (k[41] * t32 + k[38] * t83)
-                                + t57 * (k[42] * t32 + k[39] * t83))
-                            + (s.thd[1] * (k[40] * t32 + t140)
-                                + t6 * (t64 * (t141 + t142))))
-                        + t57
-                            * (t32 * (s.thd[1] * k[43] + k[44] * t143 + k[26] * t69)
-                                + t83 * (s.thd[1] * k[40] + k[45] * t143 + k[29] * t69)))
-                    + (t5 * (t144 - t145) + (s.thdd[1] * k[18] + k[17] * (t6 * t75))))
-            + t49 * (t59 * t128 - t38 * t130 + t33 * t134)
+                            * (t64 * (k[41] * t32 + k[38] * t86)
+                                + t59 * (k[42] * t32 + k[39] * t86))
+                            + (s.thd[1] * (k[40] * t32 + t145)
+                                + t6 * (t66 * (t146 + t147))))
+                        + t59
+                            * (t32 * (s.thd[1] * k[43] + k[44] * t148 + k[26] * t71)
+                                + t86 * (s.thd[1] * k[40] + k[45] * t148 + k[29] * t71)))
+                    + (t5 * (t149 - t150) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
+            + t50 * (t61 * t133 - t38 * t135 + t33 * t139)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t135 + k[47] * t98) + (s.thdd[2] * k[35] + t3 * t76)
-            + t146
-                * (t146
-                    * (t62
+        let out_tau3 = t2 * (t140 + k[47] * t102) + (s.thdd[2] * k[35] + t3 * t78)
+            + t151
+                * (t151
+                    * (t64
                         * (t2
-                            * (t62 * (k[44] * t32 + k[38] * t83)
-                                + t57 * (k[42] * t32 + k[48] * t83))
-                            + (s.thd[2] * (t140 + k[49] * t32)
-                                + t3 * (t64 * (t142 - t141))))
-                        + t57
-                            * (t32 * (s.thd[2] * k[43] + k[41] * t147 + k[26] * t73)
-                                + t83 * (s.thd[2] * k[49] + k[45] * t147 - k[29] * t73)))
-                    + (s.thdd[2] * k[18] + k[17] * (t3 * t75) - t2 * (t145 + t144)))
-            + t55 * (t39 * t130 - t60 * t128 + t35 * t134)
+                            * (t64 * (k[44] * t32 + k[38] * t86)
+                                + t59 * (k[42] * t32 + k[48] * t86))
+                            + (s.thd[2] * (t145 + k[49] * t32)
+                                + t3 * (t66 * (t147 - t146))))
+                        + t59
+                            * (t32 * (s.thd[2] * k[43] + k[41] * t152 + k[26] * t75)
+                                + t86 * (s.thd[2] * k[49] + k[45] * t152 - k[29] * t75)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t150 + t149)))
+            + t57 * (t39 * t135 - t62 * t133 + t35 * t139)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t25 * t26;
         let out_fk_disc = t27;
         let out_det_phi_x = -t28;
-        if !(out_gram_z.abs() > self.tol[2]) {
+        let out_passive1 = t81;
+        let out_passive2 = k[11] - t153 * t153;
+        let out_passive3 = k[11] - t154 * t154;
+        if !(out_gram_z.abs() > self.tol[3]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
@@ -1000,6 +1068,21 @@ impl<T: Real> PaperForm<T> {
             );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
@@ -1068,225 +1151,232 @@ impl<T: Real> PaperForm<T> {
         let t43 = t41 * t42;
         let t44 = s.thd[0] * t43;
         let t45 = t32 - t10;
-        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
-        let t47 = t37 + t15;
-        let t48 = t5 * t46 - t6 * t47;
-        let t49 = t48 * t42;
-        let t50 = s.thd[1] * t49;
-        let t51 = t4 + t32;
-        let t52 = T::from_f64(-0.5) * (t34 - t12)
-            - T::from_f64(0.8660254037844386) * t51;
-        let t53 = t37 + t14;
-        let t54 = t2 * t52 - t3 * t53;
-        let t55 = t54 * t42;
-        let t56 = s.thd[2] * t55;
-        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
-        let t58 = t57 * t57;
-        let t59 = t14 * t32 - t4 * t37;
-        let t60 = t10 * t37 + t15 * t32;
-        let t61 = t16 - t59 + t60;
-        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
-        let t63 = t62 * t62;
-        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t46 = t34 - t18;
+        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
+        let t48 = t37 + t15;
+        let t49 = t5 * t47 - t6 * t48;
+        let t50 = t49 * t42;
+        let t51 = s.thd[1] * t50;
+        let t52 = t34 - t12;
+        let t53 = t4 + t32;
+        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
+        let t55 = t37 + t14;
+        let t56 = t2 * t54 - t3 * t55;
+        let t57 = t56 * t42;
+        let t58 = s.thd[2] * t57;
+        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
+        let t60 = t59 * t59;
+        let t61 = t14 * t32 - t4 * t37;
+        let t62 = t10 * t37 + t15 * t32;
+        let t63 = t16 - t61 + t62;
+        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
         let t65 = t64 * t64;
-        let t66 = t58 + t63 + t65;
-        let t67 = t1 * t64 + t0 * t62;
-        let t68 = t66
+        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
+        let t67 = t66 * t66;
+        let t68 = t60 + t65 + t67;
+        let t69 = t1 * t66 + t0 * t64;
+        let t70 = t68
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * t67 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
+                    * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
                     + s.thdd[0] * t41);
-        let t69 = t6 * t64;
-        let t70 = T::from_f64(0.8660254037844386) * t57;
-        let t71 = T::from_f64(0.5) * t62;
-        let t72 = t66
+        let t71 = t6 * t66;
+        let t72 = T::from_f64(0.8660254037844386) * t59;
+        let t73 = T::from_f64(0.5) * t64;
+        let t74 = t68
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t69 + t5 * (t70 - t71))
-                        + s.thd[1] * (k[0] + t6 * t46 + t5 * t47)) + s.thdd[1] * t48);
-        let t73 = t3 * t64;
-        let t74 = t66
+                    * (T::from_f64(2.0) * (t71 + t5 * (t72 - t73))
+                        + s.thd[1] * (k[0] + t6 * t47 + t5 * t48)) + s.thdd[1] * t49);
+        let t75 = t3 * t66;
+        let t76 = t68
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t73 - t2 * (t71 + t70))
-                        + s.thd[2] * (k[0] + t3 * t52 + t2 * t53)) + s.thdd[2] * t54);
-        let t75 = t29 * (t36 * t68 + t33 * t72 + t35 * t74);
-        let t76 = k[7] * t75 - k[8];
-        let t77 = t29 * (t61 * t68 + t59 * t72 - t60 * t74);
-        let t78 = t0 * t77;
-        let t79 = T::from_f64(1.0) / (k[11] - t32 * t32);
-        let t80 = s.thd[2] * s.thd[2];
-        let t81 = s.thdd[2] * t2 + t3 * t80;
-        let t82 = t77 - k[25] * t81;
-        let t83 = k[51] + t8 + t34;
-        let t84 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t83)
-            - T::from_f64(0.5) * t51;
-        let t85 = T::from_f64(1.0) / (k[11] - t84 * t84);
-        let t86 = k[12] * t85;
-        let t87 = s.thd[2] * t2;
-        let t88 = t62 - t87 * k[25];
-        let t89 = t57 - t87 * k[23];
-        let t90 = T::from_f64(0.8660254037844386) * t88 - T::from_f64(0.5) * t89;
-        let t91 = T::from_f64(2.0) * t84;
-        let t92 = t85 * t85;
-        let t93 = t90 * t91 * t92;
-        let t94 = k[12] * t93;
-        let t95 = t84 * t90;
-        let t96 = k[12] * (T::from_f64(2.0) * (t85 * t95));
-        let t97 = t90 * (t85 * t96);
-        let t98 = t29 * (t40 * t68 - t38 * t72 + t39 * t74);
-        let t99 = t98 - t81 * k[23];
-        let t100 = t97
-            + t84
-                * (t93 * t96
-                    + t85
+                    * (T::from_f64(2.0) * (t75 - t2 * (t73 + t72))
+                        + s.thd[2] * (k[0] + t3 * t54 + t2 * t55)) + s.thdd[2] * t56);
+        let t77 = t29 * (t36 * t70 + t33 * t74 + t35 * t76);
+        let t78 = k[7] * t77 - k[8];
+        let t79 = t29 * (t63 * t70 + t61 * t74 - t62 * t76);
+        let t80 = t0 * t79;
+        let t81 = k[11] - t32 * t32;
+        let t82 = T::from_f64(1.0) / t81;
+        let t83 = s.thd[2] * s.thd[2];
+        let t84 = s.thdd[2] * t2 + t3 * t83;
+        let t85 = t79 - k[25] * t84;
+        let t86 = k[51] + t8 + t34;
+        let t87 = T::from_f64(0.5) * t53;
+        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t86) - t87;
+        let t89 = T::from_f64(1.0) / (k[11] - t88 * t88);
+        let t90 = k[12] * t89;
+        let t91 = s.thd[2] * t2;
+        let t92 = t64 - t91 * k[25];
+        let t93 = t59 - t91 * k[23];
+        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
+        let t95 = T::from_f64(2.0) * t88;
+        let t96 = t89 * t89;
+        let t97 = t94 * t95 * t96;
+        let t98 = k[12] * t97;
+        let t99 = t88 * t94;
+        let t100 = k[12] * (T::from_f64(2.0) * (t89 * t99));
+        let t101 = t94 * (t89 * t100);
+        let t102 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
+        let t103 = t102 - t84 * k[23];
+        let t104 = t101
+            + t88
+                * (t97 * t100
+                    + t89
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t95 * t93
-                                    + t85
-                                        * (t90 * t90
-                                            + t84
-                                                * (T::from_f64(0.8660254037844386) * t82
-                                                    - T::from_f64(0.5) * t99))))));
-        let t101 = k[0] * (s.thd[2] * t3) + t64;
-        let t102 = t91
-            * (t92 * (k[12] * (t88 * t88 + t89 * t89 + t101 * t101) - t95 * t96));
-        let t103 = s.thdd[1] * t5;
-        let t104 = s.thd[1] * s.thd[1];
-        let t105 = t6 * t104;
-        let t106 = t103 + t105;
-        let t107 = t77 - k[25] * t106;
-        let t108 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t83)
-            - T::from_f64(0.5) * t45;
-        let t109 = T::from_f64(1.0) / (k[11] - t108 * t108);
-        let t110 = k[12] * t109;
-        let t111 = s.thd[1] * t5;
-        let t112 = t62 - t111 * k[25];
-        let t113 = t111 * k[23] + t57;
-        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
-        let t115 = T::from_f64(2.0) * t108;
-        let t116 = t109 * t109;
-        let t117 = t114 * t115 * t116;
-        let t118 = k[12] * t117;
-        let t119 = t108 * t114;
-        let t120 = k[12] * (T::from_f64(2.0) * (t109 * t119));
-        let t121 = t114 * (t109 * t120);
-        let t122 = k[23] * t106 + t98;
-        let t123 = t121
-            + t108
-                * (t117 * t120
-                    + t109
+                                * (t99 * t97
+                                    + t89
+                                        * (t94 * t94
+                                            + t88
+                                                * (T::from_f64(0.8660254037844386) * t85
+                                                    - T::from_f64(0.5) * t103))))));
+        let t105 = k[0] * (s.thd[2] * t3) + t66;
+        let t106 = t95
+            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
+        let t107 = s.thdd[1] * t5;
+        let t108 = s.thd[1] * s.thd[1];
+        let t109 = t6 * t108;
+        let t110 = t107 + t109;
+        let t111 = t79 - k[25] * t110;
+        let t112 = T::from_f64(0.5) * t45;
+        let t113 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t112;
+        let t114 = T::from_f64(1.0) / (k[11] - t113 * t113);
+        let t115 = k[12] * t114;
+        let t116 = s.thd[1] * t5;
+        let t117 = t64 - t116 * k[25];
+        let t118 = t116 * k[23] + t59;
+        let t119 = T::from_f64(-0.8660254037844386) * t117 - T::from_f64(0.5) * t118;
+        let t120 = T::from_f64(2.0) * t113;
+        let t121 = t114 * t114;
+        let t122 = t119 * t120 * t121;
+        let t123 = k[12] * t122;
+        let t124 = t113 * t119;
+        let t125 = k[12] * (T::from_f64(2.0) * (t114 * t124));
+        let t126 = t119 * (t114 * t125);
+        let t127 = k[23] * t110 + t102;
+        let t128 = t126
+            + t113
+                * (t122 * t125
+                    + t114
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t119 * t117
-                                    + t109
-                                        * (t114 * t114
-                                            + t108
-                                                * (T::from_f64(-0.8660254037844386) * t107
-                                                    - T::from_f64(0.5) * t122))))));
-        let t124 = k[0] * (s.thd[1] * t6) + t64;
-        let t125 = t121
-            - t115
-                * (t116
-                    * (k[12] * (t112 * t112 + t113 * t113 + t124 * t124) - t119 * t120));
-        let t126 = s.thdd[0] * t0;
-        let t127 = s.thd[0] * s.thd[0];
-        let t128 = T::from_f64(2.0) * t82 * t86 + T::from_f64(2.0) * t88 * t94
-            - T::from_f64(0.8660254037844386) * t100
-            - T::from_f64(0.8660254037844386) * (t102 - t97)
-            + (T::from_f64(2.0) * t107 * t110 + T::from_f64(2.0) * t112 * t118
-                + T::from_f64(0.8660254037844386) * t123
-                - T::from_f64(0.8660254037844386) * t125
-                + (k[9] * (t126 + t1 * t127)
-                    + (k[27] * (t103 + (t81 + t105)) + k[28] * t77)
-                    + t79
+                                * (t124 * t122
+                                    + t114
+                                        * (t119 * t119
+                                            + t113
+                                                * (T::from_f64(-0.8660254037844386) * t111
+                                                    - T::from_f64(0.5) * t127))))));
+        let t129 = k[0] * (s.thd[1] * t6) + t66;
+        let t130 = t126
+            - t120
+                * (t121
+                    * (k[12] * (t117 * t117 + t118 * t118 + t129 * t129) - t124 * t125));
+        let t131 = s.thdd[0] * t0;
+        let t132 = s.thd[0] * s.thd[0];
+        let t133 = T::from_f64(2.0) * t85 * t90 + T::from_f64(2.0) * t92 * t98
+            - T::from_f64(0.8660254037844386) * t104
+            - T::from_f64(0.8660254037844386) * (t106 - t101)
+            + (T::from_f64(2.0) * t111 * t115 + T::from_f64(2.0) * t117 * t123
+                + T::from_f64(0.8660254037844386) * t128
+                - T::from_f64(0.8660254037844386) * t130
+                + (k[9] * (t131 + t1 * t132)
+                    + (k[27] * (t107 + (t84 + t109)) + k[28] * t79)
+                    + t82
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
-                                + k[14] * (t79 * (t32 * (t0 * t57))))
-                            + (t126 * k[17] + k[13] * t77
-                                + k[16] * (t79 * (t32 * (t62 * t57)))))));
-        let t129 = k[13] * t98;
-        let t130 = T::from_f64(2.0) * t99 * t86 + T::from_f64(2.0) * t89 * t94
-            + T::from_f64(0.5) * t100 - T::from_f64(0.5) * (t97 - t102)
-            + (T::from_f64(2.0) * t122 * t110 + T::from_f64(2.0) * t113 * t118
-                + T::from_f64(0.5) * t123 - T::from_f64(0.5) * t125
-                + (k[30] * (t81 - t105 - t103) + k[28] * t98
-                    + t79
-                        * (t129
+                                + k[14] * (t82 * (t32 * (t0 * t59))))
+                            + (t131 * k[17] + k[13] * t79
+                                + k[16] * (t82 * (t32 * (t64 * t59)))))));
+        let t134 = k[13] * t102;
+        let t135 = T::from_f64(2.0) * t103 * t90 + T::from_f64(2.0) * t93 * t98
+            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
+            + (T::from_f64(2.0) * t127 * t115 + T::from_f64(2.0) * t118 * t123
+                + T::from_f64(0.5) * t128 - T::from_f64(0.5) * t130
+                + (k[30] * (t84 - t109 - t107) + k[28] * t102
+                    + t82
+                        * (t134
                             + t32
-                                * (t79
-                                    * (t32 * (-t129 - k[16] * (t79 * (t32 * t58)))
-                                        - k[13] * (t63 + t65)
-                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t67))))));
-        let t131 = s.thdd[2] * t3;
-        let t132 = s.thdd[1] * t6;
-        let t133 = s.thdd[0] * t1;
-        let t134 = T::from_f64(2.0) * (k[0] * (t131 - s.thd[2] * t87) + t75) * t86
-            + T::from_f64(2.0) * t101 * t94
-            + (T::from_f64(2.0) * (k[0] * (t132 - s.thd[1] * t111) + t75) * t110
-                + T::from_f64(2.0) * t124 * t118
+                                * (t82
+                                    * (t32 * (-t134 - k[16] * (t82 * (t32 * t60)))
+                                        - k[13] * (t65 + t67)
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t69))))));
+        let t136 = s.thdd[2] * t3;
+        let t137 = s.thdd[1] * t6;
+        let t138 = s.thdd[0] * t1;
+        let t139 = T::from_f64(2.0) * (k[0] * (t136 - s.thd[2] * t91) + t77) * t90
+            + T::from_f64(2.0) * t105 * t98
+            + (T::from_f64(2.0) * (k[0] * (t137 - s.thd[1] * t116) + t77) * t115
+                + T::from_f64(2.0) * t129 * t123
                 + (k[31]
-                    + k[32] * (t2 * t80 - t131 + t5 * t104 - t132 + t0 * t127 - t133)
-                    + k[28] * t75
-                    + t79
+                    + k[32] * (t2 * t83 - t136 + t5 * t108 - t137 + t0 * t132 - t138)
+                    + k[28] * t77
+                    + t82
                         * (s.thd[0]
-                            * (k[14] * (t79 * (t32 * (t1 * t57)))
+                            * (k[14] * (t82 * (t32 * (t1 * t59)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t133 * k[17] + k[13] * t75
-                                + k[16] * (t79 * (t32 * (t57 * t64)))))));
-        let t135 = k[33] * t77;
-        let t136 = k[11] - T::from_f64(0.7499999999999999) * (t83 * t83);
-        let t137 = T::from_f64(0.25) * t32;
-        let t138 = T::from_f64(0.8660254037844386) * t83;
-        let t139 = T::from_f64(1.0) / (t136 - t32 * (t137 + t138));
-        let t140 = k[37] * t83;
-        let t141 = k[29] * t32;
-        let t142 = k[36] * t83;
-        let t143 = t5 * t57;
-        let t144 = k[29] * t98;
-        let t145 = k[26] * t77;
-        let t146 = T::from_f64(1.0) / (t136 + t32 * (t138 - t137));
-        let t147 = t2 * t57;
-        let out_tau1 = t1 * t76 + (s.thdd[0] * k[10] + k[7] * t78)
-            + t79
-                * (t57 * (t32 * (t79 * (s.thd[0] * k[15] + k[14] * t67)))
-                    + (s.thdd[0] * k[18] + k[17] * (t78 + t1 * t75)))
-            + t43 * (t61 * t128 + t40 * t130 + t36 * t134)
+                            + (t138 * k[17] + k[13] * t77
+                                + k[16] * (t82 * (t32 * (t59 * t66)))))));
+        let t140 = k[33] * t79;
+        let t141 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
+        let t142 = T::from_f64(0.25) * t32;
+        let t143 = T::from_f64(0.8660254037844386) * t86;
+        let t144 = T::from_f64(1.0) / (t141 - t32 * (t142 + t143));
+        let t145 = k[37] * t86;
+        let t146 = k[29] * t32;
+        let t147 = k[36] * t86;
+        let t148 = t5 * t59;
+        let t149 = k[29] * t102;
+        let t150 = k[26] * t79;
+        let t151 = T::from_f64(1.0) / (t141 + t32 * (t143 - t142));
+        let t152 = t2 * t59;
+        let t153 = T::from_f64(-0.8660254037844386) * t46 - t112;
+        let t154 = T::from_f64(0.8660254037844386) * t52 - t87;
+        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
+            + t82
+                * (t59 * (t32 * (t82 * (s.thd[0] * k[15] + k[14] * t69)))
+                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
+            + t43 * (t63 * t133 + t40 * t135 + t36 * t139)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t135 + k[34] * t98) + (s.thdd[1] * k[35] + t6 * t76)
-            + t139
-                * (t139
-                    * (t62
+        let out_tau2 = t5 * (t140 + k[34] * t102) + (s.thdd[1] * k[35] + t6 * t78)
+            + t144
+                * (t144
+                    * (t64
                         * (t5
-                            * (t62 * (k[41] * t32 + k[38] * t83)
-                                + t57 * (k[42] * t32 + k[39] * t83))
-                            + (s.thd[1] * (k[40] * t32 + t140)
-                                + t6 * (t64 * (t141 + t142))))
-                        + t57
-                            * (t32 * (s.thd[1] * k[43] + k[44] * t143 + k[26] * t69)
-                                + t83 * (s.thd[1] * k[40] + k[45] * t143 + k[29] * t69)))
-                    + (t5 * (t144 - t145) + (s.thdd[1] * k[18] + k[17] * (t6 * t75))))
-            + t49 * (t59 * t128 - t38 * t130 + t33 * t134)
+                            * (t64 * (k[41] * t32 + k[38] * t86)
+                                + t59 * (k[42] * t32 + k[39] * t86))
+                            + (s.thd[1] * (k[40] * t32 + t145)
+                                + t6 * (t66 * (t146 + t147))))
+                        + t59
+                            * (t32 * (s.thd[1] * k[43] + k[44] * t148 + k[26] * t71)
+                                + t86 * (s.thd[1] * k[40] + k[45] * t148 + k[29] * t71)))
+                    + (t5 * (t149 - t150) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
+            + t50 * (t61 * t133 - t38 * t135 + t33 * t139)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t135 + k[47] * t98) + (s.thdd[2] * k[35] + t3 * t76)
-            + t146
-                * (t146
-                    * (t62
+        let out_tau3 = t2 * (t140 + k[47] * t102) + (s.thdd[2] * k[35] + t3 * t78)
+            + t151
+                * (t151
+                    * (t64
                         * (t2
-                            * (t62 * (k[44] * t32 + k[38] * t83)
-                                + t57 * (k[42] * t32 + k[48] * t83))
-                            + (s.thd[2] * (t140 + k[49] * t32)
-                                + t3 * (t64 * (t142 - t141))))
-                        + t57
-                            * (t32 * (s.thd[2] * k[43] + k[41] * t147 + k[26] * t73)
-                                + t83 * (s.thd[2] * k[49] + k[45] * t147 - k[29] * t73)))
-                    + (s.thdd[2] * k[18] + k[17] * (t3 * t75) - t2 * (t145 + t144)))
-            + t55 * (t39 * t130 - t60 * t128 + t35 * t134)
+                            * (t64 * (k[44] * t32 + k[38] * t86)
+                                + t59 * (k[42] * t32 + k[48] * t86))
+                            + (s.thd[2] * (t145 + k[49] * t32)
+                                + t3 * (t66 * (t147 - t146))))
+                        + t59
+                            * (t32 * (s.thd[2] * k[43] + k[41] * t152 + k[26] * t75)
+                                + t86 * (s.thd[2] * k[49] + k[45] * t152 - k[29] * t75)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t150 + t149)))
+            + t57 * (t39 * t135 - t62 * t133 + t35 * t139)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t25 * t26;
         let out_fk_disc = t27;
         let out_det_phi_x = -t28;
-        if !(out_gram_z.abs() > self.tol[2]) {
+        let out_passive1 = t81;
+        let out_passive2 = k[11] - t153 * t153;
+        let out_passive3 = k[11] - t154 * t154;
+        if !(out_gram_z.abs() > self.tol[3]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
@@ -1305,15 +1395,30 @@ impl<T: Real> PaperForm<T> {
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t83, t32, k[54] * t0 - t37],
-                xd: [t62, t57, t64],
-                xdd: [t77, t98, t75],
+                x: [t86, t32, k[54] * t0 - t37],
+                xd: [t64, t59, t66],
+                xdd: [t79, t102, t77],
             },
         ))
     }
@@ -1377,226 +1482,233 @@ impl<T: Real> PaperForm<T> {
         let t43 = t41 * t42;
         let t44 = s.thd[0] * t43;
         let t45 = t32 - t10;
-        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
-        let t47 = t37 + t15;
-        let t48 = t5 * t46 - t6 * t47;
-        let t49 = t48 * t42;
-        let t50 = s.thd[1] * t49;
-        let t51 = t4 + t32;
-        let t52 = T::from_f64(-0.5) * (t34 - t12)
-            - T::from_f64(0.8660254037844386) * t51;
-        let t53 = t37 + t14;
-        let t54 = t2 * t52 - t3 * t53;
-        let t55 = t54 * t42;
-        let t56 = s.thd[2] * t55;
-        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
-        let t58 = t57 * t57;
-        let t59 = t14 * t32 - t4 * t37;
-        let t60 = t10 * t37 + t15 * t32;
-        let t61 = t16 - t59 + t60;
-        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
-        let t63 = t62 * t62;
-        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t46 = t34 - t18;
+        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
+        let t48 = t37 + t15;
+        let t49 = t5 * t47 - t6 * t48;
+        let t50 = t49 * t42;
+        let t51 = s.thd[1] * t50;
+        let t52 = t34 - t12;
+        let t53 = t4 + t32;
+        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
+        let t55 = t37 + t14;
+        let t56 = t2 * t54 - t3 * t55;
+        let t57 = t56 * t42;
+        let t58 = s.thd[2] * t57;
+        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
+        let t60 = t59 * t59;
+        let t61 = t14 * t32 - t4 * t37;
+        let t62 = t10 * t37 + t15 * t32;
+        let t63 = t16 - t61 + t62;
+        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
         let t65 = t64 * t64;
-        let t66 = t58 + t63 + t65;
-        let t67 = t1 * t64 + t0 * t62;
-        let t68 = t66
+        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
+        let t67 = t66 * t66;
+        let t68 = t60 + t65 + t67;
+        let t69 = t1 * t66 + t0 * t64;
+        let t70 = t68
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * t67 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
+                    * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
                     + s.thdd[0] * t41);
-        let t69 = t6 * t64;
-        let t70 = T::from_f64(0.8660254037844386) * t57;
-        let t71 = T::from_f64(0.5) * t62;
-        let t72 = t66
+        let t71 = t6 * t66;
+        let t72 = T::from_f64(0.8660254037844386) * t59;
+        let t73 = T::from_f64(0.5) * t64;
+        let t74 = t68
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t69 + t5 * (t70 - t71))
-                        + s.thd[1] * (k[0] + t6 * t46 + t5 * t47)) + s.thdd[1] * t48);
-        let t73 = t3 * t64;
-        let t74 = t66
+                    * (T::from_f64(2.0) * (t71 + t5 * (t72 - t73))
+                        + s.thd[1] * (k[0] + t6 * t47 + t5 * t48)) + s.thdd[1] * t49);
+        let t75 = t3 * t66;
+        let t76 = t68
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t73 - t2 * (t71 + t70))
-                        + s.thd[2] * (k[0] + t3 * t52 + t2 * t53)) + s.thdd[2] * t54);
-        let t75 = t29 * (t36 * t68 + t33 * t72 + t35 * t74);
-        let t76 = k[7] * t75 - k[8];
-        let t77 = t29 * (t61 * t68 + t59 * t72 - t60 * t74);
-        let t78 = t0 * t77;
-        let t79 = T::from_f64(1.0) / (k[11] - t32 * t32);
-        let t80 = s.thd[2] * s.thd[2];
-        let t81 = s.thdd[2] * t2 + t3 * t80;
-        let t82 = t77 - k[25] * t81;
-        let t83 = k[51] + t8 + t34;
-        let t84 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t83)
-            - T::from_f64(0.5) * t51;
-        let t85 = T::from_f64(1.0) / (k[11] - t84 * t84);
-        let t86 = k[12] * t85;
-        let t87 = s.thd[2] * t2;
-        let t88 = t62 - t87 * k[25];
-        let t89 = t57 - t87 * k[23];
-        let t90 = T::from_f64(0.8660254037844386) * t88 - T::from_f64(0.5) * t89;
-        let t91 = T::from_f64(2.0) * t84;
-        let t92 = t85 * t85;
-        let t93 = t90 * t91 * t92;
-        let t94 = k[12] * t93;
-        let t95 = t84 * t90;
-        let t96 = k[12] * (T::from_f64(2.0) * (t85 * t95));
-        let t97 = t90 * (t85 * t96);
-        let t98 = t29 * (t40 * t68 - t38 * t72 + t39 * t74);
-        let t99 = t98 - t81 * k[23];
-        let t100 = t97
-            + t84
-                * (t93 * t96
-                    + t85
+                    * (T::from_f64(2.0) * (t75 - t2 * (t73 + t72))
+                        + s.thd[2] * (k[0] + t3 * t54 + t2 * t55)) + s.thdd[2] * t56);
+        let t77 = t29 * (t36 * t70 + t33 * t74 + t35 * t76);
+        let t78 = k[7] * t77 - k[8];
+        let t79 = t29 * (t63 * t70 + t61 * t74 - t62 * t76);
+        let t80 = t0 * t79;
+        let t81 = k[11] - t32 * t32;
+        let t82 = T::from_f64(1.0) / t81;
+        let t83 = s.thd[2] * s.thd[2];
+        let t84 = s.thdd[2] * t2 + t3 * t83;
+        let t85 = t79 - k[25] * t84;
+        let t86 = k[51] + t8 + t34;
+        let t87 = T::from_f64(0.5) * t53;
+        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t86) - t87;
+        let t89 = T::from_f64(1.0) / (k[11] - t88 * t88);
+        let t90 = k[12] * t89;
+        let t91 = s.thd[2] * t2;
+        let t92 = t64 - t91 * k[25];
+        let t93 = t59 - t91 * k[23];
+        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
+        let t95 = T::from_f64(2.0) * t88;
+        let t96 = t89 * t89;
+        let t97 = t94 * t95 * t96;
+        let t98 = k[12] * t97;
+        let t99 = t88 * t94;
+        let t100 = k[12] * (T::from_f64(2.0) * (t89 * t99));
+        let t101 = t94 * (t89 * t100);
+        let t102 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
+        let t103 = t102 - t84 * k[23];
+        let t104 = t101
+            + t88
+                * (t97 * t100
+                    + t89
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t95 * t93
-                                    + t85
-                                        * (t90 * t90
-                                            + t84
-                                                * (T::from_f64(0.8660254037844386) * t82
-                                                    - T::from_f64(0.5) * t99))))));
-        let t101 = k[0] * (s.thd[2] * t3) + t64;
-        let t102 = t91
-            * (t92 * (k[12] * (t88 * t88 + t89 * t89 + t101 * t101) - t95 * t96));
-        let t103 = s.thdd[1] * t5;
-        let t104 = s.thd[1] * s.thd[1];
-        let t105 = t6 * t104;
-        let t106 = t103 + t105;
-        let t107 = t77 - k[25] * t106;
-        let t108 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t83)
-            - T::from_f64(0.5) * t45;
-        let t109 = T::from_f64(1.0) / (k[11] - t108 * t108);
-        let t110 = k[12] * t109;
-        let t111 = s.thd[1] * t5;
-        let t112 = t62 - t111 * k[25];
-        let t113 = t111 * k[23] + t57;
-        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
-        let t115 = T::from_f64(2.0) * t108;
-        let t116 = t109 * t109;
-        let t117 = t114 * t115 * t116;
-        let t118 = k[12] * t117;
-        let t119 = t108 * t114;
-        let t120 = k[12] * (T::from_f64(2.0) * (t109 * t119));
-        let t121 = t114 * (t109 * t120);
-        let t122 = k[23] * t106 + t98;
-        let t123 = t121
-            + t108
-                * (t117 * t120
-                    + t109
+                                * (t99 * t97
+                                    + t89
+                                        * (t94 * t94
+                                            + t88
+                                                * (T::from_f64(0.8660254037844386) * t85
+                                                    - T::from_f64(0.5) * t103))))));
+        let t105 = k[0] * (s.thd[2] * t3) + t66;
+        let t106 = t95
+            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
+        let t107 = s.thdd[1] * t5;
+        let t108 = s.thd[1] * s.thd[1];
+        let t109 = t6 * t108;
+        let t110 = t107 + t109;
+        let t111 = t79 - k[25] * t110;
+        let t112 = T::from_f64(0.5) * t45;
+        let t113 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t112;
+        let t114 = T::from_f64(1.0) / (k[11] - t113 * t113);
+        let t115 = k[12] * t114;
+        let t116 = s.thd[1] * t5;
+        let t117 = t64 - t116 * k[25];
+        let t118 = t116 * k[23] + t59;
+        let t119 = T::from_f64(-0.8660254037844386) * t117 - T::from_f64(0.5) * t118;
+        let t120 = T::from_f64(2.0) * t113;
+        let t121 = t114 * t114;
+        let t122 = t119 * t120 * t121;
+        let t123 = k[12] * t122;
+        let t124 = t113 * t119;
+        let t125 = k[12] * (T::from_f64(2.0) * (t114 * t124));
+        let t126 = t119 * (t114 * t125);
+        let t127 = k[23] * t110 + t102;
+        let t128 = t126
+            + t113
+                * (t122 * t125
+                    + t114
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t119 * t117
-                                    + t109
-                                        * (t114 * t114
-                                            + t108
-                                                * (T::from_f64(-0.8660254037844386) * t107
-                                                    - T::from_f64(0.5) * t122))))));
-        let t124 = k[0] * (s.thd[1] * t6) + t64;
-        let t125 = t121
-            - t115
-                * (t116
-                    * (k[12] * (t112 * t112 + t113 * t113 + t124 * t124) - t119 * t120));
-        let t126 = s.thdd[0] * t0;
-        let t127 = s.thd[0] * s.thd[0];
-        let t128 = T::from_f64(2.0) * t82 * t86 + T::from_f64(2.0) * t88 * t94
-            - T::from_f64(0.8660254037844386) * t100
-            - T::from_f64(0.8660254037844386) * (t102 - t97)
-            + (T::from_f64(2.0) * t107 * t110 + T::from_f64(2.0) * t112 * t118
-                + T::from_f64(0.8660254037844386) * t123
-                - T::from_f64(0.8660254037844386) * t125
-                + (k[9] * (t126 + t1 * t127)
-                    + (k[27] * (t103 + (t81 + t105)) + k[28] * t77)
-                    + t79
+                                * (t124 * t122
+                                    + t114
+                                        * (t119 * t119
+                                            + t113
+                                                * (T::from_f64(-0.8660254037844386) * t111
+                                                    - T::from_f64(0.5) * t127))))));
+        let t129 = k[0] * (s.thd[1] * t6) + t66;
+        let t130 = t126
+            - t120
+                * (t121
+                    * (k[12] * (t117 * t117 + t118 * t118 + t129 * t129) - t124 * t125));
+        let t131 = s.thdd[0] * t0;
+        let t132 = s.thd[0] * s.thd[0];
+        let t133 = T::from_f64(2.0) * t85 * t90 + T::from_f64(2.0) * t92 * t98
+            - T::from_f64(0.8660254037844386) * t104
+            - T::from_f64(0.8660254037844386) * (t106 - t101)
+            + (T::from_f64(2.0) * t111 * t115 + T::from_f64(2.0) * t117 * t123
+                + T::from_f64(0.8660254037844386) * t128
+                - T::from_f64(0.8660254037844386) * t130
+                + (k[9] * (t131 + t1 * t132)
+                    + (k[27] * (t107 + (t84 + t109)) + k[28] * t79)
+                    + t82
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
-                                + k[14] * (t79 * (t32 * (t0 * t57))))
-                            + (t126 * k[17] + k[13] * t77
-                                + k[16] * (t79 * (t32 * (t62 * t57))))))) - h_ext[0];
-        let t129 = k[13] * t98;
-        let t130 = T::from_f64(2.0) * t99 * t86 + T::from_f64(2.0) * t89 * t94
-            + T::from_f64(0.5) * t100 - T::from_f64(0.5) * (t97 - t102)
-            + (T::from_f64(2.0) * t122 * t110 + T::from_f64(2.0) * t113 * t118
-                + T::from_f64(0.5) * t123 - T::from_f64(0.5) * t125
-                + (k[30] * (t81 - t105 - t103) + k[28] * t98
-                    + t79
-                        * (t129
+                                + k[14] * (t82 * (t32 * (t0 * t59))))
+                            + (t131 * k[17] + k[13] * t79
+                                + k[16] * (t82 * (t32 * (t64 * t59))))))) - h_ext[0];
+        let t134 = k[13] * t102;
+        let t135 = T::from_f64(2.0) * t103 * t90 + T::from_f64(2.0) * t93 * t98
+            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
+            + (T::from_f64(2.0) * t127 * t115 + T::from_f64(2.0) * t118 * t123
+                + T::from_f64(0.5) * t128 - T::from_f64(0.5) * t130
+                + (k[30] * (t84 - t109 - t107) + k[28] * t102
+                    + t82
+                        * (t134
                             + t32
-                                * (t79
-                                    * (t32 * (-t129 - k[16] * (t79 * (t32 * t58)))
-                                        - k[13] * (t63 + t65)
-                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t67))))))
+                                * (t82
+                                    * (t32 * (-t134 - k[16] * (t82 * (t32 * t60)))
+                                        - k[13] * (t65 + t67)
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t69))))))
             - h_ext[1];
-        let t131 = s.thdd[2] * t3;
-        let t132 = s.thdd[1] * t6;
-        let t133 = s.thdd[0] * t1;
-        let t134 = T::from_f64(2.0) * (k[0] * (t131 - s.thd[2] * t87) + t75) * t86
-            + T::from_f64(2.0) * t101 * t94
-            + (T::from_f64(2.0) * (k[0] * (t132 - s.thd[1] * t111) + t75) * t110
-                + T::from_f64(2.0) * t124 * t118
+        let t136 = s.thdd[2] * t3;
+        let t137 = s.thdd[1] * t6;
+        let t138 = s.thdd[0] * t1;
+        let t139 = T::from_f64(2.0) * (k[0] * (t136 - s.thd[2] * t91) + t77) * t90
+            + T::from_f64(2.0) * t105 * t98
+            + (T::from_f64(2.0) * (k[0] * (t137 - s.thd[1] * t116) + t77) * t115
+                + T::from_f64(2.0) * t129 * t123
                 + (k[31]
-                    + k[32] * (t2 * t80 - t131 + t5 * t104 - t132 + t0 * t127 - t133)
-                    + k[28] * t75
-                    + t79
+                    + k[32] * (t2 * t83 - t136 + t5 * t108 - t137 + t0 * t132 - t138)
+                    + k[28] * t77
+                    + t82
                         * (s.thd[0]
-                            * (k[14] * (t79 * (t32 * (t1 * t57)))
+                            * (k[14] * (t82 * (t32 * (t1 * t59)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t133 * k[17] + k[13] * t75
-                                + k[16] * (t79 * (t32 * (t57 * t64))))))) - h_ext[2];
-        let t135 = k[33] * t77;
-        let t136 = k[11] - T::from_f64(0.7499999999999999) * (t83 * t83);
-        let t137 = T::from_f64(0.25) * t32;
-        let t138 = T::from_f64(0.8660254037844386) * t83;
-        let t139 = T::from_f64(1.0) / (t136 - t32 * (t137 + t138));
-        let t140 = k[37] * t83;
-        let t141 = k[29] * t32;
-        let t142 = k[36] * t83;
-        let t143 = t5 * t57;
-        let t144 = k[29] * t98;
-        let t145 = k[26] * t77;
-        let t146 = T::from_f64(1.0) / (t136 + t32 * (t138 - t137));
-        let t147 = t2 * t57;
-        let out_tau1 = t1 * t76 + (s.thdd[0] * k[10] + k[7] * t78)
-            + t79
-                * (t57 * (t32 * (t79 * (s.thd[0] * k[15] + k[14] * t67)))
-                    + (s.thdd[0] * k[18] + k[17] * (t78 + t1 * t75)))
-            + t43 * (t61 * t128 + t40 * t130 + t36 * t134)
+                            + (t138 * k[17] + k[13] * t77
+                                + k[16] * (t82 * (t32 * (t59 * t66))))))) - h_ext[2];
+        let t140 = k[33] * t79;
+        let t141 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
+        let t142 = T::from_f64(0.25) * t32;
+        let t143 = T::from_f64(0.8660254037844386) * t86;
+        let t144 = T::from_f64(1.0) / (t141 - t32 * (t142 + t143));
+        let t145 = k[37] * t86;
+        let t146 = k[29] * t32;
+        let t147 = k[36] * t86;
+        let t148 = t5 * t59;
+        let t149 = k[29] * t102;
+        let t150 = k[26] * t79;
+        let t151 = T::from_f64(1.0) / (t141 + t32 * (t143 - t142));
+        let t152 = t2 * t59;
+        let t153 = T::from_f64(-0.8660254037844386) * t46 - t112;
+        let t154 = T::from_f64(0.8660254037844386) * t52 - t87;
+        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
+            + t82
+                * (t59 * (t32 * (t82 * (s.thd[0] * k[15] + k[14] * t69)))
+                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
+            + t43 * (t63 * t133 + t40 * t135 + t36 * t139)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t135 + k[34] * t98) + (s.thdd[1] * k[35] + t6 * t76)
-            + t139
-                * (t139
-                    * (t62
+        let out_tau2 = t5 * (t140 + k[34] * t102) + (s.thdd[1] * k[35] + t6 * t78)
+            + t144
+                * (t144
+                    * (t64
                         * (t5
-                            * (t62 * (k[41] * t32 + k[38] * t83)
-                                + t57 * (k[42] * t32 + k[39] * t83))
-                            + (s.thd[1] * (k[40] * t32 + t140)
-                                + t6 * (t64 * (t141 + t142))))
-                        + t57
-                            * (t32 * (s.thd[1] * k[43] + k[44] * t143 + k[26] * t69)
-                                + t83 * (s.thd[1] * k[40] + k[45] * t143 + k[29] * t69)))
-                    + (t5 * (t144 - t145) + (s.thdd[1] * k[18] + k[17] * (t6 * t75))))
-            + t49 * (t59 * t128 - t38 * t130 + t33 * t134)
+                            * (t64 * (k[41] * t32 + k[38] * t86)
+                                + t59 * (k[42] * t32 + k[39] * t86))
+                            + (s.thd[1] * (k[40] * t32 + t145)
+                                + t6 * (t66 * (t146 + t147))))
+                        + t59
+                            * (t32 * (s.thd[1] * k[43] + k[44] * t148 + k[26] * t71)
+                                + t86 * (s.thd[1] * k[40] + k[45] * t148 + k[29] * t71)))
+                    + (t5 * (t149 - t150) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
+            + t50 * (t61 * t133 - t38 * t135 + t33 * t139)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t135 + k[47] * t98) + (s.thdd[2] * k[35] + t3 * t76)
-            + t146
-                * (t146
-                    * (t62
+        let out_tau3 = t2 * (t140 + k[47] * t102) + (s.thdd[2] * k[35] + t3 * t78)
+            + t151
+                * (t151
+                    * (t64
                         * (t2
-                            * (t62 * (k[44] * t32 + k[38] * t83)
-                                + t57 * (k[42] * t32 + k[48] * t83))
-                            + (s.thd[2] * (t140 + k[49] * t32)
-                                + t3 * (t64 * (t142 - t141))))
-                        + t57
-                            * (t32 * (s.thd[2] * k[43] + k[41] * t147 + k[26] * t73)
-                                + t83 * (s.thd[2] * k[49] + k[45] * t147 - k[29] * t73)))
-                    + (s.thdd[2] * k[18] + k[17] * (t3 * t75) - t2 * (t145 + t144)))
-            + t55 * (t39 * t130 - t60 * t128 + t35 * t134)
+                            * (t64 * (k[44] * t32 + k[38] * t86)
+                                + t59 * (k[42] * t32 + k[48] * t86))
+                            + (s.thd[2] * (t145 + k[49] * t32)
+                                + t3 * (t66 * (t147 - t146))))
+                        + t59
+                            * (t32 * (s.thd[2] * k[43] + k[41] * t152 + k[26] * t75)
+                                + t86 * (s.thd[2] * k[49] + k[45] * t152 - k[29] * t75)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t150 + t149)))
+            + t57 * (t39 * t135 - t62 * t133 + t35 * t139)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t25 * t26;
         let out_fk_disc = t27;
         let out_det_phi_x = -t28;
-        if !(out_gram_z.abs() > self.tol[2]) {
+        let out_passive1 = t81;
+        let out_passive2 = k[11] - t153 * t153;
+        let out_passive3 = k[11] - t154 * t154;
+        if !(out_gram_z.abs() > self.tol[3]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -1619,6 +1731,39 @@ impl<T: Real> PaperForm<T> {
             );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -1694,226 +1839,233 @@ impl<T: Real> PaperForm<T> {
         let t43 = t41 * t42;
         let t44 = s.thd[0] * t43;
         let t45 = t32 - t10;
-        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
-        let t47 = t37 + t15;
-        let t48 = t5 * t46 - t6 * t47;
-        let t49 = t48 * t42;
-        let t50 = s.thd[1] * t49;
-        let t51 = t4 + t32;
-        let t52 = T::from_f64(-0.5) * (t34 - t12)
-            - T::from_f64(0.8660254037844386) * t51;
-        let t53 = t37 + t14;
-        let t54 = t2 * t52 - t3 * t53;
-        let t55 = t54 * t42;
-        let t56 = s.thd[2] * t55;
-        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
-        let t58 = t57 * t57;
-        let t59 = t14 * t32 - t4 * t37;
-        let t60 = t10 * t37 + t15 * t32;
-        let t61 = t16 - t59 + t60;
-        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
-        let t63 = t62 * t62;
-        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t46 = t34 - t18;
+        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
+        let t48 = t37 + t15;
+        let t49 = t5 * t47 - t6 * t48;
+        let t50 = t49 * t42;
+        let t51 = s.thd[1] * t50;
+        let t52 = t34 - t12;
+        let t53 = t4 + t32;
+        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
+        let t55 = t37 + t14;
+        let t56 = t2 * t54 - t3 * t55;
+        let t57 = t56 * t42;
+        let t58 = s.thd[2] * t57;
+        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
+        let t60 = t59 * t59;
+        let t61 = t14 * t32 - t4 * t37;
+        let t62 = t10 * t37 + t15 * t32;
+        let t63 = t16 - t61 + t62;
+        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
         let t65 = t64 * t64;
-        let t66 = t58 + t63 + t65;
-        let t67 = t1 * t64 + t0 * t62;
-        let t68 = t66
+        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
+        let t67 = t66 * t66;
+        let t68 = t60 + t65 + t67;
+        let t69 = t1 * t66 + t0 * t64;
+        let t70 = t68
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * t67 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
+                    * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
                     + s.thdd[0] * t41);
-        let t69 = t6 * t64;
-        let t70 = T::from_f64(0.8660254037844386) * t57;
-        let t71 = T::from_f64(0.5) * t62;
-        let t72 = t66
+        let t71 = t6 * t66;
+        let t72 = T::from_f64(0.8660254037844386) * t59;
+        let t73 = T::from_f64(0.5) * t64;
+        let t74 = t68
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t69 + t5 * (t70 - t71))
-                        + s.thd[1] * (k[0] + t6 * t46 + t5 * t47)) + s.thdd[1] * t48);
-        let t73 = t3 * t64;
-        let t74 = t66
+                    * (T::from_f64(2.0) * (t71 + t5 * (t72 - t73))
+                        + s.thd[1] * (k[0] + t6 * t47 + t5 * t48)) + s.thdd[1] * t49);
+        let t75 = t3 * t66;
+        let t76 = t68
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t73 - t2 * (t71 + t70))
-                        + s.thd[2] * (k[0] + t3 * t52 + t2 * t53)) + s.thdd[2] * t54);
-        let t75 = t29 * (t36 * t68 + t33 * t72 + t35 * t74);
-        let t76 = k[7] * t75 - k[8];
-        let t77 = t29 * (t61 * t68 + t59 * t72 - t60 * t74);
-        let t78 = t0 * t77;
-        let t79 = T::from_f64(1.0) / (k[11] - t32 * t32);
-        let t80 = s.thd[2] * s.thd[2];
-        let t81 = s.thdd[2] * t2 + t3 * t80;
-        let t82 = t77 - k[25] * t81;
-        let t83 = k[51] + t8 + t34;
-        let t84 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t83)
-            - T::from_f64(0.5) * t51;
-        let t85 = T::from_f64(1.0) / (k[11] - t84 * t84);
-        let t86 = k[12] * t85;
-        let t87 = s.thd[2] * t2;
-        let t88 = t62 - t87 * k[25];
-        let t89 = t57 - t87 * k[23];
-        let t90 = T::from_f64(0.8660254037844386) * t88 - T::from_f64(0.5) * t89;
-        let t91 = T::from_f64(2.0) * t84;
-        let t92 = t85 * t85;
-        let t93 = t90 * t91 * t92;
-        let t94 = k[12] * t93;
-        let t95 = t84 * t90;
-        let t96 = k[12] * (T::from_f64(2.0) * (t85 * t95));
-        let t97 = t90 * (t85 * t96);
-        let t98 = t29 * (t40 * t68 - t38 * t72 + t39 * t74);
-        let t99 = t98 - t81 * k[23];
-        let t100 = t97
-            + t84
-                * (t93 * t96
-                    + t85
+                    * (T::from_f64(2.0) * (t75 - t2 * (t73 + t72))
+                        + s.thd[2] * (k[0] + t3 * t54 + t2 * t55)) + s.thdd[2] * t56);
+        let t77 = t29 * (t36 * t70 + t33 * t74 + t35 * t76);
+        let t78 = k[7] * t77 - k[8];
+        let t79 = t29 * (t63 * t70 + t61 * t74 - t62 * t76);
+        let t80 = t0 * t79;
+        let t81 = k[11] - t32 * t32;
+        let t82 = T::from_f64(1.0) / t81;
+        let t83 = s.thd[2] * s.thd[2];
+        let t84 = s.thdd[2] * t2 + t3 * t83;
+        let t85 = t79 - k[25] * t84;
+        let t86 = k[51] + t8 + t34;
+        let t87 = T::from_f64(0.5) * t53;
+        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t86) - t87;
+        let t89 = T::from_f64(1.0) / (k[11] - t88 * t88);
+        let t90 = k[12] * t89;
+        let t91 = s.thd[2] * t2;
+        let t92 = t64 - t91 * k[25];
+        let t93 = t59 - t91 * k[23];
+        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
+        let t95 = T::from_f64(2.0) * t88;
+        let t96 = t89 * t89;
+        let t97 = t94 * t95 * t96;
+        let t98 = k[12] * t97;
+        let t99 = t88 * t94;
+        let t100 = k[12] * (T::from_f64(2.0) * (t89 * t99));
+        let t101 = t94 * (t89 * t100);
+        let t102 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
+        let t103 = t102 - t84 * k[23];
+        let t104 = t101
+            + t88
+                * (t97 * t100
+                    + t89
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t95 * t93
-                                    + t85
-                                        * (t90 * t90
-                                            + t84
-                                                * (T::from_f64(0.8660254037844386) * t82
-                                                    - T::from_f64(0.5) * t99))))));
-        let t101 = k[0] * (s.thd[2] * t3) + t64;
-        let t102 = t91
-            * (t92 * (k[12] * (t88 * t88 + t89 * t89 + t101 * t101) - t95 * t96));
-        let t103 = s.thdd[1] * t5;
-        let t104 = s.thd[1] * s.thd[1];
-        let t105 = t6 * t104;
-        let t106 = t103 + t105;
-        let t107 = t77 - k[25] * t106;
-        let t108 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t83)
-            - T::from_f64(0.5) * t45;
-        let t109 = T::from_f64(1.0) / (k[11] - t108 * t108);
-        let t110 = k[12] * t109;
-        let t111 = s.thd[1] * t5;
-        let t112 = t62 - t111 * k[25];
-        let t113 = t111 * k[23] + t57;
-        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
-        let t115 = T::from_f64(2.0) * t108;
-        let t116 = t109 * t109;
-        let t117 = t114 * t115 * t116;
-        let t118 = k[12] * t117;
-        let t119 = t108 * t114;
-        let t120 = k[12] * (T::from_f64(2.0) * (t109 * t119));
-        let t121 = t114 * (t109 * t120);
-        let t122 = k[23] * t106 + t98;
-        let t123 = t121
-            + t108
-                * (t117 * t120
-                    + t109
+                                * (t99 * t97
+                                    + t89
+                                        * (t94 * t94
+                                            + t88
+                                                * (T::from_f64(0.8660254037844386) * t85
+                                                    - T::from_f64(0.5) * t103))))));
+        let t105 = k[0] * (s.thd[2] * t3) + t66;
+        let t106 = t95
+            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
+        let t107 = s.thdd[1] * t5;
+        let t108 = s.thd[1] * s.thd[1];
+        let t109 = t6 * t108;
+        let t110 = t107 + t109;
+        let t111 = t79 - k[25] * t110;
+        let t112 = T::from_f64(0.5) * t45;
+        let t113 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t112;
+        let t114 = T::from_f64(1.0) / (k[11] - t113 * t113);
+        let t115 = k[12] * t114;
+        let t116 = s.thd[1] * t5;
+        let t117 = t64 - t116 * k[25];
+        let t118 = t116 * k[23] + t59;
+        let t119 = T::from_f64(-0.8660254037844386) * t117 - T::from_f64(0.5) * t118;
+        let t120 = T::from_f64(2.0) * t113;
+        let t121 = t114 * t114;
+        let t122 = t119 * t120 * t121;
+        let t123 = k[12] * t122;
+        let t124 = t113 * t119;
+        let t125 = k[12] * (T::from_f64(2.0) * (t114 * t124));
+        let t126 = t119 * (t114 * t125);
+        let t127 = k[23] * t110 + t102;
+        let t128 = t126
+            + t113
+                * (t122 * t125
+                    + t114
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t119 * t117
-                                    + t109
-                                        * (t114 * t114
-                                            + t108
-                                                * (T::from_f64(-0.8660254037844386) * t107
-                                                    - T::from_f64(0.5) * t122))))));
-        let t124 = k[0] * (s.thd[1] * t6) + t64;
-        let t125 = t121
-            - t115
-                * (t116
-                    * (k[12] * (t112 * t112 + t113 * t113 + t124 * t124) - t119 * t120));
-        let t126 = s.thdd[0] * t0;
-        let t127 = s.thd[0] * s.thd[0];
-        let t128 = T::from_f64(2.0) * t82 * t86 + T::from_f64(2.0) * t88 * t94
-            - T::from_f64(0.8660254037844386) * t100
-            - T::from_f64(0.8660254037844386) * (t102 - t97)
-            + (T::from_f64(2.0) * t107 * t110 + T::from_f64(2.0) * t112 * t118
-                + T::from_f64(0.8660254037844386) * t123
-                - T::from_f64(0.8660254037844386) * t125
-                + (k[9] * (t126 + t1 * t127)
-                    + (k[27] * (t103 + (t81 + t105)) + k[28] * t77)
-                    + t79
+                                * (t124 * t122
+                                    + t114
+                                        * (t119 * t119
+                                            + t113
+                                                * (T::from_f64(-0.8660254037844386) * t111
+                                                    - T::from_f64(0.5) * t127))))));
+        let t129 = k[0] * (s.thd[1] * t6) + t66;
+        let t130 = t126
+            - t120
+                * (t121
+                    * (k[12] * (t117 * t117 + t118 * t118 + t129 * t129) - t124 * t125));
+        let t131 = s.thdd[0] * t0;
+        let t132 = s.thd[0] * s.thd[0];
+        let t133 = T::from_f64(2.0) * t85 * t90 + T::from_f64(2.0) * t92 * t98
+            - T::from_f64(0.8660254037844386) * t104
+            - T::from_f64(0.8660254037844386) * (t106 - t101)
+            + (T::from_f64(2.0) * t111 * t115 + T::from_f64(2.0) * t117 * t123
+                + T::from_f64(0.8660254037844386) * t128
+                - T::from_f64(0.8660254037844386) * t130
+                + (k[9] * (t131 + t1 * t132)
+                    + (k[27] * (t107 + (t84 + t109)) + k[28] * t79)
+                    + t82
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
-                                + k[14] * (t79 * (t32 * (t0 * t57))))
-                            + (t126 * k[17] + k[13] * t77
-                                + k[16] * (t79 * (t32 * (t62 * t57))))))) - h_ext[0];
-        let t129 = k[13] * t98;
-        let t130 = T::from_f64(2.0) * t99 * t86 + T::from_f64(2.0) * t89 * t94
-            + T::from_f64(0.5) * t100 - T::from_f64(0.5) * (t97 - t102)
-            + (T::from_f64(2.0) * t122 * t110 + T::from_f64(2.0) * t113 * t118
-                + T::from_f64(0.5) * t123 - T::from_f64(0.5) * t125
-                + (k[30] * (t81 - t105 - t103) + k[28] * t98
-                    + t79
-                        * (t129
+                                + k[14] * (t82 * (t32 * (t0 * t59))))
+                            + (t131 * k[17] + k[13] * t79
+                                + k[16] * (t82 * (t32 * (t64 * t59))))))) - h_ext[0];
+        let t134 = k[13] * t102;
+        let t135 = T::from_f64(2.0) * t103 * t90 + T::from_f64(2.0) * t93 * t98
+            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
+            + (T::from_f64(2.0) * t127 * t115 + T::from_f64(2.0) * t118 * t123
+                + T::from_f64(0.5) * t128 - T::from_f64(0.5) * t130
+                + (k[30] * (t84 - t109 - t107) + k[28] * t102
+                    + t82
+                        * (t134
                             + t32
-                                * (t79
-                                    * (t32 * (-t129 - k[16] * (t79 * (t32 * t58)))
-                                        - k[13] * (t63 + t65)
-                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t67))))))
+                                * (t82
+                                    * (t32 * (-t134 - k[16] * (t82 * (t32 * t60)))
+                                        - k[13] * (t65 + t67)
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t69))))))
             - h_ext[1];
-        let t131 = s.thdd[2] * t3;
-        let t132 = s.thdd[1] * t6;
-        let t133 = s.thdd[0] * t1;
-        let t134 = T::from_f64(2.0) * (k[0] * (t131 - s.thd[2] * t87) + t75) * t86
-            + T::from_f64(2.0) * t101 * t94
-            + (T::from_f64(2.0) * (k[0] * (t132 - s.thd[1] * t111) + t75) * t110
-                + T::from_f64(2.0) * t124 * t118
+        let t136 = s.thdd[2] * t3;
+        let t137 = s.thdd[1] * t6;
+        let t138 = s.thdd[0] * t1;
+        let t139 = T::from_f64(2.0) * (k[0] * (t136 - s.thd[2] * t91) + t77) * t90
+            + T::from_f64(2.0) * t105 * t98
+            + (T::from_f64(2.0) * (k[0] * (t137 - s.thd[1] * t116) + t77) * t115
+                + T::from_f64(2.0) * t129 * t123
                 + (k[31]
-                    + k[32] * (t2 * t80 - t131 + t5 * t104 - t132 + t0 * t127 - t133)
-                    + k[28] * t75
-                    + t79
+                    + k[32] * (t2 * t83 - t136 + t5 * t108 - t137 + t0 * t132 - t138)
+                    + k[28] * t77
+                    + t82
                         * (s.thd[0]
-                            * (k[14] * (t79 * (t32 * (t1 * t57)))
+                            * (k[14] * (t82 * (t32 * (t1 * t59)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t133 * k[17] + k[13] * t75
-                                + k[16] * (t79 * (t32 * (t57 * t64))))))) - h_ext[2];
-        let t135 = k[33] * t77;
-        let t136 = k[11] - T::from_f64(0.7499999999999999) * (t83 * t83);
-        let t137 = T::from_f64(0.25) * t32;
-        let t138 = T::from_f64(0.8660254037844386) * t83;
-        let t139 = T::from_f64(1.0) / (t136 - t32 * (t137 + t138));
-        let t140 = k[37] * t83;
-        let t141 = k[29] * t32;
-        let t142 = k[36] * t83;
-        let t143 = t5 * t57;
-        let t144 = k[29] * t98;
-        let t145 = k[26] * t77;
-        let t146 = T::from_f64(1.0) / (t136 + t32 * (t138 - t137));
-        let t147 = t2 * t57;
-        let out_tau1 = t1 * t76 + (s.thdd[0] * k[10] + k[7] * t78)
-            + t79
-                * (t57 * (t32 * (t79 * (s.thd[0] * k[15] + k[14] * t67)))
-                    + (s.thdd[0] * k[18] + k[17] * (t78 + t1 * t75)))
-            + t43 * (t61 * t128 + t40 * t130 + t36 * t134)
+                            + (t138 * k[17] + k[13] * t77
+                                + k[16] * (t82 * (t32 * (t59 * t66))))))) - h_ext[2];
+        let t140 = k[33] * t79;
+        let t141 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
+        let t142 = T::from_f64(0.25) * t32;
+        let t143 = T::from_f64(0.8660254037844386) * t86;
+        let t144 = T::from_f64(1.0) / (t141 - t32 * (t142 + t143));
+        let t145 = k[37] * t86;
+        let t146 = k[29] * t32;
+        let t147 = k[36] * t86;
+        let t148 = t5 * t59;
+        let t149 = k[29] * t102;
+        let t150 = k[26] * t79;
+        let t151 = T::from_f64(1.0) / (t141 + t32 * (t143 - t142));
+        let t152 = t2 * t59;
+        let t153 = T::from_f64(-0.8660254037844386) * t46 - t112;
+        let t154 = T::from_f64(0.8660254037844386) * t52 - t87;
+        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
+            + t82
+                * (t59 * (t32 * (t82 * (s.thd[0] * k[15] + k[14] * t69)))
+                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
+            + t43 * (t63 * t133 + t40 * t135 + t36 * t139)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t135 + k[34] * t98) + (s.thdd[1] * k[35] + t6 * t76)
-            + t139
-                * (t139
-                    * (t62
+        let out_tau2 = t5 * (t140 + k[34] * t102) + (s.thdd[1] * k[35] + t6 * t78)
+            + t144
+                * (t144
+                    * (t64
                         * (t5
-                            * (t62 * (k[41] * t32 + k[38] * t83)
-                                + t57 * (k[42] * t32 + k[39] * t83))
-                            + (s.thd[1] * (k[40] * t32 + t140)
-                                + t6 * (t64 * (t141 + t142))))
-                        + t57
-                            * (t32 * (s.thd[1] * k[43] + k[44] * t143 + k[26] * t69)
-                                + t83 * (s.thd[1] * k[40] + k[45] * t143 + k[29] * t69)))
-                    + (t5 * (t144 - t145) + (s.thdd[1] * k[18] + k[17] * (t6 * t75))))
-            + t49 * (t59 * t128 - t38 * t130 + t33 * t134)
+                            * (t64 * (k[41] * t32 + k[38] * t86)
+                                + t59 * (k[42] * t32 + k[39] * t86))
+                            + (s.thd[1] * (k[40] * t32 + t145)
+                                + t6 * (t66 * (t146 + t147))))
+                        + t59
+                            * (t32 * (s.thd[1] * k[43] + k[44] * t148 + k[26] * t71)
+                                + t86 * (s.thd[1] * k[40] + k[45] * t148 + k[29] * t71)))
+                    + (t5 * (t149 - t150) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
+            + t50 * (t61 * t133 - t38 * t135 + t33 * t139)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t135 + k[47] * t98) + (s.thdd[2] * k[35] + t3 * t76)
-            + t146
-                * (t146
-                    * (t62
+        let out_tau3 = t2 * (t140 + k[47] * t102) + (s.thdd[2] * k[35] + t3 * t78)
+            + t151
+                * (t151
+                    * (t64
                         * (t2
-                            * (t62 * (k[44] * t32 + k[38] * t83)
-                                + t57 * (k[42] * t32 + k[48] * t83))
-                            + (s.thd[2] * (t140 + k[49] * t32)
-                                + t3 * (t64 * (t142 - t141))))
-                        + t57
-                            * (t32 * (s.thd[2] * k[43] + k[41] * t147 + k[26] * t73)
-                                + t83 * (s.thd[2] * k[49] + k[45] * t147 - k[29] * t73)))
-                    + (s.thdd[2] * k[18] + k[17] * (t3 * t75) - t2 * (t145 + t144)))
-            + t55 * (t39 * t130 - t60 * t128 + t35 * t134)
+                            * (t64 * (k[44] * t32 + k[38] * t86)
+                                + t59 * (k[42] * t32 + k[48] * t86))
+                            + (s.thd[2] * (t145 + k[49] * t32)
+                                + t3 * (t66 * (t147 - t146))))
+                        + t59
+                            * (t32 * (s.thd[2] * k[43] + k[41] * t152 + k[26] * t75)
+                                + t86 * (s.thd[2] * k[49] + k[45] * t152 - k[29] * t75)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t150 + t149)))
+            + t57 * (t39 * t135 - t62 * t133 + t35 * t139)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         let out_gram_z = t25 * t26;
         let out_fk_disc = t27;
         let out_det_phi_x = -t28;
-        if !(out_gram_z.abs() > self.tol[2]) {
+        let out_passive1 = t81;
+        let out_passive2 = k[11] - t153 * t153;
+        let out_passive3 = k[11] - t154 * t154;
+        if !(out_gram_z.abs() > self.tol[3]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -1946,15 +2098,48 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t83, t32, k[54] * t0 - t37],
-                xd: [t62, t57, t64],
-                xdd: [t77, t98, t75],
+                x: [t86, t32, k[54] * t0 - t37],
+                xd: [t64, t59, t66],
+                xdd: [t79, t102, t77],
             },
         ))
     }
@@ -1995,230 +2180,236 @@ impl<T: Real> PaperForm<T> {
         let t24 = t21 + t22 + t23;
         let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
             - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
-        let t26 = T::from_f64(1.0) / (k[11] - t6);
-        let t27 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t28 = s.x[0] * T::from_f64(0.5);
-        let t29 = t27 - t28 - k[51];
-        let t30 = t1 + t29 * t29;
-        let t31 = T::from_f64(1.0) / t30;
-        let t32 = s.x[0] * (s.x[0] - k[19]);
-        let t33 = t1 + k[58];
-        let t34 = (t32 + (s.x[1] * (s.x[1] + k[57]) + t33)) * k[56];
-        let t35 = t30 - t34 * t34;
-        let t36 = t35.sqrt();
-        let t37 = t31 * (t29 * t34 + t8 * t36);
-        let t38 = s.x[1] + (k[22] - k[23] * t37);
-        let t39 = k[19] - t28 - t27;
-        let t40 = t1 + t39 * t39;
-        let t41 = T::from_f64(1.0) / t40;
-        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[57]))) * k[56];
-        let t43 = t40 - t42 * t42;
-        let t44 = t43.sqrt();
-        let t45 = t12 * t44;
-        let t46 = t41 * (t39 * t45 - s.x[2] * t42);
-        let t47 = s.x[2] + k[0] * t46;
-        let t48 = t12 * t36;
-        let t49 = t31 * (t29 * t48 - s.x[2] * t34);
-        let t50 = s.x[2] + k[0] * t49;
-        let t51 = t41 * (t39 * t42 + t8 * t44);
-        let t52 = s.x[1] + (k[21] + k[23] * t51);
-        let t53 = t38 * t47 - t50 * t52;
-        let t54 = s.x[0] + (k[24] + k[25] * t51);
-        let t55 = s.x[0] + (k[24] + k[25] * t37);
-        let t56 = t50 * t54 - t55 * t47;
-        let t57 = t55 * t52 - t38 * t54;
-        let t58 = t16 * t53 + s.x[1] * t56 + t17 * t57;
-        let t59 = T::from_f64(1.0) / t58;
-        let t60 = k[0] * t45;
-        let t61 = (s.xd[0] * t54 + s.xd[1] * t52 + s.xd[2] * t47) / t60;
-        let t62 = t51 * t61;
-        let t63 = s.xd[2] * t51;
-        let t64 = s.xd[0] * T::from_f64(0.5);
-        let t65 = s.xd[1] * T::from_f64(0.8660254037844386);
-        let t66 = (k[0] * t61
-            * (T::from_f64(2.0) * (t63 - t46 * (t64 + t65)) - t42 * t61)
-            - (t24 + (s.xdd[0] * t54 + s.xdd[1] * t52 + s.xdd[2] * t47))) / t60;
-        let t67 = t46 * t66;
-        let t68 = k[0] * (t61 * t62 + t67);
-        let t69 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t70 = s.x[1] * T::from_f64(0.5);
-        let t71 = t69 - t70;
-        let t72 = T::from_f64(1.0) / (k[11] - t71 * t71);
-        let t73 = k[12] * t72;
-        let t74 = t46 * t61;
-        let t75 = k[0] * t74;
-        let t76 = s.xd[0] + T::from_f64(0.5) * t75;
-        let t77 = s.xd[0] * T::from_f64(0.8660254037844386);
-        let t78 = s.xd[1] * T::from_f64(0.5);
-        let t79 = t77 - t78;
-        let t80 = t71 * t79;
-        let t81 = T::from_f64(2.0) * (t72 * t80);
+        let t26 = k[11] - t6;
+        let t27 = T::from_f64(1.0) / t26;
+        let t28 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t29 = s.x[0] * T::from_f64(0.5);
+        let t30 = t28 - t29 - k[51];
+        let t31 = t1 + t30 * t30;
+        let t32 = T::from_f64(1.0) / t31;
+        let t33 = s.x[0] * (s.x[0] - k[19]);
+        let t34 = t1 + k[58];
+        let t35 = (t33 + (s.x[1] * (s.x[1] + k[57]) + t34)) * k[56];
+        let t36 = t31 - t35 * t35;
+        let t37 = t36.sqrt();
+        let t38 = t32 * (t30 * t35 + t8 * t37);
+        let t39 = s.x[1] + (k[22] - k[23] * t38);
+        let t40 = k[19] - t29 - t28;
+        let t41 = t1 + t40 * t40;
+        let t42 = T::from_f64(1.0) / t41;
+        let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[57]))) * k[56];
+        let t44 = t41 - t43 * t43;
+        let t45 = t44.sqrt();
+        let t46 = t12 * t45;
+        let t47 = t42 * (t40 * t46 - s.x[2] * t43);
+        let t48 = s.x[2] + k[0] * t47;
+        let t49 = t12 * t37;
+        let t50 = t32 * (t30 * t49 - s.x[2] * t35);
+        let t51 = s.x[2] + k[0] * t50;
+        let t52 = t42 * (t40 * t43 + t8 * t45);
+        let t53 = s.x[1] + (k[21] + k[23] * t52);
+        let t54 = t39 * t48 - t51 * t53;
+        let t55 = s.x[0] + (k[24] + k[25] * t52);
+        let t56 = s.x[0] + (k[24] + k[25] * t38);
+        let t57 = t51 * t55 - t56 * t48;
+        let t58 = t56 * t53 - t39 * t55;
+        let t59 = t16 * t54 + s.x[1] * t57 + t17 * t58;
+        let t60 = T::from_f64(1.0) / t59;
+        let t61 = k[0] * t46;
+        let t62 = (s.xd[0] * t55 + s.xd[1] * t53 + s.xd[2] * t48) / t61;
+        let t63 = t52 * t62;
+        let t64 = s.xd[2] * t52;
+        let t65 = s.xd[0] * T::from_f64(0.5);
+        let t66 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t67 = (k[0] * t62
+            * (T::from_f64(2.0) * (t64 - t47 * (t65 + t66)) - t43 * t62)
+            - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t53 + s.xdd[2] * t48))) / t61;
+        let t68 = t47 * t67;
+        let t69 = k[0] * (t62 * t63 + t68);
+        let t70 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t71 = s.x[1] * T::from_f64(0.5);
+        let t72 = t70 - t71;
+        let t73 = k[11] - t72 * t72;
+        let t74 = T::from_f64(1.0) / t73;
+        let t75 = k[12] * t74;
+        let t76 = t47 * t62;
+        let t77 = k[0] * t76;
+        let t78 = s.xd[0] + T::from_f64(0.5) * t77;
+        let t79 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t80 = s.xd[1] * T::from_f64(0.5);
+        let t81 = t79 - t80;
         let t82 = t72 * t81;
-        let t83 = k[12] * t82;
-        let t84 = t79 * t83;
-        let t85 = k[12] * t81;
-        let t86 = s.xdd[0] * T::from_f64(0.8660254037844386);
-        let t87 = s.xdd[1] * T::from_f64(0.5);
-        let t88 = t84
-            + t71
-                * (t82 * t85
-                    + t72
+        let t83 = T::from_f64(2.0) * (t74 * t82);
+        let t84 = t74 * t83;
+        let t85 = k[12] * t84;
+        let t86 = t81 * t85;
+        let t87 = k[12] * t83;
+        let t88 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t89 = s.xdd[1] * T::from_f64(0.5);
+        let t90 = t86
+            + t72
+                * (t84 * t87
+                    + t74
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t80 * t82 + t72 * (t79 * t79 + t71 * (t86 - t87))))));
-        let t89 = s.xd[1] + T::from_f64(0.8660254037844386) * t75;
-        let t90 = s.xd[2] - k[0] * t62;
-        let t91 = T::from_f64(2.0) * t71
-            * (t72 * t72 * (k[12] * (t76 * t76 + t89 * t89 + t90 * t90) - t80 * t85));
-        let t92 = k[0] * t48;
-        let t93 = (s.xd[0] * t55 + s.xd[1] * t38 + s.xd[2] * t50) / t92;
-        let t94 = t37 * t93;
-        let t95 = s.xd[2] * t37;
-        let t96 = (k[0] * t93
-            * (T::from_f64(2.0) * (t49 * (t65 - t64) + t95) - t34 * t93)
-            - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t38 + s.xdd[2] * t50))) / t92;
-        let t97 = t49 * t96;
-        let t98 = k[0] * (t93 * t94 + t97);
-        let t99 = -t69 - t70;
-        let t100 = T::from_f64(1.0) / (k[11] - t99 * t99);
-        let t101 = k[12] * t100;
-        let t102 = t49 * t93;
-        let t103 = k[0] * t102;
-        let t104 = s.xd[0] + T::from_f64(0.5) * t103;
-        let t105 = -t77 - t78;
-        let t106 = t99 * t105;
-        let t107 = T::from_f64(2.0) * (t100 * t106);
-        let t108 = t100 * t107;
-        let t109 = k[12] * t108;
-        let t110 = t105 * t109;
-        let t111 = k[12] * t107;
-        let t112 = t110
-            + t99
-                * (t108 * t111
-                    + t100
+                                * (t82 * t84 + t74 * (t81 * t81 + t72 * (t88 - t89))))));
+        let t91 = s.xd[1] + T::from_f64(0.8660254037844386) * t77;
+        let t92 = s.xd[2] - k[0] * t63;
+        let t93 = T::from_f64(2.0) * t72
+            * (t74 * t74 * (k[12] * (t78 * t78 + t91 * t91 + t92 * t92) - t82 * t87));
+        let t94 = k[0] * t49;
+        let t95 = (s.xd[0] * t56 + s.xd[1] * t39 + s.xd[2] * t51) / t94;
+        let t96 = t38 * t95;
+        let t97 = s.xd[2] * t38;
+        let t98 = (k[0] * t95
+            * (T::from_f64(2.0) * (t50 * (t66 - t65) + t97) - t35 * t95)
+            - (t24 + (s.xdd[0] * t56 + s.xdd[1] * t39 + s.xdd[2] * t51))) / t94;
+        let t99 = t50 * t98;
+        let t100 = k[0] * (t95 * t96 + t99);
+        let t101 = -t70 - t71;
+        let t102 = k[11] - t101 * t101;
+        let t103 = T::from_f64(1.0) / t102;
+        let t104 = k[12] * t103;
+        let t105 = t50 * t95;
+        let t106 = k[0] * t105;
+        let t107 = s.xd[0] + T::from_f64(0.5) * t106;
+        let t108 = -t79 - t80;
+        let t109 = t101 * t108;
+        let t110 = T::from_f64(2.0) * (t103 * t109);
+        let t111 = t103 * t110;
+        let t112 = k[12] * t111;
+        let t113 = t108 * t112;
+        let t114 = k[12] * t110;
+        let t115 = t113
+            + t101
+                * (t111 * t114
+                    + t103
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t106 * t108
-                                    + t100 * (t105 * t105 - t99 * (t86 + t87))))));
-        let t113 = s.xd[1] - T::from_f64(0.8660254037844386) * t103;
-        let t114 = s.xd[2] - k[0] * t94;
-        let t115 = t110
-            - T::from_f64(2.0) * t99
-                * (t100 * t100
-                    * (k[12] * (t104 * t104 + t113 * t113 + t114 * t114) - t106 * t111));
-        let t116 = t61 * t61;
-        let t117 = t67 + t51 * t116;
-        let t118 = t93 * t93;
-        let t119 = t37 * t118;
-        let t120 = t14 * t25;
-        let t121 = t19 * t19;
-        let t122 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t68) * t73
-            + T::from_f64(2.0) * t76 * t83 - T::from_f64(0.8660254037844386) * t88
-            - T::from_f64(0.8660254037844386) * (t91 - t84)
-            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t98) * t101
-                + T::from_f64(2.0) * t104 * t109 + T::from_f64(0.8660254037844386) * t112
-                - T::from_f64(0.8660254037844386) * t115
-                + (s.xdd[0] * k[28] + k[27] * (t97 + (t117 + t119))
-                    + k[9] * (t120 + t11 * t121)
-                    + t26
-                        * (k[16] * (t26 * (s.x[1] * (s.xd[0] * s.xd[1])))
-                            + (s.xdd[0] * k[13] + k[17] * t120)
+                                * (t109 * t111
+                                    + t103 * (t108 * t108 - t101 * (t88 + t89))))));
+        let t116 = s.xd[1] - T::from_f64(0.8660254037844386) * t106;
+        let t117 = s.xd[2] - k[0] * t96;
+        let t118 = t113
+            - T::from_f64(2.0) * t101
+                * (t103 * t103
+                    * (k[12] * (t107 * t107 + t116 * t116 + t117 * t117) - t109 * t114));
+        let t119 = t62 * t62;
+        let t120 = t68 + t52 * t119;
+        let t121 = t95 * t95;
+        let t122 = t38 * t121;
+        let t123 = t14 * t25;
+        let t124 = t19 * t19;
+        let t125 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t69) * t75
+            + T::from_f64(2.0) * t78 * t85 - T::from_f64(0.8660254037844386) * t90
+            - T::from_f64(0.8660254037844386) * (t93 - t86)
+            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t100) * t104
+                + T::from_f64(2.0) * t107 * t112 + T::from_f64(0.8660254037844386) * t115
+                - T::from_f64(0.8660254037844386) * t118
+                + (s.xdd[0] * k[28] + k[27] * (t99 + (t120 + t122))
+                    + k[9] * (t123 + t11 * t124)
+                    + t27
+                        * (k[16] * (t27 * (s.x[1] * (s.xd[0] * s.xd[1])))
+                            + (s.xdd[0] * k[13] + k[17] * t123)
                             - t19
-                                * (k[14] * (t26 * (s.x[1] * (s.xd[1] * t14)))
+                                * (k[14] * (t27 * (s.x[1] * (s.xd[1] * t14)))
                                     - k[17] * (t11 * t19)))));
-        let t123 = s.xdd[1] * k[13];
-        let t124 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t68)
-            * t73 + T::from_f64(2.0) * t89 * t83 + T::from_f64(0.5) * t88
-            - T::from_f64(0.5) * (t84 - t91)
-            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t98)
-                * t101 + T::from_f64(2.0) * t113 * t109 + T::from_f64(0.5) * t112
-                - T::from_f64(0.5) * t115
-                + (s.xdd[1] * k[28] + k[30] * (t117 - t119 - t97)
-                    + t26
-                        * (t123
+        let t126 = s.xdd[1] * k[13];
+        let t127 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t69)
+            * t75 + T::from_f64(2.0) * t91 * t85 + T::from_f64(0.5) * t90
+            - T::from_f64(0.5) * (t86 - t93)
+            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t100)
+                * t104 + T::from_f64(2.0) * t116 * t112 + T::from_f64(0.5) * t115
+                - T::from_f64(0.5) * t118
+                + (s.xdd[1] * k[28] + k[30] * (t120 - t122 - t99)
+                    + t27
+                        * (t126
                             + s.x[1]
-                                * (t26
-                                    * (s.x[1] * (-t123 - t26 * (s.x[1] * t22) * k[16])
+                                * (t27
+                                    * (s.x[1] * (-t126 - t27 * (s.x[1] * t22) * k[16])
                                         - k[13] * (t21 + t23)
                                         - t19 * (k[18] * t19 - k[14] * t20))))));
-        let t125 = t51 * t66;
-        let t126 = t37 * t96;
-        let t127 = t11 * t25;
-        let t128 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t125 - t61 * t74)) * t73
-            + T::from_f64(2.0) * t90 * t83
-            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t126 - t93 * t102)) * t101
-                + T::from_f64(2.0) * t114 * t109
+        let t128 = t52 * t67;
+        let t129 = t38 * t98;
+        let t130 = t11 * t25;
+        let t131 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t128 - t62 * t76)) * t75
+            + T::from_f64(2.0) * t92 * t85
+            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t129 - t95 * t105)) * t104
+                + T::from_f64(2.0) * t117 * t112
                 + (s.xdd[2] * k[28]
                     + (k[31]
                         + k[32]
-                            * (t46 * t116 - t125 + t49 * t118 - t126 + t14 * t121
-                                - t127))
-                    + t26
-                        * (k[16] * (t26 * (s.x[1] * (s.xd[1] * s.xd[2])))
-                            + (s.xdd[2] * k[13] + k[17] * t127)
+                            * (t47 * t119 - t128 + t50 * t121 - t129 + t14 * t124
+                                - t130))
+                    + t27
+                        * (k[16] * (t27 * (s.x[1] * (s.xd[1] * s.xd[2])))
+                            + (s.xdd[2] * k[13] + k[17] * t130)
                             - t19
                                 * (k[17] * (t14 * t19)
-                                    + k[14] * (t26 * (s.x[1] * (s.xd[1] * t11)))))));
-        let t129 = s.xdd[0] * k[33];
-        let t130 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
-        let t131 = s.x[1] * T::from_f64(0.25);
-        let t132 = T::from_f64(1.0) / (t130 - s.x[1] * (t131 + t69));
-        let t133 = s.x[1] * k[29];
-        let t134 = s.x[0] * k[36];
-        let t135 = s.x[0] * k[37];
-        let t136 = s.xd[1] * t49;
-        let t137 = s.xdd[1] * k[29];
-        let t138 = s.xdd[0] * k[26];
-        let t139 = T::from_f64(1.0) / (t130 + s.x[1] * (t69 - t131));
-        let t140 = s.xd[1] * t46;
+                                    + k[14] * (t27 * (s.x[1] * (s.xd[1] * t11)))))));
+        let t132 = s.xdd[0] * k[33];
+        let t133 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
+        let t134 = s.x[1] * T::from_f64(0.25);
+        let t135 = T::from_f64(1.0) / (t133 - s.x[1] * (t134 + t70));
+        let t136 = s.x[1] * k[29];
+        let t137 = s.x[0] * k[36];
+        let t138 = s.x[0] * k[37];
+        let t139 = s.xd[1] * t50;
+        let t140 = s.xdd[1] * k[29];
+        let t141 = s.xdd[0] * k[26];
+        let t142 = T::from_f64(1.0) / (t133 + s.x[1] * (t70 - t134));
+        let t143 = s.xd[1] * t47;
         let out_tau1 = t0 * t11 + (k[7] * t15 + k[10] * t25)
-            + t26
-                * (s.xd[1] * (s.x[1] * (t26 * (k[14] * t20 - k[15] * t19)))
+            + t27
+                * (s.xd[1] * (s.x[1] * (t27 * (k[14] * t20 - k[15] * t19)))
                     + (k[17] * (t15 + s.xdd[2] * t11) + k[18] * t25))
-            - t18 * (t59 * (t122 * t53 + t124 * t56 + t128 * t57))
+            - t18 * (t60 * (t125 * t54 + t127 * t57 + t131 * t58))
             - (k[1] * t19 + k[4] * t19.sign());
-        let out_tau2 = (t129 + s.xdd[1] * k[34]) * t49 + (t0 * t37 + k[35] * t96)
-            + t132
-                * (t132
+        let out_tau2 = (t132 + s.xdd[1] * k[34]) * t50 + (t0 * t38 + k[35] * t98)
+            + t135
+                * (t135
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t49
-                            + (s.xd[2] * (t133 + t134) * t37
-                                - (s.x[1] * k[40] + t135) * t93))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t50
+                            + (s.xd[2] * (t136 + t137) * t38
+                                - (s.x[1] * k[40] + t138) * t95))
                         + s.xd[1]
-                            * (s.x[1] * (k[44] * t136 - k[43] * t93 + k[26] * t95)
-                                + s.x[0] * (k[45] * t136 - k[40] * t93 + k[29] * t95)))
-                    + ((t137 - t138) * t49 + (k[17] * (s.xdd[2] * t37) + k[18] * t96)))
-            - t92
-                * (t59
-                    * (t122 * (t17 * t52 - s.x[1] * t47) + t124 * (t16 * t47 - t17 * t54)
-                        + t128 * (s.x[1] * t54 - t16 * t52)))
-            - (k[2] * t93 + k[5] * t93.sign());
-        let out_tau3 = (t129 + s.xdd[1] * k[47]) * t46 + (t0 * t51 + k[35] * t66)
-            + t139
-                * (t139
+                            * (s.x[1] * (k[44] * t139 - k[43] * t95 + k[26] * t97)
+                                + s.x[0] * (k[45] * t139 - k[40] * t95 + k[29] * t97)))
+                    + ((t140 - t141) * t50 + (k[17] * (s.xdd[2] * t38) + k[18] * t98)))
+            - t94
+                * (t60
+                    * (t125 * (t17 * t53 - s.x[1] * t48) + t127 * (t16 * t48 - t17 * t55)
+                        + t131 * (s.x[1] * t55 - t16 * t53)))
+            - (k[2] * t95 + k[5] * t95.sign());
+        let out_tau3 = (t132 + s.xdd[1] * k[47]) * t47 + (t0 * t52 + k[35] * t67)
+            + t142
+                * (t142
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t46
-                            + (s.xd[2] * (t134 - t133) * t51
-                                - (t135 + s.x[1] * k[49]) * t61))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t47
+                            + (s.xd[2] * (t137 - t136) * t52
+                                - (t138 + s.x[1] * k[49]) * t62))
                         + s.xd[1]
-                            * (s.x[1] * (k[41] * t140 - k[43] * t61 + k[26] * t63)
-                                + s.x[0] * (k[45] * t140 - k[49] * t61 - k[29] * t63)))
-                    + (k[17] * (s.xdd[2] * t51) + k[18] * t66 - (t138 + t137) * t46))
-            - t60
-                * (t59
-                    * (t122 * (s.x[1] * t50 - t17 * t38) + t124 * (t17 * t55 - t16 * t50)
-                        + t128 * (t16 * t38 - s.x[1] * t55)))
-            - (k[3] * t61 + k[6] * t61.sign());
+                            * (s.x[1] * (k[41] * t143 - k[43] * t62 + k[26] * t64)
+                                + s.x[0] * (k[45] * t143 - k[49] * t62 - k[29] * t64)))
+                    + (k[17] * (s.xdd[2] * t52) + k[18] * t67 - (t141 + t140) * t47))
+            - t61
+                * (t60
+                    * (t125 * (s.x[1] * t51 - t17 * t39) + t127 * (t17 * t56 - t16 * t51)
+                        + t131 * (t16 * t39 - s.x[1] * t56)))
+            - (k[3] * t62 + k[6] * t62.sign());
         let out_disc1 = t9;
-        let out_disc2 = t35;
-        let out_disc3 = t43;
+        let out_disc2 = t36;
+        let out_disc3 = t44;
         let out_pivot1 = t18;
-        let out_pivot2 = t92;
-        let out_pivot3 = t60;
-        let out_det_phi_x = t58;
-        if !(out_disc1 >= self.tol[3]) {
+        let out_pivot2 = t94;
+        let out_pivot3 = t61;
+        let out_det_phi_x = t59;
+        let out_passive1 = t26;
+        let out_passive2 = t102;
+        let out_passive3 = t73;
+        if !(out_disc1 >= self.tol[4]) {
             return Err(
                 if s.is_finite() {
                     Error::Unreachable { arm: Some(1) }
@@ -2227,7 +2418,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_disc2 >= self.tol[3]) {
+        if !(out_disc2 >= self.tol[4]) {
             return Err(
                 if s.is_finite() {
                     Error::Unreachable { arm: Some(2) }
@@ -2236,7 +2427,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_disc3 >= self.tol[3]) {
+        if !(out_disc3 >= self.tol[4]) {
             return Err(
                 if s.is_finite() {
                     Error::Unreachable { arm: Some(3) }
@@ -2245,22 +2436,37 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pivot1.abs() > self.tol[4]) {
+        if !(out_pivot1.abs() > self.tol[5]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
-        if !(out_pivot2.abs() > self.tol[4]) {
+        if !(out_pivot2.abs() > self.tol[5]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
-        if !(out_pivot3.abs() > self.tol[4]) {
+        if !(out_pivot3.abs() > self.tol[5]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
@@ -2310,230 +2516,236 @@ impl<T: Real> PaperForm<T> {
         let t24 = t21 + t22 + t23;
         let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
             - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
-        let t26 = T::from_f64(1.0) / (k[11] - t6);
-        let t27 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t28 = s.x[0] * T::from_f64(0.5);
-        let t29 = t27 - t28 - k[51];
-        let t30 = t1 + t29 * t29;
-        let t31 = T::from_f64(1.0) / t30;
-        let t32 = s.x[0] * (s.x[0] - k[19]);
-        let t33 = t1 + k[58];
-        let t34 = (t32 + (s.x[1] * (s.x[1] + k[57]) + t33)) * k[56];
-        let t35 = t30 - t34 * t34;
-        let t36 = t35.sqrt();
-        let t37 = t31 * (t29 * t34 + t8 * t36);
-        let t38 = s.x[1] + (k[22] - k[23] * t37);
-        let t39 = k[19] - t28 - t27;
-        let t40 = t1 + t39 * t39;
-        let t41 = T::from_f64(1.0) / t40;
-        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[57]))) * k[56];
-        let t43 = t40 - t42 * t42;
-        let t44 = t43.sqrt();
-        let t45 = t12 * t44;
-        let t46 = t41 * (t39 * t45 - s.x[2] * t42);
-        let t47 = s.x[2] + k[0] * t46;
-        let t48 = t12 * t36;
-        let t49 = t31 * (t29 * t48 - s.x[2] * t34);
-        let t50 = s.x[2] + k[0] * t49;
-        let t51 = t41 * (t39 * t42 + t8 * t44);
-        let t52 = s.x[1] + (k[21] + k[23] * t51);
-        let t53 = t38 * t47 - t50 * t52;
-        let t54 = s.x[0] + (k[24] + k[25] * t51);
-        let t55 = s.x[0] + (k[24] + k[25] * t37);
-        let t56 = t50 * t54 - t55 * t47;
-        let t57 = t55 * t52 - t38 * t54;
-        let t58 = t16 * t53 + s.x[1] * t56 + t17 * t57;
-        let t59 = T::from_f64(1.0) / t58;
-        let t60 = k[0] * t45;
-        let t61 = (s.xd[0] * t54 + s.xd[1] * t52 + s.xd[2] * t47) / t60;
-        let t62 = t51 * t61;
-        let t63 = s.xd[2] * t51;
-        let t64 = s.xd[0] * T::from_f64(0.5);
-        let t65 = s.xd[1] * T::from_f64(0.8660254037844386);
-        let t66 = (k[0] * t61
-            * (T::from_f64(2.0) * (t63 - t46 * (t64 + t65)) - t42 * t61)
-            - (t24 + (s.xdd[0] * t54 + s.xdd[1] * t52 + s.xdd[2] * t47))) / t60;
-        let t67 = t46 * t66;
-        let t68 = k[0] * (t61 * t62 + t67);
-        let t69 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t70 = s.x[1] * T::from_f64(0.5);
-        let t71 = t69 - t70;
-        let t72 = T::from_f64(1.0) / (k[11] - t71 * t71);
-        let t73 = k[12] * t72;
-        let t74 = t46 * t61;
-        let t75 = k[0] * t74;
-        let t76 = s.xd[0] + T::from_f64(0.5) * t75;
-        let t77 = s.xd[0] * T::from_f64(0.8660254037844386);
-        let t78 = s.xd[1] * T::from_f64(0.5);
-        let t79 = t77 - t78;
-        let t80 = t71 * t79;
-        let t81 = T::from_f64(2.0) * (t72 * t80);
+        let t26 = k[11] - t6;
+        let t27 = T::from_f64(1.0) / t26;
+        let t28 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t29 = s.x[0] * T::from_f64(0.5);
+        let t30 = t28 - t29 - k[51];
+        let t31 = t1 + t30 * t30;
+        let t32 = T::from_f64(1.0) / t31;
+        let t33 = s.x[0] * (s.x[0] - k[19]);
+        let t34 = t1 + k[58];
+        let t35 = (t33 + (s.x[1] * (s.x[1] + k[57]) + t34)) * k[56];
+        let t36 = t31 - t35 * t35;
+        let t37 = t36.sqrt();
+        let t38 = t32 * (t30 * t35 + t8 * t37);
+        let t39 = s.x[1] + (k[22] - k[23] * t38);
+        let t40 = k[19] - t29 - t28;
+        let t41 = t1 + t40 * t40;
+        let t42 = T::from_f64(1.0) / t41;
+        let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[57]))) * k[56];
+        let t44 = t41 - t43 * t43;
+        let t45 = t44.sqrt();
+        let t46 = t12 * t45;
+        let t47 = t42 * (t40 * t46 - s.x[2] * t43);
+        let t48 = s.x[2] + k[0] * t47;
+        let t49 = t12 * t37;
+        let t50 = t32 * (t30 * t49 - s.x[2] * t35);
+        let t51 = s.x[2] + k[0] * t50;
+        let t52 = t42 * (t40 * t43 + t8 * t45);
+        let t53 = s.x[1] + (k[21] + k[23] * t52);
+        let t54 = t39 * t48 - t51 * t53;
+        let t55 = s.x[0] + (k[24] + k[25] * t52);
+        let t56 = s.x[0] + (k[24] + k[25] * t38);
+        let t57 = t51 * t55 - t56 * t48;
+        let t58 = t56 * t53 - t39 * t55;
+        let t59 = t16 * t54 + s.x[1] * t57 + t17 * t58;
+        let t60 = T::from_f64(1.0) / t59;
+        let t61 = k[0] * t46;
+        let t62 = (s.xd[0] * t55 + s.xd[1] * t53 + s.xd[2] * t48) / t61;
+        let t63 = t52 * t62;
+        let t64 = s.xd[2] * t52;
+        let t65 = s.xd[0] * T::from_f64(0.5);
+        let t66 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t67 = (k[0] * t62
+            * (T::from_f64(2.0) * (t64 - t47 * (t65 + t66)) - t43 * t62)
+            - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t53 + s.xdd[2] * t48))) / t61;
+        let t68 = t47 * t67;
+        let t69 = k[0] * (t62 * t63 + t68);
+        let t70 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t71 = s.x[1] * T::from_f64(0.5);
+        let t72 = t70 - t71;
+        let t73 = k[11] - t72 * t72;
+        let t74 = T::from_f64(1.0) / t73;
+        let t75 = k[12] * t74;
+        let t76 = t47 * t62;
+        let t77 = k[0] * t76;
+        let t78 = s.xd[0] + T::from_f64(0.5) * t77;
+        let t79 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t80 = s.xd[1] * T::from_f64(0.5);
+        let t81 = t79 - t80;
         let t82 = t72 * t81;
-        let t83 = k[12] * t82;
-        let t84 = t79 * t83;
-        let t85 = k[12] * t81;
-        let t86 = s.xdd[0] * T::from_f64(0.8660254037844386);
-        let t87 = s.xdd[1] * T::from_f64(0.5);
-        let t88 = t84
-            + t71
-                * (t82 * t85
-                    + t72
+        let t83 = T::from_f64(2.0) * (t74 * t82);
+        let t84 = t74 * t83;
+        let t85 = k[12] * t84;
+        let t86 = t81 * t85;
+        let t87 = k[12] * t83;
+        let t88 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t89 = s.xdd[1] * T::from_f64(0.5);
+        let t90 = t86
+            + t72
+                * (t84 * t87
+                    + t74
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t80 * t82 + t72 * (t79 * t79 + t71 * (t86 - t87))))));
-        let t89 = s.xd[1] + T::from_f64(0.8660254037844386) * t75;
-        let t90 = s.xd[2] - k[0] * t62;
-        let t91 = T::from_f64(2.0) * t71
-            * (t72 * t72 * (k[12] * (t76 * t76 + t89 * t89 + t90 * t90) - t80 * t85));
-        let t92 = k[0] * t48;
-        let t93 = (s.xd[0] * t55 + s.xd[1] * t38 + s.xd[2] * t50) / t92;
-        let t94 = t37 * t93;
-        let t95 = s.xd[2] * t37;
-        let t96 = (k[0] * t93
-            * (T::from_f64(2.0) * (t49 * (t65 - t64) + t95) - t34 * t93)
-            - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t38 + s.xdd[2] * t50))) / t92;
-        let t97 = t49 * t96;
-        let t98 = k[0] * (t93 * t94 + t97);
-        let t99 = -t69 - t70;
-        let t100 = T::from_f64(1.0) / (k[11] - t99 * t99);
-        let t101 = k[12] * t100;
-        let t102 = t49 * t93;
-        let t103 = k[0] * t102;
-        let t104 = s.xd[0] + T::from_f64(0.5) * t103;
-        let t105 = -t77 - t78;
-        let t106 = t99 * t105;
-        let t107 = T::from_f64(2.0) * (t100 * t106);
-        let t108 = t100 * t107;
-        let t109 = k[12] * t108;
-        let t110 = t105 * t109;
-        let t111 = k[12] * t107;
-        let t112 = t110
-            + t99
-                * (t108 * t111
-                    + t100
+                                * (t82 * t84 + t74 * (t81 * t81 + t72 * (t88 - t89))))));
+        let t91 = s.xd[1] + T::from_f64(0.8660254037844386) * t77;
+        let t92 = s.xd[2] - k[0] * t63;
+        let t93 = T::from_f64(2.0) * t72
+            * (t74 * t74 * (k[12] * (t78 * t78 + t91 * t91 + t92 * t92) - t82 * t87));
+        let t94 = k[0] * t49;
+        let t95 = (s.xd[0] * t56 + s.xd[1] * t39 + s.xd[2] * t51) / t94;
+        let t96 = t38 * t95;
+        let t97 = s.xd[2] * t38;
+        let t98 = (k[0] * t95
+            * (T::from_f64(2.0) * (t50 * (t66 - t65) + t97) - t35 * t95)
+            - (t24 + (s.xdd[0] * t56 + s.xdd[1] * t39 + s.xdd[2] * t51))) / t94;
+        let t99 = t50 * t98;
+        let t100 = k[0] * (t95 * t96 + t99);
+        let t101 = -t70 - t71;
+        let t102 = k[11] - t101 * t101;
+        let t103 = T::from_f64(1.0) / t102;
+        let t104 = k[12] * t103;
+        let t105 = t50 * t95;
+        let t106 = k[0] * t105;
+        let t107 = s.xd[0] + T::from_f64(0.5) * t106;
+        let t108 = -t79 - t80;
+        let t109 = t101 * t108;
+        let t110 = T::from_f64(2.0) * (t103 * t109);
+        let t111 = t103 * t110;
+        let t112 = k[12] * t111;
+        let t113 = t108 * t112;
+        let t114 = k[12] * t110;
+        let t115 = t113
+            + t101
+                * (t111 * t114
+                    + t103
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t106 * t108
-                                    + t100 * (t105 * t105 - t99 * (t86 + t87))))));
-        let t113 = s.xd[1] - T::from_f64(0.8660254037844386) * t103;
-        let t114 = s.xd[2] - k[0] * t94;
-        let t115 = t110
-            - T::from_f64(2.0) * t99
-                * (t100 * t100
-                    * (k[12] * (t104 * t104 + t113 * t113 + t114 * t114) - t106 * t111));
-        let t116 = t61 * t61;
-        let t117 = t67 + t51 * t116;
-        let t118 = t93 * t93;
-        let t119 = t37 * t118;
-        let t120 = t14 * t25;
-        let t121 = t19 * t19;
-        let t122 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t68) * t73
-            + T::from_f64(2.0) * t76 * t83 - T::from_f64(0.8660254037844386) * t88
-            - T::from_f64(0.8660254037844386) * (t91 - t84)
-            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t98) * t101
-                + T::from_f64(2.0) * t104 * t109 + T::from_f64(0.8660254037844386) * t112
-                - T::from_f64(0.8660254037844386) * t115
-                + (s.xdd[0] * k[28] + k[27] * (t97 + (t117 + t119))
-                    + k[9] * (t120 + t11 * t121)
-                    + t26
-                        * (k[16] * (t26 * (s.x[1] * (s.xd[0] * s.xd[1])))
-                            + (s.xdd[0] * k[13] + k[17] * t120)
+                                * (t109 * t111
+                                    + t103 * (t108 * t108 - t101 * (t88 + t89))))));
+        let t116 = s.xd[1] - T::from_f64(0.8660254037844386) * t106;
+        let t117 = s.xd[2] - k[0] * t96;
+        let t118 = t113
+            - T::from_f64(2.0) * t101
+                * (t103 * t103
+                    * (k[12] * (t107 * t107 + t116 * t116 + t117 * t117) - t109 * t114));
+        let t119 = t62 * t62;
+        let t120 = t68 + t52 * t119;
+        let t121 = t95 * t95;
+        let t122 = t38 * t121;
+        let t123 = t14 * t25;
+        let t124 = t19 * t19;
+        let t125 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t69) * t75
+            + T::from_f64(2.0) * t78 * t85 - T::from_f64(0.8660254037844386) * t90
+            - T::from_f64(0.8660254037844386) * (t93 - t86)
+            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t100) * t104
+                + T::from_f64(2.0) * t107 * t112 + T::from_f64(0.8660254037844386) * t115
+                - T::from_f64(0.8660254037844386) * t118
+                + (s.xdd[0] * k[28] + k[27] * (t99 + (t120 + t122))
+                    + k[9] * (t123 + t11 * t124)
+                    + t27
+                        * (k[16] * (t27 * (s.x[1] * (s.xd[0] * s.xd[1])))
+                            + (s.xdd[0] * k[13] + k[17] * t123)
                             - t19
-                                * (k[14] * (t26 * (s.x[1] * (s.xd[1] * t14)))
+                                * (k[14] * (t27 * (s.x[1] * (s.xd[1] * t14)))
                                     - k[17] * (t11 * t19)))));
-        let t123 = s.xdd[1] * k[13];
-        let t124 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t68)
-            * t73 + T::from_f64(2.0) * t89 * t83 + T::from_f64(0.5) * t88
-            - T::from_f64(0.5) * (t84 - t91)
-            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t98)
-                * t101 + T::from_f64(2.0) * t113 * t109 + T::from_f64(0.5) * t112
-                - T::from_f64(0.5) * t115
-                + (s.xdd[1] * k[28] + k[30] * (t117 - t119 - t97)
-                    + t26
-                        * (t123
+        let t126 = s.xdd[1] * k[13];
+        let t127 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t69)
+            * t75 + T::from_f64(2.0) * t91 * t85 + T::from_f64(0.5) * t90
+            - T::from_f64(0.5) * (t86 - t93)
+            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t100)
+                * t104 + T::from_f64(2.0) * t116 * t112 + T::from_f64(0.5) * t115
+                - T::from_f64(0.5) * t118
+                + (s.xdd[1] * k[28] + k[30] * (t120 - t122 - t99)
+                    + t27
+                        * (t126
                             + s.x[1]
-                                * (t26
-                                    * (s.x[1] * (-t123 - t26 * (s.x[1] * t22) * k[16])
+                                * (t27
+                                    * (s.x[1] * (-t126 - t27 * (s.x[1] * t22) * k[16])
                                         - k[13] * (t21 + t23)
                                         - t19 * (k[18] * t19 - k[14] * t20))))));
-        let t125 = t51 * t66;
-        let t126 = t37 * t96;
-        let t127 = t11 * t25;
-        let t128 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t125 - t61 * t74)) * t73
-            + T::from_f64(2.0) * t90 * t83
-            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t126 - t93 * t102)) * t101
-                + T::from_f64(2.0) * t114 * t109
+        let t128 = t52 * t67;
+        let t129 = t38 * t98;
+        let t130 = t11 * t25;
+        let t131 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t128 - t62 * t76)) * t75
+            + T::from_f64(2.0) * t92 * t85
+            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t129 - t95 * t105)) * t104
+                + T::from_f64(2.0) * t117 * t112
                 + (s.xdd[2] * k[28]
                     + (k[31]
                         + k[32]
-                            * (t46 * t116 - t125 + t49 * t118 - t126 + t14 * t121
-                                - t127))
-                    + t26
-                        * (k[16] * (t26 * (s.x[1] * (s.xd[1] * s.xd[2])))
-                            + (s.xdd[2] * k[13] + k[17] * t127)
+                            * (t47 * t119 - t128 + t50 * t121 - t129 + t14 * t124
+                                - t130))
+                    + t27
+                        * (k[16] * (t27 * (s.x[1] * (s.xd[1] * s.xd[2])))
+                            + (s.xdd[2] * k[13] + k[17] * t130)
                             - t19
                                 * (k[17] * (t14 * t19)
-                                    + k[14] * (t26 * (s.x[1] * (s.xd[1] * t11)))))));
-        let t129 = s.xdd[0] * k[33];
-        let t130 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
-        let t131 = s.x[1] * T::from_f64(0.25);
-        let t132 = T::from_f64(1.0) / (t130 - s.x[1] * (t131 + t69));
-        let t133 = s.x[1] * k[29];
-        let t134 = s.x[0] * k[36];
-        let t135 = s.x[0] * k[37];
-        let t136 = s.xd[1] * t49;
-        let t137 = s.xdd[1] * k[29];
-        let t138 = s.xdd[0] * k[26];
-        let t139 = T::from_f64(1.0) / (t130 + s.x[1] * (t69 - t131));
-        let t140 = s.xd[1] * t46;
+                                    + k[14] * (t27 * (s.x[1] * (s.xd[1] * t11)))))));
+        let t132 = s.xdd[0] * k[33];
+        let t133 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
+        let t134 = s.x[1] * T::from_f64(0.25);
+        let t135 = T::from_f64(1.0) / (t133 - s.x[1] * (t134 + t70));
+        let t136 = s.x[1] * k[29];
+        let t137 = s.x[0] * k[36];
+        let t138 = s.x[0] * k[37];
+        let t139 = s.xd[1] * t50;
+        let t140 = s.xdd[1] * k[29];
+        let t141 = s.xdd[0] * k[26];
+        let t142 = T::from_f64(1.0) / (t133 + s.x[1] * (t70 - t134));
+        let t143 = s.xd[1] * t47;
         let out_tau1 = t0 * t11 + (k[7] * t15 + k[10] * t25)
-            + t26
-                * (s.xd[1] * (s.x[1] * (t26 * (k[14] * t20 - k[15] * t19)))
+            + t27
+                * (s.xd[1] * (s.x[1] * (t27 * (k[14] * t20 - k[15] * t19)))
                     + (k[17] * (t15 + s.xdd[2] * t11) + k[18] * t25))
-            - t18 * (t59 * (t122 * t53 + t124 * t56 + t128 * t57))
+            - t18 * (t60 * (t125 * t54 + t127 * t57 + t131 * t58))
             - (k[1] * t19 + k[4] * t19.sign());
-        let out_tau2 = (t129 + s.xdd[1] * k[34]) * t49 + (t0 * t37 + k[35] * t96)
-            + t132
-                * (t132
+        let out_tau2 = (t132 + s.xdd[1] * k[34]) * t50 + (t0 * t38 + k[35] * t98)
+            + t135
+                * (t135
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t49
-                            + (s.xd[2] * (t133 + t134) * t37
-                                - (s.x[1] * k[40] + t135) * t93))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t50
+                            + (s.xd[2] * (t136 + t137) * t38
+                                - (s.x[1] * k[40] + t138) * t95))
                         + s.xd[1]
-                            * (s.x[1] * (k[44] * t136 - k[43] * t93 + k[26] * t95)
-                                + s.x[0] * (k[45] * t136 - k[40] * t93 + k[29] * t95)))
-                    + ((t137 - t138) * t49 + (k[17] * (s.xdd[2] * t37) + k[18] * t96)))
-            - t92
-                * (t59
-                    * (t122 * (t17 * t52 - s.x[1] * t47) + t124 * (t16 * t47 - t17 * t54)
-                        + t128 * (s.x[1] * t54 - t16 * t52)))
-            - (k[2] * t93 + k[5] * t93.sign());
-        let out_tau3 = (t129 + s.xdd[1] * k[47]) * t46 + (t0 * t51 + k[35] * t66)
-            + t139
-                * (t139
+                            * (s.x[1] * (k[44] * t139 - k[43] * t95 + k[26] * t97)
+                                + s.x[0] * (k[45] * t139 - k[40] * t95 + k[29] * t97)))
+                    + ((t140 - t141) * t50 + (k[17] * (s.xdd[2] * t38) + k[18] * t98)))
+            - t94
+                * (t60
+                    * (t125 * (t17 * t53 - s.x[1] * t48) + t127 * (t16 * t48 - t17 * t55)
+                        + t131 * (s.x[1] * t55 - t16 * t53)))
+            - (k[2] * t95 + k[5] * t95.sign());
+        let out_tau3 = (t132 + s.xdd[1] * k[47]) * t47 + (t0 * t52 + k[35] * t67)
+            + t142
+                * (t142
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t46
-                            + (s.xd[2] * (t134 - t133) * t51
-                                - (t135 + s.x[1] * k[49]) * t61))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t47
+                            + (s.xd[2] * (t137 - t136) * t52
+                                - (t138 + s.x[1] * k[49]) * t62))
                         + s.xd[1]
-                            * (s.x[1] * (k[41] * t140 - k[43] * t61 + k[26] * t63)
-                                + s.x[0] * (k[45] * t140 - k[49] * t61 - k[29] * t63)))
-                    + (k[17] * (s.xdd[2] * t51) + k[18] * t66 - (t138 + t137) * t46))
-            - t60
-                * (t59
-                    * (t122 * (s.x[1] * t50 - t17 * t38) + t124 * (t17 * t55 - t16 * t50)
-                        + t128 * (t16 * t38 - s.x[1] * t55)))
-            - (k[3] * t61 + k[6] * t61.sign());
+                            * (s.x[1] * (k[41] * t143 - k[43] * t62 + k[26] * t64)
+                                + s.x[0] * (k[45] * t143 - k[49] * t62 - k[29] * t64)))
+                    + (k[17] * (s.xdd[2] * t52) + k[18] * t67 - (t141 + t140) * t47))
+            - t61
+                * (t60
+                    * (t125 * (s.x[1] * t51 - t17 * t39) + t127 * (t17 * t56 - t16 * t51)
+                        + t131 * (t16 * t39 - s.x[1] * t56)))
+            - (k[3] * t62 + k[6] * t62.sign());
         let out_disc1 = t9;
-        let out_disc2 = t35;
-        let out_disc3 = t43;
+        let out_disc2 = t36;
+        let out_disc3 = t44;
         let out_pivot1 = t18;
-        let out_pivot2 = t92;
-        let out_pivot3 = t60;
-        let out_det_phi_x = t58;
-        if !(out_disc1 >= self.tol[3]) {
+        let out_pivot2 = t94;
+        let out_pivot3 = t61;
+        let out_det_phi_x = t59;
+        let out_passive1 = t26;
+        let out_passive2 = t102;
+        let out_passive3 = t73;
+        if !(out_disc1 >= self.tol[4]) {
             return Err(
                 if s.is_finite() {
                     Error::Unreachable { arm: Some(1) }
@@ -2542,7 +2754,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_disc2 >= self.tol[3]) {
+        if !(out_disc2 >= self.tol[4]) {
             return Err(
                 if s.is_finite() {
                     Error::Unreachable { arm: Some(2) }
@@ -2551,7 +2763,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_disc3 >= self.tol[3]) {
+        if !(out_disc3 >= self.tol[4]) {
             return Err(
                 if s.is_finite() {
                     Error::Unreachable { arm: Some(3) }
@@ -2560,22 +2772,37 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pivot1.abs() > self.tol[4]) {
+        if !(out_pivot1.abs() > self.tol[5]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
-        if !(out_pivot2.abs() > self.tol[4]) {
+        if !(out_pivot2.abs() > self.tol[5]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
-        if !(out_pivot3.abs() > self.tol[4]) {
+        if !(out_pivot3.abs() > self.tol[5]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
@@ -2586,9 +2813,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             JointState {
-                th: [t14.atan2(t11), t49.atan2(t37), t46.atan2(t51)],
-                thd: [-t19, -t93, -t61],
-                thdd: [t25, t96, t66],
+                th: [t14.atan2(t11), t50.atan2(t38), t47.atan2(t52)],
+                thd: [-t19, -t95, -t62],
+                thdd: [t25, t98, t67],
             },
         ))
     }
@@ -2633,230 +2860,236 @@ impl<T: Real> PaperForm<T> {
         let t24 = t21 + t22 + t23;
         let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
             - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
-        let t26 = T::from_f64(1.0) / (k[11] - t6);
-        let t27 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t28 = s.x[0] * T::from_f64(0.5);
-        let t29 = t27 - t28 - k[51];
-        let t30 = t1 + t29 * t29;
-        let t31 = T::from_f64(1.0) / t30;
-        let t32 = s.x[0] * (s.x[0] - k[19]);
-        let t33 = t1 + k[58];
-        let t34 = (t32 + (s.x[1] * (s.x[1] + k[57]) + t33)) * k[56];
-        let t35 = t30 - t34 * t34;
-        let t36 = t35.sqrt();
-        let t37 = t31 * (t29 * t34 + t8 * t36);
-        let t38 = s.x[1] + (k[22] - k[23] * t37);
-        let t39 = k[19] - t28 - t27;
-        let t40 = t1 + t39 * t39;
-        let t41 = T::from_f64(1.0) / t40;
-        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[57]))) * k[56];
-        let t43 = t40 - t42 * t42;
-        let t44 = t43.sqrt();
-        let t45 = t12 * t44;
-        let t46 = t41 * (t39 * t45 - s.x[2] * t42);
-        let t47 = s.x[2] + k[0] * t46;
-        let t48 = t12 * t36;
-        let t49 = t31 * (t29 * t48 - s.x[2] * t34);
-        let t50 = s.x[2] + k[0] * t49;
-        let t51 = t41 * (t39 * t42 + t8 * t44);
-        let t52 = s.x[1] + (k[21] + k[23] * t51);
-        let t53 = t38 * t47 - t50 * t52;
-        let t54 = s.x[0] + (k[24] + k[25] * t51);
-        let t55 = s.x[0] + (k[24] + k[25] * t37);
-        let t56 = t50 * t54 - t55 * t47;
-        let t57 = t55 * t52 - t38 * t54;
-        let t58 = t16 * t53 + s.x[1] * t56 + t17 * t57;
-        let t59 = T::from_f64(1.0) / t58;
-        let t60 = k[0] * t45;
-        let t61 = (s.xd[0] * t54 + s.xd[1] * t52 + s.xd[2] * t47) / t60;
-        let t62 = t51 * t61;
-        let t63 = s.xd[2] * t51;
-        let t64 = s.xd[0] * T::from_f64(0.5);
-        let t65 = s.xd[1] * T::from_f64(0.8660254037844386);
-        let t66 = (k[0] * t61
-            * (T::from_f64(2.0) * (t63 - t46 * (t64 + t65)) - t42 * t61)
-            - (t24 + (s.xdd[0] * t54 + s.xdd[1] * t52 + s.xdd[2] * t47))) / t60;
-        let t67 = t46 * t66;
-        let t68 = k[0] * (t61 * t62 + t67);
-        let t69 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t70 = s.x[1] * T::from_f64(0.5);
-        let t71 = t69 - t70;
-        let t72 = T::from_f64(1.0) / (k[11] - t71 * t71);
-        let t73 = k[12] * t72;
-        let t74 = t46 * t61;
-        let t75 = k[0] * t74;
-        let t76 = s.xd[0] + T::from_f64(0.5) * t75;
-        let t77 = s.xd[0] * T::from_f64(0.8660254037844386);
-        let t78 = s.xd[1] * T::from_f64(0.5);
-        let t79 = t77 - t78;
-        let t80 = t71 * t79;
-        let t81 = T::from_f64(2.0) * (t72 * t80);
+        let t26 = k[11] - t6;
+        let t27 = T::from_f64(1.0) / t26;
+        let t28 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t29 = s.x[0] * T::from_f64(0.5);
+        let t30 = t28 - t29 - k[51];
+        let t31 = t1 + t30 * t30;
+        let t32 = T::from_f64(1.0) / t31;
+        let t33 = s.x[0] * (s.x[0] - k[19]);
+        let t34 = t1 + k[58];
+        let t35 = (t33 + (s.x[1] * (s.x[1] + k[57]) + t34)) * k[56];
+        let t36 = t31 - t35 * t35;
+        let t37 = t36.sqrt();
+        let t38 = t32 * (t30 * t35 + t8 * t37);
+        let t39 = s.x[1] + (k[22] - k[23] * t38);
+        let t40 = k[19] - t29 - t28;
+        let t41 = t1 + t40 * t40;
+        let t42 = T::from_f64(1.0) / t41;
+        let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[57]))) * k[56];
+        let t44 = t41 - t43 * t43;
+        let t45 = t44.sqrt();
+        let t46 = t12 * t45;
+        let t47 = t42 * (t40 * t46 - s.x[2] * t43);
+        let t48 = s.x[2] + k[0] * t47;
+        let t49 = t12 * t37;
+        let t50 = t32 * (t30 * t49 - s.x[2] * t35);
+        let t51 = s.x[2] + k[0] * t50;
+        let t52 = t42 * (t40 * t43 + t8 * t45);
+        let t53 = s.x[1] + (k[21] + k[23] * t52);
+        let t54 = t39 * t48 - t51 * t53;
+        let t55 = s.x[0] + (k[24] + k[25] * t52);
+        let t56 = s.x[0] + (k[24] + k[25] * t38);
+        let t57 = t51 * t55 - t56 * t48;
+        let t58 = t56 * t53 - t39 * t55;
+        let t59 = t16 * t54 + s.x[1] * t57 + t17 * t58;
+        let t60 = T::from_f64(1.0) / t59;
+        let t61 = k[0] * t46;
+        let t62 = (s.xd[0] * t55 + s.xd[1] * t53 + s.xd[2] * t48) / t61;
+        let t63 = t52 * t62;
+        let t64 = s.xd[2] * t52;
+        let t65 = s.xd[0] * T::from_f64(0.5);
+        let t66 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t67 = (k[0] * t62
+            * (T::from_f64(2.0) * (t64 - t47 * (t65 + t66)) - t43 * t62)
+            - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t53 + s.xdd[2] * t48))) / t61;
+        let t68 = t47 * t67;
+        let t69 = k[0] * (t62 * t63 + t68);
+        let t70 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t71 = s.x[1] * T::from_f64(0.5);
+        let t72 = t70 - t71;
+        let t73 = k[11] - t72 * t72;
+        let t74 = T::from_f64(1.0) / t73;
+        let t75 = k[12] * t74;
+        let t76 = t47 * t62;
+        let t77 = k[0] * t76;
+        let t78 = s.xd[0] + T::from_f64(0.5) * t77;
+        let t79 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t80 = s.xd[1] * T::from_f64(0.5);
+        let t81 = t79 - t80;
         let t82 = t72 * t81;
-        let t83 = k[12] * t82;
-        let t84 = t79 * t83;
-        let t85 = k[12] * t81;
-        let t86 = s.xdd[0] * T::from_f64(0.8660254037844386);
-        let t87 = s.xdd[1] * T::from_f64(0.5);
-        let t88 = t84
-            + t71
-                * (t82 * t85
-                    + t72
+        let t83 = T::from_f64(2.0) * (t74 * t82);
+        let t84 = t74 * t83;
+        let t85 = k[12] * t84;
+        let t86 = t81 * t85;
+        let t87 = k[12] * t83;
+        let t88 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t89 = s.xdd[1] * T::from_f64(0.5);
+        let t90 = t86
+            + t72
+                * (t84 * t87
+                    + t74
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t80 * t82 + t72 * (t79 * t79 + t71 * (t86 - t87))))));
-        let t89 = s.xd[1] + T::from_f64(0.8660254037844386) * t75;
-        let t90 = s.xd[2] - k[0] * t62;
-        let t91 = T::from_f64(2.0) * t71
-            * (t72 * t72 * (k[12] * (t76 * t76 + t89 * t89 + t90 * t90) - t80 * t85));
-        let t92 = k[0] * t48;
-        let t93 = (s.xd[0] * t55 + s.xd[1] * t38 + s.xd[2] * t50) / t92;
-        let t94 = t37 * t93;
-        let t95 = s.xd[2] * t37;
-        let t96 = (k[0] * t93
-            * (T::from_f64(2.0) * (t49 * (t65 - t64) + t95) - t34 * t93)
-            - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t38 + s.xdd[2] * t50))) / t92;
-        let t97 = t49 * t96;
-        let t98 = k[0] * (t93 * t94 + t97);
-        let t99 = -t69 - t70;
-        let t100 = T::from_f64(1.0) / (k[11] - t99 * t99);
-        let t101 = k[12] * t100;
-        let t102 = t49 * t93;
-        let t103 = k[0] * t102;
-        let t104 = s.xd[0] + T::from_f64(0.5) * t103;
-        let t105 = -t77 - t78;
-        let t106 = t99 * t105;
-        let t107 = T::from_f64(2.0) * (t100 * t106);
-        let t108 = t100 * t107;
-        let t109 = k[12] * t108;
-        let t110 = t105 * t109;
-        let t111 = k[12] * t107;
-        let t112 = t110
-            + t99
-                * (t108 * t111
-                    + t100
+                                * (t82 * t84 + t74 * (t81 * t81 + t72 * (t88 - t89))))));
+        let t91 = s.xd[1] + T::from_f64(0.8660254037844386) * t77;
+        let t92 = s.xd[2] - k[0] * t63;
+        let t93 = T::from_f64(2.0) * t72
+            * (t74 * t74 * (k[12] * (t78 * t78 + t91 * t91 + t92 * t92) - t82 * t87));
+        let t94 = k[0] * t49;
+        let t95 = (s.xd[0] * t56 + s.xd[1] * t39 + s.xd[2] * t51) / t94;
+        let t96 = t38 * t95;
+        let t97 = s.xd[2] * t38;
+        let t98 = (k[0] * t95
+            * (T::from_f64(2.0) * (t50 * (t66 - t65) + t97) - t35 * t95)
+            - (t24 + (s.xdd[0] * t56 + s.xdd[1] * t39 + s.xdd[2] * t51))) / t94;
+        let t99 = t50 * t98;
+        let t100 = k[0] * (t95 * t96 + t99);
+        let t101 = -t70 - t71;
+        let t102 = k[11] - t101 * t101;
+        let t103 = T::from_f64(1.0) / t102;
+        let t104 = k[12] * t103;
+        let t105 = t50 * t95;
+        let t106 = k[0] * t105;
+        let t107 = s.xd[0] + T::from_f64(0.5) * t106;
+        let t108 = -t79 - t80;
+        let t109 = t101 * t108;
+        let t110 = T::from_f64(2.0) * (t103 * t109);
+        let t111 = t103 * t110;
+        let t112 = k[12] * t111;
+        let t113 = t108 * t112;
+        let t114 = k[12] * t110;
+        let t115 = t113
+            + t101
+                * (t111 * t114
+                    + t103
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t106 * t108
-                                    + t100 * (t105 * t105 - t99 * (t86 + t87))))));
-        let t113 = s.xd[1] - T::from_f64(0.8660254037844386) * t103;
-        let t114 = s.xd[2] - k[0] * t94;
-        let t115 = t110
-            - T::from_f64(2.0) * t99
-                * (t100 * t100
-                    * (k[12] * (t104 * t104 + t113 * t113 + t114 * t114) - t106 * t111));
-        let t116 = t61 * t61;
-        let t117 = t67 + t51 * t116;
-        let t118 = t93 * t93;
-        let t119 = t37 * t118;
-        let t120 = t14 * t25;
-        let t121 = t19 * t19;
-        let t122 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t68) * t73
-            + T::from_f64(2.0) * t76 * t83 - T::from_f64(0.8660254037844386) * t88
-            - T::from_f64(0.8660254037844386) * (t91 - t84)
-            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t98) * t101
-                + T::from_f64(2.0) * t104 * t109 + T::from_f64(0.8660254037844386) * t112
-                - T::from_f64(0.8660254037844386) * t115
-                + (s.xdd[0] * k[28] + k[27] * (t97 + (t117 + t119))
-                    + k[9] * (t120 + t11 * t121)
-                    + t26
-                        * (k[16] * (t26 * (s.x[1] * (s.xd[0] * s.xd[1])))
-                            + (s.xdd[0] * k[13] + k[17] * t120)
+                                * (t109 * t111
+                                    + t103 * (t108 * t108 - t101 * (t88 + t89))))));
+        let t116 = s.xd[1] - T::from_f64(0.8660254037844386) * t106;
+        let t117 = s.xd[2] - k[0] * t96;
+        let t118 = t113
+            - T::from_f64(2.0) * t101
+                * (t103 * t103
+                    * (k[12] * (t107 * t107 + t116 * t116 + t117 * t117) - t109 * t114));
+        let t119 = t62 * t62;
+        let t120 = t68 + t52 * t119;
+        let t121 = t95 * t95;
+        let t122 = t38 * t121;
+        let t123 = t14 * t25;
+        let t124 = t19 * t19;
+        let t125 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t69) * t75
+            + T::from_f64(2.0) * t78 * t85 - T::from_f64(0.8660254037844386) * t90
+            - T::from_f64(0.8660254037844386) * (t93 - t86)
+            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t100) * t104
+                + T::from_f64(2.0) * t107 * t112 + T::from_f64(0.8660254037844386) * t115
+                - T::from_f64(0.8660254037844386) * t118
+                + (s.xdd[0] * k[28] + k[27] * (t99 + (t120 + t122))
+                    + k[9] * (t123 + t11 * t124)
+                    + t27
+                        * (k[16] * (t27 * (s.x[1] * (s.xd[0] * s.xd[1])))
+                            + (s.xdd[0] * k[13] + k[17] * t123)
                             - t19
-                                * (k[14] * (t26 * (s.x[1] * (s.xd[1] * t14)))
+                                * (k[14] * (t27 * (s.x[1] * (s.xd[1] * t14)))
                                     - k[17] * (t11 * t19))))) - h_ext[0];
-        let t123 = s.xdd[1] * k[13];
-        let t124 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t68)
-            * t73 + T::from_f64(2.0) * t89 * t83 + T::from_f64(0.5) * t88
-            - T::from_f64(0.5) * (t84 - t91)
-            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t98)
-                * t101 + T::from_f64(2.0) * t113 * t109 + T::from_f64(0.5) * t112
-                - T::from_f64(0.5) * t115
-                + (s.xdd[1] * k[28] + k[30] * (t117 - t119 - t97)
-                    + t26
-                        * (t123
+        let t126 = s.xdd[1] * k[13];
+        let t127 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t69)
+            * t75 + T::from_f64(2.0) * t91 * t85 + T::from_f64(0.5) * t90
+            - T::from_f64(0.5) * (t86 - t93)
+            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t100)
+                * t104 + T::from_f64(2.0) * t116 * t112 + T::from_f64(0.5) * t115
+                - T::from_f64(0.5) * t118
+                + (s.xdd[1] * k[28] + k[30] * (t120 - t122 - t99)
+                    + t27
+                        * (t126
                             + s.x[1]
-                                * (t26
-                                    * (s.x[1] * (-t123 - t26 * (s.x[1] * t22) * k[16])
+                                * (t27
+                                    * (s.x[1] * (-t126 - t27 * (s.x[1] * t22) * k[16])
                                         - k[13] * (t21 + t23)
                                         - t19 * (k[18] * t19 - k[14] * t20)))))) - h_ext[1];
-        let t125 = t51 * t66;
-        let t126 = t37 * t96;
-        let t127 = t11 * t25;
-        let t128 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t125 - t61 * t74)) * t73
-            + T::from_f64(2.0) * t90 * t83
-            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t126 - t93 * t102)) * t101
-                + T::from_f64(2.0) * t114 * t109
+        let t128 = t52 * t67;
+        let t129 = t38 * t98;
+        let t130 = t11 * t25;
+        let t131 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t128 - t62 * t76)) * t75
+            + T::from_f64(2.0) * t92 * t85
+            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t129 - t95 * t105)) * t104
+                + T::from_f64(2.0) * t117 * t112
                 + (s.xdd[2] * k[28]
                     + (k[31]
                         + k[32]
-                            * (t46 * t116 - t125 + t49 * t118 - t126 + t14 * t121
-                                - t127))
-                    + t26
-                        * (k[16] * (t26 * (s.x[1] * (s.xd[1] * s.xd[2])))
-                            + (s.xdd[2] * k[13] + k[17] * t127)
+                            * (t47 * t119 - t128 + t50 * t121 - t129 + t14 * t124
+                                - t130))
+                    + t27
+                        * (k[16] * (t27 * (s.x[1] * (s.xd[1] * s.xd[2])))
+                            + (s.xdd[2] * k[13] + k[17] * t130)
                             - t19
                                 * (k[17] * (t14 * t19)
-                                    + k[14] * (t26 * (s.x[1] * (s.xd[1] * t11))))))) - h_ext[2];
-        let t129 = s.xdd[0] * k[33];
-        let t130 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
-        let t131 = s.x[1] * T::from_f64(0.25);
-        let t132 = T::from_f64(1.0) / (t130 - s.x[1] * (t131 + t69));
-        let t133 = s.x[1] * k[29];
-        let t134 = s.x[0] * k[36];
-        let t135 = s.x[0] * k[37];
-        let t136 = s.xd[1] * t49;
-        let t137 = s.xdd[1] * k[29];
-        let t138 = s.xdd[0] * k[26];
-        let t139 = T::from_f64(1.0) / (t130 + s.x[1] * (t69 - t131));
-        let t140 = s.xd[1] * t46;
+                                    + k[14] * (t27 * (s.x[1] * (s.xd[1] * t11))))))) - h_ext[2];
+        let t132 = s.xdd[0] * k[33];
+        let t133 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
+        let t134 = s.x[1] * T::from_f64(0.25);
+        let t135 = T::from_f64(1.0) / (t133 - s.x[1] * (t134 + t70));
+        let t136 = s.x[1] * k[29];
+        let t137 = s.x[0] * k[36];
+        let t138 = s.x[0] * k[37];
+        let t139 = s.xd[1] * t50;
+        let t140 = s.xdd[1] * k[29];
+        let t141 = s.xdd[0] * k[26];
+        let t142 = T::from_f64(1.0) / (t133 + s.x[1] * (t70 - t134));
+        let t143 = s.xd[1] * t47;
         let out_tau1 = t0 * t11 + (k[7] * t15 + k[10] * t25)
-            + t26
-                * (s.xd[1] * (s.x[1] * (t26 * (k[14] * t20 - k[15] * t19)))
+            + t27
+                * (s.xd[1] * (s.x[1] * (t27 * (k[14] * t20 - k[15] * t19)))
                     + (k[17] * (t15 + s.xdd[2] * t11) + k[18] * t25))
-            - t18 * (t59 * (t53 * t122 + t56 * t124 + t57 * t128))
+            - t18 * (t60 * (t54 * t125 + t57 * t127 + t58 * t131))
             - (k[1] * t19 + k[4] * t19.sign());
-        let out_tau2 = (t129 + s.xdd[1] * k[34]) * t49 + (t0 * t37 + k[35] * t96)
-            + t132
-                * (t132
+        let out_tau2 = (t132 + s.xdd[1] * k[34]) * t50 + (t0 * t38 + k[35] * t98)
+            + t135
+                * (t135
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t49
-                            + (s.xd[2] * (t133 + t134) * t37
-                                - (s.x[1] * k[40] + t135) * t93))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t50
+                            + (s.xd[2] * (t136 + t137) * t38
+                                - (s.x[1] * k[40] + t138) * t95))
                         + s.xd[1]
-                            * (s.x[1] * (k[44] * t136 - k[43] * t93 + k[26] * t95)
-                                + s.x[0] * (k[45] * t136 - k[40] * t93 + k[29] * t95)))
-                    + ((t137 - t138) * t49 + (k[17] * (s.xdd[2] * t37) + k[18] * t96)))
-            - t92
-                * (t59
-                    * ((t17 * t52 - s.x[1] * t47) * t122 + (t16 * t47 - t17 * t54) * t124
-                        + (s.x[1] * t54 - t16 * t52) * t128))
-            - (k[2] * t93 + k[5] * t93.sign());
-        let out_tau3 = (t129 + s.xdd[1] * k[47]) * t46 + (t0 * t51 + k[35] * t66)
-            + t139
-                * (t139
+                            * (s.x[1] * (k[44] * t139 - k[43] * t95 + k[26] * t97)
+                                + s.x[0] * (k[45] * t139 - k[40] * t95 + k[29] * t97)))
+                    + ((t140 - t141) * t50 + (k[17] * (s.xdd[2] * t38) + k[18] * t98)))
+            - t94
+                * (t60
+                    * ((t17 * t53 - s.x[1] * t48) * t125 + (t16 * t48 - t17 * t55) * t127
+                        + (s.x[1] * t55 - t16 * t53) * t131))
+            - (k[2] * t95 + k[5] * t95.sign());
+        let out_tau3 = (t132 + s.xdd[1] * k[47]) * t47 + (t0 * t52 + k[35] * t67)
+            + t142
+                * (t142
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t46
-                            + (s.xd[2] * (t134 - t133) * t51
-                                - (t135 + s.x[1] * k[49]) * t61))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t47
+                            + (s.xd[2] * (t137 - t136) * t52
+                                - (t138 + s.x[1] * k[49]) * t62))
                         + s.xd[1]
-                            * (s.x[1] * (k[41] * t140 - k[43] * t61 + k[26] * t63)
-                                + s.x[0] * (k[45] * t140 - k[49] * t61 - k[29] * t63)))
-                    + (k[17] * (s.xdd[2] * t51) + k[18] * t66 - (t138 + t137) * t46))
-            - t60
-                * (t59
-                    * ((s.x[1] * t50 - t17 * t38) * t122 + (t17 * t55 - t16 * t50) * t124
-                        + (t16 * t38 - s.x[1] * t55) * t128))
-            - (k[3] * t61 + k[6] * t61.sign());
+                            * (s.x[1] * (k[41] * t143 - k[43] * t62 + k[26] * t64)
+                                + s.x[0] * (k[45] * t143 - k[49] * t62 - k[29] * t64)))
+                    + (k[17] * (s.xdd[2] * t52) + k[18] * t67 - (t141 + t140) * t47))
+            - t61
+                * (t60
+                    * ((s.x[1] * t51 - t17 * t39) * t125 + (t17 * t56 - t16 * t51) * t127
+                        + (t16 * t39 - s.x[1] * t56) * t131))
+            - (k[3] * t62 + k[6] * t62.sign());
         let out_disc1 = t9;
-        let out_disc2 = t35;
-        let out_disc3 = t43;
+        let out_disc2 = t36;
+        let out_disc3 = t44;
         let out_pivot1 = t18;
-        let out_pivot2 = t92;
-        let out_pivot3 = t60;
-        let out_det_phi_x = t58;
-        if !(out_disc1 >= self.tol[3]) {
+        let out_pivot2 = t94;
+        let out_pivot3 = t61;
+        let out_det_phi_x = t59;
+        let out_passive1 = t26;
+        let out_passive2 = t102;
+        let out_passive3 = t73;
+        if !(out_disc1 >= self.tol[4]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -2867,7 +3100,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_disc2 >= self.tol[3]) {
+        if !(out_disc2 >= self.tol[4]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -2878,7 +3111,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_disc3 >= self.tol[3]) {
+        if !(out_disc3 >= self.tol[4]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -2889,7 +3122,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pivot1.abs() > self.tol[4]) {
+        if !(out_pivot1.abs() > self.tol[5]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -2900,7 +3133,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pivot2.abs() > self.tol[4]) {
+        if !(out_pivot2.abs() > self.tol[5]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -2911,7 +3144,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pivot3.abs() > self.tol[4]) {
+        if !(out_pivot3.abs() > self.tol[5]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -2923,6 +3156,39 @@ impl<T: Real> PaperForm<T> {
             );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -2979,230 +3245,236 @@ impl<T: Real> PaperForm<T> {
         let t24 = t21 + t22 + t23;
         let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
             - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
-        let t26 = T::from_f64(1.0) / (k[11] - t6);
-        let t27 = s.x[1] * T::from_f64(0.8660254037844386);
-        let t28 = s.x[0] * T::from_f64(0.5);
-        let t29 = t27 - t28 - k[51];
-        let t30 = t1 + t29 * t29;
-        let t31 = T::from_f64(1.0) / t30;
-        let t32 = s.x[0] * (s.x[0] - k[19]);
-        let t33 = t1 + k[58];
-        let t34 = (t32 + (s.x[1] * (s.x[1] + k[57]) + t33)) * k[56];
-        let t35 = t30 - t34 * t34;
-        let t36 = t35.sqrt();
-        let t37 = t31 * (t29 * t34 + t8 * t36);
-        let t38 = s.x[1] + (k[22] - k[23] * t37);
-        let t39 = k[19] - t28 - t27;
-        let t40 = t1 + t39 * t39;
-        let t41 = T::from_f64(1.0) / t40;
-        let t42 = (t32 + (t33 + s.x[1] * (s.x[1] - k[57]))) * k[56];
-        let t43 = t40 - t42 * t42;
-        let t44 = t43.sqrt();
-        let t45 = t12 * t44;
-        let t46 = t41 * (t39 * t45 - s.x[2] * t42);
-        let t47 = s.x[2] + k[0] * t46;
-        let t48 = t12 * t36;
-        let t49 = t31 * (t29 * t48 - s.x[2] * t34);
-        let t50 = s.x[2] + k[0] * t49;
-        let t51 = t41 * (t39 * t42 + t8 * t44);
-        let t52 = s.x[1] + (k[21] + k[23] * t51);
-        let t53 = t38 * t47 - t50 * t52;
-        let t54 = s.x[0] + (k[24] + k[25] * t51);
-        let t55 = s.x[0] + (k[24] + k[25] * t37);
-        let t56 = t50 * t54 - t55 * t47;
-        let t57 = t55 * t52 - t38 * t54;
-        let t58 = t16 * t53 + s.x[1] * t56 + t17 * t57;
-        let t59 = T::from_f64(1.0) / t58;
-        let t60 = k[0] * t45;
-        let t61 = (s.xd[0] * t54 + s.xd[1] * t52 + s.xd[2] * t47) / t60;
-        let t62 = t51 * t61;
-        let t63 = s.xd[2] * t51;
-        let t64 = s.xd[0] * T::from_f64(0.5);
-        let t65 = s.xd[1] * T::from_f64(0.8660254037844386);
-        let t66 = (k[0] * t61
-            * (T::from_f64(2.0) * (t63 - t46 * (t64 + t65)) - t42 * t61)
-            - (t24 + (s.xdd[0] * t54 + s.xdd[1] * t52 + s.xdd[2] * t47))) / t60;
-        let t67 = t46 * t66;
-        let t68 = k[0] * (t61 * t62 + t67);
-        let t69 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t70 = s.x[1] * T::from_f64(0.5);
-        let t71 = t69 - t70;
-        let t72 = T::from_f64(1.0) / (k[11] - t71 * t71);
-        let t73 = k[12] * t72;
-        let t74 = t46 * t61;
-        let t75 = k[0] * t74;
-        let t76 = s.xd[0] + T::from_f64(0.5) * t75;
-        let t77 = s.xd[0] * T::from_f64(0.8660254037844386);
-        let t78 = s.xd[1] * T::from_f64(0.5);
-        let t79 = t77 - t78;
-        let t80 = t71 * t79;
-        let t81 = T::from_f64(2.0) * (t72 * t80);
+        let t26 = k[11] - t6;
+        let t27 = T::from_f64(1.0) / t26;
+        let t28 = s.x[1] * T::from_f64(0.8660254037844386);
+        let t29 = s.x[0] * T::from_f64(0.5);
+        let t30 = t28 - t29 - k[51];
+        let t31 = t1 + t30 * t30;
+        let t32 = T::from_f64(1.0) / t31;
+        let t33 = s.x[0] * (s.x[0] - k[19]);
+        let t34 = t1 + k[58];
+        let t35 = (t33 + (s.x[1] * (s.x[1] + k[57]) + t34)) * k[56];
+        let t36 = t31 - t35 * t35;
+        let t37 = t36.sqrt();
+        let t38 = t32 * (t30 * t35 + t8 * t37);
+        let t39 = s.x[1] + (k[22] - k[23] * t38);
+        let t40 = k[19] - t29 - t28;
+        let t41 = t1 + t40 * t40;
+        let t42 = T::from_f64(1.0) / t41;
+        let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[57]))) * k[56];
+        let t44 = t41 - t43 * t43;
+        let t45 = t44.sqrt();
+        let t46 = t12 * t45;
+        let t47 = t42 * (t40 * t46 - s.x[2] * t43);
+        let t48 = s.x[2] + k[0] * t47;
+        let t49 = t12 * t37;
+        let t50 = t32 * (t30 * t49 - s.x[2] * t35);
+        let t51 = s.x[2] + k[0] * t50;
+        let t52 = t42 * (t40 * t43 + t8 * t45);
+        let t53 = s.x[1] + (k[21] + k[23] * t52);
+        let t54 = t39 * t48 - t51 * t53;
+        let t55 = s.x[0] + (k[24] + k[25] * t52);
+        let t56 = s.x[0] + (k[24] + k[25] * t38);
+        let t57 = t51 * t55 - t56 * t48;
+        let t58 = t56 * t53 - t39 * t55;
+        let t59 = t16 * t54 + s.x[1] * t57 + t17 * t58;
+        let t60 = T::from_f64(1.0) / t59;
+        let t61 = k[0] * t46;
+        let t62 = (s.xd[0] * t55 + s.xd[1] * t53 + s.xd[2] * t48) / t61;
+        let t63 = t52 * t62;
+        let t64 = s.xd[2] * t52;
+        let t65 = s.xd[0] * T::from_f64(0.5);
+        let t66 = s.xd[1] * T::from_f64(0.8660254037844386);
+        let t67 = (k[0] * t62
+            * (T::from_f64(2.0) * (t64 - t47 * (t65 + t66)) - t43 * t62)
+            - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t53 + s.xdd[2] * t48))) / t61;
+        let t68 = t47 * t67;
+        let t69 = k[0] * (t62 * t63 + t68);
+        let t70 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t71 = s.x[1] * T::from_f64(0.5);
+        let t72 = t70 - t71;
+        let t73 = k[11] - t72 * t72;
+        let t74 = T::from_f64(1.0) / t73;
+        let t75 = k[12] * t74;
+        let t76 = t47 * t62;
+        let t77 = k[0] * t76;
+        let t78 = s.xd[0] + T::from_f64(0.5) * t77;
+        let t79 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t80 = s.xd[1] * T::from_f64(0.5);
+        let t81 = t79 - t80;
         let t82 = t72 * t81;
-        let t83 = k[12] * t82;
-        let t84 = t79 * t83;
-        let t85 = k[12] * t81;
-        let t86 = s.xdd[0] * T::from_f64(0.8660254037844386);
-        let t87 = s.xdd[1] * T::from_f64(0.5);
-        let t88 = t84
-            + t71
-                * (t82 * t85
-                    + t72
+        let t83 = T::from_f64(2.0) * (t74 * t82);
+        let t84 = t74 * t83;
+        let t85 = k[12] * t84;
+        let t86 = t81 * t85;
+        let t87 = k[12] * t83;
+        let t88 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t89 = s.xdd[1] * T::from_f64(0.5);
+        let t90 = t86
+            + t72
+                * (t84 * t87
+                    + t74
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t80 * t82 + t72 * (t79 * t79 + t71 * (t86 - t87))))));
-        let t89 = s.xd[1] + T::from_f64(0.8660254037844386) * t75;
-        let t90 = s.xd[2] - k[0] * t62;
-        let t91 = T::from_f64(2.0) * t71
-            * (t72 * t72 * (k[12] * (t76 * t76 + t89 * t89 + t90 * t90) - t80 * t85));
-        let t92 = k[0] * t48;
-        let t93 = (s.xd[0] * t55 + s.xd[1] * t38 + s.xd[2] * t50) / t92;
-        let t94 = t37 * t93;
-        let t95 = s.xd[2] * t37;
-        let t96 = (k[0] * t93
-            * (T::from_f64(2.0) * (t49 * (t65 - t64) + t95) - t34 * t93)
-            - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t38 + s.xdd[2] * t50))) / t92;
-        let t97 = t49 * t96;
-        let t98 = k[0] * (t93 * t94 + t97);
-        let t99 = -t69 - t70;
-        let t100 = T::from_f64(1.0) / (k[11] - t99 * t99);
-        let t101 = k[12] * t100;
-        let t102 = t49 * t93;
-        let t103 = k[0] * t102;
-        let t104 = s.xd[0] + T::from_f64(0.5) * t103;
-        let t105 = -t77 - t78;
-        let t106 = t99 * t105;
-        let t107 = T::from_f64(2.0) * (t100 * t106);
-        let t108 = t100 * t107;
-        let t109 = k[12] * t108;
-        let t110 = t105 * t109;
-        let t111 = k[12] * t107;
-        let t112 = t110
-            + t99
-                * (t108 * t111
-                    + t100
+                                * (t82 * t84 + t74 * (t81 * t81 + t72 * (t88 - t89))))));
+        let t91 = s.xd[1] + T::from_f64(0.8660254037844386) * t77;
+        let t92 = s.xd[2] - k[0] * t63;
+        let t93 = T::from_f64(2.0) * t72
+            * (t74 * t74 * (k[12] * (t78 * t78 + t91 * t91 + t92 * t92) - t82 * t87));
+        let t94 = k[0] * t49;
+        let t95 = (s.xd[0] * t56 + s.xd[1] * t39 + s.xd[2] * t51) / t94;
+        let t96 = t38 * t95;
+        let t97 = s.xd[2] * t38;
+        let t98 = (k[0] * t95
+            * (T::from_f64(2.0) * (t50 * (t66 - t65) + t97) - t35 * t95)
+            - (t24 + (s.xdd[0] * t56 + s.xdd[1] * t39 + s.xdd[2] * t51))) / t94;
+        let t99 = t50 * t98;
+        let t100 = k[0] * (t95 * t96 + t99);
+        let t101 = -t70 - t71;
+        let t102 = k[11] - t101 * t101;
+        let t103 = T::from_f64(1.0) / t102;
+        let t104 = k[12] * t103;
+        let t105 = t50 * t95;
+        let t106 = k[0] * t105;
+        let t107 = s.xd[0] + T::from_f64(0.5) * t106;
+        let t108 = -t79 - t80;
+        let t109 = t101 * t108;
+        let t110 = T::from_f64(2.0) * (t103 * t109);
+        let t111 = t103 * t110;
+        let t112 = k[12] * t111;
+        let t113 = t108 * t112;
+        let t114 = k[12] * t110;
+        let t115 = t113
+            + t101
+                * (t111 * t114
+                    + t103
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t106 * t108
-                                    + t100 * (t105 * t105 - t99 * (t86 + t87))))));
-        let t113 = s.xd[1] - T::from_f64(0.8660254037844386) * t103;
-        let t114 = s.xd[2] - k[0] * t94;
-        let t115 = t110
-            - T::from_f64(2.0) * t99
-                * (t100 * t100
-                    * (k[12] * (t104 * t104 + t113 * t113 + t114 * t114) - t106 * t111));
-        let t116 = t61 * t61;
-        let t117 = t67 + t51 * t116;
-        let t118 = t93 * t93;
-        let t119 = t37 * t118;
-        let t120 = t14 * t25;
-        let t121 = t19 * t19;
-        let t122 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t68) * t73
-            + T::from_f64(2.0) * t76 * t83 - T::from_f64(0.8660254037844386) * t88
-            - T::from_f64(0.8660254037844386) * (t91 - t84)
-            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t98) * t101
-                + T::from_f64(2.0) * t104 * t109 + T::from_f64(0.8660254037844386) * t112
-                - T::from_f64(0.8660254037844386) * t115
-                + (s.xdd[0] * k[28] + k[27] * (t97 + (t117 + t119))
-                    + k[9] * (t120 + t11 * t121)
-                    + t26
-                        * (k[16] * (t26 * (s.x[1] * (s.xd[0] * s.xd[1])))
-                            + (s.xdd[0] * k[13] + k[17] * t120)
+                                * (t109 * t111
+                                    + t103 * (t108 * t108 - t101 * (t88 + t89))))));
+        let t116 = s.xd[1] - T::from_f64(0.8660254037844386) * t106;
+        let t117 = s.xd[2] - k[0] * t96;
+        let t118 = t113
+            - T::from_f64(2.0) * t101
+                * (t103 * t103
+                    * (k[12] * (t107 * t107 + t116 * t116 + t117 * t117) - t109 * t114));
+        let t119 = t62 * t62;
+        let t120 = t68 + t52 * t119;
+        let t121 = t95 * t95;
+        let t122 = t38 * t121;
+        let t123 = t14 * t25;
+        let t124 = t19 * t19;
+        let t125 = T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t69) * t75
+            + T::from_f64(2.0) * t78 * t85 - T::from_f64(0.8660254037844386) * t90
+            - T::from_f64(0.8660254037844386) * (t93 - t86)
+            + (T::from_f64(2.0) * (s.xdd[0] - T::from_f64(0.5) * t100) * t104
+                + T::from_f64(2.0) * t107 * t112 + T::from_f64(0.8660254037844386) * t115
+                - T::from_f64(0.8660254037844386) * t118
+                + (s.xdd[0] * k[28] + k[27] * (t99 + (t120 + t122))
+                    + k[9] * (t123 + t11 * t124)
+                    + t27
+                        * (k[16] * (t27 * (s.x[1] * (s.xd[0] * s.xd[1])))
+                            + (s.xdd[0] * k[13] + k[17] * t123)
                             - t19
-                                * (k[14] * (t26 * (s.x[1] * (s.xd[1] * t14)))
+                                * (k[14] * (t27 * (s.x[1] * (s.xd[1] * t14)))
                                     - k[17] * (t11 * t19))))) - h_ext[0];
-        let t123 = s.xdd[1] * k[13];
-        let t124 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t68)
-            * t73 + T::from_f64(2.0) * t89 * t83 + T::from_f64(0.5) * t88
-            - T::from_f64(0.5) * (t84 - t91)
-            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t98)
-                * t101 + T::from_f64(2.0) * t113 * t109 + T::from_f64(0.5) * t112
-                - T::from_f64(0.5) * t115
-                + (s.xdd[1] * k[28] + k[30] * (t117 - t119 - t97)
-                    + t26
-                        * (t123
+        let t126 = s.xdd[1] * k[13];
+        let t127 = T::from_f64(2.0) * (s.xdd[1] - T::from_f64(0.8660254037844386) * t69)
+            * t75 + T::from_f64(2.0) * t91 * t85 + T::from_f64(0.5) * t90
+            - T::from_f64(0.5) * (t86 - t93)
+            + (T::from_f64(2.0) * (s.xdd[1] + T::from_f64(0.8660254037844386) * t100)
+                * t104 + T::from_f64(2.0) * t116 * t112 + T::from_f64(0.5) * t115
+                - T::from_f64(0.5) * t118
+                + (s.xdd[1] * k[28] + k[30] * (t120 - t122 - t99)
+                    + t27
+                        * (t126
                             + s.x[1]
-                                * (t26
-                                    * (s.x[1] * (-t123 - t26 * (s.x[1] * t22) * k[16])
+                                * (t27
+                                    * (s.x[1] * (-t126 - t27 * (s.x[1] * t22) * k[16])
                                         - k[13] * (t21 + t23)
                                         - t19 * (k[18] * t19 - k[14] * t20)))))) - h_ext[1];
-        let t125 = t51 * t66;
-        let t126 = t37 * t96;
-        let t127 = t11 * t25;
-        let t128 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t125 - t61 * t74)) * t73
-            + T::from_f64(2.0) * t90 * t83
-            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t126 - t93 * t102)) * t101
-                + T::from_f64(2.0) * t114 * t109
+        let t128 = t52 * t67;
+        let t129 = t38 * t98;
+        let t130 = t11 * t25;
+        let t131 = T::from_f64(2.0) * (s.xdd[2] + k[0] * (t128 - t62 * t76)) * t75
+            + T::from_f64(2.0) * t92 * t85
+            + (T::from_f64(2.0) * (s.xdd[2] + k[0] * (t129 - t95 * t105)) * t104
+                + T::from_f64(2.0) * t117 * t112
                 + (s.xdd[2] * k[28]
                     + (k[31]
                         + k[32]
-                            * (t46 * t116 - t125 + t49 * t118 - t126 + t14 * t121
-                                - t127))
-                    + t26
-                        * (k[16] * (t26 * (s.x[1] * (s.xd[1] * s.xd[2])))
-                            + (s.xdd[2] * k[13] + k[17] * t127)
+                            * (t47 * t119 - t128 + t50 * t121 - t129 + t14 * t124
+                                - t130))
+                    + t27
+                        * (k[16] * (t27 * (s.x[1] * (s.xd[1] * s.xd[2])))
+                            + (s.xdd[2] * k[13] + k[17] * t130)
                             - t19
                                 * (k[17] * (t14 * t19)
-                                    + k[14] * (t26 * (s.x[1] * (s.xd[1] * t11))))))) - h_ext[2];
-        let t129 = s.xdd[0] * k[33];
-        let t130 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
-        let t131 = s.x[1] * T::from_f64(0.25);
-        let t132 = T::from_f64(1.0) / (t130 - s.x[1] * (t131 + t69));
-        let t133 = s.x[1] * k[29];
-        let t134 = s.x[0] * k[36];
-        let t135 = s.x[0] * k[37];
-        let t136 = s.xd[1] * t49;
-        let t137 = s.xdd[1] * k[29];
-        let t138 = s.xdd[0] * k[26];
-        let t139 = T::from_f64(1.0) / (t130 + s.x[1] * (t69 - t131));
-        let t140 = s.xd[1] * t46;
+                                    + k[14] * (t27 * (s.x[1] * (s.xd[1] * t11))))))) - h_ext[2];
+        let t132 = s.xdd[0] * k[33];
+        let t133 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
+        let t134 = s.x[1] * T::from_f64(0.25);
+        let t135 = T::from_f64(1.0) / (t133 - s.x[1] * (t134 + t70));
+        let t136 = s.x[1] * k[29];
+        let t137 = s.x[0] * k[36];
+        let t138 = s.x[0] * k[37];
+        let t139 = s.xd[1] * t50;
+        let t140 = s.xdd[1] * k[29];
+        let t141 = s.xdd[0] * k[26];
+        let t142 = T::from_f64(1.0) / (t133 + s.x[1] * (t70 - t134));
+        let t143 = s.xd[1] * t47;
         let out_tau1 = t0 * t11 + (k[7] * t15 + k[10] * t25)
-            + t26
-                * (s.xd[1] * (s.x[1] * (t26 * (k[14] * t20 - k[15] * t19)))
+            + t27
+                * (s.xd[1] * (s.x[1] * (t27 * (k[14] * t20 - k[15] * t19)))
                     + (k[17] * (t15 + s.xdd[2] * t11) + k[18] * t25))
-            - t18 * (t59 * (t53 * t122 + t56 * t124 + t57 * t128))
+            - t18 * (t60 * (t54 * t125 + t57 * t127 + t58 * t131))
             - (k[1] * t19 + k[4] * t19.sign());
-        let out_tau2 = (t129 + s.xdd[1] * k[34]) * t49 + (t0 * t37 + k[35] * t96)
-            + t132
-                * (t132
+        let out_tau2 = (t132 + s.xdd[1] * k[34]) * t50 + (t0 * t38 + k[35] * t98)
+            + t135
+                * (t135
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t49
-                            + (s.xd[2] * (t133 + t134) * t37
-                                - (s.x[1] * k[40] + t135) * t93))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t50
+                            + (s.xd[2] * (t136 + t137) * t38
+                                - (s.x[1] * k[40] + t138) * t95))
                         + s.xd[1]
-                            * (s.x[1] * (k[44] * t136 - k[43] * t93 + k[26] * t95)
-                                + s.x[0] * (k[45] * t136 - k[40] * t93 + k[29] * t95)))
-                    + ((t137 - t138) * t49 + (k[17] * (s.xdd[2] * t37) + k[18] * t96)))
-            - t92
-                * (t59
-                    * ((t17 * t52 - s.x[1] * t47) * t122 + (t16 * t47 - t17 * t54) * t124
-                        + (s.x[1] * t54 - t16 * t52) * t128))
-            - (k[2] * t93 + k[5] * t93.sign());
-        let out_tau3 = (t129 + s.xdd[1] * k[47]) * t46 + (t0 * t51 + k[35] * t66)
-            + t139
-                * (t139
+                            * (s.x[1] * (k[44] * t139 - k[43] * t95 + k[26] * t97)
+                                + s.x[0] * (k[45] * t139 - k[40] * t95 + k[29] * t97)))
+                    + ((t140 - t141) * t50 + (k[17] * (s.xdd[2] * t38) + k[18] * t98)))
+            - t94
+                * (t60
+                    * ((t17 * t53 - s.x[1] * t48) * t125 + (t16 * t48 - t17 * t55) * t127
+                        + (s.x[1] * t55 - t16 * t53) * t131))
+            - (k[2] * t95 + k[5] * t95.sign());
+        let out_tau3 = (t132 + s.xdd[1] * k[47]) * t47 + (t0 * t52 + k[35] * t67)
+            + t142
+                * (t142
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
-                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t46
-                            + (s.xd[2] * (t134 - t133) * t51
-                                - (t135 + s.x[1] * k[49]) * t61))
+                            + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t47
+                            + (s.xd[2] * (t137 - t136) * t52
+                                - (t138 + s.x[1] * k[49]) * t62))
                         + s.xd[1]
-                            * (s.x[1] * (k[41] * t140 - k[43] * t61 + k[26] * t63)
-                                + s.x[0] * (k[45] * t140 - k[49] * t61 - k[29] * t63)))
-                    + (k[17] * (s.xdd[2] * t51) + k[18] * t66 - (t138 + t137) * t46))
-            - t60
-                * (t59
-                    * ((s.x[1] * t50 - t17 * t38) * t122 + (t17 * t55 - t16 * t50) * t124
-                        + (t16 * t38 - s.x[1] * t55) * t128))
-            - (k[3] * t61 + k[6] * t61.sign());
+                            * (s.x[1] * (k[41] * t143 - k[43] * t62 + k[26] * t64)
+                                + s.x[0] * (k[45] * t143 - k[49] * t62 - k[29] * t64)))
+                    + (k[17] * (s.xdd[2] * t52) + k[18] * t67 - (t141 + t140) * t47))
+            - t61
+                * (t60
+                    * ((s.x[1] * t51 - t17 * t39) * t125 + (t17 * t56 - t16 * t51) * t127
+                        + (t16 * t39 - s.x[1] * t56) * t131))
+            - (k[3] * t62 + k[6] * t62.sign());
         let out_disc1 = t9;
-        let out_disc2 = t35;
-        let out_disc3 = t43;
+        let out_disc2 = t36;
+        let out_disc3 = t44;
         let out_pivot1 = t18;
-        let out_pivot2 = t92;
-        let out_pivot3 = t60;
-        let out_det_phi_x = t58;
-        if !(out_disc1 >= self.tol[3]) {
+        let out_pivot2 = t94;
+        let out_pivot3 = t61;
+        let out_det_phi_x = t59;
+        let out_passive1 = t26;
+        let out_passive2 = t102;
+        let out_passive3 = t73;
+        if !(out_disc1 >= self.tol[4]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -3213,7 +3485,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_disc2 >= self.tol[3]) {
+        if !(out_disc2 >= self.tol[4]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -3224,7 +3496,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_disc3 >= self.tol[3]) {
+        if !(out_disc3 >= self.tol[4]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -3235,7 +3507,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pivot1.abs() > self.tol[4]) {
+        if !(out_pivot1.abs() > self.tol[5]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -3246,7 +3518,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pivot2.abs() > self.tol[4]) {
+        if !(out_pivot2.abs() > self.tol[5]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -3257,7 +3529,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pivot3.abs() > self.tol[4]) {
+        if !(out_pivot3.abs() > self.tol[5]) {
             return Err(
                 if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
                     && h_ext[2].is_finite()
@@ -3279,15 +3551,48 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
+            return Err(
+                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
         Ok((
             [out_tau1, out_tau2, out_tau3],
             JointState {
-                th: [t14.atan2(t11), t49.atan2(t37), t46.atan2(t51)],
-                thd: [-t19, -t93, -t61],
-                thdd: [t25, t96, t66],
+                th: [t14.atan2(t11), t50.atan2(t38), t47.atan2(t52)],
+                thd: [-t19, -t95, -t62],
+                thdd: [t25, t98, t67],
             },
         ))
     }
@@ -3352,371 +3657,378 @@ impl<T: Real> PaperForm<T> {
         let t43 = t41 * t42;
         let t44 = thd[0] * t43;
         let t45 = t32 - t10;
-        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
-        let t47 = t37 + t15;
-        let t48 = t5 * t46 - t6 * t47;
-        let t49 = t48 * t42;
-        let t50 = thd[1] * t49;
-        let t51 = t4 + t32;
-        let t52 = T::from_f64(-0.5) * (t34 - t12)
-            - T::from_f64(0.8660254037844386) * t51;
-        let t53 = t37 + t14;
-        let t54 = t2 * t52 - t3 * t53;
-        let t55 = t54 * t42;
-        let t56 = thd[2] * t55;
-        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
-        let t58 = t57 * t57;
-        let t59 = t14 * t32 - t4 * t37;
-        let t60 = t10 * t37 + t15 * t32;
-        let t61 = t16 - t59 + t60;
-        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
-        let t63 = t62 * t62;
-        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t46 = t34 - t18;
+        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
+        let t48 = t37 + t15;
+        let t49 = t5 * t47 - t6 * t48;
+        let t50 = t49 * t42;
+        let t51 = thd[1] * t50;
+        let t52 = t34 - t12;
+        let t53 = t4 + t32;
+        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
+        let t55 = t37 + t14;
+        let t56 = t2 * t54 - t3 * t55;
+        let t57 = t56 * t42;
+        let t58 = thd[2] * t57;
+        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
+        let t60 = t59 * t59;
+        let t61 = t14 * t32 - t4 * t37;
+        let t62 = t10 * t37 + t15 * t32;
+        let t63 = t16 - t61 + t62;
+        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
         let t65 = t64 * t64;
-        let t66 = t58 + t63 + t65;
-        let t67 = t1 * t64 + t0 * t62;
-        let t68 = thd[0]
-            * (T::from_f64(2.0) * t67 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
-        let t69 = t66 + k[0] * t68;
-        let t70 = t6 * t64;
-        let t71 = T::from_f64(0.8660254037844386) * t57;
-        let t72 = T::from_f64(0.5) * t62;
-        let t73 = thd[1]
-            * (T::from_f64(2.0) * (t70 + t5 * (t71 - t72))
-                + thd[1] * (k[0] + t6 * t46 + t5 * t47));
-        let t74 = t66 + k[0] * t73;
-        let t75 = t3 * t64;
-        let t76 = thd[2]
-            * (T::from_f64(2.0) * (t75 - t2 * (t72 + t71))
-                + thd[2] * (k[0] + t3 * t52 + t2 * t53));
-        let t77 = t66 + k[0] * t76;
-        let t78 = t29 * (t36 * t69 + t33 * t74 + t35 * t77);
-        let t79 = k[7] * t78 - k[8];
-        let t80 = t29 * (t61 * t69 + t59 * t74 - t60 * t77);
-        let t81 = t0 * t80;
-        let t82 = T::from_f64(1.0) / (k[11] - t32 * t32);
-        let t83 = thd[2] * t2;
-        let t84 = t62 - t83 * k[25];
-        let t85 = t57 - t83 * k[23];
-        let t86 = T::from_f64(0.8660254037844386) * t84 - T::from_f64(0.5) * t85;
-        let t87 = k[51] + t8 + t34;
-        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t87)
-            - T::from_f64(0.5) * t51;
-        let t89 = T::from_f64(2.0) * t88;
-        let t90 = T::from_f64(1.0) / (k[11] - t88 * t88);
-        let t91 = t90 * t90;
-        let t92 = t86 * t89 * t91;
-        let t93 = k[12] * t92;
-        let t94 = k[12] * t90;
-        let t95 = thd[2] * thd[2];
-        let t96 = t3 * t95;
-        let t97 = t80 - k[25] * t96;
-        let t98 = t88 * t86;
-        let t99 = k[12] * (T::from_f64(2.0) * (t90 * t98));
-        let t100 = t86 * (t90 * t99);
-        let t101 = t29 * (t40 * t69 - t38 * t74 + t39 * t77);
-        let t102 = t101 - t96 * k[23];
-        let t103 = t100
-            + t88
-                * (t92 * t99
-                    + t90
+        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
+        let t67 = t66 * t66;
+        let t68 = t60 + t65 + t67;
+        let t69 = t1 * t66 + t0 * t64;
+        let t70 = thd[0]
+            * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
+        let t71 = t68 + k[0] * t70;
+        let t72 = t6 * t66;
+        let t73 = T::from_f64(0.8660254037844386) * t59;
+        let t74 = T::from_f64(0.5) * t64;
+        let t75 = thd[1]
+            * (T::from_f64(2.0) * (t72 + t5 * (t73 - t74))
+                + thd[1] * (k[0] + t6 * t47 + t5 * t48));
+        let t76 = t68 + k[0] * t75;
+        let t77 = t3 * t66;
+        let t78 = thd[2]
+            * (T::from_f64(2.0) * (t77 - t2 * (t74 + t73))
+                + thd[2] * (k[0] + t3 * t54 + t2 * t55));
+        let t79 = t68 + k[0] * t78;
+        let t80 = t29 * (t36 * t71 + t33 * t76 + t35 * t79);
+        let t81 = k[7] * t80 - k[8];
+        let t82 = t29 * (t63 * t71 + t61 * t76 - t62 * t79);
+        let t83 = t0 * t82;
+        let t84 = k[11] - t32 * t32;
+        let t85 = T::from_f64(1.0) / t84;
+        let t86 = thd[2] * t2;
+        let t87 = t64 - t86 * k[25];
+        let t88 = t59 - t86 * k[23];
+        let t89 = T::from_f64(0.8660254037844386) * t87 - T::from_f64(0.5) * t88;
+        let t90 = k[51] + t8 + t34;
+        let t91 = T::from_f64(0.5) * t53;
+        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
+        let t93 = T::from_f64(2.0) * t92;
+        let t94 = T::from_f64(1.0) / (k[11] - t92 * t92);
+        let t95 = t94 * t94;
+        let t96 = t89 * t93 * t95;
+        let t97 = k[12] * t96;
+        let t98 = k[12] * t94;
+        let t99 = thd[2] * thd[2];
+        let t100 = t3 * t99;
+        let t101 = t82 - k[25] * t100;
+        let t102 = t92 * t89;
+        let t103 = k[12] * (T::from_f64(2.0) * (t94 * t102));
+        let t104 = t89 * (t94 * t103);
+        let t105 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
+        let t106 = t105 - t100 * k[23];
+        let t107 = t104
+            + t92
+                * (t96 * t103
+                    + t94
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t98 * t92
-                                    + t90
-                                        * (t86 * t86
-                                            + t88
-                                                * (T::from_f64(0.8660254037844386) * t97
-                                                    - T::from_f64(0.5) * t102))))));
-        let t104 = k[0] * (thd[2] * t3) + t64;
-        let t105 = t89
-            * (t91 * (k[12] * (t84 * t84 + t85 * t85 + t104 * t104) - t98 * t99));
-        let t106 = thd[1] * t5;
-        let t107 = t62 - t106 * k[25];
-        let t108 = t106 * k[23] + t57;
-        let t109 = T::from_f64(-0.8660254037844386) * t107 - T::from_f64(0.5) * t108;
-        let t110 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t87)
-            - T::from_f64(0.5) * t45;
-        let t111 = T::from_f64(2.0) * t110;
-        let t112 = T::from_f64(1.0) / (k[11] - t110 * t110);
-        let t113 = t112 * t112;
-        let t114 = t109 * t111 * t113;
-        let t115 = k[12] * t114;
-        let t116 = k[12] * t112;
-        let t117 = thd[1] * thd[1];
-        let t118 = t6 * t117;
-        let t119 = t80 - k[25] * t118;
-        let t120 = t110 * t109;
-        let t121 = k[12] * (T::from_f64(2.0) * (t112 * t120));
-        let t122 = t109 * (t112 * t121);
-        let t123 = t118 * k[23] + t101;
-        let t124 = t122
-            + t110
-                * (t114 * t121
-                    + t112
+                                * (t102 * t96
+                                    + t94
+                                        * (t89 * t89
+                                            + t92
+                                                * (T::from_f64(0.8660254037844386) * t101
+                                                    - T::from_f64(0.5) * t106))))));
+        let t108 = k[0] * (thd[2] * t3) + t66;
+        let t109 = t93
+            * (t95 * (k[12] * (t87 * t87 + t88 * t88 + t108 * t108) - t102 * t103));
+        let t110 = thd[1] * t5;
+        let t111 = t64 - t110 * k[25];
+        let t112 = t110 * k[23] + t59;
+        let t113 = T::from_f64(-0.8660254037844386) * t111 - T::from_f64(0.5) * t112;
+        let t114 = T::from_f64(0.5) * t45;
+        let t115 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t114;
+        let t116 = T::from_f64(2.0) * t115;
+        let t117 = T::from_f64(1.0) / (k[11] - t115 * t115);
+        let t118 = t117 * t117;
+        let t119 = t113 * t116 * t118;
+        let t120 = k[12] * t119;
+        let t121 = k[12] * t117;
+        let t122 = thd[1] * thd[1];
+        let t123 = t6 * t122;
+        let t124 = t82 - k[25] * t123;
+        let t125 = t115 * t113;
+        let t126 = k[12] * (T::from_f64(2.0) * (t117 * t125));
+        let t127 = t113 * (t117 * t126);
+        let t128 = t123 * k[23] + t105;
+        let t129 = t127
+            + t115
+                * (t119 * t126
+                    + t117
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t120 * t114
-                                    + t112
-                                        * (t109 * t109
-                                            + t110
-                                                * (T::from_f64(-0.8660254037844386) * t119
-                                                    - T::from_f64(0.5) * t123))))));
-        let t125 = k[0] * (thd[1] * t6) + t64;
-        let t126 = t122
-            - t111
-                * (t113
-                    * (k[12] * (t107 * t107 + t108 * t108 + t125 * t125) - t120 * t121));
-        let t127 = thd[0] * thd[0];
-        let t128 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
-            - T::from_f64(0.8660254037844386) * t103
-            - T::from_f64(0.8660254037844386) * (t105 - t100)
-            + (T::from_f64(2.0) * t107 * t115 + t116 * (T::from_f64(2.0) * t119)
-                + T::from_f64(0.8660254037844386) * t124
-                - T::from_f64(0.8660254037844386) * t126
-                + (k[9] * (t1 * t127) + (k[27] * (t96 + t118) + k[28] * t80)
-                    + t82
+                                * (t125 * t119
+                                    + t117
+                                        * (t113 * t113
+                                            + t115
+                                                * (T::from_f64(-0.8660254037844386) * t124
+                                                    - T::from_f64(0.5) * t128))))));
+        let t130 = k[0] * (thd[1] * t6) + t66;
+        let t131 = t127
+            - t116
+                * (t118
+                    * (k[12] * (t111 * t111 + t112 * t112 + t130 * t130) - t125 * t126));
+        let t132 = thd[0] * thd[0];
+        let t133 = T::from_f64(2.0) * t87 * t97 + t98 * (T::from_f64(2.0) * t101)
+            - T::from_f64(0.8660254037844386) * t107
+            - T::from_f64(0.8660254037844386) * (t109 - t104)
+            + (T::from_f64(2.0) * t111 * t120 + t121 * (T::from_f64(2.0) * t124)
+                + T::from_f64(0.8660254037844386) * t129
+                - T::from_f64(0.8660254037844386) * t131
+                + (k[9] * (t1 * t132) + (k[27] * (t100 + t123) + k[28] * t82)
+                    + t85
                         * (thd[0]
-                            * (thd[0] * t1 * k[17] + k[14] * (t82 * (t32 * (t0 * t57))))
-                            + (k[16] * (t82 * (t32 * (t62 * t57))) + k[13] * t80))));
-        let t129 = k[13] * t101;
-        let t130 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
-            + T::from_f64(0.5) * t103 - T::from_f64(0.5) * (t100 - t105)
-            + (T::from_f64(2.0) * t108 * t115 + t116 * (T::from_f64(2.0) * t123)
-                + T::from_f64(0.5) * t124 - T::from_f64(0.5) * t126
-                + (k[30] * (t96 - t118) + k[28] * t101
-                    + t82
-                        * (t129
+                            * (thd[0] * t1 * k[17] + k[14] * (t85 * (t32 * (t0 * t59))))
+                            + (k[16] * (t85 * (t32 * (t64 * t59))) + k[13] * t82))));
+        let t134 = k[13] * t105;
+        let t135 = T::from_f64(2.0) * t88 * t97 + t98 * (T::from_f64(2.0) * t106)
+            + T::from_f64(0.5) * t107 - T::from_f64(0.5) * (t104 - t109)
+            + (T::from_f64(2.0) * t112 * t120 + t121 * (T::from_f64(2.0) * t128)
+                + T::from_f64(0.5) * t129 - T::from_f64(0.5) * t131
+                + (k[30] * (t100 - t123) + k[28] * t105
+                    + t85
+                        * (t134
                             + t32
-                                * (t82
-                                    * (t32 * (-t129 - k[16] * (t82 * (t32 * t58)))
-                                        - k[13] * (t63 + t65)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t67))))));
-        let t131 = T::from_f64(2.0) * t104 * t93
-            + t94 * (T::from_f64(2.0) * (t78 - k[0] * (thd[2] * t83)))
-            + (T::from_f64(2.0) * t125 * t115
-                + t116 * (T::from_f64(2.0) * (t78 - k[0] * (thd[1] * t106)))
-                + (k[31] + k[32] * (t0 * t127 + (t2 * t95 + t5 * t117)) + k[28] * t78
-                    + t82
+                                * (t85
+                                    * (t32 * (-t134 - k[16] * (t85 * (t32 * t60)))
+                                        - k[13] * (t65 + t67)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t69))))));
+        let t136 = T::from_f64(2.0) * t108 * t97
+            + t98 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
+            + (T::from_f64(2.0) * t130 * t120
+                + t121 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t110)))
+                + (k[31] + k[32] * (t0 * t132 + (t2 * t99 + t5 * t122)) + k[28] * t80
+                    + t85
                         * (thd[0]
-                            * (k[14] * (t82 * (t32 * (t1 * t57))) - thd[0] * t0 * k[17])
-                            + (k[16] * (t82 * (t32 * (t57 * t64))) + k[13] * t78))));
-        let t132 = tau[0]
+                            * (k[14] * (t85 * (t32 * (t1 * t59))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t85 * (t32 * (t59 * t66))) + k[13] * t80))));
+        let t137 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t79 + k[7] * t81
-                    + t82
-                        * (t57 * (t32 * (t82 * (thd[0] * k[15] + k[14] * t67)))
-                            + k[17] * (t81 + t1 * t78))
-                    + t43 * (t61 * t128 + t40 * t130 + t36 * t131)));
-        let t133 = t36 * t43;
-        let t134 = T::from_f64(2.0) * (t116 * t133);
-        let t135 = k[17] * t82;
-        let t136 = t82 * t133;
-        let t137 = T::from_f64(2.0) * (t94 * t133);
-        let t138 = t29
-            * (t134 + (t1 * t135 + k[13] * t136 + t1 * k[7] + k[28] * t133 + t137));
-        let t139 = t40 * t43;
-        let t140 = t61 * t43;
-        let t141 = T::from_f64(0.8660254037844386) * t140;
-        let t142 = T::from_f64(0.5) * t139;
-        let t143 = t110
-            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t141 + t142))))));
-        let t144 = T::from_f64(2.0) * (t116 * t139) - T::from_f64(0.5) * t143;
-        let t145 = t82 * t139;
-        let t146 = T::from_f64(2.0) * (t94 * t139);
-        let t147 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t142 - t141))))));
-        let t148 = T::from_f64(0.5) * t147;
-        let t149 = t29
-            * (t144
-                + (k[13] * (t145 - t32 * (t82 * (t32 * t145))) + k[28] * t139
-                    + (t146 - t148)));
-        let t150 = T::from_f64(2.0) * (t116 * t140);
-        let t151 = T::from_f64(0.8660254037844386) * t143;
-        let t152 = t82 * t140;
-        let t153 = T::from_f64(2.0) * (t94 * t140)
-            + T::from_f64(0.8660254037844386) * t147;
+                + (t1 * t81 + k[7] * t83
+                    + t85
+                        * (t59 * (t32 * (t85 * (thd[0] * k[15] + k[14] * t69)))
+                            + k[17] * (t83 + t1 * t80))
+                    + t43 * (t63 * t133 + t40 * t135 + t36 * t136)));
+        let t138 = t36 * t43;
+        let t139 = T::from_f64(2.0) * (t121 * t138);
+        let t140 = k[17] * t85;
+        let t141 = t85 * t138;
+        let t142 = T::from_f64(2.0) * (t98 * t138);
+        let t143 = t29
+            * (t139 + (t1 * t140 + k[13] * t141 + t1 * k[7] + k[28] * t138 + t142));
+        let t144 = t40 * t43;
+        let t145 = t63 * t43;
+        let t146 = T::from_f64(0.8660254037844386) * t145;
+        let t147 = T::from_f64(0.5) * t144;
+        let t148 = t115
+            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t146 + t147))))));
+        let t149 = T::from_f64(2.0) * (t121 * t144) - T::from_f64(0.5) * t148;
+        let t150 = t85 * t144;
+        let t151 = T::from_f64(2.0) * (t98 * t144);
+        let t152 = t92
+            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t147 - t146))))));
+        let t153 = T::from_f64(0.5) * t152;
         let t154 = t29
-            * (t150 - t151 + (k[13] * t152 + t0 * (k[7] + t135) + k[28] * t140 + t153));
-        let t155 = k[32] * t133;
-        let t156 = k[10]
-            + (t41 * (k[0] * (t36 * t138 + t40 * t149 + t61 * t154)) + k[18] * t82)
-            + t1 * (k[17] * t136 - t155) + t0 * (k[17] * t152 + k[9] * t140);
-        let t157 = T::from_f64(1.0) / t156;
-        let t158 = k[27] * t140;
-        let t159 = k[30] * t139;
-        let t160 = t48 * (k[0] * (t33 * t138 - t38 * t149 + t59 * t154))
-            + t6 * (k[0] * t134 - t155)
+            * (t149
+                + (k[13] * (t150 - t32 * (t85 * (t32 * t150))) + k[28] * t144
+                    + (t151 - t153)));
+        let t155 = T::from_f64(2.0) * (t121 * t145);
+        let t156 = T::from_f64(0.8660254037844386) * t148;
+        let t157 = t85 * t145;
+        let t158 = T::from_f64(2.0) * (t98 * t145)
+            + T::from_f64(0.8660254037844386) * t152;
+        let t159 = t29
+            * (t155 - t156 + (k[13] * t157 + t0 * (k[7] + t140) + k[28] * t145 + t158));
+        let t160 = k[32] * t138;
+        let t161 = k[10]
+            + (t41 * (k[0] * (t36 * t143 + t40 * t154 + t63 * t159)) + k[18] * t85)
+            + t1 * (k[17] * t141 - t160) + t0 * (k[17] * t157 + k[9] * t145);
+        let t162 = T::from_f64(1.0) / t161;
+        let t163 = k[27] * t145;
+        let t164 = k[30] * t144;
+        let t165 = t49 * (k[0] * (t33 * t143 - t38 * t154 + t61 * t159))
+            + t6 * (k[0] * t139 - t160)
             + t5
-                * (t158 - t159
+                * (t163 - t164
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t144
-                            + T::from_f64(0.5) * (t151 - t150)));
-        let t161 = t160 * t157;
-        let t162 = t33 * t49;
-        let t163 = T::from_f64(2.0) * (t116 * t162);
-        let t164 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
-        let t165 = T::from_f64(0.25) * t32;
-        let t166 = T::from_f64(0.8660254037844386) * t87;
-        let t167 = T::from_f64(1.0) / (t164 - t32 * (t165 + t166));
-        let t168 = T::from_f64(2.0) * (t94 * t162);
-        let t169 = t29
-            * (t163
-                + (t6 * (k[17] * t167) + k[13] * (t82 * t162) + t6 * k[7] + k[28] * t162
-                    + t168));
-        let t170 = -t38;
-        let t171 = t170 * t49;
-        let t172 = t59 * t49;
-        let t173 = T::from_f64(0.8660254037844386) * t172;
-        let t174 = T::from_f64(0.5) * t171;
-        let t175 = t110
-            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t173 + t174))))));
-        let t176 = T::from_f64(2.0) * (t116 * t171) - T::from_f64(0.5) * t175;
-        let t177 = t5 * t167;
-        let t178 = t82 * t171;
-        let t179 = T::from_f64(2.0) * (t94 * t171);
-        let t180 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t174 - t173))))));
-        let t181 = T::from_f64(0.5) * t180;
-        let t182 = t29
-            * (t176
-                + (k[29] * t177 + k[13] * (t178 - t32 * (t82 * (t32 * t178)))
-                    + t5 * k[34] + k[28] * t171 + (t179 - t181)));
-        let t183 = T::from_f64(2.0) * (t116 * t172);
-        let t184 = T::from_f64(0.8660254037844386) * t175;
-        let t185 = T::from_f64(2.0) * (t94 * t172)
-            + T::from_f64(0.8660254037844386) * t180;
-        let t186 = t29
-            * (t183 - t184
-                + (k[13] * (t82 * t172) - k[26] * t177 + t5 * k[33] + k[28] * t172
-                    + t185));
-        let t187 = k[32] * t162;
-        let t188 = k[27] * t172;
-        let t189 = k[30] * t171;
-        let t190 = k[35]
-            + (t48 * (k[0] * (t33 * t169 + t170 * t182 + t59 * t186)) + k[18] * t167)
-            + t6 * (k[0] * t163 - t187)
+                        * (T::from_f64(0.8660254037844386) * t149
+                            + T::from_f64(0.5) * (t156 - t155)));
+        let t166 = t165 * t162;
+        let t167 = t33 * t50;
+        let t168 = T::from_f64(2.0) * (t121 * t167);
+        let t169 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
+        let t170 = T::from_f64(0.25) * t32;
+        let t171 = T::from_f64(0.8660254037844386) * t90;
+        let t172 = T::from_f64(1.0) / (t169 - t32 * (t170 + t171));
+        let t173 = T::from_f64(2.0) * (t98 * t167);
+        let t174 = t29
+            * (t168
+                + (t6 * (k[17] * t172) + k[13] * (t85 * t167) + t6 * k[7] + k[28] * t167
+                    + t173));
+        let t175 = -t38;
+        let t176 = t175 * t50;
+        let t177 = t61 * t50;
+        let t178 = T::from_f64(0.8660254037844386) * t177;
+        let t179 = T::from_f64(0.5) * t176;
+        let t180 = t115
+            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t178 + t179))))));
+        let t181 = T::from_f64(2.0) * (t121 * t176) - T::from_f64(0.5) * t180;
+        let t182 = t5 * t172;
+        let t183 = t85 * t176;
+        let t184 = T::from_f64(2.0) * (t98 * t176);
+        let t185 = t92
+            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t179 - t178))))));
+        let t186 = T::from_f64(0.5) * t185;
+        let t187 = t29
+            * (t181
+                + (k[29] * t182 + k[13] * (t183 - t32 * (t85 * (t32 * t183)))
+                    + t5 * k[34] + k[28] * t176 + (t184 - t186)));
+        let t188 = T::from_f64(2.0) * (t121 * t177);
+        let t189 = T::from_f64(0.8660254037844386) * t180;
+        let t190 = T::from_f64(2.0) * (t98 * t177)
+            + T::from_f64(0.8660254037844386) * t185;
+        let t191 = t29
+            * (t188 - t189
+                + (k[13] * (t85 * t177) - k[26] * t182 + t5 * k[33] + k[28] * t177
+                    + t190));
+        let t192 = k[32] * t167;
+        let t193 = k[27] * t177;
+        let t194 = k[30] * t176;
+        let t195 = k[35]
+            + (t49 * (k[0] * (t33 * t174 + t175 * t187 + t61 * t191)) + k[18] * t172)
+            + t6 * (k[0] * t168 - t192)
             + t5
-                * (t188 - t189
+                * (t193 - t194
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t176
-                            + T::from_f64(0.5) * (t184 - t183))) - t160 * t161;
-        let t191 = T::from_f64(1.0) / t190;
-        let t192 = k[33] * t80;
-        let t193 = k[37] * t87;
-        let t194 = k[29] * t32;
-        let t195 = k[36] * t87;
-        let t196 = t5 * t57;
-        let t197 = k[29] * t101;
-        let t198 = k[26] * t80;
-        let t199 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t181
+                            + T::from_f64(0.5) * (t189 - t188))) - t165 * t166;
+        let t196 = T::from_f64(1.0) / t195;
+        let t197 = k[33] * t82;
+        let t198 = k[37] * t90;
+        let t199 = k[29] * t32;
+        let t200 = k[36] * t90;
+        let t201 = t5 * t59;
+        let t202 = k[29] * t105;
+        let t203 = k[26] * t82;
+        let t204 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t192 + k[34] * t101) + t6 * t79
-                    + t167
-                        * (t167
-                            * (t62
+                + (t5 * (t197 + k[34] * t105) + t6 * t81
+                    + t172
+                        * (t172
+                            * (t64
                                 * (t5
-                                    * (t62 * (k[41] * t32 + k[38] * t87)
-                                        + t57 * (k[42] * t32 + k[39] * t87))
-                                    + (thd[1] * (k[40] * t32 + t193)
-                                        + t6 * (t64 * (t194 + t195))))
-                                + t57
-                                    * (t32 * (thd[1] * k[43] + k[44] * t196 + k[26] * t70)
-                                        + t87 * (thd[1] * k[40] + k[45] * t196 + k[29] * t70)))
-                            + (t5 * (t197 - t198) + k[17] * (t6 * t78)))
-                    + t49 * (t59 * t128 - t38 * t130 + t33 * t131))) - t132 * t161;
-        let t200 = t54 * (k[0] * (t35 * t138 + t39 * t149 - t60 * t154))
-            + t3 * (k[0] * t137 - t155)
+                                    * (t64 * (k[41] * t32 + k[38] * t90)
+                                        + t59 * (k[42] * t32 + k[39] * t90))
+                                    + (thd[1] * (k[40] * t32 + t198)
+                                        + t6 * (t66 * (t199 + t200))))
+                                + t59
+                                    * (t32 * (thd[1] * k[43] + k[44] * t201 + k[26] * t72)
+                                        + t90 * (thd[1] * k[40] + k[45] * t201 + k[29] * t72)))
+                            + (t5 * (t202 - t203) + k[17] * (t6 * t80)))
+                    + t50 * (t61 * t133 - t38 * t135 + t33 * t136))) - t137 * t166;
+        let t205 = t56 * (k[0] * (t35 * t143 + t39 * t154 - t62 * t159))
+            + t3 * (k[0] * t142 - t160)
             + t2
-                * (t159 + t158
+                * (t164 + t163
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t148 - t146)
-                            - T::from_f64(0.5) * t153));
-        let t201 = t200 * t157;
-        let t202 = t54 * (k[0] * (t35 * t169 + t39 * t182 - t60 * t186))
-            + t3 * (k[0] * t168 - t187)
+                        * (T::from_f64(0.8660254037844386) * (t153 - t151)
+                            - T::from_f64(0.5) * t158));
+        let t206 = t205 * t162;
+        let t207 = t56 * (k[0] * (t35 * t174 + t39 * t187 - t62 * t191))
+            + t3 * (k[0] * t173 - t192)
             + t2
-                * (t189 + t188
+                * (t194 + t193
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t181 - t179)
-                            - T::from_f64(0.5) * t185)) - t160 * t201;
-        let t203 = t191 * t202;
-        let t204 = t35 * t55;
-        let t205 = T::from_f64(1.0) / (t164 + t32 * (t166 - t165));
-        let t206 = T::from_f64(2.0) * (t94 * t204);
-        let t207 = t39 * t55;
-        let t208 = -t60;
-        let t209 = t208 * t55;
-        let t210 = T::from_f64(0.8660254037844386) * t209;
-        let t211 = T::from_f64(0.5) * t207;
-        let t212 = t110
-            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t210 + t211))))));
-        let t213 = t82 * t207;
-        let t214 = t2 * t205;
-        let t215 = T::from_f64(2.0) * (t94 * t207);
-        let t216 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t211 - t210))))));
-        let t217 = T::from_f64(0.5) * t216;
-        let t218 = T::from_f64(2.0) * (t94 * t209)
-            + T::from_f64(0.8660254037844386) * t216;
-        let t219 = k[35]
-            + (t54
+                        * (T::from_f64(0.8660254037844386) * (t186 - t184)
+                            - T::from_f64(0.5) * t190)) - t165 * t206;
+        let t208 = t196 * t207;
+        let t209 = t35 * t57;
+        let t210 = T::from_f64(1.0) / (t169 + t32 * (t171 - t170));
+        let t211 = T::from_f64(2.0) * (t98 * t209);
+        let t212 = t39 * t57;
+        let t213 = -t62;
+        let t214 = t213 * t57;
+        let t215 = T::from_f64(0.8660254037844386) * t214;
+        let t216 = T::from_f64(0.5) * t212;
+        let t217 = t115
+            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t215 + t216))))));
+        let t218 = t85 * t212;
+        let t219 = t2 * t210;
+        let t220 = T::from_f64(2.0) * (t98 * t212);
+        let t221 = t92
+            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t216 - t215))))));
+        let t222 = T::from_f64(0.5) * t221;
+        let t223 = T::from_f64(2.0) * (t98 * t214)
+            + T::from_f64(0.8660254037844386) * t221;
+        let t224 = k[35]
+            + (t56
                 * (k[0]
                     * (t35
                         * (t29
-                            * (T::from_f64(2.0) * (t116 * t204)
-                                + (t3 * (k[17] * t205) + k[13] * (t82 * t204) + t3 * k[7]
-                                    + k[28] * t204 + t206)))
+                            * (T::from_f64(2.0) * (t121 * t209)
+                                + (t3 * (k[17] * t210) + k[13] * (t85 * t209) + t3 * k[7]
+                                    + k[28] * t209 + t211)))
                         + t39
                             * (t29
-                                * (T::from_f64(2.0) * (t116 * t207)
-                                    - T::from_f64(0.5) * t212
-                                    + (k[13] * (t213 - t32 * (t82 * (t32 * t213)))
-                                        - k[29] * t214 + t2 * k[47] + k[28] * t207
-                                        + (t215 - t217))))
-                        + t208
+                                * (T::from_f64(2.0) * (t121 * t212)
+                                    - T::from_f64(0.5) * t217
+                                    + (k[13] * (t218 - t32 * (t85 * (t32 * t218)))
+                                        - k[29] * t219 + t2 * k[47] + k[28] * t212
+                                        + (t220 - t222))))
+                        + t213
                             * (t29
-                                * (T::from_f64(2.0) * (t116 * t209)
-                                    - T::from_f64(0.8660254037844386) * t212
-                                    + (k[13] * (t82 * t209) - k[26] * t214 + t2 * k[33]
-                                        + k[28] * t209 + t218))))) + k[18] * t205)
-            + t3 * (k[0] * t206 - k[32] * t204)
+                                * (T::from_f64(2.0) * (t121 * t214)
+                                    - T::from_f64(0.8660254037844386) * t217
+                                    + (k[13] * (t85 * t214) - k[26] * t219 + t2 * k[33]
+                                        + k[28] * t214 + t223))))) + k[18] * t210)
+            + t3 * (k[0] * t211 - k[32] * t209)
             + t2
-                * (k[30] * t207 + k[27] * t209
+                * (k[30] * t212 + k[27] * t214
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t217 - t215)
-                            - T::from_f64(0.5) * t218)) - t200 * t201 - t202 * t203;
-        let t220 = t2 * t57;
-        let t221 = T::from_f64(1.0) / t219
+                        * (T::from_f64(0.8660254037844386) * (t222 - t220)
+                            - T::from_f64(0.5) * t223)) - t205 * t206 - t207 * t208;
+        let t225 = t2 * t59;
+        let t226 = T::from_f64(1.0) / t224
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t192 + k[47] * t101) + t3 * t79
-                        + t205
-                            * (t205
-                                * (t62
+                    + (t2 * (t197 + k[47] * t105) + t3 * t81
+                        + t210
+                            * (t210
+                                * (t64
                                     * (t2
-                                        * (t62 * (k[44] * t32 + k[38] * t87)
-                                            + t57 * (k[42] * t32 + k[48] * t87))
-                                        + (thd[2] * (t193 + k[49] * t32)
-                                            + t3 * (t64 * (t195 - t194))))
-                                    + t57
-                                        * (t32 * (thd[2] * k[43] + k[41] * t220 + k[26] * t75)
-                                            + t87 * (thd[2] * k[49] + k[45] * t220 - k[29] * t75)))
-                                + (k[17] * (t3 * t78) - t2 * (t198 + t197)))
-                        + t55 * (t39 * t130 - t60 * t128 + t35 * t131))) - t132 * t201
-                - t203 * t199);
-        let t222 = t191 * t199 - t203 * t221;
-        let t223 = t132 * t157 - t161 * t222 - t201 * t221;
-        let out_acc1 = t223;
-        let out_acc2 = t222;
-        let out_acc3 = t221;
+                                        * (t64 * (k[44] * t32 + k[38] * t90)
+                                            + t59 * (k[42] * t32 + k[48] * t90))
+                                        + (thd[2] * (t198 + k[49] * t32)
+                                            + t3 * (t66 * (t200 - t199))))
+                                    + t59
+                                        * (t32 * (thd[2] * k[43] + k[41] * t225 + k[26] * t77)
+                                            + t90 * (thd[2] * k[49] + k[45] * t225 - k[29] * t77)))
+                                + (k[17] * (t3 * t80) - t2 * (t203 + t202)))
+                        + t57 * (t39 * t135 - t62 * t133 + t35 * t136))) - t137 * t206
+                - t208 * t204);
+        let t227 = t196 * t204 - t208 * t226;
+        let t228 = t137 * t162 - t166 * t227 - t206 * t226;
+        let t229 = T::from_f64(-0.8660254037844386) * t46 - t114;
+        let t230 = T::from_f64(0.8660254037844386) * t52 - t91;
+        let out_acc1 = t228;
+        let out_acc2 = t227;
+        let out_acc3 = t226;
         let out_gram_z = t25 * t26;
         let out_fk_disc = t27;
         let out_det_phi_x = -t28;
-        let out_pd1 = t156;
-        let out_pd2 = t190;
-        let out_pd3 = t219;
-        if !(out_gram_z.abs() > self.tol[2]) {
+        let out_pd1 = t161;
+        let out_pd2 = t195;
+        let out_pd3 = t224;
+        let out_passive1 = t84;
+        let out_passive2 = k[11] - t229 * t229;
+        let out_passive3 = k[11] - t230 * t230;
+        if !(out_gram_z.abs() > self.tol[3]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -3752,7 +4064,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pd1 > self.tol[5]) {
+        if !(out_pd1 > self.tol[6]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -3764,7 +4076,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pd2 > self.tol[5]) {
+        if !(out_pd2 > self.tol[6]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -3776,7 +4088,43 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pd3 > self.tol[5]) {
+        if !(out_pd3 > self.tol[6]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
+                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
+                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
+                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
+                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
+                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
+                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -3854,371 +4202,378 @@ impl<T: Real> PaperForm<T> {
         let t43 = t41 * t42;
         let t44 = thd[0] * t43;
         let t45 = t32 - t10;
-        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
-        let t47 = t37 + t15;
-        let t48 = t5 * t46 - t6 * t47;
-        let t49 = t48 * t42;
-        let t50 = thd[1] * t49;
-        let t51 = t4 + t32;
-        let t52 = T::from_f64(-0.5) * (t34 - t12)
-            - T::from_f64(0.8660254037844386) * t51;
-        let t53 = t37 + t14;
-        let t54 = t2 * t52 - t3 * t53;
-        let t55 = t54 * t42;
-        let t56 = thd[2] * t55;
-        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
-        let t58 = t57 * t57;
-        let t59 = t14 * t32 - t4 * t37;
-        let t60 = t10 * t37 + t15 * t32;
-        let t61 = t16 - t59 + t60;
-        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
-        let t63 = t62 * t62;
-        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t46 = t34 - t18;
+        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
+        let t48 = t37 + t15;
+        let t49 = t5 * t47 - t6 * t48;
+        let t50 = t49 * t42;
+        let t51 = thd[1] * t50;
+        let t52 = t34 - t12;
+        let t53 = t4 + t32;
+        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
+        let t55 = t37 + t14;
+        let t56 = t2 * t54 - t3 * t55;
+        let t57 = t56 * t42;
+        let t58 = thd[2] * t57;
+        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
+        let t60 = t59 * t59;
+        let t61 = t14 * t32 - t4 * t37;
+        let t62 = t10 * t37 + t15 * t32;
+        let t63 = t16 - t61 + t62;
+        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
         let t65 = t64 * t64;
-        let t66 = t58 + t63 + t65;
-        let t67 = t1 * t64 + t0 * t62;
-        let t68 = thd[0]
-            * (T::from_f64(2.0) * t67 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
-        let t69 = t66 + k[0] * t68;
-        let t70 = t6 * t64;
-        let t71 = T::from_f64(0.8660254037844386) * t57;
-        let t72 = T::from_f64(0.5) * t62;
-        let t73 = thd[1]
-            * (T::from_f64(2.0) * (t70 + t5 * (t71 - t72))
-                + thd[1] * (k[0] + t6 * t46 + t5 * t47));
-        let t74 = t66 + k[0] * t73;
-        let t75 = t3 * t64;
-        let t76 = thd[2]
-            * (T::from_f64(2.0) * (t75 - t2 * (t72 + t71))
-                + thd[2] * (k[0] + t3 * t52 + t2 * t53));
-        let t77 = t66 + k[0] * t76;
-        let t78 = t29 * (t36 * t69 + t33 * t74 + t35 * t77);
-        let t79 = k[7] * t78 - k[8];
-        let t80 = t29 * (t61 * t69 + t59 * t74 - t60 * t77);
-        let t81 = t0 * t80;
-        let t82 = T::from_f64(1.0) / (k[11] - t32 * t32);
-        let t83 = thd[2] * t2;
-        let t84 = t62 - t83 * k[25];
-        let t85 = t57 - t83 * k[23];
-        let t86 = T::from_f64(0.8660254037844386) * t84 - T::from_f64(0.5) * t85;
-        let t87 = k[51] + t8 + t34;
-        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t87)
-            - T::from_f64(0.5) * t51;
-        let t89 = T::from_f64(2.0) * t88;
-        let t90 = T::from_f64(1.0) / (k[11] - t88 * t88);
-        let t91 = t90 * t90;
-        let t92 = t86 * t89 * t91;
-        let t93 = k[12] * t92;
-        let t94 = k[12] * t90;
-        let t95 = thd[2] * thd[2];
-        let t96 = t3 * t95;
-        let t97 = t80 - k[25] * t96;
-        let t98 = t88 * t86;
-        let t99 = k[12] * (T::from_f64(2.0) * (t90 * t98));
-        let t100 = t86 * (t90 * t99);
-        let t101 = t29 * (t40 * t69 - t38 * t74 + t39 * t77);
-        let t102 = t101 - t96 * k[23];
-        let t103 = t100
-            + t88
-                * (t92 * t99
-                    + t90
+        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
+        let t67 = t66 * t66;
+        let t68 = t60 + t65 + t67;
+        let t69 = t1 * t66 + t0 * t64;
+        let t70 = thd[0]
+            * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
+        let t71 = t68 + k[0] * t70;
+        let t72 = t6 * t66;
+        let t73 = T::from_f64(0.8660254037844386) * t59;
+        let t74 = T::from_f64(0.5) * t64;
+        let t75 = thd[1]
+            * (T::from_f64(2.0) * (t72 + t5 * (t73 - t74))
+                + thd[1] * (k[0] + t6 * t47 + t5 * t48));
+        let t76 = t68 + k[0] * t75;
+        let t77 = t3 * t66;
+        let t78 = thd[2]
+            * (T::from_f64(2.0) * (t77 - t2 * (t74 + t73))
+                + thd[2] * (k[0] + t3 * t54 + t2 * t55));
+        let t79 = t68 + k[0] * t78;
+        let t80 = t29 * (t36 * t71 + t33 * t76 + t35 * t79);
+        let t81 = k[7] * t80 - k[8];
+        let t82 = t29 * (t63 * t71 + t61 * t76 - t62 * t79);
+        let t83 = t0 * t82;
+        let t84 = k[11] - t32 * t32;
+        let t85 = T::from_f64(1.0) / t84;
+        let t86 = thd[2] * t2;
+        let t87 = t64 - t86 * k[25];
+        let t88 = t59 - t86 * k[23];
+        let t89 = T::from_f64(0.8660254037844386) * t87 - T::from_f64(0.5) * t88;
+        let t90 = k[51] + t8 + t34;
+        let t91 = T::from_f64(0.5) * t53;
+        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
+        let t93 = T::from_f64(2.0) * t92;
+        let t94 = T::from_f64(1.0) / (k[11] - t92 * t92);
+        let t95 = t94 * t94;
+        let t96 = t89 * t93 * t95;
+        let t97 = k[12] * t96;
+        let t98 = k[12] * t94;
+        let t99 = thd[2] * thd[2];
+        let t100 = t3 * t99;
+        let t101 = t82 - k[25] * t100;
+        let t102 = t92 * t89;
+        let t103 = k[12] * (T::from_f64(2.0) * (t94 * t102));
+        let t104 = t89 * (t94 * t103);
+        let t105 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
+        let t106 = t105 - t100 * k[23];
+        let t107 = t104
+            + t92
+                * (t96 * t103
+                    + t94
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t98 * t92
-                                    + t90
-                                        * (t86 * t86
-                                            + t88
-                                                * (T::from_f64(0.8660254037844386) * t97
-                                                    - T::from_f64(0.5) * t102))))));
-        let t104 = k[0] * (thd[2] * t3) + t64;
-        let t105 = t89
-            * (t91 * (k[12] * (t84 * t84 + t85 * t85 + t104 * t104) - t98 * t99));
-        let t106 = thd[1] * t5;
-        let t107 = t62 - t106 * k[25];
-        let t108 = t106 * k[23] + t57;
-        let t109 = T::from_f64(-0.8660254037844386) * t107 - T::from_f64(0.5) * t108;
-        let t110 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t87)
-            - T::from_f64(0.5) * t45;
-        let t111 = T::from_f64(2.0) * t110;
-        let t112 = T::from_f64(1.0) / (k[11] - t110 * t110);
-        let t113 = t112 * t112;
-        let t114 = t109 * t111 * t113;
-        let t115 = k[12] * t114;
-        let t116 = k[12] * t112;
-        let t117 = thd[1] * thd[1];
-        let t118 = t6 * t117;
-        let t119 = t80 - k[25] * t118;
-        let t120 = t110 * t109;
-        let t121 = k[12] * (T::from_f64(2.0) * (t112 * t120));
-        let t122 = t109 * (t112 * t121);
-        let t123 = t118 * k[23] + t101;
-        let t124 = t122
-            + t110
-                * (t114 * t121
-                    + t112
+                                * (t102 * t96
+                                    + t94
+                                        * (t89 * t89
+                                            + t92
+                                                * (T::from_f64(0.8660254037844386) * t101
+                                                    - T::from_f64(0.5) * t106))))));
+        let t108 = k[0] * (thd[2] * t3) + t66;
+        let t109 = t93
+            * (t95 * (k[12] * (t87 * t87 + t88 * t88 + t108 * t108) - t102 * t103));
+        let t110 = thd[1] * t5;
+        let t111 = t64 - t110 * k[25];
+        let t112 = t110 * k[23] + t59;
+        let t113 = T::from_f64(-0.8660254037844386) * t111 - T::from_f64(0.5) * t112;
+        let t114 = T::from_f64(0.5) * t45;
+        let t115 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t114;
+        let t116 = T::from_f64(2.0) * t115;
+        let t117 = T::from_f64(1.0) / (k[11] - t115 * t115);
+        let t118 = t117 * t117;
+        let t119 = t113 * t116 * t118;
+        let t120 = k[12] * t119;
+        let t121 = k[12] * t117;
+        let t122 = thd[1] * thd[1];
+        let t123 = t6 * t122;
+        let t124 = t82 - k[25] * t123;
+        let t125 = t115 * t113;
+        let t126 = k[12] * (T::from_f64(2.0) * (t117 * t125));
+        let t127 = t113 * (t117 * t126);
+        let t128 = t123 * k[23] + t105;
+        let t129 = t127
+            + t115
+                * (t119 * t126
+                    + t117
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t120 * t114
-                                    + t112
-                                        * (t109 * t109
-                                            + t110
-                                                * (T::from_f64(-0.8660254037844386) * t119
-                                                    - T::from_f64(0.5) * t123))))));
-        let t125 = k[0] * (thd[1] * t6) + t64;
-        let t126 = t122
-            - t111
-                * (t113
-                    * (k[12] * (t107 * t107 + t108 * t108 + t125 * t125) - t120 * t121));
-        let t127 = thd[0] * thd[0];
-        let t128 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
-            - T::from_f64(0.8660254037844386) * t103
-            - T::from_f64(0.8660254037844386) * (t105 - t100)
-            + (T::from_f64(2.0) * t107 * t115 + t116 * (T::from_f64(2.0) * t119)
-                + T::from_f64(0.8660254037844386) * t124
-                - T::from_f64(0.8660254037844386) * t126
-                + (k[9] * (t1 * t127) + (k[27] * (t96 + t118) + k[28] * t80)
-                    + t82
+                                * (t125 * t119
+                                    + t117
+                                        * (t113 * t113
+                                            + t115
+                                                * (T::from_f64(-0.8660254037844386) * t124
+                                                    - T::from_f64(0.5) * t128))))));
+        let t130 = k[0] * (thd[1] * t6) + t66;
+        let t131 = t127
+            - t116
+                * (t118
+                    * (k[12] * (t111 * t111 + t112 * t112 + t130 * t130) - t125 * t126));
+        let t132 = thd[0] * thd[0];
+        let t133 = T::from_f64(2.0) * t87 * t97 + t98 * (T::from_f64(2.0) * t101)
+            - T::from_f64(0.8660254037844386) * t107
+            - T::from_f64(0.8660254037844386) * (t109 - t104)
+            + (T::from_f64(2.0) * t111 * t120 + t121 * (T::from_f64(2.0) * t124)
+                + T::from_f64(0.8660254037844386) * t129
+                - T::from_f64(0.8660254037844386) * t131
+                + (k[9] * (t1 * t132) + (k[27] * (t100 + t123) + k[28] * t82)
+                    + t85
                         * (thd[0]
-                            * (thd[0] * t1 * k[17] + k[14] * (t82 * (t32 * (t0 * t57))))
-                            + (k[16] * (t82 * (t32 * (t62 * t57))) + k[13] * t80))));
-        let t129 = k[13] * t101;
-        let t130 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
-            + T::from_f64(0.5) * t103 - T::from_f64(0.5) * (t100 - t105)
-            + (T::from_f64(2.0) * t108 * t115 + t116 * (T::from_f64(2.0) * t123)
-                + T::from_f64(0.5) * t124 - T::from_f64(0.5) * t126
-                + (k[30] * (t96 - t118) + k[28] * t101
-                    + t82
-                        * (t129
+                            * (thd[0] * t1 * k[17] + k[14] * (t85 * (t32 * (t0 * t59))))
+                            + (k[16] * (t85 * (t32 * (t64 * t59))) + k[13] * t82))));
+        let t134 = k[13] * t105;
+        let t135 = T::from_f64(2.0) * t88 * t97 + t98 * (T::from_f64(2.0) * t106)
+            + T::from_f64(0.5) * t107 - T::from_f64(0.5) * (t104 - t109)
+            + (T::from_f64(2.0) * t112 * t120 + t121 * (T::from_f64(2.0) * t128)
+                + T::from_f64(0.5) * t129 - T::from_f64(0.5) * t131
+                + (k[30] * (t100 - t123) + k[28] * t105
+                    + t85
+                        * (t134
                             + t32
-                                * (t82
-                                    * (t32 * (-t129 - k[16] * (t82 * (t32 * t58)))
-                                        - k[13] * (t63 + t65)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t67))))));
-        let t131 = T::from_f64(2.0) * t104 * t93
-            + t94 * (T::from_f64(2.0) * (t78 - k[0] * (thd[2] * t83)))
-            + (T::from_f64(2.0) * t125 * t115
-                + t116 * (T::from_f64(2.0) * (t78 - k[0] * (thd[1] * t106)))
-                + (k[31] + k[32] * (t0 * t127 + (t2 * t95 + t5 * t117)) + k[28] * t78
-                    + t82
+                                * (t85
+                                    * (t32 * (-t134 - k[16] * (t85 * (t32 * t60)))
+                                        - k[13] * (t65 + t67)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t69))))));
+        let t136 = T::from_f64(2.0) * t108 * t97
+            + t98 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
+            + (T::from_f64(2.0) * t130 * t120
+                + t121 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t110)))
+                + (k[31] + k[32] * (t0 * t132 + (t2 * t99 + t5 * t122)) + k[28] * t80
+                    + t85
                         * (thd[0]
-                            * (k[14] * (t82 * (t32 * (t1 * t57))) - thd[0] * t0 * k[17])
-                            + (k[16] * (t82 * (t32 * (t57 * t64))) + k[13] * t78))));
-        let t132 = tau[0]
+                            * (k[14] * (t85 * (t32 * (t1 * t59))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t85 * (t32 * (t59 * t66))) + k[13] * t80))));
+        let t137 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t79 + k[7] * t81
-                    + t82
-                        * (t57 * (t32 * (t82 * (thd[0] * k[15] + k[14] * t67)))
-                            + k[17] * (t81 + t1 * t78))
-                    + t43 * (t61 * t128 + t40 * t130 + t36 * t131)));
-        let t133 = t36 * t43;
-        let t134 = T::from_f64(2.0) * (t116 * t133);
-        let t135 = k[17] * t82;
-        let t136 = t82 * t133;
-        let t137 = T::from_f64(2.0) * (t94 * t133);
-        let t138 = t29
-            * (t134 + (t1 * t135 + k[13] * t136 + t1 * k[7] + k[28] * t133 + t137));
-        let t139 = t40 * t43;
-        let t140 = t61 * t43;
-        let t141 = T::from_f64(0.8660254037844386) * t140;
-        let t142 = T::from_f64(0.5) * t139;
-        let t143 = t110
-            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t141 + t142))))));
-        let t144 = T::from_f64(2.0) * (t116 * t139) - T::from_f64(0.5) * t143;
-        let t145 = t82 * t139;
-        let t146 = T::from_f64(2.0) * (t94 * t139);
-        let t147 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t142 - t141))))));
-        let t148 = T::from_f64(0.5) * t147;
-        let t149 = t29
-            * (t144
-                + (k[13] * (t145 - t32 * (t82 * (t32 * t145))) + k[28] * t139
-                    + (t146 - t148)));
-        let t150 = T::from_f64(2.0) * (t116 * t140);
-        let t151 = T::from_f64(0.8660254037844386) * t143;
-        let t152 = t82 * t140;
-        let t153 = T::from_f64(2.0) * (t94 * t140)
-            + T::from_f64(0.8660254037844386) * t147;
+                + (t1 * t81 + k[7] * t83
+                    + t85
+                        * (t59 * (t32 * (t85 * (thd[0] * k[15] + k[14] * t69)))
+                            + k[17] * (t83 + t1 * t80))
+                    + t43 * (t63 * t133 + t40 * t135 + t36 * t136)));
+        let t138 = t36 * t43;
+        let t139 = T::from_f64(2.0) * (t121 * t138);
+        let t140 = k[17] * t85;
+        let t141 = t85 * t138;
+        let t142 = T::from_f64(2.0) * (t98 * t138);
+        let t143 = t29
+            * (t139 + (t1 * t140 + k[13] * t141 + t1 * k[7] + k[28] * t138 + t142));
+        let t144 = t40 * t43;
+        let t145 = t63 * t43;
+        let t146 = T::from_f64(0.8660254037844386) * t145;
+        let t147 = T::from_f64(0.5) * t144;
+        let t148 = t115
+            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t146 + t147))))));
+        let t149 = T::from_f64(2.0) * (t121 * t144) - T::from_f64(0.5) * t148;
+        let t150 = t85 * t144;
+        let t151 = T::from_f64(2.0) * (t98 * t144);
+        let t152 = t92
+            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t147 - t146))))));
+        let t153 = T::from_f64(0.5) * t152;
         let t154 = t29
-            * (t150 - t151 + (k[13] * t152 + t0 * (k[7] + t135) + k[28] * t140 + t153));
-        let t155 = k[32] * t133;
-        let t156 = k[10]
-            + (t41 * (k[0] * (t36 * t138 + t40 * t149 + t61 * t154)) + k[18] * t82)
-            + t1 * (k[17] * t136 - t155) + t0 * (k[17] * t152 + k[9] * t140);
-        let t157 = T::from_f64(1.0) / t156;
-        let t158 = k[27] * t140;
-        let t159 = k[30] * t139;
-        let t160 = t48 * (k[0] * (t33 * t138 - t38 * t149 + t59 * t154))
-            + t6 * (k[0] * t134 - t155)
+            * (t149
+                + (k[13] * (t150 - t32 * (t85 * (t32 * t150))) + k[28] * t144
+                    + (t151 - t153)));
+        let t155 = T::from_f64(2.0) * (t121 * t145);
+        let t156 = T::from_f64(0.8660254037844386) * t148;
+        let t157 = t85 * t145;
+        let t158 = T::from_f64(2.0) * (t98 * t145)
+            + T::from_f64(0.8660254037844386) * t152;
+        let t159 = t29
+            * (t155 - t156 + (k[13] * t157 + t0 * (k[7] + t140) + k[28] * t145 + t158));
+        let t160 = k[32] * t138;
+        let t161 = k[10]
+            + (t41 * (k[0] * (t36 * t143 + t40 * t154 + t63 * t159)) + k[18] * t85)
+            + t1 * (k[17] * t141 - t160) + t0 * (k[17] * t157 + k[9] * t145);
+        let t162 = T::from_f64(1.0) / t161;
+        let t163 = k[27] * t145;
+        let t164 = k[30] * t144;
+        let t165 = t49 * (k[0] * (t33 * t143 - t38 * t154 + t61 * t159))
+            + t6 * (k[0] * t139 - t160)
             + t5
-                * (t158 - t159
+                * (t163 - t164
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t144
-                            + T::from_f64(0.5) * (t151 - t150)));
-        let t161 = t160 * t157;
-        let t162 = t33 * t49;
-        let t163 = T::from_f64(2.0) * (t116 * t162);
-        let t164 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
-        let t165 = T::from_f64(0.25) * t32;
-        let t166 = T::from_f64(0.8660254037844386) * t87;
-        let t167 = T::from_f64(1.0) / (t164 - t32 * (t165 + t166));
-        let t168 = T::from_f64(2.0) * (t94 * t162);
-        let t169 = t29
-            * (t163
-                + (t6 * (k[17] * t167) + k[13] * (t82 * t162) + t6 * k[7] + k[28] * t162
-                    + t168));
-        let t170 = -t38;
-        let t171 = t170 * t49;
-        let t172 = t59 * t49;
-        let t173 = T::from_f64(0.8660254037844386) * t172;
-        let t174 = T::from_f64(0.5) * t171;
-        let t175 = t110
-            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t173 + t174))))));
-        let t176 = T::from_f64(2.0) * (t116 * t171) - T::from_f64(0.5) * t175;
-        let t177 = t5 * t167;
-        let t178 = t82 * t171;
-        let t179 = T::from_f64(2.0) * (t94 * t171);
-        let t180 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t174 - t173))))));
-        let t181 = T::from_f64(0.5) * t180;
-        let t182 = t29
-            * (t176
-                + (k[29] * t177 + k[13] * (t178 - t32 * (t82 * (t32 * t178)))
-                    + t5 * k[34] + k[28] * t171 + (t179 - t181)));
-        let t183 = T::from_f64(2.0) * (t116 * t172);
-        let t184 = T::from_f64(0.8660254037844386) * t175;
-        let t185 = T::from_f64(2.0) * (t94 * t172)
-            + T::from_f64(0.8660254037844386) * t180;
-        let t186 = t29
-            * (t183 - t184
-                + (k[13] * (t82 * t172) - k[26] * t177 + t5 * k[33] + k[28] * t172
-                    + t185));
-        let t187 = k[32] * t162;
-        let t188 = k[27] * t172;
-        let t189 = k[30] * t171;
-        let t190 = k[35]
-            + (t48 * (k[0] * (t33 * t169 + t170 * t182 + t59 * t186)) + k[18] * t167)
-            + t6 * (k[0] * t163 - t187)
+                        * (T::from_f64(0.8660254037844386) * t149
+                            + T::from_f64(0.5) * (t156 - t155)));
+        let t166 = t165 * t162;
+        let t167 = t33 * t50;
+        let t168 = T::from_f64(2.0) * (t121 * t167);
+        let t169 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
+        let t170 = T::from_f64(0.25) * t32;
+        let t171 = T::from_f64(0.8660254037844386) * t90;
+        let t172 = T::from_f64(1.0) / (t169 - t32 * (t170 + t171));
+        let t173 = T::from_f64(2.0) * (t98 * t167);
+        let t174 = t29
+            * (t168
+                + (t6 * (k[17] * t172) + k[13] * (t85 * t167) + t6 * k[7] + k[28] * t167
+                    + t173));
+        let t175 = -t38;
+        let t176 = t175 * t50;
+        let t177 = t61 * t50;
+        let t178 = T::from_f64(0.8660254037844386) * t177;
+        let t179 = T::from_f64(0.5) * t176;
+        let t180 = t115
+            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t178 + t179))))));
+        let t181 = T::from_f64(2.0) * (t121 * t176) - T::from_f64(0.5) * t180;
+        let t182 = t5 * t172;
+        let t183 = t85 * t176;
+        let t184 = T::from_f64(2.0) * (t98 * t176);
+        let t185 = t92
+            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t179 - t178))))));
+        let t186 = T::from_f64(0.5) * t185;
+        let t187 = t29
+            * (t181
+                + (k[29] * t182 + k[13] * (t183 - t32 * (t85 * (t32 * t183)))
+                    + t5 * k[34] + k[28] * t176 + (t184 - t186)));
+        let t188 = T::from_f64(2.0) * (t121 * t177);
+        let t189 = T::from_f64(0.8660254037844386) * t180;
+        let t190 = T::from_f64(2.0) * (t98 * t177)
+            + T::from_f64(0.8660254037844386) * t185;
+        let t191 = t29
+            * (t188 - t189
+                + (k[13] * (t85 * t177) - k[26] * t182 + t5 * k[33] + k[28] * t177
+                    + t190));
+        let t192 = k[32] * t167;
+        let t193 = k[27] * t177;
+        let t194 = k[30] * t176;
+        let t195 = k[35]
+            + (t49 * (k[0] * (t33 * t174 + t175 * t187 + t61 * t191)) + k[18] * t172)
+            + t6 * (k[0] * t168 - t192)
             + t5
-                * (t188 - t189
+                * (t193 - t194
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t176
-                            + T::from_f64(0.5) * (t184 - t183))) - t160 * t161;
-        let t191 = T::from_f64(1.0) / t190;
-        let t192 = k[33] * t80;
-        let t193 = k[37] * t87;
-        let t194 = k[29] * t32;
-        let t195 = k[36] * t87;
-        let t196 = t5 * t57;
-        let t197 = k[29] * t101;
-        let t198 = k[26] * t80;
-        let t199 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t181
+                            + T::from_f64(0.5) * (t189 - t188))) - t165 * t166;
+        let t196 = T::from_f64(1.0) / t195;
+        let t197 = k[33] * t82;
+        let t198 = k[37] * t90;
+        let t199 = k[29] * t32;
+        let t200 = k[36] * t90;
+        let t201 = t5 * t59;
+        let t202 = k[29] * t105;
+        let t203 = k[26] * t82;
+        let t204 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t192 + k[34] * t101) + t6 * t79
-                    + t167
-                        * (t167
-                            * (t62
+                + (t5 * (t197 + k[34] * t105) + t6 * t81
+                    + t172
+                        * (t172
+                            * (t64
                                 * (t5
-                                    * (t62 * (k[41] * t32 + k[38] * t87)
-                                        + t57 * (k[42] * t32 + k[39] * t87))
-                                    + (thd[1] * (k[40] * t32 + t193)
-                                        + t6 * (t64 * (t194 + t195))))
-                                + t57
-                                    * (t32 * (thd[1] * k[43] + k[44] * t196 + k[26] * t70)
-                                        + t87 * (thd[1] * k[40] + k[45] * t196 + k[29] * t70)))
-                            + (t5 * (t197 - t198) + k[17] * (t6 * t78)))
-                    + t49 * (t59 * t128 - t38 * t130 + t33 * t131))) - t132 * t161;
-        let t200 = t54 * (k[0] * (t35 * t138 + t39 * t149 - t60 * t154))
-            + t3 * (k[0] * t137 - t155)
+                                    * (t64 * (k[41] * t32 + k[38] * t90)
+                                        + t59 * (k[42] * t32 + k[39] * t90))
+                                    + (thd[1] * (k[40] * t32 + t198)
+                                        + t6 * (t66 * (t199 + t200))))
+                                + t59
+                                    * (t32 * (thd[1] * k[43] + k[44] * t201 + k[26] * t72)
+                                        + t90 * (thd[1] * k[40] + k[45] * t201 + k[29] * t72)))
+                            + (t5 * (t202 - t203) + k[17] * (t6 * t80)))
+                    + t50 * (t61 * t133 - t38 * t135 + t33 * t136))) - t137 * t166;
+        let t205 = t56 * (k[0] * (t35 * t143 + t39 * t154 - t62 * t159))
+            + t3 * (k[0] * t142 - t160)
             + t2
-                * (t159 + t158
+                * (t164 + t163
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t148 - t146)
-                            - T::from_f64(0.5) * t153));
-        let t201 = t200 * t157;
-        let t202 = t54 * (k[0] * (t35 * t169 + t39 * t182 - t60 * t186))
-            + t3 * (k[0] * t168 - t187)
+                        * (T::from_f64(0.8660254037844386) * (t153 - t151)
+                            - T::from_f64(0.5) * t158));
+        let t206 = t205 * t162;
+        let t207 = t56 * (k[0] * (t35 * t174 + t39 * t187 - t62 * t191))
+            + t3 * (k[0] * t173 - t192)
             + t2
-                * (t189 + t188
+                * (t194 + t193
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t181 - t179)
-                            - T::from_f64(0.5) * t185)) - t160 * t201;
-        let t203 = t191 * t202;
-        let t204 = t35 * t55;
-        let t205 = T::from_f64(1.0) / (t164 + t32 * (t166 - t165));
-        let t206 = T::from_f64(2.0) * (t94 * t204);
-        let t207 = t39 * t55;
-        let t208 = -t60;
-        let t209 = t208 * t55;
-        let t210 = T::from_f64(0.8660254037844386) * t209;
-        let t211 = T::from_f64(0.5) * t207;
-        let t212 = t110
-            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t210 + t211))))));
-        let t213 = t82 * t207;
-        let t214 = t2 * t205;
-        let t215 = T::from_f64(2.0) * (t94 * t207);
-        let t216 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t211 - t210))))));
-        let t217 = T::from_f64(0.5) * t216;
-        let t218 = T::from_f64(2.0) * (t94 * t209)
-            + T::from_f64(0.8660254037844386) * t216;
-        let t219 = k[35]
-            + (t54
+                        * (T::from_f64(0.8660254037844386) * (t186 - t184)
+                            - T::from_f64(0.5) * t190)) - t165 * t206;
+        let t208 = t196 * t207;
+        let t209 = t35 * t57;
+        let t210 = T::from_f64(1.0) / (t169 + t32 * (t171 - t170));
+        let t211 = T::from_f64(2.0) * (t98 * t209);
+        let t212 = t39 * t57;
+        let t213 = -t62;
+        let t214 = t213 * t57;
+        let t215 = T::from_f64(0.8660254037844386) * t214;
+        let t216 = T::from_f64(0.5) * t212;
+        let t217 = t115
+            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t215 + t216))))));
+        let t218 = t85 * t212;
+        let t219 = t2 * t210;
+        let t220 = T::from_f64(2.0) * (t98 * t212);
+        let t221 = t92
+            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t216 - t215))))));
+        let t222 = T::from_f64(0.5) * t221;
+        let t223 = T::from_f64(2.0) * (t98 * t214)
+            + T::from_f64(0.8660254037844386) * t221;
+        let t224 = k[35]
+            + (t56
                 * (k[0]
                     * (t35
                         * (t29
-                            * (T::from_f64(2.0) * (t116 * t204)
-                                + (t3 * (k[17] * t205) + k[13] * (t82 * t204) + t3 * k[7]
-                                    + k[28] * t204 + t206)))
+                            * (T::from_f64(2.0) * (t121 * t209)
+                                + (t3 * (k[17] * t210) + k[13] * (t85 * t209) + t3 * k[7]
+                                    + k[28] * t209 + t211)))
                         + t39
                             * (t29
-                                * (T::from_f64(2.0) * (t116 * t207)
-                                    - T::from_f64(0.5) * t212
-                                    + (k[13] * (t213 - t32 * (t82 * (t32 * t213)))
-                                        - k[29] * t214 + t2 * k[47] + k[28] * t207
-                                        + (t215 - t217))))
-                        + t208
+                                * (T::from_f64(2.0) * (t121 * t212)
+                                    - T::from_f64(0.5) * t217
+                                    + (k[13] * (t218 - t32 * (t85 * (t32 * t218)))
+                                        - k[29] * t219 + t2 * k[47] + k[28] * t212
+                                        + (t220 - t222))))
+                        + t213
                             * (t29
-                                * (T::from_f64(2.0) * (t116 * t209)
-                                    - T::from_f64(0.8660254037844386) * t212
-                                    + (k[13] * (t82 * t209) - k[26] * t214 + t2 * k[33]
-                                        + k[28] * t209 + t218))))) + k[18] * t205)
-            + t3 * (k[0] * t206 - k[32] * t204)
+                                * (T::from_f64(2.0) * (t121 * t214)
+                                    - T::from_f64(0.8660254037844386) * t217
+                                    + (k[13] * (t85 * t214) - k[26] * t219 + t2 * k[33]
+                                        + k[28] * t214 + t223))))) + k[18] * t210)
+            + t3 * (k[0] * t211 - k[32] * t209)
             + t2
-                * (k[30] * t207 + k[27] * t209
+                * (k[30] * t212 + k[27] * t214
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t217 - t215)
-                            - T::from_f64(0.5) * t218)) - t200 * t201 - t202 * t203;
-        let t220 = t2 * t57;
-        let t221 = T::from_f64(1.0) / t219
+                        * (T::from_f64(0.8660254037844386) * (t222 - t220)
+                            - T::from_f64(0.5) * t223)) - t205 * t206 - t207 * t208;
+        let t225 = t2 * t59;
+        let t226 = T::from_f64(1.0) / t224
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t192 + k[47] * t101) + t3 * t79
-                        + t205
-                            * (t205
-                                * (t62
+                    + (t2 * (t197 + k[47] * t105) + t3 * t81
+                        + t210
+                            * (t210
+                                * (t64
                                     * (t2
-                                        * (t62 * (k[44] * t32 + k[38] * t87)
-                                            + t57 * (k[42] * t32 + k[48] * t87))
-                                        + (thd[2] * (t193 + k[49] * t32)
-                                            + t3 * (t64 * (t195 - t194))))
-                                    + t57
-                                        * (t32 * (thd[2] * k[43] + k[41] * t220 + k[26] * t75)
-                                            + t87 * (thd[2] * k[49] + k[45] * t220 - k[29] * t75)))
-                                + (k[17] * (t3 * t78) - t2 * (t198 + t197)))
-                        + t55 * (t39 * t130 - t60 * t128 + t35 * t131))) - t132 * t201
-                - t203 * t199);
-        let t222 = t191 * t199 - t203 * t221;
-        let t223 = t132 * t157 - t161 * t222 - t201 * t221;
-        let out_acc1 = t223;
-        let out_acc2 = t222;
-        let out_acc3 = t221;
+                                        * (t64 * (k[44] * t32 + k[38] * t90)
+                                            + t59 * (k[42] * t32 + k[48] * t90))
+                                        + (thd[2] * (t198 + k[49] * t32)
+                                            + t3 * (t66 * (t200 - t199))))
+                                    + t59
+                                        * (t32 * (thd[2] * k[43] + k[41] * t225 + k[26] * t77)
+                                            + t90 * (thd[2] * k[49] + k[45] * t225 - k[29] * t77)))
+                                + (k[17] * (t3 * t80) - t2 * (t203 + t202)))
+                        + t57 * (t39 * t135 - t62 * t133 + t35 * t136))) - t137 * t206
+                - t208 * t204);
+        let t227 = t196 * t204 - t208 * t226;
+        let t228 = t137 * t162 - t166 * t227 - t206 * t226;
+        let t229 = T::from_f64(-0.8660254037844386) * t46 - t114;
+        let t230 = T::from_f64(0.8660254037844386) * t52 - t91;
+        let out_acc1 = t228;
+        let out_acc2 = t227;
+        let out_acc3 = t226;
         let out_gram_z = t25 * t26;
         let out_fk_disc = t27;
         let out_det_phi_x = -t28;
-        let out_pd1 = t156;
-        let out_pd2 = t190;
-        let out_pd3 = t219;
-        if !(out_gram_z.abs() > self.tol[2]) {
+        let out_pd1 = t161;
+        let out_pd2 = t195;
+        let out_pd3 = t224;
+        let out_passive1 = t84;
+        let out_passive2 = k[11] - t229 * t229;
+        let out_passive3 = k[11] - t230 * t230;
+        if !(out_gram_z.abs() > self.tol[3]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -4254,7 +4609,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pd1 > self.tol[5]) {
+        if !(out_pd1 > self.tol[6]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -4266,7 +4621,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pd2 > self.tol[5]) {
+        if !(out_pd2 > self.tol[6]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -4278,7 +4633,43 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pd3 > self.tol[5]) {
+        if !(out_pd3 > self.tol[6]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
+                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
+                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
+                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
+                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
+                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
+                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -4293,18 +4684,18 @@ impl<T: Real> PaperForm<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t224 = t66 + k[0] * (t68 + t41 * t223);
-        let t225 = t66 + k[0] * (t73 + t48 * t222);
-        let t226 = t66 + k[0] * (t76 + t54 * t221);
+        let t231 = t68 + k[0] * (t70 + t41 * t228);
+        let t232 = t68 + k[0] * (t75 + t49 * t227);
+        let t233 = t68 + k[0] * (t78 + t56 * t226);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t87, t32, k[54] * t0 - t37],
-                xd: [t62, t57, t64],
+                x: [t90, t32, k[54] * t0 - t37],
+                xd: [t64, t59, t66],
                 xdd: [
-                    t29 * (t61 * t224 + t59 * t225 + t208 * t226),
-                    t29 * (t40 * t224 + t170 * t225 + t39 * t226),
-                    t29 * (t36 * t224 + t33 * t225 + t35 * t226),
+                    t29 * (t63 * t231 + t61 * t232 + t213 * t233),
+                    t29 * (t40 * t231 + t175 * t232 + t39 * t233),
+                    t29 * (t36 * t231 + t33 * t232 + t35 * t233),
                 ],
             },
         ))
@@ -4371,373 +4762,380 @@ impl<T: Real> PaperForm<T> {
         let t43 = t41 * t42;
         let t44 = thd[0] * t43;
         let t45 = t32 - t10;
-        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
-        let t47 = t37 + t15;
-        let t48 = t5 * t46 - t6 * t47;
-        let t49 = t48 * t42;
-        let t50 = thd[1] * t49;
-        let t51 = t4 + t32;
-        let t52 = T::from_f64(-0.5) * (t34 - t12)
-            - T::from_f64(0.8660254037844386) * t51;
-        let t53 = t37 + t14;
-        let t54 = t2 * t52 - t3 * t53;
-        let t55 = t54 * t42;
-        let t56 = thd[2] * t55;
-        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
-        let t58 = t57 * t57;
-        let t59 = t14 * t32 - t4 * t37;
-        let t60 = t10 * t37 + t15 * t32;
-        let t61 = t16 - t59 + t60;
-        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
-        let t63 = t62 * t62;
-        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t46 = t34 - t18;
+        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
+        let t48 = t37 + t15;
+        let t49 = t5 * t47 - t6 * t48;
+        let t50 = t49 * t42;
+        let t51 = thd[1] * t50;
+        let t52 = t34 - t12;
+        let t53 = t4 + t32;
+        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
+        let t55 = t37 + t14;
+        let t56 = t2 * t54 - t3 * t55;
+        let t57 = t56 * t42;
+        let t58 = thd[2] * t57;
+        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
+        let t60 = t59 * t59;
+        let t61 = t14 * t32 - t4 * t37;
+        let t62 = t10 * t37 + t15 * t32;
+        let t63 = t16 - t61 + t62;
+        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
         let t65 = t64 * t64;
-        let t66 = t58 + t63 + t65;
-        let t67 = t1 * t64 + t0 * t62;
-        let t68 = thd[0]
-            * (T::from_f64(2.0) * t67 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
-        let t69 = t66 + k[0] * t68;
-        let t70 = t6 * t64;
-        let t71 = T::from_f64(0.8660254037844386) * t57;
-        let t72 = T::from_f64(0.5) * t62;
-        let t73 = thd[1]
-            * (T::from_f64(2.0) * (t70 + t5 * (t71 - t72))
-                + thd[1] * (k[0] + t6 * t46 + t5 * t47));
-        let t74 = t66 + k[0] * t73;
-        let t75 = t3 * t64;
-        let t76 = thd[2]
-            * (T::from_f64(2.0) * (t75 - t2 * (t72 + t71))
-                + thd[2] * (k[0] + t3 * t52 + t2 * t53));
-        let t77 = t66 + k[0] * t76;
-        let t78 = t29 * (t36 * t69 + t33 * t74 + t35 * t77);
-        let t79 = k[7] * t78 - k[8];
-        let t80 = t29 * (t61 * t69 + t59 * t74 - t60 * t77);
-        let t81 = t0 * t80;
-        let t82 = T::from_f64(1.0) / (k[11] - t32 * t32);
-        let t83 = thd[2] * t2;
-        let t84 = t62 - t83 * k[25];
-        let t85 = t57 - t83 * k[23];
-        let t86 = T::from_f64(0.8660254037844386) * t84 - T::from_f64(0.5) * t85;
-        let t87 = k[51] + t8 + t34;
-        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t87)
-            - T::from_f64(0.5) * t51;
-        let t89 = T::from_f64(2.0) * t88;
-        let t90 = T::from_f64(1.0) / (k[11] - t88 * t88);
-        let t91 = t90 * t90;
-        let t92 = t86 * t89 * t91;
-        let t93 = k[12] * t92;
-        let t94 = k[12] * t90;
-        let t95 = thd[2] * thd[2];
-        let t96 = t3 * t95;
-        let t97 = t80 - k[25] * t96;
-        let t98 = t88 * t86;
-        let t99 = k[12] * (T::from_f64(2.0) * (t90 * t98));
-        let t100 = t86 * (t90 * t99);
-        let t101 = t29 * (t40 * t69 - t38 * t74 + t39 * t77);
-        let t102 = t101 - t96 * k[23];
-        let t103 = t100
-            + t88
-                * (t92 * t99
-                    + t90
+        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
+        let t67 = t66 * t66;
+        let t68 = t60 + t65 + t67;
+        let t69 = t1 * t66 + t0 * t64;
+        let t70 = thd[0]
+            * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
+        let t71 = t68 + k[0] * t70;
+        let t72 = t6 * t66;
+        let t73 = T::from_f64(0.8660254037844386) * t59;
+        let t74 = T::from_f64(0.5) * t64;
+        let t75 = thd[1]
+            * (T::from_f64(2.0) * (t72 + t5 * (t73 - t74))
+                + thd[1] * (k[0] + t6 * t47 + t5 * t48));
+        let t76 = t68 + k[0] * t75;
+        let t77 = t3 * t66;
+        let t78 = thd[2]
+            * (T::from_f64(2.0) * (t77 - t2 * (t74 + t73))
+                + thd[2] * (k[0] + t3 * t54 + t2 * t55));
+        let t79 = t68 + k[0] * t78;
+        let t80 = t29 * (t36 * t71 + t33 * t76 + t35 * t79);
+        let t81 = k[7] * t80 - k[8];
+        let t82 = t29 * (t63 * t71 + t61 * t76 - t62 * t79);
+        let t83 = t0 * t82;
+        let t84 = k[11] - t32 * t32;
+        let t85 = T::from_f64(1.0) / t84;
+        let t86 = thd[2] * t2;
+        let t87 = t64 - t86 * k[25];
+        let t88 = t59 - t86 * k[23];
+        let t89 = T::from_f64(0.8660254037844386) * t87 - T::from_f64(0.5) * t88;
+        let t90 = k[51] + t8 + t34;
+        let t91 = T::from_f64(0.5) * t53;
+        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
+        let t93 = T::from_f64(2.0) * t92;
+        let t94 = T::from_f64(1.0) / (k[11] - t92 * t92);
+        let t95 = t94 * t94;
+        let t96 = t89 * t93 * t95;
+        let t97 = k[12] * t96;
+        let t98 = k[12] * t94;
+        let t99 = thd[2] * thd[2];
+        let t100 = t3 * t99;
+        let t101 = t82 - k[25] * t100;
+        let t102 = t92 * t89;
+        let t103 = k[12] * (T::from_f64(2.0) * (t94 * t102));
+        let t104 = t89 * (t94 * t103);
+        let t105 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
+        let t106 = t105 - t100 * k[23];
+        let t107 = t104
+            + t92
+                * (t96 * t103
+                    + t94
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t98 * t92
-                                    + t90
-                                        * (t86 * t86
-                                            + t88
-                                                * (T::from_f64(0.8660254037844386) * t97
-                                                    - T::from_f64(0.5) * t102))))));
-        let t104 = k[0] * (thd[2] * t3) + t64;
-        let t105 = t89
-            * (t91 * (k[12] * (t84 * t84 + t85 * t85 + t104 * t104) - t98 * t99));
-        let t106 = thd[1] * t5;
-        let t107 = t62 - t106 * k[25];
-        let t108 = t106 * k[23] + t57;
-        let t109 = T::from_f64(-0.8660254037844386) * t107 - T::from_f64(0.5) * t108;
-        let t110 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t87)
-            - T::from_f64(0.5) * t45;
-        let t111 = T::from_f64(2.0) * t110;
-        let t112 = T::from_f64(1.0) / (k[11] - t110 * t110);
-        let t113 = t112 * t112;
-        let t114 = t109 * t111 * t113;
-        let t115 = k[12] * t114;
-        let t116 = k[12] * t112;
-        let t117 = thd[1] * thd[1];
-        let t118 = t6 * t117;
-        let t119 = t80 - k[25] * t118;
-        let t120 = t110 * t109;
-        let t121 = k[12] * (T::from_f64(2.0) * (t112 * t120));
-        let t122 = t109 * (t112 * t121);
-        let t123 = t118 * k[23] + t101;
-        let t124 = t122
-            + t110
-                * (t114 * t121
-                    + t112
+                                * (t102 * t96
+                                    + t94
+                                        * (t89 * t89
+                                            + t92
+                                                * (T::from_f64(0.8660254037844386) * t101
+                                                    - T::from_f64(0.5) * t106))))));
+        let t108 = k[0] * (thd[2] * t3) + t66;
+        let t109 = t93
+            * (t95 * (k[12] * (t87 * t87 + t88 * t88 + t108 * t108) - t102 * t103));
+        let t110 = thd[1] * t5;
+        let t111 = t64 - t110 * k[25];
+        let t112 = t110 * k[23] + t59;
+        let t113 = T::from_f64(-0.8660254037844386) * t111 - T::from_f64(0.5) * t112;
+        let t114 = T::from_f64(0.5) * t45;
+        let t115 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t114;
+        let t116 = T::from_f64(2.0) * t115;
+        let t117 = T::from_f64(1.0) / (k[11] - t115 * t115);
+        let t118 = t117 * t117;
+        let t119 = t113 * t116 * t118;
+        let t120 = k[12] * t119;
+        let t121 = k[12] * t117;
+        let t122 = thd[1] * thd[1];
+        let t123 = t6 * t122;
+        let t124 = t82 - k[25] * t123;
+        let t125 = t115 * t113;
+        let t126 = k[12] * (T::from_f64(2.0) * (t117 * t125));
+        let t127 = t113 * (t117 * t126);
+        let t128 = t123 * k[23] + t105;
+        let t129 = t127
+            + t115
+                * (t119 * t126
+                    + t117
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t120 * t114
-                                    + t112
-                                        * (t109 * t109
-                                            + t110
-                                                * (T::from_f64(-0.8660254037844386) * t119
-                                                    - T::from_f64(0.5) * t123))))));
-        let t125 = k[0] * (thd[1] * t6) + t64;
-        let t126 = t122
-            - t111
-                * (t113
-                    * (k[12] * (t107 * t107 + t108 * t108 + t125 * t125) - t120 * t121));
-        let t127 = thd[0] * thd[0];
-        let t128 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
-            - T::from_f64(0.8660254037844386) * t103
-            - T::from_f64(0.8660254037844386) * (t105 - t100)
-            + (T::from_f64(2.0) * t107 * t115 + t116 * (T::from_f64(2.0) * t119)
-                + T::from_f64(0.8660254037844386) * t124
-                - T::from_f64(0.8660254037844386) * t126
-                + (k[9] * (t1 * t127) + (k[27] * (t96 + t118) + k[28] * t80)
-                    + t82
+                                * (t125 * t119
+                                    + t117
+                                        * (t113 * t113
+                                            + t115
+                                                * (T::from_f64(-0.8660254037844386) * t124
+                                                    - T::from_f64(0.5) * t128))))));
+        let t130 = k[0] * (thd[1] * t6) + t66;
+        let t131 = t127
+            - t116
+                * (t118
+                    * (k[12] * (t111 * t111 + t112 * t112 + t130 * t130) - t125 * t126));
+        let t132 = thd[0] * thd[0];
+        let t133 = T::from_f64(2.0) * t87 * t97 + t98 * (T::from_f64(2.0) * t101)
+            - T::from_f64(0.8660254037844386) * t107
+            - T::from_f64(0.8660254037844386) * (t109 - t104)
+            + (T::from_f64(2.0) * t111 * t120 + t121 * (T::from_f64(2.0) * t124)
+                + T::from_f64(0.8660254037844386) * t129
+                - T::from_f64(0.8660254037844386) * t131
+                + (k[9] * (t1 * t132) + (k[27] * (t100 + t123) + k[28] * t82)
+                    + t85
                         * (thd[0]
-                            * (thd[0] * t1 * k[17] + k[14] * (t82 * (t32 * (t0 * t57))))
-                            + (k[16] * (t82 * (t32 * (t62 * t57))) + k[13] * t80))))
+                            * (thd[0] * t1 * k[17] + k[14] * (t85 * (t32 * (t0 * t59))))
+                            + (k[16] * (t85 * (t32 * (t64 * t59))) + k[13] * t82))))
             - h_ext[0];
-        let t129 = k[13] * t101;
-        let t130 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
-            + T::from_f64(0.5) * t103 - T::from_f64(0.5) * (t100 - t105)
-            + (T::from_f64(2.0) * t108 * t115 + t116 * (T::from_f64(2.0) * t123)
-                + T::from_f64(0.5) * t124 - T::from_f64(0.5) * t126
-                + (k[30] * (t96 - t118) + k[28] * t101
-                    + t82
-                        * (t129
+        let t134 = k[13] * t105;
+        let t135 = T::from_f64(2.0) * t88 * t97 + t98 * (T::from_f64(2.0) * t106)
+            + T::from_f64(0.5) * t107 - T::from_f64(0.5) * (t104 - t109)
+            + (T::from_f64(2.0) * t112 * t120 + t121 * (T::from_f64(2.0) * t128)
+                + T::from_f64(0.5) * t129 - T::from_f64(0.5) * t131
+                + (k[30] * (t100 - t123) + k[28] * t105
+                    + t85
+                        * (t134
                             + t32
-                                * (t82
-                                    * (t32 * (-t129 - k[16] * (t82 * (t32 * t58)))
-                                        - k[13] * (t63 + t65)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t67)))))) - h_ext[1];
-        let t131 = T::from_f64(2.0) * t104 * t93
-            + t94 * (T::from_f64(2.0) * (t78 - k[0] * (thd[2] * t83)))
-            + (T::from_f64(2.0) * t125 * t115
-                + t116 * (T::from_f64(2.0) * (t78 - k[0] * (thd[1] * t106)))
-                + (k[31] + k[32] * (t0 * t127 + (t2 * t95 + t5 * t117)) + k[28] * t78
-                    + t82
+                                * (t85
+                                    * (t32 * (-t134 - k[16] * (t85 * (t32 * t60)))
+                                        - k[13] * (t65 + t67)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t69)))))) - h_ext[1];
+        let t136 = T::from_f64(2.0) * t108 * t97
+            + t98 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
+            + (T::from_f64(2.0) * t130 * t120
+                + t121 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t110)))
+                + (k[31] + k[32] * (t0 * t132 + (t2 * t99 + t5 * t122)) + k[28] * t80
+                    + t85
                         * (thd[0]
-                            * (k[14] * (t82 * (t32 * (t1 * t57))) - thd[0] * t0 * k[17])
-                            + (k[16] * (t82 * (t32 * (t57 * t64))) + k[13] * t78))))
+                            * (k[14] * (t85 * (t32 * (t1 * t59))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t85 * (t32 * (t59 * t66))) + k[13] * t80))))
             - h_ext[2];
-        let t132 = tau[0]
+        let t137 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t79 + k[7] * t81
-                    + t82
-                        * (t57 * (t32 * (t82 * (thd[0] * k[15] + k[14] * t67)))
-                            + k[17] * (t81 + t1 * t78))
-                    + t43 * (t61 * t128 + t40 * t130 + t36 * t131)));
-        let t133 = t36 * t43;
-        let t134 = T::from_f64(2.0) * (t116 * t133);
-        let t135 = k[17] * t82;
-        let t136 = t82 * t133;
-        let t137 = T::from_f64(2.0) * (t94 * t133);
-        let t138 = t29
-            * (t134 + (t1 * t135 + k[13] * t136 + t1 * k[7] + k[28] * t133 + t137));
-        let t139 = t40 * t43;
-        let t140 = t61 * t43;
-        let t141 = T::from_f64(0.8660254037844386) * t140;
-        let t142 = T::from_f64(0.5) * t139;
-        let t143 = t110
-            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t141 + t142))))));
-        let t144 = T::from_f64(2.0) * (t116 * t139) - T::from_f64(0.5) * t143;
-        let t145 = t82 * t139;
-        let t146 = T::from_f64(2.0) * (t94 * t139);
-        let t147 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t142 - t141))))));
-        let t148 = T::from_f64(0.5) * t147;
-        let t149 = t29
-            * (t144
-                + (k[13] * (t145 - t32 * (t82 * (t32 * t145))) + k[28] * t139
-                    + (t146 - t148)));
-        let t150 = T::from_f64(2.0) * (t116 * t140);
-        let t151 = T::from_f64(0.8660254037844386) * t143;
-        let t152 = t82 * t140;
-        let t153 = T::from_f64(2.0) * (t94 * t140)
-            + T::from_f64(0.8660254037844386) * t147;
+                + (t1 * t81 + k[7] * t83
+                    + t85
+                        * (t59 * (t32 * (t85 * (thd[0] * k[15] + k[14] * t69)))
+                            + k[17] * (t83 + t1 * t80))
+                    + t43 * (t63 * t133 + t40 * t135 + t36 * t136)));
+        let t138 = t36 * t43;
+        let t139 = T::from_f64(2.0) * (t121 * t138);
+        let t140 = k[17] * t85;
+        let t141 = t85 * t138;
+        let t142 = T::from_f64(2.0) * (t98 * t138);
+        let t143 = t29
+            * (t139 + (t1 * t140 + k[13] * t141 + t1 * k[7] + k[28] * t138 + t142));
+        let t144 = t40 * t43;
+        let t145 = t63 * t43;
+        let t146 = T::from_f64(0.8660254037844386) * t145;
+        let t147 = T::from_f64(0.5) * t144;
+        let t148 = t115
+            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t146 + t147))))));
+        let t149 = T::from_f64(2.0) * (t121 * t144) - T::from_f64(0.5) * t148;
+        let t150 = t85 * t144;
+        let t151 = T::from_f64(2.0) * (t98 * t144);
+        let t152 = t92
+            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t147 - t146))))));
+        let t153 = T::from_f64(0.5) * t152;
         let t154 = t29
-            * (t150 - t151 + (k[13] * t152 + t0 * (k[7] + t135) + k[28] * t140 + t153));
-        let t155 = k[32] * t133;
-        let t156 = k[10]
-            + (t41 * (k[0] * (t36 * t138 + t40 * t149 + t61 * t154)) + k[18] * t82)
-            + t1 * (k[17] * t136 - t155) + t0 * (k[17] * t152 + k[9] * t140);
-        let t157 = T::from_f64(1.0) / t156;
-        let t158 = k[27] * t140;
-        let t159 = k[30] * t139;
-        let t160 = t48 * (k[0] * (t33 * t138 - t38 * t149 + t59 * t154))
-            + t6 * (k[0] * t134 - t155)
+            * (t149
+                + (k[13] * (t150 - t32 * (t85 * (t32 * t150))) + k[28] * t144
+                    + (t151 - t153)));
+        let t155 = T::from_f64(2.0) * (t121 * t145);
+        let t156 = T::from_f64(0.8660254037844386) * t148;
+        let t157 = t85 * t145;
+        let t158 = T::from_f64(2.0) * (t98 * t145)
+            + T::from_f64(0.8660254037844386) * t152;
+        let t159 = t29
+            * (t155 - t156 + (k[13] * t157 + t0 * (k[7] + t140) + k[28] * t145 + t158));
+        let t160 = k[32] * t138;
+        let t161 = k[10]
+            + (t41 * (k[0] * (t36 * t143 + t40 * t154 + t63 * t159)) + k[18] * t85)
+            + t1 * (k[17] * t141 - t160) + t0 * (k[17] * t157 + k[9] * t145);
+        let t162 = T::from_f64(1.0) / t161;
+        let t163 = k[27] * t145;
+        let t164 = k[30] * t144;
+        let t165 = t49 * (k[0] * (t33 * t143 - t38 * t154 + t61 * t159))
+            + t6 * (k[0] * t139 - t160)
             + t5
-                * (t158 - t159
+                * (t163 - t164
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t144
-                            + T::from_f64(0.5) * (t151 - t150)));
-        let t161 = t160 * t157;
-        let t162 = t33 * t49;
-        let t163 = T::from_f64(2.0) * (t116 * t162);
-        let t164 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
-        let t165 = T::from_f64(0.25) * t32;
-        let t166 = T::from_f64(0.8660254037844386) * t87;
-        let t167 = T::from_f64(1.0) / (t164 - t32 * (t165 + t166));
-        let t168 = T::from_f64(2.0) * (t94 * t162);
-        let t169 = t29
-            * (t163
-                + (t6 * (k[17] * t167) + k[13] * (t82 * t162) + t6 * k[7] + k[28] * t162
-                    + t168));
-        let t170 = -t38;
-        let t171 = t170 * t49;
-        let t172 = t59 * t49;
-        let t173 = T::from_f64(0.8660254037844386) * t172;
-        let t174 = T::from_f64(0.5) * t171;
-        let t175 = t110
-            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t173 + t174))))));
-        let t176 = T::from_f64(2.0) * (t116 * t171) - T::from_f64(0.5) * t175;
-        let t177 = t5 * t167;
-        let t178 = t82 * t171;
-        let t179 = T::from_f64(2.0) * (t94 * t171);
-        let t180 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t174 - t173))))));
-        let t181 = T::from_f64(0.5) * t180;
-        let t182 = t29
-            * (t176
-                + (k[29] * t177 + k[13] * (t178 - t32 * (t82 * (t32 * t178)))
-                    + t5 * k[34] + k[28] * t171 + (t179 - t181)));
-        let t183 = T::from_f64(2.0) * (t116 * t172);
-        let t184 = T::from_f64(0.8660254037844386) * t175;
-        let t185 = T::from_f64(2.0) * (t94 * t172)
-            + T::from_f64(0.8660254037844386) * t180;
-        let t186 = t29
-            * (t183 - t184
-                + (k[13] * (t82 * t172) - k[26] * t177 + t5 * k[33] + k[28] * t172
-                    + t185));
-        let t187 = k[32] * t162;
-        let t188 = k[27] * t172;
-        let t189 = k[30] * t171;
-        let t190 = k[35]
-            + (t48 * (k[0] * (t33 * t169 + t170 * t182 + t59 * t186)) + k[18] * t167)
-            + t6 * (k[0] * t163 - t187)
+                        * (T::from_f64(0.8660254037844386) * t149
+                            + T::from_f64(0.5) * (t156 - t155)));
+        let t166 = t165 * t162;
+        let t167 = t33 * t50;
+        let t168 = T::from_f64(2.0) * (t121 * t167);
+        let t169 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
+        let t170 = T::from_f64(0.25) * t32;
+        let t171 = T::from_f64(0.8660254037844386) * t90;
+        let t172 = T::from_f64(1.0) / (t169 - t32 * (t170 + t171));
+        let t173 = T::from_f64(2.0) * (t98 * t167);
+        let t174 = t29
+            * (t168
+                + (t6 * (k[17] * t172) + k[13] * (t85 * t167) + t6 * k[7] + k[28] * t167
+                    + t173));
+        let t175 = -t38;
+        let t176 = t175 * t50;
+        let t177 = t61 * t50;
+        let t178 = T::from_f64(0.8660254037844386) * t177;
+        let t179 = T::from_f64(0.5) * t176;
+        let t180 = t115
+            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t178 + t179))))));
+        let t181 = T::from_f64(2.0) * (t121 * t176) - T::from_f64(0.5) * t180;
+        let t182 = t5 * t172;
+        let t183 = t85 * t176;
+        let t184 = T::from_f64(2.0) * (t98 * t176);
+        let t185 = t92
+            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t179 - t178))))));
+        let t186 = T::from_f64(0.5) * t185;
+        let t187 = t29
+            * (t181
+                + (k[29] * t182 + k[13] * (t183 - t32 * (t85 * (t32 * t183)))
+                    + t5 * k[34] + k[28] * t176 + (t184 - t186)));
+        let t188 = T::from_f64(2.0) * (t121 * t177);
+        let t189 = T::from_f64(0.8660254037844386) * t180;
+        let t190 = T::from_f64(2.0) * (t98 * t177)
+            + T::from_f64(0.8660254037844386) * t185;
+        let t191 = t29
+            * (t188 - t189
+                + (k[13] * (t85 * t177) - k[26] * t182 + t5 * k[33] + k[28] * t177
+                    + t190));
+        let t192 = k[32] * t167;
+        let t193 = k[27] * t177;
+        let t194 = k[30] * t176;
+        let t195 = k[35]
+            + (t49 * (k[0] * (t33 * t174 + t175 * t187 + t61 * t191)) + k[18] * t172)
+            + t6 * (k[0] * t168 - t192)
             + t5
-                * (t188 - t189
+                * (t193 - t194
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t176
-                            + T::from_f64(0.5) * (t184 - t183))) - t160 * t161;
-        let t191 = T::from_f64(1.0) / t190;
-        let t192 = k[33] * t80;
-        let t193 = k[37] * t87;
-        let t194 = k[29] * t32;
-        let t195 = k[36] * t87;
-        let t196 = t5 * t57;
-        let t197 = k[29] * t101;
-        let t198 = k[26] * t80;
-        let t199 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t181
+                            + T::from_f64(0.5) * (t189 - t188))) - t165 * t166;
+        let t196 = T::from_f64(1.0) / t195;
+        let t197 = k[33] * t82;
+        let t198 = k[37] * t90;
+        let t199 = k[29] * t32;
+        let t200 = k[36] * t90;
+        let t201 = t5 * t59;
+        let t202 = k[29] * t105;
+        let t203 = k[26] * t82;
+        let t204 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t192 + k[34] * t101) + t6 * t79
-                    + t167
-                        * (t167
-                            * (t62
+                + (t5 * (t197 + k[34] * t105) + t6 * t81
+                    + t172
+                        * (t172
+                            * (t64
                                 * (t5
-                                    * (t62 * (k[41] * t32 + k[38] * t87)
-                                        + t57 * (k[42] * t32 + k[39] * t87))
-                                    + (thd[1] * (k[40] * t32 + t193)
-                                        + t6 * (t64 * (t194 + t195))))
-                                + t57
-                                    * (t32 * (thd[1] * k[43] + k[44] * t196 + k[26] * t70)
-                                        + t87 * (thd[1] * k[40] + k[45] * t196 + k[29] * t70)))
-                            + (t5 * (t197 - t198) + k[17] * (t6 * t78)))
-                    + t49 * (t59 * t128 - t38 * t130 + t33 * t131))) - t132 * t161;
-        let t200 = t54 * (k[0] * (t35 * t138 + t39 * t149 - t60 * t154))
-            + t3 * (k[0] * t137 - t155)
+                                    * (t64 * (k[41] * t32 + k[38] * t90)
+                                        + t59 * (k[42] * t32 + k[39] * t90))
+                                    + (thd[1] * (k[40] * t32 + t198)
+                                        + t6 * (t66 * (t199 + t200))))
+                                + t59
+                                    * (t32 * (thd[1] * k[43] + k[44] * t201 + k[26] * t72)
+                                        + t90 * (thd[1] * k[40] + k[45] * t201 + k[29] * t72)))
+                            + (t5 * (t202 - t203) + k[17] * (t6 * t80)))
+                    + t50 * (t61 * t133 - t38 * t135 + t33 * t136))) - t137 * t166;
+        let t205 = t56 * (k[0] * (t35 * t143 + t39 * t154 - t62 * t159))
+            + t3 * (k[0] * t142 - t160)
             + t2
-                * (t159 + t158
+                * (t164 + t163
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t148 - t146)
-                            - T::from_f64(0.5) * t153));
-        let t201 = t200 * t157;
-        let t202 = t54 * (k[0] * (t35 * t169 + t39 * t182 - t60 * t186))
-            + t3 * (k[0] * t168 - t187)
+                        * (T::from_f64(0.8660254037844386) * (t153 - t151)
+                            - T::from_f64(0.5) * t158));
+        let t206 = t205 * t162;
+        let t207 = t56 * (k[0] * (t35 * t174 + t39 * t187 - t62 * t191))
+            + t3 * (k[0] * t173 - t192)
             + t2
-                * (t189 + t188
+                * (t194 + t193
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t181 - t179)
-                            - T::from_f64(0.5) * t185)) - t160 * t201;
-        let t203 = t191 * t202;
-        let t204 = t35 * t55;
-        let t205 = T::from_f64(1.0) / (t164 + t32 * (t166 - t165));
-        let t206 = T::from_f64(2.0) * (t94 * t204);
-        let t207 = t39 * t55;
-        let t208 = -t60;
-        let t209 = t208 * t55;
-        let t210 = T::from_f64(0.8660254037844386) * t209;
-        let t211 = T::from_f64(0.5) * t207;
-        let t212 = t110
-            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t210 + t211))))));
-        let t213 = t82 * t207;
-        let t214 = t2 * t205;
-        let t215 = T::from_f64(2.0) * (t94 * t207);
-        let t216 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t211 - t210))))));
-        let t217 = T::from_f64(0.5) * t216;
-        let t218 = T::from_f64(2.0) * (t94 * t209)
-            + T::from_f64(0.8660254037844386) * t216;
-        let t219 = k[35]
-            + (t54
+                        * (T::from_f64(0.8660254037844386) * (t186 - t184)
+                            - T::from_f64(0.5) * t190)) - t165 * t206;
+        let t208 = t196 * t207;
+        let t209 = t35 * t57;
+        let t210 = T::from_f64(1.0) / (t169 + t32 * (t171 - t170));
+        let t211 = T::from_f64(2.0) * (t98 * t209);
+        let t212 = t39 * t57;
+        let t213 = -t62;
+        let t214 = t213 * t57;
+        let t215 = T::from_f64(0.8660254037844386) * t214;
+        let t216 = T::from_f64(0.5) * t212;
+        let t217 = t115
+            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t215 + t216))))));
+        let t218 = t85 * t212;
+        let t219 = t2 * t210;
+        let t220 = T::from_f64(2.0) * (t98 * t212);
+        let t221 = t92
+            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t216 - t215))))));
+        let t222 = T::from_f64(0.5) * t221;
+        let t223 = T::from_f64(2.0) * (t98 * t214)
+            + T::from_f64(0.8660254037844386) * t221;
+        let t224 = k[35]
+            + (t56
                 * (k[0]
                     * (t35
                         * (t29
-                            * (T::from_f64(2.0) * (t116 * t204)
-                                + (t3 * (k[17] * t205) + k[13] * (t82 * t204) + t3 * k[7]
-                                    + k[28] * t204 + t206)))
+                            * (T::from_f64(2.0) * (t121 * t209)
+                                + (t3 * (k[17] * t210) + k[13] * (t85 * t209) + t3 * k[7]
+                                    + k[28] * t209 + t211)))
                         + t39
                             * (t29
-                                * (T::from_f64(2.0) * (t116 * t207)
-                                    - T::from_f64(0.5) * t212
-                                    + (k[13] * (t213 - t32 * (t82 * (t32 * t213)))
-                                        - k[29] * t214 + t2 * k[47] + k[28] * t207
-                                        + (t215 - t217))))
-                        + t208
+                                * (T::from_f64(2.0) * (t121 * t212)
+                                    - T::from_f64(0.5) * t217
+                                    + (k[13] * (t218 - t32 * (t85 * (t32 * t218)))
+                                        - k[29] * t219 + t2 * k[47] + k[28] * t212
+                                        + (t220 - t222))))
+                        + t213
                             * (t29
-                                * (T::from_f64(2.0) * (t116 * t209)
-                                    - T::from_f64(0.8660254037844386) * t212
-                                    + (k[13] * (t82 * t209) - k[26] * t214 + t2 * k[33]
-                                        + k[28] * t209 + t218))))) + k[18] * t205)
-            + t3 * (k[0] * t206 - k[32] * t204)
+                                * (T::from_f64(2.0) * (t121 * t214)
+                                    - T::from_f64(0.8660254037844386) * t217
+                                    + (k[13] * (t85 * t214) - k[26] * t219 + t2 * k[33]
+                                        + k[28] * t214 + t223))))) + k[18] * t210)
+            + t3 * (k[0] * t211 - k[32] * t209)
             + t2
-                * (k[30] * t207 + k[27] * t209
+                * (k[30] * t212 + k[27] * t214
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t217 - t215)
-                            - T::from_f64(0.5) * t218)) - t200 * t201 - t202 * t203;
-        let t220 = t2 * t57;
-        let t221 = T::from_f64(1.0) / t219
+                        * (T::from_f64(0.8660254037844386) * (t222 - t220)
+                            - T::from_f64(0.5) * t223)) - t205 * t206 - t207 * t208;
+        let t225 = t2 * t59;
+        let t226 = T::from_f64(1.0) / t224
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t192 + k[47] * t101) + t3 * t79
-                        + t205
-                            * (t205
-                                * (t62
+                    + (t2 * (t197 + k[47] * t105) + t3 * t81
+                        + t210
+                            * (t210
+                                * (t64
                                     * (t2
-                                        * (t62 * (k[44] * t32 + k[38] * t87)
-                                            + t57 * (k[42] * t32 + k[48] * t87))
-                                        + (thd[2] * (t193 + k[49] * t32)
-                                            + t3 * (t64 * (t195 - t194))))
-                                    + t57
-                                        * (t32 * (thd[2] * k[43] + k[41] * t220 + k[26] * t75)
-                                            + t87 * (thd[2] * k[49] + k[45] * t220 - k[29] * t75)))
-                                + (k[17] * (t3 * t78) - t2 * (t198 + t197)))
-                        + t55 * (t39 * t130 - t60 * t128 + t35 * t131))) - t132 * t201
-                - t203 * t199);
-        let t222 = t191 * t199 - t203 * t221;
-        let t223 = t132 * t157 - t161 * t222 - t201 * t221;
-        let out_acc1 = t223;
-        let out_acc2 = t222;
-        let out_acc3 = t221;
+                                        * (t64 * (k[44] * t32 + k[38] * t90)
+                                            + t59 * (k[42] * t32 + k[48] * t90))
+                                        + (thd[2] * (t198 + k[49] * t32)
+                                            + t3 * (t66 * (t200 - t199))))
+                                    + t59
+                                        * (t32 * (thd[2] * k[43] + k[41] * t225 + k[26] * t77)
+                                            + t90 * (thd[2] * k[49] + k[45] * t225 - k[29] * t77)))
+                                + (k[17] * (t3 * t80) - t2 * (t203 + t202)))
+                        + t57 * (t39 * t135 - t62 * t133 + t35 * t136))) - t137 * t206
+                - t208 * t204);
+        let t227 = t196 * t204 - t208 * t226;
+        let t228 = t137 * t162 - t166 * t227 - t206 * t226;
+        let t229 = T::from_f64(-0.8660254037844386) * t46 - t114;
+        let t230 = T::from_f64(0.8660254037844386) * t52 - t91;
+        let out_acc1 = t228;
+        let out_acc2 = t227;
+        let out_acc3 = t226;
         let out_gram_z = t25 * t26;
         let out_fk_disc = t27;
         let out_det_phi_x = -t28;
-        let out_pd1 = t156;
-        let out_pd2 = t190;
-        let out_pd3 = t219;
-        if !(out_gram_z.abs() > self.tol[2]) {
+        let out_pd1 = t161;
+        let out_pd2 = t195;
+        let out_pd3 = t224;
+        let out_passive1 = t84;
+        let out_passive2 = k[11] - t229 * t229;
+        let out_passive3 = k[11] - t230 * t230;
+        if !(out_gram_z.abs() > self.tol[3]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -4779,7 +5177,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pd1 > self.tol[5]) {
+        if !(out_pd1 > self.tol[6]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -4793,7 +5191,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pd2 > self.tol[5]) {
+        if !(out_pd2 > self.tol[6]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -4807,7 +5205,49 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pd3 > self.tol[5]) {
+        if !(out_pd3 > self.tol[6]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
+                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
+                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
+                    && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
+                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
+                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
+                    && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
+                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
+                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
+                    && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -4888,373 +5328,380 @@ impl<T: Real> PaperForm<T> {
         let t43 = t41 * t42;
         let t44 = thd[0] * t43;
         let t45 = t32 - t10;
-        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t34 - t18);
-        let t47 = t37 + t15;
-        let t48 = t5 * t46 - t6 * t47;
-        let t49 = t48 * t42;
-        let t50 = thd[1] * t49;
-        let t51 = t4 + t32;
-        let t52 = T::from_f64(-0.5) * (t34 - t12)
-            - T::from_f64(0.8660254037844386) * t51;
-        let t53 = t37 + t14;
-        let t54 = t2 * t52 - t3 * t53;
-        let t55 = t54 * t42;
-        let t56 = thd[2] * t55;
-        let t57 = t40 * t44 - t38 * t50 + t39 * t56;
-        let t58 = t57 * t57;
-        let t59 = t14 * t32 - t4 * t37;
-        let t60 = t10 * t37 + t15 * t32;
-        let t61 = t16 - t59 + t60;
-        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
-        let t63 = t62 * t62;
-        let t64 = t36 * t44 + t33 * t50 + t35 * t56;
+        let t46 = t34 - t18;
+        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
+        let t48 = t37 + t15;
+        let t49 = t5 * t47 - t6 * t48;
+        let t50 = t49 * t42;
+        let t51 = thd[1] * t50;
+        let t52 = t34 - t12;
+        let t53 = t4 + t32;
+        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
+        let t55 = t37 + t14;
+        let t56 = t2 * t54 - t3 * t55;
+        let t57 = t56 * t42;
+        let t58 = thd[2] * t57;
+        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
+        let t60 = t59 * t59;
+        let t61 = t14 * t32 - t4 * t37;
+        let t62 = t10 * t37 + t15 * t32;
+        let t63 = t16 - t61 + t62;
+        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
         let t65 = t64 * t64;
-        let t66 = t58 + t63 + t65;
-        let t67 = t1 * t64 + t0 * t62;
-        let t68 = thd[0]
-            * (T::from_f64(2.0) * t67 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
-        let t69 = t66 + k[0] * t68;
-        let t70 = t6 * t64;
-        let t71 = T::from_f64(0.8660254037844386) * t57;
-        let t72 = T::from_f64(0.5) * t62;
-        let t73 = thd[1]
-            * (T::from_f64(2.0) * (t70 + t5 * (t71 - t72))
-                + thd[1] * (k[0] + t6 * t46 + t5 * t47));
-        let t74 = t66 + k[0] * t73;
-        let t75 = t3 * t64;
-        let t76 = thd[2]
-            * (T::from_f64(2.0) * (t75 - t2 * (t72 + t71))
-                + thd[2] * (k[0] + t3 * t52 + t2 * t53));
-        let t77 = t66 + k[0] * t76;
-        let t78 = t29 * (t36 * t69 + t33 * t74 + t35 * t77);
-        let t79 = k[7] * t78 - k[8];
-        let t80 = t29 * (t61 * t69 + t59 * t74 - t60 * t77);
-        let t81 = t0 * t80;
-        let t82 = T::from_f64(1.0) / (k[11] - t32 * t32);
-        let t83 = thd[2] * t2;
-        let t84 = t62 - t83 * k[25];
-        let t85 = t57 - t83 * k[23];
-        let t86 = T::from_f64(0.8660254037844386) * t84 - T::from_f64(0.5) * t85;
-        let t87 = k[51] + t8 + t34;
-        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t87)
-            - T::from_f64(0.5) * t51;
-        let t89 = T::from_f64(2.0) * t88;
-        let t90 = T::from_f64(1.0) / (k[11] - t88 * t88);
-        let t91 = t90 * t90;
-        let t92 = t86 * t89 * t91;
-        let t93 = k[12] * t92;
-        let t94 = k[12] * t90;
-        let t95 = thd[2] * thd[2];
-        let t96 = t3 * t95;
-        let t97 = t80 - k[25] * t96;
-        let t98 = t88 * t86;
-        let t99 = k[12] * (T::from_f64(2.0) * (t90 * t98));
-        let t100 = t86 * (t90 * t99);
-        let t101 = t29 * (t40 * t69 - t38 * t74 + t39 * t77);
-        let t102 = t101 - t96 * k[23];
-        let t103 = t100
-            + t88
-                * (t92 * t99
-                    + t90
+        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
+        let t67 = t66 * t66;
+        let t68 = t60 + t65 + t67;
+        let t69 = t1 * t66 + t0 * t64;
+        let t70 = thd[0]
+            * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
+        let t71 = t68 + k[0] * t70;
+        let t72 = t6 * t66;
+        let t73 = T::from_f64(0.8660254037844386) * t59;
+        let t74 = T::from_f64(0.5) * t64;
+        let t75 = thd[1]
+            * (T::from_f64(2.0) * (t72 + t5 * (t73 - t74))
+                + thd[1] * (k[0] + t6 * t47 + t5 * t48));
+        let t76 = t68 + k[0] * t75;
+        let t77 = t3 * t66;
+        let t78 = thd[2]
+            * (T::from_f64(2.0) * (t77 - t2 * (t74 + t73))
+                + thd[2] * (k[0] + t3 * t54 + t2 * t55));
+        let t79 = t68 + k[0] * t78;
+        let t80 = t29 * (t36 * t71 + t33 * t76 + t35 * t79);
+        let t81 = k[7] * t80 - k[8];
+        let t82 = t29 * (t63 * t71 + t61 * t76 - t62 * t79);
+        let t83 = t0 * t82;
+        let t84 = k[11] - t32 * t32;
+        let t85 = T::from_f64(1.0) / t84;
+        let t86 = thd[2] * t2;
+        let t87 = t64 - t86 * k[25];
+        let t88 = t59 - t86 * k[23];
+        let t89 = T::from_f64(0.8660254037844386) * t87 - T::from_f64(0.5) * t88;
+        let t90 = k[51] + t8 + t34;
+        let t91 = T::from_f64(0.5) * t53;
+        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
+        let t93 = T::from_f64(2.0) * t92;
+        let t94 = T::from_f64(1.0) / (k[11] - t92 * t92);
+        let t95 = t94 * t94;
+        let t96 = t89 * t93 * t95;
+        let t97 = k[12] * t96;
+        let t98 = k[12] * t94;
+        let t99 = thd[2] * thd[2];
+        let t100 = t3 * t99;
+        let t101 = t82 - k[25] * t100;
+        let t102 = t92 * t89;
+        let t103 = k[12] * (T::from_f64(2.0) * (t94 * t102));
+        let t104 = t89 * (t94 * t103);
+        let t105 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
+        let t106 = t105 - t100 * k[23];
+        let t107 = t104
+            + t92
+                * (t96 * t103
+                    + t94
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t98 * t92
-                                    + t90
-                                        * (t86 * t86
-                                            + t88
-                                                * (T::from_f64(0.8660254037844386) * t97
-                                                    - T::from_f64(0.5) * t102))))));
-        let t104 = k[0] * (thd[2] * t3) + t64;
-        let t105 = t89
-            * (t91 * (k[12] * (t84 * t84 + t85 * t85 + t104 * t104) - t98 * t99));
-        let t106 = thd[1] * t5;
-        let t107 = t62 - t106 * k[25];
-        let t108 = t106 * k[23] + t57;
-        let t109 = T::from_f64(-0.8660254037844386) * t107 - T::from_f64(0.5) * t108;
-        let t110 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t87)
-            - T::from_f64(0.5) * t45;
-        let t111 = T::from_f64(2.0) * t110;
-        let t112 = T::from_f64(1.0) / (k[11] - t110 * t110);
-        let t113 = t112 * t112;
-        let t114 = t109 * t111 * t113;
-        let t115 = k[12] * t114;
-        let t116 = k[12] * t112;
-        let t117 = thd[1] * thd[1];
-        let t118 = t6 * t117;
-        let t119 = t80 - k[25] * t118;
-        let t120 = t110 * t109;
-        let t121 = k[12] * (T::from_f64(2.0) * (t112 * t120));
-        let t122 = t109 * (t112 * t121);
-        let t123 = t118 * k[23] + t101;
-        let t124 = t122
-            + t110
-                * (t114 * t121
-                    + t112
+                                * (t102 * t96
+                                    + t94
+                                        * (t89 * t89
+                                            + t92
+                                                * (T::from_f64(0.8660254037844386) * t101
+                                                    - T::from_f64(0.5) * t106))))));
+        let t108 = k[0] * (thd[2] * t3) + t66;
+        let t109 = t93
+            * (t95 * (k[12] * (t87 * t87 + t88 * t88 + t108 * t108) - t102 * t103));
+        let t110 = thd[1] * t5;
+        let t111 = t64 - t110 * k[25];
+        let t112 = t110 * k[23] + t59;
+        let t113 = T::from_f64(-0.8660254037844386) * t111 - T::from_f64(0.5) * t112;
+        let t114 = T::from_f64(0.5) * t45;
+        let t115 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t114;
+        let t116 = T::from_f64(2.0) * t115;
+        let t117 = T::from_f64(1.0) / (k[11] - t115 * t115);
+        let t118 = t117 * t117;
+        let t119 = t113 * t116 * t118;
+        let t120 = k[12] * t119;
+        let t121 = k[12] * t117;
+        let t122 = thd[1] * thd[1];
+        let t123 = t6 * t122;
+        let t124 = t82 - k[25] * t123;
+        let t125 = t115 * t113;
+        let t126 = k[12] * (T::from_f64(2.0) * (t117 * t125));
+        let t127 = t113 * (t117 * t126);
+        let t128 = t123 * k[23] + t105;
+        let t129 = t127
+            + t115
+                * (t119 * t126
+                    + t117
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t120 * t114
-                                    + t112
-                                        * (t109 * t109
-                                            + t110
-                                                * (T::from_f64(-0.8660254037844386) * t119
-                                                    - T::from_f64(0.5) * t123))))));
-        let t125 = k[0] * (thd[1] * t6) + t64;
-        let t126 = t122
-            - t111
-                * (t113
-                    * (k[12] * (t107 * t107 + t108 * t108 + t125 * t125) - t120 * t121));
-        let t127 = thd[0] * thd[0];
-        let t128 = T::from_f64(2.0) * t84 * t93 + t94 * (T::from_f64(2.0) * t97)
-            - T::from_f64(0.8660254037844386) * t103
-            - T::from_f64(0.8660254037844386) * (t105 - t100)
-            + (T::from_f64(2.0) * t107 * t115 + t116 * (T::from_f64(2.0) * t119)
-                + T::from_f64(0.8660254037844386) * t124
-                - T::from_f64(0.8660254037844386) * t126
-                + (k[9] * (t1 * t127) + (k[27] * (t96 + t118) + k[28] * t80)
-                    + t82
+                                * (t125 * t119
+                                    + t117
+                                        * (t113 * t113
+                                            + t115
+                                                * (T::from_f64(-0.8660254037844386) * t124
+                                                    - T::from_f64(0.5) * t128))))));
+        let t130 = k[0] * (thd[1] * t6) + t66;
+        let t131 = t127
+            - t116
+                * (t118
+                    * (k[12] * (t111 * t111 + t112 * t112 + t130 * t130) - t125 * t126));
+        let t132 = thd[0] * thd[0];
+        let t133 = T::from_f64(2.0) * t87 * t97 + t98 * (T::from_f64(2.0) * t101)
+            - T::from_f64(0.8660254037844386) * t107
+            - T::from_f64(0.8660254037844386) * (t109 - t104)
+            + (T::from_f64(2.0) * t111 * t120 + t121 * (T::from_f64(2.0) * t124)
+                + T::from_f64(0.8660254037844386) * t129
+                - T::from_f64(0.8660254037844386) * t131
+                + (k[9] * (t1 * t132) + (k[27] * (t100 + t123) + k[28] * t82)
+                    + t85
                         * (thd[0]
-                            * (thd[0] * t1 * k[17] + k[14] * (t82 * (t32 * (t0 * t57))))
-                            + (k[16] * (t82 * (t32 * (t62 * t57))) + k[13] * t80))))
+                            * (thd[0] * t1 * k[17] + k[14] * (t85 * (t32 * (t0 * t59))))
+                            + (k[16] * (t85 * (t32 * (t64 * t59))) + k[13] * t82))))
             - h_ext[0];
-        let t129 = k[13] * t101;
-        let t130 = T::from_f64(2.0) * t85 * t93 + t94 * (T::from_f64(2.0) * t102)
-            + T::from_f64(0.5) * t103 - T::from_f64(0.5) * (t100 - t105)
-            + (T::from_f64(2.0) * t108 * t115 + t116 * (T::from_f64(2.0) * t123)
-                + T::from_f64(0.5) * t124 - T::from_f64(0.5) * t126
-                + (k[30] * (t96 - t118) + k[28] * t101
-                    + t82
-                        * (t129
+        let t134 = k[13] * t105;
+        let t135 = T::from_f64(2.0) * t88 * t97 + t98 * (T::from_f64(2.0) * t106)
+            + T::from_f64(0.5) * t107 - T::from_f64(0.5) * (t104 - t109)
+            + (T::from_f64(2.0) * t112 * t120 + t121 * (T::from_f64(2.0) * t128)
+                + T::from_f64(0.5) * t129 - T::from_f64(0.5) * t131
+                + (k[30] * (t100 - t123) + k[28] * t105
+                    + t85
+                        * (t134
                             + t32
-                                * (t82
-                                    * (t32 * (-t129 - k[16] * (t82 * (t32 * t58)))
-                                        - k[13] * (t63 + t65)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t67)))))) - h_ext[1];
-        let t131 = T::from_f64(2.0) * t104 * t93
-            + t94 * (T::from_f64(2.0) * (t78 - k[0] * (thd[2] * t83)))
-            + (T::from_f64(2.0) * t125 * t115
-                + t116 * (T::from_f64(2.0) * (t78 - k[0] * (thd[1] * t106)))
-                + (k[31] + k[32] * (t0 * t127 + (t2 * t95 + t5 * t117)) + k[28] * t78
-                    + t82
+                                * (t85
+                                    * (t32 * (-t134 - k[16] * (t85 * (t32 * t60)))
+                                        - k[13] * (t65 + t67)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t69)))))) - h_ext[1];
+        let t136 = T::from_f64(2.0) * t108 * t97
+            + t98 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
+            + (T::from_f64(2.0) * t130 * t120
+                + t121 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t110)))
+                + (k[31] + k[32] * (t0 * t132 + (t2 * t99 + t5 * t122)) + k[28] * t80
+                    + t85
                         * (thd[0]
-                            * (k[14] * (t82 * (t32 * (t1 * t57))) - thd[0] * t0 * k[17])
-                            + (k[16] * (t82 * (t32 * (t57 * t64))) + k[13] * t78))))
+                            * (k[14] * (t85 * (t32 * (t1 * t59))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t85 * (t32 * (t59 * t66))) + k[13] * t80))))
             - h_ext[2];
-        let t132 = tau[0]
+        let t137 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t79 + k[7] * t81
-                    + t82
-                        * (t57 * (t32 * (t82 * (thd[0] * k[15] + k[14] * t67)))
-                            + k[17] * (t81 + t1 * t78))
-                    + t43 * (t61 * t128 + t40 * t130 + t36 * t131)));
-        let t133 = t36 * t43;
-        let t134 = T::from_f64(2.0) * (t116 * t133);
-        let t135 = k[17] * t82;
-        let t136 = t82 * t133;
-        let t137 = T::from_f64(2.0) * (t94 * t133);
-        let t138 = t29
-            * (t134 + (t1 * t135 + k[13] * t136 + t1 * k[7] + k[28] * t133 + t137));
-        let t139 = t40 * t43;
-        let t140 = t61 * t43;
-        let t141 = T::from_f64(0.8660254037844386) * t140;
-        let t142 = T::from_f64(0.5) * t139;
-        let t143 = t110
-            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t141 + t142))))));
-        let t144 = T::from_f64(2.0) * (t116 * t139) - T::from_f64(0.5) * t143;
-        let t145 = t82 * t139;
-        let t146 = T::from_f64(2.0) * (t94 * t139);
-        let t147 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t142 - t141))))));
-        let t148 = T::from_f64(0.5) * t147;
-        let t149 = t29
-            * (t144
-                + (k[13] * (t145 - t32 * (t82 * (t32 * t145))) + k[28] * t139
-                    + (t146 - t148)));
-        let t150 = T::from_f64(2.0) * (t116 * t140);
-        let t151 = T::from_f64(0.8660254037844386) * t143;
-        let t152 = t82 * t140;
-        let t153 = T::from_f64(2.0) * (t94 * t140)
-            + T::from_f64(0.8660254037844386) * t147;
+                + (t1 * t81 + k[7] * t83
+                    + t85
+                        * (t59 * (t32 * (t85 * (thd[0] * k[15] + k[14] * t69)))
+                            + k[17] * (t83 + t1 * t80))
+                    + t43 * (t63 * t133 + t40 * t135 + t36 * t136)));
+        let t138 = t36 * t43;
+        let t139 = T::from_f64(2.0) * (t121 * t138);
+        let t140 = k[17] * t85;
+        let t141 = t85 * t138;
+        let t142 = T::from_f64(2.0) * (t98 * t138);
+        let t143 = t29
+            * (t139 + (t1 * t140 + k[13] * t141 + t1 * k[7] + k[28] * t138 + t142));
+        let t144 = t40 * t43;
+        let t145 = t63 * t43;
+        let t146 = T::from_f64(0.8660254037844386) * t145;
+        let t147 = T::from_f64(0.5) * t144;
+        let t148 = t115
+            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t146 + t147))))));
+        let t149 = T::from_f64(2.0) * (t121 * t144) - T::from_f64(0.5) * t148;
+        let t150 = t85 * t144;
+        let t151 = T::from_f64(2.0) * (t98 * t144);
+        let t152 = t92
+            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t147 - t146))))));
+        let t153 = T::from_f64(0.5) * t152;
         let t154 = t29
-            * (t150 - t151 + (k[13] * t152 + t0 * (k[7] + t135) + k[28] * t140 + t153));
-        let t155 = k[32] * t133;
-        let t156 = k[10]
-            + (t41 * (k[0] * (t36 * t138 + t40 * t149 + t61 * t154)) + k[18] * t82)
-            + t1 * (k[17] * t136 - t155) + t0 * (k[17] * t152 + k[9] * t140);
-        let t157 = T::from_f64(1.0) / t156;
-        let t158 = k[27] * t140;
-        let t159 = k[30] * t139;
-        let t160 = t48 * (k[0] * (t33 * t138 - t38 * t149 + t59 * t154))
-            + t6 * (k[0] * t134 - t155)
+            * (t149
+                + (k[13] * (t150 - t32 * (t85 * (t32 * t150))) + k[28] * t144
+                    + (t151 - t153)));
+        let t155 = T::from_f64(2.0) * (t121 * t145);
+        let t156 = T::from_f64(0.8660254037844386) * t148;
+        let t157 = t85 * t145;
+        let t158 = T::from_f64(2.0) * (t98 * t145)
+            + T::from_f64(0.8660254037844386) * t152;
+        let t159 = t29
+            * (t155 - t156 + (k[13] * t157 + t0 * (k[7] + t140) + k[28] * t145 + t158));
+        let t160 = k[32] * t138;
+        let t161 = k[10]
+            + (t41 * (k[0] * (t36 * t143 + t40 * t154 + t63 * t159)) + k[18] * t85)
+            + t1 * (k[17] * t141 - t160) + t0 * (k[17] * t157 + k[9] * t145);
+        let t162 = T::from_f64(1.0) / t161;
+        let t163 = k[27] * t145;
+        let t164 = k[30] * t144;
+        let t165 = t49 * (k[0] * (t33 * t143 - t38 * t154 + t61 * t159))
+            + t6 * (k[0] * t139 - t160)
             + t5
-                * (t158 - t159
+                * (t163 - t164
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t144
-                            + T::from_f64(0.5) * (t151 - t150)));
-        let t161 = t160 * t157;
-        let t162 = t33 * t49;
-        let t163 = T::from_f64(2.0) * (t116 * t162);
-        let t164 = k[11] - T::from_f64(0.7499999999999999) * (t87 * t87);
-        let t165 = T::from_f64(0.25) * t32;
-        let t166 = T::from_f64(0.8660254037844386) * t87;
-        let t167 = T::from_f64(1.0) / (t164 - t32 * (t165 + t166));
-        let t168 = T::from_f64(2.0) * (t94 * t162);
-        let t169 = t29
-            * (t163
-                + (t6 * (k[17] * t167) + k[13] * (t82 * t162) + t6 * k[7] + k[28] * t162
-                    + t168));
-        let t170 = -t38;
-        let t171 = t170 * t49;
-        let t172 = t59 * t49;
-        let t173 = T::from_f64(0.8660254037844386) * t172;
-        let t174 = T::from_f64(0.5) * t171;
-        let t175 = t110
-            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t173 + t174))))));
-        let t176 = T::from_f64(2.0) * (t116 * t171) - T::from_f64(0.5) * t175;
-        let t177 = t5 * t167;
-        let t178 = t82 * t171;
-        let t179 = T::from_f64(2.0) * (t94 * t171);
-        let t180 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t174 - t173))))));
-        let t181 = T::from_f64(0.5) * t180;
-        let t182 = t29
-            * (t176
-                + (k[29] * t177 + k[13] * (t178 - t32 * (t82 * (t32 * t178)))
-                    + t5 * k[34] + k[28] * t171 + (t179 - t181)));
-        let t183 = T::from_f64(2.0) * (t116 * t172);
-        let t184 = T::from_f64(0.8660254037844386) * t175;
-        let t185 = T::from_f64(2.0) * (t94 * t172)
-            + T::from_f64(0.8660254037844386) * t180;
-        let t186 = t29
-            * (t183 - t184
-                + (k[13] * (t82 * t172) - k[26] * t177 + t5 * k[33] + k[28] * t172
-                    + t185));
-        let t187 = k[32] * t162;
-        let t188 = k[27] * t172;
-        let t189 = k[30] * t171;
-        let t190 = k[35]
-            + (t48 * (k[0] * (t33 * t169 + t170 * t182 + t59 * t186)) + k[18] * t167)
-            + t6 * (k[0] * t163 - t187)
+                        * (T::from_f64(0.8660254037844386) * t149
+                            + T::from_f64(0.5) * (t156 - t155)));
+        let t166 = t165 * t162;
+        let t167 = t33 * t50;
+        let t168 = T::from_f64(2.0) * (t121 * t167);
+        let t169 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
+        let t170 = T::from_f64(0.25) * t32;
+        let t171 = T::from_f64(0.8660254037844386) * t90;
+        let t172 = T::from_f64(1.0) / (t169 - t32 * (t170 + t171));
+        let t173 = T::from_f64(2.0) * (t98 * t167);
+        let t174 = t29
+            * (t168
+                + (t6 * (k[17] * t172) + k[13] * (t85 * t167) + t6 * k[7] + k[28] * t167
+                    + t173));
+        let t175 = -t38;
+        let t176 = t175 * t50;
+        let t177 = t61 * t50;
+        let t178 = T::from_f64(0.8660254037844386) * t177;
+        let t179 = T::from_f64(0.5) * t176;
+        let t180 = t115
+            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t178 + t179))))));
+        let t181 = T::from_f64(2.0) * (t121 * t176) - T::from_f64(0.5) * t180;
+        let t182 = t5 * t172;
+        let t183 = t85 * t176;
+        let t184 = T::from_f64(2.0) * (t98 * t176);
+        let t185 = t92
+            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t179 - t178))))));
+        let t186 = T::from_f64(0.5) * t185;
+        let t187 = t29
+            * (t181
+                + (k[29] * t182 + k[13] * (t183 - t32 * (t85 * (t32 * t183)))
+                    + t5 * k[34] + k[28] * t176 + (t184 - t186)));
+        let t188 = T::from_f64(2.0) * (t121 * t177);
+        let t189 = T::from_f64(0.8660254037844386) * t180;
+        let t190 = T::from_f64(2.0) * (t98 * t177)
+            + T::from_f64(0.8660254037844386) * t185;
+        let t191 = t29
+            * (t188 - t189
+                + (k[13] * (t85 * t177) - k[26] * t182 + t5 * k[33] + k[28] * t177
+                    + t190));
+        let t192 = k[32] * t167;
+        let t193 = k[27] * t177;
+        let t194 = k[30] * t176;
+        let t195 = k[35]
+            + (t49 * (k[0] * (t33 * t174 + t175 * t187 + t61 * t191)) + k[18] * t172)
+            + t6 * (k[0] * t168 - t192)
             + t5
-                * (t188 - t189
+                * (t193 - t194
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t176
-                            + T::from_f64(0.5) * (t184 - t183))) - t160 * t161;
-        let t191 = T::from_f64(1.0) / t190;
-        let t192 = k[33] * t80;
-        let t193 = k[37] * t87;
-        let t194 = k[29] * t32;
-        let t195 = k[36] * t87;
-        let t196 = t5 * t57;
-        let t197 = k[29] * t101;
-        let t198 = k[26] * t80;
-        let t199 = tau[1]
+                        * (T::from_f64(0.8660254037844386) * t181
+                            + T::from_f64(0.5) * (t189 - t188))) - t165 * t166;
+        let t196 = T::from_f64(1.0) / t195;
+        let t197 = k[33] * t82;
+        let t198 = k[37] * t90;
+        let t199 = k[29] * t32;
+        let t200 = k[36] * t90;
+        let t201 = t5 * t59;
+        let t202 = k[29] * t105;
+        let t203 = k[26] * t82;
+        let t204 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t192 + k[34] * t101) + t6 * t79
-                    + t167
-                        * (t167
-                            * (t62
+                + (t5 * (t197 + k[34] * t105) + t6 * t81
+                    + t172
+                        * (t172
+                            * (t64
                                 * (t5
-                                    * (t62 * (k[41] * t32 + k[38] * t87)
-                                        + t57 * (k[42] * t32 + k[39] * t87))
-                                    + (thd[1] * (k[40] * t32 + t193)
-                                        + t6 * (t64 * (t194 + t195))))
-                                + t57
-                                    * (t32 * (thd[1] * k[43] + k[44] * t196 + k[26] * t70)
-                                        + t87 * (thd[1] * k[40] + k[45] * t196 + k[29] * t70)))
-                            + (t5 * (t197 - t198) + k[17] * (t6 * t78)))
-                    + t49 * (t59 * t128 - t38 * t130 + t33 * t131))) - t132 * t161;
-        let t200 = t54 * (k[0] * (t35 * t138 + t39 * t149 - t60 * t154))
-            + t3 * (k[0] * t137 - t155)
+                                    * (t64 * (k[41] * t32 + k[38] * t90)
+                                        + t59 * (k[42] * t32 + k[39] * t90))
+                                    + (thd[1] * (k[40] * t32 + t198)
+                                        + t6 * (t66 * (t199 + t200))))
+                                + t59
+                                    * (t32 * (thd[1] * k[43] + k[44] * t201 + k[26] * t72)
+                                        + t90 * (thd[1] * k[40] + k[45] * t201 + k[29] * t72)))
+                            + (t5 * (t202 - t203) + k[17] * (t6 * t80)))
+                    + t50 * (t61 * t133 - t38 * t135 + t33 * t136))) - t137 * t166;
+        let t205 = t56 * (k[0] * (t35 * t143 + t39 * t154 - t62 * t159))
+            + t3 * (k[0] * t142 - t160)
             + t2
-                * (t159 + t158
+                * (t164 + t163
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t148 - t146)
-                            - T::from_f64(0.5) * t153));
-        let t201 = t200 * t157;
-        let t202 = t54 * (k[0] * (t35 * t169 + t39 * t182 - t60 * t186))
-            + t3 * (k[0] * t168 - t187)
+                        * (T::from_f64(0.8660254037844386) * (t153 - t151)
+                            - T::from_f64(0.5) * t158));
+        let t206 = t205 * t162;
+        let t207 = t56 * (k[0] * (t35 * t174 + t39 * t187 - t62 * t191))
+            + t3 * (k[0] * t173 - t192)
             + t2
-                * (t189 + t188
+                * (t194 + t193
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t181 - t179)
-                            - T::from_f64(0.5) * t185)) - t160 * t201;
-        let t203 = t191 * t202;
-        let t204 = t35 * t55;
-        let t205 = T::from_f64(1.0) / (t164 + t32 * (t166 - t165));
-        let t206 = T::from_f64(2.0) * (t94 * t204);
-        let t207 = t39 * t55;
-        let t208 = -t60;
-        let t209 = t208 * t55;
-        let t210 = T::from_f64(0.8660254037844386) * t209;
-        let t211 = T::from_f64(0.5) * t207;
-        let t212 = t110
-            * (t112 * (T::from_f64(2.0) * (k[12] * (t112 * (t110 * (t210 + t211))))));
-        let t213 = t82 * t207;
-        let t214 = t2 * t205;
-        let t215 = T::from_f64(2.0) * (t94 * t207);
-        let t216 = t88
-            * (t90 * (T::from_f64(2.0) * (k[12] * (t90 * (t88 * (t211 - t210))))));
-        let t217 = T::from_f64(0.5) * t216;
-        let t218 = T::from_f64(2.0) * (t94 * t209)
-            + T::from_f64(0.8660254037844386) * t216;
-        let t219 = k[35]
-            + (t54
+                        * (T::from_f64(0.8660254037844386) * (t186 - t184)
+                            - T::from_f64(0.5) * t190)) - t165 * t206;
+        let t208 = t196 * t207;
+        let t209 = t35 * t57;
+        let t210 = T::from_f64(1.0) / (t169 + t32 * (t171 - t170));
+        let t211 = T::from_f64(2.0) * (t98 * t209);
+        let t212 = t39 * t57;
+        let t213 = -t62;
+        let t214 = t213 * t57;
+        let t215 = T::from_f64(0.8660254037844386) * t214;
+        let t216 = T::from_f64(0.5) * t212;
+        let t217 = t115
+            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t215 + t216))))));
+        let t218 = t85 * t212;
+        let t219 = t2 * t210;
+        let t220 = T::from_f64(2.0) * (t98 * t212);
+        let t221 = t92
+            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t216 - t215))))));
+        let t222 = T::from_f64(0.5) * t221;
+        let t223 = T::from_f64(2.0) * (t98 * t214)
+            + T::from_f64(0.8660254037844386) * t221;
+        let t224 = k[35]
+            + (t56
                 * (k[0]
                     * (t35
                         * (t29
-                            * (T::from_f64(2.0) * (t116 * t204)
-                                + (t3 * (k[17] * t205) + k[13] * (t82 * t204) + t3 * k[7]
-                                    + k[28] * t204 + t206)))
+                            * (T::from_f64(2.0) * (t121 * t209)
+                                + (t3 * (k[17] * t210) + k[13] * (t85 * t209) + t3 * k[7]
+                                    + k[28] * t209 + t211)))
                         + t39
                             * (t29
-                                * (T::from_f64(2.0) * (t116 * t207)
-                                    - T::from_f64(0.5) * t212
-                                    + (k[13] * (t213 - t32 * (t82 * (t32 * t213)))
-                                        - k[29] * t214 + t2 * k[47] + k[28] * t207
-                                        + (t215 - t217))))
-                        + t208
+                                * (T::from_f64(2.0) * (t121 * t212)
+                                    - T::from_f64(0.5) * t217
+                                    + (k[13] * (t218 - t32 * (t85 * (t32 * t218)))
+                                        - k[29] * t219 + t2 * k[47] + k[28] * t212
+                                        + (t220 - t222))))
+                        + t213
                             * (t29
-                                * (T::from_f64(2.0) * (t116 * t209)
-                                    - T::from_f64(0.8660254037844386) * t212
-                                    + (k[13] * (t82 * t209) - k[26] * t214 + t2 * k[33]
-                                        + k[28] * t209 + t218))))) + k[18] * t205)
-            + t3 * (k[0] * t206 - k[32] * t204)
+                                * (T::from_f64(2.0) * (t121 * t214)
+                                    - T::from_f64(0.8660254037844386) * t217
+                                    + (k[13] * (t85 * t214) - k[26] * t219 + t2 * k[33]
+                                        + k[28] * t214 + t223))))) + k[18] * t210)
+            + t3 * (k[0] * t211 - k[32] * t209)
             + t2
-                * (k[30] * t207 + k[27] * t209
+                * (k[30] * t212 + k[27] * t214
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t217 - t215)
-                            - T::from_f64(0.5) * t218)) - t200 * t201 - t202 * t203;
-        let t220 = t2 * t57;
-        let t221 = T::from_f64(1.0) / t219
+                        * (T::from_f64(0.8660254037844386) * (t222 - t220)
+                            - T::from_f64(0.5) * t223)) - t205 * t206 - t207 * t208;
+        let t225 = t2 * t59;
+        let t226 = T::from_f64(1.0) / t224
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t192 + k[47] * t101) + t3 * t79
-                        + t205
-                            * (t205
-                                * (t62
+                    + (t2 * (t197 + k[47] * t105) + t3 * t81
+                        + t210
+                            * (t210
+                                * (t64
                                     * (t2
-                                        * (t62 * (k[44] * t32 + k[38] * t87)
-                                            + t57 * (k[42] * t32 + k[48] * t87))
-                                        + (thd[2] * (t193 + k[49] * t32)
-                                            + t3 * (t64 * (t195 - t194))))
-                                    + t57
-                                        * (t32 * (thd[2] * k[43] + k[41] * t220 + k[26] * t75)
-                                            + t87 * (thd[2] * k[49] + k[45] * t220 - k[29] * t75)))
-                                + (k[17] * (t3 * t78) - t2 * (t198 + t197)))
-                        + t55 * (t39 * t130 - t60 * t128 + t35 * t131))) - t132 * t201
-                - t203 * t199);
-        let t222 = t191 * t199 - t203 * t221;
-        let t223 = t132 * t157 - t161 * t222 - t201 * t221;
-        let out_acc1 = t223;
-        let out_acc2 = t222;
-        let out_acc3 = t221;
+                                        * (t64 * (k[44] * t32 + k[38] * t90)
+                                            + t59 * (k[42] * t32 + k[48] * t90))
+                                        + (thd[2] * (t198 + k[49] * t32)
+                                            + t3 * (t66 * (t200 - t199))))
+                                    + t59
+                                        * (t32 * (thd[2] * k[43] + k[41] * t225 + k[26] * t77)
+                                            + t90 * (thd[2] * k[49] + k[45] * t225 - k[29] * t77)))
+                                + (k[17] * (t3 * t80) - t2 * (t203 + t202)))
+                        + t57 * (t39 * t135 - t62 * t133 + t35 * t136))) - t137 * t206
+                - t208 * t204);
+        let t227 = t196 * t204 - t208 * t226;
+        let t228 = t137 * t162 - t166 * t227 - t206 * t226;
+        let t229 = T::from_f64(-0.8660254037844386) * t46 - t114;
+        let t230 = T::from_f64(0.8660254037844386) * t52 - t91;
+        let out_acc1 = t228;
+        let out_acc2 = t227;
+        let out_acc3 = t226;
         let out_gram_z = t25 * t26;
         let out_fk_disc = t27;
         let out_det_phi_x = -t28;
-        let out_pd1 = t156;
-        let out_pd2 = t190;
-        let out_pd3 = t219;
-        if !(out_gram_z.abs() > self.tol[2]) {
+        let out_pd1 = t161;
+        let out_pd2 = t195;
+        let out_pd3 = t224;
+        let out_passive1 = t84;
+        let out_passive2 = k[11] - t229 * t229;
+        let out_passive3 = k[11] - t230 * t230;
+        if !(out_gram_z.abs() > self.tol[3]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -5296,7 +5743,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pd1 > self.tol[5]) {
+        if !(out_pd1 > self.tol[6]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -5310,7 +5757,7 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pd2 > self.tol[5]) {
+        if !(out_pd2 > self.tol[6]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -5324,7 +5771,49 @@ impl<T: Real> PaperForm<T> {
                 },
             );
         }
-        if !(out_pd3 > self.tol[5]) {
+        if !(out_pd3 > self.tol[6]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
+                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
+                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
+                    && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
+                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
+                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
+                    && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
+                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
+                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
+                    && h_ext[0].is_finite() && h_ext[1].is_finite()
+                    && h_ext[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -5341,18 +5830,18 @@ impl<T: Real> PaperForm<T> {
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t224 = t66 + k[0] * (t68 + t41 * t223);
-        let t225 = t66 + k[0] * (t73 + t48 * t222);
-        let t226 = t66 + k[0] * (t76 + t54 * t221);
+        let t231 = t68 + k[0] * (t70 + t41 * t228);
+        let t232 = t68 + k[0] * (t75 + t49 * t227);
+        let t233 = t68 + k[0] * (t78 + t56 * t226);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t87, t32, k[54] * t0 - t37],
-                xd: [t62, t57, t64],
+                x: [t90, t32, k[54] * t0 - t37],
+                xd: [t64, t59, t66],
                 xdd: [
-                    t29 * (t61 * t224 + t59 * t225 + t208 * t226),
-                    t29 * (t40 * t224 + t170 * t225 + t39 * t226),
-                    t29 * (t36 * t224 + t33 * t225 + t35 * t226),
+                    t29 * (t63 * t231 + t61 * t232 + t213 * t233),
+                    t29 * (t40 * t231 + t175 * t232 + t39 * t233),
+                    t29 * (t36 * t231 + t33 * t232 + t35 * t233),
                 ],
             },
         ))
@@ -5408,189 +5897,195 @@ impl<T: Real> PaperForm<T> {
         let t38 = t28 * (T::from_f64(1.0) / t27);
         let t39 = k[51] + t8 + t31;
         let t40 = t34 - t10;
-        let t41 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t39)
-            - T::from_f64(0.5) * t40;
-        let t42 = T::from_f64(1.0) / (k[11] - t41 * t41);
-        let t43 = k[12] * t42;
-        let t44 = k[0] * t38;
-        let t45 = t33 * t44;
-        let t46 = t37 * t45;
-        let t47 = T::from_f64(2.0) * (t43 * t46);
-        let t48 = T::from_f64(1.0) / (k[11] - t34 * t34);
-        let t49 = k[17] * t48;
-        let t50 = t48 * t46;
-        let t51 = t4 + t34;
-        let t52 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t39)
-            - T::from_f64(0.5) * t51;
-        let t53 = T::from_f64(1.0) / (k[11] - t52 * t52);
-        let t54 = k[12] * t53;
-        let t55 = T::from_f64(2.0) * (t54 * t46);
-        let t56 = t38 * (t47 + (t1 * t49 + k[13] * t50 + t1 * k[7] + k[28] * t46 + t55));
-        let t57 = t12 * t32 + t18 * t31;
-        let t58 = t16 * t31 + t15 * t32;
-        let t59 = t22 + t57 - t58;
-        let t60 = t59 * t45;
-        let t61 = t18 * t34 - t4 * t32;
-        let t62 = t10 * t32 + t16 * t34;
-        let t63 = t21 - t61 + t62;
-        let t64 = t63 * t45;
-        let t65 = T::from_f64(0.8660254037844386) * t64;
-        let t66 = T::from_f64(0.5) * t60;
-        let t67 = t41
-            * (t42 * (T::from_f64(2.0) * (k[12] * (t42 * (t41 * (t65 + t66))))));
-        let t68 = T::from_f64(2.0) * (t43 * t60) - T::from_f64(0.5) * t67;
-        let t69 = t48 * t60;
-        let t70 = T::from_f64(2.0) * (t54 * t60);
-        let t71 = t52
-            * (t53 * (T::from_f64(2.0) * (k[12] * (t53 * (t52 * (t66 - t65))))));
-        let t72 = T::from_f64(0.5) * t71;
-        let t73 = t38
-            * (t68
-                + (k[13] * (t69 - t34 * (t48 * (t34 * t69))) + k[28] * t60
-                    + (t70 - t72)));
-        let t74 = T::from_f64(2.0) * (t43 * t64);
-        let t75 = T::from_f64(0.8660254037844386) * t67;
-        let t76 = t48 * t64;
-        let t77 = T::from_f64(2.0) * (t54 * t64) + T::from_f64(0.8660254037844386) * t71;
-        let t78 = t38
-            * (t74 - t75 + (k[13] * t76 + t0 * (k[7] + t49) + k[28] * t64 + t77));
-        let t79 = k[32] * t46;
-        let t80 = t5
-            * (T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * (t31 - t15))
+        let t41 = T::from_f64(0.5) * t40;
+        let t42 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t39) - t41;
+        let t43 = T::from_f64(1.0) / (k[11] - t42 * t42);
+        let t44 = k[12] * t43;
+        let t45 = k[0] * t38;
+        let t46 = t33 * t45;
+        let t47 = t37 * t46;
+        let t48 = T::from_f64(2.0) * (t44 * t47);
+        let t49 = k[11] - t34 * t34;
+        let t50 = T::from_f64(1.0) / t49;
+        let t51 = k[17] * t50;
+        let t52 = t50 * t47;
+        let t53 = t4 + t34;
+        let t54 = T::from_f64(0.5) * t53;
+        let t55 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t39) - t54;
+        let t56 = T::from_f64(1.0) / (k[11] - t55 * t55);
+        let t57 = k[12] * t56;
+        let t58 = T::from_f64(2.0) * (t57 * t47);
+        let t59 = t38 * (t48 + (t1 * t51 + k[13] * t52 + t1 * k[7] + k[28] * t47 + t58));
+        let t60 = t12 * t32 + t18 * t31;
+        let t61 = t16 * t31 + t15 * t32;
+        let t62 = t22 + t60 - t61;
+        let t63 = t62 * t46;
+        let t64 = t18 * t34 - t4 * t32;
+        let t65 = t10 * t32 + t16 * t34;
+        let t66 = t21 - t64 + t65;
+        let t67 = t66 * t46;
+        let t68 = T::from_f64(0.8660254037844386) * t67;
+        let t69 = T::from_f64(0.5) * t63;
+        let t70 = t42
+            * (t43 * (T::from_f64(2.0) * (k[12] * (t43 * (t42 * (t68 + t69))))));
+        let t71 = T::from_f64(2.0) * (t44 * t63) - T::from_f64(0.5) * t70;
+        let t72 = t50 * t63;
+        let t73 = T::from_f64(2.0) * (t57 * t63);
+        let t74 = t55
+            * (t56 * (T::from_f64(2.0) * (k[12] * (t56 * (t55 * (t69 - t68))))));
+        let t75 = T::from_f64(0.5) * t74;
+        let t76 = t38
+            * (t71
+                + (k[13] * (t72 - t34 * (t50 * (t34 * t72))) + k[28] * t63
+                    + (t73 - t75)));
+        let t77 = T::from_f64(2.0) * (t44 * t67);
+        let t78 = T::from_f64(0.8660254037844386) * t70;
+        let t79 = t50 * t67;
+        let t80 = T::from_f64(2.0) * (t57 * t67) + T::from_f64(0.8660254037844386) * t74;
+        let t81 = t38
+            * (t77 - t78 + (k[13] * t79 + t0 * (k[7] + t51) + k[28] * t67 + t80));
+        let t82 = k[32] * t47;
+        let t83 = t31 - t15;
+        let t84 = t5 * (T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t83)
             - t6 * (t32 + t16);
-        let t81 = k[27] * t64;
-        let t82 = k[30] * t60;
-        let t83 = t80 * (k[0] * (t35 * t56 - t57 * t73 + t61 * t78))
-            + t6 * (k[0] * t47 - t79)
+        let t85 = k[27] * t67;
+        let t86 = k[30] * t63;
+        let t87 = t84 * (k[0] * (t35 * t59 - t60 * t76 + t64 * t81))
+            + t6 * (k[0] * t48 - t82)
             + t5
-                * (t81 - t82
+                * (t85 - t86
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t68
-                            + T::from_f64(0.5) * (t75 - t74)));
-        let t84 = t2
-            * (T::from_f64(-0.5) * (t31 - t12) - T::from_f64(0.8660254037844386) * t51)
+                        * (T::from_f64(0.8660254037844386) * t71
+                            + T::from_f64(0.5) * (t78 - t77)));
+        let t88 = t31 - t12;
+        let t89 = t2 * (T::from_f64(-0.5) * t88 - T::from_f64(0.8660254037844386) * t53)
             - t3 * (t32 + t18);
-        let t85 = t84 * (k[0] * (t36 * t56 + t58 * t73 - t62 * t78))
-            + t3 * (k[0] * t55 - t79)
+        let t90 = t89 * (k[0] * (t36 * t59 + t61 * t76 - t65 * t81))
+            + t3 * (k[0] * t58 - t82)
             + t2
-                * (t82 + t81
+                * (t86 + t85
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t72 - t70)
-                            - T::from_f64(0.5) * t77));
-        let t86 = t80 * t44;
-        let t87 = t35 * t86;
-        let t88 = T::from_f64(2.0) * (t43 * t87);
-        let t89 = k[11] - T::from_f64(0.7499999999999999) * (t39 * t39);
-        let t90 = T::from_f64(0.25) * t34;
-        let t91 = T::from_f64(0.8660254037844386) * t39;
-        let t92 = T::from_f64(1.0) / (t89 - t34 * (t90 + t91));
-        let t93 = T::from_f64(2.0) * (t54 * t87);
-        let t94 = t38
-            * (t88
-                + (t6 * (k[17] * t92) + k[13] * (t48 * t87) + t6 * k[7] + k[28] * t87
-                    + t93));
-        let t95 = -t57;
-        let t96 = t95 * t86;
-        let t97 = t61 * t86;
-        let t98 = T::from_f64(0.8660254037844386) * t97;
-        let t99 = T::from_f64(0.5) * t96;
-        let t100 = t41
-            * (t42 * (T::from_f64(2.0) * (k[12] * (t42 * (t41 * (t98 + t99))))));
-        let t101 = T::from_f64(2.0) * (t43 * t96) - T::from_f64(0.5) * t100;
-        let t102 = t5 * t92;
-        let t103 = t48 * t96;
-        let t104 = T::from_f64(2.0) * (t54 * t96);
-        let t105 = t52
-            * (t53 * (T::from_f64(2.0) * (k[12] * (t53 * (t52 * (t99 - t98))))));
-        let t106 = T::from_f64(0.5) * t105;
-        let t107 = t38
-            * (t101
-                + (k[29] * t102 + k[13] * (t103 - t34 * (t48 * (t34 * t103)))
-                    + t5 * k[34] + k[28] * t96 + (t104 - t106)));
-        let t108 = T::from_f64(2.0) * (t43 * t97);
-        let t109 = T::from_f64(0.8660254037844386) * t100;
-        let t110 = T::from_f64(2.0) * (t54 * t97)
-            + T::from_f64(0.8660254037844386) * t105;
-        let t111 = t38
-            * (t108 - t109
-                + (k[13] * (t48 * t97) - k[26] * t102 + t5 * k[33] + k[28] * t97
-                    + t110));
-        let t112 = k[32] * t87;
-        let t113 = k[27] * t97;
-        let t114 = k[30] * t96;
-        let t115 = t84 * (k[0] * (t36 * t94 + t58 * t107 - t62 * t111))
-            + t3 * (k[0] * t93 - t112)
+                        * (T::from_f64(0.8660254037844386) * (t75 - t73)
+                            - T::from_f64(0.5) * t80));
+        let t91 = t84 * t45;
+        let t92 = t35 * t91;
+        let t93 = T::from_f64(2.0) * (t44 * t92);
+        let t94 = k[11] - T::from_f64(0.7499999999999999) * (t39 * t39);
+        let t95 = T::from_f64(0.25) * t34;
+        let t96 = T::from_f64(0.8660254037844386) * t39;
+        let t97 = T::from_f64(1.0) / (t94 - t34 * (t95 + t96));
+        let t98 = T::from_f64(2.0) * (t57 * t92);
+        let t99 = t38
+            * (t93
+                + (t6 * (k[17] * t97) + k[13] * (t50 * t92) + t6 * k[7] + k[28] * t92
+                    + t98));
+        let t100 = -t60;
+        let t101 = t100 * t91;
+        let t102 = t64 * t91;
+        let t103 = T::from_f64(0.8660254037844386) * t102;
+        let t104 = T::from_f64(0.5) * t101;
+        let t105 = t42
+            * (t43 * (T::from_f64(2.0) * (k[12] * (t43 * (t42 * (t103 + t104))))));
+        let t106 = T::from_f64(2.0) * (t44 * t101) - T::from_f64(0.5) * t105;
+        let t107 = t5 * t97;
+        let t108 = t50 * t101;
+        let t109 = T::from_f64(2.0) * (t57 * t101);
+        let t110 = t55
+            * (t56 * (T::from_f64(2.0) * (k[12] * (t56 * (t55 * (t104 - t103))))));
+        let t111 = T::from_f64(0.5) * t110;
+        let t112 = t38
+            * (t106
+                + (k[29] * t107 + k[13] * (t108 - t34 * (t50 * (t34 * t108)))
+                    + t5 * k[34] + k[28] * t101 + (t109 - t111)));
+        let t113 = T::from_f64(2.0) * (t44 * t102);
+        let t114 = T::from_f64(0.8660254037844386) * t105;
+        let t115 = T::from_f64(2.0) * (t57 * t102)
+            + T::from_f64(0.8660254037844386) * t110;
+        let t116 = t38
+            * (t113 - t114
+                + (k[13] * (t50 * t102) - k[26] * t107 + t5 * k[33] + k[28] * t102
+                    + t115));
+        let t117 = k[32] * t92;
+        let t118 = k[27] * t102;
+        let t119 = k[30] * t101;
+        let t120 = t89 * (k[0] * (t36 * t99 + t61 * t112 - t65 * t116))
+            + t3 * (k[0] * t98 - t117)
             + t2
-                * (t114 + t113
+                * (t119 + t118
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t106 - t104)
-                            - T::from_f64(0.5) * t110));
-        let t116 = t84 * t44;
-        let t117 = t36 * t116;
-        let t118 = T::from_f64(1.0) / (t89 + t34 * (t91 - t90));
-        let t119 = T::from_f64(2.0) * (t54 * t117);
-        let t120 = t58 * t116;
-        let t121 = -t62;
-        let t122 = t121 * t116;
-        let t123 = T::from_f64(0.8660254037844386) * t122;
-        let t124 = T::from_f64(0.5) * t120;
-        let t125 = t41
-            * (t42 * (T::from_f64(2.0) * (k[12] * (t42 * (t41 * (t123 + t124))))));
-        let t126 = t48 * t120;
-        let t127 = t2 * t118;
-        let t128 = T::from_f64(2.0) * (t54 * t120);
-        let t129 = t52
-            * (t53 * (T::from_f64(2.0) * (k[12] * (t53 * (t52 * (t124 - t123))))));
-        let t130 = T::from_f64(0.5) * t129;
-        let t131 = T::from_f64(2.0) * (t54 * t122)
-            + T::from_f64(0.8660254037844386) * t129;
+                        * (T::from_f64(0.8660254037844386) * (t111 - t109)
+                            - T::from_f64(0.5) * t115));
+        let t121 = t89 * t45;
+        let t122 = t36 * t121;
+        let t123 = T::from_f64(1.0) / (t94 + t34 * (t96 - t95));
+        let t124 = T::from_f64(2.0) * (t57 * t122);
+        let t125 = t61 * t121;
+        let t126 = -t65;
+        let t127 = t126 * t121;
+        let t128 = T::from_f64(0.8660254037844386) * t127;
+        let t129 = T::from_f64(0.5) * t125;
+        let t130 = t42
+            * (t43 * (T::from_f64(2.0) * (k[12] * (t43 * (t42 * (t128 + t129))))));
+        let t131 = t50 * t125;
+        let t132 = t2 * t123;
+        let t133 = T::from_f64(2.0) * (t57 * t125);
+        let t134 = t55
+            * (t56 * (T::from_f64(2.0) * (k[12] * (t56 * (t55 * (t129 - t128))))));
+        let t135 = T::from_f64(0.5) * t134;
+        let t136 = T::from_f64(2.0) * (t57 * t127)
+            + T::from_f64(0.8660254037844386) * t134;
+        let t137 = T::from_f64(-0.8660254037844386) * t83 - t41;
+        let t138 = T::from_f64(0.8660254037844386) * t88 - t54;
         let out_a11 = k[10]
-            + (t33 * (k[0] * (t37 * t56 + t59 * t73 + t63 * t78)) + k[18] * t48)
-            + t1 * (k[17] * t50 - t79) + t0 * (k[17] * t76 + k[9] * t64);
-        let out_a12 = t83;
-        let out_a13 = t85;
-        let out_a21 = t83;
+            + (t33 * (k[0] * (t37 * t59 + t62 * t76 + t66 * t81)) + k[18] * t50)
+            + t1 * (k[17] * t52 - t82) + t0 * (k[17] * t79 + k[9] * t67);
+        let out_a12 = t87;
+        let out_a13 = t90;
+        let out_a21 = t87;
         let out_a22 = k[35]
-            + (t80 * (k[0] * (t35 * t94 + t95 * t107 + t61 * t111)) + k[18] * t92)
-            + t6 * (k[0] * t88 - t112)
+            + (t84 * (k[0] * (t35 * t99 + t100 * t112 + t64 * t116)) + k[18] * t97)
+            + t6 * (k[0] * t93 - t117)
             + t5
-                * (t113 - t114
+                * (t118 - t119
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t101
-                            + T::from_f64(0.5) * (t109 - t108)));
-        let out_a23 = t115;
-        let out_a31 = t85;
-        let out_a32 = t115;
+                        * (T::from_f64(0.8660254037844386) * t106
+                            + T::from_f64(0.5) * (t114 - t113)));
+        let out_a23 = t120;
+        let out_a31 = t90;
+        let out_a32 = t120;
         let out_a33 = k[35]
-            + (t84
+            + (t89
                 * (k[0]
                     * (t36
                         * (t38
-                            * (T::from_f64(2.0) * (t43 * t117)
-                                + (t3 * (k[17] * t118) + k[13] * (t48 * t117) + t3 * k[7]
-                                    + k[28] * t117 + t119)))
-                        + t58
+                            * (T::from_f64(2.0) * (t44 * t122)
+                                + (t3 * (k[17] * t123) + k[13] * (t50 * t122) + t3 * k[7]
+                                    + k[28] * t122 + t124)))
+                        + t61
                             * (t38
-                                * (T::from_f64(2.0) * (t43 * t120) - T::from_f64(0.5) * t125
-                                    + (k[13] * (t126 - t34 * (t48 * (t34 * t126)))
-                                        - k[29] * t127 + t2 * k[47] + k[28] * t120
-                                        + (t128 - t130))))
-                        + t121
+                                * (T::from_f64(2.0) * (t44 * t125) - T::from_f64(0.5) * t130
+                                    + (k[13] * (t131 - t34 * (t50 * (t34 * t131)))
+                                        - k[29] * t132 + t2 * k[47] + k[28] * t125
+                                        + (t133 - t135))))
+                        + t126
                             * (t38
-                                * (T::from_f64(2.0) * (t43 * t122)
-                                    - T::from_f64(0.8660254037844386) * t125
-                                    + (k[13] * (t48 * t122) - k[26] * t127 + t2 * k[33]
-                                        + k[28] * t122 + t131))))) + k[18] * t118)
-            + t3 * (k[0] * t119 - k[32] * t117)
+                                * (T::from_f64(2.0) * (t44 * t127)
+                                    - T::from_f64(0.8660254037844386) * t130
+                                    + (k[13] * (t50 * t127) - k[26] * t132 + t2 * k[33]
+                                        + k[28] * t127 + t136))))) + k[18] * t123)
+            + t3 * (k[0] * t124 - k[32] * t122)
             + t2
-                * (k[30] * t120 + k[27] * t122
+                * (k[30] * t125 + k[27] * t127
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t130 - t128)
-                            - T::from_f64(0.5) * t131));
+                        * (T::from_f64(0.8660254037844386) * (t135 - t133)
+                            - T::from_f64(0.5) * t136));
         let out_gram_z = t25 * t26;
         let out_fk_disc = t27;
         let out_det_phi_x = -t28;
-        if !(out_gram_z.abs() > self.tol[2]) {
+        let out_passive1 = t49;
+        let out_passive2 = k[11] - t137 * t137;
+        let out_passive3 = k[11] - t138 * t138;
+        if !(out_gram_z.abs() > self.tol[3]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
                     Error::Singular
@@ -5609,6 +6104,33 @@ impl<T: Real> PaperForm<T> {
             );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
                     Error::Singular
@@ -5683,87 +6205,93 @@ impl<T: Real> PaperForm<T> {
         let t35 = k[51] + t5 + t34;
         let t36 = t26 - t25 * t32;
         let t37 = t6 + t36;
-        let t38 = T::from_f64(0.8660254037844386) * (k[24] + t2 + t35)
-            - T::from_f64(0.5) * t37;
-        let t39 = T::from_f64(1.0) / (k[11] - t38 * t38);
-        let t40 = t13 * t32;
-        let t41 = t21 * t36 - t6 * t40;
-        let t42 = t11 * t40 + t18 * t36;
-        let t43 = k[0] * (t31 * (T::from_f64(1.0) / t30));
-        let t44 = thd[0] * ((t3 * t34 - t4 * t40) * t43);
-        let t45 = t36 - t11;
-        let t46 = thd[1]
-            * ((t7
-                * (T::from_f64(0.8660254037844386) * t45
-                    - T::from_f64(0.5) * (t34 - t15)) - t8 * (t40 + t18)) * t43);
-        let t47 = thd[2]
-            * ((t0
-                * (T::from_f64(-0.5) * (t34 - t12)
-                    - T::from_f64(0.8660254037844386) * t37) - t1 * (t40 + t21)) * t43);
-        let t48 = (t24 - t41 + t42) * t44 + t41 * t46 - t42 * t47;
-        let t49 = thd[2] * t0;
-        let t50 = t49 * k[25];
-        let t51 = t48 - t50;
-        let t52 = t12 * t40 + t21 * t34;
-        let t53 = t18 * t34 + t15 * t40;
-        let t54 = (t25 + t52 - t53) * t44 - t52 * t46 + t53 * t47;
-        let t55 = t49 * k[23];
-        let t56 = t54 - t55;
-        let t57 = k[0] * (thd[2] * t1);
-        let t58 = t6 * (t33 - t23) - t12 * t36;
-        let t59 = t15 * t36 - t11 * t34;
-        let t60 = (t13 - t58 - t59) * t44 + t58 * t46 + t59 * t47;
-        let t61 = t57 + t60;
-        let t62 = t39
-            * (t38 * (T::from_f64(0.8660254037844386) * t51 - T::from_f64(0.5) * t56));
-        let t63 = T::from_f64(-0.8660254037844386) * (k[24] + t9 + t35)
-            - T::from_f64(0.5) * t45;
-        let t64 = T::from_f64(1.0) / (k[11] - t63 * t63);
-        let t65 = thd[1] * t7;
-        let t66 = t65 * k[25];
-        let t67 = t48 - t66;
-        let t68 = t65 * k[23];
-        let t69 = t68 + t54;
-        let t70 = k[0] * (thd[1] * t8);
-        let t71 = t70 + t60;
-        let t72 = t64
-            * (t63 * (T::from_f64(-0.8660254037844386) * t67 - T::from_f64(0.5) * t69));
-        let t73 = t54 * t54;
-        let t74 = k[0] * (thd[0] * t3);
-        let t75 = t74 + t48;
-        let t76 = k[69] * t75 - t74;
-        let t77 = k[69] * t54;
-        let t78 = k[0] * (thd[0] * t4);
-        let t79 = t78 + t60;
+        let t38 = T::from_f64(0.5) * t37;
+        let t39 = T::from_f64(0.8660254037844386) * (k[24] + t2 + t35) - t38;
+        let t40 = T::from_f64(1.0) / (k[11] - t39 * t39);
+        let t41 = t13 * t32;
+        let t42 = t21 * t36 - t6 * t41;
+        let t43 = t11 * t41 + t18 * t36;
+        let t44 = k[0] * (t31 * (T::from_f64(1.0) / t30));
+        let t45 = thd[0] * ((t3 * t34 - t4 * t41) * t44);
+        let t46 = t36 - t11;
+        let t47 = t34 - t15;
+        let t48 = thd[1]
+            * ((t7 * (T::from_f64(0.8660254037844386) * t46 - T::from_f64(0.5) * t47)
+                - t8 * (t41 + t18)) * t44);
+        let t49 = t34 - t12;
+        let t50 = thd[2]
+            * ((t0 * (T::from_f64(-0.5) * t49 - T::from_f64(0.8660254037844386) * t37)
+                - t1 * (t41 + t21)) * t44);
+        let t51 = (t24 - t42 + t43) * t45 + t42 * t48 - t43 * t50;
+        let t52 = thd[2] * t0;
+        let t53 = t52 * k[25];
+        let t54 = t51 - t53;
+        let t55 = t12 * t41 + t21 * t34;
+        let t56 = t18 * t34 + t15 * t41;
+        let t57 = (t25 + t55 - t56) * t45 - t55 * t48 + t56 * t50;
+        let t58 = t52 * k[23];
+        let t59 = t57 - t58;
+        let t60 = k[0] * (thd[2] * t1);
+        let t61 = t6 * (t33 - t23) - t12 * t36;
+        let t62 = t15 * t36 - t11 * t34;
+        let t63 = (t13 - t61 - t62) * t45 + t61 * t48 + t62 * t50;
+        let t64 = t60 + t63;
+        let t65 = t40
+            * (t39 * (T::from_f64(0.8660254037844386) * t54 - T::from_f64(0.5) * t59));
+        let t66 = T::from_f64(0.5) * t46;
+        let t67 = T::from_f64(-0.8660254037844386) * (k[24] + t9 + t35) - t66;
+        let t68 = T::from_f64(1.0) / (k[11] - t67 * t67);
+        let t69 = thd[1] * t7;
+        let t70 = t69 * k[25];
+        let t71 = t51 - t70;
+        let t72 = t69 * k[23];
+        let t73 = t72 + t57;
+        let t74 = k[0] * (thd[1] * t8);
+        let t75 = t74 + t63;
+        let t76 = t68
+            * (t67 * (T::from_f64(-0.8660254037844386) * t71 - T::from_f64(0.5) * t73));
+        let t77 = t57 * t57;
+        let t78 = k[0] * (thd[0] * t3);
+        let t79 = t78 + t51;
         let t80 = k[69] * t79 - t78;
-        let t81 = t66 + k[69] * t67;
-        let t82 = k[69] * t69 - t68;
-        let t83 = k[69] * t71 - t70;
-        let t84 = t50 + k[69] * t51;
-        let t85 = t55 + k[69] * t56;
-        let t86 = k[69] * t61 - t57;
-        let t87 = T::from_f64(1.0) / (k[11] - t36 * t36);
-        let t88 = t87 * (t36 * t54);
-        let t89 = t16 + t40;
-        let t90 = -t89;
-        let out_kinetic = k[12] * (t39 * (t51 * t51 + t56 * t56 + t61 * t61) - t62 * t62)
-            + (k[12] * (t64 * (t67 * t67 + t69 * t69 + t71 * t71) - t72 * t72)
+        let t81 = k[69] * t57;
+        let t82 = k[0] * (thd[0] * t4);
+        let t83 = t82 + t63;
+        let t84 = k[69] * t83 - t82;
+        let t85 = t70 + k[69] * t71;
+        let t86 = k[69] * t73 - t72;
+        let t87 = k[69] * t75 - t74;
+        let t88 = t53 + k[69] * t54;
+        let t89 = t58 + k[69] * t59;
+        let t90 = k[69] * t64 - t60;
+        let t91 = k[11] - t36 * t36;
+        let t92 = T::from_f64(1.0) / t91;
+        let t93 = t92 * (t36 * t57);
+        let t94 = t16 + t41;
+        let t95 = -t94;
+        let t96 = T::from_f64(-0.8660254037844386) * t47 - t66;
+        let t97 = T::from_f64(0.8660254037844386) * t49 - t38;
+        let out_kinetic = k[12] * (t40 * (t54 * t54 + t59 * t59 + t64 * t64) - t65 * t65)
+            + (k[12] * (t68 * (t71 * t71 + t73 * t73 + t75 * t75) - t76 * t76)
                 + (thd[2] * (thd[2] * k[65])
                     + (thd[1] * (thd[1] * k[65])
                         + (thd[0] * (thd[0] * k[65])
-                            + k[67] * (t73 + t48 * t48 + t60 * t60)))
-                    + k[68] * (t76 * t76 + t77 * t77 + t80 * t80)
-                    + k[68] * (t81 * t81 + t82 * t82 + t83 * t83)
-                    + k[68] * (t84 * t84 + t85 * t85 + t86 * t86)
-                    + k[12] * (t87 * (t73 + t75 * t75 + t79 * t79) - t88 * t88)));
+                            + k[67] * (t77 + t51 * t51 + t63 * t63)))
+                    + k[68] * (t80 * t80 + t81 * t81 + t84 * t84)
+                    + k[68] * (t85 * t85 + t86 * t86 + t87 * t87)
+                    + k[68] * (t88 * t88 + t89 * t89 + t90 * t90)
+                    + k[12] * (t92 * (t77 + t79 * t79 + t83 * t83) - t93 * t93)));
         let out_potential = k[63]
-            * (k[66] * t90 - k[64] * t3 + k[62] * (k[69] * (t16 - t89) - t16)
-                - k[64] * t7 + k[62] * (k[69] * (t17 + t90) - t17) - k[64] * t0
-                + k[62] * (k[69] * (t20 + t90) - t20));
+            * (k[66] * t95 - k[64] * t3 + k[62] * (k[69] * (t16 - t94) - t16)
+                - k[64] * t7 + k[62] * (k[69] * (t17 + t95) - t17) - k[64] * t0
+                + k[62] * (k[69] * (t20 + t95) - t20));
         let out_gram_z = t28 * t29;
         let out_fk_disc = t30;
         let out_det_phi_x = -t31;
-        if !(out_gram_z.abs() > self.tol[2]) {
+        let out_passive1 = t91;
+        let out_passive2 = k[11] - t96 * t96;
+        let out_passive3 = k[11] - t97 * t97;
+        if !(out_gram_z.abs() > self.tol[3]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -5786,6 +6314,39 @@ impl<T: Real> PaperForm<T> {
             );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
+                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
+                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
+                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
+                {
+                    Error::Singular
+                } else {
+                    Error::InvalidInput
+                },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
             return Err(
                 if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
                     && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
@@ -5857,251 +6418,255 @@ impl<T: Real> PaperForm<T> {
         let t43 = t22 + t41 - t42;
         let t44 = s.thd[0] * t39;
         let t45 = t31 - t10;
-        let t46 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * (t30 - t15);
-        let t47 = t35 + t16;
-        let t48 = t3 * t46 - t4 * t47;
-        let t49 = t48 * t38;
-        let t50 = s.thd[1] * t49;
-        let t51 = t2 + t31;
-        let t52 = T::from_f64(-0.5) * (t30 - t12)
-            - T::from_f64(0.8660254037844386) * t51;
-        let t53 = t35 + t18;
-        let t54 = t0 * t52 - t1 * t53;
-        let t55 = t54 * t38;
-        let t56 = s.thd[2] * t55;
-        let t57 = t43 * t44 - t41 * t50 + t42 * t56;
-        let t58 = t57 * t57;
-        let t59 = t18 * t31 - t2 * t35;
-        let t60 = t10 * t35 + t16 * t31;
-        let t61 = t21 - t59 + t60;
-        let t62 = t61 * t44 + t59 * t50 - t60 * t56;
-        let t63 = t62 * t62;
-        let t64 = t34 * t44 + t32 * t50 + t33 * t56;
+        let t46 = t30 - t15;
+        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
+        let t48 = t35 + t16;
+        let t49 = t3 * t47 - t4 * t48;
+        let t50 = t49 * t38;
+        let t51 = s.thd[1] * t50;
+        let t52 = t30 - t12;
+        let t53 = t2 + t31;
+        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
+        let t55 = t35 + t18;
+        let t56 = t0 * t54 - t1 * t55;
+        let t57 = t56 * t38;
+        let t58 = s.thd[2] * t57;
+        let t59 = t43 * t44 - t41 * t51 + t42 * t58;
+        let t60 = t59 * t59;
+        let t61 = t18 * t31 - t2 * t35;
+        let t62 = t10 * t35 + t16 * t31;
+        let t63 = t21 - t61 + t62;
+        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
         let t65 = t64 * t64;
-        let t66 = t58 + t63 + t65;
-        let t67 = t7 * t64 + t6 * t62;
-        let t68 = t66
+        let t66 = t34 * t44 + t32 * t51 + t33 * t58;
+        let t67 = t66 * t66;
+        let t68 = t60 + t65 + t67;
+        let t69 = t7 * t66 + t6 * t64;
+        let t70 = t68
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * t67 + s.thd[0] * (k[0] + t7 * t30 + t6 * t35))
+                    * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t7 * t30 + t6 * t35))
                     + s.thdd[0] * t36);
-        let t69 = t4 * t64;
-        let t70 = T::from_f64(0.8660254037844386) * t57;
-        let t71 = T::from_f64(0.5) * t62;
-        let t72 = t66
+        let t71 = t4 * t66;
+        let t72 = T::from_f64(0.8660254037844386) * t59;
+        let t73 = T::from_f64(0.5) * t64;
+        let t74 = t68
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t69 + t3 * (t70 - t71))
-                        + s.thd[1] * (k[0] + t4 * t46 + t3 * t47)) + s.thdd[1] * t48);
-        let t73 = t1 * t64;
-        let t74 = t66
+                    * (T::from_f64(2.0) * (t71 + t3 * (t72 - t73))
+                        + s.thd[1] * (k[0] + t4 * t47 + t3 * t48)) + s.thdd[1] * t49);
+        let t75 = t1 * t66;
+        let t76 = t68
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t73 - t0 * (t71 + t70))
-                        + s.thd[2] * (k[0] + t1 * t52 + t0 * t53)) + s.thdd[2] * t54);
-        let t75 = t37 * (t34 * t68 + t32 * t72 + t33 * t74);
-        let t76 = t37 * (t43 * t68 - t41 * t72 + t42 * t74);
-        let t77 = t43 * t39;
-        let t78 = t37 * (t61 * t68 + t59 * t72 - t60 * t74);
-        let t79 = t61 * t39;
-        let t80 = t75 * t40 + t76 * t77 + t78 * t79;
-        let t81 = k[63] * t40 + T::from_f64(0.5) * (T::from_f64(2.0) * t80);
-        let t82 = s.thd[2] * t0;
-        let t83 = t62 - t82 * k[25];
-        let t84 = t57 - t82 * k[23];
-        let t85 = T::from_f64(0.8660254037844386) * t83 - T::from_f64(0.5) * t84;
-        let t86 = k[51] + t8 + t30;
-        let t87 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t86)
-            - T::from_f64(0.5) * t51;
-        let t88 = T::from_f64(2.0) * t87;
-        let t89 = T::from_f64(1.0) / (k[11] - t87 * t87);
-        let t90 = t89 * t89;
-        let t91 = t85 * t88 * t90;
-        let t92 = T::from_f64(2.0) * t83;
-        let t93 = T::from_f64(2.0) * t84;
-        let t94 = k[0] * (s.thd[2] * t1) + t64;
-        let t95 = T::from_f64(2.0) * t94;
-        let t96 = s.thd[2] * s.thd[2];
-        let t97 = s.thdd[2] * t0 + t1 * t96;
-        let t98 = t78 - k[25] * t97;
-        let t99 = t76 - t97 * k[23];
-        let t100 = T::from_f64(2.0)
-            * (t87 * t85 * t91
-                + t89
-                    * (t85 * t85
-                        + t87
-                            * (T::from_f64(0.8660254037844386) * t98
-                                - T::from_f64(0.5) * t99)));
-        let t101 = T::from_f64(0.5) * t77;
-        let t102 = T::from_f64(0.8660254037844386) * t79;
-        let t103 = t101 - t102;
-        let t104 = T::from_f64(2.0) * t98;
-        let t105 = T::from_f64(2.0) * t99;
-        let t106 = s.thdd[2] * t1;
-        let t107 = T::from_f64(2.0) * (k[0] * (t106 - s.thd[2] * t82) + t75);
-        let t108 = t83 * t83 + t84 * t84 + t94 * t94;
-        let t109 = s.thd[1] * t3;
-        let t110 = t62 - t109 * k[25];
-        let t111 = t109 * k[23] + t57;
-        let t112 = T::from_f64(-0.8660254037844386) * t110 - T::from_f64(0.5) * t111;
-        let t113 = T::from_f64(-0.8660254037844386) * (k[24] + t5 + t86)
-            - T::from_f64(0.5) * t45;
-        let t114 = T::from_f64(2.0) * t113;
-        let t115 = T::from_f64(1.0) / (k[11] - t113 * t113);
-        let t116 = t115 * t115;
-        let t117 = t112 * t114 * t116;
-        let t118 = T::from_f64(2.0) * t110;
-        let t119 = T::from_f64(2.0) * t111;
-        let t120 = k[0] * (s.thd[1] * t4) + t64;
-        let t121 = T::from_f64(2.0) * t120;
-        let t122 = s.thdd[1] * t3;
-        let t123 = s.thd[1] * s.thd[1];
-        let t124 = t4 * t123;
-        let t125 = t122 + t124;
-        let t126 = t78 - k[25] * t125;
-        let t127 = k[23] * t125 + t76;
-        let t128 = T::from_f64(2.0)
-            * (t113 * t112 * t117
-                + t115
-                    * (t112 * t112
-                        + t113
-                            * (T::from_f64(-0.8660254037844386) * t126
-                                - T::from_f64(0.5) * t127)));
-        let t129 = t102 + t101;
-        let t130 = T::from_f64(2.0) * t126;
-        let t131 = T::from_f64(2.0) * t127;
-        let t132 = s.thdd[1] * t4;
-        let t133 = T::from_f64(2.0) * (k[0] * (t132 - s.thd[1] * t109) + t75);
-        let t134 = t110 * t110 + t111 * t111 + t120 * t120;
-        let t135 = T::from_f64(1.0) / (k[11] - t31 * t31);
-        let t136 = t135 * t77;
-        let t137 = t135 * (t31 * t136);
-        let t138 = s.thd[0] * t137;
-        let t139 = t135 * (t31 * t58);
-        let t140 = t31 * t137;
-        let t141 = t139 * t140;
-        let t142 = s.thdd[0] * t7;
-        let t143 = t135 * t40;
-        let t144 = s.thd[0] * t6;
-        let t145 = s.thd[0] * t143;
-        let t146 = s.thdd[0] * t6;
-        let t147 = t135 * t79;
-        let t148 = s.thd[0] * t7;
-        let t149 = s.thd[0] * t147;
-        let t150 = t63 + t65;
-        let t151 = t6 * t78 + t7 * t75;
-        let t152 = t135 * (t31 * (t57 * t64));
-        let t153 = t135 * (t31 * (t62 * t57));
-        let t154 = t135 * (t31 * (t57 * t135));
-        let t155 = t135 * (t31 * (t7 * t57));
-        let t156 = t135 * (t31 * (t6 * t57));
-        let t157 = t122 + (t97 + t124);
-        let t158 = t157 * t79;
-        let t159 = s.thd[0] * s.thd[0];
-        let t160 = t146 + t7 * t159;
-        let t161 = s.thdd[0] * k[0] + t160 * t79;
-        let t162 = t97 - t124 - t122;
-        let t163 = t162 * t77;
-        let t164 = t0 * t96 - t106 + t3 * t123 - t132 + t6 * t159 - t142;
-        let t165 = t164 * t40;
-        let t166 = k[0] * t151;
-        let t167 = t80 + (t80 + (t80 + t166));
-        let t168 = t32 * t49;
-        let t169 = -t41 * t49;
-        let t170 = t59 * t49;
-        let t171 = t75 * t168 + t76 * t169 + t78 * t170;
-        let t172 = k[63] * t168 + T::from_f64(0.5) * (T::from_f64(2.0) * t171);
-        let t173 = T::from_f64(0.5) * t169;
-        let t174 = T::from_f64(0.8660254037844386) * t170;
-        let t175 = t173 - t174;
-        let t176 = t174 + t173;
-        let t177 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
-        let t178 = T::from_f64(0.25) * t31;
-        let t179 = T::from_f64(0.8660254037844386) * t86;
-        let t180 = T::from_f64(1.0) / (t177 - t31 * (t178 + t179));
-        let t181 = k[0] * (s.thdd[1] * t180);
-        let t182 = t180 * t180;
-        let t183 = t57 * t182;
-        let t184 = t31 * t183;
-        let t185 = k[0] * (s.thd[1] * t184);
-        let t186 = t3 * t57;
-        let t187 = t62 * t182;
-        let t188 = t3 * t187;
-        let t189 = t57 * t188;
-        let t190 = k[0] * (t31 * t189);
-        let t191 = s.thd[1] * t187;
-        let t192 = k[0] * (t86 * t191);
-        let t193 = k[0] * (t86 * t189);
-        let t194 = t64 * (t4 * t187);
-        let t195 = t62 * t188;
-        let t196 = t86 * t183;
-        let t197 = k[0] * (t31 * t191 + s.thd[1] * t196);
-        let t198 = t135 * t169;
-        let t199 = t135 * (t31 * t198);
-        let t200 = s.thd[0] * t199;
-        let t201 = t31 * t199;
-        let t202 = t139 * t201;
-        let t203 = t135 * t168;
-        let t204 = s.thd[0] * t203;
-        let t205 = t135 * t170;
-        let t206 = s.thd[0] * t205;
-        let t207 = t3 * t180;
-        let t208 = t4 * t75;
-        let t209 = t157 * t170 - s.thdd[1] * k[25];
-        let t210 = t160 * t170;
-        let t211 = t162 * t169;
-        let t212 = t164 * t168;
-        let t213 = T::from_f64(0.5) * (k[0] * (t3 * t78));
-        let t214 = T::from_f64(0.8660254037844386) * (k[0] * (t3 * t76)) + k[0] * t208;
-        let t215 = t171 + (t171 + (t171 + (t214 - t213)));
-        let t216 = t33 * t55;
-        let t217 = t42 * t55;
-        let t218 = -(t60 * t55);
-        let t219 = t75 * t216 + t76 * t217 + t78 * t218;
-        let t220 = k[63] * t216 + T::from_f64(0.5) * (T::from_f64(2.0) * t219);
-        let t221 = T::from_f64(0.5) * t217;
-        let t222 = T::from_f64(0.8660254037844386) * t218;
-        let t223 = t221 - t222;
-        let t224 = t222 + t221;
-        let t225 = T::from_f64(1.0) / (t177 + t31 * (t179 - t178));
-        let t226 = k[0] * (s.thdd[2] * t225);
-        let t227 = t225 * t225;
-        let t228 = t57 * t227;
-        let t229 = t31 * t228;
-        let t230 = k[0] * (s.thd[2] * t229);
-        let t231 = t62 * t227;
-        let t232 = t0 * t231;
-        let t233 = t57 * t232;
-        let t234 = k[0] * (t31 * t233);
-        let t235 = t0 * t57;
-        let t236 = s.thd[2] * t231;
-        let t237 = k[0] * (t86 * t236);
-        let t238 = t64 * (t1 * t231);
-        let t239 = t62 * t232;
-        let t240 = k[0] * (t86 * t233);
-        let t241 = t86 * t228;
-        let t242 = k[0] * (t31 * t236 + s.thd[2] * t241);
-        let t243 = t135 * t217;
-        let t244 = t135 * (t31 * t243);
-        let t245 = s.thd[0] * t244;
-        let t246 = t31 * t244;
-        let t247 = t139 * t246;
-        let t248 = t135 * t216;
-        let t249 = s.thd[0] * t248;
-        let t250 = t135 * t218;
-        let t251 = s.thd[0] * t250;
-        let t252 = t0 * t225;
-        let t253 = t1 * t75;
-        let t254 = t157 * t218 - s.thdd[2] * k[25];
-        let t255 = t160 * t218;
-        let t256 = t162 * t217 - s.thdd[2] * k[23];
-        let t257 = t164 * t216;
-        let t258 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t76))
-            + T::from_f64(0.5) * (k[0] * (t0 * t78));
-        let t259 = k[0] * t253;
-        let t260 = t219 + (t219 + (t219 + (t259 - t258)));
-        let out_y1_1 = t81;
-        let out_y1_2 = t81;
+                    * (T::from_f64(2.0) * (t75 - t0 * (t73 + t72))
+                        + s.thd[2] * (k[0] + t1 * t54 + t0 * t55)) + s.thdd[2] * t56);
+        let t77 = t37 * (t34 * t70 + t32 * t74 + t33 * t76);
+        let t78 = t37 * (t43 * t70 - t41 * t74 + t42 * t76);
+        let t79 = t43 * t39;
+        let t80 = t37 * (t63 * t70 + t61 * t74 - t62 * t76);
+        let t81 = t63 * t39;
+        let t82 = t77 * t40 + t78 * t79 + t80 * t81;
+        let t83 = k[63] * t40 + T::from_f64(0.5) * (T::from_f64(2.0) * t82);
+        let t84 = s.thd[2] * t0;
+        let t85 = t64 - t84 * k[25];
+        let t86 = t59 - t84 * k[23];
+        let t87 = T::from_f64(0.8660254037844386) * t85 - T::from_f64(0.5) * t86;
+        let t88 = k[51] + t8 + t30;
+        let t89 = T::from_f64(0.5) * t53;
+        let t90 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t88) - t89;
+        let t91 = T::from_f64(2.0) * t90;
+        let t92 = T::from_f64(1.0) / (k[11] - t90 * t90);
+        let t93 = t92 * t92;
+        let t94 = t87 * t91 * t93;
+        let t95 = T::from_f64(2.0) * t85;
+        let t96 = T::from_f64(2.0) * t86;
+        let t97 = k[0] * (s.thd[2] * t1) + t66;
+        let t98 = T::from_f64(2.0) * t97;
+        let t99 = s.thd[2] * s.thd[2];
+        let t100 = s.thdd[2] * t0 + t1 * t99;
+        let t101 = t80 - k[25] * t100;
+        let t102 = t78 - t100 * k[23];
+        let t103 = T::from_f64(2.0)
+            * (t90 * t87 * t94
+                + t92
+                    * (t87 * t87
+                        + t90
+                            * (T::from_f64(0.8660254037844386) * t101
+                                - T::from_f64(0.5) * t102)));
+        let t104 = T::from_f64(0.5) * t79;
+        let t105 = T::from_f64(0.8660254037844386) * t81;
+        let t106 = t104 - t105;
+        let t107 = T::from_f64(2.0) * t101;
+        let t108 = T::from_f64(2.0) * t102;
+        let t109 = s.thdd[2] * t1;
+        let t110 = T::from_f64(2.0) * (k[0] * (t109 - s.thd[2] * t84) + t77);
+        let t111 = t85 * t85 + t86 * t86 + t97 * t97;
+        let t112 = s.thd[1] * t3;
+        let t113 = t64 - t112 * k[25];
+        let t114 = t112 * k[23] + t59;
+        let t115 = T::from_f64(-0.8660254037844386) * t113 - T::from_f64(0.5) * t114;
+        let t116 = T::from_f64(0.5) * t45;
+        let t117 = T::from_f64(-0.8660254037844386) * (k[24] + t5 + t88) - t116;
+        let t118 = T::from_f64(2.0) * t117;
+        let t119 = T::from_f64(1.0) / (k[11] - t117 * t117);
+        let t120 = t119 * t119;
+        let t121 = t115 * t118 * t120;
+        let t122 = T::from_f64(2.0) * t113;
+        let t123 = T::from_f64(2.0) * t114;
+        let t124 = k[0] * (s.thd[1] * t4) + t66;
+        let t125 = T::from_f64(2.0) * t124;
+        let t126 = s.thdd[1] * t3;
+        let t127 = s.thd[1] * s.thd[1];
+        let t128 = t4 * t127;
+        let t129 = t126 + t128;
+        let t130 = t80 - k[25] * t129;
+        let t131 = k[23] * t129 + t78;
+        let t132 = T::from_f64(2.0)
+            * (t117 * t115 * t121
+                + t119
+                    * (t115 * t115
+                        + t117
+                            * (T::from_f64(-0.8660254037844386) * t130
+                                - T::from_f64(0.5) * t131)));
+        let t133 = t105 + t104;
+        let t134 = T::from_f64(2.0) * t130;
+        let t135 = T::from_f64(2.0) * t131;
+        let t136 = s.thdd[1] * t4;
+        let t137 = T::from_f64(2.0) * (k[0] * (t136 - s.thd[1] * t112) + t77);
+        let t138 = t113 * t113 + t114 * t114 + t124 * t124;
+        let t139 = k[11] - t31 * t31;
+        let t140 = T::from_f64(1.0) / t139;
+        let t141 = t140 * t79;
+        let t142 = t140 * (t31 * t141);
+        let t143 = s.thd[0] * t142;
+        let t144 = t140 * (t31 * t60);
+        let t145 = t31 * t142;
+        let t146 = t144 * t145;
+        let t147 = s.thdd[0] * t7;
+        let t148 = t140 * t40;
+        let t149 = s.thd[0] * t6;
+        let t150 = s.thd[0] * t148;
+        let t151 = s.thdd[0] * t6;
+        let t152 = t140 * t81;
+        let t153 = s.thd[0] * t7;
+        let t154 = s.thd[0] * t152;
+        let t155 = t65 + t67;
+        let t156 = t6 * t80 + t7 * t77;
+        let t157 = t140 * (t31 * (t59 * t66));
+        let t158 = t140 * (t31 * (t64 * t59));
+        let t159 = t140 * (t31 * (t59 * t140));
+        let t160 = t140 * (t31 * (t7 * t59));
+        let t161 = t140 * (t31 * (t6 * t59));
+        let t162 = t126 + (t100 + t128);
+        let t163 = t162 * t81;
+        let t164 = s.thd[0] * s.thd[0];
+        let t165 = t151 + t7 * t164;
+        let t166 = s.thdd[0] * k[0] + t165 * t81;
+        let t167 = t100 - t128 - t126;
+        let t168 = t167 * t79;
+        let t169 = t0 * t99 - t109 + t3 * t127 - t136 + t6 * t164 - t147;
+        let t170 = t169 * t40;
+        let t171 = k[0] * t156;
+        let t172 = t82 + (t82 + (t82 + t171));
+        let t173 = t32 * t50;
+        let t174 = -t41 * t50;
+        let t175 = t61 * t50;
+        let t176 = t77 * t173 + t78 * t174 + t80 * t175;
+        let t177 = k[63] * t173 + T::from_f64(0.5) * (T::from_f64(2.0) * t176);
+        let t178 = T::from_f64(0.5) * t174;
+        let t179 = T::from_f64(0.8660254037844386) * t175;
+        let t180 = t178 - t179;
+        let t181 = t179 + t178;
+        let t182 = k[11] - T::from_f64(0.7499999999999999) * (t88 * t88);
+        let t183 = T::from_f64(0.25) * t31;
+        let t184 = T::from_f64(0.8660254037844386) * t88;
+        let t185 = T::from_f64(1.0) / (t182 - t31 * (t183 + t184));
+        let t186 = k[0] * (s.thdd[1] * t185);
+        let t187 = t185 * t185;
+        let t188 = t59 * t187;
+        let t189 = t31 * t188;
+        let t190 = k[0] * (s.thd[1] * t189);
+        let t191 = t3 * t59;
+        let t192 = t64 * t187;
+        let t193 = t3 * t192;
+        let t194 = t59 * t193;
+        let t195 = k[0] * (t31 * t194);
+        let t196 = s.thd[1] * t192;
+        let t197 = k[0] * (t88 * t196);
+        let t198 = k[0] * (t88 * t194);
+        let t199 = t66 * (t4 * t192);
+        let t200 = t64 * t193;
+        let t201 = t88 * t188;
+        let t202 = k[0] * (t31 * t196 + s.thd[1] * t201);
+        let t203 = t140 * t174;
+        let t204 = t140 * (t31 * t203);
+        let t205 = s.thd[0] * t204;
+        let t206 = t31 * t204;
+        let t207 = t144 * t206;
+        let t208 = t140 * t173;
+        let t209 = s.thd[0] * t208;
+        let t210 = t140 * t175;
+        let t211 = s.thd[0] * t210;
+        let t212 = t3 * t185;
+        let t213 = t4 * t77;
+        let t214 = t162 * t175 - s.thdd[1] * k[25];
+        let t215 = t165 * t175;
+        let t216 = t167 * t174;
+        let t217 = t169 * t173;
+        let t218 = T::from_f64(0.5) * (k[0] * (t3 * t80));
+        let t219 = T::from_f64(0.8660254037844386) * (k[0] * (t3 * t78)) + k[0] * t213;
+        let t220 = t176 + (t176 + (t176 + (t219 - t218)));
+        let t221 = t33 * t57;
+        let t222 = t42 * t57;
+        let t223 = -(t62 * t57);
+        let t224 = t77 * t221 + t78 * t222 + t80 * t223;
+        let t225 = k[63] * t221 + T::from_f64(0.5) * (T::from_f64(2.0) * t224);
+        let t226 = T::from_f64(0.5) * t222;
+        let t227 = T::from_f64(0.8660254037844386) * t223;
+        let t228 = t226 - t227;
+        let t229 = t227 + t226;
+        let t230 = T::from_f64(1.0) / (t182 + t31 * (t184 - t183));
+        let t231 = k[0] * (s.thdd[2] * t230);
+        let t232 = t230 * t230;
+        let t233 = t59 * t232;
+        let t234 = t31 * t233;
+        let t235 = k[0] * (s.thd[2] * t234);
+        let t236 = t64 * t232;
+        let t237 = t0 * t236;
+        let t238 = t59 * t237;
+        let t239 = k[0] * (t31 * t238);
+        let t240 = t0 * t59;
+        let t241 = s.thd[2] * t236;
+        let t242 = k[0] * (t88 * t241);
+        let t243 = t66 * (t1 * t236);
+        let t244 = t64 * t237;
+        let t245 = k[0] * (t88 * t238);
+        let t246 = t88 * t233;
+        let t247 = k[0] * (t31 * t241 + s.thd[2] * t246);
+        let t248 = t140 * t222;
+        let t249 = t140 * (t31 * t248);
+        let t250 = s.thd[0] * t249;
+        let t251 = t31 * t249;
+        let t252 = t144 * t251;
+        let t253 = t140 * t221;
+        let t254 = s.thd[0] * t253;
+        let t255 = t140 * t223;
+        let t256 = s.thd[0] * t255;
+        let t257 = t0 * t230;
+        let t258 = t1 * t77;
+        let t259 = t162 * t223 - s.thdd[2] * k[25];
+        let t260 = t165 * t223;
+        let t261 = t167 * t222 - s.thdd[2] * k[23];
+        let t262 = t169 * t221;
+        let t263 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t78))
+            + T::from_f64(0.5) * (k[0] * (t0 * t80));
+        let t264 = k[0] * t258;
+        let t265 = t224 + (t224 + (t224 + (t264 - t263)));
+        let t266 = T::from_f64(-0.8660254037844386) * t46 - t116;
+        let t267 = T::from_f64(0.8660254037844386) * t52 - t89;
+        let out_y1_1 = t83;
+        let out_y1_2 = t83;
         let out_y1_3 = T::from_f64(0.0);
         let out_y1_4 = k[71] * t7;
         let out_y1_5 = s.thdd[0];
@@ -6110,44 +6675,44 @@ impl<T: Real> PaperForm<T> {
         let out_y1_8 = k[70]
             * (k[70]
                 * (T::from_f64(0.5)
-                    * (t91 * (t92 * t79 + t93 * t77 + t95 * t40)
-                        + t100 * (t89 * (t87 * t103))
-                        + t89 * (t104 * t79 + t105 * t77 + t107 * t40)
-                        + t108 * (t90 * (t88 * t103))
-                        + t117 * (t118 * t79 + t119 * t77 + t121 * t40)
-                        + t128 * (t115 * (t113 * t129))
-                        + t115 * (t130 * t79 + t131 * t77 + t133 * t40)
-                        + t134 * (t116 * (t114 * t129))
-                        - k[55] * (T::from_f64(2.0) * (s.thd[0] * t138))
-                        - k[72] * (T::from_f64(2.0) * (t67 * t138))
-                        - T::from_f64(4.0) * t141
+                    * (t94 * (t95 * t81 + t96 * t79 + t98 * t40)
+                        + t103 * (t92 * (t90 * t106))
+                        + t92 * (t107 * t81 + t108 * t79 + t110 * t40)
+                        + t111 * (t93 * (t91 * t106))
+                        + t121 * (t122 * t81 + t123 * t79 + t125 * t40)
+                        + t132 * (t119 * (t117 * t133))
+                        + t119 * (t134 * t81 + t135 * t79 + t137 * t40)
+                        + t138 * (t120 * (t118 * t133))
+                        - k[55] * (T::from_f64(2.0) * (s.thd[0] * t143))
+                        - k[72] * (T::from_f64(2.0) * (t69 * t143))
+                        - T::from_f64(4.0) * t146
                         + k[72]
-                            * (k[0] * (s.thdd[0] * t135) + t142 * t143 - t144 * t145
-                                + t146 * t147 + t148 * t149)
+                            * (k[0] * (s.thdd[0] * t140) + t147 * t148 - t149 * t150
+                                + t151 * t152 + t153 * t154)
                         + T::from_f64(2.0)
-                            * (t75 * t143 - t150 * t137 + t76 * (t136 - t140)
-                                + t78 * t147 + k[0] * (t135 * t151)
+                            * (t77 * t148 - t155 * t142 + t78 * (t141 - t145)
+                                + t80 * t152 + k[0] * (t140 * t156)
                                 + T::from_f64(2.0)
-                                    * (t141 + (t152 * t143 + t153 * t147 + k[0] * (t67 * t154))
-                                        - t141)
+                                    * (t146 + (t157 * t148 + t158 * t152 + k[0] * (t69 * t159))
+                                        - t146)
                                 + k[72]
-                                    * (t155 * t145 + t156 * t149 + k[0] * (s.thd[0] * t154))))
+                                    * (t160 * t150 + t161 * t154 + k[0] * (s.thd[0] * t159))))
                     * T::from_f64(0.3333333333333333)))
             + (s.thdd[0] * k[55] - t7 * k[73]);
         let out_y1_9 = k[74]
-            * (k[63] * (t40 + (t8 + (t40 + t40))) + k[25] * t158 - k[0] * t161
-                + k[23] * t163 + k[0] * t165 - s.thdd[0] * k[55]
-                - T::from_f64(2.0) * (T::from_f64(0.5) * t166));
+            * (k[63] * (t40 + (t8 + (t40 + t40))) + k[25] * t163 - k[0] * t166
+                + k[23] * t168 + k[0] * t170 - s.thdd[0] * k[55]
+                - T::from_f64(2.0) * (T::from_f64(0.5) * t171));
         let out_y1_10 = T::from_f64(0.5)
             * (k[74]
-                * (t167 * k[74] - t158 * k[76] + t161 * k[77] - t163 * k[78]
-                    - t165 * k[77]
-                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t163)))
+                * (t172 * k[74] - t163 * k[76] + t166 * k[77] - t168 * k[78]
+                    - t170 * k[77]
+                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t168)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[74] * (t161 - t165))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t167))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t158)))));
+                            * (T::from_f64(0.5) * (k[74] * (t166 - t170))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t172))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t163)))));
         let out_y1_11 = T::from_f64(0.0);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
@@ -6155,8 +6720,8 @@ impl<T: Real> PaperForm<T> {
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t172;
-        let out_y2_2 = t172;
+        let out_y2_1 = t177;
+        let out_y2_2 = t177;
         let out_y2_3 = T::from_f64(0.0);
         let out_y2_4 = k[71] * t4;
         let out_y2_5 = s.thdd[1];
@@ -6166,69 +6731,69 @@ impl<T: Real> PaperForm<T> {
             * (k[70]
                 * (T::from_f64(0.3333333333333333)
                     * (T::from_f64(0.5)
-                        * (t91 * (t92 * t170 + t93 * t169 + t95 * t168)
-                            + t100 * (t89 * (t87 * t175))
-                            + t89 * (t104 * t170 + t105 * t169 + t107 * t168)
-                            + t108 * (t90 * (t88 * t175))
-                            + t117 * (t118 * t170 + t119 * t169 + t121 * t168)
-                            + t128 * (t115 * (t113 * t176))
-                            + t115 * (t130 * t170 + t131 * t169 + t133 * t168)
-                            + t134 * (t116 * (t114 * t176))
-                            + k[75] * (T::from_f64(0.8660254037844386) * t181)
+                        * (t94 * (t95 * t175 + t96 * t174 + t98 * t173)
+                            + t103 * (t92 * (t90 * t180))
+                            + t92 * (t107 * t175 + t108 * t174 + t110 * t173)
+                            + t111 * (t93 * (t91 * t180))
+                            + t121 * (t122 * t175 + t123 * t174 + t125 * t173)
+                            + t132 * (t119 * (t117 * t181))
+                            + t119 * (t134 * t175 + t135 * t174 + t137 * t173)
+                            + t138 * (t120 * (t118 * t181))
+                            + k[75] * (T::from_f64(0.8660254037844386) * t186)
                             + T::from_f64(0.5)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t185)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t190)
                                     + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * (k[0] * (t186 * t184))
-                                            + k[0] * (t69 * t184) - T::from_f64(0.5) * t190)
-                                    + k[0] * (T::from_f64(0.5) * t185))
+                                        * (T::from_f64(0.8660254037844386) * (k[0] * (t191 * t189))
+                                            + k[0] * (t71 * t189) - T::from_f64(0.5) * t195)
+                                    + k[0] * (T::from_f64(0.5) * t190))
                             + T::from_f64(1.4999999999999998)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t192)
-                                    + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * t193
-                                            + k[0] * (t86 * t194)
-                                            - T::from_f64(0.5) * (k[0] * (t86 * t195)))
-                                    + k[0] * (T::from_f64(0.5) * t192))
-                            + T::from_f64(0.8660254037844386)
                                 * (k[75] * (T::from_f64(0.8660254037844386) * t197)
                                     + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * t190
-                                            + (T::from_f64(0.8660254037844386) * (k[0] * (t186 * t196))
-                                                + k[0] * (t69 * t196 + t31 * t194))
-                                            - T::from_f64(0.5) * (k[0] * (t31 * t195))
-                                            - T::from_f64(0.5) * t193)
+                                        * (T::from_f64(0.8660254037844386) * t198
+                                            + k[0] * (t88 * t199)
+                                            - T::from_f64(0.5) * (k[0] * (t88 * t200)))
                                     + k[0] * (T::from_f64(0.5) * t197))
-                            + k[0] * (T::from_f64(0.5) * t181)
-                            - k[55] * (T::from_f64(2.0) * (s.thd[0] * t200))
-                            - k[72] * (T::from_f64(2.0) * (t67 * t200))
-                            - T::from_f64(4.0) * t202
-                            + k[72]
-                                * (t142 * t203 - t144 * t204 + t146 * t205 + t148 * t206)
-                            + T::from_f64(2.0)
-                                * (t75 * t203 - t150 * t199 + t76 * (t198 - t201)
-                                    + t78 * t205 - T::from_f64(0.5) * (k[0] * (t78 * t207))
-                                    + T::from_f64(0.8660254037844386) * (k[0] * (t76 * t207))
-                                    + k[0] * (t180 * t208)
+                            + T::from_f64(0.8660254037844386)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t202)
                                     + T::from_f64(2.0)
-                                        * (t202 + (t152 * t203 + t153 * t205) - t202)
-                                    + k[72] * (t155 * t204 + t156 * t206))))))
+                                        * (T::from_f64(0.8660254037844386) * t195
+                                            + (T::from_f64(0.8660254037844386) * (k[0] * (t191 * t201))
+                                                + k[0] * (t71 * t201 + t31 * t199))
+                                            - T::from_f64(0.5) * (k[0] * (t31 * t200))
+                                            - T::from_f64(0.5) * t198)
+                                    + k[0] * (T::from_f64(0.5) * t202))
+                            + k[0] * (T::from_f64(0.5) * t186)
+                            - k[55] * (T::from_f64(2.0) * (s.thd[0] * t205))
+                            - k[72] * (T::from_f64(2.0) * (t69 * t205))
+                            - T::from_f64(4.0) * t207
+                            + k[72]
+                                * (t147 * t208 - t149 * t209 + t151 * t210 + t153 * t211)
+                            + T::from_f64(2.0)
+                                * (t77 * t208 - t155 * t204 + t78 * (t203 - t206)
+                                    + t80 * t210 - T::from_f64(0.5) * (k[0] * (t80 * t212))
+                                    + T::from_f64(0.8660254037844386) * (k[0] * (t78 * t212))
+                                    + k[0] * (t185 * t213)
+                                    + T::from_f64(2.0)
+                                        * (t207 + (t157 * t208 + t158 * t210) - t207)
+                                    + k[72] * (t160 * t209 + t161 * t211))))))
             + (s.thdd[1] * k[55] - t4 * k[73]);
         let out_y2_9 = k[74]
-            * (k[63] * (t168 + (k[0] * t4 + (t168 + t168))) + k[25] * t209 - k[0] * t210
-                + k[23] * t211 - s.thdd[1] * k[79] + k[0] * t212 - s.thdd[1] * k[79]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t213 - t214))
+            * (k[63] * (t173 + (k[0] * t4 + (t173 + t173))) + k[25] * t214 - k[0] * t215
+                + k[23] * t216 - s.thdd[1] * k[79] + k[0] * t217 - s.thdd[1] * k[79]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t218 - t219))
                 - s.thdd[1] * k[80]);
         let out_y2_10 = T::from_f64(0.5)
             * (k[74]
-                * (k[74] * t215 - k[76] * t209 + k[77] * t210 - k[78] * t211
-                    + s.thdd[1] * k[81] - k[77] * t212
+                * (k[74] * t220 - k[76] * t214 + k[77] * t215 - k[78] * t216
+                    + s.thdd[1] * k[81] - k[77] * t217
                     + k[23]
                         * (s.thdd[1] * k[78]
-                            - T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t211)))
+                            - T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t216)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[74] * (t210 - t212))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t215))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t209)))));
+                            * (T::from_f64(0.5) * (k[74] * (t215 - t217))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t220))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t214)))));
         let out_y2_11 = T::from_f64(0.0);
         let out_y2_12 = T::from_f64(0.0);
         let out_y2_13 = s.thd[1];
@@ -6236,8 +6801,8 @@ impl<T: Real> PaperForm<T> {
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t220;
-        let out_y3_2 = t220;
+        let out_y3_1 = t225;
+        let out_y3_2 = t225;
         let out_y3_3 = T::from_f64(0.0);
         let out_y3_4 = k[71] * t1;
         let out_y3_5 = s.thdd[2];
@@ -6247,67 +6812,67 @@ impl<T: Real> PaperForm<T> {
             * (k[70]
                 * (T::from_f64(0.3333333333333333)
                     * (T::from_f64(0.5)
-                        * (t91 * (t92 * t218 + t93 * t217 + t95 * t216)
-                            + t100 * (t89 * (t87 * t223))
-                            + t89 * (t104 * t218 + t105 * t217 + t107 * t216)
-                            + t108 * (t90 * (t88 * t223))
-                            + t117 * (t118 * t218 + t119 * t217 + t121 * t216)
-                            + t128 * (t115 * (t113 * t224))
-                            + t115 * (t130 * t218 + t131 * t217 + t133 * t216)
-                            + t134 * (t116 * (t114 * t224))
-                            + k[75] * (T::from_f64(0.8660254037844386) * t226)
+                        * (t94 * (t95 * t223 + t96 * t222 + t98 * t221)
+                            + t103 * (t92 * (t90 * t228))
+                            + t92 * (t107 * t223 + t108 * t222 + t110 * t221)
+                            + t111 * (t93 * (t91 * t228))
+                            + t121 * (t122 * t223 + t123 * t222 + t125 * t221)
+                            + t132 * (t119 * (t117 * t229))
+                            + t119 * (t134 * t223 + t135 * t222 + t137 * t221)
+                            + t138 * (t120 * (t118 * t229))
+                            + k[75] * (T::from_f64(0.8660254037844386) * t231)
                             + T::from_f64(0.5)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t230)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t235)
                                     + T::from_f64(2.0)
-                                        * (k[0] * (t73 * t229) - T::from_f64(0.5) * t234
-                                            - T::from_f64(0.8660254037844386) * (k[0] * (t235 * t229)))
-                                    + k[0] * (T::from_f64(0.5) * t230))
+                                        * (k[0] * (t75 * t234) - T::from_f64(0.5) * t239
+                                            - T::from_f64(0.8660254037844386) * (k[0] * (t240 * t234)))
+                                    + k[0] * (T::from_f64(0.5) * t235))
                             + T::from_f64(1.4999999999999998)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t237)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t242)
                                     + T::from_f64(2.0)
-                                        * (k[0] * (t86 * t238)
-                                            - T::from_f64(0.5) * (k[0] * (t86 * t239))
-                                            - T::from_f64(0.8660254037844386) * t240)
-                                    + k[0] * (T::from_f64(0.5) * t237))
+                                        * (k[0] * (t88 * t243)
+                                            - T::from_f64(0.5) * (k[0] * (t88 * t244))
+                                            - T::from_f64(0.8660254037844386) * t245)
+                                    + k[0] * (T::from_f64(0.5) * t242))
                             + T::from_f64(0.8660254037844386)
                                 * (T::from_f64(2.0)
-                                    * (T::from_f64(0.5) * t240
-                                        + (T::from_f64(0.5) * (k[0] * (t31 * t239))
+                                    * (T::from_f64(0.5) * t245
+                                        + (T::from_f64(0.5) * (k[0] * (t31 * t244))
                                             + (T::from_f64(0.8660254037844386)
-                                                * (k[0] * (t235 * t241) + t234)
-                                                - k[0] * (t73 * t241 + t31 * t238))))
-                                    - k[75] * (T::from_f64(0.8660254037844386) * t242)
-                                    - k[0] * (T::from_f64(0.5) * t242))
-                            + k[0] * (T::from_f64(0.5) * t226)
-                            - k[55] * (T::from_f64(2.0) * (s.thd[0] * t245))
-                            - k[72] * (T::from_f64(2.0) * (t67 * t245))
-                            - T::from_f64(4.0) * t247
+                                                * (k[0] * (t240 * t246) + t239)
+                                                - k[0] * (t75 * t246 + t31 * t243))))
+                                    - k[75] * (T::from_f64(0.8660254037844386) * t247)
+                                    - k[0] * (T::from_f64(0.5) * t247))
+                            + k[0] * (T::from_f64(0.5) * t231)
+                            - k[55] * (T::from_f64(2.0) * (s.thd[0] * t250))
+                            - k[72] * (T::from_f64(2.0) * (t69 * t250))
+                            - T::from_f64(4.0) * t252
                             + k[72]
-                                * (t142 * t248 - t144 * t249 + t146 * t250 + t148 * t251)
+                                * (t147 * t253 - t149 * t254 + t151 * t255 + t153 * t256)
                             + T::from_f64(2.0)
-                                * (t75 * t248 - t150 * t244 + t76 * (t243 - t246)
-                                    + t78 * t250 - T::from_f64(0.5) * (k[0] * (t78 * t252))
-                                    - T::from_f64(0.8660254037844386) * (k[0] * (t76 * t252))
-                                    + k[0] * (t225 * t253)
+                                * (t77 * t253 - t155 * t249 + t78 * (t248 - t251)
+                                    + t80 * t255 - T::from_f64(0.5) * (k[0] * (t80 * t257))
+                                    - T::from_f64(0.8660254037844386) * (k[0] * (t78 * t257))
+                                    + k[0] * (t230 * t258)
                                     + T::from_f64(2.0)
-                                        * (t247 + (t152 * t248 + t153 * t250) - t247)
-                                    + k[72] * (t155 * t249 + t156 * t251))))))
+                                        * (t252 + (t157 * t253 + t158 * t255) - t252)
+                                    + k[72] * (t160 * t254 + t161 * t256))))))
             + (s.thdd[2] * k[55] - t1 * k[73]);
         let out_y3_9 = k[74]
-            * (k[63] * (t216 + (k[0] * t1 + (t216 + t216))) + k[25] * t254 - k[0] * t255
-                + k[23] * t256 + k[0] * t257 - s.thdd[2] * k[79]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t258 - t259))
+            * (k[63] * (t221 + (k[0] * t1 + (t221 + t221))) + k[25] * t259 - k[0] * t260
+                + k[23] * t261 + k[0] * t262 - s.thdd[2] * k[79]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t263 - t264))
                 - s.thdd[2] * k[80]);
         let out_y3_10 = T::from_f64(0.5)
             * (k[74]
-                * (k[74] * t260 - k[76] * t254 + k[77] * t255 - k[78] * t256
-                    - k[77] * t257
-                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t256)))
+                * (k[74] * t265 - k[76] * t259 + k[77] * t260 - k[78] * t261
+                    - k[77] * t262
+                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t261)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[74] * (t255 - t257))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t260))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t254)))));
+                            * (T::from_f64(0.5) * (k[74] * (t260 - t262))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t265))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t259)))));
         let out_y3_11 = T::from_f64(0.0);
         let out_y3_12 = T::from_f64(0.0);
         let out_y3_13 = T::from_f64(0.0);
@@ -6318,7 +6883,10 @@ impl<T: Real> PaperForm<T> {
         let out_gram_z = t25 * t26;
         let out_fk_disc = t27;
         let out_det_phi_x = -t28;
-        if !(out_gram_z.abs() > self.tol[2]) {
+        let out_passive1 = t139;
+        let out_passive2 = k[11] - t266 * t266;
+        let out_passive3 = k[11] - t267 * t267;
+        if !(out_gram_z.abs() > self.tol[3]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
@@ -6333,6 +6901,21 @@ impl<T: Real> PaperForm<T> {
             );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
@@ -6452,178 +7035,181 @@ impl<T: Real> PaperForm<T> {
         let t28 = s.x[0] * T::from_f64(0.8660254037844386);
         let t29 = s.x[1] * T::from_f64(0.5);
         let t30 = t28 - t29;
-        let t31 = T::from_f64(1.0) / (k[11] - t30 * t30);
-        let t32 = s.xd[0] * T::from_f64(0.8660254037844386);
-        let t33 = s.xd[1] * T::from_f64(0.5);
-        let t34 = t32 - t33;
-        let t35 = t30 * t34;
-        let t36 = T::from_f64(2.0) * (t31 * t35);
-        let t37 = t31 * t36;
-        let t38 = s.thd[2] * t4;
-        let t39 = s.xd[0] - t38 * k[25];
-        let t40 = t39 * T::from_f64(2.0);
-        let t41 = s.xd[1] - t38 * k[23];
-        let t42 = t41 * T::from_f64(2.0);
-        let t43 = s.xd[2] + k[0] * (s.thd[2] * t5);
-        let t44 = t43 * T::from_f64(2.0);
-        let t45 = s.xdd[0] * T::from_f64(0.8660254037844386);
-        let t46 = s.xdd[1] * T::from_f64(0.5);
-        let t47 = T::from_f64(2.0) * (t35 * t37 + t31 * (t34 * t34 + t30 * (t45 - t46)));
-        let t48 = T::from_f64(0.8660254037844386) * t21;
-        let t49 = T::from_f64(0.5) * t23;
-        let t50 = t48 - t49;
-        let t51 = t30 * t50;
-        let t52 = s.thd[2] * s.thd[2];
-        let t53 = s.thdd[2] * t4 + t5 * t52;
-        let t54 = s.xdd[0] - k[25] * t53;
-        let t55 = T::from_f64(2.0) * t54;
-        let t56 = s.xdd[1] - t53 * k[23];
-        let t57 = T::from_f64(2.0) * t56;
-        let t58 = s.thdd[2] * t5;
-        let t59 = s.xdd[2] + k[0] * (t58 - s.thd[2] * t38);
-        let t60 = T::from_f64(2.0) * t59;
-        let t61 = t39 * t39 + t41 * t41 + t43 * t43;
-        let t62 = t31 * t31;
-        let t63 = T::from_f64(2.0) * t30;
-        let t64 = t62 * (t63 * t50);
-        let t65 = -t28 - t29;
-        let t66 = T::from_f64(1.0) / (k[11] - t65 * t65);
-        let t67 = -t32 - t33;
-        let t68 = t65 * t67;
-        let t69 = T::from_f64(2.0) * (t66 * t68);
+        let t31 = k[11] - t30 * t30;
+        let t32 = T::from_f64(1.0) / t31;
+        let t33 = s.xd[0] * T::from_f64(0.8660254037844386);
+        let t34 = s.xd[1] * T::from_f64(0.5);
+        let t35 = t33 - t34;
+        let t36 = t30 * t35;
+        let t37 = T::from_f64(2.0) * (t32 * t36);
+        let t38 = t32 * t37;
+        let t39 = s.thd[2] * t4;
+        let t40 = s.xd[0] - t39 * k[25];
+        let t41 = t40 * T::from_f64(2.0);
+        let t42 = s.xd[1] - t39 * k[23];
+        let t43 = t42 * T::from_f64(2.0);
+        let t44 = s.xd[2] + k[0] * (s.thd[2] * t5);
+        let t45 = t44 * T::from_f64(2.0);
+        let t46 = s.xdd[0] * T::from_f64(0.8660254037844386);
+        let t47 = s.xdd[1] * T::from_f64(0.5);
+        let t48 = T::from_f64(2.0) * (t36 * t38 + t32 * (t35 * t35 + t30 * (t46 - t47)));
+        let t49 = T::from_f64(0.8660254037844386) * t21;
+        let t50 = T::from_f64(0.5) * t23;
+        let t51 = t49 - t50;
+        let t52 = t30 * t51;
+        let t53 = s.thd[2] * s.thd[2];
+        let t54 = s.thdd[2] * t4 + t5 * t53;
+        let t55 = s.xdd[0] - k[25] * t54;
+        let t56 = T::from_f64(2.0) * t55;
+        let t57 = s.xdd[1] - t54 * k[23];
+        let t58 = T::from_f64(2.0) * t57;
+        let t59 = s.thdd[2] * t5;
+        let t60 = s.xdd[2] + k[0] * (t59 - s.thd[2] * t39);
+        let t61 = T::from_f64(2.0) * t60;
+        let t62 = t40 * t40 + t42 * t42 + t44 * t44;
+        let t63 = t32 * t32;
+        let t64 = T::from_f64(2.0) * t30;
+        let t65 = t63 * (t64 * t51);
+        let t66 = -t28 - t29;
+        let t67 = k[11] - t66 * t66;
+        let t68 = T::from_f64(1.0) / t67;
+        let t69 = -t33 - t34;
         let t70 = t66 * t69;
-        let t71 = s.thd[1] * t1;
-        let t72 = s.xd[0] - t71 * k[25];
-        let t73 = t72 * T::from_f64(2.0);
-        let t74 = s.xd[1] + t71 * k[23];
+        let t71 = T::from_f64(2.0) * (t68 * t70);
+        let t72 = t68 * t71;
+        let t73 = s.thd[1] * t1;
+        let t74 = s.xd[0] - t73 * k[25];
         let t75 = t74 * T::from_f64(2.0);
-        let t76 = s.xd[2] + k[0] * (s.thd[1] * t2);
+        let t76 = s.xd[1] + t73 * k[23];
         let t77 = t76 * T::from_f64(2.0);
-        let t78 = T::from_f64(2.0) * (t68 * t70 + t66 * (t67 * t67 - t65 * (t45 + t46)));
-        let t79 = t48 + t49;
-        let t80 = t65 * -t79;
-        let t81 = s.thd[1] * s.thd[1];
-        let t82 = s.thdd[1] * t1 + t2 * t81;
-        let t83 = s.xdd[0] - k[25] * t82;
-        let t84 = T::from_f64(2.0) * t83;
-        let t85 = s.xdd[1] + k[23] * t82;
+        let t78 = s.xd[2] + k[0] * (s.thd[1] * t2);
+        let t79 = t78 * T::from_f64(2.0);
+        let t80 = T::from_f64(2.0) * (t70 * t72 + t68 * (t69 * t69 - t66 * (t46 + t47)));
+        let t81 = t49 + t50;
+        let t82 = t66 * -t81;
+        let t83 = s.thd[1] * s.thd[1];
+        let t84 = s.thdd[1] * t1 + t2 * t83;
+        let t85 = s.xdd[0] - k[25] * t84;
         let t86 = T::from_f64(2.0) * t85;
-        let t87 = s.thdd[1] * t2;
-        let t88 = s.xdd[2] + k[0] * (t87 - s.thd[1] * t71);
-        let t89 = T::from_f64(2.0) * t88;
-        let t90 = t72 * t72 + t74 * t74 + t76 * t76;
-        let t91 = t66 * t66;
-        let t92 = t65 * T::from_f64(2.0);
-        let t93 = t91 * (t92 * t79);
-        let t94 = s.x[1] * T::from_f64(2.0);
-        let t95 = s.x[1] * s.x[1];
-        let t96 = T::from_f64(1.0) / (k[11] - t95);
-        let t97 = t96 * t96;
-        let t98 = s.xd[1] * t94 * t97;
-        let t99 = s.thd[0] * t10;
-        let t100 = s.xd[0] + k[0] * t99;
-        let t101 = t100 * T::from_f64(2.0);
-        let t102 = k[0] * t10 - t21;
-        let t103 = s.xd[1] * T::from_f64(2.0);
-        let t104 = s.thd[0] * t11;
-        let t105 = s.xd[2] + k[0] * t104;
-        let t106 = t105 * T::from_f64(2.0);
-        let t107 = k[0] * t11;
-        let t108 = t107 - t26;
-        let t109 = s.xd[1] * s.xd[1];
-        let t110 = T::from_f64(2.0)
-            * (t96
-                * (t109
-                    + s.x[1] * (s.xdd[1] + T::from_f64(2.0) * (t96 * (s.x[1] * t109)))));
-        let t111 = s.thdd[0] * t10;
-        let t112 = s.xdd[0] + k[0] * (s.thd[0] * t104 + t111);
-        let t113 = T::from_f64(2.0) * t112;
-        let t114 = s.thdd[0] * t11;
-        let t115 = s.xdd[2] + k[0] * (t114 - s.thd[0] * t99);
+        let t87 = s.xdd[1] + k[23] * t84;
+        let t88 = T::from_f64(2.0) * t87;
+        let t89 = s.thdd[1] * t2;
+        let t90 = s.xdd[2] + k[0] * (t89 - s.thd[1] * t73);
+        let t91 = T::from_f64(2.0) * t90;
+        let t92 = t74 * t74 + t76 * t76 + t78 * t78;
+        let t93 = t68 * t68;
+        let t94 = t66 * T::from_f64(2.0);
+        let t95 = t93 * (t94 * t81);
+        let t96 = s.x[1] * T::from_f64(2.0);
+        let t97 = s.x[1] * s.x[1];
+        let t98 = k[11] - t97;
+        let t99 = T::from_f64(1.0) / t98;
+        let t100 = t99 * t99;
+        let t101 = s.xd[1] * t96 * t100;
+        let t102 = s.thd[0] * t10;
+        let t103 = s.xd[0] + k[0] * t102;
+        let t104 = t103 * T::from_f64(2.0);
+        let t105 = k[0] * t10 - t21;
+        let t106 = s.xd[1] * T::from_f64(2.0);
+        let t107 = s.thd[0] * t11;
+        let t108 = s.xd[2] + k[0] * t107;
+        let t109 = t108 * T::from_f64(2.0);
+        let t110 = k[0] * t11;
+        let t111 = t110 - t26;
+        let t112 = s.xd[1] * s.xd[1];
+        let t113 = T::from_f64(2.0)
+            * (t99
+                * (t112
+                    + s.x[1] * (s.xdd[1] + T::from_f64(2.0) * (t99 * (s.x[1] * t112)))));
+        let t114 = s.thdd[0] * t10;
+        let t115 = s.xdd[0] + k[0] * (s.thd[0] * t107 + t114);
         let t116 = T::from_f64(2.0) * t115;
-        let t117 = t109 + t100 * t100 + t105 * t105;
-        let t118 = t4 * t52;
-        let t119 = t1 * t81;
-        let t120 = t53 * k[25];
-        let t121 = t82 * k[25];
-        let t122 = s.thd[0] * s.thd[0];
-        let t123 = t10 * t122 - t114;
-        let t124 = k[0] * t123;
-        let t125 = t82 * k[23];
-        let t126 = t53 * k[23];
-        let t127 = t111 + t11 * t122;
-        let t128 = t127 * k[0];
-        let t129 = s.xdd[2] * k[74];
-        let t130 = t119 - t87;
-        let t131 = t129 - t130 * k[77];
-        let t132 = t118 - t58;
-        let t133 = t129 - t132 * k[77];
-        let t134 = s.xdd[0] * k[74];
-        let t135 = t82 * k[76];
-        let t136 = t134 - t135;
-        let t137 = t53 * k[76];
-        let t138 = t134 - t137;
-        let t139 = t129 - t123 * k[77];
-        let t140 = t82 * k[78];
-        let t141 = s.xdd[1] * k[82];
-        let t142 = t140 + t141;
-        let t143 = s.xdd[1] * k[74];
-        let t144 = t53 * k[78];
-        let t145 = t143 - t144;
-        let t146 = t127 * k[77];
-        let t147 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t26));
-        let t148 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t23));
-        let t149 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t21));
-        let t150 = k[46] + s.x[0] * k[25];
-        let t151 = s.x[1] * k[23];
-        let t152 = t19 * (t1 * (t150 - t151) - k[0] * (s.x[2] * t2));
-        let t153 = (s.x[1] * t13 - t12 * t8) * t152;
-        let t154 = (t12 * t6 - t16 * t13) * t152;
-        let t155 = t22 * t154;
-        let t156 = (t16 * t8 - s.x[1] * t6) * t152;
-        let t157 = k[63] * t153 + T::from_f64(0.5) * (t155 + t0 * t156 + t25 * t153);
-        let t158 = T::from_f64(0.5) * t154 - T::from_f64(0.8660254037844386) * t156;
-        let t159 = t30 * t158;
-        let t160 = t62 * (t63 * t158);
-        let t161 = t1 * k[25];
-        let t162 = t156 - t161;
-        let t163 = t1 * k[23];
-        let t164 = t163 + t154;
-        let t165 = k[0] * t2;
-        let t166 = t165 + t153;
-        let t167 = t65
-            * (T::from_f64(0.8660254037844386) * t162 + T::from_f64(0.5) * t164);
-        let t168 = t91
-            * (t92
-                * (T::from_f64(0.8660254037844386) * (t161 - t156)
-                    + T::from_f64(-0.5) * (t154 + t163)));
-        let t169 = t130 * k[0];
-        let t170 = t132 * k[0];
-        let t171 = t146 + s.xdd[0] * k[82];
-        let t172 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t153));
-        let t173 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t154));
-        let t174 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t156));
-        let t175 = t19 * (t4 * (t151 + t150) - k[0] * (s.x[2] * t5));
-        let t176 = (t12 * t3 - s.x[1] * t14) * t175;
-        let t177 = (t16 * t14 - t12 * t7) * t175;
-        let t178 = t22 * t177;
-        let t179 = (s.x[1] * t7 - t16 * t3) * t175;
-        let t180 = k[63] * t176 + T::from_f64(0.5) * (t178 + t0 * t179 + t25 * t176);
-        let t181 = t4 * k[25];
-        let t182 = t179 - t181;
-        let t183 = t4 * k[23];
-        let t184 = t177 - t183;
-        let t185 = k[0] * t5;
-        let t186 = t185 + t176;
-        let t187 = T::from_f64(0.8660254037844386) * (t181 - t179);
-        let t188 = t30 * (t187 + T::from_f64(0.5) * t184);
-        let t189 = t62 * (t63 * (t187 - T::from_f64(0.5) * (t183 - t177)));
-        let t190 = T::from_f64(0.8660254037844386) * t179 + T::from_f64(0.5) * t177;
-        let t191 = t65 * t190;
-        let t192 = t91 * (t92 * t190);
-        let t193 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t176));
-        let t194 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t177));
-        let t195 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t179));
+        let t117 = s.thdd[0] * t11;
+        let t118 = s.xdd[2] + k[0] * (t117 - s.thd[0] * t102);
+        let t119 = T::from_f64(2.0) * t118;
+        let t120 = t112 + t103 * t103 + t108 * t108;
+        let t121 = t4 * t53;
+        let t122 = t1 * t83;
+        let t123 = t54 * k[25];
+        let t124 = t84 * k[25];
+        let t125 = s.thd[0] * s.thd[0];
+        let t126 = t10 * t125 - t117;
+        let t127 = k[0] * t126;
+        let t128 = t84 * k[23];
+        let t129 = t54 * k[23];
+        let t130 = t114 + t11 * t125;
+        let t131 = t130 * k[0];
+        let t132 = s.xdd[2] * k[74];
+        let t133 = t122 - t89;
+        let t134 = t132 - t133 * k[77];
+        let t135 = t121 - t59;
+        let t136 = t132 - t135 * k[77];
+        let t137 = s.xdd[0] * k[74];
+        let t138 = t84 * k[76];
+        let t139 = t137 - t138;
+        let t140 = t54 * k[76];
+        let t141 = t137 - t140;
+        let t142 = t132 - t126 * k[77];
+        let t143 = t84 * k[78];
+        let t144 = s.xdd[1] * k[82];
+        let t145 = t143 + t144;
+        let t146 = s.xdd[1] * k[74];
+        let t147 = t54 * k[78];
+        let t148 = t146 - t147;
+        let t149 = t130 * k[77];
+        let t150 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t26));
+        let t151 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t23));
+        let t152 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t21));
+        let t153 = k[46] + s.x[0] * k[25];
+        let t154 = s.x[1] * k[23];
+        let t155 = t19 * (t1 * (t153 - t154) - k[0] * (s.x[2] * t2));
+        let t156 = (s.x[1] * t13 - t12 * t8) * t155;
+        let t157 = (t12 * t6 - t16 * t13) * t155;
+        let t158 = t22 * t157;
+        let t159 = (t16 * t8 - s.x[1] * t6) * t155;
+        let t160 = k[63] * t156 + T::from_f64(0.5) * (t158 + t0 * t159 + t25 * t156);
+        let t161 = T::from_f64(0.5) * t157 - T::from_f64(0.8660254037844386) * t159;
+        let t162 = t30 * t161;
+        let t163 = t63 * (t64 * t161);
+        let t164 = t1 * k[25];
+        let t165 = t159 - t164;
+        let t166 = t1 * k[23];
+        let t167 = t166 + t157;
+        let t168 = k[0] * t2;
+        let t169 = t168 + t156;
+        let t170 = t66
+            * (T::from_f64(0.8660254037844386) * t165 + T::from_f64(0.5) * t167);
+        let t171 = t93
+            * (t94
+                * (T::from_f64(0.8660254037844386) * (t164 - t159)
+                    + T::from_f64(-0.5) * (t157 + t166)));
+        let t172 = t133 * k[0];
+        let t173 = t135 * k[0];
+        let t174 = t149 + s.xdd[0] * k[82];
+        let t175 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t156));
+        let t176 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t157));
+        let t177 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t159));
+        let t178 = t19 * (t4 * (t154 + t153) - k[0] * (s.x[2] * t5));
+        let t179 = (t12 * t3 - s.x[1] * t14) * t178;
+        let t180 = (t16 * t14 - t12 * t7) * t178;
+        let t181 = t22 * t180;
+        let t182 = (s.x[1] * t7 - t16 * t3) * t178;
+        let t183 = k[63] * t179 + T::from_f64(0.5) * (t181 + t0 * t182 + t25 * t179);
+        let t184 = t4 * k[25];
+        let t185 = t182 - t184;
+        let t186 = t4 * k[23];
+        let t187 = t180 - t186;
+        let t188 = k[0] * t5;
+        let t189 = t188 + t179;
+        let t190 = T::from_f64(0.8660254037844386) * (t184 - t182);
+        let t191 = t30 * (t190 + T::from_f64(0.5) * t187);
+        let t192 = t63 * (t64 * (t190 - T::from_f64(0.5) * (t186 - t180)));
+        let t193 = T::from_f64(0.8660254037844386) * t182 + T::from_f64(0.5) * t180;
+        let t194 = t66 * t193;
+        let t195 = t93 * (t94 * t193);
+        let t196 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t179));
+        let t197 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t180));
+        let t198 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t182));
         let out_y1_1 = t27;
         let out_y1_2 = t27;
         let out_y1_3 = T::from_f64(0.0);
@@ -6636,31 +7222,31 @@ impl<T: Real> PaperForm<T> {
                 * (k[70]
                     * (T::from_f64(0.3333333333333333)
                         * (T::from_f64(0.5)
-                            * (t37 * (-t40 * t21 - t42 * t23 - t44 * t26)
-                                + t47 * (t31 * t51)
-                                + t31 * (-t55 * t21 - t57 * t23 - t60 * t26) + t61 * t64
-                                + t36 * (t37 * t51 - t35 * t64)
-                                + t70 * (-t73 * t21 - t75 * t23 - t77 * t26)
-                                + t78 * (t66 * t80)
-                                + t66 * (-t84 * t21 - t86 * t23 - t89 * t26) - t90 * t93
-                                + t69 * (t70 * t80 + t68 * t93)
-                                + t98 * (t101 * t102 - t103 * t23 + t106 * t108)
-                                + t110 * (t96 * (s.x[1] * t23))
-                                + t96 * (t113 * t102 - t24 + t116 * t108)
-                                + t117 * (t97 * (t94 * t23))))));
+                            * (t38 * (-t41 * t21 - t43 * t23 - t45 * t26)
+                                + t48 * (t32 * t52)
+                                + t32 * (-t56 * t21 - t58 * t23 - t61 * t26) + t62 * t65
+                                + t37 * (t38 * t52 - t36 * t65)
+                                + t72 * (-t75 * t21 - t77 * t23 - t79 * t26)
+                                + t80 * (t68 * t82)
+                                + t68 * (-t86 * t21 - t88 * t23 - t91 * t26) - t92 * t95
+                                + t71 * (t72 * t82 + t70 * t95)
+                                + t101 * (t104 * t105 - t106 * t23 + t109 * t111)
+                                + t113 * (t99 * (s.x[1] * t23))
+                                + t99 * (t116 * t105 - t24 + t119 * t111)
+                                + t120 * (t100 * (t96 * t23))))));
         let out_y1_9 = k[74]
-            * (k[63] * (t107 - (t26 + t26) - t26)
-                - k[0] * (t118 + t119 - t87 - t58) * t26 - (t120 + t121) * t21
-                + t124 * t108 + (t125 - t126) * t23 - t128 * t102 - t115 * (t11 * k[0])
-                - t112 * (t10 * k[0]));
+            * (k[63] * (t110 - (t26 + t26) - t26)
+                - k[0] * (t121 + t122 - t89 - t59) * t26 - (t123 + t124) * t21
+                + t127 * t111 + (t128 - t129) * t23 - t131 * t105 - t118 * (t11 * k[0])
+                - t115 * (t10 * k[0]));
         let out_y1_10 = T::from_f64(0.5)
             * (k[74]
-                * ((-t131 - t133) * t26 + (-t136 - t138) * t21 + t139 * t108
-                    + (-t142 - t145) * t23 + (t134 + t146) * t102 - t59 * t147
-                    - t56 * t148 - t54 * t149 - t88 * t147 - t85 * t148 - t83 * t149
-                    + t115 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t108)))
-                    - s.xdd[1] * t148
-                    + t112 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t102)))));
+                * ((-t134 - t136) * t26 + (-t139 - t141) * t21 + t142 * t111
+                    + (-t145 - t148) * t23 + (t137 + t149) * t105 - t60 * t150
+                    - t57 * t151 - t55 * t152 - t90 * t150 - t87 * t151 - t85 * t152
+                    + t118 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t111)))
+                    - s.xdd[1] * t151
+                    + t115 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t105)))));
         let out_y1_11 = T::from_f64(0.0);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
@@ -6668,8 +7254,8 @@ impl<T: Real> PaperForm<T> {
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t157;
-        let out_y2_2 = t157;
+        let out_y2_1 = t160;
+        let out_y2_2 = t160;
         let out_y2_3 = T::from_f64(0.0);
         let out_y2_4 = k[71] * t2;
         let out_y2_5 = s.thdd[1];
@@ -6680,32 +7266,32 @@ impl<T: Real> PaperForm<T> {
                 * (k[70]
                     * (T::from_f64(0.3333333333333333)
                         * (T::from_f64(0.5)
-                            * (t37 * (t40 * t156 + t42 * t154 + t44 * t153)
-                                + t47 * (t31 * t159)
-                                + t31 * (t55 * t156 + t57 * t154 + t60 * t153) + t61 * t160
-                                + t36 * (t37 * t159 - t35 * t160)
-                                + t70 * (t73 * t162 + t75 * t164 + t77 * t166)
-                                + t78 * (t66 * t167)
-                                + t66 * (t84 * t162 + t86 * t164 + t89 * t166) - t90 * t168
-                                + t69 * (t70 * t167 + t68 * t168)
-                                + t98 * (t103 * t154 + t101 * t156 + t106 * t153)
-                                - t110 * (t96 * (s.x[1] * t154))
-                                + t96 * (t155 + t113 * t156 + t116 * t153)
-                                - t117 * (t97 * (t94 * t154))))));
+                            * (t38 * (t41 * t159 + t43 * t157 + t45 * t156)
+                                + t48 * (t32 * t162)
+                                + t32 * (t56 * t159 + t58 * t157 + t61 * t156) + t62 * t163
+                                + t37 * (t38 * t162 - t36 * t163)
+                                + t72 * (t75 * t165 + t77 * t167 + t79 * t169)
+                                + t80 * (t68 * t170)
+                                + t68 * (t86 * t165 + t88 * t167 + t91 * t169) - t92 * t171
+                                + t71 * (t72 * t170 + t70 * t171)
+                                + t101 * (t106 * t157 + t104 * t159 + t109 * t156)
+                                - t113 * (t99 * (s.x[1] * t157))
+                                + t99 * (t158 + t116 * t159 + t119 * t156)
+                                - t120 * (t100 * (t96 * t157))))));
         let out_y2_9 = k[74]
-            * (t83 * (t1 * k[25])
-                + (k[63] * (t153 + (t165 + (t153 + t153))) + t169 * t166 - t125 * t164
-                    + t121 * t162 + (t170 + t124) * t153 + t126 * t154
-                    + (t120 - t128) * t156 - t88 * (t2 * k[0]) - t85 * (t1 * k[23])));
+            * (t85 * (t1 * k[25])
+                + (k[63] * (t156 + (t168 + (t156 + t156))) + t172 * t169 - t128 * t167
+                    + t124 * t165 + (t173 + t127) * t156 + t129 * t157
+                    + (t123 - t131) * t159 - t90 * (t2 * k[0]) - t87 * (t1 * k[23])));
         let out_y2_10 = T::from_f64(0.5)
             * (k[74]
-                * (t131 * t166 + (t143 + t140) * t164 + t136 * t162
-                    + (t139 + t133) * t153 + (t141 - t144) * t154 + (t171 - t137) * t156
-                    + t59 * t172 + t56 * t173 + t54 * t174
-                    + t88 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t166)))
-                    + t85 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t164)))
-                    + t83 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t162)))
-                    + t115 * t172 + s.xdd[1] * t173 + t112 * t174));
+                * (t134 * t169 + (t146 + t143) * t167 + t139 * t165
+                    + (t142 + t136) * t156 + (t144 - t147) * t157 + (t174 - t140) * t159
+                    + t60 * t175 + t57 * t176 + t55 * t177
+                    + t90 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t169)))
+                    + t87 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t167)))
+                    + t85 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t165)))
+                    + t118 * t175 + s.xdd[1] * t176 + t115 * t177));
         let out_y2_11 = T::from_f64(0.0);
         let out_y2_12 = T::from_f64(0.0);
         let out_y2_13 = s.thd[1];
@@ -6713,8 +7299,8 @@ impl<T: Real> PaperForm<T> {
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t180;
-        let out_y3_2 = t180;
+        let out_y3_1 = t183;
+        let out_y3_2 = t183;
         let out_y3_3 = T::from_f64(0.0);
         let out_y3_4 = k[71] * t5;
         let out_y3_5 = s.thdd[2];
@@ -6725,33 +7311,33 @@ impl<T: Real> PaperForm<T> {
                 * (k[70]
                     * (T::from_f64(0.3333333333333333)
                         * (T::from_f64(0.5)
-                            * (t37 * (t40 * t182 + t42 * t184 + t44 * t186)
-                                + t47 * (t31 * t188)
-                                + t31 * (t55 * t182 + t57 * t184 + t60 * t186) + t61 * t189
-                                + t36 * (t37 * t188 - t35 * t189)
-                                + t70 * (t73 * t179 + t75 * t177 + t77 * t176)
-                                + t78 * (t66 * t191)
-                                + t66 * (t84 * t179 + t86 * t177 + t89 * t176) + t90 * t192
-                                + t69 * (t70 * t191 - t68 * t192)
-                                + t98 * (t103 * t177 + t101 * t179 + t106 * t176)
-                                - t110 * (t96 * (s.x[1] * t177))
-                                + t96 * (t178 + t113 * t179 + t116 * t176)
-                                - t117 * (t97 * (t94 * t177))))));
+                            * (t38 * (t41 * t185 + t43 * t187 + t45 * t189)
+                                + t48 * (t32 * t191)
+                                + t32 * (t56 * t185 + t58 * t187 + t61 * t189) + t62 * t192
+                                + t37 * (t38 * t191 - t36 * t192)
+                                + t72 * (t75 * t182 + t77 * t180 + t79 * t179)
+                                + t80 * (t68 * t194)
+                                + t68 * (t86 * t182 + t88 * t180 + t91 * t179) + t92 * t195
+                                + t71 * (t72 * t194 - t70 * t195)
+                                + t101 * (t106 * t180 + t104 * t182 + t109 * t179)
+                                - t113 * (t99 * (s.x[1] * t180))
+                                + t99 * (t181 + t116 * t182 + t119 * t179)
+                                - t120 * (t100 * (t96 * t180))))));
         let out_y3_9 = k[74]
-            * (t54 * (t4 * k[25])
-                + (t56 * (t4 * k[23])
-                    + (k[63] * (t176 + (t185 + (t176 + t176))) + t170 * t186
-                        + t126 * t184 + t120 * t182 + (t169 + t124) * t176 - t125 * t177
-                        + (t121 - t128) * t179 - t59 * (t5 * k[0]))));
+            * (t55 * (t4 * k[25])
+                + (t57 * (t4 * k[23])
+                    + (k[63] * (t179 + (t188 + (t179 + t179))) + t173 * t189
+                        + t129 * t187 + t123 * t185 + (t172 + t127) * t179 - t128 * t180
+                        + (t124 - t131) * t182 - t60 * (t5 * k[0]))));
         let out_y3_10 = T::from_f64(0.5)
             * (k[74]
-                * (t133 * t186 + t145 * t184 + t138 * t182 + (t139 + t131) * t176
-                    + t142 * t177 + (t171 - t135) * t179
-                    + t59 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t186)))
-                    + t56 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t184)))
-                    + t54 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t182)))
-                    + t88 * t193 + t85 * t194 + t83 * t195 + t115 * t193
-                    + s.xdd[1] * t194 + t112 * t195));
+                * (t136 * t189 + t148 * t187 + t141 * t185 + (t142 + t134) * t179
+                    + t145 * t180 + (t174 - t138) * t182
+                    + t60 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t189)))
+                    + t57 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t187)))
+                    + t55 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t185)))
+                    + t90 * t196 + t87 * t197 + t85 * t198 + t118 * t196
+                    + s.xdd[1] * t197 + t115 * t198));
         let out_y3_11 = T::from_f64(0.0);
         let out_y3_12 = T::from_f64(0.0);
         let out_y3_13 = T::from_f64(0.0);
@@ -6759,10 +7345,13 @@ impl<T: Real> PaperForm<T> {
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_f1 = t95 + t12 * t12 + t16 * t16 - k[11];
+        let out_f1 = t97 + t12 * t12 + t16 * t16 - k[11];
         let out_f2 = t14 * t14 + t3 * t3 + t7 * t7 - k[11];
         let out_f3 = t13 * t13 + t8 * t8 + t6 * t6 - k[11];
         let out_det_phi_x = t18;
+        let out_passive1 = t98;
+        let out_passive2 = t67;
+        let out_passive3 = t31;
         if !(out_f1.abs() <= self.tol[0]) {
             return Err(
                 if s.is_finite() {
@@ -6800,6 +7389,21 @@ impl<T: Real> PaperForm<T> {
             );
         }
         if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive1 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive2 > self.tol[2]) {
+            return Err(
+                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
+            );
+        }
+        if !(out_passive3 > self.tol[2]) {
             return Err(
                 if s.is_finite() { Error::Singular } else { Error::InvalidInput },
             );
