@@ -234,7 +234,7 @@ pub fn free_columns(friction: FrictionArg) -> Vec<usize> {
 /// `delta base-params`.
 pub fn run(args: &BaseParamsArgs) -> Result<ExitCode, String> {
     let params = crate::params_file::load(args.params.as_deref())?;
-    let model = crate::simulation::generated(args.model, &params)?;
+    let model = crate::simulation::generated(args.model.model(), &params)?;
     let base = BaseParams::derive(model.as_ref(), &params, &free_columns(args.friction))?;
     let theta = base.values(&standard_values(&params));
     if args.json {

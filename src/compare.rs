@@ -88,7 +88,7 @@ pub fn load(sel: &Selection<'_>) -> Result<Loaded, String> {
         sources.push((p.clone(), Source::Columns(prefix_columns(&cols, p, "an estimate, --estimate")?)));
     }
     for &m in sel.model {
-        let model = crate::simulation::generated(m, &params)?;
+        let model = crate::simulation::generated(m.model(), &params)?;
         sources.push((model_name(m).into(), Source::Model(model)));
     }
     // The state columns, read only when a model needs them.

@@ -10,7 +10,7 @@
 //! the D3-1200; every sample is checked to be reachable and away from the
 //! singular poses.
 
-use crate::trajectory::{checked, Samples};
+use crate::samples::{checked, Samples};
 use delta_runtime::{CartesianState, Params};
 
 /// The period of the series (s).

@@ -61,7 +61,7 @@ pub struct Fit {
 /// Runs the command.
 pub fn run(args: &IdentifyArgs) -> Result<ExitCode, String> {
     let nominal = crate::params_file::load(Some(&args.params))?;
-    let model = crate::simulation::generated(args.model, &nominal)?;
+    let model = crate::simulation::generated(args.model.model(), &nominal)?;
     let samples = read_log(args, &nominal)?;
     let base = BaseParams::derive(model.as_ref(), &nominal, &free_columns(args.friction))?;
     let fit = fit(model.as_ref(), &nominal, &base, &samples, &args.input.display().to_string())?;

@@ -13,6 +13,7 @@ pub mod generate;
 pub mod identify;
 pub mod ops_report;
 pub mod plot;
+pub mod samples;
 pub mod simulate;
 pub mod simulation;
 pub mod smooth;

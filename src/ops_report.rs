@@ -105,7 +105,7 @@ pub fn expand_trig(stage: Stage) -> Stage {
     let calls = per_eval[Op::Sin].max(per_eval[Op::Cos]);
     per_eval[Op::Sin] = 0;
     per_eval[Op::Cos] = 0;
-    per_eval.add_scaled(&convert(&delta_runtime::trig::sin_cos_counts(&delta_runtime::trig::F64)), calls);
+    per_eval.add_scaled(&convert(&delta_runtime::count::sin_cos_counts(&delta_runtime::trig::F64)), calls);
     Stage { per_eval, ..stage }
 }
 

@@ -72,7 +72,7 @@ fn run_torques(args: &SimulateArgs, params: &Params, friction: &Friction) -> Res
     let initial = args.initial.as_deref().ok_or("give --initial th1,th2,th3,thd1,thd2,thd3")?;
     let initial = initial_phase(initial)?;
     let (times, torques) = read_torques(input)?;
-    let plant = generated(args.model, &friction.on(params))?;
+    let plant = generated(args.model.model(), &friction.on(params))?;
     // An initial state without a platform pose is an argument error: nothing is written.
     plant
         .forward_joint(&initial.th, &initial.thd, &torques[0])
@@ -98,8 +98,8 @@ fn run_tracking(args: &SimulateArgs, params: &Params, friction: &Friction, path:
     };
     let plant_params = friction.on(&plant_params);
     let reference = read_reference(path, args.input_form, params)?;
-    let plant = generated(args.model, &plant_params)?;
-    let ff: Option<Box<dyn Dynamics>> = feedforward.model().map(|m| generated(m, params)).transpose()?;
+    let plant = generated(args.model.model(), &plant_params)?;
+    let ff: Option<Box<dyn Dynamics>> = feedforward.model().map(|m| generated(m.model(), params)).transpose()?;
     let result = track(plant.as_ref(), ff.as_deref(), &reference, gains, args.substeps)?;
     let code = match &args.out {
         Some(out) => finish(&result.run, &plant_params, out)?,

@@ -6,6 +6,7 @@
 //! platform pose on the lower branch), so the integration has no constraint
 //! to drift from; the platform follows from forward kinematics.
 
+use delta_codegen::models::Model;
 use delta_runtime::{Error, ForwardDynamics, InverseDynamics};
 
 /// A generated model: what the simulator integrates, a controller inverts
@@ -14,13 +15,12 @@ pub trait Dynamics: ForwardDynamics<f64> + InverseDynamics<f64> + delta_runtime:
 impl<T: ForwardDynamics<f64> + InverseDynamics<f64> + delta_runtime::Regressor<f64>> Dynamics for T {}
 
 /// The generated model `model` for `params`.
-pub fn generated(model: crate::cli::ModelArg, params: &delta_runtime::Params) -> Result<Box<dyn Dynamics>, String> {
-    use crate::cli::ModelArg;
+pub fn generated(model: Model, params: &delta_runtime::Params) -> Result<Box<dyn Dynamics>, String> {
     let e = |e: Error| e.to_string();
     Ok(match model {
-        ModelArg::S => Box::new(delta_generated::Simplified::new(params).map_err(e)?),
-        ModelArg::F => Box::new(delta_generated::Full::new(params).map_err(e)?),
-        ModelArg::Fp => Box::new(delta_generated::PaperForm::new(params).map_err(e)?),
+        Model::Simplified => Box::new(delta_generated::Simplified::new(params).map_err(e)?),
+        Model::Full => Box::new(delta_generated::Full::new(params).map_err(e)?),
+        Model::PaperForm => Box::new(delta_generated::PaperForm::new(params).map_err(e)?),
     })
 }
 

@@ -8,8 +8,8 @@
 //! margin to the singular poses.
 
 use crate::cli::{Preset, TrajectoryArgs};
-use delta_runtime::kinematics::cartesian_to_mixed;
-use delta_runtime::{CartesianState, MixedState, Params};
+use crate::samples::{checked, margins, Samples};
+use delta_runtime::{CartesianState, Params};
 use serde::Deserialize;
 use std::path::Path;
 use std::process::ExitCode;
@@ -121,24 +121,6 @@ pub fn read_spec(path: &Path) -> Result<Spec, String> {
     let file = path.display();
     let text = std::fs::read_to_string(path).map_err(|e| format!("{file}: cannot read: {e}"))?;
     toml::from_str(&text).map_err(|e| format!("{file}: {}", e.to_string().trim_end()))
-}
-
-/// The distances to the singular poses `delta trajectory` measures its
-/// margin in (the test sampler's measure).
-pub use delta_runtime::sample::singularity_margins as margins;
-
-/// The mixed state of `cs`, if it is reachable and at least `margin` from
-/// the singular poses; the error names `at` (a waypoint, a time).
-pub(crate) fn checked(p: &Params, cs: &CartesianState<f64>, margin: f64, at: &str) -> Result<MixedState<f64>, String> {
-    let m = cartesian_to_mixed(p, cs).map_err(|e| format!("{at}: {:?}: {e}", cs.x))?;
-    let (pivot, det) = margins(p, cs.x, m.th);
-    if pivot < margin || det < margin {
-        return Err(format!(
-            "{at}: {:?} is within the margin {margin} of a singular pose (arm {pivot:.3}, platform {det:.3})",
-            cs.x
-        ));
-    }
-    Ok(m)
 }
 
 /// A straight segment with quintic timing.
@@ -334,9 +316,6 @@ fn sampled(spec: &Spec, rate: Option<f64>, p: &Params) -> Result<(Samples, f64),
     let rate = rate.or(spec.rate).unwrap_or(2000.0);
     Ok((sample(spec, rate, p)?, rate))
 }
-
-/// Timed states, in time order.
-pub type Samples = Vec<(f64, MixedState<f64>)>;
 
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &TrajectoryArgs) -> Result<ExitCode, String> {

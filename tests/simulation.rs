@@ -3,7 +3,7 @@
 //! torques, and the tracking experiment is reproducible and shows M_f
 //! feedforward tracking better than M_s on an M_f plant.
 
-use delta_dynamics::cli::ModelArg;
+use delta_codegen::models::Model;
 use delta_dynamics::simulation::{generated, interpolate, simulate, Interpolation, Phase};
 use delta_dynamics::tracking::{track, Gains, Reference};
 use delta_runtime::{ForwardDynamics, JointState, Params};
@@ -28,7 +28,7 @@ fn energy_is_conserved_without_torques() {
     // motion's time scale grows with the square root of the size).
     let (p, starts) = scaled_robot_launched();
     let times: Vec<f64> = (0..=2000).map(|k| f64::from(k) * 0.5e-3).collect();
-    for model in [ModelArg::S, ModelArg::F, ModelArg::Fp] {
+    for model in [Model::Simplified, Model::Full, Model::PaperForm] {
         let m = generated(model, &p).unwrap();
         for y0 in starts {
             let th = y0.th;
@@ -78,7 +78,7 @@ fn friction_takes_energy_out_at_every_step() {
     // The plant's friction is its parameters'.
     let p = p.with_friction([2.0, 1.0, 3.0], [0.5, 1.5, 1.0]);
     let times: Vec<f64> = (0..=2000).map(|k| f64::from(k) * 0.5e-3).collect();
-    for model in [ModelArg::S, ModelArg::F, ModelArg::Fp] {
+    for model in [Model::Simplified, Model::Full, Model::PaperForm] {
         let m = generated(model, &p).unwrap();
         for y0 in starts {
             let mut zero = |_: f64, _: &Phase| Ok([0.0; 3]);
@@ -114,7 +114,7 @@ fn analytic(p: &Params, t: f64) -> JointState<f64> {
 #[test]
 fn inverse_dynamics_torques_reproduce_their_trajectory() {
     let p = Params::d3_1200();
-    let m = generated(ModelArg::F, &p).unwrap();
+    let m = generated(Model::Full, &p).unwrap();
     let times: Vec<f64> = (0..=600).map(|k| f64::from(k) * 0.5e-3).collect();
     let start = analytic(&p, 0.0);
     let y0 = Phase { th: start.th, thd: start.thd };
@@ -147,7 +147,7 @@ fn inverse_dynamics_torques_reproduce_their_trajectory() {
 #[test]
 fn leaving_the_workspace_stops_the_run_with_the_time() {
     let p = Params::d3_1200();
-    let m = generated(ModelArg::F, &p).unwrap();
+    let m = generated(Model::Full, &p).unwrap();
     let times: Vec<f64> = (0..=2000).map(|k| f64::from(k) * 1e-3).collect();
     // Large torques lift every arm: the platform is driven up through the
     // top of the workspace.
@@ -171,16 +171,17 @@ fn reference(p: &Params) -> Reference {
 #[test]
 fn full_model_feedforward_tracks_better_than_the_simplified() {
     let p = Params::d3_1200();
-    let plant = generated(ModelArg::F, &p).unwrap();
+    let plant = generated(Model::Full, &p).unwrap();
     let r = reference(&p);
     let gains = Gains { kp: [400.0; 3], kd: [20.0; 3] };
-    let run = |ff: Option<ModelArg>| {
+    let run = |ff: Option<Model>| {
         let model = ff.map(|m| generated(m, &p).unwrap());
         let t = track(plant.as_ref(), model.as_deref(), &r, gains, 1).unwrap();
         assert!(t.run.stop.is_none());
         t.error.unwrap()
     };
-    let (none, s, f, fp) = (run(None), run(Some(ModelArg::S)), run(Some(ModelArg::F)), run(Some(ModelArg::Fp)));
+    let (none, s, f, fp) =
+        (run(None), run(Some(Model::Simplified)), run(Some(Model::Full)), run(Some(Model::PaperForm)));
     for j in 0..3 {
         println!(
             "joint {}: rms tracking error none {:e}, M_s {:e}, M_fp {:e}, M_f {:e} rad",
@@ -197,7 +198,7 @@ fn full_model_feedforward_tracks_better_than_the_simplified() {
     // interpolation between samples is left.
     assert!(f.max_abs.iter().all(|e| *e < 1e-5), "{:?}", f.max_abs);
     // Reproducible: the same run gives the same numbers.
-    assert_eq!(run(Some(ModelArg::S)), s);
+    assert_eq!(run(Some(Model::Simplified)), s);
 }
 
 #[test]
@@ -211,14 +212,14 @@ fn plant_errors_and_friction_change_what_the_feedforward_leaves() {
     let (fv, fc) = ([0.5; 3], [0.3; 3]);
     let cases = [("payload", 0.3, [0.0; 3], [0.0; 3]), ("friction", 0.0, fv, fc), ("both", 0.3, fv, fc)];
     for (name, m_p, fv, fc) in cases {
-        let plant = generated(ModelArg::F, &Params { m_p, ..p }.with_friction(fv, fc)).unwrap();
-        let run = |ff: ModelArg| {
+        let plant = generated(Model::Full, &Params { m_p, ..p }.with_friction(fv, fc)).unwrap();
+        let run = |ff: Model| {
             let model = generated(ff, &p).unwrap();
             let t = track(plant.as_ref(), Some(model.as_ref()), &r, gains, 1).unwrap();
             assert!(t.run.stop.is_none());
             t.error.unwrap()
         };
-        let (s, f) = (run(ModelArg::S), run(ModelArg::F));
+        let (s, f) = (run(Model::Simplified), run(Model::Full));
         println!(
             "{name}: rms M_s {:.3e} {:.3e} {:.3e}, M_f {:.3e} {:.3e} {:.3e} rad",
             s.rms[0], s.rms[1], s.rms[2], f.rms[0], f.rms[1], f.rms[2]
@@ -238,9 +239,9 @@ fn a_feedforward_that_knows_the_friction_compensates_it() {
     let with = p.with_friction([0.5; 3], [0.3; 3]);
     let r = reference(&p);
     let gains = Gains { kp: [400.0; 3], kd: [20.0; 3] };
-    let plant = generated(ModelArg::F, &with).unwrap();
+    let plant = generated(Model::Full, &with).unwrap();
     let run = |ff: &Params| {
-        let model = generated(ModelArg::F, ff).unwrap();
+        let model = generated(Model::Full, ff).unwrap();
         let t = track(plant.as_ref(), Some(model.as_ref()), &r, gains, 1).unwrap();
         assert!(t.run.stop.is_none());
         t.error.unwrap()

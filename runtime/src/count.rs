@@ -10,6 +10,7 @@
 //! ```
 
 use crate::real::Real;
+use crate::trig::{sin_cos, SinCosKernel};
 use core::fmt;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 use std::cell::Cell;
@@ -198,9 +199,28 @@ impl Real for Counted {
     }
 }
 
+/// The operations of one call of the polynomial sine and cosine
+/// ([`crate::trig::sin_cos`]) on its polynomial path, the same in every
+/// quadrant: the kernel run on the counting scalar.
+pub fn sin_cos_counts(kernel: &SinCosKernel) -> OpCounts {
+    measure(|| sin_cos(Counted::from(0.5), kernel)).1
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::trig::{F32, F64};
+
+    #[test]
+    fn every_quadrant_of_the_sine_and_cosine_kernel_costs_the_same_operations() {
+        let counts = sin_cos_counts(&F64);
+        for x in [-3.0, -2.0, -1.0, 0.1, 1.0, 2.0, 3.0] {
+            assert_eq!(measure(|| sin_cos(Counted::from(x), &F64)).1, counts, "{x}");
+        }
+        assert_eq!((counts.mul, counts.add, counts.sub, counts.sin, counts.cos), (22, 14, 6, 0, 0));
+        let short = sin_cos_counts(&F32);
+        assert_eq!(short.total(), counts.total() - 12);
+    }
 
     #[test]
     fn every_kind_is_counted_and_measure_nests() {

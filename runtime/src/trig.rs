@@ -32,7 +32,8 @@
 //! # Accuracy (measured by the tests in this file)
 //!
 //! Against a double-double reference over a dense grid of the interval, its
-//! ends, random points and the doubles next to every multiple of pi/2 in it:
+//! ends, points scattered off the grid and the doubles next to every
+//! multiple of pi/4 in it:
 //! `f64` at most `F64.max_ulp` (1.5) ulp, `f32` at most `F32.max_ulp` (2)
 //! ulp, for both functions.
 //!
@@ -138,18 +139,9 @@ pub fn sin_cos<T: Real>(x: T, kernel: &SinCosKernel) -> (T, T) {
     (a * sign(k & 2 != 0), b * sign((k + 1) & 2 != 0))
 }
 
-/// The operations of one call on the polynomial path (the same in every
-/// quadrant), measured by running the kernel on the counting scalar.
-#[cfg(feature = "std")]
-pub fn sin_cos_counts(kernel: &SinCosKernel) -> crate::count::OpCounts {
-    use crate::count::{measure, Counted};
-    measure(|| sin_cos(Counted::from(0.5), kernel)).1
-}
-
 #[cfg(all(test, feature = "std"))]
 mod tests {
     use super::*;
-    use crate::sample::SplitMix64;
 
     /// A double-double `hi + lo`.
     #[derive(Clone, Copy, Debug)]
@@ -220,14 +212,16 @@ mod tests {
         }
     }
 
-    /// The test points: a dense grid with both ends, random points, and the
-    /// values next to every multiple of pi/4 in the interval (where `r` is
-    /// tiny, or the quadrant changes).
+    /// The test points: a dense grid with both ends, scattered points off
+    /// the grid (the golden-ratio sequence, which fills the interval evenly
+    /// without repeating the grid's spacing), and the values next to every
+    /// multiple of pi/4 in the interval (where `r` is tiny, or the quadrant
+    /// changes).
     fn points(limit: f64, next: impl Fn(f64, i32) -> f64) -> Vec<f64> {
         let n = 200_000;
         let mut v: Vec<f64> = (0..=n).map(|i| limit * (2.0 * i as f64 / n as f64 - 1.0)).collect();
-        let mut rng = SplitMix64::new(0x5eed);
-        v.extend((0..200_000).map(|_| rng.uniform(-limit, limit)));
+        let phi = 0.5 * (5.0_f64.sqrt() - 1.0);
+        v.extend((1..=200_000).map(|k| limit * (2.0 * (k as f64 * phi).fract() - 1.0)));
         for q in -5..=5 {
             let centre = f64::from(q) * core::f64::consts::FRAC_PI_4;
             for d in -64..=64 {
@@ -305,17 +299,5 @@ mod tests {
         for v in F32.sin.iter().chain(F32.cos).chain(&F32.pio2).chain(&[F32.limit, F32.two_over_pi]) {
             assert_eq!(f64::from(*v as f32), *v, "{v:e} is not a f32 value");
         }
-    }
-
-    #[test]
-    fn every_quadrant_costs_the_same_operations() {
-        use crate::count::{measure, Counted};
-        let counts = sin_cos_counts(&F64);
-        for x in [-3.0, -2.0, -1.0, 0.1, 1.0, 2.0, 3.0] {
-            assert_eq!(measure(|| sin_cos(Counted::from(x), &F64)).1, counts, "{x}");
-        }
-        assert_eq!((counts.mul, counts.add, counts.sub, counts.sin, counts.cos), (22, 14, 6, 0, 0));
-        let short = sin_cos_counts(&F32);
-        assert_eq!(short.total(), counts.total() - 12);
     }
 }
