@@ -26,6 +26,7 @@
 pub mod count;
 pub mod dynamics;
 pub mod error;
+mod float;
 pub mod geometry;
 pub mod kinematics;
 pub mod params;

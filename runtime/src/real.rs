@@ -1,9 +1,11 @@
 //! The scalar trait every model is generic over.
 //!
-//! `Real` is implemented for `f64` and `f32`, and by the counting scalar
-//! [`crate::count::Counted`] (with the `std` feature), so that the hand-derived
-//! runtime and the generated code are evaluated, and counted, by the same
-//! instrument. Elementary functions go through `std` when it is available (the
+//! `Real` is implemented for `f64` and `f32` (in the private module `float`,
+//! which stands on this trait and on the polynomial kernel of
+//! [`crate::trig`]), and by the counting scalar [`crate::count::Counted`]
+//! (with the `std` feature), so that the hand-derived runtime and the
+//! generated code are evaluated, and counted, by the same instrument.
+//! Elementary functions go through `std` when it is available (the
 //! platform's libm, as a C controller would use) and through the `libm` crate
 //! otherwise.
 
@@ -84,100 +86,8 @@ pub trait Real:
     }
 }
 
-macro_rules! impl_real {
-    ($t:ident, $kernel:ident, $sin:ident, $cos:ident, $sqrt:ident, $asin:ident, $acos:ident, $atan2:ident, $fabs:ident) => {
-        impl Real for $t {
-            #[inline(always)]
-            fn from_f64(v: f64) -> Self {
-                v as $t
-            }
-            #[inline(always)]
-            fn to_f64(self) -> f64 {
-                self as f64
-            }
-            #[inline(always)]
-            fn sin(self) -> Self {
-                #[cfg(feature = "std")]
-                return $t::sin(self);
-                #[cfg(not(feature = "std"))]
-                return libm::$sin(self);
-            }
-            #[inline(always)]
-            fn cos(self) -> Self {
-                #[cfg(feature = "std")]
-                return $t::cos(self);
-                #[cfg(not(feature = "std"))]
-                return libm::$cos(self);
-            }
-            #[inline(always)]
-            fn sqrt(self) -> Self {
-                #[cfg(feature = "std")]
-                return $t::sqrt(self);
-                #[cfg(not(feature = "std"))]
-                return libm::$sqrt(self);
-            }
-            #[inline(always)]
-            fn asin(self) -> Self {
-                #[cfg(feature = "std")]
-                return $t::asin(self);
-                #[cfg(not(feature = "std"))]
-                return libm::$asin(self);
-            }
-            #[inline(always)]
-            fn acos(self) -> Self {
-                #[cfg(feature = "std")]
-                return $t::acos(self);
-                #[cfg(not(feature = "std"))]
-                return libm::$acos(self);
-            }
-            #[inline(always)]
-            fn atan2(self, x: Self) -> Self {
-                #[cfg(feature = "std")]
-                return $t::atan2(self, x);
-                #[cfg(not(feature = "std"))]
-                return libm::$atan2(self, x);
-            }
-            #[inline(always)]
-            fn abs(self) -> Self {
-                libm::$fabs(self)
-            }
-            #[inline(always)]
-            fn is_finite(self) -> bool {
-                $t::is_finite(self)
-            }
-            #[inline(always)]
-            fn epsilon() -> Self {
-                $t::EPSILON
-            }
-            #[inline(always)]
-            fn sin_cos_poly(self) -> (Self, Self) {
-                crate::trig::sin_cos(self, &crate::trig::$kernel)
-            }
-        }
-    };
-}
-
-impl_real!(f64, F64, sin, cos, sqrt, asin, acos, atan2, fabs);
-impl_real!(f32, F32, sinf, cosf, sqrtf, asinf, acosf, atan2f, fabsf);
-
 /// Whether every entry of `v` is finite.
 #[inline]
 pub fn all_finite<T: Real>(v: &[T]) -> bool {
     v.iter().all(|x| x.is_finite())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn f32_and_f64_agree_on_elementary_functions() {
-        for &v in &[0.3_f64, -0.7, 0.95] {
-            assert!((Real::sin(v) - Real::sin(v as f32).to_f64()).abs() < 1e-6);
-            assert!((Real::asin(v) - Real::asin(v as f32).to_f64()).abs() < 1e-6);
-            assert!((Real::atan2(v, -0.5) - Real::atan2(v as f32, -0.5).to_f64()).abs() < 1e-6);
-        }
-        assert!(!Real::is_finite(f64::NAN));
-        assert_eq!(Real::abs(-2.0_f64), 2.0);
-    }
 }
