@@ -820,6 +820,31 @@ mod tests {
     }
 
     #[test]
+    fn a_models_singular_checks_come_before_the_results_finiteness_and_once() {
+        let base = Signature::of(Form::Joint, false);
+        let names: Vec<String> = (1..=3).map(|i| format!("passive{i}")).collect();
+        let s = base.with_singular_checks(&names, "l2_sq");
+        assert_eq!(s.with_singular_checks(&names, "l2_sq"), s, "applied twice, the checks are not added again");
+        let guards: Vec<&str> = s.guards.iter().map(|g| g.output.as_str()).collect();
+        assert_eq!(
+            guards,
+            ["gram_z", "fk_disc", "det_phi_x", "passive1", "passive2", "passive3", "tau1", "tau2", "tau3"]
+        );
+        let g = &s.guards[3];
+        assert_eq!((g.test, g.status), (Test::Above, Status::Singular));
+        assert_eq!(g.tolerance, Some(Tolerance { factor: Factor::Singular, scale: "l2_sq".into() }));
+        // The checks and their scale are outputs ahead of the state returned.
+        let kinds = |n: &str| s.outputs.iter().find(|o| o.name == n).map(|o| o.kind);
+        assert_eq!((kinds("passive2"), kinds("l2_sq")), (Some(OutputKind::Check), Some(OutputKind::Scale)));
+        let first_state = s.outputs.iter().position(|o| o.kind == OutputKind::State).unwrap();
+        assert!(s.outputs[first_state..].iter().all(|o| o.kind == OutputKind::State));
+        assert_eq!(s.outputs.len(), base.outputs.len() + 4);
+        // A scale the form has already is not added again.
+        let m = Signature::mixed(false).with_singular_checks(&names, "l2_sq");
+        assert_eq!(m.outputs.len(), Signature::mixed(false).outputs.len() + 3);
+    }
+
+    #[test]
     fn forward_mass_and_energy_signatures() {
         let f = Signature::forward(true);
         assert_eq!(f.to_string(), "forward_joint_ext(th, thd, tau, h_ext) -> (acc1, acc2, acc3)");
