@@ -14,7 +14,7 @@
 //! # Ok::<(), delta_runtime::Error>(())
 //! ```
 //!
-//! `no_std` without the default `std` feature; `serde` adds [`ParamsFile`].
+//! `no_std` without the default `std` feature; `serde` adds `ParamsFile` (the TOML parameter files).
 
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]

@@ -2,8 +2,8 @@
 //!
 //! `Real` is implemented for `f64` and `f32` (in the private module `float`,
 //! which stands on this trait and on the polynomial kernel of
-//! [`crate::trig`]), and by the counting scalar [`crate::count::Counted`]
-//! (with the `std` feature), so that the hand-derived runtime and the
+//! [`crate::trig`]), and by the counting scalar `count::Counted` (with the
+//! `std` feature, so not linked here), so that the hand-derived runtime and the
 //! generated code are evaluated, and counted, by the same instrument.
 //! Elementary functions go through `std` when it is available (the
 //! platform's libm, as a C controller would use) and through the `libm` crate
