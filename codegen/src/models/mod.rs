@@ -242,7 +242,7 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
     let eq = Equations { e, phi };
     // The constraints' first and second time derivatives, for the rate maps.
     let fdot: [Id; 3] = std::array::from_fn(|i| {
-        let row = Vec3::new(ctx.expr(eq.phi[i][0]), ctx.expr(eq.phi[i][1]), ctx.expr(eq.phi[i][2]));
+        let row = rod(&ctx, &eq.phi[i]);
         (row.dot(xd) + ctx.expr(eq.phi[i][3 + i]) * thd[i]).id()
     });
     let fddot: [Id; 3] = ctx.with_graph(|g| fdot.map(|f| time_derivative(g, f, &coords.tangents())));
@@ -265,7 +265,7 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
             // scale), through the Jacobian so that they share its entries:
             // with the constraints halved, dF_i/dx = x - j'_i identically.
             for i in 0..3 {
-                let d = Vec3::new(ctx.expr(eq.phi[i][0]), ctx.expr(eq.phi[i][1]), ctx.expr(eq.phi[i][2]));
+                let d = rod(&ctx, &eq.phi[i]);
                 named.push((name("F", i), (d.norm2() - l2 * l2).id()));
             }
             let f = ctx.with_graph(|g| factorize(g, phi_x(&eq)));
@@ -284,8 +284,7 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
             // thdd_i from Fddot_i with thdd_i = 0, likewise. Written with
             // the terms of inverse kinematics (kinematics::rates), and held
             // here to the maps derived from the constraints.
-            let row = |i: usize| Vec3::new(ctx.expr(phi[i][0]), ctx.expr(phi[i][1]), ctx.expr(phi[i][2]));
-            let rods = [row(0), row(1), row(2)];
+            let rods = [0, 1, 2].map(|i| rod(&ctx, &phi[i]));
             let rates = kinematics::rates(&sym, &arms, &rods, xd, xdd);
             let pivot: [Expr<'_>; 3] = std::array::from_fn(|i| ctx.expr(phi[i][3 + i]));
             let rate: [Expr<'_>; 3] = std::array::from_fn(|i| -(rods[i].dot(xd)) / pivot[i]);
@@ -401,7 +400,7 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
         Model::PaperForm => {
             let names: Vec<String> = (0..3).map(|i| name("passive", i)).collect();
             for (i, n) in names.iter().enumerate() {
-                let d = Vec3::new(ctx.expr(eq.phi[i][0]), ctx.expr(eq.phi[i][1]), ctx.expr(eq.phi[i][2]));
+                let d = rod(&ctx, &eq.phi[i]);
                 named.push((n.clone(), paper::out_of_plane(&sym, i, d).1.id()));
             }
             signature.with_singular_checks(&names, "l2_sq")
@@ -577,6 +576,12 @@ fn same_values(g: &Graph, a: &[Id], b: &[Id]) -> Result<(), usize> {
         first_difference(g, a, b, &inputs, &params, 1e-12)?;
     }
     Ok(())
+}
+
+/// The Cartesian part `dF_i/dx` of a row of the constraint Jacobian: with
+/// the constraints halved, the rod `d_i = x - j'_i` in the terms of the form.
+fn rod<'c>(ctx: &'c Ctx, row: &[Id; 6]) -> Vec3<'c> {
+    Vec3::new(ctx.expr(row[0]), ctx.expr(row[1]), ctx.expr(row[2]))
 }
 
 /// The entries of `rows`, row after row: the flat lists that
