@@ -602,10 +602,7 @@ fn emitted_c_reports_unreachable_and_singular_poses_and_leaves_outputs_alone() {
     // are undefined (singular in the mixed and joint forms, where M_s and
     // M_f are defined), and arm 1's pivot vanishes (singular for every
     // model in the Cartesian form).
-    let th1: f64 = 1.0;
-    let x = [p.r() + p.l1 * th1.cos(), p.l2, -p.l1 * th1.sin()];
-    let ik = delta_runtime::kinematics::inverse_kinematics(&p, x).expect("arms 2 and 3 reach the pose");
-    let th = [th1, ik[1], ik[2]];
+    let (x, th) = common::tangential_rod_pose(&p);
     let lines: Vec<FormLine> = (0..3).flat_map(|m| (0..3).map(move |form| (m, form, None, at(x, th)))).collect();
     let (_, rows) = run_forms(&exe, &p, &lines);
     let statuses: Vec<i32> = rows.iter().map(|r| r.0).collect();

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{assert_close, param_sets};
+use common::{assert_close, param_sets, tangential_rod_pose};
 use delta_generated::{Full, PaperForm, Simplified};
 use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
 use delta_runtime::{CartesianState, Error, InverseDynamics, JointState, Params};
@@ -248,20 +248,8 @@ fn every_non_finite_input_of_every_entry_point_is_refused() {
     assert_eq!(refused, 3 * 3 * (18 + 21 + 2 * (9 + 12)));
 }
 
-/// A pose of the D3-1200 whose rod 1 is tangential, `x - j'_1 = l2 e_t,1`:
-/// M_fp's out-of-plane angle of that passive link is 90 degrees
-/// (`D_1 = l2^2 - Y_1^2 = 0`, its in-plane angle undefined), and arm 1's
-/// pivot `d_1 . w_1` vanishes with it (arm 1 is on its inverse-kinematics
-/// boundary).
-fn tangential_rod_pose(p: &Params) -> ([f64; 3], [f64; 3]) {
-    let th1: f64 = 1.0;
-    let x = [p.r() + p.l1 * th1.cos(), p.l2, -p.l1 * th1.sin()];
-    let th = delta_runtime::kinematics::inverse_kinematics(p, x).expect("arms 2 and 3 reach the pose");
-    (x, [th1, th[1], th[2]])
-}
-
 #[test]
-fn a_passive_link_perpendicular_to_its_arm_is_singular_for_the_paper_form_only() {
+fn a_passive_link_perpendicular_to_its_arm_is_singular_for_the_paper_form() {
     let p = Params::d3_1200();
     let zero = [0.0; 3];
     let (x, th) = tangential_rod_pose(&p);
@@ -279,11 +267,8 @@ fn a_passive_link_perpendicular_to_its_arm_is_singular_for_the_paper_form_only()
     // that is not a number.
     assert_eq!(fp.tau_mixed(&mixed), Err(Error::Singular), "M_fp mixed");
     assert_eq!(fp.tau_joint(&joint), Err(Error::Singular), "M_fp joint");
+    let at_rest = CartesianState { x, xd: zero, xdd: zero };
     for (name, m) in [("M_s", &s), ("M_f", &f), ("M_fp", &fp)] {
-        assert_eq!(m.tau_cartesian(&joint_free(x)), Err(Error::Singular), "{name} Cartesian");
+        assert_eq!(m.tau_cartesian(&at_rest), Err(Error::Singular), "{name} Cartesian (arm 1's pivot vanishes)");
     }
-}
-
-fn joint_free(x: [f64; 3]) -> CartesianState<f64> {
-    CartesianState { x, xd: [0.0; 3], xdd: [0.0; 3] }
 }

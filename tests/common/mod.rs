@@ -41,3 +41,16 @@ pub fn assert_close(a: &[f64], b: &[f64], rel: f64, abs: f64, what: &str) {
         assert!((x - y).abs() <= tol, "{what}[{k}]: {x} vs {y} (difference {:e}, tolerance {tol:e})", (x - y).abs());
     }
 }
+
+/// A pose of robot `p` whose rod 1 is tangential, `x - j'_1 = l2 e_t,1`,
+/// as `(x, th)`: M_fp's out-of-plane angle of that passive link is 90
+/// degrees (`D_1 = l2^2 - Y_1^2 = 0`, its in-plane angle undefined), and
+/// arm 1's pivot `d_1 . w_1` vanishes with it (arm 1 is on its
+/// inverse-kinematics boundary). Arms 2 and 3 take their angles from
+/// inverse kinematics.
+pub fn tangential_rod_pose(p: &Params) -> ([f64; 3], [f64; 3]) {
+    let th1: f64 = 1.0;
+    let x = [p.r() + p.l1 * th1.cos(), p.l2, -p.l1 * th1.sin()];
+    let th = delta_runtime::kinematics::inverse_kinematics(p, x).expect("arms 2 and 3 reach the pose");
+    (x, [th1, th[1], th[2]])
+}
