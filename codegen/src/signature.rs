@@ -671,7 +671,10 @@ impl Signature {
             let k = at(&s);
             s.outputs.insert(k, out(scale, OutputKind::Scale));
         }
-        for n in names.iter().filter(|n| !has(self, n)) {
+        for n in names {
+            if has(&s, n) {
+                continue;
+            }
             let k = at(&s);
             s.outputs.insert(k, out(n.clone(), OutputKind::Check));
             let k = s.guards.iter().position(|g| g.test == Test::Finite).unwrap_or(s.guards.len());
