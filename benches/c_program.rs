@@ -90,13 +90,13 @@ fn main() -> Result<(), String> {
     // Kept beside the programs, to rerun them by hand: `bench 200 21 < states.txt`.
     std::fs::create_dir_all(&root).map_err(|e| e.to_string())?;
     std::fs::write(root.join("states.txt"), &input).map_err(|e| e.to_string())?;
-    let separate = run(&build(&root.join("separate"), false, Trig::Libm)?, &input, passes, rounds)?;
-    let inline = run(&build(&root.join("inline"), true, Trig::Libm)?, &input, passes, rounds)?;
-    let poly = run(&build(&root.join("poly"), false, Trig::Poly)?, &input, passes, rounds)?;
+    let separate = run(&build(&root.join("separate"), false, Trig::Poly)?, &input, passes, rounds)?;
+    let inline = run(&build(&root.join("inline"), true, Trig::Poly)?, &input, passes, rounds)?;
+    let libm = run(&build(&root.join("libm"), false, Trig::Libm)?, &input, passes, rounds)?;
     println!("C benchmark program (gcc {}), D3-1200, {STATES} states, median of {rounds} rounds", FLAGS.join(" "));
-    println!("| model | entry point | separate .c files | header-only (--c-inline) | separate, --trig poly |");
+    println!("| model | entry point | separate .c files | header-only (--c-inline) | separate, --trig libm |");
     println!("|---|---|---|---|---|");
-    for (((model, form, a), (_, _, b)), (_, _, l)) in separate.iter().zip(&inline).zip(&poly) {
+    for (((model, form, a), (_, _, b)), (_, _, l)) in separate.iter().zip(&inline).zip(&libm) {
         println!("| {model} | {form} | {a:.1} ns | {b:.1} ns | {l:.1} ns |");
     }
     Ok(())

@@ -1,7 +1,7 @@
 //! Evaluation speed over the same 1,000 consistent states of the D3-1200:
 //! the mixed entry point in the hand-derived runtime (M_s, M_f), the
 //! generated Rust (f64 and f32) and the emitted C (`-O2`, through FFI), for
-//! M_s, M_f and M_fp, the generated Rust also with `--trig poly`; and the joint-space and Cartesian entry points, the
+//! M_s, M_f and M_fp, the generated Rust also with `--trig libm`; and the joint-space and Cartesian entry points, the
 //! runtime's (generic kinematics) against the generated (kinematics fused). Criterion reports time per batch of 1,000 evaluations and the
 //! throughput in evaluations per second.
 //!
@@ -144,10 +144,10 @@ fn evaluation(c: &mut Criterion) {
     let gs = delta_generated::Simplified::<f64>::new(&p).unwrap();
     let gf = delta_generated::Full::<f64>::new(&p).unwrap();
     let gfp = delta_generated::PaperForm::<f64>::new(&p).unwrap();
-    // The same code with the polynomial sine and cosine (`--trig poly`).
-    let ls = delta_generated::poly_trig::simplified::Simplified::<f64>::new(&p).unwrap();
-    let lf = delta_generated::poly_trig::full::Full::<f64>::new(&p).unwrap();
-    let lfp = delta_generated::poly_trig::paper_form::PaperForm::<f64>::new(&p).unwrap();
+    // The same code with the math library's sine and cosine (`--trig libm`).
+    let ls = delta_generated::libm_trig::simplified::Simplified::<f64>::new(&p).unwrap();
+    let lf = delta_generated::libm_trig::full::Full::<f64>::new(&p).unwrap();
+    let lfp = delta_generated::libm_trig::paper_form::PaperForm::<f64>::new(&p).unwrap();
     let gs32 = delta_generated::Simplified::<f32>::new(&p).unwrap();
     let gf32 = delta_generated::Full::<f32>::new(&p).unwrap();
     let gfp32 = delta_generated::PaperForm::<f32>::new(&p).unwrap();
@@ -158,14 +158,14 @@ fn evaluation(c: &mut Criterion) {
     use delta_runtime::InverseDynamics;
     bench(c, "M_s", "runtime f64", &states, |s| rs.tau_mixed(s));
     bench(c, "M_s", "generated Rust f64", &states, |s| gs.tau_mixed(s));
-    bench(c, "M_s", "generated Rust f64, poly trig", &states, |s| ls.tau_mixed(s));
+    bench(c, "M_s", "generated Rust f64, libm trig", &states, |s| ls.tau_mixed(s));
     bench(c, "M_s", "emitted C double", &states, |s| cs.eval(s));
     bench(c, "M_f", "runtime f64", &states, |s| rf.tau_mixed(s));
     bench(c, "M_f", "generated Rust f64", &states, |s| gf.tau_mixed(s));
-    bench(c, "M_f", "generated Rust f64, poly trig", &states, |s| lf.tau_mixed(s));
+    bench(c, "M_f", "generated Rust f64, libm trig", &states, |s| lf.tau_mixed(s));
     bench(c, "M_f", "emitted C double", &states, |s| cf.eval(s));
     bench(c, "M_fp", "generated Rust f64", &states, |s| gfp.tau_mixed(s));
-    bench(c, "M_fp", "generated Rust f64, poly trig", &states, |s| lfp.tau_mixed(s));
+    bench(c, "M_fp", "generated Rust f64, libm trig", &states, |s| lfp.tau_mixed(s));
     bench(c, "M_fp", "emitted C double", &states, |s| cfp.eval(s));
 
     // The joint-space and Cartesian entry points: the runtime through its
@@ -221,7 +221,7 @@ fn evaluation(c: &mut Criterion) {
     bench(c, "M_fp regressor", "generated Rust f64, joint", &joints, |s| gfp.regressor_joint(s));
 
     // The floor every model pays: the three sine and cosine pairs, by libm
-    // and by the polynomial kernel the generated code calls.
+    // and by the table kernel the generated code calls.
     bench(c, "floor", "3 sin + 3 cos", &states, |s| [0, 1, 2].map(|i| (s.th[i].sin(), s.th[i].cos())));
     bench(c, "floor", "3 sin_cos_poly", &states, |s| [0, 1, 2].map(|i| delta_runtime::Real::sin_cos_poly(s.th[i])));
 

@@ -15,13 +15,13 @@ fn main() {
         eprintln!("delta-generated: code generation failed: {e}");
         std::process::exit(1);
     }
-    // The same models with the polynomial sine and cosine kernel, for the
-    // benchmarks and tests that compare the two (feature `poly-trig`).
-    if std::env::var_os("CARGO_FEATURE_POLY_TRIG").is_some() {
-        let dir = std::path::Path::new(&out).join("poly_trig");
-        let poly = delta_codegen::Builder::all().trig(delta_codegen::emit::Trig::Poly);
-        if let Err(e) = poly.emit_rust(&dir) {
-            eprintln!("delta-generated: code generation (polynomial trigonometry) failed: {e}");
+    // The same models with the math library's sine and cosine, for the
+    // benchmarks and tests that compare the two (feature `libm-trig`).
+    if std::env::var_os("CARGO_FEATURE_LIBM_TRIG").is_some() {
+        let dir = std::path::Path::new(&out).join("libm_trig");
+        let libm = delta_codegen::Builder::all().trig(delta_codegen::emit::Trig::Libm);
+        if let Err(e) = libm.emit_rust(&dir) {
+            eprintln!("delta-generated: code generation (math-library trigonometry) failed: {e}");
             std::process::exit(1);
         }
     }

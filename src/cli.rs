@@ -74,9 +74,8 @@ pub enum FloatArg {
 /// How the generated code computes sines and cosines.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum TrigArg {
-    /// One polynomial evaluation gives both (within 1.5 ulp in f64 for
-    /// |angle| <= 5 pi / 4, libm outside); slower than glibc on the
-    /// measured machine, for targets whose math library is slow.
+    /// One evaluation of the table kernel gives both (within 1.25 ulp in
+    /// f64 and f32 for |angle| <= 5 pi / 4, libm outside).
     Poly,
     /// The math library's sin and cos.
     Libm,
@@ -105,7 +104,7 @@ pub struct GenerateArgs {
     #[arg(long)]
     pub c_inline: bool,
     /// How the joint angles' sines and cosines are computed.
-    #[arg(long, value_enum, default_value = "libm")]
+    #[arg(long, value_enum, default_value = "poly")]
     pub trig: TrigArg,
     /// Leave out `delta_<m>_selftest` (C and Structured Text), the function
     /// that checks a port against the generator's own results.

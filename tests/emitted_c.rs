@@ -703,7 +703,7 @@ fn kernel_angles(limit: f64) -> Vec<f64> {
 
 #[test]
 fn emitted_c_sine_and_cosine_are_the_rust_kernel_bit_for_bit() {
-    use delta_runtime::trig::{sin_cos, F32, F64};
+    use delta_runtime::trig::{cells, sin_cos, F32, F64};
     for float in [Float::F64, Float::F32] {
         let out = dir(&format!("sincos-{float:?}"));
         let builder = Builder::new(delta_codegen::models::Model::Simplified).float(float).trig(Trig::Poly);
@@ -739,9 +739,9 @@ fn emitted_c_sine_and_cosine_are_the_rust_kernel_bit_for_bit() {
         assert_eq!(rows.len(), angles.len());
         for (&x, &(s, c)) in angles.iter().zip(&rows) {
             let want = match float {
-                Float::F64 => sin_cos(x, &F64),
+                Float::F64 => sin_cos(x, &F64, &cells::F64),
                 Float::F32 => {
-                    let (s, c) = sin_cos(x as f32, &F32);
+                    let (s, c) = sin_cos(x as f32, &F32, &cells::F32);
                     (f64::from(s), f64::from(c))
                 }
             };

@@ -18,9 +18,9 @@ fn generated(p: &Params) -> [Box<dyn InverseDynamics<f64>>; 3] {
     ]
 }
 
-/// The same models generated with `--trig poly`.
-fn generated_poly(p: &Params) -> [Box<dyn InverseDynamics<f64>>; 3] {
-    use delta_generated::poly_trig::{full, paper_form, simplified};
+/// The same models generated with `--trig libm`.
+fn generated_libm(p: &Params) -> [Box<dyn InverseDynamics<f64>>; 3] {
+    use delta_generated::libm_trig::{full, paper_form, simplified};
     [
         Box::new(simplified::Simplified::<f64>::new(p).unwrap()),
         Box::new(full::Full::<f64>::new(p).unwrap()),
@@ -30,7 +30,7 @@ fn generated_poly(p: &Params) -> [Box<dyn InverseDynamics<f64>>; 3] {
 
 /// Both trigonometry settings.
 fn generated_both(p: &Params) -> [[Box<dyn InverseDynamics<f64>>; 3]; 2] {
-    [generated(p), generated_poly(p)]
+    [generated(p), generated_libm(p)]
 }
 
 #[test]

@@ -56,9 +56,9 @@ fn emitted_rust_matches_interpreter_and_runtime_for_every_model() {
 }
 
 #[test]
-fn polynomial_trigonometry_gives_the_torques_of_libm_within_1e_12() {
-    use delta_generated::poly_trig::{full, paper_form, simplified};
-    let poly = |model: Model, p: &Params| -> Box<dyn InverseDynamics<f64>> {
+fn table_trigonometry_gives_the_torques_of_libm_within_1e_12() {
+    use delta_generated::libm_trig::{full, paper_form, simplified};
+    let libm = |model: Model, p: &Params| -> Box<dyn InverseDynamics<f64>> {
         match model {
             Model::Simplified => Box::new(simplified::Simplified::<f64>::new(p).unwrap()),
             Model::Full => Box::new(full::Full::<f64>::new(p).unwrap()),
@@ -68,7 +68,7 @@ fn polynomial_trigonometry_gives_the_torques_of_libm_within_1e_12() {
     let mut worst = 0.0f64;
     for model in Model::ALL {
         for (name, p) in param_sets() {
-            let (poly, libm) = (poly(model, &p), generated::<f64>(model, &p));
+            let (poly, libm) = (generated::<f64>(model, &p), libm(model, &p));
             for (n, st) in consistent_states(&p, 41, 300, &Limits::default()).iter().enumerate() {
                 let pairs = [
                     (poly.tau_mixed(st).unwrap(), libm.tau_mixed(st).unwrap(), "mixed"),
@@ -83,8 +83,8 @@ fn polynomial_trigonometry_gives_the_torques_of_libm_within_1e_12() {
         }
     }
     // The kernel is not libm: the torques differ in their last bits somewhere.
-    assert!(worst > 0.0, "polynomial and libm torques are identical: is the kernel called?");
-    println!("polynomial vs libm trigonometry: worst relative torque difference {worst:e}");
+    assert!(worst > 0.0, "table-kernel and libm torques are identical: is the kernel called?");
+    println!("table kernel vs libm trigonometry: worst relative torque difference {worst:e}");
 }
 
 #[test]

@@ -98,7 +98,7 @@ impl Builder {
             fold_params: false,
             float: Float::F64,
             c_inline: false,
-            trig: Trig::Libm,
+            trig: Trig::Poly,
             options: Options::default(),
             selftest: true,
             plcopen: false,
@@ -163,7 +163,7 @@ impl Builder {
     }
 
     /// How the code computes the sines and cosines of the joint angles: the
-    /// math library ([`Trig::Libm`], the default) or the polynomial kernel.
+    /// table kernel ([`Trig::Poly`], the default) or the math library.
     pub fn trig(mut self, trig: Trig) -> Self {
         self.trig = trig;
         self

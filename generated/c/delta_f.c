@@ -144,15 +144,18 @@ int delta_f_tau_mixed(const delta_f_coeffs *k,
     if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
         const delta_real t2 = ((xdd[2] * k->c[7]) - k->c[8]);
         const delta_real t3 = (x[0] + (k->c[10] - (t1 * k->c[0])));
-        const delta_real t4 = sin(th[1]);
-        const delta_real t5 = cos(th[1]);
+        delta_real t4;
+        delta_real t5;
+        delta_sincos(th[1], &t4, &t5);
         const delta_real t6 = (x[1] + (k->c[13] - (t5 * k->c[14])));
-        const delta_real t7 = sin(th[2]);
-        const delta_real t8 = cos(th[2]);
+        delta_real t7;
+        delta_real t8;
+        delta_sincos(th[2], &t7, &t8);
         const delta_real t9 = (x[2] + (t7 * k->c[0]));
         const delta_real t10 = (x[2] + (t4 * k->c[0]));
         const delta_real t11 = (x[1] + (k->c[12] + (t8 * k->c[14])));
@@ -228,15 +231,18 @@ int delta_f_tau_mixed_ext(const delta_f_coeffs *k,
     if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
         const delta_real t2 = ((xdd[2] * k->c[7]) - k->c[8]);
         const delta_real t3 = (x[0] + (k->c[10] - (t1 * k->c[0])));
-        const delta_real t4 = sin(th[1]);
-        const delta_real t5 = cos(th[1]);
+        delta_real t4;
+        delta_real t5;
+        delta_sincos(th[1], &t4, &t5);
         const delta_real t6 = (x[1] + (k->c[13] - (t5 * k->c[14])));
-        const delta_real t7 = sin(th[2]);
-        const delta_real t8 = cos(th[2]);
+        delta_real t7;
+        delta_real t8;
+        delta_sincos(th[2], &t7, &t8);
         const delta_real t9 = (x[2] + (t7 * k->c[0]));
         const delta_real t10 = (x[2] + (t4 * k->c[0]));
         const delta_real t11 = (x[1] + (k->c[12] + (t8 * k->c[14])));
@@ -310,13 +316,16 @@ int delta_f_tau_joint(const delta_f_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[2]);
-        const delta_real t3 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (k->c[12] + (t3 * k->c[14]));
-        const delta_real t5 = sin(th[1]);
-        const delta_real t6 = cos(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * k->c[16]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[27] - t8);
@@ -445,13 +454,16 @@ int delta_f_tau_joint_ext(const delta_f_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[2]);
-        const delta_real t3 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (k->c[12] + (t3 * k->c[14]));
-        const delta_real t5 = sin(th[1]);
-        const delta_real t6 = cos(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * k->c[16]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[27] - t8);
@@ -886,13 +898,16 @@ int delta_f_forward_joint(const delta_f_coeffs *k,
     if (!k || !thdd) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[2]);
-        const delta_real t3 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (k->c[12] + (t3 * k->c[14]));
-        const delta_real t5 = sin(th[1]);
-        const delta_real t6 = cos(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * k->c[16]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[27] - t8);
@@ -1086,13 +1101,16 @@ int delta_f_forward_joint_ext(const delta_f_coeffs *k,
     if (!k || !thdd) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[2]);
-        const delta_real t3 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (k->c[12] + (t3 * k->c[14]));
-        const delta_real t5 = sin(th[1]);
-        const delta_real t6 = cos(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * k->c[16]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[27] - t8);
@@ -1285,13 +1303,16 @@ int delta_f_mass_joint(const delta_f_coeffs *k,
     if (!k || !mass) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[2]);
-        const delta_real t3 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (k->c[12] + (t3 * k->c[14]));
-        const delta_real t5 = sin(th[1]);
-        const delta_real t6 = cos(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * k->c[16]);
         const delta_real t8 = (k->c[27] - (k->c[0] * t1));
         const delta_real t9 = (k->c[12] + (t6 * k->c[14]));
@@ -1415,16 +1436,19 @@ int delta_f_energy_joint(const delta_f_coeffs *k,
     if (!k || !energy) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
         const delta_real t2 = (k->c[0] * t0);
-        const delta_real t3 = sin(th[1]);
-        const delta_real t4 = cos(th[1]);
+        delta_real t3;
+        delta_real t4;
+        delta_sincos(th[1], &t3, &t4);
         const delta_real t5 = (k->c[0] * t3);
         const delta_real t6 = (t2 - t5);
         const delta_real t7 = (k->c[27] - (k->c[0] * t1));
-        const delta_real t8 = sin(th[2]);
-        const delta_real t9 = cos(th[2]);
+        delta_real t8;
+        delta_real t9;
+        delta_sincos(th[2], &t8, &t9);
         const delta_real t10 = (t7 - (t9 * k->c[16]));
         const delta_real t11 = (t4 * k->c[16]);
         const delta_real t12 = (t7 - t11);
@@ -1542,14 +1566,17 @@ int delta_f_regressor_joint(const delta_f_coeffs *k,
     if (!k || !Y) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[2]);
-        const delta_real t1 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[2], &t0, &t1);
         const delta_real t2 = (k->c[12] + (t1 * k->c[14]));
-        const delta_real t3 = sin(th[1]);
-        const delta_real t4 = cos(th[1]);
+        delta_real t3;
+        delta_real t4;
+        delta_sincos(th[1], &t3, &t4);
         const delta_real t5 = (t4 * k->c[16]);
-        const delta_real t6 = sin(th[0]);
-        const delta_real t7 = cos(th[0]);
+        delta_real t6;
+        delta_real t7;
+        delta_sincos(th[0], &t6, &t7);
         const delta_real t8 = (k->c[0] * t7);
         const delta_real t9 = (k->c[27] - t8);
         const delta_real t10 = (k->c[12] + (t4 * k->c[14]));
@@ -1816,17 +1843,20 @@ int delta_f_regressor_mixed(const delta_f_coeffs *k,
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (xdd[0] * 2.0);
-        const delta_real t1 = sin(th[1]);
-        const delta_real t2 = cos(th[1]);
+        delta_real t1;
+        delta_real t2;
+        delta_sincos(th[1], &t1, &t2);
         const delta_real t3 = (x[1] + (k->c[13] - (t2 * k->c[14])));
-        const delta_real t4 = sin(th[2]);
-        const delta_real t5 = cos(th[2]);
+        delta_real t4;
+        delta_real t5;
+        delta_sincos(th[2], &t4, &t5);
         const delta_real t6 = (x[2] + (t4 * k->c[0]));
         const delta_real t7 = (x[2] + (t1 * k->c[0]));
         const delta_real t8 = (x[1] + (k->c[12] + (t5 * k->c[14])));
         const delta_real t9 = ((t3 * t6) - (t7 * t8));
-        const delta_real t10 = sin(th[0]);
-        const delta_real t11 = cos(th[0]);
+        delta_real t10;
+        delta_real t11;
+        delta_sincos(th[0], &t10, &t11);
         const delta_real t12 = (x[0] + (k->c[10] - (t11 * k->c[0])));
         const delta_real t13 = (x[0] + (k->c[15] + (t5 * k->c[16])));
         const delta_real t14 = (x[0] + (k->c[15] + (t2 * k->c[16])));

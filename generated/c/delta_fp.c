@@ -185,8 +185,9 @@ int delta_fp_tau_mixed(const delta_fp_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
         const delta_real t2 = ((xdd[2] * k->c[7]) - k->c[8]);
         const delta_real t3 = (xdd[0] * t0);
         const delta_real t4 = (x[1] * x[1]);
@@ -194,11 +195,13 @@ int delta_fp_tau_mixed(const delta_fp_coeffs *k,
         const delta_real t6 = (1.0 / t5);
         const delta_real t7 = ((xd[0] * t0) + (xd[2] * t1));
         const delta_real t8 = (x[0] + (k->c[19] - (t1 * k->c[0])));
-        const delta_real t9 = sin(th[1]);
-        const delta_real t10 = cos(th[1]);
+        delta_real t9;
+        delta_real t10;
+        delta_sincos(th[1], &t9, &t10);
         const delta_real t11 = (x[1] + (k->c[22] - (t10 * k->c[23])));
-        const delta_real t12 = sin(th[2]);
-        const delta_real t13 = cos(th[2]);
+        delta_real t12;
+        delta_real t13;
+        delta_sincos(th[2], &t12, &t13);
         const delta_real t14 = (x[2] + (t12 * k->c[0]));
         const delta_real t15 = (x[2] + (t9 * k->c[0]));
         const delta_real t16 = (x[1] + (k->c[21] + (t13 * k->c[23])));
@@ -353,8 +356,9 @@ int delta_fp_tau_mixed_ext(const delta_fp_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
         const delta_real t2 = ((xdd[2] * k->c[7]) - k->c[8]);
         const delta_real t3 = (xdd[0] * t0);
         const delta_real t4 = (x[1] * x[1]);
@@ -362,11 +366,13 @@ int delta_fp_tau_mixed_ext(const delta_fp_coeffs *k,
         const delta_real t6 = (1.0 / t5);
         const delta_real t7 = ((xd[0] * t0) + (xd[2] * t1));
         const delta_real t8 = (x[0] + (k->c[19] - (t1 * k->c[0])));
-        const delta_real t9 = sin(th[1]);
-        const delta_real t10 = cos(th[1]);
+        delta_real t9;
+        delta_real t10;
+        delta_sincos(th[1], &t9, &t10);
         const delta_real t11 = (x[1] + (k->c[22] - (t10 * k->c[23])));
-        const delta_real t12 = sin(th[2]);
-        const delta_real t13 = cos(th[2]);
+        delta_real t12;
+        delta_real t13;
+        delta_sincos(th[2], &t12, &t13);
         const delta_real t14 = (x[2] + (t12 * k->c[0]));
         const delta_real t15 = (x[2] + (t9 * k->c[0]));
         const delta_real t16 = (x[1] + (k->c[21] + (t13 * k->c[23])));
@@ -519,13 +525,16 @@ int delta_fp_tau_joint(const delta_fp_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[2]);
-        const delta_real t3 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (k->c[21] + (t3 * k->c[23]));
-        const delta_real t5 = sin(th[1]);
-        const delta_real t6 = cos(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * k->c[25]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[52] - t8);
@@ -750,13 +759,16 @@ int delta_fp_tau_joint_ext(const delta_fp_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[2]);
-        const delta_real t3 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (k->c[21] + (t3 * k->c[23]));
-        const delta_real t5 = sin(th[1]);
-        const delta_real t6 = cos(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * k->c[25]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[52] - t8);
@@ -1475,13 +1487,16 @@ int delta_fp_forward_joint(const delta_fp_coeffs *k,
     if (!k || !thdd) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[2]);
-        const delta_real t3 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (k->c[21] + (t3 * k->c[23]));
-        const delta_real t5 = sin(th[1]);
-        const delta_real t6 = cos(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * k->c[25]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[52] - t8);
@@ -1806,13 +1821,16 @@ int delta_fp_forward_joint_ext(const delta_fp_coeffs *k,
     if (!k || !thdd) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[2]);
-        const delta_real t3 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (k->c[21] + (t3 * k->c[23]));
-        const delta_real t5 = sin(th[1]);
-        const delta_real t6 = cos(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * k->c[25]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[52] - t8);
@@ -2136,13 +2154,16 @@ int delta_fp_mass_joint(const delta_fp_coeffs *k,
     if (!k || !mass) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[2]);
-        const delta_real t3 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (k->c[21] + (t3 * k->c[23]));
-        const delta_real t5 = sin(th[1]);
-        const delta_real t6 = cos(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * k->c[25]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[52] - t8);
@@ -2351,15 +2372,18 @@ int delta_fp_energy_joint(const delta_fp_coeffs *k,
     if (!k || !energy) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[2]);
-        const delta_real t1 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[2], &t0, &t1);
         const delta_real t2 = (t1 * k->c[25]);
-        const delta_real t3 = sin(th[0]);
-        const delta_real t4 = cos(th[0]);
+        delta_real t3;
+        delta_real t4;
+        delta_sincos(th[0], &t3, &t4);
         const delta_real t5 = (k->c[0] * t4);
         const delta_real t6 = (k->c[21] + (t1 * k->c[23]));
-        const delta_real t7 = sin(th[1]);
-        const delta_real t8 = cos(th[1]);
+        delta_real t7;
+        delta_real t8;
+        delta_sincos(th[1], &t7, &t8);
         const delta_real t9 = (t8 * k->c[25]);
         const delta_real t10 = (k->c[52] - t5);
         const delta_real t11 = (k->c[21] + (t8 * k->c[23]));
@@ -2511,14 +2535,17 @@ int delta_fp_regressor_joint(const delta_fp_coeffs *k,
     if (!k || !Y) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[2]);
-        const delta_real t1 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[2], &t0, &t1);
         const delta_real t2 = (k->c[21] + (t1 * k->c[23]));
-        const delta_real t3 = sin(th[1]);
-        const delta_real t4 = cos(th[1]);
+        delta_real t3;
+        delta_real t4;
+        delta_sincos(th[1], &t3, &t4);
         const delta_real t5 = (t4 * k->c[25]);
-        const delta_real t6 = sin(th[0]);
-        const delta_real t7 = cos(th[0]);
+        delta_real t6;
+        delta_real t7;
+        delta_sincos(th[0], &t6, &t7);
         const delta_real t8 = (k->c[0] * t7);
         const delta_real t9 = (k->c[52] - t8);
         const delta_real t10 = (k->c[21] + (t4 * k->c[23]));
@@ -2941,17 +2968,20 @@ int delta_fp_regressor_mixed(const delta_fp_coeffs *k,
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (xdd[0] * 2.0);
-        const delta_real t1 = sin(th[1]);
-        const delta_real t2 = cos(th[1]);
+        delta_real t1;
+        delta_real t2;
+        delta_sincos(th[1], &t1, &t2);
         const delta_real t3 = (x[1] + (k->c[22] - (t2 * k->c[23])));
-        const delta_real t4 = sin(th[2]);
-        const delta_real t5 = cos(th[2]);
+        delta_real t4;
+        delta_real t5;
+        delta_sincos(th[2], &t4, &t5);
         const delta_real t6 = (x[2] + (t4 * k->c[0]));
         const delta_real t7 = (x[2] + (t1 * k->c[0]));
         const delta_real t8 = (x[1] + (k->c[21] + (t5 * k->c[23])));
         const delta_real t9 = ((t3 * t6) - (t7 * t8));
-        const delta_real t10 = sin(th[0]);
-        const delta_real t11 = cos(th[0]);
+        delta_real t10;
+        delta_real t11;
+        delta_sincos(th[0], &t10, &t11);
         const delta_real t12 = (x[0] + (k->c[19] - (t11 * k->c[0])));
         const delta_real t13 = (x[0] + (k->c[24] + (t5 * k->c[25])));
         const delta_real t14 = (x[0] + (k->c[24] + (t2 * k->c[25])));

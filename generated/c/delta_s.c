@@ -106,14 +106,17 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
     if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
         const delta_real t2 = (x[0] + (k->c[9] - (t1 * k->c[0])));
-        const delta_real t3 = sin(th[1]);
-        const delta_real t4 = cos(th[1]);
+        delta_real t3;
+        delta_real t4;
+        delta_sincos(th[1], &t3, &t4);
         const delta_real t5 = (x[1] + (k->c[12] - (t4 * k->c[13])));
-        const delta_real t6 = sin(th[2]);
-        const delta_real t7 = cos(th[2]);
+        delta_real t6;
+        delta_real t7;
+        delta_sincos(th[2], &t6, &t7);
         const delta_real t8 = (x[2] + (t6 * k->c[0]));
         const delta_real t9 = (x[2] + (t3 * k->c[0]));
         const delta_real t10 = (x[1] + (k->c[11] + (t7 * k->c[13])));
@@ -182,14 +185,17 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
     if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
         const delta_real t2 = (x[0] + (k->c[9] - (t1 * k->c[0])));
-        const delta_real t3 = sin(th[1]);
-        const delta_real t4 = cos(th[1]);
+        delta_real t3;
+        delta_real t4;
+        delta_sincos(th[1], &t3, &t4);
         const delta_real t5 = (x[1] + (k->c[12] - (t4 * k->c[13])));
-        const delta_real t6 = sin(th[2]);
-        const delta_real t7 = cos(th[2]);
+        delta_real t6;
+        delta_real t7;
+        delta_sincos(th[2], &t6, &t7);
         const delta_real t8 = (x[2] + (t6 * k->c[0]));
         const delta_real t9 = (x[2] + (t3 * k->c[0]));
         const delta_real t10 = (x[1] + (k->c[11] + (t7 * k->c[13])));
@@ -256,13 +262,16 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[2]);
-        const delta_real t3 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
-        const delta_real t5 = sin(th[1]);
-        const delta_real t6 = cos(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * k->c[15]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[21] - t8);
@@ -383,13 +392,16 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[2]);
-        const delta_real t3 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
-        const delta_real t5 = sin(th[1]);
-        const delta_real t6 = cos(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * k->c[15]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[21] - t8);
@@ -800,13 +812,16 @@ int delta_s_forward_joint(const delta_s_coeffs *k,
     if (!k || !thdd) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[2]);
-        const delta_real t3 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
-        const delta_real t5 = sin(th[1]);
-        const delta_real t6 = cos(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * k->c[15]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[21] - t8);
@@ -975,13 +990,16 @@ int delta_s_forward_joint_ext(const delta_s_coeffs *k,
     if (!k || !thdd) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[2]);
-        const delta_real t3 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
-        const delta_real t5 = sin(th[1]);
-        const delta_real t6 = cos(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * k->c[15]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[21] - t8);
@@ -1149,13 +1167,16 @@ int delta_s_mass_joint(const delta_s_coeffs *k,
     if (!k || !mass) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[2]);
-        const delta_real t3 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
-        const delta_real t5 = sin(th[1]);
-        const delta_real t6 = cos(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * k->c[15]);
         const delta_real t8 = (k->c[21] - (k->c[0] * t1));
         const delta_real t9 = (k->c[11] + (t6 * k->c[13]));
@@ -1264,14 +1285,17 @@ int delta_s_energy_joint(const delta_s_coeffs *k,
     if (!k || !energy) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[0]);
-        const delta_real t1 = cos(th[0]);
-        const delta_real t2 = sin(th[1]);
-        const delta_real t3 = cos(th[1]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[1], &t2, &t3);
         const delta_real t4 = (k->c[0] * (t0 - t2));
         const delta_real t5 = (k->c[21] - (k->c[0] * t1));
-        const delta_real t6 = sin(th[2]);
-        const delta_real t7 = cos(th[2]);
+        delta_real t6;
+        delta_real t7;
+        delta_sincos(th[2], &t6, &t7);
         const delta_real t8 = (t5 - (t7 * k->c[15]));
         const delta_real t9 = (t3 * k->c[15]);
         const delta_real t10 = (t5 - t9);
@@ -1350,14 +1374,17 @@ int delta_s_regressor_joint(const delta_s_coeffs *k,
     if (!k || !Y) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sin(th[2]);
-        const delta_real t1 = cos(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[2], &t0, &t1);
         const delta_real t2 = (k->c[11] + (t1 * k->c[13]));
-        const delta_real t3 = sin(th[1]);
-        const delta_real t4 = cos(th[1]);
+        delta_real t3;
+        delta_real t4;
+        delta_sincos(th[1], &t3, &t4);
         const delta_real t5 = (t4 * k->c[15]);
-        const delta_real t6 = sin(th[0]);
-        const delta_real t7 = cos(th[0]);
+        delta_real t6;
+        delta_real t7;
+        delta_sincos(th[0], &t6, &t7);
         const delta_real t8 = (k->c[21] - (k->c[0] * t7));
         const delta_real t9 = (k->c[11] + (t4 * k->c[13]));
         const delta_real t10 = (t8 - (t1 * k->c[15]));
@@ -1568,17 +1595,20 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (xdd[0] * 2.0);
-        const delta_real t1 = sin(th[1]);
-        const delta_real t2 = cos(th[1]);
+        delta_real t1;
+        delta_real t2;
+        delta_sincos(th[1], &t1, &t2);
         const delta_real t3 = (x[1] + (k->c[12] - (t2 * k->c[13])));
-        const delta_real t4 = sin(th[2]);
-        const delta_real t5 = cos(th[2]);
+        delta_real t4;
+        delta_real t5;
+        delta_sincos(th[2], &t4, &t5);
         const delta_real t6 = (x[2] + (t4 * k->c[0]));
         const delta_real t7 = (x[2] + (t1 * k->c[0]));
         const delta_real t8 = (x[1] + (k->c[11] + (t5 * k->c[13])));
         const delta_real t9 = ((t3 * t6) - (t7 * t8));
-        const delta_real t10 = sin(th[0]);
-        const delta_real t11 = cos(th[0]);
+        delta_real t10;
+        delta_real t11;
+        delta_sincos(th[0], &t10, &t11);
         const delta_real t12 = (x[0] + (k->c[9] - (t11 * k->c[0])));
         const delta_real t13 = (x[0] + (k->c[14] + (t5 * k->c[15])));
         const delta_real t14 = (x[0] + (k->c[14] + (t2 * k->c[15])));

@@ -83,12 +83,12 @@ macro_rules! models {
 
 models!("");
 
-/// The three models generated with `--trig poly`: the polynomial sine and
-/// cosine kernel of `delta_runtime::trig` instead of the math library's
-/// (feature `poly-trig`).
-#[cfg(feature = "poly-trig")]
-pub mod poly_trig {
-    models!("/poly_trig");
+/// The three models generated with `--trig libm`: the math library's sine
+/// and cosine instead of the table kernel of `delta_runtime::trig` (feature
+/// `libm-trig`).
+#[cfg(feature = "libm-trig")]
+pub mod libm_trig {
+    models!("/libm_trig");
 }
 
 pub use full::Full;

@@ -203,7 +203,13 @@ impl Real for Counted {
 /// ([`crate::trig::sin_cos`]) on its polynomial path, the same in every
 /// quadrant: the kernel run on the counting scalar.
 pub fn sin_cos_counts(kernel: &SinCosKernel) -> OpCounts {
-    measure(|| sin_cos(Counted::from(0.5), kernel)).1
+    measure(|| sin_cos(Counted::from(0.5), kernel, &counted_cells())).1
+}
+
+/// The kernel's table in the counting scalar (its values, loaded, cost no
+/// operation).
+fn counted_cells() -> [crate::trig::cells::Cell<Counted>; crate::trig::cells::COUNT] {
+    core::array::from_fn(|i| crate::trig::cells::F64[i].map(Counted::from))
 }
 
 #[cfg(test)]
@@ -214,12 +220,13 @@ mod tests {
     #[test]
     fn every_quadrant_of_the_sine_and_cosine_kernel_costs_the_same_operations() {
         let counts = sin_cos_counts(&F64);
-        for x in [-3.0, -2.0, -1.0, 0.1, 1.0, 2.0, 3.0] {
-            assert_eq!(measure(|| sin_cos(Counted::from(x), &F64)).1, counts, "{x}");
+        let cells = counted_cells();
+        for x in [-3.9, -3.0, -2.0, -1.0, 0.0, 0.1, 1.0, 2.0, 3.0, 3.9] {
+            assert_eq!(measure(|| sin_cos(Counted::from(x), &F64, &cells)).1, counts, "{x}");
         }
-        assert_eq!((counts.mul, counts.add, counts.sub, counts.sin, counts.cos), (22, 14, 6, 0, 0));
+        assert_eq!((counts.mul, counts.add, counts.sub, counts.sin, counts.cos), (21, 12, 7, 0, 0));
         let short = sin_cos_counts(&F32);
-        assert_eq!(short.total(), counts.total() - 12);
+        assert_eq!(short.total(), counts.total() - 7);
     }
 
     #[test]

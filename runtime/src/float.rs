@@ -73,7 +73,7 @@ macro_rules! impl_real {
             }
             #[inline(always)]
             fn sin_cos_poly(self) -> (Self, Self) {
-                crate::trig::sin_cos(self, &crate::trig::$kernel)
+                crate::trig::sin_cos(self, &crate::trig::$kernel, &crate::trig::cells::$kernel)
             }
         }
     };

@@ -50,10 +50,11 @@ pub trait Real:
     fn epsilon() -> Self;
 
     /// `(sin self, cos self)` in one evaluation: for `f64` and `f32` the
-    /// bounded-range polynomial kernel of [`crate::trig`] (within 1.5 ulp,
+    /// bounded-range table kernel of [`crate::trig`] (within 1.25 ulp,
     /// libm outside `|x| <= 5 pi / 4`); by default the two libm functions,
     /// so that the counting scalar counts one sine and one cosine as the
-    /// paper's Table 6 does. The generated code calls it with `--trig poly`.
+    /// paper's Table 6 does. The generated code calls it with `--trig poly`
+    /// (the default).
     #[inline(always)]
     fn sin_cos_poly(self) -> (Self, Self) {
         (self.sin(), self.cos())

@@ -158,7 +158,10 @@ impl CBackend {
             match line {
                 Line::Single(s) => lines.push(single(s)?),
                 Line::SinCos { arg, sin: Some(ts), cos: Some(tc) } => {
-                    lines.push(format!("delta_real t{ts}, t{tc};"));
+                    // One declaration a line: MISRA C:2012 rule 12.3 (as
+                    // cppcheck reads it) takes a comma there for the operator.
+                    lines.push(format!("delta_real t{ts};"));
+                    lines.push(format!("delta_real t{tc};"));
                     lines.push(format!("delta_sincos({}, &t{ts}, &t{tc});", self.expr(arg, 't', Some(sig))?));
                 }
                 Line::SinCos { arg, sin, cos } => {

@@ -1,18 +1,43 @@
 //! The C of the bounded-range sine and cosine kernel (`--trig poly`):
-//! `delta_sincos` and its one-sided forms in `delta_common.h`, written from
-//! the constants of `delta_runtime::trig` so that the C computes, operation
-//! for operation, what the Rust computes.
+//! `delta_sincos`, its table and its one-sided forms in `delta_common.h`,
+//! written from the constants and the table of `delta_runtime::trig` so that
+//! the C computes, operation for operation, what the Rust computes.
 
 use super::Float;
+use delta_runtime::trig::cells::{self, Cell};
 use delta_runtime::trig::{SinCosKernel, F32, F64};
 
-/// `c[0] + t * (c[1] + t * (...))`, the nesting the Rust's Horner loop
-/// evaluates (same operations, same order).
-fn horner(lit: &dyn Fn(f64) -> Result<String, String>, c: &[f64]) -> Result<String, String> {
-    let (last, rest) = c.split_last().ok_or("an empty polynomial")?;
-    let mut text = lit(*last)?;
-    for ci in rest.iter().rev() {
-        text = format!("{} + t * ({text})", lit(*ci)?);
+/// The polynomial `c[0] + c[1] t + c[2] t^2` as the Rust's `poly` evaluates
+/// it (same operations, same order): Estrin's scheme up to three
+/// coefficients, Horner's rule beyond.
+fn poly(lit: &dyn Fn(f64) -> Result<String, String>, c: &[f64]) -> Result<String, String> {
+    Ok(match c {
+        [] => lit(0.0)?,
+        [a] => lit(*a)?,
+        [a, b] => format!("{} + ({} * t)", lit(*a)?, lit(*b)?),
+        [a, b, d] => format!("({} + ({} * t)) + ({} * t2)", lit(*a)?, lit(*b)?, lit(*d)?),
+        _ => {
+            let mut text = lit(0.0)?;
+            for ci in c.iter().rev() {
+                text = format!("(({text}) * t) + {}", lit(*ci)?);
+            }
+            text
+        }
+    })
+}
+
+/// The kernel's table: one row of eight values per cell, in the order of
+/// `Cell::values`, for the format whose literals `lit` writes.
+fn table(float: Float, lit: &dyn Fn(f64) -> Result<String, String>) -> Result<String, String> {
+    let rows: Vec<[f64; 8]> = match float {
+        Float::F64 => cells::F64.iter().map(Cell::values).collect(),
+        Float::F32 => cells::F32.iter().map(|c| c.map(f64::from).values()).collect(),
+    };
+    let mut text = String::new();
+    for (i, row) in rows.iter().enumerate() {
+        let values = row.iter().map(|v| lit(*v)).collect::<Result<Vec<_>, _>>()?;
+        let comma = if i + 1 < rows.len() { "," } else { "" };
+        text.push_str(&format!("        {{{}}}{comma}\n", values.join(", ")));
     }
     Ok(text)
 }
@@ -30,44 +55,58 @@ pub fn kernel(
     };
     let bound = k.max_ulp;
     let (fabs, sin, cos) = (func("fabs"), func("sin"), func("cos"));
-    let (half, one) = (lit(0.5)?, lit(1.0)?);
-    let (neg_half, neg_one) = (lit(-0.5)?, lit(-1.0)?);
-    let [p1, p2, p3] = [lit(k.pio2[0])?, lit(k.pio2[1])?, lit(k.pio2[2])?];
-    let (limit, two_over_pi) = (lit(k.limit)?, lit(k.two_over_pi)?);
-    let (sin_poly, cos_poly) = (horner(lit, k.sin)?, horner(lit, k.cos)?);
-    let zero = lit(0.0)?;
+    let [p1, p2, p3] = [lit(k.step[0])?, lit(k.step[1])?, lit(k.step[2])?];
+    let (limit, cells_per_radian) = (lit(k.limit)?, lit(k.cells_per_radian)?);
+    let (sin_poly, cos_poly) = (poly(lit, k.sin)?, poly(lit, k.cos)?);
+    let round = lit(k.round)?;
+    // t^2 only where a polynomial has a third coefficient (an unused
+    // variable is an error under the strict flags).
+    let t2 = if k.sin.len() > 2 || k.cos.len() > 2 { "        const delta_real t2 = t * t;\n" } else { "" };
+    let (count, centre) = (cells::COUNT, cells::HALF);
+    let rows = table(float, lit)?;
     Ok(format!(
-        r#"/* (sin x, cos x) in one evaluation: a shared reduction by pi/2 and two
- * polynomials (delta_runtime::trig, the same constants and operations as the
- * Rust), within {bound} ulp for |x| <= 5 pi / 4; the math library outside that
- * range and for NaN. Both outputs are always written. */
+        r#"/* (sin x, cos x) in one evaluation: a shared reduction by pi / 64, two short
+ * polynomials and the cell of the nearest multiple (delta_runtime::trig, the
+ * same constants and operations as the Rust), within {bound} ulp for
+ * |x| <= 5 pi / 4; the math library outside that range and for NaN. Both
+ * outputs are always written. */
 static inline void delta_sincos(delta_real x, delta_real *s, delta_real *c)
 {{
+    /* The cells, at a = k pi / 64 for k = -{centre} .. {centre} (row k + {centre}),
+     * computed in double-double by delta_runtime::trig::cells: sin a = [0] +
+     * [1] and cos a = [2] + [3] to twice the precision; [4] is the integer
+     * nearest cos a and [5] = cos a - [4]; [6] is the integer nearest sin a
+     * and [7] = sin a - [6]. At block scope: only this function reads them. */
+    static const delta_real cells[{count}][8] = {{
+{rows}    }};
     if (!({fabs}(x) <= {limit})) {{
         *s = {sin}(x);
         *c = {cos}(x);
     }} else {{
-        /* Rounds to nearest; |x| <= 5 pi / 4 keeps k in [-3, 3]. */
-        const int k = (int)((x * {two_over_pi}) + ((x >= {zero}) ? {half} : {neg_half}));
-        const delta_real kf = (delta_real)k;
+        /* k = round(x * 64 / pi): the sum with 1.5 * 2^p (p fraction bits)
+         * rounds to an integer, stored (which drops any excess precision,
+         * C99 6.3.1.5). |x| <= 5 pi / 4 keeps k in [-{centre}, {centre}], so that
+         * the row k + {centre} exists. */
+        const delta_real big = (x * {cells_per_radian}) + {round};
+        const delta_real kf = big - {round};
+        const delta_real *e = cells[(int)kf + {centre}];
         const delta_real r = ((x - (kf * {p1})) - (kf * {p2})) - (kf * {p3});
         const delta_real t = r * r;
-        const delta_real sr = r + ((r * t) * ({sin_poly}));
-        const delta_real hz = {half} * t;
-        const delta_real w = {one} - hz;
-        /* ((1 - w) - hz) is the rounding error of w, added back. */
-        const delta_real cr = w + ((({one} - w) - hz) + ((t * t) * ({cos_poly})));
-        /* Quadrant k mod 4: (s, c), (c, -s), (-s, -c), (-c, s). */
-        const unsigned int q = ((unsigned int)k) & 3u;
-        *s = ((q & 1u) != 0u ? cr : sr) * ((q & 2u) != 0u ? {neg_one} : {one});
-        *c = ((q & 1u) != 0u ? sr : cr) * (((q + 1u) & 2u) != 0u ? {neg_one} : {one});
+{t2}        /* sin r = r + p; cos r = 1 + cm. */
+        const delta_real p = (r * t) * ({sin_poly});
+        const delta_real cm = t * ({cos_poly});
+        /* sin x = sin a cos r + cos a sin r, with cos a = [4] + [5] and [4] r
+         * exact; likewise cos x = cos a cos r - sin a sin r. */
+        *s = e[0] + ((e[4] * r) + ((e[1] + (e[5] * r)) + ((e[0] * cm) + (e[2] * p))));
+        *c = e[2] + ((((e[3] - (e[7] * r)) + ((e[2] * cm) - (e[0] * p))) - (e[6] * r)));
     }}
 }}
 
 /* The sine alone, for an angle whose cosine the code does not use. */
 static inline delta_real delta_sin(delta_real x)
 {{
-    delta_real s, c;
+    delta_real s;
+    delta_real c;
     delta_sincos(x, &s, &c);
     return s;
 }}
@@ -75,7 +114,8 @@ static inline delta_real delta_sin(delta_real x)
 /* The cosine alone, for an angle whose sine the code does not use. */
 static inline delta_real delta_cos(delta_real x)
 {{
-    delta_real s, c;
+    delta_real s;
+    delta_real c;
     delta_sincos(x, &s, &c);
     return c;
 }}

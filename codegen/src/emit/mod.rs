@@ -92,19 +92,20 @@ impl Float {
 
 /// How the emitted code computes the sine and cosine of an angle.
 ///
-/// The math library is the default: on the machine this project is measured
-/// on, glibc's `sin` and `cos` are faster than the polynomial kernel
-/// (BENCHMARKS.md), which stays available for targets whose math library is
-/// slow or absent.
+/// The table kernel is the default: it is as accurate as glibc's `sin` and
+/// `cos` (within 1.25 ulp, measured at most 0.97) and, inlined into the
+/// evaluation, faster on the machine this project is measured on
+/// (BENCHMARKS.md); the math library stays available for angles far outside
+/// the workspace or a caller who wants its own libm.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Trig {
-    /// Both from one call of the bounded-range polynomial kernel of
-    /// `delta_runtime::trig` (within 1.5 ulp in `double`; libm outside
+    /// Both from one call of the bounded-range table kernel of
+    /// `delta_runtime::trig` (within 1.25 ulp; libm outside
     /// `|x| <= 5 pi / 4`): `Real::sin_cos_poly` in Rust, `delta_sincos`
     /// (in `delta_common.h`) in C.
+    #[default]
     Poly,
     /// The math library's `sin` and `cos`, one call each.
-    #[default]
     Libm,
 }
 

@@ -37,8 +37,9 @@ int delta_fp_tau_mixed(const delta_fp_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[0]);
-        const delta_real t1 = cosf(th[0]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
         const delta_real t2 = ((xdd[2] * (-0.0365625f)) - 2.3929043f);
         const delta_real t3 = (xdd[0] * t0);
         const delta_real t4 = (x[1] * x[1]);
@@ -46,11 +47,13 @@ int delta_fp_tau_mixed(const delta_fp_coeffs *k,
         const delta_real t6 = (1.0f / t5);
         const delta_real t7 = ((xd[0] * t0) + (xd[2] * t1));
         const delta_real t8 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
-        const delta_real t9 = sinf(th[1]);
-        const delta_real t10 = cosf(th[1]);
+        delta_real t9;
+        delta_real t10;
+        delta_sincos(th[1], &t9, &t10);
         const delta_real t11 = (x[1] + ((-0.12990381f) - (t10 * 0.3247595f)));
-        const delta_real t12 = sinf(th[2]);
-        const delta_real t13 = cosf(th[2]);
+        delta_real t12;
+        delta_real t13;
+        delta_sincos(th[2], &t12, &t13);
         const delta_real t14 = (x[2] + (t12 * 0.375f));
         const delta_real t15 = (x[2] + (t9 * 0.375f));
         const delta_real t16 = (x[1] + (0.12990381f + (t13 * 0.3247595f)));
@@ -205,8 +208,9 @@ int delta_fp_tau_mixed_ext(const delta_fp_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[0]);
-        const delta_real t1 = cosf(th[0]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
         const delta_real t2 = ((xdd[2] * (-0.0365625f)) - 2.3929043f);
         const delta_real t3 = (xdd[0] * t0);
         const delta_real t4 = (x[1] * x[1]);
@@ -214,11 +218,13 @@ int delta_fp_tau_mixed_ext(const delta_fp_coeffs *k,
         const delta_real t6 = (1.0f / t5);
         const delta_real t7 = ((xd[0] * t0) + (xd[2] * t1));
         const delta_real t8 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
-        const delta_real t9 = sinf(th[1]);
-        const delta_real t10 = cosf(th[1]);
+        delta_real t9;
+        delta_real t10;
+        delta_sincos(th[1], &t9, &t10);
         const delta_real t11 = (x[1] + ((-0.12990381f) - (t10 * 0.3247595f)));
-        const delta_real t12 = sinf(th[2]);
-        const delta_real t13 = cosf(th[2]);
+        delta_real t12;
+        delta_real t13;
+        delta_sincos(th[2], &t12, &t13);
         const delta_real t14 = (x[2] + (t12 * 0.375f));
         const delta_real t15 = (x[2] + (t9 * 0.375f));
         const delta_real t16 = (x[1] + (0.12990381f + (t13 * 0.3247595f)));
@@ -371,13 +377,16 @@ int delta_fp_tau_joint(const delta_fp_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[0]);
-        const delta_real t1 = cosf(th[0]);
-        const delta_real t2 = sinf(th[2]);
-        const delta_real t3 = cosf(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
-        const delta_real t5 = sinf(th[1]);
-        const delta_real t6 = cosf(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
@@ -602,13 +611,16 @@ int delta_fp_tau_joint_ext(const delta_fp_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[0]);
-        const delta_real t1 = cosf(th[0]);
-        const delta_real t2 = sinf(th[2]);
-        const delta_real t3 = cosf(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
-        const delta_real t5 = sinf(th[1]);
-        const delta_real t6 = cosf(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
@@ -1327,13 +1339,16 @@ int delta_fp_forward_joint(const delta_fp_coeffs *k,
     if (!k || !thdd) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[0]);
-        const delta_real t1 = cosf(th[0]);
-        const delta_real t2 = sinf(th[2]);
-        const delta_real t3 = cosf(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
-        const delta_real t5 = sinf(th[1]);
-        const delta_real t6 = cosf(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
@@ -1658,13 +1673,16 @@ int delta_fp_forward_joint_ext(const delta_fp_coeffs *k,
     if (!k || !thdd) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[0]);
-        const delta_real t1 = cosf(th[0]);
-        const delta_real t2 = sinf(th[2]);
-        const delta_real t3 = cosf(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
-        const delta_real t5 = sinf(th[1]);
-        const delta_real t6 = cosf(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
@@ -1988,13 +2006,16 @@ int delta_fp_mass_joint(const delta_fp_coeffs *k,
     if (!k || !mass) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[0]);
-        const delta_real t1 = cosf(th[0]);
-        const delta_real t2 = sinf(th[2]);
-        const delta_real t3 = cosf(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
-        const delta_real t5 = sinf(th[1]);
-        const delta_real t6 = cosf(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
@@ -2203,15 +2224,18 @@ int delta_fp_energy_joint(const delta_fp_coeffs *k,
     if (!k || !energy) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[2]);
-        const delta_real t1 = cosf(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[2], &t0, &t1);
         const delta_real t2 = (t1 * 0.1875f);
-        const delta_real t3 = sinf(th[0]);
-        const delta_real t4 = cosf(th[0]);
+        delta_real t3;
+        delta_real t4;
+        delta_sincos(th[0], &t3, &t4);
         const delta_real t5 = (0.375f * t4);
         const delta_real t6 = (0.12990381f + (t1 * 0.3247595f));
-        const delta_real t7 = sinf(th[1]);
-        const delta_real t8 = cosf(th[1]);
+        delta_real t7;
+        delta_real t8;
+        delta_sincos(th[1], &t7, &t8);
         const delta_real t9 = (t8 * 0.1875f);
         const delta_real t10 = ((-0.225f) - t5);
         const delta_real t11 = (0.12990381f + (t8 * 0.3247595f));
@@ -2363,14 +2387,17 @@ int delta_fp_regressor_joint(const delta_fp_coeffs *k,
     if (!k || !Y) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[2]);
-        const delta_real t1 = cosf(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[2], &t0, &t1);
         const delta_real t2 = (0.12990381f + (t1 * 0.3247595f));
-        const delta_real t3 = sinf(th[1]);
-        const delta_real t4 = cosf(th[1]);
+        delta_real t3;
+        delta_real t4;
+        delta_sincos(th[1], &t3, &t4);
         const delta_real t5 = (t4 * 0.1875f);
-        const delta_real t6 = sinf(th[0]);
-        const delta_real t7 = cosf(th[0]);
+        delta_real t6;
+        delta_real t7;
+        delta_sincos(th[0], &t6, &t7);
         const delta_real t8 = (0.375f * t7);
         const delta_real t9 = ((-0.225f) - t8);
         const delta_real t10 = (0.12990381f + (t4 * 0.3247595f));
@@ -2793,17 +2820,20 @@ int delta_fp_regressor_mixed(const delta_fp_coeffs *k,
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (xdd[0] * 2.0f);
-        const delta_real t1 = sinf(th[1]);
-        const delta_real t2 = cosf(th[1]);
+        delta_real t1;
+        delta_real t2;
+        delta_sincos(th[1], &t1, &t2);
         const delta_real t3 = (x[1] + ((-0.12990381f) - (t2 * 0.3247595f)));
-        const delta_real t4 = sinf(th[2]);
-        const delta_real t5 = cosf(th[2]);
+        delta_real t4;
+        delta_real t5;
+        delta_sincos(th[2], &t4, &t5);
         const delta_real t6 = (x[2] + (t4 * 0.375f));
         const delta_real t7 = (x[2] + (t1 * 0.375f));
         const delta_real t8 = (x[1] + (0.12990381f + (t5 * 0.3247595f)));
         const delta_real t9 = ((t3 * t6) - (t7 * t8));
-        const delta_real t10 = sinf(th[0]);
-        const delta_real t11 = cosf(th[0]);
+        delta_real t10;
+        delta_real t11;
+        delta_sincos(th[0], &t10, &t11);
         const delta_real t12 = (x[0] + ((-0.15f) - (t11 * 0.375f)));
         const delta_real t13 = (x[0] + (0.075f + (t5 * 0.1875f)));
         const delta_real t14 = (x[0] + (0.075f + (t2 * 0.1875f)));

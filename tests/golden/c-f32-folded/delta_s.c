@@ -36,14 +36,17 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
     if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[0]);
-        const delta_real t1 = cosf(th[0]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
         const delta_real t2 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
-        const delta_real t3 = sinf(th[1]);
-        const delta_real t4 = cosf(th[1]);
+        delta_real t3;
+        delta_real t4;
+        delta_sincos(th[1], &t3, &t4);
         const delta_real t5 = (x[1] + ((-0.12990381f) - (t4 * 0.3247595f)));
-        const delta_real t6 = sinf(th[2]);
-        const delta_real t7 = cosf(th[2]);
+        delta_real t6;
+        delta_real t7;
+        delta_sincos(th[2], &t6, &t7);
         const delta_real t8 = (x[2] + (t6 * 0.375f));
         const delta_real t9 = (x[2] + (t3 * 0.375f));
         const delta_real t10 = (x[1] + (0.12990381f + (t7 * 0.3247595f)));
@@ -112,14 +115,17 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
     if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[0]);
-        const delta_real t1 = cosf(th[0]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
         const delta_real t2 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
-        const delta_real t3 = sinf(th[1]);
-        const delta_real t4 = cosf(th[1]);
+        delta_real t3;
+        delta_real t4;
+        delta_sincos(th[1], &t3, &t4);
         const delta_real t5 = (x[1] + ((-0.12990381f) - (t4 * 0.3247595f)));
-        const delta_real t6 = sinf(th[2]);
-        const delta_real t7 = cosf(th[2]);
+        delta_real t6;
+        delta_real t7;
+        delta_sincos(th[2], &t6, &t7);
         const delta_real t8 = (x[2] + (t6 * 0.375f));
         const delta_real t9 = (x[2] + (t3 * 0.375f));
         const delta_real t10 = (x[1] + (0.12990381f + (t7 * 0.3247595f)));
@@ -186,13 +192,16 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[0]);
-        const delta_real t1 = cosf(th[0]);
-        const delta_real t2 = sinf(th[2]);
-        const delta_real t3 = cosf(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
-        const delta_real t5 = sinf(th[1]);
-        const delta_real t6 = cosf(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
@@ -313,13 +322,16 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
     if (!k || !tau) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[0]);
-        const delta_real t1 = cosf(th[0]);
-        const delta_real t2 = sinf(th[2]);
-        const delta_real t3 = cosf(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
-        const delta_real t5 = sinf(th[1]);
-        const delta_real t6 = cosf(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
@@ -730,13 +742,16 @@ int delta_s_forward_joint(const delta_s_coeffs *k,
     if (!k || !thdd) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[0]);
-        const delta_real t1 = cosf(th[0]);
-        const delta_real t2 = sinf(th[2]);
-        const delta_real t3 = cosf(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
-        const delta_real t5 = sinf(th[1]);
-        const delta_real t6 = cosf(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
@@ -905,13 +920,16 @@ int delta_s_forward_joint_ext(const delta_s_coeffs *k,
     if (!k || !thdd) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[0]);
-        const delta_real t1 = cosf(th[0]);
-        const delta_real t2 = sinf(th[2]);
-        const delta_real t3 = cosf(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
-        const delta_real t5 = sinf(th[1]);
-        const delta_real t6 = cosf(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
@@ -1079,13 +1097,16 @@ int delta_s_mass_joint(const delta_s_coeffs *k,
     if (!k || !mass) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[0]);
-        const delta_real t1 = cosf(th[0]);
-        const delta_real t2 = sinf(th[2]);
-        const delta_real t3 = cosf(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[2], &t2, &t3);
         const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
-        const delta_real t5 = sinf(th[1]);
-        const delta_real t6 = cosf(th[1]);
+        delta_real t5;
+        delta_real t6;
+        delta_sincos(th[1], &t5, &t6);
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = ((-0.225f) - (0.375f * t1));
         const delta_real t9 = (0.12990381f + (t6 * 0.3247595f));
@@ -1194,14 +1215,17 @@ int delta_s_energy_joint(const delta_s_coeffs *k,
     if (!k || !energy) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[0]);
-        const delta_real t1 = cosf(th[0]);
-        const delta_real t2 = sinf(th[1]);
-        const delta_real t3 = cosf(th[1]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[0], &t0, &t1);
+        delta_real t2;
+        delta_real t3;
+        delta_sincos(th[1], &t2, &t3);
         const delta_real t4 = (0.375f * (t0 - t2));
         const delta_real t5 = ((-0.225f) - (0.375f * t1));
-        const delta_real t6 = sinf(th[2]);
-        const delta_real t7 = cosf(th[2]);
+        delta_real t6;
+        delta_real t7;
+        delta_sincos(th[2], &t6, &t7);
         const delta_real t8 = (t5 - (t7 * 0.1875f));
         const delta_real t9 = (t3 * 0.1875f);
         const delta_real t10 = (t5 - t9);
@@ -1280,14 +1304,17 @@ int delta_s_regressor_joint(const delta_s_coeffs *k,
     if (!k || !Y) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = sinf(th[2]);
-        const delta_real t1 = cosf(th[2]);
+        delta_real t0;
+        delta_real t1;
+        delta_sincos(th[2], &t0, &t1);
         const delta_real t2 = (0.12990381f + (t1 * 0.3247595f));
-        const delta_real t3 = sinf(th[1]);
-        const delta_real t4 = cosf(th[1]);
+        delta_real t3;
+        delta_real t4;
+        delta_sincos(th[1], &t3, &t4);
         const delta_real t5 = (t4 * 0.1875f);
-        const delta_real t6 = sinf(th[0]);
-        const delta_real t7 = cosf(th[0]);
+        delta_real t6;
+        delta_real t7;
+        delta_sincos(th[0], &t6, &t7);
         const delta_real t8 = ((-0.225f) - (0.375f * t7));
         const delta_real t9 = (0.12990381f + (t4 * 0.3247595f));
         const delta_real t10 = (t8 - (t1 * 0.1875f));
@@ -1498,17 +1525,20 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (xdd[0] * 2.0f);
-        const delta_real t1 = sinf(th[1]);
-        const delta_real t2 = cosf(th[1]);
+        delta_real t1;
+        delta_real t2;
+        delta_sincos(th[1], &t1, &t2);
         const delta_real t3 = (x[1] + ((-0.12990381f) - (t2 * 0.3247595f)));
-        const delta_real t4 = sinf(th[2]);
-        const delta_real t5 = cosf(th[2]);
+        delta_real t4;
+        delta_real t5;
+        delta_sincos(th[2], &t4, &t5);
         const delta_real t6 = (x[2] + (t4 * 0.375f));
         const delta_real t7 = (x[2] + (t1 * 0.375f));
         const delta_real t8 = (x[1] + (0.12990381f + (t5 * 0.3247595f)));
         const delta_real t9 = ((t3 * t6) - (t7 * t8));
-        const delta_real t10 = sinf(th[0]);
-        const delta_real t11 = cosf(th[0]);
+        delta_real t10;
+        delta_real t11;
+        delta_sincos(th[0], &t10, &t11);
         const delta_real t12 = (x[0] + ((-0.15f) - (t11 * 0.375f)));
         const delta_real t13 = (x[0] + (0.075f + (t5 * 0.1875f)));
         const delta_real t14 = (x[0] + (0.075f + (t2 * 0.1875f)));

@@ -175,15 +175,12 @@ impl<T: Real> Full<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
         let t2 = s.xdd[2] * k[7] - k[8];
         let t3 = s.x[0] + (k[10] - t1 * k[0]);
-        let t4 = s.th[1].sin();
-        let t5 = s.th[1].cos();
+        let (t4, t5) = s.th[1].sin_cos_poly();
         let t6 = s.x[1] + (k[13] - t5 * k[14]);
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
+        let (t7, t8) = s.th[2].sin_cos_poly();
         let t9 = s.x[2] + t7 * k[0];
         let t10 = s.x[2] + t4 * k[0];
         let t11 = s.x[1] + (k[12] + t8 * k[14]);
@@ -295,15 +292,12 @@ impl<T: Real> Full<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
         let t2 = s.xdd[2] * k[7] - k[8];
         let t3 = s.x[0] + (k[10] - t1 * k[0]);
-        let t4 = s.th[1].sin();
-        let t5 = s.th[1].cos();
+        let (t4, t5) = s.th[1].sin_cos_poly();
         let t6 = s.x[1] + (k[13] - t5 * k[14]);
-        let t7 = s.th[2].sin();
-        let t8 = s.th[2].cos();
+        let (t7, t8) = s.th[2].sin_cos_poly();
         let t9 = s.x[2] + t7 * k[0];
         let t10 = s.x[2] + t4 * k[0];
         let t11 = s.x[1] + (k[12] + t8 * k[14]);
@@ -420,13 +414,10 @@ impl<T: Real> Full<T> {
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
-        let t2 = s.th[2].sin();
-        let t3 = s.th[2].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[2].sin_cos_poly();
         let t4 = k[12] + t3 * k[14];
-        let t5 = s.th[1].sin();
-        let t6 = s.th[1].cos();
+        let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
@@ -568,13 +559,10 @@ impl<T: Real> Full<T> {
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
-        let t2 = s.th[2].sin();
-        let t3 = s.th[2].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[2].sin_cos_poly();
         let t4 = k[12] + t3 * k[14];
-        let t5 = s.th[1].sin();
-        let t6 = s.th[1].cos();
+        let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
@@ -724,13 +712,10 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
-        let t2 = s.th[2].sin();
-        let t3 = s.th[2].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[2].sin_cos_poly();
         let t4 = k[12] + t3 * k[14];
-        let t5 = s.th[1].sin();
-        let t6 = s.th[1].cos();
+        let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
@@ -887,13 +872,10 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
-        let t2 = s.th[2].sin();
-        let t3 = s.th[2].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[2].sin_cos_poly();
         let t4 = k[12] + t3 * k[14];
-        let t5 = s.th[1].sin();
-        let t6 = s.th[1].cos();
+        let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
@@ -1807,13 +1789,10 @@ impl<T: Real> Full<T> {
         tau: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[2].sin();
-        let t3 = th[2].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[2].sin_cos_poly();
         let t4 = k[12] + t3 * k[14];
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
+        let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
@@ -2060,13 +2039,10 @@ impl<T: Real> Full<T> {
         tau: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[2].sin();
-        let t3 = th[2].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[2].sin_cos_poly();
         let t4 = k[12] + t3 * k[14];
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
+        let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
@@ -2328,13 +2304,10 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[2].sin();
-        let t3 = th[2].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[2].sin_cos_poly();
         let t4 = k[12] + t3 * k[14];
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
+        let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
@@ -2595,13 +2568,10 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[2].sin();
-        let t3 = th[2].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[2].sin_cos_poly();
         let t4 = k[12] + t3 * k[14];
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
+        let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
@@ -2870,13 +2840,10 @@ impl<T: Real> Full<T> {
     )]
     pub fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[2].sin();
-        let t3 = th[2].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[2].sin_cos_poly();
         let t4 = k[12] + t3 * k[14];
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
+        let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[16];
         let t8 = k[27] - k[0] * t1;
         let t9 = k[12] + t6 * k[14];
@@ -3027,16 +2994,13 @@ impl<T: Real> Full<T> {
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
         let t2 = k[0] * t0;
-        let t3 = th[1].sin();
-        let t4 = th[1].cos();
+        let (t3, t4) = th[1].sin_cos_poly();
         let t5 = k[0] * t3;
         let t6 = t2 - t5;
         let t7 = k[27] - k[0] * t1;
-        let t8 = th[2].sin();
-        let t9 = th[2].cos();
+        let (t8, t9) = th[2].sin_cos_poly();
         let t10 = t7 - t9 * k[16];
         let t11 = t4 * k[16];
         let t12 = t7 - t11;
@@ -3185,14 +3149,11 @@ impl<T: Real> Full<T> {
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
         let k = &self.k;
-        let t0 = s.th[2].sin();
-        let t1 = s.th[2].cos();
+        let (t0, t1) = s.th[2].sin_cos_poly();
         let t2 = k[12] + t1 * k[14];
-        let t3 = s.th[1].sin();
-        let t4 = s.th[1].cos();
+        let (t3, t4) = s.th[1].sin_cos_poly();
         let t5 = t4 * k[16];
-        let t6 = s.th[0].sin();
-        let t7 = s.th[0].cos();
+        let (t6, t7) = s.th[0].sin_cos_poly();
         let t8 = k[0] * t7;
         let t9 = k[27] - t8;
         let t10 = k[12] + t4 * k[14];
@@ -3533,17 +3494,14 @@ impl<T: Real> Full<T> {
         }
         let k = &self.k;
         let t0 = s.xdd[0] * T::from_f64(2.0);
-        let t1 = s.th[1].sin();
-        let t2 = s.th[1].cos();
+        let (t1, t2) = s.th[1].sin_cos_poly();
         let t3 = s.x[1] + (k[13] - t2 * k[14]);
-        let t4 = s.th[2].sin();
-        let t5 = s.th[2].cos();
+        let (t4, t5) = s.th[2].sin_cos_poly();
         let t6 = s.x[2] + t4 * k[0];
         let t7 = s.x[2] + t1 * k[0];
         let t8 = s.x[1] + (k[12] + t5 * k[14]);
         let t9 = t3 * t6 - t7 * t8;
-        let t10 = s.th[0].sin();
-        let t11 = s.th[0].cos();
+        let (t10, t11) = s.th[0].sin_cos_poly();
         let t12 = s.x[0] + (k[10] - t11 * k[0]);
         let t13 = s.x[0] + (k[15] + t5 * k[16]);
         let t14 = s.x[0] + (k[15] + t2 * k[16]);

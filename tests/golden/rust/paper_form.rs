@@ -215,8 +215,7 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
         let t2 = s.xdd[2] * k[7] - k[8];
         let t3 = s.xdd[0] * t0;
         let t4 = s.x[1] * s.x[1];
@@ -224,11 +223,9 @@ impl<T: Real> PaperForm<T> {
         let t6 = T::from_f64(1.0) / t5;
         let t7 = s.xd[0] * t0 + s.xd[2] * t1;
         let t8 = s.x[0] + (k[19] - t1 * k[0]);
-        let t9 = s.th[1].sin();
-        let t10 = s.th[1].cos();
+        let (t9, t10) = s.th[1].sin_cos_poly();
         let t11 = s.x[1] + (k[22] - t10 * k[23]);
-        let t12 = s.th[2].sin();
-        let t13 = s.th[2].cos();
+        let (t12, t13) = s.th[2].sin_cos_poly();
         let t14 = s.x[2] + t12 * k[0];
         let t15 = s.x[2] + t9 * k[0];
         let t16 = s.x[1] + (k[21] + t13 * k[23]);
@@ -485,8 +482,7 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
         let t2 = s.xdd[2] * k[7] - k[8];
         let t3 = s.xdd[0] * t0;
         let t4 = s.x[1] * s.x[1];
@@ -494,11 +490,9 @@ impl<T: Real> PaperForm<T> {
         let t6 = T::from_f64(1.0) / t5;
         let t7 = s.xd[0] * t0 + s.xd[2] * t1;
         let t8 = s.x[0] + (k[19] - t1 * k[0]);
-        let t9 = s.th[1].sin();
-        let t10 = s.th[1].cos();
+        let (t9, t10) = s.th[1].sin_cos_poly();
         let t11 = s.x[1] + (k[22] - t10 * k[23]);
-        let t12 = s.th[2].sin();
-        let t13 = s.th[2].cos();
+        let (t12, t13) = s.th[2].sin_cos_poly();
         let t14 = s.x[2] + t12 * k[0];
         let t15 = s.x[2] + t9 * k[0];
         let t16 = s.x[1] + (k[21] + t13 * k[23]);
@@ -782,13 +776,10 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
-        let t2 = s.th[2].sin();
-        let t3 = s.th[2].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[2].sin_cos_poly();
         let t4 = k[21] + t3 * k[23];
-        let t5 = s.th[1].sin();
-        let t6 = s.th[1].cos();
+        let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -1105,13 +1096,10 @@ impl<T: Real> PaperForm<T> {
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
-        let t2 = s.th[2].sin();
-        let t3 = s.th[2].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[2].sin_cos_poly();
         let t4 = k[21] + t3 * k[23];
-        let t5 = s.th[1].sin();
-        let t6 = s.th[1].cos();
+        let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -1436,13 +1424,10 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
-        let t2 = s.th[2].sin();
-        let t3 = s.th[2].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[2].sin_cos_poly();
         let t4 = k[21] + t3 * k[23];
-        let t5 = s.th[1].sin();
-        let t6 = s.th[1].cos();
+        let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -1793,13 +1778,10 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
-        let t2 = s.th[2].sin();
-        let t3 = s.th[2].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[2].sin_cos_poly();
         let t4 = k[21] + t3 * k[23];
-        let t5 = s.th[1].sin();
-        let t6 = s.th[1].cos();
+        let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -3611,13 +3593,10 @@ impl<T: Real> PaperForm<T> {
         tau: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[2].sin();
-        let t3 = th[2].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[2].sin_cos_poly();
         let t4 = k[21] + t3 * k[23];
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
+        let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -4156,13 +4135,10 @@ impl<T: Real> PaperForm<T> {
         tau: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[2].sin();
-        let t3 = th[2].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[2].sin_cos_poly();
         let t4 = k[21] + t3 * k[23];
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
+        let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -4716,13 +4692,10 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[2].sin();
-        let t3 = th[2].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[2].sin_cos_poly();
         let t4 = k[21] + t3 * k[23];
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
+        let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -5282,13 +5255,10 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[2].sin();
-        let t3 = th[2].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[2].sin_cos_poly();
         let t4 = k[21] + t3 * k[23];
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
+        let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -5856,13 +5826,10 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[2].sin();
-        let t3 = th[2].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[2].sin_cos_poly();
         let t4 = k[21] + t3 * k[23];
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
+        let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -6167,15 +6134,12 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
         let k = &self.k;
-        let t0 = th[2].sin();
-        let t1 = th[2].cos();
+        let (t0, t1) = th[2].sin_cos_poly();
         let t2 = t1 * k[25];
-        let t3 = th[0].sin();
-        let t4 = th[0].cos();
+        let (t3, t4) = th[0].sin_cos_poly();
         let t5 = k[0] * t4;
         let t6 = k[21] + t1 * k[23];
-        let t7 = th[1].sin();
-        let t8 = th[1].cos();
+        let (t7, t8) = th[1].sin_cos_poly();
         let t9 = t8 * k[25];
         let t10 = k[52] - t5;
         let t11 = k[21] + t8 * k[23];
@@ -6372,14 +6336,11 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
         let k = &self.k;
-        let t0 = s.th[2].sin();
-        let t1 = s.th[2].cos();
+        let (t0, t1) = s.th[2].sin_cos_poly();
         let t2 = k[21] + t1 * k[23];
-        let t3 = s.th[1].sin();
-        let t4 = s.th[1].cos();
+        let (t3, t4) = s.th[1].sin_cos_poly();
         let t5 = t4 * k[25];
-        let t6 = s.th[0].sin();
-        let t7 = s.th[0].cos();
+        let (t6, t7) = s.th[0].sin_cos_poly();
         let t8 = k[0] * t7;
         let t9 = k[52] - t8;
         let t10 = k[21] + t4 * k[23];
@@ -7005,17 +6966,14 @@ impl<T: Real> PaperForm<T> {
     pub fn regressor_mixed(&self, s: &MixedState<T>) -> Result<[T; 51], Error> {
         let k = &self.k;
         let t0 = s.xdd[0] * T::from_f64(2.0);
-        let t1 = s.th[1].sin();
-        let t2 = s.th[1].cos();
+        let (t1, t2) = s.th[1].sin_cos_poly();
         let t3 = s.x[1] + (k[22] - t2 * k[23]);
-        let t4 = s.th[2].sin();
-        let t5 = s.th[2].cos();
+        let (t4, t5) = s.th[2].sin_cos_poly();
         let t6 = s.x[2] + t4 * k[0];
         let t7 = s.x[2] + t1 * k[0];
         let t8 = s.x[1] + (k[21] + t5 * k[23]);
         let t9 = t3 * t6 - t7 * t8;
-        let t10 = s.th[0].sin();
-        let t11 = s.th[0].cos();
+        let (t10, t11) = s.th[0].sin_cos_poly();
         let t12 = s.x[0] + (k[19] - t11 * k[0]);
         let t13 = s.x[0] + (k[24] + t5 * k[25]);
         let t14 = s.x[0] + (k[24] + t2 * k[25]);

@@ -137,14 +137,11 @@ impl<T: Real> Simplified<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
         let t2 = s.x[0] + (k[9] - t1 * k[0]);
-        let t3 = s.th[1].sin();
-        let t4 = s.th[1].cos();
+        let (t3, t4) = s.th[1].sin_cos_poly();
         let t5 = s.x[1] + (k[12] - t4 * k[13]);
-        let t6 = s.th[2].sin();
-        let t7 = s.th[2].cos();
+        let (t6, t7) = s.th[2].sin_cos_poly();
         let t8 = s.x[2] + t6 * k[0];
         let t9 = s.x[2] + t3 * k[0];
         let t10 = s.x[1] + (k[11] + t7 * k[13]);
@@ -244,14 +241,11 @@ impl<T: Real> Simplified<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
         let t2 = s.x[0] + (k[9] - t1 * k[0]);
-        let t3 = s.th[1].sin();
-        let t4 = s.th[1].cos();
+        let (t3, t4) = s.th[1].sin_cos_poly();
         let t5 = s.x[1] + (k[12] - t4 * k[13]);
-        let t6 = s.th[2].sin();
-        let t7 = s.th[2].cos();
+        let (t6, t7) = s.th[2].sin_cos_poly();
         let t8 = s.x[2] + t6 * k[0];
         let t9 = s.x[2] + t3 * k[0];
         let t10 = s.x[1] + (k[11] + t7 * k[13]);
@@ -356,13 +350,10 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
-        let t2 = s.th[2].sin();
-        let t3 = s.th[2].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[2].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t5 = s.th[1].sin();
-        let t6 = s.th[1].cos();
+        let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
@@ -491,13 +482,10 @@ impl<T: Real> Simplified<T> {
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
-        let t2 = s.th[2].sin();
-        let t3 = s.th[2].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[2].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t5 = s.th[1].sin();
-        let t6 = s.th[1].cos();
+        let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
@@ -634,13 +622,10 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
-        let t2 = s.th[2].sin();
-        let t3 = s.th[2].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[2].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t5 = s.th[1].sin();
-        let t6 = s.th[1].cos();
+        let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
@@ -784,13 +769,10 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = s.th[0].sin();
-        let t1 = s.th[0].cos();
-        let t2 = s.th[2].sin();
-        let t3 = s.th[2].cos();
+        let (t0, t1) = s.th[0].sin_cos_poly();
+        let (t2, t3) = s.th[2].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t5 = s.th[1].sin();
-        let t6 = s.th[1].cos();
+        let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
@@ -1639,13 +1621,10 @@ impl<T: Real> Simplified<T> {
         tau: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[2].sin();
-        let t3 = th[2].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[2].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
+        let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
@@ -1857,13 +1836,10 @@ impl<T: Real> Simplified<T> {
         tau: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[2].sin();
-        let t3 = th[2].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[2].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
+        let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
@@ -2090,13 +2066,10 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[2].sin();
-        let t3 = th[2].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[2].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
+        let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
@@ -2321,13 +2294,10 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[2].sin();
-        let t3 = th[2].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[2].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
+        let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
@@ -2560,13 +2530,10 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[2].sin();
-        let t3 = th[2].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[2].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t5 = th[1].sin();
-        let t6 = th[1].cos();
+        let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[15];
         let t8 = k[21] - k[0] * t1;
         let t9 = k[11] + t6 * k[13];
@@ -2696,14 +2663,11 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
         let k = &self.k;
-        let t0 = th[0].sin();
-        let t1 = th[0].cos();
-        let t2 = th[1].sin();
-        let t3 = th[1].cos();
+        let (t0, t1) = th[0].sin_cos_poly();
+        let (t2, t3) = th[1].sin_cos_poly();
         let t4 = k[0] * (t0 - t2);
         let t5 = k[21] - k[0] * t1;
-        let t6 = th[2].sin();
-        let t7 = th[2].cos();
+        let (t6, t7) = th[2].sin_cos_poly();
         let t8 = t5 - t7 * k[15];
         let t9 = t3 * k[15];
         let t10 = t5 - t9;
@@ -2803,14 +2767,11 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
         let k = &self.k;
-        let t0 = s.th[2].sin();
-        let t1 = s.th[2].cos();
+        let (t0, t1) = s.th[2].sin_cos_poly();
         let t2 = k[11] + t1 * k[13];
-        let t3 = s.th[1].sin();
-        let t4 = s.th[1].cos();
+        let (t3, t4) = s.th[1].sin_cos_poly();
         let t5 = t4 * k[15];
-        let t6 = s.th[0].sin();
-        let t7 = s.th[0].cos();
+        let (t6, t7) = s.th[0].sin_cos_poly();
         let t8 = k[21] - k[0] * t7;
         let t9 = k[11] + t4 * k[13];
         let t10 = t8 - t1 * k[15];
@@ -3064,17 +3025,14 @@ impl<T: Real> Simplified<T> {
         }
         let k = &self.k;
         let t0 = s.xdd[0] * T::from_f64(2.0);
-        let t1 = s.th[1].sin();
-        let t2 = s.th[1].cos();
+        let (t1, t2) = s.th[1].sin_cos_poly();
         let t3 = s.x[1] + (k[12] - t2 * k[13]);
-        let t4 = s.th[2].sin();
-        let t5 = s.th[2].cos();
+        let (t4, t5) = s.th[2].sin_cos_poly();
         let t6 = s.x[2] + t4 * k[0];
         let t7 = s.x[2] + t1 * k[0];
         let t8 = s.x[1] + (k[11] + t5 * k[13]);
         let t9 = t3 * t6 - t7 * t8;
-        let t10 = s.th[0].sin();
-        let t11 = s.th[0].cos();
+        let (t10, t11) = s.th[0].sin_cos_poly();
         let t12 = s.x[0] + (k[9] - t11 * k[0]);
         let t13 = s.x[0] + (k[14] + t5 * k[15]);
         let t14 = s.x[0] + (k[14] + t2 * k[15]);
