@@ -12,6 +12,9 @@ use delta_runtime::sample::{consistent_states, Limits};
 use delta_runtime::{MixedState, Params};
 use std::hint::black_box;
 
+#[path = "support/given_trig.rs"]
+mod given_trig;
+
 const STATES: usize = 1000;
 /// Room for the largest coefficient array of the emitted C (checked below).
 const COEFFS: usize = 4096;
@@ -163,6 +166,18 @@ fn evaluation(c: &mut Criterion) {
     bench(c, "M_f", "runtime f64", &states, |s| rf.tau_mixed(s));
     bench(c, "M_f", "generated Rust f64", &states, |s| gf.tau_mixed(s));
     bench(c, "M_f", "generated Rust f64, libm trig", &states, |s| lf.tau_mixed(s));
+    // The same code with the sines and cosines given: all the work but the
+    // trigonometry, whose share is the time this saves.
+    let given: Vec<_> = states.iter().map(given_trig::state).collect();
+    let gf_given = delta_generated::Full::<given_trig::GivenTrig>::new(&p).unwrap();
+    // It computes the torques (no check fails early and skips the work).
+    for (s, g) in states.iter().zip(&given) {
+        let (want, got) = (gf.tau_mixed(s).unwrap(), gf_given.tau_mixed(g).unwrap());
+        for (w, g) in want.iter().zip(got) {
+            assert!((w - delta_runtime::Real::to_f64(g)).abs() <= 1e-9 * (1.0 + w.abs()), "{want:?} against {got:?}");
+        }
+    }
+    bench(c, "M_f", "generated Rust f64, trigonometry given", &given, |s| gf_given.tau_mixed(s));
     bench(c, "M_f", "emitted C double", &states, |s| cf.eval(s));
     bench(c, "M_fp", "generated Rust f64", &states, |s| gfp.tau_mixed(s));
     bench(c, "M_fp", "generated Rust f64, libm trig", &states, |s| lfp.tau_mixed(s));
