@@ -60,10 +60,10 @@ impl<T: Copy> Cell<T> {
 }
 
 /// The table in `double`.
-pub static F64: [Cell<f64>; COUNT] = table_f64();
+pub static F64: [Cell<f64>; COUNT] = TABLE_F64;
 
 /// The table in `float`.
-pub static F32: [Cell<f32>; COUNT] = table_f32();
+pub static F32: [Cell<f32>; COUNT] = TABLE_F32;
 
 /// A double-double `hi + lo`, `|lo| <= ulp(hi) / 2`.
 #[derive(Clone, Copy)]
@@ -170,37 +170,32 @@ const fn unit_and_rest(v: Dd) -> (f64, Dd) {
     (unit, add(v, Dd { hi: -unit, lo: 0.0 }))
 }
 
-const fn table_f64() -> [Cell<f64>; COUNT] {
-    let zero = Cell {
-        sin: 0.0,
-        sin_lo: 0.0,
-        cos: 0.0,
-        cos_lo: 0.0,
-        cos_unit: 0.0,
-        cos_rest: 0.0,
-        sin_unit: 0.0,
-        sin_rest: 0.0,
-    };
-    let mut t = [zero; COUNT];
-    let mut i = 0;
+/// The cell of index `i` in `double`.
+const fn cell_f64(i: usize) -> Cell<f64> {
+    let (s, c) = sin_cos_of_cell(i as i32 - HALF);
+    let (cu, cr) = unit_and_rest(c);
+    let (su, sr) = unit_and_rest(s);
+    Cell {
+        sin: s.hi,
+        sin_lo: s.lo,
+        cos: c.hi,
+        cos_lo: c.lo,
+        cos_unit: cu,
+        cos_rest: cr.hi,
+        sin_unit: su,
+        sin_rest: sr.hi,
+    }
+}
+
+const TABLE_F64: [Cell<f64>; COUNT] = {
+    let mut t = [cell_f64(0); COUNT];
+    let mut i = 1;
     while i < COUNT {
-        let (s, c) = sin_cos_of_cell(i as i32 - HALF);
-        let (cu, cr) = unit_and_rest(c);
-        let (su, sr) = unit_and_rest(s);
-        t[i] = Cell {
-            sin: s.hi,
-            sin_lo: s.lo,
-            cos: c.hi,
-            cos_lo: c.lo,
-            cos_unit: cu,
-            cos_rest: cr.hi,
-            sin_unit: su,
-            sin_rest: sr.hi,
-        };
+        t[i] = cell_f64(i);
         i += 1;
     }
     t
-}
+};
 
 /// `v` as a `float` and the `float` nearest what that leaves.
 const fn f32_pair(v: Dd) -> (f32, f32) {
@@ -209,38 +204,33 @@ const fn f32_pair(v: Dd) -> (f32, f32) {
     (hi, rest.hi as f32)
 }
 
-const fn table_f32() -> [Cell<f32>; COUNT] {
-    let zero = Cell {
-        sin: 0.0,
-        sin_lo: 0.0,
-        cos: 0.0,
-        cos_lo: 0.0,
-        cos_unit: 0.0,
-        cos_rest: 0.0,
-        sin_unit: 0.0,
-        sin_rest: 0.0,
-    };
-    let mut t = [zero; COUNT];
-    let mut i = 0;
+/// A `double` cell in `float`: the pairs split anew, so that `sin + sin_lo`
+/// keeps twice the `float` precision (the `double` pair is a double-double
+/// of the exact value).
+const fn cell_f32(c: Cell<f64>) -> Cell<f32> {
+    let (sin, sin_lo) = f32_pair(Dd { hi: c.sin, lo: c.sin_lo });
+    let (cos, cos_lo) = f32_pair(Dd { hi: c.cos, lo: c.cos_lo });
+    Cell {
+        sin,
+        sin_lo,
+        cos,
+        cos_lo,
+        cos_unit: c.cos_unit as f32,
+        cos_rest: c.cos_rest as f32,
+        sin_unit: c.sin_unit as f32,
+        sin_rest: c.sin_rest as f32,
+    }
+}
+
+const TABLE_F32: [Cell<f32>; COUNT] = {
+    let mut t = [cell_f32(TABLE_F64[0]); COUNT];
+    let mut i = 1;
     while i < COUNT {
-        let (s, c) = sin_cos_of_cell(i as i32 - HALF);
-        let (cu, cr) = unit_and_rest(c);
-        let (su, sr) = unit_and_rest(s);
-        let ((sh, sl), (ch, cl)) = (f32_pair(s), f32_pair(c));
-        t[i] = Cell {
-            sin: sh,
-            sin_lo: sl,
-            cos: ch,
-            cos_lo: cl,
-            cos_unit: cu as f32,
-            cos_rest: cr.hi as f32,
-            sin_unit: su as f32,
-            sin_rest: sr.hi as f32,
-        };
+        t[i] = cell_f32(TABLE_F64[i]);
         i += 1;
     }
     t
-}
+};
 
 #[cfg(all(test, feature = "std"))]
 mod tests {
