@@ -31,5 +31,8 @@ fn compile_emitted_c() {
         println!("cargo:rerun-if-changed={file}");
         build.file(file);
     }
+    // The C pass loop of benches/paired.rs, a translation unit of its own.
+    println!("cargo:rerun-if-changed=benches/c/pass.c");
+    build.file("benches/c/pass.c");
     build.compile("delta_c");
 }

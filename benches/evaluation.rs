@@ -12,105 +12,14 @@ use delta_runtime::sample::{consistent_states, Limits};
 use delta_runtime::{MixedState, Params};
 use std::hint::black_box;
 
+#[path = "support/c_ffi.rs"]
+mod c_ffi;
 #[path = "support/given_trig.rs"]
 mod given_trig;
 
+use c_ffi::*;
+
 const STATES: usize = 1000;
-/// Room for the largest coefficient array of the emitted C (checked below).
-const COEFFS: usize = 4096;
-
-#[repr(C)]
-struct CParams([f64; 21]);
-
-#[repr(C, align(16))]
-struct CCoeffs([f64; COEFFS]);
-
-type Prepare = unsafe extern "C" fn(*const CParams, *mut CCoeffs) -> i32;
-type Tau = unsafe extern "C" fn(
-    *const CCoeffs,
-    *const f64,
-    *const f64,
-    *const f64,
-    *const f64,
-    *const f64,
-    *const f64,
-    *mut f64,
-) -> i32;
-
-// Built by build.rs (cc) from generated/c; the search path comes from the build script.
-#[link(name = "delta_c", kind = "static")]
-unsafe extern "C" {
-    fn delta_s_prepare(p: *const CParams, k: *mut CCoeffs) -> i32;
-    fn delta_f_prepare(p: *const CParams, k: *mut CCoeffs) -> i32;
-    fn delta_fp_prepare(p: *const CParams, k: *mut CCoeffs) -> i32;
-    fn delta_s_tau_mixed(
-        k: *const CCoeffs,
-        x: *const f64,
-        xd: *const f64,
-        xdd: *const f64,
-        th: *const f64,
-        thd: *const f64,
-        thdd: *const f64,
-        tau: *mut f64,
-    ) -> i32;
-    fn delta_f_tau_mixed(
-        k: *const CCoeffs,
-        x: *const f64,
-        xd: *const f64,
-        xdd: *const f64,
-        th: *const f64,
-        thd: *const f64,
-        thdd: *const f64,
-        tau: *mut f64,
-    ) -> i32;
-    fn delta_fp_tau_mixed(
-        k: *const CCoeffs,
-        x: *const f64,
-        xd: *const f64,
-        xdd: *const f64,
-        th: *const f64,
-        thd: *const f64,
-        thdd: *const f64,
-        tau: *mut f64,
-    ) -> i32;
-}
-
-/// A C model: prepared coefficients and its torque function.
-struct CModel {
-    k: Box<CCoeffs>,
-    tau: Tau,
-}
-
-impl CModel {
-    fn new(p: &Params, prepare: Prepare, tau: Tau) -> Self {
-        let mut k = Box::new(CCoeffs([0.0; COEFFS]));
-        let cp = CParams(p.fields().map(|f| f.1));
-        // SAFETY: both pointers are valid; the coefficient buffer is larger
-        // than any model's (build.rs refuses headers with more than COEFFS).
-        let status = unsafe { prepare(&cp, &mut *k) };
-        assert_eq!(status, 0, "C prepare failed");
-        CModel { k, tau }
-    }
-
-    /// The status and the torques, as a C caller receives them.
-    fn eval(&self, s: &MixedState<f64>) -> (i32, [f64; 3]) {
-        let mut out = [0.0; 3];
-        // SAFETY: every pointer refers to a live array of three doubles.
-        let status = unsafe {
-            (self.tau)(
-                &*self.k,
-                s.x.as_ptr(),
-                s.xd.as_ptr(),
-                s.xdd.as_ptr(),
-                s.th.as_ptr(),
-                s.thd.as_ptr(),
-                s.thdd.as_ptr(),
-                out.as_mut_ptr(),
-            )
-        };
-        (status, out)
-    }
-}
 
 fn to_f32(s: &MixedState<f64>) -> MixedState<f32> {
     let c = |a: [f64; 3]| a.map(|v| v as f32);
@@ -170,12 +79,8 @@ fn evaluation(c: &mut Criterion) {
     // trigonometry, whose share is the time this saves.
     let given: Vec<_> = states.iter().map(given_trig::state).collect();
     let gf_given = delta_generated::Full::<given_trig::GivenTrig>::new(&p).unwrap();
-    // It computes the torques (no check fails early and skips the work).
     for (s, g) in states.iter().zip(&given) {
-        let (want, got) = (gf.tau_mixed(s).unwrap(), gf_given.tau_mixed(g).unwrap());
-        for (w, g) in want.iter().zip(got) {
-            assert!((w - delta_runtime::Real::to_f64(g)).abs() <= 1e-9 * (1.0 + w.abs()), "{want:?} against {got:?}");
-        }
+        given_trig::assert_same_torques(gf.tau_mixed(s).unwrap(), gf_given.tau_mixed(g).unwrap());
     }
     bench(c, "M_f", "generated Rust f64, trigonometry given", &given, |s| gf_given.tau_mixed(s));
     bench(c, "M_f", "emitted C double", &states, |s| cf.eval(s));

@@ -123,3 +123,13 @@ impl Real for GivenTrig {
         GivenTrig::of(f64::EPSILON)
     }
 }
+
+/// Panics unless `got`, from a model evaluated on the scalar, are the
+/// torques `want` of the same model in `f64`: the given sines and cosines
+/// change the trigonometry's cost, not the work the evaluation does (and no
+/// check fails early and skips it).
+pub fn assert_same_torques(want: [f64; 3], got: [GivenTrig; 3]) {
+    for (w, g) in want.iter().zip(got) {
+        assert!((w - g.v).abs() <= 1e-9 * (1.0 + w.abs()), "{want:?} against {got:?}");
+    }
+}
