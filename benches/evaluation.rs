@@ -144,6 +144,10 @@ fn evaluation(c: &mut Criterion) {
     // and by the table kernel the generated code calls.
     bench(c, "floor", "3 sin + 3 cos", &states, |s| [0, 1, 2].map(|i| (s.th[i].sin(), s.th[i].cos())));
     bench(c, "floor", "3 sin_cos_poly", &states, |s| [0, 1, 2].map(|i| delta_runtime::Real::sin_cos_poly(s.th[i])));
+    // As the generated code calls it: two angles in one call, then the third.
+    bench(c, "floor", "sin_cos_poly_pair + sin_cos_poly", &states, |s| {
+        (<f64 as delta_runtime::Real>::sin_cos_poly_pair(s.th[0], s.th[1]), delta_runtime::Real::sin_cos_poly(s.th[2]))
+    });
 
     bench(c, "M_s", "generated Rust f32", &states32, |s| gs32.tau_mixed(s));
     bench(c, "M_f", "generated Rust f32", &states32, |s| gf32.tau_mixed(s));

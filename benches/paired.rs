@@ -19,7 +19,7 @@
 //! `cargo test --benches` runs it, a few rounds check that it runs).
 
 use delta_runtime::sample::{consistent_states, Limits};
-use delta_runtime::{InverseDynamics, Params};
+use delta_runtime::{InverseDynamics, MixedState, Params};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -60,7 +60,8 @@ enum Ratio {
     Share { table: &'static str, libm: &'static str, given: &'static str },
 }
 
-/// A speed target of an issue: the ratio, its bound, and where it is set.
+/// A speed target of an issue: the ratio, its bound (infinite for a ratio
+/// reported beside the targets without one), and where it is set.
 struct Target {
     what: &'static str,
     ratio: Ratio,
@@ -77,6 +78,14 @@ const TARGETS: &[Target] = &[
         what: "issue 11: emitted C M_f (C loop) / generated Rust M_f",
         ratio: Ratio::Plain { a: "M_f mixed, emitted C (C loop, -O2)", b: "M_f mixed, generated Rust" },
         at_most: 1.0,
+    },
+    Target {
+        what: "(no target) emitted C M_f (C loop) / generated Rust M_f, a call per evaluation",
+        ratio: Ratio::Plain {
+            a: "M_f mixed, emitted C (C loop, -O2)",
+            b: "M_f mixed, generated Rust, a call per evaluation",
+        },
+        at_most: f64::INFINITY,
     },
     Target {
         what: "issue 11: trigonometry share, table / libm",
@@ -116,6 +125,13 @@ fn quantile(v: &[f64], q: f64) -> f64 {
     v[((v.len() - 1) as f64 * q).round() as usize]
 }
 
+/// The generated M_f mixed entry point behind a call that the compiler may
+/// not inline: the Rust as the C's separate translation unit is called.
+#[inline(never)]
+fn not_inlined(m: &delta_generated::Full<f64>, s: &MixedState<f64>) -> Result<[f64; 3], delta_runtime::Error> {
+    m.tau_mixed(s)
+}
+
 fn main() {
     // `cargo bench` passes `--bench`; `cargo test --benches` does not.
     let measuring = std::env::args().any(|a| a == "--bench");
@@ -153,6 +169,7 @@ fn main() {
     let mut rows = vec![
         row("M_f mixed, runtime", &states, |s| rf.tau_mixed(s)),
         row("M_f mixed, generated Rust", &states, |s| gf.tau_mixed(s)),
+        row("M_f mixed, generated Rust, a call per evaluation", &states, |s| not_inlined(&gf, s)),
         row("M_f mixed, generated Rust, libm trig", &states, |s| lf.tau_mixed(s)),
         row("M_f mixed, generated Rust, trigonometry given", &given, |s| gf_given.tau_mixed(s)),
         Row {
@@ -221,8 +238,12 @@ fn main() {
             t.what,
             quantile(&per_round, 0.1),
             quantile(&per_round, 0.9),
-            t.at_most,
-            if m <= t.at_most { "yes" } else { "no" }
+            if t.at_most.is_finite() { t.at_most.to_string() } else { "-".to_string() },
+            match (t.at_most.is_finite(), m <= t.at_most) {
+                (false, _) => "-",
+                (true, true) => "yes",
+                (true, false) => "no",
+            }
         );
     }
 }

@@ -60,6 +60,16 @@ pub trait Real:
         (self.sin(), self.cos())
     }
 
+    /// [`Real::sin_cos_poly`] of two angles, `[(sin a, cos a), (sin b, cos
+    /// b)]`: the same values, and for `f64` on x86_64 both angles at once in
+    /// the lanes of one SSE2 register ([`crate::trig::pair`]). By default
+    /// the two calls, so that every other scalar (the counting one among
+    /// them) sees exactly the work of two angles.
+    #[inline(always)]
+    fn sin_cos_poly_pair(a: Self, b: Self) -> [(Self, Self); 2] {
+        [a.sin_cos_poly(), b.sin_cos_poly()]
+    }
+
     /// The sign: one for positive values, minus one for negative ones, zero
     /// for zero (either sign) and NaN. The direction of Coulomb friction,
     /// `fc sign(thd)`, which is zero at rest.

@@ -266,19 +266,39 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
         let single = |s: &super::elaborate::Stmt| {
             let t = format_ident!("t{}", s.temp);
             let v = expr(&s.value, &names)?;
-            Ok(quote! { let #t = #v; })
+            Ok::<TokenStream, String>(quote! { let #t = #v; })
         };
-        b.lines(trig == Trig::Poly)
-            .into_iter()
-            .map(|line| match line {
-                Line::Single(s) => single(s),
-                Line::SinCos { arg, sin, cos } => {
-                    let name = |t: Option<usize>| t.map_or(format_ident!("_"), |t| format_ident!("t{t}"));
-                    let (ts, tc, a) = (name(sin), name(cos), paren(arg, &names, 4)?);
-                    Ok(quote! { let (#ts, #tc) = #a.sin_cos_poly(); })
+        let lines = b.lines(trig == Trig::Poly);
+        // The first two angles that read no temporary (the joint angles, in
+        // every model) go through one call of the two-angle kernel, at the
+        // place of the first: for `f64` on x86_64 both in the lanes of one
+        // register, in about half the instructions of two calls.
+        let free: Vec<usize> = (0..lines.len())
+            .filter(|&i| matches!(lines[i], Line::SinCos { arg, .. } if !arg.any(&|e| matches!(e, Expr::Temp(_)))))
+            .take(2)
+            .collect();
+        let pair = <[usize; 2]>::try_from(free).ok();
+        let name = |t: Option<usize>| t.map_or(format_ident!("_"), |t| format_ident!("t{t}"));
+        let mut out = Vec::new();
+        for (i, line) in lines.iter().enumerate() {
+            match (*line, pair) {
+                (Line::Single(s), _) => out.push(single(s)?),
+                (Line::SinCos { .. }, Some([_, second])) if i == second => {}
+                (Line::SinCos { arg, sin, cos }, Some([first, second])) if i == first => {
+                    let Line::SinCos { arg: arg_b, sin: sin_b, cos: cos_b } = lines[second] else {
+                        return Err("the second angle of the pair is not a sine-cosine line".to_string());
+                    };
+                    let (ts, tc, a) = (name(sin), name(cos), paren(arg, &names, 0)?);
+                    let (us, uc, b) = (name(sin_b), name(cos_b), paren(arg_b, &names, 0)?);
+                    out.push(quote! { let [(#ts, #tc), (#us, #uc)] = T::sin_cos_poly_pair(#a, #b); });
                 }
-            })
-            .collect()
+                (Line::SinCos { arg, sin, cos }, _) => {
+                    let (ts, tc, a) = (name(sin), name(cos), paren(arg, &names, 4)?);
+                    out.push(quote! { let (#ts, #tc) = #a.sin_cos_poly(); });
+                }
+            }
+        }
+        Ok(out)
     };
     let stmts = statements(&e.program.eval)?;
     let result = |b: &Block, out: &str| -> Result<TokenStream, String> {
@@ -648,7 +668,9 @@ mod tests {
         }
         assert!(poly.contains(".sin_cos_poly()") && !poly.contains(".sin()") && !poly.contains(".cos()"));
         assert!(libm.contains(".sin()") && libm.contains(".cos()") && !libm.contains("sin_cos_poly"));
-        // Three angles, one kernel call each, in every entry point that reads them.
-        assert_eq!(poly.matches(".sin_cos_poly()").count() % 3, 0);
+        // Three angles in every entry point that reads them: the first two
+        // through the two-angle kernel, the third on its own.
+        let (pairs, singles) = (poly.matches("T::sin_cos_poly_pair(").count(), poly.matches(".sin_cos_poly()").count());
+        assert!(pairs > 0 && pairs == singles, "{pairs} pairs, {singles} single angles");
     }
 }

@@ -39,6 +39,9 @@
 //!
 //! The work is the same in every cell: no branch but the range test.
 //!
+//! [`pair`] runs the kernel on two angles at once (on x86_64 in the lanes
+//! of an SSE2 register), with the same bits as two calls of [`sin_cos`].
+//!
 //! # Accuracy (measured by the tests in this file)
 //!
 //! Against a double-double reference over a dense grid of the interval, its
@@ -57,6 +60,7 @@
 use crate::real::Real;
 
 pub mod cells;
+pub mod pair;
 
 use cells::Cell;
 

@@ -175,10 +175,9 @@ impl<T: Real> Full<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
+        let [(t0, t1), (t4, t5)] = T::sin_cos_poly_pair(s.th[0], s.th[1]);
         let t2 = s.xdd[2] * k[7] - k[8];
         let t3 = s.x[0] + (k[10] - t1 * k[0]);
-        let (t4, t5) = s.th[1].sin_cos_poly();
         let t6 = s.x[1] + (k[13] - t5 * k[14]);
         let (t7, t8) = s.th[2].sin_cos_poly();
         let t9 = s.x[2] + t7 * k[0];
@@ -292,10 +291,9 @@ impl<T: Real> Full<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
+        let [(t0, t1), (t4, t5)] = T::sin_cos_poly_pair(s.th[0], s.th[1]);
         let t2 = s.xdd[2] * k[7] - k[8];
         let t3 = s.x[0] + (k[10] - t1 * k[0]);
-        let (t4, t5) = s.th[1].sin_cos_poly();
         let t6 = s.x[1] + (k[13] - t5 * k[14]);
         let (t7, t8) = s.th[2].sin_cos_poly();
         let t9 = s.x[2] + t7 * k[0];
@@ -414,8 +412,7 @@ impl<T: Real> Full<T> {
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
         let t4 = k[12] + t3 * k[14];
         let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[16];
@@ -559,8 +556,7 @@ impl<T: Real> Full<T> {
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
         let t4 = k[12] + t3 * k[14];
         let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[16];
@@ -712,8 +708,7 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
         let t4 = k[12] + t3 * k[14];
         let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[16];
@@ -872,8 +867,7 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
         let t4 = k[12] + t3 * k[14];
         let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[16];
@@ -1789,8 +1783,7 @@ impl<T: Real> Full<T> {
         tau: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
         let t4 = k[12] + t3 * k[14];
         let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[16];
@@ -2039,8 +2032,7 @@ impl<T: Real> Full<T> {
         tau: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
         let t4 = k[12] + t3 * k[14];
         let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[16];
@@ -2304,8 +2296,7 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
         let t4 = k[12] + t3 * k[14];
         let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[16];
@@ -2568,8 +2559,7 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
         let t4 = k[12] + t3 * k[14];
         let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[16];
@@ -2840,8 +2830,7 @@ impl<T: Real> Full<T> {
     )]
     pub fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
         let t4 = k[12] + t3 * k[14];
         let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[16];
@@ -2994,9 +2983,8 @@ impl<T: Real> Full<T> {
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
+        let [(t0, t1), (t3, t4)] = T::sin_cos_poly_pair(th[0], th[1]);
         let t2 = k[0] * t0;
-        let (t3, t4) = th[1].sin_cos_poly();
         let t5 = k[0] * t3;
         let t6 = t2 - t5;
         let t7 = k[27] - k[0] * t1;
@@ -3149,9 +3137,8 @@ impl<T: Real> Full<T> {
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[2].sin_cos_poly();
+        let [(t0, t1), (t3, t4)] = T::sin_cos_poly_pair(s.th[2], s.th[1]);
         let t2 = k[12] + t1 * k[14];
-        let (t3, t4) = s.th[1].sin_cos_poly();
         let t5 = t4 * k[16];
         let (t6, t7) = s.th[0].sin_cos_poly();
         let t8 = k[0] * t7;
@@ -3494,9 +3481,8 @@ impl<T: Real> Full<T> {
         }
         let k = &self.k;
         let t0 = s.xdd[0] * T::from_f64(2.0);
-        let (t1, t2) = s.th[1].sin_cos_poly();
+        let [(t1, t2), (t4, t5)] = T::sin_cos_poly_pair(s.th[1], s.th[2]);
         let t3 = s.x[1] + (k[13] - t2 * k[14]);
-        let (t4, t5) = s.th[2].sin_cos_poly();
         let t6 = s.x[2] + t4 * k[0];
         let t7 = s.x[2] + t1 * k[0];
         let t8 = s.x[1] + (k[12] + t5 * k[14]);

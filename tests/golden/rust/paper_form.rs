@@ -215,7 +215,7 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
+        let [(t0, t1), (t9, t10)] = T::sin_cos_poly_pair(s.th[0], s.th[1]);
         let t2 = s.xdd[2] * k[7] - k[8];
         let t3 = s.xdd[0] * t0;
         let t4 = s.x[1] * s.x[1];
@@ -223,7 +223,6 @@ impl<T: Real> PaperForm<T> {
         let t6 = T::from_f64(1.0) / t5;
         let t7 = s.xd[0] * t0 + s.xd[2] * t1;
         let t8 = s.x[0] + (k[19] - t1 * k[0]);
-        let (t9, t10) = s.th[1].sin_cos_poly();
         let t11 = s.x[1] + (k[22] - t10 * k[23]);
         let (t12, t13) = s.th[2].sin_cos_poly();
         let t14 = s.x[2] + t12 * k[0];
@@ -482,7 +481,7 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
+        let [(t0, t1), (t9, t10)] = T::sin_cos_poly_pair(s.th[0], s.th[1]);
         let t2 = s.xdd[2] * k[7] - k[8];
         let t3 = s.xdd[0] * t0;
         let t4 = s.x[1] * s.x[1];
@@ -490,7 +489,6 @@ impl<T: Real> PaperForm<T> {
         let t6 = T::from_f64(1.0) / t5;
         let t7 = s.xd[0] * t0 + s.xd[2] * t1;
         let t8 = s.x[0] + (k[19] - t1 * k[0]);
-        let (t9, t10) = s.th[1].sin_cos_poly();
         let t11 = s.x[1] + (k[22] - t10 * k[23]);
         let (t12, t13) = s.th[2].sin_cos_poly();
         let t14 = s.x[2] + t12 * k[0];
@@ -776,8 +774,7 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
         let t4 = k[21] + t3 * k[23];
         let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[25];
@@ -1096,8 +1093,7 @@ impl<T: Real> PaperForm<T> {
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
         let t4 = k[21] + t3 * k[23];
         let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[25];
@@ -1424,8 +1420,7 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
         let t4 = k[21] + t3 * k[23];
         let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[25];
@@ -1778,8 +1773,7 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
         let t4 = k[21] + t3 * k[23];
         let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[25];
@@ -3593,8 +3587,7 @@ impl<T: Real> PaperForm<T> {
         tau: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
         let t4 = k[21] + t3 * k[23];
         let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[25];
@@ -4135,8 +4128,7 @@ impl<T: Real> PaperForm<T> {
         tau: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
         let t4 = k[21] + t3 * k[23];
         let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[25];
@@ -4692,8 +4684,7 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
         let t4 = k[21] + t3 * k[23];
         let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[25];
@@ -5255,8 +5246,7 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
         let t4 = k[21] + t3 * k[23];
         let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[25];
@@ -5826,8 +5816,7 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
         let t4 = k[21] + t3 * k[23];
         let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[25];
@@ -6134,9 +6123,8 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
         let k = &self.k;
-        let (t0, t1) = th[2].sin_cos_poly();
+        let [(t0, t1), (t3, t4)] = T::sin_cos_poly_pair(th[2], th[0]);
         let t2 = t1 * k[25];
-        let (t3, t4) = th[0].sin_cos_poly();
         let t5 = k[0] * t4;
         let t6 = k[21] + t1 * k[23];
         let (t7, t8) = th[1].sin_cos_poly();
@@ -6336,9 +6324,8 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[2].sin_cos_poly();
+        let [(t0, t1), (t3, t4)] = T::sin_cos_poly_pair(s.th[2], s.th[1]);
         let t2 = k[21] + t1 * k[23];
-        let (t3, t4) = s.th[1].sin_cos_poly();
         let t5 = t4 * k[25];
         let (t6, t7) = s.th[0].sin_cos_poly();
         let t8 = k[0] * t7;
@@ -6966,9 +6953,8 @@ impl<T: Real> PaperForm<T> {
     pub fn regressor_mixed(&self, s: &MixedState<T>) -> Result<[T; 51], Error> {
         let k = &self.k;
         let t0 = s.xdd[0] * T::from_f64(2.0);
-        let (t1, t2) = s.th[1].sin_cos_poly();
+        let [(t1, t2), (t4, t5)] = T::sin_cos_poly_pair(s.th[1], s.th[2]);
         let t3 = s.x[1] + (k[22] - t2 * k[23]);
-        let (t4, t5) = s.th[2].sin_cos_poly();
         let t6 = s.x[2] + t4 * k[0];
         let t7 = s.x[2] + t1 * k[0];
         let t8 = s.x[1] + (k[21] + t5 * k[23]);

@@ -137,9 +137,8 @@ impl<T: Real> Simplified<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
+        let [(t0, t1), (t3, t4)] = T::sin_cos_poly_pair(s.th[0], s.th[1]);
         let t2 = s.x[0] + (k[9] - t1 * k[0]);
-        let (t3, t4) = s.th[1].sin_cos_poly();
         let t5 = s.x[1] + (k[12] - t4 * k[13]);
         let (t6, t7) = s.th[2].sin_cos_poly();
         let t8 = s.x[2] + t6 * k[0];
@@ -241,9 +240,8 @@ impl<T: Real> Simplified<T> {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
+        let [(t0, t1), (t3, t4)] = T::sin_cos_poly_pair(s.th[0], s.th[1]);
         let t2 = s.x[0] + (k[9] - t1 * k[0]);
-        let (t3, t4) = s.th[1].sin_cos_poly();
         let t5 = s.x[1] + (k[12] - t4 * k[13]);
         let (t6, t7) = s.th[2].sin_cos_poly();
         let t8 = s.x[2] + t6 * k[0];
@@ -350,8 +348,7 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
         let t4 = k[11] + t3 * k[13];
         let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[15];
@@ -482,8 +479,7 @@ impl<T: Real> Simplified<T> {
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
         let t4 = k[11] + t3 * k[13];
         let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[15];
@@ -622,8 +618,7 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
         let t4 = k[11] + t3 * k[13];
         let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[15];
@@ -769,8 +764,7 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[0].sin_cos_poly();
-        let (t2, t3) = s.th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
         let t4 = k[11] + t3 * k[13];
         let (t5, t6) = s.th[1].sin_cos_poly();
         let t7 = t6 * k[15];
@@ -1621,8 +1615,7 @@ impl<T: Real> Simplified<T> {
         tau: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
         let t4 = k[11] + t3 * k[13];
         let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[15];
@@ -1836,8 +1829,7 @@ impl<T: Real> Simplified<T> {
         tau: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
         let t4 = k[11] + t3 * k[13];
         let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[15];
@@ -2066,8 +2058,7 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
         let t4 = k[11] + t3 * k[13];
         let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[15];
@@ -2294,8 +2285,7 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
         let t4 = k[11] + t3 * k[13];
         let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[15];
@@ -2530,8 +2520,7 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[2].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
         let t4 = k[11] + t3 * k[13];
         let (t5, t6) = th[1].sin_cos_poly();
         let t7 = t6 * k[15];
@@ -2663,8 +2652,7 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
         let k = &self.k;
-        let (t0, t1) = th[0].sin_cos_poly();
-        let (t2, t3) = th[1].sin_cos_poly();
+        let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[1]);
         let t4 = k[0] * (t0 - t2);
         let t5 = k[21] - k[0] * t1;
         let (t6, t7) = th[2].sin_cos_poly();
@@ -2767,9 +2755,8 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
         let k = &self.k;
-        let (t0, t1) = s.th[2].sin_cos_poly();
+        let [(t0, t1), (t3, t4)] = T::sin_cos_poly_pair(s.th[2], s.th[1]);
         let t2 = k[11] + t1 * k[13];
-        let (t3, t4) = s.th[1].sin_cos_poly();
         let t5 = t4 * k[15];
         let (t6, t7) = s.th[0].sin_cos_poly();
         let t8 = k[21] - k[0] * t7;
@@ -3025,9 +3012,8 @@ impl<T: Real> Simplified<T> {
         }
         let k = &self.k;
         let t0 = s.xdd[0] * T::from_f64(2.0);
-        let (t1, t2) = s.th[1].sin_cos_poly();
+        let [(t1, t2), (t4, t5)] = T::sin_cos_poly_pair(s.th[1], s.th[2]);
         let t3 = s.x[1] + (k[12] - t2 * k[13]);
-        let (t4, t5) = s.th[2].sin_cos_poly();
         let t6 = s.x[2] + t4 * k[0];
         let t7 = s.x[2] + t1 * k[0];
         let t8 = s.x[1] + (k[11] + t5 * k[13]);
