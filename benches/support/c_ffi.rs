@@ -28,7 +28,30 @@ pub type Tau = unsafe extern "C" fn(
     *mut f64,
 ) -> i32;
 
-// Built by build.rs (cc) from generated/c; the search path comes from the build script.
+/// The mixed entry points of the three models, one signature.
+macro_rules! tau_mixed {
+    ($($name:ident),*) => {
+        // Built by build.rs (cc) from generated/c; the search path comes from the build script.
+        #[link(name = "delta_c", kind = "static")]
+        unsafe extern "C" {
+            $(
+                pub fn $name(
+                    k: *const CCoeffs,
+                    x: *const f64,
+                    xd: *const f64,
+                    xdd: *const f64,
+                    th: *const f64,
+                    thd: *const f64,
+                    thdd: *const f64,
+                    tau: *mut f64,
+                ) -> i32;
+            )*
+        }
+    };
+}
+
+tau_mixed!(delta_s_tau_mixed, delta_f_tau_mixed, delta_fp_tau_mixed);
+
 #[link(name = "delta_c", kind = "static")]
 unsafe extern "C" {
     /// One pass of `delta_f_tau_mixed` over `n` states in C (benches/c/pass.c).
@@ -36,36 +59,6 @@ unsafe extern "C" {
     pub fn delta_s_prepare(p: *const CParams, k: *mut CCoeffs) -> i32;
     pub fn delta_f_prepare(p: *const CParams, k: *mut CCoeffs) -> i32;
     pub fn delta_fp_prepare(p: *const CParams, k: *mut CCoeffs) -> i32;
-    pub fn delta_s_tau_mixed(
-        k: *const CCoeffs,
-        x: *const f64,
-        xd: *const f64,
-        xdd: *const f64,
-        th: *const f64,
-        thd: *const f64,
-        thdd: *const f64,
-        tau: *mut f64,
-    ) -> i32;
-    pub fn delta_f_tau_mixed(
-        k: *const CCoeffs,
-        x: *const f64,
-        xd: *const f64,
-        xdd: *const f64,
-        th: *const f64,
-        thd: *const f64,
-        thdd: *const f64,
-        tau: *mut f64,
-    ) -> i32;
-    pub fn delta_fp_tau_mixed(
-        k: *const CCoeffs,
-        x: *const f64,
-        xd: *const f64,
-        xdd: *const f64,
-        th: *const f64,
-        thd: *const f64,
-        thdd: *const f64,
-        tau: *mut f64,
-    ) -> i32;
 }
 
 /// A C model: prepared coefficients and its torque function.
