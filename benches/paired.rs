@@ -60,62 +60,53 @@ enum Ratio {
     Share { table: &'static str, libm: &'static str, given: &'static str },
 }
 
-/// A speed target of an issue: the ratio, its bound (infinite for a ratio
+/// A speed target of an issue: the ratio, its bound (`None` for a ratio
 /// reported beside the targets without one), and where it is set.
 struct Target {
     what: &'static str,
     ratio: Ratio,
-    at_most: f64,
+    at_most: Option<f64>,
 }
 
+/// A target on `time(a) / time(b)`.
+const fn plain(what: &'static str, a: &'static str, b: &'static str, at_most: Option<f64>) -> Target {
+    Target { what, ratio: Ratio::Plain { a, b }, at_most }
+}
+
+const MIXED: &str = "M_f mixed, generated Rust";
+
 const TARGETS: &[Target] = &[
-    Target {
-        what: "issue 11: generated Rust M_f / runtime M_f",
-        ratio: Ratio::Plain { a: "M_f mixed, generated Rust", b: "M_f mixed, runtime" },
-        at_most: 0.7,
-    },
-    Target {
-        what: "issue 11: emitted C M_f (C loop) / generated Rust M_f",
-        ratio: Ratio::Plain { a: "M_f mixed, emitted C (C loop, -O2)", b: "M_f mixed, generated Rust" },
-        at_most: 1.0,
-    },
-    Target {
-        what: "(no target) emitted C M_f (C loop) / generated Rust M_f, a call per evaluation",
-        ratio: Ratio::Plain {
-            a: "M_f mixed, emitted C (C loop, -O2)",
-            b: "M_f mixed, generated Rust, a call per evaluation",
-        },
-        at_most: f64::INFINITY,
-    },
+    plain("issue 11: generated Rust M_f / runtime M_f", MIXED, "M_f mixed, runtime", Some(0.7)),
+    plain(
+        "issue 11: emitted C M_f (C loop) / generated Rust M_f",
+        "M_f mixed, emitted C (C loop, -O2)",
+        MIXED,
+        Some(1.0),
+    ),
+    plain(
+        "(no target) emitted C M_f (C loop) / generated Rust M_f, a call per evaluation",
+        "M_f mixed, emitted C (C loop, -O2)",
+        "M_f mixed, generated Rust, a call per evaluation",
+        None,
+    ),
     Target {
         what: "issue 11: trigonometry share, table / libm",
         ratio: Ratio::Share {
-            table: "M_f mixed, generated Rust",
+            table: MIXED,
             libm: "M_f mixed, generated Rust, libm trig",
             given: "M_f mixed, generated Rust, trigonometry given",
         },
-        at_most: 0.5,
+        at_most: Some(0.5),
     },
-    Target {
-        what: "issue 10: M_f joint / M_f mixed (generated Rust)",
-        ratio: Ratio::Plain { a: "M_f joint, generated Rust", b: "M_f mixed, generated Rust" },
-        at_most: 1.6,
-    },
-    Target {
-        what: "issue 10: M_f Cartesian / M_f mixed (generated Rust)",
-        ratio: Ratio::Plain { a: "M_f cartesian, generated Rust", b: "M_f mixed, generated Rust" },
-        at_most: 1.6,
-    },
-    Target {
-        what: "issue 10: M_f joint, generated / runtime",
-        ratio: Ratio::Plain { a: "M_f joint, generated Rust", b: "M_f joint, runtime" },
-        at_most: 0.6,
-    },
-    Target {
-        what: "issue 10: M_f Cartesian, generated / runtime",
-        ratio: Ratio::Plain { a: "M_f cartesian, generated Rust", b: "M_f cartesian, runtime" },
-        at_most: 0.6,
-    },
+    plain("issue 10: M_f joint / M_f mixed (generated Rust)", "M_f joint, generated Rust", MIXED, Some(1.6)),
+    plain("issue 10: M_f Cartesian / M_f mixed (generated Rust)", "M_f cartesian, generated Rust", MIXED, Some(1.6)),
+    plain("issue 10: M_f joint, generated / runtime", "M_f joint, generated Rust", "M_f joint, runtime", Some(0.6)),
+    plain(
+        "issue 10: M_f Cartesian, generated / runtime",
+        "M_f cartesian, generated Rust",
+        "M_f cartesian, runtime",
+        Some(0.6),
+    ),
 ];
 
 /// The `q` quantile (0 to 1) of `v`, by the nearest rank.
@@ -168,7 +159,7 @@ fn main() {
 
     let mut rows = vec![
         row("M_f mixed, runtime", &states, |s| rf.tau_mixed(s)),
-        row("M_f mixed, generated Rust", &states, |s| gf.tau_mixed(s)),
+        row(MIXED, &states, |s| gf.tau_mixed(s)),
         row("M_f mixed, generated Rust, a call per evaluation", &states, |s| not_inlined(&gf, s)),
         row("M_f mixed, generated Rust, libm trig", &states, |s| lf.tau_mixed(s)),
         row("M_f mixed, generated Rust, trigonometry given", &given, |s| gf_given.tau_mixed(s)),
@@ -238,11 +229,11 @@ fn main() {
             t.what,
             quantile(&per_round, 0.1),
             quantile(&per_round, 0.9),
-            if t.at_most.is_finite() { t.at_most.to_string() } else { "-".to_string() },
-            match (t.at_most.is_finite(), m <= t.at_most) {
-                (false, _) => "-",
-                (true, true) => "yes",
-                (true, false) => "no",
+            t.at_most.map_or("-".to_string(), |b| b.to_string()),
+            match t.at_most {
+                None => "-",
+                Some(b) if m <= b => "yes",
+                Some(_) => "no",
             }
         );
     }
