@@ -701,43 +701,45 @@ fn kernel_angles(limit: f64) -> Vec<f64> {
     v
 }
 
+/// Compiles `tests/c/<program>.c` with the strict flags against the common
+/// header of `builder`'s C, feeds it `input` and returns the rows it prints,
+/// each split into numbers.
+fn run_filter(builder: Builder, name: &str, program: &str, input: &[f64]) -> Vec<Vec<f64>> {
+    let out = dir(name);
+    let (_, files) = builder.c_files().unwrap();
+    write_all(&out, &files).unwrap();
+    let exe = out.join(program);
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/c/{program}.c"));
+    let o = Command::new("gcc")
+        .args(GCC_STRICT)
+        .arg("-I")
+        .arg(&out)
+        .arg(&src)
+        .arg("-o")
+        .arg(&exe)
+        .arg("-lm")
+        .output()
+        .expect("gcc runs");
+    assert!(o.status.success(), "gcc failed:\n{}", String::from_utf8_lossy(&o.stderr));
+    let text: String = input.iter().map(|x| format!("{x:e}\n")).collect();
+    let mut child = Command::new(&exe).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
+    child.stdin.take().unwrap().write_all(text.as_bytes()).unwrap();
+    let text = String::from_utf8(child.wait_with_output().unwrap().stdout).unwrap();
+    let rows: Vec<Vec<f64>> = text.lines().map(|l| l.split(' ').map(|t| t.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), input.len(), "{program}: a row per input");
+    rows
+}
+
 #[test]
 fn emitted_c_sine_and_cosine_are_the_rust_kernel_bit_for_bit() {
     use delta_runtime::trig::{cells, sin_cos, F32, F64};
     for float in [Float::F64, Float::F32] {
-        let out = dir(&format!("sincos-{float:?}"));
         let builder = Builder::new(delta_codegen::models::Model::Simplified).float(float).trig(Trig::Poly);
-        let (_, files) = builder.c_files().unwrap();
-        write_all(&out, &files).unwrap();
-        let exe = out.join("sincos");
-        let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/sincos.c");
-        let mut gcc = Command::new("gcc");
-        let o = gcc
-            .args(GCC_STRICT)
-            .arg("-I")
-            .arg(&out)
-            .arg(&src)
-            .arg("-o")
-            .arg(&exe)
-            .arg("-lm")
-            .output()
-            .expect("gcc runs");
-        assert!(o.status.success(), "gcc failed:\n{}", String::from_utf8_lossy(&o.stderr));
         let limit = if float == Float::F64 { F64.limit } else { F32.limit };
         let angles = kernel_angles(limit);
-        let input: String = angles.iter().map(|x| format!("{x:e}\n")).collect();
-        let mut child = Command::new(&exe).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
-        child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
-        let text = String::from_utf8(child.wait_with_output().unwrap().stdout).unwrap();
-        let rows: Vec<(f64, f64)> = text
-            .lines()
-            .map(|l| {
-                let v: Vec<f64> = l.split(' ').map(|t| t.parse().unwrap()).collect();
-                (v[0], v[1])
-            })
-            .collect();
-        assert_eq!(rows.len(), angles.len());
-        for (&x, &(s, c)) in angles.iter().zip(&rows) {
+        let rows = run_filter(builder, &format!("sincos-{float:?}"), "sincos", &angles);
+        for (&x, row) in angles.iter().zip(&rows) {
+            let (s, c) = (row[0], row[1]);
             let want = match float {
                 Float::F64 => sin_cos(x, &F64, &cells::F64),
                 Float::F32 => {
@@ -746,6 +748,29 @@ fn emitted_c_sine_and_cosine_are_the_rust_kernel_bit_for_bit() {
                 }
             };
             assert_eq!((s.to_bits(), c.to_bits()), (want.0.to_bits(), want.1.to_bits()), "{float:?} at {x:e}");
+        }
+    }
+}
+
+#[test]
+fn emitted_c_sign_is_the_rust_sign_at_zero_nan_and_the_infinities() {
+    use delta_runtime::Real;
+    // The direction of Coulomb friction: a C written without branches must
+    // still give +0 at rest (either zero) and for NaN, and +-1 elsewhere,
+    // down to the smallest subnormal.
+    let values = [1.0, -1.0, 0.0, -0.0, 5e-324, -5e-324, 1e-40, -1e-40, 1e300, -1e300]
+        .into_iter()
+        .chain([f64::INFINITY, f64::NEG_INFINITY, f64::NAN])
+        .collect::<Vec<f64>>();
+    for float in [Float::F64, Float::F32] {
+        let builder = Builder::new(delta_codegen::models::Model::Simplified).float(float);
+        let rows = run_filter(builder, &format!("sign-{float:?}"), "sign", &values);
+        for (&v, row) in values.iter().zip(&rows) {
+            let want = match float {
+                Float::F64 => v.sign(),
+                Float::F32 => f64::from((v as f32).sign()),
+            };
+            assert_eq!(row[0].to_bits(), want.to_bits(), "{float:?} sign({v:e}) = {}, want {want}", row[0]);
         }
     }
 }

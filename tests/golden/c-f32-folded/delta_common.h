@@ -108,18 +108,16 @@ static inline bool delta_params_valid(const delta_params *p)
     return ok;
 }
 
-/* The direction of Coulomb friction: 1, -1, or 0 at rest (and for NaN). */
+/* The direction of Coulomb friction: 1, -1, or 0 at rest (and for NaN).
+ * Two selects and a sum rather than an if chain: gcc -O2 compiles the
+ * selects to compare masks, the chain to branches, which mispredict when
+ * the sign differs from the one before (half the calls on the random
+ * states of the benchmarks, rarely on a smooth trajectory). */
 static inline delta_real delta_sign(delta_real v)
 {
-    delta_real s;
-    if (v > 0.0f) {
-        s = 1.0f;
-    } else if (v < 0.0f) {
-        s = -1.0f;
-    } else {
-        s = 0.0f;
-    }
-    return s;
+    const delta_real up = (v > 0.0f) ? 1.0f : 0.0f;
+    const delta_real down = (0.0f > v) ? (-1.0f) : 0.0f;
+    return up + down;
 }
 
 /* 1 when got is further than bound from want, or not a number; else 0.
