@@ -103,9 +103,10 @@ pub struct GenerateArgs {
     /// files (C only), so that the caller's compiler can inline them.
     #[arg(long)]
     pub c_inline: bool,
-    /// How the joint angles' sines and cosines are computed.
-    #[arg(long, value_enum, default_value = "poly")]
-    pub trig: TrigArg,
+    /// How the joint angles' sines and cosines are computed (Rust and C;
+    /// poly when absent). The Structured Text calls the PLC's SIN and COS.
+    #[arg(long, value_enum)]
+    pub trig: Option<TrigArg>,
     /// Leave out `delta_<m>_selftest` (C and Structured Text), the function
     /// that checks a port against the generator's own results.
     #[arg(long)]

@@ -19,6 +19,9 @@ pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
     if args.lang != Lang::St && args.plcopen {
         return Err("--plcopen applies to Structured Text (--lang st)".into());
     }
+    if args.lang == Lang::St && args.trig.is_some() {
+        return Err("--trig applies to Rust and C; the Structured Text calls the PLC's SIN and COS".into());
+    }
     if args.lang == Lang::Rust && args.no_selftest {
         return Err("--no-selftest applies to C and Structured Text; the Rust has no self-test".into());
     }
@@ -49,7 +52,7 @@ pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
         .c_inline(args.c_inline)
         .selftest(!args.no_selftest)
         .plcopen(args.plcopen)
-        .trig(match args.trig {
+        .trig(match args.trig.unwrap_or(TrigArg::Poly) {
             TrigArg::Poly => Trig::Poly,
             TrigArg::Libm => Trig::Libm,
         });

@@ -98,6 +98,12 @@ fn options_that_do_nothing_for_the_language_are_refused_or_named() {
     let o = delta(&["generate", "--lang", "rust", "--model", "s", "--no-selftest", "--out", "unused"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--no-selftest applies to C and Structured Text"));
+    // The Structured Text calls the PLC's SIN and COS whatever --trig says.
+    for trig in ["poly", "libm"] {
+        let o = delta(&["generate", "--lang", "st", "--model", "s", "--trig", trig, "--out", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "--trig {trig} for Structured Text");
+        assert!(String::from_utf8_lossy(&o.stderr).contains("--trig applies to Rust and C"));
+    }
 }
 
 #[test]

@@ -200,8 +200,8 @@ impl Real for Counted {
 }
 
 /// The operations of one call of the polynomial sine and cosine
-/// ([`crate::trig::sin_cos`]) on its polynomial path, the same in every
-/// quadrant: the kernel run on the counting scalar.
+/// ([`crate::trig::sin_cos`]) on its table path, the same in every cell of
+/// the table: the kernel run on the counting scalar.
 pub fn sin_cos_counts(kernel: &SinCosKernel) -> OpCounts {
     measure(|| sin_cos(Counted::from(0.5), kernel, &counted_cells())).1
 }
@@ -218,7 +218,7 @@ mod tests {
     use crate::trig::{F32, F64};
 
     #[test]
-    fn every_quadrant_of_the_sine_and_cosine_kernel_costs_the_same_operations() {
+    fn every_cell_of_the_sine_and_cosine_kernel_costs_the_same_operations() {
         let counts = sin_cos_counts(&F64);
         let cells = counted_cells();
         for x in [-3.9, -3.0, -2.0, -1.0, 0.0, 0.1, 1.0, 2.0, 3.0, 3.9] {

@@ -7,7 +7,7 @@
 use crate::real::Real;
 
 macro_rules! impl_real {
-    ($t:ident, $kernel:ident, $pair:ident, $sin:ident, $cos:ident, $sqrt:ident, $asin:ident, $acos:ident, $atan2:ident, $fabs:ident) => {
+    ($t:ident, $kernel:ident, $sin:ident, $cos:ident, $sqrt:ident, $asin:ident, $acos:ident, $atan2:ident, $fabs:ident $(, pair = $pair:ident)?) => {
         impl Real for $t {
             #[inline(always)]
             fn from_f64(v: f64) -> Self {
@@ -75,16 +75,20 @@ macro_rules! impl_real {
             fn sin_cos_poly(self) -> (Self, Self) {
                 crate::trig::sin_cos(self, &crate::trig::$kernel, &crate::trig::cells::$kernel)
             }
+            $(
             #[inline(always)]
             fn sin_cos_poly_pair(a: Self, b: Self) -> [(Self, Self); 2] {
                 crate::trig::pair::$pair(a, b)
             }
+            )?
         }
     };
 }
 
-impl_real!(f64, F64, pair_f64, sin, cos, sqrt, asin, acos, atan2, fabs);
-impl_real!(f32, F32, pair_f32, sinf, cosf, sqrtf, asinf, acosf, atan2f, fabsf);
+impl_real!(f64, F64, sin, cos, sqrt, asin, acos, atan2, fabs, pair = pair_f64);
+// The f32 kernel's polynomials are shorter than the lanes' code expects: the
+// trait's default, two calls of the kernel.
+impl_real!(f32, F32, sinf, cosf, sqrtf, asinf, acosf, atan2f, fabsf);
 
 #[cfg(test)]
 mod tests {

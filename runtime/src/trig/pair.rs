@@ -34,13 +34,6 @@ pub fn pair_f64(a: f64, b: f64) -> [(f64, f64); 2] {
     sin_cos_pair(a, b, &super::F64, &super::cells::F64)
 }
 
-/// The `f32` kernel on each angle ([`crate::Real::sin_cos_poly_pair`] for
-/// `f32`): its polynomials are shorter than the lanes' code expects.
-#[inline(always)]
-pub fn pair_f32(a: f32, b: f32) -> [(f32, f32); 2] {
-    [sin_cos(a, &super::F32, &super::cells::F32), sin_cos(b, &super::F32, &super::cells::F32)]
-}
-
 #[cfg(target_arch = "x86_64")]
 mod sse2 {
     use super::{Cell, SinCosKernel, COUNT};
