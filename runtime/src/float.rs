@@ -71,6 +71,14 @@ macro_rules! impl_real {
             fn epsilon() -> Self {
                 $t::EPSILON
             }
+            /// The difference of two comparisons, converted: no select, so
+            /// that the compiler cannot turn it into branches (it did, for
+            /// the trait's `if` chain inside the generated torques), which
+            /// mispredict whenever a rate's sign differs from the last one.
+            #[inline(always)]
+            fn sign(self) -> Self {
+                ((self > 0.0) as i32 - (self < 0.0) as i32) as $t
+            }
             #[inline(always)]
             fn sin_cos_poly(self) -> (Self, Self) {
                 crate::trig::sin_cos(self, &crate::trig::$kernel, &crate::trig::cells::$kernel)
@@ -103,5 +111,26 @@ mod tests {
         }
         assert!(!Real::is_finite(f64::NAN));
         assert_eq!(Real::abs(-2.0_f64), 2.0);
+    }
+
+    #[test]
+    fn the_sign_is_the_traits_if_chain_bit_for_bit() {
+        // The trait's definition, written out: +0 at zero (either sign) and
+        // for NaN, +-1 elsewhere.
+        fn chain(v: f64) -> f64 {
+            if v > 0.0 {
+                1.0
+            } else if v < 0.0 {
+                -1.0
+            } else {
+                0.0
+            }
+        }
+        let values = [1.0, -1.0, 0.0, -0.0, 5e-324, -5e-324, 1e-40, -1e-40, 1e300, -1e300, f64::INFINITY];
+        for v in values.into_iter().chain([f64::NEG_INFINITY, f64::NAN]) {
+            assert_eq!(Real::sign(v).to_bits(), chain(v).to_bits(), "f64 sign({v:e})");
+            let w = v as f32;
+            assert_eq!(Real::sign(w).to_bits(), (chain(f64::from(w)) as f32).to_bits(), "f32 sign({w:e})");
+        }
     }
 }
