@@ -114,23 +114,29 @@ mod tests {
     }
 
     #[test]
-    fn the_sign_is_the_traits_if_chain_bit_for_bit() {
-        // The trait's definition, written out: +0 at zero (either sign) and
-        // for NaN, +-1 elsewhere.
-        fn chain(v: f64) -> f64 {
-            if v > 0.0 {
-                1.0
-            } else if v < 0.0 {
-                -1.0
-            } else {
-                0.0
-            }
-        }
-        let values = [1.0, -1.0, 0.0, -0.0, 5e-324, -5e-324, 1e-40, -1e-40, 1e300, -1e300, f64::INFINITY];
-        for v in values.into_iter().chain([f64::NEG_INFINITY, f64::NAN]) {
-            assert_eq!(Real::sign(v).to_bits(), chain(v).to_bits(), "f64 sign({v:e})");
+    fn the_sign_is_plus_zero_at_rest_and_for_nan_and_plus_or_minus_one_elsewhere() {
+        // (value, its sign): the trait's if chain, written out as values.
+        let cases = [
+            (1.0, 1.0),
+            (-1.0, -1.0),
+            (0.0, 0.0),
+            (-0.0, 0.0),
+            (5e-324, 1.0),
+            (-5e-324, -1.0),
+            (1e-40, 1.0),
+            (-1e-40, -1.0),
+            (1e300, 1.0),
+            (-1e300, -1.0),
+            (f64::INFINITY, 1.0),
+            (f64::NEG_INFINITY, -1.0),
+            (f64::NAN, 0.0),
+        ];
+        for (v, want) in cases {
+            assert_eq!(Real::sign(v).to_bits(), f64::to_bits(want), "f64 sign({v:e})");
+            // In f32, 5e-324 rounds to zero and 1e300 to infinity.
             let w = v as f32;
-            assert_eq!(Real::sign(w).to_bits(), (chain(f64::from(w)) as f32).to_bits(), "f32 sign({w:e})");
+            let want32: f32 = if w == 0.0 || w.is_nan() { 0.0 } else { want as f32 };
+            assert_eq!(Real::sign(w).to_bits(), want32.to_bits(), "f32 sign({w:e})");
         }
     }
 }
