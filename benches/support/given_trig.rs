@@ -122,6 +122,15 @@ impl Real for GivenTrig {
     fn epsilon() -> Self {
         GivenTrig::of(f64::EPSILON)
     }
+    // The `f64` sign itself, whatever it becomes: a sign written otherwise
+    // for `f64` than for this scalar compiles differently (a branch-free
+    // one, tried, took the given build's mispredictions away and not the
+    // trigonometry's), and the time saved against the `f64` build must be
+    // the trigonometry's alone.
+    #[inline(always)]
+    fn sign(self) -> Self {
+        GivenTrig::of(self.v.sign())
+    }
 }
 
 /// Panics unless `got`, from a model evaluated on the scalar, are the

@@ -71,14 +71,6 @@ macro_rules! impl_real {
             fn epsilon() -> Self {
                 $t::EPSILON
             }
-            /// The difference of two comparisons, converted: no select, so
-            /// that the compiler cannot turn it into branches (it did, for
-            /// the trait's `if` chain inside the generated torques), which
-            /// mispredict whenever a rate's sign differs from the last one.
-            #[inline(always)]
-            fn sign(self) -> Self {
-                ((self > 0.0) as i32 - (self < 0.0) as i32) as $t
-            }
             #[inline(always)]
             fn sin_cos_poly(self) -> (Self, Self) {
                 crate::trig::sin_cos(self, &crate::trig::$kernel, &crate::trig::cells::$kernel)
@@ -115,7 +107,7 @@ mod tests {
 
     #[test]
     fn the_sign_is_plus_zero_at_rest_and_for_nan_and_plus_or_minus_one_elsewhere() {
-        // (value, its sign): the trait's if chain, written out as values.
+        // (value, its sign): what the trait's if chain gives, as values.
         let cases = [
             (1.0, 1.0),
             (-1.0, -1.0),
