@@ -10,7 +10,7 @@
 //! the D3-1200; every sample is checked to be reachable and away from the
 //! singular poses.
 
-use crate::samples::{checked, Samples};
+use crate::samples::{checked, last_index, Samples};
 use delta_runtime::{CartesianState, Params};
 
 /// The period of the series (s).
@@ -77,7 +77,7 @@ pub fn sample(rate: f64, p: &Params) -> Result<Samples, String> {
     if !(rate.is_finite() && rate > 0.0) {
         return Err(format!("the sample rate must be a positive number of Hz, not {rate}"));
     }
-    let n = (DURATION * rate).round() as usize;
+    let n = last_index(DURATION, rate, f64::round)?;
     (0..=n)
         .map(|k| {
             let t = k as f64 / rate;

@@ -52,10 +52,15 @@ pub struct Fit {
     pub std: Vec<f64>,
     /// Their nominal values.
     pub nominal: Vec<f64>,
-    /// Condition number of the weighted, column-normalised regressor.
+    /// Condition number of the column-normalised regressor (weighted when
+    /// `weighted`).
     pub cond: f64,
-    /// The per-joint residual standard deviations used as weights.
+    /// The per-joint residual standard deviations of the unweighted fit.
     pub sigma: [f64; 3],
+    /// Whether the rows were weighted by the reciprocals of `sigma`: not
+    /// when one of them is zero (a noise-free log, which the unweighted fit
+    /// reproduces exactly).
+    pub weighted: bool,
 }
 
 /// Runs the command.
@@ -142,6 +147,16 @@ fn read_log(args: &IdentifyArgs, p: &Params) -> Result<Vec<Sample>, String> {
         };
         samples.push(Sample { state, measured, force });
     }
+    // A motor that carries its arm needs torque somewhere along a log: a
+    // column of zeros is a sensor or a column mix-up, which the fit would
+    // turn into a massless robot.
+    if let Some(i) = (0..3).find(|&i| !samples.is_empty() && samples.iter().all(|s| s.measured[i] == 0.0)) {
+        return Err(format!(
+            "{file}: {}{} is zero in every row: no robot that carries its arms runs without torque; check --actual",
+            args.actual,
+            i + 1
+        ));
+    }
     Ok(samples)
 }
 
@@ -209,13 +224,13 @@ fn fit(
     let sigma = joint_sigma(&a, &rhs, &ols, b);
     if sigma.iter().any(|s| !(*s > 0.0)) {
         // A noise-free log: unweighted is exact, keep it.
-        return finish(base, &a, &rhs, ols, [1.0; 3], &phi_nominal);
+        return finish(base, &a, &rhs, ols, sigma, false, &phi_nominal);
     }
     let weight = |k: usize| 1.0 / sigma[k % 3];
     let aw = DMatrix::from_fn(3 * n, b, |r, c| a[(r, c)] * weight(r));
     let rw = DVector::from_fn(3 * n, |r, _| rhs[r] * weight(r));
     let wls = solve(&aw, &rw)?;
-    finish(base, &aw, &rw, wls, sigma, &phi_nominal)
+    finish(base, &aw, &rw, wls, sigma, true, &phi_nominal)
 }
 
 /// The fit's statistics from the (weighted) problem `a theta = rhs`.
@@ -225,6 +240,7 @@ fn finish(
     rhs: &DVector<f64>,
     theta: DVector<f64>,
     sigma: [f64; 3],
+    weighted: bool,
     phi_nominal: &[f64; COLUMNS],
 ) -> Result<Fit, String> {
     let (m, b) = (a.nrows(), a.ncols());
@@ -240,6 +256,7 @@ fn finish(
         nominal: base.values(phi_nominal),
         cond: normalized_cond(a),
         sigma,
+        weighted,
     })
 }
 
@@ -464,10 +481,14 @@ fn derivative(base: &BaseParams, p: &Params, name: &str, row: usize) -> f64 {
         .sum()
 }
 
-/// `std / |value|`; infinite for a value of exactly zero (printed as `inf`,
-/// and as `null` in the JSON), never NaN.
+/// `std / |value|`: zero for a value known exactly (`std` zero, the value
+/// zero included), infinite for a value of exactly zero with a spread
+/// (printed as `inf`, and as `null` in the JSON), never NaN.
 fn relative(std: f64, value: f64) -> f64 {
-    if value == 0.0 {
+    if std == 0.0 {
+        // Known exactly, zero included.
+        0.0
+    } else if value == 0.0 {
         f64::INFINITY
     } else {
         std / value.abs()
@@ -476,13 +497,19 @@ fn relative(std: f64, value: f64) -> f64 {
 
 fn report_text(args: &IdentifyArgs, fit: &Fit, before: &ErrorStats, after: &ErrorStats, warnings: &[String]) -> String {
     let mut s = format!(
-        "{} base parameters of {} from {} rows; condition number {:.3e} (weighted, unit columns; limit {COND_LIMIT:e})\n",
+        "{} base parameters of {} from {} rows; condition number {:.3e} ({}unit columns; limit {COND_LIMIT:e})\n",
         fit.base.len(),
         args.model.model(),
         before.rows,
-        fit.cond
+        fit.cond,
+        if fit.weighted { "weighted, " } else { "" }
     );
-    s += &format!("joint weights: residual std {:.4e} {:.4e} {:.4e} N m\n", fit.sigma[0], fit.sigma[1], fit.sigma[2]);
+    let [s1, s2, s3] = fit.sigma;
+    s += &if fit.weighted {
+        format!("joint weights: residual std {s1:.4e} {s2:.4e} {s3:.4e} N m\n")
+    } else {
+        format!("unweighted: residual std {s1:.4e} {s2:.4e} {s3:.4e} N m (a joint's torques are fitted exactly)\n")
+    };
     s += &format!("{:<8} {:>13} {:>11} {:>9} {:>13}  formula\n", "", "identified", "std", "rel std", "nominal");
     for j in 0..fit.base.len() {
         let rel = 100.0 * relative(fit.std[j], fit.theta[j]);
@@ -512,7 +539,7 @@ fn report_json(fit: &Fit, before: &ErrorStats, after: &ErrorStats, warnings: &[S
                 "formula": fit.base.formula(j),
                 "value": fit.theta[j],
                 "std": fit.std[j],
-                "rel_std": (fit.theta[j] != 0.0).then(|| relative(fit.std[j], fit.theta[j])),
+                "rel_std": Some(relative(fit.std[j], fit.theta[j])).filter(|r| r.is_finite()),
                 "nominal": fit.nominal[j],
             })
         })
@@ -522,6 +549,7 @@ fn report_json(fit: &Fit, before: &ErrorStats, after: &ErrorStats, warnings: &[S
         "base": base,
         "cond": fit.cond,
         "sigma": fit.sigma,
+        "weighted": fit.weighted,
         "before": before.json(),
         "after": after.json(),
         "params": params,

@@ -88,7 +88,13 @@ fn describe(e: Error) -> String {
     match e {
         Error::Unreachable { .. } => "the joint angles have no platform pose (the robot left its workspace)".into(),
         Error::Singular => "the pose is singular (forward dynamics has no unique solution)".into(),
-        Error::InvalidInput => "the state or the torques are no longer finite numbers".into(),
+        // Stiff gains or fast dynamics make a fixed RK4 step diverge: the
+        // user's remedy is a shorter step.
+        Error::InvalidInput => {
+            "the state or the torques are no longer finite numbers (the integration diverged: a step too \
+             long for the gains or the dynamics; more substeps shorten it)"
+                .into()
+        }
         other => other.to_string(),
     }
 }

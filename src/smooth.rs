@@ -152,6 +152,10 @@ pub fn run(args: &SmoothArgs) -> Result<ExitCode, String> {
             return Err(format!("{name} must be a positive number, not {v}"));
         }
     }
+    // Below 1 even the median step would be a gap; NaN would pass every one.
+    if !(args.max_gap.is_finite() && args.max_gap >= 1.0) {
+        return Err(format!("--max-gap must be a number of median steps, at least 1, not {}", args.max_gap));
+    }
     let params = crate::params_file::load(args.params.as_deref())?;
     let cols = Columns::read(&args.input)?;
     let file = args.input.display();

@@ -8,7 +8,7 @@
 //! margin to the singular poses.
 
 use crate::cli::{Preset, TrajectoryArgs};
-use crate::samples::{checked, margins, Samples};
+use crate::samples::{checked, last_index, margins, Samples};
 use delta_runtime::{CartesianState, Params};
 use serde::Deserialize;
 use std::path::Path;
@@ -286,7 +286,7 @@ fn sample_plan(
     limits: &[Limits],
     total: f64,
 ) -> Result<Sampled, String> {
-    let n = (total * rate).floor() as usize;
+    let n = last_index(total, rate, f64::floor)?;
     let mut out = Vec::with_capacity(n + 1);
     let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     for k in 0..=n {

@@ -223,6 +223,17 @@ fn bad_logs_and_files_are_refused_by_name_and_nothing_is_written() {
     let k = header.split(',').position(|h| h == "thd2").unwrap();
     nan[7] = cells.iter().enumerate().map(|(j, c)| if j == k { "NaN" } else { c }).collect::<Vec<_>>().join(",");
     try_log("nan.csv", nan.join("\n") + "\n", &[], "line 8, column");
+    // A torque column of zeros (a sensor or a column mix-up).
+    let k = header.split(',').position(|h| h == "tau2").unwrap();
+    let zeros: Vec<String> = lines
+        .iter()
+        .enumerate()
+        .map(|(n, l)| {
+            let cells = l.split(',').enumerate();
+            cells.map(|(j, c)| if j == k && n > 0 { "0" } else { c }).collect::<Vec<_>>().join(",")
+        })
+        .collect();
+    try_log("zeros.csv", zeros.join("\n") + "\n", &[], "tau2 is zero in every row");
     // An invalid nominal file.
     let bad = tmp("bad-nominal.toml");
     std::fs::write(&bad, TRUTH.replace("m1 = 1.55", "m1 = -1.55")).unwrap();

@@ -109,6 +109,14 @@ fn leaving_the_workspace_stops_with_the_time_and_keeps_the_rows() {
 }
 
 #[test]
+fn gains_too_stiff_for_the_step_stop_with_the_remedy() {
+    let o = track(&["--feedforward", "f", "--kp", "1e9", "--kd", "1e5"]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains("no longer finite numbers") && err.contains("more substeps shorten it"), "{err}");
+}
+
+#[test]
 fn tracking_is_reproducible_and_the_full_model_tracks_best() {
     let run = |ff: &str| {
         let o = track(&["--feedforward", ff, "--kp", "400", "--kd", "20", "--json"]);

@@ -138,6 +138,9 @@ fn bad_logs_are_refused_by_name() {
     let o = delta(&["smooth", "--input", input.to_str().unwrap(), "--out", out.to_str().unwrap(), "--q", "0"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--q must be a positive number"));
+    // A gap bound below one median step would call every step a gap.
+    let o = delta(&["smooth", "--input", input.to_str().unwrap(), "--out", out.to_str().unwrap(), "--max-gap", "0.5"]);
+    assert_refused(&o, &out, "--max-gap must be a number of median steps, at least 1, not 0.5", "max-gap");
 }
 
 #[test]

@@ -213,6 +213,9 @@ fn bad_specs_are_refused_by_name_and_nothing_is_written() {
         ),
         ("missing-limits", two.to_string(), "missing field `limits`"),
         ("zero-rate", format!("rate = 0.0\n{head}{two}"), "the rate must be a positive number"),
+        // A typo in the rate: refused before the samples are allocated.
+        ("huge-rate", format!("rate = 1e9\n{head}{two}"), "more than the 10000000 this command writes"),
+        ("tiny-rate", format!("rate = 1e-9\n{head}{two}"), "gives one sample over the trajectory's"),
         (
             "margin",
             format!("margin = 0.99\n{head}{two}"),
@@ -226,6 +229,10 @@ fn bad_specs_are_refused_by_name_and_nothing_is_written() {
         let o = delta(&["trajectory", "--spec", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
         assert_refused(&o, &out, message, name);
     }
+    // The excitation preset checks its rate the same way.
+    let out = tmp("bad-excitation-rate.csv");
+    let o = delta(&["trajectory", "--preset", "excitation", "--rate", "1e9", "--out", out.to_str().unwrap()]);
+    assert_refused(&o, &out, "12000000001 samples over the trajectory's 12 s", "excitation rate");
     // Neither a preset nor a spec.
     let out = tmp("no-preset.csv");
     let o = delta(&["trajectory", "--out", out.to_str().unwrap()]);
