@@ -54,6 +54,11 @@ impl Columns {
         Ok(Columns { file: file.into(), header, rows })
     }
 
+    /// The name of the file, as errors name it.
+    pub fn file(&self) -> &str {
+        &self.file
+    }
+
     /// The column names.
     pub fn header(&self) -> &[String] {
         &self.header

@@ -192,7 +192,7 @@ fn path(cols: &Columns, svg: &mut String) -> Result<(), String> {
         }
     }
     if points.is_empty() {
-        return Err("the file has no rows with a platform position".into());
+        return Err(format!("{}: no row has a platform position (x, y, z all filled)", cols.file()));
     }
     let root = SVGBackend::with_string(svg, (WIDTH, 460)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;

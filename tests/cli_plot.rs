@@ -107,10 +107,13 @@ fn bad_input_writes_no_figure() {
     let (file, _) = torque_file("bad");
     let no_xyz = tmp("no-xyz.csv");
     std::fs::write(&no_xyz, "t,tau1,tau2,tau3\n0,1,2,3\n").unwrap();
+    let blank_xyz = tmp("blank-xyz.csv");
+    std::fs::write(&blank_xyz, "t,x,y,z\n0,,0,-0.9\n").unwrap();
     let cases: Vec<(&str, &Path, Vec<&str>, &str, &str)> = vec![
         ("torques", &file, vec![], "fig.svg", "give at least one --estimate"),
         ("torques", &file, vec!["--estimate", "est"], "fig.svg", "missing column 'est1'"),
         ("path", &no_xyz, vec![], "fig.svg", "missing column 'x' (the platform path)"),
+        ("path", &blank_xyz, vec![], "fig.svg", "blank-xyz.csv: no row has a platform position"),
         ("errors", &file, vec!["--model", "s"], "fig.png", "the figure is SVG"),
     ];
     for (kind, input, extra, name, message) in cases {
