@@ -65,6 +65,8 @@ pub struct Fit {
 
 /// Runs the command.
 pub fn run(args: &IdentifyArgs) -> Result<ExitCode, String> {
+    let inputs = [(Some(args.input.as_path()), "--input"), (Some(args.params.as_path()), "--params")];
+    crate::outputs::check_not_an_input(&args.out, &inputs)?;
     let nominal = crate::params_file::load(Some(&args.params))?;
     let model = crate::simulation::generated(args.model.model(), &nominal)?;
     let samples = read_log(args, &nominal)?;

@@ -12,6 +12,7 @@ pub mod excitation;
 pub mod generate;
 pub mod identify;
 pub mod ops_report;
+pub mod outputs;
 pub mod plot;
 pub mod samples;
 pub mod simulate;

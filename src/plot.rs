@@ -42,6 +42,8 @@ fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
 
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &PlotArgs) -> Result<ExitCode, String> {
+    let inputs = [(Some(args.compare.input.as_path()), "--input"), (args.compare.params.as_deref(), "--params")];
+    crate::outputs::check_not_an_input(&args.out, &inputs)?;
     if args.out.extension().and_then(|e| e.to_str()) != Some("svg") {
         return Err(format!("--out {}: the figure is SVG; name the file *.svg", args.out.display()));
     }

@@ -16,6 +16,15 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, String> {
     if args.substeps == 0 {
         return Err("--substeps must be at least 1".into());
     }
+    if let Some(out) = &args.out {
+        let inputs = [
+            (args.input.as_deref(), "--input"),
+            (args.track.as_deref(), "--track"),
+            (args.params.as_deref(), "--params"),
+            (args.plant_params.as_deref(), "--plant-params"),
+        ];
+        crate::outputs::check_not_an_input(out, &inputs)?;
+    }
     let params = crate::params_file::load(args.params.as_deref())?;
     let friction =
         Friction { viscous: per_joint(&args.viscous, "--viscous")?, coulomb: per_joint(&args.coulomb, "--coulomb")? };

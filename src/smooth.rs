@@ -146,6 +146,8 @@ fn invert(m: &M4, n: usize, h: f64) -> Option<M4> {
 
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &SmoothArgs) -> Result<ExitCode, String> {
+    let inputs = [(Some(args.input.as_path()), "--input"), (args.params.as_deref(), "--params")];
+    crate::outputs::check_not_an_input(&args.out, &inputs)?;
     let settings = Settings { model: args.model, q: args.q, r: args.r, outlier: args.outlier };
     for (v, name) in [(args.q, "--q"), (args.r, "--r"), (args.outlier, "--outlier")] {
         if !(v.is_finite() && v > 0.0) {

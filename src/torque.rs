@@ -9,6 +9,8 @@ use std::process::ExitCode;
 
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
+    let inputs = [(Some(args.input.as_path()), "--input"), (args.params.as_deref(), "--params")];
+    crate::outputs::check_not_an_input(&args.output, &inputs)?;
     let params = crate::params_file::load(args.params.as_deref())?;
     let model: Box<dyn InverseDynamics<f64>> = match (args.implementation, args.model) {
         (ImplArg::Runtime, ModelArg::S) => Box::new(Simplified::new(&params).map_err(|e| e.to_string())?),

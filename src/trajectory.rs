@@ -319,6 +319,8 @@ fn sampled(spec: &Spec, rate: Option<f64>, p: &Params) -> Result<(Samples, f64),
 
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &TrajectoryArgs) -> Result<ExitCode, String> {
+    let inputs = [(args.spec.as_deref(), "--spec"), (args.params.as_deref(), "--params")];
+    crate::outputs::check_not_an_input(&args.out, &inputs)?;
     let params = crate::params_file::load(args.params.as_deref())?;
     let (rows, rate) = match (args.preset.map(Preset::spec), &args.spec) {
         (Some(None), None) => {

@@ -316,3 +316,19 @@ fn output_carries_the_time_and_with_keep_every_input_column() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(v["max_abs"].as_array().unwrap().iter().all(|e| e.as_f64().unwrap() < 1e-9), "{v}");
 }
+
+#[test]
+fn an_output_that_is_an_input_is_refused_and_the_input_kept() {
+    let input = tmp("own-output.csv");
+    let text = format!("{MIXED_HEADER}\n{}\n", join(&[0.0; 18]));
+    std::fs::write(&input, &text).unwrap();
+    // The same file by another spelling of its path.
+    let same = input.parent().unwrap().join(".").join("own-output.csv");
+    for (out, what) in [(&input, "itself"), (&same, "another spelling")] {
+        let o =
+            delta(&["torque", "--model", "f", "--input", input.to_str().unwrap(), "--output", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{what}: {}", stderr(&o));
+        assert!(stderr(&o).contains("the output is the file --input reads"), "{what}: {}", stderr(&o));
+        assert_eq!(std::fs::read_to_string(&input).unwrap(), text, "{what}: the input is kept");
+    }
+}
