@@ -59,7 +59,8 @@ fn bad_arguments_name_the_problem() {
     std::fs::write(&file, "x").unwrap();
     let o = delta(&["generate", "--lang", "c", "--out", file.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("not-a-dir"), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("not-a-dir: not a directory: the files are written into one"), "{err}");
 
     let o = delta(&["generate", "--lang", "c", "--model", "q", "--out", "x"]);
     assert_eq!(o.status.code(), Some(2));

@@ -289,6 +289,12 @@ impl Builder {
 
 /// Writes each file into `dir` (created if needed), only when its content changed.
 pub fn write_all(dir: &Path, files: &[File]) -> Result<Vec<Written>, BuildError> {
+    if dir.exists() && !dir.is_dir() {
+        // create_dir_all's own message is "File exists", which does not say
+        // what is wrong with the path.
+        let why = "not a directory: the files are written into one, a file per model";
+        return Err(BuildError::Io(dir.to_path_buf(), std::io::Error::new(std::io::ErrorKind::NotADirectory, why)));
+    }
     std::fs::create_dir_all(dir).map_err(|e| BuildError::Io(dir.to_path_buf(), e))?;
     files
         .iter()
