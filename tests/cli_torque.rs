@@ -227,6 +227,11 @@ fn parameter_files_are_checked_key_by_key() {
         (base.replace("r_e = 0.1 ", "r_e = 0.3 "), "parameter r_e must be smaller than r_f"),
         (base.replace("I1 = 0.035", ""), "the top-level table has no key 'I1'"),
         (base.replace("m1 = 1.40", "m1 = \"heavy\""), "line 9: key 'm1': invalid type"),
+        // A defaulted I2 that overflows names its default.
+        (
+            base.replace("l2 = 0.9 ", "l2 = 1e300 "),
+            "parameter I2 must be a finite number: the file gives none, and its default m2 l2^2 / 12 is inf",
+        ),
     ];
     for (k, (text, msg)) in cases.iter().enumerate() {
         let path = tmp(&format!("bad{k}.toml"));

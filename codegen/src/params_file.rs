@@ -17,8 +17,16 @@ pub fn load(path: Option<&Path>) -> Result<Params, String> {
 /// line the problem is on.
 pub fn parse(file: &str, text: &str) -> Result<Params, String> {
     let raw: ParamsFile = toml::from_str(text).map_err(|e| describe(file, text, &e))?;
+    let defaulted_i2 = raw.i2.is_none();
     let params = Params::from(raw);
-    params.validate().map_err(|e| format!("{file}: {e}"))?;
+    params.validate().map_err(|e| {
+        if defaulted_i2 && e.field == "I2" {
+            // The file has no I2: name what its default is made of.
+            format!("{file}: {e}: the file gives none, and its default m2 l2^2 / 12 is {}", params.i2)
+        } else {
+            format!("{file}: {e}")
+        }
+    })?;
     Ok(params)
 }
 
