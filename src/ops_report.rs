@@ -3,6 +3,7 @@
 //! runtime counted by the counting scalar.
 
 use crate::cli::{EntryArg, OpsArgs};
+use delta_codegen::emit::checks::CheckCounts;
 use delta_codegen::models::Model;
 use delta_codegen::op::Op;
 use delta_codegen::ops::OpCounts;
@@ -94,6 +95,16 @@ pub fn stages(model: Model, entry: Entry) -> Result<Vec<(&'static str, Option<St
         ("emitted_counted", emitted),
         ("emitted_trig_expanded", emitted.map(expand_trig)),
     ])
+}
+
+/// The comparisons of the emitted entry point (check, then compute): the
+/// input bounds, the guards and the domain checks of its plan.
+pub fn checks(model: Model, entry: Entry) -> Result<CheckCounts, String> {
+    let optimized = pipeline::optimized(model, &Options::default()).map_err(|e| e.to_string())?;
+    let program = optimized.elaborate(None).map_err(|e| e.to_string())?;
+    let name = entry.name();
+    let e = program.entries.iter().find(|e| e.signature.name == name).ok_or(format!("no entry point {name}"))?;
+    delta_codegen::emit::checks::counts(&e.program, &e.signature)
 }
 
 /// `stage` with every sine and cosine pair replaced by one call of the
@@ -237,6 +248,7 @@ fn row(label: &str, cols: [String; 11]) -> String {
 /// or (with `json`) the machine-readable form.
 pub fn report(model: Model, entry: Entry, json: bool) -> Result<String, String> {
     let stages = stages(model, entry)?;
+    let checks = checks(model, entry)?;
     let form = match entry {
         Entry::Inverse(form) => form,
         _ => Form::Joint,
@@ -246,7 +258,14 @@ pub fn report(model: Model, entry: Entry, json: bool) -> Result<String, String> 
         for (name, s) in &stages {
             obj.insert((*name).into(), s.map_or(Value::Null, |s| s.json()));
         }
-        let v = json!({ "model": model.short_name(), "entry": entry.name(), "form": form.name(), "stages": obj });
+        let checks = json!({ "inputs": checks.inputs, "guards": checks.guards, "domains": checks.domains });
+        let v = json!({
+            "model": model.short_name(),
+            "entry": entry.name(),
+            "form": form.name(),
+            "stages": obj,
+            "checks": checks,
+        });
         return serde_json::to_string_pretty(&v).map(|t| t + "\n").map_err(|e| e.to_string());
     }
     let what = match entry {
@@ -290,6 +309,10 @@ pub fn report(model: Model, entry: Entry, json: bool) -> Result<String, String> 
             None => out += &format!("{label:<22} (none: the runtime has no hand-derived {})\n", entry.name()),
         }
     }
+    out += &format!(
+        "checks per evaluation (comparisons, no arithmetic): {} input bounds, {} guards, {} domain checks\n",
+        checks.inputs, checks.guards, checks.domains
+    );
     Ok(out)
 }
 

@@ -183,6 +183,12 @@ fn folded_and_real_builds_parse_and_agree() {
             let prog = program(&files, model);
             let (status, k) = prepare(&prog, model, &p);
             assert_eq!(status, 0);
+            if name.starts_with("folded") {
+                // Another robot (a longer arm and a payload) is refused, not
+                // computed with the folded one's values.
+                let other = Params { l1: 0.5, m_p: 5.0, ..p };
+                assert_eq!(prepare(&prog, model, &other).0, 1, "{name} {model} accepted another robot");
+            }
             let r = rust(model, &p);
             for st in consistent_states(&p, 23, 50, &Limits::default()) {
                 let MixedState { x, xd, xdd, th, thd, thdd } = st;

@@ -57,6 +57,9 @@ fn worst(m: &dyn Both, states: &[MixedState<f64>]) -> ([f64; 4], [usize; 4], usi
     let mut take = |k: usize, a: Result<[f32; 3], Error>, b: Result<[f64; 3], Error>, floor: f64| match (a, b) {
         (Ok(a), Ok(b)) => w[k] = w[k].max(relative(a, b, floor)),
         (Err(Error::Singular | Error::Unreachable { .. }), Ok(_)) => refused[k] += 1,
+        // Both refuse alike: M_fp's torques near its angles' singularity
+        // (1e9 N m) are past the input bound of the forward dynamics.
+        (Err(a), Err(b)) if a == b => {}
         _ => other += 1,
     };
     for s in states {

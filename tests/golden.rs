@@ -36,6 +36,14 @@ fn checked_in_structured_text_is_what_the_generator_writes() {
     check_all(&under("generated/st", files));
 }
 
+/// The float build, which `.ci/cross` compiles for the targets without a
+/// double-precision FPU.
+#[test]
+fn float_c_matches_its_golden_files() {
+    let (_, files) = Builder::all().float(Float::F32).c_files().unwrap();
+    check_all(&under("tests/golden/c-f32", files));
+}
+
 #[test]
 fn folded_float_c_matches_its_golden_files() {
     let (_, files) =

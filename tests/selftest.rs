@@ -189,12 +189,12 @@ fn the_structured_text_self_test_counts_a_perturbed_expected_value() {
         assert_eq!(run_st(&files, Model::Full), 0, "{float:?}");
         // Results a failing call must leave alone: without the zeroing
         // before the unreachable pose, its array still holds the previous
-        // call's torques, and the three count.
+        // call's torques, and the three count, for each of the two robots.
         let zeroed = "    tau[0] := 0.0;\n    tau[1] := 0.0;\n    tau[2] := 0.0;\n    status := delta_f_tau_cartesian(";
         let k = files.iter().position(|f| f.path == "delta_f.st").unwrap();
         assert!(files[k].text.contains(zeroed), "{float:?}");
         files[k].text = files[k].text.replace(zeroed, "    status := delta_f_tau_cartesian(");
-        assert_eq!(run_st(&files, Model::Full), 3, "{float:?}");
+        assert_eq!(run_st(&files, Model::Full), 6, "{float:?}");
     }
 }
 
@@ -204,4 +204,55 @@ fn without_the_self_test_neither_the_c_nor_the_structured_text_has_one() {
     let c = CBackend { float: Float::F64, inline: false, trig: Trig::Libm }.files(&programs).unwrap();
     let st = StBackend { float: Float::F64 }.files(&programs).unwrap();
     assert!(c.iter().chain(&st).all(|f| !f.text.contains("selftest")));
+}
+
+/// The mutations the self-test must see, each a change of the model's code
+/// before its self-test (`split` starts the self-test): a flipped Coulomb
+/// sign, a doubled viscous term, a dropped rotor term, and the friction of
+/// arms 1 and 2 swapped. `read` spells a parameter's read (`p->fv1`,
+/// `p.fv1`).
+fn mutations(text: &str, split: &str, read: &dyn Fn(&str) -> String) -> Vec<(&'static str, String)> {
+    let at = text.find(split).expect("the self-test");
+    let (code, test) = text.split_at(at);
+    let swap = |c: &str, a: &str, b: &str| c.replace(a, "\u{1}").replace(b, a).replace('\u{1}', b);
+    let mut out = vec![
+        ("a flipped Coulomb sign", code.replace("delta_sign(", "(-1.0) * delta_sign(")),
+        (
+            "a doubled viscous term",
+            ["fv1", "fv2", "fv3"]
+                .iter()
+                .fold(code.to_string(), |c, f| c.replace(&read(f), &format!("(2.0 * {})", read(f)))),
+        ),
+        ("a dropped rotor term", code.replace(&read("I3"), &format!("(0.0 * {})", read("I3")))),
+        ("arms 1 and 2 swapped", swap(&swap(code, &read("fc1"), &read("fc2")), &read("fv1"), &read("fv2"))),
+    ];
+    for (what, c) in &mut out {
+        assert_ne!(c.as_str(), code, "{what}: nothing to mutate");
+        c.push_str(test);
+    }
+    out
+}
+
+/// Each mutation of M_f's code makes its self-test fail, in C and in
+/// Structured Text: the synthetic robot, with every parameter non-zero and
+/// distinct, sees the terms the D3-1200 has at zero.
+#[test]
+fn the_self_test_catches_wrong_friction_rotor_and_arm_terms() {
+    let files = c_files(Robot::D3, Float::F64, false);
+    let f = files.iter().position(|f| f.path == "delta_f.c").unwrap();
+    for (k, (what, text)) in
+        mutations(&files[f].text, "int delta_f_selftest(void)", &|p| format!("p->{p}")).into_iter().enumerate()
+    {
+        let mut mutated = files.clone();
+        mutated[f].text = text;
+        let counts = run_c(&dir(&format!("mutated-{k}")), &mutated, &[]);
+        assert!(counts[1] > 0 && counts[0] == 0 && counts[2] == 0, "C, {what}: {counts:?}");
+    }
+    let files = st_files(Robot::D3, Float::F64);
+    let f = files.iter().position(|f| f.path == "delta_f.st").unwrap();
+    for (what, text) in mutations(&files[f].text, "FUNCTION delta_f_selftest", &|p| format!("p.{p}")) {
+        let mut mutated = files.clone();
+        mutated[f].text = text;
+        assert!(run_st(&mutated, Model::Full) > 0, "Structured Text, {what}");
+    }
 }

@@ -4,6 +4,7 @@
 
 use crate::emit::c::CBackend;
 use crate::emit::rust::RustBackend;
+use crate::emit::selftest::SelfTest;
 use crate::emit::{Backend, File, Float, ModelProgram, Trig};
 use crate::models::Model;
 use crate::optimize::Options;
@@ -239,7 +240,15 @@ impl Builder {
                 let optimized = pipeline::optimized(model, &self.options)?;
                 let mut program = optimized.elaborate(folded.as_deref())?;
                 if selftest {
-                    program.selftest = Some(optimized.selftest(&robot)?);
+                    let mut robots = vec![optimized.selftest("the robot generated for", &robot)?];
+                    // A folded build can only test its own robot.
+                    if folded.is_none() {
+                        robots.push(optimized.selftest(
+                            "a synthetic robot, every parameter non-zero and distinct",
+                            &pipeline::SYNTHETIC,
+                        )?);
+                    }
+                    program.selftest = Some(SelfTest { robots });
                 }
                 Ok(program)
             })

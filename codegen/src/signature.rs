@@ -93,6 +93,8 @@ pub fn param_index(name: &str) -> Result<usize, String> {
     PARAMS.iter().position(|p| p.name == name).ok_or_else(|| format!("unknown parameter {name}"))
 }
 
+use delta_runtime::params::{PARAM_MAX, PARAM_MIN_POSITIVE};
+
 /// Checks named parameter values against [`PARAMS`] and [`RELATIONS`]: every
 /// parameter present once, known, finite, and within its rule.
 pub fn check_params(values: &[(String, f64)]) -> Result<(), String> {
@@ -101,12 +103,19 @@ pub fn check_params(values: &[(String, f64)]) -> Result<(), String> {
     }
     let get = |n: &str| values.iter().find(|(k, _)| k == n).map(|v| v.1).ok_or(format!("parameter {n} is missing"));
     for p in &PARAMS {
-        let v = get(p.name)?;
-        if !v.is_finite() {
+        if !get(p.name)?.is_finite() {
             return Err(format!("parameter {} must be a finite number", p.name));
+        }
+    }
+    for p in &PARAMS {
+        let v = get(p.name)?;
+        let range = || format!("parameter {} must lie within 1e-6 (for a length, mass or gear ratio) and 1e6", p.name);
+        if v.abs() > PARAM_MAX {
+            return Err(range());
         }
         match p.rule {
             Rule::Positive if v <= 0.0 => return Err(format!("parameter {} must be greater than zero", p.name)),
+            Rule::Positive if v < PARAM_MIN_POSITIVE => return Err(range()),
             Rule::NonNegative if v < 0.0 => return Err(format!("parameter {} must not be negative", p.name)),
             _ => {}
         }
@@ -130,7 +139,7 @@ pub fn check_params(values: &[(String, f64)]) -> Result<(), String> {
 pub enum Status {
     /// Success: the outputs are written.
     Ok,
-    /// Invalid parameters or non-finite input.
+    /// Invalid parameters, or an input NaN, infinite or beyond the input bound.
     Invalid,
     /// A mixed-form state whose positions and angles violate a constraint.
     Inconsistent,
@@ -144,7 +153,7 @@ impl Status {
     /// The C status codes, in value order: `(name, value, comment)`.
     pub const C_CODES: [(&'static str, i32, &'static str); 5] = [
         ("DELTA_OK", 0, ""),
-        ("DELTA_EINVAL", 1, "invalid parameters or non-finite input"),
+        ("DELTA_EINVAL", 1, "invalid parameters, or an input NaN, infinite or beyond DELTA_INPUT_BOUND"),
         ("DELTA_ESINGULAR", 2, "singular configuration"),
         ("DELTA_EUNREACHABLE", 3, "pose outside the workspace"),
         ("DELTA_EINCONSISTENT", 4, "mixed state whose positions and angles violate the constraints"),
@@ -165,7 +174,7 @@ impl Status {
     pub fn describe(self) -> &'static str {
         match self {
             Status::Ok => "success",
-            Status::Invalid => "a non-finite input",
+            Status::Invalid => "an input that is NaN, infinite or beyond DELTA_INPUT_BOUND",
             Status::Inconsistent => "a state whose positions and angles violate the constraints",
             Status::Unreachable => "a pose outside the workspace",
             Status::Singular => "a singular configuration",

@@ -4,13 +4,6 @@
 
 #include "delta_f.h"
 
-/* Whether three values are finite. Evaluated only when a guard fails, to
- * tell a non-finite input from the state the guard names. */
-static bool delta_f_finite3(const delta_real v[3])
-{
-    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
-}
-
 int delta_f_prepare(const delta_params *p, delta_f_coeffs *k)
 {
     int status = DELTA_OK;
@@ -61,9 +54,10 @@ int delta_f_prepare(const delta_params *p, delta_f_coeffs *k)
             const delta_real q19 = (p_l2 * q18);
             const delta_real q20 = ((p_l1 + p_r_f) - p_r_e);
             const delta_real q21 = (p_l1 * p_l1);
-            const delta_real q22 = (p_kr * (p_kr * p_i3));
-            const delta_real q23 = (p_l1 * q1);
-            const delta_real q24 = (q23 * 0.8660254037844386);
+            const delta_real q22 = (p_l1 + p_l1);
+            const delta_real q23 = (p_kr * (p_kr * p_i3));
+            const delta_real q24 = (p_l1 * q1);
+            const delta_real q25 = (q24 * 0.8660254037844386);
             k->c[0] = p_l1;
             k->c[1] = p_fv1;
             k->c[2] = p_fv2;
@@ -95,16 +89,16 @@ int delta_f_prepare(const delta_params *p, delta_f_coeffs *k)
             k->c[28] = (((((((q20 * q20) * q20) * q20) * q20) * q20) * q20) * q20);
             k->c[29] = (-p_l1);
             k->c[30] = q21;
-            k->c[31] = (1.0 / (p_l1 + p_l1));
+            k->c[31] = (1.0 / q22);
             k->c[32] = (q12 * 1.7320508075688772);
             k->c[33] = ((q21 + (q12 * q12)) - q18);
             k->c[34] = (p_l2 * q19);
             k->c[35] = (p_l1 * p_l2);
-            k->c[36] = (q22 + (p_i2 + (p_i1 + (p_l1 * (p_l1 * (p_m2 + (p_m1 + q16)))))));
+            k->c[36] = (q23 + (p_i2 + (p_i1 + (p_l1 * (p_l1 * (p_m2 + (p_m1 + q16)))))));
             k->c[37] = p_m2;
             k->c[38] = p_g;
             k->c[39] = q7;
-            k->c[40] = (0.5 * ((p_i1 + (p_a1 * q7)) + q22));
+            k->c[40] = (0.5 * ((p_i1 + (p_a1 * q7)) + q23));
             k->c[41] = q16;
             k->c[42] = (0.5 * q16);
             k->c[43] = (0.5 * p_m2);
@@ -114,15 +108,15 @@ int delta_f_prepare(const delta_params *p, delta_f_coeffs *k)
             k->c[47] = (-p_g);
             k->c[48] = (p_l1 * p_g);
             k->c[49] = q0;
-            k->c[50] = q23;
-            k->c[51] = (0.5 * q23);
-            k->c[52] = (2.0 * q23);
+            k->c[50] = q24;
+            k->c[51] = (0.5 * q24);
+            k->c[52] = (2.0 * q24);
             k->c[53] = (q1 * q14);
-            k->c[54] = (q23 * 1.7320508075688772);
-            k->c[55] = q24;
+            k->c[54] = (q24 * 1.7320508075688772);
+            k->c[55] = q25;
             k->c[56] = (q14 * q14);
             k->c[57] = (q15 * q15);
-            k->c[58] = (q14 * q24);
+            k->c[58] = (q14 * q25);
             k->c[59] = (p_l1 * q13);
         }
         k->c[60] = 1.4901161193847656e-8 * k->c[24];
@@ -141,81 +135,73 @@ int delta_f_tau_mixed(const delta_f_coeffs *k,
                       delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[0], &t0, &t1);
-        const delta_real t2 = ((xdd[2] * k->c[7]) - k->c[8]);
-        const delta_real t3 = (x[0] + (k->c[10] - (t1 * k->c[0])));
         delta_real t4;
         delta_real t5;
         delta_sincos(th[1], &t4, &t5);
-        const delta_real t6 = (x[1] + (k->c[13] - (t5 * k->c[14])));
         delta_real t7;
         delta_real t8;
         delta_sincos(th[2], &t7, &t8);
-        const delta_real t9 = (x[2] + (t7 * k->c[0]));
-        const delta_real t10 = (x[2] + (t4 * k->c[0]));
-        const delta_real t11 = (x[1] + (k->c[12] + (t8 * k->c[14])));
-        const delta_real t12 = ((t6 * t9) - (t10 * t11));
-        const delta_real t13 = (x[0] + (k->c[15] + (t8 * k->c[16])));
-        const delta_real t14 = (x[0] + (k->c[15] + (t5 * k->c[16])));
-        const delta_real t15 = ((t10 * t13) - (t14 * t9));
+        const delta_real t3 = (x[0] + (k->c[10] - (t1 * k->c[0])));
         const delta_real t16 = (x[2] + (t0 * k->c[0]));
-        const delta_real t17 = ((t14 * t11) - (t6 * t13));
-        const delta_real t18 = (((t3 * t12) + (x[1] * t15)) + (t16 * t17));
-        const delta_real t19 = (1.0 / t18);
-        const delta_real t20 = (thdd[1] * t4);
-        const delta_real t21 = (thd[2] * thd[2]);
-        const delta_real t22 = ((thdd[2] * t7) + (t8 * t21));
-        const delta_real t23 = (thd[1] * thd[1]);
-        const delta_real t24 = (t5 * t23);
-        const delta_real t25 = (thd[0] * thd[0]);
-        const delta_real t26 = (((xdd[0] * k->c[17]) - (((t20 + t22) + t24) * k->c[18])) + (k->c[7] * ((thdd[0] * t0) + (t1 * t25))));
-        const delta_real t27 = ((xdd[1] * k->c[17]) - (((t22 - t20) - t24) * k->c[19]));
-        const delta_real t28 = ((k->c[20] + (k->c[7] * (((thdd[0] * t1) + (((thdd[1] * t5) + ((thdd[2] * t8) - (t7 * t21))) - (t4 * t23))) - (t0 * t25)))) + (xdd[2] * k->c[17]));
-        const delta_real t29 = (xdd[0] * k->c[21]);
-        const delta_real t30 = (k->c[11] - (x[0] * k->c[16]));
-        const delta_real t31 = (x[1] * k->c[14]);
-        const delta_real tau1 = (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + (((t1 * t2) + ((k->c[7] * (xdd[0] * t0)) + (thdd[0] * k->c[9]))) - (((t0 * (k->c[11] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t1))) * (t19 * (((t26 * t12) + (t27 * t15)) + (t28 * t17))))));
-        const delta_real tau2 = (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + (((t4 * (t29 + (xdd[1] * k->c[19]))) + ((t5 * t2) + (thdd[1] * k->c[22]))) - (((t4 * (t30 + t31)) + (k->c[0] * (x[2] * t5))) * (t19 * (((t26 * ((t16 * t11) - (x[1] * t9))) + (t27 * ((t3 * t9) - (t16 * t13)))) + (t28 * ((x[1] * t13) - (t3 * t11))))))));
-        const delta_real tau3 = (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + (((t7 * (t29 + (xdd[1] * k->c[23]))) + ((t8 * t2) + (thdd[2] * k->c[22]))) - (((t7 * (t30 - t31)) + (k->c[0] * (x[2] * t8))) * (t19 * (((t26 * ((x[1] * t10) - (t16 * t6))) + (t27 * ((t16 * t14) - (t3 * t10)))) + (t28 * ((t3 * t6) - (x[1] * t14))))))));
         const delta_real f1 = ((((x[1] * x[1]) + (t3 * t3)) + (t16 * t16)) - k->c[24]);
-        const delta_real f2 = ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - k->c[24]);
-        const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - k->c[24]);
-        const delta_real det_phi_x = t18;
         if (!(fabs(f1) <= k->c[60])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f2) <= k->c[60])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f3) <= k->c[60])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[61])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
+            const delta_real t14 = (x[0] + (k->c[15] + (t5 * k->c[16])));
+            const delta_real t6 = (x[1] + (k->c[13] - (t5 * k->c[14])));
+            const delta_real t10 = (x[2] + (t4 * k->c[0]));
+            const delta_real f2 = ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - k->c[24]);
+            if (!(fabs(f2) <= k->c[60])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t13 = (x[0] + (k->c[15] + (t8 * k->c[16])));
+                const delta_real t11 = (x[1] + (k->c[12] + (t8 * k->c[14])));
+                const delta_real t9 = (x[2] + (t7 * k->c[0]));
+                const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - k->c[24]);
+                if (!(fabs(f3) <= k->c[60])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t12 = ((t6 * t9) - (t10 * t11));
+                    const delta_real t15 = ((t10 * t13) - (t14 * t9));
+                    const delta_real t17 = ((t14 * t11) - (t6 * t13));
+                    const delta_real t18 = (((t3 * t12) + (x[1] * t15)) + (t16 * t17));
+                    const delta_real det_phi_x = t18;
+                    if (!(fabs(det_phi_x) > k->c[61])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t2 = ((xdd[2] * k->c[7]) - k->c[8]);
+                        const delta_real t19 = (1.0 / t18);
+                        const delta_real t20 = (thdd[1] * t4);
+                        const delta_real t21 = (thd[2] * thd[2]);
+                        const delta_real t22 = ((thdd[2] * t7) + (t8 * t21));
+                        const delta_real t23 = (thd[1] * thd[1]);
+                        const delta_real t24 = (t5 * t23);
+                        const delta_real t25 = (thd[0] * thd[0]);
+                        const delta_real t26 = (((xdd[0] * k->c[17]) - (((t20 + t22) + t24) * k->c[18])) + (k->c[7] * ((thdd[0] * t0) + (t1 * t25))));
+                        const delta_real t27 = ((xdd[1] * k->c[17]) - (((t22 - t20) - t24) * k->c[19]));
+                        const delta_real t28 = ((k->c[20] + (k->c[7] * (((thdd[0] * t1) + (((thdd[1] * t5) + ((thdd[2] * t8) - (t7 * t21))) - (t4 * t23))) - (t0 * t25)))) + (xdd[2] * k->c[17]));
+                        const delta_real t29 = (xdd[0] * k->c[21]);
+                        const delta_real t30 = (k->c[11] - (x[0] * k->c[16]));
+                        const delta_real t31 = (x[1] * k->c[14]);
+                        const delta_real tau1 = (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + (((t1 * t2) + ((k->c[7] * (xdd[0] * t0)) + (thdd[0] * k->c[9]))) - (((t0 * (k->c[11] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t1))) * (t19 * (((t26 * t12) + (t27 * t15)) + (t28 * t17))))));
+                        const delta_real tau2 = (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + (((t4 * (t29 + (xdd[1] * k->c[19]))) + ((t5 * t2) + (thdd[1] * k->c[22]))) - (((t4 * (t30 + t31)) + (k->c[0] * (x[2] * t5))) * (t19 * (((t26 * ((t16 * t11) - (x[1] * t9))) + (t27 * ((t3 * t9) - (t16 * t13)))) + (t28 * ((x[1] * t13) - (t3 * t11))))))));
+                        const delta_real tau3 = (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + (((t7 * (t29 + (xdd[1] * k->c[23]))) + ((t8 * t2) + (thdd[2] * k->c[22]))) - (((t7 * (t30 - t31)) + (k->c[0] * (x[2] * t8))) * (t19 * (((t26 * ((x[1] * t10) - (t16 * t6))) + (t27 * ((t16 * t14) - (t3 * t10)))) + (t28 * ((t3 * t6) - (x[1] * t14))))))));
+                        if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                            status = DELTA_EINVAL;
+                        } else {
+                            tau[0] = tau1;
+                            tau[1] = tau2;
+                            tau[2] = tau3;
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -228,81 +214,73 @@ int delta_f_tau_mixed_ext(const delta_f_coeffs *k,
                           delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !h_ext || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[0], &t0, &t1);
-        const delta_real t2 = ((xdd[2] * k->c[7]) - k->c[8]);
-        const delta_real t3 = (x[0] + (k->c[10] - (t1 * k->c[0])));
         delta_real t4;
         delta_real t5;
         delta_sincos(th[1], &t4, &t5);
-        const delta_real t6 = (x[1] + (k->c[13] - (t5 * k->c[14])));
         delta_real t7;
         delta_real t8;
         delta_sincos(th[2], &t7, &t8);
-        const delta_real t9 = (x[2] + (t7 * k->c[0]));
-        const delta_real t10 = (x[2] + (t4 * k->c[0]));
-        const delta_real t11 = (x[1] + (k->c[12] + (t8 * k->c[14])));
-        const delta_real t12 = ((t6 * t9) - (t10 * t11));
-        const delta_real t13 = (x[0] + (k->c[15] + (t8 * k->c[16])));
-        const delta_real t14 = (x[0] + (k->c[15] + (t5 * k->c[16])));
-        const delta_real t15 = ((t10 * t13) - (t14 * t9));
+        const delta_real t3 = (x[0] + (k->c[10] - (t1 * k->c[0])));
         const delta_real t16 = (x[2] + (t0 * k->c[0]));
-        const delta_real t17 = ((t14 * t11) - (t6 * t13));
-        const delta_real t18 = (((t3 * t12) + (x[1] * t15)) + (t16 * t17));
-        const delta_real t19 = (1.0 / t18);
-        const delta_real t20 = (thdd[1] * t4);
-        const delta_real t21 = (thd[2] * thd[2]);
-        const delta_real t22 = ((thdd[2] * t7) + (t8 * t21));
-        const delta_real t23 = (thd[1] * thd[1]);
-        const delta_real t24 = (t5 * t23);
-        const delta_real t25 = (thd[0] * thd[0]);
-        const delta_real t26 = ((((xdd[0] * k->c[17]) - (((t20 + t22) + t24) * k->c[18])) + (k->c[7] * ((thdd[0] * t0) + (t1 * t25)))) - h_ext[0]);
-        const delta_real t27 = (((xdd[1] * k->c[17]) - (((t22 - t20) - t24) * k->c[19])) - h_ext[1]);
-        const delta_real t28 = (((k->c[20] + (k->c[7] * (((thdd[0] * t1) + (((thdd[1] * t5) + ((thdd[2] * t8) - (t7 * t21))) - (t4 * t23))) - (t0 * t25)))) + (xdd[2] * k->c[17])) - h_ext[2]);
-        const delta_real t29 = (xdd[0] * k->c[21]);
-        const delta_real t30 = (k->c[11] - (x[0] * k->c[16]));
-        const delta_real t31 = (x[1] * k->c[14]);
-        const delta_real tau1 = (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + (((t1 * t2) + ((k->c[7] * (xdd[0] * t0)) + (thdd[0] * k->c[9]))) - (((t0 * (k->c[11] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t1))) * (t19 * (((t12 * t26) + (t15 * t27)) + (t17 * t28))))));
-        const delta_real tau2 = (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + (((t4 * (t29 + (xdd[1] * k->c[19]))) + ((t5 * t2) + (thdd[1] * k->c[22]))) - (((t4 * (t30 + t31)) + (k->c[0] * (x[2] * t5))) * (t19 * (((((t16 * t11) - (x[1] * t9)) * t26) + (((t3 * t9) - (t16 * t13)) * t27)) + (((x[1] * t13) - (t3 * t11)) * t28))))));
-        const delta_real tau3 = (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + (((t7 * (t29 + (xdd[1] * k->c[23]))) + ((t8 * t2) + (thdd[2] * k->c[22]))) - (((t7 * (t30 - t31)) + (k->c[0] * (x[2] * t8))) * (t19 * (((((x[1] * t10) - (t16 * t6)) * t26) + (((t16 * t14) - (t3 * t10)) * t27)) + (((t3 * t6) - (x[1] * t14)) * t28))))));
         const delta_real f1 = ((((x[1] * x[1]) + (t3 * t3)) + (t16 * t16)) - k->c[24]);
-        const delta_real f2 = ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - k->c[24]);
-        const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - k->c[24]);
-        const delta_real det_phi_x = t18;
         if (!(fabs(f1) <= k->c[60])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f2) <= k->c[60])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f3) <= k->c[60])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[61])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
+            const delta_real t14 = (x[0] + (k->c[15] + (t5 * k->c[16])));
+            const delta_real t6 = (x[1] + (k->c[13] - (t5 * k->c[14])));
+            const delta_real t10 = (x[2] + (t4 * k->c[0]));
+            const delta_real f2 = ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - k->c[24]);
+            if (!(fabs(f2) <= k->c[60])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t13 = (x[0] + (k->c[15] + (t8 * k->c[16])));
+                const delta_real t11 = (x[1] + (k->c[12] + (t8 * k->c[14])));
+                const delta_real t9 = (x[2] + (t7 * k->c[0]));
+                const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - k->c[24]);
+                if (!(fabs(f3) <= k->c[60])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t12 = ((t6 * t9) - (t10 * t11));
+                    const delta_real t15 = ((t10 * t13) - (t14 * t9));
+                    const delta_real t17 = ((t14 * t11) - (t6 * t13));
+                    const delta_real t18 = (((t3 * t12) + (x[1] * t15)) + (t16 * t17));
+                    const delta_real det_phi_x = t18;
+                    if (!(fabs(det_phi_x) > k->c[61])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t2 = ((xdd[2] * k->c[7]) - k->c[8]);
+                        const delta_real t19 = (1.0 / t18);
+                        const delta_real t20 = (thdd[1] * t4);
+                        const delta_real t21 = (thd[2] * thd[2]);
+                        const delta_real t22 = ((thdd[2] * t7) + (t8 * t21));
+                        const delta_real t23 = (thd[1] * thd[1]);
+                        const delta_real t24 = (t5 * t23);
+                        const delta_real t25 = (thd[0] * thd[0]);
+                        const delta_real t26 = ((((xdd[0] * k->c[17]) - (((t20 + t22) + t24) * k->c[18])) + (k->c[7] * ((thdd[0] * t0) + (t1 * t25)))) - h_ext[0]);
+                        const delta_real t27 = (((xdd[1] * k->c[17]) - (((t22 - t20) - t24) * k->c[19])) - h_ext[1]);
+                        const delta_real t28 = (((k->c[20] + (k->c[7] * (((thdd[0] * t1) + (((thdd[1] * t5) + ((thdd[2] * t8) - (t7 * t21))) - (t4 * t23))) - (t0 * t25)))) + (xdd[2] * k->c[17])) - h_ext[2]);
+                        const delta_real t29 = (xdd[0] * k->c[21]);
+                        const delta_real t30 = (k->c[11] - (x[0] * k->c[16]));
+                        const delta_real t31 = (x[1] * k->c[14]);
+                        const delta_real tau1 = (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + (((t1 * t2) + ((k->c[7] * (xdd[0] * t0)) + (thdd[0] * k->c[9]))) - (((t0 * (k->c[11] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t1))) * (t19 * (((t12 * t26) + (t15 * t27)) + (t17 * t28))))));
+                        const delta_real tau2 = (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + (((t4 * (t29 + (xdd[1] * k->c[19]))) + ((t5 * t2) + (thdd[1] * k->c[22]))) - (((t4 * (t30 + t31)) + (k->c[0] * (x[2] * t5))) * (t19 * (((((t16 * t11) - (x[1] * t9)) * t26) + (((t3 * t9) - (t16 * t13)) * t27)) + (((x[1] * t13) - (t3 * t11)) * t28))))));
+                        const delta_real tau3 = (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + (((t7 * (t29 + (xdd[1] * k->c[23]))) + ((t8 * t2) + (thdd[2] * k->c[22]))) - (((t7 * (t30 - t31)) + (k->c[0] * (x[2] * t8))) * (t19 * (((((x[1] * t10) - (t16 * t6)) * t26) + (((t16 * t14) - (t3 * t10)) * t27)) + (((t3 * t6) - (x[1] * t14)) * t28))))));
+                        if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                            status = DELTA_EINVAL;
+                        } else {
+                            tau[0] = tau1;
+                            tau[1] = tau2;
+                            tau[2] = tau3;
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -313,7 +291,7 @@ int delta_f_tau_joint(const delta_f_coeffs *k,
                       delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !th || !thd || !thdd || !tau || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -322,123 +300,117 @@ int delta_f_tau_joint(const delta_f_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (k->c[12] + (t3 * k->c[14]));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (k->c[12] + (t3 * k->c[14]));
         const delta_real t7 = (t6 * k->c[16]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[27] - t8);
         const delta_real t10 = (k->c[12] + (t6 * k->c[14]));
         const delta_real t11 = (t9 - (t3 * k->c[16]));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
+        const delta_real t24 = (t12 * t12);
         const delta_real t13 = (k->c[0] * (t0 - t2));
         const delta_real t14 = (k->c[0] * (t0 - t5));
         const delta_real t15 = ((t10 * t13) + (t4 * t14));
-        const delta_real t16 = (0.5 / t12);
         const delta_real t17 = (t9 - t7);
-        const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-        const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-        const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
         const delta_real t21 = ((t14 * t11) - (t17 * t13));
-        const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
-        const delta_real t23 = ((t15 * t20) + (t21 * t22));
-        const delta_real t24 = (t12 * t12);
         const delta_real t25 = (((t15 * t15) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k->c[24])));
-        const delta_real t27 = (delta_sign(t12) * sqrt(t26));
-        const delta_real t28 = (t27 * (1.0 / t26));
-        const delta_real t29 = ((t23 + t27) * (1.0 / t25));
-        const delta_real t30 = (t15 * t29);
-        const delta_real t31 = (t22 - (t21 * t29));
-        const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
-        const delta_real t33 = (t20 - t30);
-        const delta_real t34 = ((t17 * t31) - (t10 * t33));
-        const delta_real t35 = ((t12 - t32) - t34);
-        const delta_real t36 = (t12 * t29);
-        const delta_real t37 = ((t11 * t36) + (t13 * t33));
-        const delta_real t38 = ((t14 * t33) + (t17 * t36));
-        const delta_real t39 = ((t21 + t37) - t38);
-        const delta_real t40 = ((t0 * t33) - (t1 * t36));
-        const delta_real t41 = (k->c[0] * t28);
-        const delta_real t42 = (t40 * t41);
-        const delta_real t43 = (thd[0] * t42);
-        const delta_real t44 = ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
-        const delta_real t45 = (t36 + t14);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t41);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
-        const delta_real t50 = (t36 + t13);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t41);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-        const delta_real t55 = ((t13 * t31) - (t4 * t36));
-        const delta_real t56 = ((t10 * t36) + (t14 * t31));
-        const delta_real t57 = ((t15 - t55) + t56);
-        const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-        const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-        const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-        const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k->c[0] + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
-        const delta_real t62 = (0.8660254037844386 * t54);
-        const delta_real t63 = (0.5 * t58);
-        const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-        const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-        const delta_real t66 = (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
-        const delta_real t67 = ((k->c[7] * t66) - k->c[8]);
-        const delta_real t68 = (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
-        const delta_real t69 = (thd[0] * thd[0]);
-        const delta_real t70 = (thdd[1] * t5);
-        const delta_real t71 = (thd[2] * thd[2]);
-        const delta_real t72 = ((thdd[2] * t2) + (t3 * t71));
-        const delta_real t73 = (thd[1] * thd[1]);
-        const delta_real t74 = (t6 * t73);
-        const delta_real t75 = ((k->c[7] * ((thdd[0] * t0) + (t1 * t69))) + ((k->c[17] * t68) - (((t70 + t72) + t74) * k->c[18])));
-        const delta_real t76 = (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
-        const delta_real t77 = ((k->c[17] * t76) - (((t72 - t70) - t74) * k->c[19]));
-        const delta_real t78 = ((k->c[20] + (k->c[7] * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (k->c[17] * t66));
-        const delta_real t79 = (k->c[21] * t68);
-        const delta_real tau1 = ((((t1 * t67) + ((thdd[0] * k->c[9]) + (k->c[7] * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
-        const delta_real tau2 = ((((t5 * (t79 + (k->c[19] * t76))) + ((thdd[1] * k->c[22]) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
-        const delta_real tau3 = ((((t2 * (t79 + (k->c[23] * t76))) + ((thdd[2] * k->c[22]) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
         if (!(fabs(gram_z) > k->c[62])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t16 = (0.5 / t12);
+            const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+            const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+            const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
+            const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
+            const delta_real t23 = ((t15 * t20) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k->c[24])));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[61])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
-        } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (cart != NULL) {
-                cart->x[0] = ((k->c[26] + t8) + t33);
-                cart->x[1] = t31;
-                cart->x[2] = ((k->c[29] * t0) - t36);
-                cart->xd[0] = t58;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = t68;
-                cart->xdd[1] = t76;
-                cart->xdd[2] = t66;
+                const delta_real t27 = (delta_sign(t12) * sqrt(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabs(det_phi_x) > k->c[61])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t28 = (t27 * (1.0 / t26));
+                    const delta_real t29 = ((t23 + t27) * (1.0 / t25));
+                    const delta_real t30 = (t15 * t29);
+                    const delta_real t31 = (t22 - (t21 * t29));
+                    const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
+                    const delta_real t33 = (t20 - t30);
+                    const delta_real t34 = ((t17 * t31) - (t10 * t33));
+                    const delta_real t35 = ((t12 - t32) - t34);
+                    const delta_real t36 = (t12 * t29);
+                    const delta_real t37 = ((t11 * t36) + (t13 * t33));
+                    const delta_real t38 = ((t14 * t33) + (t17 * t36));
+                    const delta_real t39 = ((t21 + t37) - t38);
+                    const delta_real t40 = ((t0 * t33) - (t1 * t36));
+                    const delta_real t41 = (k->c[0] * t28);
+                    const delta_real t42 = (t40 * t41);
+                    const delta_real t43 = (thd[0] * t42);
+                    const delta_real t44 = ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
+                    const delta_real t45 = (t36 + t14);
+                    const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                    const delta_real t47 = (t46 * t41);
+                    const delta_real t48 = (thd[1] * t47);
+                    const delta_real t49 = (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
+                    const delta_real t50 = (t36 + t13);
+                    const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                    const delta_real t52 = (t51 * t41);
+                    const delta_real t53 = (thd[2] * t52);
+                    const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+                    const delta_real t55 = ((t13 * t31) - (t4 * t36));
+                    const delta_real t56 = ((t10 * t36) + (t14 * t31));
+                    const delta_real t57 = ((t15 - t55) + t56);
+                    const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+                    const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+                    const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+                    const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k->c[0] + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
+                    const delta_real t62 = (0.8660254037844386 * t54);
+                    const delta_real t63 = (0.5 * t58);
+                    const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+                    const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+                    const delta_real t66 = (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
+                    const delta_real t67 = ((k->c[7] * t66) - k->c[8]);
+                    const delta_real t68 = (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
+                    const delta_real t69 = (thd[0] * thd[0]);
+                    const delta_real t70 = (thdd[1] * t5);
+                    const delta_real t71 = (thd[2] * thd[2]);
+                    const delta_real t72 = ((thdd[2] * t2) + (t3 * t71));
+                    const delta_real t73 = (thd[1] * thd[1]);
+                    const delta_real t74 = (t6 * t73);
+                    const delta_real t75 = ((k->c[7] * ((thdd[0] * t0) + (t1 * t69))) + ((k->c[17] * t68) - (((t70 + t72) + t74) * k->c[18])));
+                    const delta_real t76 = (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
+                    const delta_real t77 = ((k->c[17] * t76) - (((t72 - t70) - t74) * k->c[19]));
+                    const delta_real t78 = ((k->c[20] + (k->c[7] * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (k->c[17] * t66));
+                    const delta_real t79 = (k->c[21] * t68);
+                    const delta_real tau1 = ((((t1 * t67) + ((thdd[0] * k->c[9]) + (k->c[7] * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
+                    const delta_real tau2 = ((((t5 * (t79 + (k->c[19] * t76))) + ((thdd[1] * k->c[22]) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
+                    const delta_real tau3 = ((((t2 * (t79 + (k->c[23] * t76))) + ((thdd[2] * k->c[22]) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
+                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        tau[0] = tau1;
+                        tau[1] = tau2;
+                        tau[2] = tau3;
+                        if (cart != NULL) {
+                            cart->x[0] = ((k->c[26] + t8) + t33);
+                            cart->x[1] = t31;
+                            cart->x[2] = ((k->c[29] * t0) - t36);
+                            cart->xd[0] = t58;
+                            cart->xd[1] = t54;
+                            cart->xd[2] = t59;
+                            cart->xdd[0] = t68;
+                            cart->xdd[1] = t76;
+                            cart->xdd[2] = t66;
+                        }
+                    }
+                }
             }
         }
     }
@@ -451,7 +423,7 @@ int delta_f_tau_joint_ext(const delta_f_coeffs *k,
                           delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !th || !thd || !thdd || !h_ext || !tau || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -460,123 +432,117 @@ int delta_f_tau_joint_ext(const delta_f_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (k->c[12] + (t3 * k->c[14]));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (k->c[12] + (t3 * k->c[14]));
         const delta_real t7 = (t6 * k->c[16]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[27] - t8);
         const delta_real t10 = (k->c[12] + (t6 * k->c[14]));
         const delta_real t11 = (t9 - (t3 * k->c[16]));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
+        const delta_real t24 = (t12 * t12);
         const delta_real t13 = (k->c[0] * (t0 - t2));
         const delta_real t14 = (k->c[0] * (t0 - t5));
         const delta_real t15 = ((t10 * t13) + (t4 * t14));
-        const delta_real t16 = (0.5 / t12);
         const delta_real t17 = (t9 - t7);
-        const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-        const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-        const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
         const delta_real t21 = ((t14 * t11) - (t17 * t13));
-        const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
-        const delta_real t23 = ((t15 * t20) + (t21 * t22));
-        const delta_real t24 = (t12 * t12);
         const delta_real t25 = (((t15 * t15) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k->c[24])));
-        const delta_real t27 = (delta_sign(t12) * sqrt(t26));
-        const delta_real t28 = (t27 * (1.0 / t26));
-        const delta_real t29 = ((t23 + t27) * (1.0 / t25));
-        const delta_real t30 = (t15 * t29);
-        const delta_real t31 = (t22 - (t21 * t29));
-        const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
-        const delta_real t33 = (t20 - t30);
-        const delta_real t34 = ((t17 * t31) - (t10 * t33));
-        const delta_real t35 = ((t12 - t32) - t34);
-        const delta_real t36 = (t12 * t29);
-        const delta_real t37 = ((t11 * t36) + (t13 * t33));
-        const delta_real t38 = ((t14 * t33) + (t17 * t36));
-        const delta_real t39 = ((t21 + t37) - t38);
-        const delta_real t40 = ((t0 * t33) - (t1 * t36));
-        const delta_real t41 = (k->c[0] * t28);
-        const delta_real t42 = (t40 * t41);
-        const delta_real t43 = (thd[0] * t42);
-        const delta_real t44 = ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
-        const delta_real t45 = (t36 + t14);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t41);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
-        const delta_real t50 = (t36 + t13);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t41);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-        const delta_real t55 = ((t13 * t31) - (t4 * t36));
-        const delta_real t56 = ((t10 * t36) + (t14 * t31));
-        const delta_real t57 = ((t15 - t55) + t56);
-        const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-        const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-        const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-        const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k->c[0] + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
-        const delta_real t62 = (0.8660254037844386 * t54);
-        const delta_real t63 = (0.5 * t58);
-        const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-        const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-        const delta_real t66 = (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
-        const delta_real t67 = ((k->c[7] * t66) - k->c[8]);
-        const delta_real t68 = (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
-        const delta_real t69 = (thd[0] * thd[0]);
-        const delta_real t70 = (thdd[1] * t5);
-        const delta_real t71 = (thd[2] * thd[2]);
-        const delta_real t72 = ((thdd[2] * t2) + (t3 * t71));
-        const delta_real t73 = (thd[1] * thd[1]);
-        const delta_real t74 = (t6 * t73);
-        const delta_real t75 = (((k->c[7] * ((thdd[0] * t0) + (t1 * t69))) + ((k->c[17] * t68) - (((t70 + t72) + t74) * k->c[18]))) - h_ext[0]);
-        const delta_real t76 = (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
-        const delta_real t77 = (((k->c[17] * t76) - (((t72 - t70) - t74) * k->c[19])) - h_ext[1]);
-        const delta_real t78 = (((k->c[20] + (k->c[7] * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (k->c[17] * t66)) - h_ext[2]);
-        const delta_real t79 = (k->c[21] * t68);
-        const delta_real tau1 = ((((t1 * t67) + ((thdd[0] * k->c[9]) + (k->c[7] * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
-        const delta_real tau2 = ((((t5 * (t79 + (k->c[19] * t76))) + ((thdd[1] * k->c[22]) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
-        const delta_real tau3 = ((((t2 * (t79 + (k->c[23] * t76))) + ((thdd[2] * k->c[22]) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
         if (!(fabs(gram_z) > k->c[62])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t16 = (0.5 / t12);
+            const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+            const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+            const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
+            const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
+            const delta_real t23 = ((t15 * t20) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k->c[24])));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[61])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
-        } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (cart != NULL) {
-                cart->x[0] = ((k->c[26] + t8) + t33);
-                cart->x[1] = t31;
-                cart->x[2] = ((k->c[29] * t0) - t36);
-                cart->xd[0] = t58;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = t68;
-                cart->xdd[1] = t76;
-                cart->xdd[2] = t66;
+                const delta_real t27 = (delta_sign(t12) * sqrt(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabs(det_phi_x) > k->c[61])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t28 = (t27 * (1.0 / t26));
+                    const delta_real t29 = ((t23 + t27) * (1.0 / t25));
+                    const delta_real t30 = (t15 * t29);
+                    const delta_real t31 = (t22 - (t21 * t29));
+                    const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
+                    const delta_real t33 = (t20 - t30);
+                    const delta_real t34 = ((t17 * t31) - (t10 * t33));
+                    const delta_real t35 = ((t12 - t32) - t34);
+                    const delta_real t36 = (t12 * t29);
+                    const delta_real t37 = ((t11 * t36) + (t13 * t33));
+                    const delta_real t38 = ((t14 * t33) + (t17 * t36));
+                    const delta_real t39 = ((t21 + t37) - t38);
+                    const delta_real t40 = ((t0 * t33) - (t1 * t36));
+                    const delta_real t41 = (k->c[0] * t28);
+                    const delta_real t42 = (t40 * t41);
+                    const delta_real t43 = (thd[0] * t42);
+                    const delta_real t44 = ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
+                    const delta_real t45 = (t36 + t14);
+                    const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                    const delta_real t47 = (t46 * t41);
+                    const delta_real t48 = (thd[1] * t47);
+                    const delta_real t49 = (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
+                    const delta_real t50 = (t36 + t13);
+                    const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                    const delta_real t52 = (t51 * t41);
+                    const delta_real t53 = (thd[2] * t52);
+                    const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+                    const delta_real t55 = ((t13 * t31) - (t4 * t36));
+                    const delta_real t56 = ((t10 * t36) + (t14 * t31));
+                    const delta_real t57 = ((t15 - t55) + t56);
+                    const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+                    const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+                    const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+                    const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k->c[0] + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
+                    const delta_real t62 = (0.8660254037844386 * t54);
+                    const delta_real t63 = (0.5 * t58);
+                    const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+                    const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+                    const delta_real t66 = (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
+                    const delta_real t67 = ((k->c[7] * t66) - k->c[8]);
+                    const delta_real t68 = (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
+                    const delta_real t69 = (thd[0] * thd[0]);
+                    const delta_real t70 = (thdd[1] * t5);
+                    const delta_real t71 = (thd[2] * thd[2]);
+                    const delta_real t72 = ((thdd[2] * t2) + (t3 * t71));
+                    const delta_real t73 = (thd[1] * thd[1]);
+                    const delta_real t74 = (t6 * t73);
+                    const delta_real t75 = (((k->c[7] * ((thdd[0] * t0) + (t1 * t69))) + ((k->c[17] * t68) - (((t70 + t72) + t74) * k->c[18]))) - h_ext[0]);
+                    const delta_real t76 = (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
+                    const delta_real t77 = (((k->c[17] * t76) - (((t72 - t70) - t74) * k->c[19])) - h_ext[1]);
+                    const delta_real t78 = (((k->c[20] + (k->c[7] * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (k->c[17] * t66)) - h_ext[2]);
+                    const delta_real t79 = (k->c[21] * t68);
+                    const delta_real tau1 = ((((t1 * t67) + ((thdd[0] * k->c[9]) + (k->c[7] * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
+                    const delta_real tau2 = ((((t5 * (t79 + (k->c[19] * t76))) + ((thdd[1] * k->c[22]) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
+                    const delta_real tau3 = ((((t2 * (t79 + (k->c[23] * t76))) + ((thdd[2] * k->c[22]) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
+                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        tau[0] = tau1;
+                        tau[1] = tau2;
+                        tau[2] = tau3;
+                        if (cart != NULL) {
+                            cart->x[0] = ((k->c[26] + t8) + t33);
+                            cart->x[1] = t31;
+                            cart->x[2] = ((k->c[29] * t0) - t36);
+                            cart->xd[0] = t58;
+                            cart->xd[1] = t54;
+                            cart->xd[2] = t59;
+                            cart->xdd[0] = t68;
+                            cart->xdd[1] = t76;
+                            cart->xdd[2] = t66;
+                        }
+                    }
+                }
             }
         }
     }
@@ -588,148 +554,150 @@ int delta_f_tau_cartesian(const delta_f_coeffs *k,
                           delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd)) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = ((xdd[2] * k->c[7]) - k->c[8]);
         const delta_real t1 = (x[2] * x[2]);
         const delta_real t2 = (x[0] - k->c[26]);
         const delta_real t3 = (t2 * t2);
         const delta_real t4 = (t1 + t3);
-        const delta_real t5 = (1.0 / t4);
         const delta_real t6 = ((((t1 + ((x[1] * x[1]) + t3)) + k->c[30]) - k->c[24]) * k->c[31]);
-        const delta_real t7 = sqrt(t1);
         const delta_real t8 = (t4 - (t6 * t6));
-        const delta_real t9 = sqrt(t8);
-        const delta_real t10 = (t5 * ((t2 * t6) + (t7 * t9)));
-        const delta_real t11 = (x[2] / t7);
-        const delta_real t12 = (t11 * t9);
-        const delta_real t13 = (t5 * ((t2 * t12) - (x[2] * t6)));
-        const delta_real t14 = (x[0] + (k->c[10] - (k->c[0] * t10)));
-        const delta_real t15 = (x[2] + (k->c[0] * t13));
-        const delta_real t16 = (k->c[0] * t12);
-        const delta_real t17 = ((((x[1] * xd[1]) + (xd[0] * t14)) + (xd[2] * t15)) / t16);
-        const delta_real t18 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
-        const delta_real t19 = ((((k->c[0] * t17) * ((2.0 * ((xd[0] * t13) + (xd[2] * t10))) - (t6 * t17))) - (t18 + (((x[1] * xdd[1]) + (xdd[0] * t14)) + (xdd[2] * t15)))) / t16);
-        const delta_real t20 = (x[1] * 0.8660254037844386);
-        const delta_real t21 = (x[0] * 0.5);
-        const delta_real t22 = ((t20 - t21) - k->c[26]);
-        const delta_real t23 = (t1 + (t22 * t22));
-        const delta_real t24 = (1.0 / t23);
-        const delta_real t25 = (x[0] * (x[0] - k->c[10]));
-        const delta_real t26 = (t1 + k->c[33]);
-        const delta_real t27 = ((t25 + ((x[1] * (x[1] + k->c[32])) + t26)) * k->c[31]);
-        const delta_real t28 = (t23 - (t27 * t27));
-        const delta_real t29 = sqrt(t28);
-        const delta_real t30 = (t24 * ((t22 * t27) + (t7 * t29)));
-        const delta_real t31 = (x[1] + (k->c[13] - (k->c[14] * t30)));
-        const delta_real t32 = ((k->c[10] - t21) - t20);
-        const delta_real t33 = (t1 + (t32 * t32));
-        const delta_real t34 = (1.0 / t33);
-        const delta_real t35 = ((t25 + (t26 + (x[1] * (x[1] - k->c[32])))) * k->c[31]);
-        const delta_real t36 = (t33 - (t35 * t35));
-        const delta_real t37 = sqrt(t36);
-        const delta_real t38 = (t11 * t37);
-        const delta_real t39 = (t34 * ((t32 * t38) - (x[2] * t35)));
-        const delta_real t40 = (x[2] + (k->c[0] * t39));
-        const delta_real t41 = (t11 * t29);
-        const delta_real t42 = (t24 * ((t22 * t41) - (x[2] * t27)));
-        const delta_real t43 = (x[2] + (k->c[0] * t42));
-        const delta_real t44 = (t34 * ((t32 * t35) + (t7 * t37)));
-        const delta_real t45 = (x[1] + (k->c[12] + (k->c[14] * t44)));
-        const delta_real t46 = ((t31 * t40) - (t43 * t45));
-        const delta_real t47 = (x[0] + (k->c[15] + (k->c[16] * t44)));
-        const delta_real t48 = (x[0] + (k->c[15] + (k->c[16] * t30)));
-        const delta_real t49 = ((t43 * t47) - (t48 * t40));
-        const delta_real t50 = ((t48 * t45) - (t31 * t47));
-        const delta_real t51 = (((t14 * t46) + (x[1] * t49)) + (t15 * t50));
-        const delta_real t52 = (1.0 / t51);
-        const delta_real t53 = (k->c[0] * t41);
-        const delta_real t54 = ((((xd[0] * t48) + (xd[1] * t31)) + (xd[2] * t43)) / t53);
-        const delta_real t55 = (xd[1] * 0.8660254037844386);
-        const delta_real t56 = (xd[0] * 0.5);
-        const delta_real t57 = ((((k->c[0] * t54) * ((2.0 * ((t42 * (t55 - t56)) + (xd[2] * t30))) - (t27 * t54))) - (t18 + (((xdd[0] * t48) + (xdd[1] * t31)) + (xdd[2] * t43)))) / t53);
-        const delta_real t58 = (t42 * t57);
-        const delta_real t59 = (k->c[0] * t38);
-        const delta_real t60 = ((((xd[0] * t47) + (xd[1] * t45)) + (xd[2] * t40)) / t59);
-        const delta_real t61 = ((((k->c[0] * t60) * ((2.0 * ((xd[2] * t44) - (t39 * (t56 + t55)))) - (t35 * t60))) - (t18 + (((xdd[0] * t47) + (xdd[1] * t45)) + (xdd[2] * t40)))) / t59);
-        const delta_real t62 = (t60 * t60);
-        const delta_real t63 = ((t39 * t61) + (t44 * t62));
-        const delta_real t64 = (t54 * t54);
-        const delta_real t65 = (t30 * t64);
-        const delta_real t66 = (t17 * t17);
-        const delta_real t67 = (((xdd[0] * k->c[17]) - (k->c[18] * ((t58 + t63) + t65))) + (k->c[7] * ((t13 * t19) + (t10 * t66))));
-        const delta_real t68 = ((xdd[1] * k->c[17]) - (k->c[19] * ((t63 - t58) - t65)));
-        const delta_real t69 = ((xdd[2] * k->c[17]) + (k->c[20] + (k->c[7] * (((t10 * t19) + (((t30 * t57) + ((t44 * t61) - (t39 * t62))) - (t42 * t64))) - (t13 * t66)))));
-        const delta_real t70 = (xdd[0] * k->c[21]);
-        const delta_real tau1 = ((((t0 * t10) + ((k->c[7] * (xdd[0] * t13)) + (k->c[9] * t19))) - (t16 * (t52 * (((t67 * t46) + (t68 * t49)) + (t69 * t50))))) - ((k->c[1] * t17) + (k->c[4] * delta_sign(t17))));
-        const delta_real tau2 = (((((t70 + (xdd[1] * k->c[19])) * t42) + ((t0 * t30) + (k->c[22] * t57))) - (t53 * (t52 * (((t67 * ((t15 * t45) - (x[1] * t40))) + (t68 * ((t14 * t40) - (t15 * t47)))) + (t69 * ((x[1] * t47) - (t14 * t45))))))) - ((k->c[2] * t54) + (k->c[5] * delta_sign(t54))));
-        const delta_real tau3 = (((((t70 + (xdd[1] * k->c[23])) * t39) + ((t0 * t44) + (k->c[22] * t61))) - (t59 * (t52 * (((t67 * ((x[1] * t43) - (t15 * t31))) + (t68 * ((t15 * t48) - (t14 * t43)))) + (t69 * ((t14 * t31) - (x[1] * t48))))))) - ((k->c[3] * t60) + (k->c[6] * delta_sign(t60))));
         const delta_real disc1 = t8;
-        const delta_real disc2 = t28;
-        const delta_real disc3 = t36;
-        const delta_real pivot1 = t16;
-        const delta_real pivot2 = t53;
-        const delta_real pivot3 = t59;
-        const delta_real det_phi_x = t51;
         if (!(disc1 >= k->c[63])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc2 >= k->c[63])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc3 >= k->c[63])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot1) > k->c[64])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot2) > k->c[64])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot3) > k->c[64])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[61])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EUNREACHABLE;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (joint != NULL) {
-                joint->th[0] = atan2(t13, t10);
-                joint->th[1] = atan2(t42, t30);
-                joint->th[2] = atan2(t39, t44);
-                joint->thd[0] = (-t17);
-                joint->thd[1] = (-t54);
-                joint->thd[2] = (-t60);
-                joint->thdd[0] = t19;
-                joint->thdd[1] = t57;
-                joint->thdd[2] = t61;
+            const delta_real t20 = (x[1] * 0.8660254037844386);
+            const delta_real t21 = (x[0] * 0.5);
+            const delta_real t22 = ((t20 - t21) - k->c[26]);
+            const delta_real t23 = (t1 + (t22 * t22));
+            const delta_real t25 = (x[0] * (x[0] - k->c[10]));
+            const delta_real t26 = (t1 + k->c[33]);
+            const delta_real t27 = ((t25 + ((x[1] * (x[1] + k->c[32])) + t26)) * k->c[31]);
+            const delta_real t28 = (t23 - (t27 * t27));
+            const delta_real disc2 = t28;
+            if (!(disc2 >= k->c[63])) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                const delta_real t32 = ((k->c[10] - t21) - t20);
+                const delta_real t33 = (t1 + (t32 * t32));
+                const delta_real t35 = ((t25 + (t26 + (x[1] * (x[1] - k->c[32])))) * k->c[31]);
+                const delta_real t36 = (t33 - (t35 * t35));
+                const delta_real disc3 = t36;
+                if (!(disc3 >= k->c[63])) {
+                    status = DELTA_EUNREACHABLE;
+                } else {
+                    const delta_real t7 = sqrt(t1);
+                    if (!(t7 != 0.0)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t11 = (x[2] / t7);
+                        if (!(t8 >= 0.0)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t9 = sqrt(t8);
+                            const delta_real t12 = (t11 * t9);
+                            const delta_real t16 = (k->c[0] * t12);
+                            const delta_real pivot1 = t16;
+                            if (!(fabs(pivot1) > k->c[64])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                if (!(t28 >= 0.0)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t29 = sqrt(t28);
+                                    const delta_real t41 = (t11 * t29);
+                                    const delta_real t53 = (k->c[0] * t41);
+                                    const delta_real pivot2 = t53;
+                                    if (!(fabs(pivot2) > k->c[64])) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        if (!(t36 >= 0.0)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t37 = sqrt(t36);
+                                            const delta_real t38 = (t11 * t37);
+                                            const delta_real t59 = (k->c[0] * t38);
+                                            const delta_real pivot3 = t59;
+                                            if (!(fabs(pivot3) > k->c[64])) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t5 = (1.0 / t4);
+                                                const delta_real t10 = (t5 * ((t2 * t6) + (t7 * t9)));
+                                                const delta_real t14 = (x[0] + (k->c[10] - (k->c[0] * t10)));
+                                                const delta_real t24 = (1.0 / t23);
+                                                const delta_real t30 = (t24 * ((t22 * t27) + (t7 * t29)));
+                                                const delta_real t31 = (x[1] + (k->c[13] - (k->c[14] * t30)));
+                                                const delta_real t34 = (1.0 / t33);
+                                                const delta_real t39 = (t34 * ((t32 * t38) - (x[2] * t35)));
+                                                const delta_real t40 = (x[2] + (k->c[0] * t39));
+                                                const delta_real t42 = (t24 * ((t22 * t41) - (x[2] * t27)));
+                                                const delta_real t43 = (x[2] + (k->c[0] * t42));
+                                                const delta_real t44 = (t34 * ((t32 * t35) + (t7 * t37)));
+                                                const delta_real t45 = (x[1] + (k->c[12] + (k->c[14] * t44)));
+                                                const delta_real t46 = ((t31 * t40) - (t43 * t45));
+                                                const delta_real t47 = (x[0] + (k->c[15] + (k->c[16] * t44)));
+                                                const delta_real t48 = (x[0] + (k->c[15] + (k->c[16] * t30)));
+                                                const delta_real t49 = ((t43 * t47) - (t48 * t40));
+                                                const delta_real t13 = (t5 * ((t2 * t12) - (x[2] * t6)));
+                                                const delta_real t15 = (x[2] + (k->c[0] * t13));
+                                                const delta_real t50 = ((t48 * t45) - (t31 * t47));
+                                                const delta_real t51 = (((t14 * t46) + (x[1] * t49)) + (t15 * t50));
+                                                const delta_real det_phi_x = t51;
+                                                if (!(fabs(det_phi_x) > k->c[61])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real t0 = ((xdd[2] * k->c[7]) - k->c[8]);
+                                                    const delta_real t17 = ((((x[1] * xd[1]) + (xd[0] * t14)) + (xd[2] * t15)) / t16);
+                                                    const delta_real t18 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
+                                                    const delta_real t19 = ((((k->c[0] * t17) * ((2.0 * ((xd[0] * t13) + (xd[2] * t10))) - (t6 * t17))) - (t18 + (((x[1] * xdd[1]) + (xdd[0] * t14)) + (xdd[2] * t15)))) / t16);
+                                                    const delta_real t52 = (1.0 / t51);
+                                                    const delta_real t54 = ((((xd[0] * t48) + (xd[1] * t31)) + (xd[2] * t43)) / t53);
+                                                    const delta_real t55 = (xd[1] * 0.8660254037844386);
+                                                    const delta_real t56 = (xd[0] * 0.5);
+                                                    const delta_real t57 = ((((k->c[0] * t54) * ((2.0 * ((t42 * (t55 - t56)) + (xd[2] * t30))) - (t27 * t54))) - (t18 + (((xdd[0] * t48) + (xdd[1] * t31)) + (xdd[2] * t43)))) / t53);
+                                                    const delta_real t58 = (t42 * t57);
+                                                    const delta_real t60 = ((((xd[0] * t47) + (xd[1] * t45)) + (xd[2] * t40)) / t59);
+                                                    const delta_real t61 = ((((k->c[0] * t60) * ((2.0 * ((xd[2] * t44) - (t39 * (t56 + t55)))) - (t35 * t60))) - (t18 + (((xdd[0] * t47) + (xdd[1] * t45)) + (xdd[2] * t40)))) / t59);
+                                                    const delta_real t62 = (t60 * t60);
+                                                    const delta_real t63 = ((t39 * t61) + (t44 * t62));
+                                                    const delta_real t64 = (t54 * t54);
+                                                    const delta_real t65 = (t30 * t64);
+                                                    const delta_real t66 = (t17 * t17);
+                                                    const delta_real t67 = (((xdd[0] * k->c[17]) - (k->c[18] * ((t58 + t63) + t65))) + (k->c[7] * ((t13 * t19) + (t10 * t66))));
+                                                    const delta_real t68 = ((xdd[1] * k->c[17]) - (k->c[19] * ((t63 - t58) - t65)));
+                                                    const delta_real t69 = ((xdd[2] * k->c[17]) + (k->c[20] + (k->c[7] * (((t10 * t19) + (((t30 * t57) + ((t44 * t61) - (t39 * t62))) - (t42 * t64))) - (t13 * t66)))));
+                                                    const delta_real t70 = (xdd[0] * k->c[21]);
+                                                    const delta_real tau1 = ((((t0 * t10) + ((k->c[7] * (xdd[0] * t13)) + (k->c[9] * t19))) - (t16 * (t52 * (((t67 * t46) + (t68 * t49)) + (t69 * t50))))) - ((k->c[1] * t17) + (k->c[4] * delta_sign(t17))));
+                                                    const delta_real tau2 = (((((t70 + (xdd[1] * k->c[19])) * t42) + ((t0 * t30) + (k->c[22] * t57))) - (t53 * (t52 * (((t67 * ((t15 * t45) - (x[1] * t40))) + (t68 * ((t14 * t40) - (t15 * t47)))) + (t69 * ((x[1] * t47) - (t14 * t45))))))) - ((k->c[2] * t54) + (k->c[5] * delta_sign(t54))));
+                                                    const delta_real tau3 = (((((t70 + (xdd[1] * k->c[23])) * t39) + ((t0 * t44) + (k->c[22] * t61))) - (t59 * (t52 * (((t67 * ((x[1] * t43) - (t15 * t31))) + (t68 * ((t15 * t48) - (t14 * t43)))) + (t69 * ((t14 * t31) - (x[1] * t48))))))) - ((k->c[3] * t60) + (k->c[6] * delta_sign(t60))));
+                                                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                        status = DELTA_EINVAL;
+                                                    } else {
+                                                        tau[0] = tau1;
+                                                        tau[1] = tau2;
+                                                        tau[2] = tau3;
+                                                        if (joint != NULL) {
+                                                            joint->th[0] = atan2(t13, t10);
+                                                            joint->th[1] = atan2(t42, t30);
+                                                            joint->th[2] = atan2(t39, t44);
+                                                            joint->thd[0] = (-t17);
+                                                            joint->thd[1] = (-t54);
+                                                            joint->thd[2] = (-t60);
+                                                            joint->thdd[0] = t19;
+                                                            joint->thdd[1] = t57;
+                                                            joint->thdd[2] = t61;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -742,148 +710,150 @@ int delta_f_tau_cartesian_ext(const delta_f_coeffs *k,
                               delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !h_ext || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = ((xdd[2] * k->c[7]) - k->c[8]);
         const delta_real t1 = (x[2] * x[2]);
         const delta_real t2 = (x[0] - k->c[26]);
         const delta_real t3 = (t2 * t2);
         const delta_real t4 = (t1 + t3);
-        const delta_real t5 = (1.0 / t4);
         const delta_real t6 = ((((t1 + ((x[1] * x[1]) + t3)) + k->c[30]) - k->c[24]) * k->c[31]);
-        const delta_real t7 = sqrt(t1);
         const delta_real t8 = (t4 - (t6 * t6));
-        const delta_real t9 = sqrt(t8);
-        const delta_real t10 = (t5 * ((t2 * t6) + (t7 * t9)));
-        const delta_real t11 = (x[2] / t7);
-        const delta_real t12 = (t11 * t9);
-        const delta_real t13 = (t5 * ((t2 * t12) - (x[2] * t6)));
-        const delta_real t14 = (x[0] + (k->c[10] - (k->c[0] * t10)));
-        const delta_real t15 = (x[2] + (k->c[0] * t13));
-        const delta_real t16 = (k->c[0] * t12);
-        const delta_real t17 = ((((x[1] * xd[1]) + (xd[0] * t14)) + (xd[2] * t15)) / t16);
-        const delta_real t18 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
-        const delta_real t19 = ((((k->c[0] * t17) * ((2.0 * ((xd[0] * t13) + (xd[2] * t10))) - (t6 * t17))) - (t18 + (((x[1] * xdd[1]) + (xdd[0] * t14)) + (xdd[2] * t15)))) / t16);
-        const delta_real t20 = (x[1] * 0.8660254037844386);
-        const delta_real t21 = (x[0] * 0.5);
-        const delta_real t22 = ((t20 - t21) - k->c[26]);
-        const delta_real t23 = (t1 + (t22 * t22));
-        const delta_real t24 = (1.0 / t23);
-        const delta_real t25 = (x[0] * (x[0] - k->c[10]));
-        const delta_real t26 = (t1 + k->c[33]);
-        const delta_real t27 = ((t25 + ((x[1] * (x[1] + k->c[32])) + t26)) * k->c[31]);
-        const delta_real t28 = (t23 - (t27 * t27));
-        const delta_real t29 = sqrt(t28);
-        const delta_real t30 = (t24 * ((t22 * t27) + (t7 * t29)));
-        const delta_real t31 = (x[1] + (k->c[13] - (k->c[14] * t30)));
-        const delta_real t32 = ((k->c[10] - t21) - t20);
-        const delta_real t33 = (t1 + (t32 * t32));
-        const delta_real t34 = (1.0 / t33);
-        const delta_real t35 = ((t25 + (t26 + (x[1] * (x[1] - k->c[32])))) * k->c[31]);
-        const delta_real t36 = (t33 - (t35 * t35));
-        const delta_real t37 = sqrt(t36);
-        const delta_real t38 = (t11 * t37);
-        const delta_real t39 = (t34 * ((t32 * t38) - (x[2] * t35)));
-        const delta_real t40 = (x[2] + (k->c[0] * t39));
-        const delta_real t41 = (t11 * t29);
-        const delta_real t42 = (t24 * ((t22 * t41) - (x[2] * t27)));
-        const delta_real t43 = (x[2] + (k->c[0] * t42));
-        const delta_real t44 = (t34 * ((t32 * t35) + (t7 * t37)));
-        const delta_real t45 = (x[1] + (k->c[12] + (k->c[14] * t44)));
-        const delta_real t46 = ((t31 * t40) - (t43 * t45));
-        const delta_real t47 = (x[0] + (k->c[15] + (k->c[16] * t44)));
-        const delta_real t48 = (x[0] + (k->c[15] + (k->c[16] * t30)));
-        const delta_real t49 = ((t43 * t47) - (t48 * t40));
-        const delta_real t50 = ((t48 * t45) - (t31 * t47));
-        const delta_real t51 = (((t14 * t46) + (x[1] * t49)) + (t15 * t50));
-        const delta_real t52 = (1.0 / t51);
-        const delta_real t53 = (k->c[0] * t41);
-        const delta_real t54 = ((((xd[0] * t48) + (xd[1] * t31)) + (xd[2] * t43)) / t53);
-        const delta_real t55 = (xd[1] * 0.8660254037844386);
-        const delta_real t56 = (xd[0] * 0.5);
-        const delta_real t57 = ((((k->c[0] * t54) * ((2.0 * ((t42 * (t55 - t56)) + (xd[2] * t30))) - (t27 * t54))) - (t18 + (((xdd[0] * t48) + (xdd[1] * t31)) + (xdd[2] * t43)))) / t53);
-        const delta_real t58 = (t42 * t57);
-        const delta_real t59 = (k->c[0] * t38);
-        const delta_real t60 = ((((xd[0] * t47) + (xd[1] * t45)) + (xd[2] * t40)) / t59);
-        const delta_real t61 = ((((k->c[0] * t60) * ((2.0 * ((xd[2] * t44) - (t39 * (t56 + t55)))) - (t35 * t60))) - (t18 + (((xdd[0] * t47) + (xdd[1] * t45)) + (xdd[2] * t40)))) / t59);
-        const delta_real t62 = (t60 * t60);
-        const delta_real t63 = ((t39 * t61) + (t44 * t62));
-        const delta_real t64 = (t54 * t54);
-        const delta_real t65 = (t30 * t64);
-        const delta_real t66 = (t17 * t17);
-        const delta_real t67 = ((((xdd[0] * k->c[17]) - (k->c[18] * ((t58 + t63) + t65))) + (k->c[7] * ((t13 * t19) + (t10 * t66)))) - h_ext[0]);
-        const delta_real t68 = (((xdd[1] * k->c[17]) - (k->c[19] * ((t63 - t58) - t65))) - h_ext[1]);
-        const delta_real t69 = (((xdd[2] * k->c[17]) + (k->c[20] + (k->c[7] * (((t10 * t19) + (((t30 * t57) + ((t44 * t61) - (t39 * t62))) - (t42 * t64))) - (t13 * t66))))) - h_ext[2]);
-        const delta_real t70 = (xdd[0] * k->c[21]);
-        const delta_real tau1 = ((((t0 * t10) + ((k->c[7] * (xdd[0] * t13)) + (k->c[9] * t19))) - (t16 * (t52 * (((t46 * t67) + (t49 * t68)) + (t50 * t69))))) - ((k->c[1] * t17) + (k->c[4] * delta_sign(t17))));
-        const delta_real tau2 = (((((t70 + (xdd[1] * k->c[19])) * t42) + ((t0 * t30) + (k->c[22] * t57))) - (t53 * (t52 * (((((t15 * t45) - (x[1] * t40)) * t67) + (((t14 * t40) - (t15 * t47)) * t68)) + (((x[1] * t47) - (t14 * t45)) * t69))))) - ((k->c[2] * t54) + (k->c[5] * delta_sign(t54))));
-        const delta_real tau3 = (((((t70 + (xdd[1] * k->c[23])) * t39) + ((t0 * t44) + (k->c[22] * t61))) - (t59 * (t52 * (((((x[1] * t43) - (t15 * t31)) * t67) + (((t15 * t48) - (t14 * t43)) * t68)) + (((t14 * t31) - (x[1] * t48)) * t69))))) - ((k->c[3] * t60) + (k->c[6] * delta_sign(t60))));
         const delta_real disc1 = t8;
-        const delta_real disc2 = t28;
-        const delta_real disc3 = t36;
-        const delta_real pivot1 = t16;
-        const delta_real pivot2 = t53;
-        const delta_real pivot3 = t59;
-        const delta_real det_phi_x = t51;
         if (!(disc1 >= k->c[63])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc2 >= k->c[63])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc3 >= k->c[63])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot1) > k->c[64])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot2) > k->c[64])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot3) > k->c[64])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[61])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EUNREACHABLE;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (joint != NULL) {
-                joint->th[0] = atan2(t13, t10);
-                joint->th[1] = atan2(t42, t30);
-                joint->th[2] = atan2(t39, t44);
-                joint->thd[0] = (-t17);
-                joint->thd[1] = (-t54);
-                joint->thd[2] = (-t60);
-                joint->thdd[0] = t19;
-                joint->thdd[1] = t57;
-                joint->thdd[2] = t61;
+            const delta_real t20 = (x[1] * 0.8660254037844386);
+            const delta_real t21 = (x[0] * 0.5);
+            const delta_real t22 = ((t20 - t21) - k->c[26]);
+            const delta_real t23 = (t1 + (t22 * t22));
+            const delta_real t25 = (x[0] * (x[0] - k->c[10]));
+            const delta_real t26 = (t1 + k->c[33]);
+            const delta_real t27 = ((t25 + ((x[1] * (x[1] + k->c[32])) + t26)) * k->c[31]);
+            const delta_real t28 = (t23 - (t27 * t27));
+            const delta_real disc2 = t28;
+            if (!(disc2 >= k->c[63])) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                const delta_real t32 = ((k->c[10] - t21) - t20);
+                const delta_real t33 = (t1 + (t32 * t32));
+                const delta_real t35 = ((t25 + (t26 + (x[1] * (x[1] - k->c[32])))) * k->c[31]);
+                const delta_real t36 = (t33 - (t35 * t35));
+                const delta_real disc3 = t36;
+                if (!(disc3 >= k->c[63])) {
+                    status = DELTA_EUNREACHABLE;
+                } else {
+                    const delta_real t7 = sqrt(t1);
+                    if (!(t7 != 0.0)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t11 = (x[2] / t7);
+                        if (!(t8 >= 0.0)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t9 = sqrt(t8);
+                            const delta_real t12 = (t11 * t9);
+                            const delta_real t16 = (k->c[0] * t12);
+                            const delta_real pivot1 = t16;
+                            if (!(fabs(pivot1) > k->c[64])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                if (!(t28 >= 0.0)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t29 = sqrt(t28);
+                                    const delta_real t41 = (t11 * t29);
+                                    const delta_real t53 = (k->c[0] * t41);
+                                    const delta_real pivot2 = t53;
+                                    if (!(fabs(pivot2) > k->c[64])) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        if (!(t36 >= 0.0)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t37 = sqrt(t36);
+                                            const delta_real t38 = (t11 * t37);
+                                            const delta_real t59 = (k->c[0] * t38);
+                                            const delta_real pivot3 = t59;
+                                            if (!(fabs(pivot3) > k->c[64])) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t5 = (1.0 / t4);
+                                                const delta_real t10 = (t5 * ((t2 * t6) + (t7 * t9)));
+                                                const delta_real t14 = (x[0] + (k->c[10] - (k->c[0] * t10)));
+                                                const delta_real t24 = (1.0 / t23);
+                                                const delta_real t30 = (t24 * ((t22 * t27) + (t7 * t29)));
+                                                const delta_real t31 = (x[1] + (k->c[13] - (k->c[14] * t30)));
+                                                const delta_real t34 = (1.0 / t33);
+                                                const delta_real t39 = (t34 * ((t32 * t38) - (x[2] * t35)));
+                                                const delta_real t40 = (x[2] + (k->c[0] * t39));
+                                                const delta_real t42 = (t24 * ((t22 * t41) - (x[2] * t27)));
+                                                const delta_real t43 = (x[2] + (k->c[0] * t42));
+                                                const delta_real t44 = (t34 * ((t32 * t35) + (t7 * t37)));
+                                                const delta_real t45 = (x[1] + (k->c[12] + (k->c[14] * t44)));
+                                                const delta_real t46 = ((t31 * t40) - (t43 * t45));
+                                                const delta_real t47 = (x[0] + (k->c[15] + (k->c[16] * t44)));
+                                                const delta_real t48 = (x[0] + (k->c[15] + (k->c[16] * t30)));
+                                                const delta_real t49 = ((t43 * t47) - (t48 * t40));
+                                                const delta_real t13 = (t5 * ((t2 * t12) - (x[2] * t6)));
+                                                const delta_real t15 = (x[2] + (k->c[0] * t13));
+                                                const delta_real t50 = ((t48 * t45) - (t31 * t47));
+                                                const delta_real t51 = (((t14 * t46) + (x[1] * t49)) + (t15 * t50));
+                                                const delta_real det_phi_x = t51;
+                                                if (!(fabs(det_phi_x) > k->c[61])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real t0 = ((xdd[2] * k->c[7]) - k->c[8]);
+                                                    const delta_real t17 = ((((x[1] * xd[1]) + (xd[0] * t14)) + (xd[2] * t15)) / t16);
+                                                    const delta_real t18 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
+                                                    const delta_real t19 = ((((k->c[0] * t17) * ((2.0 * ((xd[0] * t13) + (xd[2] * t10))) - (t6 * t17))) - (t18 + (((x[1] * xdd[1]) + (xdd[0] * t14)) + (xdd[2] * t15)))) / t16);
+                                                    const delta_real t52 = (1.0 / t51);
+                                                    const delta_real t54 = ((((xd[0] * t48) + (xd[1] * t31)) + (xd[2] * t43)) / t53);
+                                                    const delta_real t55 = (xd[1] * 0.8660254037844386);
+                                                    const delta_real t56 = (xd[0] * 0.5);
+                                                    const delta_real t57 = ((((k->c[0] * t54) * ((2.0 * ((t42 * (t55 - t56)) + (xd[2] * t30))) - (t27 * t54))) - (t18 + (((xdd[0] * t48) + (xdd[1] * t31)) + (xdd[2] * t43)))) / t53);
+                                                    const delta_real t58 = (t42 * t57);
+                                                    const delta_real t60 = ((((xd[0] * t47) + (xd[1] * t45)) + (xd[2] * t40)) / t59);
+                                                    const delta_real t61 = ((((k->c[0] * t60) * ((2.0 * ((xd[2] * t44) - (t39 * (t56 + t55)))) - (t35 * t60))) - (t18 + (((xdd[0] * t47) + (xdd[1] * t45)) + (xdd[2] * t40)))) / t59);
+                                                    const delta_real t62 = (t60 * t60);
+                                                    const delta_real t63 = ((t39 * t61) + (t44 * t62));
+                                                    const delta_real t64 = (t54 * t54);
+                                                    const delta_real t65 = (t30 * t64);
+                                                    const delta_real t66 = (t17 * t17);
+                                                    const delta_real t67 = ((((xdd[0] * k->c[17]) - (k->c[18] * ((t58 + t63) + t65))) + (k->c[7] * ((t13 * t19) + (t10 * t66)))) - h_ext[0]);
+                                                    const delta_real t68 = (((xdd[1] * k->c[17]) - (k->c[19] * ((t63 - t58) - t65))) - h_ext[1]);
+                                                    const delta_real t69 = (((xdd[2] * k->c[17]) + (k->c[20] + (k->c[7] * (((t10 * t19) + (((t30 * t57) + ((t44 * t61) - (t39 * t62))) - (t42 * t64))) - (t13 * t66))))) - h_ext[2]);
+                                                    const delta_real t70 = (xdd[0] * k->c[21]);
+                                                    const delta_real tau1 = ((((t0 * t10) + ((k->c[7] * (xdd[0] * t13)) + (k->c[9] * t19))) - (t16 * (t52 * (((t46 * t67) + (t49 * t68)) + (t50 * t69))))) - ((k->c[1] * t17) + (k->c[4] * delta_sign(t17))));
+                                                    const delta_real tau2 = (((((t70 + (xdd[1] * k->c[19])) * t42) + ((t0 * t30) + (k->c[22] * t57))) - (t53 * (t52 * (((((t15 * t45) - (x[1] * t40)) * t67) + (((t14 * t40) - (t15 * t47)) * t68)) + (((x[1] * t47) - (t14 * t45)) * t69))))) - ((k->c[2] * t54) + (k->c[5] * delta_sign(t54))));
+                                                    const delta_real tau3 = (((((t70 + (xdd[1] * k->c[23])) * t39) + ((t0 * t44) + (k->c[22] * t61))) - (t59 * (t52 * (((((x[1] * t43) - (t15 * t31)) * t67) + (((t15 * t48) - (t14 * t43)) * t68)) + (((t14 * t31) - (x[1] * t48)) * t69))))) - ((k->c[3] * t60) + (k->c[6] * delta_sign(t60))));
+                                                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                        status = DELTA_EINVAL;
+                                                    } else {
+                                                        tau[0] = tau1;
+                                                        tau[1] = tau2;
+                                                        tau[2] = tau3;
+                                                        if (joint != NULL) {
+                                                            joint->th[0] = atan2(t13, t10);
+                                                            joint->th[1] = atan2(t42, t30);
+                                                            joint->th[2] = atan2(t39, t44);
+                                                            joint->thd[0] = (-t17);
+                                                            joint->thd[1] = (-t54);
+                                                            joint->thd[2] = (-t60);
+                                                            joint->thdd[0] = t19;
+                                                            joint->thdd[1] = t57;
+                                                            joint->thdd[2] = t61;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -895,7 +865,7 @@ int delta_f_forward_joint(const delta_f_coeffs *k,
                           delta_real thdd[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !thdd) {
+    if (!k || !th || !thd || !tau || !thdd || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(tau)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -904,188 +874,176 @@ int delta_f_forward_joint(const delta_f_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (k->c[12] + (t3 * k->c[14]));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (k->c[12] + (t3 * k->c[14]));
         const delta_real t7 = (t6 * k->c[16]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[27] - t8);
         const delta_real t10 = (k->c[12] + (t6 * k->c[14]));
         const delta_real t11 = (t9 - (t3 * k->c[16]));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
+        const delta_real t24 = (t12 * t12);
         const delta_real t13 = (k->c[0] * (t0 - t2));
         const delta_real t14 = (k->c[0] * (t0 - t5));
         const delta_real t15 = ((t10 * t13) + (t4 * t14));
-        const delta_real t16 = (0.5 / t12);
         const delta_real t17 = (t9 - t7);
-        const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-        const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-        const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
         const delta_real t21 = ((t14 * t11) - (t17 * t13));
-        const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
-        const delta_real t23 = ((t15 * t20) + (t21 * t22));
-        const delta_real t24 = (t12 * t12);
         const delta_real t25 = (((t15 * t15) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k->c[24])));
-        const delta_real t27 = (delta_sign(t12) * sqrt(t26));
-        const delta_real t28 = (t27 * (1.0 / t26));
-        const delta_real t29 = ((t23 + t27) * (1.0 / t25));
-        const delta_real t30 = (t15 * t29);
-        const delta_real t31 = (t22 - (t21 * t29));
-        const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
-        const delta_real t33 = (t20 - t30);
-        const delta_real t34 = ((t17 * t31) - (t10 * t33));
-        const delta_real t35 = ((t12 - t32) - t34);
-        const delta_real t36 = (t12 * t29);
-        const delta_real t37 = ((t11 * t36) + (t13 * t33));
-        const delta_real t38 = ((t14 * t33) + (t17 * t36));
-        const delta_real t39 = ((t21 + t37) - t38);
-        const delta_real t40 = ((t0 * t33) - (t1 * t36));
-        const delta_real t41 = (k->c[0] * t28);
-        const delta_real t42 = (t40 * t41);
-        const delta_real t43 = (thd[0] * t42);
-        const delta_real t44 = ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
-        const delta_real t45 = (t36 + t14);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t41);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
-        const delta_real t50 = (t36 + t13);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t41);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-        const delta_real t55 = ((t13 * t31) - (t4 * t36));
-        const delta_real t56 = ((t10 * t36) + (t14 * t31));
-        const delta_real t57 = ((t15 - t55) + t56);
-        const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-        const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-        const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-        const delta_real t61 = (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k->c[0] + (t1 * t33)) + (t0 * t36)))));
-        const delta_real t62 = (t60 + (k->c[0] * t61));
-        const delta_real t63 = (0.8660254037844386 * t54);
-        const delta_real t64 = (0.5 * t58);
-        const delta_real t65 = (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45)))));
-        const delta_real t66 = (t60 + (k->c[0] * t65));
-        const delta_real t67 = (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50)))));
-        const delta_real t68 = (t60 + (k->c[0] * t67));
-        const delta_real t69 = (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
-        const delta_real t70 = ((k->c[7] * t69) - k->c[8]);
-        const delta_real t71 = (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
-        const delta_real t72 = (thd[0] * thd[0]);
-        const delta_real t73 = (thd[2] * thd[2]);
-        const delta_real t74 = (t3 * t73);
-        const delta_real t75 = (thd[1] * thd[1]);
-        const delta_real t76 = (t6 * t75);
-        const delta_real t77 = ((k->c[7] * (t1 * t72)) + ((k->c[17] * t71) - (k->c[18] * (t74 + t76))));
-        const delta_real t78 = (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
-        const delta_real t79 = ((k->c[17] * t78) - (k->c[19] * (t74 - t76)));
-        const delta_real t80 = ((k->c[20] - (k->c[7] * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (k->c[17] * t69));
-        const delta_real t81 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + (((t1 * t70) + (k->c[7] * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
-        const delta_real t82 = (t35 * t42);
-        const delta_real t83 = (t28 * ((t1 * k->c[7]) + (k->c[17] * t82)));
-        const delta_real t84 = (t39 * t42);
-        const delta_real t85 = (t28 * (k->c[17] * t84));
-        const delta_real t86 = (t57 * t42);
-        const delta_real t87 = (t28 * ((t0 * k->c[7]) + (k->c[17] * t86)));
-        const delta_real t88 = (k->c[7] * t82);
-        const delta_real t89 = (((k->c[9] + (t40 * (k->c[0] * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * (k->c[7] * t86)));
-        const delta_real t90 = (1.0 / t89);
-        const delta_real t91 = (k->c[19] * t84);
-        const delta_real t92 = (k->c[18] * t86);
-        const delta_real t93 = (((t46 * (k->c[0] * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
-        const delta_real t94 = (t93 * t90);
-        const delta_real t95 = (t32 * t47);
-        const delta_real t96 = (t28 * ((t6 * k->c[7]) + (k->c[17] * t95)));
-        const delta_real t97 = (-t37);
-        const delta_real t98 = (t97 * t47);
-        const delta_real t99 = (t28 * ((t5 * k->c[19]) + (k->c[17] * t98)));
-        const delta_real t100 = (t55 * t47);
-        const delta_real t101 = (t28 * ((t5 * k->c[21]) + (k->c[17] * t100)));
-        const delta_real t102 = (k->c[7] * t95);
-        const delta_real t103 = (k->c[19] * t98);
-        const delta_real t104 = (k->c[18] * t100);
-        const delta_real t105 = ((((k->c[22] + (t46 * (k->c[0] * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
-        const delta_real t106 = (1.0 / t105);
-        const delta_real t107 = (k->c[21] * t71);
-        const delta_real t108 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + (((t5 * (t107 + (k->c[19] * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
-        const delta_real t109 = (((t51 * (k->c[0] * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
-        const delta_real t110 = (t109 * t90);
-        const delta_real t111 = ((((t51 * (k->c[0] * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
-        const delta_real t112 = (t106 * t111);
-        const delta_real t113 = (t34 * t52);
-        const delta_real t114 = (t38 * t52);
-        const delta_real t115 = (-t56);
-        const delta_real t116 = (t115 * t52);
-        const delta_real t117 = (((((k->c[22] + (t51 * (k->c[0] * (((t34 * (t28 * ((t3 * k->c[7]) + (k->c[17] * t113)))) + (t38 * (t28 * ((t2 * k->c[23]) + (k->c[17] * t114))))) + (t115 * (t28 * ((t2 * k->c[21]) + (k->c[17] * t116)))))))) + (t3 * (k->c[7] * t113))) - (t2 * ((k->c[19] * t114) + (k->c[18] * t116)))) - (t109 * t110)) - (t111 * t112));
-        const delta_real t118 = ((1.0 / t117) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + (((t2 * (t107 + (k->c[23] * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
-        const delta_real t119 = ((t106 * t108) - (t112 * t118));
-        const delta_real t120 = (((t81 * t90) - (t94 * t119)) - (t110 * t118));
-        const delta_real acc1 = t120;
-        const delta_real acc2 = t119;
-        const delta_real acc3 = t118;
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
-        const delta_real pd1 = t89;
-        const delta_real pd2 = t105;
-        const delta_real pd3 = t117;
         if (!(fabs(gram_z) > k->c[62])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t16 = (0.5 / t12);
+            const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+            const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+            const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
+            const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
+            const delta_real t23 = ((t15 * t20) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k->c[24])));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[61])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd1 > k->c[65])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd2 > k->c[65])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd3 > k->c[65])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
-            status = DELTA_EINVAL;
-        } else {
-            thdd[0] = acc1;
-            thdd[1] = acc2;
-            thdd[2] = acc3;
-            if (cart != NULL) {
-                const delta_real t121 = (t60 + (k->c[0] * (t61 + (t40 * t120))));
-                const delta_real t122 = (t60 + (k->c[0] * (t65 + (t46 * t119))));
-                const delta_real t123 = (t60 + (k->c[0] * (t67 + (t51 * t118))));
-                cart->x[0] = ((k->c[26] + t8) + t33);
-                cart->x[1] = t31;
-                cart->x[2] = ((k->c[29] * t0) - t36);
-                cart->xd[0] = t58;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
-                cart->xdd[1] = (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
-                cart->xdd[2] = (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
+                const delta_real t27 = (delta_sign(t12) * sqrt(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabs(det_phi_x) > k->c[61])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t29 = ((t23 + t27) * (1.0 / t25));
+                    const delta_real t30 = (t15 * t29);
+                    const delta_real t33 = (t20 - t30);
+                    const delta_real t36 = (t12 * t29);
+                    const delta_real t40 = ((t0 * t33) - (t1 * t36));
+                    const delta_real t31 = (t22 - (t21 * t29));
+                    const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
+                    const delta_real t34 = ((t17 * t31) - (t10 * t33));
+                    const delta_real t35 = ((t12 - t32) - t34);
+                    const delta_real t28 = (t27 * (1.0 / t26));
+                    const delta_real t41 = (k->c[0] * t28);
+                    const delta_real t42 = (t40 * t41);
+                    const delta_real t82 = (t35 * t42);
+                    const delta_real t83 = (t28 * ((t1 * k->c[7]) + (k->c[17] * t82)));
+                    const delta_real t37 = ((t11 * t36) + (t13 * t33));
+                    const delta_real t38 = ((t14 * t33) + (t17 * t36));
+                    const delta_real t39 = ((t21 + t37) - t38);
+                    const delta_real t84 = (t39 * t42);
+                    const delta_real t85 = (t28 * (k->c[17] * t84));
+                    const delta_real t55 = ((t13 * t31) - (t4 * t36));
+                    const delta_real t56 = ((t10 * t36) + (t14 * t31));
+                    const delta_real t57 = ((t15 - t55) + t56);
+                    const delta_real t86 = (t57 * t42);
+                    const delta_real t87 = (t28 * ((t0 * k->c[7]) + (k->c[17] * t86)));
+                    const delta_real t88 = (k->c[7] * t82);
+                    const delta_real t89 = (((k->c[9] + (t40 * (k->c[0] * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * (k->c[7] * t86)));
+                    const delta_real pd1 = t89;
+                    if (!(pd1 > k->c[65])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t44 = ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
+                        const delta_real t45 = (t36 + t14);
+                        const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                        const delta_real t47 = (t46 * t41);
+                        const delta_real t95 = (t32 * t47);
+                        const delta_real t96 = (t28 * ((t6 * k->c[7]) + (k->c[17] * t95)));
+                        const delta_real t97 = (-t37);
+                        const delta_real t98 = (t97 * t47);
+                        const delta_real t99 = (t28 * ((t5 * k->c[19]) + (k->c[17] * t98)));
+                        const delta_real t100 = (t55 * t47);
+                        const delta_real t101 = (t28 * ((t5 * k->c[21]) + (k->c[17] * t100)));
+                        const delta_real t102 = (k->c[7] * t95);
+                        const delta_real t103 = (k->c[19] * t98);
+                        const delta_real t104 = (k->c[18] * t100);
+                        const delta_real t91 = (k->c[19] * t84);
+                        const delta_real t92 = (k->c[18] * t86);
+                        const delta_real t93 = (((t46 * (k->c[0] * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
+                        const delta_real t90 = (1.0 / t89);
+                        const delta_real t94 = (t93 * t90);
+                        const delta_real t105 = ((((k->c[22] + (t46 * (k->c[0] * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
+                        const delta_real pd2 = t105;
+                        if (!(pd2 > k->c[65])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t49 = (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
+                            const delta_real t50 = (t36 + t13);
+                            const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                            const delta_real t52 = (t51 * t41);
+                            const delta_real t113 = (t34 * t52);
+                            const delta_real t114 = (t38 * t52);
+                            const delta_real t115 = (-t56);
+                            const delta_real t116 = (t115 * t52);
+                            const delta_real t109 = (((t51 * (k->c[0] * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
+                            const delta_real t110 = (t109 * t90);
+                            const delta_real t111 = ((((t51 * (k->c[0] * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
+                            const delta_real t106 = (1.0 / t105);
+                            const delta_real t112 = (t106 * t111);
+                            const delta_real t117 = (((((k->c[22] + (t51 * (k->c[0] * (((t34 * (t28 * ((t3 * k->c[7]) + (k->c[17] * t113)))) + (t38 * (t28 * ((t2 * k->c[23]) + (k->c[17] * t114))))) + (t115 * (t28 * ((t2 * k->c[21]) + (k->c[17] * t116)))))))) + (t3 * (k->c[7] * t113))) - (t2 * ((k->c[19] * t114) + (k->c[18] * t116)))) - (t109 * t110)) - (t111 * t112));
+                            const delta_real pd3 = t117;
+                            if (!(pd3 > k->c[65])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t43 = (thd[0] * t42);
+                                const delta_real t48 = (thd[1] * t47);
+                                const delta_real t53 = (thd[2] * t52);
+                                const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+                                const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+                                const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+                                const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+                                const delta_real t61 = (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k->c[0] + (t1 * t33)) + (t0 * t36)))));
+                                const delta_real t62 = (t60 + (k->c[0] * t61));
+                                const delta_real t63 = (0.8660254037844386 * t54);
+                                const delta_real t64 = (0.5 * t58);
+                                const delta_real t65 = (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45)))));
+                                const delta_real t66 = (t60 + (k->c[0] * t65));
+                                const delta_real t67 = (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50)))));
+                                const delta_real t68 = (t60 + (k->c[0] * t67));
+                                const delta_real t69 = (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
+                                const delta_real t70 = ((k->c[7] * t69) - k->c[8]);
+                                const delta_real t71 = (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
+                                const delta_real t72 = (thd[0] * thd[0]);
+                                const delta_real t73 = (thd[2] * thd[2]);
+                                const delta_real t74 = (t3 * t73);
+                                const delta_real t75 = (thd[1] * thd[1]);
+                                const delta_real t76 = (t6 * t75);
+                                const delta_real t77 = ((k->c[7] * (t1 * t72)) + ((k->c[17] * t71) - (k->c[18] * (t74 + t76))));
+                                const delta_real t78 = (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
+                                const delta_real t79 = ((k->c[17] * t78) - (k->c[19] * (t74 - t76)));
+                                const delta_real t80 = ((k->c[20] - (k->c[7] * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (k->c[17] * t69));
+                                const delta_real t81 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + (((t1 * t70) + (k->c[7] * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
+                                const delta_real t107 = (k->c[21] * t71);
+                                const delta_real t108 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + (((t5 * (t107 + (k->c[19] * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
+                                const delta_real t118 = ((1.0 / t117) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + (((t2 * (t107 + (k->c[23] * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
+                                const delta_real t119 = ((t106 * t108) - (t112 * t118));
+                                const delta_real t120 = (((t81 * t90) - (t94 * t119)) - (t110 * t118));
+                                const delta_real acc1 = t120;
+                                const delta_real acc2 = t119;
+                                const delta_real acc3 = t118;
+                                if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
+                                    status = DELTA_EINVAL;
+                                } else {
+                                    thdd[0] = acc1;
+                                    thdd[1] = acc2;
+                                    thdd[2] = acc3;
+                                    if (cart != NULL) {
+                                        const delta_real t121 = (t60 + (k->c[0] * (t61 + (t40 * t120))));
+                                        const delta_real t122 = (t60 + (k->c[0] * (t65 + (t46 * t119))));
+                                        const delta_real t123 = (t60 + (k->c[0] * (t67 + (t51 * t118))));
+                                        cart->x[0] = ((k->c[26] + t8) + t33);
+                                        cart->x[1] = t31;
+                                        cart->x[2] = ((k->c[29] * t0) - t36);
+                                        cart->xd[0] = t58;
+                                        cart->xd[1] = t54;
+                                        cart->xd[2] = t59;
+                                        cart->xdd[0] = (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
+                                        cart->xdd[1] = (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
+                                        cart->xdd[2] = (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -1098,7 +1056,7 @@ int delta_f_forward_joint_ext(const delta_f_coeffs *k,
                               delta_real thdd[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !thdd) {
+    if (!k || !th || !thd || !tau || !h_ext || !thdd || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(tau) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -1107,188 +1065,176 @@ int delta_f_forward_joint_ext(const delta_f_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (k->c[12] + (t3 * k->c[14]));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (k->c[12] + (t3 * k->c[14]));
         const delta_real t7 = (t6 * k->c[16]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[27] - t8);
         const delta_real t10 = (k->c[12] + (t6 * k->c[14]));
         const delta_real t11 = (t9 - (t3 * k->c[16]));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
+        const delta_real t24 = (t12 * t12);
         const delta_real t13 = (k->c[0] * (t0 - t2));
         const delta_real t14 = (k->c[0] * (t0 - t5));
         const delta_real t15 = ((t10 * t13) + (t4 * t14));
-        const delta_real t16 = (0.5 / t12);
         const delta_real t17 = (t9 - t7);
-        const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-        const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-        const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
         const delta_real t21 = ((t14 * t11) - (t17 * t13));
-        const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
-        const delta_real t23 = ((t15 * t20) + (t21 * t22));
-        const delta_real t24 = (t12 * t12);
         const delta_real t25 = (((t15 * t15) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k->c[24])));
-        const delta_real t27 = (delta_sign(t12) * sqrt(t26));
-        const delta_real t28 = (t27 * (1.0 / t26));
-        const delta_real t29 = ((t23 + t27) * (1.0 / t25));
-        const delta_real t30 = (t15 * t29);
-        const delta_real t31 = (t22 - (t21 * t29));
-        const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
-        const delta_real t33 = (t20 - t30);
-        const delta_real t34 = ((t17 * t31) - (t10 * t33));
-        const delta_real t35 = ((t12 - t32) - t34);
-        const delta_real t36 = (t12 * t29);
-        const delta_real t37 = ((t11 * t36) + (t13 * t33));
-        const delta_real t38 = ((t14 * t33) + (t17 * t36));
-        const delta_real t39 = ((t21 + t37) - t38);
-        const delta_real t40 = ((t0 * t33) - (t1 * t36));
-        const delta_real t41 = (k->c[0] * t28);
-        const delta_real t42 = (t40 * t41);
-        const delta_real t43 = (thd[0] * t42);
-        const delta_real t44 = ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
-        const delta_real t45 = (t36 + t14);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t41);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
-        const delta_real t50 = (t36 + t13);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t41);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-        const delta_real t55 = ((t13 * t31) - (t4 * t36));
-        const delta_real t56 = ((t10 * t36) + (t14 * t31));
-        const delta_real t57 = ((t15 - t55) + t56);
-        const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-        const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-        const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-        const delta_real t61 = (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k->c[0] + (t1 * t33)) + (t0 * t36)))));
-        const delta_real t62 = (t60 + (k->c[0] * t61));
-        const delta_real t63 = (0.8660254037844386 * t54);
-        const delta_real t64 = (0.5 * t58);
-        const delta_real t65 = (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45)))));
-        const delta_real t66 = (t60 + (k->c[0] * t65));
-        const delta_real t67 = (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50)))));
-        const delta_real t68 = (t60 + (k->c[0] * t67));
-        const delta_real t69 = (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
-        const delta_real t70 = ((k->c[7] * t69) - k->c[8]);
-        const delta_real t71 = (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
-        const delta_real t72 = (thd[0] * thd[0]);
-        const delta_real t73 = (thd[2] * thd[2]);
-        const delta_real t74 = (t3 * t73);
-        const delta_real t75 = (thd[1] * thd[1]);
-        const delta_real t76 = (t6 * t75);
-        const delta_real t77 = (((k->c[7] * (t1 * t72)) + ((k->c[17] * t71) - (k->c[18] * (t74 + t76)))) - h_ext[0]);
-        const delta_real t78 = (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
-        const delta_real t79 = (((k->c[17] * t78) - (k->c[19] * (t74 - t76))) - h_ext[1]);
-        const delta_real t80 = (((k->c[20] - (k->c[7] * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (k->c[17] * t69)) - h_ext[2]);
-        const delta_real t81 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + (((t1 * t70) + (k->c[7] * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
-        const delta_real t82 = (t35 * t42);
-        const delta_real t83 = (t28 * ((t1 * k->c[7]) + (k->c[17] * t82)));
-        const delta_real t84 = (t39 * t42);
-        const delta_real t85 = (t28 * (k->c[17] * t84));
-        const delta_real t86 = (t57 * t42);
-        const delta_real t87 = (t28 * ((t0 * k->c[7]) + (k->c[17] * t86)));
-        const delta_real t88 = (k->c[7] * t82);
-        const delta_real t89 = (((k->c[9] + (t40 * (k->c[0] * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * (k->c[7] * t86)));
-        const delta_real t90 = (1.0 / t89);
-        const delta_real t91 = (k->c[19] * t84);
-        const delta_real t92 = (k->c[18] * t86);
-        const delta_real t93 = (((t46 * (k->c[0] * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
-        const delta_real t94 = (t93 * t90);
-        const delta_real t95 = (t32 * t47);
-        const delta_real t96 = (t28 * ((t6 * k->c[7]) + (k->c[17] * t95)));
-        const delta_real t97 = (-t37);
-        const delta_real t98 = (t97 * t47);
-        const delta_real t99 = (t28 * ((t5 * k->c[19]) + (k->c[17] * t98)));
-        const delta_real t100 = (t55 * t47);
-        const delta_real t101 = (t28 * ((t5 * k->c[21]) + (k->c[17] * t100)));
-        const delta_real t102 = (k->c[7] * t95);
-        const delta_real t103 = (k->c[19] * t98);
-        const delta_real t104 = (k->c[18] * t100);
-        const delta_real t105 = ((((k->c[22] + (t46 * (k->c[0] * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
-        const delta_real t106 = (1.0 / t105);
-        const delta_real t107 = (k->c[21] * t71);
-        const delta_real t108 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + (((t5 * (t107 + (k->c[19] * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
-        const delta_real t109 = (((t51 * (k->c[0] * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
-        const delta_real t110 = (t109 * t90);
-        const delta_real t111 = ((((t51 * (k->c[0] * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
-        const delta_real t112 = (t106 * t111);
-        const delta_real t113 = (t34 * t52);
-        const delta_real t114 = (t38 * t52);
-        const delta_real t115 = (-t56);
-        const delta_real t116 = (t115 * t52);
-        const delta_real t117 = (((((k->c[22] + (t51 * (k->c[0] * (((t34 * (t28 * ((t3 * k->c[7]) + (k->c[17] * t113)))) + (t38 * (t28 * ((t2 * k->c[23]) + (k->c[17] * t114))))) + (t115 * (t28 * ((t2 * k->c[21]) + (k->c[17] * t116)))))))) + (t3 * (k->c[7] * t113))) - (t2 * ((k->c[19] * t114) + (k->c[18] * t116)))) - (t109 * t110)) - (t111 * t112));
-        const delta_real t118 = ((1.0 / t117) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + (((t2 * (t107 + (k->c[23] * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
-        const delta_real t119 = ((t106 * t108) - (t112 * t118));
-        const delta_real t120 = (((t81 * t90) - (t94 * t119)) - (t110 * t118));
-        const delta_real acc1 = t120;
-        const delta_real acc2 = t119;
-        const delta_real acc3 = t118;
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
-        const delta_real pd1 = t89;
-        const delta_real pd2 = t105;
-        const delta_real pd3 = t117;
         if (!(fabs(gram_z) > k->c[62])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t16 = (0.5 / t12);
+            const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+            const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+            const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
+            const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
+            const delta_real t23 = ((t15 * t20) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k->c[24])));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[61])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd1 > k->c[65])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd2 > k->c[65])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd3 > k->c[65])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
-            status = DELTA_EINVAL;
-        } else {
-            thdd[0] = acc1;
-            thdd[1] = acc2;
-            thdd[2] = acc3;
-            if (cart != NULL) {
-                const delta_real t121 = (t60 + (k->c[0] * (t61 + (t40 * t120))));
-                const delta_real t122 = (t60 + (k->c[0] * (t65 + (t46 * t119))));
-                const delta_real t123 = (t60 + (k->c[0] * (t67 + (t51 * t118))));
-                cart->x[0] = ((k->c[26] + t8) + t33);
-                cart->x[1] = t31;
-                cart->x[2] = ((k->c[29] * t0) - t36);
-                cart->xd[0] = t58;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
-                cart->xdd[1] = (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
-                cart->xdd[2] = (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
+                const delta_real t27 = (delta_sign(t12) * sqrt(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabs(det_phi_x) > k->c[61])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t29 = ((t23 + t27) * (1.0 / t25));
+                    const delta_real t30 = (t15 * t29);
+                    const delta_real t33 = (t20 - t30);
+                    const delta_real t36 = (t12 * t29);
+                    const delta_real t40 = ((t0 * t33) - (t1 * t36));
+                    const delta_real t31 = (t22 - (t21 * t29));
+                    const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
+                    const delta_real t34 = ((t17 * t31) - (t10 * t33));
+                    const delta_real t35 = ((t12 - t32) - t34);
+                    const delta_real t28 = (t27 * (1.0 / t26));
+                    const delta_real t41 = (k->c[0] * t28);
+                    const delta_real t42 = (t40 * t41);
+                    const delta_real t82 = (t35 * t42);
+                    const delta_real t83 = (t28 * ((t1 * k->c[7]) + (k->c[17] * t82)));
+                    const delta_real t37 = ((t11 * t36) + (t13 * t33));
+                    const delta_real t38 = ((t14 * t33) + (t17 * t36));
+                    const delta_real t39 = ((t21 + t37) - t38);
+                    const delta_real t84 = (t39 * t42);
+                    const delta_real t85 = (t28 * (k->c[17] * t84));
+                    const delta_real t55 = ((t13 * t31) - (t4 * t36));
+                    const delta_real t56 = ((t10 * t36) + (t14 * t31));
+                    const delta_real t57 = ((t15 - t55) + t56);
+                    const delta_real t86 = (t57 * t42);
+                    const delta_real t87 = (t28 * ((t0 * k->c[7]) + (k->c[17] * t86)));
+                    const delta_real t88 = (k->c[7] * t82);
+                    const delta_real t89 = (((k->c[9] + (t40 * (k->c[0] * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * (k->c[7] * t86)));
+                    const delta_real pd1 = t89;
+                    if (!(pd1 > k->c[65])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t44 = ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
+                        const delta_real t45 = (t36 + t14);
+                        const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                        const delta_real t47 = (t46 * t41);
+                        const delta_real t95 = (t32 * t47);
+                        const delta_real t96 = (t28 * ((t6 * k->c[7]) + (k->c[17] * t95)));
+                        const delta_real t97 = (-t37);
+                        const delta_real t98 = (t97 * t47);
+                        const delta_real t99 = (t28 * ((t5 * k->c[19]) + (k->c[17] * t98)));
+                        const delta_real t100 = (t55 * t47);
+                        const delta_real t101 = (t28 * ((t5 * k->c[21]) + (k->c[17] * t100)));
+                        const delta_real t102 = (k->c[7] * t95);
+                        const delta_real t103 = (k->c[19] * t98);
+                        const delta_real t104 = (k->c[18] * t100);
+                        const delta_real t91 = (k->c[19] * t84);
+                        const delta_real t92 = (k->c[18] * t86);
+                        const delta_real t93 = (((t46 * (k->c[0] * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
+                        const delta_real t90 = (1.0 / t89);
+                        const delta_real t94 = (t93 * t90);
+                        const delta_real t105 = ((((k->c[22] + (t46 * (k->c[0] * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
+                        const delta_real pd2 = t105;
+                        if (!(pd2 > k->c[65])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t49 = (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
+                            const delta_real t50 = (t36 + t13);
+                            const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                            const delta_real t52 = (t51 * t41);
+                            const delta_real t113 = (t34 * t52);
+                            const delta_real t114 = (t38 * t52);
+                            const delta_real t115 = (-t56);
+                            const delta_real t116 = (t115 * t52);
+                            const delta_real t109 = (((t51 * (k->c[0] * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
+                            const delta_real t110 = (t109 * t90);
+                            const delta_real t111 = ((((t51 * (k->c[0] * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
+                            const delta_real t106 = (1.0 / t105);
+                            const delta_real t112 = (t106 * t111);
+                            const delta_real t117 = (((((k->c[22] + (t51 * (k->c[0] * (((t34 * (t28 * ((t3 * k->c[7]) + (k->c[17] * t113)))) + (t38 * (t28 * ((t2 * k->c[23]) + (k->c[17] * t114))))) + (t115 * (t28 * ((t2 * k->c[21]) + (k->c[17] * t116)))))))) + (t3 * (k->c[7] * t113))) - (t2 * ((k->c[19] * t114) + (k->c[18] * t116)))) - (t109 * t110)) - (t111 * t112));
+                            const delta_real pd3 = t117;
+                            if (!(pd3 > k->c[65])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t43 = (thd[0] * t42);
+                                const delta_real t48 = (thd[1] * t47);
+                                const delta_real t53 = (thd[2] * t52);
+                                const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+                                const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+                                const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+                                const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+                                const delta_real t61 = (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k->c[0] + (t1 * t33)) + (t0 * t36)))));
+                                const delta_real t62 = (t60 + (k->c[0] * t61));
+                                const delta_real t63 = (0.8660254037844386 * t54);
+                                const delta_real t64 = (0.5 * t58);
+                                const delta_real t65 = (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45)))));
+                                const delta_real t66 = (t60 + (k->c[0] * t65));
+                                const delta_real t67 = (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50)))));
+                                const delta_real t68 = (t60 + (k->c[0] * t67));
+                                const delta_real t69 = (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
+                                const delta_real t70 = ((k->c[7] * t69) - k->c[8]);
+                                const delta_real t71 = (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
+                                const delta_real t72 = (thd[0] * thd[0]);
+                                const delta_real t73 = (thd[2] * thd[2]);
+                                const delta_real t74 = (t3 * t73);
+                                const delta_real t75 = (thd[1] * thd[1]);
+                                const delta_real t76 = (t6 * t75);
+                                const delta_real t77 = (((k->c[7] * (t1 * t72)) + ((k->c[17] * t71) - (k->c[18] * (t74 + t76)))) - h_ext[0]);
+                                const delta_real t78 = (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
+                                const delta_real t79 = (((k->c[17] * t78) - (k->c[19] * (t74 - t76))) - h_ext[1]);
+                                const delta_real t80 = (((k->c[20] - (k->c[7] * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (k->c[17] * t69)) - h_ext[2]);
+                                const delta_real t81 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + (((t1 * t70) + (k->c[7] * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
+                                const delta_real t107 = (k->c[21] * t71);
+                                const delta_real t108 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + (((t5 * (t107 + (k->c[19] * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
+                                const delta_real t118 = ((1.0 / t117) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + (((t2 * (t107 + (k->c[23] * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
+                                const delta_real t119 = ((t106 * t108) - (t112 * t118));
+                                const delta_real t120 = (((t81 * t90) - (t94 * t119)) - (t110 * t118));
+                                const delta_real acc1 = t120;
+                                const delta_real acc2 = t119;
+                                const delta_real acc3 = t118;
+                                if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
+                                    status = DELTA_EINVAL;
+                                } else {
+                                    thdd[0] = acc1;
+                                    thdd[1] = acc2;
+                                    thdd[2] = acc3;
+                                    if (cart != NULL) {
+                                        const delta_real t121 = (t60 + (k->c[0] * (t61 + (t40 * t120))));
+                                        const delta_real t122 = (t60 + (k->c[0] * (t65 + (t46 * t119))));
+                                        const delta_real t123 = (t60 + (k->c[0] * (t67 + (t51 * t118))));
+                                        cart->x[0] = ((k->c[26] + t8) + t33);
+                                        cart->x[1] = t31;
+                                        cart->x[2] = ((k->c[29] * t0) - t36);
+                                        cart->xd[0] = t58;
+                                        cart->xd[1] = t54;
+                                        cart->xd[2] = t59;
+                                        cart->xdd[0] = (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
+                                        cart->xdd[1] = (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
+                                        cart->xdd[2] = (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -1300,7 +1246,7 @@ int delta_f_mass_joint(const delta_f_coeffs *k,
                        delta_real mass[9])
 {
     int status = DELTA_OK;
-    if (!k || !mass) {
+    if (!k || !th || !mass || !delta_bounded3(th)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -1309,120 +1255,114 @@ int delta_f_mass_joint(const delta_f_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (k->c[12] + (t3 * k->c[14]));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (k->c[12] + (t3 * k->c[14]));
         const delta_real t7 = (t6 * k->c[16]);
         const delta_real t8 = (k->c[27] - (k->c[0] * t1));
         const delta_real t9 = (k->c[12] + (t6 * k->c[14]));
         const delta_real t10 = (t8 - (t3 * k->c[16]));
         const delta_real t11 = ((t4 * (t7 - t8)) - (t9 * t10));
-        const delta_real t12 = (0.5 / t11);
-        const delta_real t13 = (t8 - t7);
-        const delta_real t14 = (k->c[0] * (t0 - t5));
-        const delta_real t15 = (((t13 * t13) + (t9 * t9)) + (t14 * t14));
-        const delta_real t16 = (k->c[0] * (t0 - t2));
-        const delta_real t17 = (((t10 * t10) + (t4 * t4)) + (t16 * t16));
-        const delta_real t18 = (t12 * (-((t4 * t15) + (t9 * t17))));
-        const delta_real t19 = ((t9 * t16) + (t4 * t14));
-        const delta_real t20 = ((t14 * t10) - (t13 * t16));
-        const delta_real t21 = (t12 * ((t13 * t17) - (t10 * t15)));
-        const delta_real t22 = ((t19 * t18) + (t20 * t21));
         const delta_real t23 = (t11 * t11);
+        const delta_real t16 = (k->c[0] * (t0 - t2));
+        const delta_real t14 = (k->c[0] * (t0 - t5));
+        const delta_real t19 = ((t9 * t16) + (t4 * t14));
+        const delta_real t13 = (t8 - t7);
+        const delta_real t20 = ((t14 * t10) - (t13 * t16));
         const delta_real t24 = (((t19 * t19) + (t20 * t20)) + t23);
-        const delta_real t25 = ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - k->c[24])));
-        const delta_real t26 = (delta_sign(t11) * sqrt(t25));
-        const delta_real t27 = ((t22 + t26) * (1.0 / t24));
-        const delta_real t28 = (t19 * t27);
-        const delta_real t29 = (t18 - t28);
-        const delta_real t30 = (t11 * t27);
-        const delta_real t31 = ((t0 * t29) - (t1 * t30));
-        const delta_real t32 = (t21 - (t20 * t27));
-        const delta_real t33 = ((t4 * (t28 - t18)) - (t10 * t32));
-        const delta_real t34 = ((t13 * t32) - (t9 * t29));
-        const delta_real t35 = ((t11 - t33) - t34);
-        const delta_real t36 = (t26 * (1.0 / t25));
-        const delta_real t37 = (k->c[0] * t36);
-        const delta_real t38 = (t31 * t37);
-        const delta_real t39 = (t35 * t38);
-        const delta_real t40 = (t36 * ((t1 * k->c[7]) + (k->c[17] * t39)));
-        const delta_real t41 = ((t10 * t30) + (t16 * t29));
-        const delta_real t42 = ((t14 * t29) + (t13 * t30));
-        const delta_real t43 = ((t20 + t41) - t42);
-        const delta_real t44 = (t43 * t38);
-        const delta_real t45 = (t36 * (k->c[17] * t44));
-        const delta_real t46 = ((t16 * t32) - (t4 * t30));
-        const delta_real t47 = ((t9 * t30) + (t14 * t32));
-        const delta_real t48 = ((t19 - t46) + t47);
-        const delta_real t49 = (t48 * t38);
-        const delta_real t50 = (t36 * ((t0 * k->c[7]) + (k->c[17] * t49)));
-        const delta_real t51 = (k->c[7] * t39);
-        const delta_real t52 = ((t5 * ((0.8660254037844386 * (t32 - t9)) - (0.5 * (t29 - t13)))) - (t6 * (t30 + t14)));
-        const delta_real t53 = (k->c[19] * t44);
-        const delta_real t54 = (k->c[18] * t49);
-        const delta_real t55 = (((t52 * (k->c[0] * (((t33 * t40) - (t41 * t45)) + (t46 * t50)))) + (t6 * t51)) + (t5 * (t53 - t54)));
-        const delta_real t56 = ((t2 * (((-0.5) * (t29 - t10)) - (0.8660254037844386 * (t4 + t32)))) - (t3 * (t30 + t16)));
-        const delta_real t57 = (((t56 * (k->c[0] * (((t34 * t40) + (t42 * t45)) - (t47 * t50)))) + (t3 * t51)) - (t2 * (t53 + t54)));
-        const delta_real t58 = (t52 * t37);
-        const delta_real t59 = (t33 * t58);
-        const delta_real t60 = (t36 * ((t6 * k->c[7]) + (k->c[17] * t59)));
-        const delta_real t61 = (-t41);
-        const delta_real t62 = (t61 * t58);
-        const delta_real t63 = (t36 * ((t5 * k->c[19]) + (k->c[17] * t62)));
-        const delta_real t64 = (t46 * t58);
-        const delta_real t65 = (t36 * ((t5 * k->c[21]) + (k->c[17] * t64)));
-        const delta_real t66 = (k->c[7] * t59);
-        const delta_real t67 = (k->c[19] * t62);
-        const delta_real t68 = (k->c[18] * t64);
-        const delta_real t69 = (((t56 * (k->c[0] * (((t34 * t60) + (t42 * t63)) - (t47 * t65)))) + (t3 * t66)) - (t2 * (t67 + t68)));
-        const delta_real t70 = (t56 * t37);
-        const delta_real t71 = (t34 * t70);
-        const delta_real t72 = (t42 * t70);
-        const delta_real t73 = (-t47);
-        const delta_real t74 = (t73 * t70);
-        const delta_real a11 = (((k->c[9] + (t31 * (k->c[0] * (((t35 * t40) + (t43 * t45)) + (t48 * t50))))) + (t1 * t51)) + (t0 * (k->c[7] * t49)));
-        const delta_real a12 = t55;
-        const delta_real a13 = t57;
-        const delta_real a21 = t55;
-        const delta_real a22 = (((k->c[22] + (t52 * (k->c[0] * (((t33 * t60) + (t61 * t63)) + (t46 * t65))))) + (t6 * t66)) + (t5 * (t67 - t68)));
-        const delta_real a23 = t69;
-        const delta_real a31 = t57;
-        const delta_real a32 = t69;
-        const delta_real a33 = (((k->c[22] + (t56 * (k->c[0] * (((t34 * (t36 * ((t3 * k->c[7]) + (k->c[17] * t71)))) + (t42 * (t36 * ((t2 * k->c[23]) + (k->c[17] * t72))))) + (t73 * (t36 * ((t2 * k->c[21]) + (k->c[17] * t74)))))))) + (t3 * (k->c[7] * t71))) - (t2 * ((k->c[19] * t72) + (k->c[18] * t74))));
         const delta_real gram_z = (t23 * t24);
-        const delta_real fk_disc = t25;
-        const delta_real det_phi_x = (-t26);
         if (!(fabs(gram_z) > k->c[62])) {
-            if (delta_f_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_f_finite3(th)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t12 = (0.5 / t11);
+            const delta_real t15 = (((t13 * t13) + (t9 * t9)) + (t14 * t14));
+            const delta_real t17 = (((t10 * t10) + (t4 * t4)) + (t16 * t16));
+            const delta_real t18 = (t12 * (-((t4 * t15) + (t9 * t17))));
+            const delta_real t21 = (t12 * ((t13 * t17) - (t10 * t15)));
+            const delta_real t22 = ((t19 * t18) + (t20 * t21));
+            const delta_real t25 = ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - k->c[24])));
+            const delta_real fk_disc = t25;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t26 = (delta_sign(t11) * sqrt(t25));
+                const delta_real det_phi_x = (-t26);
+                if (!(fabs(det_phi_x) > k->c[61])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t27 = ((t22 + t26) * (1.0 / t24));
+                    const delta_real t28 = (t19 * t27);
+                    const delta_real t29 = (t18 - t28);
+                    const delta_real t30 = (t11 * t27);
+                    const delta_real t31 = ((t0 * t29) - (t1 * t30));
+                    const delta_real t32 = (t21 - (t20 * t27));
+                    const delta_real t33 = ((t4 * (t28 - t18)) - (t10 * t32));
+                    const delta_real t34 = ((t13 * t32) - (t9 * t29));
+                    const delta_real t35 = ((t11 - t33) - t34);
+                    const delta_real t36 = (t26 * (1.0 / t25));
+                    const delta_real t37 = (k->c[0] * t36);
+                    const delta_real t38 = (t31 * t37);
+                    const delta_real t39 = (t35 * t38);
+                    const delta_real t40 = (t36 * ((t1 * k->c[7]) + (k->c[17] * t39)));
+                    const delta_real t41 = ((t10 * t30) + (t16 * t29));
+                    const delta_real t42 = ((t14 * t29) + (t13 * t30));
+                    const delta_real t43 = ((t20 + t41) - t42);
+                    const delta_real t44 = (t43 * t38);
+                    const delta_real t45 = (t36 * (k->c[17] * t44));
+                    const delta_real t46 = ((t16 * t32) - (t4 * t30));
+                    const delta_real t47 = ((t9 * t30) + (t14 * t32));
+                    const delta_real t48 = ((t19 - t46) + t47);
+                    const delta_real t49 = (t48 * t38);
+                    const delta_real t50 = (t36 * ((t0 * k->c[7]) + (k->c[17] * t49)));
+                    const delta_real t51 = (k->c[7] * t39);
+                    const delta_real t52 = ((t5 * ((0.8660254037844386 * (t32 - t9)) - (0.5 * (t29 - t13)))) - (t6 * (t30 + t14)));
+                    const delta_real t53 = (k->c[19] * t44);
+                    const delta_real t54 = (k->c[18] * t49);
+                    const delta_real t55 = (((t52 * (k->c[0] * (((t33 * t40) - (t41 * t45)) + (t46 * t50)))) + (t6 * t51)) + (t5 * (t53 - t54)));
+                    const delta_real t56 = ((t2 * (((-0.5) * (t29 - t10)) - (0.8660254037844386 * (t4 + t32)))) - (t3 * (t30 + t16)));
+                    const delta_real t57 = (((t56 * (k->c[0] * (((t34 * t40) + (t42 * t45)) - (t47 * t50)))) + (t3 * t51)) - (t2 * (t53 + t54)));
+                    const delta_real t58 = (t52 * t37);
+                    const delta_real t59 = (t33 * t58);
+                    const delta_real t60 = (t36 * ((t6 * k->c[7]) + (k->c[17] * t59)));
+                    const delta_real t61 = (-t41);
+                    const delta_real t62 = (t61 * t58);
+                    const delta_real t63 = (t36 * ((t5 * k->c[19]) + (k->c[17] * t62)));
+                    const delta_real t64 = (t46 * t58);
+                    const delta_real t65 = (t36 * ((t5 * k->c[21]) + (k->c[17] * t64)));
+                    const delta_real t66 = (k->c[7] * t59);
+                    const delta_real t67 = (k->c[19] * t62);
+                    const delta_real t68 = (k->c[18] * t64);
+                    const delta_real t69 = (((t56 * (k->c[0] * (((t34 * t60) + (t42 * t63)) - (t47 * t65)))) + (t3 * t66)) - (t2 * (t67 + t68)));
+                    const delta_real t70 = (t56 * t37);
+                    const delta_real t71 = (t34 * t70);
+                    const delta_real t72 = (t42 * t70);
+                    const delta_real t73 = (-t47);
+                    const delta_real t74 = (t73 * t70);
+                    const delta_real a11 = (((k->c[9] + (t31 * (k->c[0] * (((t35 * t40) + (t43 * t45)) + (t48 * t50))))) + (t1 * t51)) + (t0 * (k->c[7] * t49)));
+                    const delta_real a12 = t55;
+                    const delta_real a13 = t57;
+                    const delta_real a21 = t55;
+                    const delta_real a22 = (((k->c[22] + (t52 * (k->c[0] * (((t33 * t60) + (t61 * t63)) + (t46 * t65))))) + (t6 * t66)) + (t5 * (t67 - t68)));
+                    const delta_real a23 = t69;
+                    const delta_real a31 = t57;
+                    const delta_real a32 = t69;
+                    const delta_real a33 = (((k->c[22] + (t56 * (k->c[0] * (((t34 * (t36 * ((t3 * k->c[7]) + (k->c[17] * t71)))) + (t42 * (t36 * ((t2 * k->c[23]) + (k->c[17] * t72))))) + (t73 * (t36 * ((t2 * k->c[21]) + (k->c[17] * t74)))))))) + (t3 * (k->c[7] * t71))) - (t2 * ((k->c[19] * t72) + (k->c[18] * t74))));
+                    if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        mass[0] = a11;
+                        mass[1] = a12;
+                        mass[2] = a13;
+                        mass[3] = a21;
+                        mass[4] = a22;
+                        mass[5] = a23;
+                        mass[6] = a31;
+                        mass[7] = a32;
+                        mass[8] = a33;
+                    }
+                }
             }
-        } else if (!(fabs(det_phi_x) > k->c[61])) {
-            if (delta_f_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
-            status = DELTA_EINVAL;
-        } else {
-            mass[0] = a11;
-            mass[1] = a12;
-            mass[2] = a13;
-            mass[3] = a21;
-            mass[4] = a22;
-            mass[5] = a23;
-            mass[6] = a31;
-            mass[7] = a32;
-            mass[8] = a33;
         }
     }
     return status;
@@ -1433,126 +1373,120 @@ int delta_f_energy_joint(const delta_f_coeffs *k,
                          delta_real energy[2])
 {
     int status = DELTA_OK;
-    if (!k || !energy) {
+    if (!k || !th || !thd || !energy || !delta_bounded3(th) || !delta_bounded3(thd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[0], &t0, &t1);
-        const delta_real t2 = (k->c[0] * t0);
         delta_real t3;
         delta_real t4;
         delta_sincos(th[1], &t3, &t4);
-        const delta_real t5 = (k->c[0] * t3);
-        const delta_real t6 = (t2 - t5);
-        const delta_real t7 = (k->c[27] - (k->c[0] * t1));
         delta_real t8;
         delta_real t9;
         delta_sincos(th[2], &t8, &t9);
-        const delta_real t10 = (t7 - (t9 * k->c[16]));
+        const delta_real t16 = (k->c[12] + (t9 * k->c[14]));
         const delta_real t11 = (t4 * k->c[16]);
-        const delta_real t12 = (t7 - t11);
+        const delta_real t7 = (k->c[27] - (k->c[0] * t1));
+        const delta_real t17 = (k->c[12] + (t4 * k->c[14]));
+        const delta_real t10 = (t7 - (t9 * k->c[16]));
+        const delta_real t18 = ((t16 * (t11 - t7)) - (t17 * t10));
+        const delta_real t26 = (t18 * t18);
+        const delta_real t2 = (k->c[0] * t0);
         const delta_real t13 = (k->c[0] * t8);
         const delta_real t14 = (t2 - t13);
-        const delta_real t15 = ((t6 * t10) - (t12 * t14));
-        const delta_real t16 = (k->c[12] + (t9 * k->c[14]));
-        const delta_real t17 = (k->c[12] + (t4 * k->c[14]));
-        const delta_real t18 = ((t16 * (t11 - t7)) - (t17 * t10));
+        const delta_real t5 = (k->c[0] * t3);
+        const delta_real t6 = (t2 - t5);
         const delta_real t19 = ((t17 * t14) + (t16 * t6));
-        const delta_real t20 = (0.5 / t18);
-        const delta_real t21 = (((t12 * t12) + (t17 * t17)) + (t6 * t6));
-        const delta_real t22 = (((t10 * t10) + (t16 * t16)) + (t14 * t14));
-        const delta_real t23 = (t20 * (-((t16 * t21) + (t17 * t22))));
-        const delta_real t24 = (t20 * ((t12 * t22) - (t10 * t21)));
-        const delta_real t25 = ((t19 * t23) + (t15 * t24));
-        const delta_real t26 = (t18 * t18);
+        const delta_real t12 = (t7 - t11);
+        const delta_real t15 = ((t6 * t10) - (t12 * t14));
         const delta_real t27 = (((t19 * t19) + (t15 * t15)) + t26);
-        const delta_real t28 = ((t25 * t25) - (t27 * (((t23 * t23) + (t24 * t24)) - k->c[24])));
-        const delta_real t29 = (delta_sign(t18) * sqrt(t28));
-        const delta_real t30 = ((t25 + t29) * (1.0 / t27));
-        const delta_real t31 = (t18 * t30);
-        const delta_real t32 = (t19 * t30);
-        const delta_real t33 = (t23 - t32);
-        const delta_real t34 = ((t10 * t31) + (t14 * t33));
-        const delta_real t35 = ((t6 * t33) + (t12 * t31));
-        const delta_real t36 = (k->c[0] * (t29 * (1.0 / t28)));
-        const delta_real t37 = (thd[0] * (((t0 * t33) - (t1 * t31)) * t36));
-        const delta_real t38 = (t24 - (t15 * t30));
-        const delta_real t39 = (thd[1] * (((t3 * ((0.8660254037844386 * (t38 - t17)) - (0.5 * (t33 - t12)))) - (t4 * (t31 + t6))) * t36));
-        const delta_real t40 = (thd[2] * (((t8 * (((-0.5) * (t33 - t10)) - (0.8660254037844386 * (t16 + t38)))) - (t9 * (t31 + t14))) * t36));
-        const delta_real t41 = (((((t15 + t34) - t35) * t37) - (t34 * t39)) + (t35 * t40));
-        const delta_real t42 = ((t14 * t38) - (t16 * t31));
-        const delta_real t43 = ((t17 * t31) + (t6 * t38));
-        const delta_real t44 = (((((t19 - t42) + t43) * t37) + (t42 * t39)) - (t43 * t40));
-        const delta_real t45 = ((t16 * (t32 - t23)) - (t10 * t38));
-        const delta_real t46 = ((t12 * t38) - (t17 * t33));
-        const delta_real t47 = (((((t18 - t45) - t46) * t37) + (t45 * t39)) + (t46 * t40));
-        const delta_real t48 = (k->c[0] * (thd[0] * t0));
-        const delta_real t49 = (t48 + t44);
-        const delta_real t50 = ((k->c[44] * t49) - t48);
-        const delta_real t51 = (k->c[44] * t41);
-        const delta_real t52 = (k->c[0] * (thd[0] * t1));
-        const delta_real t53 = (t52 + t47);
-        const delta_real t54 = ((k->c[44] * t53) - t52);
-        const delta_real t55 = (k->c[46] * t49);
-        const delta_real t56 = (k->c[46] * t41);
-        const delta_real t57 = (k->c[46] * t53);
-        const delta_real t58 = (thd[1] * t3);
-        const delta_real t59 = (t58 * k->c[16]);
-        const delta_real t60 = (t44 - t59);
-        const delta_real t61 = (t59 + (k->c[44] * t60));
-        const delta_real t62 = (t58 * k->c[14]);
-        const delta_real t63 = (t62 + t41);
-        const delta_real t64 = ((k->c[44] * t63) - t62);
-        const delta_real t65 = (k->c[0] * (thd[1] * t4));
-        const delta_real t66 = (t65 + t47);
-        const delta_real t67 = ((k->c[44] * t66) - t65);
-        const delta_real t68 = (k->c[46] * t60);
-        const delta_real t69 = (k->c[46] * t63);
-        const delta_real t70 = (k->c[46] * t66);
-        const delta_real t71 = (thd[2] * t8);
-        const delta_real t72 = (t71 * k->c[16]);
-        const delta_real t73 = (t44 - t72);
-        const delta_real t74 = (t72 + (k->c[44] * t73));
-        const delta_real t75 = (t71 * k->c[14]);
-        const delta_real t76 = (t41 - t75);
-        const delta_real t77 = (t75 + (k->c[44] * t76));
-        const delta_real t78 = (k->c[0] * (thd[2] * t9));
-        const delta_real t79 = (t78 + t47);
-        const delta_real t80 = ((k->c[44] * t79) - t78);
-        const delta_real t81 = (k->c[46] * t73);
-        const delta_real t82 = (k->c[46] * t76);
-        const delta_real t83 = (k->c[46] * t79);
-        const delta_real t84 = (t2 + t31);
-        const delta_real t85 = (-t84);
-        const delta_real kinetic = ((((((((thd[2] * (thd[2] * k->c[40])) + ((thd[1] * (thd[1] * k->c[40])) + ((thd[0] * (thd[0] * k->c[40])) + (k->c[42] * (((t41 * t41) + (t44 * t44)) + (t47 * t47)))))) + (k->c[43] * (((t50 * t50) + (t51 * t51)) + (t54 * t54)))) + (k->c[45] * (((t55 * t55) + (t56 * t56)) + (t57 * t57)))) + (k->c[43] * (((t61 * t61) + (t64 * t64)) + (t67 * t67)))) + (k->c[45] * (((t68 * t68) + (t69 * t69)) + (t70 * t70)))) + (k->c[43] * (((t74 * t74) + (t77 * t77)) + (t80 * t80)))) + (k->c[45] * (((t81 * t81) + (t82 * t82)) + (t83 * t83))));
-        const delta_real potential = (k->c[38] * (((((((k->c[41] * t85) - (k->c[39] * t0)) + (k->c[37] * ((k->c[44] * (t2 - t84)) - t2))) - (k->c[39] * t3)) + (k->c[37] * ((k->c[44] * (t5 + t85)) - t5))) - (k->c[39] * t8)) + (k->c[37] * ((k->c[44] * (t13 + t85)) - t13))));
         const delta_real gram_z = (t26 * t27);
-        const delta_real fk_disc = t28;
-        const delta_real det_phi_x = (-t29);
         if (!(fabs(gram_z) > k->c[62])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t20 = (0.5 / t18);
+            const delta_real t21 = (((t12 * t12) + (t17 * t17)) + (t6 * t6));
+            const delta_real t22 = (((t10 * t10) + (t16 * t16)) + (t14 * t14));
+            const delta_real t23 = (t20 * (-((t16 * t21) + (t17 * t22))));
+            const delta_real t24 = (t20 * ((t12 * t22) - (t10 * t21)));
+            const delta_real t25 = ((t19 * t23) + (t15 * t24));
+            const delta_real t28 = ((t25 * t25) - (t27 * (((t23 * t23) + (t24 * t24)) - k->c[24])));
+            const delta_real fk_disc = t28;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t29 = (delta_sign(t18) * sqrt(t28));
+                const delta_real det_phi_x = (-t29);
+                if (!(fabs(det_phi_x) > k->c[61])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t30 = ((t25 + t29) * (1.0 / t27));
+                    const delta_real t31 = (t18 * t30);
+                    const delta_real t32 = (t19 * t30);
+                    const delta_real t33 = (t23 - t32);
+                    const delta_real t34 = ((t10 * t31) + (t14 * t33));
+                    const delta_real t35 = ((t6 * t33) + (t12 * t31));
+                    const delta_real t36 = (k->c[0] * (t29 * (1.0 / t28)));
+                    const delta_real t37 = (thd[0] * (((t0 * t33) - (t1 * t31)) * t36));
+                    const delta_real t38 = (t24 - (t15 * t30));
+                    const delta_real t39 = (thd[1] * (((t3 * ((0.8660254037844386 * (t38 - t17)) - (0.5 * (t33 - t12)))) - (t4 * (t31 + t6))) * t36));
+                    const delta_real t40 = (thd[2] * (((t8 * (((-0.5) * (t33 - t10)) - (0.8660254037844386 * (t16 + t38)))) - (t9 * (t31 + t14))) * t36));
+                    const delta_real t41 = (((((t15 + t34) - t35) * t37) - (t34 * t39)) + (t35 * t40));
+                    const delta_real t42 = ((t14 * t38) - (t16 * t31));
+                    const delta_real t43 = ((t17 * t31) + (t6 * t38));
+                    const delta_real t44 = (((((t19 - t42) + t43) * t37) + (t42 * t39)) - (t43 * t40));
+                    const delta_real t45 = ((t16 * (t32 - t23)) - (t10 * t38));
+                    const delta_real t46 = ((t12 * t38) - (t17 * t33));
+                    const delta_real t47 = (((((t18 - t45) - t46) * t37) + (t45 * t39)) + (t46 * t40));
+                    const delta_real t48 = (k->c[0] * (thd[0] * t0));
+                    const delta_real t49 = (t48 + t44);
+                    const delta_real t50 = ((k->c[44] * t49) - t48);
+                    const delta_real t51 = (k->c[44] * t41);
+                    const delta_real t52 = (k->c[0] * (thd[0] * t1));
+                    const delta_real t53 = (t52 + t47);
+                    const delta_real t54 = ((k->c[44] * t53) - t52);
+                    const delta_real t55 = (k->c[46] * t49);
+                    const delta_real t56 = (k->c[46] * t41);
+                    const delta_real t57 = (k->c[46] * t53);
+                    const delta_real t58 = (thd[1] * t3);
+                    const delta_real t59 = (t58 * k->c[16]);
+                    const delta_real t60 = (t44 - t59);
+                    const delta_real t61 = (t59 + (k->c[44] * t60));
+                    const delta_real t62 = (t58 * k->c[14]);
+                    const delta_real t63 = (t62 + t41);
+                    const delta_real t64 = ((k->c[44] * t63) - t62);
+                    const delta_real t65 = (k->c[0] * (thd[1] * t4));
+                    const delta_real t66 = (t65 + t47);
+                    const delta_real t67 = ((k->c[44] * t66) - t65);
+                    const delta_real t68 = (k->c[46] * t60);
+                    const delta_real t69 = (k->c[46] * t63);
+                    const delta_real t70 = (k->c[46] * t66);
+                    const delta_real t71 = (thd[2] * t8);
+                    const delta_real t72 = (t71 * k->c[16]);
+                    const delta_real t73 = (t44 - t72);
+                    const delta_real t74 = (t72 + (k->c[44] * t73));
+                    const delta_real t75 = (t71 * k->c[14]);
+                    const delta_real t76 = (t41 - t75);
+                    const delta_real t77 = (t75 + (k->c[44] * t76));
+                    const delta_real t78 = (k->c[0] * (thd[2] * t9));
+                    const delta_real t79 = (t78 + t47);
+                    const delta_real t80 = ((k->c[44] * t79) - t78);
+                    const delta_real t81 = (k->c[46] * t73);
+                    const delta_real t82 = (k->c[46] * t76);
+                    const delta_real t83 = (k->c[46] * t79);
+                    const delta_real t84 = (t2 + t31);
+                    const delta_real t85 = (-t84);
+                    const delta_real kinetic = ((((((((thd[2] * (thd[2] * k->c[40])) + ((thd[1] * (thd[1] * k->c[40])) + ((thd[0] * (thd[0] * k->c[40])) + (k->c[42] * (((t41 * t41) + (t44 * t44)) + (t47 * t47)))))) + (k->c[43] * (((t50 * t50) + (t51 * t51)) + (t54 * t54)))) + (k->c[45] * (((t55 * t55) + (t56 * t56)) + (t57 * t57)))) + (k->c[43] * (((t61 * t61) + (t64 * t64)) + (t67 * t67)))) + (k->c[45] * (((t68 * t68) + (t69 * t69)) + (t70 * t70)))) + (k->c[43] * (((t74 * t74) + (t77 * t77)) + (t80 * t80)))) + (k->c[45] * (((t81 * t81) + (t82 * t82)) + (t83 * t83))));
+                    const delta_real potential = (k->c[38] * (((((((k->c[41] * t85) - (k->c[39] * t0)) + (k->c[37] * ((k->c[44] * (t2 - t84)) - t2))) - (k->c[39] * t3)) + (k->c[37] * ((k->c[44] * (t5 + t85)) - t5))) - (k->c[39] * t8)) + (k->c[37] * ((k->c[44] * (t13 + t85)) - t13))));
+                    if (!(isfinite(kinetic) && isfinite(potential))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        energy[0] = kinetic;
+                        energy[1] = potential;
+                    }
+                }
             }
-        } else if (!(fabs(det_phi_x) > k->c[61])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(kinetic) && isfinite(potential))) {
-            status = DELTA_EINVAL;
-        } else {
-            energy[0] = kinetic;
-            energy[1] = potential;
         }
     }
     return status;
@@ -1563,271 +1497,265 @@ int delta_f_regressor_joint(const delta_f_coeffs *k,
                             delta_real Y[51])
 {
     int status = DELTA_OK;
-    if (!k || !Y) {
+    if (!k || !th || !thd || !thdd || !Y || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[2], &t0, &t1);
-        const delta_real t2 = (k->c[12] + (t1 * k->c[14]));
         delta_real t3;
         delta_real t4;
         delta_sincos(th[1], &t3, &t4);
-        const delta_real t5 = (t4 * k->c[16]);
         delta_real t6;
         delta_real t7;
         delta_sincos(th[0], &t6, &t7);
+        const delta_real t2 = (k->c[12] + (t1 * k->c[14]));
+        const delta_real t5 = (t4 * k->c[16]);
         const delta_real t8 = (k->c[0] * t7);
         const delta_real t9 = (k->c[27] - t8);
         const delta_real t10 = (k->c[12] + (t4 * k->c[14]));
         const delta_real t11 = (t9 - (t1 * k->c[16]));
         const delta_real t12 = ((t2 * (t5 - t9)) - (t10 * t11));
-        const delta_real t13 = (0.5 / t12);
-        const delta_real t14 = (t9 - t5);
-        const delta_real t15 = (k->c[0] * (t6 - t3));
-        const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-        const delta_real t17 = (k->c[0] * (t6 - t0));
-        const delta_real t18 = (((t11 * t11) + (t2 * t2)) + (t17 * t17));
-        const delta_real t19 = (t13 * (-((t2 * t16) + (t10 * t18))));
-        const delta_real t20 = ((t10 * t17) + (t2 * t15));
-        const delta_real t21 = ((t15 * t11) - (t14 * t17));
-        const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
-        const delta_real t23 = ((t20 * t19) + (t21 * t22));
         const delta_real t24 = (t12 * t12);
+        const delta_real t17 = (k->c[0] * (t6 - t0));
+        const delta_real t15 = (k->c[0] * (t6 - t3));
+        const delta_real t20 = ((t10 * t17) + (t2 * t15));
+        const delta_real t14 = (t9 - t5);
+        const delta_real t21 = ((t15 * t11) - (t14 * t17));
         const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[24])));
-        const delta_real t27 = (delta_sign(t12) * sqrt(t26));
-        const delta_real t28 = ((t23 + t27) * (1.0 / t25));
-        const delta_real t29 = (t19 - (t20 * t28));
-        const delta_real t30 = (t22 - (t21 * t28));
-        const delta_real t31 = ((t2 * t29) + (t11 * t30));
-        const delta_real t32 = (-t31);
-        const delta_real t33 = ((t14 * t30) - (t10 * t29));
-        const delta_real t34 = ((t12 - t32) - t33);
-        const delta_real t35 = (t12 * t28);
-        const delta_real t36 = ((t6 * t29) - (t7 * t35));
-        const delta_real t37 = (t27 * (1.0 / t26));
-        const delta_real t38 = (k->c[0] * t37);
-        const delta_real t39 = (t36 * t38);
-        const delta_real t40 = (t34 * t39);
-        const delta_real t41 = ((t11 * t35) + (t17 * t29));
-        const delta_real t42 = ((t15 * t29) + (t14 * t35));
-        const delta_real t43 = ((t21 + t41) - t42);
-        const delta_real t44 = (thd[0] * t39);
-        const delta_real t45 = ((0.8660254037844386 * (t30 - t10)) - (0.5 * (t29 - t14)));
-        const delta_real t46 = (t35 + t15);
-        const delta_real t47 = ((t3 * t45) - (t4 * t46));
-        const delta_real t48 = (t47 * t38);
-        const delta_real t49 = (thd[1] * t48);
-        const delta_real t50 = (((-0.5) * (t29 - t11)) - (0.8660254037844386 * (t2 + t30)));
-        const delta_real t51 = (t35 + t17);
-        const delta_real t52 = ((t0 * t50) - (t1 * t51));
-        const delta_real t53 = (t52 * t38);
-        const delta_real t54 = (thd[2] * t53);
-        const delta_real t55 = (((t43 * t44) - (t41 * t49)) + (t42 * t54));
-        const delta_real t56 = ((t17 * t30) - (t2 * t35));
-        const delta_real t57 = ((t10 * t35) + (t15 * t30));
-        const delta_real t58 = ((t20 - t56) + t57);
-        const delta_real t59 = (((t58 * t44) + (t56 * t49)) - (t57 * t54));
-        const delta_real t60 = (((t34 * t44) + (t32 * t49)) + (t33 * t54));
-        const delta_real t61 = (((t55 * t55) + (t59 * t59)) + (t60 * t60));
-        const delta_real t62 = (t61 + (k->c[0] * ((thd[0] * ((2.0 * ((t7 * t60) + (t6 * t59))) + (thd[0] * ((k->c[0] + (t7 * t29)) + (t6 * t35))))) + (thdd[0] * t36))));
-        const delta_real t63 = (0.8660254037844386 * t55);
-        const delta_real t64 = (0.5 * t59);
-        const delta_real t65 = (t61 + (k->c[0] * ((thd[1] * ((2.0 * ((t4 * t60) + (t3 * (t63 - t64)))) + (thd[1] * ((k->c[0] + (t4 * t45)) + (t3 * t46))))) + (thdd[1] * t47))));
-        const delta_real t66 = (t61 + (k->c[0] * ((thd[2] * ((2.0 * ((t1 * t60) - (t0 * (t64 + t63)))) + (thd[2] * ((k->c[0] + (t1 * t50)) + (t0 * t51))))) + (thdd[2] * t52))));
-        const delta_real t67 = (t37 * (((t43 * t62) - (t41 * t65)) + (t42 * t66)));
-        const delta_real t68 = (t43 * t39);
-        const delta_real t69 = (t67 * t68);
-        const delta_real t70 = (t37 * (((t34 * t62) + (t32 * t65)) + (t33 * t66)));
-        const delta_real t71 = (t37 * (((t58 * t62) + (t56 * t65)) - (t57 * t66)));
-        const delta_real t72 = (t58 * t39);
-        const delta_real t73 = ((t70 * t40) + (t71 * t72));
-        const delta_real t74 = (t69 + t73);
-        const delta_real t75 = ((k->c[38] * t40) + (0.5 * (2.0 * t74)));
-        const delta_real t76 = (thdd[1] * t3);
-        const delta_real t77 = (thd[2] * thd[2]);
-        const delta_real t78 = ((thdd[2] * t0) + (t1 * t77));
-        const delta_real t79 = (thd[1] * thd[1]);
-        const delta_real t80 = (t4 * t79);
-        const delta_real t81 = ((t76 + t78) + t80);
-        const delta_real t82 = (t81 * t72);
-        const delta_real t83 = (thd[0] * thd[0]);
-        const delta_real t84 = (((thdd[0] * t7) + (((thdd[1] * t4) + ((thdd[2] * t1) - (t0 * t77))) - (t3 * t79))) - (t6 * t83));
-        const delta_real t85 = ((thdd[0] * t6) + (t7 * t83));
-        const delta_real t86 = (((thdd[0] * k->c[0]) + (t84 * t40)) + (t85 * t72));
-        const delta_real t87 = ((t78 - t76) - t80);
-        const delta_real t88 = (t87 * t68);
-        const delta_real t89 = (k->c[0] * ((t6 * t71) + (t7 * t70)));
-        const delta_real t90 = (t69 + (t74 + (t74 + (t73 + t89))));
-        const delta_real t91 = (k->c[46] * t88);
-        const delta_real t92 = (k->c[46] * t86);
-        const delta_real t93 = (k->c[46] * t90);
-        const delta_real t94 = (k->c[46] * t82);
-        const delta_real t95 = (t32 * t48);
-        const delta_real t96 = ((-t41) * t48);
-        const delta_real t97 = (t67 * t96);
-        const delta_real t98 = (t56 * t48);
-        const delta_real t99 = ((t70 * t95) + (t71 * t98));
-        const delta_real t100 = (t97 + t99);
-        const delta_real t101 = ((k->c[38] * t95) + (0.5 * (2.0 * t100)));
-        const delta_real t102 = (t31 * t48);
-        const delta_real t103 = (t81 * t98);
-        const delta_real t104 = (thdd[1] * k->c[16]);
-        const delta_real t105 = (t103 - t104);
-        const delta_real t106 = ((t84 * t95) + (t85 * t98));
-        const delta_real t107 = (t87 * t96);
-        const delta_real t108 = (0.5 * (k->c[0] * (t3 * t71)));
-        const delta_real t109 = ((0.8660254037844386 * (k->c[0] * (t3 * t67))) + (k->c[0] * (t4 * t70)));
-        const delta_real t110 = (t97 + (t100 + (t100 + (t99 + (t109 - t108)))));
-        const delta_real t111 = (k->c[46] * t107);
-        const delta_real t112 = (k->c[46] * t106);
-        const delta_real t113 = (k->c[46] * t110);
-        const delta_real t114 = (t33 * t53);
-        const delta_real t115 = (t42 * t53);
-        const delta_real t116 = (t67 * t115);
-        const delta_real t117 = ((-t57) * t53);
-        const delta_real t118 = ((t70 * t114) + (t71 * t117));
-        const delta_real t119 = (t116 + t118);
-        const delta_real t120 = ((k->c[38] * t114) + (0.5 * (2.0 * t119)));
-        const delta_real t121 = (t81 * t117);
-        const delta_real t122 = (thdd[2] * k->c[16]);
-        const delta_real t123 = (t121 - t122);
-        const delta_real t124 = ((t84 * t114) + (t85 * t117));
-        const delta_real t125 = (t87 * t115);
-        const delta_real t126 = (thdd[2] * k->c[14]);
-        const delta_real t127 = (t125 - t126);
-        const delta_real t128 = ((0.8660254037844386 * (k->c[0] * (t0 * t67))) + (0.5 * (k->c[0] * (t0 * t71))));
-        const delta_real t129 = (k->c[0] * (t1 * t70));
-        const delta_real t130 = (t116 + (t119 + (t119 + (t118 + (t129 - t128)))));
-        const delta_real t131 = (k->c[46] * t124);
-        const delta_real t132 = (k->c[46] * t130);
-        const delta_real y1_1 = t75;
-        const delta_real y1_2 = t75;
-        const delta_real y1_3 = 0.0;
-        const delta_real y1_4 = (k->c[47] * t7);
-        const delta_real y1_5 = thdd[0];
-        const delta_real y1_6 = thdd[0];
-        const delta_real y1_7 = thdd[0];
-        const delta_real y1_8 = ((thdd[0] * k->c[30]) - (t7 * k->c[48]));
-        const delta_real y1_9 = (k->c[46] * ((((((k->c[38] * (t40 + (t8 + (t40 + t40)))) + (k->c[16] * t82)) - (k->c[0] * t86)) + (k->c[14] * t88)) - (thdd[0] * k->c[30])) - (2.0 * (0.5 * t89))));
-        const delta_real y1_10 = (0.5 * (k->c[46] * ((((((((t90 * k->c[46]) - (t82 * k->c[51])) + (t86 * k->c[50])) - (t88 * k->c[55])) - (k->c[14] * (2.0 * (0.5 * t91)))) + (k->c[0] * (2.0 * (0.5 * t92)))) + (2.0 * (0.5 * t93))) - (k->c[16] * (2.0 * (0.5 * t94))))));
-        const delta_real y1_11 = (0.5 * ((((k->c[52] * t92) - (k->c[54] * t91)) - (k->c[50] * t94)) + (k->c[49] * t93)));
-        const delta_real y1_12 = thd[0];
-        const delta_real y1_13 = 0.0;
-        const delta_real y1_14 = 0.0;
-        const delta_real y1_15 = delta_sign(thd[0]);
-        const delta_real y1_16 = 0.0;
-        const delta_real y1_17 = 0.0;
-        const delta_real y2_1 = t101;
-        const delta_real y2_2 = t101;
-        const delta_real y2_3 = 0.0;
-        const delta_real y2_4 = (k->c[47] * t4);
-        const delta_real y2_5 = thdd[1];
-        const delta_real y2_6 = thdd[1];
-        const delta_real y2_7 = thdd[1];
-        const delta_real y2_8 = ((thdd[1] * k->c[30]) - (t4 * k->c[48]));
-        const delta_real y2_9 = (k->c[46] * ((((((((k->c[38] * (((k->c[0] * t4) - (t102 + t102)) - t102)) + (k->c[16] * t105)) - (k->c[0] * t106)) + (k->c[14] * t107)) - (thdd[1] * k->c[56])) - (thdd[1] * k->c[56])) + (2.0 * (0.5 * (t108 - t109)))) - (thdd[1] * k->c[57])));
-        const delta_real y2_10 = (0.5 * (k->c[46] * (((((((((k->c[46] * t110) - (k->c[51] * t105)) + (k->c[50] * t106)) - (k->c[55] * t107)) + (thdd[1] * k->c[58])) + (k->c[14] * ((thdd[1] * k->c[55]) - (2.0 * (0.5 * t111))))) + (k->c[0] * (2.0 * (0.5 * t112)))) + (2.0 * (0.5 * t113))) - (k->c[16] * (2.0 * (0.5 * (k->c[46] * t105)))))));
-        const delta_real y2_11 = (0.5 * ((((k->c[54] * ((thdd[1] * k->c[53]) - t111)) + (k->c[52] * t112)) + (k->c[50] * (k->c[46] * (t104 - t103)))) + (k->c[49] * t113)));
-        const delta_real y2_12 = 0.0;
-        const delta_real y2_13 = thd[1];
-        const delta_real y2_14 = 0.0;
-        const delta_real y2_15 = 0.0;
-        const delta_real y2_16 = delta_sign(thd[1]);
-        const delta_real y2_17 = 0.0;
-        const delta_real y3_1 = t120;
-        const delta_real y3_2 = t120;
-        const delta_real y3_3 = 0.0;
-        const delta_real y3_4 = (k->c[47] * t1);
-        const delta_real y3_5 = thdd[2];
-        const delta_real y3_6 = thdd[2];
-        const delta_real y3_7 = thdd[2];
-        const delta_real y3_8 = ((thdd[2] * k->c[30]) - (t1 * k->c[48]));
-        const delta_real y3_9 = (k->c[46] * (((((((k->c[38] * (t114 + ((k->c[0] * t1) + (t114 + t114)))) + (k->c[16] * t123)) - (k->c[0] * t124)) + (k->c[14] * t127)) - (thdd[2] * k->c[56])) + (2.0 * (0.5 * (t128 - t129)))) - (thdd[2] * k->c[57])));
-        const delta_real y3_10 = (0.5 * (k->c[46] * ((((((((k->c[46] * t130) - (k->c[51] * t123)) + (k->c[50] * t124)) - (k->c[55] * t127)) - (k->c[14] * (2.0 * (0.5 * (k->c[46] * t127))))) + (k->c[0] * (2.0 * (0.5 * t131)))) + (2.0 * (0.5 * t132))) - (k->c[16] * (2.0 * (0.5 * (k->c[46] * t123)))))));
-        const delta_real y3_11 = (0.5 * ((((k->c[54] * (k->c[46] * (t126 - t125))) + (k->c[52] * t131)) + (k->c[50] * (k->c[46] * (t122 - t121)))) + (k->c[49] * t132)));
-        const delta_real y3_12 = 0.0;
-        const delta_real y3_13 = 0.0;
-        const delta_real y3_14 = thd[2];
-        const delta_real y3_15 = 0.0;
-        const delta_real y3_16 = 0.0;
-        const delta_real y3_17 = delta_sign(thd[2]);
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
         if (!(fabs(gram_z) > k->c[62])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t13 = (0.5 / t12);
+            const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+            const delta_real t18 = (((t11 * t11) + (t2 * t2)) + (t17 * t17));
+            const delta_real t19 = (t13 * (-((t2 * t16) + (t10 * t18))));
+            const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
+            const delta_real t23 = ((t20 * t19) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[24])));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t27 = (delta_sign(t12) * sqrt(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabs(det_phi_x) > k->c[61])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t28 = ((t23 + t27) * (1.0 / t25));
+                    const delta_real t29 = (t19 - (t20 * t28));
+                    const delta_real t30 = (t22 - (t21 * t28));
+                    const delta_real t31 = ((t2 * t29) + (t11 * t30));
+                    const delta_real t32 = (-t31);
+                    const delta_real t33 = ((t14 * t30) - (t10 * t29));
+                    const delta_real t34 = ((t12 - t32) - t33);
+                    const delta_real t35 = (t12 * t28);
+                    const delta_real t36 = ((t6 * t29) - (t7 * t35));
+                    const delta_real t37 = (t27 * (1.0 / t26));
+                    const delta_real t38 = (k->c[0] * t37);
+                    const delta_real t39 = (t36 * t38);
+                    const delta_real t40 = (t34 * t39);
+                    const delta_real t41 = ((t11 * t35) + (t17 * t29));
+                    const delta_real t42 = ((t15 * t29) + (t14 * t35));
+                    const delta_real t43 = ((t21 + t41) - t42);
+                    const delta_real t44 = (thd[0] * t39);
+                    const delta_real t45 = ((0.8660254037844386 * (t30 - t10)) - (0.5 * (t29 - t14)));
+                    const delta_real t46 = (t35 + t15);
+                    const delta_real t47 = ((t3 * t45) - (t4 * t46));
+                    const delta_real t48 = (t47 * t38);
+                    const delta_real t49 = (thd[1] * t48);
+                    const delta_real t50 = (((-0.5) * (t29 - t11)) - (0.8660254037844386 * (t2 + t30)));
+                    const delta_real t51 = (t35 + t17);
+                    const delta_real t52 = ((t0 * t50) - (t1 * t51));
+                    const delta_real t53 = (t52 * t38);
+                    const delta_real t54 = (thd[2] * t53);
+                    const delta_real t55 = (((t43 * t44) - (t41 * t49)) + (t42 * t54));
+                    const delta_real t56 = ((t17 * t30) - (t2 * t35));
+                    const delta_real t57 = ((t10 * t35) + (t15 * t30));
+                    const delta_real t58 = ((t20 - t56) + t57);
+                    const delta_real t59 = (((t58 * t44) + (t56 * t49)) - (t57 * t54));
+                    const delta_real t60 = (((t34 * t44) + (t32 * t49)) + (t33 * t54));
+                    const delta_real t61 = (((t55 * t55) + (t59 * t59)) + (t60 * t60));
+                    const delta_real t62 = (t61 + (k->c[0] * ((thd[0] * ((2.0 * ((t7 * t60) + (t6 * t59))) + (thd[0] * ((k->c[0] + (t7 * t29)) + (t6 * t35))))) + (thdd[0] * t36))));
+                    const delta_real t63 = (0.8660254037844386 * t55);
+                    const delta_real t64 = (0.5 * t59);
+                    const delta_real t65 = (t61 + (k->c[0] * ((thd[1] * ((2.0 * ((t4 * t60) + (t3 * (t63 - t64)))) + (thd[1] * ((k->c[0] + (t4 * t45)) + (t3 * t46))))) + (thdd[1] * t47))));
+                    const delta_real t66 = (t61 + (k->c[0] * ((thd[2] * ((2.0 * ((t1 * t60) - (t0 * (t64 + t63)))) + (thd[2] * ((k->c[0] + (t1 * t50)) + (t0 * t51))))) + (thdd[2] * t52))));
+                    const delta_real t67 = (t37 * (((t43 * t62) - (t41 * t65)) + (t42 * t66)));
+                    const delta_real t68 = (t43 * t39);
+                    const delta_real t69 = (t67 * t68);
+                    const delta_real t70 = (t37 * (((t34 * t62) + (t32 * t65)) + (t33 * t66)));
+                    const delta_real t71 = (t37 * (((t58 * t62) + (t56 * t65)) - (t57 * t66)));
+                    const delta_real t72 = (t58 * t39);
+                    const delta_real t73 = ((t70 * t40) + (t71 * t72));
+                    const delta_real t74 = (t69 + t73);
+                    const delta_real t75 = ((k->c[38] * t40) + (0.5 * (2.0 * t74)));
+                    const delta_real t76 = (thdd[1] * t3);
+                    const delta_real t77 = (thd[2] * thd[2]);
+                    const delta_real t78 = ((thdd[2] * t0) + (t1 * t77));
+                    const delta_real t79 = (thd[1] * thd[1]);
+                    const delta_real t80 = (t4 * t79);
+                    const delta_real t81 = ((t76 + t78) + t80);
+                    const delta_real t82 = (t81 * t72);
+                    const delta_real t83 = (thd[0] * thd[0]);
+                    const delta_real t84 = (((thdd[0] * t7) + (((thdd[1] * t4) + ((thdd[2] * t1) - (t0 * t77))) - (t3 * t79))) - (t6 * t83));
+                    const delta_real t85 = ((thdd[0] * t6) + (t7 * t83));
+                    const delta_real t86 = (((thdd[0] * k->c[0]) + (t84 * t40)) + (t85 * t72));
+                    const delta_real t87 = ((t78 - t76) - t80);
+                    const delta_real t88 = (t87 * t68);
+                    const delta_real t89 = (k->c[0] * ((t6 * t71) + (t7 * t70)));
+                    const delta_real t90 = (t69 + (t74 + (t74 + (t73 + t89))));
+                    const delta_real t91 = (k->c[46] * t88);
+                    const delta_real t92 = (k->c[46] * t86);
+                    const delta_real t93 = (k->c[46] * t90);
+                    const delta_real t94 = (k->c[46] * t82);
+                    const delta_real t95 = (t32 * t48);
+                    const delta_real t96 = ((-t41) * t48);
+                    const delta_real t97 = (t67 * t96);
+                    const delta_real t98 = (t56 * t48);
+                    const delta_real t99 = ((t70 * t95) + (t71 * t98));
+                    const delta_real t100 = (t97 + t99);
+                    const delta_real t101 = ((k->c[38] * t95) + (0.5 * (2.0 * t100)));
+                    const delta_real t102 = (t31 * t48);
+                    const delta_real t103 = (t81 * t98);
+                    const delta_real t104 = (thdd[1] * k->c[16]);
+                    const delta_real t105 = (t103 - t104);
+                    const delta_real t106 = ((t84 * t95) + (t85 * t98));
+                    const delta_real t107 = (t87 * t96);
+                    const delta_real t108 = (0.5 * (k->c[0] * (t3 * t71)));
+                    const delta_real t109 = ((0.8660254037844386 * (k->c[0] * (t3 * t67))) + (k->c[0] * (t4 * t70)));
+                    const delta_real t110 = (t97 + (t100 + (t100 + (t99 + (t109 - t108)))));
+                    const delta_real t111 = (k->c[46] * t107);
+                    const delta_real t112 = (k->c[46] * t106);
+                    const delta_real t113 = (k->c[46] * t110);
+                    const delta_real t114 = (t33 * t53);
+                    const delta_real t115 = (t42 * t53);
+                    const delta_real t116 = (t67 * t115);
+                    const delta_real t117 = ((-t57) * t53);
+                    const delta_real t118 = ((t70 * t114) + (t71 * t117));
+                    const delta_real t119 = (t116 + t118);
+                    const delta_real t120 = ((k->c[38] * t114) + (0.5 * (2.0 * t119)));
+                    const delta_real t121 = (t81 * t117);
+                    const delta_real t122 = (thdd[2] * k->c[16]);
+                    const delta_real t123 = (t121 - t122);
+                    const delta_real t124 = ((t84 * t114) + (t85 * t117));
+                    const delta_real t125 = (t87 * t115);
+                    const delta_real t126 = (thdd[2] * k->c[14]);
+                    const delta_real t127 = (t125 - t126);
+                    const delta_real t128 = ((0.8660254037844386 * (k->c[0] * (t0 * t67))) + (0.5 * (k->c[0] * (t0 * t71))));
+                    const delta_real t129 = (k->c[0] * (t1 * t70));
+                    const delta_real t130 = (t116 + (t119 + (t119 + (t118 + (t129 - t128)))));
+                    const delta_real t131 = (k->c[46] * t124);
+                    const delta_real t132 = (k->c[46] * t130);
+                    const delta_real y1_1 = t75;
+                    const delta_real y1_2 = t75;
+                    const delta_real y1_3 = 0.0;
+                    const delta_real y1_4 = (k->c[47] * t7);
+                    const delta_real y1_5 = thdd[0];
+                    const delta_real y1_6 = thdd[0];
+                    const delta_real y1_7 = thdd[0];
+                    const delta_real y1_8 = ((thdd[0] * k->c[30]) - (t7 * k->c[48]));
+                    const delta_real y1_9 = (k->c[46] * ((((((k->c[38] * (t40 + (t8 + (t40 + t40)))) + (k->c[16] * t82)) - (k->c[0] * t86)) + (k->c[14] * t88)) - (thdd[0] * k->c[30])) - (2.0 * (0.5 * t89))));
+                    const delta_real y1_10 = (0.5 * (k->c[46] * ((((((((t90 * k->c[46]) - (t82 * k->c[51])) + (t86 * k->c[50])) - (t88 * k->c[55])) - (k->c[14] * (2.0 * (0.5 * t91)))) + (k->c[0] * (2.0 * (0.5 * t92)))) + (2.0 * (0.5 * t93))) - (k->c[16] * (2.0 * (0.5 * t94))))));
+                    const delta_real y1_11 = (0.5 * ((((k->c[52] * t92) - (k->c[54] * t91)) - (k->c[50] * t94)) + (k->c[49] * t93)));
+                    const delta_real y1_12 = thd[0];
+                    const delta_real y1_13 = 0.0;
+                    const delta_real y1_14 = 0.0;
+                    const delta_real y1_15 = delta_sign(thd[0]);
+                    const delta_real y1_16 = 0.0;
+                    const delta_real y1_17 = 0.0;
+                    const delta_real y2_1 = t101;
+                    const delta_real y2_2 = t101;
+                    const delta_real y2_3 = 0.0;
+                    const delta_real y2_4 = (k->c[47] * t4);
+                    const delta_real y2_5 = thdd[1];
+                    const delta_real y2_6 = thdd[1];
+                    const delta_real y2_7 = thdd[1];
+                    const delta_real y2_8 = ((thdd[1] * k->c[30]) - (t4 * k->c[48]));
+                    const delta_real y2_9 = (k->c[46] * ((((((((k->c[38] * (((k->c[0] * t4) - (t102 + t102)) - t102)) + (k->c[16] * t105)) - (k->c[0] * t106)) + (k->c[14] * t107)) - (thdd[1] * k->c[56])) - (thdd[1] * k->c[56])) + (2.0 * (0.5 * (t108 - t109)))) - (thdd[1] * k->c[57])));
+                    const delta_real y2_10 = (0.5 * (k->c[46] * (((((((((k->c[46] * t110) - (k->c[51] * t105)) + (k->c[50] * t106)) - (k->c[55] * t107)) + (thdd[1] * k->c[58])) + (k->c[14] * ((thdd[1] * k->c[55]) - (2.0 * (0.5 * t111))))) + (k->c[0] * (2.0 * (0.5 * t112)))) + (2.0 * (0.5 * t113))) - (k->c[16] * (2.0 * (0.5 * (k->c[46] * t105)))))));
+                    const delta_real y2_11 = (0.5 * ((((k->c[54] * ((thdd[1] * k->c[53]) - t111)) + (k->c[52] * t112)) + (k->c[50] * (k->c[46] * (t104 - t103)))) + (k->c[49] * t113)));
+                    const delta_real y2_12 = 0.0;
+                    const delta_real y2_13 = thd[1];
+                    const delta_real y2_14 = 0.0;
+                    const delta_real y2_15 = 0.0;
+                    const delta_real y2_16 = delta_sign(thd[1]);
+                    const delta_real y2_17 = 0.0;
+                    const delta_real y3_1 = t120;
+                    const delta_real y3_2 = t120;
+                    const delta_real y3_3 = 0.0;
+                    const delta_real y3_4 = (k->c[47] * t1);
+                    const delta_real y3_5 = thdd[2];
+                    const delta_real y3_6 = thdd[2];
+                    const delta_real y3_7 = thdd[2];
+                    const delta_real y3_8 = ((thdd[2] * k->c[30]) - (t1 * k->c[48]));
+                    const delta_real y3_9 = (k->c[46] * (((((((k->c[38] * (t114 + ((k->c[0] * t1) + (t114 + t114)))) + (k->c[16] * t123)) - (k->c[0] * t124)) + (k->c[14] * t127)) - (thdd[2] * k->c[56])) + (2.0 * (0.5 * (t128 - t129)))) - (thdd[2] * k->c[57])));
+                    const delta_real y3_10 = (0.5 * (k->c[46] * ((((((((k->c[46] * t130) - (k->c[51] * t123)) + (k->c[50] * t124)) - (k->c[55] * t127)) - (k->c[14] * (2.0 * (0.5 * (k->c[46] * t127))))) + (k->c[0] * (2.0 * (0.5 * t131)))) + (2.0 * (0.5 * t132))) - (k->c[16] * (2.0 * (0.5 * (k->c[46] * t123)))))));
+                    const delta_real y3_11 = (0.5 * ((((k->c[54] * (k->c[46] * (t126 - t125))) + (k->c[52] * t131)) + (k->c[50] * (k->c[46] * (t122 - t121)))) + (k->c[49] * t132)));
+                    const delta_real y3_12 = 0.0;
+                    const delta_real y3_13 = 0.0;
+                    const delta_real y3_14 = thd[2];
+                    const delta_real y3_15 = 0.0;
+                    const delta_real y3_16 = 0.0;
+                    const delta_real y3_17 = delta_sign(thd[2]);
+                    if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        Y[0] = y1_1;
+                        Y[1] = y1_2;
+                        Y[2] = y1_3;
+                        Y[3] = y1_4;
+                        Y[4] = y1_5;
+                        Y[5] = y1_6;
+                        Y[6] = y1_7;
+                        Y[7] = y1_8;
+                        Y[8] = y1_9;
+                        Y[9] = y1_10;
+                        Y[10] = y1_11;
+                        Y[11] = y1_12;
+                        Y[12] = y1_13;
+                        Y[13] = y1_14;
+                        Y[14] = y1_15;
+                        Y[15] = y1_16;
+                        Y[16] = y1_17;
+                        Y[17] = y2_1;
+                        Y[18] = y2_2;
+                        Y[19] = y2_3;
+                        Y[20] = y2_4;
+                        Y[21] = y2_5;
+                        Y[22] = y2_6;
+                        Y[23] = y2_7;
+                        Y[24] = y2_8;
+                        Y[25] = y2_9;
+                        Y[26] = y2_10;
+                        Y[27] = y2_11;
+                        Y[28] = y2_12;
+                        Y[29] = y2_13;
+                        Y[30] = y2_14;
+                        Y[31] = y2_15;
+                        Y[32] = y2_16;
+                        Y[33] = y2_17;
+                        Y[34] = y3_1;
+                        Y[35] = y3_2;
+                        Y[36] = y3_3;
+                        Y[37] = y3_4;
+                        Y[38] = y3_5;
+                        Y[39] = y3_6;
+                        Y[40] = y3_7;
+                        Y[41] = y3_8;
+                        Y[42] = y3_9;
+                        Y[43] = y3_10;
+                        Y[44] = y3_11;
+                        Y[45] = y3_12;
+                        Y[46] = y3_13;
+                        Y[47] = y3_14;
+                        Y[48] = y3_15;
+                        Y[49] = y3_16;
+                        Y[50] = y3_17;
+                    }
+                }
             }
-        } else if (!(fabs(det_phi_x) > k->c[61])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
-            status = DELTA_EINVAL;
-        } else {
-            Y[0] = y1_1;
-            Y[1] = y1_2;
-            Y[2] = y1_3;
-            Y[3] = y1_4;
-            Y[4] = y1_5;
-            Y[5] = y1_6;
-            Y[6] = y1_7;
-            Y[7] = y1_8;
-            Y[8] = y1_9;
-            Y[9] = y1_10;
-            Y[10] = y1_11;
-            Y[11] = y1_12;
-            Y[12] = y1_13;
-            Y[13] = y1_14;
-            Y[14] = y1_15;
-            Y[15] = y1_16;
-            Y[16] = y1_17;
-            Y[17] = y2_1;
-            Y[18] = y2_2;
-            Y[19] = y2_3;
-            Y[20] = y2_4;
-            Y[21] = y2_5;
-            Y[22] = y2_6;
-            Y[23] = y2_7;
-            Y[24] = y2_8;
-            Y[25] = y2_9;
-            Y[26] = y2_10;
-            Y[27] = y2_11;
-            Y[28] = y2_12;
-            Y[29] = y2_13;
-            Y[30] = y2_14;
-            Y[31] = y2_15;
-            Y[32] = y2_16;
-            Y[33] = y2_17;
-            Y[34] = y3_1;
-            Y[35] = y3_2;
-            Y[36] = y3_3;
-            Y[37] = y3_4;
-            Y[38] = y3_5;
-            Y[39] = y3_6;
-            Y[40] = y3_7;
-            Y[41] = y3_8;
-            Y[42] = y3_9;
-            Y[43] = y3_10;
-            Y[44] = y3_11;
-            Y[45] = y3_12;
-            Y[46] = y3_13;
-            Y[47] = y3_14;
-            Y[48] = y3_15;
-            Y[49] = y3_16;
-            Y[50] = y3_17;
         }
     }
     return status;
@@ -1839,279 +1767,271 @@ int delta_f_regressor_mixed(const delta_f_coeffs *k,
                             delta_real Y[51])
 {
     int status = DELTA_OK;
-    if (!k || !Y || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !Y || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = (xdd[0] * 2.0);
         delta_real t1;
         delta_real t2;
         delta_sincos(th[1], &t1, &t2);
-        const delta_real t3 = (x[1] + (k->c[13] - (t2 * k->c[14])));
         delta_real t4;
         delta_real t5;
         delta_sincos(th[2], &t4, &t5);
-        const delta_real t6 = (x[2] + (t4 * k->c[0]));
-        const delta_real t7 = (x[2] + (t1 * k->c[0]));
-        const delta_real t8 = (x[1] + (k->c[12] + (t5 * k->c[14])));
-        const delta_real t9 = ((t3 * t6) - (t7 * t8));
         delta_real t10;
         delta_real t11;
         delta_sincos(th[0], &t10, &t11);
         const delta_real t12 = (x[0] + (k->c[10] - (t11 * k->c[0])));
-        const delta_real t13 = (x[0] + (k->c[15] + (t5 * k->c[16])));
-        const delta_real t14 = (x[0] + (k->c[15] + (t2 * k->c[16])));
-        const delta_real t15 = ((t7 * t13) - (t14 * t6));
         const delta_real t16 = (x[2] + (t10 * k->c[0]));
-        const delta_real t17 = ((t14 * t8) - (t3 * t13));
-        const delta_real t18 = (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
-        const delta_real t19 = (1.0 / t18);
-        const delta_real t20 = (((t10 * (k->c[11] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t11))) * t19);
-        const delta_real t21 = (t9 * t20);
-        const delta_real t22 = (xdd[1] * 2.0);
-        const delta_real t23 = (t15 * t20);
-        const delta_real t24 = (xdd[2] * 2.0);
-        const delta_real t25 = (t17 * t20);
-        const delta_real t26 = ((0.5 * (((-(t0 * t21)) - (t22 * t23)) - (t24 * t25))) - (k->c[38] * t25));
-        const delta_real t27 = (k->c[0] * t11);
-        const delta_real t28 = (thd[2] * thd[2]);
-        const delta_real t29 = (t4 * t28);
-        const delta_real t30 = (thd[1] * thd[1]);
-        const delta_real t31 = (t1 * t30);
-        const delta_real t32 = (thdd[1] * t2);
-        const delta_real t33 = (thdd[2] * t5);
-        const delta_real t34 = ((thdd[2] * t4) + (t5 * t28));
-        const delta_real t35 = (t34 * k->c[16]);
-        const delta_real t36 = ((thdd[1] * t1) + (t2 * t30));
-        const delta_real t37 = (k->c[16] * t36);
-        const delta_real t38 = (thd[0] * thd[0]);
-        const delta_real t39 = (thdd[0] * t11);
-        const delta_real t40 = ((t10 * t38) - t39);
-        const delta_real t41 = (k->c[0] * t40);
-        const delta_real t42 = (t27 - t25);
-        const delta_real t43 = (k->c[14] * t36);
-        const delta_real t44 = (t34 * k->c[14]);
-        const delta_real t45 = (thdd[0] * t10);
-        const delta_real t46 = (t45 + (t11 * t38));
-        const delta_real t47 = (t46 * k->c[0]);
-        const delta_real t48 = ((k->c[0] * t10) - t21);
-        const delta_real t49 = (xdd[2] + (k->c[0] * (t39 - (thd[0] * (thd[0] * t10)))));
-        const delta_real t50 = (xdd[0] + (k->c[0] * (t45 + (thd[0] * (thd[0] * t11)))));
-        const delta_real t51 = (xdd[2] * k->c[49]);
-        const delta_real t52 = (t31 - t32);
-        const delta_real t53 = (t51 - (k->c[52] * t52));
-        const delta_real t54 = (0.5 * t53);
-        const delta_real t55 = (t29 - t33);
-        const delta_real t56 = (t51 - (k->c[52] * t55));
-        const delta_real t57 = (0.5 * t56);
-        const delta_real t58 = (xdd[0] * k->c[46]);
-        const delta_real t59 = (t36 * k->c[51]);
-        const delta_real t60 = (t58 - t59);
-        const delta_real t61 = (t34 * k->c[51]);
-        const delta_real t62 = (t58 - t61);
-        const delta_real t63 = (t51 - (k->c[52] * t40));
-        const delta_real t64 = (0.5 * t63);
-        const delta_real t65 = (t36 * k->c[55]);
-        const delta_real t66 = (xdd[1] * k->c[49]);
-        const delta_real t67 = (t65 + t66);
-        const delta_real t68 = (xdd[1] * k->c[46]);
-        const delta_real t69 = (t34 * k->c[55]);
-        const delta_real t70 = (t68 - t69);
-        const delta_real t71 = (t46 * k->c[50]);
-        const delta_real t72 = (xdd[2] + (k->c[0] * (t33 - (thd[2] * (thd[2] * t4)))));
-        const delta_real t73 = (k->c[46] * t25);
-        const delta_real t74 = (2.0 * (0.5 * t73));
-        const delta_real t75 = (xdd[1] - (t34 * k->c[14]));
-        const delta_real t76 = (k->c[46] * t23);
-        const delta_real t77 = (2.0 * (0.5 * t76));
-        const delta_real t78 = (xdd[0] - (k->c[16] * t34));
-        const delta_real t79 = (k->c[46] * t21);
-        const delta_real t80 = (2.0 * (0.5 * t79));
-        const delta_real t81 = (xdd[2] + (k->c[0] * (t32 - (thd[1] * (thd[1] * t1)))));
-        const delta_real t82 = (xdd[1] + (k->c[14] * t36));
-        const delta_real t83 = (xdd[0] - (k->c[16] * t36));
-        const delta_real t84 = (k->c[46] * t42);
-        const delta_real t85 = (k->c[46] * t48);
-        const delta_real t86 = (xdd[0] * k->c[49]);
-        const delta_real t87 = (t86 + (k->c[52] * t46));
-        const delta_real t88 = (xdd[1] * k->c[49]);
-        const delta_real t89 = (t86 - (k->c[50] * t36));
-        const delta_real t90 = (t88 + (k->c[54] * t36));
-        const delta_real t91 = (t86 - (k->c[50] * t34));
-        const delta_real t92 = (t88 - (t34 * k->c[54]));
-        const delta_real t93 = (k->c[59] + (x[0] * k->c[16]));
-        const delta_real t94 = (x[1] * k->c[14]);
-        const delta_real t95 = (t19 * ((t1 * (t93 - t94)) - (k->c[0] * (x[2] * t2))));
-        const delta_real t96 = (((x[1] * t13) - (t12 * t8)) * t95);
-        const delta_real t97 = (((t16 * t8) - (x[1] * t6)) * t95);
-        const delta_real t98 = (((t12 * t6) - (t16 * t13)) * t95);
-        const delta_real t99 = ((k->c[38] * t96) + (0.5 * (((t0 * t97) + (t22 * t98)) + (t24 * t96))));
-        const delta_real t100 = (k->c[0] * t2);
-        const delta_real t101 = (k->c[0] * t52);
-        const delta_real t102 = (t100 + t96);
-        const delta_real t103 = ((t1 * k->c[14]) + t98);
-        const delta_real t104 = (t97 - (t1 * k->c[16]));
-        const delta_real t105 = (k->c[0] * t55);
-        const delta_real t106 = (t71 + (xdd[0] * k->c[49]));
-        const delta_real t107 = (k->c[46] * t96);
-        const delta_real t108 = (2.0 * (0.5 * t107));
-        const delta_real t109 = (k->c[46] * t98);
-        const delta_real t110 = (2.0 * (0.5 * t109));
-        const delta_real t111 = (k->c[46] * t97);
-        const delta_real t112 = (2.0 * (0.5 * t111));
-        const delta_real t113 = (k->c[46] * t102);
-        const delta_real t114 = (k->c[46] * t103);
-        const delta_real t115 = (k->c[46] * t104);
-        const delta_real t116 = (t19 * ((t4 * (t94 + t93)) - (k->c[0] * (x[2] * t5))));
-        const delta_real t117 = (((t12 * t3) - (x[1] * t14)) * t116);
-        const delta_real t118 = (((x[1] * t7) - (t16 * t3)) * t116);
-        const delta_real t119 = (((t16 * t14) - (t12 * t7)) * t116);
-        const delta_real t120 = ((k->c[38] * t117) + (0.5 * (((t0 * t118) + (t22 * t119)) + (t24 * t117))));
-        const delta_real t121 = (k->c[0] * t5);
-        const delta_real t122 = (t121 + t117);
-        const delta_real t123 = (t119 - (t4 * k->c[14]));
-        const delta_real t124 = (t118 - (t4 * k->c[16]));
-        const delta_real t125 = (k->c[46] * t122);
-        const delta_real t126 = (k->c[46] * t123);
-        const delta_real t127 = (k->c[46] * t124);
-        const delta_real t128 = (k->c[46] * t117);
-        const delta_real t129 = (2.0 * (0.5 * t128));
-        const delta_real t130 = (k->c[46] * t119);
-        const delta_real t131 = (2.0 * (0.5 * t130));
-        const delta_real t132 = (k->c[46] * t118);
-        const delta_real t133 = (2.0 * (0.5 * t132));
-        const delta_real y1_1 = t26;
-        const delta_real y1_2 = t26;
-        const delta_real y1_3 = 0.0;
-        const delta_real y1_4 = (k->c[47] * t11);
-        const delta_real y1_5 = thdd[0];
-        const delta_real y1_6 = thdd[0];
-        const delta_real y1_7 = thdd[0];
-        const delta_real y1_8 = ((thdd[0] * k->c[30]) - (t11 * k->c[48]));
-        const delta_real y1_9 = (k->c[46] * ((((((((k->c[38] * ((t27 - (t25 + t25)) - t25)) - ((k->c[0] * (((t29 + t31) - t32) - t33)) * t25)) - ((t35 + t37) * t21)) + (t41 * t42)) + ((t43 - t44) * t23)) - (t47 * t48)) - (t49 * (t11 * k->c[0]))) - (t50 * (t10 * k->c[0]))));
-        const delta_real y1_10 = (0.5 * (k->c[46] * ((((((((((((((((-t54) - t57) * t25) + (((-t60) - t62) * t21)) + (t64 * t42)) + (((-t67) - t70) * t23)) + ((t58 + t71) * t48)) - (t72 * t74)) - (t75 * t77)) - (t78 * t80)) - (t81 * t74)) - (t82 * t77)) - (t83 * t80)) + (t49 * (2.0 * (0.5 * t84)))) - (xdd[1] * t77)) + (t50 * (2.0 * (0.5 * t85))))));
-        const delta_real y1_11 = (0.5 * (((((((((t87 * t85) - (t88 * t76)) + (t63 * t84)) - (t89 * t79)) - (t90 * t76)) - (t53 * t73)) - (t91 * t79)) - (t92 * t76)) - (t56 * t73)));
-        const delta_real y1_12 = thd[0];
-        const delta_real y1_13 = 0.0;
-        const delta_real y1_14 = 0.0;
-        const delta_real y1_15 = delta_sign(thd[0]);
-        const delta_real y1_16 = 0.0;
-        const delta_real y1_17 = 0.0;
-        const delta_real y2_1 = t99;
-        const delta_real y2_2 = t99;
-        const delta_real y2_3 = 0.0;
-        const delta_real y2_4 = (k->c[47] * t2);
-        const delta_real y2_5 = thdd[1];
-        const delta_real y2_6 = thdd[1];
-        const delta_real y2_7 = thdd[1];
-        const delta_real y2_8 = ((thdd[1] * k->c[30]) - (t2 * k->c[48]));
-        const delta_real y2_9 = (k->c[46] * ((t83 * (t1 * k->c[16])) + (((((((((k->c[38] * (t96 + (t100 + (t96 + t96)))) + (t101 * t102)) - (t43 * t103)) + (t37 * t104)) + ((t105 + t41) * t96)) + (t44 * t98)) + ((t35 - t47) * t97)) - (t81 * (t2 * k->c[0]))) - (t82 * (t1 * k->c[14])))));
-        const delta_real y2_10 = (0.5 * (k->c[46] * (((((((((((((((t54 * t102) + ((t68 + t65) * t103)) + (t60 * t104)) + ((t64 + t57) * t96)) + ((t66 - t69) * t98)) + ((t106 - t61) * t97)) + (t72 * t108)) + (t75 * t110)) + (t78 * t112)) + (t81 * (2.0 * (0.5 * t113)))) + (t82 * (2.0 * (0.5 * t114)))) + (t83 * (2.0 * (0.5 * t115)))) + (t49 * t108)) + (xdd[1] * t110)) + (t50 * t112))));
-        const delta_real y2_11 = (0.5 * (((((((((t87 * t111) + (t88 * t109)) + (t63 * t107)) + (t89 * t115)) + (t90 * t114)) + (t53 * t113)) + (t91 * t111)) + (t92 * t109)) + (t56 * t107)));
-        const delta_real y2_12 = 0.0;
-        const delta_real y2_13 = thd[1];
-        const delta_real y2_14 = 0.0;
-        const delta_real y2_15 = 0.0;
-        const delta_real y2_16 = delta_sign(thd[1]);
-        const delta_real y2_17 = 0.0;
-        const delta_real y3_1 = t120;
-        const delta_real y3_2 = t120;
-        const delta_real y3_3 = 0.0;
-        const delta_real y3_4 = (k->c[47] * t5);
-        const delta_real y3_5 = thdd[2];
-        const delta_real y3_6 = thdd[2];
-        const delta_real y3_7 = thdd[2];
-        const delta_real y3_8 = ((thdd[2] * k->c[30]) - (t5 * k->c[48]));
-        const delta_real y3_9 = (k->c[46] * ((t78 * (t4 * k->c[16])) + ((t75 * (t4 * k->c[14])) + ((((((((k->c[38] * (t117 + (t121 + (t117 + t117)))) + (t105 * t122)) + (t44 * t123)) + (t35 * t124)) + ((t101 + t41) * t117)) - (t43 * t119)) + ((t37 - t47) * t118)) - (t72 * (t5 * k->c[0]))))));
-        const delta_real y3_10 = (0.5 * (k->c[46] * (((((((((((((((t57 * t122) + (t70 * t123)) + (t62 * t124)) + ((t64 + t54) * t117)) + (t67 * t119)) + ((t106 - t59) * t118)) + (t72 * (2.0 * (0.5 * t125)))) + (t75 * (2.0 * (0.5 * t126)))) + (t78 * (2.0 * (0.5 * t127)))) + (t81 * t129)) + (t82 * t131)) + (t83 * t133)) + (t49 * t129)) + (xdd[1] * t131)) + (t50 * t133))));
-        const delta_real y3_11 = (0.5 * (((((((((t87 * t132) + (t88 * t130)) + (t63 * t128)) + (t89 * t132)) + (t90 * t130)) + (t53 * t128)) + (t91 * t127)) + (t92 * t126)) + (t56 * t125)));
-        const delta_real y3_12 = 0.0;
-        const delta_real y3_13 = 0.0;
-        const delta_real y3_14 = thd[2];
-        const delta_real y3_15 = 0.0;
-        const delta_real y3_16 = 0.0;
-        const delta_real y3_17 = delta_sign(thd[2]);
         const delta_real f1 = ((((x[1] * x[1]) + (t12 * t12)) + (t16 * t16)) - k->c[24]);
-        const delta_real f2 = ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k->c[24]);
-        const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k->c[24]);
-        const delta_real det_phi_x = t18;
         if (!(fabs(f1) <= k->c[60])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f2) <= k->c[60])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f3) <= k->c[60])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[61])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            Y[0] = y1_1;
-            Y[1] = y1_2;
-            Y[2] = y1_3;
-            Y[3] = y1_4;
-            Y[4] = y1_5;
-            Y[5] = y1_6;
-            Y[6] = y1_7;
-            Y[7] = y1_8;
-            Y[8] = y1_9;
-            Y[9] = y1_10;
-            Y[10] = y1_11;
-            Y[11] = y1_12;
-            Y[12] = y1_13;
-            Y[13] = y1_14;
-            Y[14] = y1_15;
-            Y[15] = y1_16;
-            Y[16] = y1_17;
-            Y[17] = y2_1;
-            Y[18] = y2_2;
-            Y[19] = y2_3;
-            Y[20] = y2_4;
-            Y[21] = y2_5;
-            Y[22] = y2_6;
-            Y[23] = y2_7;
-            Y[24] = y2_8;
-            Y[25] = y2_9;
-            Y[26] = y2_10;
-            Y[27] = y2_11;
-            Y[28] = y2_12;
-            Y[29] = y2_13;
-            Y[30] = y2_14;
-            Y[31] = y2_15;
-            Y[32] = y2_16;
-            Y[33] = y2_17;
-            Y[34] = y3_1;
-            Y[35] = y3_2;
-            Y[36] = y3_3;
-            Y[37] = y3_4;
-            Y[38] = y3_5;
-            Y[39] = y3_6;
-            Y[40] = y3_7;
-            Y[41] = y3_8;
-            Y[42] = y3_9;
-            Y[43] = y3_10;
-            Y[44] = y3_11;
-            Y[45] = y3_12;
-            Y[46] = y3_13;
-            Y[47] = y3_14;
-            Y[48] = y3_15;
-            Y[49] = y3_16;
-            Y[50] = y3_17;
+            const delta_real t14 = (x[0] + (k->c[15] + (t2 * k->c[16])));
+            const delta_real t3 = (x[1] + (k->c[13] - (t2 * k->c[14])));
+            const delta_real t7 = (x[2] + (t1 * k->c[0]));
+            const delta_real f2 = ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k->c[24]);
+            if (!(fabs(f2) <= k->c[60])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t13 = (x[0] + (k->c[15] + (t5 * k->c[16])));
+                const delta_real t8 = (x[1] + (k->c[12] + (t5 * k->c[14])));
+                const delta_real t6 = (x[2] + (t4 * k->c[0]));
+                const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k->c[24]);
+                if (!(fabs(f3) <= k->c[60])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t9 = ((t3 * t6) - (t7 * t8));
+                    const delta_real t15 = ((t7 * t13) - (t14 * t6));
+                    const delta_real t17 = ((t14 * t8) - (t3 * t13));
+                    const delta_real t18 = (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
+                    const delta_real det_phi_x = t18;
+                    if (!(fabs(det_phi_x) > k->c[61])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t0 = (xdd[0] * 2.0);
+                        const delta_real t19 = (1.0 / t18);
+                        const delta_real t20 = (((t10 * (k->c[11] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t11))) * t19);
+                        const delta_real t21 = (t9 * t20);
+                        const delta_real t22 = (xdd[1] * 2.0);
+                        const delta_real t23 = (t15 * t20);
+                        const delta_real t24 = (xdd[2] * 2.0);
+                        const delta_real t25 = (t17 * t20);
+                        const delta_real t26 = ((0.5 * (((-(t0 * t21)) - (t22 * t23)) - (t24 * t25))) - (k->c[38] * t25));
+                        const delta_real t27 = (k->c[0] * t11);
+                        const delta_real t28 = (thd[2] * thd[2]);
+                        const delta_real t29 = (t4 * t28);
+                        const delta_real t30 = (thd[1] * thd[1]);
+                        const delta_real t31 = (t1 * t30);
+                        const delta_real t32 = (thdd[1] * t2);
+                        const delta_real t33 = (thdd[2] * t5);
+                        const delta_real t34 = ((thdd[2] * t4) + (t5 * t28));
+                        const delta_real t35 = (t34 * k->c[16]);
+                        const delta_real t36 = ((thdd[1] * t1) + (t2 * t30));
+                        const delta_real t37 = (k->c[16] * t36);
+                        const delta_real t38 = (thd[0] * thd[0]);
+                        const delta_real t39 = (thdd[0] * t11);
+                        const delta_real t40 = ((t10 * t38) - t39);
+                        const delta_real t41 = (k->c[0] * t40);
+                        const delta_real t42 = (t27 - t25);
+                        const delta_real t43 = (k->c[14] * t36);
+                        const delta_real t44 = (t34 * k->c[14]);
+                        const delta_real t45 = (thdd[0] * t10);
+                        const delta_real t46 = (t45 + (t11 * t38));
+                        const delta_real t47 = (t46 * k->c[0]);
+                        const delta_real t48 = ((k->c[0] * t10) - t21);
+                        const delta_real t49 = (xdd[2] + (k->c[0] * (t39 - (thd[0] * (thd[0] * t10)))));
+                        const delta_real t50 = (xdd[0] + (k->c[0] * (t45 + (thd[0] * (thd[0] * t11)))));
+                        const delta_real t51 = (xdd[2] * k->c[49]);
+                        const delta_real t52 = (t31 - t32);
+                        const delta_real t53 = (t51 - (k->c[52] * t52));
+                        const delta_real t54 = (0.5 * t53);
+                        const delta_real t55 = (t29 - t33);
+                        const delta_real t56 = (t51 - (k->c[52] * t55));
+                        const delta_real t57 = (0.5 * t56);
+                        const delta_real t58 = (xdd[0] * k->c[46]);
+                        const delta_real t59 = (t36 * k->c[51]);
+                        const delta_real t60 = (t58 - t59);
+                        const delta_real t61 = (t34 * k->c[51]);
+                        const delta_real t62 = (t58 - t61);
+                        const delta_real t63 = (t51 - (k->c[52] * t40));
+                        const delta_real t64 = (0.5 * t63);
+                        const delta_real t65 = (t36 * k->c[55]);
+                        const delta_real t66 = (xdd[1] * k->c[49]);
+                        const delta_real t67 = (t65 + t66);
+                        const delta_real t68 = (xdd[1] * k->c[46]);
+                        const delta_real t69 = (t34 * k->c[55]);
+                        const delta_real t70 = (t68 - t69);
+                        const delta_real t71 = (t46 * k->c[50]);
+                        const delta_real t72 = (xdd[2] + (k->c[0] * (t33 - (thd[2] * (thd[2] * t4)))));
+                        const delta_real t73 = (k->c[46] * t25);
+                        const delta_real t74 = (2.0 * (0.5 * t73));
+                        const delta_real t75 = (xdd[1] - (t34 * k->c[14]));
+                        const delta_real t76 = (k->c[46] * t23);
+                        const delta_real t77 = (2.0 * (0.5 * t76));
+                        const delta_real t78 = (xdd[0] - (k->c[16] * t34));
+                        const delta_real t79 = (k->c[46] * t21);
+                        const delta_real t80 = (2.0 * (0.5 * t79));
+                        const delta_real t81 = (xdd[2] + (k->c[0] * (t32 - (thd[1] * (thd[1] * t1)))));
+                        const delta_real t82 = (xdd[1] + (k->c[14] * t36));
+                        const delta_real t83 = (xdd[0] - (k->c[16] * t36));
+                        const delta_real t84 = (k->c[46] * t42);
+                        const delta_real t85 = (k->c[46] * t48);
+                        const delta_real t86 = (xdd[0] * k->c[49]);
+                        const delta_real t87 = (t86 + (k->c[52] * t46));
+                        const delta_real t88 = (xdd[1] * k->c[49]);
+                        const delta_real t89 = (t86 - (k->c[50] * t36));
+                        const delta_real t90 = (t88 + (k->c[54] * t36));
+                        const delta_real t91 = (t86 - (k->c[50] * t34));
+                        const delta_real t92 = (t88 - (t34 * k->c[54]));
+                        const delta_real t93 = (k->c[59] + (x[0] * k->c[16]));
+                        const delta_real t94 = (x[1] * k->c[14]);
+                        const delta_real t95 = (t19 * ((t1 * (t93 - t94)) - (k->c[0] * (x[2] * t2))));
+                        const delta_real t96 = (((x[1] * t13) - (t12 * t8)) * t95);
+                        const delta_real t97 = (((t16 * t8) - (x[1] * t6)) * t95);
+                        const delta_real t98 = (((t12 * t6) - (t16 * t13)) * t95);
+                        const delta_real t99 = ((k->c[38] * t96) + (0.5 * (((t0 * t97) + (t22 * t98)) + (t24 * t96))));
+                        const delta_real t100 = (k->c[0] * t2);
+                        const delta_real t101 = (k->c[0] * t52);
+                        const delta_real t102 = (t100 + t96);
+                        const delta_real t103 = ((t1 * k->c[14]) + t98);
+                        const delta_real t104 = (t97 - (t1 * k->c[16]));
+                        const delta_real t105 = (k->c[0] * t55);
+                        const delta_real t106 = (t71 + (xdd[0] * k->c[49]));
+                        const delta_real t107 = (k->c[46] * t96);
+                        const delta_real t108 = (2.0 * (0.5 * t107));
+                        const delta_real t109 = (k->c[46] * t98);
+                        const delta_real t110 = (2.0 * (0.5 * t109));
+                        const delta_real t111 = (k->c[46] * t97);
+                        const delta_real t112 = (2.0 * (0.5 * t111));
+                        const delta_real t113 = (k->c[46] * t102);
+                        const delta_real t114 = (k->c[46] * t103);
+                        const delta_real t115 = (k->c[46] * t104);
+                        const delta_real t116 = (t19 * ((t4 * (t94 + t93)) - (k->c[0] * (x[2] * t5))));
+                        const delta_real t117 = (((t12 * t3) - (x[1] * t14)) * t116);
+                        const delta_real t118 = (((x[1] * t7) - (t16 * t3)) * t116);
+                        const delta_real t119 = (((t16 * t14) - (t12 * t7)) * t116);
+                        const delta_real t120 = ((k->c[38] * t117) + (0.5 * (((t0 * t118) + (t22 * t119)) + (t24 * t117))));
+                        const delta_real t121 = (k->c[0] * t5);
+                        const delta_real t122 = (t121 + t117);
+                        const delta_real t123 = (t119 - (t4 * k->c[14]));
+                        const delta_real t124 = (t118 - (t4 * k->c[16]));
+                        const delta_real t125 = (k->c[46] * t122);
+                        const delta_real t126 = (k->c[46] * t123);
+                        const delta_real t127 = (k->c[46] * t124);
+                        const delta_real t128 = (k->c[46] * t117);
+                        const delta_real t129 = (2.0 * (0.5 * t128));
+                        const delta_real t130 = (k->c[46] * t119);
+                        const delta_real t131 = (2.0 * (0.5 * t130));
+                        const delta_real t132 = (k->c[46] * t118);
+                        const delta_real t133 = (2.0 * (0.5 * t132));
+                        const delta_real y1_1 = t26;
+                        const delta_real y1_2 = t26;
+                        const delta_real y1_3 = 0.0;
+                        const delta_real y1_4 = (k->c[47] * t11);
+                        const delta_real y1_5 = thdd[0];
+                        const delta_real y1_6 = thdd[0];
+                        const delta_real y1_7 = thdd[0];
+                        const delta_real y1_8 = ((thdd[0] * k->c[30]) - (t11 * k->c[48]));
+                        const delta_real y1_9 = (k->c[46] * ((((((((k->c[38] * ((t27 - (t25 + t25)) - t25)) - ((k->c[0] * (((t29 + t31) - t32) - t33)) * t25)) - ((t35 + t37) * t21)) + (t41 * t42)) + ((t43 - t44) * t23)) - (t47 * t48)) - (t49 * (t11 * k->c[0]))) - (t50 * (t10 * k->c[0]))));
+                        const delta_real y1_10 = (0.5 * (k->c[46] * ((((((((((((((((-t54) - t57) * t25) + (((-t60) - t62) * t21)) + (t64 * t42)) + (((-t67) - t70) * t23)) + ((t58 + t71) * t48)) - (t72 * t74)) - (t75 * t77)) - (t78 * t80)) - (t81 * t74)) - (t82 * t77)) - (t83 * t80)) + (t49 * (2.0 * (0.5 * t84)))) - (xdd[1] * t77)) + (t50 * (2.0 * (0.5 * t85))))));
+                        const delta_real y1_11 = (0.5 * (((((((((t87 * t85) - (t88 * t76)) + (t63 * t84)) - (t89 * t79)) - (t90 * t76)) - (t53 * t73)) - (t91 * t79)) - (t92 * t76)) - (t56 * t73)));
+                        const delta_real y1_12 = thd[0];
+                        const delta_real y1_13 = 0.0;
+                        const delta_real y1_14 = 0.0;
+                        const delta_real y1_15 = delta_sign(thd[0]);
+                        const delta_real y1_16 = 0.0;
+                        const delta_real y1_17 = 0.0;
+                        const delta_real y2_1 = t99;
+                        const delta_real y2_2 = t99;
+                        const delta_real y2_3 = 0.0;
+                        const delta_real y2_4 = (k->c[47] * t2);
+                        const delta_real y2_5 = thdd[1];
+                        const delta_real y2_6 = thdd[1];
+                        const delta_real y2_7 = thdd[1];
+                        const delta_real y2_8 = ((thdd[1] * k->c[30]) - (t2 * k->c[48]));
+                        const delta_real y2_9 = (k->c[46] * ((t83 * (t1 * k->c[16])) + (((((((((k->c[38] * (t96 + (t100 + (t96 + t96)))) + (t101 * t102)) - (t43 * t103)) + (t37 * t104)) + ((t105 + t41) * t96)) + (t44 * t98)) + ((t35 - t47) * t97)) - (t81 * (t2 * k->c[0]))) - (t82 * (t1 * k->c[14])))));
+                        const delta_real y2_10 = (0.5 * (k->c[46] * (((((((((((((((t54 * t102) + ((t68 + t65) * t103)) + (t60 * t104)) + ((t64 + t57) * t96)) + ((t66 - t69) * t98)) + ((t106 - t61) * t97)) + (t72 * t108)) + (t75 * t110)) + (t78 * t112)) + (t81 * (2.0 * (0.5 * t113)))) + (t82 * (2.0 * (0.5 * t114)))) + (t83 * (2.0 * (0.5 * t115)))) + (t49 * t108)) + (xdd[1] * t110)) + (t50 * t112))));
+                        const delta_real y2_11 = (0.5 * (((((((((t87 * t111) + (t88 * t109)) + (t63 * t107)) + (t89 * t115)) + (t90 * t114)) + (t53 * t113)) + (t91 * t111)) + (t92 * t109)) + (t56 * t107)));
+                        const delta_real y2_12 = 0.0;
+                        const delta_real y2_13 = thd[1];
+                        const delta_real y2_14 = 0.0;
+                        const delta_real y2_15 = 0.0;
+                        const delta_real y2_16 = delta_sign(thd[1]);
+                        const delta_real y2_17 = 0.0;
+                        const delta_real y3_1 = t120;
+                        const delta_real y3_2 = t120;
+                        const delta_real y3_3 = 0.0;
+                        const delta_real y3_4 = (k->c[47] * t5);
+                        const delta_real y3_5 = thdd[2];
+                        const delta_real y3_6 = thdd[2];
+                        const delta_real y3_7 = thdd[2];
+                        const delta_real y3_8 = ((thdd[2] * k->c[30]) - (t5 * k->c[48]));
+                        const delta_real y3_9 = (k->c[46] * ((t78 * (t4 * k->c[16])) + ((t75 * (t4 * k->c[14])) + ((((((((k->c[38] * (t117 + (t121 + (t117 + t117)))) + (t105 * t122)) + (t44 * t123)) + (t35 * t124)) + ((t101 + t41) * t117)) - (t43 * t119)) + ((t37 - t47) * t118)) - (t72 * (t5 * k->c[0]))))));
+                        const delta_real y3_10 = (0.5 * (k->c[46] * (((((((((((((((t57 * t122) + (t70 * t123)) + (t62 * t124)) + ((t64 + t54) * t117)) + (t67 * t119)) + ((t106 - t59) * t118)) + (t72 * (2.0 * (0.5 * t125)))) + (t75 * (2.0 * (0.5 * t126)))) + (t78 * (2.0 * (0.5 * t127)))) + (t81 * t129)) + (t82 * t131)) + (t83 * t133)) + (t49 * t129)) + (xdd[1] * t131)) + (t50 * t133))));
+                        const delta_real y3_11 = (0.5 * (((((((((t87 * t132) + (t88 * t130)) + (t63 * t128)) + (t89 * t132)) + (t90 * t130)) + (t53 * t128)) + (t91 * t127)) + (t92 * t126)) + (t56 * t125)));
+                        const delta_real y3_12 = 0.0;
+                        const delta_real y3_13 = 0.0;
+                        const delta_real y3_14 = thd[2];
+                        const delta_real y3_15 = 0.0;
+                        const delta_real y3_16 = 0.0;
+                        const delta_real y3_17 = delta_sign(thd[2]);
+                        if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
+                            status = DELTA_EINVAL;
+                        } else {
+                            Y[0] = y1_1;
+                            Y[1] = y1_2;
+                            Y[2] = y1_3;
+                            Y[3] = y1_4;
+                            Y[4] = y1_5;
+                            Y[5] = y1_6;
+                            Y[6] = y1_7;
+                            Y[7] = y1_8;
+                            Y[8] = y1_9;
+                            Y[9] = y1_10;
+                            Y[10] = y1_11;
+                            Y[11] = y1_12;
+                            Y[12] = y1_13;
+                            Y[13] = y1_14;
+                            Y[14] = y1_15;
+                            Y[15] = y1_16;
+                            Y[16] = y1_17;
+                            Y[17] = y2_1;
+                            Y[18] = y2_2;
+                            Y[19] = y2_3;
+                            Y[20] = y2_4;
+                            Y[21] = y2_5;
+                            Y[22] = y2_6;
+                            Y[23] = y2_7;
+                            Y[24] = y2_8;
+                            Y[25] = y2_9;
+                            Y[26] = y2_10;
+                            Y[27] = y2_11;
+                            Y[28] = y2_12;
+                            Y[29] = y2_13;
+                            Y[30] = y2_14;
+                            Y[31] = y2_15;
+                            Y[32] = y2_16;
+                            Y[33] = y2_17;
+                            Y[34] = y3_1;
+                            Y[35] = y3_2;
+                            Y[36] = y3_3;
+                            Y[37] = y3_4;
+                            Y[38] = y3_5;
+                            Y[39] = y3_6;
+                            Y[40] = y3_7;
+                            Y[41] = y3_8;
+                            Y[42] = y3_9;
+                            Y[43] = y3_10;
+                            Y[44] = y3_11;
+                            Y[45] = y3_12;
+                            Y[46] = y3_13;
+                            Y[47] = y3_14;
+                            Y[48] = y3_15;
+                            Y[49] = y3_16;
+                            Y[50] = y3_17;
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -2120,371 +2040,743 @@ int delta_f_regressor_mixed(const delta_f_coeffs *k,
 int delta_f_selftest(void)
 {
     int bad = 0;
-    const delta_params p = {
-        0.25 /* r_f */,
-        0.1 /* r_e */,
-        0.375 /* l1 */,
-        0.9 /* l2 */,
-        0.122 /* a1 */,
-        0.45 /* a2 */,
-        0.94 /* m0 */,
-        1.4 /* m1 */,
-        0.39 /* m2 */,
-        0.035 /* I1 */,
-        0.026325 /* I2 */,
-        0.0 /* I3 */,
-        1.0 /* kr */,
-        0.0 /* m_p */,
-        9.81 /* g */,
-        0.0 /* fv1 */,
-        0.0 /* fv2 */,
-        0.0 /* fv3 */,
-        0.0 /* fc1 */,
-        0.0 /* fc2 */,
-        0.0 /* fc3 */
-    };
-    delta_f_coeffs k;
-    if (delta_f_prepare(&p, &k) != DELTA_OK) {
-        bad = 207;
-    } else {
-        { /* tau_mixed: a consistent state. */
-            const delta_real x[3] = { (-0.2139829916904116), (-0.13825177312088335), (-0.6487552104625806) };
-            const delta_real xd[3] = { (-2.180149018538202), 1.26988614890461, (-2.916892732918373) };
-            const delta_real xdd[3] = { (-4.809344954619576), (-14.836474031525995), (-13.653154385079553) };
-            const delta_real th[3] = { 0.336728266833164, (-0.07310854645795704), (-0.6042901103594748) };
-            const delta_real thd[3] = { 10.631116008608009, 4.68448819615584, 12.972920585591234 };
-            const delta_real thdd[3] = { (-20.480664356719384), 84.60199409821746, (-91.68529416379943) };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            if (delta_f_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-0.7597905862770769), 1.1548568471737302e-11);
-                bad += delta_selftest_far(tau[1], 8.538942097105664, 1.1548568471737302e-11);
-                bad += delta_selftest_far(tau[2], (-11.548568471737303), 1.1548568471737302e-11);
+    { /* the robot generated for. */
+        const delta_params p = {
+            0.25 /* r_f */,
+            0.1 /* r_e */,
+            0.375 /* l1 */,
+            0.9 /* l2 */,
+            0.122 /* a1 */,
+            0.45 /* a2 */,
+            0.94 /* m0 */,
+            1.4 /* m1 */,
+            0.39 /* m2 */,
+            0.035 /* I1 */,
+            0.026325 /* I2 */,
+            0.0 /* I3 */,
+            1.0 /* kr */,
+            0.0 /* m_p */,
+            9.81 /* g */,
+            0.0 /* fv1 */,
+            0.0 /* fv2 */,
+            0.0 /* fv3 */,
+            0.0 /* fc1 */,
+            0.0 /* fc2 */,
+            0.0 /* fc3 */
+        };
+        delta_f_coeffs k;
+        if (delta_f_prepare(&p, &k) != DELTA_OK) {
+            bad += 207;
+        } else {
+            { /* tau_mixed: a consistent state. */
+                const delta_real x[3] = { (-0.2139829916904116), (-0.13825177312088335), (-0.6487552104625806) };
+                const delta_real xd[3] = { (-2.180149018538202), 1.26988614890461, (-2.916892732918373) };
+                const delta_real xdd[3] = { (-4.809344954619576), (-14.836474031525995), (-13.653154385079553) };
+                const delta_real th[3] = { 0.336728266833164, (-0.07310854645795704), (-0.6042901103594748) };
+                const delta_real thd[3] = { 10.631116008608009, 4.68448819615584, 12.972920585591234 };
+                const delta_real thdd[3] = { (-20.480664356719384), 84.60199409821746, (-91.68529416379943) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_f_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-0.7597905862770769), 1.1548568471737302e-11);
+                    bad += delta_selftest_far(tau[1], 8.538942097105664, 1.1548568471737302e-11);
+                    bad += delta_selftest_far(tau[2], (-11.548568471737303), 1.1548568471737302e-11);
+                }
+            }
+            { /* tau_mixed_ext: a consistent state. */
+                const delta_real x[3] = { 0.23555458675341928, (-0.18897382354956715), (-0.9747550156852748) };
+                const delta_real xd[3] = { (-0.8032640791893049), (-1.232280009826361), 1.9456579890760395 };
+                const delta_real xdd[3] = { 1.5915605857316777, 53.6503166201955, 30.621942253203912 };
+                const delta_real th[3] = { 0.36941461233621165, 1.0589632961384177, 0.6507014164744108 };
+                const delta_real thd[3] = { (-3.6079079101858365), (-3.1075995725841152), (-6.580455884655177) };
+                const delta_real thdd[3] = { (-98.17978333879658), (-116.98558605291745), (-29.5926506405684) };
+                const delta_real h_ext[3] = { (-6.538355357672003), 3.1654604639370945, (-14.580026805437868) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_f_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-33.43031429515875), 4.148547744893672e-11);
+                    bad += delta_selftest_far(tau[1], (-41.48547744893672), 4.148547744893672e-11);
+                    bad += delta_selftest_far(tau[2], 14.968032190208735, 4.148547744893672e-11);
+                }
+            }
+            { /* tau_joint: a consistent state. */
+                const delta_real th[3] = { (-0.41974998947470715), (-0.5694354279909778), 0.3219548796220086 };
+                const delta_real thd[3] = { 1.237192504773472, 9.449767743838786, (-2.61378583748432) };
+                const delta_real thdd[3] = { 115.33392702862605, (-259.12894132528965), 46.80875663322674 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_f_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 22.34518114900613, 5.1729540535800146e-11);
+                    bad += delta_selftest_far(tau[1], (-51.72954053580015), 5.1729540535800146e-11);
+                    bad += delta_selftest_far(tau[2], 8.79975611948813, 5.1729540535800146e-11);
+                    bad += delta_selftest_far(cart.x[0], 0.08956569320726915, 1e-12);
+                    bad += delta_selftest_far(cart.x[1], 0.22691890624497912, 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.6193119623376115), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], 0.7191174570545645, 2.4992707128145763e-12);
+                    bad += delta_selftest_far(cart.xd[1], (-2.4992707128145764), 2.4992707128145763e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-1.4347323829323626), 2.4992707128145763e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-59.14931824498178), 5.914931824498178e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 53.580910811139, 5.914931824498178e-11);
+                    bad += delta_selftest_far(cart.xdd[2], 25.580246026213143, 5.914931824498178e-11);
+                }
+            }
+            { /* tau_joint_ext: a consistent state. */
+                const delta_real th[3] = { 0.2874712706705445, 0.9235238034150824, 0.6587346948481424 };
+                const delta_real thd[3] = { (-5.764269371343466), (-9.253653407373692), (-9.09650511721435) };
+                const delta_real thdd[3] = { 174.64181174608598, 201.23607139694082, 132.35639803055022 };
+                const delta_real h_ext[3] = { 10.157455495668767, (-19.4235374516454), (-0.022501236437932448) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_f_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 29.084362403347775, 3.120095036543356e-11);
+                    bad += delta_selftest_far(tau[1], 31.200950365433563, 3.120095036543356e-11);
+                    bad += delta_selftest_far(tau[2], 3.957457231267621, 3.120095036543356e-11);
+                    bad += delta_selftest_far(cart.x[0], 0.23682929285588272, 1e-12);
+                    bad += delta_selftest_far(cart.x[1], (-0.11988382146826305), 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.9555684690700987), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-2.1235384326338678), 2.8758338748279623e-12);
+                    bad += delta_selftest_far(cart.xd[1], 0.5384762635842977, 2.8758338748279623e-12);
+                    bad += delta_selftest_far(cart.xd[2], 2.875833874827962, 2.8758338748279623e-12);
+                    bad += delta_selftest_far(cart.xdd[0], 6.178341496660643, 5.582426908141906e-11);
+                    bad += delta_selftest_far(cart.xdd[1], (-37.65225324495431), 5.582426908141906e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-55.82426908141906), 5.582426908141906e-11);
+                }
+            }
+            { /* tau_cartesian: a consistent state. */
+                const delta_real x[3] = { (-0.0624603815571039), 0.21425860885063133, (-0.7850452107409374) };
+                const delta_real xd[3] = { 0.3461968148209351, 2.8377171827547496, 1.2296999553368648 };
+                const delta_real xdd[3] = { (-15.515608531940906), (-3.8099415244690817), 58.78640187969384 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_f_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-11.193428872539032), 4.033466617251998e-11);
+                    bad += delta_selftest_far(tau[1], (-40.33466617251998), 4.033466617251998e-11);
+                    bad += delta_selftest_far(tau[2], (-23.558494316466756), 4.033466617251998e-11);
+                    bad += delta_selftest_far(joint.th[0], 0.3265882557298024, 1e-12);
+                    bad += delta_selftest_far(joint.th[1], (-0.1624609836339486), 1e-12);
+                    bad += delta_selftest_far(joint.th[2], 0.4737688210639546, 1e-12);
+                    bad += delta_selftest_far(joint.thd[0], (-1.3336140828236576), 5.5730248903739405e-12);
+                    bad += delta_selftest_far(joint.thd[1], (-5.573024890373941), 5.5730248903739405e-12);
+                    bad += delta_selftest_far(joint.thd[2], 3.5150059509561205, 5.5730248903739405e-12);
+                    bad += delta_selftest_far(joint.thdd[0], (-74.39227846013634), 1.576416670223631e-10);
+                    bad += delta_selftest_far(joint.thdd[1], (-157.64166702236312), 1.576416670223631e-10);
+                    bad += delta_selftest_far(joint.thdd[2], (-100.23651536162104), 1.576416670223631e-10);
+                }
+            }
+            { /* tau_cartesian: a pose far below the base. */
+                const delta_real x[3] = { 0.0, 0.0, (-15.25) };
+                const delta_real xd[3] = { 0.0, 0.0, 0.0 };
+                const delta_real xdd[3] = { 0.0, 0.0, 0.0 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_f_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.0, 1e-12);
+                    bad += delta_selftest_far(tau[1], 0.0, 1e-12);
+                    bad += delta_selftest_far(tau[2], 0.0, 1e-12);
+                }
+            }
+            { /* tau_cartesian_ext: a consistent state. */
+                const delta_real x[3] = { 0.26197553435511783, (-0.14418808323965462), (-0.7688808012303668) };
+                const delta_real xd[3] = { 0.12432221893756168, (-0.46702074949354966), (-0.1580030807482018) };
+                const delta_real xdd[3] = { 9.499120417581949, (-12.106904647201134), (-17.314455805657282) };
+                const delta_real h_ext[3] = { 8.519587416848214, (-12.45579665103811), (-9.319459435325147) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_f_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.8972811727598602, 6.180230493249475e-12);
+                    bad += delta_selftest_far(tau[1], 6.180230493249475, 6.180230493249475e-12);
+                    bad += delta_selftest_far(tau[2], 1.3772048822928584, 6.180230493249475e-12);
+                    bad += delta_selftest_far(joint.th[0], (-0.22168942506621406), 1e-12);
+                    bad += delta_selftest_far(joint.th[1], 0.6559370694252611, 1e-12);
+                    bad += delta_selftest_far(joint.th[2], 0.2607892909835741, 1e-12);
+                    bad += delta_selftest_far(joint.thd[0], 0.5861943456050195, 1.2259287807370756e-12);
+                    bad += delta_selftest_far(joint.thd[1], 1.2259287807370756, 1.2259287807370756e-12);
+                    bad += delta_selftest_far(joint.thd[2], 0.10472026017484314, 1.2259287807370756e-12);
+                    bad += delta_selftest_far(joint.thdd[0], 49.0376759430068, 6.337663489751423e-11);
+                    bad += delta_selftest_far(joint.thdd[1], 63.376634897514236, 6.337663489751423e-11);
+                    bad += delta_selftest_far(joint.thdd[2], 44.90712533669241, 6.337663489751423e-11);
+                }
+            }
+            { /* forward_joint: a consistent state. */
+                const delta_real th[3] = { 0.29062532370915545, 0.001608303700484703, (-0.549311728402947) };
+                const delta_real thd[3] = { 10.686676168866363, 1.3007430110561329, 12.47339242420348 };
+                const delta_real tau[3] = { 7.360804014884067, (-15.771859075776575), 13.459877001679644 };
+                delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_f_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], 15.440984055502618, 4.553406311422429e-11);
+                    bad += delta_selftest_far(thdd[1], 32.67585279342095, 4.553406311422429e-11);
+                    bad += delta_selftest_far(thdd[2], 45.53406311422429, 4.553406311422429e-11);
+                    bad += delta_selftest_far(cart.x[0], (-0.18205654938123872), 1e-12);
+                    bad += delta_selftest_far(cart.x[1], (-0.14768747095917778), 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.664457691400681), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-2.476007386485051), 2.7709255200334134e-12);
+                    bad += delta_selftest_far(cart.xd[1], 2.1848731177092944, 2.7709255200334134e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.7709255200334133), 2.7709255200334134e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-15.716311659755299), 3.5105104172720016e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 35.10510417272002, 3.5105104172720016e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-22.277875827781664), 3.5105104172720016e-11);
+                }
+            }
+            { /* forward_joint_ext: a consistent state. */
+                const delta_real th[3] = { (-0.2321713899297204), (-0.5106253251522787), (-0.5029384781890075) };
+                const delta_real thd[3] = { 12.764115043701239, 13.51613310451761, 10.170635346645902 };
+                const delta_real tau[3] = { (-15.06901182594859), 16.269685951890736, (-12.650840888911098) };
+                const delta_real h_ext[3] = { 11.274919006586668, (-7.731730266076466), 13.017702068041416 };
+                delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_f_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], (-142.12955578822724), 1.4212955578822724e-10);
+                    bad += delta_selftest_far(thdd[1], 28.993434018370287, 1.4212955578822724e-10);
+                    bad += delta_selftest_far(thdd[2], (-94.35862168164189), 1.4212955578822724e-10);
+                    bad += delta_selftest_far(cart.x[0], (-0.06866619566467669), 1e-12);
+                    bad += delta_selftest_far(cart.x[1], 0.0016279311448252046, 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.5988457341255894), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-0.9923301222942447), 2.87633269761438e-12);
+                    bad += delta_selftest_far(cart.xd[1], (-0.6901044460401908), 2.87633269761438e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.87633269761438), 2.87633269761438e-12);
+                    bad += delta_selftest_far(cart.xdd[0], 24.693319649769737, 4.22510900588365e-11);
+                    bad += delta_selftest_far(cart.xdd[1], (-42.2510900588365), 4.22510900588365e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-32.68922440629389), 4.22510900588365e-11);
+                }
+            }
+            { /* mass_joint: a consistent state. */
+                const delta_real th[3] = { 0.5382911458148445, 0.9605950974398481, 0.5023679362194731 };
+                delta_real mass[9] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_f_mass_joint(&k, th, mass) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(mass[0], 0.431575565661613, 1e-12);
+                    bad += delta_selftest_far(mass[1], (-0.1739676886159027), 1e-12);
+                    bad += delta_selftest_far(mass[2], (-0.08271470798734451), 1e-12);
+                    bad += delta_selftest_far(mass[3], (-0.1739676886159027), 1e-12);
+                    bad += delta_selftest_far(mass[4], 0.4912689115021093, 1e-12);
+                    bad += delta_selftest_far(mass[5], (-0.16742804380190532), 1e-12);
+                    bad += delta_selftest_far(mass[6], (-0.08271470798734451), 1e-12);
+                    bad += delta_selftest_far(mass[7], (-0.16742804380190532), 1e-12);
+                    bad += delta_selftest_far(mass[8], 0.4288754530482542, 1e-12);
+                }
+            }
+            { /* energy_joint: a consistent state. */
+                const delta_real th[3] = { (-0.2884396096580696), (-0.3084606970993137), (-0.697989204869782) };
+                const delta_real thd[3] = { (-1.2281465919778218), (-0.09330847326963972), 4.337562487429012 };
+                delta_real energy[2] = { 0.0, 0.0 };
+                if (delta_f_energy_joint(&k, th, thd, energy) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(energy[0], 1.6229874299616889, 5.910880981068815e-12);
+                    bad += delta_selftest_far(energy[1], (-5.910880981068815), 5.910880981068815e-12);
+                }
+            }
+            { /* regressor_joint: a consistent state. */
+                const delta_real th[3] = { 0.9367568550366657, 0.3446783455357921, 0.7133464892665411 };
+                const delta_real thd[3] = { 6.303542179073163, 5.415788977759571, 8.21177409411899 };
+                const delta_real thdd[3] = { 53.87576773948086, 12.845650581723135, (-14.324315878009129) };
+                delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_f_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], 11.421005256294569, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[1], 11.421005256294569, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[2], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[3], (-5.811482717485478), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[4], 53.87576773948086, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[5], 53.87576773948086, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[6], 53.87576773948086, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[7], 5.3969738193074415, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[8], (-2.764312584446695), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[9], 38.708547253800376, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[10], 38.70854725380036, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[11], 6.303542179073163, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[12], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[13], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[14], 1.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[15], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[16], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[17], (-3.428585067476235), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[18], (-3.428585067476235), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[19], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[20], (-9.23301686851603), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[21], 12.845650581723135, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[22], 12.845650581723135, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[23], 12.845650581723135, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[24], (-1.6559617126386952), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[25], (-19.64246947189053), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[26], 11.170900043100579, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[27], 11.170900043100577, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[28], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[29], 5.415788977759571, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[30], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[31], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[32], 1.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[33], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[34], (-12.529996864737784), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[35], (-12.529996864737784), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[36], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[37], (-7.4180892960480715), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[38], (-14.324315878009129), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[39], (-14.324315878009129), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[40], (-14.324315878009129), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[41], (-4.79614040636306), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[42], (-8.288320314959439), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[43], (-31.2769900054158), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[44], (-31.276990005415804), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[45], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[46], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[47], 8.21177409411899, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[48], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[49], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[50], 1.0, 5.3875767739480854e-11);
+                }
+            }
+            { /* regressor_mixed: a consistent state. */
+                const delta_real x[3] = { 0.19424678370733317, (-0.05888777940947947), (-0.7140778747613095) };
+                const delta_real xd[3] = { 0.9965810380892863, (-0.41914306454616357), (-0.43908246936708295) };
+                const delta_real xdd[3] = { 28.081947307521247, 5.684801233752523, (-28.85104054527374) };
+                const delta_real th[3] = { (-0.35306009170000896), 0.3069300452185213, 0.11998624389105883 };
+                const delta_real thd[3] = { 0.3446838496638676, 3.179930810687066, 2.1217844576181704 };
+                const delta_real thdd[3] = { 64.30489393694741, 91.9016415606865, 126.66585366337407 };
+                delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_f_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], (-4.212211781702382), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[1], (-4.212211781702382), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[2], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[3], (-9.204909562019699), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[4], 64.30489393694741, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[5], 64.30489393694741, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[6], 64.30489393694741, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[7], 5.591034624125843, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[8], 9.177676847382468, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[9], (-32.700714977626184), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[10], (-32.700714977626184), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[11], 0.3446838496638676, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[12], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[13], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[14], 1.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[15], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[16], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[17], 4.957390009391496, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[18], 4.957390009391496, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[19], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[20], (-9.35153550603672), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[21], 91.9016415606865, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[22], 91.9016415606865, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[23], 91.9016415606865, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[24], 9.416842529707768, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[25], (-1.51317907982273), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[26], 8.416282309021204, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[27], 8.416282309021202, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[28], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[29], 3.179930810687066, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[30], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[31], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[32], 1.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[33], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[34], 9.261780743697807, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[35], 9.261780743697807, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[36], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[37], (-9.739468871659486), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[38], 126.66585366337407, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[39], 126.66585366337407, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[40], 126.66585366337407, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[41], 14.16008484453967, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[42], (-12.622247167558875), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[43], 30.846024490563874, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[44], 30.846024490563874, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[45], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[46], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[47], 2.1217844576181704, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[48], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[49], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[50], 1.0, 1.2666585366337405e-10);
+                }
             }
         }
-        { /* tau_mixed_ext: a consistent state. */
-            const delta_real x[3] = { 0.23555458675341928, (-0.18897382354956715), (-0.9747550156852748) };
-            const delta_real xd[3] = { (-0.8032640791893049), (-1.232280009826361), 1.9456579890760395 };
-            const delta_real xdd[3] = { 1.5915605857316777, 53.6503166201955, 30.621942253203912 };
-            const delta_real th[3] = { 0.36941461233621165, 1.0589632961384177, 0.6507014164744108 };
-            const delta_real thd[3] = { (-3.6079079101858365), (-3.1075995725841152), (-6.580455884655177) };
-            const delta_real thdd[3] = { (-98.17978333879658), (-116.98558605291745), (-29.5926506405684) };
-            const delta_real h_ext[3] = { (-6.538355357672003), 3.1654604639370945, (-14.580026805437868) };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            if (delta_f_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-33.43031429515875), 4.148547744893672e-11);
-                bad += delta_selftest_far(tau[1], (-41.48547744893672), 4.148547744893672e-11);
-                bad += delta_selftest_far(tau[2], 14.968032190208735, 4.148547744893672e-11);
+    }
+    { /* a synthetic robot, every parameter non-zero and distinct. */
+        const delta_params p = {
+            0.23 /* r_f */,
+            0.07 /* r_e */,
+            0.34 /* l1 */,
+            0.83 /* l2 */,
+            0.15 /* a1 */,
+            0.37 /* a2 */,
+            1.13 /* m0 */,
+            1.61 /* m1 */,
+            0.47 /* m2 */,
+            0.043 /* I1 */,
+            0.029 /* I2 */,
+            0.0031 /* I3 */,
+            5.3 /* kr */,
+            0.71 /* m_p */,
+            9.79 /* g */,
+            0.11 /* fv1 */,
+            0.17 /* fv2 */,
+            0.23 /* fv3 */,
+            0.31 /* fc1 */,
+            0.29 /* fc2 */,
+            0.37 /* fc3 */
+        };
+        delta_f_coeffs k;
+        if (delta_f_prepare(&p, &k) != DELTA_OK) {
+            bad += 207;
+        } else {
+            { /* tau_mixed: a consistent state. */
+                const delta_real x[3] = { (-0.20379332541943962), (-0.13166835535322224), (-0.5982964718710464) };
+                const delta_real xd[3] = { (-2.180149018538202), 1.26988614890461, (-2.916892732918373) };
+                const delta_real xdd[3] = { (-4.809344954619576), (-14.836474031525995), (-13.653154385079553) };
+                const delta_real th[3] = { 0.40797908591354093, (-0.024524970083250035), (-0.6045838949839359) };
+                const delta_real thd[3] = { 11.2723720211945, 4.714102041655527, 14.538028325793467 };
+                const delta_real thdd[3] = { (-20.86722745017789), 100.93004056130982, (-128.49975875173612) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_f_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-1.0152568491434681), 2.7331153514650265e-11);
+                    bad += delta_selftest_far(tau[1], 24.14336048914375, 2.7331153514650265e-11);
+                    bad += delta_selftest_far(tau[2], (-27.331153514650264), 2.7331153514650265e-11);
+                }
             }
-        }
-        { /* tau_joint: a consistent state. */
-            const delta_real th[3] = { (-0.41974998947470715), (-0.5694354279909778), 0.3219548796220086 };
-            const delta_real thd[3] = { 1.237192504773472, 9.449767743838786, (-2.61378583748432) };
-            const delta_real thdd[3] = { 115.33392702862605, (-259.12894132528965), 46.80875663322674 };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_f_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 22.34518114900613, 5.1729540535800146e-11);
-                bad += delta_selftest_far(tau[1], (-51.72954053580015), 5.1729540535800146e-11);
-                bad += delta_selftest_far(tau[2], 8.79975611948813, 5.1729540535800146e-11);
-                bad += delta_selftest_far(cart.x[0], 0.08956569320726915, 1e-12);
-                bad += delta_selftest_far(cart.x[1], 0.22691890624497912, 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.6193119623376115), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], 0.7191174570545645, 2.4992707128145763e-12);
-                bad += delta_selftest_far(cart.xd[1], (-2.4992707128145764), 2.4992707128145763e-12);
-                bad += delta_selftest_far(cart.xd[2], (-1.4347323829323626), 2.4992707128145763e-12);
-                bad += delta_selftest_far(cart.xdd[0], (-59.14931824498178), 5.914931824498178e-11);
-                bad += delta_selftest_far(cart.xdd[1], 53.580910811139, 5.914931824498178e-11);
-                bad += delta_selftest_far(cart.xdd[2], 25.580246026213143, 5.914931824498178e-11);
+            { /* tau_mixed_ext: a consistent state. */
+                const delta_real x[3] = { 0.22433770166992312, (-0.1799750700472068), (-0.8989407366875312) };
+                const delta_real xd[3] = { (-0.8032640791893049), (-1.232280009826361), 1.9456579890760395 };
+                const delta_real xdd[3] = { 1.5915605857316777, 53.6503166201955, 30.621942253203912 };
+                const delta_real th[3] = { 0.38719357793224196, 1.1304171295955017, 0.6919652165719323 };
+                const delta_real thd[3] = { (-3.9171505099928017), (-3.459239877988602), (-7.31050550677182) };
+                const delta_real thdd[3] = { (-107.7708349977747), (-127.33210365255216), (-29.210959433177127) };
+                const delta_real h_ext[3] = { (-6.538355357672003), 3.1654604639370945, (-14.580026805437868) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_f_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-55.00584955987485), 7.436070465103371e-11);
+                    bad += delta_selftest_far(tau[1], (-74.36070465103371), 7.436070465103371e-11);
+                    bad += delta_selftest_far(tau[2], 19.715659816087154, 7.436070465103371e-11);
+                }
             }
-        }
-        { /* tau_joint_ext: a consistent state. */
-            const delta_real th[3] = { 0.2874712706705445, 0.9235238034150824, 0.6587346948481424 };
-            const delta_real thd[3] = { (-5.764269371343466), (-9.253653407373692), (-9.09650511721435) };
-            const delta_real thdd[3] = { 174.64181174608598, 201.23607139694082, 132.35639803055022 };
-            const delta_real h_ext[3] = { 10.157455495668767, (-19.4235374516454), (-0.022501236437932448) };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_f_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 29.084362403347775, 3.120095036543356e-11);
-                bad += delta_selftest_far(tau[1], 31.200950365433563, 3.120095036543356e-11);
-                bad += delta_selftest_far(tau[2], 3.957457231267621, 3.120095036543356e-11);
-                bad += delta_selftest_far(cart.x[0], 0.23682929285588272, 1e-12);
-                bad += delta_selftest_far(cart.x[1], (-0.11988382146826305), 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.9555684690700987), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], (-2.1235384326338678), 2.8758338748279623e-12);
-                bad += delta_selftest_far(cart.xd[1], 0.5384762635842977, 2.8758338748279623e-12);
-                bad += delta_selftest_far(cart.xd[2], 2.875833874827962, 2.8758338748279623e-12);
-                bad += delta_selftest_far(cart.xdd[0], 6.178341496660643, 5.582426908141906e-11);
-                bad += delta_selftest_far(cart.xdd[1], (-37.65225324495431), 5.582426908141906e-11);
-                bad += delta_selftest_far(cart.xdd[2], (-55.82426908141906), 5.582426908141906e-11);
+            { /* tau_joint: a consistent state. */
+                const delta_real th[3] = { (-0.390507865022914), (-0.5554675378586758), 0.39767798448445635 };
+                const delta_real thd[3] = { 1.089985050318792, 10.670169122753451, (-3.050895737245654) };
+                const delta_real thdd[3] = { 142.40016962802707, (-303.9230059663169), 56.16547559752949 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_f_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 48.52398046071054, 1.0295709587358775e-10);
+                    bad += delta_selftest_far(tau[1], (-102.95709587358776), 1.0295709587358775e-10);
+                    bad += delta_selftest_far(tau[2], 18.721642848533087, 1.0295709587358775e-10);
+                    bad += delta_selftest_far(cart.x[0], 0.08530066019739913, 1e-12);
+                    bad += delta_selftest_far(cart.x[1], 0.21611324404283716, 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.571143254155797), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], 0.7191174570545634, 2.499270712814576e-12);
+                    bad += delta_selftest_far(cart.xd[1], (-2.499270712814576), 2.499270712814576e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-1.4347323829323617), 2.499270712814576e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-59.14931824498175), 5.914931824498174e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 53.580910811138985, 5.914931824498174e-11);
+                    bad += delta_selftest_far(cart.xdd[2], 25.580246026213135, 5.914931824498174e-11);
+                }
             }
-        }
-        { /* tau_cartesian: a consistent state. */
-            const delta_real x[3] = { (-0.0624603815571039), 0.21425860885063133, (-0.7850452107409374) };
-            const delta_real xd[3] = { 0.3461968148209351, 2.8377171827547496, 1.2296999553368648 };
-            const delta_real xdd[3] = { (-15.515608531940906), (-3.8099415244690817), 58.78640187969384 };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_f_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-11.193428872539032), 4.033466617251998e-11);
-                bad += delta_selftest_far(tau[1], (-40.33466617251998), 4.033466617251998e-11);
-                bad += delta_selftest_far(tau[2], (-23.558494316466756), 4.033466617251998e-11);
-                bad += delta_selftest_far(joint.th[0], 0.3265882557298024, 1e-12);
-                bad += delta_selftest_far(joint.th[1], (-0.1624609836339486), 1e-12);
-                bad += delta_selftest_far(joint.th[2], 0.4737688210639546, 1e-12);
-                bad += delta_selftest_far(joint.thd[0], (-1.3336140828236576), 5.5730248903739405e-12);
-                bad += delta_selftest_far(joint.thd[1], (-5.573024890373941), 5.5730248903739405e-12);
-                bad += delta_selftest_far(joint.thd[2], 3.5150059509561205, 5.5730248903739405e-12);
-                bad += delta_selftest_far(joint.thdd[0], (-74.39227846013634), 1.576416670223631e-10);
-                bad += delta_selftest_far(joint.thdd[1], (-157.64166702236312), 1.576416670223631e-10);
-                bad += delta_selftest_far(joint.thdd[2], (-100.23651536162104), 1.576416670223631e-10);
+            { /* tau_joint_ext: a consistent state. */
+                const delta_real th[3] = { 0.3017067315380616, 0.9866992293931842, 0.7030874430930965 };
+                const delta_real thd[3] = { (-6.280024728728802), (-10.309265584572232), (-10.09106090713333) };
+                const delta_real thdd[3] = { 195.521952997393, 235.1217709242945, 152.7180502123626 };
+                const delta_real h_ext[3] = { 10.157455495668767, (-19.4235374516454), (-0.022501236437932448) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_f_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 57.445427899898995, 7.281591117746055e-11);
+                    bad += delta_selftest_far(tau[1], 72.81591117746055, 7.281591117746055e-11);
+                    bad += delta_selftest_far(tau[2], 13.625454308047505, 7.281591117746055e-11);
+                    bad += delta_selftest_far(cart.x[0], 0.22555170748179326, 1e-12);
+                    bad += delta_selftest_far(cart.x[1], (-0.11417506806501264), 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.8812464770313132), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-2.1235384326338687), 2.875833874827961e-12);
+                    bad += delta_selftest_far(cart.xd[1], 0.538476263584299, 2.875833874827961e-12);
+                    bad += delta_selftest_far(cart.xd[2], 2.8758338748279613, 2.875833874827961e-12);
+                    bad += delta_selftest_far(cart.xdd[0], 6.178341496660653, 5.582426908141906e-11);
+                    bad += delta_selftest_far(cart.xdd[1], (-37.65225324495438), 5.582426908141906e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-55.82426908141906), 5.582426908141906e-11);
+                }
             }
-        }
-        { /* tau_cartesian: a pose far below the base. */
-            const delta_real x[3] = { 0.0, 0.0, (-15.25) };
-            const delta_real xd[3] = { 0.0, 0.0, 0.0 };
-            const delta_real xdd[3] = { 0.0, 0.0, 0.0 };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            if (delta_f_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 0.0, 1e-12);
-                bad += delta_selftest_far(tau[1], 0.0, 1e-12);
-                bad += delta_selftest_far(tau[2], 0.0, 1e-12);
+            { /* tau_cartesian: a consistent state. */
+                const delta_real x[3] = { (-0.05948607767343228), 0.20405581795298222, (-0.72398613879442) };
+                const delta_real xd[3] = { 0.3461968148209351, 2.8377171827547496, 1.2296999553368648 };
+                const delta_real xdd[3] = { (-15.515608531940906), (-3.8099415244690817), 58.78640187969384 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_f_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-21.92454733812012), 7.580694428687523e-11);
+                    bad += delta_selftest_far(tau[1], (-75.80694428687524), 7.580694428687523e-11);
+                    bad += delta_selftest_far(tau[2], (-41.51004003301816), 7.580694428687523e-11);
+                    bad += delta_selftest_far(joint.th[0], 0.3734940671737075, 1e-12);
+                    bad += delta_selftest_far(joint.th[1], (-0.154278554308506), 1e-12);
+                    bad += delta_selftest_far(joint.th[2], 0.5297932457332666, 1e-12);
+                    bad += delta_selftest_far(joint.thd[0], (-1.3425918247386313), 6.224350901227602e-12);
+                    bad += delta_selftest_far(joint.thd[1], (-6.224350901227602), 6.224350901227602e-12);
+                    bad += delta_selftest_far(joint.thd[2], 4.043538768075817, 6.224350901227602e-12);
+                    bad += delta_selftest_far(joint.thdd[0], (-74.75184303395416), 1.7312942747193137e-10);
+                    bad += delta_selftest_far(joint.thdd[1], (-173.12942747193136), 1.7312942747193137e-10);
+                    bad += delta_selftest_far(joint.thdd[2], (-104.91698167550864), 1.7312942747193137e-10);
+                }
             }
-        }
-        { /* tau_cartesian_ext: a consistent state. */
-            const delta_real x[3] = { 0.26197553435511783, (-0.14418808323965462), (-0.7688808012303668) };
-            const delta_real xd[3] = { 0.12432221893756168, (-0.46702074949354966), (-0.1580030807482018) };
-            const delta_real xdd[3] = { 9.499120417581949, (-12.106904647201134), (-17.314455805657282) };
-            const delta_real h_ext[3] = { 8.519587416848214, (-12.45579665103811), (-9.319459435325147) };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_f_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 0.8972811727598602, 6.180230493249475e-12);
-                bad += delta_selftest_far(tau[1], 6.180230493249475, 6.180230493249475e-12);
-                bad += delta_selftest_far(tau[2], 1.3772048822928584, 6.180230493249475e-12);
-                bad += delta_selftest_far(joint.th[0], (-0.22168942506621406), 1e-12);
-                bad += delta_selftest_far(joint.th[1], 0.6559370694252611, 1e-12);
-                bad += delta_selftest_far(joint.th[2], 0.2607892909835741, 1e-12);
-                bad += delta_selftest_far(joint.thd[0], 0.5861943456050195, 1.2259287807370756e-12);
-                bad += delta_selftest_far(joint.thd[1], 1.2259287807370756, 1.2259287807370756e-12);
-                bad += delta_selftest_far(joint.thd[2], 0.10472026017484314, 1.2259287807370756e-12);
-                bad += delta_selftest_far(joint.thdd[0], 49.0376759430068, 6.337663489751423e-11);
-                bad += delta_selftest_far(joint.thdd[1], 63.376634897514236, 6.337663489751423e-11);
-                bad += delta_selftest_far(joint.thdd[2], 44.90712533669241, 6.337663489751423e-11);
+            { /* tau_cartesian: a pose far below the base. */
+                const delta_real x[3] = { 0.0, 0.0, (-14.0) };
+                const delta_real xd[3] = { 0.0, 0.0, 0.0 };
+                const delta_real xdd[3] = { 0.0, 0.0, 0.0 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_f_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.0, 1e-12);
+                    bad += delta_selftest_far(tau[1], 0.0, 1e-12);
+                    bad += delta_selftest_far(tau[2], 0.0, 1e-12);
+                }
             }
-        }
-        { /* forward_joint: a consistent state. */
-            const delta_real th[3] = { 0.29062532370915545, 0.001608303700484703, (-0.549311728402947) };
-            const delta_real thd[3] = { 10.686676168866363, 1.3007430110561329, 12.47339242420348 };
-            const delta_real tau[3] = { 7.360804014884067, (-15.771859075776575), 13.459877001679644 };
-            delta_real thdd[3] = { 0.0, 0.0, 0.0 };
-            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_f_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(thdd[0], 15.440984055502618, 4.553406311422429e-11);
-                bad += delta_selftest_far(thdd[1], 32.67585279342095, 4.553406311422429e-11);
-                bad += delta_selftest_far(thdd[2], 45.53406311422429, 4.553406311422429e-11);
-                bad += delta_selftest_far(cart.x[0], (-0.18205654938123872), 1e-12);
-                bad += delta_selftest_far(cart.x[1], (-0.14768747095917778), 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.664457691400681), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], (-2.476007386485051), 2.7709255200334134e-12);
-                bad += delta_selftest_far(cart.xd[1], 2.1848731177092944, 2.7709255200334134e-12);
-                bad += delta_selftest_far(cart.xd[2], (-2.7709255200334133), 2.7709255200334134e-12);
-                bad += delta_selftest_far(cart.xdd[0], (-15.716311659755299), 3.5105104172720016e-11);
-                bad += delta_selftest_far(cart.xdd[1], 35.10510417272002, 3.5105104172720016e-11);
-                bad += delta_selftest_far(cart.xdd[2], (-22.277875827781664), 3.5105104172720016e-11);
+            { /* tau_cartesian_ext: a consistent state. */
+                const delta_real x[3] = { 0.24950050890963604, (-0.1373219840377663), (-0.7090789611346715) };
+                const delta_real xd[3] = { 0.12432221893756168, (-0.46702074949354966), (-0.1580030807482018) };
+                const delta_real xdd[3] = { 9.499120417581949, (-12.106904647201134), (-17.314455805657282) };
+                const delta_real h_ext[3] = { 8.519587416848214, (-12.45579665103811), (-9.319459435325147) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_f_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 6.614249343348561, 1.9991023682724026e-11);
+                    bad += delta_selftest_far(tau[1], 19.991023682724027, 1.9991023682724026e-11);
+                    bad += delta_selftest_far(tau[2], 6.099080588063838, 1.9991023682724026e-11);
+                    bad += delta_selftest_far(joint.th[0], (-0.21547095148432316), 1e-12);
+                    bad += delta_selftest_far(joint.th[1], 0.7248017014804996, 1e-12);
+                    bad += delta_selftest_far(joint.th[2], 0.3066789263048945, 1e-12);
+                    bad += delta_selftest_far(joint.thd[0], 0.6507349289139246, 1.3444772167597545e-12);
+                    bad += delta_selftest_far(joint.thd[1], 1.3444772167597545, 1.3444772167597545e-12);
+                    bad += delta_selftest_far(joint.thd[2], 0.10230113667993875, 1.3444772167597545e-12);
+                    bad += delta_selftest_far(joint.thdd[0], 53.97494703531537, 6.885564651083353e-11);
+                    bad += delta_selftest_far(joint.thdd[1], 68.85564651083354, 6.885564651083353e-11);
+                    bad += delta_selftest_far(joint.thdd[2], 48.65702410568262, 6.885564651083353e-11);
+                }
             }
-        }
-        { /* forward_joint_ext: a consistent state. */
-            const delta_real th[3] = { (-0.2321713899297204), (-0.5106253251522787), (-0.5029384781890075) };
-            const delta_real thd[3] = { 12.764115043701239, 13.51613310451761, 10.170635346645902 };
-            const delta_real tau[3] = { (-15.06901182594859), 16.269685951890736, (-12.650840888911098) };
-            const delta_real h_ext[3] = { 11.274919006586668, (-7.731730266076466), 13.017702068041416 };
-            delta_real thdd[3] = { 0.0, 0.0, 0.0 };
-            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_f_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(thdd[0], (-142.12955578822724), 1.4212955578822724e-10);
-                bad += delta_selftest_far(thdd[1], 28.993434018370287, 1.4212955578822724e-10);
-                bad += delta_selftest_far(thdd[2], (-94.35862168164189), 1.4212955578822724e-10);
-                bad += delta_selftest_far(cart.x[0], (-0.06866619566467669), 1e-12);
-                bad += delta_selftest_far(cart.x[1], 0.0016279311448252046, 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.5988457341255894), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], (-0.9923301222942447), 2.87633269761438e-12);
-                bad += delta_selftest_far(cart.xd[1], (-0.6901044460401908), 2.87633269761438e-12);
-                bad += delta_selftest_far(cart.xd[2], (-2.87633269761438), 2.87633269761438e-12);
-                bad += delta_selftest_far(cart.xdd[0], 24.693319649769737, 4.22510900588365e-11);
-                bad += delta_selftest_far(cart.xdd[1], (-42.2510900588365), 4.22510900588365e-11);
-                bad += delta_selftest_far(cart.xdd[2], (-32.68922440629389), 4.22510900588365e-11);
+            { /* forward_joint: a consistent state. */
+                const delta_real th[3] = { 0.35682667774584076, 0.051344895693233174, (-0.5483865368676398) };
+                const delta_real thd[3] = { 11.39557363262232, 0.9832284612466329, 13.978944604416176 };
+                const delta_real tau[3] = { 7.360804014884067, (-15.771859075776575), 13.459877001679644 };
+                delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_f_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], (-3.2085153571082112), 4.071066308346267e-11);
+                    bad += delta_selftest_far(thdd[1], 40.71066308346267, 4.071066308346267e-11);
+                    bad += delta_selftest_far(thdd[2], (-0.8015021546599885), 4.071066308346267e-11);
+                    bad += delta_selftest_far(cart.x[0], (-0.17338718988689372), 1e-12);
+                    bad += delta_selftest_far(cart.x[1], (-0.140654734246836), 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.6127776487361838), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-2.476007386485054), 2.770925520033414e-12);
+                    bad += delta_selftest_far(cart.xd[1], 2.1848731177092935, 2.770925520033414e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.770925520033414), 2.770925520033414e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-12.472326627718074), 2.8921193260313528e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 28.92119326031353, 2.8921193260313528e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-15.715902401023326), 2.8921193260313528e-11);
+                }
             }
-        }
-        { /* mass_joint: a consistent state. */
-            const delta_real th[3] = { 0.5382911458148445, 0.9605950974398481, 0.5023679362194731 };
-            delta_real mass[9] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
-            if (delta_f_mass_joint(&k, th, mass) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(mass[0], 0.431575565661613, 1e-12);
-                bad += delta_selftest_far(mass[1], (-0.1739676886159027), 1e-12);
-                bad += delta_selftest_far(mass[2], (-0.08271470798734451), 1e-12);
-                bad += delta_selftest_far(mass[3], (-0.1739676886159027), 1e-12);
-                bad += delta_selftest_far(mass[4], 0.4912689115021093, 1e-12);
-                bad += delta_selftest_far(mass[5], (-0.16742804380190532), 1e-12);
-                bad += delta_selftest_far(mass[6], (-0.08271470798734451), 1e-12);
-                bad += delta_selftest_far(mass[7], (-0.16742804380190532), 1e-12);
-                bad += delta_selftest_far(mass[8], 0.4288754530482542, 1e-12);
+            { /* forward_joint_ext: a consistent state. */
+                const delta_real th[3] = { (-0.17844145527330935), (-0.47973500129334207), (-0.47129728693741413) };
+                const delta_real thd[3] = { 13.533254903150466, 14.64860477249465, 10.783989150814408 };
+                const delta_real tau[3] = { (-15.06901182594859), 16.269685951890736, (-12.650840888911098) };
+                const delta_real h_ext[3] = { 11.274919006586668, (-7.731730266076466), 13.017702068041416 };
+                delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_f_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], (-90.72165068731313), 9.072165068731313e-11);
+                    bad += delta_selftest_far(thdd[1], (-8.964512766426974), 9.072165068731313e-11);
+                    bad += delta_selftest_far(thdd[2], (-57.84444508352717), 9.072165068731313e-11);
+                    bad += delta_selftest_far(cart.x[0], (-0.06539637682350186), 1e-12);
+                    bad += delta_selftest_far(cart.x[1], 0.0015504106141194353, 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.5522688436935987), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-0.992330122294242), 2.876332697614379e-12);
+                    bad += delta_selftest_far(cart.xd[1], (-0.6901044460401915), 2.876332697614379e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.876332697614379), 2.876332697614379e-12);
+                    bad += delta_selftest_far(cart.xdd[0], 9.342353619324488, 3.975549544938714e-11);
+                    bad += delta_selftest_far(cart.xdd[1], (-27.395309755671242), 3.975549544938714e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-39.75549544938714), 3.975549544938714e-11);
+                }
             }
-        }
-        { /* energy_joint: a consistent state. */
-            const delta_real th[3] = { (-0.2884396096580696), (-0.3084606970993137), (-0.697989204869782) };
-            const delta_real thd[3] = { (-1.2281465919778218), (-0.09330847326963972), 4.337562487429012 };
-            delta_real energy[2] = { 0.0, 0.0 };
-            if (delta_f_energy_joint(&k, th, thd, energy) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(energy[0], 1.6229874299616889, 5.910880981068815e-12);
-                bad += delta_selftest_far(energy[1], (-5.910880981068815), 5.910880981068815e-12);
+            { /* mass_joint: a consistent state. */
+                const delta_real th[3] = { 0.5678419269040589, 1.022218091001287, 0.5289687646404517 };
+                delta_real mass[9] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_f_mass_joint(&k, th, mass) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(mass[0], 0.6554927642489367, 1e-12);
+                    bad += delta_selftest_far(mass[1], (-0.22970924972588508), 1e-12);
+                    bad += delta_selftest_far(mass[2], (-0.10227398879972538), 1e-12);
+                    bad += delta_selftest_far(mass[3], (-0.22970924972588508), 1e-12);
+                    bad += delta_selftest_far(mass[4], 0.7297364936234206, 1e-12);
+                    bad += delta_selftest_far(mass[5], (-0.22080559479695333), 1e-12);
+                    bad += delta_selftest_far(mass[6], (-0.10227398879972538), 1e-12);
+                    bad += delta_selftest_far(mass[7], (-0.22080559479695333), 1e-12);
+                    bad += delta_selftest_far(mass[8], 0.6520660023112721, 1e-12);
+                }
             }
-        }
-        { /* regressor_joint: a consistent state. */
-            const delta_real th[3] = { 0.9367568550366657, 0.3446783455357921, 0.7133464892665411 };
-            const delta_real thd[3] = { 6.303542179073163, 5.415788977759571, 8.21177409411899 };
-            const delta_real thdd[3] = { 53.87576773948086, 12.845650581723135, (-14.324315878009129) };
-            delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
-            if (delta_f_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(Y[0], 11.421005256294569, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[1], 11.421005256294569, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[2], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[3], (-5.811482717485478), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[4], 53.87576773948086, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[5], 53.87576773948086, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[6], 53.87576773948086, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[7], 5.3969738193074415, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[8], (-2.764312584446695), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[9], 38.708547253800376, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[10], 38.70854725380036, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[11], 6.303542179073163, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[12], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[13], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[14], 1.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[15], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[16], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[17], (-3.428585067476235), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[18], (-3.428585067476235), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[19], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[20], (-9.23301686851603), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[21], 12.845650581723135, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[22], 12.845650581723135, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[23], 12.845650581723135, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[24], (-1.6559617126386952), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[25], (-19.64246947189053), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[26], 11.170900043100579, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[27], 11.170900043100577, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[28], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[29], 5.415788977759571, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[30], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[31], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[32], 1.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[33], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[34], (-12.529996864737784), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[35], (-12.529996864737784), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[36], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[37], (-7.4180892960480715), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[38], (-14.324315878009129), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[39], (-14.324315878009129), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[40], (-14.324315878009129), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[41], (-4.79614040636306), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[42], (-8.288320314959439), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[43], (-31.2769900054158), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[44], (-31.276990005415804), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[45], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[46], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[47], 8.21177409411899, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[48], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[49], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[50], 1.0, 5.3875767739480854e-11);
+            { /* energy_joint: a consistent state. */
+                const delta_real th[3] = { (-0.23612463841974116), (-0.2575835948305686), (-0.6845747802048058) };
+                const delta_real thd[3] = { (-1.4807201949355449), (-0.2064330663170812), 4.993365361390627 };
+                delta_real energy[2] = { 0.0, 0.0 };
+                if (delta_f_energy_joint(&k, th, thd, energy) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(energy[0], 4.053066588221428, 9.570936465084097e-12);
+                    bad += delta_selftest_far(energy[1], (-9.570936465084097), 9.570936465084097e-12);
+                }
             }
-        }
-        { /* regressor_mixed: a consistent state. */
-            const delta_real x[3] = { 0.19424678370733317, (-0.05888777940947947), (-0.7140778747613095) };
-            const delta_real xd[3] = { 0.9965810380892863, (-0.41914306454616357), (-0.43908246936708295) };
-            const delta_real xdd[3] = { 28.081947307521247, 5.684801233752523, (-28.85104054527374) };
-            const delta_real th[3] = { (-0.35306009170000896), 0.3069300452185213, 0.11998624389105883 };
-            const delta_real thd[3] = { 0.3446838496638676, 3.179930810687066, 2.1217844576181704 };
-            const delta_real thdd[3] = { 64.30489393694741, 91.9016415606865, 126.66585366337407 };
-            delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
-            if (delta_f_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(Y[0], (-4.212211781702382), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[1], (-4.212211781702382), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[2], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[3], (-9.204909562019699), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[4], 64.30489393694741, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[5], 64.30489393694741, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[6], 64.30489393694741, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[7], 5.591034624125843, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[8], 9.177676847382468, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[9], (-32.700714977626184), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[10], (-32.700714977626184), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[11], 0.3446838496638676, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[12], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[13], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[14], 1.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[15], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[16], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[17], 4.957390009391496, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[18], 4.957390009391496, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[19], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[20], (-9.35153550603672), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[21], 91.9016415606865, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[22], 91.9016415606865, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[23], 91.9016415606865, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[24], 9.416842529707768, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[25], (-1.51317907982273), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[26], 8.416282309021204, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[27], 8.416282309021202, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[28], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[29], 3.179930810687066, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[30], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[31], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[32], 1.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[33], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[34], 9.261780743697807, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[35], 9.261780743697807, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[36], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[37], (-9.739468871659486), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[38], 126.66585366337407, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[39], 126.66585366337407, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[40], 126.66585366337407, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[41], 14.16008484453967, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[42], (-12.622247167558875), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[43], 30.846024490563874, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[44], 30.846024490563874, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[45], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[46], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[47], 2.1217844576181704, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[48], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[49], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[50], 1.0, 1.2666585366337405e-10);
+            { /* regressor_joint: a consistent state. */
+                const delta_real th[3] = { 0.9982226495496462, 0.3597242627632652, 0.7584571334378705 };
+                const delta_real thd[3] = { 7.005494799373908, 5.910518442145484, 9.113631300706958 };
+                const delta_real thdd[3] = { 68.63821825214012, 16.494994761996015, (-10.66871343660704) };
+                delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_f_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], 10.126598711361027, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[1], 10.126598711361027, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[2], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[3], (-5.3041930266331825), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[4], 68.63821825214012, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[5], 68.63821825214012, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[6], 68.63821825214012, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[7], 6.131152400892117, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[8], (-4.296710419674511), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[9], 40.37583594356338, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[10], 40.37583594356338, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[11], 7.005494799373908, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[12], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[13], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[14], 1.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[15], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[16], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[17], (-3.1480226786156997), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[18], (-3.1480226786156997), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[19], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[20], (-9.163380508341064), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[21], 16.494994761996015, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[22], 16.494994761996015, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[23], 16.494994761996015, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[24], (-1.2087279783492222), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[25], (-21.464128007878124), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[26], 13.906062112122175, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[27], 13.906062112122173, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[28], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[29], 5.910518442145484, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[30], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[31], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[32], 1.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[33], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[34], (-11.164862536962984), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[35], (-11.164862536962984), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[36], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[37], (-7.106542021768382), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[38], (-10.66871343660704), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[39], (-10.66871343660704), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[40], (-10.66871343660704), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[41], (-3.6495275606730244), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[42], (-10.333314449115772), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[43], (-30.872999067280944), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[44], (-30.872999067280944), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[45], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[46], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[47], 9.113631300706958, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[48], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[49], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[50], 1.0, 6.863821825214012e-11);
+                }
+            }
+            { /* regressor_mixed: a consistent state. */
+                const delta_real x[3] = { 0.18499693686412683, (-0.056083599437599496), (-0.6585384845020964) };
+                const delta_real xd[3] = { 0.9965810380892863, (-0.41914306454616357), (-0.43908246936708295) };
+                const delta_real xdd[3] = { 28.081947307521247, 5.684801233752523, (-28.85104054527374) };
+                const delta_real th[3] = { (-0.3459520207473464), 0.3647552984760637, 0.1663652625147683 };
+                const delta_real thd[3] = { 0.3251751269401926, 3.480613302202471, 2.321708623607995 };
+                const delta_real thdd[3] = { 69.85387767241305, 98.51621144389516, 138.26607275816986 };
+                delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_f_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], (-3.4366392701414012), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[1], (-3.4366392701414012), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[2], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[3], (-9.209972417583543), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[4], 69.85387767241305, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[5], 69.85387767241305, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[6], 69.85387767241305, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[7], 4.943717636952545, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[8], 8.444160992037427, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[9], (-32.315704849423454), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[10], (-32.315704849423454), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[11], 0.3251751269401926, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[12], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[13], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[14], 1.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[15], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[16], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[17], 4.510588096786824, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[18], 4.510588096786824, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[19], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[20], (-9.145926465691131), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[21], 98.51621144389516, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[22], 98.51621144389516, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[23], 98.51621144389516, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[24], 8.278859044579297, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[25], (-0.602489697906714), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[26], 8.350953251623963, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[27], 8.350953251623965, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[28], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[29], 3.480613302202471, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[30], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[31], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[32], 1.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[33], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[34], 8.351804538901387, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[35], 8.351804538901387, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[36], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[37], (-9.654831315929169), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[38], 138.26607275816986, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[39], 138.26607275816986, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[40], 138.26607275816986, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[41], 12.700915363428521, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[42], (-11.391741557393548), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[43], 31.6586496529428, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[44], 31.658649652942792, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[45], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[46], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[47], 2.321708623607995, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[48], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[49], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[50], 1.0, 1.3826607275816985e-10);
+                }
             }
         }
     }

@@ -4,13 +4,6 @@
 
 #include "delta_fp.h"
 
-/* Whether three values are finite. Evaluated only when a guard fails, to
- * tell a non-finite input from the state the guard names. */
-static bool delta_fp_finite3(const delta_real v[3])
-{
-    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
-}
-
 int delta_fp_prepare(const delta_params *p, delta_fp_coeffs *k)
 {
     int status = DELTA_OK;
@@ -182,165 +175,151 @@ int delta_fp_tau_mixed(const delta_fp_coeffs *k,
                        delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[0], &t0, &t1);
-        const delta_real t2 = ((xdd[2] * k->c[7]) - k->c[8]);
-        const delta_real t3 = (xdd[0] * t0);
-        const delta_real t4 = (x[1] * x[1]);
-        const delta_real t5 = (k->c[11] - t4);
-        const delta_real t6 = (1.0 / t5);
-        const delta_real t7 = ((xd[0] * t0) + (xd[2] * t1));
-        const delta_real t8 = (x[0] + (k->c[19] - (t1 * k->c[0])));
         delta_real t9;
         delta_real t10;
         delta_sincos(th[1], &t9, &t10);
-        const delta_real t11 = (x[1] + (k->c[22] - (t10 * k->c[23])));
         delta_real t12;
         delta_real t13;
         delta_sincos(th[2], &t12, &t13);
-        const delta_real t14 = (x[2] + (t12 * k->c[0]));
-        const delta_real t15 = (x[2] + (t9 * k->c[0]));
-        const delta_real t16 = (x[1] + (k->c[21] + (t13 * k->c[23])));
-        const delta_real t17 = ((t11 * t14) - (t15 * t16));
-        const delta_real t18 = (x[0] + (k->c[24] + (t13 * k->c[25])));
-        const delta_real t19 = (x[0] + (k->c[24] + (t10 * k->c[25])));
-        const delta_real t20 = ((t15 * t18) - (t19 * t14));
+        const delta_real t4 = (x[1] * x[1]);
+        const delta_real t8 = (x[0] + (k->c[19] - (t1 * k->c[0])));
         const delta_real t21 = (x[2] + (t0 * k->c[0]));
-        const delta_real t22 = ((t19 * t16) - (t11 * t18));
-        const delta_real t23 = (((t8 * t17) + (x[1] * t20)) + (t21 * t22));
-        const delta_real t24 = (1.0 / t23);
-        const delta_real t25 = (xdd[0] * k->c[13]);
-        const delta_real t26 = (thd[2] * thd[2]);
-        const delta_real t27 = ((thdd[2] * t12) + (t13 * t26));
-        const delta_real t28 = (x[0] * 0.8660254037844386);
-        const delta_real t29 = (x[1] * 0.5);
-        const delta_real t30 = (t28 - t29);
-        const delta_real t31 = (k->c[11] - (t30 * t30));
-        const delta_real t32 = (1.0 / t31);
-        const delta_real t33 = (thd[2] * t12);
-        const delta_real t34 = (xd[0] - (t33 * k->c[25]));
-        const delta_real t35 = (xd[0] * 0.8660254037844386);
-        const delta_real t36 = (xd[1] * 0.5);
-        const delta_real t37 = (t35 - t36);
-        const delta_real t38 = (t30 * t37);
-        const delta_real t39 = (2.0 * (t32 * t38));
-        const delta_real t40 = (t32 * t39);
-        const delta_real t41 = (k->c[12] * t40);
-        const delta_real t42 = (t37 * t41);
-        const delta_real t43 = (k->c[12] * t39);
-        const delta_real t44 = (xdd[0] * 0.8660254037844386);
-        const delta_real t45 = (xdd[1] * 0.5);
-        const delta_real t46 = (t42 + (t30 * ((t40 * t43) + (t32 * (k->c[12] * (2.0 * ((t38 * t40) + (t32 * ((t37 * t37) + (t30 * (t44 - t45)))))))))));
-        const delta_real t47 = (xd[1] - (t33 * k->c[23]));
-        const delta_real t48 = (xd[2] + (k->c[0] * (thd[2] * t13)));
-        const delta_real t49 = ((2.0 * t30) * ((t32 * t32) * ((k->c[12] * (((t34 * t34) + (t47 * t47)) + (t48 * t48))) - (t38 * t43))));
-        const delta_real t50 = (thdd[1] * t9);
-        const delta_real t51 = (thd[1] * thd[1]);
-        const delta_real t52 = (t10 * t51);
-        const delta_real t53 = (t50 + t52);
-        const delta_real t54 = ((-t28) - t29);
-        const delta_real t55 = (k->c[11] - (t54 * t54));
-        const delta_real t56 = (1.0 / t55);
-        const delta_real t57 = (thd[1] * t9);
-        const delta_real t58 = (xd[0] - (t57 * k->c[25]));
-        const delta_real t59 = ((-t35) - t36);
-        const delta_real t60 = (t54 * t59);
-        const delta_real t61 = (2.0 * (t56 * t60));
-        const delta_real t62 = (t56 * t61);
-        const delta_real t63 = (k->c[12] * t62);
-        const delta_real t64 = (t59 * t63);
-        const delta_real t65 = (k->c[12] * t61);
-        const delta_real t66 = (t64 + (t54 * ((t62 * t65) + (t56 * (k->c[12] * (2.0 * ((t60 * t62) + (t56 * ((t59 * t59) - (t54 * (t44 + t45)))))))))));
-        const delta_real t67 = (xd[1] + (t57 * k->c[23]));
-        const delta_real t68 = (xd[2] + (k->c[0] * (thd[1] * t10)));
-        const delta_real t69 = (t64 - ((t54 * 2.0) * ((t56 * t56) * ((k->c[12] * (((t58 * t58) + (t67 * t67)) + (t68 * t68))) - (t60 * t65)))));
-        const delta_real t70 = (thd[0] * thd[0]);
-        const delta_real t71 = ((thdd[0] * t0) + (t1 * t70));
-        const delta_real t72 = ((((((t25 - (t27 * k->c[26])) * t32) + ((t34 * 2.0) * t41)) - (0.8660254037844386 * t46)) - (0.8660254037844386 * (t49 - t42))) + ((((((t25 - (k->c[26] * t53)) * t56) + ((t58 * 2.0) * t63)) + (0.8660254037844386 * t66)) - (0.8660254037844386 * t69)) + ((((k->c[27] * (t50 + (t27 + t52))) + (xdd[0] * k->c[28])) + (k->c[9] * t71)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[0] * k->c[16]) + ((thd[0] * t0) * k->c[14]))))) + (t25 + (t71 * k->c[17])))))));
-        const delta_real t73 = (xdd[1] * k->c[13]);
-        const delta_real t74 = ((((((t73 - (t27 * k->c[29])) * t32) + ((t47 * 2.0) * t41)) + (0.5 * t46)) - (0.5 * (t42 - t49))) + ((((((t73 + (t53 * k->c[29])) * t56) + ((t67 * 2.0) * t63)) + (0.5 * t66)) - (0.5 * t69)) + (((k->c[30] * ((t27 - t52) - t50)) + (xdd[1] * k->c[28])) + (t6 * (t73 + (x[1] * (t6 * (((x[1] * ((-t73) - ((t6 * (x[1] * (xd[1] * xd[1]))) * k->c[16]))) - (k->c[13] * ((xd[0] * xd[0]) + (xd[2] * xd[2])))) - (thd[0] * ((thd[0] * k->c[18]) + (k->c[14] * t7)))))))))));
-        const delta_real t75 = (xdd[2] * k->c[13]);
-        const delta_real t76 = ((t12 * t26) - (thdd[2] * t13));
-        const delta_real t77 = (t9 * t51);
-        const delta_real t78 = (thdd[1] * t10);
-        const delta_real t79 = (t0 * t70);
-        const delta_real t80 = (thdd[0] * t1);
-        const delta_real t81 = ((((t75 - (t76 * k->c[17])) * t32) + ((t48 * 2.0) * t41)) + ((((t75 - (k->c[17] * (t77 - t78))) * t56) + ((t68 * 2.0) * t63)) + (((k->c[31] + (k->c[32] * ((((t76 + t77) - t78) + t79) - t80))) + (xdd[2] * k->c[28])) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[2] * k->c[16]) + ((thd[0] * t1) * k->c[14]))))) + (t75 - (k->c[17] * (t79 - t80))))))));
-        const delta_real t82 = (xdd[0] * k->c[33]);
-        const delta_real t83 = (xd[2] * t10);
-        const delta_real t84 = (thd[1] * k->c[40]);
-        const delta_real t85 = (t83 * k->c[29]);
-        const delta_real t86 = (xd[1] * t9);
-        const delta_real t87 = (xdd[1] * k->c[29]);
-        const delta_real t88 = (xdd[0] * k->c[26]);
-        const delta_real t89 = (x[1] * k->c[23]);
-        const delta_real t90 = (x[0] * k->c[25]);
-        const delta_real t91 = (xd[2] * t13);
-        const delta_real t92 = (thd[2] * k->c[49]);
-        const delta_real t93 = (k->c[29] * t91);
-        const delta_real t94 = (xd[1] * t12);
-        const delta_real tau1 = (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((((t1 * t2) + ((k->c[7] * t3) + (thdd[0] * k->c[10]))) + (t6 * ((xd[1] * (x[1] * (t6 * ((thd[0] * k->c[15]) + (t7 * k->c[14]))))) + ((k->c[17] * (t3 + (xdd[2] * t1))) + (thdd[0] * k->c[18]))))) - (((t0 * (k->c[20] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t1))) * (t24 * (((t72 * t17) + (t74 * t20)) + (t81 * t22))))));
-        const delta_real tau2 = (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((((t9 * (t82 + (xdd[1] * k->c[34]))) + ((t10 * t2) + (thdd[1] * k->c[35]))) + (t56 * ((t56 * ((xd[0] * ((x[0] * (((t83 * k->c[36]) + (thd[1] * k->c[37])) + (t9 * ((xd[0] * k->c[38]) + (xd[1] * k->c[39]))))) + (x[1] * ((t84 + t85) + (t9 * ((xd[0] * k->c[41]) + (xd[1] * k->c[42]))))))) + (xd[1] * ((x[1] * (((thd[1] * k->c[43]) + (k->c[44] * t86)) + (t83 * k->c[26]))) + (x[0] * ((t84 + (k->c[45] * t86)) + t85)))))) + ((t9 * (t87 - t88)) + ((k->c[17] * (xdd[2] * t10)) + (thdd[1] * k->c[18])))))) - (((t9 * ((t89 - k->c[46]) - t90)) + (k->c[0] * (x[2] * t10))) * (t24 * (((t72 * ((t21 * t16) - (x[1] * t14))) + (t74 * ((t8 * t14) - (t21 * t18)))) + (t81 * ((x[1] * t18) - (t8 * t16))))))));
-        const delta_real tau3 = (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((((t12 * (t82 + (xdd[1] * k->c[47]))) + ((t13 * t2) + (thdd[2] * k->c[35]))) + (t32 * ((t32 * ((xd[0] * ((x[0] * (((k->c[36] * t91) + (thd[2] * k->c[37])) + (t12 * ((xd[0] * k->c[38]) + (xd[1] * k->c[48]))))) + (x[1] * ((t92 - t93) + (t12 * ((xd[0] * k->c[44]) + (xd[1] * k->c[42]))))))) + (xd[1] * ((x[1] * (((thd[2] * k->c[43]) + (k->c[41] * t94)) + (k->c[26] * t91))) + (x[0] * ((t92 + (k->c[45] * t94)) - t93)))))) + (((k->c[17] * (xdd[2] * t13)) + (thdd[2] * k->c[18])) - (t12 * (t88 + t87)))))) - (((t12 * ((k->c[20] - t89) - t90)) + (k->c[0] * (x[2] * t13))) * (t24 * (((t72 * ((x[1] * t15) - (t21 * t11))) + (t74 * ((t21 * t19) - (t8 * t15)))) + (t81 * ((t8 * t11) - (x[1] * t19))))))));
         const delta_real f1 = (((t4 + (t8 * t8)) + (t21 * t21)) - k->c[11]);
-        const delta_real f2 = ((((t19 * t19) + (t11 * t11)) + (t15 * t15)) - k->c[11]);
-        const delta_real f3 = ((((t18 * t18) + (t16 * t16)) + (t14 * t14)) - k->c[11]);
-        const delta_real det_phi_x = t23;
-        const delta_real passive1 = t5;
-        const delta_real passive2 = t55;
-        const delta_real passive3 = t31;
         if (!(fabs(f1) <= k->c[83])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f2) <= k->c[83])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f3) <= k->c[83])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[84])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[85])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[85])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[85])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
+            const delta_real t19 = (x[0] + (k->c[24] + (t10 * k->c[25])));
+            const delta_real t11 = (x[1] + (k->c[22] - (t10 * k->c[23])));
+            const delta_real t15 = (x[2] + (t9 * k->c[0]));
+            const delta_real f2 = ((((t19 * t19) + (t11 * t11)) + (t15 * t15)) - k->c[11]);
+            if (!(fabs(f2) <= k->c[83])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t18 = (x[0] + (k->c[24] + (t13 * k->c[25])));
+                const delta_real t16 = (x[1] + (k->c[21] + (t13 * k->c[23])));
+                const delta_real t14 = (x[2] + (t12 * k->c[0]));
+                const delta_real f3 = ((((t18 * t18) + (t16 * t16)) + (t14 * t14)) - k->c[11]);
+                if (!(fabs(f3) <= k->c[83])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t17 = ((t11 * t14) - (t15 * t16));
+                    const delta_real t20 = ((t15 * t18) - (t19 * t14));
+                    const delta_real t22 = ((t19 * t16) - (t11 * t18));
+                    const delta_real t23 = (((t8 * t17) + (x[1] * t20)) + (t21 * t22));
+                    const delta_real det_phi_x = t23;
+                    if (!(fabs(det_phi_x) > k->c[84])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t5 = (k->c[11] - t4);
+                        const delta_real passive1 = t5;
+                        if (!(passive1 > k->c[85])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t28 = (x[0] * 0.8660254037844386);
+                            const delta_real t29 = (x[1] * 0.5);
+                            const delta_real t54 = ((-t28) - t29);
+                            const delta_real t55 = (k->c[11] - (t54 * t54));
+                            const delta_real passive2 = t55;
+                            if (!(passive2 > k->c[85])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t30 = (t28 - t29);
+                                const delta_real t31 = (k->c[11] - (t30 * t30));
+                                const delta_real passive3 = t31;
+                                if (!(passive3 > k->c[85])) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t2 = ((xdd[2] * k->c[7]) - k->c[8]);
+                                    const delta_real t3 = (xdd[0] * t0);
+                                    const delta_real t6 = (1.0 / t5);
+                                    const delta_real t7 = ((xd[0] * t0) + (xd[2] * t1));
+                                    const delta_real t24 = (1.0 / t23);
+                                    const delta_real t25 = (xdd[0] * k->c[13]);
+                                    const delta_real t26 = (thd[2] * thd[2]);
+                                    const delta_real t27 = ((thdd[2] * t12) + (t13 * t26));
+                                    const delta_real t32 = (1.0 / t31);
+                                    const delta_real t33 = (thd[2] * t12);
+                                    const delta_real t34 = (xd[0] - (t33 * k->c[25]));
+                                    const delta_real t35 = (xd[0] * 0.8660254037844386);
+                                    const delta_real t36 = (xd[1] * 0.5);
+                                    const delta_real t37 = (t35 - t36);
+                                    const delta_real t38 = (t30 * t37);
+                                    const delta_real t39 = (2.0 * (t32 * t38));
+                                    const delta_real t40 = (t32 * t39);
+                                    const delta_real t41 = (k->c[12] * t40);
+                                    const delta_real t42 = (t37 * t41);
+                                    const delta_real t43 = (k->c[12] * t39);
+                                    const delta_real t44 = (xdd[0] * 0.8660254037844386);
+                                    const delta_real t45 = (xdd[1] * 0.5);
+                                    const delta_real t46 = (t42 + (t30 * ((t40 * t43) + (t32 * (k->c[12] * (2.0 * ((t38 * t40) + (t32 * ((t37 * t37) + (t30 * (t44 - t45)))))))))));
+                                    const delta_real t47 = (xd[1] - (t33 * k->c[23]));
+                                    const delta_real t48 = (xd[2] + (k->c[0] * (thd[2] * t13)));
+                                    const delta_real t49 = ((2.0 * t30) * ((t32 * t32) * ((k->c[12] * (((t34 * t34) + (t47 * t47)) + (t48 * t48))) - (t38 * t43))));
+                                    const delta_real t50 = (thdd[1] * t9);
+                                    const delta_real t51 = (thd[1] * thd[1]);
+                                    const delta_real t52 = (t10 * t51);
+                                    const delta_real t53 = (t50 + t52);
+                                    const delta_real t56 = (1.0 / t55);
+                                    const delta_real t57 = (thd[1] * t9);
+                                    const delta_real t58 = (xd[0] - (t57 * k->c[25]));
+                                    const delta_real t59 = ((-t35) - t36);
+                                    const delta_real t60 = (t54 * t59);
+                                    const delta_real t61 = (2.0 * (t56 * t60));
+                                    const delta_real t62 = (t56 * t61);
+                                    const delta_real t63 = (k->c[12] * t62);
+                                    const delta_real t64 = (t59 * t63);
+                                    const delta_real t65 = (k->c[12] * t61);
+                                    const delta_real t66 = (t64 + (t54 * ((t62 * t65) + (t56 * (k->c[12] * (2.0 * ((t60 * t62) + (t56 * ((t59 * t59) - (t54 * (t44 + t45)))))))))));
+                                    const delta_real t67 = (xd[1] + (t57 * k->c[23]));
+                                    const delta_real t68 = (xd[2] + (k->c[0] * (thd[1] * t10)));
+                                    const delta_real t69 = (t64 - ((t54 * 2.0) * ((t56 * t56) * ((k->c[12] * (((t58 * t58) + (t67 * t67)) + (t68 * t68))) - (t60 * t65)))));
+                                    const delta_real t70 = (thd[0] * thd[0]);
+                                    const delta_real t71 = ((thdd[0] * t0) + (t1 * t70));
+                                    const delta_real t72 = ((((((t25 - (t27 * k->c[26])) * t32) + ((t34 * 2.0) * t41)) - (0.8660254037844386 * t46)) - (0.8660254037844386 * (t49 - t42))) + ((((((t25 - (k->c[26] * t53)) * t56) + ((t58 * 2.0) * t63)) + (0.8660254037844386 * t66)) - (0.8660254037844386 * t69)) + ((((k->c[27] * (t50 + (t27 + t52))) + (xdd[0] * k->c[28])) + (k->c[9] * t71)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[0] * k->c[16]) + ((thd[0] * t0) * k->c[14]))))) + (t25 + (t71 * k->c[17])))))));
+                                    const delta_real t73 = (xdd[1] * k->c[13]);
+                                    const delta_real t74 = ((((((t73 - (t27 * k->c[29])) * t32) + ((t47 * 2.0) * t41)) + (0.5 * t46)) - (0.5 * (t42 - t49))) + ((((((t73 + (t53 * k->c[29])) * t56) + ((t67 * 2.0) * t63)) + (0.5 * t66)) - (0.5 * t69)) + (((k->c[30] * ((t27 - t52) - t50)) + (xdd[1] * k->c[28])) + (t6 * (t73 + (x[1] * (t6 * (((x[1] * ((-t73) - ((t6 * (x[1] * (xd[1] * xd[1]))) * k->c[16]))) - (k->c[13] * ((xd[0] * xd[0]) + (xd[2] * xd[2])))) - (thd[0] * ((thd[0] * k->c[18]) + (k->c[14] * t7)))))))))));
+                                    const delta_real t75 = (xdd[2] * k->c[13]);
+                                    const delta_real t76 = ((t12 * t26) - (thdd[2] * t13));
+                                    const delta_real t77 = (t9 * t51);
+                                    const delta_real t78 = (thdd[1] * t10);
+                                    const delta_real t79 = (t0 * t70);
+                                    const delta_real t80 = (thdd[0] * t1);
+                                    const delta_real t81 = ((((t75 - (t76 * k->c[17])) * t32) + ((t48 * 2.0) * t41)) + ((((t75 - (k->c[17] * (t77 - t78))) * t56) + ((t68 * 2.0) * t63)) + (((k->c[31] + (k->c[32] * ((((t76 + t77) - t78) + t79) - t80))) + (xdd[2] * k->c[28])) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[2] * k->c[16]) + ((thd[0] * t1) * k->c[14]))))) + (t75 - (k->c[17] * (t79 - t80))))))));
+                                    const delta_real t82 = (xdd[0] * k->c[33]);
+                                    const delta_real t83 = (xd[2] * t10);
+                                    const delta_real t84 = (thd[1] * k->c[40]);
+                                    const delta_real t85 = (t83 * k->c[29]);
+                                    const delta_real t86 = (xd[1] * t9);
+                                    const delta_real t87 = (xdd[1] * k->c[29]);
+                                    const delta_real t88 = (xdd[0] * k->c[26]);
+                                    const delta_real t89 = (x[1] * k->c[23]);
+                                    const delta_real t90 = (x[0] * k->c[25]);
+                                    const delta_real t91 = (xd[2] * t13);
+                                    const delta_real t92 = (thd[2] * k->c[49]);
+                                    const delta_real t93 = (k->c[29] * t91);
+                                    const delta_real t94 = (xd[1] * t12);
+                                    const delta_real tau1 = (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((((t1 * t2) + ((k->c[7] * t3) + (thdd[0] * k->c[10]))) + (t6 * ((xd[1] * (x[1] * (t6 * ((thd[0] * k->c[15]) + (t7 * k->c[14]))))) + ((k->c[17] * (t3 + (xdd[2] * t1))) + (thdd[0] * k->c[18]))))) - (((t0 * (k->c[20] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t1))) * (t24 * (((t72 * t17) + (t74 * t20)) + (t81 * t22))))));
+                                    const delta_real tau2 = (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((((t9 * (t82 + (xdd[1] * k->c[34]))) + ((t10 * t2) + (thdd[1] * k->c[35]))) + (t56 * ((t56 * ((xd[0] * ((x[0] * (((t83 * k->c[36]) + (thd[1] * k->c[37])) + (t9 * ((xd[0] * k->c[38]) + (xd[1] * k->c[39]))))) + (x[1] * ((t84 + t85) + (t9 * ((xd[0] * k->c[41]) + (xd[1] * k->c[42]))))))) + (xd[1] * ((x[1] * (((thd[1] * k->c[43]) + (k->c[44] * t86)) + (t83 * k->c[26]))) + (x[0] * ((t84 + (k->c[45] * t86)) + t85)))))) + ((t9 * (t87 - t88)) + ((k->c[17] * (xdd[2] * t10)) + (thdd[1] * k->c[18])))))) - (((t9 * ((t89 - k->c[46]) - t90)) + (k->c[0] * (x[2] * t10))) * (t24 * (((t72 * ((t21 * t16) - (x[1] * t14))) + (t74 * ((t8 * t14) - (t21 * t18)))) + (t81 * ((x[1] * t18) - (t8 * t16))))))));
+                                    const delta_real tau3 = (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((((t12 * (t82 + (xdd[1] * k->c[47]))) + ((t13 * t2) + (thdd[2] * k->c[35]))) + (t32 * ((t32 * ((xd[0] * ((x[0] * (((k->c[36] * t91) + (thd[2] * k->c[37])) + (t12 * ((xd[0] * k->c[38]) + (xd[1] * k->c[48]))))) + (x[1] * ((t92 - t93) + (t12 * ((xd[0] * k->c[44]) + (xd[1] * k->c[42]))))))) + (xd[1] * ((x[1] * (((thd[2] * k->c[43]) + (k->c[41] * t94)) + (k->c[26] * t91))) + (x[0] * ((t92 + (k->c[45] * t94)) - t93)))))) + (((k->c[17] * (xdd[2] * t13)) + (thdd[2] * k->c[18])) - (t12 * (t88 + t87)))))) - (((t12 * ((k->c[20] - t89) - t90)) + (k->c[0] * (x[2] * t13))) * (t24 * (((t72 * ((x[1] * t15) - (t21 * t11))) + (t74 * ((t21 * t19) - (t8 * t15)))) + (t81 * ((t8 * t11) - (x[1] * t19))))))));
+                                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                        status = DELTA_EINVAL;
+                                    } else {
+                                        tau[0] = tau1;
+                                        tau[1] = tau2;
+                                        tau[2] = tau3;
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -353,165 +332,151 @@ int delta_fp_tau_mixed_ext(const delta_fp_coeffs *k,
                            delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !h_ext || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[0], &t0, &t1);
-        const delta_real t2 = ((xdd[2] * k->c[7]) - k->c[8]);
-        const delta_real t3 = (xdd[0] * t0);
-        const delta_real t4 = (x[1] * x[1]);
-        const delta_real t5 = (k->c[11] - t4);
-        const delta_real t6 = (1.0 / t5);
-        const delta_real t7 = ((xd[0] * t0) + (xd[2] * t1));
-        const delta_real t8 = (x[0] + (k->c[19] - (t1 * k->c[0])));
         delta_real t9;
         delta_real t10;
         delta_sincos(th[1], &t9, &t10);
-        const delta_real t11 = (x[1] + (k->c[22] - (t10 * k->c[23])));
         delta_real t12;
         delta_real t13;
         delta_sincos(th[2], &t12, &t13);
-        const delta_real t14 = (x[2] + (t12 * k->c[0]));
-        const delta_real t15 = (x[2] + (t9 * k->c[0]));
-        const delta_real t16 = (x[1] + (k->c[21] + (t13 * k->c[23])));
-        const delta_real t17 = ((t11 * t14) - (t15 * t16));
-        const delta_real t18 = (x[0] + (k->c[24] + (t13 * k->c[25])));
-        const delta_real t19 = (x[0] + (k->c[24] + (t10 * k->c[25])));
-        const delta_real t20 = ((t15 * t18) - (t19 * t14));
+        const delta_real t4 = (x[1] * x[1]);
+        const delta_real t8 = (x[0] + (k->c[19] - (t1 * k->c[0])));
         const delta_real t21 = (x[2] + (t0 * k->c[0]));
-        const delta_real t22 = ((t19 * t16) - (t11 * t18));
-        const delta_real t23 = (((t8 * t17) + (x[1] * t20)) + (t21 * t22));
-        const delta_real t24 = (1.0 / t23);
-        const delta_real t25 = (xdd[0] * k->c[13]);
-        const delta_real t26 = (thd[2] * thd[2]);
-        const delta_real t27 = ((thdd[2] * t12) + (t13 * t26));
-        const delta_real t28 = (x[0] * 0.8660254037844386);
-        const delta_real t29 = (x[1] * 0.5);
-        const delta_real t30 = (t28 - t29);
-        const delta_real t31 = (k->c[11] - (t30 * t30));
-        const delta_real t32 = (1.0 / t31);
-        const delta_real t33 = (thd[2] * t12);
-        const delta_real t34 = (xd[0] - (t33 * k->c[25]));
-        const delta_real t35 = (xd[0] * 0.8660254037844386);
-        const delta_real t36 = (xd[1] * 0.5);
-        const delta_real t37 = (t35 - t36);
-        const delta_real t38 = (t30 * t37);
-        const delta_real t39 = (2.0 * (t32 * t38));
-        const delta_real t40 = (t32 * t39);
-        const delta_real t41 = (k->c[12] * t40);
-        const delta_real t42 = (t37 * t41);
-        const delta_real t43 = (k->c[12] * t39);
-        const delta_real t44 = (xdd[0] * 0.8660254037844386);
-        const delta_real t45 = (xdd[1] * 0.5);
-        const delta_real t46 = (t42 + (t30 * ((t40 * t43) + (t32 * (k->c[12] * (2.0 * ((t38 * t40) + (t32 * ((t37 * t37) + (t30 * (t44 - t45)))))))))));
-        const delta_real t47 = (xd[1] - (t33 * k->c[23]));
-        const delta_real t48 = (xd[2] + (k->c[0] * (thd[2] * t13)));
-        const delta_real t49 = ((2.0 * t30) * ((t32 * t32) * ((k->c[12] * (((t34 * t34) + (t47 * t47)) + (t48 * t48))) - (t38 * t43))));
-        const delta_real t50 = (thdd[1] * t9);
-        const delta_real t51 = (thd[1] * thd[1]);
-        const delta_real t52 = (t10 * t51);
-        const delta_real t53 = (t50 + t52);
-        const delta_real t54 = ((-t28) - t29);
-        const delta_real t55 = (k->c[11] - (t54 * t54));
-        const delta_real t56 = (1.0 / t55);
-        const delta_real t57 = (thd[1] * t9);
-        const delta_real t58 = (xd[0] - (t57 * k->c[25]));
-        const delta_real t59 = ((-t35) - t36);
-        const delta_real t60 = (t54 * t59);
-        const delta_real t61 = (2.0 * (t56 * t60));
-        const delta_real t62 = (t56 * t61);
-        const delta_real t63 = (k->c[12] * t62);
-        const delta_real t64 = (t59 * t63);
-        const delta_real t65 = (k->c[12] * t61);
-        const delta_real t66 = (t64 + (t54 * ((t62 * t65) + (t56 * (k->c[12] * (2.0 * ((t60 * t62) + (t56 * ((t59 * t59) - (t54 * (t44 + t45)))))))))));
-        const delta_real t67 = (xd[1] + (t57 * k->c[23]));
-        const delta_real t68 = (xd[2] + (k->c[0] * (thd[1] * t10)));
-        const delta_real t69 = (t64 - ((t54 * 2.0) * ((t56 * t56) * ((k->c[12] * (((t58 * t58) + (t67 * t67)) + (t68 * t68))) - (t60 * t65)))));
-        const delta_real t70 = (thd[0] * thd[0]);
-        const delta_real t71 = ((thdd[0] * t0) + (t1 * t70));
-        const delta_real t72 = (((((((t25 - (t27 * k->c[26])) * t32) + ((t34 * 2.0) * t41)) - (0.8660254037844386 * t46)) - (0.8660254037844386 * (t49 - t42))) + ((((((t25 - (k->c[26] * t53)) * t56) + ((t58 * 2.0) * t63)) + (0.8660254037844386 * t66)) - (0.8660254037844386 * t69)) + ((((k->c[27] * (t50 + (t27 + t52))) + (xdd[0] * k->c[28])) + (k->c[9] * t71)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[0] * k->c[16]) + ((thd[0] * t0) * k->c[14]))))) + (t25 + (t71 * k->c[17]))))))) - h_ext[0]);
-        const delta_real t73 = (xdd[1] * k->c[13]);
-        const delta_real t74 = (((((((t73 - (t27 * k->c[29])) * t32) + ((t47 * 2.0) * t41)) + (0.5 * t46)) - (0.5 * (t42 - t49))) + ((((((t73 + (t53 * k->c[29])) * t56) + ((t67 * 2.0) * t63)) + (0.5 * t66)) - (0.5 * t69)) + (((k->c[30] * ((t27 - t52) - t50)) + (xdd[1] * k->c[28])) + (t6 * (t73 + (x[1] * (t6 * (((x[1] * ((-t73) - ((t6 * (x[1] * (xd[1] * xd[1]))) * k->c[16]))) - (k->c[13] * ((xd[0] * xd[0]) + (xd[2] * xd[2])))) - (thd[0] * ((thd[0] * k->c[18]) + (k->c[14] * t7))))))))))) - h_ext[1]);
-        const delta_real t75 = (xdd[2] * k->c[13]);
-        const delta_real t76 = ((t12 * t26) - (thdd[2] * t13));
-        const delta_real t77 = (t9 * t51);
-        const delta_real t78 = (thdd[1] * t10);
-        const delta_real t79 = (t0 * t70);
-        const delta_real t80 = (thdd[0] * t1);
-        const delta_real t81 = (((((t75 - (t76 * k->c[17])) * t32) + ((t48 * 2.0) * t41)) + ((((t75 - (k->c[17] * (t77 - t78))) * t56) + ((t68 * 2.0) * t63)) + (((k->c[31] + (k->c[32] * ((((t76 + t77) - t78) + t79) - t80))) + (xdd[2] * k->c[28])) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[2] * k->c[16]) + ((thd[0] * t1) * k->c[14]))))) + (t75 - (k->c[17] * (t79 - t80)))))))) - h_ext[2]);
-        const delta_real t82 = (xdd[0] * k->c[33]);
-        const delta_real t83 = (xd[2] * t10);
-        const delta_real t84 = (thd[1] * k->c[40]);
-        const delta_real t85 = (t83 * k->c[29]);
-        const delta_real t86 = (xd[1] * t9);
-        const delta_real t87 = (xdd[1] * k->c[29]);
-        const delta_real t88 = (xdd[0] * k->c[26]);
-        const delta_real t89 = (x[1] * k->c[23]);
-        const delta_real t90 = (x[0] * k->c[25]);
-        const delta_real t91 = (xd[2] * t13);
-        const delta_real t92 = (thd[2] * k->c[49]);
-        const delta_real t93 = (k->c[29] * t91);
-        const delta_real t94 = (xd[1] * t12);
-        const delta_real tau1 = (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((((t1 * t2) + ((k->c[7] * t3) + (thdd[0] * k->c[10]))) + (t6 * ((xd[1] * (x[1] * (t6 * ((thd[0] * k->c[15]) + (t7 * k->c[14]))))) + ((k->c[17] * (t3 + (xdd[2] * t1))) + (thdd[0] * k->c[18]))))) - (((t0 * (k->c[20] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t1))) * (t24 * (((t17 * t72) + (t20 * t74)) + (t22 * t81))))));
-        const delta_real tau2 = (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((((t9 * (t82 + (xdd[1] * k->c[34]))) + ((t10 * t2) + (thdd[1] * k->c[35]))) + (t56 * ((t56 * ((xd[0] * ((x[0] * (((t83 * k->c[36]) + (thd[1] * k->c[37])) + (t9 * ((xd[0] * k->c[38]) + (xd[1] * k->c[39]))))) + (x[1] * ((t84 + t85) + (t9 * ((xd[0] * k->c[41]) + (xd[1] * k->c[42]))))))) + (xd[1] * ((x[1] * (((thd[1] * k->c[43]) + (k->c[44] * t86)) + (t83 * k->c[26]))) + (x[0] * ((t84 + (k->c[45] * t86)) + t85)))))) + ((t9 * (t87 - t88)) + ((k->c[17] * (xdd[2] * t10)) + (thdd[1] * k->c[18])))))) - (((t9 * ((t89 - k->c[46]) - t90)) + (k->c[0] * (x[2] * t10))) * (t24 * (((((t21 * t16) - (x[1] * t14)) * t72) + (((t8 * t14) - (t21 * t18)) * t74)) + (((x[1] * t18) - (t8 * t16)) * t81))))));
-        const delta_real tau3 = (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((((t12 * (t82 + (xdd[1] * k->c[47]))) + ((t13 * t2) + (thdd[2] * k->c[35]))) + (t32 * ((t32 * ((xd[0] * ((x[0] * (((k->c[36] * t91) + (thd[2] * k->c[37])) + (t12 * ((xd[0] * k->c[38]) + (xd[1] * k->c[48]))))) + (x[1] * ((t92 - t93) + (t12 * ((xd[0] * k->c[44]) + (xd[1] * k->c[42]))))))) + (xd[1] * ((x[1] * (((thd[2] * k->c[43]) + (k->c[41] * t94)) + (k->c[26] * t91))) + (x[0] * ((t92 + (k->c[45] * t94)) - t93)))))) + (((k->c[17] * (xdd[2] * t13)) + (thdd[2] * k->c[18])) - (t12 * (t88 + t87)))))) - (((t12 * ((k->c[20] - t89) - t90)) + (k->c[0] * (x[2] * t13))) * (t24 * (((((x[1] * t15) - (t21 * t11)) * t72) + (((t21 * t19) - (t8 * t15)) * t74)) + (((t8 * t11) - (x[1] * t19)) * t81))))));
         const delta_real f1 = (((t4 + (t8 * t8)) + (t21 * t21)) - k->c[11]);
-        const delta_real f2 = ((((t19 * t19) + (t11 * t11)) + (t15 * t15)) - k->c[11]);
-        const delta_real f3 = ((((t18 * t18) + (t16 * t16)) + (t14 * t14)) - k->c[11]);
-        const delta_real det_phi_x = t23;
-        const delta_real passive1 = t5;
-        const delta_real passive2 = t55;
-        const delta_real passive3 = t31;
         if (!(fabs(f1) <= k->c[83])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f2) <= k->c[83])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f3) <= k->c[83])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[84])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[85])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[85])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[85])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
+            const delta_real t19 = (x[0] + (k->c[24] + (t10 * k->c[25])));
+            const delta_real t11 = (x[1] + (k->c[22] - (t10 * k->c[23])));
+            const delta_real t15 = (x[2] + (t9 * k->c[0]));
+            const delta_real f2 = ((((t19 * t19) + (t11 * t11)) + (t15 * t15)) - k->c[11]);
+            if (!(fabs(f2) <= k->c[83])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t18 = (x[0] + (k->c[24] + (t13 * k->c[25])));
+                const delta_real t16 = (x[1] + (k->c[21] + (t13 * k->c[23])));
+                const delta_real t14 = (x[2] + (t12 * k->c[0]));
+                const delta_real f3 = ((((t18 * t18) + (t16 * t16)) + (t14 * t14)) - k->c[11]);
+                if (!(fabs(f3) <= k->c[83])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t17 = ((t11 * t14) - (t15 * t16));
+                    const delta_real t20 = ((t15 * t18) - (t19 * t14));
+                    const delta_real t22 = ((t19 * t16) - (t11 * t18));
+                    const delta_real t23 = (((t8 * t17) + (x[1] * t20)) + (t21 * t22));
+                    const delta_real det_phi_x = t23;
+                    if (!(fabs(det_phi_x) > k->c[84])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t5 = (k->c[11] - t4);
+                        const delta_real passive1 = t5;
+                        if (!(passive1 > k->c[85])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t28 = (x[0] * 0.8660254037844386);
+                            const delta_real t29 = (x[1] * 0.5);
+                            const delta_real t54 = ((-t28) - t29);
+                            const delta_real t55 = (k->c[11] - (t54 * t54));
+                            const delta_real passive2 = t55;
+                            if (!(passive2 > k->c[85])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t30 = (t28 - t29);
+                                const delta_real t31 = (k->c[11] - (t30 * t30));
+                                const delta_real passive3 = t31;
+                                if (!(passive3 > k->c[85])) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t2 = ((xdd[2] * k->c[7]) - k->c[8]);
+                                    const delta_real t3 = (xdd[0] * t0);
+                                    const delta_real t6 = (1.0 / t5);
+                                    const delta_real t7 = ((xd[0] * t0) + (xd[2] * t1));
+                                    const delta_real t24 = (1.0 / t23);
+                                    const delta_real t25 = (xdd[0] * k->c[13]);
+                                    const delta_real t26 = (thd[2] * thd[2]);
+                                    const delta_real t27 = ((thdd[2] * t12) + (t13 * t26));
+                                    const delta_real t32 = (1.0 / t31);
+                                    const delta_real t33 = (thd[2] * t12);
+                                    const delta_real t34 = (xd[0] - (t33 * k->c[25]));
+                                    const delta_real t35 = (xd[0] * 0.8660254037844386);
+                                    const delta_real t36 = (xd[1] * 0.5);
+                                    const delta_real t37 = (t35 - t36);
+                                    const delta_real t38 = (t30 * t37);
+                                    const delta_real t39 = (2.0 * (t32 * t38));
+                                    const delta_real t40 = (t32 * t39);
+                                    const delta_real t41 = (k->c[12] * t40);
+                                    const delta_real t42 = (t37 * t41);
+                                    const delta_real t43 = (k->c[12] * t39);
+                                    const delta_real t44 = (xdd[0] * 0.8660254037844386);
+                                    const delta_real t45 = (xdd[1] * 0.5);
+                                    const delta_real t46 = (t42 + (t30 * ((t40 * t43) + (t32 * (k->c[12] * (2.0 * ((t38 * t40) + (t32 * ((t37 * t37) + (t30 * (t44 - t45)))))))))));
+                                    const delta_real t47 = (xd[1] - (t33 * k->c[23]));
+                                    const delta_real t48 = (xd[2] + (k->c[0] * (thd[2] * t13)));
+                                    const delta_real t49 = ((2.0 * t30) * ((t32 * t32) * ((k->c[12] * (((t34 * t34) + (t47 * t47)) + (t48 * t48))) - (t38 * t43))));
+                                    const delta_real t50 = (thdd[1] * t9);
+                                    const delta_real t51 = (thd[1] * thd[1]);
+                                    const delta_real t52 = (t10 * t51);
+                                    const delta_real t53 = (t50 + t52);
+                                    const delta_real t56 = (1.0 / t55);
+                                    const delta_real t57 = (thd[1] * t9);
+                                    const delta_real t58 = (xd[0] - (t57 * k->c[25]));
+                                    const delta_real t59 = ((-t35) - t36);
+                                    const delta_real t60 = (t54 * t59);
+                                    const delta_real t61 = (2.0 * (t56 * t60));
+                                    const delta_real t62 = (t56 * t61);
+                                    const delta_real t63 = (k->c[12] * t62);
+                                    const delta_real t64 = (t59 * t63);
+                                    const delta_real t65 = (k->c[12] * t61);
+                                    const delta_real t66 = (t64 + (t54 * ((t62 * t65) + (t56 * (k->c[12] * (2.0 * ((t60 * t62) + (t56 * ((t59 * t59) - (t54 * (t44 + t45)))))))))));
+                                    const delta_real t67 = (xd[1] + (t57 * k->c[23]));
+                                    const delta_real t68 = (xd[2] + (k->c[0] * (thd[1] * t10)));
+                                    const delta_real t69 = (t64 - ((t54 * 2.0) * ((t56 * t56) * ((k->c[12] * (((t58 * t58) + (t67 * t67)) + (t68 * t68))) - (t60 * t65)))));
+                                    const delta_real t70 = (thd[0] * thd[0]);
+                                    const delta_real t71 = ((thdd[0] * t0) + (t1 * t70));
+                                    const delta_real t72 = (((((((t25 - (t27 * k->c[26])) * t32) + ((t34 * 2.0) * t41)) - (0.8660254037844386 * t46)) - (0.8660254037844386 * (t49 - t42))) + ((((((t25 - (k->c[26] * t53)) * t56) + ((t58 * 2.0) * t63)) + (0.8660254037844386 * t66)) - (0.8660254037844386 * t69)) + ((((k->c[27] * (t50 + (t27 + t52))) + (xdd[0] * k->c[28])) + (k->c[9] * t71)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[0] * k->c[16]) + ((thd[0] * t0) * k->c[14]))))) + (t25 + (t71 * k->c[17]))))))) - h_ext[0]);
+                                    const delta_real t73 = (xdd[1] * k->c[13]);
+                                    const delta_real t74 = (((((((t73 - (t27 * k->c[29])) * t32) + ((t47 * 2.0) * t41)) + (0.5 * t46)) - (0.5 * (t42 - t49))) + ((((((t73 + (t53 * k->c[29])) * t56) + ((t67 * 2.0) * t63)) + (0.5 * t66)) - (0.5 * t69)) + (((k->c[30] * ((t27 - t52) - t50)) + (xdd[1] * k->c[28])) + (t6 * (t73 + (x[1] * (t6 * (((x[1] * ((-t73) - ((t6 * (x[1] * (xd[1] * xd[1]))) * k->c[16]))) - (k->c[13] * ((xd[0] * xd[0]) + (xd[2] * xd[2])))) - (thd[0] * ((thd[0] * k->c[18]) + (k->c[14] * t7))))))))))) - h_ext[1]);
+                                    const delta_real t75 = (xdd[2] * k->c[13]);
+                                    const delta_real t76 = ((t12 * t26) - (thdd[2] * t13));
+                                    const delta_real t77 = (t9 * t51);
+                                    const delta_real t78 = (thdd[1] * t10);
+                                    const delta_real t79 = (t0 * t70);
+                                    const delta_real t80 = (thdd[0] * t1);
+                                    const delta_real t81 = (((((t75 - (t76 * k->c[17])) * t32) + ((t48 * 2.0) * t41)) + ((((t75 - (k->c[17] * (t77 - t78))) * t56) + ((t68 * 2.0) * t63)) + (((k->c[31] + (k->c[32] * ((((t76 + t77) - t78) + t79) - t80))) + (xdd[2] * k->c[28])) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[2] * k->c[16]) + ((thd[0] * t1) * k->c[14]))))) + (t75 - (k->c[17] * (t79 - t80)))))))) - h_ext[2]);
+                                    const delta_real t82 = (xdd[0] * k->c[33]);
+                                    const delta_real t83 = (xd[2] * t10);
+                                    const delta_real t84 = (thd[1] * k->c[40]);
+                                    const delta_real t85 = (t83 * k->c[29]);
+                                    const delta_real t86 = (xd[1] * t9);
+                                    const delta_real t87 = (xdd[1] * k->c[29]);
+                                    const delta_real t88 = (xdd[0] * k->c[26]);
+                                    const delta_real t89 = (x[1] * k->c[23]);
+                                    const delta_real t90 = (x[0] * k->c[25]);
+                                    const delta_real t91 = (xd[2] * t13);
+                                    const delta_real t92 = (thd[2] * k->c[49]);
+                                    const delta_real t93 = (k->c[29] * t91);
+                                    const delta_real t94 = (xd[1] * t12);
+                                    const delta_real tau1 = (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((((t1 * t2) + ((k->c[7] * t3) + (thdd[0] * k->c[10]))) + (t6 * ((xd[1] * (x[1] * (t6 * ((thd[0] * k->c[15]) + (t7 * k->c[14]))))) + ((k->c[17] * (t3 + (xdd[2] * t1))) + (thdd[0] * k->c[18]))))) - (((t0 * (k->c[20] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t1))) * (t24 * (((t17 * t72) + (t20 * t74)) + (t22 * t81))))));
+                                    const delta_real tau2 = (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((((t9 * (t82 + (xdd[1] * k->c[34]))) + ((t10 * t2) + (thdd[1] * k->c[35]))) + (t56 * ((t56 * ((xd[0] * ((x[0] * (((t83 * k->c[36]) + (thd[1] * k->c[37])) + (t9 * ((xd[0] * k->c[38]) + (xd[1] * k->c[39]))))) + (x[1] * ((t84 + t85) + (t9 * ((xd[0] * k->c[41]) + (xd[1] * k->c[42]))))))) + (xd[1] * ((x[1] * (((thd[1] * k->c[43]) + (k->c[44] * t86)) + (t83 * k->c[26]))) + (x[0] * ((t84 + (k->c[45] * t86)) + t85)))))) + ((t9 * (t87 - t88)) + ((k->c[17] * (xdd[2] * t10)) + (thdd[1] * k->c[18])))))) - (((t9 * ((t89 - k->c[46]) - t90)) + (k->c[0] * (x[2] * t10))) * (t24 * (((((t21 * t16) - (x[1] * t14)) * t72) + (((t8 * t14) - (t21 * t18)) * t74)) + (((x[1] * t18) - (t8 * t16)) * t81))))));
+                                    const delta_real tau3 = (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((((t12 * (t82 + (xdd[1] * k->c[47]))) + ((t13 * t2) + (thdd[2] * k->c[35]))) + (t32 * ((t32 * ((xd[0] * ((x[0] * (((k->c[36] * t91) + (thd[2] * k->c[37])) + (t12 * ((xd[0] * k->c[38]) + (xd[1] * k->c[48]))))) + (x[1] * ((t92 - t93) + (t12 * ((xd[0] * k->c[44]) + (xd[1] * k->c[42]))))))) + (xd[1] * ((x[1] * (((thd[2] * k->c[43]) + (k->c[41] * t94)) + (k->c[26] * t91))) + (x[0] * ((t92 + (k->c[45] * t94)) - t93)))))) + (((k->c[17] * (xdd[2] * t13)) + (thdd[2] * k->c[18])) - (t12 * (t88 + t87)))))) - (((t12 * ((k->c[20] - t89) - t90)) + (k->c[0] * (x[2] * t13))) * (t24 * (((((x[1] * t15) - (t21 * t11)) * t72) + (((t21 * t19) - (t8 * t15)) * t74)) + (((t8 * t11) - (x[1] * t19)) * t81))))));
+                                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                        status = DELTA_EINVAL;
+                                    } else {
+                                        tau[0] = tau1;
+                                        tau[1] = tau2;
+                                        tau[2] = tau3;
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -522,7 +487,7 @@ int delta_fp_tau_joint(const delta_fp_coeffs *k,
                        delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !th || !thd || !thdd || !tau || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -531,10 +496,10 @@ int delta_fp_tau_joint(const delta_fp_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (k->c[21] + (t3 * k->c[23]));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (k->c[21] + (t3 * k->c[23]));
         const delta_real t7 = (t6 * k->c[25]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[52] - t8);
@@ -542,208 +507,216 @@ int delta_fp_tau_joint(const delta_fp_coeffs *k,
         const delta_real t11 = (t3 * k->c[25]);
         const delta_real t12 = (t9 - t11);
         const delta_real t13 = ((t4 * (t7 - t9)) - (t10 * t12));
+        const delta_real t25 = (t13 * t13);
         const delta_real t14 = (k->c[0] * (t0 - t2));
         const delta_real t15 = (k->c[0] * (t0 - t5));
         const delta_real t16 = ((t10 * t14) + (t4 * t15));
-        const delta_real t17 = (0.5 / t13);
         const delta_real t18 = (t9 - t7);
-        const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
-        const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
-        const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
         const delta_real t22 = ((t15 * t12) - (t18 * t14));
-        const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
-        const delta_real t24 = ((t16 * t21) + (t22 * t23));
-        const delta_real t25 = (t13 * t13);
         const delta_real t26 = (((t16 * t16) + (t22 * t22)) + t25);
-        const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k->c[11])));
-        const delta_real t28 = (delta_sign(t13) * sqrt(t27));
-        const delta_real t29 = (t28 * (1.0 / t27));
-        const delta_real t30 = ((t24 + t28) * (1.0 / t26));
-        const delta_real t31 = (t16 * t30);
-        const delta_real t32 = (t23 - (t22 * t30));
-        const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
-        const delta_real t34 = (t21 - t31);
-        const delta_real t35 = ((t18 * t32) - (t10 * t34));
-        const delta_real t36 = ((t13 - t33) - t35);
-        const delta_real t37 = (t13 * t30);
-        const delta_real t38 = ((t12 * t37) + (t14 * t34));
-        const delta_real t39 = ((t15 * t34) + (t18 * t37));
-        const delta_real t40 = ((t22 + t38) - t39);
-        const delta_real t41 = ((t0 * t34) - (t1 * t37));
-        const delta_real t42 = (k->c[0] * t29);
-        const delta_real t43 = (t41 * t42);
-        const delta_real t44 = (thd[0] * t43);
-        const delta_real t45 = (t32 - t10);
-        const delta_real t46 = (t34 - t18);
-        const delta_real t47 = ((0.8660254037844386 * t45) - (0.5 * t46));
-        const delta_real t48 = (t37 + t15);
-        const delta_real t49 = ((t5 * t47) - (t6 * t48));
-        const delta_real t50 = (t49 * t42);
-        const delta_real t51 = (thd[1] * t50);
-        const delta_real t52 = (t34 - t12);
-        const delta_real t53 = (t4 + t32);
-        const delta_real t54 = (((-0.5) * t52) - (0.8660254037844386 * t53));
-        const delta_real t55 = (t37 + t14);
-        const delta_real t56 = ((t2 * t54) - (t3 * t55));
-        const delta_real t57 = (t56 * t42);
-        const delta_real t58 = (thd[2] * t57);
-        const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
-        const delta_real t60 = (t59 * t59);
-        const delta_real t61 = ((t14 * t32) - (t4 * t37));
-        const delta_real t62 = ((t10 * t37) + (t15 * t32));
-        const delta_real t63 = ((t16 - t61) + t62);
-        const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
-        const delta_real t65 = (t64 * t64);
-        const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
-        const delta_real t67 = (t66 * t66);
-        const delta_real t68 = ((t60 + t65) + t67);
-        const delta_real t69 = ((t1 * t66) + (t0 * t64));
-        const delta_real t70 = (t68 + (k->c[0] * ((thd[0] * ((2.0 * t69) + (thd[0] * ((k->c[0] + (t1 * t34)) + (t0 * t37))))) + (thdd[0] * t41))));
-        const delta_real t71 = (t6 * t66);
-        const delta_real t72 = (0.8660254037844386 * t59);
-        const delta_real t73 = (0.5 * t64);
-        const delta_real t74 = (t68 + (k->c[0] * ((thd[1] * ((2.0 * (t71 + (t5 * (t72 - t73)))) + (thd[1] * ((k->c[0] + (t6 * t47)) + (t5 * t48))))) + (thdd[1] * t49))));
-        const delta_real t75 = (t3 * t66);
-        const delta_real t76 = (t68 + (k->c[0] * ((thd[2] * ((2.0 * (t75 - (t2 * (t73 + t72)))) + (thd[2] * ((k->c[0] + (t3 * t54)) + (t2 * t55))))) + (thdd[2] * t56))));
-        const delta_real t77 = (t29 * (((t36 * t70) + (t33 * t74)) + (t35 * t76)));
-        const delta_real t78 = ((k->c[7] * t77) - k->c[8]);
-        const delta_real t79 = (t29 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
-        const delta_real t80 = (t0 * t79);
-        const delta_real t81 = (k->c[11] - (t32 * t32));
-        const delta_real t82 = (1.0 / t81);
-        const delta_real t83 = (thd[2] * thd[2]);
-        const delta_real t84 = ((thdd[2] * t2) + (t3 * t83));
-        const delta_real t85 = (t79 - (k->c[25] * t84));
-        const delta_real t86 = ((k->c[51] + t8) + t34);
-        const delta_real t87 = (0.5 * t53);
-        const delta_real t88 = ((0.8660254037844386 * ((k->c[24] + t11) + t86)) - t87);
-        const delta_real t89 = (1.0 / (k->c[11] - (t88 * t88)));
-        const delta_real t90 = (k->c[12] * t89);
-        const delta_real t91 = (thd[2] * t2);
-        const delta_real t92 = (t64 - (t91 * k->c[25]));
-        const delta_real t93 = (t59 - (t91 * k->c[23]));
-        const delta_real t94 = ((0.8660254037844386 * t92) - (0.5 * t93));
-        const delta_real t95 = (2.0 * t88);
-        const delta_real t96 = (t89 * t89);
-        const delta_real t97 = ((t94 * t95) * t96);
-        const delta_real t98 = (k->c[12] * t97);
-        const delta_real t99 = (t88 * t94);
-        const delta_real t100 = (k->c[12] * (2.0 * (t89 * t99)));
-        const delta_real t101 = (t94 * (t89 * t100));
-        const delta_real t102 = (t29 * (((t40 * t70) - (t38 * t74)) + (t39 * t76)));
-        const delta_real t103 = (t102 - (t84 * k->c[23]));
-        const delta_real t104 = (t101 + (t88 * ((t97 * t100) + (t89 * (k->c[12] * (2.0 * ((t99 * t97) + (t89 * ((t94 * t94) + (t88 * ((0.8660254037844386 * t85) - (0.5 * t103))))))))))));
-        const delta_real t105 = ((k->c[0] * (thd[2] * t3)) + t66);
-        const delta_real t106 = (t95 * (t96 * ((k->c[12] * (((t92 * t92) + (t93 * t93)) + (t105 * t105))) - (t99 * t100))));
-        const delta_real t107 = (thdd[1] * t5);
-        const delta_real t108 = (thd[1] * thd[1]);
-        const delta_real t109 = (t6 * t108);
-        const delta_real t110 = (t107 + t109);
-        const delta_real t111 = (t79 - (k->c[25] * t110));
-        const delta_real t112 = (0.5 * t45);
-        const delta_real t113 = (((-0.8660254037844386) * ((k->c[24] + t7) + t86)) - t112);
-        const delta_real t114 = (1.0 / (k->c[11] - (t113 * t113)));
-        const delta_real t115 = (k->c[12] * t114);
-        const delta_real t116 = (thd[1] * t5);
-        const delta_real t117 = (t64 - (t116 * k->c[25]));
-        const delta_real t118 = ((t116 * k->c[23]) + t59);
-        const delta_real t119 = (((-0.8660254037844386) * t117) - (0.5 * t118));
-        const delta_real t120 = (2.0 * t113);
-        const delta_real t121 = (t114 * t114);
-        const delta_real t122 = ((t119 * t120) * t121);
-        const delta_real t123 = (k->c[12] * t122);
-        const delta_real t124 = (t113 * t119);
-        const delta_real t125 = (k->c[12] * (2.0 * (t114 * t124)));
-        const delta_real t126 = (t119 * (t114 * t125));
-        const delta_real t127 = ((k->c[23] * t110) + t102);
-        const delta_real t128 = (t126 + (t113 * ((t122 * t125) + (t114 * (k->c[12] * (2.0 * ((t124 * t122) + (t114 * ((t119 * t119) + (t113 * (((-0.8660254037844386) * t111) - (0.5 * t127))))))))))));
-        const delta_real t129 = ((k->c[0] * (thd[1] * t6)) + t66);
-        const delta_real t130 = (t126 - (t120 * (t121 * ((k->c[12] * (((t117 * t117) + (t118 * t118)) + (t129 * t129))) - (t124 * t125)))));
-        const delta_real t131 = (thdd[0] * t0);
-        const delta_real t132 = (thd[0] * thd[0]);
-        const delta_real t133 = ((((((2.0 * t85) * t90) + ((2.0 * t92) * t98)) - (0.8660254037844386 * t104)) - (0.8660254037844386 * (t106 - t101))) + ((((((2.0 * t111) * t115) + ((2.0 * t117) * t123)) + (0.8660254037844386 * t128)) - (0.8660254037844386 * t130)) + (((k->c[9] * (t131 + (t1 * t132))) + ((k->c[27] * (t107 + (t84 + t109))) + (k->c[28] * t79))) + (t82 * ((thd[0] * (((thd[0] * t1) * k->c[17]) + (k->c[14] * (t82 * (t32 * (t0 * t59)))))) + (((t131 * k->c[17]) + (k->c[13] * t79)) + (k->c[16] * (t82 * (t32 * (t64 * t59))))))))));
-        const delta_real t134 = (k->c[13] * t102);
-        const delta_real t135 = ((((((2.0 * t103) * t90) + ((2.0 * t93) * t98)) + (0.5 * t104)) - (0.5 * (t101 - t106))) + ((((((2.0 * t127) * t115) + ((2.0 * t118) * t123)) + (0.5 * t128)) - (0.5 * t130)) + (((k->c[30] * ((t84 - t109) - t107)) + (k->c[28] * t102)) + (t82 * (t134 + (t32 * (t82 * (((t32 * ((-t134) - (k->c[16] * (t82 * (t32 * t60))))) - (k->c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k->c[18]) + (k->c[14] * t69)))))))))));
-        const delta_real t136 = (thdd[2] * t3);
-        const delta_real t137 = (thdd[1] * t6);
-        const delta_real t138 = (thdd[0] * t1);
-        const delta_real t139 = ((((2.0 * ((k->c[0] * (t136 - (thd[2] * t91))) + t77)) * t90) + ((2.0 * t105) * t98)) + ((((2.0 * ((k->c[0] * (t137 - (thd[1] * t116))) + t77)) * t115) + ((2.0 * t129) * t123)) + (((k->c[31] + (k->c[32] * ((((((t2 * t83) - t136) + (t5 * t108)) - t137) + (t0 * t132)) - t138))) + (k->c[28] * t77)) + (t82 * ((thd[0] * ((k->c[14] * (t82 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k->c[17]))) + (((t138 * k->c[17]) + (k->c[13] * t77)) + (k->c[16] * (t82 * (t32 * (t59 * t66))))))))));
-        const delta_real t140 = (k->c[33] * t79);
-        const delta_real t141 = (k->c[11] - (0.7499999999999999 * (t86 * t86)));
-        const delta_real t142 = (0.25 * t32);
-        const delta_real t143 = (0.8660254037844386 * t86);
-        const delta_real t144 = (1.0 / (t141 - (t32 * (t142 + t143))));
-        const delta_real t145 = (k->c[37] * t86);
-        const delta_real t146 = (k->c[29] * t32);
-        const delta_real t147 = (k->c[36] * t86);
-        const delta_real t148 = (t5 * t59);
-        const delta_real t149 = (k->c[29] * t102);
-        const delta_real t150 = (k->c[26] * t79);
-        const delta_real t151 = (1.0 / (t141 + (t32 * (t143 - t142))));
-        const delta_real t152 = (t2 * t59);
-        const delta_real t153 = (((-0.8660254037844386) * t46) - t112);
-        const delta_real t154 = ((0.8660254037844386 * t52) - t87);
-        const delta_real tau1 = (((((t1 * t78) + ((thdd[0] * k->c[10]) + (k->c[7] * t80))) + (t82 * ((t59 * (t32 * (t82 * ((thd[0] * k->c[15]) + (k->c[14] * t69))))) + ((thdd[0] * k->c[18]) + (k->c[17] * (t80 + (t1 * t77))))))) + (t43 * (((t63 * t133) + (t40 * t135)) + (t36 * t139)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
-        const delta_real tau2 = (((((t5 * (t140 + (k->c[34] * t102))) + ((thdd[1] * k->c[35]) + (t6 * t78))) + (t144 * ((t144 * ((t64 * ((t5 * ((t64 * ((k->c[41] * t32) + (k->c[38] * t86))) + (t59 * ((k->c[42] * t32) + (k->c[39] * t86))))) + ((thd[1] * ((k->c[40] * t32) + t145)) + (t6 * (t66 * (t146 + t147)))))) + (t59 * ((t32 * (((thd[1] * k->c[43]) + (k->c[44] * t148)) + (k->c[26] * t71))) + (t86 * (((thd[1] * k->c[40]) + (k->c[45] * t148)) + (k->c[29] * t71))))))) + ((t5 * (t149 - t150)) + ((thdd[1] * k->c[18]) + (k->c[17] * (t6 * t77))))))) + (t50 * (((t61 * t133) - (t38 * t135)) + (t33 * t139)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
-        const delta_real tau3 = (((((t2 * (t140 + (k->c[47] * t102))) + ((thdd[2] * k->c[35]) + (t3 * t78))) + (t151 * ((t151 * ((t64 * ((t2 * ((t64 * ((k->c[44] * t32) + (k->c[38] * t86))) + (t59 * ((k->c[42] * t32) + (k->c[48] * t86))))) + ((thd[2] * (t145 + (k->c[49] * t32))) + (t3 * (t66 * (t147 - t146)))))) + (t59 * ((t32 * (((thd[2] * k->c[43]) + (k->c[41] * t152)) + (k->c[26] * t75))) + (t86 * (((thd[2] * k->c[49]) + (k->c[45] * t152)) - (k->c[29] * t75))))))) + (((thdd[2] * k->c[18]) + (k->c[17] * (t3 * t77))) - (t2 * (t150 + t149)))))) + (t57 * (((t39 * t135) - (t62 * t133)) + (t35 * t139)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
         const delta_real gram_z = (t25 * t26);
-        const delta_real fk_disc = t27;
-        const delta_real det_phi_x = (-t28);
-        const delta_real passive1 = t81;
-        const delta_real passive2 = (k->c[11] - (t153 * t153));
-        const delta_real passive3 = (k->c[11] - (t154 * t154));
         if (!(fabs(gram_z) > k->c[86])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t17 = (0.5 / t13);
+            const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
+            const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
+            const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
+            const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
+            const delta_real t24 = ((t16 * t21) + (t22 * t23));
+            const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k->c[11])));
+            const delta_real fk_disc = t27;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[84])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
-        } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (cart != NULL) {
-                cart->x[0] = t86;
-                cart->x[1] = t32;
-                cart->x[2] = ((k->c[54] * t0) - t37);
-                cart->xd[0] = t64;
-                cart->xd[1] = t59;
-                cart->xd[2] = t66;
-                cart->xdd[0] = t79;
-                cart->xdd[1] = t102;
-                cart->xdd[2] = t77;
+                const delta_real t28 = (delta_sign(t13) * sqrt(t27));
+                const delta_real det_phi_x = (-t28);
+                if (!(fabs(det_phi_x) > k->c[84])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t30 = ((t24 + t28) * (1.0 / t26));
+                    const delta_real t32 = (t23 - (t22 * t30));
+                    const delta_real t81 = (k->c[11] - (t32 * t32));
+                    const delta_real passive1 = t81;
+                    if (!(passive1 > k->c[85])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t31 = (t16 * t30);
+                        const delta_real t34 = (t21 - t31);
+                        const delta_real t46 = (t34 - t18);
+                        const delta_real t45 = (t32 - t10);
+                        const delta_real t113 = (0.5 * t45);
+                        const delta_real t157 = (((-0.8660254037844386) * t46) - t113);
+                        const delta_real passive2 = (k->c[11] - (t157 * t157));
+                        if (!(passive2 > k->c[85])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t52 = (t34 - t12);
+                            const delta_real t53 = (t4 + t32);
+                            const delta_real t87 = (0.5 * t53);
+                            const delta_real t158 = ((0.8660254037844386 * t52) - t87);
+                            const delta_real passive3 = (k->c[11] - (t158 * t158));
+                            if (!(passive3 > k->c[85])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t29 = (t28 * (1.0 / t27));
+                                const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
+                                const delta_real t35 = ((t18 * t32) - (t10 * t34));
+                                const delta_real t36 = ((t13 - t33) - t35);
+                                const delta_real t37 = (t13 * t30);
+                                const delta_real t38 = ((t12 * t37) + (t14 * t34));
+                                const delta_real t39 = ((t15 * t34) + (t18 * t37));
+                                const delta_real t40 = ((t22 + t38) - t39);
+                                const delta_real t41 = ((t0 * t34) - (t1 * t37));
+                                const delta_real t42 = (k->c[0] * t29);
+                                const delta_real t43 = (t41 * t42);
+                                const delta_real t44 = (thd[0] * t43);
+                                const delta_real t47 = ((0.8660254037844386 * t45) - (0.5 * t46));
+                                const delta_real t48 = (t37 + t15);
+                                const delta_real t49 = ((t5 * t47) - (t6 * t48));
+                                const delta_real t50 = (t49 * t42);
+                                const delta_real t51 = (thd[1] * t50);
+                                const delta_real t54 = (((-0.5) * t52) - (0.8660254037844386 * t53));
+                                const delta_real t55 = (t37 + t14);
+                                const delta_real t56 = ((t2 * t54) - (t3 * t55));
+                                const delta_real t57 = (t56 * t42);
+                                const delta_real t58 = (thd[2] * t57);
+                                const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
+                                const delta_real t60 = (t59 * t59);
+                                const delta_real t61 = ((t14 * t32) - (t4 * t37));
+                                const delta_real t62 = ((t10 * t37) + (t15 * t32));
+                                const delta_real t63 = ((t16 - t61) + t62);
+                                const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
+                                const delta_real t65 = (t64 * t64);
+                                const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
+                                const delta_real t67 = (t66 * t66);
+                                const delta_real t68 = ((t60 + t65) + t67);
+                                const delta_real t69 = ((t1 * t66) + (t0 * t64));
+                                const delta_real t70 = (t68 + (k->c[0] * ((thd[0] * ((2.0 * t69) + (thd[0] * ((k->c[0] + (t1 * t34)) + (t0 * t37))))) + (thdd[0] * t41))));
+                                const delta_real t71 = (t6 * t66);
+                                const delta_real t72 = (0.8660254037844386 * t59);
+                                const delta_real t73 = (0.5 * t64);
+                                const delta_real t74 = (t68 + (k->c[0] * ((thd[1] * ((2.0 * (t71 + (t5 * (t72 - t73)))) + (thd[1] * ((k->c[0] + (t6 * t47)) + (t5 * t48))))) + (thdd[1] * t49))));
+                                const delta_real t75 = (t3 * t66);
+                                const delta_real t76 = (t68 + (k->c[0] * ((thd[2] * ((2.0 * (t75 - (t2 * (t73 + t72)))) + (thd[2] * ((k->c[0] + (t3 * t54)) + (t2 * t55))))) + (thdd[2] * t56))));
+                                const delta_real t77 = (t29 * (((t36 * t70) + (t33 * t74)) + (t35 * t76)));
+                                const delta_real t78 = ((k->c[7] * t77) - k->c[8]);
+                                const delta_real t79 = (t29 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
+                                const delta_real t80 = (t0 * t79);
+                                const delta_real t82 = (1.0 / t81);
+                                const delta_real t83 = (thd[2] * thd[2]);
+                                const delta_real t84 = ((thdd[2] * t2) + (t3 * t83));
+                                const delta_real t85 = (t79 - (k->c[25] * t84));
+                                const delta_real t86 = ((k->c[51] + t8) + t34);
+                                const delta_real t88 = ((0.8660254037844386 * ((k->c[24] + t11) + t86)) - t87);
+                                const delta_real t89 = (k->c[11] - (t88 * t88));
+                                if (!(t89 != 0.0)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t90 = (1.0 / t89);
+                                    const delta_real t91 = (k->c[12] * t90);
+                                    const delta_real t92 = (thd[2] * t2);
+                                    const delta_real t93 = (t64 - (t92 * k->c[25]));
+                                    const delta_real t94 = (t59 - (t92 * k->c[23]));
+                                    const delta_real t95 = ((0.8660254037844386 * t93) - (0.5 * t94));
+                                    const delta_real t96 = (2.0 * t88);
+                                    const delta_real t97 = (t90 * t90);
+                                    const delta_real t98 = ((t95 * t96) * t97);
+                                    const delta_real t99 = (k->c[12] * t98);
+                                    const delta_real t100 = (t88 * t95);
+                                    const delta_real t101 = (k->c[12] * (2.0 * (t90 * t100)));
+                                    const delta_real t102 = (t95 * (t90 * t101));
+                                    const delta_real t103 = (t29 * (((t40 * t70) - (t38 * t74)) + (t39 * t76)));
+                                    const delta_real t104 = (t103 - (t84 * k->c[23]));
+                                    const delta_real t105 = (t102 + (t88 * ((t98 * t101) + (t90 * (k->c[12] * (2.0 * ((t100 * t98) + (t90 * ((t95 * t95) + (t88 * ((0.8660254037844386 * t85) - (0.5 * t104))))))))))));
+                                    const delta_real t106 = ((k->c[0] * (thd[2] * t3)) + t66);
+                                    const delta_real t107 = (t96 * (t97 * ((k->c[12] * (((t93 * t93) + (t94 * t94)) + (t106 * t106))) - (t100 * t101))));
+                                    const delta_real t108 = (thdd[1] * t5);
+                                    const delta_real t109 = (thd[1] * thd[1]);
+                                    const delta_real t110 = (t6 * t109);
+                                    const delta_real t111 = (t108 + t110);
+                                    const delta_real t112 = (t79 - (k->c[25] * t111));
+                                    const delta_real t114 = (((-0.8660254037844386) * ((k->c[24] + t7) + t86)) - t113);
+                                    const delta_real t115 = (k->c[11] - (t114 * t114));
+                                    if (!(t115 != 0.0)) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        const delta_real t116 = (1.0 / t115);
+                                        const delta_real t117 = (k->c[12] * t116);
+                                        const delta_real t118 = (thd[1] * t5);
+                                        const delta_real t119 = (t64 - (t118 * k->c[25]));
+                                        const delta_real t120 = ((t118 * k->c[23]) + t59);
+                                        const delta_real t121 = (((-0.8660254037844386) * t119) - (0.5 * t120));
+                                        const delta_real t122 = (2.0 * t114);
+                                        const delta_real t123 = (t116 * t116);
+                                        const delta_real t124 = ((t121 * t122) * t123);
+                                        const delta_real t125 = (k->c[12] * t124);
+                                        const delta_real t126 = (t114 * t121);
+                                        const delta_real t127 = (k->c[12] * (2.0 * (t116 * t126)));
+                                        const delta_real t128 = (t121 * (t116 * t127));
+                                        const delta_real t129 = ((k->c[23] * t111) + t103);
+                                        const delta_real t130 = (t128 + (t114 * ((t124 * t127) + (t116 * (k->c[12] * (2.0 * ((t126 * t124) + (t116 * ((t121 * t121) + (t114 * (((-0.8660254037844386) * t112) - (0.5 * t129))))))))))));
+                                        const delta_real t131 = ((k->c[0] * (thd[1] * t6)) + t66);
+                                        const delta_real t132 = (t128 - (t122 * (t123 * ((k->c[12] * (((t119 * t119) + (t120 * t120)) + (t131 * t131))) - (t126 * t127)))));
+                                        const delta_real t133 = (thdd[0] * t0);
+                                        const delta_real t134 = (thd[0] * thd[0]);
+                                        const delta_real t135 = ((((((2.0 * t85) * t91) + ((2.0 * t93) * t99)) - (0.8660254037844386 * t105)) - (0.8660254037844386 * (t107 - t102))) + ((((((2.0 * t112) * t117) + ((2.0 * t119) * t125)) + (0.8660254037844386 * t130)) - (0.8660254037844386 * t132)) + (((k->c[9] * (t133 + (t1 * t134))) + ((k->c[27] * (t108 + (t84 + t110))) + (k->c[28] * t79))) + (t82 * ((thd[0] * (((thd[0] * t1) * k->c[17]) + (k->c[14] * (t82 * (t32 * (t0 * t59)))))) + (((t133 * k->c[17]) + (k->c[13] * t79)) + (k->c[16] * (t82 * (t32 * (t64 * t59))))))))));
+                                        const delta_real t136 = (k->c[13] * t103);
+                                        const delta_real t137 = ((((((2.0 * t104) * t91) + ((2.0 * t94) * t99)) + (0.5 * t105)) - (0.5 * (t102 - t107))) + ((((((2.0 * t129) * t117) + ((2.0 * t120) * t125)) + (0.5 * t130)) - (0.5 * t132)) + (((k->c[30] * ((t84 - t110) - t108)) + (k->c[28] * t103)) + (t82 * (t136 + (t32 * (t82 * (((t32 * ((-t136) - (k->c[16] * (t82 * (t32 * t60))))) - (k->c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k->c[18]) + (k->c[14] * t69)))))))))));
+                                        const delta_real t138 = (thdd[2] * t3);
+                                        const delta_real t139 = (thdd[1] * t6);
+                                        const delta_real t140 = (thdd[0] * t1);
+                                        const delta_real t141 = ((((2.0 * ((k->c[0] * (t138 - (thd[2] * t92))) + t77)) * t91) + ((2.0 * t106) * t99)) + ((((2.0 * ((k->c[0] * (t139 - (thd[1] * t118))) + t77)) * t117) + ((2.0 * t131) * t125)) + (((k->c[31] + (k->c[32] * ((((((t2 * t83) - t138) + (t5 * t109)) - t139) + (t0 * t134)) - t140))) + (k->c[28] * t77)) + (t82 * ((thd[0] * ((k->c[14] * (t82 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k->c[17]))) + (((t140 * k->c[17]) + (k->c[13] * t77)) + (k->c[16] * (t82 * (t32 * (t59 * t66))))))))));
+                                        const delta_real t142 = (k->c[33] * t79);
+                                        const delta_real t143 = (k->c[11] - (0.7499999999999999 * (t86 * t86)));
+                                        const delta_real t144 = (0.25 * t32);
+                                        const delta_real t145 = (0.8660254037844386 * t86);
+                                        const delta_real t146 = (t143 - (t32 * (t144 + t145)));
+                                        if (!(t146 != 0.0)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t147 = (1.0 / t146);
+                                            const delta_real t148 = (k->c[37] * t86);
+                                            const delta_real t149 = (k->c[29] * t32);
+                                            const delta_real t150 = (k->c[36] * t86);
+                                            const delta_real t151 = (t5 * t59);
+                                            const delta_real t152 = (k->c[29] * t103);
+                                            const delta_real t153 = (k->c[26] * t79);
+                                            const delta_real t154 = (t143 + (t32 * (t145 - t144)));
+                                            if (!(t154 != 0.0)) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t155 = (1.0 / t154);
+                                                const delta_real t156 = (t2 * t59);
+                                                const delta_real tau1 = (((((t1 * t78) + ((thdd[0] * k->c[10]) + (k->c[7] * t80))) + (t82 * ((t59 * (t32 * (t82 * ((thd[0] * k->c[15]) + (k->c[14] * t69))))) + ((thdd[0] * k->c[18]) + (k->c[17] * (t80 + (t1 * t77))))))) + (t43 * (((t63 * t135) + (t40 * t137)) + (t36 * t141)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
+                                                const delta_real tau2 = (((((t5 * (t142 + (k->c[34] * t103))) + ((thdd[1] * k->c[35]) + (t6 * t78))) + (t147 * ((t147 * ((t64 * ((t5 * ((t64 * ((k->c[41] * t32) + (k->c[38] * t86))) + (t59 * ((k->c[42] * t32) + (k->c[39] * t86))))) + ((thd[1] * ((k->c[40] * t32) + t148)) + (t6 * (t66 * (t149 + t150)))))) + (t59 * ((t32 * (((thd[1] * k->c[43]) + (k->c[44] * t151)) + (k->c[26] * t71))) + (t86 * (((thd[1] * k->c[40]) + (k->c[45] * t151)) + (k->c[29] * t71))))))) + ((t5 * (t152 - t153)) + ((thdd[1] * k->c[18]) + (k->c[17] * (t6 * t77))))))) + (t50 * (((t61 * t135) - (t38 * t137)) + (t33 * t141)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
+                                                const delta_real tau3 = (((((t2 * (t142 + (k->c[47] * t103))) + ((thdd[2] * k->c[35]) + (t3 * t78))) + (t155 * ((t155 * ((t64 * ((t2 * ((t64 * ((k->c[44] * t32) + (k->c[38] * t86))) + (t59 * ((k->c[42] * t32) + (k->c[48] * t86))))) + ((thd[2] * (t148 + (k->c[49] * t32))) + (t3 * (t66 * (t150 - t149)))))) + (t59 * ((t32 * (((thd[2] * k->c[43]) + (k->c[41] * t156)) + (k->c[26] * t75))) + (t86 * (((thd[2] * k->c[49]) + (k->c[45] * t156)) - (k->c[29] * t75))))))) + (((thdd[2] * k->c[18]) + (k->c[17] * (t3 * t77))) - (t2 * (t153 + t152)))))) + (t57 * (((t39 * t137) - (t62 * t135)) + (t35 * t141)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
+                                                if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                    status = DELTA_EINVAL;
+                                                } else {
+                                                    tau[0] = tau1;
+                                                    tau[1] = tau2;
+                                                    tau[2] = tau3;
+                                                    if (cart != NULL) {
+                                                        cart->x[0] = t86;
+                                                        cart->x[1] = t32;
+                                                        cart->x[2] = ((k->c[54] * t0) - t37);
+                                                        cart->xd[0] = t64;
+                                                        cart->xd[1] = t59;
+                                                        cart->xd[2] = t66;
+                                                        cart->xdd[0] = t79;
+                                                        cart->xdd[1] = t103;
+                                                        cart->xdd[2] = t77;
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -756,7 +729,7 @@ int delta_fp_tau_joint_ext(const delta_fp_coeffs *k,
                            delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !th || !thd || !thdd || !h_ext || !tau || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -765,10 +738,10 @@ int delta_fp_tau_joint_ext(const delta_fp_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (k->c[21] + (t3 * k->c[23]));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (k->c[21] + (t3 * k->c[23]));
         const delta_real t7 = (t6 * k->c[25]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[52] - t8);
@@ -776,208 +749,216 @@ int delta_fp_tau_joint_ext(const delta_fp_coeffs *k,
         const delta_real t11 = (t3 * k->c[25]);
         const delta_real t12 = (t9 - t11);
         const delta_real t13 = ((t4 * (t7 - t9)) - (t10 * t12));
+        const delta_real t25 = (t13 * t13);
         const delta_real t14 = (k->c[0] * (t0 - t2));
         const delta_real t15 = (k->c[0] * (t0 - t5));
         const delta_real t16 = ((t10 * t14) + (t4 * t15));
-        const delta_real t17 = (0.5 / t13);
         const delta_real t18 = (t9 - t7);
-        const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
-        const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
-        const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
         const delta_real t22 = ((t15 * t12) - (t18 * t14));
-        const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
-        const delta_real t24 = ((t16 * t21) + (t22 * t23));
-        const delta_real t25 = (t13 * t13);
         const delta_real t26 = (((t16 * t16) + (t22 * t22)) + t25);
-        const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k->c[11])));
-        const delta_real t28 = (delta_sign(t13) * sqrt(t27));
-        const delta_real t29 = (t28 * (1.0 / t27));
-        const delta_real t30 = ((t24 + t28) * (1.0 / t26));
-        const delta_real t31 = (t16 * t30);
-        const delta_real t32 = (t23 - (t22 * t30));
-        const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
-        const delta_real t34 = (t21 - t31);
-        const delta_real t35 = ((t18 * t32) - (t10 * t34));
-        const delta_real t36 = ((t13 - t33) - t35);
-        const delta_real t37 = (t13 * t30);
-        const delta_real t38 = ((t12 * t37) + (t14 * t34));
-        const delta_real t39 = ((t15 * t34) + (t18 * t37));
-        const delta_real t40 = ((t22 + t38) - t39);
-        const delta_real t41 = ((t0 * t34) - (t1 * t37));
-        const delta_real t42 = (k->c[0] * t29);
-        const delta_real t43 = (t41 * t42);
-        const delta_real t44 = (thd[0] * t43);
-        const delta_real t45 = (t32 - t10);
-        const delta_real t46 = (t34 - t18);
-        const delta_real t47 = ((0.8660254037844386 * t45) - (0.5 * t46));
-        const delta_real t48 = (t37 + t15);
-        const delta_real t49 = ((t5 * t47) - (t6 * t48));
-        const delta_real t50 = (t49 * t42);
-        const delta_real t51 = (thd[1] * t50);
-        const delta_real t52 = (t34 - t12);
-        const delta_real t53 = (t4 + t32);
-        const delta_real t54 = (((-0.5) * t52) - (0.8660254037844386 * t53));
-        const delta_real t55 = (t37 + t14);
-        const delta_real t56 = ((t2 * t54) - (t3 * t55));
-        const delta_real t57 = (t56 * t42);
-        const delta_real t58 = (thd[2] * t57);
-        const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
-        const delta_real t60 = (t59 * t59);
-        const delta_real t61 = ((t14 * t32) - (t4 * t37));
-        const delta_real t62 = ((t10 * t37) + (t15 * t32));
-        const delta_real t63 = ((t16 - t61) + t62);
-        const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
-        const delta_real t65 = (t64 * t64);
-        const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
-        const delta_real t67 = (t66 * t66);
-        const delta_real t68 = ((t60 + t65) + t67);
-        const delta_real t69 = ((t1 * t66) + (t0 * t64));
-        const delta_real t70 = (t68 + (k->c[0] * ((thd[0] * ((2.0 * t69) + (thd[0] * ((k->c[0] + (t1 * t34)) + (t0 * t37))))) + (thdd[0] * t41))));
-        const delta_real t71 = (t6 * t66);
-        const delta_real t72 = (0.8660254037844386 * t59);
-        const delta_real t73 = (0.5 * t64);
-        const delta_real t74 = (t68 + (k->c[0] * ((thd[1] * ((2.0 * (t71 + (t5 * (t72 - t73)))) + (thd[1] * ((k->c[0] + (t6 * t47)) + (t5 * t48))))) + (thdd[1] * t49))));
-        const delta_real t75 = (t3 * t66);
-        const delta_real t76 = (t68 + (k->c[0] * ((thd[2] * ((2.0 * (t75 - (t2 * (t73 + t72)))) + (thd[2] * ((k->c[0] + (t3 * t54)) + (t2 * t55))))) + (thdd[2] * t56))));
-        const delta_real t77 = (t29 * (((t36 * t70) + (t33 * t74)) + (t35 * t76)));
-        const delta_real t78 = ((k->c[7] * t77) - k->c[8]);
-        const delta_real t79 = (t29 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
-        const delta_real t80 = (t0 * t79);
-        const delta_real t81 = (k->c[11] - (t32 * t32));
-        const delta_real t82 = (1.0 / t81);
-        const delta_real t83 = (thd[2] * thd[2]);
-        const delta_real t84 = ((thdd[2] * t2) + (t3 * t83));
-        const delta_real t85 = (t79 - (k->c[25] * t84));
-        const delta_real t86 = ((k->c[51] + t8) + t34);
-        const delta_real t87 = (0.5 * t53);
-        const delta_real t88 = ((0.8660254037844386 * ((k->c[24] + t11) + t86)) - t87);
-        const delta_real t89 = (1.0 / (k->c[11] - (t88 * t88)));
-        const delta_real t90 = (k->c[12] * t89);
-        const delta_real t91 = (thd[2] * t2);
-        const delta_real t92 = (t64 - (t91 * k->c[25]));
-        const delta_real t93 = (t59 - (t91 * k->c[23]));
-        const delta_real t94 = ((0.8660254037844386 * t92) - (0.5 * t93));
-        const delta_real t95 = (2.0 * t88);
-        const delta_real t96 = (t89 * t89);
-        const delta_real t97 = ((t94 * t95) * t96);
-        const delta_real t98 = (k->c[12] * t97);
-        const delta_real t99 = (t88 * t94);
-        const delta_real t100 = (k->c[12] * (2.0 * (t89 * t99)));
-        const delta_real t101 = (t94 * (t89 * t100));
-        const delta_real t102 = (t29 * (((t40 * t70) - (t38 * t74)) + (t39 * t76)));
-        const delta_real t103 = (t102 - (t84 * k->c[23]));
-        const delta_real t104 = (t101 + (t88 * ((t97 * t100) + (t89 * (k->c[12] * (2.0 * ((t99 * t97) + (t89 * ((t94 * t94) + (t88 * ((0.8660254037844386 * t85) - (0.5 * t103))))))))))));
-        const delta_real t105 = ((k->c[0] * (thd[2] * t3)) + t66);
-        const delta_real t106 = (t95 * (t96 * ((k->c[12] * (((t92 * t92) + (t93 * t93)) + (t105 * t105))) - (t99 * t100))));
-        const delta_real t107 = (thdd[1] * t5);
-        const delta_real t108 = (thd[1] * thd[1]);
-        const delta_real t109 = (t6 * t108);
-        const delta_real t110 = (t107 + t109);
-        const delta_real t111 = (t79 - (k->c[25] * t110));
-        const delta_real t112 = (0.5 * t45);
-        const delta_real t113 = (((-0.8660254037844386) * ((k->c[24] + t7) + t86)) - t112);
-        const delta_real t114 = (1.0 / (k->c[11] - (t113 * t113)));
-        const delta_real t115 = (k->c[12] * t114);
-        const delta_real t116 = (thd[1] * t5);
-        const delta_real t117 = (t64 - (t116 * k->c[25]));
-        const delta_real t118 = ((t116 * k->c[23]) + t59);
-        const delta_real t119 = (((-0.8660254037844386) * t117) - (0.5 * t118));
-        const delta_real t120 = (2.0 * t113);
-        const delta_real t121 = (t114 * t114);
-        const delta_real t122 = ((t119 * t120) * t121);
-        const delta_real t123 = (k->c[12] * t122);
-        const delta_real t124 = (t113 * t119);
-        const delta_real t125 = (k->c[12] * (2.0 * (t114 * t124)));
-        const delta_real t126 = (t119 * (t114 * t125));
-        const delta_real t127 = ((k->c[23] * t110) + t102);
-        const delta_real t128 = (t126 + (t113 * ((t122 * t125) + (t114 * (k->c[12] * (2.0 * ((t124 * t122) + (t114 * ((t119 * t119) + (t113 * (((-0.8660254037844386) * t111) - (0.5 * t127))))))))))));
-        const delta_real t129 = ((k->c[0] * (thd[1] * t6)) + t66);
-        const delta_real t130 = (t126 - (t120 * (t121 * ((k->c[12] * (((t117 * t117) + (t118 * t118)) + (t129 * t129))) - (t124 * t125)))));
-        const delta_real t131 = (thdd[0] * t0);
-        const delta_real t132 = (thd[0] * thd[0]);
-        const delta_real t133 = (((((((2.0 * t85) * t90) + ((2.0 * t92) * t98)) - (0.8660254037844386 * t104)) - (0.8660254037844386 * (t106 - t101))) + ((((((2.0 * t111) * t115) + ((2.0 * t117) * t123)) + (0.8660254037844386 * t128)) - (0.8660254037844386 * t130)) + (((k->c[9] * (t131 + (t1 * t132))) + ((k->c[27] * (t107 + (t84 + t109))) + (k->c[28] * t79))) + (t82 * ((thd[0] * (((thd[0] * t1) * k->c[17]) + (k->c[14] * (t82 * (t32 * (t0 * t59)))))) + (((t131 * k->c[17]) + (k->c[13] * t79)) + (k->c[16] * (t82 * (t32 * (t64 * t59)))))))))) - h_ext[0]);
-        const delta_real t134 = (k->c[13] * t102);
-        const delta_real t135 = (((((((2.0 * t103) * t90) + ((2.0 * t93) * t98)) + (0.5 * t104)) - (0.5 * (t101 - t106))) + ((((((2.0 * t127) * t115) + ((2.0 * t118) * t123)) + (0.5 * t128)) - (0.5 * t130)) + (((k->c[30] * ((t84 - t109) - t107)) + (k->c[28] * t102)) + (t82 * (t134 + (t32 * (t82 * (((t32 * ((-t134) - (k->c[16] * (t82 * (t32 * t60))))) - (k->c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k->c[18]) + (k->c[14] * t69))))))))))) - h_ext[1]);
-        const delta_real t136 = (thdd[2] * t3);
-        const delta_real t137 = (thdd[1] * t6);
-        const delta_real t138 = (thdd[0] * t1);
-        const delta_real t139 = (((((2.0 * ((k->c[0] * (t136 - (thd[2] * t91))) + t77)) * t90) + ((2.0 * t105) * t98)) + ((((2.0 * ((k->c[0] * (t137 - (thd[1] * t116))) + t77)) * t115) + ((2.0 * t129) * t123)) + (((k->c[31] + (k->c[32] * ((((((t2 * t83) - t136) + (t5 * t108)) - t137) + (t0 * t132)) - t138))) + (k->c[28] * t77)) + (t82 * ((thd[0] * ((k->c[14] * (t82 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k->c[17]))) + (((t138 * k->c[17]) + (k->c[13] * t77)) + (k->c[16] * (t82 * (t32 * (t59 * t66)))))))))) - h_ext[2]);
-        const delta_real t140 = (k->c[33] * t79);
-        const delta_real t141 = (k->c[11] - (0.7499999999999999 * (t86 * t86)));
-        const delta_real t142 = (0.25 * t32);
-        const delta_real t143 = (0.8660254037844386 * t86);
-        const delta_real t144 = (1.0 / (t141 - (t32 * (t142 + t143))));
-        const delta_real t145 = (k->c[37] * t86);
-        const delta_real t146 = (k->c[29] * t32);
-        const delta_real t147 = (k->c[36] * t86);
-        const delta_real t148 = (t5 * t59);
-        const delta_real t149 = (k->c[29] * t102);
-        const delta_real t150 = (k->c[26] * t79);
-        const delta_real t151 = (1.0 / (t141 + (t32 * (t143 - t142))));
-        const delta_real t152 = (t2 * t59);
-        const delta_real t153 = (((-0.8660254037844386) * t46) - t112);
-        const delta_real t154 = ((0.8660254037844386 * t52) - t87);
-        const delta_real tau1 = (((((t1 * t78) + ((thdd[0] * k->c[10]) + (k->c[7] * t80))) + (t82 * ((t59 * (t32 * (t82 * ((thd[0] * k->c[15]) + (k->c[14] * t69))))) + ((thdd[0] * k->c[18]) + (k->c[17] * (t80 + (t1 * t77))))))) + (t43 * (((t63 * t133) + (t40 * t135)) + (t36 * t139)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
-        const delta_real tau2 = (((((t5 * (t140 + (k->c[34] * t102))) + ((thdd[1] * k->c[35]) + (t6 * t78))) + (t144 * ((t144 * ((t64 * ((t5 * ((t64 * ((k->c[41] * t32) + (k->c[38] * t86))) + (t59 * ((k->c[42] * t32) + (k->c[39] * t86))))) + ((thd[1] * ((k->c[40] * t32) + t145)) + (t6 * (t66 * (t146 + t147)))))) + (t59 * ((t32 * (((thd[1] * k->c[43]) + (k->c[44] * t148)) + (k->c[26] * t71))) + (t86 * (((thd[1] * k->c[40]) + (k->c[45] * t148)) + (k->c[29] * t71))))))) + ((t5 * (t149 - t150)) + ((thdd[1] * k->c[18]) + (k->c[17] * (t6 * t77))))))) + (t50 * (((t61 * t133) - (t38 * t135)) + (t33 * t139)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
-        const delta_real tau3 = (((((t2 * (t140 + (k->c[47] * t102))) + ((thdd[2] * k->c[35]) + (t3 * t78))) + (t151 * ((t151 * ((t64 * ((t2 * ((t64 * ((k->c[44] * t32) + (k->c[38] * t86))) + (t59 * ((k->c[42] * t32) + (k->c[48] * t86))))) + ((thd[2] * (t145 + (k->c[49] * t32))) + (t3 * (t66 * (t147 - t146)))))) + (t59 * ((t32 * (((thd[2] * k->c[43]) + (k->c[41] * t152)) + (k->c[26] * t75))) + (t86 * (((thd[2] * k->c[49]) + (k->c[45] * t152)) - (k->c[29] * t75))))))) + (((thdd[2] * k->c[18]) + (k->c[17] * (t3 * t77))) - (t2 * (t150 + t149)))))) + (t57 * (((t39 * t135) - (t62 * t133)) + (t35 * t139)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
         const delta_real gram_z = (t25 * t26);
-        const delta_real fk_disc = t27;
-        const delta_real det_phi_x = (-t28);
-        const delta_real passive1 = t81;
-        const delta_real passive2 = (k->c[11] - (t153 * t153));
-        const delta_real passive3 = (k->c[11] - (t154 * t154));
         if (!(fabs(gram_z) > k->c[86])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t17 = (0.5 / t13);
+            const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
+            const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
+            const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
+            const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
+            const delta_real t24 = ((t16 * t21) + (t22 * t23));
+            const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k->c[11])));
+            const delta_real fk_disc = t27;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[84])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
-        } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (cart != NULL) {
-                cart->x[0] = t86;
-                cart->x[1] = t32;
-                cart->x[2] = ((k->c[54] * t0) - t37);
-                cart->xd[0] = t64;
-                cart->xd[1] = t59;
-                cart->xd[2] = t66;
-                cart->xdd[0] = t79;
-                cart->xdd[1] = t102;
-                cart->xdd[2] = t77;
+                const delta_real t28 = (delta_sign(t13) * sqrt(t27));
+                const delta_real det_phi_x = (-t28);
+                if (!(fabs(det_phi_x) > k->c[84])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t30 = ((t24 + t28) * (1.0 / t26));
+                    const delta_real t32 = (t23 - (t22 * t30));
+                    const delta_real t81 = (k->c[11] - (t32 * t32));
+                    const delta_real passive1 = t81;
+                    if (!(passive1 > k->c[85])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t31 = (t16 * t30);
+                        const delta_real t34 = (t21 - t31);
+                        const delta_real t46 = (t34 - t18);
+                        const delta_real t45 = (t32 - t10);
+                        const delta_real t113 = (0.5 * t45);
+                        const delta_real t157 = (((-0.8660254037844386) * t46) - t113);
+                        const delta_real passive2 = (k->c[11] - (t157 * t157));
+                        if (!(passive2 > k->c[85])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t52 = (t34 - t12);
+                            const delta_real t53 = (t4 + t32);
+                            const delta_real t87 = (0.5 * t53);
+                            const delta_real t158 = ((0.8660254037844386 * t52) - t87);
+                            const delta_real passive3 = (k->c[11] - (t158 * t158));
+                            if (!(passive3 > k->c[85])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t29 = (t28 * (1.0 / t27));
+                                const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
+                                const delta_real t35 = ((t18 * t32) - (t10 * t34));
+                                const delta_real t36 = ((t13 - t33) - t35);
+                                const delta_real t37 = (t13 * t30);
+                                const delta_real t38 = ((t12 * t37) + (t14 * t34));
+                                const delta_real t39 = ((t15 * t34) + (t18 * t37));
+                                const delta_real t40 = ((t22 + t38) - t39);
+                                const delta_real t41 = ((t0 * t34) - (t1 * t37));
+                                const delta_real t42 = (k->c[0] * t29);
+                                const delta_real t43 = (t41 * t42);
+                                const delta_real t44 = (thd[0] * t43);
+                                const delta_real t47 = ((0.8660254037844386 * t45) - (0.5 * t46));
+                                const delta_real t48 = (t37 + t15);
+                                const delta_real t49 = ((t5 * t47) - (t6 * t48));
+                                const delta_real t50 = (t49 * t42);
+                                const delta_real t51 = (thd[1] * t50);
+                                const delta_real t54 = (((-0.5) * t52) - (0.8660254037844386 * t53));
+                                const delta_real t55 = (t37 + t14);
+                                const delta_real t56 = ((t2 * t54) - (t3 * t55));
+                                const delta_real t57 = (t56 * t42);
+                                const delta_real t58 = (thd[2] * t57);
+                                const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
+                                const delta_real t60 = (t59 * t59);
+                                const delta_real t61 = ((t14 * t32) - (t4 * t37));
+                                const delta_real t62 = ((t10 * t37) + (t15 * t32));
+                                const delta_real t63 = ((t16 - t61) + t62);
+                                const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
+                                const delta_real t65 = (t64 * t64);
+                                const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
+                                const delta_real t67 = (t66 * t66);
+                                const delta_real t68 = ((t60 + t65) + t67);
+                                const delta_real t69 = ((t1 * t66) + (t0 * t64));
+                                const delta_real t70 = (t68 + (k->c[0] * ((thd[0] * ((2.0 * t69) + (thd[0] * ((k->c[0] + (t1 * t34)) + (t0 * t37))))) + (thdd[0] * t41))));
+                                const delta_real t71 = (t6 * t66);
+                                const delta_real t72 = (0.8660254037844386 * t59);
+                                const delta_real t73 = (0.5 * t64);
+                                const delta_real t74 = (t68 + (k->c[0] * ((thd[1] * ((2.0 * (t71 + (t5 * (t72 - t73)))) + (thd[1] * ((k->c[0] + (t6 * t47)) + (t5 * t48))))) + (thdd[1] * t49))));
+                                const delta_real t75 = (t3 * t66);
+                                const delta_real t76 = (t68 + (k->c[0] * ((thd[2] * ((2.0 * (t75 - (t2 * (t73 + t72)))) + (thd[2] * ((k->c[0] + (t3 * t54)) + (t2 * t55))))) + (thdd[2] * t56))));
+                                const delta_real t77 = (t29 * (((t36 * t70) + (t33 * t74)) + (t35 * t76)));
+                                const delta_real t78 = ((k->c[7] * t77) - k->c[8]);
+                                const delta_real t79 = (t29 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
+                                const delta_real t80 = (t0 * t79);
+                                const delta_real t82 = (1.0 / t81);
+                                const delta_real t83 = (thd[2] * thd[2]);
+                                const delta_real t84 = ((thdd[2] * t2) + (t3 * t83));
+                                const delta_real t85 = (t79 - (k->c[25] * t84));
+                                const delta_real t86 = ((k->c[51] + t8) + t34);
+                                const delta_real t88 = ((0.8660254037844386 * ((k->c[24] + t11) + t86)) - t87);
+                                const delta_real t89 = (k->c[11] - (t88 * t88));
+                                if (!(t89 != 0.0)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t90 = (1.0 / t89);
+                                    const delta_real t91 = (k->c[12] * t90);
+                                    const delta_real t92 = (thd[2] * t2);
+                                    const delta_real t93 = (t64 - (t92 * k->c[25]));
+                                    const delta_real t94 = (t59 - (t92 * k->c[23]));
+                                    const delta_real t95 = ((0.8660254037844386 * t93) - (0.5 * t94));
+                                    const delta_real t96 = (2.0 * t88);
+                                    const delta_real t97 = (t90 * t90);
+                                    const delta_real t98 = ((t95 * t96) * t97);
+                                    const delta_real t99 = (k->c[12] * t98);
+                                    const delta_real t100 = (t88 * t95);
+                                    const delta_real t101 = (k->c[12] * (2.0 * (t90 * t100)));
+                                    const delta_real t102 = (t95 * (t90 * t101));
+                                    const delta_real t103 = (t29 * (((t40 * t70) - (t38 * t74)) + (t39 * t76)));
+                                    const delta_real t104 = (t103 - (t84 * k->c[23]));
+                                    const delta_real t105 = (t102 + (t88 * ((t98 * t101) + (t90 * (k->c[12] * (2.0 * ((t100 * t98) + (t90 * ((t95 * t95) + (t88 * ((0.8660254037844386 * t85) - (0.5 * t104))))))))))));
+                                    const delta_real t106 = ((k->c[0] * (thd[2] * t3)) + t66);
+                                    const delta_real t107 = (t96 * (t97 * ((k->c[12] * (((t93 * t93) + (t94 * t94)) + (t106 * t106))) - (t100 * t101))));
+                                    const delta_real t108 = (thdd[1] * t5);
+                                    const delta_real t109 = (thd[1] * thd[1]);
+                                    const delta_real t110 = (t6 * t109);
+                                    const delta_real t111 = (t108 + t110);
+                                    const delta_real t112 = (t79 - (k->c[25] * t111));
+                                    const delta_real t114 = (((-0.8660254037844386) * ((k->c[24] + t7) + t86)) - t113);
+                                    const delta_real t115 = (k->c[11] - (t114 * t114));
+                                    if (!(t115 != 0.0)) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        const delta_real t116 = (1.0 / t115);
+                                        const delta_real t117 = (k->c[12] * t116);
+                                        const delta_real t118 = (thd[1] * t5);
+                                        const delta_real t119 = (t64 - (t118 * k->c[25]));
+                                        const delta_real t120 = ((t118 * k->c[23]) + t59);
+                                        const delta_real t121 = (((-0.8660254037844386) * t119) - (0.5 * t120));
+                                        const delta_real t122 = (2.0 * t114);
+                                        const delta_real t123 = (t116 * t116);
+                                        const delta_real t124 = ((t121 * t122) * t123);
+                                        const delta_real t125 = (k->c[12] * t124);
+                                        const delta_real t126 = (t114 * t121);
+                                        const delta_real t127 = (k->c[12] * (2.0 * (t116 * t126)));
+                                        const delta_real t128 = (t121 * (t116 * t127));
+                                        const delta_real t129 = ((k->c[23] * t111) + t103);
+                                        const delta_real t130 = (t128 + (t114 * ((t124 * t127) + (t116 * (k->c[12] * (2.0 * ((t126 * t124) + (t116 * ((t121 * t121) + (t114 * (((-0.8660254037844386) * t112) - (0.5 * t129))))))))))));
+                                        const delta_real t131 = ((k->c[0] * (thd[1] * t6)) + t66);
+                                        const delta_real t132 = (t128 - (t122 * (t123 * ((k->c[12] * (((t119 * t119) + (t120 * t120)) + (t131 * t131))) - (t126 * t127)))));
+                                        const delta_real t133 = (thdd[0] * t0);
+                                        const delta_real t134 = (thd[0] * thd[0]);
+                                        const delta_real t135 = (((((((2.0 * t85) * t91) + ((2.0 * t93) * t99)) - (0.8660254037844386 * t105)) - (0.8660254037844386 * (t107 - t102))) + ((((((2.0 * t112) * t117) + ((2.0 * t119) * t125)) + (0.8660254037844386 * t130)) - (0.8660254037844386 * t132)) + (((k->c[9] * (t133 + (t1 * t134))) + ((k->c[27] * (t108 + (t84 + t110))) + (k->c[28] * t79))) + (t82 * ((thd[0] * (((thd[0] * t1) * k->c[17]) + (k->c[14] * (t82 * (t32 * (t0 * t59)))))) + (((t133 * k->c[17]) + (k->c[13] * t79)) + (k->c[16] * (t82 * (t32 * (t64 * t59)))))))))) - h_ext[0]);
+                                        const delta_real t136 = (k->c[13] * t103);
+                                        const delta_real t137 = (((((((2.0 * t104) * t91) + ((2.0 * t94) * t99)) + (0.5 * t105)) - (0.5 * (t102 - t107))) + ((((((2.0 * t129) * t117) + ((2.0 * t120) * t125)) + (0.5 * t130)) - (0.5 * t132)) + (((k->c[30] * ((t84 - t110) - t108)) + (k->c[28] * t103)) + (t82 * (t136 + (t32 * (t82 * (((t32 * ((-t136) - (k->c[16] * (t82 * (t32 * t60))))) - (k->c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k->c[18]) + (k->c[14] * t69))))))))))) - h_ext[1]);
+                                        const delta_real t138 = (thdd[2] * t3);
+                                        const delta_real t139 = (thdd[1] * t6);
+                                        const delta_real t140 = (thdd[0] * t1);
+                                        const delta_real t141 = (((((2.0 * ((k->c[0] * (t138 - (thd[2] * t92))) + t77)) * t91) + ((2.0 * t106) * t99)) + ((((2.0 * ((k->c[0] * (t139 - (thd[1] * t118))) + t77)) * t117) + ((2.0 * t131) * t125)) + (((k->c[31] + (k->c[32] * ((((((t2 * t83) - t138) + (t5 * t109)) - t139) + (t0 * t134)) - t140))) + (k->c[28] * t77)) + (t82 * ((thd[0] * ((k->c[14] * (t82 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k->c[17]))) + (((t140 * k->c[17]) + (k->c[13] * t77)) + (k->c[16] * (t82 * (t32 * (t59 * t66)))))))))) - h_ext[2]);
+                                        const delta_real t142 = (k->c[33] * t79);
+                                        const delta_real t143 = (k->c[11] - (0.7499999999999999 * (t86 * t86)));
+                                        const delta_real t144 = (0.25 * t32);
+                                        const delta_real t145 = (0.8660254037844386 * t86);
+                                        const delta_real t146 = (t143 - (t32 * (t144 + t145)));
+                                        if (!(t146 != 0.0)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t147 = (1.0 / t146);
+                                            const delta_real t148 = (k->c[37] * t86);
+                                            const delta_real t149 = (k->c[29] * t32);
+                                            const delta_real t150 = (k->c[36] * t86);
+                                            const delta_real t151 = (t5 * t59);
+                                            const delta_real t152 = (k->c[29] * t103);
+                                            const delta_real t153 = (k->c[26] * t79);
+                                            const delta_real t154 = (t143 + (t32 * (t145 - t144)));
+                                            if (!(t154 != 0.0)) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t155 = (1.0 / t154);
+                                                const delta_real t156 = (t2 * t59);
+                                                const delta_real tau1 = (((((t1 * t78) + ((thdd[0] * k->c[10]) + (k->c[7] * t80))) + (t82 * ((t59 * (t32 * (t82 * ((thd[0] * k->c[15]) + (k->c[14] * t69))))) + ((thdd[0] * k->c[18]) + (k->c[17] * (t80 + (t1 * t77))))))) + (t43 * (((t63 * t135) + (t40 * t137)) + (t36 * t141)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
+                                                const delta_real tau2 = (((((t5 * (t142 + (k->c[34] * t103))) + ((thdd[1] * k->c[35]) + (t6 * t78))) + (t147 * ((t147 * ((t64 * ((t5 * ((t64 * ((k->c[41] * t32) + (k->c[38] * t86))) + (t59 * ((k->c[42] * t32) + (k->c[39] * t86))))) + ((thd[1] * ((k->c[40] * t32) + t148)) + (t6 * (t66 * (t149 + t150)))))) + (t59 * ((t32 * (((thd[1] * k->c[43]) + (k->c[44] * t151)) + (k->c[26] * t71))) + (t86 * (((thd[1] * k->c[40]) + (k->c[45] * t151)) + (k->c[29] * t71))))))) + ((t5 * (t152 - t153)) + ((thdd[1] * k->c[18]) + (k->c[17] * (t6 * t77))))))) + (t50 * (((t61 * t135) - (t38 * t137)) + (t33 * t141)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
+                                                const delta_real tau3 = (((((t2 * (t142 + (k->c[47] * t103))) + ((thdd[2] * k->c[35]) + (t3 * t78))) + (t155 * ((t155 * ((t64 * ((t2 * ((t64 * ((k->c[44] * t32) + (k->c[38] * t86))) + (t59 * ((k->c[42] * t32) + (k->c[48] * t86))))) + ((thd[2] * (t148 + (k->c[49] * t32))) + (t3 * (t66 * (t150 - t149)))))) + (t59 * ((t32 * (((thd[2] * k->c[43]) + (k->c[41] * t156)) + (k->c[26] * t75))) + (t86 * (((thd[2] * k->c[49]) + (k->c[45] * t156)) - (k->c[29] * t75))))))) + (((thdd[2] * k->c[18]) + (k->c[17] * (t3 * t77))) - (t2 * (t153 + t152)))))) + (t57 * (((t39 * t137) - (t62 * t135)) + (t35 * t141)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
+                                                if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                    status = DELTA_EINVAL;
+                                                } else {
+                                                    tau[0] = tau1;
+                                                    tau[1] = tau2;
+                                                    tau[2] = tau3;
+                                                    if (cart != NULL) {
+                                                        cart->x[0] = t86;
+                                                        cart->x[1] = t32;
+                                                        cart->x[2] = ((k->c[54] * t0) - t37);
+                                                        cart->xd[0] = t64;
+                                                        cart->xd[1] = t59;
+                                                        cart->xd[2] = t66;
+                                                        cart->xdd[0] = t79;
+                                                        cart->xdd[1] = t103;
+                                                        cart->xdd[2] = t77;
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -989,242 +970,248 @@ int delta_fp_tau_cartesian(const delta_fp_coeffs *k,
                            delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd)) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = ((xdd[2] * k->c[7]) - k->c[8]);
         const delta_real t1 = (x[2] * x[2]);
         const delta_real t2 = (x[0] - k->c[51]);
         const delta_real t3 = (t2 * t2);
         const delta_real t4 = (t1 + t3);
-        const delta_real t5 = (1.0 / t4);
         const delta_real t6 = (x[1] * x[1]);
         const delta_real t7 = (((k->c[55] + (t1 + (t6 + t3))) - k->c[11]) * k->c[56]);
-        const delta_real t8 = sqrt(t1);
         const delta_real t9 = (t4 - (t7 * t7));
-        const delta_real t10 = sqrt(t9);
-        const delta_real t11 = (t5 * ((t2 * t7) + (t8 * t10)));
-        const delta_real t12 = (x[2] / t8);
-        const delta_real t13 = (t12 * t10);
-        const delta_real t14 = (t5 * ((t2 * t13) - (x[2] * t7)));
-        const delta_real t15 = (xdd[0] * t14);
-        const delta_real t16 = (x[0] + (k->c[19] - (k->c[0] * t11)));
-        const delta_real t17 = (x[2] + (k->c[0] * t14));
-        const delta_real t18 = (k->c[0] * t13);
-        const delta_real t19 = ((((x[1] * xd[1]) + (xd[0] * t16)) + (xd[2] * t17)) / t18);
-        const delta_real t20 = ((xd[0] * t14) + (xd[2] * t11));
-        const delta_real t21 = (xd[0] * xd[0]);
-        const delta_real t22 = (xd[1] * xd[1]);
-        const delta_real t23 = (xd[2] * xd[2]);
-        const delta_real t24 = ((t21 + t22) + t23);
-        const delta_real t25 = ((((k->c[0] * t19) * ((2.0 * t20) - (t7 * t19))) - (t24 + (((x[1] * xdd[1]) + (xdd[0] * t16)) + (xdd[2] * t17)))) / t18);
-        const delta_real t26 = (k->c[11] - t6);
-        const delta_real t27 = (1.0 / t26);
-        const delta_real t28 = (x[1] * 0.8660254037844386);
-        const delta_real t29 = (x[0] * 0.5);
-        const delta_real t30 = ((t28 - t29) - k->c[51]);
-        const delta_real t31 = (t1 + (t30 * t30));
-        const delta_real t32 = (1.0 / t31);
-        const delta_real t33 = (x[0] * (x[0] - k->c[19]));
-        const delta_real t34 = (t1 + k->c[58]);
-        const delta_real t35 = ((t33 + ((x[1] * (x[1] + k->c[57])) + t34)) * k->c[56]);
-        const delta_real t36 = (t31 - (t35 * t35));
-        const delta_real t37 = sqrt(t36);
-        const delta_real t38 = (t32 * ((t30 * t35) + (t8 * t37)));
-        const delta_real t39 = (x[1] + (k->c[22] - (k->c[23] * t38)));
-        const delta_real t40 = ((k->c[19] - t29) - t28);
-        const delta_real t41 = (t1 + (t40 * t40));
-        const delta_real t42 = (1.0 / t41);
-        const delta_real t43 = ((t33 + (t34 + (x[1] * (x[1] - k->c[57])))) * k->c[56]);
-        const delta_real t44 = (t41 - (t43 * t43));
-        const delta_real t45 = sqrt(t44);
-        const delta_real t46 = (t12 * t45);
-        const delta_real t47 = (t42 * ((t40 * t46) - (x[2] * t43)));
-        const delta_real t48 = (x[2] + (k->c[0] * t47));
-        const delta_real t49 = (t12 * t37);
-        const delta_real t50 = (t32 * ((t30 * t49) - (x[2] * t35)));
-        const delta_real t51 = (x[2] + (k->c[0] * t50));
-        const delta_real t52 = (t42 * ((t40 * t43) + (t8 * t45)));
-        const delta_real t53 = (x[1] + (k->c[21] + (k->c[23] * t52)));
-        const delta_real t54 = ((t39 * t48) - (t51 * t53));
-        const delta_real t55 = (x[0] + (k->c[24] + (k->c[25] * t52)));
-        const delta_real t56 = (x[0] + (k->c[24] + (k->c[25] * t38)));
-        const delta_real t57 = ((t51 * t55) - (t56 * t48));
-        const delta_real t58 = ((t56 * t53) - (t39 * t55));
-        const delta_real t59 = (((t16 * t54) + (x[1] * t57)) + (t17 * t58));
-        const delta_real t60 = (1.0 / t59);
-        const delta_real t61 = (k->c[0] * t46);
-        const delta_real t62 = ((((xd[0] * t55) + (xd[1] * t53)) + (xd[2] * t48)) / t61);
-        const delta_real t63 = (t52 * t62);
-        const delta_real t64 = (xd[2] * t52);
-        const delta_real t65 = (xd[0] * 0.5);
-        const delta_real t66 = (xd[1] * 0.8660254037844386);
-        const delta_real t67 = ((((k->c[0] * t62) * ((2.0 * (t64 - (t47 * (t65 + t66)))) - (t43 * t62))) - (t24 + (((xdd[0] * t55) + (xdd[1] * t53)) + (xdd[2] * t48)))) / t61);
-        const delta_real t68 = (t47 * t67);
-        const delta_real t69 = (k->c[0] * ((t62 * t63) + t68));
-        const delta_real t70 = (x[0] * 0.8660254037844386);
-        const delta_real t71 = (x[1] * 0.5);
-        const delta_real t72 = (t70 - t71);
-        const delta_real t73 = (k->c[11] - (t72 * t72));
-        const delta_real t74 = (1.0 / t73);
-        const delta_real t75 = (k->c[12] * t74);
-        const delta_real t76 = (t47 * t62);
-        const delta_real t77 = (k->c[0] * t76);
-        const delta_real t78 = (xd[0] + (0.5 * t77));
-        const delta_real t79 = (xd[0] * 0.8660254037844386);
-        const delta_real t80 = (xd[1] * 0.5);
-        const delta_real t81 = (t79 - t80);
-        const delta_real t82 = (t72 * t81);
-        const delta_real t83 = (2.0 * (t74 * t82));
-        const delta_real t84 = (t74 * t83);
-        const delta_real t85 = (k->c[12] * t84);
-        const delta_real t86 = (t81 * t85);
-        const delta_real t87 = (k->c[12] * t83);
-        const delta_real t88 = (xdd[0] * 0.8660254037844386);
-        const delta_real t89 = (xdd[1] * 0.5);
-        const delta_real t90 = (t86 + (t72 * ((t84 * t87) + (t74 * (k->c[12] * (2.0 * ((t82 * t84) + (t74 * ((t81 * t81) + (t72 * (t88 - t89)))))))))));
-        const delta_real t91 = (xd[1] + (0.8660254037844386 * t77));
-        const delta_real t92 = (xd[2] - (k->c[0] * t63));
-        const delta_real t93 = ((2.0 * t72) * ((t74 * t74) * ((k->c[12] * (((t78 * t78) + (t91 * t91)) + (t92 * t92))) - (t82 * t87))));
-        const delta_real t94 = (k->c[0] * t49);
-        const delta_real t95 = ((((xd[0] * t56) + (xd[1] * t39)) + (xd[2] * t51)) / t94);
-        const delta_real t96 = (t38 * t95);
-        const delta_real t97 = (xd[2] * t38);
-        const delta_real t98 = ((((k->c[0] * t95) * ((2.0 * ((t50 * (t66 - t65)) + t97)) - (t35 * t95))) - (t24 + (((xdd[0] * t56) + (xdd[1] * t39)) + (xdd[2] * t51)))) / t94);
-        const delta_real t99 = (t50 * t98);
-        const delta_real t100 = (k->c[0] * ((t95 * t96) + t99));
-        const delta_real t101 = ((-t70) - t71);
-        const delta_real t102 = (k->c[11] - (t101 * t101));
-        const delta_real t103 = (1.0 / t102);
-        const delta_real t104 = (k->c[12] * t103);
-        const delta_real t105 = (t50 * t95);
-        const delta_real t106 = (k->c[0] * t105);
-        const delta_real t107 = (xd[0] + (0.5 * t106));
-        const delta_real t108 = ((-t79) - t80);
-        const delta_real t109 = (t101 * t108);
-        const delta_real t110 = (2.0 * (t103 * t109));
-        const delta_real t111 = (t103 * t110);
-        const delta_real t112 = (k->c[12] * t111);
-        const delta_real t113 = (t108 * t112);
-        const delta_real t114 = (k->c[12] * t110);
-        const delta_real t115 = (t113 + (t101 * ((t111 * t114) + (t103 * (k->c[12] * (2.0 * ((t109 * t111) + (t103 * ((t108 * t108) - (t101 * (t88 + t89)))))))))));
-        const delta_real t116 = (xd[1] - (0.8660254037844386 * t106));
-        const delta_real t117 = (xd[2] - (k->c[0] * t96));
-        const delta_real t118 = (t113 - ((2.0 * t101) * ((t103 * t103) * ((k->c[12] * (((t107 * t107) + (t116 * t116)) + (t117 * t117))) - (t109 * t114)))));
-        const delta_real t119 = (t62 * t62);
-        const delta_real t120 = (t68 + (t52 * t119));
-        const delta_real t121 = (t95 * t95);
-        const delta_real t122 = (t38 * t121);
-        const delta_real t123 = (t14 * t25);
-        const delta_real t124 = (t19 * t19);
-        const delta_real t125 = ((((((2.0 * (xdd[0] - (0.5 * t69))) * t75) + ((2.0 * t78) * t85)) - (0.8660254037844386 * t90)) - (0.8660254037844386 * (t93 - t86))) + ((((((2.0 * (xdd[0] - (0.5 * t100))) * t104) + ((2.0 * t107) * t112)) + (0.8660254037844386 * t115)) - (0.8660254037844386 * t118)) + ((((xdd[0] * k->c[28]) + (k->c[27] * (t99 + (t120 + t122)))) + (k->c[9] * (t123 + (t11 * t124)))) + (t27 * (((k->c[16] * (t27 * (x[1] * (xd[0] * xd[1])))) + ((xdd[0] * k->c[13]) + (k->c[17] * t123))) - (t19 * ((k->c[14] * (t27 * (x[1] * (xd[1] * t14)))) - (k->c[17] * (t11 * t19)))))))));
-        const delta_real t126 = (xdd[1] * k->c[13]);
-        const delta_real t127 = ((((((2.0 * (xdd[1] - (0.8660254037844386 * t69))) * t75) + ((2.0 * t91) * t85)) + (0.5 * t90)) - (0.5 * (t86 - t93))) + ((((((2.0 * (xdd[1] + (0.8660254037844386 * t100))) * t104) + ((2.0 * t116) * t112)) + (0.5 * t115)) - (0.5 * t118)) + (((xdd[1] * k->c[28]) + (k->c[30] * ((t120 - t122) - t99))) + (t27 * (t126 + (x[1] * (t27 * (((x[1] * ((-t126) - ((t27 * (x[1] * t22)) * k->c[16]))) - (k->c[13] * (t21 + t23))) - (t19 * ((k->c[18] * t19) - (k->c[14] * t20)))))))))));
-        const delta_real t128 = (t52 * t67);
-        const delta_real t129 = (t38 * t98);
-        const delta_real t130 = (t11 * t25);
-        const delta_real t131 = ((((2.0 * (xdd[2] + (k->c[0] * (t128 - (t62 * t76))))) * t75) + ((2.0 * t92) * t85)) + ((((2.0 * (xdd[2] + (k->c[0] * (t129 - (t95 * t105))))) * t104) + ((2.0 * t117) * t112)) + (((xdd[2] * k->c[28]) + (k->c[31] + (k->c[32] * ((((((t47 * t119) - t128) + (t50 * t121)) - t129) + (t14 * t124)) - t130)))) + (t27 * (((k->c[16] * (t27 * (x[1] * (xd[1] * xd[2])))) + ((xdd[2] * k->c[13]) + (k->c[17] * t130))) - (t19 * ((k->c[17] * (t14 * t19)) + (k->c[14] * (t27 * (x[1] * (xd[1] * t11)))))))))));
-        const delta_real t132 = (xdd[0] * k->c[33]);
-        const delta_real t133 = (k->c[11] - (0.7499999999999999 * (x[0] * x[0])));
-        const delta_real t134 = (x[1] * 0.25);
-        const delta_real t135 = (1.0 / (t133 - (x[1] * (t134 + t70))));
-        const delta_real t136 = (x[1] * k->c[29]);
-        const delta_real t137 = (x[0] * k->c[36]);
-        const delta_real t138 = (x[0] * k->c[37]);
-        const delta_real t139 = (xd[1] * t50);
-        const delta_real t140 = (xdd[1] * k->c[29]);
-        const delta_real t141 = (xdd[0] * k->c[26]);
-        const delta_real t142 = (1.0 / (t133 + (x[1] * (t70 - t134))));
-        const delta_real t143 = (xd[1] * t47);
-        const delta_real tau1 = (((((t0 * t11) + ((k->c[7] * t15) + (k->c[10] * t25))) + (t27 * ((xd[1] * (x[1] * (t27 * ((k->c[14] * t20) - (k->c[15] * t19))))) + ((k->c[17] * (t15 + (xdd[2] * t11))) + (k->c[18] * t25))))) - (t18 * (t60 * (((t125 * t54) + (t127 * t57)) + (t131 * t58))))) - ((k->c[1] * t19) + (k->c[4] * delta_sign(t19))));
-        const delta_real tau2 = ((((((t132 + (xdd[1] * k->c[34])) * t50) + ((t0 * t38) + (k->c[35] * t98))) + (t135 * ((t135 * ((xd[0] * ((((xd[0] * ((x[1] * k->c[41]) + (x[0] * k->c[38]))) + (xd[1] * ((x[1] * k->c[42]) + (x[0] * k->c[39])))) * t50) + (((xd[2] * (t136 + t137)) * t38) - (((x[1] * k->c[40]) + t138) * t95)))) + (xd[1] * ((x[1] * (((k->c[44] * t139) - (k->c[43] * t95)) + (k->c[26] * t97))) + (x[0] * (((k->c[45] * t139) - (k->c[40] * t95)) + (k->c[29] * t97))))))) + (((t140 - t141) * t50) + ((k->c[17] * (xdd[2] * t38)) + (k->c[18] * t98)))))) - (t94 * (t60 * (((t125 * ((t17 * t53) - (x[1] * t48))) + (t127 * ((t16 * t48) - (t17 * t55)))) + (t131 * ((x[1] * t55) - (t16 * t53))))))) - ((k->c[2] * t95) + (k->c[5] * delta_sign(t95))));
-        const delta_real tau3 = ((((((t132 + (xdd[1] * k->c[47])) * t47) + ((t0 * t52) + (k->c[35] * t67))) + (t142 * ((t142 * ((xd[0] * ((((xd[0] * ((x[1] * k->c[44]) + (x[0] * k->c[38]))) + (xd[1] * ((x[1] * k->c[42]) + (x[0] * k->c[48])))) * t47) + (((xd[2] * (t137 - t136)) * t52) - ((t138 + (x[1] * k->c[49])) * t62)))) + (xd[1] * ((x[1] * (((k->c[41] * t143) - (k->c[43] * t62)) + (k->c[26] * t64))) + (x[0] * (((k->c[45] * t143) - (k->c[49] * t62)) - (k->c[29] * t64))))))) + (((k->c[17] * (xdd[2] * t52)) + (k->c[18] * t67)) - ((t141 + t140) * t47))))) - (t61 * (t60 * (((t125 * ((x[1] * t51) - (t17 * t39))) + (t127 * ((t17 * t56) - (t16 * t51)))) + (t131 * ((t16 * t39) - (x[1] * t56))))))) - ((k->c[3] * t62) + (k->c[6] * delta_sign(t62))));
         const delta_real disc1 = t9;
-        const delta_real disc2 = t36;
-        const delta_real disc3 = t44;
-        const delta_real pivot1 = t18;
-        const delta_real pivot2 = t94;
-        const delta_real pivot3 = t61;
-        const delta_real det_phi_x = t59;
-        const delta_real passive1 = t26;
-        const delta_real passive2 = t102;
-        const delta_real passive3 = t73;
         if (!(disc1 >= k->c[87])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc2 >= k->c[87])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc3 >= k->c[87])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot1) > k->c[88])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot2) > k->c[88])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot3) > k->c[88])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[84])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[85])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[85])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[85])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EUNREACHABLE;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (joint != NULL) {
-                joint->th[0] = atan2(t14, t11);
-                joint->th[1] = atan2(t50, t38);
-                joint->th[2] = atan2(t47, t52);
-                joint->thd[0] = (-t19);
-                joint->thd[1] = (-t95);
-                joint->thd[2] = (-t62);
-                joint->thdd[0] = t25;
-                joint->thdd[1] = t98;
-                joint->thdd[2] = t67;
+            const delta_real t28 = (x[1] * 0.8660254037844386);
+            const delta_real t29 = (x[0] * 0.5);
+            const delta_real t30 = ((t28 - t29) - k->c[51]);
+            const delta_real t31 = (t1 + (t30 * t30));
+            const delta_real t33 = (x[0] * (x[0] - k->c[19]));
+            const delta_real t34 = (t1 + k->c[58]);
+            const delta_real t35 = ((t33 + ((x[1] * (x[1] + k->c[57])) + t34)) * k->c[56]);
+            const delta_real t36 = (t31 - (t35 * t35));
+            const delta_real disc2 = t36;
+            if (!(disc2 >= k->c[87])) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                const delta_real t40 = ((k->c[19] - t29) - t28);
+                const delta_real t41 = (t1 + (t40 * t40));
+                const delta_real t43 = ((t33 + (t34 + (x[1] * (x[1] - k->c[57])))) * k->c[56]);
+                const delta_real t44 = (t41 - (t43 * t43));
+                const delta_real disc3 = t44;
+                if (!(disc3 >= k->c[87])) {
+                    status = DELTA_EUNREACHABLE;
+                } else {
+                    const delta_real t8 = sqrt(t1);
+                    if (!(t8 != 0.0)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t12 = (x[2] / t8);
+                        if (!(t9 >= 0.0)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t10 = sqrt(t9);
+                            const delta_real t13 = (t12 * t10);
+                            const delta_real t18 = (k->c[0] * t13);
+                            const delta_real pivot1 = t18;
+                            if (!(fabs(pivot1) > k->c[88])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                if (!(t36 >= 0.0)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t37 = sqrt(t36);
+                                    const delta_real t49 = (t12 * t37);
+                                    const delta_real t94 = (k->c[0] * t49);
+                                    const delta_real pivot2 = t94;
+                                    if (!(fabs(pivot2) > k->c[88])) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        if (!(t44 >= 0.0)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t45 = sqrt(t44);
+                                            const delta_real t46 = (t12 * t45);
+                                            const delta_real t61 = (k->c[0] * t46);
+                                            const delta_real pivot3 = t61;
+                                            if (!(fabs(pivot3) > k->c[88])) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t5 = (1.0 / t4);
+                                                const delta_real t11 = (t5 * ((t2 * t7) + (t8 * t10)));
+                                                const delta_real t16 = (x[0] + (k->c[19] - (k->c[0] * t11)));
+                                                const delta_real t32 = (1.0 / t31);
+                                                const delta_real t38 = (t32 * ((t30 * t35) + (t8 * t37)));
+                                                const delta_real t39 = (x[1] + (k->c[22] - (k->c[23] * t38)));
+                                                const delta_real t42 = (1.0 / t41);
+                                                const delta_real t47 = (t42 * ((t40 * t46) - (x[2] * t43)));
+                                                const delta_real t48 = (x[2] + (k->c[0] * t47));
+                                                const delta_real t50 = (t32 * ((t30 * t49) - (x[2] * t35)));
+                                                const delta_real t51 = (x[2] + (k->c[0] * t50));
+                                                const delta_real t52 = (t42 * ((t40 * t43) + (t8 * t45)));
+                                                const delta_real t53 = (x[1] + (k->c[21] + (k->c[23] * t52)));
+                                                const delta_real t54 = ((t39 * t48) - (t51 * t53));
+                                                const delta_real t55 = (x[0] + (k->c[24] + (k->c[25] * t52)));
+                                                const delta_real t56 = (x[0] + (k->c[24] + (k->c[25] * t38)));
+                                                const delta_real t57 = ((t51 * t55) - (t56 * t48));
+                                                const delta_real t14 = (t5 * ((t2 * t13) - (x[2] * t7)));
+                                                const delta_real t17 = (x[2] + (k->c[0] * t14));
+                                                const delta_real t58 = ((t56 * t53) - (t39 * t55));
+                                                const delta_real t59 = (((t16 * t54) + (x[1] * t57)) + (t17 * t58));
+                                                const delta_real det_phi_x = t59;
+                                                if (!(fabs(det_phi_x) > k->c[84])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real t26 = (k->c[11] - t6);
+                                                    const delta_real passive1 = t26;
+                                                    if (!(passive1 > k->c[85])) {
+                                                        status = DELTA_ESINGULAR;
+                                                    } else {
+                                                        const delta_real t70 = (x[0] * 0.8660254037844386);
+                                                        const delta_real t71 = (x[1] * 0.5);
+                                                        const delta_real t101 = ((-t70) - t71);
+                                                        const delta_real t102 = (k->c[11] - (t101 * t101));
+                                                        const delta_real passive2 = t102;
+                                                        if (!(passive2 > k->c[85])) {
+                                                            status = DELTA_ESINGULAR;
+                                                        } else {
+                                                            const delta_real t72 = (t70 - t71);
+                                                            const delta_real t73 = (k->c[11] - (t72 * t72));
+                                                            const delta_real passive3 = t73;
+                                                            if (!(passive3 > k->c[85])) {
+                                                                status = DELTA_ESINGULAR;
+                                                            } else {
+                                                                const delta_real t0 = ((xdd[2] * k->c[7]) - k->c[8]);
+                                                                const delta_real t15 = (xdd[0] * t14);
+                                                                const delta_real t19 = ((((x[1] * xd[1]) + (xd[0] * t16)) + (xd[2] * t17)) / t18);
+                                                                const delta_real t20 = ((xd[0] * t14) + (xd[2] * t11));
+                                                                const delta_real t21 = (xd[0] * xd[0]);
+                                                                const delta_real t22 = (xd[1] * xd[1]);
+                                                                const delta_real t23 = (xd[2] * xd[2]);
+                                                                const delta_real t24 = ((t21 + t22) + t23);
+                                                                const delta_real t25 = ((((k->c[0] * t19) * ((2.0 * t20) - (t7 * t19))) - (t24 + (((x[1] * xdd[1]) + (xdd[0] * t16)) + (xdd[2] * t17)))) / t18);
+                                                                const delta_real t27 = (1.0 / t26);
+                                                                const delta_real t60 = (1.0 / t59);
+                                                                const delta_real t62 = ((((xd[0] * t55) + (xd[1] * t53)) + (xd[2] * t48)) / t61);
+                                                                const delta_real t63 = (t52 * t62);
+                                                                const delta_real t64 = (xd[2] * t52);
+                                                                const delta_real t65 = (xd[0] * 0.5);
+                                                                const delta_real t66 = (xd[1] * 0.8660254037844386);
+                                                                const delta_real t67 = ((((k->c[0] * t62) * ((2.0 * (t64 - (t47 * (t65 + t66)))) - (t43 * t62))) - (t24 + (((xdd[0] * t55) + (xdd[1] * t53)) + (xdd[2] * t48)))) / t61);
+                                                                const delta_real t68 = (t47 * t67);
+                                                                const delta_real t69 = (k->c[0] * ((t62 * t63) + t68));
+                                                                const delta_real t74 = (1.0 / t73);
+                                                                const delta_real t75 = (k->c[12] * t74);
+                                                                const delta_real t76 = (t47 * t62);
+                                                                const delta_real t77 = (k->c[0] * t76);
+                                                                const delta_real t78 = (xd[0] + (0.5 * t77));
+                                                                const delta_real t79 = (xd[0] * 0.8660254037844386);
+                                                                const delta_real t80 = (xd[1] * 0.5);
+                                                                const delta_real t81 = (t79 - t80);
+                                                                const delta_real t82 = (t72 * t81);
+                                                                const delta_real t83 = (2.0 * (t74 * t82));
+                                                                const delta_real t84 = (t74 * t83);
+                                                                const delta_real t85 = (k->c[12] * t84);
+                                                                const delta_real t86 = (t81 * t85);
+                                                                const delta_real t87 = (k->c[12] * t83);
+                                                                const delta_real t88 = (xdd[0] * 0.8660254037844386);
+                                                                const delta_real t89 = (xdd[1] * 0.5);
+                                                                const delta_real t90 = (t86 + (t72 * ((t84 * t87) + (t74 * (k->c[12] * (2.0 * ((t82 * t84) + (t74 * ((t81 * t81) + (t72 * (t88 - t89)))))))))));
+                                                                const delta_real t91 = (xd[1] + (0.8660254037844386 * t77));
+                                                                const delta_real t92 = (xd[2] - (k->c[0] * t63));
+                                                                const delta_real t93 = ((2.0 * t72) * ((t74 * t74) * ((k->c[12] * (((t78 * t78) + (t91 * t91)) + (t92 * t92))) - (t82 * t87))));
+                                                                const delta_real t95 = ((((xd[0] * t56) + (xd[1] * t39)) + (xd[2] * t51)) / t94);
+                                                                const delta_real t96 = (t38 * t95);
+                                                                const delta_real t97 = (xd[2] * t38);
+                                                                const delta_real t98 = ((((k->c[0] * t95) * ((2.0 * ((t50 * (t66 - t65)) + t97)) - (t35 * t95))) - (t24 + (((xdd[0] * t56) + (xdd[1] * t39)) + (xdd[2] * t51)))) / t94);
+                                                                const delta_real t99 = (t50 * t98);
+                                                                const delta_real t100 = (k->c[0] * ((t95 * t96) + t99));
+                                                                const delta_real t103 = (1.0 / t102);
+                                                                const delta_real t104 = (k->c[12] * t103);
+                                                                const delta_real t105 = (t50 * t95);
+                                                                const delta_real t106 = (k->c[0] * t105);
+                                                                const delta_real t107 = (xd[0] + (0.5 * t106));
+                                                                const delta_real t108 = ((-t79) - t80);
+                                                                const delta_real t109 = (t101 * t108);
+                                                                const delta_real t110 = (2.0 * (t103 * t109));
+                                                                const delta_real t111 = (t103 * t110);
+                                                                const delta_real t112 = (k->c[12] * t111);
+                                                                const delta_real t113 = (t108 * t112);
+                                                                const delta_real t114 = (k->c[12] * t110);
+                                                                const delta_real t115 = (t113 + (t101 * ((t111 * t114) + (t103 * (k->c[12] * (2.0 * ((t109 * t111) + (t103 * ((t108 * t108) - (t101 * (t88 + t89)))))))))));
+                                                                const delta_real t116 = (xd[1] - (0.8660254037844386 * t106));
+                                                                const delta_real t117 = (xd[2] - (k->c[0] * t96));
+                                                                const delta_real t118 = (t113 - ((2.0 * t101) * ((t103 * t103) * ((k->c[12] * (((t107 * t107) + (t116 * t116)) + (t117 * t117))) - (t109 * t114)))));
+                                                                const delta_real t119 = (t62 * t62);
+                                                                const delta_real t120 = (t68 + (t52 * t119));
+                                                                const delta_real t121 = (t95 * t95);
+                                                                const delta_real t122 = (t38 * t121);
+                                                                const delta_real t123 = (t14 * t25);
+                                                                const delta_real t124 = (t19 * t19);
+                                                                const delta_real t125 = ((((((2.0 * (xdd[0] - (0.5 * t69))) * t75) + ((2.0 * t78) * t85)) - (0.8660254037844386 * t90)) - (0.8660254037844386 * (t93 - t86))) + ((((((2.0 * (xdd[0] - (0.5 * t100))) * t104) + ((2.0 * t107) * t112)) + (0.8660254037844386 * t115)) - (0.8660254037844386 * t118)) + ((((xdd[0] * k->c[28]) + (k->c[27] * (t99 + (t120 + t122)))) + (k->c[9] * (t123 + (t11 * t124)))) + (t27 * (((k->c[16] * (t27 * (x[1] * (xd[0] * xd[1])))) + ((xdd[0] * k->c[13]) + (k->c[17] * t123))) - (t19 * ((k->c[14] * (t27 * (x[1] * (xd[1] * t14)))) - (k->c[17] * (t11 * t19)))))))));
+                                                                const delta_real t126 = (xdd[1] * k->c[13]);
+                                                                const delta_real t127 = ((((((2.0 * (xdd[1] - (0.8660254037844386 * t69))) * t75) + ((2.0 * t91) * t85)) + (0.5 * t90)) - (0.5 * (t86 - t93))) + ((((((2.0 * (xdd[1] + (0.8660254037844386 * t100))) * t104) + ((2.0 * t116) * t112)) + (0.5 * t115)) - (0.5 * t118)) + (((xdd[1] * k->c[28]) + (k->c[30] * ((t120 - t122) - t99))) + (t27 * (t126 + (x[1] * (t27 * (((x[1] * ((-t126) - ((t27 * (x[1] * t22)) * k->c[16]))) - (k->c[13] * (t21 + t23))) - (t19 * ((k->c[18] * t19) - (k->c[14] * t20)))))))))));
+                                                                const delta_real t128 = (t52 * t67);
+                                                                const delta_real t129 = (t38 * t98);
+                                                                const delta_real t130 = (t11 * t25);
+                                                                const delta_real t131 = ((((2.0 * (xdd[2] + (k->c[0] * (t128 - (t62 * t76))))) * t75) + ((2.0 * t92) * t85)) + ((((2.0 * (xdd[2] + (k->c[0] * (t129 - (t95 * t105))))) * t104) + ((2.0 * t117) * t112)) + (((xdd[2] * k->c[28]) + (k->c[31] + (k->c[32] * ((((((t47 * t119) - t128) + (t50 * t121)) - t129) + (t14 * t124)) - t130)))) + (t27 * (((k->c[16] * (t27 * (x[1] * (xd[1] * xd[2])))) + ((xdd[2] * k->c[13]) + (k->c[17] * t130))) - (t19 * ((k->c[17] * (t14 * t19)) + (k->c[14] * (t27 * (x[1] * (xd[1] * t11)))))))))));
+                                                                const delta_real t132 = (xdd[0] * k->c[33]);
+                                                                const delta_real t133 = (k->c[11] - (0.7499999999999999 * (x[0] * x[0])));
+                                                                const delta_real t134 = (x[1] * 0.25);
+                                                                const delta_real t135 = (t133 - (x[1] * (t134 + t70)));
+                                                                if (!(t135 != 0.0)) {
+                                                                    status = DELTA_ESINGULAR;
+                                                                } else {
+                                                                    const delta_real t136 = (1.0 / t135);
+                                                                    const delta_real t137 = (x[1] * k->c[29]);
+                                                                    const delta_real t138 = (x[0] * k->c[36]);
+                                                                    const delta_real t139 = (x[0] * k->c[37]);
+                                                                    const delta_real t140 = (xd[1] * t50);
+                                                                    const delta_real t141 = (xdd[1] * k->c[29]);
+                                                                    const delta_real t142 = (xdd[0] * k->c[26]);
+                                                                    const delta_real t143 = (t133 + (x[1] * (t70 - t134)));
+                                                                    if (!(t143 != 0.0)) {
+                                                                        status = DELTA_ESINGULAR;
+                                                                    } else {
+                                                                        const delta_real t144 = (1.0 / t143);
+                                                                        const delta_real t145 = (xd[1] * t47);
+                                                                        const delta_real tau1 = (((((t0 * t11) + ((k->c[7] * t15) + (k->c[10] * t25))) + (t27 * ((xd[1] * (x[1] * (t27 * ((k->c[14] * t20) - (k->c[15] * t19))))) + ((k->c[17] * (t15 + (xdd[2] * t11))) + (k->c[18] * t25))))) - (t18 * (t60 * (((t125 * t54) + (t127 * t57)) + (t131 * t58))))) - ((k->c[1] * t19) + (k->c[4] * delta_sign(t19))));
+                                                                        const delta_real tau2 = ((((((t132 + (xdd[1] * k->c[34])) * t50) + ((t0 * t38) + (k->c[35] * t98))) + (t136 * ((t136 * ((xd[0] * ((((xd[0] * ((x[1] * k->c[41]) + (x[0] * k->c[38]))) + (xd[1] * ((x[1] * k->c[42]) + (x[0] * k->c[39])))) * t50) + (((xd[2] * (t137 + t138)) * t38) - (((x[1] * k->c[40]) + t139) * t95)))) + (xd[1] * ((x[1] * (((k->c[44] * t140) - (k->c[43] * t95)) + (k->c[26] * t97))) + (x[0] * (((k->c[45] * t140) - (k->c[40] * t95)) + (k->c[29] * t97))))))) + (((t141 - t142) * t50) + ((k->c[17] * (xdd[2] * t38)) + (k->c[18] * t98)))))) - (t94 * (t60 * (((t125 * ((t17 * t53) - (x[1] * t48))) + (t127 * ((t16 * t48) - (t17 * t55)))) + (t131 * ((x[1] * t55) - (t16 * t53))))))) - ((k->c[2] * t95) + (k->c[5] * delta_sign(t95))));
+                                                                        const delta_real tau3 = ((((((t132 + (xdd[1] * k->c[47])) * t47) + ((t0 * t52) + (k->c[35] * t67))) + (t144 * ((t144 * ((xd[0] * ((((xd[0] * ((x[1] * k->c[44]) + (x[0] * k->c[38]))) + (xd[1] * ((x[1] * k->c[42]) + (x[0] * k->c[48])))) * t47) + (((xd[2] * (t138 - t137)) * t52) - ((t139 + (x[1] * k->c[49])) * t62)))) + (xd[1] * ((x[1] * (((k->c[41] * t145) - (k->c[43] * t62)) + (k->c[26] * t64))) + (x[0] * (((k->c[45] * t145) - (k->c[49] * t62)) - (k->c[29] * t64))))))) + (((k->c[17] * (xdd[2] * t52)) + (k->c[18] * t67)) - ((t142 + t141) * t47))))) - (t61 * (t60 * (((t125 * ((x[1] * t51) - (t17 * t39))) + (t127 * ((t17 * t56) - (t16 * t51)))) + (t131 * ((t16 * t39) - (x[1] * t56))))))) - ((k->c[3] * t62) + (k->c[6] * delta_sign(t62))));
+                                                                        if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                                            status = DELTA_EINVAL;
+                                                                        } else {
+                                                                            tau[0] = tau1;
+                                                                            tau[1] = tau2;
+                                                                            tau[2] = tau3;
+                                                                            if (joint != NULL) {
+                                                                                joint->th[0] = atan2(t14, t11);
+                                                                                joint->th[1] = atan2(t50, t38);
+                                                                                joint->th[2] = atan2(t47, t52);
+                                                                                joint->thd[0] = (-t19);
+                                                                                joint->thd[1] = (-t95);
+                                                                                joint->thd[2] = (-t62);
+                                                                                joint->thdd[0] = t25;
+                                                                                joint->thdd[1] = t98;
+                                                                                joint->thdd[2] = t67;
+                                                                            }
+                                                                        }
+                                                                    }
+                                                                }
+                                                            }
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -1237,242 +1224,248 @@ int delta_fp_tau_cartesian_ext(const delta_fp_coeffs *k,
                                delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !h_ext || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = ((xdd[2] * k->c[7]) - k->c[8]);
         const delta_real t1 = (x[2] * x[2]);
         const delta_real t2 = (x[0] - k->c[51]);
         const delta_real t3 = (t2 * t2);
         const delta_real t4 = (t1 + t3);
-        const delta_real t5 = (1.0 / t4);
         const delta_real t6 = (x[1] * x[1]);
         const delta_real t7 = (((k->c[55] + (t1 + (t6 + t3))) - k->c[11]) * k->c[56]);
-        const delta_real t8 = sqrt(t1);
         const delta_real t9 = (t4 - (t7 * t7));
-        const delta_real t10 = sqrt(t9);
-        const delta_real t11 = (t5 * ((t2 * t7) + (t8 * t10)));
-        const delta_real t12 = (x[2] / t8);
-        const delta_real t13 = (t12 * t10);
-        const delta_real t14 = (t5 * ((t2 * t13) - (x[2] * t7)));
-        const delta_real t15 = (xdd[0] * t14);
-        const delta_real t16 = (x[0] + (k->c[19] - (k->c[0] * t11)));
-        const delta_real t17 = (x[2] + (k->c[0] * t14));
-        const delta_real t18 = (k->c[0] * t13);
-        const delta_real t19 = ((((x[1] * xd[1]) + (xd[0] * t16)) + (xd[2] * t17)) / t18);
-        const delta_real t20 = ((xd[0] * t14) + (xd[2] * t11));
-        const delta_real t21 = (xd[0] * xd[0]);
-        const delta_real t22 = (xd[1] * xd[1]);
-        const delta_real t23 = (xd[2] * xd[2]);
-        const delta_real t24 = ((t21 + t22) + t23);
-        const delta_real t25 = ((((k->c[0] * t19) * ((2.0 * t20) - (t7 * t19))) - (t24 + (((x[1] * xdd[1]) + (xdd[0] * t16)) + (xdd[2] * t17)))) / t18);
-        const delta_real t26 = (k->c[11] - t6);
-        const delta_real t27 = (1.0 / t26);
-        const delta_real t28 = (x[1] * 0.8660254037844386);
-        const delta_real t29 = (x[0] * 0.5);
-        const delta_real t30 = ((t28 - t29) - k->c[51]);
-        const delta_real t31 = (t1 + (t30 * t30));
-        const delta_real t32 = (1.0 / t31);
-        const delta_real t33 = (x[0] * (x[0] - k->c[19]));
-        const delta_real t34 = (t1 + k->c[58]);
-        const delta_real t35 = ((t33 + ((x[1] * (x[1] + k->c[57])) + t34)) * k->c[56]);
-        const delta_real t36 = (t31 - (t35 * t35));
-        const delta_real t37 = sqrt(t36);
-        const delta_real t38 = (t32 * ((t30 * t35) + (t8 * t37)));
-        const delta_real t39 = (x[1] + (k->c[22] - (k->c[23] * t38)));
-        const delta_real t40 = ((k->c[19] - t29) - t28);
-        const delta_real t41 = (t1 + (t40 * t40));
-        const delta_real t42 = (1.0 / t41);
-        const delta_real t43 = ((t33 + (t34 + (x[1] * (x[1] - k->c[57])))) * k->c[56]);
-        const delta_real t44 = (t41 - (t43 * t43));
-        const delta_real t45 = sqrt(t44);
-        const delta_real t46 = (t12 * t45);
-        const delta_real t47 = (t42 * ((t40 * t46) - (x[2] * t43)));
-        const delta_real t48 = (x[2] + (k->c[0] * t47));
-        const delta_real t49 = (t12 * t37);
-        const delta_real t50 = (t32 * ((t30 * t49) - (x[2] * t35)));
-        const delta_real t51 = (x[2] + (k->c[0] * t50));
-        const delta_real t52 = (t42 * ((t40 * t43) + (t8 * t45)));
-        const delta_real t53 = (x[1] + (k->c[21] + (k->c[23] * t52)));
-        const delta_real t54 = ((t39 * t48) - (t51 * t53));
-        const delta_real t55 = (x[0] + (k->c[24] + (k->c[25] * t52)));
-        const delta_real t56 = (x[0] + (k->c[24] + (k->c[25] * t38)));
-        const delta_real t57 = ((t51 * t55) - (t56 * t48));
-        const delta_real t58 = ((t56 * t53) - (t39 * t55));
-        const delta_real t59 = (((t16 * t54) + (x[1] * t57)) + (t17 * t58));
-        const delta_real t60 = (1.0 / t59);
-        const delta_real t61 = (k->c[0] * t46);
-        const delta_real t62 = ((((xd[0] * t55) + (xd[1] * t53)) + (xd[2] * t48)) / t61);
-        const delta_real t63 = (t52 * t62);
-        const delta_real t64 = (xd[2] * t52);
-        const delta_real t65 = (xd[0] * 0.5);
-        const delta_real t66 = (xd[1] * 0.8660254037844386);
-        const delta_real t67 = ((((k->c[0] * t62) * ((2.0 * (t64 - (t47 * (t65 + t66)))) - (t43 * t62))) - (t24 + (((xdd[0] * t55) + (xdd[1] * t53)) + (xdd[2] * t48)))) / t61);
-        const delta_real t68 = (t47 * t67);
-        const delta_real t69 = (k->c[0] * ((t62 * t63) + t68));
-        const delta_real t70 = (x[0] * 0.8660254037844386);
-        const delta_real t71 = (x[1] * 0.5);
-        const delta_real t72 = (t70 - t71);
-        const delta_real t73 = (k->c[11] - (t72 * t72));
-        const delta_real t74 = (1.0 / t73);
-        const delta_real t75 = (k->c[12] * t74);
-        const delta_real t76 = (t47 * t62);
-        const delta_real t77 = (k->c[0] * t76);
-        const delta_real t78 = (xd[0] + (0.5 * t77));
-        const delta_real t79 = (xd[0] * 0.8660254037844386);
-        const delta_real t80 = (xd[1] * 0.5);
-        const delta_real t81 = (t79 - t80);
-        const delta_real t82 = (t72 * t81);
-        const delta_real t83 = (2.0 * (t74 * t82));
-        const delta_real t84 = (t74 * t83);
-        const delta_real t85 = (k->c[12] * t84);
-        const delta_real t86 = (t81 * t85);
-        const delta_real t87 = (k->c[12] * t83);
-        const delta_real t88 = (xdd[0] * 0.8660254037844386);
-        const delta_real t89 = (xdd[1] * 0.5);
-        const delta_real t90 = (t86 + (t72 * ((t84 * t87) + (t74 * (k->c[12] * (2.0 * ((t82 * t84) + (t74 * ((t81 * t81) + (t72 * (t88 - t89)))))))))));
-        const delta_real t91 = (xd[1] + (0.8660254037844386 * t77));
-        const delta_real t92 = (xd[2] - (k->c[0] * t63));
-        const delta_real t93 = ((2.0 * t72) * ((t74 * t74) * ((k->c[12] * (((t78 * t78) + (t91 * t91)) + (t92 * t92))) - (t82 * t87))));
-        const delta_real t94 = (k->c[0] * t49);
-        const delta_real t95 = ((((xd[0] * t56) + (xd[1] * t39)) + (xd[2] * t51)) / t94);
-        const delta_real t96 = (t38 * t95);
-        const delta_real t97 = (xd[2] * t38);
-        const delta_real t98 = ((((k->c[0] * t95) * ((2.0 * ((t50 * (t66 - t65)) + t97)) - (t35 * t95))) - (t24 + (((xdd[0] * t56) + (xdd[1] * t39)) + (xdd[2] * t51)))) / t94);
-        const delta_real t99 = (t50 * t98);
-        const delta_real t100 = (k->c[0] * ((t95 * t96) + t99));
-        const delta_real t101 = ((-t70) - t71);
-        const delta_real t102 = (k->c[11] - (t101 * t101));
-        const delta_real t103 = (1.0 / t102);
-        const delta_real t104 = (k->c[12] * t103);
-        const delta_real t105 = (t50 * t95);
-        const delta_real t106 = (k->c[0] * t105);
-        const delta_real t107 = (xd[0] + (0.5 * t106));
-        const delta_real t108 = ((-t79) - t80);
-        const delta_real t109 = (t101 * t108);
-        const delta_real t110 = (2.0 * (t103 * t109));
-        const delta_real t111 = (t103 * t110);
-        const delta_real t112 = (k->c[12] * t111);
-        const delta_real t113 = (t108 * t112);
-        const delta_real t114 = (k->c[12] * t110);
-        const delta_real t115 = (t113 + (t101 * ((t111 * t114) + (t103 * (k->c[12] * (2.0 * ((t109 * t111) + (t103 * ((t108 * t108) - (t101 * (t88 + t89)))))))))));
-        const delta_real t116 = (xd[1] - (0.8660254037844386 * t106));
-        const delta_real t117 = (xd[2] - (k->c[0] * t96));
-        const delta_real t118 = (t113 - ((2.0 * t101) * ((t103 * t103) * ((k->c[12] * (((t107 * t107) + (t116 * t116)) + (t117 * t117))) - (t109 * t114)))));
-        const delta_real t119 = (t62 * t62);
-        const delta_real t120 = (t68 + (t52 * t119));
-        const delta_real t121 = (t95 * t95);
-        const delta_real t122 = (t38 * t121);
-        const delta_real t123 = (t14 * t25);
-        const delta_real t124 = (t19 * t19);
-        const delta_real t125 = (((((((2.0 * (xdd[0] - (0.5 * t69))) * t75) + ((2.0 * t78) * t85)) - (0.8660254037844386 * t90)) - (0.8660254037844386 * (t93 - t86))) + ((((((2.0 * (xdd[0] - (0.5 * t100))) * t104) + ((2.0 * t107) * t112)) + (0.8660254037844386 * t115)) - (0.8660254037844386 * t118)) + ((((xdd[0] * k->c[28]) + (k->c[27] * (t99 + (t120 + t122)))) + (k->c[9] * (t123 + (t11 * t124)))) + (t27 * (((k->c[16] * (t27 * (x[1] * (xd[0] * xd[1])))) + ((xdd[0] * k->c[13]) + (k->c[17] * t123))) - (t19 * ((k->c[14] * (t27 * (x[1] * (xd[1] * t14)))) - (k->c[17] * (t11 * t19))))))))) - h_ext[0]);
-        const delta_real t126 = (xdd[1] * k->c[13]);
-        const delta_real t127 = (((((((2.0 * (xdd[1] - (0.8660254037844386 * t69))) * t75) + ((2.0 * t91) * t85)) + (0.5 * t90)) - (0.5 * (t86 - t93))) + ((((((2.0 * (xdd[1] + (0.8660254037844386 * t100))) * t104) + ((2.0 * t116) * t112)) + (0.5 * t115)) - (0.5 * t118)) + (((xdd[1] * k->c[28]) + (k->c[30] * ((t120 - t122) - t99))) + (t27 * (t126 + (x[1] * (t27 * (((x[1] * ((-t126) - ((t27 * (x[1] * t22)) * k->c[16]))) - (k->c[13] * (t21 + t23))) - (t19 * ((k->c[18] * t19) - (k->c[14] * t20))))))))))) - h_ext[1]);
-        const delta_real t128 = (t52 * t67);
-        const delta_real t129 = (t38 * t98);
-        const delta_real t130 = (t11 * t25);
-        const delta_real t131 = (((((2.0 * (xdd[2] + (k->c[0] * (t128 - (t62 * t76))))) * t75) + ((2.0 * t92) * t85)) + ((((2.0 * (xdd[2] + (k->c[0] * (t129 - (t95 * t105))))) * t104) + ((2.0 * t117) * t112)) + (((xdd[2] * k->c[28]) + (k->c[31] + (k->c[32] * ((((((t47 * t119) - t128) + (t50 * t121)) - t129) + (t14 * t124)) - t130)))) + (t27 * (((k->c[16] * (t27 * (x[1] * (xd[1] * xd[2])))) + ((xdd[2] * k->c[13]) + (k->c[17] * t130))) - (t19 * ((k->c[17] * (t14 * t19)) + (k->c[14] * (t27 * (x[1] * (xd[1] * t11))))))))))) - h_ext[2]);
-        const delta_real t132 = (xdd[0] * k->c[33]);
-        const delta_real t133 = (k->c[11] - (0.7499999999999999 * (x[0] * x[0])));
-        const delta_real t134 = (x[1] * 0.25);
-        const delta_real t135 = (1.0 / (t133 - (x[1] * (t134 + t70))));
-        const delta_real t136 = (x[1] * k->c[29]);
-        const delta_real t137 = (x[0] * k->c[36]);
-        const delta_real t138 = (x[0] * k->c[37]);
-        const delta_real t139 = (xd[1] * t50);
-        const delta_real t140 = (xdd[1] * k->c[29]);
-        const delta_real t141 = (xdd[0] * k->c[26]);
-        const delta_real t142 = (1.0 / (t133 + (x[1] * (t70 - t134))));
-        const delta_real t143 = (xd[1] * t47);
-        const delta_real tau1 = (((((t0 * t11) + ((k->c[7] * t15) + (k->c[10] * t25))) + (t27 * ((xd[1] * (x[1] * (t27 * ((k->c[14] * t20) - (k->c[15] * t19))))) + ((k->c[17] * (t15 + (xdd[2] * t11))) + (k->c[18] * t25))))) - (t18 * (t60 * (((t54 * t125) + (t57 * t127)) + (t58 * t131))))) - ((k->c[1] * t19) + (k->c[4] * delta_sign(t19))));
-        const delta_real tau2 = ((((((t132 + (xdd[1] * k->c[34])) * t50) + ((t0 * t38) + (k->c[35] * t98))) + (t135 * ((t135 * ((xd[0] * ((((xd[0] * ((x[1] * k->c[41]) + (x[0] * k->c[38]))) + (xd[1] * ((x[1] * k->c[42]) + (x[0] * k->c[39])))) * t50) + (((xd[2] * (t136 + t137)) * t38) - (((x[1] * k->c[40]) + t138) * t95)))) + (xd[1] * ((x[1] * (((k->c[44] * t139) - (k->c[43] * t95)) + (k->c[26] * t97))) + (x[0] * (((k->c[45] * t139) - (k->c[40] * t95)) + (k->c[29] * t97))))))) + (((t140 - t141) * t50) + ((k->c[17] * (xdd[2] * t38)) + (k->c[18] * t98)))))) - (t94 * (t60 * (((((t17 * t53) - (x[1] * t48)) * t125) + (((t16 * t48) - (t17 * t55)) * t127)) + (((x[1] * t55) - (t16 * t53)) * t131))))) - ((k->c[2] * t95) + (k->c[5] * delta_sign(t95))));
-        const delta_real tau3 = ((((((t132 + (xdd[1] * k->c[47])) * t47) + ((t0 * t52) + (k->c[35] * t67))) + (t142 * ((t142 * ((xd[0] * ((((xd[0] * ((x[1] * k->c[44]) + (x[0] * k->c[38]))) + (xd[1] * ((x[1] * k->c[42]) + (x[0] * k->c[48])))) * t47) + (((xd[2] * (t137 - t136)) * t52) - ((t138 + (x[1] * k->c[49])) * t62)))) + (xd[1] * ((x[1] * (((k->c[41] * t143) - (k->c[43] * t62)) + (k->c[26] * t64))) + (x[0] * (((k->c[45] * t143) - (k->c[49] * t62)) - (k->c[29] * t64))))))) + (((k->c[17] * (xdd[2] * t52)) + (k->c[18] * t67)) - ((t141 + t140) * t47))))) - (t61 * (t60 * (((((x[1] * t51) - (t17 * t39)) * t125) + (((t17 * t56) - (t16 * t51)) * t127)) + (((t16 * t39) - (x[1] * t56)) * t131))))) - ((k->c[3] * t62) + (k->c[6] * delta_sign(t62))));
         const delta_real disc1 = t9;
-        const delta_real disc2 = t36;
-        const delta_real disc3 = t44;
-        const delta_real pivot1 = t18;
-        const delta_real pivot2 = t94;
-        const delta_real pivot3 = t61;
-        const delta_real det_phi_x = t59;
-        const delta_real passive1 = t26;
-        const delta_real passive2 = t102;
-        const delta_real passive3 = t73;
         if (!(disc1 >= k->c[87])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc2 >= k->c[87])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc3 >= k->c[87])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot1) > k->c[88])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot2) > k->c[88])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot3) > k->c[88])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[84])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[85])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[85])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[85])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EUNREACHABLE;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (joint != NULL) {
-                joint->th[0] = atan2(t14, t11);
-                joint->th[1] = atan2(t50, t38);
-                joint->th[2] = atan2(t47, t52);
-                joint->thd[0] = (-t19);
-                joint->thd[1] = (-t95);
-                joint->thd[2] = (-t62);
-                joint->thdd[0] = t25;
-                joint->thdd[1] = t98;
-                joint->thdd[2] = t67;
+            const delta_real t28 = (x[1] * 0.8660254037844386);
+            const delta_real t29 = (x[0] * 0.5);
+            const delta_real t30 = ((t28 - t29) - k->c[51]);
+            const delta_real t31 = (t1 + (t30 * t30));
+            const delta_real t33 = (x[0] * (x[0] - k->c[19]));
+            const delta_real t34 = (t1 + k->c[58]);
+            const delta_real t35 = ((t33 + ((x[1] * (x[1] + k->c[57])) + t34)) * k->c[56]);
+            const delta_real t36 = (t31 - (t35 * t35));
+            const delta_real disc2 = t36;
+            if (!(disc2 >= k->c[87])) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                const delta_real t40 = ((k->c[19] - t29) - t28);
+                const delta_real t41 = (t1 + (t40 * t40));
+                const delta_real t43 = ((t33 + (t34 + (x[1] * (x[1] - k->c[57])))) * k->c[56]);
+                const delta_real t44 = (t41 - (t43 * t43));
+                const delta_real disc3 = t44;
+                if (!(disc3 >= k->c[87])) {
+                    status = DELTA_EUNREACHABLE;
+                } else {
+                    const delta_real t8 = sqrt(t1);
+                    if (!(t8 != 0.0)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t12 = (x[2] / t8);
+                        if (!(t9 >= 0.0)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t10 = sqrt(t9);
+                            const delta_real t13 = (t12 * t10);
+                            const delta_real t18 = (k->c[0] * t13);
+                            const delta_real pivot1 = t18;
+                            if (!(fabs(pivot1) > k->c[88])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                if (!(t36 >= 0.0)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t37 = sqrt(t36);
+                                    const delta_real t49 = (t12 * t37);
+                                    const delta_real t94 = (k->c[0] * t49);
+                                    const delta_real pivot2 = t94;
+                                    if (!(fabs(pivot2) > k->c[88])) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        if (!(t44 >= 0.0)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t45 = sqrt(t44);
+                                            const delta_real t46 = (t12 * t45);
+                                            const delta_real t61 = (k->c[0] * t46);
+                                            const delta_real pivot3 = t61;
+                                            if (!(fabs(pivot3) > k->c[88])) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t5 = (1.0 / t4);
+                                                const delta_real t11 = (t5 * ((t2 * t7) + (t8 * t10)));
+                                                const delta_real t16 = (x[0] + (k->c[19] - (k->c[0] * t11)));
+                                                const delta_real t32 = (1.0 / t31);
+                                                const delta_real t38 = (t32 * ((t30 * t35) + (t8 * t37)));
+                                                const delta_real t39 = (x[1] + (k->c[22] - (k->c[23] * t38)));
+                                                const delta_real t42 = (1.0 / t41);
+                                                const delta_real t47 = (t42 * ((t40 * t46) - (x[2] * t43)));
+                                                const delta_real t48 = (x[2] + (k->c[0] * t47));
+                                                const delta_real t50 = (t32 * ((t30 * t49) - (x[2] * t35)));
+                                                const delta_real t51 = (x[2] + (k->c[0] * t50));
+                                                const delta_real t52 = (t42 * ((t40 * t43) + (t8 * t45)));
+                                                const delta_real t53 = (x[1] + (k->c[21] + (k->c[23] * t52)));
+                                                const delta_real t54 = ((t39 * t48) - (t51 * t53));
+                                                const delta_real t55 = (x[0] + (k->c[24] + (k->c[25] * t52)));
+                                                const delta_real t56 = (x[0] + (k->c[24] + (k->c[25] * t38)));
+                                                const delta_real t57 = ((t51 * t55) - (t56 * t48));
+                                                const delta_real t14 = (t5 * ((t2 * t13) - (x[2] * t7)));
+                                                const delta_real t17 = (x[2] + (k->c[0] * t14));
+                                                const delta_real t58 = ((t56 * t53) - (t39 * t55));
+                                                const delta_real t59 = (((t16 * t54) + (x[1] * t57)) + (t17 * t58));
+                                                const delta_real det_phi_x = t59;
+                                                if (!(fabs(det_phi_x) > k->c[84])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real t26 = (k->c[11] - t6);
+                                                    const delta_real passive1 = t26;
+                                                    if (!(passive1 > k->c[85])) {
+                                                        status = DELTA_ESINGULAR;
+                                                    } else {
+                                                        const delta_real t70 = (x[0] * 0.8660254037844386);
+                                                        const delta_real t71 = (x[1] * 0.5);
+                                                        const delta_real t101 = ((-t70) - t71);
+                                                        const delta_real t102 = (k->c[11] - (t101 * t101));
+                                                        const delta_real passive2 = t102;
+                                                        if (!(passive2 > k->c[85])) {
+                                                            status = DELTA_ESINGULAR;
+                                                        } else {
+                                                            const delta_real t72 = (t70 - t71);
+                                                            const delta_real t73 = (k->c[11] - (t72 * t72));
+                                                            const delta_real passive3 = t73;
+                                                            if (!(passive3 > k->c[85])) {
+                                                                status = DELTA_ESINGULAR;
+                                                            } else {
+                                                                const delta_real t0 = ((xdd[2] * k->c[7]) - k->c[8]);
+                                                                const delta_real t15 = (xdd[0] * t14);
+                                                                const delta_real t19 = ((((x[1] * xd[1]) + (xd[0] * t16)) + (xd[2] * t17)) / t18);
+                                                                const delta_real t20 = ((xd[0] * t14) + (xd[2] * t11));
+                                                                const delta_real t21 = (xd[0] * xd[0]);
+                                                                const delta_real t22 = (xd[1] * xd[1]);
+                                                                const delta_real t23 = (xd[2] * xd[2]);
+                                                                const delta_real t24 = ((t21 + t22) + t23);
+                                                                const delta_real t25 = ((((k->c[0] * t19) * ((2.0 * t20) - (t7 * t19))) - (t24 + (((x[1] * xdd[1]) + (xdd[0] * t16)) + (xdd[2] * t17)))) / t18);
+                                                                const delta_real t27 = (1.0 / t26);
+                                                                const delta_real t60 = (1.0 / t59);
+                                                                const delta_real t62 = ((((xd[0] * t55) + (xd[1] * t53)) + (xd[2] * t48)) / t61);
+                                                                const delta_real t63 = (t52 * t62);
+                                                                const delta_real t64 = (xd[2] * t52);
+                                                                const delta_real t65 = (xd[0] * 0.5);
+                                                                const delta_real t66 = (xd[1] * 0.8660254037844386);
+                                                                const delta_real t67 = ((((k->c[0] * t62) * ((2.0 * (t64 - (t47 * (t65 + t66)))) - (t43 * t62))) - (t24 + (((xdd[0] * t55) + (xdd[1] * t53)) + (xdd[2] * t48)))) / t61);
+                                                                const delta_real t68 = (t47 * t67);
+                                                                const delta_real t69 = (k->c[0] * ((t62 * t63) + t68));
+                                                                const delta_real t74 = (1.0 / t73);
+                                                                const delta_real t75 = (k->c[12] * t74);
+                                                                const delta_real t76 = (t47 * t62);
+                                                                const delta_real t77 = (k->c[0] * t76);
+                                                                const delta_real t78 = (xd[0] + (0.5 * t77));
+                                                                const delta_real t79 = (xd[0] * 0.8660254037844386);
+                                                                const delta_real t80 = (xd[1] * 0.5);
+                                                                const delta_real t81 = (t79 - t80);
+                                                                const delta_real t82 = (t72 * t81);
+                                                                const delta_real t83 = (2.0 * (t74 * t82));
+                                                                const delta_real t84 = (t74 * t83);
+                                                                const delta_real t85 = (k->c[12] * t84);
+                                                                const delta_real t86 = (t81 * t85);
+                                                                const delta_real t87 = (k->c[12] * t83);
+                                                                const delta_real t88 = (xdd[0] * 0.8660254037844386);
+                                                                const delta_real t89 = (xdd[1] * 0.5);
+                                                                const delta_real t90 = (t86 + (t72 * ((t84 * t87) + (t74 * (k->c[12] * (2.0 * ((t82 * t84) + (t74 * ((t81 * t81) + (t72 * (t88 - t89)))))))))));
+                                                                const delta_real t91 = (xd[1] + (0.8660254037844386 * t77));
+                                                                const delta_real t92 = (xd[2] - (k->c[0] * t63));
+                                                                const delta_real t93 = ((2.0 * t72) * ((t74 * t74) * ((k->c[12] * (((t78 * t78) + (t91 * t91)) + (t92 * t92))) - (t82 * t87))));
+                                                                const delta_real t95 = ((((xd[0] * t56) + (xd[1] * t39)) + (xd[2] * t51)) / t94);
+                                                                const delta_real t96 = (t38 * t95);
+                                                                const delta_real t97 = (xd[2] * t38);
+                                                                const delta_real t98 = ((((k->c[0] * t95) * ((2.0 * ((t50 * (t66 - t65)) + t97)) - (t35 * t95))) - (t24 + (((xdd[0] * t56) + (xdd[1] * t39)) + (xdd[2] * t51)))) / t94);
+                                                                const delta_real t99 = (t50 * t98);
+                                                                const delta_real t100 = (k->c[0] * ((t95 * t96) + t99));
+                                                                const delta_real t103 = (1.0 / t102);
+                                                                const delta_real t104 = (k->c[12] * t103);
+                                                                const delta_real t105 = (t50 * t95);
+                                                                const delta_real t106 = (k->c[0] * t105);
+                                                                const delta_real t107 = (xd[0] + (0.5 * t106));
+                                                                const delta_real t108 = ((-t79) - t80);
+                                                                const delta_real t109 = (t101 * t108);
+                                                                const delta_real t110 = (2.0 * (t103 * t109));
+                                                                const delta_real t111 = (t103 * t110);
+                                                                const delta_real t112 = (k->c[12] * t111);
+                                                                const delta_real t113 = (t108 * t112);
+                                                                const delta_real t114 = (k->c[12] * t110);
+                                                                const delta_real t115 = (t113 + (t101 * ((t111 * t114) + (t103 * (k->c[12] * (2.0 * ((t109 * t111) + (t103 * ((t108 * t108) - (t101 * (t88 + t89)))))))))));
+                                                                const delta_real t116 = (xd[1] - (0.8660254037844386 * t106));
+                                                                const delta_real t117 = (xd[2] - (k->c[0] * t96));
+                                                                const delta_real t118 = (t113 - ((2.0 * t101) * ((t103 * t103) * ((k->c[12] * (((t107 * t107) + (t116 * t116)) + (t117 * t117))) - (t109 * t114)))));
+                                                                const delta_real t119 = (t62 * t62);
+                                                                const delta_real t120 = (t68 + (t52 * t119));
+                                                                const delta_real t121 = (t95 * t95);
+                                                                const delta_real t122 = (t38 * t121);
+                                                                const delta_real t123 = (t14 * t25);
+                                                                const delta_real t124 = (t19 * t19);
+                                                                const delta_real t125 = (((((((2.0 * (xdd[0] - (0.5 * t69))) * t75) + ((2.0 * t78) * t85)) - (0.8660254037844386 * t90)) - (0.8660254037844386 * (t93 - t86))) + ((((((2.0 * (xdd[0] - (0.5 * t100))) * t104) + ((2.0 * t107) * t112)) + (0.8660254037844386 * t115)) - (0.8660254037844386 * t118)) + ((((xdd[0] * k->c[28]) + (k->c[27] * (t99 + (t120 + t122)))) + (k->c[9] * (t123 + (t11 * t124)))) + (t27 * (((k->c[16] * (t27 * (x[1] * (xd[0] * xd[1])))) + ((xdd[0] * k->c[13]) + (k->c[17] * t123))) - (t19 * ((k->c[14] * (t27 * (x[1] * (xd[1] * t14)))) - (k->c[17] * (t11 * t19))))))))) - h_ext[0]);
+                                                                const delta_real t126 = (xdd[1] * k->c[13]);
+                                                                const delta_real t127 = (((((((2.0 * (xdd[1] - (0.8660254037844386 * t69))) * t75) + ((2.0 * t91) * t85)) + (0.5 * t90)) - (0.5 * (t86 - t93))) + ((((((2.0 * (xdd[1] + (0.8660254037844386 * t100))) * t104) + ((2.0 * t116) * t112)) + (0.5 * t115)) - (0.5 * t118)) + (((xdd[1] * k->c[28]) + (k->c[30] * ((t120 - t122) - t99))) + (t27 * (t126 + (x[1] * (t27 * (((x[1] * ((-t126) - ((t27 * (x[1] * t22)) * k->c[16]))) - (k->c[13] * (t21 + t23))) - (t19 * ((k->c[18] * t19) - (k->c[14] * t20))))))))))) - h_ext[1]);
+                                                                const delta_real t128 = (t52 * t67);
+                                                                const delta_real t129 = (t38 * t98);
+                                                                const delta_real t130 = (t11 * t25);
+                                                                const delta_real t131 = (((((2.0 * (xdd[2] + (k->c[0] * (t128 - (t62 * t76))))) * t75) + ((2.0 * t92) * t85)) + ((((2.0 * (xdd[2] + (k->c[0] * (t129 - (t95 * t105))))) * t104) + ((2.0 * t117) * t112)) + (((xdd[2] * k->c[28]) + (k->c[31] + (k->c[32] * ((((((t47 * t119) - t128) + (t50 * t121)) - t129) + (t14 * t124)) - t130)))) + (t27 * (((k->c[16] * (t27 * (x[1] * (xd[1] * xd[2])))) + ((xdd[2] * k->c[13]) + (k->c[17] * t130))) - (t19 * ((k->c[17] * (t14 * t19)) + (k->c[14] * (t27 * (x[1] * (xd[1] * t11))))))))))) - h_ext[2]);
+                                                                const delta_real t132 = (xdd[0] * k->c[33]);
+                                                                const delta_real t133 = (k->c[11] - (0.7499999999999999 * (x[0] * x[0])));
+                                                                const delta_real t134 = (x[1] * 0.25);
+                                                                const delta_real t135 = (t133 - (x[1] * (t134 + t70)));
+                                                                if (!(t135 != 0.0)) {
+                                                                    status = DELTA_ESINGULAR;
+                                                                } else {
+                                                                    const delta_real t136 = (1.0 / t135);
+                                                                    const delta_real t137 = (x[1] * k->c[29]);
+                                                                    const delta_real t138 = (x[0] * k->c[36]);
+                                                                    const delta_real t139 = (x[0] * k->c[37]);
+                                                                    const delta_real t140 = (xd[1] * t50);
+                                                                    const delta_real t141 = (xdd[1] * k->c[29]);
+                                                                    const delta_real t142 = (xdd[0] * k->c[26]);
+                                                                    const delta_real t143 = (t133 + (x[1] * (t70 - t134)));
+                                                                    if (!(t143 != 0.0)) {
+                                                                        status = DELTA_ESINGULAR;
+                                                                    } else {
+                                                                        const delta_real t144 = (1.0 / t143);
+                                                                        const delta_real t145 = (xd[1] * t47);
+                                                                        const delta_real tau1 = (((((t0 * t11) + ((k->c[7] * t15) + (k->c[10] * t25))) + (t27 * ((xd[1] * (x[1] * (t27 * ((k->c[14] * t20) - (k->c[15] * t19))))) + ((k->c[17] * (t15 + (xdd[2] * t11))) + (k->c[18] * t25))))) - (t18 * (t60 * (((t54 * t125) + (t57 * t127)) + (t58 * t131))))) - ((k->c[1] * t19) + (k->c[4] * delta_sign(t19))));
+                                                                        const delta_real tau2 = ((((((t132 + (xdd[1] * k->c[34])) * t50) + ((t0 * t38) + (k->c[35] * t98))) + (t136 * ((t136 * ((xd[0] * ((((xd[0] * ((x[1] * k->c[41]) + (x[0] * k->c[38]))) + (xd[1] * ((x[1] * k->c[42]) + (x[0] * k->c[39])))) * t50) + (((xd[2] * (t137 + t138)) * t38) - (((x[1] * k->c[40]) + t139) * t95)))) + (xd[1] * ((x[1] * (((k->c[44] * t140) - (k->c[43] * t95)) + (k->c[26] * t97))) + (x[0] * (((k->c[45] * t140) - (k->c[40] * t95)) + (k->c[29] * t97))))))) + (((t141 - t142) * t50) + ((k->c[17] * (xdd[2] * t38)) + (k->c[18] * t98)))))) - (t94 * (t60 * (((((t17 * t53) - (x[1] * t48)) * t125) + (((t16 * t48) - (t17 * t55)) * t127)) + (((x[1] * t55) - (t16 * t53)) * t131))))) - ((k->c[2] * t95) + (k->c[5] * delta_sign(t95))));
+                                                                        const delta_real tau3 = ((((((t132 + (xdd[1] * k->c[47])) * t47) + ((t0 * t52) + (k->c[35] * t67))) + (t144 * ((t144 * ((xd[0] * ((((xd[0] * ((x[1] * k->c[44]) + (x[0] * k->c[38]))) + (xd[1] * ((x[1] * k->c[42]) + (x[0] * k->c[48])))) * t47) + (((xd[2] * (t138 - t137)) * t52) - ((t139 + (x[1] * k->c[49])) * t62)))) + (xd[1] * ((x[1] * (((k->c[41] * t145) - (k->c[43] * t62)) + (k->c[26] * t64))) + (x[0] * (((k->c[45] * t145) - (k->c[49] * t62)) - (k->c[29] * t64))))))) + (((k->c[17] * (xdd[2] * t52)) + (k->c[18] * t67)) - ((t142 + t141) * t47))))) - (t61 * (t60 * (((((x[1] * t51) - (t17 * t39)) * t125) + (((t17 * t56) - (t16 * t51)) * t127)) + (((t16 * t39) - (x[1] * t56)) * t131))))) - ((k->c[3] * t62) + (k->c[6] * delta_sign(t62))));
+                                                                        if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                                            status = DELTA_EINVAL;
+                                                                        } else {
+                                                                            tau[0] = tau1;
+                                                                            tau[1] = tau2;
+                                                                            tau[2] = tau3;
+                                                                            if (joint != NULL) {
+                                                                                joint->th[0] = atan2(t14, t11);
+                                                                                joint->th[1] = atan2(t50, t38);
+                                                                                joint->th[2] = atan2(t47, t52);
+                                                                                joint->thd[0] = (-t19);
+                                                                                joint->thd[1] = (-t95);
+                                                                                joint->thd[2] = (-t62);
+                                                                                joint->thdd[0] = t25;
+                                                                                joint->thdd[1] = t98;
+                                                                                joint->thdd[2] = t67;
+                                                                            }
+                                                                        }
+                                                                    }
+                                                                }
+                                                            }
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -1484,7 +1477,7 @@ int delta_fp_forward_joint(const delta_fp_coeffs *k,
                            delta_real thdd[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !thdd) {
+    if (!k || !th || !thd || !tau || !thdd || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(tau)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -1493,10 +1486,10 @@ int delta_fp_forward_joint(const delta_fp_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (k->c[21] + (t3 * k->c[23]));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (k->c[21] + (t3 * k->c[23]));
         const delta_real t7 = (t6 * k->c[25]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[52] - t8);
@@ -1504,308 +1497,314 @@ int delta_fp_forward_joint(const delta_fp_coeffs *k,
         const delta_real t11 = (t3 * k->c[25]);
         const delta_real t12 = (t9 - t11);
         const delta_real t13 = ((t4 * (t7 - t9)) - (t10 * t12));
+        const delta_real t25 = (t13 * t13);
         const delta_real t14 = (k->c[0] * (t0 - t2));
         const delta_real t15 = (k->c[0] * (t0 - t5));
         const delta_real t16 = ((t10 * t14) + (t4 * t15));
-        const delta_real t17 = (0.5 / t13);
         const delta_real t18 = (t9 - t7);
-        const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
-        const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
-        const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
         const delta_real t22 = ((t15 * t12) - (t18 * t14));
-        const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
-        const delta_real t24 = ((t16 * t21) + (t22 * t23));
-        const delta_real t25 = (t13 * t13);
         const delta_real t26 = (((t16 * t16) + (t22 * t22)) + t25);
-        const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k->c[11])));
-        const delta_real t28 = (delta_sign(t13) * sqrt(t27));
-        const delta_real t29 = (t28 * (1.0 / t27));
-        const delta_real t30 = ((t24 + t28) * (1.0 / t26));
-        const delta_real t31 = (t16 * t30);
-        const delta_real t32 = (t23 - (t22 * t30));
-        const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
-        const delta_real t34 = (t21 - t31);
-        const delta_real t35 = ((t18 * t32) - (t10 * t34));
-        const delta_real t36 = ((t13 - t33) - t35);
-        const delta_real t37 = (t13 * t30);
-        const delta_real t38 = ((t12 * t37) + (t14 * t34));
-        const delta_real t39 = ((t15 * t34) + (t18 * t37));
-        const delta_real t40 = ((t22 + t38) - t39);
-        const delta_real t41 = ((t0 * t34) - (t1 * t37));
-        const delta_real t42 = (k->c[0] * t29);
-        const delta_real t43 = (t41 * t42);
-        const delta_real t44 = (thd[0] * t43);
-        const delta_real t45 = (t32 - t10);
-        const delta_real t46 = (t34 - t18);
-        const delta_real t47 = ((0.8660254037844386 * t45) - (0.5 * t46));
-        const delta_real t48 = (t37 + t15);
-        const delta_real t49 = ((t5 * t47) - (t6 * t48));
-        const delta_real t50 = (t49 * t42);
-        const delta_real t51 = (thd[1] * t50);
-        const delta_real t52 = (t34 - t12);
-        const delta_real t53 = (t4 + t32);
-        const delta_real t54 = (((-0.5) * t52) - (0.8660254037844386 * t53));
-        const delta_real t55 = (t37 + t14);
-        const delta_real t56 = ((t2 * t54) - (t3 * t55));
-        const delta_real t57 = (t56 * t42);
-        const delta_real t58 = (thd[2] * t57);
-        const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
-        const delta_real t60 = (t59 * t59);
-        const delta_real t61 = ((t14 * t32) - (t4 * t37));
-        const delta_real t62 = ((t10 * t37) + (t15 * t32));
-        const delta_real t63 = ((t16 - t61) + t62);
-        const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
-        const delta_real t65 = (t64 * t64);
-        const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
-        const delta_real t67 = (t66 * t66);
-        const delta_real t68 = ((t60 + t65) + t67);
-        const delta_real t69 = ((t1 * t66) + (t0 * t64));
-        const delta_real t70 = (thd[0] * ((2.0 * t69) + (thd[0] * ((k->c[0] + (t1 * t34)) + (t0 * t37)))));
-        const delta_real t71 = (t68 + (k->c[0] * t70));
-        const delta_real t72 = (t6 * t66);
-        const delta_real t73 = (0.8660254037844386 * t59);
-        const delta_real t74 = (0.5 * t64);
-        const delta_real t75 = (thd[1] * ((2.0 * (t72 + (t5 * (t73 - t74)))) + (thd[1] * ((k->c[0] + (t6 * t47)) + (t5 * t48)))));
-        const delta_real t76 = (t68 + (k->c[0] * t75));
-        const delta_real t77 = (t3 * t66);
-        const delta_real t78 = (thd[2] * ((2.0 * (t77 - (t2 * (t74 + t73)))) + (thd[2] * ((k->c[0] + (t3 * t54)) + (t2 * t55)))));
-        const delta_real t79 = (t68 + (k->c[0] * t78));
-        const delta_real t80 = (t29 * (((t36 * t71) + (t33 * t76)) + (t35 * t79)));
-        const delta_real t81 = ((k->c[7] * t80) - k->c[8]);
-        const delta_real t82 = (t29 * (((t63 * t71) + (t61 * t76)) - (t62 * t79)));
-        const delta_real t83 = (t0 * t82);
-        const delta_real t84 = (k->c[11] - (t32 * t32));
-        const delta_real t85 = (1.0 / t84);
-        const delta_real t86 = (thd[2] * t2);
-        const delta_real t87 = (t64 - (t86 * k->c[25]));
-        const delta_real t88 = (t59 - (t86 * k->c[23]));
-        const delta_real t89 = ((0.8660254037844386 * t87) - (0.5 * t88));
-        const delta_real t90 = ((k->c[51] + t8) + t34);
-        const delta_real t91 = (0.5 * t53);
-        const delta_real t92 = ((0.8660254037844386 * ((k->c[24] + t11) + t90)) - t91);
-        const delta_real t93 = (2.0 * t92);
-        const delta_real t94 = (1.0 / (k->c[11] - (t92 * t92)));
-        const delta_real t95 = (t94 * t94);
-        const delta_real t96 = ((t89 * t93) * t95);
-        const delta_real t97 = (k->c[12] * t96);
-        const delta_real t98 = (k->c[12] * t94);
-        const delta_real t99 = (thd[2] * thd[2]);
-        const delta_real t100 = (t3 * t99);
-        const delta_real t101 = (t82 - (k->c[25] * t100));
-        const delta_real t102 = (t92 * t89);
-        const delta_real t103 = (k->c[12] * (2.0 * (t94 * t102)));
-        const delta_real t104 = (t89 * (t94 * t103));
-        const delta_real t105 = (t29 * (((t40 * t71) - (t38 * t76)) + (t39 * t79)));
-        const delta_real t106 = (t105 - (t100 * k->c[23]));
-        const delta_real t107 = (t104 + (t92 * ((t96 * t103) + (t94 * (k->c[12] * (2.0 * ((t102 * t96) + (t94 * ((t89 * t89) + (t92 * ((0.8660254037844386 * t101) - (0.5 * t106))))))))))));
-        const delta_real t108 = ((k->c[0] * (thd[2] * t3)) + t66);
-        const delta_real t109 = (t93 * (t95 * ((k->c[12] * (((t87 * t87) + (t88 * t88)) + (t108 * t108))) - (t102 * t103))));
-        const delta_real t110 = (thd[1] * t5);
-        const delta_real t111 = (t64 - (t110 * k->c[25]));
-        const delta_real t112 = ((t110 * k->c[23]) + t59);
-        const delta_real t113 = (((-0.8660254037844386) * t111) - (0.5 * t112));
-        const delta_real t114 = (0.5 * t45);
-        const delta_real t115 = (((-0.8660254037844386) * ((k->c[24] + t7) + t90)) - t114);
-        const delta_real t116 = (2.0 * t115);
-        const delta_real t117 = (1.0 / (k->c[11] - (t115 * t115)));
-        const delta_real t118 = (t117 * t117);
-        const delta_real t119 = ((t113 * t116) * t118);
-        const delta_real t120 = (k->c[12] * t119);
-        const delta_real t121 = (k->c[12] * t117);
-        const delta_real t122 = (thd[1] * thd[1]);
-        const delta_real t123 = (t6 * t122);
-        const delta_real t124 = (t82 - (k->c[25] * t123));
-        const delta_real t125 = (t115 * t113);
-        const delta_real t126 = (k->c[12] * (2.0 * (t117 * t125)));
-        const delta_real t127 = (t113 * (t117 * t126));
-        const delta_real t128 = ((t123 * k->c[23]) + t105);
-        const delta_real t129 = (t127 + (t115 * ((t119 * t126) + (t117 * (k->c[12] * (2.0 * ((t125 * t119) + (t117 * ((t113 * t113) + (t115 * (((-0.8660254037844386) * t124) - (0.5 * t128))))))))))));
-        const delta_real t130 = ((k->c[0] * (thd[1] * t6)) + t66);
-        const delta_real t131 = (t127 - (t116 * (t118 * ((k->c[12] * (((t111 * t111) + (t112 * t112)) + (t130 * t130))) - (t125 * t126)))));
-        const delta_real t132 = (thd[0] * thd[0]);
-        const delta_real t133 = ((((((2.0 * t87) * t97) + (t98 * (2.0 * t101))) - (0.8660254037844386 * t107)) - (0.8660254037844386 * (t109 - t104))) + ((((((2.0 * t111) * t120) + (t121 * (2.0 * t124))) + (0.8660254037844386 * t129)) - (0.8660254037844386 * t131)) + (((k->c[9] * (t1 * t132)) + ((k->c[27] * (t100 + t123)) + (k->c[28] * t82))) + (t85 * ((thd[0] * (((thd[0] * t1) * k->c[17]) + (k->c[14] * (t85 * (t32 * (t0 * t59)))))) + ((k->c[16] * (t85 * (t32 * (t64 * t59)))) + (k->c[13] * t82)))))));
-        const delta_real t134 = (k->c[13] * t105);
-        const delta_real t135 = ((((((2.0 * t88) * t97) + (t98 * (2.0 * t106))) + (0.5 * t107)) - (0.5 * (t104 - t109))) + ((((((2.0 * t112) * t120) + (t121 * (2.0 * t128))) + (0.5 * t129)) - (0.5 * t131)) + (((k->c[30] * (t100 - t123)) + (k->c[28] * t105)) + (t85 * (t134 + (t32 * (t85 * (((t32 * ((-t134) - (k->c[16] * (t85 * (t32 * t60))))) - (k->c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k->c[18]) + (k->c[14] * t69)))))))))));
-        const delta_real t136 = ((((2.0 * t108) * t97) + (t98 * (2.0 * (t80 - (k->c[0] * (thd[2] * t86)))))) + ((((2.0 * t130) * t120) + (t121 * (2.0 * (t80 - (k->c[0] * (thd[1] * t110)))))) + (((k->c[31] + (k->c[32] * ((t0 * t132) + ((t2 * t99) + (t5 * t122))))) + (k->c[28] * t80)) + (t85 * ((thd[0] * ((k->c[14] * (t85 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k->c[17]))) + ((k->c[16] * (t85 * (t32 * (t59 * t66)))) + (k->c[13] * t80)))))));
-        const delta_real t137 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((((t1 * t81) + (k->c[7] * t83)) + (t85 * ((t59 * (t32 * (t85 * ((thd[0] * k->c[15]) + (k->c[14] * t69))))) + (k->c[17] * (t83 + (t1 * t80)))))) + (t43 * (((t63 * t133) + (t40 * t135)) + (t36 * t136))))));
-        const delta_real t138 = (t36 * t43);
-        const delta_real t139 = (2.0 * (t121 * t138));
-        const delta_real t140 = (k->c[17] * t85);
-        const delta_real t141 = (t85 * t138);
-        const delta_real t142 = (2.0 * (t98 * t138));
-        const delta_real t143 = (t29 * (t139 + (((((t1 * t140) + (k->c[13] * t141)) + (t1 * k->c[7])) + (k->c[28] * t138)) + t142)));
-        const delta_real t144 = (t40 * t43);
-        const delta_real t145 = (t63 * t43);
-        const delta_real t146 = (0.8660254037844386 * t145);
-        const delta_real t147 = (0.5 * t144);
-        const delta_real t148 = (t115 * (t117 * (2.0 * (k->c[12] * (t117 * (t115 * (t146 + t147)))))));
-        const delta_real t149 = ((2.0 * (t121 * t144)) - (0.5 * t148));
-        const delta_real t150 = (t85 * t144);
-        const delta_real t151 = (2.0 * (t98 * t144));
-        const delta_real t152 = (t92 * (t94 * (2.0 * (k->c[12] * (t94 * (t92 * (t147 - t146)))))));
-        const delta_real t153 = (0.5 * t152);
-        const delta_real t154 = (t29 * (t149 + (((k->c[13] * (t150 - (t32 * (t85 * (t32 * t150))))) + (k->c[28] * t144)) + (t151 - t153))));
-        const delta_real t155 = (2.0 * (t121 * t145));
-        const delta_real t156 = (0.8660254037844386 * t148);
-        const delta_real t157 = (t85 * t145);
-        const delta_real t158 = ((2.0 * (t98 * t145)) + (0.8660254037844386 * t152));
-        const delta_real t159 = (t29 * ((t155 - t156) + ((((k->c[13] * t157) + (t0 * (k->c[7] + t140))) + (k->c[28] * t145)) + t158)));
-        const delta_real t160 = (k->c[32] * t138);
-        const delta_real t161 = (((k->c[10] + ((t41 * (k->c[0] * (((t36 * t143) + (t40 * t154)) + (t63 * t159)))) + (k->c[18] * t85))) + (t1 * ((k->c[17] * t141) - t160))) + (t0 * ((k->c[17] * t157) + (k->c[9] * t145))));
-        const delta_real t162 = (1.0 / t161);
-        const delta_real t163 = (k->c[27] * t145);
-        const delta_real t164 = (k->c[30] * t144);
-        const delta_real t165 = (((t49 * (k->c[0] * (((t33 * t143) - (t38 * t154)) + (t61 * t159)))) + (t6 * ((k->c[0] * t139) - t160))) + (t5 * ((t163 - t164) + (k->c[0] * ((0.8660254037844386 * t149) + (0.5 * (t156 - t155)))))));
-        const delta_real t166 = (t165 * t162);
-        const delta_real t167 = (t33 * t50);
-        const delta_real t168 = (2.0 * (t121 * t167));
-        const delta_real t169 = (k->c[11] - (0.7499999999999999 * (t90 * t90)));
-        const delta_real t170 = (0.25 * t32);
-        const delta_real t171 = (0.8660254037844386 * t90);
-        const delta_real t172 = (1.0 / (t169 - (t32 * (t170 + t171))));
-        const delta_real t173 = (2.0 * (t98 * t167));
-        const delta_real t174 = (t29 * (t168 + (((((t6 * (k->c[17] * t172)) + (k->c[13] * (t85 * t167))) + (t6 * k->c[7])) + (k->c[28] * t167)) + t173)));
-        const delta_real t175 = (-t38);
-        const delta_real t176 = (t175 * t50);
-        const delta_real t177 = (t61 * t50);
-        const delta_real t178 = (0.8660254037844386 * t177);
-        const delta_real t179 = (0.5 * t176);
-        const delta_real t180 = (t115 * (t117 * (2.0 * (k->c[12] * (t117 * (t115 * (t178 + t179)))))));
-        const delta_real t181 = ((2.0 * (t121 * t176)) - (0.5 * t180));
-        const delta_real t182 = (t5 * t172);
-        const delta_real t183 = (t85 * t176);
-        const delta_real t184 = (2.0 * (t98 * t176));
-        const delta_real t185 = (t92 * (t94 * (2.0 * (k->c[12] * (t94 * (t92 * (t179 - t178)))))));
-        const delta_real t186 = (0.5 * t185);
-        const delta_real t187 = (t29 * (t181 + (((((k->c[29] * t182) + (k->c[13] * (t183 - (t32 * (t85 * (t32 * t183)))))) + (t5 * k->c[34])) + (k->c[28] * t176)) + (t184 - t186))));
-        const delta_real t188 = (2.0 * (t121 * t177));
-        const delta_real t189 = (0.8660254037844386 * t180);
-        const delta_real t190 = ((2.0 * (t98 * t177)) + (0.8660254037844386 * t185));
-        const delta_real t191 = (t29 * ((t188 - t189) + (((((k->c[13] * (t85 * t177)) - (k->c[26] * t182)) + (t5 * k->c[33])) + (k->c[28] * t177)) + t190)));
-        const delta_real t192 = (k->c[32] * t167);
-        const delta_real t193 = (k->c[27] * t177);
-        const delta_real t194 = (k->c[30] * t176);
-        const delta_real t195 = ((((k->c[35] + ((t49 * (k->c[0] * (((t33 * t174) + (t175 * t187)) + (t61 * t191)))) + (k->c[18] * t172))) + (t6 * ((k->c[0] * t168) - t192))) + (t5 * ((t193 - t194) + (k->c[0] * ((0.8660254037844386 * t181) + (0.5 * (t189 - t188))))))) - (t165 * t166));
-        const delta_real t196 = (1.0 / t195);
-        const delta_real t197 = (k->c[33] * t82);
-        const delta_real t198 = (k->c[37] * t90);
-        const delta_real t199 = (k->c[29] * t32);
-        const delta_real t200 = (k->c[36] * t90);
-        const delta_real t201 = (t5 * t59);
-        const delta_real t202 = (k->c[29] * t105);
-        const delta_real t203 = (k->c[26] * t82);
-        const delta_real t204 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((((t5 * (t197 + (k->c[34] * t105))) + (t6 * t81)) + (t172 * ((t172 * ((t64 * ((t5 * ((t64 * ((k->c[41] * t32) + (k->c[38] * t90))) + (t59 * ((k->c[42] * t32) + (k->c[39] * t90))))) + ((thd[1] * ((k->c[40] * t32) + t198)) + (t6 * (t66 * (t199 + t200)))))) + (t59 * ((t32 * (((thd[1] * k->c[43]) + (k->c[44] * t201)) + (k->c[26] * t72))) + (t90 * (((thd[1] * k->c[40]) + (k->c[45] * t201)) + (k->c[29] * t72))))))) + ((t5 * (t202 - t203)) + (k->c[17] * (t6 * t80)))))) + (t50 * (((t61 * t133) - (t38 * t135)) + (t33 * t136)))))) - (t137 * t166));
-        const delta_real t205 = (((t56 * (k->c[0] * (((t35 * t143) + (t39 * t154)) - (t62 * t159)))) + (t3 * ((k->c[0] * t142) - t160))) + (t2 * ((t164 + t163) + (k->c[0] * ((0.8660254037844386 * (t153 - t151)) - (0.5 * t158))))));
-        const delta_real t206 = (t205 * t162);
-        const delta_real t207 = ((((t56 * (k->c[0] * (((t35 * t174) + (t39 * t187)) - (t62 * t191)))) + (t3 * ((k->c[0] * t173) - t192))) + (t2 * ((t194 + t193) + (k->c[0] * ((0.8660254037844386 * (t186 - t184)) - (0.5 * t190)))))) - (t165 * t206));
-        const delta_real t208 = (t196 * t207);
-        const delta_real t209 = (t35 * t57);
-        const delta_real t210 = (1.0 / (t169 + (t32 * (t171 - t170))));
-        const delta_real t211 = (2.0 * (t98 * t209));
-        const delta_real t212 = (t39 * t57);
-        const delta_real t213 = (-t62);
-        const delta_real t214 = (t213 * t57);
-        const delta_real t215 = (0.8660254037844386 * t214);
-        const delta_real t216 = (0.5 * t212);
-        const delta_real t217 = (t115 * (t117 * (2.0 * (k->c[12] * (t117 * (t115 * (t215 + t216)))))));
-        const delta_real t218 = (t85 * t212);
-        const delta_real t219 = (t2 * t210);
-        const delta_real t220 = (2.0 * (t98 * t212));
-        const delta_real t221 = (t92 * (t94 * (2.0 * (k->c[12] * (t94 * (t92 * (t216 - t215)))))));
-        const delta_real t222 = (0.5 * t221);
-        const delta_real t223 = ((2.0 * (t98 * t214)) + (0.8660254037844386 * t221));
-        const delta_real t224 = (((((k->c[35] + ((t56 * (k->c[0] * (((t35 * (t29 * ((2.0 * (t121 * t209)) + (((((t3 * (k->c[17] * t210)) + (k->c[13] * (t85 * t209))) + (t3 * k->c[7])) + (k->c[28] * t209)) + t211)))) + (t39 * (t29 * (((2.0 * (t121 * t212)) - (0.5 * t217)) + (((((k->c[13] * (t218 - (t32 * (t85 * (t32 * t218))))) - (k->c[29] * t219)) + (t2 * k->c[47])) + (k->c[28] * t212)) + (t220 - t222)))))) + (t213 * (t29 * (((2.0 * (t121 * t214)) - (0.8660254037844386 * t217)) + (((((k->c[13] * (t85 * t214)) - (k->c[26] * t219)) + (t2 * k->c[33])) + (k->c[28] * t214)) + t223))))))) + (k->c[18] * t210))) + (t3 * ((k->c[0] * t211) - (k->c[32] * t209)))) + (t2 * (((k->c[30] * t212) + (k->c[27] * t214)) + (k->c[0] * ((0.8660254037844386 * (t222 - t220)) - (0.5 * t223)))))) - (t205 * t206)) - (t207 * t208));
-        const delta_real t225 = (t2 * t59);
-        const delta_real t226 = ((1.0 / t224) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((((t2 * (t197 + (k->c[47] * t105))) + (t3 * t81)) + (t210 * ((t210 * ((t64 * ((t2 * ((t64 * ((k->c[44] * t32) + (k->c[38] * t90))) + (t59 * ((k->c[42] * t32) + (k->c[48] * t90))))) + ((thd[2] * (t198 + (k->c[49] * t32))) + (t3 * (t66 * (t200 - t199)))))) + (t59 * ((t32 * (((thd[2] * k->c[43]) + (k->c[41] * t225)) + (k->c[26] * t77))) + (t90 * (((thd[2] * k->c[49]) + (k->c[45] * t225)) - (k->c[29] * t77))))))) + ((k->c[17] * (t3 * t80)) - (t2 * (t203 + t202)))))) + (t57 * (((t39 * t135) - (t62 * t133)) + (t35 * t136)))))) - (t137 * t206)) - (t208 * t204)));
-        const delta_real t227 = ((t196 * t204) - (t208 * t226));
-        const delta_real t228 = (((t137 * t162) - (t166 * t227)) - (t206 * t226));
-        const delta_real t229 = (((-0.8660254037844386) * t46) - t114);
-        const delta_real t230 = ((0.8660254037844386 * t52) - t91);
-        const delta_real acc1 = t228;
-        const delta_real acc2 = t227;
-        const delta_real acc3 = t226;
         const delta_real gram_z = (t25 * t26);
-        const delta_real fk_disc = t27;
-        const delta_real det_phi_x = (-t28);
-        const delta_real pd1 = t161;
-        const delta_real pd2 = t195;
-        const delta_real pd3 = t224;
-        const delta_real passive1 = t84;
-        const delta_real passive2 = (k->c[11] - (t229 * t229));
-        const delta_real passive3 = (k->c[11] - (t230 * t230));
         if (!(fabs(gram_z) > k->c[86])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t17 = (0.5 / t13);
+            const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
+            const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
+            const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
+            const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
+            const delta_real t24 = ((t16 * t21) + (t22 * t23));
+            const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k->c[11])));
+            const delta_real fk_disc = t27;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[84])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd1 > k->c[89])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd2 > k->c[89])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd3 > k->c[89])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
-            status = DELTA_EINVAL;
-        } else {
-            thdd[0] = acc1;
-            thdd[1] = acc2;
-            thdd[2] = acc3;
-            if (cart != NULL) {
-                const delta_real t231 = (t68 + (k->c[0] * (t70 + (t41 * t228))));
-                const delta_real t232 = (t68 + (k->c[0] * (t75 + (t49 * t227))));
-                const delta_real t233 = (t68 + (k->c[0] * (t78 + (t56 * t226))));
-                cart->x[0] = t90;
-                cart->x[1] = t32;
-                cart->x[2] = ((k->c[54] * t0) - t37);
-                cart->xd[0] = t64;
-                cart->xd[1] = t59;
-                cart->xd[2] = t66;
-                cart->xdd[0] = (t29 * (((t63 * t231) + (t61 * t232)) + (t213 * t233)));
-                cart->xdd[1] = (t29 * (((t40 * t231) + (t175 * t232)) + (t39 * t233)));
-                cart->xdd[2] = (t29 * (((t36 * t231) + (t33 * t232)) + (t35 * t233)));
+                const delta_real t28 = (delta_sign(t13) * sqrt(t27));
+                const delta_real det_phi_x = (-t28);
+                if (!(fabs(det_phi_x) > k->c[84])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t30 = ((t24 + t28) * (1.0 / t26));
+                    const delta_real t31 = (t16 * t30);
+                    const delta_real t34 = (t21 - t31);
+                    const delta_real t37 = (t13 * t30);
+                    const delta_real t41 = ((t0 * t34) - (t1 * t37));
+                    const delta_real t32 = (t23 - (t22 * t30));
+                    const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
+                    const delta_real t35 = ((t18 * t32) - (t10 * t34));
+                    const delta_real t36 = ((t13 - t33) - t35);
+                    const delta_real t29 = (t28 * (1.0 / t27));
+                    const delta_real t90 = ((k->c[51] + t8) + t34);
+                    const delta_real t45 = (t32 - t10);
+                    const delta_real t115 = (0.5 * t45);
+                    const delta_real t116 = (((-0.8660254037844386) * ((k->c[24] + t7) + t90)) - t115);
+                    const delta_real t118 = (k->c[11] - (t116 * t116));
+                    if (!(t118 != 0.0)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t119 = (1.0 / t118);
+                        const delta_real t123 = (k->c[12] * t119);
+                        const delta_real t42 = (k->c[0] * t29);
+                        const delta_real t43 = (t41 * t42);
+                        const delta_real t140 = (t36 * t43);
+                        const delta_real t141 = (2.0 * (t123 * t140));
+                        const delta_real t84 = (k->c[11] - (t32 * t32));
+                        if (!(t84 != 0.0)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t85 = (1.0 / t84);
+                            const delta_real t142 = (k->c[17] * t85);
+                            const delta_real t143 = (t85 * t140);
+                            const delta_real t53 = (t4 + t32);
+                            const delta_real t91 = (0.5 * t53);
+                            const delta_real t92 = ((0.8660254037844386 * ((k->c[24] + t11) + t90)) - t91);
+                            const delta_real t94 = (k->c[11] - (t92 * t92));
+                            if (!(t94 != 0.0)) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t95 = (1.0 / t94);
+                                const delta_real t99 = (k->c[12] * t95);
+                                const delta_real t144 = (2.0 * (t99 * t140));
+                                const delta_real t145 = (t29 * (t141 + (((((t1 * t142) + (k->c[13] * t143)) + (t1 * k->c[7])) + (k->c[28] * t140)) + t144)));
+                                const delta_real t38 = ((t12 * t37) + (t14 * t34));
+                                const delta_real t39 = ((t15 * t34) + (t18 * t37));
+                                const delta_real t40 = ((t22 + t38) - t39);
+                                const delta_real t146 = (t40 * t43);
+                                const delta_real t61 = ((t14 * t32) - (t4 * t37));
+                                const delta_real t62 = ((t10 * t37) + (t15 * t32));
+                                const delta_real t63 = ((t16 - t61) + t62);
+                                const delta_real t147 = (t63 * t43);
+                                const delta_real t148 = (0.8660254037844386 * t147);
+                                const delta_real t149 = (0.5 * t146);
+                                const delta_real t150 = (t116 * (t119 * (2.0 * (k->c[12] * (t119 * (t116 * (t148 + t149)))))));
+                                const delta_real t151 = ((2.0 * (t123 * t146)) - (0.5 * t150));
+                                const delta_real t152 = (t85 * t146);
+                                const delta_real t153 = (2.0 * (t99 * t146));
+                                const delta_real t154 = (t92 * (t95 * (2.0 * (k->c[12] * (t95 * (t92 * (t149 - t148)))))));
+                                const delta_real t155 = (0.5 * t154);
+                                const delta_real t156 = (t29 * (t151 + (((k->c[13] * (t152 - (t32 * (t85 * (t32 * t152))))) + (k->c[28] * t146)) + (t153 - t155))));
+                                const delta_real t157 = (2.0 * (t123 * t147));
+                                const delta_real t158 = (0.8660254037844386 * t150);
+                                const delta_real t159 = (t85 * t147);
+                                const delta_real t160 = ((2.0 * (t99 * t147)) + (0.8660254037844386 * t154));
+                                const delta_real t161 = (t29 * ((t157 - t158) + ((((k->c[13] * t159) + (t0 * (k->c[7] + t142))) + (k->c[28] * t147)) + t160)));
+                                const delta_real t162 = (k->c[32] * t140);
+                                const delta_real t163 = (((k->c[10] + ((t41 * (k->c[0] * (((t36 * t145) + (t40 * t156)) + (t63 * t161)))) + (k->c[18] * t85))) + (t1 * ((k->c[17] * t143) - t162))) + (t0 * ((k->c[17] * t159) + (k->c[9] * t147))));
+                                const delta_real pd1 = t163;
+                                if (!(pd1 > k->c[89])) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t46 = (t34 - t18);
+                                    const delta_real t47 = ((0.8660254037844386 * t45) - (0.5 * t46));
+                                    const delta_real t48 = (t37 + t15);
+                                    const delta_real t49 = ((t5 * t47) - (t6 * t48));
+                                    const delta_real t50 = (t49 * t42);
+                                    const delta_real t169 = (t33 * t50);
+                                    const delta_real t170 = (2.0 * (t123 * t169));
+                                    const delta_real t171 = (k->c[11] - (0.7499999999999999 * (t90 * t90)));
+                                    const delta_real t172 = (0.25 * t32);
+                                    const delta_real t173 = (0.8660254037844386 * t90);
+                                    const delta_real t174 = (t171 - (t32 * (t172 + t173)));
+                                    if (!(t174 != 0.0)) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        const delta_real t175 = (1.0 / t174);
+                                        const delta_real t176 = (2.0 * (t99 * t169));
+                                        const delta_real t177 = (t29 * (t170 + (((((t6 * (k->c[17] * t175)) + (k->c[13] * (t85 * t169))) + (t6 * k->c[7])) + (k->c[28] * t169)) + t176)));
+                                        const delta_real t178 = (-t38);
+                                        const delta_real t179 = (t178 * t50);
+                                        const delta_real t180 = (t61 * t50);
+                                        const delta_real t181 = (0.8660254037844386 * t180);
+                                        const delta_real t182 = (0.5 * t179);
+                                        const delta_real t183 = (t116 * (t119 * (2.0 * (k->c[12] * (t119 * (t116 * (t181 + t182)))))));
+                                        const delta_real t184 = ((2.0 * (t123 * t179)) - (0.5 * t183));
+                                        const delta_real t185 = (t5 * t175);
+                                        const delta_real t186 = (t85 * t179);
+                                        const delta_real t187 = (2.0 * (t99 * t179));
+                                        const delta_real t188 = (t92 * (t95 * (2.0 * (k->c[12] * (t95 * (t92 * (t182 - t181)))))));
+                                        const delta_real t189 = (0.5 * t188);
+                                        const delta_real t190 = (t29 * (t184 + (((((k->c[29] * t185) + (k->c[13] * (t186 - (t32 * (t85 * (t32 * t186)))))) + (t5 * k->c[34])) + (k->c[28] * t179)) + (t187 - t189))));
+                                        const delta_real t191 = (2.0 * (t123 * t180));
+                                        const delta_real t192 = (0.8660254037844386 * t183);
+                                        const delta_real t193 = ((2.0 * (t99 * t180)) + (0.8660254037844386 * t188));
+                                        const delta_real t194 = (t29 * ((t191 - t192) + (((((k->c[13] * (t85 * t180)) - (k->c[26] * t185)) + (t5 * k->c[33])) + (k->c[28] * t180)) + t193)));
+                                        const delta_real t195 = (k->c[32] * t169);
+                                        const delta_real t196 = (k->c[27] * t180);
+                                        const delta_real t197 = (k->c[30] * t179);
+                                        const delta_real t165 = (k->c[27] * t147);
+                                        const delta_real t166 = (k->c[30] * t146);
+                                        const delta_real t167 = (((t49 * (k->c[0] * (((t33 * t145) - (t38 * t156)) + (t61 * t161)))) + (t6 * ((k->c[0] * t141) - t162))) + (t5 * ((t165 - t166) + (k->c[0] * ((0.8660254037844386 * t151) + (0.5 * (t158 - t157)))))));
+                                        const delta_real t164 = (1.0 / t163);
+                                        const delta_real t168 = (t167 * t164);
+                                        const delta_real t198 = ((((k->c[35] + ((t49 * (k->c[0] * (((t33 * t177) + (t178 * t190)) + (t61 * t194)))) + (k->c[18] * t175))) + (t6 * ((k->c[0] * t170) - t195))) + (t5 * ((t196 - t197) + (k->c[0] * ((0.8660254037844386 * t184) + (0.5 * (t192 - t191))))))) - (t167 * t168));
+                                        const delta_real pd2 = t198;
+                                        if (!(pd2 > k->c[89])) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t52 = (t34 - t12);
+                                            const delta_real t54 = (((-0.5) * t52) - (0.8660254037844386 * t53));
+                                            const delta_real t55 = (t37 + t14);
+                                            const delta_real t56 = ((t2 * t54) - (t3 * t55));
+                                            const delta_real t57 = (t56 * t42);
+                                            const delta_real t212 = (t35 * t57);
+                                            const delta_real t213 = (t171 + (t32 * (t173 - t172)));
+                                            if (!(t213 != 0.0)) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t214 = (1.0 / t213);
+                                                const delta_real t215 = (2.0 * (t99 * t212));
+                                                const delta_real t216 = (t39 * t57);
+                                                const delta_real t217 = (-t62);
+                                                const delta_real t218 = (t217 * t57);
+                                                const delta_real t219 = (0.8660254037844386 * t218);
+                                                const delta_real t220 = (0.5 * t216);
+                                                const delta_real t221 = (t116 * (t119 * (2.0 * (k->c[12] * (t119 * (t116 * (t219 + t220)))))));
+                                                const delta_real t222 = (t85 * t216);
+                                                const delta_real t223 = (t2 * t214);
+                                                const delta_real t224 = (2.0 * (t99 * t216));
+                                                const delta_real t225 = (t92 * (t95 * (2.0 * (k->c[12] * (t95 * (t92 * (t220 - t219)))))));
+                                                const delta_real t226 = (0.5 * t225);
+                                                const delta_real t227 = ((2.0 * (t99 * t218)) + (0.8660254037844386 * t225));
+                                                const delta_real t208 = (((t56 * (k->c[0] * (((t35 * t145) + (t39 * t156)) - (t62 * t161)))) + (t3 * ((k->c[0] * t144) - t162))) + (t2 * ((t166 + t165) + (k->c[0] * ((0.8660254037844386 * (t155 - t153)) - (0.5 * t160))))));
+                                                const delta_real t209 = (t208 * t164);
+                                                const delta_real t210 = ((((t56 * (k->c[0] * (((t35 * t177) + (t39 * t190)) - (t62 * t194)))) + (t3 * ((k->c[0] * t176) - t195))) + (t2 * ((t197 + t196) + (k->c[0] * ((0.8660254037844386 * (t189 - t187)) - (0.5 * t193)))))) - (t167 * t209));
+                                                const delta_real t199 = (1.0 / t198);
+                                                const delta_real t211 = (t199 * t210);
+                                                const delta_real t228 = (((((k->c[35] + ((t56 * (k->c[0] * (((t35 * (t29 * ((2.0 * (t123 * t212)) + (((((t3 * (k->c[17] * t214)) + (k->c[13] * (t85 * t212))) + (t3 * k->c[7])) + (k->c[28] * t212)) + t215)))) + (t39 * (t29 * (((2.0 * (t123 * t216)) - (0.5 * t221)) + (((((k->c[13] * (t222 - (t32 * (t85 * (t32 * t222))))) - (k->c[29] * t223)) + (t2 * k->c[47])) + (k->c[28] * t216)) + (t224 - t226)))))) + (t217 * (t29 * (((2.0 * (t123 * t218)) - (0.8660254037844386 * t221)) + (((((k->c[13] * (t85 * t218)) - (k->c[26] * t223)) + (t2 * k->c[33])) + (k->c[28] * t218)) + t227))))))) + (k->c[18] * t214))) + (t3 * ((k->c[0] * t215) - (k->c[32] * t212)))) + (t2 * (((k->c[30] * t216) + (k->c[27] * t218)) + (k->c[0] * ((0.8660254037844386 * (t226 - t224)) - (0.5 * t227)))))) - (t208 * t209)) - (t210 * t211));
+                                                const delta_real pd3 = t228;
+                                                if (!(pd3 > k->c[89])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real passive1 = t84;
+                                                    if (!(passive1 > k->c[85])) {
+                                                        status = DELTA_ESINGULAR;
+                                                    } else {
+                                                        const delta_real t233 = (((-0.8660254037844386) * t46) - t115);
+                                                        const delta_real passive2 = (k->c[11] - (t233 * t233));
+                                                        if (!(passive2 > k->c[85])) {
+                                                            status = DELTA_ESINGULAR;
+                                                        } else {
+                                                            const delta_real t234 = ((0.8660254037844386 * t52) - t91);
+                                                            const delta_real passive3 = (k->c[11] - (t234 * t234));
+                                                            if (!(passive3 > k->c[85])) {
+                                                                status = DELTA_ESINGULAR;
+                                                            } else {
+                                                                const delta_real t44 = (thd[0] * t43);
+                                                                const delta_real t51 = (thd[1] * t50);
+                                                                const delta_real t58 = (thd[2] * t57);
+                                                                const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
+                                                                const delta_real t60 = (t59 * t59);
+                                                                const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
+                                                                const delta_real t65 = (t64 * t64);
+                                                                const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
+                                                                const delta_real t67 = (t66 * t66);
+                                                                const delta_real t68 = ((t60 + t65) + t67);
+                                                                const delta_real t69 = ((t1 * t66) + (t0 * t64));
+                                                                const delta_real t70 = (thd[0] * ((2.0 * t69) + (thd[0] * ((k->c[0] + (t1 * t34)) + (t0 * t37)))));
+                                                                const delta_real t71 = (t68 + (k->c[0] * t70));
+                                                                const delta_real t72 = (t6 * t66);
+                                                                const delta_real t73 = (0.8660254037844386 * t59);
+                                                                const delta_real t74 = (0.5 * t64);
+                                                                const delta_real t75 = (thd[1] * ((2.0 * (t72 + (t5 * (t73 - t74)))) + (thd[1] * ((k->c[0] + (t6 * t47)) + (t5 * t48)))));
+                                                                const delta_real t76 = (t68 + (k->c[0] * t75));
+                                                                const delta_real t77 = (t3 * t66);
+                                                                const delta_real t78 = (thd[2] * ((2.0 * (t77 - (t2 * (t74 + t73)))) + (thd[2] * ((k->c[0] + (t3 * t54)) + (t2 * t55)))));
+                                                                const delta_real t79 = (t68 + (k->c[0] * t78));
+                                                                const delta_real t80 = (t29 * (((t36 * t71) + (t33 * t76)) + (t35 * t79)));
+                                                                const delta_real t81 = ((k->c[7] * t80) - k->c[8]);
+                                                                const delta_real t82 = (t29 * (((t63 * t71) + (t61 * t76)) - (t62 * t79)));
+                                                                const delta_real t83 = (t0 * t82);
+                                                                const delta_real t86 = (thd[2] * t2);
+                                                                const delta_real t87 = (t64 - (t86 * k->c[25]));
+                                                                const delta_real t88 = (t59 - (t86 * k->c[23]));
+                                                                const delta_real t89 = ((0.8660254037844386 * t87) - (0.5 * t88));
+                                                                const delta_real t93 = (2.0 * t92);
+                                                                const delta_real t96 = (t95 * t95);
+                                                                const delta_real t97 = ((t89 * t93) * t96);
+                                                                const delta_real t98 = (k->c[12] * t97);
+                                                                const delta_real t100 = (thd[2] * thd[2]);
+                                                                const delta_real t101 = (t3 * t100);
+                                                                const delta_real t102 = (t82 - (k->c[25] * t101));
+                                                                const delta_real t103 = (t92 * t89);
+                                                                const delta_real t104 = (k->c[12] * (2.0 * (t95 * t103)));
+                                                                const delta_real t105 = (t89 * (t95 * t104));
+                                                                const delta_real t106 = (t29 * (((t40 * t71) - (t38 * t76)) + (t39 * t79)));
+                                                                const delta_real t107 = (t106 - (t101 * k->c[23]));
+                                                                const delta_real t108 = (t105 + (t92 * ((t97 * t104) + (t95 * (k->c[12] * (2.0 * ((t103 * t97) + (t95 * ((t89 * t89) + (t92 * ((0.8660254037844386 * t102) - (0.5 * t107))))))))))));
+                                                                const delta_real t109 = ((k->c[0] * (thd[2] * t3)) + t66);
+                                                                const delta_real t110 = (t93 * (t96 * ((k->c[12] * (((t87 * t87) + (t88 * t88)) + (t109 * t109))) - (t103 * t104))));
+                                                                const delta_real t111 = (thd[1] * t5);
+                                                                const delta_real t112 = (t64 - (t111 * k->c[25]));
+                                                                const delta_real t113 = ((t111 * k->c[23]) + t59);
+                                                                const delta_real t114 = (((-0.8660254037844386) * t112) - (0.5 * t113));
+                                                                const delta_real t117 = (2.0 * t116);
+                                                                const delta_real t120 = (t119 * t119);
+                                                                const delta_real t121 = ((t114 * t117) * t120);
+                                                                const delta_real t122 = (k->c[12] * t121);
+                                                                const delta_real t124 = (thd[1] * thd[1]);
+                                                                const delta_real t125 = (t6 * t124);
+                                                                const delta_real t126 = (t82 - (k->c[25] * t125));
+                                                                const delta_real t127 = (t116 * t114);
+                                                                const delta_real t128 = (k->c[12] * (2.0 * (t119 * t127)));
+                                                                const delta_real t129 = (t114 * (t119 * t128));
+                                                                const delta_real t130 = ((t125 * k->c[23]) + t106);
+                                                                const delta_real t131 = (t129 + (t116 * ((t121 * t128) + (t119 * (k->c[12] * (2.0 * ((t127 * t121) + (t119 * ((t114 * t114) + (t116 * (((-0.8660254037844386) * t126) - (0.5 * t130))))))))))));
+                                                                const delta_real t132 = ((k->c[0] * (thd[1] * t6)) + t66);
+                                                                const delta_real t133 = (t129 - (t117 * (t120 * ((k->c[12] * (((t112 * t112) + (t113 * t113)) + (t132 * t132))) - (t127 * t128)))));
+                                                                const delta_real t134 = (thd[0] * thd[0]);
+                                                                const delta_real t135 = ((((((2.0 * t87) * t98) + (t99 * (2.0 * t102))) - (0.8660254037844386 * t108)) - (0.8660254037844386 * (t110 - t105))) + ((((((2.0 * t112) * t122) + (t123 * (2.0 * t126))) + (0.8660254037844386 * t131)) - (0.8660254037844386 * t133)) + (((k->c[9] * (t1 * t134)) + ((k->c[27] * (t101 + t125)) + (k->c[28] * t82))) + (t85 * ((thd[0] * (((thd[0] * t1) * k->c[17]) + (k->c[14] * (t85 * (t32 * (t0 * t59)))))) + ((k->c[16] * (t85 * (t32 * (t64 * t59)))) + (k->c[13] * t82)))))));
+                                                                const delta_real t136 = (k->c[13] * t106);
+                                                                const delta_real t137 = ((((((2.0 * t88) * t98) + (t99 * (2.0 * t107))) + (0.5 * t108)) - (0.5 * (t105 - t110))) + ((((((2.0 * t113) * t122) + (t123 * (2.0 * t130))) + (0.5 * t131)) - (0.5 * t133)) + (((k->c[30] * (t101 - t125)) + (k->c[28] * t106)) + (t85 * (t136 + (t32 * (t85 * (((t32 * ((-t136) - (k->c[16] * (t85 * (t32 * t60))))) - (k->c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k->c[18]) + (k->c[14] * t69)))))))))));
+                                                                const delta_real t138 = ((((2.0 * t109) * t98) + (t99 * (2.0 * (t80 - (k->c[0] * (thd[2] * t86)))))) + ((((2.0 * t132) * t122) + (t123 * (2.0 * (t80 - (k->c[0] * (thd[1] * t111)))))) + (((k->c[31] + (k->c[32] * ((t0 * t134) + ((t2 * t100) + (t5 * t124))))) + (k->c[28] * t80)) + (t85 * ((thd[0] * ((k->c[14] * (t85 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k->c[17]))) + ((k->c[16] * (t85 * (t32 * (t59 * t66)))) + (k->c[13] * t80)))))));
+                                                                const delta_real t139 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((((t1 * t81) + (k->c[7] * t83)) + (t85 * ((t59 * (t32 * (t85 * ((thd[0] * k->c[15]) + (k->c[14] * t69))))) + (k->c[17] * (t83 + (t1 * t80)))))) + (t43 * (((t63 * t135) + (t40 * t137)) + (t36 * t138))))));
+                                                                const delta_real t200 = (k->c[33] * t82);
+                                                                const delta_real t201 = (k->c[37] * t90);
+                                                                const delta_real t202 = (k->c[29] * t32);
+                                                                const delta_real t203 = (k->c[36] * t90);
+                                                                const delta_real t204 = (t5 * t59);
+                                                                const delta_real t205 = (k->c[29] * t106);
+                                                                const delta_real t206 = (k->c[26] * t82);
+                                                                const delta_real t207 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((((t5 * (t200 + (k->c[34] * t106))) + (t6 * t81)) + (t175 * ((t175 * ((t64 * ((t5 * ((t64 * ((k->c[41] * t32) + (k->c[38] * t90))) + (t59 * ((k->c[42] * t32) + (k->c[39] * t90))))) + ((thd[1] * ((k->c[40] * t32) + t201)) + (t6 * (t66 * (t202 + t203)))))) + (t59 * ((t32 * (((thd[1] * k->c[43]) + (k->c[44] * t204)) + (k->c[26] * t72))) + (t90 * (((thd[1] * k->c[40]) + (k->c[45] * t204)) + (k->c[29] * t72))))))) + ((t5 * (t205 - t206)) + (k->c[17] * (t6 * t80)))))) + (t50 * (((t61 * t135) - (t38 * t137)) + (t33 * t138)))))) - (t139 * t168));
+                                                                const delta_real t229 = (t2 * t59);
+                                                                const delta_real t230 = ((1.0 / t228) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((((t2 * (t200 + (k->c[47] * t106))) + (t3 * t81)) + (t214 * ((t214 * ((t64 * ((t2 * ((t64 * ((k->c[44] * t32) + (k->c[38] * t90))) + (t59 * ((k->c[42] * t32) + (k->c[48] * t90))))) + ((thd[2] * (t201 + (k->c[49] * t32))) + (t3 * (t66 * (t203 - t202)))))) + (t59 * ((t32 * (((thd[2] * k->c[43]) + (k->c[41] * t229)) + (k->c[26] * t77))) + (t90 * (((thd[2] * k->c[49]) + (k->c[45] * t229)) - (k->c[29] * t77))))))) + ((k->c[17] * (t3 * t80)) - (t2 * (t206 + t205)))))) + (t57 * (((t39 * t137) - (t62 * t135)) + (t35 * t138)))))) - (t139 * t209)) - (t211 * t207)));
+                                                                const delta_real t231 = ((t199 * t207) - (t211 * t230));
+                                                                const delta_real t232 = (((t139 * t164) - (t168 * t231)) - (t209 * t230));
+                                                                const delta_real acc1 = t232;
+                                                                const delta_real acc2 = t231;
+                                                                const delta_real acc3 = t230;
+                                                                if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
+                                                                    status = DELTA_EINVAL;
+                                                                } else {
+                                                                    thdd[0] = acc1;
+                                                                    thdd[1] = acc2;
+                                                                    thdd[2] = acc3;
+                                                                    if (cart != NULL) {
+                                                                        const delta_real t235 = (t68 + (k->c[0] * (t70 + (t41 * t232))));
+                                                                        const delta_real t236 = (t68 + (k->c[0] * (t75 + (t49 * t231))));
+                                                                        const delta_real t237 = (t68 + (k->c[0] * (t78 + (t56 * t230))));
+                                                                        cart->x[0] = t90;
+                                                                        cart->x[1] = t32;
+                                                                        cart->x[2] = ((k->c[54] * t0) - t37);
+                                                                        cart->xd[0] = t64;
+                                                                        cart->xd[1] = t59;
+                                                                        cart->xd[2] = t66;
+                                                                        cart->xdd[0] = (t29 * (((t63 * t235) + (t61 * t236)) + (t217 * t237)));
+                                                                        cart->xdd[1] = (t29 * (((t40 * t235) + (t178 * t236)) + (t39 * t237)));
+                                                                        cart->xdd[2] = (t29 * (((t36 * t235) + (t33 * t236)) + (t35 * t237)));
+                                                                    }
+                                                                }
+                                                            }
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -1818,7 +1817,7 @@ int delta_fp_forward_joint_ext(const delta_fp_coeffs *k,
                                delta_real thdd[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !thdd) {
+    if (!k || !th || !thd || !tau || !h_ext || !thdd || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(tau) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -1827,10 +1826,10 @@ int delta_fp_forward_joint_ext(const delta_fp_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (k->c[21] + (t3 * k->c[23]));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (k->c[21] + (t3 * k->c[23]));
         const delta_real t7 = (t6 * k->c[25]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[52] - t8);
@@ -1838,308 +1837,314 @@ int delta_fp_forward_joint_ext(const delta_fp_coeffs *k,
         const delta_real t11 = (t3 * k->c[25]);
         const delta_real t12 = (t9 - t11);
         const delta_real t13 = ((t4 * (t7 - t9)) - (t10 * t12));
+        const delta_real t25 = (t13 * t13);
         const delta_real t14 = (k->c[0] * (t0 - t2));
         const delta_real t15 = (k->c[0] * (t0 - t5));
         const delta_real t16 = ((t10 * t14) + (t4 * t15));
-        const delta_real t17 = (0.5 / t13);
         const delta_real t18 = (t9 - t7);
-        const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
-        const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
-        const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
         const delta_real t22 = ((t15 * t12) - (t18 * t14));
-        const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
-        const delta_real t24 = ((t16 * t21) + (t22 * t23));
-        const delta_real t25 = (t13 * t13);
         const delta_real t26 = (((t16 * t16) + (t22 * t22)) + t25);
-        const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k->c[11])));
-        const delta_real t28 = (delta_sign(t13) * sqrt(t27));
-        const delta_real t29 = (t28 * (1.0 / t27));
-        const delta_real t30 = ((t24 + t28) * (1.0 / t26));
-        const delta_real t31 = (t16 * t30);
-        const delta_real t32 = (t23 - (t22 * t30));
-        const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
-        const delta_real t34 = (t21 - t31);
-        const delta_real t35 = ((t18 * t32) - (t10 * t34));
-        const delta_real t36 = ((t13 - t33) - t35);
-        const delta_real t37 = (t13 * t30);
-        const delta_real t38 = ((t12 * t37) + (t14 * t34));
-        const delta_real t39 = ((t15 * t34) + (t18 * t37));
-        const delta_real t40 = ((t22 + t38) - t39);
-        const delta_real t41 = ((t0 * t34) - (t1 * t37));
-        const delta_real t42 = (k->c[0] * t29);
-        const delta_real t43 = (t41 * t42);
-        const delta_real t44 = (thd[0] * t43);
-        const delta_real t45 = (t32 - t10);
-        const delta_real t46 = (t34 - t18);
-        const delta_real t47 = ((0.8660254037844386 * t45) - (0.5 * t46));
-        const delta_real t48 = (t37 + t15);
-        const delta_real t49 = ((t5 * t47) - (t6 * t48));
-        const delta_real t50 = (t49 * t42);
-        const delta_real t51 = (thd[1] * t50);
-        const delta_real t52 = (t34 - t12);
-        const delta_real t53 = (t4 + t32);
-        const delta_real t54 = (((-0.5) * t52) - (0.8660254037844386 * t53));
-        const delta_real t55 = (t37 + t14);
-        const delta_real t56 = ((t2 * t54) - (t3 * t55));
-        const delta_real t57 = (t56 * t42);
-        const delta_real t58 = (thd[2] * t57);
-        const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
-        const delta_real t60 = (t59 * t59);
-        const delta_real t61 = ((t14 * t32) - (t4 * t37));
-        const delta_real t62 = ((t10 * t37) + (t15 * t32));
-        const delta_real t63 = ((t16 - t61) + t62);
-        const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
-        const delta_real t65 = (t64 * t64);
-        const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
-        const delta_real t67 = (t66 * t66);
-        const delta_real t68 = ((t60 + t65) + t67);
-        const delta_real t69 = ((t1 * t66) + (t0 * t64));
-        const delta_real t70 = (thd[0] * ((2.0 * t69) + (thd[0] * ((k->c[0] + (t1 * t34)) + (t0 * t37)))));
-        const delta_real t71 = (t68 + (k->c[0] * t70));
-        const delta_real t72 = (t6 * t66);
-        const delta_real t73 = (0.8660254037844386 * t59);
-        const delta_real t74 = (0.5 * t64);
-        const delta_real t75 = (thd[1] * ((2.0 * (t72 + (t5 * (t73 - t74)))) + (thd[1] * ((k->c[0] + (t6 * t47)) + (t5 * t48)))));
-        const delta_real t76 = (t68 + (k->c[0] * t75));
-        const delta_real t77 = (t3 * t66);
-        const delta_real t78 = (thd[2] * ((2.0 * (t77 - (t2 * (t74 + t73)))) + (thd[2] * ((k->c[0] + (t3 * t54)) + (t2 * t55)))));
-        const delta_real t79 = (t68 + (k->c[0] * t78));
-        const delta_real t80 = (t29 * (((t36 * t71) + (t33 * t76)) + (t35 * t79)));
-        const delta_real t81 = ((k->c[7] * t80) - k->c[8]);
-        const delta_real t82 = (t29 * (((t63 * t71) + (t61 * t76)) - (t62 * t79)));
-        const delta_real t83 = (t0 * t82);
-        const delta_real t84 = (k->c[11] - (t32 * t32));
-        const delta_real t85 = (1.0 / t84);
-        const delta_real t86 = (thd[2] * t2);
-        const delta_real t87 = (t64 - (t86 * k->c[25]));
-        const delta_real t88 = (t59 - (t86 * k->c[23]));
-        const delta_real t89 = ((0.8660254037844386 * t87) - (0.5 * t88));
-        const delta_real t90 = ((k->c[51] + t8) + t34);
-        const delta_real t91 = (0.5 * t53);
-        const delta_real t92 = ((0.8660254037844386 * ((k->c[24] + t11) + t90)) - t91);
-        const delta_real t93 = (2.0 * t92);
-        const delta_real t94 = (1.0 / (k->c[11] - (t92 * t92)));
-        const delta_real t95 = (t94 * t94);
-        const delta_real t96 = ((t89 * t93) * t95);
-        const delta_real t97 = (k->c[12] * t96);
-        const delta_real t98 = (k->c[12] * t94);
-        const delta_real t99 = (thd[2] * thd[2]);
-        const delta_real t100 = (t3 * t99);
-        const delta_real t101 = (t82 - (k->c[25] * t100));
-        const delta_real t102 = (t92 * t89);
-        const delta_real t103 = (k->c[12] * (2.0 * (t94 * t102)));
-        const delta_real t104 = (t89 * (t94 * t103));
-        const delta_real t105 = (t29 * (((t40 * t71) - (t38 * t76)) + (t39 * t79)));
-        const delta_real t106 = (t105 - (t100 * k->c[23]));
-        const delta_real t107 = (t104 + (t92 * ((t96 * t103) + (t94 * (k->c[12] * (2.0 * ((t102 * t96) + (t94 * ((t89 * t89) + (t92 * ((0.8660254037844386 * t101) - (0.5 * t106))))))))))));
-        const delta_real t108 = ((k->c[0] * (thd[2] * t3)) + t66);
-        const delta_real t109 = (t93 * (t95 * ((k->c[12] * (((t87 * t87) + (t88 * t88)) + (t108 * t108))) - (t102 * t103))));
-        const delta_real t110 = (thd[1] * t5);
-        const delta_real t111 = (t64 - (t110 * k->c[25]));
-        const delta_real t112 = ((t110 * k->c[23]) + t59);
-        const delta_real t113 = (((-0.8660254037844386) * t111) - (0.5 * t112));
-        const delta_real t114 = (0.5 * t45);
-        const delta_real t115 = (((-0.8660254037844386) * ((k->c[24] + t7) + t90)) - t114);
-        const delta_real t116 = (2.0 * t115);
-        const delta_real t117 = (1.0 / (k->c[11] - (t115 * t115)));
-        const delta_real t118 = (t117 * t117);
-        const delta_real t119 = ((t113 * t116) * t118);
-        const delta_real t120 = (k->c[12] * t119);
-        const delta_real t121 = (k->c[12] * t117);
-        const delta_real t122 = (thd[1] * thd[1]);
-        const delta_real t123 = (t6 * t122);
-        const delta_real t124 = (t82 - (k->c[25] * t123));
-        const delta_real t125 = (t115 * t113);
-        const delta_real t126 = (k->c[12] * (2.0 * (t117 * t125)));
-        const delta_real t127 = (t113 * (t117 * t126));
-        const delta_real t128 = ((t123 * k->c[23]) + t105);
-        const delta_real t129 = (t127 + (t115 * ((t119 * t126) + (t117 * (k->c[12] * (2.0 * ((t125 * t119) + (t117 * ((t113 * t113) + (t115 * (((-0.8660254037844386) * t124) - (0.5 * t128))))))))))));
-        const delta_real t130 = ((k->c[0] * (thd[1] * t6)) + t66);
-        const delta_real t131 = (t127 - (t116 * (t118 * ((k->c[12] * (((t111 * t111) + (t112 * t112)) + (t130 * t130))) - (t125 * t126)))));
-        const delta_real t132 = (thd[0] * thd[0]);
-        const delta_real t133 = (((((((2.0 * t87) * t97) + (t98 * (2.0 * t101))) - (0.8660254037844386 * t107)) - (0.8660254037844386 * (t109 - t104))) + ((((((2.0 * t111) * t120) + (t121 * (2.0 * t124))) + (0.8660254037844386 * t129)) - (0.8660254037844386 * t131)) + (((k->c[9] * (t1 * t132)) + ((k->c[27] * (t100 + t123)) + (k->c[28] * t82))) + (t85 * ((thd[0] * (((thd[0] * t1) * k->c[17]) + (k->c[14] * (t85 * (t32 * (t0 * t59)))))) + ((k->c[16] * (t85 * (t32 * (t64 * t59)))) + (k->c[13] * t82))))))) - h_ext[0]);
-        const delta_real t134 = (k->c[13] * t105);
-        const delta_real t135 = (((((((2.0 * t88) * t97) + (t98 * (2.0 * t106))) + (0.5 * t107)) - (0.5 * (t104 - t109))) + ((((((2.0 * t112) * t120) + (t121 * (2.0 * t128))) + (0.5 * t129)) - (0.5 * t131)) + (((k->c[30] * (t100 - t123)) + (k->c[28] * t105)) + (t85 * (t134 + (t32 * (t85 * (((t32 * ((-t134) - (k->c[16] * (t85 * (t32 * t60))))) - (k->c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k->c[18]) + (k->c[14] * t69))))))))))) - h_ext[1]);
-        const delta_real t136 = (((((2.0 * t108) * t97) + (t98 * (2.0 * (t80 - (k->c[0] * (thd[2] * t86)))))) + ((((2.0 * t130) * t120) + (t121 * (2.0 * (t80 - (k->c[0] * (thd[1] * t110)))))) + (((k->c[31] + (k->c[32] * ((t0 * t132) + ((t2 * t99) + (t5 * t122))))) + (k->c[28] * t80)) + (t85 * ((thd[0] * ((k->c[14] * (t85 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k->c[17]))) + ((k->c[16] * (t85 * (t32 * (t59 * t66)))) + (k->c[13] * t80))))))) - h_ext[2]);
-        const delta_real t137 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((((t1 * t81) + (k->c[7] * t83)) + (t85 * ((t59 * (t32 * (t85 * ((thd[0] * k->c[15]) + (k->c[14] * t69))))) + (k->c[17] * (t83 + (t1 * t80)))))) + (t43 * (((t63 * t133) + (t40 * t135)) + (t36 * t136))))));
-        const delta_real t138 = (t36 * t43);
-        const delta_real t139 = (2.0 * (t121 * t138));
-        const delta_real t140 = (k->c[17] * t85);
-        const delta_real t141 = (t85 * t138);
-        const delta_real t142 = (2.0 * (t98 * t138));
-        const delta_real t143 = (t29 * (t139 + (((((t1 * t140) + (k->c[13] * t141)) + (t1 * k->c[7])) + (k->c[28] * t138)) + t142)));
-        const delta_real t144 = (t40 * t43);
-        const delta_real t145 = (t63 * t43);
-        const delta_real t146 = (0.8660254037844386 * t145);
-        const delta_real t147 = (0.5 * t144);
-        const delta_real t148 = (t115 * (t117 * (2.0 * (k->c[12] * (t117 * (t115 * (t146 + t147)))))));
-        const delta_real t149 = ((2.0 * (t121 * t144)) - (0.5 * t148));
-        const delta_real t150 = (t85 * t144);
-        const delta_real t151 = (2.0 * (t98 * t144));
-        const delta_real t152 = (t92 * (t94 * (2.0 * (k->c[12] * (t94 * (t92 * (t147 - t146)))))));
-        const delta_real t153 = (0.5 * t152);
-        const delta_real t154 = (t29 * (t149 + (((k->c[13] * (t150 - (t32 * (t85 * (t32 * t150))))) + (k->c[28] * t144)) + (t151 - t153))));
-        const delta_real t155 = (2.0 * (t121 * t145));
-        const delta_real t156 = (0.8660254037844386 * t148);
-        const delta_real t157 = (t85 * t145);
-        const delta_real t158 = ((2.0 * (t98 * t145)) + (0.8660254037844386 * t152));
-        const delta_real t159 = (t29 * ((t155 - t156) + ((((k->c[13] * t157) + (t0 * (k->c[7] + t140))) + (k->c[28] * t145)) + t158)));
-        const delta_real t160 = (k->c[32] * t138);
-        const delta_real t161 = (((k->c[10] + ((t41 * (k->c[0] * (((t36 * t143) + (t40 * t154)) + (t63 * t159)))) + (k->c[18] * t85))) + (t1 * ((k->c[17] * t141) - t160))) + (t0 * ((k->c[17] * t157) + (k->c[9] * t145))));
-        const delta_real t162 = (1.0 / t161);
-        const delta_real t163 = (k->c[27] * t145);
-        const delta_real t164 = (k->c[30] * t144);
-        const delta_real t165 = (((t49 * (k->c[0] * (((t33 * t143) - (t38 * t154)) + (t61 * t159)))) + (t6 * ((k->c[0] * t139) - t160))) + (t5 * ((t163 - t164) + (k->c[0] * ((0.8660254037844386 * t149) + (0.5 * (t156 - t155)))))));
-        const delta_real t166 = (t165 * t162);
-        const delta_real t167 = (t33 * t50);
-        const delta_real t168 = (2.0 * (t121 * t167));
-        const delta_real t169 = (k->c[11] - (0.7499999999999999 * (t90 * t90)));
-        const delta_real t170 = (0.25 * t32);
-        const delta_real t171 = (0.8660254037844386 * t90);
-        const delta_real t172 = (1.0 / (t169 - (t32 * (t170 + t171))));
-        const delta_real t173 = (2.0 * (t98 * t167));
-        const delta_real t174 = (t29 * (t168 + (((((t6 * (k->c[17] * t172)) + (k->c[13] * (t85 * t167))) + (t6 * k->c[7])) + (k->c[28] * t167)) + t173)));
-        const delta_real t175 = (-t38);
-        const delta_real t176 = (t175 * t50);
-        const delta_real t177 = (t61 * t50);
-        const delta_real t178 = (0.8660254037844386 * t177);
-        const delta_real t179 = (0.5 * t176);
-        const delta_real t180 = (t115 * (t117 * (2.0 * (k->c[12] * (t117 * (t115 * (t178 + t179)))))));
-        const delta_real t181 = ((2.0 * (t121 * t176)) - (0.5 * t180));
-        const delta_real t182 = (t5 * t172);
-        const delta_real t183 = (t85 * t176);
-        const delta_real t184 = (2.0 * (t98 * t176));
-        const delta_real t185 = (t92 * (t94 * (2.0 * (k->c[12] * (t94 * (t92 * (t179 - t178)))))));
-        const delta_real t186 = (0.5 * t185);
-        const delta_real t187 = (t29 * (t181 + (((((k->c[29] * t182) + (k->c[13] * (t183 - (t32 * (t85 * (t32 * t183)))))) + (t5 * k->c[34])) + (k->c[28] * t176)) + (t184 - t186))));
-        const delta_real t188 = (2.0 * (t121 * t177));
-        const delta_real t189 = (0.8660254037844386 * t180);
-        const delta_real t190 = ((2.0 * (t98 * t177)) + (0.8660254037844386 * t185));
-        const delta_real t191 = (t29 * ((t188 - t189) + (((((k->c[13] * (t85 * t177)) - (k->c[26] * t182)) + (t5 * k->c[33])) + (k->c[28] * t177)) + t190)));
-        const delta_real t192 = (k->c[32] * t167);
-        const delta_real t193 = (k->c[27] * t177);
-        const delta_real t194 = (k->c[30] * t176);
-        const delta_real t195 = ((((k->c[35] + ((t49 * (k->c[0] * (((t33 * t174) + (t175 * t187)) + (t61 * t191)))) + (k->c[18] * t172))) + (t6 * ((k->c[0] * t168) - t192))) + (t5 * ((t193 - t194) + (k->c[0] * ((0.8660254037844386 * t181) + (0.5 * (t189 - t188))))))) - (t165 * t166));
-        const delta_real t196 = (1.0 / t195);
-        const delta_real t197 = (k->c[33] * t82);
-        const delta_real t198 = (k->c[37] * t90);
-        const delta_real t199 = (k->c[29] * t32);
-        const delta_real t200 = (k->c[36] * t90);
-        const delta_real t201 = (t5 * t59);
-        const delta_real t202 = (k->c[29] * t105);
-        const delta_real t203 = (k->c[26] * t82);
-        const delta_real t204 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((((t5 * (t197 + (k->c[34] * t105))) + (t6 * t81)) + (t172 * ((t172 * ((t64 * ((t5 * ((t64 * ((k->c[41] * t32) + (k->c[38] * t90))) + (t59 * ((k->c[42] * t32) + (k->c[39] * t90))))) + ((thd[1] * ((k->c[40] * t32) + t198)) + (t6 * (t66 * (t199 + t200)))))) + (t59 * ((t32 * (((thd[1] * k->c[43]) + (k->c[44] * t201)) + (k->c[26] * t72))) + (t90 * (((thd[1] * k->c[40]) + (k->c[45] * t201)) + (k->c[29] * t72))))))) + ((t5 * (t202 - t203)) + (k->c[17] * (t6 * t80)))))) + (t50 * (((t61 * t133) - (t38 * t135)) + (t33 * t136)))))) - (t137 * t166));
-        const delta_real t205 = (((t56 * (k->c[0] * (((t35 * t143) + (t39 * t154)) - (t62 * t159)))) + (t3 * ((k->c[0] * t142) - t160))) + (t2 * ((t164 + t163) + (k->c[0] * ((0.8660254037844386 * (t153 - t151)) - (0.5 * t158))))));
-        const delta_real t206 = (t205 * t162);
-        const delta_real t207 = ((((t56 * (k->c[0] * (((t35 * t174) + (t39 * t187)) - (t62 * t191)))) + (t3 * ((k->c[0] * t173) - t192))) + (t2 * ((t194 + t193) + (k->c[0] * ((0.8660254037844386 * (t186 - t184)) - (0.5 * t190)))))) - (t165 * t206));
-        const delta_real t208 = (t196 * t207);
-        const delta_real t209 = (t35 * t57);
-        const delta_real t210 = (1.0 / (t169 + (t32 * (t171 - t170))));
-        const delta_real t211 = (2.0 * (t98 * t209));
-        const delta_real t212 = (t39 * t57);
-        const delta_real t213 = (-t62);
-        const delta_real t214 = (t213 * t57);
-        const delta_real t215 = (0.8660254037844386 * t214);
-        const delta_real t216 = (0.5 * t212);
-        const delta_real t217 = (t115 * (t117 * (2.0 * (k->c[12] * (t117 * (t115 * (t215 + t216)))))));
-        const delta_real t218 = (t85 * t212);
-        const delta_real t219 = (t2 * t210);
-        const delta_real t220 = (2.0 * (t98 * t212));
-        const delta_real t221 = (t92 * (t94 * (2.0 * (k->c[12] * (t94 * (t92 * (t216 - t215)))))));
-        const delta_real t222 = (0.5 * t221);
-        const delta_real t223 = ((2.0 * (t98 * t214)) + (0.8660254037844386 * t221));
-        const delta_real t224 = (((((k->c[35] + ((t56 * (k->c[0] * (((t35 * (t29 * ((2.0 * (t121 * t209)) + (((((t3 * (k->c[17] * t210)) + (k->c[13] * (t85 * t209))) + (t3 * k->c[7])) + (k->c[28] * t209)) + t211)))) + (t39 * (t29 * (((2.0 * (t121 * t212)) - (0.5 * t217)) + (((((k->c[13] * (t218 - (t32 * (t85 * (t32 * t218))))) - (k->c[29] * t219)) + (t2 * k->c[47])) + (k->c[28] * t212)) + (t220 - t222)))))) + (t213 * (t29 * (((2.0 * (t121 * t214)) - (0.8660254037844386 * t217)) + (((((k->c[13] * (t85 * t214)) - (k->c[26] * t219)) + (t2 * k->c[33])) + (k->c[28] * t214)) + t223))))))) + (k->c[18] * t210))) + (t3 * ((k->c[0] * t211) - (k->c[32] * t209)))) + (t2 * (((k->c[30] * t212) + (k->c[27] * t214)) + (k->c[0] * ((0.8660254037844386 * (t222 - t220)) - (0.5 * t223)))))) - (t205 * t206)) - (t207 * t208));
-        const delta_real t225 = (t2 * t59);
-        const delta_real t226 = ((1.0 / t224) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((((t2 * (t197 + (k->c[47] * t105))) + (t3 * t81)) + (t210 * ((t210 * ((t64 * ((t2 * ((t64 * ((k->c[44] * t32) + (k->c[38] * t90))) + (t59 * ((k->c[42] * t32) + (k->c[48] * t90))))) + ((thd[2] * (t198 + (k->c[49] * t32))) + (t3 * (t66 * (t200 - t199)))))) + (t59 * ((t32 * (((thd[2] * k->c[43]) + (k->c[41] * t225)) + (k->c[26] * t77))) + (t90 * (((thd[2] * k->c[49]) + (k->c[45] * t225)) - (k->c[29] * t77))))))) + ((k->c[17] * (t3 * t80)) - (t2 * (t203 + t202)))))) + (t57 * (((t39 * t135) - (t62 * t133)) + (t35 * t136)))))) - (t137 * t206)) - (t208 * t204)));
-        const delta_real t227 = ((t196 * t204) - (t208 * t226));
-        const delta_real t228 = (((t137 * t162) - (t166 * t227)) - (t206 * t226));
-        const delta_real t229 = (((-0.8660254037844386) * t46) - t114);
-        const delta_real t230 = ((0.8660254037844386 * t52) - t91);
-        const delta_real acc1 = t228;
-        const delta_real acc2 = t227;
-        const delta_real acc3 = t226;
         const delta_real gram_z = (t25 * t26);
-        const delta_real fk_disc = t27;
-        const delta_real det_phi_x = (-t28);
-        const delta_real pd1 = t161;
-        const delta_real pd2 = t195;
-        const delta_real pd3 = t224;
-        const delta_real passive1 = t84;
-        const delta_real passive2 = (k->c[11] - (t229 * t229));
-        const delta_real passive3 = (k->c[11] - (t230 * t230));
         if (!(fabs(gram_z) > k->c[86])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t17 = (0.5 / t13);
+            const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
+            const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
+            const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
+            const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
+            const delta_real t24 = ((t16 * t21) + (t22 * t23));
+            const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k->c[11])));
+            const delta_real fk_disc = t27;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[84])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd1 > k->c[89])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd2 > k->c[89])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd3 > k->c[89])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
-            status = DELTA_EINVAL;
-        } else {
-            thdd[0] = acc1;
-            thdd[1] = acc2;
-            thdd[2] = acc3;
-            if (cart != NULL) {
-                const delta_real t231 = (t68 + (k->c[0] * (t70 + (t41 * t228))));
-                const delta_real t232 = (t68 + (k->c[0] * (t75 + (t49 * t227))));
-                const delta_real t233 = (t68 + (k->c[0] * (t78 + (t56 * t226))));
-                cart->x[0] = t90;
-                cart->x[1] = t32;
-                cart->x[2] = ((k->c[54] * t0) - t37);
-                cart->xd[0] = t64;
-                cart->xd[1] = t59;
-                cart->xd[2] = t66;
-                cart->xdd[0] = (t29 * (((t63 * t231) + (t61 * t232)) + (t213 * t233)));
-                cart->xdd[1] = (t29 * (((t40 * t231) + (t175 * t232)) + (t39 * t233)));
-                cart->xdd[2] = (t29 * (((t36 * t231) + (t33 * t232)) + (t35 * t233)));
+                const delta_real t28 = (delta_sign(t13) * sqrt(t27));
+                const delta_real det_phi_x = (-t28);
+                if (!(fabs(det_phi_x) > k->c[84])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t30 = ((t24 + t28) * (1.0 / t26));
+                    const delta_real t31 = (t16 * t30);
+                    const delta_real t34 = (t21 - t31);
+                    const delta_real t37 = (t13 * t30);
+                    const delta_real t41 = ((t0 * t34) - (t1 * t37));
+                    const delta_real t32 = (t23 - (t22 * t30));
+                    const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
+                    const delta_real t35 = ((t18 * t32) - (t10 * t34));
+                    const delta_real t36 = ((t13 - t33) - t35);
+                    const delta_real t29 = (t28 * (1.0 / t27));
+                    const delta_real t90 = ((k->c[51] + t8) + t34);
+                    const delta_real t45 = (t32 - t10);
+                    const delta_real t115 = (0.5 * t45);
+                    const delta_real t116 = (((-0.8660254037844386) * ((k->c[24] + t7) + t90)) - t115);
+                    const delta_real t118 = (k->c[11] - (t116 * t116));
+                    if (!(t118 != 0.0)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t119 = (1.0 / t118);
+                        const delta_real t123 = (k->c[12] * t119);
+                        const delta_real t42 = (k->c[0] * t29);
+                        const delta_real t43 = (t41 * t42);
+                        const delta_real t140 = (t36 * t43);
+                        const delta_real t141 = (2.0 * (t123 * t140));
+                        const delta_real t84 = (k->c[11] - (t32 * t32));
+                        if (!(t84 != 0.0)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t85 = (1.0 / t84);
+                            const delta_real t142 = (k->c[17] * t85);
+                            const delta_real t143 = (t85 * t140);
+                            const delta_real t53 = (t4 + t32);
+                            const delta_real t91 = (0.5 * t53);
+                            const delta_real t92 = ((0.8660254037844386 * ((k->c[24] + t11) + t90)) - t91);
+                            const delta_real t94 = (k->c[11] - (t92 * t92));
+                            if (!(t94 != 0.0)) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t95 = (1.0 / t94);
+                                const delta_real t99 = (k->c[12] * t95);
+                                const delta_real t144 = (2.0 * (t99 * t140));
+                                const delta_real t145 = (t29 * (t141 + (((((t1 * t142) + (k->c[13] * t143)) + (t1 * k->c[7])) + (k->c[28] * t140)) + t144)));
+                                const delta_real t38 = ((t12 * t37) + (t14 * t34));
+                                const delta_real t39 = ((t15 * t34) + (t18 * t37));
+                                const delta_real t40 = ((t22 + t38) - t39);
+                                const delta_real t146 = (t40 * t43);
+                                const delta_real t61 = ((t14 * t32) - (t4 * t37));
+                                const delta_real t62 = ((t10 * t37) + (t15 * t32));
+                                const delta_real t63 = ((t16 - t61) + t62);
+                                const delta_real t147 = (t63 * t43);
+                                const delta_real t148 = (0.8660254037844386 * t147);
+                                const delta_real t149 = (0.5 * t146);
+                                const delta_real t150 = (t116 * (t119 * (2.0 * (k->c[12] * (t119 * (t116 * (t148 + t149)))))));
+                                const delta_real t151 = ((2.0 * (t123 * t146)) - (0.5 * t150));
+                                const delta_real t152 = (t85 * t146);
+                                const delta_real t153 = (2.0 * (t99 * t146));
+                                const delta_real t154 = (t92 * (t95 * (2.0 * (k->c[12] * (t95 * (t92 * (t149 - t148)))))));
+                                const delta_real t155 = (0.5 * t154);
+                                const delta_real t156 = (t29 * (t151 + (((k->c[13] * (t152 - (t32 * (t85 * (t32 * t152))))) + (k->c[28] * t146)) + (t153 - t155))));
+                                const delta_real t157 = (2.0 * (t123 * t147));
+                                const delta_real t158 = (0.8660254037844386 * t150);
+                                const delta_real t159 = (t85 * t147);
+                                const delta_real t160 = ((2.0 * (t99 * t147)) + (0.8660254037844386 * t154));
+                                const delta_real t161 = (t29 * ((t157 - t158) + ((((k->c[13] * t159) + (t0 * (k->c[7] + t142))) + (k->c[28] * t147)) + t160)));
+                                const delta_real t162 = (k->c[32] * t140);
+                                const delta_real t163 = (((k->c[10] + ((t41 * (k->c[0] * (((t36 * t145) + (t40 * t156)) + (t63 * t161)))) + (k->c[18] * t85))) + (t1 * ((k->c[17] * t143) - t162))) + (t0 * ((k->c[17] * t159) + (k->c[9] * t147))));
+                                const delta_real pd1 = t163;
+                                if (!(pd1 > k->c[89])) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t46 = (t34 - t18);
+                                    const delta_real t47 = ((0.8660254037844386 * t45) - (0.5 * t46));
+                                    const delta_real t48 = (t37 + t15);
+                                    const delta_real t49 = ((t5 * t47) - (t6 * t48));
+                                    const delta_real t50 = (t49 * t42);
+                                    const delta_real t169 = (t33 * t50);
+                                    const delta_real t170 = (2.0 * (t123 * t169));
+                                    const delta_real t171 = (k->c[11] - (0.7499999999999999 * (t90 * t90)));
+                                    const delta_real t172 = (0.25 * t32);
+                                    const delta_real t173 = (0.8660254037844386 * t90);
+                                    const delta_real t174 = (t171 - (t32 * (t172 + t173)));
+                                    if (!(t174 != 0.0)) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        const delta_real t175 = (1.0 / t174);
+                                        const delta_real t176 = (2.0 * (t99 * t169));
+                                        const delta_real t177 = (t29 * (t170 + (((((t6 * (k->c[17] * t175)) + (k->c[13] * (t85 * t169))) + (t6 * k->c[7])) + (k->c[28] * t169)) + t176)));
+                                        const delta_real t178 = (-t38);
+                                        const delta_real t179 = (t178 * t50);
+                                        const delta_real t180 = (t61 * t50);
+                                        const delta_real t181 = (0.8660254037844386 * t180);
+                                        const delta_real t182 = (0.5 * t179);
+                                        const delta_real t183 = (t116 * (t119 * (2.0 * (k->c[12] * (t119 * (t116 * (t181 + t182)))))));
+                                        const delta_real t184 = ((2.0 * (t123 * t179)) - (0.5 * t183));
+                                        const delta_real t185 = (t5 * t175);
+                                        const delta_real t186 = (t85 * t179);
+                                        const delta_real t187 = (2.0 * (t99 * t179));
+                                        const delta_real t188 = (t92 * (t95 * (2.0 * (k->c[12] * (t95 * (t92 * (t182 - t181)))))));
+                                        const delta_real t189 = (0.5 * t188);
+                                        const delta_real t190 = (t29 * (t184 + (((((k->c[29] * t185) + (k->c[13] * (t186 - (t32 * (t85 * (t32 * t186)))))) + (t5 * k->c[34])) + (k->c[28] * t179)) + (t187 - t189))));
+                                        const delta_real t191 = (2.0 * (t123 * t180));
+                                        const delta_real t192 = (0.8660254037844386 * t183);
+                                        const delta_real t193 = ((2.0 * (t99 * t180)) + (0.8660254037844386 * t188));
+                                        const delta_real t194 = (t29 * ((t191 - t192) + (((((k->c[13] * (t85 * t180)) - (k->c[26] * t185)) + (t5 * k->c[33])) + (k->c[28] * t180)) + t193)));
+                                        const delta_real t195 = (k->c[32] * t169);
+                                        const delta_real t196 = (k->c[27] * t180);
+                                        const delta_real t197 = (k->c[30] * t179);
+                                        const delta_real t165 = (k->c[27] * t147);
+                                        const delta_real t166 = (k->c[30] * t146);
+                                        const delta_real t167 = (((t49 * (k->c[0] * (((t33 * t145) - (t38 * t156)) + (t61 * t161)))) + (t6 * ((k->c[0] * t141) - t162))) + (t5 * ((t165 - t166) + (k->c[0] * ((0.8660254037844386 * t151) + (0.5 * (t158 - t157)))))));
+                                        const delta_real t164 = (1.0 / t163);
+                                        const delta_real t168 = (t167 * t164);
+                                        const delta_real t198 = ((((k->c[35] + ((t49 * (k->c[0] * (((t33 * t177) + (t178 * t190)) + (t61 * t194)))) + (k->c[18] * t175))) + (t6 * ((k->c[0] * t170) - t195))) + (t5 * ((t196 - t197) + (k->c[0] * ((0.8660254037844386 * t184) + (0.5 * (t192 - t191))))))) - (t167 * t168));
+                                        const delta_real pd2 = t198;
+                                        if (!(pd2 > k->c[89])) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t52 = (t34 - t12);
+                                            const delta_real t54 = (((-0.5) * t52) - (0.8660254037844386 * t53));
+                                            const delta_real t55 = (t37 + t14);
+                                            const delta_real t56 = ((t2 * t54) - (t3 * t55));
+                                            const delta_real t57 = (t56 * t42);
+                                            const delta_real t212 = (t35 * t57);
+                                            const delta_real t213 = (t171 + (t32 * (t173 - t172)));
+                                            if (!(t213 != 0.0)) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t214 = (1.0 / t213);
+                                                const delta_real t215 = (2.0 * (t99 * t212));
+                                                const delta_real t216 = (t39 * t57);
+                                                const delta_real t217 = (-t62);
+                                                const delta_real t218 = (t217 * t57);
+                                                const delta_real t219 = (0.8660254037844386 * t218);
+                                                const delta_real t220 = (0.5 * t216);
+                                                const delta_real t221 = (t116 * (t119 * (2.0 * (k->c[12] * (t119 * (t116 * (t219 + t220)))))));
+                                                const delta_real t222 = (t85 * t216);
+                                                const delta_real t223 = (t2 * t214);
+                                                const delta_real t224 = (2.0 * (t99 * t216));
+                                                const delta_real t225 = (t92 * (t95 * (2.0 * (k->c[12] * (t95 * (t92 * (t220 - t219)))))));
+                                                const delta_real t226 = (0.5 * t225);
+                                                const delta_real t227 = ((2.0 * (t99 * t218)) + (0.8660254037844386 * t225));
+                                                const delta_real t208 = (((t56 * (k->c[0] * (((t35 * t145) + (t39 * t156)) - (t62 * t161)))) + (t3 * ((k->c[0] * t144) - t162))) + (t2 * ((t166 + t165) + (k->c[0] * ((0.8660254037844386 * (t155 - t153)) - (0.5 * t160))))));
+                                                const delta_real t209 = (t208 * t164);
+                                                const delta_real t210 = ((((t56 * (k->c[0] * (((t35 * t177) + (t39 * t190)) - (t62 * t194)))) + (t3 * ((k->c[0] * t176) - t195))) + (t2 * ((t197 + t196) + (k->c[0] * ((0.8660254037844386 * (t189 - t187)) - (0.5 * t193)))))) - (t167 * t209));
+                                                const delta_real t199 = (1.0 / t198);
+                                                const delta_real t211 = (t199 * t210);
+                                                const delta_real t228 = (((((k->c[35] + ((t56 * (k->c[0] * (((t35 * (t29 * ((2.0 * (t123 * t212)) + (((((t3 * (k->c[17] * t214)) + (k->c[13] * (t85 * t212))) + (t3 * k->c[7])) + (k->c[28] * t212)) + t215)))) + (t39 * (t29 * (((2.0 * (t123 * t216)) - (0.5 * t221)) + (((((k->c[13] * (t222 - (t32 * (t85 * (t32 * t222))))) - (k->c[29] * t223)) + (t2 * k->c[47])) + (k->c[28] * t216)) + (t224 - t226)))))) + (t217 * (t29 * (((2.0 * (t123 * t218)) - (0.8660254037844386 * t221)) + (((((k->c[13] * (t85 * t218)) - (k->c[26] * t223)) + (t2 * k->c[33])) + (k->c[28] * t218)) + t227))))))) + (k->c[18] * t214))) + (t3 * ((k->c[0] * t215) - (k->c[32] * t212)))) + (t2 * (((k->c[30] * t216) + (k->c[27] * t218)) + (k->c[0] * ((0.8660254037844386 * (t226 - t224)) - (0.5 * t227)))))) - (t208 * t209)) - (t210 * t211));
+                                                const delta_real pd3 = t228;
+                                                if (!(pd3 > k->c[89])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real passive1 = t84;
+                                                    if (!(passive1 > k->c[85])) {
+                                                        status = DELTA_ESINGULAR;
+                                                    } else {
+                                                        const delta_real t233 = (((-0.8660254037844386) * t46) - t115);
+                                                        const delta_real passive2 = (k->c[11] - (t233 * t233));
+                                                        if (!(passive2 > k->c[85])) {
+                                                            status = DELTA_ESINGULAR;
+                                                        } else {
+                                                            const delta_real t234 = ((0.8660254037844386 * t52) - t91);
+                                                            const delta_real passive3 = (k->c[11] - (t234 * t234));
+                                                            if (!(passive3 > k->c[85])) {
+                                                                status = DELTA_ESINGULAR;
+                                                            } else {
+                                                                const delta_real t44 = (thd[0] * t43);
+                                                                const delta_real t51 = (thd[1] * t50);
+                                                                const delta_real t58 = (thd[2] * t57);
+                                                                const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
+                                                                const delta_real t60 = (t59 * t59);
+                                                                const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
+                                                                const delta_real t65 = (t64 * t64);
+                                                                const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
+                                                                const delta_real t67 = (t66 * t66);
+                                                                const delta_real t68 = ((t60 + t65) + t67);
+                                                                const delta_real t69 = ((t1 * t66) + (t0 * t64));
+                                                                const delta_real t70 = (thd[0] * ((2.0 * t69) + (thd[0] * ((k->c[0] + (t1 * t34)) + (t0 * t37)))));
+                                                                const delta_real t71 = (t68 + (k->c[0] * t70));
+                                                                const delta_real t72 = (t6 * t66);
+                                                                const delta_real t73 = (0.8660254037844386 * t59);
+                                                                const delta_real t74 = (0.5 * t64);
+                                                                const delta_real t75 = (thd[1] * ((2.0 * (t72 + (t5 * (t73 - t74)))) + (thd[1] * ((k->c[0] + (t6 * t47)) + (t5 * t48)))));
+                                                                const delta_real t76 = (t68 + (k->c[0] * t75));
+                                                                const delta_real t77 = (t3 * t66);
+                                                                const delta_real t78 = (thd[2] * ((2.0 * (t77 - (t2 * (t74 + t73)))) + (thd[2] * ((k->c[0] + (t3 * t54)) + (t2 * t55)))));
+                                                                const delta_real t79 = (t68 + (k->c[0] * t78));
+                                                                const delta_real t80 = (t29 * (((t36 * t71) + (t33 * t76)) + (t35 * t79)));
+                                                                const delta_real t81 = ((k->c[7] * t80) - k->c[8]);
+                                                                const delta_real t82 = (t29 * (((t63 * t71) + (t61 * t76)) - (t62 * t79)));
+                                                                const delta_real t83 = (t0 * t82);
+                                                                const delta_real t86 = (thd[2] * t2);
+                                                                const delta_real t87 = (t64 - (t86 * k->c[25]));
+                                                                const delta_real t88 = (t59 - (t86 * k->c[23]));
+                                                                const delta_real t89 = ((0.8660254037844386 * t87) - (0.5 * t88));
+                                                                const delta_real t93 = (2.0 * t92);
+                                                                const delta_real t96 = (t95 * t95);
+                                                                const delta_real t97 = ((t89 * t93) * t96);
+                                                                const delta_real t98 = (k->c[12] * t97);
+                                                                const delta_real t100 = (thd[2] * thd[2]);
+                                                                const delta_real t101 = (t3 * t100);
+                                                                const delta_real t102 = (t82 - (k->c[25] * t101));
+                                                                const delta_real t103 = (t92 * t89);
+                                                                const delta_real t104 = (k->c[12] * (2.0 * (t95 * t103)));
+                                                                const delta_real t105 = (t89 * (t95 * t104));
+                                                                const delta_real t106 = (t29 * (((t40 * t71) - (t38 * t76)) + (t39 * t79)));
+                                                                const delta_real t107 = (t106 - (t101 * k->c[23]));
+                                                                const delta_real t108 = (t105 + (t92 * ((t97 * t104) + (t95 * (k->c[12] * (2.0 * ((t103 * t97) + (t95 * ((t89 * t89) + (t92 * ((0.8660254037844386 * t102) - (0.5 * t107))))))))))));
+                                                                const delta_real t109 = ((k->c[0] * (thd[2] * t3)) + t66);
+                                                                const delta_real t110 = (t93 * (t96 * ((k->c[12] * (((t87 * t87) + (t88 * t88)) + (t109 * t109))) - (t103 * t104))));
+                                                                const delta_real t111 = (thd[1] * t5);
+                                                                const delta_real t112 = (t64 - (t111 * k->c[25]));
+                                                                const delta_real t113 = ((t111 * k->c[23]) + t59);
+                                                                const delta_real t114 = (((-0.8660254037844386) * t112) - (0.5 * t113));
+                                                                const delta_real t117 = (2.0 * t116);
+                                                                const delta_real t120 = (t119 * t119);
+                                                                const delta_real t121 = ((t114 * t117) * t120);
+                                                                const delta_real t122 = (k->c[12] * t121);
+                                                                const delta_real t124 = (thd[1] * thd[1]);
+                                                                const delta_real t125 = (t6 * t124);
+                                                                const delta_real t126 = (t82 - (k->c[25] * t125));
+                                                                const delta_real t127 = (t116 * t114);
+                                                                const delta_real t128 = (k->c[12] * (2.0 * (t119 * t127)));
+                                                                const delta_real t129 = (t114 * (t119 * t128));
+                                                                const delta_real t130 = ((t125 * k->c[23]) + t106);
+                                                                const delta_real t131 = (t129 + (t116 * ((t121 * t128) + (t119 * (k->c[12] * (2.0 * ((t127 * t121) + (t119 * ((t114 * t114) + (t116 * (((-0.8660254037844386) * t126) - (0.5 * t130))))))))))));
+                                                                const delta_real t132 = ((k->c[0] * (thd[1] * t6)) + t66);
+                                                                const delta_real t133 = (t129 - (t117 * (t120 * ((k->c[12] * (((t112 * t112) + (t113 * t113)) + (t132 * t132))) - (t127 * t128)))));
+                                                                const delta_real t134 = (thd[0] * thd[0]);
+                                                                const delta_real t135 = (((((((2.0 * t87) * t98) + (t99 * (2.0 * t102))) - (0.8660254037844386 * t108)) - (0.8660254037844386 * (t110 - t105))) + ((((((2.0 * t112) * t122) + (t123 * (2.0 * t126))) + (0.8660254037844386 * t131)) - (0.8660254037844386 * t133)) + (((k->c[9] * (t1 * t134)) + ((k->c[27] * (t101 + t125)) + (k->c[28] * t82))) + (t85 * ((thd[0] * (((thd[0] * t1) * k->c[17]) + (k->c[14] * (t85 * (t32 * (t0 * t59)))))) + ((k->c[16] * (t85 * (t32 * (t64 * t59)))) + (k->c[13] * t82))))))) - h_ext[0]);
+                                                                const delta_real t136 = (k->c[13] * t106);
+                                                                const delta_real t137 = (((((((2.0 * t88) * t98) + (t99 * (2.0 * t107))) + (0.5 * t108)) - (0.5 * (t105 - t110))) + ((((((2.0 * t113) * t122) + (t123 * (2.0 * t130))) + (0.5 * t131)) - (0.5 * t133)) + (((k->c[30] * (t101 - t125)) + (k->c[28] * t106)) + (t85 * (t136 + (t32 * (t85 * (((t32 * ((-t136) - (k->c[16] * (t85 * (t32 * t60))))) - (k->c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k->c[18]) + (k->c[14] * t69))))))))))) - h_ext[1]);
+                                                                const delta_real t138 = (((((2.0 * t109) * t98) + (t99 * (2.0 * (t80 - (k->c[0] * (thd[2] * t86)))))) + ((((2.0 * t132) * t122) + (t123 * (2.0 * (t80 - (k->c[0] * (thd[1] * t111)))))) + (((k->c[31] + (k->c[32] * ((t0 * t134) + ((t2 * t100) + (t5 * t124))))) + (k->c[28] * t80)) + (t85 * ((thd[0] * ((k->c[14] * (t85 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k->c[17]))) + ((k->c[16] * (t85 * (t32 * (t59 * t66)))) + (k->c[13] * t80))))))) - h_ext[2]);
+                                                                const delta_real t139 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((((t1 * t81) + (k->c[7] * t83)) + (t85 * ((t59 * (t32 * (t85 * ((thd[0] * k->c[15]) + (k->c[14] * t69))))) + (k->c[17] * (t83 + (t1 * t80)))))) + (t43 * (((t63 * t135) + (t40 * t137)) + (t36 * t138))))));
+                                                                const delta_real t200 = (k->c[33] * t82);
+                                                                const delta_real t201 = (k->c[37] * t90);
+                                                                const delta_real t202 = (k->c[29] * t32);
+                                                                const delta_real t203 = (k->c[36] * t90);
+                                                                const delta_real t204 = (t5 * t59);
+                                                                const delta_real t205 = (k->c[29] * t106);
+                                                                const delta_real t206 = (k->c[26] * t82);
+                                                                const delta_real t207 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((((t5 * (t200 + (k->c[34] * t106))) + (t6 * t81)) + (t175 * ((t175 * ((t64 * ((t5 * ((t64 * ((k->c[41] * t32) + (k->c[38] * t90))) + (t59 * ((k->c[42] * t32) + (k->c[39] * t90))))) + ((thd[1] * ((k->c[40] * t32) + t201)) + (t6 * (t66 * (t202 + t203)))))) + (t59 * ((t32 * (((thd[1] * k->c[43]) + (k->c[44] * t204)) + (k->c[26] * t72))) + (t90 * (((thd[1] * k->c[40]) + (k->c[45] * t204)) + (k->c[29] * t72))))))) + ((t5 * (t205 - t206)) + (k->c[17] * (t6 * t80)))))) + (t50 * (((t61 * t135) - (t38 * t137)) + (t33 * t138)))))) - (t139 * t168));
+                                                                const delta_real t229 = (t2 * t59);
+                                                                const delta_real t230 = ((1.0 / t228) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((((t2 * (t200 + (k->c[47] * t106))) + (t3 * t81)) + (t214 * ((t214 * ((t64 * ((t2 * ((t64 * ((k->c[44] * t32) + (k->c[38] * t90))) + (t59 * ((k->c[42] * t32) + (k->c[48] * t90))))) + ((thd[2] * (t201 + (k->c[49] * t32))) + (t3 * (t66 * (t203 - t202)))))) + (t59 * ((t32 * (((thd[2] * k->c[43]) + (k->c[41] * t229)) + (k->c[26] * t77))) + (t90 * (((thd[2] * k->c[49]) + (k->c[45] * t229)) - (k->c[29] * t77))))))) + ((k->c[17] * (t3 * t80)) - (t2 * (t206 + t205)))))) + (t57 * (((t39 * t137) - (t62 * t135)) + (t35 * t138)))))) - (t139 * t209)) - (t211 * t207)));
+                                                                const delta_real t231 = ((t199 * t207) - (t211 * t230));
+                                                                const delta_real t232 = (((t139 * t164) - (t168 * t231)) - (t209 * t230));
+                                                                const delta_real acc1 = t232;
+                                                                const delta_real acc2 = t231;
+                                                                const delta_real acc3 = t230;
+                                                                if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
+                                                                    status = DELTA_EINVAL;
+                                                                } else {
+                                                                    thdd[0] = acc1;
+                                                                    thdd[1] = acc2;
+                                                                    thdd[2] = acc3;
+                                                                    if (cart != NULL) {
+                                                                        const delta_real t235 = (t68 + (k->c[0] * (t70 + (t41 * t232))));
+                                                                        const delta_real t236 = (t68 + (k->c[0] * (t75 + (t49 * t231))));
+                                                                        const delta_real t237 = (t68 + (k->c[0] * (t78 + (t56 * t230))));
+                                                                        cart->x[0] = t90;
+                                                                        cart->x[1] = t32;
+                                                                        cart->x[2] = ((k->c[54] * t0) - t37);
+                                                                        cart->xd[0] = t64;
+                                                                        cart->xd[1] = t59;
+                                                                        cart->xd[2] = t66;
+                                                                        cart->xdd[0] = (t29 * (((t63 * t235) + (t61 * t236)) + (t217 * t237)));
+                                                                        cart->xdd[1] = (t29 * (((t40 * t235) + (t178 * t236)) + (t39 * t237)));
+                                                                        cart->xdd[2] = (t29 * (((t36 * t235) + (t33 * t236)) + (t35 * t237)));
+                                                                    }
+                                                                }
+                                                            }
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -2151,7 +2156,7 @@ int delta_fp_mass_joint(const delta_fp_coeffs *k,
                         delta_real mass[9])
 {
     int status = DELTA_OK;
-    if (!k || !mass) {
+    if (!k || !th || !mass || !delta_bounded3(th)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -2160,10 +2165,10 @@ int delta_fp_mass_joint(const delta_fp_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (k->c[21] + (t3 * k->c[23]));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (k->c[21] + (t3 * k->c[23]));
         const delta_real t7 = (t6 * k->c[25]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[52] - t8);
@@ -2171,194 +2176,202 @@ int delta_fp_mass_joint(const delta_fp_coeffs *k,
         const delta_real t11 = (t3 * k->c[25]);
         const delta_real t12 = (t9 - t11);
         const delta_real t13 = ((t4 * (t7 - t9)) - (t10 * t12));
-        const delta_real t14 = (0.5 / t13);
-        const delta_real t15 = (t9 - t7);
-        const delta_real t16 = (k->c[0] * (t0 - t5));
-        const delta_real t17 = (((t15 * t15) + (t10 * t10)) + (t16 * t16));
-        const delta_real t18 = (k->c[0] * (t0 - t2));
-        const delta_real t19 = (((t12 * t12) + (t4 * t4)) + (t18 * t18));
-        const delta_real t20 = (t14 * (-((t4 * t17) + (t10 * t19))));
-        const delta_real t21 = ((t10 * t18) + (t4 * t16));
-        const delta_real t22 = ((t16 * t12) - (t15 * t18));
-        const delta_real t23 = (t14 * ((t15 * t19) - (t12 * t17)));
-        const delta_real t24 = ((t21 * t20) + (t22 * t23));
         const delta_real t25 = (t13 * t13);
+        const delta_real t18 = (k->c[0] * (t0 - t2));
+        const delta_real t16 = (k->c[0] * (t0 - t5));
+        const delta_real t21 = ((t10 * t18) + (t4 * t16));
+        const delta_real t15 = (t9 - t7);
+        const delta_real t22 = ((t16 * t12) - (t15 * t18));
         const delta_real t26 = (((t21 * t21) + (t22 * t22)) + t25);
-        const delta_real t27 = ((t24 * t24) - (t26 * (((t20 * t20) + (t23 * t23)) - k->c[11])));
-        const delta_real t28 = (delta_sign(t13) * sqrt(t27));
-        const delta_real t29 = ((t24 + t28) * (1.0 / t26));
-        const delta_real t30 = (t21 * t29);
-        const delta_real t31 = (t20 - t30);
-        const delta_real t32 = (t13 * t29);
-        const delta_real t33 = ((t0 * t31) - (t1 * t32));
-        const delta_real t34 = (t23 - (t22 * t29));
-        const delta_real t35 = ((t4 * (t30 - t20)) - (t12 * t34));
-        const delta_real t36 = ((t15 * t34) - (t10 * t31));
-        const delta_real t37 = ((t13 - t35) - t36);
-        const delta_real t38 = (t28 * (1.0 / t27));
-        const delta_real t39 = ((k->c[51] + t8) + t31);
-        const delta_real t40 = (t34 - t10);
-        const delta_real t41 = (0.5 * t40);
-        const delta_real t42 = (((-0.8660254037844386) * ((k->c[24] + t7) + t39)) - t41);
-        const delta_real t43 = (1.0 / (k->c[11] - (t42 * t42)));
-        const delta_real t44 = (k->c[12] * t43);
-        const delta_real t45 = (k->c[0] * t38);
-        const delta_real t46 = (t33 * t45);
-        const delta_real t47 = (t37 * t46);
-        const delta_real t48 = (2.0 * (t44 * t47));
-        const delta_real t49 = (k->c[11] - (t34 * t34));
-        const delta_real t50 = (1.0 / t49);
-        const delta_real t51 = (k->c[17] * t50);
-        const delta_real t52 = (t50 * t47);
-        const delta_real t53 = (t4 + t34);
-        const delta_real t54 = (0.5 * t53);
-        const delta_real t55 = ((0.8660254037844386 * ((k->c[24] + t11) + t39)) - t54);
-        const delta_real t56 = (1.0 / (k->c[11] - (t55 * t55)));
-        const delta_real t57 = (k->c[12] * t56);
-        const delta_real t58 = (2.0 * (t57 * t47));
-        const delta_real t59 = (t38 * (t48 + (((((t1 * t51) + (k->c[13] * t52)) + (t1 * k->c[7])) + (k->c[28] * t47)) + t58)));
-        const delta_real t60 = ((t12 * t32) + (t18 * t31));
-        const delta_real t61 = ((t16 * t31) + (t15 * t32));
-        const delta_real t62 = ((t22 + t60) - t61);
-        const delta_real t63 = (t62 * t46);
-        const delta_real t64 = ((t18 * t34) - (t4 * t32));
-        const delta_real t65 = ((t10 * t32) + (t16 * t34));
-        const delta_real t66 = ((t21 - t64) + t65);
-        const delta_real t67 = (t66 * t46);
-        const delta_real t68 = (0.8660254037844386 * t67);
-        const delta_real t69 = (0.5 * t63);
-        const delta_real t70 = (t42 * (t43 * (2.0 * (k->c[12] * (t43 * (t42 * (t68 + t69)))))));
-        const delta_real t71 = ((2.0 * (t44 * t63)) - (0.5 * t70));
-        const delta_real t72 = (t50 * t63);
-        const delta_real t73 = (2.0 * (t57 * t63));
-        const delta_real t74 = (t55 * (t56 * (2.0 * (k->c[12] * (t56 * (t55 * (t69 - t68)))))));
-        const delta_real t75 = (0.5 * t74);
-        const delta_real t76 = (t38 * (t71 + (((k->c[13] * (t72 - (t34 * (t50 * (t34 * t72))))) + (k->c[28] * t63)) + (t73 - t75))));
-        const delta_real t77 = (2.0 * (t44 * t67));
-        const delta_real t78 = (0.8660254037844386 * t70);
-        const delta_real t79 = (t50 * t67);
-        const delta_real t80 = ((2.0 * (t57 * t67)) + (0.8660254037844386 * t74));
-        const delta_real t81 = (t38 * ((t77 - t78) + ((((k->c[13] * t79) + (t0 * (k->c[7] + t51))) + (k->c[28] * t67)) + t80)));
-        const delta_real t82 = (k->c[32] * t47);
-        const delta_real t83 = (t31 - t15);
-        const delta_real t84 = ((t5 * ((0.8660254037844386 * t40) - (0.5 * t83))) - (t6 * (t32 + t16)));
-        const delta_real t85 = (k->c[27] * t67);
-        const delta_real t86 = (k->c[30] * t63);
-        const delta_real t87 = (((t84 * (k->c[0] * (((t35 * t59) - (t60 * t76)) + (t64 * t81)))) + (t6 * ((k->c[0] * t48) - t82))) + (t5 * ((t85 - t86) + (k->c[0] * ((0.8660254037844386 * t71) + (0.5 * (t78 - t77)))))));
-        const delta_real t88 = (t31 - t12);
-        const delta_real t89 = ((t2 * (((-0.5) * t88) - (0.8660254037844386 * t53))) - (t3 * (t32 + t18)));
-        const delta_real t90 = (((t89 * (k->c[0] * (((t36 * t59) + (t61 * t76)) - (t65 * t81)))) + (t3 * ((k->c[0] * t58) - t82))) + (t2 * ((t86 + t85) + (k->c[0] * ((0.8660254037844386 * (t75 - t73)) - (0.5 * t80))))));
-        const delta_real t91 = (t84 * t45);
-        const delta_real t92 = (t35 * t91);
-        const delta_real t93 = (2.0 * (t44 * t92));
-        const delta_real t94 = (k->c[11] - (0.7499999999999999 * (t39 * t39)));
-        const delta_real t95 = (0.25 * t34);
-        const delta_real t96 = (0.8660254037844386 * t39);
-        const delta_real t97 = (1.0 / (t94 - (t34 * (t95 + t96))));
-        const delta_real t98 = (2.0 * (t57 * t92));
-        const delta_real t99 = (t38 * (t93 + (((((t6 * (k->c[17] * t97)) + (k->c[13] * (t50 * t92))) + (t6 * k->c[7])) + (k->c[28] * t92)) + t98)));
-        const delta_real t100 = (-t60);
-        const delta_real t101 = (t100 * t91);
-        const delta_real t102 = (t64 * t91);
-        const delta_real t103 = (0.8660254037844386 * t102);
-        const delta_real t104 = (0.5 * t101);
-        const delta_real t105 = (t42 * (t43 * (2.0 * (k->c[12] * (t43 * (t42 * (t103 + t104)))))));
-        const delta_real t106 = ((2.0 * (t44 * t101)) - (0.5 * t105));
-        const delta_real t107 = (t5 * t97);
-        const delta_real t108 = (t50 * t101);
-        const delta_real t109 = (2.0 * (t57 * t101));
-        const delta_real t110 = (t55 * (t56 * (2.0 * (k->c[12] * (t56 * (t55 * (t104 - t103)))))));
-        const delta_real t111 = (0.5 * t110);
-        const delta_real t112 = (t38 * (t106 + (((((k->c[29] * t107) + (k->c[13] * (t108 - (t34 * (t50 * (t34 * t108)))))) + (t5 * k->c[34])) + (k->c[28] * t101)) + (t109 - t111))));
-        const delta_real t113 = (2.0 * (t44 * t102));
-        const delta_real t114 = (0.8660254037844386 * t105);
-        const delta_real t115 = ((2.0 * (t57 * t102)) + (0.8660254037844386 * t110));
-        const delta_real t116 = (t38 * ((t113 - t114) + (((((k->c[13] * (t50 * t102)) - (k->c[26] * t107)) + (t5 * k->c[33])) + (k->c[28] * t102)) + t115)));
-        const delta_real t117 = (k->c[32] * t92);
-        const delta_real t118 = (k->c[27] * t102);
-        const delta_real t119 = (k->c[30] * t101);
-        const delta_real t120 = (((t89 * (k->c[0] * (((t36 * t99) + (t61 * t112)) - (t65 * t116)))) + (t3 * ((k->c[0] * t98) - t117))) + (t2 * ((t119 + t118) + (k->c[0] * ((0.8660254037844386 * (t111 - t109)) - (0.5 * t115))))));
-        const delta_real t121 = (t89 * t45);
-        const delta_real t122 = (t36 * t121);
-        const delta_real t123 = (1.0 / (t94 + (t34 * (t96 - t95))));
-        const delta_real t124 = (2.0 * (t57 * t122));
-        const delta_real t125 = (t61 * t121);
-        const delta_real t126 = (-t65);
-        const delta_real t127 = (t126 * t121);
-        const delta_real t128 = (0.8660254037844386 * t127);
-        const delta_real t129 = (0.5 * t125);
-        const delta_real t130 = (t42 * (t43 * (2.0 * (k->c[12] * (t43 * (t42 * (t128 + t129)))))));
-        const delta_real t131 = (t50 * t125);
-        const delta_real t132 = (t2 * t123);
-        const delta_real t133 = (2.0 * (t57 * t125));
-        const delta_real t134 = (t55 * (t56 * (2.0 * (k->c[12] * (t56 * (t55 * (t129 - t128)))))));
-        const delta_real t135 = (0.5 * t134);
-        const delta_real t136 = ((2.0 * (t57 * t127)) + (0.8660254037844386 * t134));
-        const delta_real t137 = (((-0.8660254037844386) * t83) - t41);
-        const delta_real t138 = ((0.8660254037844386 * t88) - t54);
-        const delta_real a11 = (((k->c[10] + ((t33 * (k->c[0] * (((t37 * t59) + (t62 * t76)) + (t66 * t81)))) + (k->c[18] * t50))) + (t1 * ((k->c[17] * t52) - t82))) + (t0 * ((k->c[17] * t79) + (k->c[9] * t67))));
-        const delta_real a12 = t87;
-        const delta_real a13 = t90;
-        const delta_real a21 = t87;
-        const delta_real a22 = (((k->c[35] + ((t84 * (k->c[0] * (((t35 * t99) + (t100 * t112)) + (t64 * t116)))) + (k->c[18] * t97))) + (t6 * ((k->c[0] * t93) - t117))) + (t5 * ((t118 - t119) + (k->c[0] * ((0.8660254037844386 * t106) + (0.5 * (t114 - t113)))))));
-        const delta_real a23 = t120;
-        const delta_real a31 = t90;
-        const delta_real a32 = t120;
-        const delta_real a33 = (((k->c[35] + ((t89 * (k->c[0] * (((t36 * (t38 * ((2.0 * (t44 * t122)) + (((((t3 * (k->c[17] * t123)) + (k->c[13] * (t50 * t122))) + (t3 * k->c[7])) + (k->c[28] * t122)) + t124)))) + (t61 * (t38 * (((2.0 * (t44 * t125)) - (0.5 * t130)) + (((((k->c[13] * (t131 - (t34 * (t50 * (t34 * t131))))) - (k->c[29] * t132)) + (t2 * k->c[47])) + (k->c[28] * t125)) + (t133 - t135)))))) + (t126 * (t38 * (((2.0 * (t44 * t127)) - (0.8660254037844386 * t130)) + (((((k->c[13] * (t50 * t127)) - (k->c[26] * t132)) + (t2 * k->c[33])) + (k->c[28] * t127)) + t136))))))) + (k->c[18] * t123))) + (t3 * ((k->c[0] * t124) - (k->c[32] * t122)))) + (t2 * (((k->c[30] * t125) + (k->c[27] * t127)) + (k->c[0] * ((0.8660254037844386 * (t135 - t133)) - (0.5 * t136))))));
         const delta_real gram_z = (t25 * t26);
-        const delta_real fk_disc = t27;
-        const delta_real det_phi_x = (-t28);
-        const delta_real passive1 = t49;
-        const delta_real passive2 = (k->c[11] - (t137 * t137));
-        const delta_real passive3 = (k->c[11] - (t138 * t138));
         if (!(fabs(gram_z) > k->c[86])) {
-            if (delta_fp_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_fp_finite3(th)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t14 = (0.5 / t13);
+            const delta_real t17 = (((t15 * t15) + (t10 * t10)) + (t16 * t16));
+            const delta_real t19 = (((t12 * t12) + (t4 * t4)) + (t18 * t18));
+            const delta_real t20 = (t14 * (-((t4 * t17) + (t10 * t19))));
+            const delta_real t23 = (t14 * ((t15 * t19) - (t12 * t17)));
+            const delta_real t24 = ((t21 * t20) + (t22 * t23));
+            const delta_real t27 = ((t24 * t24) - (t26 * (((t20 * t20) + (t23 * t23)) - k->c[11])));
+            const delta_real fk_disc = t27;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t28 = (delta_sign(t13) * sqrt(t27));
+                const delta_real det_phi_x = (-t28);
+                if (!(fabs(det_phi_x) > k->c[84])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t29 = ((t24 + t28) * (1.0 / t26));
+                    const delta_real t34 = (t23 - (t22 * t29));
+                    const delta_real t50 = (k->c[11] - (t34 * t34));
+                    const delta_real passive1 = t50;
+                    if (!(passive1 > k->c[85])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t30 = (t21 * t29);
+                        const delta_real t31 = (t20 - t30);
+                        const delta_real t85 = (t31 - t15);
+                        const delta_real t40 = (t34 - t10);
+                        const delta_real t41 = (0.5 * t40);
+                        const delta_real t141 = (((-0.8660254037844386) * t85) - t41);
+                        const delta_real passive2 = (k->c[11] - (t141 * t141));
+                        if (!(passive2 > k->c[85])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t90 = (t31 - t12);
+                            const delta_real t54 = (t4 + t34);
+                            const delta_real t55 = (0.5 * t54);
+                            const delta_real t142 = ((0.8660254037844386 * t90) - t55);
+                            const delta_real passive3 = (k->c[11] - (t142 * t142));
+                            if (!(passive3 > k->c[85])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t32 = (t13 * t29);
+                                const delta_real t33 = ((t0 * t31) - (t1 * t32));
+                                const delta_real t35 = ((t4 * (t30 - t20)) - (t12 * t34));
+                                const delta_real t36 = ((t15 * t34) - (t10 * t31));
+                                const delta_real t37 = ((t13 - t35) - t36);
+                                const delta_real t38 = (t28 * (1.0 / t27));
+                                const delta_real t39 = ((k->c[51] + t8) + t31);
+                                const delta_real t42 = (((-0.8660254037844386) * ((k->c[24] + t7) + t39)) - t41);
+                                const delta_real t43 = (k->c[11] - (t42 * t42));
+                                if (!(t43 != 0.0)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t44 = (1.0 / t43);
+                                    const delta_real t45 = (k->c[12] * t44);
+                                    const delta_real t46 = (k->c[0] * t38);
+                                    const delta_real t47 = (t33 * t46);
+                                    const delta_real t48 = (t37 * t47);
+                                    const delta_real t49 = (2.0 * (t45 * t48));
+                                    const delta_real t51 = (1.0 / t50);
+                                    const delta_real t52 = (k->c[17] * t51);
+                                    const delta_real t53 = (t51 * t48);
+                                    const delta_real t56 = ((0.8660254037844386 * ((k->c[24] + t11) + t39)) - t55);
+                                    const delta_real t57 = (k->c[11] - (t56 * t56));
+                                    if (!(t57 != 0.0)) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        const delta_real t58 = (1.0 / t57);
+                                        const delta_real t59 = (k->c[12] * t58);
+                                        const delta_real t60 = (2.0 * (t59 * t48));
+                                        const delta_real t61 = (t38 * (t49 + (((((t1 * t52) + (k->c[13] * t53)) + (t1 * k->c[7])) + (k->c[28] * t48)) + t60)));
+                                        const delta_real t62 = ((t12 * t32) + (t18 * t31));
+                                        const delta_real t63 = ((t16 * t31) + (t15 * t32));
+                                        const delta_real t64 = ((t22 + t62) - t63);
+                                        const delta_real t65 = (t64 * t47);
+                                        const delta_real t66 = ((t18 * t34) - (t4 * t32));
+                                        const delta_real t67 = ((t10 * t32) + (t16 * t34));
+                                        const delta_real t68 = ((t21 - t66) + t67);
+                                        const delta_real t69 = (t68 * t47);
+                                        const delta_real t70 = (0.8660254037844386 * t69);
+                                        const delta_real t71 = (0.5 * t65);
+                                        const delta_real t72 = (t42 * (t44 * (2.0 * (k->c[12] * (t44 * (t42 * (t70 + t71)))))));
+                                        const delta_real t73 = ((2.0 * (t45 * t65)) - (0.5 * t72));
+                                        const delta_real t74 = (t51 * t65);
+                                        const delta_real t75 = (2.0 * (t59 * t65));
+                                        const delta_real t76 = (t56 * (t58 * (2.0 * (k->c[12] * (t58 * (t56 * (t71 - t70)))))));
+                                        const delta_real t77 = (0.5 * t76);
+                                        const delta_real t78 = (t38 * (t73 + (((k->c[13] * (t74 - (t34 * (t51 * (t34 * t74))))) + (k->c[28] * t65)) + (t75 - t77))));
+                                        const delta_real t79 = (2.0 * (t45 * t69));
+                                        const delta_real t80 = (0.8660254037844386 * t72);
+                                        const delta_real t81 = (t51 * t69);
+                                        const delta_real t82 = ((2.0 * (t59 * t69)) + (0.8660254037844386 * t76));
+                                        const delta_real t83 = (t38 * ((t79 - t80) + ((((k->c[13] * t81) + (t0 * (k->c[7] + t52))) + (k->c[28] * t69)) + t82)));
+                                        const delta_real t84 = (k->c[32] * t48);
+                                        const delta_real t86 = ((t5 * ((0.8660254037844386 * t40) - (0.5 * t85))) - (t6 * (t32 + t16)));
+                                        const delta_real t87 = (k->c[27] * t69);
+                                        const delta_real t88 = (k->c[30] * t65);
+                                        const delta_real t89 = (((t86 * (k->c[0] * (((t35 * t61) - (t62 * t78)) + (t66 * t83)))) + (t6 * ((k->c[0] * t49) - t84))) + (t5 * ((t87 - t88) + (k->c[0] * ((0.8660254037844386 * t73) + (0.5 * (t80 - t79)))))));
+                                        const delta_real t91 = ((t2 * (((-0.5) * t90) - (0.8660254037844386 * t54))) - (t3 * (t32 + t18)));
+                                        const delta_real t92 = (((t91 * (k->c[0] * (((t36 * t61) + (t63 * t78)) - (t67 * t83)))) + (t3 * ((k->c[0] * t60) - t84))) + (t2 * ((t88 + t87) + (k->c[0] * ((0.8660254037844386 * (t77 - t75)) - (0.5 * t82))))));
+                                        const delta_real t93 = (t86 * t46);
+                                        const delta_real t94 = (t35 * t93);
+                                        const delta_real t95 = (2.0 * (t45 * t94));
+                                        const delta_real t96 = (k->c[11] - (0.7499999999999999 * (t39 * t39)));
+                                        const delta_real t97 = (0.25 * t34);
+                                        const delta_real t98 = (0.8660254037844386 * t39);
+                                        const delta_real t99 = (t96 - (t34 * (t97 + t98)));
+                                        if (!(t99 != 0.0)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t100 = (1.0 / t99);
+                                            const delta_real t101 = (2.0 * (t59 * t94));
+                                            const delta_real t102 = (t38 * (t95 + (((((t6 * (k->c[17] * t100)) + (k->c[13] * (t51 * t94))) + (t6 * k->c[7])) + (k->c[28] * t94)) + t101)));
+                                            const delta_real t103 = (-t62);
+                                            const delta_real t104 = (t103 * t93);
+                                            const delta_real t105 = (t66 * t93);
+                                            const delta_real t106 = (0.8660254037844386 * t105);
+                                            const delta_real t107 = (0.5 * t104);
+                                            const delta_real t108 = (t42 * (t44 * (2.0 * (k->c[12] * (t44 * (t42 * (t106 + t107)))))));
+                                            const delta_real t109 = ((2.0 * (t45 * t104)) - (0.5 * t108));
+                                            const delta_real t110 = (t5 * t100);
+                                            const delta_real t111 = (t51 * t104);
+                                            const delta_real t112 = (2.0 * (t59 * t104));
+                                            const delta_real t113 = (t56 * (t58 * (2.0 * (k->c[12] * (t58 * (t56 * (t107 - t106)))))));
+                                            const delta_real t114 = (0.5 * t113);
+                                            const delta_real t115 = (t38 * (t109 + (((((k->c[29] * t110) + (k->c[13] * (t111 - (t34 * (t51 * (t34 * t111)))))) + (t5 * k->c[34])) + (k->c[28] * t104)) + (t112 - t114))));
+                                            const delta_real t116 = (2.0 * (t45 * t105));
+                                            const delta_real t117 = (0.8660254037844386 * t108);
+                                            const delta_real t118 = ((2.0 * (t59 * t105)) + (0.8660254037844386 * t113));
+                                            const delta_real t119 = (t38 * ((t116 - t117) + (((((k->c[13] * (t51 * t105)) - (k->c[26] * t110)) + (t5 * k->c[33])) + (k->c[28] * t105)) + t118)));
+                                            const delta_real t120 = (k->c[32] * t94);
+                                            const delta_real t121 = (k->c[27] * t105);
+                                            const delta_real t122 = (k->c[30] * t104);
+                                            const delta_real t123 = (((t91 * (k->c[0] * (((t36 * t102) + (t63 * t115)) - (t67 * t119)))) + (t3 * ((k->c[0] * t101) - t120))) + (t2 * ((t122 + t121) + (k->c[0] * ((0.8660254037844386 * (t114 - t112)) - (0.5 * t118))))));
+                                            const delta_real t124 = (t91 * t46);
+                                            const delta_real t125 = (t36 * t124);
+                                            const delta_real t126 = (t96 + (t34 * (t98 - t97)));
+                                            if (!(t126 != 0.0)) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t127 = (1.0 / t126);
+                                                const delta_real t128 = (2.0 * (t59 * t125));
+                                                const delta_real t129 = (t63 * t124);
+                                                const delta_real t130 = (-t67);
+                                                const delta_real t131 = (t130 * t124);
+                                                const delta_real t132 = (0.8660254037844386 * t131);
+                                                const delta_real t133 = (0.5 * t129);
+                                                const delta_real t134 = (t42 * (t44 * (2.0 * (k->c[12] * (t44 * (t42 * (t132 + t133)))))));
+                                                const delta_real t135 = (t51 * t129);
+                                                const delta_real t136 = (t2 * t127);
+                                                const delta_real t137 = (2.0 * (t59 * t129));
+                                                const delta_real t138 = (t56 * (t58 * (2.0 * (k->c[12] * (t58 * (t56 * (t133 - t132)))))));
+                                                const delta_real t139 = (0.5 * t138);
+                                                const delta_real t140 = ((2.0 * (t59 * t131)) + (0.8660254037844386 * t138));
+                                                const delta_real a11 = (((k->c[10] + ((t33 * (k->c[0] * (((t37 * t61) + (t64 * t78)) + (t68 * t83)))) + (k->c[18] * t51))) + (t1 * ((k->c[17] * t53) - t84))) + (t0 * ((k->c[17] * t81) + (k->c[9] * t69))));
+                                                const delta_real a12 = t89;
+                                                const delta_real a13 = t92;
+                                                const delta_real a21 = t89;
+                                                const delta_real a22 = (((k->c[35] + ((t86 * (k->c[0] * (((t35 * t102) + (t103 * t115)) + (t66 * t119)))) + (k->c[18] * t100))) + (t6 * ((k->c[0] * t95) - t120))) + (t5 * ((t121 - t122) + (k->c[0] * ((0.8660254037844386 * t109) + (0.5 * (t117 - t116)))))));
+                                                const delta_real a23 = t123;
+                                                const delta_real a31 = t92;
+                                                const delta_real a32 = t123;
+                                                const delta_real a33 = (((k->c[35] + ((t91 * (k->c[0] * (((t36 * (t38 * ((2.0 * (t45 * t125)) + (((((t3 * (k->c[17] * t127)) + (k->c[13] * (t51 * t125))) + (t3 * k->c[7])) + (k->c[28] * t125)) + t128)))) + (t63 * (t38 * (((2.0 * (t45 * t129)) - (0.5 * t134)) + (((((k->c[13] * (t135 - (t34 * (t51 * (t34 * t135))))) - (k->c[29] * t136)) + (t2 * k->c[47])) + (k->c[28] * t129)) + (t137 - t139)))))) + (t130 * (t38 * (((2.0 * (t45 * t131)) - (0.8660254037844386 * t134)) + (((((k->c[13] * (t51 * t131)) - (k->c[26] * t136)) + (t2 * k->c[33])) + (k->c[28] * t131)) + t140))))))) + (k->c[18] * t127))) + (t3 * ((k->c[0] * t128) - (k->c[32] * t125)))) + (t2 * (((k->c[30] * t129) + (k->c[27] * t131)) + (k->c[0] * ((0.8660254037844386 * (t139 - t137)) - (0.5 * t140))))));
+                                                if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
+                                                    status = DELTA_EINVAL;
+                                                } else {
+                                                    mass[0] = a11;
+                                                    mass[1] = a12;
+                                                    mass[2] = a13;
+                                                    mass[3] = a21;
+                                                    mass[4] = a22;
+                                                    mass[5] = a23;
+                                                    mass[6] = a31;
+                                                    mass[7] = a32;
+                                                    mass[8] = a33;
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
-        } else if (!(fabs(det_phi_x) > k->c[84])) {
-            if (delta_fp_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[85])) {
-            if (delta_fp_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[85])) {
-            if (delta_fp_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[85])) {
-            if (delta_fp_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
-            status = DELTA_EINVAL;
-        } else {
-            mass[0] = a11;
-            mass[1] = a12;
-            mass[2] = a13;
-            mass[3] = a21;
-            mass[4] = a22;
-            mass[5] = a23;
-            mass[6] = a31;
-            mass[7] = a32;
-            mass[8] = a33;
         }
     }
     return status;
@@ -2369,159 +2382,157 @@ int delta_fp_energy_joint(const delta_fp_coeffs *k,
                           delta_real energy[2])
 {
     int status = DELTA_OK;
-    if (!k || !energy) {
+    if (!k || !th || !thd || !energy || !delta_bounded3(th) || !delta_bounded3(thd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[2], &t0, &t1);
-        const delta_real t2 = (t1 * k->c[25]);
         delta_real t3;
         delta_real t4;
         delta_sincos(th[0], &t3, &t4);
-        const delta_real t5 = (k->c[0] * t4);
-        const delta_real t6 = (k->c[21] + (t1 * k->c[23]));
         delta_real t7;
         delta_real t8;
         delta_sincos(th[1], &t7, &t8);
+        const delta_real t6 = (k->c[21] + (t1 * k->c[23]));
         const delta_real t9 = (t8 * k->c[25]);
+        const delta_real t5 = (k->c[0] * t4);
         const delta_real t10 = (k->c[52] - t5);
         const delta_real t11 = (k->c[21] + (t8 * k->c[23]));
+        const delta_real t2 = (t1 * k->c[25]);
         const delta_real t12 = (t10 - t2);
         const delta_real t13 = ((t6 * (t9 - t10)) - (t11 * t12));
-        const delta_real t14 = (0.5 / t13);
-        const delta_real t15 = (t10 - t9);
+        const delta_real t28 = (t13 * t13);
         const delta_real t16 = (k->c[0] * t3);
-        const delta_real t17 = (k->c[0] * t7);
-        const delta_real t18 = (t16 - t17);
-        const delta_real t19 = (((t15 * t15) + (t11 * t11)) + (t18 * t18));
         const delta_real t20 = (k->c[0] * t0);
         const delta_real t21 = (t16 - t20);
-        const delta_real t22 = (((t12 * t12) + (t6 * t6)) + (t21 * t21));
-        const delta_real t23 = (t14 * (-((t6 * t19) + (t11 * t22))));
+        const delta_real t17 = (k->c[0] * t7);
+        const delta_real t18 = (t16 - t17);
         const delta_real t24 = ((t11 * t21) + (t6 * t18));
+        const delta_real t15 = (t10 - t9);
         const delta_real t25 = ((t18 * t12) - (t15 * t21));
-        const delta_real t26 = (t14 * ((t15 * t22) - (t12 * t19)));
-        const delta_real t27 = ((t24 * t23) + (t25 * t26));
-        const delta_real t28 = (t13 * t13);
         const delta_real t29 = (((t24 * t24) + (t25 * t25)) + t28);
-        const delta_real t30 = ((t27 * t27) - (t29 * (((t23 * t23) + (t26 * t26)) - k->c[11])));
-        const delta_real t31 = (delta_sign(t13) * sqrt(t30));
-        const delta_real t32 = ((t27 + t31) * (1.0 / t29));
-        const delta_real t33 = (t24 * t32);
-        const delta_real t34 = (t23 - t33);
-        const delta_real t35 = ((k->c[51] + t5) + t34);
-        const delta_real t36 = (t26 - (t25 * t32));
-        const delta_real t37 = (t6 + t36);
-        const delta_real t38 = (0.5 * t37);
-        const delta_real t39 = ((0.8660254037844386 * ((k->c[24] + t2) + t35)) - t38);
-        const delta_real t40 = (1.0 / (k->c[11] - (t39 * t39)));
-        const delta_real t41 = (t13 * t32);
-        const delta_real t42 = ((t21 * t36) - (t6 * t41));
-        const delta_real t43 = ((t11 * t41) + (t18 * t36));
-        const delta_real t44 = (k->c[0] * (t31 * (1.0 / t30)));
-        const delta_real t45 = (thd[0] * (((t3 * t34) - (t4 * t41)) * t44));
-        const delta_real t46 = (t36 - t11);
-        const delta_real t47 = (t34 - t15);
-        const delta_real t48 = (thd[1] * (((t7 * ((0.8660254037844386 * t46) - (0.5 * t47))) - (t8 * (t41 + t18))) * t44));
-        const delta_real t49 = (t34 - t12);
-        const delta_real t50 = (thd[2] * (((t0 * (((-0.5) * t49) - (0.8660254037844386 * t37))) - (t1 * (t41 + t21))) * t44));
-        const delta_real t51 = (((((t24 - t42) + t43) * t45) + (t42 * t48)) - (t43 * t50));
-        const delta_real t52 = (thd[2] * t0);
-        const delta_real t53 = (t52 * k->c[25]);
-        const delta_real t54 = (t51 - t53);
-        const delta_real t55 = ((t12 * t41) + (t21 * t34));
-        const delta_real t56 = ((t18 * t34) + (t15 * t41));
-        const delta_real t57 = (((((t25 + t55) - t56) * t45) - (t55 * t48)) + (t56 * t50));
-        const delta_real t58 = (t52 * k->c[23]);
-        const delta_real t59 = (t57 - t58);
-        const delta_real t60 = (k->c[0] * (thd[2] * t1));
-        const delta_real t61 = ((t6 * (t33 - t23)) - (t12 * t36));
-        const delta_real t62 = ((t15 * t36) - (t11 * t34));
-        const delta_real t63 = (((((t13 - t61) - t62) * t45) + (t61 * t48)) + (t62 * t50));
-        const delta_real t64 = (t60 + t63);
-        const delta_real t65 = (t40 * (t39 * ((0.8660254037844386 * t54) - (0.5 * t59))));
-        const delta_real t66 = (0.5 * t46);
-        const delta_real t67 = (((-0.8660254037844386) * ((k->c[24] + t9) + t35)) - t66);
-        const delta_real t68 = (1.0 / (k->c[11] - (t67 * t67)));
-        const delta_real t69 = (thd[1] * t7);
-        const delta_real t70 = (t69 * k->c[25]);
-        const delta_real t71 = (t51 - t70);
-        const delta_real t72 = (t69 * k->c[23]);
-        const delta_real t73 = (t72 + t57);
-        const delta_real t74 = (k->c[0] * (thd[1] * t8));
-        const delta_real t75 = (t74 + t63);
-        const delta_real t76 = (t68 * (t67 * (((-0.8660254037844386) * t71) - (0.5 * t73))));
-        const delta_real t77 = (t57 * t57);
-        const delta_real t78 = (k->c[0] * (thd[0] * t3));
-        const delta_real t79 = (t78 + t51);
-        const delta_real t80 = ((k->c[69] * t79) - t78);
-        const delta_real t81 = (k->c[69] * t57);
-        const delta_real t82 = (k->c[0] * (thd[0] * t4));
-        const delta_real t83 = (t82 + t63);
-        const delta_real t84 = ((k->c[69] * t83) - t82);
-        const delta_real t85 = (t70 + (k->c[69] * t71));
-        const delta_real t86 = ((k->c[69] * t73) - t72);
-        const delta_real t87 = ((k->c[69] * t75) - t74);
-        const delta_real t88 = (t53 + (k->c[69] * t54));
-        const delta_real t89 = (t58 + (k->c[69] * t59));
-        const delta_real t90 = ((k->c[69] * t64) - t60);
-        const delta_real t91 = (k->c[11] - (t36 * t36));
-        const delta_real t92 = (1.0 / t91);
-        const delta_real t93 = (t92 * (t36 * t57));
-        const delta_real t94 = (t16 + t41);
-        const delta_real t95 = (-t94);
-        const delta_real t96 = (((-0.8660254037844386) * t47) - t66);
-        const delta_real t97 = ((0.8660254037844386 * t49) - t38);
-        const delta_real kinetic = ((k->c[12] * ((t40 * (((t54 * t54) + (t59 * t59)) + (t64 * t64))) - (t65 * t65))) + ((k->c[12] * ((t68 * (((t71 * t71) + (t73 * t73)) + (t75 * t75))) - (t76 * t76))) + ((((((thd[2] * (thd[2] * k->c[65])) + ((thd[1] * (thd[1] * k->c[65])) + ((thd[0] * (thd[0] * k->c[65])) + (k->c[67] * ((t77 + (t51 * t51)) + (t63 * t63)))))) + (k->c[68] * (((t80 * t80) + (t81 * t81)) + (t84 * t84)))) + (k->c[68] * (((t85 * t85) + (t86 * t86)) + (t87 * t87)))) + (k->c[68] * (((t88 * t88) + (t89 * t89)) + (t90 * t90)))) + (k->c[12] * ((t92 * ((t77 + (t79 * t79)) + (t83 * t83))) - (t93 * t93))))));
-        const delta_real potential = (k->c[63] * (((((((k->c[66] * t95) - (k->c[64] * t3)) + (k->c[62] * ((k->c[69] * (t16 - t94)) - t16))) - (k->c[64] * t7)) + (k->c[62] * ((k->c[69] * (t17 + t95)) - t17))) - (k->c[64] * t0)) + (k->c[62] * ((k->c[69] * (t20 + t95)) - t20))));
         const delta_real gram_z = (t28 * t29);
-        const delta_real fk_disc = t30;
-        const delta_real det_phi_x = (-t31);
-        const delta_real passive1 = t91;
-        const delta_real passive2 = (k->c[11] - (t96 * t96));
-        const delta_real passive3 = (k->c[11] - (t97 * t97));
         if (!(fabs(gram_z) > k->c[86])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t14 = (0.5 / t13);
+            const delta_real t19 = (((t15 * t15) + (t11 * t11)) + (t18 * t18));
+            const delta_real t22 = (((t12 * t12) + (t6 * t6)) + (t21 * t21));
+            const delta_real t23 = (t14 * (-((t6 * t19) + (t11 * t22))));
+            const delta_real t26 = (t14 * ((t15 * t22) - (t12 * t19)));
+            const delta_real t27 = ((t24 * t23) + (t25 * t26));
+            const delta_real t30 = ((t27 * t27) - (t29 * (((t23 * t23) + (t26 * t26)) - k->c[11])));
+            const delta_real fk_disc = t30;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t31 = (delta_sign(t13) * sqrt(t30));
+                const delta_real det_phi_x = (-t31);
+                if (!(fabs(det_phi_x) > k->c[84])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t32 = ((t27 + t31) * (1.0 / t29));
+                    const delta_real t36 = (t26 - (t25 * t32));
+                    const delta_real t93 = (k->c[11] - (t36 * t36));
+                    const delta_real passive1 = t93;
+                    if (!(passive1 > k->c[85])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t33 = (t24 * t32);
+                        const delta_real t34 = (t23 - t33);
+                        const delta_real t48 = (t34 - t15);
+                        const delta_real t47 = (t36 - t11);
+                        const delta_real t67 = (0.5 * t47);
+                        const delta_real t98 = (((-0.8660254037844386) * t48) - t67);
+                        const delta_real passive2 = (k->c[11] - (t98 * t98));
+                        if (!(passive2 > k->c[85])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t50 = (t34 - t12);
+                            const delta_real t37 = (t6 + t36);
+                            const delta_real t38 = (0.5 * t37);
+                            const delta_real t99 = ((0.8660254037844386 * t50) - t38);
+                            const delta_real passive3 = (k->c[11] - (t99 * t99));
+                            if (!(passive3 > k->c[85])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t35 = ((k->c[51] + t5) + t34);
+                                const delta_real t39 = ((0.8660254037844386 * ((k->c[24] + t2) + t35)) - t38);
+                                const delta_real t40 = (k->c[11] - (t39 * t39));
+                                if (!(t40 != 0.0)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t41 = (1.0 / t40);
+                                    const delta_real t42 = (t13 * t32);
+                                    const delta_real t43 = ((t21 * t36) - (t6 * t42));
+                                    const delta_real t44 = ((t11 * t42) + (t18 * t36));
+                                    const delta_real t45 = (k->c[0] * (t31 * (1.0 / t30)));
+                                    const delta_real t46 = (thd[0] * (((t3 * t34) - (t4 * t42)) * t45));
+                                    const delta_real t49 = (thd[1] * (((t7 * ((0.8660254037844386 * t47) - (0.5 * t48))) - (t8 * (t42 + t18))) * t45));
+                                    const delta_real t51 = (thd[2] * (((t0 * (((-0.5) * t50) - (0.8660254037844386 * t37))) - (t1 * (t42 + t21))) * t45));
+                                    const delta_real t52 = (((((t24 - t43) + t44) * t46) + (t43 * t49)) - (t44 * t51));
+                                    const delta_real t53 = (thd[2] * t0);
+                                    const delta_real t54 = (t53 * k->c[25]);
+                                    const delta_real t55 = (t52 - t54);
+                                    const delta_real t56 = ((t12 * t42) + (t21 * t34));
+                                    const delta_real t57 = ((t18 * t34) + (t15 * t42));
+                                    const delta_real t58 = (((((t25 + t56) - t57) * t46) - (t56 * t49)) + (t57 * t51));
+                                    const delta_real t59 = (t53 * k->c[23]);
+                                    const delta_real t60 = (t58 - t59);
+                                    const delta_real t61 = (k->c[0] * (thd[2] * t1));
+                                    const delta_real t62 = ((t6 * (t33 - t23)) - (t12 * t36));
+                                    const delta_real t63 = ((t15 * t36) - (t11 * t34));
+                                    const delta_real t64 = (((((t13 - t62) - t63) * t46) + (t62 * t49)) + (t63 * t51));
+                                    const delta_real t65 = (t61 + t64);
+                                    const delta_real t66 = (t41 * (t39 * ((0.8660254037844386 * t55) - (0.5 * t60))));
+                                    const delta_real t68 = (((-0.8660254037844386) * ((k->c[24] + t9) + t35)) - t67);
+                                    const delta_real t69 = (k->c[11] - (t68 * t68));
+                                    if (!(t69 != 0.0)) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        const delta_real t70 = (1.0 / t69);
+                                        const delta_real t71 = (thd[1] * t7);
+                                        const delta_real t72 = (t71 * k->c[25]);
+                                        const delta_real t73 = (t52 - t72);
+                                        const delta_real t74 = (t71 * k->c[23]);
+                                        const delta_real t75 = (t74 + t58);
+                                        const delta_real t76 = (k->c[0] * (thd[1] * t8));
+                                        const delta_real t77 = (t76 + t64);
+                                        const delta_real t78 = (t70 * (t68 * (((-0.8660254037844386) * t73) - (0.5 * t75))));
+                                        const delta_real t79 = (t58 * t58);
+                                        const delta_real t80 = (k->c[0] * (thd[0] * t3));
+                                        const delta_real t81 = (t80 + t52);
+                                        const delta_real t82 = ((k->c[69] * t81) - t80);
+                                        const delta_real t83 = (k->c[69] * t58);
+                                        const delta_real t84 = (k->c[0] * (thd[0] * t4));
+                                        const delta_real t85 = (t84 + t64);
+                                        const delta_real t86 = ((k->c[69] * t85) - t84);
+                                        const delta_real t87 = (t72 + (k->c[69] * t73));
+                                        const delta_real t88 = ((k->c[69] * t75) - t74);
+                                        const delta_real t89 = ((k->c[69] * t77) - t76);
+                                        const delta_real t90 = (t54 + (k->c[69] * t55));
+                                        const delta_real t91 = (t59 + (k->c[69] * t60));
+                                        const delta_real t92 = ((k->c[69] * t65) - t61);
+                                        const delta_real t94 = (1.0 / t93);
+                                        const delta_real t95 = (t94 * (t36 * t58));
+                                        const delta_real t96 = (t16 + t42);
+                                        const delta_real t97 = (-t96);
+                                        const delta_real kinetic = ((k->c[12] * ((t41 * (((t55 * t55) + (t60 * t60)) + (t65 * t65))) - (t66 * t66))) + ((k->c[12] * ((t70 * (((t73 * t73) + (t75 * t75)) + (t77 * t77))) - (t78 * t78))) + ((((((thd[2] * (thd[2] * k->c[65])) + ((thd[1] * (thd[1] * k->c[65])) + ((thd[0] * (thd[0] * k->c[65])) + (k->c[67] * ((t79 + (t52 * t52)) + (t64 * t64)))))) + (k->c[68] * (((t82 * t82) + (t83 * t83)) + (t86 * t86)))) + (k->c[68] * (((t87 * t87) + (t88 * t88)) + (t89 * t89)))) + (k->c[68] * (((t90 * t90) + (t91 * t91)) + (t92 * t92)))) + (k->c[12] * ((t94 * ((t79 + (t81 * t81)) + (t85 * t85))) - (t95 * t95))))));
+                                        const delta_real potential = (k->c[63] * (((((((k->c[66] * t97) - (k->c[64] * t3)) + (k->c[62] * ((k->c[69] * (t16 - t96)) - t16))) - (k->c[64] * t7)) + (k->c[62] * ((k->c[69] * (t17 + t97)) - t17))) - (k->c[64] * t0)) + (k->c[62] * ((k->c[69] * (t20 + t97)) - t20))));
+                                        if (!(isfinite(kinetic) && isfinite(potential))) {
+                                            status = DELTA_EINVAL;
+                                        } else {
+                                            energy[0] = kinetic;
+                                            energy[1] = potential;
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
-        } else if (!(fabs(det_phi_x) > k->c[84])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(kinetic) && isfinite(potential))) {
-            status = DELTA_EINVAL;
-        } else {
-            energy[0] = kinetic;
-            energy[1] = potential;
         }
     }
     return status;
@@ -2532,427 +2543,435 @@ int delta_fp_regressor_joint(const delta_fp_coeffs *k,
                              delta_real Y[51])
 {
     int status = DELTA_OK;
-    if (!k || !Y) {
+    if (!k || !th || !thd || !thdd || !Y || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[2], &t0, &t1);
-        const delta_real t2 = (k->c[21] + (t1 * k->c[23]));
         delta_real t3;
         delta_real t4;
         delta_sincos(th[1], &t3, &t4);
-        const delta_real t5 = (t4 * k->c[25]);
         delta_real t6;
         delta_real t7;
         delta_sincos(th[0], &t6, &t7);
+        const delta_real t2 = (k->c[21] + (t1 * k->c[23]));
+        const delta_real t5 = (t4 * k->c[25]);
         const delta_real t8 = (k->c[0] * t7);
         const delta_real t9 = (k->c[52] - t8);
         const delta_real t10 = (k->c[21] + (t4 * k->c[23]));
         const delta_real t11 = (t1 * k->c[25]);
         const delta_real t12 = (t9 - t11);
         const delta_real t13 = ((t2 * (t5 - t9)) - (t10 * t12));
-        const delta_real t14 = (0.5 / t13);
-        const delta_real t15 = (t9 - t5);
-        const delta_real t16 = (k->c[0] * (t6 - t3));
-        const delta_real t17 = (((t15 * t15) + (t10 * t10)) + (t16 * t16));
-        const delta_real t18 = (k->c[0] * (t6 - t0));
-        const delta_real t19 = (((t12 * t12) + (t2 * t2)) + (t18 * t18));
-        const delta_real t20 = (t14 * (-((t2 * t17) + (t10 * t19))));
-        const delta_real t21 = ((t10 * t18) + (t2 * t16));
-        const delta_real t22 = ((t16 * t12) - (t15 * t18));
-        const delta_real t23 = (t14 * ((t15 * t19) - (t12 * t17)));
-        const delta_real t24 = ((t21 * t20) + (t22 * t23));
         const delta_real t25 = (t13 * t13);
+        const delta_real t18 = (k->c[0] * (t6 - t0));
+        const delta_real t16 = (k->c[0] * (t6 - t3));
+        const delta_real t21 = ((t10 * t18) + (t2 * t16));
+        const delta_real t15 = (t9 - t5);
+        const delta_real t22 = ((t16 * t12) - (t15 * t18));
         const delta_real t26 = (((t21 * t21) + (t22 * t22)) + t25);
-        const delta_real t27 = ((t24 * t24) - (t26 * (((t20 * t20) + (t23 * t23)) - k->c[11])));
-        const delta_real t28 = (delta_sign(t13) * sqrt(t27));
-        const delta_real t29 = ((t24 + t28) * (1.0 / t26));
-        const delta_real t30 = (t20 - (t21 * t29));
-        const delta_real t31 = (t23 - (t22 * t29));
-        const delta_real t32 = (-((t2 * t30) + (t12 * t31)));
-        const delta_real t33 = ((t15 * t31) - (t10 * t30));
-        const delta_real t34 = ((t13 - t32) - t33);
-        const delta_real t35 = (t13 * t29);
-        const delta_real t36 = ((t6 * t30) - (t7 * t35));
-        const delta_real t37 = (t28 * (1.0 / t27));
-        const delta_real t38 = (k->c[0] * t37);
-        const delta_real t39 = (t36 * t38);
-        const delta_real t40 = (t34 * t39);
-        const delta_real t41 = ((t12 * t35) + (t18 * t30));
-        const delta_real t42 = ((t16 * t30) + (t15 * t35));
-        const delta_real t43 = ((t22 + t41) - t42);
-        const delta_real t44 = (thd[0] * t39);
-        const delta_real t45 = (t31 - t10);
-        const delta_real t46 = (t30 - t15);
-        const delta_real t47 = ((0.8660254037844386 * t45) - (0.5 * t46));
-        const delta_real t48 = (t35 + t16);
-        const delta_real t49 = ((t3 * t47) - (t4 * t48));
-        const delta_real t50 = (t49 * t38);
-        const delta_real t51 = (thd[1] * t50);
-        const delta_real t52 = (t30 - t12);
-        const delta_real t53 = (t2 + t31);
-        const delta_real t54 = (((-0.5) * t52) - (0.8660254037844386 * t53));
-        const delta_real t55 = (t35 + t18);
-        const delta_real t56 = ((t0 * t54) - (t1 * t55));
-        const delta_real t57 = (t56 * t38);
-        const delta_real t58 = (thd[2] * t57);
-        const delta_real t59 = (((t43 * t44) - (t41 * t51)) + (t42 * t58));
-        const delta_real t60 = (t59 * t59);
-        const delta_real t61 = ((t18 * t31) - (t2 * t35));
-        const delta_real t62 = ((t10 * t35) + (t16 * t31));
-        const delta_real t63 = ((t21 - t61) + t62);
-        const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
-        const delta_real t65 = (t64 * t64);
-        const delta_real t66 = (((t34 * t44) + (t32 * t51)) + (t33 * t58));
-        const delta_real t67 = (t66 * t66);
-        const delta_real t68 = ((t60 + t65) + t67);
-        const delta_real t69 = ((t7 * t66) + (t6 * t64));
-        const delta_real t70 = (t68 + (k->c[0] * ((thd[0] * ((2.0 * t69) + (thd[0] * ((k->c[0] + (t7 * t30)) + (t6 * t35))))) + (thdd[0] * t36))));
-        const delta_real t71 = (t4 * t66);
-        const delta_real t72 = (0.8660254037844386 * t59);
-        const delta_real t73 = (0.5 * t64);
-        const delta_real t74 = (t68 + (k->c[0] * ((thd[1] * ((2.0 * (t71 + (t3 * (t72 - t73)))) + (thd[1] * ((k->c[0] + (t4 * t47)) + (t3 * t48))))) + (thdd[1] * t49))));
-        const delta_real t75 = (t1 * t66);
-        const delta_real t76 = (t68 + (k->c[0] * ((thd[2] * ((2.0 * (t75 - (t0 * (t73 + t72)))) + (thd[2] * ((k->c[0] + (t1 * t54)) + (t0 * t55))))) + (thdd[2] * t56))));
-        const delta_real t77 = (t37 * (((t34 * t70) + (t32 * t74)) + (t33 * t76)));
-        const delta_real t78 = (t37 * (((t43 * t70) - (t41 * t74)) + (t42 * t76)));
-        const delta_real t79 = (t43 * t39);
-        const delta_real t80 = (t37 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
-        const delta_real t81 = (t63 * t39);
-        const delta_real t82 = (((t77 * t40) + (t78 * t79)) + (t80 * t81));
-        const delta_real t83 = ((k->c[63] * t40) + (0.5 * (2.0 * t82)));
-        const delta_real t84 = (thd[2] * t0);
-        const delta_real t85 = (t64 - (t84 * k->c[25]));
-        const delta_real t86 = (t59 - (t84 * k->c[23]));
-        const delta_real t87 = ((0.8660254037844386 * t85) - (0.5 * t86));
-        const delta_real t88 = ((k->c[51] + t8) + t30);
-        const delta_real t89 = (0.5 * t53);
-        const delta_real t90 = ((0.8660254037844386 * ((k->c[24] + t11) + t88)) - t89);
-        const delta_real t91 = (2.0 * t90);
-        const delta_real t92 = (1.0 / (k->c[11] - (t90 * t90)));
-        const delta_real t93 = (t92 * t92);
-        const delta_real t94 = ((t87 * t91) * t93);
-        const delta_real t95 = (2.0 * t85);
-        const delta_real t96 = (2.0 * t86);
-        const delta_real t97 = ((k->c[0] * (thd[2] * t1)) + t66);
-        const delta_real t98 = (2.0 * t97);
-        const delta_real t99 = (thd[2] * thd[2]);
-        const delta_real t100 = ((thdd[2] * t0) + (t1 * t99));
-        const delta_real t101 = (t80 - (k->c[25] * t100));
-        const delta_real t102 = (t78 - (t100 * k->c[23]));
-        const delta_real t103 = (2.0 * (((t90 * t87) * t94) + (t92 * ((t87 * t87) + (t90 * ((0.8660254037844386 * t101) - (0.5 * t102)))))));
-        const delta_real t104 = (0.5 * t79);
-        const delta_real t105 = (0.8660254037844386 * t81);
-        const delta_real t106 = (t104 - t105);
-        const delta_real t107 = (2.0 * t101);
-        const delta_real t108 = (2.0 * t102);
-        const delta_real t109 = (thdd[2] * t1);
-        const delta_real t110 = (2.0 * ((k->c[0] * (t109 - (thd[2] * t84))) + t77));
-        const delta_real t111 = (((t85 * t85) + (t86 * t86)) + (t97 * t97));
-        const delta_real t112 = (thd[1] * t3);
-        const delta_real t113 = (t64 - (t112 * k->c[25]));
-        const delta_real t114 = ((t112 * k->c[23]) + t59);
-        const delta_real t115 = (((-0.8660254037844386) * t113) - (0.5 * t114));
-        const delta_real t116 = (0.5 * t45);
-        const delta_real t117 = (((-0.8660254037844386) * ((k->c[24] + t5) + t88)) - t116);
-        const delta_real t118 = (2.0 * t117);
-        const delta_real t119 = (1.0 / (k->c[11] - (t117 * t117)));
-        const delta_real t120 = (t119 * t119);
-        const delta_real t121 = ((t115 * t118) * t120);
-        const delta_real t122 = (2.0 * t113);
-        const delta_real t123 = (2.0 * t114);
-        const delta_real t124 = ((k->c[0] * (thd[1] * t4)) + t66);
-        const delta_real t125 = (2.0 * t124);
-        const delta_real t126 = (thdd[1] * t3);
-        const delta_real t127 = (thd[1] * thd[1]);
-        const delta_real t128 = (t4 * t127);
-        const delta_real t129 = (t126 + t128);
-        const delta_real t130 = (t80 - (k->c[25] * t129));
-        const delta_real t131 = ((k->c[23] * t129) + t78);
-        const delta_real t132 = (2.0 * (((t117 * t115) * t121) + (t119 * ((t115 * t115) + (t117 * (((-0.8660254037844386) * t130) - (0.5 * t131)))))));
-        const delta_real t133 = (t105 + t104);
-        const delta_real t134 = (2.0 * t130);
-        const delta_real t135 = (2.0 * t131);
-        const delta_real t136 = (thdd[1] * t4);
-        const delta_real t137 = (2.0 * ((k->c[0] * (t136 - (thd[1] * t112))) + t77));
-        const delta_real t138 = (((t113 * t113) + (t114 * t114)) + (t124 * t124));
-        const delta_real t139 = (k->c[11] - (t31 * t31));
-        const delta_real t140 = (1.0 / t139);
-        const delta_real t141 = (t140 * t79);
-        const delta_real t142 = (t140 * (t31 * t141));
-        const delta_real t143 = (thd[0] * t142);
-        const delta_real t144 = (t140 * (t31 * t60));
-        const delta_real t145 = (t31 * t142);
-        const delta_real t146 = (t144 * t145);
-        const delta_real t147 = (thdd[0] * t7);
-        const delta_real t148 = (t140 * t40);
-        const delta_real t149 = (thd[0] * t6);
-        const delta_real t150 = (thd[0] * t148);
-        const delta_real t151 = (thdd[0] * t6);
-        const delta_real t152 = (t140 * t81);
-        const delta_real t153 = (thd[0] * t7);
-        const delta_real t154 = (thd[0] * t152);
-        const delta_real t155 = (t65 + t67);
-        const delta_real t156 = ((t6 * t80) + (t7 * t77));
-        const delta_real t157 = (t140 * (t31 * (t59 * t66)));
-        const delta_real t158 = (t140 * (t31 * (t64 * t59)));
-        const delta_real t159 = (t140 * (t31 * (t59 * t140)));
-        const delta_real t160 = (t140 * (t31 * (t7 * t59)));
-        const delta_real t161 = (t140 * (t31 * (t6 * t59)));
-        const delta_real t162 = (t126 + (t100 + t128));
-        const delta_real t163 = (t162 * t81);
-        const delta_real t164 = (thd[0] * thd[0]);
-        const delta_real t165 = (t151 + (t7 * t164));
-        const delta_real t166 = ((thdd[0] * k->c[0]) + (t165 * t81));
-        const delta_real t167 = ((t100 - t128) - t126);
-        const delta_real t168 = (t167 * t79);
-        const delta_real t169 = ((((((t0 * t99) - t109) + (t3 * t127)) - t136) + (t6 * t164)) - t147);
-        const delta_real t170 = (t169 * t40);
-        const delta_real t171 = (k->c[0] * t156);
-        const delta_real t172 = (t82 + (t82 + (t82 + t171)));
-        const delta_real t173 = (t32 * t50);
-        const delta_real t174 = ((-t41) * t50);
-        const delta_real t175 = (t61 * t50);
-        const delta_real t176 = (((t77 * t173) + (t78 * t174)) + (t80 * t175));
-        const delta_real t177 = ((k->c[63] * t173) + (0.5 * (2.0 * t176)));
-        const delta_real t178 = (0.5 * t174);
-        const delta_real t179 = (0.8660254037844386 * t175);
-        const delta_real t180 = (t178 - t179);
-        const delta_real t181 = (t179 + t178);
-        const delta_real t182 = (k->c[11] - (0.7499999999999999 * (t88 * t88)));
-        const delta_real t183 = (0.25 * t31);
-        const delta_real t184 = (0.8660254037844386 * t88);
-        const delta_real t185 = (1.0 / (t182 - (t31 * (t183 + t184))));
-        const delta_real t186 = (k->c[0] * (thdd[1] * t185));
-        const delta_real t187 = (t185 * t185);
-        const delta_real t188 = (t59 * t187);
-        const delta_real t189 = (t31 * t188);
-        const delta_real t190 = (k->c[0] * (thd[1] * t189));
-        const delta_real t191 = (t3 * t59);
-        const delta_real t192 = (t64 * t187);
-        const delta_real t193 = (t3 * t192);
-        const delta_real t194 = (t59 * t193);
-        const delta_real t195 = (k->c[0] * (t31 * t194));
-        const delta_real t196 = (thd[1] * t192);
-        const delta_real t197 = (k->c[0] * (t88 * t196));
-        const delta_real t198 = (k->c[0] * (t88 * t194));
-        const delta_real t199 = (t66 * (t4 * t192));
-        const delta_real t200 = (t64 * t193);
-        const delta_real t201 = (t88 * t188);
-        const delta_real t202 = (k->c[0] * ((t31 * t196) + (thd[1] * t201)));
-        const delta_real t203 = (t140 * t174);
-        const delta_real t204 = (t140 * (t31 * t203));
-        const delta_real t205 = (thd[0] * t204);
-        const delta_real t206 = (t31 * t204);
-        const delta_real t207 = (t144 * t206);
-        const delta_real t208 = (t140 * t173);
-        const delta_real t209 = (thd[0] * t208);
-        const delta_real t210 = (t140 * t175);
-        const delta_real t211 = (thd[0] * t210);
-        const delta_real t212 = (t3 * t185);
-        const delta_real t213 = (t4 * t77);
-        const delta_real t214 = ((t162 * t175) - (thdd[1] * k->c[25]));
-        const delta_real t215 = (t165 * t175);
-        const delta_real t216 = (t167 * t174);
-        const delta_real t217 = (t169 * t173);
-        const delta_real t218 = (0.5 * (k->c[0] * (t3 * t80)));
-        const delta_real t219 = ((0.8660254037844386 * (k->c[0] * (t3 * t78))) + (k->c[0] * t213));
-        const delta_real t220 = (t176 + (t176 + (t176 + (t219 - t218))));
-        const delta_real t221 = (t33 * t57);
-        const delta_real t222 = (t42 * t57);
-        const delta_real t223 = (-(t62 * t57));
-        const delta_real t224 = (((t77 * t221) + (t78 * t222)) + (t80 * t223));
-        const delta_real t225 = ((k->c[63] * t221) + (0.5 * (2.0 * t224)));
-        const delta_real t226 = (0.5 * t222);
-        const delta_real t227 = (0.8660254037844386 * t223);
-        const delta_real t228 = (t226 - t227);
-        const delta_real t229 = (t227 + t226);
-        const delta_real t230 = (1.0 / (t182 + (t31 * (t184 - t183))));
-        const delta_real t231 = (k->c[0] * (thdd[2] * t230));
-        const delta_real t232 = (t230 * t230);
-        const delta_real t233 = (t59 * t232);
-        const delta_real t234 = (t31 * t233);
-        const delta_real t235 = (k->c[0] * (thd[2] * t234));
-        const delta_real t236 = (t64 * t232);
-        const delta_real t237 = (t0 * t236);
-        const delta_real t238 = (t59 * t237);
-        const delta_real t239 = (k->c[0] * (t31 * t238));
-        const delta_real t240 = (t0 * t59);
-        const delta_real t241 = (thd[2] * t236);
-        const delta_real t242 = (k->c[0] * (t88 * t241));
-        const delta_real t243 = (t66 * (t1 * t236));
-        const delta_real t244 = (t64 * t237);
-        const delta_real t245 = (k->c[0] * (t88 * t238));
-        const delta_real t246 = (t88 * t233);
-        const delta_real t247 = (k->c[0] * ((t31 * t241) + (thd[2] * t246)));
-        const delta_real t248 = (t140 * t222);
-        const delta_real t249 = (t140 * (t31 * t248));
-        const delta_real t250 = (thd[0] * t249);
-        const delta_real t251 = (t31 * t249);
-        const delta_real t252 = (t144 * t251);
-        const delta_real t253 = (t140 * t221);
-        const delta_real t254 = (thd[0] * t253);
-        const delta_real t255 = (t140 * t223);
-        const delta_real t256 = (thd[0] * t255);
-        const delta_real t257 = (t0 * t230);
-        const delta_real t258 = (t1 * t77);
-        const delta_real t259 = ((t162 * t223) - (thdd[2] * k->c[25]));
-        const delta_real t260 = (t165 * t223);
-        const delta_real t261 = ((t167 * t222) - (thdd[2] * k->c[23]));
-        const delta_real t262 = (t169 * t221);
-        const delta_real t263 = ((0.8660254037844386 * (k->c[0] * (t0 * t78))) + (0.5 * (k->c[0] * (t0 * t80))));
-        const delta_real t264 = (k->c[0] * t258);
-        const delta_real t265 = (t224 + (t224 + (t224 + (t264 - t263))));
-        const delta_real t266 = (((-0.8660254037844386) * t46) - t116);
-        const delta_real t267 = ((0.8660254037844386 * t52) - t89);
-        const delta_real y1_1 = t83;
-        const delta_real y1_2 = t83;
-        const delta_real y1_3 = 0.0;
-        const delta_real y1_4 = (k->c[71] * t7);
-        const delta_real y1_5 = thdd[0];
-        const delta_real y1_6 = thdd[0];
-        const delta_real y1_7 = thdd[0];
-        const delta_real y1_8 = ((k->c[70] * (k->c[70] * ((0.5 * (((((((((((((t94 * (((t95 * t81) + (t96 * t79)) + (t98 * t40))) + (t103 * (t92 * (t90 * t106)))) + (t92 * (((t107 * t81) + (t108 * t79)) + (t110 * t40)))) + (t111 * (t93 * (t91 * t106)))) + (t121 * (((t122 * t81) + (t123 * t79)) + (t125 * t40)))) + (t132 * (t119 * (t117 * t133)))) + (t119 * (((t134 * t81) + (t135 * t79)) + (t137 * t40)))) + (t138 * (t120 * (t118 * t133)))) - (k->c[55] * (2.0 * (thd[0] * t143)))) - (k->c[72] * (2.0 * (t69 * t143)))) - (4.0 * t146)) + (k->c[72] * (((((k->c[0] * (thdd[0] * t140)) + (t147 * t148)) - (t149 * t150)) + (t151 * t152)) + (t153 * t154)))) + (2.0 * (((((((t77 * t148) - (t155 * t142)) + (t78 * (t141 - t145))) + (t80 * t152)) + (k->c[0] * (t140 * t156))) + (2.0 * ((t146 + (((t157 * t148) + (t158 * t152)) + (k->c[0] * (t69 * t159)))) - t146))) + (k->c[72] * (((t160 * t150) + (t161 * t154)) + (k->c[0] * (thd[0] * t159)))))))) * 0.3333333333333333))) + ((thdd[0] * k->c[55]) - (t7 * k->c[73])));
-        const delta_real y1_9 = (k->c[74] * (((((((k->c[63] * (t40 + (t8 + (t40 + t40)))) + (k->c[25] * t163)) - (k->c[0] * t166)) + (k->c[23] * t168)) + (k->c[0] * t170)) - (thdd[0] * k->c[55])) - (2.0 * (0.5 * t171))));
-        const delta_real y1_10 = (0.5 * (k->c[74] * (((((((((t172 * k->c[74]) - (t163 * k->c[76])) + (t166 * k->c[77])) - (t168 * k->c[78])) - (t170 * k->c[77])) - (k->c[23] * (2.0 * (0.5 * (k->c[74] * t168))))) + (k->c[0] * (2.0 * (0.5 * (k->c[74] * (t166 - t170)))))) + (2.0 * (0.5 * (k->c[74] * t172)))) - (k->c[25] * (2.0 * (0.5 * (k->c[74] * t163)))))));
-        const delta_real y1_11 = 0.0;
-        const delta_real y1_12 = thd[0];
-        const delta_real y1_13 = 0.0;
-        const delta_real y1_14 = 0.0;
-        const delta_real y1_15 = delta_sign(thd[0]);
-        const delta_real y1_16 = 0.0;
-        const delta_real y1_17 = 0.0;
-        const delta_real y2_1 = t177;
-        const delta_real y2_2 = t177;
-        const delta_real y2_3 = 0.0;
-        const delta_real y2_4 = (k->c[71] * t4);
-        const delta_real y2_5 = thdd[1];
-        const delta_real y2_6 = thdd[1];
-        const delta_real y2_7 = thdd[1];
-        const delta_real y2_8 = ((k->c[70] * (k->c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((((((t94 * (((t95 * t175) + (t96 * t174)) + (t98 * t173))) + (t103 * (t92 * (t90 * t180)))) + (t92 * (((t107 * t175) + (t108 * t174)) + (t110 * t173)))) + (t111 * (t93 * (t91 * t180)))) + (t121 * (((t122 * t175) + (t123 * t174)) + (t125 * t173)))) + (t132 * (t119 * (t117 * t181)))) + (t119 * (((t134 * t175) + (t135 * t174)) + (t137 * t173)))) + (t138 * (t120 * (t118 * t181)))) + (k->c[75] * (0.8660254037844386 * t186))) + (0.5 * (((k->c[75] * (0.8660254037844386 * t190)) + (2.0 * (((0.8660254037844386 * (k->c[0] * (t191 * t189))) + (k->c[0] * (t71 * t189))) - (0.5 * t195)))) + (k->c[0] * (0.5 * t190))))) + (1.4999999999999998 * (((k->c[75] * (0.8660254037844386 * t197)) + (2.0 * (((0.8660254037844386 * t198) + (k->c[0] * (t88 * t199))) - (0.5 * (k->c[0] * (t88 * t200)))))) + (k->c[0] * (0.5 * t197))))) + (0.8660254037844386 * (((k->c[75] * (0.8660254037844386 * t202)) + (2.0 * ((((0.8660254037844386 * t195) + ((0.8660254037844386 * (k->c[0] * (t191 * t201))) + (k->c[0] * ((t71 * t201) + (t31 * t199))))) - (0.5 * (k->c[0] * (t31 * t200)))) - (0.5 * t198)))) + (k->c[0] * (0.5 * t202))))) + (k->c[0] * (0.5 * t186))) - (k->c[55] * (2.0 * (thd[0] * t205)))) - (k->c[72] * (2.0 * (t69 * t205)))) - (4.0 * t207)) + (k->c[72] * ((((t147 * t208) - (t149 * t209)) + (t151 * t210)) + (t153 * t211)))) + (2.0 * (((((((((t77 * t208) - (t155 * t204)) + (t78 * (t203 - t206))) + (t80 * t210)) - (0.5 * (k->c[0] * (t80 * t212)))) + (0.8660254037844386 * (k->c[0] * (t78 * t212)))) + (k->c[0] * (t185 * t213))) + (2.0 * ((t207 + ((t157 * t208) + (t158 * t210))) - t207))) + (k->c[72] * ((t160 * t209) + (t161 * t211)))))))))) + ((thdd[1] * k->c[55]) - (t4 * k->c[73])));
-        const delta_real y2_9 = (k->c[74] * (((((((((k->c[63] * (t173 + ((k->c[0] * t4) + (t173 + t173)))) + (k->c[25] * t214)) - (k->c[0] * t215)) + (k->c[23] * t216)) - (thdd[1] * k->c[79])) + (k->c[0] * t217)) - (thdd[1] * k->c[79])) + (2.0 * (0.5 * (t218 - t219)))) - (thdd[1] * k->c[80])));
-        const delta_real y2_10 = (0.5 * (k->c[74] * ((((((((((k->c[74] * t220) - (k->c[76] * t214)) + (k->c[77] * t215)) - (k->c[78] * t216)) + (thdd[1] * k->c[81])) - (k->c[77] * t217)) + (k->c[23] * ((thdd[1] * k->c[78]) - (2.0 * (0.5 * (k->c[74] * t216)))))) + (k->c[0] * (2.0 * (0.5 * (k->c[74] * (t215 - t217)))))) + (2.0 * (0.5 * (k->c[74] * t220)))) - (k->c[25] * (2.0 * (0.5 * (k->c[74] * t214)))))));
-        const delta_real y2_11 = 0.0;
-        const delta_real y2_12 = 0.0;
-        const delta_real y2_13 = thd[1];
-        const delta_real y2_14 = 0.0;
-        const delta_real y2_15 = 0.0;
-        const delta_real y2_16 = delta_sign(thd[1]);
-        const delta_real y2_17 = 0.0;
-        const delta_real y3_1 = t225;
-        const delta_real y3_2 = t225;
-        const delta_real y3_3 = 0.0;
-        const delta_real y3_4 = (k->c[71] * t1);
-        const delta_real y3_5 = thdd[2];
-        const delta_real y3_6 = thdd[2];
-        const delta_real y3_7 = thdd[2];
-        const delta_real y3_8 = ((k->c[70] * (k->c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((((((t94 * (((t95 * t223) + (t96 * t222)) + (t98 * t221))) + (t103 * (t92 * (t90 * t228)))) + (t92 * (((t107 * t223) + (t108 * t222)) + (t110 * t221)))) + (t111 * (t93 * (t91 * t228)))) + (t121 * (((t122 * t223) + (t123 * t222)) + (t125 * t221)))) + (t132 * (t119 * (t117 * t229)))) + (t119 * (((t134 * t223) + (t135 * t222)) + (t137 * t221)))) + (t138 * (t120 * (t118 * t229)))) + (k->c[75] * (0.8660254037844386 * t231))) + (0.5 * (((k->c[75] * (0.8660254037844386 * t235)) + (2.0 * (((k->c[0] * (t75 * t234)) - (0.5 * t239)) - (0.8660254037844386 * (k->c[0] * (t240 * t234)))))) + (k->c[0] * (0.5 * t235))))) + (1.4999999999999998 * (((k->c[75] * (0.8660254037844386 * t242)) + (2.0 * (((k->c[0] * (t88 * t243)) - (0.5 * (k->c[0] * (t88 * t244)))) - (0.8660254037844386 * t245)))) + (k->c[0] * (0.5 * t242))))) + (0.8660254037844386 * (((2.0 * ((0.5 * t245) + ((0.5 * (k->c[0] * (t31 * t244))) + ((0.8660254037844386 * ((k->c[0] * (t240 * t246)) + t239)) - (k->c[0] * ((t75 * t246) + (t31 * t243))))))) - (k->c[75] * (0.8660254037844386 * t247))) - (k->c[0] * (0.5 * t247))))) + (k->c[0] * (0.5 * t231))) - (k->c[55] * (2.0 * (thd[0] * t250)))) - (k->c[72] * (2.0 * (t69 * t250)))) - (4.0 * t252)) + (k->c[72] * ((((t147 * t253) - (t149 * t254)) + (t151 * t255)) + (t153 * t256)))) + (2.0 * (((((((((t77 * t253) - (t155 * t249)) + (t78 * (t248 - t251))) + (t80 * t255)) - (0.5 * (k->c[0] * (t80 * t257)))) - (0.8660254037844386 * (k->c[0] * (t78 * t257)))) + (k->c[0] * (t230 * t258))) + (2.0 * ((t252 + ((t157 * t253) + (t158 * t255))) - t252))) + (k->c[72] * ((t160 * t254) + (t161 * t256)))))))))) + ((thdd[2] * k->c[55]) - (t1 * k->c[73])));
-        const delta_real y3_9 = (k->c[74] * ((((((((k->c[63] * (t221 + ((k->c[0] * t1) + (t221 + t221)))) + (k->c[25] * t259)) - (k->c[0] * t260)) + (k->c[23] * t261)) + (k->c[0] * t262)) - (thdd[2] * k->c[79])) + (2.0 * (0.5 * (t263 - t264)))) - (thdd[2] * k->c[80])));
-        const delta_real y3_10 = (0.5 * (k->c[74] * (((((((((k->c[74] * t265) - (k->c[76] * t259)) + (k->c[77] * t260)) - (k->c[78] * t261)) - (k->c[77] * t262)) - (k->c[23] * (2.0 * (0.5 * (k->c[74] * t261))))) + (k->c[0] * (2.0 * (0.5 * (k->c[74] * (t260 - t262)))))) + (2.0 * (0.5 * (k->c[74] * t265)))) - (k->c[25] * (2.0 * (0.5 * (k->c[74] * t259)))))));
-        const delta_real y3_11 = 0.0;
-        const delta_real y3_12 = 0.0;
-        const delta_real y3_13 = 0.0;
-        const delta_real y3_14 = thd[2];
-        const delta_real y3_15 = 0.0;
-        const delta_real y3_16 = 0.0;
-        const delta_real y3_17 = delta_sign(thd[2]);
         const delta_real gram_z = (t25 * t26);
-        const delta_real fk_disc = t27;
-        const delta_real det_phi_x = (-t28);
-        const delta_real passive1 = t139;
-        const delta_real passive2 = (k->c[11] - (t266 * t266));
-        const delta_real passive3 = (k->c[11] - (t267 * t267));
         if (!(fabs(gram_z) > k->c[86])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t14 = (0.5 / t13);
+            const delta_real t17 = (((t15 * t15) + (t10 * t10)) + (t16 * t16));
+            const delta_real t19 = (((t12 * t12) + (t2 * t2)) + (t18 * t18));
+            const delta_real t20 = (t14 * (-((t2 * t17) + (t10 * t19))));
+            const delta_real t23 = (t14 * ((t15 * t19) - (t12 * t17)));
+            const delta_real t24 = ((t21 * t20) + (t22 * t23));
+            const delta_real t27 = ((t24 * t24) - (t26 * (((t20 * t20) + (t23 * t23)) - k->c[11])));
+            const delta_real fk_disc = t27;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t28 = (delta_sign(t13) * sqrt(t27));
+                const delta_real det_phi_x = (-t28);
+                if (!(fabs(det_phi_x) > k->c[84])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t29 = ((t24 + t28) * (1.0 / t26));
+                    const delta_real t31 = (t23 - (t22 * t29));
+                    const delta_real t141 = (k->c[11] - (t31 * t31));
+                    const delta_real passive1 = t141;
+                    if (!(passive1 > k->c[85])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t30 = (t20 - (t21 * t29));
+                        const delta_real t46 = (t30 - t15);
+                        const delta_real t45 = (t31 - t10);
+                        const delta_real t117 = (0.5 * t45);
+                        const delta_real t270 = (((-0.8660254037844386) * t46) - t117);
+                        const delta_real passive2 = (k->c[11] - (t270 * t270));
+                        if (!(passive2 > k->c[85])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t52 = (t30 - t12);
+                            const delta_real t53 = (t2 + t31);
+                            const delta_real t89 = (0.5 * t53);
+                            const delta_real t271 = ((0.8660254037844386 * t52) - t89);
+                            const delta_real passive3 = (k->c[11] - (t271 * t271));
+                            if (!(passive3 > k->c[85])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t32 = (-((t2 * t30) + (t12 * t31)));
+                                const delta_real t33 = ((t15 * t31) - (t10 * t30));
+                                const delta_real t34 = ((t13 - t32) - t33);
+                                const delta_real t35 = (t13 * t29);
+                                const delta_real t36 = ((t6 * t30) - (t7 * t35));
+                                const delta_real t37 = (t28 * (1.0 / t27));
+                                const delta_real t38 = (k->c[0] * t37);
+                                const delta_real t39 = (t36 * t38);
+                                const delta_real t40 = (t34 * t39);
+                                const delta_real t41 = ((t12 * t35) + (t18 * t30));
+                                const delta_real t42 = ((t16 * t30) + (t15 * t35));
+                                const delta_real t43 = ((t22 + t41) - t42);
+                                const delta_real t44 = (thd[0] * t39);
+                                const delta_real t47 = ((0.8660254037844386 * t45) - (0.5 * t46));
+                                const delta_real t48 = (t35 + t16);
+                                const delta_real t49 = ((t3 * t47) - (t4 * t48));
+                                const delta_real t50 = (t49 * t38);
+                                const delta_real t51 = (thd[1] * t50);
+                                const delta_real t54 = (((-0.5) * t52) - (0.8660254037844386 * t53));
+                                const delta_real t55 = (t35 + t18);
+                                const delta_real t56 = ((t0 * t54) - (t1 * t55));
+                                const delta_real t57 = (t56 * t38);
+                                const delta_real t58 = (thd[2] * t57);
+                                const delta_real t59 = (((t43 * t44) - (t41 * t51)) + (t42 * t58));
+                                const delta_real t60 = (t59 * t59);
+                                const delta_real t61 = ((t18 * t31) - (t2 * t35));
+                                const delta_real t62 = ((t10 * t35) + (t16 * t31));
+                                const delta_real t63 = ((t21 - t61) + t62);
+                                const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
+                                const delta_real t65 = (t64 * t64);
+                                const delta_real t66 = (((t34 * t44) + (t32 * t51)) + (t33 * t58));
+                                const delta_real t67 = (t66 * t66);
+                                const delta_real t68 = ((t60 + t65) + t67);
+                                const delta_real t69 = ((t7 * t66) + (t6 * t64));
+                                const delta_real t70 = (t68 + (k->c[0] * ((thd[0] * ((2.0 * t69) + (thd[0] * ((k->c[0] + (t7 * t30)) + (t6 * t35))))) + (thdd[0] * t36))));
+                                const delta_real t71 = (t4 * t66);
+                                const delta_real t72 = (0.8660254037844386 * t59);
+                                const delta_real t73 = (0.5 * t64);
+                                const delta_real t74 = (t68 + (k->c[0] * ((thd[1] * ((2.0 * (t71 + (t3 * (t72 - t73)))) + (thd[1] * ((k->c[0] + (t4 * t47)) + (t3 * t48))))) + (thdd[1] * t49))));
+                                const delta_real t75 = (t1 * t66);
+                                const delta_real t76 = (t68 + (k->c[0] * ((thd[2] * ((2.0 * (t75 - (t0 * (t73 + t72)))) + (thd[2] * ((k->c[0] + (t1 * t54)) + (t0 * t55))))) + (thdd[2] * t56))));
+                                const delta_real t77 = (t37 * (((t34 * t70) + (t32 * t74)) + (t33 * t76)));
+                                const delta_real t78 = (t37 * (((t43 * t70) - (t41 * t74)) + (t42 * t76)));
+                                const delta_real t79 = (t43 * t39);
+                                const delta_real t80 = (t37 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
+                                const delta_real t81 = (t63 * t39);
+                                const delta_real t82 = (((t77 * t40) + (t78 * t79)) + (t80 * t81));
+                                const delta_real t83 = ((k->c[63] * t40) + (0.5 * (2.0 * t82)));
+                                const delta_real t84 = (thd[2] * t0);
+                                const delta_real t85 = (t64 - (t84 * k->c[25]));
+                                const delta_real t86 = (t59 - (t84 * k->c[23]));
+                                const delta_real t87 = ((0.8660254037844386 * t85) - (0.5 * t86));
+                                const delta_real t88 = ((k->c[51] + t8) + t30);
+                                const delta_real t90 = ((0.8660254037844386 * ((k->c[24] + t11) + t88)) - t89);
+                                const delta_real t91 = (2.0 * t90);
+                                const delta_real t92 = (k->c[11] - (t90 * t90));
+                                if (!(t92 != 0.0)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t93 = (1.0 / t92);
+                                    const delta_real t94 = (t93 * t93);
+                                    const delta_real t95 = ((t87 * t91) * t94);
+                                    const delta_real t96 = (2.0 * t85);
+                                    const delta_real t97 = (2.0 * t86);
+                                    const delta_real t98 = ((k->c[0] * (thd[2] * t1)) + t66);
+                                    const delta_real t99 = (2.0 * t98);
+                                    const delta_real t100 = (thd[2] * thd[2]);
+                                    const delta_real t101 = ((thdd[2] * t0) + (t1 * t100));
+                                    const delta_real t102 = (t80 - (k->c[25] * t101));
+                                    const delta_real t103 = (t78 - (t101 * k->c[23]));
+                                    const delta_real t104 = (2.0 * (((t90 * t87) * t95) + (t93 * ((t87 * t87) + (t90 * ((0.8660254037844386 * t102) - (0.5 * t103)))))));
+                                    const delta_real t105 = (0.5 * t79);
+                                    const delta_real t106 = (0.8660254037844386 * t81);
+                                    const delta_real t107 = (t105 - t106);
+                                    const delta_real t108 = (2.0 * t102);
+                                    const delta_real t109 = (2.0 * t103);
+                                    const delta_real t110 = (thdd[2] * t1);
+                                    const delta_real t111 = (2.0 * ((k->c[0] * (t110 - (thd[2] * t84))) + t77));
+                                    const delta_real t112 = (((t85 * t85) + (t86 * t86)) + (t98 * t98));
+                                    const delta_real t113 = (thd[1] * t3);
+                                    const delta_real t114 = (t64 - (t113 * k->c[25]));
+                                    const delta_real t115 = ((t113 * k->c[23]) + t59);
+                                    const delta_real t116 = (((-0.8660254037844386) * t114) - (0.5 * t115));
+                                    const delta_real t118 = (((-0.8660254037844386) * ((k->c[24] + t5) + t88)) - t117);
+                                    const delta_real t119 = (2.0 * t118);
+                                    const delta_real t120 = (k->c[11] - (t118 * t118));
+                                    if (!(t120 != 0.0)) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        const delta_real t121 = (1.0 / t120);
+                                        const delta_real t122 = (t121 * t121);
+                                        const delta_real t123 = ((t116 * t119) * t122);
+                                        const delta_real t124 = (2.0 * t114);
+                                        const delta_real t125 = (2.0 * t115);
+                                        const delta_real t126 = ((k->c[0] * (thd[1] * t4)) + t66);
+                                        const delta_real t127 = (2.0 * t126);
+                                        const delta_real t128 = (thdd[1] * t3);
+                                        const delta_real t129 = (thd[1] * thd[1]);
+                                        const delta_real t130 = (t4 * t129);
+                                        const delta_real t131 = (t128 + t130);
+                                        const delta_real t132 = (t80 - (k->c[25] * t131));
+                                        const delta_real t133 = ((k->c[23] * t131) + t78);
+                                        const delta_real t134 = (2.0 * (((t118 * t116) * t123) + (t121 * ((t116 * t116) + (t118 * (((-0.8660254037844386) * t132) - (0.5 * t133)))))));
+                                        const delta_real t135 = (t106 + t105);
+                                        const delta_real t136 = (2.0 * t132);
+                                        const delta_real t137 = (2.0 * t133);
+                                        const delta_real t138 = (thdd[1] * t4);
+                                        const delta_real t139 = (2.0 * ((k->c[0] * (t138 - (thd[1] * t113))) + t77));
+                                        const delta_real t140 = (((t114 * t114) + (t115 * t115)) + (t126 * t126));
+                                        const delta_real t142 = (1.0 / t141);
+                                        const delta_real t143 = (t142 * t79);
+                                        const delta_real t144 = (t142 * (t31 * t143));
+                                        const delta_real t145 = (thd[0] * t144);
+                                        const delta_real t146 = (t142 * (t31 * t60));
+                                        const delta_real t147 = (t31 * t144);
+                                        const delta_real t148 = (t146 * t147);
+                                        const delta_real t149 = (thdd[0] * t7);
+                                        const delta_real t150 = (t142 * t40);
+                                        const delta_real t151 = (thd[0] * t6);
+                                        const delta_real t152 = (thd[0] * t150);
+                                        const delta_real t153 = (thdd[0] * t6);
+                                        const delta_real t154 = (t142 * t81);
+                                        const delta_real t155 = (thd[0] * t7);
+                                        const delta_real t156 = (thd[0] * t154);
+                                        const delta_real t157 = (t65 + t67);
+                                        const delta_real t158 = ((t6 * t80) + (t7 * t77));
+                                        const delta_real t159 = (t142 * (t31 * (t59 * t66)));
+                                        const delta_real t160 = (t142 * (t31 * (t64 * t59)));
+                                        const delta_real t161 = (t142 * (t31 * (t59 * t142)));
+                                        const delta_real t162 = (t142 * (t31 * (t7 * t59)));
+                                        const delta_real t163 = (t142 * (t31 * (t6 * t59)));
+                                        const delta_real t164 = (t128 + (t101 + t130));
+                                        const delta_real t165 = (t164 * t81);
+                                        const delta_real t166 = (thd[0] * thd[0]);
+                                        const delta_real t167 = (t153 + (t7 * t166));
+                                        const delta_real t168 = ((thdd[0] * k->c[0]) + (t167 * t81));
+                                        const delta_real t169 = ((t101 - t130) - t128);
+                                        const delta_real t170 = (t169 * t79);
+                                        const delta_real t171 = ((((((t0 * t100) - t110) + (t3 * t129)) - t138) + (t6 * t166)) - t149);
+                                        const delta_real t172 = (t171 * t40);
+                                        const delta_real t173 = (k->c[0] * t158);
+                                        const delta_real t174 = (t82 + (t82 + (t82 + t173)));
+                                        const delta_real t175 = (t32 * t50);
+                                        const delta_real t176 = ((-t41) * t50);
+                                        const delta_real t177 = (t61 * t50);
+                                        const delta_real t178 = (((t77 * t175) + (t78 * t176)) + (t80 * t177));
+                                        const delta_real t179 = ((k->c[63] * t175) + (0.5 * (2.0 * t178)));
+                                        const delta_real t180 = (0.5 * t176);
+                                        const delta_real t181 = (0.8660254037844386 * t177);
+                                        const delta_real t182 = (t180 - t181);
+                                        const delta_real t183 = (t181 + t180);
+                                        const delta_real t184 = (k->c[11] - (0.7499999999999999 * (t88 * t88)));
+                                        const delta_real t185 = (0.25 * t31);
+                                        const delta_real t186 = (0.8660254037844386 * t88);
+                                        const delta_real t187 = (t184 - (t31 * (t185 + t186)));
+                                        if (!(t187 != 0.0)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t188 = (1.0 / t187);
+                                            const delta_real t189 = (k->c[0] * (thdd[1] * t188));
+                                            const delta_real t190 = (t188 * t188);
+                                            const delta_real t191 = (t59 * t190);
+                                            const delta_real t192 = (t31 * t191);
+                                            const delta_real t193 = (k->c[0] * (thd[1] * t192));
+                                            const delta_real t194 = (t3 * t59);
+                                            const delta_real t195 = (t64 * t190);
+                                            const delta_real t196 = (t3 * t195);
+                                            const delta_real t197 = (t59 * t196);
+                                            const delta_real t198 = (k->c[0] * (t31 * t197));
+                                            const delta_real t199 = (thd[1] * t195);
+                                            const delta_real t200 = (k->c[0] * (t88 * t199));
+                                            const delta_real t201 = (k->c[0] * (t88 * t197));
+                                            const delta_real t202 = (t66 * (t4 * t195));
+                                            const delta_real t203 = (t64 * t196);
+                                            const delta_real t204 = (t88 * t191);
+                                            const delta_real t205 = (k->c[0] * ((t31 * t199) + (thd[1] * t204)));
+                                            const delta_real t206 = (t142 * t176);
+                                            const delta_real t207 = (t142 * (t31 * t206));
+                                            const delta_real t208 = (thd[0] * t207);
+                                            const delta_real t209 = (t31 * t207);
+                                            const delta_real t210 = (t146 * t209);
+                                            const delta_real t211 = (t142 * t175);
+                                            const delta_real t212 = (thd[0] * t211);
+                                            const delta_real t213 = (t142 * t177);
+                                            const delta_real t214 = (thd[0] * t213);
+                                            const delta_real t215 = (t3 * t188);
+                                            const delta_real t216 = (t4 * t77);
+                                            const delta_real t217 = ((t164 * t177) - (thdd[1] * k->c[25]));
+                                            const delta_real t218 = (t167 * t177);
+                                            const delta_real t219 = (t169 * t176);
+                                            const delta_real t220 = (t171 * t175);
+                                            const delta_real t221 = (0.5 * (k->c[0] * (t3 * t80)));
+                                            const delta_real t222 = ((0.8660254037844386 * (k->c[0] * (t3 * t78))) + (k->c[0] * t216));
+                                            const delta_real t223 = (t178 + (t178 + (t178 + (t222 - t221))));
+                                            const delta_real t224 = (t33 * t57);
+                                            const delta_real t225 = (t42 * t57);
+                                            const delta_real t226 = (-(t62 * t57));
+                                            const delta_real t227 = (((t77 * t224) + (t78 * t225)) + (t80 * t226));
+                                            const delta_real t228 = ((k->c[63] * t224) + (0.5 * (2.0 * t227)));
+                                            const delta_real t229 = (0.5 * t225);
+                                            const delta_real t230 = (0.8660254037844386 * t226);
+                                            const delta_real t231 = (t229 - t230);
+                                            const delta_real t232 = (t230 + t229);
+                                            const delta_real t233 = (t184 + (t31 * (t186 - t185)));
+                                            if (!(t233 != 0.0)) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t234 = (1.0 / t233);
+                                                const delta_real t235 = (k->c[0] * (thdd[2] * t234));
+                                                const delta_real t236 = (t234 * t234);
+                                                const delta_real t237 = (t59 * t236);
+                                                const delta_real t238 = (t31 * t237);
+                                                const delta_real t239 = (k->c[0] * (thd[2] * t238));
+                                                const delta_real t240 = (t64 * t236);
+                                                const delta_real t241 = (t0 * t240);
+                                                const delta_real t242 = (t59 * t241);
+                                                const delta_real t243 = (k->c[0] * (t31 * t242));
+                                                const delta_real t244 = (t0 * t59);
+                                                const delta_real t245 = (thd[2] * t240);
+                                                const delta_real t246 = (k->c[0] * (t88 * t245));
+                                                const delta_real t247 = (t66 * (t1 * t240));
+                                                const delta_real t248 = (t64 * t241);
+                                                const delta_real t249 = (k->c[0] * (t88 * t242));
+                                                const delta_real t250 = (t88 * t237);
+                                                const delta_real t251 = (k->c[0] * ((t31 * t245) + (thd[2] * t250)));
+                                                const delta_real t252 = (t142 * t225);
+                                                const delta_real t253 = (t142 * (t31 * t252));
+                                                const delta_real t254 = (thd[0] * t253);
+                                                const delta_real t255 = (t31 * t253);
+                                                const delta_real t256 = (t146 * t255);
+                                                const delta_real t257 = (t142 * t224);
+                                                const delta_real t258 = (thd[0] * t257);
+                                                const delta_real t259 = (t142 * t226);
+                                                const delta_real t260 = (thd[0] * t259);
+                                                const delta_real t261 = (t0 * t234);
+                                                const delta_real t262 = (t1 * t77);
+                                                const delta_real t263 = ((t164 * t226) - (thdd[2] * k->c[25]));
+                                                const delta_real t264 = (t167 * t226);
+                                                const delta_real t265 = ((t169 * t225) - (thdd[2] * k->c[23]));
+                                                const delta_real t266 = (t171 * t224);
+                                                const delta_real t267 = ((0.8660254037844386 * (k->c[0] * (t0 * t78))) + (0.5 * (k->c[0] * (t0 * t80))));
+                                                const delta_real t268 = (k->c[0] * t262);
+                                                const delta_real t269 = (t227 + (t227 + (t227 + (t268 - t267))));
+                                                const delta_real y1_1 = t83;
+                                                const delta_real y1_2 = t83;
+                                                const delta_real y1_3 = 0.0;
+                                                const delta_real y1_4 = (k->c[71] * t7);
+                                                const delta_real y1_5 = thdd[0];
+                                                const delta_real y1_6 = thdd[0];
+                                                const delta_real y1_7 = thdd[0];
+                                                const delta_real y1_8 = ((k->c[70] * (k->c[70] * ((0.5 * (((((((((((((t95 * (((t96 * t81) + (t97 * t79)) + (t99 * t40))) + (t104 * (t93 * (t90 * t107)))) + (t93 * (((t108 * t81) + (t109 * t79)) + (t111 * t40)))) + (t112 * (t94 * (t91 * t107)))) + (t123 * (((t124 * t81) + (t125 * t79)) + (t127 * t40)))) + (t134 * (t121 * (t118 * t135)))) + (t121 * (((t136 * t81) + (t137 * t79)) + (t139 * t40)))) + (t140 * (t122 * (t119 * t135)))) - (k->c[55] * (2.0 * (thd[0] * t145)))) - (k->c[72] * (2.0 * (t69 * t145)))) - (4.0 * t148)) + (k->c[72] * (((((k->c[0] * (thdd[0] * t142)) + (t149 * t150)) - (t151 * t152)) + (t153 * t154)) + (t155 * t156)))) + (2.0 * (((((((t77 * t150) - (t157 * t144)) + (t78 * (t143 - t147))) + (t80 * t154)) + (k->c[0] * (t142 * t158))) + (2.0 * ((t148 + (((t159 * t150) + (t160 * t154)) + (k->c[0] * (t69 * t161)))) - t148))) + (k->c[72] * (((t162 * t152) + (t163 * t156)) + (k->c[0] * (thd[0] * t161)))))))) * 0.3333333333333333))) + ((thdd[0] * k->c[55]) - (t7 * k->c[73])));
+                                                const delta_real y1_9 = (k->c[74] * (((((((k->c[63] * (t40 + (t8 + (t40 + t40)))) + (k->c[25] * t165)) - (k->c[0] * t168)) + (k->c[23] * t170)) + (k->c[0] * t172)) - (thdd[0] * k->c[55])) - (2.0 * (0.5 * t173))));
+                                                const delta_real y1_10 = (0.5 * (k->c[74] * (((((((((t174 * k->c[74]) - (t165 * k->c[76])) + (t168 * k->c[77])) - (t170 * k->c[78])) - (t172 * k->c[77])) - (k->c[23] * (2.0 * (0.5 * (k->c[74] * t170))))) + (k->c[0] * (2.0 * (0.5 * (k->c[74] * (t168 - t172)))))) + (2.0 * (0.5 * (k->c[74] * t174)))) - (k->c[25] * (2.0 * (0.5 * (k->c[74] * t165)))))));
+                                                const delta_real y1_11 = 0.0;
+                                                const delta_real y1_12 = thd[0];
+                                                const delta_real y1_13 = 0.0;
+                                                const delta_real y1_14 = 0.0;
+                                                const delta_real y1_15 = delta_sign(thd[0]);
+                                                const delta_real y1_16 = 0.0;
+                                                const delta_real y1_17 = 0.0;
+                                                const delta_real y2_1 = t179;
+                                                const delta_real y2_2 = t179;
+                                                const delta_real y2_3 = 0.0;
+                                                const delta_real y2_4 = (k->c[71] * t4);
+                                                const delta_real y2_5 = thdd[1];
+                                                const delta_real y2_6 = thdd[1];
+                                                const delta_real y2_7 = thdd[1];
+                                                const delta_real y2_8 = ((k->c[70] * (k->c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((((((t95 * (((t96 * t177) + (t97 * t176)) + (t99 * t175))) + (t104 * (t93 * (t90 * t182)))) + (t93 * (((t108 * t177) + (t109 * t176)) + (t111 * t175)))) + (t112 * (t94 * (t91 * t182)))) + (t123 * (((t124 * t177) + (t125 * t176)) + (t127 * t175)))) + (t134 * (t121 * (t118 * t183)))) + (t121 * (((t136 * t177) + (t137 * t176)) + (t139 * t175)))) + (t140 * (t122 * (t119 * t183)))) + (k->c[75] * (0.8660254037844386 * t189))) + (0.5 * (((k->c[75] * (0.8660254037844386 * t193)) + (2.0 * (((0.8660254037844386 * (k->c[0] * (t194 * t192))) + (k->c[0] * (t71 * t192))) - (0.5 * t198)))) + (k->c[0] * (0.5 * t193))))) + (1.4999999999999998 * (((k->c[75] * (0.8660254037844386 * t200)) + (2.0 * (((0.8660254037844386 * t201) + (k->c[0] * (t88 * t202))) - (0.5 * (k->c[0] * (t88 * t203)))))) + (k->c[0] * (0.5 * t200))))) + (0.8660254037844386 * (((k->c[75] * (0.8660254037844386 * t205)) + (2.0 * ((((0.8660254037844386 * t198) + ((0.8660254037844386 * (k->c[0] * (t194 * t204))) + (k->c[0] * ((t71 * t204) + (t31 * t202))))) - (0.5 * (k->c[0] * (t31 * t203)))) - (0.5 * t201)))) + (k->c[0] * (0.5 * t205))))) + (k->c[0] * (0.5 * t189))) - (k->c[55] * (2.0 * (thd[0] * t208)))) - (k->c[72] * (2.0 * (t69 * t208)))) - (4.0 * t210)) + (k->c[72] * ((((t149 * t211) - (t151 * t212)) + (t153 * t213)) + (t155 * t214)))) + (2.0 * (((((((((t77 * t211) - (t157 * t207)) + (t78 * (t206 - t209))) + (t80 * t213)) - (0.5 * (k->c[0] * (t80 * t215)))) + (0.8660254037844386 * (k->c[0] * (t78 * t215)))) + (k->c[0] * (t188 * t216))) + (2.0 * ((t210 + ((t159 * t211) + (t160 * t213))) - t210))) + (k->c[72] * ((t162 * t212) + (t163 * t214)))))))))) + ((thdd[1] * k->c[55]) - (t4 * k->c[73])));
+                                                const delta_real y2_9 = (k->c[74] * (((((((((k->c[63] * (t175 + ((k->c[0] * t4) + (t175 + t175)))) + (k->c[25] * t217)) - (k->c[0] * t218)) + (k->c[23] * t219)) - (thdd[1] * k->c[79])) + (k->c[0] * t220)) - (thdd[1] * k->c[79])) + (2.0 * (0.5 * (t221 - t222)))) - (thdd[1] * k->c[80])));
+                                                const delta_real y2_10 = (0.5 * (k->c[74] * ((((((((((k->c[74] * t223) - (k->c[76] * t217)) + (k->c[77] * t218)) - (k->c[78] * t219)) + (thdd[1] * k->c[81])) - (k->c[77] * t220)) + (k->c[23] * ((thdd[1] * k->c[78]) - (2.0 * (0.5 * (k->c[74] * t219)))))) + (k->c[0] * (2.0 * (0.5 * (k->c[74] * (t218 - t220)))))) + (2.0 * (0.5 * (k->c[74] * t223)))) - (k->c[25] * (2.0 * (0.5 * (k->c[74] * t217)))))));
+                                                const delta_real y2_11 = 0.0;
+                                                const delta_real y2_12 = 0.0;
+                                                const delta_real y2_13 = thd[1];
+                                                const delta_real y2_14 = 0.0;
+                                                const delta_real y2_15 = 0.0;
+                                                const delta_real y2_16 = delta_sign(thd[1]);
+                                                const delta_real y2_17 = 0.0;
+                                                const delta_real y3_1 = t228;
+                                                const delta_real y3_2 = t228;
+                                                const delta_real y3_3 = 0.0;
+                                                const delta_real y3_4 = (k->c[71] * t1);
+                                                const delta_real y3_5 = thdd[2];
+                                                const delta_real y3_6 = thdd[2];
+                                                const delta_real y3_7 = thdd[2];
+                                                const delta_real y3_8 = ((k->c[70] * (k->c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((((((t95 * (((t96 * t226) + (t97 * t225)) + (t99 * t224))) + (t104 * (t93 * (t90 * t231)))) + (t93 * (((t108 * t226) + (t109 * t225)) + (t111 * t224)))) + (t112 * (t94 * (t91 * t231)))) + (t123 * (((t124 * t226) + (t125 * t225)) + (t127 * t224)))) + (t134 * (t121 * (t118 * t232)))) + (t121 * (((t136 * t226) + (t137 * t225)) + (t139 * t224)))) + (t140 * (t122 * (t119 * t232)))) + (k->c[75] * (0.8660254037844386 * t235))) + (0.5 * (((k->c[75] * (0.8660254037844386 * t239)) + (2.0 * (((k->c[0] * (t75 * t238)) - (0.5 * t243)) - (0.8660254037844386 * (k->c[0] * (t244 * t238)))))) + (k->c[0] * (0.5 * t239))))) + (1.4999999999999998 * (((k->c[75] * (0.8660254037844386 * t246)) + (2.0 * (((k->c[0] * (t88 * t247)) - (0.5 * (k->c[0] * (t88 * t248)))) - (0.8660254037844386 * t249)))) + (k->c[0] * (0.5 * t246))))) + (0.8660254037844386 * (((2.0 * ((0.5 * t249) + ((0.5 * (k->c[0] * (t31 * t248))) + ((0.8660254037844386 * ((k->c[0] * (t244 * t250)) + t243)) - (k->c[0] * ((t75 * t250) + (t31 * t247))))))) - (k->c[75] * (0.8660254037844386 * t251))) - (k->c[0] * (0.5 * t251))))) + (k->c[0] * (0.5 * t235))) - (k->c[55] * (2.0 * (thd[0] * t254)))) - (k->c[72] * (2.0 * (t69 * t254)))) - (4.0 * t256)) + (k->c[72] * ((((t149 * t257) - (t151 * t258)) + (t153 * t259)) + (t155 * t260)))) + (2.0 * (((((((((t77 * t257) - (t157 * t253)) + (t78 * (t252 - t255))) + (t80 * t259)) - (0.5 * (k->c[0] * (t80 * t261)))) - (0.8660254037844386 * (k->c[0] * (t78 * t261)))) + (k->c[0] * (t234 * t262))) + (2.0 * ((t256 + ((t159 * t257) + (t160 * t259))) - t256))) + (k->c[72] * ((t162 * t258) + (t163 * t260)))))))))) + ((thdd[2] * k->c[55]) - (t1 * k->c[73])));
+                                                const delta_real y3_9 = (k->c[74] * ((((((((k->c[63] * (t224 + ((k->c[0] * t1) + (t224 + t224)))) + (k->c[25] * t263)) - (k->c[0] * t264)) + (k->c[23] * t265)) + (k->c[0] * t266)) - (thdd[2] * k->c[79])) + (2.0 * (0.5 * (t267 - t268)))) - (thdd[2] * k->c[80])));
+                                                const delta_real y3_10 = (0.5 * (k->c[74] * (((((((((k->c[74] * t269) - (k->c[76] * t263)) + (k->c[77] * t264)) - (k->c[78] * t265)) - (k->c[77] * t266)) - (k->c[23] * (2.0 * (0.5 * (k->c[74] * t265))))) + (k->c[0] * (2.0 * (0.5 * (k->c[74] * (t264 - t266)))))) + (2.0 * (0.5 * (k->c[74] * t269)))) - (k->c[25] * (2.0 * (0.5 * (k->c[74] * t263)))))));
+                                                const delta_real y3_11 = 0.0;
+                                                const delta_real y3_12 = 0.0;
+                                                const delta_real y3_13 = 0.0;
+                                                const delta_real y3_14 = thd[2];
+                                                const delta_real y3_15 = 0.0;
+                                                const delta_real y3_16 = 0.0;
+                                                const delta_real y3_17 = delta_sign(thd[2]);
+                                                if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
+                                                    status = DELTA_EINVAL;
+                                                } else {
+                                                    Y[0] = y1_1;
+                                                    Y[1] = y1_2;
+                                                    Y[2] = y1_3;
+                                                    Y[3] = y1_4;
+                                                    Y[4] = y1_5;
+                                                    Y[5] = y1_6;
+                                                    Y[6] = y1_7;
+                                                    Y[7] = y1_8;
+                                                    Y[8] = y1_9;
+                                                    Y[9] = y1_10;
+                                                    Y[10] = y1_11;
+                                                    Y[11] = y1_12;
+                                                    Y[12] = y1_13;
+                                                    Y[13] = y1_14;
+                                                    Y[14] = y1_15;
+                                                    Y[15] = y1_16;
+                                                    Y[16] = y1_17;
+                                                    Y[17] = y2_1;
+                                                    Y[18] = y2_2;
+                                                    Y[19] = y2_3;
+                                                    Y[20] = y2_4;
+                                                    Y[21] = y2_5;
+                                                    Y[22] = y2_6;
+                                                    Y[23] = y2_7;
+                                                    Y[24] = y2_8;
+                                                    Y[25] = y2_9;
+                                                    Y[26] = y2_10;
+                                                    Y[27] = y2_11;
+                                                    Y[28] = y2_12;
+                                                    Y[29] = y2_13;
+                                                    Y[30] = y2_14;
+                                                    Y[31] = y2_15;
+                                                    Y[32] = y2_16;
+                                                    Y[33] = y2_17;
+                                                    Y[34] = y3_1;
+                                                    Y[35] = y3_2;
+                                                    Y[36] = y3_3;
+                                                    Y[37] = y3_4;
+                                                    Y[38] = y3_5;
+                                                    Y[39] = y3_6;
+                                                    Y[40] = y3_7;
+                                                    Y[41] = y3_8;
+                                                    Y[42] = y3_9;
+                                                    Y[43] = y3_10;
+                                                    Y[44] = y3_11;
+                                                    Y[45] = y3_12;
+                                                    Y[46] = y3_13;
+                                                    Y[47] = y3_14;
+                                                    Y[48] = y3_15;
+                                                    Y[49] = y3_16;
+                                                    Y[50] = y3_17;
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
-        } else if (!(fabs(det_phi_x) > k->c[84])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[85])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
-            status = DELTA_EINVAL;
-        } else {
-            Y[0] = y1_1;
-            Y[1] = y1_2;
-            Y[2] = y1_3;
-            Y[3] = y1_4;
-            Y[4] = y1_5;
-            Y[5] = y1_6;
-            Y[6] = y1_7;
-            Y[7] = y1_8;
-            Y[8] = y1_9;
-            Y[9] = y1_10;
-            Y[10] = y1_11;
-            Y[11] = y1_12;
-            Y[12] = y1_13;
-            Y[13] = y1_14;
-            Y[14] = y1_15;
-            Y[15] = y1_16;
-            Y[16] = y1_17;
-            Y[17] = y2_1;
-            Y[18] = y2_2;
-            Y[19] = y2_3;
-            Y[20] = y2_4;
-            Y[21] = y2_5;
-            Y[22] = y2_6;
-            Y[23] = y2_7;
-            Y[24] = y2_8;
-            Y[25] = y2_9;
-            Y[26] = y2_10;
-            Y[27] = y2_11;
-            Y[28] = y2_12;
-            Y[29] = y2_13;
-            Y[30] = y2_14;
-            Y[31] = y2_15;
-            Y[32] = y2_16;
-            Y[33] = y2_17;
-            Y[34] = y3_1;
-            Y[35] = y3_2;
-            Y[36] = y3_3;
-            Y[37] = y3_4;
-            Y[38] = y3_5;
-            Y[39] = y3_6;
-            Y[40] = y3_7;
-            Y[41] = y3_8;
-            Y[42] = y3_9;
-            Y[43] = y3_10;
-            Y[44] = y3_11;
-            Y[45] = y3_12;
-            Y[46] = y3_13;
-            Y[47] = y3_14;
-            Y[48] = y3_15;
-            Y[49] = y3_16;
-            Y[50] = y3_17;
         }
     }
     return status;
@@ -2964,365 +2983,351 @@ int delta_fp_regressor_mixed(const delta_fp_coeffs *k,
                              delta_real Y[51])
 {
     int status = DELTA_OK;
-    if (!k || !Y) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !Y || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = (xdd[0] * 2.0);
         delta_real t1;
         delta_real t2;
         delta_sincos(th[1], &t1, &t2);
-        const delta_real t3 = (x[1] + (k->c[22] - (t2 * k->c[23])));
         delta_real t4;
         delta_real t5;
         delta_sincos(th[2], &t4, &t5);
-        const delta_real t6 = (x[2] + (t4 * k->c[0]));
-        const delta_real t7 = (x[2] + (t1 * k->c[0]));
-        const delta_real t8 = (x[1] + (k->c[21] + (t5 * k->c[23])));
-        const delta_real t9 = ((t3 * t6) - (t7 * t8));
         delta_real t10;
         delta_real t11;
         delta_sincos(th[0], &t10, &t11);
-        const delta_real t12 = (x[0] + (k->c[19] - (t11 * k->c[0])));
-        const delta_real t13 = (x[0] + (k->c[24] + (t5 * k->c[25])));
-        const delta_real t14 = (x[0] + (k->c[24] + (t2 * k->c[25])));
-        const delta_real t15 = ((t7 * t13) - (t14 * t6));
-        const delta_real t16 = (x[2] + (t10 * k->c[0]));
-        const delta_real t17 = ((t14 * t8) - (t3 * t13));
-        const delta_real t18 = (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
-        const delta_real t19 = (1.0 / t18);
-        const delta_real t20 = (((t10 * (k->c[20] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t11))) * t19);
-        const delta_real t21 = (t9 * t20);
-        const delta_real t22 = (xdd[1] * 2.0);
-        const delta_real t23 = (t15 * t20);
-        const delta_real t24 = (t22 * t23);
-        const delta_real t25 = (xdd[2] * 2.0);
-        const delta_real t26 = (t17 * t20);
-        const delta_real t27 = ((0.5 * (((-(t0 * t21)) - t24) - (t25 * t26))) - (k->c[63] * t26));
-        const delta_real t28 = (x[0] * 0.8660254037844386);
-        const delta_real t29 = (x[1] * 0.5);
-        const delta_real t30 = (t28 - t29);
-        const delta_real t31 = (k->c[11] - (t30 * t30));
-        const delta_real t32 = (1.0 / t31);
-        const delta_real t33 = (xd[0] * 0.8660254037844386);
-        const delta_real t34 = (xd[1] * 0.5);
-        const delta_real t35 = (t33 - t34);
-        const delta_real t36 = (t30 * t35);
-        const delta_real t37 = (2.0 * (t32 * t36));
-        const delta_real t38 = (t32 * t37);
-        const delta_real t39 = (thd[2] * t4);
-        const delta_real t40 = (xd[0] - (t39 * k->c[25]));
-        const delta_real t41 = (t40 * 2.0);
-        const delta_real t42 = (xd[1] - (t39 * k->c[23]));
-        const delta_real t43 = (t42 * 2.0);
-        const delta_real t44 = (xd[2] + (k->c[0] * (thd[2] * t5)));
-        const delta_real t45 = (t44 * 2.0);
-        const delta_real t46 = (xdd[0] * 0.8660254037844386);
-        const delta_real t47 = (xdd[1] * 0.5);
-        const delta_real t48 = (2.0 * ((t36 * t38) + (t32 * ((t35 * t35) + (t30 * (t46 - t47))))));
-        const delta_real t49 = (0.8660254037844386 * t21);
-        const delta_real t50 = (0.5 * t23);
-        const delta_real t51 = (t49 - t50);
-        const delta_real t52 = (t30 * t51);
-        const delta_real t53 = (thd[2] * thd[2]);
-        const delta_real t54 = ((thdd[2] * t4) + (t5 * t53));
-        const delta_real t55 = (xdd[0] - (k->c[25] * t54));
-        const delta_real t56 = (2.0 * t55);
-        const delta_real t57 = (xdd[1] - (t54 * k->c[23]));
-        const delta_real t58 = (2.0 * t57);
-        const delta_real t59 = (thdd[2] * t5);
-        const delta_real t60 = (xdd[2] + (k->c[0] * (t59 - (thd[2] * t39))));
-        const delta_real t61 = (2.0 * t60);
-        const delta_real t62 = (((t40 * t40) + (t42 * t42)) + (t44 * t44));
-        const delta_real t63 = (t32 * t32);
-        const delta_real t64 = (2.0 * t30);
-        const delta_real t65 = (t63 * (t64 * t51));
-        const delta_real t66 = ((-t28) - t29);
-        const delta_real t67 = (k->c[11] - (t66 * t66));
-        const delta_real t68 = (1.0 / t67);
-        const delta_real t69 = ((-t33) - t34);
-        const delta_real t70 = (t66 * t69);
-        const delta_real t71 = (2.0 * (t68 * t70));
-        const delta_real t72 = (t68 * t71);
-        const delta_real t73 = (thd[1] * t1);
-        const delta_real t74 = (xd[0] - (t73 * k->c[25]));
-        const delta_real t75 = (t74 * 2.0);
-        const delta_real t76 = (xd[1] + (t73 * k->c[23]));
-        const delta_real t77 = (t76 * 2.0);
-        const delta_real t78 = (xd[2] + (k->c[0] * (thd[1] * t2)));
-        const delta_real t79 = (t78 * 2.0);
-        const delta_real t80 = (2.0 * ((t70 * t72) + (t68 * ((t69 * t69) - (t66 * (t46 + t47))))));
-        const delta_real t81 = (t49 + t50);
-        const delta_real t82 = (t66 * (-t81));
-        const delta_real t83 = (thd[1] * thd[1]);
-        const delta_real t84 = ((thdd[1] * t1) + (t2 * t83));
-        const delta_real t85 = (xdd[0] - (k->c[25] * t84));
-        const delta_real t86 = (2.0 * t85);
-        const delta_real t87 = (xdd[1] + (k->c[23] * t84));
-        const delta_real t88 = (2.0 * t87);
-        const delta_real t89 = (thdd[1] * t2);
-        const delta_real t90 = (xdd[2] + (k->c[0] * (t89 - (thd[1] * t73))));
-        const delta_real t91 = (2.0 * t90);
-        const delta_real t92 = (((t74 * t74) + (t76 * t76)) + (t78 * t78));
-        const delta_real t93 = (t68 * t68);
-        const delta_real t94 = (t66 * 2.0);
-        const delta_real t95 = (t93 * (t94 * t81));
-        const delta_real t96 = (x[1] * 2.0);
         const delta_real t97 = (x[1] * x[1]);
-        const delta_real t98 = (k->c[11] - t97);
-        const delta_real t99 = (1.0 / t98);
-        const delta_real t100 = (t99 * t99);
-        const delta_real t101 = ((xd[1] * t96) * t100);
-        const delta_real t102 = (thd[0] * t10);
-        const delta_real t103 = (xd[0] + (k->c[0] * t102));
-        const delta_real t104 = (t103 * 2.0);
-        const delta_real t105 = ((k->c[0] * t10) - t21);
-        const delta_real t106 = (xd[1] * 2.0);
-        const delta_real t107 = (thd[0] * t11);
-        const delta_real t108 = (xd[2] + (k->c[0] * t107));
-        const delta_real t109 = (t108 * 2.0);
-        const delta_real t110 = (k->c[0] * t11);
-        const delta_real t111 = (t110 - t26);
-        const delta_real t112 = (xd[1] * xd[1]);
-        const delta_real t113 = (2.0 * (t99 * (t112 + (x[1] * (xdd[1] + (2.0 * (t99 * (x[1] * t112))))))));
-        const delta_real t114 = (thdd[0] * t10);
-        const delta_real t115 = (xdd[0] + (k->c[0] * ((thd[0] * t107) + t114)));
-        const delta_real t116 = (2.0 * t115);
-        const delta_real t117 = (thdd[0] * t11);
-        const delta_real t118 = (xdd[2] + (k->c[0] * (t117 - (thd[0] * t102))));
-        const delta_real t119 = (2.0 * t118);
-        const delta_real t120 = ((t112 + (t103 * t103)) + (t108 * t108));
-        const delta_real t121 = (t4 * t53);
-        const delta_real t122 = (t1 * t83);
-        const delta_real t123 = (t54 * k->c[25]);
-        const delta_real t124 = (t84 * k->c[25]);
-        const delta_real t125 = (thd[0] * thd[0]);
-        const delta_real t126 = ((t10 * t125) - t117);
-        const delta_real t127 = (k->c[0] * t126);
-        const delta_real t128 = (t84 * k->c[23]);
-        const delta_real t129 = (t54 * k->c[23]);
-        const delta_real t130 = (t114 + (t11 * t125));
-        const delta_real t131 = (t130 * k->c[0]);
-        const delta_real t132 = (xdd[2] * k->c[74]);
-        const delta_real t133 = (t122 - t89);
-        const delta_real t134 = (t132 - (t133 * k->c[77]));
-        const delta_real t135 = (t121 - t59);
-        const delta_real t136 = (t132 - (t135 * k->c[77]));
-        const delta_real t137 = (xdd[0] * k->c[74]);
-        const delta_real t138 = (t84 * k->c[76]);
-        const delta_real t139 = (t137 - t138);
-        const delta_real t140 = (t54 * k->c[76]);
-        const delta_real t141 = (t137 - t140);
-        const delta_real t142 = (t132 - (t126 * k->c[77]));
-        const delta_real t143 = (t84 * k->c[78]);
-        const delta_real t144 = (xdd[1] * k->c[82]);
-        const delta_real t145 = (t143 + t144);
-        const delta_real t146 = (xdd[1] * k->c[74]);
-        const delta_real t147 = (t54 * k->c[78]);
-        const delta_real t148 = (t146 - t147);
-        const delta_real t149 = (t130 * k->c[77]);
-        const delta_real t150 = (2.0 * (0.5 * (k->c[74] * t26)));
-        const delta_real t151 = (2.0 * (0.5 * (k->c[74] * t23)));
-        const delta_real t152 = (2.0 * (0.5 * (k->c[74] * t21)));
-        const delta_real t153 = (k->c[46] + (x[0] * k->c[25]));
-        const delta_real t154 = (x[1] * k->c[23]);
-        const delta_real t155 = (t19 * ((t1 * (t153 - t154)) - (k->c[0] * (x[2] * t2))));
-        const delta_real t156 = (((x[1] * t13) - (t12 * t8)) * t155);
-        const delta_real t157 = (((t12 * t6) - (t16 * t13)) * t155);
-        const delta_real t158 = (t22 * t157);
-        const delta_real t159 = (((t16 * t8) - (x[1] * t6)) * t155);
-        const delta_real t160 = ((k->c[63] * t156) + (0.5 * ((t158 + (t0 * t159)) + (t25 * t156))));
-        const delta_real t161 = ((0.5 * t157) - (0.8660254037844386 * t159));
-        const delta_real t162 = (t30 * t161);
-        const delta_real t163 = (t63 * (t64 * t161));
-        const delta_real t164 = (t1 * k->c[25]);
-        const delta_real t165 = (t159 - t164);
-        const delta_real t166 = (t1 * k->c[23]);
-        const delta_real t167 = (t166 + t157);
-        const delta_real t168 = (k->c[0] * t2);
-        const delta_real t169 = (t168 + t156);
-        const delta_real t170 = (t66 * ((0.8660254037844386 * t165) + (0.5 * t167)));
-        const delta_real t171 = (t93 * (t94 * ((0.8660254037844386 * (t164 - t159)) + ((-0.5) * (t157 + t166)))));
-        const delta_real t172 = (t133 * k->c[0]);
-        const delta_real t173 = (t135 * k->c[0]);
-        const delta_real t174 = (t149 + (xdd[0] * k->c[82]));
-        const delta_real t175 = (2.0 * (0.5 * (k->c[74] * t156)));
-        const delta_real t176 = (2.0 * (0.5 * (k->c[74] * t157)));
-        const delta_real t177 = (2.0 * (0.5 * (k->c[74] * t159)));
-        const delta_real t178 = (t19 * ((t4 * (t154 + t153)) - (k->c[0] * (x[2] * t5))));
-        const delta_real t179 = (((t12 * t3) - (x[1] * t14)) * t178);
-        const delta_real t180 = (((t16 * t14) - (t12 * t7)) * t178);
-        const delta_real t181 = (t22 * t180);
-        const delta_real t182 = (((x[1] * t7) - (t16 * t3)) * t178);
-        const delta_real t183 = ((k->c[63] * t179) + (0.5 * ((t181 + (t0 * t182)) + (t25 * t179))));
-        const delta_real t184 = (t4 * k->c[25]);
-        const delta_real t185 = (t182 - t184);
-        const delta_real t186 = (t4 * k->c[23]);
-        const delta_real t187 = (t180 - t186);
-        const delta_real t188 = (k->c[0] * t5);
-        const delta_real t189 = (t188 + t179);
-        const delta_real t190 = (0.8660254037844386 * (t184 - t182));
-        const delta_real t191 = (t30 * (t190 + (0.5 * t187)));
-        const delta_real t192 = (t63 * (t64 * (t190 - (0.5 * (t186 - t180)))));
-        const delta_real t193 = ((0.8660254037844386 * t182) + (0.5 * t180));
-        const delta_real t194 = (t66 * t193);
-        const delta_real t195 = (t93 * (t94 * t193));
-        const delta_real t196 = (2.0 * (0.5 * (k->c[74] * t179)));
-        const delta_real t197 = (2.0 * (0.5 * (k->c[74] * t180)));
-        const delta_real t198 = (2.0 * (0.5 * (k->c[74] * t182)));
-        const delta_real y1_1 = t27;
-        const delta_real y1_2 = t27;
-        const delta_real y1_3 = 0.0;
-        const delta_real y1_4 = (k->c[71] * t11);
-        const delta_real y1_5 = thdd[0];
-        const delta_real y1_6 = thdd[0];
-        const delta_real y1_7 = thdd[0];
-        const delta_real y1_8 = (((thdd[0] * k->c[55]) - (t11 * k->c[73])) + (k->c[70] * (k->c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((t38 * ((((-t41) * t21) - (t43 * t23)) - (t45 * t26))) + (t48 * (t32 * t52))) + (t32 * ((((-t56) * t21) - (t58 * t23)) - (t61 * t26)))) + (t62 * t65)) + (t37 * ((t38 * t52) - (t36 * t65)))) + (t72 * ((((-t75) * t21) - (t77 * t23)) - (t79 * t26)))) + (t80 * (t68 * t82))) + (t68 * ((((-t86) * t21) - (t88 * t23)) - (t91 * t26)))) - (t92 * t95)) + (t71 * ((t72 * t82) + (t70 * t95)))) + (t101 * (((t104 * t105) - (t106 * t23)) + (t109 * t111)))) + (t113 * (t99 * (x[1] * t23)))) + (t99 * (((t116 * t105) - t24) + (t119 * t111)))) + (t120 * (t100 * (t96 * t23)))))))));
-        const delta_real y1_9 = (k->c[74] * ((((((((k->c[63] * ((t110 - (t26 + t26)) - t26)) - ((k->c[0] * (((t121 + t122) - t89) - t59)) * t26)) - ((t123 + t124) * t21)) + (t127 * t111)) + ((t128 - t129) * t23)) - (t131 * t105)) - (t118 * (t11 * k->c[0]))) - (t115 * (t10 * k->c[0]))));
-        const delta_real y1_10 = (0.5 * (k->c[74] * ((((((((((((((((-t134) - t136) * t26) + (((-t139) - t141) * t21)) + (t142 * t111)) + (((-t145) - t148) * t23)) + ((t137 + t149) * t105)) - (t60 * t150)) - (t57 * t151)) - (t55 * t152)) - (t90 * t150)) - (t87 * t151)) - (t85 * t152)) + (t118 * (2.0 * (0.5 * (k->c[74] * t111))))) - (xdd[1] * t151)) + (t115 * (2.0 * (0.5 * (k->c[74] * t105)))))));
-        const delta_real y1_11 = 0.0;
-        const delta_real y1_12 = thd[0];
-        const delta_real y1_13 = 0.0;
-        const delta_real y1_14 = 0.0;
-        const delta_real y1_15 = delta_sign(thd[0]);
-        const delta_real y1_16 = 0.0;
-        const delta_real y1_17 = 0.0;
-        const delta_real y2_1 = t160;
-        const delta_real y2_2 = t160;
-        const delta_real y2_3 = 0.0;
-        const delta_real y2_4 = (k->c[71] * t2);
-        const delta_real y2_5 = thdd[1];
-        const delta_real y2_6 = thdd[1];
-        const delta_real y2_7 = thdd[1];
-        const delta_real y2_8 = (((thdd[1] * k->c[55]) - (t2 * k->c[73])) + (k->c[70] * (k->c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((t38 * (((t41 * t159) + (t43 * t157)) + (t45 * t156))) + (t48 * (t32 * t162))) + (t32 * (((t56 * t159) + (t58 * t157)) + (t61 * t156)))) + (t62 * t163)) + (t37 * ((t38 * t162) - (t36 * t163)))) + (t72 * (((t75 * t165) + (t77 * t167)) + (t79 * t169)))) + (t80 * (t68 * t170))) + (t68 * (((t86 * t165) + (t88 * t167)) + (t91 * t169)))) - (t92 * t171)) + (t71 * ((t72 * t170) + (t70 * t171)))) + (t101 * (((t106 * t157) + (t104 * t159)) + (t109 * t156)))) - (t113 * (t99 * (x[1] * t157)))) + (t99 * ((t158 + (t116 * t159)) + (t119 * t156)))) - (t120 * (t100 * (t96 * t157)))))))));
-        const delta_real y2_9 = (k->c[74] * ((t85 * (t1 * k->c[25])) + (((((((((k->c[63] * (t156 + (t168 + (t156 + t156)))) + (t172 * t169)) - (t128 * t167)) + (t124 * t165)) + ((t173 + t127) * t156)) + (t129 * t157)) + ((t123 - t131) * t159)) - (t90 * (t2 * k->c[0]))) - (t87 * (t1 * k->c[23])))));
-        const delta_real y2_10 = (0.5 * (k->c[74] * (((((((((((((((t134 * t169) + ((t146 + t143) * t167)) + (t139 * t165)) + ((t142 + t136) * t156)) + ((t144 - t147) * t157)) + ((t174 - t140) * t159)) + (t60 * t175)) + (t57 * t176)) + (t55 * t177)) + (t90 * (2.0 * (0.5 * (k->c[74] * t169))))) + (t87 * (2.0 * (0.5 * (k->c[74] * t167))))) + (t85 * (2.0 * (0.5 * (k->c[74] * t165))))) + (t118 * t175)) + (xdd[1] * t176)) + (t115 * t177))));
-        const delta_real y2_11 = 0.0;
-        const delta_real y2_12 = 0.0;
-        const delta_real y2_13 = thd[1];
-        const delta_real y2_14 = 0.0;
-        const delta_real y2_15 = 0.0;
-        const delta_real y2_16 = delta_sign(thd[1]);
-        const delta_real y2_17 = 0.0;
-        const delta_real y3_1 = t183;
-        const delta_real y3_2 = t183;
-        const delta_real y3_3 = 0.0;
-        const delta_real y3_4 = (k->c[71] * t5);
-        const delta_real y3_5 = thdd[2];
-        const delta_real y3_6 = thdd[2];
-        const delta_real y3_7 = thdd[2];
-        const delta_real y3_8 = (((thdd[2] * k->c[55]) - (t5 * k->c[73])) + (k->c[70] * (k->c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((t38 * (((t41 * t185) + (t43 * t187)) + (t45 * t189))) + (t48 * (t32 * t191))) + (t32 * (((t56 * t185) + (t58 * t187)) + (t61 * t189)))) + (t62 * t192)) + (t37 * ((t38 * t191) - (t36 * t192)))) + (t72 * (((t75 * t182) + (t77 * t180)) + (t79 * t179)))) + (t80 * (t68 * t194))) + (t68 * (((t86 * t182) + (t88 * t180)) + (t91 * t179)))) + (t92 * t195)) + (t71 * ((t72 * t194) - (t70 * t195)))) + (t101 * (((t106 * t180) + (t104 * t182)) + (t109 * t179)))) - (t113 * (t99 * (x[1] * t180)))) + (t99 * ((t181 + (t116 * t182)) + (t119 * t179)))) - (t120 * (t100 * (t96 * t180)))))))));
-        const delta_real y3_9 = (k->c[74] * ((t55 * (t4 * k->c[25])) + ((t57 * (t4 * k->c[23])) + ((((((((k->c[63] * (t179 + (t188 + (t179 + t179)))) + (t173 * t189)) + (t129 * t187)) + (t123 * t185)) + ((t172 + t127) * t179)) - (t128 * t180)) + ((t124 - t131) * t182)) - (t60 * (t5 * k->c[0]))))));
-        const delta_real y3_10 = (0.5 * (k->c[74] * (((((((((((((((t136 * t189) + (t148 * t187)) + (t141 * t185)) + ((t142 + t134) * t179)) + (t145 * t180)) + ((t174 - t138) * t182)) + (t60 * (2.0 * (0.5 * (k->c[74] * t189))))) + (t57 * (2.0 * (0.5 * (k->c[74] * t187))))) + (t55 * (2.0 * (0.5 * (k->c[74] * t185))))) + (t90 * t196)) + (t87 * t197)) + (t85 * t198)) + (t118 * t196)) + (xdd[1] * t197)) + (t115 * t198))));
-        const delta_real y3_11 = 0.0;
-        const delta_real y3_12 = 0.0;
-        const delta_real y3_13 = 0.0;
-        const delta_real y3_14 = thd[2];
-        const delta_real y3_15 = 0.0;
-        const delta_real y3_16 = 0.0;
-        const delta_real y3_17 = delta_sign(thd[2]);
+        const delta_real t12 = (x[0] + (k->c[19] - (t11 * k->c[0])));
+        const delta_real t16 = (x[2] + (t10 * k->c[0]));
         const delta_real f1 = (((t97 + (t12 * t12)) + (t16 * t16)) - k->c[11]);
-        const delta_real f2 = ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k->c[11]);
-        const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k->c[11]);
-        const delta_real det_phi_x = t18;
-        const delta_real passive1 = t98;
-        const delta_real passive2 = t67;
-        const delta_real passive3 = t31;
         if (!(fabs(f1) <= k->c[83])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f2) <= k->c[83])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f3) <= k->c[83])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[84])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[85])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[85])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[85])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            Y[0] = y1_1;
-            Y[1] = y1_2;
-            Y[2] = y1_3;
-            Y[3] = y1_4;
-            Y[4] = y1_5;
-            Y[5] = y1_6;
-            Y[6] = y1_7;
-            Y[7] = y1_8;
-            Y[8] = y1_9;
-            Y[9] = y1_10;
-            Y[10] = y1_11;
-            Y[11] = y1_12;
-            Y[12] = y1_13;
-            Y[13] = y1_14;
-            Y[14] = y1_15;
-            Y[15] = y1_16;
-            Y[16] = y1_17;
-            Y[17] = y2_1;
-            Y[18] = y2_2;
-            Y[19] = y2_3;
-            Y[20] = y2_4;
-            Y[21] = y2_5;
-            Y[22] = y2_6;
-            Y[23] = y2_7;
-            Y[24] = y2_8;
-            Y[25] = y2_9;
-            Y[26] = y2_10;
-            Y[27] = y2_11;
-            Y[28] = y2_12;
-            Y[29] = y2_13;
-            Y[30] = y2_14;
-            Y[31] = y2_15;
-            Y[32] = y2_16;
-            Y[33] = y2_17;
-            Y[34] = y3_1;
-            Y[35] = y3_2;
-            Y[36] = y3_3;
-            Y[37] = y3_4;
-            Y[38] = y3_5;
-            Y[39] = y3_6;
-            Y[40] = y3_7;
-            Y[41] = y3_8;
-            Y[42] = y3_9;
-            Y[43] = y3_10;
-            Y[44] = y3_11;
-            Y[45] = y3_12;
-            Y[46] = y3_13;
-            Y[47] = y3_14;
-            Y[48] = y3_15;
-            Y[49] = y3_16;
-            Y[50] = y3_17;
+            const delta_real t14 = (x[0] + (k->c[24] + (t2 * k->c[25])));
+            const delta_real t3 = (x[1] + (k->c[22] - (t2 * k->c[23])));
+            const delta_real t7 = (x[2] + (t1 * k->c[0]));
+            const delta_real f2 = ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k->c[11]);
+            if (!(fabs(f2) <= k->c[83])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t13 = (x[0] + (k->c[24] + (t5 * k->c[25])));
+                const delta_real t8 = (x[1] + (k->c[21] + (t5 * k->c[23])));
+                const delta_real t6 = (x[2] + (t4 * k->c[0]));
+                const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k->c[11]);
+                if (!(fabs(f3) <= k->c[83])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t9 = ((t3 * t6) - (t7 * t8));
+                    const delta_real t15 = ((t7 * t13) - (t14 * t6));
+                    const delta_real t17 = ((t14 * t8) - (t3 * t13));
+                    const delta_real t18 = (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
+                    const delta_real det_phi_x = t18;
+                    if (!(fabs(det_phi_x) > k->c[84])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t98 = (k->c[11] - t97);
+                        const delta_real passive1 = t98;
+                        if (!(passive1 > k->c[85])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t28 = (x[0] * 0.8660254037844386);
+                            const delta_real t29 = (x[1] * 0.5);
+                            const delta_real t66 = ((-t28) - t29);
+                            const delta_real t67 = (k->c[11] - (t66 * t66));
+                            const delta_real passive2 = t67;
+                            if (!(passive2 > k->c[85])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t30 = (t28 - t29);
+                                const delta_real t31 = (k->c[11] - (t30 * t30));
+                                const delta_real passive3 = t31;
+                                if (!(passive3 > k->c[85])) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t0 = (xdd[0] * 2.0);
+                                    const delta_real t19 = (1.0 / t18);
+                                    const delta_real t20 = (((t10 * (k->c[20] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t11))) * t19);
+                                    const delta_real t21 = (t9 * t20);
+                                    const delta_real t22 = (xdd[1] * 2.0);
+                                    const delta_real t23 = (t15 * t20);
+                                    const delta_real t24 = (t22 * t23);
+                                    const delta_real t25 = (xdd[2] * 2.0);
+                                    const delta_real t26 = (t17 * t20);
+                                    const delta_real t27 = ((0.5 * (((-(t0 * t21)) - t24) - (t25 * t26))) - (k->c[63] * t26));
+                                    const delta_real t32 = (1.0 / t31);
+                                    const delta_real t33 = (xd[0] * 0.8660254037844386);
+                                    const delta_real t34 = (xd[1] * 0.5);
+                                    const delta_real t35 = (t33 - t34);
+                                    const delta_real t36 = (t30 * t35);
+                                    const delta_real t37 = (2.0 * (t32 * t36));
+                                    const delta_real t38 = (t32 * t37);
+                                    const delta_real t39 = (thd[2] * t4);
+                                    const delta_real t40 = (xd[0] - (t39 * k->c[25]));
+                                    const delta_real t41 = (t40 * 2.0);
+                                    const delta_real t42 = (xd[1] - (t39 * k->c[23]));
+                                    const delta_real t43 = (t42 * 2.0);
+                                    const delta_real t44 = (xd[2] + (k->c[0] * (thd[2] * t5)));
+                                    const delta_real t45 = (t44 * 2.0);
+                                    const delta_real t46 = (xdd[0] * 0.8660254037844386);
+                                    const delta_real t47 = (xdd[1] * 0.5);
+                                    const delta_real t48 = (2.0 * ((t36 * t38) + (t32 * ((t35 * t35) + (t30 * (t46 - t47))))));
+                                    const delta_real t49 = (0.8660254037844386 * t21);
+                                    const delta_real t50 = (0.5 * t23);
+                                    const delta_real t51 = (t49 - t50);
+                                    const delta_real t52 = (t30 * t51);
+                                    const delta_real t53 = (thd[2] * thd[2]);
+                                    const delta_real t54 = ((thdd[2] * t4) + (t5 * t53));
+                                    const delta_real t55 = (xdd[0] - (k->c[25] * t54));
+                                    const delta_real t56 = (2.0 * t55);
+                                    const delta_real t57 = (xdd[1] - (t54 * k->c[23]));
+                                    const delta_real t58 = (2.0 * t57);
+                                    const delta_real t59 = (thdd[2] * t5);
+                                    const delta_real t60 = (xdd[2] + (k->c[0] * (t59 - (thd[2] * t39))));
+                                    const delta_real t61 = (2.0 * t60);
+                                    const delta_real t62 = (((t40 * t40) + (t42 * t42)) + (t44 * t44));
+                                    const delta_real t63 = (t32 * t32);
+                                    const delta_real t64 = (2.0 * t30);
+                                    const delta_real t65 = (t63 * (t64 * t51));
+                                    const delta_real t68 = (1.0 / t67);
+                                    const delta_real t69 = ((-t33) - t34);
+                                    const delta_real t70 = (t66 * t69);
+                                    const delta_real t71 = (2.0 * (t68 * t70));
+                                    const delta_real t72 = (t68 * t71);
+                                    const delta_real t73 = (thd[1] * t1);
+                                    const delta_real t74 = (xd[0] - (t73 * k->c[25]));
+                                    const delta_real t75 = (t74 * 2.0);
+                                    const delta_real t76 = (xd[1] + (t73 * k->c[23]));
+                                    const delta_real t77 = (t76 * 2.0);
+                                    const delta_real t78 = (xd[2] + (k->c[0] * (thd[1] * t2)));
+                                    const delta_real t79 = (t78 * 2.0);
+                                    const delta_real t80 = (2.0 * ((t70 * t72) + (t68 * ((t69 * t69) - (t66 * (t46 + t47))))));
+                                    const delta_real t81 = (t49 + t50);
+                                    const delta_real t82 = (t66 * (-t81));
+                                    const delta_real t83 = (thd[1] * thd[1]);
+                                    const delta_real t84 = ((thdd[1] * t1) + (t2 * t83));
+                                    const delta_real t85 = (xdd[0] - (k->c[25] * t84));
+                                    const delta_real t86 = (2.0 * t85);
+                                    const delta_real t87 = (xdd[1] + (k->c[23] * t84));
+                                    const delta_real t88 = (2.0 * t87);
+                                    const delta_real t89 = (thdd[1] * t2);
+                                    const delta_real t90 = (xdd[2] + (k->c[0] * (t89 - (thd[1] * t73))));
+                                    const delta_real t91 = (2.0 * t90);
+                                    const delta_real t92 = (((t74 * t74) + (t76 * t76)) + (t78 * t78));
+                                    const delta_real t93 = (t68 * t68);
+                                    const delta_real t94 = (t66 * 2.0);
+                                    const delta_real t95 = (t93 * (t94 * t81));
+                                    const delta_real t96 = (x[1] * 2.0);
+                                    const delta_real t99 = (1.0 / t98);
+                                    const delta_real t100 = (t99 * t99);
+                                    const delta_real t101 = ((xd[1] * t96) * t100);
+                                    const delta_real t102 = (thd[0] * t10);
+                                    const delta_real t103 = (xd[0] + (k->c[0] * t102));
+                                    const delta_real t104 = (t103 * 2.0);
+                                    const delta_real t105 = ((k->c[0] * t10) - t21);
+                                    const delta_real t106 = (xd[1] * 2.0);
+                                    const delta_real t107 = (thd[0] * t11);
+                                    const delta_real t108 = (xd[2] + (k->c[0] * t107));
+                                    const delta_real t109 = (t108 * 2.0);
+                                    const delta_real t110 = (k->c[0] * t11);
+                                    const delta_real t111 = (t110 - t26);
+                                    const delta_real t112 = (xd[1] * xd[1]);
+                                    const delta_real t113 = (2.0 * (t99 * (t112 + (x[1] * (xdd[1] + (2.0 * (t99 * (x[1] * t112))))))));
+                                    const delta_real t114 = (thdd[0] * t10);
+                                    const delta_real t115 = (xdd[0] + (k->c[0] * ((thd[0] * t107) + t114)));
+                                    const delta_real t116 = (2.0 * t115);
+                                    const delta_real t117 = (thdd[0] * t11);
+                                    const delta_real t118 = (xdd[2] + (k->c[0] * (t117 - (thd[0] * t102))));
+                                    const delta_real t119 = (2.0 * t118);
+                                    const delta_real t120 = ((t112 + (t103 * t103)) + (t108 * t108));
+                                    const delta_real t121 = (t4 * t53);
+                                    const delta_real t122 = (t1 * t83);
+                                    const delta_real t123 = (t54 * k->c[25]);
+                                    const delta_real t124 = (t84 * k->c[25]);
+                                    const delta_real t125 = (thd[0] * thd[0]);
+                                    const delta_real t126 = ((t10 * t125) - t117);
+                                    const delta_real t127 = (k->c[0] * t126);
+                                    const delta_real t128 = (t84 * k->c[23]);
+                                    const delta_real t129 = (t54 * k->c[23]);
+                                    const delta_real t130 = (t114 + (t11 * t125));
+                                    const delta_real t131 = (t130 * k->c[0]);
+                                    const delta_real t132 = (xdd[2] * k->c[74]);
+                                    const delta_real t133 = (t122 - t89);
+                                    const delta_real t134 = (t132 - (t133 * k->c[77]));
+                                    const delta_real t135 = (t121 - t59);
+                                    const delta_real t136 = (t132 - (t135 * k->c[77]));
+                                    const delta_real t137 = (xdd[0] * k->c[74]);
+                                    const delta_real t138 = (t84 * k->c[76]);
+                                    const delta_real t139 = (t137 - t138);
+                                    const delta_real t140 = (t54 * k->c[76]);
+                                    const delta_real t141 = (t137 - t140);
+                                    const delta_real t142 = (t132 - (t126 * k->c[77]));
+                                    const delta_real t143 = (t84 * k->c[78]);
+                                    const delta_real t144 = (xdd[1] * k->c[82]);
+                                    const delta_real t145 = (t143 + t144);
+                                    const delta_real t146 = (xdd[1] * k->c[74]);
+                                    const delta_real t147 = (t54 * k->c[78]);
+                                    const delta_real t148 = (t146 - t147);
+                                    const delta_real t149 = (t130 * k->c[77]);
+                                    const delta_real t150 = (2.0 * (0.5 * (k->c[74] * t26)));
+                                    const delta_real t151 = (2.0 * (0.5 * (k->c[74] * t23)));
+                                    const delta_real t152 = (2.0 * (0.5 * (k->c[74] * t21)));
+                                    const delta_real t153 = (k->c[46] + (x[0] * k->c[25]));
+                                    const delta_real t154 = (x[1] * k->c[23]);
+                                    const delta_real t155 = (t19 * ((t1 * (t153 - t154)) - (k->c[0] * (x[2] * t2))));
+                                    const delta_real t156 = (((x[1] * t13) - (t12 * t8)) * t155);
+                                    const delta_real t157 = (((t12 * t6) - (t16 * t13)) * t155);
+                                    const delta_real t158 = (t22 * t157);
+                                    const delta_real t159 = (((t16 * t8) - (x[1] * t6)) * t155);
+                                    const delta_real t160 = ((k->c[63] * t156) + (0.5 * ((t158 + (t0 * t159)) + (t25 * t156))));
+                                    const delta_real t161 = ((0.5 * t157) - (0.8660254037844386 * t159));
+                                    const delta_real t162 = (t30 * t161);
+                                    const delta_real t163 = (t63 * (t64 * t161));
+                                    const delta_real t164 = (t1 * k->c[25]);
+                                    const delta_real t165 = (t159 - t164);
+                                    const delta_real t166 = (t1 * k->c[23]);
+                                    const delta_real t167 = (t166 + t157);
+                                    const delta_real t168 = (k->c[0] * t2);
+                                    const delta_real t169 = (t168 + t156);
+                                    const delta_real t170 = (t66 * ((0.8660254037844386 * t165) + (0.5 * t167)));
+                                    const delta_real t171 = (t93 * (t94 * ((0.8660254037844386 * (t164 - t159)) + ((-0.5) * (t157 + t166)))));
+                                    const delta_real t172 = (t133 * k->c[0]);
+                                    const delta_real t173 = (t135 * k->c[0]);
+                                    const delta_real t174 = (t149 + (xdd[0] * k->c[82]));
+                                    const delta_real t175 = (2.0 * (0.5 * (k->c[74] * t156)));
+                                    const delta_real t176 = (2.0 * (0.5 * (k->c[74] * t157)));
+                                    const delta_real t177 = (2.0 * (0.5 * (k->c[74] * t159)));
+                                    const delta_real t178 = (t19 * ((t4 * (t154 + t153)) - (k->c[0] * (x[2] * t5))));
+                                    const delta_real t179 = (((t12 * t3) - (x[1] * t14)) * t178);
+                                    const delta_real t180 = (((t16 * t14) - (t12 * t7)) * t178);
+                                    const delta_real t181 = (t22 * t180);
+                                    const delta_real t182 = (((x[1] * t7) - (t16 * t3)) * t178);
+                                    const delta_real t183 = ((k->c[63] * t179) + (0.5 * ((t181 + (t0 * t182)) + (t25 * t179))));
+                                    const delta_real t184 = (t4 * k->c[25]);
+                                    const delta_real t185 = (t182 - t184);
+                                    const delta_real t186 = (t4 * k->c[23]);
+                                    const delta_real t187 = (t180 - t186);
+                                    const delta_real t188 = (k->c[0] * t5);
+                                    const delta_real t189 = (t188 + t179);
+                                    const delta_real t190 = (0.8660254037844386 * (t184 - t182));
+                                    const delta_real t191 = (t30 * (t190 + (0.5 * t187)));
+                                    const delta_real t192 = (t63 * (t64 * (t190 - (0.5 * (t186 - t180)))));
+                                    const delta_real t193 = ((0.8660254037844386 * t182) + (0.5 * t180));
+                                    const delta_real t194 = (t66 * t193);
+                                    const delta_real t195 = (t93 * (t94 * t193));
+                                    const delta_real t196 = (2.0 * (0.5 * (k->c[74] * t179)));
+                                    const delta_real t197 = (2.0 * (0.5 * (k->c[74] * t180)));
+                                    const delta_real t198 = (2.0 * (0.5 * (k->c[74] * t182)));
+                                    const delta_real y1_1 = t27;
+                                    const delta_real y1_2 = t27;
+                                    const delta_real y1_3 = 0.0;
+                                    const delta_real y1_4 = (k->c[71] * t11);
+                                    const delta_real y1_5 = thdd[0];
+                                    const delta_real y1_6 = thdd[0];
+                                    const delta_real y1_7 = thdd[0];
+                                    const delta_real y1_8 = (((thdd[0] * k->c[55]) - (t11 * k->c[73])) + (k->c[70] * (k->c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((t38 * ((((-t41) * t21) - (t43 * t23)) - (t45 * t26))) + (t48 * (t32 * t52))) + (t32 * ((((-t56) * t21) - (t58 * t23)) - (t61 * t26)))) + (t62 * t65)) + (t37 * ((t38 * t52) - (t36 * t65)))) + (t72 * ((((-t75) * t21) - (t77 * t23)) - (t79 * t26)))) + (t80 * (t68 * t82))) + (t68 * ((((-t86) * t21) - (t88 * t23)) - (t91 * t26)))) - (t92 * t95)) + (t71 * ((t72 * t82) + (t70 * t95)))) + (t101 * (((t104 * t105) - (t106 * t23)) + (t109 * t111)))) + (t113 * (t99 * (x[1] * t23)))) + (t99 * (((t116 * t105) - t24) + (t119 * t111)))) + (t120 * (t100 * (t96 * t23)))))))));
+                                    const delta_real y1_9 = (k->c[74] * ((((((((k->c[63] * ((t110 - (t26 + t26)) - t26)) - ((k->c[0] * (((t121 + t122) - t89) - t59)) * t26)) - ((t123 + t124) * t21)) + (t127 * t111)) + ((t128 - t129) * t23)) - (t131 * t105)) - (t118 * (t11 * k->c[0]))) - (t115 * (t10 * k->c[0]))));
+                                    const delta_real y1_10 = (0.5 * (k->c[74] * ((((((((((((((((-t134) - t136) * t26) + (((-t139) - t141) * t21)) + (t142 * t111)) + (((-t145) - t148) * t23)) + ((t137 + t149) * t105)) - (t60 * t150)) - (t57 * t151)) - (t55 * t152)) - (t90 * t150)) - (t87 * t151)) - (t85 * t152)) + (t118 * (2.0 * (0.5 * (k->c[74] * t111))))) - (xdd[1] * t151)) + (t115 * (2.0 * (0.5 * (k->c[74] * t105)))))));
+                                    const delta_real y1_11 = 0.0;
+                                    const delta_real y1_12 = thd[0];
+                                    const delta_real y1_13 = 0.0;
+                                    const delta_real y1_14 = 0.0;
+                                    const delta_real y1_15 = delta_sign(thd[0]);
+                                    const delta_real y1_16 = 0.0;
+                                    const delta_real y1_17 = 0.0;
+                                    const delta_real y2_1 = t160;
+                                    const delta_real y2_2 = t160;
+                                    const delta_real y2_3 = 0.0;
+                                    const delta_real y2_4 = (k->c[71] * t2);
+                                    const delta_real y2_5 = thdd[1];
+                                    const delta_real y2_6 = thdd[1];
+                                    const delta_real y2_7 = thdd[1];
+                                    const delta_real y2_8 = (((thdd[1] * k->c[55]) - (t2 * k->c[73])) + (k->c[70] * (k->c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((t38 * (((t41 * t159) + (t43 * t157)) + (t45 * t156))) + (t48 * (t32 * t162))) + (t32 * (((t56 * t159) + (t58 * t157)) + (t61 * t156)))) + (t62 * t163)) + (t37 * ((t38 * t162) - (t36 * t163)))) + (t72 * (((t75 * t165) + (t77 * t167)) + (t79 * t169)))) + (t80 * (t68 * t170))) + (t68 * (((t86 * t165) + (t88 * t167)) + (t91 * t169)))) - (t92 * t171)) + (t71 * ((t72 * t170) + (t70 * t171)))) + (t101 * (((t106 * t157) + (t104 * t159)) + (t109 * t156)))) - (t113 * (t99 * (x[1] * t157)))) + (t99 * ((t158 + (t116 * t159)) + (t119 * t156)))) - (t120 * (t100 * (t96 * t157)))))))));
+                                    const delta_real y2_9 = (k->c[74] * ((t85 * (t1 * k->c[25])) + (((((((((k->c[63] * (t156 + (t168 + (t156 + t156)))) + (t172 * t169)) - (t128 * t167)) + (t124 * t165)) + ((t173 + t127) * t156)) + (t129 * t157)) + ((t123 - t131) * t159)) - (t90 * (t2 * k->c[0]))) - (t87 * (t1 * k->c[23])))));
+                                    const delta_real y2_10 = (0.5 * (k->c[74] * (((((((((((((((t134 * t169) + ((t146 + t143) * t167)) + (t139 * t165)) + ((t142 + t136) * t156)) + ((t144 - t147) * t157)) + ((t174 - t140) * t159)) + (t60 * t175)) + (t57 * t176)) + (t55 * t177)) + (t90 * (2.0 * (0.5 * (k->c[74] * t169))))) + (t87 * (2.0 * (0.5 * (k->c[74] * t167))))) + (t85 * (2.0 * (0.5 * (k->c[74] * t165))))) + (t118 * t175)) + (xdd[1] * t176)) + (t115 * t177))));
+                                    const delta_real y2_11 = 0.0;
+                                    const delta_real y2_12 = 0.0;
+                                    const delta_real y2_13 = thd[1];
+                                    const delta_real y2_14 = 0.0;
+                                    const delta_real y2_15 = 0.0;
+                                    const delta_real y2_16 = delta_sign(thd[1]);
+                                    const delta_real y2_17 = 0.0;
+                                    const delta_real y3_1 = t183;
+                                    const delta_real y3_2 = t183;
+                                    const delta_real y3_3 = 0.0;
+                                    const delta_real y3_4 = (k->c[71] * t5);
+                                    const delta_real y3_5 = thdd[2];
+                                    const delta_real y3_6 = thdd[2];
+                                    const delta_real y3_7 = thdd[2];
+                                    const delta_real y3_8 = (((thdd[2] * k->c[55]) - (t5 * k->c[73])) + (k->c[70] * (k->c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((t38 * (((t41 * t185) + (t43 * t187)) + (t45 * t189))) + (t48 * (t32 * t191))) + (t32 * (((t56 * t185) + (t58 * t187)) + (t61 * t189)))) + (t62 * t192)) + (t37 * ((t38 * t191) - (t36 * t192)))) + (t72 * (((t75 * t182) + (t77 * t180)) + (t79 * t179)))) + (t80 * (t68 * t194))) + (t68 * (((t86 * t182) + (t88 * t180)) + (t91 * t179)))) + (t92 * t195)) + (t71 * ((t72 * t194) - (t70 * t195)))) + (t101 * (((t106 * t180) + (t104 * t182)) + (t109 * t179)))) - (t113 * (t99 * (x[1] * t180)))) + (t99 * ((t181 + (t116 * t182)) + (t119 * t179)))) - (t120 * (t100 * (t96 * t180)))))))));
+                                    const delta_real y3_9 = (k->c[74] * ((t55 * (t4 * k->c[25])) + ((t57 * (t4 * k->c[23])) + ((((((((k->c[63] * (t179 + (t188 + (t179 + t179)))) + (t173 * t189)) + (t129 * t187)) + (t123 * t185)) + ((t172 + t127) * t179)) - (t128 * t180)) + ((t124 - t131) * t182)) - (t60 * (t5 * k->c[0]))))));
+                                    const delta_real y3_10 = (0.5 * (k->c[74] * (((((((((((((((t136 * t189) + (t148 * t187)) + (t141 * t185)) + ((t142 + t134) * t179)) + (t145 * t180)) + ((t174 - t138) * t182)) + (t60 * (2.0 * (0.5 * (k->c[74] * t189))))) + (t57 * (2.0 * (0.5 * (k->c[74] * t187))))) + (t55 * (2.0 * (0.5 * (k->c[74] * t185))))) + (t90 * t196)) + (t87 * t197)) + (t85 * t198)) + (t118 * t196)) + (xdd[1] * t197)) + (t115 * t198))));
+                                    const delta_real y3_11 = 0.0;
+                                    const delta_real y3_12 = 0.0;
+                                    const delta_real y3_13 = 0.0;
+                                    const delta_real y3_14 = thd[2];
+                                    const delta_real y3_15 = 0.0;
+                                    const delta_real y3_16 = 0.0;
+                                    const delta_real y3_17 = delta_sign(thd[2]);
+                                    if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
+                                        status = DELTA_EINVAL;
+                                    } else {
+                                        Y[0] = y1_1;
+                                        Y[1] = y1_2;
+                                        Y[2] = y1_3;
+                                        Y[3] = y1_4;
+                                        Y[4] = y1_5;
+                                        Y[5] = y1_6;
+                                        Y[6] = y1_7;
+                                        Y[7] = y1_8;
+                                        Y[8] = y1_9;
+                                        Y[9] = y1_10;
+                                        Y[10] = y1_11;
+                                        Y[11] = y1_12;
+                                        Y[12] = y1_13;
+                                        Y[13] = y1_14;
+                                        Y[14] = y1_15;
+                                        Y[15] = y1_16;
+                                        Y[16] = y1_17;
+                                        Y[17] = y2_1;
+                                        Y[18] = y2_2;
+                                        Y[19] = y2_3;
+                                        Y[20] = y2_4;
+                                        Y[21] = y2_5;
+                                        Y[22] = y2_6;
+                                        Y[23] = y2_7;
+                                        Y[24] = y2_8;
+                                        Y[25] = y2_9;
+                                        Y[26] = y2_10;
+                                        Y[27] = y2_11;
+                                        Y[28] = y2_12;
+                                        Y[29] = y2_13;
+                                        Y[30] = y2_14;
+                                        Y[31] = y2_15;
+                                        Y[32] = y2_16;
+                                        Y[33] = y2_17;
+                                        Y[34] = y3_1;
+                                        Y[35] = y3_2;
+                                        Y[36] = y3_3;
+                                        Y[37] = y3_4;
+                                        Y[38] = y3_5;
+                                        Y[39] = y3_6;
+                                        Y[40] = y3_7;
+                                        Y[41] = y3_8;
+                                        Y[42] = y3_9;
+                                        Y[43] = y3_10;
+                                        Y[44] = y3_11;
+                                        Y[45] = y3_12;
+                                        Y[46] = y3_13;
+                                        Y[47] = y3_14;
+                                        Y[48] = y3_15;
+                                        Y[49] = y3_16;
+                                        Y[50] = y3_17;
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -3331,371 +3336,743 @@ int delta_fp_regressor_mixed(const delta_fp_coeffs *k,
 int delta_fp_selftest(void)
 {
     int bad = 0;
-    const delta_params p = {
-        0.25 /* r_f */,
-        0.1 /* r_e */,
-        0.375 /* l1 */,
-        0.9 /* l2 */,
-        0.122 /* a1 */,
-        0.45 /* a2 */,
-        0.94 /* m0 */,
-        1.4 /* m1 */,
-        0.39 /* m2 */,
-        0.035 /* I1 */,
-        0.026325 /* I2 */,
-        0.0 /* I3 */,
-        1.0 /* kr */,
-        0.0 /* m_p */,
-        9.81 /* g */,
-        0.0 /* fv1 */,
-        0.0 /* fv2 */,
-        0.0 /* fv3 */,
-        0.0 /* fc1 */,
-        0.0 /* fc2 */,
-        0.0 /* fc3 */
-    };
-    delta_fp_coeffs k;
-    if (delta_fp_prepare(&p, &k) != DELTA_OK) {
-        bad = 207;
-    } else {
-        { /* tau_mixed: a consistent state. */
-            const delta_real x[3] = { (-0.2139829916904116), (-0.13825177312088335), (-0.6487552104625806) };
-            const delta_real xd[3] = { (-2.180149018538202), 1.26988614890461, (-2.916892732918373) };
-            const delta_real xdd[3] = { (-4.809344954619576), (-14.836474031525995), (-13.653154385079553) };
-            const delta_real th[3] = { 0.336728266833164, (-0.07310854645795704), (-0.6042901103594748) };
-            const delta_real thd[3] = { 10.631116008608009, 4.68448819615584, 12.972920585591234 };
-            const delta_real thdd[3] = { (-20.480664356719384), 84.60199409821746, (-91.68529416379943) };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            if (delta_fp_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-1.0419438036204798), 1.52594069306318e-11);
-                bad += delta_selftest_far(tau[1], 12.121047493107675, 1.52594069306318e-11);
-                bad += delta_selftest_far(tau[2], (-15.259406930631801), 1.52594069306318e-11);
+    { /* the robot generated for. */
+        const delta_params p = {
+            0.25 /* r_f */,
+            0.1 /* r_e */,
+            0.375 /* l1 */,
+            0.9 /* l2 */,
+            0.122 /* a1 */,
+            0.45 /* a2 */,
+            0.94 /* m0 */,
+            1.4 /* m1 */,
+            0.39 /* m2 */,
+            0.035 /* I1 */,
+            0.026325 /* I2 */,
+            0.0 /* I3 */,
+            1.0 /* kr */,
+            0.0 /* m_p */,
+            9.81 /* g */,
+            0.0 /* fv1 */,
+            0.0 /* fv2 */,
+            0.0 /* fv3 */,
+            0.0 /* fc1 */,
+            0.0 /* fc2 */,
+            0.0 /* fc3 */
+        };
+        delta_fp_coeffs k;
+        if (delta_fp_prepare(&p, &k) != DELTA_OK) {
+            bad += 207;
+        } else {
+            { /* tau_mixed: a consistent state. */
+                const delta_real x[3] = { (-0.2139829916904116), (-0.13825177312088335), (-0.6487552104625806) };
+                const delta_real xd[3] = { (-2.180149018538202), 1.26988614890461, (-2.916892732918373) };
+                const delta_real xdd[3] = { (-4.809344954619576), (-14.836474031525995), (-13.653154385079553) };
+                const delta_real th[3] = { 0.336728266833164, (-0.07310854645795704), (-0.6042901103594748) };
+                const delta_real thd[3] = { 10.631116008608009, 4.68448819615584, 12.972920585591234 };
+                const delta_real thdd[3] = { (-20.480664356719384), 84.60199409821746, (-91.68529416379943) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_fp_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-1.0419438036204798), 1.52594069306318e-11);
+                    bad += delta_selftest_far(tau[1], 12.121047493107675, 1.52594069306318e-11);
+                    bad += delta_selftest_far(tau[2], (-15.259406930631801), 1.52594069306318e-11);
+                }
+            }
+            { /* tau_mixed_ext: a consistent state. */
+                const delta_real x[3] = { 0.23555458675341928, (-0.18897382354956715), (-0.9747550156852748) };
+                const delta_real xd[3] = { (-0.8032640791893049), (-1.232280009826361), 1.9456579890760395 };
+                const delta_real xdd[3] = { 1.5915605857316777, 53.6503166201955, 30.621942253203912 };
+                const delta_real th[3] = { 0.36941461233621165, 1.0589632961384177, 0.6507014164744108 };
+                const delta_real thd[3] = { (-3.6079079101858365), (-3.1075995725841152), (-6.580455884655177) };
+                const delta_real thdd[3] = { (-98.17978333879658), (-116.98558605291745), (-29.5926506405684) };
+                const delta_real h_ext[3] = { (-6.538355357672003), 3.1654604639370945, (-14.580026805437868) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_fp_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-34.61379566278263), 4.696071122203238e-11);
+                    bad += delta_selftest_far(tau[1], (-46.96071122203238), 4.696071122203238e-11);
+                    bad += delta_selftest_far(tau[2], 19.71071632640858, 4.696071122203238e-11);
+                }
+            }
+            { /* tau_joint: a consistent state. */
+                const delta_real th[3] = { (-0.41974998947470715), (-0.5694354279909778), 0.3219548796220086 };
+                const delta_real thd[3] = { 1.237192504773472, 9.449767743838786, (-2.61378583748432) };
+                const delta_real thdd[3] = { 115.33392702862605, (-259.12894132528965), 46.80875663322674 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_fp_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 32.89107476388123, 6.541537144914119e-11);
+                    bad += delta_selftest_far(tau[1], (-65.41537144914119), 6.541537144914119e-11);
+                    bad += delta_selftest_far(tau[2], 12.746403086613237, 6.541537144914119e-11);
+                    bad += delta_selftest_far(cart.x[0], 0.08956569320726915, 1e-12);
+                    bad += delta_selftest_far(cart.x[1], 0.22691890624497912, 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.6193119623376115), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], 0.7191174570545645, 2.4992707128145763e-12);
+                    bad += delta_selftest_far(cart.xd[1], (-2.4992707128145764), 2.4992707128145763e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-1.4347323829323626), 2.4992707128145763e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-59.14931824498178), 5.914931824498178e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 53.580910811139, 5.914931824498178e-11);
+                    bad += delta_selftest_far(cart.xdd[2], 25.580246026213143, 5.914931824498178e-11);
+                }
+            }
+            { /* tau_joint_ext: a consistent state. */
+                const delta_real th[3] = { 0.2874712706705445, 0.9235238034150824, 0.6587346948481424 };
+                const delta_real thd[3] = { (-5.764269371343466), (-9.253653407373692), (-9.09650511721435) };
+                const delta_real thdd[3] = { 174.64181174608598, 201.23607139694082, 132.35639803055022 };
+                const delta_real h_ext[3] = { 10.157455495668767, (-19.4235374516454), (-0.022501236437932448) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_fp_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 32.642215533810884, 3.5734810835546633e-11);
+                    bad += delta_selftest_far(tau[1], 35.73481083554663, 3.5734810835546633e-11);
+                    bad += delta_selftest_far(tau[2], 1.2427099584907548, 3.5734810835546633e-11);
+                    bad += delta_selftest_far(cart.x[0], 0.23682929285588272, 1e-12);
+                    bad += delta_selftest_far(cart.x[1], (-0.11988382146826305), 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.9555684690700987), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-2.1235384326338678), 2.8758338748279623e-12);
+                    bad += delta_selftest_far(cart.xd[1], 0.5384762635842977, 2.8758338748279623e-12);
+                    bad += delta_selftest_far(cart.xd[2], 2.875833874827962, 2.8758338748279623e-12);
+                    bad += delta_selftest_far(cart.xdd[0], 6.178341496660643, 5.582426908141906e-11);
+                    bad += delta_selftest_far(cart.xdd[1], (-37.65225324495431), 5.582426908141906e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-55.82426908141906), 5.582426908141906e-11);
+                }
+            }
+            { /* tau_cartesian: a consistent state. */
+                const delta_real x[3] = { (-0.0624603815571039), 0.21425860885063133, (-0.7850452107409374) };
+                const delta_real xd[3] = { 0.3461968148209351, 2.8377171827547496, 1.2296999553368648 };
+                const delta_real xdd[3] = { (-15.515608531940906), (-3.8099415244690817), 58.78640187969384 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_fp_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-8.497377650405072), 4.330502870687047e-11);
+                    bad += delta_selftest_far(tau[1], (-43.30502870687047), 4.330502870687047e-11);
+                    bad += delta_selftest_far(tau[2], (-23.672954709335414), 4.330502870687047e-11);
+                    bad += delta_selftest_far(joint.th[0], 0.3265882557298024, 1e-12);
+                    bad += delta_selftest_far(joint.th[1], (-0.1624609836339486), 1e-12);
+                    bad += delta_selftest_far(joint.th[2], 0.4737688210639546, 1e-12);
+                    bad += delta_selftest_far(joint.thd[0], (-1.3336140828236576), 5.5730248903739405e-12);
+                    bad += delta_selftest_far(joint.thd[1], (-5.573024890373941), 5.5730248903739405e-12);
+                    bad += delta_selftest_far(joint.thd[2], 3.5150059509561205, 5.5730248903739405e-12);
+                    bad += delta_selftest_far(joint.thdd[0], (-74.39227846013634), 1.576416670223631e-10);
+                    bad += delta_selftest_far(joint.thdd[1], (-157.64166702236312), 1.576416670223631e-10);
+                    bad += delta_selftest_far(joint.thdd[2], (-100.23651536162104), 1.576416670223631e-10);
+                }
+            }
+            { /* tau_cartesian: a pose far below the base. */
+                const delta_real x[3] = { 0.0, 0.0, (-15.25) };
+                const delta_real xd[3] = { 0.0, 0.0, 0.0 };
+                const delta_real xdd[3] = { 0.0, 0.0, 0.0 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_fp_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.0, 1e-12);
+                    bad += delta_selftest_far(tau[1], 0.0, 1e-12);
+                    bad += delta_selftest_far(tau[2], 0.0, 1e-12);
+                }
+            }
+            { /* tau_cartesian_ext: a consistent state. */
+                const delta_real x[3] = { 0.26197553435511783, (-0.14418808323965462), (-0.7688808012303668) };
+                const delta_real xd[3] = { 0.12432221893756168, (-0.46702074949354966), (-0.1580030807482018) };
+                const delta_real xdd[3] = { 9.499120417581949, (-12.106904647201134), (-17.314455805657282) };
+                const delta_real h_ext[3] = { 8.519587416848214, (-12.45579665103811), (-9.319459435325147) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_fp_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.52507247623143, 7.616954304796423e-12);
+                    bad += delta_selftest_far(tau[1], 7.616954304796423, 7.616954304796423e-12);
+                    bad += delta_selftest_far(tau[2], 0.8318285247081769, 7.616954304796423e-12);
+                    bad += delta_selftest_far(joint.th[0], (-0.22168942506621406), 1e-12);
+                    bad += delta_selftest_far(joint.th[1], 0.6559370694252611, 1e-12);
+                    bad += delta_selftest_far(joint.th[2], 0.2607892909835741, 1e-12);
+                    bad += delta_selftest_far(joint.thd[0], 0.5861943456050195, 1.2259287807370756e-12);
+                    bad += delta_selftest_far(joint.thd[1], 1.2259287807370756, 1.2259287807370756e-12);
+                    bad += delta_selftest_far(joint.thd[2], 0.10472026017484314, 1.2259287807370756e-12);
+                    bad += delta_selftest_far(joint.thdd[0], 49.0376759430068, 6.337663489751423e-11);
+                    bad += delta_selftest_far(joint.thdd[1], 63.376634897514236, 6.337663489751423e-11);
+                    bad += delta_selftest_far(joint.thdd[2], 44.90712533669241, 6.337663489751423e-11);
+                }
+            }
+            { /* forward_joint: a consistent state. */
+                const delta_real th[3] = { 0.29062532370915545, 0.001608303700484703, (-0.549311728402947) };
+                const delta_real thd[3] = { 10.686676168866363, 1.3007430110561329, 12.47339242420348 };
+                const delta_real tau[3] = { 7.360804014884067, (-15.771859075776575), 13.459877001679644 };
+                delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_fp_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], 16.81993725646285, 4.2000440895792083e-11);
+                    bad += delta_selftest_far(thdd[1], 42.00044089579208, 4.2000440895792083e-11);
+                    bad += delta_selftest_far(thdd[2], 38.553387568929516, 4.2000440895792083e-11);
+                    bad += delta_selftest_far(cart.x[0], (-0.18205654938123872), 1e-12);
+                    bad += delta_selftest_far(cart.x[1], (-0.14768747095917778), 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.664457691400681), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-2.476007386485051), 2.7709255200334134e-12);
+                    bad += delta_selftest_far(cart.xd[1], 2.1848731177092944, 2.7709255200334134e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.7709255200334133), 2.7709255200334134e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-15.725931337688843), 3.069024599903027e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 30.690245999030275, 3.069024599903027e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-21.77468292575156), 3.069024599903027e-11);
+                }
+            }
+            { /* forward_joint_ext: a consistent state. */
+                const delta_real th[3] = { (-0.2321713899297204), (-0.5106253251522787), (-0.5029384781890075) };
+                const delta_real thd[3] = { 12.764115043701239, 13.51613310451761, 10.170635346645902 };
+                const delta_real tau[3] = { (-15.06901182594859), 16.269685951890736, (-12.650840888911098) };
+                const delta_real h_ext[3] = { 11.274919006586668, (-7.731730266076466), 13.017702068041416 };
+                delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_fp_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], (-116.70509189093522), 1.1670509189093522e-10);
+                    bad += delta_selftest_far(thdd[1], 14.699450343196418, 1.1670509189093522e-10);
+                    bad += delta_selftest_far(thdd[2], (-74.32757165560633), 1.1670509189093522e-10);
+                    bad += delta_selftest_far(cart.x[0], (-0.06866619566467669), 1e-12);
+                    bad += delta_selftest_far(cart.x[1], 0.0016279311448252046, 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.5988457341255894), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-0.9923301222942447), 2.87633269761438e-12);
+                    bad += delta_selftest_far(cart.xd[1], (-0.6901044460401908), 2.87633269761438e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.87633269761438), 2.87633269761438e-12);
+                    bad += delta_selftest_far(cart.xdd[0], 18.37240707540516, 3.4968056334445587e-11);
+                    bad += delta_selftest_far(cart.xdd[1], (-34.968056334445585), 3.4968056334445587e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-34.697374654943), 3.4968056334445587e-11);
+                }
+            }
+            { /* mass_joint: a consistent state. */
+                const delta_real th[3] = { 0.5382911458148445, 0.9605950974398481, 0.5023679362194731 };
+                delta_real mass[9] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_fp_mass_joint(&k, th, mass) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(mass[0], 0.4910068140499329, 1e-12);
+                    bad += delta_selftest_far(mass[1], (-0.20336807152269476), 1e-12);
+                    bad += delta_selftest_far(mass[2], (-0.10712906191588084), 1e-12);
+                    bad += delta_selftest_far(mass[3], (-0.20336807152269476), 1e-12);
+                    bad += delta_selftest_far(mass[4], 0.5596868743283814, 1e-12);
+                    bad += delta_selftest_far(mass[5], (-0.19614331100031626), 1e-12);
+                    bad += delta_selftest_far(mass[6], (-0.10712906191588084), 1e-12);
+                    bad += delta_selftest_far(mass[7], (-0.19614331100031626), 1e-12);
+                    bad += delta_selftest_far(mass[8], 0.48804402590850776, 1e-12);
+                }
+            }
+            { /* energy_joint: a consistent state. */
+                const delta_real th[3] = { (-0.2884396096580696), (-0.3084606970993137), (-0.697989204869782) };
+                const delta_real thd[3] = { (-1.2281465919778218), (-0.09330847326963972), 4.337562487429012 };
+                delta_real energy[2] = { 0.0, 0.0 };
+                if (delta_fp_energy_joint(&k, th, thd, energy) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(energy[0], 2.0624606949071422, 5.910880981068815e-12);
+                    bad += delta_selftest_far(energy[1], (-5.910880981068815), 5.910880981068815e-12);
+                }
+            }
+            { /* regressor_joint: a consistent state. */
+                const delta_real th[3] = { 0.9367568550366657, 0.3446783455357921, 0.7133464892665411 };
+                const delta_real thd[3] = { 6.303542179073163, 5.415788977759571, 8.21177409411899 };
+                const delta_real thdd[3] = { 53.87576773948086, 12.845650581723135, (-14.324315878009129) };
+                delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_fp_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], 11.421005256294569, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[1], 11.421005256294569, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[2], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[3], (-5.811482717485478), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[4], 53.87576773948086, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[5], 53.87576773948086, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[6], 53.87576773948086, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[7], 15.92372386476124, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[8], (-2.764312584446695), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[9], 38.70854725380036, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[10], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[11], 6.303542179073163, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[12], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[13], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[14], 1.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[15], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[16], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[17], (-3.4285850674762353), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[18], (-3.4285850674762353), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[19], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[20], (-9.23301686851603), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[21], 12.845650581723135, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[22], 12.845650581723135, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[23], 12.845650581723135, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[24], 2.050417575786707, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[25], (-19.642469471890532), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[26], 11.17090004310058, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[27], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[28], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[29], 5.415788977759571, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[30], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[31], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[32], 1.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[33], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[34], (-12.529996864737784), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[35], (-12.529996864737784), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[36], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[37], (-7.4180892960480715), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[38], (-14.324315878009129), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[39], (-14.324315878009129), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[40], (-14.324315878009129), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[41], (-13.571790313057264), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[42], (-8.28832031495944), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[43], (-31.2769900054158), 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[44], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[45], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[46], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[47], 8.21177409411899, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[48], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[49], 0.0, 5.3875767739480854e-11);
+                    bad += delta_selftest_far(Y[50], 1.0, 5.3875767739480854e-11);
+                }
+            }
+            { /* regressor_mixed: a consistent state. */
+                const delta_real x[3] = { 0.19424678370733317, (-0.05888777940947947), (-0.7140778747613095) };
+                const delta_real xd[3] = { 0.9965810380892863, (-0.41914306454616357), (-0.43908246936708295) };
+                const delta_real xdd[3] = { 28.081947307521247, 5.684801233752523, (-28.85104054527374) };
+                const delta_real th[3] = { (-0.35306009170000896), 0.3069300452185213, 0.11998624389105883 };
+                const delta_real thd[3] = { 0.3446838496638676, 3.179930810687066, 2.1217844576181704 };
+                const delta_real thdd[3] = { 64.30489393694741, 91.9016415606865, 126.66585366337407 };
+                delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_fp_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], (-4.212211781702382), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[1], (-4.212211781702382), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[2], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[3], (-9.204909562019699), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[4], 64.30489393694741, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[5], 64.30489393694741, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[6], 64.30489393694741, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[7], (-3.3597238791291275), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[8], 9.177676847382468, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[9], (-32.700714977626184), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[10], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[11], 0.3446838496638676, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[12], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[13], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[14], 1.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[15], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[16], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[17], 4.957390009391496, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[18], 4.957390009391496, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[19], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[20], (-9.35153550603672), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[21], 91.9016415606865, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[22], 91.9016415606865, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[23], 91.9016415606865, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[24], 11.644130271733662, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[25], (-1.51317907982273), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[26], 8.416282309021204, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[27], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[28], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[29], 3.179930810687066, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[30], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[31], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[32], 1.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[33], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[34], 9.261780743697807, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[35], 9.261780743697807, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[36], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[37], (-9.739468871659486), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[38], 126.66585366337407, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[39], 126.66585366337407, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[40], 126.66585366337407, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[41], 22.649921748111066, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[42], (-12.622247167558875), 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[43], 30.846024490563874, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[44], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[45], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[46], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[47], 2.1217844576181704, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[48], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[49], 0.0, 1.2666585366337405e-10);
+                    bad += delta_selftest_far(Y[50], 1.0, 1.2666585366337405e-10);
+                }
             }
         }
-        { /* tau_mixed_ext: a consistent state. */
-            const delta_real x[3] = { 0.23555458675341928, (-0.18897382354956715), (-0.9747550156852748) };
-            const delta_real xd[3] = { (-0.8032640791893049), (-1.232280009826361), 1.9456579890760395 };
-            const delta_real xdd[3] = { 1.5915605857316777, 53.6503166201955, 30.621942253203912 };
-            const delta_real th[3] = { 0.36941461233621165, 1.0589632961384177, 0.6507014164744108 };
-            const delta_real thd[3] = { (-3.6079079101858365), (-3.1075995725841152), (-6.580455884655177) };
-            const delta_real thdd[3] = { (-98.17978333879658), (-116.98558605291745), (-29.5926506405684) };
-            const delta_real h_ext[3] = { (-6.538355357672003), 3.1654604639370945, (-14.580026805437868) };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            if (delta_fp_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-34.61379566278263), 4.696071122203238e-11);
-                bad += delta_selftest_far(tau[1], (-46.96071122203238), 4.696071122203238e-11);
-                bad += delta_selftest_far(tau[2], 19.71071632640858, 4.696071122203238e-11);
+    }
+    { /* a synthetic robot, every parameter non-zero and distinct. */
+        const delta_params p = {
+            0.23 /* r_f */,
+            0.07 /* r_e */,
+            0.34 /* l1 */,
+            0.83 /* l2 */,
+            0.15 /* a1 */,
+            0.37 /* a2 */,
+            1.13 /* m0 */,
+            1.61 /* m1 */,
+            0.47 /* m2 */,
+            0.043 /* I1 */,
+            0.029 /* I2 */,
+            0.0031 /* I3 */,
+            5.3 /* kr */,
+            0.71 /* m_p */,
+            9.79 /* g */,
+            0.11 /* fv1 */,
+            0.17 /* fv2 */,
+            0.23 /* fv3 */,
+            0.31 /* fc1 */,
+            0.29 /* fc2 */,
+            0.37 /* fc3 */
+        };
+        delta_fp_coeffs k;
+        if (delta_fp_prepare(&p, &k) != DELTA_OK) {
+            bad += 207;
+        } else {
+            { /* tau_mixed: a consistent state. */
+                const delta_real x[3] = { (-0.20379332541943962), (-0.13166835535322224), (-0.5982964718710464) };
+                const delta_real xd[3] = { (-2.180149018538202), 1.26988614890461, (-2.916892732918373) };
+                const delta_real xdd[3] = { (-4.809344954619576), (-14.836474031525995), (-13.653154385079553) };
+                const delta_real th[3] = { 0.40797908591354093, (-0.024524970083250035), (-0.6045838949839359) };
+                const delta_real thd[3] = { 11.2723720211945, 4.714102041655527, 14.538028325793467 };
+                const delta_real thdd[3] = { (-20.86722745017789), 100.93004056130982, (-128.49975875173612) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_fp_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-1.015901967792631), 3.169497987364505e-11);
+                    bad += delta_selftest_far(tau[1], 28.237496234999902, 3.169497987364505e-11);
+                    bad += delta_selftest_far(tau[2], (-31.69497987364505), 3.169497987364505e-11);
+                }
             }
-        }
-        { /* tau_joint: a consistent state. */
-            const delta_real th[3] = { (-0.41974998947470715), (-0.5694354279909778), 0.3219548796220086 };
-            const delta_real thd[3] = { 1.237192504773472, 9.449767743838786, (-2.61378583748432) };
-            const delta_real thdd[3] = { 115.33392702862605, (-259.12894132528965), 46.80875663322674 };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_fp_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 32.89107476388123, 6.541537144914119e-11);
-                bad += delta_selftest_far(tau[1], (-65.41537144914119), 6.541537144914119e-11);
-                bad += delta_selftest_far(tau[2], 12.746403086613237, 6.541537144914119e-11);
-                bad += delta_selftest_far(cart.x[0], 0.08956569320726915, 1e-12);
-                bad += delta_selftest_far(cart.x[1], 0.22691890624497912, 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.6193119623376115), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], 0.7191174570545645, 2.4992707128145763e-12);
-                bad += delta_selftest_far(cart.xd[1], (-2.4992707128145764), 2.4992707128145763e-12);
-                bad += delta_selftest_far(cart.xd[2], (-1.4347323829323626), 2.4992707128145763e-12);
-                bad += delta_selftest_far(cart.xdd[0], (-59.14931824498178), 5.914931824498178e-11);
-                bad += delta_selftest_far(cart.xdd[1], 53.580910811139, 5.914931824498178e-11);
-                bad += delta_selftest_far(cart.xdd[2], 25.580246026213143, 5.914931824498178e-11);
+            { /* tau_mixed_ext: a consistent state. */
+                const delta_real x[3] = { 0.22433770166992312, (-0.1799750700472068), (-0.8989407366875312) };
+                const delta_real xd[3] = { (-0.8032640791893049), (-1.232280009826361), 1.9456579890760395 };
+                const delta_real xdd[3] = { 1.5915605857316777, 53.6503166201955, 30.621942253203912 };
+                const delta_real th[3] = { 0.38719357793224196, 1.1304171295955017, 0.6919652165719323 };
+                const delta_real thd[3] = { (-3.9171505099928017), (-3.459239877988602), (-7.31050550677182) };
+                const delta_real thdd[3] = { (-107.7708349977747), (-127.33210365255216), (-29.210959433177127) };
+                const delta_real h_ext[3] = { (-6.538355357672003), 3.1654604639370945, (-14.580026805437868) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_fp_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-56.2434138717468), 7.995526528592741e-11);
+                    bad += delta_selftest_far(tau[1], (-79.95526528592741), 7.995526528592741e-11);
+                    bad += delta_selftest_far(tau[2], 24.454005443948212, 7.995526528592741e-11);
+                }
             }
-        }
-        { /* tau_joint_ext: a consistent state. */
-            const delta_real th[3] = { 0.2874712706705445, 0.9235238034150824, 0.6587346948481424 };
-            const delta_real thd[3] = { (-5.764269371343466), (-9.253653407373692), (-9.09650511721435) };
-            const delta_real thdd[3] = { 174.64181174608598, 201.23607139694082, 132.35639803055022 };
-            const delta_real h_ext[3] = { 10.157455495668767, (-19.4235374516454), (-0.022501236437932448) };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_fp_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 32.642215533810884, 3.5734810835546633e-11);
-                bad += delta_selftest_far(tau[1], 35.73481083554663, 3.5734810835546633e-11);
-                bad += delta_selftest_far(tau[2], 1.2427099584907548, 3.5734810835546633e-11);
-                bad += delta_selftest_far(cart.x[0], 0.23682929285588272, 1e-12);
-                bad += delta_selftest_far(cart.x[1], (-0.11988382146826305), 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.9555684690700987), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], (-2.1235384326338678), 2.8758338748279623e-12);
-                bad += delta_selftest_far(cart.xd[1], 0.5384762635842977, 2.8758338748279623e-12);
-                bad += delta_selftest_far(cart.xd[2], 2.875833874827962, 2.8758338748279623e-12);
-                bad += delta_selftest_far(cart.xdd[0], 6.178341496660643, 5.582426908141906e-11);
-                bad += delta_selftest_far(cart.xdd[1], (-37.65225324495431), 5.582426908141906e-11);
-                bad += delta_selftest_far(cart.xdd[2], (-55.82426908141906), 5.582426908141906e-11);
+            { /* tau_joint: a consistent state. */
+                const delta_real th[3] = { (-0.390507865022914), (-0.5554675378586758), 0.39767798448445635 };
+                const delta_real thd[3] = { 1.089985050318792, 10.670169122753451, (-3.050895737245654) };
+                const delta_real thdd[3] = { 142.40016962802707, (-303.9230059663169), 56.16547559752949 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_fp_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 59.869715712148874, 1.175511555511862e-10);
+                    bad += delta_selftest_far(tau[1], (-117.55115555118618), 1.175511555511862e-10);
+                    bad += delta_selftest_far(tau[2], 22.91998621454663, 1.175511555511862e-10);
+                    bad += delta_selftest_far(cart.x[0], 0.08530066019739913, 1e-12);
+                    bad += delta_selftest_far(cart.x[1], 0.21611324404283716, 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.571143254155797), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], 0.7191174570545634, 2.499270712814576e-12);
+                    bad += delta_selftest_far(cart.xd[1], (-2.499270712814576), 2.499270712814576e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-1.4347323829323617), 2.499270712814576e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-59.14931824498175), 5.914931824498174e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 53.580910811138985, 5.914931824498174e-11);
+                    bad += delta_selftest_far(cart.xdd[2], 25.580246026213135, 5.914931824498174e-11);
+                }
             }
-        }
-        { /* tau_cartesian: a consistent state. */
-            const delta_real x[3] = { (-0.0624603815571039), 0.21425860885063133, (-0.7850452107409374) };
-            const delta_real xd[3] = { 0.3461968148209351, 2.8377171827547496, 1.2296999553368648 };
-            const delta_real xdd[3] = { (-15.515608531940906), (-3.8099415244690817), 58.78640187969384 };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_fp_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-8.497377650405072), 4.330502870687047e-11);
-                bad += delta_selftest_far(tau[1], (-43.30502870687047), 4.330502870687047e-11);
-                bad += delta_selftest_far(tau[2], (-23.672954709335414), 4.330502870687047e-11);
-                bad += delta_selftest_far(joint.th[0], 0.3265882557298024, 1e-12);
-                bad += delta_selftest_far(joint.th[1], (-0.1624609836339486), 1e-12);
-                bad += delta_selftest_far(joint.th[2], 0.4737688210639546, 1e-12);
-                bad += delta_selftest_far(joint.thd[0], (-1.3336140828236576), 5.5730248903739405e-12);
-                bad += delta_selftest_far(joint.thd[1], (-5.573024890373941), 5.5730248903739405e-12);
-                bad += delta_selftest_far(joint.thd[2], 3.5150059509561205, 5.5730248903739405e-12);
-                bad += delta_selftest_far(joint.thdd[0], (-74.39227846013634), 1.576416670223631e-10);
-                bad += delta_selftest_far(joint.thdd[1], (-157.64166702236312), 1.576416670223631e-10);
-                bad += delta_selftest_far(joint.thdd[2], (-100.23651536162104), 1.576416670223631e-10);
+            { /* tau_joint_ext: a consistent state. */
+                const delta_real th[3] = { 0.3017067315380616, 0.9866992293931842, 0.7030874430930965 };
+                const delta_real thd[3] = { (-6.280024728728802), (-10.309265584572232), (-10.09106090713333) };
+                const delta_real thdd[3] = { 195.521952997393, 235.1217709242945, 152.7180502123626 };
+                const delta_real h_ext[3] = { 10.157455495668767, (-19.4235374516454), (-0.022501236437932448) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_fp_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 61.79247697627666, 7.764875764029541e-11);
+                    bad += delta_selftest_far(tau[1], 77.64875764029541, 7.764875764029541e-11);
+                    bad += delta_selftest_far(tau[2], 11.117190239749753, 7.764875764029541e-11);
+                    bad += delta_selftest_far(cart.x[0], 0.22555170748179326, 1e-12);
+                    bad += delta_selftest_far(cart.x[1], (-0.11417506806501264), 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.8812464770313132), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-2.1235384326338687), 2.875833874827961e-12);
+                    bad += delta_selftest_far(cart.xd[1], 0.538476263584299, 2.875833874827961e-12);
+                    bad += delta_selftest_far(cart.xd[2], 2.8758338748279613, 2.875833874827961e-12);
+                    bad += delta_selftest_far(cart.xdd[0], 6.178341496660653, 5.582426908141906e-11);
+                    bad += delta_selftest_far(cart.xdd[1], (-37.65225324495438), 5.582426908141906e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-55.82426908141906), 5.582426908141906e-11);
+                }
             }
-        }
-        { /* tau_cartesian: a pose far below the base. */
-            const delta_real x[3] = { 0.0, 0.0, (-15.25) };
-            const delta_real xd[3] = { 0.0, 0.0, 0.0 };
-            const delta_real xdd[3] = { 0.0, 0.0, 0.0 };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            if (delta_fp_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 0.0, 1e-12);
-                bad += delta_selftest_far(tau[1], 0.0, 1e-12);
-                bad += delta_selftest_far(tau[2], 0.0, 1e-12);
+            { /* tau_cartesian: a consistent state. */
+                const delta_real x[3] = { (-0.05948607767343228), 0.20405581795298222, (-0.72398613879442) };
+                const delta_real xd[3] = { 0.3461968148209351, 2.8377171827547496, 1.2296999553368648 };
+                const delta_real xdd[3] = { (-15.515608531940906), (-3.8099415244690817), 58.78640187969384 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_fp_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-19.082133898847445), 7.909386169648058e-11);
+                    bad += delta_selftest_far(tau[1], (-79.09386169648057), 7.909386169648058e-11);
+                    bad += delta_selftest_far(tau[2], (-41.6194150461578), 7.909386169648058e-11);
+                    bad += delta_selftest_far(joint.th[0], 0.3734940671737075, 1e-12);
+                    bad += delta_selftest_far(joint.th[1], (-0.154278554308506), 1e-12);
+                    bad += delta_selftest_far(joint.th[2], 0.5297932457332666, 1e-12);
+                    bad += delta_selftest_far(joint.thd[0], (-1.3425918247386313), 6.224350901227602e-12);
+                    bad += delta_selftest_far(joint.thd[1], (-6.224350901227602), 6.224350901227602e-12);
+                    bad += delta_selftest_far(joint.thd[2], 4.043538768075817, 6.224350901227602e-12);
+                    bad += delta_selftest_far(joint.thdd[0], (-74.75184303395416), 1.7312942747193137e-10);
+                    bad += delta_selftest_far(joint.thdd[1], (-173.12942747193136), 1.7312942747193137e-10);
+                    bad += delta_selftest_far(joint.thdd[2], (-104.91698167550864), 1.7312942747193137e-10);
+                }
             }
-        }
-        { /* tau_cartesian_ext: a consistent state. */
-            const delta_real x[3] = { 0.26197553435511783, (-0.14418808323965462), (-0.7688808012303668) };
-            const delta_real xd[3] = { 0.12432221893756168, (-0.46702074949354966), (-0.1580030807482018) };
-            const delta_real xdd[3] = { 9.499120417581949, (-12.106904647201134), (-17.314455805657282) };
-            const delta_real h_ext[3] = { 8.519587416848214, (-12.45579665103811), (-9.319459435325147) };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_fp_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 0.52507247623143, 7.616954304796423e-12);
-                bad += delta_selftest_far(tau[1], 7.616954304796423, 7.616954304796423e-12);
-                bad += delta_selftest_far(tau[2], 0.8318285247081769, 7.616954304796423e-12);
-                bad += delta_selftest_far(joint.th[0], (-0.22168942506621406), 1e-12);
-                bad += delta_selftest_far(joint.th[1], 0.6559370694252611, 1e-12);
-                bad += delta_selftest_far(joint.th[2], 0.2607892909835741, 1e-12);
-                bad += delta_selftest_far(joint.thd[0], 0.5861943456050195, 1.2259287807370756e-12);
-                bad += delta_selftest_far(joint.thd[1], 1.2259287807370756, 1.2259287807370756e-12);
-                bad += delta_selftest_far(joint.thd[2], 0.10472026017484314, 1.2259287807370756e-12);
-                bad += delta_selftest_far(joint.thdd[0], 49.0376759430068, 6.337663489751423e-11);
-                bad += delta_selftest_far(joint.thdd[1], 63.376634897514236, 6.337663489751423e-11);
-                bad += delta_selftest_far(joint.thdd[2], 44.90712533669241, 6.337663489751423e-11);
+            { /* tau_cartesian: a pose far below the base. */
+                const delta_real x[3] = { 0.0, 0.0, (-14.0) };
+                const delta_real xd[3] = { 0.0, 0.0, 0.0 };
+                const delta_real xdd[3] = { 0.0, 0.0, 0.0 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_fp_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.0, 1e-12);
+                    bad += delta_selftest_far(tau[1], 0.0, 1e-12);
+                    bad += delta_selftest_far(tau[2], 0.0, 1e-12);
+                }
             }
-        }
-        { /* forward_joint: a consistent state. */
-            const delta_real th[3] = { 0.29062532370915545, 0.001608303700484703, (-0.549311728402947) };
-            const delta_real thd[3] = { 10.686676168866363, 1.3007430110561329, 12.47339242420348 };
-            const delta_real tau[3] = { 7.360804014884067, (-15.771859075776575), 13.459877001679644 };
-            delta_real thdd[3] = { 0.0, 0.0, 0.0 };
-            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_fp_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(thdd[0], 16.81993725646285, 4.2000440895792083e-11);
-                bad += delta_selftest_far(thdd[1], 42.00044089579208, 4.2000440895792083e-11);
-                bad += delta_selftest_far(thdd[2], 38.553387568929516, 4.2000440895792083e-11);
-                bad += delta_selftest_far(cart.x[0], (-0.18205654938123872), 1e-12);
-                bad += delta_selftest_far(cart.x[1], (-0.14768747095917778), 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.664457691400681), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], (-2.476007386485051), 2.7709255200334134e-12);
-                bad += delta_selftest_far(cart.xd[1], 2.1848731177092944, 2.7709255200334134e-12);
-                bad += delta_selftest_far(cart.xd[2], (-2.7709255200334133), 2.7709255200334134e-12);
-                bad += delta_selftest_far(cart.xdd[0], (-15.725931337688843), 3.069024599903027e-11);
-                bad += delta_selftest_far(cart.xdd[1], 30.690245999030275, 3.069024599903027e-11);
-                bad += delta_selftest_far(cart.xdd[2], (-21.77468292575156), 3.069024599903027e-11);
+            { /* tau_cartesian_ext: a consistent state. */
+                const delta_real x[3] = { 0.24950050890963604, (-0.1373219840377663), (-0.7090789611346715) };
+                const delta_real xd[3] = { 0.12432221893756168, (-0.46702074949354966), (-0.1580030807482018) };
+                const delta_real xdd[3] = { 9.499120417581949, (-12.106904647201134), (-17.314455805657282) };
+                const delta_real h_ext[3] = { 8.519587416848214, (-12.45579665103811), (-9.319459435325147) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_fp_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 6.3140620951126065, 2.1472703152284818e-11);
+                    bad += delta_selftest_far(tau[1], 21.47270315228482, 2.1472703152284818e-11);
+                    bad += delta_selftest_far(tau[2], 5.546007061395285, 2.1472703152284818e-11);
+                    bad += delta_selftest_far(joint.th[0], (-0.21547095148432316), 1e-12);
+                    bad += delta_selftest_far(joint.th[1], 0.7248017014804996, 1e-12);
+                    bad += delta_selftest_far(joint.th[2], 0.3066789263048945, 1e-12);
+                    bad += delta_selftest_far(joint.thd[0], 0.6507349289139246, 1.3444772167597545e-12);
+                    bad += delta_selftest_far(joint.thd[1], 1.3444772167597545, 1.3444772167597545e-12);
+                    bad += delta_selftest_far(joint.thd[2], 0.10230113667993875, 1.3444772167597545e-12);
+                    bad += delta_selftest_far(joint.thdd[0], 53.97494703531537, 6.885564651083353e-11);
+                    bad += delta_selftest_far(joint.thdd[1], 68.85564651083354, 6.885564651083353e-11);
+                    bad += delta_selftest_far(joint.thdd[2], 48.65702410568262, 6.885564651083353e-11);
+                }
             }
-        }
-        { /* forward_joint_ext: a consistent state. */
-            const delta_real th[3] = { (-0.2321713899297204), (-0.5106253251522787), (-0.5029384781890075) };
-            const delta_real thd[3] = { 12.764115043701239, 13.51613310451761, 10.170635346645902 };
-            const delta_real tau[3] = { (-15.06901182594859), 16.269685951890736, (-12.650840888911098) };
-            const delta_real h_ext[3] = { 11.274919006586668, (-7.731730266076466), 13.017702068041416 };
-            delta_real thdd[3] = { 0.0, 0.0, 0.0 };
-            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_fp_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(thdd[0], (-116.70509189093522), 1.1670509189093522e-10);
-                bad += delta_selftest_far(thdd[1], 14.699450343196418, 1.1670509189093522e-10);
-                bad += delta_selftest_far(thdd[2], (-74.32757165560633), 1.1670509189093522e-10);
-                bad += delta_selftest_far(cart.x[0], (-0.06866619566467669), 1e-12);
-                bad += delta_selftest_far(cart.x[1], 0.0016279311448252046, 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.5988457341255894), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], (-0.9923301222942447), 2.87633269761438e-12);
-                bad += delta_selftest_far(cart.xd[1], (-0.6901044460401908), 2.87633269761438e-12);
-                bad += delta_selftest_far(cart.xd[2], (-2.87633269761438), 2.87633269761438e-12);
-                bad += delta_selftest_far(cart.xdd[0], 18.37240707540516, 3.4968056334445587e-11);
-                bad += delta_selftest_far(cart.xdd[1], (-34.968056334445585), 3.4968056334445587e-11);
-                bad += delta_selftest_far(cart.xdd[2], (-34.697374654943), 3.4968056334445587e-11);
+            { /* forward_joint: a consistent state. */
+                const delta_real th[3] = { 0.35682667774584076, 0.051344895693233174, (-0.5483865368676398) };
+                const delta_real thd[3] = { 11.39557363262232, 0.9832284612466329, 13.978944604416176 };
+                const delta_real tau[3] = { 7.360804014884067, (-15.771859075776575), 13.459877001679644 };
+                delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_fp_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], (-2.4175798248003706), 4.4338707874097995e-11);
+                    bad += delta_selftest_far(thdd[1], 44.338707874098, 4.4338707874097995e-11);
+                    bad += delta_selftest_far(thdd[2], (-3.159929064758969), 4.4338707874097995e-11);
+                    bad += delta_selftest_far(cart.x[0], (-0.17338718988689372), 1e-12);
+                    bad += delta_selftest_far(cart.x[1], (-0.140654734246836), 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.6127776487361838), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-2.476007386485054), 2.770925520033414e-12);
+                    bad += delta_selftest_far(cart.xd[1], 2.1848731177092935, 2.770925520033414e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.770925520033414), 2.770925520033414e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-12.519089053222485), 2.7475502250564562e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 27.475502250564563, 2.7475502250564562e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-15.618521430651864), 2.7475502250564562e-11);
+                }
             }
-        }
-        { /* mass_joint: a consistent state. */
-            const delta_real th[3] = { 0.5382911458148445, 0.9605950974398481, 0.5023679362194731 };
-            delta_real mass[9] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
-            if (delta_fp_mass_joint(&k, th, mass) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(mass[0], 0.4910068140499329, 1e-12);
-                bad += delta_selftest_far(mass[1], (-0.20336807152269476), 1e-12);
-                bad += delta_selftest_far(mass[2], (-0.10712906191588084), 1e-12);
-                bad += delta_selftest_far(mass[3], (-0.20336807152269476), 1e-12);
-                bad += delta_selftest_far(mass[4], 0.5596868743283814, 1e-12);
-                bad += delta_selftest_far(mass[5], (-0.19614331100031626), 1e-12);
-                bad += delta_selftest_far(mass[6], (-0.10712906191588084), 1e-12);
-                bad += delta_selftest_far(mass[7], (-0.19614331100031626), 1e-12);
-                bad += delta_selftest_far(mass[8], 0.48804402590850776, 1e-12);
+            { /* forward_joint_ext: a consistent state. */
+                const delta_real th[3] = { (-0.17844145527330935), (-0.47973500129334207), (-0.47129728693741413) };
+                const delta_real thd[3] = { 13.533254903150466, 14.64860477249465, 10.783989150814408 };
+                const delta_real tau[3] = { (-15.06901182594859), 16.269685951890736, (-12.650840888911098) };
+                const delta_real h_ext[3] = { 11.274919006586668, (-7.731730266076466), 13.017702068041416 };
+                delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_fp_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], (-81.11230075571186), 8.111230075571186e-11);
+                    bad += delta_selftest_far(thdd[1], (-11.764502634991842), 8.111230075571186e-11);
+                    bad += delta_selftest_far(thdd[2], (-49.57849943224765), 8.111230075571186e-11);
+                    bad += delta_selftest_far(cart.x[0], (-0.06539637682350186), 1e-12);
+                    bad += delta_selftest_far(cart.x[1], 0.0015504106141194353, 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.5522688436935987), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-0.992330122294242), 2.876332697614379e-12);
+                    bad += delta_selftest_far(cart.xd[1], (-0.6901044460401915), 2.876332697614379e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.876332697614379), 2.876332697614379e-12);
+                    bad += delta_selftest_far(cart.xdd[0], 7.499794536844456, 4.075123719092769e-11);
+                    bad += delta_selftest_far(cart.xdd[1], (-25.355117651078757), 4.075123719092769e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-40.75123719092769), 4.075123719092769e-11);
+                }
             }
-        }
-        { /* energy_joint: a consistent state. */
-            const delta_real th[3] = { (-0.2884396096580696), (-0.3084606970993137), (-0.697989204869782) };
-            const delta_real thd[3] = { (-1.2281465919778218), (-0.09330847326963972), 4.337562487429012 };
-            delta_real energy[2] = { 0.0, 0.0 };
-            if (delta_fp_energy_joint(&k, th, thd, energy) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(energy[0], 2.0624606949071422, 5.910880981068815e-12);
-                bad += delta_selftest_far(energy[1], (-5.910880981068815), 5.910880981068815e-12);
+            { /* mass_joint: a consistent state. */
+                const delta_real th[3] = { 0.5678419269040589, 1.022218091001287, 0.5289687646404517 };
+                delta_real mass[9] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_fp_mass_joint(&k, th, mass) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(mass[0], 0.7096351592916118, 1e-12);
+                    bad += delta_selftest_far(mass[1], (-0.2559423605016946), 1e-12);
+                    bad += delta_selftest_far(mass[2], (-0.1234671822832049), 1e-12);
+                    bad += delta_selftest_far(mass[3], (-0.2559423605016946), 1e-12);
+                    bad += delta_selftest_far(mass[4], 0.7912197889654615, 1e-12);
+                    bad += delta_selftest_far(mass[5], (-0.24637137845315843), 1e-12);
+                    bad += delta_selftest_far(mass[6], (-0.1234671822832049), 1e-12);
+                    bad += delta_selftest_far(mass[7], (-0.24637137845315843), 1e-12);
+                    bad += delta_selftest_far(mass[8], 0.7060369257756176, 1e-12);
+                }
             }
-        }
-        { /* regressor_joint: a consistent state. */
-            const delta_real th[3] = { 0.9367568550366657, 0.3446783455357921, 0.7133464892665411 };
-            const delta_real thd[3] = { 6.303542179073163, 5.415788977759571, 8.21177409411899 };
-            const delta_real thdd[3] = { 53.87576773948086, 12.845650581723135, (-14.324315878009129) };
-            delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
-            if (delta_fp_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(Y[0], 11.421005256294569, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[1], 11.421005256294569, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[2], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[3], (-5.811482717485478), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[4], 53.87576773948086, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[5], 53.87576773948086, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[6], 53.87576773948086, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[7], 15.92372386476124, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[8], (-2.764312584446695), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[9], 38.70854725380036, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[10], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[11], 6.303542179073163, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[12], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[13], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[14], 1.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[15], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[16], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[17], (-3.4285850674762353), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[18], (-3.4285850674762353), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[19], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[20], (-9.23301686851603), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[21], 12.845650581723135, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[22], 12.845650581723135, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[23], 12.845650581723135, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[24], 2.050417575786707, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[25], (-19.642469471890532), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[26], 11.17090004310058, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[27], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[28], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[29], 5.415788977759571, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[30], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[31], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[32], 1.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[33], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[34], (-12.529996864737784), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[35], (-12.529996864737784), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[36], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[37], (-7.4180892960480715), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[38], (-14.324315878009129), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[39], (-14.324315878009129), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[40], (-14.324315878009129), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[41], (-13.571790313057264), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[42], (-8.28832031495944), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[43], (-31.2769900054158), 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[44], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[45], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[46], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[47], 8.21177409411899, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[48], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[49], 0.0, 5.3875767739480854e-11);
-                bad += delta_selftest_far(Y[50], 1.0, 5.3875767739480854e-11);
+            { /* energy_joint: a consistent state. */
+                const delta_real th[3] = { (-0.23612463841974116), (-0.2575835948305686), (-0.6845747802048058) };
+                const delta_real thd[3] = { (-1.4807201949355449), (-0.2064330663170812), 4.993365361390627 };
+                delta_real energy[2] = { 0.0, 0.0 };
+                if (delta_fp_energy_joint(&k, th, thd, energy) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(energy[0], 4.589033824404266, 9.570936465084097e-12);
+                    bad += delta_selftest_far(energy[1], (-9.570936465084097), 9.570936465084097e-12);
+                }
             }
-        }
-        { /* regressor_mixed: a consistent state. */
-            const delta_real x[3] = { 0.19424678370733317, (-0.05888777940947947), (-0.7140778747613095) };
-            const delta_real xd[3] = { 0.9965810380892863, (-0.41914306454616357), (-0.43908246936708295) };
-            const delta_real xdd[3] = { 28.081947307521247, 5.684801233752523, (-28.85104054527374) };
-            const delta_real th[3] = { (-0.35306009170000896), 0.3069300452185213, 0.11998624389105883 };
-            const delta_real thd[3] = { 0.3446838496638676, 3.179930810687066, 2.1217844576181704 };
-            const delta_real thdd[3] = { 64.30489393694741, 91.9016415606865, 126.66585366337407 };
-            delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
-            if (delta_fp_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(Y[0], (-4.212211781702382), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[1], (-4.212211781702382), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[2], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[3], (-9.204909562019699), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[4], 64.30489393694741, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[5], 64.30489393694741, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[6], 64.30489393694741, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[7], (-3.3597238791291275), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[8], 9.177676847382468, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[9], (-32.700714977626184), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[10], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[11], 0.3446838496638676, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[12], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[13], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[14], 1.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[15], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[16], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[17], 4.957390009391496, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[18], 4.957390009391496, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[19], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[20], (-9.35153550603672), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[21], 91.9016415606865, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[22], 91.9016415606865, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[23], 91.9016415606865, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[24], 11.644130271733662, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[25], (-1.51317907982273), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[26], 8.416282309021204, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[27], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[28], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[29], 3.179930810687066, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[30], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[31], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[32], 1.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[33], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[34], 9.261780743697807, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[35], 9.261780743697807, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[36], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[37], (-9.739468871659486), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[38], 126.66585366337407, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[39], 126.66585366337407, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[40], 126.66585366337407, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[41], 22.649921748111066, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[42], (-12.622247167558875), 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[43], 30.846024490563874, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[44], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[45], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[46], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[47], 2.1217844576181704, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[48], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[49], 0.0, 1.2666585366337405e-10);
-                bad += delta_selftest_far(Y[50], 1.0, 1.2666585366337405e-10);
+            { /* regressor_joint: a consistent state. */
+                const delta_real th[3] = { 0.9982226495496462, 0.3597242627632652, 0.7584571334378705 };
+                const delta_real thd[3] = { 7.005494799373908, 5.910518442145484, 9.113631300706958 };
+                const delta_real thdd[3] = { 68.63821825214012, 16.494994761996015, (-10.66871343660704) };
+                delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_fp_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], 10.126598711361027, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[1], 10.126598711361027, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[2], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[3], (-5.3041930266331825), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[4], 68.63821825214012, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[5], 68.63821825214012, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[6], 68.63821825214012, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[7], 15.469230778504073, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[8], (-4.296710419674509), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[9], 40.37583594356338, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[10], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[11], 7.005494799373908, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[12], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[13], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[14], 1.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[15], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[16], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[17], (-3.1480226786156993), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[18], (-3.1480226786156993), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[19], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[20], (-9.163380508341064), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[21], 16.494994761996015, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[22], 16.494994761996015, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[23], 16.494994761996015, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[24], 2.734742109976195, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[25], (-21.464128007878124), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[26], 13.906062112122175, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[27], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[28], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[29], 5.910518442145484, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[30], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[31], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[32], 1.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[33], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[34], (-11.164862536962984), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[35], (-11.164862536962984), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[36], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[37], (-7.106542021768382), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[38], (-10.66871343660704), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[39], (-10.66871343660704), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[40], (-10.66871343660704), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[41], (-11.050806262828802), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[42], (-10.33331444911577), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[43], (-30.872999067280944), 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[44], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[45], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[46], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[47], 9.113631300706958, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[48], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[49], 0.0, 6.863821825214012e-11);
+                    bad += delta_selftest_far(Y[50], 1.0, 6.863821825214012e-11);
+                }
+            }
+            { /* regressor_mixed: a consistent state. */
+                const delta_real x[3] = { 0.18499693686412683, (-0.056083599437599496), (-0.6585384845020964) };
+                const delta_real xd[3] = { 0.9965810380892863, (-0.41914306454616357), (-0.43908246936708295) };
+                const delta_real xdd[3] = { 28.081947307521247, 5.684801233752523, (-28.85104054527374) };
+                const delta_real th[3] = { (-0.3459520207473464), 0.3647552984760637, 0.1663652625147683 };
+                const delta_real thd[3] = { 0.3251751269401926, 3.480613302202471, 2.321708623607995 };
+                const delta_real thdd[3] = { 69.85387767241305, 98.51621144389516, 138.26607275816986 };
+                delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_fp_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], (-3.4366392701414012), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[1], (-3.4366392701414012), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[2], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[3], (-9.209972417583543), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[4], 69.85387767241305, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[5], 69.85387767241305, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[6], 69.85387767241305, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[7], (-2.5810907387365116), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[8], 8.444160992037427, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[9], (-32.315704849423454), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[10], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[11], 0.3251751269401926, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[12], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[13], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[14], 1.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[15], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[16], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[17], 4.510588096786824, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[18], 4.510588096786824, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[19], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[20], (-9.145926465691131), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[21], 98.51621144389516, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[22], 98.51621144389516, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[23], 98.51621144389516, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[24], 10.15053148276261, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[25], (-0.602489697906714), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[26], 8.350953251623963, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[27], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[28], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[29], 3.480613302202471, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[30], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[31], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[32], 1.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[33], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[34], 8.351804538901387, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[35], 8.351804538901387, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[36], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[37], (-9.654831315929169), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[38], 138.26607275816986, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[39], 138.26607275816986, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[40], 138.26607275816986, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[41], 20.11053308493699, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[42], (-11.391741557393548), 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[43], 31.6586496529428, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[44], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[45], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[46], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[47], 2.321708623607995, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[48], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[49], 0.0, 1.3826607275816985e-10);
+                    bad += delta_selftest_far(Y[50], 1.0, 1.3826607275816985e-10);
+                }
             }
         }
     }

@@ -4,13 +4,6 @@
 
 #include "delta_s.h"
 
-/* Whether three values are finite. Evaluated only when a guard fails, to
- * tell a non-finite input from the state the guard names. */
-static bool delta_s_finite3(const delta_real v[3])
-{
-    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
-}
-
 int delta_s_prepare(const delta_params *p, delta_s_coeffs *k)
 {
     int status = DELTA_OK;
@@ -47,6 +40,7 @@ int delta_s_prepare(const delta_params *p, delta_s_coeffs *k)
             const delta_real q7 = (p_l2 * q6);
             const delta_real q8 = ((p_l1 + p_r_f) - p_r_e);
             const delta_real q9 = (p_l1 * p_l1);
+            const delta_real q10 = (p_l1 * 2.0);
             k->c[0] = p_l1;
             k->c[1] = p_fv1;
             k->c[2] = p_fv2;
@@ -72,7 +66,7 @@ int delta_s_prepare(const delta_params *p, delta_s_coeffs *k)
             k->c[22] = (((((((q8 * q8) * q8) * q8) * q8) * q8) * q8) * q8);
             k->c[23] = (-p_l1);
             k->c[24] = q9;
-            k->c[25] = (1.0 / (p_l1 * 2.0));
+            k->c[25] = (1.0 / q10);
             k->c[26] = (q2 * 1.7320508075688772);
             k->c[27] = ((q9 + (q2 * q2)) - q6);
             k->c[28] = (p_l2 * q7);
@@ -103,73 +97,65 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
                       delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[0], &t0, &t1);
-        const delta_real t2 = (x[0] + (k->c[9] - (t1 * k->c[0])));
         delta_real t3;
         delta_real t4;
         delta_sincos(th[1], &t3, &t4);
-        const delta_real t5 = (x[1] + (k->c[12] - (t4 * k->c[13])));
         delta_real t6;
         delta_real t7;
         delta_sincos(th[2], &t6, &t7);
-        const delta_real t8 = (x[2] + (t6 * k->c[0]));
-        const delta_real t9 = (x[2] + (t3 * k->c[0]));
-        const delta_real t10 = (x[1] + (k->c[11] + (t7 * k->c[13])));
-        const delta_real t11 = ((t5 * t8) - (t9 * t10));
-        const delta_real t12 = (x[0] + (k->c[14] + (t7 * k->c[15])));
-        const delta_real t13 = (x[0] + (k->c[14] + (t4 * k->c[15])));
-        const delta_real t14 = ((t9 * t12) - (t13 * t8));
+        const delta_real t2 = (x[0] + (k->c[9] - (t1 * k->c[0])));
         const delta_real t15 = (x[2] + (t0 * k->c[0]));
-        const delta_real t16 = ((t13 * t10) - (t5 * t12));
-        const delta_real t17 = (((t2 * t11) + (x[1] * t14)) + (t15 * t16));
-        const delta_real t18 = (1.0 / t17);
-        const delta_real t19 = (xdd[0] * k->c[16]);
-        const delta_real t20 = (xdd[1] * k->c[16]);
-        const delta_real t21 = (k->c[17] + (xdd[2] * k->c[16]));
-        const delta_real t22 = (k->c[10] - (x[0] * k->c[15]));
-        const delta_real t23 = (x[1] * k->c[13]);
-        const delta_real tau1 = (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + (((thdd[0] * k->c[7]) - (t1 * k->c[8])) - (((t0 * (k->c[10] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t1))) * (t18 * (((t19 * t11) + (t20 * t14)) + (t21 * t16))))));
-        const delta_real tau2 = (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + (((thdd[1] * k->c[7]) - (t4 * k->c[8])) - (((t3 * (t22 + t23)) + (k->c[0] * (x[2] * t4))) * (t18 * (((t19 * ((t15 * t10) - (x[1] * t8))) + (t20 * ((t2 * t8) - (t15 * t12)))) + (t21 * ((x[1] * t12) - (t2 * t10))))))));
-        const delta_real tau3 = (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + (((thdd[2] * k->c[7]) - (t7 * k->c[8])) - (((t6 * (t22 - t23)) + (k->c[0] * (x[2] * t7))) * (t18 * (((t19 * ((x[1] * t9) - (t15 * t5))) + (t20 * ((t15 * t13) - (t2 * t9)))) + (t21 * ((t2 * t5) - (x[1] * t13))))))));
         const delta_real f1 = ((((x[1] * x[1]) + (t2 * t2)) + (t15 * t15)) - k->c[18]);
-        const delta_real f2 = ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - k->c[18]);
-        const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k->c[18]);
-        const delta_real det_phi_x = t17;
         if (!(fabs(f1) <= k->c[39])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f2) <= k->c[39])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f3) <= k->c[39])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[40])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
+            const delta_real t13 = (x[0] + (k->c[14] + (t4 * k->c[15])));
+            const delta_real t5 = (x[1] + (k->c[12] - (t4 * k->c[13])));
+            const delta_real t9 = (x[2] + (t3 * k->c[0]));
+            const delta_real f2 = ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - k->c[18]);
+            if (!(fabs(f2) <= k->c[39])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t12 = (x[0] + (k->c[14] + (t7 * k->c[15])));
+                const delta_real t10 = (x[1] + (k->c[11] + (t7 * k->c[13])));
+                const delta_real t8 = (x[2] + (t6 * k->c[0]));
+                const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k->c[18]);
+                if (!(fabs(f3) <= k->c[39])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t11 = ((t5 * t8) - (t9 * t10));
+                    const delta_real t14 = ((t9 * t12) - (t13 * t8));
+                    const delta_real t16 = ((t13 * t10) - (t5 * t12));
+                    const delta_real t17 = (((t2 * t11) + (x[1] * t14)) + (t15 * t16));
+                    const delta_real det_phi_x = t17;
+                    if (!(fabs(det_phi_x) > k->c[40])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t18 = (1.0 / t17);
+                        const delta_real t19 = (xdd[0] * k->c[16]);
+                        const delta_real t20 = (xdd[1] * k->c[16]);
+                        const delta_real t21 = (k->c[17] + (xdd[2] * k->c[16]));
+                        const delta_real t22 = (k->c[10] - (x[0] * k->c[15]));
+                        const delta_real t23 = (x[1] * k->c[13]);
+                        const delta_real tau1 = (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + (((thdd[0] * k->c[7]) - (t1 * k->c[8])) - (((t0 * (k->c[10] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t1))) * (t18 * (((t19 * t11) + (t20 * t14)) + (t21 * t16))))));
+                        const delta_real tau2 = (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + (((thdd[1] * k->c[7]) - (t4 * k->c[8])) - (((t3 * (t22 + t23)) + (k->c[0] * (x[2] * t4))) * (t18 * (((t19 * ((t15 * t10) - (x[1] * t8))) + (t20 * ((t2 * t8) - (t15 * t12)))) + (t21 * ((x[1] * t12) - (t2 * t10))))))));
+                        const delta_real tau3 = (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + (((thdd[2] * k->c[7]) - (t7 * k->c[8])) - (((t6 * (t22 - t23)) + (k->c[0] * (x[2] * t7))) * (t18 * (((t19 * ((x[1] * t9) - (t15 * t5))) + (t20 * ((t15 * t13) - (t2 * t9)))) + (t21 * ((t2 * t5) - (x[1] * t13))))))));
+                        if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                            status = DELTA_EINVAL;
+                        } else {
+                            tau[0] = tau1;
+                            tau[1] = tau2;
+                            tau[2] = tau3;
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -182,73 +168,65 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
                           delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !h_ext || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[0], &t0, &t1);
-        const delta_real t2 = (x[0] + (k->c[9] - (t1 * k->c[0])));
         delta_real t3;
         delta_real t4;
         delta_sincos(th[1], &t3, &t4);
-        const delta_real t5 = (x[1] + (k->c[12] - (t4 * k->c[13])));
         delta_real t6;
         delta_real t7;
         delta_sincos(th[2], &t6, &t7);
-        const delta_real t8 = (x[2] + (t6 * k->c[0]));
-        const delta_real t9 = (x[2] + (t3 * k->c[0]));
-        const delta_real t10 = (x[1] + (k->c[11] + (t7 * k->c[13])));
-        const delta_real t11 = ((t5 * t8) - (t9 * t10));
-        const delta_real t12 = (x[0] + (k->c[14] + (t7 * k->c[15])));
-        const delta_real t13 = (x[0] + (k->c[14] + (t4 * k->c[15])));
-        const delta_real t14 = ((t9 * t12) - (t13 * t8));
+        const delta_real t2 = (x[0] + (k->c[9] - (t1 * k->c[0])));
         const delta_real t15 = (x[2] + (t0 * k->c[0]));
-        const delta_real t16 = ((t13 * t10) - (t5 * t12));
-        const delta_real t17 = (((t2 * t11) + (x[1] * t14)) + (t15 * t16));
-        const delta_real t18 = (1.0 / t17);
-        const delta_real t19 = ((xdd[0] * k->c[16]) - h_ext[0]);
-        const delta_real t20 = ((xdd[1] * k->c[16]) - h_ext[1]);
-        const delta_real t21 = ((k->c[17] + (xdd[2] * k->c[16])) - h_ext[2]);
-        const delta_real t22 = (k->c[10] - (x[0] * k->c[15]));
-        const delta_real t23 = (x[1] * k->c[13]);
-        const delta_real tau1 = (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + (((thdd[0] * k->c[7]) - (t1 * k->c[8])) - (((t0 * (k->c[10] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t1))) * (t18 * (((t11 * t19) + (t14 * t20)) + (t16 * t21))))));
-        const delta_real tau2 = (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + (((thdd[1] * k->c[7]) - (t4 * k->c[8])) - (((t3 * (t22 + t23)) + (k->c[0] * (x[2] * t4))) * (t18 * (((((t15 * t10) - (x[1] * t8)) * t19) + (((t2 * t8) - (t15 * t12)) * t20)) + (((x[1] * t12) - (t2 * t10)) * t21))))));
-        const delta_real tau3 = (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + (((thdd[2] * k->c[7]) - (t7 * k->c[8])) - (((t6 * (t22 - t23)) + (k->c[0] * (x[2] * t7))) * (t18 * (((((x[1] * t9) - (t15 * t5)) * t19) + (((t15 * t13) - (t2 * t9)) * t20)) + (((t2 * t5) - (x[1] * t13)) * t21))))));
         const delta_real f1 = ((((x[1] * x[1]) + (t2 * t2)) + (t15 * t15)) - k->c[18]);
-        const delta_real f2 = ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - k->c[18]);
-        const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k->c[18]);
-        const delta_real det_phi_x = t17;
         if (!(fabs(f1) <= k->c[39])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f2) <= k->c[39])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f3) <= k->c[39])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[40])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
+            const delta_real t13 = (x[0] + (k->c[14] + (t4 * k->c[15])));
+            const delta_real t5 = (x[1] + (k->c[12] - (t4 * k->c[13])));
+            const delta_real t9 = (x[2] + (t3 * k->c[0]));
+            const delta_real f2 = ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - k->c[18]);
+            if (!(fabs(f2) <= k->c[39])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t12 = (x[0] + (k->c[14] + (t7 * k->c[15])));
+                const delta_real t10 = (x[1] + (k->c[11] + (t7 * k->c[13])));
+                const delta_real t8 = (x[2] + (t6 * k->c[0]));
+                const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k->c[18]);
+                if (!(fabs(f3) <= k->c[39])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t11 = ((t5 * t8) - (t9 * t10));
+                    const delta_real t14 = ((t9 * t12) - (t13 * t8));
+                    const delta_real t16 = ((t13 * t10) - (t5 * t12));
+                    const delta_real t17 = (((t2 * t11) + (x[1] * t14)) + (t15 * t16));
+                    const delta_real det_phi_x = t17;
+                    if (!(fabs(det_phi_x) > k->c[40])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t18 = (1.0 / t17);
+                        const delta_real t19 = ((xdd[0] * k->c[16]) - h_ext[0]);
+                        const delta_real t20 = ((xdd[1] * k->c[16]) - h_ext[1]);
+                        const delta_real t21 = ((k->c[17] + (xdd[2] * k->c[16])) - h_ext[2]);
+                        const delta_real t22 = (k->c[10] - (x[0] * k->c[15]));
+                        const delta_real t23 = (x[1] * k->c[13]);
+                        const delta_real tau1 = (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + (((thdd[0] * k->c[7]) - (t1 * k->c[8])) - (((t0 * (k->c[10] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t1))) * (t18 * (((t11 * t19) + (t14 * t20)) + (t16 * t21))))));
+                        const delta_real tau2 = (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + (((thdd[1] * k->c[7]) - (t4 * k->c[8])) - (((t3 * (t22 + t23)) + (k->c[0] * (x[2] * t4))) * (t18 * (((((t15 * t10) - (x[1] * t8)) * t19) + (((t2 * t8) - (t15 * t12)) * t20)) + (((x[1] * t12) - (t2 * t10)) * t21))))));
+                        const delta_real tau3 = (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + (((thdd[2] * k->c[7]) - (t7 * k->c[8])) - (((t6 * (t22 - t23)) + (k->c[0] * (x[2] * t7))) * (t18 * (((((x[1] * t9) - (t15 * t5)) * t19) + (((t15 * t13) - (t2 * t9)) * t20)) + (((t2 * t5) - (x[1] * t13)) * t21))))));
+                        if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                            status = DELTA_EINVAL;
+                        } else {
+                            tau[0] = tau1;
+                            tau[1] = tau2;
+                            tau[2] = tau3;
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -259,7 +237,7 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
                       delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !th || !thd || !thdd || !tau || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -268,115 +246,109 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
         const delta_real t7 = (t6 * k->c[15]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[21] - t8);
         const delta_real t10 = (k->c[11] + (t6 * k->c[13]));
         const delta_real t11 = (t9 - (t3 * k->c[15]));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
-        const delta_real t13 = (0.5 / t12);
-        const delta_real t14 = (t9 - t7);
-        const delta_real t15 = (k->c[0] * (t0 - t5));
-        const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-        const delta_real t17 = (k->c[0] * (t0 - t2));
-        const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-        const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
-        const delta_real t20 = ((t10 * t17) + (t4 * t15));
-        const delta_real t21 = ((t15 * t11) - (t14 * t17));
-        const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
-        const delta_real t23 = ((t20 * t19) + (t21 * t22));
         const delta_real t24 = (t12 * t12);
+        const delta_real t17 = (k->c[0] * (t0 - t2));
+        const delta_real t15 = (k->c[0] * (t0 - t5));
+        const delta_real t20 = ((t10 * t17) + (t4 * t15));
+        const delta_real t14 = (t9 - t7);
+        const delta_real t21 = ((t15 * t11) - (t14 * t17));
         const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
-        const delta_real t27 = (delta_sign(t12) * sqrt(t26));
-        const delta_real t28 = ((t23 + t27) * (1.0 / t25));
-        const delta_real t29 = (t20 * t28);
-        const delta_real t30 = (t19 - t29);
-        const delta_real t31 = (t12 * t28);
-        const delta_real t32 = ((t0 * t30) - (t1 * t31));
-        const delta_real t33 = (t27 * (1.0 / t26));
-        const delta_real t34 = (k->c[0] * t33);
-        const delta_real t35 = (t32 * t34);
-        const delta_real t36 = (t22 - (t21 * t28));
-        const delta_real t37 = ((t17 * t36) - (t4 * t31));
-        const delta_real t38 = ((t10 * t31) + (t15 * t36));
-        const delta_real t39 = ((t20 - t37) + t38);
-        const delta_real t40 = ((t11 * t31) + (t17 * t30));
-        const delta_real t41 = ((t15 * t30) + (t14 * t31));
-        const delta_real t42 = ((t21 + t40) - t41);
-        const delta_real t43 = (thd[0] * t35);
-        const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
-        const delta_real t45 = (t31 + t15);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t34);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
-        const delta_real t50 = (t31 + t17);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t34);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-        const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-        const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
-        const delta_real t57 = ((t14 * t36) - (t10 * t30));
-        const delta_real t58 = ((t12 - t56) - t57);
-        const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-        const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-        const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
-        const delta_real t62 = (0.8660254037844386 * t54);
-        const delta_real t63 = (0.5 * t55);
-        const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-        const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-        const delta_real t66 = (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
-        const delta_real t67 = (k->c[16] * t66);
-        const delta_real t68 = (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
-        const delta_real t69 = (k->c[16] * t68);
-        const delta_real t70 = (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
-        const delta_real t71 = (k->c[17] + (k->c[16] * t70));
-        const delta_real tau1 = ((((thdd[0] * k->c[7]) - (t1 * k->c[8])) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
-        const delta_real tau2 = ((((thdd[1] * k->c[7]) - (t6 * k->c[8])) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
-        const delta_real tau3 = ((((thdd[2] * k->c[7]) - (t3 * k->c[8])) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
         if (!(fabs(gram_z) > k->c[41])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t13 = (0.5 / t12);
+            const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+            const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+            const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
+            const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
+            const delta_real t23 = ((t20 * t19) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[40])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
-        } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (cart != NULL) {
-                cart->x[0] = ((k->c[20] + t8) + t30);
-                cart->x[1] = t36;
-                cart->x[2] = ((k->c[23] * t0) - t31);
-                cart->xd[0] = t55;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = t66;
-                cart->xdd[1] = t68;
-                cart->xdd[2] = t70;
+                const delta_real t27 = (delta_sign(t12) * sqrt(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabs(det_phi_x) > k->c[40])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t28 = ((t23 + t27) * (1.0 / t25));
+                    const delta_real t29 = (t20 * t28);
+                    const delta_real t30 = (t19 - t29);
+                    const delta_real t31 = (t12 * t28);
+                    const delta_real t32 = ((t0 * t30) - (t1 * t31));
+                    const delta_real t33 = (t27 * (1.0 / t26));
+                    const delta_real t34 = (k->c[0] * t33);
+                    const delta_real t35 = (t32 * t34);
+                    const delta_real t36 = (t22 - (t21 * t28));
+                    const delta_real t37 = ((t17 * t36) - (t4 * t31));
+                    const delta_real t38 = ((t10 * t31) + (t15 * t36));
+                    const delta_real t39 = ((t20 - t37) + t38);
+                    const delta_real t40 = ((t11 * t31) + (t17 * t30));
+                    const delta_real t41 = ((t15 * t30) + (t14 * t31));
+                    const delta_real t42 = ((t21 + t40) - t41);
+                    const delta_real t43 = (thd[0] * t35);
+                    const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+                    const delta_real t45 = (t31 + t15);
+                    const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                    const delta_real t47 = (t46 * t34);
+                    const delta_real t48 = (thd[1] * t47);
+                    const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+                    const delta_real t50 = (t31 + t17);
+                    const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                    const delta_real t52 = (t51 * t34);
+                    const delta_real t53 = (thd[2] * t52);
+                    const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+                    const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+                    const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
+                    const delta_real t57 = ((t14 * t36) - (t10 * t30));
+                    const delta_real t58 = ((t12 - t56) - t57);
+                    const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+                    const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+                    const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
+                    const delta_real t62 = (0.8660254037844386 * t54);
+                    const delta_real t63 = (0.5 * t55);
+                    const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+                    const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+                    const delta_real t66 = (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
+                    const delta_real t67 = (k->c[16] * t66);
+                    const delta_real t68 = (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
+                    const delta_real t69 = (k->c[16] * t68);
+                    const delta_real t70 = (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
+                    const delta_real t71 = (k->c[17] + (k->c[16] * t70));
+                    const delta_real tau1 = ((((thdd[0] * k->c[7]) - (t1 * k->c[8])) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
+                    const delta_real tau2 = ((((thdd[1] * k->c[7]) - (t6 * k->c[8])) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
+                    const delta_real tau3 = ((((thdd[2] * k->c[7]) - (t3 * k->c[8])) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
+                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        tau[0] = tau1;
+                        tau[1] = tau2;
+                        tau[2] = tau3;
+                        if (cart != NULL) {
+                            cart->x[0] = ((k->c[20] + t8) + t30);
+                            cart->x[1] = t36;
+                            cart->x[2] = ((k->c[23] * t0) - t31);
+                            cart->xd[0] = t55;
+                            cart->xd[1] = t54;
+                            cart->xd[2] = t59;
+                            cart->xdd[0] = t66;
+                            cart->xdd[1] = t68;
+                            cart->xdd[2] = t70;
+                        }
+                    }
+                }
             }
         }
     }
@@ -389,7 +361,7 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
                           delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !th || !thd || !thdd || !h_ext || !tau || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -398,115 +370,109 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
         const delta_real t7 = (t6 * k->c[15]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[21] - t8);
         const delta_real t10 = (k->c[11] + (t6 * k->c[13]));
         const delta_real t11 = (t9 - (t3 * k->c[15]));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
-        const delta_real t13 = (0.5 / t12);
-        const delta_real t14 = (t9 - t7);
-        const delta_real t15 = (k->c[0] * (t0 - t5));
-        const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-        const delta_real t17 = (k->c[0] * (t0 - t2));
-        const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-        const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
-        const delta_real t20 = ((t10 * t17) + (t4 * t15));
-        const delta_real t21 = ((t15 * t11) - (t14 * t17));
-        const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
-        const delta_real t23 = ((t20 * t19) + (t21 * t22));
         const delta_real t24 = (t12 * t12);
+        const delta_real t17 = (k->c[0] * (t0 - t2));
+        const delta_real t15 = (k->c[0] * (t0 - t5));
+        const delta_real t20 = ((t10 * t17) + (t4 * t15));
+        const delta_real t14 = (t9 - t7);
+        const delta_real t21 = ((t15 * t11) - (t14 * t17));
         const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
-        const delta_real t27 = (delta_sign(t12) * sqrt(t26));
-        const delta_real t28 = ((t23 + t27) * (1.0 / t25));
-        const delta_real t29 = (t20 * t28);
-        const delta_real t30 = (t19 - t29);
-        const delta_real t31 = (t12 * t28);
-        const delta_real t32 = ((t0 * t30) - (t1 * t31));
-        const delta_real t33 = (t27 * (1.0 / t26));
-        const delta_real t34 = (k->c[0] * t33);
-        const delta_real t35 = (t32 * t34);
-        const delta_real t36 = (t22 - (t21 * t28));
-        const delta_real t37 = ((t17 * t36) - (t4 * t31));
-        const delta_real t38 = ((t10 * t31) + (t15 * t36));
-        const delta_real t39 = ((t20 - t37) + t38);
-        const delta_real t40 = ((t11 * t31) + (t17 * t30));
-        const delta_real t41 = ((t15 * t30) + (t14 * t31));
-        const delta_real t42 = ((t21 + t40) - t41);
-        const delta_real t43 = (thd[0] * t35);
-        const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
-        const delta_real t45 = (t31 + t15);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t34);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
-        const delta_real t50 = (t31 + t17);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t34);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-        const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-        const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
-        const delta_real t57 = ((t14 * t36) - (t10 * t30));
-        const delta_real t58 = ((t12 - t56) - t57);
-        const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-        const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-        const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
-        const delta_real t62 = (0.8660254037844386 * t54);
-        const delta_real t63 = (0.5 * t55);
-        const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-        const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-        const delta_real t66 = (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
-        const delta_real t67 = ((k->c[16] * t66) - h_ext[0]);
-        const delta_real t68 = (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
-        const delta_real t69 = ((k->c[16] * t68) - h_ext[1]);
-        const delta_real t70 = (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
-        const delta_real t71 = ((k->c[17] + (k->c[16] * t70)) - h_ext[2]);
-        const delta_real tau1 = ((((thdd[0] * k->c[7]) - (t1 * k->c[8])) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
-        const delta_real tau2 = ((((thdd[1] * k->c[7]) - (t6 * k->c[8])) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
-        const delta_real tau3 = ((((thdd[2] * k->c[7]) - (t3 * k->c[8])) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
         if (!(fabs(gram_z) > k->c[41])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t13 = (0.5 / t12);
+            const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+            const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+            const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
+            const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
+            const delta_real t23 = ((t20 * t19) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[40])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
-        } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (cart != NULL) {
-                cart->x[0] = ((k->c[20] + t8) + t30);
-                cart->x[1] = t36;
-                cart->x[2] = ((k->c[23] * t0) - t31);
-                cart->xd[0] = t55;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = t66;
-                cart->xdd[1] = t68;
-                cart->xdd[2] = t70;
+                const delta_real t27 = (delta_sign(t12) * sqrt(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabs(det_phi_x) > k->c[40])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t28 = ((t23 + t27) * (1.0 / t25));
+                    const delta_real t29 = (t20 * t28);
+                    const delta_real t30 = (t19 - t29);
+                    const delta_real t31 = (t12 * t28);
+                    const delta_real t32 = ((t0 * t30) - (t1 * t31));
+                    const delta_real t33 = (t27 * (1.0 / t26));
+                    const delta_real t34 = (k->c[0] * t33);
+                    const delta_real t35 = (t32 * t34);
+                    const delta_real t36 = (t22 - (t21 * t28));
+                    const delta_real t37 = ((t17 * t36) - (t4 * t31));
+                    const delta_real t38 = ((t10 * t31) + (t15 * t36));
+                    const delta_real t39 = ((t20 - t37) + t38);
+                    const delta_real t40 = ((t11 * t31) + (t17 * t30));
+                    const delta_real t41 = ((t15 * t30) + (t14 * t31));
+                    const delta_real t42 = ((t21 + t40) - t41);
+                    const delta_real t43 = (thd[0] * t35);
+                    const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+                    const delta_real t45 = (t31 + t15);
+                    const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                    const delta_real t47 = (t46 * t34);
+                    const delta_real t48 = (thd[1] * t47);
+                    const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+                    const delta_real t50 = (t31 + t17);
+                    const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                    const delta_real t52 = (t51 * t34);
+                    const delta_real t53 = (thd[2] * t52);
+                    const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+                    const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+                    const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
+                    const delta_real t57 = ((t14 * t36) - (t10 * t30));
+                    const delta_real t58 = ((t12 - t56) - t57);
+                    const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+                    const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+                    const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
+                    const delta_real t62 = (0.8660254037844386 * t54);
+                    const delta_real t63 = (0.5 * t55);
+                    const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+                    const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+                    const delta_real t66 = (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
+                    const delta_real t67 = ((k->c[16] * t66) - h_ext[0]);
+                    const delta_real t68 = (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
+                    const delta_real t69 = ((k->c[16] * t68) - h_ext[1]);
+                    const delta_real t70 = (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
+                    const delta_real t71 = ((k->c[17] + (k->c[16] * t70)) - h_ext[2]);
+                    const delta_real tau1 = ((((thdd[0] * k->c[7]) - (t1 * k->c[8])) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
+                    const delta_real tau2 = ((((thdd[1] * k->c[7]) - (t6 * k->c[8])) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
+                    const delta_real tau3 = ((((thdd[2] * k->c[7]) - (t3 * k->c[8])) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
+                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        tau[0] = tau1;
+                        tau[1] = tau2;
+                        tau[2] = tau3;
+                        if (cart != NULL) {
+                            cart->x[0] = ((k->c[20] + t8) + t30);
+                            cart->x[1] = t36;
+                            cart->x[2] = ((k->c[23] * t0) - t31);
+                            cart->xd[0] = t55;
+                            cart->xd[1] = t54;
+                            cart->xd[2] = t59;
+                            cart->xdd[0] = t66;
+                            cart->xdd[1] = t68;
+                            cart->xdd[2] = t70;
+                        }
+                    }
+                }
             }
         }
     }
@@ -518,140 +484,142 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
                           delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd)) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (x[2] * x[2]);
         const delta_real t1 = (x[0] - k->c[20]);
         const delta_real t2 = (t1 * t1);
         const delta_real t3 = (t0 + t2);
-        const delta_real t4 = (1.0 / t3);
         const delta_real t5 = ((((t0 + ((x[1] * x[1]) + t2)) + k->c[24]) - k->c[18]) * k->c[25]);
-        const delta_real t6 = sqrt(t0);
         const delta_real t7 = (t3 - (t5 * t5));
-        const delta_real t8 = sqrt(t7);
-        const delta_real t9 = (t4 * ((t1 * t5) + (t6 * t8)));
-        const delta_real t10 = (x[0] + (k->c[9] - (k->c[0] * t9)));
-        const delta_real t11 = (x[2] / t6);
-        const delta_real t12 = (t11 * t8);
-        const delta_real t13 = (t4 * ((t1 * t12) - (x[2] * t5)));
-        const delta_real t14 = (x[2] + (k->c[0] * t13));
-        const delta_real t15 = (k->c[0] * t12);
-        const delta_real t16 = ((((x[1] * xd[1]) + (xd[0] * t10)) + (xd[2] * t14)) / t15);
-        const delta_real t17 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
-        const delta_real t18 = ((((k->c[0] * t16) * ((2.0 * ((xd[0] * t13) + (xd[2] * t9))) - (t5 * t16))) - (t17 + (((x[1] * xdd[1]) + (xdd[0] * t10)) + (xdd[2] * t14)))) / t15);
-        const delta_real t19 = (x[1] * 0.8660254037844386);
-        const delta_real t20 = (x[0] * 0.5);
-        const delta_real t21 = ((t19 - t20) - k->c[20]);
-        const delta_real t22 = (t0 + (t21 * t21));
-        const delta_real t23 = (1.0 / t22);
-        const delta_real t24 = (x[0] * (x[0] - k->c[9]));
-        const delta_real t25 = (t0 + k->c[27]);
-        const delta_real t26 = ((t24 + ((x[1] * (x[1] + k->c[26])) + t25)) * k->c[25]);
-        const delta_real t27 = (t22 - (t26 * t26));
-        const delta_real t28 = sqrt(t27);
-        const delta_real t29 = (t23 * ((t21 * t26) + (t6 * t28)));
-        const delta_real t30 = (x[1] + (k->c[12] - (k->c[13] * t29)));
-        const delta_real t31 = ((k->c[9] - t20) - t19);
-        const delta_real t32 = (t0 + (t31 * t31));
-        const delta_real t33 = (1.0 / t32);
-        const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - k->c[26])))) * k->c[25]);
-        const delta_real t35 = (t32 - (t34 * t34));
-        const delta_real t36 = sqrt(t35);
-        const delta_real t37 = (t11 * t36);
-        const delta_real t38 = (t33 * ((t31 * t37) - (x[2] * t34)));
-        const delta_real t39 = (x[2] + (k->c[0] * t38));
-        const delta_real t40 = (t11 * t28);
-        const delta_real t41 = (t23 * ((t21 * t40) - (x[2] * t26)));
-        const delta_real t42 = (x[2] + (k->c[0] * t41));
-        const delta_real t43 = (t33 * ((t31 * t34) + (t6 * t36)));
-        const delta_real t44 = (x[1] + (k->c[11] + (k->c[13] * t43)));
-        const delta_real t45 = ((t30 * t39) - (t42 * t44));
-        const delta_real t46 = (x[0] + (k->c[14] + (k->c[15] * t43)));
-        const delta_real t47 = (x[0] + (k->c[14] + (k->c[15] * t29)));
-        const delta_real t48 = ((t42 * t46) - (t47 * t39));
-        const delta_real t49 = ((t47 * t44) - (t30 * t46));
-        const delta_real t50 = (((t10 * t45) + (x[1] * t48)) + (t14 * t49));
-        const delta_real t51 = (1.0 / t50);
-        const delta_real t52 = (xdd[0] * k->c[16]);
-        const delta_real t53 = (xdd[1] * k->c[16]);
-        const delta_real t54 = (k->c[17] + (xdd[2] * k->c[16]));
-        const delta_real t55 = (k->c[0] * t40);
-        const delta_real t56 = ((((xd[0] * t47) + (xd[1] * t30)) + (xd[2] * t42)) / t55);
-        const delta_real t57 = (xd[1] * 0.8660254037844386);
-        const delta_real t58 = (xd[0] * 0.5);
-        const delta_real t59 = ((((k->c[0] * t56) * ((2.0 * ((t41 * (t57 - t58)) + (xd[2] * t29))) - (t26 * t56))) - (t17 + (((xdd[0] * t47) + (xdd[1] * t30)) + (xdd[2] * t42)))) / t55);
-        const delta_real t60 = (k->c[0] * t37);
-        const delta_real t61 = ((((xd[0] * t46) + (xd[1] * t44)) + (xd[2] * t39)) / t60);
-        const delta_real t62 = ((((k->c[0] * t61) * ((2.0 * ((xd[2] * t43) - (t38 * (t58 + t57)))) - (t34 * t61))) - (t17 + (((xdd[0] * t46) + (xdd[1] * t44)) + (xdd[2] * t39)))) / t60);
-        const delta_real tau1 = ((((k->c[7] * t18) - (k->c[8] * t9)) - (t15 * (t51 * (((t52 * t45) + (t53 * t48)) + (t54 * t49))))) - ((k->c[1] * t16) + (k->c[4] * delta_sign(t16))));
-        const delta_real tau2 = ((((k->c[7] * t59) - (k->c[8] * t29)) - (t55 * (t51 * (((t52 * ((t14 * t44) - (x[1] * t39))) + (t53 * ((t10 * t39) - (t14 * t46)))) + (t54 * ((x[1] * t46) - (t10 * t44))))))) - ((k->c[2] * t56) + (k->c[5] * delta_sign(t56))));
-        const delta_real tau3 = ((((k->c[7] * t62) - (k->c[8] * t43)) - (t60 * (t51 * (((t52 * ((x[1] * t42) - (t14 * t30))) + (t53 * ((t14 * t47) - (t10 * t42)))) + (t54 * ((t10 * t30) - (x[1] * t47))))))) - ((k->c[3] * t61) + (k->c[6] * delta_sign(t61))));
         const delta_real disc1 = t7;
-        const delta_real disc2 = t27;
-        const delta_real disc3 = t35;
-        const delta_real pivot1 = t15;
-        const delta_real pivot2 = t55;
-        const delta_real pivot3 = t60;
-        const delta_real det_phi_x = t50;
         if (!(disc1 >= k->c[42])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc2 >= k->c[42])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc3 >= k->c[42])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot1) > k->c[43])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot2) > k->c[43])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot3) > k->c[43])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[40])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EUNREACHABLE;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (joint != NULL) {
-                joint->th[0] = atan2(t13, t9);
-                joint->th[1] = atan2(t41, t29);
-                joint->th[2] = atan2(t38, t43);
-                joint->thd[0] = (-t16);
-                joint->thd[1] = (-t56);
-                joint->thd[2] = (-t61);
-                joint->thdd[0] = t18;
-                joint->thdd[1] = t59;
-                joint->thdd[2] = t62;
+            const delta_real t19 = (x[1] * 0.8660254037844386);
+            const delta_real t20 = (x[0] * 0.5);
+            const delta_real t21 = ((t19 - t20) - k->c[20]);
+            const delta_real t22 = (t0 + (t21 * t21));
+            const delta_real t24 = (x[0] * (x[0] - k->c[9]));
+            const delta_real t25 = (t0 + k->c[27]);
+            const delta_real t26 = ((t24 + ((x[1] * (x[1] + k->c[26])) + t25)) * k->c[25]);
+            const delta_real t27 = (t22 - (t26 * t26));
+            const delta_real disc2 = t27;
+            if (!(disc2 >= k->c[42])) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                const delta_real t31 = ((k->c[9] - t20) - t19);
+                const delta_real t32 = (t0 + (t31 * t31));
+                const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - k->c[26])))) * k->c[25]);
+                const delta_real t35 = (t32 - (t34 * t34));
+                const delta_real disc3 = t35;
+                if (!(disc3 >= k->c[42])) {
+                    status = DELTA_EUNREACHABLE;
+                } else {
+                    const delta_real t6 = sqrt(t0);
+                    if (!(t6 != 0.0)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t11 = (x[2] / t6);
+                        if (!(t7 >= 0.0)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t8 = sqrt(t7);
+                            const delta_real t12 = (t11 * t8);
+                            const delta_real t15 = (k->c[0] * t12);
+                            const delta_real pivot1 = t15;
+                            if (!(fabs(pivot1) > k->c[43])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                if (!(t27 >= 0.0)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t28 = sqrt(t27);
+                                    const delta_real t40 = (t11 * t28);
+                                    const delta_real t55 = (k->c[0] * t40);
+                                    const delta_real pivot2 = t55;
+                                    if (!(fabs(pivot2) > k->c[43])) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        if (!(t35 >= 0.0)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t36 = sqrt(t35);
+                                            const delta_real t37 = (t11 * t36);
+                                            const delta_real t60 = (k->c[0] * t37);
+                                            const delta_real pivot3 = t60;
+                                            if (!(fabs(pivot3) > k->c[43])) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t4 = (1.0 / t3);
+                                                const delta_real t9 = (t4 * ((t1 * t5) + (t6 * t8)));
+                                                const delta_real t10 = (x[0] + (k->c[9] - (k->c[0] * t9)));
+                                                const delta_real t23 = (1.0 / t22);
+                                                const delta_real t29 = (t23 * ((t21 * t26) + (t6 * t28)));
+                                                const delta_real t30 = (x[1] + (k->c[12] - (k->c[13] * t29)));
+                                                const delta_real t33 = (1.0 / t32);
+                                                const delta_real t38 = (t33 * ((t31 * t37) - (x[2] * t34)));
+                                                const delta_real t39 = (x[2] + (k->c[0] * t38));
+                                                const delta_real t41 = (t23 * ((t21 * t40) - (x[2] * t26)));
+                                                const delta_real t42 = (x[2] + (k->c[0] * t41));
+                                                const delta_real t43 = (t33 * ((t31 * t34) + (t6 * t36)));
+                                                const delta_real t44 = (x[1] + (k->c[11] + (k->c[13] * t43)));
+                                                const delta_real t45 = ((t30 * t39) - (t42 * t44));
+                                                const delta_real t46 = (x[0] + (k->c[14] + (k->c[15] * t43)));
+                                                const delta_real t47 = (x[0] + (k->c[14] + (k->c[15] * t29)));
+                                                const delta_real t48 = ((t42 * t46) - (t47 * t39));
+                                                const delta_real t13 = (t4 * ((t1 * t12) - (x[2] * t5)));
+                                                const delta_real t14 = (x[2] + (k->c[0] * t13));
+                                                const delta_real t49 = ((t47 * t44) - (t30 * t46));
+                                                const delta_real t50 = (((t10 * t45) + (x[1] * t48)) + (t14 * t49));
+                                                const delta_real det_phi_x = t50;
+                                                if (!(fabs(det_phi_x) > k->c[40])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real t16 = ((((x[1] * xd[1]) + (xd[0] * t10)) + (xd[2] * t14)) / t15);
+                                                    const delta_real t17 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
+                                                    const delta_real t18 = ((((k->c[0] * t16) * ((2.0 * ((xd[0] * t13) + (xd[2] * t9))) - (t5 * t16))) - (t17 + (((x[1] * xdd[1]) + (xdd[0] * t10)) + (xdd[2] * t14)))) / t15);
+                                                    const delta_real t51 = (1.0 / t50);
+                                                    const delta_real t52 = (xdd[0] * k->c[16]);
+                                                    const delta_real t53 = (xdd[1] * k->c[16]);
+                                                    const delta_real t54 = (k->c[17] + (xdd[2] * k->c[16]));
+                                                    const delta_real t56 = ((((xd[0] * t47) + (xd[1] * t30)) + (xd[2] * t42)) / t55);
+                                                    const delta_real t57 = (xd[1] * 0.8660254037844386);
+                                                    const delta_real t58 = (xd[0] * 0.5);
+                                                    const delta_real t59 = ((((k->c[0] * t56) * ((2.0 * ((t41 * (t57 - t58)) + (xd[2] * t29))) - (t26 * t56))) - (t17 + (((xdd[0] * t47) + (xdd[1] * t30)) + (xdd[2] * t42)))) / t55);
+                                                    const delta_real t61 = ((((xd[0] * t46) + (xd[1] * t44)) + (xd[2] * t39)) / t60);
+                                                    const delta_real t62 = ((((k->c[0] * t61) * ((2.0 * ((xd[2] * t43) - (t38 * (t58 + t57)))) - (t34 * t61))) - (t17 + (((xdd[0] * t46) + (xdd[1] * t44)) + (xdd[2] * t39)))) / t60);
+                                                    const delta_real tau1 = ((((k->c[7] * t18) - (k->c[8] * t9)) - (t15 * (t51 * (((t52 * t45) + (t53 * t48)) + (t54 * t49))))) - ((k->c[1] * t16) + (k->c[4] * delta_sign(t16))));
+                                                    const delta_real tau2 = ((((k->c[7] * t59) - (k->c[8] * t29)) - (t55 * (t51 * (((t52 * ((t14 * t44) - (x[1] * t39))) + (t53 * ((t10 * t39) - (t14 * t46)))) + (t54 * ((x[1] * t46) - (t10 * t44))))))) - ((k->c[2] * t56) + (k->c[5] * delta_sign(t56))));
+                                                    const delta_real tau3 = ((((k->c[7] * t62) - (k->c[8] * t43)) - (t60 * (t51 * (((t52 * ((x[1] * t42) - (t14 * t30))) + (t53 * ((t14 * t47) - (t10 * t42)))) + (t54 * ((t10 * t30) - (x[1] * t47))))))) - ((k->c[3] * t61) + (k->c[6] * delta_sign(t61))));
+                                                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                        status = DELTA_EINVAL;
+                                                    } else {
+                                                        tau[0] = tau1;
+                                                        tau[1] = tau2;
+                                                        tau[2] = tau3;
+                                                        if (joint != NULL) {
+                                                            joint->th[0] = atan2(t13, t9);
+                                                            joint->th[1] = atan2(t41, t29);
+                                                            joint->th[2] = atan2(t38, t43);
+                                                            joint->thd[0] = (-t16);
+                                                            joint->thd[1] = (-t56);
+                                                            joint->thd[2] = (-t61);
+                                                            joint->thdd[0] = t18;
+                                                            joint->thdd[1] = t59;
+                                                            joint->thdd[2] = t62;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -664,140 +632,142 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
                               delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !h_ext || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (x[2] * x[2]);
         const delta_real t1 = (x[0] - k->c[20]);
         const delta_real t2 = (t1 * t1);
         const delta_real t3 = (t0 + t2);
-        const delta_real t4 = (1.0 / t3);
         const delta_real t5 = ((((t0 + ((x[1] * x[1]) + t2)) + k->c[24]) - k->c[18]) * k->c[25]);
-        const delta_real t6 = sqrt(t0);
         const delta_real t7 = (t3 - (t5 * t5));
-        const delta_real t8 = sqrt(t7);
-        const delta_real t9 = (t4 * ((t1 * t5) + (t6 * t8)));
-        const delta_real t10 = (x[0] + (k->c[9] - (k->c[0] * t9)));
-        const delta_real t11 = (x[2] / t6);
-        const delta_real t12 = (t11 * t8);
-        const delta_real t13 = (t4 * ((t1 * t12) - (x[2] * t5)));
-        const delta_real t14 = (x[2] + (k->c[0] * t13));
-        const delta_real t15 = (k->c[0] * t12);
-        const delta_real t16 = ((((x[1] * xd[1]) + (xd[0] * t10)) + (xd[2] * t14)) / t15);
-        const delta_real t17 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
-        const delta_real t18 = ((((k->c[0] * t16) * ((2.0 * ((xd[0] * t13) + (xd[2] * t9))) - (t5 * t16))) - (t17 + (((x[1] * xdd[1]) + (xdd[0] * t10)) + (xdd[2] * t14)))) / t15);
-        const delta_real t19 = (x[1] * 0.8660254037844386);
-        const delta_real t20 = (x[0] * 0.5);
-        const delta_real t21 = ((t19 - t20) - k->c[20]);
-        const delta_real t22 = (t0 + (t21 * t21));
-        const delta_real t23 = (1.0 / t22);
-        const delta_real t24 = (x[0] * (x[0] - k->c[9]));
-        const delta_real t25 = (t0 + k->c[27]);
-        const delta_real t26 = ((t24 + ((x[1] * (x[1] + k->c[26])) + t25)) * k->c[25]);
-        const delta_real t27 = (t22 - (t26 * t26));
-        const delta_real t28 = sqrt(t27);
-        const delta_real t29 = (t23 * ((t21 * t26) + (t6 * t28)));
-        const delta_real t30 = (x[1] + (k->c[12] - (k->c[13] * t29)));
-        const delta_real t31 = ((k->c[9] - t20) - t19);
-        const delta_real t32 = (t0 + (t31 * t31));
-        const delta_real t33 = (1.0 / t32);
-        const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - k->c[26])))) * k->c[25]);
-        const delta_real t35 = (t32 - (t34 * t34));
-        const delta_real t36 = sqrt(t35);
-        const delta_real t37 = (t11 * t36);
-        const delta_real t38 = (t33 * ((t31 * t37) - (x[2] * t34)));
-        const delta_real t39 = (x[2] + (k->c[0] * t38));
-        const delta_real t40 = (t11 * t28);
-        const delta_real t41 = (t23 * ((t21 * t40) - (x[2] * t26)));
-        const delta_real t42 = (x[2] + (k->c[0] * t41));
-        const delta_real t43 = (t33 * ((t31 * t34) + (t6 * t36)));
-        const delta_real t44 = (x[1] + (k->c[11] + (k->c[13] * t43)));
-        const delta_real t45 = ((t30 * t39) - (t42 * t44));
-        const delta_real t46 = (x[0] + (k->c[14] + (k->c[15] * t43)));
-        const delta_real t47 = (x[0] + (k->c[14] + (k->c[15] * t29)));
-        const delta_real t48 = ((t42 * t46) - (t47 * t39));
-        const delta_real t49 = ((t47 * t44) - (t30 * t46));
-        const delta_real t50 = (((t10 * t45) + (x[1] * t48)) + (t14 * t49));
-        const delta_real t51 = (1.0 / t50);
-        const delta_real t52 = ((xdd[0] * k->c[16]) - h_ext[0]);
-        const delta_real t53 = ((xdd[1] * k->c[16]) - h_ext[1]);
-        const delta_real t54 = ((k->c[17] + (xdd[2] * k->c[16])) - h_ext[2]);
-        const delta_real t55 = (k->c[0] * t40);
-        const delta_real t56 = ((((xd[0] * t47) + (xd[1] * t30)) + (xd[2] * t42)) / t55);
-        const delta_real t57 = (xd[1] * 0.8660254037844386);
-        const delta_real t58 = (xd[0] * 0.5);
-        const delta_real t59 = ((((k->c[0] * t56) * ((2.0 * ((t41 * (t57 - t58)) + (xd[2] * t29))) - (t26 * t56))) - (t17 + (((xdd[0] * t47) + (xdd[1] * t30)) + (xdd[2] * t42)))) / t55);
-        const delta_real t60 = (k->c[0] * t37);
-        const delta_real t61 = ((((xd[0] * t46) + (xd[1] * t44)) + (xd[2] * t39)) / t60);
-        const delta_real t62 = ((((k->c[0] * t61) * ((2.0 * ((xd[2] * t43) - (t38 * (t58 + t57)))) - (t34 * t61))) - (t17 + (((xdd[0] * t46) + (xdd[1] * t44)) + (xdd[2] * t39)))) / t60);
-        const delta_real tau1 = ((((k->c[7] * t18) - (k->c[8] * t9)) - (t15 * (t51 * (((t45 * t52) + (t48 * t53)) + (t49 * t54))))) - ((k->c[1] * t16) + (k->c[4] * delta_sign(t16))));
-        const delta_real tau2 = ((((k->c[7] * t59) - (k->c[8] * t29)) - (t55 * (t51 * (((((t14 * t44) - (x[1] * t39)) * t52) + (((t10 * t39) - (t14 * t46)) * t53)) + (((x[1] * t46) - (t10 * t44)) * t54))))) - ((k->c[2] * t56) + (k->c[5] * delta_sign(t56))));
-        const delta_real tau3 = ((((k->c[7] * t62) - (k->c[8] * t43)) - (t60 * (t51 * (((((x[1] * t42) - (t14 * t30)) * t52) + (((t14 * t47) - (t10 * t42)) * t53)) + (((t10 * t30) - (x[1] * t47)) * t54))))) - ((k->c[3] * t61) + (k->c[6] * delta_sign(t61))));
         const delta_real disc1 = t7;
-        const delta_real disc2 = t27;
-        const delta_real disc3 = t35;
-        const delta_real pivot1 = t15;
-        const delta_real pivot2 = t55;
-        const delta_real pivot3 = t60;
-        const delta_real det_phi_x = t50;
         if (!(disc1 >= k->c[42])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc2 >= k->c[42])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc3 >= k->c[42])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot1) > k->c[43])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot2) > k->c[43])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(pivot3) > k->c[43])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[40])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EUNREACHABLE;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (joint != NULL) {
-                joint->th[0] = atan2(t13, t9);
-                joint->th[1] = atan2(t41, t29);
-                joint->th[2] = atan2(t38, t43);
-                joint->thd[0] = (-t16);
-                joint->thd[1] = (-t56);
-                joint->thd[2] = (-t61);
-                joint->thdd[0] = t18;
-                joint->thdd[1] = t59;
-                joint->thdd[2] = t62;
+            const delta_real t19 = (x[1] * 0.8660254037844386);
+            const delta_real t20 = (x[0] * 0.5);
+            const delta_real t21 = ((t19 - t20) - k->c[20]);
+            const delta_real t22 = (t0 + (t21 * t21));
+            const delta_real t24 = (x[0] * (x[0] - k->c[9]));
+            const delta_real t25 = (t0 + k->c[27]);
+            const delta_real t26 = ((t24 + ((x[1] * (x[1] + k->c[26])) + t25)) * k->c[25]);
+            const delta_real t27 = (t22 - (t26 * t26));
+            const delta_real disc2 = t27;
+            if (!(disc2 >= k->c[42])) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                const delta_real t31 = ((k->c[9] - t20) - t19);
+                const delta_real t32 = (t0 + (t31 * t31));
+                const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - k->c[26])))) * k->c[25]);
+                const delta_real t35 = (t32 - (t34 * t34));
+                const delta_real disc3 = t35;
+                if (!(disc3 >= k->c[42])) {
+                    status = DELTA_EUNREACHABLE;
+                } else {
+                    const delta_real t6 = sqrt(t0);
+                    if (!(t6 != 0.0)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t11 = (x[2] / t6);
+                        if (!(t7 >= 0.0)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t8 = sqrt(t7);
+                            const delta_real t12 = (t11 * t8);
+                            const delta_real t15 = (k->c[0] * t12);
+                            const delta_real pivot1 = t15;
+                            if (!(fabs(pivot1) > k->c[43])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                if (!(t27 >= 0.0)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t28 = sqrt(t27);
+                                    const delta_real t40 = (t11 * t28);
+                                    const delta_real t55 = (k->c[0] * t40);
+                                    const delta_real pivot2 = t55;
+                                    if (!(fabs(pivot2) > k->c[43])) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        if (!(t35 >= 0.0)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t36 = sqrt(t35);
+                                            const delta_real t37 = (t11 * t36);
+                                            const delta_real t60 = (k->c[0] * t37);
+                                            const delta_real pivot3 = t60;
+                                            if (!(fabs(pivot3) > k->c[43])) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t4 = (1.0 / t3);
+                                                const delta_real t9 = (t4 * ((t1 * t5) + (t6 * t8)));
+                                                const delta_real t10 = (x[0] + (k->c[9] - (k->c[0] * t9)));
+                                                const delta_real t23 = (1.0 / t22);
+                                                const delta_real t29 = (t23 * ((t21 * t26) + (t6 * t28)));
+                                                const delta_real t30 = (x[1] + (k->c[12] - (k->c[13] * t29)));
+                                                const delta_real t33 = (1.0 / t32);
+                                                const delta_real t38 = (t33 * ((t31 * t37) - (x[2] * t34)));
+                                                const delta_real t39 = (x[2] + (k->c[0] * t38));
+                                                const delta_real t41 = (t23 * ((t21 * t40) - (x[2] * t26)));
+                                                const delta_real t42 = (x[2] + (k->c[0] * t41));
+                                                const delta_real t43 = (t33 * ((t31 * t34) + (t6 * t36)));
+                                                const delta_real t44 = (x[1] + (k->c[11] + (k->c[13] * t43)));
+                                                const delta_real t45 = ((t30 * t39) - (t42 * t44));
+                                                const delta_real t46 = (x[0] + (k->c[14] + (k->c[15] * t43)));
+                                                const delta_real t47 = (x[0] + (k->c[14] + (k->c[15] * t29)));
+                                                const delta_real t48 = ((t42 * t46) - (t47 * t39));
+                                                const delta_real t13 = (t4 * ((t1 * t12) - (x[2] * t5)));
+                                                const delta_real t14 = (x[2] + (k->c[0] * t13));
+                                                const delta_real t49 = ((t47 * t44) - (t30 * t46));
+                                                const delta_real t50 = (((t10 * t45) + (x[1] * t48)) + (t14 * t49));
+                                                const delta_real det_phi_x = t50;
+                                                if (!(fabs(det_phi_x) > k->c[40])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real t16 = ((((x[1] * xd[1]) + (xd[0] * t10)) + (xd[2] * t14)) / t15);
+                                                    const delta_real t17 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
+                                                    const delta_real t18 = ((((k->c[0] * t16) * ((2.0 * ((xd[0] * t13) + (xd[2] * t9))) - (t5 * t16))) - (t17 + (((x[1] * xdd[1]) + (xdd[0] * t10)) + (xdd[2] * t14)))) / t15);
+                                                    const delta_real t51 = (1.0 / t50);
+                                                    const delta_real t52 = ((xdd[0] * k->c[16]) - h_ext[0]);
+                                                    const delta_real t53 = ((xdd[1] * k->c[16]) - h_ext[1]);
+                                                    const delta_real t54 = ((k->c[17] + (xdd[2] * k->c[16])) - h_ext[2]);
+                                                    const delta_real t56 = ((((xd[0] * t47) + (xd[1] * t30)) + (xd[2] * t42)) / t55);
+                                                    const delta_real t57 = (xd[1] * 0.8660254037844386);
+                                                    const delta_real t58 = (xd[0] * 0.5);
+                                                    const delta_real t59 = ((((k->c[0] * t56) * ((2.0 * ((t41 * (t57 - t58)) + (xd[2] * t29))) - (t26 * t56))) - (t17 + (((xdd[0] * t47) + (xdd[1] * t30)) + (xdd[2] * t42)))) / t55);
+                                                    const delta_real t61 = ((((xd[0] * t46) + (xd[1] * t44)) + (xd[2] * t39)) / t60);
+                                                    const delta_real t62 = ((((k->c[0] * t61) * ((2.0 * ((xd[2] * t43) - (t38 * (t58 + t57)))) - (t34 * t61))) - (t17 + (((xdd[0] * t46) + (xdd[1] * t44)) + (xdd[2] * t39)))) / t60);
+                                                    const delta_real tau1 = ((((k->c[7] * t18) - (k->c[8] * t9)) - (t15 * (t51 * (((t45 * t52) + (t48 * t53)) + (t49 * t54))))) - ((k->c[1] * t16) + (k->c[4] * delta_sign(t16))));
+                                                    const delta_real tau2 = ((((k->c[7] * t59) - (k->c[8] * t29)) - (t55 * (t51 * (((((t14 * t44) - (x[1] * t39)) * t52) + (((t10 * t39) - (t14 * t46)) * t53)) + (((x[1] * t46) - (t10 * t44)) * t54))))) - ((k->c[2] * t56) + (k->c[5] * delta_sign(t56))));
+                                                    const delta_real tau3 = ((((k->c[7] * t62) - (k->c[8] * t43)) - (t60 * (t51 * (((((x[1] * t42) - (t14 * t30)) * t52) + (((t14 * t47) - (t10 * t42)) * t53)) + (((t10 * t30) - (x[1] * t47)) * t54))))) - ((k->c[3] * t61) + (k->c[6] * delta_sign(t61))));
+                                                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                        status = DELTA_EINVAL;
+                                                    } else {
+                                                        tau[0] = tau1;
+                                                        tau[1] = tau2;
+                                                        tau[2] = tau3;
+                                                        if (joint != NULL) {
+                                                            joint->th[0] = atan2(t13, t9);
+                                                            joint->th[1] = atan2(t41, t29);
+                                                            joint->th[2] = atan2(t38, t43);
+                                                            joint->thd[0] = (-t16);
+                                                            joint->thd[1] = (-t56);
+                                                            joint->thd[2] = (-t61);
+                                                            joint->thdd[0] = t18;
+                                                            joint->thdd[1] = t59;
+                                                            joint->thdd[2] = t62;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -809,7 +779,7 @@ int delta_s_forward_joint(const delta_s_coeffs *k,
                           delta_real thdd[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !thdd) {
+    if (!k || !th || !thd || !tau || !thdd || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(tau)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -818,163 +788,151 @@ int delta_s_forward_joint(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
         const delta_real t7 = (t6 * k->c[15]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[21] - t8);
         const delta_real t10 = (k->c[11] + (t6 * k->c[13]));
         const delta_real t11 = (t9 - (t3 * k->c[15]));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
-        const delta_real t13 = (0.5 / t12);
-        const delta_real t14 = (t9 - t7);
-        const delta_real t15 = (k->c[0] * (t0 - t5));
-        const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-        const delta_real t17 = (k->c[0] * (t0 - t2));
-        const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-        const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
-        const delta_real t20 = ((t10 * t17) + (t4 * t15));
-        const delta_real t21 = ((t15 * t11) - (t14 * t17));
-        const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
-        const delta_real t23 = ((t20 * t19) + (t21 * t22));
         const delta_real t24 = (t12 * t12);
+        const delta_real t17 = (k->c[0] * (t0 - t2));
+        const delta_real t15 = (k->c[0] * (t0 - t5));
+        const delta_real t20 = ((t10 * t17) + (t4 * t15));
+        const delta_real t14 = (t9 - t7);
+        const delta_real t21 = ((t15 * t11) - (t14 * t17));
         const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
-        const delta_real t27 = (delta_sign(t12) * sqrt(t26));
-        const delta_real t28 = ((t23 + t27) * (1.0 / t25));
-        const delta_real t29 = (t20 * t28);
-        const delta_real t30 = (t19 - t29);
-        const delta_real t31 = (t12 * t28);
-        const delta_real t32 = ((t0 * t30) - (t1 * t31));
-        const delta_real t33 = (t27 * (1.0 / t26));
-        const delta_real t34 = (k->c[0] * t33);
-        const delta_real t35 = (t32 * t34);
-        const delta_real t36 = (t22 - (t21 * t28));
-        const delta_real t37 = ((t17 * t36) - (t4 * t31));
-        const delta_real t38 = ((t10 * t31) + (t15 * t36));
-        const delta_real t39 = ((t20 - t37) + t38);
-        const delta_real t40 = ((t11 * t31) + (t17 * t30));
-        const delta_real t41 = ((t15 * t30) + (t14 * t31));
-        const delta_real t42 = ((t21 + t40) - t41);
-        const delta_real t43 = (thd[0] * t35);
-        const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
-        const delta_real t45 = (t31 + t15);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t34);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
-        const delta_real t50 = (t31 + t17);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t34);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-        const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-        const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
-        const delta_real t57 = ((t14 * t36) - (t10 * t30));
-        const delta_real t58 = ((t12 - t56) - t57);
-        const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-        const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-        const delta_real t61 = (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31)))));
-        const delta_real t62 = (t60 + (k->c[0] * t61));
-        const delta_real t63 = (0.8660254037844386 * t54);
-        const delta_real t64 = (0.5 * t55);
-        const delta_real t65 = (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45)))));
-        const delta_real t66 = (t60 + (k->c[0] * t65));
-        const delta_real t67 = (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50)))));
-        const delta_real t68 = (t60 + (k->c[0] * t67));
-        const delta_real t69 = (k->c[16] * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68))));
-        const delta_real t70 = (k->c[16] * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68))));
-        const delta_real t71 = (k->c[17] + (k->c[16] * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68)))));
-        const delta_real t72 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * k->c[8]))));
-        const delta_real t73 = (t33 * (k->c[16] * (t58 * t35)));
-        const delta_real t74 = (t33 * (k->c[16] * (t42 * t35)));
-        const delta_real t75 = (t33 * (k->c[16] * (t39 * t35)));
-        const delta_real t76 = (k->c[7] + (t32 * (k->c[0] * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
-        const delta_real t77 = (1.0 / t76);
-        const delta_real t78 = (t46 * (k->c[0] * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
-        const delta_real t79 = (t78 * t77);
-        const delta_real t80 = (t33 * (k->c[16] * (t56 * t47)));
-        const delta_real t81 = (-t40);
-        const delta_real t82 = (t33 * (k->c[16] * (t81 * t47)));
-        const delta_real t83 = (t33 * (k->c[16] * (t37 * t47)));
-        const delta_real t84 = ((k->c[7] + (t46 * (k->c[0] * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
-        const delta_real t85 = (1.0 / t84);
-        const delta_real t86 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * k->c[8])))) - (t72 * t79));
-        const delta_real t87 = (t51 * (k->c[0] * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
-        const delta_real t88 = (t87 * t77);
-        const delta_real t89 = ((t51 * (k->c[0] * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
-        const delta_real t90 = (t85 * t89);
-        const delta_real t91 = (-t38);
-        const delta_real t92 = (((k->c[7] + (t51 * (k->c[0] * (((t57 * (t33 * (k->c[16] * (t57 * t52)))) + (t41 * (t33 * (k->c[16] * (t41 * t52))))) + (t91 * (t33 * (k->c[16] * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
-        const delta_real t93 = ((1.0 / t92) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * k->c[8])))) - (t72 * t88)) - (t90 * t86)));
-        const delta_real t94 = ((t85 * t86) - (t90 * t93));
-        const delta_real t95 = (((t72 * t77) - (t79 * t94)) - (t88 * t93));
-        const delta_real acc1 = t95;
-        const delta_real acc2 = t94;
-        const delta_real acc3 = t93;
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
-        const delta_real pd1 = t76;
-        const delta_real pd2 = t84;
-        const delta_real pd3 = t92;
         if (!(fabs(gram_z) > k->c[41])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t13 = (0.5 / t12);
+            const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+            const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+            const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
+            const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
+            const delta_real t23 = ((t20 * t19) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[40])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd1 > k->c[44])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd2 > k->c[44])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd3 > k->c[44])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
-            status = DELTA_EINVAL;
-        } else {
-            thdd[0] = acc1;
-            thdd[1] = acc2;
-            thdd[2] = acc3;
-            if (cart != NULL) {
-                const delta_real t96 = (t60 + (k->c[0] * (t61 + (t32 * t95))));
-                const delta_real t97 = (t60 + (k->c[0] * (t65 + (t46 * t94))));
-                const delta_real t98 = (t60 + (k->c[0] * (t67 + (t51 * t93))));
-                cart->x[0] = ((k->c[20] + t8) + t30);
-                cart->x[1] = t36;
-                cart->x[2] = ((k->c[23] * t0) - t31);
-                cart->xd[0] = t55;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
-                cart->xdd[1] = (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
-                cart->xdd[2] = (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
+                const delta_real t27 = (delta_sign(t12) * sqrt(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabs(det_phi_x) > k->c[40])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t28 = ((t23 + t27) * (1.0 / t25));
+                    const delta_real t29 = (t20 * t28);
+                    const delta_real t30 = (t19 - t29);
+                    const delta_real t31 = (t12 * t28);
+                    const delta_real t32 = ((t0 * t30) - (t1 * t31));
+                    const delta_real t36 = (t22 - (t21 * t28));
+                    const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
+                    const delta_real t57 = ((t14 * t36) - (t10 * t30));
+                    const delta_real t58 = ((t12 - t56) - t57);
+                    const delta_real t33 = (t27 * (1.0 / t26));
+                    const delta_real t34 = (k->c[0] * t33);
+                    const delta_real t35 = (t32 * t34);
+                    const delta_real t73 = (t33 * (k->c[16] * (t58 * t35)));
+                    const delta_real t40 = ((t11 * t31) + (t17 * t30));
+                    const delta_real t41 = ((t15 * t30) + (t14 * t31));
+                    const delta_real t42 = ((t21 + t40) - t41);
+                    const delta_real t74 = (t33 * (k->c[16] * (t42 * t35)));
+                    const delta_real t37 = ((t17 * t36) - (t4 * t31));
+                    const delta_real t38 = ((t10 * t31) + (t15 * t36));
+                    const delta_real t39 = ((t20 - t37) + t38);
+                    const delta_real t75 = (t33 * (k->c[16] * (t39 * t35)));
+                    const delta_real t76 = (k->c[7] + (t32 * (k->c[0] * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
+                    const delta_real pd1 = t76;
+                    if (!(pd1 > k->c[44])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+                        const delta_real t45 = (t31 + t15);
+                        const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                        const delta_real t47 = (t46 * t34);
+                        const delta_real t80 = (t33 * (k->c[16] * (t56 * t47)));
+                        const delta_real t81 = (-t40);
+                        const delta_real t82 = (t33 * (k->c[16] * (t81 * t47)));
+                        const delta_real t83 = (t33 * (k->c[16] * (t37 * t47)));
+                        const delta_real t78 = (t46 * (k->c[0] * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
+                        const delta_real t77 = (1.0 / t76);
+                        const delta_real t79 = (t78 * t77);
+                        const delta_real t84 = ((k->c[7] + (t46 * (k->c[0] * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
+                        const delta_real pd2 = t84;
+                        if (!(pd2 > k->c[44])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+                            const delta_real t50 = (t31 + t17);
+                            const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                            const delta_real t52 = (t51 * t34);
+                            const delta_real t91 = (-t38);
+                            const delta_real t87 = (t51 * (k->c[0] * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
+                            const delta_real t88 = (t87 * t77);
+                            const delta_real t89 = ((t51 * (k->c[0] * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
+                            const delta_real t85 = (1.0 / t84);
+                            const delta_real t90 = (t85 * t89);
+                            const delta_real t92 = (((k->c[7] + (t51 * (k->c[0] * (((t57 * (t33 * (k->c[16] * (t57 * t52)))) + (t41 * (t33 * (k->c[16] * (t41 * t52))))) + (t91 * (t33 * (k->c[16] * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
+                            const delta_real pd3 = t92;
+                            if (!(pd3 > k->c[44])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t43 = (thd[0] * t35);
+                                const delta_real t48 = (thd[1] * t47);
+                                const delta_real t53 = (thd[2] * t52);
+                                const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+                                const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+                                const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+                                const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+                                const delta_real t61 = (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31)))));
+                                const delta_real t62 = (t60 + (k->c[0] * t61));
+                                const delta_real t63 = (0.8660254037844386 * t54);
+                                const delta_real t64 = (0.5 * t55);
+                                const delta_real t65 = (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45)))));
+                                const delta_real t66 = (t60 + (k->c[0] * t65));
+                                const delta_real t67 = (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50)))));
+                                const delta_real t68 = (t60 + (k->c[0] * t67));
+                                const delta_real t69 = (k->c[16] * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68))));
+                                const delta_real t70 = (k->c[16] * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68))));
+                                const delta_real t71 = (k->c[17] + (k->c[16] * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68)))));
+                                const delta_real t72 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * k->c[8]))));
+                                const delta_real t86 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * k->c[8])))) - (t72 * t79));
+                                const delta_real t93 = ((1.0 / t92) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * k->c[8])))) - (t72 * t88)) - (t90 * t86)));
+                                const delta_real t94 = ((t85 * t86) - (t90 * t93));
+                                const delta_real t95 = (((t72 * t77) - (t79 * t94)) - (t88 * t93));
+                                const delta_real acc1 = t95;
+                                const delta_real acc2 = t94;
+                                const delta_real acc3 = t93;
+                                if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
+                                    status = DELTA_EINVAL;
+                                } else {
+                                    thdd[0] = acc1;
+                                    thdd[1] = acc2;
+                                    thdd[2] = acc3;
+                                    if (cart != NULL) {
+                                        const delta_real t96 = (t60 + (k->c[0] * (t61 + (t32 * t95))));
+                                        const delta_real t97 = (t60 + (k->c[0] * (t65 + (t46 * t94))));
+                                        const delta_real t98 = (t60 + (k->c[0] * (t67 + (t51 * t93))));
+                                        cart->x[0] = ((k->c[20] + t8) + t30);
+                                        cart->x[1] = t36;
+                                        cart->x[2] = ((k->c[23] * t0) - t31);
+                                        cart->xd[0] = t55;
+                                        cart->xd[1] = t54;
+                                        cart->xd[2] = t59;
+                                        cart->xdd[0] = (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
+                                        cart->xdd[1] = (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
+                                        cart->xdd[2] = (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -987,7 +945,7 @@ int delta_s_forward_joint_ext(const delta_s_coeffs *k,
                               delta_real thdd[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !thdd) {
+    if (!k || !th || !thd || !tau || !h_ext || !thdd || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(tau) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -996,163 +954,151 @@ int delta_s_forward_joint_ext(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
         const delta_real t7 = (t6 * k->c[15]);
         const delta_real t8 = (k->c[0] * t1);
         const delta_real t9 = (k->c[21] - t8);
         const delta_real t10 = (k->c[11] + (t6 * k->c[13]));
         const delta_real t11 = (t9 - (t3 * k->c[15]));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
-        const delta_real t13 = (0.5 / t12);
-        const delta_real t14 = (t9 - t7);
-        const delta_real t15 = (k->c[0] * (t0 - t5));
-        const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-        const delta_real t17 = (k->c[0] * (t0 - t2));
-        const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-        const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
-        const delta_real t20 = ((t10 * t17) + (t4 * t15));
-        const delta_real t21 = ((t15 * t11) - (t14 * t17));
-        const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
-        const delta_real t23 = ((t20 * t19) + (t21 * t22));
         const delta_real t24 = (t12 * t12);
+        const delta_real t17 = (k->c[0] * (t0 - t2));
+        const delta_real t15 = (k->c[0] * (t0 - t5));
+        const delta_real t20 = ((t10 * t17) + (t4 * t15));
+        const delta_real t14 = (t9 - t7);
+        const delta_real t21 = ((t15 * t11) - (t14 * t17));
         const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
-        const delta_real t27 = (delta_sign(t12) * sqrt(t26));
-        const delta_real t28 = ((t23 + t27) * (1.0 / t25));
-        const delta_real t29 = (t20 * t28);
-        const delta_real t30 = (t19 - t29);
-        const delta_real t31 = (t12 * t28);
-        const delta_real t32 = ((t0 * t30) - (t1 * t31));
-        const delta_real t33 = (t27 * (1.0 / t26));
-        const delta_real t34 = (k->c[0] * t33);
-        const delta_real t35 = (t32 * t34);
-        const delta_real t36 = (t22 - (t21 * t28));
-        const delta_real t37 = ((t17 * t36) - (t4 * t31));
-        const delta_real t38 = ((t10 * t31) + (t15 * t36));
-        const delta_real t39 = ((t20 - t37) + t38);
-        const delta_real t40 = ((t11 * t31) + (t17 * t30));
-        const delta_real t41 = ((t15 * t30) + (t14 * t31));
-        const delta_real t42 = ((t21 + t40) - t41);
-        const delta_real t43 = (thd[0] * t35);
-        const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
-        const delta_real t45 = (t31 + t15);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t34);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
-        const delta_real t50 = (t31 + t17);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t34);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-        const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-        const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
-        const delta_real t57 = ((t14 * t36) - (t10 * t30));
-        const delta_real t58 = ((t12 - t56) - t57);
-        const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-        const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-        const delta_real t61 = (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31)))));
-        const delta_real t62 = (t60 + (k->c[0] * t61));
-        const delta_real t63 = (0.8660254037844386 * t54);
-        const delta_real t64 = (0.5 * t55);
-        const delta_real t65 = (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45)))));
-        const delta_real t66 = (t60 + (k->c[0] * t65));
-        const delta_real t67 = (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50)))));
-        const delta_real t68 = (t60 + (k->c[0] * t67));
-        const delta_real t69 = ((k->c[16] * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68)))) - h_ext[0]);
-        const delta_real t70 = ((k->c[16] * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68)))) - h_ext[1]);
-        const delta_real t71 = ((k->c[17] + (k->c[16] * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68))))) - h_ext[2]);
-        const delta_real t72 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * k->c[8]))));
-        const delta_real t73 = (t33 * (k->c[16] * (t58 * t35)));
-        const delta_real t74 = (t33 * (k->c[16] * (t42 * t35)));
-        const delta_real t75 = (t33 * (k->c[16] * (t39 * t35)));
-        const delta_real t76 = (k->c[7] + (t32 * (k->c[0] * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
-        const delta_real t77 = (1.0 / t76);
-        const delta_real t78 = (t46 * (k->c[0] * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
-        const delta_real t79 = (t78 * t77);
-        const delta_real t80 = (t33 * (k->c[16] * (t56 * t47)));
-        const delta_real t81 = (-t40);
-        const delta_real t82 = (t33 * (k->c[16] * (t81 * t47)));
-        const delta_real t83 = (t33 * (k->c[16] * (t37 * t47)));
-        const delta_real t84 = ((k->c[7] + (t46 * (k->c[0] * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
-        const delta_real t85 = (1.0 / t84);
-        const delta_real t86 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * k->c[8])))) - (t72 * t79));
-        const delta_real t87 = (t51 * (k->c[0] * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
-        const delta_real t88 = (t87 * t77);
-        const delta_real t89 = ((t51 * (k->c[0] * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
-        const delta_real t90 = (t85 * t89);
-        const delta_real t91 = (-t38);
-        const delta_real t92 = (((k->c[7] + (t51 * (k->c[0] * (((t57 * (t33 * (k->c[16] * (t57 * t52)))) + (t41 * (t33 * (k->c[16] * (t41 * t52))))) + (t91 * (t33 * (k->c[16] * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
-        const delta_real t93 = ((1.0 / t92) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * k->c[8])))) - (t72 * t88)) - (t90 * t86)));
-        const delta_real t94 = ((t85 * t86) - (t90 * t93));
-        const delta_real t95 = (((t72 * t77) - (t79 * t94)) - (t88 * t93));
-        const delta_real acc1 = t95;
-        const delta_real acc2 = t94;
-        const delta_real acc3 = t93;
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
-        const delta_real pd1 = t76;
-        const delta_real pd2 = t84;
-        const delta_real pd3 = t92;
         if (!(fabs(gram_z) > k->c[41])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t13 = (0.5 / t12);
+            const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+            const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+            const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
+            const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
+            const delta_real t23 = ((t20 * t19) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[40])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd1 > k->c[44])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd2 > k->c[44])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd3 > k->c[44])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
-            status = DELTA_EINVAL;
-        } else {
-            thdd[0] = acc1;
-            thdd[1] = acc2;
-            thdd[2] = acc3;
-            if (cart != NULL) {
-                const delta_real t96 = (t60 + (k->c[0] * (t61 + (t32 * t95))));
-                const delta_real t97 = (t60 + (k->c[0] * (t65 + (t46 * t94))));
-                const delta_real t98 = (t60 + (k->c[0] * (t67 + (t51 * t93))));
-                cart->x[0] = ((k->c[20] + t8) + t30);
-                cart->x[1] = t36;
-                cart->x[2] = ((k->c[23] * t0) - t31);
-                cart->xd[0] = t55;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
-                cart->xdd[1] = (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
-                cart->xdd[2] = (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
+                const delta_real t27 = (delta_sign(t12) * sqrt(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabs(det_phi_x) > k->c[40])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t28 = ((t23 + t27) * (1.0 / t25));
+                    const delta_real t29 = (t20 * t28);
+                    const delta_real t30 = (t19 - t29);
+                    const delta_real t31 = (t12 * t28);
+                    const delta_real t32 = ((t0 * t30) - (t1 * t31));
+                    const delta_real t36 = (t22 - (t21 * t28));
+                    const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
+                    const delta_real t57 = ((t14 * t36) - (t10 * t30));
+                    const delta_real t58 = ((t12 - t56) - t57);
+                    const delta_real t33 = (t27 * (1.0 / t26));
+                    const delta_real t34 = (k->c[0] * t33);
+                    const delta_real t35 = (t32 * t34);
+                    const delta_real t73 = (t33 * (k->c[16] * (t58 * t35)));
+                    const delta_real t40 = ((t11 * t31) + (t17 * t30));
+                    const delta_real t41 = ((t15 * t30) + (t14 * t31));
+                    const delta_real t42 = ((t21 + t40) - t41);
+                    const delta_real t74 = (t33 * (k->c[16] * (t42 * t35)));
+                    const delta_real t37 = ((t17 * t36) - (t4 * t31));
+                    const delta_real t38 = ((t10 * t31) + (t15 * t36));
+                    const delta_real t39 = ((t20 - t37) + t38);
+                    const delta_real t75 = (t33 * (k->c[16] * (t39 * t35)));
+                    const delta_real t76 = (k->c[7] + (t32 * (k->c[0] * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
+                    const delta_real pd1 = t76;
+                    if (!(pd1 > k->c[44])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+                        const delta_real t45 = (t31 + t15);
+                        const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                        const delta_real t47 = (t46 * t34);
+                        const delta_real t80 = (t33 * (k->c[16] * (t56 * t47)));
+                        const delta_real t81 = (-t40);
+                        const delta_real t82 = (t33 * (k->c[16] * (t81 * t47)));
+                        const delta_real t83 = (t33 * (k->c[16] * (t37 * t47)));
+                        const delta_real t78 = (t46 * (k->c[0] * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
+                        const delta_real t77 = (1.0 / t76);
+                        const delta_real t79 = (t78 * t77);
+                        const delta_real t84 = ((k->c[7] + (t46 * (k->c[0] * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
+                        const delta_real pd2 = t84;
+                        if (!(pd2 > k->c[44])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+                            const delta_real t50 = (t31 + t17);
+                            const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                            const delta_real t52 = (t51 * t34);
+                            const delta_real t91 = (-t38);
+                            const delta_real t87 = (t51 * (k->c[0] * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
+                            const delta_real t88 = (t87 * t77);
+                            const delta_real t89 = ((t51 * (k->c[0] * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
+                            const delta_real t85 = (1.0 / t84);
+                            const delta_real t90 = (t85 * t89);
+                            const delta_real t92 = (((k->c[7] + (t51 * (k->c[0] * (((t57 * (t33 * (k->c[16] * (t57 * t52)))) + (t41 * (t33 * (k->c[16] * (t41 * t52))))) + (t91 * (t33 * (k->c[16] * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
+                            const delta_real pd3 = t92;
+                            if (!(pd3 > k->c[44])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t43 = (thd[0] * t35);
+                                const delta_real t48 = (thd[1] * t47);
+                                const delta_real t53 = (thd[2] * t52);
+                                const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+                                const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+                                const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+                                const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+                                const delta_real t61 = (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31)))));
+                                const delta_real t62 = (t60 + (k->c[0] * t61));
+                                const delta_real t63 = (0.8660254037844386 * t54);
+                                const delta_real t64 = (0.5 * t55);
+                                const delta_real t65 = (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45)))));
+                                const delta_real t66 = (t60 + (k->c[0] * t65));
+                                const delta_real t67 = (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50)))));
+                                const delta_real t68 = (t60 + (k->c[0] * t67));
+                                const delta_real t69 = ((k->c[16] * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68)))) - h_ext[0]);
+                                const delta_real t70 = ((k->c[16] * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68)))) - h_ext[1]);
+                                const delta_real t71 = ((k->c[17] + (k->c[16] * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68))))) - h_ext[2]);
+                                const delta_real t72 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * k->c[8]))));
+                                const delta_real t86 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * k->c[8])))) - (t72 * t79));
+                                const delta_real t93 = ((1.0 / t92) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * k->c[8])))) - (t72 * t88)) - (t90 * t86)));
+                                const delta_real t94 = ((t85 * t86) - (t90 * t93));
+                                const delta_real t95 = (((t72 * t77) - (t79 * t94)) - (t88 * t93));
+                                const delta_real acc1 = t95;
+                                const delta_real acc2 = t94;
+                                const delta_real acc3 = t93;
+                                if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
+                                    status = DELTA_EINVAL;
+                                } else {
+                                    thdd[0] = acc1;
+                                    thdd[1] = acc2;
+                                    thdd[2] = acc3;
+                                    if (cart != NULL) {
+                                        const delta_real t96 = (t60 + (k->c[0] * (t61 + (t32 * t95))));
+                                        const delta_real t97 = (t60 + (k->c[0] * (t65 + (t46 * t94))));
+                                        const delta_real t98 = (t60 + (k->c[0] * (t67 + (t51 * t93))));
+                                        cart->x[0] = ((k->c[20] + t8) + t30);
+                                        cart->x[1] = t36;
+                                        cart->x[2] = ((k->c[23] * t0) - t31);
+                                        cart->xd[0] = t55;
+                                        cart->xd[1] = t54;
+                                        cart->xd[2] = t59;
+                                        cart->xdd[0] = (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
+                                        cart->xdd[1] = (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
+                                        cart->xdd[2] = (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -1164,7 +1110,7 @@ int delta_s_mass_joint(const delta_s_coeffs *k,
                        delta_real mass[9])
 {
     int status = DELTA_OK;
-    if (!k || !mass) {
+    if (!k || !th || !mass || !delta_bounded3(th)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -1173,105 +1119,99 @@ int delta_s_mass_joint(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
         const delta_real t7 = (t6 * k->c[15]);
         const delta_real t8 = (k->c[21] - (k->c[0] * t1));
         const delta_real t9 = (k->c[11] + (t6 * k->c[13]));
         const delta_real t10 = (t8 - (t3 * k->c[15]));
         const delta_real t11 = ((t4 * (t7 - t8)) - (t9 * t10));
-        const delta_real t12 = (0.5 / t11);
-        const delta_real t13 = (t8 - t7);
-        const delta_real t14 = (k->c[0] * (t0 - t5));
-        const delta_real t15 = (((t13 * t13) + (t9 * t9)) + (t14 * t14));
-        const delta_real t16 = (k->c[0] * (t0 - t2));
-        const delta_real t17 = (((t10 * t10) + (t4 * t4)) + (t16 * t16));
-        const delta_real t18 = (t12 * (-((t4 * t15) + (t9 * t17))));
-        const delta_real t19 = ((t9 * t16) + (t4 * t14));
-        const delta_real t20 = ((t14 * t10) - (t13 * t16));
-        const delta_real t21 = (t12 * ((t13 * t17) - (t10 * t15)));
-        const delta_real t22 = ((t19 * t18) + (t20 * t21));
         const delta_real t23 = (t11 * t11);
+        const delta_real t16 = (k->c[0] * (t0 - t2));
+        const delta_real t14 = (k->c[0] * (t0 - t5));
+        const delta_real t19 = ((t9 * t16) + (t4 * t14));
+        const delta_real t13 = (t8 - t7);
+        const delta_real t20 = ((t14 * t10) - (t13 * t16));
         const delta_real t24 = (((t19 * t19) + (t20 * t20)) + t23);
-        const delta_real t25 = ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - k->c[18])));
-        const delta_real t26 = (delta_sign(t11) * sqrt(t25));
-        const delta_real t27 = ((t22 + t26) * (1.0 / t24));
-        const delta_real t28 = (t19 * t27);
-        const delta_real t29 = (t18 - t28);
-        const delta_real t30 = (t11 * t27);
-        const delta_real t31 = ((t0 * t29) - (t1 * t30));
-        const delta_real t32 = (t21 - (t20 * t27));
-        const delta_real t33 = ((t4 * (t28 - t18)) - (t10 * t32));
-        const delta_real t34 = ((t13 * t32) - (t9 * t29));
-        const delta_real t35 = ((t11 - t33) - t34);
-        const delta_real t36 = (t26 * (1.0 / t25));
-        const delta_real t37 = (k->c[0] * t36);
-        const delta_real t38 = (t31 * t37);
-        const delta_real t39 = (t36 * (k->c[16] * (t35 * t38)));
-        const delta_real t40 = ((t10 * t30) + (t16 * t29));
-        const delta_real t41 = ((t14 * t29) + (t13 * t30));
-        const delta_real t42 = ((t20 + t40) - t41);
-        const delta_real t43 = (t36 * (k->c[16] * (t42 * t38)));
-        const delta_real t44 = ((t16 * t32) - (t4 * t30));
-        const delta_real t45 = ((t9 * t30) + (t14 * t32));
-        const delta_real t46 = ((t19 - t44) + t45);
-        const delta_real t47 = (t36 * (k->c[16] * (t46 * t38)));
-        const delta_real t48 = ((t5 * ((0.8660254037844386 * (t32 - t9)) - (0.5 * (t29 - t13)))) - (t6 * (t30 + t14)));
-        const delta_real t49 = (t48 * (k->c[0] * (((t33 * t39) - (t40 * t43)) + (t44 * t47))));
-        const delta_real t50 = ((t2 * (((-0.5) * (t29 - t10)) - (0.8660254037844386 * (t4 + t32)))) - (t3 * (t30 + t16)));
-        const delta_real t51 = (t50 * (k->c[0] * (((t34 * t39) + (t41 * t43)) - (t45 * t47))));
-        const delta_real t52 = (t48 * t37);
-        const delta_real t53 = (t36 * (k->c[16] * (t33 * t52)));
-        const delta_real t54 = (-t40);
-        const delta_real t55 = (t36 * (k->c[16] * (t54 * t52)));
-        const delta_real t56 = (t36 * (k->c[16] * (t44 * t52)));
-        const delta_real t57 = (t50 * (k->c[0] * (((t34 * t53) + (t41 * t55)) - (t45 * t56))));
-        const delta_real t58 = (t50 * t37);
-        const delta_real t59 = (-t45);
-        const delta_real a11 = (k->c[7] + (t31 * (k->c[0] * (((t35 * t39) + (t42 * t43)) + (t46 * t47)))));
-        const delta_real a12 = t49;
-        const delta_real a13 = t51;
-        const delta_real a21 = t49;
-        const delta_real a22 = (k->c[7] + (t48 * (k->c[0] * (((t33 * t53) + (t54 * t55)) + (t44 * t56)))));
-        const delta_real a23 = t57;
-        const delta_real a31 = t51;
-        const delta_real a32 = t57;
-        const delta_real a33 = (k->c[7] + (t50 * (k->c[0] * (((t34 * (t36 * (k->c[16] * (t34 * t58)))) + (t41 * (t36 * (k->c[16] * (t41 * t58))))) + (t59 * (t36 * (k->c[16] * (t59 * t58))))))));
         const delta_real gram_z = (t23 * t24);
-        const delta_real fk_disc = t25;
-        const delta_real det_phi_x = (-t26);
         if (!(fabs(gram_z) > k->c[41])) {
-            if (delta_s_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_s_finite3(th)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t12 = (0.5 / t11);
+            const delta_real t15 = (((t13 * t13) + (t9 * t9)) + (t14 * t14));
+            const delta_real t17 = (((t10 * t10) + (t4 * t4)) + (t16 * t16));
+            const delta_real t18 = (t12 * (-((t4 * t15) + (t9 * t17))));
+            const delta_real t21 = (t12 * ((t13 * t17) - (t10 * t15)));
+            const delta_real t22 = ((t19 * t18) + (t20 * t21));
+            const delta_real t25 = ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - k->c[18])));
+            const delta_real fk_disc = t25;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t26 = (delta_sign(t11) * sqrt(t25));
+                const delta_real det_phi_x = (-t26);
+                if (!(fabs(det_phi_x) > k->c[40])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t27 = ((t22 + t26) * (1.0 / t24));
+                    const delta_real t28 = (t19 * t27);
+                    const delta_real t29 = (t18 - t28);
+                    const delta_real t30 = (t11 * t27);
+                    const delta_real t31 = ((t0 * t29) - (t1 * t30));
+                    const delta_real t32 = (t21 - (t20 * t27));
+                    const delta_real t33 = ((t4 * (t28 - t18)) - (t10 * t32));
+                    const delta_real t34 = ((t13 * t32) - (t9 * t29));
+                    const delta_real t35 = ((t11 - t33) - t34);
+                    const delta_real t36 = (t26 * (1.0 / t25));
+                    const delta_real t37 = (k->c[0] * t36);
+                    const delta_real t38 = (t31 * t37);
+                    const delta_real t39 = (t36 * (k->c[16] * (t35 * t38)));
+                    const delta_real t40 = ((t10 * t30) + (t16 * t29));
+                    const delta_real t41 = ((t14 * t29) + (t13 * t30));
+                    const delta_real t42 = ((t20 + t40) - t41);
+                    const delta_real t43 = (t36 * (k->c[16] * (t42 * t38)));
+                    const delta_real t44 = ((t16 * t32) - (t4 * t30));
+                    const delta_real t45 = ((t9 * t30) + (t14 * t32));
+                    const delta_real t46 = ((t19 - t44) + t45);
+                    const delta_real t47 = (t36 * (k->c[16] * (t46 * t38)));
+                    const delta_real t48 = ((t5 * ((0.8660254037844386 * (t32 - t9)) - (0.5 * (t29 - t13)))) - (t6 * (t30 + t14)));
+                    const delta_real t49 = (t48 * (k->c[0] * (((t33 * t39) - (t40 * t43)) + (t44 * t47))));
+                    const delta_real t50 = ((t2 * (((-0.5) * (t29 - t10)) - (0.8660254037844386 * (t4 + t32)))) - (t3 * (t30 + t16)));
+                    const delta_real t51 = (t50 * (k->c[0] * (((t34 * t39) + (t41 * t43)) - (t45 * t47))));
+                    const delta_real t52 = (t48 * t37);
+                    const delta_real t53 = (t36 * (k->c[16] * (t33 * t52)));
+                    const delta_real t54 = (-t40);
+                    const delta_real t55 = (t36 * (k->c[16] * (t54 * t52)));
+                    const delta_real t56 = (t36 * (k->c[16] * (t44 * t52)));
+                    const delta_real t57 = (t50 * (k->c[0] * (((t34 * t53) + (t41 * t55)) - (t45 * t56))));
+                    const delta_real t58 = (t50 * t37);
+                    const delta_real t59 = (-t45);
+                    const delta_real a11 = (k->c[7] + (t31 * (k->c[0] * (((t35 * t39) + (t42 * t43)) + (t46 * t47)))));
+                    const delta_real a12 = t49;
+                    const delta_real a13 = t51;
+                    const delta_real a21 = t49;
+                    const delta_real a22 = (k->c[7] + (t48 * (k->c[0] * (((t33 * t53) + (t54 * t55)) + (t44 * t56)))));
+                    const delta_real a23 = t57;
+                    const delta_real a31 = t51;
+                    const delta_real a32 = t57;
+                    const delta_real a33 = (k->c[7] + (t50 * (k->c[0] * (((t34 * (t36 * (k->c[16] * (t34 * t58)))) + (t41 * (t36 * (k->c[16] * (t41 * t58))))) + (t59 * (t36 * (k->c[16] * (t59 * t58))))))));
+                    if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        mass[0] = a11;
+                        mass[1] = a12;
+                        mass[2] = a13;
+                        mass[3] = a21;
+                        mass[4] = a22;
+                        mass[5] = a23;
+                        mass[6] = a31;
+                        mass[7] = a32;
+                        mass[8] = a33;
+                    }
+                }
             }
-        } else if (!(fabs(det_phi_x) > k->c[40])) {
-            if (delta_s_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
-            status = DELTA_EINVAL;
-        } else {
-            mass[0] = a11;
-            mass[1] = a12;
-            mass[2] = a13;
-            mass[3] = a21;
-            mass[4] = a22;
-            mass[5] = a23;
-            mass[6] = a31;
-            mass[7] = a32;
-            mass[8] = a33;
         }
     }
     return status;
@@ -1282,7 +1222,7 @@ int delta_s_energy_joint(const delta_s_coeffs *k,
                          delta_real energy[2])
 {
     int status = DELTA_OK;
-    if (!k || !energy) {
+    if (!k || !th || !thd || !energy || !delta_bounded3(th) || !delta_bounded3(thd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -1291,76 +1231,70 @@ int delta_s_energy_joint(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[1], &t2, &t3);
-        const delta_real t4 = (k->c[0] * (t0 - t2));
-        const delta_real t5 = (k->c[21] - (k->c[0] * t1));
         delta_real t6;
         delta_real t7;
         delta_sincos(th[2], &t6, &t7);
-        const delta_real t8 = (t5 - (t7 * k->c[15]));
-        const delta_real t9 = (t3 * k->c[15]);
-        const delta_real t10 = (t5 - t9);
-        const delta_real t11 = (k->c[0] * (t0 - t6));
-        const delta_real t12 = ((t4 * t8) - (t10 * t11));
         const delta_real t13 = (k->c[11] + (t7 * k->c[13]));
+        const delta_real t9 = (t3 * k->c[15]);
+        const delta_real t5 = (k->c[21] - (k->c[0] * t1));
         const delta_real t14 = (k->c[11] + (t3 * k->c[13]));
+        const delta_real t8 = (t5 - (t7 * k->c[15]));
         const delta_real t15 = ((t13 * (t9 - t5)) - (t14 * t8));
-        const delta_real t16 = ((t14 * t11) + (t13 * t4));
-        const delta_real t17 = (0.5 / t15);
-        const delta_real t18 = (((t10 * t10) + (t14 * t14)) + (t4 * t4));
-        const delta_real t19 = (((t8 * t8) + (t13 * t13)) + (t11 * t11));
-        const delta_real t20 = (t17 * (-((t13 * t18) + (t14 * t19))));
-        const delta_real t21 = (t17 * ((t10 * t19) - (t8 * t18)));
-        const delta_real t22 = ((t16 * t20) + (t12 * t21));
         const delta_real t23 = (t15 * t15);
+        const delta_real t11 = (k->c[0] * (t0 - t6));
+        const delta_real t4 = (k->c[0] * (t0 - t2));
+        const delta_real t16 = ((t14 * t11) + (t13 * t4));
+        const delta_real t10 = (t5 - t9);
+        const delta_real t12 = ((t4 * t8) - (t10 * t11));
         const delta_real t24 = (((t16 * t16) + (t12 * t12)) + t23);
-        const delta_real t25 = ((t22 * t22) - (t24 * (((t20 * t20) + (t21 * t21)) - k->c[18])));
-        const delta_real t26 = (delta_sign(t15) * sqrt(t25));
-        const delta_real t27 = ((t22 + t26) * (1.0 / t24));
-        const delta_real t28 = (t15 * t27);
-        const delta_real t29 = (t16 * t27);
-        const delta_real t30 = (t20 - t29);
-        const delta_real t31 = ((t8 * t28) + (t11 * t30));
-        const delta_real t32 = ((t4 * t30) + (t10 * t28));
-        const delta_real t33 = (k->c[0] * (t26 * (1.0 / t25)));
-        const delta_real t34 = (thd[0] * (((t0 * t30) - (t1 * t28)) * t33));
-        const delta_real t35 = (t21 - (t12 * t27));
-        const delta_real t36 = (thd[1] * (((t2 * ((0.8660254037844386 * (t35 - t14)) - (0.5 * (t30 - t10)))) - (t3 * (t28 + t4))) * t33));
-        const delta_real t37 = (thd[2] * (((t6 * (((-0.5) * (t30 - t8)) - (0.8660254037844386 * (t13 + t35)))) - (t7 * (t28 + t11))) * t33));
-        const delta_real t38 = (((((t12 + t31) - t32) * t34) - (t31 * t36)) + (t32 * t37));
-        const delta_real t39 = ((t11 * t35) - (t13 * t28));
-        const delta_real t40 = ((t14 * t28) + (t4 * t35));
-        const delta_real t41 = (((((t16 - t39) + t40) * t34) + (t39 * t36)) - (t40 * t37));
-        const delta_real t42 = ((t13 * (t29 - t20)) - (t8 * t35));
-        const delta_real t43 = ((t10 * t35) - (t14 * t30));
-        const delta_real t44 = (((((t15 - t42) - t43) * t34) + (t42 * t36)) + (t43 * t37));
-        const delta_real kinetic = (((((thd[0] * thd[0]) + (thd[1] * thd[1])) + (thd[2] * thd[2])) * k->c[32]) + (k->c[33] * (((t38 * t38) + (t41 * t41)) + (t44 * t44))));
-        const delta_real potential = (k->c[31] * ((k->c[16] * ((k->c[23] * t0) - t28)) - (((t0 + t2) + t6) * k->c[34])));
         const delta_real gram_z = (t23 * t24);
-        const delta_real fk_disc = t25;
-        const delta_real det_phi_x = (-t26);
         if (!(fabs(gram_z) > k->c[41])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t17 = (0.5 / t15);
+            const delta_real t18 = (((t10 * t10) + (t14 * t14)) + (t4 * t4));
+            const delta_real t19 = (((t8 * t8) + (t13 * t13)) + (t11 * t11));
+            const delta_real t20 = (t17 * (-((t13 * t18) + (t14 * t19))));
+            const delta_real t21 = (t17 * ((t10 * t19) - (t8 * t18)));
+            const delta_real t22 = ((t16 * t20) + (t12 * t21));
+            const delta_real t25 = ((t22 * t22) - (t24 * (((t20 * t20) + (t21 * t21)) - k->c[18])));
+            const delta_real fk_disc = t25;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t26 = (delta_sign(t15) * sqrt(t25));
+                const delta_real det_phi_x = (-t26);
+                if (!(fabs(det_phi_x) > k->c[40])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t27 = ((t22 + t26) * (1.0 / t24));
+                    const delta_real t28 = (t15 * t27);
+                    const delta_real t29 = (t16 * t27);
+                    const delta_real t30 = (t20 - t29);
+                    const delta_real t31 = ((t8 * t28) + (t11 * t30));
+                    const delta_real t32 = ((t4 * t30) + (t10 * t28));
+                    const delta_real t33 = (k->c[0] * (t26 * (1.0 / t25)));
+                    const delta_real t34 = (thd[0] * (((t0 * t30) - (t1 * t28)) * t33));
+                    const delta_real t35 = (t21 - (t12 * t27));
+                    const delta_real t36 = (thd[1] * (((t2 * ((0.8660254037844386 * (t35 - t14)) - (0.5 * (t30 - t10)))) - (t3 * (t28 + t4))) * t33));
+                    const delta_real t37 = (thd[2] * (((t6 * (((-0.5) * (t30 - t8)) - (0.8660254037844386 * (t13 + t35)))) - (t7 * (t28 + t11))) * t33));
+                    const delta_real t38 = (((((t12 + t31) - t32) * t34) - (t31 * t36)) + (t32 * t37));
+                    const delta_real t39 = ((t11 * t35) - (t13 * t28));
+                    const delta_real t40 = ((t14 * t28) + (t4 * t35));
+                    const delta_real t41 = (((((t16 - t39) + t40) * t34) + (t39 * t36)) - (t40 * t37));
+                    const delta_real t42 = ((t13 * (t29 - t20)) - (t8 * t35));
+                    const delta_real t43 = ((t10 * t35) - (t14 * t30));
+                    const delta_real t44 = (((((t15 - t42) - t43) * t34) + (t42 * t36)) + (t43 * t37));
+                    const delta_real kinetic = (((((thd[0] * thd[0]) + (thd[1] * thd[1])) + (thd[2] * thd[2])) * k->c[32]) + (k->c[33] * (((t38 * t38) + (t41 * t41)) + (t44 * t44))));
+                    const delta_real potential = (k->c[31] * ((k->c[16] * ((k->c[23] * t0) - t28)) - (((t0 + t2) + t6) * k->c[34])));
+                    if (!(isfinite(kinetic) && isfinite(potential))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        energy[0] = kinetic;
+                        energy[1] = potential;
+                    }
+                }
             }
-        } else if (!(fabs(det_phi_x) > k->c[40])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(kinetic) && isfinite(potential))) {
-            status = DELTA_EINVAL;
-        } else {
-            energy[0] = kinetic;
-            energy[1] = potential;
         }
     }
     return status;
@@ -1371,215 +1305,209 @@ int delta_s_regressor_joint(const delta_s_coeffs *k,
                             delta_real Y[51])
 {
     int status = DELTA_OK;
-    if (!k || !Y) {
+    if (!k || !th || !thd || !thdd || !Y || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[2], &t0, &t1);
-        const delta_real t2 = (k->c[11] + (t1 * k->c[13]));
         delta_real t3;
         delta_real t4;
         delta_sincos(th[1], &t3, &t4);
-        const delta_real t5 = (t4 * k->c[15]);
         delta_real t6;
         delta_real t7;
         delta_sincos(th[0], &t6, &t7);
+        const delta_real t2 = (k->c[11] + (t1 * k->c[13]));
+        const delta_real t5 = (t4 * k->c[15]);
         const delta_real t8 = (k->c[21] - (k->c[0] * t7));
         const delta_real t9 = (k->c[11] + (t4 * k->c[13]));
         const delta_real t10 = (t8 - (t1 * k->c[15]));
         const delta_real t11 = ((t2 * (t5 - t8)) - (t9 * t10));
+        const delta_real t23 = (t11 * t11);
         const delta_real t12 = (k->c[0] * (t6 - t0));
         const delta_real t13 = (k->c[0] * (t6 - t3));
         const delta_real t14 = ((t9 * t12) + (t2 * t13));
-        const delta_real t15 = (0.5 / t11);
         const delta_real t16 = (t8 - t5);
-        const delta_real t17 = (((t16 * t16) + (t9 * t9)) + (t13 * t13));
-        const delta_real t18 = (((t10 * t10) + (t2 * t2)) + (t12 * t12));
-        const delta_real t19 = (t15 * (-((t2 * t17) + (t9 * t18))));
         const delta_real t20 = ((t13 * t10) - (t16 * t12));
-        const delta_real t21 = (t15 * ((t16 * t18) - (t10 * t17)));
-        const delta_real t22 = ((t14 * t19) + (t20 * t21));
-        const delta_real t23 = (t11 * t11);
         const delta_real t24 = (((t14 * t14) + (t20 * t20)) + t23);
-        const delta_real t25 = ((t22 * t22) - (t24 * (((t19 * t19) + (t21 * t21)) - k->c[18])));
-        const delta_real t26 = (delta_sign(t11) * sqrt(t25));
-        const delta_real t27 = ((t22 + t26) * (1.0 / t24));
-        const delta_real t28 = (t14 * t27);
-        const delta_real t29 = (t21 - (t20 * t27));
-        const delta_real t30 = ((t2 * (t28 - t19)) - (t10 * t29));
-        const delta_real t31 = (t19 - t28);
-        const delta_real t32 = ((t16 * t29) - (t9 * t31));
-        const delta_real t33 = ((t11 - t30) - t32);
-        const delta_real t34 = (t11 * t27);
-        const delta_real t35 = ((t6 * t31) - (t7 * t34));
-        const delta_real t36 = (t26 * (1.0 / t25));
-        const delta_real t37 = (k->c[0] * t36);
-        const delta_real t38 = (t35 * t37);
-        const delta_real t39 = (t33 * t38);
-        const delta_real t40 = ((t10 * t34) + (t12 * t31));
-        const delta_real t41 = ((t13 * t31) + (t16 * t34));
-        const delta_real t42 = ((t20 + t40) - t41);
-        const delta_real t43 = (thd[0] * t38);
-        const delta_real t44 = ((0.8660254037844386 * (t29 - t9)) - (0.5 * (t31 - t16)));
-        const delta_real t45 = (t34 + t13);
-        const delta_real t46 = ((t3 * t44) - (t4 * t45));
-        const delta_real t47 = (t46 * t37);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5) * (t31 - t10)) - (0.8660254037844386 * (t2 + t29)));
-        const delta_real t50 = (t34 + t12);
-        const delta_real t51 = ((t0 * t49) - (t1 * t50));
-        const delta_real t52 = (t51 * t37);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-        const delta_real t55 = ((t12 * t29) - (t2 * t34));
-        const delta_real t56 = ((t9 * t34) + (t13 * t29));
-        const delta_real t57 = ((t14 - t55) + t56);
-        const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-        const delta_real t59 = (((t33 * t43) + (t30 * t48)) + (t32 * t53));
-        const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-        const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t7 * t59) + (t6 * t58))) + (thd[0] * ((k->c[0] + (t7 * t31)) + (t6 * t34))))) + (thdd[0] * t35))));
-        const delta_real t62 = (0.8660254037844386 * t54);
-        const delta_real t63 = (0.5 * t58);
-        const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t4 * t59) + (t3 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t4 * t44)) + (t3 * t45))))) + (thdd[1] * t46))));
-        const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t1 * t59) - (t0 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t1 * t49)) + (t0 * t50))))) + (thdd[2] * t51))));
-        const delta_real t66 = (t36 * (((t33 * t61) + (t30 * t64)) + (t32 * t65)));
-        const delta_real t67 = (t36 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
-        const delta_real t68 = (t36 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
-        const delta_real t69 = ((k->c[31] * t39) + (0.5 * (2.0 * (((t66 * t39) + (t67 * (t42 * t38))) + (t68 * (t57 * t38))))));
-        const delta_real t70 = (t7 * k->c[36]);
-        const delta_real t71 = (t30 * t47);
-        const delta_real t72 = ((k->c[31] * t71) + (0.5 * (2.0 * (((t66 * t71) + (t67 * ((-t40) * t47))) + (t68 * (t55 * t47))))));
-        const delta_real t73 = (t4 * k->c[36]);
-        const delta_real t74 = (t32 * t52);
-        const delta_real t75 = ((k->c[31] * t74) + (0.5 * (2.0 * (((t66 * t74) + (t67 * (t41 * t52))) + (-(t68 * (t56 * t52)))))));
-        const delta_real t76 = (t1 * k->c[36]);
-        const delta_real y1_1 = t69;
-        const delta_real y1_2 = t69;
-        const delta_real y1_3 = ((thdd[0] * k->c[35]) - t70);
-        const delta_real y1_4 = 0.0;
-        const delta_real y1_5 = 0.0;
-        const delta_real y1_6 = 0.0;
-        const delta_real y1_7 = 0.0;
-        const delta_real y1_8 = (((thdd[0] * k->c[37]) - t70) + (1.5 * t69));
-        const delta_real y1_9 = 0.0;
-        const delta_real y1_10 = 0.0;
-        const delta_real y1_11 = 0.0;
-        const delta_real y1_12 = thd[0];
-        const delta_real y1_13 = 0.0;
-        const delta_real y1_14 = 0.0;
-        const delta_real y1_15 = delta_sign(thd[0]);
-        const delta_real y1_16 = 0.0;
-        const delta_real y1_17 = 0.0;
-        const delta_real y2_1 = t72;
-        const delta_real y2_2 = t72;
-        const delta_real y2_3 = ((thdd[1] * k->c[35]) - t73);
-        const delta_real y2_4 = 0.0;
-        const delta_real y2_5 = 0.0;
-        const delta_real y2_6 = 0.0;
-        const delta_real y2_7 = 0.0;
-        const delta_real y2_8 = (((thdd[1] * k->c[37]) - t73) + (1.5 * t72));
-        const delta_real y2_9 = 0.0;
-        const delta_real y2_10 = 0.0;
-        const delta_real y2_11 = 0.0;
-        const delta_real y2_12 = 0.0;
-        const delta_real y2_13 = thd[1];
-        const delta_real y2_14 = 0.0;
-        const delta_real y2_15 = 0.0;
-        const delta_real y2_16 = delta_sign(thd[1]);
-        const delta_real y2_17 = 0.0;
-        const delta_real y3_1 = t75;
-        const delta_real y3_2 = t75;
-        const delta_real y3_3 = ((thdd[2] * k->c[35]) - t76);
-        const delta_real y3_4 = 0.0;
-        const delta_real y3_5 = 0.0;
-        const delta_real y3_6 = 0.0;
-        const delta_real y3_7 = 0.0;
-        const delta_real y3_8 = (((thdd[2] * k->c[37]) - t76) + (1.5 * t75));
-        const delta_real y3_9 = 0.0;
-        const delta_real y3_10 = 0.0;
-        const delta_real y3_11 = 0.0;
-        const delta_real y3_12 = 0.0;
-        const delta_real y3_13 = 0.0;
-        const delta_real y3_14 = thd[2];
-        const delta_real y3_15 = 0.0;
-        const delta_real y3_16 = 0.0;
-        const delta_real y3_17 = delta_sign(thd[2]);
         const delta_real gram_z = (t23 * t24);
-        const delta_real fk_disc = t25;
-        const delta_real det_phi_x = (-t26);
         if (!(fabs(gram_z) > k->c[41])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0)) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t15 = (0.5 / t11);
+            const delta_real t17 = (((t16 * t16) + (t9 * t9)) + (t13 * t13));
+            const delta_real t18 = (((t10 * t10) + (t2 * t2)) + (t12 * t12));
+            const delta_real t19 = (t15 * (-((t2 * t17) + (t9 * t18))));
+            const delta_real t21 = (t15 * ((t16 * t18) - (t10 * t17)));
+            const delta_real t22 = ((t14 * t19) + (t20 * t21));
+            const delta_real t25 = ((t22 * t22) - (t24 * (((t19 * t19) + (t21 * t21)) - k->c[18])));
+            const delta_real fk_disc = t25;
+            if (!(fk_disc >= 0.0)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t26 = (delta_sign(t11) * sqrt(t25));
+                const delta_real det_phi_x = (-t26);
+                if (!(fabs(det_phi_x) > k->c[40])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t27 = ((t22 + t26) * (1.0 / t24));
+                    const delta_real t28 = (t14 * t27);
+                    const delta_real t29 = (t21 - (t20 * t27));
+                    const delta_real t30 = ((t2 * (t28 - t19)) - (t10 * t29));
+                    const delta_real t31 = (t19 - t28);
+                    const delta_real t32 = ((t16 * t29) - (t9 * t31));
+                    const delta_real t33 = ((t11 - t30) - t32);
+                    const delta_real t34 = (t11 * t27);
+                    const delta_real t35 = ((t6 * t31) - (t7 * t34));
+                    const delta_real t36 = (t26 * (1.0 / t25));
+                    const delta_real t37 = (k->c[0] * t36);
+                    const delta_real t38 = (t35 * t37);
+                    const delta_real t39 = (t33 * t38);
+                    const delta_real t40 = ((t10 * t34) + (t12 * t31));
+                    const delta_real t41 = ((t13 * t31) + (t16 * t34));
+                    const delta_real t42 = ((t20 + t40) - t41);
+                    const delta_real t43 = (thd[0] * t38);
+                    const delta_real t44 = ((0.8660254037844386 * (t29 - t9)) - (0.5 * (t31 - t16)));
+                    const delta_real t45 = (t34 + t13);
+                    const delta_real t46 = ((t3 * t44) - (t4 * t45));
+                    const delta_real t47 = (t46 * t37);
+                    const delta_real t48 = (thd[1] * t47);
+                    const delta_real t49 = (((-0.5) * (t31 - t10)) - (0.8660254037844386 * (t2 + t29)));
+                    const delta_real t50 = (t34 + t12);
+                    const delta_real t51 = ((t0 * t49) - (t1 * t50));
+                    const delta_real t52 = (t51 * t37);
+                    const delta_real t53 = (thd[2] * t52);
+                    const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+                    const delta_real t55 = ((t12 * t29) - (t2 * t34));
+                    const delta_real t56 = ((t9 * t34) + (t13 * t29));
+                    const delta_real t57 = ((t14 - t55) + t56);
+                    const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+                    const delta_real t59 = (((t33 * t43) + (t30 * t48)) + (t32 * t53));
+                    const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+                    const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t7 * t59) + (t6 * t58))) + (thd[0] * ((k->c[0] + (t7 * t31)) + (t6 * t34))))) + (thdd[0] * t35))));
+                    const delta_real t62 = (0.8660254037844386 * t54);
+                    const delta_real t63 = (0.5 * t58);
+                    const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t4 * t59) + (t3 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t4 * t44)) + (t3 * t45))))) + (thdd[1] * t46))));
+                    const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t1 * t59) - (t0 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t1 * t49)) + (t0 * t50))))) + (thdd[2] * t51))));
+                    const delta_real t66 = (t36 * (((t33 * t61) + (t30 * t64)) + (t32 * t65)));
+                    const delta_real t67 = (t36 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
+                    const delta_real t68 = (t36 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
+                    const delta_real t69 = ((k->c[31] * t39) + (0.5 * (2.0 * (((t66 * t39) + (t67 * (t42 * t38))) + (t68 * (t57 * t38))))));
+                    const delta_real t70 = (t7 * k->c[36]);
+                    const delta_real t71 = (t30 * t47);
+                    const delta_real t72 = ((k->c[31] * t71) + (0.5 * (2.0 * (((t66 * t71) + (t67 * ((-t40) * t47))) + (t68 * (t55 * t47))))));
+                    const delta_real t73 = (t4 * k->c[36]);
+                    const delta_real t74 = (t32 * t52);
+                    const delta_real t75 = ((k->c[31] * t74) + (0.5 * (2.0 * (((t66 * t74) + (t67 * (t41 * t52))) + (-(t68 * (t56 * t52)))))));
+                    const delta_real t76 = (t1 * k->c[36]);
+                    const delta_real y1_1 = t69;
+                    const delta_real y1_2 = t69;
+                    const delta_real y1_3 = ((thdd[0] * k->c[35]) - t70);
+                    const delta_real y1_4 = 0.0;
+                    const delta_real y1_5 = 0.0;
+                    const delta_real y1_6 = 0.0;
+                    const delta_real y1_7 = 0.0;
+                    const delta_real y1_8 = (((thdd[0] * k->c[37]) - t70) + (1.5 * t69));
+                    const delta_real y1_9 = 0.0;
+                    const delta_real y1_10 = 0.0;
+                    const delta_real y1_11 = 0.0;
+                    const delta_real y1_12 = thd[0];
+                    const delta_real y1_13 = 0.0;
+                    const delta_real y1_14 = 0.0;
+                    const delta_real y1_15 = delta_sign(thd[0]);
+                    const delta_real y1_16 = 0.0;
+                    const delta_real y1_17 = 0.0;
+                    const delta_real y2_1 = t72;
+                    const delta_real y2_2 = t72;
+                    const delta_real y2_3 = ((thdd[1] * k->c[35]) - t73);
+                    const delta_real y2_4 = 0.0;
+                    const delta_real y2_5 = 0.0;
+                    const delta_real y2_6 = 0.0;
+                    const delta_real y2_7 = 0.0;
+                    const delta_real y2_8 = (((thdd[1] * k->c[37]) - t73) + (1.5 * t72));
+                    const delta_real y2_9 = 0.0;
+                    const delta_real y2_10 = 0.0;
+                    const delta_real y2_11 = 0.0;
+                    const delta_real y2_12 = 0.0;
+                    const delta_real y2_13 = thd[1];
+                    const delta_real y2_14 = 0.0;
+                    const delta_real y2_15 = 0.0;
+                    const delta_real y2_16 = delta_sign(thd[1]);
+                    const delta_real y2_17 = 0.0;
+                    const delta_real y3_1 = t75;
+                    const delta_real y3_2 = t75;
+                    const delta_real y3_3 = ((thdd[2] * k->c[35]) - t76);
+                    const delta_real y3_4 = 0.0;
+                    const delta_real y3_5 = 0.0;
+                    const delta_real y3_6 = 0.0;
+                    const delta_real y3_7 = 0.0;
+                    const delta_real y3_8 = (((thdd[2] * k->c[37]) - t76) + (1.5 * t75));
+                    const delta_real y3_9 = 0.0;
+                    const delta_real y3_10 = 0.0;
+                    const delta_real y3_11 = 0.0;
+                    const delta_real y3_12 = 0.0;
+                    const delta_real y3_13 = 0.0;
+                    const delta_real y3_14 = thd[2];
+                    const delta_real y3_15 = 0.0;
+                    const delta_real y3_16 = 0.0;
+                    const delta_real y3_17 = delta_sign(thd[2]);
+                    if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        Y[0] = y1_1;
+                        Y[1] = y1_2;
+                        Y[2] = y1_3;
+                        Y[3] = y1_4;
+                        Y[4] = y1_5;
+                        Y[5] = y1_6;
+                        Y[6] = y1_7;
+                        Y[7] = y1_8;
+                        Y[8] = y1_9;
+                        Y[9] = y1_10;
+                        Y[10] = y1_11;
+                        Y[11] = y1_12;
+                        Y[12] = y1_13;
+                        Y[13] = y1_14;
+                        Y[14] = y1_15;
+                        Y[15] = y1_16;
+                        Y[16] = y1_17;
+                        Y[17] = y2_1;
+                        Y[18] = y2_2;
+                        Y[19] = y2_3;
+                        Y[20] = y2_4;
+                        Y[21] = y2_5;
+                        Y[22] = y2_6;
+                        Y[23] = y2_7;
+                        Y[24] = y2_8;
+                        Y[25] = y2_9;
+                        Y[26] = y2_10;
+                        Y[27] = y2_11;
+                        Y[28] = y2_12;
+                        Y[29] = y2_13;
+                        Y[30] = y2_14;
+                        Y[31] = y2_15;
+                        Y[32] = y2_16;
+                        Y[33] = y2_17;
+                        Y[34] = y3_1;
+                        Y[35] = y3_2;
+                        Y[36] = y3_3;
+                        Y[37] = y3_4;
+                        Y[38] = y3_5;
+                        Y[39] = y3_6;
+                        Y[40] = y3_7;
+                        Y[41] = y3_8;
+                        Y[42] = y3_9;
+                        Y[43] = y3_10;
+                        Y[44] = y3_11;
+                        Y[45] = y3_12;
+                        Y[46] = y3_13;
+                        Y[47] = y3_14;
+                        Y[48] = y3_15;
+                        Y[49] = y3_16;
+                        Y[50] = y3_17;
+                    }
+                }
             }
-        } else if (!(fabs(det_phi_x) > k->c[40])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
-            status = DELTA_EINVAL;
-        } else {
-            Y[0] = y1_1;
-            Y[1] = y1_2;
-            Y[2] = y1_3;
-            Y[3] = y1_4;
-            Y[4] = y1_5;
-            Y[5] = y1_6;
-            Y[6] = y1_7;
-            Y[7] = y1_8;
-            Y[8] = y1_9;
-            Y[9] = y1_10;
-            Y[10] = y1_11;
-            Y[11] = y1_12;
-            Y[12] = y1_13;
-            Y[13] = y1_14;
-            Y[14] = y1_15;
-            Y[15] = y1_16;
-            Y[16] = y1_17;
-            Y[17] = y2_1;
-            Y[18] = y2_2;
-            Y[19] = y2_3;
-            Y[20] = y2_4;
-            Y[21] = y2_5;
-            Y[22] = y2_6;
-            Y[23] = y2_7;
-            Y[24] = y2_8;
-            Y[25] = y2_9;
-            Y[26] = y2_10;
-            Y[27] = y2_11;
-            Y[28] = y2_12;
-            Y[29] = y2_13;
-            Y[30] = y2_14;
-            Y[31] = y2_15;
-            Y[32] = y2_16;
-            Y[33] = y2_17;
-            Y[34] = y3_1;
-            Y[35] = y3_2;
-            Y[36] = y3_3;
-            Y[37] = y3_4;
-            Y[38] = y3_5;
-            Y[39] = y3_6;
-            Y[40] = y3_7;
-            Y[41] = y3_8;
-            Y[42] = y3_9;
-            Y[43] = y3_10;
-            Y[44] = y3_11;
-            Y[45] = y3_12;
-            Y[46] = y3_13;
-            Y[47] = y3_14;
-            Y[48] = y3_15;
-            Y[49] = y3_16;
-            Y[50] = y3_17;
         }
     }
     return status;
@@ -1591,181 +1519,173 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
                             delta_real Y[51])
 {
     int status = DELTA_OK;
-    if (!k || !Y || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !Y || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = (xdd[0] * 2.0);
         delta_real t1;
         delta_real t2;
         delta_sincos(th[1], &t1, &t2);
-        const delta_real t3 = (x[1] + (k->c[12] - (t2 * k->c[13])));
         delta_real t4;
         delta_real t5;
         delta_sincos(th[2], &t4, &t5);
-        const delta_real t6 = (x[2] + (t4 * k->c[0]));
-        const delta_real t7 = (x[2] + (t1 * k->c[0]));
-        const delta_real t8 = (x[1] + (k->c[11] + (t5 * k->c[13])));
-        const delta_real t9 = ((t3 * t6) - (t7 * t8));
         delta_real t10;
         delta_real t11;
         delta_sincos(th[0], &t10, &t11);
         const delta_real t12 = (x[0] + (k->c[9] - (t11 * k->c[0])));
-        const delta_real t13 = (x[0] + (k->c[14] + (t5 * k->c[15])));
-        const delta_real t14 = (x[0] + (k->c[14] + (t2 * k->c[15])));
-        const delta_real t15 = ((t7 * t13) - (t14 * t6));
         const delta_real t16 = (x[2] + (t10 * k->c[0]));
-        const delta_real t17 = ((t14 * t8) - (t3 * t13));
-        const delta_real t18 = (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
-        const delta_real t19 = (1.0 / t18);
-        const delta_real t20 = (((t10 * (k->c[10] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t11))) * t19);
-        const delta_real t21 = (xdd[1] * 2.0);
-        const delta_real t22 = (xdd[2] * 2.0);
-        const delta_real t23 = (t17 * t20);
-        const delta_real t24 = ((0.5 * (((-(t0 * (t9 * t20))) - (t21 * (t15 * t20))) - (t22 * t23))) - (k->c[31] * t23));
-        const delta_real t25 = (t11 * k->c[36]);
-        const delta_real t26 = (k->c[38] + (x[0] * k->c[15]));
-        const delta_real t27 = (x[1] * k->c[13]);
-        const delta_real t28 = (t19 * ((t1 * (t26 - t27)) - (k->c[0] * (x[2] * t2))));
-        const delta_real t29 = (((x[1] * t13) - (t12 * t8)) * t28);
-        const delta_real t30 = ((k->c[31] * t29) + (0.5 * (((t0 * (((t16 * t8) - (x[1] * t6)) * t28)) + (t21 * (((t12 * t6) - (t16 * t13)) * t28))) + (t22 * t29))));
-        const delta_real t31 = (t2 * k->c[36]);
-        const delta_real t32 = (t19 * ((t4 * (t27 + t26)) - (k->c[0] * (x[2] * t5))));
-        const delta_real t33 = (((t12 * t3) - (x[1] * t14)) * t32);
-        const delta_real t34 = ((k->c[31] * t33) + (0.5 * (((t0 * (((x[1] * t7) - (t16 * t3)) * t32)) + (t21 * (((t16 * t14) - (t12 * t7)) * t32))) + (t22 * t33))));
-        const delta_real t35 = (t5 * k->c[36]);
-        const delta_real y1_1 = t24;
-        const delta_real y1_2 = t24;
-        const delta_real y1_3 = ((thdd[0] * k->c[35]) - t25);
-        const delta_real y1_4 = 0.0;
-        const delta_real y1_5 = 0.0;
-        const delta_real y1_6 = 0.0;
-        const delta_real y1_7 = 0.0;
-        const delta_real y1_8 = (((thdd[0] * k->c[37]) - t25) + (1.5 * t24));
-        const delta_real y1_9 = 0.0;
-        const delta_real y1_10 = 0.0;
-        const delta_real y1_11 = 0.0;
-        const delta_real y1_12 = thd[0];
-        const delta_real y1_13 = 0.0;
-        const delta_real y1_14 = 0.0;
-        const delta_real y1_15 = delta_sign(thd[0]);
-        const delta_real y1_16 = 0.0;
-        const delta_real y1_17 = 0.0;
-        const delta_real y2_1 = t30;
-        const delta_real y2_2 = t30;
-        const delta_real y2_3 = ((thdd[1] * k->c[35]) - t31);
-        const delta_real y2_4 = 0.0;
-        const delta_real y2_5 = 0.0;
-        const delta_real y2_6 = 0.0;
-        const delta_real y2_7 = 0.0;
-        const delta_real y2_8 = (((thdd[1] * k->c[37]) - t31) + (1.5 * t30));
-        const delta_real y2_9 = 0.0;
-        const delta_real y2_10 = 0.0;
-        const delta_real y2_11 = 0.0;
-        const delta_real y2_12 = 0.0;
-        const delta_real y2_13 = thd[1];
-        const delta_real y2_14 = 0.0;
-        const delta_real y2_15 = 0.0;
-        const delta_real y2_16 = delta_sign(thd[1]);
-        const delta_real y2_17 = 0.0;
-        const delta_real y3_1 = t34;
-        const delta_real y3_2 = t34;
-        const delta_real y3_3 = ((thdd[2] * k->c[35]) - t35);
-        const delta_real y3_4 = 0.0;
-        const delta_real y3_5 = 0.0;
-        const delta_real y3_6 = 0.0;
-        const delta_real y3_7 = 0.0;
-        const delta_real y3_8 = (((thdd[2] * k->c[37]) - t35) + (1.5 * t34));
-        const delta_real y3_9 = 0.0;
-        const delta_real y3_10 = 0.0;
-        const delta_real y3_11 = 0.0;
-        const delta_real y3_12 = 0.0;
-        const delta_real y3_13 = 0.0;
-        const delta_real y3_14 = thd[2];
-        const delta_real y3_15 = 0.0;
-        const delta_real y3_16 = 0.0;
-        const delta_real y3_17 = delta_sign(thd[2]);
         const delta_real f1 = ((((x[1] * x[1]) + (t12 * t12)) + (t16 * t16)) - k->c[18]);
-        const delta_real f2 = ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k->c[18]);
-        const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k->c[18]);
-        const delta_real det_phi_x = t18;
         if (!(fabs(f1) <= k->c[39])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f2) <= k->c[39])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(f3) <= k->c[39])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabs(det_phi_x) > k->c[40])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            Y[0] = y1_1;
-            Y[1] = y1_2;
-            Y[2] = y1_3;
-            Y[3] = y1_4;
-            Y[4] = y1_5;
-            Y[5] = y1_6;
-            Y[6] = y1_7;
-            Y[7] = y1_8;
-            Y[8] = y1_9;
-            Y[9] = y1_10;
-            Y[10] = y1_11;
-            Y[11] = y1_12;
-            Y[12] = y1_13;
-            Y[13] = y1_14;
-            Y[14] = y1_15;
-            Y[15] = y1_16;
-            Y[16] = y1_17;
-            Y[17] = y2_1;
-            Y[18] = y2_2;
-            Y[19] = y2_3;
-            Y[20] = y2_4;
-            Y[21] = y2_5;
-            Y[22] = y2_6;
-            Y[23] = y2_7;
-            Y[24] = y2_8;
-            Y[25] = y2_9;
-            Y[26] = y2_10;
-            Y[27] = y2_11;
-            Y[28] = y2_12;
-            Y[29] = y2_13;
-            Y[30] = y2_14;
-            Y[31] = y2_15;
-            Y[32] = y2_16;
-            Y[33] = y2_17;
-            Y[34] = y3_1;
-            Y[35] = y3_2;
-            Y[36] = y3_3;
-            Y[37] = y3_4;
-            Y[38] = y3_5;
-            Y[39] = y3_6;
-            Y[40] = y3_7;
-            Y[41] = y3_8;
-            Y[42] = y3_9;
-            Y[43] = y3_10;
-            Y[44] = y3_11;
-            Y[45] = y3_12;
-            Y[46] = y3_13;
-            Y[47] = y3_14;
-            Y[48] = y3_15;
-            Y[49] = y3_16;
-            Y[50] = y3_17;
+            const delta_real t14 = (x[0] + (k->c[14] + (t2 * k->c[15])));
+            const delta_real t3 = (x[1] + (k->c[12] - (t2 * k->c[13])));
+            const delta_real t7 = (x[2] + (t1 * k->c[0]));
+            const delta_real f2 = ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k->c[18]);
+            if (!(fabs(f2) <= k->c[39])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t13 = (x[0] + (k->c[14] + (t5 * k->c[15])));
+                const delta_real t8 = (x[1] + (k->c[11] + (t5 * k->c[13])));
+                const delta_real t6 = (x[2] + (t4 * k->c[0]));
+                const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k->c[18]);
+                if (!(fabs(f3) <= k->c[39])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t9 = ((t3 * t6) - (t7 * t8));
+                    const delta_real t15 = ((t7 * t13) - (t14 * t6));
+                    const delta_real t17 = ((t14 * t8) - (t3 * t13));
+                    const delta_real t18 = (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
+                    const delta_real det_phi_x = t18;
+                    if (!(fabs(det_phi_x) > k->c[40])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t0 = (xdd[0] * 2.0);
+                        const delta_real t19 = (1.0 / t18);
+                        const delta_real t20 = (((t10 * (k->c[10] + (x[0] * k->c[0]))) + (k->c[0] * (x[2] * t11))) * t19);
+                        const delta_real t21 = (xdd[1] * 2.0);
+                        const delta_real t22 = (xdd[2] * 2.0);
+                        const delta_real t23 = (t17 * t20);
+                        const delta_real t24 = ((0.5 * (((-(t0 * (t9 * t20))) - (t21 * (t15 * t20))) - (t22 * t23))) - (k->c[31] * t23));
+                        const delta_real t25 = (t11 * k->c[36]);
+                        const delta_real t26 = (k->c[38] + (x[0] * k->c[15]));
+                        const delta_real t27 = (x[1] * k->c[13]);
+                        const delta_real t28 = (t19 * ((t1 * (t26 - t27)) - (k->c[0] * (x[2] * t2))));
+                        const delta_real t29 = (((x[1] * t13) - (t12 * t8)) * t28);
+                        const delta_real t30 = ((k->c[31] * t29) + (0.5 * (((t0 * (((t16 * t8) - (x[1] * t6)) * t28)) + (t21 * (((t12 * t6) - (t16 * t13)) * t28))) + (t22 * t29))));
+                        const delta_real t31 = (t2 * k->c[36]);
+                        const delta_real t32 = (t19 * ((t4 * (t27 + t26)) - (k->c[0] * (x[2] * t5))));
+                        const delta_real t33 = (((t12 * t3) - (x[1] * t14)) * t32);
+                        const delta_real t34 = ((k->c[31] * t33) + (0.5 * (((t0 * (((x[1] * t7) - (t16 * t3)) * t32)) + (t21 * (((t16 * t14) - (t12 * t7)) * t32))) + (t22 * t33))));
+                        const delta_real t35 = (t5 * k->c[36]);
+                        const delta_real y1_1 = t24;
+                        const delta_real y1_2 = t24;
+                        const delta_real y1_3 = ((thdd[0] * k->c[35]) - t25);
+                        const delta_real y1_4 = 0.0;
+                        const delta_real y1_5 = 0.0;
+                        const delta_real y1_6 = 0.0;
+                        const delta_real y1_7 = 0.0;
+                        const delta_real y1_8 = (((thdd[0] * k->c[37]) - t25) + (1.5 * t24));
+                        const delta_real y1_9 = 0.0;
+                        const delta_real y1_10 = 0.0;
+                        const delta_real y1_11 = 0.0;
+                        const delta_real y1_12 = thd[0];
+                        const delta_real y1_13 = 0.0;
+                        const delta_real y1_14 = 0.0;
+                        const delta_real y1_15 = delta_sign(thd[0]);
+                        const delta_real y1_16 = 0.0;
+                        const delta_real y1_17 = 0.0;
+                        const delta_real y2_1 = t30;
+                        const delta_real y2_2 = t30;
+                        const delta_real y2_3 = ((thdd[1] * k->c[35]) - t31);
+                        const delta_real y2_4 = 0.0;
+                        const delta_real y2_5 = 0.0;
+                        const delta_real y2_6 = 0.0;
+                        const delta_real y2_7 = 0.0;
+                        const delta_real y2_8 = (((thdd[1] * k->c[37]) - t31) + (1.5 * t30));
+                        const delta_real y2_9 = 0.0;
+                        const delta_real y2_10 = 0.0;
+                        const delta_real y2_11 = 0.0;
+                        const delta_real y2_12 = 0.0;
+                        const delta_real y2_13 = thd[1];
+                        const delta_real y2_14 = 0.0;
+                        const delta_real y2_15 = 0.0;
+                        const delta_real y2_16 = delta_sign(thd[1]);
+                        const delta_real y2_17 = 0.0;
+                        const delta_real y3_1 = t34;
+                        const delta_real y3_2 = t34;
+                        const delta_real y3_3 = ((thdd[2] * k->c[35]) - t35);
+                        const delta_real y3_4 = 0.0;
+                        const delta_real y3_5 = 0.0;
+                        const delta_real y3_6 = 0.0;
+                        const delta_real y3_7 = 0.0;
+                        const delta_real y3_8 = (((thdd[2] * k->c[37]) - t35) + (1.5 * t34));
+                        const delta_real y3_9 = 0.0;
+                        const delta_real y3_10 = 0.0;
+                        const delta_real y3_11 = 0.0;
+                        const delta_real y3_12 = 0.0;
+                        const delta_real y3_13 = 0.0;
+                        const delta_real y3_14 = thd[2];
+                        const delta_real y3_15 = 0.0;
+                        const delta_real y3_16 = 0.0;
+                        const delta_real y3_17 = delta_sign(thd[2]);
+                        if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
+                            status = DELTA_EINVAL;
+                        } else {
+                            Y[0] = y1_1;
+                            Y[1] = y1_2;
+                            Y[2] = y1_3;
+                            Y[3] = y1_4;
+                            Y[4] = y1_5;
+                            Y[5] = y1_6;
+                            Y[6] = y1_7;
+                            Y[7] = y1_8;
+                            Y[8] = y1_9;
+                            Y[9] = y1_10;
+                            Y[10] = y1_11;
+                            Y[11] = y1_12;
+                            Y[12] = y1_13;
+                            Y[13] = y1_14;
+                            Y[14] = y1_15;
+                            Y[15] = y1_16;
+                            Y[16] = y1_17;
+                            Y[17] = y2_1;
+                            Y[18] = y2_2;
+                            Y[19] = y2_3;
+                            Y[20] = y2_4;
+                            Y[21] = y2_5;
+                            Y[22] = y2_6;
+                            Y[23] = y2_7;
+                            Y[24] = y2_8;
+                            Y[25] = y2_9;
+                            Y[26] = y2_10;
+                            Y[27] = y2_11;
+                            Y[28] = y2_12;
+                            Y[29] = y2_13;
+                            Y[30] = y2_14;
+                            Y[31] = y2_15;
+                            Y[32] = y2_16;
+                            Y[33] = y2_17;
+                            Y[34] = y3_1;
+                            Y[35] = y3_2;
+                            Y[36] = y3_3;
+                            Y[37] = y3_4;
+                            Y[38] = y3_5;
+                            Y[39] = y3_6;
+                            Y[40] = y3_7;
+                            Y[41] = y3_8;
+                            Y[42] = y3_9;
+                            Y[43] = y3_10;
+                            Y[44] = y3_11;
+                            Y[45] = y3_12;
+                            Y[46] = y3_13;
+                            Y[47] = y3_14;
+                            Y[48] = y3_15;
+                            Y[49] = y3_16;
+                            Y[50] = y3_17;
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -1774,371 +1694,743 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
 int delta_s_selftest(void)
 {
     int bad = 0;
-    const delta_params p = {
-        0.25 /* r_f */,
-        0.1 /* r_e */,
-        0.375 /* l1 */,
-        0.9 /* l2 */,
-        0.122 /* a1 */,
-        0.45 /* a2 */,
-        0.94 /* m0 */,
-        1.4 /* m1 */,
-        0.39 /* m2 */,
-        0.035 /* I1 */,
-        0.026325 /* I2 */,
-        0.0 /* I3 */,
-        1.0 /* kr */,
-        0.0 /* m_p */,
-        9.81 /* g */,
-        0.0 /* fv1 */,
-        0.0 /* fv2 */,
-        0.0 /* fv3 */,
-        0.0 /* fc1 */,
-        0.0 /* fc2 */,
-        0.0 /* fc3 */
-    };
-    delta_s_coeffs k;
-    if (delta_s_prepare(&p, &k) != DELTA_OK) {
-        bad = 207;
-    } else {
-        { /* tau_mixed: a consistent state. */
-            const delta_real x[3] = { (-0.2139829916904116), (-0.13825177312088335), (-0.6487552104625806) };
-            const delta_real xd[3] = { (-2.180149018538202), 1.26988614890461, (-2.916892732918373) };
-            const delta_real xdd[3] = { (-4.809344954619576), (-14.836474031525995), (-13.653154385079553) };
-            const delta_real th[3] = { 0.336728266833164, (-0.07310854645795704), (-0.6042901103594748) };
-            const delta_real thd[3] = { 10.631116008608009, 4.68448819615584, 12.972920585591234 };
-            const delta_real thdd[3] = { (-20.480664356719384), 84.60199409821746, (-91.68529416379943) };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            if (delta_s_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-1.844674614743424), 1.5769901994340116e-11);
-                bad += delta_selftest_far(tau[1], 10.870323458847317, 1.5769901994340116e-11);
-                bad += delta_selftest_far(tau[2], (-15.769901994340117), 1.5769901994340116e-11);
+    { /* the robot generated for. */
+        const delta_params p = {
+            0.25 /* r_f */,
+            0.1 /* r_e */,
+            0.375 /* l1 */,
+            0.9 /* l2 */,
+            0.122 /* a1 */,
+            0.45 /* a2 */,
+            0.94 /* m0 */,
+            1.4 /* m1 */,
+            0.39 /* m2 */,
+            0.035 /* I1 */,
+            0.026325 /* I2 */,
+            0.0 /* I3 */,
+            1.0 /* kr */,
+            0.0 /* m_p */,
+            9.81 /* g */,
+            0.0 /* fv1 */,
+            0.0 /* fv2 */,
+            0.0 /* fv3 */,
+            0.0 /* fc1 */,
+            0.0 /* fc2 */,
+            0.0 /* fc3 */
+        };
+        delta_s_coeffs k;
+        if (delta_s_prepare(&p, &k) != DELTA_OK) {
+            bad += 207;
+        } else {
+            { /* tau_mixed: a consistent state. */
+                const delta_real x[3] = { (-0.2139829916904116), (-0.13825177312088335), (-0.6487552104625806) };
+                const delta_real xd[3] = { (-2.180149018538202), 1.26988614890461, (-2.916892732918373) };
+                const delta_real xdd[3] = { (-4.809344954619576), (-14.836474031525995), (-13.653154385079553) };
+                const delta_real th[3] = { 0.336728266833164, (-0.07310854645795704), (-0.6042901103594748) };
+                const delta_real thd[3] = { 10.631116008608009, 4.68448819615584, 12.972920585591234 };
+                const delta_real thdd[3] = { (-20.480664356719384), 84.60199409821746, (-91.68529416379943) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_s_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-1.844674614743424), 1.5769901994340116e-11);
+                    bad += delta_selftest_far(tau[1], 10.870323458847317, 1.5769901994340116e-11);
+                    bad += delta_selftest_far(tau[2], (-15.769901994340117), 1.5769901994340116e-11);
+                }
+            }
+            { /* tau_mixed_ext: a consistent state. */
+                const delta_real x[3] = { 0.23555458675341928, (-0.18897382354956715), (-0.9747550156852748) };
+                const delta_real xd[3] = { (-0.8032640791893049), (-1.232280009826361), 1.9456579890760395 };
+                const delta_real xdd[3] = { 1.5915605857316777, 53.6503166201955, 30.621942253203912 };
+                const delta_real th[3] = { 0.36941461233621165, 1.0589632961384177, 0.6507014164744108 };
+                const delta_real thd[3] = { (-3.6079079101858365), (-3.1075995725841152), (-6.580455884655177) };
+                const delta_real thdd[3] = { (-98.17978333879658), (-116.98558605291745), (-29.5926506405684) };
+                const delta_real h_ext[3] = { (-6.538355357672003), 3.1654604639370945, (-14.580026805437868) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_s_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-35.95387388431809), 4.6544678490047664e-11);
+                    bad += delta_selftest_far(tau[1], (-46.544678490047666), 4.6544678490047664e-11);
+                    bad += delta_selftest_far(tau[2], 17.00718369297808, 4.6544678490047664e-11);
+                }
+            }
+            { /* tau_joint: a consistent state. */
+                const delta_real th[3] = { (-0.41974998947470715), (-0.5694354279909778), 0.3219548796220086 };
+                const delta_real thd[3] = { 1.237192504773472, 9.449767743838786, (-2.61378583748432) };
+                const delta_real thdd[3] = { 115.33392702862605, (-259.12894132528965), 46.80875663322674 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_s_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 29.112271692503377, 6.36124932642547e-11);
+                    bad += delta_selftest_far(tau[1], (-63.6124932642547), 6.36124932642547e-11);
+                    bad += delta_selftest_far(tau[2], 11.141919466011185, 6.36124932642547e-11);
+                    bad += delta_selftest_far(cart.x[0], 0.08956569320726915, 1e-12);
+                    bad += delta_selftest_far(cart.x[1], 0.22691890624497912, 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.6193119623376115), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], 0.7191174570545645, 2.4992707128145763e-12);
+                    bad += delta_selftest_far(cart.xd[1], (-2.4992707128145764), 2.4992707128145763e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-1.4347323829323626), 2.4992707128145763e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-59.14931824498178), 5.914931824498178e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 53.580910811139, 5.914931824498178e-11);
+                    bad += delta_selftest_far(cart.xdd[2], 25.580246026213143, 5.914931824498178e-11);
+                }
+            }
+            { /* tau_joint_ext: a consistent state. */
+                const delta_real th[3] = { 0.2874712706705445, 0.9235238034150824, 0.6587346948481424 };
+                const delta_real thd[3] = { (-5.764269371343466), (-9.253653407373692), (-9.09650511721435) };
+                const delta_real thdd[3] = { 174.64181174608598, 201.23607139694082, 132.35639803055022 };
+                const delta_real h_ext[3] = { 10.157455495668767, (-19.4235374516454), (-0.022501236437932448) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_s_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 31.937637458512192, 3.553668085300983e-11);
+                    bad += delta_selftest_far(tau[1], 35.53668085300983, 3.553668085300983e-11);
+                    bad += delta_selftest_far(tau[2], 2.9025504049779194, 3.553668085300983e-11);
+                    bad += delta_selftest_far(cart.x[0], 0.23682929285588272, 1e-12);
+                    bad += delta_selftest_far(cart.x[1], (-0.11988382146826305), 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.9555684690700987), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-2.1235384326338678), 2.8758338748279623e-12);
+                    bad += delta_selftest_far(cart.xd[1], 0.5384762635842977, 2.8758338748279623e-12);
+                    bad += delta_selftest_far(cart.xd[2], 2.875833874827962, 2.8758338748279623e-12);
+                    bad += delta_selftest_far(cart.xdd[0], 6.178341496660643, 5.582426908141906e-11);
+                    bad += delta_selftest_far(cart.xdd[1], (-37.65225324495431), 5.582426908141906e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-55.82426908141906), 5.582426908141906e-11);
+                }
+            }
+            { /* tau_cartesian: a consistent state. */
+                const delta_real x[3] = { (-0.0624603815571039), 0.21425860885063133, (-0.7850452107409374) };
+                const delta_real xd[3] = { 0.3461968148209351, 2.8377171827547496, 1.2296999553368648 };
+                const delta_real xdd[3] = { (-15.515608531940906), (-3.8099415244690817), 58.78640187969384 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_s_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-11.002862427375694), 4.4650275795708716e-11);
+                    bad += delta_selftest_far(tau[1], (-44.650275795708716), 4.4650275795708716e-11);
+                    bad += delta_selftest_far(tau[2], (-25.431019650795474), 4.4650275795708716e-11);
+                    bad += delta_selftest_far(joint.th[0], 0.3265882557298024, 1e-12);
+                    bad += delta_selftest_far(joint.th[1], (-0.1624609836339486), 1e-12);
+                    bad += delta_selftest_far(joint.th[2], 0.4737688210639546, 1e-12);
+                    bad += delta_selftest_far(joint.thd[0], (-1.3336140828236576), 5.5730248903739405e-12);
+                    bad += delta_selftest_far(joint.thd[1], (-5.573024890373941), 5.5730248903739405e-12);
+                    bad += delta_selftest_far(joint.thd[2], 3.5150059509561205, 5.5730248903739405e-12);
+                    bad += delta_selftest_far(joint.thdd[0], (-74.39227846013634), 1.576416670223631e-10);
+                    bad += delta_selftest_far(joint.thdd[1], (-157.64166702236312), 1.576416670223631e-10);
+                    bad += delta_selftest_far(joint.thdd[2], (-100.23651536162104), 1.576416670223631e-10);
+                }
+            }
+            { /* tau_cartesian: a pose far below the base. */
+                const delta_real x[3] = { 0.0, 0.0, (-15.25) };
+                const delta_real xd[3] = { 0.0, 0.0, 0.0 };
+                const delta_real xdd[3] = { 0.0, 0.0, 0.0 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_s_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.0, 1e-12);
+                    bad += delta_selftest_far(tau[1], 0.0, 1e-12);
+                    bad += delta_selftest_far(tau[2], 0.0, 1e-12);
+                }
+            }
+            { /* tau_cartesian_ext: a consistent state. */
+                const delta_real x[3] = { 0.26197553435511783, (-0.14418808323965462), (-0.7688808012303668) };
+                const delta_real xd[3] = { 0.12432221893756168, (-0.46702074949354966), (-0.1580030807482018) };
+                const delta_real xdd[3] = { 9.499120417581949, (-12.106904647201134), (-17.314455805657282) };
+                const delta_real h_ext[3] = { 8.519587416848214, (-12.45579665103811), (-9.319459435325147) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_s_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.2260277994705573, 7.025214700853557e-12);
+                    bad += delta_selftest_far(tau[1], 7.025214700853557, 7.025214700853557e-12);
+                    bad += delta_selftest_far(tau[2], 0.6208573833328876, 7.025214700853557e-12);
+                    bad += delta_selftest_far(joint.th[0], (-0.22168942506621406), 1e-12);
+                    bad += delta_selftest_far(joint.th[1], 0.6559370694252611, 1e-12);
+                    bad += delta_selftest_far(joint.th[2], 0.2607892909835741, 1e-12);
+                    bad += delta_selftest_far(joint.thd[0], 0.5861943456050195, 1.2259287807370756e-12);
+                    bad += delta_selftest_far(joint.thd[1], 1.2259287807370756, 1.2259287807370756e-12);
+                    bad += delta_selftest_far(joint.thd[2], 0.10472026017484314, 1.2259287807370756e-12);
+                    bad += delta_selftest_far(joint.thdd[0], 49.0376759430068, 6.337663489751423e-11);
+                    bad += delta_selftest_far(joint.thdd[1], 63.376634897514236, 6.337663489751423e-11);
+                    bad += delta_selftest_far(joint.thdd[2], 44.90712533669241, 6.337663489751423e-11);
+                }
+            }
+            { /* forward_joint: a consistent state. */
+                const delta_real th[3] = { 0.29062532370915545, 0.001608303700484703, (-0.549311728402947) };
+                const delta_real thd[3] = { 10.686676168866363, 1.3007430110561329, 12.47339242420348 };
+                const delta_real tau[3] = { 7.360804014884067, (-15.771859075776575), 13.459877001679644 };
+                delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_s_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], 19.340559278216322, 4.469740036660175e-11);
+                    bad += delta_selftest_far(thdd[1], 42.03530686264683, 4.469740036660175e-11);
+                    bad += delta_selftest_far(thdd[2], 44.697400366601755, 4.469740036660175e-11);
+                    bad += delta_selftest_far(cart.x[0], (-0.18205654938123872), 1e-12);
+                    bad += delta_selftest_far(cart.x[1], (-0.14768747095917778), 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.664457691400681), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-2.476007386485051), 2.7709255200334134e-12);
+                    bad += delta_selftest_far(cart.xd[1], 2.1848731177092944, 2.7709255200334134e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.7709255200334133), 2.7709255200334134e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-16.00997866882672), 3.2000905197257145e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 32.00090519725715, 3.2000905197257145e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-23.011425596287026), 3.2000905197257145e-11);
+                }
+            }
+            { /* forward_joint_ext: a consistent state. */
+                const delta_real th[3] = { (-0.2321713899297204), (-0.5106253251522787), (-0.5029384781890075) };
+                const delta_real thd[3] = { 12.764115043701239, 13.51613310451761, 10.170635346645902 };
+                const delta_real tau[3] = { (-15.06901182594859), 16.269685951890736, (-12.650840888911098) };
+                const delta_real h_ext[3] = { 11.274919006586668, (-7.731730266076466), 13.017702068041416 };
+                delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_s_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], (-111.06233149734346), 1.1106233149734346e-10);
+                    bad += delta_selftest_far(thdd[1], 26.59886625766801, 1.1106233149734346e-10);
+                    bad += delta_selftest_far(thdd[2], (-67.98564024544802), 1.1106233149734346e-10);
+                    bad += delta_selftest_far(cart.x[0], (-0.06866619566467669), 1e-12);
+                    bad += delta_selftest_far(cart.x[1], 0.0016279311448252046, 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.5988457341255894), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-0.9923301222942447), 2.87633269761438e-12);
+                    bad += delta_selftest_far(cart.xd[1], (-0.6901044460401908), 2.87633269761438e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.87633269761438), 2.87633269761438e-12);
+                    bad += delta_selftest_far(cart.xdd[0], 18.748509354415756, 3.666503848301839e-11);
+                    bad += delta_selftest_far(cart.xdd[1], (-36.1325711167055), 3.666503848301839e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-36.66503848301839), 3.666503848301839e-11);
+                }
+            }
+            { /* mass_joint: a consistent state. */
+                const delta_real th[3] = { 0.5382911458148445, 0.9605950974398481, 0.5023679362194731 };
+                delta_real mass[9] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_s_mass_joint(&k, th, mass) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(mass[0], 0.4802343341379759, 1e-12);
+                    bad += delta_selftest_far(mass[1], (-0.19350405081712213), 1e-12);
+                    bad += delta_selftest_far(mass[2], (-0.0982395476913284), 1e-12);
+                    bad += delta_selftest_far(mass[3], (-0.19350405081712213), 1e-12);
+                    bad += delta_selftest_far(mass[4], 0.5461232887032617, 1e-12);
+                    bad += delta_selftest_far(mass[5], (-0.18661163961373653), 1e-12);
+                    bad += delta_selftest_far(mass[6], (-0.0982395476913284), 1e-12);
+                    bad += delta_selftest_far(mass[7], (-0.18661163961373653), 1e-12);
+                    bad += delta_selftest_far(mass[8], 0.4773461799239387, 1e-12);
+                }
+            }
+            { /* energy_joint: a consistent state. */
+                const delta_real th[3] = { (-0.2884396096580696), (-0.3084606970993137), (-0.697989204869782) };
+                const delta_real thd[3] = { (-1.2281465919778218), (-0.09330847326963972), 4.337562487429012 };
+                delta_real energy[2] = { 0.0, 0.0 };
+                if (delta_s_energy_joint(&k, th, thd, energy) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(energy[0], 2.014834726758239, 4.803746888322486e-12);
+                    bad += delta_selftest_far(energy[1], (-4.803746888322486), 4.803746888322486e-12);
+                }
+            }
+            { /* regressor_joint: a consistent state. */
+                const delta_real th[3] = { 0.9367568550366657, 0.3446783455357921, 0.7133464892665411 };
+                const delta_real thd[3] = { 6.303542179073163, 5.415788977759571, 8.21177409411899 };
+                const delta_real thdd[3] = { 53.87576773948086, 12.845650581723135, (-14.324315878009129) };
+                delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_s_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], 11.421005256294569, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[1], 11.421005256294569, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[2], 1.435773603259638, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[3], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[4], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[5], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[6], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[7], 19.829994794095573, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[8], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[9], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[10], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[11], 6.303542179073163, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[12], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[13], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[14], 1.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[15], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[16], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[17], (-3.4285850674762353), 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[18], (-3.4285850674762353), 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[19], (-1.1290507918284836), 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[20], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[21], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[22], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[23], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[24], (-5.970858457533701), 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[25], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[26], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[27], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[28], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[29], 5.415788977759571, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[30], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[31], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[32], 1.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[33], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[34], (-12.529996864737784), 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[35], (-12.529996864737784), 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[36], (-2.062344049790691), 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[37], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[38], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[39], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[40], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[41], (-21.193065500288206), 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[42], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[43], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[44], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[45], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[46], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[47], 8.21177409411899, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[48], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[49], 0.0, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[50], 1.0, 2.1193065500288207e-11);
+                }
+            }
+            { /* regressor_mixed: a consistent state. */
+                const delta_real x[3] = { 0.19424678370733317, (-0.05888777940947947), (-0.7140778747613095) };
+                const delta_real xd[3] = { 0.9965810380892863, (-0.41914306454616357), (-0.43908246936708295) };
+                const delta_real xdd[3] = { 28.081947307521247, 5.684801233752523, (-28.85104054527374) };
+                const delta_real th[3] = { (-0.35306009170000896), 0.3069300452185213, 0.11998624389105883 };
+                const delta_real thd[3] = { 0.3446838496638676, 3.179930810687066, 2.1217844576181704 };
+                const delta_real thdd[3] = { 64.30489393694741, 91.9016415606865, 126.66585366337407 };
+                delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_s_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], (-4.212211781702382), 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[1], (-4.212211781702382), 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[2], 1.2883713604157165, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[3], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[4], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[5], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[6], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[7], (-3.522800360490651), 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[8], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[9], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[10], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[11], 0.3446838496638676, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[12], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[13], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[14], 1.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[15], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[16], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[17], 4.957390009391496, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[18], 4.957390009391496, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[19], 2.554476540775295, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[20], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[21], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[22], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[23], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[24], 12.144506278941128, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[25], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[26], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[27], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[28], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[29], 3.179930810687066, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[30], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[31], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[32], 1.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[33], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[34], 9.261780743697807, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[35], 9.261780743697807, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[36], 4.111311477034506, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[37], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[38], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[39], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[40], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[41], 20.972713537816546, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[42], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[43], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[44], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[45], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[46], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[47], 2.1217844576181704, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[48], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[49], 0.0, 2.0972713537816545e-11);
+                    bad += delta_selftest_far(Y[50], 1.0, 2.0972713537816545e-11);
+                }
             }
         }
-        { /* tau_mixed_ext: a consistent state. */
-            const delta_real x[3] = { 0.23555458675341928, (-0.18897382354956715), (-0.9747550156852748) };
-            const delta_real xd[3] = { (-0.8032640791893049), (-1.232280009826361), 1.9456579890760395 };
-            const delta_real xdd[3] = { 1.5915605857316777, 53.6503166201955, 30.621942253203912 };
-            const delta_real th[3] = { 0.36941461233621165, 1.0589632961384177, 0.6507014164744108 };
-            const delta_real thd[3] = { (-3.6079079101858365), (-3.1075995725841152), (-6.580455884655177) };
-            const delta_real thdd[3] = { (-98.17978333879658), (-116.98558605291745), (-29.5926506405684) };
-            const delta_real h_ext[3] = { (-6.538355357672003), 3.1654604639370945, (-14.580026805437868) };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            if (delta_s_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-35.95387388431809), 4.6544678490047664e-11);
-                bad += delta_selftest_far(tau[1], (-46.544678490047666), 4.6544678490047664e-11);
-                bad += delta_selftest_far(tau[2], 17.00718369297808, 4.6544678490047664e-11);
+    }
+    { /* a synthetic robot, every parameter non-zero and distinct. */
+        const delta_params p = {
+            0.23 /* r_f */,
+            0.07 /* r_e */,
+            0.34 /* l1 */,
+            0.83 /* l2 */,
+            0.15 /* a1 */,
+            0.37 /* a2 */,
+            1.13 /* m0 */,
+            1.61 /* m1 */,
+            0.47 /* m2 */,
+            0.043 /* I1 */,
+            0.029 /* I2 */,
+            0.0031 /* I3 */,
+            5.3 /* kr */,
+            0.71 /* m_p */,
+            9.79 /* g */,
+            0.11 /* fv1 */,
+            0.17 /* fv2 */,
+            0.23 /* fv3 */,
+            0.31 /* fc1 */,
+            0.29 /* fc2 */,
+            0.37 /* fc3 */
+        };
+        delta_s_coeffs k;
+        if (delta_s_prepare(&p, &k) != DELTA_OK) {
+            bad += 207;
+        } else {
+            { /* tau_mixed: a consistent state. */
+                const delta_real x[3] = { (-0.20379332541943962), (-0.13166835535322224), (-0.5982964718710464) };
+                const delta_real xd[3] = { (-2.180149018538202), 1.26988614890461, (-2.916892732918373) };
+                const delta_real xdd[3] = { (-4.809344954619576), (-14.836474031525995), (-13.653154385079553) };
+                const delta_real th[3] = { 0.40797908591354093, (-0.024524970083250035), (-0.6045838949839359) };
+                const delta_real thd[3] = { 11.2723720211945, 4.714102041655527, 14.538028325793467 };
+                const delta_real thdd[3] = { (-20.86722745017789), 100.93004056130982, (-128.49975875173612) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_s_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 1.3331915888606354, 1.6874865631366036e-11);
+                    bad += delta_selftest_far(tau[1], 16.035734273159896, 1.6874865631366036e-11);
+                    bad += delta_selftest_far(tau[2], (-16.874865631366035), 1.6874865631366036e-11);
+                }
             }
-        }
-        { /* tau_joint: a consistent state. */
-            const delta_real th[3] = { (-0.41974998947470715), (-0.5694354279909778), 0.3219548796220086 };
-            const delta_real thd[3] = { 1.237192504773472, 9.449767743838786, (-2.61378583748432) };
-            const delta_real thdd[3] = { 115.33392702862605, (-259.12894132528965), 46.80875663322674 };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_s_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 29.112271692503377, 6.36124932642547e-11);
-                bad += delta_selftest_far(tau[1], (-63.6124932642547), 6.36124932642547e-11);
-                bad += delta_selftest_far(tau[2], 11.141919466011185, 6.36124932642547e-11);
-                bad += delta_selftest_far(cart.x[0], 0.08956569320726915, 1e-12);
-                bad += delta_selftest_far(cart.x[1], 0.22691890624497912, 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.6193119623376115), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], 0.7191174570545645, 2.4992707128145763e-12);
-                bad += delta_selftest_far(cart.xd[1], (-2.4992707128145764), 2.4992707128145763e-12);
-                bad += delta_selftest_far(cart.xd[2], (-1.4347323829323626), 2.4992707128145763e-12);
-                bad += delta_selftest_far(cart.xdd[0], (-59.14931824498178), 5.914931824498178e-11);
-                bad += delta_selftest_far(cart.xdd[1], 53.580910811139, 5.914931824498178e-11);
-                bad += delta_selftest_far(cart.xdd[2], 25.580246026213143, 5.914931824498178e-11);
+            { /* tau_mixed_ext: a consistent state. */
+                const delta_real x[3] = { 0.22433770166992312, (-0.1799750700472068), (-0.8989407366875312) };
+                const delta_real xd[3] = { (-0.8032640791893049), (-1.232280009826361), 1.9456579890760395 };
+                const delta_real xdd[3] = { 1.5915605857316777, 53.6503166201955, 30.621942253203912 };
+                const delta_real th[3] = { 0.38719357793224196, 1.1304171295955017, 0.6919652165719323 };
+                const delta_real thd[3] = { (-3.9171505099928017), (-3.459239877988602), (-7.31050550677182) };
+                const delta_real thdd[3] = { (-107.7708349977747), (-127.33210365255216), (-29.210959433177127) };
+                const delta_real h_ext[3] = { (-6.538355357672003), 3.1654604639370945, (-14.580026805437868) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_s_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-45.17584203838538), 6.589595740195554e-11);
+                    bad += delta_selftest_far(tau[1], (-65.89595740195554), 6.589595740195554e-11);
+                    bad += delta_selftest_far(tau[2], 26.7029208406596, 6.589595740195554e-11);
+                }
             }
-        }
-        { /* tau_joint_ext: a consistent state. */
-            const delta_real th[3] = { 0.2874712706705445, 0.9235238034150824, 0.6587346948481424 };
-            const delta_real thd[3] = { (-5.764269371343466), (-9.253653407373692), (-9.09650511721435) };
-            const delta_real thdd[3] = { 174.64181174608598, 201.23607139694082, 132.35639803055022 };
-            const delta_real h_ext[3] = { 10.157455495668767, (-19.4235374516454), (-0.022501236437932448) };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_s_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 31.937637458512192, 3.553668085300983e-11);
-                bad += delta_selftest_far(tau[1], 35.53668085300983, 3.553668085300983e-11);
-                bad += delta_selftest_far(tau[2], 2.9025504049779194, 3.553668085300983e-11);
-                bad += delta_selftest_far(cart.x[0], 0.23682929285588272, 1e-12);
-                bad += delta_selftest_far(cart.x[1], (-0.11988382146826305), 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.9555684690700987), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], (-2.1235384326338678), 2.8758338748279623e-12);
-                bad += delta_selftest_far(cart.xd[1], 0.5384762635842977, 2.8758338748279623e-12);
-                bad += delta_selftest_far(cart.xd[2], 2.875833874827962, 2.8758338748279623e-12);
-                bad += delta_selftest_far(cart.xdd[0], 6.178341496660643, 5.582426908141906e-11);
-                bad += delta_selftest_far(cart.xdd[1], (-37.65225324495431), 5.582426908141906e-11);
-                bad += delta_selftest_far(cart.xdd[2], (-55.82426908141906), 5.582426908141906e-11);
+            { /* tau_joint: a consistent state. */
+                const delta_real th[3] = { (-0.390507865022914), (-0.5554675378586758), 0.39767798448445635 };
+                const delta_real thd[3] = { 1.089985050318792, 10.670169122753451, (-3.050895737245654) };
+                const delta_real thdd[3] = { 142.40016962802707, (-303.9230059663169), 56.16547559752949 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_s_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 40.63318114983253, 8.097405826796726e-11);
+                    bad += delta_selftest_far(tau[1], (-80.97405826796727), 8.097405826796726e-11);
+                    bad += delta_selftest_far(tau[2], 15.787426222535155, 8.097405826796726e-11);
+                    bad += delta_selftest_far(cart.x[0], 0.08530066019739913, 1e-12);
+                    bad += delta_selftest_far(cart.x[1], 0.21611324404283716, 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.571143254155797), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], 0.7191174570545634, 2.499270712814576e-12);
+                    bad += delta_selftest_far(cart.xd[1], (-2.499270712814576), 2.499270712814576e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-1.4347323829323617), 2.499270712814576e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-59.14931824498175), 5.914931824498174e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 53.580910811138985, 5.914931824498174e-11);
+                    bad += delta_selftest_far(cart.xdd[2], 25.580246026213135, 5.914931824498174e-11);
+                }
             }
-        }
-        { /* tau_cartesian: a consistent state. */
-            const delta_real x[3] = { (-0.0624603815571039), 0.21425860885063133, (-0.7850452107409374) };
-            const delta_real xd[3] = { 0.3461968148209351, 2.8377171827547496, 1.2296999553368648 };
-            const delta_real xdd[3] = { (-15.515608531940906), (-3.8099415244690817), 58.78640187969384 };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_s_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-11.002862427375694), 4.4650275795708716e-11);
-                bad += delta_selftest_far(tau[1], (-44.650275795708716), 4.4650275795708716e-11);
-                bad += delta_selftest_far(tau[2], (-25.431019650795474), 4.4650275795708716e-11);
-                bad += delta_selftest_far(joint.th[0], 0.3265882557298024, 1e-12);
-                bad += delta_selftest_far(joint.th[1], (-0.1624609836339486), 1e-12);
-                bad += delta_selftest_far(joint.th[2], 0.4737688210639546, 1e-12);
-                bad += delta_selftest_far(joint.thd[0], (-1.3336140828236576), 5.5730248903739405e-12);
-                bad += delta_selftest_far(joint.thd[1], (-5.573024890373941), 5.5730248903739405e-12);
-                bad += delta_selftest_far(joint.thd[2], 3.5150059509561205, 5.5730248903739405e-12);
-                bad += delta_selftest_far(joint.thdd[0], (-74.39227846013634), 1.576416670223631e-10);
-                bad += delta_selftest_far(joint.thdd[1], (-157.64166702236312), 1.576416670223631e-10);
-                bad += delta_selftest_far(joint.thdd[2], (-100.23651536162104), 1.576416670223631e-10);
+            { /* tau_joint_ext: a consistent state. */
+                const delta_real th[3] = { 0.3017067315380616, 0.9866992293931842, 0.7030874430930965 };
+                const delta_real thd[3] = { (-6.280024728728802), (-10.309265584572232), (-10.09106090713333) };
+                const delta_real thdd[3] = { 195.521952997393, 235.1217709242945, 152.7180502123626 };
+                const delta_real h_ext[3] = { 10.157455495668767, (-19.4235374516454), (-0.022501236437932448) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_s_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 39.28753674121026, 5.183143052217709e-11);
+                    bad += delta_selftest_far(tau[1], 51.831430522177094, 5.183143052217709e-11);
+                    bad += delta_selftest_far(tau[2], (-4.915434814887323), 5.183143052217709e-11);
+                    bad += delta_selftest_far(cart.x[0], 0.22555170748179326, 1e-12);
+                    bad += delta_selftest_far(cart.x[1], (-0.11417506806501264), 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.8812464770313132), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-2.1235384326338687), 2.875833874827961e-12);
+                    bad += delta_selftest_far(cart.xd[1], 0.538476263584299, 2.875833874827961e-12);
+                    bad += delta_selftest_far(cart.xd[2], 2.8758338748279613, 2.875833874827961e-12);
+                    bad += delta_selftest_far(cart.xdd[0], 6.178341496660653, 5.582426908141906e-11);
+                    bad += delta_selftest_far(cart.xdd[1], (-37.65225324495438), 5.582426908141906e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-55.82426908141906), 5.582426908141906e-11);
+                }
             }
-        }
-        { /* tau_cartesian: a pose far below the base. */
-            const delta_real x[3] = { 0.0, 0.0, (-15.25) };
-            const delta_real xd[3] = { 0.0, 0.0, 0.0 };
-            const delta_real xdd[3] = { 0.0, 0.0, 0.0 };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            if (delta_s_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 0.0, 1e-12);
-                bad += delta_selftest_far(tau[1], 0.0, 1e-12);
-                bad += delta_selftest_far(tau[2], 0.0, 1e-12);
+            { /* tau_cartesian: a consistent state. */
+                const delta_real x[3] = { (-0.05948607767343228), 0.20405581795298222, (-0.72398613879442) };
+                const delta_real xd[3] = { 0.3461968148209351, 2.8377171827547496, 1.2296999553368648 };
+                const delta_real xdd[3] = { (-15.515608531940906), (-3.8099415244690817), 58.78640187969384 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_s_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-12.381779056461696), 6.069472176812005e-11);
+                    bad += delta_selftest_far(tau[1], (-60.694721768120054), 6.069472176812005e-11);
+                    bad += delta_selftest_far(tau[2], (-31.145805901428115), 6.069472176812005e-11);
+                    bad += delta_selftest_far(joint.th[0], 0.3734940671737075, 1e-12);
+                    bad += delta_selftest_far(joint.th[1], (-0.154278554308506), 1e-12);
+                    bad += delta_selftest_far(joint.th[2], 0.5297932457332666, 1e-12);
+                    bad += delta_selftest_far(joint.thd[0], (-1.3425918247386313), 6.224350901227602e-12);
+                    bad += delta_selftest_far(joint.thd[1], (-6.224350901227602), 6.224350901227602e-12);
+                    bad += delta_selftest_far(joint.thd[2], 4.043538768075817, 6.224350901227602e-12);
+                    bad += delta_selftest_far(joint.thdd[0], (-74.75184303395416), 1.7312942747193137e-10);
+                    bad += delta_selftest_far(joint.thdd[1], (-173.12942747193136), 1.7312942747193137e-10);
+                    bad += delta_selftest_far(joint.thdd[2], (-104.91698167550864), 1.7312942747193137e-10);
+                }
             }
-        }
-        { /* tau_cartesian_ext: a consistent state. */
-            const delta_real x[3] = { 0.26197553435511783, (-0.14418808323965462), (-0.7688808012303668) };
-            const delta_real xd[3] = { 0.12432221893756168, (-0.46702074949354966), (-0.1580030807482018) };
-            const delta_real xdd[3] = { 9.499120417581949, (-12.106904647201134), (-17.314455805657282) };
-            const delta_real h_ext[3] = { 8.519587416848214, (-12.45579665103811), (-9.319459435325147) };
-            delta_real tau[3] = { 0.0, 0.0, 0.0 };
-            delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_s_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 0.2260277994705573, 7.025214700853557e-12);
-                bad += delta_selftest_far(tau[1], 7.025214700853557, 7.025214700853557e-12);
-                bad += delta_selftest_far(tau[2], 0.6208573833328876, 7.025214700853557e-12);
-                bad += delta_selftest_far(joint.th[0], (-0.22168942506621406), 1e-12);
-                bad += delta_selftest_far(joint.th[1], 0.6559370694252611, 1e-12);
-                bad += delta_selftest_far(joint.th[2], 0.2607892909835741, 1e-12);
-                bad += delta_selftest_far(joint.thd[0], 0.5861943456050195, 1.2259287807370756e-12);
-                bad += delta_selftest_far(joint.thd[1], 1.2259287807370756, 1.2259287807370756e-12);
-                bad += delta_selftest_far(joint.thd[2], 0.10472026017484314, 1.2259287807370756e-12);
-                bad += delta_selftest_far(joint.thdd[0], 49.0376759430068, 6.337663489751423e-11);
-                bad += delta_selftest_far(joint.thdd[1], 63.376634897514236, 6.337663489751423e-11);
-                bad += delta_selftest_far(joint.thdd[2], 44.90712533669241, 6.337663489751423e-11);
+            { /* tau_cartesian: a pose far below the base. */
+                const delta_real x[3] = { 0.0, 0.0, (-14.0) };
+                const delta_real xd[3] = { 0.0, 0.0, 0.0 };
+                const delta_real xdd[3] = { 0.0, 0.0, 0.0 };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                if (delta_s_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.0, 1e-12);
+                    bad += delta_selftest_far(tau[1], 0.0, 1e-12);
+                    bad += delta_selftest_far(tau[2], 0.0, 1e-12);
+                }
             }
-        }
-        { /* forward_joint: a consistent state. */
-            const delta_real th[3] = { 0.29062532370915545, 0.001608303700484703, (-0.549311728402947) };
-            const delta_real thd[3] = { 10.686676168866363, 1.3007430110561329, 12.47339242420348 };
-            const delta_real tau[3] = { 7.360804014884067, (-15.771859075776575), 13.459877001679644 };
-            delta_real thdd[3] = { 0.0, 0.0, 0.0 };
-            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_s_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(thdd[0], 19.340559278216322, 4.469740036660175e-11);
-                bad += delta_selftest_far(thdd[1], 42.03530686264683, 4.469740036660175e-11);
-                bad += delta_selftest_far(thdd[2], 44.697400366601755, 4.469740036660175e-11);
-                bad += delta_selftest_far(cart.x[0], (-0.18205654938123872), 1e-12);
-                bad += delta_selftest_far(cart.x[1], (-0.14768747095917778), 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.664457691400681), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], (-2.476007386485051), 2.7709255200334134e-12);
-                bad += delta_selftest_far(cart.xd[1], 2.1848731177092944, 2.7709255200334134e-12);
-                bad += delta_selftest_far(cart.xd[2], (-2.7709255200334133), 2.7709255200334134e-12);
-                bad += delta_selftest_far(cart.xdd[0], (-16.00997866882672), 3.2000905197257145e-11);
-                bad += delta_selftest_far(cart.xdd[1], 32.00090519725715, 3.2000905197257145e-11);
-                bad += delta_selftest_far(cart.xdd[2], (-23.011425596287026), 3.2000905197257145e-11);
+            { /* tau_cartesian_ext: a consistent state. */
+                const delta_real x[3] = { 0.24950050890963604, (-0.1373219840377663), (-0.7090789611346715) };
+                const delta_real xd[3] = { 0.12432221893756168, (-0.46702074949354966), (-0.1580030807482018) };
+                const delta_real xdd[3] = { 9.499120417581949, (-12.106904647201134), (-17.314455805657282) };
+                const delta_real h_ext[3] = { 8.519587416848214, (-12.45579665103811), (-9.319459435325147) };
+                delta_real tau[3] = { 0.0, 0.0, 0.0 };
+                delta_joint_state joint = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_s_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.33569379296351387, 1.3851639317519814e-11);
+                    bad += delta_selftest_far(tau[1], 13.851639317519814, 1.3851639317519814e-11);
+                    bad += delta_selftest_far(tau[2], 0.28567470370500203, 1.3851639317519814e-11);
+                    bad += delta_selftest_far(joint.th[0], (-0.21547095148432316), 1e-12);
+                    bad += delta_selftest_far(joint.th[1], 0.7248017014804996, 1e-12);
+                    bad += delta_selftest_far(joint.th[2], 0.3066789263048945, 1e-12);
+                    bad += delta_selftest_far(joint.thd[0], 0.6507349289139246, 1.3444772167597545e-12);
+                    bad += delta_selftest_far(joint.thd[1], 1.3444772167597545, 1.3444772167597545e-12);
+                    bad += delta_selftest_far(joint.thd[2], 0.10230113667993875, 1.3444772167597545e-12);
+                    bad += delta_selftest_far(joint.thdd[0], 53.97494703531537, 6.885564651083353e-11);
+                    bad += delta_selftest_far(joint.thdd[1], 68.85564651083354, 6.885564651083353e-11);
+                    bad += delta_selftest_far(joint.thdd[2], 48.65702410568262, 6.885564651083353e-11);
+                }
             }
-        }
-        { /* forward_joint_ext: a consistent state. */
-            const delta_real th[3] = { (-0.2321713899297204), (-0.5106253251522787), (-0.5029384781890075) };
-            const delta_real thd[3] = { 12.764115043701239, 13.51613310451761, 10.170635346645902 };
-            const delta_real tau[3] = { (-15.06901182594859), 16.269685951890736, (-12.650840888911098) };
-            const delta_real h_ext[3] = { 11.274919006586668, (-7.731730266076466), 13.017702068041416 };
-            delta_real thdd[3] = { 0.0, 0.0, 0.0 };
-            delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
-            if (delta_s_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(thdd[0], (-111.06233149734346), 1.1106233149734346e-10);
-                bad += delta_selftest_far(thdd[1], 26.59886625766801, 1.1106233149734346e-10);
-                bad += delta_selftest_far(thdd[2], (-67.98564024544802), 1.1106233149734346e-10);
-                bad += delta_selftest_far(cart.x[0], (-0.06866619566467669), 1e-12);
-                bad += delta_selftest_far(cart.x[1], 0.0016279311448252046, 1e-12);
-                bad += delta_selftest_far(cart.x[2], (-0.5988457341255894), 1e-12);
-                bad += delta_selftest_far(cart.xd[0], (-0.9923301222942447), 2.87633269761438e-12);
-                bad += delta_selftest_far(cart.xd[1], (-0.6901044460401908), 2.87633269761438e-12);
-                bad += delta_selftest_far(cart.xd[2], (-2.87633269761438), 2.87633269761438e-12);
-                bad += delta_selftest_far(cart.xdd[0], 18.748509354415756, 3.666503848301839e-11);
-                bad += delta_selftest_far(cart.xdd[1], (-36.1325711167055), 3.666503848301839e-11);
-                bad += delta_selftest_far(cart.xdd[2], (-36.66503848301839), 3.666503848301839e-11);
+            { /* forward_joint: a consistent state. */
+                const delta_real th[3] = { 0.35682667774584076, 0.051344895693233174, (-0.5483865368676398) };
+                const delta_real thd[3] = { 11.39557363262232, 0.9832284612466329, 13.978944604416176 };
+                const delta_real tau[3] = { 7.360804014884067, (-15.771859075776575), 13.459877001679644 };
+                delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_s_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], 0.5978753445392476, 6.125936963815797e-11);
+                    bad += delta_selftest_far(thdd[1], 61.25936963815798, 6.125936963815797e-11);
+                    bad += delta_selftest_far(thdd[2], 2.6703749180329837, 6.125936963815797e-11);
+                    bad += delta_selftest_far(cart.x[0], (-0.17338718988689372), 1e-12);
+                    bad += delta_selftest_far(cart.x[1], (-0.140654734246836), 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.6127776487361838), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-2.476007386485054), 2.770925520033414e-12);
+                    bad += delta_selftest_far(cart.xd[1], 2.1848731177092935, 2.770925520033414e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.770925520033414), 2.770925520033414e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-11.021821303985433), 2.392341374642589e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 23.92341374642589, 2.392341374642589e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-18.016486101658504), 2.392341374642589e-11);
+                }
             }
-        }
-        { /* mass_joint: a consistent state. */
-            const delta_real th[3] = { 0.5382911458148445, 0.9605950974398481, 0.5023679362194731 };
-            delta_real mass[9] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
-            if (delta_s_mass_joint(&k, th, mass) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(mass[0], 0.4802343341379759, 1e-12);
-                bad += delta_selftest_far(mass[1], (-0.19350405081712213), 1e-12);
-                bad += delta_selftest_far(mass[2], (-0.0982395476913284), 1e-12);
-                bad += delta_selftest_far(mass[3], (-0.19350405081712213), 1e-12);
-                bad += delta_selftest_far(mass[4], 0.5461232887032617, 1e-12);
-                bad += delta_selftest_far(mass[5], (-0.18661163961373653), 1e-12);
-                bad += delta_selftest_far(mass[6], (-0.0982395476913284), 1e-12);
-                bad += delta_selftest_far(mass[7], (-0.18661163961373653), 1e-12);
-                bad += delta_selftest_far(mass[8], 0.4773461799239387, 1e-12);
+            { /* forward_joint_ext: a consistent state. */
+                const delta_real th[3] = { (-0.17844145527330935), (-0.47973500129334207), (-0.47129728693741413) };
+                const delta_real thd[3] = { 13.533254903150466, 14.64860477249465, 10.783989150814408 };
+                const delta_real tau[3] = { (-15.06901182594859), 16.269685951890736, (-12.650840888911098) };
+                const delta_real h_ext[3] = { 11.274919006586668, (-7.731730266076466), 13.017702068041416 };
+                delta_real thdd[3] = { 0.0, 0.0, 0.0 };
+                delta_cartesian_state cart = { { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0 } };
+                if (delta_s_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], (-131.70055319239788), 1.3170055319239787e-10);
+                    bad += delta_selftest_far(thdd[1], (-37.202298822390425), 1.3170055319239787e-10);
+                    bad += delta_selftest_far(thdd[2], (-92.75850632813018), 1.3170055319239787e-10);
+                    bad += delta_selftest_far(cart.x[0], (-0.06539637682350186), 1e-12);
+                    bad += delta_selftest_far(cart.x[1], 0.0015504106141194353, 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.5522688436935987), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-0.992330122294242), 2.876332697614379e-12);
+                    bad += delta_selftest_far(cart.xd[1], (-0.6901044460401915), 2.876332697614379e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.876332697614379), 2.876332697614379e-12);
+                    bad += delta_selftest_far(cart.xdd[0], 13.599103945801106, 3.2198866621628965e-11);
+                    bad += delta_selftest_far(cart.xdd[1], (-28.674553722802663), 3.2198866621628965e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-32.198866621628966), 3.2198866621628965e-11);
+                }
             }
-        }
-        { /* energy_joint: a consistent state. */
-            const delta_real th[3] = { (-0.2884396096580696), (-0.3084606970993137), (-0.697989204869782) };
-            const delta_real thd[3] = { (-1.2281465919778218), (-0.09330847326963972), 4.337562487429012 };
-            delta_real energy[2] = { 0.0, 0.0 };
-            if (delta_s_energy_joint(&k, th, thd, energy) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(energy[0], 2.014834726758239, 4.803746888322486e-12);
-                bad += delta_selftest_far(energy[1], (-4.803746888322486), 4.803746888322486e-12);
+            { /* mass_joint: a consistent state. */
+                const delta_real th[3] = { 0.5678419269040589, 1.022218091001287, 0.5289687646404517 };
+                delta_real mass[9] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_s_mass_joint(&k, th, mass) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(mass[0], 0.5978460762043281, 1e-12);
+                    bad += delta_selftest_far(mass[1], (-0.25425185791680216), 1e-12);
+                    bad += delta_selftest_far(mass[2], (-0.11883495315085836), 1e-12);
+                    bad += delta_selftest_far(mass[3], (-0.25425185791680216), 1e-12);
+                    bad += delta_selftest_far(mass[4], 0.6794537187745691, 1e-12);
+                    bad += delta_selftest_far(mass[5], (-0.24472980848646478), 1e-12);
+                    bad += delta_selftest_far(mass[6], (-0.11883495315085836), 1e-12);
+                    bad += delta_selftest_far(mass[7], (-0.24472980848646478), 1e-12);
+                    bad += delta_selftest_far(mass[8], 0.5941762917986554, 1e-12);
+                }
             }
-        }
-        { /* regressor_joint: a consistent state. */
-            const delta_real th[3] = { 0.9367568550366657, 0.3446783455357921, 0.7133464892665411 };
-            const delta_real thd[3] = { 6.303542179073163, 5.415788977759571, 8.21177409411899 };
-            const delta_real thdd[3] = { 53.87576773948086, 12.845650581723135, (-14.324315878009129) };
-            delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
-            if (delta_s_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(Y[0], 11.421005256294569, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[1], 11.421005256294569, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[2], 1.435773603259638, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[3], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[4], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[5], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[6], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[7], 19.829994794095573, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[8], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[9], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[10], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[11], 6.303542179073163, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[12], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[13], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[14], 1.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[15], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[16], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[17], (-3.4285850674762353), 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[18], (-3.4285850674762353), 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[19], (-1.1290507918284836), 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[20], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[21], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[22], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[23], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[24], (-5.970858457533701), 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[25], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[26], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[27], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[28], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[29], 5.415788977759571, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[30], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[31], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[32], 1.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[33], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[34], (-12.529996864737784), 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[35], (-12.529996864737784), 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[36], (-2.062344049790691), 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[37], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[38], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[39], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[40], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[41], (-21.193065500288206), 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[42], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[43], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[44], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[45], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[46], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[47], 8.21177409411899, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[48], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[49], 0.0, 2.1193065500288207e-11);
-                bad += delta_selftest_far(Y[50], 1.0, 2.1193065500288207e-11);
+            { /* energy_joint: a consistent state. */
+                const delta_real th[3] = { (-0.23612463841974116), (-0.2575835948305686), (-0.6845747802048058) };
+                const delta_real thd[3] = { (-1.4807201949355449), (-0.2064330663170812), 4.993365361390627 };
+                delta_real energy[2] = { 0.0, 0.0 };
+                if (delta_s_energy_joint(&k, th, thd, energy) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(energy[0], 2.9957028664527625, 9.7212001589207e-12);
+                    bad += delta_selftest_far(energy[1], (-9.7212001589207), 9.7212001589207e-12);
+                }
             }
-        }
-        { /* regressor_mixed: a consistent state. */
-            const delta_real x[3] = { 0.19424678370733317, (-0.05888777940947947), (-0.7140778747613095) };
-            const delta_real xd[3] = { 0.9965810380892863, (-0.41914306454616357), (-0.43908246936708295) };
-            const delta_real xdd[3] = { 28.081947307521247, 5.684801233752523, (-28.85104054527374) };
-            const delta_real th[3] = { (-0.35306009170000896), 0.3069300452185213, 0.11998624389105883 };
-            const delta_real thd[3] = { 0.3446838496638676, 3.179930810687066, 2.1217844576181704 };
-            const delta_real thdd[3] = { 64.30489393694741, 91.9016415606865, 126.66585366337407 };
-            delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
-            if (delta_s_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(Y[0], (-4.212211781702382), 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[1], (-4.212211781702382), 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[2], 1.2883713604157165, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[3], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[4], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[5], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[6], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[7], (-3.522800360490651), 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[8], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[9], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[10], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[11], 0.3446838496638676, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[12], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[13], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[14], 1.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[15], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[16], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[17], 4.957390009391496, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[18], 4.957390009391496, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[19], 2.554476540775295, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[20], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[21], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[22], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[23], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[24], 12.144506278941128, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[25], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[26], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[27], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[28], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[29], 3.179930810687066, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[30], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[31], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[32], 1.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[33], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[34], 9.261780743697807, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[35], 9.261780743697807, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[36], 4.111311477034506, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[37], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[38], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[39], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[40], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[41], 20.972713537816546, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[42], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[43], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[44], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[45], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[46], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[47], 2.1217844576181704, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[48], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[49], 0.0, 2.0972713537816545e-11);
-                bad += delta_selftest_far(Y[50], 1.0, 2.0972713537816545e-11);
+            { /* regressor_joint: a consistent state. */
+                const delta_real th[3] = { 0.9982226495496462, 0.3597242627632652, 0.7584571334378705 };
+                const delta_real thd[3] = { 7.005494799373908, 5.910518442145484, 9.113631300706958 };
+                const delta_real thdd[3] = { 68.63821825214012, 16.494994761996015, (-10.66871343660704) };
+                delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_s_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], 10.126598711361027, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[1], 10.126598711361027, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[2], 1.7431465287881585, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[3], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[4], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[5], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[6], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[7], 18.2554742674876, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[8], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[9], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[10], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[11], 7.005494799373908, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[12], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[13], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[14], 1.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[15], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[16], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[17], (-3.1480226786156993), 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[18], (-3.1480226786156993), 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[19], (-0.9221675549224011), 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[20], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[21], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[22], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[23], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[24], (-5.32639800709816), 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[25], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[26], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[27], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[28], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[29], 5.910518442145484, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[30], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[31], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[32], 1.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[33], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[34], (-11.164862536962984), 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[35], (-11.164862536962984), 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[36], (-1.6192132347912165), 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[37], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[38], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[39], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[40], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[41], (-18.572057585780986), 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[42], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[43], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[44], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[45], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[46], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[47], 9.113631300706958, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[48], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[49], 0.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[50], 1.0, 1.8572057585780984e-11);
+                }
+            }
+            { /* regressor_mixed: a consistent state. */
+                const delta_real x[3] = { 0.18499693686412683, (-0.056083599437599496), (-0.6585384845020964) };
+                const delta_real xd[3] = { 0.9965810380892863, (-0.41914306454616357), (-0.43908246936708295) };
+                const delta_real xdd[3] = { 28.081947307521247, 5.684801233752523, (-28.85104054527374) };
+                const delta_real th[3] = { (-0.3459520207473464), 0.3647552984760637, 0.1663652625147683 };
+                const delta_real thd[3] = { 0.3251751269401926, 3.480613302202471, 2.321708623607995 };
+                const delta_real thdd[3] = { 69.85387767241305, 98.51621144389516, 138.26607275816986 };
+                delta_real Y[51] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+                if (delta_s_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], (-3.4366392701414012), 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[1], (-3.4366392701414012), 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[2], 1.1260074419877804, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[3], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[4], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[5], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[6], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[7], (-2.683100086735829), 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[8], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[9], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[10], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[11], 0.3251751269401926, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[12], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[13], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[14], 1.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[15], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[16], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[17], 4.510588096786824, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[18], 4.510588096786824, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[19], 2.2413505151372677, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[20], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[21], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[22], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[23], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[24], 10.905311667469885, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[25], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[26], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[27], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[28], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[29], 3.480613302202471, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[30], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[31], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[32], 1.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[33], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[34], 8.351804538901387, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[35], 8.351804538901387, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[36], 3.6865313465735206, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[37], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[38], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[39], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[40], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[41], 18.87816449006634, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[42], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[43], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[44], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[45], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[46], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[47], 2.321708623607995, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[48], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[49], 0.0, 1.887816449006634e-11);
+                    bad += delta_selftest_far(Y[50], 1.0, 1.887816449006634e-11);
+                }
             }
         }
     }

@@ -15,8 +15,8 @@ extern "C" {
  * tolerances), computed once by delta_s_prepare. */
 typedef struct { delta_real c[45]; } delta_s_coeffs;
 
-/* Validates the parameters and computes the coefficients.
- * Returns DELTA_OK, or DELTA_EINVAL for invalid parameters or NULL pointers. */
+/* Validates the parameters and computes the coefficients. Returns DELTA_OK, or
+ * DELTA_EINVAL for invalid parameters or NULL pointers. */
 int delta_s_prepare(const delta_params *p, delta_s_coeffs *k);
 
 /* Torques for a mixed-form state (no external force).
@@ -24,9 +24,10 @@ int delta_s_prepare(const delta_params *p, delta_s_coeffs *k);
  * platform acceleration (m/s^2); th[3]: joint angles below the horizontal
  * (rad); thd[3]: joint rates (rad/s); thdd[3]: joint accelerations (rad/s^2).
  * tau[3]: motor torques (N m, positive = downward), written on DELTA_OK only.
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_EINCONSISTENT
- * for a state whose positions and angles violate the constraints,
- * DELTA_ESINGULAR for a singular configuration. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_EINCONSISTENT for a state whose positions and
+ * angles violate the constraints, DELTA_ESINGULAR for a singular
+ * configuration. */
 int delta_s_tau_mixed(const delta_s_coeffs *k,
                       const delta_real x[3], const delta_real xd[3], const delta_real xdd[3],
                       const delta_real th[3], const delta_real thd[3], const delta_real thdd[3],
@@ -38,9 +39,10 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
  * (rad); thd[3]: joint rates (rad/s); thdd[3]: joint accelerations (rad/s^2);
  * h_ext[3]: external force on the platform (N).
  * tau[3]: motor torques (N m, positive = downward), written on DELTA_OK only.
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_EINCONSISTENT
- * for a state whose positions and angles violate the constraints,
- * DELTA_ESINGULAR for a singular configuration. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_EINCONSISTENT for a state whose positions and
+ * angles violate the constraints, DELTA_ESINGULAR for a singular
+ * configuration. */
 int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
                           const delta_real x[3], const delta_real xd[3], const delta_real xdd[3],
                           const delta_real th[3], const delta_real thd[3], const delta_real thdd[3],
@@ -53,8 +55,9 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
  * tau[3]: motor torques (N m, positive = downward), written on DELTA_OK only.
  * cart: NULL, or a delta_cartesian_state that receives the platform position,
  * velocity and acceleration (on DELTA_OK only).
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_ESINGULAR for a
- * singular configuration, DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
+ * DELTA_EUNREACHABLE for a pose outside the workspace. */
 int delta_s_tau_joint(const delta_s_coeffs *k,
                       const delta_real th[3], const delta_real thd[3], const delta_real thdd[3],
                       delta_real tau[3], delta_cartesian_state *cart);
@@ -67,8 +70,9 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
  * tau[3]: motor torques (N m, positive = downward), written on DELTA_OK only.
  * cart: NULL, or a delta_cartesian_state that receives the platform position,
  * velocity and acceleration (on DELTA_OK only).
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_ESINGULAR for a
- * singular configuration, DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
+ * DELTA_EUNREACHABLE for a pose outside the workspace. */
 int delta_s_tau_joint_ext(const delta_s_coeffs *k,
                           const delta_real th[3], const delta_real thd[3], const delta_real thdd[3],
                           const delta_real h_ext[3],
@@ -80,9 +84,9 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
  * tau[3]: motor torques (N m, positive = downward), written on DELTA_OK only.
  * joint: NULL, or a delta_joint_state that receives the joint angles, rates
  * and accelerations (on DELTA_OK only).
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_EUNREACHABLE
- * for a pose outside the workspace, DELTA_ESINGULAR for a singular
- * configuration. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_EUNREACHABLE for a pose outside the workspace,
+ * DELTA_ESINGULAR for a singular configuration. */
 int delta_s_tau_cartesian(const delta_s_coeffs *k,
                           const delta_real x[3], const delta_real xd[3], const delta_real xdd[3],
                           delta_real tau[3], delta_joint_state *joint);
@@ -93,9 +97,9 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
  * tau[3]: motor torques (N m, positive = downward), written on DELTA_OK only.
  * joint: NULL, or a delta_joint_state that receives the joint angles, rates
  * and accelerations (on DELTA_OK only).
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_EUNREACHABLE
- * for a pose outside the workspace, DELTA_ESINGULAR for a singular
- * configuration. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_EUNREACHABLE for a pose outside the workspace,
+ * DELTA_ESINGULAR for a singular configuration. */
 int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
                               const delta_real x[3], const delta_real xd[3], const delta_real xdd[3],
                               const delta_real h_ext[3],
@@ -108,8 +112,9 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
  * thdd[3]: joint accelerations (rad/s^2), written on DELTA_OK only.
  * cart: NULL, or a delta_cartesian_state that receives the platform position,
  * velocity and acceleration (on DELTA_OK only).
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_ESINGULAR for a
- * singular configuration, DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
+ * DELTA_EUNREACHABLE for a pose outside the workspace. */
 int delta_s_forward_joint(const delta_s_coeffs *k,
                           const delta_real th[3], const delta_real thd[3], const delta_real tau[3],
                           delta_real thdd[3], delta_cartesian_state *cart);
@@ -122,8 +127,9 @@ int delta_s_forward_joint(const delta_s_coeffs *k,
  * thdd[3]: joint accelerations (rad/s^2), written on DELTA_OK only.
  * cart: NULL, or a delta_cartesian_state that receives the platform position,
  * velocity and acceleration (on DELTA_OK only).
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_ESINGULAR for a
- * singular configuration, DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
+ * DELTA_EUNREACHABLE for a pose outside the workspace. */
 int delta_s_forward_joint_ext(const delta_s_coeffs *k,
                               const delta_real th[3], const delta_real thd[3], const delta_real tau[3],
                               const delta_real h_ext[3],
@@ -133,8 +139,9 @@ int delta_s_forward_joint_ext(const delta_s_coeffs *k,
  * th[3]: joint angles below the horizontal (rad).
  * mass[9]: joint-space mass matrix, row-major (kg m^2), written on DELTA_OK
  * only.
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_ESINGULAR for a
- * singular configuration, DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
+ * DELTA_EUNREACHABLE for a pose outside the workspace. */
 int delta_s_mass_joint(const delta_s_coeffs *k,
                        const delta_real th[3],
                        delta_real mass[9]);
@@ -143,8 +150,9 @@ int delta_s_mass_joint(const delta_s_coeffs *k,
  * th[3]: joint angles below the horizontal (rad); thd[3]: joint rates (rad/s).
  * energy[2]: kinetic and potential energy [T, V] (J), written on DELTA_OK
  * only.
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_ESINGULAR for a
- * singular configuration, DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
+ * DELTA_EUNREACHABLE for a pose outside the workspace. */
 int delta_s_energy_joint(const delta_s_coeffs *k,
                          const delta_real th[3], const delta_real thd[3],
                          delta_real energy[2]);
@@ -157,8 +165,9 @@ int delta_s_energy_joint(const delta_s_coeffs *k,
  * thdd[3]: joint accelerations (rad/s^2).
  * Y[51]: regressor, row-major 3 x 17, in the standard parameters' column
  * order, written on DELTA_OK only.
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_ESINGULAR for a
- * singular configuration, DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
+ * DELTA_EUNREACHABLE for a pose outside the workspace. */
 int delta_s_regressor_joint(const delta_s_coeffs *k,
                             const delta_real th[3], const delta_real thd[3], const delta_real thdd[3],
                             delta_real Y[51]);
@@ -172,16 +181,18 @@ int delta_s_regressor_joint(const delta_s_coeffs *k,
  * (rad); thd[3]: joint rates (rad/s); thdd[3]: joint accelerations (rad/s^2).
  * Y[51]: regressor, row-major 3 x 17, in the standard parameters' column
  * order, written on DELTA_OK only.
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_EINCONSISTENT
- * for a state whose positions and angles violate the constraints,
- * DELTA_ESINGULAR for a singular configuration. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_EINCONSISTENT for a state whose positions and
+ * angles violate the constraints, DELTA_ESINGULAR for a singular
+ * configuration. */
 int delta_s_regressor_mixed(const delta_s_coeffs *k,
                             const delta_real x[3], const delta_real xd[3], const delta_real xdd[3],
                             const delta_real th[3], const delta_real thd[3], const delta_real thdd[3],
                             delta_real Y[51]);
 
-/* On-target self-test: calls the entry points on 13 states embedded by the
- * generator, with the parameters it was generated with, and returns the number
+/* On-target self-test: calls the entry points on 26 states embedded by the
+ * generator, with the parameters it was generated with and with a synthetic
+ * robot whose every parameter is non-zero and distinct, and returns the number
  * of results further than 1e-12 times the largest magnitude of their group (at
  * least 1) from what the generator computed for them, a wrong status counting
  * as one (a call that must fail must leave its results as they were). 0: this

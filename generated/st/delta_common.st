@@ -30,7 +30,7 @@ END_TYPE
 
 VAR_GLOBAL CONSTANT
     DELTA_OK : INT := 0;
-    DELTA_EINVAL : INT := 1; (* invalid parameters or non-finite input *)
+    DELTA_EINVAL : INT := 1; (* invalid parameters, or an input NaN, infinite or beyond DELTA_INPUT_BOUND *)
     DELTA_ESINGULAR : INT := 2; (* singular configuration *)
     DELTA_EUNREACHABLE : INT := 3; (* pose outside the workspace *)
     DELTA_EINCONSISTENT : INT := 4; (* mixed state whose positions and angles violate the constraints *)
@@ -41,15 +41,24 @@ FUNCTION delta_finite : BOOL
 VAR_INPUT
     v : LREAL;
 END_VAR
-delta_finite := ABS(v) <= 1.7976931348623157E308;
+IF v = v THEN
+    delta_finite := ABS(v) <= 1.7976931348623157E308;
+ELSE
+    delta_finite := FALSE;
+END_IF
 END_FUNCTION
 
-(* Whether three values are finite. *)
-FUNCTION delta_finite3 : BOOL
+(* Whether three values are numbers of magnitude at most 1000000000.0, the bound on
+   every input (SI units), so that no product of inputs overflows. *)
+FUNCTION delta_bounded3 : BOOL
 VAR_INPUT
     v : ARRAY[0..2] OF LREAL;
 END_VAR
-delta_finite3 := delta_finite(v[0]) AND delta_finite(v[1]) AND delta_finite(v[2]);
+IF v[0] = v[0] AND v[1] = v[1] AND v[2] = v[2] THEN
+    delta_bounded3 := ABS(v[0]) <= 1000000000.0 AND ABS(v[1]) <= 1000000000.0 AND ABS(v[2]) <= 1000000000.0;
+ELSE
+    delta_bounded3 := FALSE;
+END_IF
 END_FUNCTION
 
 (* The direction of Coulomb friction: 1, -1, or 0 at rest. *)
@@ -95,7 +104,13 @@ VAR_INPUT
     want : LREAL;
     bound : LREAL;
 END_VAR
-IF (got - want <= bound) AND (got - want >= -bound) THEN
+VAR
+    d : LREAL;
+END_VAR
+d := got - want;
+IF d <> d THEN
+    delta_selftest_far := 1;
+ELSIF ABS(d) <= bound THEN
     delta_selftest_far := 0;
 ELSE
     delta_selftest_far := 1;
@@ -108,7 +123,7 @@ FUNCTION delta_params_valid : BOOL
 VAR_IN_OUT
     p : delta_params;
 END_VAR
-delta_params_valid := delta_finite(p.r_f)
+IF NOT (delta_finite(p.r_f)
     AND delta_finite(p.r_e)
     AND delta_finite(p.l1)
     AND delta_finite(p.l2)
@@ -128,29 +143,53 @@ delta_params_valid := delta_finite(p.r_f)
     AND delta_finite(p.fv3)
     AND delta_finite(p.fc1)
     AND delta_finite(p.fc2)
-    AND delta_finite(p.fc3)
-    AND p.r_f > 0.0
-    AND p.r_e >= 0.0
-    AND p.l1 > 0.0
-    AND p.l2 > 0.0
-    AND p.a1 >= 0.0
-    AND p.a2 >= 0.0
-    AND p.m0 > 0.0
-    AND p.m1 > 0.0
-    AND p.m2 > 0.0
-    AND p.I1 >= 0.0
-    AND p.I2 >= 0.0
-    AND p.I3 >= 0.0
-    AND p.kr > 0.0
-    AND p.m_p >= 0.0
-    AND p.g >= 0.0
-    AND p.fv1 >= 0.0
-    AND p.fv2 >= 0.0
-    AND p.fv3 >= 0.0
-    AND p.fc1 >= 0.0
-    AND p.fc2 >= 0.0
-    AND p.fc3 >= 0.0
-    AND p.r_e < p.r_f
-    AND p.a1 <= p.l1
-    AND p.a2 <= p.l2;
+    AND delta_finite(p.fc3)) THEN
+    delta_params_valid := FALSE;
+ELSE
+    delta_params_valid := ABS(p.r_f) <= 1000000.0
+        AND ABS(p.r_e) <= 1000000.0
+        AND ABS(p.l1) <= 1000000.0
+        AND ABS(p.l2) <= 1000000.0
+        AND ABS(p.a1) <= 1000000.0
+        AND ABS(p.a2) <= 1000000.0
+        AND ABS(p.m0) <= 1000000.0
+        AND ABS(p.m1) <= 1000000.0
+        AND ABS(p.m2) <= 1000000.0
+        AND ABS(p.I1) <= 1000000.0
+        AND ABS(p.I2) <= 1000000.0
+        AND ABS(p.I3) <= 1000000.0
+        AND ABS(p.kr) <= 1000000.0
+        AND ABS(p.m_p) <= 1000000.0
+        AND ABS(p.g) <= 1000000.0
+        AND ABS(p.fv1) <= 1000000.0
+        AND ABS(p.fv2) <= 1000000.0
+        AND ABS(p.fv3) <= 1000000.0
+        AND ABS(p.fc1) <= 1000000.0
+        AND ABS(p.fc2) <= 1000000.0
+        AND ABS(p.fc3) <= 1000000.0
+        AND p.r_f >= 1.0E-6
+        AND p.r_e >= 0.0
+        AND p.l1 >= 1.0E-6
+        AND p.l2 >= 1.0E-6
+        AND p.a1 >= 0.0
+        AND p.a2 >= 0.0
+        AND p.m0 >= 1.0E-6
+        AND p.m1 >= 1.0E-6
+        AND p.m2 >= 1.0E-6
+        AND p.I1 >= 0.0
+        AND p.I2 >= 0.0
+        AND p.I3 >= 0.0
+        AND p.kr >= 1.0E-6
+        AND p.m_p >= 0.0
+        AND p.g >= 0.0
+        AND p.fv1 >= 0.0
+        AND p.fv2 >= 0.0
+        AND p.fv3 >= 0.0
+        AND p.fc1 >= 0.0
+        AND p.fc2 >= 0.0
+        AND p.fc3 >= 0.0
+        AND p.r_e < p.r_f
+        AND p.a1 <= p.l1
+        AND p.a2 <= p.l2;
+END_IF
 END_FUNCTION

@@ -20,7 +20,7 @@ VAR
     q0, q1, q2, q3, q4, q5, q6, q7 : LREAL;
     q8, q9, q10, q11, q12, q13, q14, q15 : LREAL;
     q16, q17, q18, q19, q20, q21, q22, q23 : LREAL;
-    q24 : LREAL;
+    q24, q25 : LREAL;
 END_VAR
 IF NOT delta_params_valid(p) THEN
     delta_f_prepare := DELTA_EINVAL;
@@ -47,9 +47,10 @@ ELSE
     q19 := (p.l2 * q18);
     q20 := ((p.l1 + p.r_f) - p.r_e);
     q21 := (p.l1 * p.l1);
-    q22 := (p.kr * (p.kr * p.I3));
-    q23 := (p.l1 * q1);
-    q24 := (q23 * 0.8660254037844386);
+    q22 := (p.l1 + p.l1);
+    q23 := (p.kr * (p.kr * p.I3));
+    q24 := (p.l1 * q1);
+    q25 := (q24 * 0.8660254037844386);
     k.c[0] := p.l1;
     k.c[1] := p.fv1;
     k.c[2] := p.fv2;
@@ -81,16 +82,16 @@ ELSE
     k.c[28] := (((((((q20 * q20) * q20) * q20) * q20) * q20) * q20) * q20);
     k.c[29] := (-p.l1);
     k.c[30] := q21;
-    k.c[31] := (1.0 / (p.l1 + p.l1));
+    k.c[31] := (1.0 / q22);
     k.c[32] := (q12 * 1.7320508075688772);
     k.c[33] := ((q21 + (q12 * q12)) - q18);
     k.c[34] := (p.l2 * q19);
     k.c[35] := (p.l1 * p.l2);
-    k.c[36] := (q22 + (p.I2 + (p.I1 + (p.l1 * (p.l1 * (p.m2 + (p.m1 + q16)))))));
+    k.c[36] := (q23 + (p.I2 + (p.I1 + (p.l1 * (p.l1 * (p.m2 + (p.m1 + q16)))))));
     k.c[37] := p.m2;
     k.c[38] := p.g;
     k.c[39] := q7;
-    k.c[40] := (0.5 * ((p.I1 + (p.a1 * q7)) + q22));
+    k.c[40] := (0.5 * ((p.I1 + (p.a1 * q7)) + q23));
     k.c[41] := q16;
     k.c[42] := (0.5 * q16);
     k.c[43] := (0.5 * p.m2);
@@ -100,15 +101,15 @@ ELSE
     k.c[47] := (-p.g);
     k.c[48] := (p.l1 * p.g);
     k.c[49] := q0;
-    k.c[50] := q23;
-    k.c[51] := (0.5 * q23);
-    k.c[52] := (2.0 * q23);
+    k.c[50] := q24;
+    k.c[51] := (0.5 * q24);
+    k.c[52] := (2.0 * q24);
     k.c[53] := (q1 * q14);
-    k.c[54] := (q23 * 1.7320508075688772);
-    k.c[55] := q24;
+    k.c[54] := (q24 * 1.7320508075688772);
+    k.c[55] := q25;
     k.c[56] := (q14 * q14);
     k.c[57] := (q15 * q15);
-    k.c[58] := (q14 * q24);
+    k.c[58] := (q14 * q25);
     k.c[59] := (p.l1 * q13);
     k.c[60] := 1.4901161193847656E-8 * k.c[24];
     k.c[61] := 2.220446049250313E-13 * k.c[25];
@@ -146,78 +147,70 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-IF NOT (delta_finite(xd[0]) AND delta_finite(xd[1]) AND delta_finite(xd[2])) THEN
+IF NOT (delta_bounded3(x) AND delta_bounded3(xd) AND delta_bounded3(xdd) AND delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd)) THEN
     status := DELTA_EINVAL;
 ELSE
     t0 := SIN(th[0]);
     t1 := COS(th[0]);
-    t2 := ((xdd[2] * k.c[7]) - k.c[8]);
-    t3 := (x[0] + (k.c[10] - (t1 * k.c[0])));
     t4 := SIN(th[1]);
     t5 := COS(th[1]);
-    t6 := (x[1] + (k.c[13] - (t5 * k.c[14])));
     t7 := SIN(th[2]);
     t8 := COS(th[2]);
-    t9 := (x[2] + (t7 * k.c[0]));
-    t10 := (x[2] + (t4 * k.c[0]));
-    t11 := (x[1] + (k.c[12] + (t8 * k.c[14])));
-    t12 := ((t6 * t9) - (t10 * t11));
-    t13 := (x[0] + (k.c[15] + (t8 * k.c[16])));
-    t14 := (x[0] + (k.c[15] + (t5 * k.c[16])));
-    t15 := ((t10 * t13) - (t14 * t9));
+    t3 := (x[0] + (k.c[10] - (t1 * k.c[0])));
     t16 := (x[2] + (t0 * k.c[0]));
-    t17 := ((t14 * t11) - (t6 * t13));
-    t18 := (((t3 * t12) + (x[1] * t15)) + (t16 * t17));
-    t19 := (1.0 / t18);
-    t20 := (thdd[1] * t4);
-    t21 := (thd[2] * thd[2]);
-    t22 := ((thdd[2] * t7) + (t8 * t21));
-    t23 := (thd[1] * thd[1]);
-    t24 := (t5 * t23);
-    t25 := (thd[0] * thd[0]);
-    t26 := (((xdd[0] * k.c[17]) - (((t20 + t22) + t24) * k.c[18])) + (k.c[7] * ((thdd[0] * t0) + (t1 * t25))));
-    t27 := ((xdd[1] * k.c[17]) - (((t22 - t20) - t24) * k.c[19]));
-    t28 := ((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t5) + ((thdd[2] * t8) - (t7 * t21))) - (t4 * t23))) - (t0 * t25)))) + (xdd[2] * k.c[17]));
-    t29 := (xdd[0] * k.c[21]);
-    t30 := (k.c[11] - (x[0] * k.c[16]));
-    t31 := (x[1] * k.c[14]);
-    v_tau1 := (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t2) + ((k.c[7] * (xdd[0] * t0)) + (thdd[0] * k.c[9]))) - (((t0 * (k.c[11] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t1))) * (t19 * (((t26 * t12) + (t27 * t15)) + (t28 * t17))))));
-    v_tau2 := (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t4 * (t29 + (xdd[1] * k.c[19]))) + ((t5 * t2) + (thdd[1] * k.c[22]))) - (((t4 * (t30 + t31)) + (k.c[0] * (x[2] * t5))) * (t19 * (((t26 * ((t16 * t11) - (x[1] * t9))) + (t27 * ((t3 * t9) - (t16 * t13)))) + (t28 * ((x[1] * t13) - (t3 * t11))))))));
-    v_tau3 := (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t7 * (t29 + (xdd[1] * k.c[23]))) + ((t8 * t2) + (thdd[2] * k.c[22]))) - (((t7 * (t30 - t31)) + (k.c[0] * (x[2] * t8))) * (t19 * (((t26 * ((x[1] * t10) - (t16 * t6))) + (t27 * ((t16 * t14) - (t3 * t10)))) + (t28 * ((t3 * t6) - (x[1] * t14))))))));
     v_f1 := ((((x[1] * x[1]) + (t3 * t3)) + (t16 * t16)) - k.c[24]);
-    v_f2 := ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - k.c[24]);
-    v_f3 := ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - k.c[24]);
-    v_det_phi_x := t18;
     IF NOT (ABS(v_f1) <= k.c[60]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_f2) <= k.c[60]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_f3) <= k.c[60]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_ESINGULAR;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
-        status := DELTA_EINVAL;
+        status := DELTA_EINCONSISTENT;
     ELSE
-        tau[0] := v_tau1;
-        tau[1] := v_tau2;
-        tau[2] := v_tau3;
+        t14 := (x[0] + (k.c[15] + (t5 * k.c[16])));
+        t6 := (x[1] + (k.c[13] - (t5 * k.c[14])));
+        t10 := (x[2] + (t4 * k.c[0]));
+        v_f2 := ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - k.c[24]);
+        IF NOT (ABS(v_f2) <= k.c[60]) THEN
+            status := DELTA_EINCONSISTENT;
+        ELSE
+            t13 := (x[0] + (k.c[15] + (t8 * k.c[16])));
+            t11 := (x[1] + (k.c[12] + (t8 * k.c[14])));
+            t9 := (x[2] + (t7 * k.c[0]));
+            v_f3 := ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - k.c[24]);
+            IF NOT (ABS(v_f3) <= k.c[60]) THEN
+                status := DELTA_EINCONSISTENT;
+            ELSE
+                t12 := ((t6 * t9) - (t10 * t11));
+                t15 := ((t10 * t13) - (t14 * t9));
+                t17 := ((t14 * t11) - (t6 * t13));
+                t18 := (((t3 * t12) + (x[1] * t15)) + (t16 * t17));
+                v_det_phi_x := t18;
+                IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t2 := ((xdd[2] * k.c[7]) - k.c[8]);
+                    t19 := (1.0 / t18);
+                    t20 := (thdd[1] * t4);
+                    t21 := (thd[2] * thd[2]);
+                    t22 := ((thdd[2] * t7) + (t8 * t21));
+                    t23 := (thd[1] * thd[1]);
+                    t24 := (t5 * t23);
+                    t25 := (thd[0] * thd[0]);
+                    t26 := (((xdd[0] * k.c[17]) - (((t20 + t22) + t24) * k.c[18])) + (k.c[7] * ((thdd[0] * t0) + (t1 * t25))));
+                    t27 := ((xdd[1] * k.c[17]) - (((t22 - t20) - t24) * k.c[19]));
+                    t28 := ((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t5) + ((thdd[2] * t8) - (t7 * t21))) - (t4 * t23))) - (t0 * t25)))) + (xdd[2] * k.c[17]));
+                    t29 := (xdd[0] * k.c[21]);
+                    t30 := (k.c[11] - (x[0] * k.c[16]));
+                    t31 := (x[1] * k.c[14]);
+                    v_tau1 := (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t2) + ((k.c[7] * (xdd[0] * t0)) + (thdd[0] * k.c[9]))) - (((t0 * (k.c[11] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t1))) * (t19 * (((t26 * t12) + (t27 * t15)) + (t28 * t17))))));
+                    v_tau2 := (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t4 * (t29 + (xdd[1] * k.c[19]))) + ((t5 * t2) + (thdd[1] * k.c[22]))) - (((t4 * (t30 + t31)) + (k.c[0] * (x[2] * t5))) * (t19 * (((t26 * ((t16 * t11) - (x[1] * t9))) + (t27 * ((t3 * t9) - (t16 * t13)))) + (t28 * ((x[1] * t13) - (t3 * t11))))))));
+                    v_tau3 := (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t7 * (t29 + (xdd[1] * k.c[23]))) + ((t8 * t2) + (thdd[2] * k.c[22]))) - (((t7 * (t30 - t31)) + (k.c[0] * (x[2] * t8))) * (t19 * (((t26 * ((x[1] * t10) - (t16 * t6))) + (t27 * ((t16 * t14) - (t3 * t10)))) + (t28 * ((t3 * t6) - (x[1] * t14))))))));
+                    IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                        status := DELTA_EINVAL;
+                    ELSE
+                        tau[0] := v_tau1;
+                        tau[1] := v_tau2;
+                        tau[2] := v_tau3;
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_f_tau_mixed := status;
@@ -250,78 +243,70 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-IF NOT (delta_finite(xd[0]) AND delta_finite(xd[1]) AND delta_finite(xd[2])) THEN
+IF NOT (delta_bounded3(x) AND delta_bounded3(xd) AND delta_bounded3(xdd) AND delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd) AND delta_bounded3(h_ext)) THEN
     status := DELTA_EINVAL;
 ELSE
     t0 := SIN(th[0]);
     t1 := COS(th[0]);
-    t2 := ((xdd[2] * k.c[7]) - k.c[8]);
-    t3 := (x[0] + (k.c[10] - (t1 * k.c[0])));
     t4 := SIN(th[1]);
     t5 := COS(th[1]);
-    t6 := (x[1] + (k.c[13] - (t5 * k.c[14])));
     t7 := SIN(th[2]);
     t8 := COS(th[2]);
-    t9 := (x[2] + (t7 * k.c[0]));
-    t10 := (x[2] + (t4 * k.c[0]));
-    t11 := (x[1] + (k.c[12] + (t8 * k.c[14])));
-    t12 := ((t6 * t9) - (t10 * t11));
-    t13 := (x[0] + (k.c[15] + (t8 * k.c[16])));
-    t14 := (x[0] + (k.c[15] + (t5 * k.c[16])));
-    t15 := ((t10 * t13) - (t14 * t9));
+    t3 := (x[0] + (k.c[10] - (t1 * k.c[0])));
     t16 := (x[2] + (t0 * k.c[0]));
-    t17 := ((t14 * t11) - (t6 * t13));
-    t18 := (((t3 * t12) + (x[1] * t15)) + (t16 * t17));
-    t19 := (1.0 / t18);
-    t20 := (thdd[1] * t4);
-    t21 := (thd[2] * thd[2]);
-    t22 := ((thdd[2] * t7) + (t8 * t21));
-    t23 := (thd[1] * thd[1]);
-    t24 := (t5 * t23);
-    t25 := (thd[0] * thd[0]);
-    t26 := ((((xdd[0] * k.c[17]) - (((t20 + t22) + t24) * k.c[18])) + (k.c[7] * ((thdd[0] * t0) + (t1 * t25)))) - h_ext[0]);
-    t27 := (((xdd[1] * k.c[17]) - (((t22 - t20) - t24) * k.c[19])) - h_ext[1]);
-    t28 := (((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t5) + ((thdd[2] * t8) - (t7 * t21))) - (t4 * t23))) - (t0 * t25)))) + (xdd[2] * k.c[17])) - h_ext[2]);
-    t29 := (xdd[0] * k.c[21]);
-    t30 := (k.c[11] - (x[0] * k.c[16]));
-    t31 := (x[1] * k.c[14]);
-    v_tau1 := (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t2) + ((k.c[7] * (xdd[0] * t0)) + (thdd[0] * k.c[9]))) - (((t0 * (k.c[11] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t1))) * (t19 * (((t12 * t26) + (t15 * t27)) + (t17 * t28))))));
-    v_tau2 := (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t4 * (t29 + (xdd[1] * k.c[19]))) + ((t5 * t2) + (thdd[1] * k.c[22]))) - (((t4 * (t30 + t31)) + (k.c[0] * (x[2] * t5))) * (t19 * (((((t16 * t11) - (x[1] * t9)) * t26) + (((t3 * t9) - (t16 * t13)) * t27)) + (((x[1] * t13) - (t3 * t11)) * t28))))));
-    v_tau3 := (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t7 * (t29 + (xdd[1] * k.c[23]))) + ((t8 * t2) + (thdd[2] * k.c[22]))) - (((t7 * (t30 - t31)) + (k.c[0] * (x[2] * t8))) * (t19 * (((((x[1] * t10) - (t16 * t6)) * t26) + (((t16 * t14) - (t3 * t10)) * t27)) + (((t3 * t6) - (x[1] * t14)) * t28))))));
     v_f1 := ((((x[1] * x[1]) + (t3 * t3)) + (t16 * t16)) - k.c[24]);
-    v_f2 := ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - k.c[24]);
-    v_f3 := ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - k.c[24]);
-    v_det_phi_x := t18;
     IF NOT (ABS(v_f1) <= k.c[60]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_f2) <= k.c[60]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_f3) <= k.c[60]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-            status := DELTA_ESINGULAR;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
-        status := DELTA_EINVAL;
+        status := DELTA_EINCONSISTENT;
     ELSE
-        tau[0] := v_tau1;
-        tau[1] := v_tau2;
-        tau[2] := v_tau3;
+        t14 := (x[0] + (k.c[15] + (t5 * k.c[16])));
+        t6 := (x[1] + (k.c[13] - (t5 * k.c[14])));
+        t10 := (x[2] + (t4 * k.c[0]));
+        v_f2 := ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - k.c[24]);
+        IF NOT (ABS(v_f2) <= k.c[60]) THEN
+            status := DELTA_EINCONSISTENT;
+        ELSE
+            t13 := (x[0] + (k.c[15] + (t8 * k.c[16])));
+            t11 := (x[1] + (k.c[12] + (t8 * k.c[14])));
+            t9 := (x[2] + (t7 * k.c[0]));
+            v_f3 := ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - k.c[24]);
+            IF NOT (ABS(v_f3) <= k.c[60]) THEN
+                status := DELTA_EINCONSISTENT;
+            ELSE
+                t12 := ((t6 * t9) - (t10 * t11));
+                t15 := ((t10 * t13) - (t14 * t9));
+                t17 := ((t14 * t11) - (t6 * t13));
+                t18 := (((t3 * t12) + (x[1] * t15)) + (t16 * t17));
+                v_det_phi_x := t18;
+                IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t2 := ((xdd[2] * k.c[7]) - k.c[8]);
+                    t19 := (1.0 / t18);
+                    t20 := (thdd[1] * t4);
+                    t21 := (thd[2] * thd[2]);
+                    t22 := ((thdd[2] * t7) + (t8 * t21));
+                    t23 := (thd[1] * thd[1]);
+                    t24 := (t5 * t23);
+                    t25 := (thd[0] * thd[0]);
+                    t26 := ((((xdd[0] * k.c[17]) - (((t20 + t22) + t24) * k.c[18])) + (k.c[7] * ((thdd[0] * t0) + (t1 * t25)))) - h_ext[0]);
+                    t27 := (((xdd[1] * k.c[17]) - (((t22 - t20) - t24) * k.c[19])) - h_ext[1]);
+                    t28 := (((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t5) + ((thdd[2] * t8) - (t7 * t21))) - (t4 * t23))) - (t0 * t25)))) + (xdd[2] * k.c[17])) - h_ext[2]);
+                    t29 := (xdd[0] * k.c[21]);
+                    t30 := (k.c[11] - (x[0] * k.c[16]));
+                    t31 := (x[1] * k.c[14]);
+                    v_tau1 := (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t2) + ((k.c[7] * (xdd[0] * t0)) + (thdd[0] * k.c[9]))) - (((t0 * (k.c[11] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t1))) * (t19 * (((t12 * t26) + (t15 * t27)) + (t17 * t28))))));
+                    v_tau2 := (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t4 * (t29 + (xdd[1] * k.c[19]))) + ((t5 * t2) + (thdd[1] * k.c[22]))) - (((t4 * (t30 + t31)) + (k.c[0] * (x[2] * t5))) * (t19 * (((((t16 * t11) - (x[1] * t9)) * t26) + (((t3 * t9) - (t16 * t13)) * t27)) + (((x[1] * t13) - (t3 * t11)) * t28))))));
+                    v_tau3 := (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t7 * (t29 + (xdd[1] * k.c[23]))) + ((t8 * t2) + (thdd[2] * k.c[22]))) - (((t7 * (t30 - t31)) + (k.c[0] * (x[2] * t8))) * (t19 * (((((x[1] * t10) - (t16 * t6)) * t26) + (((t16 * t14) - (t3 * t10)) * t27)) + (((t3 * t6) - (x[1] * t14)) * t28))))));
+                    IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                        status := DELTA_EINVAL;
+                    ELSE
+                        tau[0] := v_tau1;
+                        tau[1] := v_tau2;
+                        tau[2] := v_tau3;
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_f_tau_mixed_ext := status;
@@ -360,126 +345,124 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[2]);
-t3 := COS(th[2]);
-t4 := (k.c[12] + (t3 * k.c[14]));
-t5 := SIN(th[1]);
-t6 := COS(th[1]);
-t7 := (t6 * k.c[16]);
-t8 := (k.c[0] * t1);
-t9 := (k.c[27] - t8);
-t10 := (k.c[12] + (t6 * k.c[14]));
-t11 := (t9 - (t3 * k.c[16]));
-t12 := ((t4 * (t7 - t9)) - (t10 * t11));
-t13 := (k.c[0] * (t0 - t2));
-t14 := (k.c[0] * (t0 - t5));
-t15 := ((t10 * t13) + (t4 * t14));
-t16 := (0.5 / t12);
-t17 := (t9 - t7);
-t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
-t21 := ((t14 * t11) - (t17 * t13));
-t22 := (t16 * ((t17 * t19) - (t11 * t18)));
-t23 := ((t15 * t20) + (t21 * t22));
-t24 := (t12 * t12);
-t25 := (((t15 * t15) + (t21 * t21)) + t24);
-t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
-t27 := (delta_sign(t12) * SQRT(t26));
-t28 := (t27 * (1.0 / t26));
-t29 := ((t23 + t27) * (1.0 / t25));
-t30 := (t15 * t29);
-t31 := (t22 - (t21 * t29));
-t32 := ((t4 * (t30 - t20)) - (t11 * t31));
-t33 := (t20 - t30);
-t34 := ((t17 * t31) - (t10 * t33));
-t35 := ((t12 - t32) - t34);
-t36 := (t12 * t29);
-t37 := ((t11 * t36) + (t13 * t33));
-t38 := ((t14 * t33) + (t17 * t36));
-t39 := ((t21 + t37) - t38);
-t40 := ((t0 * t33) - (t1 * t36));
-t41 := (k.c[0] * t28);
-t42 := (t40 * t41);
-t43 := (thd[0] * t42);
-t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
-t45 := (t36 + t14);
-t46 := ((t5 * t44) - (t6 * t45));
-t47 := (t46 * t41);
-t48 := (thd[1] * t47);
-t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
-t50 := (t36 + t13);
-t51 := ((t2 * t49) - (t3 * t50));
-t52 := (t51 * t41);
-t53 := (thd[2] * t52);
-t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-t55 := ((t13 * t31) - (t4 * t36));
-t56 := ((t10 * t36) + (t14 * t31));
-t57 := ((t15 - t55) + t56);
-t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
-t62 := (0.8660254037844386 * t54);
-t63 := (0.5 * t58);
-t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-t66 := (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
-t67 := ((k.c[7] * t66) - k.c[8]);
-t68 := (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
-t69 := (thd[0] * thd[0]);
-t70 := (thdd[1] * t5);
-t71 := (thd[2] * thd[2]);
-t72 := ((thdd[2] * t2) + (t3 * t71));
-t73 := (thd[1] * thd[1]);
-t74 := (t6 * t73);
-t75 := ((k.c[7] * ((thdd[0] * t0) + (t1 * t69))) + ((k.c[17] * t68) - (((t70 + t72) + t74) * k.c[18])));
-t76 := (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
-t77 := ((k.c[17] * t76) - (((t72 - t70) - t74) * k.c[19]));
-t78 := ((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (k.c[17] * t66));
-t79 := (k.c[21] * t68);
-v_tau1 := ((((t1 * t67) + ((thdd[0] * k.c[9]) + (k.c[7] * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
-v_tau2 := ((((t5 * (t79 + (k.c[19] * t76))) + ((thdd[1] * k.c[22]) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
-v_tau3 := ((((t2 * (t79 + (k.c[23] * t76))) + ((thdd[2] * k.c[22]) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
-v_gram_z := (t24 * t25);
-v_fk_disc := t26;
-v_det_phi_x := (-t27);
-IF NOT (ABS(v_gram_z) > k.c[62]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    tau[0] := v_tau1;
-    tau[1] := v_tau2;
-    tau[2] := v_tau3;
-    IF with_state THEN
-        x_out[0] := ((k.c[26] + t8) + t33);
-        x_out[1] := t31;
-        x_out[2] := ((k.c[29] * t0) - t36);
-        xd_out[0] := t58;
-        xd_out[1] := t54;
-        xd_out[2] := t59;
-        xdd_out[0] := t68;
-        xdd_out[1] := t76;
-        xdd_out[2] := t66;
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[2]);
+    t3 := COS(th[2]);
+    t5 := SIN(th[1]);
+    t6 := COS(th[1]);
+    t4 := (k.c[12] + (t3 * k.c[14]));
+    t7 := (t6 * k.c[16]);
+    t8 := (k.c[0] * t1);
+    t9 := (k.c[27] - t8);
+    t10 := (k.c[12] + (t6 * k.c[14]));
+    t11 := (t9 - (t3 * k.c[16]));
+    t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+    t24 := (t12 * t12);
+    t13 := (k.c[0] * (t0 - t2));
+    t14 := (k.c[0] * (t0 - t5));
+    t15 := ((t10 * t13) + (t4 * t14));
+    t17 := (t9 - t7);
+    t21 := ((t14 * t11) - (t17 * t13));
+    t25 := (((t15 * t15) + (t21 * t21)) + t24);
+    v_gram_z := (t24 * t25);
+    IF NOT (ABS(v_gram_z) > k.c[62]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t16 := (0.5 / t12);
+        t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+        t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+        t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
+        t22 := (t16 * ((t17 * t19) - (t11 * t18)));
+        t23 := ((t15 * t20) + (t21 * t22));
+        t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
+        v_fk_disc := t26;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t27 := (delta_sign(t12) * SQRT(t26));
+            v_det_phi_x := (-t27);
+            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t28 := (t27 * (1.0 / t26));
+                t29 := ((t23 + t27) * (1.0 / t25));
+                t30 := (t15 * t29);
+                t31 := (t22 - (t21 * t29));
+                t32 := ((t4 * (t30 - t20)) - (t11 * t31));
+                t33 := (t20 - t30);
+                t34 := ((t17 * t31) - (t10 * t33));
+                t35 := ((t12 - t32) - t34);
+                t36 := (t12 * t29);
+                t37 := ((t11 * t36) + (t13 * t33));
+                t38 := ((t14 * t33) + (t17 * t36));
+                t39 := ((t21 + t37) - t38);
+                t40 := ((t0 * t33) - (t1 * t36));
+                t41 := (k.c[0] * t28);
+                t42 := (t40 * t41);
+                t43 := (thd[0] * t42);
+                t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
+                t45 := (t36 + t14);
+                t46 := ((t5 * t44) - (t6 * t45));
+                t47 := (t46 * t41);
+                t48 := (thd[1] * t47);
+                t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
+                t50 := (t36 + t13);
+                t51 := ((t2 * t49) - (t3 * t50));
+                t52 := (t51 * t41);
+                t53 := (thd[2] * t52);
+                t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+                t55 := ((t13 * t31) - (t4 * t36));
+                t56 := ((t10 * t36) + (t14 * t31));
+                t57 := ((t15 - t55) + t56);
+                t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+                t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+                t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+                t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
+                t62 := (0.8660254037844386 * t54);
+                t63 := (0.5 * t58);
+                t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+                t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+                t66 := (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
+                t67 := ((k.c[7] * t66) - k.c[8]);
+                t68 := (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
+                t69 := (thd[0] * thd[0]);
+                t70 := (thdd[1] * t5);
+                t71 := (thd[2] * thd[2]);
+                t72 := ((thdd[2] * t2) + (t3 * t71));
+                t73 := (thd[1] * thd[1]);
+                t74 := (t6 * t73);
+                t75 := ((k.c[7] * ((thdd[0] * t0) + (t1 * t69))) + ((k.c[17] * t68) - (((t70 + t72) + t74) * k.c[18])));
+                t76 := (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
+                t77 := ((k.c[17] * t76) - (((t72 - t70) - t74) * k.c[19]));
+                t78 := ((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (k.c[17] * t66));
+                t79 := (k.c[21] * t68);
+                v_tau1 := ((((t1 * t67) + ((thdd[0] * k.c[9]) + (k.c[7] * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
+                v_tau2 := ((((t5 * (t79 + (k.c[19] * t76))) + ((thdd[1] * k.c[22]) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
+                v_tau3 := ((((t2 * (t79 + (k.c[23] * t76))) + ((thdd[2] * k.c[22]) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
+                IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                    status := DELTA_EINVAL;
+                ELSE
+                    tau[0] := v_tau1;
+                    tau[1] := v_tau2;
+                    tau[2] := v_tau3;
+                    IF with_state THEN
+                        x_out[0] := ((k.c[26] + t8) + t33);
+                        x_out[1] := t31;
+                        x_out[2] := ((k.c[29] * t0) - t36);
+                        xd_out[0] := t58;
+                        xd_out[1] := t54;
+                        xd_out[2] := t59;
+                        xdd_out[0] := t68;
+                        xdd_out[1] := t76;
+                        xdd_out[2] := t66;
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_f_tau_joint := status;
@@ -519,126 +502,124 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[2]);
-t3 := COS(th[2]);
-t4 := (k.c[12] + (t3 * k.c[14]));
-t5 := SIN(th[1]);
-t6 := COS(th[1]);
-t7 := (t6 * k.c[16]);
-t8 := (k.c[0] * t1);
-t9 := (k.c[27] - t8);
-t10 := (k.c[12] + (t6 * k.c[14]));
-t11 := (t9 - (t3 * k.c[16]));
-t12 := ((t4 * (t7 - t9)) - (t10 * t11));
-t13 := (k.c[0] * (t0 - t2));
-t14 := (k.c[0] * (t0 - t5));
-t15 := ((t10 * t13) + (t4 * t14));
-t16 := (0.5 / t12);
-t17 := (t9 - t7);
-t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
-t21 := ((t14 * t11) - (t17 * t13));
-t22 := (t16 * ((t17 * t19) - (t11 * t18)));
-t23 := ((t15 * t20) + (t21 * t22));
-t24 := (t12 * t12);
-t25 := (((t15 * t15) + (t21 * t21)) + t24);
-t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
-t27 := (delta_sign(t12) * SQRT(t26));
-t28 := (t27 * (1.0 / t26));
-t29 := ((t23 + t27) * (1.0 / t25));
-t30 := (t15 * t29);
-t31 := (t22 - (t21 * t29));
-t32 := ((t4 * (t30 - t20)) - (t11 * t31));
-t33 := (t20 - t30);
-t34 := ((t17 * t31) - (t10 * t33));
-t35 := ((t12 - t32) - t34);
-t36 := (t12 * t29);
-t37 := ((t11 * t36) + (t13 * t33));
-t38 := ((t14 * t33) + (t17 * t36));
-t39 := ((t21 + t37) - t38);
-t40 := ((t0 * t33) - (t1 * t36));
-t41 := (k.c[0] * t28);
-t42 := (t40 * t41);
-t43 := (thd[0] * t42);
-t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
-t45 := (t36 + t14);
-t46 := ((t5 * t44) - (t6 * t45));
-t47 := (t46 * t41);
-t48 := (thd[1] * t47);
-t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
-t50 := (t36 + t13);
-t51 := ((t2 * t49) - (t3 * t50));
-t52 := (t51 * t41);
-t53 := (thd[2] * t52);
-t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-t55 := ((t13 * t31) - (t4 * t36));
-t56 := ((t10 * t36) + (t14 * t31));
-t57 := ((t15 - t55) + t56);
-t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
-t62 := (0.8660254037844386 * t54);
-t63 := (0.5 * t58);
-t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-t66 := (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
-t67 := ((k.c[7] * t66) - k.c[8]);
-t68 := (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
-t69 := (thd[0] * thd[0]);
-t70 := (thdd[1] * t5);
-t71 := (thd[2] * thd[2]);
-t72 := ((thdd[2] * t2) + (t3 * t71));
-t73 := (thd[1] * thd[1]);
-t74 := (t6 * t73);
-t75 := (((k.c[7] * ((thdd[0] * t0) + (t1 * t69))) + ((k.c[17] * t68) - (((t70 + t72) + t74) * k.c[18]))) - h_ext[0]);
-t76 := (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
-t77 := (((k.c[17] * t76) - (((t72 - t70) - t74) * k.c[19])) - h_ext[1]);
-t78 := (((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (k.c[17] * t66)) - h_ext[2]);
-t79 := (k.c[21] * t68);
-v_tau1 := ((((t1 * t67) + ((thdd[0] * k.c[9]) + (k.c[7] * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
-v_tau2 := ((((t5 * (t79 + (k.c[19] * t76))) + ((thdd[1] * k.c[22]) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
-v_tau3 := ((((t2 * (t79 + (k.c[23] * t76))) + ((thdd[2] * k.c[22]) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
-v_gram_z := (t24 * t25);
-v_fk_disc := t26;
-v_det_phi_x := (-t27);
-IF NOT (ABS(v_gram_z) > k.c[62]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd) AND delta_bounded3(h_ext)) THEN
     status := DELTA_EINVAL;
 ELSE
-    tau[0] := v_tau1;
-    tau[1] := v_tau2;
-    tau[2] := v_tau3;
-    IF with_state THEN
-        x_out[0] := ((k.c[26] + t8) + t33);
-        x_out[1] := t31;
-        x_out[2] := ((k.c[29] * t0) - t36);
-        xd_out[0] := t58;
-        xd_out[1] := t54;
-        xd_out[2] := t59;
-        xdd_out[0] := t68;
-        xdd_out[1] := t76;
-        xdd_out[2] := t66;
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[2]);
+    t3 := COS(th[2]);
+    t5 := SIN(th[1]);
+    t6 := COS(th[1]);
+    t4 := (k.c[12] + (t3 * k.c[14]));
+    t7 := (t6 * k.c[16]);
+    t8 := (k.c[0] * t1);
+    t9 := (k.c[27] - t8);
+    t10 := (k.c[12] + (t6 * k.c[14]));
+    t11 := (t9 - (t3 * k.c[16]));
+    t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+    t24 := (t12 * t12);
+    t13 := (k.c[0] * (t0 - t2));
+    t14 := (k.c[0] * (t0 - t5));
+    t15 := ((t10 * t13) + (t4 * t14));
+    t17 := (t9 - t7);
+    t21 := ((t14 * t11) - (t17 * t13));
+    t25 := (((t15 * t15) + (t21 * t21)) + t24);
+    v_gram_z := (t24 * t25);
+    IF NOT (ABS(v_gram_z) > k.c[62]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t16 := (0.5 / t12);
+        t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+        t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+        t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
+        t22 := (t16 * ((t17 * t19) - (t11 * t18)));
+        t23 := ((t15 * t20) + (t21 * t22));
+        t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
+        v_fk_disc := t26;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t27 := (delta_sign(t12) * SQRT(t26));
+            v_det_phi_x := (-t27);
+            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t28 := (t27 * (1.0 / t26));
+                t29 := ((t23 + t27) * (1.0 / t25));
+                t30 := (t15 * t29);
+                t31 := (t22 - (t21 * t29));
+                t32 := ((t4 * (t30 - t20)) - (t11 * t31));
+                t33 := (t20 - t30);
+                t34 := ((t17 * t31) - (t10 * t33));
+                t35 := ((t12 - t32) - t34);
+                t36 := (t12 * t29);
+                t37 := ((t11 * t36) + (t13 * t33));
+                t38 := ((t14 * t33) + (t17 * t36));
+                t39 := ((t21 + t37) - t38);
+                t40 := ((t0 * t33) - (t1 * t36));
+                t41 := (k.c[0] * t28);
+                t42 := (t40 * t41);
+                t43 := (thd[0] * t42);
+                t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
+                t45 := (t36 + t14);
+                t46 := ((t5 * t44) - (t6 * t45));
+                t47 := (t46 * t41);
+                t48 := (thd[1] * t47);
+                t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
+                t50 := (t36 + t13);
+                t51 := ((t2 * t49) - (t3 * t50));
+                t52 := (t51 * t41);
+                t53 := (thd[2] * t52);
+                t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+                t55 := ((t13 * t31) - (t4 * t36));
+                t56 := ((t10 * t36) + (t14 * t31));
+                t57 := ((t15 - t55) + t56);
+                t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+                t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+                t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+                t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
+                t62 := (0.8660254037844386 * t54);
+                t63 := (0.5 * t58);
+                t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+                t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+                t66 := (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
+                t67 := ((k.c[7] * t66) - k.c[8]);
+                t68 := (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
+                t69 := (thd[0] * thd[0]);
+                t70 := (thdd[1] * t5);
+                t71 := (thd[2] * thd[2]);
+                t72 := ((thdd[2] * t2) + (t3 * t71));
+                t73 := (thd[1] * thd[1]);
+                t74 := (t6 * t73);
+                t75 := (((k.c[7] * ((thdd[0] * t0) + (t1 * t69))) + ((k.c[17] * t68) - (((t70 + t72) + t74) * k.c[18]))) - h_ext[0]);
+                t76 := (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
+                t77 := (((k.c[17] * t76) - (((t72 - t70) - t74) * k.c[19])) - h_ext[1]);
+                t78 := (((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (k.c[17] * t66)) - h_ext[2]);
+                t79 := (k.c[21] * t68);
+                v_tau1 := ((((t1 * t67) + ((thdd[0] * k.c[9]) + (k.c[7] * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
+                v_tau2 := ((((t5 * (t79 + (k.c[19] * t76))) + ((thdd[1] * k.c[22]) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
+                v_tau3 := ((((t2 * (t79 + (k.c[23] * t76))) + ((thdd[2] * k.c[22]) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
+                IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                    status := DELTA_EINVAL;
+                ELSE
+                    tau[0] := v_tau1;
+                    tau[1] := v_tau2;
+                    tau[2] := v_tau3;
+                    IF with_state THEN
+                        x_out[0] := ((k.c[26] + t8) + t33);
+                        x_out[1] := t31;
+                        x_out[2] := ((k.c[29] * t0) - t36);
+                        xd_out[0] := t58;
+                        xd_out[1] := t54;
+                        xd_out[2] := t59;
+                        xdd_out[0] := t68;
+                        xdd_out[1] := t76;
+                        xdd_out[2] := t66;
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_f_tau_joint_ext := status;
@@ -677,145 +658,151 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := ((xdd[2] * k.c[7]) - k.c[8]);
-t1 := (x[2] * x[2]);
-t2 := (x[0] - k.c[26]);
-t3 := (t2 * t2);
-t4 := (t1 + t3);
-t5 := (1.0 / t4);
-t6 := ((((t1 + ((x[1] * x[1]) + t3)) + k.c[30]) - k.c[24]) * k.c[31]);
-t7 := SQRT(t1);
-t8 := (t4 - (t6 * t6));
-t9 := SQRT(t8);
-t10 := (t5 * ((t2 * t6) + (t7 * t9)));
-t11 := (x[2] / t7);
-t12 := (t11 * t9);
-t13 := (t5 * ((t2 * t12) - (x[2] * t6)));
-t14 := (x[0] + (k.c[10] - (k.c[0] * t10)));
-t15 := (x[2] + (k.c[0] * t13));
-t16 := (k.c[0] * t12);
-t17 := ((((x[1] * xd[1]) + (xd[0] * t14)) + (xd[2] * t15)) / t16);
-t18 := (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
-t19 := ((((k.c[0] * t17) * ((2.0 * ((xd[0] * t13) + (xd[2] * t10))) - (t6 * t17))) - (t18 + (((x[1] * xdd[1]) + (xdd[0] * t14)) + (xdd[2] * t15)))) / t16);
-t20 := (x[1] * 0.8660254037844386);
-t21 := (x[0] * 0.5);
-t22 := ((t20 - t21) - k.c[26]);
-t23 := (t1 + (t22 * t22));
-t24 := (1.0 / t23);
-t25 := (x[0] * (x[0] - k.c[10]));
-t26 := (t1 + k.c[33]);
-t27 := ((t25 + ((x[1] * (x[1] + k.c[32])) + t26)) * k.c[31]);
-t28 := (t23 - (t27 * t27));
-t29 := SQRT(t28);
-t30 := (t24 * ((t22 * t27) + (t7 * t29)));
-t31 := (x[1] + (k.c[13] - (k.c[14] * t30)));
-t32 := ((k.c[10] - t21) - t20);
-t33 := (t1 + (t32 * t32));
-t34 := (1.0 / t33);
-t35 := ((t25 + (t26 + (x[1] * (x[1] - k.c[32])))) * k.c[31]);
-t36 := (t33 - (t35 * t35));
-t37 := SQRT(t36);
-t38 := (t11 * t37);
-t39 := (t34 * ((t32 * t38) - (x[2] * t35)));
-t40 := (x[2] + (k.c[0] * t39));
-t41 := (t11 * t29);
-t42 := (t24 * ((t22 * t41) - (x[2] * t27)));
-t43 := (x[2] + (k.c[0] * t42));
-t44 := (t34 * ((t32 * t35) + (t7 * t37)));
-t45 := (x[1] + (k.c[12] + (k.c[14] * t44)));
-t46 := ((t31 * t40) - (t43 * t45));
-t47 := (x[0] + (k.c[15] + (k.c[16] * t44)));
-t48 := (x[0] + (k.c[15] + (k.c[16] * t30)));
-t49 := ((t43 * t47) - (t48 * t40));
-t50 := ((t48 * t45) - (t31 * t47));
-t51 := (((t14 * t46) + (x[1] * t49)) + (t15 * t50));
-t52 := (1.0 / t51);
-t53 := (k.c[0] * t41);
-t54 := ((((xd[0] * t48) + (xd[1] * t31)) + (xd[2] * t43)) / t53);
-t55 := (xd[1] * 0.8660254037844386);
-t56 := (xd[0] * 0.5);
-t57 := ((((k.c[0] * t54) * ((2.0 * ((t42 * (t55 - t56)) + (xd[2] * t30))) - (t27 * t54))) - (t18 + (((xdd[0] * t48) + (xdd[1] * t31)) + (xdd[2] * t43)))) / t53);
-t58 := (t42 * t57);
-t59 := (k.c[0] * t38);
-t60 := ((((xd[0] * t47) + (xd[1] * t45)) + (xd[2] * t40)) / t59);
-t61 := ((((k.c[0] * t60) * ((2.0 * ((xd[2] * t44) - (t39 * (t56 + t55)))) - (t35 * t60))) - (t18 + (((xdd[0] * t47) + (xdd[1] * t45)) + (xdd[2] * t40)))) / t59);
-t62 := (t60 * t60);
-t63 := ((t39 * t61) + (t44 * t62));
-t64 := (t54 * t54);
-t65 := (t30 * t64);
-t66 := (t17 * t17);
-t67 := (((xdd[0] * k.c[17]) - (k.c[18] * ((t58 + t63) + t65))) + (k.c[7] * ((t13 * t19) + (t10 * t66))));
-t68 := ((xdd[1] * k.c[17]) - (k.c[19] * ((t63 - t58) - t65)));
-t69 := ((xdd[2] * k.c[17]) + (k.c[20] + (k.c[7] * (((t10 * t19) + (((t30 * t57) + ((t44 * t61) - (t39 * t62))) - (t42 * t64))) - (t13 * t66)))));
-t70 := (xdd[0] * k.c[21]);
-v_tau1 := ((((t0 * t10) + ((k.c[7] * (xdd[0] * t13)) + (k.c[9] * t19))) - (t16 * (t52 * (((t67 * t46) + (t68 * t49)) + (t69 * t50))))) - ((k.c[1] * t17) + (k.c[4] * delta_sign(t17))));
-v_tau2 := (((((t70 + (xdd[1] * k.c[19])) * t42) + ((t0 * t30) + (k.c[22] * t57))) - (t53 * (t52 * (((t67 * ((t15 * t45) - (x[1] * t40))) + (t68 * ((t14 * t40) - (t15 * t47)))) + (t69 * ((x[1] * t47) - (t14 * t45))))))) - ((k.c[2] * t54) + (k.c[5] * delta_sign(t54))));
-v_tau3 := (((((t70 + (xdd[1] * k.c[23])) * t39) + ((t0 * t44) + (k.c[22] * t61))) - (t59 * (t52 * (((t67 * ((x[1] * t43) - (t15 * t31))) + (t68 * ((t15 * t48) - (t14 * t43)))) + (t69 * ((t14 * t31) - (x[1] * t48))))))) - ((k.c[3] * t60) + (k.c[6] * delta_sign(t60))));
-v_disc1 := t8;
-v_disc2 := t28;
-v_disc3 := t36;
-v_pivot1 := t16;
-v_pivot2 := t53;
-v_pivot3 := t59;
-v_det_phi_x := t51;
-IF NOT (v_disc1 >= k.c[63]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_disc2 >= k.c[63]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_disc3 >= k.c[63]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot1) > k.c[64]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot2) > k.c[64]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot3) > k.c[64]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+IF NOT (delta_bounded3(x) AND delta_bounded3(xd) AND delta_bounded3(xdd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    tau[0] := v_tau1;
-    tau[1] := v_tau2;
-    tau[2] := v_tau3;
-    IF with_state THEN
-        th_out[0] := delta_atan2(t13, t10);
-        th_out[1] := delta_atan2(t42, t30);
-        th_out[2] := delta_atan2(t39, t44);
-        thd_out[0] := (-t17);
-        thd_out[1] := (-t54);
-        thd_out[2] := (-t60);
-        thdd_out[0] := t19;
-        thdd_out[1] := t57;
-        thdd_out[2] := t61;
+    t1 := (x[2] * x[2]);
+    t2 := (x[0] - k.c[26]);
+    t3 := (t2 * t2);
+    t4 := (t1 + t3);
+    t6 := ((((t1 + ((x[1] * x[1]) + t3)) + k.c[30]) - k.c[24]) * k.c[31]);
+    t8 := (t4 - (t6 * t6));
+    v_disc1 := t8;
+    IF NOT (v_disc1 >= k.c[63]) THEN
+        status := DELTA_EUNREACHABLE;
+    ELSE
+        t20 := (x[1] * 0.8660254037844386);
+        t21 := (x[0] * 0.5);
+        t22 := ((t20 - t21) - k.c[26]);
+        t23 := (t1 + (t22 * t22));
+        t25 := (x[0] * (x[0] - k.c[10]));
+        t26 := (t1 + k.c[33]);
+        t27 := ((t25 + ((x[1] * (x[1] + k.c[32])) + t26)) * k.c[31]);
+        t28 := (t23 - (t27 * t27));
+        v_disc2 := t28;
+        IF NOT (v_disc2 >= k.c[63]) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t32 := ((k.c[10] - t21) - t20);
+            t33 := (t1 + (t32 * t32));
+            t35 := ((t25 + (t26 + (x[1] * (x[1] - k.c[32])))) * k.c[31]);
+            t36 := (t33 - (t35 * t35));
+            v_disc3 := t36;
+            IF NOT (v_disc3 >= k.c[63]) THEN
+                status := DELTA_EUNREACHABLE;
+            ELSE
+                t7 := SQRT(t1);
+                IF NOT (t7 <> 0.0) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t11 := (x[2] / t7);
+                    IF NOT (t8 >= 0.0) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t9 := SQRT(t8);
+                        t12 := (t11 * t9);
+                        t16 := (k.c[0] * t12);
+                        v_pivot1 := t16;
+                        IF NOT (ABS(v_pivot1) > k.c[64]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            IF NOT (t28 >= 0.0) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t29 := SQRT(t28);
+                                t41 := (t11 * t29);
+                                t53 := (k.c[0] * t41);
+                                v_pivot2 := t53;
+                                IF NOT (ABS(v_pivot2) > k.c[64]) THEN
+                                    status := DELTA_ESINGULAR;
+                                ELSE
+                                    IF NOT (t36 >= 0.0) THEN
+                                        status := DELTA_ESINGULAR;
+                                    ELSE
+                                        t37 := SQRT(t36);
+                                        t38 := (t11 * t37);
+                                        t59 := (k.c[0] * t38);
+                                        v_pivot3 := t59;
+                                        IF NOT (ABS(v_pivot3) > k.c[64]) THEN
+                                            status := DELTA_ESINGULAR;
+                                        ELSE
+                                            t5 := (1.0 / t4);
+                                            t10 := (t5 * ((t2 * t6) + (t7 * t9)));
+                                            t14 := (x[0] + (k.c[10] - (k.c[0] * t10)));
+                                            t24 := (1.0 / t23);
+                                            t30 := (t24 * ((t22 * t27) + (t7 * t29)));
+                                            t31 := (x[1] + (k.c[13] - (k.c[14] * t30)));
+                                            t34 := (1.0 / t33);
+                                            t39 := (t34 * ((t32 * t38) - (x[2] * t35)));
+                                            t40 := (x[2] + (k.c[0] * t39));
+                                            t42 := (t24 * ((t22 * t41) - (x[2] * t27)));
+                                            t43 := (x[2] + (k.c[0] * t42));
+                                            t44 := (t34 * ((t32 * t35) + (t7 * t37)));
+                                            t45 := (x[1] + (k.c[12] + (k.c[14] * t44)));
+                                            t46 := ((t31 * t40) - (t43 * t45));
+                                            t47 := (x[0] + (k.c[15] + (k.c[16] * t44)));
+                                            t48 := (x[0] + (k.c[15] + (k.c[16] * t30)));
+                                            t49 := ((t43 * t47) - (t48 * t40));
+                                            t13 := (t5 * ((t2 * t12) - (x[2] * t6)));
+                                            t15 := (x[2] + (k.c[0] * t13));
+                                            t50 := ((t48 * t45) - (t31 * t47));
+                                            t51 := (((t14 * t46) + (x[1] * t49)) + (t15 * t50));
+                                            v_det_phi_x := t51;
+                                            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                                                status := DELTA_ESINGULAR;
+                                            ELSE
+                                                t0 := ((xdd[2] * k.c[7]) - k.c[8]);
+                                                t17 := ((((x[1] * xd[1]) + (xd[0] * t14)) + (xd[2] * t15)) / t16);
+                                                t18 := (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
+                                                t19 := ((((k.c[0] * t17) * ((2.0 * ((xd[0] * t13) + (xd[2] * t10))) - (t6 * t17))) - (t18 + (((x[1] * xdd[1]) + (xdd[0] * t14)) + (xdd[2] * t15)))) / t16);
+                                                t52 := (1.0 / t51);
+                                                t54 := ((((xd[0] * t48) + (xd[1] * t31)) + (xd[2] * t43)) / t53);
+                                                t55 := (xd[1] * 0.8660254037844386);
+                                                t56 := (xd[0] * 0.5);
+                                                t57 := ((((k.c[0] * t54) * ((2.0 * ((t42 * (t55 - t56)) + (xd[2] * t30))) - (t27 * t54))) - (t18 + (((xdd[0] * t48) + (xdd[1] * t31)) + (xdd[2] * t43)))) / t53);
+                                                t58 := (t42 * t57);
+                                                t60 := ((((xd[0] * t47) + (xd[1] * t45)) + (xd[2] * t40)) / t59);
+                                                t61 := ((((k.c[0] * t60) * ((2.0 * ((xd[2] * t44) - (t39 * (t56 + t55)))) - (t35 * t60))) - (t18 + (((xdd[0] * t47) + (xdd[1] * t45)) + (xdd[2] * t40)))) / t59);
+                                                t62 := (t60 * t60);
+                                                t63 := ((t39 * t61) + (t44 * t62));
+                                                t64 := (t54 * t54);
+                                                t65 := (t30 * t64);
+                                                t66 := (t17 * t17);
+                                                t67 := (((xdd[0] * k.c[17]) - (k.c[18] * ((t58 + t63) + t65))) + (k.c[7] * ((t13 * t19) + (t10 * t66))));
+                                                t68 := ((xdd[1] * k.c[17]) - (k.c[19] * ((t63 - t58) - t65)));
+                                                t69 := ((xdd[2] * k.c[17]) + (k.c[20] + (k.c[7] * (((t10 * t19) + (((t30 * t57) + ((t44 * t61) - (t39 * t62))) - (t42 * t64))) - (t13 * t66)))));
+                                                t70 := (xdd[0] * k.c[21]);
+                                                v_tau1 := ((((t0 * t10) + ((k.c[7] * (xdd[0] * t13)) + (k.c[9] * t19))) - (t16 * (t52 * (((t67 * t46) + (t68 * t49)) + (t69 * t50))))) - ((k.c[1] * t17) + (k.c[4] * delta_sign(t17))));
+                                                v_tau2 := (((((t70 + (xdd[1] * k.c[19])) * t42) + ((t0 * t30) + (k.c[22] * t57))) - (t53 * (t52 * (((t67 * ((t15 * t45) - (x[1] * t40))) + (t68 * ((t14 * t40) - (t15 * t47)))) + (t69 * ((x[1] * t47) - (t14 * t45))))))) - ((k.c[2] * t54) + (k.c[5] * delta_sign(t54))));
+                                                v_tau3 := (((((t70 + (xdd[1] * k.c[23])) * t39) + ((t0 * t44) + (k.c[22] * t61))) - (t59 * (t52 * (((t67 * ((x[1] * t43) - (t15 * t31))) + (t68 * ((t15 * t48) - (t14 * t43)))) + (t69 * ((t14 * t31) - (x[1] * t48))))))) - ((k.c[3] * t60) + (k.c[6] * delta_sign(t60))));
+                                                IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                                                    status := DELTA_EINVAL;
+                                                ELSE
+                                                    tau[0] := v_tau1;
+                                                    tau[1] := v_tau2;
+                                                    tau[2] := v_tau3;
+                                                    IF with_state THEN
+                                                        th_out[0] := delta_atan2(t13, t10);
+                                                        th_out[1] := delta_atan2(t42, t30);
+                                                        th_out[2] := delta_atan2(t39, t44);
+                                                        thd_out[0] := (-t17);
+                                                        thd_out[1] := (-t54);
+                                                        thd_out[2] := (-t60);
+                                                        thdd_out[0] := t19;
+                                                        thdd_out[1] := t57;
+                                                        thdd_out[2] := t61;
+                                                    END_IF
+                                                END_IF
+                                            END_IF
+                                        END_IF
+                                    END_IF
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_f_tau_cartesian := status;
@@ -855,145 +842,151 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := ((xdd[2] * k.c[7]) - k.c[8]);
-t1 := (x[2] * x[2]);
-t2 := (x[0] - k.c[26]);
-t3 := (t2 * t2);
-t4 := (t1 + t3);
-t5 := (1.0 / t4);
-t6 := ((((t1 + ((x[1] * x[1]) + t3)) + k.c[30]) - k.c[24]) * k.c[31]);
-t7 := SQRT(t1);
-t8 := (t4 - (t6 * t6));
-t9 := SQRT(t8);
-t10 := (t5 * ((t2 * t6) + (t7 * t9)));
-t11 := (x[2] / t7);
-t12 := (t11 * t9);
-t13 := (t5 * ((t2 * t12) - (x[2] * t6)));
-t14 := (x[0] + (k.c[10] - (k.c[0] * t10)));
-t15 := (x[2] + (k.c[0] * t13));
-t16 := (k.c[0] * t12);
-t17 := ((((x[1] * xd[1]) + (xd[0] * t14)) + (xd[2] * t15)) / t16);
-t18 := (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
-t19 := ((((k.c[0] * t17) * ((2.0 * ((xd[0] * t13) + (xd[2] * t10))) - (t6 * t17))) - (t18 + (((x[1] * xdd[1]) + (xdd[0] * t14)) + (xdd[2] * t15)))) / t16);
-t20 := (x[1] * 0.8660254037844386);
-t21 := (x[0] * 0.5);
-t22 := ((t20 - t21) - k.c[26]);
-t23 := (t1 + (t22 * t22));
-t24 := (1.0 / t23);
-t25 := (x[0] * (x[0] - k.c[10]));
-t26 := (t1 + k.c[33]);
-t27 := ((t25 + ((x[1] * (x[1] + k.c[32])) + t26)) * k.c[31]);
-t28 := (t23 - (t27 * t27));
-t29 := SQRT(t28);
-t30 := (t24 * ((t22 * t27) + (t7 * t29)));
-t31 := (x[1] + (k.c[13] - (k.c[14] * t30)));
-t32 := ((k.c[10] - t21) - t20);
-t33 := (t1 + (t32 * t32));
-t34 := (1.0 / t33);
-t35 := ((t25 + (t26 + (x[1] * (x[1] - k.c[32])))) * k.c[31]);
-t36 := (t33 - (t35 * t35));
-t37 := SQRT(t36);
-t38 := (t11 * t37);
-t39 := (t34 * ((t32 * t38) - (x[2] * t35)));
-t40 := (x[2] + (k.c[0] * t39));
-t41 := (t11 * t29);
-t42 := (t24 * ((t22 * t41) - (x[2] * t27)));
-t43 := (x[2] + (k.c[0] * t42));
-t44 := (t34 * ((t32 * t35) + (t7 * t37)));
-t45 := (x[1] + (k.c[12] + (k.c[14] * t44)));
-t46 := ((t31 * t40) - (t43 * t45));
-t47 := (x[0] + (k.c[15] + (k.c[16] * t44)));
-t48 := (x[0] + (k.c[15] + (k.c[16] * t30)));
-t49 := ((t43 * t47) - (t48 * t40));
-t50 := ((t48 * t45) - (t31 * t47));
-t51 := (((t14 * t46) + (x[1] * t49)) + (t15 * t50));
-t52 := (1.0 / t51);
-t53 := (k.c[0] * t41);
-t54 := ((((xd[0] * t48) + (xd[1] * t31)) + (xd[2] * t43)) / t53);
-t55 := (xd[1] * 0.8660254037844386);
-t56 := (xd[0] * 0.5);
-t57 := ((((k.c[0] * t54) * ((2.0 * ((t42 * (t55 - t56)) + (xd[2] * t30))) - (t27 * t54))) - (t18 + (((xdd[0] * t48) + (xdd[1] * t31)) + (xdd[2] * t43)))) / t53);
-t58 := (t42 * t57);
-t59 := (k.c[0] * t38);
-t60 := ((((xd[0] * t47) + (xd[1] * t45)) + (xd[2] * t40)) / t59);
-t61 := ((((k.c[0] * t60) * ((2.0 * ((xd[2] * t44) - (t39 * (t56 + t55)))) - (t35 * t60))) - (t18 + (((xdd[0] * t47) + (xdd[1] * t45)) + (xdd[2] * t40)))) / t59);
-t62 := (t60 * t60);
-t63 := ((t39 * t61) + (t44 * t62));
-t64 := (t54 * t54);
-t65 := (t30 * t64);
-t66 := (t17 * t17);
-t67 := ((((xdd[0] * k.c[17]) - (k.c[18] * ((t58 + t63) + t65))) + (k.c[7] * ((t13 * t19) + (t10 * t66)))) - h_ext[0]);
-t68 := (((xdd[1] * k.c[17]) - (k.c[19] * ((t63 - t58) - t65))) - h_ext[1]);
-t69 := (((xdd[2] * k.c[17]) + (k.c[20] + (k.c[7] * (((t10 * t19) + (((t30 * t57) + ((t44 * t61) - (t39 * t62))) - (t42 * t64))) - (t13 * t66))))) - h_ext[2]);
-t70 := (xdd[0] * k.c[21]);
-v_tau1 := ((((t0 * t10) + ((k.c[7] * (xdd[0] * t13)) + (k.c[9] * t19))) - (t16 * (t52 * (((t46 * t67) + (t49 * t68)) + (t50 * t69))))) - ((k.c[1] * t17) + (k.c[4] * delta_sign(t17))));
-v_tau2 := (((((t70 + (xdd[1] * k.c[19])) * t42) + ((t0 * t30) + (k.c[22] * t57))) - (t53 * (t52 * (((((t15 * t45) - (x[1] * t40)) * t67) + (((t14 * t40) - (t15 * t47)) * t68)) + (((x[1] * t47) - (t14 * t45)) * t69))))) - ((k.c[2] * t54) + (k.c[5] * delta_sign(t54))));
-v_tau3 := (((((t70 + (xdd[1] * k.c[23])) * t39) + ((t0 * t44) + (k.c[22] * t61))) - (t59 * (t52 * (((((x[1] * t43) - (t15 * t31)) * t67) + (((t15 * t48) - (t14 * t43)) * t68)) + (((t14 * t31) - (x[1] * t48)) * t69))))) - ((k.c[3] * t60) + (k.c[6] * delta_sign(t60))));
-v_disc1 := t8;
-v_disc2 := t28;
-v_disc3 := t36;
-v_pivot1 := t16;
-v_pivot2 := t53;
-v_pivot3 := t59;
-v_det_phi_x := t51;
-IF NOT (v_disc1 >= k.c[63]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_disc2 >= k.c[63]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_disc3 >= k.c[63]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot1) > k.c[64]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot2) > k.c[64]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot3) > k.c[64]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+IF NOT (delta_bounded3(x) AND delta_bounded3(xd) AND delta_bounded3(xdd) AND delta_bounded3(h_ext)) THEN
     status := DELTA_EINVAL;
 ELSE
-    tau[0] := v_tau1;
-    tau[1] := v_tau2;
-    tau[2] := v_tau3;
-    IF with_state THEN
-        th_out[0] := delta_atan2(t13, t10);
-        th_out[1] := delta_atan2(t42, t30);
-        th_out[2] := delta_atan2(t39, t44);
-        thd_out[0] := (-t17);
-        thd_out[1] := (-t54);
-        thd_out[2] := (-t60);
-        thdd_out[0] := t19;
-        thdd_out[1] := t57;
-        thdd_out[2] := t61;
+    t1 := (x[2] * x[2]);
+    t2 := (x[0] - k.c[26]);
+    t3 := (t2 * t2);
+    t4 := (t1 + t3);
+    t6 := ((((t1 + ((x[1] * x[1]) + t3)) + k.c[30]) - k.c[24]) * k.c[31]);
+    t8 := (t4 - (t6 * t6));
+    v_disc1 := t8;
+    IF NOT (v_disc1 >= k.c[63]) THEN
+        status := DELTA_EUNREACHABLE;
+    ELSE
+        t20 := (x[1] * 0.8660254037844386);
+        t21 := (x[0] * 0.5);
+        t22 := ((t20 - t21) - k.c[26]);
+        t23 := (t1 + (t22 * t22));
+        t25 := (x[0] * (x[0] - k.c[10]));
+        t26 := (t1 + k.c[33]);
+        t27 := ((t25 + ((x[1] * (x[1] + k.c[32])) + t26)) * k.c[31]);
+        t28 := (t23 - (t27 * t27));
+        v_disc2 := t28;
+        IF NOT (v_disc2 >= k.c[63]) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t32 := ((k.c[10] - t21) - t20);
+            t33 := (t1 + (t32 * t32));
+            t35 := ((t25 + (t26 + (x[1] * (x[1] - k.c[32])))) * k.c[31]);
+            t36 := (t33 - (t35 * t35));
+            v_disc3 := t36;
+            IF NOT (v_disc3 >= k.c[63]) THEN
+                status := DELTA_EUNREACHABLE;
+            ELSE
+                t7 := SQRT(t1);
+                IF NOT (t7 <> 0.0) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t11 := (x[2] / t7);
+                    IF NOT (t8 >= 0.0) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t9 := SQRT(t8);
+                        t12 := (t11 * t9);
+                        t16 := (k.c[0] * t12);
+                        v_pivot1 := t16;
+                        IF NOT (ABS(v_pivot1) > k.c[64]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            IF NOT (t28 >= 0.0) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t29 := SQRT(t28);
+                                t41 := (t11 * t29);
+                                t53 := (k.c[0] * t41);
+                                v_pivot2 := t53;
+                                IF NOT (ABS(v_pivot2) > k.c[64]) THEN
+                                    status := DELTA_ESINGULAR;
+                                ELSE
+                                    IF NOT (t36 >= 0.0) THEN
+                                        status := DELTA_ESINGULAR;
+                                    ELSE
+                                        t37 := SQRT(t36);
+                                        t38 := (t11 * t37);
+                                        t59 := (k.c[0] * t38);
+                                        v_pivot3 := t59;
+                                        IF NOT (ABS(v_pivot3) > k.c[64]) THEN
+                                            status := DELTA_ESINGULAR;
+                                        ELSE
+                                            t5 := (1.0 / t4);
+                                            t10 := (t5 * ((t2 * t6) + (t7 * t9)));
+                                            t14 := (x[0] + (k.c[10] - (k.c[0] * t10)));
+                                            t24 := (1.0 / t23);
+                                            t30 := (t24 * ((t22 * t27) + (t7 * t29)));
+                                            t31 := (x[1] + (k.c[13] - (k.c[14] * t30)));
+                                            t34 := (1.0 / t33);
+                                            t39 := (t34 * ((t32 * t38) - (x[2] * t35)));
+                                            t40 := (x[2] + (k.c[0] * t39));
+                                            t42 := (t24 * ((t22 * t41) - (x[2] * t27)));
+                                            t43 := (x[2] + (k.c[0] * t42));
+                                            t44 := (t34 * ((t32 * t35) + (t7 * t37)));
+                                            t45 := (x[1] + (k.c[12] + (k.c[14] * t44)));
+                                            t46 := ((t31 * t40) - (t43 * t45));
+                                            t47 := (x[0] + (k.c[15] + (k.c[16] * t44)));
+                                            t48 := (x[0] + (k.c[15] + (k.c[16] * t30)));
+                                            t49 := ((t43 * t47) - (t48 * t40));
+                                            t13 := (t5 * ((t2 * t12) - (x[2] * t6)));
+                                            t15 := (x[2] + (k.c[0] * t13));
+                                            t50 := ((t48 * t45) - (t31 * t47));
+                                            t51 := (((t14 * t46) + (x[1] * t49)) + (t15 * t50));
+                                            v_det_phi_x := t51;
+                                            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                                                status := DELTA_ESINGULAR;
+                                            ELSE
+                                                t0 := ((xdd[2] * k.c[7]) - k.c[8]);
+                                                t17 := ((((x[1] * xd[1]) + (xd[0] * t14)) + (xd[2] * t15)) / t16);
+                                                t18 := (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
+                                                t19 := ((((k.c[0] * t17) * ((2.0 * ((xd[0] * t13) + (xd[2] * t10))) - (t6 * t17))) - (t18 + (((x[1] * xdd[1]) + (xdd[0] * t14)) + (xdd[2] * t15)))) / t16);
+                                                t52 := (1.0 / t51);
+                                                t54 := ((((xd[0] * t48) + (xd[1] * t31)) + (xd[2] * t43)) / t53);
+                                                t55 := (xd[1] * 0.8660254037844386);
+                                                t56 := (xd[0] * 0.5);
+                                                t57 := ((((k.c[0] * t54) * ((2.0 * ((t42 * (t55 - t56)) + (xd[2] * t30))) - (t27 * t54))) - (t18 + (((xdd[0] * t48) + (xdd[1] * t31)) + (xdd[2] * t43)))) / t53);
+                                                t58 := (t42 * t57);
+                                                t60 := ((((xd[0] * t47) + (xd[1] * t45)) + (xd[2] * t40)) / t59);
+                                                t61 := ((((k.c[0] * t60) * ((2.0 * ((xd[2] * t44) - (t39 * (t56 + t55)))) - (t35 * t60))) - (t18 + (((xdd[0] * t47) + (xdd[1] * t45)) + (xdd[2] * t40)))) / t59);
+                                                t62 := (t60 * t60);
+                                                t63 := ((t39 * t61) + (t44 * t62));
+                                                t64 := (t54 * t54);
+                                                t65 := (t30 * t64);
+                                                t66 := (t17 * t17);
+                                                t67 := ((((xdd[0] * k.c[17]) - (k.c[18] * ((t58 + t63) + t65))) + (k.c[7] * ((t13 * t19) + (t10 * t66)))) - h_ext[0]);
+                                                t68 := (((xdd[1] * k.c[17]) - (k.c[19] * ((t63 - t58) - t65))) - h_ext[1]);
+                                                t69 := (((xdd[2] * k.c[17]) + (k.c[20] + (k.c[7] * (((t10 * t19) + (((t30 * t57) + ((t44 * t61) - (t39 * t62))) - (t42 * t64))) - (t13 * t66))))) - h_ext[2]);
+                                                t70 := (xdd[0] * k.c[21]);
+                                                v_tau1 := ((((t0 * t10) + ((k.c[7] * (xdd[0] * t13)) + (k.c[9] * t19))) - (t16 * (t52 * (((t46 * t67) + (t49 * t68)) + (t50 * t69))))) - ((k.c[1] * t17) + (k.c[4] * delta_sign(t17))));
+                                                v_tau2 := (((((t70 + (xdd[1] * k.c[19])) * t42) + ((t0 * t30) + (k.c[22] * t57))) - (t53 * (t52 * (((((t15 * t45) - (x[1] * t40)) * t67) + (((t14 * t40) - (t15 * t47)) * t68)) + (((x[1] * t47) - (t14 * t45)) * t69))))) - ((k.c[2] * t54) + (k.c[5] * delta_sign(t54))));
+                                                v_tau3 := (((((t70 + (xdd[1] * k.c[23])) * t39) + ((t0 * t44) + (k.c[22] * t61))) - (t59 * (t52 * (((((x[1] * t43) - (t15 * t31)) * t67) + (((t15 * t48) - (t14 * t43)) * t68)) + (((t14 * t31) - (x[1] * t48)) * t69))))) - ((k.c[3] * t60) + (k.c[6] * delta_sign(t60))));
+                                                IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                                                    status := DELTA_EINVAL;
+                                                ELSE
+                                                    tau[0] := v_tau1;
+                                                    tau[1] := v_tau2;
+                                                    tau[2] := v_tau3;
+                                                    IF with_state THEN
+                                                        th_out[0] := delta_atan2(t13, t10);
+                                                        th_out[1] := delta_atan2(t42, t30);
+                                                        th_out[2] := delta_atan2(t39, t44);
+                                                        thd_out[0] := (-t17);
+                                                        thd_out[1] := (-t54);
+                                                        thd_out[2] := (-t60);
+                                                        thdd_out[0] := t19;
+                                                        thdd_out[1] := t57;
+                                                        thdd_out[2] := t61;
+                                                    END_IF
+                                                END_IF
+                                            END_IF
+                                        END_IF
+                                    END_IF
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_f_tau_cartesian_ext := status;
@@ -1038,191 +1031,183 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[2]);
-t3 := COS(th[2]);
-t4 := (k.c[12] + (t3 * k.c[14]));
-t5 := SIN(th[1]);
-t6 := COS(th[1]);
-t7 := (t6 * k.c[16]);
-t8 := (k.c[0] * t1);
-t9 := (k.c[27] - t8);
-t10 := (k.c[12] + (t6 * k.c[14]));
-t11 := (t9 - (t3 * k.c[16]));
-t12 := ((t4 * (t7 - t9)) - (t10 * t11));
-t13 := (k.c[0] * (t0 - t2));
-t14 := (k.c[0] * (t0 - t5));
-t15 := ((t10 * t13) + (t4 * t14));
-t16 := (0.5 / t12);
-t17 := (t9 - t7);
-t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
-t21 := ((t14 * t11) - (t17 * t13));
-t22 := (t16 * ((t17 * t19) - (t11 * t18)));
-t23 := ((t15 * t20) + (t21 * t22));
-t24 := (t12 * t12);
-t25 := (((t15 * t15) + (t21 * t21)) + t24);
-t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
-t27 := (delta_sign(t12) * SQRT(t26));
-t28 := (t27 * (1.0 / t26));
-t29 := ((t23 + t27) * (1.0 / t25));
-t30 := (t15 * t29);
-t31 := (t22 - (t21 * t29));
-t32 := ((t4 * (t30 - t20)) - (t11 * t31));
-t33 := (t20 - t30);
-t34 := ((t17 * t31) - (t10 * t33));
-t35 := ((t12 - t32) - t34);
-t36 := (t12 * t29);
-t37 := ((t11 * t36) + (t13 * t33));
-t38 := ((t14 * t33) + (t17 * t36));
-t39 := ((t21 + t37) - t38);
-t40 := ((t0 * t33) - (t1 * t36));
-t41 := (k.c[0] * t28);
-t42 := (t40 * t41);
-t43 := (thd[0] * t42);
-t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
-t45 := (t36 + t14);
-t46 := ((t5 * t44) - (t6 * t45));
-t47 := (t46 * t41);
-t48 := (thd[1] * t47);
-t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
-t50 := (t36 + t13);
-t51 := ((t2 * t49) - (t3 * t50));
-t52 := (t51 * t41);
-t53 := (thd[2] * t52);
-t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-t55 := ((t13 * t31) - (t4 * t36));
-t56 := ((t10 * t36) + (t14 * t31));
-t57 := ((t15 - t55) + t56);
-t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-t61 := (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36)))));
-t62 := (t60 + (k.c[0] * t61));
-t63 := (0.8660254037844386 * t54);
-t64 := (0.5 * t58);
-t65 := (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45)))));
-t66 := (t60 + (k.c[0] * t65));
-t67 := (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50)))));
-t68 := (t60 + (k.c[0] * t67));
-t69 := (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
-t70 := ((k.c[7] * t69) - k.c[8]);
-t71 := (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
-t72 := (thd[0] * thd[0]);
-t73 := (thd[2] * thd[2]);
-t74 := (t3 * t73);
-t75 := (thd[1] * thd[1]);
-t76 := (t6 * t75);
-t77 := ((k.c[7] * (t1 * t72)) + ((k.c[17] * t71) - (k.c[18] * (t74 + t76))));
-t78 := (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
-t79 := ((k.c[17] * t78) - (k.c[19] * (t74 - t76)));
-t80 := ((k.c[20] - (k.c[7] * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (k.c[17] * t69));
-t81 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t70) + (k.c[7] * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
-t82 := (t35 * t42);
-t83 := (t28 * ((t1 * k.c[7]) + (k.c[17] * t82)));
-t84 := (t39 * t42);
-t85 := (t28 * (k.c[17] * t84));
-t86 := (t57 * t42);
-t87 := (t28 * ((t0 * k.c[7]) + (k.c[17] * t86)));
-t88 := (k.c[7] * t82);
-t89 := (((k.c[9] + (t40 * (k.c[0] * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * (k.c[7] * t86)));
-t90 := (1.0 / t89);
-t91 := (k.c[19] * t84);
-t92 := (k.c[18] * t86);
-t93 := (((t46 * (k.c[0] * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
-t94 := (t93 * t90);
-t95 := (t32 * t47);
-t96 := (t28 * ((t6 * k.c[7]) + (k.c[17] * t95)));
-t97 := (-t37);
-t98 := (t97 * t47);
-t99 := (t28 * ((t5 * k.c[19]) + (k.c[17] * t98)));
-t100 := (t55 * t47);
-t101 := (t28 * ((t5 * k.c[21]) + (k.c[17] * t100)));
-t102 := (k.c[7] * t95);
-t103 := (k.c[19] * t98);
-t104 := (k.c[18] * t100);
-t105 := ((((k.c[22] + (t46 * (k.c[0] * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
-t106 := (1.0 / t105);
-t107 := (k.c[21] * t71);
-t108 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t5 * (t107 + (k.c[19] * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
-t109 := (((t51 * (k.c[0] * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
-t110 := (t109 * t90);
-t111 := ((((t51 * (k.c[0] * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
-t112 := (t106 * t111);
-t113 := (t34 * t52);
-t114 := (t38 * t52);
-t115 := (-t56);
-t116 := (t115 * t52);
-t117 := (((((k.c[22] + (t51 * (k.c[0] * (((t34 * (t28 * ((t3 * k.c[7]) + (k.c[17] * t113)))) + (t38 * (t28 * ((t2 * k.c[23]) + (k.c[17] * t114))))) + (t115 * (t28 * ((t2 * k.c[21]) + (k.c[17] * t116)))))))) + (t3 * (k.c[7] * t113))) - (t2 * ((k.c[19] * t114) + (k.c[18] * t116)))) - (t109 * t110)) - (t111 * t112));
-t118 := ((1.0 / t117) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t2 * (t107 + (k.c[23] * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
-t119 := ((t106 * t108) - (t112 * t118));
-t120 := (((t81 * t90) - (t94 * t119)) - (t110 * t118));
-v_acc1 := t120;
-v_acc2 := t119;
-v_acc3 := t118;
-v_gram_z := (t24 * t25);
-v_fk_disc := t26;
-v_det_phi_x := (-t27);
-v_pd1 := t89;
-v_pd2 := t105;
-v_pd3 := t117;
-IF NOT (ABS(v_gram_z) > k.c[62]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd1 > k.c[65]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd2 > k.c[65]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd3 > k.c[65]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_acc1) AND delta_finite(v_acc2) AND delta_finite(v_acc3)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(tau)) THEN
     status := DELTA_EINVAL;
 ELSE
-    thdd[0] := v_acc1;
-    thdd[1] := v_acc2;
-    thdd[2] := v_acc3;
-    IF with_state THEN
-        t121 := (t60 + (k.c[0] * (t61 + (t40 * t120))));
-        t122 := (t60 + (k.c[0] * (t65 + (t46 * t119))));
-        t123 := (t60 + (k.c[0] * (t67 + (t51 * t118))));
-        x_out[0] := ((k.c[26] + t8) + t33);
-        x_out[1] := t31;
-        x_out[2] := ((k.c[29] * t0) - t36);
-        xd_out[0] := t58;
-        xd_out[1] := t54;
-        xd_out[2] := t59;
-        xdd_out[0] := (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
-        xdd_out[1] := (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
-        xdd_out[2] := (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[2]);
+    t3 := COS(th[2]);
+    t5 := SIN(th[1]);
+    t6 := COS(th[1]);
+    t4 := (k.c[12] + (t3 * k.c[14]));
+    t7 := (t6 * k.c[16]);
+    t8 := (k.c[0] * t1);
+    t9 := (k.c[27] - t8);
+    t10 := (k.c[12] + (t6 * k.c[14]));
+    t11 := (t9 - (t3 * k.c[16]));
+    t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+    t24 := (t12 * t12);
+    t13 := (k.c[0] * (t0 - t2));
+    t14 := (k.c[0] * (t0 - t5));
+    t15 := ((t10 * t13) + (t4 * t14));
+    t17 := (t9 - t7);
+    t21 := ((t14 * t11) - (t17 * t13));
+    t25 := (((t15 * t15) + (t21 * t21)) + t24);
+    v_gram_z := (t24 * t25);
+    IF NOT (ABS(v_gram_z) > k.c[62]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t16 := (0.5 / t12);
+        t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+        t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+        t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
+        t22 := (t16 * ((t17 * t19) - (t11 * t18)));
+        t23 := ((t15 * t20) + (t21 * t22));
+        t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
+        v_fk_disc := t26;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t27 := (delta_sign(t12) * SQRT(t26));
+            v_det_phi_x := (-t27);
+            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t29 := ((t23 + t27) * (1.0 / t25));
+                t30 := (t15 * t29);
+                t33 := (t20 - t30);
+                t36 := (t12 * t29);
+                t40 := ((t0 * t33) - (t1 * t36));
+                t31 := (t22 - (t21 * t29));
+                t32 := ((t4 * (t30 - t20)) - (t11 * t31));
+                t34 := ((t17 * t31) - (t10 * t33));
+                t35 := ((t12 - t32) - t34);
+                t28 := (t27 * (1.0 / t26));
+                t41 := (k.c[0] * t28);
+                t42 := (t40 * t41);
+                t82 := (t35 * t42);
+                t83 := (t28 * ((t1 * k.c[7]) + (k.c[17] * t82)));
+                t37 := ((t11 * t36) + (t13 * t33));
+                t38 := ((t14 * t33) + (t17 * t36));
+                t39 := ((t21 + t37) - t38);
+                t84 := (t39 * t42);
+                t85 := (t28 * (k.c[17] * t84));
+                t55 := ((t13 * t31) - (t4 * t36));
+                t56 := ((t10 * t36) + (t14 * t31));
+                t57 := ((t15 - t55) + t56);
+                t86 := (t57 * t42);
+                t87 := (t28 * ((t0 * k.c[7]) + (k.c[17] * t86)));
+                t88 := (k.c[7] * t82);
+                t89 := (((k.c[9] + (t40 * (k.c[0] * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * (k.c[7] * t86)));
+                v_pd1 := t89;
+                IF NOT (v_pd1 > k.c[65]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
+                    t45 := (t36 + t14);
+                    t46 := ((t5 * t44) - (t6 * t45));
+                    t47 := (t46 * t41);
+                    t95 := (t32 * t47);
+                    t96 := (t28 * ((t6 * k.c[7]) + (k.c[17] * t95)));
+                    t97 := (-t37);
+                    t98 := (t97 * t47);
+                    t99 := (t28 * ((t5 * k.c[19]) + (k.c[17] * t98)));
+                    t100 := (t55 * t47);
+                    t101 := (t28 * ((t5 * k.c[21]) + (k.c[17] * t100)));
+                    t102 := (k.c[7] * t95);
+                    t103 := (k.c[19] * t98);
+                    t104 := (k.c[18] * t100);
+                    t91 := (k.c[19] * t84);
+                    t92 := (k.c[18] * t86);
+                    t93 := (((t46 * (k.c[0] * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
+                    t90 := (1.0 / t89);
+                    t94 := (t93 * t90);
+                    t105 := ((((k.c[22] + (t46 * (k.c[0] * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
+                    v_pd2 := t105;
+                    IF NOT (v_pd2 > k.c[65]) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
+                        t50 := (t36 + t13);
+                        t51 := ((t2 * t49) - (t3 * t50));
+                        t52 := (t51 * t41);
+                        t113 := (t34 * t52);
+                        t114 := (t38 * t52);
+                        t115 := (-t56);
+                        t116 := (t115 * t52);
+                        t109 := (((t51 * (k.c[0] * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
+                        t110 := (t109 * t90);
+                        t111 := ((((t51 * (k.c[0] * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
+                        t106 := (1.0 / t105);
+                        t112 := (t106 * t111);
+                        t117 := (((((k.c[22] + (t51 * (k.c[0] * (((t34 * (t28 * ((t3 * k.c[7]) + (k.c[17] * t113)))) + (t38 * (t28 * ((t2 * k.c[23]) + (k.c[17] * t114))))) + (t115 * (t28 * ((t2 * k.c[21]) + (k.c[17] * t116)))))))) + (t3 * (k.c[7] * t113))) - (t2 * ((k.c[19] * t114) + (k.c[18] * t116)))) - (t109 * t110)) - (t111 * t112));
+                        v_pd3 := t117;
+                        IF NOT (v_pd3 > k.c[65]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            t43 := (thd[0] * t42);
+                            t48 := (thd[1] * t47);
+                            t53 := (thd[2] * t52);
+                            t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+                            t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+                            t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+                            t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+                            t61 := (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36)))));
+                            t62 := (t60 + (k.c[0] * t61));
+                            t63 := (0.8660254037844386 * t54);
+                            t64 := (0.5 * t58);
+                            t65 := (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45)))));
+                            t66 := (t60 + (k.c[0] * t65));
+                            t67 := (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50)))));
+                            t68 := (t60 + (k.c[0] * t67));
+                            t69 := (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
+                            t70 := ((k.c[7] * t69) - k.c[8]);
+                            t71 := (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
+                            t72 := (thd[0] * thd[0]);
+                            t73 := (thd[2] * thd[2]);
+                            t74 := (t3 * t73);
+                            t75 := (thd[1] * thd[1]);
+                            t76 := (t6 * t75);
+                            t77 := ((k.c[7] * (t1 * t72)) + ((k.c[17] * t71) - (k.c[18] * (t74 + t76))));
+                            t78 := (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
+                            t79 := ((k.c[17] * t78) - (k.c[19] * (t74 - t76)));
+                            t80 := ((k.c[20] - (k.c[7] * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (k.c[17] * t69));
+                            t81 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t70) + (k.c[7] * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
+                            t107 := (k.c[21] * t71);
+                            t108 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t5 * (t107 + (k.c[19] * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
+                            t118 := ((1.0 / t117) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t2 * (t107 + (k.c[23] * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
+                            t119 := ((t106 * t108) - (t112 * t118));
+                            t120 := (((t81 * t90) - (t94 * t119)) - (t110 * t118));
+                            v_acc1 := t120;
+                            v_acc2 := t119;
+                            v_acc3 := t118;
+                            IF NOT (delta_finite(v_acc1) AND delta_finite(v_acc2) AND delta_finite(v_acc3)) THEN
+                                status := DELTA_EINVAL;
+                            ELSE
+                                thdd[0] := v_acc1;
+                                thdd[1] := v_acc2;
+                                thdd[2] := v_acc3;
+                                IF with_state THEN
+                                    t121 := (t60 + (k.c[0] * (t61 + (t40 * t120))));
+                                    t122 := (t60 + (k.c[0] * (t65 + (t46 * t119))));
+                                    t123 := (t60 + (k.c[0] * (t67 + (t51 * t118))));
+                                    x_out[0] := ((k.c[26] + t8) + t33);
+                                    x_out[1] := t31;
+                                    x_out[2] := ((k.c[29] * t0) - t36);
+                                    xd_out[0] := t58;
+                                    xd_out[1] := t54;
+                                    xd_out[2] := t59;
+                                    xdd_out[0] := (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
+                                    xdd_out[1] := (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
+                                    xdd_out[2] := (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_f_forward_joint := status;
@@ -1268,191 +1253,183 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[2]);
-t3 := COS(th[2]);
-t4 := (k.c[12] + (t3 * k.c[14]));
-t5 := SIN(th[1]);
-t6 := COS(th[1]);
-t7 := (t6 * k.c[16]);
-t8 := (k.c[0] * t1);
-t9 := (k.c[27] - t8);
-t10 := (k.c[12] + (t6 * k.c[14]));
-t11 := (t9 - (t3 * k.c[16]));
-t12 := ((t4 * (t7 - t9)) - (t10 * t11));
-t13 := (k.c[0] * (t0 - t2));
-t14 := (k.c[0] * (t0 - t5));
-t15 := ((t10 * t13) + (t4 * t14));
-t16 := (0.5 / t12);
-t17 := (t9 - t7);
-t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
-t21 := ((t14 * t11) - (t17 * t13));
-t22 := (t16 * ((t17 * t19) - (t11 * t18)));
-t23 := ((t15 * t20) + (t21 * t22));
-t24 := (t12 * t12);
-t25 := (((t15 * t15) + (t21 * t21)) + t24);
-t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
-t27 := (delta_sign(t12) * SQRT(t26));
-t28 := (t27 * (1.0 / t26));
-t29 := ((t23 + t27) * (1.0 / t25));
-t30 := (t15 * t29);
-t31 := (t22 - (t21 * t29));
-t32 := ((t4 * (t30 - t20)) - (t11 * t31));
-t33 := (t20 - t30);
-t34 := ((t17 * t31) - (t10 * t33));
-t35 := ((t12 - t32) - t34);
-t36 := (t12 * t29);
-t37 := ((t11 * t36) + (t13 * t33));
-t38 := ((t14 * t33) + (t17 * t36));
-t39 := ((t21 + t37) - t38);
-t40 := ((t0 * t33) - (t1 * t36));
-t41 := (k.c[0] * t28);
-t42 := (t40 * t41);
-t43 := (thd[0] * t42);
-t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
-t45 := (t36 + t14);
-t46 := ((t5 * t44) - (t6 * t45));
-t47 := (t46 * t41);
-t48 := (thd[1] * t47);
-t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
-t50 := (t36 + t13);
-t51 := ((t2 * t49) - (t3 * t50));
-t52 := (t51 * t41);
-t53 := (thd[2] * t52);
-t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-t55 := ((t13 * t31) - (t4 * t36));
-t56 := ((t10 * t36) + (t14 * t31));
-t57 := ((t15 - t55) + t56);
-t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-t61 := (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36)))));
-t62 := (t60 + (k.c[0] * t61));
-t63 := (0.8660254037844386 * t54);
-t64 := (0.5 * t58);
-t65 := (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45)))));
-t66 := (t60 + (k.c[0] * t65));
-t67 := (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50)))));
-t68 := (t60 + (k.c[0] * t67));
-t69 := (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
-t70 := ((k.c[7] * t69) - k.c[8]);
-t71 := (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
-t72 := (thd[0] * thd[0]);
-t73 := (thd[2] * thd[2]);
-t74 := (t3 * t73);
-t75 := (thd[1] * thd[1]);
-t76 := (t6 * t75);
-t77 := (((k.c[7] * (t1 * t72)) + ((k.c[17] * t71) - (k.c[18] * (t74 + t76)))) - h_ext[0]);
-t78 := (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
-t79 := (((k.c[17] * t78) - (k.c[19] * (t74 - t76))) - h_ext[1]);
-t80 := (((k.c[20] - (k.c[7] * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (k.c[17] * t69)) - h_ext[2]);
-t81 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t70) + (k.c[7] * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
-t82 := (t35 * t42);
-t83 := (t28 * ((t1 * k.c[7]) + (k.c[17] * t82)));
-t84 := (t39 * t42);
-t85 := (t28 * (k.c[17] * t84));
-t86 := (t57 * t42);
-t87 := (t28 * ((t0 * k.c[7]) + (k.c[17] * t86)));
-t88 := (k.c[7] * t82);
-t89 := (((k.c[9] + (t40 * (k.c[0] * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * (k.c[7] * t86)));
-t90 := (1.0 / t89);
-t91 := (k.c[19] * t84);
-t92 := (k.c[18] * t86);
-t93 := (((t46 * (k.c[0] * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
-t94 := (t93 * t90);
-t95 := (t32 * t47);
-t96 := (t28 * ((t6 * k.c[7]) + (k.c[17] * t95)));
-t97 := (-t37);
-t98 := (t97 * t47);
-t99 := (t28 * ((t5 * k.c[19]) + (k.c[17] * t98)));
-t100 := (t55 * t47);
-t101 := (t28 * ((t5 * k.c[21]) + (k.c[17] * t100)));
-t102 := (k.c[7] * t95);
-t103 := (k.c[19] * t98);
-t104 := (k.c[18] * t100);
-t105 := ((((k.c[22] + (t46 * (k.c[0] * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
-t106 := (1.0 / t105);
-t107 := (k.c[21] * t71);
-t108 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t5 * (t107 + (k.c[19] * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
-t109 := (((t51 * (k.c[0] * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
-t110 := (t109 * t90);
-t111 := ((((t51 * (k.c[0] * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
-t112 := (t106 * t111);
-t113 := (t34 * t52);
-t114 := (t38 * t52);
-t115 := (-t56);
-t116 := (t115 * t52);
-t117 := (((((k.c[22] + (t51 * (k.c[0] * (((t34 * (t28 * ((t3 * k.c[7]) + (k.c[17] * t113)))) + (t38 * (t28 * ((t2 * k.c[23]) + (k.c[17] * t114))))) + (t115 * (t28 * ((t2 * k.c[21]) + (k.c[17] * t116)))))))) + (t3 * (k.c[7] * t113))) - (t2 * ((k.c[19] * t114) + (k.c[18] * t116)))) - (t109 * t110)) - (t111 * t112));
-t118 := ((1.0 / t117) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t2 * (t107 + (k.c[23] * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
-t119 := ((t106 * t108) - (t112 * t118));
-t120 := (((t81 * t90) - (t94 * t119)) - (t110 * t118));
-v_acc1 := t120;
-v_acc2 := t119;
-v_acc3 := t118;
-v_gram_z := (t24 * t25);
-v_fk_disc := t26;
-v_det_phi_x := (-t27);
-v_pd1 := t89;
-v_pd2 := t105;
-v_pd3 := t117;
-IF NOT (ABS(v_gram_z) > k.c[62]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd1 > k.c[65]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd2 > k.c[65]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd3 > k.c[65]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_acc1) AND delta_finite(v_acc2) AND delta_finite(v_acc3)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(tau) AND delta_bounded3(h_ext)) THEN
     status := DELTA_EINVAL;
 ELSE
-    thdd[0] := v_acc1;
-    thdd[1] := v_acc2;
-    thdd[2] := v_acc3;
-    IF with_state THEN
-        t121 := (t60 + (k.c[0] * (t61 + (t40 * t120))));
-        t122 := (t60 + (k.c[0] * (t65 + (t46 * t119))));
-        t123 := (t60 + (k.c[0] * (t67 + (t51 * t118))));
-        x_out[0] := ((k.c[26] + t8) + t33);
-        x_out[1] := t31;
-        x_out[2] := ((k.c[29] * t0) - t36);
-        xd_out[0] := t58;
-        xd_out[1] := t54;
-        xd_out[2] := t59;
-        xdd_out[0] := (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
-        xdd_out[1] := (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
-        xdd_out[2] := (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[2]);
+    t3 := COS(th[2]);
+    t5 := SIN(th[1]);
+    t6 := COS(th[1]);
+    t4 := (k.c[12] + (t3 * k.c[14]));
+    t7 := (t6 * k.c[16]);
+    t8 := (k.c[0] * t1);
+    t9 := (k.c[27] - t8);
+    t10 := (k.c[12] + (t6 * k.c[14]));
+    t11 := (t9 - (t3 * k.c[16]));
+    t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+    t24 := (t12 * t12);
+    t13 := (k.c[0] * (t0 - t2));
+    t14 := (k.c[0] * (t0 - t5));
+    t15 := ((t10 * t13) + (t4 * t14));
+    t17 := (t9 - t7);
+    t21 := ((t14 * t11) - (t17 * t13));
+    t25 := (((t15 * t15) + (t21 * t21)) + t24);
+    v_gram_z := (t24 * t25);
+    IF NOT (ABS(v_gram_z) > k.c[62]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t16 := (0.5 / t12);
+        t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+        t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+        t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
+        t22 := (t16 * ((t17 * t19) - (t11 * t18)));
+        t23 := ((t15 * t20) + (t21 * t22));
+        t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
+        v_fk_disc := t26;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t27 := (delta_sign(t12) * SQRT(t26));
+            v_det_phi_x := (-t27);
+            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t29 := ((t23 + t27) * (1.0 / t25));
+                t30 := (t15 * t29);
+                t33 := (t20 - t30);
+                t36 := (t12 * t29);
+                t40 := ((t0 * t33) - (t1 * t36));
+                t31 := (t22 - (t21 * t29));
+                t32 := ((t4 * (t30 - t20)) - (t11 * t31));
+                t34 := ((t17 * t31) - (t10 * t33));
+                t35 := ((t12 - t32) - t34);
+                t28 := (t27 * (1.0 / t26));
+                t41 := (k.c[0] * t28);
+                t42 := (t40 * t41);
+                t82 := (t35 * t42);
+                t83 := (t28 * ((t1 * k.c[7]) + (k.c[17] * t82)));
+                t37 := ((t11 * t36) + (t13 * t33));
+                t38 := ((t14 * t33) + (t17 * t36));
+                t39 := ((t21 + t37) - t38);
+                t84 := (t39 * t42);
+                t85 := (t28 * (k.c[17] * t84));
+                t55 := ((t13 * t31) - (t4 * t36));
+                t56 := ((t10 * t36) + (t14 * t31));
+                t57 := ((t15 - t55) + t56);
+                t86 := (t57 * t42);
+                t87 := (t28 * ((t0 * k.c[7]) + (k.c[17] * t86)));
+                t88 := (k.c[7] * t82);
+                t89 := (((k.c[9] + (t40 * (k.c[0] * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * (k.c[7] * t86)));
+                v_pd1 := t89;
+                IF NOT (v_pd1 > k.c[65]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
+                    t45 := (t36 + t14);
+                    t46 := ((t5 * t44) - (t6 * t45));
+                    t47 := (t46 * t41);
+                    t95 := (t32 * t47);
+                    t96 := (t28 * ((t6 * k.c[7]) + (k.c[17] * t95)));
+                    t97 := (-t37);
+                    t98 := (t97 * t47);
+                    t99 := (t28 * ((t5 * k.c[19]) + (k.c[17] * t98)));
+                    t100 := (t55 * t47);
+                    t101 := (t28 * ((t5 * k.c[21]) + (k.c[17] * t100)));
+                    t102 := (k.c[7] * t95);
+                    t103 := (k.c[19] * t98);
+                    t104 := (k.c[18] * t100);
+                    t91 := (k.c[19] * t84);
+                    t92 := (k.c[18] * t86);
+                    t93 := (((t46 * (k.c[0] * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
+                    t90 := (1.0 / t89);
+                    t94 := (t93 * t90);
+                    t105 := ((((k.c[22] + (t46 * (k.c[0] * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
+                    v_pd2 := t105;
+                    IF NOT (v_pd2 > k.c[65]) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
+                        t50 := (t36 + t13);
+                        t51 := ((t2 * t49) - (t3 * t50));
+                        t52 := (t51 * t41);
+                        t113 := (t34 * t52);
+                        t114 := (t38 * t52);
+                        t115 := (-t56);
+                        t116 := (t115 * t52);
+                        t109 := (((t51 * (k.c[0] * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
+                        t110 := (t109 * t90);
+                        t111 := ((((t51 * (k.c[0] * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
+                        t106 := (1.0 / t105);
+                        t112 := (t106 * t111);
+                        t117 := (((((k.c[22] + (t51 * (k.c[0] * (((t34 * (t28 * ((t3 * k.c[7]) + (k.c[17] * t113)))) + (t38 * (t28 * ((t2 * k.c[23]) + (k.c[17] * t114))))) + (t115 * (t28 * ((t2 * k.c[21]) + (k.c[17] * t116)))))))) + (t3 * (k.c[7] * t113))) - (t2 * ((k.c[19] * t114) + (k.c[18] * t116)))) - (t109 * t110)) - (t111 * t112));
+                        v_pd3 := t117;
+                        IF NOT (v_pd3 > k.c[65]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            t43 := (thd[0] * t42);
+                            t48 := (thd[1] * t47);
+                            t53 := (thd[2] * t52);
+                            t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+                            t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+                            t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+                            t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+                            t61 := (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36)))));
+                            t62 := (t60 + (k.c[0] * t61));
+                            t63 := (0.8660254037844386 * t54);
+                            t64 := (0.5 * t58);
+                            t65 := (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45)))));
+                            t66 := (t60 + (k.c[0] * t65));
+                            t67 := (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50)))));
+                            t68 := (t60 + (k.c[0] * t67));
+                            t69 := (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
+                            t70 := ((k.c[7] * t69) - k.c[8]);
+                            t71 := (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
+                            t72 := (thd[0] * thd[0]);
+                            t73 := (thd[2] * thd[2]);
+                            t74 := (t3 * t73);
+                            t75 := (thd[1] * thd[1]);
+                            t76 := (t6 * t75);
+                            t77 := (((k.c[7] * (t1 * t72)) + ((k.c[17] * t71) - (k.c[18] * (t74 + t76)))) - h_ext[0]);
+                            t78 := (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
+                            t79 := (((k.c[17] * t78) - (k.c[19] * (t74 - t76))) - h_ext[1]);
+                            t80 := (((k.c[20] - (k.c[7] * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (k.c[17] * t69)) - h_ext[2]);
+                            t81 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t70) + (k.c[7] * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
+                            t107 := (k.c[21] * t71);
+                            t108 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t5 * (t107 + (k.c[19] * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
+                            t118 := ((1.0 / t117) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t2 * (t107 + (k.c[23] * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
+                            t119 := ((t106 * t108) - (t112 * t118));
+                            t120 := (((t81 * t90) - (t94 * t119)) - (t110 * t118));
+                            v_acc1 := t120;
+                            v_acc2 := t119;
+                            v_acc3 := t118;
+                            IF NOT (delta_finite(v_acc1) AND delta_finite(v_acc2) AND delta_finite(v_acc3)) THEN
+                                status := DELTA_EINVAL;
+                            ELSE
+                                thdd[0] := v_acc1;
+                                thdd[1] := v_acc2;
+                                thdd[2] := v_acc3;
+                                IF with_state THEN
+                                    t121 := (t60 + (k.c[0] * (t61 + (t40 * t120))));
+                                    t122 := (t60 + (k.c[0] * (t65 + (t46 * t119))));
+                                    t123 := (t60 + (k.c[0] * (t67 + (t51 * t118))));
+                                    x_out[0] := ((k.c[26] + t8) + t33);
+                                    x_out[1] := t31;
+                                    x_out[2] := ((k.c[29] * t0) - t36);
+                                    xd_out[0] := t58;
+                                    xd_out[1] := t54;
+                                    xd_out[2] := t59;
+                                    xdd_out[0] := (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
+                                    xdd_out[1] := (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
+                                    xdd_out[2] := (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_f_forward_joint_ext := status;
@@ -1485,123 +1462,121 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[2]);
-t3 := COS(th[2]);
-t4 := (k.c[12] + (t3 * k.c[14]));
-t5 := SIN(th[1]);
-t6 := COS(th[1]);
-t7 := (t6 * k.c[16]);
-t8 := (k.c[27] - (k.c[0] * t1));
-t9 := (k.c[12] + (t6 * k.c[14]));
-t10 := (t8 - (t3 * k.c[16]));
-t11 := ((t4 * (t7 - t8)) - (t9 * t10));
-t12 := (0.5 / t11);
-t13 := (t8 - t7);
-t14 := (k.c[0] * (t0 - t5));
-t15 := (((t13 * t13) + (t9 * t9)) + (t14 * t14));
-t16 := (k.c[0] * (t0 - t2));
-t17 := (((t10 * t10) + (t4 * t4)) + (t16 * t16));
-t18 := (t12 * (-((t4 * t15) + (t9 * t17))));
-t19 := ((t9 * t16) + (t4 * t14));
-t20 := ((t14 * t10) - (t13 * t16));
-t21 := (t12 * ((t13 * t17) - (t10 * t15)));
-t22 := ((t19 * t18) + (t20 * t21));
-t23 := (t11 * t11);
-t24 := (((t19 * t19) + (t20 * t20)) + t23);
-t25 := ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - k.c[24])));
-t26 := (delta_sign(t11) * SQRT(t25));
-t27 := ((t22 + t26) * (1.0 / t24));
-t28 := (t19 * t27);
-t29 := (t18 - t28);
-t30 := (t11 * t27);
-t31 := ((t0 * t29) - (t1 * t30));
-t32 := (t21 - (t20 * t27));
-t33 := ((t4 * (t28 - t18)) - (t10 * t32));
-t34 := ((t13 * t32) - (t9 * t29));
-t35 := ((t11 - t33) - t34);
-t36 := (t26 * (1.0 / t25));
-t37 := (k.c[0] * t36);
-t38 := (t31 * t37);
-t39 := (t35 * t38);
-t40 := (t36 * ((t1 * k.c[7]) + (k.c[17] * t39)));
-t41 := ((t10 * t30) + (t16 * t29));
-t42 := ((t14 * t29) + (t13 * t30));
-t43 := ((t20 + t41) - t42);
-t44 := (t43 * t38);
-t45 := (t36 * (k.c[17] * t44));
-t46 := ((t16 * t32) - (t4 * t30));
-t47 := ((t9 * t30) + (t14 * t32));
-t48 := ((t19 - t46) + t47);
-t49 := (t48 * t38);
-t50 := (t36 * ((t0 * k.c[7]) + (k.c[17] * t49)));
-t51 := (k.c[7] * t39);
-t52 := ((t5 * ((0.8660254037844386 * (t32 - t9)) - (0.5 * (t29 - t13)))) - (t6 * (t30 + t14)));
-t53 := (k.c[19] * t44);
-t54 := (k.c[18] * t49);
-t55 := (((t52 * (k.c[0] * (((t33 * t40) - (t41 * t45)) + (t46 * t50)))) + (t6 * t51)) + (t5 * (t53 - t54)));
-t56 := ((t2 * (((-0.5) * (t29 - t10)) - (0.8660254037844386 * (t4 + t32)))) - (t3 * (t30 + t16)));
-t57 := (((t56 * (k.c[0] * (((t34 * t40) + (t42 * t45)) - (t47 * t50)))) + (t3 * t51)) - (t2 * (t53 + t54)));
-t58 := (t52 * t37);
-t59 := (t33 * t58);
-t60 := (t36 * ((t6 * k.c[7]) + (k.c[17] * t59)));
-t61 := (-t41);
-t62 := (t61 * t58);
-t63 := (t36 * ((t5 * k.c[19]) + (k.c[17] * t62)));
-t64 := (t46 * t58);
-t65 := (t36 * ((t5 * k.c[21]) + (k.c[17] * t64)));
-t66 := (k.c[7] * t59);
-t67 := (k.c[19] * t62);
-t68 := (k.c[18] * t64);
-t69 := (((t56 * (k.c[0] * (((t34 * t60) + (t42 * t63)) - (t47 * t65)))) + (t3 * t66)) - (t2 * (t67 + t68)));
-t70 := (t56 * t37);
-t71 := (t34 * t70);
-t72 := (t42 * t70);
-t73 := (-t47);
-t74 := (t73 * t70);
-v_a11 := (((k.c[9] + (t31 * (k.c[0] * (((t35 * t40) + (t43 * t45)) + (t48 * t50))))) + (t1 * t51)) + (t0 * (k.c[7] * t49)));
-v_a12 := t55;
-v_a13 := t57;
-v_a21 := t55;
-v_a22 := (((k.c[22] + (t52 * (k.c[0] * (((t33 * t60) + (t61 * t63)) + (t46 * t65))))) + (t6 * t66)) + (t5 * (t67 - t68)));
-v_a23 := t69;
-v_a31 := t57;
-v_a32 := t69;
-v_a33 := (((k.c[22] + (t56 * (k.c[0] * (((t34 * (t36 * ((t3 * k.c[7]) + (k.c[17] * t71)))) + (t42 * (t36 * ((t2 * k.c[23]) + (k.c[17] * t72))))) + (t73 * (t36 * ((t2 * k.c[21]) + (k.c[17] * t74)))))))) + (t3 * (k.c[7] * t71))) - (t2 * ((k.c[19] * t72) + (k.c[18] * t74))));
-v_gram_z := (t23 * t24);
-v_fk_disc := t25;
-v_det_phi_x := (-t26);
-IF NOT (ABS(v_gram_z) > k.c[62]) THEN
-    IF delta_finite3(th) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
-    IF delta_finite3(th) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_a11) AND delta_finite(v_a12) AND delta_finite(v_a13) AND delta_finite(v_a21) AND delta_finite(v_a22) AND delta_finite(v_a23) AND delta_finite(v_a31) AND delta_finite(v_a32) AND delta_finite(v_a33)) THEN
+IF NOT (delta_bounded3(th)) THEN
     status := DELTA_EINVAL;
 ELSE
-    mass[0] := v_a11;
-    mass[1] := v_a12;
-    mass[2] := v_a13;
-    mass[3] := v_a21;
-    mass[4] := v_a22;
-    mass[5] := v_a23;
-    mass[6] := v_a31;
-    mass[7] := v_a32;
-    mass[8] := v_a33;
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[2]);
+    t3 := COS(th[2]);
+    t5 := SIN(th[1]);
+    t6 := COS(th[1]);
+    t4 := (k.c[12] + (t3 * k.c[14]));
+    t7 := (t6 * k.c[16]);
+    t8 := (k.c[27] - (k.c[0] * t1));
+    t9 := (k.c[12] + (t6 * k.c[14]));
+    t10 := (t8 - (t3 * k.c[16]));
+    t11 := ((t4 * (t7 - t8)) - (t9 * t10));
+    t23 := (t11 * t11);
+    t16 := (k.c[0] * (t0 - t2));
+    t14 := (k.c[0] * (t0 - t5));
+    t19 := ((t9 * t16) + (t4 * t14));
+    t13 := (t8 - t7);
+    t20 := ((t14 * t10) - (t13 * t16));
+    t24 := (((t19 * t19) + (t20 * t20)) + t23);
+    v_gram_z := (t23 * t24);
+    IF NOT (ABS(v_gram_z) > k.c[62]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t12 := (0.5 / t11);
+        t15 := (((t13 * t13) + (t9 * t9)) + (t14 * t14));
+        t17 := (((t10 * t10) + (t4 * t4)) + (t16 * t16));
+        t18 := (t12 * (-((t4 * t15) + (t9 * t17))));
+        t21 := (t12 * ((t13 * t17) - (t10 * t15)));
+        t22 := ((t19 * t18) + (t20 * t21));
+        t25 := ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - k.c[24])));
+        v_fk_disc := t25;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t26 := (delta_sign(t11) * SQRT(t25));
+            v_det_phi_x := (-t26);
+            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t27 := ((t22 + t26) * (1.0 / t24));
+                t28 := (t19 * t27);
+                t29 := (t18 - t28);
+                t30 := (t11 * t27);
+                t31 := ((t0 * t29) - (t1 * t30));
+                t32 := (t21 - (t20 * t27));
+                t33 := ((t4 * (t28 - t18)) - (t10 * t32));
+                t34 := ((t13 * t32) - (t9 * t29));
+                t35 := ((t11 - t33) - t34);
+                t36 := (t26 * (1.0 / t25));
+                t37 := (k.c[0] * t36);
+                t38 := (t31 * t37);
+                t39 := (t35 * t38);
+                t40 := (t36 * ((t1 * k.c[7]) + (k.c[17] * t39)));
+                t41 := ((t10 * t30) + (t16 * t29));
+                t42 := ((t14 * t29) + (t13 * t30));
+                t43 := ((t20 + t41) - t42);
+                t44 := (t43 * t38);
+                t45 := (t36 * (k.c[17] * t44));
+                t46 := ((t16 * t32) - (t4 * t30));
+                t47 := ((t9 * t30) + (t14 * t32));
+                t48 := ((t19 - t46) + t47);
+                t49 := (t48 * t38);
+                t50 := (t36 * ((t0 * k.c[7]) + (k.c[17] * t49)));
+                t51 := (k.c[7] * t39);
+                t52 := ((t5 * ((0.8660254037844386 * (t32 - t9)) - (0.5 * (t29 - t13)))) - (t6 * (t30 + t14)));
+                t53 := (k.c[19] * t44);
+                t54 := (k.c[18] * t49);
+                t55 := (((t52 * (k.c[0] * (((t33 * t40) - (t41 * t45)) + (t46 * t50)))) + (t6 * t51)) + (t5 * (t53 - t54)));
+                t56 := ((t2 * (((-0.5) * (t29 - t10)) - (0.8660254037844386 * (t4 + t32)))) - (t3 * (t30 + t16)));
+                t57 := (((t56 * (k.c[0] * (((t34 * t40) + (t42 * t45)) - (t47 * t50)))) + (t3 * t51)) - (t2 * (t53 + t54)));
+                t58 := (t52 * t37);
+                t59 := (t33 * t58);
+                t60 := (t36 * ((t6 * k.c[7]) + (k.c[17] * t59)));
+                t61 := (-t41);
+                t62 := (t61 * t58);
+                t63 := (t36 * ((t5 * k.c[19]) + (k.c[17] * t62)));
+                t64 := (t46 * t58);
+                t65 := (t36 * ((t5 * k.c[21]) + (k.c[17] * t64)));
+                t66 := (k.c[7] * t59);
+                t67 := (k.c[19] * t62);
+                t68 := (k.c[18] * t64);
+                t69 := (((t56 * (k.c[0] * (((t34 * t60) + (t42 * t63)) - (t47 * t65)))) + (t3 * t66)) - (t2 * (t67 + t68)));
+                t70 := (t56 * t37);
+                t71 := (t34 * t70);
+                t72 := (t42 * t70);
+                t73 := (-t47);
+                t74 := (t73 * t70);
+                v_a11 := (((k.c[9] + (t31 * (k.c[0] * (((t35 * t40) + (t43 * t45)) + (t48 * t50))))) + (t1 * t51)) + (t0 * (k.c[7] * t49)));
+                v_a12 := t55;
+                v_a13 := t57;
+                v_a21 := t55;
+                v_a22 := (((k.c[22] + (t52 * (k.c[0] * (((t33 * t60) + (t61 * t63)) + (t46 * t65))))) + (t6 * t66)) + (t5 * (t67 - t68)));
+                v_a23 := t69;
+                v_a31 := t57;
+                v_a32 := t69;
+                v_a33 := (((k.c[22] + (t56 * (k.c[0] * (((t34 * (t36 * ((t3 * k.c[7]) + (k.c[17] * t71)))) + (t42 * (t36 * ((t2 * k.c[23]) + (k.c[17] * t72))))) + (t73 * (t36 * ((t2 * k.c[21]) + (k.c[17] * t74)))))))) + (t3 * (k.c[7] * t71))) - (t2 * ((k.c[19] * t72) + (k.c[18] * t74))));
+                IF NOT (delta_finite(v_a11) AND delta_finite(v_a12) AND delta_finite(v_a13) AND delta_finite(v_a21) AND delta_finite(v_a22) AND delta_finite(v_a23) AND delta_finite(v_a31) AND delta_finite(v_a32) AND delta_finite(v_a33)) THEN
+                    status := DELTA_EINVAL;
+                ELSE
+                    mass[0] := v_a11;
+                    mass[1] := v_a12;
+                    mass[2] := v_a13;
+                    mass[3] := v_a21;
+                    mass[4] := v_a22;
+                    mass[5] := v_a23;
+                    mass[6] := v_a31;
+                    mass[7] := v_a32;
+                    mass[8] := v_a33;
+                END_IF
+            END_IF
+        END_IF
+    END_IF
 END_IF
 delta_f_mass_joint := status;
 END_FUNCTION
@@ -1635,120 +1610,118 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := (k.c[0] * t0);
-t3 := SIN(th[1]);
-t4 := COS(th[1]);
-t5 := (k.c[0] * t3);
-t6 := (t2 - t5);
-t7 := (k.c[27] - (k.c[0] * t1));
-t8 := SIN(th[2]);
-t9 := COS(th[2]);
-t10 := (t7 - (t9 * k.c[16]));
-t11 := (t4 * k.c[16]);
-t12 := (t7 - t11);
-t13 := (k.c[0] * t8);
-t14 := (t2 - t13);
-t15 := ((t6 * t10) - (t12 * t14));
-t16 := (k.c[12] + (t9 * k.c[14]));
-t17 := (k.c[12] + (t4 * k.c[14]));
-t18 := ((t16 * (t11 - t7)) - (t17 * t10));
-t19 := ((t17 * t14) + (t16 * t6));
-t20 := (0.5 / t18);
-t21 := (((t12 * t12) + (t17 * t17)) + (t6 * t6));
-t22 := (((t10 * t10) + (t16 * t16)) + (t14 * t14));
-t23 := (t20 * (-((t16 * t21) + (t17 * t22))));
-t24 := (t20 * ((t12 * t22) - (t10 * t21)));
-t25 := ((t19 * t23) + (t15 * t24));
-t26 := (t18 * t18);
-t27 := (((t19 * t19) + (t15 * t15)) + t26);
-t28 := ((t25 * t25) - (t27 * (((t23 * t23) + (t24 * t24)) - k.c[24])));
-t29 := (delta_sign(t18) * SQRT(t28));
-t30 := ((t25 + t29) * (1.0 / t27));
-t31 := (t18 * t30);
-t32 := (t19 * t30);
-t33 := (t23 - t32);
-t34 := ((t10 * t31) + (t14 * t33));
-t35 := ((t6 * t33) + (t12 * t31));
-t36 := (k.c[0] * (t29 * (1.0 / t28)));
-t37 := (thd[0] * (((t0 * t33) - (t1 * t31)) * t36));
-t38 := (t24 - (t15 * t30));
-t39 := (thd[1] * (((t3 * ((0.8660254037844386 * (t38 - t17)) - (0.5 * (t33 - t12)))) - (t4 * (t31 + t6))) * t36));
-t40 := (thd[2] * (((t8 * (((-0.5) * (t33 - t10)) - (0.8660254037844386 * (t16 + t38)))) - (t9 * (t31 + t14))) * t36));
-t41 := (((((t15 + t34) - t35) * t37) - (t34 * t39)) + (t35 * t40));
-t42 := ((t14 * t38) - (t16 * t31));
-t43 := ((t17 * t31) + (t6 * t38));
-t44 := (((((t19 - t42) + t43) * t37) + (t42 * t39)) - (t43 * t40));
-t45 := ((t16 * (t32 - t23)) - (t10 * t38));
-t46 := ((t12 * t38) - (t17 * t33));
-t47 := (((((t18 - t45) - t46) * t37) + (t45 * t39)) + (t46 * t40));
-t48 := (k.c[0] * (thd[0] * t0));
-t49 := (t48 + t44);
-t50 := ((k.c[44] * t49) - t48);
-t51 := (k.c[44] * t41);
-t52 := (k.c[0] * (thd[0] * t1));
-t53 := (t52 + t47);
-t54 := ((k.c[44] * t53) - t52);
-t55 := (k.c[46] * t49);
-t56 := (k.c[46] * t41);
-t57 := (k.c[46] * t53);
-t58 := (thd[1] * t3);
-t59 := (t58 * k.c[16]);
-t60 := (t44 - t59);
-t61 := (t59 + (k.c[44] * t60));
-t62 := (t58 * k.c[14]);
-t63 := (t62 + t41);
-t64 := ((k.c[44] * t63) - t62);
-t65 := (k.c[0] * (thd[1] * t4));
-t66 := (t65 + t47);
-t67 := ((k.c[44] * t66) - t65);
-t68 := (k.c[46] * t60);
-t69 := (k.c[46] * t63);
-t70 := (k.c[46] * t66);
-t71 := (thd[2] * t8);
-t72 := (t71 * k.c[16]);
-t73 := (t44 - t72);
-t74 := (t72 + (k.c[44] * t73));
-t75 := (t71 * k.c[14]);
-t76 := (t41 - t75);
-t77 := (t75 + (k.c[44] * t76));
-t78 := (k.c[0] * (thd[2] * t9));
-t79 := (t78 + t47);
-t80 := ((k.c[44] * t79) - t78);
-t81 := (k.c[46] * t73);
-t82 := (k.c[46] * t76);
-t83 := (k.c[46] * t79);
-t84 := (t2 + t31);
-t85 := (-t84);
-v_kinetic := ((((((((thd[2] * (thd[2] * k.c[40])) + ((thd[1] * (thd[1] * k.c[40])) + ((thd[0] * (thd[0] * k.c[40])) + (k.c[42] * (((t41 * t41) + (t44 * t44)) + (t47 * t47)))))) + (k.c[43] * (((t50 * t50) + (t51 * t51)) + (t54 * t54)))) + (k.c[45] * (((t55 * t55) + (t56 * t56)) + (t57 * t57)))) + (k.c[43] * (((t61 * t61) + (t64 * t64)) + (t67 * t67)))) + (k.c[45] * (((t68 * t68) + (t69 * t69)) + (t70 * t70)))) + (k.c[43] * (((t74 * t74) + (t77 * t77)) + (t80 * t80)))) + (k.c[45] * (((t81 * t81) + (t82 * t82)) + (t83 * t83))));
-v_potential := (k.c[38] * (((((((k.c[41] * t85) - (k.c[39] * t0)) + (k.c[37] * ((k.c[44] * (t2 - t84)) - t2))) - (k.c[39] * t3)) + (k.c[37] * ((k.c[44] * (t5 + t85)) - t5))) - (k.c[39] * t8)) + (k.c[37] * ((k.c[44] * (t13 + t85)) - t13))));
-v_gram_z := (t26 * t27);
-v_fk_disc := t28;
-v_det_phi_x := (-t29);
-IF NOT (ABS(v_gram_z) > k.c[62]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_kinetic) AND delta_finite(v_potential)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    energy[0] := v_kinetic;
-    energy[1] := v_potential;
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t3 := SIN(th[1]);
+    t4 := COS(th[1]);
+    t8 := SIN(th[2]);
+    t9 := COS(th[2]);
+    t16 := (k.c[12] + (t9 * k.c[14]));
+    t11 := (t4 * k.c[16]);
+    t7 := (k.c[27] - (k.c[0] * t1));
+    t17 := (k.c[12] + (t4 * k.c[14]));
+    t10 := (t7 - (t9 * k.c[16]));
+    t18 := ((t16 * (t11 - t7)) - (t17 * t10));
+    t26 := (t18 * t18);
+    t2 := (k.c[0] * t0);
+    t13 := (k.c[0] * t8);
+    t14 := (t2 - t13);
+    t5 := (k.c[0] * t3);
+    t6 := (t2 - t5);
+    t19 := ((t17 * t14) + (t16 * t6));
+    t12 := (t7 - t11);
+    t15 := ((t6 * t10) - (t12 * t14));
+    t27 := (((t19 * t19) + (t15 * t15)) + t26);
+    v_gram_z := (t26 * t27);
+    IF NOT (ABS(v_gram_z) > k.c[62]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t20 := (0.5 / t18);
+        t21 := (((t12 * t12) + (t17 * t17)) + (t6 * t6));
+        t22 := (((t10 * t10) + (t16 * t16)) + (t14 * t14));
+        t23 := (t20 * (-((t16 * t21) + (t17 * t22))));
+        t24 := (t20 * ((t12 * t22) - (t10 * t21)));
+        t25 := ((t19 * t23) + (t15 * t24));
+        t28 := ((t25 * t25) - (t27 * (((t23 * t23) + (t24 * t24)) - k.c[24])));
+        v_fk_disc := t28;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t29 := (delta_sign(t18) * SQRT(t28));
+            v_det_phi_x := (-t29);
+            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t30 := ((t25 + t29) * (1.0 / t27));
+                t31 := (t18 * t30);
+                t32 := (t19 * t30);
+                t33 := (t23 - t32);
+                t34 := ((t10 * t31) + (t14 * t33));
+                t35 := ((t6 * t33) + (t12 * t31));
+                t36 := (k.c[0] * (t29 * (1.0 / t28)));
+                t37 := (thd[0] * (((t0 * t33) - (t1 * t31)) * t36));
+                t38 := (t24 - (t15 * t30));
+                t39 := (thd[1] * (((t3 * ((0.8660254037844386 * (t38 - t17)) - (0.5 * (t33 - t12)))) - (t4 * (t31 + t6))) * t36));
+                t40 := (thd[2] * (((t8 * (((-0.5) * (t33 - t10)) - (0.8660254037844386 * (t16 + t38)))) - (t9 * (t31 + t14))) * t36));
+                t41 := (((((t15 + t34) - t35) * t37) - (t34 * t39)) + (t35 * t40));
+                t42 := ((t14 * t38) - (t16 * t31));
+                t43 := ((t17 * t31) + (t6 * t38));
+                t44 := (((((t19 - t42) + t43) * t37) + (t42 * t39)) - (t43 * t40));
+                t45 := ((t16 * (t32 - t23)) - (t10 * t38));
+                t46 := ((t12 * t38) - (t17 * t33));
+                t47 := (((((t18 - t45) - t46) * t37) + (t45 * t39)) + (t46 * t40));
+                t48 := (k.c[0] * (thd[0] * t0));
+                t49 := (t48 + t44);
+                t50 := ((k.c[44] * t49) - t48);
+                t51 := (k.c[44] * t41);
+                t52 := (k.c[0] * (thd[0] * t1));
+                t53 := (t52 + t47);
+                t54 := ((k.c[44] * t53) - t52);
+                t55 := (k.c[46] * t49);
+                t56 := (k.c[46] * t41);
+                t57 := (k.c[46] * t53);
+                t58 := (thd[1] * t3);
+                t59 := (t58 * k.c[16]);
+                t60 := (t44 - t59);
+                t61 := (t59 + (k.c[44] * t60));
+                t62 := (t58 * k.c[14]);
+                t63 := (t62 + t41);
+                t64 := ((k.c[44] * t63) - t62);
+                t65 := (k.c[0] * (thd[1] * t4));
+                t66 := (t65 + t47);
+                t67 := ((k.c[44] * t66) - t65);
+                t68 := (k.c[46] * t60);
+                t69 := (k.c[46] * t63);
+                t70 := (k.c[46] * t66);
+                t71 := (thd[2] * t8);
+                t72 := (t71 * k.c[16]);
+                t73 := (t44 - t72);
+                t74 := (t72 + (k.c[44] * t73));
+                t75 := (t71 * k.c[14]);
+                t76 := (t41 - t75);
+                t77 := (t75 + (k.c[44] * t76));
+                t78 := (k.c[0] * (thd[2] * t9));
+                t79 := (t78 + t47);
+                t80 := ((k.c[44] * t79) - t78);
+                t81 := (k.c[46] * t73);
+                t82 := (k.c[46] * t76);
+                t83 := (k.c[46] * t79);
+                t84 := (t2 + t31);
+                t85 := (-t84);
+                v_kinetic := ((((((((thd[2] * (thd[2] * k.c[40])) + ((thd[1] * (thd[1] * k.c[40])) + ((thd[0] * (thd[0] * k.c[40])) + (k.c[42] * (((t41 * t41) + (t44 * t44)) + (t47 * t47)))))) + (k.c[43] * (((t50 * t50) + (t51 * t51)) + (t54 * t54)))) + (k.c[45] * (((t55 * t55) + (t56 * t56)) + (t57 * t57)))) + (k.c[43] * (((t61 * t61) + (t64 * t64)) + (t67 * t67)))) + (k.c[45] * (((t68 * t68) + (t69 * t69)) + (t70 * t70)))) + (k.c[43] * (((t74 * t74) + (t77 * t77)) + (t80 * t80)))) + (k.c[45] * (((t81 * t81) + (t82 * t82)) + (t83 * t83))));
+                v_potential := (k.c[38] * (((((((k.c[41] * t85) - (k.c[39] * t0)) + (k.c[37] * ((k.c[44] * (t2 - t84)) - t2))) - (k.c[39] * t3)) + (k.c[37] * ((k.c[44] * (t5 + t85)) - t5))) - (k.c[39] * t8)) + (k.c[37] * ((k.c[44] * (t13 + t85)) - t13))));
+                IF NOT (delta_finite(v_kinetic) AND delta_finite(v_potential)) THEN
+                    status := DELTA_EINVAL;
+                ELSE
+                    energy[0] := v_kinetic;
+                    energy[1] := v_potential;
+                END_IF
+            END_IF
+        END_IF
+    END_IF
 END_IF
 delta_f_energy_joint := status;
 END_FUNCTION
@@ -1795,265 +1768,263 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[2]);
-t1 := COS(th[2]);
-t2 := (k.c[12] + (t1 * k.c[14]));
-t3 := SIN(th[1]);
-t4 := COS(th[1]);
-t5 := (t4 * k.c[16]);
-t6 := SIN(th[0]);
-t7 := COS(th[0]);
-t8 := (k.c[0] * t7);
-t9 := (k.c[27] - t8);
-t10 := (k.c[12] + (t4 * k.c[14]));
-t11 := (t9 - (t1 * k.c[16]));
-t12 := ((t2 * (t5 - t9)) - (t10 * t11));
-t13 := (0.5 / t12);
-t14 := (t9 - t5);
-t15 := (k.c[0] * (t6 - t3));
-t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-t17 := (k.c[0] * (t6 - t0));
-t18 := (((t11 * t11) + (t2 * t2)) + (t17 * t17));
-t19 := (t13 * (-((t2 * t16) + (t10 * t18))));
-t20 := ((t10 * t17) + (t2 * t15));
-t21 := ((t15 * t11) - (t14 * t17));
-t22 := (t13 * ((t14 * t18) - (t11 * t16)));
-t23 := ((t20 * t19) + (t21 * t22));
-t24 := (t12 * t12);
-t25 := (((t20 * t20) + (t21 * t21)) + t24);
-t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[24])));
-t27 := (delta_sign(t12) * SQRT(t26));
-t28 := ((t23 + t27) * (1.0 / t25));
-t29 := (t19 - (t20 * t28));
-t30 := (t22 - (t21 * t28));
-t31 := ((t2 * t29) + (t11 * t30));
-t32 := (-t31);
-t33 := ((t14 * t30) - (t10 * t29));
-t34 := ((t12 - t32) - t33);
-t35 := (t12 * t28);
-t36 := ((t6 * t29) - (t7 * t35));
-t37 := (t27 * (1.0 / t26));
-t38 := (k.c[0] * t37);
-t39 := (t36 * t38);
-t40 := (t34 * t39);
-t41 := ((t11 * t35) + (t17 * t29));
-t42 := ((t15 * t29) + (t14 * t35));
-t43 := ((t21 + t41) - t42);
-t44 := (thd[0] * t39);
-t45 := ((0.8660254037844386 * (t30 - t10)) - (0.5 * (t29 - t14)));
-t46 := (t35 + t15);
-t47 := ((t3 * t45) - (t4 * t46));
-t48 := (t47 * t38);
-t49 := (thd[1] * t48);
-t50 := (((-0.5) * (t29 - t11)) - (0.8660254037844386 * (t2 + t30)));
-t51 := (t35 + t17);
-t52 := ((t0 * t50) - (t1 * t51));
-t53 := (t52 * t38);
-t54 := (thd[2] * t53);
-t55 := (((t43 * t44) - (t41 * t49)) + (t42 * t54));
-t56 := ((t17 * t30) - (t2 * t35));
-t57 := ((t10 * t35) + (t15 * t30));
-t58 := ((t20 - t56) + t57);
-t59 := (((t58 * t44) + (t56 * t49)) - (t57 * t54));
-t60 := (((t34 * t44) + (t32 * t49)) + (t33 * t54));
-t61 := (((t55 * t55) + (t59 * t59)) + (t60 * t60));
-t62 := (t61 + (k.c[0] * ((thd[0] * ((2.0 * ((t7 * t60) + (t6 * t59))) + (thd[0] * ((k.c[0] + (t7 * t29)) + (t6 * t35))))) + (thdd[0] * t36))));
-t63 := (0.8660254037844386 * t55);
-t64 := (0.5 * t59);
-t65 := (t61 + (k.c[0] * ((thd[1] * ((2.0 * ((t4 * t60) + (t3 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t4 * t45)) + (t3 * t46))))) + (thdd[1] * t47))));
-t66 := (t61 + (k.c[0] * ((thd[2] * ((2.0 * ((t1 * t60) - (t0 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t1 * t50)) + (t0 * t51))))) + (thdd[2] * t52))));
-t67 := (t37 * (((t43 * t62) - (t41 * t65)) + (t42 * t66)));
-t68 := (t43 * t39);
-t69 := (t67 * t68);
-t70 := (t37 * (((t34 * t62) + (t32 * t65)) + (t33 * t66)));
-t71 := (t37 * (((t58 * t62) + (t56 * t65)) - (t57 * t66)));
-t72 := (t58 * t39);
-t73 := ((t70 * t40) + (t71 * t72));
-t74 := (t69 + t73);
-t75 := ((k.c[38] * t40) + (0.5 * (2.0 * t74)));
-t76 := (thdd[1] * t3);
-t77 := (thd[2] * thd[2]);
-t78 := ((thdd[2] * t0) + (t1 * t77));
-t79 := (thd[1] * thd[1]);
-t80 := (t4 * t79);
-t81 := ((t76 + t78) + t80);
-t82 := (t81 * t72);
-t83 := (thd[0] * thd[0]);
-t84 := (((thdd[0] * t7) + (((thdd[1] * t4) + ((thdd[2] * t1) - (t0 * t77))) - (t3 * t79))) - (t6 * t83));
-t85 := ((thdd[0] * t6) + (t7 * t83));
-t86 := (((thdd[0] * k.c[0]) + (t84 * t40)) + (t85 * t72));
-t87 := ((t78 - t76) - t80);
-t88 := (t87 * t68);
-t89 := (k.c[0] * ((t6 * t71) + (t7 * t70)));
-t90 := (t69 + (t74 + (t74 + (t73 + t89))));
-t91 := (k.c[46] * t88);
-t92 := (k.c[46] * t86);
-t93 := (k.c[46] * t90);
-t94 := (k.c[46] * t82);
-t95 := (t32 * t48);
-t96 := ((-t41) * t48);
-t97 := (t67 * t96);
-t98 := (t56 * t48);
-t99 := ((t70 * t95) + (t71 * t98));
-t100 := (t97 + t99);
-t101 := ((k.c[38] * t95) + (0.5 * (2.0 * t100)));
-t102 := (t31 * t48);
-t103 := (t81 * t98);
-t104 := (thdd[1] * k.c[16]);
-t105 := (t103 - t104);
-t106 := ((t84 * t95) + (t85 * t98));
-t107 := (t87 * t96);
-t108 := (0.5 * (k.c[0] * (t3 * t71)));
-t109 := ((0.8660254037844386 * (k.c[0] * (t3 * t67))) + (k.c[0] * (t4 * t70)));
-t110 := (t97 + (t100 + (t100 + (t99 + (t109 - t108)))));
-t111 := (k.c[46] * t107);
-t112 := (k.c[46] * t106);
-t113 := (k.c[46] * t110);
-t114 := (t33 * t53);
-t115 := (t42 * t53);
-t116 := (t67 * t115);
-t117 := ((-t57) * t53);
-t118 := ((t70 * t114) + (t71 * t117));
-t119 := (t116 + t118);
-t120 := ((k.c[38] * t114) + (0.5 * (2.0 * t119)));
-t121 := (t81 * t117);
-t122 := (thdd[2] * k.c[16]);
-t123 := (t121 - t122);
-t124 := ((t84 * t114) + (t85 * t117));
-t125 := (t87 * t115);
-t126 := (thdd[2] * k.c[14]);
-t127 := (t125 - t126);
-t128 := ((0.8660254037844386 * (k.c[0] * (t0 * t67))) + (0.5 * (k.c[0] * (t0 * t71))));
-t129 := (k.c[0] * (t1 * t70));
-t130 := (t116 + (t119 + (t119 + (t118 + (t129 - t128)))));
-t131 := (k.c[46] * t124);
-t132 := (k.c[46] * t130);
-v_y1_1 := t75;
-v_y1_2 := t75;
-v_y1_3 := 0.0;
-v_y1_4 := (k.c[47] * t7);
-v_y1_5 := thdd[0];
-v_y1_6 := thdd[0];
-v_y1_7 := thdd[0];
-v_y1_8 := ((thdd[0] * k.c[30]) - (t7 * k.c[48]));
-v_y1_9 := (k.c[46] * ((((((k.c[38] * (t40 + (t8 + (t40 + t40)))) + (k.c[16] * t82)) - (k.c[0] * t86)) + (k.c[14] * t88)) - (thdd[0] * k.c[30])) - (2.0 * (0.5 * t89))));
-v_y1_10 := (0.5 * (k.c[46] * ((((((((t90 * k.c[46]) - (t82 * k.c[51])) + (t86 * k.c[50])) - (t88 * k.c[55])) - (k.c[14] * (2.0 * (0.5 * t91)))) + (k.c[0] * (2.0 * (0.5 * t92)))) + (2.0 * (0.5 * t93))) - (k.c[16] * (2.0 * (0.5 * t94))))));
-v_y1_11 := (0.5 * ((((k.c[52] * t92) - (k.c[54] * t91)) - (k.c[50] * t94)) + (k.c[49] * t93)));
-v_y1_12 := thd[0];
-v_y1_13 := 0.0;
-v_y1_14 := 0.0;
-v_y1_15 := delta_sign(thd[0]);
-v_y1_16 := 0.0;
-v_y1_17 := 0.0;
-v_y2_1 := t101;
-v_y2_2 := t101;
-v_y2_3 := 0.0;
-v_y2_4 := (k.c[47] * t4);
-v_y2_5 := thdd[1];
-v_y2_6 := thdd[1];
-v_y2_7 := thdd[1];
-v_y2_8 := ((thdd[1] * k.c[30]) - (t4 * k.c[48]));
-v_y2_9 := (k.c[46] * ((((((((k.c[38] * (((k.c[0] * t4) - (t102 + t102)) - t102)) + (k.c[16] * t105)) - (k.c[0] * t106)) + (k.c[14] * t107)) - (thdd[1] * k.c[56])) - (thdd[1] * k.c[56])) + (2.0 * (0.5 * (t108 - t109)))) - (thdd[1] * k.c[57])));
-v_y2_10 := (0.5 * (k.c[46] * (((((((((k.c[46] * t110) - (k.c[51] * t105)) + (k.c[50] * t106)) - (k.c[55] * t107)) + (thdd[1] * k.c[58])) + (k.c[14] * ((thdd[1] * k.c[55]) - (2.0 * (0.5 * t111))))) + (k.c[0] * (2.0 * (0.5 * t112)))) + (2.0 * (0.5 * t113))) - (k.c[16] * (2.0 * (0.5 * (k.c[46] * t105)))))));
-v_y2_11 := (0.5 * ((((k.c[54] * ((thdd[1] * k.c[53]) - t111)) + (k.c[52] * t112)) + (k.c[50] * (k.c[46] * (t104 - t103)))) + (k.c[49] * t113)));
-v_y2_12 := 0.0;
-v_y2_13 := thd[1];
-v_y2_14 := 0.0;
-v_y2_15 := 0.0;
-v_y2_16 := delta_sign(thd[1]);
-v_y2_17 := 0.0;
-v_y3_1 := t120;
-v_y3_2 := t120;
-v_y3_3 := 0.0;
-v_y3_4 := (k.c[47] * t1);
-v_y3_5 := thdd[2];
-v_y3_6 := thdd[2];
-v_y3_7 := thdd[2];
-v_y3_8 := ((thdd[2] * k.c[30]) - (t1 * k.c[48]));
-v_y3_9 := (k.c[46] * (((((((k.c[38] * (t114 + ((k.c[0] * t1) + (t114 + t114)))) + (k.c[16] * t123)) - (k.c[0] * t124)) + (k.c[14] * t127)) - (thdd[2] * k.c[56])) + (2.0 * (0.5 * (t128 - t129)))) - (thdd[2] * k.c[57])));
-v_y3_10 := (0.5 * (k.c[46] * ((((((((k.c[46] * t130) - (k.c[51] * t123)) + (k.c[50] * t124)) - (k.c[55] * t127)) - (k.c[14] * (2.0 * (0.5 * (k.c[46] * t127))))) + (k.c[0] * (2.0 * (0.5 * t131)))) + (2.0 * (0.5 * t132))) - (k.c[16] * (2.0 * (0.5 * (k.c[46] * t123)))))));
-v_y3_11 := (0.5 * ((((k.c[54] * (k.c[46] * (t126 - t125))) + (k.c[52] * t131)) + (k.c[50] * (k.c[46] * (t122 - t121)))) + (k.c[49] * t132)));
-v_y3_12 := 0.0;
-v_y3_13 := 0.0;
-v_y3_14 := thd[2];
-v_y3_15 := 0.0;
-v_y3_16 := 0.0;
-v_y3_17 := delta_sign(thd[2]);
-v_gram_z := (t24 * t25);
-v_fk_disc := t26;
-v_det_phi_x := (-t27);
-IF NOT (ABS(v_gram_z) > k.c[62]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_y1_1) AND delta_finite(v_y1_2) AND delta_finite(v_y1_3) AND delta_finite(v_y1_4) AND delta_finite(v_y1_5) AND delta_finite(v_y1_6) AND delta_finite(v_y1_7) AND delta_finite(v_y1_8) AND delta_finite(v_y1_9) AND delta_finite(v_y1_10) AND delta_finite(v_y1_11) AND delta_finite(v_y1_12) AND delta_finite(v_y1_13) AND delta_finite(v_y1_14) AND delta_finite(v_y1_15) AND delta_finite(v_y1_16) AND delta_finite(v_y1_17) AND delta_finite(v_y2_1) AND delta_finite(v_y2_2) AND delta_finite(v_y2_3) AND delta_finite(v_y2_4) AND delta_finite(v_y2_5) AND delta_finite(v_y2_6) AND delta_finite(v_y2_7) AND delta_finite(v_y2_8) AND delta_finite(v_y2_9) AND delta_finite(v_y2_10) AND delta_finite(v_y2_11) AND delta_finite(v_y2_12) AND delta_finite(v_y2_13) AND delta_finite(v_y2_14) AND delta_finite(v_y2_15) AND delta_finite(v_y2_16) AND delta_finite(v_y2_17) AND delta_finite(v_y3_1) AND delta_finite(v_y3_2) AND delta_finite(v_y3_3) AND delta_finite(v_y3_4) AND delta_finite(v_y3_5) AND delta_finite(v_y3_6) AND delta_finite(v_y3_7) AND delta_finite(v_y3_8) AND delta_finite(v_y3_9) AND delta_finite(v_y3_10) AND delta_finite(v_y3_11) AND delta_finite(v_y3_12) AND delta_finite(v_y3_13) AND delta_finite(v_y3_14) AND delta_finite(v_y3_15) AND delta_finite(v_y3_16) AND delta_finite(v_y3_17)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    Y[0] := v_y1_1;
-    Y[1] := v_y1_2;
-    Y[2] := v_y1_3;
-    Y[3] := v_y1_4;
-    Y[4] := v_y1_5;
-    Y[5] := v_y1_6;
-    Y[6] := v_y1_7;
-    Y[7] := v_y1_8;
-    Y[8] := v_y1_9;
-    Y[9] := v_y1_10;
-    Y[10] := v_y1_11;
-    Y[11] := v_y1_12;
-    Y[12] := v_y1_13;
-    Y[13] := v_y1_14;
-    Y[14] := v_y1_15;
-    Y[15] := v_y1_16;
-    Y[16] := v_y1_17;
-    Y[17] := v_y2_1;
-    Y[18] := v_y2_2;
-    Y[19] := v_y2_3;
-    Y[20] := v_y2_4;
-    Y[21] := v_y2_5;
-    Y[22] := v_y2_6;
-    Y[23] := v_y2_7;
-    Y[24] := v_y2_8;
-    Y[25] := v_y2_9;
-    Y[26] := v_y2_10;
-    Y[27] := v_y2_11;
-    Y[28] := v_y2_12;
-    Y[29] := v_y2_13;
-    Y[30] := v_y2_14;
-    Y[31] := v_y2_15;
-    Y[32] := v_y2_16;
-    Y[33] := v_y2_17;
-    Y[34] := v_y3_1;
-    Y[35] := v_y3_2;
-    Y[36] := v_y3_3;
-    Y[37] := v_y3_4;
-    Y[38] := v_y3_5;
-    Y[39] := v_y3_6;
-    Y[40] := v_y3_7;
-    Y[41] := v_y3_8;
-    Y[42] := v_y3_9;
-    Y[43] := v_y3_10;
-    Y[44] := v_y3_11;
-    Y[45] := v_y3_12;
-    Y[46] := v_y3_13;
-    Y[47] := v_y3_14;
-    Y[48] := v_y3_15;
-    Y[49] := v_y3_16;
-    Y[50] := v_y3_17;
+    t0 := SIN(th[2]);
+    t1 := COS(th[2]);
+    t3 := SIN(th[1]);
+    t4 := COS(th[1]);
+    t6 := SIN(th[0]);
+    t7 := COS(th[0]);
+    t2 := (k.c[12] + (t1 * k.c[14]));
+    t5 := (t4 * k.c[16]);
+    t8 := (k.c[0] * t7);
+    t9 := (k.c[27] - t8);
+    t10 := (k.c[12] + (t4 * k.c[14]));
+    t11 := (t9 - (t1 * k.c[16]));
+    t12 := ((t2 * (t5 - t9)) - (t10 * t11));
+    t24 := (t12 * t12);
+    t17 := (k.c[0] * (t6 - t0));
+    t15 := (k.c[0] * (t6 - t3));
+    t20 := ((t10 * t17) + (t2 * t15));
+    t14 := (t9 - t5);
+    t21 := ((t15 * t11) - (t14 * t17));
+    t25 := (((t20 * t20) + (t21 * t21)) + t24);
+    v_gram_z := (t24 * t25);
+    IF NOT (ABS(v_gram_z) > k.c[62]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t13 := (0.5 / t12);
+        t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+        t18 := (((t11 * t11) + (t2 * t2)) + (t17 * t17));
+        t19 := (t13 * (-((t2 * t16) + (t10 * t18))));
+        t22 := (t13 * ((t14 * t18) - (t11 * t16)));
+        t23 := ((t20 * t19) + (t21 * t22));
+        t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[24])));
+        v_fk_disc := t26;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t27 := (delta_sign(t12) * SQRT(t26));
+            v_det_phi_x := (-t27);
+            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t28 := ((t23 + t27) * (1.0 / t25));
+                t29 := (t19 - (t20 * t28));
+                t30 := (t22 - (t21 * t28));
+                t31 := ((t2 * t29) + (t11 * t30));
+                t32 := (-t31);
+                t33 := ((t14 * t30) - (t10 * t29));
+                t34 := ((t12 - t32) - t33);
+                t35 := (t12 * t28);
+                t36 := ((t6 * t29) - (t7 * t35));
+                t37 := (t27 * (1.0 / t26));
+                t38 := (k.c[0] * t37);
+                t39 := (t36 * t38);
+                t40 := (t34 * t39);
+                t41 := ((t11 * t35) + (t17 * t29));
+                t42 := ((t15 * t29) + (t14 * t35));
+                t43 := ((t21 + t41) - t42);
+                t44 := (thd[0] * t39);
+                t45 := ((0.8660254037844386 * (t30 - t10)) - (0.5 * (t29 - t14)));
+                t46 := (t35 + t15);
+                t47 := ((t3 * t45) - (t4 * t46));
+                t48 := (t47 * t38);
+                t49 := (thd[1] * t48);
+                t50 := (((-0.5) * (t29 - t11)) - (0.8660254037844386 * (t2 + t30)));
+                t51 := (t35 + t17);
+                t52 := ((t0 * t50) - (t1 * t51));
+                t53 := (t52 * t38);
+                t54 := (thd[2] * t53);
+                t55 := (((t43 * t44) - (t41 * t49)) + (t42 * t54));
+                t56 := ((t17 * t30) - (t2 * t35));
+                t57 := ((t10 * t35) + (t15 * t30));
+                t58 := ((t20 - t56) + t57);
+                t59 := (((t58 * t44) + (t56 * t49)) - (t57 * t54));
+                t60 := (((t34 * t44) + (t32 * t49)) + (t33 * t54));
+                t61 := (((t55 * t55) + (t59 * t59)) + (t60 * t60));
+                t62 := (t61 + (k.c[0] * ((thd[0] * ((2.0 * ((t7 * t60) + (t6 * t59))) + (thd[0] * ((k.c[0] + (t7 * t29)) + (t6 * t35))))) + (thdd[0] * t36))));
+                t63 := (0.8660254037844386 * t55);
+                t64 := (0.5 * t59);
+                t65 := (t61 + (k.c[0] * ((thd[1] * ((2.0 * ((t4 * t60) + (t3 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t4 * t45)) + (t3 * t46))))) + (thdd[1] * t47))));
+                t66 := (t61 + (k.c[0] * ((thd[2] * ((2.0 * ((t1 * t60) - (t0 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t1 * t50)) + (t0 * t51))))) + (thdd[2] * t52))));
+                t67 := (t37 * (((t43 * t62) - (t41 * t65)) + (t42 * t66)));
+                t68 := (t43 * t39);
+                t69 := (t67 * t68);
+                t70 := (t37 * (((t34 * t62) + (t32 * t65)) + (t33 * t66)));
+                t71 := (t37 * (((t58 * t62) + (t56 * t65)) - (t57 * t66)));
+                t72 := (t58 * t39);
+                t73 := ((t70 * t40) + (t71 * t72));
+                t74 := (t69 + t73);
+                t75 := ((k.c[38] * t40) + (0.5 * (2.0 * t74)));
+                t76 := (thdd[1] * t3);
+                t77 := (thd[2] * thd[2]);
+                t78 := ((thdd[2] * t0) + (t1 * t77));
+                t79 := (thd[1] * thd[1]);
+                t80 := (t4 * t79);
+                t81 := ((t76 + t78) + t80);
+                t82 := (t81 * t72);
+                t83 := (thd[0] * thd[0]);
+                t84 := (((thdd[0] * t7) + (((thdd[1] * t4) + ((thdd[2] * t1) - (t0 * t77))) - (t3 * t79))) - (t6 * t83));
+                t85 := ((thdd[0] * t6) + (t7 * t83));
+                t86 := (((thdd[0] * k.c[0]) + (t84 * t40)) + (t85 * t72));
+                t87 := ((t78 - t76) - t80);
+                t88 := (t87 * t68);
+                t89 := (k.c[0] * ((t6 * t71) + (t7 * t70)));
+                t90 := (t69 + (t74 + (t74 + (t73 + t89))));
+                t91 := (k.c[46] * t88);
+                t92 := (k.c[46] * t86);
+                t93 := (k.c[46] * t90);
+                t94 := (k.c[46] * t82);
+                t95 := (t32 * t48);
+                t96 := ((-t41) * t48);
+                t97 := (t67 * t96);
+                t98 := (t56 * t48);
+                t99 := ((t70 * t95) + (t71 * t98));
+                t100 := (t97 + t99);
+                t101 := ((k.c[38] * t95) + (0.5 * (2.0 * t100)));
+                t102 := (t31 * t48);
+                t103 := (t81 * t98);
+                t104 := (thdd[1] * k.c[16]);
+                t105 := (t103 - t104);
+                t106 := ((t84 * t95) + (t85 * t98));
+                t107 := (t87 * t96);
+                t108 := (0.5 * (k.c[0] * (t3 * t71)));
+                t109 := ((0.8660254037844386 * (k.c[0] * (t3 * t67))) + (k.c[0] * (t4 * t70)));
+                t110 := (t97 + (t100 + (t100 + (t99 + (t109 - t108)))));
+                t111 := (k.c[46] * t107);
+                t112 := (k.c[46] * t106);
+                t113 := (k.c[46] * t110);
+                t114 := (t33 * t53);
+                t115 := (t42 * t53);
+                t116 := (t67 * t115);
+                t117 := ((-t57) * t53);
+                t118 := ((t70 * t114) + (t71 * t117));
+                t119 := (t116 + t118);
+                t120 := ((k.c[38] * t114) + (0.5 * (2.0 * t119)));
+                t121 := (t81 * t117);
+                t122 := (thdd[2] * k.c[16]);
+                t123 := (t121 - t122);
+                t124 := ((t84 * t114) + (t85 * t117));
+                t125 := (t87 * t115);
+                t126 := (thdd[2] * k.c[14]);
+                t127 := (t125 - t126);
+                t128 := ((0.8660254037844386 * (k.c[0] * (t0 * t67))) + (0.5 * (k.c[0] * (t0 * t71))));
+                t129 := (k.c[0] * (t1 * t70));
+                t130 := (t116 + (t119 + (t119 + (t118 + (t129 - t128)))));
+                t131 := (k.c[46] * t124);
+                t132 := (k.c[46] * t130);
+                v_y1_1 := t75;
+                v_y1_2 := t75;
+                v_y1_3 := 0.0;
+                v_y1_4 := (k.c[47] * t7);
+                v_y1_5 := thdd[0];
+                v_y1_6 := thdd[0];
+                v_y1_7 := thdd[0];
+                v_y1_8 := ((thdd[0] * k.c[30]) - (t7 * k.c[48]));
+                v_y1_9 := (k.c[46] * ((((((k.c[38] * (t40 + (t8 + (t40 + t40)))) + (k.c[16] * t82)) - (k.c[0] * t86)) + (k.c[14] * t88)) - (thdd[0] * k.c[30])) - (2.0 * (0.5 * t89))));
+                v_y1_10 := (0.5 * (k.c[46] * ((((((((t90 * k.c[46]) - (t82 * k.c[51])) + (t86 * k.c[50])) - (t88 * k.c[55])) - (k.c[14] * (2.0 * (0.5 * t91)))) + (k.c[0] * (2.0 * (0.5 * t92)))) + (2.0 * (0.5 * t93))) - (k.c[16] * (2.0 * (0.5 * t94))))));
+                v_y1_11 := (0.5 * ((((k.c[52] * t92) - (k.c[54] * t91)) - (k.c[50] * t94)) + (k.c[49] * t93)));
+                v_y1_12 := thd[0];
+                v_y1_13 := 0.0;
+                v_y1_14 := 0.0;
+                v_y1_15 := delta_sign(thd[0]);
+                v_y1_16 := 0.0;
+                v_y1_17 := 0.0;
+                v_y2_1 := t101;
+                v_y2_2 := t101;
+                v_y2_3 := 0.0;
+                v_y2_4 := (k.c[47] * t4);
+                v_y2_5 := thdd[1];
+                v_y2_6 := thdd[1];
+                v_y2_7 := thdd[1];
+                v_y2_8 := ((thdd[1] * k.c[30]) - (t4 * k.c[48]));
+                v_y2_9 := (k.c[46] * ((((((((k.c[38] * (((k.c[0] * t4) - (t102 + t102)) - t102)) + (k.c[16] * t105)) - (k.c[0] * t106)) + (k.c[14] * t107)) - (thdd[1] * k.c[56])) - (thdd[1] * k.c[56])) + (2.0 * (0.5 * (t108 - t109)))) - (thdd[1] * k.c[57])));
+                v_y2_10 := (0.5 * (k.c[46] * (((((((((k.c[46] * t110) - (k.c[51] * t105)) + (k.c[50] * t106)) - (k.c[55] * t107)) + (thdd[1] * k.c[58])) + (k.c[14] * ((thdd[1] * k.c[55]) - (2.0 * (0.5 * t111))))) + (k.c[0] * (2.0 * (0.5 * t112)))) + (2.0 * (0.5 * t113))) - (k.c[16] * (2.0 * (0.5 * (k.c[46] * t105)))))));
+                v_y2_11 := (0.5 * ((((k.c[54] * ((thdd[1] * k.c[53]) - t111)) + (k.c[52] * t112)) + (k.c[50] * (k.c[46] * (t104 - t103)))) + (k.c[49] * t113)));
+                v_y2_12 := 0.0;
+                v_y2_13 := thd[1];
+                v_y2_14 := 0.0;
+                v_y2_15 := 0.0;
+                v_y2_16 := delta_sign(thd[1]);
+                v_y2_17 := 0.0;
+                v_y3_1 := t120;
+                v_y3_2 := t120;
+                v_y3_3 := 0.0;
+                v_y3_4 := (k.c[47] * t1);
+                v_y3_5 := thdd[2];
+                v_y3_6 := thdd[2];
+                v_y3_7 := thdd[2];
+                v_y3_8 := ((thdd[2] * k.c[30]) - (t1 * k.c[48]));
+                v_y3_9 := (k.c[46] * (((((((k.c[38] * (t114 + ((k.c[0] * t1) + (t114 + t114)))) + (k.c[16] * t123)) - (k.c[0] * t124)) + (k.c[14] * t127)) - (thdd[2] * k.c[56])) + (2.0 * (0.5 * (t128 - t129)))) - (thdd[2] * k.c[57])));
+                v_y3_10 := (0.5 * (k.c[46] * ((((((((k.c[46] * t130) - (k.c[51] * t123)) + (k.c[50] * t124)) - (k.c[55] * t127)) - (k.c[14] * (2.0 * (0.5 * (k.c[46] * t127))))) + (k.c[0] * (2.0 * (0.5 * t131)))) + (2.0 * (0.5 * t132))) - (k.c[16] * (2.0 * (0.5 * (k.c[46] * t123)))))));
+                v_y3_11 := (0.5 * ((((k.c[54] * (k.c[46] * (t126 - t125))) + (k.c[52] * t131)) + (k.c[50] * (k.c[46] * (t122 - t121)))) + (k.c[49] * t132)));
+                v_y3_12 := 0.0;
+                v_y3_13 := 0.0;
+                v_y3_14 := thd[2];
+                v_y3_15 := 0.0;
+                v_y3_16 := 0.0;
+                v_y3_17 := delta_sign(thd[2]);
+                IF NOT (delta_finite(v_y1_1) AND delta_finite(v_y1_2) AND delta_finite(v_y1_3) AND delta_finite(v_y1_4) AND delta_finite(v_y1_5) AND delta_finite(v_y1_6) AND delta_finite(v_y1_7) AND delta_finite(v_y1_8) AND delta_finite(v_y1_9) AND delta_finite(v_y1_10) AND delta_finite(v_y1_11) AND delta_finite(v_y1_12) AND delta_finite(v_y1_13) AND delta_finite(v_y1_14) AND delta_finite(v_y1_15) AND delta_finite(v_y1_16) AND delta_finite(v_y1_17) AND delta_finite(v_y2_1) AND delta_finite(v_y2_2) AND delta_finite(v_y2_3) AND delta_finite(v_y2_4) AND delta_finite(v_y2_5) AND delta_finite(v_y2_6) AND delta_finite(v_y2_7) AND delta_finite(v_y2_8) AND delta_finite(v_y2_9) AND delta_finite(v_y2_10) AND delta_finite(v_y2_11) AND delta_finite(v_y2_12) AND delta_finite(v_y2_13) AND delta_finite(v_y2_14) AND delta_finite(v_y2_15) AND delta_finite(v_y2_16) AND delta_finite(v_y2_17) AND delta_finite(v_y3_1) AND delta_finite(v_y3_2) AND delta_finite(v_y3_3) AND delta_finite(v_y3_4) AND delta_finite(v_y3_5) AND delta_finite(v_y3_6) AND delta_finite(v_y3_7) AND delta_finite(v_y3_8) AND delta_finite(v_y3_9) AND delta_finite(v_y3_10) AND delta_finite(v_y3_11) AND delta_finite(v_y3_12) AND delta_finite(v_y3_13) AND delta_finite(v_y3_14) AND delta_finite(v_y3_15) AND delta_finite(v_y3_16) AND delta_finite(v_y3_17)) THEN
+                    status := DELTA_EINVAL;
+                ELSE
+                    Y[0] := v_y1_1;
+                    Y[1] := v_y1_2;
+                    Y[2] := v_y1_3;
+                    Y[3] := v_y1_4;
+                    Y[4] := v_y1_5;
+                    Y[5] := v_y1_6;
+                    Y[6] := v_y1_7;
+                    Y[7] := v_y1_8;
+                    Y[8] := v_y1_9;
+                    Y[9] := v_y1_10;
+                    Y[10] := v_y1_11;
+                    Y[11] := v_y1_12;
+                    Y[12] := v_y1_13;
+                    Y[13] := v_y1_14;
+                    Y[14] := v_y1_15;
+                    Y[15] := v_y1_16;
+                    Y[16] := v_y1_17;
+                    Y[17] := v_y2_1;
+                    Y[18] := v_y2_2;
+                    Y[19] := v_y2_3;
+                    Y[20] := v_y2_4;
+                    Y[21] := v_y2_5;
+                    Y[22] := v_y2_6;
+                    Y[23] := v_y2_7;
+                    Y[24] := v_y2_8;
+                    Y[25] := v_y2_9;
+                    Y[26] := v_y2_10;
+                    Y[27] := v_y2_11;
+                    Y[28] := v_y2_12;
+                    Y[29] := v_y2_13;
+                    Y[30] := v_y2_14;
+                    Y[31] := v_y2_15;
+                    Y[32] := v_y2_16;
+                    Y[33] := v_y2_17;
+                    Y[34] := v_y3_1;
+                    Y[35] := v_y3_2;
+                    Y[36] := v_y3_3;
+                    Y[37] := v_y3_4;
+                    Y[38] := v_y3_5;
+                    Y[39] := v_y3_6;
+                    Y[40] := v_y3_7;
+                    Y[41] := v_y3_8;
+                    Y[42] := v_y3_9;
+                    Y[43] := v_y3_10;
+                    Y[44] := v_y3_11;
+                    Y[45] := v_y3_12;
+                    Y[46] := v_y3_13;
+                    Y[47] := v_y3_14;
+                    Y[48] := v_y3_15;
+                    Y[49] := v_y3_16;
+                    Y[50] := v_y3_17;
+                END_IF
+            END_IF
+        END_IF
+    END_IF
 END_IF
 delta_f_regressor_joint := status;
 END_FUNCTION
@@ -2103,283 +2074,276 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-IF NOT (delta_finite(xd[0]) AND delta_finite(xd[1]) AND delta_finite(xd[2])) THEN
+IF NOT (delta_bounded3(x) AND delta_bounded3(xd) AND delta_bounded3(xdd) AND delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    t0 := (xdd[0] * 2.0);
     t1 := SIN(th[1]);
     t2 := COS(th[1]);
-    t3 := (x[1] + (k.c[13] - (t2 * k.c[14])));
     t4 := SIN(th[2]);
     t5 := COS(th[2]);
-    t6 := (x[2] + (t4 * k.c[0]));
-    t7 := (x[2] + (t1 * k.c[0]));
-    t8 := (x[1] + (k.c[12] + (t5 * k.c[14])));
-    t9 := ((t3 * t6) - (t7 * t8));
     t10 := SIN(th[0]);
     t11 := COS(th[0]);
     t12 := (x[0] + (k.c[10] - (t11 * k.c[0])));
-    t13 := (x[0] + (k.c[15] + (t5 * k.c[16])));
-    t14 := (x[0] + (k.c[15] + (t2 * k.c[16])));
-    t15 := ((t7 * t13) - (t14 * t6));
     t16 := (x[2] + (t10 * k.c[0]));
-    t17 := ((t14 * t8) - (t3 * t13));
-    t18 := (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
-    t19 := (1.0 / t18);
-    t20 := (((t10 * (k.c[11] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t11))) * t19);
-    t21 := (t9 * t20);
-    t22 := (xdd[1] * 2.0);
-    t23 := (t15 * t20);
-    t24 := (xdd[2] * 2.0);
-    t25 := (t17 * t20);
-    t26 := ((0.5 * (((-(t0 * t21)) - (t22 * t23)) - (t24 * t25))) - (k.c[38] * t25));
-    t27 := (k.c[0] * t11);
-    t28 := (thd[2] * thd[2]);
-    t29 := (t4 * t28);
-    t30 := (thd[1] * thd[1]);
-    t31 := (t1 * t30);
-    t32 := (thdd[1] * t2);
-    t33 := (thdd[2] * t5);
-    t34 := ((thdd[2] * t4) + (t5 * t28));
-    t35 := (t34 * k.c[16]);
-    t36 := ((thdd[1] * t1) + (t2 * t30));
-    t37 := (k.c[16] * t36);
-    t38 := (thd[0] * thd[0]);
-    t39 := (thdd[0] * t11);
-    t40 := ((t10 * t38) - t39);
-    t41 := (k.c[0] * t40);
-    t42 := (t27 - t25);
-    t43 := (k.c[14] * t36);
-    t44 := (t34 * k.c[14]);
-    t45 := (thdd[0] * t10);
-    t46 := (t45 + (t11 * t38));
-    t47 := (t46 * k.c[0]);
-    t48 := ((k.c[0] * t10) - t21);
-    t49 := (xdd[2] + (k.c[0] * (t39 - (thd[0] * (thd[0] * t10)))));
-    t50 := (xdd[0] + (k.c[0] * (t45 + (thd[0] * (thd[0] * t11)))));
-    t51 := (xdd[2] * k.c[49]);
-    t52 := (t31 - t32);
-    t53 := (t51 - (k.c[52] * t52));
-    t54 := (0.5 * t53);
-    t55 := (t29 - t33);
-    t56 := (t51 - (k.c[52] * t55));
-    t57 := (0.5 * t56);
-    t58 := (xdd[0] * k.c[46]);
-    t59 := (t36 * k.c[51]);
-    t60 := (t58 - t59);
-    t61 := (t34 * k.c[51]);
-    t62 := (t58 - t61);
-    t63 := (t51 - (k.c[52] * t40));
-    t64 := (0.5 * t63);
-    t65 := (t36 * k.c[55]);
-    t66 := (xdd[1] * k.c[49]);
-    t67 := (t65 + t66);
-    t68 := (xdd[1] * k.c[46]);
-    t69 := (t34 * k.c[55]);
-    t70 := (t68 - t69);
-    t71 := (t46 * k.c[50]);
-    t72 := (xdd[2] + (k.c[0] * (t33 - (thd[2] * (thd[2] * t4)))));
-    t73 := (k.c[46] * t25);
-    t74 := (2.0 * (0.5 * t73));
-    t75 := (xdd[1] - (t34 * k.c[14]));
-    t76 := (k.c[46] * t23);
-    t77 := (2.0 * (0.5 * t76));
-    t78 := (xdd[0] - (k.c[16] * t34));
-    t79 := (k.c[46] * t21);
-    t80 := (2.0 * (0.5 * t79));
-    t81 := (xdd[2] + (k.c[0] * (t32 - (thd[1] * (thd[1] * t1)))));
-    t82 := (xdd[1] + (k.c[14] * t36));
-    t83 := (xdd[0] - (k.c[16] * t36));
-    t84 := (k.c[46] * t42);
-    t85 := (k.c[46] * t48);
-    t86 := (xdd[0] * k.c[49]);
-    t87 := (t86 + (k.c[52] * t46));
-    t88 := (xdd[1] * k.c[49]);
-    t89 := (t86 - (k.c[50] * t36));
-    t90 := (t88 + (k.c[54] * t36));
-    t91 := (t86 - (k.c[50] * t34));
-    t92 := (t88 - (t34 * k.c[54]));
-    t93 := (k.c[59] + (x[0] * k.c[16]));
-    t94 := (x[1] * k.c[14]);
-    t95 := (t19 * ((t1 * (t93 - t94)) - (k.c[0] * (x[2] * t2))));
-    t96 := (((x[1] * t13) - (t12 * t8)) * t95);
-    t97 := (((t16 * t8) - (x[1] * t6)) * t95);
-    t98 := (((t12 * t6) - (t16 * t13)) * t95);
-    t99 := ((k.c[38] * t96) + (0.5 * (((t0 * t97) + (t22 * t98)) + (t24 * t96))));
-    t100 := (k.c[0] * t2);
-    t101 := (k.c[0] * t52);
-    t102 := (t100 + t96);
-    t103 := ((t1 * k.c[14]) + t98);
-    t104 := (t97 - (t1 * k.c[16]));
-    t105 := (k.c[0] * t55);
-    t106 := (t71 + (xdd[0] * k.c[49]));
-    t107 := (k.c[46] * t96);
-    t108 := (2.0 * (0.5 * t107));
-    t109 := (k.c[46] * t98);
-    t110 := (2.0 * (0.5 * t109));
-    t111 := (k.c[46] * t97);
-    t112 := (2.0 * (0.5 * t111));
-    t113 := (k.c[46] * t102);
-    t114 := (k.c[46] * t103);
-    t115 := (k.c[46] * t104);
-    t116 := (t19 * ((t4 * (t94 + t93)) - (k.c[0] * (x[2] * t5))));
-    t117 := (((t12 * t3) - (x[1] * t14)) * t116);
-    t118 := (((x[1] * t7) - (t16 * t3)) * t116);
-    t119 := (((t16 * t14) - (t12 * t7)) * t116);
-    t120 := ((k.c[38] * t117) + (0.5 * (((t0 * t118) + (t22 * t119)) + (t24 * t117))));
-    t121 := (k.c[0] * t5);
-    t122 := (t121 + t117);
-    t123 := (t119 - (t4 * k.c[14]));
-    t124 := (t118 - (t4 * k.c[16]));
-    t125 := (k.c[46] * t122);
-    t126 := (k.c[46] * t123);
-    t127 := (k.c[46] * t124);
-    t128 := (k.c[46] * t117);
-    t129 := (2.0 * (0.5 * t128));
-    t130 := (k.c[46] * t119);
-    t131 := (2.0 * (0.5 * t130));
-    t132 := (k.c[46] * t118);
-    t133 := (2.0 * (0.5 * t132));
-    v_y1_1 := t26;
-    v_y1_2 := t26;
-    v_y1_3 := 0.0;
-    v_y1_4 := (k.c[47] * t11);
-    v_y1_5 := thdd[0];
-    v_y1_6 := thdd[0];
-    v_y1_7 := thdd[0];
-    v_y1_8 := ((thdd[0] * k.c[30]) - (t11 * k.c[48]));
-    v_y1_9 := (k.c[46] * ((((((((k.c[38] * ((t27 - (t25 + t25)) - t25)) - ((k.c[0] * (((t29 + t31) - t32) - t33)) * t25)) - ((t35 + t37) * t21)) + (t41 * t42)) + ((t43 - t44) * t23)) - (t47 * t48)) - (t49 * (t11 * k.c[0]))) - (t50 * (t10 * k.c[0]))));
-    v_y1_10 := (0.5 * (k.c[46] * ((((((((((((((((-t54) - t57) * t25) + (((-t60) - t62) * t21)) + (t64 * t42)) + (((-t67) - t70) * t23)) + ((t58 + t71) * t48)) - (t72 * t74)) - (t75 * t77)) - (t78 * t80)) - (t81 * t74)) - (t82 * t77)) - (t83 * t80)) + (t49 * (2.0 * (0.5 * t84)))) - (xdd[1] * t77)) + (t50 * (2.0 * (0.5 * t85))))));
-    v_y1_11 := (0.5 * (((((((((t87 * t85) - (t88 * t76)) + (t63 * t84)) - (t89 * t79)) - (t90 * t76)) - (t53 * t73)) - (t91 * t79)) - (t92 * t76)) - (t56 * t73)));
-    v_y1_12 := thd[0];
-    v_y1_13 := 0.0;
-    v_y1_14 := 0.0;
-    v_y1_15 := delta_sign(thd[0]);
-    v_y1_16 := 0.0;
-    v_y1_17 := 0.0;
-    v_y2_1 := t99;
-    v_y2_2 := t99;
-    v_y2_3 := 0.0;
-    v_y2_4 := (k.c[47] * t2);
-    v_y2_5 := thdd[1];
-    v_y2_6 := thdd[1];
-    v_y2_7 := thdd[1];
-    v_y2_8 := ((thdd[1] * k.c[30]) - (t2 * k.c[48]));
-    v_y2_9 := (k.c[46] * ((t83 * (t1 * k.c[16])) + (((((((((k.c[38] * (t96 + (t100 + (t96 + t96)))) + (t101 * t102)) - (t43 * t103)) + (t37 * t104)) + ((t105 + t41) * t96)) + (t44 * t98)) + ((t35 - t47) * t97)) - (t81 * (t2 * k.c[0]))) - (t82 * (t1 * k.c[14])))));
-    v_y2_10 := (0.5 * (k.c[46] * (((((((((((((((t54 * t102) + ((t68 + t65) * t103)) + (t60 * t104)) + ((t64 + t57) * t96)) + ((t66 - t69) * t98)) + ((t106 - t61) * t97)) + (t72 * t108)) + (t75 * t110)) + (t78 * t112)) + (t81 * (2.0 * (0.5 * t113)))) + (t82 * (2.0 * (0.5 * t114)))) + (t83 * (2.0 * (0.5 * t115)))) + (t49 * t108)) + (xdd[1] * t110)) + (t50 * t112))));
-    v_y2_11 := (0.5 * (((((((((t87 * t111) + (t88 * t109)) + (t63 * t107)) + (t89 * t115)) + (t90 * t114)) + (t53 * t113)) + (t91 * t111)) + (t92 * t109)) + (t56 * t107)));
-    v_y2_12 := 0.0;
-    v_y2_13 := thd[1];
-    v_y2_14 := 0.0;
-    v_y2_15 := 0.0;
-    v_y2_16 := delta_sign(thd[1]);
-    v_y2_17 := 0.0;
-    v_y3_1 := t120;
-    v_y3_2 := t120;
-    v_y3_3 := 0.0;
-    v_y3_4 := (k.c[47] * t5);
-    v_y3_5 := thdd[2];
-    v_y3_6 := thdd[2];
-    v_y3_7 := thdd[2];
-    v_y3_8 := ((thdd[2] * k.c[30]) - (t5 * k.c[48]));
-    v_y3_9 := (k.c[46] * ((t78 * (t4 * k.c[16])) + ((t75 * (t4 * k.c[14])) + ((((((((k.c[38] * (t117 + (t121 + (t117 + t117)))) + (t105 * t122)) + (t44 * t123)) + (t35 * t124)) + ((t101 + t41) * t117)) - (t43 * t119)) + ((t37 - t47) * t118)) - (t72 * (t5 * k.c[0]))))));
-    v_y3_10 := (0.5 * (k.c[46] * (((((((((((((((t57 * t122) + (t70 * t123)) + (t62 * t124)) + ((t64 + t54) * t117)) + (t67 * t119)) + ((t106 - t59) * t118)) + (t72 * (2.0 * (0.5 * t125)))) + (t75 * (2.0 * (0.5 * t126)))) + (t78 * (2.0 * (0.5 * t127)))) + (t81 * t129)) + (t82 * t131)) + (t83 * t133)) + (t49 * t129)) + (xdd[1] * t131)) + (t50 * t133))));
-    v_y3_11 := (0.5 * (((((((((t87 * t132) + (t88 * t130)) + (t63 * t128)) + (t89 * t132)) + (t90 * t130)) + (t53 * t128)) + (t91 * t127)) + (t92 * t126)) + (t56 * t125)));
-    v_y3_12 := 0.0;
-    v_y3_13 := 0.0;
-    v_y3_14 := thd[2];
-    v_y3_15 := 0.0;
-    v_y3_16 := 0.0;
-    v_y3_17 := delta_sign(thd[2]);
     v_f1 := ((((x[1] * x[1]) + (t12 * t12)) + (t16 * t16)) - k.c[24]);
-    v_f2 := ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k.c[24]);
-    v_f3 := ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k.c[24]);
-    v_det_phi_x := t18;
     IF NOT (ABS(v_f1) <= k.c[60]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_f2) <= k.c[60]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_f3) <= k.c[60]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_ESINGULAR;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (delta_finite(v_y1_1) AND delta_finite(v_y1_2) AND delta_finite(v_y1_3) AND delta_finite(v_y1_4) AND delta_finite(v_y1_5) AND delta_finite(v_y1_6) AND delta_finite(v_y1_7) AND delta_finite(v_y1_8) AND delta_finite(v_y1_9) AND delta_finite(v_y1_10) AND delta_finite(v_y1_11) AND delta_finite(v_y1_12) AND delta_finite(v_y1_13) AND delta_finite(v_y1_14) AND delta_finite(v_y1_15) AND delta_finite(v_y1_16) AND delta_finite(v_y1_17) AND delta_finite(v_y2_1) AND delta_finite(v_y2_2) AND delta_finite(v_y2_3) AND delta_finite(v_y2_4) AND delta_finite(v_y2_5) AND delta_finite(v_y2_6) AND delta_finite(v_y2_7) AND delta_finite(v_y2_8) AND delta_finite(v_y2_9) AND delta_finite(v_y2_10) AND delta_finite(v_y2_11) AND delta_finite(v_y2_12) AND delta_finite(v_y2_13) AND delta_finite(v_y2_14) AND delta_finite(v_y2_15) AND delta_finite(v_y2_16) AND delta_finite(v_y2_17) AND delta_finite(v_y3_1) AND delta_finite(v_y3_2) AND delta_finite(v_y3_3) AND delta_finite(v_y3_4) AND delta_finite(v_y3_5) AND delta_finite(v_y3_6) AND delta_finite(v_y3_7) AND delta_finite(v_y3_8) AND delta_finite(v_y3_9) AND delta_finite(v_y3_10) AND delta_finite(v_y3_11) AND delta_finite(v_y3_12) AND delta_finite(v_y3_13) AND delta_finite(v_y3_14) AND delta_finite(v_y3_15) AND delta_finite(v_y3_16) AND delta_finite(v_y3_17)) THEN
-        status := DELTA_EINVAL;
+        status := DELTA_EINCONSISTENT;
     ELSE
-        Y[0] := v_y1_1;
-        Y[1] := v_y1_2;
-        Y[2] := v_y1_3;
-        Y[3] := v_y1_4;
-        Y[4] := v_y1_5;
-        Y[5] := v_y1_6;
-        Y[6] := v_y1_7;
-        Y[7] := v_y1_8;
-        Y[8] := v_y1_9;
-        Y[9] := v_y1_10;
-        Y[10] := v_y1_11;
-        Y[11] := v_y1_12;
-        Y[12] := v_y1_13;
-        Y[13] := v_y1_14;
-        Y[14] := v_y1_15;
-        Y[15] := v_y1_16;
-        Y[16] := v_y1_17;
-        Y[17] := v_y2_1;
-        Y[18] := v_y2_2;
-        Y[19] := v_y2_3;
-        Y[20] := v_y2_4;
-        Y[21] := v_y2_5;
-        Y[22] := v_y2_6;
-        Y[23] := v_y2_7;
-        Y[24] := v_y2_8;
-        Y[25] := v_y2_9;
-        Y[26] := v_y2_10;
-        Y[27] := v_y2_11;
-        Y[28] := v_y2_12;
-        Y[29] := v_y2_13;
-        Y[30] := v_y2_14;
-        Y[31] := v_y2_15;
-        Y[32] := v_y2_16;
-        Y[33] := v_y2_17;
-        Y[34] := v_y3_1;
-        Y[35] := v_y3_2;
-        Y[36] := v_y3_3;
-        Y[37] := v_y3_4;
-        Y[38] := v_y3_5;
-        Y[39] := v_y3_6;
-        Y[40] := v_y3_7;
-        Y[41] := v_y3_8;
-        Y[42] := v_y3_9;
-        Y[43] := v_y3_10;
-        Y[44] := v_y3_11;
-        Y[45] := v_y3_12;
-        Y[46] := v_y3_13;
-        Y[47] := v_y3_14;
-        Y[48] := v_y3_15;
-        Y[49] := v_y3_16;
-        Y[50] := v_y3_17;
+        t14 := (x[0] + (k.c[15] + (t2 * k.c[16])));
+        t3 := (x[1] + (k.c[13] - (t2 * k.c[14])));
+        t7 := (x[2] + (t1 * k.c[0]));
+        v_f2 := ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k.c[24]);
+        IF NOT (ABS(v_f2) <= k.c[60]) THEN
+            status := DELTA_EINCONSISTENT;
+        ELSE
+            t13 := (x[0] + (k.c[15] + (t5 * k.c[16])));
+            t8 := (x[1] + (k.c[12] + (t5 * k.c[14])));
+            t6 := (x[2] + (t4 * k.c[0]));
+            v_f3 := ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k.c[24]);
+            IF NOT (ABS(v_f3) <= k.c[60]) THEN
+                status := DELTA_EINCONSISTENT;
+            ELSE
+                t9 := ((t3 * t6) - (t7 * t8));
+                t15 := ((t7 * t13) - (t14 * t6));
+                t17 := ((t14 * t8) - (t3 * t13));
+                t18 := (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
+                v_det_phi_x := t18;
+                IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t0 := (xdd[0] * 2.0);
+                    t19 := (1.0 / t18);
+                    t20 := (((t10 * (k.c[11] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t11))) * t19);
+                    t21 := (t9 * t20);
+                    t22 := (xdd[1] * 2.0);
+                    t23 := (t15 * t20);
+                    t24 := (xdd[2] * 2.0);
+                    t25 := (t17 * t20);
+                    t26 := ((0.5 * (((-(t0 * t21)) - (t22 * t23)) - (t24 * t25))) - (k.c[38] * t25));
+                    t27 := (k.c[0] * t11);
+                    t28 := (thd[2] * thd[2]);
+                    t29 := (t4 * t28);
+                    t30 := (thd[1] * thd[1]);
+                    t31 := (t1 * t30);
+                    t32 := (thdd[1] * t2);
+                    t33 := (thdd[2] * t5);
+                    t34 := ((thdd[2] * t4) + (t5 * t28));
+                    t35 := (t34 * k.c[16]);
+                    t36 := ((thdd[1] * t1) + (t2 * t30));
+                    t37 := (k.c[16] * t36);
+                    t38 := (thd[0] * thd[0]);
+                    t39 := (thdd[0] * t11);
+                    t40 := ((t10 * t38) - t39);
+                    t41 := (k.c[0] * t40);
+                    t42 := (t27 - t25);
+                    t43 := (k.c[14] * t36);
+                    t44 := (t34 * k.c[14]);
+                    t45 := (thdd[0] * t10);
+                    t46 := (t45 + (t11 * t38));
+                    t47 := (t46 * k.c[0]);
+                    t48 := ((k.c[0] * t10) - t21);
+                    t49 := (xdd[2] + (k.c[0] * (t39 - (thd[0] * (thd[0] * t10)))));
+                    t50 := (xdd[0] + (k.c[0] * (t45 + (thd[0] * (thd[0] * t11)))));
+                    t51 := (xdd[2] * k.c[49]);
+                    t52 := (t31 - t32);
+                    t53 := (t51 - (k.c[52] * t52));
+                    t54 := (0.5 * t53);
+                    t55 := (t29 - t33);
+                    t56 := (t51 - (k.c[52] * t55));
+                    t57 := (0.5 * t56);
+                    t58 := (xdd[0] * k.c[46]);
+                    t59 := (t36 * k.c[51]);
+                    t60 := (t58 - t59);
+                    t61 := (t34 * k.c[51]);
+                    t62 := (t58 - t61);
+                    t63 := (t51 - (k.c[52] * t40));
+                    t64 := (0.5 * t63);
+                    t65 := (t36 * k.c[55]);
+                    t66 := (xdd[1] * k.c[49]);
+                    t67 := (t65 + t66);
+                    t68 := (xdd[1] * k.c[46]);
+                    t69 := (t34 * k.c[55]);
+                    t70 := (t68 - t69);
+                    t71 := (t46 * k.c[50]);
+                    t72 := (xdd[2] + (k.c[0] * (t33 - (thd[2] * (thd[2] * t4)))));
+                    t73 := (k.c[46] * t25);
+                    t74 := (2.0 * (0.5 * t73));
+                    t75 := (xdd[1] - (t34 * k.c[14]));
+                    t76 := (k.c[46] * t23);
+                    t77 := (2.0 * (0.5 * t76));
+                    t78 := (xdd[0] - (k.c[16] * t34));
+                    t79 := (k.c[46] * t21);
+                    t80 := (2.0 * (0.5 * t79));
+                    t81 := (xdd[2] + (k.c[0] * (t32 - (thd[1] * (thd[1] * t1)))));
+                    t82 := (xdd[1] + (k.c[14] * t36));
+                    t83 := (xdd[0] - (k.c[16] * t36));
+                    t84 := (k.c[46] * t42);
+                    t85 := (k.c[46] * t48);
+                    t86 := (xdd[0] * k.c[49]);
+                    t87 := (t86 + (k.c[52] * t46));
+                    t88 := (xdd[1] * k.c[49]);
+                    t89 := (t86 - (k.c[50] * t36));
+                    t90 := (t88 + (k.c[54] * t36));
+                    t91 := (t86 - (k.c[50] * t34));
+                    t92 := (t88 - (t34 * k.c[54]));
+                    t93 := (k.c[59] + (x[0] * k.c[16]));
+                    t94 := (x[1] * k.c[14]);
+                    t95 := (t19 * ((t1 * (t93 - t94)) - (k.c[0] * (x[2] * t2))));
+                    t96 := (((x[1] * t13) - (t12 * t8)) * t95);
+                    t97 := (((t16 * t8) - (x[1] * t6)) * t95);
+                    t98 := (((t12 * t6) - (t16 * t13)) * t95);
+                    t99 := ((k.c[38] * t96) + (0.5 * (((t0 * t97) + (t22 * t98)) + (t24 * t96))));
+                    t100 := (k.c[0] * t2);
+                    t101 := (k.c[0] * t52);
+                    t102 := (t100 + t96);
+                    t103 := ((t1 * k.c[14]) + t98);
+                    t104 := (t97 - (t1 * k.c[16]));
+                    t105 := (k.c[0] * t55);
+                    t106 := (t71 + (xdd[0] * k.c[49]));
+                    t107 := (k.c[46] * t96);
+                    t108 := (2.0 * (0.5 * t107));
+                    t109 := (k.c[46] * t98);
+                    t110 := (2.0 * (0.5 * t109));
+                    t111 := (k.c[46] * t97);
+                    t112 := (2.0 * (0.5 * t111));
+                    t113 := (k.c[46] * t102);
+                    t114 := (k.c[46] * t103);
+                    t115 := (k.c[46] * t104);
+                    t116 := (t19 * ((t4 * (t94 + t93)) - (k.c[0] * (x[2] * t5))));
+                    t117 := (((t12 * t3) - (x[1] * t14)) * t116);
+                    t118 := (((x[1] * t7) - (t16 * t3)) * t116);
+                    t119 := (((t16 * t14) - (t12 * t7)) * t116);
+                    t120 := ((k.c[38] * t117) + (0.5 * (((t0 * t118) + (t22 * t119)) + (t24 * t117))));
+                    t121 := (k.c[0] * t5);
+                    t122 := (t121 + t117);
+                    t123 := (t119 - (t4 * k.c[14]));
+                    t124 := (t118 - (t4 * k.c[16]));
+                    t125 := (k.c[46] * t122);
+                    t126 := (k.c[46] * t123);
+                    t127 := (k.c[46] * t124);
+                    t128 := (k.c[46] * t117);
+                    t129 := (2.0 * (0.5 * t128));
+                    t130 := (k.c[46] * t119);
+                    t131 := (2.0 * (0.5 * t130));
+                    t132 := (k.c[46] * t118);
+                    t133 := (2.0 * (0.5 * t132));
+                    v_y1_1 := t26;
+                    v_y1_2 := t26;
+                    v_y1_3 := 0.0;
+                    v_y1_4 := (k.c[47] * t11);
+                    v_y1_5 := thdd[0];
+                    v_y1_6 := thdd[0];
+                    v_y1_7 := thdd[0];
+                    v_y1_8 := ((thdd[0] * k.c[30]) - (t11 * k.c[48]));
+                    v_y1_9 := (k.c[46] * ((((((((k.c[38] * ((t27 - (t25 + t25)) - t25)) - ((k.c[0] * (((t29 + t31) - t32) - t33)) * t25)) - ((t35 + t37) * t21)) + (t41 * t42)) + ((t43 - t44) * t23)) - (t47 * t48)) - (t49 * (t11 * k.c[0]))) - (t50 * (t10 * k.c[0]))));
+                    v_y1_10 := (0.5 * (k.c[46] * ((((((((((((((((-t54) - t57) * t25) + (((-t60) - t62) * t21)) + (t64 * t42)) + (((-t67) - t70) * t23)) + ((t58 + t71) * t48)) - (t72 * t74)) - (t75 * t77)) - (t78 * t80)) - (t81 * t74)) - (t82 * t77)) - (t83 * t80)) + (t49 * (2.0 * (0.5 * t84)))) - (xdd[1] * t77)) + (t50 * (2.0 * (0.5 * t85))))));
+                    v_y1_11 := (0.5 * (((((((((t87 * t85) - (t88 * t76)) + (t63 * t84)) - (t89 * t79)) - (t90 * t76)) - (t53 * t73)) - (t91 * t79)) - (t92 * t76)) - (t56 * t73)));
+                    v_y1_12 := thd[0];
+                    v_y1_13 := 0.0;
+                    v_y1_14 := 0.0;
+                    v_y1_15 := delta_sign(thd[0]);
+                    v_y1_16 := 0.0;
+                    v_y1_17 := 0.0;
+                    v_y2_1 := t99;
+                    v_y2_2 := t99;
+                    v_y2_3 := 0.0;
+                    v_y2_4 := (k.c[47] * t2);
+                    v_y2_5 := thdd[1];
+                    v_y2_6 := thdd[1];
+                    v_y2_7 := thdd[1];
+                    v_y2_8 := ((thdd[1] * k.c[30]) - (t2 * k.c[48]));
+                    v_y2_9 := (k.c[46] * ((t83 * (t1 * k.c[16])) + (((((((((k.c[38] * (t96 + (t100 + (t96 + t96)))) + (t101 * t102)) - (t43 * t103)) + (t37 * t104)) + ((t105 + t41) * t96)) + (t44 * t98)) + ((t35 - t47) * t97)) - (t81 * (t2 * k.c[0]))) - (t82 * (t1 * k.c[14])))));
+                    v_y2_10 := (0.5 * (k.c[46] * (((((((((((((((t54 * t102) + ((t68 + t65) * t103)) + (t60 * t104)) + ((t64 + t57) * t96)) + ((t66 - t69) * t98)) + ((t106 - t61) * t97)) + (t72 * t108)) + (t75 * t110)) + (t78 * t112)) + (t81 * (2.0 * (0.5 * t113)))) + (t82 * (2.0 * (0.5 * t114)))) + (t83 * (2.0 * (0.5 * t115)))) + (t49 * t108)) + (xdd[1] * t110)) + (t50 * t112))));
+                    v_y2_11 := (0.5 * (((((((((t87 * t111) + (t88 * t109)) + (t63 * t107)) + (t89 * t115)) + (t90 * t114)) + (t53 * t113)) + (t91 * t111)) + (t92 * t109)) + (t56 * t107)));
+                    v_y2_12 := 0.0;
+                    v_y2_13 := thd[1];
+                    v_y2_14 := 0.0;
+                    v_y2_15 := 0.0;
+                    v_y2_16 := delta_sign(thd[1]);
+                    v_y2_17 := 0.0;
+                    v_y3_1 := t120;
+                    v_y3_2 := t120;
+                    v_y3_3 := 0.0;
+                    v_y3_4 := (k.c[47] * t5);
+                    v_y3_5 := thdd[2];
+                    v_y3_6 := thdd[2];
+                    v_y3_7 := thdd[2];
+                    v_y3_8 := ((thdd[2] * k.c[30]) - (t5 * k.c[48]));
+                    v_y3_9 := (k.c[46] * ((t78 * (t4 * k.c[16])) + ((t75 * (t4 * k.c[14])) + ((((((((k.c[38] * (t117 + (t121 + (t117 + t117)))) + (t105 * t122)) + (t44 * t123)) + (t35 * t124)) + ((t101 + t41) * t117)) - (t43 * t119)) + ((t37 - t47) * t118)) - (t72 * (t5 * k.c[0]))))));
+                    v_y3_10 := (0.5 * (k.c[46] * (((((((((((((((t57 * t122) + (t70 * t123)) + (t62 * t124)) + ((t64 + t54) * t117)) + (t67 * t119)) + ((t106 - t59) * t118)) + (t72 * (2.0 * (0.5 * t125)))) + (t75 * (2.0 * (0.5 * t126)))) + (t78 * (2.0 * (0.5 * t127)))) + (t81 * t129)) + (t82 * t131)) + (t83 * t133)) + (t49 * t129)) + (xdd[1] * t131)) + (t50 * t133))));
+                    v_y3_11 := (0.5 * (((((((((t87 * t132) + (t88 * t130)) + (t63 * t128)) + (t89 * t132)) + (t90 * t130)) + (t53 * t128)) + (t91 * t127)) + (t92 * t126)) + (t56 * t125)));
+                    v_y3_12 := 0.0;
+                    v_y3_13 := 0.0;
+                    v_y3_14 := thd[2];
+                    v_y3_15 := 0.0;
+                    v_y3_16 := 0.0;
+                    v_y3_17 := delta_sign(thd[2]);
+                    IF NOT (delta_finite(v_y1_1) AND delta_finite(v_y1_2) AND delta_finite(v_y1_3) AND delta_finite(v_y1_4) AND delta_finite(v_y1_5) AND delta_finite(v_y1_6) AND delta_finite(v_y1_7) AND delta_finite(v_y1_8) AND delta_finite(v_y1_9) AND delta_finite(v_y1_10) AND delta_finite(v_y1_11) AND delta_finite(v_y1_12) AND delta_finite(v_y1_13) AND delta_finite(v_y1_14) AND delta_finite(v_y1_15) AND delta_finite(v_y1_16) AND delta_finite(v_y1_17) AND delta_finite(v_y2_1) AND delta_finite(v_y2_2) AND delta_finite(v_y2_3) AND delta_finite(v_y2_4) AND delta_finite(v_y2_5) AND delta_finite(v_y2_6) AND delta_finite(v_y2_7) AND delta_finite(v_y2_8) AND delta_finite(v_y2_9) AND delta_finite(v_y2_10) AND delta_finite(v_y2_11) AND delta_finite(v_y2_12) AND delta_finite(v_y2_13) AND delta_finite(v_y2_14) AND delta_finite(v_y2_15) AND delta_finite(v_y2_16) AND delta_finite(v_y2_17) AND delta_finite(v_y3_1) AND delta_finite(v_y3_2) AND delta_finite(v_y3_3) AND delta_finite(v_y3_4) AND delta_finite(v_y3_5) AND delta_finite(v_y3_6) AND delta_finite(v_y3_7) AND delta_finite(v_y3_8) AND delta_finite(v_y3_9) AND delta_finite(v_y3_10) AND delta_finite(v_y3_11) AND delta_finite(v_y3_12) AND delta_finite(v_y3_13) AND delta_finite(v_y3_14) AND delta_finite(v_y3_15) AND delta_finite(v_y3_16) AND delta_finite(v_y3_17)) THEN
+                        status := DELTA_EINVAL;
+                    ELSE
+                        Y[0] := v_y1_1;
+                        Y[1] := v_y1_2;
+                        Y[2] := v_y1_3;
+                        Y[3] := v_y1_4;
+                        Y[4] := v_y1_5;
+                        Y[5] := v_y1_6;
+                        Y[6] := v_y1_7;
+                        Y[7] := v_y1_8;
+                        Y[8] := v_y1_9;
+                        Y[9] := v_y1_10;
+                        Y[10] := v_y1_11;
+                        Y[11] := v_y1_12;
+                        Y[12] := v_y1_13;
+                        Y[13] := v_y1_14;
+                        Y[14] := v_y1_15;
+                        Y[15] := v_y1_16;
+                        Y[16] := v_y1_17;
+                        Y[17] := v_y2_1;
+                        Y[18] := v_y2_2;
+                        Y[19] := v_y2_3;
+                        Y[20] := v_y2_4;
+                        Y[21] := v_y2_5;
+                        Y[22] := v_y2_6;
+                        Y[23] := v_y2_7;
+                        Y[24] := v_y2_8;
+                        Y[25] := v_y2_9;
+                        Y[26] := v_y2_10;
+                        Y[27] := v_y2_11;
+                        Y[28] := v_y2_12;
+                        Y[29] := v_y2_13;
+                        Y[30] := v_y2_14;
+                        Y[31] := v_y2_15;
+                        Y[32] := v_y2_16;
+                        Y[33] := v_y2_17;
+                        Y[34] := v_y3_1;
+                        Y[35] := v_y3_2;
+                        Y[36] := v_y3_3;
+                        Y[37] := v_y3_4;
+                        Y[38] := v_y3_5;
+                        Y[39] := v_y3_6;
+                        Y[40] := v_y3_7;
+                        Y[41] := v_y3_8;
+                        Y[42] := v_y3_9;
+                        Y[43] := v_y3_10;
+                        Y[44] := v_y3_11;
+                        Y[45] := v_y3_12;
+                        Y[46] := v_y3_13;
+                        Y[47] := v_y3_14;
+                        Y[48] := v_y3_15;
+                        Y[49] := v_y3_16;
+                        Y[50] := v_y3_17;
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_f_regressor_mixed := status;
 END_FUNCTION
 
-(* On-target self-test: calls the entry points on 13 states embedded by the
-   generator, with the parameters it was generated with, and returns the number
+(* On-target self-test: calls the entry points on 26 states embedded by the
+   generator, with the parameters it was generated with and with a synthetic
+   robot whose every parameter is non-zero and distinct, and returns the number
    of results further than 1e-12 times the largest magnitude of their group (at
    least 1) from what the generator computed for them, a wrong status counting
    as one (a call that must fail must leave its results as they were). 0: this
@@ -2409,6 +2373,8 @@ VAR
     status : INT;
     bad : INT;
 END_VAR
+bad := 0;
+(* the robot generated for. *)
 p.r_f := 0.25;
 p.r_e := 0.1;
 p.l1 := 0.375;
@@ -2430,10 +2396,9 @@ p.fv3 := 0.0;
 p.fc1 := 0.0;
 p.fc2 := 0.0;
 p.fc3 := 0.0;
-bad := 0;
 status := delta_f_prepare(p := p, k := k);
 IF status <> DELTA_OK THEN
-    bad := 207;
+    bad := bad + 207;
 ELSE
     (* tau_mixed: a consistent state. *)
     x[0] := (-0.2139829916904116);
@@ -2856,6 +2821,455 @@ ELSE
         bad := bad + delta_selftest_far(Y[48], 0.0, 1.2666585366337405E-10);
         bad := bad + delta_selftest_far(Y[49], 0.0, 1.2666585366337405E-10);
         bad := bad + delta_selftest_far(Y[50], 1.0, 1.2666585366337405E-10);
+    END_IF
+END_IF
+(* a synthetic robot, every parameter non-zero and distinct. *)
+p.r_f := 0.23;
+p.r_e := 0.07;
+p.l1 := 0.34;
+p.l2 := 0.83;
+p.a1 := 0.15;
+p.a2 := 0.37;
+p.m0 := 1.13;
+p.m1 := 1.61;
+p.m2 := 0.47;
+p.I1 := 0.043;
+p.I2 := 0.029;
+p.I3 := 0.0031;
+p.kr := 5.3;
+p.m_p := 0.71;
+p.g := 9.79;
+p.fv1 := 0.11;
+p.fv2 := 0.17;
+p.fv3 := 0.23;
+p.fc1 := 0.31;
+p.fc2 := 0.29;
+p.fc3 := 0.37;
+status := delta_f_prepare(p := p, k := k);
+IF status <> DELTA_OK THEN
+    bad := bad + 207;
+ELSE
+    (* tau_mixed: a consistent state. *)
+    x[0] := (-0.20379332541943962);
+    x[1] := (-0.13166835535322224);
+    x[2] := (-0.5982964718710464);
+    xd[0] := (-2.180149018538202);
+    xd[1] := 1.26988614890461;
+    xd[2] := (-2.916892732918373);
+    xdd[0] := (-4.809344954619576);
+    xdd[1] := (-14.836474031525995);
+    xdd[2] := (-13.653154385079553);
+    th[0] := 0.40797908591354093;
+    th[1] := (-0.024524970083250035);
+    th[2] := (-0.6045838949839359);
+    thd[0] := 11.2723720211945;
+    thd[1] := 4.714102041655527;
+    thd[2] := 14.538028325793467;
+    thdd[0] := (-20.86722745017789);
+    thdd[1] := 100.93004056130982;
+    thdd[2] := (-128.49975875173612);
+    status := delta_f_tau_mixed(x := x, xd := xd, xdd := xdd, th := th, thd := thd, thdd := thdd, k := k, tau := tau);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], (-1.0152568491434681), 2.7331153514650265E-11);
+        bad := bad + delta_selftest_far(tau[1], 24.14336048914375, 2.7331153514650265E-11);
+        bad := bad + delta_selftest_far(tau[2], (-27.331153514650264), 2.7331153514650265E-11);
+    END_IF
+    (* tau_mixed_ext: a consistent state. *)
+    x[0] := 0.22433770166992312;
+    x[1] := (-0.1799750700472068);
+    x[2] := (-0.8989407366875312);
+    xd[0] := (-0.8032640791893049);
+    xd[1] := (-1.232280009826361);
+    xd[2] := 1.9456579890760395;
+    xdd[0] := 1.5915605857316777;
+    xdd[1] := 53.6503166201955;
+    xdd[2] := 30.621942253203912;
+    th[0] := 0.38719357793224196;
+    th[1] := 1.1304171295955017;
+    th[2] := 0.6919652165719323;
+    thd[0] := (-3.9171505099928017);
+    thd[1] := (-3.459239877988602);
+    thd[2] := (-7.31050550677182);
+    thdd[0] := (-107.7708349977747);
+    thdd[1] := (-127.33210365255216);
+    thdd[2] := (-29.210959433177127);
+    h_ext[0] := (-6.538355357672003);
+    h_ext[1] := 3.1654604639370945;
+    h_ext[2] := (-14.580026805437868);
+    status := delta_f_tau_mixed_ext(x := x, xd := xd, xdd := xdd, th := th, thd := thd, thdd := thdd, h_ext := h_ext, k := k, tau := tau);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], (-55.00584955987485), 7.436070465103371E-11);
+        bad := bad + delta_selftest_far(tau[1], (-74.36070465103371), 7.436070465103371E-11);
+        bad := bad + delta_selftest_far(tau[2], 19.715659816087154, 7.436070465103371E-11);
+    END_IF
+    (* tau_joint: a consistent state. *)
+    th[0] := (-0.390507865022914);
+    th[1] := (-0.5554675378586758);
+    th[2] := 0.39767798448445635;
+    thd[0] := 1.089985050318792;
+    thd[1] := 10.670169122753451;
+    thd[2] := (-3.050895737245654);
+    thdd[0] := 142.40016962802707;
+    thdd[1] := (-303.9230059663169);
+    thdd[2] := 56.16547559752949;
+    status := delta_f_tau_joint(th := th, thd := thd, thdd := thdd, with_state := TRUE, k := k, tau := tau, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 48.52398046071054, 1.0295709587358775E-10);
+        bad := bad + delta_selftest_far(tau[1], (-102.95709587358776), 1.0295709587358775E-10);
+        bad := bad + delta_selftest_far(tau[2], 18.721642848533087, 1.0295709587358775E-10);
+        bad := bad + delta_selftest_far(x_out[0], 0.08530066019739913, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], 0.21611324404283716, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.571143254155797), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], 0.7191174570545634, 2.499270712814576E-12);
+        bad := bad + delta_selftest_far(xd_out[1], (-2.499270712814576), 2.499270712814576E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-1.4347323829323617), 2.499270712814576E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-59.14931824498175), 5.914931824498174E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 53.580910811138985, 5.914931824498174E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], 25.580246026213135, 5.914931824498174E-11);
+    END_IF
+    (* tau_joint_ext: a consistent state. *)
+    th[0] := 0.3017067315380616;
+    th[1] := 0.9866992293931842;
+    th[2] := 0.7030874430930965;
+    thd[0] := (-6.280024728728802);
+    thd[1] := (-10.309265584572232);
+    thd[2] := (-10.09106090713333);
+    thdd[0] := 195.521952997393;
+    thdd[1] := 235.1217709242945;
+    thdd[2] := 152.7180502123626;
+    h_ext[0] := 10.157455495668767;
+    h_ext[1] := (-19.4235374516454);
+    h_ext[2] := (-0.022501236437932448);
+    status := delta_f_tau_joint_ext(th := th, thd := thd, thdd := thdd, h_ext := h_ext, with_state := TRUE, k := k, tau := tau, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 57.445427899898995, 7.281591117746055E-11);
+        bad := bad + delta_selftest_far(tau[1], 72.81591117746055, 7.281591117746055E-11);
+        bad := bad + delta_selftest_far(tau[2], 13.625454308047505, 7.281591117746055E-11);
+        bad := bad + delta_selftest_far(x_out[0], 0.22555170748179326, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], (-0.11417506806501264), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.8812464770313132), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.1235384326338687), 2.875833874827961E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 0.538476263584299, 2.875833874827961E-12);
+        bad := bad + delta_selftest_far(xd_out[2], 2.8758338748279613, 2.875833874827961E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], 6.178341496660653, 5.582426908141906E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-37.65225324495438), 5.582426908141906E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-55.82426908141906), 5.582426908141906E-11);
+    END_IF
+    (* tau_cartesian: a consistent state. *)
+    x[0] := (-0.05948607767343228);
+    x[1] := 0.20405581795298222;
+    x[2] := (-0.72398613879442);
+    xd[0] := 0.3461968148209351;
+    xd[1] := 2.8377171827547496;
+    xd[2] := 1.2296999553368648;
+    xdd[0] := (-15.515608531940906);
+    xdd[1] := (-3.8099415244690817);
+    xdd[2] := 58.78640187969384;
+    status := delta_f_tau_cartesian(x := x, xd := xd, xdd := xdd, with_state := TRUE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], (-21.92454733812012), 7.580694428687523E-11);
+        bad := bad + delta_selftest_far(tau[1], (-75.80694428687524), 7.580694428687523E-11);
+        bad := bad + delta_selftest_far(tau[2], (-41.51004003301816), 7.580694428687523E-11);
+        bad := bad + delta_selftest_far(th_out[0], 0.3734940671737075, 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[1], (-0.154278554308506), 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[2], 0.5297932457332666, 1.0E-12);
+        bad := bad + delta_selftest_far(thd_out[0], (-1.3425918247386313), 6.224350901227602E-12);
+        bad := bad + delta_selftest_far(thd_out[1], (-6.224350901227602), 6.224350901227602E-12);
+        bad := bad + delta_selftest_far(thd_out[2], 4.043538768075817, 6.224350901227602E-12);
+        bad := bad + delta_selftest_far(thdd_out[0], (-74.75184303395416), 1.7312942747193137E-10);
+        bad := bad + delta_selftest_far(thdd_out[1], (-173.12942747193136), 1.7312942747193137E-10);
+        bad := bad + delta_selftest_far(thdd_out[2], (-104.91698167550864), 1.7312942747193137E-10);
+    END_IF
+    (* tau_cartesian: a pose far below the base. *)
+    x[0] := 0.0;
+    x[1] := 0.0;
+    x[2] := (-14.0);
+    xd[0] := 0.0;
+    xd[1] := 0.0;
+    xd[2] := 0.0;
+    xdd[0] := 0.0;
+    xdd[1] := 0.0;
+    xdd[2] := 0.0;
+    tau[0] := 0.0;
+    tau[1] := 0.0;
+    tau[2] := 0.0;
+    status := delta_f_tau_cartesian(x := x, xd := xd, xdd := xdd, with_state := FALSE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
+    IF status <> DELTA_EUNREACHABLE THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 0.0, 1.0E-12);
+        bad := bad + delta_selftest_far(tau[1], 0.0, 1.0E-12);
+        bad := bad + delta_selftest_far(tau[2], 0.0, 1.0E-12);
+    END_IF
+    (* tau_cartesian_ext: a consistent state. *)
+    x[0] := 0.24950050890963604;
+    x[1] := (-0.1373219840377663);
+    x[2] := (-0.7090789611346715);
+    xd[0] := 0.12432221893756168;
+    xd[1] := (-0.46702074949354966);
+    xd[2] := (-0.1580030807482018);
+    xdd[0] := 9.499120417581949;
+    xdd[1] := (-12.106904647201134);
+    xdd[2] := (-17.314455805657282);
+    h_ext[0] := 8.519587416848214;
+    h_ext[1] := (-12.45579665103811);
+    h_ext[2] := (-9.319459435325147);
+    status := delta_f_tau_cartesian_ext(x := x, xd := xd, xdd := xdd, h_ext := h_ext, with_state := TRUE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 6.614249343348561, 1.9991023682724026E-11);
+        bad := bad + delta_selftest_far(tau[1], 19.991023682724027, 1.9991023682724026E-11);
+        bad := bad + delta_selftest_far(tau[2], 6.099080588063838, 1.9991023682724026E-11);
+        bad := bad + delta_selftest_far(th_out[0], (-0.21547095148432316), 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[1], 0.7248017014804996, 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[2], 0.3066789263048945, 1.0E-12);
+        bad := bad + delta_selftest_far(thd_out[0], 0.6507349289139246, 1.3444772167597545E-12);
+        bad := bad + delta_selftest_far(thd_out[1], 1.3444772167597545, 1.3444772167597545E-12);
+        bad := bad + delta_selftest_far(thd_out[2], 0.10230113667993875, 1.3444772167597545E-12);
+        bad := bad + delta_selftest_far(thdd_out[0], 53.97494703531537, 6.885564651083353E-11);
+        bad := bad + delta_selftest_far(thdd_out[1], 68.85564651083354, 6.885564651083353E-11);
+        bad := bad + delta_selftest_far(thdd_out[2], 48.65702410568262, 6.885564651083353E-11);
+    END_IF
+    (* forward_joint: a consistent state. *)
+    th[0] := 0.35682667774584076;
+    th[1] := 0.051344895693233174;
+    th[2] := (-0.5483865368676398);
+    thd[0] := 11.39557363262232;
+    thd[1] := 0.9832284612466329;
+    thd[2] := 13.978944604416176;
+    tau[0] := 7.360804014884067;
+    tau[1] := (-15.771859075776575);
+    tau[2] := 13.459877001679644;
+    status := delta_f_forward_joint(th := th, thd := thd, tau := tau, with_state := TRUE, k := k, thdd := thdd, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(thdd[0], (-3.2085153571082112), 4.071066308346267E-11);
+        bad := bad + delta_selftest_far(thdd[1], 40.71066308346267, 4.071066308346267E-11);
+        bad := bad + delta_selftest_far(thdd[2], (-0.8015021546599885), 4.071066308346267E-11);
+        bad := bad + delta_selftest_far(x_out[0], (-0.17338718988689372), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], (-0.140654734246836), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.6127776487361838), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.476007386485054), 2.770925520033414E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 2.1848731177092935, 2.770925520033414E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.770925520033414), 2.770925520033414E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-12.472326627718074), 2.8921193260313528E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 28.92119326031353, 2.8921193260313528E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-15.715902401023326), 2.8921193260313528E-11);
+    END_IF
+    (* forward_joint_ext: a consistent state. *)
+    th[0] := (-0.17844145527330935);
+    th[1] := (-0.47973500129334207);
+    th[2] := (-0.47129728693741413);
+    thd[0] := 13.533254903150466;
+    thd[1] := 14.64860477249465;
+    thd[2] := 10.783989150814408;
+    tau[0] := (-15.06901182594859);
+    tau[1] := 16.269685951890736;
+    tau[2] := (-12.650840888911098);
+    h_ext[0] := 11.274919006586668;
+    h_ext[1] := (-7.731730266076466);
+    h_ext[2] := 13.017702068041416;
+    status := delta_f_forward_joint_ext(th := th, thd := thd, tau := tau, h_ext := h_ext, with_state := TRUE, k := k, thdd := thdd, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(thdd[0], (-90.72165068731313), 9.072165068731313E-11);
+        bad := bad + delta_selftest_far(thdd[1], (-8.964512766426974), 9.072165068731313E-11);
+        bad := bad + delta_selftest_far(thdd[2], (-57.84444508352717), 9.072165068731313E-11);
+        bad := bad + delta_selftest_far(x_out[0], (-0.06539637682350186), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], 0.0015504106141194353, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.5522688436935987), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-0.992330122294242), 2.876332697614379E-12);
+        bad := bad + delta_selftest_far(xd_out[1], (-0.6901044460401915), 2.876332697614379E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.876332697614379), 2.876332697614379E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], 9.342353619324488, 3.975549544938714E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-27.395309755671242), 3.975549544938714E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-39.75549544938714), 3.975549544938714E-11);
+    END_IF
+    (* mass_joint: a consistent state. *)
+    th[0] := 0.5678419269040589;
+    th[1] := 1.022218091001287;
+    th[2] := 0.5289687646404517;
+    status := delta_f_mass_joint(th := th, k := k, mass := mass);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(mass[0], 0.6554927642489367, 1.0E-12);
+        bad := bad + delta_selftest_far(mass[1], (-0.22970924972588508), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[2], (-0.10227398879972538), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[3], (-0.22970924972588508), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[4], 0.7297364936234206, 1.0E-12);
+        bad := bad + delta_selftest_far(mass[5], (-0.22080559479695333), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[6], (-0.10227398879972538), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[7], (-0.22080559479695333), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[8], 0.6520660023112721, 1.0E-12);
+    END_IF
+    (* energy_joint: a consistent state. *)
+    th[0] := (-0.23612463841974116);
+    th[1] := (-0.2575835948305686);
+    th[2] := (-0.6845747802048058);
+    thd[0] := (-1.4807201949355449);
+    thd[1] := (-0.2064330663170812);
+    thd[2] := 4.993365361390627;
+    status := delta_f_energy_joint(th := th, thd := thd, k := k, energy := energy);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(energy[0], 4.053066588221428, 9.570936465084097E-12);
+        bad := bad + delta_selftest_far(energy[1], (-9.570936465084097), 9.570936465084097E-12);
+    END_IF
+    (* regressor_joint: a consistent state. *)
+    th[0] := 0.9982226495496462;
+    th[1] := 0.3597242627632652;
+    th[2] := 0.7584571334378705;
+    thd[0] := 7.005494799373908;
+    thd[1] := 5.910518442145484;
+    thd[2] := 9.113631300706958;
+    thdd[0] := 68.63821825214012;
+    thdd[1] := 16.494994761996015;
+    thdd[2] := (-10.66871343660704);
+    status := delta_f_regressor_joint(th := th, thd := thd, thdd := thdd, k := k, Y := Y);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(Y[0], 10.126598711361027, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[1], 10.126598711361027, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[2], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[3], (-5.3041930266331825), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[4], 68.63821825214012, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[5], 68.63821825214012, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[6], 68.63821825214012, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[7], 6.131152400892117, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[8], (-4.296710419674511), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[9], 40.37583594356338, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[10], 40.37583594356338, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[11], 7.005494799373908, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[12], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[13], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[14], 1.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[15], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[16], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[17], (-3.1480226786156997), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[18], (-3.1480226786156997), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[19], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[20], (-9.163380508341064), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[21], 16.494994761996015, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[22], 16.494994761996015, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[23], 16.494994761996015, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[24], (-1.2087279783492222), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[25], (-21.464128007878124), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[26], 13.906062112122175, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[27], 13.906062112122173, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[28], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[29], 5.910518442145484, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[30], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[31], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[32], 1.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[33], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[34], (-11.164862536962984), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[35], (-11.164862536962984), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[36], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[37], (-7.106542021768382), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[38], (-10.66871343660704), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[39], (-10.66871343660704), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[40], (-10.66871343660704), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[41], (-3.6495275606730244), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[42], (-10.333314449115772), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[43], (-30.872999067280944), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[44], (-30.872999067280944), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[45], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[46], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[47], 9.113631300706958, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[48], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[49], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[50], 1.0, 6.863821825214012E-11);
+    END_IF
+    (* regressor_mixed: a consistent state. *)
+    x[0] := 0.18499693686412683;
+    x[1] := (-0.056083599437599496);
+    x[2] := (-0.6585384845020964);
+    xd[0] := 0.9965810380892863;
+    xd[1] := (-0.41914306454616357);
+    xd[2] := (-0.43908246936708295);
+    xdd[0] := 28.081947307521247;
+    xdd[1] := 5.684801233752523;
+    xdd[2] := (-28.85104054527374);
+    th[0] := (-0.3459520207473464);
+    th[1] := 0.3647552984760637;
+    th[2] := 0.1663652625147683;
+    thd[0] := 0.3251751269401926;
+    thd[1] := 3.480613302202471;
+    thd[2] := 2.321708623607995;
+    thdd[0] := 69.85387767241305;
+    thdd[1] := 98.51621144389516;
+    thdd[2] := 138.26607275816986;
+    status := delta_f_regressor_mixed(x := x, xd := xd, xdd := xdd, th := th, thd := thd, thdd := thdd, k := k, Y := Y);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(Y[0], (-3.4366392701414012), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[1], (-3.4366392701414012), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[2], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[3], (-9.209972417583543), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[4], 69.85387767241305, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[5], 69.85387767241305, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[6], 69.85387767241305, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[7], 4.943717636952545, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[8], 8.444160992037427, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[9], (-32.315704849423454), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[10], (-32.315704849423454), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[11], 0.3251751269401926, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[12], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[13], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[14], 1.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[15], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[16], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[17], 4.510588096786824, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[18], 4.510588096786824, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[19], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[20], (-9.145926465691131), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[21], 98.51621144389516, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[22], 98.51621144389516, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[23], 98.51621144389516, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[24], 8.278859044579297, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[25], (-0.602489697906714), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[26], 8.350953251623963, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[27], 8.350953251623965, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[28], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[29], 3.480613302202471, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[30], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[31], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[32], 1.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[33], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[34], 8.351804538901387, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[35], 8.351804538901387, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[36], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[37], (-9.654831315929169), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[38], 138.26607275816986, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[39], 138.26607275816986, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[40], 138.26607275816986, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[41], 12.700915363428521, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[42], (-11.391741557393548), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[43], 31.6586496529428, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[44], 31.658649652942792, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[45], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[46], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[47], 2.321708623607995, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[48], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[49], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[50], 1.0, 1.3826607275816985E-10);
     END_IF
 END_IF
 delta_f_selftest := bad;

@@ -198,159 +198,149 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := ((xdd[2] * k.c[7]) - k.c[8]);
-t3 := (xdd[0] * t0);
-t4 := (x[1] * x[1]);
-t5 := (k.c[11] - t4);
-t6 := (1.0 / t5);
-t7 := ((xd[0] * t0) + (xd[2] * t1));
-t8 := (x[0] + (k.c[19] - (t1 * k.c[0])));
-t9 := SIN(th[1]);
-t10 := COS(th[1]);
-t11 := (x[1] + (k.c[22] - (t10 * k.c[23])));
-t12 := SIN(th[2]);
-t13 := COS(th[2]);
-t14 := (x[2] + (t12 * k.c[0]));
-t15 := (x[2] + (t9 * k.c[0]));
-t16 := (x[1] + (k.c[21] + (t13 * k.c[23])));
-t17 := ((t11 * t14) - (t15 * t16));
-t18 := (x[0] + (k.c[24] + (t13 * k.c[25])));
-t19 := (x[0] + (k.c[24] + (t10 * k.c[25])));
-t20 := ((t15 * t18) - (t19 * t14));
-t21 := (x[2] + (t0 * k.c[0]));
-t22 := ((t19 * t16) - (t11 * t18));
-t23 := (((t8 * t17) + (x[1] * t20)) + (t21 * t22));
-t24 := (1.0 / t23);
-t25 := (xdd[0] * k.c[13]);
-t26 := (thd[2] * thd[2]);
-t27 := ((thdd[2] * t12) + (t13 * t26));
-t28 := (x[0] * 0.8660254037844386);
-t29 := (x[1] * 0.5);
-t30 := (t28 - t29);
-t31 := (k.c[11] - (t30 * t30));
-t32 := (1.0 / t31);
-t33 := (thd[2] * t12);
-t34 := (xd[0] - (t33 * k.c[25]));
-t35 := (xd[0] * 0.8660254037844386);
-t36 := (xd[1] * 0.5);
-t37 := (t35 - t36);
-t38 := (t30 * t37);
-t39 := (2.0 * (t32 * t38));
-t40 := (t32 * t39);
-t41 := (k.c[12] * t40);
-t42 := (t37 * t41);
-t43 := (k.c[12] * t39);
-t44 := (xdd[0] * 0.8660254037844386);
-t45 := (xdd[1] * 0.5);
-t46 := (t42 + (t30 * ((t40 * t43) + (t32 * (k.c[12] * (2.0 * ((t38 * t40) + (t32 * ((t37 * t37) + (t30 * (t44 - t45)))))))))));
-t47 := (xd[1] - (t33 * k.c[23]));
-t48 := (xd[2] + (k.c[0] * (thd[2] * t13)));
-t49 := ((2.0 * t30) * ((t32 * t32) * ((k.c[12] * (((t34 * t34) + (t47 * t47)) + (t48 * t48))) - (t38 * t43))));
-t50 := (thdd[1] * t9);
-t51 := (thd[1] * thd[1]);
-t52 := (t10 * t51);
-t53 := (t50 + t52);
-t54 := ((-t28) - t29);
-t55 := (k.c[11] - (t54 * t54));
-t56 := (1.0 / t55);
-t57 := (thd[1] * t9);
-t58 := (xd[0] - (t57 * k.c[25]));
-t59 := ((-t35) - t36);
-t60 := (t54 * t59);
-t61 := (2.0 * (t56 * t60));
-t62 := (t56 * t61);
-t63 := (k.c[12] * t62);
-t64 := (t59 * t63);
-t65 := (k.c[12] * t61);
-t66 := (t64 + (t54 * ((t62 * t65) + (t56 * (k.c[12] * (2.0 * ((t60 * t62) + (t56 * ((t59 * t59) - (t54 * (t44 + t45)))))))))));
-t67 := (xd[1] + (t57 * k.c[23]));
-t68 := (xd[2] + (k.c[0] * (thd[1] * t10)));
-t69 := (t64 - ((t54 * 2.0) * ((t56 * t56) * ((k.c[12] * (((t58 * t58) + (t67 * t67)) + (t68 * t68))) - (t60 * t65)))));
-t70 := (thd[0] * thd[0]);
-t71 := ((thdd[0] * t0) + (t1 * t70));
-t72 := ((((((t25 - (t27 * k.c[26])) * t32) + ((t34 * 2.0) * t41)) - (0.8660254037844386 * t46)) - (0.8660254037844386 * (t49 - t42))) + ((((((t25 - (k.c[26] * t53)) * t56) + ((t58 * 2.0) * t63)) + (0.8660254037844386 * t66)) - (0.8660254037844386 * t69)) + ((((k.c[27] * (t50 + (t27 + t52))) + (xdd[0] * k.c[28])) + (k.c[9] * t71)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[0] * k.c[16]) + ((thd[0] * t0) * k.c[14]))))) + (t25 + (t71 * k.c[17])))))));
-t73 := (xdd[1] * k.c[13]);
-t74 := ((((((t73 - (t27 * k.c[29])) * t32) + ((t47 * 2.0) * t41)) + (0.5 * t46)) - (0.5 * (t42 - t49))) + ((((((t73 + (t53 * k.c[29])) * t56) + ((t67 * 2.0) * t63)) + (0.5 * t66)) - (0.5 * t69)) + (((k.c[30] * ((t27 - t52) - t50)) + (xdd[1] * k.c[28])) + (t6 * (t73 + (x[1] * (t6 * (((x[1] * ((-t73) - ((t6 * (x[1] * (xd[1] * xd[1]))) * k.c[16]))) - (k.c[13] * ((xd[0] * xd[0]) + (xd[2] * xd[2])))) - (thd[0] * ((thd[0] * k.c[18]) + (k.c[14] * t7)))))))))));
-t75 := (xdd[2] * k.c[13]);
-t76 := ((t12 * t26) - (thdd[2] * t13));
-t77 := (t9 * t51);
-t78 := (thdd[1] * t10);
-t79 := (t0 * t70);
-t80 := (thdd[0] * t1);
-t81 := ((((t75 - (t76 * k.c[17])) * t32) + ((t48 * 2.0) * t41)) + ((((t75 - (k.c[17] * (t77 - t78))) * t56) + ((t68 * 2.0) * t63)) + (((k.c[31] + (k.c[32] * ((((t76 + t77) - t78) + t79) - t80))) + (xdd[2] * k.c[28])) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[2] * k.c[16]) + ((thd[0] * t1) * k.c[14]))))) + (t75 - (k.c[17] * (t79 - t80))))))));
-t82 := (xdd[0] * k.c[33]);
-t83 := (xd[2] * t10);
-t84 := (thd[1] * k.c[40]);
-t85 := (t83 * k.c[29]);
-t86 := (xd[1] * t9);
-t87 := (xdd[1] * k.c[29]);
-t88 := (xdd[0] * k.c[26]);
-t89 := (x[1] * k.c[23]);
-t90 := (x[0] * k.c[25]);
-t91 := (xd[2] * t13);
-t92 := (thd[2] * k.c[49]);
-t93 := (k.c[29] * t91);
-t94 := (xd[1] * t12);
-v_tau1 := (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((((t1 * t2) + ((k.c[7] * t3) + (thdd[0] * k.c[10]))) + (t6 * ((xd[1] * (x[1] * (t6 * ((thd[0] * k.c[15]) + (t7 * k.c[14]))))) + ((k.c[17] * (t3 + (xdd[2] * t1))) + (thdd[0] * k.c[18]))))) - (((t0 * (k.c[20] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t1))) * (t24 * (((t72 * t17) + (t74 * t20)) + (t81 * t22))))));
-v_tau2 := (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((((t9 * (t82 + (xdd[1] * k.c[34]))) + ((t10 * t2) + (thdd[1] * k.c[35]))) + (t56 * ((t56 * ((xd[0] * ((x[0] * (((t83 * k.c[36]) + (thd[1] * k.c[37])) + (t9 * ((xd[0] * k.c[38]) + (xd[1] * k.c[39]))))) + (x[1] * ((t84 + t85) + (t9 * ((xd[0] * k.c[41]) + (xd[1] * k.c[42]))))))) + (xd[1] * ((x[1] * (((thd[1] * k.c[43]) + (k.c[44] * t86)) + (t83 * k.c[26]))) + (x[0] * ((t84 + (k.c[45] * t86)) + t85)))))) + ((t9 * (t87 - t88)) + ((k.c[17] * (xdd[2] * t10)) + (thdd[1] * k.c[18])))))) - (((t9 * ((t89 - k.c[46]) - t90)) + (k.c[0] * (x[2] * t10))) * (t24 * (((t72 * ((t21 * t16) - (x[1] * t14))) + (t74 * ((t8 * t14) - (t21 * t18)))) + (t81 * ((x[1] * t18) - (t8 * t16))))))));
-v_tau3 := (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((((t12 * (t82 + (xdd[1] * k.c[47]))) + ((t13 * t2) + (thdd[2] * k.c[35]))) + (t32 * ((t32 * ((xd[0] * ((x[0] * (((k.c[36] * t91) + (thd[2] * k.c[37])) + (t12 * ((xd[0] * k.c[38]) + (xd[1] * k.c[48]))))) + (x[1] * ((t92 - t93) + (t12 * ((xd[0] * k.c[44]) + (xd[1] * k.c[42]))))))) + (xd[1] * ((x[1] * (((thd[2] * k.c[43]) + (k.c[41] * t94)) + (k.c[26] * t91))) + (x[0] * ((t92 + (k.c[45] * t94)) - t93)))))) + (((k.c[17] * (xdd[2] * t13)) + (thdd[2] * k.c[18])) - (t12 * (t88 + t87)))))) - (((t12 * ((k.c[20] - t89) - t90)) + (k.c[0] * (x[2] * t13))) * (t24 * (((t72 * ((x[1] * t15) - (t21 * t11))) + (t74 * ((t21 * t19) - (t8 * t15)))) + (t81 * ((t8 * t11) - (x[1] * t19))))))));
-v_f1 := (((t4 + (t8 * t8)) + (t21 * t21)) - k.c[11]);
-v_f2 := ((((t19 * t19) + (t11 * t11)) + (t15 * t15)) - k.c[11]);
-v_f3 := ((((t18 * t18) + (t16 * t16)) + (t14 * t14)) - k.c[11]);
-v_det_phi_x := t23;
-v_passive1 := t5;
-v_passive2 := t55;
-v_passive3 := t31;
-IF NOT (ABS(v_f1) <= k.c[83]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_EINCONSISTENT;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_f2) <= k.c[83]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_EINCONSISTENT;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_f3) <= k.c[83]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_EINCONSISTENT;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive1 > k.c[85]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive2 > k.c[85]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive3 > k.c[85]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+IF NOT (delta_bounded3(x) AND delta_bounded3(xd) AND delta_bounded3(xdd) AND delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    tau[0] := v_tau1;
-    tau[1] := v_tau2;
-    tau[2] := v_tau3;
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t9 := SIN(th[1]);
+    t10 := COS(th[1]);
+    t12 := SIN(th[2]);
+    t13 := COS(th[2]);
+    t4 := (x[1] * x[1]);
+    t8 := (x[0] + (k.c[19] - (t1 * k.c[0])));
+    t21 := (x[2] + (t0 * k.c[0]));
+    v_f1 := (((t4 + (t8 * t8)) + (t21 * t21)) - k.c[11]);
+    IF NOT (ABS(v_f1) <= k.c[83]) THEN
+        status := DELTA_EINCONSISTENT;
+    ELSE
+        t19 := (x[0] + (k.c[24] + (t10 * k.c[25])));
+        t11 := (x[1] + (k.c[22] - (t10 * k.c[23])));
+        t15 := (x[2] + (t9 * k.c[0]));
+        v_f2 := ((((t19 * t19) + (t11 * t11)) + (t15 * t15)) - k.c[11]);
+        IF NOT (ABS(v_f2) <= k.c[83]) THEN
+            status := DELTA_EINCONSISTENT;
+        ELSE
+            t18 := (x[0] + (k.c[24] + (t13 * k.c[25])));
+            t16 := (x[1] + (k.c[21] + (t13 * k.c[23])));
+            t14 := (x[2] + (t12 * k.c[0]));
+            v_f3 := ((((t18 * t18) + (t16 * t16)) + (t14 * t14)) - k.c[11]);
+            IF NOT (ABS(v_f3) <= k.c[83]) THEN
+                status := DELTA_EINCONSISTENT;
+            ELSE
+                t17 := ((t11 * t14) - (t15 * t16));
+                t20 := ((t15 * t18) - (t19 * t14));
+                t22 := ((t19 * t16) - (t11 * t18));
+                t23 := (((t8 * t17) + (x[1] * t20)) + (t21 * t22));
+                v_det_phi_x := t23;
+                IF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t5 := (k.c[11] - t4);
+                    v_passive1 := t5;
+                    IF NOT (v_passive1 > k.c[85]) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t28 := (x[0] * 0.8660254037844386);
+                        t29 := (x[1] * 0.5);
+                        t54 := ((-t28) - t29);
+                        t55 := (k.c[11] - (t54 * t54));
+                        v_passive2 := t55;
+                        IF NOT (v_passive2 > k.c[85]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            t30 := (t28 - t29);
+                            t31 := (k.c[11] - (t30 * t30));
+                            v_passive3 := t31;
+                            IF NOT (v_passive3 > k.c[85]) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t2 := ((xdd[2] * k.c[7]) - k.c[8]);
+                                t3 := (xdd[0] * t0);
+                                t6 := (1.0 / t5);
+                                t7 := ((xd[0] * t0) + (xd[2] * t1));
+                                t24 := (1.0 / t23);
+                                t25 := (xdd[0] * k.c[13]);
+                                t26 := (thd[2] * thd[2]);
+                                t27 := ((thdd[2] * t12) + (t13 * t26));
+                                t32 := (1.0 / t31);
+                                t33 := (thd[2] * t12);
+                                t34 := (xd[0] - (t33 * k.c[25]));
+                                t35 := (xd[0] * 0.8660254037844386);
+                                t36 := (xd[1] * 0.5);
+                                t37 := (t35 - t36);
+                                t38 := (t30 * t37);
+                                t39 := (2.0 * (t32 * t38));
+                                t40 := (t32 * t39);
+                                t41 := (k.c[12] * t40);
+                                t42 := (t37 * t41);
+                                t43 := (k.c[12] * t39);
+                                t44 := (xdd[0] * 0.8660254037844386);
+                                t45 := (xdd[1] * 0.5);
+                                t46 := (t42 + (t30 * ((t40 * t43) + (t32 * (k.c[12] * (2.0 * ((t38 * t40) + (t32 * ((t37 * t37) + (t30 * (t44 - t45)))))))))));
+                                t47 := (xd[1] - (t33 * k.c[23]));
+                                t48 := (xd[2] + (k.c[0] * (thd[2] * t13)));
+                                t49 := ((2.0 * t30) * ((t32 * t32) * ((k.c[12] * (((t34 * t34) + (t47 * t47)) + (t48 * t48))) - (t38 * t43))));
+                                t50 := (thdd[1] * t9);
+                                t51 := (thd[1] * thd[1]);
+                                t52 := (t10 * t51);
+                                t53 := (t50 + t52);
+                                t56 := (1.0 / t55);
+                                t57 := (thd[1] * t9);
+                                t58 := (xd[0] - (t57 * k.c[25]));
+                                t59 := ((-t35) - t36);
+                                t60 := (t54 * t59);
+                                t61 := (2.0 * (t56 * t60));
+                                t62 := (t56 * t61);
+                                t63 := (k.c[12] * t62);
+                                t64 := (t59 * t63);
+                                t65 := (k.c[12] * t61);
+                                t66 := (t64 + (t54 * ((t62 * t65) + (t56 * (k.c[12] * (2.0 * ((t60 * t62) + (t56 * ((t59 * t59) - (t54 * (t44 + t45)))))))))));
+                                t67 := (xd[1] + (t57 * k.c[23]));
+                                t68 := (xd[2] + (k.c[0] * (thd[1] * t10)));
+                                t69 := (t64 - ((t54 * 2.0) * ((t56 * t56) * ((k.c[12] * (((t58 * t58) + (t67 * t67)) + (t68 * t68))) - (t60 * t65)))));
+                                t70 := (thd[0] * thd[0]);
+                                t71 := ((thdd[0] * t0) + (t1 * t70));
+                                t72 := ((((((t25 - (t27 * k.c[26])) * t32) + ((t34 * 2.0) * t41)) - (0.8660254037844386 * t46)) - (0.8660254037844386 * (t49 - t42))) + ((((((t25 - (k.c[26] * t53)) * t56) + ((t58 * 2.0) * t63)) + (0.8660254037844386 * t66)) - (0.8660254037844386 * t69)) + ((((k.c[27] * (t50 + (t27 + t52))) + (xdd[0] * k.c[28])) + (k.c[9] * t71)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[0] * k.c[16]) + ((thd[0] * t0) * k.c[14]))))) + (t25 + (t71 * k.c[17])))))));
+                                t73 := (xdd[1] * k.c[13]);
+                                t74 := ((((((t73 - (t27 * k.c[29])) * t32) + ((t47 * 2.0) * t41)) + (0.5 * t46)) - (0.5 * (t42 - t49))) + ((((((t73 + (t53 * k.c[29])) * t56) + ((t67 * 2.0) * t63)) + (0.5 * t66)) - (0.5 * t69)) + (((k.c[30] * ((t27 - t52) - t50)) + (xdd[1] * k.c[28])) + (t6 * (t73 + (x[1] * (t6 * (((x[1] * ((-t73) - ((t6 * (x[1] * (xd[1] * xd[1]))) * k.c[16]))) - (k.c[13] * ((xd[0] * xd[0]) + (xd[2] * xd[2])))) - (thd[0] * ((thd[0] * k.c[18]) + (k.c[14] * t7)))))))))));
+                                t75 := (xdd[2] * k.c[13]);
+                                t76 := ((t12 * t26) - (thdd[2] * t13));
+                                t77 := (t9 * t51);
+                                t78 := (thdd[1] * t10);
+                                t79 := (t0 * t70);
+                                t80 := (thdd[0] * t1);
+                                t81 := ((((t75 - (t76 * k.c[17])) * t32) + ((t48 * 2.0) * t41)) + ((((t75 - (k.c[17] * (t77 - t78))) * t56) + ((t68 * 2.0) * t63)) + (((k.c[31] + (k.c[32] * ((((t76 + t77) - t78) + t79) - t80))) + (xdd[2] * k.c[28])) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[2] * k.c[16]) + ((thd[0] * t1) * k.c[14]))))) + (t75 - (k.c[17] * (t79 - t80))))))));
+                                t82 := (xdd[0] * k.c[33]);
+                                t83 := (xd[2] * t10);
+                                t84 := (thd[1] * k.c[40]);
+                                t85 := (t83 * k.c[29]);
+                                t86 := (xd[1] * t9);
+                                t87 := (xdd[1] * k.c[29]);
+                                t88 := (xdd[0] * k.c[26]);
+                                t89 := (x[1] * k.c[23]);
+                                t90 := (x[0] * k.c[25]);
+                                t91 := (xd[2] * t13);
+                                t92 := (thd[2] * k.c[49]);
+                                t93 := (k.c[29] * t91);
+                                t94 := (xd[1] * t12);
+                                v_tau1 := (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((((t1 * t2) + ((k.c[7] * t3) + (thdd[0] * k.c[10]))) + (t6 * ((xd[1] * (x[1] * (t6 * ((thd[0] * k.c[15]) + (t7 * k.c[14]))))) + ((k.c[17] * (t3 + (xdd[2] * t1))) + (thdd[0] * k.c[18]))))) - (((t0 * (k.c[20] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t1))) * (t24 * (((t72 * t17) + (t74 * t20)) + (t81 * t22))))));
+                                v_tau2 := (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((((t9 * (t82 + (xdd[1] * k.c[34]))) + ((t10 * t2) + (thdd[1] * k.c[35]))) + (t56 * ((t56 * ((xd[0] * ((x[0] * (((t83 * k.c[36]) + (thd[1] * k.c[37])) + (t9 * ((xd[0] * k.c[38]) + (xd[1] * k.c[39]))))) + (x[1] * ((t84 + t85) + (t9 * ((xd[0] * k.c[41]) + (xd[1] * k.c[42]))))))) + (xd[1] * ((x[1] * (((thd[1] * k.c[43]) + (k.c[44] * t86)) + (t83 * k.c[26]))) + (x[0] * ((t84 + (k.c[45] * t86)) + t85)))))) + ((t9 * (t87 - t88)) + ((k.c[17] * (xdd[2] * t10)) + (thdd[1] * k.c[18])))))) - (((t9 * ((t89 - k.c[46]) - t90)) + (k.c[0] * (x[2] * t10))) * (t24 * (((t72 * ((t21 * t16) - (x[1] * t14))) + (t74 * ((t8 * t14) - (t21 * t18)))) + (t81 * ((x[1] * t18) - (t8 * t16))))))));
+                                v_tau3 := (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((((t12 * (t82 + (xdd[1] * k.c[47]))) + ((t13 * t2) + (thdd[2] * k.c[35]))) + (t32 * ((t32 * ((xd[0] * ((x[0] * (((k.c[36] * t91) + (thd[2] * k.c[37])) + (t12 * ((xd[0] * k.c[38]) + (xd[1] * k.c[48]))))) + (x[1] * ((t92 - t93) + (t12 * ((xd[0] * k.c[44]) + (xd[1] * k.c[42]))))))) + (xd[1] * ((x[1] * (((thd[2] * k.c[43]) + (k.c[41] * t94)) + (k.c[26] * t91))) + (x[0] * ((t92 + (k.c[45] * t94)) - t93)))))) + (((k.c[17] * (xdd[2] * t13)) + (thdd[2] * k.c[18])) - (t12 * (t88 + t87)))))) - (((t12 * ((k.c[20] - t89) - t90)) + (k.c[0] * (x[2] * t13))) * (t24 * (((t72 * ((x[1] * t15) - (t21 * t11))) + (t74 * ((t21 * t19) - (t8 * t15)))) + (t81 * ((t8 * t11) - (x[1] * t19))))))));
+                                IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                                    status := DELTA_EINVAL;
+                                ELSE
+                                    tau[0] := v_tau1;
+                                    tau[1] := v_tau2;
+                                    tau[2] := v_tau3;
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
+    END_IF
 END_IF
 delta_fp_tau_mixed := status;
 END_FUNCTION
@@ -391,159 +381,149 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := ((xdd[2] * k.c[7]) - k.c[8]);
-t3 := (xdd[0] * t0);
-t4 := (x[1] * x[1]);
-t5 := (k.c[11] - t4);
-t6 := (1.0 / t5);
-t7 := ((xd[0] * t0) + (xd[2] * t1));
-t8 := (x[0] + (k.c[19] - (t1 * k.c[0])));
-t9 := SIN(th[1]);
-t10 := COS(th[1]);
-t11 := (x[1] + (k.c[22] - (t10 * k.c[23])));
-t12 := SIN(th[2]);
-t13 := COS(th[2]);
-t14 := (x[2] + (t12 * k.c[0]));
-t15 := (x[2] + (t9 * k.c[0]));
-t16 := (x[1] + (k.c[21] + (t13 * k.c[23])));
-t17 := ((t11 * t14) - (t15 * t16));
-t18 := (x[0] + (k.c[24] + (t13 * k.c[25])));
-t19 := (x[0] + (k.c[24] + (t10 * k.c[25])));
-t20 := ((t15 * t18) - (t19 * t14));
-t21 := (x[2] + (t0 * k.c[0]));
-t22 := ((t19 * t16) - (t11 * t18));
-t23 := (((t8 * t17) + (x[1] * t20)) + (t21 * t22));
-t24 := (1.0 / t23);
-t25 := (xdd[0] * k.c[13]);
-t26 := (thd[2] * thd[2]);
-t27 := ((thdd[2] * t12) + (t13 * t26));
-t28 := (x[0] * 0.8660254037844386);
-t29 := (x[1] * 0.5);
-t30 := (t28 - t29);
-t31 := (k.c[11] - (t30 * t30));
-t32 := (1.0 / t31);
-t33 := (thd[2] * t12);
-t34 := (xd[0] - (t33 * k.c[25]));
-t35 := (xd[0] * 0.8660254037844386);
-t36 := (xd[1] * 0.5);
-t37 := (t35 - t36);
-t38 := (t30 * t37);
-t39 := (2.0 * (t32 * t38));
-t40 := (t32 * t39);
-t41 := (k.c[12] * t40);
-t42 := (t37 * t41);
-t43 := (k.c[12] * t39);
-t44 := (xdd[0] * 0.8660254037844386);
-t45 := (xdd[1] * 0.5);
-t46 := (t42 + (t30 * ((t40 * t43) + (t32 * (k.c[12] * (2.0 * ((t38 * t40) + (t32 * ((t37 * t37) + (t30 * (t44 - t45)))))))))));
-t47 := (xd[1] - (t33 * k.c[23]));
-t48 := (xd[2] + (k.c[0] * (thd[2] * t13)));
-t49 := ((2.0 * t30) * ((t32 * t32) * ((k.c[12] * (((t34 * t34) + (t47 * t47)) + (t48 * t48))) - (t38 * t43))));
-t50 := (thdd[1] * t9);
-t51 := (thd[1] * thd[1]);
-t52 := (t10 * t51);
-t53 := (t50 + t52);
-t54 := ((-t28) - t29);
-t55 := (k.c[11] - (t54 * t54));
-t56 := (1.0 / t55);
-t57 := (thd[1] * t9);
-t58 := (xd[0] - (t57 * k.c[25]));
-t59 := ((-t35) - t36);
-t60 := (t54 * t59);
-t61 := (2.0 * (t56 * t60));
-t62 := (t56 * t61);
-t63 := (k.c[12] * t62);
-t64 := (t59 * t63);
-t65 := (k.c[12] * t61);
-t66 := (t64 + (t54 * ((t62 * t65) + (t56 * (k.c[12] * (2.0 * ((t60 * t62) + (t56 * ((t59 * t59) - (t54 * (t44 + t45)))))))))));
-t67 := (xd[1] + (t57 * k.c[23]));
-t68 := (xd[2] + (k.c[0] * (thd[1] * t10)));
-t69 := (t64 - ((t54 * 2.0) * ((t56 * t56) * ((k.c[12] * (((t58 * t58) + (t67 * t67)) + (t68 * t68))) - (t60 * t65)))));
-t70 := (thd[0] * thd[0]);
-t71 := ((thdd[0] * t0) + (t1 * t70));
-t72 := (((((((t25 - (t27 * k.c[26])) * t32) + ((t34 * 2.0) * t41)) - (0.8660254037844386 * t46)) - (0.8660254037844386 * (t49 - t42))) + ((((((t25 - (k.c[26] * t53)) * t56) + ((t58 * 2.0) * t63)) + (0.8660254037844386 * t66)) - (0.8660254037844386 * t69)) + ((((k.c[27] * (t50 + (t27 + t52))) + (xdd[0] * k.c[28])) + (k.c[9] * t71)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[0] * k.c[16]) + ((thd[0] * t0) * k.c[14]))))) + (t25 + (t71 * k.c[17]))))))) - h_ext[0]);
-t73 := (xdd[1] * k.c[13]);
-t74 := (((((((t73 - (t27 * k.c[29])) * t32) + ((t47 * 2.0) * t41)) + (0.5 * t46)) - (0.5 * (t42 - t49))) + ((((((t73 + (t53 * k.c[29])) * t56) + ((t67 * 2.0) * t63)) + (0.5 * t66)) - (0.5 * t69)) + (((k.c[30] * ((t27 - t52) - t50)) + (xdd[1] * k.c[28])) + (t6 * (t73 + (x[1] * (t6 * (((x[1] * ((-t73) - ((t6 * (x[1] * (xd[1] * xd[1]))) * k.c[16]))) - (k.c[13] * ((xd[0] * xd[0]) + (xd[2] * xd[2])))) - (thd[0] * ((thd[0] * k.c[18]) + (k.c[14] * t7))))))))))) - h_ext[1]);
-t75 := (xdd[2] * k.c[13]);
-t76 := ((t12 * t26) - (thdd[2] * t13));
-t77 := (t9 * t51);
-t78 := (thdd[1] * t10);
-t79 := (t0 * t70);
-t80 := (thdd[0] * t1);
-t81 := (((((t75 - (t76 * k.c[17])) * t32) + ((t48 * 2.0) * t41)) + ((((t75 - (k.c[17] * (t77 - t78))) * t56) + ((t68 * 2.0) * t63)) + (((k.c[31] + (k.c[32] * ((((t76 + t77) - t78) + t79) - t80))) + (xdd[2] * k.c[28])) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[2] * k.c[16]) + ((thd[0] * t1) * k.c[14]))))) + (t75 - (k.c[17] * (t79 - t80)))))))) - h_ext[2]);
-t82 := (xdd[0] * k.c[33]);
-t83 := (xd[2] * t10);
-t84 := (thd[1] * k.c[40]);
-t85 := (t83 * k.c[29]);
-t86 := (xd[1] * t9);
-t87 := (xdd[1] * k.c[29]);
-t88 := (xdd[0] * k.c[26]);
-t89 := (x[1] * k.c[23]);
-t90 := (x[0] * k.c[25]);
-t91 := (xd[2] * t13);
-t92 := (thd[2] * k.c[49]);
-t93 := (k.c[29] * t91);
-t94 := (xd[1] * t12);
-v_tau1 := (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((((t1 * t2) + ((k.c[7] * t3) + (thdd[0] * k.c[10]))) + (t6 * ((xd[1] * (x[1] * (t6 * ((thd[0] * k.c[15]) + (t7 * k.c[14]))))) + ((k.c[17] * (t3 + (xdd[2] * t1))) + (thdd[0] * k.c[18]))))) - (((t0 * (k.c[20] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t1))) * (t24 * (((t17 * t72) + (t20 * t74)) + (t22 * t81))))));
-v_tau2 := (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((((t9 * (t82 + (xdd[1] * k.c[34]))) + ((t10 * t2) + (thdd[1] * k.c[35]))) + (t56 * ((t56 * ((xd[0] * ((x[0] * (((t83 * k.c[36]) + (thd[1] * k.c[37])) + (t9 * ((xd[0] * k.c[38]) + (xd[1] * k.c[39]))))) + (x[1] * ((t84 + t85) + (t9 * ((xd[0] * k.c[41]) + (xd[1] * k.c[42]))))))) + (xd[1] * ((x[1] * (((thd[1] * k.c[43]) + (k.c[44] * t86)) + (t83 * k.c[26]))) + (x[0] * ((t84 + (k.c[45] * t86)) + t85)))))) + ((t9 * (t87 - t88)) + ((k.c[17] * (xdd[2] * t10)) + (thdd[1] * k.c[18])))))) - (((t9 * ((t89 - k.c[46]) - t90)) + (k.c[0] * (x[2] * t10))) * (t24 * (((((t21 * t16) - (x[1] * t14)) * t72) + (((t8 * t14) - (t21 * t18)) * t74)) + (((x[1] * t18) - (t8 * t16)) * t81))))));
-v_tau3 := (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((((t12 * (t82 + (xdd[1] * k.c[47]))) + ((t13 * t2) + (thdd[2] * k.c[35]))) + (t32 * ((t32 * ((xd[0] * ((x[0] * (((k.c[36] * t91) + (thd[2] * k.c[37])) + (t12 * ((xd[0] * k.c[38]) + (xd[1] * k.c[48]))))) + (x[1] * ((t92 - t93) + (t12 * ((xd[0] * k.c[44]) + (xd[1] * k.c[42]))))))) + (xd[1] * ((x[1] * (((thd[2] * k.c[43]) + (k.c[41] * t94)) + (k.c[26] * t91))) + (x[0] * ((t92 + (k.c[45] * t94)) - t93)))))) + (((k.c[17] * (xdd[2] * t13)) + (thdd[2] * k.c[18])) - (t12 * (t88 + t87)))))) - (((t12 * ((k.c[20] - t89) - t90)) + (k.c[0] * (x[2] * t13))) * (t24 * (((((x[1] * t15) - (t21 * t11)) * t72) + (((t21 * t19) - (t8 * t15)) * t74)) + (((t8 * t11) - (x[1] * t19)) * t81))))));
-v_f1 := (((t4 + (t8 * t8)) + (t21 * t21)) - k.c[11]);
-v_f2 := ((((t19 * t19) + (t11 * t11)) + (t15 * t15)) - k.c[11]);
-v_f3 := ((((t18 * t18) + (t16 * t16)) + (t14 * t14)) - k.c[11]);
-v_det_phi_x := t23;
-v_passive1 := t5;
-v_passive2 := t55;
-v_passive3 := t31;
-IF NOT (ABS(v_f1) <= k.c[83]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_EINCONSISTENT;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_f2) <= k.c[83]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_EINCONSISTENT;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_f3) <= k.c[83]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_EINCONSISTENT;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive1 > k.c[85]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive2 > k.c[85]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive3 > k.c[85]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+IF NOT (delta_bounded3(x) AND delta_bounded3(xd) AND delta_bounded3(xdd) AND delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd) AND delta_bounded3(h_ext)) THEN
     status := DELTA_EINVAL;
 ELSE
-    tau[0] := v_tau1;
-    tau[1] := v_tau2;
-    tau[2] := v_tau3;
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t9 := SIN(th[1]);
+    t10 := COS(th[1]);
+    t12 := SIN(th[2]);
+    t13 := COS(th[2]);
+    t4 := (x[1] * x[1]);
+    t8 := (x[0] + (k.c[19] - (t1 * k.c[0])));
+    t21 := (x[2] + (t0 * k.c[0]));
+    v_f1 := (((t4 + (t8 * t8)) + (t21 * t21)) - k.c[11]);
+    IF NOT (ABS(v_f1) <= k.c[83]) THEN
+        status := DELTA_EINCONSISTENT;
+    ELSE
+        t19 := (x[0] + (k.c[24] + (t10 * k.c[25])));
+        t11 := (x[1] + (k.c[22] - (t10 * k.c[23])));
+        t15 := (x[2] + (t9 * k.c[0]));
+        v_f2 := ((((t19 * t19) + (t11 * t11)) + (t15 * t15)) - k.c[11]);
+        IF NOT (ABS(v_f2) <= k.c[83]) THEN
+            status := DELTA_EINCONSISTENT;
+        ELSE
+            t18 := (x[0] + (k.c[24] + (t13 * k.c[25])));
+            t16 := (x[1] + (k.c[21] + (t13 * k.c[23])));
+            t14 := (x[2] + (t12 * k.c[0]));
+            v_f3 := ((((t18 * t18) + (t16 * t16)) + (t14 * t14)) - k.c[11]);
+            IF NOT (ABS(v_f3) <= k.c[83]) THEN
+                status := DELTA_EINCONSISTENT;
+            ELSE
+                t17 := ((t11 * t14) - (t15 * t16));
+                t20 := ((t15 * t18) - (t19 * t14));
+                t22 := ((t19 * t16) - (t11 * t18));
+                t23 := (((t8 * t17) + (x[1] * t20)) + (t21 * t22));
+                v_det_phi_x := t23;
+                IF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t5 := (k.c[11] - t4);
+                    v_passive1 := t5;
+                    IF NOT (v_passive1 > k.c[85]) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t28 := (x[0] * 0.8660254037844386);
+                        t29 := (x[1] * 0.5);
+                        t54 := ((-t28) - t29);
+                        t55 := (k.c[11] - (t54 * t54));
+                        v_passive2 := t55;
+                        IF NOT (v_passive2 > k.c[85]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            t30 := (t28 - t29);
+                            t31 := (k.c[11] - (t30 * t30));
+                            v_passive3 := t31;
+                            IF NOT (v_passive3 > k.c[85]) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t2 := ((xdd[2] * k.c[7]) - k.c[8]);
+                                t3 := (xdd[0] * t0);
+                                t6 := (1.0 / t5);
+                                t7 := ((xd[0] * t0) + (xd[2] * t1));
+                                t24 := (1.0 / t23);
+                                t25 := (xdd[0] * k.c[13]);
+                                t26 := (thd[2] * thd[2]);
+                                t27 := ((thdd[2] * t12) + (t13 * t26));
+                                t32 := (1.0 / t31);
+                                t33 := (thd[2] * t12);
+                                t34 := (xd[0] - (t33 * k.c[25]));
+                                t35 := (xd[0] * 0.8660254037844386);
+                                t36 := (xd[1] * 0.5);
+                                t37 := (t35 - t36);
+                                t38 := (t30 * t37);
+                                t39 := (2.0 * (t32 * t38));
+                                t40 := (t32 * t39);
+                                t41 := (k.c[12] * t40);
+                                t42 := (t37 * t41);
+                                t43 := (k.c[12] * t39);
+                                t44 := (xdd[0] * 0.8660254037844386);
+                                t45 := (xdd[1] * 0.5);
+                                t46 := (t42 + (t30 * ((t40 * t43) + (t32 * (k.c[12] * (2.0 * ((t38 * t40) + (t32 * ((t37 * t37) + (t30 * (t44 - t45)))))))))));
+                                t47 := (xd[1] - (t33 * k.c[23]));
+                                t48 := (xd[2] + (k.c[0] * (thd[2] * t13)));
+                                t49 := ((2.0 * t30) * ((t32 * t32) * ((k.c[12] * (((t34 * t34) + (t47 * t47)) + (t48 * t48))) - (t38 * t43))));
+                                t50 := (thdd[1] * t9);
+                                t51 := (thd[1] * thd[1]);
+                                t52 := (t10 * t51);
+                                t53 := (t50 + t52);
+                                t56 := (1.0 / t55);
+                                t57 := (thd[1] * t9);
+                                t58 := (xd[0] - (t57 * k.c[25]));
+                                t59 := ((-t35) - t36);
+                                t60 := (t54 * t59);
+                                t61 := (2.0 * (t56 * t60));
+                                t62 := (t56 * t61);
+                                t63 := (k.c[12] * t62);
+                                t64 := (t59 * t63);
+                                t65 := (k.c[12] * t61);
+                                t66 := (t64 + (t54 * ((t62 * t65) + (t56 * (k.c[12] * (2.0 * ((t60 * t62) + (t56 * ((t59 * t59) - (t54 * (t44 + t45)))))))))));
+                                t67 := (xd[1] + (t57 * k.c[23]));
+                                t68 := (xd[2] + (k.c[0] * (thd[1] * t10)));
+                                t69 := (t64 - ((t54 * 2.0) * ((t56 * t56) * ((k.c[12] * (((t58 * t58) + (t67 * t67)) + (t68 * t68))) - (t60 * t65)))));
+                                t70 := (thd[0] * thd[0]);
+                                t71 := ((thdd[0] * t0) + (t1 * t70));
+                                t72 := (((((((t25 - (t27 * k.c[26])) * t32) + ((t34 * 2.0) * t41)) - (0.8660254037844386 * t46)) - (0.8660254037844386 * (t49 - t42))) + ((((((t25 - (k.c[26] * t53)) * t56) + ((t58 * 2.0) * t63)) + (0.8660254037844386 * t66)) - (0.8660254037844386 * t69)) + ((((k.c[27] * (t50 + (t27 + t52))) + (xdd[0] * k.c[28])) + (k.c[9] * t71)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[0] * k.c[16]) + ((thd[0] * t0) * k.c[14]))))) + (t25 + (t71 * k.c[17]))))))) - h_ext[0]);
+                                t73 := (xdd[1] * k.c[13]);
+                                t74 := (((((((t73 - (t27 * k.c[29])) * t32) + ((t47 * 2.0) * t41)) + (0.5 * t46)) - (0.5 * (t42 - t49))) + ((((((t73 + (t53 * k.c[29])) * t56) + ((t67 * 2.0) * t63)) + (0.5 * t66)) - (0.5 * t69)) + (((k.c[30] * ((t27 - t52) - t50)) + (xdd[1] * k.c[28])) + (t6 * (t73 + (x[1] * (t6 * (((x[1] * ((-t73) - ((t6 * (x[1] * (xd[1] * xd[1]))) * k.c[16]))) - (k.c[13] * ((xd[0] * xd[0]) + (xd[2] * xd[2])))) - (thd[0] * ((thd[0] * k.c[18]) + (k.c[14] * t7))))))))))) - h_ext[1]);
+                                t75 := (xdd[2] * k.c[13]);
+                                t76 := ((t12 * t26) - (thdd[2] * t13));
+                                t77 := (t9 * t51);
+                                t78 := (thdd[1] * t10);
+                                t79 := (t0 * t70);
+                                t80 := (thdd[0] * t1);
+                                t81 := (((((t75 - (t76 * k.c[17])) * t32) + ((t48 * 2.0) * t41)) + ((((t75 - (k.c[17] * (t77 - t78))) * t56) + ((t68 * 2.0) * t63)) + (((k.c[31] + (k.c[32] * ((((t76 + t77) - t78) + t79) - t80))) + (xdd[2] * k.c[28])) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[2] * k.c[16]) + ((thd[0] * t1) * k.c[14]))))) + (t75 - (k.c[17] * (t79 - t80)))))))) - h_ext[2]);
+                                t82 := (xdd[0] * k.c[33]);
+                                t83 := (xd[2] * t10);
+                                t84 := (thd[1] * k.c[40]);
+                                t85 := (t83 * k.c[29]);
+                                t86 := (xd[1] * t9);
+                                t87 := (xdd[1] * k.c[29]);
+                                t88 := (xdd[0] * k.c[26]);
+                                t89 := (x[1] * k.c[23]);
+                                t90 := (x[0] * k.c[25]);
+                                t91 := (xd[2] * t13);
+                                t92 := (thd[2] * k.c[49]);
+                                t93 := (k.c[29] * t91);
+                                t94 := (xd[1] * t12);
+                                v_tau1 := (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((((t1 * t2) + ((k.c[7] * t3) + (thdd[0] * k.c[10]))) + (t6 * ((xd[1] * (x[1] * (t6 * ((thd[0] * k.c[15]) + (t7 * k.c[14]))))) + ((k.c[17] * (t3 + (xdd[2] * t1))) + (thdd[0] * k.c[18]))))) - (((t0 * (k.c[20] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t1))) * (t24 * (((t17 * t72) + (t20 * t74)) + (t22 * t81))))));
+                                v_tau2 := (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((((t9 * (t82 + (xdd[1] * k.c[34]))) + ((t10 * t2) + (thdd[1] * k.c[35]))) + (t56 * ((t56 * ((xd[0] * ((x[0] * (((t83 * k.c[36]) + (thd[1] * k.c[37])) + (t9 * ((xd[0] * k.c[38]) + (xd[1] * k.c[39]))))) + (x[1] * ((t84 + t85) + (t9 * ((xd[0] * k.c[41]) + (xd[1] * k.c[42]))))))) + (xd[1] * ((x[1] * (((thd[1] * k.c[43]) + (k.c[44] * t86)) + (t83 * k.c[26]))) + (x[0] * ((t84 + (k.c[45] * t86)) + t85)))))) + ((t9 * (t87 - t88)) + ((k.c[17] * (xdd[2] * t10)) + (thdd[1] * k.c[18])))))) - (((t9 * ((t89 - k.c[46]) - t90)) + (k.c[0] * (x[2] * t10))) * (t24 * (((((t21 * t16) - (x[1] * t14)) * t72) + (((t8 * t14) - (t21 * t18)) * t74)) + (((x[1] * t18) - (t8 * t16)) * t81))))));
+                                v_tau3 := (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((((t12 * (t82 + (xdd[1] * k.c[47]))) + ((t13 * t2) + (thdd[2] * k.c[35]))) + (t32 * ((t32 * ((xd[0] * ((x[0] * (((k.c[36] * t91) + (thd[2] * k.c[37])) + (t12 * ((xd[0] * k.c[38]) + (xd[1] * k.c[48]))))) + (x[1] * ((t92 - t93) + (t12 * ((xd[0] * k.c[44]) + (xd[1] * k.c[42]))))))) + (xd[1] * ((x[1] * (((thd[2] * k.c[43]) + (k.c[41] * t94)) + (k.c[26] * t91))) + (x[0] * ((t92 + (k.c[45] * t94)) - t93)))))) + (((k.c[17] * (xdd[2] * t13)) + (thdd[2] * k.c[18])) - (t12 * (t88 + t87)))))) - (((t12 * ((k.c[20] - t89) - t90)) + (k.c[0] * (x[2] * t13))) * (t24 * (((((x[1] * t15) - (t21 * t11)) * t72) + (((t21 * t19) - (t8 * t15)) * t74)) + (((t8 * t11) - (x[1] * t19)) * t81))))));
+                                IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                                    status := DELTA_EINVAL;
+                                ELSE
+                                    tau[0] := v_tau1;
+                                    tau[1] := v_tau2;
+                                    tau[2] := v_tau3;
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
+    END_IF
 END_IF
 delta_fp_tau_mixed_ext := status;
 END_FUNCTION
@@ -584,229 +564,241 @@ VAR
     t128, t129, t130, t131, t132, t133, t134, t135 : LREAL;
     t136, t137, t138, t139, t140, t141, t142, t143 : LREAL;
     t144, t145, t146, t147, t148, t149, t150, t151 : LREAL;
-    t152, t153, t154, v_tau1, v_tau2, v_tau3, v_gram_z, v_fk_disc : LREAL;
-    v_det_phi_x, v_passive1, v_passive2, v_passive3 : LREAL;
+    t152, t153, t154, t155, t156, t157, t158, v_tau1 : LREAL;
+    v_tau2, v_tau3, v_gram_z, v_fk_disc, v_det_phi_x, v_passive1, v_passive2, v_passive3 : LREAL;
 END_VAR
 VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[2]);
-t3 := COS(th[2]);
-t4 := (k.c[21] + (t3 * k.c[23]));
-t5 := SIN(th[1]);
-t6 := COS(th[1]);
-t7 := (t6 * k.c[25]);
-t8 := (k.c[0] * t1);
-t9 := (k.c[52] - t8);
-t10 := (k.c[21] + (t6 * k.c[23]));
-t11 := (t3 * k.c[25]);
-t12 := (t9 - t11);
-t13 := ((t4 * (t7 - t9)) - (t10 * t12));
-t14 := (k.c[0] * (t0 - t2));
-t15 := (k.c[0] * (t0 - t5));
-t16 := ((t10 * t14) + (t4 * t15));
-t17 := (0.5 / t13);
-t18 := (t9 - t7);
-t19 := (((t18 * t18) + (t10 * t10)) + (t15 * t15));
-t20 := (((t12 * t12) + (t4 * t4)) + (t14 * t14));
-t21 := (t17 * (-((t4 * t19) + (t10 * t20))));
-t22 := ((t15 * t12) - (t18 * t14));
-t23 := (t17 * ((t18 * t20) - (t12 * t19)));
-t24 := ((t16 * t21) + (t22 * t23));
-t25 := (t13 * t13);
-t26 := (((t16 * t16) + (t22 * t22)) + t25);
-t27 := ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k.c[11])));
-t28 := (delta_sign(t13) * SQRT(t27));
-t29 := (t28 * (1.0 / t27));
-t30 := ((t24 + t28) * (1.0 / t26));
-t31 := (t16 * t30);
-t32 := (t23 - (t22 * t30));
-t33 := ((t4 * (t31 - t21)) - (t12 * t32));
-t34 := (t21 - t31);
-t35 := ((t18 * t32) - (t10 * t34));
-t36 := ((t13 - t33) - t35);
-t37 := (t13 * t30);
-t38 := ((t12 * t37) + (t14 * t34));
-t39 := ((t15 * t34) + (t18 * t37));
-t40 := ((t22 + t38) - t39);
-t41 := ((t0 * t34) - (t1 * t37));
-t42 := (k.c[0] * t29);
-t43 := (t41 * t42);
-t44 := (thd[0] * t43);
-t45 := (t32 - t10);
-t46 := (t34 - t18);
-t47 := ((0.8660254037844386 * t45) - (0.5 * t46));
-t48 := (t37 + t15);
-t49 := ((t5 * t47) - (t6 * t48));
-t50 := (t49 * t42);
-t51 := (thd[1] * t50);
-t52 := (t34 - t12);
-t53 := (t4 + t32);
-t54 := (((-0.5) * t52) - (0.8660254037844386 * t53));
-t55 := (t37 + t14);
-t56 := ((t2 * t54) - (t3 * t55));
-t57 := (t56 * t42);
-t58 := (thd[2] * t57);
-t59 := (((t40 * t44) - (t38 * t51)) + (t39 * t58));
-t60 := (t59 * t59);
-t61 := ((t14 * t32) - (t4 * t37));
-t62 := ((t10 * t37) + (t15 * t32));
-t63 := ((t16 - t61) + t62);
-t64 := (((t63 * t44) + (t61 * t51)) - (t62 * t58));
-t65 := (t64 * t64);
-t66 := (((t36 * t44) + (t33 * t51)) + (t35 * t58));
-t67 := (t66 * t66);
-t68 := ((t60 + t65) + t67);
-t69 := ((t1 * t66) + (t0 * t64));
-t70 := (t68 + (k.c[0] * ((thd[0] * ((2.0 * t69) + (thd[0] * ((k.c[0] + (t1 * t34)) + (t0 * t37))))) + (thdd[0] * t41))));
-t71 := (t6 * t66);
-t72 := (0.8660254037844386 * t59);
-t73 := (0.5 * t64);
-t74 := (t68 + (k.c[0] * ((thd[1] * ((2.0 * (t71 + (t5 * (t72 - t73)))) + (thd[1] * ((k.c[0] + (t6 * t47)) + (t5 * t48))))) + (thdd[1] * t49))));
-t75 := (t3 * t66);
-t76 := (t68 + (k.c[0] * ((thd[2] * ((2.0 * (t75 - (t2 * (t73 + t72)))) + (thd[2] * ((k.c[0] + (t3 * t54)) + (t2 * t55))))) + (thdd[2] * t56))));
-t77 := (t29 * (((t36 * t70) + (t33 * t74)) + (t35 * t76)));
-t78 := ((k.c[7] * t77) - k.c[8]);
-t79 := (t29 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
-t80 := (t0 * t79);
-t81 := (k.c[11] - (t32 * t32));
-t82 := (1.0 / t81);
-t83 := (thd[2] * thd[2]);
-t84 := ((thdd[2] * t2) + (t3 * t83));
-t85 := (t79 - (k.c[25] * t84));
-t86 := ((k.c[51] + t8) + t34);
-t87 := (0.5 * t53);
-t88 := ((0.8660254037844386 * ((k.c[24] + t11) + t86)) - t87);
-t89 := (1.0 / (k.c[11] - (t88 * t88)));
-t90 := (k.c[12] * t89);
-t91 := (thd[2] * t2);
-t92 := (t64 - (t91 * k.c[25]));
-t93 := (t59 - (t91 * k.c[23]));
-t94 := ((0.8660254037844386 * t92) - (0.5 * t93));
-t95 := (2.0 * t88);
-t96 := (t89 * t89);
-t97 := ((t94 * t95) * t96);
-t98 := (k.c[12] * t97);
-t99 := (t88 * t94);
-t100 := (k.c[12] * (2.0 * (t89 * t99)));
-t101 := (t94 * (t89 * t100));
-t102 := (t29 * (((t40 * t70) - (t38 * t74)) + (t39 * t76)));
-t103 := (t102 - (t84 * k.c[23]));
-t104 := (t101 + (t88 * ((t97 * t100) + (t89 * (k.c[12] * (2.0 * ((t99 * t97) + (t89 * ((t94 * t94) + (t88 * ((0.8660254037844386 * t85) - (0.5 * t103))))))))))));
-t105 := ((k.c[0] * (thd[2] * t3)) + t66);
-t106 := (t95 * (t96 * ((k.c[12] * (((t92 * t92) + (t93 * t93)) + (t105 * t105))) - (t99 * t100))));
-t107 := (thdd[1] * t5);
-t108 := (thd[1] * thd[1]);
-t109 := (t6 * t108);
-t110 := (t107 + t109);
-t111 := (t79 - (k.c[25] * t110));
-t112 := (0.5 * t45);
-t113 := (((-0.8660254037844386) * ((k.c[24] + t7) + t86)) - t112);
-t114 := (1.0 / (k.c[11] - (t113 * t113)));
-t115 := (k.c[12] * t114);
-t116 := (thd[1] * t5);
-t117 := (t64 - (t116 * k.c[25]));
-t118 := ((t116 * k.c[23]) + t59);
-t119 := (((-0.8660254037844386) * t117) - (0.5 * t118));
-t120 := (2.0 * t113);
-t121 := (t114 * t114);
-t122 := ((t119 * t120) * t121);
-t123 := (k.c[12] * t122);
-t124 := (t113 * t119);
-t125 := (k.c[12] * (2.0 * (t114 * t124)));
-t126 := (t119 * (t114 * t125));
-t127 := ((k.c[23] * t110) + t102);
-t128 := (t126 + (t113 * ((t122 * t125) + (t114 * (k.c[12] * (2.0 * ((t124 * t122) + (t114 * ((t119 * t119) + (t113 * (((-0.8660254037844386) * t111) - (0.5 * t127))))))))))));
-t129 := ((k.c[0] * (thd[1] * t6)) + t66);
-t130 := (t126 - (t120 * (t121 * ((k.c[12] * (((t117 * t117) + (t118 * t118)) + (t129 * t129))) - (t124 * t125)))));
-t131 := (thdd[0] * t0);
-t132 := (thd[0] * thd[0]);
-t133 := ((((((2.0 * t85) * t90) + ((2.0 * t92) * t98)) - (0.8660254037844386 * t104)) - (0.8660254037844386 * (t106 - t101))) + ((((((2.0 * t111) * t115) + ((2.0 * t117) * t123)) + (0.8660254037844386 * t128)) - (0.8660254037844386 * t130)) + (((k.c[9] * (t131 + (t1 * t132))) + ((k.c[27] * (t107 + (t84 + t109))) + (k.c[28] * t79))) + (t82 * ((thd[0] * (((thd[0] * t1) * k.c[17]) + (k.c[14] * (t82 * (t32 * (t0 * t59)))))) + (((t131 * k.c[17]) + (k.c[13] * t79)) + (k.c[16] * (t82 * (t32 * (t64 * t59))))))))));
-t134 := (k.c[13] * t102);
-t135 := ((((((2.0 * t103) * t90) + ((2.0 * t93) * t98)) + (0.5 * t104)) - (0.5 * (t101 - t106))) + ((((((2.0 * t127) * t115) + ((2.0 * t118) * t123)) + (0.5 * t128)) - (0.5 * t130)) + (((k.c[30] * ((t84 - t109) - t107)) + (k.c[28] * t102)) + (t82 * (t134 + (t32 * (t82 * (((t32 * ((-t134) - (k.c[16] * (t82 * (t32 * t60))))) - (k.c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k.c[18]) + (k.c[14] * t69)))))))))));
-t136 := (thdd[2] * t3);
-t137 := (thdd[1] * t6);
-t138 := (thdd[0] * t1);
-t139 := ((((2.0 * ((k.c[0] * (t136 - (thd[2] * t91))) + t77)) * t90) + ((2.0 * t105) * t98)) + ((((2.0 * ((k.c[0] * (t137 - (thd[1] * t116))) + t77)) * t115) + ((2.0 * t129) * t123)) + (((k.c[31] + (k.c[32] * ((((((t2 * t83) - t136) + (t5 * t108)) - t137) + (t0 * t132)) - t138))) + (k.c[28] * t77)) + (t82 * ((thd[0] * ((k.c[14] * (t82 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k.c[17]))) + (((t138 * k.c[17]) + (k.c[13] * t77)) + (k.c[16] * (t82 * (t32 * (t59 * t66))))))))));
-t140 := (k.c[33] * t79);
-t141 := (k.c[11] - (0.7499999999999999 * (t86 * t86)));
-t142 := (0.25 * t32);
-t143 := (0.8660254037844386 * t86);
-t144 := (1.0 / (t141 - (t32 * (t142 + t143))));
-t145 := (k.c[37] * t86);
-t146 := (k.c[29] * t32);
-t147 := (k.c[36] * t86);
-t148 := (t5 * t59);
-t149 := (k.c[29] * t102);
-t150 := (k.c[26] * t79);
-t151 := (1.0 / (t141 + (t32 * (t143 - t142))));
-t152 := (t2 * t59);
-t153 := (((-0.8660254037844386) * t46) - t112);
-t154 := ((0.8660254037844386 * t52) - t87);
-v_tau1 := (((((t1 * t78) + ((thdd[0] * k.c[10]) + (k.c[7] * t80))) + (t82 * ((t59 * (t32 * (t82 * ((thd[0] * k.c[15]) + (k.c[14] * t69))))) + ((thdd[0] * k.c[18]) + (k.c[17] * (t80 + (t1 * t77))))))) + (t43 * (((t63 * t133) + (t40 * t135)) + (t36 * t139)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
-v_tau2 := (((((t5 * (t140 + (k.c[34] * t102))) + ((thdd[1] * k.c[35]) + (t6 * t78))) + (t144 * ((t144 * ((t64 * ((t5 * ((t64 * ((k.c[41] * t32) + (k.c[38] * t86))) + (t59 * ((k.c[42] * t32) + (k.c[39] * t86))))) + ((thd[1] * ((k.c[40] * t32) + t145)) + (t6 * (t66 * (t146 + t147)))))) + (t59 * ((t32 * (((thd[1] * k.c[43]) + (k.c[44] * t148)) + (k.c[26] * t71))) + (t86 * (((thd[1] * k.c[40]) + (k.c[45] * t148)) + (k.c[29] * t71))))))) + ((t5 * (t149 - t150)) + ((thdd[1] * k.c[18]) + (k.c[17] * (t6 * t77))))))) + (t50 * (((t61 * t133) - (t38 * t135)) + (t33 * t139)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
-v_tau3 := (((((t2 * (t140 + (k.c[47] * t102))) + ((thdd[2] * k.c[35]) + (t3 * t78))) + (t151 * ((t151 * ((t64 * ((t2 * ((t64 * ((k.c[44] * t32) + (k.c[38] * t86))) + (t59 * ((k.c[42] * t32) + (k.c[48] * t86))))) + ((thd[2] * (t145 + (k.c[49] * t32))) + (t3 * (t66 * (t147 - t146)))))) + (t59 * ((t32 * (((thd[2] * k.c[43]) + (k.c[41] * t152)) + (k.c[26] * t75))) + (t86 * (((thd[2] * k.c[49]) + (k.c[45] * t152)) - (k.c[29] * t75))))))) + (((thdd[2] * k.c[18]) + (k.c[17] * (t3 * t77))) - (t2 * (t150 + t149)))))) + (t57 * (((t39 * t135) - (t62 * t133)) + (t35 * t139)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
-v_gram_z := (t25 * t26);
-v_fk_disc := t27;
-v_det_phi_x := (-t28);
-v_passive1 := t81;
-v_passive2 := (k.c[11] - (t153 * t153));
-v_passive3 := (k.c[11] - (t154 * t154));
-IF NOT (ABS(v_gram_z) > k.c[86]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive1 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive2 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive3 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    tau[0] := v_tau1;
-    tau[1] := v_tau2;
-    tau[2] := v_tau3;
-    IF with_state THEN
-        x_out[0] := t86;
-        x_out[1] := t32;
-        x_out[2] := ((k.c[54] * t0) - t37);
-        xd_out[0] := t64;
-        xd_out[1] := t59;
-        xd_out[2] := t66;
-        xdd_out[0] := t79;
-        xdd_out[1] := t102;
-        xdd_out[2] := t77;
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[2]);
+    t3 := COS(th[2]);
+    t5 := SIN(th[1]);
+    t6 := COS(th[1]);
+    t4 := (k.c[21] + (t3 * k.c[23]));
+    t7 := (t6 * k.c[25]);
+    t8 := (k.c[0] * t1);
+    t9 := (k.c[52] - t8);
+    t10 := (k.c[21] + (t6 * k.c[23]));
+    t11 := (t3 * k.c[25]);
+    t12 := (t9 - t11);
+    t13 := ((t4 * (t7 - t9)) - (t10 * t12));
+    t25 := (t13 * t13);
+    t14 := (k.c[0] * (t0 - t2));
+    t15 := (k.c[0] * (t0 - t5));
+    t16 := ((t10 * t14) + (t4 * t15));
+    t18 := (t9 - t7);
+    t22 := ((t15 * t12) - (t18 * t14));
+    t26 := (((t16 * t16) + (t22 * t22)) + t25);
+    v_gram_z := (t25 * t26);
+    IF NOT (ABS(v_gram_z) > k.c[86]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t17 := (0.5 / t13);
+        t19 := (((t18 * t18) + (t10 * t10)) + (t15 * t15));
+        t20 := (((t12 * t12) + (t4 * t4)) + (t14 * t14));
+        t21 := (t17 * (-((t4 * t19) + (t10 * t20))));
+        t23 := (t17 * ((t18 * t20) - (t12 * t19)));
+        t24 := ((t16 * t21) + (t22 * t23));
+        t27 := ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k.c[11])));
+        v_fk_disc := t27;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t28 := (delta_sign(t13) * SQRT(t27));
+            v_det_phi_x := (-t28);
+            IF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t30 := ((t24 + t28) * (1.0 / t26));
+                t32 := (t23 - (t22 * t30));
+                t81 := (k.c[11] - (t32 * t32));
+                v_passive1 := t81;
+                IF NOT (v_passive1 > k.c[85]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t31 := (t16 * t30);
+                    t34 := (t21 - t31);
+                    t46 := (t34 - t18);
+                    t45 := (t32 - t10);
+                    t113 := (0.5 * t45);
+                    t157 := (((-0.8660254037844386) * t46) - t113);
+                    v_passive2 := (k.c[11] - (t157 * t157));
+                    IF NOT (v_passive2 > k.c[85]) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t52 := (t34 - t12);
+                        t53 := (t4 + t32);
+                        t87 := (0.5 * t53);
+                        t158 := ((0.8660254037844386 * t52) - t87);
+                        v_passive3 := (k.c[11] - (t158 * t158));
+                        IF NOT (v_passive3 > k.c[85]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            t29 := (t28 * (1.0 / t27));
+                            t33 := ((t4 * (t31 - t21)) - (t12 * t32));
+                            t35 := ((t18 * t32) - (t10 * t34));
+                            t36 := ((t13 - t33) - t35);
+                            t37 := (t13 * t30);
+                            t38 := ((t12 * t37) + (t14 * t34));
+                            t39 := ((t15 * t34) + (t18 * t37));
+                            t40 := ((t22 + t38) - t39);
+                            t41 := ((t0 * t34) - (t1 * t37));
+                            t42 := (k.c[0] * t29);
+                            t43 := (t41 * t42);
+                            t44 := (thd[0] * t43);
+                            t47 := ((0.8660254037844386 * t45) - (0.5 * t46));
+                            t48 := (t37 + t15);
+                            t49 := ((t5 * t47) - (t6 * t48));
+                            t50 := (t49 * t42);
+                            t51 := (thd[1] * t50);
+                            t54 := (((-0.5) * t52) - (0.8660254037844386 * t53));
+                            t55 := (t37 + t14);
+                            t56 := ((t2 * t54) - (t3 * t55));
+                            t57 := (t56 * t42);
+                            t58 := (thd[2] * t57);
+                            t59 := (((t40 * t44) - (t38 * t51)) + (t39 * t58));
+                            t60 := (t59 * t59);
+                            t61 := ((t14 * t32) - (t4 * t37));
+                            t62 := ((t10 * t37) + (t15 * t32));
+                            t63 := ((t16 - t61) + t62);
+                            t64 := (((t63 * t44) + (t61 * t51)) - (t62 * t58));
+                            t65 := (t64 * t64);
+                            t66 := (((t36 * t44) + (t33 * t51)) + (t35 * t58));
+                            t67 := (t66 * t66);
+                            t68 := ((t60 + t65) + t67);
+                            t69 := ((t1 * t66) + (t0 * t64));
+                            t70 := (t68 + (k.c[0] * ((thd[0] * ((2.0 * t69) + (thd[0] * ((k.c[0] + (t1 * t34)) + (t0 * t37))))) + (thdd[0] * t41))));
+                            t71 := (t6 * t66);
+                            t72 := (0.8660254037844386 * t59);
+                            t73 := (0.5 * t64);
+                            t74 := (t68 + (k.c[0] * ((thd[1] * ((2.0 * (t71 + (t5 * (t72 - t73)))) + (thd[1] * ((k.c[0] + (t6 * t47)) + (t5 * t48))))) + (thdd[1] * t49))));
+                            t75 := (t3 * t66);
+                            t76 := (t68 + (k.c[0] * ((thd[2] * ((2.0 * (t75 - (t2 * (t73 + t72)))) + (thd[2] * ((k.c[0] + (t3 * t54)) + (t2 * t55))))) + (thdd[2] * t56))));
+                            t77 := (t29 * (((t36 * t70) + (t33 * t74)) + (t35 * t76)));
+                            t78 := ((k.c[7] * t77) - k.c[8]);
+                            t79 := (t29 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
+                            t80 := (t0 * t79);
+                            t82 := (1.0 / t81);
+                            t83 := (thd[2] * thd[2]);
+                            t84 := ((thdd[2] * t2) + (t3 * t83));
+                            t85 := (t79 - (k.c[25] * t84));
+                            t86 := ((k.c[51] + t8) + t34);
+                            t88 := ((0.8660254037844386 * ((k.c[24] + t11) + t86)) - t87);
+                            t89 := (k.c[11] - (t88 * t88));
+                            IF NOT (t89 <> 0.0) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t90 := (1.0 / t89);
+                                t91 := (k.c[12] * t90);
+                                t92 := (thd[2] * t2);
+                                t93 := (t64 - (t92 * k.c[25]));
+                                t94 := (t59 - (t92 * k.c[23]));
+                                t95 := ((0.8660254037844386 * t93) - (0.5 * t94));
+                                t96 := (2.0 * t88);
+                                t97 := (t90 * t90);
+                                t98 := ((t95 * t96) * t97);
+                                t99 := (k.c[12] * t98);
+                                t100 := (t88 * t95);
+                                t101 := (k.c[12] * (2.0 * (t90 * t100)));
+                                t102 := (t95 * (t90 * t101));
+                                t103 := (t29 * (((t40 * t70) - (t38 * t74)) + (t39 * t76)));
+                                t104 := (t103 - (t84 * k.c[23]));
+                                t105 := (t102 + (t88 * ((t98 * t101) + (t90 * (k.c[12] * (2.0 * ((t100 * t98) + (t90 * ((t95 * t95) + (t88 * ((0.8660254037844386 * t85) - (0.5 * t104))))))))))));
+                                t106 := ((k.c[0] * (thd[2] * t3)) + t66);
+                                t107 := (t96 * (t97 * ((k.c[12] * (((t93 * t93) + (t94 * t94)) + (t106 * t106))) - (t100 * t101))));
+                                t108 := (thdd[1] * t5);
+                                t109 := (thd[1] * thd[1]);
+                                t110 := (t6 * t109);
+                                t111 := (t108 + t110);
+                                t112 := (t79 - (k.c[25] * t111));
+                                t114 := (((-0.8660254037844386) * ((k.c[24] + t7) + t86)) - t113);
+                                t115 := (k.c[11] - (t114 * t114));
+                                IF NOT (t115 <> 0.0) THEN
+                                    status := DELTA_ESINGULAR;
+                                ELSE
+                                    t116 := (1.0 / t115);
+                                    t117 := (k.c[12] * t116);
+                                    t118 := (thd[1] * t5);
+                                    t119 := (t64 - (t118 * k.c[25]));
+                                    t120 := ((t118 * k.c[23]) + t59);
+                                    t121 := (((-0.8660254037844386) * t119) - (0.5 * t120));
+                                    t122 := (2.0 * t114);
+                                    t123 := (t116 * t116);
+                                    t124 := ((t121 * t122) * t123);
+                                    t125 := (k.c[12] * t124);
+                                    t126 := (t114 * t121);
+                                    t127 := (k.c[12] * (2.0 * (t116 * t126)));
+                                    t128 := (t121 * (t116 * t127));
+                                    t129 := ((k.c[23] * t111) + t103);
+                                    t130 := (t128 + (t114 * ((t124 * t127) + (t116 * (k.c[12] * (2.0 * ((t126 * t124) + (t116 * ((t121 * t121) + (t114 * (((-0.8660254037844386) * t112) - (0.5 * t129))))))))))));
+                                    t131 := ((k.c[0] * (thd[1] * t6)) + t66);
+                                    t132 := (t128 - (t122 * (t123 * ((k.c[12] * (((t119 * t119) + (t120 * t120)) + (t131 * t131))) - (t126 * t127)))));
+                                    t133 := (thdd[0] * t0);
+                                    t134 := (thd[0] * thd[0]);
+                                    t135 := ((((((2.0 * t85) * t91) + ((2.0 * t93) * t99)) - (0.8660254037844386 * t105)) - (0.8660254037844386 * (t107 - t102))) + ((((((2.0 * t112) * t117) + ((2.0 * t119) * t125)) + (0.8660254037844386 * t130)) - (0.8660254037844386 * t132)) + (((k.c[9] * (t133 + (t1 * t134))) + ((k.c[27] * (t108 + (t84 + t110))) + (k.c[28] * t79))) + (t82 * ((thd[0] * (((thd[0] * t1) * k.c[17]) + (k.c[14] * (t82 * (t32 * (t0 * t59)))))) + (((t133 * k.c[17]) + (k.c[13] * t79)) + (k.c[16] * (t82 * (t32 * (t64 * t59))))))))));
+                                    t136 := (k.c[13] * t103);
+                                    t137 := ((((((2.0 * t104) * t91) + ((2.0 * t94) * t99)) + (0.5 * t105)) - (0.5 * (t102 - t107))) + ((((((2.0 * t129) * t117) + ((2.0 * t120) * t125)) + (0.5 * t130)) - (0.5 * t132)) + (((k.c[30] * ((t84 - t110) - t108)) + (k.c[28] * t103)) + (t82 * (t136 + (t32 * (t82 * (((t32 * ((-t136) - (k.c[16] * (t82 * (t32 * t60))))) - (k.c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k.c[18]) + (k.c[14] * t69)))))))))));
+                                    t138 := (thdd[2] * t3);
+                                    t139 := (thdd[1] * t6);
+                                    t140 := (thdd[0] * t1);
+                                    t141 := ((((2.0 * ((k.c[0] * (t138 - (thd[2] * t92))) + t77)) * t91) + ((2.0 * t106) * t99)) + ((((2.0 * ((k.c[0] * (t139 - (thd[1] * t118))) + t77)) * t117) + ((2.0 * t131) * t125)) + (((k.c[31] + (k.c[32] * ((((((t2 * t83) - t138) + (t5 * t109)) - t139) + (t0 * t134)) - t140))) + (k.c[28] * t77)) + (t82 * ((thd[0] * ((k.c[14] * (t82 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k.c[17]))) + (((t140 * k.c[17]) + (k.c[13] * t77)) + (k.c[16] * (t82 * (t32 * (t59 * t66))))))))));
+                                    t142 := (k.c[33] * t79);
+                                    t143 := (k.c[11] - (0.7499999999999999 * (t86 * t86)));
+                                    t144 := (0.25 * t32);
+                                    t145 := (0.8660254037844386 * t86);
+                                    t146 := (t143 - (t32 * (t144 + t145)));
+                                    IF NOT (t146 <> 0.0) THEN
+                                        status := DELTA_ESINGULAR;
+                                    ELSE
+                                        t147 := (1.0 / t146);
+                                        t148 := (k.c[37] * t86);
+                                        t149 := (k.c[29] * t32);
+                                        t150 := (k.c[36] * t86);
+                                        t151 := (t5 * t59);
+                                        t152 := (k.c[29] * t103);
+                                        t153 := (k.c[26] * t79);
+                                        t154 := (t143 + (t32 * (t145 - t144)));
+                                        IF NOT (t154 <> 0.0) THEN
+                                            status := DELTA_ESINGULAR;
+                                        ELSE
+                                            t155 := (1.0 / t154);
+                                            t156 := (t2 * t59);
+                                            v_tau1 := (((((t1 * t78) + ((thdd[0] * k.c[10]) + (k.c[7] * t80))) + (t82 * ((t59 * (t32 * (t82 * ((thd[0] * k.c[15]) + (k.c[14] * t69))))) + ((thdd[0] * k.c[18]) + (k.c[17] * (t80 + (t1 * t77))))))) + (t43 * (((t63 * t135) + (t40 * t137)) + (t36 * t141)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
+                                            v_tau2 := (((((t5 * (t142 + (k.c[34] * t103))) + ((thdd[1] * k.c[35]) + (t6 * t78))) + (t147 * ((t147 * ((t64 * ((t5 * ((t64 * ((k.c[41] * t32) + (k.c[38] * t86))) + (t59 * ((k.c[42] * t32) + (k.c[39] * t86))))) + ((thd[1] * ((k.c[40] * t32) + t148)) + (t6 * (t66 * (t149 + t150)))))) + (t59 * ((t32 * (((thd[1] * k.c[43]) + (k.c[44] * t151)) + (k.c[26] * t71))) + (t86 * (((thd[1] * k.c[40]) + (k.c[45] * t151)) + (k.c[29] * t71))))))) + ((t5 * (t152 - t153)) + ((thdd[1] * k.c[18]) + (k.c[17] * (t6 * t77))))))) + (t50 * (((t61 * t135) - (t38 * t137)) + (t33 * t141)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
+                                            v_tau3 := (((((t2 * (t142 + (k.c[47] * t103))) + ((thdd[2] * k.c[35]) + (t3 * t78))) + (t155 * ((t155 * ((t64 * ((t2 * ((t64 * ((k.c[44] * t32) + (k.c[38] * t86))) + (t59 * ((k.c[42] * t32) + (k.c[48] * t86))))) + ((thd[2] * (t148 + (k.c[49] * t32))) + (t3 * (t66 * (t150 - t149)))))) + (t59 * ((t32 * (((thd[2] * k.c[43]) + (k.c[41] * t156)) + (k.c[26] * t75))) + (t86 * (((thd[2] * k.c[49]) + (k.c[45] * t156)) - (k.c[29] * t75))))))) + (((thdd[2] * k.c[18]) + (k.c[17] * (t3 * t77))) - (t2 * (t153 + t152)))))) + (t57 * (((t39 * t137) - (t62 * t135)) + (t35 * t141)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
+                                            IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                                                status := DELTA_EINVAL;
+                                            ELSE
+                                                tau[0] := v_tau1;
+                                                tau[1] := v_tau2;
+                                                tau[2] := v_tau3;
+                                                IF with_state THEN
+                                                    x_out[0] := t86;
+                                                    x_out[1] := t32;
+                                                    x_out[2] := ((k.c[54] * t0) - t37);
+                                                    xd_out[0] := t64;
+                                                    xd_out[1] := t59;
+                                                    xd_out[2] := t66;
+                                                    xdd_out[0] := t79;
+                                                    xdd_out[1] := t103;
+                                                    xdd_out[2] := t77;
+                                                END_IF
+                                            END_IF
+                                        END_IF
+                                    END_IF
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_fp_tau_joint := status;
@@ -849,229 +841,241 @@ VAR
     t128, t129, t130, t131, t132, t133, t134, t135 : LREAL;
     t136, t137, t138, t139, t140, t141, t142, t143 : LREAL;
     t144, t145, t146, t147, t148, t149, t150, t151 : LREAL;
-    t152, t153, t154, v_tau1, v_tau2, v_tau3, v_gram_z, v_fk_disc : LREAL;
-    v_det_phi_x, v_passive1, v_passive2, v_passive3 : LREAL;
+    t152, t153, t154, t155, t156, t157, t158, v_tau1 : LREAL;
+    v_tau2, v_tau3, v_gram_z, v_fk_disc, v_det_phi_x, v_passive1, v_passive2, v_passive3 : LREAL;
 END_VAR
 VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[2]);
-t3 := COS(th[2]);
-t4 := (k.c[21] + (t3 * k.c[23]));
-t5 := SIN(th[1]);
-t6 := COS(th[1]);
-t7 := (t6 * k.c[25]);
-t8 := (k.c[0] * t1);
-t9 := (k.c[52] - t8);
-t10 := (k.c[21] + (t6 * k.c[23]));
-t11 := (t3 * k.c[25]);
-t12 := (t9 - t11);
-t13 := ((t4 * (t7 - t9)) - (t10 * t12));
-t14 := (k.c[0] * (t0 - t2));
-t15 := (k.c[0] * (t0 - t5));
-t16 := ((t10 * t14) + (t4 * t15));
-t17 := (0.5 / t13);
-t18 := (t9 - t7);
-t19 := (((t18 * t18) + (t10 * t10)) + (t15 * t15));
-t20 := (((t12 * t12) + (t4 * t4)) + (t14 * t14));
-t21 := (t17 * (-((t4 * t19) + (t10 * t20))));
-t22 := ((t15 * t12) - (t18 * t14));
-t23 := (t17 * ((t18 * t20) - (t12 * t19)));
-t24 := ((t16 * t21) + (t22 * t23));
-t25 := (t13 * t13);
-t26 := (((t16 * t16) + (t22 * t22)) + t25);
-t27 := ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k.c[11])));
-t28 := (delta_sign(t13) * SQRT(t27));
-t29 := (t28 * (1.0 / t27));
-t30 := ((t24 + t28) * (1.0 / t26));
-t31 := (t16 * t30);
-t32 := (t23 - (t22 * t30));
-t33 := ((t4 * (t31 - t21)) - (t12 * t32));
-t34 := (t21 - t31);
-t35 := ((t18 * t32) - (t10 * t34));
-t36 := ((t13 - t33) - t35);
-t37 := (t13 * t30);
-t38 := ((t12 * t37) + (t14 * t34));
-t39 := ((t15 * t34) + (t18 * t37));
-t40 := ((t22 + t38) - t39);
-t41 := ((t0 * t34) - (t1 * t37));
-t42 := (k.c[0] * t29);
-t43 := (t41 * t42);
-t44 := (thd[0] * t43);
-t45 := (t32 - t10);
-t46 := (t34 - t18);
-t47 := ((0.8660254037844386 * t45) - (0.5 * t46));
-t48 := (t37 + t15);
-t49 := ((t5 * t47) - (t6 * t48));
-t50 := (t49 * t42);
-t51 := (thd[1] * t50);
-t52 := (t34 - t12);
-t53 := (t4 + t32);
-t54 := (((-0.5) * t52) - (0.8660254037844386 * t53));
-t55 := (t37 + t14);
-t56 := ((t2 * t54) - (t3 * t55));
-t57 := (t56 * t42);
-t58 := (thd[2] * t57);
-t59 := (((t40 * t44) - (t38 * t51)) + (t39 * t58));
-t60 := (t59 * t59);
-t61 := ((t14 * t32) - (t4 * t37));
-t62 := ((t10 * t37) + (t15 * t32));
-t63 := ((t16 - t61) + t62);
-t64 := (((t63 * t44) + (t61 * t51)) - (t62 * t58));
-t65 := (t64 * t64);
-t66 := (((t36 * t44) + (t33 * t51)) + (t35 * t58));
-t67 := (t66 * t66);
-t68 := ((t60 + t65) + t67);
-t69 := ((t1 * t66) + (t0 * t64));
-t70 := (t68 + (k.c[0] * ((thd[0] * ((2.0 * t69) + (thd[0] * ((k.c[0] + (t1 * t34)) + (t0 * t37))))) + (thdd[0] * t41))));
-t71 := (t6 * t66);
-t72 := (0.8660254037844386 * t59);
-t73 := (0.5 * t64);
-t74 := (t68 + (k.c[0] * ((thd[1] * ((2.0 * (t71 + (t5 * (t72 - t73)))) + (thd[1] * ((k.c[0] + (t6 * t47)) + (t5 * t48))))) + (thdd[1] * t49))));
-t75 := (t3 * t66);
-t76 := (t68 + (k.c[0] * ((thd[2] * ((2.0 * (t75 - (t2 * (t73 + t72)))) + (thd[2] * ((k.c[0] + (t3 * t54)) + (t2 * t55))))) + (thdd[2] * t56))));
-t77 := (t29 * (((t36 * t70) + (t33 * t74)) + (t35 * t76)));
-t78 := ((k.c[7] * t77) - k.c[8]);
-t79 := (t29 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
-t80 := (t0 * t79);
-t81 := (k.c[11] - (t32 * t32));
-t82 := (1.0 / t81);
-t83 := (thd[2] * thd[2]);
-t84 := ((thdd[2] * t2) + (t3 * t83));
-t85 := (t79 - (k.c[25] * t84));
-t86 := ((k.c[51] + t8) + t34);
-t87 := (0.5 * t53);
-t88 := ((0.8660254037844386 * ((k.c[24] + t11) + t86)) - t87);
-t89 := (1.0 / (k.c[11] - (t88 * t88)));
-t90 := (k.c[12] * t89);
-t91 := (thd[2] * t2);
-t92 := (t64 - (t91 * k.c[25]));
-t93 := (t59 - (t91 * k.c[23]));
-t94 := ((0.8660254037844386 * t92) - (0.5 * t93));
-t95 := (2.0 * t88);
-t96 := (t89 * t89);
-t97 := ((t94 * t95) * t96);
-t98 := (k.c[12] * t97);
-t99 := (t88 * t94);
-t100 := (k.c[12] * (2.0 * (t89 * t99)));
-t101 := (t94 * (t89 * t100));
-t102 := (t29 * (((t40 * t70) - (t38 * t74)) + (t39 * t76)));
-t103 := (t102 - (t84 * k.c[23]));
-t104 := (t101 + (t88 * ((t97 * t100) + (t89 * (k.c[12] * (2.0 * ((t99 * t97) + (t89 * ((t94 * t94) + (t88 * ((0.8660254037844386 * t85) - (0.5 * t103))))))))))));
-t105 := ((k.c[0] * (thd[2] * t3)) + t66);
-t106 := (t95 * (t96 * ((k.c[12] * (((t92 * t92) + (t93 * t93)) + (t105 * t105))) - (t99 * t100))));
-t107 := (thdd[1] * t5);
-t108 := (thd[1] * thd[1]);
-t109 := (t6 * t108);
-t110 := (t107 + t109);
-t111 := (t79 - (k.c[25] * t110));
-t112 := (0.5 * t45);
-t113 := (((-0.8660254037844386) * ((k.c[24] + t7) + t86)) - t112);
-t114 := (1.0 / (k.c[11] - (t113 * t113)));
-t115 := (k.c[12] * t114);
-t116 := (thd[1] * t5);
-t117 := (t64 - (t116 * k.c[25]));
-t118 := ((t116 * k.c[23]) + t59);
-t119 := (((-0.8660254037844386) * t117) - (0.5 * t118));
-t120 := (2.0 * t113);
-t121 := (t114 * t114);
-t122 := ((t119 * t120) * t121);
-t123 := (k.c[12] * t122);
-t124 := (t113 * t119);
-t125 := (k.c[12] * (2.0 * (t114 * t124)));
-t126 := (t119 * (t114 * t125));
-t127 := ((k.c[23] * t110) + t102);
-t128 := (t126 + (t113 * ((t122 * t125) + (t114 * (k.c[12] * (2.0 * ((t124 * t122) + (t114 * ((t119 * t119) + (t113 * (((-0.8660254037844386) * t111) - (0.5 * t127))))))))))));
-t129 := ((k.c[0] * (thd[1] * t6)) + t66);
-t130 := (t126 - (t120 * (t121 * ((k.c[12] * (((t117 * t117) + (t118 * t118)) + (t129 * t129))) - (t124 * t125)))));
-t131 := (thdd[0] * t0);
-t132 := (thd[0] * thd[0]);
-t133 := (((((((2.0 * t85) * t90) + ((2.0 * t92) * t98)) - (0.8660254037844386 * t104)) - (0.8660254037844386 * (t106 - t101))) + ((((((2.0 * t111) * t115) + ((2.0 * t117) * t123)) + (0.8660254037844386 * t128)) - (0.8660254037844386 * t130)) + (((k.c[9] * (t131 + (t1 * t132))) + ((k.c[27] * (t107 + (t84 + t109))) + (k.c[28] * t79))) + (t82 * ((thd[0] * (((thd[0] * t1) * k.c[17]) + (k.c[14] * (t82 * (t32 * (t0 * t59)))))) + (((t131 * k.c[17]) + (k.c[13] * t79)) + (k.c[16] * (t82 * (t32 * (t64 * t59)))))))))) - h_ext[0]);
-t134 := (k.c[13] * t102);
-t135 := (((((((2.0 * t103) * t90) + ((2.0 * t93) * t98)) + (0.5 * t104)) - (0.5 * (t101 - t106))) + ((((((2.0 * t127) * t115) + ((2.0 * t118) * t123)) + (0.5 * t128)) - (0.5 * t130)) + (((k.c[30] * ((t84 - t109) - t107)) + (k.c[28] * t102)) + (t82 * (t134 + (t32 * (t82 * (((t32 * ((-t134) - (k.c[16] * (t82 * (t32 * t60))))) - (k.c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k.c[18]) + (k.c[14] * t69))))))))))) - h_ext[1]);
-t136 := (thdd[2] * t3);
-t137 := (thdd[1] * t6);
-t138 := (thdd[0] * t1);
-t139 := (((((2.0 * ((k.c[0] * (t136 - (thd[2] * t91))) + t77)) * t90) + ((2.0 * t105) * t98)) + ((((2.0 * ((k.c[0] * (t137 - (thd[1] * t116))) + t77)) * t115) + ((2.0 * t129) * t123)) + (((k.c[31] + (k.c[32] * ((((((t2 * t83) - t136) + (t5 * t108)) - t137) + (t0 * t132)) - t138))) + (k.c[28] * t77)) + (t82 * ((thd[0] * ((k.c[14] * (t82 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k.c[17]))) + (((t138 * k.c[17]) + (k.c[13] * t77)) + (k.c[16] * (t82 * (t32 * (t59 * t66)))))))))) - h_ext[2]);
-t140 := (k.c[33] * t79);
-t141 := (k.c[11] - (0.7499999999999999 * (t86 * t86)));
-t142 := (0.25 * t32);
-t143 := (0.8660254037844386 * t86);
-t144 := (1.0 / (t141 - (t32 * (t142 + t143))));
-t145 := (k.c[37] * t86);
-t146 := (k.c[29] * t32);
-t147 := (k.c[36] * t86);
-t148 := (t5 * t59);
-t149 := (k.c[29] * t102);
-t150 := (k.c[26] * t79);
-t151 := (1.0 / (t141 + (t32 * (t143 - t142))));
-t152 := (t2 * t59);
-t153 := (((-0.8660254037844386) * t46) - t112);
-t154 := ((0.8660254037844386 * t52) - t87);
-v_tau1 := (((((t1 * t78) + ((thdd[0] * k.c[10]) + (k.c[7] * t80))) + (t82 * ((t59 * (t32 * (t82 * ((thd[0] * k.c[15]) + (k.c[14] * t69))))) + ((thdd[0] * k.c[18]) + (k.c[17] * (t80 + (t1 * t77))))))) + (t43 * (((t63 * t133) + (t40 * t135)) + (t36 * t139)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
-v_tau2 := (((((t5 * (t140 + (k.c[34] * t102))) + ((thdd[1] * k.c[35]) + (t6 * t78))) + (t144 * ((t144 * ((t64 * ((t5 * ((t64 * ((k.c[41] * t32) + (k.c[38] * t86))) + (t59 * ((k.c[42] * t32) + (k.c[39] * t86))))) + ((thd[1] * ((k.c[40] * t32) + t145)) + (t6 * (t66 * (t146 + t147)))))) + (t59 * ((t32 * (((thd[1] * k.c[43]) + (k.c[44] * t148)) + (k.c[26] * t71))) + (t86 * (((thd[1] * k.c[40]) + (k.c[45] * t148)) + (k.c[29] * t71))))))) + ((t5 * (t149 - t150)) + ((thdd[1] * k.c[18]) + (k.c[17] * (t6 * t77))))))) + (t50 * (((t61 * t133) - (t38 * t135)) + (t33 * t139)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
-v_tau3 := (((((t2 * (t140 + (k.c[47] * t102))) + ((thdd[2] * k.c[35]) + (t3 * t78))) + (t151 * ((t151 * ((t64 * ((t2 * ((t64 * ((k.c[44] * t32) + (k.c[38] * t86))) + (t59 * ((k.c[42] * t32) + (k.c[48] * t86))))) + ((thd[2] * (t145 + (k.c[49] * t32))) + (t3 * (t66 * (t147 - t146)))))) + (t59 * ((t32 * (((thd[2] * k.c[43]) + (k.c[41] * t152)) + (k.c[26] * t75))) + (t86 * (((thd[2] * k.c[49]) + (k.c[45] * t152)) - (k.c[29] * t75))))))) + (((thdd[2] * k.c[18]) + (k.c[17] * (t3 * t77))) - (t2 * (t150 + t149)))))) + (t57 * (((t39 * t135) - (t62 * t133)) + (t35 * t139)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
-v_gram_z := (t25 * t26);
-v_fk_disc := t27;
-v_det_phi_x := (-t28);
-v_passive1 := t81;
-v_passive2 := (k.c[11] - (t153 * t153));
-v_passive3 := (k.c[11] - (t154 * t154));
-IF NOT (ABS(v_gram_z) > k.c[86]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive1 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive2 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive3 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd) AND delta_bounded3(h_ext)) THEN
     status := DELTA_EINVAL;
 ELSE
-    tau[0] := v_tau1;
-    tau[1] := v_tau2;
-    tau[2] := v_tau3;
-    IF with_state THEN
-        x_out[0] := t86;
-        x_out[1] := t32;
-        x_out[2] := ((k.c[54] * t0) - t37);
-        xd_out[0] := t64;
-        xd_out[1] := t59;
-        xd_out[2] := t66;
-        xdd_out[0] := t79;
-        xdd_out[1] := t102;
-        xdd_out[2] := t77;
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[2]);
+    t3 := COS(th[2]);
+    t5 := SIN(th[1]);
+    t6 := COS(th[1]);
+    t4 := (k.c[21] + (t3 * k.c[23]));
+    t7 := (t6 * k.c[25]);
+    t8 := (k.c[0] * t1);
+    t9 := (k.c[52] - t8);
+    t10 := (k.c[21] + (t6 * k.c[23]));
+    t11 := (t3 * k.c[25]);
+    t12 := (t9 - t11);
+    t13 := ((t4 * (t7 - t9)) - (t10 * t12));
+    t25 := (t13 * t13);
+    t14 := (k.c[0] * (t0 - t2));
+    t15 := (k.c[0] * (t0 - t5));
+    t16 := ((t10 * t14) + (t4 * t15));
+    t18 := (t9 - t7);
+    t22 := ((t15 * t12) - (t18 * t14));
+    t26 := (((t16 * t16) + (t22 * t22)) + t25);
+    v_gram_z := (t25 * t26);
+    IF NOT (ABS(v_gram_z) > k.c[86]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t17 := (0.5 / t13);
+        t19 := (((t18 * t18) + (t10 * t10)) + (t15 * t15));
+        t20 := (((t12 * t12) + (t4 * t4)) + (t14 * t14));
+        t21 := (t17 * (-((t4 * t19) + (t10 * t20))));
+        t23 := (t17 * ((t18 * t20) - (t12 * t19)));
+        t24 := ((t16 * t21) + (t22 * t23));
+        t27 := ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k.c[11])));
+        v_fk_disc := t27;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t28 := (delta_sign(t13) * SQRT(t27));
+            v_det_phi_x := (-t28);
+            IF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t30 := ((t24 + t28) * (1.0 / t26));
+                t32 := (t23 - (t22 * t30));
+                t81 := (k.c[11] - (t32 * t32));
+                v_passive1 := t81;
+                IF NOT (v_passive1 > k.c[85]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t31 := (t16 * t30);
+                    t34 := (t21 - t31);
+                    t46 := (t34 - t18);
+                    t45 := (t32 - t10);
+                    t113 := (0.5 * t45);
+                    t157 := (((-0.8660254037844386) * t46) - t113);
+                    v_passive2 := (k.c[11] - (t157 * t157));
+                    IF NOT (v_passive2 > k.c[85]) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t52 := (t34 - t12);
+                        t53 := (t4 + t32);
+                        t87 := (0.5 * t53);
+                        t158 := ((0.8660254037844386 * t52) - t87);
+                        v_passive3 := (k.c[11] - (t158 * t158));
+                        IF NOT (v_passive3 > k.c[85]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            t29 := (t28 * (1.0 / t27));
+                            t33 := ((t4 * (t31 - t21)) - (t12 * t32));
+                            t35 := ((t18 * t32) - (t10 * t34));
+                            t36 := ((t13 - t33) - t35);
+                            t37 := (t13 * t30);
+                            t38 := ((t12 * t37) + (t14 * t34));
+                            t39 := ((t15 * t34) + (t18 * t37));
+                            t40 := ((t22 + t38) - t39);
+                            t41 := ((t0 * t34) - (t1 * t37));
+                            t42 := (k.c[0] * t29);
+                            t43 := (t41 * t42);
+                            t44 := (thd[0] * t43);
+                            t47 := ((0.8660254037844386 * t45) - (0.5 * t46));
+                            t48 := (t37 + t15);
+                            t49 := ((t5 * t47) - (t6 * t48));
+                            t50 := (t49 * t42);
+                            t51 := (thd[1] * t50);
+                            t54 := (((-0.5) * t52) - (0.8660254037844386 * t53));
+                            t55 := (t37 + t14);
+                            t56 := ((t2 * t54) - (t3 * t55));
+                            t57 := (t56 * t42);
+                            t58 := (thd[2] * t57);
+                            t59 := (((t40 * t44) - (t38 * t51)) + (t39 * t58));
+                            t60 := (t59 * t59);
+                            t61 := ((t14 * t32) - (t4 * t37));
+                            t62 := ((t10 * t37) + (t15 * t32));
+                            t63 := ((t16 - t61) + t62);
+                            t64 := (((t63 * t44) + (t61 * t51)) - (t62 * t58));
+                            t65 := (t64 * t64);
+                            t66 := (((t36 * t44) + (t33 * t51)) + (t35 * t58));
+                            t67 := (t66 * t66);
+                            t68 := ((t60 + t65) + t67);
+                            t69 := ((t1 * t66) + (t0 * t64));
+                            t70 := (t68 + (k.c[0] * ((thd[0] * ((2.0 * t69) + (thd[0] * ((k.c[0] + (t1 * t34)) + (t0 * t37))))) + (thdd[0] * t41))));
+                            t71 := (t6 * t66);
+                            t72 := (0.8660254037844386 * t59);
+                            t73 := (0.5 * t64);
+                            t74 := (t68 + (k.c[0] * ((thd[1] * ((2.0 * (t71 + (t5 * (t72 - t73)))) + (thd[1] * ((k.c[0] + (t6 * t47)) + (t5 * t48))))) + (thdd[1] * t49))));
+                            t75 := (t3 * t66);
+                            t76 := (t68 + (k.c[0] * ((thd[2] * ((2.0 * (t75 - (t2 * (t73 + t72)))) + (thd[2] * ((k.c[0] + (t3 * t54)) + (t2 * t55))))) + (thdd[2] * t56))));
+                            t77 := (t29 * (((t36 * t70) + (t33 * t74)) + (t35 * t76)));
+                            t78 := ((k.c[7] * t77) - k.c[8]);
+                            t79 := (t29 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
+                            t80 := (t0 * t79);
+                            t82 := (1.0 / t81);
+                            t83 := (thd[2] * thd[2]);
+                            t84 := ((thdd[2] * t2) + (t3 * t83));
+                            t85 := (t79 - (k.c[25] * t84));
+                            t86 := ((k.c[51] + t8) + t34);
+                            t88 := ((0.8660254037844386 * ((k.c[24] + t11) + t86)) - t87);
+                            t89 := (k.c[11] - (t88 * t88));
+                            IF NOT (t89 <> 0.0) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t90 := (1.0 / t89);
+                                t91 := (k.c[12] * t90);
+                                t92 := (thd[2] * t2);
+                                t93 := (t64 - (t92 * k.c[25]));
+                                t94 := (t59 - (t92 * k.c[23]));
+                                t95 := ((0.8660254037844386 * t93) - (0.5 * t94));
+                                t96 := (2.0 * t88);
+                                t97 := (t90 * t90);
+                                t98 := ((t95 * t96) * t97);
+                                t99 := (k.c[12] * t98);
+                                t100 := (t88 * t95);
+                                t101 := (k.c[12] * (2.0 * (t90 * t100)));
+                                t102 := (t95 * (t90 * t101));
+                                t103 := (t29 * (((t40 * t70) - (t38 * t74)) + (t39 * t76)));
+                                t104 := (t103 - (t84 * k.c[23]));
+                                t105 := (t102 + (t88 * ((t98 * t101) + (t90 * (k.c[12] * (2.0 * ((t100 * t98) + (t90 * ((t95 * t95) + (t88 * ((0.8660254037844386 * t85) - (0.5 * t104))))))))))));
+                                t106 := ((k.c[0] * (thd[2] * t3)) + t66);
+                                t107 := (t96 * (t97 * ((k.c[12] * (((t93 * t93) + (t94 * t94)) + (t106 * t106))) - (t100 * t101))));
+                                t108 := (thdd[1] * t5);
+                                t109 := (thd[1] * thd[1]);
+                                t110 := (t6 * t109);
+                                t111 := (t108 + t110);
+                                t112 := (t79 - (k.c[25] * t111));
+                                t114 := (((-0.8660254037844386) * ((k.c[24] + t7) + t86)) - t113);
+                                t115 := (k.c[11] - (t114 * t114));
+                                IF NOT (t115 <> 0.0) THEN
+                                    status := DELTA_ESINGULAR;
+                                ELSE
+                                    t116 := (1.0 / t115);
+                                    t117 := (k.c[12] * t116);
+                                    t118 := (thd[1] * t5);
+                                    t119 := (t64 - (t118 * k.c[25]));
+                                    t120 := ((t118 * k.c[23]) + t59);
+                                    t121 := (((-0.8660254037844386) * t119) - (0.5 * t120));
+                                    t122 := (2.0 * t114);
+                                    t123 := (t116 * t116);
+                                    t124 := ((t121 * t122) * t123);
+                                    t125 := (k.c[12] * t124);
+                                    t126 := (t114 * t121);
+                                    t127 := (k.c[12] * (2.0 * (t116 * t126)));
+                                    t128 := (t121 * (t116 * t127));
+                                    t129 := ((k.c[23] * t111) + t103);
+                                    t130 := (t128 + (t114 * ((t124 * t127) + (t116 * (k.c[12] * (2.0 * ((t126 * t124) + (t116 * ((t121 * t121) + (t114 * (((-0.8660254037844386) * t112) - (0.5 * t129))))))))))));
+                                    t131 := ((k.c[0] * (thd[1] * t6)) + t66);
+                                    t132 := (t128 - (t122 * (t123 * ((k.c[12] * (((t119 * t119) + (t120 * t120)) + (t131 * t131))) - (t126 * t127)))));
+                                    t133 := (thdd[0] * t0);
+                                    t134 := (thd[0] * thd[0]);
+                                    t135 := (((((((2.0 * t85) * t91) + ((2.0 * t93) * t99)) - (0.8660254037844386 * t105)) - (0.8660254037844386 * (t107 - t102))) + ((((((2.0 * t112) * t117) + ((2.0 * t119) * t125)) + (0.8660254037844386 * t130)) - (0.8660254037844386 * t132)) + (((k.c[9] * (t133 + (t1 * t134))) + ((k.c[27] * (t108 + (t84 + t110))) + (k.c[28] * t79))) + (t82 * ((thd[0] * (((thd[0] * t1) * k.c[17]) + (k.c[14] * (t82 * (t32 * (t0 * t59)))))) + (((t133 * k.c[17]) + (k.c[13] * t79)) + (k.c[16] * (t82 * (t32 * (t64 * t59)))))))))) - h_ext[0]);
+                                    t136 := (k.c[13] * t103);
+                                    t137 := (((((((2.0 * t104) * t91) + ((2.0 * t94) * t99)) + (0.5 * t105)) - (0.5 * (t102 - t107))) + ((((((2.0 * t129) * t117) + ((2.0 * t120) * t125)) + (0.5 * t130)) - (0.5 * t132)) + (((k.c[30] * ((t84 - t110) - t108)) + (k.c[28] * t103)) + (t82 * (t136 + (t32 * (t82 * (((t32 * ((-t136) - (k.c[16] * (t82 * (t32 * t60))))) - (k.c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k.c[18]) + (k.c[14] * t69))))))))))) - h_ext[1]);
+                                    t138 := (thdd[2] * t3);
+                                    t139 := (thdd[1] * t6);
+                                    t140 := (thdd[0] * t1);
+                                    t141 := (((((2.0 * ((k.c[0] * (t138 - (thd[2] * t92))) + t77)) * t91) + ((2.0 * t106) * t99)) + ((((2.0 * ((k.c[0] * (t139 - (thd[1] * t118))) + t77)) * t117) + ((2.0 * t131) * t125)) + (((k.c[31] + (k.c[32] * ((((((t2 * t83) - t138) + (t5 * t109)) - t139) + (t0 * t134)) - t140))) + (k.c[28] * t77)) + (t82 * ((thd[0] * ((k.c[14] * (t82 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k.c[17]))) + (((t140 * k.c[17]) + (k.c[13] * t77)) + (k.c[16] * (t82 * (t32 * (t59 * t66)))))))))) - h_ext[2]);
+                                    t142 := (k.c[33] * t79);
+                                    t143 := (k.c[11] - (0.7499999999999999 * (t86 * t86)));
+                                    t144 := (0.25 * t32);
+                                    t145 := (0.8660254037844386 * t86);
+                                    t146 := (t143 - (t32 * (t144 + t145)));
+                                    IF NOT (t146 <> 0.0) THEN
+                                        status := DELTA_ESINGULAR;
+                                    ELSE
+                                        t147 := (1.0 / t146);
+                                        t148 := (k.c[37] * t86);
+                                        t149 := (k.c[29] * t32);
+                                        t150 := (k.c[36] * t86);
+                                        t151 := (t5 * t59);
+                                        t152 := (k.c[29] * t103);
+                                        t153 := (k.c[26] * t79);
+                                        t154 := (t143 + (t32 * (t145 - t144)));
+                                        IF NOT (t154 <> 0.0) THEN
+                                            status := DELTA_ESINGULAR;
+                                        ELSE
+                                            t155 := (1.0 / t154);
+                                            t156 := (t2 * t59);
+                                            v_tau1 := (((((t1 * t78) + ((thdd[0] * k.c[10]) + (k.c[7] * t80))) + (t82 * ((t59 * (t32 * (t82 * ((thd[0] * k.c[15]) + (k.c[14] * t69))))) + ((thdd[0] * k.c[18]) + (k.c[17] * (t80 + (t1 * t77))))))) + (t43 * (((t63 * t135) + (t40 * t137)) + (t36 * t141)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
+                                            v_tau2 := (((((t5 * (t142 + (k.c[34] * t103))) + ((thdd[1] * k.c[35]) + (t6 * t78))) + (t147 * ((t147 * ((t64 * ((t5 * ((t64 * ((k.c[41] * t32) + (k.c[38] * t86))) + (t59 * ((k.c[42] * t32) + (k.c[39] * t86))))) + ((thd[1] * ((k.c[40] * t32) + t148)) + (t6 * (t66 * (t149 + t150)))))) + (t59 * ((t32 * (((thd[1] * k.c[43]) + (k.c[44] * t151)) + (k.c[26] * t71))) + (t86 * (((thd[1] * k.c[40]) + (k.c[45] * t151)) + (k.c[29] * t71))))))) + ((t5 * (t152 - t153)) + ((thdd[1] * k.c[18]) + (k.c[17] * (t6 * t77))))))) + (t50 * (((t61 * t135) - (t38 * t137)) + (t33 * t141)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
+                                            v_tau3 := (((((t2 * (t142 + (k.c[47] * t103))) + ((thdd[2] * k.c[35]) + (t3 * t78))) + (t155 * ((t155 * ((t64 * ((t2 * ((t64 * ((k.c[44] * t32) + (k.c[38] * t86))) + (t59 * ((k.c[42] * t32) + (k.c[48] * t86))))) + ((thd[2] * (t148 + (k.c[49] * t32))) + (t3 * (t66 * (t150 - t149)))))) + (t59 * ((t32 * (((thd[2] * k.c[43]) + (k.c[41] * t156)) + (k.c[26] * t75))) + (t86 * (((thd[2] * k.c[49]) + (k.c[45] * t156)) - (k.c[29] * t75))))))) + (((thdd[2] * k.c[18]) + (k.c[17] * (t3 * t77))) - (t2 * (t153 + t152)))))) + (t57 * (((t39 * t137) - (t62 * t135)) + (t35 * t141)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
+                                            IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                                                status := DELTA_EINVAL;
+                                            ELSE
+                                                tau[0] := v_tau1;
+                                                tau[1] := v_tau2;
+                                                tau[2] := v_tau3;
+                                                IF with_state THEN
+                                                    x_out[0] := t86;
+                                                    x_out[1] := t32;
+                                                    x_out[2] := ((k.c[54] * t0) - t37);
+                                                    xd_out[0] := t64;
+                                                    xd_out[1] := t59;
+                                                    xd_out[2] := t66;
+                                                    xdd_out[0] := t79;
+                                                    xdd_out[1] := t103;
+                                                    xdd_out[2] := t77;
+                                                END_IF
+                                            END_IF
+                                        END_IF
+                                    END_IF
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_fp_tau_joint_ext := status;
@@ -1112,246 +1116,256 @@ VAR
     t120, t121, t122, t123, t124, t125, t126, t127 : LREAL;
     t128, t129, t130, t131, t132, t133, t134, t135 : LREAL;
     t136, t137, t138, t139, t140, t141, t142, t143 : LREAL;
-    v_tau1, v_tau2, v_tau3, v_disc1, v_disc2, v_disc3, v_pivot1, v_pivot2 : LREAL;
-    v_pivot3, v_det_phi_x, v_passive1, v_passive2, v_passive3 : LREAL;
+    t144, t145, v_tau1, v_tau2, v_tau3, v_disc1, v_disc2, v_disc3 : LREAL;
+    v_pivot1, v_pivot2, v_pivot3, v_det_phi_x, v_passive1, v_passive2, v_passive3 : LREAL;
 END_VAR
 VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := ((xdd[2] * k.c[7]) - k.c[8]);
-t1 := (x[2] * x[2]);
-t2 := (x[0] - k.c[51]);
-t3 := (t2 * t2);
-t4 := (t1 + t3);
-t5 := (1.0 / t4);
-t6 := (x[1] * x[1]);
-t7 := (((k.c[55] + (t1 + (t6 + t3))) - k.c[11]) * k.c[56]);
-t8 := SQRT(t1);
-t9 := (t4 - (t7 * t7));
-t10 := SQRT(t9);
-t11 := (t5 * ((t2 * t7) + (t8 * t10)));
-t12 := (x[2] / t8);
-t13 := (t12 * t10);
-t14 := (t5 * ((t2 * t13) - (x[2] * t7)));
-t15 := (xdd[0] * t14);
-t16 := (x[0] + (k.c[19] - (k.c[0] * t11)));
-t17 := (x[2] + (k.c[0] * t14));
-t18 := (k.c[0] * t13);
-t19 := ((((x[1] * xd[1]) + (xd[0] * t16)) + (xd[2] * t17)) / t18);
-t20 := ((xd[0] * t14) + (xd[2] * t11));
-t21 := (xd[0] * xd[0]);
-t22 := (xd[1] * xd[1]);
-t23 := (xd[2] * xd[2]);
-t24 := ((t21 + t22) + t23);
-t25 := ((((k.c[0] * t19) * ((2.0 * t20) - (t7 * t19))) - (t24 + (((x[1] * xdd[1]) + (xdd[0] * t16)) + (xdd[2] * t17)))) / t18);
-t26 := (k.c[11] - t6);
-t27 := (1.0 / t26);
-t28 := (x[1] * 0.8660254037844386);
-t29 := (x[0] * 0.5);
-t30 := ((t28 - t29) - k.c[51]);
-t31 := (t1 + (t30 * t30));
-t32 := (1.0 / t31);
-t33 := (x[0] * (x[0] - k.c[19]));
-t34 := (t1 + k.c[58]);
-t35 := ((t33 + ((x[1] * (x[1] + k.c[57])) + t34)) * k.c[56]);
-t36 := (t31 - (t35 * t35));
-t37 := SQRT(t36);
-t38 := (t32 * ((t30 * t35) + (t8 * t37)));
-t39 := (x[1] + (k.c[22] - (k.c[23] * t38)));
-t40 := ((k.c[19] - t29) - t28);
-t41 := (t1 + (t40 * t40));
-t42 := (1.0 / t41);
-t43 := ((t33 + (t34 + (x[1] * (x[1] - k.c[57])))) * k.c[56]);
-t44 := (t41 - (t43 * t43));
-t45 := SQRT(t44);
-t46 := (t12 * t45);
-t47 := (t42 * ((t40 * t46) - (x[2] * t43)));
-t48 := (x[2] + (k.c[0] * t47));
-t49 := (t12 * t37);
-t50 := (t32 * ((t30 * t49) - (x[2] * t35)));
-t51 := (x[2] + (k.c[0] * t50));
-t52 := (t42 * ((t40 * t43) + (t8 * t45)));
-t53 := (x[1] + (k.c[21] + (k.c[23] * t52)));
-t54 := ((t39 * t48) - (t51 * t53));
-t55 := (x[0] + (k.c[24] + (k.c[25] * t52)));
-t56 := (x[0] + (k.c[24] + (k.c[25] * t38)));
-t57 := ((t51 * t55) - (t56 * t48));
-t58 := ((t56 * t53) - (t39 * t55));
-t59 := (((t16 * t54) + (x[1] * t57)) + (t17 * t58));
-t60 := (1.0 / t59);
-t61 := (k.c[0] * t46);
-t62 := ((((xd[0] * t55) + (xd[1] * t53)) + (xd[2] * t48)) / t61);
-t63 := (t52 * t62);
-t64 := (xd[2] * t52);
-t65 := (xd[0] * 0.5);
-t66 := (xd[1] * 0.8660254037844386);
-t67 := ((((k.c[0] * t62) * ((2.0 * (t64 - (t47 * (t65 + t66)))) - (t43 * t62))) - (t24 + (((xdd[0] * t55) + (xdd[1] * t53)) + (xdd[2] * t48)))) / t61);
-t68 := (t47 * t67);
-t69 := (k.c[0] * ((t62 * t63) + t68));
-t70 := (x[0] * 0.8660254037844386);
-t71 := (x[1] * 0.5);
-t72 := (t70 - t71);
-t73 := (k.c[11] - (t72 * t72));
-t74 := (1.0 / t73);
-t75 := (k.c[12] * t74);
-t76 := (t47 * t62);
-t77 := (k.c[0] * t76);
-t78 := (xd[0] + (0.5 * t77));
-t79 := (xd[0] * 0.8660254037844386);
-t80 := (xd[1] * 0.5);
-t81 := (t79 - t80);
-t82 := (t72 * t81);
-t83 := (2.0 * (t74 * t82));
-t84 := (t74 * t83);
-t85 := (k.c[12] * t84);
-t86 := (t81 * t85);
-t87 := (k.c[12] * t83);
-t88 := (xdd[0] * 0.8660254037844386);
-t89 := (xdd[1] * 0.5);
-t90 := (t86 + (t72 * ((t84 * t87) + (t74 * (k.c[12] * (2.0 * ((t82 * t84) + (t74 * ((t81 * t81) + (t72 * (t88 - t89)))))))))));
-t91 := (xd[1] + (0.8660254037844386 * t77));
-t92 := (xd[2] - (k.c[0] * t63));
-t93 := ((2.0 * t72) * ((t74 * t74) * ((k.c[12] * (((t78 * t78) + (t91 * t91)) + (t92 * t92))) - (t82 * t87))));
-t94 := (k.c[0] * t49);
-t95 := ((((xd[0] * t56) + (xd[1] * t39)) + (xd[2] * t51)) / t94);
-t96 := (t38 * t95);
-t97 := (xd[2] * t38);
-t98 := ((((k.c[0] * t95) * ((2.0 * ((t50 * (t66 - t65)) + t97)) - (t35 * t95))) - (t24 + (((xdd[0] * t56) + (xdd[1] * t39)) + (xdd[2] * t51)))) / t94);
-t99 := (t50 * t98);
-t100 := (k.c[0] * ((t95 * t96) + t99));
-t101 := ((-t70) - t71);
-t102 := (k.c[11] - (t101 * t101));
-t103 := (1.0 / t102);
-t104 := (k.c[12] * t103);
-t105 := (t50 * t95);
-t106 := (k.c[0] * t105);
-t107 := (xd[0] + (0.5 * t106));
-t108 := ((-t79) - t80);
-t109 := (t101 * t108);
-t110 := (2.0 * (t103 * t109));
-t111 := (t103 * t110);
-t112 := (k.c[12] * t111);
-t113 := (t108 * t112);
-t114 := (k.c[12] * t110);
-t115 := (t113 + (t101 * ((t111 * t114) + (t103 * (k.c[12] * (2.0 * ((t109 * t111) + (t103 * ((t108 * t108) - (t101 * (t88 + t89)))))))))));
-t116 := (xd[1] - (0.8660254037844386 * t106));
-t117 := (xd[2] - (k.c[0] * t96));
-t118 := (t113 - ((2.0 * t101) * ((t103 * t103) * ((k.c[12] * (((t107 * t107) + (t116 * t116)) + (t117 * t117))) - (t109 * t114)))));
-t119 := (t62 * t62);
-t120 := (t68 + (t52 * t119));
-t121 := (t95 * t95);
-t122 := (t38 * t121);
-t123 := (t14 * t25);
-t124 := (t19 * t19);
-t125 := ((((((2.0 * (xdd[0] - (0.5 * t69))) * t75) + ((2.0 * t78) * t85)) - (0.8660254037844386 * t90)) - (0.8660254037844386 * (t93 - t86))) + ((((((2.0 * (xdd[0] - (0.5 * t100))) * t104) + ((2.0 * t107) * t112)) + (0.8660254037844386 * t115)) - (0.8660254037844386 * t118)) + ((((xdd[0] * k.c[28]) + (k.c[27] * (t99 + (t120 + t122)))) + (k.c[9] * (t123 + (t11 * t124)))) + (t27 * (((k.c[16] * (t27 * (x[1] * (xd[0] * xd[1])))) + ((xdd[0] * k.c[13]) + (k.c[17] * t123))) - (t19 * ((k.c[14] * (t27 * (x[1] * (xd[1] * t14)))) - (k.c[17] * (t11 * t19)))))))));
-t126 := (xdd[1] * k.c[13]);
-t127 := ((((((2.0 * (xdd[1] - (0.8660254037844386 * t69))) * t75) + ((2.0 * t91) * t85)) + (0.5 * t90)) - (0.5 * (t86 - t93))) + ((((((2.0 * (xdd[1] + (0.8660254037844386 * t100))) * t104) + ((2.0 * t116) * t112)) + (0.5 * t115)) - (0.5 * t118)) + (((xdd[1] * k.c[28]) + (k.c[30] * ((t120 - t122) - t99))) + (t27 * (t126 + (x[1] * (t27 * (((x[1] * ((-t126) - ((t27 * (x[1] * t22)) * k.c[16]))) - (k.c[13] * (t21 + t23))) - (t19 * ((k.c[18] * t19) - (k.c[14] * t20)))))))))));
-t128 := (t52 * t67);
-t129 := (t38 * t98);
-t130 := (t11 * t25);
-t131 := ((((2.0 * (xdd[2] + (k.c[0] * (t128 - (t62 * t76))))) * t75) + ((2.0 * t92) * t85)) + ((((2.0 * (xdd[2] + (k.c[0] * (t129 - (t95 * t105))))) * t104) + ((2.0 * t117) * t112)) + (((xdd[2] * k.c[28]) + (k.c[31] + (k.c[32] * ((((((t47 * t119) - t128) + (t50 * t121)) - t129) + (t14 * t124)) - t130)))) + (t27 * (((k.c[16] * (t27 * (x[1] * (xd[1] * xd[2])))) + ((xdd[2] * k.c[13]) + (k.c[17] * t130))) - (t19 * ((k.c[17] * (t14 * t19)) + (k.c[14] * (t27 * (x[1] * (xd[1] * t11)))))))))));
-t132 := (xdd[0] * k.c[33]);
-t133 := (k.c[11] - (0.7499999999999999 * (x[0] * x[0])));
-t134 := (x[1] * 0.25);
-t135 := (1.0 / (t133 - (x[1] * (t134 + t70))));
-t136 := (x[1] * k.c[29]);
-t137 := (x[0] * k.c[36]);
-t138 := (x[0] * k.c[37]);
-t139 := (xd[1] * t50);
-t140 := (xdd[1] * k.c[29]);
-t141 := (xdd[0] * k.c[26]);
-t142 := (1.0 / (t133 + (x[1] * (t70 - t134))));
-t143 := (xd[1] * t47);
-v_tau1 := (((((t0 * t11) + ((k.c[7] * t15) + (k.c[10] * t25))) + (t27 * ((xd[1] * (x[1] * (t27 * ((k.c[14] * t20) - (k.c[15] * t19))))) + ((k.c[17] * (t15 + (xdd[2] * t11))) + (k.c[18] * t25))))) - (t18 * (t60 * (((t125 * t54) + (t127 * t57)) + (t131 * t58))))) - ((k.c[1] * t19) + (k.c[4] * delta_sign(t19))));
-v_tau2 := ((((((t132 + (xdd[1] * k.c[34])) * t50) + ((t0 * t38) + (k.c[35] * t98))) + (t135 * ((t135 * ((xd[0] * ((((xd[0] * ((x[1] * k.c[41]) + (x[0] * k.c[38]))) + (xd[1] * ((x[1] * k.c[42]) + (x[0] * k.c[39])))) * t50) + (((xd[2] * (t136 + t137)) * t38) - (((x[1] * k.c[40]) + t138) * t95)))) + (xd[1] * ((x[1] * (((k.c[44] * t139) - (k.c[43] * t95)) + (k.c[26] * t97))) + (x[0] * (((k.c[45] * t139) - (k.c[40] * t95)) + (k.c[29] * t97))))))) + (((t140 - t141) * t50) + ((k.c[17] * (xdd[2] * t38)) + (k.c[18] * t98)))))) - (t94 * (t60 * (((t125 * ((t17 * t53) - (x[1] * t48))) + (t127 * ((t16 * t48) - (t17 * t55)))) + (t131 * ((x[1] * t55) - (t16 * t53))))))) - ((k.c[2] * t95) + (k.c[5] * delta_sign(t95))));
-v_tau3 := ((((((t132 + (xdd[1] * k.c[47])) * t47) + ((t0 * t52) + (k.c[35] * t67))) + (t142 * ((t142 * ((xd[0] * ((((xd[0] * ((x[1] * k.c[44]) + (x[0] * k.c[38]))) + (xd[1] * ((x[1] * k.c[42]) + (x[0] * k.c[48])))) * t47) + (((xd[2] * (t137 - t136)) * t52) - ((t138 + (x[1] * k.c[49])) * t62)))) + (xd[1] * ((x[1] * (((k.c[41] * t143) - (k.c[43] * t62)) + (k.c[26] * t64))) + (x[0] * (((k.c[45] * t143) - (k.c[49] * t62)) - (k.c[29] * t64))))))) + (((k.c[17] * (xdd[2] * t52)) + (k.c[18] * t67)) - ((t141 + t140) * t47))))) - (t61 * (t60 * (((t125 * ((x[1] * t51) - (t17 * t39))) + (t127 * ((t17 * t56) - (t16 * t51)))) + (t131 * ((t16 * t39) - (x[1] * t56))))))) - ((k.c[3] * t62) + (k.c[6] * delta_sign(t62))));
-v_disc1 := t9;
-v_disc2 := t36;
-v_disc3 := t44;
-v_pivot1 := t18;
-v_pivot2 := t94;
-v_pivot3 := t61;
-v_det_phi_x := t59;
-v_passive1 := t26;
-v_passive2 := t102;
-v_passive3 := t73;
-IF NOT (v_disc1 >= k.c[87]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_disc2 >= k.c[87]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_disc3 >= k.c[87]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot1) > k.c[88]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot2) > k.c[88]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot3) > k.c[88]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive1 > k.c[85]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive2 > k.c[85]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive3 > k.c[85]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+IF NOT (delta_bounded3(x) AND delta_bounded3(xd) AND delta_bounded3(xdd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    tau[0] := v_tau1;
-    tau[1] := v_tau2;
-    tau[2] := v_tau3;
-    IF with_state THEN
-        th_out[0] := delta_atan2(t14, t11);
-        th_out[1] := delta_atan2(t50, t38);
-        th_out[2] := delta_atan2(t47, t52);
-        thd_out[0] := (-t19);
-        thd_out[1] := (-t95);
-        thd_out[2] := (-t62);
-        thdd_out[0] := t25;
-        thdd_out[1] := t98;
-        thdd_out[2] := t67;
+    t1 := (x[2] * x[2]);
+    t2 := (x[0] - k.c[51]);
+    t3 := (t2 * t2);
+    t4 := (t1 + t3);
+    t6 := (x[1] * x[1]);
+    t7 := (((k.c[55] + (t1 + (t6 + t3))) - k.c[11]) * k.c[56]);
+    t9 := (t4 - (t7 * t7));
+    v_disc1 := t9;
+    IF NOT (v_disc1 >= k.c[87]) THEN
+        status := DELTA_EUNREACHABLE;
+    ELSE
+        t28 := (x[1] * 0.8660254037844386);
+        t29 := (x[0] * 0.5);
+        t30 := ((t28 - t29) - k.c[51]);
+        t31 := (t1 + (t30 * t30));
+        t33 := (x[0] * (x[0] - k.c[19]));
+        t34 := (t1 + k.c[58]);
+        t35 := ((t33 + ((x[1] * (x[1] + k.c[57])) + t34)) * k.c[56]);
+        t36 := (t31 - (t35 * t35));
+        v_disc2 := t36;
+        IF NOT (v_disc2 >= k.c[87]) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t40 := ((k.c[19] - t29) - t28);
+            t41 := (t1 + (t40 * t40));
+            t43 := ((t33 + (t34 + (x[1] * (x[1] - k.c[57])))) * k.c[56]);
+            t44 := (t41 - (t43 * t43));
+            v_disc3 := t44;
+            IF NOT (v_disc3 >= k.c[87]) THEN
+                status := DELTA_EUNREACHABLE;
+            ELSE
+                t8 := SQRT(t1);
+                IF NOT (t8 <> 0.0) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t12 := (x[2] / t8);
+                    IF NOT (t9 >= 0.0) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t10 := SQRT(t9);
+                        t13 := (t12 * t10);
+                        t18 := (k.c[0] * t13);
+                        v_pivot1 := t18;
+                        IF NOT (ABS(v_pivot1) > k.c[88]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            IF NOT (t36 >= 0.0) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t37 := SQRT(t36);
+                                t49 := (t12 * t37);
+                                t94 := (k.c[0] * t49);
+                                v_pivot2 := t94;
+                                IF NOT (ABS(v_pivot2) > k.c[88]) THEN
+                                    status := DELTA_ESINGULAR;
+                                ELSE
+                                    IF NOT (t44 >= 0.0) THEN
+                                        status := DELTA_ESINGULAR;
+                                    ELSE
+                                        t45 := SQRT(t44);
+                                        t46 := (t12 * t45);
+                                        t61 := (k.c[0] * t46);
+                                        v_pivot3 := t61;
+                                        IF NOT (ABS(v_pivot3) > k.c[88]) THEN
+                                            status := DELTA_ESINGULAR;
+                                        ELSE
+                                            t5 := (1.0 / t4);
+                                            t11 := (t5 * ((t2 * t7) + (t8 * t10)));
+                                            t16 := (x[0] + (k.c[19] - (k.c[0] * t11)));
+                                            t32 := (1.0 / t31);
+                                            t38 := (t32 * ((t30 * t35) + (t8 * t37)));
+                                            t39 := (x[1] + (k.c[22] - (k.c[23] * t38)));
+                                            t42 := (1.0 / t41);
+                                            t47 := (t42 * ((t40 * t46) - (x[2] * t43)));
+                                            t48 := (x[2] + (k.c[0] * t47));
+                                            t50 := (t32 * ((t30 * t49) - (x[2] * t35)));
+                                            t51 := (x[2] + (k.c[0] * t50));
+                                            t52 := (t42 * ((t40 * t43) + (t8 * t45)));
+                                            t53 := (x[1] + (k.c[21] + (k.c[23] * t52)));
+                                            t54 := ((t39 * t48) - (t51 * t53));
+                                            t55 := (x[0] + (k.c[24] + (k.c[25] * t52)));
+                                            t56 := (x[0] + (k.c[24] + (k.c[25] * t38)));
+                                            t57 := ((t51 * t55) - (t56 * t48));
+                                            t14 := (t5 * ((t2 * t13) - (x[2] * t7)));
+                                            t17 := (x[2] + (k.c[0] * t14));
+                                            t58 := ((t56 * t53) - (t39 * t55));
+                                            t59 := (((t16 * t54) + (x[1] * t57)) + (t17 * t58));
+                                            v_det_phi_x := t59;
+                                            IF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
+                                                status := DELTA_ESINGULAR;
+                                            ELSE
+                                                t26 := (k.c[11] - t6);
+                                                v_passive1 := t26;
+                                                IF NOT (v_passive1 > k.c[85]) THEN
+                                                    status := DELTA_ESINGULAR;
+                                                ELSE
+                                                    t70 := (x[0] * 0.8660254037844386);
+                                                    t71 := (x[1] * 0.5);
+                                                    t101 := ((-t70) - t71);
+                                                    t102 := (k.c[11] - (t101 * t101));
+                                                    v_passive2 := t102;
+                                                    IF NOT (v_passive2 > k.c[85]) THEN
+                                                        status := DELTA_ESINGULAR;
+                                                    ELSE
+                                                        t72 := (t70 - t71);
+                                                        t73 := (k.c[11] - (t72 * t72));
+                                                        v_passive3 := t73;
+                                                        IF NOT (v_passive3 > k.c[85]) THEN
+                                                            status := DELTA_ESINGULAR;
+                                                        ELSE
+                                                            t0 := ((xdd[2] * k.c[7]) - k.c[8]);
+                                                            t15 := (xdd[0] * t14);
+                                                            t19 := ((((x[1] * xd[1]) + (xd[0] * t16)) + (xd[2] * t17)) / t18);
+                                                            t20 := ((xd[0] * t14) + (xd[2] * t11));
+                                                            t21 := (xd[0] * xd[0]);
+                                                            t22 := (xd[1] * xd[1]);
+                                                            t23 := (xd[2] * xd[2]);
+                                                            t24 := ((t21 + t22) + t23);
+                                                            t25 := ((((k.c[0] * t19) * ((2.0 * t20) - (t7 * t19))) - (t24 + (((x[1] * xdd[1]) + (xdd[0] * t16)) + (xdd[2] * t17)))) / t18);
+                                                            t27 := (1.0 / t26);
+                                                            t60 := (1.0 / t59);
+                                                            t62 := ((((xd[0] * t55) + (xd[1] * t53)) + (xd[2] * t48)) / t61);
+                                                            t63 := (t52 * t62);
+                                                            t64 := (xd[2] * t52);
+                                                            t65 := (xd[0] * 0.5);
+                                                            t66 := (xd[1] * 0.8660254037844386);
+                                                            t67 := ((((k.c[0] * t62) * ((2.0 * (t64 - (t47 * (t65 + t66)))) - (t43 * t62))) - (t24 + (((xdd[0] * t55) + (xdd[1] * t53)) + (xdd[2] * t48)))) / t61);
+                                                            t68 := (t47 * t67);
+                                                            t69 := (k.c[0] * ((t62 * t63) + t68));
+                                                            t74 := (1.0 / t73);
+                                                            t75 := (k.c[12] * t74);
+                                                            t76 := (t47 * t62);
+                                                            t77 := (k.c[0] * t76);
+                                                            t78 := (xd[0] + (0.5 * t77));
+                                                            t79 := (xd[0] * 0.8660254037844386);
+                                                            t80 := (xd[1] * 0.5);
+                                                            t81 := (t79 - t80);
+                                                            t82 := (t72 * t81);
+                                                            t83 := (2.0 * (t74 * t82));
+                                                            t84 := (t74 * t83);
+                                                            t85 := (k.c[12] * t84);
+                                                            t86 := (t81 * t85);
+                                                            t87 := (k.c[12] * t83);
+                                                            t88 := (xdd[0] * 0.8660254037844386);
+                                                            t89 := (xdd[1] * 0.5);
+                                                            t90 := (t86 + (t72 * ((t84 * t87) + (t74 * (k.c[12] * (2.0 * ((t82 * t84) + (t74 * ((t81 * t81) + (t72 * (t88 - t89)))))))))));
+                                                            t91 := (xd[1] + (0.8660254037844386 * t77));
+                                                            t92 := (xd[2] - (k.c[0] * t63));
+                                                            t93 := ((2.0 * t72) * ((t74 * t74) * ((k.c[12] * (((t78 * t78) + (t91 * t91)) + (t92 * t92))) - (t82 * t87))));
+                                                            t95 := ((((xd[0] * t56) + (xd[1] * t39)) + (xd[2] * t51)) / t94);
+                                                            t96 := (t38 * t95);
+                                                            t97 := (xd[2] * t38);
+                                                            t98 := ((((k.c[0] * t95) * ((2.0 * ((t50 * (t66 - t65)) + t97)) - (t35 * t95))) - (t24 + (((xdd[0] * t56) + (xdd[1] * t39)) + (xdd[2] * t51)))) / t94);
+                                                            t99 := (t50 * t98);
+                                                            t100 := (k.c[0] * ((t95 * t96) + t99));
+                                                            t103 := (1.0 / t102);
+                                                            t104 := (k.c[12] * t103);
+                                                            t105 := (t50 * t95);
+                                                            t106 := (k.c[0] * t105);
+                                                            t107 := (xd[0] + (0.5 * t106));
+                                                            t108 := ((-t79) - t80);
+                                                            t109 := (t101 * t108);
+                                                            t110 := (2.0 * (t103 * t109));
+                                                            t111 := (t103 * t110);
+                                                            t112 := (k.c[12] * t111);
+                                                            t113 := (t108 * t112);
+                                                            t114 := (k.c[12] * t110);
+                                                            t115 := (t113 + (t101 * ((t111 * t114) + (t103 * (k.c[12] * (2.0 * ((t109 * t111) + (t103 * ((t108 * t108) - (t101 * (t88 + t89)))))))))));
+                                                            t116 := (xd[1] - (0.8660254037844386 * t106));
+                                                            t117 := (xd[2] - (k.c[0] * t96));
+                                                            t118 := (t113 - ((2.0 * t101) * ((t103 * t103) * ((k.c[12] * (((t107 * t107) + (t116 * t116)) + (t117 * t117))) - (t109 * t114)))));
+                                                            t119 := (t62 * t62);
+                                                            t120 := (t68 + (t52 * t119));
+                                                            t121 := (t95 * t95);
+                                                            t122 := (t38 * t121);
+                                                            t123 := (t14 * t25);
+                                                            t124 := (t19 * t19);
+                                                            t125 := ((((((2.0 * (xdd[0] - (0.5 * t69))) * t75) + ((2.0 * t78) * t85)) - (0.8660254037844386 * t90)) - (0.8660254037844386 * (t93 - t86))) + ((((((2.0 * (xdd[0] - (0.5 * t100))) * t104) + ((2.0 * t107) * t112)) + (0.8660254037844386 * t115)) - (0.8660254037844386 * t118)) + ((((xdd[0] * k.c[28]) + (k.c[27] * (t99 + (t120 + t122)))) + (k.c[9] * (t123 + (t11 * t124)))) + (t27 * (((k.c[16] * (t27 * (x[1] * (xd[0] * xd[1])))) + ((xdd[0] * k.c[13]) + (k.c[17] * t123))) - (t19 * ((k.c[14] * (t27 * (x[1] * (xd[1] * t14)))) - (k.c[17] * (t11 * t19)))))))));
+                                                            t126 := (xdd[1] * k.c[13]);
+                                                            t127 := ((((((2.0 * (xdd[1] - (0.8660254037844386 * t69))) * t75) + ((2.0 * t91) * t85)) + (0.5 * t90)) - (0.5 * (t86 - t93))) + ((((((2.0 * (xdd[1] + (0.8660254037844386 * t100))) * t104) + ((2.0 * t116) * t112)) + (0.5 * t115)) - (0.5 * t118)) + (((xdd[1] * k.c[28]) + (k.c[30] * ((t120 - t122) - t99))) + (t27 * (t126 + (x[1] * (t27 * (((x[1] * ((-t126) - ((t27 * (x[1] * t22)) * k.c[16]))) - (k.c[13] * (t21 + t23))) - (t19 * ((k.c[18] * t19) - (k.c[14] * t20)))))))))));
+                                                            t128 := (t52 * t67);
+                                                            t129 := (t38 * t98);
+                                                            t130 := (t11 * t25);
+                                                            t131 := ((((2.0 * (xdd[2] + (k.c[0] * (t128 - (t62 * t76))))) * t75) + ((2.0 * t92) * t85)) + ((((2.0 * (xdd[2] + (k.c[0] * (t129 - (t95 * t105))))) * t104) + ((2.0 * t117) * t112)) + (((xdd[2] * k.c[28]) + (k.c[31] + (k.c[32] * ((((((t47 * t119) - t128) + (t50 * t121)) - t129) + (t14 * t124)) - t130)))) + (t27 * (((k.c[16] * (t27 * (x[1] * (xd[1] * xd[2])))) + ((xdd[2] * k.c[13]) + (k.c[17] * t130))) - (t19 * ((k.c[17] * (t14 * t19)) + (k.c[14] * (t27 * (x[1] * (xd[1] * t11)))))))))));
+                                                            t132 := (xdd[0] * k.c[33]);
+                                                            t133 := (k.c[11] - (0.7499999999999999 * (x[0] * x[0])));
+                                                            t134 := (x[1] * 0.25);
+                                                            t135 := (t133 - (x[1] * (t134 + t70)));
+                                                            IF NOT (t135 <> 0.0) THEN
+                                                                status := DELTA_ESINGULAR;
+                                                            ELSE
+                                                                t136 := (1.0 / t135);
+                                                                t137 := (x[1] * k.c[29]);
+                                                                t138 := (x[0] * k.c[36]);
+                                                                t139 := (x[0] * k.c[37]);
+                                                                t140 := (xd[1] * t50);
+                                                                t141 := (xdd[1] * k.c[29]);
+                                                                t142 := (xdd[0] * k.c[26]);
+                                                                t143 := (t133 + (x[1] * (t70 - t134)));
+                                                                IF NOT (t143 <> 0.0) THEN
+                                                                    status := DELTA_ESINGULAR;
+                                                                ELSE
+                                                                    t144 := (1.0 / t143);
+                                                                    t145 := (xd[1] * t47);
+                                                                    v_tau1 := (((((t0 * t11) + ((k.c[7] * t15) + (k.c[10] * t25))) + (t27 * ((xd[1] * (x[1] * (t27 * ((k.c[14] * t20) - (k.c[15] * t19))))) + ((k.c[17] * (t15 + (xdd[2] * t11))) + (k.c[18] * t25))))) - (t18 * (t60 * (((t125 * t54) + (t127 * t57)) + (t131 * t58))))) - ((k.c[1] * t19) + (k.c[4] * delta_sign(t19))));
+                                                                    v_tau2 := ((((((t132 + (xdd[1] * k.c[34])) * t50) + ((t0 * t38) + (k.c[35] * t98))) + (t136 * ((t136 * ((xd[0] * ((((xd[0] * ((x[1] * k.c[41]) + (x[0] * k.c[38]))) + (xd[1] * ((x[1] * k.c[42]) + (x[0] * k.c[39])))) * t50) + (((xd[2] * (t137 + t138)) * t38) - (((x[1] * k.c[40]) + t139) * t95)))) + (xd[1] * ((x[1] * (((k.c[44] * t140) - (k.c[43] * t95)) + (k.c[26] * t97))) + (x[0] * (((k.c[45] * t140) - (k.c[40] * t95)) + (k.c[29] * t97))))))) + (((t141 - t142) * t50) + ((k.c[17] * (xdd[2] * t38)) + (k.c[18] * t98)))))) - (t94 * (t60 * (((t125 * ((t17 * t53) - (x[1] * t48))) + (t127 * ((t16 * t48) - (t17 * t55)))) + (t131 * ((x[1] * t55) - (t16 * t53))))))) - ((k.c[2] * t95) + (k.c[5] * delta_sign(t95))));
+                                                                    v_tau3 := ((((((t132 + (xdd[1] * k.c[47])) * t47) + ((t0 * t52) + (k.c[35] * t67))) + (t144 * ((t144 * ((xd[0] * ((((xd[0] * ((x[1] * k.c[44]) + (x[0] * k.c[38]))) + (xd[1] * ((x[1] * k.c[42]) + (x[0] * k.c[48])))) * t47) + (((xd[2] * (t138 - t137)) * t52) - ((t139 + (x[1] * k.c[49])) * t62)))) + (xd[1] * ((x[1] * (((k.c[41] * t145) - (k.c[43] * t62)) + (k.c[26] * t64))) + (x[0] * (((k.c[45] * t145) - (k.c[49] * t62)) - (k.c[29] * t64))))))) + (((k.c[17] * (xdd[2] * t52)) + (k.c[18] * t67)) - ((t142 + t141) * t47))))) - (t61 * (t60 * (((t125 * ((x[1] * t51) - (t17 * t39))) + (t127 * ((t17 * t56) - (t16 * t51)))) + (t131 * ((t16 * t39) - (x[1] * t56))))))) - ((k.c[3] * t62) + (k.c[6] * delta_sign(t62))));
+                                                                    IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                                                                        status := DELTA_EINVAL;
+                                                                    ELSE
+                                                                        tau[0] := v_tau1;
+                                                                        tau[1] := v_tau2;
+                                                                        tau[2] := v_tau3;
+                                                                        IF with_state THEN
+                                                                            th_out[0] := delta_atan2(t14, t11);
+                                                                            th_out[1] := delta_atan2(t50, t38);
+                                                                            th_out[2] := delta_atan2(t47, t52);
+                                                                            thd_out[0] := (-t19);
+                                                                            thd_out[1] := (-t95);
+                                                                            thd_out[2] := (-t62);
+                                                                            thdd_out[0] := t25;
+                                                                            thdd_out[1] := t98;
+                                                                            thdd_out[2] := t67;
+                                                                        END_IF
+                                                                    END_IF
+                                                                END_IF
+                                                            END_IF
+                                                        END_IF
+                                                    END_IF
+                                                END_IF
+                                            END_IF
+                                        END_IF
+                                    END_IF
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_fp_tau_cartesian := status;
@@ -1393,246 +1407,256 @@ VAR
     t120, t121, t122, t123, t124, t125, t126, t127 : LREAL;
     t128, t129, t130, t131, t132, t133, t134, t135 : LREAL;
     t136, t137, t138, t139, t140, t141, t142, t143 : LREAL;
-    v_tau1, v_tau2, v_tau3, v_disc1, v_disc2, v_disc3, v_pivot1, v_pivot2 : LREAL;
-    v_pivot3, v_det_phi_x, v_passive1, v_passive2, v_passive3 : LREAL;
+    t144, t145, v_tau1, v_tau2, v_tau3, v_disc1, v_disc2, v_disc3 : LREAL;
+    v_pivot1, v_pivot2, v_pivot3, v_det_phi_x, v_passive1, v_passive2, v_passive3 : LREAL;
 END_VAR
 VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := ((xdd[2] * k.c[7]) - k.c[8]);
-t1 := (x[2] * x[2]);
-t2 := (x[0] - k.c[51]);
-t3 := (t2 * t2);
-t4 := (t1 + t3);
-t5 := (1.0 / t4);
-t6 := (x[1] * x[1]);
-t7 := (((k.c[55] + (t1 + (t6 + t3))) - k.c[11]) * k.c[56]);
-t8 := SQRT(t1);
-t9 := (t4 - (t7 * t7));
-t10 := SQRT(t9);
-t11 := (t5 * ((t2 * t7) + (t8 * t10)));
-t12 := (x[2] / t8);
-t13 := (t12 * t10);
-t14 := (t5 * ((t2 * t13) - (x[2] * t7)));
-t15 := (xdd[0] * t14);
-t16 := (x[0] + (k.c[19] - (k.c[0] * t11)));
-t17 := (x[2] + (k.c[0] * t14));
-t18 := (k.c[0] * t13);
-t19 := ((((x[1] * xd[1]) + (xd[0] * t16)) + (xd[2] * t17)) / t18);
-t20 := ((xd[0] * t14) + (xd[2] * t11));
-t21 := (xd[0] * xd[0]);
-t22 := (xd[1] * xd[1]);
-t23 := (xd[2] * xd[2]);
-t24 := ((t21 + t22) + t23);
-t25 := ((((k.c[0] * t19) * ((2.0 * t20) - (t7 * t19))) - (t24 + (((x[1] * xdd[1]) + (xdd[0] * t16)) + (xdd[2] * t17)))) / t18);
-t26 := (k.c[11] - t6);
-t27 := (1.0 / t26);
-t28 := (x[1] * 0.8660254037844386);
-t29 := (x[0] * 0.5);
-t30 := ((t28 - t29) - k.c[51]);
-t31 := (t1 + (t30 * t30));
-t32 := (1.0 / t31);
-t33 := (x[0] * (x[0] - k.c[19]));
-t34 := (t1 + k.c[58]);
-t35 := ((t33 + ((x[1] * (x[1] + k.c[57])) + t34)) * k.c[56]);
-t36 := (t31 - (t35 * t35));
-t37 := SQRT(t36);
-t38 := (t32 * ((t30 * t35) + (t8 * t37)));
-t39 := (x[1] + (k.c[22] - (k.c[23] * t38)));
-t40 := ((k.c[19] - t29) - t28);
-t41 := (t1 + (t40 * t40));
-t42 := (1.0 / t41);
-t43 := ((t33 + (t34 + (x[1] * (x[1] - k.c[57])))) * k.c[56]);
-t44 := (t41 - (t43 * t43));
-t45 := SQRT(t44);
-t46 := (t12 * t45);
-t47 := (t42 * ((t40 * t46) - (x[2] * t43)));
-t48 := (x[2] + (k.c[0] * t47));
-t49 := (t12 * t37);
-t50 := (t32 * ((t30 * t49) - (x[2] * t35)));
-t51 := (x[2] + (k.c[0] * t50));
-t52 := (t42 * ((t40 * t43) + (t8 * t45)));
-t53 := (x[1] + (k.c[21] + (k.c[23] * t52)));
-t54 := ((t39 * t48) - (t51 * t53));
-t55 := (x[0] + (k.c[24] + (k.c[25] * t52)));
-t56 := (x[0] + (k.c[24] + (k.c[25] * t38)));
-t57 := ((t51 * t55) - (t56 * t48));
-t58 := ((t56 * t53) - (t39 * t55));
-t59 := (((t16 * t54) + (x[1] * t57)) + (t17 * t58));
-t60 := (1.0 / t59);
-t61 := (k.c[0] * t46);
-t62 := ((((xd[0] * t55) + (xd[1] * t53)) + (xd[2] * t48)) / t61);
-t63 := (t52 * t62);
-t64 := (xd[2] * t52);
-t65 := (xd[0] * 0.5);
-t66 := (xd[1] * 0.8660254037844386);
-t67 := ((((k.c[0] * t62) * ((2.0 * (t64 - (t47 * (t65 + t66)))) - (t43 * t62))) - (t24 + (((xdd[0] * t55) + (xdd[1] * t53)) + (xdd[2] * t48)))) / t61);
-t68 := (t47 * t67);
-t69 := (k.c[0] * ((t62 * t63) + t68));
-t70 := (x[0] * 0.8660254037844386);
-t71 := (x[1] * 0.5);
-t72 := (t70 - t71);
-t73 := (k.c[11] - (t72 * t72));
-t74 := (1.0 / t73);
-t75 := (k.c[12] * t74);
-t76 := (t47 * t62);
-t77 := (k.c[0] * t76);
-t78 := (xd[0] + (0.5 * t77));
-t79 := (xd[0] * 0.8660254037844386);
-t80 := (xd[1] * 0.5);
-t81 := (t79 - t80);
-t82 := (t72 * t81);
-t83 := (2.0 * (t74 * t82));
-t84 := (t74 * t83);
-t85 := (k.c[12] * t84);
-t86 := (t81 * t85);
-t87 := (k.c[12] * t83);
-t88 := (xdd[0] * 0.8660254037844386);
-t89 := (xdd[1] * 0.5);
-t90 := (t86 + (t72 * ((t84 * t87) + (t74 * (k.c[12] * (2.0 * ((t82 * t84) + (t74 * ((t81 * t81) + (t72 * (t88 - t89)))))))))));
-t91 := (xd[1] + (0.8660254037844386 * t77));
-t92 := (xd[2] - (k.c[0] * t63));
-t93 := ((2.0 * t72) * ((t74 * t74) * ((k.c[12] * (((t78 * t78) + (t91 * t91)) + (t92 * t92))) - (t82 * t87))));
-t94 := (k.c[0] * t49);
-t95 := ((((xd[0] * t56) + (xd[1] * t39)) + (xd[2] * t51)) / t94);
-t96 := (t38 * t95);
-t97 := (xd[2] * t38);
-t98 := ((((k.c[0] * t95) * ((2.0 * ((t50 * (t66 - t65)) + t97)) - (t35 * t95))) - (t24 + (((xdd[0] * t56) + (xdd[1] * t39)) + (xdd[2] * t51)))) / t94);
-t99 := (t50 * t98);
-t100 := (k.c[0] * ((t95 * t96) + t99));
-t101 := ((-t70) - t71);
-t102 := (k.c[11] - (t101 * t101));
-t103 := (1.0 / t102);
-t104 := (k.c[12] * t103);
-t105 := (t50 * t95);
-t106 := (k.c[0] * t105);
-t107 := (xd[0] + (0.5 * t106));
-t108 := ((-t79) - t80);
-t109 := (t101 * t108);
-t110 := (2.0 * (t103 * t109));
-t111 := (t103 * t110);
-t112 := (k.c[12] * t111);
-t113 := (t108 * t112);
-t114 := (k.c[12] * t110);
-t115 := (t113 + (t101 * ((t111 * t114) + (t103 * (k.c[12] * (2.0 * ((t109 * t111) + (t103 * ((t108 * t108) - (t101 * (t88 + t89)))))))))));
-t116 := (xd[1] - (0.8660254037844386 * t106));
-t117 := (xd[2] - (k.c[0] * t96));
-t118 := (t113 - ((2.0 * t101) * ((t103 * t103) * ((k.c[12] * (((t107 * t107) + (t116 * t116)) + (t117 * t117))) - (t109 * t114)))));
-t119 := (t62 * t62);
-t120 := (t68 + (t52 * t119));
-t121 := (t95 * t95);
-t122 := (t38 * t121);
-t123 := (t14 * t25);
-t124 := (t19 * t19);
-t125 := (((((((2.0 * (xdd[0] - (0.5 * t69))) * t75) + ((2.0 * t78) * t85)) - (0.8660254037844386 * t90)) - (0.8660254037844386 * (t93 - t86))) + ((((((2.0 * (xdd[0] - (0.5 * t100))) * t104) + ((2.0 * t107) * t112)) + (0.8660254037844386 * t115)) - (0.8660254037844386 * t118)) + ((((xdd[0] * k.c[28]) + (k.c[27] * (t99 + (t120 + t122)))) + (k.c[9] * (t123 + (t11 * t124)))) + (t27 * (((k.c[16] * (t27 * (x[1] * (xd[0] * xd[1])))) + ((xdd[0] * k.c[13]) + (k.c[17] * t123))) - (t19 * ((k.c[14] * (t27 * (x[1] * (xd[1] * t14)))) - (k.c[17] * (t11 * t19))))))))) - h_ext[0]);
-t126 := (xdd[1] * k.c[13]);
-t127 := (((((((2.0 * (xdd[1] - (0.8660254037844386 * t69))) * t75) + ((2.0 * t91) * t85)) + (0.5 * t90)) - (0.5 * (t86 - t93))) + ((((((2.0 * (xdd[1] + (0.8660254037844386 * t100))) * t104) + ((2.0 * t116) * t112)) + (0.5 * t115)) - (0.5 * t118)) + (((xdd[1] * k.c[28]) + (k.c[30] * ((t120 - t122) - t99))) + (t27 * (t126 + (x[1] * (t27 * (((x[1] * ((-t126) - ((t27 * (x[1] * t22)) * k.c[16]))) - (k.c[13] * (t21 + t23))) - (t19 * ((k.c[18] * t19) - (k.c[14] * t20))))))))))) - h_ext[1]);
-t128 := (t52 * t67);
-t129 := (t38 * t98);
-t130 := (t11 * t25);
-t131 := (((((2.0 * (xdd[2] + (k.c[0] * (t128 - (t62 * t76))))) * t75) + ((2.0 * t92) * t85)) + ((((2.0 * (xdd[2] + (k.c[0] * (t129 - (t95 * t105))))) * t104) + ((2.0 * t117) * t112)) + (((xdd[2] * k.c[28]) + (k.c[31] + (k.c[32] * ((((((t47 * t119) - t128) + (t50 * t121)) - t129) + (t14 * t124)) - t130)))) + (t27 * (((k.c[16] * (t27 * (x[1] * (xd[1] * xd[2])))) + ((xdd[2] * k.c[13]) + (k.c[17] * t130))) - (t19 * ((k.c[17] * (t14 * t19)) + (k.c[14] * (t27 * (x[1] * (xd[1] * t11))))))))))) - h_ext[2]);
-t132 := (xdd[0] * k.c[33]);
-t133 := (k.c[11] - (0.7499999999999999 * (x[0] * x[0])));
-t134 := (x[1] * 0.25);
-t135 := (1.0 / (t133 - (x[1] * (t134 + t70))));
-t136 := (x[1] * k.c[29]);
-t137 := (x[0] * k.c[36]);
-t138 := (x[0] * k.c[37]);
-t139 := (xd[1] * t50);
-t140 := (xdd[1] * k.c[29]);
-t141 := (xdd[0] * k.c[26]);
-t142 := (1.0 / (t133 + (x[1] * (t70 - t134))));
-t143 := (xd[1] * t47);
-v_tau1 := (((((t0 * t11) + ((k.c[7] * t15) + (k.c[10] * t25))) + (t27 * ((xd[1] * (x[1] * (t27 * ((k.c[14] * t20) - (k.c[15] * t19))))) + ((k.c[17] * (t15 + (xdd[2] * t11))) + (k.c[18] * t25))))) - (t18 * (t60 * (((t54 * t125) + (t57 * t127)) + (t58 * t131))))) - ((k.c[1] * t19) + (k.c[4] * delta_sign(t19))));
-v_tau2 := ((((((t132 + (xdd[1] * k.c[34])) * t50) + ((t0 * t38) + (k.c[35] * t98))) + (t135 * ((t135 * ((xd[0] * ((((xd[0] * ((x[1] * k.c[41]) + (x[0] * k.c[38]))) + (xd[1] * ((x[1] * k.c[42]) + (x[0] * k.c[39])))) * t50) + (((xd[2] * (t136 + t137)) * t38) - (((x[1] * k.c[40]) + t138) * t95)))) + (xd[1] * ((x[1] * (((k.c[44] * t139) - (k.c[43] * t95)) + (k.c[26] * t97))) + (x[0] * (((k.c[45] * t139) - (k.c[40] * t95)) + (k.c[29] * t97))))))) + (((t140 - t141) * t50) + ((k.c[17] * (xdd[2] * t38)) + (k.c[18] * t98)))))) - (t94 * (t60 * (((((t17 * t53) - (x[1] * t48)) * t125) + (((t16 * t48) - (t17 * t55)) * t127)) + (((x[1] * t55) - (t16 * t53)) * t131))))) - ((k.c[2] * t95) + (k.c[5] * delta_sign(t95))));
-v_tau3 := ((((((t132 + (xdd[1] * k.c[47])) * t47) + ((t0 * t52) + (k.c[35] * t67))) + (t142 * ((t142 * ((xd[0] * ((((xd[0] * ((x[1] * k.c[44]) + (x[0] * k.c[38]))) + (xd[1] * ((x[1] * k.c[42]) + (x[0] * k.c[48])))) * t47) + (((xd[2] * (t137 - t136)) * t52) - ((t138 + (x[1] * k.c[49])) * t62)))) + (xd[1] * ((x[1] * (((k.c[41] * t143) - (k.c[43] * t62)) + (k.c[26] * t64))) + (x[0] * (((k.c[45] * t143) - (k.c[49] * t62)) - (k.c[29] * t64))))))) + (((k.c[17] * (xdd[2] * t52)) + (k.c[18] * t67)) - ((t141 + t140) * t47))))) - (t61 * (t60 * (((((x[1] * t51) - (t17 * t39)) * t125) + (((t17 * t56) - (t16 * t51)) * t127)) + (((t16 * t39) - (x[1] * t56)) * t131))))) - ((k.c[3] * t62) + (k.c[6] * delta_sign(t62))));
-v_disc1 := t9;
-v_disc2 := t36;
-v_disc3 := t44;
-v_pivot1 := t18;
-v_pivot2 := t94;
-v_pivot3 := t61;
-v_det_phi_x := t59;
-v_passive1 := t26;
-v_passive2 := t102;
-v_passive3 := t73;
-IF NOT (v_disc1 >= k.c[87]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_disc2 >= k.c[87]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_disc3 >= k.c[87]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot1) > k.c[88]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot2) > k.c[88]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot3) > k.c[88]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive1 > k.c[85]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive2 > k.c[85]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive3 > k.c[85]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+IF NOT (delta_bounded3(x) AND delta_bounded3(xd) AND delta_bounded3(xdd) AND delta_bounded3(h_ext)) THEN
     status := DELTA_EINVAL;
 ELSE
-    tau[0] := v_tau1;
-    tau[1] := v_tau2;
-    tau[2] := v_tau3;
-    IF with_state THEN
-        th_out[0] := delta_atan2(t14, t11);
-        th_out[1] := delta_atan2(t50, t38);
-        th_out[2] := delta_atan2(t47, t52);
-        thd_out[0] := (-t19);
-        thd_out[1] := (-t95);
-        thd_out[2] := (-t62);
-        thdd_out[0] := t25;
-        thdd_out[1] := t98;
-        thdd_out[2] := t67;
+    t1 := (x[2] * x[2]);
+    t2 := (x[0] - k.c[51]);
+    t3 := (t2 * t2);
+    t4 := (t1 + t3);
+    t6 := (x[1] * x[1]);
+    t7 := (((k.c[55] + (t1 + (t6 + t3))) - k.c[11]) * k.c[56]);
+    t9 := (t4 - (t7 * t7));
+    v_disc1 := t9;
+    IF NOT (v_disc1 >= k.c[87]) THEN
+        status := DELTA_EUNREACHABLE;
+    ELSE
+        t28 := (x[1] * 0.8660254037844386);
+        t29 := (x[0] * 0.5);
+        t30 := ((t28 - t29) - k.c[51]);
+        t31 := (t1 + (t30 * t30));
+        t33 := (x[0] * (x[0] - k.c[19]));
+        t34 := (t1 + k.c[58]);
+        t35 := ((t33 + ((x[1] * (x[1] + k.c[57])) + t34)) * k.c[56]);
+        t36 := (t31 - (t35 * t35));
+        v_disc2 := t36;
+        IF NOT (v_disc2 >= k.c[87]) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t40 := ((k.c[19] - t29) - t28);
+            t41 := (t1 + (t40 * t40));
+            t43 := ((t33 + (t34 + (x[1] * (x[1] - k.c[57])))) * k.c[56]);
+            t44 := (t41 - (t43 * t43));
+            v_disc3 := t44;
+            IF NOT (v_disc3 >= k.c[87]) THEN
+                status := DELTA_EUNREACHABLE;
+            ELSE
+                t8 := SQRT(t1);
+                IF NOT (t8 <> 0.0) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t12 := (x[2] / t8);
+                    IF NOT (t9 >= 0.0) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t10 := SQRT(t9);
+                        t13 := (t12 * t10);
+                        t18 := (k.c[0] * t13);
+                        v_pivot1 := t18;
+                        IF NOT (ABS(v_pivot1) > k.c[88]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            IF NOT (t36 >= 0.0) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t37 := SQRT(t36);
+                                t49 := (t12 * t37);
+                                t94 := (k.c[0] * t49);
+                                v_pivot2 := t94;
+                                IF NOT (ABS(v_pivot2) > k.c[88]) THEN
+                                    status := DELTA_ESINGULAR;
+                                ELSE
+                                    IF NOT (t44 >= 0.0) THEN
+                                        status := DELTA_ESINGULAR;
+                                    ELSE
+                                        t45 := SQRT(t44);
+                                        t46 := (t12 * t45);
+                                        t61 := (k.c[0] * t46);
+                                        v_pivot3 := t61;
+                                        IF NOT (ABS(v_pivot3) > k.c[88]) THEN
+                                            status := DELTA_ESINGULAR;
+                                        ELSE
+                                            t5 := (1.0 / t4);
+                                            t11 := (t5 * ((t2 * t7) + (t8 * t10)));
+                                            t16 := (x[0] + (k.c[19] - (k.c[0] * t11)));
+                                            t32 := (1.0 / t31);
+                                            t38 := (t32 * ((t30 * t35) + (t8 * t37)));
+                                            t39 := (x[1] + (k.c[22] - (k.c[23] * t38)));
+                                            t42 := (1.0 / t41);
+                                            t47 := (t42 * ((t40 * t46) - (x[2] * t43)));
+                                            t48 := (x[2] + (k.c[0] * t47));
+                                            t50 := (t32 * ((t30 * t49) - (x[2] * t35)));
+                                            t51 := (x[2] + (k.c[0] * t50));
+                                            t52 := (t42 * ((t40 * t43) + (t8 * t45)));
+                                            t53 := (x[1] + (k.c[21] + (k.c[23] * t52)));
+                                            t54 := ((t39 * t48) - (t51 * t53));
+                                            t55 := (x[0] + (k.c[24] + (k.c[25] * t52)));
+                                            t56 := (x[0] + (k.c[24] + (k.c[25] * t38)));
+                                            t57 := ((t51 * t55) - (t56 * t48));
+                                            t14 := (t5 * ((t2 * t13) - (x[2] * t7)));
+                                            t17 := (x[2] + (k.c[0] * t14));
+                                            t58 := ((t56 * t53) - (t39 * t55));
+                                            t59 := (((t16 * t54) + (x[1] * t57)) + (t17 * t58));
+                                            v_det_phi_x := t59;
+                                            IF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
+                                                status := DELTA_ESINGULAR;
+                                            ELSE
+                                                t26 := (k.c[11] - t6);
+                                                v_passive1 := t26;
+                                                IF NOT (v_passive1 > k.c[85]) THEN
+                                                    status := DELTA_ESINGULAR;
+                                                ELSE
+                                                    t70 := (x[0] * 0.8660254037844386);
+                                                    t71 := (x[1] * 0.5);
+                                                    t101 := ((-t70) - t71);
+                                                    t102 := (k.c[11] - (t101 * t101));
+                                                    v_passive2 := t102;
+                                                    IF NOT (v_passive2 > k.c[85]) THEN
+                                                        status := DELTA_ESINGULAR;
+                                                    ELSE
+                                                        t72 := (t70 - t71);
+                                                        t73 := (k.c[11] - (t72 * t72));
+                                                        v_passive3 := t73;
+                                                        IF NOT (v_passive3 > k.c[85]) THEN
+                                                            status := DELTA_ESINGULAR;
+                                                        ELSE
+                                                            t0 := ((xdd[2] * k.c[7]) - k.c[8]);
+                                                            t15 := (xdd[0] * t14);
+                                                            t19 := ((((x[1] * xd[1]) + (xd[0] * t16)) + (xd[2] * t17)) / t18);
+                                                            t20 := ((xd[0] * t14) + (xd[2] * t11));
+                                                            t21 := (xd[0] * xd[0]);
+                                                            t22 := (xd[1] * xd[1]);
+                                                            t23 := (xd[2] * xd[2]);
+                                                            t24 := ((t21 + t22) + t23);
+                                                            t25 := ((((k.c[0] * t19) * ((2.0 * t20) - (t7 * t19))) - (t24 + (((x[1] * xdd[1]) + (xdd[0] * t16)) + (xdd[2] * t17)))) / t18);
+                                                            t27 := (1.0 / t26);
+                                                            t60 := (1.0 / t59);
+                                                            t62 := ((((xd[0] * t55) + (xd[1] * t53)) + (xd[2] * t48)) / t61);
+                                                            t63 := (t52 * t62);
+                                                            t64 := (xd[2] * t52);
+                                                            t65 := (xd[0] * 0.5);
+                                                            t66 := (xd[1] * 0.8660254037844386);
+                                                            t67 := ((((k.c[0] * t62) * ((2.0 * (t64 - (t47 * (t65 + t66)))) - (t43 * t62))) - (t24 + (((xdd[0] * t55) + (xdd[1] * t53)) + (xdd[2] * t48)))) / t61);
+                                                            t68 := (t47 * t67);
+                                                            t69 := (k.c[0] * ((t62 * t63) + t68));
+                                                            t74 := (1.0 / t73);
+                                                            t75 := (k.c[12] * t74);
+                                                            t76 := (t47 * t62);
+                                                            t77 := (k.c[0] * t76);
+                                                            t78 := (xd[0] + (0.5 * t77));
+                                                            t79 := (xd[0] * 0.8660254037844386);
+                                                            t80 := (xd[1] * 0.5);
+                                                            t81 := (t79 - t80);
+                                                            t82 := (t72 * t81);
+                                                            t83 := (2.0 * (t74 * t82));
+                                                            t84 := (t74 * t83);
+                                                            t85 := (k.c[12] * t84);
+                                                            t86 := (t81 * t85);
+                                                            t87 := (k.c[12] * t83);
+                                                            t88 := (xdd[0] * 0.8660254037844386);
+                                                            t89 := (xdd[1] * 0.5);
+                                                            t90 := (t86 + (t72 * ((t84 * t87) + (t74 * (k.c[12] * (2.0 * ((t82 * t84) + (t74 * ((t81 * t81) + (t72 * (t88 - t89)))))))))));
+                                                            t91 := (xd[1] + (0.8660254037844386 * t77));
+                                                            t92 := (xd[2] - (k.c[0] * t63));
+                                                            t93 := ((2.0 * t72) * ((t74 * t74) * ((k.c[12] * (((t78 * t78) + (t91 * t91)) + (t92 * t92))) - (t82 * t87))));
+                                                            t95 := ((((xd[0] * t56) + (xd[1] * t39)) + (xd[2] * t51)) / t94);
+                                                            t96 := (t38 * t95);
+                                                            t97 := (xd[2] * t38);
+                                                            t98 := ((((k.c[0] * t95) * ((2.0 * ((t50 * (t66 - t65)) + t97)) - (t35 * t95))) - (t24 + (((xdd[0] * t56) + (xdd[1] * t39)) + (xdd[2] * t51)))) / t94);
+                                                            t99 := (t50 * t98);
+                                                            t100 := (k.c[0] * ((t95 * t96) + t99));
+                                                            t103 := (1.0 / t102);
+                                                            t104 := (k.c[12] * t103);
+                                                            t105 := (t50 * t95);
+                                                            t106 := (k.c[0] * t105);
+                                                            t107 := (xd[0] + (0.5 * t106));
+                                                            t108 := ((-t79) - t80);
+                                                            t109 := (t101 * t108);
+                                                            t110 := (2.0 * (t103 * t109));
+                                                            t111 := (t103 * t110);
+                                                            t112 := (k.c[12] * t111);
+                                                            t113 := (t108 * t112);
+                                                            t114 := (k.c[12] * t110);
+                                                            t115 := (t113 + (t101 * ((t111 * t114) + (t103 * (k.c[12] * (2.0 * ((t109 * t111) + (t103 * ((t108 * t108) - (t101 * (t88 + t89)))))))))));
+                                                            t116 := (xd[1] - (0.8660254037844386 * t106));
+                                                            t117 := (xd[2] - (k.c[0] * t96));
+                                                            t118 := (t113 - ((2.0 * t101) * ((t103 * t103) * ((k.c[12] * (((t107 * t107) + (t116 * t116)) + (t117 * t117))) - (t109 * t114)))));
+                                                            t119 := (t62 * t62);
+                                                            t120 := (t68 + (t52 * t119));
+                                                            t121 := (t95 * t95);
+                                                            t122 := (t38 * t121);
+                                                            t123 := (t14 * t25);
+                                                            t124 := (t19 * t19);
+                                                            t125 := (((((((2.0 * (xdd[0] - (0.5 * t69))) * t75) + ((2.0 * t78) * t85)) - (0.8660254037844386 * t90)) - (0.8660254037844386 * (t93 - t86))) + ((((((2.0 * (xdd[0] - (0.5 * t100))) * t104) + ((2.0 * t107) * t112)) + (0.8660254037844386 * t115)) - (0.8660254037844386 * t118)) + ((((xdd[0] * k.c[28]) + (k.c[27] * (t99 + (t120 + t122)))) + (k.c[9] * (t123 + (t11 * t124)))) + (t27 * (((k.c[16] * (t27 * (x[1] * (xd[0] * xd[1])))) + ((xdd[0] * k.c[13]) + (k.c[17] * t123))) - (t19 * ((k.c[14] * (t27 * (x[1] * (xd[1] * t14)))) - (k.c[17] * (t11 * t19))))))))) - h_ext[0]);
+                                                            t126 := (xdd[1] * k.c[13]);
+                                                            t127 := (((((((2.0 * (xdd[1] - (0.8660254037844386 * t69))) * t75) + ((2.0 * t91) * t85)) + (0.5 * t90)) - (0.5 * (t86 - t93))) + ((((((2.0 * (xdd[1] + (0.8660254037844386 * t100))) * t104) + ((2.0 * t116) * t112)) + (0.5 * t115)) - (0.5 * t118)) + (((xdd[1] * k.c[28]) + (k.c[30] * ((t120 - t122) - t99))) + (t27 * (t126 + (x[1] * (t27 * (((x[1] * ((-t126) - ((t27 * (x[1] * t22)) * k.c[16]))) - (k.c[13] * (t21 + t23))) - (t19 * ((k.c[18] * t19) - (k.c[14] * t20))))))))))) - h_ext[1]);
+                                                            t128 := (t52 * t67);
+                                                            t129 := (t38 * t98);
+                                                            t130 := (t11 * t25);
+                                                            t131 := (((((2.0 * (xdd[2] + (k.c[0] * (t128 - (t62 * t76))))) * t75) + ((2.0 * t92) * t85)) + ((((2.0 * (xdd[2] + (k.c[0] * (t129 - (t95 * t105))))) * t104) + ((2.0 * t117) * t112)) + (((xdd[2] * k.c[28]) + (k.c[31] + (k.c[32] * ((((((t47 * t119) - t128) + (t50 * t121)) - t129) + (t14 * t124)) - t130)))) + (t27 * (((k.c[16] * (t27 * (x[1] * (xd[1] * xd[2])))) + ((xdd[2] * k.c[13]) + (k.c[17] * t130))) - (t19 * ((k.c[17] * (t14 * t19)) + (k.c[14] * (t27 * (x[1] * (xd[1] * t11))))))))))) - h_ext[2]);
+                                                            t132 := (xdd[0] * k.c[33]);
+                                                            t133 := (k.c[11] - (0.7499999999999999 * (x[0] * x[0])));
+                                                            t134 := (x[1] * 0.25);
+                                                            t135 := (t133 - (x[1] * (t134 + t70)));
+                                                            IF NOT (t135 <> 0.0) THEN
+                                                                status := DELTA_ESINGULAR;
+                                                            ELSE
+                                                                t136 := (1.0 / t135);
+                                                                t137 := (x[1] * k.c[29]);
+                                                                t138 := (x[0] * k.c[36]);
+                                                                t139 := (x[0] * k.c[37]);
+                                                                t140 := (xd[1] * t50);
+                                                                t141 := (xdd[1] * k.c[29]);
+                                                                t142 := (xdd[0] * k.c[26]);
+                                                                t143 := (t133 + (x[1] * (t70 - t134)));
+                                                                IF NOT (t143 <> 0.0) THEN
+                                                                    status := DELTA_ESINGULAR;
+                                                                ELSE
+                                                                    t144 := (1.0 / t143);
+                                                                    t145 := (xd[1] * t47);
+                                                                    v_tau1 := (((((t0 * t11) + ((k.c[7] * t15) + (k.c[10] * t25))) + (t27 * ((xd[1] * (x[1] * (t27 * ((k.c[14] * t20) - (k.c[15] * t19))))) + ((k.c[17] * (t15 + (xdd[2] * t11))) + (k.c[18] * t25))))) - (t18 * (t60 * (((t54 * t125) + (t57 * t127)) + (t58 * t131))))) - ((k.c[1] * t19) + (k.c[4] * delta_sign(t19))));
+                                                                    v_tau2 := ((((((t132 + (xdd[1] * k.c[34])) * t50) + ((t0 * t38) + (k.c[35] * t98))) + (t136 * ((t136 * ((xd[0] * ((((xd[0] * ((x[1] * k.c[41]) + (x[0] * k.c[38]))) + (xd[1] * ((x[1] * k.c[42]) + (x[0] * k.c[39])))) * t50) + (((xd[2] * (t137 + t138)) * t38) - (((x[1] * k.c[40]) + t139) * t95)))) + (xd[1] * ((x[1] * (((k.c[44] * t140) - (k.c[43] * t95)) + (k.c[26] * t97))) + (x[0] * (((k.c[45] * t140) - (k.c[40] * t95)) + (k.c[29] * t97))))))) + (((t141 - t142) * t50) + ((k.c[17] * (xdd[2] * t38)) + (k.c[18] * t98)))))) - (t94 * (t60 * (((((t17 * t53) - (x[1] * t48)) * t125) + (((t16 * t48) - (t17 * t55)) * t127)) + (((x[1] * t55) - (t16 * t53)) * t131))))) - ((k.c[2] * t95) + (k.c[5] * delta_sign(t95))));
+                                                                    v_tau3 := ((((((t132 + (xdd[1] * k.c[47])) * t47) + ((t0 * t52) + (k.c[35] * t67))) + (t144 * ((t144 * ((xd[0] * ((((xd[0] * ((x[1] * k.c[44]) + (x[0] * k.c[38]))) + (xd[1] * ((x[1] * k.c[42]) + (x[0] * k.c[48])))) * t47) + (((xd[2] * (t138 - t137)) * t52) - ((t139 + (x[1] * k.c[49])) * t62)))) + (xd[1] * ((x[1] * (((k.c[41] * t145) - (k.c[43] * t62)) + (k.c[26] * t64))) + (x[0] * (((k.c[45] * t145) - (k.c[49] * t62)) - (k.c[29] * t64))))))) + (((k.c[17] * (xdd[2] * t52)) + (k.c[18] * t67)) - ((t142 + t141) * t47))))) - (t61 * (t60 * (((((x[1] * t51) - (t17 * t39)) * t125) + (((t17 * t56) - (t16 * t51)) * t127)) + (((t16 * t39) - (x[1] * t56)) * t131))))) - ((k.c[3] * t62) + (k.c[6] * delta_sign(t62))));
+                                                                    IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                                                                        status := DELTA_EINVAL;
+                                                                    ELSE
+                                                                        tau[0] := v_tau1;
+                                                                        tau[1] := v_tau2;
+                                                                        tau[2] := v_tau3;
+                                                                        IF with_state THEN
+                                                                            th_out[0] := delta_atan2(t14, t11);
+                                                                            th_out[1] := delta_atan2(t50, t38);
+                                                                            th_out[2] := delta_atan2(t47, t52);
+                                                                            thd_out[0] := (-t19);
+                                                                            thd_out[1] := (-t95);
+                                                                            thd_out[2] := (-t62);
+                                                                            thdd_out[0] := t25;
+                                                                            thdd_out[1] := t98;
+                                                                            thdd_out[2] := t67;
+                                                                        END_IF
+                                                                    END_IF
+                                                                END_IF
+                                                            END_IF
+                                                        END_IF
+                                                    END_IF
+                                                END_IF
+                                            END_IF
+                                        END_IF
+                                    END_IF
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_fp_tau_cartesian_ext := status;
@@ -1684,329 +1708,340 @@ VAR
     t208, t209, t210, t211, t212, t213, t214, t215 : LREAL;
     t216, t217, t218, t219, t220, t221, t222, t223 : LREAL;
     t224, t225, t226, t227, t228, t229, t230, t231 : LREAL;
-    t232, t233, v_acc1, v_acc2, v_acc3, v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
-    v_pd1, v_pd2, v_pd3, v_passive1, v_passive2, v_passive3 : LREAL;
+    t232, t233, t234, t235, t236, t237, v_acc1, v_acc2 : LREAL;
+    v_acc3, v_gram_z, v_fk_disc, v_det_phi_x, v_pd1, v_pd2, v_pd3, v_passive1 : LREAL;
+    v_passive2, v_passive3 : LREAL;
 END_VAR
 VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[2]);
-t3 := COS(th[2]);
-t4 := (k.c[21] + (t3 * k.c[23]));
-t5 := SIN(th[1]);
-t6 := COS(th[1]);
-t7 := (t6 * k.c[25]);
-t8 := (k.c[0] * t1);
-t9 := (k.c[52] - t8);
-t10 := (k.c[21] + (t6 * k.c[23]));
-t11 := (t3 * k.c[25]);
-t12 := (t9 - t11);
-t13 := ((t4 * (t7 - t9)) - (t10 * t12));
-t14 := (k.c[0] * (t0 - t2));
-t15 := (k.c[0] * (t0 - t5));
-t16 := ((t10 * t14) + (t4 * t15));
-t17 := (0.5 / t13);
-t18 := (t9 - t7);
-t19 := (((t18 * t18) + (t10 * t10)) + (t15 * t15));
-t20 := (((t12 * t12) + (t4 * t4)) + (t14 * t14));
-t21 := (t17 * (-((t4 * t19) + (t10 * t20))));
-t22 := ((t15 * t12) - (t18 * t14));
-t23 := (t17 * ((t18 * t20) - (t12 * t19)));
-t24 := ((t16 * t21) + (t22 * t23));
-t25 := (t13 * t13);
-t26 := (((t16 * t16) + (t22 * t22)) + t25);
-t27 := ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k.c[11])));
-t28 := (delta_sign(t13) * SQRT(t27));
-t29 := (t28 * (1.0 / t27));
-t30 := ((t24 + t28) * (1.0 / t26));
-t31 := (t16 * t30);
-t32 := (t23 - (t22 * t30));
-t33 := ((t4 * (t31 - t21)) - (t12 * t32));
-t34 := (t21 - t31);
-t35 := ((t18 * t32) - (t10 * t34));
-t36 := ((t13 - t33) - t35);
-t37 := (t13 * t30);
-t38 := ((t12 * t37) + (t14 * t34));
-t39 := ((t15 * t34) + (t18 * t37));
-t40 := ((t22 + t38) - t39);
-t41 := ((t0 * t34) - (t1 * t37));
-t42 := (k.c[0] * t29);
-t43 := (t41 * t42);
-t44 := (thd[0] * t43);
-t45 := (t32 - t10);
-t46 := (t34 - t18);
-t47 := ((0.8660254037844386 * t45) - (0.5 * t46));
-t48 := (t37 + t15);
-t49 := ((t5 * t47) - (t6 * t48));
-t50 := (t49 * t42);
-t51 := (thd[1] * t50);
-t52 := (t34 - t12);
-t53 := (t4 + t32);
-t54 := (((-0.5) * t52) - (0.8660254037844386 * t53));
-t55 := (t37 + t14);
-t56 := ((t2 * t54) - (t3 * t55));
-t57 := (t56 * t42);
-t58 := (thd[2] * t57);
-t59 := (((t40 * t44) - (t38 * t51)) + (t39 * t58));
-t60 := (t59 * t59);
-t61 := ((t14 * t32) - (t4 * t37));
-t62 := ((t10 * t37) + (t15 * t32));
-t63 := ((t16 - t61) + t62);
-t64 := (((t63 * t44) + (t61 * t51)) - (t62 * t58));
-t65 := (t64 * t64);
-t66 := (((t36 * t44) + (t33 * t51)) + (t35 * t58));
-t67 := (t66 * t66);
-t68 := ((t60 + t65) + t67);
-t69 := ((t1 * t66) + (t0 * t64));
-t70 := (thd[0] * ((2.0 * t69) + (thd[0] * ((k.c[0] + (t1 * t34)) + (t0 * t37)))));
-t71 := (t68 + (k.c[0] * t70));
-t72 := (t6 * t66);
-t73 := (0.8660254037844386 * t59);
-t74 := (0.5 * t64);
-t75 := (thd[1] * ((2.0 * (t72 + (t5 * (t73 - t74)))) + (thd[1] * ((k.c[0] + (t6 * t47)) + (t5 * t48)))));
-t76 := (t68 + (k.c[0] * t75));
-t77 := (t3 * t66);
-t78 := (thd[2] * ((2.0 * (t77 - (t2 * (t74 + t73)))) + (thd[2] * ((k.c[0] + (t3 * t54)) + (t2 * t55)))));
-t79 := (t68 + (k.c[0] * t78));
-t80 := (t29 * (((t36 * t71) + (t33 * t76)) + (t35 * t79)));
-t81 := ((k.c[7] * t80) - k.c[8]);
-t82 := (t29 * (((t63 * t71) + (t61 * t76)) - (t62 * t79)));
-t83 := (t0 * t82);
-t84 := (k.c[11] - (t32 * t32));
-t85 := (1.0 / t84);
-t86 := (thd[2] * t2);
-t87 := (t64 - (t86 * k.c[25]));
-t88 := (t59 - (t86 * k.c[23]));
-t89 := ((0.8660254037844386 * t87) - (0.5 * t88));
-t90 := ((k.c[51] + t8) + t34);
-t91 := (0.5 * t53);
-t92 := ((0.8660254037844386 * ((k.c[24] + t11) + t90)) - t91);
-t93 := (2.0 * t92);
-t94 := (1.0 / (k.c[11] - (t92 * t92)));
-t95 := (t94 * t94);
-t96 := ((t89 * t93) * t95);
-t97 := (k.c[12] * t96);
-t98 := (k.c[12] * t94);
-t99 := (thd[2] * thd[2]);
-t100 := (t3 * t99);
-t101 := (t82 - (k.c[25] * t100));
-t102 := (t92 * t89);
-t103 := (k.c[12] * (2.0 * (t94 * t102)));
-t104 := (t89 * (t94 * t103));
-t105 := (t29 * (((t40 * t71) - (t38 * t76)) + (t39 * t79)));
-t106 := (t105 - (t100 * k.c[23]));
-t107 := (t104 + (t92 * ((t96 * t103) + (t94 * (k.c[12] * (2.0 * ((t102 * t96) + (t94 * ((t89 * t89) + (t92 * ((0.8660254037844386 * t101) - (0.5 * t106))))))))))));
-t108 := ((k.c[0] * (thd[2] * t3)) + t66);
-t109 := (t93 * (t95 * ((k.c[12] * (((t87 * t87) + (t88 * t88)) + (t108 * t108))) - (t102 * t103))));
-t110 := (thd[1] * t5);
-t111 := (t64 - (t110 * k.c[25]));
-t112 := ((t110 * k.c[23]) + t59);
-t113 := (((-0.8660254037844386) * t111) - (0.5 * t112));
-t114 := (0.5 * t45);
-t115 := (((-0.8660254037844386) * ((k.c[24] + t7) + t90)) - t114);
-t116 := (2.0 * t115);
-t117 := (1.0 / (k.c[11] - (t115 * t115)));
-t118 := (t117 * t117);
-t119 := ((t113 * t116) * t118);
-t120 := (k.c[12] * t119);
-t121 := (k.c[12] * t117);
-t122 := (thd[1] * thd[1]);
-t123 := (t6 * t122);
-t124 := (t82 - (k.c[25] * t123));
-t125 := (t115 * t113);
-t126 := (k.c[12] * (2.0 * (t117 * t125)));
-t127 := (t113 * (t117 * t126));
-t128 := ((t123 * k.c[23]) + t105);
-t129 := (t127 + (t115 * ((t119 * t126) + (t117 * (k.c[12] * (2.0 * ((t125 * t119) + (t117 * ((t113 * t113) + (t115 * (((-0.8660254037844386) * t124) - (0.5 * t128))))))))))));
-t130 := ((k.c[0] * (thd[1] * t6)) + t66);
-t131 := (t127 - (t116 * (t118 * ((k.c[12] * (((t111 * t111) + (t112 * t112)) + (t130 * t130))) - (t125 * t126)))));
-t132 := (thd[0] * thd[0]);
-t133 := ((((((2.0 * t87) * t97) + (t98 * (2.0 * t101))) - (0.8660254037844386 * t107)) - (0.8660254037844386 * (t109 - t104))) + ((((((2.0 * t111) * t120) + (t121 * (2.0 * t124))) + (0.8660254037844386 * t129)) - (0.8660254037844386 * t131)) + (((k.c[9] * (t1 * t132)) + ((k.c[27] * (t100 + t123)) + (k.c[28] * t82))) + (t85 * ((thd[0] * (((thd[0] * t1) * k.c[17]) + (k.c[14] * (t85 * (t32 * (t0 * t59)))))) + ((k.c[16] * (t85 * (t32 * (t64 * t59)))) + (k.c[13] * t82)))))));
-t134 := (k.c[13] * t105);
-t135 := ((((((2.0 * t88) * t97) + (t98 * (2.0 * t106))) + (0.5 * t107)) - (0.5 * (t104 - t109))) + ((((((2.0 * t112) * t120) + (t121 * (2.0 * t128))) + (0.5 * t129)) - (0.5 * t131)) + (((k.c[30] * (t100 - t123)) + (k.c[28] * t105)) + (t85 * (t134 + (t32 * (t85 * (((t32 * ((-t134) - (k.c[16] * (t85 * (t32 * t60))))) - (k.c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k.c[18]) + (k.c[14] * t69)))))))))));
-t136 := ((((2.0 * t108) * t97) + (t98 * (2.0 * (t80 - (k.c[0] * (thd[2] * t86)))))) + ((((2.0 * t130) * t120) + (t121 * (2.0 * (t80 - (k.c[0] * (thd[1] * t110)))))) + (((k.c[31] + (k.c[32] * ((t0 * t132) + ((t2 * t99) + (t5 * t122))))) + (k.c[28] * t80)) + (t85 * ((thd[0] * ((k.c[14] * (t85 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k.c[17]))) + ((k.c[16] * (t85 * (t32 * (t59 * t66)))) + (k.c[13] * t80)))))));
-t137 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((((t1 * t81) + (k.c[7] * t83)) + (t85 * ((t59 * (t32 * (t85 * ((thd[0] * k.c[15]) + (k.c[14] * t69))))) + (k.c[17] * (t83 + (t1 * t80)))))) + (t43 * (((t63 * t133) + (t40 * t135)) + (t36 * t136))))));
-t138 := (t36 * t43);
-t139 := (2.0 * (t121 * t138));
-t140 := (k.c[17] * t85);
-t141 := (t85 * t138);
-t142 := (2.0 * (t98 * t138));
-t143 := (t29 * (t139 + (((((t1 * t140) + (k.c[13] * t141)) + (t1 * k.c[7])) + (k.c[28] * t138)) + t142)));
-t144 := (t40 * t43);
-t145 := (t63 * t43);
-t146 := (0.8660254037844386 * t145);
-t147 := (0.5 * t144);
-t148 := (t115 * (t117 * (2.0 * (k.c[12] * (t117 * (t115 * (t146 + t147)))))));
-t149 := ((2.0 * (t121 * t144)) - (0.5 * t148));
-t150 := (t85 * t144);
-t151 := (2.0 * (t98 * t144));
-t152 := (t92 * (t94 * (2.0 * (k.c[12] * (t94 * (t92 * (t147 - t146)))))));
-t153 := (0.5 * t152);
-t154 := (t29 * (t149 + (((k.c[13] * (t150 - (t32 * (t85 * (t32 * t150))))) + (k.c[28] * t144)) + (t151 - t153))));
-t155 := (2.0 * (t121 * t145));
-t156 := (0.8660254037844386 * t148);
-t157 := (t85 * t145);
-t158 := ((2.0 * (t98 * t145)) + (0.8660254037844386 * t152));
-t159 := (t29 * ((t155 - t156) + ((((k.c[13] * t157) + (t0 * (k.c[7] + t140))) + (k.c[28] * t145)) + t158)));
-t160 := (k.c[32] * t138);
-t161 := (((k.c[10] + ((t41 * (k.c[0] * (((t36 * t143) + (t40 * t154)) + (t63 * t159)))) + (k.c[18] * t85))) + (t1 * ((k.c[17] * t141) - t160))) + (t0 * ((k.c[17] * t157) + (k.c[9] * t145))));
-t162 := (1.0 / t161);
-t163 := (k.c[27] * t145);
-t164 := (k.c[30] * t144);
-t165 := (((t49 * (k.c[0] * (((t33 * t143) - (t38 * t154)) + (t61 * t159)))) + (t6 * ((k.c[0] * t139) - t160))) + (t5 * ((t163 - t164) + (k.c[0] * ((0.8660254037844386 * t149) + (0.5 * (t156 - t155)))))));
-t166 := (t165 * t162);
-t167 := (t33 * t50);
-t168 := (2.0 * (t121 * t167));
-t169 := (k.c[11] - (0.7499999999999999 * (t90 * t90)));
-t170 := (0.25 * t32);
-t171 := (0.8660254037844386 * t90);
-t172 := (1.0 / (t169 - (t32 * (t170 + t171))));
-t173 := (2.0 * (t98 * t167));
-t174 := (t29 * (t168 + (((((t6 * (k.c[17] * t172)) + (k.c[13] * (t85 * t167))) + (t6 * k.c[7])) + (k.c[28] * t167)) + t173)));
-t175 := (-t38);
-t176 := (t175 * t50);
-t177 := (t61 * t50);
-t178 := (0.8660254037844386 * t177);
-t179 := (0.5 * t176);
-t180 := (t115 * (t117 * (2.0 * (k.c[12] * (t117 * (t115 * (t178 + t179)))))));
-t181 := ((2.0 * (t121 * t176)) - (0.5 * t180));
-t182 := (t5 * t172);
-t183 := (t85 * t176);
-t184 := (2.0 * (t98 * t176));
-t185 := (t92 * (t94 * (2.0 * (k.c[12] * (t94 * (t92 * (t179 - t178)))))));
-t186 := (0.5 * t185);
-t187 := (t29 * (t181 + (((((k.c[29] * t182) + (k.c[13] * (t183 - (t32 * (t85 * (t32 * t183)))))) + (t5 * k.c[34])) + (k.c[28] * t176)) + (t184 - t186))));
-t188 := (2.0 * (t121 * t177));
-t189 := (0.8660254037844386 * t180);
-t190 := ((2.0 * (t98 * t177)) + (0.8660254037844386 * t185));
-t191 := (t29 * ((t188 - t189) + (((((k.c[13] * (t85 * t177)) - (k.c[26] * t182)) + (t5 * k.c[33])) + (k.c[28] * t177)) + t190)));
-t192 := (k.c[32] * t167);
-t193 := (k.c[27] * t177);
-t194 := (k.c[30] * t176);
-t195 := ((((k.c[35] + ((t49 * (k.c[0] * (((t33 * t174) + (t175 * t187)) + (t61 * t191)))) + (k.c[18] * t172))) + (t6 * ((k.c[0] * t168) - t192))) + (t5 * ((t193 - t194) + (k.c[0] * ((0.8660254037844386 * t181) + (0.5 * (t189 - t188))))))) - (t165 * t166));
-t196 := (1.0 / t195);
-t197 := (k.c[33] * t82);
-t198 := (k.c[37] * t90);
-t199 := (k.c[29] * t32);
-t200 := (k.c[36] * t90);
-t201 := (t5 * t59);
-t202 := (k.c[29] * t105);
-t203 := (k.c[26] * t82);
-t204 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((((t5 * (t197 + (k.c[34] * t105))) + (t6 * t81)) + (t172 * ((t172 * ((t64 * ((t5 * ((t64 * ((k.c[41] * t32) + (k.c[38] * t90))) + (t59 * ((k.c[42] * t32) + (k.c[39] * t90))))) + ((thd[1] * ((k.c[40] * t32) + t198)) + (t6 * (t66 * (t199 + t200)))))) + (t59 * ((t32 * (((thd[1] * k.c[43]) + (k.c[44] * t201)) + (k.c[26] * t72))) + (t90 * (((thd[1] * k.c[40]) + (k.c[45] * t201)) + (k.c[29] * t72))))))) + ((t5 * (t202 - t203)) + (k.c[17] * (t6 * t80)))))) + (t50 * (((t61 * t133) - (t38 * t135)) + (t33 * t136)))))) - (t137 * t166));
-t205 := (((t56 * (k.c[0] * (((t35 * t143) + (t39 * t154)) - (t62 * t159)))) + (t3 * ((k.c[0] * t142) - t160))) + (t2 * ((t164 + t163) + (k.c[0] * ((0.8660254037844386 * (t153 - t151)) - (0.5 * t158))))));
-t206 := (t205 * t162);
-t207 := ((((t56 * (k.c[0] * (((t35 * t174) + (t39 * t187)) - (t62 * t191)))) + (t3 * ((k.c[0] * t173) - t192))) + (t2 * ((t194 + t193) + (k.c[0] * ((0.8660254037844386 * (t186 - t184)) - (0.5 * t190)))))) - (t165 * t206));
-t208 := (t196 * t207);
-t209 := (t35 * t57);
-t210 := (1.0 / (t169 + (t32 * (t171 - t170))));
-t211 := (2.0 * (t98 * t209));
-t212 := (t39 * t57);
-t213 := (-t62);
-t214 := (t213 * t57);
-t215 := (0.8660254037844386 * t214);
-t216 := (0.5 * t212);
-t217 := (t115 * (t117 * (2.0 * (k.c[12] * (t117 * (t115 * (t215 + t216)))))));
-t218 := (t85 * t212);
-t219 := (t2 * t210);
-t220 := (2.0 * (t98 * t212));
-t221 := (t92 * (t94 * (2.0 * (k.c[12] * (t94 * (t92 * (t216 - t215)))))));
-t222 := (0.5 * t221);
-t223 := ((2.0 * (t98 * t214)) + (0.8660254037844386 * t221));
-t224 := (((((k.c[35] + ((t56 * (k.c[0] * (((t35 * (t29 * ((2.0 * (t121 * t209)) + (((((t3 * (k.c[17] * t210)) + (k.c[13] * (t85 * t209))) + (t3 * k.c[7])) + (k.c[28] * t209)) + t211)))) + (t39 * (t29 * (((2.0 * (t121 * t212)) - (0.5 * t217)) + (((((k.c[13] * (t218 - (t32 * (t85 * (t32 * t218))))) - (k.c[29] * t219)) + (t2 * k.c[47])) + (k.c[28] * t212)) + (t220 - t222)))))) + (t213 * (t29 * (((2.0 * (t121 * t214)) - (0.8660254037844386 * t217)) + (((((k.c[13] * (t85 * t214)) - (k.c[26] * t219)) + (t2 * k.c[33])) + (k.c[28] * t214)) + t223))))))) + (k.c[18] * t210))) + (t3 * ((k.c[0] * t211) - (k.c[32] * t209)))) + (t2 * (((k.c[30] * t212) + (k.c[27] * t214)) + (k.c[0] * ((0.8660254037844386 * (t222 - t220)) - (0.5 * t223)))))) - (t205 * t206)) - (t207 * t208));
-t225 := (t2 * t59);
-t226 := ((1.0 / t224) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((((t2 * (t197 + (k.c[47] * t105))) + (t3 * t81)) + (t210 * ((t210 * ((t64 * ((t2 * ((t64 * ((k.c[44] * t32) + (k.c[38] * t90))) + (t59 * ((k.c[42] * t32) + (k.c[48] * t90))))) + ((thd[2] * (t198 + (k.c[49] * t32))) + (t3 * (t66 * (t200 - t199)))))) + (t59 * ((t32 * (((thd[2] * k.c[43]) + (k.c[41] * t225)) + (k.c[26] * t77))) + (t90 * (((thd[2] * k.c[49]) + (k.c[45] * t225)) - (k.c[29] * t77))))))) + ((k.c[17] * (t3 * t80)) - (t2 * (t203 + t202)))))) + (t57 * (((t39 * t135) - (t62 * t133)) + (t35 * t136)))))) - (t137 * t206)) - (t208 * t204)));
-t227 := ((t196 * t204) - (t208 * t226));
-t228 := (((t137 * t162) - (t166 * t227)) - (t206 * t226));
-t229 := (((-0.8660254037844386) * t46) - t114);
-t230 := ((0.8660254037844386 * t52) - t91);
-v_acc1 := t228;
-v_acc2 := t227;
-v_acc3 := t226;
-v_gram_z := (t25 * t26);
-v_fk_disc := t27;
-v_det_phi_x := (-t28);
-v_pd1 := t161;
-v_pd2 := t195;
-v_pd3 := t224;
-v_passive1 := t84;
-v_passive2 := (k.c[11] - (t229 * t229));
-v_passive3 := (k.c[11] - (t230 * t230));
-IF NOT (ABS(v_gram_z) > k.c[86]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd1 > k.c[89]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd2 > k.c[89]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd3 > k.c[89]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive1 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive2 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive3 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_acc1) AND delta_finite(v_acc2) AND delta_finite(v_acc3)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(tau)) THEN
     status := DELTA_EINVAL;
 ELSE
-    thdd[0] := v_acc1;
-    thdd[1] := v_acc2;
-    thdd[2] := v_acc3;
-    IF with_state THEN
-        t231 := (t68 + (k.c[0] * (t70 + (t41 * t228))));
-        t232 := (t68 + (k.c[0] * (t75 + (t49 * t227))));
-        t233 := (t68 + (k.c[0] * (t78 + (t56 * t226))));
-        x_out[0] := t90;
-        x_out[1] := t32;
-        x_out[2] := ((k.c[54] * t0) - t37);
-        xd_out[0] := t64;
-        xd_out[1] := t59;
-        xd_out[2] := t66;
-        xdd_out[0] := (t29 * (((t63 * t231) + (t61 * t232)) + (t213 * t233)));
-        xdd_out[1] := (t29 * (((t40 * t231) + (t175 * t232)) + (t39 * t233)));
-        xdd_out[2] := (t29 * (((t36 * t231) + (t33 * t232)) + (t35 * t233)));
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[2]);
+    t3 := COS(th[2]);
+    t5 := SIN(th[1]);
+    t6 := COS(th[1]);
+    t4 := (k.c[21] + (t3 * k.c[23]));
+    t7 := (t6 * k.c[25]);
+    t8 := (k.c[0] * t1);
+    t9 := (k.c[52] - t8);
+    t10 := (k.c[21] + (t6 * k.c[23]));
+    t11 := (t3 * k.c[25]);
+    t12 := (t9 - t11);
+    t13 := ((t4 * (t7 - t9)) - (t10 * t12));
+    t25 := (t13 * t13);
+    t14 := (k.c[0] * (t0 - t2));
+    t15 := (k.c[0] * (t0 - t5));
+    t16 := ((t10 * t14) + (t4 * t15));
+    t18 := (t9 - t7);
+    t22 := ((t15 * t12) - (t18 * t14));
+    t26 := (((t16 * t16) + (t22 * t22)) + t25);
+    v_gram_z := (t25 * t26);
+    IF NOT (ABS(v_gram_z) > k.c[86]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t17 := (0.5 / t13);
+        t19 := (((t18 * t18) + (t10 * t10)) + (t15 * t15));
+        t20 := (((t12 * t12) + (t4 * t4)) + (t14 * t14));
+        t21 := (t17 * (-((t4 * t19) + (t10 * t20))));
+        t23 := (t17 * ((t18 * t20) - (t12 * t19)));
+        t24 := ((t16 * t21) + (t22 * t23));
+        t27 := ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k.c[11])));
+        v_fk_disc := t27;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t28 := (delta_sign(t13) * SQRT(t27));
+            v_det_phi_x := (-t28);
+            IF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t30 := ((t24 + t28) * (1.0 / t26));
+                t31 := (t16 * t30);
+                t34 := (t21 - t31);
+                t37 := (t13 * t30);
+                t41 := ((t0 * t34) - (t1 * t37));
+                t32 := (t23 - (t22 * t30));
+                t33 := ((t4 * (t31 - t21)) - (t12 * t32));
+                t35 := ((t18 * t32) - (t10 * t34));
+                t36 := ((t13 - t33) - t35);
+                t29 := (t28 * (1.0 / t27));
+                t90 := ((k.c[51] + t8) + t34);
+                t45 := (t32 - t10);
+                t115 := (0.5 * t45);
+                t116 := (((-0.8660254037844386) * ((k.c[24] + t7) + t90)) - t115);
+                t118 := (k.c[11] - (t116 * t116));
+                IF NOT (t118 <> 0.0) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t119 := (1.0 / t118);
+                    t123 := (k.c[12] * t119);
+                    t42 := (k.c[0] * t29);
+                    t43 := (t41 * t42);
+                    t140 := (t36 * t43);
+                    t141 := (2.0 * (t123 * t140));
+                    t84 := (k.c[11] - (t32 * t32));
+                    IF NOT (t84 <> 0.0) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t85 := (1.0 / t84);
+                        t142 := (k.c[17] * t85);
+                        t143 := (t85 * t140);
+                        t53 := (t4 + t32);
+                        t91 := (0.5 * t53);
+                        t92 := ((0.8660254037844386 * ((k.c[24] + t11) + t90)) - t91);
+                        t94 := (k.c[11] - (t92 * t92));
+                        IF NOT (t94 <> 0.0) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            t95 := (1.0 / t94);
+                            t99 := (k.c[12] * t95);
+                            t144 := (2.0 * (t99 * t140));
+                            t145 := (t29 * (t141 + (((((t1 * t142) + (k.c[13] * t143)) + (t1 * k.c[7])) + (k.c[28] * t140)) + t144)));
+                            t38 := ((t12 * t37) + (t14 * t34));
+                            t39 := ((t15 * t34) + (t18 * t37));
+                            t40 := ((t22 + t38) - t39);
+                            t146 := (t40 * t43);
+                            t61 := ((t14 * t32) - (t4 * t37));
+                            t62 := ((t10 * t37) + (t15 * t32));
+                            t63 := ((t16 - t61) + t62);
+                            t147 := (t63 * t43);
+                            t148 := (0.8660254037844386 * t147);
+                            t149 := (0.5 * t146);
+                            t150 := (t116 * (t119 * (2.0 * (k.c[12] * (t119 * (t116 * (t148 + t149)))))));
+                            t151 := ((2.0 * (t123 * t146)) - (0.5 * t150));
+                            t152 := (t85 * t146);
+                            t153 := (2.0 * (t99 * t146));
+                            t154 := (t92 * (t95 * (2.0 * (k.c[12] * (t95 * (t92 * (t149 - t148)))))));
+                            t155 := (0.5 * t154);
+                            t156 := (t29 * (t151 + (((k.c[13] * (t152 - (t32 * (t85 * (t32 * t152))))) + (k.c[28] * t146)) + (t153 - t155))));
+                            t157 := (2.0 * (t123 * t147));
+                            t158 := (0.8660254037844386 * t150);
+                            t159 := (t85 * t147);
+                            t160 := ((2.0 * (t99 * t147)) + (0.8660254037844386 * t154));
+                            t161 := (t29 * ((t157 - t158) + ((((k.c[13] * t159) + (t0 * (k.c[7] + t142))) + (k.c[28] * t147)) + t160)));
+                            t162 := (k.c[32] * t140);
+                            t163 := (((k.c[10] + ((t41 * (k.c[0] * (((t36 * t145) + (t40 * t156)) + (t63 * t161)))) + (k.c[18] * t85))) + (t1 * ((k.c[17] * t143) - t162))) + (t0 * ((k.c[17] * t159) + (k.c[9] * t147))));
+                            v_pd1 := t163;
+                            IF NOT (v_pd1 > k.c[89]) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t46 := (t34 - t18);
+                                t47 := ((0.8660254037844386 * t45) - (0.5 * t46));
+                                t48 := (t37 + t15);
+                                t49 := ((t5 * t47) - (t6 * t48));
+                                t50 := (t49 * t42);
+                                t169 := (t33 * t50);
+                                t170 := (2.0 * (t123 * t169));
+                                t171 := (k.c[11] - (0.7499999999999999 * (t90 * t90)));
+                                t172 := (0.25 * t32);
+                                t173 := (0.8660254037844386 * t90);
+                                t174 := (t171 - (t32 * (t172 + t173)));
+                                IF NOT (t174 <> 0.0) THEN
+                                    status := DELTA_ESINGULAR;
+                                ELSE
+                                    t175 := (1.0 / t174);
+                                    t176 := (2.0 * (t99 * t169));
+                                    t177 := (t29 * (t170 + (((((t6 * (k.c[17] * t175)) + (k.c[13] * (t85 * t169))) + (t6 * k.c[7])) + (k.c[28] * t169)) + t176)));
+                                    t178 := (-t38);
+                                    t179 := (t178 * t50);
+                                    t180 := (t61 * t50);
+                                    t181 := (0.8660254037844386 * t180);
+                                    t182 := (0.5 * t179);
+                                    t183 := (t116 * (t119 * (2.0 * (k.c[12] * (t119 * (t116 * (t181 + t182)))))));
+                                    t184 := ((2.0 * (t123 * t179)) - (0.5 * t183));
+                                    t185 := (t5 * t175);
+                                    t186 := (t85 * t179);
+                                    t187 := (2.0 * (t99 * t179));
+                                    t188 := (t92 * (t95 * (2.0 * (k.c[12] * (t95 * (t92 * (t182 - t181)))))));
+                                    t189 := (0.5 * t188);
+                                    t190 := (t29 * (t184 + (((((k.c[29] * t185) + (k.c[13] * (t186 - (t32 * (t85 * (t32 * t186)))))) + (t5 * k.c[34])) + (k.c[28] * t179)) + (t187 - t189))));
+                                    t191 := (2.0 * (t123 * t180));
+                                    t192 := (0.8660254037844386 * t183);
+                                    t193 := ((2.0 * (t99 * t180)) + (0.8660254037844386 * t188));
+                                    t194 := (t29 * ((t191 - t192) + (((((k.c[13] * (t85 * t180)) - (k.c[26] * t185)) + (t5 * k.c[33])) + (k.c[28] * t180)) + t193)));
+                                    t195 := (k.c[32] * t169);
+                                    t196 := (k.c[27] * t180);
+                                    t197 := (k.c[30] * t179);
+                                    t165 := (k.c[27] * t147);
+                                    t166 := (k.c[30] * t146);
+                                    t167 := (((t49 * (k.c[0] * (((t33 * t145) - (t38 * t156)) + (t61 * t161)))) + (t6 * ((k.c[0] * t141) - t162))) + (t5 * ((t165 - t166) + (k.c[0] * ((0.8660254037844386 * t151) + (0.5 * (t158 - t157)))))));
+                                    t164 := (1.0 / t163);
+                                    t168 := (t167 * t164);
+                                    t198 := ((((k.c[35] + ((t49 * (k.c[0] * (((t33 * t177) + (t178 * t190)) + (t61 * t194)))) + (k.c[18] * t175))) + (t6 * ((k.c[0] * t170) - t195))) + (t5 * ((t196 - t197) + (k.c[0] * ((0.8660254037844386 * t184) + (0.5 * (t192 - t191))))))) - (t167 * t168));
+                                    v_pd2 := t198;
+                                    IF NOT (v_pd2 > k.c[89]) THEN
+                                        status := DELTA_ESINGULAR;
+                                    ELSE
+                                        t52 := (t34 - t12);
+                                        t54 := (((-0.5) * t52) - (0.8660254037844386 * t53));
+                                        t55 := (t37 + t14);
+                                        t56 := ((t2 * t54) - (t3 * t55));
+                                        t57 := (t56 * t42);
+                                        t212 := (t35 * t57);
+                                        t213 := (t171 + (t32 * (t173 - t172)));
+                                        IF NOT (t213 <> 0.0) THEN
+                                            status := DELTA_ESINGULAR;
+                                        ELSE
+                                            t214 := (1.0 / t213);
+                                            t215 := (2.0 * (t99 * t212));
+                                            t216 := (t39 * t57);
+                                            t217 := (-t62);
+                                            t218 := (t217 * t57);
+                                            t219 := (0.8660254037844386 * t218);
+                                            t220 := (0.5 * t216);
+                                            t221 := (t116 * (t119 * (2.0 * (k.c[12] * (t119 * (t116 * (t219 + t220)))))));
+                                            t222 := (t85 * t216);
+                                            t223 := (t2 * t214);
+                                            t224 := (2.0 * (t99 * t216));
+                                            t225 := (t92 * (t95 * (2.0 * (k.c[12] * (t95 * (t92 * (t220 - t219)))))));
+                                            t226 := (0.5 * t225);
+                                            t227 := ((2.0 * (t99 * t218)) + (0.8660254037844386 * t225));
+                                            t208 := (((t56 * (k.c[0] * (((t35 * t145) + (t39 * t156)) - (t62 * t161)))) + (t3 * ((k.c[0] * t144) - t162))) + (t2 * ((t166 + t165) + (k.c[0] * ((0.8660254037844386 * (t155 - t153)) - (0.5 * t160))))));
+                                            t209 := (t208 * t164);
+                                            t210 := ((((t56 * (k.c[0] * (((t35 * t177) + (t39 * t190)) - (t62 * t194)))) + (t3 * ((k.c[0] * t176) - t195))) + (t2 * ((t197 + t196) + (k.c[0] * ((0.8660254037844386 * (t189 - t187)) - (0.5 * t193)))))) - (t167 * t209));
+                                            t199 := (1.0 / t198);
+                                            t211 := (t199 * t210);
+                                            t228 := (((((k.c[35] + ((t56 * (k.c[0] * (((t35 * (t29 * ((2.0 * (t123 * t212)) + (((((t3 * (k.c[17] * t214)) + (k.c[13] * (t85 * t212))) + (t3 * k.c[7])) + (k.c[28] * t212)) + t215)))) + (t39 * (t29 * (((2.0 * (t123 * t216)) - (0.5 * t221)) + (((((k.c[13] * (t222 - (t32 * (t85 * (t32 * t222))))) - (k.c[29] * t223)) + (t2 * k.c[47])) + (k.c[28] * t216)) + (t224 - t226)))))) + (t217 * (t29 * (((2.0 * (t123 * t218)) - (0.8660254037844386 * t221)) + (((((k.c[13] * (t85 * t218)) - (k.c[26] * t223)) + (t2 * k.c[33])) + (k.c[28] * t218)) + t227))))))) + (k.c[18] * t214))) + (t3 * ((k.c[0] * t215) - (k.c[32] * t212)))) + (t2 * (((k.c[30] * t216) + (k.c[27] * t218)) + (k.c[0] * ((0.8660254037844386 * (t226 - t224)) - (0.5 * t227)))))) - (t208 * t209)) - (t210 * t211));
+                                            v_pd3 := t228;
+                                            IF NOT (v_pd3 > k.c[89]) THEN
+                                                status := DELTA_ESINGULAR;
+                                            ELSE
+                                                v_passive1 := t84;
+                                                IF NOT (v_passive1 > k.c[85]) THEN
+                                                    status := DELTA_ESINGULAR;
+                                                ELSE
+                                                    t233 := (((-0.8660254037844386) * t46) - t115);
+                                                    v_passive2 := (k.c[11] - (t233 * t233));
+                                                    IF NOT (v_passive2 > k.c[85]) THEN
+                                                        status := DELTA_ESINGULAR;
+                                                    ELSE
+                                                        t234 := ((0.8660254037844386 * t52) - t91);
+                                                        v_passive3 := (k.c[11] - (t234 * t234));
+                                                        IF NOT (v_passive3 > k.c[85]) THEN
+                                                            status := DELTA_ESINGULAR;
+                                                        ELSE
+                                                            t44 := (thd[0] * t43);
+                                                            t51 := (thd[1] * t50);
+                                                            t58 := (thd[2] * t57);
+                                                            t59 := (((t40 * t44) - (t38 * t51)) + (t39 * t58));
+                                                            t60 := (t59 * t59);
+                                                            t64 := (((t63 * t44) + (t61 * t51)) - (t62 * t58));
+                                                            t65 := (t64 * t64);
+                                                            t66 := (((t36 * t44) + (t33 * t51)) + (t35 * t58));
+                                                            t67 := (t66 * t66);
+                                                            t68 := ((t60 + t65) + t67);
+                                                            t69 := ((t1 * t66) + (t0 * t64));
+                                                            t70 := (thd[0] * ((2.0 * t69) + (thd[0] * ((k.c[0] + (t1 * t34)) + (t0 * t37)))));
+                                                            t71 := (t68 + (k.c[0] * t70));
+                                                            t72 := (t6 * t66);
+                                                            t73 := (0.8660254037844386 * t59);
+                                                            t74 := (0.5 * t64);
+                                                            t75 := (thd[1] * ((2.0 * (t72 + (t5 * (t73 - t74)))) + (thd[1] * ((k.c[0] + (t6 * t47)) + (t5 * t48)))));
+                                                            t76 := (t68 + (k.c[0] * t75));
+                                                            t77 := (t3 * t66);
+                                                            t78 := (thd[2] * ((2.0 * (t77 - (t2 * (t74 + t73)))) + (thd[2] * ((k.c[0] + (t3 * t54)) + (t2 * t55)))));
+                                                            t79 := (t68 + (k.c[0] * t78));
+                                                            t80 := (t29 * (((t36 * t71) + (t33 * t76)) + (t35 * t79)));
+                                                            t81 := ((k.c[7] * t80) - k.c[8]);
+                                                            t82 := (t29 * (((t63 * t71) + (t61 * t76)) - (t62 * t79)));
+                                                            t83 := (t0 * t82);
+                                                            t86 := (thd[2] * t2);
+                                                            t87 := (t64 - (t86 * k.c[25]));
+                                                            t88 := (t59 - (t86 * k.c[23]));
+                                                            t89 := ((0.8660254037844386 * t87) - (0.5 * t88));
+                                                            t93 := (2.0 * t92);
+                                                            t96 := (t95 * t95);
+                                                            t97 := ((t89 * t93) * t96);
+                                                            t98 := (k.c[12] * t97);
+                                                            t100 := (thd[2] * thd[2]);
+                                                            t101 := (t3 * t100);
+                                                            t102 := (t82 - (k.c[25] * t101));
+                                                            t103 := (t92 * t89);
+                                                            t104 := (k.c[12] * (2.0 * (t95 * t103)));
+                                                            t105 := (t89 * (t95 * t104));
+                                                            t106 := (t29 * (((t40 * t71) - (t38 * t76)) + (t39 * t79)));
+                                                            t107 := (t106 - (t101 * k.c[23]));
+                                                            t108 := (t105 + (t92 * ((t97 * t104) + (t95 * (k.c[12] * (2.0 * ((t103 * t97) + (t95 * ((t89 * t89) + (t92 * ((0.8660254037844386 * t102) - (0.5 * t107))))))))))));
+                                                            t109 := ((k.c[0] * (thd[2] * t3)) + t66);
+                                                            t110 := (t93 * (t96 * ((k.c[12] * (((t87 * t87) + (t88 * t88)) + (t109 * t109))) - (t103 * t104))));
+                                                            t111 := (thd[1] * t5);
+                                                            t112 := (t64 - (t111 * k.c[25]));
+                                                            t113 := ((t111 * k.c[23]) + t59);
+                                                            t114 := (((-0.8660254037844386) * t112) - (0.5 * t113));
+                                                            t117 := (2.0 * t116);
+                                                            t120 := (t119 * t119);
+                                                            t121 := ((t114 * t117) * t120);
+                                                            t122 := (k.c[12] * t121);
+                                                            t124 := (thd[1] * thd[1]);
+                                                            t125 := (t6 * t124);
+                                                            t126 := (t82 - (k.c[25] * t125));
+                                                            t127 := (t116 * t114);
+                                                            t128 := (k.c[12] * (2.0 * (t119 * t127)));
+                                                            t129 := (t114 * (t119 * t128));
+                                                            t130 := ((t125 * k.c[23]) + t106);
+                                                            t131 := (t129 + (t116 * ((t121 * t128) + (t119 * (k.c[12] * (2.0 * ((t127 * t121) + (t119 * ((t114 * t114) + (t116 * (((-0.8660254037844386) * t126) - (0.5 * t130))))))))))));
+                                                            t132 := ((k.c[0] * (thd[1] * t6)) + t66);
+                                                            t133 := (t129 - (t117 * (t120 * ((k.c[12] * (((t112 * t112) + (t113 * t113)) + (t132 * t132))) - (t127 * t128)))));
+                                                            t134 := (thd[0] * thd[0]);
+                                                            t135 := ((((((2.0 * t87) * t98) + (t99 * (2.0 * t102))) - (0.8660254037844386 * t108)) - (0.8660254037844386 * (t110 - t105))) + ((((((2.0 * t112) * t122) + (t123 * (2.0 * t126))) + (0.8660254037844386 * t131)) - (0.8660254037844386 * t133)) + (((k.c[9] * (t1 * t134)) + ((k.c[27] * (t101 + t125)) + (k.c[28] * t82))) + (t85 * ((thd[0] * (((thd[0] * t1) * k.c[17]) + (k.c[14] * (t85 * (t32 * (t0 * t59)))))) + ((k.c[16] * (t85 * (t32 * (t64 * t59)))) + (k.c[13] * t82)))))));
+                                                            t136 := (k.c[13] * t106);
+                                                            t137 := ((((((2.0 * t88) * t98) + (t99 * (2.0 * t107))) + (0.5 * t108)) - (0.5 * (t105 - t110))) + ((((((2.0 * t113) * t122) + (t123 * (2.0 * t130))) + (0.5 * t131)) - (0.5 * t133)) + (((k.c[30] * (t101 - t125)) + (k.c[28] * t106)) + (t85 * (t136 + (t32 * (t85 * (((t32 * ((-t136) - (k.c[16] * (t85 * (t32 * t60))))) - (k.c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k.c[18]) + (k.c[14] * t69)))))))))));
+                                                            t138 := ((((2.0 * t109) * t98) + (t99 * (2.0 * (t80 - (k.c[0] * (thd[2] * t86)))))) + ((((2.0 * t132) * t122) + (t123 * (2.0 * (t80 - (k.c[0] * (thd[1] * t111)))))) + (((k.c[31] + (k.c[32] * ((t0 * t134) + ((t2 * t100) + (t5 * t124))))) + (k.c[28] * t80)) + (t85 * ((thd[0] * ((k.c[14] * (t85 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k.c[17]))) + ((k.c[16] * (t85 * (t32 * (t59 * t66)))) + (k.c[13] * t80)))))));
+                                                            t139 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((((t1 * t81) + (k.c[7] * t83)) + (t85 * ((t59 * (t32 * (t85 * ((thd[0] * k.c[15]) + (k.c[14] * t69))))) + (k.c[17] * (t83 + (t1 * t80)))))) + (t43 * (((t63 * t135) + (t40 * t137)) + (t36 * t138))))));
+                                                            t200 := (k.c[33] * t82);
+                                                            t201 := (k.c[37] * t90);
+                                                            t202 := (k.c[29] * t32);
+                                                            t203 := (k.c[36] * t90);
+                                                            t204 := (t5 * t59);
+                                                            t205 := (k.c[29] * t106);
+                                                            t206 := (k.c[26] * t82);
+                                                            t207 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((((t5 * (t200 + (k.c[34] * t106))) + (t6 * t81)) + (t175 * ((t175 * ((t64 * ((t5 * ((t64 * ((k.c[41] * t32) + (k.c[38] * t90))) + (t59 * ((k.c[42] * t32) + (k.c[39] * t90))))) + ((thd[1] * ((k.c[40] * t32) + t201)) + (t6 * (t66 * (t202 + t203)))))) + (t59 * ((t32 * (((thd[1] * k.c[43]) + (k.c[44] * t204)) + (k.c[26] * t72))) + (t90 * (((thd[1] * k.c[40]) + (k.c[45] * t204)) + (k.c[29] * t72))))))) + ((t5 * (t205 - t206)) + (k.c[17] * (t6 * t80)))))) + (t50 * (((t61 * t135) - (t38 * t137)) + (t33 * t138)))))) - (t139 * t168));
+                                                            t229 := (t2 * t59);
+                                                            t230 := ((1.0 / t228) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((((t2 * (t200 + (k.c[47] * t106))) + (t3 * t81)) + (t214 * ((t214 * ((t64 * ((t2 * ((t64 * ((k.c[44] * t32) + (k.c[38] * t90))) + (t59 * ((k.c[42] * t32) + (k.c[48] * t90))))) + ((thd[2] * (t201 + (k.c[49] * t32))) + (t3 * (t66 * (t203 - t202)))))) + (t59 * ((t32 * (((thd[2] * k.c[43]) + (k.c[41] * t229)) + (k.c[26] * t77))) + (t90 * (((thd[2] * k.c[49]) + (k.c[45] * t229)) - (k.c[29] * t77))))))) + ((k.c[17] * (t3 * t80)) - (t2 * (t206 + t205)))))) + (t57 * (((t39 * t137) - (t62 * t135)) + (t35 * t138)))))) - (t139 * t209)) - (t211 * t207)));
+                                                            t231 := ((t199 * t207) - (t211 * t230));
+                                                            t232 := (((t139 * t164) - (t168 * t231)) - (t209 * t230));
+                                                            v_acc1 := t232;
+                                                            v_acc2 := t231;
+                                                            v_acc3 := t230;
+                                                            IF NOT (delta_finite(v_acc1) AND delta_finite(v_acc2) AND delta_finite(v_acc3)) THEN
+                                                                status := DELTA_EINVAL;
+                                                            ELSE
+                                                                thdd[0] := v_acc1;
+                                                                thdd[1] := v_acc2;
+                                                                thdd[2] := v_acc3;
+                                                                IF with_state THEN
+                                                                    t235 := (t68 + (k.c[0] * (t70 + (t41 * t232))));
+                                                                    t236 := (t68 + (k.c[0] * (t75 + (t49 * t231))));
+                                                                    t237 := (t68 + (k.c[0] * (t78 + (t56 * t230))));
+                                                                    x_out[0] := t90;
+                                                                    x_out[1] := t32;
+                                                                    x_out[2] := ((k.c[54] * t0) - t37);
+                                                                    xd_out[0] := t64;
+                                                                    xd_out[1] := t59;
+                                                                    xd_out[2] := t66;
+                                                                    xdd_out[0] := (t29 * (((t63 * t235) + (t61 * t236)) + (t217 * t237)));
+                                                                    xdd_out[1] := (t29 * (((t40 * t235) + (t178 * t236)) + (t39 * t237)));
+                                                                    xdd_out[2] := (t29 * (((t36 * t235) + (t33 * t236)) + (t35 * t237)));
+                                                                END_IF
+                                                            END_IF
+                                                        END_IF
+                                                    END_IF
+                                                END_IF
+                                            END_IF
+                                        END_IF
+                                    END_IF
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_fp_forward_joint := status;
@@ -2059,329 +2094,340 @@ VAR
     t208, t209, t210, t211, t212, t213, t214, t215 : LREAL;
     t216, t217, t218, t219, t220, t221, t222, t223 : LREAL;
     t224, t225, t226, t227, t228, t229, t230, t231 : LREAL;
-    t232, t233, v_acc1, v_acc2, v_acc3, v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
-    v_pd1, v_pd2, v_pd3, v_passive1, v_passive2, v_passive3 : LREAL;
+    t232, t233, t234, t235, t236, t237, v_acc1, v_acc2 : LREAL;
+    v_acc3, v_gram_z, v_fk_disc, v_det_phi_x, v_pd1, v_pd2, v_pd3, v_passive1 : LREAL;
+    v_passive2, v_passive3 : LREAL;
 END_VAR
 VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[2]);
-t3 := COS(th[2]);
-t4 := (k.c[21] + (t3 * k.c[23]));
-t5 := SIN(th[1]);
-t6 := COS(th[1]);
-t7 := (t6 * k.c[25]);
-t8 := (k.c[0] * t1);
-t9 := (k.c[52] - t8);
-t10 := (k.c[21] + (t6 * k.c[23]));
-t11 := (t3 * k.c[25]);
-t12 := (t9 - t11);
-t13 := ((t4 * (t7 - t9)) - (t10 * t12));
-t14 := (k.c[0] * (t0 - t2));
-t15 := (k.c[0] * (t0 - t5));
-t16 := ((t10 * t14) + (t4 * t15));
-t17 := (0.5 / t13);
-t18 := (t9 - t7);
-t19 := (((t18 * t18) + (t10 * t10)) + (t15 * t15));
-t20 := (((t12 * t12) + (t4 * t4)) + (t14 * t14));
-t21 := (t17 * (-((t4 * t19) + (t10 * t20))));
-t22 := ((t15 * t12) - (t18 * t14));
-t23 := (t17 * ((t18 * t20) - (t12 * t19)));
-t24 := ((t16 * t21) + (t22 * t23));
-t25 := (t13 * t13);
-t26 := (((t16 * t16) + (t22 * t22)) + t25);
-t27 := ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k.c[11])));
-t28 := (delta_sign(t13) * SQRT(t27));
-t29 := (t28 * (1.0 / t27));
-t30 := ((t24 + t28) * (1.0 / t26));
-t31 := (t16 * t30);
-t32 := (t23 - (t22 * t30));
-t33 := ((t4 * (t31 - t21)) - (t12 * t32));
-t34 := (t21 - t31);
-t35 := ((t18 * t32) - (t10 * t34));
-t36 := ((t13 - t33) - t35);
-t37 := (t13 * t30);
-t38 := ((t12 * t37) + (t14 * t34));
-t39 := ((t15 * t34) + (t18 * t37));
-t40 := ((t22 + t38) - t39);
-t41 := ((t0 * t34) - (t1 * t37));
-t42 := (k.c[0] * t29);
-t43 := (t41 * t42);
-t44 := (thd[0] * t43);
-t45 := (t32 - t10);
-t46 := (t34 - t18);
-t47 := ((0.8660254037844386 * t45) - (0.5 * t46));
-t48 := (t37 + t15);
-t49 := ((t5 * t47) - (t6 * t48));
-t50 := (t49 * t42);
-t51 := (thd[1] * t50);
-t52 := (t34 - t12);
-t53 := (t4 + t32);
-t54 := (((-0.5) * t52) - (0.8660254037844386 * t53));
-t55 := (t37 + t14);
-t56 := ((t2 * t54) - (t3 * t55));
-t57 := (t56 * t42);
-t58 := (thd[2] * t57);
-t59 := (((t40 * t44) - (t38 * t51)) + (t39 * t58));
-t60 := (t59 * t59);
-t61 := ((t14 * t32) - (t4 * t37));
-t62 := ((t10 * t37) + (t15 * t32));
-t63 := ((t16 - t61) + t62);
-t64 := (((t63 * t44) + (t61 * t51)) - (t62 * t58));
-t65 := (t64 * t64);
-t66 := (((t36 * t44) + (t33 * t51)) + (t35 * t58));
-t67 := (t66 * t66);
-t68 := ((t60 + t65) + t67);
-t69 := ((t1 * t66) + (t0 * t64));
-t70 := (thd[0] * ((2.0 * t69) + (thd[0] * ((k.c[0] + (t1 * t34)) + (t0 * t37)))));
-t71 := (t68 + (k.c[0] * t70));
-t72 := (t6 * t66);
-t73 := (0.8660254037844386 * t59);
-t74 := (0.5 * t64);
-t75 := (thd[1] * ((2.0 * (t72 + (t5 * (t73 - t74)))) + (thd[1] * ((k.c[0] + (t6 * t47)) + (t5 * t48)))));
-t76 := (t68 + (k.c[0] * t75));
-t77 := (t3 * t66);
-t78 := (thd[2] * ((2.0 * (t77 - (t2 * (t74 + t73)))) + (thd[2] * ((k.c[0] + (t3 * t54)) + (t2 * t55)))));
-t79 := (t68 + (k.c[0] * t78));
-t80 := (t29 * (((t36 * t71) + (t33 * t76)) + (t35 * t79)));
-t81 := ((k.c[7] * t80) - k.c[8]);
-t82 := (t29 * (((t63 * t71) + (t61 * t76)) - (t62 * t79)));
-t83 := (t0 * t82);
-t84 := (k.c[11] - (t32 * t32));
-t85 := (1.0 / t84);
-t86 := (thd[2] * t2);
-t87 := (t64 - (t86 * k.c[25]));
-t88 := (t59 - (t86 * k.c[23]));
-t89 := ((0.8660254037844386 * t87) - (0.5 * t88));
-t90 := ((k.c[51] + t8) + t34);
-t91 := (0.5 * t53);
-t92 := ((0.8660254037844386 * ((k.c[24] + t11) + t90)) - t91);
-t93 := (2.0 * t92);
-t94 := (1.0 / (k.c[11] - (t92 * t92)));
-t95 := (t94 * t94);
-t96 := ((t89 * t93) * t95);
-t97 := (k.c[12] * t96);
-t98 := (k.c[12] * t94);
-t99 := (thd[2] * thd[2]);
-t100 := (t3 * t99);
-t101 := (t82 - (k.c[25] * t100));
-t102 := (t92 * t89);
-t103 := (k.c[12] * (2.0 * (t94 * t102)));
-t104 := (t89 * (t94 * t103));
-t105 := (t29 * (((t40 * t71) - (t38 * t76)) + (t39 * t79)));
-t106 := (t105 - (t100 * k.c[23]));
-t107 := (t104 + (t92 * ((t96 * t103) + (t94 * (k.c[12] * (2.0 * ((t102 * t96) + (t94 * ((t89 * t89) + (t92 * ((0.8660254037844386 * t101) - (0.5 * t106))))))))))));
-t108 := ((k.c[0] * (thd[2] * t3)) + t66);
-t109 := (t93 * (t95 * ((k.c[12] * (((t87 * t87) + (t88 * t88)) + (t108 * t108))) - (t102 * t103))));
-t110 := (thd[1] * t5);
-t111 := (t64 - (t110 * k.c[25]));
-t112 := ((t110 * k.c[23]) + t59);
-t113 := (((-0.8660254037844386) * t111) - (0.5 * t112));
-t114 := (0.5 * t45);
-t115 := (((-0.8660254037844386) * ((k.c[24] + t7) + t90)) - t114);
-t116 := (2.0 * t115);
-t117 := (1.0 / (k.c[11] - (t115 * t115)));
-t118 := (t117 * t117);
-t119 := ((t113 * t116) * t118);
-t120 := (k.c[12] * t119);
-t121 := (k.c[12] * t117);
-t122 := (thd[1] * thd[1]);
-t123 := (t6 * t122);
-t124 := (t82 - (k.c[25] * t123));
-t125 := (t115 * t113);
-t126 := (k.c[12] * (2.0 * (t117 * t125)));
-t127 := (t113 * (t117 * t126));
-t128 := ((t123 * k.c[23]) + t105);
-t129 := (t127 + (t115 * ((t119 * t126) + (t117 * (k.c[12] * (2.0 * ((t125 * t119) + (t117 * ((t113 * t113) + (t115 * (((-0.8660254037844386) * t124) - (0.5 * t128))))))))))));
-t130 := ((k.c[0] * (thd[1] * t6)) + t66);
-t131 := (t127 - (t116 * (t118 * ((k.c[12] * (((t111 * t111) + (t112 * t112)) + (t130 * t130))) - (t125 * t126)))));
-t132 := (thd[0] * thd[0]);
-t133 := (((((((2.0 * t87) * t97) + (t98 * (2.0 * t101))) - (0.8660254037844386 * t107)) - (0.8660254037844386 * (t109 - t104))) + ((((((2.0 * t111) * t120) + (t121 * (2.0 * t124))) + (0.8660254037844386 * t129)) - (0.8660254037844386 * t131)) + (((k.c[9] * (t1 * t132)) + ((k.c[27] * (t100 + t123)) + (k.c[28] * t82))) + (t85 * ((thd[0] * (((thd[0] * t1) * k.c[17]) + (k.c[14] * (t85 * (t32 * (t0 * t59)))))) + ((k.c[16] * (t85 * (t32 * (t64 * t59)))) + (k.c[13] * t82))))))) - h_ext[0]);
-t134 := (k.c[13] * t105);
-t135 := (((((((2.0 * t88) * t97) + (t98 * (2.0 * t106))) + (0.5 * t107)) - (0.5 * (t104 - t109))) + ((((((2.0 * t112) * t120) + (t121 * (2.0 * t128))) + (0.5 * t129)) - (0.5 * t131)) + (((k.c[30] * (t100 - t123)) + (k.c[28] * t105)) + (t85 * (t134 + (t32 * (t85 * (((t32 * ((-t134) - (k.c[16] * (t85 * (t32 * t60))))) - (k.c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k.c[18]) + (k.c[14] * t69))))))))))) - h_ext[1]);
-t136 := (((((2.0 * t108) * t97) + (t98 * (2.0 * (t80 - (k.c[0] * (thd[2] * t86)))))) + ((((2.0 * t130) * t120) + (t121 * (2.0 * (t80 - (k.c[0] * (thd[1] * t110)))))) + (((k.c[31] + (k.c[32] * ((t0 * t132) + ((t2 * t99) + (t5 * t122))))) + (k.c[28] * t80)) + (t85 * ((thd[0] * ((k.c[14] * (t85 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k.c[17]))) + ((k.c[16] * (t85 * (t32 * (t59 * t66)))) + (k.c[13] * t80))))))) - h_ext[2]);
-t137 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((((t1 * t81) + (k.c[7] * t83)) + (t85 * ((t59 * (t32 * (t85 * ((thd[0] * k.c[15]) + (k.c[14] * t69))))) + (k.c[17] * (t83 + (t1 * t80)))))) + (t43 * (((t63 * t133) + (t40 * t135)) + (t36 * t136))))));
-t138 := (t36 * t43);
-t139 := (2.0 * (t121 * t138));
-t140 := (k.c[17] * t85);
-t141 := (t85 * t138);
-t142 := (2.0 * (t98 * t138));
-t143 := (t29 * (t139 + (((((t1 * t140) + (k.c[13] * t141)) + (t1 * k.c[7])) + (k.c[28] * t138)) + t142)));
-t144 := (t40 * t43);
-t145 := (t63 * t43);
-t146 := (0.8660254037844386 * t145);
-t147 := (0.5 * t144);
-t148 := (t115 * (t117 * (2.0 * (k.c[12] * (t117 * (t115 * (t146 + t147)))))));
-t149 := ((2.0 * (t121 * t144)) - (0.5 * t148));
-t150 := (t85 * t144);
-t151 := (2.0 * (t98 * t144));
-t152 := (t92 * (t94 * (2.0 * (k.c[12] * (t94 * (t92 * (t147 - t146)))))));
-t153 := (0.5 * t152);
-t154 := (t29 * (t149 + (((k.c[13] * (t150 - (t32 * (t85 * (t32 * t150))))) + (k.c[28] * t144)) + (t151 - t153))));
-t155 := (2.0 * (t121 * t145));
-t156 := (0.8660254037844386 * t148);
-t157 := (t85 * t145);
-t158 := ((2.0 * (t98 * t145)) + (0.8660254037844386 * t152));
-t159 := (t29 * ((t155 - t156) + ((((k.c[13] * t157) + (t0 * (k.c[7] + t140))) + (k.c[28] * t145)) + t158)));
-t160 := (k.c[32] * t138);
-t161 := (((k.c[10] + ((t41 * (k.c[0] * (((t36 * t143) + (t40 * t154)) + (t63 * t159)))) + (k.c[18] * t85))) + (t1 * ((k.c[17] * t141) - t160))) + (t0 * ((k.c[17] * t157) + (k.c[9] * t145))));
-t162 := (1.0 / t161);
-t163 := (k.c[27] * t145);
-t164 := (k.c[30] * t144);
-t165 := (((t49 * (k.c[0] * (((t33 * t143) - (t38 * t154)) + (t61 * t159)))) + (t6 * ((k.c[0] * t139) - t160))) + (t5 * ((t163 - t164) + (k.c[0] * ((0.8660254037844386 * t149) + (0.5 * (t156 - t155)))))));
-t166 := (t165 * t162);
-t167 := (t33 * t50);
-t168 := (2.0 * (t121 * t167));
-t169 := (k.c[11] - (0.7499999999999999 * (t90 * t90)));
-t170 := (0.25 * t32);
-t171 := (0.8660254037844386 * t90);
-t172 := (1.0 / (t169 - (t32 * (t170 + t171))));
-t173 := (2.0 * (t98 * t167));
-t174 := (t29 * (t168 + (((((t6 * (k.c[17] * t172)) + (k.c[13] * (t85 * t167))) + (t6 * k.c[7])) + (k.c[28] * t167)) + t173)));
-t175 := (-t38);
-t176 := (t175 * t50);
-t177 := (t61 * t50);
-t178 := (0.8660254037844386 * t177);
-t179 := (0.5 * t176);
-t180 := (t115 * (t117 * (2.0 * (k.c[12] * (t117 * (t115 * (t178 + t179)))))));
-t181 := ((2.0 * (t121 * t176)) - (0.5 * t180));
-t182 := (t5 * t172);
-t183 := (t85 * t176);
-t184 := (2.0 * (t98 * t176));
-t185 := (t92 * (t94 * (2.0 * (k.c[12] * (t94 * (t92 * (t179 - t178)))))));
-t186 := (0.5 * t185);
-t187 := (t29 * (t181 + (((((k.c[29] * t182) + (k.c[13] * (t183 - (t32 * (t85 * (t32 * t183)))))) + (t5 * k.c[34])) + (k.c[28] * t176)) + (t184 - t186))));
-t188 := (2.0 * (t121 * t177));
-t189 := (0.8660254037844386 * t180);
-t190 := ((2.0 * (t98 * t177)) + (0.8660254037844386 * t185));
-t191 := (t29 * ((t188 - t189) + (((((k.c[13] * (t85 * t177)) - (k.c[26] * t182)) + (t5 * k.c[33])) + (k.c[28] * t177)) + t190)));
-t192 := (k.c[32] * t167);
-t193 := (k.c[27] * t177);
-t194 := (k.c[30] * t176);
-t195 := ((((k.c[35] + ((t49 * (k.c[0] * (((t33 * t174) + (t175 * t187)) + (t61 * t191)))) + (k.c[18] * t172))) + (t6 * ((k.c[0] * t168) - t192))) + (t5 * ((t193 - t194) + (k.c[0] * ((0.8660254037844386 * t181) + (0.5 * (t189 - t188))))))) - (t165 * t166));
-t196 := (1.0 / t195);
-t197 := (k.c[33] * t82);
-t198 := (k.c[37] * t90);
-t199 := (k.c[29] * t32);
-t200 := (k.c[36] * t90);
-t201 := (t5 * t59);
-t202 := (k.c[29] * t105);
-t203 := (k.c[26] * t82);
-t204 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((((t5 * (t197 + (k.c[34] * t105))) + (t6 * t81)) + (t172 * ((t172 * ((t64 * ((t5 * ((t64 * ((k.c[41] * t32) + (k.c[38] * t90))) + (t59 * ((k.c[42] * t32) + (k.c[39] * t90))))) + ((thd[1] * ((k.c[40] * t32) + t198)) + (t6 * (t66 * (t199 + t200)))))) + (t59 * ((t32 * (((thd[1] * k.c[43]) + (k.c[44] * t201)) + (k.c[26] * t72))) + (t90 * (((thd[1] * k.c[40]) + (k.c[45] * t201)) + (k.c[29] * t72))))))) + ((t5 * (t202 - t203)) + (k.c[17] * (t6 * t80)))))) + (t50 * (((t61 * t133) - (t38 * t135)) + (t33 * t136)))))) - (t137 * t166));
-t205 := (((t56 * (k.c[0] * (((t35 * t143) + (t39 * t154)) - (t62 * t159)))) + (t3 * ((k.c[0] * t142) - t160))) + (t2 * ((t164 + t163) + (k.c[0] * ((0.8660254037844386 * (t153 - t151)) - (0.5 * t158))))));
-t206 := (t205 * t162);
-t207 := ((((t56 * (k.c[0] * (((t35 * t174) + (t39 * t187)) - (t62 * t191)))) + (t3 * ((k.c[0] * t173) - t192))) + (t2 * ((t194 + t193) + (k.c[0] * ((0.8660254037844386 * (t186 - t184)) - (0.5 * t190)))))) - (t165 * t206));
-t208 := (t196 * t207);
-t209 := (t35 * t57);
-t210 := (1.0 / (t169 + (t32 * (t171 - t170))));
-t211 := (2.0 * (t98 * t209));
-t212 := (t39 * t57);
-t213 := (-t62);
-t214 := (t213 * t57);
-t215 := (0.8660254037844386 * t214);
-t216 := (0.5 * t212);
-t217 := (t115 * (t117 * (2.0 * (k.c[12] * (t117 * (t115 * (t215 + t216)))))));
-t218 := (t85 * t212);
-t219 := (t2 * t210);
-t220 := (2.0 * (t98 * t212));
-t221 := (t92 * (t94 * (2.0 * (k.c[12] * (t94 * (t92 * (t216 - t215)))))));
-t222 := (0.5 * t221);
-t223 := ((2.0 * (t98 * t214)) + (0.8660254037844386 * t221));
-t224 := (((((k.c[35] + ((t56 * (k.c[0] * (((t35 * (t29 * ((2.0 * (t121 * t209)) + (((((t3 * (k.c[17] * t210)) + (k.c[13] * (t85 * t209))) + (t3 * k.c[7])) + (k.c[28] * t209)) + t211)))) + (t39 * (t29 * (((2.0 * (t121 * t212)) - (0.5 * t217)) + (((((k.c[13] * (t218 - (t32 * (t85 * (t32 * t218))))) - (k.c[29] * t219)) + (t2 * k.c[47])) + (k.c[28] * t212)) + (t220 - t222)))))) + (t213 * (t29 * (((2.0 * (t121 * t214)) - (0.8660254037844386 * t217)) + (((((k.c[13] * (t85 * t214)) - (k.c[26] * t219)) + (t2 * k.c[33])) + (k.c[28] * t214)) + t223))))))) + (k.c[18] * t210))) + (t3 * ((k.c[0] * t211) - (k.c[32] * t209)))) + (t2 * (((k.c[30] * t212) + (k.c[27] * t214)) + (k.c[0] * ((0.8660254037844386 * (t222 - t220)) - (0.5 * t223)))))) - (t205 * t206)) - (t207 * t208));
-t225 := (t2 * t59);
-t226 := ((1.0 / t224) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((((t2 * (t197 + (k.c[47] * t105))) + (t3 * t81)) + (t210 * ((t210 * ((t64 * ((t2 * ((t64 * ((k.c[44] * t32) + (k.c[38] * t90))) + (t59 * ((k.c[42] * t32) + (k.c[48] * t90))))) + ((thd[2] * (t198 + (k.c[49] * t32))) + (t3 * (t66 * (t200 - t199)))))) + (t59 * ((t32 * (((thd[2] * k.c[43]) + (k.c[41] * t225)) + (k.c[26] * t77))) + (t90 * (((thd[2] * k.c[49]) + (k.c[45] * t225)) - (k.c[29] * t77))))))) + ((k.c[17] * (t3 * t80)) - (t2 * (t203 + t202)))))) + (t57 * (((t39 * t135) - (t62 * t133)) + (t35 * t136)))))) - (t137 * t206)) - (t208 * t204)));
-t227 := ((t196 * t204) - (t208 * t226));
-t228 := (((t137 * t162) - (t166 * t227)) - (t206 * t226));
-t229 := (((-0.8660254037844386) * t46) - t114);
-t230 := ((0.8660254037844386 * t52) - t91);
-v_acc1 := t228;
-v_acc2 := t227;
-v_acc3 := t226;
-v_gram_z := (t25 * t26);
-v_fk_disc := t27;
-v_det_phi_x := (-t28);
-v_pd1 := t161;
-v_pd2 := t195;
-v_pd3 := t224;
-v_passive1 := t84;
-v_passive2 := (k.c[11] - (t229 * t229));
-v_passive3 := (k.c[11] - (t230 * t230));
-IF NOT (ABS(v_gram_z) > k.c[86]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd1 > k.c[89]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd2 > k.c[89]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd3 > k.c[89]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive1 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive2 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive3 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_acc1) AND delta_finite(v_acc2) AND delta_finite(v_acc3)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(tau) AND delta_bounded3(h_ext)) THEN
     status := DELTA_EINVAL;
 ELSE
-    thdd[0] := v_acc1;
-    thdd[1] := v_acc2;
-    thdd[2] := v_acc3;
-    IF with_state THEN
-        t231 := (t68 + (k.c[0] * (t70 + (t41 * t228))));
-        t232 := (t68 + (k.c[0] * (t75 + (t49 * t227))));
-        t233 := (t68 + (k.c[0] * (t78 + (t56 * t226))));
-        x_out[0] := t90;
-        x_out[1] := t32;
-        x_out[2] := ((k.c[54] * t0) - t37);
-        xd_out[0] := t64;
-        xd_out[1] := t59;
-        xd_out[2] := t66;
-        xdd_out[0] := (t29 * (((t63 * t231) + (t61 * t232)) + (t213 * t233)));
-        xdd_out[1] := (t29 * (((t40 * t231) + (t175 * t232)) + (t39 * t233)));
-        xdd_out[2] := (t29 * (((t36 * t231) + (t33 * t232)) + (t35 * t233)));
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[2]);
+    t3 := COS(th[2]);
+    t5 := SIN(th[1]);
+    t6 := COS(th[1]);
+    t4 := (k.c[21] + (t3 * k.c[23]));
+    t7 := (t6 * k.c[25]);
+    t8 := (k.c[0] * t1);
+    t9 := (k.c[52] - t8);
+    t10 := (k.c[21] + (t6 * k.c[23]));
+    t11 := (t3 * k.c[25]);
+    t12 := (t9 - t11);
+    t13 := ((t4 * (t7 - t9)) - (t10 * t12));
+    t25 := (t13 * t13);
+    t14 := (k.c[0] * (t0 - t2));
+    t15 := (k.c[0] * (t0 - t5));
+    t16 := ((t10 * t14) + (t4 * t15));
+    t18 := (t9 - t7);
+    t22 := ((t15 * t12) - (t18 * t14));
+    t26 := (((t16 * t16) + (t22 * t22)) + t25);
+    v_gram_z := (t25 * t26);
+    IF NOT (ABS(v_gram_z) > k.c[86]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t17 := (0.5 / t13);
+        t19 := (((t18 * t18) + (t10 * t10)) + (t15 * t15));
+        t20 := (((t12 * t12) + (t4 * t4)) + (t14 * t14));
+        t21 := (t17 * (-((t4 * t19) + (t10 * t20))));
+        t23 := (t17 * ((t18 * t20) - (t12 * t19)));
+        t24 := ((t16 * t21) + (t22 * t23));
+        t27 := ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - k.c[11])));
+        v_fk_disc := t27;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t28 := (delta_sign(t13) * SQRT(t27));
+            v_det_phi_x := (-t28);
+            IF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t30 := ((t24 + t28) * (1.0 / t26));
+                t31 := (t16 * t30);
+                t34 := (t21 - t31);
+                t37 := (t13 * t30);
+                t41 := ((t0 * t34) - (t1 * t37));
+                t32 := (t23 - (t22 * t30));
+                t33 := ((t4 * (t31 - t21)) - (t12 * t32));
+                t35 := ((t18 * t32) - (t10 * t34));
+                t36 := ((t13 - t33) - t35);
+                t29 := (t28 * (1.0 / t27));
+                t90 := ((k.c[51] + t8) + t34);
+                t45 := (t32 - t10);
+                t115 := (0.5 * t45);
+                t116 := (((-0.8660254037844386) * ((k.c[24] + t7) + t90)) - t115);
+                t118 := (k.c[11] - (t116 * t116));
+                IF NOT (t118 <> 0.0) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t119 := (1.0 / t118);
+                    t123 := (k.c[12] * t119);
+                    t42 := (k.c[0] * t29);
+                    t43 := (t41 * t42);
+                    t140 := (t36 * t43);
+                    t141 := (2.0 * (t123 * t140));
+                    t84 := (k.c[11] - (t32 * t32));
+                    IF NOT (t84 <> 0.0) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t85 := (1.0 / t84);
+                        t142 := (k.c[17] * t85);
+                        t143 := (t85 * t140);
+                        t53 := (t4 + t32);
+                        t91 := (0.5 * t53);
+                        t92 := ((0.8660254037844386 * ((k.c[24] + t11) + t90)) - t91);
+                        t94 := (k.c[11] - (t92 * t92));
+                        IF NOT (t94 <> 0.0) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            t95 := (1.0 / t94);
+                            t99 := (k.c[12] * t95);
+                            t144 := (2.0 * (t99 * t140));
+                            t145 := (t29 * (t141 + (((((t1 * t142) + (k.c[13] * t143)) + (t1 * k.c[7])) + (k.c[28] * t140)) + t144)));
+                            t38 := ((t12 * t37) + (t14 * t34));
+                            t39 := ((t15 * t34) + (t18 * t37));
+                            t40 := ((t22 + t38) - t39);
+                            t146 := (t40 * t43);
+                            t61 := ((t14 * t32) - (t4 * t37));
+                            t62 := ((t10 * t37) + (t15 * t32));
+                            t63 := ((t16 - t61) + t62);
+                            t147 := (t63 * t43);
+                            t148 := (0.8660254037844386 * t147);
+                            t149 := (0.5 * t146);
+                            t150 := (t116 * (t119 * (2.0 * (k.c[12] * (t119 * (t116 * (t148 + t149)))))));
+                            t151 := ((2.0 * (t123 * t146)) - (0.5 * t150));
+                            t152 := (t85 * t146);
+                            t153 := (2.0 * (t99 * t146));
+                            t154 := (t92 * (t95 * (2.0 * (k.c[12] * (t95 * (t92 * (t149 - t148)))))));
+                            t155 := (0.5 * t154);
+                            t156 := (t29 * (t151 + (((k.c[13] * (t152 - (t32 * (t85 * (t32 * t152))))) + (k.c[28] * t146)) + (t153 - t155))));
+                            t157 := (2.0 * (t123 * t147));
+                            t158 := (0.8660254037844386 * t150);
+                            t159 := (t85 * t147);
+                            t160 := ((2.0 * (t99 * t147)) + (0.8660254037844386 * t154));
+                            t161 := (t29 * ((t157 - t158) + ((((k.c[13] * t159) + (t0 * (k.c[7] + t142))) + (k.c[28] * t147)) + t160)));
+                            t162 := (k.c[32] * t140);
+                            t163 := (((k.c[10] + ((t41 * (k.c[0] * (((t36 * t145) + (t40 * t156)) + (t63 * t161)))) + (k.c[18] * t85))) + (t1 * ((k.c[17] * t143) - t162))) + (t0 * ((k.c[17] * t159) + (k.c[9] * t147))));
+                            v_pd1 := t163;
+                            IF NOT (v_pd1 > k.c[89]) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t46 := (t34 - t18);
+                                t47 := ((0.8660254037844386 * t45) - (0.5 * t46));
+                                t48 := (t37 + t15);
+                                t49 := ((t5 * t47) - (t6 * t48));
+                                t50 := (t49 * t42);
+                                t169 := (t33 * t50);
+                                t170 := (2.0 * (t123 * t169));
+                                t171 := (k.c[11] - (0.7499999999999999 * (t90 * t90)));
+                                t172 := (0.25 * t32);
+                                t173 := (0.8660254037844386 * t90);
+                                t174 := (t171 - (t32 * (t172 + t173)));
+                                IF NOT (t174 <> 0.0) THEN
+                                    status := DELTA_ESINGULAR;
+                                ELSE
+                                    t175 := (1.0 / t174);
+                                    t176 := (2.0 * (t99 * t169));
+                                    t177 := (t29 * (t170 + (((((t6 * (k.c[17] * t175)) + (k.c[13] * (t85 * t169))) + (t6 * k.c[7])) + (k.c[28] * t169)) + t176)));
+                                    t178 := (-t38);
+                                    t179 := (t178 * t50);
+                                    t180 := (t61 * t50);
+                                    t181 := (0.8660254037844386 * t180);
+                                    t182 := (0.5 * t179);
+                                    t183 := (t116 * (t119 * (2.0 * (k.c[12] * (t119 * (t116 * (t181 + t182)))))));
+                                    t184 := ((2.0 * (t123 * t179)) - (0.5 * t183));
+                                    t185 := (t5 * t175);
+                                    t186 := (t85 * t179);
+                                    t187 := (2.0 * (t99 * t179));
+                                    t188 := (t92 * (t95 * (2.0 * (k.c[12] * (t95 * (t92 * (t182 - t181)))))));
+                                    t189 := (0.5 * t188);
+                                    t190 := (t29 * (t184 + (((((k.c[29] * t185) + (k.c[13] * (t186 - (t32 * (t85 * (t32 * t186)))))) + (t5 * k.c[34])) + (k.c[28] * t179)) + (t187 - t189))));
+                                    t191 := (2.0 * (t123 * t180));
+                                    t192 := (0.8660254037844386 * t183);
+                                    t193 := ((2.0 * (t99 * t180)) + (0.8660254037844386 * t188));
+                                    t194 := (t29 * ((t191 - t192) + (((((k.c[13] * (t85 * t180)) - (k.c[26] * t185)) + (t5 * k.c[33])) + (k.c[28] * t180)) + t193)));
+                                    t195 := (k.c[32] * t169);
+                                    t196 := (k.c[27] * t180);
+                                    t197 := (k.c[30] * t179);
+                                    t165 := (k.c[27] * t147);
+                                    t166 := (k.c[30] * t146);
+                                    t167 := (((t49 * (k.c[0] * (((t33 * t145) - (t38 * t156)) + (t61 * t161)))) + (t6 * ((k.c[0] * t141) - t162))) + (t5 * ((t165 - t166) + (k.c[0] * ((0.8660254037844386 * t151) + (0.5 * (t158 - t157)))))));
+                                    t164 := (1.0 / t163);
+                                    t168 := (t167 * t164);
+                                    t198 := ((((k.c[35] + ((t49 * (k.c[0] * (((t33 * t177) + (t178 * t190)) + (t61 * t194)))) + (k.c[18] * t175))) + (t6 * ((k.c[0] * t170) - t195))) + (t5 * ((t196 - t197) + (k.c[0] * ((0.8660254037844386 * t184) + (0.5 * (t192 - t191))))))) - (t167 * t168));
+                                    v_pd2 := t198;
+                                    IF NOT (v_pd2 > k.c[89]) THEN
+                                        status := DELTA_ESINGULAR;
+                                    ELSE
+                                        t52 := (t34 - t12);
+                                        t54 := (((-0.5) * t52) - (0.8660254037844386 * t53));
+                                        t55 := (t37 + t14);
+                                        t56 := ((t2 * t54) - (t3 * t55));
+                                        t57 := (t56 * t42);
+                                        t212 := (t35 * t57);
+                                        t213 := (t171 + (t32 * (t173 - t172)));
+                                        IF NOT (t213 <> 0.0) THEN
+                                            status := DELTA_ESINGULAR;
+                                        ELSE
+                                            t214 := (1.0 / t213);
+                                            t215 := (2.0 * (t99 * t212));
+                                            t216 := (t39 * t57);
+                                            t217 := (-t62);
+                                            t218 := (t217 * t57);
+                                            t219 := (0.8660254037844386 * t218);
+                                            t220 := (0.5 * t216);
+                                            t221 := (t116 * (t119 * (2.0 * (k.c[12] * (t119 * (t116 * (t219 + t220)))))));
+                                            t222 := (t85 * t216);
+                                            t223 := (t2 * t214);
+                                            t224 := (2.0 * (t99 * t216));
+                                            t225 := (t92 * (t95 * (2.0 * (k.c[12] * (t95 * (t92 * (t220 - t219)))))));
+                                            t226 := (0.5 * t225);
+                                            t227 := ((2.0 * (t99 * t218)) + (0.8660254037844386 * t225));
+                                            t208 := (((t56 * (k.c[0] * (((t35 * t145) + (t39 * t156)) - (t62 * t161)))) + (t3 * ((k.c[0] * t144) - t162))) + (t2 * ((t166 + t165) + (k.c[0] * ((0.8660254037844386 * (t155 - t153)) - (0.5 * t160))))));
+                                            t209 := (t208 * t164);
+                                            t210 := ((((t56 * (k.c[0] * (((t35 * t177) + (t39 * t190)) - (t62 * t194)))) + (t3 * ((k.c[0] * t176) - t195))) + (t2 * ((t197 + t196) + (k.c[0] * ((0.8660254037844386 * (t189 - t187)) - (0.5 * t193)))))) - (t167 * t209));
+                                            t199 := (1.0 / t198);
+                                            t211 := (t199 * t210);
+                                            t228 := (((((k.c[35] + ((t56 * (k.c[0] * (((t35 * (t29 * ((2.0 * (t123 * t212)) + (((((t3 * (k.c[17] * t214)) + (k.c[13] * (t85 * t212))) + (t3 * k.c[7])) + (k.c[28] * t212)) + t215)))) + (t39 * (t29 * (((2.0 * (t123 * t216)) - (0.5 * t221)) + (((((k.c[13] * (t222 - (t32 * (t85 * (t32 * t222))))) - (k.c[29] * t223)) + (t2 * k.c[47])) + (k.c[28] * t216)) + (t224 - t226)))))) + (t217 * (t29 * (((2.0 * (t123 * t218)) - (0.8660254037844386 * t221)) + (((((k.c[13] * (t85 * t218)) - (k.c[26] * t223)) + (t2 * k.c[33])) + (k.c[28] * t218)) + t227))))))) + (k.c[18] * t214))) + (t3 * ((k.c[0] * t215) - (k.c[32] * t212)))) + (t2 * (((k.c[30] * t216) + (k.c[27] * t218)) + (k.c[0] * ((0.8660254037844386 * (t226 - t224)) - (0.5 * t227)))))) - (t208 * t209)) - (t210 * t211));
+                                            v_pd3 := t228;
+                                            IF NOT (v_pd3 > k.c[89]) THEN
+                                                status := DELTA_ESINGULAR;
+                                            ELSE
+                                                v_passive1 := t84;
+                                                IF NOT (v_passive1 > k.c[85]) THEN
+                                                    status := DELTA_ESINGULAR;
+                                                ELSE
+                                                    t233 := (((-0.8660254037844386) * t46) - t115);
+                                                    v_passive2 := (k.c[11] - (t233 * t233));
+                                                    IF NOT (v_passive2 > k.c[85]) THEN
+                                                        status := DELTA_ESINGULAR;
+                                                    ELSE
+                                                        t234 := ((0.8660254037844386 * t52) - t91);
+                                                        v_passive3 := (k.c[11] - (t234 * t234));
+                                                        IF NOT (v_passive3 > k.c[85]) THEN
+                                                            status := DELTA_ESINGULAR;
+                                                        ELSE
+                                                            t44 := (thd[0] * t43);
+                                                            t51 := (thd[1] * t50);
+                                                            t58 := (thd[2] * t57);
+                                                            t59 := (((t40 * t44) - (t38 * t51)) + (t39 * t58));
+                                                            t60 := (t59 * t59);
+                                                            t64 := (((t63 * t44) + (t61 * t51)) - (t62 * t58));
+                                                            t65 := (t64 * t64);
+                                                            t66 := (((t36 * t44) + (t33 * t51)) + (t35 * t58));
+                                                            t67 := (t66 * t66);
+                                                            t68 := ((t60 + t65) + t67);
+                                                            t69 := ((t1 * t66) + (t0 * t64));
+                                                            t70 := (thd[0] * ((2.0 * t69) + (thd[0] * ((k.c[0] + (t1 * t34)) + (t0 * t37)))));
+                                                            t71 := (t68 + (k.c[0] * t70));
+                                                            t72 := (t6 * t66);
+                                                            t73 := (0.8660254037844386 * t59);
+                                                            t74 := (0.5 * t64);
+                                                            t75 := (thd[1] * ((2.0 * (t72 + (t5 * (t73 - t74)))) + (thd[1] * ((k.c[0] + (t6 * t47)) + (t5 * t48)))));
+                                                            t76 := (t68 + (k.c[0] * t75));
+                                                            t77 := (t3 * t66);
+                                                            t78 := (thd[2] * ((2.0 * (t77 - (t2 * (t74 + t73)))) + (thd[2] * ((k.c[0] + (t3 * t54)) + (t2 * t55)))));
+                                                            t79 := (t68 + (k.c[0] * t78));
+                                                            t80 := (t29 * (((t36 * t71) + (t33 * t76)) + (t35 * t79)));
+                                                            t81 := ((k.c[7] * t80) - k.c[8]);
+                                                            t82 := (t29 * (((t63 * t71) + (t61 * t76)) - (t62 * t79)));
+                                                            t83 := (t0 * t82);
+                                                            t86 := (thd[2] * t2);
+                                                            t87 := (t64 - (t86 * k.c[25]));
+                                                            t88 := (t59 - (t86 * k.c[23]));
+                                                            t89 := ((0.8660254037844386 * t87) - (0.5 * t88));
+                                                            t93 := (2.0 * t92);
+                                                            t96 := (t95 * t95);
+                                                            t97 := ((t89 * t93) * t96);
+                                                            t98 := (k.c[12] * t97);
+                                                            t100 := (thd[2] * thd[2]);
+                                                            t101 := (t3 * t100);
+                                                            t102 := (t82 - (k.c[25] * t101));
+                                                            t103 := (t92 * t89);
+                                                            t104 := (k.c[12] * (2.0 * (t95 * t103)));
+                                                            t105 := (t89 * (t95 * t104));
+                                                            t106 := (t29 * (((t40 * t71) - (t38 * t76)) + (t39 * t79)));
+                                                            t107 := (t106 - (t101 * k.c[23]));
+                                                            t108 := (t105 + (t92 * ((t97 * t104) + (t95 * (k.c[12] * (2.0 * ((t103 * t97) + (t95 * ((t89 * t89) + (t92 * ((0.8660254037844386 * t102) - (0.5 * t107))))))))))));
+                                                            t109 := ((k.c[0] * (thd[2] * t3)) + t66);
+                                                            t110 := (t93 * (t96 * ((k.c[12] * (((t87 * t87) + (t88 * t88)) + (t109 * t109))) - (t103 * t104))));
+                                                            t111 := (thd[1] * t5);
+                                                            t112 := (t64 - (t111 * k.c[25]));
+                                                            t113 := ((t111 * k.c[23]) + t59);
+                                                            t114 := (((-0.8660254037844386) * t112) - (0.5 * t113));
+                                                            t117 := (2.0 * t116);
+                                                            t120 := (t119 * t119);
+                                                            t121 := ((t114 * t117) * t120);
+                                                            t122 := (k.c[12] * t121);
+                                                            t124 := (thd[1] * thd[1]);
+                                                            t125 := (t6 * t124);
+                                                            t126 := (t82 - (k.c[25] * t125));
+                                                            t127 := (t116 * t114);
+                                                            t128 := (k.c[12] * (2.0 * (t119 * t127)));
+                                                            t129 := (t114 * (t119 * t128));
+                                                            t130 := ((t125 * k.c[23]) + t106);
+                                                            t131 := (t129 + (t116 * ((t121 * t128) + (t119 * (k.c[12] * (2.0 * ((t127 * t121) + (t119 * ((t114 * t114) + (t116 * (((-0.8660254037844386) * t126) - (0.5 * t130))))))))))));
+                                                            t132 := ((k.c[0] * (thd[1] * t6)) + t66);
+                                                            t133 := (t129 - (t117 * (t120 * ((k.c[12] * (((t112 * t112) + (t113 * t113)) + (t132 * t132))) - (t127 * t128)))));
+                                                            t134 := (thd[0] * thd[0]);
+                                                            t135 := (((((((2.0 * t87) * t98) + (t99 * (2.0 * t102))) - (0.8660254037844386 * t108)) - (0.8660254037844386 * (t110 - t105))) + ((((((2.0 * t112) * t122) + (t123 * (2.0 * t126))) + (0.8660254037844386 * t131)) - (0.8660254037844386 * t133)) + (((k.c[9] * (t1 * t134)) + ((k.c[27] * (t101 + t125)) + (k.c[28] * t82))) + (t85 * ((thd[0] * (((thd[0] * t1) * k.c[17]) + (k.c[14] * (t85 * (t32 * (t0 * t59)))))) + ((k.c[16] * (t85 * (t32 * (t64 * t59)))) + (k.c[13] * t82))))))) - h_ext[0]);
+                                                            t136 := (k.c[13] * t106);
+                                                            t137 := (((((((2.0 * t88) * t98) + (t99 * (2.0 * t107))) + (0.5 * t108)) - (0.5 * (t105 - t110))) + ((((((2.0 * t113) * t122) + (t123 * (2.0 * t130))) + (0.5 * t131)) - (0.5 * t133)) + (((k.c[30] * (t101 - t125)) + (k.c[28] * t106)) + (t85 * (t136 + (t32 * (t85 * (((t32 * ((-t136) - (k.c[16] * (t85 * (t32 * t60))))) - (k.c[13] * (t65 + t67))) - (thd[0] * ((thd[0] * k.c[18]) + (k.c[14] * t69))))))))))) - h_ext[1]);
+                                                            t138 := (((((2.0 * t109) * t98) + (t99 * (2.0 * (t80 - (k.c[0] * (thd[2] * t86)))))) + ((((2.0 * t132) * t122) + (t123 * (2.0 * (t80 - (k.c[0] * (thd[1] * t111)))))) + (((k.c[31] + (k.c[32] * ((t0 * t134) + ((t2 * t100) + (t5 * t124))))) + (k.c[28] * t80)) + (t85 * ((thd[0] * ((k.c[14] * (t85 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * k.c[17]))) + ((k.c[16] * (t85 * (t32 * (t59 * t66)))) + (k.c[13] * t80))))))) - h_ext[2]);
+                                                            t139 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((((t1 * t81) + (k.c[7] * t83)) + (t85 * ((t59 * (t32 * (t85 * ((thd[0] * k.c[15]) + (k.c[14] * t69))))) + (k.c[17] * (t83 + (t1 * t80)))))) + (t43 * (((t63 * t135) + (t40 * t137)) + (t36 * t138))))));
+                                                            t200 := (k.c[33] * t82);
+                                                            t201 := (k.c[37] * t90);
+                                                            t202 := (k.c[29] * t32);
+                                                            t203 := (k.c[36] * t90);
+                                                            t204 := (t5 * t59);
+                                                            t205 := (k.c[29] * t106);
+                                                            t206 := (k.c[26] * t82);
+                                                            t207 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((((t5 * (t200 + (k.c[34] * t106))) + (t6 * t81)) + (t175 * ((t175 * ((t64 * ((t5 * ((t64 * ((k.c[41] * t32) + (k.c[38] * t90))) + (t59 * ((k.c[42] * t32) + (k.c[39] * t90))))) + ((thd[1] * ((k.c[40] * t32) + t201)) + (t6 * (t66 * (t202 + t203)))))) + (t59 * ((t32 * (((thd[1] * k.c[43]) + (k.c[44] * t204)) + (k.c[26] * t72))) + (t90 * (((thd[1] * k.c[40]) + (k.c[45] * t204)) + (k.c[29] * t72))))))) + ((t5 * (t205 - t206)) + (k.c[17] * (t6 * t80)))))) + (t50 * (((t61 * t135) - (t38 * t137)) + (t33 * t138)))))) - (t139 * t168));
+                                                            t229 := (t2 * t59);
+                                                            t230 := ((1.0 / t228) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((((t2 * (t200 + (k.c[47] * t106))) + (t3 * t81)) + (t214 * ((t214 * ((t64 * ((t2 * ((t64 * ((k.c[44] * t32) + (k.c[38] * t90))) + (t59 * ((k.c[42] * t32) + (k.c[48] * t90))))) + ((thd[2] * (t201 + (k.c[49] * t32))) + (t3 * (t66 * (t203 - t202)))))) + (t59 * ((t32 * (((thd[2] * k.c[43]) + (k.c[41] * t229)) + (k.c[26] * t77))) + (t90 * (((thd[2] * k.c[49]) + (k.c[45] * t229)) - (k.c[29] * t77))))))) + ((k.c[17] * (t3 * t80)) - (t2 * (t206 + t205)))))) + (t57 * (((t39 * t137) - (t62 * t135)) + (t35 * t138)))))) - (t139 * t209)) - (t211 * t207)));
+                                                            t231 := ((t199 * t207) - (t211 * t230));
+                                                            t232 := (((t139 * t164) - (t168 * t231)) - (t209 * t230));
+                                                            v_acc1 := t232;
+                                                            v_acc2 := t231;
+                                                            v_acc3 := t230;
+                                                            IF NOT (delta_finite(v_acc1) AND delta_finite(v_acc2) AND delta_finite(v_acc3)) THEN
+                                                                status := DELTA_EINVAL;
+                                                            ELSE
+                                                                thdd[0] := v_acc1;
+                                                                thdd[1] := v_acc2;
+                                                                thdd[2] := v_acc3;
+                                                                IF with_state THEN
+                                                                    t235 := (t68 + (k.c[0] * (t70 + (t41 * t232))));
+                                                                    t236 := (t68 + (k.c[0] * (t75 + (t49 * t231))));
+                                                                    t237 := (t68 + (k.c[0] * (t78 + (t56 * t230))));
+                                                                    x_out[0] := t90;
+                                                                    x_out[1] := t32;
+                                                                    x_out[2] := ((k.c[54] * t0) - t37);
+                                                                    xd_out[0] := t64;
+                                                                    xd_out[1] := t59;
+                                                                    xd_out[2] := t66;
+                                                                    xdd_out[0] := (t29 * (((t63 * t235) + (t61 * t236)) + (t217 * t237)));
+                                                                    xdd_out[1] := (t29 * (((t40 * t235) + (t178 * t236)) + (t39 * t237)));
+                                                                    xdd_out[2] := (t29 * (((t36 * t235) + (t33 * t236)) + (t35 * t237)));
+                                                                END_IF
+                                                            END_IF
+                                                        END_IF
+                                                    END_IF
+                                                END_IF
+                                            END_IF
+                                        END_IF
+                                    END_IF
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_fp_forward_joint_ext := status;
@@ -2415,216 +2461,228 @@ VAR
     t112, t113, t114, t115, t116, t117, t118, t119 : LREAL;
     t120, t121, t122, t123, t124, t125, t126, t127 : LREAL;
     t128, t129, t130, t131, t132, t133, t134, t135 : LREAL;
-    t136, t137, t138, v_a11, v_a12, v_a13, v_a21, v_a22 : LREAL;
-    v_a23, v_a31, v_a32, v_a33, v_gram_z, v_fk_disc, v_det_phi_x, v_passive1 : LREAL;
-    v_passive2, v_passive3 : LREAL;
+    t136, t137, t138, t139, t140, t141, t142, v_a11 : LREAL;
+    v_a12, v_a13, v_a21, v_a22, v_a23, v_a31, v_a32, v_a33 : LREAL;
+    v_gram_z, v_fk_disc, v_det_phi_x, v_passive1, v_passive2, v_passive3 : LREAL;
 END_VAR
 VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[2]);
-t3 := COS(th[2]);
-t4 := (k.c[21] + (t3 * k.c[23]));
-t5 := SIN(th[1]);
-t6 := COS(th[1]);
-t7 := (t6 * k.c[25]);
-t8 := (k.c[0] * t1);
-t9 := (k.c[52] - t8);
-t10 := (k.c[21] + (t6 * k.c[23]));
-t11 := (t3 * k.c[25]);
-t12 := (t9 - t11);
-t13 := ((t4 * (t7 - t9)) - (t10 * t12));
-t14 := (0.5 / t13);
-t15 := (t9 - t7);
-t16 := (k.c[0] * (t0 - t5));
-t17 := (((t15 * t15) + (t10 * t10)) + (t16 * t16));
-t18 := (k.c[0] * (t0 - t2));
-t19 := (((t12 * t12) + (t4 * t4)) + (t18 * t18));
-t20 := (t14 * (-((t4 * t17) + (t10 * t19))));
-t21 := ((t10 * t18) + (t4 * t16));
-t22 := ((t16 * t12) - (t15 * t18));
-t23 := (t14 * ((t15 * t19) - (t12 * t17)));
-t24 := ((t21 * t20) + (t22 * t23));
-t25 := (t13 * t13);
-t26 := (((t21 * t21) + (t22 * t22)) + t25);
-t27 := ((t24 * t24) - (t26 * (((t20 * t20) + (t23 * t23)) - k.c[11])));
-t28 := (delta_sign(t13) * SQRT(t27));
-t29 := ((t24 + t28) * (1.0 / t26));
-t30 := (t21 * t29);
-t31 := (t20 - t30);
-t32 := (t13 * t29);
-t33 := ((t0 * t31) - (t1 * t32));
-t34 := (t23 - (t22 * t29));
-t35 := ((t4 * (t30 - t20)) - (t12 * t34));
-t36 := ((t15 * t34) - (t10 * t31));
-t37 := ((t13 - t35) - t36);
-t38 := (t28 * (1.0 / t27));
-t39 := ((k.c[51] + t8) + t31);
-t40 := (t34 - t10);
-t41 := (0.5 * t40);
-t42 := (((-0.8660254037844386) * ((k.c[24] + t7) + t39)) - t41);
-t43 := (1.0 / (k.c[11] - (t42 * t42)));
-t44 := (k.c[12] * t43);
-t45 := (k.c[0] * t38);
-t46 := (t33 * t45);
-t47 := (t37 * t46);
-t48 := (2.0 * (t44 * t47));
-t49 := (k.c[11] - (t34 * t34));
-t50 := (1.0 / t49);
-t51 := (k.c[17] * t50);
-t52 := (t50 * t47);
-t53 := (t4 + t34);
-t54 := (0.5 * t53);
-t55 := ((0.8660254037844386 * ((k.c[24] + t11) + t39)) - t54);
-t56 := (1.0 / (k.c[11] - (t55 * t55)));
-t57 := (k.c[12] * t56);
-t58 := (2.0 * (t57 * t47));
-t59 := (t38 * (t48 + (((((t1 * t51) + (k.c[13] * t52)) + (t1 * k.c[7])) + (k.c[28] * t47)) + t58)));
-t60 := ((t12 * t32) + (t18 * t31));
-t61 := ((t16 * t31) + (t15 * t32));
-t62 := ((t22 + t60) - t61);
-t63 := (t62 * t46);
-t64 := ((t18 * t34) - (t4 * t32));
-t65 := ((t10 * t32) + (t16 * t34));
-t66 := ((t21 - t64) + t65);
-t67 := (t66 * t46);
-t68 := (0.8660254037844386 * t67);
-t69 := (0.5 * t63);
-t70 := (t42 * (t43 * (2.0 * (k.c[12] * (t43 * (t42 * (t68 + t69)))))));
-t71 := ((2.0 * (t44 * t63)) - (0.5 * t70));
-t72 := (t50 * t63);
-t73 := (2.0 * (t57 * t63));
-t74 := (t55 * (t56 * (2.0 * (k.c[12] * (t56 * (t55 * (t69 - t68)))))));
-t75 := (0.5 * t74);
-t76 := (t38 * (t71 + (((k.c[13] * (t72 - (t34 * (t50 * (t34 * t72))))) + (k.c[28] * t63)) + (t73 - t75))));
-t77 := (2.0 * (t44 * t67));
-t78 := (0.8660254037844386 * t70);
-t79 := (t50 * t67);
-t80 := ((2.0 * (t57 * t67)) + (0.8660254037844386 * t74));
-t81 := (t38 * ((t77 - t78) + ((((k.c[13] * t79) + (t0 * (k.c[7] + t51))) + (k.c[28] * t67)) + t80)));
-t82 := (k.c[32] * t47);
-t83 := (t31 - t15);
-t84 := ((t5 * ((0.8660254037844386 * t40) - (0.5 * t83))) - (t6 * (t32 + t16)));
-t85 := (k.c[27] * t67);
-t86 := (k.c[30] * t63);
-t87 := (((t84 * (k.c[0] * (((t35 * t59) - (t60 * t76)) + (t64 * t81)))) + (t6 * ((k.c[0] * t48) - t82))) + (t5 * ((t85 - t86) + (k.c[0] * ((0.8660254037844386 * t71) + (0.5 * (t78 - t77)))))));
-t88 := (t31 - t12);
-t89 := ((t2 * (((-0.5) * t88) - (0.8660254037844386 * t53))) - (t3 * (t32 + t18)));
-t90 := (((t89 * (k.c[0] * (((t36 * t59) + (t61 * t76)) - (t65 * t81)))) + (t3 * ((k.c[0] * t58) - t82))) + (t2 * ((t86 + t85) + (k.c[0] * ((0.8660254037844386 * (t75 - t73)) - (0.5 * t80))))));
-t91 := (t84 * t45);
-t92 := (t35 * t91);
-t93 := (2.0 * (t44 * t92));
-t94 := (k.c[11] - (0.7499999999999999 * (t39 * t39)));
-t95 := (0.25 * t34);
-t96 := (0.8660254037844386 * t39);
-t97 := (1.0 / (t94 - (t34 * (t95 + t96))));
-t98 := (2.0 * (t57 * t92));
-t99 := (t38 * (t93 + (((((t6 * (k.c[17] * t97)) + (k.c[13] * (t50 * t92))) + (t6 * k.c[7])) + (k.c[28] * t92)) + t98)));
-t100 := (-t60);
-t101 := (t100 * t91);
-t102 := (t64 * t91);
-t103 := (0.8660254037844386 * t102);
-t104 := (0.5 * t101);
-t105 := (t42 * (t43 * (2.0 * (k.c[12] * (t43 * (t42 * (t103 + t104)))))));
-t106 := ((2.0 * (t44 * t101)) - (0.5 * t105));
-t107 := (t5 * t97);
-t108 := (t50 * t101);
-t109 := (2.0 * (t57 * t101));
-t110 := (t55 * (t56 * (2.0 * (k.c[12] * (t56 * (t55 * (t104 - t103)))))));
-t111 := (0.5 * t110);
-t112 := (t38 * (t106 + (((((k.c[29] * t107) + (k.c[13] * (t108 - (t34 * (t50 * (t34 * t108)))))) + (t5 * k.c[34])) + (k.c[28] * t101)) + (t109 - t111))));
-t113 := (2.0 * (t44 * t102));
-t114 := (0.8660254037844386 * t105);
-t115 := ((2.0 * (t57 * t102)) + (0.8660254037844386 * t110));
-t116 := (t38 * ((t113 - t114) + (((((k.c[13] * (t50 * t102)) - (k.c[26] * t107)) + (t5 * k.c[33])) + (k.c[28] * t102)) + t115)));
-t117 := (k.c[32] * t92);
-t118 := (k.c[27] * t102);
-t119 := (k.c[30] * t101);
-t120 := (((t89 * (k.c[0] * (((t36 * t99) + (t61 * t112)) - (t65 * t116)))) + (t3 * ((k.c[0] * t98) - t117))) + (t2 * ((t119 + t118) + (k.c[0] * ((0.8660254037844386 * (t111 - t109)) - (0.5 * t115))))));
-t121 := (t89 * t45);
-t122 := (t36 * t121);
-t123 := (1.0 / (t94 + (t34 * (t96 - t95))));
-t124 := (2.0 * (t57 * t122));
-t125 := (t61 * t121);
-t126 := (-t65);
-t127 := (t126 * t121);
-t128 := (0.8660254037844386 * t127);
-t129 := (0.5 * t125);
-t130 := (t42 * (t43 * (2.0 * (k.c[12] * (t43 * (t42 * (t128 + t129)))))));
-t131 := (t50 * t125);
-t132 := (t2 * t123);
-t133 := (2.0 * (t57 * t125));
-t134 := (t55 * (t56 * (2.0 * (k.c[12] * (t56 * (t55 * (t129 - t128)))))));
-t135 := (0.5 * t134);
-t136 := ((2.0 * (t57 * t127)) + (0.8660254037844386 * t134));
-t137 := (((-0.8660254037844386) * t83) - t41);
-t138 := ((0.8660254037844386 * t88) - t54);
-v_a11 := (((k.c[10] + ((t33 * (k.c[0] * (((t37 * t59) + (t62 * t76)) + (t66 * t81)))) + (k.c[18] * t50))) + (t1 * ((k.c[17] * t52) - t82))) + (t0 * ((k.c[17] * t79) + (k.c[9] * t67))));
-v_a12 := t87;
-v_a13 := t90;
-v_a21 := t87;
-v_a22 := (((k.c[35] + ((t84 * (k.c[0] * (((t35 * t99) + (t100 * t112)) + (t64 * t116)))) + (k.c[18] * t97))) + (t6 * ((k.c[0] * t93) - t117))) + (t5 * ((t118 - t119) + (k.c[0] * ((0.8660254037844386 * t106) + (0.5 * (t114 - t113)))))));
-v_a23 := t120;
-v_a31 := t90;
-v_a32 := t120;
-v_a33 := (((k.c[35] + ((t89 * (k.c[0] * (((t36 * (t38 * ((2.0 * (t44 * t122)) + (((((t3 * (k.c[17] * t123)) + (k.c[13] * (t50 * t122))) + (t3 * k.c[7])) + (k.c[28] * t122)) + t124)))) + (t61 * (t38 * (((2.0 * (t44 * t125)) - (0.5 * t130)) + (((((k.c[13] * (t131 - (t34 * (t50 * (t34 * t131))))) - (k.c[29] * t132)) + (t2 * k.c[47])) + (k.c[28] * t125)) + (t133 - t135)))))) + (t126 * (t38 * (((2.0 * (t44 * t127)) - (0.8660254037844386 * t130)) + (((((k.c[13] * (t50 * t127)) - (k.c[26] * t132)) + (t2 * k.c[33])) + (k.c[28] * t127)) + t136))))))) + (k.c[18] * t123))) + (t3 * ((k.c[0] * t124) - (k.c[32] * t122)))) + (t2 * (((k.c[30] * t125) + (k.c[27] * t127)) + (k.c[0] * ((0.8660254037844386 * (t135 - t133)) - (0.5 * t136))))));
-v_gram_z := (t25 * t26);
-v_fk_disc := t27;
-v_det_phi_x := (-t28);
-v_passive1 := t49;
-v_passive2 := (k.c[11] - (t137 * t137));
-v_passive3 := (k.c[11] - (t138 * t138));
-IF NOT (ABS(v_gram_z) > k.c[86]) THEN
-    IF delta_finite3(th) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
-    IF delta_finite3(th) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive1 > k.c[85]) THEN
-    IF delta_finite3(th) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive2 > k.c[85]) THEN
-    IF delta_finite3(th) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive3 > k.c[85]) THEN
-    IF delta_finite3(th) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_a11) AND delta_finite(v_a12) AND delta_finite(v_a13) AND delta_finite(v_a21) AND delta_finite(v_a22) AND delta_finite(v_a23) AND delta_finite(v_a31) AND delta_finite(v_a32) AND delta_finite(v_a33)) THEN
+IF NOT (delta_bounded3(th)) THEN
     status := DELTA_EINVAL;
 ELSE
-    mass[0] := v_a11;
-    mass[1] := v_a12;
-    mass[2] := v_a13;
-    mass[3] := v_a21;
-    mass[4] := v_a22;
-    mass[5] := v_a23;
-    mass[6] := v_a31;
-    mass[7] := v_a32;
-    mass[8] := v_a33;
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[2]);
+    t3 := COS(th[2]);
+    t5 := SIN(th[1]);
+    t6 := COS(th[1]);
+    t4 := (k.c[21] + (t3 * k.c[23]));
+    t7 := (t6 * k.c[25]);
+    t8 := (k.c[0] * t1);
+    t9 := (k.c[52] - t8);
+    t10 := (k.c[21] + (t6 * k.c[23]));
+    t11 := (t3 * k.c[25]);
+    t12 := (t9 - t11);
+    t13 := ((t4 * (t7 - t9)) - (t10 * t12));
+    t25 := (t13 * t13);
+    t18 := (k.c[0] * (t0 - t2));
+    t16 := (k.c[0] * (t0 - t5));
+    t21 := ((t10 * t18) + (t4 * t16));
+    t15 := (t9 - t7);
+    t22 := ((t16 * t12) - (t15 * t18));
+    t26 := (((t21 * t21) + (t22 * t22)) + t25);
+    v_gram_z := (t25 * t26);
+    IF NOT (ABS(v_gram_z) > k.c[86]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t14 := (0.5 / t13);
+        t17 := (((t15 * t15) + (t10 * t10)) + (t16 * t16));
+        t19 := (((t12 * t12) + (t4 * t4)) + (t18 * t18));
+        t20 := (t14 * (-((t4 * t17) + (t10 * t19))));
+        t23 := (t14 * ((t15 * t19) - (t12 * t17)));
+        t24 := ((t21 * t20) + (t22 * t23));
+        t27 := ((t24 * t24) - (t26 * (((t20 * t20) + (t23 * t23)) - k.c[11])));
+        v_fk_disc := t27;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t28 := (delta_sign(t13) * SQRT(t27));
+            v_det_phi_x := (-t28);
+            IF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t29 := ((t24 + t28) * (1.0 / t26));
+                t34 := (t23 - (t22 * t29));
+                t50 := (k.c[11] - (t34 * t34));
+                v_passive1 := t50;
+                IF NOT (v_passive1 > k.c[85]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t30 := (t21 * t29);
+                    t31 := (t20 - t30);
+                    t85 := (t31 - t15);
+                    t40 := (t34 - t10);
+                    t41 := (0.5 * t40);
+                    t141 := (((-0.8660254037844386) * t85) - t41);
+                    v_passive2 := (k.c[11] - (t141 * t141));
+                    IF NOT (v_passive2 > k.c[85]) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t90 := (t31 - t12);
+                        t54 := (t4 + t34);
+                        t55 := (0.5 * t54);
+                        t142 := ((0.8660254037844386 * t90) - t55);
+                        v_passive3 := (k.c[11] - (t142 * t142));
+                        IF NOT (v_passive3 > k.c[85]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            t32 := (t13 * t29);
+                            t33 := ((t0 * t31) - (t1 * t32));
+                            t35 := ((t4 * (t30 - t20)) - (t12 * t34));
+                            t36 := ((t15 * t34) - (t10 * t31));
+                            t37 := ((t13 - t35) - t36);
+                            t38 := (t28 * (1.0 / t27));
+                            t39 := ((k.c[51] + t8) + t31);
+                            t42 := (((-0.8660254037844386) * ((k.c[24] + t7) + t39)) - t41);
+                            t43 := (k.c[11] - (t42 * t42));
+                            IF NOT (t43 <> 0.0) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t44 := (1.0 / t43);
+                                t45 := (k.c[12] * t44);
+                                t46 := (k.c[0] * t38);
+                                t47 := (t33 * t46);
+                                t48 := (t37 * t47);
+                                t49 := (2.0 * (t45 * t48));
+                                t51 := (1.0 / t50);
+                                t52 := (k.c[17] * t51);
+                                t53 := (t51 * t48);
+                                t56 := ((0.8660254037844386 * ((k.c[24] + t11) + t39)) - t55);
+                                t57 := (k.c[11] - (t56 * t56));
+                                IF NOT (t57 <> 0.0) THEN
+                                    status := DELTA_ESINGULAR;
+                                ELSE
+                                    t58 := (1.0 / t57);
+                                    t59 := (k.c[12] * t58);
+                                    t60 := (2.0 * (t59 * t48));
+                                    t61 := (t38 * (t49 + (((((t1 * t52) + (k.c[13] * t53)) + (t1 * k.c[7])) + (k.c[28] * t48)) + t60)));
+                                    t62 := ((t12 * t32) + (t18 * t31));
+                                    t63 := ((t16 * t31) + (t15 * t32));
+                                    t64 := ((t22 + t62) - t63);
+                                    t65 := (t64 * t47);
+                                    t66 := ((t18 * t34) - (t4 * t32));
+                                    t67 := ((t10 * t32) + (t16 * t34));
+                                    t68 := ((t21 - t66) + t67);
+                                    t69 := (t68 * t47);
+                                    t70 := (0.8660254037844386 * t69);
+                                    t71 := (0.5 * t65);
+                                    t72 := (t42 * (t44 * (2.0 * (k.c[12] * (t44 * (t42 * (t70 + t71)))))));
+                                    t73 := ((2.0 * (t45 * t65)) - (0.5 * t72));
+                                    t74 := (t51 * t65);
+                                    t75 := (2.0 * (t59 * t65));
+                                    t76 := (t56 * (t58 * (2.0 * (k.c[12] * (t58 * (t56 * (t71 - t70)))))));
+                                    t77 := (0.5 * t76);
+                                    t78 := (t38 * (t73 + (((k.c[13] * (t74 - (t34 * (t51 * (t34 * t74))))) + (k.c[28] * t65)) + (t75 - t77))));
+                                    t79 := (2.0 * (t45 * t69));
+                                    t80 := (0.8660254037844386 * t72);
+                                    t81 := (t51 * t69);
+                                    t82 := ((2.0 * (t59 * t69)) + (0.8660254037844386 * t76));
+                                    t83 := (t38 * ((t79 - t80) + ((((k.c[13] * t81) + (t0 * (k.c[7] + t52))) + (k.c[28] * t69)) + t82)));
+                                    t84 := (k.c[32] * t48);
+                                    t86 := ((t5 * ((0.8660254037844386 * t40) - (0.5 * t85))) - (t6 * (t32 + t16)));
+                                    t87 := (k.c[27] * t69);
+                                    t88 := (k.c[30] * t65);
+                                    t89 := (((t86 * (k.c[0] * (((t35 * t61) - (t62 * t78)) + (t66 * t83)))) + (t6 * ((k.c[0] * t49) - t84))) + (t5 * ((t87 - t88) + (k.c[0] * ((0.8660254037844386 * t73) + (0.5 * (t80 - t79)))))));
+                                    t91 := ((t2 * (((-0.5) * t90) - (0.8660254037844386 * t54))) - (t3 * (t32 + t18)));
+                                    t92 := (((t91 * (k.c[0] * (((t36 * t61) + (t63 * t78)) - (t67 * t83)))) + (t3 * ((k.c[0] * t60) - t84))) + (t2 * ((t88 + t87) + (k.c[0] * ((0.8660254037844386 * (t77 - t75)) - (0.5 * t82))))));
+                                    t93 := (t86 * t46);
+                                    t94 := (t35 * t93);
+                                    t95 := (2.0 * (t45 * t94));
+                                    t96 := (k.c[11] - (0.7499999999999999 * (t39 * t39)));
+                                    t97 := (0.25 * t34);
+                                    t98 := (0.8660254037844386 * t39);
+                                    t99 := (t96 - (t34 * (t97 + t98)));
+                                    IF NOT (t99 <> 0.0) THEN
+                                        status := DELTA_ESINGULAR;
+                                    ELSE
+                                        t100 := (1.0 / t99);
+                                        t101 := (2.0 * (t59 * t94));
+                                        t102 := (t38 * (t95 + (((((t6 * (k.c[17] * t100)) + (k.c[13] * (t51 * t94))) + (t6 * k.c[7])) + (k.c[28] * t94)) + t101)));
+                                        t103 := (-t62);
+                                        t104 := (t103 * t93);
+                                        t105 := (t66 * t93);
+                                        t106 := (0.8660254037844386 * t105);
+                                        t107 := (0.5 * t104);
+                                        t108 := (t42 * (t44 * (2.0 * (k.c[12] * (t44 * (t42 * (t106 + t107)))))));
+                                        t109 := ((2.0 * (t45 * t104)) - (0.5 * t108));
+                                        t110 := (t5 * t100);
+                                        t111 := (t51 * t104);
+                                        t112 := (2.0 * (t59 * t104));
+                                        t113 := (t56 * (t58 * (2.0 * (k.c[12] * (t58 * (t56 * (t107 - t106)))))));
+                                        t114 := (0.5 * t113);
+                                        t115 := (t38 * (t109 + (((((k.c[29] * t110) + (k.c[13] * (t111 - (t34 * (t51 * (t34 * t111)))))) + (t5 * k.c[34])) + (k.c[28] * t104)) + (t112 - t114))));
+                                        t116 := (2.0 * (t45 * t105));
+                                        t117 := (0.8660254037844386 * t108);
+                                        t118 := ((2.0 * (t59 * t105)) + (0.8660254037844386 * t113));
+                                        t119 := (t38 * ((t116 - t117) + (((((k.c[13] * (t51 * t105)) - (k.c[26] * t110)) + (t5 * k.c[33])) + (k.c[28] * t105)) + t118)));
+                                        t120 := (k.c[32] * t94);
+                                        t121 := (k.c[27] * t105);
+                                        t122 := (k.c[30] * t104);
+                                        t123 := (((t91 * (k.c[0] * (((t36 * t102) + (t63 * t115)) - (t67 * t119)))) + (t3 * ((k.c[0] * t101) - t120))) + (t2 * ((t122 + t121) + (k.c[0] * ((0.8660254037844386 * (t114 - t112)) - (0.5 * t118))))));
+                                        t124 := (t91 * t46);
+                                        t125 := (t36 * t124);
+                                        t126 := (t96 + (t34 * (t98 - t97)));
+                                        IF NOT (t126 <> 0.0) THEN
+                                            status := DELTA_ESINGULAR;
+                                        ELSE
+                                            t127 := (1.0 / t126);
+                                            t128 := (2.0 * (t59 * t125));
+                                            t129 := (t63 * t124);
+                                            t130 := (-t67);
+                                            t131 := (t130 * t124);
+                                            t132 := (0.8660254037844386 * t131);
+                                            t133 := (0.5 * t129);
+                                            t134 := (t42 * (t44 * (2.0 * (k.c[12] * (t44 * (t42 * (t132 + t133)))))));
+                                            t135 := (t51 * t129);
+                                            t136 := (t2 * t127);
+                                            t137 := (2.0 * (t59 * t129));
+                                            t138 := (t56 * (t58 * (2.0 * (k.c[12] * (t58 * (t56 * (t133 - t132)))))));
+                                            t139 := (0.5 * t138);
+                                            t140 := ((2.0 * (t59 * t131)) + (0.8660254037844386 * t138));
+                                            v_a11 := (((k.c[10] + ((t33 * (k.c[0] * (((t37 * t61) + (t64 * t78)) + (t68 * t83)))) + (k.c[18] * t51))) + (t1 * ((k.c[17] * t53) - t84))) + (t0 * ((k.c[17] * t81) + (k.c[9] * t69))));
+                                            v_a12 := t89;
+                                            v_a13 := t92;
+                                            v_a21 := t89;
+                                            v_a22 := (((k.c[35] + ((t86 * (k.c[0] * (((t35 * t102) + (t103 * t115)) + (t66 * t119)))) + (k.c[18] * t100))) + (t6 * ((k.c[0] * t95) - t120))) + (t5 * ((t121 - t122) + (k.c[0] * ((0.8660254037844386 * t109) + (0.5 * (t117 - t116)))))));
+                                            v_a23 := t123;
+                                            v_a31 := t92;
+                                            v_a32 := t123;
+                                            v_a33 := (((k.c[35] + ((t91 * (k.c[0] * (((t36 * (t38 * ((2.0 * (t45 * t125)) + (((((t3 * (k.c[17] * t127)) + (k.c[13] * (t51 * t125))) + (t3 * k.c[7])) + (k.c[28] * t125)) + t128)))) + (t63 * (t38 * (((2.0 * (t45 * t129)) - (0.5 * t134)) + (((((k.c[13] * (t135 - (t34 * (t51 * (t34 * t135))))) - (k.c[29] * t136)) + (t2 * k.c[47])) + (k.c[28] * t129)) + (t137 - t139)))))) + (t130 * (t38 * (((2.0 * (t45 * t131)) - (0.8660254037844386 * t134)) + (((((k.c[13] * (t51 * t131)) - (k.c[26] * t136)) + (t2 * k.c[33])) + (k.c[28] * t131)) + t140))))))) + (k.c[18] * t127))) + (t3 * ((k.c[0] * t128) - (k.c[32] * t125)))) + (t2 * (((k.c[30] * t129) + (k.c[27] * t131)) + (k.c[0] * ((0.8660254037844386 * (t139 - t137)) - (0.5 * t140))))));
+                                            IF NOT (delta_finite(v_a11) AND delta_finite(v_a12) AND delta_finite(v_a13) AND delta_finite(v_a21) AND delta_finite(v_a22) AND delta_finite(v_a23) AND delta_finite(v_a31) AND delta_finite(v_a32) AND delta_finite(v_a33)) THEN
+                                                status := DELTA_EINVAL;
+                                            ELSE
+                                                mass[0] := v_a11;
+                                                mass[1] := v_a12;
+                                                mass[2] := v_a13;
+                                                mass[3] := v_a21;
+                                                mass[4] := v_a22;
+                                                mass[5] := v_a23;
+                                                mass[6] := v_a31;
+                                                mass[7] := v_a32;
+                                                mass[8] := v_a33;
+                                            END_IF
+                                        END_IF
+                                    END_IF
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
+    END_IF
 END_IF
 delta_fp_mass_joint := status;
 END_FUNCTION
@@ -2653,160 +2711,162 @@ VAR
     t72, t73, t74, t75, t76, t77, t78, t79 : LREAL;
     t80, t81, t82, t83, t84, t85, t86, t87 : LREAL;
     t88, t89, t90, t91, t92, t93, t94, t95 : LREAL;
-    t96, t97, v_kinetic, v_potential, v_gram_z, v_fk_disc, v_det_phi_x, v_passive1 : LREAL;
-    v_passive2, v_passive3 : LREAL;
+    t96, t97, t98, t99, v_kinetic, v_potential, v_gram_z, v_fk_disc : LREAL;
+    v_det_phi_x, v_passive1, v_passive2, v_passive3 : LREAL;
 END_VAR
 VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[2]);
-t1 := COS(th[2]);
-t2 := (t1 * k.c[25]);
-t3 := SIN(th[0]);
-t4 := COS(th[0]);
-t5 := (k.c[0] * t4);
-t6 := (k.c[21] + (t1 * k.c[23]));
-t7 := SIN(th[1]);
-t8 := COS(th[1]);
-t9 := (t8 * k.c[25]);
-t10 := (k.c[52] - t5);
-t11 := (k.c[21] + (t8 * k.c[23]));
-t12 := (t10 - t2);
-t13 := ((t6 * (t9 - t10)) - (t11 * t12));
-t14 := (0.5 / t13);
-t15 := (t10 - t9);
-t16 := (k.c[0] * t3);
-t17 := (k.c[0] * t7);
-t18 := (t16 - t17);
-t19 := (((t15 * t15) + (t11 * t11)) + (t18 * t18));
-t20 := (k.c[0] * t0);
-t21 := (t16 - t20);
-t22 := (((t12 * t12) + (t6 * t6)) + (t21 * t21));
-t23 := (t14 * (-((t6 * t19) + (t11 * t22))));
-t24 := ((t11 * t21) + (t6 * t18));
-t25 := ((t18 * t12) - (t15 * t21));
-t26 := (t14 * ((t15 * t22) - (t12 * t19)));
-t27 := ((t24 * t23) + (t25 * t26));
-t28 := (t13 * t13);
-t29 := (((t24 * t24) + (t25 * t25)) + t28);
-t30 := ((t27 * t27) - (t29 * (((t23 * t23) + (t26 * t26)) - k.c[11])));
-t31 := (delta_sign(t13) * SQRT(t30));
-t32 := ((t27 + t31) * (1.0 / t29));
-t33 := (t24 * t32);
-t34 := (t23 - t33);
-t35 := ((k.c[51] + t5) + t34);
-t36 := (t26 - (t25 * t32));
-t37 := (t6 + t36);
-t38 := (0.5 * t37);
-t39 := ((0.8660254037844386 * ((k.c[24] + t2) + t35)) - t38);
-t40 := (1.0 / (k.c[11] - (t39 * t39)));
-t41 := (t13 * t32);
-t42 := ((t21 * t36) - (t6 * t41));
-t43 := ((t11 * t41) + (t18 * t36));
-t44 := (k.c[0] * (t31 * (1.0 / t30)));
-t45 := (thd[0] * (((t3 * t34) - (t4 * t41)) * t44));
-t46 := (t36 - t11);
-t47 := (t34 - t15);
-t48 := (thd[1] * (((t7 * ((0.8660254037844386 * t46) - (0.5 * t47))) - (t8 * (t41 + t18))) * t44));
-t49 := (t34 - t12);
-t50 := (thd[2] * (((t0 * (((-0.5) * t49) - (0.8660254037844386 * t37))) - (t1 * (t41 + t21))) * t44));
-t51 := (((((t24 - t42) + t43) * t45) + (t42 * t48)) - (t43 * t50));
-t52 := (thd[2] * t0);
-t53 := (t52 * k.c[25]);
-t54 := (t51 - t53);
-t55 := ((t12 * t41) + (t21 * t34));
-t56 := ((t18 * t34) + (t15 * t41));
-t57 := (((((t25 + t55) - t56) * t45) - (t55 * t48)) + (t56 * t50));
-t58 := (t52 * k.c[23]);
-t59 := (t57 - t58);
-t60 := (k.c[0] * (thd[2] * t1));
-t61 := ((t6 * (t33 - t23)) - (t12 * t36));
-t62 := ((t15 * t36) - (t11 * t34));
-t63 := (((((t13 - t61) - t62) * t45) + (t61 * t48)) + (t62 * t50));
-t64 := (t60 + t63);
-t65 := (t40 * (t39 * ((0.8660254037844386 * t54) - (0.5 * t59))));
-t66 := (0.5 * t46);
-t67 := (((-0.8660254037844386) * ((k.c[24] + t9) + t35)) - t66);
-t68 := (1.0 / (k.c[11] - (t67 * t67)));
-t69 := (thd[1] * t7);
-t70 := (t69 * k.c[25]);
-t71 := (t51 - t70);
-t72 := (t69 * k.c[23]);
-t73 := (t72 + t57);
-t74 := (k.c[0] * (thd[1] * t8));
-t75 := (t74 + t63);
-t76 := (t68 * (t67 * (((-0.8660254037844386) * t71) - (0.5 * t73))));
-t77 := (t57 * t57);
-t78 := (k.c[0] * (thd[0] * t3));
-t79 := (t78 + t51);
-t80 := ((k.c[69] * t79) - t78);
-t81 := (k.c[69] * t57);
-t82 := (k.c[0] * (thd[0] * t4));
-t83 := (t82 + t63);
-t84 := ((k.c[69] * t83) - t82);
-t85 := (t70 + (k.c[69] * t71));
-t86 := ((k.c[69] * t73) - t72);
-t87 := ((k.c[69] * t75) - t74);
-t88 := (t53 + (k.c[69] * t54));
-t89 := (t58 + (k.c[69] * t59));
-t90 := ((k.c[69] * t64) - t60);
-t91 := (k.c[11] - (t36 * t36));
-t92 := (1.0 / t91);
-t93 := (t92 * (t36 * t57));
-t94 := (t16 + t41);
-t95 := (-t94);
-t96 := (((-0.8660254037844386) * t47) - t66);
-t97 := ((0.8660254037844386 * t49) - t38);
-v_kinetic := ((k.c[12] * ((t40 * (((t54 * t54) + (t59 * t59)) + (t64 * t64))) - (t65 * t65))) + ((k.c[12] * ((t68 * (((t71 * t71) + (t73 * t73)) + (t75 * t75))) - (t76 * t76))) + ((((((thd[2] * (thd[2] * k.c[65])) + ((thd[1] * (thd[1] * k.c[65])) + ((thd[0] * (thd[0] * k.c[65])) + (k.c[67] * ((t77 + (t51 * t51)) + (t63 * t63)))))) + (k.c[68] * (((t80 * t80) + (t81 * t81)) + (t84 * t84)))) + (k.c[68] * (((t85 * t85) + (t86 * t86)) + (t87 * t87)))) + (k.c[68] * (((t88 * t88) + (t89 * t89)) + (t90 * t90)))) + (k.c[12] * ((t92 * ((t77 + (t79 * t79)) + (t83 * t83))) - (t93 * t93))))));
-v_potential := (k.c[63] * (((((((k.c[66] * t95) - (k.c[64] * t3)) + (k.c[62] * ((k.c[69] * (t16 - t94)) - t16))) - (k.c[64] * t7)) + (k.c[62] * ((k.c[69] * (t17 + t95)) - t17))) - (k.c[64] * t0)) + (k.c[62] * ((k.c[69] * (t20 + t95)) - t20))));
-v_gram_z := (t28 * t29);
-v_fk_disc := t30;
-v_det_phi_x := (-t31);
-v_passive1 := t91;
-v_passive2 := (k.c[11] - (t96 * t96));
-v_passive3 := (k.c[11] - (t97 * t97));
-IF NOT (ABS(v_gram_z) > k.c[86]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive1 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive2 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive3 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_kinetic) AND delta_finite(v_potential)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    energy[0] := v_kinetic;
-    energy[1] := v_potential;
+    t0 := SIN(th[2]);
+    t1 := COS(th[2]);
+    t3 := SIN(th[0]);
+    t4 := COS(th[0]);
+    t7 := SIN(th[1]);
+    t8 := COS(th[1]);
+    t6 := (k.c[21] + (t1 * k.c[23]));
+    t9 := (t8 * k.c[25]);
+    t5 := (k.c[0] * t4);
+    t10 := (k.c[52] - t5);
+    t11 := (k.c[21] + (t8 * k.c[23]));
+    t2 := (t1 * k.c[25]);
+    t12 := (t10 - t2);
+    t13 := ((t6 * (t9 - t10)) - (t11 * t12));
+    t28 := (t13 * t13);
+    t16 := (k.c[0] * t3);
+    t20 := (k.c[0] * t0);
+    t21 := (t16 - t20);
+    t17 := (k.c[0] * t7);
+    t18 := (t16 - t17);
+    t24 := ((t11 * t21) + (t6 * t18));
+    t15 := (t10 - t9);
+    t25 := ((t18 * t12) - (t15 * t21));
+    t29 := (((t24 * t24) + (t25 * t25)) + t28);
+    v_gram_z := (t28 * t29);
+    IF NOT (ABS(v_gram_z) > k.c[86]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t14 := (0.5 / t13);
+        t19 := (((t15 * t15) + (t11 * t11)) + (t18 * t18));
+        t22 := (((t12 * t12) + (t6 * t6)) + (t21 * t21));
+        t23 := (t14 * (-((t6 * t19) + (t11 * t22))));
+        t26 := (t14 * ((t15 * t22) - (t12 * t19)));
+        t27 := ((t24 * t23) + (t25 * t26));
+        t30 := ((t27 * t27) - (t29 * (((t23 * t23) + (t26 * t26)) - k.c[11])));
+        v_fk_disc := t30;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t31 := (delta_sign(t13) * SQRT(t30));
+            v_det_phi_x := (-t31);
+            IF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t32 := ((t27 + t31) * (1.0 / t29));
+                t36 := (t26 - (t25 * t32));
+                t93 := (k.c[11] - (t36 * t36));
+                v_passive1 := t93;
+                IF NOT (v_passive1 > k.c[85]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t33 := (t24 * t32);
+                    t34 := (t23 - t33);
+                    t48 := (t34 - t15);
+                    t47 := (t36 - t11);
+                    t67 := (0.5 * t47);
+                    t98 := (((-0.8660254037844386) * t48) - t67);
+                    v_passive2 := (k.c[11] - (t98 * t98));
+                    IF NOT (v_passive2 > k.c[85]) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t50 := (t34 - t12);
+                        t37 := (t6 + t36);
+                        t38 := (0.5 * t37);
+                        t99 := ((0.8660254037844386 * t50) - t38);
+                        v_passive3 := (k.c[11] - (t99 * t99));
+                        IF NOT (v_passive3 > k.c[85]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            t35 := ((k.c[51] + t5) + t34);
+                            t39 := ((0.8660254037844386 * ((k.c[24] + t2) + t35)) - t38);
+                            t40 := (k.c[11] - (t39 * t39));
+                            IF NOT (t40 <> 0.0) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t41 := (1.0 / t40);
+                                t42 := (t13 * t32);
+                                t43 := ((t21 * t36) - (t6 * t42));
+                                t44 := ((t11 * t42) + (t18 * t36));
+                                t45 := (k.c[0] * (t31 * (1.0 / t30)));
+                                t46 := (thd[0] * (((t3 * t34) - (t4 * t42)) * t45));
+                                t49 := (thd[1] * (((t7 * ((0.8660254037844386 * t47) - (0.5 * t48))) - (t8 * (t42 + t18))) * t45));
+                                t51 := (thd[2] * (((t0 * (((-0.5) * t50) - (0.8660254037844386 * t37))) - (t1 * (t42 + t21))) * t45));
+                                t52 := (((((t24 - t43) + t44) * t46) + (t43 * t49)) - (t44 * t51));
+                                t53 := (thd[2] * t0);
+                                t54 := (t53 * k.c[25]);
+                                t55 := (t52 - t54);
+                                t56 := ((t12 * t42) + (t21 * t34));
+                                t57 := ((t18 * t34) + (t15 * t42));
+                                t58 := (((((t25 + t56) - t57) * t46) - (t56 * t49)) + (t57 * t51));
+                                t59 := (t53 * k.c[23]);
+                                t60 := (t58 - t59);
+                                t61 := (k.c[0] * (thd[2] * t1));
+                                t62 := ((t6 * (t33 - t23)) - (t12 * t36));
+                                t63 := ((t15 * t36) - (t11 * t34));
+                                t64 := (((((t13 - t62) - t63) * t46) + (t62 * t49)) + (t63 * t51));
+                                t65 := (t61 + t64);
+                                t66 := (t41 * (t39 * ((0.8660254037844386 * t55) - (0.5 * t60))));
+                                t68 := (((-0.8660254037844386) * ((k.c[24] + t9) + t35)) - t67);
+                                t69 := (k.c[11] - (t68 * t68));
+                                IF NOT (t69 <> 0.0) THEN
+                                    status := DELTA_ESINGULAR;
+                                ELSE
+                                    t70 := (1.0 / t69);
+                                    t71 := (thd[1] * t7);
+                                    t72 := (t71 * k.c[25]);
+                                    t73 := (t52 - t72);
+                                    t74 := (t71 * k.c[23]);
+                                    t75 := (t74 + t58);
+                                    t76 := (k.c[0] * (thd[1] * t8));
+                                    t77 := (t76 + t64);
+                                    t78 := (t70 * (t68 * (((-0.8660254037844386) * t73) - (0.5 * t75))));
+                                    t79 := (t58 * t58);
+                                    t80 := (k.c[0] * (thd[0] * t3));
+                                    t81 := (t80 + t52);
+                                    t82 := ((k.c[69] * t81) - t80);
+                                    t83 := (k.c[69] * t58);
+                                    t84 := (k.c[0] * (thd[0] * t4));
+                                    t85 := (t84 + t64);
+                                    t86 := ((k.c[69] * t85) - t84);
+                                    t87 := (t72 + (k.c[69] * t73));
+                                    t88 := ((k.c[69] * t75) - t74);
+                                    t89 := ((k.c[69] * t77) - t76);
+                                    t90 := (t54 + (k.c[69] * t55));
+                                    t91 := (t59 + (k.c[69] * t60));
+                                    t92 := ((k.c[69] * t65) - t61);
+                                    t94 := (1.0 / t93);
+                                    t95 := (t94 * (t36 * t58));
+                                    t96 := (t16 + t42);
+                                    t97 := (-t96);
+                                    v_kinetic := ((k.c[12] * ((t41 * (((t55 * t55) + (t60 * t60)) + (t65 * t65))) - (t66 * t66))) + ((k.c[12] * ((t70 * (((t73 * t73) + (t75 * t75)) + (t77 * t77))) - (t78 * t78))) + ((((((thd[2] * (thd[2] * k.c[65])) + ((thd[1] * (thd[1] * k.c[65])) + ((thd[0] * (thd[0] * k.c[65])) + (k.c[67] * ((t79 + (t52 * t52)) + (t64 * t64)))))) + (k.c[68] * (((t82 * t82) + (t83 * t83)) + (t86 * t86)))) + (k.c[68] * (((t87 * t87) + (t88 * t88)) + (t89 * t89)))) + (k.c[68] * (((t90 * t90) + (t91 * t91)) + (t92 * t92)))) + (k.c[12] * ((t94 * ((t79 + (t81 * t81)) + (t85 * t85))) - (t95 * t95))))));
+                                    v_potential := (k.c[63] * (((((((k.c[66] * t97) - (k.c[64] * t3)) + (k.c[62] * ((k.c[69] * (t16 - t96)) - t16))) - (k.c[64] * t7)) + (k.c[62] * ((k.c[69] * (t17 + t97)) - t17))) - (k.c[64] * t0)) + (k.c[62] * ((k.c[69] * (t20 + t97)) - t20))));
+                                    IF NOT (delta_finite(v_kinetic) AND delta_finite(v_potential)) THEN
+                                        status := DELTA_EINVAL;
+                                    ELSE
+                                        energy[0] := v_kinetic;
+                                        energy[1] := v_potential;
+                                    END_IF
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
+    END_IF
 END_IF
 delta_fp_energy_joint := status;
 END_FUNCTION
@@ -2857,434 +2917,447 @@ VAR
     t240, t241, t242, t243, t244, t245, t246, t247 : LREAL;
     t248, t249, t250, t251, t252, t253, t254, t255 : LREAL;
     t256, t257, t258, t259, t260, t261, t262, t263 : LREAL;
-    t264, t265, t266, t267, v_y1_1, v_y1_2, v_y1_3, v_y1_4 : LREAL;
-    v_y1_5, v_y1_6, v_y1_7, v_y1_8, v_y1_9, v_y1_10, v_y1_11, v_y1_12 : LREAL;
-    v_y1_13, v_y1_14, v_y1_15, v_y1_16, v_y1_17, v_y2_1, v_y2_2, v_y2_3 : LREAL;
-    v_y2_4, v_y2_5, v_y2_6, v_y2_7, v_y2_8, v_y2_9, v_y2_10, v_y2_11 : LREAL;
-    v_y2_12, v_y2_13, v_y2_14, v_y2_15, v_y2_16, v_y2_17, v_y3_1, v_y3_2 : LREAL;
-    v_y3_3, v_y3_4, v_y3_5, v_y3_6, v_y3_7, v_y3_8, v_y3_9, v_y3_10 : LREAL;
-    v_y3_11, v_y3_12, v_y3_13, v_y3_14, v_y3_15, v_y3_16, v_y3_17, v_gram_z : LREAL;
-    v_fk_disc, v_det_phi_x, v_passive1, v_passive2, v_passive3 : LREAL;
+    t264, t265, t266, t267, t268, t269, t270, t271 : LREAL;
+    v_y1_1, v_y1_2, v_y1_3, v_y1_4, v_y1_5, v_y1_6, v_y1_7, v_y1_8 : LREAL;
+    v_y1_9, v_y1_10, v_y1_11, v_y1_12, v_y1_13, v_y1_14, v_y1_15, v_y1_16 : LREAL;
+    v_y1_17, v_y2_1, v_y2_2, v_y2_3, v_y2_4, v_y2_5, v_y2_6, v_y2_7 : LREAL;
+    v_y2_8, v_y2_9, v_y2_10, v_y2_11, v_y2_12, v_y2_13, v_y2_14, v_y2_15 : LREAL;
+    v_y2_16, v_y2_17, v_y3_1, v_y3_2, v_y3_3, v_y3_4, v_y3_5, v_y3_6 : LREAL;
+    v_y3_7, v_y3_8, v_y3_9, v_y3_10, v_y3_11, v_y3_12, v_y3_13, v_y3_14 : LREAL;
+    v_y3_15, v_y3_16, v_y3_17, v_gram_z, v_fk_disc, v_det_phi_x, v_passive1, v_passive2 : LREAL;
+    v_passive3 : LREAL;
 END_VAR
 VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[2]);
-t1 := COS(th[2]);
-t2 := (k.c[21] + (t1 * k.c[23]));
-t3 := SIN(th[1]);
-t4 := COS(th[1]);
-t5 := (t4 * k.c[25]);
-t6 := SIN(th[0]);
-t7 := COS(th[0]);
-t8 := (k.c[0] * t7);
-t9 := (k.c[52] - t8);
-t10 := (k.c[21] + (t4 * k.c[23]));
-t11 := (t1 * k.c[25]);
-t12 := (t9 - t11);
-t13 := ((t2 * (t5 - t9)) - (t10 * t12));
-t14 := (0.5 / t13);
-t15 := (t9 - t5);
-t16 := (k.c[0] * (t6 - t3));
-t17 := (((t15 * t15) + (t10 * t10)) + (t16 * t16));
-t18 := (k.c[0] * (t6 - t0));
-t19 := (((t12 * t12) + (t2 * t2)) + (t18 * t18));
-t20 := (t14 * (-((t2 * t17) + (t10 * t19))));
-t21 := ((t10 * t18) + (t2 * t16));
-t22 := ((t16 * t12) - (t15 * t18));
-t23 := (t14 * ((t15 * t19) - (t12 * t17)));
-t24 := ((t21 * t20) + (t22 * t23));
-t25 := (t13 * t13);
-t26 := (((t21 * t21) + (t22 * t22)) + t25);
-t27 := ((t24 * t24) - (t26 * (((t20 * t20) + (t23 * t23)) - k.c[11])));
-t28 := (delta_sign(t13) * SQRT(t27));
-t29 := ((t24 + t28) * (1.0 / t26));
-t30 := (t20 - (t21 * t29));
-t31 := (t23 - (t22 * t29));
-t32 := (-((t2 * t30) + (t12 * t31)));
-t33 := ((t15 * t31) - (t10 * t30));
-t34 := ((t13 - t32) - t33);
-t35 := (t13 * t29);
-t36 := ((t6 * t30) - (t7 * t35));
-t37 := (t28 * (1.0 / t27));
-t38 := (k.c[0] * t37);
-t39 := (t36 * t38);
-t40 := (t34 * t39);
-t41 := ((t12 * t35) + (t18 * t30));
-t42 := ((t16 * t30) + (t15 * t35));
-t43 := ((t22 + t41) - t42);
-t44 := (thd[0] * t39);
-t45 := (t31 - t10);
-t46 := (t30 - t15);
-t47 := ((0.8660254037844386 * t45) - (0.5 * t46));
-t48 := (t35 + t16);
-t49 := ((t3 * t47) - (t4 * t48));
-t50 := (t49 * t38);
-t51 := (thd[1] * t50);
-t52 := (t30 - t12);
-t53 := (t2 + t31);
-t54 := (((-0.5) * t52) - (0.8660254037844386 * t53));
-t55 := (t35 + t18);
-t56 := ((t0 * t54) - (t1 * t55));
-t57 := (t56 * t38);
-t58 := (thd[2] * t57);
-t59 := (((t43 * t44) - (t41 * t51)) + (t42 * t58));
-t60 := (t59 * t59);
-t61 := ((t18 * t31) - (t2 * t35));
-t62 := ((t10 * t35) + (t16 * t31));
-t63 := ((t21 - t61) + t62);
-t64 := (((t63 * t44) + (t61 * t51)) - (t62 * t58));
-t65 := (t64 * t64);
-t66 := (((t34 * t44) + (t32 * t51)) + (t33 * t58));
-t67 := (t66 * t66);
-t68 := ((t60 + t65) + t67);
-t69 := ((t7 * t66) + (t6 * t64));
-t70 := (t68 + (k.c[0] * ((thd[0] * ((2.0 * t69) + (thd[0] * ((k.c[0] + (t7 * t30)) + (t6 * t35))))) + (thdd[0] * t36))));
-t71 := (t4 * t66);
-t72 := (0.8660254037844386 * t59);
-t73 := (0.5 * t64);
-t74 := (t68 + (k.c[0] * ((thd[1] * ((2.0 * (t71 + (t3 * (t72 - t73)))) + (thd[1] * ((k.c[0] + (t4 * t47)) + (t3 * t48))))) + (thdd[1] * t49))));
-t75 := (t1 * t66);
-t76 := (t68 + (k.c[0] * ((thd[2] * ((2.0 * (t75 - (t0 * (t73 + t72)))) + (thd[2] * ((k.c[0] + (t1 * t54)) + (t0 * t55))))) + (thdd[2] * t56))));
-t77 := (t37 * (((t34 * t70) + (t32 * t74)) + (t33 * t76)));
-t78 := (t37 * (((t43 * t70) - (t41 * t74)) + (t42 * t76)));
-t79 := (t43 * t39);
-t80 := (t37 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
-t81 := (t63 * t39);
-t82 := (((t77 * t40) + (t78 * t79)) + (t80 * t81));
-t83 := ((k.c[63] * t40) + (0.5 * (2.0 * t82)));
-t84 := (thd[2] * t0);
-t85 := (t64 - (t84 * k.c[25]));
-t86 := (t59 - (t84 * k.c[23]));
-t87 := ((0.8660254037844386 * t85) - (0.5 * t86));
-t88 := ((k.c[51] + t8) + t30);
-t89 := (0.5 * t53);
-t90 := ((0.8660254037844386 * ((k.c[24] + t11) + t88)) - t89);
-t91 := (2.0 * t90);
-t92 := (1.0 / (k.c[11] - (t90 * t90)));
-t93 := (t92 * t92);
-t94 := ((t87 * t91) * t93);
-t95 := (2.0 * t85);
-t96 := (2.0 * t86);
-t97 := ((k.c[0] * (thd[2] * t1)) + t66);
-t98 := (2.0 * t97);
-t99 := (thd[2] * thd[2]);
-t100 := ((thdd[2] * t0) + (t1 * t99));
-t101 := (t80 - (k.c[25] * t100));
-t102 := (t78 - (t100 * k.c[23]));
-t103 := (2.0 * (((t90 * t87) * t94) + (t92 * ((t87 * t87) + (t90 * ((0.8660254037844386 * t101) - (0.5 * t102)))))));
-t104 := (0.5 * t79);
-t105 := (0.8660254037844386 * t81);
-t106 := (t104 - t105);
-t107 := (2.0 * t101);
-t108 := (2.0 * t102);
-t109 := (thdd[2] * t1);
-t110 := (2.0 * ((k.c[0] * (t109 - (thd[2] * t84))) + t77));
-t111 := (((t85 * t85) + (t86 * t86)) + (t97 * t97));
-t112 := (thd[1] * t3);
-t113 := (t64 - (t112 * k.c[25]));
-t114 := ((t112 * k.c[23]) + t59);
-t115 := (((-0.8660254037844386) * t113) - (0.5 * t114));
-t116 := (0.5 * t45);
-t117 := (((-0.8660254037844386) * ((k.c[24] + t5) + t88)) - t116);
-t118 := (2.0 * t117);
-t119 := (1.0 / (k.c[11] - (t117 * t117)));
-t120 := (t119 * t119);
-t121 := ((t115 * t118) * t120);
-t122 := (2.0 * t113);
-t123 := (2.0 * t114);
-t124 := ((k.c[0] * (thd[1] * t4)) + t66);
-t125 := (2.0 * t124);
-t126 := (thdd[1] * t3);
-t127 := (thd[1] * thd[1]);
-t128 := (t4 * t127);
-t129 := (t126 + t128);
-t130 := (t80 - (k.c[25] * t129));
-t131 := ((k.c[23] * t129) + t78);
-t132 := (2.0 * (((t117 * t115) * t121) + (t119 * ((t115 * t115) + (t117 * (((-0.8660254037844386) * t130) - (0.5 * t131)))))));
-t133 := (t105 + t104);
-t134 := (2.0 * t130);
-t135 := (2.0 * t131);
-t136 := (thdd[1] * t4);
-t137 := (2.0 * ((k.c[0] * (t136 - (thd[1] * t112))) + t77));
-t138 := (((t113 * t113) + (t114 * t114)) + (t124 * t124));
-t139 := (k.c[11] - (t31 * t31));
-t140 := (1.0 / t139);
-t141 := (t140 * t79);
-t142 := (t140 * (t31 * t141));
-t143 := (thd[0] * t142);
-t144 := (t140 * (t31 * t60));
-t145 := (t31 * t142);
-t146 := (t144 * t145);
-t147 := (thdd[0] * t7);
-t148 := (t140 * t40);
-t149 := (thd[0] * t6);
-t150 := (thd[0] * t148);
-t151 := (thdd[0] * t6);
-t152 := (t140 * t81);
-t153 := (thd[0] * t7);
-t154 := (thd[0] * t152);
-t155 := (t65 + t67);
-t156 := ((t6 * t80) + (t7 * t77));
-t157 := (t140 * (t31 * (t59 * t66)));
-t158 := (t140 * (t31 * (t64 * t59)));
-t159 := (t140 * (t31 * (t59 * t140)));
-t160 := (t140 * (t31 * (t7 * t59)));
-t161 := (t140 * (t31 * (t6 * t59)));
-t162 := (t126 + (t100 + t128));
-t163 := (t162 * t81);
-t164 := (thd[0] * thd[0]);
-t165 := (t151 + (t7 * t164));
-t166 := ((thdd[0] * k.c[0]) + (t165 * t81));
-t167 := ((t100 - t128) - t126);
-t168 := (t167 * t79);
-t169 := ((((((t0 * t99) - t109) + (t3 * t127)) - t136) + (t6 * t164)) - t147);
-t170 := (t169 * t40);
-t171 := (k.c[0] * t156);
-t172 := (t82 + (t82 + (t82 + t171)));
-t173 := (t32 * t50);
-t174 := ((-t41) * t50);
-t175 := (t61 * t50);
-t176 := (((t77 * t173) + (t78 * t174)) + (t80 * t175));
-t177 := ((k.c[63] * t173) + (0.5 * (2.0 * t176)));
-t178 := (0.5 * t174);
-t179 := (0.8660254037844386 * t175);
-t180 := (t178 - t179);
-t181 := (t179 + t178);
-t182 := (k.c[11] - (0.7499999999999999 * (t88 * t88)));
-t183 := (0.25 * t31);
-t184 := (0.8660254037844386 * t88);
-t185 := (1.0 / (t182 - (t31 * (t183 + t184))));
-t186 := (k.c[0] * (thdd[1] * t185));
-t187 := (t185 * t185);
-t188 := (t59 * t187);
-t189 := (t31 * t188);
-t190 := (k.c[0] * (thd[1] * t189));
-t191 := (t3 * t59);
-t192 := (t64 * t187);
-t193 := (t3 * t192);
-t194 := (t59 * t193);
-t195 := (k.c[0] * (t31 * t194));
-t196 := (thd[1] * t192);
-t197 := (k.c[0] * (t88 * t196));
-t198 := (k.c[0] * (t88 * t194));
-t199 := (t66 * (t4 * t192));
-t200 := (t64 * t193);
-t201 := (t88 * t188);
-t202 := (k.c[0] * ((t31 * t196) + (thd[1] * t201)));
-t203 := (t140 * t174);
-t204 := (t140 * (t31 * t203));
-t205 := (thd[0] * t204);
-t206 := (t31 * t204);
-t207 := (t144 * t206);
-t208 := (t140 * t173);
-t209 := (thd[0] * t208);
-t210 := (t140 * t175);
-t211 := (thd[0] * t210);
-t212 := (t3 * t185);
-t213 := (t4 * t77);
-t214 := ((t162 * t175) - (thdd[1] * k.c[25]));
-t215 := (t165 * t175);
-t216 := (t167 * t174);
-t217 := (t169 * t173);
-t218 := (0.5 * (k.c[0] * (t3 * t80)));
-t219 := ((0.8660254037844386 * (k.c[0] * (t3 * t78))) + (k.c[0] * t213));
-t220 := (t176 + (t176 + (t176 + (t219 - t218))));
-t221 := (t33 * t57);
-t222 := (t42 * t57);
-t223 := (-(t62 * t57));
-t224 := (((t77 * t221) + (t78 * t222)) + (t80 * t223));
-t225 := ((k.c[63] * t221) + (0.5 * (2.0 * t224)));
-t226 := (0.5 * t222);
-t227 := (0.8660254037844386 * t223);
-t228 := (t226 - t227);
-t229 := (t227 + t226);
-t230 := (1.0 / (t182 + (t31 * (t184 - t183))));
-t231 := (k.c[0] * (thdd[2] * t230));
-t232 := (t230 * t230);
-t233 := (t59 * t232);
-t234 := (t31 * t233);
-t235 := (k.c[0] * (thd[2] * t234));
-t236 := (t64 * t232);
-t237 := (t0 * t236);
-t238 := (t59 * t237);
-t239 := (k.c[0] * (t31 * t238));
-t240 := (t0 * t59);
-t241 := (thd[2] * t236);
-t242 := (k.c[0] * (t88 * t241));
-t243 := (t66 * (t1 * t236));
-t244 := (t64 * t237);
-t245 := (k.c[0] * (t88 * t238));
-t246 := (t88 * t233);
-t247 := (k.c[0] * ((t31 * t241) + (thd[2] * t246)));
-t248 := (t140 * t222);
-t249 := (t140 * (t31 * t248));
-t250 := (thd[0] * t249);
-t251 := (t31 * t249);
-t252 := (t144 * t251);
-t253 := (t140 * t221);
-t254 := (thd[0] * t253);
-t255 := (t140 * t223);
-t256 := (thd[0] * t255);
-t257 := (t0 * t230);
-t258 := (t1 * t77);
-t259 := ((t162 * t223) - (thdd[2] * k.c[25]));
-t260 := (t165 * t223);
-t261 := ((t167 * t222) - (thdd[2] * k.c[23]));
-t262 := (t169 * t221);
-t263 := ((0.8660254037844386 * (k.c[0] * (t0 * t78))) + (0.5 * (k.c[0] * (t0 * t80))));
-t264 := (k.c[0] * t258);
-t265 := (t224 + (t224 + (t224 + (t264 - t263))));
-t266 := (((-0.8660254037844386) * t46) - t116);
-t267 := ((0.8660254037844386 * t52) - t89);
-v_y1_1 := t83;
-v_y1_2 := t83;
-v_y1_3 := 0.0;
-v_y1_4 := (k.c[71] * t7);
-v_y1_5 := thdd[0];
-v_y1_6 := thdd[0];
-v_y1_7 := thdd[0];
-v_y1_8 := ((k.c[70] * (k.c[70] * ((0.5 * (((((((((((((t94 * (((t95 * t81) + (t96 * t79)) + (t98 * t40))) + (t103 * (t92 * (t90 * t106)))) + (t92 * (((t107 * t81) + (t108 * t79)) + (t110 * t40)))) + (t111 * (t93 * (t91 * t106)))) + (t121 * (((t122 * t81) + (t123 * t79)) + (t125 * t40)))) + (t132 * (t119 * (t117 * t133)))) + (t119 * (((t134 * t81) + (t135 * t79)) + (t137 * t40)))) + (t138 * (t120 * (t118 * t133)))) - (k.c[55] * (2.0 * (thd[0] * t143)))) - (k.c[72] * (2.0 * (t69 * t143)))) - (4.0 * t146)) + (k.c[72] * (((((k.c[0] * (thdd[0] * t140)) + (t147 * t148)) - (t149 * t150)) + (t151 * t152)) + (t153 * t154)))) + (2.0 * (((((((t77 * t148) - (t155 * t142)) + (t78 * (t141 - t145))) + (t80 * t152)) + (k.c[0] * (t140 * t156))) + (2.0 * ((t146 + (((t157 * t148) + (t158 * t152)) + (k.c[0] * (t69 * t159)))) - t146))) + (k.c[72] * (((t160 * t150) + (t161 * t154)) + (k.c[0] * (thd[0] * t159)))))))) * 0.3333333333333333))) + ((thdd[0] * k.c[55]) - (t7 * k.c[73])));
-v_y1_9 := (k.c[74] * (((((((k.c[63] * (t40 + (t8 + (t40 + t40)))) + (k.c[25] * t163)) - (k.c[0] * t166)) + (k.c[23] * t168)) + (k.c[0] * t170)) - (thdd[0] * k.c[55])) - (2.0 * (0.5 * t171))));
-v_y1_10 := (0.5 * (k.c[74] * (((((((((t172 * k.c[74]) - (t163 * k.c[76])) + (t166 * k.c[77])) - (t168 * k.c[78])) - (t170 * k.c[77])) - (k.c[23] * (2.0 * (0.5 * (k.c[74] * t168))))) + (k.c[0] * (2.0 * (0.5 * (k.c[74] * (t166 - t170)))))) + (2.0 * (0.5 * (k.c[74] * t172)))) - (k.c[25] * (2.0 * (0.5 * (k.c[74] * t163)))))));
-v_y1_11 := 0.0;
-v_y1_12 := thd[0];
-v_y1_13 := 0.0;
-v_y1_14 := 0.0;
-v_y1_15 := delta_sign(thd[0]);
-v_y1_16 := 0.0;
-v_y1_17 := 0.0;
-v_y2_1 := t177;
-v_y2_2 := t177;
-v_y2_3 := 0.0;
-v_y2_4 := (k.c[71] * t4);
-v_y2_5 := thdd[1];
-v_y2_6 := thdd[1];
-v_y2_7 := thdd[1];
-v_y2_8 := ((k.c[70] * (k.c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((((((t94 * (((t95 * t175) + (t96 * t174)) + (t98 * t173))) + (t103 * (t92 * (t90 * t180)))) + (t92 * (((t107 * t175) + (t108 * t174)) + (t110 * t173)))) + (t111 * (t93 * (t91 * t180)))) + (t121 * (((t122 * t175) + (t123 * t174)) + (t125 * t173)))) + (t132 * (t119 * (t117 * t181)))) + (t119 * (((t134 * t175) + (t135 * t174)) + (t137 * t173)))) + (t138 * (t120 * (t118 * t181)))) + (k.c[75] * (0.8660254037844386 * t186))) + (0.5 * (((k.c[75] * (0.8660254037844386 * t190)) + (2.0 * (((0.8660254037844386 * (k.c[0] * (t191 * t189))) + (k.c[0] * (t71 * t189))) - (0.5 * t195)))) + (k.c[0] * (0.5 * t190))))) + (1.4999999999999998 * (((k.c[75] * (0.8660254037844386 * t197)) + (2.0 * (((0.8660254037844386 * t198) + (k.c[0] * (t88 * t199))) - (0.5 * (k.c[0] * (t88 * t200)))))) + (k.c[0] * (0.5 * t197))))) + (0.8660254037844386 * (((k.c[75] * (0.8660254037844386 * t202)) + (2.0 * ((((0.8660254037844386 * t195) + ((0.8660254037844386 * (k.c[0] * (t191 * t201))) + (k.c[0] * ((t71 * t201) + (t31 * t199))))) - (0.5 * (k.c[0] * (t31 * t200)))) - (0.5 * t198)))) + (k.c[0] * (0.5 * t202))))) + (k.c[0] * (0.5 * t186))) - (k.c[55] * (2.0 * (thd[0] * t205)))) - (k.c[72] * (2.0 * (t69 * t205)))) - (4.0 * t207)) + (k.c[72] * ((((t147 * t208) - (t149 * t209)) + (t151 * t210)) + (t153 * t211)))) + (2.0 * (((((((((t77 * t208) - (t155 * t204)) + (t78 * (t203 - t206))) + (t80 * t210)) - (0.5 * (k.c[0] * (t80 * t212)))) + (0.8660254037844386 * (k.c[0] * (t78 * t212)))) + (k.c[0] * (t185 * t213))) + (2.0 * ((t207 + ((t157 * t208) + (t158 * t210))) - t207))) + (k.c[72] * ((t160 * t209) + (t161 * t211)))))))))) + ((thdd[1] * k.c[55]) - (t4 * k.c[73])));
-v_y2_9 := (k.c[74] * (((((((((k.c[63] * (t173 + ((k.c[0] * t4) + (t173 + t173)))) + (k.c[25] * t214)) - (k.c[0] * t215)) + (k.c[23] * t216)) - (thdd[1] * k.c[79])) + (k.c[0] * t217)) - (thdd[1] * k.c[79])) + (2.0 * (0.5 * (t218 - t219)))) - (thdd[1] * k.c[80])));
-v_y2_10 := (0.5 * (k.c[74] * ((((((((((k.c[74] * t220) - (k.c[76] * t214)) + (k.c[77] * t215)) - (k.c[78] * t216)) + (thdd[1] * k.c[81])) - (k.c[77] * t217)) + (k.c[23] * ((thdd[1] * k.c[78]) - (2.0 * (0.5 * (k.c[74] * t216)))))) + (k.c[0] * (2.0 * (0.5 * (k.c[74] * (t215 - t217)))))) + (2.0 * (0.5 * (k.c[74] * t220)))) - (k.c[25] * (2.0 * (0.5 * (k.c[74] * t214)))))));
-v_y2_11 := 0.0;
-v_y2_12 := 0.0;
-v_y2_13 := thd[1];
-v_y2_14 := 0.0;
-v_y2_15 := 0.0;
-v_y2_16 := delta_sign(thd[1]);
-v_y2_17 := 0.0;
-v_y3_1 := t225;
-v_y3_2 := t225;
-v_y3_3 := 0.0;
-v_y3_4 := (k.c[71] * t1);
-v_y3_5 := thdd[2];
-v_y3_6 := thdd[2];
-v_y3_7 := thdd[2];
-v_y3_8 := ((k.c[70] * (k.c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((((((t94 * (((t95 * t223) + (t96 * t222)) + (t98 * t221))) + (t103 * (t92 * (t90 * t228)))) + (t92 * (((t107 * t223) + (t108 * t222)) + (t110 * t221)))) + (t111 * (t93 * (t91 * t228)))) + (t121 * (((t122 * t223) + (t123 * t222)) + (t125 * t221)))) + (t132 * (t119 * (t117 * t229)))) + (t119 * (((t134 * t223) + (t135 * t222)) + (t137 * t221)))) + (t138 * (t120 * (t118 * t229)))) + (k.c[75] * (0.8660254037844386 * t231))) + (0.5 * (((k.c[75] * (0.8660254037844386 * t235)) + (2.0 * (((k.c[0] * (t75 * t234)) - (0.5 * t239)) - (0.8660254037844386 * (k.c[0] * (t240 * t234)))))) + (k.c[0] * (0.5 * t235))))) + (1.4999999999999998 * (((k.c[75] * (0.8660254037844386 * t242)) + (2.0 * (((k.c[0] * (t88 * t243)) - (0.5 * (k.c[0] * (t88 * t244)))) - (0.8660254037844386 * t245)))) + (k.c[0] * (0.5 * t242))))) + (0.8660254037844386 * (((2.0 * ((0.5 * t245) + ((0.5 * (k.c[0] * (t31 * t244))) + ((0.8660254037844386 * ((k.c[0] * (t240 * t246)) + t239)) - (k.c[0] * ((t75 * t246) + (t31 * t243))))))) - (k.c[75] * (0.8660254037844386 * t247))) - (k.c[0] * (0.5 * t247))))) + (k.c[0] * (0.5 * t231))) - (k.c[55] * (2.0 * (thd[0] * t250)))) - (k.c[72] * (2.0 * (t69 * t250)))) - (4.0 * t252)) + (k.c[72] * ((((t147 * t253) - (t149 * t254)) + (t151 * t255)) + (t153 * t256)))) + (2.0 * (((((((((t77 * t253) - (t155 * t249)) + (t78 * (t248 - t251))) + (t80 * t255)) - (0.5 * (k.c[0] * (t80 * t257)))) - (0.8660254037844386 * (k.c[0] * (t78 * t257)))) + (k.c[0] * (t230 * t258))) + (2.0 * ((t252 + ((t157 * t253) + (t158 * t255))) - t252))) + (k.c[72] * ((t160 * t254) + (t161 * t256)))))))))) + ((thdd[2] * k.c[55]) - (t1 * k.c[73])));
-v_y3_9 := (k.c[74] * ((((((((k.c[63] * (t221 + ((k.c[0] * t1) + (t221 + t221)))) + (k.c[25] * t259)) - (k.c[0] * t260)) + (k.c[23] * t261)) + (k.c[0] * t262)) - (thdd[2] * k.c[79])) + (2.0 * (0.5 * (t263 - t264)))) - (thdd[2] * k.c[80])));
-v_y3_10 := (0.5 * (k.c[74] * (((((((((k.c[74] * t265) - (k.c[76] * t259)) + (k.c[77] * t260)) - (k.c[78] * t261)) - (k.c[77] * t262)) - (k.c[23] * (2.0 * (0.5 * (k.c[74] * t261))))) + (k.c[0] * (2.0 * (0.5 * (k.c[74] * (t260 - t262)))))) + (2.0 * (0.5 * (k.c[74] * t265)))) - (k.c[25] * (2.0 * (0.5 * (k.c[74] * t259)))))));
-v_y3_11 := 0.0;
-v_y3_12 := 0.0;
-v_y3_13 := 0.0;
-v_y3_14 := thd[2];
-v_y3_15 := 0.0;
-v_y3_16 := 0.0;
-v_y3_17 := delta_sign(thd[2]);
-v_gram_z := (t25 * t26);
-v_fk_disc := t27;
-v_det_phi_x := (-t28);
-v_passive1 := t139;
-v_passive2 := (k.c[11] - (t266 * t266));
-v_passive3 := (k.c[11] - (t267 * t267));
-IF NOT (ABS(v_gram_z) > k.c[86]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive1 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive2 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive3 > k.c[85]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_y1_1) AND delta_finite(v_y1_2) AND delta_finite(v_y1_3) AND delta_finite(v_y1_4) AND delta_finite(v_y1_5) AND delta_finite(v_y1_6) AND delta_finite(v_y1_7) AND delta_finite(v_y1_8) AND delta_finite(v_y1_9) AND delta_finite(v_y1_10) AND delta_finite(v_y1_11) AND delta_finite(v_y1_12) AND delta_finite(v_y1_13) AND delta_finite(v_y1_14) AND delta_finite(v_y1_15) AND delta_finite(v_y1_16) AND delta_finite(v_y1_17) AND delta_finite(v_y2_1) AND delta_finite(v_y2_2) AND delta_finite(v_y2_3) AND delta_finite(v_y2_4) AND delta_finite(v_y2_5) AND delta_finite(v_y2_6) AND delta_finite(v_y2_7) AND delta_finite(v_y2_8) AND delta_finite(v_y2_9) AND delta_finite(v_y2_10) AND delta_finite(v_y2_11) AND delta_finite(v_y2_12) AND delta_finite(v_y2_13) AND delta_finite(v_y2_14) AND delta_finite(v_y2_15) AND delta_finite(v_y2_16) AND delta_finite(v_y2_17) AND delta_finite(v_y3_1) AND delta_finite(v_y3_2) AND delta_finite(v_y3_3) AND delta_finite(v_y3_4) AND delta_finite(v_y3_5) AND delta_finite(v_y3_6) AND delta_finite(v_y3_7) AND delta_finite(v_y3_8) AND delta_finite(v_y3_9) AND delta_finite(v_y3_10) AND delta_finite(v_y3_11) AND delta_finite(v_y3_12) AND delta_finite(v_y3_13) AND delta_finite(v_y3_14) AND delta_finite(v_y3_15) AND delta_finite(v_y3_16) AND delta_finite(v_y3_17)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    Y[0] := v_y1_1;
-    Y[1] := v_y1_2;
-    Y[2] := v_y1_3;
-    Y[3] := v_y1_4;
-    Y[4] := v_y1_5;
-    Y[5] := v_y1_6;
-    Y[6] := v_y1_7;
-    Y[7] := v_y1_8;
-    Y[8] := v_y1_9;
-    Y[9] := v_y1_10;
-    Y[10] := v_y1_11;
-    Y[11] := v_y1_12;
-    Y[12] := v_y1_13;
-    Y[13] := v_y1_14;
-    Y[14] := v_y1_15;
-    Y[15] := v_y1_16;
-    Y[16] := v_y1_17;
-    Y[17] := v_y2_1;
-    Y[18] := v_y2_2;
-    Y[19] := v_y2_3;
-    Y[20] := v_y2_4;
-    Y[21] := v_y2_5;
-    Y[22] := v_y2_6;
-    Y[23] := v_y2_7;
-    Y[24] := v_y2_8;
-    Y[25] := v_y2_9;
-    Y[26] := v_y2_10;
-    Y[27] := v_y2_11;
-    Y[28] := v_y2_12;
-    Y[29] := v_y2_13;
-    Y[30] := v_y2_14;
-    Y[31] := v_y2_15;
-    Y[32] := v_y2_16;
-    Y[33] := v_y2_17;
-    Y[34] := v_y3_1;
-    Y[35] := v_y3_2;
-    Y[36] := v_y3_3;
-    Y[37] := v_y3_4;
-    Y[38] := v_y3_5;
-    Y[39] := v_y3_6;
-    Y[40] := v_y3_7;
-    Y[41] := v_y3_8;
-    Y[42] := v_y3_9;
-    Y[43] := v_y3_10;
-    Y[44] := v_y3_11;
-    Y[45] := v_y3_12;
-    Y[46] := v_y3_13;
-    Y[47] := v_y3_14;
-    Y[48] := v_y3_15;
-    Y[49] := v_y3_16;
-    Y[50] := v_y3_17;
+    t0 := SIN(th[2]);
+    t1 := COS(th[2]);
+    t3 := SIN(th[1]);
+    t4 := COS(th[1]);
+    t6 := SIN(th[0]);
+    t7 := COS(th[0]);
+    t2 := (k.c[21] + (t1 * k.c[23]));
+    t5 := (t4 * k.c[25]);
+    t8 := (k.c[0] * t7);
+    t9 := (k.c[52] - t8);
+    t10 := (k.c[21] + (t4 * k.c[23]));
+    t11 := (t1 * k.c[25]);
+    t12 := (t9 - t11);
+    t13 := ((t2 * (t5 - t9)) - (t10 * t12));
+    t25 := (t13 * t13);
+    t18 := (k.c[0] * (t6 - t0));
+    t16 := (k.c[0] * (t6 - t3));
+    t21 := ((t10 * t18) + (t2 * t16));
+    t15 := (t9 - t5);
+    t22 := ((t16 * t12) - (t15 * t18));
+    t26 := (((t21 * t21) + (t22 * t22)) + t25);
+    v_gram_z := (t25 * t26);
+    IF NOT (ABS(v_gram_z) > k.c[86]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t14 := (0.5 / t13);
+        t17 := (((t15 * t15) + (t10 * t10)) + (t16 * t16));
+        t19 := (((t12 * t12) + (t2 * t2)) + (t18 * t18));
+        t20 := (t14 * (-((t2 * t17) + (t10 * t19))));
+        t23 := (t14 * ((t15 * t19) - (t12 * t17)));
+        t24 := ((t21 * t20) + (t22 * t23));
+        t27 := ((t24 * t24) - (t26 * (((t20 * t20) + (t23 * t23)) - k.c[11])));
+        v_fk_disc := t27;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t28 := (delta_sign(t13) * SQRT(t27));
+            v_det_phi_x := (-t28);
+            IF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t29 := ((t24 + t28) * (1.0 / t26));
+                t31 := (t23 - (t22 * t29));
+                t141 := (k.c[11] - (t31 * t31));
+                v_passive1 := t141;
+                IF NOT (v_passive1 > k.c[85]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t30 := (t20 - (t21 * t29));
+                    t46 := (t30 - t15);
+                    t45 := (t31 - t10);
+                    t117 := (0.5 * t45);
+                    t270 := (((-0.8660254037844386) * t46) - t117);
+                    v_passive2 := (k.c[11] - (t270 * t270));
+                    IF NOT (v_passive2 > k.c[85]) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t52 := (t30 - t12);
+                        t53 := (t2 + t31);
+                        t89 := (0.5 * t53);
+                        t271 := ((0.8660254037844386 * t52) - t89);
+                        v_passive3 := (k.c[11] - (t271 * t271));
+                        IF NOT (v_passive3 > k.c[85]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            t32 := (-((t2 * t30) + (t12 * t31)));
+                            t33 := ((t15 * t31) - (t10 * t30));
+                            t34 := ((t13 - t32) - t33);
+                            t35 := (t13 * t29);
+                            t36 := ((t6 * t30) - (t7 * t35));
+                            t37 := (t28 * (1.0 / t27));
+                            t38 := (k.c[0] * t37);
+                            t39 := (t36 * t38);
+                            t40 := (t34 * t39);
+                            t41 := ((t12 * t35) + (t18 * t30));
+                            t42 := ((t16 * t30) + (t15 * t35));
+                            t43 := ((t22 + t41) - t42);
+                            t44 := (thd[0] * t39);
+                            t47 := ((0.8660254037844386 * t45) - (0.5 * t46));
+                            t48 := (t35 + t16);
+                            t49 := ((t3 * t47) - (t4 * t48));
+                            t50 := (t49 * t38);
+                            t51 := (thd[1] * t50);
+                            t54 := (((-0.5) * t52) - (0.8660254037844386 * t53));
+                            t55 := (t35 + t18);
+                            t56 := ((t0 * t54) - (t1 * t55));
+                            t57 := (t56 * t38);
+                            t58 := (thd[2] * t57);
+                            t59 := (((t43 * t44) - (t41 * t51)) + (t42 * t58));
+                            t60 := (t59 * t59);
+                            t61 := ((t18 * t31) - (t2 * t35));
+                            t62 := ((t10 * t35) + (t16 * t31));
+                            t63 := ((t21 - t61) + t62);
+                            t64 := (((t63 * t44) + (t61 * t51)) - (t62 * t58));
+                            t65 := (t64 * t64);
+                            t66 := (((t34 * t44) + (t32 * t51)) + (t33 * t58));
+                            t67 := (t66 * t66);
+                            t68 := ((t60 + t65) + t67);
+                            t69 := ((t7 * t66) + (t6 * t64));
+                            t70 := (t68 + (k.c[0] * ((thd[0] * ((2.0 * t69) + (thd[0] * ((k.c[0] + (t7 * t30)) + (t6 * t35))))) + (thdd[0] * t36))));
+                            t71 := (t4 * t66);
+                            t72 := (0.8660254037844386 * t59);
+                            t73 := (0.5 * t64);
+                            t74 := (t68 + (k.c[0] * ((thd[1] * ((2.0 * (t71 + (t3 * (t72 - t73)))) + (thd[1] * ((k.c[0] + (t4 * t47)) + (t3 * t48))))) + (thdd[1] * t49))));
+                            t75 := (t1 * t66);
+                            t76 := (t68 + (k.c[0] * ((thd[2] * ((2.0 * (t75 - (t0 * (t73 + t72)))) + (thd[2] * ((k.c[0] + (t1 * t54)) + (t0 * t55))))) + (thdd[2] * t56))));
+                            t77 := (t37 * (((t34 * t70) + (t32 * t74)) + (t33 * t76)));
+                            t78 := (t37 * (((t43 * t70) - (t41 * t74)) + (t42 * t76)));
+                            t79 := (t43 * t39);
+                            t80 := (t37 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
+                            t81 := (t63 * t39);
+                            t82 := (((t77 * t40) + (t78 * t79)) + (t80 * t81));
+                            t83 := ((k.c[63] * t40) + (0.5 * (2.0 * t82)));
+                            t84 := (thd[2] * t0);
+                            t85 := (t64 - (t84 * k.c[25]));
+                            t86 := (t59 - (t84 * k.c[23]));
+                            t87 := ((0.8660254037844386 * t85) - (0.5 * t86));
+                            t88 := ((k.c[51] + t8) + t30);
+                            t90 := ((0.8660254037844386 * ((k.c[24] + t11) + t88)) - t89);
+                            t91 := (2.0 * t90);
+                            t92 := (k.c[11] - (t90 * t90));
+                            IF NOT (t92 <> 0.0) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t93 := (1.0 / t92);
+                                t94 := (t93 * t93);
+                                t95 := ((t87 * t91) * t94);
+                                t96 := (2.0 * t85);
+                                t97 := (2.0 * t86);
+                                t98 := ((k.c[0] * (thd[2] * t1)) + t66);
+                                t99 := (2.0 * t98);
+                                t100 := (thd[2] * thd[2]);
+                                t101 := ((thdd[2] * t0) + (t1 * t100));
+                                t102 := (t80 - (k.c[25] * t101));
+                                t103 := (t78 - (t101 * k.c[23]));
+                                t104 := (2.0 * (((t90 * t87) * t95) + (t93 * ((t87 * t87) + (t90 * ((0.8660254037844386 * t102) - (0.5 * t103)))))));
+                                t105 := (0.5 * t79);
+                                t106 := (0.8660254037844386 * t81);
+                                t107 := (t105 - t106);
+                                t108 := (2.0 * t102);
+                                t109 := (2.0 * t103);
+                                t110 := (thdd[2] * t1);
+                                t111 := (2.0 * ((k.c[0] * (t110 - (thd[2] * t84))) + t77));
+                                t112 := (((t85 * t85) + (t86 * t86)) + (t98 * t98));
+                                t113 := (thd[1] * t3);
+                                t114 := (t64 - (t113 * k.c[25]));
+                                t115 := ((t113 * k.c[23]) + t59);
+                                t116 := (((-0.8660254037844386) * t114) - (0.5 * t115));
+                                t118 := (((-0.8660254037844386) * ((k.c[24] + t5) + t88)) - t117);
+                                t119 := (2.0 * t118);
+                                t120 := (k.c[11] - (t118 * t118));
+                                IF NOT (t120 <> 0.0) THEN
+                                    status := DELTA_ESINGULAR;
+                                ELSE
+                                    t121 := (1.0 / t120);
+                                    t122 := (t121 * t121);
+                                    t123 := ((t116 * t119) * t122);
+                                    t124 := (2.0 * t114);
+                                    t125 := (2.0 * t115);
+                                    t126 := ((k.c[0] * (thd[1] * t4)) + t66);
+                                    t127 := (2.0 * t126);
+                                    t128 := (thdd[1] * t3);
+                                    t129 := (thd[1] * thd[1]);
+                                    t130 := (t4 * t129);
+                                    t131 := (t128 + t130);
+                                    t132 := (t80 - (k.c[25] * t131));
+                                    t133 := ((k.c[23] * t131) + t78);
+                                    t134 := (2.0 * (((t118 * t116) * t123) + (t121 * ((t116 * t116) + (t118 * (((-0.8660254037844386) * t132) - (0.5 * t133)))))));
+                                    t135 := (t106 + t105);
+                                    t136 := (2.0 * t132);
+                                    t137 := (2.0 * t133);
+                                    t138 := (thdd[1] * t4);
+                                    t139 := (2.0 * ((k.c[0] * (t138 - (thd[1] * t113))) + t77));
+                                    t140 := (((t114 * t114) + (t115 * t115)) + (t126 * t126));
+                                    t142 := (1.0 / t141);
+                                    t143 := (t142 * t79);
+                                    t144 := (t142 * (t31 * t143));
+                                    t145 := (thd[0] * t144);
+                                    t146 := (t142 * (t31 * t60));
+                                    t147 := (t31 * t144);
+                                    t148 := (t146 * t147);
+                                    t149 := (thdd[0] * t7);
+                                    t150 := (t142 * t40);
+                                    t151 := (thd[0] * t6);
+                                    t152 := (thd[0] * t150);
+                                    t153 := (thdd[0] * t6);
+                                    t154 := (t142 * t81);
+                                    t155 := (thd[0] * t7);
+                                    t156 := (thd[0] * t154);
+                                    t157 := (t65 + t67);
+                                    t158 := ((t6 * t80) + (t7 * t77));
+                                    t159 := (t142 * (t31 * (t59 * t66)));
+                                    t160 := (t142 * (t31 * (t64 * t59)));
+                                    t161 := (t142 * (t31 * (t59 * t142)));
+                                    t162 := (t142 * (t31 * (t7 * t59)));
+                                    t163 := (t142 * (t31 * (t6 * t59)));
+                                    t164 := (t128 + (t101 + t130));
+                                    t165 := (t164 * t81);
+                                    t166 := (thd[0] * thd[0]);
+                                    t167 := (t153 + (t7 * t166));
+                                    t168 := ((thdd[0] * k.c[0]) + (t167 * t81));
+                                    t169 := ((t101 - t130) - t128);
+                                    t170 := (t169 * t79);
+                                    t171 := ((((((t0 * t100) - t110) + (t3 * t129)) - t138) + (t6 * t166)) - t149);
+                                    t172 := (t171 * t40);
+                                    t173 := (k.c[0] * t158);
+                                    t174 := (t82 + (t82 + (t82 + t173)));
+                                    t175 := (t32 * t50);
+                                    t176 := ((-t41) * t50);
+                                    t177 := (t61 * t50);
+                                    t178 := (((t77 * t175) + (t78 * t176)) + (t80 * t177));
+                                    t179 := ((k.c[63] * t175) + (0.5 * (2.0 * t178)));
+                                    t180 := (0.5 * t176);
+                                    t181 := (0.8660254037844386 * t177);
+                                    t182 := (t180 - t181);
+                                    t183 := (t181 + t180);
+                                    t184 := (k.c[11] - (0.7499999999999999 * (t88 * t88)));
+                                    t185 := (0.25 * t31);
+                                    t186 := (0.8660254037844386 * t88);
+                                    t187 := (t184 - (t31 * (t185 + t186)));
+                                    IF NOT (t187 <> 0.0) THEN
+                                        status := DELTA_ESINGULAR;
+                                    ELSE
+                                        t188 := (1.0 / t187);
+                                        t189 := (k.c[0] * (thdd[1] * t188));
+                                        t190 := (t188 * t188);
+                                        t191 := (t59 * t190);
+                                        t192 := (t31 * t191);
+                                        t193 := (k.c[0] * (thd[1] * t192));
+                                        t194 := (t3 * t59);
+                                        t195 := (t64 * t190);
+                                        t196 := (t3 * t195);
+                                        t197 := (t59 * t196);
+                                        t198 := (k.c[0] * (t31 * t197));
+                                        t199 := (thd[1] * t195);
+                                        t200 := (k.c[0] * (t88 * t199));
+                                        t201 := (k.c[0] * (t88 * t197));
+                                        t202 := (t66 * (t4 * t195));
+                                        t203 := (t64 * t196);
+                                        t204 := (t88 * t191);
+                                        t205 := (k.c[0] * ((t31 * t199) + (thd[1] * t204)));
+                                        t206 := (t142 * t176);
+                                        t207 := (t142 * (t31 * t206));
+                                        t208 := (thd[0] * t207);
+                                        t209 := (t31 * t207);
+                                        t210 := (t146 * t209);
+                                        t211 := (t142 * t175);
+                                        t212 := (thd[0] * t211);
+                                        t213 := (t142 * t177);
+                                        t214 := (thd[0] * t213);
+                                        t215 := (t3 * t188);
+                                        t216 := (t4 * t77);
+                                        t217 := ((t164 * t177) - (thdd[1] * k.c[25]));
+                                        t218 := (t167 * t177);
+                                        t219 := (t169 * t176);
+                                        t220 := (t171 * t175);
+                                        t221 := (0.5 * (k.c[0] * (t3 * t80)));
+                                        t222 := ((0.8660254037844386 * (k.c[0] * (t3 * t78))) + (k.c[0] * t216));
+                                        t223 := (t178 + (t178 + (t178 + (t222 - t221))));
+                                        t224 := (t33 * t57);
+                                        t225 := (t42 * t57);
+                                        t226 := (-(t62 * t57));
+                                        t227 := (((t77 * t224) + (t78 * t225)) + (t80 * t226));
+                                        t228 := ((k.c[63] * t224) + (0.5 * (2.0 * t227)));
+                                        t229 := (0.5 * t225);
+                                        t230 := (0.8660254037844386 * t226);
+                                        t231 := (t229 - t230);
+                                        t232 := (t230 + t229);
+                                        t233 := (t184 + (t31 * (t186 - t185)));
+                                        IF NOT (t233 <> 0.0) THEN
+                                            status := DELTA_ESINGULAR;
+                                        ELSE
+                                            t234 := (1.0 / t233);
+                                            t235 := (k.c[0] * (thdd[2] * t234));
+                                            t236 := (t234 * t234);
+                                            t237 := (t59 * t236);
+                                            t238 := (t31 * t237);
+                                            t239 := (k.c[0] * (thd[2] * t238));
+                                            t240 := (t64 * t236);
+                                            t241 := (t0 * t240);
+                                            t242 := (t59 * t241);
+                                            t243 := (k.c[0] * (t31 * t242));
+                                            t244 := (t0 * t59);
+                                            t245 := (thd[2] * t240);
+                                            t246 := (k.c[0] * (t88 * t245));
+                                            t247 := (t66 * (t1 * t240));
+                                            t248 := (t64 * t241);
+                                            t249 := (k.c[0] * (t88 * t242));
+                                            t250 := (t88 * t237);
+                                            t251 := (k.c[0] * ((t31 * t245) + (thd[2] * t250)));
+                                            t252 := (t142 * t225);
+                                            t253 := (t142 * (t31 * t252));
+                                            t254 := (thd[0] * t253);
+                                            t255 := (t31 * t253);
+                                            t256 := (t146 * t255);
+                                            t257 := (t142 * t224);
+                                            t258 := (thd[0] * t257);
+                                            t259 := (t142 * t226);
+                                            t260 := (thd[0] * t259);
+                                            t261 := (t0 * t234);
+                                            t262 := (t1 * t77);
+                                            t263 := ((t164 * t226) - (thdd[2] * k.c[25]));
+                                            t264 := (t167 * t226);
+                                            t265 := ((t169 * t225) - (thdd[2] * k.c[23]));
+                                            t266 := (t171 * t224);
+                                            t267 := ((0.8660254037844386 * (k.c[0] * (t0 * t78))) + (0.5 * (k.c[0] * (t0 * t80))));
+                                            t268 := (k.c[0] * t262);
+                                            t269 := (t227 + (t227 + (t227 + (t268 - t267))));
+                                            v_y1_1 := t83;
+                                            v_y1_2 := t83;
+                                            v_y1_3 := 0.0;
+                                            v_y1_4 := (k.c[71] * t7);
+                                            v_y1_5 := thdd[0];
+                                            v_y1_6 := thdd[0];
+                                            v_y1_7 := thdd[0];
+                                            v_y1_8 := ((k.c[70] * (k.c[70] * ((0.5 * (((((((((((((t95 * (((t96 * t81) + (t97 * t79)) + (t99 * t40))) + (t104 * (t93 * (t90 * t107)))) + (t93 * (((t108 * t81) + (t109 * t79)) + (t111 * t40)))) + (t112 * (t94 * (t91 * t107)))) + (t123 * (((t124 * t81) + (t125 * t79)) + (t127 * t40)))) + (t134 * (t121 * (t118 * t135)))) + (t121 * (((t136 * t81) + (t137 * t79)) + (t139 * t40)))) + (t140 * (t122 * (t119 * t135)))) - (k.c[55] * (2.0 * (thd[0] * t145)))) - (k.c[72] * (2.0 * (t69 * t145)))) - (4.0 * t148)) + (k.c[72] * (((((k.c[0] * (thdd[0] * t142)) + (t149 * t150)) - (t151 * t152)) + (t153 * t154)) + (t155 * t156)))) + (2.0 * (((((((t77 * t150) - (t157 * t144)) + (t78 * (t143 - t147))) + (t80 * t154)) + (k.c[0] * (t142 * t158))) + (2.0 * ((t148 + (((t159 * t150) + (t160 * t154)) + (k.c[0] * (t69 * t161)))) - t148))) + (k.c[72] * (((t162 * t152) + (t163 * t156)) + (k.c[0] * (thd[0] * t161)))))))) * 0.3333333333333333))) + ((thdd[0] * k.c[55]) - (t7 * k.c[73])));
+                                            v_y1_9 := (k.c[74] * (((((((k.c[63] * (t40 + (t8 + (t40 + t40)))) + (k.c[25] * t165)) - (k.c[0] * t168)) + (k.c[23] * t170)) + (k.c[0] * t172)) - (thdd[0] * k.c[55])) - (2.0 * (0.5 * t173))));
+                                            v_y1_10 := (0.5 * (k.c[74] * (((((((((t174 * k.c[74]) - (t165 * k.c[76])) + (t168 * k.c[77])) - (t170 * k.c[78])) - (t172 * k.c[77])) - (k.c[23] * (2.0 * (0.5 * (k.c[74] * t170))))) + (k.c[0] * (2.0 * (0.5 * (k.c[74] * (t168 - t172)))))) + (2.0 * (0.5 * (k.c[74] * t174)))) - (k.c[25] * (2.0 * (0.5 * (k.c[74] * t165)))))));
+                                            v_y1_11 := 0.0;
+                                            v_y1_12 := thd[0];
+                                            v_y1_13 := 0.0;
+                                            v_y1_14 := 0.0;
+                                            v_y1_15 := delta_sign(thd[0]);
+                                            v_y1_16 := 0.0;
+                                            v_y1_17 := 0.0;
+                                            v_y2_1 := t179;
+                                            v_y2_2 := t179;
+                                            v_y2_3 := 0.0;
+                                            v_y2_4 := (k.c[71] * t4);
+                                            v_y2_5 := thdd[1];
+                                            v_y2_6 := thdd[1];
+                                            v_y2_7 := thdd[1];
+                                            v_y2_8 := ((k.c[70] * (k.c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((((((t95 * (((t96 * t177) + (t97 * t176)) + (t99 * t175))) + (t104 * (t93 * (t90 * t182)))) + (t93 * (((t108 * t177) + (t109 * t176)) + (t111 * t175)))) + (t112 * (t94 * (t91 * t182)))) + (t123 * (((t124 * t177) + (t125 * t176)) + (t127 * t175)))) + (t134 * (t121 * (t118 * t183)))) + (t121 * (((t136 * t177) + (t137 * t176)) + (t139 * t175)))) + (t140 * (t122 * (t119 * t183)))) + (k.c[75] * (0.8660254037844386 * t189))) + (0.5 * (((k.c[75] * (0.8660254037844386 * t193)) + (2.0 * (((0.8660254037844386 * (k.c[0] * (t194 * t192))) + (k.c[0] * (t71 * t192))) - (0.5 * t198)))) + (k.c[0] * (0.5 * t193))))) + (1.4999999999999998 * (((k.c[75] * (0.8660254037844386 * t200)) + (2.0 * (((0.8660254037844386 * t201) + (k.c[0] * (t88 * t202))) - (0.5 * (k.c[0] * (t88 * t203)))))) + (k.c[0] * (0.5 * t200))))) + (0.8660254037844386 * (((k.c[75] * (0.8660254037844386 * t205)) + (2.0 * ((((0.8660254037844386 * t198) + ((0.8660254037844386 * (k.c[0] * (t194 * t204))) + (k.c[0] * ((t71 * t204) + (t31 * t202))))) - (0.5 * (k.c[0] * (t31 * t203)))) - (0.5 * t201)))) + (k.c[0] * (0.5 * t205))))) + (k.c[0] * (0.5 * t189))) - (k.c[55] * (2.0 * (thd[0] * t208)))) - (k.c[72] * (2.0 * (t69 * t208)))) - (4.0 * t210)) + (k.c[72] * ((((t149 * t211) - (t151 * t212)) + (t153 * t213)) + (t155 * t214)))) + (2.0 * (((((((((t77 * t211) - (t157 * t207)) + (t78 * (t206 - t209))) + (t80 * t213)) - (0.5 * (k.c[0] * (t80 * t215)))) + (0.8660254037844386 * (k.c[0] * (t78 * t215)))) + (k.c[0] * (t188 * t216))) + (2.0 * ((t210 + ((t159 * t211) + (t160 * t213))) - t210))) + (k.c[72] * ((t162 * t212) + (t163 * t214)))))))))) + ((thdd[1] * k.c[55]) - (t4 * k.c[73])));
+                                            v_y2_9 := (k.c[74] * (((((((((k.c[63] * (t175 + ((k.c[0] * t4) + (t175 + t175)))) + (k.c[25] * t217)) - (k.c[0] * t218)) + (k.c[23] * t219)) - (thdd[1] * k.c[79])) + (k.c[0] * t220)) - (thdd[1] * k.c[79])) + (2.0 * (0.5 * (t221 - t222)))) - (thdd[1] * k.c[80])));
+                                            v_y2_10 := (0.5 * (k.c[74] * ((((((((((k.c[74] * t223) - (k.c[76] * t217)) + (k.c[77] * t218)) - (k.c[78] * t219)) + (thdd[1] * k.c[81])) - (k.c[77] * t220)) + (k.c[23] * ((thdd[1] * k.c[78]) - (2.0 * (0.5 * (k.c[74] * t219)))))) + (k.c[0] * (2.0 * (0.5 * (k.c[74] * (t218 - t220)))))) + (2.0 * (0.5 * (k.c[74] * t223)))) - (k.c[25] * (2.0 * (0.5 * (k.c[74] * t217)))))));
+                                            v_y2_11 := 0.0;
+                                            v_y2_12 := 0.0;
+                                            v_y2_13 := thd[1];
+                                            v_y2_14 := 0.0;
+                                            v_y2_15 := 0.0;
+                                            v_y2_16 := delta_sign(thd[1]);
+                                            v_y2_17 := 0.0;
+                                            v_y3_1 := t228;
+                                            v_y3_2 := t228;
+                                            v_y3_3 := 0.0;
+                                            v_y3_4 := (k.c[71] * t1);
+                                            v_y3_5 := thdd[2];
+                                            v_y3_6 := thdd[2];
+                                            v_y3_7 := thdd[2];
+                                            v_y3_8 := ((k.c[70] * (k.c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((((((t95 * (((t96 * t226) + (t97 * t225)) + (t99 * t224))) + (t104 * (t93 * (t90 * t231)))) + (t93 * (((t108 * t226) + (t109 * t225)) + (t111 * t224)))) + (t112 * (t94 * (t91 * t231)))) + (t123 * (((t124 * t226) + (t125 * t225)) + (t127 * t224)))) + (t134 * (t121 * (t118 * t232)))) + (t121 * (((t136 * t226) + (t137 * t225)) + (t139 * t224)))) + (t140 * (t122 * (t119 * t232)))) + (k.c[75] * (0.8660254037844386 * t235))) + (0.5 * (((k.c[75] * (0.8660254037844386 * t239)) + (2.0 * (((k.c[0] * (t75 * t238)) - (0.5 * t243)) - (0.8660254037844386 * (k.c[0] * (t244 * t238)))))) + (k.c[0] * (0.5 * t239))))) + (1.4999999999999998 * (((k.c[75] * (0.8660254037844386 * t246)) + (2.0 * (((k.c[0] * (t88 * t247)) - (0.5 * (k.c[0] * (t88 * t248)))) - (0.8660254037844386 * t249)))) + (k.c[0] * (0.5 * t246))))) + (0.8660254037844386 * (((2.0 * ((0.5 * t249) + ((0.5 * (k.c[0] * (t31 * t248))) + ((0.8660254037844386 * ((k.c[0] * (t244 * t250)) + t243)) - (k.c[0] * ((t75 * t250) + (t31 * t247))))))) - (k.c[75] * (0.8660254037844386 * t251))) - (k.c[0] * (0.5 * t251))))) + (k.c[0] * (0.5 * t235))) - (k.c[55] * (2.0 * (thd[0] * t254)))) - (k.c[72] * (2.0 * (t69 * t254)))) - (4.0 * t256)) + (k.c[72] * ((((t149 * t257) - (t151 * t258)) + (t153 * t259)) + (t155 * t260)))) + (2.0 * (((((((((t77 * t257) - (t157 * t253)) + (t78 * (t252 - t255))) + (t80 * t259)) - (0.5 * (k.c[0] * (t80 * t261)))) - (0.8660254037844386 * (k.c[0] * (t78 * t261)))) + (k.c[0] * (t234 * t262))) + (2.0 * ((t256 + ((t159 * t257) + (t160 * t259))) - t256))) + (k.c[72] * ((t162 * t258) + (t163 * t260)))))))))) + ((thdd[2] * k.c[55]) - (t1 * k.c[73])));
+                                            v_y3_9 := (k.c[74] * ((((((((k.c[63] * (t224 + ((k.c[0] * t1) + (t224 + t224)))) + (k.c[25] * t263)) - (k.c[0] * t264)) + (k.c[23] * t265)) + (k.c[0] * t266)) - (thdd[2] * k.c[79])) + (2.0 * (0.5 * (t267 - t268)))) - (thdd[2] * k.c[80])));
+                                            v_y3_10 := (0.5 * (k.c[74] * (((((((((k.c[74] * t269) - (k.c[76] * t263)) + (k.c[77] * t264)) - (k.c[78] * t265)) - (k.c[77] * t266)) - (k.c[23] * (2.0 * (0.5 * (k.c[74] * t265))))) + (k.c[0] * (2.0 * (0.5 * (k.c[74] * (t264 - t266)))))) + (2.0 * (0.5 * (k.c[74] * t269)))) - (k.c[25] * (2.0 * (0.5 * (k.c[74] * t263)))))));
+                                            v_y3_11 := 0.0;
+                                            v_y3_12 := 0.0;
+                                            v_y3_13 := 0.0;
+                                            v_y3_14 := thd[2];
+                                            v_y3_15 := 0.0;
+                                            v_y3_16 := 0.0;
+                                            v_y3_17 := delta_sign(thd[2]);
+                                            IF NOT (delta_finite(v_y1_1) AND delta_finite(v_y1_2) AND delta_finite(v_y1_3) AND delta_finite(v_y1_4) AND delta_finite(v_y1_5) AND delta_finite(v_y1_6) AND delta_finite(v_y1_7) AND delta_finite(v_y1_8) AND delta_finite(v_y1_9) AND delta_finite(v_y1_10) AND delta_finite(v_y1_11) AND delta_finite(v_y1_12) AND delta_finite(v_y1_13) AND delta_finite(v_y1_14) AND delta_finite(v_y1_15) AND delta_finite(v_y1_16) AND delta_finite(v_y1_17) AND delta_finite(v_y2_1) AND delta_finite(v_y2_2) AND delta_finite(v_y2_3) AND delta_finite(v_y2_4) AND delta_finite(v_y2_5) AND delta_finite(v_y2_6) AND delta_finite(v_y2_7) AND delta_finite(v_y2_8) AND delta_finite(v_y2_9) AND delta_finite(v_y2_10) AND delta_finite(v_y2_11) AND delta_finite(v_y2_12) AND delta_finite(v_y2_13) AND delta_finite(v_y2_14) AND delta_finite(v_y2_15) AND delta_finite(v_y2_16) AND delta_finite(v_y2_17) AND delta_finite(v_y3_1) AND delta_finite(v_y3_2) AND delta_finite(v_y3_3) AND delta_finite(v_y3_4) AND delta_finite(v_y3_5) AND delta_finite(v_y3_6) AND delta_finite(v_y3_7) AND delta_finite(v_y3_8) AND delta_finite(v_y3_9) AND delta_finite(v_y3_10) AND delta_finite(v_y3_11) AND delta_finite(v_y3_12) AND delta_finite(v_y3_13) AND delta_finite(v_y3_14) AND delta_finite(v_y3_15) AND delta_finite(v_y3_16) AND delta_finite(v_y3_17)) THEN
+                                                status := DELTA_EINVAL;
+                                            ELSE
+                                                Y[0] := v_y1_1;
+                                                Y[1] := v_y1_2;
+                                                Y[2] := v_y1_3;
+                                                Y[3] := v_y1_4;
+                                                Y[4] := v_y1_5;
+                                                Y[5] := v_y1_6;
+                                                Y[6] := v_y1_7;
+                                                Y[7] := v_y1_8;
+                                                Y[8] := v_y1_9;
+                                                Y[9] := v_y1_10;
+                                                Y[10] := v_y1_11;
+                                                Y[11] := v_y1_12;
+                                                Y[12] := v_y1_13;
+                                                Y[13] := v_y1_14;
+                                                Y[14] := v_y1_15;
+                                                Y[15] := v_y1_16;
+                                                Y[16] := v_y1_17;
+                                                Y[17] := v_y2_1;
+                                                Y[18] := v_y2_2;
+                                                Y[19] := v_y2_3;
+                                                Y[20] := v_y2_4;
+                                                Y[21] := v_y2_5;
+                                                Y[22] := v_y2_6;
+                                                Y[23] := v_y2_7;
+                                                Y[24] := v_y2_8;
+                                                Y[25] := v_y2_9;
+                                                Y[26] := v_y2_10;
+                                                Y[27] := v_y2_11;
+                                                Y[28] := v_y2_12;
+                                                Y[29] := v_y2_13;
+                                                Y[30] := v_y2_14;
+                                                Y[31] := v_y2_15;
+                                                Y[32] := v_y2_16;
+                                                Y[33] := v_y2_17;
+                                                Y[34] := v_y3_1;
+                                                Y[35] := v_y3_2;
+                                                Y[36] := v_y3_3;
+                                                Y[37] := v_y3_4;
+                                                Y[38] := v_y3_5;
+                                                Y[39] := v_y3_6;
+                                                Y[40] := v_y3_7;
+                                                Y[41] := v_y3_8;
+                                                Y[42] := v_y3_9;
+                                                Y[43] := v_y3_10;
+                                                Y[44] := v_y3_11;
+                                                Y[45] := v_y3_12;
+                                                Y[46] := v_y3_13;
+                                                Y[47] := v_y3_14;
+                                                Y[48] := v_y3_15;
+                                                Y[49] := v_y3_16;
+                                                Y[50] := v_y3_17;
+                                            END_IF
+                                        END_IF
+                                    END_IF
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
+    END_IF
 END_IF
 delta_fp_regressor_joint := status;
 END_FUNCTION
@@ -3343,365 +3416,356 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := (xdd[0] * 2.0);
-t1 := SIN(th[1]);
-t2 := COS(th[1]);
-t3 := (x[1] + (k.c[22] - (t2 * k.c[23])));
-t4 := SIN(th[2]);
-t5 := COS(th[2]);
-t6 := (x[2] + (t4 * k.c[0]));
-t7 := (x[2] + (t1 * k.c[0]));
-t8 := (x[1] + (k.c[21] + (t5 * k.c[23])));
-t9 := ((t3 * t6) - (t7 * t8));
-t10 := SIN(th[0]);
-t11 := COS(th[0]);
-t12 := (x[0] + (k.c[19] - (t11 * k.c[0])));
-t13 := (x[0] + (k.c[24] + (t5 * k.c[25])));
-t14 := (x[0] + (k.c[24] + (t2 * k.c[25])));
-t15 := ((t7 * t13) - (t14 * t6));
-t16 := (x[2] + (t10 * k.c[0]));
-t17 := ((t14 * t8) - (t3 * t13));
-t18 := (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
-t19 := (1.0 / t18);
-t20 := (((t10 * (k.c[20] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t11))) * t19);
-t21 := (t9 * t20);
-t22 := (xdd[1] * 2.0);
-t23 := (t15 * t20);
-t24 := (t22 * t23);
-t25 := (xdd[2] * 2.0);
-t26 := (t17 * t20);
-t27 := ((0.5 * (((-(t0 * t21)) - t24) - (t25 * t26))) - (k.c[63] * t26));
-t28 := (x[0] * 0.8660254037844386);
-t29 := (x[1] * 0.5);
-t30 := (t28 - t29);
-t31 := (k.c[11] - (t30 * t30));
-t32 := (1.0 / t31);
-t33 := (xd[0] * 0.8660254037844386);
-t34 := (xd[1] * 0.5);
-t35 := (t33 - t34);
-t36 := (t30 * t35);
-t37 := (2.0 * (t32 * t36));
-t38 := (t32 * t37);
-t39 := (thd[2] * t4);
-t40 := (xd[0] - (t39 * k.c[25]));
-t41 := (t40 * 2.0);
-t42 := (xd[1] - (t39 * k.c[23]));
-t43 := (t42 * 2.0);
-t44 := (xd[2] + (k.c[0] * (thd[2] * t5)));
-t45 := (t44 * 2.0);
-t46 := (xdd[0] * 0.8660254037844386);
-t47 := (xdd[1] * 0.5);
-t48 := (2.0 * ((t36 * t38) + (t32 * ((t35 * t35) + (t30 * (t46 - t47))))));
-t49 := (0.8660254037844386 * t21);
-t50 := (0.5 * t23);
-t51 := (t49 - t50);
-t52 := (t30 * t51);
-t53 := (thd[2] * thd[2]);
-t54 := ((thdd[2] * t4) + (t5 * t53));
-t55 := (xdd[0] - (k.c[25] * t54));
-t56 := (2.0 * t55);
-t57 := (xdd[1] - (t54 * k.c[23]));
-t58 := (2.0 * t57);
-t59 := (thdd[2] * t5);
-t60 := (xdd[2] + (k.c[0] * (t59 - (thd[2] * t39))));
-t61 := (2.0 * t60);
-t62 := (((t40 * t40) + (t42 * t42)) + (t44 * t44));
-t63 := (t32 * t32);
-t64 := (2.0 * t30);
-t65 := (t63 * (t64 * t51));
-t66 := ((-t28) - t29);
-t67 := (k.c[11] - (t66 * t66));
-t68 := (1.0 / t67);
-t69 := ((-t33) - t34);
-t70 := (t66 * t69);
-t71 := (2.0 * (t68 * t70));
-t72 := (t68 * t71);
-t73 := (thd[1] * t1);
-t74 := (xd[0] - (t73 * k.c[25]));
-t75 := (t74 * 2.0);
-t76 := (xd[1] + (t73 * k.c[23]));
-t77 := (t76 * 2.0);
-t78 := (xd[2] + (k.c[0] * (thd[1] * t2)));
-t79 := (t78 * 2.0);
-t80 := (2.0 * ((t70 * t72) + (t68 * ((t69 * t69) - (t66 * (t46 + t47))))));
-t81 := (t49 + t50);
-t82 := (t66 * (-t81));
-t83 := (thd[1] * thd[1]);
-t84 := ((thdd[1] * t1) + (t2 * t83));
-t85 := (xdd[0] - (k.c[25] * t84));
-t86 := (2.0 * t85);
-t87 := (xdd[1] + (k.c[23] * t84));
-t88 := (2.0 * t87);
-t89 := (thdd[1] * t2);
-t90 := (xdd[2] + (k.c[0] * (t89 - (thd[1] * t73))));
-t91 := (2.0 * t90);
-t92 := (((t74 * t74) + (t76 * t76)) + (t78 * t78));
-t93 := (t68 * t68);
-t94 := (t66 * 2.0);
-t95 := (t93 * (t94 * t81));
-t96 := (x[1] * 2.0);
-t97 := (x[1] * x[1]);
-t98 := (k.c[11] - t97);
-t99 := (1.0 / t98);
-t100 := (t99 * t99);
-t101 := ((xd[1] * t96) * t100);
-t102 := (thd[0] * t10);
-t103 := (xd[0] + (k.c[0] * t102));
-t104 := (t103 * 2.0);
-t105 := ((k.c[0] * t10) - t21);
-t106 := (xd[1] * 2.0);
-t107 := (thd[0] * t11);
-t108 := (xd[2] + (k.c[0] * t107));
-t109 := (t108 * 2.0);
-t110 := (k.c[0] * t11);
-t111 := (t110 - t26);
-t112 := (xd[1] * xd[1]);
-t113 := (2.0 * (t99 * (t112 + (x[1] * (xdd[1] + (2.0 * (t99 * (x[1] * t112))))))));
-t114 := (thdd[0] * t10);
-t115 := (xdd[0] + (k.c[0] * ((thd[0] * t107) + t114)));
-t116 := (2.0 * t115);
-t117 := (thdd[0] * t11);
-t118 := (xdd[2] + (k.c[0] * (t117 - (thd[0] * t102))));
-t119 := (2.0 * t118);
-t120 := ((t112 + (t103 * t103)) + (t108 * t108));
-t121 := (t4 * t53);
-t122 := (t1 * t83);
-t123 := (t54 * k.c[25]);
-t124 := (t84 * k.c[25]);
-t125 := (thd[0] * thd[0]);
-t126 := ((t10 * t125) - t117);
-t127 := (k.c[0] * t126);
-t128 := (t84 * k.c[23]);
-t129 := (t54 * k.c[23]);
-t130 := (t114 + (t11 * t125));
-t131 := (t130 * k.c[0]);
-t132 := (xdd[2] * k.c[74]);
-t133 := (t122 - t89);
-t134 := (t132 - (t133 * k.c[77]));
-t135 := (t121 - t59);
-t136 := (t132 - (t135 * k.c[77]));
-t137 := (xdd[0] * k.c[74]);
-t138 := (t84 * k.c[76]);
-t139 := (t137 - t138);
-t140 := (t54 * k.c[76]);
-t141 := (t137 - t140);
-t142 := (t132 - (t126 * k.c[77]));
-t143 := (t84 * k.c[78]);
-t144 := (xdd[1] * k.c[82]);
-t145 := (t143 + t144);
-t146 := (xdd[1] * k.c[74]);
-t147 := (t54 * k.c[78]);
-t148 := (t146 - t147);
-t149 := (t130 * k.c[77]);
-t150 := (2.0 * (0.5 * (k.c[74] * t26)));
-t151 := (2.0 * (0.5 * (k.c[74] * t23)));
-t152 := (2.0 * (0.5 * (k.c[74] * t21)));
-t153 := (k.c[46] + (x[0] * k.c[25]));
-t154 := (x[1] * k.c[23]);
-t155 := (t19 * ((t1 * (t153 - t154)) - (k.c[0] * (x[2] * t2))));
-t156 := (((x[1] * t13) - (t12 * t8)) * t155);
-t157 := (((t12 * t6) - (t16 * t13)) * t155);
-t158 := (t22 * t157);
-t159 := (((t16 * t8) - (x[1] * t6)) * t155);
-t160 := ((k.c[63] * t156) + (0.5 * ((t158 + (t0 * t159)) + (t25 * t156))));
-t161 := ((0.5 * t157) - (0.8660254037844386 * t159));
-t162 := (t30 * t161);
-t163 := (t63 * (t64 * t161));
-t164 := (t1 * k.c[25]);
-t165 := (t159 - t164);
-t166 := (t1 * k.c[23]);
-t167 := (t166 + t157);
-t168 := (k.c[0] * t2);
-t169 := (t168 + t156);
-t170 := (t66 * ((0.8660254037844386 * t165) + (0.5 * t167)));
-t171 := (t93 * (t94 * ((0.8660254037844386 * (t164 - t159)) + ((-0.5) * (t157 + t166)))));
-t172 := (t133 * k.c[0]);
-t173 := (t135 * k.c[0]);
-t174 := (t149 + (xdd[0] * k.c[82]));
-t175 := (2.0 * (0.5 * (k.c[74] * t156)));
-t176 := (2.0 * (0.5 * (k.c[74] * t157)));
-t177 := (2.0 * (0.5 * (k.c[74] * t159)));
-t178 := (t19 * ((t4 * (t154 + t153)) - (k.c[0] * (x[2] * t5))));
-t179 := (((t12 * t3) - (x[1] * t14)) * t178);
-t180 := (((t16 * t14) - (t12 * t7)) * t178);
-t181 := (t22 * t180);
-t182 := (((x[1] * t7) - (t16 * t3)) * t178);
-t183 := ((k.c[63] * t179) + (0.5 * ((t181 + (t0 * t182)) + (t25 * t179))));
-t184 := (t4 * k.c[25]);
-t185 := (t182 - t184);
-t186 := (t4 * k.c[23]);
-t187 := (t180 - t186);
-t188 := (k.c[0] * t5);
-t189 := (t188 + t179);
-t190 := (0.8660254037844386 * (t184 - t182));
-t191 := (t30 * (t190 + (0.5 * t187)));
-t192 := (t63 * (t64 * (t190 - (0.5 * (t186 - t180)))));
-t193 := ((0.8660254037844386 * t182) + (0.5 * t180));
-t194 := (t66 * t193);
-t195 := (t93 * (t94 * t193));
-t196 := (2.0 * (0.5 * (k.c[74] * t179)));
-t197 := (2.0 * (0.5 * (k.c[74] * t180)));
-t198 := (2.0 * (0.5 * (k.c[74] * t182)));
-v_y1_1 := t27;
-v_y1_2 := t27;
-v_y1_3 := 0.0;
-v_y1_4 := (k.c[71] * t11);
-v_y1_5 := thdd[0];
-v_y1_6 := thdd[0];
-v_y1_7 := thdd[0];
-v_y1_8 := (((thdd[0] * k.c[55]) - (t11 * k.c[73])) + (k.c[70] * (k.c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((t38 * ((((-t41) * t21) - (t43 * t23)) - (t45 * t26))) + (t48 * (t32 * t52))) + (t32 * ((((-t56) * t21) - (t58 * t23)) - (t61 * t26)))) + (t62 * t65)) + (t37 * ((t38 * t52) - (t36 * t65)))) + (t72 * ((((-t75) * t21) - (t77 * t23)) - (t79 * t26)))) + (t80 * (t68 * t82))) + (t68 * ((((-t86) * t21) - (t88 * t23)) - (t91 * t26)))) - (t92 * t95)) + (t71 * ((t72 * t82) + (t70 * t95)))) + (t101 * (((t104 * t105) - (t106 * t23)) + (t109 * t111)))) + (t113 * (t99 * (x[1] * t23)))) + (t99 * (((t116 * t105) - t24) + (t119 * t111)))) + (t120 * (t100 * (t96 * t23)))))))));
-v_y1_9 := (k.c[74] * ((((((((k.c[63] * ((t110 - (t26 + t26)) - t26)) - ((k.c[0] * (((t121 + t122) - t89) - t59)) * t26)) - ((t123 + t124) * t21)) + (t127 * t111)) + ((t128 - t129) * t23)) - (t131 * t105)) - (t118 * (t11 * k.c[0]))) - (t115 * (t10 * k.c[0]))));
-v_y1_10 := (0.5 * (k.c[74] * ((((((((((((((((-t134) - t136) * t26) + (((-t139) - t141) * t21)) + (t142 * t111)) + (((-t145) - t148) * t23)) + ((t137 + t149) * t105)) - (t60 * t150)) - (t57 * t151)) - (t55 * t152)) - (t90 * t150)) - (t87 * t151)) - (t85 * t152)) + (t118 * (2.0 * (0.5 * (k.c[74] * t111))))) - (xdd[1] * t151)) + (t115 * (2.0 * (0.5 * (k.c[74] * t105)))))));
-v_y1_11 := 0.0;
-v_y1_12 := thd[0];
-v_y1_13 := 0.0;
-v_y1_14 := 0.0;
-v_y1_15 := delta_sign(thd[0]);
-v_y1_16 := 0.0;
-v_y1_17 := 0.0;
-v_y2_1 := t160;
-v_y2_2 := t160;
-v_y2_3 := 0.0;
-v_y2_4 := (k.c[71] * t2);
-v_y2_5 := thdd[1];
-v_y2_6 := thdd[1];
-v_y2_7 := thdd[1];
-v_y2_8 := (((thdd[1] * k.c[55]) - (t2 * k.c[73])) + (k.c[70] * (k.c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((t38 * (((t41 * t159) + (t43 * t157)) + (t45 * t156))) + (t48 * (t32 * t162))) + (t32 * (((t56 * t159) + (t58 * t157)) + (t61 * t156)))) + (t62 * t163)) + (t37 * ((t38 * t162) - (t36 * t163)))) + (t72 * (((t75 * t165) + (t77 * t167)) + (t79 * t169)))) + (t80 * (t68 * t170))) + (t68 * (((t86 * t165) + (t88 * t167)) + (t91 * t169)))) - (t92 * t171)) + (t71 * ((t72 * t170) + (t70 * t171)))) + (t101 * (((t106 * t157) + (t104 * t159)) + (t109 * t156)))) - (t113 * (t99 * (x[1] * t157)))) + (t99 * ((t158 + (t116 * t159)) + (t119 * t156)))) - (t120 * (t100 * (t96 * t157)))))))));
-v_y2_9 := (k.c[74] * ((t85 * (t1 * k.c[25])) + (((((((((k.c[63] * (t156 + (t168 + (t156 + t156)))) + (t172 * t169)) - (t128 * t167)) + (t124 * t165)) + ((t173 + t127) * t156)) + (t129 * t157)) + ((t123 - t131) * t159)) - (t90 * (t2 * k.c[0]))) - (t87 * (t1 * k.c[23])))));
-v_y2_10 := (0.5 * (k.c[74] * (((((((((((((((t134 * t169) + ((t146 + t143) * t167)) + (t139 * t165)) + ((t142 + t136) * t156)) + ((t144 - t147) * t157)) + ((t174 - t140) * t159)) + (t60 * t175)) + (t57 * t176)) + (t55 * t177)) + (t90 * (2.0 * (0.5 * (k.c[74] * t169))))) + (t87 * (2.0 * (0.5 * (k.c[74] * t167))))) + (t85 * (2.0 * (0.5 * (k.c[74] * t165))))) + (t118 * t175)) + (xdd[1] * t176)) + (t115 * t177))));
-v_y2_11 := 0.0;
-v_y2_12 := 0.0;
-v_y2_13 := thd[1];
-v_y2_14 := 0.0;
-v_y2_15 := 0.0;
-v_y2_16 := delta_sign(thd[1]);
-v_y2_17 := 0.0;
-v_y3_1 := t183;
-v_y3_2 := t183;
-v_y3_3 := 0.0;
-v_y3_4 := (k.c[71] * t5);
-v_y3_5 := thdd[2];
-v_y3_6 := thdd[2];
-v_y3_7 := thdd[2];
-v_y3_8 := (((thdd[2] * k.c[55]) - (t5 * k.c[73])) + (k.c[70] * (k.c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((t38 * (((t41 * t185) + (t43 * t187)) + (t45 * t189))) + (t48 * (t32 * t191))) + (t32 * (((t56 * t185) + (t58 * t187)) + (t61 * t189)))) + (t62 * t192)) + (t37 * ((t38 * t191) - (t36 * t192)))) + (t72 * (((t75 * t182) + (t77 * t180)) + (t79 * t179)))) + (t80 * (t68 * t194))) + (t68 * (((t86 * t182) + (t88 * t180)) + (t91 * t179)))) + (t92 * t195)) + (t71 * ((t72 * t194) - (t70 * t195)))) + (t101 * (((t106 * t180) + (t104 * t182)) + (t109 * t179)))) - (t113 * (t99 * (x[1] * t180)))) + (t99 * ((t181 + (t116 * t182)) + (t119 * t179)))) - (t120 * (t100 * (t96 * t180)))))))));
-v_y3_9 := (k.c[74] * ((t55 * (t4 * k.c[25])) + ((t57 * (t4 * k.c[23])) + ((((((((k.c[63] * (t179 + (t188 + (t179 + t179)))) + (t173 * t189)) + (t129 * t187)) + (t123 * t185)) + ((t172 + t127) * t179)) - (t128 * t180)) + ((t124 - t131) * t182)) - (t60 * (t5 * k.c[0]))))));
-v_y3_10 := (0.5 * (k.c[74] * (((((((((((((((t136 * t189) + (t148 * t187)) + (t141 * t185)) + ((t142 + t134) * t179)) + (t145 * t180)) + ((t174 - t138) * t182)) + (t60 * (2.0 * (0.5 * (k.c[74] * t189))))) + (t57 * (2.0 * (0.5 * (k.c[74] * t187))))) + (t55 * (2.0 * (0.5 * (k.c[74] * t185))))) + (t90 * t196)) + (t87 * t197)) + (t85 * t198)) + (t118 * t196)) + (xdd[1] * t197)) + (t115 * t198))));
-v_y3_11 := 0.0;
-v_y3_12 := 0.0;
-v_y3_13 := 0.0;
-v_y3_14 := thd[2];
-v_y3_15 := 0.0;
-v_y3_16 := 0.0;
-v_y3_17 := delta_sign(thd[2]);
-v_f1 := (((t97 + (t12 * t12)) + (t16 * t16)) - k.c[11]);
-v_f2 := ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k.c[11]);
-v_f3 := ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k.c[11]);
-v_det_phi_x := t18;
-v_passive1 := t98;
-v_passive2 := t67;
-v_passive3 := t31;
-IF NOT (ABS(v_f1) <= k.c[83]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_EINCONSISTENT;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_f2) <= k.c[83]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_EINCONSISTENT;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_f3) <= k.c[83]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_EINCONSISTENT;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive1 > k.c[85]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive2 > k.c[85]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_passive3 > k.c[85]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_y1_1) AND delta_finite(v_y1_2) AND delta_finite(v_y1_3) AND delta_finite(v_y1_4) AND delta_finite(v_y1_5) AND delta_finite(v_y1_6) AND delta_finite(v_y1_7) AND delta_finite(v_y1_8) AND delta_finite(v_y1_9) AND delta_finite(v_y1_10) AND delta_finite(v_y1_11) AND delta_finite(v_y1_12) AND delta_finite(v_y1_13) AND delta_finite(v_y1_14) AND delta_finite(v_y1_15) AND delta_finite(v_y1_16) AND delta_finite(v_y1_17) AND delta_finite(v_y2_1) AND delta_finite(v_y2_2) AND delta_finite(v_y2_3) AND delta_finite(v_y2_4) AND delta_finite(v_y2_5) AND delta_finite(v_y2_6) AND delta_finite(v_y2_7) AND delta_finite(v_y2_8) AND delta_finite(v_y2_9) AND delta_finite(v_y2_10) AND delta_finite(v_y2_11) AND delta_finite(v_y2_12) AND delta_finite(v_y2_13) AND delta_finite(v_y2_14) AND delta_finite(v_y2_15) AND delta_finite(v_y2_16) AND delta_finite(v_y2_17) AND delta_finite(v_y3_1) AND delta_finite(v_y3_2) AND delta_finite(v_y3_3) AND delta_finite(v_y3_4) AND delta_finite(v_y3_5) AND delta_finite(v_y3_6) AND delta_finite(v_y3_7) AND delta_finite(v_y3_8) AND delta_finite(v_y3_9) AND delta_finite(v_y3_10) AND delta_finite(v_y3_11) AND delta_finite(v_y3_12) AND delta_finite(v_y3_13) AND delta_finite(v_y3_14) AND delta_finite(v_y3_15) AND delta_finite(v_y3_16) AND delta_finite(v_y3_17)) THEN
+IF NOT (delta_bounded3(x) AND delta_bounded3(xd) AND delta_bounded3(xdd) AND delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    Y[0] := v_y1_1;
-    Y[1] := v_y1_2;
-    Y[2] := v_y1_3;
-    Y[3] := v_y1_4;
-    Y[4] := v_y1_5;
-    Y[5] := v_y1_6;
-    Y[6] := v_y1_7;
-    Y[7] := v_y1_8;
-    Y[8] := v_y1_9;
-    Y[9] := v_y1_10;
-    Y[10] := v_y1_11;
-    Y[11] := v_y1_12;
-    Y[12] := v_y1_13;
-    Y[13] := v_y1_14;
-    Y[14] := v_y1_15;
-    Y[15] := v_y1_16;
-    Y[16] := v_y1_17;
-    Y[17] := v_y2_1;
-    Y[18] := v_y2_2;
-    Y[19] := v_y2_3;
-    Y[20] := v_y2_4;
-    Y[21] := v_y2_5;
-    Y[22] := v_y2_6;
-    Y[23] := v_y2_7;
-    Y[24] := v_y2_8;
-    Y[25] := v_y2_9;
-    Y[26] := v_y2_10;
-    Y[27] := v_y2_11;
-    Y[28] := v_y2_12;
-    Y[29] := v_y2_13;
-    Y[30] := v_y2_14;
-    Y[31] := v_y2_15;
-    Y[32] := v_y2_16;
-    Y[33] := v_y2_17;
-    Y[34] := v_y3_1;
-    Y[35] := v_y3_2;
-    Y[36] := v_y3_3;
-    Y[37] := v_y3_4;
-    Y[38] := v_y3_5;
-    Y[39] := v_y3_6;
-    Y[40] := v_y3_7;
-    Y[41] := v_y3_8;
-    Y[42] := v_y3_9;
-    Y[43] := v_y3_10;
-    Y[44] := v_y3_11;
-    Y[45] := v_y3_12;
-    Y[46] := v_y3_13;
-    Y[47] := v_y3_14;
-    Y[48] := v_y3_15;
-    Y[49] := v_y3_16;
-    Y[50] := v_y3_17;
+    t1 := SIN(th[1]);
+    t2 := COS(th[1]);
+    t4 := SIN(th[2]);
+    t5 := COS(th[2]);
+    t10 := SIN(th[0]);
+    t11 := COS(th[0]);
+    t97 := (x[1] * x[1]);
+    t12 := (x[0] + (k.c[19] - (t11 * k.c[0])));
+    t16 := (x[2] + (t10 * k.c[0]));
+    v_f1 := (((t97 + (t12 * t12)) + (t16 * t16)) - k.c[11]);
+    IF NOT (ABS(v_f1) <= k.c[83]) THEN
+        status := DELTA_EINCONSISTENT;
+    ELSE
+        t14 := (x[0] + (k.c[24] + (t2 * k.c[25])));
+        t3 := (x[1] + (k.c[22] - (t2 * k.c[23])));
+        t7 := (x[2] + (t1 * k.c[0]));
+        v_f2 := ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k.c[11]);
+        IF NOT (ABS(v_f2) <= k.c[83]) THEN
+            status := DELTA_EINCONSISTENT;
+        ELSE
+            t13 := (x[0] + (k.c[24] + (t5 * k.c[25])));
+            t8 := (x[1] + (k.c[21] + (t5 * k.c[23])));
+            t6 := (x[2] + (t4 * k.c[0]));
+            v_f3 := ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k.c[11]);
+            IF NOT (ABS(v_f3) <= k.c[83]) THEN
+                status := DELTA_EINCONSISTENT;
+            ELSE
+                t9 := ((t3 * t6) - (t7 * t8));
+                t15 := ((t7 * t13) - (t14 * t6));
+                t17 := ((t14 * t8) - (t3 * t13));
+                t18 := (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
+                v_det_phi_x := t18;
+                IF NOT (ABS(v_det_phi_x) > k.c[84]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t98 := (k.c[11] - t97);
+                    v_passive1 := t98;
+                    IF NOT (v_passive1 > k.c[85]) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t28 := (x[0] * 0.8660254037844386);
+                        t29 := (x[1] * 0.5);
+                        t66 := ((-t28) - t29);
+                        t67 := (k.c[11] - (t66 * t66));
+                        v_passive2 := t67;
+                        IF NOT (v_passive2 > k.c[85]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            t30 := (t28 - t29);
+                            t31 := (k.c[11] - (t30 * t30));
+                            v_passive3 := t31;
+                            IF NOT (v_passive3 > k.c[85]) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t0 := (xdd[0] * 2.0);
+                                t19 := (1.0 / t18);
+                                t20 := (((t10 * (k.c[20] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t11))) * t19);
+                                t21 := (t9 * t20);
+                                t22 := (xdd[1] * 2.0);
+                                t23 := (t15 * t20);
+                                t24 := (t22 * t23);
+                                t25 := (xdd[2] * 2.0);
+                                t26 := (t17 * t20);
+                                t27 := ((0.5 * (((-(t0 * t21)) - t24) - (t25 * t26))) - (k.c[63] * t26));
+                                t32 := (1.0 / t31);
+                                t33 := (xd[0] * 0.8660254037844386);
+                                t34 := (xd[1] * 0.5);
+                                t35 := (t33 - t34);
+                                t36 := (t30 * t35);
+                                t37 := (2.0 * (t32 * t36));
+                                t38 := (t32 * t37);
+                                t39 := (thd[2] * t4);
+                                t40 := (xd[0] - (t39 * k.c[25]));
+                                t41 := (t40 * 2.0);
+                                t42 := (xd[1] - (t39 * k.c[23]));
+                                t43 := (t42 * 2.0);
+                                t44 := (xd[2] + (k.c[0] * (thd[2] * t5)));
+                                t45 := (t44 * 2.0);
+                                t46 := (xdd[0] * 0.8660254037844386);
+                                t47 := (xdd[1] * 0.5);
+                                t48 := (2.0 * ((t36 * t38) + (t32 * ((t35 * t35) + (t30 * (t46 - t47))))));
+                                t49 := (0.8660254037844386 * t21);
+                                t50 := (0.5 * t23);
+                                t51 := (t49 - t50);
+                                t52 := (t30 * t51);
+                                t53 := (thd[2] * thd[2]);
+                                t54 := ((thdd[2] * t4) + (t5 * t53));
+                                t55 := (xdd[0] - (k.c[25] * t54));
+                                t56 := (2.0 * t55);
+                                t57 := (xdd[1] - (t54 * k.c[23]));
+                                t58 := (2.0 * t57);
+                                t59 := (thdd[2] * t5);
+                                t60 := (xdd[2] + (k.c[0] * (t59 - (thd[2] * t39))));
+                                t61 := (2.0 * t60);
+                                t62 := (((t40 * t40) + (t42 * t42)) + (t44 * t44));
+                                t63 := (t32 * t32);
+                                t64 := (2.0 * t30);
+                                t65 := (t63 * (t64 * t51));
+                                t68 := (1.0 / t67);
+                                t69 := ((-t33) - t34);
+                                t70 := (t66 * t69);
+                                t71 := (2.0 * (t68 * t70));
+                                t72 := (t68 * t71);
+                                t73 := (thd[1] * t1);
+                                t74 := (xd[0] - (t73 * k.c[25]));
+                                t75 := (t74 * 2.0);
+                                t76 := (xd[1] + (t73 * k.c[23]));
+                                t77 := (t76 * 2.0);
+                                t78 := (xd[2] + (k.c[0] * (thd[1] * t2)));
+                                t79 := (t78 * 2.0);
+                                t80 := (2.0 * ((t70 * t72) + (t68 * ((t69 * t69) - (t66 * (t46 + t47))))));
+                                t81 := (t49 + t50);
+                                t82 := (t66 * (-t81));
+                                t83 := (thd[1] * thd[1]);
+                                t84 := ((thdd[1] * t1) + (t2 * t83));
+                                t85 := (xdd[0] - (k.c[25] * t84));
+                                t86 := (2.0 * t85);
+                                t87 := (xdd[1] + (k.c[23] * t84));
+                                t88 := (2.0 * t87);
+                                t89 := (thdd[1] * t2);
+                                t90 := (xdd[2] + (k.c[0] * (t89 - (thd[1] * t73))));
+                                t91 := (2.0 * t90);
+                                t92 := (((t74 * t74) + (t76 * t76)) + (t78 * t78));
+                                t93 := (t68 * t68);
+                                t94 := (t66 * 2.0);
+                                t95 := (t93 * (t94 * t81));
+                                t96 := (x[1] * 2.0);
+                                t99 := (1.0 / t98);
+                                t100 := (t99 * t99);
+                                t101 := ((xd[1] * t96) * t100);
+                                t102 := (thd[0] * t10);
+                                t103 := (xd[0] + (k.c[0] * t102));
+                                t104 := (t103 * 2.0);
+                                t105 := ((k.c[0] * t10) - t21);
+                                t106 := (xd[1] * 2.0);
+                                t107 := (thd[0] * t11);
+                                t108 := (xd[2] + (k.c[0] * t107));
+                                t109 := (t108 * 2.0);
+                                t110 := (k.c[0] * t11);
+                                t111 := (t110 - t26);
+                                t112 := (xd[1] * xd[1]);
+                                t113 := (2.0 * (t99 * (t112 + (x[1] * (xdd[1] + (2.0 * (t99 * (x[1] * t112))))))));
+                                t114 := (thdd[0] * t10);
+                                t115 := (xdd[0] + (k.c[0] * ((thd[0] * t107) + t114)));
+                                t116 := (2.0 * t115);
+                                t117 := (thdd[0] * t11);
+                                t118 := (xdd[2] + (k.c[0] * (t117 - (thd[0] * t102))));
+                                t119 := (2.0 * t118);
+                                t120 := ((t112 + (t103 * t103)) + (t108 * t108));
+                                t121 := (t4 * t53);
+                                t122 := (t1 * t83);
+                                t123 := (t54 * k.c[25]);
+                                t124 := (t84 * k.c[25]);
+                                t125 := (thd[0] * thd[0]);
+                                t126 := ((t10 * t125) - t117);
+                                t127 := (k.c[0] * t126);
+                                t128 := (t84 * k.c[23]);
+                                t129 := (t54 * k.c[23]);
+                                t130 := (t114 + (t11 * t125));
+                                t131 := (t130 * k.c[0]);
+                                t132 := (xdd[2] * k.c[74]);
+                                t133 := (t122 - t89);
+                                t134 := (t132 - (t133 * k.c[77]));
+                                t135 := (t121 - t59);
+                                t136 := (t132 - (t135 * k.c[77]));
+                                t137 := (xdd[0] * k.c[74]);
+                                t138 := (t84 * k.c[76]);
+                                t139 := (t137 - t138);
+                                t140 := (t54 * k.c[76]);
+                                t141 := (t137 - t140);
+                                t142 := (t132 - (t126 * k.c[77]));
+                                t143 := (t84 * k.c[78]);
+                                t144 := (xdd[1] * k.c[82]);
+                                t145 := (t143 + t144);
+                                t146 := (xdd[1] * k.c[74]);
+                                t147 := (t54 * k.c[78]);
+                                t148 := (t146 - t147);
+                                t149 := (t130 * k.c[77]);
+                                t150 := (2.0 * (0.5 * (k.c[74] * t26)));
+                                t151 := (2.0 * (0.5 * (k.c[74] * t23)));
+                                t152 := (2.0 * (0.5 * (k.c[74] * t21)));
+                                t153 := (k.c[46] + (x[0] * k.c[25]));
+                                t154 := (x[1] * k.c[23]);
+                                t155 := (t19 * ((t1 * (t153 - t154)) - (k.c[0] * (x[2] * t2))));
+                                t156 := (((x[1] * t13) - (t12 * t8)) * t155);
+                                t157 := (((t12 * t6) - (t16 * t13)) * t155);
+                                t158 := (t22 * t157);
+                                t159 := (((t16 * t8) - (x[1] * t6)) * t155);
+                                t160 := ((k.c[63] * t156) + (0.5 * ((t158 + (t0 * t159)) + (t25 * t156))));
+                                t161 := ((0.5 * t157) - (0.8660254037844386 * t159));
+                                t162 := (t30 * t161);
+                                t163 := (t63 * (t64 * t161));
+                                t164 := (t1 * k.c[25]);
+                                t165 := (t159 - t164);
+                                t166 := (t1 * k.c[23]);
+                                t167 := (t166 + t157);
+                                t168 := (k.c[0] * t2);
+                                t169 := (t168 + t156);
+                                t170 := (t66 * ((0.8660254037844386 * t165) + (0.5 * t167)));
+                                t171 := (t93 * (t94 * ((0.8660254037844386 * (t164 - t159)) + ((-0.5) * (t157 + t166)))));
+                                t172 := (t133 * k.c[0]);
+                                t173 := (t135 * k.c[0]);
+                                t174 := (t149 + (xdd[0] * k.c[82]));
+                                t175 := (2.0 * (0.5 * (k.c[74] * t156)));
+                                t176 := (2.0 * (0.5 * (k.c[74] * t157)));
+                                t177 := (2.0 * (0.5 * (k.c[74] * t159)));
+                                t178 := (t19 * ((t4 * (t154 + t153)) - (k.c[0] * (x[2] * t5))));
+                                t179 := (((t12 * t3) - (x[1] * t14)) * t178);
+                                t180 := (((t16 * t14) - (t12 * t7)) * t178);
+                                t181 := (t22 * t180);
+                                t182 := (((x[1] * t7) - (t16 * t3)) * t178);
+                                t183 := ((k.c[63] * t179) + (0.5 * ((t181 + (t0 * t182)) + (t25 * t179))));
+                                t184 := (t4 * k.c[25]);
+                                t185 := (t182 - t184);
+                                t186 := (t4 * k.c[23]);
+                                t187 := (t180 - t186);
+                                t188 := (k.c[0] * t5);
+                                t189 := (t188 + t179);
+                                t190 := (0.8660254037844386 * (t184 - t182));
+                                t191 := (t30 * (t190 + (0.5 * t187)));
+                                t192 := (t63 * (t64 * (t190 - (0.5 * (t186 - t180)))));
+                                t193 := ((0.8660254037844386 * t182) + (0.5 * t180));
+                                t194 := (t66 * t193);
+                                t195 := (t93 * (t94 * t193));
+                                t196 := (2.0 * (0.5 * (k.c[74] * t179)));
+                                t197 := (2.0 * (0.5 * (k.c[74] * t180)));
+                                t198 := (2.0 * (0.5 * (k.c[74] * t182)));
+                                v_y1_1 := t27;
+                                v_y1_2 := t27;
+                                v_y1_3 := 0.0;
+                                v_y1_4 := (k.c[71] * t11);
+                                v_y1_5 := thdd[0];
+                                v_y1_6 := thdd[0];
+                                v_y1_7 := thdd[0];
+                                v_y1_8 := (((thdd[0] * k.c[55]) - (t11 * k.c[73])) + (k.c[70] * (k.c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((t38 * ((((-t41) * t21) - (t43 * t23)) - (t45 * t26))) + (t48 * (t32 * t52))) + (t32 * ((((-t56) * t21) - (t58 * t23)) - (t61 * t26)))) + (t62 * t65)) + (t37 * ((t38 * t52) - (t36 * t65)))) + (t72 * ((((-t75) * t21) - (t77 * t23)) - (t79 * t26)))) + (t80 * (t68 * t82))) + (t68 * ((((-t86) * t21) - (t88 * t23)) - (t91 * t26)))) - (t92 * t95)) + (t71 * ((t72 * t82) + (t70 * t95)))) + (t101 * (((t104 * t105) - (t106 * t23)) + (t109 * t111)))) + (t113 * (t99 * (x[1] * t23)))) + (t99 * (((t116 * t105) - t24) + (t119 * t111)))) + (t120 * (t100 * (t96 * t23)))))))));
+                                v_y1_9 := (k.c[74] * ((((((((k.c[63] * ((t110 - (t26 + t26)) - t26)) - ((k.c[0] * (((t121 + t122) - t89) - t59)) * t26)) - ((t123 + t124) * t21)) + (t127 * t111)) + ((t128 - t129) * t23)) - (t131 * t105)) - (t118 * (t11 * k.c[0]))) - (t115 * (t10 * k.c[0]))));
+                                v_y1_10 := (0.5 * (k.c[74] * ((((((((((((((((-t134) - t136) * t26) + (((-t139) - t141) * t21)) + (t142 * t111)) + (((-t145) - t148) * t23)) + ((t137 + t149) * t105)) - (t60 * t150)) - (t57 * t151)) - (t55 * t152)) - (t90 * t150)) - (t87 * t151)) - (t85 * t152)) + (t118 * (2.0 * (0.5 * (k.c[74] * t111))))) - (xdd[1] * t151)) + (t115 * (2.0 * (0.5 * (k.c[74] * t105)))))));
+                                v_y1_11 := 0.0;
+                                v_y1_12 := thd[0];
+                                v_y1_13 := 0.0;
+                                v_y1_14 := 0.0;
+                                v_y1_15 := delta_sign(thd[0]);
+                                v_y1_16 := 0.0;
+                                v_y1_17 := 0.0;
+                                v_y2_1 := t160;
+                                v_y2_2 := t160;
+                                v_y2_3 := 0.0;
+                                v_y2_4 := (k.c[71] * t2);
+                                v_y2_5 := thdd[1];
+                                v_y2_6 := thdd[1];
+                                v_y2_7 := thdd[1];
+                                v_y2_8 := (((thdd[1] * k.c[55]) - (t2 * k.c[73])) + (k.c[70] * (k.c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((t38 * (((t41 * t159) + (t43 * t157)) + (t45 * t156))) + (t48 * (t32 * t162))) + (t32 * (((t56 * t159) + (t58 * t157)) + (t61 * t156)))) + (t62 * t163)) + (t37 * ((t38 * t162) - (t36 * t163)))) + (t72 * (((t75 * t165) + (t77 * t167)) + (t79 * t169)))) + (t80 * (t68 * t170))) + (t68 * (((t86 * t165) + (t88 * t167)) + (t91 * t169)))) - (t92 * t171)) + (t71 * ((t72 * t170) + (t70 * t171)))) + (t101 * (((t106 * t157) + (t104 * t159)) + (t109 * t156)))) - (t113 * (t99 * (x[1] * t157)))) + (t99 * ((t158 + (t116 * t159)) + (t119 * t156)))) - (t120 * (t100 * (t96 * t157)))))))));
+                                v_y2_9 := (k.c[74] * ((t85 * (t1 * k.c[25])) + (((((((((k.c[63] * (t156 + (t168 + (t156 + t156)))) + (t172 * t169)) - (t128 * t167)) + (t124 * t165)) + ((t173 + t127) * t156)) + (t129 * t157)) + ((t123 - t131) * t159)) - (t90 * (t2 * k.c[0]))) - (t87 * (t1 * k.c[23])))));
+                                v_y2_10 := (0.5 * (k.c[74] * (((((((((((((((t134 * t169) + ((t146 + t143) * t167)) + (t139 * t165)) + ((t142 + t136) * t156)) + ((t144 - t147) * t157)) + ((t174 - t140) * t159)) + (t60 * t175)) + (t57 * t176)) + (t55 * t177)) + (t90 * (2.0 * (0.5 * (k.c[74] * t169))))) + (t87 * (2.0 * (0.5 * (k.c[74] * t167))))) + (t85 * (2.0 * (0.5 * (k.c[74] * t165))))) + (t118 * t175)) + (xdd[1] * t176)) + (t115 * t177))));
+                                v_y2_11 := 0.0;
+                                v_y2_12 := 0.0;
+                                v_y2_13 := thd[1];
+                                v_y2_14 := 0.0;
+                                v_y2_15 := 0.0;
+                                v_y2_16 := delta_sign(thd[1]);
+                                v_y2_17 := 0.0;
+                                v_y3_1 := t183;
+                                v_y3_2 := t183;
+                                v_y3_3 := 0.0;
+                                v_y3_4 := (k.c[71] * t5);
+                                v_y3_5 := thdd[2];
+                                v_y3_6 := thdd[2];
+                                v_y3_7 := thdd[2];
+                                v_y3_8 := (((thdd[2] * k.c[55]) - (t5 * k.c[73])) + (k.c[70] * (k.c[70] * (0.3333333333333333 * (0.5 * ((((((((((((((t38 * (((t41 * t185) + (t43 * t187)) + (t45 * t189))) + (t48 * (t32 * t191))) + (t32 * (((t56 * t185) + (t58 * t187)) + (t61 * t189)))) + (t62 * t192)) + (t37 * ((t38 * t191) - (t36 * t192)))) + (t72 * (((t75 * t182) + (t77 * t180)) + (t79 * t179)))) + (t80 * (t68 * t194))) + (t68 * (((t86 * t182) + (t88 * t180)) + (t91 * t179)))) + (t92 * t195)) + (t71 * ((t72 * t194) - (t70 * t195)))) + (t101 * (((t106 * t180) + (t104 * t182)) + (t109 * t179)))) - (t113 * (t99 * (x[1] * t180)))) + (t99 * ((t181 + (t116 * t182)) + (t119 * t179)))) - (t120 * (t100 * (t96 * t180)))))))));
+                                v_y3_9 := (k.c[74] * ((t55 * (t4 * k.c[25])) + ((t57 * (t4 * k.c[23])) + ((((((((k.c[63] * (t179 + (t188 + (t179 + t179)))) + (t173 * t189)) + (t129 * t187)) + (t123 * t185)) + ((t172 + t127) * t179)) - (t128 * t180)) + ((t124 - t131) * t182)) - (t60 * (t5 * k.c[0]))))));
+                                v_y3_10 := (0.5 * (k.c[74] * (((((((((((((((t136 * t189) + (t148 * t187)) + (t141 * t185)) + ((t142 + t134) * t179)) + (t145 * t180)) + ((t174 - t138) * t182)) + (t60 * (2.0 * (0.5 * (k.c[74] * t189))))) + (t57 * (2.0 * (0.5 * (k.c[74] * t187))))) + (t55 * (2.0 * (0.5 * (k.c[74] * t185))))) + (t90 * t196)) + (t87 * t197)) + (t85 * t198)) + (t118 * t196)) + (xdd[1] * t197)) + (t115 * t198))));
+                                v_y3_11 := 0.0;
+                                v_y3_12 := 0.0;
+                                v_y3_13 := 0.0;
+                                v_y3_14 := thd[2];
+                                v_y3_15 := 0.0;
+                                v_y3_16 := 0.0;
+                                v_y3_17 := delta_sign(thd[2]);
+                                IF NOT (delta_finite(v_y1_1) AND delta_finite(v_y1_2) AND delta_finite(v_y1_3) AND delta_finite(v_y1_4) AND delta_finite(v_y1_5) AND delta_finite(v_y1_6) AND delta_finite(v_y1_7) AND delta_finite(v_y1_8) AND delta_finite(v_y1_9) AND delta_finite(v_y1_10) AND delta_finite(v_y1_11) AND delta_finite(v_y1_12) AND delta_finite(v_y1_13) AND delta_finite(v_y1_14) AND delta_finite(v_y1_15) AND delta_finite(v_y1_16) AND delta_finite(v_y1_17) AND delta_finite(v_y2_1) AND delta_finite(v_y2_2) AND delta_finite(v_y2_3) AND delta_finite(v_y2_4) AND delta_finite(v_y2_5) AND delta_finite(v_y2_6) AND delta_finite(v_y2_7) AND delta_finite(v_y2_8) AND delta_finite(v_y2_9) AND delta_finite(v_y2_10) AND delta_finite(v_y2_11) AND delta_finite(v_y2_12) AND delta_finite(v_y2_13) AND delta_finite(v_y2_14) AND delta_finite(v_y2_15) AND delta_finite(v_y2_16) AND delta_finite(v_y2_17) AND delta_finite(v_y3_1) AND delta_finite(v_y3_2) AND delta_finite(v_y3_3) AND delta_finite(v_y3_4) AND delta_finite(v_y3_5) AND delta_finite(v_y3_6) AND delta_finite(v_y3_7) AND delta_finite(v_y3_8) AND delta_finite(v_y3_9) AND delta_finite(v_y3_10) AND delta_finite(v_y3_11) AND delta_finite(v_y3_12) AND delta_finite(v_y3_13) AND delta_finite(v_y3_14) AND delta_finite(v_y3_15) AND delta_finite(v_y3_16) AND delta_finite(v_y3_17)) THEN
+                                    status := DELTA_EINVAL;
+                                ELSE
+                                    Y[0] := v_y1_1;
+                                    Y[1] := v_y1_2;
+                                    Y[2] := v_y1_3;
+                                    Y[3] := v_y1_4;
+                                    Y[4] := v_y1_5;
+                                    Y[5] := v_y1_6;
+                                    Y[6] := v_y1_7;
+                                    Y[7] := v_y1_8;
+                                    Y[8] := v_y1_9;
+                                    Y[9] := v_y1_10;
+                                    Y[10] := v_y1_11;
+                                    Y[11] := v_y1_12;
+                                    Y[12] := v_y1_13;
+                                    Y[13] := v_y1_14;
+                                    Y[14] := v_y1_15;
+                                    Y[15] := v_y1_16;
+                                    Y[16] := v_y1_17;
+                                    Y[17] := v_y2_1;
+                                    Y[18] := v_y2_2;
+                                    Y[19] := v_y2_3;
+                                    Y[20] := v_y2_4;
+                                    Y[21] := v_y2_5;
+                                    Y[22] := v_y2_6;
+                                    Y[23] := v_y2_7;
+                                    Y[24] := v_y2_8;
+                                    Y[25] := v_y2_9;
+                                    Y[26] := v_y2_10;
+                                    Y[27] := v_y2_11;
+                                    Y[28] := v_y2_12;
+                                    Y[29] := v_y2_13;
+                                    Y[30] := v_y2_14;
+                                    Y[31] := v_y2_15;
+                                    Y[32] := v_y2_16;
+                                    Y[33] := v_y2_17;
+                                    Y[34] := v_y3_1;
+                                    Y[35] := v_y3_2;
+                                    Y[36] := v_y3_3;
+                                    Y[37] := v_y3_4;
+                                    Y[38] := v_y3_5;
+                                    Y[39] := v_y3_6;
+                                    Y[40] := v_y3_7;
+                                    Y[41] := v_y3_8;
+                                    Y[42] := v_y3_9;
+                                    Y[43] := v_y3_10;
+                                    Y[44] := v_y3_11;
+                                    Y[45] := v_y3_12;
+                                    Y[46] := v_y3_13;
+                                    Y[47] := v_y3_14;
+                                    Y[48] := v_y3_15;
+                                    Y[49] := v_y3_16;
+                                    Y[50] := v_y3_17;
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
+    END_IF
 END_IF
 delta_fp_regressor_mixed := status;
 END_FUNCTION
 
-(* On-target self-test: calls the entry points on 13 states embedded by the
-   generator, with the parameters it was generated with, and returns the number
+(* On-target self-test: calls the entry points on 26 states embedded by the
+   generator, with the parameters it was generated with and with a synthetic
+   robot whose every parameter is non-zero and distinct, and returns the number
    of results further than 1e-12 times the largest magnitude of their group (at
    least 1) from what the generator computed for them, a wrong status counting
    as one (a call that must fail must leave its results as they were). 0: this
@@ -3731,6 +3795,8 @@ VAR
     status : INT;
     bad : INT;
 END_VAR
+bad := 0;
+(* the robot generated for. *)
 p.r_f := 0.25;
 p.r_e := 0.1;
 p.l1 := 0.375;
@@ -3752,10 +3818,9 @@ p.fv3 := 0.0;
 p.fc1 := 0.0;
 p.fc2 := 0.0;
 p.fc3 := 0.0;
-bad := 0;
 status := delta_fp_prepare(p := p, k := k);
 IF status <> DELTA_OK THEN
-    bad := 207;
+    bad := bad + 207;
 ELSE
     (* tau_mixed: a consistent state. *)
     x[0] := (-0.2139829916904116);
@@ -4178,6 +4243,455 @@ ELSE
         bad := bad + delta_selftest_far(Y[48], 0.0, 1.2666585366337405E-10);
         bad := bad + delta_selftest_far(Y[49], 0.0, 1.2666585366337405E-10);
         bad := bad + delta_selftest_far(Y[50], 1.0, 1.2666585366337405E-10);
+    END_IF
+END_IF
+(* a synthetic robot, every parameter non-zero and distinct. *)
+p.r_f := 0.23;
+p.r_e := 0.07;
+p.l1 := 0.34;
+p.l2 := 0.83;
+p.a1 := 0.15;
+p.a2 := 0.37;
+p.m0 := 1.13;
+p.m1 := 1.61;
+p.m2 := 0.47;
+p.I1 := 0.043;
+p.I2 := 0.029;
+p.I3 := 0.0031;
+p.kr := 5.3;
+p.m_p := 0.71;
+p.g := 9.79;
+p.fv1 := 0.11;
+p.fv2 := 0.17;
+p.fv3 := 0.23;
+p.fc1 := 0.31;
+p.fc2 := 0.29;
+p.fc3 := 0.37;
+status := delta_fp_prepare(p := p, k := k);
+IF status <> DELTA_OK THEN
+    bad := bad + 207;
+ELSE
+    (* tau_mixed: a consistent state. *)
+    x[0] := (-0.20379332541943962);
+    x[1] := (-0.13166835535322224);
+    x[2] := (-0.5982964718710464);
+    xd[0] := (-2.180149018538202);
+    xd[1] := 1.26988614890461;
+    xd[2] := (-2.916892732918373);
+    xdd[0] := (-4.809344954619576);
+    xdd[1] := (-14.836474031525995);
+    xdd[2] := (-13.653154385079553);
+    th[0] := 0.40797908591354093;
+    th[1] := (-0.024524970083250035);
+    th[2] := (-0.6045838949839359);
+    thd[0] := 11.2723720211945;
+    thd[1] := 4.714102041655527;
+    thd[2] := 14.538028325793467;
+    thdd[0] := (-20.86722745017789);
+    thdd[1] := 100.93004056130982;
+    thdd[2] := (-128.49975875173612);
+    status := delta_fp_tau_mixed(x := x, xd := xd, xdd := xdd, th := th, thd := thd, thdd := thdd, k := k, tau := tau);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], (-1.015901967792631), 3.169497987364505E-11);
+        bad := bad + delta_selftest_far(tau[1], 28.237496234999902, 3.169497987364505E-11);
+        bad := bad + delta_selftest_far(tau[2], (-31.69497987364505), 3.169497987364505E-11);
+    END_IF
+    (* tau_mixed_ext: a consistent state. *)
+    x[0] := 0.22433770166992312;
+    x[1] := (-0.1799750700472068);
+    x[2] := (-0.8989407366875312);
+    xd[0] := (-0.8032640791893049);
+    xd[1] := (-1.232280009826361);
+    xd[2] := 1.9456579890760395;
+    xdd[0] := 1.5915605857316777;
+    xdd[1] := 53.6503166201955;
+    xdd[2] := 30.621942253203912;
+    th[0] := 0.38719357793224196;
+    th[1] := 1.1304171295955017;
+    th[2] := 0.6919652165719323;
+    thd[0] := (-3.9171505099928017);
+    thd[1] := (-3.459239877988602);
+    thd[2] := (-7.31050550677182);
+    thdd[0] := (-107.7708349977747);
+    thdd[1] := (-127.33210365255216);
+    thdd[2] := (-29.210959433177127);
+    h_ext[0] := (-6.538355357672003);
+    h_ext[1] := 3.1654604639370945;
+    h_ext[2] := (-14.580026805437868);
+    status := delta_fp_tau_mixed_ext(x := x, xd := xd, xdd := xdd, th := th, thd := thd, thdd := thdd, h_ext := h_ext, k := k, tau := tau);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], (-56.2434138717468), 7.995526528592741E-11);
+        bad := bad + delta_selftest_far(tau[1], (-79.95526528592741), 7.995526528592741E-11);
+        bad := bad + delta_selftest_far(tau[2], 24.454005443948212, 7.995526528592741E-11);
+    END_IF
+    (* tau_joint: a consistent state. *)
+    th[0] := (-0.390507865022914);
+    th[1] := (-0.5554675378586758);
+    th[2] := 0.39767798448445635;
+    thd[0] := 1.089985050318792;
+    thd[1] := 10.670169122753451;
+    thd[2] := (-3.050895737245654);
+    thdd[0] := 142.40016962802707;
+    thdd[1] := (-303.9230059663169);
+    thdd[2] := 56.16547559752949;
+    status := delta_fp_tau_joint(th := th, thd := thd, thdd := thdd, with_state := TRUE, k := k, tau := tau, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 59.869715712148874, 1.175511555511862E-10);
+        bad := bad + delta_selftest_far(tau[1], (-117.55115555118618), 1.175511555511862E-10);
+        bad := bad + delta_selftest_far(tau[2], 22.91998621454663, 1.175511555511862E-10);
+        bad := bad + delta_selftest_far(x_out[0], 0.08530066019739913, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], 0.21611324404283716, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.571143254155797), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], 0.7191174570545634, 2.499270712814576E-12);
+        bad := bad + delta_selftest_far(xd_out[1], (-2.499270712814576), 2.499270712814576E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-1.4347323829323617), 2.499270712814576E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-59.14931824498175), 5.914931824498174E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 53.580910811138985, 5.914931824498174E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], 25.580246026213135, 5.914931824498174E-11);
+    END_IF
+    (* tau_joint_ext: a consistent state. *)
+    th[0] := 0.3017067315380616;
+    th[1] := 0.9866992293931842;
+    th[2] := 0.7030874430930965;
+    thd[0] := (-6.280024728728802);
+    thd[1] := (-10.309265584572232);
+    thd[2] := (-10.09106090713333);
+    thdd[0] := 195.521952997393;
+    thdd[1] := 235.1217709242945;
+    thdd[2] := 152.7180502123626;
+    h_ext[0] := 10.157455495668767;
+    h_ext[1] := (-19.4235374516454);
+    h_ext[2] := (-0.022501236437932448);
+    status := delta_fp_tau_joint_ext(th := th, thd := thd, thdd := thdd, h_ext := h_ext, with_state := TRUE, k := k, tau := tau, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 61.79247697627666, 7.764875764029541E-11);
+        bad := bad + delta_selftest_far(tau[1], 77.64875764029541, 7.764875764029541E-11);
+        bad := bad + delta_selftest_far(tau[2], 11.117190239749753, 7.764875764029541E-11);
+        bad := bad + delta_selftest_far(x_out[0], 0.22555170748179326, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], (-0.11417506806501264), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.8812464770313132), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.1235384326338687), 2.875833874827961E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 0.538476263584299, 2.875833874827961E-12);
+        bad := bad + delta_selftest_far(xd_out[2], 2.8758338748279613, 2.875833874827961E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], 6.178341496660653, 5.582426908141906E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-37.65225324495438), 5.582426908141906E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-55.82426908141906), 5.582426908141906E-11);
+    END_IF
+    (* tau_cartesian: a consistent state. *)
+    x[0] := (-0.05948607767343228);
+    x[1] := 0.20405581795298222;
+    x[2] := (-0.72398613879442);
+    xd[0] := 0.3461968148209351;
+    xd[1] := 2.8377171827547496;
+    xd[2] := 1.2296999553368648;
+    xdd[0] := (-15.515608531940906);
+    xdd[1] := (-3.8099415244690817);
+    xdd[2] := 58.78640187969384;
+    status := delta_fp_tau_cartesian(x := x, xd := xd, xdd := xdd, with_state := TRUE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], (-19.082133898847445), 7.909386169648058E-11);
+        bad := bad + delta_selftest_far(tau[1], (-79.09386169648057), 7.909386169648058E-11);
+        bad := bad + delta_selftest_far(tau[2], (-41.6194150461578), 7.909386169648058E-11);
+        bad := bad + delta_selftest_far(th_out[0], 0.3734940671737075, 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[1], (-0.154278554308506), 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[2], 0.5297932457332666, 1.0E-12);
+        bad := bad + delta_selftest_far(thd_out[0], (-1.3425918247386313), 6.224350901227602E-12);
+        bad := bad + delta_selftest_far(thd_out[1], (-6.224350901227602), 6.224350901227602E-12);
+        bad := bad + delta_selftest_far(thd_out[2], 4.043538768075817, 6.224350901227602E-12);
+        bad := bad + delta_selftest_far(thdd_out[0], (-74.75184303395416), 1.7312942747193137E-10);
+        bad := bad + delta_selftest_far(thdd_out[1], (-173.12942747193136), 1.7312942747193137E-10);
+        bad := bad + delta_selftest_far(thdd_out[2], (-104.91698167550864), 1.7312942747193137E-10);
+    END_IF
+    (* tau_cartesian: a pose far below the base. *)
+    x[0] := 0.0;
+    x[1] := 0.0;
+    x[2] := (-14.0);
+    xd[0] := 0.0;
+    xd[1] := 0.0;
+    xd[2] := 0.0;
+    xdd[0] := 0.0;
+    xdd[1] := 0.0;
+    xdd[2] := 0.0;
+    tau[0] := 0.0;
+    tau[1] := 0.0;
+    tau[2] := 0.0;
+    status := delta_fp_tau_cartesian(x := x, xd := xd, xdd := xdd, with_state := FALSE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
+    IF status <> DELTA_EUNREACHABLE THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 0.0, 1.0E-12);
+        bad := bad + delta_selftest_far(tau[1], 0.0, 1.0E-12);
+        bad := bad + delta_selftest_far(tau[2], 0.0, 1.0E-12);
+    END_IF
+    (* tau_cartesian_ext: a consistent state. *)
+    x[0] := 0.24950050890963604;
+    x[1] := (-0.1373219840377663);
+    x[2] := (-0.7090789611346715);
+    xd[0] := 0.12432221893756168;
+    xd[1] := (-0.46702074949354966);
+    xd[2] := (-0.1580030807482018);
+    xdd[0] := 9.499120417581949;
+    xdd[1] := (-12.106904647201134);
+    xdd[2] := (-17.314455805657282);
+    h_ext[0] := 8.519587416848214;
+    h_ext[1] := (-12.45579665103811);
+    h_ext[2] := (-9.319459435325147);
+    status := delta_fp_tau_cartesian_ext(x := x, xd := xd, xdd := xdd, h_ext := h_ext, with_state := TRUE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 6.3140620951126065, 2.1472703152284818E-11);
+        bad := bad + delta_selftest_far(tau[1], 21.47270315228482, 2.1472703152284818E-11);
+        bad := bad + delta_selftest_far(tau[2], 5.546007061395285, 2.1472703152284818E-11);
+        bad := bad + delta_selftest_far(th_out[0], (-0.21547095148432316), 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[1], 0.7248017014804996, 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[2], 0.3066789263048945, 1.0E-12);
+        bad := bad + delta_selftest_far(thd_out[0], 0.6507349289139246, 1.3444772167597545E-12);
+        bad := bad + delta_selftest_far(thd_out[1], 1.3444772167597545, 1.3444772167597545E-12);
+        bad := bad + delta_selftest_far(thd_out[2], 0.10230113667993875, 1.3444772167597545E-12);
+        bad := bad + delta_selftest_far(thdd_out[0], 53.97494703531537, 6.885564651083353E-11);
+        bad := bad + delta_selftest_far(thdd_out[1], 68.85564651083354, 6.885564651083353E-11);
+        bad := bad + delta_selftest_far(thdd_out[2], 48.65702410568262, 6.885564651083353E-11);
+    END_IF
+    (* forward_joint: a consistent state. *)
+    th[0] := 0.35682667774584076;
+    th[1] := 0.051344895693233174;
+    th[2] := (-0.5483865368676398);
+    thd[0] := 11.39557363262232;
+    thd[1] := 0.9832284612466329;
+    thd[2] := 13.978944604416176;
+    tau[0] := 7.360804014884067;
+    tau[1] := (-15.771859075776575);
+    tau[2] := 13.459877001679644;
+    status := delta_fp_forward_joint(th := th, thd := thd, tau := tau, with_state := TRUE, k := k, thdd := thdd, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(thdd[0], (-2.4175798248003706), 4.4338707874097995E-11);
+        bad := bad + delta_selftest_far(thdd[1], 44.338707874098, 4.4338707874097995E-11);
+        bad := bad + delta_selftest_far(thdd[2], (-3.159929064758969), 4.4338707874097995E-11);
+        bad := bad + delta_selftest_far(x_out[0], (-0.17338718988689372), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], (-0.140654734246836), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.6127776487361838), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.476007386485054), 2.770925520033414E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 2.1848731177092935, 2.770925520033414E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.770925520033414), 2.770925520033414E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-12.519089053222485), 2.7475502250564562E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 27.475502250564563, 2.7475502250564562E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-15.618521430651864), 2.7475502250564562E-11);
+    END_IF
+    (* forward_joint_ext: a consistent state. *)
+    th[0] := (-0.17844145527330935);
+    th[1] := (-0.47973500129334207);
+    th[2] := (-0.47129728693741413);
+    thd[0] := 13.533254903150466;
+    thd[1] := 14.64860477249465;
+    thd[2] := 10.783989150814408;
+    tau[0] := (-15.06901182594859);
+    tau[1] := 16.269685951890736;
+    tau[2] := (-12.650840888911098);
+    h_ext[0] := 11.274919006586668;
+    h_ext[1] := (-7.731730266076466);
+    h_ext[2] := 13.017702068041416;
+    status := delta_fp_forward_joint_ext(th := th, thd := thd, tau := tau, h_ext := h_ext, with_state := TRUE, k := k, thdd := thdd, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(thdd[0], (-81.11230075571186), 8.111230075571186E-11);
+        bad := bad + delta_selftest_far(thdd[1], (-11.764502634991842), 8.111230075571186E-11);
+        bad := bad + delta_selftest_far(thdd[2], (-49.57849943224765), 8.111230075571186E-11);
+        bad := bad + delta_selftest_far(x_out[0], (-0.06539637682350186), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], 0.0015504106141194353, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.5522688436935987), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-0.992330122294242), 2.876332697614379E-12);
+        bad := bad + delta_selftest_far(xd_out[1], (-0.6901044460401915), 2.876332697614379E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.876332697614379), 2.876332697614379E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], 7.499794536844456, 4.075123719092769E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-25.355117651078757), 4.075123719092769E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-40.75123719092769), 4.075123719092769E-11);
+    END_IF
+    (* mass_joint: a consistent state. *)
+    th[0] := 0.5678419269040589;
+    th[1] := 1.022218091001287;
+    th[2] := 0.5289687646404517;
+    status := delta_fp_mass_joint(th := th, k := k, mass := mass);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(mass[0], 0.7096351592916118, 1.0E-12);
+        bad := bad + delta_selftest_far(mass[1], (-0.2559423605016946), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[2], (-0.1234671822832049), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[3], (-0.2559423605016946), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[4], 0.7912197889654615, 1.0E-12);
+        bad := bad + delta_selftest_far(mass[5], (-0.24637137845315843), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[6], (-0.1234671822832049), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[7], (-0.24637137845315843), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[8], 0.7060369257756176, 1.0E-12);
+    END_IF
+    (* energy_joint: a consistent state. *)
+    th[0] := (-0.23612463841974116);
+    th[1] := (-0.2575835948305686);
+    th[2] := (-0.6845747802048058);
+    thd[0] := (-1.4807201949355449);
+    thd[1] := (-0.2064330663170812);
+    thd[2] := 4.993365361390627;
+    status := delta_fp_energy_joint(th := th, thd := thd, k := k, energy := energy);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(energy[0], 4.589033824404266, 9.570936465084097E-12);
+        bad := bad + delta_selftest_far(energy[1], (-9.570936465084097), 9.570936465084097E-12);
+    END_IF
+    (* regressor_joint: a consistent state. *)
+    th[0] := 0.9982226495496462;
+    th[1] := 0.3597242627632652;
+    th[2] := 0.7584571334378705;
+    thd[0] := 7.005494799373908;
+    thd[1] := 5.910518442145484;
+    thd[2] := 9.113631300706958;
+    thdd[0] := 68.63821825214012;
+    thdd[1] := 16.494994761996015;
+    thdd[2] := (-10.66871343660704);
+    status := delta_fp_regressor_joint(th := th, thd := thd, thdd := thdd, k := k, Y := Y);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(Y[0], 10.126598711361027, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[1], 10.126598711361027, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[2], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[3], (-5.3041930266331825), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[4], 68.63821825214012, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[5], 68.63821825214012, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[6], 68.63821825214012, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[7], 15.469230778504073, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[8], (-4.296710419674509), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[9], 40.37583594356338, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[10], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[11], 7.005494799373908, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[12], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[13], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[14], 1.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[15], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[16], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[17], (-3.1480226786156993), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[18], (-3.1480226786156993), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[19], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[20], (-9.163380508341064), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[21], 16.494994761996015, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[22], 16.494994761996015, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[23], 16.494994761996015, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[24], 2.734742109976195, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[25], (-21.464128007878124), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[26], 13.906062112122175, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[27], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[28], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[29], 5.910518442145484, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[30], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[31], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[32], 1.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[33], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[34], (-11.164862536962984), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[35], (-11.164862536962984), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[36], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[37], (-7.106542021768382), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[38], (-10.66871343660704), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[39], (-10.66871343660704), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[40], (-10.66871343660704), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[41], (-11.050806262828802), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[42], (-10.33331444911577), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[43], (-30.872999067280944), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[44], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[45], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[46], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[47], 9.113631300706958, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[48], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[49], 0.0, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[50], 1.0, 6.863821825214012E-11);
+    END_IF
+    (* regressor_mixed: a consistent state. *)
+    x[0] := 0.18499693686412683;
+    x[1] := (-0.056083599437599496);
+    x[2] := (-0.6585384845020964);
+    xd[0] := 0.9965810380892863;
+    xd[1] := (-0.41914306454616357);
+    xd[2] := (-0.43908246936708295);
+    xdd[0] := 28.081947307521247;
+    xdd[1] := 5.684801233752523;
+    xdd[2] := (-28.85104054527374);
+    th[0] := (-0.3459520207473464);
+    th[1] := 0.3647552984760637;
+    th[2] := 0.1663652625147683;
+    thd[0] := 0.3251751269401926;
+    thd[1] := 3.480613302202471;
+    thd[2] := 2.321708623607995;
+    thdd[0] := 69.85387767241305;
+    thdd[1] := 98.51621144389516;
+    thdd[2] := 138.26607275816986;
+    status := delta_fp_regressor_mixed(x := x, xd := xd, xdd := xdd, th := th, thd := thd, thdd := thdd, k := k, Y := Y);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(Y[0], (-3.4366392701414012), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[1], (-3.4366392701414012), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[2], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[3], (-9.209972417583543), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[4], 69.85387767241305, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[5], 69.85387767241305, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[6], 69.85387767241305, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[7], (-2.5810907387365116), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[8], 8.444160992037427, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[9], (-32.315704849423454), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[10], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[11], 0.3251751269401926, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[12], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[13], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[14], 1.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[15], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[16], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[17], 4.510588096786824, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[18], 4.510588096786824, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[19], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[20], (-9.145926465691131), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[21], 98.51621144389516, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[22], 98.51621144389516, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[23], 98.51621144389516, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[24], 10.15053148276261, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[25], (-0.602489697906714), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[26], 8.350953251623963, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[27], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[28], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[29], 3.480613302202471, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[30], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[31], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[32], 1.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[33], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[34], 8.351804538901387, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[35], 8.351804538901387, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[36], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[37], (-9.654831315929169), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[38], 138.26607275816986, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[39], 138.26607275816986, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[40], 138.26607275816986, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[41], 20.11053308493699, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[42], (-11.391741557393548), 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[43], 31.6586496529428, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[44], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[45], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[46], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[47], 2.321708623607995, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[48], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[49], 0.0, 1.3826607275816985E-10);
+        bad := bad + delta_selftest_far(Y[50], 1.0, 1.3826607275816985E-10);
     END_IF
 END_IF
 delta_fp_selftest := bad;

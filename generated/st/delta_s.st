@@ -18,7 +18,7 @@ VAR_IN_OUT
 END_VAR
 VAR
     q0, q1, q2, q3, q4, q5, q6, q7 : LREAL;
-    q8, q9 : LREAL;
+    q8, q9, q10 : LREAL;
 END_VAR
 IF NOT delta_params_valid(p) THEN
     delta_s_prepare := DELTA_EINVAL;
@@ -33,6 +33,7 @@ ELSE
     q7 := (p.l2 * q6);
     q8 := ((p.l1 + p.r_f) - p.r_e);
     q9 := (p.l1 * p.l1);
+    q10 := (p.l1 * 2.0);
     k.c[0] := p.l1;
     k.c[1] := p.fv1;
     k.c[2] := p.fv2;
@@ -58,7 +59,7 @@ ELSE
     k.c[22] := (((((((q8 * q8) * q8) * q8) * q8) * q8) * q8) * q8);
     k.c[23] := (-p.l1);
     k.c[24] := q9;
-    k.c[25] := (1.0 / (p.l1 * 2.0));
+    k.c[25] := (1.0 / q10);
     k.c[26] := (q2 * 1.7320508075688772);
     k.c[27] := ((q9 + (q2 * q2)) - q6);
     k.c[28] := (p.l2 * q7);
@@ -107,70 +108,62 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-IF NOT (delta_finite(xd[0]) AND delta_finite(xd[1]) AND delta_finite(xd[2])) THEN
+IF NOT (delta_bounded3(x) AND delta_bounded3(xd) AND delta_bounded3(xdd) AND delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd)) THEN
     status := DELTA_EINVAL;
 ELSE
     t0 := SIN(th[0]);
     t1 := COS(th[0]);
-    t2 := (x[0] + (k.c[9] - (t1 * k.c[0])));
     t3 := SIN(th[1]);
     t4 := COS(th[1]);
-    t5 := (x[1] + (k.c[12] - (t4 * k.c[13])));
     t6 := SIN(th[2]);
     t7 := COS(th[2]);
-    t8 := (x[2] + (t6 * k.c[0]));
-    t9 := (x[2] + (t3 * k.c[0]));
-    t10 := (x[1] + (k.c[11] + (t7 * k.c[13])));
-    t11 := ((t5 * t8) - (t9 * t10));
-    t12 := (x[0] + (k.c[14] + (t7 * k.c[15])));
-    t13 := (x[0] + (k.c[14] + (t4 * k.c[15])));
-    t14 := ((t9 * t12) - (t13 * t8));
+    t2 := (x[0] + (k.c[9] - (t1 * k.c[0])));
     t15 := (x[2] + (t0 * k.c[0]));
-    t16 := ((t13 * t10) - (t5 * t12));
-    t17 := (((t2 * t11) + (x[1] * t14)) + (t15 * t16));
-    t18 := (1.0 / t17);
-    t19 := (xdd[0] * k.c[16]);
-    t20 := (xdd[1] * k.c[16]);
-    t21 := (k.c[17] + (xdd[2] * k.c[16]));
-    t22 := (k.c[10] - (x[0] * k.c[15]));
-    t23 := (x[1] * k.c[13]);
-    v_tau1 := (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((thdd[0] * k.c[7]) - (t1 * k.c[8])) - (((t0 * (k.c[10] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t1))) * (t18 * (((t19 * t11) + (t20 * t14)) + (t21 * t16))))));
-    v_tau2 := (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((thdd[1] * k.c[7]) - (t4 * k.c[8])) - (((t3 * (t22 + t23)) + (k.c[0] * (x[2] * t4))) * (t18 * (((t19 * ((t15 * t10) - (x[1] * t8))) + (t20 * ((t2 * t8) - (t15 * t12)))) + (t21 * ((x[1] * t12) - (t2 * t10))))))));
-    v_tau3 := (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((thdd[2] * k.c[7]) - (t7 * k.c[8])) - (((t6 * (t22 - t23)) + (k.c[0] * (x[2] * t7))) * (t18 * (((t19 * ((x[1] * t9) - (t15 * t5))) + (t20 * ((t15 * t13) - (t2 * t9)))) + (t21 * ((t2 * t5) - (x[1] * t13))))))));
     v_f1 := ((((x[1] * x[1]) + (t2 * t2)) + (t15 * t15)) - k.c[18]);
-    v_f2 := ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - k.c[18]);
-    v_f3 := ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k.c[18]);
-    v_det_phi_x := t17;
     IF NOT (ABS(v_f1) <= k.c[39]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_f2) <= k.c[39]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_f3) <= k.c[39]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_ESINGULAR;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
-        status := DELTA_EINVAL;
+        status := DELTA_EINCONSISTENT;
     ELSE
-        tau[0] := v_tau1;
-        tau[1] := v_tau2;
-        tau[2] := v_tau3;
+        t13 := (x[0] + (k.c[14] + (t4 * k.c[15])));
+        t5 := (x[1] + (k.c[12] - (t4 * k.c[13])));
+        t9 := (x[2] + (t3 * k.c[0]));
+        v_f2 := ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - k.c[18]);
+        IF NOT (ABS(v_f2) <= k.c[39]) THEN
+            status := DELTA_EINCONSISTENT;
+        ELSE
+            t12 := (x[0] + (k.c[14] + (t7 * k.c[15])));
+            t10 := (x[1] + (k.c[11] + (t7 * k.c[13])));
+            t8 := (x[2] + (t6 * k.c[0]));
+            v_f3 := ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k.c[18]);
+            IF NOT (ABS(v_f3) <= k.c[39]) THEN
+                status := DELTA_EINCONSISTENT;
+            ELSE
+                t11 := ((t5 * t8) - (t9 * t10));
+                t14 := ((t9 * t12) - (t13 * t8));
+                t16 := ((t13 * t10) - (t5 * t12));
+                t17 := (((t2 * t11) + (x[1] * t14)) + (t15 * t16));
+                v_det_phi_x := t17;
+                IF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t18 := (1.0 / t17);
+                    t19 := (xdd[0] * k.c[16]);
+                    t20 := (xdd[1] * k.c[16]);
+                    t21 := (k.c[17] + (xdd[2] * k.c[16]));
+                    t22 := (k.c[10] - (x[0] * k.c[15]));
+                    t23 := (x[1] * k.c[13]);
+                    v_tau1 := (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((thdd[0] * k.c[7]) - (t1 * k.c[8])) - (((t0 * (k.c[10] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t1))) * (t18 * (((t19 * t11) + (t20 * t14)) + (t21 * t16))))));
+                    v_tau2 := (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((thdd[1] * k.c[7]) - (t4 * k.c[8])) - (((t3 * (t22 + t23)) + (k.c[0] * (x[2] * t4))) * (t18 * (((t19 * ((t15 * t10) - (x[1] * t8))) + (t20 * ((t2 * t8) - (t15 * t12)))) + (t21 * ((x[1] * t12) - (t2 * t10))))))));
+                    v_tau3 := (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((thdd[2] * k.c[7]) - (t7 * k.c[8])) - (((t6 * (t22 - t23)) + (k.c[0] * (x[2] * t7))) * (t18 * (((t19 * ((x[1] * t9) - (t15 * t5))) + (t20 * ((t15 * t13) - (t2 * t9)))) + (t21 * ((t2 * t5) - (x[1] * t13))))))));
+                    IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                        status := DELTA_EINVAL;
+                    ELSE
+                        tau[0] := v_tau1;
+                        tau[1] := v_tau2;
+                        tau[2] := v_tau3;
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_s_tau_mixed := status;
@@ -202,70 +195,62 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-IF NOT (delta_finite(xd[0]) AND delta_finite(xd[1]) AND delta_finite(xd[2])) THEN
+IF NOT (delta_bounded3(x) AND delta_bounded3(xd) AND delta_bounded3(xdd) AND delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd) AND delta_bounded3(h_ext)) THEN
     status := DELTA_EINVAL;
 ELSE
     t0 := SIN(th[0]);
     t1 := COS(th[0]);
-    t2 := (x[0] + (k.c[9] - (t1 * k.c[0])));
     t3 := SIN(th[1]);
     t4 := COS(th[1]);
-    t5 := (x[1] + (k.c[12] - (t4 * k.c[13])));
     t6 := SIN(th[2]);
     t7 := COS(th[2]);
-    t8 := (x[2] + (t6 * k.c[0]));
-    t9 := (x[2] + (t3 * k.c[0]));
-    t10 := (x[1] + (k.c[11] + (t7 * k.c[13])));
-    t11 := ((t5 * t8) - (t9 * t10));
-    t12 := (x[0] + (k.c[14] + (t7 * k.c[15])));
-    t13 := (x[0] + (k.c[14] + (t4 * k.c[15])));
-    t14 := ((t9 * t12) - (t13 * t8));
+    t2 := (x[0] + (k.c[9] - (t1 * k.c[0])));
     t15 := (x[2] + (t0 * k.c[0]));
-    t16 := ((t13 * t10) - (t5 * t12));
-    t17 := (((t2 * t11) + (x[1] * t14)) + (t15 * t16));
-    t18 := (1.0 / t17);
-    t19 := ((xdd[0] * k.c[16]) - h_ext[0]);
-    t20 := ((xdd[1] * k.c[16]) - h_ext[1]);
-    t21 := ((k.c[17] + (xdd[2] * k.c[16])) - h_ext[2]);
-    t22 := (k.c[10] - (x[0] * k.c[15]));
-    t23 := (x[1] * k.c[13]);
-    v_tau1 := (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((thdd[0] * k.c[7]) - (t1 * k.c[8])) - (((t0 * (k.c[10] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t1))) * (t18 * (((t11 * t19) + (t14 * t20)) + (t16 * t21))))));
-    v_tau2 := (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((thdd[1] * k.c[7]) - (t4 * k.c[8])) - (((t3 * (t22 + t23)) + (k.c[0] * (x[2] * t4))) * (t18 * (((((t15 * t10) - (x[1] * t8)) * t19) + (((t2 * t8) - (t15 * t12)) * t20)) + (((x[1] * t12) - (t2 * t10)) * t21))))));
-    v_tau3 := (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((thdd[2] * k.c[7]) - (t7 * k.c[8])) - (((t6 * (t22 - t23)) + (k.c[0] * (x[2] * t7))) * (t18 * (((((x[1] * t9) - (t15 * t5)) * t19) + (((t15 * t13) - (t2 * t9)) * t20)) + (((t2 * t5) - (x[1] * t13)) * t21))))));
     v_f1 := ((((x[1] * x[1]) + (t2 * t2)) + (t15 * t15)) - k.c[18]);
-    v_f2 := ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - k.c[18]);
-    v_f3 := ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k.c[18]);
-    v_det_phi_x := t17;
     IF NOT (ABS(v_f1) <= k.c[39]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_f2) <= k.c[39]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_f3) <= k.c[39]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-            status := DELTA_ESINGULAR;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
-        status := DELTA_EINVAL;
+        status := DELTA_EINCONSISTENT;
     ELSE
-        tau[0] := v_tau1;
-        tau[1] := v_tau2;
-        tau[2] := v_tau3;
+        t13 := (x[0] + (k.c[14] + (t4 * k.c[15])));
+        t5 := (x[1] + (k.c[12] - (t4 * k.c[13])));
+        t9 := (x[2] + (t3 * k.c[0]));
+        v_f2 := ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - k.c[18]);
+        IF NOT (ABS(v_f2) <= k.c[39]) THEN
+            status := DELTA_EINCONSISTENT;
+        ELSE
+            t12 := (x[0] + (k.c[14] + (t7 * k.c[15])));
+            t10 := (x[1] + (k.c[11] + (t7 * k.c[13])));
+            t8 := (x[2] + (t6 * k.c[0]));
+            v_f3 := ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k.c[18]);
+            IF NOT (ABS(v_f3) <= k.c[39]) THEN
+                status := DELTA_EINCONSISTENT;
+            ELSE
+                t11 := ((t5 * t8) - (t9 * t10));
+                t14 := ((t9 * t12) - (t13 * t8));
+                t16 := ((t13 * t10) - (t5 * t12));
+                t17 := (((t2 * t11) + (x[1] * t14)) + (t15 * t16));
+                v_det_phi_x := t17;
+                IF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t18 := (1.0 / t17);
+                    t19 := ((xdd[0] * k.c[16]) - h_ext[0]);
+                    t20 := ((xdd[1] * k.c[16]) - h_ext[1]);
+                    t21 := ((k.c[17] + (xdd[2] * k.c[16])) - h_ext[2]);
+                    t22 := (k.c[10] - (x[0] * k.c[15]));
+                    t23 := (x[1] * k.c[13]);
+                    v_tau1 := (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((thdd[0] * k.c[7]) - (t1 * k.c[8])) - (((t0 * (k.c[10] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t1))) * (t18 * (((t11 * t19) + (t14 * t20)) + (t16 * t21))))));
+                    v_tau2 := (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((thdd[1] * k.c[7]) - (t4 * k.c[8])) - (((t3 * (t22 + t23)) + (k.c[0] * (x[2] * t4))) * (t18 * (((((t15 * t10) - (x[1] * t8)) * t19) + (((t2 * t8) - (t15 * t12)) * t20)) + (((x[1] * t12) - (t2 * t10)) * t21))))));
+                    v_tau3 := (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((thdd[2] * k.c[7]) - (t7 * k.c[8])) - (((t6 * (t22 - t23)) + (k.c[0] * (x[2] * t7))) * (t18 * (((((x[1] * t9) - (t15 * t5)) * t19) + (((t15 * t13) - (t2 * t9)) * t20)) + (((t2 * t5) - (x[1] * t13)) * t21))))));
+                    IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                        status := DELTA_EINVAL;
+                    ELSE
+                        tau[0] := v_tau1;
+                        tau[1] := v_tau2;
+                        tau[2] := v_tau3;
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_s_tau_mixed_ext := status;
@@ -303,118 +288,116 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[2]);
-t3 := COS(th[2]);
-t4 := (k.c[11] + (t3 * k.c[13]));
-t5 := SIN(th[1]);
-t6 := COS(th[1]);
-t7 := (t6 * k.c[15]);
-t8 := (k.c[0] * t1);
-t9 := (k.c[21] - t8);
-t10 := (k.c[11] + (t6 * k.c[13]));
-t11 := (t9 - (t3 * k.c[15]));
-t12 := ((t4 * (t7 - t9)) - (t10 * t11));
-t13 := (0.5 / t12);
-t14 := (t9 - t7);
-t15 := (k.c[0] * (t0 - t5));
-t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-t17 := (k.c[0] * (t0 - t2));
-t18 := (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-t19 := (t13 * (-((t4 * t16) + (t10 * t18))));
-t20 := ((t10 * t17) + (t4 * t15));
-t21 := ((t15 * t11) - (t14 * t17));
-t22 := (t13 * ((t14 * t18) - (t11 * t16)));
-t23 := ((t20 * t19) + (t21 * t22));
-t24 := (t12 * t12);
-t25 := (((t20 * t20) + (t21 * t21)) + t24);
-t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[18])));
-t27 := (delta_sign(t12) * SQRT(t26));
-t28 := ((t23 + t27) * (1.0 / t25));
-t29 := (t20 * t28);
-t30 := (t19 - t29);
-t31 := (t12 * t28);
-t32 := ((t0 * t30) - (t1 * t31));
-t33 := (t27 * (1.0 / t26));
-t34 := (k.c[0] * t33);
-t35 := (t32 * t34);
-t36 := (t22 - (t21 * t28));
-t37 := ((t17 * t36) - (t4 * t31));
-t38 := ((t10 * t31) + (t15 * t36));
-t39 := ((t20 - t37) + t38);
-t40 := ((t11 * t31) + (t17 * t30));
-t41 := ((t15 * t30) + (t14 * t31));
-t42 := ((t21 + t40) - t41);
-t43 := (thd[0] * t35);
-t44 := ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
-t45 := (t31 + t15);
-t46 := ((t5 * t44) - (t6 * t45));
-t47 := (t46 * t34);
-t48 := (thd[1] * t47);
-t49 := (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
-t50 := (t31 + t17);
-t51 := ((t2 * t49) - (t3 * t50));
-t52 := (t51 * t34);
-t53 := (thd[2] * t52);
-t54 := (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-t55 := (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-t56 := ((t4 * (t29 - t19)) - (t11 * t36));
-t57 := ((t14 * t36) - (t10 * t30));
-t58 := ((t12 - t56) - t57);
-t59 := (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-t60 := (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k.c[0] + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
-t62 := (0.8660254037844386 * t54);
-t63 := (0.5 * t55);
-t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-t66 := (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
-t67 := (k.c[16] * t66);
-t68 := (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
-t69 := (k.c[16] * t68);
-t70 := (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
-t71 := (k.c[17] + (k.c[16] * t70));
-v_tau1 := ((((thdd[0] * k.c[7]) - (t1 * k.c[8])) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
-v_tau2 := ((((thdd[1] * k.c[7]) - (t6 * k.c[8])) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
-v_tau3 := ((((thdd[2] * k.c[7]) - (t3 * k.c[8])) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
-v_gram_z := (t24 * t25);
-v_fk_disc := t26;
-v_det_phi_x := (-t27);
-IF NOT (ABS(v_gram_z) > k.c[41]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    tau[0] := v_tau1;
-    tau[1] := v_tau2;
-    tau[2] := v_tau3;
-    IF with_state THEN
-        x_out[0] := ((k.c[20] + t8) + t30);
-        x_out[1] := t36;
-        x_out[2] := ((k.c[23] * t0) - t31);
-        xd_out[0] := t55;
-        xd_out[1] := t54;
-        xd_out[2] := t59;
-        xdd_out[0] := t66;
-        xdd_out[1] := t68;
-        xdd_out[2] := t70;
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[2]);
+    t3 := COS(th[2]);
+    t5 := SIN(th[1]);
+    t6 := COS(th[1]);
+    t4 := (k.c[11] + (t3 * k.c[13]));
+    t7 := (t6 * k.c[15]);
+    t8 := (k.c[0] * t1);
+    t9 := (k.c[21] - t8);
+    t10 := (k.c[11] + (t6 * k.c[13]));
+    t11 := (t9 - (t3 * k.c[15]));
+    t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+    t24 := (t12 * t12);
+    t17 := (k.c[0] * (t0 - t2));
+    t15 := (k.c[0] * (t0 - t5));
+    t20 := ((t10 * t17) + (t4 * t15));
+    t14 := (t9 - t7);
+    t21 := ((t15 * t11) - (t14 * t17));
+    t25 := (((t20 * t20) + (t21 * t21)) + t24);
+    v_gram_z := (t24 * t25);
+    IF NOT (ABS(v_gram_z) > k.c[41]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t13 := (0.5 / t12);
+        t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+        t18 := (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+        t19 := (t13 * (-((t4 * t16) + (t10 * t18))));
+        t22 := (t13 * ((t14 * t18) - (t11 * t16)));
+        t23 := ((t20 * t19) + (t21 * t22));
+        t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[18])));
+        v_fk_disc := t26;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t27 := (delta_sign(t12) * SQRT(t26));
+            v_det_phi_x := (-t27);
+            IF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t28 := ((t23 + t27) * (1.0 / t25));
+                t29 := (t20 * t28);
+                t30 := (t19 - t29);
+                t31 := (t12 * t28);
+                t32 := ((t0 * t30) - (t1 * t31));
+                t33 := (t27 * (1.0 / t26));
+                t34 := (k.c[0] * t33);
+                t35 := (t32 * t34);
+                t36 := (t22 - (t21 * t28));
+                t37 := ((t17 * t36) - (t4 * t31));
+                t38 := ((t10 * t31) + (t15 * t36));
+                t39 := ((t20 - t37) + t38);
+                t40 := ((t11 * t31) + (t17 * t30));
+                t41 := ((t15 * t30) + (t14 * t31));
+                t42 := ((t21 + t40) - t41);
+                t43 := (thd[0] * t35);
+                t44 := ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+                t45 := (t31 + t15);
+                t46 := ((t5 * t44) - (t6 * t45));
+                t47 := (t46 * t34);
+                t48 := (thd[1] * t47);
+                t49 := (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+                t50 := (t31 + t17);
+                t51 := ((t2 * t49) - (t3 * t50));
+                t52 := (t51 * t34);
+                t53 := (thd[2] * t52);
+                t54 := (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+                t55 := (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+                t56 := ((t4 * (t29 - t19)) - (t11 * t36));
+                t57 := ((t14 * t36) - (t10 * t30));
+                t58 := ((t12 - t56) - t57);
+                t59 := (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+                t60 := (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+                t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k.c[0] + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
+                t62 := (0.8660254037844386 * t54);
+                t63 := (0.5 * t55);
+                t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+                t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+                t66 := (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
+                t67 := (k.c[16] * t66);
+                t68 := (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
+                t69 := (k.c[16] * t68);
+                t70 := (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
+                t71 := (k.c[17] + (k.c[16] * t70));
+                v_tau1 := ((((thdd[0] * k.c[7]) - (t1 * k.c[8])) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
+                v_tau2 := ((((thdd[1] * k.c[7]) - (t6 * k.c[8])) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
+                v_tau3 := ((((thdd[2] * k.c[7]) - (t3 * k.c[8])) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
+                IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                    status := DELTA_EINVAL;
+                ELSE
+                    tau[0] := v_tau1;
+                    tau[1] := v_tau2;
+                    tau[2] := v_tau3;
+                    IF with_state THEN
+                        x_out[0] := ((k.c[20] + t8) + t30);
+                        x_out[1] := t36;
+                        x_out[2] := ((k.c[23] * t0) - t31);
+                        xd_out[0] := t55;
+                        xd_out[1] := t54;
+                        xd_out[2] := t59;
+                        xdd_out[0] := t66;
+                        xdd_out[1] := t68;
+                        xdd_out[2] := t70;
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_s_tau_joint := status;
@@ -453,118 +436,116 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[2]);
-t3 := COS(th[2]);
-t4 := (k.c[11] + (t3 * k.c[13]));
-t5 := SIN(th[1]);
-t6 := COS(th[1]);
-t7 := (t6 * k.c[15]);
-t8 := (k.c[0] * t1);
-t9 := (k.c[21] - t8);
-t10 := (k.c[11] + (t6 * k.c[13]));
-t11 := (t9 - (t3 * k.c[15]));
-t12 := ((t4 * (t7 - t9)) - (t10 * t11));
-t13 := (0.5 / t12);
-t14 := (t9 - t7);
-t15 := (k.c[0] * (t0 - t5));
-t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-t17 := (k.c[0] * (t0 - t2));
-t18 := (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-t19 := (t13 * (-((t4 * t16) + (t10 * t18))));
-t20 := ((t10 * t17) + (t4 * t15));
-t21 := ((t15 * t11) - (t14 * t17));
-t22 := (t13 * ((t14 * t18) - (t11 * t16)));
-t23 := ((t20 * t19) + (t21 * t22));
-t24 := (t12 * t12);
-t25 := (((t20 * t20) + (t21 * t21)) + t24);
-t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[18])));
-t27 := (delta_sign(t12) * SQRT(t26));
-t28 := ((t23 + t27) * (1.0 / t25));
-t29 := (t20 * t28);
-t30 := (t19 - t29);
-t31 := (t12 * t28);
-t32 := ((t0 * t30) - (t1 * t31));
-t33 := (t27 * (1.0 / t26));
-t34 := (k.c[0] * t33);
-t35 := (t32 * t34);
-t36 := (t22 - (t21 * t28));
-t37 := ((t17 * t36) - (t4 * t31));
-t38 := ((t10 * t31) + (t15 * t36));
-t39 := ((t20 - t37) + t38);
-t40 := ((t11 * t31) + (t17 * t30));
-t41 := ((t15 * t30) + (t14 * t31));
-t42 := ((t21 + t40) - t41);
-t43 := (thd[0] * t35);
-t44 := ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
-t45 := (t31 + t15);
-t46 := ((t5 * t44) - (t6 * t45));
-t47 := (t46 * t34);
-t48 := (thd[1] * t47);
-t49 := (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
-t50 := (t31 + t17);
-t51 := ((t2 * t49) - (t3 * t50));
-t52 := (t51 * t34);
-t53 := (thd[2] * t52);
-t54 := (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-t55 := (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-t56 := ((t4 * (t29 - t19)) - (t11 * t36));
-t57 := ((t14 * t36) - (t10 * t30));
-t58 := ((t12 - t56) - t57);
-t59 := (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-t60 := (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k.c[0] + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
-t62 := (0.8660254037844386 * t54);
-t63 := (0.5 * t55);
-t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-t66 := (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
-t67 := ((k.c[16] * t66) - h_ext[0]);
-t68 := (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
-t69 := ((k.c[16] * t68) - h_ext[1]);
-t70 := (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
-t71 := ((k.c[17] + (k.c[16] * t70)) - h_ext[2]);
-v_tau1 := ((((thdd[0] * k.c[7]) - (t1 * k.c[8])) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
-v_tau2 := ((((thdd[1] * k.c[7]) - (t6 * k.c[8])) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
-v_tau3 := ((((thdd[2] * k.c[7]) - (t3 * k.c[8])) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
-v_gram_z := (t24 * t25);
-v_fk_disc := t26;
-v_det_phi_x := (-t27);
-IF NOT (ABS(v_gram_z) > k.c[41]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd) AND delta_bounded3(h_ext)) THEN
     status := DELTA_EINVAL;
 ELSE
-    tau[0] := v_tau1;
-    tau[1] := v_tau2;
-    tau[2] := v_tau3;
-    IF with_state THEN
-        x_out[0] := ((k.c[20] + t8) + t30);
-        x_out[1] := t36;
-        x_out[2] := ((k.c[23] * t0) - t31);
-        xd_out[0] := t55;
-        xd_out[1] := t54;
-        xd_out[2] := t59;
-        xdd_out[0] := t66;
-        xdd_out[1] := t68;
-        xdd_out[2] := t70;
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[2]);
+    t3 := COS(th[2]);
+    t5 := SIN(th[1]);
+    t6 := COS(th[1]);
+    t4 := (k.c[11] + (t3 * k.c[13]));
+    t7 := (t6 * k.c[15]);
+    t8 := (k.c[0] * t1);
+    t9 := (k.c[21] - t8);
+    t10 := (k.c[11] + (t6 * k.c[13]));
+    t11 := (t9 - (t3 * k.c[15]));
+    t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+    t24 := (t12 * t12);
+    t17 := (k.c[0] * (t0 - t2));
+    t15 := (k.c[0] * (t0 - t5));
+    t20 := ((t10 * t17) + (t4 * t15));
+    t14 := (t9 - t7);
+    t21 := ((t15 * t11) - (t14 * t17));
+    t25 := (((t20 * t20) + (t21 * t21)) + t24);
+    v_gram_z := (t24 * t25);
+    IF NOT (ABS(v_gram_z) > k.c[41]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t13 := (0.5 / t12);
+        t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+        t18 := (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+        t19 := (t13 * (-((t4 * t16) + (t10 * t18))));
+        t22 := (t13 * ((t14 * t18) - (t11 * t16)));
+        t23 := ((t20 * t19) + (t21 * t22));
+        t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[18])));
+        v_fk_disc := t26;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t27 := (delta_sign(t12) * SQRT(t26));
+            v_det_phi_x := (-t27);
+            IF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t28 := ((t23 + t27) * (1.0 / t25));
+                t29 := (t20 * t28);
+                t30 := (t19 - t29);
+                t31 := (t12 * t28);
+                t32 := ((t0 * t30) - (t1 * t31));
+                t33 := (t27 * (1.0 / t26));
+                t34 := (k.c[0] * t33);
+                t35 := (t32 * t34);
+                t36 := (t22 - (t21 * t28));
+                t37 := ((t17 * t36) - (t4 * t31));
+                t38 := ((t10 * t31) + (t15 * t36));
+                t39 := ((t20 - t37) + t38);
+                t40 := ((t11 * t31) + (t17 * t30));
+                t41 := ((t15 * t30) + (t14 * t31));
+                t42 := ((t21 + t40) - t41);
+                t43 := (thd[0] * t35);
+                t44 := ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+                t45 := (t31 + t15);
+                t46 := ((t5 * t44) - (t6 * t45));
+                t47 := (t46 * t34);
+                t48 := (thd[1] * t47);
+                t49 := (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+                t50 := (t31 + t17);
+                t51 := ((t2 * t49) - (t3 * t50));
+                t52 := (t51 * t34);
+                t53 := (thd[2] * t52);
+                t54 := (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+                t55 := (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+                t56 := ((t4 * (t29 - t19)) - (t11 * t36));
+                t57 := ((t14 * t36) - (t10 * t30));
+                t58 := ((t12 - t56) - t57);
+                t59 := (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+                t60 := (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+                t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k.c[0] + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
+                t62 := (0.8660254037844386 * t54);
+                t63 := (0.5 * t55);
+                t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+                t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+                t66 := (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
+                t67 := ((k.c[16] * t66) - h_ext[0]);
+                t68 := (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
+                t69 := ((k.c[16] * t68) - h_ext[1]);
+                t70 := (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
+                t71 := ((k.c[17] + (k.c[16] * t70)) - h_ext[2]);
+                v_tau1 := ((((thdd[0] * k.c[7]) - (t1 * k.c[8])) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
+                v_tau2 := ((((thdd[1] * k.c[7]) - (t6 * k.c[8])) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
+                v_tau3 := ((((thdd[2] * k.c[7]) - (t3 * k.c[8])) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
+                IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                    status := DELTA_EINVAL;
+                ELSE
+                    tau[0] := v_tau1;
+                    tau[1] := v_tau2;
+                    tau[2] := v_tau3;
+                    IF with_state THEN
+                        x_out[0] := ((k.c[20] + t8) + t30);
+                        x_out[1] := t36;
+                        x_out[2] := ((k.c[23] * t0) - t31);
+                        xd_out[0] := t55;
+                        xd_out[1] := t54;
+                        xd_out[2] := t59;
+                        xdd_out[0] := t66;
+                        xdd_out[1] := t68;
+                        xdd_out[2] := t70;
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_s_tau_joint_ext := status;
@@ -602,137 +583,143 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := (x[2] * x[2]);
-t1 := (x[0] - k.c[20]);
-t2 := (t1 * t1);
-t3 := (t0 + t2);
-t4 := (1.0 / t3);
-t5 := ((((t0 + ((x[1] * x[1]) + t2)) + k.c[24]) - k.c[18]) * k.c[25]);
-t6 := SQRT(t0);
-t7 := (t3 - (t5 * t5));
-t8 := SQRT(t7);
-t9 := (t4 * ((t1 * t5) + (t6 * t8)));
-t10 := (x[0] + (k.c[9] - (k.c[0] * t9)));
-t11 := (x[2] / t6);
-t12 := (t11 * t8);
-t13 := (t4 * ((t1 * t12) - (x[2] * t5)));
-t14 := (x[2] + (k.c[0] * t13));
-t15 := (k.c[0] * t12);
-t16 := ((((x[1] * xd[1]) + (xd[0] * t10)) + (xd[2] * t14)) / t15);
-t17 := (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
-t18 := ((((k.c[0] * t16) * ((2.0 * ((xd[0] * t13) + (xd[2] * t9))) - (t5 * t16))) - (t17 + (((x[1] * xdd[1]) + (xdd[0] * t10)) + (xdd[2] * t14)))) / t15);
-t19 := (x[1] * 0.8660254037844386);
-t20 := (x[0] * 0.5);
-t21 := ((t19 - t20) - k.c[20]);
-t22 := (t0 + (t21 * t21));
-t23 := (1.0 / t22);
-t24 := (x[0] * (x[0] - k.c[9]));
-t25 := (t0 + k.c[27]);
-t26 := ((t24 + ((x[1] * (x[1] + k.c[26])) + t25)) * k.c[25]);
-t27 := (t22 - (t26 * t26));
-t28 := SQRT(t27);
-t29 := (t23 * ((t21 * t26) + (t6 * t28)));
-t30 := (x[1] + (k.c[12] - (k.c[13] * t29)));
-t31 := ((k.c[9] - t20) - t19);
-t32 := (t0 + (t31 * t31));
-t33 := (1.0 / t32);
-t34 := ((t24 + (t25 + (x[1] * (x[1] - k.c[26])))) * k.c[25]);
-t35 := (t32 - (t34 * t34));
-t36 := SQRT(t35);
-t37 := (t11 * t36);
-t38 := (t33 * ((t31 * t37) - (x[2] * t34)));
-t39 := (x[2] + (k.c[0] * t38));
-t40 := (t11 * t28);
-t41 := (t23 * ((t21 * t40) - (x[2] * t26)));
-t42 := (x[2] + (k.c[0] * t41));
-t43 := (t33 * ((t31 * t34) + (t6 * t36)));
-t44 := (x[1] + (k.c[11] + (k.c[13] * t43)));
-t45 := ((t30 * t39) - (t42 * t44));
-t46 := (x[0] + (k.c[14] + (k.c[15] * t43)));
-t47 := (x[0] + (k.c[14] + (k.c[15] * t29)));
-t48 := ((t42 * t46) - (t47 * t39));
-t49 := ((t47 * t44) - (t30 * t46));
-t50 := (((t10 * t45) + (x[1] * t48)) + (t14 * t49));
-t51 := (1.0 / t50);
-t52 := (xdd[0] * k.c[16]);
-t53 := (xdd[1] * k.c[16]);
-t54 := (k.c[17] + (xdd[2] * k.c[16]));
-t55 := (k.c[0] * t40);
-t56 := ((((xd[0] * t47) + (xd[1] * t30)) + (xd[2] * t42)) / t55);
-t57 := (xd[1] * 0.8660254037844386);
-t58 := (xd[0] * 0.5);
-t59 := ((((k.c[0] * t56) * ((2.0 * ((t41 * (t57 - t58)) + (xd[2] * t29))) - (t26 * t56))) - (t17 + (((xdd[0] * t47) + (xdd[1] * t30)) + (xdd[2] * t42)))) / t55);
-t60 := (k.c[0] * t37);
-t61 := ((((xd[0] * t46) + (xd[1] * t44)) + (xd[2] * t39)) / t60);
-t62 := ((((k.c[0] * t61) * ((2.0 * ((xd[2] * t43) - (t38 * (t58 + t57)))) - (t34 * t61))) - (t17 + (((xdd[0] * t46) + (xdd[1] * t44)) + (xdd[2] * t39)))) / t60);
-v_tau1 := ((((k.c[7] * t18) - (k.c[8] * t9)) - (t15 * (t51 * (((t52 * t45) + (t53 * t48)) + (t54 * t49))))) - ((k.c[1] * t16) + (k.c[4] * delta_sign(t16))));
-v_tau2 := ((((k.c[7] * t59) - (k.c[8] * t29)) - (t55 * (t51 * (((t52 * ((t14 * t44) - (x[1] * t39))) + (t53 * ((t10 * t39) - (t14 * t46)))) + (t54 * ((x[1] * t46) - (t10 * t44))))))) - ((k.c[2] * t56) + (k.c[5] * delta_sign(t56))));
-v_tau3 := ((((k.c[7] * t62) - (k.c[8] * t43)) - (t60 * (t51 * (((t52 * ((x[1] * t42) - (t14 * t30))) + (t53 * ((t14 * t47) - (t10 * t42)))) + (t54 * ((t10 * t30) - (x[1] * t47))))))) - ((k.c[3] * t61) + (k.c[6] * delta_sign(t61))));
-v_disc1 := t7;
-v_disc2 := t27;
-v_disc3 := t35;
-v_pivot1 := t15;
-v_pivot2 := t55;
-v_pivot3 := t60;
-v_det_phi_x := t50;
-IF NOT (v_disc1 >= k.c[42]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_disc2 >= k.c[42]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_disc3 >= k.c[42]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot1) > k.c[43]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot2) > k.c[43]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot3) > k.c[43]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+IF NOT (delta_bounded3(x) AND delta_bounded3(xd) AND delta_bounded3(xdd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    tau[0] := v_tau1;
-    tau[1] := v_tau2;
-    tau[2] := v_tau3;
-    IF with_state THEN
-        th_out[0] := delta_atan2(t13, t9);
-        th_out[1] := delta_atan2(t41, t29);
-        th_out[2] := delta_atan2(t38, t43);
-        thd_out[0] := (-t16);
-        thd_out[1] := (-t56);
-        thd_out[2] := (-t61);
-        thdd_out[0] := t18;
-        thdd_out[1] := t59;
-        thdd_out[2] := t62;
+    t0 := (x[2] * x[2]);
+    t1 := (x[0] - k.c[20]);
+    t2 := (t1 * t1);
+    t3 := (t0 + t2);
+    t5 := ((((t0 + ((x[1] * x[1]) + t2)) + k.c[24]) - k.c[18]) * k.c[25]);
+    t7 := (t3 - (t5 * t5));
+    v_disc1 := t7;
+    IF NOT (v_disc1 >= k.c[42]) THEN
+        status := DELTA_EUNREACHABLE;
+    ELSE
+        t19 := (x[1] * 0.8660254037844386);
+        t20 := (x[0] * 0.5);
+        t21 := ((t19 - t20) - k.c[20]);
+        t22 := (t0 + (t21 * t21));
+        t24 := (x[0] * (x[0] - k.c[9]));
+        t25 := (t0 + k.c[27]);
+        t26 := ((t24 + ((x[1] * (x[1] + k.c[26])) + t25)) * k.c[25]);
+        t27 := (t22 - (t26 * t26));
+        v_disc2 := t27;
+        IF NOT (v_disc2 >= k.c[42]) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t31 := ((k.c[9] - t20) - t19);
+            t32 := (t0 + (t31 * t31));
+            t34 := ((t24 + (t25 + (x[1] * (x[1] - k.c[26])))) * k.c[25]);
+            t35 := (t32 - (t34 * t34));
+            v_disc3 := t35;
+            IF NOT (v_disc3 >= k.c[42]) THEN
+                status := DELTA_EUNREACHABLE;
+            ELSE
+                t6 := SQRT(t0);
+                IF NOT (t6 <> 0.0) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t11 := (x[2] / t6);
+                    IF NOT (t7 >= 0.0) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t8 := SQRT(t7);
+                        t12 := (t11 * t8);
+                        t15 := (k.c[0] * t12);
+                        v_pivot1 := t15;
+                        IF NOT (ABS(v_pivot1) > k.c[43]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            IF NOT (t27 >= 0.0) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t28 := SQRT(t27);
+                                t40 := (t11 * t28);
+                                t55 := (k.c[0] * t40);
+                                v_pivot2 := t55;
+                                IF NOT (ABS(v_pivot2) > k.c[43]) THEN
+                                    status := DELTA_ESINGULAR;
+                                ELSE
+                                    IF NOT (t35 >= 0.0) THEN
+                                        status := DELTA_ESINGULAR;
+                                    ELSE
+                                        t36 := SQRT(t35);
+                                        t37 := (t11 * t36);
+                                        t60 := (k.c[0] * t37);
+                                        v_pivot3 := t60;
+                                        IF NOT (ABS(v_pivot3) > k.c[43]) THEN
+                                            status := DELTA_ESINGULAR;
+                                        ELSE
+                                            t4 := (1.0 / t3);
+                                            t9 := (t4 * ((t1 * t5) + (t6 * t8)));
+                                            t10 := (x[0] + (k.c[9] - (k.c[0] * t9)));
+                                            t23 := (1.0 / t22);
+                                            t29 := (t23 * ((t21 * t26) + (t6 * t28)));
+                                            t30 := (x[1] + (k.c[12] - (k.c[13] * t29)));
+                                            t33 := (1.0 / t32);
+                                            t38 := (t33 * ((t31 * t37) - (x[2] * t34)));
+                                            t39 := (x[2] + (k.c[0] * t38));
+                                            t41 := (t23 * ((t21 * t40) - (x[2] * t26)));
+                                            t42 := (x[2] + (k.c[0] * t41));
+                                            t43 := (t33 * ((t31 * t34) + (t6 * t36)));
+                                            t44 := (x[1] + (k.c[11] + (k.c[13] * t43)));
+                                            t45 := ((t30 * t39) - (t42 * t44));
+                                            t46 := (x[0] + (k.c[14] + (k.c[15] * t43)));
+                                            t47 := (x[0] + (k.c[14] + (k.c[15] * t29)));
+                                            t48 := ((t42 * t46) - (t47 * t39));
+                                            t13 := (t4 * ((t1 * t12) - (x[2] * t5)));
+                                            t14 := (x[2] + (k.c[0] * t13));
+                                            t49 := ((t47 * t44) - (t30 * t46));
+                                            t50 := (((t10 * t45) + (x[1] * t48)) + (t14 * t49));
+                                            v_det_phi_x := t50;
+                                            IF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
+                                                status := DELTA_ESINGULAR;
+                                            ELSE
+                                                t16 := ((((x[1] * xd[1]) + (xd[0] * t10)) + (xd[2] * t14)) / t15);
+                                                t17 := (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
+                                                t18 := ((((k.c[0] * t16) * ((2.0 * ((xd[0] * t13) + (xd[2] * t9))) - (t5 * t16))) - (t17 + (((x[1] * xdd[1]) + (xdd[0] * t10)) + (xdd[2] * t14)))) / t15);
+                                                t51 := (1.0 / t50);
+                                                t52 := (xdd[0] * k.c[16]);
+                                                t53 := (xdd[1] * k.c[16]);
+                                                t54 := (k.c[17] + (xdd[2] * k.c[16]));
+                                                t56 := ((((xd[0] * t47) + (xd[1] * t30)) + (xd[2] * t42)) / t55);
+                                                t57 := (xd[1] * 0.8660254037844386);
+                                                t58 := (xd[0] * 0.5);
+                                                t59 := ((((k.c[0] * t56) * ((2.0 * ((t41 * (t57 - t58)) + (xd[2] * t29))) - (t26 * t56))) - (t17 + (((xdd[0] * t47) + (xdd[1] * t30)) + (xdd[2] * t42)))) / t55);
+                                                t61 := ((((xd[0] * t46) + (xd[1] * t44)) + (xd[2] * t39)) / t60);
+                                                t62 := ((((k.c[0] * t61) * ((2.0 * ((xd[2] * t43) - (t38 * (t58 + t57)))) - (t34 * t61))) - (t17 + (((xdd[0] * t46) + (xdd[1] * t44)) + (xdd[2] * t39)))) / t60);
+                                                v_tau1 := ((((k.c[7] * t18) - (k.c[8] * t9)) - (t15 * (t51 * (((t52 * t45) + (t53 * t48)) + (t54 * t49))))) - ((k.c[1] * t16) + (k.c[4] * delta_sign(t16))));
+                                                v_tau2 := ((((k.c[7] * t59) - (k.c[8] * t29)) - (t55 * (t51 * (((t52 * ((t14 * t44) - (x[1] * t39))) + (t53 * ((t10 * t39) - (t14 * t46)))) + (t54 * ((x[1] * t46) - (t10 * t44))))))) - ((k.c[2] * t56) + (k.c[5] * delta_sign(t56))));
+                                                v_tau3 := ((((k.c[7] * t62) - (k.c[8] * t43)) - (t60 * (t51 * (((t52 * ((x[1] * t42) - (t14 * t30))) + (t53 * ((t14 * t47) - (t10 * t42)))) + (t54 * ((t10 * t30) - (x[1] * t47))))))) - ((k.c[3] * t61) + (k.c[6] * delta_sign(t61))));
+                                                IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                                                    status := DELTA_EINVAL;
+                                                ELSE
+                                                    tau[0] := v_tau1;
+                                                    tau[1] := v_tau2;
+                                                    tau[2] := v_tau3;
+                                                    IF with_state THEN
+                                                        th_out[0] := delta_atan2(t13, t9);
+                                                        th_out[1] := delta_atan2(t41, t29);
+                                                        th_out[2] := delta_atan2(t38, t43);
+                                                        thd_out[0] := (-t16);
+                                                        thd_out[1] := (-t56);
+                                                        thd_out[2] := (-t61);
+                                                        thdd_out[0] := t18;
+                                                        thdd_out[1] := t59;
+                                                        thdd_out[2] := t62;
+                                                    END_IF
+                                                END_IF
+                                            END_IF
+                                        END_IF
+                                    END_IF
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_s_tau_cartesian := status;
@@ -771,137 +758,143 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := (x[2] * x[2]);
-t1 := (x[0] - k.c[20]);
-t2 := (t1 * t1);
-t3 := (t0 + t2);
-t4 := (1.0 / t3);
-t5 := ((((t0 + ((x[1] * x[1]) + t2)) + k.c[24]) - k.c[18]) * k.c[25]);
-t6 := SQRT(t0);
-t7 := (t3 - (t5 * t5));
-t8 := SQRT(t7);
-t9 := (t4 * ((t1 * t5) + (t6 * t8)));
-t10 := (x[0] + (k.c[9] - (k.c[0] * t9)));
-t11 := (x[2] / t6);
-t12 := (t11 * t8);
-t13 := (t4 * ((t1 * t12) - (x[2] * t5)));
-t14 := (x[2] + (k.c[0] * t13));
-t15 := (k.c[0] * t12);
-t16 := ((((x[1] * xd[1]) + (xd[0] * t10)) + (xd[2] * t14)) / t15);
-t17 := (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
-t18 := ((((k.c[0] * t16) * ((2.0 * ((xd[0] * t13) + (xd[2] * t9))) - (t5 * t16))) - (t17 + (((x[1] * xdd[1]) + (xdd[0] * t10)) + (xdd[2] * t14)))) / t15);
-t19 := (x[1] * 0.8660254037844386);
-t20 := (x[0] * 0.5);
-t21 := ((t19 - t20) - k.c[20]);
-t22 := (t0 + (t21 * t21));
-t23 := (1.0 / t22);
-t24 := (x[0] * (x[0] - k.c[9]));
-t25 := (t0 + k.c[27]);
-t26 := ((t24 + ((x[1] * (x[1] + k.c[26])) + t25)) * k.c[25]);
-t27 := (t22 - (t26 * t26));
-t28 := SQRT(t27);
-t29 := (t23 * ((t21 * t26) + (t6 * t28)));
-t30 := (x[1] + (k.c[12] - (k.c[13] * t29)));
-t31 := ((k.c[9] - t20) - t19);
-t32 := (t0 + (t31 * t31));
-t33 := (1.0 / t32);
-t34 := ((t24 + (t25 + (x[1] * (x[1] - k.c[26])))) * k.c[25]);
-t35 := (t32 - (t34 * t34));
-t36 := SQRT(t35);
-t37 := (t11 * t36);
-t38 := (t33 * ((t31 * t37) - (x[2] * t34)));
-t39 := (x[2] + (k.c[0] * t38));
-t40 := (t11 * t28);
-t41 := (t23 * ((t21 * t40) - (x[2] * t26)));
-t42 := (x[2] + (k.c[0] * t41));
-t43 := (t33 * ((t31 * t34) + (t6 * t36)));
-t44 := (x[1] + (k.c[11] + (k.c[13] * t43)));
-t45 := ((t30 * t39) - (t42 * t44));
-t46 := (x[0] + (k.c[14] + (k.c[15] * t43)));
-t47 := (x[0] + (k.c[14] + (k.c[15] * t29)));
-t48 := ((t42 * t46) - (t47 * t39));
-t49 := ((t47 * t44) - (t30 * t46));
-t50 := (((t10 * t45) + (x[1] * t48)) + (t14 * t49));
-t51 := (1.0 / t50);
-t52 := ((xdd[0] * k.c[16]) - h_ext[0]);
-t53 := ((xdd[1] * k.c[16]) - h_ext[1]);
-t54 := ((k.c[17] + (xdd[2] * k.c[16])) - h_ext[2]);
-t55 := (k.c[0] * t40);
-t56 := ((((xd[0] * t47) + (xd[1] * t30)) + (xd[2] * t42)) / t55);
-t57 := (xd[1] * 0.8660254037844386);
-t58 := (xd[0] * 0.5);
-t59 := ((((k.c[0] * t56) * ((2.0 * ((t41 * (t57 - t58)) + (xd[2] * t29))) - (t26 * t56))) - (t17 + (((xdd[0] * t47) + (xdd[1] * t30)) + (xdd[2] * t42)))) / t55);
-t60 := (k.c[0] * t37);
-t61 := ((((xd[0] * t46) + (xd[1] * t44)) + (xd[2] * t39)) / t60);
-t62 := ((((k.c[0] * t61) * ((2.0 * ((xd[2] * t43) - (t38 * (t58 + t57)))) - (t34 * t61))) - (t17 + (((xdd[0] * t46) + (xdd[1] * t44)) + (xdd[2] * t39)))) / t60);
-v_tau1 := ((((k.c[7] * t18) - (k.c[8] * t9)) - (t15 * (t51 * (((t45 * t52) + (t48 * t53)) + (t49 * t54))))) - ((k.c[1] * t16) + (k.c[4] * delta_sign(t16))));
-v_tau2 := ((((k.c[7] * t59) - (k.c[8] * t29)) - (t55 * (t51 * (((((t14 * t44) - (x[1] * t39)) * t52) + (((t10 * t39) - (t14 * t46)) * t53)) + (((x[1] * t46) - (t10 * t44)) * t54))))) - ((k.c[2] * t56) + (k.c[5] * delta_sign(t56))));
-v_tau3 := ((((k.c[7] * t62) - (k.c[8] * t43)) - (t60 * (t51 * (((((x[1] * t42) - (t14 * t30)) * t52) + (((t14 * t47) - (t10 * t42)) * t53)) + (((t10 * t30) - (x[1] * t47)) * t54))))) - ((k.c[3] * t61) + (k.c[6] * delta_sign(t61))));
-v_disc1 := t7;
-v_disc2 := t27;
-v_disc3 := t35;
-v_pivot1 := t15;
-v_pivot2 := t55;
-v_pivot3 := t60;
-v_det_phi_x := t50;
-IF NOT (v_disc1 >= k.c[42]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_disc2 >= k.c[42]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_disc3 >= k.c[42]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot1) > k.c[43]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot2) > k.c[43]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_pivot3) > k.c[43]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
-    IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+IF NOT (delta_bounded3(x) AND delta_bounded3(xd) AND delta_bounded3(xdd) AND delta_bounded3(h_ext)) THEN
     status := DELTA_EINVAL;
 ELSE
-    tau[0] := v_tau1;
-    tau[1] := v_tau2;
-    tau[2] := v_tau3;
-    IF with_state THEN
-        th_out[0] := delta_atan2(t13, t9);
-        th_out[1] := delta_atan2(t41, t29);
-        th_out[2] := delta_atan2(t38, t43);
-        thd_out[0] := (-t16);
-        thd_out[1] := (-t56);
-        thd_out[2] := (-t61);
-        thdd_out[0] := t18;
-        thdd_out[1] := t59;
-        thdd_out[2] := t62;
+    t0 := (x[2] * x[2]);
+    t1 := (x[0] - k.c[20]);
+    t2 := (t1 * t1);
+    t3 := (t0 + t2);
+    t5 := ((((t0 + ((x[1] * x[1]) + t2)) + k.c[24]) - k.c[18]) * k.c[25]);
+    t7 := (t3 - (t5 * t5));
+    v_disc1 := t7;
+    IF NOT (v_disc1 >= k.c[42]) THEN
+        status := DELTA_EUNREACHABLE;
+    ELSE
+        t19 := (x[1] * 0.8660254037844386);
+        t20 := (x[0] * 0.5);
+        t21 := ((t19 - t20) - k.c[20]);
+        t22 := (t0 + (t21 * t21));
+        t24 := (x[0] * (x[0] - k.c[9]));
+        t25 := (t0 + k.c[27]);
+        t26 := ((t24 + ((x[1] * (x[1] + k.c[26])) + t25)) * k.c[25]);
+        t27 := (t22 - (t26 * t26));
+        v_disc2 := t27;
+        IF NOT (v_disc2 >= k.c[42]) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t31 := ((k.c[9] - t20) - t19);
+            t32 := (t0 + (t31 * t31));
+            t34 := ((t24 + (t25 + (x[1] * (x[1] - k.c[26])))) * k.c[25]);
+            t35 := (t32 - (t34 * t34));
+            v_disc3 := t35;
+            IF NOT (v_disc3 >= k.c[42]) THEN
+                status := DELTA_EUNREACHABLE;
+            ELSE
+                t6 := SQRT(t0);
+                IF NOT (t6 <> 0.0) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t11 := (x[2] / t6);
+                    IF NOT (t7 >= 0.0) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t8 := SQRT(t7);
+                        t12 := (t11 * t8);
+                        t15 := (k.c[0] * t12);
+                        v_pivot1 := t15;
+                        IF NOT (ABS(v_pivot1) > k.c[43]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            IF NOT (t27 >= 0.0) THEN
+                                status := DELTA_ESINGULAR;
+                            ELSE
+                                t28 := SQRT(t27);
+                                t40 := (t11 * t28);
+                                t55 := (k.c[0] * t40);
+                                v_pivot2 := t55;
+                                IF NOT (ABS(v_pivot2) > k.c[43]) THEN
+                                    status := DELTA_ESINGULAR;
+                                ELSE
+                                    IF NOT (t35 >= 0.0) THEN
+                                        status := DELTA_ESINGULAR;
+                                    ELSE
+                                        t36 := SQRT(t35);
+                                        t37 := (t11 * t36);
+                                        t60 := (k.c[0] * t37);
+                                        v_pivot3 := t60;
+                                        IF NOT (ABS(v_pivot3) > k.c[43]) THEN
+                                            status := DELTA_ESINGULAR;
+                                        ELSE
+                                            t4 := (1.0 / t3);
+                                            t9 := (t4 * ((t1 * t5) + (t6 * t8)));
+                                            t10 := (x[0] + (k.c[9] - (k.c[0] * t9)));
+                                            t23 := (1.0 / t22);
+                                            t29 := (t23 * ((t21 * t26) + (t6 * t28)));
+                                            t30 := (x[1] + (k.c[12] - (k.c[13] * t29)));
+                                            t33 := (1.0 / t32);
+                                            t38 := (t33 * ((t31 * t37) - (x[2] * t34)));
+                                            t39 := (x[2] + (k.c[0] * t38));
+                                            t41 := (t23 * ((t21 * t40) - (x[2] * t26)));
+                                            t42 := (x[2] + (k.c[0] * t41));
+                                            t43 := (t33 * ((t31 * t34) + (t6 * t36)));
+                                            t44 := (x[1] + (k.c[11] + (k.c[13] * t43)));
+                                            t45 := ((t30 * t39) - (t42 * t44));
+                                            t46 := (x[0] + (k.c[14] + (k.c[15] * t43)));
+                                            t47 := (x[0] + (k.c[14] + (k.c[15] * t29)));
+                                            t48 := ((t42 * t46) - (t47 * t39));
+                                            t13 := (t4 * ((t1 * t12) - (x[2] * t5)));
+                                            t14 := (x[2] + (k.c[0] * t13));
+                                            t49 := ((t47 * t44) - (t30 * t46));
+                                            t50 := (((t10 * t45) + (x[1] * t48)) + (t14 * t49));
+                                            v_det_phi_x := t50;
+                                            IF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
+                                                status := DELTA_ESINGULAR;
+                                            ELSE
+                                                t16 := ((((x[1] * xd[1]) + (xd[0] * t10)) + (xd[2] * t14)) / t15);
+                                                t17 := (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
+                                                t18 := ((((k.c[0] * t16) * ((2.0 * ((xd[0] * t13) + (xd[2] * t9))) - (t5 * t16))) - (t17 + (((x[1] * xdd[1]) + (xdd[0] * t10)) + (xdd[2] * t14)))) / t15);
+                                                t51 := (1.0 / t50);
+                                                t52 := ((xdd[0] * k.c[16]) - h_ext[0]);
+                                                t53 := ((xdd[1] * k.c[16]) - h_ext[1]);
+                                                t54 := ((k.c[17] + (xdd[2] * k.c[16])) - h_ext[2]);
+                                                t56 := ((((xd[0] * t47) + (xd[1] * t30)) + (xd[2] * t42)) / t55);
+                                                t57 := (xd[1] * 0.8660254037844386);
+                                                t58 := (xd[0] * 0.5);
+                                                t59 := ((((k.c[0] * t56) * ((2.0 * ((t41 * (t57 - t58)) + (xd[2] * t29))) - (t26 * t56))) - (t17 + (((xdd[0] * t47) + (xdd[1] * t30)) + (xdd[2] * t42)))) / t55);
+                                                t61 := ((((xd[0] * t46) + (xd[1] * t44)) + (xd[2] * t39)) / t60);
+                                                t62 := ((((k.c[0] * t61) * ((2.0 * ((xd[2] * t43) - (t38 * (t58 + t57)))) - (t34 * t61))) - (t17 + (((xdd[0] * t46) + (xdd[1] * t44)) + (xdd[2] * t39)))) / t60);
+                                                v_tau1 := ((((k.c[7] * t18) - (k.c[8] * t9)) - (t15 * (t51 * (((t45 * t52) + (t48 * t53)) + (t49 * t54))))) - ((k.c[1] * t16) + (k.c[4] * delta_sign(t16))));
+                                                v_tau2 := ((((k.c[7] * t59) - (k.c[8] * t29)) - (t55 * (t51 * (((((t14 * t44) - (x[1] * t39)) * t52) + (((t10 * t39) - (t14 * t46)) * t53)) + (((x[1] * t46) - (t10 * t44)) * t54))))) - ((k.c[2] * t56) + (k.c[5] * delta_sign(t56))));
+                                                v_tau3 := ((((k.c[7] * t62) - (k.c[8] * t43)) - (t60 * (t51 * (((((x[1] * t42) - (t14 * t30)) * t52) + (((t14 * t47) - (t10 * t42)) * t53)) + (((t10 * t30) - (x[1] * t47)) * t54))))) - ((k.c[3] * t61) + (k.c[6] * delta_sign(t61))));
+                                                IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
+                                                    status := DELTA_EINVAL;
+                                                ELSE
+                                                    tau[0] := v_tau1;
+                                                    tau[1] := v_tau2;
+                                                    tau[2] := v_tau3;
+                                                    IF with_state THEN
+                                                        th_out[0] := delta_atan2(t13, t9);
+                                                        th_out[1] := delta_atan2(t41, t29);
+                                                        th_out[2] := delta_atan2(t38, t43);
+                                                        thd_out[0] := (-t16);
+                                                        thd_out[1] := (-t56);
+                                                        thd_out[2] := (-t61);
+                                                        thdd_out[0] := t18;
+                                                        thdd_out[1] := t59;
+                                                        thdd_out[2] := t62;
+                                                    END_IF
+                                                END_IF
+                                            END_IF
+                                        END_IF
+                                    END_IF
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_s_tau_cartesian_ext := status;
@@ -943,166 +936,158 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[2]);
-t3 := COS(th[2]);
-t4 := (k.c[11] + (t3 * k.c[13]));
-t5 := SIN(th[1]);
-t6 := COS(th[1]);
-t7 := (t6 * k.c[15]);
-t8 := (k.c[0] * t1);
-t9 := (k.c[21] - t8);
-t10 := (k.c[11] + (t6 * k.c[13]));
-t11 := (t9 - (t3 * k.c[15]));
-t12 := ((t4 * (t7 - t9)) - (t10 * t11));
-t13 := (0.5 / t12);
-t14 := (t9 - t7);
-t15 := (k.c[0] * (t0 - t5));
-t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-t17 := (k.c[0] * (t0 - t2));
-t18 := (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-t19 := (t13 * (-((t4 * t16) + (t10 * t18))));
-t20 := ((t10 * t17) + (t4 * t15));
-t21 := ((t15 * t11) - (t14 * t17));
-t22 := (t13 * ((t14 * t18) - (t11 * t16)));
-t23 := ((t20 * t19) + (t21 * t22));
-t24 := (t12 * t12);
-t25 := (((t20 * t20) + (t21 * t21)) + t24);
-t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[18])));
-t27 := (delta_sign(t12) * SQRT(t26));
-t28 := ((t23 + t27) * (1.0 / t25));
-t29 := (t20 * t28);
-t30 := (t19 - t29);
-t31 := (t12 * t28);
-t32 := ((t0 * t30) - (t1 * t31));
-t33 := (t27 * (1.0 / t26));
-t34 := (k.c[0] * t33);
-t35 := (t32 * t34);
-t36 := (t22 - (t21 * t28));
-t37 := ((t17 * t36) - (t4 * t31));
-t38 := ((t10 * t31) + (t15 * t36));
-t39 := ((t20 - t37) + t38);
-t40 := ((t11 * t31) + (t17 * t30));
-t41 := ((t15 * t30) + (t14 * t31));
-t42 := ((t21 + t40) - t41);
-t43 := (thd[0] * t35);
-t44 := ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
-t45 := (t31 + t15);
-t46 := ((t5 * t44) - (t6 * t45));
-t47 := (t46 * t34);
-t48 := (thd[1] * t47);
-t49 := (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
-t50 := (t31 + t17);
-t51 := ((t2 * t49) - (t3 * t50));
-t52 := (t51 * t34);
-t53 := (thd[2] * t52);
-t54 := (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-t55 := (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-t56 := ((t4 * (t29 - t19)) - (t11 * t36));
-t57 := ((t14 * t36) - (t10 * t30));
-t58 := ((t12 - t56) - t57);
-t59 := (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-t60 := (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-t61 := (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k.c[0] + (t1 * t30)) + (t0 * t31)))));
-t62 := (t60 + (k.c[0] * t61));
-t63 := (0.8660254037844386 * t54);
-t64 := (0.5 * t55);
-t65 := (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45)))));
-t66 := (t60 + (k.c[0] * t65));
-t67 := (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50)))));
-t68 := (t60 + (k.c[0] * t67));
-t69 := (k.c[16] * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68))));
-t70 := (k.c[16] * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68))));
-t71 := (k.c[17] + (k.c[16] * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68)))));
-t72 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * k.c[8]))));
-t73 := (t33 * (k.c[16] * (t58 * t35)));
-t74 := (t33 * (k.c[16] * (t42 * t35)));
-t75 := (t33 * (k.c[16] * (t39 * t35)));
-t76 := (k.c[7] + (t32 * (k.c[0] * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
-t77 := (1.0 / t76);
-t78 := (t46 * (k.c[0] * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
-t79 := (t78 * t77);
-t80 := (t33 * (k.c[16] * (t56 * t47)));
-t81 := (-t40);
-t82 := (t33 * (k.c[16] * (t81 * t47)));
-t83 := (t33 * (k.c[16] * (t37 * t47)));
-t84 := ((k.c[7] + (t46 * (k.c[0] * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
-t85 := (1.0 / t84);
-t86 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * k.c[8])))) - (t72 * t79));
-t87 := (t51 * (k.c[0] * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
-t88 := (t87 * t77);
-t89 := ((t51 * (k.c[0] * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
-t90 := (t85 * t89);
-t91 := (-t38);
-t92 := (((k.c[7] + (t51 * (k.c[0] * (((t57 * (t33 * (k.c[16] * (t57 * t52)))) + (t41 * (t33 * (k.c[16] * (t41 * t52))))) + (t91 * (t33 * (k.c[16] * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
-t93 := ((1.0 / t92) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * k.c[8])))) - (t72 * t88)) - (t90 * t86)));
-t94 := ((t85 * t86) - (t90 * t93));
-t95 := (((t72 * t77) - (t79 * t94)) - (t88 * t93));
-v_acc1 := t95;
-v_acc2 := t94;
-v_acc3 := t93;
-v_gram_z := (t24 * t25);
-v_fk_disc := t26;
-v_det_phi_x := (-t27);
-v_pd1 := t76;
-v_pd2 := t84;
-v_pd3 := t92;
-IF NOT (ABS(v_gram_z) > k.c[41]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd1 > k.c[44]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd2 > k.c[44]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd3 > k.c[44]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_acc1) AND delta_finite(v_acc2) AND delta_finite(v_acc3)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(tau)) THEN
     status := DELTA_EINVAL;
 ELSE
-    thdd[0] := v_acc1;
-    thdd[1] := v_acc2;
-    thdd[2] := v_acc3;
-    IF with_state THEN
-        t96 := (t60 + (k.c[0] * (t61 + (t32 * t95))));
-        t97 := (t60 + (k.c[0] * (t65 + (t46 * t94))));
-        t98 := (t60 + (k.c[0] * (t67 + (t51 * t93))));
-        x_out[0] := ((k.c[20] + t8) + t30);
-        x_out[1] := t36;
-        x_out[2] := ((k.c[23] * t0) - t31);
-        xd_out[0] := t55;
-        xd_out[1] := t54;
-        xd_out[2] := t59;
-        xdd_out[0] := (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
-        xdd_out[1] := (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
-        xdd_out[2] := (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[2]);
+    t3 := COS(th[2]);
+    t5 := SIN(th[1]);
+    t6 := COS(th[1]);
+    t4 := (k.c[11] + (t3 * k.c[13]));
+    t7 := (t6 * k.c[15]);
+    t8 := (k.c[0] * t1);
+    t9 := (k.c[21] - t8);
+    t10 := (k.c[11] + (t6 * k.c[13]));
+    t11 := (t9 - (t3 * k.c[15]));
+    t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+    t24 := (t12 * t12);
+    t17 := (k.c[0] * (t0 - t2));
+    t15 := (k.c[0] * (t0 - t5));
+    t20 := ((t10 * t17) + (t4 * t15));
+    t14 := (t9 - t7);
+    t21 := ((t15 * t11) - (t14 * t17));
+    t25 := (((t20 * t20) + (t21 * t21)) + t24);
+    v_gram_z := (t24 * t25);
+    IF NOT (ABS(v_gram_z) > k.c[41]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t13 := (0.5 / t12);
+        t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+        t18 := (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+        t19 := (t13 * (-((t4 * t16) + (t10 * t18))));
+        t22 := (t13 * ((t14 * t18) - (t11 * t16)));
+        t23 := ((t20 * t19) + (t21 * t22));
+        t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[18])));
+        v_fk_disc := t26;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t27 := (delta_sign(t12) * SQRT(t26));
+            v_det_phi_x := (-t27);
+            IF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t28 := ((t23 + t27) * (1.0 / t25));
+                t29 := (t20 * t28);
+                t30 := (t19 - t29);
+                t31 := (t12 * t28);
+                t32 := ((t0 * t30) - (t1 * t31));
+                t36 := (t22 - (t21 * t28));
+                t56 := ((t4 * (t29 - t19)) - (t11 * t36));
+                t57 := ((t14 * t36) - (t10 * t30));
+                t58 := ((t12 - t56) - t57);
+                t33 := (t27 * (1.0 / t26));
+                t34 := (k.c[0] * t33);
+                t35 := (t32 * t34);
+                t73 := (t33 * (k.c[16] * (t58 * t35)));
+                t40 := ((t11 * t31) + (t17 * t30));
+                t41 := ((t15 * t30) + (t14 * t31));
+                t42 := ((t21 + t40) - t41);
+                t74 := (t33 * (k.c[16] * (t42 * t35)));
+                t37 := ((t17 * t36) - (t4 * t31));
+                t38 := ((t10 * t31) + (t15 * t36));
+                t39 := ((t20 - t37) + t38);
+                t75 := (t33 * (k.c[16] * (t39 * t35)));
+                t76 := (k.c[7] + (t32 * (k.c[0] * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
+                v_pd1 := t76;
+                IF NOT (v_pd1 > k.c[44]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t44 := ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+                    t45 := (t31 + t15);
+                    t46 := ((t5 * t44) - (t6 * t45));
+                    t47 := (t46 * t34);
+                    t80 := (t33 * (k.c[16] * (t56 * t47)));
+                    t81 := (-t40);
+                    t82 := (t33 * (k.c[16] * (t81 * t47)));
+                    t83 := (t33 * (k.c[16] * (t37 * t47)));
+                    t78 := (t46 * (k.c[0] * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
+                    t77 := (1.0 / t76);
+                    t79 := (t78 * t77);
+                    t84 := ((k.c[7] + (t46 * (k.c[0] * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
+                    v_pd2 := t84;
+                    IF NOT (v_pd2 > k.c[44]) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t49 := (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+                        t50 := (t31 + t17);
+                        t51 := ((t2 * t49) - (t3 * t50));
+                        t52 := (t51 * t34);
+                        t91 := (-t38);
+                        t87 := (t51 * (k.c[0] * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
+                        t88 := (t87 * t77);
+                        t89 := ((t51 * (k.c[0] * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
+                        t85 := (1.0 / t84);
+                        t90 := (t85 * t89);
+                        t92 := (((k.c[7] + (t51 * (k.c[0] * (((t57 * (t33 * (k.c[16] * (t57 * t52)))) + (t41 * (t33 * (k.c[16] * (t41 * t52))))) + (t91 * (t33 * (k.c[16] * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
+                        v_pd3 := t92;
+                        IF NOT (v_pd3 > k.c[44]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            t43 := (thd[0] * t35);
+                            t48 := (thd[1] * t47);
+                            t53 := (thd[2] * t52);
+                            t54 := (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+                            t55 := (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+                            t59 := (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+                            t60 := (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+                            t61 := (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k.c[0] + (t1 * t30)) + (t0 * t31)))));
+                            t62 := (t60 + (k.c[0] * t61));
+                            t63 := (0.8660254037844386 * t54);
+                            t64 := (0.5 * t55);
+                            t65 := (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45)))));
+                            t66 := (t60 + (k.c[0] * t65));
+                            t67 := (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50)))));
+                            t68 := (t60 + (k.c[0] * t67));
+                            t69 := (k.c[16] * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68))));
+                            t70 := (k.c[16] * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68))));
+                            t71 := (k.c[17] + (k.c[16] * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68)))));
+                            t72 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * k.c[8]))));
+                            t86 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * k.c[8])))) - (t72 * t79));
+                            t93 := ((1.0 / t92) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * k.c[8])))) - (t72 * t88)) - (t90 * t86)));
+                            t94 := ((t85 * t86) - (t90 * t93));
+                            t95 := (((t72 * t77) - (t79 * t94)) - (t88 * t93));
+                            v_acc1 := t95;
+                            v_acc2 := t94;
+                            v_acc3 := t93;
+                            IF NOT (delta_finite(v_acc1) AND delta_finite(v_acc2) AND delta_finite(v_acc3)) THEN
+                                status := DELTA_EINVAL;
+                            ELSE
+                                thdd[0] := v_acc1;
+                                thdd[1] := v_acc2;
+                                thdd[2] := v_acc3;
+                                IF with_state THEN
+                                    t96 := (t60 + (k.c[0] * (t61 + (t32 * t95))));
+                                    t97 := (t60 + (k.c[0] * (t65 + (t46 * t94))));
+                                    t98 := (t60 + (k.c[0] * (t67 + (t51 * t93))));
+                                    x_out[0] := ((k.c[20] + t8) + t30);
+                                    x_out[1] := t36;
+                                    x_out[2] := ((k.c[23] * t0) - t31);
+                                    xd_out[0] := t55;
+                                    xd_out[1] := t54;
+                                    xd_out[2] := t59;
+                                    xdd_out[0] := (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
+                                    xdd_out[1] := (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
+                                    xdd_out[2] := (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_s_forward_joint := status;
@@ -1145,166 +1130,158 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[2]);
-t3 := COS(th[2]);
-t4 := (k.c[11] + (t3 * k.c[13]));
-t5 := SIN(th[1]);
-t6 := COS(th[1]);
-t7 := (t6 * k.c[15]);
-t8 := (k.c[0] * t1);
-t9 := (k.c[21] - t8);
-t10 := (k.c[11] + (t6 * k.c[13]));
-t11 := (t9 - (t3 * k.c[15]));
-t12 := ((t4 * (t7 - t9)) - (t10 * t11));
-t13 := (0.5 / t12);
-t14 := (t9 - t7);
-t15 := (k.c[0] * (t0 - t5));
-t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-t17 := (k.c[0] * (t0 - t2));
-t18 := (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-t19 := (t13 * (-((t4 * t16) + (t10 * t18))));
-t20 := ((t10 * t17) + (t4 * t15));
-t21 := ((t15 * t11) - (t14 * t17));
-t22 := (t13 * ((t14 * t18) - (t11 * t16)));
-t23 := ((t20 * t19) + (t21 * t22));
-t24 := (t12 * t12);
-t25 := (((t20 * t20) + (t21 * t21)) + t24);
-t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[18])));
-t27 := (delta_sign(t12) * SQRT(t26));
-t28 := ((t23 + t27) * (1.0 / t25));
-t29 := (t20 * t28);
-t30 := (t19 - t29);
-t31 := (t12 * t28);
-t32 := ((t0 * t30) - (t1 * t31));
-t33 := (t27 * (1.0 / t26));
-t34 := (k.c[0] * t33);
-t35 := (t32 * t34);
-t36 := (t22 - (t21 * t28));
-t37 := ((t17 * t36) - (t4 * t31));
-t38 := ((t10 * t31) + (t15 * t36));
-t39 := ((t20 - t37) + t38);
-t40 := ((t11 * t31) + (t17 * t30));
-t41 := ((t15 * t30) + (t14 * t31));
-t42 := ((t21 + t40) - t41);
-t43 := (thd[0] * t35);
-t44 := ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
-t45 := (t31 + t15);
-t46 := ((t5 * t44) - (t6 * t45));
-t47 := (t46 * t34);
-t48 := (thd[1] * t47);
-t49 := (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
-t50 := (t31 + t17);
-t51 := ((t2 * t49) - (t3 * t50));
-t52 := (t51 * t34);
-t53 := (thd[2] * t52);
-t54 := (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-t55 := (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-t56 := ((t4 * (t29 - t19)) - (t11 * t36));
-t57 := ((t14 * t36) - (t10 * t30));
-t58 := ((t12 - t56) - t57);
-t59 := (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-t60 := (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-t61 := (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k.c[0] + (t1 * t30)) + (t0 * t31)))));
-t62 := (t60 + (k.c[0] * t61));
-t63 := (0.8660254037844386 * t54);
-t64 := (0.5 * t55);
-t65 := (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45)))));
-t66 := (t60 + (k.c[0] * t65));
-t67 := (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50)))));
-t68 := (t60 + (k.c[0] * t67));
-t69 := ((k.c[16] * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68)))) - h_ext[0]);
-t70 := ((k.c[16] * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68)))) - h_ext[1]);
-t71 := ((k.c[17] + (k.c[16] * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68))))) - h_ext[2]);
-t72 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * k.c[8]))));
-t73 := (t33 * (k.c[16] * (t58 * t35)));
-t74 := (t33 * (k.c[16] * (t42 * t35)));
-t75 := (t33 * (k.c[16] * (t39 * t35)));
-t76 := (k.c[7] + (t32 * (k.c[0] * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
-t77 := (1.0 / t76);
-t78 := (t46 * (k.c[0] * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
-t79 := (t78 * t77);
-t80 := (t33 * (k.c[16] * (t56 * t47)));
-t81 := (-t40);
-t82 := (t33 * (k.c[16] * (t81 * t47)));
-t83 := (t33 * (k.c[16] * (t37 * t47)));
-t84 := ((k.c[7] + (t46 * (k.c[0] * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
-t85 := (1.0 / t84);
-t86 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * k.c[8])))) - (t72 * t79));
-t87 := (t51 * (k.c[0] * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
-t88 := (t87 * t77);
-t89 := ((t51 * (k.c[0] * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
-t90 := (t85 * t89);
-t91 := (-t38);
-t92 := (((k.c[7] + (t51 * (k.c[0] * (((t57 * (t33 * (k.c[16] * (t57 * t52)))) + (t41 * (t33 * (k.c[16] * (t41 * t52))))) + (t91 * (t33 * (k.c[16] * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
-t93 := ((1.0 / t92) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * k.c[8])))) - (t72 * t88)) - (t90 * t86)));
-t94 := ((t85 * t86) - (t90 * t93));
-t95 := (((t72 * t77) - (t79 * t94)) - (t88 * t93));
-v_acc1 := t95;
-v_acc2 := t94;
-v_acc3 := t93;
-v_gram_z := (t24 * t25);
-v_fk_disc := t26;
-v_det_phi_x := (-t27);
-v_pd1 := t76;
-v_pd2 := t84;
-v_pd3 := t92;
-IF NOT (ABS(v_gram_z) > k.c[41]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd1 > k.c[44]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd2 > k.c[44]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_pd3 > k.c[44]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(tau) AND delta_finite3(h_ext) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_acc1) AND delta_finite(v_acc2) AND delta_finite(v_acc3)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(tau) AND delta_bounded3(h_ext)) THEN
     status := DELTA_EINVAL;
 ELSE
-    thdd[0] := v_acc1;
-    thdd[1] := v_acc2;
-    thdd[2] := v_acc3;
-    IF with_state THEN
-        t96 := (t60 + (k.c[0] * (t61 + (t32 * t95))));
-        t97 := (t60 + (k.c[0] * (t65 + (t46 * t94))));
-        t98 := (t60 + (k.c[0] * (t67 + (t51 * t93))));
-        x_out[0] := ((k.c[20] + t8) + t30);
-        x_out[1] := t36;
-        x_out[2] := ((k.c[23] * t0) - t31);
-        xd_out[0] := t55;
-        xd_out[1] := t54;
-        xd_out[2] := t59;
-        xdd_out[0] := (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
-        xdd_out[1] := (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
-        xdd_out[2] := (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[2]);
+    t3 := COS(th[2]);
+    t5 := SIN(th[1]);
+    t6 := COS(th[1]);
+    t4 := (k.c[11] + (t3 * k.c[13]));
+    t7 := (t6 * k.c[15]);
+    t8 := (k.c[0] * t1);
+    t9 := (k.c[21] - t8);
+    t10 := (k.c[11] + (t6 * k.c[13]));
+    t11 := (t9 - (t3 * k.c[15]));
+    t12 := ((t4 * (t7 - t9)) - (t10 * t11));
+    t24 := (t12 * t12);
+    t17 := (k.c[0] * (t0 - t2));
+    t15 := (k.c[0] * (t0 - t5));
+    t20 := ((t10 * t17) + (t4 * t15));
+    t14 := (t9 - t7);
+    t21 := ((t15 * t11) - (t14 * t17));
+    t25 := (((t20 * t20) + (t21 * t21)) + t24);
+    v_gram_z := (t24 * t25);
+    IF NOT (ABS(v_gram_z) > k.c[41]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t13 := (0.5 / t12);
+        t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+        t18 := (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+        t19 := (t13 * (-((t4 * t16) + (t10 * t18))));
+        t22 := (t13 * ((t14 * t18) - (t11 * t16)));
+        t23 := ((t20 * t19) + (t21 * t22));
+        t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[18])));
+        v_fk_disc := t26;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t27 := (delta_sign(t12) * SQRT(t26));
+            v_det_phi_x := (-t27);
+            IF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t28 := ((t23 + t27) * (1.0 / t25));
+                t29 := (t20 * t28);
+                t30 := (t19 - t29);
+                t31 := (t12 * t28);
+                t32 := ((t0 * t30) - (t1 * t31));
+                t36 := (t22 - (t21 * t28));
+                t56 := ((t4 * (t29 - t19)) - (t11 * t36));
+                t57 := ((t14 * t36) - (t10 * t30));
+                t58 := ((t12 - t56) - t57);
+                t33 := (t27 * (1.0 / t26));
+                t34 := (k.c[0] * t33);
+                t35 := (t32 * t34);
+                t73 := (t33 * (k.c[16] * (t58 * t35)));
+                t40 := ((t11 * t31) + (t17 * t30));
+                t41 := ((t15 * t30) + (t14 * t31));
+                t42 := ((t21 + t40) - t41);
+                t74 := (t33 * (k.c[16] * (t42 * t35)));
+                t37 := ((t17 * t36) - (t4 * t31));
+                t38 := ((t10 * t31) + (t15 * t36));
+                t39 := ((t20 - t37) + t38);
+                t75 := (t33 * (k.c[16] * (t39 * t35)));
+                t76 := (k.c[7] + (t32 * (k.c[0] * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
+                v_pd1 := t76;
+                IF NOT (v_pd1 > k.c[44]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t44 := ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
+                    t45 := (t31 + t15);
+                    t46 := ((t5 * t44) - (t6 * t45));
+                    t47 := (t46 * t34);
+                    t80 := (t33 * (k.c[16] * (t56 * t47)));
+                    t81 := (-t40);
+                    t82 := (t33 * (k.c[16] * (t81 * t47)));
+                    t83 := (t33 * (k.c[16] * (t37 * t47)));
+                    t78 := (t46 * (k.c[0] * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
+                    t77 := (1.0 / t76);
+                    t79 := (t78 * t77);
+                    t84 := ((k.c[7] + (t46 * (k.c[0] * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
+                    v_pd2 := t84;
+                    IF NOT (v_pd2 > k.c[44]) THEN
+                        status := DELTA_ESINGULAR;
+                    ELSE
+                        t49 := (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
+                        t50 := (t31 + t17);
+                        t51 := ((t2 * t49) - (t3 * t50));
+                        t52 := (t51 * t34);
+                        t91 := (-t38);
+                        t87 := (t51 * (k.c[0] * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
+                        t88 := (t87 * t77);
+                        t89 := ((t51 * (k.c[0] * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
+                        t85 := (1.0 / t84);
+                        t90 := (t85 * t89);
+                        t92 := (((k.c[7] + (t51 * (k.c[0] * (((t57 * (t33 * (k.c[16] * (t57 * t52)))) + (t41 * (t33 * (k.c[16] * (t41 * t52))))) + (t91 * (t33 * (k.c[16] * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
+                        v_pd3 := t92;
+                        IF NOT (v_pd3 > k.c[44]) THEN
+                            status := DELTA_ESINGULAR;
+                        ELSE
+                            t43 := (thd[0] * t35);
+                            t48 := (thd[1] * t47);
+                            t53 := (thd[2] * t52);
+                            t54 := (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+                            t55 := (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+                            t59 := (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+                            t60 := (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+                            t61 := (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k.c[0] + (t1 * t30)) + (t0 * t31)))));
+                            t62 := (t60 + (k.c[0] * t61));
+                            t63 := (0.8660254037844386 * t54);
+                            t64 := (0.5 * t55);
+                            t65 := (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45)))));
+                            t66 := (t60 + (k.c[0] * t65));
+                            t67 := (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50)))));
+                            t68 := (t60 + (k.c[0] * t67));
+                            t69 := ((k.c[16] * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68)))) - h_ext[0]);
+                            t70 := ((k.c[16] * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68)))) - h_ext[1]);
+                            t71 := ((k.c[17] + (k.c[16] * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68))))) - h_ext[2]);
+                            t72 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * k.c[8]))));
+                            t86 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * k.c[8])))) - (t72 * t79));
+                            t93 := ((1.0 / t92) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * k.c[8])))) - (t72 * t88)) - (t90 * t86)));
+                            t94 := ((t85 * t86) - (t90 * t93));
+                            t95 := (((t72 * t77) - (t79 * t94)) - (t88 * t93));
+                            v_acc1 := t95;
+                            v_acc2 := t94;
+                            v_acc3 := t93;
+                            IF NOT (delta_finite(v_acc1) AND delta_finite(v_acc2) AND delta_finite(v_acc3)) THEN
+                                status := DELTA_EINVAL;
+                            ELSE
+                                thdd[0] := v_acc1;
+                                thdd[1] := v_acc2;
+                                thdd[2] := v_acc3;
+                                IF with_state THEN
+                                    t96 := (t60 + (k.c[0] * (t61 + (t32 * t95))));
+                                    t97 := (t60 + (k.c[0] * (t65 + (t46 * t94))));
+                                    t98 := (t60 + (k.c[0] * (t67 + (t51 * t93))));
+                                    x_out[0] := ((k.c[20] + t8) + t30);
+                                    x_out[1] := t36;
+                                    x_out[2] := ((k.c[23] * t0) - t31);
+                                    xd_out[0] := t55;
+                                    xd_out[1] := t54;
+                                    xd_out[2] := t59;
+                                    xdd_out[0] := (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
+                                    xdd_out[1] := (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
+                                    xdd_out[2] := (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
+                                END_IF
+                            END_IF
+                        END_IF
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_s_forward_joint_ext := status;
@@ -1335,108 +1312,106 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[2]);
-t3 := COS(th[2]);
-t4 := (k.c[11] + (t3 * k.c[13]));
-t5 := SIN(th[1]);
-t6 := COS(th[1]);
-t7 := (t6 * k.c[15]);
-t8 := (k.c[21] - (k.c[0] * t1));
-t9 := (k.c[11] + (t6 * k.c[13]));
-t10 := (t8 - (t3 * k.c[15]));
-t11 := ((t4 * (t7 - t8)) - (t9 * t10));
-t12 := (0.5 / t11);
-t13 := (t8 - t7);
-t14 := (k.c[0] * (t0 - t5));
-t15 := (((t13 * t13) + (t9 * t9)) + (t14 * t14));
-t16 := (k.c[0] * (t0 - t2));
-t17 := (((t10 * t10) + (t4 * t4)) + (t16 * t16));
-t18 := (t12 * (-((t4 * t15) + (t9 * t17))));
-t19 := ((t9 * t16) + (t4 * t14));
-t20 := ((t14 * t10) - (t13 * t16));
-t21 := (t12 * ((t13 * t17) - (t10 * t15)));
-t22 := ((t19 * t18) + (t20 * t21));
-t23 := (t11 * t11);
-t24 := (((t19 * t19) + (t20 * t20)) + t23);
-t25 := ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - k.c[18])));
-t26 := (delta_sign(t11) * SQRT(t25));
-t27 := ((t22 + t26) * (1.0 / t24));
-t28 := (t19 * t27);
-t29 := (t18 - t28);
-t30 := (t11 * t27);
-t31 := ((t0 * t29) - (t1 * t30));
-t32 := (t21 - (t20 * t27));
-t33 := ((t4 * (t28 - t18)) - (t10 * t32));
-t34 := ((t13 * t32) - (t9 * t29));
-t35 := ((t11 - t33) - t34);
-t36 := (t26 * (1.0 / t25));
-t37 := (k.c[0] * t36);
-t38 := (t31 * t37);
-t39 := (t36 * (k.c[16] * (t35 * t38)));
-t40 := ((t10 * t30) + (t16 * t29));
-t41 := ((t14 * t29) + (t13 * t30));
-t42 := ((t20 + t40) - t41);
-t43 := (t36 * (k.c[16] * (t42 * t38)));
-t44 := ((t16 * t32) - (t4 * t30));
-t45 := ((t9 * t30) + (t14 * t32));
-t46 := ((t19 - t44) + t45);
-t47 := (t36 * (k.c[16] * (t46 * t38)));
-t48 := ((t5 * ((0.8660254037844386 * (t32 - t9)) - (0.5 * (t29 - t13)))) - (t6 * (t30 + t14)));
-t49 := (t48 * (k.c[0] * (((t33 * t39) - (t40 * t43)) + (t44 * t47))));
-t50 := ((t2 * (((-0.5) * (t29 - t10)) - (0.8660254037844386 * (t4 + t32)))) - (t3 * (t30 + t16)));
-t51 := (t50 * (k.c[0] * (((t34 * t39) + (t41 * t43)) - (t45 * t47))));
-t52 := (t48 * t37);
-t53 := (t36 * (k.c[16] * (t33 * t52)));
-t54 := (-t40);
-t55 := (t36 * (k.c[16] * (t54 * t52)));
-t56 := (t36 * (k.c[16] * (t44 * t52)));
-t57 := (t50 * (k.c[0] * (((t34 * t53) + (t41 * t55)) - (t45 * t56))));
-t58 := (t50 * t37);
-t59 := (-t45);
-v_a11 := (k.c[7] + (t31 * (k.c[0] * (((t35 * t39) + (t42 * t43)) + (t46 * t47)))));
-v_a12 := t49;
-v_a13 := t51;
-v_a21 := t49;
-v_a22 := (k.c[7] + (t48 * (k.c[0] * (((t33 * t53) + (t54 * t55)) + (t44 * t56)))));
-v_a23 := t57;
-v_a31 := t51;
-v_a32 := t57;
-v_a33 := (k.c[7] + (t50 * (k.c[0] * (((t34 * (t36 * (k.c[16] * (t34 * t58)))) + (t41 * (t36 * (k.c[16] * (t41 * t58))))) + (t59 * (t36 * (k.c[16] * (t59 * t58))))))));
-v_gram_z := (t23 * t24);
-v_fk_disc := t25;
-v_det_phi_x := (-t26);
-IF NOT (ABS(v_gram_z) > k.c[41]) THEN
-    IF delta_finite3(th) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
-    IF delta_finite3(th) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_a11) AND delta_finite(v_a12) AND delta_finite(v_a13) AND delta_finite(v_a21) AND delta_finite(v_a22) AND delta_finite(v_a23) AND delta_finite(v_a31) AND delta_finite(v_a32) AND delta_finite(v_a33)) THEN
+IF NOT (delta_bounded3(th)) THEN
     status := DELTA_EINVAL;
 ELSE
-    mass[0] := v_a11;
-    mass[1] := v_a12;
-    mass[2] := v_a13;
-    mass[3] := v_a21;
-    mass[4] := v_a22;
-    mass[5] := v_a23;
-    mass[6] := v_a31;
-    mass[7] := v_a32;
-    mass[8] := v_a33;
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[2]);
+    t3 := COS(th[2]);
+    t5 := SIN(th[1]);
+    t6 := COS(th[1]);
+    t4 := (k.c[11] + (t3 * k.c[13]));
+    t7 := (t6 * k.c[15]);
+    t8 := (k.c[21] - (k.c[0] * t1));
+    t9 := (k.c[11] + (t6 * k.c[13]));
+    t10 := (t8 - (t3 * k.c[15]));
+    t11 := ((t4 * (t7 - t8)) - (t9 * t10));
+    t23 := (t11 * t11);
+    t16 := (k.c[0] * (t0 - t2));
+    t14 := (k.c[0] * (t0 - t5));
+    t19 := ((t9 * t16) + (t4 * t14));
+    t13 := (t8 - t7);
+    t20 := ((t14 * t10) - (t13 * t16));
+    t24 := (((t19 * t19) + (t20 * t20)) + t23);
+    v_gram_z := (t23 * t24);
+    IF NOT (ABS(v_gram_z) > k.c[41]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t12 := (0.5 / t11);
+        t15 := (((t13 * t13) + (t9 * t9)) + (t14 * t14));
+        t17 := (((t10 * t10) + (t4 * t4)) + (t16 * t16));
+        t18 := (t12 * (-((t4 * t15) + (t9 * t17))));
+        t21 := (t12 * ((t13 * t17) - (t10 * t15)));
+        t22 := ((t19 * t18) + (t20 * t21));
+        t25 := ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - k.c[18])));
+        v_fk_disc := t25;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t26 := (delta_sign(t11) * SQRT(t25));
+            v_det_phi_x := (-t26);
+            IF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t27 := ((t22 + t26) * (1.0 / t24));
+                t28 := (t19 * t27);
+                t29 := (t18 - t28);
+                t30 := (t11 * t27);
+                t31 := ((t0 * t29) - (t1 * t30));
+                t32 := (t21 - (t20 * t27));
+                t33 := ((t4 * (t28 - t18)) - (t10 * t32));
+                t34 := ((t13 * t32) - (t9 * t29));
+                t35 := ((t11 - t33) - t34);
+                t36 := (t26 * (1.0 / t25));
+                t37 := (k.c[0] * t36);
+                t38 := (t31 * t37);
+                t39 := (t36 * (k.c[16] * (t35 * t38)));
+                t40 := ((t10 * t30) + (t16 * t29));
+                t41 := ((t14 * t29) + (t13 * t30));
+                t42 := ((t20 + t40) - t41);
+                t43 := (t36 * (k.c[16] * (t42 * t38)));
+                t44 := ((t16 * t32) - (t4 * t30));
+                t45 := ((t9 * t30) + (t14 * t32));
+                t46 := ((t19 - t44) + t45);
+                t47 := (t36 * (k.c[16] * (t46 * t38)));
+                t48 := ((t5 * ((0.8660254037844386 * (t32 - t9)) - (0.5 * (t29 - t13)))) - (t6 * (t30 + t14)));
+                t49 := (t48 * (k.c[0] * (((t33 * t39) - (t40 * t43)) + (t44 * t47))));
+                t50 := ((t2 * (((-0.5) * (t29 - t10)) - (0.8660254037844386 * (t4 + t32)))) - (t3 * (t30 + t16)));
+                t51 := (t50 * (k.c[0] * (((t34 * t39) + (t41 * t43)) - (t45 * t47))));
+                t52 := (t48 * t37);
+                t53 := (t36 * (k.c[16] * (t33 * t52)));
+                t54 := (-t40);
+                t55 := (t36 * (k.c[16] * (t54 * t52)));
+                t56 := (t36 * (k.c[16] * (t44 * t52)));
+                t57 := (t50 * (k.c[0] * (((t34 * t53) + (t41 * t55)) - (t45 * t56))));
+                t58 := (t50 * t37);
+                t59 := (-t45);
+                v_a11 := (k.c[7] + (t31 * (k.c[0] * (((t35 * t39) + (t42 * t43)) + (t46 * t47)))));
+                v_a12 := t49;
+                v_a13 := t51;
+                v_a21 := t49;
+                v_a22 := (k.c[7] + (t48 * (k.c[0] * (((t33 * t53) + (t54 * t55)) + (t44 * t56)))));
+                v_a23 := t57;
+                v_a31 := t51;
+                v_a32 := t57;
+                v_a33 := (k.c[7] + (t50 * (k.c[0] * (((t34 * (t36 * (k.c[16] * (t34 * t58)))) + (t41 * (t36 * (k.c[16] * (t41 * t58))))) + (t59 * (t36 * (k.c[16] * (t59 * t58))))))));
+                IF NOT (delta_finite(v_a11) AND delta_finite(v_a12) AND delta_finite(v_a13) AND delta_finite(v_a21) AND delta_finite(v_a22) AND delta_finite(v_a23) AND delta_finite(v_a31) AND delta_finite(v_a32) AND delta_finite(v_a33)) THEN
+                    status := DELTA_EINVAL;
+                ELSE
+                    mass[0] := v_a11;
+                    mass[1] := v_a12;
+                    mass[2] := v_a13;
+                    mass[3] := v_a21;
+                    mass[4] := v_a22;
+                    mass[5] := v_a23;
+                    mass[6] := v_a31;
+                    mass[7] := v_a32;
+                    mass[8] := v_a33;
+                END_IF
+            END_IF
+        END_IF
+    END_IF
 END_IF
 delta_s_mass_joint := status;
 END_FUNCTION
@@ -1465,79 +1440,77 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[0]);
-t1 := COS(th[0]);
-t2 := SIN(th[1]);
-t3 := COS(th[1]);
-t4 := (k.c[0] * (t0 - t2));
-t5 := (k.c[21] - (k.c[0] * t1));
-t6 := SIN(th[2]);
-t7 := COS(th[2]);
-t8 := (t5 - (t7 * k.c[15]));
-t9 := (t3 * k.c[15]);
-t10 := (t5 - t9);
-t11 := (k.c[0] * (t0 - t6));
-t12 := ((t4 * t8) - (t10 * t11));
-t13 := (k.c[11] + (t7 * k.c[13]));
-t14 := (k.c[11] + (t3 * k.c[13]));
-t15 := ((t13 * (t9 - t5)) - (t14 * t8));
-t16 := ((t14 * t11) + (t13 * t4));
-t17 := (0.5 / t15);
-t18 := (((t10 * t10) + (t14 * t14)) + (t4 * t4));
-t19 := (((t8 * t8) + (t13 * t13)) + (t11 * t11));
-t20 := (t17 * (-((t13 * t18) + (t14 * t19))));
-t21 := (t17 * ((t10 * t19) - (t8 * t18)));
-t22 := ((t16 * t20) + (t12 * t21));
-t23 := (t15 * t15);
-t24 := (((t16 * t16) + (t12 * t12)) + t23);
-t25 := ((t22 * t22) - (t24 * (((t20 * t20) + (t21 * t21)) - k.c[18])));
-t26 := (delta_sign(t15) * SQRT(t25));
-t27 := ((t22 + t26) * (1.0 / t24));
-t28 := (t15 * t27);
-t29 := (t16 * t27);
-t30 := (t20 - t29);
-t31 := ((t8 * t28) + (t11 * t30));
-t32 := ((t4 * t30) + (t10 * t28));
-t33 := (k.c[0] * (t26 * (1.0 / t25)));
-t34 := (thd[0] * (((t0 * t30) - (t1 * t28)) * t33));
-t35 := (t21 - (t12 * t27));
-t36 := (thd[1] * (((t2 * ((0.8660254037844386 * (t35 - t14)) - (0.5 * (t30 - t10)))) - (t3 * (t28 + t4))) * t33));
-t37 := (thd[2] * (((t6 * (((-0.5) * (t30 - t8)) - (0.8660254037844386 * (t13 + t35)))) - (t7 * (t28 + t11))) * t33));
-t38 := (((((t12 + t31) - t32) * t34) - (t31 * t36)) + (t32 * t37));
-t39 := ((t11 * t35) - (t13 * t28));
-t40 := ((t14 * t28) + (t4 * t35));
-t41 := (((((t16 - t39) + t40) * t34) + (t39 * t36)) - (t40 * t37));
-t42 := ((t13 * (t29 - t20)) - (t8 * t35));
-t43 := ((t10 * t35) - (t14 * t30));
-t44 := (((((t15 - t42) - t43) * t34) + (t42 * t36)) + (t43 * t37));
-v_kinetic := (((((thd[0] * thd[0]) + (thd[1] * thd[1])) + (thd[2] * thd[2])) * k.c[32]) + (k.c[33] * (((t38 * t38) + (t41 * t41)) + (t44 * t44))));
-v_potential := (k.c[31] * ((k.c[16] * ((k.c[23] * t0) - t28)) - (((t0 + t2) + t6) * k.c[34])));
-v_gram_z := (t23 * t24);
-v_fk_disc := t25;
-v_det_phi_x := (-t26);
-IF NOT (ABS(v_gram_z) > k.c[41]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_kinetic) AND delta_finite(v_potential)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    energy[0] := v_kinetic;
-    energy[1] := v_potential;
+    t0 := SIN(th[0]);
+    t1 := COS(th[0]);
+    t2 := SIN(th[1]);
+    t3 := COS(th[1]);
+    t6 := SIN(th[2]);
+    t7 := COS(th[2]);
+    t13 := (k.c[11] + (t7 * k.c[13]));
+    t9 := (t3 * k.c[15]);
+    t5 := (k.c[21] - (k.c[0] * t1));
+    t14 := (k.c[11] + (t3 * k.c[13]));
+    t8 := (t5 - (t7 * k.c[15]));
+    t15 := ((t13 * (t9 - t5)) - (t14 * t8));
+    t23 := (t15 * t15);
+    t11 := (k.c[0] * (t0 - t6));
+    t4 := (k.c[0] * (t0 - t2));
+    t16 := ((t14 * t11) + (t13 * t4));
+    t10 := (t5 - t9);
+    t12 := ((t4 * t8) - (t10 * t11));
+    t24 := (((t16 * t16) + (t12 * t12)) + t23);
+    v_gram_z := (t23 * t24);
+    IF NOT (ABS(v_gram_z) > k.c[41]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t17 := (0.5 / t15);
+        t18 := (((t10 * t10) + (t14 * t14)) + (t4 * t4));
+        t19 := (((t8 * t8) + (t13 * t13)) + (t11 * t11));
+        t20 := (t17 * (-((t13 * t18) + (t14 * t19))));
+        t21 := (t17 * ((t10 * t19) - (t8 * t18)));
+        t22 := ((t16 * t20) + (t12 * t21));
+        t25 := ((t22 * t22) - (t24 * (((t20 * t20) + (t21 * t21)) - k.c[18])));
+        v_fk_disc := t25;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t26 := (delta_sign(t15) * SQRT(t25));
+            v_det_phi_x := (-t26);
+            IF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t27 := ((t22 + t26) * (1.0 / t24));
+                t28 := (t15 * t27);
+                t29 := (t16 * t27);
+                t30 := (t20 - t29);
+                t31 := ((t8 * t28) + (t11 * t30));
+                t32 := ((t4 * t30) + (t10 * t28));
+                t33 := (k.c[0] * (t26 * (1.0 / t25)));
+                t34 := (thd[0] * (((t0 * t30) - (t1 * t28)) * t33));
+                t35 := (t21 - (t12 * t27));
+                t36 := (thd[1] * (((t2 * ((0.8660254037844386 * (t35 - t14)) - (0.5 * (t30 - t10)))) - (t3 * (t28 + t4))) * t33));
+                t37 := (thd[2] * (((t6 * (((-0.5) * (t30 - t8)) - (0.8660254037844386 * (t13 + t35)))) - (t7 * (t28 + t11))) * t33));
+                t38 := (((((t12 + t31) - t32) * t34) - (t31 * t36)) + (t32 * t37));
+                t39 := ((t11 * t35) - (t13 * t28));
+                t40 := ((t14 * t28) + (t4 * t35));
+                t41 := (((((t16 - t39) + t40) * t34) + (t39 * t36)) - (t40 * t37));
+                t42 := ((t13 * (t29 - t20)) - (t8 * t35));
+                t43 := ((t10 * t35) - (t14 * t30));
+                t44 := (((((t15 - t42) - t43) * t34) + (t42 * t36)) + (t43 * t37));
+                v_kinetic := (((((thd[0] * thd[0]) + (thd[1] * thd[1])) + (thd[2] * thd[2])) * k.c[32]) + (k.c[33] * (((t38 * t38) + (t41 * t41)) + (t44 * t44))));
+                v_potential := (k.c[31] * ((k.c[16] * ((k.c[23] * t0) - t28)) - (((t0 + t2) + t6) * k.c[34])));
+                IF NOT (delta_finite(v_kinetic) AND delta_finite(v_potential)) THEN
+                    status := DELTA_EINVAL;
+                ELSE
+                    energy[0] := v_kinetic;
+                    energy[1] := v_potential;
+                END_IF
+            END_IF
+        END_IF
+    END_IF
 END_IF
 delta_s_energy_joint := status;
 END_FUNCTION
@@ -1577,209 +1550,207 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-t0 := SIN(th[2]);
-t1 := COS(th[2]);
-t2 := (k.c[11] + (t1 * k.c[13]));
-t3 := SIN(th[1]);
-t4 := COS(th[1]);
-t5 := (t4 * k.c[15]);
-t6 := SIN(th[0]);
-t7 := COS(th[0]);
-t8 := (k.c[21] - (k.c[0] * t7));
-t9 := (k.c[11] + (t4 * k.c[13]));
-t10 := (t8 - (t1 * k.c[15]));
-t11 := ((t2 * (t5 - t8)) - (t9 * t10));
-t12 := (k.c[0] * (t6 - t0));
-t13 := (k.c[0] * (t6 - t3));
-t14 := ((t9 * t12) + (t2 * t13));
-t15 := (0.5 / t11);
-t16 := (t8 - t5);
-t17 := (((t16 * t16) + (t9 * t9)) + (t13 * t13));
-t18 := (((t10 * t10) + (t2 * t2)) + (t12 * t12));
-t19 := (t15 * (-((t2 * t17) + (t9 * t18))));
-t20 := ((t13 * t10) - (t16 * t12));
-t21 := (t15 * ((t16 * t18) - (t10 * t17)));
-t22 := ((t14 * t19) + (t20 * t21));
-t23 := (t11 * t11);
-t24 := (((t14 * t14) + (t20 * t20)) + t23);
-t25 := ((t22 * t22) - (t24 * (((t19 * t19) + (t21 * t21)) - k.c[18])));
-t26 := (delta_sign(t11) * SQRT(t25));
-t27 := ((t22 + t26) * (1.0 / t24));
-t28 := (t14 * t27);
-t29 := (t21 - (t20 * t27));
-t30 := ((t2 * (t28 - t19)) - (t10 * t29));
-t31 := (t19 - t28);
-t32 := ((t16 * t29) - (t9 * t31));
-t33 := ((t11 - t30) - t32);
-t34 := (t11 * t27);
-t35 := ((t6 * t31) - (t7 * t34));
-t36 := (t26 * (1.0 / t25));
-t37 := (k.c[0] * t36);
-t38 := (t35 * t37);
-t39 := (t33 * t38);
-t40 := ((t10 * t34) + (t12 * t31));
-t41 := ((t13 * t31) + (t16 * t34));
-t42 := ((t20 + t40) - t41);
-t43 := (thd[0] * t38);
-t44 := ((0.8660254037844386 * (t29 - t9)) - (0.5 * (t31 - t16)));
-t45 := (t34 + t13);
-t46 := ((t3 * t44) - (t4 * t45));
-t47 := (t46 * t37);
-t48 := (thd[1] * t47);
-t49 := (((-0.5) * (t31 - t10)) - (0.8660254037844386 * (t2 + t29)));
-t50 := (t34 + t12);
-t51 := ((t0 * t49) - (t1 * t50));
-t52 := (t51 * t37);
-t53 := (thd[2] * t52);
-t54 := (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-t55 := ((t12 * t29) - (t2 * t34));
-t56 := ((t9 * t34) + (t13 * t29));
-t57 := ((t14 - t55) + t56);
-t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-t59 := (((t33 * t43) + (t30 * t48)) + (t32 * t53));
-t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t7 * t59) + (t6 * t58))) + (thd[0] * ((k.c[0] + (t7 * t31)) + (t6 * t34))))) + (thdd[0] * t35))));
-t62 := (0.8660254037844386 * t54);
-t63 := (0.5 * t58);
-t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t4 * t59) + (t3 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t4 * t44)) + (t3 * t45))))) + (thdd[1] * t46))));
-t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t1 * t59) - (t0 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t1 * t49)) + (t0 * t50))))) + (thdd[2] * t51))));
-t66 := (t36 * (((t33 * t61) + (t30 * t64)) + (t32 * t65)));
-t67 := (t36 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
-t68 := (t36 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
-t69 := ((k.c[31] * t39) + (0.5 * (2.0 * (((t66 * t39) + (t67 * (t42 * t38))) + (t68 * (t57 * t38))))));
-t70 := (t7 * k.c[36]);
-t71 := (t30 * t47);
-t72 := ((k.c[31] * t71) + (0.5 * (2.0 * (((t66 * t71) + (t67 * ((-t40) * t47))) + (t68 * (t55 * t47))))));
-t73 := (t4 * k.c[36]);
-t74 := (t32 * t52);
-t75 := ((k.c[31] * t74) + (0.5 * (2.0 * (((t66 * t74) + (t67 * (t41 * t52))) + (-(t68 * (t56 * t52)))))));
-t76 := (t1 * k.c[36]);
-v_y1_1 := t69;
-v_y1_2 := t69;
-v_y1_3 := ((thdd[0] * k.c[35]) - t70);
-v_y1_4 := 0.0;
-v_y1_5 := 0.0;
-v_y1_6 := 0.0;
-v_y1_7 := 0.0;
-v_y1_8 := (((thdd[0] * k.c[37]) - t70) + (1.5 * t69));
-v_y1_9 := 0.0;
-v_y1_10 := 0.0;
-v_y1_11 := 0.0;
-v_y1_12 := thd[0];
-v_y1_13 := 0.0;
-v_y1_14 := 0.0;
-v_y1_15 := delta_sign(thd[0]);
-v_y1_16 := 0.0;
-v_y1_17 := 0.0;
-v_y2_1 := t72;
-v_y2_2 := t72;
-v_y2_3 := ((thdd[1] * k.c[35]) - t73);
-v_y2_4 := 0.0;
-v_y2_5 := 0.0;
-v_y2_6 := 0.0;
-v_y2_7 := 0.0;
-v_y2_8 := (((thdd[1] * k.c[37]) - t73) + (1.5 * t72));
-v_y2_9 := 0.0;
-v_y2_10 := 0.0;
-v_y2_11 := 0.0;
-v_y2_12 := 0.0;
-v_y2_13 := thd[1];
-v_y2_14 := 0.0;
-v_y2_15 := 0.0;
-v_y2_16 := delta_sign(thd[1]);
-v_y2_17 := 0.0;
-v_y3_1 := t75;
-v_y3_2 := t75;
-v_y3_3 := ((thdd[2] * k.c[35]) - t76);
-v_y3_4 := 0.0;
-v_y3_5 := 0.0;
-v_y3_6 := 0.0;
-v_y3_7 := 0.0;
-v_y3_8 := (((thdd[2] * k.c[37]) - t76) + (1.5 * t75));
-v_y3_9 := 0.0;
-v_y3_10 := 0.0;
-v_y3_11 := 0.0;
-v_y3_12 := 0.0;
-v_y3_13 := 0.0;
-v_y3_14 := thd[2];
-v_y3_15 := 0.0;
-v_y3_16 := 0.0;
-v_y3_17 := delta_sign(thd[2]);
-v_gram_z := (t23 * t24);
-v_fk_disc := t25;
-v_det_phi_x := (-t26);
-IF NOT (ABS(v_gram_z) > k.c[41]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (v_fk_disc >= 0.0) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_EUNREACHABLE;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
-    IF delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-        status := DELTA_ESINGULAR;
-    ELSE
-        status := DELTA_EINVAL;
-    END_IF
-ELSIF NOT (delta_finite(v_y1_1) AND delta_finite(v_y1_2) AND delta_finite(v_y1_3) AND delta_finite(v_y1_4) AND delta_finite(v_y1_5) AND delta_finite(v_y1_6) AND delta_finite(v_y1_7) AND delta_finite(v_y1_8) AND delta_finite(v_y1_9) AND delta_finite(v_y1_10) AND delta_finite(v_y1_11) AND delta_finite(v_y1_12) AND delta_finite(v_y1_13) AND delta_finite(v_y1_14) AND delta_finite(v_y1_15) AND delta_finite(v_y1_16) AND delta_finite(v_y1_17) AND delta_finite(v_y2_1) AND delta_finite(v_y2_2) AND delta_finite(v_y2_3) AND delta_finite(v_y2_4) AND delta_finite(v_y2_5) AND delta_finite(v_y2_6) AND delta_finite(v_y2_7) AND delta_finite(v_y2_8) AND delta_finite(v_y2_9) AND delta_finite(v_y2_10) AND delta_finite(v_y2_11) AND delta_finite(v_y2_12) AND delta_finite(v_y2_13) AND delta_finite(v_y2_14) AND delta_finite(v_y2_15) AND delta_finite(v_y2_16) AND delta_finite(v_y2_17) AND delta_finite(v_y3_1) AND delta_finite(v_y3_2) AND delta_finite(v_y3_3) AND delta_finite(v_y3_4) AND delta_finite(v_y3_5) AND delta_finite(v_y3_6) AND delta_finite(v_y3_7) AND delta_finite(v_y3_8) AND delta_finite(v_y3_9) AND delta_finite(v_y3_10) AND delta_finite(v_y3_11) AND delta_finite(v_y3_12) AND delta_finite(v_y3_13) AND delta_finite(v_y3_14) AND delta_finite(v_y3_15) AND delta_finite(v_y3_16) AND delta_finite(v_y3_17)) THEN
+IF NOT (delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    Y[0] := v_y1_1;
-    Y[1] := v_y1_2;
-    Y[2] := v_y1_3;
-    Y[3] := v_y1_4;
-    Y[4] := v_y1_5;
-    Y[5] := v_y1_6;
-    Y[6] := v_y1_7;
-    Y[7] := v_y1_8;
-    Y[8] := v_y1_9;
-    Y[9] := v_y1_10;
-    Y[10] := v_y1_11;
-    Y[11] := v_y1_12;
-    Y[12] := v_y1_13;
-    Y[13] := v_y1_14;
-    Y[14] := v_y1_15;
-    Y[15] := v_y1_16;
-    Y[16] := v_y1_17;
-    Y[17] := v_y2_1;
-    Y[18] := v_y2_2;
-    Y[19] := v_y2_3;
-    Y[20] := v_y2_4;
-    Y[21] := v_y2_5;
-    Y[22] := v_y2_6;
-    Y[23] := v_y2_7;
-    Y[24] := v_y2_8;
-    Y[25] := v_y2_9;
-    Y[26] := v_y2_10;
-    Y[27] := v_y2_11;
-    Y[28] := v_y2_12;
-    Y[29] := v_y2_13;
-    Y[30] := v_y2_14;
-    Y[31] := v_y2_15;
-    Y[32] := v_y2_16;
-    Y[33] := v_y2_17;
-    Y[34] := v_y3_1;
-    Y[35] := v_y3_2;
-    Y[36] := v_y3_3;
-    Y[37] := v_y3_4;
-    Y[38] := v_y3_5;
-    Y[39] := v_y3_6;
-    Y[40] := v_y3_7;
-    Y[41] := v_y3_8;
-    Y[42] := v_y3_9;
-    Y[43] := v_y3_10;
-    Y[44] := v_y3_11;
-    Y[45] := v_y3_12;
-    Y[46] := v_y3_13;
-    Y[47] := v_y3_14;
-    Y[48] := v_y3_15;
-    Y[49] := v_y3_16;
-    Y[50] := v_y3_17;
+    t0 := SIN(th[2]);
+    t1 := COS(th[2]);
+    t3 := SIN(th[1]);
+    t4 := COS(th[1]);
+    t6 := SIN(th[0]);
+    t7 := COS(th[0]);
+    t2 := (k.c[11] + (t1 * k.c[13]));
+    t5 := (t4 * k.c[15]);
+    t8 := (k.c[21] - (k.c[0] * t7));
+    t9 := (k.c[11] + (t4 * k.c[13]));
+    t10 := (t8 - (t1 * k.c[15]));
+    t11 := ((t2 * (t5 - t8)) - (t9 * t10));
+    t23 := (t11 * t11);
+    t12 := (k.c[0] * (t6 - t0));
+    t13 := (k.c[0] * (t6 - t3));
+    t14 := ((t9 * t12) + (t2 * t13));
+    t16 := (t8 - t5);
+    t20 := ((t13 * t10) - (t16 * t12));
+    t24 := (((t14 * t14) + (t20 * t20)) + t23);
+    v_gram_z := (t23 * t24);
+    IF NOT (ABS(v_gram_z) > k.c[41]) THEN
+        status := DELTA_ESINGULAR;
+    ELSE
+        t15 := (0.5 / t11);
+        t17 := (((t16 * t16) + (t9 * t9)) + (t13 * t13));
+        t18 := (((t10 * t10) + (t2 * t2)) + (t12 * t12));
+        t19 := (t15 * (-((t2 * t17) + (t9 * t18))));
+        t21 := (t15 * ((t16 * t18) - (t10 * t17)));
+        t22 := ((t14 * t19) + (t20 * t21));
+        t25 := ((t22 * t22) - (t24 * (((t19 * t19) + (t21 * t21)) - k.c[18])));
+        v_fk_disc := t25;
+        IF NOT (v_fk_disc >= 0.0) THEN
+            status := DELTA_EUNREACHABLE;
+        ELSE
+            t26 := (delta_sign(t11) * SQRT(t25));
+            v_det_phi_x := (-t26);
+            IF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
+                status := DELTA_ESINGULAR;
+            ELSE
+                t27 := ((t22 + t26) * (1.0 / t24));
+                t28 := (t14 * t27);
+                t29 := (t21 - (t20 * t27));
+                t30 := ((t2 * (t28 - t19)) - (t10 * t29));
+                t31 := (t19 - t28);
+                t32 := ((t16 * t29) - (t9 * t31));
+                t33 := ((t11 - t30) - t32);
+                t34 := (t11 * t27);
+                t35 := ((t6 * t31) - (t7 * t34));
+                t36 := (t26 * (1.0 / t25));
+                t37 := (k.c[0] * t36);
+                t38 := (t35 * t37);
+                t39 := (t33 * t38);
+                t40 := ((t10 * t34) + (t12 * t31));
+                t41 := ((t13 * t31) + (t16 * t34));
+                t42 := ((t20 + t40) - t41);
+                t43 := (thd[0] * t38);
+                t44 := ((0.8660254037844386 * (t29 - t9)) - (0.5 * (t31 - t16)));
+                t45 := (t34 + t13);
+                t46 := ((t3 * t44) - (t4 * t45));
+                t47 := (t46 * t37);
+                t48 := (thd[1] * t47);
+                t49 := (((-0.5) * (t31 - t10)) - (0.8660254037844386 * (t2 + t29)));
+                t50 := (t34 + t12);
+                t51 := ((t0 * t49) - (t1 * t50));
+                t52 := (t51 * t37);
+                t53 := (thd[2] * t52);
+                t54 := (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+                t55 := ((t12 * t29) - (t2 * t34));
+                t56 := ((t9 * t34) + (t13 * t29));
+                t57 := ((t14 - t55) + t56);
+                t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+                t59 := (((t33 * t43) + (t30 * t48)) + (t32 * t53));
+                t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+                t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t7 * t59) + (t6 * t58))) + (thd[0] * ((k.c[0] + (t7 * t31)) + (t6 * t34))))) + (thdd[0] * t35))));
+                t62 := (0.8660254037844386 * t54);
+                t63 := (0.5 * t58);
+                t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t4 * t59) + (t3 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t4 * t44)) + (t3 * t45))))) + (thdd[1] * t46))));
+                t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t1 * t59) - (t0 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t1 * t49)) + (t0 * t50))))) + (thdd[2] * t51))));
+                t66 := (t36 * (((t33 * t61) + (t30 * t64)) + (t32 * t65)));
+                t67 := (t36 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
+                t68 := (t36 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
+                t69 := ((k.c[31] * t39) + (0.5 * (2.0 * (((t66 * t39) + (t67 * (t42 * t38))) + (t68 * (t57 * t38))))));
+                t70 := (t7 * k.c[36]);
+                t71 := (t30 * t47);
+                t72 := ((k.c[31] * t71) + (0.5 * (2.0 * (((t66 * t71) + (t67 * ((-t40) * t47))) + (t68 * (t55 * t47))))));
+                t73 := (t4 * k.c[36]);
+                t74 := (t32 * t52);
+                t75 := ((k.c[31] * t74) + (0.5 * (2.0 * (((t66 * t74) + (t67 * (t41 * t52))) + (-(t68 * (t56 * t52)))))));
+                t76 := (t1 * k.c[36]);
+                v_y1_1 := t69;
+                v_y1_2 := t69;
+                v_y1_3 := ((thdd[0] * k.c[35]) - t70);
+                v_y1_4 := 0.0;
+                v_y1_5 := 0.0;
+                v_y1_6 := 0.0;
+                v_y1_7 := 0.0;
+                v_y1_8 := (((thdd[0] * k.c[37]) - t70) + (1.5 * t69));
+                v_y1_9 := 0.0;
+                v_y1_10 := 0.0;
+                v_y1_11 := 0.0;
+                v_y1_12 := thd[0];
+                v_y1_13 := 0.0;
+                v_y1_14 := 0.0;
+                v_y1_15 := delta_sign(thd[0]);
+                v_y1_16 := 0.0;
+                v_y1_17 := 0.0;
+                v_y2_1 := t72;
+                v_y2_2 := t72;
+                v_y2_3 := ((thdd[1] * k.c[35]) - t73);
+                v_y2_4 := 0.0;
+                v_y2_5 := 0.0;
+                v_y2_6 := 0.0;
+                v_y2_7 := 0.0;
+                v_y2_8 := (((thdd[1] * k.c[37]) - t73) + (1.5 * t72));
+                v_y2_9 := 0.0;
+                v_y2_10 := 0.0;
+                v_y2_11 := 0.0;
+                v_y2_12 := 0.0;
+                v_y2_13 := thd[1];
+                v_y2_14 := 0.0;
+                v_y2_15 := 0.0;
+                v_y2_16 := delta_sign(thd[1]);
+                v_y2_17 := 0.0;
+                v_y3_1 := t75;
+                v_y3_2 := t75;
+                v_y3_3 := ((thdd[2] * k.c[35]) - t76);
+                v_y3_4 := 0.0;
+                v_y3_5 := 0.0;
+                v_y3_6 := 0.0;
+                v_y3_7 := 0.0;
+                v_y3_8 := (((thdd[2] * k.c[37]) - t76) + (1.5 * t75));
+                v_y3_9 := 0.0;
+                v_y3_10 := 0.0;
+                v_y3_11 := 0.0;
+                v_y3_12 := 0.0;
+                v_y3_13 := 0.0;
+                v_y3_14 := thd[2];
+                v_y3_15 := 0.0;
+                v_y3_16 := 0.0;
+                v_y3_17 := delta_sign(thd[2]);
+                IF NOT (delta_finite(v_y1_1) AND delta_finite(v_y1_2) AND delta_finite(v_y1_3) AND delta_finite(v_y1_4) AND delta_finite(v_y1_5) AND delta_finite(v_y1_6) AND delta_finite(v_y1_7) AND delta_finite(v_y1_8) AND delta_finite(v_y1_9) AND delta_finite(v_y1_10) AND delta_finite(v_y1_11) AND delta_finite(v_y1_12) AND delta_finite(v_y1_13) AND delta_finite(v_y1_14) AND delta_finite(v_y1_15) AND delta_finite(v_y1_16) AND delta_finite(v_y1_17) AND delta_finite(v_y2_1) AND delta_finite(v_y2_2) AND delta_finite(v_y2_3) AND delta_finite(v_y2_4) AND delta_finite(v_y2_5) AND delta_finite(v_y2_6) AND delta_finite(v_y2_7) AND delta_finite(v_y2_8) AND delta_finite(v_y2_9) AND delta_finite(v_y2_10) AND delta_finite(v_y2_11) AND delta_finite(v_y2_12) AND delta_finite(v_y2_13) AND delta_finite(v_y2_14) AND delta_finite(v_y2_15) AND delta_finite(v_y2_16) AND delta_finite(v_y2_17) AND delta_finite(v_y3_1) AND delta_finite(v_y3_2) AND delta_finite(v_y3_3) AND delta_finite(v_y3_4) AND delta_finite(v_y3_5) AND delta_finite(v_y3_6) AND delta_finite(v_y3_7) AND delta_finite(v_y3_8) AND delta_finite(v_y3_9) AND delta_finite(v_y3_10) AND delta_finite(v_y3_11) AND delta_finite(v_y3_12) AND delta_finite(v_y3_13) AND delta_finite(v_y3_14) AND delta_finite(v_y3_15) AND delta_finite(v_y3_16) AND delta_finite(v_y3_17)) THEN
+                    status := DELTA_EINVAL;
+                ELSE
+                    Y[0] := v_y1_1;
+                    Y[1] := v_y1_2;
+                    Y[2] := v_y1_3;
+                    Y[3] := v_y1_4;
+                    Y[4] := v_y1_5;
+                    Y[5] := v_y1_6;
+                    Y[6] := v_y1_7;
+                    Y[7] := v_y1_8;
+                    Y[8] := v_y1_9;
+                    Y[9] := v_y1_10;
+                    Y[10] := v_y1_11;
+                    Y[11] := v_y1_12;
+                    Y[12] := v_y1_13;
+                    Y[13] := v_y1_14;
+                    Y[14] := v_y1_15;
+                    Y[15] := v_y1_16;
+                    Y[16] := v_y1_17;
+                    Y[17] := v_y2_1;
+                    Y[18] := v_y2_2;
+                    Y[19] := v_y2_3;
+                    Y[20] := v_y2_4;
+                    Y[21] := v_y2_5;
+                    Y[22] := v_y2_6;
+                    Y[23] := v_y2_7;
+                    Y[24] := v_y2_8;
+                    Y[25] := v_y2_9;
+                    Y[26] := v_y2_10;
+                    Y[27] := v_y2_11;
+                    Y[28] := v_y2_12;
+                    Y[29] := v_y2_13;
+                    Y[30] := v_y2_14;
+                    Y[31] := v_y2_15;
+                    Y[32] := v_y2_16;
+                    Y[33] := v_y2_17;
+                    Y[34] := v_y3_1;
+                    Y[35] := v_y3_2;
+                    Y[36] := v_y3_3;
+                    Y[37] := v_y3_4;
+                    Y[38] := v_y3_5;
+                    Y[39] := v_y3_6;
+                    Y[40] := v_y3_7;
+                    Y[41] := v_y3_8;
+                    Y[42] := v_y3_9;
+                    Y[43] := v_y3_10;
+                    Y[44] := v_y3_11;
+                    Y[45] := v_y3_12;
+                    Y[46] := v_y3_13;
+                    Y[47] := v_y3_14;
+                    Y[48] := v_y3_15;
+                    Y[49] := v_y3_16;
+                    Y[50] := v_y3_17;
+                END_IF
+            END_IF
+        END_IF
+    END_IF
 END_IF
 delta_s_regressor_joint := status;
 END_FUNCTION
@@ -1817,185 +1788,178 @@ VAR
     status : INT;
 END_VAR
 status := DELTA_OK;
-IF NOT (delta_finite(xd[0]) AND delta_finite(xd[1]) AND delta_finite(xd[2])) THEN
+IF NOT (delta_bounded3(x) AND delta_bounded3(xd) AND delta_bounded3(xdd) AND delta_bounded3(th) AND delta_bounded3(thd) AND delta_bounded3(thdd)) THEN
     status := DELTA_EINVAL;
 ELSE
-    t0 := (xdd[0] * 2.0);
     t1 := SIN(th[1]);
     t2 := COS(th[1]);
-    t3 := (x[1] + (k.c[12] - (t2 * k.c[13])));
     t4 := SIN(th[2]);
     t5 := COS(th[2]);
-    t6 := (x[2] + (t4 * k.c[0]));
-    t7 := (x[2] + (t1 * k.c[0]));
-    t8 := (x[1] + (k.c[11] + (t5 * k.c[13])));
-    t9 := ((t3 * t6) - (t7 * t8));
     t10 := SIN(th[0]);
     t11 := COS(th[0]);
     t12 := (x[0] + (k.c[9] - (t11 * k.c[0])));
-    t13 := (x[0] + (k.c[14] + (t5 * k.c[15])));
-    t14 := (x[0] + (k.c[14] + (t2 * k.c[15])));
-    t15 := ((t7 * t13) - (t14 * t6));
     t16 := (x[2] + (t10 * k.c[0]));
-    t17 := ((t14 * t8) - (t3 * t13));
-    t18 := (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
-    t19 := (1.0 / t18);
-    t20 := (((t10 * (k.c[10] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t11))) * t19);
-    t21 := (xdd[1] * 2.0);
-    t22 := (xdd[2] * 2.0);
-    t23 := (t17 * t20);
-    t24 := ((0.5 * (((-(t0 * (t9 * t20))) - (t21 * (t15 * t20))) - (t22 * t23))) - (k.c[31] * t23));
-    t25 := (t11 * k.c[36]);
-    t26 := (k.c[38] + (x[0] * k.c[15]));
-    t27 := (x[1] * k.c[13]);
-    t28 := (t19 * ((t1 * (t26 - t27)) - (k.c[0] * (x[2] * t2))));
-    t29 := (((x[1] * t13) - (t12 * t8)) * t28);
-    t30 := ((k.c[31] * t29) + (0.5 * (((t0 * (((t16 * t8) - (x[1] * t6)) * t28)) + (t21 * (((t12 * t6) - (t16 * t13)) * t28))) + (t22 * t29))));
-    t31 := (t2 * k.c[36]);
-    t32 := (t19 * ((t4 * (t27 + t26)) - (k.c[0] * (x[2] * t5))));
-    t33 := (((t12 * t3) - (x[1] * t14)) * t32);
-    t34 := ((k.c[31] * t33) + (0.5 * (((t0 * (((x[1] * t7) - (t16 * t3)) * t32)) + (t21 * (((t16 * t14) - (t12 * t7)) * t32))) + (t22 * t33))));
-    t35 := (t5 * k.c[36]);
-    v_y1_1 := t24;
-    v_y1_2 := t24;
-    v_y1_3 := ((thdd[0] * k.c[35]) - t25);
-    v_y1_4 := 0.0;
-    v_y1_5 := 0.0;
-    v_y1_6 := 0.0;
-    v_y1_7 := 0.0;
-    v_y1_8 := (((thdd[0] * k.c[37]) - t25) + (1.5 * t24));
-    v_y1_9 := 0.0;
-    v_y1_10 := 0.0;
-    v_y1_11 := 0.0;
-    v_y1_12 := thd[0];
-    v_y1_13 := 0.0;
-    v_y1_14 := 0.0;
-    v_y1_15 := delta_sign(thd[0]);
-    v_y1_16 := 0.0;
-    v_y1_17 := 0.0;
-    v_y2_1 := t30;
-    v_y2_2 := t30;
-    v_y2_3 := ((thdd[1] * k.c[35]) - t31);
-    v_y2_4 := 0.0;
-    v_y2_5 := 0.0;
-    v_y2_6 := 0.0;
-    v_y2_7 := 0.0;
-    v_y2_8 := (((thdd[1] * k.c[37]) - t31) + (1.5 * t30));
-    v_y2_9 := 0.0;
-    v_y2_10 := 0.0;
-    v_y2_11 := 0.0;
-    v_y2_12 := 0.0;
-    v_y2_13 := thd[1];
-    v_y2_14 := 0.0;
-    v_y2_15 := 0.0;
-    v_y2_16 := delta_sign(thd[1]);
-    v_y2_17 := 0.0;
-    v_y3_1 := t34;
-    v_y3_2 := t34;
-    v_y3_3 := ((thdd[2] * k.c[35]) - t35);
-    v_y3_4 := 0.0;
-    v_y3_5 := 0.0;
-    v_y3_6 := 0.0;
-    v_y3_7 := 0.0;
-    v_y3_8 := (((thdd[2] * k.c[37]) - t35) + (1.5 * t34));
-    v_y3_9 := 0.0;
-    v_y3_10 := 0.0;
-    v_y3_11 := 0.0;
-    v_y3_12 := 0.0;
-    v_y3_13 := 0.0;
-    v_y3_14 := thd[2];
-    v_y3_15 := 0.0;
-    v_y3_16 := 0.0;
-    v_y3_17 := delta_sign(thd[2]);
     v_f1 := ((((x[1] * x[1]) + (t12 * t12)) + (t16 * t16)) - k.c[18]);
-    v_f2 := ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k.c[18]);
-    v_f3 := ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k.c[18]);
-    v_det_phi_x := t18;
     IF NOT (ABS(v_f1) <= k.c[39]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_f2) <= k.c[39]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_f3) <= k.c[39]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_EINCONSISTENT;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
-        IF delta_finite3(x) AND delta_finite3(xd) AND delta_finite3(xdd) AND delta_finite3(th) AND delta_finite3(thd) AND delta_finite3(thdd) THEN
-            status := DELTA_ESINGULAR;
-        ELSE
-            status := DELTA_EINVAL;
-        END_IF
-    ELSIF NOT (delta_finite(v_y1_1) AND delta_finite(v_y1_2) AND delta_finite(v_y1_3) AND delta_finite(v_y1_4) AND delta_finite(v_y1_5) AND delta_finite(v_y1_6) AND delta_finite(v_y1_7) AND delta_finite(v_y1_8) AND delta_finite(v_y1_9) AND delta_finite(v_y1_10) AND delta_finite(v_y1_11) AND delta_finite(v_y1_12) AND delta_finite(v_y1_13) AND delta_finite(v_y1_14) AND delta_finite(v_y1_15) AND delta_finite(v_y1_16) AND delta_finite(v_y1_17) AND delta_finite(v_y2_1) AND delta_finite(v_y2_2) AND delta_finite(v_y2_3) AND delta_finite(v_y2_4) AND delta_finite(v_y2_5) AND delta_finite(v_y2_6) AND delta_finite(v_y2_7) AND delta_finite(v_y2_8) AND delta_finite(v_y2_9) AND delta_finite(v_y2_10) AND delta_finite(v_y2_11) AND delta_finite(v_y2_12) AND delta_finite(v_y2_13) AND delta_finite(v_y2_14) AND delta_finite(v_y2_15) AND delta_finite(v_y2_16) AND delta_finite(v_y2_17) AND delta_finite(v_y3_1) AND delta_finite(v_y3_2) AND delta_finite(v_y3_3) AND delta_finite(v_y3_4) AND delta_finite(v_y3_5) AND delta_finite(v_y3_6) AND delta_finite(v_y3_7) AND delta_finite(v_y3_8) AND delta_finite(v_y3_9) AND delta_finite(v_y3_10) AND delta_finite(v_y3_11) AND delta_finite(v_y3_12) AND delta_finite(v_y3_13) AND delta_finite(v_y3_14) AND delta_finite(v_y3_15) AND delta_finite(v_y3_16) AND delta_finite(v_y3_17)) THEN
-        status := DELTA_EINVAL;
+        status := DELTA_EINCONSISTENT;
     ELSE
-        Y[0] := v_y1_1;
-        Y[1] := v_y1_2;
-        Y[2] := v_y1_3;
-        Y[3] := v_y1_4;
-        Y[4] := v_y1_5;
-        Y[5] := v_y1_6;
-        Y[6] := v_y1_7;
-        Y[7] := v_y1_8;
-        Y[8] := v_y1_9;
-        Y[9] := v_y1_10;
-        Y[10] := v_y1_11;
-        Y[11] := v_y1_12;
-        Y[12] := v_y1_13;
-        Y[13] := v_y1_14;
-        Y[14] := v_y1_15;
-        Y[15] := v_y1_16;
-        Y[16] := v_y1_17;
-        Y[17] := v_y2_1;
-        Y[18] := v_y2_2;
-        Y[19] := v_y2_3;
-        Y[20] := v_y2_4;
-        Y[21] := v_y2_5;
-        Y[22] := v_y2_6;
-        Y[23] := v_y2_7;
-        Y[24] := v_y2_8;
-        Y[25] := v_y2_9;
-        Y[26] := v_y2_10;
-        Y[27] := v_y2_11;
-        Y[28] := v_y2_12;
-        Y[29] := v_y2_13;
-        Y[30] := v_y2_14;
-        Y[31] := v_y2_15;
-        Y[32] := v_y2_16;
-        Y[33] := v_y2_17;
-        Y[34] := v_y3_1;
-        Y[35] := v_y3_2;
-        Y[36] := v_y3_3;
-        Y[37] := v_y3_4;
-        Y[38] := v_y3_5;
-        Y[39] := v_y3_6;
-        Y[40] := v_y3_7;
-        Y[41] := v_y3_8;
-        Y[42] := v_y3_9;
-        Y[43] := v_y3_10;
-        Y[44] := v_y3_11;
-        Y[45] := v_y3_12;
-        Y[46] := v_y3_13;
-        Y[47] := v_y3_14;
-        Y[48] := v_y3_15;
-        Y[49] := v_y3_16;
-        Y[50] := v_y3_17;
+        t14 := (x[0] + (k.c[14] + (t2 * k.c[15])));
+        t3 := (x[1] + (k.c[12] - (t2 * k.c[13])));
+        t7 := (x[2] + (t1 * k.c[0]));
+        v_f2 := ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k.c[18]);
+        IF NOT (ABS(v_f2) <= k.c[39]) THEN
+            status := DELTA_EINCONSISTENT;
+        ELSE
+            t13 := (x[0] + (k.c[14] + (t5 * k.c[15])));
+            t8 := (x[1] + (k.c[11] + (t5 * k.c[13])));
+            t6 := (x[2] + (t4 * k.c[0]));
+            v_f3 := ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k.c[18]);
+            IF NOT (ABS(v_f3) <= k.c[39]) THEN
+                status := DELTA_EINCONSISTENT;
+            ELSE
+                t9 := ((t3 * t6) - (t7 * t8));
+                t15 := ((t7 * t13) - (t14 * t6));
+                t17 := ((t14 * t8) - (t3 * t13));
+                t18 := (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
+                v_det_phi_x := t18;
+                IF NOT (ABS(v_det_phi_x) > k.c[40]) THEN
+                    status := DELTA_ESINGULAR;
+                ELSE
+                    t0 := (xdd[0] * 2.0);
+                    t19 := (1.0 / t18);
+                    t20 := (((t10 * (k.c[10] + (x[0] * k.c[0]))) + (k.c[0] * (x[2] * t11))) * t19);
+                    t21 := (xdd[1] * 2.0);
+                    t22 := (xdd[2] * 2.0);
+                    t23 := (t17 * t20);
+                    t24 := ((0.5 * (((-(t0 * (t9 * t20))) - (t21 * (t15 * t20))) - (t22 * t23))) - (k.c[31] * t23));
+                    t25 := (t11 * k.c[36]);
+                    t26 := (k.c[38] + (x[0] * k.c[15]));
+                    t27 := (x[1] * k.c[13]);
+                    t28 := (t19 * ((t1 * (t26 - t27)) - (k.c[0] * (x[2] * t2))));
+                    t29 := (((x[1] * t13) - (t12 * t8)) * t28);
+                    t30 := ((k.c[31] * t29) + (0.5 * (((t0 * (((t16 * t8) - (x[1] * t6)) * t28)) + (t21 * (((t12 * t6) - (t16 * t13)) * t28))) + (t22 * t29))));
+                    t31 := (t2 * k.c[36]);
+                    t32 := (t19 * ((t4 * (t27 + t26)) - (k.c[0] * (x[2] * t5))));
+                    t33 := (((t12 * t3) - (x[1] * t14)) * t32);
+                    t34 := ((k.c[31] * t33) + (0.5 * (((t0 * (((x[1] * t7) - (t16 * t3)) * t32)) + (t21 * (((t16 * t14) - (t12 * t7)) * t32))) + (t22 * t33))));
+                    t35 := (t5 * k.c[36]);
+                    v_y1_1 := t24;
+                    v_y1_2 := t24;
+                    v_y1_3 := ((thdd[0] * k.c[35]) - t25);
+                    v_y1_4 := 0.0;
+                    v_y1_5 := 0.0;
+                    v_y1_6 := 0.0;
+                    v_y1_7 := 0.0;
+                    v_y1_8 := (((thdd[0] * k.c[37]) - t25) + (1.5 * t24));
+                    v_y1_9 := 0.0;
+                    v_y1_10 := 0.0;
+                    v_y1_11 := 0.0;
+                    v_y1_12 := thd[0];
+                    v_y1_13 := 0.0;
+                    v_y1_14 := 0.0;
+                    v_y1_15 := delta_sign(thd[0]);
+                    v_y1_16 := 0.0;
+                    v_y1_17 := 0.0;
+                    v_y2_1 := t30;
+                    v_y2_2 := t30;
+                    v_y2_3 := ((thdd[1] * k.c[35]) - t31);
+                    v_y2_4 := 0.0;
+                    v_y2_5 := 0.0;
+                    v_y2_6 := 0.0;
+                    v_y2_7 := 0.0;
+                    v_y2_8 := (((thdd[1] * k.c[37]) - t31) + (1.5 * t30));
+                    v_y2_9 := 0.0;
+                    v_y2_10 := 0.0;
+                    v_y2_11 := 0.0;
+                    v_y2_12 := 0.0;
+                    v_y2_13 := thd[1];
+                    v_y2_14 := 0.0;
+                    v_y2_15 := 0.0;
+                    v_y2_16 := delta_sign(thd[1]);
+                    v_y2_17 := 0.0;
+                    v_y3_1 := t34;
+                    v_y3_2 := t34;
+                    v_y3_3 := ((thdd[2] * k.c[35]) - t35);
+                    v_y3_4 := 0.0;
+                    v_y3_5 := 0.0;
+                    v_y3_6 := 0.0;
+                    v_y3_7 := 0.0;
+                    v_y3_8 := (((thdd[2] * k.c[37]) - t35) + (1.5 * t34));
+                    v_y3_9 := 0.0;
+                    v_y3_10 := 0.0;
+                    v_y3_11 := 0.0;
+                    v_y3_12 := 0.0;
+                    v_y3_13 := 0.0;
+                    v_y3_14 := thd[2];
+                    v_y3_15 := 0.0;
+                    v_y3_16 := 0.0;
+                    v_y3_17 := delta_sign(thd[2]);
+                    IF NOT (delta_finite(v_y1_1) AND delta_finite(v_y1_2) AND delta_finite(v_y1_3) AND delta_finite(v_y1_4) AND delta_finite(v_y1_5) AND delta_finite(v_y1_6) AND delta_finite(v_y1_7) AND delta_finite(v_y1_8) AND delta_finite(v_y1_9) AND delta_finite(v_y1_10) AND delta_finite(v_y1_11) AND delta_finite(v_y1_12) AND delta_finite(v_y1_13) AND delta_finite(v_y1_14) AND delta_finite(v_y1_15) AND delta_finite(v_y1_16) AND delta_finite(v_y1_17) AND delta_finite(v_y2_1) AND delta_finite(v_y2_2) AND delta_finite(v_y2_3) AND delta_finite(v_y2_4) AND delta_finite(v_y2_5) AND delta_finite(v_y2_6) AND delta_finite(v_y2_7) AND delta_finite(v_y2_8) AND delta_finite(v_y2_9) AND delta_finite(v_y2_10) AND delta_finite(v_y2_11) AND delta_finite(v_y2_12) AND delta_finite(v_y2_13) AND delta_finite(v_y2_14) AND delta_finite(v_y2_15) AND delta_finite(v_y2_16) AND delta_finite(v_y2_17) AND delta_finite(v_y3_1) AND delta_finite(v_y3_2) AND delta_finite(v_y3_3) AND delta_finite(v_y3_4) AND delta_finite(v_y3_5) AND delta_finite(v_y3_6) AND delta_finite(v_y3_7) AND delta_finite(v_y3_8) AND delta_finite(v_y3_9) AND delta_finite(v_y3_10) AND delta_finite(v_y3_11) AND delta_finite(v_y3_12) AND delta_finite(v_y3_13) AND delta_finite(v_y3_14) AND delta_finite(v_y3_15) AND delta_finite(v_y3_16) AND delta_finite(v_y3_17)) THEN
+                        status := DELTA_EINVAL;
+                    ELSE
+                        Y[0] := v_y1_1;
+                        Y[1] := v_y1_2;
+                        Y[2] := v_y1_3;
+                        Y[3] := v_y1_4;
+                        Y[4] := v_y1_5;
+                        Y[5] := v_y1_6;
+                        Y[6] := v_y1_7;
+                        Y[7] := v_y1_8;
+                        Y[8] := v_y1_9;
+                        Y[9] := v_y1_10;
+                        Y[10] := v_y1_11;
+                        Y[11] := v_y1_12;
+                        Y[12] := v_y1_13;
+                        Y[13] := v_y1_14;
+                        Y[14] := v_y1_15;
+                        Y[15] := v_y1_16;
+                        Y[16] := v_y1_17;
+                        Y[17] := v_y2_1;
+                        Y[18] := v_y2_2;
+                        Y[19] := v_y2_3;
+                        Y[20] := v_y2_4;
+                        Y[21] := v_y2_5;
+                        Y[22] := v_y2_6;
+                        Y[23] := v_y2_7;
+                        Y[24] := v_y2_8;
+                        Y[25] := v_y2_9;
+                        Y[26] := v_y2_10;
+                        Y[27] := v_y2_11;
+                        Y[28] := v_y2_12;
+                        Y[29] := v_y2_13;
+                        Y[30] := v_y2_14;
+                        Y[31] := v_y2_15;
+                        Y[32] := v_y2_16;
+                        Y[33] := v_y2_17;
+                        Y[34] := v_y3_1;
+                        Y[35] := v_y3_2;
+                        Y[36] := v_y3_3;
+                        Y[37] := v_y3_4;
+                        Y[38] := v_y3_5;
+                        Y[39] := v_y3_6;
+                        Y[40] := v_y3_7;
+                        Y[41] := v_y3_8;
+                        Y[42] := v_y3_9;
+                        Y[43] := v_y3_10;
+                        Y[44] := v_y3_11;
+                        Y[45] := v_y3_12;
+                        Y[46] := v_y3_13;
+                        Y[47] := v_y3_14;
+                        Y[48] := v_y3_15;
+                        Y[49] := v_y3_16;
+                        Y[50] := v_y3_17;
+                    END_IF
+                END_IF
+            END_IF
+        END_IF
     END_IF
 END_IF
 delta_s_regressor_mixed := status;
 END_FUNCTION
 
-(* On-target self-test: calls the entry points on 13 states embedded by the
-   generator, with the parameters it was generated with, and returns the number
+(* On-target self-test: calls the entry points on 26 states embedded by the
+   generator, with the parameters it was generated with and with a synthetic
+   robot whose every parameter is non-zero and distinct, and returns the number
    of results further than 1e-12 times the largest magnitude of their group (at
    least 1) from what the generator computed for them, a wrong status counting
    as one (a call that must fail must leave its results as they were). 0: this
@@ -2025,6 +1989,8 @@ VAR
     status : INT;
     bad : INT;
 END_VAR
+bad := 0;
+(* the robot generated for. *)
 p.r_f := 0.25;
 p.r_e := 0.1;
 p.l1 := 0.375;
@@ -2046,10 +2012,9 @@ p.fv3 := 0.0;
 p.fc1 := 0.0;
 p.fc2 := 0.0;
 p.fc3 := 0.0;
-bad := 0;
 status := delta_s_prepare(p := p, k := k);
 IF status <> DELTA_OK THEN
-    bad := 207;
+    bad := bad + 207;
 ELSE
     (* tau_mixed: a consistent state. *)
     x[0] := (-0.2139829916904116);
@@ -2472,6 +2437,455 @@ ELSE
         bad := bad + delta_selftest_far(Y[48], 0.0, 2.0972713537816545E-11);
         bad := bad + delta_selftest_far(Y[49], 0.0, 2.0972713537816545E-11);
         bad := bad + delta_selftest_far(Y[50], 1.0, 2.0972713537816545E-11);
+    END_IF
+END_IF
+(* a synthetic robot, every parameter non-zero and distinct. *)
+p.r_f := 0.23;
+p.r_e := 0.07;
+p.l1 := 0.34;
+p.l2 := 0.83;
+p.a1 := 0.15;
+p.a2 := 0.37;
+p.m0 := 1.13;
+p.m1 := 1.61;
+p.m2 := 0.47;
+p.I1 := 0.043;
+p.I2 := 0.029;
+p.I3 := 0.0031;
+p.kr := 5.3;
+p.m_p := 0.71;
+p.g := 9.79;
+p.fv1 := 0.11;
+p.fv2 := 0.17;
+p.fv3 := 0.23;
+p.fc1 := 0.31;
+p.fc2 := 0.29;
+p.fc3 := 0.37;
+status := delta_s_prepare(p := p, k := k);
+IF status <> DELTA_OK THEN
+    bad := bad + 207;
+ELSE
+    (* tau_mixed: a consistent state. *)
+    x[0] := (-0.20379332541943962);
+    x[1] := (-0.13166835535322224);
+    x[2] := (-0.5982964718710464);
+    xd[0] := (-2.180149018538202);
+    xd[1] := 1.26988614890461;
+    xd[2] := (-2.916892732918373);
+    xdd[0] := (-4.809344954619576);
+    xdd[1] := (-14.836474031525995);
+    xdd[2] := (-13.653154385079553);
+    th[0] := 0.40797908591354093;
+    th[1] := (-0.024524970083250035);
+    th[2] := (-0.6045838949839359);
+    thd[0] := 11.2723720211945;
+    thd[1] := 4.714102041655527;
+    thd[2] := 14.538028325793467;
+    thdd[0] := (-20.86722745017789);
+    thdd[1] := 100.93004056130982;
+    thdd[2] := (-128.49975875173612);
+    status := delta_s_tau_mixed(x := x, xd := xd, xdd := xdd, th := th, thd := thd, thdd := thdd, k := k, tau := tau);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 1.3331915888606354, 1.6874865631366036E-11);
+        bad := bad + delta_selftest_far(tau[1], 16.035734273159896, 1.6874865631366036E-11);
+        bad := bad + delta_selftest_far(tau[2], (-16.874865631366035), 1.6874865631366036E-11);
+    END_IF
+    (* tau_mixed_ext: a consistent state. *)
+    x[0] := 0.22433770166992312;
+    x[1] := (-0.1799750700472068);
+    x[2] := (-0.8989407366875312);
+    xd[0] := (-0.8032640791893049);
+    xd[1] := (-1.232280009826361);
+    xd[2] := 1.9456579890760395;
+    xdd[0] := 1.5915605857316777;
+    xdd[1] := 53.6503166201955;
+    xdd[2] := 30.621942253203912;
+    th[0] := 0.38719357793224196;
+    th[1] := 1.1304171295955017;
+    th[2] := 0.6919652165719323;
+    thd[0] := (-3.9171505099928017);
+    thd[1] := (-3.459239877988602);
+    thd[2] := (-7.31050550677182);
+    thdd[0] := (-107.7708349977747);
+    thdd[1] := (-127.33210365255216);
+    thdd[2] := (-29.210959433177127);
+    h_ext[0] := (-6.538355357672003);
+    h_ext[1] := 3.1654604639370945;
+    h_ext[2] := (-14.580026805437868);
+    status := delta_s_tau_mixed_ext(x := x, xd := xd, xdd := xdd, th := th, thd := thd, thdd := thdd, h_ext := h_ext, k := k, tau := tau);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], (-45.17584203838538), 6.589595740195554E-11);
+        bad := bad + delta_selftest_far(tau[1], (-65.89595740195554), 6.589595740195554E-11);
+        bad := bad + delta_selftest_far(tau[2], 26.7029208406596, 6.589595740195554E-11);
+    END_IF
+    (* tau_joint: a consistent state. *)
+    th[0] := (-0.390507865022914);
+    th[1] := (-0.5554675378586758);
+    th[2] := 0.39767798448445635;
+    thd[0] := 1.089985050318792;
+    thd[1] := 10.670169122753451;
+    thd[2] := (-3.050895737245654);
+    thdd[0] := 142.40016962802707;
+    thdd[1] := (-303.9230059663169);
+    thdd[2] := 56.16547559752949;
+    status := delta_s_tau_joint(th := th, thd := thd, thdd := thdd, with_state := TRUE, k := k, tau := tau, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 40.63318114983253, 8.097405826796726E-11);
+        bad := bad + delta_selftest_far(tau[1], (-80.97405826796727), 8.097405826796726E-11);
+        bad := bad + delta_selftest_far(tau[2], 15.787426222535155, 8.097405826796726E-11);
+        bad := bad + delta_selftest_far(x_out[0], 0.08530066019739913, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], 0.21611324404283716, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.571143254155797), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], 0.7191174570545634, 2.499270712814576E-12);
+        bad := bad + delta_selftest_far(xd_out[1], (-2.499270712814576), 2.499270712814576E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-1.4347323829323617), 2.499270712814576E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-59.14931824498175), 5.914931824498174E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 53.580910811138985, 5.914931824498174E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], 25.580246026213135, 5.914931824498174E-11);
+    END_IF
+    (* tau_joint_ext: a consistent state. *)
+    th[0] := 0.3017067315380616;
+    th[1] := 0.9866992293931842;
+    th[2] := 0.7030874430930965;
+    thd[0] := (-6.280024728728802);
+    thd[1] := (-10.309265584572232);
+    thd[2] := (-10.09106090713333);
+    thdd[0] := 195.521952997393;
+    thdd[1] := 235.1217709242945;
+    thdd[2] := 152.7180502123626;
+    h_ext[0] := 10.157455495668767;
+    h_ext[1] := (-19.4235374516454);
+    h_ext[2] := (-0.022501236437932448);
+    status := delta_s_tau_joint_ext(th := th, thd := thd, thdd := thdd, h_ext := h_ext, with_state := TRUE, k := k, tau := tau, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 39.28753674121026, 5.183143052217709E-11);
+        bad := bad + delta_selftest_far(tau[1], 51.831430522177094, 5.183143052217709E-11);
+        bad := bad + delta_selftest_far(tau[2], (-4.915434814887323), 5.183143052217709E-11);
+        bad := bad + delta_selftest_far(x_out[0], 0.22555170748179326, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], (-0.11417506806501264), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.8812464770313132), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.1235384326338687), 2.875833874827961E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 0.538476263584299, 2.875833874827961E-12);
+        bad := bad + delta_selftest_far(xd_out[2], 2.8758338748279613, 2.875833874827961E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], 6.178341496660653, 5.582426908141906E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-37.65225324495438), 5.582426908141906E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-55.82426908141906), 5.582426908141906E-11);
+    END_IF
+    (* tau_cartesian: a consistent state. *)
+    x[0] := (-0.05948607767343228);
+    x[1] := 0.20405581795298222;
+    x[2] := (-0.72398613879442);
+    xd[0] := 0.3461968148209351;
+    xd[1] := 2.8377171827547496;
+    xd[2] := 1.2296999553368648;
+    xdd[0] := (-15.515608531940906);
+    xdd[1] := (-3.8099415244690817);
+    xdd[2] := 58.78640187969384;
+    status := delta_s_tau_cartesian(x := x, xd := xd, xdd := xdd, with_state := TRUE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], (-12.381779056461696), 6.069472176812005E-11);
+        bad := bad + delta_selftest_far(tau[1], (-60.694721768120054), 6.069472176812005E-11);
+        bad := bad + delta_selftest_far(tau[2], (-31.145805901428115), 6.069472176812005E-11);
+        bad := bad + delta_selftest_far(th_out[0], 0.3734940671737075, 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[1], (-0.154278554308506), 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[2], 0.5297932457332666, 1.0E-12);
+        bad := bad + delta_selftest_far(thd_out[0], (-1.3425918247386313), 6.224350901227602E-12);
+        bad := bad + delta_selftest_far(thd_out[1], (-6.224350901227602), 6.224350901227602E-12);
+        bad := bad + delta_selftest_far(thd_out[2], 4.043538768075817, 6.224350901227602E-12);
+        bad := bad + delta_selftest_far(thdd_out[0], (-74.75184303395416), 1.7312942747193137E-10);
+        bad := bad + delta_selftest_far(thdd_out[1], (-173.12942747193136), 1.7312942747193137E-10);
+        bad := bad + delta_selftest_far(thdd_out[2], (-104.91698167550864), 1.7312942747193137E-10);
+    END_IF
+    (* tau_cartesian: a pose far below the base. *)
+    x[0] := 0.0;
+    x[1] := 0.0;
+    x[2] := (-14.0);
+    xd[0] := 0.0;
+    xd[1] := 0.0;
+    xd[2] := 0.0;
+    xdd[0] := 0.0;
+    xdd[1] := 0.0;
+    xdd[2] := 0.0;
+    tau[0] := 0.0;
+    tau[1] := 0.0;
+    tau[2] := 0.0;
+    status := delta_s_tau_cartesian(x := x, xd := xd, xdd := xdd, with_state := FALSE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
+    IF status <> DELTA_EUNREACHABLE THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 0.0, 1.0E-12);
+        bad := bad + delta_selftest_far(tau[1], 0.0, 1.0E-12);
+        bad := bad + delta_selftest_far(tau[2], 0.0, 1.0E-12);
+    END_IF
+    (* tau_cartesian_ext: a consistent state. *)
+    x[0] := 0.24950050890963604;
+    x[1] := (-0.1373219840377663);
+    x[2] := (-0.7090789611346715);
+    xd[0] := 0.12432221893756168;
+    xd[1] := (-0.46702074949354966);
+    xd[2] := (-0.1580030807482018);
+    xdd[0] := 9.499120417581949;
+    xdd[1] := (-12.106904647201134);
+    xdd[2] := (-17.314455805657282);
+    h_ext[0] := 8.519587416848214;
+    h_ext[1] := (-12.45579665103811);
+    h_ext[2] := (-9.319459435325147);
+    status := delta_s_tau_cartesian_ext(x := x, xd := xd, xdd := xdd, h_ext := h_ext, with_state := TRUE, k := k, tau := tau, th_out := th_out, thd_out := thd_out, thdd_out := thdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(tau[0], 0.33569379296351387, 1.3851639317519814E-11);
+        bad := bad + delta_selftest_far(tau[1], 13.851639317519814, 1.3851639317519814E-11);
+        bad := bad + delta_selftest_far(tau[2], 0.28567470370500203, 1.3851639317519814E-11);
+        bad := bad + delta_selftest_far(th_out[0], (-0.21547095148432316), 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[1], 0.7248017014804996, 1.0E-12);
+        bad := bad + delta_selftest_far(th_out[2], 0.3066789263048945, 1.0E-12);
+        bad := bad + delta_selftest_far(thd_out[0], 0.6507349289139246, 1.3444772167597545E-12);
+        bad := bad + delta_selftest_far(thd_out[1], 1.3444772167597545, 1.3444772167597545E-12);
+        bad := bad + delta_selftest_far(thd_out[2], 0.10230113667993875, 1.3444772167597545E-12);
+        bad := bad + delta_selftest_far(thdd_out[0], 53.97494703531537, 6.885564651083353E-11);
+        bad := bad + delta_selftest_far(thdd_out[1], 68.85564651083354, 6.885564651083353E-11);
+        bad := bad + delta_selftest_far(thdd_out[2], 48.65702410568262, 6.885564651083353E-11);
+    END_IF
+    (* forward_joint: a consistent state. *)
+    th[0] := 0.35682667774584076;
+    th[1] := 0.051344895693233174;
+    th[2] := (-0.5483865368676398);
+    thd[0] := 11.39557363262232;
+    thd[1] := 0.9832284612466329;
+    thd[2] := 13.978944604416176;
+    tau[0] := 7.360804014884067;
+    tau[1] := (-15.771859075776575);
+    tau[2] := 13.459877001679644;
+    status := delta_s_forward_joint(th := th, thd := thd, tau := tau, with_state := TRUE, k := k, thdd := thdd, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(thdd[0], 0.5978753445392476, 6.125936963815797E-11);
+        bad := bad + delta_selftest_far(thdd[1], 61.25936963815798, 6.125936963815797E-11);
+        bad := bad + delta_selftest_far(thdd[2], 2.6703749180329837, 6.125936963815797E-11);
+        bad := bad + delta_selftest_far(x_out[0], (-0.17338718988689372), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], (-0.140654734246836), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.6127776487361838), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.476007386485054), 2.770925520033414E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 2.1848731177092935, 2.770925520033414E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.770925520033414), 2.770925520033414E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-11.021821303985433), 2.392341374642589E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 23.92341374642589, 2.392341374642589E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-18.016486101658504), 2.392341374642589E-11);
+    END_IF
+    (* forward_joint_ext: a consistent state. *)
+    th[0] := (-0.17844145527330935);
+    th[1] := (-0.47973500129334207);
+    th[2] := (-0.47129728693741413);
+    thd[0] := 13.533254903150466;
+    thd[1] := 14.64860477249465;
+    thd[2] := 10.783989150814408;
+    tau[0] := (-15.06901182594859);
+    tau[1] := 16.269685951890736;
+    tau[2] := (-12.650840888911098);
+    h_ext[0] := 11.274919006586668;
+    h_ext[1] := (-7.731730266076466);
+    h_ext[2] := 13.017702068041416;
+    status := delta_s_forward_joint_ext(th := th, thd := thd, tau := tau, h_ext := h_ext, with_state := TRUE, k := k, thdd := thdd, x_out := x_out, xd_out := xd_out, xdd_out := xdd_out);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(thdd[0], (-131.70055319239788), 1.3170055319239787E-10);
+        bad := bad + delta_selftest_far(thdd[1], (-37.202298822390425), 1.3170055319239787E-10);
+        bad := bad + delta_selftest_far(thdd[2], (-92.75850632813018), 1.3170055319239787E-10);
+        bad := bad + delta_selftest_far(x_out[0], (-0.06539637682350186), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], 0.0015504106141194353, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.5522688436935987), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-0.992330122294242), 2.876332697614379E-12);
+        bad := bad + delta_selftest_far(xd_out[1], (-0.6901044460401915), 2.876332697614379E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.876332697614379), 2.876332697614379E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], 13.599103945801106, 3.2198866621628965E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-28.674553722802663), 3.2198866621628965E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-32.198866621628966), 3.2198866621628965E-11);
+    END_IF
+    (* mass_joint: a consistent state. *)
+    th[0] := 0.5678419269040589;
+    th[1] := 1.022218091001287;
+    th[2] := 0.5289687646404517;
+    status := delta_s_mass_joint(th := th, k := k, mass := mass);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(mass[0], 0.5978460762043281, 1.0E-12);
+        bad := bad + delta_selftest_far(mass[1], (-0.25425185791680216), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[2], (-0.11883495315085836), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[3], (-0.25425185791680216), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[4], 0.6794537187745691, 1.0E-12);
+        bad := bad + delta_selftest_far(mass[5], (-0.24472980848646478), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[6], (-0.11883495315085836), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[7], (-0.24472980848646478), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[8], 0.5941762917986554, 1.0E-12);
+    END_IF
+    (* energy_joint: a consistent state. *)
+    th[0] := (-0.23612463841974116);
+    th[1] := (-0.2575835948305686);
+    th[2] := (-0.6845747802048058);
+    thd[0] := (-1.4807201949355449);
+    thd[1] := (-0.2064330663170812);
+    thd[2] := 4.993365361390627;
+    status := delta_s_energy_joint(th := th, thd := thd, k := k, energy := energy);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(energy[0], 2.9957028664527625, 9.7212001589207E-12);
+        bad := bad + delta_selftest_far(energy[1], (-9.7212001589207), 9.7212001589207E-12);
+    END_IF
+    (* regressor_joint: a consistent state. *)
+    th[0] := 0.9982226495496462;
+    th[1] := 0.3597242627632652;
+    th[2] := 0.7584571334378705;
+    thd[0] := 7.005494799373908;
+    thd[1] := 5.910518442145484;
+    thd[2] := 9.113631300706958;
+    thdd[0] := 68.63821825214012;
+    thdd[1] := 16.494994761996015;
+    thdd[2] := (-10.66871343660704);
+    status := delta_s_regressor_joint(th := th, thd := thd, thdd := thdd, k := k, Y := Y);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(Y[0], 10.126598711361027, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[1], 10.126598711361027, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[2], 1.7431465287881585, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[3], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[4], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[5], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[6], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[7], 18.2554742674876, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[8], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[9], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[10], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[11], 7.005494799373908, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[12], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[13], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[14], 1.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[15], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[16], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[17], (-3.1480226786156993), 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[18], (-3.1480226786156993), 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[19], (-0.9221675549224011), 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[20], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[21], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[22], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[23], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[24], (-5.32639800709816), 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[25], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[26], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[27], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[28], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[29], 5.910518442145484, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[30], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[31], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[32], 1.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[33], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[34], (-11.164862536962984), 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[35], (-11.164862536962984), 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[36], (-1.6192132347912165), 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[37], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[38], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[39], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[40], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[41], (-18.572057585780986), 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[42], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[43], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[44], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[45], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[46], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[47], 9.113631300706958, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[48], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[49], 0.0, 1.8572057585780984E-11);
+        bad := bad + delta_selftest_far(Y[50], 1.0, 1.8572057585780984E-11);
+    END_IF
+    (* regressor_mixed: a consistent state. *)
+    x[0] := 0.18499693686412683;
+    x[1] := (-0.056083599437599496);
+    x[2] := (-0.6585384845020964);
+    xd[0] := 0.9965810380892863;
+    xd[1] := (-0.41914306454616357);
+    xd[2] := (-0.43908246936708295);
+    xdd[0] := 28.081947307521247;
+    xdd[1] := 5.684801233752523;
+    xdd[2] := (-28.85104054527374);
+    th[0] := (-0.3459520207473464);
+    th[1] := 0.3647552984760637;
+    th[2] := 0.1663652625147683;
+    thd[0] := 0.3251751269401926;
+    thd[1] := 3.480613302202471;
+    thd[2] := 2.321708623607995;
+    thdd[0] := 69.85387767241305;
+    thdd[1] := 98.51621144389516;
+    thdd[2] := 138.26607275816986;
+    status := delta_s_regressor_mixed(x := x, xd := xd, xdd := xdd, th := th, thd := thd, thdd := thdd, k := k, Y := Y);
+    IF status <> DELTA_OK THEN
+        bad := bad + 1;
+    ELSE
+        bad := bad + delta_selftest_far(Y[0], (-3.4366392701414012), 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[1], (-3.4366392701414012), 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[2], 1.1260074419877804, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[3], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[4], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[5], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[6], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[7], (-2.683100086735829), 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[8], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[9], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[10], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[11], 0.3251751269401926, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[12], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[13], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[14], 1.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[15], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[16], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[17], 4.510588096786824, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[18], 4.510588096786824, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[19], 2.2413505151372677, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[20], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[21], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[22], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[23], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[24], 10.905311667469885, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[25], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[26], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[27], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[28], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[29], 3.480613302202471, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[30], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[31], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[32], 1.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[33], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[34], 8.351804538901387, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[35], 8.351804538901387, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[36], 3.6865313465735206, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[37], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[38], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[39], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[40], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[41], 18.87816449006634, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[42], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[43], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[44], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[45], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[46], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[47], 2.321708623607995, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[48], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[49], 0.0, 1.887816449006634E-11);
+        bad := bad + delta_selftest_far(Y[50], 1.0, 1.887816449006634E-11);
     END_IF
 END_IF
 delta_s_selftest := bad;

@@ -224,7 +224,7 @@ mod tests {
         for x in [-3.9, -3.0, -2.0, -1.0, 0.0, 0.1, 1.0, 2.0, 3.0, 3.9] {
             assert_eq!(measure(|| sin_cos(Counted::from(x), &F64, &cells)).1, counts, "{x}");
         }
-        assert_eq!((counts.mul, counts.add, counts.sub, counts.sin, counts.cos), (21, 12, 7, 0, 0));
+        assert_eq!((counts.mul, counts.add, counts.sub, counts.sin, counts.cos), (21, 12, 6, 0, 0));
         let short = sin_cos_counts(&F32);
         assert_eq!(short.total(), counts.total() - 7);
     }

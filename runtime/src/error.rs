@@ -8,7 +8,8 @@ use core::fmt;
 pub enum Error {
     /// The parameter set violates a condition of MODEL.md section 2.
     Params(ParamError),
-    /// An input value is NaN or infinite.
+    /// An input value is NaN, infinite or beyond the input bound (1e9 in SI
+    /// units, generated code), or the result overflowed.
     InvalidInput,
     /// A mixed-form state whose position and joint angles do not satisfy the
     /// constraint of this arm (`|x - j'_i| != l2` beyond rounding).
@@ -38,7 +39,9 @@ impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Error::Params(e) => write!(f, "invalid parameters: {e}"),
-            Error::InvalidInput => write!(f, "invalid input: a value is NaN or infinite"),
+            Error::InvalidInput => {
+                write!(f, "invalid input: a value is NaN, infinite or beyond 1e9, or the result overflows")
+            }
             Error::Inconsistent { arm, residual } => write!(
                 f,
                 "inconsistent state: the position and the angle of arm {arm} violate the constraint \

@@ -63,6 +63,16 @@ pub struct ParamError {
     pub problem: ParamProblem,
 }
 
+/// The largest magnitude a parameter may have, in SI units. Beyond it the
+/// products the models form from parameters (up to their fourth powers)
+/// could overflow, and a controller would compute with infinities.
+pub const PARAM_MAX: f64 = 1.0e6;
+
+/// The smallest value a parameter that must be positive (a length, a mass,
+/// the gear ratio) may have, in SI units: the models divide by some of
+/// them.
+pub const PARAM_MIN_POSITIVE: f64 = 1.0e-6;
+
 /// The kinds of parameter violation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ParamProblem {
@@ -70,6 +80,9 @@ pub enum ParamProblem {
     NotFinite,
     /// Must be strictly positive.
     NotPositive,
+    /// Beyond [`PARAM_MAX`] in magnitude, or a positive parameter below
+    /// [`PARAM_MIN_POSITIVE`].
+    OutOfRange,
     /// Must be zero or positive.
     Negative,
     /// `r_e` must be smaller than `r_f` (the shrunk radius `r_f - r_e` is positive).
@@ -86,6 +99,7 @@ impl fmt::Display for ParamError {
         let what = match self.problem {
             ParamProblem::NotFinite => "must be a finite number",
             ParamProblem::NotPositive => "must be greater than zero",
+            ParamProblem::OutOfRange => "must lie within 1e-6 (for a length, mass or gear ratio) and 1e6 (SI units)",
             ParamProblem::Negative => "must not be negative",
             ParamProblem::NotBelowRf => "must be smaller than r_f",
             ParamProblem::NotFolded => {
@@ -184,6 +198,11 @@ impl Params {
                 return err(field, ParamProblem::NotFinite);
             }
         }
+        for (field, v) in self.fields() {
+            if v.abs() > PARAM_MAX {
+                return err(field, ParamProblem::OutOfRange);
+            }
+        }
         for (field, v) in [
             ("r_f", self.r_f),
             ("l1", self.l1),
@@ -195,6 +214,9 @@ impl Params {
         ] {
             if v <= 0.0 {
                 return err(field, ParamProblem::NotPositive);
+            }
+            if v < PARAM_MIN_POSITIVE {
+                return err(field, ParamProblem::OutOfRange);
             }
         }
         // The last six fields are the friction, none negative either.

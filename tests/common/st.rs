@@ -22,8 +22,8 @@ enum Tok {
 fn lex(text: &str) -> Result<Vec<Tok>, String> {
     let c: Vec<char> = text.chars().collect();
     let (mut i, mut out) = (0, Vec::new());
-    const SYMS: [&str; 19] =
-        [":=", "<=", ">=", "<>", "..", "(", ")", "[", "]", ";", ":", ",", ".", "+", "-", "*", "/", "<", ">"];
+    const SYMS: [&str; 20] =
+        [":=", "<=", ">=", "<>", "..", "(", ")", "[", "]", ";", ":", ",", ".", "+", "-", "*", "/", "<", ">", "="];
     while i < c.len() {
         if c[i].is_whitespace() {
             i += 1;
@@ -575,6 +575,15 @@ impl Program {
                     "OR" => Value::Bool(boolean(x)? || boolean(y)?),
                     _ => {
                         let (x, y) = (real(x)?, real(y)?);
+                        // As a PLC with floating-point traps on stops: a
+                        // division by zero, and an ordered comparison with
+                        // a NaN (IEEE's invalid operation), are errors.
+                        if *op == "/" && y == 0.0 {
+                            return Err(format!("division by zero ({x} / 0)"));
+                        }
+                        if matches!(*op, "<" | ">" | "<=" | ">=") && (x.is_nan() || y.is_nan()) {
+                            return Err(format!("ordered comparison {op} with NaN"));
+                        }
                         match *op {
                             "+" => Value::Real(self.round(x + y)),
                             "-" => Value::Real(self.round(x - y)),
@@ -604,7 +613,19 @@ impl Program {
                 };
                 if let Some(g) = builtin {
                     let [(None, a)] = args.as_slice() else { return Err(format!("{f} takes one argument")) };
-                    return Ok(Value::Real(self.round(g(real(self.eval(a, vars)?)?))));
+                    let v = real(self.eval(a, vars)?)?;
+                    // Outside the function's domain: the invalid operation a
+                    // PLC with traps on stops at.
+                    let outside = match f.as_str() {
+                        "SQRT" => v < 0.0,
+                        "ASIN" | "ACOS" => v.abs() > 1.0,
+                        "SIN" | "COS" => v.is_infinite(),
+                        _ => false,
+                    };
+                    if outside || v.is_nan() && f != "ABS" {
+                        return Err(format!("{f}({v}) is an invalid operation"));
+                    }
+                    return Ok(Value::Real(self.round(g(v))));
                 }
                 if args.iter().any(|a| a.0.is_some()) {
                     return Err(format!("a formal call of {f} inside an expression"));

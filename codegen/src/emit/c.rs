@@ -4,10 +4,23 @@
 //! parenthesised expressions, one return point per function; `double` by
 //! default, `float` with `f` literals and `sinf`, `cosf`, ... on request.
 
+use super::checks::{Domain, Step};
 use super::elaborate::{Block, Expr, Line};
-use super::selftest::{self, SelfTest};
+use super::selftest::{self, RobotTest, SelfTest};
 use super::{Backend, EntryProgram, File, Float, ModelProgram, Spelling, Trig};
 use crate::op::Notation;
+use delta_runtime::params::{PARAM_MAX, PARAM_MIN_POSITIVE};
+
+/// How close, relative to the folded value, each parameter given to a
+/// folded build's `prepare` must be: 1e-12 in double; in float a few units
+/// of the format's last place, which a value rounded to `float` on its way
+/// into the parameter struct stays within.
+pub fn folded_tolerance(float: Float) -> f64 {
+    match float {
+        Float::F64 => 1e-12,
+        Float::F32 => 1e-6,
+    }
+}
 use crate::signature::{param_spec, Form, OutputKind, Relation, Rule, Signature, Status, Test, PARAMS, RELATIONS};
 use serde::Serialize;
 use tinytemplate::TinyTemplate;
@@ -50,13 +63,10 @@ struct CommonCtx {
     trig_kernel: String,
     /// Whether a model has a self-test (which needs `delta_selftest_far`).
     selftest: bool,
-}
-
-#[derive(Serialize)]
-struct GuardCtx {
-    test: String,
-    /// The statements that set the status when the test fails.
-    status: String,
+    /// `fabs` or `fabsf`.
+    fabs: &'static str,
+    /// The literal of [`super::checks::INPUT_BOUND`].
+    bound: String,
 }
 
 #[derive(Serialize)]
@@ -66,10 +76,9 @@ struct FunctionCtx {
     doc: Vec<String>,
     /// When the call is refused before any arithmetic.
     invalid: String,
-    body: Vec<String>,
-    guards: Vec<GuardCtx>,
-    /// The output writes, joined at their indentation.
-    writes: String,
+    /// The checked evaluation and the output writes, joined at the body's
+    /// indentation.
+    body: String,
 }
 
 #[derive(Serialize)]
@@ -85,12 +94,12 @@ struct ModelCtx {
     n: usize,
     /// The prepare step's lines, joined at the body's indentation.
     prepare: String,
+    /// The prepare step's documentation lines.
+    prepare_doc: Vec<String>,
     /// Header-only form.
     inline: bool,
     /// What precedes each function definition: nothing, or `static inline `.
     linkage: &'static str,
-    /// What precedes the file's helper: `static ` or `static inline `.
-    helper_linkage: &'static str,
     /// The rendered definitions (the `.c` file's body, or the header's in
     /// the header-only form).
     definitions: String,
@@ -196,89 +205,115 @@ impl CBackend {
             None => args.push(format!("delta_real {results}[{n_results}]")),
         }
         let decl = format!("{head}{})", args.join(&format!(",\n{indent}")));
-        // Only the inputs no guarded output reads are tested up front; a
-        // non-finite value of any other fails the outputs' isfinite guards.
-        let mut invalid = vec!["!k".to_string(), format!("!{results}")];
-        let direct = e
-            .unread_inputs
-            .iter()
-            .map(|n| sig.slot(n).map(|(g, i)| format!("isfinite({g}[{i}])")))
-            .collect::<Result<Vec<_>, String>>()?;
-        if !direct.is_empty() {
-            invalid.push(format!("!({})", direct.join(" && ")));
+        // Refused before any arithmetic: a NULL pointer, and an input that is
+        // NaN, infinite or beyond the bound (quiet comparisons, so that a NaN
+        // raises no FE_INVALID).
+        let mut invalid = vec!["!k".to_string()];
+        invalid.extend(sig.groups().map(|g| format!("!{}", g.name)));
+        invalid.push(format!("!{results}"));
+        invalid.extend(sig.groups().map(|g| format!("!delta_bounded3({})", g.name)));
+        let abs = if self.float == Float::F32 { "fabsf" } else { "fabs" };
+        let zero = if self.float == Float::F32 { "0.0f" } else { "0.0" };
+        let one = self.lit(1.0)?;
+        // Check, then compute: each check opens the block of what follows it.
+        let mut body: Vec<String> = Vec::new();
+        let mut depth = 0usize;
+        let pad = |depth: usize| "    ".repeat(depth);
+        let steps = super::checks::plan(&e.program, sig)?;
+        let mut i = 0;
+        while i < steps.len() {
+            let (test, status) = match &steps[i] {
+                Step::Run(b) => {
+                    body.extend(self.statements(b, sig)?.into_iter().map(|l| format!("{}{l}", pad(depth))));
+                    i += 1;
+                    continue;
+                }
+                Step::Bind(name, v) => {
+                    body.push(format!(
+                        "{}const delta_real {} = {};",
+                        pad(depth),
+                        name.to_lowercase(),
+                        self.expr(v, 't', Some(sig))?
+                    ));
+                    i += 1;
+                    continue;
+                }
+                Step::Domain(d, v) => {
+                    let v = self.expr(v, 't', Some(sig))?;
+                    let test = match d {
+                        Domain::NonZero => format!("{v} != {zero}"),
+                        Domain::NonNegative => format!("{v} >= {zero}"),
+                        Domain::Unit => format!("{abs}({v}) <= {one}"),
+                    };
+                    (test, Status::Singular)
+                }
+                Step::Guard(j) => {
+                    let g = &sig.guards[*j];
+                    if g.test == Test::Finite {
+                        // The finiteness guards read as one test.
+                        let mut tests = Vec::new();
+                        while let Some(Step::Guard(j)) = steps.get(i) {
+                            let g = &sig.guards[*j];
+                            if g.test != Test::Finite {
+                                break;
+                            }
+                            tests.push(format!("isfinite({})", g.output.to_lowercase()));
+                            i += 1;
+                        }
+                        i -= 1;
+                        (tests.join(" && "), g.status)
+                    } else {
+                        let v = g.output.to_lowercase();
+                        let tol = match e.guard_tolerances[*j] {
+                            Some(t) => format!("k->c[{}]", m.coefficients + t),
+                            None => zero.to_string(),
+                        };
+                        let test = match g.test {
+                            Test::AbsAtMost => format!("{abs}({v}) <= {tol}"),
+                            Test::AbsAbove => format!("{abs}({v}) > {tol}"),
+                            Test::Above => format!("{v} > {tol}"),
+                            // The tolerance of these guards is stored negated.
+                            Test::AtLeast => format!("{v} >= {tol}"),
+                            Test::Finite => unreachable!("handled above"),
+                        };
+                        (test, g.status)
+                    }
+                }
+            };
+            let p = pad(depth);
+            body.push(format!("{p}if (!({test})) {{"));
+            body.push(format!("{p}    status = {};", status.c_name()));
+            body.push(format!("{p}}} else {{"));
+            depth += 1;
+            i += 1;
         }
-        let mut body = self.statements(&e.program.eval, sig)?;
+        let p = pad(depth);
+        for (i, o) in sig.outputs_of(OutputKind::Primary).enumerate() {
+            body.push(format!("{p}{results}[{i}] = {};", o.name.to_lowercase()));
+        }
         let result = |b: &Block, name: &str| -> Result<String, String> {
             let r = b.results.iter().find(|(n, _)| n == name).ok_or(format!("output {name} missing"))?;
             self.expr(&r.1, 't', Some(sig))
         };
-        for o in sig.outputs.iter().filter(|o| matches!(o.kind, OutputKind::Primary | OutputKind::Check)) {
-            body.push(format!("const delta_real {} = {};", o.name.to_lowercase(), result(&e.program.eval, &o.name)?));
-        }
-        let abs = if self.float == Float::F32 { "fabsf" } else { "fabs" };
-        let zero = if self.float == Float::F32 { "0.0f" } else { "0.0" };
-        // Tested only when a guard fails: a NaN input fails a residual's
-        // test without the state being inconsistent.
-        let inputs_finite =
-            sig.groups().map(|g| format!("delta_{short}_finite3({})", g.name)).collect::<Vec<_>>().join(" && ");
-        let mut guards: Vec<GuardCtx> = Vec::new();
-        let mut last_finite = false;
-        for (g, tol) in sig.guards.iter().zip(&e.guard_tolerances) {
-            let guard = {
-                let v = g.output.to_lowercase();
-                let tol = match tol {
-                    Some(j) => format!("k->c[{}]", m.coefficients + j),
-                    None => zero.to_string(),
-                };
-                let test = match g.test {
-                    Test::AbsAtMost => format!("{abs}({v}) <= {tol}"),
-                    Test::AbsAbove => format!("{abs}({v}) > {tol}"),
-                    Test::Above => format!("{v} > {tol}"),
-                    // The tolerance of these guards is stored negated.
-                    Test::AtLeast => format!("{v} >= {tol}"),
-                    Test::Finite => format!("isfinite({v})"),
-                };
-                let status = if g.test == Test::Finite {
-                    format!("status = {};", g.status.c_name())
-                } else {
-                    format!(
-                        "if ({inputs_finite}) {{\n                status = {};\n            }} else {{\n                \
-                         status = {};\n            }}",
-                        g.status.c_name(),
-                        Status::Invalid.c_name()
-                    )
-                };
-                GuardCtx { test, status }
-            };
-            // The finiteness guards read as one test.
-            match guards.last_mut() {
-                Some(prev) if last_finite && g.test == Test::Finite => {
-                    prev.test = format!("{} && {}", prev.test, guard.test)
-                }
-                _ => guards.push(guard),
-            }
-            last_finite = g.test == Test::Finite;
-        }
-        let mut writes: Vec<String> = sig
-            .outputs_of(OutputKind::Primary)
-            .enumerate()
-            .map(|(i, o)| format!("{results}[{i}] = {};", o.name.to_lowercase()))
-            .collect();
         if let Some((_, arg, _)) = state {
             // The other half of the state: computed only when asked for.
-            writes.push(format!("if ({arg} != NULL) {{"));
-            writes.extend(self.statements(&e.program.state, sig)?.into_iter().map(|l| format!("    {l}")));
+            body.push(format!("{p}if ({arg} != NULL) {{"));
+            body.extend(self.statements(&e.program.state, sig)?.into_iter().map(|l| format!("{p}    {l}")));
             for g in sig.state_groups() {
                 for (i, n) in g.slots.iter().enumerate() {
-                    writes.push(format!("    {arg}->{}[{i}] = {};", g.name, result(&e.program.state, n)?));
+                    body.push(format!("{p}    {arg}->{}[{i}] = {};", g.name, result(&e.program.state, n)?));
                 }
             }
-            writes.push("}".into());
+            body.push(format!("{p}}}"));
+        }
+        for d in (0..depth).rev() {
+            body.push(format!("{}}}", pad(d)));
         }
         // The failures, one phrase per C code (several statuses can share one).
         let mut failures: Vec<(&str, Vec<&str>)> = vec![(Status::Invalid.c_name(), vec![Status::Invalid.describe()])];
-        for g in &sig.guards {
-            let (code, what) = (g.status.c_name(), g.status.describe());
+        let domain = steps.iter().any(|s| matches!(s, Step::Domain(..))).then_some(Status::Singular);
+        for status in sig.guards.iter().map(|g| g.status).chain(domain) {
+            let (code, what) = (status.c_name(), status.describe());
             match failures.iter_mut().find(|f| f.0 == code) {
                 Some(f) if !f.1.contains(&what) => f.1.push(what),
                 Some(_) => {}
@@ -294,14 +329,7 @@ impl CBackend {
             doc.extend(wrap(&format!("{arg}: NULL, or a {ty} that receives the {what} (on DELTA_OK only)."), 76));
         }
         doc.extend(wrap(&format!("Returns DELTA_OK, {}.", failures.join(", ")), 76));
-        Ok(FunctionCtx {
-            decl,
-            doc,
-            invalid: invalid.join(" || "),
-            body,
-            guards,
-            writes: writes.join("\n            "),
-        })
+        Ok(FunctionCtx { decl, doc, invalid: invalid.join(" || "), body: body.join("\n        ") })
     }
 
     fn model_files(&self, m: &ModelProgram) -> Result<Vec<File>, String> {
@@ -322,6 +350,34 @@ impl CBackend {
             let f = self.lit(if *negated { -f } else { f })?;
             prepare.push(format!("k->c[{}] = {f} * {scale};", m.coefficients + j));
         }
+        // A folded build computes for its own robot only: prepare refuses
+        // any other (it would return that robot's torques for this one).
+        let contract = if let Some(values) = &m.folded {
+            let fabs = if self.float == Float::F32 { "fabsf" } else { "fabs" };
+            let same = values
+                .iter()
+                .map(|(n, v)| {
+                    let (bound, v) = (self.lit(folded_tolerance(self.float) * v.abs())?, self.lit(*v)?);
+                    Ok(format!("islessequal({fabs}(p->{n} - {v}), {bound})"))
+                })
+                .collect::<Result<Vec<_>, String>>()?;
+            let mut lines =
+                vec![format!("if (!({})) {{", same.join(" &&\n            ")), "    status = DELTA_EINVAL;".into()];
+            lines.push("} else {".into());
+            lines.extend(prepare.iter().map(|l| format!("    {l}")));
+            lines.push("}".into());
+            prepare = lines;
+            let list: Vec<String> = values.iter().map(|(n, v)| format!("{n} = {v:?}")).collect();
+            format!(
+                "The parameters are folded into this build: it returns DELTA_EINVAL unless p holds them, each \
+                 within a relative {:e} ({}), as well as for invalid parameters or NULL pointers.",
+                folded_tolerance(self.float),
+                list.join(", ")
+            )
+        } else {
+            "Returns DELTA_OK, or DELTA_EINVAL for invalid parameters or NULL pointers.".to_string()
+        };
+        let prepare_doc = wrap(&format!("Validates the parameters and computes the coefficients. {contract}"), 76);
         let functions = m.entries.iter().map(|e| self.function(m, e)).collect::<Result<Vec<_>, _>>()?;
         let ctx = ModelCtx {
             m: short,
@@ -333,9 +389,9 @@ impl CBackend {
             prepare_ops: m.prepare_counts.total(),
             n: m.coefficients + m.tolerances.len(),
             prepare: prepare.join("\n        "),
+            prepare_doc,
             inline: self.inline,
             linkage: if self.inline { "static inline " } else { "" },
-            helper_linkage: if self.inline { "static inline " } else { "static " },
             definitions: String::new(),
             functions,
             selftest_doc: Vec::new(),
@@ -359,45 +415,56 @@ impl CBackend {
     /// The body of `delta_<m>_selftest`: one block per call, each comparison
     /// one `delta_selftest_far` (no loop, as in the rest of the file).
     fn selftest(&self, m: &ModelProgram, test: &SelfTest) -> Result<String, String> {
+        let mut s = String::from("{\n    int bad = 0;\n");
+        for robot in &test.robots {
+            s += &self.selftest_robot(m, robot)?;
+        }
+        s += "    return bad;\n}";
+        Ok(s)
+    }
+
+    /// One robot's block of the self-test: its parameters, prepare, and
+    /// its calls.
+    fn selftest_robot(&self, m: &ModelProgram, test: &RobotTest) -> Result<String, String> {
         let short = m.model.short_name();
         let lits = |v: &[f64]| v.iter().map(|&x| self.lit(x)).collect::<Result<Vec<_>, _>>().map(|l| l.join(", "));
         let zero = self.lit(0.0)?;
-        let mut s = String::from("{\n    int bad = 0;\n");
+        let mut s = format!("    {{ /* {}. */\n", test.what);
         let fields: Vec<String> = PARAMS
             .iter()
             .zip(&test.params)
-            .map(|(p, &v)| Ok(format!("        {} /* {} */", self.lit(v)?, p.name)))
+            .map(|(p, &v)| Ok(format!("            {} /* {} */", self.lit(v)?, p.name)))
             .collect::<Result<_, String>>()?;
-        s += &format!("    const delta_params p = {{\n{}\n    }};\n", fields.join(",\n"));
-        s += &format!("    delta_{short}_coeffs k;\n");
+        s += &format!("        const delta_params p = {{\n{}\n        }};\n", fields.join(",\n"));
+        s += &format!("        delta_{short}_coeffs k;\n");
         s += &format!(
-            "    if (delta_{short}_prepare(&p, &k) != DELTA_OK) {{\n        bad = {};\n    }} else {{\n",
+            "        if (delta_{short}_prepare(&p, &k) != DELTA_OK) {{\n            bad += {};\n        }} else {{\n",
             test.results()
         );
         for call in selftest::calls(m, test, self.float)? {
             let sig = call.sig;
-            s += &format!("        {{ /* {}: {}. */\n", sig.name, call.case.what);
+            s += &format!("            {{ /* {}: {}. */\n", sig.name, call.case.what);
             let mut args = vec!["&k".to_string()];
             for (g, v) in &call.inputs {
-                s += &format!("            const delta_real {g}[3] = {{ {} }};\n", lits(v)?);
+                s += &format!("                const delta_real {g}[3] = {{ {} }};\n", lits(v)?);
                 args.push(g.to_string());
             }
             let results = sig.results.name;
             let n = sig.outputs_of(OutputKind::Primary).count();
-            s += &format!("            delta_real {results}[{n}] = {{ {} }};\n", vec![zero.as_str(); n].join(", "));
+            s += &format!("                delta_real {results}[{n}] = {{ {} }};\n", vec![zero.as_str(); n].join(", "));
             args.push(results.to_string());
             if let Some((ty, arg, _)) = state_type(sig) {
                 if call.with_state {
                     let groups = vec![format!("{{ {} }}", [zero.as_str(); 3].join(", ")); sig.state_groups().len()];
-                    s += &format!("            {ty} {arg} = {{ {} }};\n", groups.join(", "));
+                    s += &format!("                {ty} {arg} = {{ {} }};\n", groups.join(", "));
                     args.push(format!("&{arg}"));
                 } else {
                     args.push("NULL".into());
                 }
             }
             let status = call.case.status.c_name();
-            s += &format!("            if (delta_{short}_{}({}) != {status}) {{\n", sig.name, args.join(", "));
-            s += "                bad += 1;\n            }";
+            s += &format!("                if (delta_{short}_{}({}) != {status}) {{\n", sig.name, args.join(", "));
+            s += "                    bad += 1;\n                }";
             let mut compare = Vec::new();
             for (i, want, bound) in &call.results {
                 compare.push(format!("{results}[{i}], {}, {}", self.lit(*want)?, self.lit(*bound)?));
@@ -411,13 +478,13 @@ impl CBackend {
             } else {
                 s += " else {\n";
                 for c in compare {
-                    s += &format!("                bad += delta_selftest_far({c});\n");
+                    s += &format!("                    bad += delta_selftest_far({c});\n");
                 }
-                s += "            }\n";
+                s += "                }\n";
             }
-            s += "        }\n";
+            s += "            }\n";
         }
-        s += "    }\n    return bad;\n}";
+        s += "        }\n    }\n";
         Ok(s)
     }
 }
@@ -486,9 +553,14 @@ impl Backend for CBackend {
             Float::F32 => "float build",
         };
         let zero = if self.float == Float::F32 { "0.0f" } else { "0.0" };
-        let mut checks: Vec<String> = PARAMS.iter().map(|p| format!("isfinite(p->{})", p.name)).collect();
+        // Quiet comparisons first (no FE_INVALID for a NaN), then the rules,
+        // which the && reaches only for numbers.
+        let (max, min) = (self.lit(PARAM_MAX)?, self.lit(PARAM_MIN_POSITIVE)?);
+        let fabs = if self.float == Float::F32 { "fabsf" } else { "fabs" };
+        let mut checks: Vec<String> =
+            PARAMS.iter().map(|p| format!("islessequal({fabs}(p->{}), {max})", p.name)).collect();
         checks.extend(PARAMS.iter().map(|p| match p.rule {
-            Rule::Positive => format!("(p->{} > {zero})", p.name),
+            Rule::Positive => format!("(p->{} >= {min})", p.name),
             Rule::NonNegative => format!("(p->{} >= {zero})", p.name),
         }));
         checks.extend(RELATIONS.iter().map(|r| match r {
@@ -514,6 +586,8 @@ impl Backend for CBackend {
             checks,
             trig_kernel,
             selftest,
+            fabs: if self.float == Float::F32 { "fabsf" } else { "fabs" },
+            bound: self.lit(super::checks::INPUT_BOUND)?,
         };
         let mut files = vec![File { path: "delta_common.h".into(), text: render(COMMON_H, &common)? }];
         for m in models {

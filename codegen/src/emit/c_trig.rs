@@ -58,7 +58,8 @@ pub fn kernel(
     let [p1, p2, p3] = [lit(k.step[0])?, lit(k.step[1])?, lit(k.step[2])?];
     let (limit, cells_per_radian) = (lit(k.limit)?, lit(k.cells_per_radian)?);
     let (sin_poly, cos_poly) = (poly(lit, k.sin)?, poly(lit, k.cos)?);
-    let round = lit(k.round)?;
+    let (half, minus_half) = (lit(0.5)?, lit(-0.5)?);
+    let zero = lit(0.0)?;
     // t^2 only where a polynomial has a third coefficient (an unused
     // variable is an error under the strict flags).
     let t2 = if k.sin.len() > 2 || k.cos.len() > 2 { "        const delta_real t2 = t * t;\n" } else { "" };
@@ -83,13 +84,23 @@ static inline void delta_sincos(delta_real x, delta_real *s, delta_real *c)
         *s = {sin}(x);
         *c = {cos}(x);
     }} else {{
-        /* k = round(x * 64 / pi): the sum with 1.5 * 2^p (p fraction bits)
-         * rounds to an integer, stored (which drops any excess precision,
-         * C99 6.3.1.5). |x| <= 5 pi / 4 keeps k in [-{centre}, {centre}], so that
-         * the row k + {centre} exists. */
-        const delta_real big = (x * {cells_per_radian}) + {round};
-        const delta_real kf = big - {round};
-        const delta_real *e = cells[(int)kf + {centre}];
+        /* k = round(x * 64 / pi) by an integer conversion of y +- 1/2: the
+         * same in any precision the compiler evaluates y in (x87's excess
+         * precision included), and no sum that reassociation could fold.
+         * |x| <= 5 pi / 4 keeps k in [-{centre}, {centre}]; the clamp makes the
+         * row k + {centre} provably exist. */
+        const delta_real y = x * {cells_per_radian};
+        const delta_real half = (y < {zero}) ? {minus_half} : {half};
+        const delta_real shifted = y + half;
+        int ki = (int)shifted;
+        if (ki < -{centre}) {{
+            ki = -{centre};
+        }}
+        if (ki > {centre}) {{
+            ki = {centre};
+        }}
+        const delta_real kf = (delta_real)ki;
+        const delta_real *e = cells[ki + {centre}];
         const delta_real r = ((x - (kf * {p1})) - (kf * {p2})) - (kf * {p3});
         const delta_real t = r * r;
 {t2}        /* sin r = r + p; cos r = 1 + cm. */

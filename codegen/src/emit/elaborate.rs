@@ -232,6 +232,10 @@ impl<'g> Elaborator<'g> {
         let main_live = g.reachable(main);
         let mut uses = vec![0usize; g.len()];
         let mut powered = vec![false; g.len()];
+        // Divisors and the arguments of roots and arc sines: a temporary
+        // each, so that a backend's domain check reads the value the
+        // operation then uses instead of computing it twice (emit::checks).
+        let mut domain_arg = vec![false; g.len()];
         let (mut sines, mut cosines) = (HashMap::new(), HashMap::new());
         for (k, node) in g.nodes().iter().enumerate() {
             if live[k] && within(k) {
@@ -240,6 +244,8 @@ impl<'g> Elaborator<'g> {
                 }
                 match node {
                     Node::Powi(a, _) => powered[a.index()] = true,
+                    Node::Binary(Op::Div, _, b) => domain_arg[b.index()] = true,
+                    Node::Unary(Op::Sqrt | Op::Asin | Op::Acos, a) => domain_arg[a.index()] = true,
                     Node::Unary(Op::Sin, a) => {
                         sines.insert(*a, Id(k as u32));
                     }
@@ -266,7 +272,7 @@ impl<'g> Elaborator<'g> {
                 // Every sine and cosine is a statement of its own, so that a
                 // backend can compute a pair in one call.
                 Node::Unary(Op::Sin | Op::Cos, _) => true,
-                _ => uses[k] > 1 || powered[k],
+                _ => uses[k] > 1 || powered[k] || domain_arg[k],
             })
             .collect();
         Elaborator { g, temps: vec![None; g.len()], needs_temp, sin_cos, block: Block::default(), next: 0 }

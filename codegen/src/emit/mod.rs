@@ -4,6 +4,7 @@
 
 pub mod c;
 mod c_trig;
+pub mod checks;
 pub mod elaborate;
 mod plcopen;
 pub mod rust;

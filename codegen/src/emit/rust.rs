@@ -7,6 +7,7 @@
 //! signature, and an `InverseDynamics` implementation whose joint and
 //! Cartesian entry points go through the runtime's kinematics.
 
+use super::checks::{Domain, Step};
 use super::elaborate::{Block, Expr, Line};
 use super::{module_name, type_name, Backend, EntryProgram, File, ModelProgram, Trig};
 use crate::op::Notation;
@@ -228,37 +229,29 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
         let a = format_ident!("{}", g.name);
         quote! { #a: &[T; 3] }
     });
-    // Only the inputs no guarded output reads are tested here; a non-finite
-    // value of any other fails the outputs' `is_finite` guards.
-    let direct: Vec<TokenStream> = e
-        .unread_inputs
-        .iter()
-        .map(|n| {
-            let (group, i) = sig.slot(n)?;
-            let (g, i) = (format_ident!("{group}"), Literal::usize_unsuffixed(i));
-            Ok(if sig.in_state(group) {
-                quote! { s.#g[#i].is_finite() }
+    // Refused before any arithmetic: an input that is NaN, infinite or
+    // beyond the bound, so that no product of inputs overflows and no NaN
+    // reaches a comparison.
+    let bound = Literal::f64_unsuffixed(super::checks::INPUT_BOUND);
+    let within: Vec<TokenStream> = sig
+        .groups()
+        .flat_map(|g| {
+            let a = format_ident!("{}", g.name);
+            let place = if sig.in_state(g.name) {
+                quote! { s.#a }
             } else {
-                quote! { #g[#i].is_finite() }
+                quote! { #a }
+            };
+            (0..3usize).map(move |i| {
+                let i = Literal::usize_unsuffixed(i);
+                quote! { #place[#i].abs() <= bound }
             })
         })
-        .collect::<Result<_, String>>()?;
-    // Tested only when a guard fails: a NaN input fails a residual's test
-    // without the state being inconsistent.
-    let own_finite = own.iter().map(|g| {
-        let a = format_ident!("{}", g.name);
-        quote! { #a[0].is_finite() && #a[1].is_finite() && #a[2].is_finite() }
-    });
-    let state_finite = state_arg.as_ref().map(|_| quote! { s.is_finite() });
-    let inputs_finite: Vec<TokenStream> = state_finite.into_iter().chain(own_finite).collect();
-    let inputs_finite = quote! { #(#inputs_finite)&&* };
-    let prologue = if direct.is_empty() {
-        quote! {}
-    } else {
-        quote! {
-            if !(#(#direct)&&*) {
-                return Err(Error::InvalidInput);
-            }
+        .collect();
+    let prologue = quote! {
+        let bound = T::from_f64(#bound);
+        if !(#(#within)&&*) {
+            return Err(Error::InvalidInput);
         }
     };
     let names = Names::Eval { sig };
@@ -300,57 +293,82 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
         }
         Ok(out)
     };
-    let stmts = statements(&e.program.eval)?;
+    // Check, then compute: each check returns its error before what follows it runs.
+    let mut body = Vec::new();
+    let steps = super::checks::plan(&e.program, sig)?;
+    let mut i = 0;
+    while i < steps.len() {
+        match &steps[i] {
+            Step::Run(b) => body.extend(statements(b)?),
+            Step::Bind(name, value) => {
+                let v = format_ident!("out_{}", name.to_lowercase());
+                let value = expr(value, &names)?;
+                body.push(quote! { let #v = #value; });
+            }
+            Step::Domain(d, value) => {
+                let v = expr(value, &names)?;
+                let ok = match d {
+                    Domain::NonZero => quote! { #v != T::zero() },
+                    Domain::NonNegative => quote! { #v >= T::zero() },
+                    Domain::Unit => quote! { #v.abs() <= T::one() },
+                };
+                body.push(quote! {
+                    if !(#ok) {
+                        return Err(Error::Singular);
+                    }
+                });
+            }
+            Step::Guard(j) => {
+                let g = &sig.guards[*j];
+                if g.test == Test::Finite {
+                    // The finiteness guards read as one test.
+                    let mut tests = Vec::new();
+                    while let Some(Step::Guard(j)) = steps.get(i) {
+                        if sig.guards[*j].test != Test::Finite {
+                            break;
+                        }
+                        let v = format_ident!("out_{}", sig.guards[*j].output.to_lowercase());
+                        tests.push(quote! { #v.is_finite() });
+                        i += 1;
+                    }
+                    i -= 1;
+                    body.push(quote! {
+                        if !(#(#tests)&&*) {
+                            return Err(Error::InvalidInput);
+                        }
+                    });
+                } else {
+                    let v = format_ident!("out_{}", g.output.to_lowercase());
+                    let error = rust_error(g.status, g.arm, &v)?;
+                    let tol = match e.guard_tolerances[*j] {
+                        Some(k) => {
+                            let k = Literal::usize_unsuffixed(k);
+                            quote! { self.tol[#k] }
+                        }
+                        None => quote! { T::zero() },
+                    };
+                    let ok = match g.test {
+                        Test::AbsAtMost => quote! { #v.abs() <= #tol },
+                        Test::AbsAbove => quote! { #v.abs() > #tol },
+                        Test::Above => quote! { #v > #tol },
+                        // The tolerance of these guards is stored negated.
+                        Test::AtLeast => quote! { #v >= #tol },
+                        Test::Finite => unreachable!("handled above"),
+                    };
+                    body.push(quote! {
+                        if !(#ok) {
+                            return Err(#error);
+                        }
+                    });
+                }
+            }
+        }
+        i += 1;
+    }
     let result = |b: &Block, out: &str| -> Result<TokenStream, String> {
         let r = b.results.iter().find(|(n, _)| n == out).ok_or(format!("output {out} missing"))?;
         expr(&r.1, &names)
     };
-    let mut bindings = Vec::new();
-    for o in sig.outputs.iter().filter(|o| matches!(o.kind, OutputKind::Primary | OutputKind::Check)) {
-        let v = format_ident!("out_{}", o.name.to_lowercase());
-        let value = result(&e.program.eval, &o.name)?;
-        bindings.push(quote! { let #v = #value; });
-    }
-    // Each check: its tests (consecutive finiteness guards read as one) and
-    // the error when they fail.
-    let mut checks: Vec<(Vec<TokenStream>, TokenStream)> = Vec::new();
-    let mut last_finite = false;
-    for (g, tol) in sig.guards.iter().zip(&e.guard_tolerances) {
-        let v = format_ident!("out_{}", g.output.to_lowercase());
-        let error = rust_error(g.status, g.arm, &v)?;
-        let tol = match tol {
-            Some(k) => {
-                let k = Literal::usize_unsuffixed(*k);
-                quote! { self.tol[#k] }
-            }
-            None => quote! { T::zero() },
-        };
-        let ok = match g.test {
-            Test::AbsAtMost => quote! { #v.abs() <= #tol },
-            Test::AbsAbove => quote! { #v.abs() > #tol },
-            Test::Above => quote! { #v > #tol },
-            // The tolerance of these guards is stored negated.
-            Test::AtLeast => quote! { #v >= #tol },
-            Test::Finite => quote! { #v.is_finite() },
-        };
-        let finite = g.test == Test::Finite;
-        match checks.last_mut() {
-            Some((tests, _)) if finite && last_finite => tests.push(ok),
-            _ if finite => checks.push((vec![ok], quote! { Error::InvalidInput })),
-            _ => checks.push((vec![ok], quote! { if #inputs_finite { #error } else { Error::InvalidInput } })),
-        }
-        last_finite = finite;
-    }
-    let guards: Vec<TokenStream> = checks
-        .iter()
-        .map(|(tests, error)| {
-            quote! {
-                if !(#(#tests)&&*) {
-                    return Err(#error);
-                }
-            }
-        })
-        .collect();
     let results: Vec<_> =
         sig.outputs_of(OutputKind::Primary).map(|o| format_ident!("out_{}", o.name.to_lowercase())).collect();
     let n_results = Literal::usize_unsuffixed(results.len());
@@ -383,10 +401,9 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
         #[doc = #doc]
         // Inlined into the caller's loop: one call per control tick, and the
         // straight-line body then schedules with the caller's state loads.
-        // The guards: `!(a <= tol)` lets a NaN fail the check. Where the
-        // e-graph proved two terms equal, their difference can stay as
-        // `t - t`: zero for a finite `t` and NaN otherwise, which the output
-        // guards rely on, so it is not folded to zero (clippy's `eq_op`).
+        // Where the e-graph proved two terms equal, their difference can
+        // stay as `t - t` (clippy's `eq_op`): the inputs are bounded, so it
+        // is zero.
         #[inline(always)]
         #[allow(
             clippy::approx_constant,
@@ -397,9 +414,7 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
         pub fn #name(&self, #state_arg #(#args),*) -> #ret {
             #prologue
             #bind_k
-            #(#stmts)*
-            #(#bindings)*
-            #(#guards)*
+            #(#body)*
             #finish
         }
     })

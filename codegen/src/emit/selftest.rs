@@ -33,20 +33,40 @@ pub struct SelfCase {
     pub state: Vec<f64>,
 }
 
-/// Every case of one model's self-test, and the parameters they are for.
+/// The cases of one robot of a model's self-test, and its parameters.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SelfTest {
+pub struct RobotTest {
+    /// Which robot, for the comment beside its block.
+    pub what: &'static str,
     /// One value per entry of [`PARAMS`](crate::signature::PARAMS), in its order.
     pub params: Vec<f64>,
     /// The calls, in order.
     pub cases: Vec<SelfCase>,
 }
 
-impl SelfTest {
-    /// The number of results the self-test compares, a status counted as
-    /// one: what it returns when nothing agrees (prepare refused).
+impl RobotTest {
+    /// The number of results the robot's cases compare, a status counted
+    /// as one: what they count when nothing agrees (prepare refused).
     pub fn results(&self) -> usize {
         self.cases.iter().map(|c| 1 + c.primary.len() + c.state.len()).sum()
+    }
+}
+
+/// Every case of one model's self-test: the robot the code is generated for
+/// and, unless its parameters are folded, a synthetic robot with every
+/// parameter non-zero and distinct (joint friction, rotor inertia, gear,
+/// payload, unequal masses), so that no term of the torques can be wrong
+/// unseen because the robot of `--params` has it at zero.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SelfTest {
+    /// The robots, the generated one first.
+    pub robots: Vec<RobotTest>,
+}
+
+impl SelfTest {
+    /// The number of calls.
+    pub fn cases(&self) -> usize {
+        self.robots.iter().map(|r| r.cases.len()).sum()
     }
 }
 
@@ -80,8 +100,8 @@ pub(crate) fn tolerance(float: Float) -> f64 {
     }
 }
 
-/// The calls of `m`'s self-test, in order, with the bounds of a `float` build.
-pub(crate) fn calls<'a>(m: &'a ModelProgram, test: &'a SelfTest, float: Float) -> Result<Vec<Call<'a>>, String> {
+/// The calls of one robot of `m`'s self-test, in order, with the bounds of a `float` build.
+pub(crate) fn calls<'a>(m: &'a ModelProgram, test: &'a RobotTest, float: Float) -> Result<Vec<Call<'a>>, String> {
     let tol = tolerance(float);
     test.cases
         .iter()
@@ -107,13 +127,17 @@ pub(crate) fn calls<'a>(m: &'a ModelProgram, test: &'a SelfTest, float: Float) -
 
 /// The sentence of the emitted documentation that says what the self-test does.
 pub(crate) fn describe(test: &SelfTest, float: Float, folded: bool) -> String {
-    let robot = if folded { "the folded parameters" } else { "the parameters it was generated with" };
+    let robot = if folded {
+        "the folded parameters"
+    } else {
+        "the parameters it was generated with and with a synthetic robot whose every parameter is non-zero and distinct"
+    };
     format!(
         "On-target self-test: calls the entry points on {} states embedded by the generator, with {robot}, and \
          returns the number of results further than {:e} times the largest magnitude of their group (at least 1) \
          from what the generator computed for them, a wrong status counting as one (a call that must fail must \
          leave its results as they were). 0: this build computes what the generator validated. Call it once after porting to a new target or compiler.",
-        test.cases.len(),
+        test.cases(),
         tolerance(float)
     )
 }

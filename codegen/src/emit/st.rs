@@ -13,11 +13,13 @@
 //! no two-argument arc tangent: `delta_finite` tests `ABS(v) <= max` (false
 //! for NaN and infinities), and `delta_atan2` is built on `ATAN`.
 
+use super::checks::{Domain, Step};
 use super::elaborate::{Block, Expr, Line};
-use super::selftest::{self, SelfTest};
+use super::selftest::{self, RobotTest, SelfTest};
 use super::{Backend, EntryProgram, File, Float, ModelProgram, Spelling};
 use crate::op::Op;
 use crate::signature::{param_spec, OutputKind, Relation, Rule, Signature, Status, Test, PARAMS, RELATIONS};
+use delta_runtime::params::{PARAM_MAX, PARAM_MIN_POSITIVE};
 
 /// Writes Structured Text.
 #[derive(Clone, Copy, Debug, Default)]
@@ -97,15 +99,21 @@ impl StBackend {
             s += &format!("    {name} : INT := {value};{note}\n");
         }
         s += "END_VAR\n\n";
+        // NaN is told by an equality, which is quiet: an ordered comparison
+        // with a NaN raises the invalid-operation exception a PLC may trap.
         s += &format!(
             "(* Whether v is a finite number: false for NaN and the infinities. *)\n\
              FUNCTION delta_finite : BOOL\nVAR_INPUT\n    v : {real};\nEND_VAR\n\
-             delta_finite := ABS(v) <= {max};\nEND_FUNCTION\n\n"
+             IF v = v THEN\n    delta_finite := ABS(v) <= {max};\nELSE\n    delta_finite := FALSE;\nEND_IF\nEND_FUNCTION\n\n"
         );
+        let bound = self.lit(super::checks::INPUT_BOUND)?;
         s += &format!(
-            "(* Whether three values are finite. *)\n\
-             FUNCTION delta_finite3 : BOOL\nVAR_INPUT\n    v : ARRAY[0..2] OF {real};\nEND_VAR\n\
-             delta_finite3 := delta_finite(v[0]) AND delta_finite(v[1]) AND delta_finite(v[2]);\nEND_FUNCTION\n\n"
+            "(* Whether three values are numbers of magnitude at most {bound}, the bound on\n   \
+             every input (SI units), so that no product of inputs overflows. *)\n\
+             FUNCTION delta_bounded3 : BOOL\nVAR_INPUT\n    v : ARRAY[0..2] OF {real};\nEND_VAR\n\
+             IF v[0] = v[0] AND v[1] = v[1] AND v[2] = v[2] THEN\n    \
+             delta_bounded3 := ABS(v[0]) <= {bound} AND ABS(v[1]) <= {bound} AND ABS(v[2]) <= {bound};\n\
+             ELSE\n    delta_bounded3 := FALSE;\nEND_IF\nEND_FUNCTION\n\n"
         );
         let (one, minus_one) = (self.lit(1.0)?, self.lit(-1.0)?);
         s += &format!(
@@ -126,9 +134,11 @@ impl StBackend {
              ELSIF y < {zero} THEN\n    delta_atan2 := {minus_half_pi};\n\
              ELSE\n    delta_atan2 := {zero};\nEND_IF\nEND_FUNCTION\n\n"
         );
-        let mut checks: Vec<String> = PARAMS.iter().map(|p| format!("delta_finite(p.{})", p.name)).collect();
+        let (pmax, pmin) = (self.lit(PARAM_MAX)?, self.lit(PARAM_MIN_POSITIVE)?);
+        let finite: Vec<String> = PARAMS.iter().map(|p| format!("delta_finite(p.{})", p.name)).collect();
+        let mut checks: Vec<String> = PARAMS.iter().map(|p| format!("ABS(p.{}) <= {pmax}", p.name)).collect();
         checks.extend(PARAMS.iter().map(|p| match p.rule {
-            Rule::Positive => format!("p.{} > {zero}", p.name),
+            Rule::Positive => format!("p.{} >= {pmin}", p.name),
             Rule::NonNegative => format!("p.{} >= {zero}", p.name),
         }));
         checks.extend(RELATIONS.iter().map(|r| match r {
@@ -140,14 +150,20 @@ impl StBackend {
                 "(* 1 when got is further than bound from want, or not a number; else 0.\n   \
              One comparison of a model's delta_<m>_selftest. *)\n\
              FUNCTION delta_selftest_far : INT\nVAR_INPUT\n    got : {real};\n    want : {real};\n    bound : {real};\n\
-             END_VAR\nIF (got - want <= bound) AND (got - want >= -bound) THEN\n    delta_selftest_far := 0;\n\
+             END_VAR\nVAR\n    d : {real};\nEND_VAR\nd := got - want;\n\
+             IF d <> d THEN\n    delta_selftest_far := 1;\nELSIF ABS(d) <= bound THEN\n    delta_selftest_far := 0;\n\
              ELSE\n    delta_selftest_far := 1;\nEND_IF\nEND_FUNCTION\n\n"
             );
         }
         s += "(* Whether p satisfies MODEL.md section 2: finite values, positive lengths and\n   \
               masses, non-negative inertias and friction, r_e < r_f, centres of mass on their links. *)\n";
         s += "FUNCTION delta_params_valid : BOOL\nVAR_IN_OUT\n    p : delta_params;\nEND_VAR\n";
-        s += &format!("delta_params_valid := {};\nEND_FUNCTION\n", checks.join("\n    AND "));
+        // The rules compare only finite values (no short-circuit AND in ST).
+        s += &format!(
+            "IF NOT ({}) THEN\n    delta_params_valid := FALSE;\nELSE\n    delta_params_valid := {};\nEND_IF\nEND_FUNCTION\n",
+            finite.join("\n    AND "),
+            checks.join("\n        AND ")
+        );
         Ok(s)
     }
 
@@ -169,15 +185,35 @@ impl StBackend {
             let f = self.lit(if *negated { -f } else { f })?;
             lines.push(format!("k.c[{}] := {f} * {};", m.coefficients + j, self.expr(scale, 'q', None)?));
         }
+        let folded = if m.folded.is_some() {
+            "\n   The parameters are folded into this build: DELTA_EINVAL unless p holds them."
+        } else {
+            ""
+        };
         let mut s = format!(
             "(* Validates the parameters and computes the coefficients, once per robot.\n   \
-             Returns DELTA_OK, or DELTA_EINVAL for invalid parameters. Prepare: {} operations. *)\n",
+             Returns DELTA_OK, or DELTA_EINVAL for invalid parameters. Prepare: {} operations.{folded} *)\n",
             m.prepare_counts.total()
         );
         s += &format!("FUNCTION delta_{short}_prepare : INT\nVAR_IN_OUT\n    p : delta_params;\n");
         s += &format!("    k : delta_{short}_coeffs;\nEND_VAR\n");
         s += &declare(&vars, self.real());
-        s += &format!("IF NOT delta_params_valid(p) THEN\n    delta_{short}_prepare := DELTA_EINVAL;\nELSE\n");
+        s += &format!("IF NOT delta_params_valid(p) THEN\n    delta_{short}_prepare := DELTA_EINVAL;\n");
+        // A folded build computes for its own robot only: it refuses any other.
+        if let Some(values) = &m.folded {
+            let same = values
+                .iter()
+                .map(|(n, v)| {
+                    let (bound, v) = (self.lit(super::c::folded_tolerance(self.float) * v.abs())?, self.lit(*v)?);
+                    Ok(format!("ABS(p.{n} - {v}) <= {bound}"))
+                })
+                .collect::<Result<Vec<_>, String>>()?;
+            s += &format!(
+                "ELSIF NOT ({}) THEN\n    delta_{short}_prepare := DELTA_EINVAL; (* not the folded robot *)\n",
+                same.join("\n        AND ")
+            );
+        }
+        s += "ELSE\n";
         for l in &lines {
             s += &format!("    {l}\n");
         }
@@ -218,7 +254,7 @@ impl StBackend {
             s += &format!("    {}_out : ARRAY[0..2] OF {real}; (* {}, with_state only *)\n", g.name, g.doc);
         }
         s += "END_VAR\n";
-        let (body, mut vars) = self.statements(&e.program.eval, 't', Some(sig))?;
+        let (_, mut vars) = self.statements(&e.program.eval, 't', Some(sig))?;
         let (state_lines, state_vars) =
             if state { self.statements(&e.program.state, 't', Some(sig))? } else { (Vec::new(), Vec::new()) };
         vars.extend(state_vars.into_iter().filter(|v| !vars.contains(v)).collect::<Vec<_>>());
@@ -235,85 +271,95 @@ impl StBackend {
             let r = b.results.iter().find(|(n, _)| n == name).ok_or(format!("output {name} missing"))?;
             self.expr(&r.1, 't', Some(sig))
         };
-        // Only the inputs no guarded output reads are tested up front.
-        let direct = e
-            .unread_inputs
-            .iter()
-            .map(|n| sig.slot(n).map(|(g, i)| format!("delta_finite({g}[{i}])")))
-            .collect::<Result<Vec<_>, String>>()?;
-        let inputs_finite =
-            sig.groups().map(|g| format!("delta_finite3({})", g.name)).collect::<Vec<_>>().join(" AND ");
+        // Refused before any arithmetic: an input that is NaN, infinite or
+        // beyond the bound (delta_bounded3 tests NaN with an equality, which
+        // is quiet).
+        let within = sig.groups().map(|g| format!("delta_bounded3({})", g.name)).collect::<Vec<_>>().join(" AND ");
         s += "status := DELTA_OK;\n";
-        let mut indent = "";
-        if !direct.is_empty() {
-            s += &format!("IF NOT ({}) THEN\n    status := DELTA_EINVAL;\nELSE\n", direct.join(" AND "));
-            indent = "    ";
-        }
-        for l in &body {
-            s += &format!("{indent}{l}\n");
-        }
-        for n in &named {
-            s += &format!("{indent}v_{} := {};\n", n.to_lowercase(), result(&e.program.eval, n)?);
-        }
+        s += &format!("IF NOT ({within}) THEN\n    status := DELTA_EINVAL;\nELSE\n");
+        // Check, then compute: each check opens the branch of what follows it.
         let zero = self.lit(0.0)?;
-        let mut first = true;
-        let mut finite_run: Vec<String> = Vec::new();
-        let mut guards: Vec<(String, String)> = Vec::new();
-        for (g, tol) in sig.guards.iter().zip(&e.guard_tolerances) {
-            let v = format!("v_{}", g.output.to_lowercase());
-            let tol = match tol {
-                Some(j) => format!("k.c[{}]", m.coefficients + j),
-                None => zero.clone(),
+        let one = self.lit(1.0)?;
+        let steps = super::checks::plan(&e.program, sig)?;
+        let mut depth = 1usize;
+        let pad = |depth: usize| "    ".repeat(depth);
+        let mut i = 0;
+        while i < steps.len() {
+            let (test, status) = match &steps[i] {
+                Step::Run(b) => {
+                    for l in self.statements(b, 't', Some(sig))?.0 {
+                        s += &format!("{}{l}\n", pad(depth));
+                    }
+                    i += 1;
+                    continue;
+                }
+                Step::Bind(name, v) => {
+                    s += &format!("{}v_{} := {};\n", pad(depth), name.to_lowercase(), self.expr(v, 't', Some(sig))?);
+                    i += 1;
+                    continue;
+                }
+                Step::Domain(d, v) => {
+                    let v = self.expr(v, 't', Some(sig))?;
+                    let test = match d {
+                        Domain::NonZero => format!("{v} <> {zero}"),
+                        Domain::NonNegative => format!("{v} >= {zero}"),
+                        Domain::Unit => format!("ABS({v}) <= {one}"),
+                    };
+                    (test, Status::Singular)
+                }
+                Step::Guard(j) => {
+                    let g = &sig.guards[*j];
+                    if g.test == Test::Finite {
+                        let mut tests = Vec::new();
+                        while let Some(Step::Guard(j)) = steps.get(i) {
+                            if sig.guards[*j].test != Test::Finite {
+                                break;
+                            }
+                            tests.push(format!("delta_finite(v_{})", sig.guards[*j].output.to_lowercase()));
+                            i += 1;
+                        }
+                        i -= 1;
+                        (tests.join(" AND "), Status::Invalid)
+                    } else {
+                        let v = format!("v_{}", g.output.to_lowercase());
+                        let tol = match e.guard_tolerances[*j] {
+                            Some(t) => format!("k.c[{}]", m.coefficients + t),
+                            None => zero.clone(),
+                        };
+                        let test = match g.test {
+                            Test::AbsAtMost => format!("ABS({v}) <= {tol}"),
+                            Test::AbsAbove => format!("ABS({v}) > {tol}"),
+                            Test::Above => format!("{v} > {tol}"),
+                            Test::AtLeast => format!("{v} >= {tol}"),
+                            Test::Finite => unreachable!("handled above"),
+                        };
+                        (test, g.status)
+                    }
+                }
             };
-            if g.test == Test::Finite {
-                finite_run.push(format!("delta_finite({v})"));
-                continue;
-            }
-            if !finite_run.is_empty() {
-                guards.push((finite_run.join(" AND "), "status := DELTA_EINVAL;".into()));
-                finite_run.clear();
-            }
-            let test = match g.test {
-                Test::AbsAtMost => format!("ABS({v}) <= {tol}"),
-                Test::AbsAbove => format!("ABS({v}) > {tol}"),
-                Test::Above => format!("{v} > {tol}"),
-                Test::AtLeast => format!("{v} >= {tol}"),
-                Test::Finite => unreachable!("handled above"),
-            };
-            let status = format!(
-                "IF {inputs_finite} THEN\n        status := {};\n    ELSE\n        status := DELTA_EINVAL;\n    END_IF",
-                g.status.c_name()
-            );
-            guards.push((test, status));
+            let p = pad(depth);
+            s += &format!("{p}IF NOT ({test}) THEN\n{p}    status := {};\n{p}ELSE\n", status.c_name());
+            depth += 1;
+            i += 1;
         }
-        if !finite_run.is_empty() {
-            guards.push((finite_run.join(" AND "), "status := DELTA_EINVAL;".into()));
-        }
-        for (test, status) in &guards {
-            let kw = if first { "IF" } else { "ELSIF" };
-            first = false;
-            let status = status.replace('\n', &format!("\n{indent}"));
-            s += &format!("{indent}{kw} NOT ({test}) THEN\n{indent}    {status}\n");
-        }
-        s += &format!("{indent}{}\n", if first { "IF TRUE THEN" } else { "ELSE" });
+        let p = pad(depth);
         for (i, o) in sig.outputs_of(OutputKind::Primary).enumerate() {
-            s += &format!("{indent}    {results}[{i}] := v_{};\n", o.name.to_lowercase());
+            s += &format!("{p}{results}[{i}] := v_{};\n", o.name.to_lowercase());
         }
         if state {
-            s += &format!("{indent}    IF with_state THEN\n");
+            s += &format!("{p}IF with_state THEN\n");
             for l in &state_lines {
-                s += &format!("{indent}        {l}\n");
+                s += &format!("{p}    {l}\n");
             }
             for g in sig.state_groups() {
                 for (i, n) in g.slots.iter().enumerate() {
-                    s += &format!("{indent}        {}_out[{i}] := {};\n", g.name, result(&e.program.state, n)?);
+                    s += &format!("{p}    {}_out[{i}] := {};\n", g.name, result(&e.program.state, n)?);
                 }
             }
-            s += &format!("{indent}    END_IF\n");
+            s += &format!("{p}END_IF\n");
         }
-        s += &format!("{indent}END_IF\n");
-        if !direct.is_empty() {
-            s += "END_IF\n";
+        for d in (0..depth).rev() {
+            s += &format!("{}END_IF\n", pad(d));
         }
         s += &format!("{name} := status;\nEND_FUNCTION\n");
         Ok(s)
@@ -357,7 +403,11 @@ impl StBackend {
     fn selftest(&self, m: &ModelProgram, test: &SelfTest) -> Result<String, String> {
         let short = m.model.short_name();
         let real = self.real();
-        let calls = selftest::calls(m, test, self.float)?;
+        let robots = test
+            .robots
+            .iter()
+            .map(|r| Ok((r, selftest::calls(m, r, self.float)?)))
+            .collect::<Result<Vec<_>, String>>()?;
         // Every array the calls pass, once, by name (their sizes agree).
         let mut arrays: Vec<(String, usize)> = Vec::new();
         let mut array = |name: String, n: usize| -> Result<(), String> {
@@ -370,7 +420,7 @@ impl StBackend {
                 }
             }
         };
-        for c in &calls {
+        for c in robots.iter().flat_map(|r| &r.1) {
             for g in c.sig.groups() {
                 array(g.name.to_string(), 3)?;
             }
@@ -386,13 +436,24 @@ impl StBackend {
         for (name, n) in &arrays {
             s += &format!("    {name} : ARRAY[0..{}] OF {real};\n", n - 1);
         }
-        s += "    status : INT;\n    bad : INT;\nEND_VAR\n";
+        s += "    status : INT;\n    bad : INT;\nEND_VAR\nbad := 0;\n";
+        for (robot, calls) in &robots {
+            s += &self.selftest_robot(m, robot, calls)?;
+        }
+        s += &format!("delta_{short}_selftest := bad;\nEND_FUNCTION\n");
+        Ok(s)
+    }
+
+    /// One robot's part of the self-test: its parameters, prepare, its calls.
+    fn selftest_robot(&self, m: &ModelProgram, test: &RobotTest, calls: &[selftest::Call]) -> Result<String, String> {
+        let short = m.model.short_name();
+        let mut s = format!("(* {}. *)\n", test.what);
         for (p, &v) in PARAMS.iter().zip(&test.params) {
             s += &format!("p.{} := {};\n", p.name, self.lit(v)?);
         }
-        s += &format!("bad := 0;\nstatus := delta_{short}_prepare(p := p, k := k);\n");
-        s += &format!("IF status <> DELTA_OK THEN\n    bad := {};\nELSE\n", test.results());
-        for c in &calls {
+        s += &format!("status := delta_{short}_prepare(p := p, k := k);\n");
+        s += &format!("IF status <> DELTA_OK THEN\n    bad := bad + {};\nELSE\n", test.results());
+        for c in calls {
             let sig = c.sig;
             s += &format!("    (* {}: {}. *)\n", sig.name, c.case.what);
             let mut args: Vec<String> = Vec::new();
@@ -435,7 +496,7 @@ impl StBackend {
             }
             s += "    END_IF\n";
         }
-        s += &format!("END_IF\ndelta_{short}_selftest := bad;\nEND_FUNCTION\n");
+        s += "END_IF\n";
         Ok(s)
     }
 }

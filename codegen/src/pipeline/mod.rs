@@ -26,6 +26,7 @@
 
 mod prepare;
 mod selftest;
+pub use selftest::SYNTHETIC;
 pub(crate) mod validation;
 
 use crate::emit::elaborate::{elaborate, Expr};

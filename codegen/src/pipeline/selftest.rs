@@ -9,7 +9,7 @@
 
 use super::validation::{param, state, Rng, Robot};
 use super::{Optimized, PipelineError};
-use crate::emit::selftest::{SelfCase, SelfTest};
+use crate::emit::selftest::{RobotTest, SelfCase};
 use crate::signature::{Form, Kind, OutputKind, Signature, Status, Test, GROUPS, PARAMS};
 
 /// The status the emitted code returns for outputs `v` of `sig` (all of
@@ -38,6 +38,15 @@ fn status_of(sig: &Signature, v: &[f64]) -> Result<Status, String> {
     Ok(Status::Ok)
 }
 
+/// The self-test's synthetic robot in [`PARAMS`] order: every parameter
+/// non-zero and distinct (each arm's friction its own, the masses unequal),
+/// so that a flipped Coulomb sign, a wrong viscous or rotor term or two
+/// arms swapped change its torques.
+pub const SYNTHETIC: Robot = [
+    0.23, 0.07, 0.34, 0.83, 0.15, 0.37, 1.13, 1.61, 0.47, 0.043, 0.029, 0.0031, 5.3, 0.71, 9.79, 0.11, 0.17, 0.23,
+    0.31, 0.29, 0.37,
+];
+
 impl Optimized {
     /// The self-test of this model for the robot `params` ([`PARAMS`]
     /// order): for every entry point a consistent state well inside the
@@ -45,7 +54,7 @@ impl Optimized {
     /// external force or motor torques where it takes them), and a pose far
     /// below the base for the Cartesian entry point, which must be
     /// unreachable.
-    pub fn selftest(&self, params: &[f64]) -> Result<SelfTest, PipelineError> {
+    pub fn selftest(&self, what: &'static str, params: &[f64]) -> Result<RobotTest, PipelineError> {
         let fail = |m: String| PipelineError::Elaborate(self.model, format!("self-test: {m}"));
         let robot: Robot =
             params.try_into().map_err(|_| fail(format!("{} parameters, not {}", params.len(), PARAMS.len())))?;
@@ -111,6 +120,6 @@ impl Optimized {
                 cases.push(c);
             }
         }
-        Ok(SelfTest { params: params.to_vec(), cases })
+        Ok(RobotTest { what, params: params.to_vec(), cases })
     }
 }

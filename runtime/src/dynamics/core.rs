@@ -157,6 +157,11 @@ impl<T: Real, const COUPLED: bool> HandDerived<T, COUPLED> {
             let friction = k.fv[i] * thd[i] + k.fc[i] * thd[i].sign();
             tau[i] = e_th - q * (f.dot(cr[i]) * l1_over_det) + friction;
         }
+        // A finite input can still overflow (a rate of 1e300): refused, as
+        // the generated code refuses it, never returned as a torque.
+        if !crate::real::all_finite(&tau) {
+            return Err(Error::InvalidInput);
+        }
         Ok(tau)
     }
 }

@@ -17,7 +17,9 @@
 //! # The evaluation
 //!
 //! 1. Reduction, shared by both functions: `k = round(x * 64/pi)`
-//!    (`|k| <= 80`, rounded by adding and subtracting `1.5 * 2^52`),
+//!    (`|k| <= 80`, an integer conversion of `x * 64/pi +- 1/2`, clamped to
+//!    the table: no rounding trick that excess precision or reassociation
+//!    could break),
 //!    `r = ((x - k P1) - k P2) - k P3` with `pi/64 = P1 + P2 + P3` split so
 //!    that `k P1` and `k P2` are exact and `x - k P1` is exact (Sterbenz);
 //!    `|r| <= pi/128`.
@@ -72,9 +74,6 @@ pub struct SinCosKernel {
     pub limit: f64,
     /// `64 / pi` in the format.
     pub cells_per_radian: f64,
-    /// `1.5 * 2^p` for a format of `p` fraction bits: a sum with it rounds
-    /// to an integer.
-    pub round: f64,
     /// `pi / 64 = step[0] + step[1] + step[2]`; the first two have few
     /// enough significant bits that their products with `|k| <= 80` are
     /// exact.
@@ -91,7 +90,6 @@ pub struct SinCosKernel {
 pub const F64: SinCosKernel = SinCosKernel {
     limit: 3.9269908169872414,
     cells_per_radian: 20.371832715762604,
-    round: 6755399441055744.0,
     step: [0.04908738521234213, -1.6079098750828183e-15, 9.074549918685502e-30],
     sin: &[-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0],
     cos: &[-0.5, 1.0 / 24.0, -1.0 / 720.0],
@@ -105,7 +103,6 @@ pub const F64: SinCosKernel = SinCosKernel {
 pub const F32: SinCosKernel = SinCosKernel {
     limit: 3.9269907474517822,
     cells_per_radian: 20.3718318939209,
-    round: 12582912.0,
     step: [0.0490875244140625, -1.391999830957502e-07, -1.738884860755241e-12],
     sin: &[-0.1666666716337204],
     cos: &[-0.5, 0.0416666679084301],
@@ -139,12 +136,15 @@ pub fn sin_cos<T: Real>(x: T, kernel: &SinCosKernel, cells: &[Cell<T>; cells::CO
     if !(x.abs() <= c(kernel.limit)) {
         return (x.sin(), x.cos());
     }
-    // k = round(x / step), exactly: adding 1.5 * 2^52 (2^23 in f32) rounds to
-    // an integer, in two operations and no conversion on the path to r.
-    let kf = (x * c(kernel.cells_per_radian) + c(kernel.round)) - c(kernel.round);
-    // |x| <= limit keeps |k| <= HALF; the clamp only makes the index
-    // provably in range, so that the code has no panic.
-    let i = (kf.to_f64() as i32 + cells::HALF).clamp(0, 2 * cells::HALF) as usize;
+    // k = round(x / step) by an integer conversion (truncation) of
+    // y +- 1/2: exact in any precision the compiler evaluates y in, and
+    // with no sum that reassociation could fold away. |x| <= limit keeps
+    // |k| <= HALF; the clamp makes the index provably in range.
+    let y = x * c(kernel.cells_per_radian);
+    let half = if y < T::zero() { c(-0.5) } else { c(0.5) };
+    let k = ((y + half).to_f64() as i32).clamp(-cells::HALF, cells::HALF);
+    let kf = c(f64::from(k));
+    let i = (k + cells::HALF) as usize;
     let e = &cells[i];
     let r = ((x - kf * c(kernel.step[0])) - kf * c(kernel.step[1])) - kf * c(kernel.step[2]);
     let t = r * r;

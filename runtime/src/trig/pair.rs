@@ -57,10 +57,13 @@ mod sse2 {
         if _mm_movemask_pd(_mm_cmple_pd(ax, c(k.limit))) != 3 {
             return None;
         }
-        let kf = _mm_sub_pd(_mm_add_pd(_mm_mul_pd(x, c(k.cells_per_radian)), c(k.round)), c(k.round));
-        // kf holds integers in [-HALF, HALF]: the truncation is exact, and
-        // the clamp only makes the index provably in range.
-        let ki = _mm_cvttpd_epi32(kf);
+        // k = trunc(y +- 1/2) with the sign of y, as super::sin_cos: the
+        // half takes y's sign bit (a y of -0 gives -1/2, which truncates to
+        // 0 as +1/2 does). |x| <= limit keeps |k| <= HALF.
+        let y = _mm_mul_pd(x, c(k.cells_per_radian));
+        let half = _mm_or_pd(_mm_and_pd(y, c(-0.0)), c(0.5));
+        let ki = _mm_cvttpd_epi32(_mm_add_pd(y, half));
+        let kf = _mm_cvtepi32_pd(ki);
         let index = |v: i32| (v + HALF).clamp(0, 2 * HALF) as usize;
         let (ea, eb) =
             (&cells[index(_mm_cvtsi128_si32(ki))], &cells[index(_mm_cvtsi128_si32(_mm_shuffle_epi32(ki, 1)))]);

@@ -8,8 +8,25 @@
 #include <stdbool.h>
 #include <stddef.h> /* NULL: the state an entry point need not return */
 
+/* The sine and cosine kernel and the input checks rely on IEEE semantics
+ * that these flags give up: -ffinite-math-only folds the NaN tests away (a
+ * NaN angle would then index the table), -fassociative-math breaks the
+ * kernel's reduction. Build with them only from code generated with
+ * `delta generate --trig libm`. */
+#if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__)
+#error "delta_common.h: -ffast-math and -ffinite-math-only break the table sine and cosine; generate with --trig libm to use them"
+#endif
+
+/* No contraction of a * b + c into a fused multiply-add: the results stay
+ * those of the Rust, bit for bit. clang reads the pragma (gcc does not
+ * know it and contracts only in its GNU modes: build with -std=c99 or
+ * -ffp-contract=off). */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
 #define DELTA_OK 0
-#define DELTA_EINVAL 1 /* invalid parameters or non-finite input */
+#define DELTA_EINVAL 1 /* invalid parameters, or an input NaN, infinite or beyond DELTA_INPUT_BOUND */
 #define DELTA_ESINGULAR 2 /* singular configuration */
 #define DELTA_EUNREACHABLE 3 /* pose outside the workspace */
 #define DELTA_EINCONSISTENT 4 /* mixed state whose positions and angles violate the constraints */
@@ -55,45 +72,58 @@ typedef struct {
     delta_real xdd[3];
 } delta_cartesian_state;
 
+/* The largest magnitude an input may have, in SI units: beyond it, and for
+ * NaN and the infinities, every entry point returns DELTA_EINVAL before any
+ * arithmetic, so that no product of inputs overflows. */
+#define DELTA_INPUT_BOUND 1000000000.0f
+
+/* Whether the three values are numbers of magnitude at most
+ * DELTA_INPUT_BOUND. islessequal is quiet: a NaN raises no FE_INVALID. */
+static inline bool delta_bounded3(const delta_real v[3])
+{
+    return islessequal(fabsf(v[0]), DELTA_INPUT_BOUND) && islessequal(fabsf(v[1]), DELTA_INPUT_BOUND) &&
+           islessequal(fabsf(v[2]), DELTA_INPUT_BOUND);
+}
+
 /* Whether p satisfies MODEL.md section 2: finite values, positive lengths and
  * masses, non-negative inertias, r_e < r_f, centres of mass on their links. */
 static inline bool delta_params_valid(const delta_params *p)
 {
     bool ok = true;
-    ok = ok && isfinite(p->r_f);
-    ok = ok && isfinite(p->r_e);
-    ok = ok && isfinite(p->l1);
-    ok = ok && isfinite(p->l2);
-    ok = ok && isfinite(p->a1);
-    ok = ok && isfinite(p->a2);
-    ok = ok && isfinite(p->m0);
-    ok = ok && isfinite(p->m1);
-    ok = ok && isfinite(p->m2);
-    ok = ok && isfinite(p->I1);
-    ok = ok && isfinite(p->I2);
-    ok = ok && isfinite(p->I3);
-    ok = ok && isfinite(p->kr);
-    ok = ok && isfinite(p->m_p);
-    ok = ok && isfinite(p->g);
-    ok = ok && isfinite(p->fv1);
-    ok = ok && isfinite(p->fv2);
-    ok = ok && isfinite(p->fv3);
-    ok = ok && isfinite(p->fc1);
-    ok = ok && isfinite(p->fc2);
-    ok = ok && isfinite(p->fc3);
-    ok = ok && (p->r_f > 0.0f);
+    ok = ok && islessequal(fabsf(p->r_f), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->r_e), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->l1), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->l2), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->a1), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->a2), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->m0), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->m1), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->m2), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->I1), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->I2), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->I3), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->kr), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->m_p), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->g), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->fv1), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->fv2), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->fv3), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->fc1), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->fc2), 1000000.0f);
+    ok = ok && islessequal(fabsf(p->fc3), 1000000.0f);
+    ok = ok && (p->r_f >= 1e-6f);
     ok = ok && (p->r_e >= 0.0f);
-    ok = ok && (p->l1 > 0.0f);
-    ok = ok && (p->l2 > 0.0f);
+    ok = ok && (p->l1 >= 1e-6f);
+    ok = ok && (p->l2 >= 1e-6f);
     ok = ok && (p->a1 >= 0.0f);
     ok = ok && (p->a2 >= 0.0f);
-    ok = ok && (p->m0 > 0.0f);
-    ok = ok && (p->m1 > 0.0f);
-    ok = ok && (p->m2 > 0.0f);
+    ok = ok && (p->m0 >= 1e-6f);
+    ok = ok && (p->m1 >= 1e-6f);
+    ok = ok && (p->m2 >= 1e-6f);
     ok = ok && (p->I1 >= 0.0f);
     ok = ok && (p->I2 >= 0.0f);
     ok = ok && (p->I3 >= 0.0f);
-    ok = ok && (p->kr > 0.0f);
+    ok = ok && (p->kr >= 1e-6f);
     ok = ok && (p->m_p >= 0.0f);
     ok = ok && (p->g >= 0.0f);
     ok = ok && (p->fv1 >= 0.0f);
@@ -120,12 +150,12 @@ static inline delta_real delta_sign(delta_real v)
     return up + down;
 }
 
-/* 1 when got is further than bound from want, or not a number; else 0.
- * One comparison of a model's delta_<m>_selftest. */
+/* 1 when got is further than bound from want, or not a number (a quiet
+ * comparison: no FE_INVALID); else 0. One comparison of a model's delta_<m>_selftest. */
 static inline int delta_selftest_far(delta_real got, delta_real want, delta_real bound)
 {
     const delta_real d = got - want;
-    return ((d <= bound) && (d >= -bound)) ? 0 : 1;
+    return islessequal(fabsf(d), bound) ? 0 : 1;
 }
 
 /* (sin x, cos x) in one evaluation: a shared reduction by pi / 64, two short
@@ -307,13 +337,23 @@ static inline void delta_sincos(delta_real x, delta_real *s, delta_real *c)
         *s = sinf(x);
         *c = cosf(x);
     } else {
-        /* k = round(x * 64 / pi): the sum with 1.5 * 2^p (p fraction bits)
-         * rounds to an integer, stored (which drops any excess precision,
-         * C99 6.3.1.5). |x| <= 5 pi / 4 keeps k in [-80, 80], so that
-         * the row k + 80 exists. */
-        const delta_real big = (x * 20.371832f) + 12582912.0f;
-        const delta_real kf = big - 12582912.0f;
-        const delta_real *e = cells[(int)kf + 80];
+        /* k = round(x * 64 / pi) by an integer conversion of y +- 1/2: the
+         * same in any precision the compiler evaluates y in (x87's excess
+         * precision included), and no sum that reassociation could fold.
+         * |x| <= 5 pi / 4 keeps k in [-80, 80]; the clamp makes the
+         * row k + 80 provably exist. */
+        const delta_real y = x * 20.371832f;
+        const delta_real half = (y < 0.0f) ? (-0.5f) : 0.5f;
+        const delta_real shifted = y + half;
+        int ki = (int)shifted;
+        if (ki < -80) {
+            ki = -80;
+        }
+        if (ki > 80) {
+            ki = 80;
+        }
+        const delta_real kf = (delta_real)ki;
+        const delta_real *e = cells[ki + 80];
         const delta_real r = ((x - (kf * 0.049087524f)) - (kf * (-1.3919998e-7f))) - (kf * (-1.7388849e-12f));
         const delta_real t = r * r;
         /* sin r = r + p; cos r = 1 + cm. */

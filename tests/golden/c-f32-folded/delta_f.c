@@ -4,25 +4,42 @@
 
 #include "delta_f.h"
 
-/* Whether three values are finite. Evaluated only when a guard fails, to
- * tell a non-finite input from the state the guard names. */
-static bool delta_f_finite3(const delta_real v[3])
-{
-    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
-}
-
 int delta_f_prepare(const delta_params *p, delta_f_coeffs *k)
 {
     int status = DELTA_OK;
     if (!p || !k || !delta_params_valid(p)) {
         status = DELTA_EINVAL;
     } else {
-        k->c[0] = 0.00034526698f * 0.81f;
-        k->c[1] = 0.00011920929f * 0.729f;
-        k->c[2] = 0.00011920929f * 0.0057713105f;
-        k->c[3] = (-0.00011920929f) * 0.6561f;
-        k->c[4] = 0.00011920929f * 0.3375f;
-        k->c[5] = 0.00011920929f * 0.44523126f;
+        if (!(islessequal(fabsf(p->r_f - 0.25f), 2.5e-7f) &&
+            islessequal(fabsf(p->r_e - 0.1f), 1e-7f) &&
+            islessequal(fabsf(p->l1 - 0.375f), 3.75e-7f) &&
+            islessequal(fabsf(p->l2 - 0.9f), 9e-7f) &&
+            islessequal(fabsf(p->a1 - 0.122f), 1.22e-7f) &&
+            islessequal(fabsf(p->a2 - 0.45f), 4.5e-7f) &&
+            islessequal(fabsf(p->m0 - 0.94f), 9.4e-7f) &&
+            islessequal(fabsf(p->m1 - 1.4f), 1.4e-6f) &&
+            islessequal(fabsf(p->m2 - 0.39f), 3.9e-7f) &&
+            islessequal(fabsf(p->I1 - 0.035f), 3.5e-8f) &&
+            islessequal(fabsf(p->I2 - 0.026325f), 2.6325e-8f) &&
+            islessequal(fabsf(p->I3 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->kr - 1.0f), 1e-6f) &&
+            islessequal(fabsf(p->m_p - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->g - 9.81f), 9.81e-6f) &&
+            islessequal(fabsf(p->fv1 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->fv2 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->fv3 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->fc1 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->fc2 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->fc3 - 0.0f), 0.0f))) {
+            status = DELTA_EINVAL;
+        } else {
+            k->c[0] = 0.00034526698f * 0.81f;
+            k->c[1] = 0.00011920929f * 0.729f;
+            k->c[2] = 0.00011920929f * 0.0057713105f;
+            k->c[3] = (-0.00011920929f) * 0.6561f;
+            k->c[4] = 0.00011920929f * 0.3375f;
+            k->c[5] = 0.00011920929f * 0.44523126f;
+        }
     }
     return status;
 }
@@ -33,81 +50,73 @@ int delta_f_tau_mixed(const delta_f_coeffs *k,
                       delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[0], &t0, &t1);
-        const delta_real t2 = ((xdd[2] * (-0.024375f)) - 2.3929043f);
-        const delta_real t3 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
         delta_real t4;
         delta_real t5;
         delta_sincos(th[1], &t4, &t5);
-        const delta_real t6 = (x[1] + ((-0.12990381f) - (t5 * 0.3247595f)));
         delta_real t7;
         delta_real t8;
         delta_sincos(th[2], &t7, &t8);
-        const delta_real t9 = (x[2] + (t7 * 0.375f));
-        const delta_real t10 = (x[2] + (t4 * 0.375f));
-        const delta_real t11 = (x[1] + (0.12990381f + (t8 * 0.3247595f)));
-        const delta_real t12 = ((t6 * t9) - (t10 * t11));
-        const delta_real t13 = (x[0] + (0.075f + (t8 * 0.1875f)));
-        const delta_real t14 = (x[0] + (0.075f + (t5 * 0.1875f)));
-        const delta_real t15 = ((t10 * t13) - (t14 * t9));
+        const delta_real t3 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
         const delta_real t16 = (x[2] + (t0 * 0.375f));
-        const delta_real t17 = ((t14 * t11) - (t6 * t13));
-        const delta_real t18 = (((t3 * t12) + (x[1] * t15)) + (t16 * t17));
-        const delta_real t19 = (1.0f / t18);
-        const delta_real t20 = (thdd[1] * t4);
-        const delta_real t21 = (thd[2] * thd[2]);
-        const delta_real t22 = ((thdd[2] * t7) + (t8 * t21));
-        const delta_real t23 = (thd[1] * thd[1]);
-        const delta_real t24 = (t5 * t23);
-        const delta_real t25 = (thd[0] * thd[0]);
-        const delta_real t26 = (((xdd[0] * 1.33f) - (((t20 + t22) + t24) * (-0.0121875f))) + ((-0.024375f) * ((thdd[0] * t0) + (t1 * t25))));
-        const delta_real t27 = ((xdd[1] * 1.33f) - (((t22 - t20) - t24) * (-0.021109369f)));
-        const delta_real t28 = ((14.96025f + ((-0.024375f) * (((thdd[0] * t1) + (((thdd[1] * t5) + ((thdd[2] * t8) - (t7 * t21))) - (t4 * t23))) - (t0 * t25)))) + (xdd[2] * 1.33f));
-        const delta_real t29 = (xdd[0] * 0.0121875f);
-        const delta_real t30 = ((-0.05625f) - (x[0] * 0.1875f));
-        const delta_real t31 = (x[1] * 0.3247595f);
-        const delta_real tau1 = (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + (((t1 * t2) + (((-0.024375f) * (xdd[0] * t0)) + (thdd[0] * 0.07411885f))) - (((t0 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t1))) * (t19 * (((t26 * t12) + (t27 * t15)) + (t28 * t17))))));
-        const delta_real tau2 = (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + (((t4 * (t29 + (xdd[1] * (-0.021109369f)))) + ((t5 * t2) + (thdd[1] * 0.07411885f))) - (((t4 * (t30 + t31)) + (0.375f * (x[2] * t5))) * (t19 * (((t26 * ((t16 * t11) - (x[1] * t9))) + (t27 * ((t3 * t9) - (t16 * t13)))) + (t28 * ((x[1] * t13) - (t3 * t11))))))));
-        const delta_real tau3 = (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + (((t7 * (t29 + (xdd[1] * 0.021109369f))) + ((t8 * t2) + (thdd[2] * 0.07411885f))) - (((t7 * (t30 - t31)) + (0.375f * (x[2] * t8))) * (t19 * (((t26 * ((x[1] * t10) - (t16 * t6))) + (t27 * ((t16 * t14) - (t3 * t10)))) + (t28 * ((t3 * t6) - (x[1] * t14))))))));
         const delta_real f1 = ((((x[1] * x[1]) + (t3 * t3)) + (t16 * t16)) - 0.81f);
-        const delta_real f2 = ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - 0.81f);
-        const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - 0.81f);
-        const delta_real det_phi_x = t18;
         if (!(fabsf(f1) <= k->c[0])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f2) <= k->c[0])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f3) <= k->c[0])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
+            const delta_real t14 = (x[0] + (0.075f + (t5 * 0.1875f)));
+            const delta_real t6 = (x[1] + ((-0.12990381f) - (t5 * 0.3247595f)));
+            const delta_real t10 = (x[2] + (t4 * 0.375f));
+            const delta_real f2 = ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - 0.81f);
+            if (!(fabsf(f2) <= k->c[0])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t13 = (x[0] + (0.075f + (t8 * 0.1875f)));
+                const delta_real t11 = (x[1] + (0.12990381f + (t8 * 0.3247595f)));
+                const delta_real t9 = (x[2] + (t7 * 0.375f));
+                const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - 0.81f);
+                if (!(fabsf(f3) <= k->c[0])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t12 = ((t6 * t9) - (t10 * t11));
+                    const delta_real t15 = ((t10 * t13) - (t14 * t9));
+                    const delta_real t17 = ((t14 * t11) - (t6 * t13));
+                    const delta_real t18 = (((t3 * t12) + (x[1] * t15)) + (t16 * t17));
+                    const delta_real det_phi_x = t18;
+                    if (!(fabsf(det_phi_x) > k->c[1])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t2 = ((xdd[2] * (-0.024375f)) - 2.3929043f);
+                        const delta_real t19 = (1.0f / t18);
+                        const delta_real t20 = (thdd[1] * t4);
+                        const delta_real t21 = (thd[2] * thd[2]);
+                        const delta_real t22 = ((thdd[2] * t7) + (t8 * t21));
+                        const delta_real t23 = (thd[1] * thd[1]);
+                        const delta_real t24 = (t5 * t23);
+                        const delta_real t25 = (thd[0] * thd[0]);
+                        const delta_real t26 = (((xdd[0] * 1.33f) - (((t20 + t22) + t24) * (-0.0121875f))) + ((-0.024375f) * ((thdd[0] * t0) + (t1 * t25))));
+                        const delta_real t27 = ((xdd[1] * 1.33f) - (((t22 - t20) - t24) * (-0.021109369f)));
+                        const delta_real t28 = ((14.96025f + ((-0.024375f) * (((thdd[0] * t1) + (((thdd[1] * t5) + ((thdd[2] * t8) - (t7 * t21))) - (t4 * t23))) - (t0 * t25)))) + (xdd[2] * 1.33f));
+                        const delta_real t29 = (xdd[0] * 0.0121875f);
+                        const delta_real t30 = ((-0.05625f) - (x[0] * 0.1875f));
+                        const delta_real t31 = (x[1] * 0.3247595f);
+                        const delta_real tau1 = (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + (((t1 * t2) + (((-0.024375f) * (xdd[0] * t0)) + (thdd[0] * 0.07411885f))) - (((t0 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t1))) * (t19 * (((t26 * t12) + (t27 * t15)) + (t28 * t17))))));
+                        const delta_real tau2 = (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + (((t4 * (t29 + (xdd[1] * (-0.021109369f)))) + ((t5 * t2) + (thdd[1] * 0.07411885f))) - (((t4 * (t30 + t31)) + (0.375f * (x[2] * t5))) * (t19 * (((t26 * ((t16 * t11) - (x[1] * t9))) + (t27 * ((t3 * t9) - (t16 * t13)))) + (t28 * ((x[1] * t13) - (t3 * t11))))))));
+                        const delta_real tau3 = (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + (((t7 * (t29 + (xdd[1] * 0.021109369f))) + ((t8 * t2) + (thdd[2] * 0.07411885f))) - (((t7 * (t30 - t31)) + (0.375f * (x[2] * t8))) * (t19 * (((t26 * ((x[1] * t10) - (t16 * t6))) + (t27 * ((t16 * t14) - (t3 * t10)))) + (t28 * ((t3 * t6) - (x[1] * t14))))))));
+                        if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                            status = DELTA_EINVAL;
+                        } else {
+                            tau[0] = tau1;
+                            tau[1] = tau2;
+                            tau[2] = tau3;
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -120,81 +129,73 @@ int delta_f_tau_mixed_ext(const delta_f_coeffs *k,
                           delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !h_ext || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[0], &t0, &t1);
-        const delta_real t2 = ((xdd[2] * (-0.024375f)) - 2.3929043f);
-        const delta_real t3 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
         delta_real t4;
         delta_real t5;
         delta_sincos(th[1], &t4, &t5);
-        const delta_real t6 = (x[1] + ((-0.12990381f) - (t5 * 0.3247595f)));
         delta_real t7;
         delta_real t8;
         delta_sincos(th[2], &t7, &t8);
-        const delta_real t9 = (x[2] + (t7 * 0.375f));
-        const delta_real t10 = (x[2] + (t4 * 0.375f));
-        const delta_real t11 = (x[1] + (0.12990381f + (t8 * 0.3247595f)));
-        const delta_real t12 = ((t6 * t9) - (t10 * t11));
-        const delta_real t13 = (x[0] + (0.075f + (t8 * 0.1875f)));
-        const delta_real t14 = (x[0] + (0.075f + (t5 * 0.1875f)));
-        const delta_real t15 = ((t10 * t13) - (t14 * t9));
+        const delta_real t3 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
         const delta_real t16 = (x[2] + (t0 * 0.375f));
-        const delta_real t17 = ((t14 * t11) - (t6 * t13));
-        const delta_real t18 = (((t3 * t12) + (x[1] * t15)) + (t16 * t17));
-        const delta_real t19 = (1.0f / t18);
-        const delta_real t20 = (thdd[1] * t4);
-        const delta_real t21 = (thd[2] * thd[2]);
-        const delta_real t22 = ((thdd[2] * t7) + (t8 * t21));
-        const delta_real t23 = (thd[1] * thd[1]);
-        const delta_real t24 = (t5 * t23);
-        const delta_real t25 = (thd[0] * thd[0]);
-        const delta_real t26 = ((((xdd[0] * 1.33f) - (((t20 + t22) + t24) * (-0.0121875f))) + ((-0.024375f) * ((thdd[0] * t0) + (t1 * t25)))) - h_ext[0]);
-        const delta_real t27 = (((xdd[1] * 1.33f) - (((t22 - t20) - t24) * (-0.021109369f))) - h_ext[1]);
-        const delta_real t28 = (((14.96025f + ((-0.024375f) * (((thdd[0] * t1) + (((thdd[1] * t5) + ((thdd[2] * t8) - (t7 * t21))) - (t4 * t23))) - (t0 * t25)))) + (xdd[2] * 1.33f)) - h_ext[2]);
-        const delta_real t29 = (xdd[0] * 0.0121875f);
-        const delta_real t30 = ((-0.05625f) - (x[0] * 0.1875f));
-        const delta_real t31 = (x[1] * 0.3247595f);
-        const delta_real tau1 = (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + (((t1 * t2) + (((-0.024375f) * (xdd[0] * t0)) + (thdd[0] * 0.07411885f))) - (((t0 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t1))) * (t19 * (((t12 * t26) + (t15 * t27)) + (t17 * t28))))));
-        const delta_real tau2 = (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + (((t4 * (t29 + (xdd[1] * (-0.021109369f)))) + ((t5 * t2) + (thdd[1] * 0.07411885f))) - (((t4 * (t30 + t31)) + (0.375f * (x[2] * t5))) * (t19 * (((((t16 * t11) - (x[1] * t9)) * t26) + (((t3 * t9) - (t16 * t13)) * t27)) + (((x[1] * t13) - (t3 * t11)) * t28))))));
-        const delta_real tau3 = (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + (((t7 * (t29 + (xdd[1] * 0.021109369f))) + ((t8 * t2) + (thdd[2] * 0.07411885f))) - (((t7 * (t30 - t31)) + (0.375f * (x[2] * t8))) * (t19 * (((((x[1] * t10) - (t16 * t6)) * t26) + (((t16 * t14) - (t3 * t10)) * t27)) + (((t3 * t6) - (x[1] * t14)) * t28))))));
         const delta_real f1 = ((((x[1] * x[1]) + (t3 * t3)) + (t16 * t16)) - 0.81f);
-        const delta_real f2 = ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - 0.81f);
-        const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - 0.81f);
-        const delta_real det_phi_x = t18;
         if (!(fabsf(f1) <= k->c[0])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f2) <= k->c[0])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f3) <= k->c[0])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
+            const delta_real t14 = (x[0] + (0.075f + (t5 * 0.1875f)));
+            const delta_real t6 = (x[1] + ((-0.12990381f) - (t5 * 0.3247595f)));
+            const delta_real t10 = (x[2] + (t4 * 0.375f));
+            const delta_real f2 = ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - 0.81f);
+            if (!(fabsf(f2) <= k->c[0])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t13 = (x[0] + (0.075f + (t8 * 0.1875f)));
+                const delta_real t11 = (x[1] + (0.12990381f + (t8 * 0.3247595f)));
+                const delta_real t9 = (x[2] + (t7 * 0.375f));
+                const delta_real f3 = ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - 0.81f);
+                if (!(fabsf(f3) <= k->c[0])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t12 = ((t6 * t9) - (t10 * t11));
+                    const delta_real t15 = ((t10 * t13) - (t14 * t9));
+                    const delta_real t17 = ((t14 * t11) - (t6 * t13));
+                    const delta_real t18 = (((t3 * t12) + (x[1] * t15)) + (t16 * t17));
+                    const delta_real det_phi_x = t18;
+                    if (!(fabsf(det_phi_x) > k->c[1])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t2 = ((xdd[2] * (-0.024375f)) - 2.3929043f);
+                        const delta_real t19 = (1.0f / t18);
+                        const delta_real t20 = (thdd[1] * t4);
+                        const delta_real t21 = (thd[2] * thd[2]);
+                        const delta_real t22 = ((thdd[2] * t7) + (t8 * t21));
+                        const delta_real t23 = (thd[1] * thd[1]);
+                        const delta_real t24 = (t5 * t23);
+                        const delta_real t25 = (thd[0] * thd[0]);
+                        const delta_real t26 = ((((xdd[0] * 1.33f) - (((t20 + t22) + t24) * (-0.0121875f))) + ((-0.024375f) * ((thdd[0] * t0) + (t1 * t25)))) - h_ext[0]);
+                        const delta_real t27 = (((xdd[1] * 1.33f) - (((t22 - t20) - t24) * (-0.021109369f))) - h_ext[1]);
+                        const delta_real t28 = (((14.96025f + ((-0.024375f) * (((thdd[0] * t1) + (((thdd[1] * t5) + ((thdd[2] * t8) - (t7 * t21))) - (t4 * t23))) - (t0 * t25)))) + (xdd[2] * 1.33f)) - h_ext[2]);
+                        const delta_real t29 = (xdd[0] * 0.0121875f);
+                        const delta_real t30 = ((-0.05625f) - (x[0] * 0.1875f));
+                        const delta_real t31 = (x[1] * 0.3247595f);
+                        const delta_real tau1 = (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + (((t1 * t2) + (((-0.024375f) * (xdd[0] * t0)) + (thdd[0] * 0.07411885f))) - (((t0 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t1))) * (t19 * (((t12 * t26) + (t15 * t27)) + (t17 * t28))))));
+                        const delta_real tau2 = (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + (((t4 * (t29 + (xdd[1] * (-0.021109369f)))) + ((t5 * t2) + (thdd[1] * 0.07411885f))) - (((t4 * (t30 + t31)) + (0.375f * (x[2] * t5))) * (t19 * (((((t16 * t11) - (x[1] * t9)) * t26) + (((t3 * t9) - (t16 * t13)) * t27)) + (((x[1] * t13) - (t3 * t11)) * t28))))));
+                        const delta_real tau3 = (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + (((t7 * (t29 + (xdd[1] * 0.021109369f))) + ((t8 * t2) + (thdd[2] * 0.07411885f))) - (((t7 * (t30 - t31)) + (0.375f * (x[2] * t8))) * (t19 * (((((x[1] * t10) - (t16 * t6)) * t26) + (((t16 * t14) - (t3 * t10)) * t27)) + (((t3 * t6) - (x[1] * t14)) * t28))))));
+                        if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                            status = DELTA_EINVAL;
+                        } else {
+                            tau[0] = tau1;
+                            tau[1] = tau2;
+                            tau[2] = tau3;
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -205,7 +206,7 @@ int delta_f_tau_joint(const delta_f_coeffs *k,
                       delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !th || !thd || !thdd || !tau || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -214,123 +215,117 @@ int delta_f_tau_joint(const delta_f_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
         const delta_real t10 = (0.12990381f + (t6 * 0.3247595f));
         const delta_real t11 = (t9 - (t3 * 0.1875f));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
+        const delta_real t24 = (t12 * t12);
         const delta_real t13 = (0.375f * (t0 - t2));
         const delta_real t14 = (0.375f * (t0 - t5));
         const delta_real t15 = ((t10 * t13) + (t4 * t14));
-        const delta_real t16 = (0.5f / t12);
         const delta_real t17 = (t9 - t7);
-        const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-        const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-        const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
         const delta_real t21 = ((t14 * t11) - (t17 * t13));
-        const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
-        const delta_real t23 = ((t15 * t20) + (t21 * t22));
-        const delta_real t24 = (t12 * t12);
         const delta_real t25 = (((t15 * t15) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - 0.81f)));
-        const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
-        const delta_real t28 = (t27 * (1.0f / t26));
-        const delta_real t29 = ((t23 + t27) * (1.0f / t25));
-        const delta_real t30 = (t15 * t29);
-        const delta_real t31 = (t22 - (t21 * t29));
-        const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
-        const delta_real t33 = (t20 - t30);
-        const delta_real t34 = ((t17 * t31) - (t10 * t33));
-        const delta_real t35 = ((t12 - t32) - t34);
-        const delta_real t36 = (t12 * t29);
-        const delta_real t37 = ((t11 * t36) + (t13 * t33));
-        const delta_real t38 = ((t14 * t33) + (t17 * t36));
-        const delta_real t39 = ((t21 + t37) - t38);
-        const delta_real t40 = ((t0 * t33) - (t1 * t36));
-        const delta_real t41 = (0.375f * t28);
-        const delta_real t42 = (t40 * t41);
-        const delta_real t43 = (thd[0] * t42);
-        const delta_real t44 = ((0.8660254f * (t31 - t10)) - (0.5f * (t33 - t17)));
-        const delta_real t45 = (t36 + t14);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t41);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5f) * (t33 - t11)) - (0.8660254f * (t4 + t31)));
-        const delta_real t50 = (t36 + t13);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t41);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-        const delta_real t55 = ((t13 * t31) - (t4 * t36));
-        const delta_real t56 = ((t10 * t36) + (t14 * t31));
-        const delta_real t57 = ((t15 - t55) + t56);
-        const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-        const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-        const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-        const delta_real t61 = (t60 + (0.375f * ((thd[0] * ((2.0f * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((0.375f + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
-        const delta_real t62 = (0.8660254f * t54);
-        const delta_real t63 = (0.5f * t58);
-        const delta_real t64 = (t60 + (0.375f * ((thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-        const delta_real t65 = (t60 + (0.375f * ((thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-        const delta_real t66 = (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
-        const delta_real t67 = (((-0.024375f) * t66) - 2.3929043f);
-        const delta_real t68 = (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
-        const delta_real t69 = (thd[0] * thd[0]);
-        const delta_real t70 = (thdd[1] * t5);
-        const delta_real t71 = (thd[2] * thd[2]);
-        const delta_real t72 = ((thdd[2] * t2) + (t3 * t71));
-        const delta_real t73 = (thd[1] * thd[1]);
-        const delta_real t74 = (t6 * t73);
-        const delta_real t75 = (((-0.024375f) * ((thdd[0] * t0) + (t1 * t69))) + ((1.33f * t68) - (((t70 + t72) + t74) * (-0.0121875f))));
-        const delta_real t76 = (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
-        const delta_real t77 = ((1.33f * t76) - (((t72 - t70) - t74) * (-0.021109369f)));
-        const delta_real t78 = ((14.96025f + ((-0.024375f) * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (1.33f * t66));
-        const delta_real t79 = (0.0121875f * t68);
-        const delta_real tau1 = ((((t1 * t67) + ((thdd[0] * 0.07411885f) + ((-0.024375f) * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))));
-        const delta_real tau2 = ((((t5 * (t79 + ((-0.021109369f) * t76))) + ((thdd[1] * 0.07411885f) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))));
-        const delta_real tau3 = ((((t2 * (t79 + (0.021109369f * t76))) + ((thdd[2] * 0.07411885f) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))));
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
         if (!(fabsf(gram_z) > k->c[2])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t16 = (0.5f / t12);
+            const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+            const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+            const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
+            const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
+            const delta_real t23 = ((t15 * t20) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - 0.81f)));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
-        } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (cart != NULL) {
-                cart->x[0] = ((0.15f + t8) + t33);
-                cart->x[1] = t31;
-                cart->x[2] = (((-0.375f) * t0) - t36);
-                cart->xd[0] = t58;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = t68;
-                cart->xdd[1] = t76;
-                cart->xdd[2] = t66;
+                const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t28 = (t27 * (1.0f / t26));
+                    const delta_real t29 = ((t23 + t27) * (1.0f / t25));
+                    const delta_real t30 = (t15 * t29);
+                    const delta_real t31 = (t22 - (t21 * t29));
+                    const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
+                    const delta_real t33 = (t20 - t30);
+                    const delta_real t34 = ((t17 * t31) - (t10 * t33));
+                    const delta_real t35 = ((t12 - t32) - t34);
+                    const delta_real t36 = (t12 * t29);
+                    const delta_real t37 = ((t11 * t36) + (t13 * t33));
+                    const delta_real t38 = ((t14 * t33) + (t17 * t36));
+                    const delta_real t39 = ((t21 + t37) - t38);
+                    const delta_real t40 = ((t0 * t33) - (t1 * t36));
+                    const delta_real t41 = (0.375f * t28);
+                    const delta_real t42 = (t40 * t41);
+                    const delta_real t43 = (thd[0] * t42);
+                    const delta_real t44 = ((0.8660254f * (t31 - t10)) - (0.5f * (t33 - t17)));
+                    const delta_real t45 = (t36 + t14);
+                    const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                    const delta_real t47 = (t46 * t41);
+                    const delta_real t48 = (thd[1] * t47);
+                    const delta_real t49 = (((-0.5f) * (t33 - t11)) - (0.8660254f * (t4 + t31)));
+                    const delta_real t50 = (t36 + t13);
+                    const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                    const delta_real t52 = (t51 * t41);
+                    const delta_real t53 = (thd[2] * t52);
+                    const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+                    const delta_real t55 = ((t13 * t31) - (t4 * t36));
+                    const delta_real t56 = ((t10 * t36) + (t14 * t31));
+                    const delta_real t57 = ((t15 - t55) + t56);
+                    const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+                    const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+                    const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+                    const delta_real t61 = (t60 + (0.375f * ((thd[0] * ((2.0f * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((0.375f + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
+                    const delta_real t62 = (0.8660254f * t54);
+                    const delta_real t63 = (0.5f * t58);
+                    const delta_real t64 = (t60 + (0.375f * ((thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+                    const delta_real t65 = (t60 + (0.375f * ((thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+                    const delta_real t66 = (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
+                    const delta_real t67 = (((-0.024375f) * t66) - 2.3929043f);
+                    const delta_real t68 = (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
+                    const delta_real t69 = (thd[0] * thd[0]);
+                    const delta_real t70 = (thdd[1] * t5);
+                    const delta_real t71 = (thd[2] * thd[2]);
+                    const delta_real t72 = ((thdd[2] * t2) + (t3 * t71));
+                    const delta_real t73 = (thd[1] * thd[1]);
+                    const delta_real t74 = (t6 * t73);
+                    const delta_real t75 = (((-0.024375f) * ((thdd[0] * t0) + (t1 * t69))) + ((1.33f * t68) - (((t70 + t72) + t74) * (-0.0121875f))));
+                    const delta_real t76 = (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
+                    const delta_real t77 = ((1.33f * t76) - (((t72 - t70) - t74) * (-0.021109369f)));
+                    const delta_real t78 = ((14.96025f + ((-0.024375f) * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (1.33f * t66));
+                    const delta_real t79 = (0.0121875f * t68);
+                    const delta_real tau1 = ((((t1 * t67) + ((thdd[0] * 0.07411885f) + ((-0.024375f) * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))));
+                    const delta_real tau2 = ((((t5 * (t79 + ((-0.021109369f) * t76))) + ((thdd[1] * 0.07411885f) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))));
+                    const delta_real tau3 = ((((t2 * (t79 + (0.021109369f * t76))) + ((thdd[2] * 0.07411885f) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))));
+                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        tau[0] = tau1;
+                        tau[1] = tau2;
+                        tau[2] = tau3;
+                        if (cart != NULL) {
+                            cart->x[0] = ((0.15f + t8) + t33);
+                            cart->x[1] = t31;
+                            cart->x[2] = (((-0.375f) * t0) - t36);
+                            cart->xd[0] = t58;
+                            cart->xd[1] = t54;
+                            cart->xd[2] = t59;
+                            cart->xdd[0] = t68;
+                            cart->xdd[1] = t76;
+                            cart->xdd[2] = t66;
+                        }
+                    }
+                }
             }
         }
     }
@@ -343,7 +338,7 @@ int delta_f_tau_joint_ext(const delta_f_coeffs *k,
                           delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !th || !thd || !thdd || !h_ext || !tau || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -352,123 +347,117 @@ int delta_f_tau_joint_ext(const delta_f_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
         const delta_real t10 = (0.12990381f + (t6 * 0.3247595f));
         const delta_real t11 = (t9 - (t3 * 0.1875f));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
+        const delta_real t24 = (t12 * t12);
         const delta_real t13 = (0.375f * (t0 - t2));
         const delta_real t14 = (0.375f * (t0 - t5));
         const delta_real t15 = ((t10 * t13) + (t4 * t14));
-        const delta_real t16 = (0.5f / t12);
         const delta_real t17 = (t9 - t7);
-        const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-        const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-        const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
         const delta_real t21 = ((t14 * t11) - (t17 * t13));
-        const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
-        const delta_real t23 = ((t15 * t20) + (t21 * t22));
-        const delta_real t24 = (t12 * t12);
         const delta_real t25 = (((t15 * t15) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - 0.81f)));
-        const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
-        const delta_real t28 = (t27 * (1.0f / t26));
-        const delta_real t29 = ((t23 + t27) * (1.0f / t25));
-        const delta_real t30 = (t15 * t29);
-        const delta_real t31 = (t22 - (t21 * t29));
-        const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
-        const delta_real t33 = (t20 - t30);
-        const delta_real t34 = ((t17 * t31) - (t10 * t33));
-        const delta_real t35 = ((t12 - t32) - t34);
-        const delta_real t36 = (t12 * t29);
-        const delta_real t37 = ((t11 * t36) + (t13 * t33));
-        const delta_real t38 = ((t14 * t33) + (t17 * t36));
-        const delta_real t39 = ((t21 + t37) - t38);
-        const delta_real t40 = ((t0 * t33) - (t1 * t36));
-        const delta_real t41 = (0.375f * t28);
-        const delta_real t42 = (t40 * t41);
-        const delta_real t43 = (thd[0] * t42);
-        const delta_real t44 = ((0.8660254f * (t31 - t10)) - (0.5f * (t33 - t17)));
-        const delta_real t45 = (t36 + t14);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t41);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5f) * (t33 - t11)) - (0.8660254f * (t4 + t31)));
-        const delta_real t50 = (t36 + t13);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t41);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-        const delta_real t55 = ((t13 * t31) - (t4 * t36));
-        const delta_real t56 = ((t10 * t36) + (t14 * t31));
-        const delta_real t57 = ((t15 - t55) + t56);
-        const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-        const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-        const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-        const delta_real t61 = (t60 + (0.375f * ((thd[0] * ((2.0f * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((0.375f + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
-        const delta_real t62 = (0.8660254f * t54);
-        const delta_real t63 = (0.5f * t58);
-        const delta_real t64 = (t60 + (0.375f * ((thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-        const delta_real t65 = (t60 + (0.375f * ((thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-        const delta_real t66 = (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
-        const delta_real t67 = (((-0.024375f) * t66) - 2.3929043f);
-        const delta_real t68 = (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
-        const delta_real t69 = (thd[0] * thd[0]);
-        const delta_real t70 = (thdd[1] * t5);
-        const delta_real t71 = (thd[2] * thd[2]);
-        const delta_real t72 = ((thdd[2] * t2) + (t3 * t71));
-        const delta_real t73 = (thd[1] * thd[1]);
-        const delta_real t74 = (t6 * t73);
-        const delta_real t75 = ((((-0.024375f) * ((thdd[0] * t0) + (t1 * t69))) + ((1.33f * t68) - (((t70 + t72) + t74) * (-0.0121875f)))) - h_ext[0]);
-        const delta_real t76 = (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
-        const delta_real t77 = (((1.33f * t76) - (((t72 - t70) - t74) * (-0.021109369f))) - h_ext[1]);
-        const delta_real t78 = (((14.96025f + ((-0.024375f) * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (1.33f * t66)) - h_ext[2]);
-        const delta_real t79 = (0.0121875f * t68);
-        const delta_real tau1 = ((((t1 * t67) + ((thdd[0] * 0.07411885f) + ((-0.024375f) * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))));
-        const delta_real tau2 = ((((t5 * (t79 + ((-0.021109369f) * t76))) + ((thdd[1] * 0.07411885f) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))));
-        const delta_real tau3 = ((((t2 * (t79 + (0.021109369f * t76))) + ((thdd[2] * 0.07411885f) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))));
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
         if (!(fabsf(gram_z) > k->c[2])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t16 = (0.5f / t12);
+            const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+            const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+            const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
+            const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
+            const delta_real t23 = ((t15 * t20) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - 0.81f)));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
-        } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (cart != NULL) {
-                cart->x[0] = ((0.15f + t8) + t33);
-                cart->x[1] = t31;
-                cart->x[2] = (((-0.375f) * t0) - t36);
-                cart->xd[0] = t58;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = t68;
-                cart->xdd[1] = t76;
-                cart->xdd[2] = t66;
+                const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t28 = (t27 * (1.0f / t26));
+                    const delta_real t29 = ((t23 + t27) * (1.0f / t25));
+                    const delta_real t30 = (t15 * t29);
+                    const delta_real t31 = (t22 - (t21 * t29));
+                    const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
+                    const delta_real t33 = (t20 - t30);
+                    const delta_real t34 = ((t17 * t31) - (t10 * t33));
+                    const delta_real t35 = ((t12 - t32) - t34);
+                    const delta_real t36 = (t12 * t29);
+                    const delta_real t37 = ((t11 * t36) + (t13 * t33));
+                    const delta_real t38 = ((t14 * t33) + (t17 * t36));
+                    const delta_real t39 = ((t21 + t37) - t38);
+                    const delta_real t40 = ((t0 * t33) - (t1 * t36));
+                    const delta_real t41 = (0.375f * t28);
+                    const delta_real t42 = (t40 * t41);
+                    const delta_real t43 = (thd[0] * t42);
+                    const delta_real t44 = ((0.8660254f * (t31 - t10)) - (0.5f * (t33 - t17)));
+                    const delta_real t45 = (t36 + t14);
+                    const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                    const delta_real t47 = (t46 * t41);
+                    const delta_real t48 = (thd[1] * t47);
+                    const delta_real t49 = (((-0.5f) * (t33 - t11)) - (0.8660254f * (t4 + t31)));
+                    const delta_real t50 = (t36 + t13);
+                    const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                    const delta_real t52 = (t51 * t41);
+                    const delta_real t53 = (thd[2] * t52);
+                    const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+                    const delta_real t55 = ((t13 * t31) - (t4 * t36));
+                    const delta_real t56 = ((t10 * t36) + (t14 * t31));
+                    const delta_real t57 = ((t15 - t55) + t56);
+                    const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+                    const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+                    const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+                    const delta_real t61 = (t60 + (0.375f * ((thd[0] * ((2.0f * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((0.375f + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
+                    const delta_real t62 = (0.8660254f * t54);
+                    const delta_real t63 = (0.5f * t58);
+                    const delta_real t64 = (t60 + (0.375f * ((thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+                    const delta_real t65 = (t60 + (0.375f * ((thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+                    const delta_real t66 = (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
+                    const delta_real t67 = (((-0.024375f) * t66) - 2.3929043f);
+                    const delta_real t68 = (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
+                    const delta_real t69 = (thd[0] * thd[0]);
+                    const delta_real t70 = (thdd[1] * t5);
+                    const delta_real t71 = (thd[2] * thd[2]);
+                    const delta_real t72 = ((thdd[2] * t2) + (t3 * t71));
+                    const delta_real t73 = (thd[1] * thd[1]);
+                    const delta_real t74 = (t6 * t73);
+                    const delta_real t75 = ((((-0.024375f) * ((thdd[0] * t0) + (t1 * t69))) + ((1.33f * t68) - (((t70 + t72) + t74) * (-0.0121875f)))) - h_ext[0]);
+                    const delta_real t76 = (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
+                    const delta_real t77 = (((1.33f * t76) - (((t72 - t70) - t74) * (-0.021109369f))) - h_ext[1]);
+                    const delta_real t78 = (((14.96025f + ((-0.024375f) * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (1.33f * t66)) - h_ext[2]);
+                    const delta_real t79 = (0.0121875f * t68);
+                    const delta_real tau1 = ((((t1 * t67) + ((thdd[0] * 0.07411885f) + ((-0.024375f) * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))));
+                    const delta_real tau2 = ((((t5 * (t79 + ((-0.021109369f) * t76))) + ((thdd[1] * 0.07411885f) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))));
+                    const delta_real tau3 = ((((t2 * (t79 + (0.021109369f * t76))) + ((thdd[2] * 0.07411885f) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))));
+                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        tau[0] = tau1;
+                        tau[1] = tau2;
+                        tau[2] = tau3;
+                        if (cart != NULL) {
+                            cart->x[0] = ((0.15f + t8) + t33);
+                            cart->x[1] = t31;
+                            cart->x[2] = (((-0.375f) * t0) - t36);
+                            cart->xd[0] = t58;
+                            cart->xd[1] = t54;
+                            cart->xd[2] = t59;
+                            cart->xdd[0] = t68;
+                            cart->xdd[1] = t76;
+                            cart->xdd[2] = t66;
+                        }
+                    }
+                }
             }
         }
     }
@@ -480,148 +469,150 @@ int delta_f_tau_cartesian(const delta_f_coeffs *k,
                           delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd)) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = ((xdd[2] * (-0.024375f)) - 2.3929043f);
         const delta_real t1 = (x[2] * x[2]);
         const delta_real t2 = (x[0] - 0.15f);
         const delta_real t3 = (t2 * t2);
         const delta_real t4 = (t1 + t3);
-        const delta_real t5 = (1.0f / t4);
         const delta_real t6 = ((((t1 + ((x[1] * x[1]) + t3)) + 0.140625f) - 0.81f) * 1.3333334f);
-        const delta_real t7 = sqrtf(t1);
         const delta_real t8 = (t4 - (t6 * t6));
-        const delta_real t9 = sqrtf(t8);
-        const delta_real t10 = (t5 * ((t2 * t6) + (t7 * t9)));
-        const delta_real t11 = (x[2] / t7);
-        const delta_real t12 = (t11 * t9);
-        const delta_real t13 = (t5 * ((t2 * t12) - (x[2] * t6)));
-        const delta_real t14 = (x[0] + ((-0.15f) - (0.375f * t10)));
-        const delta_real t15 = (x[2] + (0.375f * t13));
-        const delta_real t16 = (0.375f * t12);
-        const delta_real t17 = ((((x[1] * xd[1]) + (xd[0] * t14)) + (xd[2] * t15)) / t16);
-        const delta_real t18 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
-        const delta_real t19 = ((((0.375f * t17) * ((2.0f * ((xd[0] * t13) + (xd[2] * t10))) - (t6 * t17))) - (t18 + (((x[1] * xdd[1]) + (xdd[0] * t14)) + (xdd[2] * t15)))) / t16);
-        const delta_real t20 = (x[1] * 0.8660254f);
-        const delta_real t21 = (x[0] * 0.5f);
-        const delta_real t22 = ((t20 - t21) - 0.15f);
-        const delta_real t23 = (t1 + (t22 * t22));
-        const delta_real t24 = (1.0f / t23);
-        const delta_real t25 = (x[0] * (x[0] - (-0.15f)));
-        const delta_real t26 = (t1 + (-0.646875f));
-        const delta_real t27 = ((t25 + ((x[1] * (x[1] + (-0.25980762f))) + t26)) * 1.3333334f);
-        const delta_real t28 = (t23 - (t27 * t27));
-        const delta_real t29 = sqrtf(t28);
-        const delta_real t30 = (t24 * ((t22 * t27) + (t7 * t29)));
-        const delta_real t31 = (x[1] + ((-0.12990381f) - (0.3247595f * t30)));
-        const delta_real t32 = (((-0.15f) - t21) - t20);
-        const delta_real t33 = (t1 + (t32 * t32));
-        const delta_real t34 = (1.0f / t33);
-        const delta_real t35 = ((t25 + (t26 + (x[1] * (x[1] - (-0.25980762f))))) * 1.3333334f);
-        const delta_real t36 = (t33 - (t35 * t35));
-        const delta_real t37 = sqrtf(t36);
-        const delta_real t38 = (t11 * t37);
-        const delta_real t39 = (t34 * ((t32 * t38) - (x[2] * t35)));
-        const delta_real t40 = (x[2] + (0.375f * t39));
-        const delta_real t41 = (t11 * t29);
-        const delta_real t42 = (t24 * ((t22 * t41) - (x[2] * t27)));
-        const delta_real t43 = (x[2] + (0.375f * t42));
-        const delta_real t44 = (t34 * ((t32 * t35) + (t7 * t37)));
-        const delta_real t45 = (x[1] + (0.12990381f + (0.3247595f * t44)));
-        const delta_real t46 = ((t31 * t40) - (t43 * t45));
-        const delta_real t47 = (x[0] + (0.075f + (0.1875f * t44)));
-        const delta_real t48 = (x[0] + (0.075f + (0.1875f * t30)));
-        const delta_real t49 = ((t43 * t47) - (t48 * t40));
-        const delta_real t50 = ((t48 * t45) - (t31 * t47));
-        const delta_real t51 = (((t14 * t46) + (x[1] * t49)) + (t15 * t50));
-        const delta_real t52 = (1.0f / t51);
-        const delta_real t53 = (0.375f * t41);
-        const delta_real t54 = ((((xd[0] * t48) + (xd[1] * t31)) + (xd[2] * t43)) / t53);
-        const delta_real t55 = (xd[1] * 0.8660254f);
-        const delta_real t56 = (xd[0] * 0.5f);
-        const delta_real t57 = ((((0.375f * t54) * ((2.0f * ((t42 * (t55 - t56)) + (xd[2] * t30))) - (t27 * t54))) - (t18 + (((xdd[0] * t48) + (xdd[1] * t31)) + (xdd[2] * t43)))) / t53);
-        const delta_real t58 = (t42 * t57);
-        const delta_real t59 = (0.375f * t38);
-        const delta_real t60 = ((((xd[0] * t47) + (xd[1] * t45)) + (xd[2] * t40)) / t59);
-        const delta_real t61 = ((((0.375f * t60) * ((2.0f * ((xd[2] * t44) - (t39 * (t56 + t55)))) - (t35 * t60))) - (t18 + (((xdd[0] * t47) + (xdd[1] * t45)) + (xdd[2] * t40)))) / t59);
-        const delta_real t62 = (t60 * t60);
-        const delta_real t63 = ((t39 * t61) + (t44 * t62));
-        const delta_real t64 = (t54 * t54);
-        const delta_real t65 = (t30 * t64);
-        const delta_real t66 = (t17 * t17);
-        const delta_real t67 = (((xdd[0] * 1.33f) - ((-0.0121875f) * ((t58 + t63) + t65))) + ((-0.024375f) * ((t13 * t19) + (t10 * t66))));
-        const delta_real t68 = ((xdd[1] * 1.33f) - ((-0.021109369f) * ((t63 - t58) - t65)));
-        const delta_real t69 = ((xdd[2] * 1.33f) + (14.96025f + ((-0.024375f) * (((t10 * t19) + (((t30 * t57) + ((t44 * t61) - (t39 * t62))) - (t42 * t64))) - (t13 * t66)))));
-        const delta_real t70 = (xdd[0] * 0.0121875f);
-        const delta_real tau1 = ((((t0 * t10) + (((-0.024375f) * (xdd[0] * t13)) + (0.07411885f * t19))) - (t16 * (t52 * (((t67 * t46) + (t68 * t49)) + (t69 * t50))))) - ((0.0f * t17) + (0.0f * delta_sign(t17))));
-        const delta_real tau2 = (((((t70 + (xdd[1] * (-0.021109369f))) * t42) + ((t0 * t30) + (0.07411885f * t57))) - (t53 * (t52 * (((t67 * ((t15 * t45) - (x[1] * t40))) + (t68 * ((t14 * t40) - (t15 * t47)))) + (t69 * ((x[1] * t47) - (t14 * t45))))))) - ((0.0f * t54) + (0.0f * delta_sign(t54))));
-        const delta_real tau3 = (((((t70 + (xdd[1] * 0.021109369f)) * t39) + ((t0 * t44) + (0.07411885f * t61))) - (t59 * (t52 * (((t67 * ((x[1] * t43) - (t15 * t31))) + (t68 * ((t15 * t48) - (t14 * t43)))) + (t69 * ((t14 * t31) - (x[1] * t48))))))) - ((0.0f * t60) + (0.0f * delta_sign(t60))));
         const delta_real disc1 = t8;
-        const delta_real disc2 = t28;
-        const delta_real disc3 = t36;
-        const delta_real pivot1 = t16;
-        const delta_real pivot2 = t53;
-        const delta_real pivot3 = t59;
-        const delta_real det_phi_x = t51;
         if (!(disc1 >= k->c[3])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc2 >= k->c[3])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc3 >= k->c[3])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot1) > k->c[4])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot2) > k->c[4])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot3) > k->c[4])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EUNREACHABLE;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (joint != NULL) {
-                joint->th[0] = atan2f(t13, t10);
-                joint->th[1] = atan2f(t42, t30);
-                joint->th[2] = atan2f(t39, t44);
-                joint->thd[0] = (-t17);
-                joint->thd[1] = (-t54);
-                joint->thd[2] = (-t60);
-                joint->thdd[0] = t19;
-                joint->thdd[1] = t57;
-                joint->thdd[2] = t61;
+            const delta_real t20 = (x[1] * 0.8660254f);
+            const delta_real t21 = (x[0] * 0.5f);
+            const delta_real t22 = ((t20 - t21) - 0.15f);
+            const delta_real t23 = (t1 + (t22 * t22));
+            const delta_real t25 = (x[0] * (x[0] - (-0.15f)));
+            const delta_real t26 = (t1 + (-0.646875f));
+            const delta_real t27 = ((t25 + ((x[1] * (x[1] + (-0.25980762f))) + t26)) * 1.3333334f);
+            const delta_real t28 = (t23 - (t27 * t27));
+            const delta_real disc2 = t28;
+            if (!(disc2 >= k->c[3])) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                const delta_real t32 = (((-0.15f) - t21) - t20);
+                const delta_real t33 = (t1 + (t32 * t32));
+                const delta_real t35 = ((t25 + (t26 + (x[1] * (x[1] - (-0.25980762f))))) * 1.3333334f);
+                const delta_real t36 = (t33 - (t35 * t35));
+                const delta_real disc3 = t36;
+                if (!(disc3 >= k->c[3])) {
+                    status = DELTA_EUNREACHABLE;
+                } else {
+                    const delta_real t7 = sqrtf(t1);
+                    if (!(t7 != 0.0f)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t11 = (x[2] / t7);
+                        if (!(t8 >= 0.0f)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t9 = sqrtf(t8);
+                            const delta_real t12 = (t11 * t9);
+                            const delta_real t16 = (0.375f * t12);
+                            const delta_real pivot1 = t16;
+                            if (!(fabsf(pivot1) > k->c[4])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                if (!(t28 >= 0.0f)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t29 = sqrtf(t28);
+                                    const delta_real t41 = (t11 * t29);
+                                    const delta_real t53 = (0.375f * t41);
+                                    const delta_real pivot2 = t53;
+                                    if (!(fabsf(pivot2) > k->c[4])) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        if (!(t36 >= 0.0f)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t37 = sqrtf(t36);
+                                            const delta_real t38 = (t11 * t37);
+                                            const delta_real t59 = (0.375f * t38);
+                                            const delta_real pivot3 = t59;
+                                            if (!(fabsf(pivot3) > k->c[4])) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t5 = (1.0f / t4);
+                                                const delta_real t10 = (t5 * ((t2 * t6) + (t7 * t9)));
+                                                const delta_real t14 = (x[0] + ((-0.15f) - (0.375f * t10)));
+                                                const delta_real t24 = (1.0f / t23);
+                                                const delta_real t30 = (t24 * ((t22 * t27) + (t7 * t29)));
+                                                const delta_real t31 = (x[1] + ((-0.12990381f) - (0.3247595f * t30)));
+                                                const delta_real t34 = (1.0f / t33);
+                                                const delta_real t39 = (t34 * ((t32 * t38) - (x[2] * t35)));
+                                                const delta_real t40 = (x[2] + (0.375f * t39));
+                                                const delta_real t42 = (t24 * ((t22 * t41) - (x[2] * t27)));
+                                                const delta_real t43 = (x[2] + (0.375f * t42));
+                                                const delta_real t44 = (t34 * ((t32 * t35) + (t7 * t37)));
+                                                const delta_real t45 = (x[1] + (0.12990381f + (0.3247595f * t44)));
+                                                const delta_real t46 = ((t31 * t40) - (t43 * t45));
+                                                const delta_real t47 = (x[0] + (0.075f + (0.1875f * t44)));
+                                                const delta_real t48 = (x[0] + (0.075f + (0.1875f * t30)));
+                                                const delta_real t49 = ((t43 * t47) - (t48 * t40));
+                                                const delta_real t13 = (t5 * ((t2 * t12) - (x[2] * t6)));
+                                                const delta_real t15 = (x[2] + (0.375f * t13));
+                                                const delta_real t50 = ((t48 * t45) - (t31 * t47));
+                                                const delta_real t51 = (((t14 * t46) + (x[1] * t49)) + (t15 * t50));
+                                                const delta_real det_phi_x = t51;
+                                                if (!(fabsf(det_phi_x) > k->c[1])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real t0 = ((xdd[2] * (-0.024375f)) - 2.3929043f);
+                                                    const delta_real t17 = ((((x[1] * xd[1]) + (xd[0] * t14)) + (xd[2] * t15)) / t16);
+                                                    const delta_real t18 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
+                                                    const delta_real t19 = ((((0.375f * t17) * ((2.0f * ((xd[0] * t13) + (xd[2] * t10))) - (t6 * t17))) - (t18 + (((x[1] * xdd[1]) + (xdd[0] * t14)) + (xdd[2] * t15)))) / t16);
+                                                    const delta_real t52 = (1.0f / t51);
+                                                    const delta_real t54 = ((((xd[0] * t48) + (xd[1] * t31)) + (xd[2] * t43)) / t53);
+                                                    const delta_real t55 = (xd[1] * 0.8660254f);
+                                                    const delta_real t56 = (xd[0] * 0.5f);
+                                                    const delta_real t57 = ((((0.375f * t54) * ((2.0f * ((t42 * (t55 - t56)) + (xd[2] * t30))) - (t27 * t54))) - (t18 + (((xdd[0] * t48) + (xdd[1] * t31)) + (xdd[2] * t43)))) / t53);
+                                                    const delta_real t58 = (t42 * t57);
+                                                    const delta_real t60 = ((((xd[0] * t47) + (xd[1] * t45)) + (xd[2] * t40)) / t59);
+                                                    const delta_real t61 = ((((0.375f * t60) * ((2.0f * ((xd[2] * t44) - (t39 * (t56 + t55)))) - (t35 * t60))) - (t18 + (((xdd[0] * t47) + (xdd[1] * t45)) + (xdd[2] * t40)))) / t59);
+                                                    const delta_real t62 = (t60 * t60);
+                                                    const delta_real t63 = ((t39 * t61) + (t44 * t62));
+                                                    const delta_real t64 = (t54 * t54);
+                                                    const delta_real t65 = (t30 * t64);
+                                                    const delta_real t66 = (t17 * t17);
+                                                    const delta_real t67 = (((xdd[0] * 1.33f) - ((-0.0121875f) * ((t58 + t63) + t65))) + ((-0.024375f) * ((t13 * t19) + (t10 * t66))));
+                                                    const delta_real t68 = ((xdd[1] * 1.33f) - ((-0.021109369f) * ((t63 - t58) - t65)));
+                                                    const delta_real t69 = ((xdd[2] * 1.33f) + (14.96025f + ((-0.024375f) * (((t10 * t19) + (((t30 * t57) + ((t44 * t61) - (t39 * t62))) - (t42 * t64))) - (t13 * t66)))));
+                                                    const delta_real t70 = (xdd[0] * 0.0121875f);
+                                                    const delta_real tau1 = ((((t0 * t10) + (((-0.024375f) * (xdd[0] * t13)) + (0.07411885f * t19))) - (t16 * (t52 * (((t67 * t46) + (t68 * t49)) + (t69 * t50))))) - ((0.0f * t17) + (0.0f * delta_sign(t17))));
+                                                    const delta_real tau2 = (((((t70 + (xdd[1] * (-0.021109369f))) * t42) + ((t0 * t30) + (0.07411885f * t57))) - (t53 * (t52 * (((t67 * ((t15 * t45) - (x[1] * t40))) + (t68 * ((t14 * t40) - (t15 * t47)))) + (t69 * ((x[1] * t47) - (t14 * t45))))))) - ((0.0f * t54) + (0.0f * delta_sign(t54))));
+                                                    const delta_real tau3 = (((((t70 + (xdd[1] * 0.021109369f)) * t39) + ((t0 * t44) + (0.07411885f * t61))) - (t59 * (t52 * (((t67 * ((x[1] * t43) - (t15 * t31))) + (t68 * ((t15 * t48) - (t14 * t43)))) + (t69 * ((t14 * t31) - (x[1] * t48))))))) - ((0.0f * t60) + (0.0f * delta_sign(t60))));
+                                                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                        status = DELTA_EINVAL;
+                                                    } else {
+                                                        tau[0] = tau1;
+                                                        tau[1] = tau2;
+                                                        tau[2] = tau3;
+                                                        if (joint != NULL) {
+                                                            joint->th[0] = atan2f(t13, t10);
+                                                            joint->th[1] = atan2f(t42, t30);
+                                                            joint->th[2] = atan2f(t39, t44);
+                                                            joint->thd[0] = (-t17);
+                                                            joint->thd[1] = (-t54);
+                                                            joint->thd[2] = (-t60);
+                                                            joint->thdd[0] = t19;
+                                                            joint->thdd[1] = t57;
+                                                            joint->thdd[2] = t61;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -634,148 +625,150 @@ int delta_f_tau_cartesian_ext(const delta_f_coeffs *k,
                               delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !h_ext || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = ((xdd[2] * (-0.024375f)) - 2.3929043f);
         const delta_real t1 = (x[2] * x[2]);
         const delta_real t2 = (x[0] - 0.15f);
         const delta_real t3 = (t2 * t2);
         const delta_real t4 = (t1 + t3);
-        const delta_real t5 = (1.0f / t4);
         const delta_real t6 = ((((t1 + ((x[1] * x[1]) + t3)) + 0.140625f) - 0.81f) * 1.3333334f);
-        const delta_real t7 = sqrtf(t1);
         const delta_real t8 = (t4 - (t6 * t6));
-        const delta_real t9 = sqrtf(t8);
-        const delta_real t10 = (t5 * ((t2 * t6) + (t7 * t9)));
-        const delta_real t11 = (x[2] / t7);
-        const delta_real t12 = (t11 * t9);
-        const delta_real t13 = (t5 * ((t2 * t12) - (x[2] * t6)));
-        const delta_real t14 = (x[0] + ((-0.15f) - (0.375f * t10)));
-        const delta_real t15 = (x[2] + (0.375f * t13));
-        const delta_real t16 = (0.375f * t12);
-        const delta_real t17 = ((((x[1] * xd[1]) + (xd[0] * t14)) + (xd[2] * t15)) / t16);
-        const delta_real t18 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
-        const delta_real t19 = ((((0.375f * t17) * ((2.0f * ((xd[0] * t13) + (xd[2] * t10))) - (t6 * t17))) - (t18 + (((x[1] * xdd[1]) + (xdd[0] * t14)) + (xdd[2] * t15)))) / t16);
-        const delta_real t20 = (x[1] * 0.8660254f);
-        const delta_real t21 = (x[0] * 0.5f);
-        const delta_real t22 = ((t20 - t21) - 0.15f);
-        const delta_real t23 = (t1 + (t22 * t22));
-        const delta_real t24 = (1.0f / t23);
-        const delta_real t25 = (x[0] * (x[0] - (-0.15f)));
-        const delta_real t26 = (t1 + (-0.646875f));
-        const delta_real t27 = ((t25 + ((x[1] * (x[1] + (-0.25980762f))) + t26)) * 1.3333334f);
-        const delta_real t28 = (t23 - (t27 * t27));
-        const delta_real t29 = sqrtf(t28);
-        const delta_real t30 = (t24 * ((t22 * t27) + (t7 * t29)));
-        const delta_real t31 = (x[1] + ((-0.12990381f) - (0.3247595f * t30)));
-        const delta_real t32 = (((-0.15f) - t21) - t20);
-        const delta_real t33 = (t1 + (t32 * t32));
-        const delta_real t34 = (1.0f / t33);
-        const delta_real t35 = ((t25 + (t26 + (x[1] * (x[1] - (-0.25980762f))))) * 1.3333334f);
-        const delta_real t36 = (t33 - (t35 * t35));
-        const delta_real t37 = sqrtf(t36);
-        const delta_real t38 = (t11 * t37);
-        const delta_real t39 = (t34 * ((t32 * t38) - (x[2] * t35)));
-        const delta_real t40 = (x[2] + (0.375f * t39));
-        const delta_real t41 = (t11 * t29);
-        const delta_real t42 = (t24 * ((t22 * t41) - (x[2] * t27)));
-        const delta_real t43 = (x[2] + (0.375f * t42));
-        const delta_real t44 = (t34 * ((t32 * t35) + (t7 * t37)));
-        const delta_real t45 = (x[1] + (0.12990381f + (0.3247595f * t44)));
-        const delta_real t46 = ((t31 * t40) - (t43 * t45));
-        const delta_real t47 = (x[0] + (0.075f + (0.1875f * t44)));
-        const delta_real t48 = (x[0] + (0.075f + (0.1875f * t30)));
-        const delta_real t49 = ((t43 * t47) - (t48 * t40));
-        const delta_real t50 = ((t48 * t45) - (t31 * t47));
-        const delta_real t51 = (((t14 * t46) + (x[1] * t49)) + (t15 * t50));
-        const delta_real t52 = (1.0f / t51);
-        const delta_real t53 = (0.375f * t41);
-        const delta_real t54 = ((((xd[0] * t48) + (xd[1] * t31)) + (xd[2] * t43)) / t53);
-        const delta_real t55 = (xd[1] * 0.8660254f);
-        const delta_real t56 = (xd[0] * 0.5f);
-        const delta_real t57 = ((((0.375f * t54) * ((2.0f * ((t42 * (t55 - t56)) + (xd[2] * t30))) - (t27 * t54))) - (t18 + (((xdd[0] * t48) + (xdd[1] * t31)) + (xdd[2] * t43)))) / t53);
-        const delta_real t58 = (t42 * t57);
-        const delta_real t59 = (0.375f * t38);
-        const delta_real t60 = ((((xd[0] * t47) + (xd[1] * t45)) + (xd[2] * t40)) / t59);
-        const delta_real t61 = ((((0.375f * t60) * ((2.0f * ((xd[2] * t44) - (t39 * (t56 + t55)))) - (t35 * t60))) - (t18 + (((xdd[0] * t47) + (xdd[1] * t45)) + (xdd[2] * t40)))) / t59);
-        const delta_real t62 = (t60 * t60);
-        const delta_real t63 = ((t39 * t61) + (t44 * t62));
-        const delta_real t64 = (t54 * t54);
-        const delta_real t65 = (t30 * t64);
-        const delta_real t66 = (t17 * t17);
-        const delta_real t67 = ((((xdd[0] * 1.33f) - ((-0.0121875f) * ((t58 + t63) + t65))) + ((-0.024375f) * ((t13 * t19) + (t10 * t66)))) - h_ext[0]);
-        const delta_real t68 = (((xdd[1] * 1.33f) - ((-0.021109369f) * ((t63 - t58) - t65))) - h_ext[1]);
-        const delta_real t69 = (((xdd[2] * 1.33f) + (14.96025f + ((-0.024375f) * (((t10 * t19) + (((t30 * t57) + ((t44 * t61) - (t39 * t62))) - (t42 * t64))) - (t13 * t66))))) - h_ext[2]);
-        const delta_real t70 = (xdd[0] * 0.0121875f);
-        const delta_real tau1 = ((((t0 * t10) + (((-0.024375f) * (xdd[0] * t13)) + (0.07411885f * t19))) - (t16 * (t52 * (((t46 * t67) + (t49 * t68)) + (t50 * t69))))) - ((0.0f * t17) + (0.0f * delta_sign(t17))));
-        const delta_real tau2 = (((((t70 + (xdd[1] * (-0.021109369f))) * t42) + ((t0 * t30) + (0.07411885f * t57))) - (t53 * (t52 * (((((t15 * t45) - (x[1] * t40)) * t67) + (((t14 * t40) - (t15 * t47)) * t68)) + (((x[1] * t47) - (t14 * t45)) * t69))))) - ((0.0f * t54) + (0.0f * delta_sign(t54))));
-        const delta_real tau3 = (((((t70 + (xdd[1] * 0.021109369f)) * t39) + ((t0 * t44) + (0.07411885f * t61))) - (t59 * (t52 * (((((x[1] * t43) - (t15 * t31)) * t67) + (((t15 * t48) - (t14 * t43)) * t68)) + (((t14 * t31) - (x[1] * t48)) * t69))))) - ((0.0f * t60) + (0.0f * delta_sign(t60))));
         const delta_real disc1 = t8;
-        const delta_real disc2 = t28;
-        const delta_real disc3 = t36;
-        const delta_real pivot1 = t16;
-        const delta_real pivot2 = t53;
-        const delta_real pivot3 = t59;
-        const delta_real det_phi_x = t51;
         if (!(disc1 >= k->c[3])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc2 >= k->c[3])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc3 >= k->c[3])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot1) > k->c[4])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot2) > k->c[4])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot3) > k->c[4])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EUNREACHABLE;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (joint != NULL) {
-                joint->th[0] = atan2f(t13, t10);
-                joint->th[1] = atan2f(t42, t30);
-                joint->th[2] = atan2f(t39, t44);
-                joint->thd[0] = (-t17);
-                joint->thd[1] = (-t54);
-                joint->thd[2] = (-t60);
-                joint->thdd[0] = t19;
-                joint->thdd[1] = t57;
-                joint->thdd[2] = t61;
+            const delta_real t20 = (x[1] * 0.8660254f);
+            const delta_real t21 = (x[0] * 0.5f);
+            const delta_real t22 = ((t20 - t21) - 0.15f);
+            const delta_real t23 = (t1 + (t22 * t22));
+            const delta_real t25 = (x[0] * (x[0] - (-0.15f)));
+            const delta_real t26 = (t1 + (-0.646875f));
+            const delta_real t27 = ((t25 + ((x[1] * (x[1] + (-0.25980762f))) + t26)) * 1.3333334f);
+            const delta_real t28 = (t23 - (t27 * t27));
+            const delta_real disc2 = t28;
+            if (!(disc2 >= k->c[3])) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                const delta_real t32 = (((-0.15f) - t21) - t20);
+                const delta_real t33 = (t1 + (t32 * t32));
+                const delta_real t35 = ((t25 + (t26 + (x[1] * (x[1] - (-0.25980762f))))) * 1.3333334f);
+                const delta_real t36 = (t33 - (t35 * t35));
+                const delta_real disc3 = t36;
+                if (!(disc3 >= k->c[3])) {
+                    status = DELTA_EUNREACHABLE;
+                } else {
+                    const delta_real t7 = sqrtf(t1);
+                    if (!(t7 != 0.0f)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t11 = (x[2] / t7);
+                        if (!(t8 >= 0.0f)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t9 = sqrtf(t8);
+                            const delta_real t12 = (t11 * t9);
+                            const delta_real t16 = (0.375f * t12);
+                            const delta_real pivot1 = t16;
+                            if (!(fabsf(pivot1) > k->c[4])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                if (!(t28 >= 0.0f)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t29 = sqrtf(t28);
+                                    const delta_real t41 = (t11 * t29);
+                                    const delta_real t53 = (0.375f * t41);
+                                    const delta_real pivot2 = t53;
+                                    if (!(fabsf(pivot2) > k->c[4])) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        if (!(t36 >= 0.0f)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t37 = sqrtf(t36);
+                                            const delta_real t38 = (t11 * t37);
+                                            const delta_real t59 = (0.375f * t38);
+                                            const delta_real pivot3 = t59;
+                                            if (!(fabsf(pivot3) > k->c[4])) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t5 = (1.0f / t4);
+                                                const delta_real t10 = (t5 * ((t2 * t6) + (t7 * t9)));
+                                                const delta_real t14 = (x[0] + ((-0.15f) - (0.375f * t10)));
+                                                const delta_real t24 = (1.0f / t23);
+                                                const delta_real t30 = (t24 * ((t22 * t27) + (t7 * t29)));
+                                                const delta_real t31 = (x[1] + ((-0.12990381f) - (0.3247595f * t30)));
+                                                const delta_real t34 = (1.0f / t33);
+                                                const delta_real t39 = (t34 * ((t32 * t38) - (x[2] * t35)));
+                                                const delta_real t40 = (x[2] + (0.375f * t39));
+                                                const delta_real t42 = (t24 * ((t22 * t41) - (x[2] * t27)));
+                                                const delta_real t43 = (x[2] + (0.375f * t42));
+                                                const delta_real t44 = (t34 * ((t32 * t35) + (t7 * t37)));
+                                                const delta_real t45 = (x[1] + (0.12990381f + (0.3247595f * t44)));
+                                                const delta_real t46 = ((t31 * t40) - (t43 * t45));
+                                                const delta_real t47 = (x[0] + (0.075f + (0.1875f * t44)));
+                                                const delta_real t48 = (x[0] + (0.075f + (0.1875f * t30)));
+                                                const delta_real t49 = ((t43 * t47) - (t48 * t40));
+                                                const delta_real t13 = (t5 * ((t2 * t12) - (x[2] * t6)));
+                                                const delta_real t15 = (x[2] + (0.375f * t13));
+                                                const delta_real t50 = ((t48 * t45) - (t31 * t47));
+                                                const delta_real t51 = (((t14 * t46) + (x[1] * t49)) + (t15 * t50));
+                                                const delta_real det_phi_x = t51;
+                                                if (!(fabsf(det_phi_x) > k->c[1])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real t0 = ((xdd[2] * (-0.024375f)) - 2.3929043f);
+                                                    const delta_real t17 = ((((x[1] * xd[1]) + (xd[0] * t14)) + (xd[2] * t15)) / t16);
+                                                    const delta_real t18 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
+                                                    const delta_real t19 = ((((0.375f * t17) * ((2.0f * ((xd[0] * t13) + (xd[2] * t10))) - (t6 * t17))) - (t18 + (((x[1] * xdd[1]) + (xdd[0] * t14)) + (xdd[2] * t15)))) / t16);
+                                                    const delta_real t52 = (1.0f / t51);
+                                                    const delta_real t54 = ((((xd[0] * t48) + (xd[1] * t31)) + (xd[2] * t43)) / t53);
+                                                    const delta_real t55 = (xd[1] * 0.8660254f);
+                                                    const delta_real t56 = (xd[0] * 0.5f);
+                                                    const delta_real t57 = ((((0.375f * t54) * ((2.0f * ((t42 * (t55 - t56)) + (xd[2] * t30))) - (t27 * t54))) - (t18 + (((xdd[0] * t48) + (xdd[1] * t31)) + (xdd[2] * t43)))) / t53);
+                                                    const delta_real t58 = (t42 * t57);
+                                                    const delta_real t60 = ((((xd[0] * t47) + (xd[1] * t45)) + (xd[2] * t40)) / t59);
+                                                    const delta_real t61 = ((((0.375f * t60) * ((2.0f * ((xd[2] * t44) - (t39 * (t56 + t55)))) - (t35 * t60))) - (t18 + (((xdd[0] * t47) + (xdd[1] * t45)) + (xdd[2] * t40)))) / t59);
+                                                    const delta_real t62 = (t60 * t60);
+                                                    const delta_real t63 = ((t39 * t61) + (t44 * t62));
+                                                    const delta_real t64 = (t54 * t54);
+                                                    const delta_real t65 = (t30 * t64);
+                                                    const delta_real t66 = (t17 * t17);
+                                                    const delta_real t67 = ((((xdd[0] * 1.33f) - ((-0.0121875f) * ((t58 + t63) + t65))) + ((-0.024375f) * ((t13 * t19) + (t10 * t66)))) - h_ext[0]);
+                                                    const delta_real t68 = (((xdd[1] * 1.33f) - ((-0.021109369f) * ((t63 - t58) - t65))) - h_ext[1]);
+                                                    const delta_real t69 = (((xdd[2] * 1.33f) + (14.96025f + ((-0.024375f) * (((t10 * t19) + (((t30 * t57) + ((t44 * t61) - (t39 * t62))) - (t42 * t64))) - (t13 * t66))))) - h_ext[2]);
+                                                    const delta_real t70 = (xdd[0] * 0.0121875f);
+                                                    const delta_real tau1 = ((((t0 * t10) + (((-0.024375f) * (xdd[0] * t13)) + (0.07411885f * t19))) - (t16 * (t52 * (((t46 * t67) + (t49 * t68)) + (t50 * t69))))) - ((0.0f * t17) + (0.0f * delta_sign(t17))));
+                                                    const delta_real tau2 = (((((t70 + (xdd[1] * (-0.021109369f))) * t42) + ((t0 * t30) + (0.07411885f * t57))) - (t53 * (t52 * (((((t15 * t45) - (x[1] * t40)) * t67) + (((t14 * t40) - (t15 * t47)) * t68)) + (((x[1] * t47) - (t14 * t45)) * t69))))) - ((0.0f * t54) + (0.0f * delta_sign(t54))));
+                                                    const delta_real tau3 = (((((t70 + (xdd[1] * 0.021109369f)) * t39) + ((t0 * t44) + (0.07411885f * t61))) - (t59 * (t52 * (((((x[1] * t43) - (t15 * t31)) * t67) + (((t15 * t48) - (t14 * t43)) * t68)) + (((t14 * t31) - (x[1] * t48)) * t69))))) - ((0.0f * t60) + (0.0f * delta_sign(t60))));
+                                                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                        status = DELTA_EINVAL;
+                                                    } else {
+                                                        tau[0] = tau1;
+                                                        tau[1] = tau2;
+                                                        tau[2] = tau3;
+                                                        if (joint != NULL) {
+                                                            joint->th[0] = atan2f(t13, t10);
+                                                            joint->th[1] = atan2f(t42, t30);
+                                                            joint->th[2] = atan2f(t39, t44);
+                                                            joint->thd[0] = (-t17);
+                                                            joint->thd[1] = (-t54);
+                                                            joint->thd[2] = (-t60);
+                                                            joint->thdd[0] = t19;
+                                                            joint->thdd[1] = t57;
+                                                            joint->thdd[2] = t61;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -787,7 +780,7 @@ int delta_f_forward_joint(const delta_f_coeffs *k,
                           delta_real thdd[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !thdd) {
+    if (!k || !th || !thd || !tau || !thdd || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(tau)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -796,188 +789,176 @@ int delta_f_forward_joint(const delta_f_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
         const delta_real t10 = (0.12990381f + (t6 * 0.3247595f));
         const delta_real t11 = (t9 - (t3 * 0.1875f));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
+        const delta_real t24 = (t12 * t12);
         const delta_real t13 = (0.375f * (t0 - t2));
         const delta_real t14 = (0.375f * (t0 - t5));
         const delta_real t15 = ((t10 * t13) + (t4 * t14));
-        const delta_real t16 = (0.5f / t12);
         const delta_real t17 = (t9 - t7);
-        const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-        const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-        const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
         const delta_real t21 = ((t14 * t11) - (t17 * t13));
-        const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
-        const delta_real t23 = ((t15 * t20) + (t21 * t22));
-        const delta_real t24 = (t12 * t12);
         const delta_real t25 = (((t15 * t15) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - 0.81f)));
-        const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
-        const delta_real t28 = (t27 * (1.0f / t26));
-        const delta_real t29 = ((t23 + t27) * (1.0f / t25));
-        const delta_real t30 = (t15 * t29);
-        const delta_real t31 = (t22 - (t21 * t29));
-        const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
-        const delta_real t33 = (t20 - t30);
-        const delta_real t34 = ((t17 * t31) - (t10 * t33));
-        const delta_real t35 = ((t12 - t32) - t34);
-        const delta_real t36 = (t12 * t29);
-        const delta_real t37 = ((t11 * t36) + (t13 * t33));
-        const delta_real t38 = ((t14 * t33) + (t17 * t36));
-        const delta_real t39 = ((t21 + t37) - t38);
-        const delta_real t40 = ((t0 * t33) - (t1 * t36));
-        const delta_real t41 = (0.375f * t28);
-        const delta_real t42 = (t40 * t41);
-        const delta_real t43 = (thd[0] * t42);
-        const delta_real t44 = ((0.8660254f * (t31 - t10)) - (0.5f * (t33 - t17)));
-        const delta_real t45 = (t36 + t14);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t41);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5f) * (t33 - t11)) - (0.8660254f * (t4 + t31)));
-        const delta_real t50 = (t36 + t13);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t41);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-        const delta_real t55 = ((t13 * t31) - (t4 * t36));
-        const delta_real t56 = ((t10 * t36) + (t14 * t31));
-        const delta_real t57 = ((t15 - t55) + t56);
-        const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-        const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-        const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-        const delta_real t61 = (thd[0] * ((2.0f * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((0.375f + (t1 * t33)) + (t0 * t36)))));
-        const delta_real t62 = (t60 + (0.375f * t61));
-        const delta_real t63 = (0.8660254f * t54);
-        const delta_real t64 = (0.5f * t58);
-        const delta_real t65 = (thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45)))));
-        const delta_real t66 = (t60 + (0.375f * t65));
-        const delta_real t67 = (thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50)))));
-        const delta_real t68 = (t60 + (0.375f * t67));
-        const delta_real t69 = (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
-        const delta_real t70 = (((-0.024375f) * t69) - 2.3929043f);
-        const delta_real t71 = (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
-        const delta_real t72 = (thd[0] * thd[0]);
-        const delta_real t73 = (thd[2] * thd[2]);
-        const delta_real t74 = (t3 * t73);
-        const delta_real t75 = (thd[1] * thd[1]);
-        const delta_real t76 = (t6 * t75);
-        const delta_real t77 = (((-0.024375f) * (t1 * t72)) + ((1.33f * t71) - ((-0.0121875f) * (t74 + t76))));
-        const delta_real t78 = (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
-        const delta_real t79 = ((1.33f * t78) - ((-0.021109369f) * (t74 - t76)));
-        const delta_real t80 = ((14.96025f - ((-0.024375f) * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (1.33f * t69));
-        const delta_real t81 = (tau[0] - (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + (((t1 * t70) + ((-0.024375f) * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
-        const delta_real t82 = (t35 * t42);
-        const delta_real t83 = (t28 * ((t1 * (-0.024375f)) + (1.33f * t82)));
-        const delta_real t84 = (t39 * t42);
-        const delta_real t85 = (t28 * (1.33f * t84));
-        const delta_real t86 = (t57 * t42);
-        const delta_real t87 = (t28 * ((t0 * (-0.024375f)) + (1.33f * t86)));
-        const delta_real t88 = ((-0.024375f) * t82);
-        const delta_real t89 = (((0.07411885f + (t40 * (0.375f * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * ((-0.024375f) * t86)));
-        const delta_real t90 = (1.0f / t89);
-        const delta_real t91 = ((-0.021109369f) * t84);
-        const delta_real t92 = ((-0.0121875f) * t86);
-        const delta_real t93 = (((t46 * (0.375f * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
-        const delta_real t94 = (t93 * t90);
-        const delta_real t95 = (t32 * t47);
-        const delta_real t96 = (t28 * ((t6 * (-0.024375f)) + (1.33f * t95)));
-        const delta_real t97 = (-t37);
-        const delta_real t98 = (t97 * t47);
-        const delta_real t99 = (t28 * ((t5 * (-0.021109369f)) + (1.33f * t98)));
-        const delta_real t100 = (t55 * t47);
-        const delta_real t101 = (t28 * ((t5 * 0.0121875f) + (1.33f * t100)));
-        const delta_real t102 = ((-0.024375f) * t95);
-        const delta_real t103 = ((-0.021109369f) * t98);
-        const delta_real t104 = ((-0.0121875f) * t100);
-        const delta_real t105 = ((((0.07411885f + (t46 * (0.375f * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
-        const delta_real t106 = (1.0f / t105);
-        const delta_real t107 = (0.0121875f * t71);
-        const delta_real t108 = ((tau[1] - (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + (((t5 * (t107 + ((-0.021109369f) * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
-        const delta_real t109 = (((t51 * (0.375f * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
-        const delta_real t110 = (t109 * t90);
-        const delta_real t111 = ((((t51 * (0.375f * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
-        const delta_real t112 = (t106 * t111);
-        const delta_real t113 = (t34 * t52);
-        const delta_real t114 = (t38 * t52);
-        const delta_real t115 = (-t56);
-        const delta_real t116 = (t115 * t52);
-        const delta_real t117 = (((((0.07411885f + (t51 * (0.375f * (((t34 * (t28 * ((t3 * (-0.024375f)) + (1.33f * t113)))) + (t38 * (t28 * ((t2 * 0.021109369f) + (1.33f * t114))))) + (t115 * (t28 * ((t2 * 0.0121875f) + (1.33f * t116)))))))) + (t3 * ((-0.024375f) * t113))) - (t2 * (((-0.021109369f) * t114) + ((-0.0121875f) * t116)))) - (t109 * t110)) - (t111 * t112));
-        const delta_real t118 = ((1.0f / t117) * (((tau[2] - (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + (((t2 * (t107 + (0.021109369f * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
-        const delta_real t119 = ((t106 * t108) - (t112 * t118));
-        const delta_real t120 = (((t81 * t90) - (t94 * t119)) - (t110 * t118));
-        const delta_real acc1 = t120;
-        const delta_real acc2 = t119;
-        const delta_real acc3 = t118;
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
-        const delta_real pd1 = t89;
-        const delta_real pd2 = t105;
-        const delta_real pd3 = t117;
         if (!(fabsf(gram_z) > k->c[2])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t16 = (0.5f / t12);
+            const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+            const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+            const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
+            const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
+            const delta_real t23 = ((t15 * t20) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - 0.81f)));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd1 > k->c[5])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd2 > k->c[5])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd3 > k->c[5])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
-            status = DELTA_EINVAL;
-        } else {
-            thdd[0] = acc1;
-            thdd[1] = acc2;
-            thdd[2] = acc3;
-            if (cart != NULL) {
-                const delta_real t121 = (t60 + (0.375f * (t61 + (t40 * t120))));
-                const delta_real t122 = (t60 + (0.375f * (t65 + (t46 * t119))));
-                const delta_real t123 = (t60 + (0.375f * (t67 + (t51 * t118))));
-                cart->x[0] = ((0.15f + t8) + t33);
-                cart->x[1] = t31;
-                cart->x[2] = (((-0.375f) * t0) - t36);
-                cart->xd[0] = t58;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
-                cart->xdd[1] = (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
-                cart->xdd[2] = (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
+                const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t29 = ((t23 + t27) * (1.0f / t25));
+                    const delta_real t30 = (t15 * t29);
+                    const delta_real t33 = (t20 - t30);
+                    const delta_real t36 = (t12 * t29);
+                    const delta_real t40 = ((t0 * t33) - (t1 * t36));
+                    const delta_real t31 = (t22 - (t21 * t29));
+                    const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
+                    const delta_real t34 = ((t17 * t31) - (t10 * t33));
+                    const delta_real t35 = ((t12 - t32) - t34);
+                    const delta_real t28 = (t27 * (1.0f / t26));
+                    const delta_real t41 = (0.375f * t28);
+                    const delta_real t42 = (t40 * t41);
+                    const delta_real t82 = (t35 * t42);
+                    const delta_real t83 = (t28 * ((t1 * (-0.024375f)) + (1.33f * t82)));
+                    const delta_real t37 = ((t11 * t36) + (t13 * t33));
+                    const delta_real t38 = ((t14 * t33) + (t17 * t36));
+                    const delta_real t39 = ((t21 + t37) - t38);
+                    const delta_real t84 = (t39 * t42);
+                    const delta_real t85 = (t28 * (1.33f * t84));
+                    const delta_real t55 = ((t13 * t31) - (t4 * t36));
+                    const delta_real t56 = ((t10 * t36) + (t14 * t31));
+                    const delta_real t57 = ((t15 - t55) + t56);
+                    const delta_real t86 = (t57 * t42);
+                    const delta_real t87 = (t28 * ((t0 * (-0.024375f)) + (1.33f * t86)));
+                    const delta_real t88 = ((-0.024375f) * t82);
+                    const delta_real t89 = (((0.07411885f + (t40 * (0.375f * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * ((-0.024375f) * t86)));
+                    const delta_real pd1 = t89;
+                    if (!(pd1 > k->c[5])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t44 = ((0.8660254f * (t31 - t10)) - (0.5f * (t33 - t17)));
+                        const delta_real t45 = (t36 + t14);
+                        const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                        const delta_real t47 = (t46 * t41);
+                        const delta_real t95 = (t32 * t47);
+                        const delta_real t96 = (t28 * ((t6 * (-0.024375f)) + (1.33f * t95)));
+                        const delta_real t97 = (-t37);
+                        const delta_real t98 = (t97 * t47);
+                        const delta_real t99 = (t28 * ((t5 * (-0.021109369f)) + (1.33f * t98)));
+                        const delta_real t100 = (t55 * t47);
+                        const delta_real t101 = (t28 * ((t5 * 0.0121875f) + (1.33f * t100)));
+                        const delta_real t102 = ((-0.024375f) * t95);
+                        const delta_real t103 = ((-0.021109369f) * t98);
+                        const delta_real t104 = ((-0.0121875f) * t100);
+                        const delta_real t91 = ((-0.021109369f) * t84);
+                        const delta_real t92 = ((-0.0121875f) * t86);
+                        const delta_real t93 = (((t46 * (0.375f * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
+                        const delta_real t90 = (1.0f / t89);
+                        const delta_real t94 = (t93 * t90);
+                        const delta_real t105 = ((((0.07411885f + (t46 * (0.375f * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
+                        const delta_real pd2 = t105;
+                        if (!(pd2 > k->c[5])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t49 = (((-0.5f) * (t33 - t11)) - (0.8660254f * (t4 + t31)));
+                            const delta_real t50 = (t36 + t13);
+                            const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                            const delta_real t52 = (t51 * t41);
+                            const delta_real t113 = (t34 * t52);
+                            const delta_real t114 = (t38 * t52);
+                            const delta_real t115 = (-t56);
+                            const delta_real t116 = (t115 * t52);
+                            const delta_real t109 = (((t51 * (0.375f * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
+                            const delta_real t110 = (t109 * t90);
+                            const delta_real t111 = ((((t51 * (0.375f * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
+                            const delta_real t106 = (1.0f / t105);
+                            const delta_real t112 = (t106 * t111);
+                            const delta_real t117 = (((((0.07411885f + (t51 * (0.375f * (((t34 * (t28 * ((t3 * (-0.024375f)) + (1.33f * t113)))) + (t38 * (t28 * ((t2 * 0.021109369f) + (1.33f * t114))))) + (t115 * (t28 * ((t2 * 0.0121875f) + (1.33f * t116)))))))) + (t3 * ((-0.024375f) * t113))) - (t2 * (((-0.021109369f) * t114) + ((-0.0121875f) * t116)))) - (t109 * t110)) - (t111 * t112));
+                            const delta_real pd3 = t117;
+                            if (!(pd3 > k->c[5])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t43 = (thd[0] * t42);
+                                const delta_real t48 = (thd[1] * t47);
+                                const delta_real t53 = (thd[2] * t52);
+                                const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+                                const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+                                const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+                                const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+                                const delta_real t61 = (thd[0] * ((2.0f * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((0.375f + (t1 * t33)) + (t0 * t36)))));
+                                const delta_real t62 = (t60 + (0.375f * t61));
+                                const delta_real t63 = (0.8660254f * t54);
+                                const delta_real t64 = (0.5f * t58);
+                                const delta_real t65 = (thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45)))));
+                                const delta_real t66 = (t60 + (0.375f * t65));
+                                const delta_real t67 = (thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50)))));
+                                const delta_real t68 = (t60 + (0.375f * t67));
+                                const delta_real t69 = (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
+                                const delta_real t70 = (((-0.024375f) * t69) - 2.3929043f);
+                                const delta_real t71 = (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
+                                const delta_real t72 = (thd[0] * thd[0]);
+                                const delta_real t73 = (thd[2] * thd[2]);
+                                const delta_real t74 = (t3 * t73);
+                                const delta_real t75 = (thd[1] * thd[1]);
+                                const delta_real t76 = (t6 * t75);
+                                const delta_real t77 = (((-0.024375f) * (t1 * t72)) + ((1.33f * t71) - ((-0.0121875f) * (t74 + t76))));
+                                const delta_real t78 = (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
+                                const delta_real t79 = ((1.33f * t78) - ((-0.021109369f) * (t74 - t76)));
+                                const delta_real t80 = ((14.96025f - ((-0.024375f) * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (1.33f * t69));
+                                const delta_real t81 = (tau[0] - (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + (((t1 * t70) + ((-0.024375f) * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
+                                const delta_real t107 = (0.0121875f * t71);
+                                const delta_real t108 = ((tau[1] - (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + (((t5 * (t107 + ((-0.021109369f) * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
+                                const delta_real t118 = ((1.0f / t117) * (((tau[2] - (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + (((t2 * (t107 + (0.021109369f * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
+                                const delta_real t119 = ((t106 * t108) - (t112 * t118));
+                                const delta_real t120 = (((t81 * t90) - (t94 * t119)) - (t110 * t118));
+                                const delta_real acc1 = t120;
+                                const delta_real acc2 = t119;
+                                const delta_real acc3 = t118;
+                                if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
+                                    status = DELTA_EINVAL;
+                                } else {
+                                    thdd[0] = acc1;
+                                    thdd[1] = acc2;
+                                    thdd[2] = acc3;
+                                    if (cart != NULL) {
+                                        const delta_real t121 = (t60 + (0.375f * (t61 + (t40 * t120))));
+                                        const delta_real t122 = (t60 + (0.375f * (t65 + (t46 * t119))));
+                                        const delta_real t123 = (t60 + (0.375f * (t67 + (t51 * t118))));
+                                        cart->x[0] = ((0.15f + t8) + t33);
+                                        cart->x[1] = t31;
+                                        cart->x[2] = (((-0.375f) * t0) - t36);
+                                        cart->xd[0] = t58;
+                                        cart->xd[1] = t54;
+                                        cart->xd[2] = t59;
+                                        cart->xdd[0] = (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
+                                        cart->xdd[1] = (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
+                                        cart->xdd[2] = (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -990,7 +971,7 @@ int delta_f_forward_joint_ext(const delta_f_coeffs *k,
                               delta_real thdd[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !thdd) {
+    if (!k || !th || !thd || !tau || !h_ext || !thdd || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(tau) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -999,188 +980,176 @@ int delta_f_forward_joint_ext(const delta_f_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
         const delta_real t10 = (0.12990381f + (t6 * 0.3247595f));
         const delta_real t11 = (t9 - (t3 * 0.1875f));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
+        const delta_real t24 = (t12 * t12);
         const delta_real t13 = (0.375f * (t0 - t2));
         const delta_real t14 = (0.375f * (t0 - t5));
         const delta_real t15 = ((t10 * t13) + (t4 * t14));
-        const delta_real t16 = (0.5f / t12);
         const delta_real t17 = (t9 - t7);
-        const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-        const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-        const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
         const delta_real t21 = ((t14 * t11) - (t17 * t13));
-        const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
-        const delta_real t23 = ((t15 * t20) + (t21 * t22));
-        const delta_real t24 = (t12 * t12);
         const delta_real t25 = (((t15 * t15) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - 0.81f)));
-        const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
-        const delta_real t28 = (t27 * (1.0f / t26));
-        const delta_real t29 = ((t23 + t27) * (1.0f / t25));
-        const delta_real t30 = (t15 * t29);
-        const delta_real t31 = (t22 - (t21 * t29));
-        const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
-        const delta_real t33 = (t20 - t30);
-        const delta_real t34 = ((t17 * t31) - (t10 * t33));
-        const delta_real t35 = ((t12 - t32) - t34);
-        const delta_real t36 = (t12 * t29);
-        const delta_real t37 = ((t11 * t36) + (t13 * t33));
-        const delta_real t38 = ((t14 * t33) + (t17 * t36));
-        const delta_real t39 = ((t21 + t37) - t38);
-        const delta_real t40 = ((t0 * t33) - (t1 * t36));
-        const delta_real t41 = (0.375f * t28);
-        const delta_real t42 = (t40 * t41);
-        const delta_real t43 = (thd[0] * t42);
-        const delta_real t44 = ((0.8660254f * (t31 - t10)) - (0.5f * (t33 - t17)));
-        const delta_real t45 = (t36 + t14);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t41);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5f) * (t33 - t11)) - (0.8660254f * (t4 + t31)));
-        const delta_real t50 = (t36 + t13);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t41);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-        const delta_real t55 = ((t13 * t31) - (t4 * t36));
-        const delta_real t56 = ((t10 * t36) + (t14 * t31));
-        const delta_real t57 = ((t15 - t55) + t56);
-        const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-        const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-        const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-        const delta_real t61 = (thd[0] * ((2.0f * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((0.375f + (t1 * t33)) + (t0 * t36)))));
-        const delta_real t62 = (t60 + (0.375f * t61));
-        const delta_real t63 = (0.8660254f * t54);
-        const delta_real t64 = (0.5f * t58);
-        const delta_real t65 = (thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45)))));
-        const delta_real t66 = (t60 + (0.375f * t65));
-        const delta_real t67 = (thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50)))));
-        const delta_real t68 = (t60 + (0.375f * t67));
-        const delta_real t69 = (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
-        const delta_real t70 = (((-0.024375f) * t69) - 2.3929043f);
-        const delta_real t71 = (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
-        const delta_real t72 = (thd[0] * thd[0]);
-        const delta_real t73 = (thd[2] * thd[2]);
-        const delta_real t74 = (t3 * t73);
-        const delta_real t75 = (thd[1] * thd[1]);
-        const delta_real t76 = (t6 * t75);
-        const delta_real t77 = ((((-0.024375f) * (t1 * t72)) + ((1.33f * t71) - ((-0.0121875f) * (t74 + t76)))) - h_ext[0]);
-        const delta_real t78 = (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
-        const delta_real t79 = (((1.33f * t78) - ((-0.021109369f) * (t74 - t76))) - h_ext[1]);
-        const delta_real t80 = (((14.96025f - ((-0.024375f) * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (1.33f * t69)) - h_ext[2]);
-        const delta_real t81 = (tau[0] - (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + (((t1 * t70) + ((-0.024375f) * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
-        const delta_real t82 = (t35 * t42);
-        const delta_real t83 = (t28 * ((t1 * (-0.024375f)) + (1.33f * t82)));
-        const delta_real t84 = (t39 * t42);
-        const delta_real t85 = (t28 * (1.33f * t84));
-        const delta_real t86 = (t57 * t42);
-        const delta_real t87 = (t28 * ((t0 * (-0.024375f)) + (1.33f * t86)));
-        const delta_real t88 = ((-0.024375f) * t82);
-        const delta_real t89 = (((0.07411885f + (t40 * (0.375f * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * ((-0.024375f) * t86)));
-        const delta_real t90 = (1.0f / t89);
-        const delta_real t91 = ((-0.021109369f) * t84);
-        const delta_real t92 = ((-0.0121875f) * t86);
-        const delta_real t93 = (((t46 * (0.375f * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
-        const delta_real t94 = (t93 * t90);
-        const delta_real t95 = (t32 * t47);
-        const delta_real t96 = (t28 * ((t6 * (-0.024375f)) + (1.33f * t95)));
-        const delta_real t97 = (-t37);
-        const delta_real t98 = (t97 * t47);
-        const delta_real t99 = (t28 * ((t5 * (-0.021109369f)) + (1.33f * t98)));
-        const delta_real t100 = (t55 * t47);
-        const delta_real t101 = (t28 * ((t5 * 0.0121875f) + (1.33f * t100)));
-        const delta_real t102 = ((-0.024375f) * t95);
-        const delta_real t103 = ((-0.021109369f) * t98);
-        const delta_real t104 = ((-0.0121875f) * t100);
-        const delta_real t105 = ((((0.07411885f + (t46 * (0.375f * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
-        const delta_real t106 = (1.0f / t105);
-        const delta_real t107 = (0.0121875f * t71);
-        const delta_real t108 = ((tau[1] - (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + (((t5 * (t107 + ((-0.021109369f) * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
-        const delta_real t109 = (((t51 * (0.375f * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
-        const delta_real t110 = (t109 * t90);
-        const delta_real t111 = ((((t51 * (0.375f * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
-        const delta_real t112 = (t106 * t111);
-        const delta_real t113 = (t34 * t52);
-        const delta_real t114 = (t38 * t52);
-        const delta_real t115 = (-t56);
-        const delta_real t116 = (t115 * t52);
-        const delta_real t117 = (((((0.07411885f + (t51 * (0.375f * (((t34 * (t28 * ((t3 * (-0.024375f)) + (1.33f * t113)))) + (t38 * (t28 * ((t2 * 0.021109369f) + (1.33f * t114))))) + (t115 * (t28 * ((t2 * 0.0121875f) + (1.33f * t116)))))))) + (t3 * ((-0.024375f) * t113))) - (t2 * (((-0.021109369f) * t114) + ((-0.0121875f) * t116)))) - (t109 * t110)) - (t111 * t112));
-        const delta_real t118 = ((1.0f / t117) * (((tau[2] - (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + (((t2 * (t107 + (0.021109369f * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
-        const delta_real t119 = ((t106 * t108) - (t112 * t118));
-        const delta_real t120 = (((t81 * t90) - (t94 * t119)) - (t110 * t118));
-        const delta_real acc1 = t120;
-        const delta_real acc2 = t119;
-        const delta_real acc3 = t118;
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
-        const delta_real pd1 = t89;
-        const delta_real pd2 = t105;
-        const delta_real pd3 = t117;
         if (!(fabsf(gram_z) > k->c[2])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t16 = (0.5f / t12);
+            const delta_real t18 = (((t17 * t17) + (t10 * t10)) + (t14 * t14));
+            const delta_real t19 = (((t11 * t11) + (t4 * t4)) + (t13 * t13));
+            const delta_real t20 = (t16 * (-((t4 * t18) + (t10 * t19))));
+            const delta_real t22 = (t16 * ((t17 * t19) - (t11 * t18)));
+            const delta_real t23 = ((t15 * t20) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - 0.81f)));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd1 > k->c[5])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd2 > k->c[5])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd3 > k->c[5])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(tau) && delta_f_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
-            status = DELTA_EINVAL;
-        } else {
-            thdd[0] = acc1;
-            thdd[1] = acc2;
-            thdd[2] = acc3;
-            if (cart != NULL) {
-                const delta_real t121 = (t60 + (0.375f * (t61 + (t40 * t120))));
-                const delta_real t122 = (t60 + (0.375f * (t65 + (t46 * t119))));
-                const delta_real t123 = (t60 + (0.375f * (t67 + (t51 * t118))));
-                cart->x[0] = ((0.15f + t8) + t33);
-                cart->x[1] = t31;
-                cart->x[2] = (((-0.375f) * t0) - t36);
-                cart->xd[0] = t58;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
-                cart->xdd[1] = (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
-                cart->xdd[2] = (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
+                const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t29 = ((t23 + t27) * (1.0f / t25));
+                    const delta_real t30 = (t15 * t29);
+                    const delta_real t33 = (t20 - t30);
+                    const delta_real t36 = (t12 * t29);
+                    const delta_real t40 = ((t0 * t33) - (t1 * t36));
+                    const delta_real t31 = (t22 - (t21 * t29));
+                    const delta_real t32 = ((t4 * (t30 - t20)) - (t11 * t31));
+                    const delta_real t34 = ((t17 * t31) - (t10 * t33));
+                    const delta_real t35 = ((t12 - t32) - t34);
+                    const delta_real t28 = (t27 * (1.0f / t26));
+                    const delta_real t41 = (0.375f * t28);
+                    const delta_real t42 = (t40 * t41);
+                    const delta_real t82 = (t35 * t42);
+                    const delta_real t83 = (t28 * ((t1 * (-0.024375f)) + (1.33f * t82)));
+                    const delta_real t37 = ((t11 * t36) + (t13 * t33));
+                    const delta_real t38 = ((t14 * t33) + (t17 * t36));
+                    const delta_real t39 = ((t21 + t37) - t38);
+                    const delta_real t84 = (t39 * t42);
+                    const delta_real t85 = (t28 * (1.33f * t84));
+                    const delta_real t55 = ((t13 * t31) - (t4 * t36));
+                    const delta_real t56 = ((t10 * t36) + (t14 * t31));
+                    const delta_real t57 = ((t15 - t55) + t56);
+                    const delta_real t86 = (t57 * t42);
+                    const delta_real t87 = (t28 * ((t0 * (-0.024375f)) + (1.33f * t86)));
+                    const delta_real t88 = ((-0.024375f) * t82);
+                    const delta_real t89 = (((0.07411885f + (t40 * (0.375f * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * ((-0.024375f) * t86)));
+                    const delta_real pd1 = t89;
+                    if (!(pd1 > k->c[5])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t44 = ((0.8660254f * (t31 - t10)) - (0.5f * (t33 - t17)));
+                        const delta_real t45 = (t36 + t14);
+                        const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                        const delta_real t47 = (t46 * t41);
+                        const delta_real t95 = (t32 * t47);
+                        const delta_real t96 = (t28 * ((t6 * (-0.024375f)) + (1.33f * t95)));
+                        const delta_real t97 = (-t37);
+                        const delta_real t98 = (t97 * t47);
+                        const delta_real t99 = (t28 * ((t5 * (-0.021109369f)) + (1.33f * t98)));
+                        const delta_real t100 = (t55 * t47);
+                        const delta_real t101 = (t28 * ((t5 * 0.0121875f) + (1.33f * t100)));
+                        const delta_real t102 = ((-0.024375f) * t95);
+                        const delta_real t103 = ((-0.021109369f) * t98);
+                        const delta_real t104 = ((-0.0121875f) * t100);
+                        const delta_real t91 = ((-0.021109369f) * t84);
+                        const delta_real t92 = ((-0.0121875f) * t86);
+                        const delta_real t93 = (((t46 * (0.375f * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
+                        const delta_real t90 = (1.0f / t89);
+                        const delta_real t94 = (t93 * t90);
+                        const delta_real t105 = ((((0.07411885f + (t46 * (0.375f * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
+                        const delta_real pd2 = t105;
+                        if (!(pd2 > k->c[5])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t49 = (((-0.5f) * (t33 - t11)) - (0.8660254f * (t4 + t31)));
+                            const delta_real t50 = (t36 + t13);
+                            const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                            const delta_real t52 = (t51 * t41);
+                            const delta_real t113 = (t34 * t52);
+                            const delta_real t114 = (t38 * t52);
+                            const delta_real t115 = (-t56);
+                            const delta_real t116 = (t115 * t52);
+                            const delta_real t109 = (((t51 * (0.375f * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
+                            const delta_real t110 = (t109 * t90);
+                            const delta_real t111 = ((((t51 * (0.375f * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
+                            const delta_real t106 = (1.0f / t105);
+                            const delta_real t112 = (t106 * t111);
+                            const delta_real t117 = (((((0.07411885f + (t51 * (0.375f * (((t34 * (t28 * ((t3 * (-0.024375f)) + (1.33f * t113)))) + (t38 * (t28 * ((t2 * 0.021109369f) + (1.33f * t114))))) + (t115 * (t28 * ((t2 * 0.0121875f) + (1.33f * t116)))))))) + (t3 * ((-0.024375f) * t113))) - (t2 * (((-0.021109369f) * t114) + ((-0.0121875f) * t116)))) - (t109 * t110)) - (t111 * t112));
+                            const delta_real pd3 = t117;
+                            if (!(pd3 > k->c[5])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t43 = (thd[0] * t42);
+                                const delta_real t48 = (thd[1] * t47);
+                                const delta_real t53 = (thd[2] * t52);
+                                const delta_real t54 = (((t39 * t43) - (t37 * t48)) + (t38 * t53));
+                                const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+                                const delta_real t59 = (((t35 * t43) + (t32 * t48)) + (t34 * t53));
+                                const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+                                const delta_real t61 = (thd[0] * ((2.0f * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((0.375f + (t1 * t33)) + (t0 * t36)))));
+                                const delta_real t62 = (t60 + (0.375f * t61));
+                                const delta_real t63 = (0.8660254f * t54);
+                                const delta_real t64 = (0.5f * t58);
+                                const delta_real t65 = (thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45)))));
+                                const delta_real t66 = (t60 + (0.375f * t65));
+                                const delta_real t67 = (thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50)))));
+                                const delta_real t68 = (t60 + (0.375f * t67));
+                                const delta_real t69 = (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
+                                const delta_real t70 = (((-0.024375f) * t69) - 2.3929043f);
+                                const delta_real t71 = (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
+                                const delta_real t72 = (thd[0] * thd[0]);
+                                const delta_real t73 = (thd[2] * thd[2]);
+                                const delta_real t74 = (t3 * t73);
+                                const delta_real t75 = (thd[1] * thd[1]);
+                                const delta_real t76 = (t6 * t75);
+                                const delta_real t77 = ((((-0.024375f) * (t1 * t72)) + ((1.33f * t71) - ((-0.0121875f) * (t74 + t76)))) - h_ext[0]);
+                                const delta_real t78 = (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
+                                const delta_real t79 = (((1.33f * t78) - ((-0.021109369f) * (t74 - t76))) - h_ext[1]);
+                                const delta_real t80 = (((14.96025f - ((-0.024375f) * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (1.33f * t69)) - h_ext[2]);
+                                const delta_real t81 = (tau[0] - (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + (((t1 * t70) + ((-0.024375f) * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
+                                const delta_real t107 = (0.0121875f * t71);
+                                const delta_real t108 = ((tau[1] - (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + (((t5 * (t107 + ((-0.021109369f) * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
+                                const delta_real t118 = ((1.0f / t117) * (((tau[2] - (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + (((t2 * (t107 + (0.021109369f * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
+                                const delta_real t119 = ((t106 * t108) - (t112 * t118));
+                                const delta_real t120 = (((t81 * t90) - (t94 * t119)) - (t110 * t118));
+                                const delta_real acc1 = t120;
+                                const delta_real acc2 = t119;
+                                const delta_real acc3 = t118;
+                                if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
+                                    status = DELTA_EINVAL;
+                                } else {
+                                    thdd[0] = acc1;
+                                    thdd[1] = acc2;
+                                    thdd[2] = acc3;
+                                    if (cart != NULL) {
+                                        const delta_real t121 = (t60 + (0.375f * (t61 + (t40 * t120))));
+                                        const delta_real t122 = (t60 + (0.375f * (t65 + (t46 * t119))));
+                                        const delta_real t123 = (t60 + (0.375f * (t67 + (t51 * t118))));
+                                        cart->x[0] = ((0.15f + t8) + t33);
+                                        cart->x[1] = t31;
+                                        cart->x[2] = (((-0.375f) * t0) - t36);
+                                        cart->xd[0] = t58;
+                                        cart->xd[1] = t54;
+                                        cart->xd[2] = t59;
+                                        cart->xdd[0] = (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
+                                        cart->xdd[1] = (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
+                                        cart->xdd[2] = (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -1192,7 +1161,7 @@ int delta_f_mass_joint(const delta_f_coeffs *k,
                        delta_real mass[9])
 {
     int status = DELTA_OK;
-    if (!k || !mass) {
+    if (!k || !th || !mass || !delta_bounded3(th)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -1201,120 +1170,114 @@ int delta_f_mass_joint(const delta_f_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = ((-0.225f) - (0.375f * t1));
         const delta_real t9 = (0.12990381f + (t6 * 0.3247595f));
         const delta_real t10 = (t8 - (t3 * 0.1875f));
         const delta_real t11 = ((t4 * (t7 - t8)) - (t9 * t10));
-        const delta_real t12 = (0.5f / t11);
-        const delta_real t13 = (t8 - t7);
-        const delta_real t14 = (0.375f * (t0 - t5));
-        const delta_real t15 = (((t13 * t13) + (t9 * t9)) + (t14 * t14));
-        const delta_real t16 = (0.375f * (t0 - t2));
-        const delta_real t17 = (((t10 * t10) + (t4 * t4)) + (t16 * t16));
-        const delta_real t18 = (t12 * (-((t4 * t15) + (t9 * t17))));
-        const delta_real t19 = ((t9 * t16) + (t4 * t14));
-        const delta_real t20 = ((t14 * t10) - (t13 * t16));
-        const delta_real t21 = (t12 * ((t13 * t17) - (t10 * t15)));
-        const delta_real t22 = ((t19 * t18) + (t20 * t21));
         const delta_real t23 = (t11 * t11);
+        const delta_real t16 = (0.375f * (t0 - t2));
+        const delta_real t14 = (0.375f * (t0 - t5));
+        const delta_real t19 = ((t9 * t16) + (t4 * t14));
+        const delta_real t13 = (t8 - t7);
+        const delta_real t20 = ((t14 * t10) - (t13 * t16));
         const delta_real t24 = (((t19 * t19) + (t20 * t20)) + t23);
-        const delta_real t25 = ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - 0.81f)));
-        const delta_real t26 = (delta_sign(t11) * sqrtf(t25));
-        const delta_real t27 = ((t22 + t26) * (1.0f / t24));
-        const delta_real t28 = (t19 * t27);
-        const delta_real t29 = (t18 - t28);
-        const delta_real t30 = (t11 * t27);
-        const delta_real t31 = ((t0 * t29) - (t1 * t30));
-        const delta_real t32 = (t21 - (t20 * t27));
-        const delta_real t33 = ((t4 * (t28 - t18)) - (t10 * t32));
-        const delta_real t34 = ((t13 * t32) - (t9 * t29));
-        const delta_real t35 = ((t11 - t33) - t34);
-        const delta_real t36 = (t26 * (1.0f / t25));
-        const delta_real t37 = (0.375f * t36);
-        const delta_real t38 = (t31 * t37);
-        const delta_real t39 = (t35 * t38);
-        const delta_real t40 = (t36 * ((t1 * (-0.024375f)) + (1.33f * t39)));
-        const delta_real t41 = ((t10 * t30) + (t16 * t29));
-        const delta_real t42 = ((t14 * t29) + (t13 * t30));
-        const delta_real t43 = ((t20 + t41) - t42);
-        const delta_real t44 = (t43 * t38);
-        const delta_real t45 = (t36 * (1.33f * t44));
-        const delta_real t46 = ((t16 * t32) - (t4 * t30));
-        const delta_real t47 = ((t9 * t30) + (t14 * t32));
-        const delta_real t48 = ((t19 - t46) + t47);
-        const delta_real t49 = (t48 * t38);
-        const delta_real t50 = (t36 * ((t0 * (-0.024375f)) + (1.33f * t49)));
-        const delta_real t51 = ((-0.024375f) * t39);
-        const delta_real t52 = ((t5 * ((0.8660254f * (t32 - t9)) - (0.5f * (t29 - t13)))) - (t6 * (t30 + t14)));
-        const delta_real t53 = ((-0.021109369f) * t44);
-        const delta_real t54 = ((-0.0121875f) * t49);
-        const delta_real t55 = (((t52 * (0.375f * (((t33 * t40) - (t41 * t45)) + (t46 * t50)))) + (t6 * t51)) + (t5 * (t53 - t54)));
-        const delta_real t56 = ((t2 * (((-0.5f) * (t29 - t10)) - (0.8660254f * (t4 + t32)))) - (t3 * (t30 + t16)));
-        const delta_real t57 = (((t56 * (0.375f * (((t34 * t40) + (t42 * t45)) - (t47 * t50)))) + (t3 * t51)) - (t2 * (t53 + t54)));
-        const delta_real t58 = (t52 * t37);
-        const delta_real t59 = (t33 * t58);
-        const delta_real t60 = (t36 * ((t6 * (-0.024375f)) + (1.33f * t59)));
-        const delta_real t61 = (-t41);
-        const delta_real t62 = (t61 * t58);
-        const delta_real t63 = (t36 * ((t5 * (-0.021109369f)) + (1.33f * t62)));
-        const delta_real t64 = (t46 * t58);
-        const delta_real t65 = (t36 * ((t5 * 0.0121875f) + (1.33f * t64)));
-        const delta_real t66 = ((-0.024375f) * t59);
-        const delta_real t67 = ((-0.021109369f) * t62);
-        const delta_real t68 = ((-0.0121875f) * t64);
-        const delta_real t69 = (((t56 * (0.375f * (((t34 * t60) + (t42 * t63)) - (t47 * t65)))) + (t3 * t66)) - (t2 * (t67 + t68)));
-        const delta_real t70 = (t56 * t37);
-        const delta_real t71 = (t34 * t70);
-        const delta_real t72 = (t42 * t70);
-        const delta_real t73 = (-t47);
-        const delta_real t74 = (t73 * t70);
-        const delta_real a11 = (((0.07411885f + (t31 * (0.375f * (((t35 * t40) + (t43 * t45)) + (t48 * t50))))) + (t1 * t51)) + (t0 * ((-0.024375f) * t49)));
-        const delta_real a12 = t55;
-        const delta_real a13 = t57;
-        const delta_real a21 = t55;
-        const delta_real a22 = (((0.07411885f + (t52 * (0.375f * (((t33 * t60) + (t61 * t63)) + (t46 * t65))))) + (t6 * t66)) + (t5 * (t67 - t68)));
-        const delta_real a23 = t69;
-        const delta_real a31 = t57;
-        const delta_real a32 = t69;
-        const delta_real a33 = (((0.07411885f + (t56 * (0.375f * (((t34 * (t36 * ((t3 * (-0.024375f)) + (1.33f * t71)))) + (t42 * (t36 * ((t2 * 0.021109369f) + (1.33f * t72))))) + (t73 * (t36 * ((t2 * 0.0121875f) + (1.33f * t74)))))))) + (t3 * ((-0.024375f) * t71))) - (t2 * (((-0.021109369f) * t72) + ((-0.0121875f) * t74))));
         const delta_real gram_z = (t23 * t24);
-        const delta_real fk_disc = t25;
-        const delta_real det_phi_x = (-t26);
         if (!(fabsf(gram_z) > k->c[2])) {
-            if (delta_f_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_f_finite3(th)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t12 = (0.5f / t11);
+            const delta_real t15 = (((t13 * t13) + (t9 * t9)) + (t14 * t14));
+            const delta_real t17 = (((t10 * t10) + (t4 * t4)) + (t16 * t16));
+            const delta_real t18 = (t12 * (-((t4 * t15) + (t9 * t17))));
+            const delta_real t21 = (t12 * ((t13 * t17) - (t10 * t15)));
+            const delta_real t22 = ((t19 * t18) + (t20 * t21));
+            const delta_real t25 = ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - 0.81f)));
+            const delta_real fk_disc = t25;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t26 = (delta_sign(t11) * sqrtf(t25));
+                const delta_real det_phi_x = (-t26);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t27 = ((t22 + t26) * (1.0f / t24));
+                    const delta_real t28 = (t19 * t27);
+                    const delta_real t29 = (t18 - t28);
+                    const delta_real t30 = (t11 * t27);
+                    const delta_real t31 = ((t0 * t29) - (t1 * t30));
+                    const delta_real t32 = (t21 - (t20 * t27));
+                    const delta_real t33 = ((t4 * (t28 - t18)) - (t10 * t32));
+                    const delta_real t34 = ((t13 * t32) - (t9 * t29));
+                    const delta_real t35 = ((t11 - t33) - t34);
+                    const delta_real t36 = (t26 * (1.0f / t25));
+                    const delta_real t37 = (0.375f * t36);
+                    const delta_real t38 = (t31 * t37);
+                    const delta_real t39 = (t35 * t38);
+                    const delta_real t40 = (t36 * ((t1 * (-0.024375f)) + (1.33f * t39)));
+                    const delta_real t41 = ((t10 * t30) + (t16 * t29));
+                    const delta_real t42 = ((t14 * t29) + (t13 * t30));
+                    const delta_real t43 = ((t20 + t41) - t42);
+                    const delta_real t44 = (t43 * t38);
+                    const delta_real t45 = (t36 * (1.33f * t44));
+                    const delta_real t46 = ((t16 * t32) - (t4 * t30));
+                    const delta_real t47 = ((t9 * t30) + (t14 * t32));
+                    const delta_real t48 = ((t19 - t46) + t47);
+                    const delta_real t49 = (t48 * t38);
+                    const delta_real t50 = (t36 * ((t0 * (-0.024375f)) + (1.33f * t49)));
+                    const delta_real t51 = ((-0.024375f) * t39);
+                    const delta_real t52 = ((t5 * ((0.8660254f * (t32 - t9)) - (0.5f * (t29 - t13)))) - (t6 * (t30 + t14)));
+                    const delta_real t53 = ((-0.021109369f) * t44);
+                    const delta_real t54 = ((-0.0121875f) * t49);
+                    const delta_real t55 = (((t52 * (0.375f * (((t33 * t40) - (t41 * t45)) + (t46 * t50)))) + (t6 * t51)) + (t5 * (t53 - t54)));
+                    const delta_real t56 = ((t2 * (((-0.5f) * (t29 - t10)) - (0.8660254f * (t4 + t32)))) - (t3 * (t30 + t16)));
+                    const delta_real t57 = (((t56 * (0.375f * (((t34 * t40) + (t42 * t45)) - (t47 * t50)))) + (t3 * t51)) - (t2 * (t53 + t54)));
+                    const delta_real t58 = (t52 * t37);
+                    const delta_real t59 = (t33 * t58);
+                    const delta_real t60 = (t36 * ((t6 * (-0.024375f)) + (1.33f * t59)));
+                    const delta_real t61 = (-t41);
+                    const delta_real t62 = (t61 * t58);
+                    const delta_real t63 = (t36 * ((t5 * (-0.021109369f)) + (1.33f * t62)));
+                    const delta_real t64 = (t46 * t58);
+                    const delta_real t65 = (t36 * ((t5 * 0.0121875f) + (1.33f * t64)));
+                    const delta_real t66 = ((-0.024375f) * t59);
+                    const delta_real t67 = ((-0.021109369f) * t62);
+                    const delta_real t68 = ((-0.0121875f) * t64);
+                    const delta_real t69 = (((t56 * (0.375f * (((t34 * t60) + (t42 * t63)) - (t47 * t65)))) + (t3 * t66)) - (t2 * (t67 + t68)));
+                    const delta_real t70 = (t56 * t37);
+                    const delta_real t71 = (t34 * t70);
+                    const delta_real t72 = (t42 * t70);
+                    const delta_real t73 = (-t47);
+                    const delta_real t74 = (t73 * t70);
+                    const delta_real a11 = (((0.07411885f + (t31 * (0.375f * (((t35 * t40) + (t43 * t45)) + (t48 * t50))))) + (t1 * t51)) + (t0 * ((-0.024375f) * t49)));
+                    const delta_real a12 = t55;
+                    const delta_real a13 = t57;
+                    const delta_real a21 = t55;
+                    const delta_real a22 = (((0.07411885f + (t52 * (0.375f * (((t33 * t60) + (t61 * t63)) + (t46 * t65))))) + (t6 * t66)) + (t5 * (t67 - t68)));
+                    const delta_real a23 = t69;
+                    const delta_real a31 = t57;
+                    const delta_real a32 = t69;
+                    const delta_real a33 = (((0.07411885f + (t56 * (0.375f * (((t34 * (t36 * ((t3 * (-0.024375f)) + (1.33f * t71)))) + (t42 * (t36 * ((t2 * 0.021109369f) + (1.33f * t72))))) + (t73 * (t36 * ((t2 * 0.0121875f) + (1.33f * t74)))))))) + (t3 * ((-0.024375f) * t71))) - (t2 * (((-0.021109369f) * t72) + ((-0.0121875f) * t74))));
+                    if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        mass[0] = a11;
+                        mass[1] = a12;
+                        mass[2] = a13;
+                        mass[3] = a21;
+                        mass[4] = a22;
+                        mass[5] = a23;
+                        mass[6] = a31;
+                        mass[7] = a32;
+                        mass[8] = a33;
+                    }
+                }
             }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_f_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
-            status = DELTA_EINVAL;
-        } else {
-            mass[0] = a11;
-            mass[1] = a12;
-            mass[2] = a13;
-            mass[3] = a21;
-            mass[4] = a22;
-            mass[5] = a23;
-            mass[6] = a31;
-            mass[7] = a32;
-            mass[8] = a33;
         }
     }
     return status;
@@ -1325,126 +1288,120 @@ int delta_f_energy_joint(const delta_f_coeffs *k,
                          delta_real energy[2])
 {
     int status = DELTA_OK;
-    if (!k || !energy) {
+    if (!k || !th || !thd || !energy || !delta_bounded3(th) || !delta_bounded3(thd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[0], &t0, &t1);
-        const delta_real t2 = (0.375f * t0);
         delta_real t3;
         delta_real t4;
         delta_sincos(th[1], &t3, &t4);
-        const delta_real t5 = (0.375f * t3);
-        const delta_real t6 = (t2 - t5);
-        const delta_real t7 = ((-0.225f) - (0.375f * t1));
         delta_real t8;
         delta_real t9;
         delta_sincos(th[2], &t8, &t9);
-        const delta_real t10 = (t7 - (t9 * 0.1875f));
+        const delta_real t16 = (0.12990381f + (t9 * 0.3247595f));
         const delta_real t11 = (t4 * 0.1875f);
-        const delta_real t12 = (t7 - t11);
+        const delta_real t7 = ((-0.225f) - (0.375f * t1));
+        const delta_real t17 = (0.12990381f + (t4 * 0.3247595f));
+        const delta_real t10 = (t7 - (t9 * 0.1875f));
+        const delta_real t18 = ((t16 * (t11 - t7)) - (t17 * t10));
+        const delta_real t26 = (t18 * t18);
+        const delta_real t2 = (0.375f * t0);
         const delta_real t13 = (0.375f * t8);
         const delta_real t14 = (t2 - t13);
-        const delta_real t15 = ((t6 * t10) - (t12 * t14));
-        const delta_real t16 = (0.12990381f + (t9 * 0.3247595f));
-        const delta_real t17 = (0.12990381f + (t4 * 0.3247595f));
-        const delta_real t18 = ((t16 * (t11 - t7)) - (t17 * t10));
+        const delta_real t5 = (0.375f * t3);
+        const delta_real t6 = (t2 - t5);
         const delta_real t19 = ((t17 * t14) + (t16 * t6));
-        const delta_real t20 = (0.5f / t18);
-        const delta_real t21 = (((t12 * t12) + (t17 * t17)) + (t6 * t6));
-        const delta_real t22 = (((t10 * t10) + (t16 * t16)) + (t14 * t14));
-        const delta_real t23 = (t20 * (-((t16 * t21) + (t17 * t22))));
-        const delta_real t24 = (t20 * ((t12 * t22) - (t10 * t21)));
-        const delta_real t25 = ((t19 * t23) + (t15 * t24));
-        const delta_real t26 = (t18 * t18);
+        const delta_real t12 = (t7 - t11);
+        const delta_real t15 = ((t6 * t10) - (t12 * t14));
         const delta_real t27 = (((t19 * t19) + (t15 * t15)) + t26);
-        const delta_real t28 = ((t25 * t25) - (t27 * (((t23 * t23) + (t24 * t24)) - 0.81f)));
-        const delta_real t29 = (delta_sign(t18) * sqrtf(t28));
-        const delta_real t30 = ((t25 + t29) * (1.0f / t27));
-        const delta_real t31 = (t18 * t30);
-        const delta_real t32 = (t19 * t30);
-        const delta_real t33 = (t23 - t32);
-        const delta_real t34 = ((t10 * t31) + (t14 * t33));
-        const delta_real t35 = ((t6 * t33) + (t12 * t31));
-        const delta_real t36 = (0.375f * (t29 * (1.0f / t28)));
-        const delta_real t37 = (thd[0] * (((t0 * t33) - (t1 * t31)) * t36));
-        const delta_real t38 = (t24 - (t15 * t30));
-        const delta_real t39 = (thd[1] * (((t3 * ((0.8660254f * (t38 - t17)) - (0.5f * (t33 - t12)))) - (t4 * (t31 + t6))) * t36));
-        const delta_real t40 = (thd[2] * (((t8 * (((-0.5f) * (t33 - t10)) - (0.8660254f * (t16 + t38)))) - (t9 * (t31 + t14))) * t36));
-        const delta_real t41 = (((((t15 + t34) - t35) * t37) - (t34 * t39)) + (t35 * t40));
-        const delta_real t42 = ((t14 * t38) - (t16 * t31));
-        const delta_real t43 = ((t17 * t31) + (t6 * t38));
-        const delta_real t44 = (((((t19 - t42) + t43) * t37) + (t42 * t39)) - (t43 * t40));
-        const delta_real t45 = ((t16 * (t32 - t23)) - (t10 * t38));
-        const delta_real t46 = ((t12 * t38) - (t17 * t33));
-        const delta_real t47 = (((((t18 - t45) - t46) * t37) + (t45 * t39)) + (t46 * t40));
-        const delta_real t48 = (0.375f * (thd[0] * t0));
-        const delta_real t49 = (t48 + t44);
-        const delta_real t50 = ((0.5f * t49) - t48);
-        const delta_real t51 = (0.5f * t41);
-        const delta_real t52 = (0.375f * (thd[0] * t1));
-        const delta_real t53 = (t52 + t47);
-        const delta_real t54 = ((0.5f * t53) - t52);
-        const delta_real t55 = (1.1111112f * t49);
-        const delta_real t56 = (1.1111112f * t41);
-        const delta_real t57 = (1.1111112f * t53);
-        const delta_real t58 = (thd[1] * t3);
-        const delta_real t59 = (t58 * 0.1875f);
-        const delta_real t60 = (t44 - t59);
-        const delta_real t61 = (t59 + (0.5f * t60));
-        const delta_real t62 = (t58 * 0.3247595f);
-        const delta_real t63 = (t62 + t41);
-        const delta_real t64 = ((0.5f * t63) - t62);
-        const delta_real t65 = (0.375f * (thd[1] * t4));
-        const delta_real t66 = (t65 + t47);
-        const delta_real t67 = ((0.5f * t66) - t65);
-        const delta_real t68 = (1.1111112f * t60);
-        const delta_real t69 = (1.1111112f * t63);
-        const delta_real t70 = (1.1111112f * t66);
-        const delta_real t71 = (thd[2] * t8);
-        const delta_real t72 = (t71 * 0.1875f);
-        const delta_real t73 = (t44 - t72);
-        const delta_real t74 = (t72 + (0.5f * t73));
-        const delta_real t75 = (t71 * 0.3247595f);
-        const delta_real t76 = (t41 - t75);
-        const delta_real t77 = (t75 + (0.5f * t76));
-        const delta_real t78 = (0.375f * (thd[2] * t9));
-        const delta_real t79 = (t78 + t47);
-        const delta_real t80 = ((0.5f * t79) - t78);
-        const delta_real t81 = (1.1111112f * t73);
-        const delta_real t82 = (1.1111112f * t76);
-        const delta_real t83 = (1.1111112f * t79);
-        const delta_real t84 = (t2 + t31);
-        const delta_real t85 = (-t84);
-        const delta_real kinetic = ((((((((thd[2] * (thd[2] * 0.0279188f)) + ((thd[1] * (thd[1] * 0.0279188f)) + ((thd[0] * (thd[0] * 0.0279188f)) + (0.47f * (((t41 * t41) + (t44 * t44)) + (t47 * t47)))))) + (0.195f * (((t50 * t50) + (t51 * t51)) + (t54 * t54)))) + (0.0131625f * (((t55 * t55) + (t56 * t56)) + (t57 * t57)))) + (0.195f * (((t61 * t61) + (t64 * t64)) + (t67 * t67)))) + (0.0131625f * (((t68 * t68) + (t69 * t69)) + (t70 * t70)))) + (0.195f * (((t74 * t74) + (t77 * t77)) + (t80 * t80)))) + (0.0131625f * (((t81 * t81) + (t82 * t82)) + (t83 * t83))));
-        const delta_real potential = (9.81f * (((((((0.94f * t85) - (0.1708f * t0)) + (0.39f * ((0.5f * (t2 - t84)) - t2))) - (0.1708f * t3)) + (0.39f * ((0.5f * (t5 + t85)) - t5))) - (0.1708f * t8)) + (0.39f * ((0.5f * (t13 + t85)) - t13))));
         const delta_real gram_z = (t26 * t27);
-        const delta_real fk_disc = t28;
-        const delta_real det_phi_x = (-t29);
         if (!(fabsf(gram_z) > k->c[2])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t20 = (0.5f / t18);
+            const delta_real t21 = (((t12 * t12) + (t17 * t17)) + (t6 * t6));
+            const delta_real t22 = (((t10 * t10) + (t16 * t16)) + (t14 * t14));
+            const delta_real t23 = (t20 * (-((t16 * t21) + (t17 * t22))));
+            const delta_real t24 = (t20 * ((t12 * t22) - (t10 * t21)));
+            const delta_real t25 = ((t19 * t23) + (t15 * t24));
+            const delta_real t28 = ((t25 * t25) - (t27 * (((t23 * t23) + (t24 * t24)) - 0.81f)));
+            const delta_real fk_disc = t28;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t29 = (delta_sign(t18) * sqrtf(t28));
+                const delta_real det_phi_x = (-t29);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t30 = ((t25 + t29) * (1.0f / t27));
+                    const delta_real t31 = (t18 * t30);
+                    const delta_real t32 = (t19 * t30);
+                    const delta_real t33 = (t23 - t32);
+                    const delta_real t34 = ((t10 * t31) + (t14 * t33));
+                    const delta_real t35 = ((t6 * t33) + (t12 * t31));
+                    const delta_real t36 = (0.375f * (t29 * (1.0f / t28)));
+                    const delta_real t37 = (thd[0] * (((t0 * t33) - (t1 * t31)) * t36));
+                    const delta_real t38 = (t24 - (t15 * t30));
+                    const delta_real t39 = (thd[1] * (((t3 * ((0.8660254f * (t38 - t17)) - (0.5f * (t33 - t12)))) - (t4 * (t31 + t6))) * t36));
+                    const delta_real t40 = (thd[2] * (((t8 * (((-0.5f) * (t33 - t10)) - (0.8660254f * (t16 + t38)))) - (t9 * (t31 + t14))) * t36));
+                    const delta_real t41 = (((((t15 + t34) - t35) * t37) - (t34 * t39)) + (t35 * t40));
+                    const delta_real t42 = ((t14 * t38) - (t16 * t31));
+                    const delta_real t43 = ((t17 * t31) + (t6 * t38));
+                    const delta_real t44 = (((((t19 - t42) + t43) * t37) + (t42 * t39)) - (t43 * t40));
+                    const delta_real t45 = ((t16 * (t32 - t23)) - (t10 * t38));
+                    const delta_real t46 = ((t12 * t38) - (t17 * t33));
+                    const delta_real t47 = (((((t18 - t45) - t46) * t37) + (t45 * t39)) + (t46 * t40));
+                    const delta_real t48 = (0.375f * (thd[0] * t0));
+                    const delta_real t49 = (t48 + t44);
+                    const delta_real t50 = ((0.5f * t49) - t48);
+                    const delta_real t51 = (0.5f * t41);
+                    const delta_real t52 = (0.375f * (thd[0] * t1));
+                    const delta_real t53 = (t52 + t47);
+                    const delta_real t54 = ((0.5f * t53) - t52);
+                    const delta_real t55 = (1.1111112f * t49);
+                    const delta_real t56 = (1.1111112f * t41);
+                    const delta_real t57 = (1.1111112f * t53);
+                    const delta_real t58 = (thd[1] * t3);
+                    const delta_real t59 = (t58 * 0.1875f);
+                    const delta_real t60 = (t44 - t59);
+                    const delta_real t61 = (t59 + (0.5f * t60));
+                    const delta_real t62 = (t58 * 0.3247595f);
+                    const delta_real t63 = (t62 + t41);
+                    const delta_real t64 = ((0.5f * t63) - t62);
+                    const delta_real t65 = (0.375f * (thd[1] * t4));
+                    const delta_real t66 = (t65 + t47);
+                    const delta_real t67 = ((0.5f * t66) - t65);
+                    const delta_real t68 = (1.1111112f * t60);
+                    const delta_real t69 = (1.1111112f * t63);
+                    const delta_real t70 = (1.1111112f * t66);
+                    const delta_real t71 = (thd[2] * t8);
+                    const delta_real t72 = (t71 * 0.1875f);
+                    const delta_real t73 = (t44 - t72);
+                    const delta_real t74 = (t72 + (0.5f * t73));
+                    const delta_real t75 = (t71 * 0.3247595f);
+                    const delta_real t76 = (t41 - t75);
+                    const delta_real t77 = (t75 + (0.5f * t76));
+                    const delta_real t78 = (0.375f * (thd[2] * t9));
+                    const delta_real t79 = (t78 + t47);
+                    const delta_real t80 = ((0.5f * t79) - t78);
+                    const delta_real t81 = (1.1111112f * t73);
+                    const delta_real t82 = (1.1111112f * t76);
+                    const delta_real t83 = (1.1111112f * t79);
+                    const delta_real t84 = (t2 + t31);
+                    const delta_real t85 = (-t84);
+                    const delta_real kinetic = ((((((((thd[2] * (thd[2] * 0.0279188f)) + ((thd[1] * (thd[1] * 0.0279188f)) + ((thd[0] * (thd[0] * 0.0279188f)) + (0.47f * (((t41 * t41) + (t44 * t44)) + (t47 * t47)))))) + (0.195f * (((t50 * t50) + (t51 * t51)) + (t54 * t54)))) + (0.0131625f * (((t55 * t55) + (t56 * t56)) + (t57 * t57)))) + (0.195f * (((t61 * t61) + (t64 * t64)) + (t67 * t67)))) + (0.0131625f * (((t68 * t68) + (t69 * t69)) + (t70 * t70)))) + (0.195f * (((t74 * t74) + (t77 * t77)) + (t80 * t80)))) + (0.0131625f * (((t81 * t81) + (t82 * t82)) + (t83 * t83))));
+                    const delta_real potential = (9.81f * (((((((0.94f * t85) - (0.1708f * t0)) + (0.39f * ((0.5f * (t2 - t84)) - t2))) - (0.1708f * t3)) + (0.39f * ((0.5f * (t5 + t85)) - t5))) - (0.1708f * t8)) + (0.39f * ((0.5f * (t13 + t85)) - t13))));
+                    if (!(isfinite(kinetic) && isfinite(potential))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        energy[0] = kinetic;
+                        energy[1] = potential;
+                    }
+                }
             }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(kinetic) && isfinite(potential))) {
-            status = DELTA_EINVAL;
-        } else {
-            energy[0] = kinetic;
-            energy[1] = potential;
         }
     }
     return status;
@@ -1455,271 +1412,265 @@ int delta_f_regressor_joint(const delta_f_coeffs *k,
                             delta_real Y[51])
 {
     int status = DELTA_OK;
-    if (!k || !Y) {
+    if (!k || !th || !thd || !thdd || !Y || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[2], &t0, &t1);
-        const delta_real t2 = (0.12990381f + (t1 * 0.3247595f));
         delta_real t3;
         delta_real t4;
         delta_sincos(th[1], &t3, &t4);
-        const delta_real t5 = (t4 * 0.1875f);
         delta_real t6;
         delta_real t7;
         delta_sincos(th[0], &t6, &t7);
+        const delta_real t2 = (0.12990381f + (t1 * 0.3247595f));
+        const delta_real t5 = (t4 * 0.1875f);
         const delta_real t8 = (0.375f * t7);
         const delta_real t9 = ((-0.225f) - t8);
         const delta_real t10 = (0.12990381f + (t4 * 0.3247595f));
         const delta_real t11 = (t9 - (t1 * 0.1875f));
         const delta_real t12 = ((t2 * (t5 - t9)) - (t10 * t11));
-        const delta_real t13 = (0.5f / t12);
-        const delta_real t14 = (t9 - t5);
-        const delta_real t15 = (0.375f * (t6 - t3));
-        const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-        const delta_real t17 = (0.375f * (t6 - t0));
-        const delta_real t18 = (((t11 * t11) + (t2 * t2)) + (t17 * t17));
-        const delta_real t19 = (t13 * (-((t2 * t16) + (t10 * t18))));
-        const delta_real t20 = ((t10 * t17) + (t2 * t15));
-        const delta_real t21 = ((t15 * t11) - (t14 * t17));
-        const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
-        const delta_real t23 = ((t20 * t19) + (t21 * t22));
         const delta_real t24 = (t12 * t12);
+        const delta_real t17 = (0.375f * (t6 - t0));
+        const delta_real t15 = (0.375f * (t6 - t3));
+        const delta_real t20 = ((t10 * t17) + (t2 * t15));
+        const delta_real t14 = (t9 - t5);
+        const delta_real t21 = ((t15 * t11) - (t14 * t17));
         const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - 0.81f)));
-        const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
-        const delta_real t28 = ((t23 + t27) * (1.0f / t25));
-        const delta_real t29 = (t19 - (t20 * t28));
-        const delta_real t30 = (t22 - (t21 * t28));
-        const delta_real t31 = ((t2 * t29) + (t11 * t30));
-        const delta_real t32 = (-t31);
-        const delta_real t33 = ((t14 * t30) - (t10 * t29));
-        const delta_real t34 = ((t12 - t32) - t33);
-        const delta_real t35 = (t12 * t28);
-        const delta_real t36 = ((t6 * t29) - (t7 * t35));
-        const delta_real t37 = (t27 * (1.0f / t26));
-        const delta_real t38 = (0.375f * t37);
-        const delta_real t39 = (t36 * t38);
-        const delta_real t40 = (t34 * t39);
-        const delta_real t41 = ((t11 * t35) + (t17 * t29));
-        const delta_real t42 = ((t15 * t29) + (t14 * t35));
-        const delta_real t43 = ((t21 + t41) - t42);
-        const delta_real t44 = (thd[0] * t39);
-        const delta_real t45 = ((0.8660254f * (t30 - t10)) - (0.5f * (t29 - t14)));
-        const delta_real t46 = (t35 + t15);
-        const delta_real t47 = ((t3 * t45) - (t4 * t46));
-        const delta_real t48 = (t47 * t38);
-        const delta_real t49 = (thd[1] * t48);
-        const delta_real t50 = (((-0.5f) * (t29 - t11)) - (0.8660254f * (t2 + t30)));
-        const delta_real t51 = (t35 + t17);
-        const delta_real t52 = ((t0 * t50) - (t1 * t51));
-        const delta_real t53 = (t52 * t38);
-        const delta_real t54 = (thd[2] * t53);
-        const delta_real t55 = (((t43 * t44) - (t41 * t49)) + (t42 * t54));
-        const delta_real t56 = ((t17 * t30) - (t2 * t35));
-        const delta_real t57 = ((t10 * t35) + (t15 * t30));
-        const delta_real t58 = ((t20 - t56) + t57);
-        const delta_real t59 = (((t58 * t44) + (t56 * t49)) - (t57 * t54));
-        const delta_real t60 = (((t34 * t44) + (t32 * t49)) + (t33 * t54));
-        const delta_real t61 = (((t55 * t55) + (t59 * t59)) + (t60 * t60));
-        const delta_real t62 = (t61 + (0.375f * ((thd[0] * ((2.0f * ((t7 * t60) + (t6 * t59))) + (thd[0] * ((0.375f + (t7 * t29)) + (t6 * t35))))) + (thdd[0] * t36))));
-        const delta_real t63 = (0.8660254f * t55);
-        const delta_real t64 = (0.5f * t59);
-        const delta_real t65 = (t61 + (0.375f * ((thd[1] * ((2.0f * ((t4 * t60) + (t3 * (t63 - t64)))) + (thd[1] * ((0.375f + (t4 * t45)) + (t3 * t46))))) + (thdd[1] * t47))));
-        const delta_real t66 = (t61 + (0.375f * ((thd[2] * ((2.0f * ((t1 * t60) - (t0 * (t64 + t63)))) + (thd[2] * ((0.375f + (t1 * t50)) + (t0 * t51))))) + (thdd[2] * t52))));
-        const delta_real t67 = (t37 * (((t43 * t62) - (t41 * t65)) + (t42 * t66)));
-        const delta_real t68 = (t43 * t39);
-        const delta_real t69 = (t67 * t68);
-        const delta_real t70 = (t37 * (((t34 * t62) + (t32 * t65)) + (t33 * t66)));
-        const delta_real t71 = (t37 * (((t58 * t62) + (t56 * t65)) - (t57 * t66)));
-        const delta_real t72 = (t58 * t39);
-        const delta_real t73 = ((t70 * t40) + (t71 * t72));
-        const delta_real t74 = (t69 + t73);
-        const delta_real t75 = ((9.81f * t40) + (0.5f * (2.0f * t74)));
-        const delta_real t76 = (thdd[1] * t3);
-        const delta_real t77 = (thd[2] * thd[2]);
-        const delta_real t78 = ((thdd[2] * t0) + (t1 * t77));
-        const delta_real t79 = (thd[1] * thd[1]);
-        const delta_real t80 = (t4 * t79);
-        const delta_real t81 = ((t76 + t78) + t80);
-        const delta_real t82 = (t81 * t72);
-        const delta_real t83 = (thd[0] * thd[0]);
-        const delta_real t84 = (((thdd[0] * t7) + (((thdd[1] * t4) + ((thdd[2] * t1) - (t0 * t77))) - (t3 * t79))) - (t6 * t83));
-        const delta_real t85 = ((thdd[0] * t6) + (t7 * t83));
-        const delta_real t86 = (((thdd[0] * 0.375f) + (t84 * t40)) + (t85 * t72));
-        const delta_real t87 = ((t78 - t76) - t80);
-        const delta_real t88 = (t87 * t68);
-        const delta_real t89 = (0.375f * ((t6 * t71) + (t7 * t70)));
-        const delta_real t90 = (t69 + (t74 + (t74 + (t73 + t89))));
-        const delta_real t91 = (1.1111112f * t88);
-        const delta_real t92 = (1.1111112f * t86);
-        const delta_real t93 = (1.1111112f * t90);
-        const delta_real t94 = (1.1111112f * t82);
-        const delta_real t95 = (t32 * t48);
-        const delta_real t96 = ((-t41) * t48);
-        const delta_real t97 = (t67 * t96);
-        const delta_real t98 = (t56 * t48);
-        const delta_real t99 = ((t70 * t95) + (t71 * t98));
-        const delta_real t100 = (t97 + t99);
-        const delta_real t101 = ((9.81f * t95) + (0.5f * (2.0f * t100)));
-        const delta_real t102 = (t31 * t48);
-        const delta_real t103 = (t81 * t98);
-        const delta_real t104 = (thdd[1] * 0.1875f);
-        const delta_real t105 = (t103 - t104);
-        const delta_real t106 = ((t84 * t95) + (t85 * t98));
-        const delta_real t107 = (t87 * t96);
-        const delta_real t108 = (0.5f * (0.375f * (t3 * t71)));
-        const delta_real t109 = ((0.8660254f * (0.375f * (t3 * t67))) + (0.375f * (t4 * t70)));
-        const delta_real t110 = (t97 + (t100 + (t100 + (t99 + (t109 - t108)))));
-        const delta_real t111 = (1.1111112f * t107);
-        const delta_real t112 = (1.1111112f * t106);
-        const delta_real t113 = (1.1111112f * t110);
-        const delta_real t114 = (t33 * t53);
-        const delta_real t115 = (t42 * t53);
-        const delta_real t116 = (t67 * t115);
-        const delta_real t117 = ((-t57) * t53);
-        const delta_real t118 = ((t70 * t114) + (t71 * t117));
-        const delta_real t119 = (t116 + t118);
-        const delta_real t120 = ((9.81f * t114) + (0.5f * (2.0f * t119)));
-        const delta_real t121 = (t81 * t117);
-        const delta_real t122 = (thdd[2] * 0.1875f);
-        const delta_real t123 = (t121 - t122);
-        const delta_real t124 = ((t84 * t114) + (t85 * t117));
-        const delta_real t125 = (t87 * t115);
-        const delta_real t126 = (thdd[2] * 0.3247595f);
-        const delta_real t127 = (t125 - t126);
-        const delta_real t128 = ((0.8660254f * (0.375f * (t0 * t67))) + (0.5f * (0.375f * (t0 * t71))));
-        const delta_real t129 = (0.375f * (t1 * t70));
-        const delta_real t130 = (t116 + (t119 + (t119 + (t118 + (t129 - t128)))));
-        const delta_real t131 = (1.1111112f * t124);
-        const delta_real t132 = (1.1111112f * t130);
-        const delta_real y1_1 = t75;
-        const delta_real y1_2 = t75;
-        const delta_real y1_3 = 0.0f;
-        const delta_real y1_4 = ((-9.81f) * t7);
-        const delta_real y1_5 = thdd[0];
-        const delta_real y1_6 = thdd[0];
-        const delta_real y1_7 = thdd[0];
-        const delta_real y1_8 = ((thdd[0] * 0.140625f) - (t7 * 3.67875f));
-        const delta_real y1_9 = (1.1111112f * ((((((9.81f * (t40 + (t8 + (t40 + t40)))) + (0.1875f * t82)) - (0.375f * t86)) + (0.3247595f * t88)) - (thdd[0] * 0.140625f)) - (2.0f * (0.5f * t89))));
-        const delta_real y1_10 = (0.5f * (1.1111112f * ((((((((t90 * 1.1111112f) - (t82 * 0.20833333f)) + (t86 * 0.41666666f)) - (t88 * 0.36084393f)) - (0.3247595f * (2.0f * (0.5f * t91)))) + (0.375f * (2.0f * (0.5f * t92)))) + (2.0f * (0.5f * t93))) - (0.1875f * (2.0f * (0.5f * t94))))));
-        const delta_real y1_11 = (0.5f * ((((0.8333333f * t92) - (0.72168785f * t91)) - (0.41666666f * t94)) + (2.2222223f * t93)));
-        const delta_real y1_12 = thd[0];
-        const delta_real y1_13 = 0.0f;
-        const delta_real y1_14 = 0.0f;
-        const delta_real y1_15 = delta_sign(thd[0]);
-        const delta_real y1_16 = 0.0f;
-        const delta_real y1_17 = 0.0f;
-        const delta_real y2_1 = t101;
-        const delta_real y2_2 = t101;
-        const delta_real y2_3 = 0.0f;
-        const delta_real y2_4 = ((-9.81f) * t4);
-        const delta_real y2_5 = thdd[1];
-        const delta_real y2_6 = thdd[1];
-        const delta_real y2_7 = thdd[1];
-        const delta_real y2_8 = ((thdd[1] * 0.140625f) - (t4 * 3.67875f));
-        const delta_real y2_9 = (1.1111112f * ((((((((9.81f * (((0.375f * t4) - (t102 + t102)) - t102)) + (0.1875f * t105)) - (0.375f * t106)) + (0.3247595f * t107)) - (thdd[1] * 0.10546875f)) - (thdd[1] * 0.10546875f)) + (2.0f * (0.5f * (t108 - t109)))) - (thdd[1] * 0.03515625f)));
-        const delta_real y2_10 = (0.5f * (1.1111112f * (((((((((1.1111112f * t110) - (0.20833333f * t105)) + (0.41666666f * t106)) - (0.36084393f * t107)) + (thdd[1] * 0.1171875f)) + (0.3247595f * ((thdd[1] * 0.36084393f) - (2.0f * (0.5f * t111))))) + (0.375f * (2.0f * (0.5f * t112)))) + (2.0f * (0.5f * t113))) - (0.1875f * (2.0f * (0.5f * (1.1111112f * t105)))))));
-        const delta_real y2_11 = (0.5f * ((((0.72168785f * ((thdd[1] * 0.36084393f) - t111)) + (0.8333333f * t112)) + (0.41666666f * (1.1111112f * (t104 - t103)))) + (2.2222223f * t113)));
-        const delta_real y2_12 = 0.0f;
-        const delta_real y2_13 = thd[1];
-        const delta_real y2_14 = 0.0f;
-        const delta_real y2_15 = 0.0f;
-        const delta_real y2_16 = delta_sign(thd[1]);
-        const delta_real y2_17 = 0.0f;
-        const delta_real y3_1 = t120;
-        const delta_real y3_2 = t120;
-        const delta_real y3_3 = 0.0f;
-        const delta_real y3_4 = ((-9.81f) * t1);
-        const delta_real y3_5 = thdd[2];
-        const delta_real y3_6 = thdd[2];
-        const delta_real y3_7 = thdd[2];
-        const delta_real y3_8 = ((thdd[2] * 0.140625f) - (t1 * 3.67875f));
-        const delta_real y3_9 = (1.1111112f * (((((((9.81f * (t114 + ((0.375f * t1) + (t114 + t114)))) + (0.1875f * t123)) - (0.375f * t124)) + (0.3247595f * t127)) - (thdd[2] * 0.10546875f)) + (2.0f * (0.5f * (t128 - t129)))) - (thdd[2] * 0.03515625f)));
-        const delta_real y3_10 = (0.5f * (1.1111112f * ((((((((1.1111112f * t130) - (0.20833333f * t123)) + (0.41666666f * t124)) - (0.36084393f * t127)) - (0.3247595f * (2.0f * (0.5f * (1.1111112f * t127))))) + (0.375f * (2.0f * (0.5f * t131)))) + (2.0f * (0.5f * t132))) - (0.1875f * (2.0f * (0.5f * (1.1111112f * t123)))))));
-        const delta_real y3_11 = (0.5f * ((((0.72168785f * (1.1111112f * (t126 - t125))) + (0.8333333f * t131)) + (0.41666666f * (1.1111112f * (t122 - t121)))) + (2.2222223f * t132)));
-        const delta_real y3_12 = 0.0f;
-        const delta_real y3_13 = 0.0f;
-        const delta_real y3_14 = thd[2];
-        const delta_real y3_15 = 0.0f;
-        const delta_real y3_16 = 0.0f;
-        const delta_real y3_17 = delta_sign(thd[2]);
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
         if (!(fabsf(gram_z) > k->c[2])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t13 = (0.5f / t12);
+            const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+            const delta_real t18 = (((t11 * t11) + (t2 * t2)) + (t17 * t17));
+            const delta_real t19 = (t13 * (-((t2 * t16) + (t10 * t18))));
+            const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
+            const delta_real t23 = ((t20 * t19) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - 0.81f)));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t28 = ((t23 + t27) * (1.0f / t25));
+                    const delta_real t29 = (t19 - (t20 * t28));
+                    const delta_real t30 = (t22 - (t21 * t28));
+                    const delta_real t31 = ((t2 * t29) + (t11 * t30));
+                    const delta_real t32 = (-t31);
+                    const delta_real t33 = ((t14 * t30) - (t10 * t29));
+                    const delta_real t34 = ((t12 - t32) - t33);
+                    const delta_real t35 = (t12 * t28);
+                    const delta_real t36 = ((t6 * t29) - (t7 * t35));
+                    const delta_real t37 = (t27 * (1.0f / t26));
+                    const delta_real t38 = (0.375f * t37);
+                    const delta_real t39 = (t36 * t38);
+                    const delta_real t40 = (t34 * t39);
+                    const delta_real t41 = ((t11 * t35) + (t17 * t29));
+                    const delta_real t42 = ((t15 * t29) + (t14 * t35));
+                    const delta_real t43 = ((t21 + t41) - t42);
+                    const delta_real t44 = (thd[0] * t39);
+                    const delta_real t45 = ((0.8660254f * (t30 - t10)) - (0.5f * (t29 - t14)));
+                    const delta_real t46 = (t35 + t15);
+                    const delta_real t47 = ((t3 * t45) - (t4 * t46));
+                    const delta_real t48 = (t47 * t38);
+                    const delta_real t49 = (thd[1] * t48);
+                    const delta_real t50 = (((-0.5f) * (t29 - t11)) - (0.8660254f * (t2 + t30)));
+                    const delta_real t51 = (t35 + t17);
+                    const delta_real t52 = ((t0 * t50) - (t1 * t51));
+                    const delta_real t53 = (t52 * t38);
+                    const delta_real t54 = (thd[2] * t53);
+                    const delta_real t55 = (((t43 * t44) - (t41 * t49)) + (t42 * t54));
+                    const delta_real t56 = ((t17 * t30) - (t2 * t35));
+                    const delta_real t57 = ((t10 * t35) + (t15 * t30));
+                    const delta_real t58 = ((t20 - t56) + t57);
+                    const delta_real t59 = (((t58 * t44) + (t56 * t49)) - (t57 * t54));
+                    const delta_real t60 = (((t34 * t44) + (t32 * t49)) + (t33 * t54));
+                    const delta_real t61 = (((t55 * t55) + (t59 * t59)) + (t60 * t60));
+                    const delta_real t62 = (t61 + (0.375f * ((thd[0] * ((2.0f * ((t7 * t60) + (t6 * t59))) + (thd[0] * ((0.375f + (t7 * t29)) + (t6 * t35))))) + (thdd[0] * t36))));
+                    const delta_real t63 = (0.8660254f * t55);
+                    const delta_real t64 = (0.5f * t59);
+                    const delta_real t65 = (t61 + (0.375f * ((thd[1] * ((2.0f * ((t4 * t60) + (t3 * (t63 - t64)))) + (thd[1] * ((0.375f + (t4 * t45)) + (t3 * t46))))) + (thdd[1] * t47))));
+                    const delta_real t66 = (t61 + (0.375f * ((thd[2] * ((2.0f * ((t1 * t60) - (t0 * (t64 + t63)))) + (thd[2] * ((0.375f + (t1 * t50)) + (t0 * t51))))) + (thdd[2] * t52))));
+                    const delta_real t67 = (t37 * (((t43 * t62) - (t41 * t65)) + (t42 * t66)));
+                    const delta_real t68 = (t43 * t39);
+                    const delta_real t69 = (t67 * t68);
+                    const delta_real t70 = (t37 * (((t34 * t62) + (t32 * t65)) + (t33 * t66)));
+                    const delta_real t71 = (t37 * (((t58 * t62) + (t56 * t65)) - (t57 * t66)));
+                    const delta_real t72 = (t58 * t39);
+                    const delta_real t73 = ((t70 * t40) + (t71 * t72));
+                    const delta_real t74 = (t69 + t73);
+                    const delta_real t75 = ((9.81f * t40) + (0.5f * (2.0f * t74)));
+                    const delta_real t76 = (thdd[1] * t3);
+                    const delta_real t77 = (thd[2] * thd[2]);
+                    const delta_real t78 = ((thdd[2] * t0) + (t1 * t77));
+                    const delta_real t79 = (thd[1] * thd[1]);
+                    const delta_real t80 = (t4 * t79);
+                    const delta_real t81 = ((t76 + t78) + t80);
+                    const delta_real t82 = (t81 * t72);
+                    const delta_real t83 = (thd[0] * thd[0]);
+                    const delta_real t84 = (((thdd[0] * t7) + (((thdd[1] * t4) + ((thdd[2] * t1) - (t0 * t77))) - (t3 * t79))) - (t6 * t83));
+                    const delta_real t85 = ((thdd[0] * t6) + (t7 * t83));
+                    const delta_real t86 = (((thdd[0] * 0.375f) + (t84 * t40)) + (t85 * t72));
+                    const delta_real t87 = ((t78 - t76) - t80);
+                    const delta_real t88 = (t87 * t68);
+                    const delta_real t89 = (0.375f * ((t6 * t71) + (t7 * t70)));
+                    const delta_real t90 = (t69 + (t74 + (t74 + (t73 + t89))));
+                    const delta_real t91 = (1.1111112f * t88);
+                    const delta_real t92 = (1.1111112f * t86);
+                    const delta_real t93 = (1.1111112f * t90);
+                    const delta_real t94 = (1.1111112f * t82);
+                    const delta_real t95 = (t32 * t48);
+                    const delta_real t96 = ((-t41) * t48);
+                    const delta_real t97 = (t67 * t96);
+                    const delta_real t98 = (t56 * t48);
+                    const delta_real t99 = ((t70 * t95) + (t71 * t98));
+                    const delta_real t100 = (t97 + t99);
+                    const delta_real t101 = ((9.81f * t95) + (0.5f * (2.0f * t100)));
+                    const delta_real t102 = (t31 * t48);
+                    const delta_real t103 = (t81 * t98);
+                    const delta_real t104 = (thdd[1] * 0.1875f);
+                    const delta_real t105 = (t103 - t104);
+                    const delta_real t106 = ((t84 * t95) + (t85 * t98));
+                    const delta_real t107 = (t87 * t96);
+                    const delta_real t108 = (0.5f * (0.375f * (t3 * t71)));
+                    const delta_real t109 = ((0.8660254f * (0.375f * (t3 * t67))) + (0.375f * (t4 * t70)));
+                    const delta_real t110 = (t97 + (t100 + (t100 + (t99 + (t109 - t108)))));
+                    const delta_real t111 = (1.1111112f * t107);
+                    const delta_real t112 = (1.1111112f * t106);
+                    const delta_real t113 = (1.1111112f * t110);
+                    const delta_real t114 = (t33 * t53);
+                    const delta_real t115 = (t42 * t53);
+                    const delta_real t116 = (t67 * t115);
+                    const delta_real t117 = ((-t57) * t53);
+                    const delta_real t118 = ((t70 * t114) + (t71 * t117));
+                    const delta_real t119 = (t116 + t118);
+                    const delta_real t120 = ((9.81f * t114) + (0.5f * (2.0f * t119)));
+                    const delta_real t121 = (t81 * t117);
+                    const delta_real t122 = (thdd[2] * 0.1875f);
+                    const delta_real t123 = (t121 - t122);
+                    const delta_real t124 = ((t84 * t114) + (t85 * t117));
+                    const delta_real t125 = (t87 * t115);
+                    const delta_real t126 = (thdd[2] * 0.3247595f);
+                    const delta_real t127 = (t125 - t126);
+                    const delta_real t128 = ((0.8660254f * (0.375f * (t0 * t67))) + (0.5f * (0.375f * (t0 * t71))));
+                    const delta_real t129 = (0.375f * (t1 * t70));
+                    const delta_real t130 = (t116 + (t119 + (t119 + (t118 + (t129 - t128)))));
+                    const delta_real t131 = (1.1111112f * t124);
+                    const delta_real t132 = (1.1111112f * t130);
+                    const delta_real y1_1 = t75;
+                    const delta_real y1_2 = t75;
+                    const delta_real y1_3 = 0.0f;
+                    const delta_real y1_4 = ((-9.81f) * t7);
+                    const delta_real y1_5 = thdd[0];
+                    const delta_real y1_6 = thdd[0];
+                    const delta_real y1_7 = thdd[0];
+                    const delta_real y1_8 = ((thdd[0] * 0.140625f) - (t7 * 3.67875f));
+                    const delta_real y1_9 = (1.1111112f * ((((((9.81f * (t40 + (t8 + (t40 + t40)))) + (0.1875f * t82)) - (0.375f * t86)) + (0.3247595f * t88)) - (thdd[0] * 0.140625f)) - (2.0f * (0.5f * t89))));
+                    const delta_real y1_10 = (0.5f * (1.1111112f * ((((((((t90 * 1.1111112f) - (t82 * 0.20833333f)) + (t86 * 0.41666666f)) - (t88 * 0.36084393f)) - (0.3247595f * (2.0f * (0.5f * t91)))) + (0.375f * (2.0f * (0.5f * t92)))) + (2.0f * (0.5f * t93))) - (0.1875f * (2.0f * (0.5f * t94))))));
+                    const delta_real y1_11 = (0.5f * ((((0.8333333f * t92) - (0.72168785f * t91)) - (0.41666666f * t94)) + (2.2222223f * t93)));
+                    const delta_real y1_12 = thd[0];
+                    const delta_real y1_13 = 0.0f;
+                    const delta_real y1_14 = 0.0f;
+                    const delta_real y1_15 = delta_sign(thd[0]);
+                    const delta_real y1_16 = 0.0f;
+                    const delta_real y1_17 = 0.0f;
+                    const delta_real y2_1 = t101;
+                    const delta_real y2_2 = t101;
+                    const delta_real y2_3 = 0.0f;
+                    const delta_real y2_4 = ((-9.81f) * t4);
+                    const delta_real y2_5 = thdd[1];
+                    const delta_real y2_6 = thdd[1];
+                    const delta_real y2_7 = thdd[1];
+                    const delta_real y2_8 = ((thdd[1] * 0.140625f) - (t4 * 3.67875f));
+                    const delta_real y2_9 = (1.1111112f * ((((((((9.81f * (((0.375f * t4) - (t102 + t102)) - t102)) + (0.1875f * t105)) - (0.375f * t106)) + (0.3247595f * t107)) - (thdd[1] * 0.10546875f)) - (thdd[1] * 0.10546875f)) + (2.0f * (0.5f * (t108 - t109)))) - (thdd[1] * 0.03515625f)));
+                    const delta_real y2_10 = (0.5f * (1.1111112f * (((((((((1.1111112f * t110) - (0.20833333f * t105)) + (0.41666666f * t106)) - (0.36084393f * t107)) + (thdd[1] * 0.1171875f)) + (0.3247595f * ((thdd[1] * 0.36084393f) - (2.0f * (0.5f * t111))))) + (0.375f * (2.0f * (0.5f * t112)))) + (2.0f * (0.5f * t113))) - (0.1875f * (2.0f * (0.5f * (1.1111112f * t105)))))));
+                    const delta_real y2_11 = (0.5f * ((((0.72168785f * ((thdd[1] * 0.36084393f) - t111)) + (0.8333333f * t112)) + (0.41666666f * (1.1111112f * (t104 - t103)))) + (2.2222223f * t113)));
+                    const delta_real y2_12 = 0.0f;
+                    const delta_real y2_13 = thd[1];
+                    const delta_real y2_14 = 0.0f;
+                    const delta_real y2_15 = 0.0f;
+                    const delta_real y2_16 = delta_sign(thd[1]);
+                    const delta_real y2_17 = 0.0f;
+                    const delta_real y3_1 = t120;
+                    const delta_real y3_2 = t120;
+                    const delta_real y3_3 = 0.0f;
+                    const delta_real y3_4 = ((-9.81f) * t1);
+                    const delta_real y3_5 = thdd[2];
+                    const delta_real y3_6 = thdd[2];
+                    const delta_real y3_7 = thdd[2];
+                    const delta_real y3_8 = ((thdd[2] * 0.140625f) - (t1 * 3.67875f));
+                    const delta_real y3_9 = (1.1111112f * (((((((9.81f * (t114 + ((0.375f * t1) + (t114 + t114)))) + (0.1875f * t123)) - (0.375f * t124)) + (0.3247595f * t127)) - (thdd[2] * 0.10546875f)) + (2.0f * (0.5f * (t128 - t129)))) - (thdd[2] * 0.03515625f)));
+                    const delta_real y3_10 = (0.5f * (1.1111112f * ((((((((1.1111112f * t130) - (0.20833333f * t123)) + (0.41666666f * t124)) - (0.36084393f * t127)) - (0.3247595f * (2.0f * (0.5f * (1.1111112f * t127))))) + (0.375f * (2.0f * (0.5f * t131)))) + (2.0f * (0.5f * t132))) - (0.1875f * (2.0f * (0.5f * (1.1111112f * t123)))))));
+                    const delta_real y3_11 = (0.5f * ((((0.72168785f * (1.1111112f * (t126 - t125))) + (0.8333333f * t131)) + (0.41666666f * (1.1111112f * (t122 - t121)))) + (2.2222223f * t132)));
+                    const delta_real y3_12 = 0.0f;
+                    const delta_real y3_13 = 0.0f;
+                    const delta_real y3_14 = thd[2];
+                    const delta_real y3_15 = 0.0f;
+                    const delta_real y3_16 = 0.0f;
+                    const delta_real y3_17 = delta_sign(thd[2]);
+                    if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        Y[0] = y1_1;
+                        Y[1] = y1_2;
+                        Y[2] = y1_3;
+                        Y[3] = y1_4;
+                        Y[4] = y1_5;
+                        Y[5] = y1_6;
+                        Y[6] = y1_7;
+                        Y[7] = y1_8;
+                        Y[8] = y1_9;
+                        Y[9] = y1_10;
+                        Y[10] = y1_11;
+                        Y[11] = y1_12;
+                        Y[12] = y1_13;
+                        Y[13] = y1_14;
+                        Y[14] = y1_15;
+                        Y[15] = y1_16;
+                        Y[16] = y1_17;
+                        Y[17] = y2_1;
+                        Y[18] = y2_2;
+                        Y[19] = y2_3;
+                        Y[20] = y2_4;
+                        Y[21] = y2_5;
+                        Y[22] = y2_6;
+                        Y[23] = y2_7;
+                        Y[24] = y2_8;
+                        Y[25] = y2_9;
+                        Y[26] = y2_10;
+                        Y[27] = y2_11;
+                        Y[28] = y2_12;
+                        Y[29] = y2_13;
+                        Y[30] = y2_14;
+                        Y[31] = y2_15;
+                        Y[32] = y2_16;
+                        Y[33] = y2_17;
+                        Y[34] = y3_1;
+                        Y[35] = y3_2;
+                        Y[36] = y3_3;
+                        Y[37] = y3_4;
+                        Y[38] = y3_5;
+                        Y[39] = y3_6;
+                        Y[40] = y3_7;
+                        Y[41] = y3_8;
+                        Y[42] = y3_9;
+                        Y[43] = y3_10;
+                        Y[44] = y3_11;
+                        Y[45] = y3_12;
+                        Y[46] = y3_13;
+                        Y[47] = y3_14;
+                        Y[48] = y3_15;
+                        Y[49] = y3_16;
+                        Y[50] = y3_17;
+                    }
+                }
             }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
-            status = DELTA_EINVAL;
-        } else {
-            Y[0] = y1_1;
-            Y[1] = y1_2;
-            Y[2] = y1_3;
-            Y[3] = y1_4;
-            Y[4] = y1_5;
-            Y[5] = y1_6;
-            Y[6] = y1_7;
-            Y[7] = y1_8;
-            Y[8] = y1_9;
-            Y[9] = y1_10;
-            Y[10] = y1_11;
-            Y[11] = y1_12;
-            Y[12] = y1_13;
-            Y[13] = y1_14;
-            Y[14] = y1_15;
-            Y[15] = y1_16;
-            Y[16] = y1_17;
-            Y[17] = y2_1;
-            Y[18] = y2_2;
-            Y[19] = y2_3;
-            Y[20] = y2_4;
-            Y[21] = y2_5;
-            Y[22] = y2_6;
-            Y[23] = y2_7;
-            Y[24] = y2_8;
-            Y[25] = y2_9;
-            Y[26] = y2_10;
-            Y[27] = y2_11;
-            Y[28] = y2_12;
-            Y[29] = y2_13;
-            Y[30] = y2_14;
-            Y[31] = y2_15;
-            Y[32] = y2_16;
-            Y[33] = y2_17;
-            Y[34] = y3_1;
-            Y[35] = y3_2;
-            Y[36] = y3_3;
-            Y[37] = y3_4;
-            Y[38] = y3_5;
-            Y[39] = y3_6;
-            Y[40] = y3_7;
-            Y[41] = y3_8;
-            Y[42] = y3_9;
-            Y[43] = y3_10;
-            Y[44] = y3_11;
-            Y[45] = y3_12;
-            Y[46] = y3_13;
-            Y[47] = y3_14;
-            Y[48] = y3_15;
-            Y[49] = y3_16;
-            Y[50] = y3_17;
         }
     }
     return status;
@@ -1731,279 +1682,271 @@ int delta_f_regressor_mixed(const delta_f_coeffs *k,
                             delta_real Y[51])
 {
     int status = DELTA_OK;
-    if (!k || !Y || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !Y || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = (xdd[0] * 2.0f);
         delta_real t1;
         delta_real t2;
         delta_sincos(th[1], &t1, &t2);
-        const delta_real t3 = (x[1] + ((-0.12990381f) - (t2 * 0.3247595f)));
         delta_real t4;
         delta_real t5;
         delta_sincos(th[2], &t4, &t5);
-        const delta_real t6 = (x[2] + (t4 * 0.375f));
-        const delta_real t7 = (x[2] + (t1 * 0.375f));
-        const delta_real t8 = (x[1] + (0.12990381f + (t5 * 0.3247595f)));
-        const delta_real t9 = ((t3 * t6) - (t7 * t8));
         delta_real t10;
         delta_real t11;
         delta_sincos(th[0], &t10, &t11);
         const delta_real t12 = (x[0] + ((-0.15f) - (t11 * 0.375f)));
-        const delta_real t13 = (x[0] + (0.075f + (t5 * 0.1875f)));
-        const delta_real t14 = (x[0] + (0.075f + (t2 * 0.1875f)));
-        const delta_real t15 = ((t7 * t13) - (t14 * t6));
         const delta_real t16 = (x[2] + (t10 * 0.375f));
-        const delta_real t17 = ((t14 * t8) - (t3 * t13));
-        const delta_real t18 = (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
-        const delta_real t19 = (1.0f / t18);
-        const delta_real t20 = (((t10 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t11))) * t19);
-        const delta_real t21 = (t9 * t20);
-        const delta_real t22 = (xdd[1] * 2.0f);
-        const delta_real t23 = (t15 * t20);
-        const delta_real t24 = (xdd[2] * 2.0f);
-        const delta_real t25 = (t17 * t20);
-        const delta_real t26 = ((0.5f * (((-(t0 * t21)) - (t22 * t23)) - (t24 * t25))) - (9.81f * t25));
-        const delta_real t27 = (0.375f * t11);
-        const delta_real t28 = (thd[2] * thd[2]);
-        const delta_real t29 = (t4 * t28);
-        const delta_real t30 = (thd[1] * thd[1]);
-        const delta_real t31 = (t1 * t30);
-        const delta_real t32 = (thdd[1] * t2);
-        const delta_real t33 = (thdd[2] * t5);
-        const delta_real t34 = ((thdd[2] * t4) + (t5 * t28));
-        const delta_real t35 = (t34 * 0.1875f);
-        const delta_real t36 = ((thdd[1] * t1) + (t2 * t30));
-        const delta_real t37 = (0.1875f * t36);
-        const delta_real t38 = (thd[0] * thd[0]);
-        const delta_real t39 = (thdd[0] * t11);
-        const delta_real t40 = ((t10 * t38) - t39);
-        const delta_real t41 = (0.375f * t40);
-        const delta_real t42 = (t27 - t25);
-        const delta_real t43 = (0.3247595f * t36);
-        const delta_real t44 = (t34 * 0.3247595f);
-        const delta_real t45 = (thdd[0] * t10);
-        const delta_real t46 = (t45 + (t11 * t38));
-        const delta_real t47 = (t46 * 0.375f);
-        const delta_real t48 = ((0.375f * t10) - t21);
-        const delta_real t49 = (xdd[2] + (0.375f * (t39 - (thd[0] * (thd[0] * t10)))));
-        const delta_real t50 = (xdd[0] + (0.375f * (t45 + (thd[0] * (thd[0] * t11)))));
-        const delta_real t51 = (xdd[2] * 2.2222223f);
-        const delta_real t52 = (t31 - t32);
-        const delta_real t53 = (t51 - (0.8333333f * t52));
-        const delta_real t54 = (0.5f * t53);
-        const delta_real t55 = (t29 - t33);
-        const delta_real t56 = (t51 - (0.8333333f * t55));
-        const delta_real t57 = (0.5f * t56);
-        const delta_real t58 = (xdd[0] * 1.1111112f);
-        const delta_real t59 = (t36 * 0.20833333f);
-        const delta_real t60 = (t58 - t59);
-        const delta_real t61 = (t34 * 0.20833333f);
-        const delta_real t62 = (t58 - t61);
-        const delta_real t63 = (t51 - (0.8333333f * t40));
-        const delta_real t64 = (0.5f * t63);
-        const delta_real t65 = (t36 * 0.36084393f);
-        const delta_real t66 = (xdd[1] * 2.2222223f);
-        const delta_real t67 = (t65 + t66);
-        const delta_real t68 = (xdd[1] * 1.1111112f);
-        const delta_real t69 = (t34 * 0.36084393f);
-        const delta_real t70 = (t68 - t69);
-        const delta_real t71 = (t46 * 0.41666666f);
-        const delta_real t72 = (xdd[2] + (0.375f * (t33 - (thd[2] * (thd[2] * t4)))));
-        const delta_real t73 = (1.1111112f * t25);
-        const delta_real t74 = (2.0f * (0.5f * t73));
-        const delta_real t75 = (xdd[1] - (t34 * 0.3247595f));
-        const delta_real t76 = (1.1111112f * t23);
-        const delta_real t77 = (2.0f * (0.5f * t76));
-        const delta_real t78 = (xdd[0] - (0.1875f * t34));
-        const delta_real t79 = (1.1111112f * t21);
-        const delta_real t80 = (2.0f * (0.5f * t79));
-        const delta_real t81 = (xdd[2] + (0.375f * (t32 - (thd[1] * (thd[1] * t1)))));
-        const delta_real t82 = (xdd[1] + (0.3247595f * t36));
-        const delta_real t83 = (xdd[0] - (0.1875f * t36));
-        const delta_real t84 = (1.1111112f * t42);
-        const delta_real t85 = (1.1111112f * t48);
-        const delta_real t86 = (xdd[0] * 2.2222223f);
-        const delta_real t87 = (t86 + (0.8333333f * t46));
-        const delta_real t88 = (xdd[1] * 2.2222223f);
-        const delta_real t89 = (t86 - (0.41666666f * t36));
-        const delta_real t90 = (t88 + (0.72168785f * t36));
-        const delta_real t91 = (t86 - (0.41666666f * t34));
-        const delta_real t92 = (t88 - (t34 * 0.72168785f));
-        const delta_real t93 = (0.05625f + (x[0] * 0.1875f));
-        const delta_real t94 = (x[1] * 0.3247595f);
-        const delta_real t95 = (t19 * ((t1 * (t93 - t94)) - (0.375f * (x[2] * t2))));
-        const delta_real t96 = (((x[1] * t13) - (t12 * t8)) * t95);
-        const delta_real t97 = (((t16 * t8) - (x[1] * t6)) * t95);
-        const delta_real t98 = (((t12 * t6) - (t16 * t13)) * t95);
-        const delta_real t99 = ((9.81f * t96) + (0.5f * (((t0 * t97) + (t22 * t98)) + (t24 * t96))));
-        const delta_real t100 = (0.375f * t2);
-        const delta_real t101 = (0.375f * t52);
-        const delta_real t102 = (t100 + t96);
-        const delta_real t103 = ((t1 * 0.3247595f) + t98);
-        const delta_real t104 = (t97 - (t1 * 0.1875f));
-        const delta_real t105 = (0.375f * t55);
-        const delta_real t106 = (t71 + (xdd[0] * 2.2222223f));
-        const delta_real t107 = (1.1111112f * t96);
-        const delta_real t108 = (2.0f * (0.5f * t107));
-        const delta_real t109 = (1.1111112f * t98);
-        const delta_real t110 = (2.0f * (0.5f * t109));
-        const delta_real t111 = (1.1111112f * t97);
-        const delta_real t112 = (2.0f * (0.5f * t111));
-        const delta_real t113 = (1.1111112f * t102);
-        const delta_real t114 = (1.1111112f * t103);
-        const delta_real t115 = (1.1111112f * t104);
-        const delta_real t116 = (t19 * ((t4 * (t94 + t93)) - (0.375f * (x[2] * t5))));
-        const delta_real t117 = (((t12 * t3) - (x[1] * t14)) * t116);
-        const delta_real t118 = (((x[1] * t7) - (t16 * t3)) * t116);
-        const delta_real t119 = (((t16 * t14) - (t12 * t7)) * t116);
-        const delta_real t120 = ((9.81f * t117) + (0.5f * (((t0 * t118) + (t22 * t119)) + (t24 * t117))));
-        const delta_real t121 = (0.375f * t5);
-        const delta_real t122 = (t121 + t117);
-        const delta_real t123 = (t119 - (t4 * 0.3247595f));
-        const delta_real t124 = (t118 - (t4 * 0.1875f));
-        const delta_real t125 = (1.1111112f * t122);
-        const delta_real t126 = (1.1111112f * t123);
-        const delta_real t127 = (1.1111112f * t124);
-        const delta_real t128 = (1.1111112f * t117);
-        const delta_real t129 = (2.0f * (0.5f * t128));
-        const delta_real t130 = (1.1111112f * t119);
-        const delta_real t131 = (2.0f * (0.5f * t130));
-        const delta_real t132 = (1.1111112f * t118);
-        const delta_real t133 = (2.0f * (0.5f * t132));
-        const delta_real y1_1 = t26;
-        const delta_real y1_2 = t26;
-        const delta_real y1_3 = 0.0f;
-        const delta_real y1_4 = ((-9.81f) * t11);
-        const delta_real y1_5 = thdd[0];
-        const delta_real y1_6 = thdd[0];
-        const delta_real y1_7 = thdd[0];
-        const delta_real y1_8 = ((thdd[0] * 0.140625f) - (t11 * 3.67875f));
-        const delta_real y1_9 = (1.1111112f * ((((((((9.81f * ((t27 - (t25 + t25)) - t25)) - ((0.375f * (((t29 + t31) - t32) - t33)) * t25)) - ((t35 + t37) * t21)) + (t41 * t42)) + ((t43 - t44) * t23)) - (t47 * t48)) - (t49 * (t11 * 0.375f))) - (t50 * (t10 * 0.375f))));
-        const delta_real y1_10 = (0.5f * (1.1111112f * ((((((((((((((((-t54) - t57) * t25) + (((-t60) - t62) * t21)) + (t64 * t42)) + (((-t67) - t70) * t23)) + ((t58 + t71) * t48)) - (t72 * t74)) - (t75 * t77)) - (t78 * t80)) - (t81 * t74)) - (t82 * t77)) - (t83 * t80)) + (t49 * (2.0f * (0.5f * t84)))) - (xdd[1] * t77)) + (t50 * (2.0f * (0.5f * t85))))));
-        const delta_real y1_11 = (0.5f * (((((((((t87 * t85) - (t88 * t76)) + (t63 * t84)) - (t89 * t79)) - (t90 * t76)) - (t53 * t73)) - (t91 * t79)) - (t92 * t76)) - (t56 * t73)));
-        const delta_real y1_12 = thd[0];
-        const delta_real y1_13 = 0.0f;
-        const delta_real y1_14 = 0.0f;
-        const delta_real y1_15 = delta_sign(thd[0]);
-        const delta_real y1_16 = 0.0f;
-        const delta_real y1_17 = 0.0f;
-        const delta_real y2_1 = t99;
-        const delta_real y2_2 = t99;
-        const delta_real y2_3 = 0.0f;
-        const delta_real y2_4 = ((-9.81f) * t2);
-        const delta_real y2_5 = thdd[1];
-        const delta_real y2_6 = thdd[1];
-        const delta_real y2_7 = thdd[1];
-        const delta_real y2_8 = ((thdd[1] * 0.140625f) - (t2 * 3.67875f));
-        const delta_real y2_9 = (1.1111112f * ((t83 * (t1 * 0.1875f)) + (((((((((9.81f * (t96 + (t100 + (t96 + t96)))) + (t101 * t102)) - (t43 * t103)) + (t37 * t104)) + ((t105 + t41) * t96)) + (t44 * t98)) + ((t35 - t47) * t97)) - (t81 * (t2 * 0.375f))) - (t82 * (t1 * 0.3247595f)))));
-        const delta_real y2_10 = (0.5f * (1.1111112f * (((((((((((((((t54 * t102) + ((t68 + t65) * t103)) + (t60 * t104)) + ((t64 + t57) * t96)) + ((t66 - t69) * t98)) + ((t106 - t61) * t97)) + (t72 * t108)) + (t75 * t110)) + (t78 * t112)) + (t81 * (2.0f * (0.5f * t113)))) + (t82 * (2.0f * (0.5f * t114)))) + (t83 * (2.0f * (0.5f * t115)))) + (t49 * t108)) + (xdd[1] * t110)) + (t50 * t112))));
-        const delta_real y2_11 = (0.5f * (((((((((t87 * t111) + (t88 * t109)) + (t63 * t107)) + (t89 * t115)) + (t90 * t114)) + (t53 * t113)) + (t91 * t111)) + (t92 * t109)) + (t56 * t107)));
-        const delta_real y2_12 = 0.0f;
-        const delta_real y2_13 = thd[1];
-        const delta_real y2_14 = 0.0f;
-        const delta_real y2_15 = 0.0f;
-        const delta_real y2_16 = delta_sign(thd[1]);
-        const delta_real y2_17 = 0.0f;
-        const delta_real y3_1 = t120;
-        const delta_real y3_2 = t120;
-        const delta_real y3_3 = 0.0f;
-        const delta_real y3_4 = ((-9.81f) * t5);
-        const delta_real y3_5 = thdd[2];
-        const delta_real y3_6 = thdd[2];
-        const delta_real y3_7 = thdd[2];
-        const delta_real y3_8 = ((thdd[2] * 0.140625f) - (t5 * 3.67875f));
-        const delta_real y3_9 = (1.1111112f * ((t78 * (t4 * 0.1875f)) + ((t75 * (t4 * 0.3247595f)) + ((((((((9.81f * (t117 + (t121 + (t117 + t117)))) + (t105 * t122)) + (t44 * t123)) + (t35 * t124)) + ((t101 + t41) * t117)) - (t43 * t119)) + ((t37 - t47) * t118)) - (t72 * (t5 * 0.375f))))));
-        const delta_real y3_10 = (0.5f * (1.1111112f * (((((((((((((((t57 * t122) + (t70 * t123)) + (t62 * t124)) + ((t64 + t54) * t117)) + (t67 * t119)) + ((t106 - t59) * t118)) + (t72 * (2.0f * (0.5f * t125)))) + (t75 * (2.0f * (0.5f * t126)))) + (t78 * (2.0f * (0.5f * t127)))) + (t81 * t129)) + (t82 * t131)) + (t83 * t133)) + (t49 * t129)) + (xdd[1] * t131)) + (t50 * t133))));
-        const delta_real y3_11 = (0.5f * (((((((((t87 * t132) + (t88 * t130)) + (t63 * t128)) + (t89 * t132)) + (t90 * t130)) + (t53 * t128)) + (t91 * t127)) + (t92 * t126)) + (t56 * t125)));
-        const delta_real y3_12 = 0.0f;
-        const delta_real y3_13 = 0.0f;
-        const delta_real y3_14 = thd[2];
-        const delta_real y3_15 = 0.0f;
-        const delta_real y3_16 = 0.0f;
-        const delta_real y3_17 = delta_sign(thd[2]);
         const delta_real f1 = ((((x[1] * x[1]) + (t12 * t12)) + (t16 * t16)) - 0.81f);
-        const delta_real f2 = ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - 0.81f);
-        const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - 0.81f);
-        const delta_real det_phi_x = t18;
         if (!(fabsf(f1) <= k->c[0])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f2) <= k->c[0])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f3) <= k->c[0])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_f_finite3(x) && delta_f_finite3(xd) && delta_f_finite3(xdd) && delta_f_finite3(th) && delta_f_finite3(thd) && delta_f_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            Y[0] = y1_1;
-            Y[1] = y1_2;
-            Y[2] = y1_3;
-            Y[3] = y1_4;
-            Y[4] = y1_5;
-            Y[5] = y1_6;
-            Y[6] = y1_7;
-            Y[7] = y1_8;
-            Y[8] = y1_9;
-            Y[9] = y1_10;
-            Y[10] = y1_11;
-            Y[11] = y1_12;
-            Y[12] = y1_13;
-            Y[13] = y1_14;
-            Y[14] = y1_15;
-            Y[15] = y1_16;
-            Y[16] = y1_17;
-            Y[17] = y2_1;
-            Y[18] = y2_2;
-            Y[19] = y2_3;
-            Y[20] = y2_4;
-            Y[21] = y2_5;
-            Y[22] = y2_6;
-            Y[23] = y2_7;
-            Y[24] = y2_8;
-            Y[25] = y2_9;
-            Y[26] = y2_10;
-            Y[27] = y2_11;
-            Y[28] = y2_12;
-            Y[29] = y2_13;
-            Y[30] = y2_14;
-            Y[31] = y2_15;
-            Y[32] = y2_16;
-            Y[33] = y2_17;
-            Y[34] = y3_1;
-            Y[35] = y3_2;
-            Y[36] = y3_3;
-            Y[37] = y3_4;
-            Y[38] = y3_5;
-            Y[39] = y3_6;
-            Y[40] = y3_7;
-            Y[41] = y3_8;
-            Y[42] = y3_9;
-            Y[43] = y3_10;
-            Y[44] = y3_11;
-            Y[45] = y3_12;
-            Y[46] = y3_13;
-            Y[47] = y3_14;
-            Y[48] = y3_15;
-            Y[49] = y3_16;
-            Y[50] = y3_17;
+            const delta_real t14 = (x[0] + (0.075f + (t2 * 0.1875f)));
+            const delta_real t3 = (x[1] + ((-0.12990381f) - (t2 * 0.3247595f)));
+            const delta_real t7 = (x[2] + (t1 * 0.375f));
+            const delta_real f2 = ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - 0.81f);
+            if (!(fabsf(f2) <= k->c[0])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t13 = (x[0] + (0.075f + (t5 * 0.1875f)));
+                const delta_real t8 = (x[1] + (0.12990381f + (t5 * 0.3247595f)));
+                const delta_real t6 = (x[2] + (t4 * 0.375f));
+                const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - 0.81f);
+                if (!(fabsf(f3) <= k->c[0])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t9 = ((t3 * t6) - (t7 * t8));
+                    const delta_real t15 = ((t7 * t13) - (t14 * t6));
+                    const delta_real t17 = ((t14 * t8) - (t3 * t13));
+                    const delta_real t18 = (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
+                    const delta_real det_phi_x = t18;
+                    if (!(fabsf(det_phi_x) > k->c[1])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t0 = (xdd[0] * 2.0f);
+                        const delta_real t19 = (1.0f / t18);
+                        const delta_real t20 = (((t10 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t11))) * t19);
+                        const delta_real t21 = (t9 * t20);
+                        const delta_real t22 = (xdd[1] * 2.0f);
+                        const delta_real t23 = (t15 * t20);
+                        const delta_real t24 = (xdd[2] * 2.0f);
+                        const delta_real t25 = (t17 * t20);
+                        const delta_real t26 = ((0.5f * (((-(t0 * t21)) - (t22 * t23)) - (t24 * t25))) - (9.81f * t25));
+                        const delta_real t27 = (0.375f * t11);
+                        const delta_real t28 = (thd[2] * thd[2]);
+                        const delta_real t29 = (t4 * t28);
+                        const delta_real t30 = (thd[1] * thd[1]);
+                        const delta_real t31 = (t1 * t30);
+                        const delta_real t32 = (thdd[1] * t2);
+                        const delta_real t33 = (thdd[2] * t5);
+                        const delta_real t34 = ((thdd[2] * t4) + (t5 * t28));
+                        const delta_real t35 = (t34 * 0.1875f);
+                        const delta_real t36 = ((thdd[1] * t1) + (t2 * t30));
+                        const delta_real t37 = (0.1875f * t36);
+                        const delta_real t38 = (thd[0] * thd[0]);
+                        const delta_real t39 = (thdd[0] * t11);
+                        const delta_real t40 = ((t10 * t38) - t39);
+                        const delta_real t41 = (0.375f * t40);
+                        const delta_real t42 = (t27 - t25);
+                        const delta_real t43 = (0.3247595f * t36);
+                        const delta_real t44 = (t34 * 0.3247595f);
+                        const delta_real t45 = (thdd[0] * t10);
+                        const delta_real t46 = (t45 + (t11 * t38));
+                        const delta_real t47 = (t46 * 0.375f);
+                        const delta_real t48 = ((0.375f * t10) - t21);
+                        const delta_real t49 = (xdd[2] + (0.375f * (t39 - (thd[0] * (thd[0] * t10)))));
+                        const delta_real t50 = (xdd[0] + (0.375f * (t45 + (thd[0] * (thd[0] * t11)))));
+                        const delta_real t51 = (xdd[2] * 2.2222223f);
+                        const delta_real t52 = (t31 - t32);
+                        const delta_real t53 = (t51 - (0.8333333f * t52));
+                        const delta_real t54 = (0.5f * t53);
+                        const delta_real t55 = (t29 - t33);
+                        const delta_real t56 = (t51 - (0.8333333f * t55));
+                        const delta_real t57 = (0.5f * t56);
+                        const delta_real t58 = (xdd[0] * 1.1111112f);
+                        const delta_real t59 = (t36 * 0.20833333f);
+                        const delta_real t60 = (t58 - t59);
+                        const delta_real t61 = (t34 * 0.20833333f);
+                        const delta_real t62 = (t58 - t61);
+                        const delta_real t63 = (t51 - (0.8333333f * t40));
+                        const delta_real t64 = (0.5f * t63);
+                        const delta_real t65 = (t36 * 0.36084393f);
+                        const delta_real t66 = (xdd[1] * 2.2222223f);
+                        const delta_real t67 = (t65 + t66);
+                        const delta_real t68 = (xdd[1] * 1.1111112f);
+                        const delta_real t69 = (t34 * 0.36084393f);
+                        const delta_real t70 = (t68 - t69);
+                        const delta_real t71 = (t46 * 0.41666666f);
+                        const delta_real t72 = (xdd[2] + (0.375f * (t33 - (thd[2] * (thd[2] * t4)))));
+                        const delta_real t73 = (1.1111112f * t25);
+                        const delta_real t74 = (2.0f * (0.5f * t73));
+                        const delta_real t75 = (xdd[1] - (t34 * 0.3247595f));
+                        const delta_real t76 = (1.1111112f * t23);
+                        const delta_real t77 = (2.0f * (0.5f * t76));
+                        const delta_real t78 = (xdd[0] - (0.1875f * t34));
+                        const delta_real t79 = (1.1111112f * t21);
+                        const delta_real t80 = (2.0f * (0.5f * t79));
+                        const delta_real t81 = (xdd[2] + (0.375f * (t32 - (thd[1] * (thd[1] * t1)))));
+                        const delta_real t82 = (xdd[1] + (0.3247595f * t36));
+                        const delta_real t83 = (xdd[0] - (0.1875f * t36));
+                        const delta_real t84 = (1.1111112f * t42);
+                        const delta_real t85 = (1.1111112f * t48);
+                        const delta_real t86 = (xdd[0] * 2.2222223f);
+                        const delta_real t87 = (t86 + (0.8333333f * t46));
+                        const delta_real t88 = (xdd[1] * 2.2222223f);
+                        const delta_real t89 = (t86 - (0.41666666f * t36));
+                        const delta_real t90 = (t88 + (0.72168785f * t36));
+                        const delta_real t91 = (t86 - (0.41666666f * t34));
+                        const delta_real t92 = (t88 - (t34 * 0.72168785f));
+                        const delta_real t93 = (0.05625f + (x[0] * 0.1875f));
+                        const delta_real t94 = (x[1] * 0.3247595f);
+                        const delta_real t95 = (t19 * ((t1 * (t93 - t94)) - (0.375f * (x[2] * t2))));
+                        const delta_real t96 = (((x[1] * t13) - (t12 * t8)) * t95);
+                        const delta_real t97 = (((t16 * t8) - (x[1] * t6)) * t95);
+                        const delta_real t98 = (((t12 * t6) - (t16 * t13)) * t95);
+                        const delta_real t99 = ((9.81f * t96) + (0.5f * (((t0 * t97) + (t22 * t98)) + (t24 * t96))));
+                        const delta_real t100 = (0.375f * t2);
+                        const delta_real t101 = (0.375f * t52);
+                        const delta_real t102 = (t100 + t96);
+                        const delta_real t103 = ((t1 * 0.3247595f) + t98);
+                        const delta_real t104 = (t97 - (t1 * 0.1875f));
+                        const delta_real t105 = (0.375f * t55);
+                        const delta_real t106 = (t71 + (xdd[0] * 2.2222223f));
+                        const delta_real t107 = (1.1111112f * t96);
+                        const delta_real t108 = (2.0f * (0.5f * t107));
+                        const delta_real t109 = (1.1111112f * t98);
+                        const delta_real t110 = (2.0f * (0.5f * t109));
+                        const delta_real t111 = (1.1111112f * t97);
+                        const delta_real t112 = (2.0f * (0.5f * t111));
+                        const delta_real t113 = (1.1111112f * t102);
+                        const delta_real t114 = (1.1111112f * t103);
+                        const delta_real t115 = (1.1111112f * t104);
+                        const delta_real t116 = (t19 * ((t4 * (t94 + t93)) - (0.375f * (x[2] * t5))));
+                        const delta_real t117 = (((t12 * t3) - (x[1] * t14)) * t116);
+                        const delta_real t118 = (((x[1] * t7) - (t16 * t3)) * t116);
+                        const delta_real t119 = (((t16 * t14) - (t12 * t7)) * t116);
+                        const delta_real t120 = ((9.81f * t117) + (0.5f * (((t0 * t118) + (t22 * t119)) + (t24 * t117))));
+                        const delta_real t121 = (0.375f * t5);
+                        const delta_real t122 = (t121 + t117);
+                        const delta_real t123 = (t119 - (t4 * 0.3247595f));
+                        const delta_real t124 = (t118 - (t4 * 0.1875f));
+                        const delta_real t125 = (1.1111112f * t122);
+                        const delta_real t126 = (1.1111112f * t123);
+                        const delta_real t127 = (1.1111112f * t124);
+                        const delta_real t128 = (1.1111112f * t117);
+                        const delta_real t129 = (2.0f * (0.5f * t128));
+                        const delta_real t130 = (1.1111112f * t119);
+                        const delta_real t131 = (2.0f * (0.5f * t130));
+                        const delta_real t132 = (1.1111112f * t118);
+                        const delta_real t133 = (2.0f * (0.5f * t132));
+                        const delta_real y1_1 = t26;
+                        const delta_real y1_2 = t26;
+                        const delta_real y1_3 = 0.0f;
+                        const delta_real y1_4 = ((-9.81f) * t11);
+                        const delta_real y1_5 = thdd[0];
+                        const delta_real y1_6 = thdd[0];
+                        const delta_real y1_7 = thdd[0];
+                        const delta_real y1_8 = ((thdd[0] * 0.140625f) - (t11 * 3.67875f));
+                        const delta_real y1_9 = (1.1111112f * ((((((((9.81f * ((t27 - (t25 + t25)) - t25)) - ((0.375f * (((t29 + t31) - t32) - t33)) * t25)) - ((t35 + t37) * t21)) + (t41 * t42)) + ((t43 - t44) * t23)) - (t47 * t48)) - (t49 * (t11 * 0.375f))) - (t50 * (t10 * 0.375f))));
+                        const delta_real y1_10 = (0.5f * (1.1111112f * ((((((((((((((((-t54) - t57) * t25) + (((-t60) - t62) * t21)) + (t64 * t42)) + (((-t67) - t70) * t23)) + ((t58 + t71) * t48)) - (t72 * t74)) - (t75 * t77)) - (t78 * t80)) - (t81 * t74)) - (t82 * t77)) - (t83 * t80)) + (t49 * (2.0f * (0.5f * t84)))) - (xdd[1] * t77)) + (t50 * (2.0f * (0.5f * t85))))));
+                        const delta_real y1_11 = (0.5f * (((((((((t87 * t85) - (t88 * t76)) + (t63 * t84)) - (t89 * t79)) - (t90 * t76)) - (t53 * t73)) - (t91 * t79)) - (t92 * t76)) - (t56 * t73)));
+                        const delta_real y1_12 = thd[0];
+                        const delta_real y1_13 = 0.0f;
+                        const delta_real y1_14 = 0.0f;
+                        const delta_real y1_15 = delta_sign(thd[0]);
+                        const delta_real y1_16 = 0.0f;
+                        const delta_real y1_17 = 0.0f;
+                        const delta_real y2_1 = t99;
+                        const delta_real y2_2 = t99;
+                        const delta_real y2_3 = 0.0f;
+                        const delta_real y2_4 = ((-9.81f) * t2);
+                        const delta_real y2_5 = thdd[1];
+                        const delta_real y2_6 = thdd[1];
+                        const delta_real y2_7 = thdd[1];
+                        const delta_real y2_8 = ((thdd[1] * 0.140625f) - (t2 * 3.67875f));
+                        const delta_real y2_9 = (1.1111112f * ((t83 * (t1 * 0.1875f)) + (((((((((9.81f * (t96 + (t100 + (t96 + t96)))) + (t101 * t102)) - (t43 * t103)) + (t37 * t104)) + ((t105 + t41) * t96)) + (t44 * t98)) + ((t35 - t47) * t97)) - (t81 * (t2 * 0.375f))) - (t82 * (t1 * 0.3247595f)))));
+                        const delta_real y2_10 = (0.5f * (1.1111112f * (((((((((((((((t54 * t102) + ((t68 + t65) * t103)) + (t60 * t104)) + ((t64 + t57) * t96)) + ((t66 - t69) * t98)) + ((t106 - t61) * t97)) + (t72 * t108)) + (t75 * t110)) + (t78 * t112)) + (t81 * (2.0f * (0.5f * t113)))) + (t82 * (2.0f * (0.5f * t114)))) + (t83 * (2.0f * (0.5f * t115)))) + (t49 * t108)) + (xdd[1] * t110)) + (t50 * t112))));
+                        const delta_real y2_11 = (0.5f * (((((((((t87 * t111) + (t88 * t109)) + (t63 * t107)) + (t89 * t115)) + (t90 * t114)) + (t53 * t113)) + (t91 * t111)) + (t92 * t109)) + (t56 * t107)));
+                        const delta_real y2_12 = 0.0f;
+                        const delta_real y2_13 = thd[1];
+                        const delta_real y2_14 = 0.0f;
+                        const delta_real y2_15 = 0.0f;
+                        const delta_real y2_16 = delta_sign(thd[1]);
+                        const delta_real y2_17 = 0.0f;
+                        const delta_real y3_1 = t120;
+                        const delta_real y3_2 = t120;
+                        const delta_real y3_3 = 0.0f;
+                        const delta_real y3_4 = ((-9.81f) * t5);
+                        const delta_real y3_5 = thdd[2];
+                        const delta_real y3_6 = thdd[2];
+                        const delta_real y3_7 = thdd[2];
+                        const delta_real y3_8 = ((thdd[2] * 0.140625f) - (t5 * 3.67875f));
+                        const delta_real y3_9 = (1.1111112f * ((t78 * (t4 * 0.1875f)) + ((t75 * (t4 * 0.3247595f)) + ((((((((9.81f * (t117 + (t121 + (t117 + t117)))) + (t105 * t122)) + (t44 * t123)) + (t35 * t124)) + ((t101 + t41) * t117)) - (t43 * t119)) + ((t37 - t47) * t118)) - (t72 * (t5 * 0.375f))))));
+                        const delta_real y3_10 = (0.5f * (1.1111112f * (((((((((((((((t57 * t122) + (t70 * t123)) + (t62 * t124)) + ((t64 + t54) * t117)) + (t67 * t119)) + ((t106 - t59) * t118)) + (t72 * (2.0f * (0.5f * t125)))) + (t75 * (2.0f * (0.5f * t126)))) + (t78 * (2.0f * (0.5f * t127)))) + (t81 * t129)) + (t82 * t131)) + (t83 * t133)) + (t49 * t129)) + (xdd[1] * t131)) + (t50 * t133))));
+                        const delta_real y3_11 = (0.5f * (((((((((t87 * t132) + (t88 * t130)) + (t63 * t128)) + (t89 * t132)) + (t90 * t130)) + (t53 * t128)) + (t91 * t127)) + (t92 * t126)) + (t56 * t125)));
+                        const delta_real y3_12 = 0.0f;
+                        const delta_real y3_13 = 0.0f;
+                        const delta_real y3_14 = thd[2];
+                        const delta_real y3_15 = 0.0f;
+                        const delta_real y3_16 = 0.0f;
+                        const delta_real y3_17 = delta_sign(thd[2]);
+                        if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
+                            status = DELTA_EINVAL;
+                        } else {
+                            Y[0] = y1_1;
+                            Y[1] = y1_2;
+                            Y[2] = y1_3;
+                            Y[3] = y1_4;
+                            Y[4] = y1_5;
+                            Y[5] = y1_6;
+                            Y[6] = y1_7;
+                            Y[7] = y1_8;
+                            Y[8] = y1_9;
+                            Y[9] = y1_10;
+                            Y[10] = y1_11;
+                            Y[11] = y1_12;
+                            Y[12] = y1_13;
+                            Y[13] = y1_14;
+                            Y[14] = y1_15;
+                            Y[15] = y1_16;
+                            Y[16] = y1_17;
+                            Y[17] = y2_1;
+                            Y[18] = y2_2;
+                            Y[19] = y2_3;
+                            Y[20] = y2_4;
+                            Y[21] = y2_5;
+                            Y[22] = y2_6;
+                            Y[23] = y2_7;
+                            Y[24] = y2_8;
+                            Y[25] = y2_9;
+                            Y[26] = y2_10;
+                            Y[27] = y2_11;
+                            Y[28] = y2_12;
+                            Y[29] = y2_13;
+                            Y[30] = y2_14;
+                            Y[31] = y2_15;
+                            Y[32] = y2_16;
+                            Y[33] = y2_17;
+                            Y[34] = y3_1;
+                            Y[35] = y3_2;
+                            Y[36] = y3_3;
+                            Y[37] = y3_4;
+                            Y[38] = y3_5;
+                            Y[39] = y3_6;
+                            Y[40] = y3_7;
+                            Y[41] = y3_8;
+                            Y[42] = y3_9;
+                            Y[43] = y3_10;
+                            Y[44] = y3_11;
+                            Y[45] = y3_12;
+                            Y[46] = y3_13;
+                            Y[47] = y3_14;
+                            Y[48] = y3_15;
+                            Y[49] = y3_16;
+                            Y[50] = y3_17;
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -2012,371 +1955,373 @@ int delta_f_regressor_mixed(const delta_f_coeffs *k,
 int delta_f_selftest(void)
 {
     int bad = 0;
-    const delta_params p = {
-        0.25f /* r_f */,
-        0.1f /* r_e */,
-        0.375f /* l1 */,
-        0.9f /* l2 */,
-        0.122f /* a1 */,
-        0.45f /* a2 */,
-        0.94f /* m0 */,
-        1.4f /* m1 */,
-        0.39f /* m2 */,
-        0.035f /* I1 */,
-        0.026325f /* I2 */,
-        0.0f /* I3 */,
-        1.0f /* kr */,
-        0.0f /* m_p */,
-        9.81f /* g */,
-        0.0f /* fv1 */,
-        0.0f /* fv2 */,
-        0.0f /* fv3 */,
-        0.0f /* fc1 */,
-        0.0f /* fc2 */,
-        0.0f /* fc3 */
-    };
-    delta_f_coeffs k;
-    if (delta_f_prepare(&p, &k) != DELTA_OK) {
-        bad = 207;
-    } else {
-        { /* tau_mixed: a consistent state. */
-            const delta_real x[3] = { (-0.21398298f), (-0.13825177f), (-0.6487552f) };
-            const delta_real xd[3] = { (-2.180149f), 1.2698861f, (-2.9168928f) };
-            const delta_real xdd[3] = { (-4.809345f), (-14.836474f), (-13.653154f) };
-            const delta_real th[3] = { 0.33672827f, (-0.07310855f), (-0.6042901f) };
-            const delta_real thd[3] = { 10.631116f, 4.6844883f, 12.97292f };
-            const delta_real thdd[3] = { (-20.480665f), 84.602f, (-91.685295f) };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            if (delta_f_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-0.7597906f), 0.0011548569f);
-                bad += delta_selftest_far(tau[1], 8.538942f, 0.0011548569f);
-                bad += delta_selftest_far(tau[2], (-11.548569f), 0.0011548569f);
+    { /* the robot generated for. */
+        const delta_params p = {
+            0.25f /* r_f */,
+            0.1f /* r_e */,
+            0.375f /* l1 */,
+            0.9f /* l2 */,
+            0.122f /* a1 */,
+            0.45f /* a2 */,
+            0.94f /* m0 */,
+            1.4f /* m1 */,
+            0.39f /* m2 */,
+            0.035f /* I1 */,
+            0.026325f /* I2 */,
+            0.0f /* I3 */,
+            1.0f /* kr */,
+            0.0f /* m_p */,
+            9.81f /* g */,
+            0.0f /* fv1 */,
+            0.0f /* fv2 */,
+            0.0f /* fv3 */,
+            0.0f /* fc1 */,
+            0.0f /* fc2 */,
+            0.0f /* fc3 */
+        };
+        delta_f_coeffs k;
+        if (delta_f_prepare(&p, &k) != DELTA_OK) {
+            bad += 207;
+        } else {
+            { /* tau_mixed: a consistent state. */
+                const delta_real x[3] = { (-0.21398298f), (-0.13825177f), (-0.6487552f) };
+                const delta_real xd[3] = { (-2.180149f), 1.2698861f, (-2.9168928f) };
+                const delta_real xdd[3] = { (-4.809345f), (-14.836474f), (-13.653154f) };
+                const delta_real th[3] = { 0.33672827f, (-0.07310855f), (-0.6042901f) };
+                const delta_real thd[3] = { 10.631116f, 4.6844883f, 12.97292f };
+                const delta_real thdd[3] = { (-20.480665f), 84.602f, (-91.685295f) };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                if (delta_f_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-0.7597906f), 0.0011548569f);
+                    bad += delta_selftest_far(tau[1], 8.538942f, 0.0011548569f);
+                    bad += delta_selftest_far(tau[2], (-11.548569f), 0.0011548569f);
+                }
             }
-        }
-        { /* tau_mixed_ext: a consistent state. */
-            const delta_real x[3] = { 0.23555459f, (-0.18897383f), (-0.974755f) };
-            const delta_real xd[3] = { (-0.8032641f), (-1.23228f), 1.945658f };
-            const delta_real xdd[3] = { 1.5915606f, 53.65032f, 30.621943f };
-            const delta_real th[3] = { 0.3694146f, 1.0589633f, 0.6507014f };
-            const delta_real thd[3] = { (-3.607908f), (-3.1075995f), (-6.580456f) };
-            const delta_real thdd[3] = { (-98.17979f), (-116.98559f), (-29.592651f) };
-            const delta_real h_ext[3] = { (-6.5383554f), 3.1654603f, (-14.580027f) };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            if (delta_f_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-33.430313f), 0.0041485475f);
-                bad += delta_selftest_far(tau[1], (-41.485477f), 0.0041485475f);
-                bad += delta_selftest_far(tau[2], 14.968032f, 0.0041485475f);
+            { /* tau_mixed_ext: a consistent state. */
+                const delta_real x[3] = { 0.23555459f, (-0.18897383f), (-0.974755f) };
+                const delta_real xd[3] = { (-0.8032641f), (-1.23228f), 1.945658f };
+                const delta_real xdd[3] = { 1.5915606f, 53.65032f, 30.621943f };
+                const delta_real th[3] = { 0.3694146f, 1.0589633f, 0.6507014f };
+                const delta_real thd[3] = { (-3.607908f), (-3.1075995f), (-6.580456f) };
+                const delta_real thdd[3] = { (-98.17979f), (-116.98559f), (-29.592651f) };
+                const delta_real h_ext[3] = { (-6.5383554f), 3.1654603f, (-14.580027f) };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                if (delta_f_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-33.430313f), 0.0041485475f);
+                    bad += delta_selftest_far(tau[1], (-41.485477f), 0.0041485475f);
+                    bad += delta_selftest_far(tau[2], 14.968032f, 0.0041485475f);
+                }
             }
-        }
-        { /* tau_joint: a consistent state. */
-            const delta_real th[3] = { (-0.41974998f), (-0.5694354f), 0.32195488f };
-            const delta_real thd[3] = { 1.2371925f, 9.449768f, (-2.6137857f) };
-            const delta_real thdd[3] = { 115.33392f, (-259.12894f), 46.808758f };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_f_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 22.34518f, 0.005172954f);
-                bad += delta_selftest_far(tau[1], (-51.72954f), 0.005172954f);
-                bad += delta_selftest_far(tau[2], 8.799756f, 0.005172954f);
-                bad += delta_selftest_far(cart.x[0], 0.089565694f, 0.0001f);
-                bad += delta_selftest_far(cart.x[1], 0.2269189f, 0.0001f);
-                bad += delta_selftest_far(cart.x[2], (-0.619312f), 0.0001f);
-                bad += delta_selftest_far(cart.xd[0], 0.71911746f, 0.00024992708f);
-                bad += delta_selftest_far(cart.xd[1], (-2.4992707f), 0.00024992708f);
-                bad += delta_selftest_far(cart.xd[2], (-1.4347324f), 0.00024992708f);
-                bad += delta_selftest_far(cart.xdd[0], (-59.14932f), 0.0059149317f);
-                bad += delta_selftest_far(cart.xdd[1], 53.58091f, 0.0059149317f);
-                bad += delta_selftest_far(cart.xdd[2], 25.580246f, 0.0059149317f);
+            { /* tau_joint: a consistent state. */
+                const delta_real th[3] = { (-0.41974998f), (-0.5694354f), 0.32195488f };
+                const delta_real thd[3] = { 1.2371925f, 9.449768f, (-2.6137857f) };
+                const delta_real thdd[3] = { 115.33392f, (-259.12894f), 46.808758f };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_f_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 22.34518f, 0.005172954f);
+                    bad += delta_selftest_far(tau[1], (-51.72954f), 0.005172954f);
+                    bad += delta_selftest_far(tau[2], 8.799756f, 0.005172954f);
+                    bad += delta_selftest_far(cart.x[0], 0.089565694f, 0.0001f);
+                    bad += delta_selftest_far(cart.x[1], 0.2269189f, 0.0001f);
+                    bad += delta_selftest_far(cart.x[2], (-0.619312f), 0.0001f);
+                    bad += delta_selftest_far(cart.xd[0], 0.71911746f, 0.00024992708f);
+                    bad += delta_selftest_far(cart.xd[1], (-2.4992707f), 0.00024992708f);
+                    bad += delta_selftest_far(cart.xd[2], (-1.4347324f), 0.00024992708f);
+                    bad += delta_selftest_far(cart.xdd[0], (-59.14932f), 0.0059149317f);
+                    bad += delta_selftest_far(cart.xdd[1], 53.58091f, 0.0059149317f);
+                    bad += delta_selftest_far(cart.xdd[2], 25.580246f, 0.0059149317f);
+                }
             }
-        }
-        { /* tau_joint_ext: a consistent state. */
-            const delta_real th[3] = { 0.28747126f, 0.9235238f, 0.6587347f };
-            const delta_real thd[3] = { (-5.7642694f), (-9.253654f), (-9.096505f) };
-            const delta_real thdd[3] = { 174.64182f, 201.23607f, 132.3564f };
-            const delta_real h_ext[3] = { 10.157455f, (-19.423538f), (-0.022501236f) };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_f_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 29.084362f, 0.003120095f);
-                bad += delta_selftest_far(tau[1], 31.20095f, 0.003120095f);
-                bad += delta_selftest_far(tau[2], 3.9574573f, 0.003120095f);
-                bad += delta_selftest_far(cart.x[0], 0.2368293f, 0.0001f);
-                bad += delta_selftest_far(cart.x[1], (-0.11988382f), 0.0001f);
-                bad += delta_selftest_far(cart.x[2], (-0.9555685f), 0.0001f);
-                bad += delta_selftest_far(cart.xd[0], (-2.1235385f), 0.0002875834f);
-                bad += delta_selftest_far(cart.xd[1], 0.5384763f, 0.0002875834f);
-                bad += delta_selftest_far(cart.xd[2], 2.875834f, 0.0002875834f);
-                bad += delta_selftest_far(cart.xdd[0], 6.1783414f, 0.005582427f);
-                bad += delta_selftest_far(cart.xdd[1], (-37.652252f), 0.005582427f);
-                bad += delta_selftest_far(cart.xdd[2], (-55.82427f), 0.005582427f);
+            { /* tau_joint_ext: a consistent state. */
+                const delta_real th[3] = { 0.28747126f, 0.9235238f, 0.6587347f };
+                const delta_real thd[3] = { (-5.7642694f), (-9.253654f), (-9.096505f) };
+                const delta_real thdd[3] = { 174.64182f, 201.23607f, 132.3564f };
+                const delta_real h_ext[3] = { 10.157455f, (-19.423538f), (-0.022501236f) };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_f_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 29.084362f, 0.003120095f);
+                    bad += delta_selftest_far(tau[1], 31.20095f, 0.003120095f);
+                    bad += delta_selftest_far(tau[2], 3.9574573f, 0.003120095f);
+                    bad += delta_selftest_far(cart.x[0], 0.2368293f, 0.0001f);
+                    bad += delta_selftest_far(cart.x[1], (-0.11988382f), 0.0001f);
+                    bad += delta_selftest_far(cart.x[2], (-0.9555685f), 0.0001f);
+                    bad += delta_selftest_far(cart.xd[0], (-2.1235385f), 0.0002875834f);
+                    bad += delta_selftest_far(cart.xd[1], 0.5384763f, 0.0002875834f);
+                    bad += delta_selftest_far(cart.xd[2], 2.875834f, 0.0002875834f);
+                    bad += delta_selftest_far(cart.xdd[0], 6.1783414f, 0.005582427f);
+                    bad += delta_selftest_far(cart.xdd[1], (-37.652252f), 0.005582427f);
+                    bad += delta_selftest_far(cart.xdd[2], (-55.82427f), 0.005582427f);
+                }
             }
-        }
-        { /* tau_cartesian: a consistent state. */
-            const delta_real x[3] = { (-0.06246038f), 0.21425861f, (-0.7850452f) };
-            const delta_real xd[3] = { 0.3461968f, 2.8377173f, 1.2297f };
-            const delta_real xdd[3] = { (-15.515609f), (-3.8099415f), 58.786404f };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            delta_joint_state joint = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_f_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-11.193429f), 0.004033467f);
-                bad += delta_selftest_far(tau[1], (-40.334667f), 0.004033467f);
-                bad += delta_selftest_far(tau[2], (-23.558495f), 0.004033467f);
-                bad += delta_selftest_far(joint.th[0], 0.32658824f, 0.0001f);
-                bad += delta_selftest_far(joint.th[1], (-0.16246098f), 0.0001f);
-                bad += delta_selftest_far(joint.th[2], 0.47376883f, 0.0001f);
-                bad += delta_selftest_far(joint.thd[0], (-1.3336141f), 0.0005573025f);
-                bad += delta_selftest_far(joint.thd[1], (-5.5730247f), 0.0005573025f);
-                bad += delta_selftest_far(joint.thd[2], 3.515006f, 0.0005573025f);
-                bad += delta_selftest_far(joint.thdd[0], (-74.39228f), 0.015764168f);
-                bad += delta_selftest_far(joint.thdd[1], (-157.64166f), 0.015764168f);
-                bad += delta_selftest_far(joint.thdd[2], (-100.23652f), 0.015764168f);
+            { /* tau_cartesian: a consistent state. */
+                const delta_real x[3] = { (-0.06246038f), 0.21425861f, (-0.7850452f) };
+                const delta_real xd[3] = { 0.3461968f, 2.8377173f, 1.2297f };
+                const delta_real xdd[3] = { (-15.515609f), (-3.8099415f), 58.786404f };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                delta_joint_state joint = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_f_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-11.193429f), 0.004033467f);
+                    bad += delta_selftest_far(tau[1], (-40.334667f), 0.004033467f);
+                    bad += delta_selftest_far(tau[2], (-23.558495f), 0.004033467f);
+                    bad += delta_selftest_far(joint.th[0], 0.32658824f, 0.0001f);
+                    bad += delta_selftest_far(joint.th[1], (-0.16246098f), 0.0001f);
+                    bad += delta_selftest_far(joint.th[2], 0.47376883f, 0.0001f);
+                    bad += delta_selftest_far(joint.thd[0], (-1.3336141f), 0.0005573025f);
+                    bad += delta_selftest_far(joint.thd[1], (-5.5730247f), 0.0005573025f);
+                    bad += delta_selftest_far(joint.thd[2], 3.515006f, 0.0005573025f);
+                    bad += delta_selftest_far(joint.thdd[0], (-74.39228f), 0.015764168f);
+                    bad += delta_selftest_far(joint.thdd[1], (-157.64166f), 0.015764168f);
+                    bad += delta_selftest_far(joint.thdd[2], (-100.23652f), 0.015764168f);
+                }
             }
-        }
-        { /* tau_cartesian: a pose far below the base. */
-            const delta_real x[3] = { 0.0f, 0.0f, (-15.25f) };
-            const delta_real xd[3] = { 0.0f, 0.0f, 0.0f };
-            const delta_real xdd[3] = { 0.0f, 0.0f, 0.0f };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            if (delta_f_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 0.0f, 0.0001f);
-                bad += delta_selftest_far(tau[1], 0.0f, 0.0001f);
-                bad += delta_selftest_far(tau[2], 0.0f, 0.0001f);
+            { /* tau_cartesian: a pose far below the base. */
+                const delta_real x[3] = { 0.0f, 0.0f, (-15.25f) };
+                const delta_real xd[3] = { 0.0f, 0.0f, 0.0f };
+                const delta_real xdd[3] = { 0.0f, 0.0f, 0.0f };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                if (delta_f_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.0f, 0.0001f);
+                    bad += delta_selftest_far(tau[1], 0.0f, 0.0001f);
+                    bad += delta_selftest_far(tau[2], 0.0f, 0.0001f);
+                }
             }
-        }
-        { /* tau_cartesian_ext: a consistent state. */
-            const delta_real x[3] = { 0.26197553f, (-0.14418808f), (-0.7688808f) };
-            const delta_real xd[3] = { 0.12432222f, (-0.46702075f), (-0.15800308f) };
-            const delta_real xdd[3] = { 9.499121f, (-12.106905f), (-17.314455f) };
-            const delta_real h_ext[3] = { 8.5195875f, (-12.455796f), (-9.319459f) };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            delta_joint_state joint = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_f_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 0.89728117f, 0.00061802304f);
-                bad += delta_selftest_far(tau[1], 6.1802306f, 0.00061802304f);
-                bad += delta_selftest_far(tau[2], 1.3772049f, 0.00061802304f);
-                bad += delta_selftest_far(joint.th[0], (-0.22168942f), 0.0001f);
-                bad += delta_selftest_far(joint.th[1], 0.6559371f, 0.0001f);
-                bad += delta_selftest_far(joint.th[2], 0.2607893f, 0.0001f);
-                bad += delta_selftest_far(joint.thd[0], 0.58619434f, 0.00012259287f);
-                bad += delta_selftest_far(joint.thd[1], 1.2259288f, 0.00012259287f);
-                bad += delta_selftest_far(joint.thd[2], 0.10472026f, 0.00012259287f);
-                bad += delta_selftest_far(joint.thdd[0], 49.037678f, 0.0063376636f);
-                bad += delta_selftest_far(joint.thdd[1], 63.376637f, 0.0063376636f);
-                bad += delta_selftest_far(joint.thdd[2], 44.907124f, 0.0063376636f);
+            { /* tau_cartesian_ext: a consistent state. */
+                const delta_real x[3] = { 0.26197553f, (-0.14418808f), (-0.7688808f) };
+                const delta_real xd[3] = { 0.12432222f, (-0.46702075f), (-0.15800308f) };
+                const delta_real xdd[3] = { 9.499121f, (-12.106905f), (-17.314455f) };
+                const delta_real h_ext[3] = { 8.5195875f, (-12.455796f), (-9.319459f) };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                delta_joint_state joint = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_f_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.89728117f, 0.00061802304f);
+                    bad += delta_selftest_far(tau[1], 6.1802306f, 0.00061802304f);
+                    bad += delta_selftest_far(tau[2], 1.3772049f, 0.00061802304f);
+                    bad += delta_selftest_far(joint.th[0], (-0.22168942f), 0.0001f);
+                    bad += delta_selftest_far(joint.th[1], 0.6559371f, 0.0001f);
+                    bad += delta_selftest_far(joint.th[2], 0.2607893f, 0.0001f);
+                    bad += delta_selftest_far(joint.thd[0], 0.58619434f, 0.00012259287f);
+                    bad += delta_selftest_far(joint.thd[1], 1.2259288f, 0.00012259287f);
+                    bad += delta_selftest_far(joint.thd[2], 0.10472026f, 0.00012259287f);
+                    bad += delta_selftest_far(joint.thdd[0], 49.037678f, 0.0063376636f);
+                    bad += delta_selftest_far(joint.thdd[1], 63.376637f, 0.0063376636f);
+                    bad += delta_selftest_far(joint.thdd[2], 44.907124f, 0.0063376636f);
+                }
             }
-        }
-        { /* forward_joint: a consistent state. */
-            const delta_real th[3] = { 0.29062533f, 0.0016083037f, (-0.54931176f) };
-            const delta_real thd[3] = { 10.686676f, 1.300743f, 12.4733925f };
-            const delta_real tau[3] = { 7.360804f, (-15.771859f), 13.459877f };
-            delta_real thdd[3] = { 0.0f, 0.0f, 0.0f };
-            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_f_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(thdd[0], 15.440984f, 0.0045534065f);
-                bad += delta_selftest_far(thdd[1], 32.675854f, 0.0045534065f);
-                bad += delta_selftest_far(thdd[2], 45.53406f, 0.0045534065f);
-                bad += delta_selftest_far(cart.x[0], (-0.18205655f), 0.0001f);
-                bad += delta_selftest_far(cart.x[1], (-0.14768746f), 0.0001f);
-                bad += delta_selftest_far(cart.x[2], (-0.6644577f), 0.0001f);
-                bad += delta_selftest_far(cart.xd[0], (-2.4760075f), 0.00027709256f);
-                bad += delta_selftest_far(cart.xd[1], 2.184873f, 0.00027709256f);
-                bad += delta_selftest_far(cart.xd[2], (-2.7709255f), 0.00027709256f);
-                bad += delta_selftest_far(cart.xdd[0], (-15.716311f), 0.0035105103f);
-                bad += delta_selftest_far(cart.xdd[1], 35.105103f, 0.0035105103f);
-                bad += delta_selftest_far(cart.xdd[2], (-22.277876f), 0.0035105103f);
+            { /* forward_joint: a consistent state. */
+                const delta_real th[3] = { 0.29062533f, 0.0016083037f, (-0.54931176f) };
+                const delta_real thd[3] = { 10.686676f, 1.300743f, 12.4733925f };
+                const delta_real tau[3] = { 7.360804f, (-15.771859f), 13.459877f };
+                delta_real thdd[3] = { 0.0f, 0.0f, 0.0f };
+                delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_f_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], 15.440984f, 0.0045534065f);
+                    bad += delta_selftest_far(thdd[1], 32.675854f, 0.0045534065f);
+                    bad += delta_selftest_far(thdd[2], 45.53406f, 0.0045534065f);
+                    bad += delta_selftest_far(cart.x[0], (-0.18205655f), 0.0001f);
+                    bad += delta_selftest_far(cart.x[1], (-0.14768746f), 0.0001f);
+                    bad += delta_selftest_far(cart.x[2], (-0.6644577f), 0.0001f);
+                    bad += delta_selftest_far(cart.xd[0], (-2.4760075f), 0.00027709256f);
+                    bad += delta_selftest_far(cart.xd[1], 2.184873f, 0.00027709256f);
+                    bad += delta_selftest_far(cart.xd[2], (-2.7709255f), 0.00027709256f);
+                    bad += delta_selftest_far(cart.xdd[0], (-15.716311f), 0.0035105103f);
+                    bad += delta_selftest_far(cart.xdd[1], 35.105103f, 0.0035105103f);
+                    bad += delta_selftest_far(cart.xdd[2], (-22.277876f), 0.0035105103f);
+                }
             }
-        }
-        { /* forward_joint_ext: a consistent state. */
-            const delta_real th[3] = { (-0.23217139f), (-0.5106253f), (-0.50293845f) };
-            const delta_real thd[3] = { 12.764115f, 13.516133f, 10.170635f };
-            const delta_real tau[3] = { (-15.069012f), 16.269686f, (-12.650841f) };
-            const delta_real h_ext[3] = { 11.274919f, (-7.7317305f), 13.017702f };
-            delta_real thdd[3] = { 0.0f, 0.0f, 0.0f };
-            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_f_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(thdd[0], (-142.12956f), 0.014212956f);
-                bad += delta_selftest_far(thdd[1], 28.993435f, 0.014212956f);
-                bad += delta_selftest_far(thdd[2], (-94.35862f), 0.014212956f);
-                bad += delta_selftest_far(cart.x[0], (-0.0686662f), 0.0001f);
-                bad += delta_selftest_far(cart.x[1], 0.0016279311f, 0.0001f);
-                bad += delta_selftest_far(cart.x[2], (-0.5988457f), 0.0001f);
-                bad += delta_selftest_far(cart.xd[0], (-0.99233013f), 0.00028763327f);
-                bad += delta_selftest_far(cart.xd[1], (-0.6901044f), 0.00028763327f);
-                bad += delta_selftest_far(cart.xd[2], (-2.8763328f), 0.00028763327f);
-                bad += delta_selftest_far(cart.xdd[0], 24.69332f, 0.0042251092f);
-                bad += delta_selftest_far(cart.xdd[1], (-42.25109f), 0.0042251092f);
-                bad += delta_selftest_far(cart.xdd[2], (-32.689224f), 0.0042251092f);
+            { /* forward_joint_ext: a consistent state. */
+                const delta_real th[3] = { (-0.23217139f), (-0.5106253f), (-0.50293845f) };
+                const delta_real thd[3] = { 12.764115f, 13.516133f, 10.170635f };
+                const delta_real tau[3] = { (-15.069012f), 16.269686f, (-12.650841f) };
+                const delta_real h_ext[3] = { 11.274919f, (-7.7317305f), 13.017702f };
+                delta_real thdd[3] = { 0.0f, 0.0f, 0.0f };
+                delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_f_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], (-142.12956f), 0.014212956f);
+                    bad += delta_selftest_far(thdd[1], 28.993435f, 0.014212956f);
+                    bad += delta_selftest_far(thdd[2], (-94.35862f), 0.014212956f);
+                    bad += delta_selftest_far(cart.x[0], (-0.0686662f), 0.0001f);
+                    bad += delta_selftest_far(cart.x[1], 0.0016279311f, 0.0001f);
+                    bad += delta_selftest_far(cart.x[2], (-0.5988457f), 0.0001f);
+                    bad += delta_selftest_far(cart.xd[0], (-0.99233013f), 0.00028763327f);
+                    bad += delta_selftest_far(cart.xd[1], (-0.6901044f), 0.00028763327f);
+                    bad += delta_selftest_far(cart.xd[2], (-2.8763328f), 0.00028763327f);
+                    bad += delta_selftest_far(cart.xdd[0], 24.69332f, 0.0042251092f);
+                    bad += delta_selftest_far(cart.xdd[1], (-42.25109f), 0.0042251092f);
+                    bad += delta_selftest_far(cart.xdd[2], (-32.689224f), 0.0042251092f);
+                }
             }
-        }
-        { /* mass_joint: a consistent state. */
-            const delta_real th[3] = { 0.53829116f, 0.9605951f, 0.5023679f };
-            delta_real mass[9] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
-            if (delta_f_mass_joint(&k, th, mass) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(mass[0], 0.43157557f, 0.0001f);
-                bad += delta_selftest_far(mass[1], (-0.17396769f), 0.0001f);
-                bad += delta_selftest_far(mass[2], (-0.08271471f), 0.0001f);
-                bad += delta_selftest_far(mass[3], (-0.17396769f), 0.0001f);
-                bad += delta_selftest_far(mass[4], 0.4912689f, 0.0001f);
-                bad += delta_selftest_far(mass[5], (-0.16742805f), 0.0001f);
-                bad += delta_selftest_far(mass[6], (-0.08271471f), 0.0001f);
-                bad += delta_selftest_far(mass[7], (-0.16742805f), 0.0001f);
-                bad += delta_selftest_far(mass[8], 0.42887545f, 0.0001f);
+            { /* mass_joint: a consistent state. */
+                const delta_real th[3] = { 0.53829116f, 0.9605951f, 0.5023679f };
+                delta_real mass[9] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+                if (delta_f_mass_joint(&k, th, mass) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(mass[0], 0.43157557f, 0.0001f);
+                    bad += delta_selftest_far(mass[1], (-0.17396769f), 0.0001f);
+                    bad += delta_selftest_far(mass[2], (-0.08271471f), 0.0001f);
+                    bad += delta_selftest_far(mass[3], (-0.17396769f), 0.0001f);
+                    bad += delta_selftest_far(mass[4], 0.4912689f, 0.0001f);
+                    bad += delta_selftest_far(mass[5], (-0.16742805f), 0.0001f);
+                    bad += delta_selftest_far(mass[6], (-0.08271471f), 0.0001f);
+                    bad += delta_selftest_far(mass[7], (-0.16742805f), 0.0001f);
+                    bad += delta_selftest_far(mass[8], 0.42887545f, 0.0001f);
+                }
             }
-        }
-        { /* energy_joint: a consistent state. */
-            const delta_real th[3] = { (-0.2884396f), (-0.30846068f), (-0.6979892f) };
-            const delta_real thd[3] = { (-1.2281466f), (-0.09330847f), 4.3375626f };
-            delta_real energy[2] = { 0.0f, 0.0f };
-            if (delta_f_energy_joint(&k, th, thd, energy) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(energy[0], 1.6229874f, 0.0005910881f);
-                bad += delta_selftest_far(energy[1], (-5.910881f), 0.0005910881f);
+            { /* energy_joint: a consistent state. */
+                const delta_real th[3] = { (-0.2884396f), (-0.30846068f), (-0.6979892f) };
+                const delta_real thd[3] = { (-1.2281466f), (-0.09330847f), 4.3375626f };
+                delta_real energy[2] = { 0.0f, 0.0f };
+                if (delta_f_energy_joint(&k, th, thd, energy) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(energy[0], 1.6229874f, 0.0005910881f);
+                    bad += delta_selftest_far(energy[1], (-5.910881f), 0.0005910881f);
+                }
             }
-        }
-        { /* regressor_joint: a consistent state. */
-            const delta_real th[3] = { 0.93675685f, 0.34467834f, 0.7133465f };
-            const delta_real thd[3] = { 6.303542f, 5.415789f, 8.211774f };
-            const delta_real thdd[3] = { 53.875767f, 12.845651f, (-14.324316f) };
-            delta_real Y[51] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
-            if (delta_f_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(Y[0], 11.421005f, 0.0053875768f);
-                bad += delta_selftest_far(Y[1], 11.421005f, 0.0053875768f);
-                bad += delta_selftest_far(Y[2], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[3], (-5.811483f), 0.0053875768f);
-                bad += delta_selftest_far(Y[4], 53.875767f, 0.0053875768f);
-                bad += delta_selftest_far(Y[5], 53.875767f, 0.0053875768f);
-                bad += delta_selftest_far(Y[6], 53.875767f, 0.0053875768f);
-                bad += delta_selftest_far(Y[7], 5.3969736f, 0.0053875768f);
-                bad += delta_selftest_far(Y[8], (-2.7643125f), 0.0053875768f);
-                bad += delta_selftest_far(Y[9], 38.708546f, 0.0053875768f);
-                bad += delta_selftest_far(Y[10], 38.708546f, 0.0053875768f);
-                bad += delta_selftest_far(Y[11], 6.303542f, 0.0053875768f);
-                bad += delta_selftest_far(Y[12], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[13], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[14], 1.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[15], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[16], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[17], (-3.428585f), 0.0053875768f);
-                bad += delta_selftest_far(Y[18], (-3.428585f), 0.0053875768f);
-                bad += delta_selftest_far(Y[19], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[20], (-9.233017f), 0.0053875768f);
-                bad += delta_selftest_far(Y[21], 12.845651f, 0.0053875768f);
-                bad += delta_selftest_far(Y[22], 12.845651f, 0.0053875768f);
-                bad += delta_selftest_far(Y[23], 12.845651f, 0.0053875768f);
-                bad += delta_selftest_far(Y[24], (-1.6559618f), 0.0053875768f);
-                bad += delta_selftest_far(Y[25], (-19.64247f), 0.0053875768f);
-                bad += delta_selftest_far(Y[26], 11.1709f, 0.0053875768f);
-                bad += delta_selftest_far(Y[27], 11.1709f, 0.0053875768f);
-                bad += delta_selftest_far(Y[28], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[29], 5.415789f, 0.0053875768f);
-                bad += delta_selftest_far(Y[30], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[31], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[32], 1.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[33], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[34], (-12.529997f), 0.0053875768f);
-                bad += delta_selftest_far(Y[35], (-12.529997f), 0.0053875768f);
-                bad += delta_selftest_far(Y[36], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[37], (-7.4180894f), 0.0053875768f);
-                bad += delta_selftest_far(Y[38], (-14.324316f), 0.0053875768f);
-                bad += delta_selftest_far(Y[39], (-14.324316f), 0.0053875768f);
-                bad += delta_selftest_far(Y[40], (-14.324316f), 0.0053875768f);
-                bad += delta_selftest_far(Y[41], (-4.79614f), 0.0053875768f);
-                bad += delta_selftest_far(Y[42], (-8.288321f), 0.0053875768f);
-                bad += delta_selftest_far(Y[43], (-31.27699f), 0.0053875768f);
-                bad += delta_selftest_far(Y[44], (-31.27699f), 0.0053875768f);
-                bad += delta_selftest_far(Y[45], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[46], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[47], 8.211774f, 0.0053875768f);
-                bad += delta_selftest_far(Y[48], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[49], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[50], 1.0f, 0.0053875768f);
+            { /* regressor_joint: a consistent state. */
+                const delta_real th[3] = { 0.93675685f, 0.34467834f, 0.7133465f };
+                const delta_real thd[3] = { 6.303542f, 5.415789f, 8.211774f };
+                const delta_real thdd[3] = { 53.875767f, 12.845651f, (-14.324316f) };
+                delta_real Y[51] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+                if (delta_f_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], 11.421005f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[1], 11.421005f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[2], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[3], (-5.811483f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[4], 53.875767f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[5], 53.875767f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[6], 53.875767f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[7], 5.3969736f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[8], (-2.7643125f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[9], 38.708546f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[10], 38.708546f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[11], 6.303542f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[12], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[13], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[14], 1.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[15], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[16], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[17], (-3.428585f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[18], (-3.428585f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[19], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[20], (-9.233017f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[21], 12.845651f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[22], 12.845651f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[23], 12.845651f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[24], (-1.6559618f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[25], (-19.64247f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[26], 11.1709f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[27], 11.1709f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[28], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[29], 5.415789f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[30], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[31], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[32], 1.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[33], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[34], (-12.529997f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[35], (-12.529997f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[36], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[37], (-7.4180894f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[38], (-14.324316f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[39], (-14.324316f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[40], (-14.324316f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[41], (-4.79614f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[42], (-8.288321f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[43], (-31.27699f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[44], (-31.27699f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[45], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[46], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[47], 8.211774f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[48], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[49], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[50], 1.0f, 0.0053875768f);
+                }
             }
-        }
-        { /* regressor_mixed: a consistent state. */
-            const delta_real x[3] = { 0.19424678f, (-0.05888778f), (-0.7140779f) };
-            const delta_real xd[3] = { 0.996581f, (-0.41914305f), (-0.43908247f) };
-            const delta_real xdd[3] = { 28.081947f, 5.684801f, (-28.85104f) };
-            const delta_real th[3] = { (-0.3530601f), 0.30693004f, 0.11998624f };
-            const delta_real thd[3] = { 0.34468386f, 3.179931f, 2.1217844f };
-            const delta_real thdd[3] = { 64.30489f, 91.90164f, 126.665855f };
-            delta_real Y[51] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
-            if (delta_f_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(Y[0], (-4.2122116f), 0.012666585f);
-                bad += delta_selftest_far(Y[1], (-4.2122116f), 0.012666585f);
-                bad += delta_selftest_far(Y[2], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[3], (-9.204909f), 0.012666585f);
-                bad += delta_selftest_far(Y[4], 64.30489f, 0.012666585f);
-                bad += delta_selftest_far(Y[5], 64.30489f, 0.012666585f);
-                bad += delta_selftest_far(Y[6], 64.30489f, 0.012666585f);
-                bad += delta_selftest_far(Y[7], 5.5910344f, 0.012666585f);
-                bad += delta_selftest_far(Y[8], 9.177677f, 0.012666585f);
-                bad += delta_selftest_far(Y[9], (-32.700714f), 0.012666585f);
-                bad += delta_selftest_far(Y[10], (-32.700714f), 0.012666585f);
-                bad += delta_selftest_far(Y[11], 0.34468386f, 0.012666585f);
-                bad += delta_selftest_far(Y[12], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[13], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[14], 1.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[15], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[16], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[17], 4.95739f, 0.012666585f);
-                bad += delta_selftest_far(Y[18], 4.95739f, 0.012666585f);
-                bad += delta_selftest_far(Y[19], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[20], (-9.351536f), 0.012666585f);
-                bad += delta_selftest_far(Y[21], 91.90164f, 0.012666585f);
-                bad += delta_selftest_far(Y[22], 91.90164f, 0.012666585f);
-                bad += delta_selftest_far(Y[23], 91.90164f, 0.012666585f);
-                bad += delta_selftest_far(Y[24], 9.416842f, 0.012666585f);
-                bad += delta_selftest_far(Y[25], (-1.5131791f), 0.012666585f);
-                bad += delta_selftest_far(Y[26], 8.416283f, 0.012666585f);
-                bad += delta_selftest_far(Y[27], 8.416283f, 0.012666585f);
-                bad += delta_selftest_far(Y[28], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[29], 3.179931f, 0.012666585f);
-                bad += delta_selftest_far(Y[30], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[31], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[32], 1.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[33], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[34], 9.261781f, 0.012666585f);
-                bad += delta_selftest_far(Y[35], 9.261781f, 0.012666585f);
-                bad += delta_selftest_far(Y[36], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[37], (-9.739469f), 0.012666585f);
-                bad += delta_selftest_far(Y[38], 126.665855f, 0.012666585f);
-                bad += delta_selftest_far(Y[39], 126.665855f, 0.012666585f);
-                bad += delta_selftest_far(Y[40], 126.665855f, 0.012666585f);
-                bad += delta_selftest_far(Y[41], 14.160085f, 0.012666585f);
-                bad += delta_selftest_far(Y[42], (-12.622247f), 0.012666585f);
-                bad += delta_selftest_far(Y[43], 30.846024f, 0.012666585f);
-                bad += delta_selftest_far(Y[44], 30.846024f, 0.012666585f);
-                bad += delta_selftest_far(Y[45], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[46], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[47], 2.1217844f, 0.012666585f);
-                bad += delta_selftest_far(Y[48], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[49], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[50], 1.0f, 0.012666585f);
+            { /* regressor_mixed: a consistent state. */
+                const delta_real x[3] = { 0.19424678f, (-0.05888778f), (-0.7140779f) };
+                const delta_real xd[3] = { 0.996581f, (-0.41914305f), (-0.43908247f) };
+                const delta_real xdd[3] = { 28.081947f, 5.684801f, (-28.85104f) };
+                const delta_real th[3] = { (-0.3530601f), 0.30693004f, 0.11998624f };
+                const delta_real thd[3] = { 0.34468386f, 3.179931f, 2.1217844f };
+                const delta_real thdd[3] = { 64.30489f, 91.90164f, 126.665855f };
+                delta_real Y[51] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+                if (delta_f_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], (-4.2122116f), 0.012666585f);
+                    bad += delta_selftest_far(Y[1], (-4.2122116f), 0.012666585f);
+                    bad += delta_selftest_far(Y[2], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[3], (-9.204909f), 0.012666585f);
+                    bad += delta_selftest_far(Y[4], 64.30489f, 0.012666585f);
+                    bad += delta_selftest_far(Y[5], 64.30489f, 0.012666585f);
+                    bad += delta_selftest_far(Y[6], 64.30489f, 0.012666585f);
+                    bad += delta_selftest_far(Y[7], 5.5910344f, 0.012666585f);
+                    bad += delta_selftest_far(Y[8], 9.177677f, 0.012666585f);
+                    bad += delta_selftest_far(Y[9], (-32.700714f), 0.012666585f);
+                    bad += delta_selftest_far(Y[10], (-32.700714f), 0.012666585f);
+                    bad += delta_selftest_far(Y[11], 0.34468386f, 0.012666585f);
+                    bad += delta_selftest_far(Y[12], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[13], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[14], 1.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[15], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[16], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[17], 4.95739f, 0.012666585f);
+                    bad += delta_selftest_far(Y[18], 4.95739f, 0.012666585f);
+                    bad += delta_selftest_far(Y[19], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[20], (-9.351536f), 0.012666585f);
+                    bad += delta_selftest_far(Y[21], 91.90164f, 0.012666585f);
+                    bad += delta_selftest_far(Y[22], 91.90164f, 0.012666585f);
+                    bad += delta_selftest_far(Y[23], 91.90164f, 0.012666585f);
+                    bad += delta_selftest_far(Y[24], 9.416842f, 0.012666585f);
+                    bad += delta_selftest_far(Y[25], (-1.5131791f), 0.012666585f);
+                    bad += delta_selftest_far(Y[26], 8.416283f, 0.012666585f);
+                    bad += delta_selftest_far(Y[27], 8.416283f, 0.012666585f);
+                    bad += delta_selftest_far(Y[28], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[29], 3.179931f, 0.012666585f);
+                    bad += delta_selftest_far(Y[30], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[31], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[32], 1.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[33], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[34], 9.261781f, 0.012666585f);
+                    bad += delta_selftest_far(Y[35], 9.261781f, 0.012666585f);
+                    bad += delta_selftest_far(Y[36], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[37], (-9.739469f), 0.012666585f);
+                    bad += delta_selftest_far(Y[38], 126.665855f, 0.012666585f);
+                    bad += delta_selftest_far(Y[39], 126.665855f, 0.012666585f);
+                    bad += delta_selftest_far(Y[40], 126.665855f, 0.012666585f);
+                    bad += delta_selftest_far(Y[41], 14.160085f, 0.012666585f);
+                    bad += delta_selftest_far(Y[42], (-12.622247f), 0.012666585f);
+                    bad += delta_selftest_far(Y[43], 30.846024f, 0.012666585f);
+                    bad += delta_selftest_far(Y[44], 30.846024f, 0.012666585f);
+                    bad += delta_selftest_far(Y[45], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[46], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[47], 2.1217844f, 0.012666585f);
+                    bad += delta_selftest_far(Y[48], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[49], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[50], 1.0f, 0.012666585f);
+                }
             }
         }
     }

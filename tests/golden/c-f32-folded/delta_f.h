@@ -15,8 +15,13 @@ extern "C" {
  * tolerances), computed once by delta_f_prepare. */
 typedef struct { delta_real c[6]; } delta_f_coeffs;
 
-/* Validates the parameters and computes the coefficients.
- * Returns DELTA_OK, or DELTA_EINVAL for invalid parameters or NULL pointers. */
+/* Validates the parameters and computes the coefficients. The parameters are
+ * folded into this build: it returns DELTA_EINVAL unless p holds them, each
+ * within a relative 1e-6 (r_f = 0.25, r_e = 0.1, l1 = 0.375, l2 = 0.9, a1 =
+ * 0.122, a2 = 0.45, m0 = 0.94, m1 = 1.4, m2 = 0.39, I1 = 0.035, I2 = 0.026325,
+ * I3 = 0.0, kr = 1.0, m_p = 0.0, g = 9.81, fv1 = 0.0, fv2 = 0.0, fv3 = 0.0,
+ * fc1 = 0.0, fc2 = 0.0, fc3 = 0.0), as well as for invalid parameters or NULL
+ * pointers. */
 int delta_f_prepare(const delta_params *p, delta_f_coeffs *k);
 
 /* Torques for a mixed-form state (no external force).
@@ -24,9 +29,10 @@ int delta_f_prepare(const delta_params *p, delta_f_coeffs *k);
  * platform acceleration (m/s^2); th[3]: joint angles below the horizontal
  * (rad); thd[3]: joint rates (rad/s); thdd[3]: joint accelerations (rad/s^2).
  * tau[3]: motor torques (N m, positive = downward), written on DELTA_OK only.
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_EINCONSISTENT
- * for a state whose positions and angles violate the constraints,
- * DELTA_ESINGULAR for a singular configuration. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_EINCONSISTENT for a state whose positions and
+ * angles violate the constraints, DELTA_ESINGULAR for a singular
+ * configuration. */
 int delta_f_tau_mixed(const delta_f_coeffs *k,
                       const delta_real x[3], const delta_real xd[3], const delta_real xdd[3],
                       const delta_real th[3], const delta_real thd[3], const delta_real thdd[3],
@@ -38,9 +44,10 @@ int delta_f_tau_mixed(const delta_f_coeffs *k,
  * (rad); thd[3]: joint rates (rad/s); thdd[3]: joint accelerations (rad/s^2);
  * h_ext[3]: external force on the platform (N).
  * tau[3]: motor torques (N m, positive = downward), written on DELTA_OK only.
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_EINCONSISTENT
- * for a state whose positions and angles violate the constraints,
- * DELTA_ESINGULAR for a singular configuration. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_EINCONSISTENT for a state whose positions and
+ * angles violate the constraints, DELTA_ESINGULAR for a singular
+ * configuration. */
 int delta_f_tau_mixed_ext(const delta_f_coeffs *k,
                           const delta_real x[3], const delta_real xd[3], const delta_real xdd[3],
                           const delta_real th[3], const delta_real thd[3], const delta_real thdd[3],
@@ -53,8 +60,9 @@ int delta_f_tau_mixed_ext(const delta_f_coeffs *k,
  * tau[3]: motor torques (N m, positive = downward), written on DELTA_OK only.
  * cart: NULL, or a delta_cartesian_state that receives the platform position,
  * velocity and acceleration (on DELTA_OK only).
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_ESINGULAR for a
- * singular configuration, DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
+ * DELTA_EUNREACHABLE for a pose outside the workspace. */
 int delta_f_tau_joint(const delta_f_coeffs *k,
                       const delta_real th[3], const delta_real thd[3], const delta_real thdd[3],
                       delta_real tau[3], delta_cartesian_state *cart);
@@ -67,8 +75,9 @@ int delta_f_tau_joint(const delta_f_coeffs *k,
  * tau[3]: motor torques (N m, positive = downward), written on DELTA_OK only.
  * cart: NULL, or a delta_cartesian_state that receives the platform position,
  * velocity and acceleration (on DELTA_OK only).
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_ESINGULAR for a
- * singular configuration, DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
+ * DELTA_EUNREACHABLE for a pose outside the workspace. */
 int delta_f_tau_joint_ext(const delta_f_coeffs *k,
                           const delta_real th[3], const delta_real thd[3], const delta_real thdd[3],
                           const delta_real h_ext[3],
@@ -80,9 +89,9 @@ int delta_f_tau_joint_ext(const delta_f_coeffs *k,
  * tau[3]: motor torques (N m, positive = downward), written on DELTA_OK only.
  * joint: NULL, or a delta_joint_state that receives the joint angles, rates
  * and accelerations (on DELTA_OK only).
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_EUNREACHABLE
- * for a pose outside the workspace, DELTA_ESINGULAR for a singular
- * configuration. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_EUNREACHABLE for a pose outside the workspace,
+ * DELTA_ESINGULAR for a singular configuration. */
 int delta_f_tau_cartesian(const delta_f_coeffs *k,
                           const delta_real x[3], const delta_real xd[3], const delta_real xdd[3],
                           delta_real tau[3], delta_joint_state *joint);
@@ -93,9 +102,9 @@ int delta_f_tau_cartesian(const delta_f_coeffs *k,
  * tau[3]: motor torques (N m, positive = downward), written on DELTA_OK only.
  * joint: NULL, or a delta_joint_state that receives the joint angles, rates
  * and accelerations (on DELTA_OK only).
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_EUNREACHABLE
- * for a pose outside the workspace, DELTA_ESINGULAR for a singular
- * configuration. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_EUNREACHABLE for a pose outside the workspace,
+ * DELTA_ESINGULAR for a singular configuration. */
 int delta_f_tau_cartesian_ext(const delta_f_coeffs *k,
                               const delta_real x[3], const delta_real xd[3], const delta_real xdd[3],
                               const delta_real h_ext[3],
@@ -108,8 +117,9 @@ int delta_f_tau_cartesian_ext(const delta_f_coeffs *k,
  * thdd[3]: joint accelerations (rad/s^2), written on DELTA_OK only.
  * cart: NULL, or a delta_cartesian_state that receives the platform position,
  * velocity and acceleration (on DELTA_OK only).
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_ESINGULAR for a
- * singular configuration, DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
+ * DELTA_EUNREACHABLE for a pose outside the workspace. */
 int delta_f_forward_joint(const delta_f_coeffs *k,
                           const delta_real th[3], const delta_real thd[3], const delta_real tau[3],
                           delta_real thdd[3], delta_cartesian_state *cart);
@@ -122,8 +132,9 @@ int delta_f_forward_joint(const delta_f_coeffs *k,
  * thdd[3]: joint accelerations (rad/s^2), written on DELTA_OK only.
  * cart: NULL, or a delta_cartesian_state that receives the platform position,
  * velocity and acceleration (on DELTA_OK only).
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_ESINGULAR for a
- * singular configuration, DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
+ * DELTA_EUNREACHABLE for a pose outside the workspace. */
 int delta_f_forward_joint_ext(const delta_f_coeffs *k,
                               const delta_real th[3], const delta_real thd[3], const delta_real tau[3],
                               const delta_real h_ext[3],
@@ -133,8 +144,9 @@ int delta_f_forward_joint_ext(const delta_f_coeffs *k,
  * th[3]: joint angles below the horizontal (rad).
  * mass[9]: joint-space mass matrix, row-major (kg m^2), written on DELTA_OK
  * only.
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_ESINGULAR for a
- * singular configuration, DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
+ * DELTA_EUNREACHABLE for a pose outside the workspace. */
 int delta_f_mass_joint(const delta_f_coeffs *k,
                        const delta_real th[3],
                        delta_real mass[9]);
@@ -143,8 +155,9 @@ int delta_f_mass_joint(const delta_f_coeffs *k,
  * th[3]: joint angles below the horizontal (rad); thd[3]: joint rates (rad/s).
  * energy[2]: kinetic and potential energy [T, V] (J), written on DELTA_OK
  * only.
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_ESINGULAR for a
- * singular configuration, DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
+ * DELTA_EUNREACHABLE for a pose outside the workspace. */
 int delta_f_energy_joint(const delta_f_coeffs *k,
                          const delta_real th[3], const delta_real thd[3],
                          delta_real energy[2]);
@@ -157,8 +170,9 @@ int delta_f_energy_joint(const delta_f_coeffs *k,
  * thdd[3]: joint accelerations (rad/s^2).
  * Y[51]: regressor, row-major 3 x 17, in the standard parameters' column
  * order, written on DELTA_OK only.
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_ESINGULAR for a
- * singular configuration, DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
+ * DELTA_EUNREACHABLE for a pose outside the workspace. */
 int delta_f_regressor_joint(const delta_f_coeffs *k,
                             const delta_real th[3], const delta_real thd[3], const delta_real thdd[3],
                             delta_real Y[51]);
@@ -172,9 +186,10 @@ int delta_f_regressor_joint(const delta_f_coeffs *k,
  * (rad); thd[3]: joint rates (rad/s); thdd[3]: joint accelerations (rad/s^2).
  * Y[51]: regressor, row-major 3 x 17, in the standard parameters' column
  * order, written on DELTA_OK only.
- * Returns DELTA_OK, DELTA_EINVAL for a non-finite input, DELTA_EINCONSISTENT
- * for a state whose positions and angles violate the constraints,
- * DELTA_ESINGULAR for a singular configuration. */
+ * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
+ * DELTA_INPUT_BOUND, DELTA_EINCONSISTENT for a state whose positions and
+ * angles violate the constraints, DELTA_ESINGULAR for a singular
+ * configuration. */
 int delta_f_regressor_mixed(const delta_f_coeffs *k,
                             const delta_real x[3], const delta_real xd[3], const delta_real xdd[3],
                             const delta_real th[3], const delta_real thd[3], const delta_real thdd[3],

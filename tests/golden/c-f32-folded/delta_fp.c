@@ -4,26 +4,43 @@
 
 #include "delta_fp.h"
 
-/* Whether three values are finite. Evaluated only when a guard fails, to
- * tell a non-finite input from the state the guard names. */
-static bool delta_fp_finite3(const delta_real v[3])
-{
-    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
-}
-
 int delta_fp_prepare(const delta_params *p, delta_fp_coeffs *k)
 {
     int status = DELTA_OK;
     if (!p || !k || !delta_params_valid(p)) {
         status = DELTA_EINVAL;
     } else {
-        k->c[0] = 0.00034526698f * 0.81f;
-        k->c[1] = 0.00011920929f * 0.729f;
-        k->c[2] = 0.00011920929f * 0.81f;
-        k->c[3] = 0.00011920929f * 0.0057713105f;
-        k->c[4] = (-0.00011920929f) * 0.6561f;
-        k->c[5] = 0.00011920929f * 0.3375f;
-        k->c[6] = 0.00011920929f * 0.44523126f;
+        if (!(islessequal(fabsf(p->r_f - 0.25f), 2.5e-7f) &&
+            islessequal(fabsf(p->r_e - 0.1f), 1e-7f) &&
+            islessequal(fabsf(p->l1 - 0.375f), 3.75e-7f) &&
+            islessequal(fabsf(p->l2 - 0.9f), 9e-7f) &&
+            islessequal(fabsf(p->a1 - 0.122f), 1.22e-7f) &&
+            islessequal(fabsf(p->a2 - 0.45f), 4.5e-7f) &&
+            islessequal(fabsf(p->m0 - 0.94f), 9.4e-7f) &&
+            islessequal(fabsf(p->m1 - 1.4f), 1.4e-6f) &&
+            islessequal(fabsf(p->m2 - 0.39f), 3.9e-7f) &&
+            islessequal(fabsf(p->I1 - 0.035f), 3.5e-8f) &&
+            islessequal(fabsf(p->I2 - 0.026325f), 2.6325e-8f) &&
+            islessequal(fabsf(p->I3 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->kr - 1.0f), 1e-6f) &&
+            islessequal(fabsf(p->m_p - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->g - 9.81f), 9.81e-6f) &&
+            islessequal(fabsf(p->fv1 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->fv2 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->fv3 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->fc1 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->fc2 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->fc3 - 0.0f), 0.0f))) {
+            status = DELTA_EINVAL;
+        } else {
+            k->c[0] = 0.00034526698f * 0.81f;
+            k->c[1] = 0.00011920929f * 0.729f;
+            k->c[2] = 0.00011920929f * 0.81f;
+            k->c[3] = 0.00011920929f * 0.0057713105f;
+            k->c[4] = (-0.00011920929f) * 0.6561f;
+            k->c[5] = 0.00011920929f * 0.3375f;
+            k->c[6] = 0.00011920929f * 0.44523126f;
+        }
     }
     return status;
 }
@@ -34,165 +51,151 @@ int delta_fp_tau_mixed(const delta_fp_coeffs *k,
                        delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[0], &t0, &t1);
-        const delta_real t2 = ((xdd[2] * (-0.0365625f)) - 2.3929043f);
-        const delta_real t3 = (xdd[0] * t0);
-        const delta_real t4 = (x[1] * x[1]);
-        const delta_real t5 = (0.81f - t4);
-        const delta_real t6 = (1.0f / t5);
-        const delta_real t7 = ((xd[0] * t0) + (xd[2] * t1));
-        const delta_real t8 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
         delta_real t9;
         delta_real t10;
         delta_sincos(th[1], &t9, &t10);
-        const delta_real t11 = (x[1] + ((-0.12990381f) - (t10 * 0.3247595f)));
         delta_real t12;
         delta_real t13;
         delta_sincos(th[2], &t12, &t13);
-        const delta_real t14 = (x[2] + (t12 * 0.375f));
-        const delta_real t15 = (x[2] + (t9 * 0.375f));
-        const delta_real t16 = (x[1] + (0.12990381f + (t13 * 0.3247595f)));
-        const delta_real t17 = ((t11 * t14) - (t15 * t16));
-        const delta_real t18 = (x[0] + (0.075f + (t13 * 0.1875f)));
-        const delta_real t19 = (x[0] + (0.075f + (t10 * 0.1875f)));
-        const delta_real t20 = ((t15 * t18) - (t19 * t14));
+        const delta_real t4 = (x[1] * x[1]);
+        const delta_real t8 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
         const delta_real t21 = (x[2] + (t0 * 0.375f));
-        const delta_real t22 = ((t19 * t16) - (t11 * t18));
-        const delta_real t23 = (((t8 * t17) + (x[1] * t20)) + (t21 * t22));
-        const delta_real t24 = (1.0f / t23);
-        const delta_real t25 = (xdd[0] * 0.1053f);
-        const delta_real t26 = (thd[2] * thd[2]);
-        const delta_real t27 = ((thdd[2] * t12) + (t13 * t26));
-        const delta_real t28 = (x[0] * 0.8660254f);
-        const delta_real t29 = (x[1] * 0.5f);
-        const delta_real t30 = (t28 - t29);
-        const delta_real t31 = (0.81f - (t30 * t30));
-        const delta_real t32 = (1.0f / t31);
-        const delta_real t33 = (thd[2] * t12);
-        const delta_real t34 = (xd[0] - (t33 * 0.1875f));
-        const delta_real t35 = (xd[0] * 0.8660254f);
-        const delta_real t36 = (xd[1] * 0.5f);
-        const delta_real t37 = (t35 - t36);
-        const delta_real t38 = (t30 * t37);
-        const delta_real t39 = (2.0f * (t32 * t38));
-        const delta_real t40 = (t32 * t39);
-        const delta_real t41 = (0.05265f * t40);
-        const delta_real t42 = (t37 * t41);
-        const delta_real t43 = (0.05265f * t39);
-        const delta_real t44 = (xdd[0] * 0.8660254f);
-        const delta_real t45 = (xdd[1] * 0.5f);
-        const delta_real t46 = (t42 + (t30 * ((t40 * t43) + (t32 * (0.05265f * (2.0f * ((t38 * t40) + (t32 * ((t37 * t37) + (t30 * (t44 - t45)))))))))));
-        const delta_real t47 = (xd[1] - (t33 * 0.3247595f));
-        const delta_real t48 = (xd[2] + (0.375f * (thd[2] * t13)));
-        const delta_real t49 = ((2.0f * t30) * ((t32 * t32) * ((0.05265f * (((t34 * t34) + (t47 * t47)) + (t48 * t48))) - (t38 * t43))));
-        const delta_real t50 = (thdd[1] * t9);
-        const delta_real t51 = (thd[1] * thd[1]);
-        const delta_real t52 = (t10 * t51);
-        const delta_real t53 = (t50 + t52);
-        const delta_real t54 = ((-t28) - t29);
-        const delta_real t55 = (0.81f - (t54 * t54));
-        const delta_real t56 = (1.0f / t55);
-        const delta_real t57 = (thd[1] * t9);
-        const delta_real t58 = (xd[0] - (t57 * 0.1875f));
-        const delta_real t59 = ((-t35) - t36);
-        const delta_real t60 = (t54 * t59);
-        const delta_real t61 = (2.0f * (t56 * t60));
-        const delta_real t62 = (t56 * t61);
-        const delta_real t63 = (0.05265f * t62);
-        const delta_real t64 = (t59 * t63);
-        const delta_real t65 = (0.05265f * t61);
-        const delta_real t66 = (t64 + (t54 * ((t62 * t65) + (t56 * (0.05265f * (2.0f * ((t60 * t62) + (t56 * ((t59 * t59) - (t54 * (t44 + t45)))))))))));
-        const delta_real t67 = (xd[1] + (t57 * 0.3247595f));
-        const delta_real t68 = (xd[2] + (0.375f * (thd[1] * t10)));
-        const delta_real t69 = (t64 - ((t54 * 2.0f) * ((t56 * t56) * ((0.05265f * (((t58 * t58) + (t67 * t67)) + (t68 * t68))) - (t60 * t65)))));
-        const delta_real t70 = (thd[0] * thd[0]);
-        const delta_real t71 = ((thdd[0] * t0) + (t1 * t70));
-        const delta_real t72 = ((((((t25 - (t27 * 0.01974375f)) * t32) + ((t34 * 2.0f) * t41)) - (0.8660254f * t46)) - (0.8660254f * (t49 - t42))) + ((((((t25 - (0.01974375f * t53)) * t56) + ((t58 * 2.0f) * t63)) + (0.8660254f * t66)) - (0.8660254f * t69)) + ((((0.01828125f * (t50 + (t27 + t52))) + (xdd[0] * 1.2325f)) + ((-0.0365625f) * t71)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[0] * 0.2106f) + ((thd[0] * t0) * 0.078975f))))) + (t25 + (t71 * 0.0394875f)))))));
-        const delta_real t73 = (xdd[1] * 0.1053f);
-        const delta_real t74 = ((((((t73 - (t27 * 0.034197178f)) * t32) + ((t47 * 2.0f) * t41)) + (0.5f * t46)) - (0.5f * (t42 - t49))) + ((((((t73 + (t53 * 0.034197178f)) * t56) + ((t67 * 2.0f) * t63)) + (0.5f * t66)) - (0.5f * t69)) + (((0.031664055f * ((t27 - t52) - t50)) + (xdd[1] * 1.2325f)) + (t6 * (t73 + (x[1] * (t6 * (((x[1] * ((-t73) - ((t6 * (x[1] * (xd[1] * xd[1]))) * 0.2106f))) - (0.1053f * ((xd[0] * xd[0]) + (xd[2] * xd[2])))) - (thd[0] * ((thd[0] * 0.014807813f) + (0.078975f * t7)))))))))));
-        const delta_real t75 = (xdd[2] * 0.1053f);
-        const delta_real t76 = ((t12 * t26) - (thdd[2] * t13));
-        const delta_real t77 = (t9 * t51);
-        const delta_real t78 = (thdd[1] * t10);
-        const delta_real t79 = (t0 * t70);
-        const delta_real t80 = (thdd[0] * t1);
-        const delta_real t81 = ((((t75 - (t76 * 0.0394875f)) * t32) + ((t48 * 2.0f) * t41)) + ((((t75 - (0.0394875f * (t77 - t78))) * t56) + ((t68 * 2.0f) * t63)) + (((14.96025f + (0.0365625f * ((((t76 + t77) - t78) + t79) - t80))) + (xdd[2] * 1.2325f)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[2] * 0.2106f) + ((thd[0] * t1) * 0.078975f))))) + (t75 - (0.0394875f * (t79 - t80))))))));
-        const delta_real t82 = (xdd[0] * 0.01828125f);
-        const delta_real t83 = (xd[2] * t10);
-        const delta_real t84 = (thd[1] * 0.012823942f);
-        const delta_real t85 = (t83 * 0.034197178f);
-        const delta_real t86 = (xd[1] * t9);
-        const delta_real t87 = (xdd[1] * 0.034197178f);
-        const delta_real t88 = (xdd[0] * 0.01974375f);
-        const delta_real t89 = (x[1] * 0.3247595f);
-        const delta_real t90 = (x[0] * 0.1875f);
-        const delta_real t91 = (xd[2] * t13);
-        const delta_real t92 = (thd[2] * (-0.012823942f));
-        const delta_real t93 = (0.034197178f * t91);
-        const delta_real t94 = (xd[1] * t12);
-        const delta_real tau1 = (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + ((((t1 * t2) + (((-0.0365625f) * t3) + (thdd[0] * 0.06954854f))) + (t6 * ((xd[1] * (x[1] * (t6 * ((thd[0] * 0.029615626f) + (t7 * 0.078975f))))) + ((0.0394875f * (t3 + (xdd[2] * t1))) + (thdd[0] * 0.014807813f))))) - (((t0 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t1))) * (t24 * (((t72 * t17) + (t74 * t20)) + (t81 * t22))))));
-        const delta_real tau2 = (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + ((((t9 * (t82 + (xdd[1] * (-0.031664055f)))) + ((t10 * t2) + (thdd[1] * 0.06954854f))) + (t56 * ((t56 * ((xd[0] * ((x[0] * (((t83 * 0.05923125f) + (thd[1] * 0.02221172f)) + (t9 * ((xd[0] * (-0.029615626f)) + (xd[1] * 0.034197178f))))) + (x[1] * ((t84 + t85) + (t9 * ((xd[0] * (-0.017098589f)) + (xd[1] * 0.01974375f))))))) + (xd[1] * ((x[1] * (((thd[1] * 0.0074039064f) + (0.017098589f * t86)) + (t83 * 0.01974375f))) + (x[0] * ((t84 + (0.029615626f * t86)) + t85)))))) + ((t9 * (t87 - t88)) + ((0.0394875f * (xdd[2] * t10)) + (thdd[1] * 0.014807813f)))))) - (((t9 * ((t89 - 0.05625f) - t90)) + (0.375f * (x[2] * t10))) * (t24 * (((t72 * ((t21 * t16) - (x[1] * t14))) + (t74 * ((t8 * t14) - (t21 * t18)))) + (t81 * ((x[1] * t18) - (t8 * t16))))))));
-        const delta_real tau3 = (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + ((((t12 * (t82 + (xdd[1] * 0.031664055f))) + ((t13 * t2) + (thdd[2] * 0.06954854f))) + (t32 * ((t32 * ((xd[0] * ((x[0] * (((0.05923125f * t91) + (thd[2] * 0.02221172f)) + (t12 * ((xd[0] * (-0.029615626f)) + (xd[1] * (-0.034197178f)))))) + (x[1] * ((t92 - t93) + (t12 * ((xd[0] * 0.017098589f) + (xd[1] * 0.01974375f))))))) + (xd[1] * ((x[1] * (((thd[2] * 0.0074039064f) + ((-0.017098589f) * t94)) + (0.01974375f * t91))) + (x[0] * ((t92 + (0.029615626f * t94)) - t93)))))) + (((0.0394875f * (xdd[2] * t13)) + (thdd[2] * 0.014807813f)) - (t12 * (t88 + t87)))))) - (((t12 * (((-0.05625f) - t89) - t90)) + (0.375f * (x[2] * t13))) * (t24 * (((t72 * ((x[1] * t15) - (t21 * t11))) + (t74 * ((t21 * t19) - (t8 * t15)))) + (t81 * ((t8 * t11) - (x[1] * t19))))))));
         const delta_real f1 = (((t4 + (t8 * t8)) + (t21 * t21)) - 0.81f);
-        const delta_real f2 = ((((t19 * t19) + (t11 * t11)) + (t15 * t15)) - 0.81f);
-        const delta_real f3 = ((((t18 * t18) + (t16 * t16)) + (t14 * t14)) - 0.81f);
-        const delta_real det_phi_x = t23;
-        const delta_real passive1 = t5;
-        const delta_real passive2 = t55;
-        const delta_real passive3 = t31;
         if (!(fabsf(f1) <= k->c[0])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f2) <= k->c[0])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f3) <= k->c[0])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[2])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[2])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[2])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
+            const delta_real t19 = (x[0] + (0.075f + (t10 * 0.1875f)));
+            const delta_real t11 = (x[1] + ((-0.12990381f) - (t10 * 0.3247595f)));
+            const delta_real t15 = (x[2] + (t9 * 0.375f));
+            const delta_real f2 = ((((t19 * t19) + (t11 * t11)) + (t15 * t15)) - 0.81f);
+            if (!(fabsf(f2) <= k->c[0])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t18 = (x[0] + (0.075f + (t13 * 0.1875f)));
+                const delta_real t16 = (x[1] + (0.12990381f + (t13 * 0.3247595f)));
+                const delta_real t14 = (x[2] + (t12 * 0.375f));
+                const delta_real f3 = ((((t18 * t18) + (t16 * t16)) + (t14 * t14)) - 0.81f);
+                if (!(fabsf(f3) <= k->c[0])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t17 = ((t11 * t14) - (t15 * t16));
+                    const delta_real t20 = ((t15 * t18) - (t19 * t14));
+                    const delta_real t22 = ((t19 * t16) - (t11 * t18));
+                    const delta_real t23 = (((t8 * t17) + (x[1] * t20)) + (t21 * t22));
+                    const delta_real det_phi_x = t23;
+                    if (!(fabsf(det_phi_x) > k->c[1])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t5 = (0.81f - t4);
+                        const delta_real passive1 = t5;
+                        if (!(passive1 > k->c[2])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t28 = (x[0] * 0.8660254f);
+                            const delta_real t29 = (x[1] * 0.5f);
+                            const delta_real t54 = ((-t28) - t29);
+                            const delta_real t55 = (0.81f - (t54 * t54));
+                            const delta_real passive2 = t55;
+                            if (!(passive2 > k->c[2])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t30 = (t28 - t29);
+                                const delta_real t31 = (0.81f - (t30 * t30));
+                                const delta_real passive3 = t31;
+                                if (!(passive3 > k->c[2])) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t2 = ((xdd[2] * (-0.0365625f)) - 2.3929043f);
+                                    const delta_real t3 = (xdd[0] * t0);
+                                    const delta_real t6 = (1.0f / t5);
+                                    const delta_real t7 = ((xd[0] * t0) + (xd[2] * t1));
+                                    const delta_real t24 = (1.0f / t23);
+                                    const delta_real t25 = (xdd[0] * 0.1053f);
+                                    const delta_real t26 = (thd[2] * thd[2]);
+                                    const delta_real t27 = ((thdd[2] * t12) + (t13 * t26));
+                                    const delta_real t32 = (1.0f / t31);
+                                    const delta_real t33 = (thd[2] * t12);
+                                    const delta_real t34 = (xd[0] - (t33 * 0.1875f));
+                                    const delta_real t35 = (xd[0] * 0.8660254f);
+                                    const delta_real t36 = (xd[1] * 0.5f);
+                                    const delta_real t37 = (t35 - t36);
+                                    const delta_real t38 = (t30 * t37);
+                                    const delta_real t39 = (2.0f * (t32 * t38));
+                                    const delta_real t40 = (t32 * t39);
+                                    const delta_real t41 = (0.05265f * t40);
+                                    const delta_real t42 = (t37 * t41);
+                                    const delta_real t43 = (0.05265f * t39);
+                                    const delta_real t44 = (xdd[0] * 0.8660254f);
+                                    const delta_real t45 = (xdd[1] * 0.5f);
+                                    const delta_real t46 = (t42 + (t30 * ((t40 * t43) + (t32 * (0.05265f * (2.0f * ((t38 * t40) + (t32 * ((t37 * t37) + (t30 * (t44 - t45)))))))))));
+                                    const delta_real t47 = (xd[1] - (t33 * 0.3247595f));
+                                    const delta_real t48 = (xd[2] + (0.375f * (thd[2] * t13)));
+                                    const delta_real t49 = ((2.0f * t30) * ((t32 * t32) * ((0.05265f * (((t34 * t34) + (t47 * t47)) + (t48 * t48))) - (t38 * t43))));
+                                    const delta_real t50 = (thdd[1] * t9);
+                                    const delta_real t51 = (thd[1] * thd[1]);
+                                    const delta_real t52 = (t10 * t51);
+                                    const delta_real t53 = (t50 + t52);
+                                    const delta_real t56 = (1.0f / t55);
+                                    const delta_real t57 = (thd[1] * t9);
+                                    const delta_real t58 = (xd[0] - (t57 * 0.1875f));
+                                    const delta_real t59 = ((-t35) - t36);
+                                    const delta_real t60 = (t54 * t59);
+                                    const delta_real t61 = (2.0f * (t56 * t60));
+                                    const delta_real t62 = (t56 * t61);
+                                    const delta_real t63 = (0.05265f * t62);
+                                    const delta_real t64 = (t59 * t63);
+                                    const delta_real t65 = (0.05265f * t61);
+                                    const delta_real t66 = (t64 + (t54 * ((t62 * t65) + (t56 * (0.05265f * (2.0f * ((t60 * t62) + (t56 * ((t59 * t59) - (t54 * (t44 + t45)))))))))));
+                                    const delta_real t67 = (xd[1] + (t57 * 0.3247595f));
+                                    const delta_real t68 = (xd[2] + (0.375f * (thd[1] * t10)));
+                                    const delta_real t69 = (t64 - ((t54 * 2.0f) * ((t56 * t56) * ((0.05265f * (((t58 * t58) + (t67 * t67)) + (t68 * t68))) - (t60 * t65)))));
+                                    const delta_real t70 = (thd[0] * thd[0]);
+                                    const delta_real t71 = ((thdd[0] * t0) + (t1 * t70));
+                                    const delta_real t72 = ((((((t25 - (t27 * 0.01974375f)) * t32) + ((t34 * 2.0f) * t41)) - (0.8660254f * t46)) - (0.8660254f * (t49 - t42))) + ((((((t25 - (0.01974375f * t53)) * t56) + ((t58 * 2.0f) * t63)) + (0.8660254f * t66)) - (0.8660254f * t69)) + ((((0.01828125f * (t50 + (t27 + t52))) + (xdd[0] * 1.2325f)) + ((-0.0365625f) * t71)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[0] * 0.2106f) + ((thd[0] * t0) * 0.078975f))))) + (t25 + (t71 * 0.0394875f)))))));
+                                    const delta_real t73 = (xdd[1] * 0.1053f);
+                                    const delta_real t74 = ((((((t73 - (t27 * 0.034197178f)) * t32) + ((t47 * 2.0f) * t41)) + (0.5f * t46)) - (0.5f * (t42 - t49))) + ((((((t73 + (t53 * 0.034197178f)) * t56) + ((t67 * 2.0f) * t63)) + (0.5f * t66)) - (0.5f * t69)) + (((0.031664055f * ((t27 - t52) - t50)) + (xdd[1] * 1.2325f)) + (t6 * (t73 + (x[1] * (t6 * (((x[1] * ((-t73) - ((t6 * (x[1] * (xd[1] * xd[1]))) * 0.2106f))) - (0.1053f * ((xd[0] * xd[0]) + (xd[2] * xd[2])))) - (thd[0] * ((thd[0] * 0.014807813f) + (0.078975f * t7)))))))))));
+                                    const delta_real t75 = (xdd[2] * 0.1053f);
+                                    const delta_real t76 = ((t12 * t26) - (thdd[2] * t13));
+                                    const delta_real t77 = (t9 * t51);
+                                    const delta_real t78 = (thdd[1] * t10);
+                                    const delta_real t79 = (t0 * t70);
+                                    const delta_real t80 = (thdd[0] * t1);
+                                    const delta_real t81 = ((((t75 - (t76 * 0.0394875f)) * t32) + ((t48 * 2.0f) * t41)) + ((((t75 - (0.0394875f * (t77 - t78))) * t56) + ((t68 * 2.0f) * t63)) + (((14.96025f + (0.0365625f * ((((t76 + t77) - t78) + t79) - t80))) + (xdd[2] * 1.2325f)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[2] * 0.2106f) + ((thd[0] * t1) * 0.078975f))))) + (t75 - (0.0394875f * (t79 - t80))))))));
+                                    const delta_real t82 = (xdd[0] * 0.01828125f);
+                                    const delta_real t83 = (xd[2] * t10);
+                                    const delta_real t84 = (thd[1] * 0.012823942f);
+                                    const delta_real t85 = (t83 * 0.034197178f);
+                                    const delta_real t86 = (xd[1] * t9);
+                                    const delta_real t87 = (xdd[1] * 0.034197178f);
+                                    const delta_real t88 = (xdd[0] * 0.01974375f);
+                                    const delta_real t89 = (x[1] * 0.3247595f);
+                                    const delta_real t90 = (x[0] * 0.1875f);
+                                    const delta_real t91 = (xd[2] * t13);
+                                    const delta_real t92 = (thd[2] * (-0.012823942f));
+                                    const delta_real t93 = (0.034197178f * t91);
+                                    const delta_real t94 = (xd[1] * t12);
+                                    const delta_real tau1 = (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + ((((t1 * t2) + (((-0.0365625f) * t3) + (thdd[0] * 0.06954854f))) + (t6 * ((xd[1] * (x[1] * (t6 * ((thd[0] * 0.029615626f) + (t7 * 0.078975f))))) + ((0.0394875f * (t3 + (xdd[2] * t1))) + (thdd[0] * 0.014807813f))))) - (((t0 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t1))) * (t24 * (((t72 * t17) + (t74 * t20)) + (t81 * t22))))));
+                                    const delta_real tau2 = (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + ((((t9 * (t82 + (xdd[1] * (-0.031664055f)))) + ((t10 * t2) + (thdd[1] * 0.06954854f))) + (t56 * ((t56 * ((xd[0] * ((x[0] * (((t83 * 0.05923125f) + (thd[1] * 0.02221172f)) + (t9 * ((xd[0] * (-0.029615626f)) + (xd[1] * 0.034197178f))))) + (x[1] * ((t84 + t85) + (t9 * ((xd[0] * (-0.017098589f)) + (xd[1] * 0.01974375f))))))) + (xd[1] * ((x[1] * (((thd[1] * 0.0074039064f) + (0.017098589f * t86)) + (t83 * 0.01974375f))) + (x[0] * ((t84 + (0.029615626f * t86)) + t85)))))) + ((t9 * (t87 - t88)) + ((0.0394875f * (xdd[2] * t10)) + (thdd[1] * 0.014807813f)))))) - (((t9 * ((t89 - 0.05625f) - t90)) + (0.375f * (x[2] * t10))) * (t24 * (((t72 * ((t21 * t16) - (x[1] * t14))) + (t74 * ((t8 * t14) - (t21 * t18)))) + (t81 * ((x[1] * t18) - (t8 * t16))))))));
+                                    const delta_real tau3 = (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + ((((t12 * (t82 + (xdd[1] * 0.031664055f))) + ((t13 * t2) + (thdd[2] * 0.06954854f))) + (t32 * ((t32 * ((xd[0] * ((x[0] * (((0.05923125f * t91) + (thd[2] * 0.02221172f)) + (t12 * ((xd[0] * (-0.029615626f)) + (xd[1] * (-0.034197178f)))))) + (x[1] * ((t92 - t93) + (t12 * ((xd[0] * 0.017098589f) + (xd[1] * 0.01974375f))))))) + (xd[1] * ((x[1] * (((thd[2] * 0.0074039064f) + ((-0.017098589f) * t94)) + (0.01974375f * t91))) + (x[0] * ((t92 + (0.029615626f * t94)) - t93)))))) + (((0.0394875f * (xdd[2] * t13)) + (thdd[2] * 0.014807813f)) - (t12 * (t88 + t87)))))) - (((t12 * (((-0.05625f) - t89) - t90)) + (0.375f * (x[2] * t13))) * (t24 * (((t72 * ((x[1] * t15) - (t21 * t11))) + (t74 * ((t21 * t19) - (t8 * t15)))) + (t81 * ((t8 * t11) - (x[1] * t19))))))));
+                                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                        status = DELTA_EINVAL;
+                                    } else {
+                                        tau[0] = tau1;
+                                        tau[1] = tau2;
+                                        tau[2] = tau3;
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -205,165 +208,151 @@ int delta_fp_tau_mixed_ext(const delta_fp_coeffs *k,
                            delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !h_ext || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[0], &t0, &t1);
-        const delta_real t2 = ((xdd[2] * (-0.0365625f)) - 2.3929043f);
-        const delta_real t3 = (xdd[0] * t0);
-        const delta_real t4 = (x[1] * x[1]);
-        const delta_real t5 = (0.81f - t4);
-        const delta_real t6 = (1.0f / t5);
-        const delta_real t7 = ((xd[0] * t0) + (xd[2] * t1));
-        const delta_real t8 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
         delta_real t9;
         delta_real t10;
         delta_sincos(th[1], &t9, &t10);
-        const delta_real t11 = (x[1] + ((-0.12990381f) - (t10 * 0.3247595f)));
         delta_real t12;
         delta_real t13;
         delta_sincos(th[2], &t12, &t13);
-        const delta_real t14 = (x[2] + (t12 * 0.375f));
-        const delta_real t15 = (x[2] + (t9 * 0.375f));
-        const delta_real t16 = (x[1] + (0.12990381f + (t13 * 0.3247595f)));
-        const delta_real t17 = ((t11 * t14) - (t15 * t16));
-        const delta_real t18 = (x[0] + (0.075f + (t13 * 0.1875f)));
-        const delta_real t19 = (x[0] + (0.075f + (t10 * 0.1875f)));
-        const delta_real t20 = ((t15 * t18) - (t19 * t14));
+        const delta_real t4 = (x[1] * x[1]);
+        const delta_real t8 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
         const delta_real t21 = (x[2] + (t0 * 0.375f));
-        const delta_real t22 = ((t19 * t16) - (t11 * t18));
-        const delta_real t23 = (((t8 * t17) + (x[1] * t20)) + (t21 * t22));
-        const delta_real t24 = (1.0f / t23);
-        const delta_real t25 = (xdd[0] * 0.1053f);
-        const delta_real t26 = (thd[2] * thd[2]);
-        const delta_real t27 = ((thdd[2] * t12) + (t13 * t26));
-        const delta_real t28 = (x[0] * 0.8660254f);
-        const delta_real t29 = (x[1] * 0.5f);
-        const delta_real t30 = (t28 - t29);
-        const delta_real t31 = (0.81f - (t30 * t30));
-        const delta_real t32 = (1.0f / t31);
-        const delta_real t33 = (thd[2] * t12);
-        const delta_real t34 = (xd[0] - (t33 * 0.1875f));
-        const delta_real t35 = (xd[0] * 0.8660254f);
-        const delta_real t36 = (xd[1] * 0.5f);
-        const delta_real t37 = (t35 - t36);
-        const delta_real t38 = (t30 * t37);
-        const delta_real t39 = (2.0f * (t32 * t38));
-        const delta_real t40 = (t32 * t39);
-        const delta_real t41 = (0.05265f * t40);
-        const delta_real t42 = (t37 * t41);
-        const delta_real t43 = (0.05265f * t39);
-        const delta_real t44 = (xdd[0] * 0.8660254f);
-        const delta_real t45 = (xdd[1] * 0.5f);
-        const delta_real t46 = (t42 + (t30 * ((t40 * t43) + (t32 * (0.05265f * (2.0f * ((t38 * t40) + (t32 * ((t37 * t37) + (t30 * (t44 - t45)))))))))));
-        const delta_real t47 = (xd[1] - (t33 * 0.3247595f));
-        const delta_real t48 = (xd[2] + (0.375f * (thd[2] * t13)));
-        const delta_real t49 = ((2.0f * t30) * ((t32 * t32) * ((0.05265f * (((t34 * t34) + (t47 * t47)) + (t48 * t48))) - (t38 * t43))));
-        const delta_real t50 = (thdd[1] * t9);
-        const delta_real t51 = (thd[1] * thd[1]);
-        const delta_real t52 = (t10 * t51);
-        const delta_real t53 = (t50 + t52);
-        const delta_real t54 = ((-t28) - t29);
-        const delta_real t55 = (0.81f - (t54 * t54));
-        const delta_real t56 = (1.0f / t55);
-        const delta_real t57 = (thd[1] * t9);
-        const delta_real t58 = (xd[0] - (t57 * 0.1875f));
-        const delta_real t59 = ((-t35) - t36);
-        const delta_real t60 = (t54 * t59);
-        const delta_real t61 = (2.0f * (t56 * t60));
-        const delta_real t62 = (t56 * t61);
-        const delta_real t63 = (0.05265f * t62);
-        const delta_real t64 = (t59 * t63);
-        const delta_real t65 = (0.05265f * t61);
-        const delta_real t66 = (t64 + (t54 * ((t62 * t65) + (t56 * (0.05265f * (2.0f * ((t60 * t62) + (t56 * ((t59 * t59) - (t54 * (t44 + t45)))))))))));
-        const delta_real t67 = (xd[1] + (t57 * 0.3247595f));
-        const delta_real t68 = (xd[2] + (0.375f * (thd[1] * t10)));
-        const delta_real t69 = (t64 - ((t54 * 2.0f) * ((t56 * t56) * ((0.05265f * (((t58 * t58) + (t67 * t67)) + (t68 * t68))) - (t60 * t65)))));
-        const delta_real t70 = (thd[0] * thd[0]);
-        const delta_real t71 = ((thdd[0] * t0) + (t1 * t70));
-        const delta_real t72 = (((((((t25 - (t27 * 0.01974375f)) * t32) + ((t34 * 2.0f) * t41)) - (0.8660254f * t46)) - (0.8660254f * (t49 - t42))) + ((((((t25 - (0.01974375f * t53)) * t56) + ((t58 * 2.0f) * t63)) + (0.8660254f * t66)) - (0.8660254f * t69)) + ((((0.01828125f * (t50 + (t27 + t52))) + (xdd[0] * 1.2325f)) + ((-0.0365625f) * t71)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[0] * 0.2106f) + ((thd[0] * t0) * 0.078975f))))) + (t25 + (t71 * 0.0394875f))))))) - h_ext[0]);
-        const delta_real t73 = (xdd[1] * 0.1053f);
-        const delta_real t74 = (((((((t73 - (t27 * 0.034197178f)) * t32) + ((t47 * 2.0f) * t41)) + (0.5f * t46)) - (0.5f * (t42 - t49))) + ((((((t73 + (t53 * 0.034197178f)) * t56) + ((t67 * 2.0f) * t63)) + (0.5f * t66)) - (0.5f * t69)) + (((0.031664055f * ((t27 - t52) - t50)) + (xdd[1] * 1.2325f)) + (t6 * (t73 + (x[1] * (t6 * (((x[1] * ((-t73) - ((t6 * (x[1] * (xd[1] * xd[1]))) * 0.2106f))) - (0.1053f * ((xd[0] * xd[0]) + (xd[2] * xd[2])))) - (thd[0] * ((thd[0] * 0.014807813f) + (0.078975f * t7))))))))))) - h_ext[1]);
-        const delta_real t75 = (xdd[2] * 0.1053f);
-        const delta_real t76 = ((t12 * t26) - (thdd[2] * t13));
-        const delta_real t77 = (t9 * t51);
-        const delta_real t78 = (thdd[1] * t10);
-        const delta_real t79 = (t0 * t70);
-        const delta_real t80 = (thdd[0] * t1);
-        const delta_real t81 = (((((t75 - (t76 * 0.0394875f)) * t32) + ((t48 * 2.0f) * t41)) + ((((t75 - (0.0394875f * (t77 - t78))) * t56) + ((t68 * 2.0f) * t63)) + (((14.96025f + (0.0365625f * ((((t76 + t77) - t78) + t79) - t80))) + (xdd[2] * 1.2325f)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[2] * 0.2106f) + ((thd[0] * t1) * 0.078975f))))) + (t75 - (0.0394875f * (t79 - t80)))))))) - h_ext[2]);
-        const delta_real t82 = (xdd[0] * 0.01828125f);
-        const delta_real t83 = (xd[2] * t10);
-        const delta_real t84 = (thd[1] * 0.012823942f);
-        const delta_real t85 = (t83 * 0.034197178f);
-        const delta_real t86 = (xd[1] * t9);
-        const delta_real t87 = (xdd[1] * 0.034197178f);
-        const delta_real t88 = (xdd[0] * 0.01974375f);
-        const delta_real t89 = (x[1] * 0.3247595f);
-        const delta_real t90 = (x[0] * 0.1875f);
-        const delta_real t91 = (xd[2] * t13);
-        const delta_real t92 = (thd[2] * (-0.012823942f));
-        const delta_real t93 = (0.034197178f * t91);
-        const delta_real t94 = (xd[1] * t12);
-        const delta_real tau1 = (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + ((((t1 * t2) + (((-0.0365625f) * t3) + (thdd[0] * 0.06954854f))) + (t6 * ((xd[1] * (x[1] * (t6 * ((thd[0] * 0.029615626f) + (t7 * 0.078975f))))) + ((0.0394875f * (t3 + (xdd[2] * t1))) + (thdd[0] * 0.014807813f))))) - (((t0 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t1))) * (t24 * (((t17 * t72) + (t20 * t74)) + (t22 * t81))))));
-        const delta_real tau2 = (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + ((((t9 * (t82 + (xdd[1] * (-0.031664055f)))) + ((t10 * t2) + (thdd[1] * 0.06954854f))) + (t56 * ((t56 * ((xd[0] * ((x[0] * (((t83 * 0.05923125f) + (thd[1] * 0.02221172f)) + (t9 * ((xd[0] * (-0.029615626f)) + (xd[1] * 0.034197178f))))) + (x[1] * ((t84 + t85) + (t9 * ((xd[0] * (-0.017098589f)) + (xd[1] * 0.01974375f))))))) + (xd[1] * ((x[1] * (((thd[1] * 0.0074039064f) + (0.017098589f * t86)) + (t83 * 0.01974375f))) + (x[0] * ((t84 + (0.029615626f * t86)) + t85)))))) + ((t9 * (t87 - t88)) + ((0.0394875f * (xdd[2] * t10)) + (thdd[1] * 0.014807813f)))))) - (((t9 * ((t89 - 0.05625f) - t90)) + (0.375f * (x[2] * t10))) * (t24 * (((((t21 * t16) - (x[1] * t14)) * t72) + (((t8 * t14) - (t21 * t18)) * t74)) + (((x[1] * t18) - (t8 * t16)) * t81))))));
-        const delta_real tau3 = (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + ((((t12 * (t82 + (xdd[1] * 0.031664055f))) + ((t13 * t2) + (thdd[2] * 0.06954854f))) + (t32 * ((t32 * ((xd[0] * ((x[0] * (((0.05923125f * t91) + (thd[2] * 0.02221172f)) + (t12 * ((xd[0] * (-0.029615626f)) + (xd[1] * (-0.034197178f)))))) + (x[1] * ((t92 - t93) + (t12 * ((xd[0] * 0.017098589f) + (xd[1] * 0.01974375f))))))) + (xd[1] * ((x[1] * (((thd[2] * 0.0074039064f) + ((-0.017098589f) * t94)) + (0.01974375f * t91))) + (x[0] * ((t92 + (0.029615626f * t94)) - t93)))))) + (((0.0394875f * (xdd[2] * t13)) + (thdd[2] * 0.014807813f)) - (t12 * (t88 + t87)))))) - (((t12 * (((-0.05625f) - t89) - t90)) + (0.375f * (x[2] * t13))) * (t24 * (((((x[1] * t15) - (t21 * t11)) * t72) + (((t21 * t19) - (t8 * t15)) * t74)) + (((t8 * t11) - (x[1] * t19)) * t81))))));
         const delta_real f1 = (((t4 + (t8 * t8)) + (t21 * t21)) - 0.81f);
-        const delta_real f2 = ((((t19 * t19) + (t11 * t11)) + (t15 * t15)) - 0.81f);
-        const delta_real f3 = ((((t18 * t18) + (t16 * t16)) + (t14 * t14)) - 0.81f);
-        const delta_real det_phi_x = t23;
-        const delta_real passive1 = t5;
-        const delta_real passive2 = t55;
-        const delta_real passive3 = t31;
         if (!(fabsf(f1) <= k->c[0])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f2) <= k->c[0])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f3) <= k->c[0])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[2])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[2])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[2])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
+            const delta_real t19 = (x[0] + (0.075f + (t10 * 0.1875f)));
+            const delta_real t11 = (x[1] + ((-0.12990381f) - (t10 * 0.3247595f)));
+            const delta_real t15 = (x[2] + (t9 * 0.375f));
+            const delta_real f2 = ((((t19 * t19) + (t11 * t11)) + (t15 * t15)) - 0.81f);
+            if (!(fabsf(f2) <= k->c[0])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t18 = (x[0] + (0.075f + (t13 * 0.1875f)));
+                const delta_real t16 = (x[1] + (0.12990381f + (t13 * 0.3247595f)));
+                const delta_real t14 = (x[2] + (t12 * 0.375f));
+                const delta_real f3 = ((((t18 * t18) + (t16 * t16)) + (t14 * t14)) - 0.81f);
+                if (!(fabsf(f3) <= k->c[0])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t17 = ((t11 * t14) - (t15 * t16));
+                    const delta_real t20 = ((t15 * t18) - (t19 * t14));
+                    const delta_real t22 = ((t19 * t16) - (t11 * t18));
+                    const delta_real t23 = (((t8 * t17) + (x[1] * t20)) + (t21 * t22));
+                    const delta_real det_phi_x = t23;
+                    if (!(fabsf(det_phi_x) > k->c[1])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t5 = (0.81f - t4);
+                        const delta_real passive1 = t5;
+                        if (!(passive1 > k->c[2])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t28 = (x[0] * 0.8660254f);
+                            const delta_real t29 = (x[1] * 0.5f);
+                            const delta_real t54 = ((-t28) - t29);
+                            const delta_real t55 = (0.81f - (t54 * t54));
+                            const delta_real passive2 = t55;
+                            if (!(passive2 > k->c[2])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t30 = (t28 - t29);
+                                const delta_real t31 = (0.81f - (t30 * t30));
+                                const delta_real passive3 = t31;
+                                if (!(passive3 > k->c[2])) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t2 = ((xdd[2] * (-0.0365625f)) - 2.3929043f);
+                                    const delta_real t3 = (xdd[0] * t0);
+                                    const delta_real t6 = (1.0f / t5);
+                                    const delta_real t7 = ((xd[0] * t0) + (xd[2] * t1));
+                                    const delta_real t24 = (1.0f / t23);
+                                    const delta_real t25 = (xdd[0] * 0.1053f);
+                                    const delta_real t26 = (thd[2] * thd[2]);
+                                    const delta_real t27 = ((thdd[2] * t12) + (t13 * t26));
+                                    const delta_real t32 = (1.0f / t31);
+                                    const delta_real t33 = (thd[2] * t12);
+                                    const delta_real t34 = (xd[0] - (t33 * 0.1875f));
+                                    const delta_real t35 = (xd[0] * 0.8660254f);
+                                    const delta_real t36 = (xd[1] * 0.5f);
+                                    const delta_real t37 = (t35 - t36);
+                                    const delta_real t38 = (t30 * t37);
+                                    const delta_real t39 = (2.0f * (t32 * t38));
+                                    const delta_real t40 = (t32 * t39);
+                                    const delta_real t41 = (0.05265f * t40);
+                                    const delta_real t42 = (t37 * t41);
+                                    const delta_real t43 = (0.05265f * t39);
+                                    const delta_real t44 = (xdd[0] * 0.8660254f);
+                                    const delta_real t45 = (xdd[1] * 0.5f);
+                                    const delta_real t46 = (t42 + (t30 * ((t40 * t43) + (t32 * (0.05265f * (2.0f * ((t38 * t40) + (t32 * ((t37 * t37) + (t30 * (t44 - t45)))))))))));
+                                    const delta_real t47 = (xd[1] - (t33 * 0.3247595f));
+                                    const delta_real t48 = (xd[2] + (0.375f * (thd[2] * t13)));
+                                    const delta_real t49 = ((2.0f * t30) * ((t32 * t32) * ((0.05265f * (((t34 * t34) + (t47 * t47)) + (t48 * t48))) - (t38 * t43))));
+                                    const delta_real t50 = (thdd[1] * t9);
+                                    const delta_real t51 = (thd[1] * thd[1]);
+                                    const delta_real t52 = (t10 * t51);
+                                    const delta_real t53 = (t50 + t52);
+                                    const delta_real t56 = (1.0f / t55);
+                                    const delta_real t57 = (thd[1] * t9);
+                                    const delta_real t58 = (xd[0] - (t57 * 0.1875f));
+                                    const delta_real t59 = ((-t35) - t36);
+                                    const delta_real t60 = (t54 * t59);
+                                    const delta_real t61 = (2.0f * (t56 * t60));
+                                    const delta_real t62 = (t56 * t61);
+                                    const delta_real t63 = (0.05265f * t62);
+                                    const delta_real t64 = (t59 * t63);
+                                    const delta_real t65 = (0.05265f * t61);
+                                    const delta_real t66 = (t64 + (t54 * ((t62 * t65) + (t56 * (0.05265f * (2.0f * ((t60 * t62) + (t56 * ((t59 * t59) - (t54 * (t44 + t45)))))))))));
+                                    const delta_real t67 = (xd[1] + (t57 * 0.3247595f));
+                                    const delta_real t68 = (xd[2] + (0.375f * (thd[1] * t10)));
+                                    const delta_real t69 = (t64 - ((t54 * 2.0f) * ((t56 * t56) * ((0.05265f * (((t58 * t58) + (t67 * t67)) + (t68 * t68))) - (t60 * t65)))));
+                                    const delta_real t70 = (thd[0] * thd[0]);
+                                    const delta_real t71 = ((thdd[0] * t0) + (t1 * t70));
+                                    const delta_real t72 = (((((((t25 - (t27 * 0.01974375f)) * t32) + ((t34 * 2.0f) * t41)) - (0.8660254f * t46)) - (0.8660254f * (t49 - t42))) + ((((((t25 - (0.01974375f * t53)) * t56) + ((t58 * 2.0f) * t63)) + (0.8660254f * t66)) - (0.8660254f * t69)) + ((((0.01828125f * (t50 + (t27 + t52))) + (xdd[0] * 1.2325f)) + ((-0.0365625f) * t71)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[0] * 0.2106f) + ((thd[0] * t0) * 0.078975f))))) + (t25 + (t71 * 0.0394875f))))))) - h_ext[0]);
+                                    const delta_real t73 = (xdd[1] * 0.1053f);
+                                    const delta_real t74 = (((((((t73 - (t27 * 0.034197178f)) * t32) + ((t47 * 2.0f) * t41)) + (0.5f * t46)) - (0.5f * (t42 - t49))) + ((((((t73 + (t53 * 0.034197178f)) * t56) + ((t67 * 2.0f) * t63)) + (0.5f * t66)) - (0.5f * t69)) + (((0.031664055f * ((t27 - t52) - t50)) + (xdd[1] * 1.2325f)) + (t6 * (t73 + (x[1] * (t6 * (((x[1] * ((-t73) - ((t6 * (x[1] * (xd[1] * xd[1]))) * 0.2106f))) - (0.1053f * ((xd[0] * xd[0]) + (xd[2] * xd[2])))) - (thd[0] * ((thd[0] * 0.014807813f) + (0.078975f * t7))))))))))) - h_ext[1]);
+                                    const delta_real t75 = (xdd[2] * 0.1053f);
+                                    const delta_real t76 = ((t12 * t26) - (thdd[2] * t13));
+                                    const delta_real t77 = (t9 * t51);
+                                    const delta_real t78 = (thdd[1] * t10);
+                                    const delta_real t79 = (t0 * t70);
+                                    const delta_real t80 = (thdd[0] * t1);
+                                    const delta_real t81 = (((((t75 - (t76 * 0.0394875f)) * t32) + ((t48 * 2.0f) * t41)) + ((((t75 - (0.0394875f * (t77 - t78))) * t56) + ((t68 * 2.0f) * t63)) + (((14.96025f + (0.0365625f * ((((t76 + t77) - t78) + t79) - t80))) + (xdd[2] * 1.2325f)) + (t6 * ((x[1] * (xd[1] * (t6 * ((xd[2] * 0.2106f) + ((thd[0] * t1) * 0.078975f))))) + (t75 - (0.0394875f * (t79 - t80)))))))) - h_ext[2]);
+                                    const delta_real t82 = (xdd[0] * 0.01828125f);
+                                    const delta_real t83 = (xd[2] * t10);
+                                    const delta_real t84 = (thd[1] * 0.012823942f);
+                                    const delta_real t85 = (t83 * 0.034197178f);
+                                    const delta_real t86 = (xd[1] * t9);
+                                    const delta_real t87 = (xdd[1] * 0.034197178f);
+                                    const delta_real t88 = (xdd[0] * 0.01974375f);
+                                    const delta_real t89 = (x[1] * 0.3247595f);
+                                    const delta_real t90 = (x[0] * 0.1875f);
+                                    const delta_real t91 = (xd[2] * t13);
+                                    const delta_real t92 = (thd[2] * (-0.012823942f));
+                                    const delta_real t93 = (0.034197178f * t91);
+                                    const delta_real t94 = (xd[1] * t12);
+                                    const delta_real tau1 = (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + ((((t1 * t2) + (((-0.0365625f) * t3) + (thdd[0] * 0.06954854f))) + (t6 * ((xd[1] * (x[1] * (t6 * ((thd[0] * 0.029615626f) + (t7 * 0.078975f))))) + ((0.0394875f * (t3 + (xdd[2] * t1))) + (thdd[0] * 0.014807813f))))) - (((t0 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t1))) * (t24 * (((t17 * t72) + (t20 * t74)) + (t22 * t81))))));
+                                    const delta_real tau2 = (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + ((((t9 * (t82 + (xdd[1] * (-0.031664055f)))) + ((t10 * t2) + (thdd[1] * 0.06954854f))) + (t56 * ((t56 * ((xd[0] * ((x[0] * (((t83 * 0.05923125f) + (thd[1] * 0.02221172f)) + (t9 * ((xd[0] * (-0.029615626f)) + (xd[1] * 0.034197178f))))) + (x[1] * ((t84 + t85) + (t9 * ((xd[0] * (-0.017098589f)) + (xd[1] * 0.01974375f))))))) + (xd[1] * ((x[1] * (((thd[1] * 0.0074039064f) + (0.017098589f * t86)) + (t83 * 0.01974375f))) + (x[0] * ((t84 + (0.029615626f * t86)) + t85)))))) + ((t9 * (t87 - t88)) + ((0.0394875f * (xdd[2] * t10)) + (thdd[1] * 0.014807813f)))))) - (((t9 * ((t89 - 0.05625f) - t90)) + (0.375f * (x[2] * t10))) * (t24 * (((((t21 * t16) - (x[1] * t14)) * t72) + (((t8 * t14) - (t21 * t18)) * t74)) + (((x[1] * t18) - (t8 * t16)) * t81))))));
+                                    const delta_real tau3 = (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + ((((t12 * (t82 + (xdd[1] * 0.031664055f))) + ((t13 * t2) + (thdd[2] * 0.06954854f))) + (t32 * ((t32 * ((xd[0] * ((x[0] * (((0.05923125f * t91) + (thd[2] * 0.02221172f)) + (t12 * ((xd[0] * (-0.029615626f)) + (xd[1] * (-0.034197178f)))))) + (x[1] * ((t92 - t93) + (t12 * ((xd[0] * 0.017098589f) + (xd[1] * 0.01974375f))))))) + (xd[1] * ((x[1] * (((thd[2] * 0.0074039064f) + ((-0.017098589f) * t94)) + (0.01974375f * t91))) + (x[0] * ((t92 + (0.029615626f * t94)) - t93)))))) + (((0.0394875f * (xdd[2] * t13)) + (thdd[2] * 0.014807813f)) - (t12 * (t88 + t87)))))) - (((t12 * (((-0.05625f) - t89) - t90)) + (0.375f * (x[2] * t13))) * (t24 * (((((x[1] * t15) - (t21 * t11)) * t72) + (((t21 * t19) - (t8 * t15)) * t74)) + (((t8 * t11) - (x[1] * t19)) * t81))))));
+                                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                        status = DELTA_EINVAL;
+                                    } else {
+                                        tau[0] = tau1;
+                                        tau[1] = tau2;
+                                        tau[2] = tau3;
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -374,7 +363,7 @@ int delta_fp_tau_joint(const delta_fp_coeffs *k,
                        delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !th || !thd || !thdd || !tau || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -383,10 +372,10 @@ int delta_fp_tau_joint(const delta_fp_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
@@ -394,208 +383,216 @@ int delta_fp_tau_joint(const delta_fp_coeffs *k,
         const delta_real t11 = (t3 * 0.1875f);
         const delta_real t12 = (t9 - t11);
         const delta_real t13 = ((t4 * (t7 - t9)) - (t10 * t12));
+        const delta_real t25 = (t13 * t13);
         const delta_real t14 = (0.375f * (t0 - t2));
         const delta_real t15 = (0.375f * (t0 - t5));
         const delta_real t16 = ((t10 * t14) + (t4 * t15));
-        const delta_real t17 = (0.5f / t13);
         const delta_real t18 = (t9 - t7);
-        const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
-        const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
-        const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
         const delta_real t22 = ((t15 * t12) - (t18 * t14));
-        const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
-        const delta_real t24 = ((t16 * t21) + (t22 * t23));
-        const delta_real t25 = (t13 * t13);
         const delta_real t26 = (((t16 * t16) + (t22 * t22)) + t25);
-        const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - 0.81f)));
-        const delta_real t28 = (delta_sign(t13) * sqrtf(t27));
-        const delta_real t29 = (t28 * (1.0f / t27));
-        const delta_real t30 = ((t24 + t28) * (1.0f / t26));
-        const delta_real t31 = (t16 * t30);
-        const delta_real t32 = (t23 - (t22 * t30));
-        const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
-        const delta_real t34 = (t21 - t31);
-        const delta_real t35 = ((t18 * t32) - (t10 * t34));
-        const delta_real t36 = ((t13 - t33) - t35);
-        const delta_real t37 = (t13 * t30);
-        const delta_real t38 = ((t12 * t37) + (t14 * t34));
-        const delta_real t39 = ((t15 * t34) + (t18 * t37));
-        const delta_real t40 = ((t22 + t38) - t39);
-        const delta_real t41 = ((t0 * t34) - (t1 * t37));
-        const delta_real t42 = (0.375f * t29);
-        const delta_real t43 = (t41 * t42);
-        const delta_real t44 = (thd[0] * t43);
-        const delta_real t45 = (t32 - t10);
-        const delta_real t46 = (t34 - t18);
-        const delta_real t47 = ((0.8660254f * t45) - (0.5f * t46));
-        const delta_real t48 = (t37 + t15);
-        const delta_real t49 = ((t5 * t47) - (t6 * t48));
-        const delta_real t50 = (t49 * t42);
-        const delta_real t51 = (thd[1] * t50);
-        const delta_real t52 = (t34 - t12);
-        const delta_real t53 = (t4 + t32);
-        const delta_real t54 = (((-0.5f) * t52) - (0.8660254f * t53));
-        const delta_real t55 = (t37 + t14);
-        const delta_real t56 = ((t2 * t54) - (t3 * t55));
-        const delta_real t57 = (t56 * t42);
-        const delta_real t58 = (thd[2] * t57);
-        const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
-        const delta_real t60 = (t59 * t59);
-        const delta_real t61 = ((t14 * t32) - (t4 * t37));
-        const delta_real t62 = ((t10 * t37) + (t15 * t32));
-        const delta_real t63 = ((t16 - t61) + t62);
-        const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
-        const delta_real t65 = (t64 * t64);
-        const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
-        const delta_real t67 = (t66 * t66);
-        const delta_real t68 = ((t60 + t65) + t67);
-        const delta_real t69 = ((t1 * t66) + (t0 * t64));
-        const delta_real t70 = (t68 + (0.375f * ((thd[0] * ((2.0f * t69) + (thd[0] * ((0.375f + (t1 * t34)) + (t0 * t37))))) + (thdd[0] * t41))));
-        const delta_real t71 = (t6 * t66);
-        const delta_real t72 = (0.8660254f * t59);
-        const delta_real t73 = (0.5f * t64);
-        const delta_real t74 = (t68 + (0.375f * ((thd[1] * ((2.0f * (t71 + (t5 * (t72 - t73)))) + (thd[1] * ((0.375f + (t6 * t47)) + (t5 * t48))))) + (thdd[1] * t49))));
-        const delta_real t75 = (t3 * t66);
-        const delta_real t76 = (t68 + (0.375f * ((thd[2] * ((2.0f * (t75 - (t2 * (t73 + t72)))) + (thd[2] * ((0.375f + (t3 * t54)) + (t2 * t55))))) + (thdd[2] * t56))));
-        const delta_real t77 = (t29 * (((t36 * t70) + (t33 * t74)) + (t35 * t76)));
-        const delta_real t78 = (((-0.0365625f) * t77) - 2.3929043f);
-        const delta_real t79 = (t29 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
-        const delta_real t80 = (t0 * t79);
-        const delta_real t81 = (0.81f - (t32 * t32));
-        const delta_real t82 = (1.0f / t81);
-        const delta_real t83 = (thd[2] * thd[2]);
-        const delta_real t84 = ((thdd[2] * t2) + (t3 * t83));
-        const delta_real t85 = (t79 - (0.1875f * t84));
-        const delta_real t86 = ((0.15f + t8) + t34);
-        const delta_real t87 = (0.5f * t53);
-        const delta_real t88 = ((0.8660254f * ((0.075f + t11) + t86)) - t87);
-        const delta_real t89 = (1.0f / (0.81f - (t88 * t88)));
-        const delta_real t90 = (0.05265f * t89);
-        const delta_real t91 = (thd[2] * t2);
-        const delta_real t92 = (t64 - (t91 * 0.1875f));
-        const delta_real t93 = (t59 - (t91 * 0.3247595f));
-        const delta_real t94 = ((0.8660254f * t92) - (0.5f * t93));
-        const delta_real t95 = (2.0f * t88);
-        const delta_real t96 = (t89 * t89);
-        const delta_real t97 = ((t94 * t95) * t96);
-        const delta_real t98 = (0.05265f * t97);
-        const delta_real t99 = (t88 * t94);
-        const delta_real t100 = (0.05265f * (2.0f * (t89 * t99)));
-        const delta_real t101 = (t94 * (t89 * t100));
-        const delta_real t102 = (t29 * (((t40 * t70) - (t38 * t74)) + (t39 * t76)));
-        const delta_real t103 = (t102 - (t84 * 0.3247595f));
-        const delta_real t104 = (t101 + (t88 * ((t97 * t100) + (t89 * (0.05265f * (2.0f * ((t99 * t97) + (t89 * ((t94 * t94) + (t88 * ((0.8660254f * t85) - (0.5f * t103))))))))))));
-        const delta_real t105 = ((0.375f * (thd[2] * t3)) + t66);
-        const delta_real t106 = (t95 * (t96 * ((0.05265f * (((t92 * t92) + (t93 * t93)) + (t105 * t105))) - (t99 * t100))));
-        const delta_real t107 = (thdd[1] * t5);
-        const delta_real t108 = (thd[1] * thd[1]);
-        const delta_real t109 = (t6 * t108);
-        const delta_real t110 = (t107 + t109);
-        const delta_real t111 = (t79 - (0.1875f * t110));
-        const delta_real t112 = (0.5f * t45);
-        const delta_real t113 = (((-0.8660254f) * ((0.075f + t7) + t86)) - t112);
-        const delta_real t114 = (1.0f / (0.81f - (t113 * t113)));
-        const delta_real t115 = (0.05265f * t114);
-        const delta_real t116 = (thd[1] * t5);
-        const delta_real t117 = (t64 - (t116 * 0.1875f));
-        const delta_real t118 = ((t116 * 0.3247595f) + t59);
-        const delta_real t119 = (((-0.8660254f) * t117) - (0.5f * t118));
-        const delta_real t120 = (2.0f * t113);
-        const delta_real t121 = (t114 * t114);
-        const delta_real t122 = ((t119 * t120) * t121);
-        const delta_real t123 = (0.05265f * t122);
-        const delta_real t124 = (t113 * t119);
-        const delta_real t125 = (0.05265f * (2.0f * (t114 * t124)));
-        const delta_real t126 = (t119 * (t114 * t125));
-        const delta_real t127 = ((0.3247595f * t110) + t102);
-        const delta_real t128 = (t126 + (t113 * ((t122 * t125) + (t114 * (0.05265f * (2.0f * ((t124 * t122) + (t114 * ((t119 * t119) + (t113 * (((-0.8660254f) * t111) - (0.5f * t127))))))))))));
-        const delta_real t129 = ((0.375f * (thd[1] * t6)) + t66);
-        const delta_real t130 = (t126 - (t120 * (t121 * ((0.05265f * (((t117 * t117) + (t118 * t118)) + (t129 * t129))) - (t124 * t125)))));
-        const delta_real t131 = (thdd[0] * t0);
-        const delta_real t132 = (thd[0] * thd[0]);
-        const delta_real t133 = ((((((2.0f * t85) * t90) + ((2.0f * t92) * t98)) - (0.8660254f * t104)) - (0.8660254f * (t106 - t101))) + ((((((2.0f * t111) * t115) + ((2.0f * t117) * t123)) + (0.8660254f * t128)) - (0.8660254f * t130)) + ((((-0.0365625f) * (t131 + (t1 * t132))) + ((0.01828125f * (t107 + (t84 + t109))) + (1.2325f * t79))) + (t82 * ((thd[0] * (((thd[0] * t1) * 0.0394875f) + (0.078975f * (t82 * (t32 * (t0 * t59)))))) + (((t131 * 0.0394875f) + (0.1053f * t79)) + (0.2106f * (t82 * (t32 * (t64 * t59))))))))));
-        const delta_real t134 = (0.1053f * t102);
-        const delta_real t135 = ((((((2.0f * t103) * t90) + ((2.0f * t93) * t98)) + (0.5f * t104)) - (0.5f * (t101 - t106))) + ((((((2.0f * t127) * t115) + ((2.0f * t118) * t123)) + (0.5f * t128)) - (0.5f * t130)) + (((0.031664055f * ((t84 - t109) - t107)) + (1.2325f * t102)) + (t82 * (t134 + (t32 * (t82 * (((t32 * ((-t134) - (0.2106f * (t82 * (t32 * t60))))) - (0.1053f * (t65 + t67))) - (thd[0] * ((thd[0] * 0.014807813f) + (0.078975f * t69)))))))))));
-        const delta_real t136 = (thdd[2] * t3);
-        const delta_real t137 = (thdd[1] * t6);
-        const delta_real t138 = (thdd[0] * t1);
-        const delta_real t139 = ((((2.0f * ((0.375f * (t136 - (thd[2] * t91))) + t77)) * t90) + ((2.0f * t105) * t98)) + ((((2.0f * ((0.375f * (t137 - (thd[1] * t116))) + t77)) * t115) + ((2.0f * t129) * t123)) + (((14.96025f + (0.0365625f * ((((((t2 * t83) - t136) + (t5 * t108)) - t137) + (t0 * t132)) - t138))) + (1.2325f * t77)) + (t82 * ((thd[0] * ((0.078975f * (t82 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * 0.0394875f))) + (((t138 * 0.0394875f) + (0.1053f * t77)) + (0.2106f * (t82 * (t32 * (t59 * t66))))))))));
-        const delta_real t140 = (0.01828125f * t79);
-        const delta_real t141 = (0.81f - (0.75f * (t86 * t86)));
-        const delta_real t142 = (0.25f * t32);
-        const delta_real t143 = (0.8660254f * t86);
-        const delta_real t144 = (1.0f / (t141 - (t32 * (t142 + t143))));
-        const delta_real t145 = (0.02221172f * t86);
-        const delta_real t146 = (0.034197178f * t32);
-        const delta_real t147 = (0.05923125f * t86);
-        const delta_real t148 = (t5 * t59);
-        const delta_real t149 = (0.034197178f * t102);
-        const delta_real t150 = (0.01974375f * t79);
-        const delta_real t151 = (1.0f / (t141 + (t32 * (t143 - t142))));
-        const delta_real t152 = (t2 * t59);
-        const delta_real t153 = (((-0.8660254f) * t46) - t112);
-        const delta_real t154 = ((0.8660254f * t52) - t87);
-        const delta_real tau1 = (((((t1 * t78) + ((thdd[0] * 0.06954854f) + ((-0.0365625f) * t80))) + (t82 * ((t59 * (t32 * (t82 * ((thd[0] * 0.029615626f) + (0.078975f * t69))))) + ((thdd[0] * 0.014807813f) + (0.0394875f * (t80 + (t1 * t77))))))) + (t43 * (((t63 * t133) + (t40 * t135)) + (t36 * t139)))) + ((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))));
-        const delta_real tau2 = (((((t5 * (t140 + ((-0.031664055f) * t102))) + ((thdd[1] * 0.06954854f) + (t6 * t78))) + (t144 * ((t144 * ((t64 * ((t5 * ((t64 * (((-0.017098589f) * t32) + ((-0.029615626f) * t86))) + (t59 * ((0.01974375f * t32) + (0.034197178f * t86))))) + ((thd[1] * ((0.012823942f * t32) + t145)) + (t6 * (t66 * (t146 + t147)))))) + (t59 * ((t32 * (((thd[1] * 0.0074039064f) + (0.017098589f * t148)) + (0.01974375f * t71))) + (t86 * (((thd[1] * 0.012823942f) + (0.029615626f * t148)) + (0.034197178f * t71))))))) + ((t5 * (t149 - t150)) + ((thdd[1] * 0.014807813f) + (0.0394875f * (t6 * t77))))))) + (t50 * (((t61 * t133) - (t38 * t135)) + (t33 * t139)))) + ((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))));
-        const delta_real tau3 = (((((t2 * (t140 + (0.031664055f * t102))) + ((thdd[2] * 0.06954854f) + (t3 * t78))) + (t151 * ((t151 * ((t64 * ((t2 * ((t64 * ((0.017098589f * t32) + ((-0.029615626f) * t86))) + (t59 * ((0.01974375f * t32) + ((-0.034197178f) * t86))))) + ((thd[2] * (t145 + ((-0.012823942f) * t32))) + (t3 * (t66 * (t147 - t146)))))) + (t59 * ((t32 * (((thd[2] * 0.0074039064f) + ((-0.017098589f) * t152)) + (0.01974375f * t75))) + (t86 * (((thd[2] * (-0.012823942f)) + (0.029615626f * t152)) - (0.034197178f * t75))))))) + (((thdd[2] * 0.014807813f) + (0.0394875f * (t3 * t77))) - (t2 * (t150 + t149)))))) + (t57 * (((t39 * t135) - (t62 * t133)) + (t35 * t139)))) + ((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))));
         const delta_real gram_z = (t25 * t26);
-        const delta_real fk_disc = t27;
-        const delta_real det_phi_x = (-t28);
-        const delta_real passive1 = t81;
-        const delta_real passive2 = (0.81f - (t153 * t153));
-        const delta_real passive3 = (0.81f - (t154 * t154));
         if (!(fabsf(gram_z) > k->c[3])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t17 = (0.5f / t13);
+            const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
+            const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
+            const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
+            const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
+            const delta_real t24 = ((t16 * t21) + (t22 * t23));
+            const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - 0.81f)));
+            const delta_real fk_disc = t27;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
-        } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (cart != NULL) {
-                cart->x[0] = t86;
-                cart->x[1] = t32;
-                cart->x[2] = (((-0.375f) * t0) - t37);
-                cart->xd[0] = t64;
-                cart->xd[1] = t59;
-                cart->xd[2] = t66;
-                cart->xdd[0] = t79;
-                cart->xdd[1] = t102;
-                cart->xdd[2] = t77;
+                const delta_real t28 = (delta_sign(t13) * sqrtf(t27));
+                const delta_real det_phi_x = (-t28);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t30 = ((t24 + t28) * (1.0f / t26));
+                    const delta_real t32 = (t23 - (t22 * t30));
+                    const delta_real t81 = (0.81f - (t32 * t32));
+                    const delta_real passive1 = t81;
+                    if (!(passive1 > k->c[2])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t31 = (t16 * t30);
+                        const delta_real t34 = (t21 - t31);
+                        const delta_real t46 = (t34 - t18);
+                        const delta_real t45 = (t32 - t10);
+                        const delta_real t113 = (0.5f * t45);
+                        const delta_real t157 = (((-0.8660254f) * t46) - t113);
+                        const delta_real passive2 = (0.81f - (t157 * t157));
+                        if (!(passive2 > k->c[2])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t52 = (t34 - t12);
+                            const delta_real t53 = (t4 + t32);
+                            const delta_real t87 = (0.5f * t53);
+                            const delta_real t158 = ((0.8660254f * t52) - t87);
+                            const delta_real passive3 = (0.81f - (t158 * t158));
+                            if (!(passive3 > k->c[2])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t29 = (t28 * (1.0f / t27));
+                                const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
+                                const delta_real t35 = ((t18 * t32) - (t10 * t34));
+                                const delta_real t36 = ((t13 - t33) - t35);
+                                const delta_real t37 = (t13 * t30);
+                                const delta_real t38 = ((t12 * t37) + (t14 * t34));
+                                const delta_real t39 = ((t15 * t34) + (t18 * t37));
+                                const delta_real t40 = ((t22 + t38) - t39);
+                                const delta_real t41 = ((t0 * t34) - (t1 * t37));
+                                const delta_real t42 = (0.375f * t29);
+                                const delta_real t43 = (t41 * t42);
+                                const delta_real t44 = (thd[0] * t43);
+                                const delta_real t47 = ((0.8660254f * t45) - (0.5f * t46));
+                                const delta_real t48 = (t37 + t15);
+                                const delta_real t49 = ((t5 * t47) - (t6 * t48));
+                                const delta_real t50 = (t49 * t42);
+                                const delta_real t51 = (thd[1] * t50);
+                                const delta_real t54 = (((-0.5f) * t52) - (0.8660254f * t53));
+                                const delta_real t55 = (t37 + t14);
+                                const delta_real t56 = ((t2 * t54) - (t3 * t55));
+                                const delta_real t57 = (t56 * t42);
+                                const delta_real t58 = (thd[2] * t57);
+                                const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
+                                const delta_real t60 = (t59 * t59);
+                                const delta_real t61 = ((t14 * t32) - (t4 * t37));
+                                const delta_real t62 = ((t10 * t37) + (t15 * t32));
+                                const delta_real t63 = ((t16 - t61) + t62);
+                                const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
+                                const delta_real t65 = (t64 * t64);
+                                const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
+                                const delta_real t67 = (t66 * t66);
+                                const delta_real t68 = ((t60 + t65) + t67);
+                                const delta_real t69 = ((t1 * t66) + (t0 * t64));
+                                const delta_real t70 = (t68 + (0.375f * ((thd[0] * ((2.0f * t69) + (thd[0] * ((0.375f + (t1 * t34)) + (t0 * t37))))) + (thdd[0] * t41))));
+                                const delta_real t71 = (t6 * t66);
+                                const delta_real t72 = (0.8660254f * t59);
+                                const delta_real t73 = (0.5f * t64);
+                                const delta_real t74 = (t68 + (0.375f * ((thd[1] * ((2.0f * (t71 + (t5 * (t72 - t73)))) + (thd[1] * ((0.375f + (t6 * t47)) + (t5 * t48))))) + (thdd[1] * t49))));
+                                const delta_real t75 = (t3 * t66);
+                                const delta_real t76 = (t68 + (0.375f * ((thd[2] * ((2.0f * (t75 - (t2 * (t73 + t72)))) + (thd[2] * ((0.375f + (t3 * t54)) + (t2 * t55))))) + (thdd[2] * t56))));
+                                const delta_real t77 = (t29 * (((t36 * t70) + (t33 * t74)) + (t35 * t76)));
+                                const delta_real t78 = (((-0.0365625f) * t77) - 2.3929043f);
+                                const delta_real t79 = (t29 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
+                                const delta_real t80 = (t0 * t79);
+                                const delta_real t82 = (1.0f / t81);
+                                const delta_real t83 = (thd[2] * thd[2]);
+                                const delta_real t84 = ((thdd[2] * t2) + (t3 * t83));
+                                const delta_real t85 = (t79 - (0.1875f * t84));
+                                const delta_real t86 = ((0.15f + t8) + t34);
+                                const delta_real t88 = ((0.8660254f * ((0.075f + t11) + t86)) - t87);
+                                const delta_real t89 = (0.81f - (t88 * t88));
+                                if (!(t89 != 0.0f)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t90 = (1.0f / t89);
+                                    const delta_real t91 = (0.05265f * t90);
+                                    const delta_real t92 = (thd[2] * t2);
+                                    const delta_real t93 = (t64 - (t92 * 0.1875f));
+                                    const delta_real t94 = (t59 - (t92 * 0.3247595f));
+                                    const delta_real t95 = ((0.8660254f * t93) - (0.5f * t94));
+                                    const delta_real t96 = (2.0f * t88);
+                                    const delta_real t97 = (t90 * t90);
+                                    const delta_real t98 = ((t95 * t96) * t97);
+                                    const delta_real t99 = (0.05265f * t98);
+                                    const delta_real t100 = (t88 * t95);
+                                    const delta_real t101 = (0.05265f * (2.0f * (t90 * t100)));
+                                    const delta_real t102 = (t95 * (t90 * t101));
+                                    const delta_real t103 = (t29 * (((t40 * t70) - (t38 * t74)) + (t39 * t76)));
+                                    const delta_real t104 = (t103 - (t84 * 0.3247595f));
+                                    const delta_real t105 = (t102 + (t88 * ((t98 * t101) + (t90 * (0.05265f * (2.0f * ((t100 * t98) + (t90 * ((t95 * t95) + (t88 * ((0.8660254f * t85) - (0.5f * t104))))))))))));
+                                    const delta_real t106 = ((0.375f * (thd[2] * t3)) + t66);
+                                    const delta_real t107 = (t96 * (t97 * ((0.05265f * (((t93 * t93) + (t94 * t94)) + (t106 * t106))) - (t100 * t101))));
+                                    const delta_real t108 = (thdd[1] * t5);
+                                    const delta_real t109 = (thd[1] * thd[1]);
+                                    const delta_real t110 = (t6 * t109);
+                                    const delta_real t111 = (t108 + t110);
+                                    const delta_real t112 = (t79 - (0.1875f * t111));
+                                    const delta_real t114 = (((-0.8660254f) * ((0.075f + t7) + t86)) - t113);
+                                    const delta_real t115 = (0.81f - (t114 * t114));
+                                    if (!(t115 != 0.0f)) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        const delta_real t116 = (1.0f / t115);
+                                        const delta_real t117 = (0.05265f * t116);
+                                        const delta_real t118 = (thd[1] * t5);
+                                        const delta_real t119 = (t64 - (t118 * 0.1875f));
+                                        const delta_real t120 = ((t118 * 0.3247595f) + t59);
+                                        const delta_real t121 = (((-0.8660254f) * t119) - (0.5f * t120));
+                                        const delta_real t122 = (2.0f * t114);
+                                        const delta_real t123 = (t116 * t116);
+                                        const delta_real t124 = ((t121 * t122) * t123);
+                                        const delta_real t125 = (0.05265f * t124);
+                                        const delta_real t126 = (t114 * t121);
+                                        const delta_real t127 = (0.05265f * (2.0f * (t116 * t126)));
+                                        const delta_real t128 = (t121 * (t116 * t127));
+                                        const delta_real t129 = ((0.3247595f * t111) + t103);
+                                        const delta_real t130 = (t128 + (t114 * ((t124 * t127) + (t116 * (0.05265f * (2.0f * ((t126 * t124) + (t116 * ((t121 * t121) + (t114 * (((-0.8660254f) * t112) - (0.5f * t129))))))))))));
+                                        const delta_real t131 = ((0.375f * (thd[1] * t6)) + t66);
+                                        const delta_real t132 = (t128 - (t122 * (t123 * ((0.05265f * (((t119 * t119) + (t120 * t120)) + (t131 * t131))) - (t126 * t127)))));
+                                        const delta_real t133 = (thdd[0] * t0);
+                                        const delta_real t134 = (thd[0] * thd[0]);
+                                        const delta_real t135 = ((((((2.0f * t85) * t91) + ((2.0f * t93) * t99)) - (0.8660254f * t105)) - (0.8660254f * (t107 - t102))) + ((((((2.0f * t112) * t117) + ((2.0f * t119) * t125)) + (0.8660254f * t130)) - (0.8660254f * t132)) + ((((-0.0365625f) * (t133 + (t1 * t134))) + ((0.01828125f * (t108 + (t84 + t110))) + (1.2325f * t79))) + (t82 * ((thd[0] * (((thd[0] * t1) * 0.0394875f) + (0.078975f * (t82 * (t32 * (t0 * t59)))))) + (((t133 * 0.0394875f) + (0.1053f * t79)) + (0.2106f * (t82 * (t32 * (t64 * t59))))))))));
+                                        const delta_real t136 = (0.1053f * t103);
+                                        const delta_real t137 = ((((((2.0f * t104) * t91) + ((2.0f * t94) * t99)) + (0.5f * t105)) - (0.5f * (t102 - t107))) + ((((((2.0f * t129) * t117) + ((2.0f * t120) * t125)) + (0.5f * t130)) - (0.5f * t132)) + (((0.031664055f * ((t84 - t110) - t108)) + (1.2325f * t103)) + (t82 * (t136 + (t32 * (t82 * (((t32 * ((-t136) - (0.2106f * (t82 * (t32 * t60))))) - (0.1053f * (t65 + t67))) - (thd[0] * ((thd[0] * 0.014807813f) + (0.078975f * t69)))))))))));
+                                        const delta_real t138 = (thdd[2] * t3);
+                                        const delta_real t139 = (thdd[1] * t6);
+                                        const delta_real t140 = (thdd[0] * t1);
+                                        const delta_real t141 = ((((2.0f * ((0.375f * (t138 - (thd[2] * t92))) + t77)) * t91) + ((2.0f * t106) * t99)) + ((((2.0f * ((0.375f * (t139 - (thd[1] * t118))) + t77)) * t117) + ((2.0f * t131) * t125)) + (((14.96025f + (0.0365625f * ((((((t2 * t83) - t138) + (t5 * t109)) - t139) + (t0 * t134)) - t140))) + (1.2325f * t77)) + (t82 * ((thd[0] * ((0.078975f * (t82 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * 0.0394875f))) + (((t140 * 0.0394875f) + (0.1053f * t77)) + (0.2106f * (t82 * (t32 * (t59 * t66))))))))));
+                                        const delta_real t142 = (0.01828125f * t79);
+                                        const delta_real t143 = (0.81f - (0.75f * (t86 * t86)));
+                                        const delta_real t144 = (0.25f * t32);
+                                        const delta_real t145 = (0.8660254f * t86);
+                                        const delta_real t146 = (t143 - (t32 * (t144 + t145)));
+                                        if (!(t146 != 0.0f)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t147 = (1.0f / t146);
+                                            const delta_real t148 = (0.02221172f * t86);
+                                            const delta_real t149 = (0.034197178f * t32);
+                                            const delta_real t150 = (0.05923125f * t86);
+                                            const delta_real t151 = (t5 * t59);
+                                            const delta_real t152 = (0.034197178f * t103);
+                                            const delta_real t153 = (0.01974375f * t79);
+                                            const delta_real t154 = (t143 + (t32 * (t145 - t144)));
+                                            if (!(t154 != 0.0f)) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t155 = (1.0f / t154);
+                                                const delta_real t156 = (t2 * t59);
+                                                const delta_real tau1 = (((((t1 * t78) + ((thdd[0] * 0.06954854f) + ((-0.0365625f) * t80))) + (t82 * ((t59 * (t32 * (t82 * ((thd[0] * 0.029615626f) + (0.078975f * t69))))) + ((thdd[0] * 0.014807813f) + (0.0394875f * (t80 + (t1 * t77))))))) + (t43 * (((t63 * t135) + (t40 * t137)) + (t36 * t141)))) + ((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))));
+                                                const delta_real tau2 = (((((t5 * (t142 + ((-0.031664055f) * t103))) + ((thdd[1] * 0.06954854f) + (t6 * t78))) + (t147 * ((t147 * ((t64 * ((t5 * ((t64 * (((-0.017098589f) * t32) + ((-0.029615626f) * t86))) + (t59 * ((0.01974375f * t32) + (0.034197178f * t86))))) + ((thd[1] * ((0.012823942f * t32) + t148)) + (t6 * (t66 * (t149 + t150)))))) + (t59 * ((t32 * (((thd[1] * 0.0074039064f) + (0.017098589f * t151)) + (0.01974375f * t71))) + (t86 * (((thd[1] * 0.012823942f) + (0.029615626f * t151)) + (0.034197178f * t71))))))) + ((t5 * (t152 - t153)) + ((thdd[1] * 0.014807813f) + (0.0394875f * (t6 * t77))))))) + (t50 * (((t61 * t135) - (t38 * t137)) + (t33 * t141)))) + ((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))));
+                                                const delta_real tau3 = (((((t2 * (t142 + (0.031664055f * t103))) + ((thdd[2] * 0.06954854f) + (t3 * t78))) + (t155 * ((t155 * ((t64 * ((t2 * ((t64 * ((0.017098589f * t32) + ((-0.029615626f) * t86))) + (t59 * ((0.01974375f * t32) + ((-0.034197178f) * t86))))) + ((thd[2] * (t148 + ((-0.012823942f) * t32))) + (t3 * (t66 * (t150 - t149)))))) + (t59 * ((t32 * (((thd[2] * 0.0074039064f) + ((-0.017098589f) * t156)) + (0.01974375f * t75))) + (t86 * (((thd[2] * (-0.012823942f)) + (0.029615626f * t156)) - (0.034197178f * t75))))))) + (((thdd[2] * 0.014807813f) + (0.0394875f * (t3 * t77))) - (t2 * (t153 + t152)))))) + (t57 * (((t39 * t137) - (t62 * t135)) + (t35 * t141)))) + ((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))));
+                                                if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                    status = DELTA_EINVAL;
+                                                } else {
+                                                    tau[0] = tau1;
+                                                    tau[1] = tau2;
+                                                    tau[2] = tau3;
+                                                    if (cart != NULL) {
+                                                        cart->x[0] = t86;
+                                                        cart->x[1] = t32;
+                                                        cart->x[2] = (((-0.375f) * t0) - t37);
+                                                        cart->xd[0] = t64;
+                                                        cart->xd[1] = t59;
+                                                        cart->xd[2] = t66;
+                                                        cart->xdd[0] = t79;
+                                                        cart->xdd[1] = t103;
+                                                        cart->xdd[2] = t77;
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -608,7 +605,7 @@ int delta_fp_tau_joint_ext(const delta_fp_coeffs *k,
                            delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !th || !thd || !thdd || !h_ext || !tau || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -617,10 +614,10 @@ int delta_fp_tau_joint_ext(const delta_fp_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
@@ -628,208 +625,216 @@ int delta_fp_tau_joint_ext(const delta_fp_coeffs *k,
         const delta_real t11 = (t3 * 0.1875f);
         const delta_real t12 = (t9 - t11);
         const delta_real t13 = ((t4 * (t7 - t9)) - (t10 * t12));
+        const delta_real t25 = (t13 * t13);
         const delta_real t14 = (0.375f * (t0 - t2));
         const delta_real t15 = (0.375f * (t0 - t5));
         const delta_real t16 = ((t10 * t14) + (t4 * t15));
-        const delta_real t17 = (0.5f / t13);
         const delta_real t18 = (t9 - t7);
-        const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
-        const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
-        const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
         const delta_real t22 = ((t15 * t12) - (t18 * t14));
-        const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
-        const delta_real t24 = ((t16 * t21) + (t22 * t23));
-        const delta_real t25 = (t13 * t13);
         const delta_real t26 = (((t16 * t16) + (t22 * t22)) + t25);
-        const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - 0.81f)));
-        const delta_real t28 = (delta_sign(t13) * sqrtf(t27));
-        const delta_real t29 = (t28 * (1.0f / t27));
-        const delta_real t30 = ((t24 + t28) * (1.0f / t26));
-        const delta_real t31 = (t16 * t30);
-        const delta_real t32 = (t23 - (t22 * t30));
-        const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
-        const delta_real t34 = (t21 - t31);
-        const delta_real t35 = ((t18 * t32) - (t10 * t34));
-        const delta_real t36 = ((t13 - t33) - t35);
-        const delta_real t37 = (t13 * t30);
-        const delta_real t38 = ((t12 * t37) + (t14 * t34));
-        const delta_real t39 = ((t15 * t34) + (t18 * t37));
-        const delta_real t40 = ((t22 + t38) - t39);
-        const delta_real t41 = ((t0 * t34) - (t1 * t37));
-        const delta_real t42 = (0.375f * t29);
-        const delta_real t43 = (t41 * t42);
-        const delta_real t44 = (thd[0] * t43);
-        const delta_real t45 = (t32 - t10);
-        const delta_real t46 = (t34 - t18);
-        const delta_real t47 = ((0.8660254f * t45) - (0.5f * t46));
-        const delta_real t48 = (t37 + t15);
-        const delta_real t49 = ((t5 * t47) - (t6 * t48));
-        const delta_real t50 = (t49 * t42);
-        const delta_real t51 = (thd[1] * t50);
-        const delta_real t52 = (t34 - t12);
-        const delta_real t53 = (t4 + t32);
-        const delta_real t54 = (((-0.5f) * t52) - (0.8660254f * t53));
-        const delta_real t55 = (t37 + t14);
-        const delta_real t56 = ((t2 * t54) - (t3 * t55));
-        const delta_real t57 = (t56 * t42);
-        const delta_real t58 = (thd[2] * t57);
-        const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
-        const delta_real t60 = (t59 * t59);
-        const delta_real t61 = ((t14 * t32) - (t4 * t37));
-        const delta_real t62 = ((t10 * t37) + (t15 * t32));
-        const delta_real t63 = ((t16 - t61) + t62);
-        const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
-        const delta_real t65 = (t64 * t64);
-        const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
-        const delta_real t67 = (t66 * t66);
-        const delta_real t68 = ((t60 + t65) + t67);
-        const delta_real t69 = ((t1 * t66) + (t0 * t64));
-        const delta_real t70 = (t68 + (0.375f * ((thd[0] * ((2.0f * t69) + (thd[0] * ((0.375f + (t1 * t34)) + (t0 * t37))))) + (thdd[0] * t41))));
-        const delta_real t71 = (t6 * t66);
-        const delta_real t72 = (0.8660254f * t59);
-        const delta_real t73 = (0.5f * t64);
-        const delta_real t74 = (t68 + (0.375f * ((thd[1] * ((2.0f * (t71 + (t5 * (t72 - t73)))) + (thd[1] * ((0.375f + (t6 * t47)) + (t5 * t48))))) + (thdd[1] * t49))));
-        const delta_real t75 = (t3 * t66);
-        const delta_real t76 = (t68 + (0.375f * ((thd[2] * ((2.0f * (t75 - (t2 * (t73 + t72)))) + (thd[2] * ((0.375f + (t3 * t54)) + (t2 * t55))))) + (thdd[2] * t56))));
-        const delta_real t77 = (t29 * (((t36 * t70) + (t33 * t74)) + (t35 * t76)));
-        const delta_real t78 = (((-0.0365625f) * t77) - 2.3929043f);
-        const delta_real t79 = (t29 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
-        const delta_real t80 = (t0 * t79);
-        const delta_real t81 = (0.81f - (t32 * t32));
-        const delta_real t82 = (1.0f / t81);
-        const delta_real t83 = (thd[2] * thd[2]);
-        const delta_real t84 = ((thdd[2] * t2) + (t3 * t83));
-        const delta_real t85 = (t79 - (0.1875f * t84));
-        const delta_real t86 = ((0.15f + t8) + t34);
-        const delta_real t87 = (0.5f * t53);
-        const delta_real t88 = ((0.8660254f * ((0.075f + t11) + t86)) - t87);
-        const delta_real t89 = (1.0f / (0.81f - (t88 * t88)));
-        const delta_real t90 = (0.05265f * t89);
-        const delta_real t91 = (thd[2] * t2);
-        const delta_real t92 = (t64 - (t91 * 0.1875f));
-        const delta_real t93 = (t59 - (t91 * 0.3247595f));
-        const delta_real t94 = ((0.8660254f * t92) - (0.5f * t93));
-        const delta_real t95 = (2.0f * t88);
-        const delta_real t96 = (t89 * t89);
-        const delta_real t97 = ((t94 * t95) * t96);
-        const delta_real t98 = (0.05265f * t97);
-        const delta_real t99 = (t88 * t94);
-        const delta_real t100 = (0.05265f * (2.0f * (t89 * t99)));
-        const delta_real t101 = (t94 * (t89 * t100));
-        const delta_real t102 = (t29 * (((t40 * t70) - (t38 * t74)) + (t39 * t76)));
-        const delta_real t103 = (t102 - (t84 * 0.3247595f));
-        const delta_real t104 = (t101 + (t88 * ((t97 * t100) + (t89 * (0.05265f * (2.0f * ((t99 * t97) + (t89 * ((t94 * t94) + (t88 * ((0.8660254f * t85) - (0.5f * t103))))))))))));
-        const delta_real t105 = ((0.375f * (thd[2] * t3)) + t66);
-        const delta_real t106 = (t95 * (t96 * ((0.05265f * (((t92 * t92) + (t93 * t93)) + (t105 * t105))) - (t99 * t100))));
-        const delta_real t107 = (thdd[1] * t5);
-        const delta_real t108 = (thd[1] * thd[1]);
-        const delta_real t109 = (t6 * t108);
-        const delta_real t110 = (t107 + t109);
-        const delta_real t111 = (t79 - (0.1875f * t110));
-        const delta_real t112 = (0.5f * t45);
-        const delta_real t113 = (((-0.8660254f) * ((0.075f + t7) + t86)) - t112);
-        const delta_real t114 = (1.0f / (0.81f - (t113 * t113)));
-        const delta_real t115 = (0.05265f * t114);
-        const delta_real t116 = (thd[1] * t5);
-        const delta_real t117 = (t64 - (t116 * 0.1875f));
-        const delta_real t118 = ((t116 * 0.3247595f) + t59);
-        const delta_real t119 = (((-0.8660254f) * t117) - (0.5f * t118));
-        const delta_real t120 = (2.0f * t113);
-        const delta_real t121 = (t114 * t114);
-        const delta_real t122 = ((t119 * t120) * t121);
-        const delta_real t123 = (0.05265f * t122);
-        const delta_real t124 = (t113 * t119);
-        const delta_real t125 = (0.05265f * (2.0f * (t114 * t124)));
-        const delta_real t126 = (t119 * (t114 * t125));
-        const delta_real t127 = ((0.3247595f * t110) + t102);
-        const delta_real t128 = (t126 + (t113 * ((t122 * t125) + (t114 * (0.05265f * (2.0f * ((t124 * t122) + (t114 * ((t119 * t119) + (t113 * (((-0.8660254f) * t111) - (0.5f * t127))))))))))));
-        const delta_real t129 = ((0.375f * (thd[1] * t6)) + t66);
-        const delta_real t130 = (t126 - (t120 * (t121 * ((0.05265f * (((t117 * t117) + (t118 * t118)) + (t129 * t129))) - (t124 * t125)))));
-        const delta_real t131 = (thdd[0] * t0);
-        const delta_real t132 = (thd[0] * thd[0]);
-        const delta_real t133 = (((((((2.0f * t85) * t90) + ((2.0f * t92) * t98)) - (0.8660254f * t104)) - (0.8660254f * (t106 - t101))) + ((((((2.0f * t111) * t115) + ((2.0f * t117) * t123)) + (0.8660254f * t128)) - (0.8660254f * t130)) + ((((-0.0365625f) * (t131 + (t1 * t132))) + ((0.01828125f * (t107 + (t84 + t109))) + (1.2325f * t79))) + (t82 * ((thd[0] * (((thd[0] * t1) * 0.0394875f) + (0.078975f * (t82 * (t32 * (t0 * t59)))))) + (((t131 * 0.0394875f) + (0.1053f * t79)) + (0.2106f * (t82 * (t32 * (t64 * t59)))))))))) - h_ext[0]);
-        const delta_real t134 = (0.1053f * t102);
-        const delta_real t135 = (((((((2.0f * t103) * t90) + ((2.0f * t93) * t98)) + (0.5f * t104)) - (0.5f * (t101 - t106))) + ((((((2.0f * t127) * t115) + ((2.0f * t118) * t123)) + (0.5f * t128)) - (0.5f * t130)) + (((0.031664055f * ((t84 - t109) - t107)) + (1.2325f * t102)) + (t82 * (t134 + (t32 * (t82 * (((t32 * ((-t134) - (0.2106f * (t82 * (t32 * t60))))) - (0.1053f * (t65 + t67))) - (thd[0] * ((thd[0] * 0.014807813f) + (0.078975f * t69))))))))))) - h_ext[1]);
-        const delta_real t136 = (thdd[2] * t3);
-        const delta_real t137 = (thdd[1] * t6);
-        const delta_real t138 = (thdd[0] * t1);
-        const delta_real t139 = (((((2.0f * ((0.375f * (t136 - (thd[2] * t91))) + t77)) * t90) + ((2.0f * t105) * t98)) + ((((2.0f * ((0.375f * (t137 - (thd[1] * t116))) + t77)) * t115) + ((2.0f * t129) * t123)) + (((14.96025f + (0.0365625f * ((((((t2 * t83) - t136) + (t5 * t108)) - t137) + (t0 * t132)) - t138))) + (1.2325f * t77)) + (t82 * ((thd[0] * ((0.078975f * (t82 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * 0.0394875f))) + (((t138 * 0.0394875f) + (0.1053f * t77)) + (0.2106f * (t82 * (t32 * (t59 * t66)))))))))) - h_ext[2]);
-        const delta_real t140 = (0.01828125f * t79);
-        const delta_real t141 = (0.81f - (0.75f * (t86 * t86)));
-        const delta_real t142 = (0.25f * t32);
-        const delta_real t143 = (0.8660254f * t86);
-        const delta_real t144 = (1.0f / (t141 - (t32 * (t142 + t143))));
-        const delta_real t145 = (0.02221172f * t86);
-        const delta_real t146 = (0.034197178f * t32);
-        const delta_real t147 = (0.05923125f * t86);
-        const delta_real t148 = (t5 * t59);
-        const delta_real t149 = (0.034197178f * t102);
-        const delta_real t150 = (0.01974375f * t79);
-        const delta_real t151 = (1.0f / (t141 + (t32 * (t143 - t142))));
-        const delta_real t152 = (t2 * t59);
-        const delta_real t153 = (((-0.8660254f) * t46) - t112);
-        const delta_real t154 = ((0.8660254f * t52) - t87);
-        const delta_real tau1 = (((((t1 * t78) + ((thdd[0] * 0.06954854f) + ((-0.0365625f) * t80))) + (t82 * ((t59 * (t32 * (t82 * ((thd[0] * 0.029615626f) + (0.078975f * t69))))) + ((thdd[0] * 0.014807813f) + (0.0394875f * (t80 + (t1 * t77))))))) + (t43 * (((t63 * t133) + (t40 * t135)) + (t36 * t139)))) + ((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))));
-        const delta_real tau2 = (((((t5 * (t140 + ((-0.031664055f) * t102))) + ((thdd[1] * 0.06954854f) + (t6 * t78))) + (t144 * ((t144 * ((t64 * ((t5 * ((t64 * (((-0.017098589f) * t32) + ((-0.029615626f) * t86))) + (t59 * ((0.01974375f * t32) + (0.034197178f * t86))))) + ((thd[1] * ((0.012823942f * t32) + t145)) + (t6 * (t66 * (t146 + t147)))))) + (t59 * ((t32 * (((thd[1] * 0.0074039064f) + (0.017098589f * t148)) + (0.01974375f * t71))) + (t86 * (((thd[1] * 0.012823942f) + (0.029615626f * t148)) + (0.034197178f * t71))))))) + ((t5 * (t149 - t150)) + ((thdd[1] * 0.014807813f) + (0.0394875f * (t6 * t77))))))) + (t50 * (((t61 * t133) - (t38 * t135)) + (t33 * t139)))) + ((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))));
-        const delta_real tau3 = (((((t2 * (t140 + (0.031664055f * t102))) + ((thdd[2] * 0.06954854f) + (t3 * t78))) + (t151 * ((t151 * ((t64 * ((t2 * ((t64 * ((0.017098589f * t32) + ((-0.029615626f) * t86))) + (t59 * ((0.01974375f * t32) + ((-0.034197178f) * t86))))) + ((thd[2] * (t145 + ((-0.012823942f) * t32))) + (t3 * (t66 * (t147 - t146)))))) + (t59 * ((t32 * (((thd[2] * 0.0074039064f) + ((-0.017098589f) * t152)) + (0.01974375f * t75))) + (t86 * (((thd[2] * (-0.012823942f)) + (0.029615626f * t152)) - (0.034197178f * t75))))))) + (((thdd[2] * 0.014807813f) + (0.0394875f * (t3 * t77))) - (t2 * (t150 + t149)))))) + (t57 * (((t39 * t135) - (t62 * t133)) + (t35 * t139)))) + ((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))));
         const delta_real gram_z = (t25 * t26);
-        const delta_real fk_disc = t27;
-        const delta_real det_phi_x = (-t28);
-        const delta_real passive1 = t81;
-        const delta_real passive2 = (0.81f - (t153 * t153));
-        const delta_real passive3 = (0.81f - (t154 * t154));
         if (!(fabsf(gram_z) > k->c[3])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t17 = (0.5f / t13);
+            const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
+            const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
+            const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
+            const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
+            const delta_real t24 = ((t16 * t21) + (t22 * t23));
+            const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - 0.81f)));
+            const delta_real fk_disc = t27;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
-        } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (cart != NULL) {
-                cart->x[0] = t86;
-                cart->x[1] = t32;
-                cart->x[2] = (((-0.375f) * t0) - t37);
-                cart->xd[0] = t64;
-                cart->xd[1] = t59;
-                cart->xd[2] = t66;
-                cart->xdd[0] = t79;
-                cart->xdd[1] = t102;
-                cart->xdd[2] = t77;
+                const delta_real t28 = (delta_sign(t13) * sqrtf(t27));
+                const delta_real det_phi_x = (-t28);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t30 = ((t24 + t28) * (1.0f / t26));
+                    const delta_real t32 = (t23 - (t22 * t30));
+                    const delta_real t81 = (0.81f - (t32 * t32));
+                    const delta_real passive1 = t81;
+                    if (!(passive1 > k->c[2])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t31 = (t16 * t30);
+                        const delta_real t34 = (t21 - t31);
+                        const delta_real t46 = (t34 - t18);
+                        const delta_real t45 = (t32 - t10);
+                        const delta_real t113 = (0.5f * t45);
+                        const delta_real t157 = (((-0.8660254f) * t46) - t113);
+                        const delta_real passive2 = (0.81f - (t157 * t157));
+                        if (!(passive2 > k->c[2])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t52 = (t34 - t12);
+                            const delta_real t53 = (t4 + t32);
+                            const delta_real t87 = (0.5f * t53);
+                            const delta_real t158 = ((0.8660254f * t52) - t87);
+                            const delta_real passive3 = (0.81f - (t158 * t158));
+                            if (!(passive3 > k->c[2])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t29 = (t28 * (1.0f / t27));
+                                const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
+                                const delta_real t35 = ((t18 * t32) - (t10 * t34));
+                                const delta_real t36 = ((t13 - t33) - t35);
+                                const delta_real t37 = (t13 * t30);
+                                const delta_real t38 = ((t12 * t37) + (t14 * t34));
+                                const delta_real t39 = ((t15 * t34) + (t18 * t37));
+                                const delta_real t40 = ((t22 + t38) - t39);
+                                const delta_real t41 = ((t0 * t34) - (t1 * t37));
+                                const delta_real t42 = (0.375f * t29);
+                                const delta_real t43 = (t41 * t42);
+                                const delta_real t44 = (thd[0] * t43);
+                                const delta_real t47 = ((0.8660254f * t45) - (0.5f * t46));
+                                const delta_real t48 = (t37 + t15);
+                                const delta_real t49 = ((t5 * t47) - (t6 * t48));
+                                const delta_real t50 = (t49 * t42);
+                                const delta_real t51 = (thd[1] * t50);
+                                const delta_real t54 = (((-0.5f) * t52) - (0.8660254f * t53));
+                                const delta_real t55 = (t37 + t14);
+                                const delta_real t56 = ((t2 * t54) - (t3 * t55));
+                                const delta_real t57 = (t56 * t42);
+                                const delta_real t58 = (thd[2] * t57);
+                                const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
+                                const delta_real t60 = (t59 * t59);
+                                const delta_real t61 = ((t14 * t32) - (t4 * t37));
+                                const delta_real t62 = ((t10 * t37) + (t15 * t32));
+                                const delta_real t63 = ((t16 - t61) + t62);
+                                const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
+                                const delta_real t65 = (t64 * t64);
+                                const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
+                                const delta_real t67 = (t66 * t66);
+                                const delta_real t68 = ((t60 + t65) + t67);
+                                const delta_real t69 = ((t1 * t66) + (t0 * t64));
+                                const delta_real t70 = (t68 + (0.375f * ((thd[0] * ((2.0f * t69) + (thd[0] * ((0.375f + (t1 * t34)) + (t0 * t37))))) + (thdd[0] * t41))));
+                                const delta_real t71 = (t6 * t66);
+                                const delta_real t72 = (0.8660254f * t59);
+                                const delta_real t73 = (0.5f * t64);
+                                const delta_real t74 = (t68 + (0.375f * ((thd[1] * ((2.0f * (t71 + (t5 * (t72 - t73)))) + (thd[1] * ((0.375f + (t6 * t47)) + (t5 * t48))))) + (thdd[1] * t49))));
+                                const delta_real t75 = (t3 * t66);
+                                const delta_real t76 = (t68 + (0.375f * ((thd[2] * ((2.0f * (t75 - (t2 * (t73 + t72)))) + (thd[2] * ((0.375f + (t3 * t54)) + (t2 * t55))))) + (thdd[2] * t56))));
+                                const delta_real t77 = (t29 * (((t36 * t70) + (t33 * t74)) + (t35 * t76)));
+                                const delta_real t78 = (((-0.0365625f) * t77) - 2.3929043f);
+                                const delta_real t79 = (t29 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
+                                const delta_real t80 = (t0 * t79);
+                                const delta_real t82 = (1.0f / t81);
+                                const delta_real t83 = (thd[2] * thd[2]);
+                                const delta_real t84 = ((thdd[2] * t2) + (t3 * t83));
+                                const delta_real t85 = (t79 - (0.1875f * t84));
+                                const delta_real t86 = ((0.15f + t8) + t34);
+                                const delta_real t88 = ((0.8660254f * ((0.075f + t11) + t86)) - t87);
+                                const delta_real t89 = (0.81f - (t88 * t88));
+                                if (!(t89 != 0.0f)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t90 = (1.0f / t89);
+                                    const delta_real t91 = (0.05265f * t90);
+                                    const delta_real t92 = (thd[2] * t2);
+                                    const delta_real t93 = (t64 - (t92 * 0.1875f));
+                                    const delta_real t94 = (t59 - (t92 * 0.3247595f));
+                                    const delta_real t95 = ((0.8660254f * t93) - (0.5f * t94));
+                                    const delta_real t96 = (2.0f * t88);
+                                    const delta_real t97 = (t90 * t90);
+                                    const delta_real t98 = ((t95 * t96) * t97);
+                                    const delta_real t99 = (0.05265f * t98);
+                                    const delta_real t100 = (t88 * t95);
+                                    const delta_real t101 = (0.05265f * (2.0f * (t90 * t100)));
+                                    const delta_real t102 = (t95 * (t90 * t101));
+                                    const delta_real t103 = (t29 * (((t40 * t70) - (t38 * t74)) + (t39 * t76)));
+                                    const delta_real t104 = (t103 - (t84 * 0.3247595f));
+                                    const delta_real t105 = (t102 + (t88 * ((t98 * t101) + (t90 * (0.05265f * (2.0f * ((t100 * t98) + (t90 * ((t95 * t95) + (t88 * ((0.8660254f * t85) - (0.5f * t104))))))))))));
+                                    const delta_real t106 = ((0.375f * (thd[2] * t3)) + t66);
+                                    const delta_real t107 = (t96 * (t97 * ((0.05265f * (((t93 * t93) + (t94 * t94)) + (t106 * t106))) - (t100 * t101))));
+                                    const delta_real t108 = (thdd[1] * t5);
+                                    const delta_real t109 = (thd[1] * thd[1]);
+                                    const delta_real t110 = (t6 * t109);
+                                    const delta_real t111 = (t108 + t110);
+                                    const delta_real t112 = (t79 - (0.1875f * t111));
+                                    const delta_real t114 = (((-0.8660254f) * ((0.075f + t7) + t86)) - t113);
+                                    const delta_real t115 = (0.81f - (t114 * t114));
+                                    if (!(t115 != 0.0f)) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        const delta_real t116 = (1.0f / t115);
+                                        const delta_real t117 = (0.05265f * t116);
+                                        const delta_real t118 = (thd[1] * t5);
+                                        const delta_real t119 = (t64 - (t118 * 0.1875f));
+                                        const delta_real t120 = ((t118 * 0.3247595f) + t59);
+                                        const delta_real t121 = (((-0.8660254f) * t119) - (0.5f * t120));
+                                        const delta_real t122 = (2.0f * t114);
+                                        const delta_real t123 = (t116 * t116);
+                                        const delta_real t124 = ((t121 * t122) * t123);
+                                        const delta_real t125 = (0.05265f * t124);
+                                        const delta_real t126 = (t114 * t121);
+                                        const delta_real t127 = (0.05265f * (2.0f * (t116 * t126)));
+                                        const delta_real t128 = (t121 * (t116 * t127));
+                                        const delta_real t129 = ((0.3247595f * t111) + t103);
+                                        const delta_real t130 = (t128 + (t114 * ((t124 * t127) + (t116 * (0.05265f * (2.0f * ((t126 * t124) + (t116 * ((t121 * t121) + (t114 * (((-0.8660254f) * t112) - (0.5f * t129))))))))))));
+                                        const delta_real t131 = ((0.375f * (thd[1] * t6)) + t66);
+                                        const delta_real t132 = (t128 - (t122 * (t123 * ((0.05265f * (((t119 * t119) + (t120 * t120)) + (t131 * t131))) - (t126 * t127)))));
+                                        const delta_real t133 = (thdd[0] * t0);
+                                        const delta_real t134 = (thd[0] * thd[0]);
+                                        const delta_real t135 = (((((((2.0f * t85) * t91) + ((2.0f * t93) * t99)) - (0.8660254f * t105)) - (0.8660254f * (t107 - t102))) + ((((((2.0f * t112) * t117) + ((2.0f * t119) * t125)) + (0.8660254f * t130)) - (0.8660254f * t132)) + ((((-0.0365625f) * (t133 + (t1 * t134))) + ((0.01828125f * (t108 + (t84 + t110))) + (1.2325f * t79))) + (t82 * ((thd[0] * (((thd[0] * t1) * 0.0394875f) + (0.078975f * (t82 * (t32 * (t0 * t59)))))) + (((t133 * 0.0394875f) + (0.1053f * t79)) + (0.2106f * (t82 * (t32 * (t64 * t59)))))))))) - h_ext[0]);
+                                        const delta_real t136 = (0.1053f * t103);
+                                        const delta_real t137 = (((((((2.0f * t104) * t91) + ((2.0f * t94) * t99)) + (0.5f * t105)) - (0.5f * (t102 - t107))) + ((((((2.0f * t129) * t117) + ((2.0f * t120) * t125)) + (0.5f * t130)) - (0.5f * t132)) + (((0.031664055f * ((t84 - t110) - t108)) + (1.2325f * t103)) + (t82 * (t136 + (t32 * (t82 * (((t32 * ((-t136) - (0.2106f * (t82 * (t32 * t60))))) - (0.1053f * (t65 + t67))) - (thd[0] * ((thd[0] * 0.014807813f) + (0.078975f * t69))))))))))) - h_ext[1]);
+                                        const delta_real t138 = (thdd[2] * t3);
+                                        const delta_real t139 = (thdd[1] * t6);
+                                        const delta_real t140 = (thdd[0] * t1);
+                                        const delta_real t141 = (((((2.0f * ((0.375f * (t138 - (thd[2] * t92))) + t77)) * t91) + ((2.0f * t106) * t99)) + ((((2.0f * ((0.375f * (t139 - (thd[1] * t118))) + t77)) * t117) + ((2.0f * t131) * t125)) + (((14.96025f + (0.0365625f * ((((((t2 * t83) - t138) + (t5 * t109)) - t139) + (t0 * t134)) - t140))) + (1.2325f * t77)) + (t82 * ((thd[0] * ((0.078975f * (t82 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * 0.0394875f))) + (((t140 * 0.0394875f) + (0.1053f * t77)) + (0.2106f * (t82 * (t32 * (t59 * t66)))))))))) - h_ext[2]);
+                                        const delta_real t142 = (0.01828125f * t79);
+                                        const delta_real t143 = (0.81f - (0.75f * (t86 * t86)));
+                                        const delta_real t144 = (0.25f * t32);
+                                        const delta_real t145 = (0.8660254f * t86);
+                                        const delta_real t146 = (t143 - (t32 * (t144 + t145)));
+                                        if (!(t146 != 0.0f)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t147 = (1.0f / t146);
+                                            const delta_real t148 = (0.02221172f * t86);
+                                            const delta_real t149 = (0.034197178f * t32);
+                                            const delta_real t150 = (0.05923125f * t86);
+                                            const delta_real t151 = (t5 * t59);
+                                            const delta_real t152 = (0.034197178f * t103);
+                                            const delta_real t153 = (0.01974375f * t79);
+                                            const delta_real t154 = (t143 + (t32 * (t145 - t144)));
+                                            if (!(t154 != 0.0f)) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t155 = (1.0f / t154);
+                                                const delta_real t156 = (t2 * t59);
+                                                const delta_real tau1 = (((((t1 * t78) + ((thdd[0] * 0.06954854f) + ((-0.0365625f) * t80))) + (t82 * ((t59 * (t32 * (t82 * ((thd[0] * 0.029615626f) + (0.078975f * t69))))) + ((thdd[0] * 0.014807813f) + (0.0394875f * (t80 + (t1 * t77))))))) + (t43 * (((t63 * t135) + (t40 * t137)) + (t36 * t141)))) + ((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))));
+                                                const delta_real tau2 = (((((t5 * (t142 + ((-0.031664055f) * t103))) + ((thdd[1] * 0.06954854f) + (t6 * t78))) + (t147 * ((t147 * ((t64 * ((t5 * ((t64 * (((-0.017098589f) * t32) + ((-0.029615626f) * t86))) + (t59 * ((0.01974375f * t32) + (0.034197178f * t86))))) + ((thd[1] * ((0.012823942f * t32) + t148)) + (t6 * (t66 * (t149 + t150)))))) + (t59 * ((t32 * (((thd[1] * 0.0074039064f) + (0.017098589f * t151)) + (0.01974375f * t71))) + (t86 * (((thd[1] * 0.012823942f) + (0.029615626f * t151)) + (0.034197178f * t71))))))) + ((t5 * (t152 - t153)) + ((thdd[1] * 0.014807813f) + (0.0394875f * (t6 * t77))))))) + (t50 * (((t61 * t135) - (t38 * t137)) + (t33 * t141)))) + ((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))));
+                                                const delta_real tau3 = (((((t2 * (t142 + (0.031664055f * t103))) + ((thdd[2] * 0.06954854f) + (t3 * t78))) + (t155 * ((t155 * ((t64 * ((t2 * ((t64 * ((0.017098589f * t32) + ((-0.029615626f) * t86))) + (t59 * ((0.01974375f * t32) + ((-0.034197178f) * t86))))) + ((thd[2] * (t148 + ((-0.012823942f) * t32))) + (t3 * (t66 * (t150 - t149)))))) + (t59 * ((t32 * (((thd[2] * 0.0074039064f) + ((-0.017098589f) * t156)) + (0.01974375f * t75))) + (t86 * (((thd[2] * (-0.012823942f)) + (0.029615626f * t156)) - (0.034197178f * t75))))))) + (((thdd[2] * 0.014807813f) + (0.0394875f * (t3 * t77))) - (t2 * (t153 + t152)))))) + (t57 * (((t39 * t137) - (t62 * t135)) + (t35 * t141)))) + ((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))));
+                                                if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                    status = DELTA_EINVAL;
+                                                } else {
+                                                    tau[0] = tau1;
+                                                    tau[1] = tau2;
+                                                    tau[2] = tau3;
+                                                    if (cart != NULL) {
+                                                        cart->x[0] = t86;
+                                                        cart->x[1] = t32;
+                                                        cart->x[2] = (((-0.375f) * t0) - t37);
+                                                        cart->xd[0] = t64;
+                                                        cart->xd[1] = t59;
+                                                        cart->xd[2] = t66;
+                                                        cart->xdd[0] = t79;
+                                                        cart->xdd[1] = t103;
+                                                        cart->xdd[2] = t77;
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -841,242 +846,248 @@ int delta_fp_tau_cartesian(const delta_fp_coeffs *k,
                            delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd)) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = ((xdd[2] * (-0.0365625f)) - 2.3929043f);
         const delta_real t1 = (x[2] * x[2]);
         const delta_real t2 = (x[0] - 0.15f);
         const delta_real t3 = (t2 * t2);
         const delta_real t4 = (t1 + t3);
-        const delta_real t5 = (1.0f / t4);
         const delta_real t6 = (x[1] * x[1]);
         const delta_real t7 = (((0.140625f + (t1 + (t6 + t3))) - 0.81f) * 1.3333334f);
-        const delta_real t8 = sqrtf(t1);
         const delta_real t9 = (t4 - (t7 * t7));
-        const delta_real t10 = sqrtf(t9);
-        const delta_real t11 = (t5 * ((t2 * t7) + (t8 * t10)));
-        const delta_real t12 = (x[2] / t8);
-        const delta_real t13 = (t12 * t10);
-        const delta_real t14 = (t5 * ((t2 * t13) - (x[2] * t7)));
-        const delta_real t15 = (xdd[0] * t14);
-        const delta_real t16 = (x[0] + ((-0.15f) - (0.375f * t11)));
-        const delta_real t17 = (x[2] + (0.375f * t14));
-        const delta_real t18 = (0.375f * t13);
-        const delta_real t19 = ((((x[1] * xd[1]) + (xd[0] * t16)) + (xd[2] * t17)) / t18);
-        const delta_real t20 = ((xd[0] * t14) + (xd[2] * t11));
-        const delta_real t21 = (xd[0] * xd[0]);
-        const delta_real t22 = (xd[1] * xd[1]);
-        const delta_real t23 = (xd[2] * xd[2]);
-        const delta_real t24 = ((t21 + t22) + t23);
-        const delta_real t25 = ((((0.375f * t19) * ((2.0f * t20) - (t7 * t19))) - (t24 + (((x[1] * xdd[1]) + (xdd[0] * t16)) + (xdd[2] * t17)))) / t18);
-        const delta_real t26 = (0.81f - t6);
-        const delta_real t27 = (1.0f / t26);
-        const delta_real t28 = (x[1] * 0.8660254f);
-        const delta_real t29 = (x[0] * 0.5f);
-        const delta_real t30 = ((t28 - t29) - 0.15f);
-        const delta_real t31 = (t1 + (t30 * t30));
-        const delta_real t32 = (1.0f / t31);
-        const delta_real t33 = (x[0] * (x[0] - (-0.15f)));
-        const delta_real t34 = (t1 + (-0.646875f));
-        const delta_real t35 = ((t33 + ((x[1] * (x[1] + (-0.25980762f))) + t34)) * 1.3333334f);
-        const delta_real t36 = (t31 - (t35 * t35));
-        const delta_real t37 = sqrtf(t36);
-        const delta_real t38 = (t32 * ((t30 * t35) + (t8 * t37)));
-        const delta_real t39 = (x[1] + ((-0.12990381f) - (0.3247595f * t38)));
-        const delta_real t40 = (((-0.15f) - t29) - t28);
-        const delta_real t41 = (t1 + (t40 * t40));
-        const delta_real t42 = (1.0f / t41);
-        const delta_real t43 = ((t33 + (t34 + (x[1] * (x[1] - (-0.25980762f))))) * 1.3333334f);
-        const delta_real t44 = (t41 - (t43 * t43));
-        const delta_real t45 = sqrtf(t44);
-        const delta_real t46 = (t12 * t45);
-        const delta_real t47 = (t42 * ((t40 * t46) - (x[2] * t43)));
-        const delta_real t48 = (x[2] + (0.375f * t47));
-        const delta_real t49 = (t12 * t37);
-        const delta_real t50 = (t32 * ((t30 * t49) - (x[2] * t35)));
-        const delta_real t51 = (x[2] + (0.375f * t50));
-        const delta_real t52 = (t42 * ((t40 * t43) + (t8 * t45)));
-        const delta_real t53 = (x[1] + (0.12990381f + (0.3247595f * t52)));
-        const delta_real t54 = ((t39 * t48) - (t51 * t53));
-        const delta_real t55 = (x[0] + (0.075f + (0.1875f * t52)));
-        const delta_real t56 = (x[0] + (0.075f + (0.1875f * t38)));
-        const delta_real t57 = ((t51 * t55) - (t56 * t48));
-        const delta_real t58 = ((t56 * t53) - (t39 * t55));
-        const delta_real t59 = (((t16 * t54) + (x[1] * t57)) + (t17 * t58));
-        const delta_real t60 = (1.0f / t59);
-        const delta_real t61 = (0.375f * t46);
-        const delta_real t62 = ((((xd[0] * t55) + (xd[1] * t53)) + (xd[2] * t48)) / t61);
-        const delta_real t63 = (t52 * t62);
-        const delta_real t64 = (xd[2] * t52);
-        const delta_real t65 = (xd[0] * 0.5f);
-        const delta_real t66 = (xd[1] * 0.8660254f);
-        const delta_real t67 = ((((0.375f * t62) * ((2.0f * (t64 - (t47 * (t65 + t66)))) - (t43 * t62))) - (t24 + (((xdd[0] * t55) + (xdd[1] * t53)) + (xdd[2] * t48)))) / t61);
-        const delta_real t68 = (t47 * t67);
-        const delta_real t69 = (0.375f * ((t62 * t63) + t68));
-        const delta_real t70 = (x[0] * 0.8660254f);
-        const delta_real t71 = (x[1] * 0.5f);
-        const delta_real t72 = (t70 - t71);
-        const delta_real t73 = (0.81f - (t72 * t72));
-        const delta_real t74 = (1.0f / t73);
-        const delta_real t75 = (0.05265f * t74);
-        const delta_real t76 = (t47 * t62);
-        const delta_real t77 = (0.375f * t76);
-        const delta_real t78 = (xd[0] + (0.5f * t77));
-        const delta_real t79 = (xd[0] * 0.8660254f);
-        const delta_real t80 = (xd[1] * 0.5f);
-        const delta_real t81 = (t79 - t80);
-        const delta_real t82 = (t72 * t81);
-        const delta_real t83 = (2.0f * (t74 * t82));
-        const delta_real t84 = (t74 * t83);
-        const delta_real t85 = (0.05265f * t84);
-        const delta_real t86 = (t81 * t85);
-        const delta_real t87 = (0.05265f * t83);
-        const delta_real t88 = (xdd[0] * 0.8660254f);
-        const delta_real t89 = (xdd[1] * 0.5f);
-        const delta_real t90 = (t86 + (t72 * ((t84 * t87) + (t74 * (0.05265f * (2.0f * ((t82 * t84) + (t74 * ((t81 * t81) + (t72 * (t88 - t89)))))))))));
-        const delta_real t91 = (xd[1] + (0.8660254f * t77));
-        const delta_real t92 = (xd[2] - (0.375f * t63));
-        const delta_real t93 = ((2.0f * t72) * ((t74 * t74) * ((0.05265f * (((t78 * t78) + (t91 * t91)) + (t92 * t92))) - (t82 * t87))));
-        const delta_real t94 = (0.375f * t49);
-        const delta_real t95 = ((((xd[0] * t56) + (xd[1] * t39)) + (xd[2] * t51)) / t94);
-        const delta_real t96 = (t38 * t95);
-        const delta_real t97 = (xd[2] * t38);
-        const delta_real t98 = ((((0.375f * t95) * ((2.0f * ((t50 * (t66 - t65)) + t97)) - (t35 * t95))) - (t24 + (((xdd[0] * t56) + (xdd[1] * t39)) + (xdd[2] * t51)))) / t94);
-        const delta_real t99 = (t50 * t98);
-        const delta_real t100 = (0.375f * ((t95 * t96) + t99));
-        const delta_real t101 = ((-t70) - t71);
-        const delta_real t102 = (0.81f - (t101 * t101));
-        const delta_real t103 = (1.0f / t102);
-        const delta_real t104 = (0.05265f * t103);
-        const delta_real t105 = (t50 * t95);
-        const delta_real t106 = (0.375f * t105);
-        const delta_real t107 = (xd[0] + (0.5f * t106));
-        const delta_real t108 = ((-t79) - t80);
-        const delta_real t109 = (t101 * t108);
-        const delta_real t110 = (2.0f * (t103 * t109));
-        const delta_real t111 = (t103 * t110);
-        const delta_real t112 = (0.05265f * t111);
-        const delta_real t113 = (t108 * t112);
-        const delta_real t114 = (0.05265f * t110);
-        const delta_real t115 = (t113 + (t101 * ((t111 * t114) + (t103 * (0.05265f * (2.0f * ((t109 * t111) + (t103 * ((t108 * t108) - (t101 * (t88 + t89)))))))))));
-        const delta_real t116 = (xd[1] - (0.8660254f * t106));
-        const delta_real t117 = (xd[2] - (0.375f * t96));
-        const delta_real t118 = (t113 - ((2.0f * t101) * ((t103 * t103) * ((0.05265f * (((t107 * t107) + (t116 * t116)) + (t117 * t117))) - (t109 * t114)))));
-        const delta_real t119 = (t62 * t62);
-        const delta_real t120 = (t68 + (t52 * t119));
-        const delta_real t121 = (t95 * t95);
-        const delta_real t122 = (t38 * t121);
-        const delta_real t123 = (t14 * t25);
-        const delta_real t124 = (t19 * t19);
-        const delta_real t125 = ((((((2.0f * (xdd[0] - (0.5f * t69))) * t75) + ((2.0f * t78) * t85)) - (0.8660254f * t90)) - (0.8660254f * (t93 - t86))) + ((((((2.0f * (xdd[0] - (0.5f * t100))) * t104) + ((2.0f * t107) * t112)) + (0.8660254f * t115)) - (0.8660254f * t118)) + ((((xdd[0] * 1.2325f) + (0.01828125f * (t99 + (t120 + t122)))) + ((-0.0365625f) * (t123 + (t11 * t124)))) + (t27 * (((0.2106f * (t27 * (x[1] * (xd[0] * xd[1])))) + ((xdd[0] * 0.1053f) + (0.0394875f * t123))) - (t19 * ((0.078975f * (t27 * (x[1] * (xd[1] * t14)))) - (0.0394875f * (t11 * t19)))))))));
-        const delta_real t126 = (xdd[1] * 0.1053f);
-        const delta_real t127 = ((((((2.0f * (xdd[1] - (0.8660254f * t69))) * t75) + ((2.0f * t91) * t85)) + (0.5f * t90)) - (0.5f * (t86 - t93))) + ((((((2.0f * (xdd[1] + (0.8660254f * t100))) * t104) + ((2.0f * t116) * t112)) + (0.5f * t115)) - (0.5f * t118)) + (((xdd[1] * 1.2325f) + (0.031664055f * ((t120 - t122) - t99))) + (t27 * (t126 + (x[1] * (t27 * (((x[1] * ((-t126) - ((t27 * (x[1] * t22)) * 0.2106f))) - (0.1053f * (t21 + t23))) - (t19 * ((0.014807813f * t19) - (0.078975f * t20)))))))))));
-        const delta_real t128 = (t52 * t67);
-        const delta_real t129 = (t38 * t98);
-        const delta_real t130 = (t11 * t25);
-        const delta_real t131 = ((((2.0f * (xdd[2] + (0.375f * (t128 - (t62 * t76))))) * t75) + ((2.0f * t92) * t85)) + ((((2.0f * (xdd[2] + (0.375f * (t129 - (t95 * t105))))) * t104) + ((2.0f * t117) * t112)) + (((xdd[2] * 1.2325f) + (14.96025f + (0.0365625f * ((((((t47 * t119) - t128) + (t50 * t121)) - t129) + (t14 * t124)) - t130)))) + (t27 * (((0.2106f * (t27 * (x[1] * (xd[1] * xd[2])))) + ((xdd[2] * 0.1053f) + (0.0394875f * t130))) - (t19 * ((0.0394875f * (t14 * t19)) + (0.078975f * (t27 * (x[1] * (xd[1] * t11)))))))))));
-        const delta_real t132 = (xdd[0] * 0.01828125f);
-        const delta_real t133 = (0.81f - (0.75f * (x[0] * x[0])));
-        const delta_real t134 = (x[1] * 0.25f);
-        const delta_real t135 = (1.0f / (t133 - (x[1] * (t134 + t70))));
-        const delta_real t136 = (x[1] * 0.034197178f);
-        const delta_real t137 = (x[0] * 0.05923125f);
-        const delta_real t138 = (x[0] * 0.02221172f);
-        const delta_real t139 = (xd[1] * t50);
-        const delta_real t140 = (xdd[1] * 0.034197178f);
-        const delta_real t141 = (xdd[0] * 0.01974375f);
-        const delta_real t142 = (1.0f / (t133 + (x[1] * (t70 - t134))));
-        const delta_real t143 = (xd[1] * t47);
-        const delta_real tau1 = (((((t0 * t11) + (((-0.0365625f) * t15) + (0.06954854f * t25))) + (t27 * ((xd[1] * (x[1] * (t27 * ((0.078975f * t20) - (0.029615626f * t19))))) + ((0.0394875f * (t15 + (xdd[2] * t11))) + (0.014807813f * t25))))) - (t18 * (t60 * (((t125 * t54) + (t127 * t57)) + (t131 * t58))))) - ((0.0f * t19) + (0.0f * delta_sign(t19))));
-        const delta_real tau2 = ((((((t132 + (xdd[1] * (-0.031664055f))) * t50) + ((t0 * t38) + (0.06954854f * t98))) + (t135 * ((t135 * ((xd[0] * ((((xd[0] * ((x[1] * (-0.017098589f)) + (x[0] * (-0.029615626f)))) + (xd[1] * ((x[1] * 0.01974375f) + (x[0] * 0.034197178f)))) * t50) + (((xd[2] * (t136 + t137)) * t38) - (((x[1] * 0.012823942f) + t138) * t95)))) + (xd[1] * ((x[1] * (((0.017098589f * t139) - (0.0074039064f * t95)) + (0.01974375f * t97))) + (x[0] * (((0.029615626f * t139) - (0.012823942f * t95)) + (0.034197178f * t97))))))) + (((t140 - t141) * t50) + ((0.0394875f * (xdd[2] * t38)) + (0.014807813f * t98)))))) - (t94 * (t60 * (((t125 * ((t17 * t53) - (x[1] * t48))) + (t127 * ((t16 * t48) - (t17 * t55)))) + (t131 * ((x[1] * t55) - (t16 * t53))))))) - ((0.0f * t95) + (0.0f * delta_sign(t95))));
-        const delta_real tau3 = ((((((t132 + (xdd[1] * 0.031664055f)) * t47) + ((t0 * t52) + (0.06954854f * t67))) + (t142 * ((t142 * ((xd[0] * ((((xd[0] * ((x[1] * 0.017098589f) + (x[0] * (-0.029615626f)))) + (xd[1] * ((x[1] * 0.01974375f) + (x[0] * (-0.034197178f))))) * t47) + (((xd[2] * (t137 - t136)) * t52) - ((t138 + (x[1] * (-0.012823942f))) * t62)))) + (xd[1] * ((x[1] * ((((-0.017098589f) * t143) - (0.0074039064f * t62)) + (0.01974375f * t64))) + (x[0] * (((0.029615626f * t143) - ((-0.012823942f) * t62)) - (0.034197178f * t64))))))) + (((0.0394875f * (xdd[2] * t52)) + (0.014807813f * t67)) - ((t141 + t140) * t47))))) - (t61 * (t60 * (((t125 * ((x[1] * t51) - (t17 * t39))) + (t127 * ((t17 * t56) - (t16 * t51)))) + (t131 * ((t16 * t39) - (x[1] * t56))))))) - ((0.0f * t62) + (0.0f * delta_sign(t62))));
         const delta_real disc1 = t9;
-        const delta_real disc2 = t36;
-        const delta_real disc3 = t44;
-        const delta_real pivot1 = t18;
-        const delta_real pivot2 = t94;
-        const delta_real pivot3 = t61;
-        const delta_real det_phi_x = t59;
-        const delta_real passive1 = t26;
-        const delta_real passive2 = t102;
-        const delta_real passive3 = t73;
         if (!(disc1 >= k->c[4])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc2 >= k->c[4])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc3 >= k->c[4])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot1) > k->c[5])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot2) > k->c[5])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot3) > k->c[5])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[2])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[2])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[2])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EUNREACHABLE;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (joint != NULL) {
-                joint->th[0] = atan2f(t14, t11);
-                joint->th[1] = atan2f(t50, t38);
-                joint->th[2] = atan2f(t47, t52);
-                joint->thd[0] = (-t19);
-                joint->thd[1] = (-t95);
-                joint->thd[2] = (-t62);
-                joint->thdd[0] = t25;
-                joint->thdd[1] = t98;
-                joint->thdd[2] = t67;
+            const delta_real t28 = (x[1] * 0.8660254f);
+            const delta_real t29 = (x[0] * 0.5f);
+            const delta_real t30 = ((t28 - t29) - 0.15f);
+            const delta_real t31 = (t1 + (t30 * t30));
+            const delta_real t33 = (x[0] * (x[0] - (-0.15f)));
+            const delta_real t34 = (t1 + (-0.646875f));
+            const delta_real t35 = ((t33 + ((x[1] * (x[1] + (-0.25980762f))) + t34)) * 1.3333334f);
+            const delta_real t36 = (t31 - (t35 * t35));
+            const delta_real disc2 = t36;
+            if (!(disc2 >= k->c[4])) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                const delta_real t40 = (((-0.15f) - t29) - t28);
+                const delta_real t41 = (t1 + (t40 * t40));
+                const delta_real t43 = ((t33 + (t34 + (x[1] * (x[1] - (-0.25980762f))))) * 1.3333334f);
+                const delta_real t44 = (t41 - (t43 * t43));
+                const delta_real disc3 = t44;
+                if (!(disc3 >= k->c[4])) {
+                    status = DELTA_EUNREACHABLE;
+                } else {
+                    const delta_real t8 = sqrtf(t1);
+                    if (!(t8 != 0.0f)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t12 = (x[2] / t8);
+                        if (!(t9 >= 0.0f)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t10 = sqrtf(t9);
+                            const delta_real t13 = (t12 * t10);
+                            const delta_real t18 = (0.375f * t13);
+                            const delta_real pivot1 = t18;
+                            if (!(fabsf(pivot1) > k->c[5])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                if (!(t36 >= 0.0f)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t37 = sqrtf(t36);
+                                    const delta_real t49 = (t12 * t37);
+                                    const delta_real t94 = (0.375f * t49);
+                                    const delta_real pivot2 = t94;
+                                    if (!(fabsf(pivot2) > k->c[5])) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        if (!(t44 >= 0.0f)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t45 = sqrtf(t44);
+                                            const delta_real t46 = (t12 * t45);
+                                            const delta_real t61 = (0.375f * t46);
+                                            const delta_real pivot3 = t61;
+                                            if (!(fabsf(pivot3) > k->c[5])) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t5 = (1.0f / t4);
+                                                const delta_real t11 = (t5 * ((t2 * t7) + (t8 * t10)));
+                                                const delta_real t16 = (x[0] + ((-0.15f) - (0.375f * t11)));
+                                                const delta_real t32 = (1.0f / t31);
+                                                const delta_real t38 = (t32 * ((t30 * t35) + (t8 * t37)));
+                                                const delta_real t39 = (x[1] + ((-0.12990381f) - (0.3247595f * t38)));
+                                                const delta_real t42 = (1.0f / t41);
+                                                const delta_real t47 = (t42 * ((t40 * t46) - (x[2] * t43)));
+                                                const delta_real t48 = (x[2] + (0.375f * t47));
+                                                const delta_real t50 = (t32 * ((t30 * t49) - (x[2] * t35)));
+                                                const delta_real t51 = (x[2] + (0.375f * t50));
+                                                const delta_real t52 = (t42 * ((t40 * t43) + (t8 * t45)));
+                                                const delta_real t53 = (x[1] + (0.12990381f + (0.3247595f * t52)));
+                                                const delta_real t54 = ((t39 * t48) - (t51 * t53));
+                                                const delta_real t55 = (x[0] + (0.075f + (0.1875f * t52)));
+                                                const delta_real t56 = (x[0] + (0.075f + (0.1875f * t38)));
+                                                const delta_real t57 = ((t51 * t55) - (t56 * t48));
+                                                const delta_real t14 = (t5 * ((t2 * t13) - (x[2] * t7)));
+                                                const delta_real t17 = (x[2] + (0.375f * t14));
+                                                const delta_real t58 = ((t56 * t53) - (t39 * t55));
+                                                const delta_real t59 = (((t16 * t54) + (x[1] * t57)) + (t17 * t58));
+                                                const delta_real det_phi_x = t59;
+                                                if (!(fabsf(det_phi_x) > k->c[1])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real t26 = (0.81f - t6);
+                                                    const delta_real passive1 = t26;
+                                                    if (!(passive1 > k->c[2])) {
+                                                        status = DELTA_ESINGULAR;
+                                                    } else {
+                                                        const delta_real t70 = (x[0] * 0.8660254f);
+                                                        const delta_real t71 = (x[1] * 0.5f);
+                                                        const delta_real t101 = ((-t70) - t71);
+                                                        const delta_real t102 = (0.81f - (t101 * t101));
+                                                        const delta_real passive2 = t102;
+                                                        if (!(passive2 > k->c[2])) {
+                                                            status = DELTA_ESINGULAR;
+                                                        } else {
+                                                            const delta_real t72 = (t70 - t71);
+                                                            const delta_real t73 = (0.81f - (t72 * t72));
+                                                            const delta_real passive3 = t73;
+                                                            if (!(passive3 > k->c[2])) {
+                                                                status = DELTA_ESINGULAR;
+                                                            } else {
+                                                                const delta_real t0 = ((xdd[2] * (-0.0365625f)) - 2.3929043f);
+                                                                const delta_real t15 = (xdd[0] * t14);
+                                                                const delta_real t19 = ((((x[1] * xd[1]) + (xd[0] * t16)) + (xd[2] * t17)) / t18);
+                                                                const delta_real t20 = ((xd[0] * t14) + (xd[2] * t11));
+                                                                const delta_real t21 = (xd[0] * xd[0]);
+                                                                const delta_real t22 = (xd[1] * xd[1]);
+                                                                const delta_real t23 = (xd[2] * xd[2]);
+                                                                const delta_real t24 = ((t21 + t22) + t23);
+                                                                const delta_real t25 = ((((0.375f * t19) * ((2.0f * t20) - (t7 * t19))) - (t24 + (((x[1] * xdd[1]) + (xdd[0] * t16)) + (xdd[2] * t17)))) / t18);
+                                                                const delta_real t27 = (1.0f / t26);
+                                                                const delta_real t60 = (1.0f / t59);
+                                                                const delta_real t62 = ((((xd[0] * t55) + (xd[1] * t53)) + (xd[2] * t48)) / t61);
+                                                                const delta_real t63 = (t52 * t62);
+                                                                const delta_real t64 = (xd[2] * t52);
+                                                                const delta_real t65 = (xd[0] * 0.5f);
+                                                                const delta_real t66 = (xd[1] * 0.8660254f);
+                                                                const delta_real t67 = ((((0.375f * t62) * ((2.0f * (t64 - (t47 * (t65 + t66)))) - (t43 * t62))) - (t24 + (((xdd[0] * t55) + (xdd[1] * t53)) + (xdd[2] * t48)))) / t61);
+                                                                const delta_real t68 = (t47 * t67);
+                                                                const delta_real t69 = (0.375f * ((t62 * t63) + t68));
+                                                                const delta_real t74 = (1.0f / t73);
+                                                                const delta_real t75 = (0.05265f * t74);
+                                                                const delta_real t76 = (t47 * t62);
+                                                                const delta_real t77 = (0.375f * t76);
+                                                                const delta_real t78 = (xd[0] + (0.5f * t77));
+                                                                const delta_real t79 = (xd[0] * 0.8660254f);
+                                                                const delta_real t80 = (xd[1] * 0.5f);
+                                                                const delta_real t81 = (t79 - t80);
+                                                                const delta_real t82 = (t72 * t81);
+                                                                const delta_real t83 = (2.0f * (t74 * t82));
+                                                                const delta_real t84 = (t74 * t83);
+                                                                const delta_real t85 = (0.05265f * t84);
+                                                                const delta_real t86 = (t81 * t85);
+                                                                const delta_real t87 = (0.05265f * t83);
+                                                                const delta_real t88 = (xdd[0] * 0.8660254f);
+                                                                const delta_real t89 = (xdd[1] * 0.5f);
+                                                                const delta_real t90 = (t86 + (t72 * ((t84 * t87) + (t74 * (0.05265f * (2.0f * ((t82 * t84) + (t74 * ((t81 * t81) + (t72 * (t88 - t89)))))))))));
+                                                                const delta_real t91 = (xd[1] + (0.8660254f * t77));
+                                                                const delta_real t92 = (xd[2] - (0.375f * t63));
+                                                                const delta_real t93 = ((2.0f * t72) * ((t74 * t74) * ((0.05265f * (((t78 * t78) + (t91 * t91)) + (t92 * t92))) - (t82 * t87))));
+                                                                const delta_real t95 = ((((xd[0] * t56) + (xd[1] * t39)) + (xd[2] * t51)) / t94);
+                                                                const delta_real t96 = (t38 * t95);
+                                                                const delta_real t97 = (xd[2] * t38);
+                                                                const delta_real t98 = ((((0.375f * t95) * ((2.0f * ((t50 * (t66 - t65)) + t97)) - (t35 * t95))) - (t24 + (((xdd[0] * t56) + (xdd[1] * t39)) + (xdd[2] * t51)))) / t94);
+                                                                const delta_real t99 = (t50 * t98);
+                                                                const delta_real t100 = (0.375f * ((t95 * t96) + t99));
+                                                                const delta_real t103 = (1.0f / t102);
+                                                                const delta_real t104 = (0.05265f * t103);
+                                                                const delta_real t105 = (t50 * t95);
+                                                                const delta_real t106 = (0.375f * t105);
+                                                                const delta_real t107 = (xd[0] + (0.5f * t106));
+                                                                const delta_real t108 = ((-t79) - t80);
+                                                                const delta_real t109 = (t101 * t108);
+                                                                const delta_real t110 = (2.0f * (t103 * t109));
+                                                                const delta_real t111 = (t103 * t110);
+                                                                const delta_real t112 = (0.05265f * t111);
+                                                                const delta_real t113 = (t108 * t112);
+                                                                const delta_real t114 = (0.05265f * t110);
+                                                                const delta_real t115 = (t113 + (t101 * ((t111 * t114) + (t103 * (0.05265f * (2.0f * ((t109 * t111) + (t103 * ((t108 * t108) - (t101 * (t88 + t89)))))))))));
+                                                                const delta_real t116 = (xd[1] - (0.8660254f * t106));
+                                                                const delta_real t117 = (xd[2] - (0.375f * t96));
+                                                                const delta_real t118 = (t113 - ((2.0f * t101) * ((t103 * t103) * ((0.05265f * (((t107 * t107) + (t116 * t116)) + (t117 * t117))) - (t109 * t114)))));
+                                                                const delta_real t119 = (t62 * t62);
+                                                                const delta_real t120 = (t68 + (t52 * t119));
+                                                                const delta_real t121 = (t95 * t95);
+                                                                const delta_real t122 = (t38 * t121);
+                                                                const delta_real t123 = (t14 * t25);
+                                                                const delta_real t124 = (t19 * t19);
+                                                                const delta_real t125 = ((((((2.0f * (xdd[0] - (0.5f * t69))) * t75) + ((2.0f * t78) * t85)) - (0.8660254f * t90)) - (0.8660254f * (t93 - t86))) + ((((((2.0f * (xdd[0] - (0.5f * t100))) * t104) + ((2.0f * t107) * t112)) + (0.8660254f * t115)) - (0.8660254f * t118)) + ((((xdd[0] * 1.2325f) + (0.01828125f * (t99 + (t120 + t122)))) + ((-0.0365625f) * (t123 + (t11 * t124)))) + (t27 * (((0.2106f * (t27 * (x[1] * (xd[0] * xd[1])))) + ((xdd[0] * 0.1053f) + (0.0394875f * t123))) - (t19 * ((0.078975f * (t27 * (x[1] * (xd[1] * t14)))) - (0.0394875f * (t11 * t19)))))))));
+                                                                const delta_real t126 = (xdd[1] * 0.1053f);
+                                                                const delta_real t127 = ((((((2.0f * (xdd[1] - (0.8660254f * t69))) * t75) + ((2.0f * t91) * t85)) + (0.5f * t90)) - (0.5f * (t86 - t93))) + ((((((2.0f * (xdd[1] + (0.8660254f * t100))) * t104) + ((2.0f * t116) * t112)) + (0.5f * t115)) - (0.5f * t118)) + (((xdd[1] * 1.2325f) + (0.031664055f * ((t120 - t122) - t99))) + (t27 * (t126 + (x[1] * (t27 * (((x[1] * ((-t126) - ((t27 * (x[1] * t22)) * 0.2106f))) - (0.1053f * (t21 + t23))) - (t19 * ((0.014807813f * t19) - (0.078975f * t20)))))))))));
+                                                                const delta_real t128 = (t52 * t67);
+                                                                const delta_real t129 = (t38 * t98);
+                                                                const delta_real t130 = (t11 * t25);
+                                                                const delta_real t131 = ((((2.0f * (xdd[2] + (0.375f * (t128 - (t62 * t76))))) * t75) + ((2.0f * t92) * t85)) + ((((2.0f * (xdd[2] + (0.375f * (t129 - (t95 * t105))))) * t104) + ((2.0f * t117) * t112)) + (((xdd[2] * 1.2325f) + (14.96025f + (0.0365625f * ((((((t47 * t119) - t128) + (t50 * t121)) - t129) + (t14 * t124)) - t130)))) + (t27 * (((0.2106f * (t27 * (x[1] * (xd[1] * xd[2])))) + ((xdd[2] * 0.1053f) + (0.0394875f * t130))) - (t19 * ((0.0394875f * (t14 * t19)) + (0.078975f * (t27 * (x[1] * (xd[1] * t11)))))))))));
+                                                                const delta_real t132 = (xdd[0] * 0.01828125f);
+                                                                const delta_real t133 = (0.81f - (0.75f * (x[0] * x[0])));
+                                                                const delta_real t134 = (x[1] * 0.25f);
+                                                                const delta_real t135 = (t133 - (x[1] * (t134 + t70)));
+                                                                if (!(t135 != 0.0f)) {
+                                                                    status = DELTA_ESINGULAR;
+                                                                } else {
+                                                                    const delta_real t136 = (1.0f / t135);
+                                                                    const delta_real t137 = (x[1] * 0.034197178f);
+                                                                    const delta_real t138 = (x[0] * 0.05923125f);
+                                                                    const delta_real t139 = (x[0] * 0.02221172f);
+                                                                    const delta_real t140 = (xd[1] * t50);
+                                                                    const delta_real t141 = (xdd[1] * 0.034197178f);
+                                                                    const delta_real t142 = (xdd[0] * 0.01974375f);
+                                                                    const delta_real t143 = (t133 + (x[1] * (t70 - t134)));
+                                                                    if (!(t143 != 0.0f)) {
+                                                                        status = DELTA_ESINGULAR;
+                                                                    } else {
+                                                                        const delta_real t144 = (1.0f / t143);
+                                                                        const delta_real t145 = (xd[1] * t47);
+                                                                        const delta_real tau1 = (((((t0 * t11) + (((-0.0365625f) * t15) + (0.06954854f * t25))) + (t27 * ((xd[1] * (x[1] * (t27 * ((0.078975f * t20) - (0.029615626f * t19))))) + ((0.0394875f * (t15 + (xdd[2] * t11))) + (0.014807813f * t25))))) - (t18 * (t60 * (((t125 * t54) + (t127 * t57)) + (t131 * t58))))) - ((0.0f * t19) + (0.0f * delta_sign(t19))));
+                                                                        const delta_real tau2 = ((((((t132 + (xdd[1] * (-0.031664055f))) * t50) + ((t0 * t38) + (0.06954854f * t98))) + (t136 * ((t136 * ((xd[0] * ((((xd[0] * ((x[1] * (-0.017098589f)) + (x[0] * (-0.029615626f)))) + (xd[1] * ((x[1] * 0.01974375f) + (x[0] * 0.034197178f)))) * t50) + (((xd[2] * (t137 + t138)) * t38) - (((x[1] * 0.012823942f) + t139) * t95)))) + (xd[1] * ((x[1] * (((0.017098589f * t140) - (0.0074039064f * t95)) + (0.01974375f * t97))) + (x[0] * (((0.029615626f * t140) - (0.012823942f * t95)) + (0.034197178f * t97))))))) + (((t141 - t142) * t50) + ((0.0394875f * (xdd[2] * t38)) + (0.014807813f * t98)))))) - (t94 * (t60 * (((t125 * ((t17 * t53) - (x[1] * t48))) + (t127 * ((t16 * t48) - (t17 * t55)))) + (t131 * ((x[1] * t55) - (t16 * t53))))))) - ((0.0f * t95) + (0.0f * delta_sign(t95))));
+                                                                        const delta_real tau3 = ((((((t132 + (xdd[1] * 0.031664055f)) * t47) + ((t0 * t52) + (0.06954854f * t67))) + (t144 * ((t144 * ((xd[0] * ((((xd[0] * ((x[1] * 0.017098589f) + (x[0] * (-0.029615626f)))) + (xd[1] * ((x[1] * 0.01974375f) + (x[0] * (-0.034197178f))))) * t47) + (((xd[2] * (t138 - t137)) * t52) - ((t139 + (x[1] * (-0.012823942f))) * t62)))) + (xd[1] * ((x[1] * ((((-0.017098589f) * t145) - (0.0074039064f * t62)) + (0.01974375f * t64))) + (x[0] * (((0.029615626f * t145) - ((-0.012823942f) * t62)) - (0.034197178f * t64))))))) + (((0.0394875f * (xdd[2] * t52)) + (0.014807813f * t67)) - ((t142 + t141) * t47))))) - (t61 * (t60 * (((t125 * ((x[1] * t51) - (t17 * t39))) + (t127 * ((t17 * t56) - (t16 * t51)))) + (t131 * ((t16 * t39) - (x[1] * t56))))))) - ((0.0f * t62) + (0.0f * delta_sign(t62))));
+                                                                        if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                                            status = DELTA_EINVAL;
+                                                                        } else {
+                                                                            tau[0] = tau1;
+                                                                            tau[1] = tau2;
+                                                                            tau[2] = tau3;
+                                                                            if (joint != NULL) {
+                                                                                joint->th[0] = atan2f(t14, t11);
+                                                                                joint->th[1] = atan2f(t50, t38);
+                                                                                joint->th[2] = atan2f(t47, t52);
+                                                                                joint->thd[0] = (-t19);
+                                                                                joint->thd[1] = (-t95);
+                                                                                joint->thd[2] = (-t62);
+                                                                                joint->thdd[0] = t25;
+                                                                                joint->thdd[1] = t98;
+                                                                                joint->thdd[2] = t67;
+                                                                            }
+                                                                        }
+                                                                    }
+                                                                }
+                                                            }
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -1089,242 +1100,248 @@ int delta_fp_tau_cartesian_ext(const delta_fp_coeffs *k,
                                delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !h_ext || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = ((xdd[2] * (-0.0365625f)) - 2.3929043f);
         const delta_real t1 = (x[2] * x[2]);
         const delta_real t2 = (x[0] - 0.15f);
         const delta_real t3 = (t2 * t2);
         const delta_real t4 = (t1 + t3);
-        const delta_real t5 = (1.0f / t4);
         const delta_real t6 = (x[1] * x[1]);
         const delta_real t7 = (((0.140625f + (t1 + (t6 + t3))) - 0.81f) * 1.3333334f);
-        const delta_real t8 = sqrtf(t1);
         const delta_real t9 = (t4 - (t7 * t7));
-        const delta_real t10 = sqrtf(t9);
-        const delta_real t11 = (t5 * ((t2 * t7) + (t8 * t10)));
-        const delta_real t12 = (x[2] / t8);
-        const delta_real t13 = (t12 * t10);
-        const delta_real t14 = (t5 * ((t2 * t13) - (x[2] * t7)));
-        const delta_real t15 = (xdd[0] * t14);
-        const delta_real t16 = (x[0] + ((-0.15f) - (0.375f * t11)));
-        const delta_real t17 = (x[2] + (0.375f * t14));
-        const delta_real t18 = (0.375f * t13);
-        const delta_real t19 = ((((x[1] * xd[1]) + (xd[0] * t16)) + (xd[2] * t17)) / t18);
-        const delta_real t20 = ((xd[0] * t14) + (xd[2] * t11));
-        const delta_real t21 = (xd[0] * xd[0]);
-        const delta_real t22 = (xd[1] * xd[1]);
-        const delta_real t23 = (xd[2] * xd[2]);
-        const delta_real t24 = ((t21 + t22) + t23);
-        const delta_real t25 = ((((0.375f * t19) * ((2.0f * t20) - (t7 * t19))) - (t24 + (((x[1] * xdd[1]) + (xdd[0] * t16)) + (xdd[2] * t17)))) / t18);
-        const delta_real t26 = (0.81f - t6);
-        const delta_real t27 = (1.0f / t26);
-        const delta_real t28 = (x[1] * 0.8660254f);
-        const delta_real t29 = (x[0] * 0.5f);
-        const delta_real t30 = ((t28 - t29) - 0.15f);
-        const delta_real t31 = (t1 + (t30 * t30));
-        const delta_real t32 = (1.0f / t31);
-        const delta_real t33 = (x[0] * (x[0] - (-0.15f)));
-        const delta_real t34 = (t1 + (-0.646875f));
-        const delta_real t35 = ((t33 + ((x[1] * (x[1] + (-0.25980762f))) + t34)) * 1.3333334f);
-        const delta_real t36 = (t31 - (t35 * t35));
-        const delta_real t37 = sqrtf(t36);
-        const delta_real t38 = (t32 * ((t30 * t35) + (t8 * t37)));
-        const delta_real t39 = (x[1] + ((-0.12990381f) - (0.3247595f * t38)));
-        const delta_real t40 = (((-0.15f) - t29) - t28);
-        const delta_real t41 = (t1 + (t40 * t40));
-        const delta_real t42 = (1.0f / t41);
-        const delta_real t43 = ((t33 + (t34 + (x[1] * (x[1] - (-0.25980762f))))) * 1.3333334f);
-        const delta_real t44 = (t41 - (t43 * t43));
-        const delta_real t45 = sqrtf(t44);
-        const delta_real t46 = (t12 * t45);
-        const delta_real t47 = (t42 * ((t40 * t46) - (x[2] * t43)));
-        const delta_real t48 = (x[2] + (0.375f * t47));
-        const delta_real t49 = (t12 * t37);
-        const delta_real t50 = (t32 * ((t30 * t49) - (x[2] * t35)));
-        const delta_real t51 = (x[2] + (0.375f * t50));
-        const delta_real t52 = (t42 * ((t40 * t43) + (t8 * t45)));
-        const delta_real t53 = (x[1] + (0.12990381f + (0.3247595f * t52)));
-        const delta_real t54 = ((t39 * t48) - (t51 * t53));
-        const delta_real t55 = (x[0] + (0.075f + (0.1875f * t52)));
-        const delta_real t56 = (x[0] + (0.075f + (0.1875f * t38)));
-        const delta_real t57 = ((t51 * t55) - (t56 * t48));
-        const delta_real t58 = ((t56 * t53) - (t39 * t55));
-        const delta_real t59 = (((t16 * t54) + (x[1] * t57)) + (t17 * t58));
-        const delta_real t60 = (1.0f / t59);
-        const delta_real t61 = (0.375f * t46);
-        const delta_real t62 = ((((xd[0] * t55) + (xd[1] * t53)) + (xd[2] * t48)) / t61);
-        const delta_real t63 = (t52 * t62);
-        const delta_real t64 = (xd[2] * t52);
-        const delta_real t65 = (xd[0] * 0.5f);
-        const delta_real t66 = (xd[1] * 0.8660254f);
-        const delta_real t67 = ((((0.375f * t62) * ((2.0f * (t64 - (t47 * (t65 + t66)))) - (t43 * t62))) - (t24 + (((xdd[0] * t55) + (xdd[1] * t53)) + (xdd[2] * t48)))) / t61);
-        const delta_real t68 = (t47 * t67);
-        const delta_real t69 = (0.375f * ((t62 * t63) + t68));
-        const delta_real t70 = (x[0] * 0.8660254f);
-        const delta_real t71 = (x[1] * 0.5f);
-        const delta_real t72 = (t70 - t71);
-        const delta_real t73 = (0.81f - (t72 * t72));
-        const delta_real t74 = (1.0f / t73);
-        const delta_real t75 = (0.05265f * t74);
-        const delta_real t76 = (t47 * t62);
-        const delta_real t77 = (0.375f * t76);
-        const delta_real t78 = (xd[0] + (0.5f * t77));
-        const delta_real t79 = (xd[0] * 0.8660254f);
-        const delta_real t80 = (xd[1] * 0.5f);
-        const delta_real t81 = (t79 - t80);
-        const delta_real t82 = (t72 * t81);
-        const delta_real t83 = (2.0f * (t74 * t82));
-        const delta_real t84 = (t74 * t83);
-        const delta_real t85 = (0.05265f * t84);
-        const delta_real t86 = (t81 * t85);
-        const delta_real t87 = (0.05265f * t83);
-        const delta_real t88 = (xdd[0] * 0.8660254f);
-        const delta_real t89 = (xdd[1] * 0.5f);
-        const delta_real t90 = (t86 + (t72 * ((t84 * t87) + (t74 * (0.05265f * (2.0f * ((t82 * t84) + (t74 * ((t81 * t81) + (t72 * (t88 - t89)))))))))));
-        const delta_real t91 = (xd[1] + (0.8660254f * t77));
-        const delta_real t92 = (xd[2] - (0.375f * t63));
-        const delta_real t93 = ((2.0f * t72) * ((t74 * t74) * ((0.05265f * (((t78 * t78) + (t91 * t91)) + (t92 * t92))) - (t82 * t87))));
-        const delta_real t94 = (0.375f * t49);
-        const delta_real t95 = ((((xd[0] * t56) + (xd[1] * t39)) + (xd[2] * t51)) / t94);
-        const delta_real t96 = (t38 * t95);
-        const delta_real t97 = (xd[2] * t38);
-        const delta_real t98 = ((((0.375f * t95) * ((2.0f * ((t50 * (t66 - t65)) + t97)) - (t35 * t95))) - (t24 + (((xdd[0] * t56) + (xdd[1] * t39)) + (xdd[2] * t51)))) / t94);
-        const delta_real t99 = (t50 * t98);
-        const delta_real t100 = (0.375f * ((t95 * t96) + t99));
-        const delta_real t101 = ((-t70) - t71);
-        const delta_real t102 = (0.81f - (t101 * t101));
-        const delta_real t103 = (1.0f / t102);
-        const delta_real t104 = (0.05265f * t103);
-        const delta_real t105 = (t50 * t95);
-        const delta_real t106 = (0.375f * t105);
-        const delta_real t107 = (xd[0] + (0.5f * t106));
-        const delta_real t108 = ((-t79) - t80);
-        const delta_real t109 = (t101 * t108);
-        const delta_real t110 = (2.0f * (t103 * t109));
-        const delta_real t111 = (t103 * t110);
-        const delta_real t112 = (0.05265f * t111);
-        const delta_real t113 = (t108 * t112);
-        const delta_real t114 = (0.05265f * t110);
-        const delta_real t115 = (t113 + (t101 * ((t111 * t114) + (t103 * (0.05265f * (2.0f * ((t109 * t111) + (t103 * ((t108 * t108) - (t101 * (t88 + t89)))))))))));
-        const delta_real t116 = (xd[1] - (0.8660254f * t106));
-        const delta_real t117 = (xd[2] - (0.375f * t96));
-        const delta_real t118 = (t113 - ((2.0f * t101) * ((t103 * t103) * ((0.05265f * (((t107 * t107) + (t116 * t116)) + (t117 * t117))) - (t109 * t114)))));
-        const delta_real t119 = (t62 * t62);
-        const delta_real t120 = (t68 + (t52 * t119));
-        const delta_real t121 = (t95 * t95);
-        const delta_real t122 = (t38 * t121);
-        const delta_real t123 = (t14 * t25);
-        const delta_real t124 = (t19 * t19);
-        const delta_real t125 = (((((((2.0f * (xdd[0] - (0.5f * t69))) * t75) + ((2.0f * t78) * t85)) - (0.8660254f * t90)) - (0.8660254f * (t93 - t86))) + ((((((2.0f * (xdd[0] - (0.5f * t100))) * t104) + ((2.0f * t107) * t112)) + (0.8660254f * t115)) - (0.8660254f * t118)) + ((((xdd[0] * 1.2325f) + (0.01828125f * (t99 + (t120 + t122)))) + ((-0.0365625f) * (t123 + (t11 * t124)))) + (t27 * (((0.2106f * (t27 * (x[1] * (xd[0] * xd[1])))) + ((xdd[0] * 0.1053f) + (0.0394875f * t123))) - (t19 * ((0.078975f * (t27 * (x[1] * (xd[1] * t14)))) - (0.0394875f * (t11 * t19))))))))) - h_ext[0]);
-        const delta_real t126 = (xdd[1] * 0.1053f);
-        const delta_real t127 = (((((((2.0f * (xdd[1] - (0.8660254f * t69))) * t75) + ((2.0f * t91) * t85)) + (0.5f * t90)) - (0.5f * (t86 - t93))) + ((((((2.0f * (xdd[1] + (0.8660254f * t100))) * t104) + ((2.0f * t116) * t112)) + (0.5f * t115)) - (0.5f * t118)) + (((xdd[1] * 1.2325f) + (0.031664055f * ((t120 - t122) - t99))) + (t27 * (t126 + (x[1] * (t27 * (((x[1] * ((-t126) - ((t27 * (x[1] * t22)) * 0.2106f))) - (0.1053f * (t21 + t23))) - (t19 * ((0.014807813f * t19) - (0.078975f * t20))))))))))) - h_ext[1]);
-        const delta_real t128 = (t52 * t67);
-        const delta_real t129 = (t38 * t98);
-        const delta_real t130 = (t11 * t25);
-        const delta_real t131 = (((((2.0f * (xdd[2] + (0.375f * (t128 - (t62 * t76))))) * t75) + ((2.0f * t92) * t85)) + ((((2.0f * (xdd[2] + (0.375f * (t129 - (t95 * t105))))) * t104) + ((2.0f * t117) * t112)) + (((xdd[2] * 1.2325f) + (14.96025f + (0.0365625f * ((((((t47 * t119) - t128) + (t50 * t121)) - t129) + (t14 * t124)) - t130)))) + (t27 * (((0.2106f * (t27 * (x[1] * (xd[1] * xd[2])))) + ((xdd[2] * 0.1053f) + (0.0394875f * t130))) - (t19 * ((0.0394875f * (t14 * t19)) + (0.078975f * (t27 * (x[1] * (xd[1] * t11))))))))))) - h_ext[2]);
-        const delta_real t132 = (xdd[0] * 0.01828125f);
-        const delta_real t133 = (0.81f - (0.75f * (x[0] * x[0])));
-        const delta_real t134 = (x[1] * 0.25f);
-        const delta_real t135 = (1.0f / (t133 - (x[1] * (t134 + t70))));
-        const delta_real t136 = (x[1] * 0.034197178f);
-        const delta_real t137 = (x[0] * 0.05923125f);
-        const delta_real t138 = (x[0] * 0.02221172f);
-        const delta_real t139 = (xd[1] * t50);
-        const delta_real t140 = (xdd[1] * 0.034197178f);
-        const delta_real t141 = (xdd[0] * 0.01974375f);
-        const delta_real t142 = (1.0f / (t133 + (x[1] * (t70 - t134))));
-        const delta_real t143 = (xd[1] * t47);
-        const delta_real tau1 = (((((t0 * t11) + (((-0.0365625f) * t15) + (0.06954854f * t25))) + (t27 * ((xd[1] * (x[1] * (t27 * ((0.078975f * t20) - (0.029615626f * t19))))) + ((0.0394875f * (t15 + (xdd[2] * t11))) + (0.014807813f * t25))))) - (t18 * (t60 * (((t54 * t125) + (t57 * t127)) + (t58 * t131))))) - ((0.0f * t19) + (0.0f * delta_sign(t19))));
-        const delta_real tau2 = ((((((t132 + (xdd[1] * (-0.031664055f))) * t50) + ((t0 * t38) + (0.06954854f * t98))) + (t135 * ((t135 * ((xd[0] * ((((xd[0] * ((x[1] * (-0.017098589f)) + (x[0] * (-0.029615626f)))) + (xd[1] * ((x[1] * 0.01974375f) + (x[0] * 0.034197178f)))) * t50) + (((xd[2] * (t136 + t137)) * t38) - (((x[1] * 0.012823942f) + t138) * t95)))) + (xd[1] * ((x[1] * (((0.017098589f * t139) - (0.0074039064f * t95)) + (0.01974375f * t97))) + (x[0] * (((0.029615626f * t139) - (0.012823942f * t95)) + (0.034197178f * t97))))))) + (((t140 - t141) * t50) + ((0.0394875f * (xdd[2] * t38)) + (0.014807813f * t98)))))) - (t94 * (t60 * (((((t17 * t53) - (x[1] * t48)) * t125) + (((t16 * t48) - (t17 * t55)) * t127)) + (((x[1] * t55) - (t16 * t53)) * t131))))) - ((0.0f * t95) + (0.0f * delta_sign(t95))));
-        const delta_real tau3 = ((((((t132 + (xdd[1] * 0.031664055f)) * t47) + ((t0 * t52) + (0.06954854f * t67))) + (t142 * ((t142 * ((xd[0] * ((((xd[0] * ((x[1] * 0.017098589f) + (x[0] * (-0.029615626f)))) + (xd[1] * ((x[1] * 0.01974375f) + (x[0] * (-0.034197178f))))) * t47) + (((xd[2] * (t137 - t136)) * t52) - ((t138 + (x[1] * (-0.012823942f))) * t62)))) + (xd[1] * ((x[1] * ((((-0.017098589f) * t143) - (0.0074039064f * t62)) + (0.01974375f * t64))) + (x[0] * (((0.029615626f * t143) - ((-0.012823942f) * t62)) - (0.034197178f * t64))))))) + (((0.0394875f * (xdd[2] * t52)) + (0.014807813f * t67)) - ((t141 + t140) * t47))))) - (t61 * (t60 * (((((x[1] * t51) - (t17 * t39)) * t125) + (((t17 * t56) - (t16 * t51)) * t127)) + (((t16 * t39) - (x[1] * t56)) * t131))))) - ((0.0f * t62) + (0.0f * delta_sign(t62))));
         const delta_real disc1 = t9;
-        const delta_real disc2 = t36;
-        const delta_real disc3 = t44;
-        const delta_real pivot1 = t18;
-        const delta_real pivot2 = t94;
-        const delta_real pivot3 = t61;
-        const delta_real det_phi_x = t59;
-        const delta_real passive1 = t26;
-        const delta_real passive2 = t102;
-        const delta_real passive3 = t73;
         if (!(disc1 >= k->c[4])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc2 >= k->c[4])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc3 >= k->c[4])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot1) > k->c[5])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot2) > k->c[5])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot3) > k->c[5])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[2])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[2])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[2])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EUNREACHABLE;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (joint != NULL) {
-                joint->th[0] = atan2f(t14, t11);
-                joint->th[1] = atan2f(t50, t38);
-                joint->th[2] = atan2f(t47, t52);
-                joint->thd[0] = (-t19);
-                joint->thd[1] = (-t95);
-                joint->thd[2] = (-t62);
-                joint->thdd[0] = t25;
-                joint->thdd[1] = t98;
-                joint->thdd[2] = t67;
+            const delta_real t28 = (x[1] * 0.8660254f);
+            const delta_real t29 = (x[0] * 0.5f);
+            const delta_real t30 = ((t28 - t29) - 0.15f);
+            const delta_real t31 = (t1 + (t30 * t30));
+            const delta_real t33 = (x[0] * (x[0] - (-0.15f)));
+            const delta_real t34 = (t1 + (-0.646875f));
+            const delta_real t35 = ((t33 + ((x[1] * (x[1] + (-0.25980762f))) + t34)) * 1.3333334f);
+            const delta_real t36 = (t31 - (t35 * t35));
+            const delta_real disc2 = t36;
+            if (!(disc2 >= k->c[4])) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                const delta_real t40 = (((-0.15f) - t29) - t28);
+                const delta_real t41 = (t1 + (t40 * t40));
+                const delta_real t43 = ((t33 + (t34 + (x[1] * (x[1] - (-0.25980762f))))) * 1.3333334f);
+                const delta_real t44 = (t41 - (t43 * t43));
+                const delta_real disc3 = t44;
+                if (!(disc3 >= k->c[4])) {
+                    status = DELTA_EUNREACHABLE;
+                } else {
+                    const delta_real t8 = sqrtf(t1);
+                    if (!(t8 != 0.0f)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t12 = (x[2] / t8);
+                        if (!(t9 >= 0.0f)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t10 = sqrtf(t9);
+                            const delta_real t13 = (t12 * t10);
+                            const delta_real t18 = (0.375f * t13);
+                            const delta_real pivot1 = t18;
+                            if (!(fabsf(pivot1) > k->c[5])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                if (!(t36 >= 0.0f)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t37 = sqrtf(t36);
+                                    const delta_real t49 = (t12 * t37);
+                                    const delta_real t94 = (0.375f * t49);
+                                    const delta_real pivot2 = t94;
+                                    if (!(fabsf(pivot2) > k->c[5])) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        if (!(t44 >= 0.0f)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t45 = sqrtf(t44);
+                                            const delta_real t46 = (t12 * t45);
+                                            const delta_real t61 = (0.375f * t46);
+                                            const delta_real pivot3 = t61;
+                                            if (!(fabsf(pivot3) > k->c[5])) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t5 = (1.0f / t4);
+                                                const delta_real t11 = (t5 * ((t2 * t7) + (t8 * t10)));
+                                                const delta_real t16 = (x[0] + ((-0.15f) - (0.375f * t11)));
+                                                const delta_real t32 = (1.0f / t31);
+                                                const delta_real t38 = (t32 * ((t30 * t35) + (t8 * t37)));
+                                                const delta_real t39 = (x[1] + ((-0.12990381f) - (0.3247595f * t38)));
+                                                const delta_real t42 = (1.0f / t41);
+                                                const delta_real t47 = (t42 * ((t40 * t46) - (x[2] * t43)));
+                                                const delta_real t48 = (x[2] + (0.375f * t47));
+                                                const delta_real t50 = (t32 * ((t30 * t49) - (x[2] * t35)));
+                                                const delta_real t51 = (x[2] + (0.375f * t50));
+                                                const delta_real t52 = (t42 * ((t40 * t43) + (t8 * t45)));
+                                                const delta_real t53 = (x[1] + (0.12990381f + (0.3247595f * t52)));
+                                                const delta_real t54 = ((t39 * t48) - (t51 * t53));
+                                                const delta_real t55 = (x[0] + (0.075f + (0.1875f * t52)));
+                                                const delta_real t56 = (x[0] + (0.075f + (0.1875f * t38)));
+                                                const delta_real t57 = ((t51 * t55) - (t56 * t48));
+                                                const delta_real t14 = (t5 * ((t2 * t13) - (x[2] * t7)));
+                                                const delta_real t17 = (x[2] + (0.375f * t14));
+                                                const delta_real t58 = ((t56 * t53) - (t39 * t55));
+                                                const delta_real t59 = (((t16 * t54) + (x[1] * t57)) + (t17 * t58));
+                                                const delta_real det_phi_x = t59;
+                                                if (!(fabsf(det_phi_x) > k->c[1])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real t26 = (0.81f - t6);
+                                                    const delta_real passive1 = t26;
+                                                    if (!(passive1 > k->c[2])) {
+                                                        status = DELTA_ESINGULAR;
+                                                    } else {
+                                                        const delta_real t70 = (x[0] * 0.8660254f);
+                                                        const delta_real t71 = (x[1] * 0.5f);
+                                                        const delta_real t101 = ((-t70) - t71);
+                                                        const delta_real t102 = (0.81f - (t101 * t101));
+                                                        const delta_real passive2 = t102;
+                                                        if (!(passive2 > k->c[2])) {
+                                                            status = DELTA_ESINGULAR;
+                                                        } else {
+                                                            const delta_real t72 = (t70 - t71);
+                                                            const delta_real t73 = (0.81f - (t72 * t72));
+                                                            const delta_real passive3 = t73;
+                                                            if (!(passive3 > k->c[2])) {
+                                                                status = DELTA_ESINGULAR;
+                                                            } else {
+                                                                const delta_real t0 = ((xdd[2] * (-0.0365625f)) - 2.3929043f);
+                                                                const delta_real t15 = (xdd[0] * t14);
+                                                                const delta_real t19 = ((((x[1] * xd[1]) + (xd[0] * t16)) + (xd[2] * t17)) / t18);
+                                                                const delta_real t20 = ((xd[0] * t14) + (xd[2] * t11));
+                                                                const delta_real t21 = (xd[0] * xd[0]);
+                                                                const delta_real t22 = (xd[1] * xd[1]);
+                                                                const delta_real t23 = (xd[2] * xd[2]);
+                                                                const delta_real t24 = ((t21 + t22) + t23);
+                                                                const delta_real t25 = ((((0.375f * t19) * ((2.0f * t20) - (t7 * t19))) - (t24 + (((x[1] * xdd[1]) + (xdd[0] * t16)) + (xdd[2] * t17)))) / t18);
+                                                                const delta_real t27 = (1.0f / t26);
+                                                                const delta_real t60 = (1.0f / t59);
+                                                                const delta_real t62 = ((((xd[0] * t55) + (xd[1] * t53)) + (xd[2] * t48)) / t61);
+                                                                const delta_real t63 = (t52 * t62);
+                                                                const delta_real t64 = (xd[2] * t52);
+                                                                const delta_real t65 = (xd[0] * 0.5f);
+                                                                const delta_real t66 = (xd[1] * 0.8660254f);
+                                                                const delta_real t67 = ((((0.375f * t62) * ((2.0f * (t64 - (t47 * (t65 + t66)))) - (t43 * t62))) - (t24 + (((xdd[0] * t55) + (xdd[1] * t53)) + (xdd[2] * t48)))) / t61);
+                                                                const delta_real t68 = (t47 * t67);
+                                                                const delta_real t69 = (0.375f * ((t62 * t63) + t68));
+                                                                const delta_real t74 = (1.0f / t73);
+                                                                const delta_real t75 = (0.05265f * t74);
+                                                                const delta_real t76 = (t47 * t62);
+                                                                const delta_real t77 = (0.375f * t76);
+                                                                const delta_real t78 = (xd[0] + (0.5f * t77));
+                                                                const delta_real t79 = (xd[0] * 0.8660254f);
+                                                                const delta_real t80 = (xd[1] * 0.5f);
+                                                                const delta_real t81 = (t79 - t80);
+                                                                const delta_real t82 = (t72 * t81);
+                                                                const delta_real t83 = (2.0f * (t74 * t82));
+                                                                const delta_real t84 = (t74 * t83);
+                                                                const delta_real t85 = (0.05265f * t84);
+                                                                const delta_real t86 = (t81 * t85);
+                                                                const delta_real t87 = (0.05265f * t83);
+                                                                const delta_real t88 = (xdd[0] * 0.8660254f);
+                                                                const delta_real t89 = (xdd[1] * 0.5f);
+                                                                const delta_real t90 = (t86 + (t72 * ((t84 * t87) + (t74 * (0.05265f * (2.0f * ((t82 * t84) + (t74 * ((t81 * t81) + (t72 * (t88 - t89)))))))))));
+                                                                const delta_real t91 = (xd[1] + (0.8660254f * t77));
+                                                                const delta_real t92 = (xd[2] - (0.375f * t63));
+                                                                const delta_real t93 = ((2.0f * t72) * ((t74 * t74) * ((0.05265f * (((t78 * t78) + (t91 * t91)) + (t92 * t92))) - (t82 * t87))));
+                                                                const delta_real t95 = ((((xd[0] * t56) + (xd[1] * t39)) + (xd[2] * t51)) / t94);
+                                                                const delta_real t96 = (t38 * t95);
+                                                                const delta_real t97 = (xd[2] * t38);
+                                                                const delta_real t98 = ((((0.375f * t95) * ((2.0f * ((t50 * (t66 - t65)) + t97)) - (t35 * t95))) - (t24 + (((xdd[0] * t56) + (xdd[1] * t39)) + (xdd[2] * t51)))) / t94);
+                                                                const delta_real t99 = (t50 * t98);
+                                                                const delta_real t100 = (0.375f * ((t95 * t96) + t99));
+                                                                const delta_real t103 = (1.0f / t102);
+                                                                const delta_real t104 = (0.05265f * t103);
+                                                                const delta_real t105 = (t50 * t95);
+                                                                const delta_real t106 = (0.375f * t105);
+                                                                const delta_real t107 = (xd[0] + (0.5f * t106));
+                                                                const delta_real t108 = ((-t79) - t80);
+                                                                const delta_real t109 = (t101 * t108);
+                                                                const delta_real t110 = (2.0f * (t103 * t109));
+                                                                const delta_real t111 = (t103 * t110);
+                                                                const delta_real t112 = (0.05265f * t111);
+                                                                const delta_real t113 = (t108 * t112);
+                                                                const delta_real t114 = (0.05265f * t110);
+                                                                const delta_real t115 = (t113 + (t101 * ((t111 * t114) + (t103 * (0.05265f * (2.0f * ((t109 * t111) + (t103 * ((t108 * t108) - (t101 * (t88 + t89)))))))))));
+                                                                const delta_real t116 = (xd[1] - (0.8660254f * t106));
+                                                                const delta_real t117 = (xd[2] - (0.375f * t96));
+                                                                const delta_real t118 = (t113 - ((2.0f * t101) * ((t103 * t103) * ((0.05265f * (((t107 * t107) + (t116 * t116)) + (t117 * t117))) - (t109 * t114)))));
+                                                                const delta_real t119 = (t62 * t62);
+                                                                const delta_real t120 = (t68 + (t52 * t119));
+                                                                const delta_real t121 = (t95 * t95);
+                                                                const delta_real t122 = (t38 * t121);
+                                                                const delta_real t123 = (t14 * t25);
+                                                                const delta_real t124 = (t19 * t19);
+                                                                const delta_real t125 = (((((((2.0f * (xdd[0] - (0.5f * t69))) * t75) + ((2.0f * t78) * t85)) - (0.8660254f * t90)) - (0.8660254f * (t93 - t86))) + ((((((2.0f * (xdd[0] - (0.5f * t100))) * t104) + ((2.0f * t107) * t112)) + (0.8660254f * t115)) - (0.8660254f * t118)) + ((((xdd[0] * 1.2325f) + (0.01828125f * (t99 + (t120 + t122)))) + ((-0.0365625f) * (t123 + (t11 * t124)))) + (t27 * (((0.2106f * (t27 * (x[1] * (xd[0] * xd[1])))) + ((xdd[0] * 0.1053f) + (0.0394875f * t123))) - (t19 * ((0.078975f * (t27 * (x[1] * (xd[1] * t14)))) - (0.0394875f * (t11 * t19))))))))) - h_ext[0]);
+                                                                const delta_real t126 = (xdd[1] * 0.1053f);
+                                                                const delta_real t127 = (((((((2.0f * (xdd[1] - (0.8660254f * t69))) * t75) + ((2.0f * t91) * t85)) + (0.5f * t90)) - (0.5f * (t86 - t93))) + ((((((2.0f * (xdd[1] + (0.8660254f * t100))) * t104) + ((2.0f * t116) * t112)) + (0.5f * t115)) - (0.5f * t118)) + (((xdd[1] * 1.2325f) + (0.031664055f * ((t120 - t122) - t99))) + (t27 * (t126 + (x[1] * (t27 * (((x[1] * ((-t126) - ((t27 * (x[1] * t22)) * 0.2106f))) - (0.1053f * (t21 + t23))) - (t19 * ((0.014807813f * t19) - (0.078975f * t20))))))))))) - h_ext[1]);
+                                                                const delta_real t128 = (t52 * t67);
+                                                                const delta_real t129 = (t38 * t98);
+                                                                const delta_real t130 = (t11 * t25);
+                                                                const delta_real t131 = (((((2.0f * (xdd[2] + (0.375f * (t128 - (t62 * t76))))) * t75) + ((2.0f * t92) * t85)) + ((((2.0f * (xdd[2] + (0.375f * (t129 - (t95 * t105))))) * t104) + ((2.0f * t117) * t112)) + (((xdd[2] * 1.2325f) + (14.96025f + (0.0365625f * ((((((t47 * t119) - t128) + (t50 * t121)) - t129) + (t14 * t124)) - t130)))) + (t27 * (((0.2106f * (t27 * (x[1] * (xd[1] * xd[2])))) + ((xdd[2] * 0.1053f) + (0.0394875f * t130))) - (t19 * ((0.0394875f * (t14 * t19)) + (0.078975f * (t27 * (x[1] * (xd[1] * t11))))))))))) - h_ext[2]);
+                                                                const delta_real t132 = (xdd[0] * 0.01828125f);
+                                                                const delta_real t133 = (0.81f - (0.75f * (x[0] * x[0])));
+                                                                const delta_real t134 = (x[1] * 0.25f);
+                                                                const delta_real t135 = (t133 - (x[1] * (t134 + t70)));
+                                                                if (!(t135 != 0.0f)) {
+                                                                    status = DELTA_ESINGULAR;
+                                                                } else {
+                                                                    const delta_real t136 = (1.0f / t135);
+                                                                    const delta_real t137 = (x[1] * 0.034197178f);
+                                                                    const delta_real t138 = (x[0] * 0.05923125f);
+                                                                    const delta_real t139 = (x[0] * 0.02221172f);
+                                                                    const delta_real t140 = (xd[1] * t50);
+                                                                    const delta_real t141 = (xdd[1] * 0.034197178f);
+                                                                    const delta_real t142 = (xdd[0] * 0.01974375f);
+                                                                    const delta_real t143 = (t133 + (x[1] * (t70 - t134)));
+                                                                    if (!(t143 != 0.0f)) {
+                                                                        status = DELTA_ESINGULAR;
+                                                                    } else {
+                                                                        const delta_real t144 = (1.0f / t143);
+                                                                        const delta_real t145 = (xd[1] * t47);
+                                                                        const delta_real tau1 = (((((t0 * t11) + (((-0.0365625f) * t15) + (0.06954854f * t25))) + (t27 * ((xd[1] * (x[1] * (t27 * ((0.078975f * t20) - (0.029615626f * t19))))) + ((0.0394875f * (t15 + (xdd[2] * t11))) + (0.014807813f * t25))))) - (t18 * (t60 * (((t54 * t125) + (t57 * t127)) + (t58 * t131))))) - ((0.0f * t19) + (0.0f * delta_sign(t19))));
+                                                                        const delta_real tau2 = ((((((t132 + (xdd[1] * (-0.031664055f))) * t50) + ((t0 * t38) + (0.06954854f * t98))) + (t136 * ((t136 * ((xd[0] * ((((xd[0] * ((x[1] * (-0.017098589f)) + (x[0] * (-0.029615626f)))) + (xd[1] * ((x[1] * 0.01974375f) + (x[0] * 0.034197178f)))) * t50) + (((xd[2] * (t137 + t138)) * t38) - (((x[1] * 0.012823942f) + t139) * t95)))) + (xd[1] * ((x[1] * (((0.017098589f * t140) - (0.0074039064f * t95)) + (0.01974375f * t97))) + (x[0] * (((0.029615626f * t140) - (0.012823942f * t95)) + (0.034197178f * t97))))))) + (((t141 - t142) * t50) + ((0.0394875f * (xdd[2] * t38)) + (0.014807813f * t98)))))) - (t94 * (t60 * (((((t17 * t53) - (x[1] * t48)) * t125) + (((t16 * t48) - (t17 * t55)) * t127)) + (((x[1] * t55) - (t16 * t53)) * t131))))) - ((0.0f * t95) + (0.0f * delta_sign(t95))));
+                                                                        const delta_real tau3 = ((((((t132 + (xdd[1] * 0.031664055f)) * t47) + ((t0 * t52) + (0.06954854f * t67))) + (t144 * ((t144 * ((xd[0] * ((((xd[0] * ((x[1] * 0.017098589f) + (x[0] * (-0.029615626f)))) + (xd[1] * ((x[1] * 0.01974375f) + (x[0] * (-0.034197178f))))) * t47) + (((xd[2] * (t138 - t137)) * t52) - ((t139 + (x[1] * (-0.012823942f))) * t62)))) + (xd[1] * ((x[1] * ((((-0.017098589f) * t145) - (0.0074039064f * t62)) + (0.01974375f * t64))) + (x[0] * (((0.029615626f * t145) - ((-0.012823942f) * t62)) - (0.034197178f * t64))))))) + (((0.0394875f * (xdd[2] * t52)) + (0.014807813f * t67)) - ((t142 + t141) * t47))))) - (t61 * (t60 * (((((x[1] * t51) - (t17 * t39)) * t125) + (((t17 * t56) - (t16 * t51)) * t127)) + (((t16 * t39) - (x[1] * t56)) * t131))))) - ((0.0f * t62) + (0.0f * delta_sign(t62))));
+                                                                        if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                                            status = DELTA_EINVAL;
+                                                                        } else {
+                                                                            tau[0] = tau1;
+                                                                            tau[1] = tau2;
+                                                                            tau[2] = tau3;
+                                                                            if (joint != NULL) {
+                                                                                joint->th[0] = atan2f(t14, t11);
+                                                                                joint->th[1] = atan2f(t50, t38);
+                                                                                joint->th[2] = atan2f(t47, t52);
+                                                                                joint->thd[0] = (-t19);
+                                                                                joint->thd[1] = (-t95);
+                                                                                joint->thd[2] = (-t62);
+                                                                                joint->thdd[0] = t25;
+                                                                                joint->thdd[1] = t98;
+                                                                                joint->thdd[2] = t67;
+                                                                            }
+                                                                        }
+                                                                    }
+                                                                }
+                                                            }
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -1336,7 +1353,7 @@ int delta_fp_forward_joint(const delta_fp_coeffs *k,
                            delta_real thdd[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !thdd) {
+    if (!k || !th || !thd || !tau || !thdd || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(tau)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -1345,10 +1362,10 @@ int delta_fp_forward_joint(const delta_fp_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
@@ -1356,308 +1373,314 @@ int delta_fp_forward_joint(const delta_fp_coeffs *k,
         const delta_real t11 = (t3 * 0.1875f);
         const delta_real t12 = (t9 - t11);
         const delta_real t13 = ((t4 * (t7 - t9)) - (t10 * t12));
+        const delta_real t25 = (t13 * t13);
         const delta_real t14 = (0.375f * (t0 - t2));
         const delta_real t15 = (0.375f * (t0 - t5));
         const delta_real t16 = ((t10 * t14) + (t4 * t15));
-        const delta_real t17 = (0.5f / t13);
         const delta_real t18 = (t9 - t7);
-        const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
-        const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
-        const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
         const delta_real t22 = ((t15 * t12) - (t18 * t14));
-        const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
-        const delta_real t24 = ((t16 * t21) + (t22 * t23));
-        const delta_real t25 = (t13 * t13);
         const delta_real t26 = (((t16 * t16) + (t22 * t22)) + t25);
-        const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - 0.81f)));
-        const delta_real t28 = (delta_sign(t13) * sqrtf(t27));
-        const delta_real t29 = (t28 * (1.0f / t27));
-        const delta_real t30 = ((t24 + t28) * (1.0f / t26));
-        const delta_real t31 = (t16 * t30);
-        const delta_real t32 = (t23 - (t22 * t30));
-        const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
-        const delta_real t34 = (t21 - t31);
-        const delta_real t35 = ((t18 * t32) - (t10 * t34));
-        const delta_real t36 = ((t13 - t33) - t35);
-        const delta_real t37 = (t13 * t30);
-        const delta_real t38 = ((t12 * t37) + (t14 * t34));
-        const delta_real t39 = ((t15 * t34) + (t18 * t37));
-        const delta_real t40 = ((t22 + t38) - t39);
-        const delta_real t41 = ((t0 * t34) - (t1 * t37));
-        const delta_real t42 = (0.375f * t29);
-        const delta_real t43 = (t41 * t42);
-        const delta_real t44 = (thd[0] * t43);
-        const delta_real t45 = (t32 - t10);
-        const delta_real t46 = (t34 - t18);
-        const delta_real t47 = ((0.8660254f * t45) - (0.5f * t46));
-        const delta_real t48 = (t37 + t15);
-        const delta_real t49 = ((t5 * t47) - (t6 * t48));
-        const delta_real t50 = (t49 * t42);
-        const delta_real t51 = (thd[1] * t50);
-        const delta_real t52 = (t34 - t12);
-        const delta_real t53 = (t4 + t32);
-        const delta_real t54 = (((-0.5f) * t52) - (0.8660254f * t53));
-        const delta_real t55 = (t37 + t14);
-        const delta_real t56 = ((t2 * t54) - (t3 * t55));
-        const delta_real t57 = (t56 * t42);
-        const delta_real t58 = (thd[2] * t57);
-        const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
-        const delta_real t60 = (t59 * t59);
-        const delta_real t61 = ((t14 * t32) - (t4 * t37));
-        const delta_real t62 = ((t10 * t37) + (t15 * t32));
-        const delta_real t63 = ((t16 - t61) + t62);
-        const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
-        const delta_real t65 = (t64 * t64);
-        const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
-        const delta_real t67 = (t66 * t66);
-        const delta_real t68 = ((t60 + t65) + t67);
-        const delta_real t69 = ((t1 * t66) + (t0 * t64));
-        const delta_real t70 = (thd[0] * ((2.0f * t69) + (thd[0] * ((0.375f + (t1 * t34)) + (t0 * t37)))));
-        const delta_real t71 = (t68 + (0.375f * t70));
-        const delta_real t72 = (t6 * t66);
-        const delta_real t73 = (0.8660254f * t59);
-        const delta_real t74 = (0.5f * t64);
-        const delta_real t75 = (thd[1] * ((2.0f * (t72 + (t5 * (t73 - t74)))) + (thd[1] * ((0.375f + (t6 * t47)) + (t5 * t48)))));
-        const delta_real t76 = (t68 + (0.375f * t75));
-        const delta_real t77 = (t3 * t66);
-        const delta_real t78 = (thd[2] * ((2.0f * (t77 - (t2 * (t74 + t73)))) + (thd[2] * ((0.375f + (t3 * t54)) + (t2 * t55)))));
-        const delta_real t79 = (t68 + (0.375f * t78));
-        const delta_real t80 = (t29 * (((t36 * t71) + (t33 * t76)) + (t35 * t79)));
-        const delta_real t81 = (((-0.0365625f) * t80) - 2.3929043f);
-        const delta_real t82 = (t29 * (((t63 * t71) + (t61 * t76)) - (t62 * t79)));
-        const delta_real t83 = (t0 * t82);
-        const delta_real t84 = (0.81f - (t32 * t32));
-        const delta_real t85 = (1.0f / t84);
-        const delta_real t86 = (thd[2] * t2);
-        const delta_real t87 = (t64 - (t86 * 0.1875f));
-        const delta_real t88 = (t59 - (t86 * 0.3247595f));
-        const delta_real t89 = ((0.8660254f * t87) - (0.5f * t88));
-        const delta_real t90 = ((0.15f + t8) + t34);
-        const delta_real t91 = (0.5f * t53);
-        const delta_real t92 = ((0.8660254f * ((0.075f + t11) + t90)) - t91);
-        const delta_real t93 = (2.0f * t92);
-        const delta_real t94 = (1.0f / (0.81f - (t92 * t92)));
-        const delta_real t95 = (t94 * t94);
-        const delta_real t96 = ((t89 * t93) * t95);
-        const delta_real t97 = (0.05265f * t96);
-        const delta_real t98 = (0.05265f * t94);
-        const delta_real t99 = (thd[2] * thd[2]);
-        const delta_real t100 = (t3 * t99);
-        const delta_real t101 = (t82 - (0.1875f * t100));
-        const delta_real t102 = (t92 * t89);
-        const delta_real t103 = (0.05265f * (2.0f * (t94 * t102)));
-        const delta_real t104 = (t89 * (t94 * t103));
-        const delta_real t105 = (t29 * (((t40 * t71) - (t38 * t76)) + (t39 * t79)));
-        const delta_real t106 = (t105 - (t100 * 0.3247595f));
-        const delta_real t107 = (t104 + (t92 * ((t96 * t103) + (t94 * (0.05265f * (2.0f * ((t102 * t96) + (t94 * ((t89 * t89) + (t92 * ((0.8660254f * t101) - (0.5f * t106))))))))))));
-        const delta_real t108 = ((0.375f * (thd[2] * t3)) + t66);
-        const delta_real t109 = (t93 * (t95 * ((0.05265f * (((t87 * t87) + (t88 * t88)) + (t108 * t108))) - (t102 * t103))));
-        const delta_real t110 = (thd[1] * t5);
-        const delta_real t111 = (t64 - (t110 * 0.1875f));
-        const delta_real t112 = ((t110 * 0.3247595f) + t59);
-        const delta_real t113 = (((-0.8660254f) * t111) - (0.5f * t112));
-        const delta_real t114 = (0.5f * t45);
-        const delta_real t115 = (((-0.8660254f) * ((0.075f + t7) + t90)) - t114);
-        const delta_real t116 = (2.0f * t115);
-        const delta_real t117 = (1.0f / (0.81f - (t115 * t115)));
-        const delta_real t118 = (t117 * t117);
-        const delta_real t119 = ((t113 * t116) * t118);
-        const delta_real t120 = (0.05265f * t119);
-        const delta_real t121 = (0.05265f * t117);
-        const delta_real t122 = (thd[1] * thd[1]);
-        const delta_real t123 = (t6 * t122);
-        const delta_real t124 = (t82 - (0.1875f * t123));
-        const delta_real t125 = (t115 * t113);
-        const delta_real t126 = (0.05265f * (2.0f * (t117 * t125)));
-        const delta_real t127 = (t113 * (t117 * t126));
-        const delta_real t128 = ((t123 * 0.3247595f) + t105);
-        const delta_real t129 = (t127 + (t115 * ((t119 * t126) + (t117 * (0.05265f * (2.0f * ((t125 * t119) + (t117 * ((t113 * t113) + (t115 * (((-0.8660254f) * t124) - (0.5f * t128))))))))))));
-        const delta_real t130 = ((0.375f * (thd[1] * t6)) + t66);
-        const delta_real t131 = (t127 - (t116 * (t118 * ((0.05265f * (((t111 * t111) + (t112 * t112)) + (t130 * t130))) - (t125 * t126)))));
-        const delta_real t132 = (thd[0] * thd[0]);
-        const delta_real t133 = ((((((2.0f * t87) * t97) + (t98 * (2.0f * t101))) - (0.8660254f * t107)) - (0.8660254f * (t109 - t104))) + ((((((2.0f * t111) * t120) + (t121 * (2.0f * t124))) + (0.8660254f * t129)) - (0.8660254f * t131)) + ((((-0.0365625f) * (t1 * t132)) + ((0.01828125f * (t100 + t123)) + (1.2325f * t82))) + (t85 * ((thd[0] * (((thd[0] * t1) * 0.0394875f) + (0.078975f * (t85 * (t32 * (t0 * t59)))))) + ((0.2106f * (t85 * (t32 * (t64 * t59)))) + (0.1053f * t82)))))));
-        const delta_real t134 = (0.1053f * t105);
-        const delta_real t135 = ((((((2.0f * t88) * t97) + (t98 * (2.0f * t106))) + (0.5f * t107)) - (0.5f * (t104 - t109))) + ((((((2.0f * t112) * t120) + (t121 * (2.0f * t128))) + (0.5f * t129)) - (0.5f * t131)) + (((0.031664055f * (t100 - t123)) + (1.2325f * t105)) + (t85 * (t134 + (t32 * (t85 * (((t32 * ((-t134) - (0.2106f * (t85 * (t32 * t60))))) - (0.1053f * (t65 + t67))) - (thd[0] * ((thd[0] * 0.014807813f) + (0.078975f * t69)))))))))));
-        const delta_real t136 = ((((2.0f * t108) * t97) + (t98 * (2.0f * (t80 - (0.375f * (thd[2] * t86)))))) + ((((2.0f * t130) * t120) + (t121 * (2.0f * (t80 - (0.375f * (thd[1] * t110)))))) + (((14.96025f + (0.0365625f * ((t0 * t132) + ((t2 * t99) + (t5 * t122))))) + (1.2325f * t80)) + (t85 * ((thd[0] * ((0.078975f * (t85 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * 0.0394875f))) + ((0.2106f * (t85 * (t32 * (t59 * t66)))) + (0.1053f * t80)))))));
-        const delta_real t137 = (tau[0] - (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + ((((t1 * t81) + ((-0.0365625f) * t83)) + (t85 * ((t59 * (t32 * (t85 * ((thd[0] * 0.029615626f) + (0.078975f * t69))))) + (0.0394875f * (t83 + (t1 * t80)))))) + (t43 * (((t63 * t133) + (t40 * t135)) + (t36 * t136))))));
-        const delta_real t138 = (t36 * t43);
-        const delta_real t139 = (2.0f * (t121 * t138));
-        const delta_real t140 = (0.0394875f * t85);
-        const delta_real t141 = (t85 * t138);
-        const delta_real t142 = (2.0f * (t98 * t138));
-        const delta_real t143 = (t29 * (t139 + (((((t1 * t140) + (0.1053f * t141)) + (t1 * (-0.0365625f))) + (1.2325f * t138)) + t142)));
-        const delta_real t144 = (t40 * t43);
-        const delta_real t145 = (t63 * t43);
-        const delta_real t146 = (0.8660254f * t145);
-        const delta_real t147 = (0.5f * t144);
-        const delta_real t148 = (t115 * (t117 * (2.0f * (0.05265f * (t117 * (t115 * (t146 + t147)))))));
-        const delta_real t149 = ((2.0f * (t121 * t144)) - (0.5f * t148));
-        const delta_real t150 = (t85 * t144);
-        const delta_real t151 = (2.0f * (t98 * t144));
-        const delta_real t152 = (t92 * (t94 * (2.0f * (0.05265f * (t94 * (t92 * (t147 - t146)))))));
-        const delta_real t153 = (0.5f * t152);
-        const delta_real t154 = (t29 * (t149 + (((0.1053f * (t150 - (t32 * (t85 * (t32 * t150))))) + (1.2325f * t144)) + (t151 - t153))));
-        const delta_real t155 = (2.0f * (t121 * t145));
-        const delta_real t156 = (0.8660254f * t148);
-        const delta_real t157 = (t85 * t145);
-        const delta_real t158 = ((2.0f * (t98 * t145)) + (0.8660254f * t152));
-        const delta_real t159 = (t29 * ((t155 - t156) + ((((0.1053f * t157) + (t0 * ((-0.0365625f) + t140))) + (1.2325f * t145)) + t158)));
-        const delta_real t160 = (0.0365625f * t138);
-        const delta_real t161 = (((0.06954854f + ((t41 * (0.375f * (((t36 * t143) + (t40 * t154)) + (t63 * t159)))) + (0.014807813f * t85))) + (t1 * ((0.0394875f * t141) - t160))) + (t0 * ((0.0394875f * t157) + ((-0.0365625f) * t145))));
-        const delta_real t162 = (1.0f / t161);
-        const delta_real t163 = (0.01828125f * t145);
-        const delta_real t164 = (0.031664055f * t144);
-        const delta_real t165 = (((t49 * (0.375f * (((t33 * t143) - (t38 * t154)) + (t61 * t159)))) + (t6 * ((0.375f * t139) - t160))) + (t5 * ((t163 - t164) + (0.375f * ((0.8660254f * t149) + (0.5f * (t156 - t155)))))));
-        const delta_real t166 = (t165 * t162);
-        const delta_real t167 = (t33 * t50);
-        const delta_real t168 = (2.0f * (t121 * t167));
-        const delta_real t169 = (0.81f - (0.75f * (t90 * t90)));
-        const delta_real t170 = (0.25f * t32);
-        const delta_real t171 = (0.8660254f * t90);
-        const delta_real t172 = (1.0f / (t169 - (t32 * (t170 + t171))));
-        const delta_real t173 = (2.0f * (t98 * t167));
-        const delta_real t174 = (t29 * (t168 + (((((t6 * (0.0394875f * t172)) + (0.1053f * (t85 * t167))) + (t6 * (-0.0365625f))) + (1.2325f * t167)) + t173)));
-        const delta_real t175 = (-t38);
-        const delta_real t176 = (t175 * t50);
-        const delta_real t177 = (t61 * t50);
-        const delta_real t178 = (0.8660254f * t177);
-        const delta_real t179 = (0.5f * t176);
-        const delta_real t180 = (t115 * (t117 * (2.0f * (0.05265f * (t117 * (t115 * (t178 + t179)))))));
-        const delta_real t181 = ((2.0f * (t121 * t176)) - (0.5f * t180));
-        const delta_real t182 = (t5 * t172);
-        const delta_real t183 = (t85 * t176);
-        const delta_real t184 = (2.0f * (t98 * t176));
-        const delta_real t185 = (t92 * (t94 * (2.0f * (0.05265f * (t94 * (t92 * (t179 - t178)))))));
-        const delta_real t186 = (0.5f * t185);
-        const delta_real t187 = (t29 * (t181 + (((((0.034197178f * t182) + (0.1053f * (t183 - (t32 * (t85 * (t32 * t183)))))) + (t5 * (-0.031664055f))) + (1.2325f * t176)) + (t184 - t186))));
-        const delta_real t188 = (2.0f * (t121 * t177));
-        const delta_real t189 = (0.8660254f * t180);
-        const delta_real t190 = ((2.0f * (t98 * t177)) + (0.8660254f * t185));
-        const delta_real t191 = (t29 * ((t188 - t189) + (((((0.1053f * (t85 * t177)) - (0.01974375f * t182)) + (t5 * 0.01828125f)) + (1.2325f * t177)) + t190)));
-        const delta_real t192 = (0.0365625f * t167);
-        const delta_real t193 = (0.01828125f * t177);
-        const delta_real t194 = (0.031664055f * t176);
-        const delta_real t195 = ((((0.06954854f + ((t49 * (0.375f * (((t33 * t174) + (t175 * t187)) + (t61 * t191)))) + (0.014807813f * t172))) + (t6 * ((0.375f * t168) - t192))) + (t5 * ((t193 - t194) + (0.375f * ((0.8660254f * t181) + (0.5f * (t189 - t188))))))) - (t165 * t166));
-        const delta_real t196 = (1.0f / t195);
-        const delta_real t197 = (0.01828125f * t82);
-        const delta_real t198 = (0.02221172f * t90);
-        const delta_real t199 = (0.034197178f * t32);
-        const delta_real t200 = (0.05923125f * t90);
-        const delta_real t201 = (t5 * t59);
-        const delta_real t202 = (0.034197178f * t105);
-        const delta_real t203 = (0.01974375f * t82);
-        const delta_real t204 = ((tau[1] - (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + ((((t5 * (t197 + ((-0.031664055f) * t105))) + (t6 * t81)) + (t172 * ((t172 * ((t64 * ((t5 * ((t64 * (((-0.017098589f) * t32) + ((-0.029615626f) * t90))) + (t59 * ((0.01974375f * t32) + (0.034197178f * t90))))) + ((thd[1] * ((0.012823942f * t32) + t198)) + (t6 * (t66 * (t199 + t200)))))) + (t59 * ((t32 * (((thd[1] * 0.0074039064f) + (0.017098589f * t201)) + (0.01974375f * t72))) + (t90 * (((thd[1] * 0.012823942f) + (0.029615626f * t201)) + (0.034197178f * t72))))))) + ((t5 * (t202 - t203)) + (0.0394875f * (t6 * t80)))))) + (t50 * (((t61 * t133) - (t38 * t135)) + (t33 * t136)))))) - (t137 * t166));
-        const delta_real t205 = (((t56 * (0.375f * (((t35 * t143) + (t39 * t154)) - (t62 * t159)))) + (t3 * ((0.375f * t142) - t160))) + (t2 * ((t164 + t163) + (0.375f * ((0.8660254f * (t153 - t151)) - (0.5f * t158))))));
-        const delta_real t206 = (t205 * t162);
-        const delta_real t207 = ((((t56 * (0.375f * (((t35 * t174) + (t39 * t187)) - (t62 * t191)))) + (t3 * ((0.375f * t173) - t192))) + (t2 * ((t194 + t193) + (0.375f * ((0.8660254f * (t186 - t184)) - (0.5f * t190)))))) - (t165 * t206));
-        const delta_real t208 = (t196 * t207);
-        const delta_real t209 = (t35 * t57);
-        const delta_real t210 = (1.0f / (t169 + (t32 * (t171 - t170))));
-        const delta_real t211 = (2.0f * (t98 * t209));
-        const delta_real t212 = (t39 * t57);
-        const delta_real t213 = (-t62);
-        const delta_real t214 = (t213 * t57);
-        const delta_real t215 = (0.8660254f * t214);
-        const delta_real t216 = (0.5f * t212);
-        const delta_real t217 = (t115 * (t117 * (2.0f * (0.05265f * (t117 * (t115 * (t215 + t216)))))));
-        const delta_real t218 = (t85 * t212);
-        const delta_real t219 = (t2 * t210);
-        const delta_real t220 = (2.0f * (t98 * t212));
-        const delta_real t221 = (t92 * (t94 * (2.0f * (0.05265f * (t94 * (t92 * (t216 - t215)))))));
-        const delta_real t222 = (0.5f * t221);
-        const delta_real t223 = ((2.0f * (t98 * t214)) + (0.8660254f * t221));
-        const delta_real t224 = (((((0.06954854f + ((t56 * (0.375f * (((t35 * (t29 * ((2.0f * (t121 * t209)) + (((((t3 * (0.0394875f * t210)) + (0.1053f * (t85 * t209))) + (t3 * (-0.0365625f))) + (1.2325f * t209)) + t211)))) + (t39 * (t29 * (((2.0f * (t121 * t212)) - (0.5f * t217)) + (((((0.1053f * (t218 - (t32 * (t85 * (t32 * t218))))) - (0.034197178f * t219)) + (t2 * 0.031664055f)) + (1.2325f * t212)) + (t220 - t222)))))) + (t213 * (t29 * (((2.0f * (t121 * t214)) - (0.8660254f * t217)) + (((((0.1053f * (t85 * t214)) - (0.01974375f * t219)) + (t2 * 0.01828125f)) + (1.2325f * t214)) + t223))))))) + (0.014807813f * t210))) + (t3 * ((0.375f * t211) - (0.0365625f * t209)))) + (t2 * (((0.031664055f * t212) + (0.01828125f * t214)) + (0.375f * ((0.8660254f * (t222 - t220)) - (0.5f * t223)))))) - (t205 * t206)) - (t207 * t208));
-        const delta_real t225 = (t2 * t59);
-        const delta_real t226 = ((1.0f / t224) * (((tau[2] - (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + ((((t2 * (t197 + (0.031664055f * t105))) + (t3 * t81)) + (t210 * ((t210 * ((t64 * ((t2 * ((t64 * ((0.017098589f * t32) + ((-0.029615626f) * t90))) + (t59 * ((0.01974375f * t32) + ((-0.034197178f) * t90))))) + ((thd[2] * (t198 + ((-0.012823942f) * t32))) + (t3 * (t66 * (t200 - t199)))))) + (t59 * ((t32 * (((thd[2] * 0.0074039064f) + ((-0.017098589f) * t225)) + (0.01974375f * t77))) + (t90 * (((thd[2] * (-0.012823942f)) + (0.029615626f * t225)) - (0.034197178f * t77))))))) + ((0.0394875f * (t3 * t80)) - (t2 * (t203 + t202)))))) + (t57 * (((t39 * t135) - (t62 * t133)) + (t35 * t136)))))) - (t137 * t206)) - (t208 * t204)));
-        const delta_real t227 = ((t196 * t204) - (t208 * t226));
-        const delta_real t228 = (((t137 * t162) - (t166 * t227)) - (t206 * t226));
-        const delta_real t229 = (((-0.8660254f) * t46) - t114);
-        const delta_real t230 = ((0.8660254f * t52) - t91);
-        const delta_real acc1 = t228;
-        const delta_real acc2 = t227;
-        const delta_real acc3 = t226;
         const delta_real gram_z = (t25 * t26);
-        const delta_real fk_disc = t27;
-        const delta_real det_phi_x = (-t28);
-        const delta_real pd1 = t161;
-        const delta_real pd2 = t195;
-        const delta_real pd3 = t224;
-        const delta_real passive1 = t84;
-        const delta_real passive2 = (0.81f - (t229 * t229));
-        const delta_real passive3 = (0.81f - (t230 * t230));
         if (!(fabsf(gram_z) > k->c[3])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t17 = (0.5f / t13);
+            const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
+            const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
+            const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
+            const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
+            const delta_real t24 = ((t16 * t21) + (t22 * t23));
+            const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - 0.81f)));
+            const delta_real fk_disc = t27;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd1 > k->c[6])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd2 > k->c[6])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd3 > k->c[6])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
-            status = DELTA_EINVAL;
-        } else {
-            thdd[0] = acc1;
-            thdd[1] = acc2;
-            thdd[2] = acc3;
-            if (cart != NULL) {
-                const delta_real t231 = (t68 + (0.375f * (t70 + (t41 * t228))));
-                const delta_real t232 = (t68 + (0.375f * (t75 + (t49 * t227))));
-                const delta_real t233 = (t68 + (0.375f * (t78 + (t56 * t226))));
-                cart->x[0] = t90;
-                cart->x[1] = t32;
-                cart->x[2] = (((-0.375f) * t0) - t37);
-                cart->xd[0] = t64;
-                cart->xd[1] = t59;
-                cart->xd[2] = t66;
-                cart->xdd[0] = (t29 * (((t63 * t231) + (t61 * t232)) + (t213 * t233)));
-                cart->xdd[1] = (t29 * (((t40 * t231) + (t175 * t232)) + (t39 * t233)));
-                cart->xdd[2] = (t29 * (((t36 * t231) + (t33 * t232)) + (t35 * t233)));
+                const delta_real t28 = (delta_sign(t13) * sqrtf(t27));
+                const delta_real det_phi_x = (-t28);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t30 = ((t24 + t28) * (1.0f / t26));
+                    const delta_real t31 = (t16 * t30);
+                    const delta_real t34 = (t21 - t31);
+                    const delta_real t37 = (t13 * t30);
+                    const delta_real t41 = ((t0 * t34) - (t1 * t37));
+                    const delta_real t32 = (t23 - (t22 * t30));
+                    const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
+                    const delta_real t35 = ((t18 * t32) - (t10 * t34));
+                    const delta_real t36 = ((t13 - t33) - t35);
+                    const delta_real t29 = (t28 * (1.0f / t27));
+                    const delta_real t90 = ((0.15f + t8) + t34);
+                    const delta_real t45 = (t32 - t10);
+                    const delta_real t115 = (0.5f * t45);
+                    const delta_real t116 = (((-0.8660254f) * ((0.075f + t7) + t90)) - t115);
+                    const delta_real t118 = (0.81f - (t116 * t116));
+                    if (!(t118 != 0.0f)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t119 = (1.0f / t118);
+                        const delta_real t123 = (0.05265f * t119);
+                        const delta_real t42 = (0.375f * t29);
+                        const delta_real t43 = (t41 * t42);
+                        const delta_real t140 = (t36 * t43);
+                        const delta_real t141 = (2.0f * (t123 * t140));
+                        const delta_real t84 = (0.81f - (t32 * t32));
+                        if (!(t84 != 0.0f)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t85 = (1.0f / t84);
+                            const delta_real t142 = (0.0394875f * t85);
+                            const delta_real t143 = (t85 * t140);
+                            const delta_real t53 = (t4 + t32);
+                            const delta_real t91 = (0.5f * t53);
+                            const delta_real t92 = ((0.8660254f * ((0.075f + t11) + t90)) - t91);
+                            const delta_real t94 = (0.81f - (t92 * t92));
+                            if (!(t94 != 0.0f)) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t95 = (1.0f / t94);
+                                const delta_real t99 = (0.05265f * t95);
+                                const delta_real t144 = (2.0f * (t99 * t140));
+                                const delta_real t145 = (t29 * (t141 + (((((t1 * t142) + (0.1053f * t143)) + (t1 * (-0.0365625f))) + (1.2325f * t140)) + t144)));
+                                const delta_real t38 = ((t12 * t37) + (t14 * t34));
+                                const delta_real t39 = ((t15 * t34) + (t18 * t37));
+                                const delta_real t40 = ((t22 + t38) - t39);
+                                const delta_real t146 = (t40 * t43);
+                                const delta_real t61 = ((t14 * t32) - (t4 * t37));
+                                const delta_real t62 = ((t10 * t37) + (t15 * t32));
+                                const delta_real t63 = ((t16 - t61) + t62);
+                                const delta_real t147 = (t63 * t43);
+                                const delta_real t148 = (0.8660254f * t147);
+                                const delta_real t149 = (0.5f * t146);
+                                const delta_real t150 = (t116 * (t119 * (2.0f * (0.05265f * (t119 * (t116 * (t148 + t149)))))));
+                                const delta_real t151 = ((2.0f * (t123 * t146)) - (0.5f * t150));
+                                const delta_real t152 = (t85 * t146);
+                                const delta_real t153 = (2.0f * (t99 * t146));
+                                const delta_real t154 = (t92 * (t95 * (2.0f * (0.05265f * (t95 * (t92 * (t149 - t148)))))));
+                                const delta_real t155 = (0.5f * t154);
+                                const delta_real t156 = (t29 * (t151 + (((0.1053f * (t152 - (t32 * (t85 * (t32 * t152))))) + (1.2325f * t146)) + (t153 - t155))));
+                                const delta_real t157 = (2.0f * (t123 * t147));
+                                const delta_real t158 = (0.8660254f * t150);
+                                const delta_real t159 = (t85 * t147);
+                                const delta_real t160 = ((2.0f * (t99 * t147)) + (0.8660254f * t154));
+                                const delta_real t161 = (t29 * ((t157 - t158) + ((((0.1053f * t159) + (t0 * ((-0.0365625f) + t142))) + (1.2325f * t147)) + t160)));
+                                const delta_real t162 = (0.0365625f * t140);
+                                const delta_real t163 = (((0.06954854f + ((t41 * (0.375f * (((t36 * t145) + (t40 * t156)) + (t63 * t161)))) + (0.014807813f * t85))) + (t1 * ((0.0394875f * t143) - t162))) + (t0 * ((0.0394875f * t159) + ((-0.0365625f) * t147))));
+                                const delta_real pd1 = t163;
+                                if (!(pd1 > k->c[6])) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t46 = (t34 - t18);
+                                    const delta_real t47 = ((0.8660254f * t45) - (0.5f * t46));
+                                    const delta_real t48 = (t37 + t15);
+                                    const delta_real t49 = ((t5 * t47) - (t6 * t48));
+                                    const delta_real t50 = (t49 * t42);
+                                    const delta_real t169 = (t33 * t50);
+                                    const delta_real t170 = (2.0f * (t123 * t169));
+                                    const delta_real t171 = (0.81f - (0.75f * (t90 * t90)));
+                                    const delta_real t172 = (0.25f * t32);
+                                    const delta_real t173 = (0.8660254f * t90);
+                                    const delta_real t174 = (t171 - (t32 * (t172 + t173)));
+                                    if (!(t174 != 0.0f)) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        const delta_real t175 = (1.0f / t174);
+                                        const delta_real t176 = (2.0f * (t99 * t169));
+                                        const delta_real t177 = (t29 * (t170 + (((((t6 * (0.0394875f * t175)) + (0.1053f * (t85 * t169))) + (t6 * (-0.0365625f))) + (1.2325f * t169)) + t176)));
+                                        const delta_real t178 = (-t38);
+                                        const delta_real t179 = (t178 * t50);
+                                        const delta_real t180 = (t61 * t50);
+                                        const delta_real t181 = (0.8660254f * t180);
+                                        const delta_real t182 = (0.5f * t179);
+                                        const delta_real t183 = (t116 * (t119 * (2.0f * (0.05265f * (t119 * (t116 * (t181 + t182)))))));
+                                        const delta_real t184 = ((2.0f * (t123 * t179)) - (0.5f * t183));
+                                        const delta_real t185 = (t5 * t175);
+                                        const delta_real t186 = (t85 * t179);
+                                        const delta_real t187 = (2.0f * (t99 * t179));
+                                        const delta_real t188 = (t92 * (t95 * (2.0f * (0.05265f * (t95 * (t92 * (t182 - t181)))))));
+                                        const delta_real t189 = (0.5f * t188);
+                                        const delta_real t190 = (t29 * (t184 + (((((0.034197178f * t185) + (0.1053f * (t186 - (t32 * (t85 * (t32 * t186)))))) + (t5 * (-0.031664055f))) + (1.2325f * t179)) + (t187 - t189))));
+                                        const delta_real t191 = (2.0f * (t123 * t180));
+                                        const delta_real t192 = (0.8660254f * t183);
+                                        const delta_real t193 = ((2.0f * (t99 * t180)) + (0.8660254f * t188));
+                                        const delta_real t194 = (t29 * ((t191 - t192) + (((((0.1053f * (t85 * t180)) - (0.01974375f * t185)) + (t5 * 0.01828125f)) + (1.2325f * t180)) + t193)));
+                                        const delta_real t195 = (0.0365625f * t169);
+                                        const delta_real t196 = (0.01828125f * t180);
+                                        const delta_real t197 = (0.031664055f * t179);
+                                        const delta_real t165 = (0.01828125f * t147);
+                                        const delta_real t166 = (0.031664055f * t146);
+                                        const delta_real t167 = (((t49 * (0.375f * (((t33 * t145) - (t38 * t156)) + (t61 * t161)))) + (t6 * ((0.375f * t141) - t162))) + (t5 * ((t165 - t166) + (0.375f * ((0.8660254f * t151) + (0.5f * (t158 - t157)))))));
+                                        const delta_real t164 = (1.0f / t163);
+                                        const delta_real t168 = (t167 * t164);
+                                        const delta_real t198 = ((((0.06954854f + ((t49 * (0.375f * (((t33 * t177) + (t178 * t190)) + (t61 * t194)))) + (0.014807813f * t175))) + (t6 * ((0.375f * t170) - t195))) + (t5 * ((t196 - t197) + (0.375f * ((0.8660254f * t184) + (0.5f * (t192 - t191))))))) - (t167 * t168));
+                                        const delta_real pd2 = t198;
+                                        if (!(pd2 > k->c[6])) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t52 = (t34 - t12);
+                                            const delta_real t54 = (((-0.5f) * t52) - (0.8660254f * t53));
+                                            const delta_real t55 = (t37 + t14);
+                                            const delta_real t56 = ((t2 * t54) - (t3 * t55));
+                                            const delta_real t57 = (t56 * t42);
+                                            const delta_real t212 = (t35 * t57);
+                                            const delta_real t213 = (t171 + (t32 * (t173 - t172)));
+                                            if (!(t213 != 0.0f)) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t214 = (1.0f / t213);
+                                                const delta_real t215 = (2.0f * (t99 * t212));
+                                                const delta_real t216 = (t39 * t57);
+                                                const delta_real t217 = (-t62);
+                                                const delta_real t218 = (t217 * t57);
+                                                const delta_real t219 = (0.8660254f * t218);
+                                                const delta_real t220 = (0.5f * t216);
+                                                const delta_real t221 = (t116 * (t119 * (2.0f * (0.05265f * (t119 * (t116 * (t219 + t220)))))));
+                                                const delta_real t222 = (t85 * t216);
+                                                const delta_real t223 = (t2 * t214);
+                                                const delta_real t224 = (2.0f * (t99 * t216));
+                                                const delta_real t225 = (t92 * (t95 * (2.0f * (0.05265f * (t95 * (t92 * (t220 - t219)))))));
+                                                const delta_real t226 = (0.5f * t225);
+                                                const delta_real t227 = ((2.0f * (t99 * t218)) + (0.8660254f * t225));
+                                                const delta_real t208 = (((t56 * (0.375f * (((t35 * t145) + (t39 * t156)) - (t62 * t161)))) + (t3 * ((0.375f * t144) - t162))) + (t2 * ((t166 + t165) + (0.375f * ((0.8660254f * (t155 - t153)) - (0.5f * t160))))));
+                                                const delta_real t209 = (t208 * t164);
+                                                const delta_real t210 = ((((t56 * (0.375f * (((t35 * t177) + (t39 * t190)) - (t62 * t194)))) + (t3 * ((0.375f * t176) - t195))) + (t2 * ((t197 + t196) + (0.375f * ((0.8660254f * (t189 - t187)) - (0.5f * t193)))))) - (t167 * t209));
+                                                const delta_real t199 = (1.0f / t198);
+                                                const delta_real t211 = (t199 * t210);
+                                                const delta_real t228 = (((((0.06954854f + ((t56 * (0.375f * (((t35 * (t29 * ((2.0f * (t123 * t212)) + (((((t3 * (0.0394875f * t214)) + (0.1053f * (t85 * t212))) + (t3 * (-0.0365625f))) + (1.2325f * t212)) + t215)))) + (t39 * (t29 * (((2.0f * (t123 * t216)) - (0.5f * t221)) + (((((0.1053f * (t222 - (t32 * (t85 * (t32 * t222))))) - (0.034197178f * t223)) + (t2 * 0.031664055f)) + (1.2325f * t216)) + (t224 - t226)))))) + (t217 * (t29 * (((2.0f * (t123 * t218)) - (0.8660254f * t221)) + (((((0.1053f * (t85 * t218)) - (0.01974375f * t223)) + (t2 * 0.01828125f)) + (1.2325f * t218)) + t227))))))) + (0.014807813f * t214))) + (t3 * ((0.375f * t215) - (0.0365625f * t212)))) + (t2 * (((0.031664055f * t216) + (0.01828125f * t218)) + (0.375f * ((0.8660254f * (t226 - t224)) - (0.5f * t227)))))) - (t208 * t209)) - (t210 * t211));
+                                                const delta_real pd3 = t228;
+                                                if (!(pd3 > k->c[6])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real passive1 = t84;
+                                                    if (!(passive1 > k->c[2])) {
+                                                        status = DELTA_ESINGULAR;
+                                                    } else {
+                                                        const delta_real t233 = (((-0.8660254f) * t46) - t115);
+                                                        const delta_real passive2 = (0.81f - (t233 * t233));
+                                                        if (!(passive2 > k->c[2])) {
+                                                            status = DELTA_ESINGULAR;
+                                                        } else {
+                                                            const delta_real t234 = ((0.8660254f * t52) - t91);
+                                                            const delta_real passive3 = (0.81f - (t234 * t234));
+                                                            if (!(passive3 > k->c[2])) {
+                                                                status = DELTA_ESINGULAR;
+                                                            } else {
+                                                                const delta_real t44 = (thd[0] * t43);
+                                                                const delta_real t51 = (thd[1] * t50);
+                                                                const delta_real t58 = (thd[2] * t57);
+                                                                const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
+                                                                const delta_real t60 = (t59 * t59);
+                                                                const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
+                                                                const delta_real t65 = (t64 * t64);
+                                                                const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
+                                                                const delta_real t67 = (t66 * t66);
+                                                                const delta_real t68 = ((t60 + t65) + t67);
+                                                                const delta_real t69 = ((t1 * t66) + (t0 * t64));
+                                                                const delta_real t70 = (thd[0] * ((2.0f * t69) + (thd[0] * ((0.375f + (t1 * t34)) + (t0 * t37)))));
+                                                                const delta_real t71 = (t68 + (0.375f * t70));
+                                                                const delta_real t72 = (t6 * t66);
+                                                                const delta_real t73 = (0.8660254f * t59);
+                                                                const delta_real t74 = (0.5f * t64);
+                                                                const delta_real t75 = (thd[1] * ((2.0f * (t72 + (t5 * (t73 - t74)))) + (thd[1] * ((0.375f + (t6 * t47)) + (t5 * t48)))));
+                                                                const delta_real t76 = (t68 + (0.375f * t75));
+                                                                const delta_real t77 = (t3 * t66);
+                                                                const delta_real t78 = (thd[2] * ((2.0f * (t77 - (t2 * (t74 + t73)))) + (thd[2] * ((0.375f + (t3 * t54)) + (t2 * t55)))));
+                                                                const delta_real t79 = (t68 + (0.375f * t78));
+                                                                const delta_real t80 = (t29 * (((t36 * t71) + (t33 * t76)) + (t35 * t79)));
+                                                                const delta_real t81 = (((-0.0365625f) * t80) - 2.3929043f);
+                                                                const delta_real t82 = (t29 * (((t63 * t71) + (t61 * t76)) - (t62 * t79)));
+                                                                const delta_real t83 = (t0 * t82);
+                                                                const delta_real t86 = (thd[2] * t2);
+                                                                const delta_real t87 = (t64 - (t86 * 0.1875f));
+                                                                const delta_real t88 = (t59 - (t86 * 0.3247595f));
+                                                                const delta_real t89 = ((0.8660254f * t87) - (0.5f * t88));
+                                                                const delta_real t93 = (2.0f * t92);
+                                                                const delta_real t96 = (t95 * t95);
+                                                                const delta_real t97 = ((t89 * t93) * t96);
+                                                                const delta_real t98 = (0.05265f * t97);
+                                                                const delta_real t100 = (thd[2] * thd[2]);
+                                                                const delta_real t101 = (t3 * t100);
+                                                                const delta_real t102 = (t82 - (0.1875f * t101));
+                                                                const delta_real t103 = (t92 * t89);
+                                                                const delta_real t104 = (0.05265f * (2.0f * (t95 * t103)));
+                                                                const delta_real t105 = (t89 * (t95 * t104));
+                                                                const delta_real t106 = (t29 * (((t40 * t71) - (t38 * t76)) + (t39 * t79)));
+                                                                const delta_real t107 = (t106 - (t101 * 0.3247595f));
+                                                                const delta_real t108 = (t105 + (t92 * ((t97 * t104) + (t95 * (0.05265f * (2.0f * ((t103 * t97) + (t95 * ((t89 * t89) + (t92 * ((0.8660254f * t102) - (0.5f * t107))))))))))));
+                                                                const delta_real t109 = ((0.375f * (thd[2] * t3)) + t66);
+                                                                const delta_real t110 = (t93 * (t96 * ((0.05265f * (((t87 * t87) + (t88 * t88)) + (t109 * t109))) - (t103 * t104))));
+                                                                const delta_real t111 = (thd[1] * t5);
+                                                                const delta_real t112 = (t64 - (t111 * 0.1875f));
+                                                                const delta_real t113 = ((t111 * 0.3247595f) + t59);
+                                                                const delta_real t114 = (((-0.8660254f) * t112) - (0.5f * t113));
+                                                                const delta_real t117 = (2.0f * t116);
+                                                                const delta_real t120 = (t119 * t119);
+                                                                const delta_real t121 = ((t114 * t117) * t120);
+                                                                const delta_real t122 = (0.05265f * t121);
+                                                                const delta_real t124 = (thd[1] * thd[1]);
+                                                                const delta_real t125 = (t6 * t124);
+                                                                const delta_real t126 = (t82 - (0.1875f * t125));
+                                                                const delta_real t127 = (t116 * t114);
+                                                                const delta_real t128 = (0.05265f * (2.0f * (t119 * t127)));
+                                                                const delta_real t129 = (t114 * (t119 * t128));
+                                                                const delta_real t130 = ((t125 * 0.3247595f) + t106);
+                                                                const delta_real t131 = (t129 + (t116 * ((t121 * t128) + (t119 * (0.05265f * (2.0f * ((t127 * t121) + (t119 * ((t114 * t114) + (t116 * (((-0.8660254f) * t126) - (0.5f * t130))))))))))));
+                                                                const delta_real t132 = ((0.375f * (thd[1] * t6)) + t66);
+                                                                const delta_real t133 = (t129 - (t117 * (t120 * ((0.05265f * (((t112 * t112) + (t113 * t113)) + (t132 * t132))) - (t127 * t128)))));
+                                                                const delta_real t134 = (thd[0] * thd[0]);
+                                                                const delta_real t135 = ((((((2.0f * t87) * t98) + (t99 * (2.0f * t102))) - (0.8660254f * t108)) - (0.8660254f * (t110 - t105))) + ((((((2.0f * t112) * t122) + (t123 * (2.0f * t126))) + (0.8660254f * t131)) - (0.8660254f * t133)) + ((((-0.0365625f) * (t1 * t134)) + ((0.01828125f * (t101 + t125)) + (1.2325f * t82))) + (t85 * ((thd[0] * (((thd[0] * t1) * 0.0394875f) + (0.078975f * (t85 * (t32 * (t0 * t59)))))) + ((0.2106f * (t85 * (t32 * (t64 * t59)))) + (0.1053f * t82)))))));
+                                                                const delta_real t136 = (0.1053f * t106);
+                                                                const delta_real t137 = ((((((2.0f * t88) * t98) + (t99 * (2.0f * t107))) + (0.5f * t108)) - (0.5f * (t105 - t110))) + ((((((2.0f * t113) * t122) + (t123 * (2.0f * t130))) + (0.5f * t131)) - (0.5f * t133)) + (((0.031664055f * (t101 - t125)) + (1.2325f * t106)) + (t85 * (t136 + (t32 * (t85 * (((t32 * ((-t136) - (0.2106f * (t85 * (t32 * t60))))) - (0.1053f * (t65 + t67))) - (thd[0] * ((thd[0] * 0.014807813f) + (0.078975f * t69)))))))))));
+                                                                const delta_real t138 = ((((2.0f * t109) * t98) + (t99 * (2.0f * (t80 - (0.375f * (thd[2] * t86)))))) + ((((2.0f * t132) * t122) + (t123 * (2.0f * (t80 - (0.375f * (thd[1] * t111)))))) + (((14.96025f + (0.0365625f * ((t0 * t134) + ((t2 * t100) + (t5 * t124))))) + (1.2325f * t80)) + (t85 * ((thd[0] * ((0.078975f * (t85 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * 0.0394875f))) + ((0.2106f * (t85 * (t32 * (t59 * t66)))) + (0.1053f * t80)))))));
+                                                                const delta_real t139 = (tau[0] - (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + ((((t1 * t81) + ((-0.0365625f) * t83)) + (t85 * ((t59 * (t32 * (t85 * ((thd[0] * 0.029615626f) + (0.078975f * t69))))) + (0.0394875f * (t83 + (t1 * t80)))))) + (t43 * (((t63 * t135) + (t40 * t137)) + (t36 * t138))))));
+                                                                const delta_real t200 = (0.01828125f * t82);
+                                                                const delta_real t201 = (0.02221172f * t90);
+                                                                const delta_real t202 = (0.034197178f * t32);
+                                                                const delta_real t203 = (0.05923125f * t90);
+                                                                const delta_real t204 = (t5 * t59);
+                                                                const delta_real t205 = (0.034197178f * t106);
+                                                                const delta_real t206 = (0.01974375f * t82);
+                                                                const delta_real t207 = ((tau[1] - (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + ((((t5 * (t200 + ((-0.031664055f) * t106))) + (t6 * t81)) + (t175 * ((t175 * ((t64 * ((t5 * ((t64 * (((-0.017098589f) * t32) + ((-0.029615626f) * t90))) + (t59 * ((0.01974375f * t32) + (0.034197178f * t90))))) + ((thd[1] * ((0.012823942f * t32) + t201)) + (t6 * (t66 * (t202 + t203)))))) + (t59 * ((t32 * (((thd[1] * 0.0074039064f) + (0.017098589f * t204)) + (0.01974375f * t72))) + (t90 * (((thd[1] * 0.012823942f) + (0.029615626f * t204)) + (0.034197178f * t72))))))) + ((t5 * (t205 - t206)) + (0.0394875f * (t6 * t80)))))) + (t50 * (((t61 * t135) - (t38 * t137)) + (t33 * t138)))))) - (t139 * t168));
+                                                                const delta_real t229 = (t2 * t59);
+                                                                const delta_real t230 = ((1.0f / t228) * (((tau[2] - (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + ((((t2 * (t200 + (0.031664055f * t106))) + (t3 * t81)) + (t214 * ((t214 * ((t64 * ((t2 * ((t64 * ((0.017098589f * t32) + ((-0.029615626f) * t90))) + (t59 * ((0.01974375f * t32) + ((-0.034197178f) * t90))))) + ((thd[2] * (t201 + ((-0.012823942f) * t32))) + (t3 * (t66 * (t203 - t202)))))) + (t59 * ((t32 * (((thd[2] * 0.0074039064f) + ((-0.017098589f) * t229)) + (0.01974375f * t77))) + (t90 * (((thd[2] * (-0.012823942f)) + (0.029615626f * t229)) - (0.034197178f * t77))))))) + ((0.0394875f * (t3 * t80)) - (t2 * (t206 + t205)))))) + (t57 * (((t39 * t137) - (t62 * t135)) + (t35 * t138)))))) - (t139 * t209)) - (t211 * t207)));
+                                                                const delta_real t231 = ((t199 * t207) - (t211 * t230));
+                                                                const delta_real t232 = (((t139 * t164) - (t168 * t231)) - (t209 * t230));
+                                                                const delta_real acc1 = t232;
+                                                                const delta_real acc2 = t231;
+                                                                const delta_real acc3 = t230;
+                                                                if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
+                                                                    status = DELTA_EINVAL;
+                                                                } else {
+                                                                    thdd[0] = acc1;
+                                                                    thdd[1] = acc2;
+                                                                    thdd[2] = acc3;
+                                                                    if (cart != NULL) {
+                                                                        const delta_real t235 = (t68 + (0.375f * (t70 + (t41 * t232))));
+                                                                        const delta_real t236 = (t68 + (0.375f * (t75 + (t49 * t231))));
+                                                                        const delta_real t237 = (t68 + (0.375f * (t78 + (t56 * t230))));
+                                                                        cart->x[0] = t90;
+                                                                        cart->x[1] = t32;
+                                                                        cart->x[2] = (((-0.375f) * t0) - t37);
+                                                                        cart->xd[0] = t64;
+                                                                        cart->xd[1] = t59;
+                                                                        cart->xd[2] = t66;
+                                                                        cart->xdd[0] = (t29 * (((t63 * t235) + (t61 * t236)) + (t217 * t237)));
+                                                                        cart->xdd[1] = (t29 * (((t40 * t235) + (t178 * t236)) + (t39 * t237)));
+                                                                        cart->xdd[2] = (t29 * (((t36 * t235) + (t33 * t236)) + (t35 * t237)));
+                                                                    }
+                                                                }
+                                                            }
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -1670,7 +1693,7 @@ int delta_fp_forward_joint_ext(const delta_fp_coeffs *k,
                                delta_real thdd[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !thdd) {
+    if (!k || !th || !thd || !tau || !h_ext || !thdd || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(tau) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -1679,10 +1702,10 @@ int delta_fp_forward_joint_ext(const delta_fp_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
@@ -1690,308 +1713,314 @@ int delta_fp_forward_joint_ext(const delta_fp_coeffs *k,
         const delta_real t11 = (t3 * 0.1875f);
         const delta_real t12 = (t9 - t11);
         const delta_real t13 = ((t4 * (t7 - t9)) - (t10 * t12));
+        const delta_real t25 = (t13 * t13);
         const delta_real t14 = (0.375f * (t0 - t2));
         const delta_real t15 = (0.375f * (t0 - t5));
         const delta_real t16 = ((t10 * t14) + (t4 * t15));
-        const delta_real t17 = (0.5f / t13);
         const delta_real t18 = (t9 - t7);
-        const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
-        const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
-        const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
         const delta_real t22 = ((t15 * t12) - (t18 * t14));
-        const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
-        const delta_real t24 = ((t16 * t21) + (t22 * t23));
-        const delta_real t25 = (t13 * t13);
         const delta_real t26 = (((t16 * t16) + (t22 * t22)) + t25);
-        const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - 0.81f)));
-        const delta_real t28 = (delta_sign(t13) * sqrtf(t27));
-        const delta_real t29 = (t28 * (1.0f / t27));
-        const delta_real t30 = ((t24 + t28) * (1.0f / t26));
-        const delta_real t31 = (t16 * t30);
-        const delta_real t32 = (t23 - (t22 * t30));
-        const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
-        const delta_real t34 = (t21 - t31);
-        const delta_real t35 = ((t18 * t32) - (t10 * t34));
-        const delta_real t36 = ((t13 - t33) - t35);
-        const delta_real t37 = (t13 * t30);
-        const delta_real t38 = ((t12 * t37) + (t14 * t34));
-        const delta_real t39 = ((t15 * t34) + (t18 * t37));
-        const delta_real t40 = ((t22 + t38) - t39);
-        const delta_real t41 = ((t0 * t34) - (t1 * t37));
-        const delta_real t42 = (0.375f * t29);
-        const delta_real t43 = (t41 * t42);
-        const delta_real t44 = (thd[0] * t43);
-        const delta_real t45 = (t32 - t10);
-        const delta_real t46 = (t34 - t18);
-        const delta_real t47 = ((0.8660254f * t45) - (0.5f * t46));
-        const delta_real t48 = (t37 + t15);
-        const delta_real t49 = ((t5 * t47) - (t6 * t48));
-        const delta_real t50 = (t49 * t42);
-        const delta_real t51 = (thd[1] * t50);
-        const delta_real t52 = (t34 - t12);
-        const delta_real t53 = (t4 + t32);
-        const delta_real t54 = (((-0.5f) * t52) - (0.8660254f * t53));
-        const delta_real t55 = (t37 + t14);
-        const delta_real t56 = ((t2 * t54) - (t3 * t55));
-        const delta_real t57 = (t56 * t42);
-        const delta_real t58 = (thd[2] * t57);
-        const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
-        const delta_real t60 = (t59 * t59);
-        const delta_real t61 = ((t14 * t32) - (t4 * t37));
-        const delta_real t62 = ((t10 * t37) + (t15 * t32));
-        const delta_real t63 = ((t16 - t61) + t62);
-        const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
-        const delta_real t65 = (t64 * t64);
-        const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
-        const delta_real t67 = (t66 * t66);
-        const delta_real t68 = ((t60 + t65) + t67);
-        const delta_real t69 = ((t1 * t66) + (t0 * t64));
-        const delta_real t70 = (thd[0] * ((2.0f * t69) + (thd[0] * ((0.375f + (t1 * t34)) + (t0 * t37)))));
-        const delta_real t71 = (t68 + (0.375f * t70));
-        const delta_real t72 = (t6 * t66);
-        const delta_real t73 = (0.8660254f * t59);
-        const delta_real t74 = (0.5f * t64);
-        const delta_real t75 = (thd[1] * ((2.0f * (t72 + (t5 * (t73 - t74)))) + (thd[1] * ((0.375f + (t6 * t47)) + (t5 * t48)))));
-        const delta_real t76 = (t68 + (0.375f * t75));
-        const delta_real t77 = (t3 * t66);
-        const delta_real t78 = (thd[2] * ((2.0f * (t77 - (t2 * (t74 + t73)))) + (thd[2] * ((0.375f + (t3 * t54)) + (t2 * t55)))));
-        const delta_real t79 = (t68 + (0.375f * t78));
-        const delta_real t80 = (t29 * (((t36 * t71) + (t33 * t76)) + (t35 * t79)));
-        const delta_real t81 = (((-0.0365625f) * t80) - 2.3929043f);
-        const delta_real t82 = (t29 * (((t63 * t71) + (t61 * t76)) - (t62 * t79)));
-        const delta_real t83 = (t0 * t82);
-        const delta_real t84 = (0.81f - (t32 * t32));
-        const delta_real t85 = (1.0f / t84);
-        const delta_real t86 = (thd[2] * t2);
-        const delta_real t87 = (t64 - (t86 * 0.1875f));
-        const delta_real t88 = (t59 - (t86 * 0.3247595f));
-        const delta_real t89 = ((0.8660254f * t87) - (0.5f * t88));
-        const delta_real t90 = ((0.15f + t8) + t34);
-        const delta_real t91 = (0.5f * t53);
-        const delta_real t92 = ((0.8660254f * ((0.075f + t11) + t90)) - t91);
-        const delta_real t93 = (2.0f * t92);
-        const delta_real t94 = (1.0f / (0.81f - (t92 * t92)));
-        const delta_real t95 = (t94 * t94);
-        const delta_real t96 = ((t89 * t93) * t95);
-        const delta_real t97 = (0.05265f * t96);
-        const delta_real t98 = (0.05265f * t94);
-        const delta_real t99 = (thd[2] * thd[2]);
-        const delta_real t100 = (t3 * t99);
-        const delta_real t101 = (t82 - (0.1875f * t100));
-        const delta_real t102 = (t92 * t89);
-        const delta_real t103 = (0.05265f * (2.0f * (t94 * t102)));
-        const delta_real t104 = (t89 * (t94 * t103));
-        const delta_real t105 = (t29 * (((t40 * t71) - (t38 * t76)) + (t39 * t79)));
-        const delta_real t106 = (t105 - (t100 * 0.3247595f));
-        const delta_real t107 = (t104 + (t92 * ((t96 * t103) + (t94 * (0.05265f * (2.0f * ((t102 * t96) + (t94 * ((t89 * t89) + (t92 * ((0.8660254f * t101) - (0.5f * t106))))))))))));
-        const delta_real t108 = ((0.375f * (thd[2] * t3)) + t66);
-        const delta_real t109 = (t93 * (t95 * ((0.05265f * (((t87 * t87) + (t88 * t88)) + (t108 * t108))) - (t102 * t103))));
-        const delta_real t110 = (thd[1] * t5);
-        const delta_real t111 = (t64 - (t110 * 0.1875f));
-        const delta_real t112 = ((t110 * 0.3247595f) + t59);
-        const delta_real t113 = (((-0.8660254f) * t111) - (0.5f * t112));
-        const delta_real t114 = (0.5f * t45);
-        const delta_real t115 = (((-0.8660254f) * ((0.075f + t7) + t90)) - t114);
-        const delta_real t116 = (2.0f * t115);
-        const delta_real t117 = (1.0f / (0.81f - (t115 * t115)));
-        const delta_real t118 = (t117 * t117);
-        const delta_real t119 = ((t113 * t116) * t118);
-        const delta_real t120 = (0.05265f * t119);
-        const delta_real t121 = (0.05265f * t117);
-        const delta_real t122 = (thd[1] * thd[1]);
-        const delta_real t123 = (t6 * t122);
-        const delta_real t124 = (t82 - (0.1875f * t123));
-        const delta_real t125 = (t115 * t113);
-        const delta_real t126 = (0.05265f * (2.0f * (t117 * t125)));
-        const delta_real t127 = (t113 * (t117 * t126));
-        const delta_real t128 = ((t123 * 0.3247595f) + t105);
-        const delta_real t129 = (t127 + (t115 * ((t119 * t126) + (t117 * (0.05265f * (2.0f * ((t125 * t119) + (t117 * ((t113 * t113) + (t115 * (((-0.8660254f) * t124) - (0.5f * t128))))))))))));
-        const delta_real t130 = ((0.375f * (thd[1] * t6)) + t66);
-        const delta_real t131 = (t127 - (t116 * (t118 * ((0.05265f * (((t111 * t111) + (t112 * t112)) + (t130 * t130))) - (t125 * t126)))));
-        const delta_real t132 = (thd[0] * thd[0]);
-        const delta_real t133 = (((((((2.0f * t87) * t97) + (t98 * (2.0f * t101))) - (0.8660254f * t107)) - (0.8660254f * (t109 - t104))) + ((((((2.0f * t111) * t120) + (t121 * (2.0f * t124))) + (0.8660254f * t129)) - (0.8660254f * t131)) + ((((-0.0365625f) * (t1 * t132)) + ((0.01828125f * (t100 + t123)) + (1.2325f * t82))) + (t85 * ((thd[0] * (((thd[0] * t1) * 0.0394875f) + (0.078975f * (t85 * (t32 * (t0 * t59)))))) + ((0.2106f * (t85 * (t32 * (t64 * t59)))) + (0.1053f * t82))))))) - h_ext[0]);
-        const delta_real t134 = (0.1053f * t105);
-        const delta_real t135 = (((((((2.0f * t88) * t97) + (t98 * (2.0f * t106))) + (0.5f * t107)) - (0.5f * (t104 - t109))) + ((((((2.0f * t112) * t120) + (t121 * (2.0f * t128))) + (0.5f * t129)) - (0.5f * t131)) + (((0.031664055f * (t100 - t123)) + (1.2325f * t105)) + (t85 * (t134 + (t32 * (t85 * (((t32 * ((-t134) - (0.2106f * (t85 * (t32 * t60))))) - (0.1053f * (t65 + t67))) - (thd[0] * ((thd[0] * 0.014807813f) + (0.078975f * t69))))))))))) - h_ext[1]);
-        const delta_real t136 = (((((2.0f * t108) * t97) + (t98 * (2.0f * (t80 - (0.375f * (thd[2] * t86)))))) + ((((2.0f * t130) * t120) + (t121 * (2.0f * (t80 - (0.375f * (thd[1] * t110)))))) + (((14.96025f + (0.0365625f * ((t0 * t132) + ((t2 * t99) + (t5 * t122))))) + (1.2325f * t80)) + (t85 * ((thd[0] * ((0.078975f * (t85 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * 0.0394875f))) + ((0.2106f * (t85 * (t32 * (t59 * t66)))) + (0.1053f * t80))))))) - h_ext[2]);
-        const delta_real t137 = (tau[0] - (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + ((((t1 * t81) + ((-0.0365625f) * t83)) + (t85 * ((t59 * (t32 * (t85 * ((thd[0] * 0.029615626f) + (0.078975f * t69))))) + (0.0394875f * (t83 + (t1 * t80)))))) + (t43 * (((t63 * t133) + (t40 * t135)) + (t36 * t136))))));
-        const delta_real t138 = (t36 * t43);
-        const delta_real t139 = (2.0f * (t121 * t138));
-        const delta_real t140 = (0.0394875f * t85);
-        const delta_real t141 = (t85 * t138);
-        const delta_real t142 = (2.0f * (t98 * t138));
-        const delta_real t143 = (t29 * (t139 + (((((t1 * t140) + (0.1053f * t141)) + (t1 * (-0.0365625f))) + (1.2325f * t138)) + t142)));
-        const delta_real t144 = (t40 * t43);
-        const delta_real t145 = (t63 * t43);
-        const delta_real t146 = (0.8660254f * t145);
-        const delta_real t147 = (0.5f * t144);
-        const delta_real t148 = (t115 * (t117 * (2.0f * (0.05265f * (t117 * (t115 * (t146 + t147)))))));
-        const delta_real t149 = ((2.0f * (t121 * t144)) - (0.5f * t148));
-        const delta_real t150 = (t85 * t144);
-        const delta_real t151 = (2.0f * (t98 * t144));
-        const delta_real t152 = (t92 * (t94 * (2.0f * (0.05265f * (t94 * (t92 * (t147 - t146)))))));
-        const delta_real t153 = (0.5f * t152);
-        const delta_real t154 = (t29 * (t149 + (((0.1053f * (t150 - (t32 * (t85 * (t32 * t150))))) + (1.2325f * t144)) + (t151 - t153))));
-        const delta_real t155 = (2.0f * (t121 * t145));
-        const delta_real t156 = (0.8660254f * t148);
-        const delta_real t157 = (t85 * t145);
-        const delta_real t158 = ((2.0f * (t98 * t145)) + (0.8660254f * t152));
-        const delta_real t159 = (t29 * ((t155 - t156) + ((((0.1053f * t157) + (t0 * ((-0.0365625f) + t140))) + (1.2325f * t145)) + t158)));
-        const delta_real t160 = (0.0365625f * t138);
-        const delta_real t161 = (((0.06954854f + ((t41 * (0.375f * (((t36 * t143) + (t40 * t154)) + (t63 * t159)))) + (0.014807813f * t85))) + (t1 * ((0.0394875f * t141) - t160))) + (t0 * ((0.0394875f * t157) + ((-0.0365625f) * t145))));
-        const delta_real t162 = (1.0f / t161);
-        const delta_real t163 = (0.01828125f * t145);
-        const delta_real t164 = (0.031664055f * t144);
-        const delta_real t165 = (((t49 * (0.375f * (((t33 * t143) - (t38 * t154)) + (t61 * t159)))) + (t6 * ((0.375f * t139) - t160))) + (t5 * ((t163 - t164) + (0.375f * ((0.8660254f * t149) + (0.5f * (t156 - t155)))))));
-        const delta_real t166 = (t165 * t162);
-        const delta_real t167 = (t33 * t50);
-        const delta_real t168 = (2.0f * (t121 * t167));
-        const delta_real t169 = (0.81f - (0.75f * (t90 * t90)));
-        const delta_real t170 = (0.25f * t32);
-        const delta_real t171 = (0.8660254f * t90);
-        const delta_real t172 = (1.0f / (t169 - (t32 * (t170 + t171))));
-        const delta_real t173 = (2.0f * (t98 * t167));
-        const delta_real t174 = (t29 * (t168 + (((((t6 * (0.0394875f * t172)) + (0.1053f * (t85 * t167))) + (t6 * (-0.0365625f))) + (1.2325f * t167)) + t173)));
-        const delta_real t175 = (-t38);
-        const delta_real t176 = (t175 * t50);
-        const delta_real t177 = (t61 * t50);
-        const delta_real t178 = (0.8660254f * t177);
-        const delta_real t179 = (0.5f * t176);
-        const delta_real t180 = (t115 * (t117 * (2.0f * (0.05265f * (t117 * (t115 * (t178 + t179)))))));
-        const delta_real t181 = ((2.0f * (t121 * t176)) - (0.5f * t180));
-        const delta_real t182 = (t5 * t172);
-        const delta_real t183 = (t85 * t176);
-        const delta_real t184 = (2.0f * (t98 * t176));
-        const delta_real t185 = (t92 * (t94 * (2.0f * (0.05265f * (t94 * (t92 * (t179 - t178)))))));
-        const delta_real t186 = (0.5f * t185);
-        const delta_real t187 = (t29 * (t181 + (((((0.034197178f * t182) + (0.1053f * (t183 - (t32 * (t85 * (t32 * t183)))))) + (t5 * (-0.031664055f))) + (1.2325f * t176)) + (t184 - t186))));
-        const delta_real t188 = (2.0f * (t121 * t177));
-        const delta_real t189 = (0.8660254f * t180);
-        const delta_real t190 = ((2.0f * (t98 * t177)) + (0.8660254f * t185));
-        const delta_real t191 = (t29 * ((t188 - t189) + (((((0.1053f * (t85 * t177)) - (0.01974375f * t182)) + (t5 * 0.01828125f)) + (1.2325f * t177)) + t190)));
-        const delta_real t192 = (0.0365625f * t167);
-        const delta_real t193 = (0.01828125f * t177);
-        const delta_real t194 = (0.031664055f * t176);
-        const delta_real t195 = ((((0.06954854f + ((t49 * (0.375f * (((t33 * t174) + (t175 * t187)) + (t61 * t191)))) + (0.014807813f * t172))) + (t6 * ((0.375f * t168) - t192))) + (t5 * ((t193 - t194) + (0.375f * ((0.8660254f * t181) + (0.5f * (t189 - t188))))))) - (t165 * t166));
-        const delta_real t196 = (1.0f / t195);
-        const delta_real t197 = (0.01828125f * t82);
-        const delta_real t198 = (0.02221172f * t90);
-        const delta_real t199 = (0.034197178f * t32);
-        const delta_real t200 = (0.05923125f * t90);
-        const delta_real t201 = (t5 * t59);
-        const delta_real t202 = (0.034197178f * t105);
-        const delta_real t203 = (0.01974375f * t82);
-        const delta_real t204 = ((tau[1] - (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + ((((t5 * (t197 + ((-0.031664055f) * t105))) + (t6 * t81)) + (t172 * ((t172 * ((t64 * ((t5 * ((t64 * (((-0.017098589f) * t32) + ((-0.029615626f) * t90))) + (t59 * ((0.01974375f * t32) + (0.034197178f * t90))))) + ((thd[1] * ((0.012823942f * t32) + t198)) + (t6 * (t66 * (t199 + t200)))))) + (t59 * ((t32 * (((thd[1] * 0.0074039064f) + (0.017098589f * t201)) + (0.01974375f * t72))) + (t90 * (((thd[1] * 0.012823942f) + (0.029615626f * t201)) + (0.034197178f * t72))))))) + ((t5 * (t202 - t203)) + (0.0394875f * (t6 * t80)))))) + (t50 * (((t61 * t133) - (t38 * t135)) + (t33 * t136)))))) - (t137 * t166));
-        const delta_real t205 = (((t56 * (0.375f * (((t35 * t143) + (t39 * t154)) - (t62 * t159)))) + (t3 * ((0.375f * t142) - t160))) + (t2 * ((t164 + t163) + (0.375f * ((0.8660254f * (t153 - t151)) - (0.5f * t158))))));
-        const delta_real t206 = (t205 * t162);
-        const delta_real t207 = ((((t56 * (0.375f * (((t35 * t174) + (t39 * t187)) - (t62 * t191)))) + (t3 * ((0.375f * t173) - t192))) + (t2 * ((t194 + t193) + (0.375f * ((0.8660254f * (t186 - t184)) - (0.5f * t190)))))) - (t165 * t206));
-        const delta_real t208 = (t196 * t207);
-        const delta_real t209 = (t35 * t57);
-        const delta_real t210 = (1.0f / (t169 + (t32 * (t171 - t170))));
-        const delta_real t211 = (2.0f * (t98 * t209));
-        const delta_real t212 = (t39 * t57);
-        const delta_real t213 = (-t62);
-        const delta_real t214 = (t213 * t57);
-        const delta_real t215 = (0.8660254f * t214);
-        const delta_real t216 = (0.5f * t212);
-        const delta_real t217 = (t115 * (t117 * (2.0f * (0.05265f * (t117 * (t115 * (t215 + t216)))))));
-        const delta_real t218 = (t85 * t212);
-        const delta_real t219 = (t2 * t210);
-        const delta_real t220 = (2.0f * (t98 * t212));
-        const delta_real t221 = (t92 * (t94 * (2.0f * (0.05265f * (t94 * (t92 * (t216 - t215)))))));
-        const delta_real t222 = (0.5f * t221);
-        const delta_real t223 = ((2.0f * (t98 * t214)) + (0.8660254f * t221));
-        const delta_real t224 = (((((0.06954854f + ((t56 * (0.375f * (((t35 * (t29 * ((2.0f * (t121 * t209)) + (((((t3 * (0.0394875f * t210)) + (0.1053f * (t85 * t209))) + (t3 * (-0.0365625f))) + (1.2325f * t209)) + t211)))) + (t39 * (t29 * (((2.0f * (t121 * t212)) - (0.5f * t217)) + (((((0.1053f * (t218 - (t32 * (t85 * (t32 * t218))))) - (0.034197178f * t219)) + (t2 * 0.031664055f)) + (1.2325f * t212)) + (t220 - t222)))))) + (t213 * (t29 * (((2.0f * (t121 * t214)) - (0.8660254f * t217)) + (((((0.1053f * (t85 * t214)) - (0.01974375f * t219)) + (t2 * 0.01828125f)) + (1.2325f * t214)) + t223))))))) + (0.014807813f * t210))) + (t3 * ((0.375f * t211) - (0.0365625f * t209)))) + (t2 * (((0.031664055f * t212) + (0.01828125f * t214)) + (0.375f * ((0.8660254f * (t222 - t220)) - (0.5f * t223)))))) - (t205 * t206)) - (t207 * t208));
-        const delta_real t225 = (t2 * t59);
-        const delta_real t226 = ((1.0f / t224) * (((tau[2] - (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + ((((t2 * (t197 + (0.031664055f * t105))) + (t3 * t81)) + (t210 * ((t210 * ((t64 * ((t2 * ((t64 * ((0.017098589f * t32) + ((-0.029615626f) * t90))) + (t59 * ((0.01974375f * t32) + ((-0.034197178f) * t90))))) + ((thd[2] * (t198 + ((-0.012823942f) * t32))) + (t3 * (t66 * (t200 - t199)))))) + (t59 * ((t32 * (((thd[2] * 0.0074039064f) + ((-0.017098589f) * t225)) + (0.01974375f * t77))) + (t90 * (((thd[2] * (-0.012823942f)) + (0.029615626f * t225)) - (0.034197178f * t77))))))) + ((0.0394875f * (t3 * t80)) - (t2 * (t203 + t202)))))) + (t57 * (((t39 * t135) - (t62 * t133)) + (t35 * t136)))))) - (t137 * t206)) - (t208 * t204)));
-        const delta_real t227 = ((t196 * t204) - (t208 * t226));
-        const delta_real t228 = (((t137 * t162) - (t166 * t227)) - (t206 * t226));
-        const delta_real t229 = (((-0.8660254f) * t46) - t114);
-        const delta_real t230 = ((0.8660254f * t52) - t91);
-        const delta_real acc1 = t228;
-        const delta_real acc2 = t227;
-        const delta_real acc3 = t226;
         const delta_real gram_z = (t25 * t26);
-        const delta_real fk_disc = t27;
-        const delta_real det_phi_x = (-t28);
-        const delta_real pd1 = t161;
-        const delta_real pd2 = t195;
-        const delta_real pd3 = t224;
-        const delta_real passive1 = t84;
-        const delta_real passive2 = (0.81f - (t229 * t229));
-        const delta_real passive3 = (0.81f - (t230 * t230));
         if (!(fabsf(gram_z) > k->c[3])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t17 = (0.5f / t13);
+            const delta_real t19 = (((t18 * t18) + (t10 * t10)) + (t15 * t15));
+            const delta_real t20 = (((t12 * t12) + (t4 * t4)) + (t14 * t14));
+            const delta_real t21 = (t17 * (-((t4 * t19) + (t10 * t20))));
+            const delta_real t23 = (t17 * ((t18 * t20) - (t12 * t19)));
+            const delta_real t24 = ((t16 * t21) + (t22 * t23));
+            const delta_real t27 = ((t24 * t24) - (t26 * (((t21 * t21) + (t23 * t23)) - 0.81f)));
+            const delta_real fk_disc = t27;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd1 > k->c[6])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd2 > k->c[6])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd3 > k->c[6])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(tau) && delta_fp_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
-            status = DELTA_EINVAL;
-        } else {
-            thdd[0] = acc1;
-            thdd[1] = acc2;
-            thdd[2] = acc3;
-            if (cart != NULL) {
-                const delta_real t231 = (t68 + (0.375f * (t70 + (t41 * t228))));
-                const delta_real t232 = (t68 + (0.375f * (t75 + (t49 * t227))));
-                const delta_real t233 = (t68 + (0.375f * (t78 + (t56 * t226))));
-                cart->x[0] = t90;
-                cart->x[1] = t32;
-                cart->x[2] = (((-0.375f) * t0) - t37);
-                cart->xd[0] = t64;
-                cart->xd[1] = t59;
-                cart->xd[2] = t66;
-                cart->xdd[0] = (t29 * (((t63 * t231) + (t61 * t232)) + (t213 * t233)));
-                cart->xdd[1] = (t29 * (((t40 * t231) + (t175 * t232)) + (t39 * t233)));
-                cart->xdd[2] = (t29 * (((t36 * t231) + (t33 * t232)) + (t35 * t233)));
+                const delta_real t28 = (delta_sign(t13) * sqrtf(t27));
+                const delta_real det_phi_x = (-t28);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t30 = ((t24 + t28) * (1.0f / t26));
+                    const delta_real t31 = (t16 * t30);
+                    const delta_real t34 = (t21 - t31);
+                    const delta_real t37 = (t13 * t30);
+                    const delta_real t41 = ((t0 * t34) - (t1 * t37));
+                    const delta_real t32 = (t23 - (t22 * t30));
+                    const delta_real t33 = ((t4 * (t31 - t21)) - (t12 * t32));
+                    const delta_real t35 = ((t18 * t32) - (t10 * t34));
+                    const delta_real t36 = ((t13 - t33) - t35);
+                    const delta_real t29 = (t28 * (1.0f / t27));
+                    const delta_real t90 = ((0.15f + t8) + t34);
+                    const delta_real t45 = (t32 - t10);
+                    const delta_real t115 = (0.5f * t45);
+                    const delta_real t116 = (((-0.8660254f) * ((0.075f + t7) + t90)) - t115);
+                    const delta_real t118 = (0.81f - (t116 * t116));
+                    if (!(t118 != 0.0f)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t119 = (1.0f / t118);
+                        const delta_real t123 = (0.05265f * t119);
+                        const delta_real t42 = (0.375f * t29);
+                        const delta_real t43 = (t41 * t42);
+                        const delta_real t140 = (t36 * t43);
+                        const delta_real t141 = (2.0f * (t123 * t140));
+                        const delta_real t84 = (0.81f - (t32 * t32));
+                        if (!(t84 != 0.0f)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t85 = (1.0f / t84);
+                            const delta_real t142 = (0.0394875f * t85);
+                            const delta_real t143 = (t85 * t140);
+                            const delta_real t53 = (t4 + t32);
+                            const delta_real t91 = (0.5f * t53);
+                            const delta_real t92 = ((0.8660254f * ((0.075f + t11) + t90)) - t91);
+                            const delta_real t94 = (0.81f - (t92 * t92));
+                            if (!(t94 != 0.0f)) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t95 = (1.0f / t94);
+                                const delta_real t99 = (0.05265f * t95);
+                                const delta_real t144 = (2.0f * (t99 * t140));
+                                const delta_real t145 = (t29 * (t141 + (((((t1 * t142) + (0.1053f * t143)) + (t1 * (-0.0365625f))) + (1.2325f * t140)) + t144)));
+                                const delta_real t38 = ((t12 * t37) + (t14 * t34));
+                                const delta_real t39 = ((t15 * t34) + (t18 * t37));
+                                const delta_real t40 = ((t22 + t38) - t39);
+                                const delta_real t146 = (t40 * t43);
+                                const delta_real t61 = ((t14 * t32) - (t4 * t37));
+                                const delta_real t62 = ((t10 * t37) + (t15 * t32));
+                                const delta_real t63 = ((t16 - t61) + t62);
+                                const delta_real t147 = (t63 * t43);
+                                const delta_real t148 = (0.8660254f * t147);
+                                const delta_real t149 = (0.5f * t146);
+                                const delta_real t150 = (t116 * (t119 * (2.0f * (0.05265f * (t119 * (t116 * (t148 + t149)))))));
+                                const delta_real t151 = ((2.0f * (t123 * t146)) - (0.5f * t150));
+                                const delta_real t152 = (t85 * t146);
+                                const delta_real t153 = (2.0f * (t99 * t146));
+                                const delta_real t154 = (t92 * (t95 * (2.0f * (0.05265f * (t95 * (t92 * (t149 - t148)))))));
+                                const delta_real t155 = (0.5f * t154);
+                                const delta_real t156 = (t29 * (t151 + (((0.1053f * (t152 - (t32 * (t85 * (t32 * t152))))) + (1.2325f * t146)) + (t153 - t155))));
+                                const delta_real t157 = (2.0f * (t123 * t147));
+                                const delta_real t158 = (0.8660254f * t150);
+                                const delta_real t159 = (t85 * t147);
+                                const delta_real t160 = ((2.0f * (t99 * t147)) + (0.8660254f * t154));
+                                const delta_real t161 = (t29 * ((t157 - t158) + ((((0.1053f * t159) + (t0 * ((-0.0365625f) + t142))) + (1.2325f * t147)) + t160)));
+                                const delta_real t162 = (0.0365625f * t140);
+                                const delta_real t163 = (((0.06954854f + ((t41 * (0.375f * (((t36 * t145) + (t40 * t156)) + (t63 * t161)))) + (0.014807813f * t85))) + (t1 * ((0.0394875f * t143) - t162))) + (t0 * ((0.0394875f * t159) + ((-0.0365625f) * t147))));
+                                const delta_real pd1 = t163;
+                                if (!(pd1 > k->c[6])) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t46 = (t34 - t18);
+                                    const delta_real t47 = ((0.8660254f * t45) - (0.5f * t46));
+                                    const delta_real t48 = (t37 + t15);
+                                    const delta_real t49 = ((t5 * t47) - (t6 * t48));
+                                    const delta_real t50 = (t49 * t42);
+                                    const delta_real t169 = (t33 * t50);
+                                    const delta_real t170 = (2.0f * (t123 * t169));
+                                    const delta_real t171 = (0.81f - (0.75f * (t90 * t90)));
+                                    const delta_real t172 = (0.25f * t32);
+                                    const delta_real t173 = (0.8660254f * t90);
+                                    const delta_real t174 = (t171 - (t32 * (t172 + t173)));
+                                    if (!(t174 != 0.0f)) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        const delta_real t175 = (1.0f / t174);
+                                        const delta_real t176 = (2.0f * (t99 * t169));
+                                        const delta_real t177 = (t29 * (t170 + (((((t6 * (0.0394875f * t175)) + (0.1053f * (t85 * t169))) + (t6 * (-0.0365625f))) + (1.2325f * t169)) + t176)));
+                                        const delta_real t178 = (-t38);
+                                        const delta_real t179 = (t178 * t50);
+                                        const delta_real t180 = (t61 * t50);
+                                        const delta_real t181 = (0.8660254f * t180);
+                                        const delta_real t182 = (0.5f * t179);
+                                        const delta_real t183 = (t116 * (t119 * (2.0f * (0.05265f * (t119 * (t116 * (t181 + t182)))))));
+                                        const delta_real t184 = ((2.0f * (t123 * t179)) - (0.5f * t183));
+                                        const delta_real t185 = (t5 * t175);
+                                        const delta_real t186 = (t85 * t179);
+                                        const delta_real t187 = (2.0f * (t99 * t179));
+                                        const delta_real t188 = (t92 * (t95 * (2.0f * (0.05265f * (t95 * (t92 * (t182 - t181)))))));
+                                        const delta_real t189 = (0.5f * t188);
+                                        const delta_real t190 = (t29 * (t184 + (((((0.034197178f * t185) + (0.1053f * (t186 - (t32 * (t85 * (t32 * t186)))))) + (t5 * (-0.031664055f))) + (1.2325f * t179)) + (t187 - t189))));
+                                        const delta_real t191 = (2.0f * (t123 * t180));
+                                        const delta_real t192 = (0.8660254f * t183);
+                                        const delta_real t193 = ((2.0f * (t99 * t180)) + (0.8660254f * t188));
+                                        const delta_real t194 = (t29 * ((t191 - t192) + (((((0.1053f * (t85 * t180)) - (0.01974375f * t185)) + (t5 * 0.01828125f)) + (1.2325f * t180)) + t193)));
+                                        const delta_real t195 = (0.0365625f * t169);
+                                        const delta_real t196 = (0.01828125f * t180);
+                                        const delta_real t197 = (0.031664055f * t179);
+                                        const delta_real t165 = (0.01828125f * t147);
+                                        const delta_real t166 = (0.031664055f * t146);
+                                        const delta_real t167 = (((t49 * (0.375f * (((t33 * t145) - (t38 * t156)) + (t61 * t161)))) + (t6 * ((0.375f * t141) - t162))) + (t5 * ((t165 - t166) + (0.375f * ((0.8660254f * t151) + (0.5f * (t158 - t157)))))));
+                                        const delta_real t164 = (1.0f / t163);
+                                        const delta_real t168 = (t167 * t164);
+                                        const delta_real t198 = ((((0.06954854f + ((t49 * (0.375f * (((t33 * t177) + (t178 * t190)) + (t61 * t194)))) + (0.014807813f * t175))) + (t6 * ((0.375f * t170) - t195))) + (t5 * ((t196 - t197) + (0.375f * ((0.8660254f * t184) + (0.5f * (t192 - t191))))))) - (t167 * t168));
+                                        const delta_real pd2 = t198;
+                                        if (!(pd2 > k->c[6])) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t52 = (t34 - t12);
+                                            const delta_real t54 = (((-0.5f) * t52) - (0.8660254f * t53));
+                                            const delta_real t55 = (t37 + t14);
+                                            const delta_real t56 = ((t2 * t54) - (t3 * t55));
+                                            const delta_real t57 = (t56 * t42);
+                                            const delta_real t212 = (t35 * t57);
+                                            const delta_real t213 = (t171 + (t32 * (t173 - t172)));
+                                            if (!(t213 != 0.0f)) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t214 = (1.0f / t213);
+                                                const delta_real t215 = (2.0f * (t99 * t212));
+                                                const delta_real t216 = (t39 * t57);
+                                                const delta_real t217 = (-t62);
+                                                const delta_real t218 = (t217 * t57);
+                                                const delta_real t219 = (0.8660254f * t218);
+                                                const delta_real t220 = (0.5f * t216);
+                                                const delta_real t221 = (t116 * (t119 * (2.0f * (0.05265f * (t119 * (t116 * (t219 + t220)))))));
+                                                const delta_real t222 = (t85 * t216);
+                                                const delta_real t223 = (t2 * t214);
+                                                const delta_real t224 = (2.0f * (t99 * t216));
+                                                const delta_real t225 = (t92 * (t95 * (2.0f * (0.05265f * (t95 * (t92 * (t220 - t219)))))));
+                                                const delta_real t226 = (0.5f * t225);
+                                                const delta_real t227 = ((2.0f * (t99 * t218)) + (0.8660254f * t225));
+                                                const delta_real t208 = (((t56 * (0.375f * (((t35 * t145) + (t39 * t156)) - (t62 * t161)))) + (t3 * ((0.375f * t144) - t162))) + (t2 * ((t166 + t165) + (0.375f * ((0.8660254f * (t155 - t153)) - (0.5f * t160))))));
+                                                const delta_real t209 = (t208 * t164);
+                                                const delta_real t210 = ((((t56 * (0.375f * (((t35 * t177) + (t39 * t190)) - (t62 * t194)))) + (t3 * ((0.375f * t176) - t195))) + (t2 * ((t197 + t196) + (0.375f * ((0.8660254f * (t189 - t187)) - (0.5f * t193)))))) - (t167 * t209));
+                                                const delta_real t199 = (1.0f / t198);
+                                                const delta_real t211 = (t199 * t210);
+                                                const delta_real t228 = (((((0.06954854f + ((t56 * (0.375f * (((t35 * (t29 * ((2.0f * (t123 * t212)) + (((((t3 * (0.0394875f * t214)) + (0.1053f * (t85 * t212))) + (t3 * (-0.0365625f))) + (1.2325f * t212)) + t215)))) + (t39 * (t29 * (((2.0f * (t123 * t216)) - (0.5f * t221)) + (((((0.1053f * (t222 - (t32 * (t85 * (t32 * t222))))) - (0.034197178f * t223)) + (t2 * 0.031664055f)) + (1.2325f * t216)) + (t224 - t226)))))) + (t217 * (t29 * (((2.0f * (t123 * t218)) - (0.8660254f * t221)) + (((((0.1053f * (t85 * t218)) - (0.01974375f * t223)) + (t2 * 0.01828125f)) + (1.2325f * t218)) + t227))))))) + (0.014807813f * t214))) + (t3 * ((0.375f * t215) - (0.0365625f * t212)))) + (t2 * (((0.031664055f * t216) + (0.01828125f * t218)) + (0.375f * ((0.8660254f * (t226 - t224)) - (0.5f * t227)))))) - (t208 * t209)) - (t210 * t211));
+                                                const delta_real pd3 = t228;
+                                                if (!(pd3 > k->c[6])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real passive1 = t84;
+                                                    if (!(passive1 > k->c[2])) {
+                                                        status = DELTA_ESINGULAR;
+                                                    } else {
+                                                        const delta_real t233 = (((-0.8660254f) * t46) - t115);
+                                                        const delta_real passive2 = (0.81f - (t233 * t233));
+                                                        if (!(passive2 > k->c[2])) {
+                                                            status = DELTA_ESINGULAR;
+                                                        } else {
+                                                            const delta_real t234 = ((0.8660254f * t52) - t91);
+                                                            const delta_real passive3 = (0.81f - (t234 * t234));
+                                                            if (!(passive3 > k->c[2])) {
+                                                                status = DELTA_ESINGULAR;
+                                                            } else {
+                                                                const delta_real t44 = (thd[0] * t43);
+                                                                const delta_real t51 = (thd[1] * t50);
+                                                                const delta_real t58 = (thd[2] * t57);
+                                                                const delta_real t59 = (((t40 * t44) - (t38 * t51)) + (t39 * t58));
+                                                                const delta_real t60 = (t59 * t59);
+                                                                const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
+                                                                const delta_real t65 = (t64 * t64);
+                                                                const delta_real t66 = (((t36 * t44) + (t33 * t51)) + (t35 * t58));
+                                                                const delta_real t67 = (t66 * t66);
+                                                                const delta_real t68 = ((t60 + t65) + t67);
+                                                                const delta_real t69 = ((t1 * t66) + (t0 * t64));
+                                                                const delta_real t70 = (thd[0] * ((2.0f * t69) + (thd[0] * ((0.375f + (t1 * t34)) + (t0 * t37)))));
+                                                                const delta_real t71 = (t68 + (0.375f * t70));
+                                                                const delta_real t72 = (t6 * t66);
+                                                                const delta_real t73 = (0.8660254f * t59);
+                                                                const delta_real t74 = (0.5f * t64);
+                                                                const delta_real t75 = (thd[1] * ((2.0f * (t72 + (t5 * (t73 - t74)))) + (thd[1] * ((0.375f + (t6 * t47)) + (t5 * t48)))));
+                                                                const delta_real t76 = (t68 + (0.375f * t75));
+                                                                const delta_real t77 = (t3 * t66);
+                                                                const delta_real t78 = (thd[2] * ((2.0f * (t77 - (t2 * (t74 + t73)))) + (thd[2] * ((0.375f + (t3 * t54)) + (t2 * t55)))));
+                                                                const delta_real t79 = (t68 + (0.375f * t78));
+                                                                const delta_real t80 = (t29 * (((t36 * t71) + (t33 * t76)) + (t35 * t79)));
+                                                                const delta_real t81 = (((-0.0365625f) * t80) - 2.3929043f);
+                                                                const delta_real t82 = (t29 * (((t63 * t71) + (t61 * t76)) - (t62 * t79)));
+                                                                const delta_real t83 = (t0 * t82);
+                                                                const delta_real t86 = (thd[2] * t2);
+                                                                const delta_real t87 = (t64 - (t86 * 0.1875f));
+                                                                const delta_real t88 = (t59 - (t86 * 0.3247595f));
+                                                                const delta_real t89 = ((0.8660254f * t87) - (0.5f * t88));
+                                                                const delta_real t93 = (2.0f * t92);
+                                                                const delta_real t96 = (t95 * t95);
+                                                                const delta_real t97 = ((t89 * t93) * t96);
+                                                                const delta_real t98 = (0.05265f * t97);
+                                                                const delta_real t100 = (thd[2] * thd[2]);
+                                                                const delta_real t101 = (t3 * t100);
+                                                                const delta_real t102 = (t82 - (0.1875f * t101));
+                                                                const delta_real t103 = (t92 * t89);
+                                                                const delta_real t104 = (0.05265f * (2.0f * (t95 * t103)));
+                                                                const delta_real t105 = (t89 * (t95 * t104));
+                                                                const delta_real t106 = (t29 * (((t40 * t71) - (t38 * t76)) + (t39 * t79)));
+                                                                const delta_real t107 = (t106 - (t101 * 0.3247595f));
+                                                                const delta_real t108 = (t105 + (t92 * ((t97 * t104) + (t95 * (0.05265f * (2.0f * ((t103 * t97) + (t95 * ((t89 * t89) + (t92 * ((0.8660254f * t102) - (0.5f * t107))))))))))));
+                                                                const delta_real t109 = ((0.375f * (thd[2] * t3)) + t66);
+                                                                const delta_real t110 = (t93 * (t96 * ((0.05265f * (((t87 * t87) + (t88 * t88)) + (t109 * t109))) - (t103 * t104))));
+                                                                const delta_real t111 = (thd[1] * t5);
+                                                                const delta_real t112 = (t64 - (t111 * 0.1875f));
+                                                                const delta_real t113 = ((t111 * 0.3247595f) + t59);
+                                                                const delta_real t114 = (((-0.8660254f) * t112) - (0.5f * t113));
+                                                                const delta_real t117 = (2.0f * t116);
+                                                                const delta_real t120 = (t119 * t119);
+                                                                const delta_real t121 = ((t114 * t117) * t120);
+                                                                const delta_real t122 = (0.05265f * t121);
+                                                                const delta_real t124 = (thd[1] * thd[1]);
+                                                                const delta_real t125 = (t6 * t124);
+                                                                const delta_real t126 = (t82 - (0.1875f * t125));
+                                                                const delta_real t127 = (t116 * t114);
+                                                                const delta_real t128 = (0.05265f * (2.0f * (t119 * t127)));
+                                                                const delta_real t129 = (t114 * (t119 * t128));
+                                                                const delta_real t130 = ((t125 * 0.3247595f) + t106);
+                                                                const delta_real t131 = (t129 + (t116 * ((t121 * t128) + (t119 * (0.05265f * (2.0f * ((t127 * t121) + (t119 * ((t114 * t114) + (t116 * (((-0.8660254f) * t126) - (0.5f * t130))))))))))));
+                                                                const delta_real t132 = ((0.375f * (thd[1] * t6)) + t66);
+                                                                const delta_real t133 = (t129 - (t117 * (t120 * ((0.05265f * (((t112 * t112) + (t113 * t113)) + (t132 * t132))) - (t127 * t128)))));
+                                                                const delta_real t134 = (thd[0] * thd[0]);
+                                                                const delta_real t135 = (((((((2.0f * t87) * t98) + (t99 * (2.0f * t102))) - (0.8660254f * t108)) - (0.8660254f * (t110 - t105))) + ((((((2.0f * t112) * t122) + (t123 * (2.0f * t126))) + (0.8660254f * t131)) - (0.8660254f * t133)) + ((((-0.0365625f) * (t1 * t134)) + ((0.01828125f * (t101 + t125)) + (1.2325f * t82))) + (t85 * ((thd[0] * (((thd[0] * t1) * 0.0394875f) + (0.078975f * (t85 * (t32 * (t0 * t59)))))) + ((0.2106f * (t85 * (t32 * (t64 * t59)))) + (0.1053f * t82))))))) - h_ext[0]);
+                                                                const delta_real t136 = (0.1053f * t106);
+                                                                const delta_real t137 = (((((((2.0f * t88) * t98) + (t99 * (2.0f * t107))) + (0.5f * t108)) - (0.5f * (t105 - t110))) + ((((((2.0f * t113) * t122) + (t123 * (2.0f * t130))) + (0.5f * t131)) - (0.5f * t133)) + (((0.031664055f * (t101 - t125)) + (1.2325f * t106)) + (t85 * (t136 + (t32 * (t85 * (((t32 * ((-t136) - (0.2106f * (t85 * (t32 * t60))))) - (0.1053f * (t65 + t67))) - (thd[0] * ((thd[0] * 0.014807813f) + (0.078975f * t69))))))))))) - h_ext[1]);
+                                                                const delta_real t138 = (((((2.0f * t109) * t98) + (t99 * (2.0f * (t80 - (0.375f * (thd[2] * t86)))))) + ((((2.0f * t132) * t122) + (t123 * (2.0f * (t80 - (0.375f * (thd[1] * t111)))))) + (((14.96025f + (0.0365625f * ((t0 * t134) + ((t2 * t100) + (t5 * t124))))) + (1.2325f * t80)) + (t85 * ((thd[0] * ((0.078975f * (t85 * (t32 * (t1 * t59)))) - ((thd[0] * t0) * 0.0394875f))) + ((0.2106f * (t85 * (t32 * (t59 * t66)))) + (0.1053f * t80))))))) - h_ext[2]);
+                                                                const delta_real t139 = (tau[0] - (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + ((((t1 * t81) + ((-0.0365625f) * t83)) + (t85 * ((t59 * (t32 * (t85 * ((thd[0] * 0.029615626f) + (0.078975f * t69))))) + (0.0394875f * (t83 + (t1 * t80)))))) + (t43 * (((t63 * t135) + (t40 * t137)) + (t36 * t138))))));
+                                                                const delta_real t200 = (0.01828125f * t82);
+                                                                const delta_real t201 = (0.02221172f * t90);
+                                                                const delta_real t202 = (0.034197178f * t32);
+                                                                const delta_real t203 = (0.05923125f * t90);
+                                                                const delta_real t204 = (t5 * t59);
+                                                                const delta_real t205 = (0.034197178f * t106);
+                                                                const delta_real t206 = (0.01974375f * t82);
+                                                                const delta_real t207 = ((tau[1] - (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + ((((t5 * (t200 + ((-0.031664055f) * t106))) + (t6 * t81)) + (t175 * ((t175 * ((t64 * ((t5 * ((t64 * (((-0.017098589f) * t32) + ((-0.029615626f) * t90))) + (t59 * ((0.01974375f * t32) + (0.034197178f * t90))))) + ((thd[1] * ((0.012823942f * t32) + t201)) + (t6 * (t66 * (t202 + t203)))))) + (t59 * ((t32 * (((thd[1] * 0.0074039064f) + (0.017098589f * t204)) + (0.01974375f * t72))) + (t90 * (((thd[1] * 0.012823942f) + (0.029615626f * t204)) + (0.034197178f * t72))))))) + ((t5 * (t205 - t206)) + (0.0394875f * (t6 * t80)))))) + (t50 * (((t61 * t135) - (t38 * t137)) + (t33 * t138)))))) - (t139 * t168));
+                                                                const delta_real t229 = (t2 * t59);
+                                                                const delta_real t230 = ((1.0f / t228) * (((tau[2] - (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + ((((t2 * (t200 + (0.031664055f * t106))) + (t3 * t81)) + (t214 * ((t214 * ((t64 * ((t2 * ((t64 * ((0.017098589f * t32) + ((-0.029615626f) * t90))) + (t59 * ((0.01974375f * t32) + ((-0.034197178f) * t90))))) + ((thd[2] * (t201 + ((-0.012823942f) * t32))) + (t3 * (t66 * (t203 - t202)))))) + (t59 * ((t32 * (((thd[2] * 0.0074039064f) + ((-0.017098589f) * t229)) + (0.01974375f * t77))) + (t90 * (((thd[2] * (-0.012823942f)) + (0.029615626f * t229)) - (0.034197178f * t77))))))) + ((0.0394875f * (t3 * t80)) - (t2 * (t206 + t205)))))) + (t57 * (((t39 * t137) - (t62 * t135)) + (t35 * t138)))))) - (t139 * t209)) - (t211 * t207)));
+                                                                const delta_real t231 = ((t199 * t207) - (t211 * t230));
+                                                                const delta_real t232 = (((t139 * t164) - (t168 * t231)) - (t209 * t230));
+                                                                const delta_real acc1 = t232;
+                                                                const delta_real acc2 = t231;
+                                                                const delta_real acc3 = t230;
+                                                                if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
+                                                                    status = DELTA_EINVAL;
+                                                                } else {
+                                                                    thdd[0] = acc1;
+                                                                    thdd[1] = acc2;
+                                                                    thdd[2] = acc3;
+                                                                    if (cart != NULL) {
+                                                                        const delta_real t235 = (t68 + (0.375f * (t70 + (t41 * t232))));
+                                                                        const delta_real t236 = (t68 + (0.375f * (t75 + (t49 * t231))));
+                                                                        const delta_real t237 = (t68 + (0.375f * (t78 + (t56 * t230))));
+                                                                        cart->x[0] = t90;
+                                                                        cart->x[1] = t32;
+                                                                        cart->x[2] = (((-0.375f) * t0) - t37);
+                                                                        cart->xd[0] = t64;
+                                                                        cart->xd[1] = t59;
+                                                                        cart->xd[2] = t66;
+                                                                        cart->xdd[0] = (t29 * (((t63 * t235) + (t61 * t236)) + (t217 * t237)));
+                                                                        cart->xdd[1] = (t29 * (((t40 * t235) + (t178 * t236)) + (t39 * t237)));
+                                                                        cart->xdd[2] = (t29 * (((t36 * t235) + (t33 * t236)) + (t35 * t237)));
+                                                                    }
+                                                                }
+                                                            }
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -2003,7 +2032,7 @@ int delta_fp_mass_joint(const delta_fp_coeffs *k,
                         delta_real mass[9])
 {
     int status = DELTA_OK;
-    if (!k || !mass) {
+    if (!k || !th || !mass || !delta_bounded3(th)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -2012,10 +2041,10 @@ int delta_fp_mass_joint(const delta_fp_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
@@ -2023,194 +2052,202 @@ int delta_fp_mass_joint(const delta_fp_coeffs *k,
         const delta_real t11 = (t3 * 0.1875f);
         const delta_real t12 = (t9 - t11);
         const delta_real t13 = ((t4 * (t7 - t9)) - (t10 * t12));
-        const delta_real t14 = (0.5f / t13);
-        const delta_real t15 = (t9 - t7);
-        const delta_real t16 = (0.375f * (t0 - t5));
-        const delta_real t17 = (((t15 * t15) + (t10 * t10)) + (t16 * t16));
-        const delta_real t18 = (0.375f * (t0 - t2));
-        const delta_real t19 = (((t12 * t12) + (t4 * t4)) + (t18 * t18));
-        const delta_real t20 = (t14 * (-((t4 * t17) + (t10 * t19))));
-        const delta_real t21 = ((t10 * t18) + (t4 * t16));
-        const delta_real t22 = ((t16 * t12) - (t15 * t18));
-        const delta_real t23 = (t14 * ((t15 * t19) - (t12 * t17)));
-        const delta_real t24 = ((t21 * t20) + (t22 * t23));
         const delta_real t25 = (t13 * t13);
+        const delta_real t18 = (0.375f * (t0 - t2));
+        const delta_real t16 = (0.375f * (t0 - t5));
+        const delta_real t21 = ((t10 * t18) + (t4 * t16));
+        const delta_real t15 = (t9 - t7);
+        const delta_real t22 = ((t16 * t12) - (t15 * t18));
         const delta_real t26 = (((t21 * t21) + (t22 * t22)) + t25);
-        const delta_real t27 = ((t24 * t24) - (t26 * (((t20 * t20) + (t23 * t23)) - 0.81f)));
-        const delta_real t28 = (delta_sign(t13) * sqrtf(t27));
-        const delta_real t29 = ((t24 + t28) * (1.0f / t26));
-        const delta_real t30 = (t21 * t29);
-        const delta_real t31 = (t20 - t30);
-        const delta_real t32 = (t13 * t29);
-        const delta_real t33 = ((t0 * t31) - (t1 * t32));
-        const delta_real t34 = (t23 - (t22 * t29));
-        const delta_real t35 = ((t4 * (t30 - t20)) - (t12 * t34));
-        const delta_real t36 = ((t15 * t34) - (t10 * t31));
-        const delta_real t37 = ((t13 - t35) - t36);
-        const delta_real t38 = (t28 * (1.0f / t27));
-        const delta_real t39 = ((0.15f + t8) + t31);
-        const delta_real t40 = (t34 - t10);
-        const delta_real t41 = (0.5f * t40);
-        const delta_real t42 = (((-0.8660254f) * ((0.075f + t7) + t39)) - t41);
-        const delta_real t43 = (1.0f / (0.81f - (t42 * t42)));
-        const delta_real t44 = (0.05265f * t43);
-        const delta_real t45 = (0.375f * t38);
-        const delta_real t46 = (t33 * t45);
-        const delta_real t47 = (t37 * t46);
-        const delta_real t48 = (2.0f * (t44 * t47));
-        const delta_real t49 = (0.81f - (t34 * t34));
-        const delta_real t50 = (1.0f / t49);
-        const delta_real t51 = (0.0394875f * t50);
-        const delta_real t52 = (t50 * t47);
-        const delta_real t53 = (t4 + t34);
-        const delta_real t54 = (0.5f * t53);
-        const delta_real t55 = ((0.8660254f * ((0.075f + t11) + t39)) - t54);
-        const delta_real t56 = (1.0f / (0.81f - (t55 * t55)));
-        const delta_real t57 = (0.05265f * t56);
-        const delta_real t58 = (2.0f * (t57 * t47));
-        const delta_real t59 = (t38 * (t48 + (((((t1 * t51) + (0.1053f * t52)) + (t1 * (-0.0365625f))) + (1.2325f * t47)) + t58)));
-        const delta_real t60 = ((t12 * t32) + (t18 * t31));
-        const delta_real t61 = ((t16 * t31) + (t15 * t32));
-        const delta_real t62 = ((t22 + t60) - t61);
-        const delta_real t63 = (t62 * t46);
-        const delta_real t64 = ((t18 * t34) - (t4 * t32));
-        const delta_real t65 = ((t10 * t32) + (t16 * t34));
-        const delta_real t66 = ((t21 - t64) + t65);
-        const delta_real t67 = (t66 * t46);
-        const delta_real t68 = (0.8660254f * t67);
-        const delta_real t69 = (0.5f * t63);
-        const delta_real t70 = (t42 * (t43 * (2.0f * (0.05265f * (t43 * (t42 * (t68 + t69)))))));
-        const delta_real t71 = ((2.0f * (t44 * t63)) - (0.5f * t70));
-        const delta_real t72 = (t50 * t63);
-        const delta_real t73 = (2.0f * (t57 * t63));
-        const delta_real t74 = (t55 * (t56 * (2.0f * (0.05265f * (t56 * (t55 * (t69 - t68)))))));
-        const delta_real t75 = (0.5f * t74);
-        const delta_real t76 = (t38 * (t71 + (((0.1053f * (t72 - (t34 * (t50 * (t34 * t72))))) + (1.2325f * t63)) + (t73 - t75))));
-        const delta_real t77 = (2.0f * (t44 * t67));
-        const delta_real t78 = (0.8660254f * t70);
-        const delta_real t79 = (t50 * t67);
-        const delta_real t80 = ((2.0f * (t57 * t67)) + (0.8660254f * t74));
-        const delta_real t81 = (t38 * ((t77 - t78) + ((((0.1053f * t79) + (t0 * ((-0.0365625f) + t51))) + (1.2325f * t67)) + t80)));
-        const delta_real t82 = (0.0365625f * t47);
-        const delta_real t83 = (t31 - t15);
-        const delta_real t84 = ((t5 * ((0.8660254f * t40) - (0.5f * t83))) - (t6 * (t32 + t16)));
-        const delta_real t85 = (0.01828125f * t67);
-        const delta_real t86 = (0.031664055f * t63);
-        const delta_real t87 = (((t84 * (0.375f * (((t35 * t59) - (t60 * t76)) + (t64 * t81)))) + (t6 * ((0.375f * t48) - t82))) + (t5 * ((t85 - t86) + (0.375f * ((0.8660254f * t71) + (0.5f * (t78 - t77)))))));
-        const delta_real t88 = (t31 - t12);
-        const delta_real t89 = ((t2 * (((-0.5f) * t88) - (0.8660254f * t53))) - (t3 * (t32 + t18)));
-        const delta_real t90 = (((t89 * (0.375f * (((t36 * t59) + (t61 * t76)) - (t65 * t81)))) + (t3 * ((0.375f * t58) - t82))) + (t2 * ((t86 + t85) + (0.375f * ((0.8660254f * (t75 - t73)) - (0.5f * t80))))));
-        const delta_real t91 = (t84 * t45);
-        const delta_real t92 = (t35 * t91);
-        const delta_real t93 = (2.0f * (t44 * t92));
-        const delta_real t94 = (0.81f - (0.75f * (t39 * t39)));
-        const delta_real t95 = (0.25f * t34);
-        const delta_real t96 = (0.8660254f * t39);
-        const delta_real t97 = (1.0f / (t94 - (t34 * (t95 + t96))));
-        const delta_real t98 = (2.0f * (t57 * t92));
-        const delta_real t99 = (t38 * (t93 + (((((t6 * (0.0394875f * t97)) + (0.1053f * (t50 * t92))) + (t6 * (-0.0365625f))) + (1.2325f * t92)) + t98)));
-        const delta_real t100 = (-t60);
-        const delta_real t101 = (t100 * t91);
-        const delta_real t102 = (t64 * t91);
-        const delta_real t103 = (0.8660254f * t102);
-        const delta_real t104 = (0.5f * t101);
-        const delta_real t105 = (t42 * (t43 * (2.0f * (0.05265f * (t43 * (t42 * (t103 + t104)))))));
-        const delta_real t106 = ((2.0f * (t44 * t101)) - (0.5f * t105));
-        const delta_real t107 = (t5 * t97);
-        const delta_real t108 = (t50 * t101);
-        const delta_real t109 = (2.0f * (t57 * t101));
-        const delta_real t110 = (t55 * (t56 * (2.0f * (0.05265f * (t56 * (t55 * (t104 - t103)))))));
-        const delta_real t111 = (0.5f * t110);
-        const delta_real t112 = (t38 * (t106 + (((((0.034197178f * t107) + (0.1053f * (t108 - (t34 * (t50 * (t34 * t108)))))) + (t5 * (-0.031664055f))) + (1.2325f * t101)) + (t109 - t111))));
-        const delta_real t113 = (2.0f * (t44 * t102));
-        const delta_real t114 = (0.8660254f * t105);
-        const delta_real t115 = ((2.0f * (t57 * t102)) + (0.8660254f * t110));
-        const delta_real t116 = (t38 * ((t113 - t114) + (((((0.1053f * (t50 * t102)) - (0.01974375f * t107)) + (t5 * 0.01828125f)) + (1.2325f * t102)) + t115)));
-        const delta_real t117 = (0.0365625f * t92);
-        const delta_real t118 = (0.01828125f * t102);
-        const delta_real t119 = (0.031664055f * t101);
-        const delta_real t120 = (((t89 * (0.375f * (((t36 * t99) + (t61 * t112)) - (t65 * t116)))) + (t3 * ((0.375f * t98) - t117))) + (t2 * ((t119 + t118) + (0.375f * ((0.8660254f * (t111 - t109)) - (0.5f * t115))))));
-        const delta_real t121 = (t89 * t45);
-        const delta_real t122 = (t36 * t121);
-        const delta_real t123 = (1.0f / (t94 + (t34 * (t96 - t95))));
-        const delta_real t124 = (2.0f * (t57 * t122));
-        const delta_real t125 = (t61 * t121);
-        const delta_real t126 = (-t65);
-        const delta_real t127 = (t126 * t121);
-        const delta_real t128 = (0.8660254f * t127);
-        const delta_real t129 = (0.5f * t125);
-        const delta_real t130 = (t42 * (t43 * (2.0f * (0.05265f * (t43 * (t42 * (t128 + t129)))))));
-        const delta_real t131 = (t50 * t125);
-        const delta_real t132 = (t2 * t123);
-        const delta_real t133 = (2.0f * (t57 * t125));
-        const delta_real t134 = (t55 * (t56 * (2.0f * (0.05265f * (t56 * (t55 * (t129 - t128)))))));
-        const delta_real t135 = (0.5f * t134);
-        const delta_real t136 = ((2.0f * (t57 * t127)) + (0.8660254f * t134));
-        const delta_real t137 = (((-0.8660254f) * t83) - t41);
-        const delta_real t138 = ((0.8660254f * t88) - t54);
-        const delta_real a11 = (((0.06954854f + ((t33 * (0.375f * (((t37 * t59) + (t62 * t76)) + (t66 * t81)))) + (0.014807813f * t50))) + (t1 * ((0.0394875f * t52) - t82))) + (t0 * ((0.0394875f * t79) + ((-0.0365625f) * t67))));
-        const delta_real a12 = t87;
-        const delta_real a13 = t90;
-        const delta_real a21 = t87;
-        const delta_real a22 = (((0.06954854f + ((t84 * (0.375f * (((t35 * t99) + (t100 * t112)) + (t64 * t116)))) + (0.014807813f * t97))) + (t6 * ((0.375f * t93) - t117))) + (t5 * ((t118 - t119) + (0.375f * ((0.8660254f * t106) + (0.5f * (t114 - t113)))))));
-        const delta_real a23 = t120;
-        const delta_real a31 = t90;
-        const delta_real a32 = t120;
-        const delta_real a33 = (((0.06954854f + ((t89 * (0.375f * (((t36 * (t38 * ((2.0f * (t44 * t122)) + (((((t3 * (0.0394875f * t123)) + (0.1053f * (t50 * t122))) + (t3 * (-0.0365625f))) + (1.2325f * t122)) + t124)))) + (t61 * (t38 * (((2.0f * (t44 * t125)) - (0.5f * t130)) + (((((0.1053f * (t131 - (t34 * (t50 * (t34 * t131))))) - (0.034197178f * t132)) + (t2 * 0.031664055f)) + (1.2325f * t125)) + (t133 - t135)))))) + (t126 * (t38 * (((2.0f * (t44 * t127)) - (0.8660254f * t130)) + (((((0.1053f * (t50 * t127)) - (0.01974375f * t132)) + (t2 * 0.01828125f)) + (1.2325f * t127)) + t136))))))) + (0.014807813f * t123))) + (t3 * ((0.375f * t124) - (0.0365625f * t122)))) + (t2 * (((0.031664055f * t125) + (0.01828125f * t127)) + (0.375f * ((0.8660254f * (t135 - t133)) - (0.5f * t136))))));
         const delta_real gram_z = (t25 * t26);
-        const delta_real fk_disc = t27;
-        const delta_real det_phi_x = (-t28);
-        const delta_real passive1 = t49;
-        const delta_real passive2 = (0.81f - (t137 * t137));
-        const delta_real passive3 = (0.81f - (t138 * t138));
         if (!(fabsf(gram_z) > k->c[3])) {
-            if (delta_fp_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_fp_finite3(th)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t14 = (0.5f / t13);
+            const delta_real t17 = (((t15 * t15) + (t10 * t10)) + (t16 * t16));
+            const delta_real t19 = (((t12 * t12) + (t4 * t4)) + (t18 * t18));
+            const delta_real t20 = (t14 * (-((t4 * t17) + (t10 * t19))));
+            const delta_real t23 = (t14 * ((t15 * t19) - (t12 * t17)));
+            const delta_real t24 = ((t21 * t20) + (t22 * t23));
+            const delta_real t27 = ((t24 * t24) - (t26 * (((t20 * t20) + (t23 * t23)) - 0.81f)));
+            const delta_real fk_disc = t27;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t28 = (delta_sign(t13) * sqrtf(t27));
+                const delta_real det_phi_x = (-t28);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t29 = ((t24 + t28) * (1.0f / t26));
+                    const delta_real t34 = (t23 - (t22 * t29));
+                    const delta_real t50 = (0.81f - (t34 * t34));
+                    const delta_real passive1 = t50;
+                    if (!(passive1 > k->c[2])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t30 = (t21 * t29);
+                        const delta_real t31 = (t20 - t30);
+                        const delta_real t85 = (t31 - t15);
+                        const delta_real t40 = (t34 - t10);
+                        const delta_real t41 = (0.5f * t40);
+                        const delta_real t141 = (((-0.8660254f) * t85) - t41);
+                        const delta_real passive2 = (0.81f - (t141 * t141));
+                        if (!(passive2 > k->c[2])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t90 = (t31 - t12);
+                            const delta_real t54 = (t4 + t34);
+                            const delta_real t55 = (0.5f * t54);
+                            const delta_real t142 = ((0.8660254f * t90) - t55);
+                            const delta_real passive3 = (0.81f - (t142 * t142));
+                            if (!(passive3 > k->c[2])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t32 = (t13 * t29);
+                                const delta_real t33 = ((t0 * t31) - (t1 * t32));
+                                const delta_real t35 = ((t4 * (t30 - t20)) - (t12 * t34));
+                                const delta_real t36 = ((t15 * t34) - (t10 * t31));
+                                const delta_real t37 = ((t13 - t35) - t36);
+                                const delta_real t38 = (t28 * (1.0f / t27));
+                                const delta_real t39 = ((0.15f + t8) + t31);
+                                const delta_real t42 = (((-0.8660254f) * ((0.075f + t7) + t39)) - t41);
+                                const delta_real t43 = (0.81f - (t42 * t42));
+                                if (!(t43 != 0.0f)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t44 = (1.0f / t43);
+                                    const delta_real t45 = (0.05265f * t44);
+                                    const delta_real t46 = (0.375f * t38);
+                                    const delta_real t47 = (t33 * t46);
+                                    const delta_real t48 = (t37 * t47);
+                                    const delta_real t49 = (2.0f * (t45 * t48));
+                                    const delta_real t51 = (1.0f / t50);
+                                    const delta_real t52 = (0.0394875f * t51);
+                                    const delta_real t53 = (t51 * t48);
+                                    const delta_real t56 = ((0.8660254f * ((0.075f + t11) + t39)) - t55);
+                                    const delta_real t57 = (0.81f - (t56 * t56));
+                                    if (!(t57 != 0.0f)) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        const delta_real t58 = (1.0f / t57);
+                                        const delta_real t59 = (0.05265f * t58);
+                                        const delta_real t60 = (2.0f * (t59 * t48));
+                                        const delta_real t61 = (t38 * (t49 + (((((t1 * t52) + (0.1053f * t53)) + (t1 * (-0.0365625f))) + (1.2325f * t48)) + t60)));
+                                        const delta_real t62 = ((t12 * t32) + (t18 * t31));
+                                        const delta_real t63 = ((t16 * t31) + (t15 * t32));
+                                        const delta_real t64 = ((t22 + t62) - t63);
+                                        const delta_real t65 = (t64 * t47);
+                                        const delta_real t66 = ((t18 * t34) - (t4 * t32));
+                                        const delta_real t67 = ((t10 * t32) + (t16 * t34));
+                                        const delta_real t68 = ((t21 - t66) + t67);
+                                        const delta_real t69 = (t68 * t47);
+                                        const delta_real t70 = (0.8660254f * t69);
+                                        const delta_real t71 = (0.5f * t65);
+                                        const delta_real t72 = (t42 * (t44 * (2.0f * (0.05265f * (t44 * (t42 * (t70 + t71)))))));
+                                        const delta_real t73 = ((2.0f * (t45 * t65)) - (0.5f * t72));
+                                        const delta_real t74 = (t51 * t65);
+                                        const delta_real t75 = (2.0f * (t59 * t65));
+                                        const delta_real t76 = (t56 * (t58 * (2.0f * (0.05265f * (t58 * (t56 * (t71 - t70)))))));
+                                        const delta_real t77 = (0.5f * t76);
+                                        const delta_real t78 = (t38 * (t73 + (((0.1053f * (t74 - (t34 * (t51 * (t34 * t74))))) + (1.2325f * t65)) + (t75 - t77))));
+                                        const delta_real t79 = (2.0f * (t45 * t69));
+                                        const delta_real t80 = (0.8660254f * t72);
+                                        const delta_real t81 = (t51 * t69);
+                                        const delta_real t82 = ((2.0f * (t59 * t69)) + (0.8660254f * t76));
+                                        const delta_real t83 = (t38 * ((t79 - t80) + ((((0.1053f * t81) + (t0 * ((-0.0365625f) + t52))) + (1.2325f * t69)) + t82)));
+                                        const delta_real t84 = (0.0365625f * t48);
+                                        const delta_real t86 = ((t5 * ((0.8660254f * t40) - (0.5f * t85))) - (t6 * (t32 + t16)));
+                                        const delta_real t87 = (0.01828125f * t69);
+                                        const delta_real t88 = (0.031664055f * t65);
+                                        const delta_real t89 = (((t86 * (0.375f * (((t35 * t61) - (t62 * t78)) + (t66 * t83)))) + (t6 * ((0.375f * t49) - t84))) + (t5 * ((t87 - t88) + (0.375f * ((0.8660254f * t73) + (0.5f * (t80 - t79)))))));
+                                        const delta_real t91 = ((t2 * (((-0.5f) * t90) - (0.8660254f * t54))) - (t3 * (t32 + t18)));
+                                        const delta_real t92 = (((t91 * (0.375f * (((t36 * t61) + (t63 * t78)) - (t67 * t83)))) + (t3 * ((0.375f * t60) - t84))) + (t2 * ((t88 + t87) + (0.375f * ((0.8660254f * (t77 - t75)) - (0.5f * t82))))));
+                                        const delta_real t93 = (t86 * t46);
+                                        const delta_real t94 = (t35 * t93);
+                                        const delta_real t95 = (2.0f * (t45 * t94));
+                                        const delta_real t96 = (0.81f - (0.75f * (t39 * t39)));
+                                        const delta_real t97 = (0.25f * t34);
+                                        const delta_real t98 = (0.8660254f * t39);
+                                        const delta_real t99 = (t96 - (t34 * (t97 + t98)));
+                                        if (!(t99 != 0.0f)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t100 = (1.0f / t99);
+                                            const delta_real t101 = (2.0f * (t59 * t94));
+                                            const delta_real t102 = (t38 * (t95 + (((((t6 * (0.0394875f * t100)) + (0.1053f * (t51 * t94))) + (t6 * (-0.0365625f))) + (1.2325f * t94)) + t101)));
+                                            const delta_real t103 = (-t62);
+                                            const delta_real t104 = (t103 * t93);
+                                            const delta_real t105 = (t66 * t93);
+                                            const delta_real t106 = (0.8660254f * t105);
+                                            const delta_real t107 = (0.5f * t104);
+                                            const delta_real t108 = (t42 * (t44 * (2.0f * (0.05265f * (t44 * (t42 * (t106 + t107)))))));
+                                            const delta_real t109 = ((2.0f * (t45 * t104)) - (0.5f * t108));
+                                            const delta_real t110 = (t5 * t100);
+                                            const delta_real t111 = (t51 * t104);
+                                            const delta_real t112 = (2.0f * (t59 * t104));
+                                            const delta_real t113 = (t56 * (t58 * (2.0f * (0.05265f * (t58 * (t56 * (t107 - t106)))))));
+                                            const delta_real t114 = (0.5f * t113);
+                                            const delta_real t115 = (t38 * (t109 + (((((0.034197178f * t110) + (0.1053f * (t111 - (t34 * (t51 * (t34 * t111)))))) + (t5 * (-0.031664055f))) + (1.2325f * t104)) + (t112 - t114))));
+                                            const delta_real t116 = (2.0f * (t45 * t105));
+                                            const delta_real t117 = (0.8660254f * t108);
+                                            const delta_real t118 = ((2.0f * (t59 * t105)) + (0.8660254f * t113));
+                                            const delta_real t119 = (t38 * ((t116 - t117) + (((((0.1053f * (t51 * t105)) - (0.01974375f * t110)) + (t5 * 0.01828125f)) + (1.2325f * t105)) + t118)));
+                                            const delta_real t120 = (0.0365625f * t94);
+                                            const delta_real t121 = (0.01828125f * t105);
+                                            const delta_real t122 = (0.031664055f * t104);
+                                            const delta_real t123 = (((t91 * (0.375f * (((t36 * t102) + (t63 * t115)) - (t67 * t119)))) + (t3 * ((0.375f * t101) - t120))) + (t2 * ((t122 + t121) + (0.375f * ((0.8660254f * (t114 - t112)) - (0.5f * t118))))));
+                                            const delta_real t124 = (t91 * t46);
+                                            const delta_real t125 = (t36 * t124);
+                                            const delta_real t126 = (t96 + (t34 * (t98 - t97)));
+                                            if (!(t126 != 0.0f)) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t127 = (1.0f / t126);
+                                                const delta_real t128 = (2.0f * (t59 * t125));
+                                                const delta_real t129 = (t63 * t124);
+                                                const delta_real t130 = (-t67);
+                                                const delta_real t131 = (t130 * t124);
+                                                const delta_real t132 = (0.8660254f * t131);
+                                                const delta_real t133 = (0.5f * t129);
+                                                const delta_real t134 = (t42 * (t44 * (2.0f * (0.05265f * (t44 * (t42 * (t132 + t133)))))));
+                                                const delta_real t135 = (t51 * t129);
+                                                const delta_real t136 = (t2 * t127);
+                                                const delta_real t137 = (2.0f * (t59 * t129));
+                                                const delta_real t138 = (t56 * (t58 * (2.0f * (0.05265f * (t58 * (t56 * (t133 - t132)))))));
+                                                const delta_real t139 = (0.5f * t138);
+                                                const delta_real t140 = ((2.0f * (t59 * t131)) + (0.8660254f * t138));
+                                                const delta_real a11 = (((0.06954854f + ((t33 * (0.375f * (((t37 * t61) + (t64 * t78)) + (t68 * t83)))) + (0.014807813f * t51))) + (t1 * ((0.0394875f * t53) - t84))) + (t0 * ((0.0394875f * t81) + ((-0.0365625f) * t69))));
+                                                const delta_real a12 = t89;
+                                                const delta_real a13 = t92;
+                                                const delta_real a21 = t89;
+                                                const delta_real a22 = (((0.06954854f + ((t86 * (0.375f * (((t35 * t102) + (t103 * t115)) + (t66 * t119)))) + (0.014807813f * t100))) + (t6 * ((0.375f * t95) - t120))) + (t5 * ((t121 - t122) + (0.375f * ((0.8660254f * t109) + (0.5f * (t117 - t116)))))));
+                                                const delta_real a23 = t123;
+                                                const delta_real a31 = t92;
+                                                const delta_real a32 = t123;
+                                                const delta_real a33 = (((0.06954854f + ((t91 * (0.375f * (((t36 * (t38 * ((2.0f * (t45 * t125)) + (((((t3 * (0.0394875f * t127)) + (0.1053f * (t51 * t125))) + (t3 * (-0.0365625f))) + (1.2325f * t125)) + t128)))) + (t63 * (t38 * (((2.0f * (t45 * t129)) - (0.5f * t134)) + (((((0.1053f * (t135 - (t34 * (t51 * (t34 * t135))))) - (0.034197178f * t136)) + (t2 * 0.031664055f)) + (1.2325f * t129)) + (t137 - t139)))))) + (t130 * (t38 * (((2.0f * (t45 * t131)) - (0.8660254f * t134)) + (((((0.1053f * (t51 * t131)) - (0.01974375f * t136)) + (t2 * 0.01828125f)) + (1.2325f * t131)) + t140))))))) + (0.014807813f * t127))) + (t3 * ((0.375f * t128) - (0.0365625f * t125)))) + (t2 * (((0.031664055f * t129) + (0.01828125f * t131)) + (0.375f * ((0.8660254f * (t139 - t137)) - (0.5f * t140))))));
+                                                if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
+                                                    status = DELTA_EINVAL;
+                                                } else {
+                                                    mass[0] = a11;
+                                                    mass[1] = a12;
+                                                    mass[2] = a13;
+                                                    mass[3] = a21;
+                                                    mass[4] = a22;
+                                                    mass[5] = a23;
+                                                    mass[6] = a31;
+                                                    mass[7] = a32;
+                                                    mass[8] = a33;
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_fp_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[2])) {
-            if (delta_fp_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[2])) {
-            if (delta_fp_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[2])) {
-            if (delta_fp_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
-            status = DELTA_EINVAL;
-        } else {
-            mass[0] = a11;
-            mass[1] = a12;
-            mass[2] = a13;
-            mass[3] = a21;
-            mass[4] = a22;
-            mass[5] = a23;
-            mass[6] = a31;
-            mass[7] = a32;
-            mass[8] = a33;
         }
     }
     return status;
@@ -2221,159 +2258,157 @@ int delta_fp_energy_joint(const delta_fp_coeffs *k,
                           delta_real energy[2])
 {
     int status = DELTA_OK;
-    if (!k || !energy) {
+    if (!k || !th || !thd || !energy || !delta_bounded3(th) || !delta_bounded3(thd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[2], &t0, &t1);
-        const delta_real t2 = (t1 * 0.1875f);
         delta_real t3;
         delta_real t4;
         delta_sincos(th[0], &t3, &t4);
-        const delta_real t5 = (0.375f * t4);
-        const delta_real t6 = (0.12990381f + (t1 * 0.3247595f));
         delta_real t7;
         delta_real t8;
         delta_sincos(th[1], &t7, &t8);
+        const delta_real t6 = (0.12990381f + (t1 * 0.3247595f));
         const delta_real t9 = (t8 * 0.1875f);
+        const delta_real t5 = (0.375f * t4);
         const delta_real t10 = ((-0.225f) - t5);
         const delta_real t11 = (0.12990381f + (t8 * 0.3247595f));
+        const delta_real t2 = (t1 * 0.1875f);
         const delta_real t12 = (t10 - t2);
         const delta_real t13 = ((t6 * (t9 - t10)) - (t11 * t12));
-        const delta_real t14 = (0.5f / t13);
-        const delta_real t15 = (t10 - t9);
+        const delta_real t28 = (t13 * t13);
         const delta_real t16 = (0.375f * t3);
-        const delta_real t17 = (0.375f * t7);
-        const delta_real t18 = (t16 - t17);
-        const delta_real t19 = (((t15 * t15) + (t11 * t11)) + (t18 * t18));
         const delta_real t20 = (0.375f * t0);
         const delta_real t21 = (t16 - t20);
-        const delta_real t22 = (((t12 * t12) + (t6 * t6)) + (t21 * t21));
-        const delta_real t23 = (t14 * (-((t6 * t19) + (t11 * t22))));
+        const delta_real t17 = (0.375f * t7);
+        const delta_real t18 = (t16 - t17);
         const delta_real t24 = ((t11 * t21) + (t6 * t18));
+        const delta_real t15 = (t10 - t9);
         const delta_real t25 = ((t18 * t12) - (t15 * t21));
-        const delta_real t26 = (t14 * ((t15 * t22) - (t12 * t19)));
-        const delta_real t27 = ((t24 * t23) + (t25 * t26));
-        const delta_real t28 = (t13 * t13);
         const delta_real t29 = (((t24 * t24) + (t25 * t25)) + t28);
-        const delta_real t30 = ((t27 * t27) - (t29 * (((t23 * t23) + (t26 * t26)) - 0.81f)));
-        const delta_real t31 = (delta_sign(t13) * sqrtf(t30));
-        const delta_real t32 = ((t27 + t31) * (1.0f / t29));
-        const delta_real t33 = (t24 * t32);
-        const delta_real t34 = (t23 - t33);
-        const delta_real t35 = ((0.15f + t5) + t34);
-        const delta_real t36 = (t26 - (t25 * t32));
-        const delta_real t37 = (t6 + t36);
-        const delta_real t38 = (0.5f * t37);
-        const delta_real t39 = ((0.8660254f * ((0.075f + t2) + t35)) - t38);
-        const delta_real t40 = (1.0f / (0.81f - (t39 * t39)));
-        const delta_real t41 = (t13 * t32);
-        const delta_real t42 = ((t21 * t36) - (t6 * t41));
-        const delta_real t43 = ((t11 * t41) + (t18 * t36));
-        const delta_real t44 = (0.375f * (t31 * (1.0f / t30)));
-        const delta_real t45 = (thd[0] * (((t3 * t34) - (t4 * t41)) * t44));
-        const delta_real t46 = (t36 - t11);
-        const delta_real t47 = (t34 - t15);
-        const delta_real t48 = (thd[1] * (((t7 * ((0.8660254f * t46) - (0.5f * t47))) - (t8 * (t41 + t18))) * t44));
-        const delta_real t49 = (t34 - t12);
-        const delta_real t50 = (thd[2] * (((t0 * (((-0.5f) * t49) - (0.8660254f * t37))) - (t1 * (t41 + t21))) * t44));
-        const delta_real t51 = (((((t24 - t42) + t43) * t45) + (t42 * t48)) - (t43 * t50));
-        const delta_real t52 = (thd[2] * t0);
-        const delta_real t53 = (t52 * 0.1875f);
-        const delta_real t54 = (t51 - t53);
-        const delta_real t55 = ((t12 * t41) + (t21 * t34));
-        const delta_real t56 = ((t18 * t34) + (t15 * t41));
-        const delta_real t57 = (((((t25 + t55) - t56) * t45) - (t55 * t48)) + (t56 * t50));
-        const delta_real t58 = (t52 * 0.3247595f);
-        const delta_real t59 = (t57 - t58);
-        const delta_real t60 = (0.375f * (thd[2] * t1));
-        const delta_real t61 = ((t6 * (t33 - t23)) - (t12 * t36));
-        const delta_real t62 = ((t15 * t36) - (t11 * t34));
-        const delta_real t63 = (((((t13 - t61) - t62) * t45) + (t61 * t48)) + (t62 * t50));
-        const delta_real t64 = (t60 + t63);
-        const delta_real t65 = (t40 * (t39 * ((0.8660254f * t54) - (0.5f * t59))));
-        const delta_real t66 = (0.5f * t46);
-        const delta_real t67 = (((-0.8660254f) * ((0.075f + t9) + t35)) - t66);
-        const delta_real t68 = (1.0f / (0.81f - (t67 * t67)));
-        const delta_real t69 = (thd[1] * t7);
-        const delta_real t70 = (t69 * 0.1875f);
-        const delta_real t71 = (t51 - t70);
-        const delta_real t72 = (t69 * 0.3247595f);
-        const delta_real t73 = (t72 + t57);
-        const delta_real t74 = (0.375f * (thd[1] * t8));
-        const delta_real t75 = (t74 + t63);
-        const delta_real t76 = (t68 * (t67 * (((-0.8660254f) * t71) - (0.5f * t73))));
-        const delta_real t77 = (t57 * t57);
-        const delta_real t78 = (0.375f * (thd[0] * t3));
-        const delta_real t79 = (t78 + t51);
-        const delta_real t80 = ((0.5f * t79) - t78);
-        const delta_real t81 = (0.5f * t57);
-        const delta_real t82 = (0.375f * (thd[0] * t4));
-        const delta_real t83 = (t82 + t63);
-        const delta_real t84 = ((0.5f * t83) - t82);
-        const delta_real t85 = (t70 + (0.5f * t71));
-        const delta_real t86 = ((0.5f * t73) - t72);
-        const delta_real t87 = ((0.5f * t75) - t74);
-        const delta_real t88 = (t53 + (0.5f * t54));
-        const delta_real t89 = (t58 + (0.5f * t59));
-        const delta_real t90 = ((0.5f * t64) - t60);
-        const delta_real t91 = (0.81f - (t36 * t36));
-        const delta_real t92 = (1.0f / t91);
-        const delta_real t93 = (t92 * (t36 * t57));
-        const delta_real t94 = (t16 + t41);
-        const delta_real t95 = (-t94);
-        const delta_real t96 = (((-0.8660254f) * t47) - t66);
-        const delta_real t97 = ((0.8660254f * t49) - t38);
-        const delta_real kinetic = ((0.05265f * ((t40 * (((t54 * t54) + (t59 * t59)) + (t64 * t64))) - (t65 * t65))) + ((0.05265f * ((t68 * (((t71 * t71) + (t73 * t73)) + (t75 * t75))) - (t76 * t76))) + ((((((thd[2] * (thd[2] * 0.0279188f)) + ((thd[1] * (thd[1] * 0.0279188f)) + ((thd[0] * (thd[0] * 0.0279188f)) + (0.47f * ((t77 + (t51 * t51)) + (t63 * t63)))))) + (0.195f * (((t80 * t80) + (t81 * t81)) + (t84 * t84)))) + (0.195f * (((t85 * t85) + (t86 * t86)) + (t87 * t87)))) + (0.195f * (((t88 * t88) + (t89 * t89)) + (t90 * t90)))) + (0.05265f * ((t92 * ((t77 + (t79 * t79)) + (t83 * t83))) - (t93 * t93))))));
-        const delta_real potential = (9.81f * (((((((0.94f * t95) - (0.1708f * t3)) + (0.39f * ((0.5f * (t16 - t94)) - t16))) - (0.1708f * t7)) + (0.39f * ((0.5f * (t17 + t95)) - t17))) - (0.1708f * t0)) + (0.39f * ((0.5f * (t20 + t95)) - t20))));
         const delta_real gram_z = (t28 * t29);
-        const delta_real fk_disc = t30;
-        const delta_real det_phi_x = (-t31);
-        const delta_real passive1 = t91;
-        const delta_real passive2 = (0.81f - (t96 * t96));
-        const delta_real passive3 = (0.81f - (t97 * t97));
         if (!(fabsf(gram_z) > k->c[3])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t14 = (0.5f / t13);
+            const delta_real t19 = (((t15 * t15) + (t11 * t11)) + (t18 * t18));
+            const delta_real t22 = (((t12 * t12) + (t6 * t6)) + (t21 * t21));
+            const delta_real t23 = (t14 * (-((t6 * t19) + (t11 * t22))));
+            const delta_real t26 = (t14 * ((t15 * t22) - (t12 * t19)));
+            const delta_real t27 = ((t24 * t23) + (t25 * t26));
+            const delta_real t30 = ((t27 * t27) - (t29 * (((t23 * t23) + (t26 * t26)) - 0.81f)));
+            const delta_real fk_disc = t30;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t31 = (delta_sign(t13) * sqrtf(t30));
+                const delta_real det_phi_x = (-t31);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t32 = ((t27 + t31) * (1.0f / t29));
+                    const delta_real t36 = (t26 - (t25 * t32));
+                    const delta_real t93 = (0.81f - (t36 * t36));
+                    const delta_real passive1 = t93;
+                    if (!(passive1 > k->c[2])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t33 = (t24 * t32);
+                        const delta_real t34 = (t23 - t33);
+                        const delta_real t48 = (t34 - t15);
+                        const delta_real t47 = (t36 - t11);
+                        const delta_real t67 = (0.5f * t47);
+                        const delta_real t98 = (((-0.8660254f) * t48) - t67);
+                        const delta_real passive2 = (0.81f - (t98 * t98));
+                        if (!(passive2 > k->c[2])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t50 = (t34 - t12);
+                            const delta_real t37 = (t6 + t36);
+                            const delta_real t38 = (0.5f * t37);
+                            const delta_real t99 = ((0.8660254f * t50) - t38);
+                            const delta_real passive3 = (0.81f - (t99 * t99));
+                            if (!(passive3 > k->c[2])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t35 = ((0.15f + t5) + t34);
+                                const delta_real t39 = ((0.8660254f * ((0.075f + t2) + t35)) - t38);
+                                const delta_real t40 = (0.81f - (t39 * t39));
+                                if (!(t40 != 0.0f)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t41 = (1.0f / t40);
+                                    const delta_real t42 = (t13 * t32);
+                                    const delta_real t43 = ((t21 * t36) - (t6 * t42));
+                                    const delta_real t44 = ((t11 * t42) + (t18 * t36));
+                                    const delta_real t45 = (0.375f * (t31 * (1.0f / t30)));
+                                    const delta_real t46 = (thd[0] * (((t3 * t34) - (t4 * t42)) * t45));
+                                    const delta_real t49 = (thd[1] * (((t7 * ((0.8660254f * t47) - (0.5f * t48))) - (t8 * (t42 + t18))) * t45));
+                                    const delta_real t51 = (thd[2] * (((t0 * (((-0.5f) * t50) - (0.8660254f * t37))) - (t1 * (t42 + t21))) * t45));
+                                    const delta_real t52 = (((((t24 - t43) + t44) * t46) + (t43 * t49)) - (t44 * t51));
+                                    const delta_real t53 = (thd[2] * t0);
+                                    const delta_real t54 = (t53 * 0.1875f);
+                                    const delta_real t55 = (t52 - t54);
+                                    const delta_real t56 = ((t12 * t42) + (t21 * t34));
+                                    const delta_real t57 = ((t18 * t34) + (t15 * t42));
+                                    const delta_real t58 = (((((t25 + t56) - t57) * t46) - (t56 * t49)) + (t57 * t51));
+                                    const delta_real t59 = (t53 * 0.3247595f);
+                                    const delta_real t60 = (t58 - t59);
+                                    const delta_real t61 = (0.375f * (thd[2] * t1));
+                                    const delta_real t62 = ((t6 * (t33 - t23)) - (t12 * t36));
+                                    const delta_real t63 = ((t15 * t36) - (t11 * t34));
+                                    const delta_real t64 = (((((t13 - t62) - t63) * t46) + (t62 * t49)) + (t63 * t51));
+                                    const delta_real t65 = (t61 + t64);
+                                    const delta_real t66 = (t41 * (t39 * ((0.8660254f * t55) - (0.5f * t60))));
+                                    const delta_real t68 = (((-0.8660254f) * ((0.075f + t9) + t35)) - t67);
+                                    const delta_real t69 = (0.81f - (t68 * t68));
+                                    if (!(t69 != 0.0f)) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        const delta_real t70 = (1.0f / t69);
+                                        const delta_real t71 = (thd[1] * t7);
+                                        const delta_real t72 = (t71 * 0.1875f);
+                                        const delta_real t73 = (t52 - t72);
+                                        const delta_real t74 = (t71 * 0.3247595f);
+                                        const delta_real t75 = (t74 + t58);
+                                        const delta_real t76 = (0.375f * (thd[1] * t8));
+                                        const delta_real t77 = (t76 + t64);
+                                        const delta_real t78 = (t70 * (t68 * (((-0.8660254f) * t73) - (0.5f * t75))));
+                                        const delta_real t79 = (t58 * t58);
+                                        const delta_real t80 = (0.375f * (thd[0] * t3));
+                                        const delta_real t81 = (t80 + t52);
+                                        const delta_real t82 = ((0.5f * t81) - t80);
+                                        const delta_real t83 = (0.5f * t58);
+                                        const delta_real t84 = (0.375f * (thd[0] * t4));
+                                        const delta_real t85 = (t84 + t64);
+                                        const delta_real t86 = ((0.5f * t85) - t84);
+                                        const delta_real t87 = (t72 + (0.5f * t73));
+                                        const delta_real t88 = ((0.5f * t75) - t74);
+                                        const delta_real t89 = ((0.5f * t77) - t76);
+                                        const delta_real t90 = (t54 + (0.5f * t55));
+                                        const delta_real t91 = (t59 + (0.5f * t60));
+                                        const delta_real t92 = ((0.5f * t65) - t61);
+                                        const delta_real t94 = (1.0f / t93);
+                                        const delta_real t95 = (t94 * (t36 * t58));
+                                        const delta_real t96 = (t16 + t42);
+                                        const delta_real t97 = (-t96);
+                                        const delta_real kinetic = ((0.05265f * ((t41 * (((t55 * t55) + (t60 * t60)) + (t65 * t65))) - (t66 * t66))) + ((0.05265f * ((t70 * (((t73 * t73) + (t75 * t75)) + (t77 * t77))) - (t78 * t78))) + ((((((thd[2] * (thd[2] * 0.0279188f)) + ((thd[1] * (thd[1] * 0.0279188f)) + ((thd[0] * (thd[0] * 0.0279188f)) + (0.47f * ((t79 + (t52 * t52)) + (t64 * t64)))))) + (0.195f * (((t82 * t82) + (t83 * t83)) + (t86 * t86)))) + (0.195f * (((t87 * t87) + (t88 * t88)) + (t89 * t89)))) + (0.195f * (((t90 * t90) + (t91 * t91)) + (t92 * t92)))) + (0.05265f * ((t94 * ((t79 + (t81 * t81)) + (t85 * t85))) - (t95 * t95))))));
+                                        const delta_real potential = (9.81f * (((((((0.94f * t97) - (0.1708f * t3)) + (0.39f * ((0.5f * (t16 - t96)) - t16))) - (0.1708f * t7)) + (0.39f * ((0.5f * (t17 + t97)) - t17))) - (0.1708f * t0)) + (0.39f * ((0.5f * (t20 + t97)) - t20))));
+                                        if (!(isfinite(kinetic) && isfinite(potential))) {
+                                            status = DELTA_EINVAL;
+                                        } else {
+                                            energy[0] = kinetic;
+                                            energy[1] = potential;
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(kinetic) && isfinite(potential))) {
-            status = DELTA_EINVAL;
-        } else {
-            energy[0] = kinetic;
-            energy[1] = potential;
         }
     }
     return status;
@@ -2384,427 +2419,435 @@ int delta_fp_regressor_joint(const delta_fp_coeffs *k,
                              delta_real Y[51])
 {
     int status = DELTA_OK;
-    if (!k || !Y) {
+    if (!k || !th || !thd || !thdd || !Y || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[2], &t0, &t1);
-        const delta_real t2 = (0.12990381f + (t1 * 0.3247595f));
         delta_real t3;
         delta_real t4;
         delta_sincos(th[1], &t3, &t4);
-        const delta_real t5 = (t4 * 0.1875f);
         delta_real t6;
         delta_real t7;
         delta_sincos(th[0], &t6, &t7);
+        const delta_real t2 = (0.12990381f + (t1 * 0.3247595f));
+        const delta_real t5 = (t4 * 0.1875f);
         const delta_real t8 = (0.375f * t7);
         const delta_real t9 = ((-0.225f) - t8);
         const delta_real t10 = (0.12990381f + (t4 * 0.3247595f));
         const delta_real t11 = (t1 * 0.1875f);
         const delta_real t12 = (t9 - t11);
         const delta_real t13 = ((t2 * (t5 - t9)) - (t10 * t12));
-        const delta_real t14 = (0.5f / t13);
-        const delta_real t15 = (t9 - t5);
-        const delta_real t16 = (0.375f * (t6 - t3));
-        const delta_real t17 = (((t15 * t15) + (t10 * t10)) + (t16 * t16));
-        const delta_real t18 = (0.375f * (t6 - t0));
-        const delta_real t19 = (((t12 * t12) + (t2 * t2)) + (t18 * t18));
-        const delta_real t20 = (t14 * (-((t2 * t17) + (t10 * t19))));
-        const delta_real t21 = ((t10 * t18) + (t2 * t16));
-        const delta_real t22 = ((t16 * t12) - (t15 * t18));
-        const delta_real t23 = (t14 * ((t15 * t19) - (t12 * t17)));
-        const delta_real t24 = ((t21 * t20) + (t22 * t23));
         const delta_real t25 = (t13 * t13);
+        const delta_real t18 = (0.375f * (t6 - t0));
+        const delta_real t16 = (0.375f * (t6 - t3));
+        const delta_real t21 = ((t10 * t18) + (t2 * t16));
+        const delta_real t15 = (t9 - t5);
+        const delta_real t22 = ((t16 * t12) - (t15 * t18));
         const delta_real t26 = (((t21 * t21) + (t22 * t22)) + t25);
-        const delta_real t27 = ((t24 * t24) - (t26 * (((t20 * t20) + (t23 * t23)) - 0.81f)));
-        const delta_real t28 = (delta_sign(t13) * sqrtf(t27));
-        const delta_real t29 = ((t24 + t28) * (1.0f / t26));
-        const delta_real t30 = (t20 - (t21 * t29));
-        const delta_real t31 = (t23 - (t22 * t29));
-        const delta_real t32 = (-((t2 * t30) + (t12 * t31)));
-        const delta_real t33 = ((t15 * t31) - (t10 * t30));
-        const delta_real t34 = ((t13 - t32) - t33);
-        const delta_real t35 = (t13 * t29);
-        const delta_real t36 = ((t6 * t30) - (t7 * t35));
-        const delta_real t37 = (t28 * (1.0f / t27));
-        const delta_real t38 = (0.375f * t37);
-        const delta_real t39 = (t36 * t38);
-        const delta_real t40 = (t34 * t39);
-        const delta_real t41 = ((t12 * t35) + (t18 * t30));
-        const delta_real t42 = ((t16 * t30) + (t15 * t35));
-        const delta_real t43 = ((t22 + t41) - t42);
-        const delta_real t44 = (thd[0] * t39);
-        const delta_real t45 = (t31 - t10);
-        const delta_real t46 = (t30 - t15);
-        const delta_real t47 = ((0.8660254f * t45) - (0.5f * t46));
-        const delta_real t48 = (t35 + t16);
-        const delta_real t49 = ((t3 * t47) - (t4 * t48));
-        const delta_real t50 = (t49 * t38);
-        const delta_real t51 = (thd[1] * t50);
-        const delta_real t52 = (t30 - t12);
-        const delta_real t53 = (t2 + t31);
-        const delta_real t54 = (((-0.5f) * t52) - (0.8660254f * t53));
-        const delta_real t55 = (t35 + t18);
-        const delta_real t56 = ((t0 * t54) - (t1 * t55));
-        const delta_real t57 = (t56 * t38);
-        const delta_real t58 = (thd[2] * t57);
-        const delta_real t59 = (((t43 * t44) - (t41 * t51)) + (t42 * t58));
-        const delta_real t60 = (t59 * t59);
-        const delta_real t61 = ((t18 * t31) - (t2 * t35));
-        const delta_real t62 = ((t10 * t35) + (t16 * t31));
-        const delta_real t63 = ((t21 - t61) + t62);
-        const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
-        const delta_real t65 = (t64 * t64);
-        const delta_real t66 = (((t34 * t44) + (t32 * t51)) + (t33 * t58));
-        const delta_real t67 = (t66 * t66);
-        const delta_real t68 = ((t60 + t65) + t67);
-        const delta_real t69 = ((t7 * t66) + (t6 * t64));
-        const delta_real t70 = (t68 + (0.375f * ((thd[0] * ((2.0f * t69) + (thd[0] * ((0.375f + (t7 * t30)) + (t6 * t35))))) + (thdd[0] * t36))));
-        const delta_real t71 = (t4 * t66);
-        const delta_real t72 = (0.8660254f * t59);
-        const delta_real t73 = (0.5f * t64);
-        const delta_real t74 = (t68 + (0.375f * ((thd[1] * ((2.0f * (t71 + (t3 * (t72 - t73)))) + (thd[1] * ((0.375f + (t4 * t47)) + (t3 * t48))))) + (thdd[1] * t49))));
-        const delta_real t75 = (t1 * t66);
-        const delta_real t76 = (t68 + (0.375f * ((thd[2] * ((2.0f * (t75 - (t0 * (t73 + t72)))) + (thd[2] * ((0.375f + (t1 * t54)) + (t0 * t55))))) + (thdd[2] * t56))));
-        const delta_real t77 = (t37 * (((t34 * t70) + (t32 * t74)) + (t33 * t76)));
-        const delta_real t78 = (t37 * (((t43 * t70) - (t41 * t74)) + (t42 * t76)));
-        const delta_real t79 = (t43 * t39);
-        const delta_real t80 = (t37 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
-        const delta_real t81 = (t63 * t39);
-        const delta_real t82 = (((t77 * t40) + (t78 * t79)) + (t80 * t81));
-        const delta_real t83 = ((9.81f * t40) + (0.5f * (2.0f * t82)));
-        const delta_real t84 = (thd[2] * t0);
-        const delta_real t85 = (t64 - (t84 * 0.1875f));
-        const delta_real t86 = (t59 - (t84 * 0.3247595f));
-        const delta_real t87 = ((0.8660254f * t85) - (0.5f * t86));
-        const delta_real t88 = ((0.15f + t8) + t30);
-        const delta_real t89 = (0.5f * t53);
-        const delta_real t90 = ((0.8660254f * ((0.075f + t11) + t88)) - t89);
-        const delta_real t91 = (2.0f * t90);
-        const delta_real t92 = (1.0f / (0.81f - (t90 * t90)));
-        const delta_real t93 = (t92 * t92);
-        const delta_real t94 = ((t87 * t91) * t93);
-        const delta_real t95 = (2.0f * t85);
-        const delta_real t96 = (2.0f * t86);
-        const delta_real t97 = ((0.375f * (thd[2] * t1)) + t66);
-        const delta_real t98 = (2.0f * t97);
-        const delta_real t99 = (thd[2] * thd[2]);
-        const delta_real t100 = ((thdd[2] * t0) + (t1 * t99));
-        const delta_real t101 = (t80 - (0.1875f * t100));
-        const delta_real t102 = (t78 - (t100 * 0.3247595f));
-        const delta_real t103 = (2.0f * (((t90 * t87) * t94) + (t92 * ((t87 * t87) + (t90 * ((0.8660254f * t101) - (0.5f * t102)))))));
-        const delta_real t104 = (0.5f * t79);
-        const delta_real t105 = (0.8660254f * t81);
-        const delta_real t106 = (t104 - t105);
-        const delta_real t107 = (2.0f * t101);
-        const delta_real t108 = (2.0f * t102);
-        const delta_real t109 = (thdd[2] * t1);
-        const delta_real t110 = (2.0f * ((0.375f * (t109 - (thd[2] * t84))) + t77));
-        const delta_real t111 = (((t85 * t85) + (t86 * t86)) + (t97 * t97));
-        const delta_real t112 = (thd[1] * t3);
-        const delta_real t113 = (t64 - (t112 * 0.1875f));
-        const delta_real t114 = ((t112 * 0.3247595f) + t59);
-        const delta_real t115 = (((-0.8660254f) * t113) - (0.5f * t114));
-        const delta_real t116 = (0.5f * t45);
-        const delta_real t117 = (((-0.8660254f) * ((0.075f + t5) + t88)) - t116);
-        const delta_real t118 = (2.0f * t117);
-        const delta_real t119 = (1.0f / (0.81f - (t117 * t117)));
-        const delta_real t120 = (t119 * t119);
-        const delta_real t121 = ((t115 * t118) * t120);
-        const delta_real t122 = (2.0f * t113);
-        const delta_real t123 = (2.0f * t114);
-        const delta_real t124 = ((0.375f * (thd[1] * t4)) + t66);
-        const delta_real t125 = (2.0f * t124);
-        const delta_real t126 = (thdd[1] * t3);
-        const delta_real t127 = (thd[1] * thd[1]);
-        const delta_real t128 = (t4 * t127);
-        const delta_real t129 = (t126 + t128);
-        const delta_real t130 = (t80 - (0.1875f * t129));
-        const delta_real t131 = ((0.3247595f * t129) + t78);
-        const delta_real t132 = (2.0f * (((t117 * t115) * t121) + (t119 * ((t115 * t115) + (t117 * (((-0.8660254f) * t130) - (0.5f * t131)))))));
-        const delta_real t133 = (t105 + t104);
-        const delta_real t134 = (2.0f * t130);
-        const delta_real t135 = (2.0f * t131);
-        const delta_real t136 = (thdd[1] * t4);
-        const delta_real t137 = (2.0f * ((0.375f * (t136 - (thd[1] * t112))) + t77));
-        const delta_real t138 = (((t113 * t113) + (t114 * t114)) + (t124 * t124));
-        const delta_real t139 = (0.81f - (t31 * t31));
-        const delta_real t140 = (1.0f / t139);
-        const delta_real t141 = (t140 * t79);
-        const delta_real t142 = (t140 * (t31 * t141));
-        const delta_real t143 = (thd[0] * t142);
-        const delta_real t144 = (t140 * (t31 * t60));
-        const delta_real t145 = (t31 * t142);
-        const delta_real t146 = (t144 * t145);
-        const delta_real t147 = (thdd[0] * t7);
-        const delta_real t148 = (t140 * t40);
-        const delta_real t149 = (thd[0] * t6);
-        const delta_real t150 = (thd[0] * t148);
-        const delta_real t151 = (thdd[0] * t6);
-        const delta_real t152 = (t140 * t81);
-        const delta_real t153 = (thd[0] * t7);
-        const delta_real t154 = (thd[0] * t152);
-        const delta_real t155 = (t65 + t67);
-        const delta_real t156 = ((t6 * t80) + (t7 * t77));
-        const delta_real t157 = (t140 * (t31 * (t59 * t66)));
-        const delta_real t158 = (t140 * (t31 * (t64 * t59)));
-        const delta_real t159 = (t140 * (t31 * (t59 * t140)));
-        const delta_real t160 = (t140 * (t31 * (t7 * t59)));
-        const delta_real t161 = (t140 * (t31 * (t6 * t59)));
-        const delta_real t162 = (t126 + (t100 + t128));
-        const delta_real t163 = (t162 * t81);
-        const delta_real t164 = (thd[0] * thd[0]);
-        const delta_real t165 = (t151 + (t7 * t164));
-        const delta_real t166 = ((thdd[0] * 0.375f) + (t165 * t81));
-        const delta_real t167 = ((t100 - t128) - t126);
-        const delta_real t168 = (t167 * t79);
-        const delta_real t169 = ((((((t0 * t99) - t109) + (t3 * t127)) - t136) + (t6 * t164)) - t147);
-        const delta_real t170 = (t169 * t40);
-        const delta_real t171 = (0.375f * t156);
-        const delta_real t172 = (t82 + (t82 + (t82 + t171)));
-        const delta_real t173 = (t32 * t50);
-        const delta_real t174 = ((-t41) * t50);
-        const delta_real t175 = (t61 * t50);
-        const delta_real t176 = (((t77 * t173) + (t78 * t174)) + (t80 * t175));
-        const delta_real t177 = ((9.81f * t173) + (0.5f * (2.0f * t176)));
-        const delta_real t178 = (0.5f * t174);
-        const delta_real t179 = (0.8660254f * t175);
-        const delta_real t180 = (t178 - t179);
-        const delta_real t181 = (t179 + t178);
-        const delta_real t182 = (0.81f - (0.75f * (t88 * t88)));
-        const delta_real t183 = (0.25f * t31);
-        const delta_real t184 = (0.8660254f * t88);
-        const delta_real t185 = (1.0f / (t182 - (t31 * (t183 + t184))));
-        const delta_real t186 = (0.375f * (thdd[1] * t185));
-        const delta_real t187 = (t185 * t185);
-        const delta_real t188 = (t59 * t187);
-        const delta_real t189 = (t31 * t188);
-        const delta_real t190 = (0.375f * (thd[1] * t189));
-        const delta_real t191 = (t3 * t59);
-        const delta_real t192 = (t64 * t187);
-        const delta_real t193 = (t3 * t192);
-        const delta_real t194 = (t59 * t193);
-        const delta_real t195 = (0.375f * (t31 * t194));
-        const delta_real t196 = (thd[1] * t192);
-        const delta_real t197 = (0.375f * (t88 * t196));
-        const delta_real t198 = (0.375f * (t88 * t194));
-        const delta_real t199 = (t66 * (t4 * t192));
-        const delta_real t200 = (t64 * t193);
-        const delta_real t201 = (t88 * t188);
-        const delta_real t202 = (0.375f * ((t31 * t196) + (thd[1] * t201)));
-        const delta_real t203 = (t140 * t174);
-        const delta_real t204 = (t140 * (t31 * t203));
-        const delta_real t205 = (thd[0] * t204);
-        const delta_real t206 = (t31 * t204);
-        const delta_real t207 = (t144 * t206);
-        const delta_real t208 = (t140 * t173);
-        const delta_real t209 = (thd[0] * t208);
-        const delta_real t210 = (t140 * t175);
-        const delta_real t211 = (thd[0] * t210);
-        const delta_real t212 = (t3 * t185);
-        const delta_real t213 = (t4 * t77);
-        const delta_real t214 = ((t162 * t175) - (thdd[1] * 0.1875f));
-        const delta_real t215 = (t165 * t175);
-        const delta_real t216 = (t167 * t174);
-        const delta_real t217 = (t169 * t173);
-        const delta_real t218 = (0.5f * (0.375f * (t3 * t80)));
-        const delta_real t219 = ((0.8660254f * (0.375f * (t3 * t78))) + (0.375f * t213));
-        const delta_real t220 = (t176 + (t176 + (t176 + (t219 - t218))));
-        const delta_real t221 = (t33 * t57);
-        const delta_real t222 = (t42 * t57);
-        const delta_real t223 = (-(t62 * t57));
-        const delta_real t224 = (((t77 * t221) + (t78 * t222)) + (t80 * t223));
-        const delta_real t225 = ((9.81f * t221) + (0.5f * (2.0f * t224)));
-        const delta_real t226 = (0.5f * t222);
-        const delta_real t227 = (0.8660254f * t223);
-        const delta_real t228 = (t226 - t227);
-        const delta_real t229 = (t227 + t226);
-        const delta_real t230 = (1.0f / (t182 + (t31 * (t184 - t183))));
-        const delta_real t231 = (0.375f * (thdd[2] * t230));
-        const delta_real t232 = (t230 * t230);
-        const delta_real t233 = (t59 * t232);
-        const delta_real t234 = (t31 * t233);
-        const delta_real t235 = (0.375f * (thd[2] * t234));
-        const delta_real t236 = (t64 * t232);
-        const delta_real t237 = (t0 * t236);
-        const delta_real t238 = (t59 * t237);
-        const delta_real t239 = (0.375f * (t31 * t238));
-        const delta_real t240 = (t0 * t59);
-        const delta_real t241 = (thd[2] * t236);
-        const delta_real t242 = (0.375f * (t88 * t241));
-        const delta_real t243 = (t66 * (t1 * t236));
-        const delta_real t244 = (t64 * t237);
-        const delta_real t245 = (0.375f * (t88 * t238));
-        const delta_real t246 = (t88 * t233);
-        const delta_real t247 = (0.375f * ((t31 * t241) + (thd[2] * t246)));
-        const delta_real t248 = (t140 * t222);
-        const delta_real t249 = (t140 * (t31 * t248));
-        const delta_real t250 = (thd[0] * t249);
-        const delta_real t251 = (t31 * t249);
-        const delta_real t252 = (t144 * t251);
-        const delta_real t253 = (t140 * t221);
-        const delta_real t254 = (thd[0] * t253);
-        const delta_real t255 = (t140 * t223);
-        const delta_real t256 = (thd[0] * t255);
-        const delta_real t257 = (t0 * t230);
-        const delta_real t258 = (t1 * t77);
-        const delta_real t259 = ((t162 * t223) - (thdd[2] * 0.1875f));
-        const delta_real t260 = (t165 * t223);
-        const delta_real t261 = ((t167 * t222) - (thdd[2] * 0.3247595f));
-        const delta_real t262 = (t169 * t221);
-        const delta_real t263 = ((0.8660254f * (0.375f * (t0 * t78))) + (0.5f * (0.375f * (t0 * t80))));
-        const delta_real t264 = (0.375f * t258);
-        const delta_real t265 = (t224 + (t224 + (t224 + (t264 - t263))));
-        const delta_real t266 = (((-0.8660254f) * t46) - t116);
-        const delta_real t267 = ((0.8660254f * t52) - t89);
-        const delta_real y1_1 = t83;
-        const delta_real y1_2 = t83;
-        const delta_real y1_3 = 0.0f;
-        const delta_real y1_4 = ((-9.81f) * t7);
-        const delta_real y1_5 = thdd[0];
-        const delta_real y1_6 = thdd[0];
-        const delta_real y1_7 = thdd[0];
-        const delta_real y1_8 = ((0.9f * (0.9f * ((0.5f * (((((((((((((t94 * (((t95 * t81) + (t96 * t79)) + (t98 * t40))) + (t103 * (t92 * (t90 * t106)))) + (t92 * (((t107 * t81) + (t108 * t79)) + (t110 * t40)))) + (t111 * (t93 * (t91 * t106)))) + (t121 * (((t122 * t81) + (t123 * t79)) + (t125 * t40)))) + (t132 * (t119 * (t117 * t133)))) + (t119 * (((t134 * t81) + (t135 * t79)) + (t137 * t40)))) + (t138 * (t120 * (t118 * t133)))) - (0.140625f * (2.0f * (thd[0] * t143)))) - (0.75f * (2.0f * (t69 * t143)))) - (4.0f * t146)) + (0.75f * (((((0.375f * (thdd[0] * t140)) + (t147 * t148)) - (t149 * t150)) + (t151 * t152)) + (t153 * t154)))) + (2.0f * (((((((t77 * t148) - (t155 * t142)) + (t78 * (t141 - t145))) + (t80 * t152)) + (0.375f * (t140 * t156))) + (2.0f * ((t146 + (((t157 * t148) + (t158 * t152)) + (0.375f * (t69 * t159)))) - t146))) + (0.75f * (((t160 * t150) + (t161 * t154)) + (0.375f * (thd[0] * t159)))))))) * 0.33333334f))) + ((thdd[0] * 0.140625f) - (t7 * 3.67875f)));
-        const delta_real y1_9 = (1.1111112f * (((((((9.81f * (t40 + (t8 + (t40 + t40)))) + (0.1875f * t163)) - (0.375f * t166)) + (0.3247595f * t168)) + (0.375f * t170)) - (thdd[0] * 0.140625f)) - (2.0f * (0.5f * t171))));
-        const delta_real y1_10 = (0.5f * (1.1111112f * (((((((((t172 * 1.1111112f) - (t163 * 0.20833333f)) + (t166 * 0.41666666f)) - (t168 * 0.36084393f)) - (t170 * 0.41666666f)) - (0.3247595f * (2.0f * (0.5f * (1.1111112f * t168))))) + (0.375f * (2.0f * (0.5f * (1.1111112f * (t166 - t170)))))) + (2.0f * (0.5f * (1.1111112f * t172)))) - (0.1875f * (2.0f * (0.5f * (1.1111112f * t163)))))));
-        const delta_real y1_11 = 0.0f;
-        const delta_real y1_12 = thd[0];
-        const delta_real y1_13 = 0.0f;
-        const delta_real y1_14 = 0.0f;
-        const delta_real y1_15 = delta_sign(thd[0]);
-        const delta_real y1_16 = 0.0f;
-        const delta_real y1_17 = 0.0f;
-        const delta_real y2_1 = t177;
-        const delta_real y2_2 = t177;
-        const delta_real y2_3 = 0.0f;
-        const delta_real y2_4 = ((-9.81f) * t4);
-        const delta_real y2_5 = thdd[1];
-        const delta_real y2_6 = thdd[1];
-        const delta_real y2_7 = thdd[1];
-        const delta_real y2_8 = ((0.9f * (0.9f * (0.33333334f * (0.5f * ((((((((((((((((((t94 * (((t95 * t175) + (t96 * t174)) + (t98 * t173))) + (t103 * (t92 * (t90 * t180)))) + (t92 * (((t107 * t175) + (t108 * t174)) + (t110 * t173)))) + (t111 * (t93 * (t91 * t180)))) + (t121 * (((t122 * t175) + (t123 * t174)) + (t125 * t173)))) + (t132 * (t119 * (t117 * t181)))) + (t119 * (((t134 * t175) + (t135 * t174)) + (t137 * t173)))) + (t138 * (t120 * (t118 * t181)))) + (0.649519f * (0.8660254f * t186))) + (0.5f * (((0.649519f * (0.8660254f * t190)) + (2.0f * (((0.8660254f * (0.375f * (t191 * t189))) + (0.375f * (t71 * t189))) - (0.5f * t195)))) + (0.375f * (0.5f * t190))))) + (1.5f * (((0.649519f * (0.8660254f * t197)) + (2.0f * (((0.8660254f * t198) + (0.375f * (t88 * t199))) - (0.5f * (0.375f * (t88 * t200)))))) + (0.375f * (0.5f * t197))))) + (0.8660254f * (((0.649519f * (0.8660254f * t202)) + (2.0f * ((((0.8660254f * t195) + ((0.8660254f * (0.375f * (t191 * t201))) + (0.375f * ((t71 * t201) + (t31 * t199))))) - (0.5f * (0.375f * (t31 * t200)))) - (0.5f * t198)))) + (0.375f * (0.5f * t202))))) + (0.375f * (0.5f * t186))) - (0.140625f * (2.0f * (thd[0] * t205)))) - (0.75f * (2.0f * (t69 * t205)))) - (4.0f * t207)) + (0.75f * ((((t147 * t208) - (t149 * t209)) + (t151 * t210)) + (t153 * t211)))) + (2.0f * (((((((((t77 * t208) - (t155 * t204)) + (t78 * (t203 - t206))) + (t80 * t210)) - (0.5f * (0.375f * (t80 * t212)))) + (0.8660254f * (0.375f * (t78 * t212)))) + (0.375f * (t185 * t213))) + (2.0f * ((t207 + ((t157 * t208) + (t158 * t210))) - t207))) + (0.75f * ((t160 * t209) + (t161 * t211)))))))))) + ((thdd[1] * 0.140625f) - (t4 * 3.67875f)));
-        const delta_real y2_9 = (1.1111112f * (((((((((9.81f * (t173 + ((0.375f * t4) + (t173 + t173)))) + (0.1875f * t214)) - (0.375f * t215)) + (0.3247595f * t216)) - (thdd[1] * 0.10546875f)) + (0.375f * t217)) - (thdd[1] * 0.10546875f)) + (2.0f * (0.5f * (t218 - t219)))) - (thdd[1] * 0.03515625f)));
-        const delta_real y2_10 = (0.5f * (1.1111112f * ((((((((((1.1111112f * t220) - (0.20833333f * t214)) + (0.41666666f * t215)) - (0.36084393f * t216)) + (thdd[1] * 0.1171875f)) - (0.41666666f * t217)) + (0.3247595f * ((thdd[1] * 0.36084393f) - (2.0f * (0.5f * (1.1111112f * t216)))))) + (0.375f * (2.0f * (0.5f * (1.1111112f * (t215 - t217)))))) + (2.0f * (0.5f * (1.1111112f * t220)))) - (0.1875f * (2.0f * (0.5f * (1.1111112f * t214)))))));
-        const delta_real y2_11 = 0.0f;
-        const delta_real y2_12 = 0.0f;
-        const delta_real y2_13 = thd[1];
-        const delta_real y2_14 = 0.0f;
-        const delta_real y2_15 = 0.0f;
-        const delta_real y2_16 = delta_sign(thd[1]);
-        const delta_real y2_17 = 0.0f;
-        const delta_real y3_1 = t225;
-        const delta_real y3_2 = t225;
-        const delta_real y3_3 = 0.0f;
-        const delta_real y3_4 = ((-9.81f) * t1);
-        const delta_real y3_5 = thdd[2];
-        const delta_real y3_6 = thdd[2];
-        const delta_real y3_7 = thdd[2];
-        const delta_real y3_8 = ((0.9f * (0.9f * (0.33333334f * (0.5f * ((((((((((((((((((t94 * (((t95 * t223) + (t96 * t222)) + (t98 * t221))) + (t103 * (t92 * (t90 * t228)))) + (t92 * (((t107 * t223) + (t108 * t222)) + (t110 * t221)))) + (t111 * (t93 * (t91 * t228)))) + (t121 * (((t122 * t223) + (t123 * t222)) + (t125 * t221)))) + (t132 * (t119 * (t117 * t229)))) + (t119 * (((t134 * t223) + (t135 * t222)) + (t137 * t221)))) + (t138 * (t120 * (t118 * t229)))) + (0.649519f * (0.8660254f * t231))) + (0.5f * (((0.649519f * (0.8660254f * t235)) + (2.0f * (((0.375f * (t75 * t234)) - (0.5f * t239)) - (0.8660254f * (0.375f * (t240 * t234)))))) + (0.375f * (0.5f * t235))))) + (1.5f * (((0.649519f * (0.8660254f * t242)) + (2.0f * (((0.375f * (t88 * t243)) - (0.5f * (0.375f * (t88 * t244)))) - (0.8660254f * t245)))) + (0.375f * (0.5f * t242))))) + (0.8660254f * (((2.0f * ((0.5f * t245) + ((0.5f * (0.375f * (t31 * t244))) + ((0.8660254f * ((0.375f * (t240 * t246)) + t239)) - (0.375f * ((t75 * t246) + (t31 * t243))))))) - (0.649519f * (0.8660254f * t247))) - (0.375f * (0.5f * t247))))) + (0.375f * (0.5f * t231))) - (0.140625f * (2.0f * (thd[0] * t250)))) - (0.75f * (2.0f * (t69 * t250)))) - (4.0f * t252)) + (0.75f * ((((t147 * t253) - (t149 * t254)) + (t151 * t255)) + (t153 * t256)))) + (2.0f * (((((((((t77 * t253) - (t155 * t249)) + (t78 * (t248 - t251))) + (t80 * t255)) - (0.5f * (0.375f * (t80 * t257)))) - (0.8660254f * (0.375f * (t78 * t257)))) + (0.375f * (t230 * t258))) + (2.0f * ((t252 + ((t157 * t253) + (t158 * t255))) - t252))) + (0.75f * ((t160 * t254) + (t161 * t256)))))))))) + ((thdd[2] * 0.140625f) - (t1 * 3.67875f)));
-        const delta_real y3_9 = (1.1111112f * ((((((((9.81f * (t221 + ((0.375f * t1) + (t221 + t221)))) + (0.1875f * t259)) - (0.375f * t260)) + (0.3247595f * t261)) + (0.375f * t262)) - (thdd[2] * 0.10546875f)) + (2.0f * (0.5f * (t263 - t264)))) - (thdd[2] * 0.03515625f)));
-        const delta_real y3_10 = (0.5f * (1.1111112f * (((((((((1.1111112f * t265) - (0.20833333f * t259)) + (0.41666666f * t260)) - (0.36084393f * t261)) - (0.41666666f * t262)) - (0.3247595f * (2.0f * (0.5f * (1.1111112f * t261))))) + (0.375f * (2.0f * (0.5f * (1.1111112f * (t260 - t262)))))) + (2.0f * (0.5f * (1.1111112f * t265)))) - (0.1875f * (2.0f * (0.5f * (1.1111112f * t259)))))));
-        const delta_real y3_11 = 0.0f;
-        const delta_real y3_12 = 0.0f;
-        const delta_real y3_13 = 0.0f;
-        const delta_real y3_14 = thd[2];
-        const delta_real y3_15 = 0.0f;
-        const delta_real y3_16 = 0.0f;
-        const delta_real y3_17 = delta_sign(thd[2]);
         const delta_real gram_z = (t25 * t26);
-        const delta_real fk_disc = t27;
-        const delta_real det_phi_x = (-t28);
-        const delta_real passive1 = t139;
-        const delta_real passive2 = (0.81f - (t266 * t266));
-        const delta_real passive3 = (0.81f - (t267 * t267));
         if (!(fabsf(gram_z) > k->c[3])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t14 = (0.5f / t13);
+            const delta_real t17 = (((t15 * t15) + (t10 * t10)) + (t16 * t16));
+            const delta_real t19 = (((t12 * t12) + (t2 * t2)) + (t18 * t18));
+            const delta_real t20 = (t14 * (-((t2 * t17) + (t10 * t19))));
+            const delta_real t23 = (t14 * ((t15 * t19) - (t12 * t17)));
+            const delta_real t24 = ((t21 * t20) + (t22 * t23));
+            const delta_real t27 = ((t24 * t24) - (t26 * (((t20 * t20) + (t23 * t23)) - 0.81f)));
+            const delta_real fk_disc = t27;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t28 = (delta_sign(t13) * sqrtf(t27));
+                const delta_real det_phi_x = (-t28);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t29 = ((t24 + t28) * (1.0f / t26));
+                    const delta_real t31 = (t23 - (t22 * t29));
+                    const delta_real t141 = (0.81f - (t31 * t31));
+                    const delta_real passive1 = t141;
+                    if (!(passive1 > k->c[2])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t30 = (t20 - (t21 * t29));
+                        const delta_real t46 = (t30 - t15);
+                        const delta_real t45 = (t31 - t10);
+                        const delta_real t117 = (0.5f * t45);
+                        const delta_real t270 = (((-0.8660254f) * t46) - t117);
+                        const delta_real passive2 = (0.81f - (t270 * t270));
+                        if (!(passive2 > k->c[2])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t52 = (t30 - t12);
+                            const delta_real t53 = (t2 + t31);
+                            const delta_real t89 = (0.5f * t53);
+                            const delta_real t271 = ((0.8660254f * t52) - t89);
+                            const delta_real passive3 = (0.81f - (t271 * t271));
+                            if (!(passive3 > k->c[2])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t32 = (-((t2 * t30) + (t12 * t31)));
+                                const delta_real t33 = ((t15 * t31) - (t10 * t30));
+                                const delta_real t34 = ((t13 - t32) - t33);
+                                const delta_real t35 = (t13 * t29);
+                                const delta_real t36 = ((t6 * t30) - (t7 * t35));
+                                const delta_real t37 = (t28 * (1.0f / t27));
+                                const delta_real t38 = (0.375f * t37);
+                                const delta_real t39 = (t36 * t38);
+                                const delta_real t40 = (t34 * t39);
+                                const delta_real t41 = ((t12 * t35) + (t18 * t30));
+                                const delta_real t42 = ((t16 * t30) + (t15 * t35));
+                                const delta_real t43 = ((t22 + t41) - t42);
+                                const delta_real t44 = (thd[0] * t39);
+                                const delta_real t47 = ((0.8660254f * t45) - (0.5f * t46));
+                                const delta_real t48 = (t35 + t16);
+                                const delta_real t49 = ((t3 * t47) - (t4 * t48));
+                                const delta_real t50 = (t49 * t38);
+                                const delta_real t51 = (thd[1] * t50);
+                                const delta_real t54 = (((-0.5f) * t52) - (0.8660254f * t53));
+                                const delta_real t55 = (t35 + t18);
+                                const delta_real t56 = ((t0 * t54) - (t1 * t55));
+                                const delta_real t57 = (t56 * t38);
+                                const delta_real t58 = (thd[2] * t57);
+                                const delta_real t59 = (((t43 * t44) - (t41 * t51)) + (t42 * t58));
+                                const delta_real t60 = (t59 * t59);
+                                const delta_real t61 = ((t18 * t31) - (t2 * t35));
+                                const delta_real t62 = ((t10 * t35) + (t16 * t31));
+                                const delta_real t63 = ((t21 - t61) + t62);
+                                const delta_real t64 = (((t63 * t44) + (t61 * t51)) - (t62 * t58));
+                                const delta_real t65 = (t64 * t64);
+                                const delta_real t66 = (((t34 * t44) + (t32 * t51)) + (t33 * t58));
+                                const delta_real t67 = (t66 * t66);
+                                const delta_real t68 = ((t60 + t65) + t67);
+                                const delta_real t69 = ((t7 * t66) + (t6 * t64));
+                                const delta_real t70 = (t68 + (0.375f * ((thd[0] * ((2.0f * t69) + (thd[0] * ((0.375f + (t7 * t30)) + (t6 * t35))))) + (thdd[0] * t36))));
+                                const delta_real t71 = (t4 * t66);
+                                const delta_real t72 = (0.8660254f * t59);
+                                const delta_real t73 = (0.5f * t64);
+                                const delta_real t74 = (t68 + (0.375f * ((thd[1] * ((2.0f * (t71 + (t3 * (t72 - t73)))) + (thd[1] * ((0.375f + (t4 * t47)) + (t3 * t48))))) + (thdd[1] * t49))));
+                                const delta_real t75 = (t1 * t66);
+                                const delta_real t76 = (t68 + (0.375f * ((thd[2] * ((2.0f * (t75 - (t0 * (t73 + t72)))) + (thd[2] * ((0.375f + (t1 * t54)) + (t0 * t55))))) + (thdd[2] * t56))));
+                                const delta_real t77 = (t37 * (((t34 * t70) + (t32 * t74)) + (t33 * t76)));
+                                const delta_real t78 = (t37 * (((t43 * t70) - (t41 * t74)) + (t42 * t76)));
+                                const delta_real t79 = (t43 * t39);
+                                const delta_real t80 = (t37 * (((t63 * t70) + (t61 * t74)) - (t62 * t76)));
+                                const delta_real t81 = (t63 * t39);
+                                const delta_real t82 = (((t77 * t40) + (t78 * t79)) + (t80 * t81));
+                                const delta_real t83 = ((9.81f * t40) + (0.5f * (2.0f * t82)));
+                                const delta_real t84 = (thd[2] * t0);
+                                const delta_real t85 = (t64 - (t84 * 0.1875f));
+                                const delta_real t86 = (t59 - (t84 * 0.3247595f));
+                                const delta_real t87 = ((0.8660254f * t85) - (0.5f * t86));
+                                const delta_real t88 = ((0.15f + t8) + t30);
+                                const delta_real t90 = ((0.8660254f * ((0.075f + t11) + t88)) - t89);
+                                const delta_real t91 = (2.0f * t90);
+                                const delta_real t92 = (0.81f - (t90 * t90));
+                                if (!(t92 != 0.0f)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t93 = (1.0f / t92);
+                                    const delta_real t94 = (t93 * t93);
+                                    const delta_real t95 = ((t87 * t91) * t94);
+                                    const delta_real t96 = (2.0f * t85);
+                                    const delta_real t97 = (2.0f * t86);
+                                    const delta_real t98 = ((0.375f * (thd[2] * t1)) + t66);
+                                    const delta_real t99 = (2.0f * t98);
+                                    const delta_real t100 = (thd[2] * thd[2]);
+                                    const delta_real t101 = ((thdd[2] * t0) + (t1 * t100));
+                                    const delta_real t102 = (t80 - (0.1875f * t101));
+                                    const delta_real t103 = (t78 - (t101 * 0.3247595f));
+                                    const delta_real t104 = (2.0f * (((t90 * t87) * t95) + (t93 * ((t87 * t87) + (t90 * ((0.8660254f * t102) - (0.5f * t103)))))));
+                                    const delta_real t105 = (0.5f * t79);
+                                    const delta_real t106 = (0.8660254f * t81);
+                                    const delta_real t107 = (t105 - t106);
+                                    const delta_real t108 = (2.0f * t102);
+                                    const delta_real t109 = (2.0f * t103);
+                                    const delta_real t110 = (thdd[2] * t1);
+                                    const delta_real t111 = (2.0f * ((0.375f * (t110 - (thd[2] * t84))) + t77));
+                                    const delta_real t112 = (((t85 * t85) + (t86 * t86)) + (t98 * t98));
+                                    const delta_real t113 = (thd[1] * t3);
+                                    const delta_real t114 = (t64 - (t113 * 0.1875f));
+                                    const delta_real t115 = ((t113 * 0.3247595f) + t59);
+                                    const delta_real t116 = (((-0.8660254f) * t114) - (0.5f * t115));
+                                    const delta_real t118 = (((-0.8660254f) * ((0.075f + t5) + t88)) - t117);
+                                    const delta_real t119 = (2.0f * t118);
+                                    const delta_real t120 = (0.81f - (t118 * t118));
+                                    if (!(t120 != 0.0f)) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        const delta_real t121 = (1.0f / t120);
+                                        const delta_real t122 = (t121 * t121);
+                                        const delta_real t123 = ((t116 * t119) * t122);
+                                        const delta_real t124 = (2.0f * t114);
+                                        const delta_real t125 = (2.0f * t115);
+                                        const delta_real t126 = ((0.375f * (thd[1] * t4)) + t66);
+                                        const delta_real t127 = (2.0f * t126);
+                                        const delta_real t128 = (thdd[1] * t3);
+                                        const delta_real t129 = (thd[1] * thd[1]);
+                                        const delta_real t130 = (t4 * t129);
+                                        const delta_real t131 = (t128 + t130);
+                                        const delta_real t132 = (t80 - (0.1875f * t131));
+                                        const delta_real t133 = ((0.3247595f * t131) + t78);
+                                        const delta_real t134 = (2.0f * (((t118 * t116) * t123) + (t121 * ((t116 * t116) + (t118 * (((-0.8660254f) * t132) - (0.5f * t133)))))));
+                                        const delta_real t135 = (t106 + t105);
+                                        const delta_real t136 = (2.0f * t132);
+                                        const delta_real t137 = (2.0f * t133);
+                                        const delta_real t138 = (thdd[1] * t4);
+                                        const delta_real t139 = (2.0f * ((0.375f * (t138 - (thd[1] * t113))) + t77));
+                                        const delta_real t140 = (((t114 * t114) + (t115 * t115)) + (t126 * t126));
+                                        const delta_real t142 = (1.0f / t141);
+                                        const delta_real t143 = (t142 * t79);
+                                        const delta_real t144 = (t142 * (t31 * t143));
+                                        const delta_real t145 = (thd[0] * t144);
+                                        const delta_real t146 = (t142 * (t31 * t60));
+                                        const delta_real t147 = (t31 * t144);
+                                        const delta_real t148 = (t146 * t147);
+                                        const delta_real t149 = (thdd[0] * t7);
+                                        const delta_real t150 = (t142 * t40);
+                                        const delta_real t151 = (thd[0] * t6);
+                                        const delta_real t152 = (thd[0] * t150);
+                                        const delta_real t153 = (thdd[0] * t6);
+                                        const delta_real t154 = (t142 * t81);
+                                        const delta_real t155 = (thd[0] * t7);
+                                        const delta_real t156 = (thd[0] * t154);
+                                        const delta_real t157 = (t65 + t67);
+                                        const delta_real t158 = ((t6 * t80) + (t7 * t77));
+                                        const delta_real t159 = (t142 * (t31 * (t59 * t66)));
+                                        const delta_real t160 = (t142 * (t31 * (t64 * t59)));
+                                        const delta_real t161 = (t142 * (t31 * (t59 * t142)));
+                                        const delta_real t162 = (t142 * (t31 * (t7 * t59)));
+                                        const delta_real t163 = (t142 * (t31 * (t6 * t59)));
+                                        const delta_real t164 = (t128 + (t101 + t130));
+                                        const delta_real t165 = (t164 * t81);
+                                        const delta_real t166 = (thd[0] * thd[0]);
+                                        const delta_real t167 = (t153 + (t7 * t166));
+                                        const delta_real t168 = ((thdd[0] * 0.375f) + (t167 * t81));
+                                        const delta_real t169 = ((t101 - t130) - t128);
+                                        const delta_real t170 = (t169 * t79);
+                                        const delta_real t171 = ((((((t0 * t100) - t110) + (t3 * t129)) - t138) + (t6 * t166)) - t149);
+                                        const delta_real t172 = (t171 * t40);
+                                        const delta_real t173 = (0.375f * t158);
+                                        const delta_real t174 = (t82 + (t82 + (t82 + t173)));
+                                        const delta_real t175 = (t32 * t50);
+                                        const delta_real t176 = ((-t41) * t50);
+                                        const delta_real t177 = (t61 * t50);
+                                        const delta_real t178 = (((t77 * t175) + (t78 * t176)) + (t80 * t177));
+                                        const delta_real t179 = ((9.81f * t175) + (0.5f * (2.0f * t178)));
+                                        const delta_real t180 = (0.5f * t176);
+                                        const delta_real t181 = (0.8660254f * t177);
+                                        const delta_real t182 = (t180 - t181);
+                                        const delta_real t183 = (t181 + t180);
+                                        const delta_real t184 = (0.81f - (0.75f * (t88 * t88)));
+                                        const delta_real t185 = (0.25f * t31);
+                                        const delta_real t186 = (0.8660254f * t88);
+                                        const delta_real t187 = (t184 - (t31 * (t185 + t186)));
+                                        if (!(t187 != 0.0f)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t188 = (1.0f / t187);
+                                            const delta_real t189 = (0.375f * (thdd[1] * t188));
+                                            const delta_real t190 = (t188 * t188);
+                                            const delta_real t191 = (t59 * t190);
+                                            const delta_real t192 = (t31 * t191);
+                                            const delta_real t193 = (0.375f * (thd[1] * t192));
+                                            const delta_real t194 = (t3 * t59);
+                                            const delta_real t195 = (t64 * t190);
+                                            const delta_real t196 = (t3 * t195);
+                                            const delta_real t197 = (t59 * t196);
+                                            const delta_real t198 = (0.375f * (t31 * t197));
+                                            const delta_real t199 = (thd[1] * t195);
+                                            const delta_real t200 = (0.375f * (t88 * t199));
+                                            const delta_real t201 = (0.375f * (t88 * t197));
+                                            const delta_real t202 = (t66 * (t4 * t195));
+                                            const delta_real t203 = (t64 * t196);
+                                            const delta_real t204 = (t88 * t191);
+                                            const delta_real t205 = (0.375f * ((t31 * t199) + (thd[1] * t204)));
+                                            const delta_real t206 = (t142 * t176);
+                                            const delta_real t207 = (t142 * (t31 * t206));
+                                            const delta_real t208 = (thd[0] * t207);
+                                            const delta_real t209 = (t31 * t207);
+                                            const delta_real t210 = (t146 * t209);
+                                            const delta_real t211 = (t142 * t175);
+                                            const delta_real t212 = (thd[0] * t211);
+                                            const delta_real t213 = (t142 * t177);
+                                            const delta_real t214 = (thd[0] * t213);
+                                            const delta_real t215 = (t3 * t188);
+                                            const delta_real t216 = (t4 * t77);
+                                            const delta_real t217 = ((t164 * t177) - (thdd[1] * 0.1875f));
+                                            const delta_real t218 = (t167 * t177);
+                                            const delta_real t219 = (t169 * t176);
+                                            const delta_real t220 = (t171 * t175);
+                                            const delta_real t221 = (0.5f * (0.375f * (t3 * t80)));
+                                            const delta_real t222 = ((0.8660254f * (0.375f * (t3 * t78))) + (0.375f * t216));
+                                            const delta_real t223 = (t178 + (t178 + (t178 + (t222 - t221))));
+                                            const delta_real t224 = (t33 * t57);
+                                            const delta_real t225 = (t42 * t57);
+                                            const delta_real t226 = (-(t62 * t57));
+                                            const delta_real t227 = (((t77 * t224) + (t78 * t225)) + (t80 * t226));
+                                            const delta_real t228 = ((9.81f * t224) + (0.5f * (2.0f * t227)));
+                                            const delta_real t229 = (0.5f * t225);
+                                            const delta_real t230 = (0.8660254f * t226);
+                                            const delta_real t231 = (t229 - t230);
+                                            const delta_real t232 = (t230 + t229);
+                                            const delta_real t233 = (t184 + (t31 * (t186 - t185)));
+                                            if (!(t233 != 0.0f)) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t234 = (1.0f / t233);
+                                                const delta_real t235 = (0.375f * (thdd[2] * t234));
+                                                const delta_real t236 = (t234 * t234);
+                                                const delta_real t237 = (t59 * t236);
+                                                const delta_real t238 = (t31 * t237);
+                                                const delta_real t239 = (0.375f * (thd[2] * t238));
+                                                const delta_real t240 = (t64 * t236);
+                                                const delta_real t241 = (t0 * t240);
+                                                const delta_real t242 = (t59 * t241);
+                                                const delta_real t243 = (0.375f * (t31 * t242));
+                                                const delta_real t244 = (t0 * t59);
+                                                const delta_real t245 = (thd[2] * t240);
+                                                const delta_real t246 = (0.375f * (t88 * t245));
+                                                const delta_real t247 = (t66 * (t1 * t240));
+                                                const delta_real t248 = (t64 * t241);
+                                                const delta_real t249 = (0.375f * (t88 * t242));
+                                                const delta_real t250 = (t88 * t237);
+                                                const delta_real t251 = (0.375f * ((t31 * t245) + (thd[2] * t250)));
+                                                const delta_real t252 = (t142 * t225);
+                                                const delta_real t253 = (t142 * (t31 * t252));
+                                                const delta_real t254 = (thd[0] * t253);
+                                                const delta_real t255 = (t31 * t253);
+                                                const delta_real t256 = (t146 * t255);
+                                                const delta_real t257 = (t142 * t224);
+                                                const delta_real t258 = (thd[0] * t257);
+                                                const delta_real t259 = (t142 * t226);
+                                                const delta_real t260 = (thd[0] * t259);
+                                                const delta_real t261 = (t0 * t234);
+                                                const delta_real t262 = (t1 * t77);
+                                                const delta_real t263 = ((t164 * t226) - (thdd[2] * 0.1875f));
+                                                const delta_real t264 = (t167 * t226);
+                                                const delta_real t265 = ((t169 * t225) - (thdd[2] * 0.3247595f));
+                                                const delta_real t266 = (t171 * t224);
+                                                const delta_real t267 = ((0.8660254f * (0.375f * (t0 * t78))) + (0.5f * (0.375f * (t0 * t80))));
+                                                const delta_real t268 = (0.375f * t262);
+                                                const delta_real t269 = (t227 + (t227 + (t227 + (t268 - t267))));
+                                                const delta_real y1_1 = t83;
+                                                const delta_real y1_2 = t83;
+                                                const delta_real y1_3 = 0.0f;
+                                                const delta_real y1_4 = ((-9.81f) * t7);
+                                                const delta_real y1_5 = thdd[0];
+                                                const delta_real y1_6 = thdd[0];
+                                                const delta_real y1_7 = thdd[0];
+                                                const delta_real y1_8 = ((0.9f * (0.9f * ((0.5f * (((((((((((((t95 * (((t96 * t81) + (t97 * t79)) + (t99 * t40))) + (t104 * (t93 * (t90 * t107)))) + (t93 * (((t108 * t81) + (t109 * t79)) + (t111 * t40)))) + (t112 * (t94 * (t91 * t107)))) + (t123 * (((t124 * t81) + (t125 * t79)) + (t127 * t40)))) + (t134 * (t121 * (t118 * t135)))) + (t121 * (((t136 * t81) + (t137 * t79)) + (t139 * t40)))) + (t140 * (t122 * (t119 * t135)))) - (0.140625f * (2.0f * (thd[0] * t145)))) - (0.75f * (2.0f * (t69 * t145)))) - (4.0f * t148)) + (0.75f * (((((0.375f * (thdd[0] * t142)) + (t149 * t150)) - (t151 * t152)) + (t153 * t154)) + (t155 * t156)))) + (2.0f * (((((((t77 * t150) - (t157 * t144)) + (t78 * (t143 - t147))) + (t80 * t154)) + (0.375f * (t142 * t158))) + (2.0f * ((t148 + (((t159 * t150) + (t160 * t154)) + (0.375f * (t69 * t161)))) - t148))) + (0.75f * (((t162 * t152) + (t163 * t156)) + (0.375f * (thd[0] * t161)))))))) * 0.33333334f))) + ((thdd[0] * 0.140625f) - (t7 * 3.67875f)));
+                                                const delta_real y1_9 = (1.1111112f * (((((((9.81f * (t40 + (t8 + (t40 + t40)))) + (0.1875f * t165)) - (0.375f * t168)) + (0.3247595f * t170)) + (0.375f * t172)) - (thdd[0] * 0.140625f)) - (2.0f * (0.5f * t173))));
+                                                const delta_real y1_10 = (0.5f * (1.1111112f * (((((((((t174 * 1.1111112f) - (t165 * 0.20833333f)) + (t168 * 0.41666666f)) - (t170 * 0.36084393f)) - (t172 * 0.41666666f)) - (0.3247595f * (2.0f * (0.5f * (1.1111112f * t170))))) + (0.375f * (2.0f * (0.5f * (1.1111112f * (t168 - t172)))))) + (2.0f * (0.5f * (1.1111112f * t174)))) - (0.1875f * (2.0f * (0.5f * (1.1111112f * t165)))))));
+                                                const delta_real y1_11 = 0.0f;
+                                                const delta_real y1_12 = thd[0];
+                                                const delta_real y1_13 = 0.0f;
+                                                const delta_real y1_14 = 0.0f;
+                                                const delta_real y1_15 = delta_sign(thd[0]);
+                                                const delta_real y1_16 = 0.0f;
+                                                const delta_real y1_17 = 0.0f;
+                                                const delta_real y2_1 = t179;
+                                                const delta_real y2_2 = t179;
+                                                const delta_real y2_3 = 0.0f;
+                                                const delta_real y2_4 = ((-9.81f) * t4);
+                                                const delta_real y2_5 = thdd[1];
+                                                const delta_real y2_6 = thdd[1];
+                                                const delta_real y2_7 = thdd[1];
+                                                const delta_real y2_8 = ((0.9f * (0.9f * (0.33333334f * (0.5f * ((((((((((((((((((t95 * (((t96 * t177) + (t97 * t176)) + (t99 * t175))) + (t104 * (t93 * (t90 * t182)))) + (t93 * (((t108 * t177) + (t109 * t176)) + (t111 * t175)))) + (t112 * (t94 * (t91 * t182)))) + (t123 * (((t124 * t177) + (t125 * t176)) + (t127 * t175)))) + (t134 * (t121 * (t118 * t183)))) + (t121 * (((t136 * t177) + (t137 * t176)) + (t139 * t175)))) + (t140 * (t122 * (t119 * t183)))) + (0.649519f * (0.8660254f * t189))) + (0.5f * (((0.649519f * (0.8660254f * t193)) + (2.0f * (((0.8660254f * (0.375f * (t194 * t192))) + (0.375f * (t71 * t192))) - (0.5f * t198)))) + (0.375f * (0.5f * t193))))) + (1.5f * (((0.649519f * (0.8660254f * t200)) + (2.0f * (((0.8660254f * t201) + (0.375f * (t88 * t202))) - (0.5f * (0.375f * (t88 * t203)))))) + (0.375f * (0.5f * t200))))) + (0.8660254f * (((0.649519f * (0.8660254f * t205)) + (2.0f * ((((0.8660254f * t198) + ((0.8660254f * (0.375f * (t194 * t204))) + (0.375f * ((t71 * t204) + (t31 * t202))))) - (0.5f * (0.375f * (t31 * t203)))) - (0.5f * t201)))) + (0.375f * (0.5f * t205))))) + (0.375f * (0.5f * t189))) - (0.140625f * (2.0f * (thd[0] * t208)))) - (0.75f * (2.0f * (t69 * t208)))) - (4.0f * t210)) + (0.75f * ((((t149 * t211) - (t151 * t212)) + (t153 * t213)) + (t155 * t214)))) + (2.0f * (((((((((t77 * t211) - (t157 * t207)) + (t78 * (t206 - t209))) + (t80 * t213)) - (0.5f * (0.375f * (t80 * t215)))) + (0.8660254f * (0.375f * (t78 * t215)))) + (0.375f * (t188 * t216))) + (2.0f * ((t210 + ((t159 * t211) + (t160 * t213))) - t210))) + (0.75f * ((t162 * t212) + (t163 * t214)))))))))) + ((thdd[1] * 0.140625f) - (t4 * 3.67875f)));
+                                                const delta_real y2_9 = (1.1111112f * (((((((((9.81f * (t175 + ((0.375f * t4) + (t175 + t175)))) + (0.1875f * t217)) - (0.375f * t218)) + (0.3247595f * t219)) - (thdd[1] * 0.10546875f)) + (0.375f * t220)) - (thdd[1] * 0.10546875f)) + (2.0f * (0.5f * (t221 - t222)))) - (thdd[1] * 0.03515625f)));
+                                                const delta_real y2_10 = (0.5f * (1.1111112f * ((((((((((1.1111112f * t223) - (0.20833333f * t217)) + (0.41666666f * t218)) - (0.36084393f * t219)) + (thdd[1] * 0.1171875f)) - (0.41666666f * t220)) + (0.3247595f * ((thdd[1] * 0.36084393f) - (2.0f * (0.5f * (1.1111112f * t219)))))) + (0.375f * (2.0f * (0.5f * (1.1111112f * (t218 - t220)))))) + (2.0f * (0.5f * (1.1111112f * t223)))) - (0.1875f * (2.0f * (0.5f * (1.1111112f * t217)))))));
+                                                const delta_real y2_11 = 0.0f;
+                                                const delta_real y2_12 = 0.0f;
+                                                const delta_real y2_13 = thd[1];
+                                                const delta_real y2_14 = 0.0f;
+                                                const delta_real y2_15 = 0.0f;
+                                                const delta_real y2_16 = delta_sign(thd[1]);
+                                                const delta_real y2_17 = 0.0f;
+                                                const delta_real y3_1 = t228;
+                                                const delta_real y3_2 = t228;
+                                                const delta_real y3_3 = 0.0f;
+                                                const delta_real y3_4 = ((-9.81f) * t1);
+                                                const delta_real y3_5 = thdd[2];
+                                                const delta_real y3_6 = thdd[2];
+                                                const delta_real y3_7 = thdd[2];
+                                                const delta_real y3_8 = ((0.9f * (0.9f * (0.33333334f * (0.5f * ((((((((((((((((((t95 * (((t96 * t226) + (t97 * t225)) + (t99 * t224))) + (t104 * (t93 * (t90 * t231)))) + (t93 * (((t108 * t226) + (t109 * t225)) + (t111 * t224)))) + (t112 * (t94 * (t91 * t231)))) + (t123 * (((t124 * t226) + (t125 * t225)) + (t127 * t224)))) + (t134 * (t121 * (t118 * t232)))) + (t121 * (((t136 * t226) + (t137 * t225)) + (t139 * t224)))) + (t140 * (t122 * (t119 * t232)))) + (0.649519f * (0.8660254f * t235))) + (0.5f * (((0.649519f * (0.8660254f * t239)) + (2.0f * (((0.375f * (t75 * t238)) - (0.5f * t243)) - (0.8660254f * (0.375f * (t244 * t238)))))) + (0.375f * (0.5f * t239))))) + (1.5f * (((0.649519f * (0.8660254f * t246)) + (2.0f * (((0.375f * (t88 * t247)) - (0.5f * (0.375f * (t88 * t248)))) - (0.8660254f * t249)))) + (0.375f * (0.5f * t246))))) + (0.8660254f * (((2.0f * ((0.5f * t249) + ((0.5f * (0.375f * (t31 * t248))) + ((0.8660254f * ((0.375f * (t244 * t250)) + t243)) - (0.375f * ((t75 * t250) + (t31 * t247))))))) - (0.649519f * (0.8660254f * t251))) - (0.375f * (0.5f * t251))))) + (0.375f * (0.5f * t235))) - (0.140625f * (2.0f * (thd[0] * t254)))) - (0.75f * (2.0f * (t69 * t254)))) - (4.0f * t256)) + (0.75f * ((((t149 * t257) - (t151 * t258)) + (t153 * t259)) + (t155 * t260)))) + (2.0f * (((((((((t77 * t257) - (t157 * t253)) + (t78 * (t252 - t255))) + (t80 * t259)) - (0.5f * (0.375f * (t80 * t261)))) - (0.8660254f * (0.375f * (t78 * t261)))) + (0.375f * (t234 * t262))) + (2.0f * ((t256 + ((t159 * t257) + (t160 * t259))) - t256))) + (0.75f * ((t162 * t258) + (t163 * t260)))))))))) + ((thdd[2] * 0.140625f) - (t1 * 3.67875f)));
+                                                const delta_real y3_9 = (1.1111112f * ((((((((9.81f * (t224 + ((0.375f * t1) + (t224 + t224)))) + (0.1875f * t263)) - (0.375f * t264)) + (0.3247595f * t265)) + (0.375f * t266)) - (thdd[2] * 0.10546875f)) + (2.0f * (0.5f * (t267 - t268)))) - (thdd[2] * 0.03515625f)));
+                                                const delta_real y3_10 = (0.5f * (1.1111112f * (((((((((1.1111112f * t269) - (0.20833333f * t263)) + (0.41666666f * t264)) - (0.36084393f * t265)) - (0.41666666f * t266)) - (0.3247595f * (2.0f * (0.5f * (1.1111112f * t265))))) + (0.375f * (2.0f * (0.5f * (1.1111112f * (t264 - t266)))))) + (2.0f * (0.5f * (1.1111112f * t269)))) - (0.1875f * (2.0f * (0.5f * (1.1111112f * t263)))))));
+                                                const delta_real y3_11 = 0.0f;
+                                                const delta_real y3_12 = 0.0f;
+                                                const delta_real y3_13 = 0.0f;
+                                                const delta_real y3_14 = thd[2];
+                                                const delta_real y3_15 = 0.0f;
+                                                const delta_real y3_16 = 0.0f;
+                                                const delta_real y3_17 = delta_sign(thd[2]);
+                                                if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
+                                                    status = DELTA_EINVAL;
+                                                } else {
+                                                    Y[0] = y1_1;
+                                                    Y[1] = y1_2;
+                                                    Y[2] = y1_3;
+                                                    Y[3] = y1_4;
+                                                    Y[4] = y1_5;
+                                                    Y[5] = y1_6;
+                                                    Y[6] = y1_7;
+                                                    Y[7] = y1_8;
+                                                    Y[8] = y1_9;
+                                                    Y[9] = y1_10;
+                                                    Y[10] = y1_11;
+                                                    Y[11] = y1_12;
+                                                    Y[12] = y1_13;
+                                                    Y[13] = y1_14;
+                                                    Y[14] = y1_15;
+                                                    Y[15] = y1_16;
+                                                    Y[16] = y1_17;
+                                                    Y[17] = y2_1;
+                                                    Y[18] = y2_2;
+                                                    Y[19] = y2_3;
+                                                    Y[20] = y2_4;
+                                                    Y[21] = y2_5;
+                                                    Y[22] = y2_6;
+                                                    Y[23] = y2_7;
+                                                    Y[24] = y2_8;
+                                                    Y[25] = y2_9;
+                                                    Y[26] = y2_10;
+                                                    Y[27] = y2_11;
+                                                    Y[28] = y2_12;
+                                                    Y[29] = y2_13;
+                                                    Y[30] = y2_14;
+                                                    Y[31] = y2_15;
+                                                    Y[32] = y2_16;
+                                                    Y[33] = y2_17;
+                                                    Y[34] = y3_1;
+                                                    Y[35] = y3_2;
+                                                    Y[36] = y3_3;
+                                                    Y[37] = y3_4;
+                                                    Y[38] = y3_5;
+                                                    Y[39] = y3_6;
+                                                    Y[40] = y3_7;
+                                                    Y[41] = y3_8;
+                                                    Y[42] = y3_9;
+                                                    Y[43] = y3_10;
+                                                    Y[44] = y3_11;
+                                                    Y[45] = y3_12;
+                                                    Y[46] = y3_13;
+                                                    Y[47] = y3_14;
+                                                    Y[48] = y3_15;
+                                                    Y[49] = y3_16;
+                                                    Y[50] = y3_17;
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[2])) {
-            if (delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
-            status = DELTA_EINVAL;
-        } else {
-            Y[0] = y1_1;
-            Y[1] = y1_2;
-            Y[2] = y1_3;
-            Y[3] = y1_4;
-            Y[4] = y1_5;
-            Y[5] = y1_6;
-            Y[6] = y1_7;
-            Y[7] = y1_8;
-            Y[8] = y1_9;
-            Y[9] = y1_10;
-            Y[10] = y1_11;
-            Y[11] = y1_12;
-            Y[12] = y1_13;
-            Y[13] = y1_14;
-            Y[14] = y1_15;
-            Y[15] = y1_16;
-            Y[16] = y1_17;
-            Y[17] = y2_1;
-            Y[18] = y2_2;
-            Y[19] = y2_3;
-            Y[20] = y2_4;
-            Y[21] = y2_5;
-            Y[22] = y2_6;
-            Y[23] = y2_7;
-            Y[24] = y2_8;
-            Y[25] = y2_9;
-            Y[26] = y2_10;
-            Y[27] = y2_11;
-            Y[28] = y2_12;
-            Y[29] = y2_13;
-            Y[30] = y2_14;
-            Y[31] = y2_15;
-            Y[32] = y2_16;
-            Y[33] = y2_17;
-            Y[34] = y3_1;
-            Y[35] = y3_2;
-            Y[36] = y3_3;
-            Y[37] = y3_4;
-            Y[38] = y3_5;
-            Y[39] = y3_6;
-            Y[40] = y3_7;
-            Y[41] = y3_8;
-            Y[42] = y3_9;
-            Y[43] = y3_10;
-            Y[44] = y3_11;
-            Y[45] = y3_12;
-            Y[46] = y3_13;
-            Y[47] = y3_14;
-            Y[48] = y3_15;
-            Y[49] = y3_16;
-            Y[50] = y3_17;
         }
     }
     return status;
@@ -2816,365 +2859,351 @@ int delta_fp_regressor_mixed(const delta_fp_coeffs *k,
                              delta_real Y[51])
 {
     int status = DELTA_OK;
-    if (!k || !Y) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !Y || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = (xdd[0] * 2.0f);
         delta_real t1;
         delta_real t2;
         delta_sincos(th[1], &t1, &t2);
-        const delta_real t3 = (x[1] + ((-0.12990381f) - (t2 * 0.3247595f)));
         delta_real t4;
         delta_real t5;
         delta_sincos(th[2], &t4, &t5);
-        const delta_real t6 = (x[2] + (t4 * 0.375f));
-        const delta_real t7 = (x[2] + (t1 * 0.375f));
-        const delta_real t8 = (x[1] + (0.12990381f + (t5 * 0.3247595f)));
-        const delta_real t9 = ((t3 * t6) - (t7 * t8));
         delta_real t10;
         delta_real t11;
         delta_sincos(th[0], &t10, &t11);
-        const delta_real t12 = (x[0] + ((-0.15f) - (t11 * 0.375f)));
-        const delta_real t13 = (x[0] + (0.075f + (t5 * 0.1875f)));
-        const delta_real t14 = (x[0] + (0.075f + (t2 * 0.1875f)));
-        const delta_real t15 = ((t7 * t13) - (t14 * t6));
-        const delta_real t16 = (x[2] + (t10 * 0.375f));
-        const delta_real t17 = ((t14 * t8) - (t3 * t13));
-        const delta_real t18 = (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
-        const delta_real t19 = (1.0f / t18);
-        const delta_real t20 = (((t10 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t11))) * t19);
-        const delta_real t21 = (t9 * t20);
-        const delta_real t22 = (xdd[1] * 2.0f);
-        const delta_real t23 = (t15 * t20);
-        const delta_real t24 = (t22 * t23);
-        const delta_real t25 = (xdd[2] * 2.0f);
-        const delta_real t26 = (t17 * t20);
-        const delta_real t27 = ((0.5f * (((-(t0 * t21)) - t24) - (t25 * t26))) - (9.81f * t26));
-        const delta_real t28 = (x[0] * 0.8660254f);
-        const delta_real t29 = (x[1] * 0.5f);
-        const delta_real t30 = (t28 - t29);
-        const delta_real t31 = (0.81f - (t30 * t30));
-        const delta_real t32 = (1.0f / t31);
-        const delta_real t33 = (xd[0] * 0.8660254f);
-        const delta_real t34 = (xd[1] * 0.5f);
-        const delta_real t35 = (t33 - t34);
-        const delta_real t36 = (t30 * t35);
-        const delta_real t37 = (2.0f * (t32 * t36));
-        const delta_real t38 = (t32 * t37);
-        const delta_real t39 = (thd[2] * t4);
-        const delta_real t40 = (xd[0] - (t39 * 0.1875f));
-        const delta_real t41 = (t40 * 2.0f);
-        const delta_real t42 = (xd[1] - (t39 * 0.3247595f));
-        const delta_real t43 = (t42 * 2.0f);
-        const delta_real t44 = (xd[2] + (0.375f * (thd[2] * t5)));
-        const delta_real t45 = (t44 * 2.0f);
-        const delta_real t46 = (xdd[0] * 0.8660254f);
-        const delta_real t47 = (xdd[1] * 0.5f);
-        const delta_real t48 = (2.0f * ((t36 * t38) + (t32 * ((t35 * t35) + (t30 * (t46 - t47))))));
-        const delta_real t49 = (0.8660254f * t21);
-        const delta_real t50 = (0.5f * t23);
-        const delta_real t51 = (t49 - t50);
-        const delta_real t52 = (t30 * t51);
-        const delta_real t53 = (thd[2] * thd[2]);
-        const delta_real t54 = ((thdd[2] * t4) + (t5 * t53));
-        const delta_real t55 = (xdd[0] - (0.1875f * t54));
-        const delta_real t56 = (2.0f * t55);
-        const delta_real t57 = (xdd[1] - (t54 * 0.3247595f));
-        const delta_real t58 = (2.0f * t57);
-        const delta_real t59 = (thdd[2] * t5);
-        const delta_real t60 = (xdd[2] + (0.375f * (t59 - (thd[2] * t39))));
-        const delta_real t61 = (2.0f * t60);
-        const delta_real t62 = (((t40 * t40) + (t42 * t42)) + (t44 * t44));
-        const delta_real t63 = (t32 * t32);
-        const delta_real t64 = (2.0f * t30);
-        const delta_real t65 = (t63 * (t64 * t51));
-        const delta_real t66 = ((-t28) - t29);
-        const delta_real t67 = (0.81f - (t66 * t66));
-        const delta_real t68 = (1.0f / t67);
-        const delta_real t69 = ((-t33) - t34);
-        const delta_real t70 = (t66 * t69);
-        const delta_real t71 = (2.0f * (t68 * t70));
-        const delta_real t72 = (t68 * t71);
-        const delta_real t73 = (thd[1] * t1);
-        const delta_real t74 = (xd[0] - (t73 * 0.1875f));
-        const delta_real t75 = (t74 * 2.0f);
-        const delta_real t76 = (xd[1] + (t73 * 0.3247595f));
-        const delta_real t77 = (t76 * 2.0f);
-        const delta_real t78 = (xd[2] + (0.375f * (thd[1] * t2)));
-        const delta_real t79 = (t78 * 2.0f);
-        const delta_real t80 = (2.0f * ((t70 * t72) + (t68 * ((t69 * t69) - (t66 * (t46 + t47))))));
-        const delta_real t81 = (t49 + t50);
-        const delta_real t82 = (t66 * (-t81));
-        const delta_real t83 = (thd[1] * thd[1]);
-        const delta_real t84 = ((thdd[1] * t1) + (t2 * t83));
-        const delta_real t85 = (xdd[0] - (0.1875f * t84));
-        const delta_real t86 = (2.0f * t85);
-        const delta_real t87 = (xdd[1] + (0.3247595f * t84));
-        const delta_real t88 = (2.0f * t87);
-        const delta_real t89 = (thdd[1] * t2);
-        const delta_real t90 = (xdd[2] + (0.375f * (t89 - (thd[1] * t73))));
-        const delta_real t91 = (2.0f * t90);
-        const delta_real t92 = (((t74 * t74) + (t76 * t76)) + (t78 * t78));
-        const delta_real t93 = (t68 * t68);
-        const delta_real t94 = (t66 * 2.0f);
-        const delta_real t95 = (t93 * (t94 * t81));
-        const delta_real t96 = (x[1] * 2.0f);
         const delta_real t97 = (x[1] * x[1]);
-        const delta_real t98 = (0.81f - t97);
-        const delta_real t99 = (1.0f / t98);
-        const delta_real t100 = (t99 * t99);
-        const delta_real t101 = ((xd[1] * t96) * t100);
-        const delta_real t102 = (thd[0] * t10);
-        const delta_real t103 = (xd[0] + (0.375f * t102));
-        const delta_real t104 = (t103 * 2.0f);
-        const delta_real t105 = ((0.375f * t10) - t21);
-        const delta_real t106 = (xd[1] * 2.0f);
-        const delta_real t107 = (thd[0] * t11);
-        const delta_real t108 = (xd[2] + (0.375f * t107));
-        const delta_real t109 = (t108 * 2.0f);
-        const delta_real t110 = (0.375f * t11);
-        const delta_real t111 = (t110 - t26);
-        const delta_real t112 = (xd[1] * xd[1]);
-        const delta_real t113 = (2.0f * (t99 * (t112 + (x[1] * (xdd[1] + (2.0f * (t99 * (x[1] * t112))))))));
-        const delta_real t114 = (thdd[0] * t10);
-        const delta_real t115 = (xdd[0] + (0.375f * ((thd[0] * t107) + t114)));
-        const delta_real t116 = (2.0f * t115);
-        const delta_real t117 = (thdd[0] * t11);
-        const delta_real t118 = (xdd[2] + (0.375f * (t117 - (thd[0] * t102))));
-        const delta_real t119 = (2.0f * t118);
-        const delta_real t120 = ((t112 + (t103 * t103)) + (t108 * t108));
-        const delta_real t121 = (t4 * t53);
-        const delta_real t122 = (t1 * t83);
-        const delta_real t123 = (t54 * 0.1875f);
-        const delta_real t124 = (t84 * 0.1875f);
-        const delta_real t125 = (thd[0] * thd[0]);
-        const delta_real t126 = ((t10 * t125) - t117);
-        const delta_real t127 = (0.375f * t126);
-        const delta_real t128 = (t84 * 0.3247595f);
-        const delta_real t129 = (t54 * 0.3247595f);
-        const delta_real t130 = (t114 + (t11 * t125));
-        const delta_real t131 = (t130 * 0.375f);
-        const delta_real t132 = (xdd[2] * 1.1111112f);
-        const delta_real t133 = (t122 - t89);
-        const delta_real t134 = (t132 - (t133 * 0.41666666f));
-        const delta_real t135 = (t121 - t59);
-        const delta_real t136 = (t132 - (t135 * 0.41666666f));
-        const delta_real t137 = (xdd[0] * 1.1111112f);
-        const delta_real t138 = (t84 * 0.20833333f);
-        const delta_real t139 = (t137 - t138);
-        const delta_real t140 = (t54 * 0.20833333f);
-        const delta_real t141 = (t137 - t140);
-        const delta_real t142 = (t132 - (t126 * 0.41666666f));
-        const delta_real t143 = (t84 * 0.36084393f);
-        const delta_real t144 = (xdd[1] * 2.2222223f);
-        const delta_real t145 = (t143 + t144);
-        const delta_real t146 = (xdd[1] * 1.1111112f);
-        const delta_real t147 = (t54 * 0.36084393f);
-        const delta_real t148 = (t146 - t147);
-        const delta_real t149 = (t130 * 0.41666666f);
-        const delta_real t150 = (2.0f * (0.5f * (1.1111112f * t26)));
-        const delta_real t151 = (2.0f * (0.5f * (1.1111112f * t23)));
-        const delta_real t152 = (2.0f * (0.5f * (1.1111112f * t21)));
-        const delta_real t153 = (0.05625f + (x[0] * 0.1875f));
-        const delta_real t154 = (x[1] * 0.3247595f);
-        const delta_real t155 = (t19 * ((t1 * (t153 - t154)) - (0.375f * (x[2] * t2))));
-        const delta_real t156 = (((x[1] * t13) - (t12 * t8)) * t155);
-        const delta_real t157 = (((t12 * t6) - (t16 * t13)) * t155);
-        const delta_real t158 = (t22 * t157);
-        const delta_real t159 = (((t16 * t8) - (x[1] * t6)) * t155);
-        const delta_real t160 = ((9.81f * t156) + (0.5f * ((t158 + (t0 * t159)) + (t25 * t156))));
-        const delta_real t161 = ((0.5f * t157) - (0.8660254f * t159));
-        const delta_real t162 = (t30 * t161);
-        const delta_real t163 = (t63 * (t64 * t161));
-        const delta_real t164 = (t1 * 0.1875f);
-        const delta_real t165 = (t159 - t164);
-        const delta_real t166 = (t1 * 0.3247595f);
-        const delta_real t167 = (t166 + t157);
-        const delta_real t168 = (0.375f * t2);
-        const delta_real t169 = (t168 + t156);
-        const delta_real t170 = (t66 * ((0.8660254f * t165) + (0.5f * t167)));
-        const delta_real t171 = (t93 * (t94 * ((0.8660254f * (t164 - t159)) + ((-0.5f) * (t157 + t166)))));
-        const delta_real t172 = (t133 * 0.375f);
-        const delta_real t173 = (t135 * 0.375f);
-        const delta_real t174 = (t149 + (xdd[0] * 2.2222223f));
-        const delta_real t175 = (2.0f * (0.5f * (1.1111112f * t156)));
-        const delta_real t176 = (2.0f * (0.5f * (1.1111112f * t157)));
-        const delta_real t177 = (2.0f * (0.5f * (1.1111112f * t159)));
-        const delta_real t178 = (t19 * ((t4 * (t154 + t153)) - (0.375f * (x[2] * t5))));
-        const delta_real t179 = (((t12 * t3) - (x[1] * t14)) * t178);
-        const delta_real t180 = (((t16 * t14) - (t12 * t7)) * t178);
-        const delta_real t181 = (t22 * t180);
-        const delta_real t182 = (((x[1] * t7) - (t16 * t3)) * t178);
-        const delta_real t183 = ((9.81f * t179) + (0.5f * ((t181 + (t0 * t182)) + (t25 * t179))));
-        const delta_real t184 = (t4 * 0.1875f);
-        const delta_real t185 = (t182 - t184);
-        const delta_real t186 = (t4 * 0.3247595f);
-        const delta_real t187 = (t180 - t186);
-        const delta_real t188 = (0.375f * t5);
-        const delta_real t189 = (t188 + t179);
-        const delta_real t190 = (0.8660254f * (t184 - t182));
-        const delta_real t191 = (t30 * (t190 + (0.5f * t187)));
-        const delta_real t192 = (t63 * (t64 * (t190 - (0.5f * (t186 - t180)))));
-        const delta_real t193 = ((0.8660254f * t182) + (0.5f * t180));
-        const delta_real t194 = (t66 * t193);
-        const delta_real t195 = (t93 * (t94 * t193));
-        const delta_real t196 = (2.0f * (0.5f * (1.1111112f * t179)));
-        const delta_real t197 = (2.0f * (0.5f * (1.1111112f * t180)));
-        const delta_real t198 = (2.0f * (0.5f * (1.1111112f * t182)));
-        const delta_real y1_1 = t27;
-        const delta_real y1_2 = t27;
-        const delta_real y1_3 = 0.0f;
-        const delta_real y1_4 = ((-9.81f) * t11);
-        const delta_real y1_5 = thdd[0];
-        const delta_real y1_6 = thdd[0];
-        const delta_real y1_7 = thdd[0];
-        const delta_real y1_8 = (((thdd[0] * 0.140625f) - (t11 * 3.67875f)) + (0.9f * (0.9f * (0.33333334f * (0.5f * ((((((((((((((t38 * ((((-t41) * t21) - (t43 * t23)) - (t45 * t26))) + (t48 * (t32 * t52))) + (t32 * ((((-t56) * t21) - (t58 * t23)) - (t61 * t26)))) + (t62 * t65)) + (t37 * ((t38 * t52) - (t36 * t65)))) + (t72 * ((((-t75) * t21) - (t77 * t23)) - (t79 * t26)))) + (t80 * (t68 * t82))) + (t68 * ((((-t86) * t21) - (t88 * t23)) - (t91 * t26)))) - (t92 * t95)) + (t71 * ((t72 * t82) + (t70 * t95)))) + (t101 * (((t104 * t105) - (t106 * t23)) + (t109 * t111)))) + (t113 * (t99 * (x[1] * t23)))) + (t99 * (((t116 * t105) - t24) + (t119 * t111)))) + (t120 * (t100 * (t96 * t23)))))))));
-        const delta_real y1_9 = (1.1111112f * ((((((((9.81f * ((t110 - (t26 + t26)) - t26)) - ((0.375f * (((t121 + t122) - t89) - t59)) * t26)) - ((t123 + t124) * t21)) + (t127 * t111)) + ((t128 - t129) * t23)) - (t131 * t105)) - (t118 * (t11 * 0.375f))) - (t115 * (t10 * 0.375f))));
-        const delta_real y1_10 = (0.5f * (1.1111112f * ((((((((((((((((-t134) - t136) * t26) + (((-t139) - t141) * t21)) + (t142 * t111)) + (((-t145) - t148) * t23)) + ((t137 + t149) * t105)) - (t60 * t150)) - (t57 * t151)) - (t55 * t152)) - (t90 * t150)) - (t87 * t151)) - (t85 * t152)) + (t118 * (2.0f * (0.5f * (1.1111112f * t111))))) - (xdd[1] * t151)) + (t115 * (2.0f * (0.5f * (1.1111112f * t105)))))));
-        const delta_real y1_11 = 0.0f;
-        const delta_real y1_12 = thd[0];
-        const delta_real y1_13 = 0.0f;
-        const delta_real y1_14 = 0.0f;
-        const delta_real y1_15 = delta_sign(thd[0]);
-        const delta_real y1_16 = 0.0f;
-        const delta_real y1_17 = 0.0f;
-        const delta_real y2_1 = t160;
-        const delta_real y2_2 = t160;
-        const delta_real y2_3 = 0.0f;
-        const delta_real y2_4 = ((-9.81f) * t2);
-        const delta_real y2_5 = thdd[1];
-        const delta_real y2_6 = thdd[1];
-        const delta_real y2_7 = thdd[1];
-        const delta_real y2_8 = (((thdd[1] * 0.140625f) - (t2 * 3.67875f)) + (0.9f * (0.9f * (0.33333334f * (0.5f * ((((((((((((((t38 * (((t41 * t159) + (t43 * t157)) + (t45 * t156))) + (t48 * (t32 * t162))) + (t32 * (((t56 * t159) + (t58 * t157)) + (t61 * t156)))) + (t62 * t163)) + (t37 * ((t38 * t162) - (t36 * t163)))) + (t72 * (((t75 * t165) + (t77 * t167)) + (t79 * t169)))) + (t80 * (t68 * t170))) + (t68 * (((t86 * t165) + (t88 * t167)) + (t91 * t169)))) - (t92 * t171)) + (t71 * ((t72 * t170) + (t70 * t171)))) + (t101 * (((t106 * t157) + (t104 * t159)) + (t109 * t156)))) - (t113 * (t99 * (x[1] * t157)))) + (t99 * ((t158 + (t116 * t159)) + (t119 * t156)))) - (t120 * (t100 * (t96 * t157)))))))));
-        const delta_real y2_9 = (1.1111112f * ((t85 * (t1 * 0.1875f)) + (((((((((9.81f * (t156 + (t168 + (t156 + t156)))) + (t172 * t169)) - (t128 * t167)) + (t124 * t165)) + ((t173 + t127) * t156)) + (t129 * t157)) + ((t123 - t131) * t159)) - (t90 * (t2 * 0.375f))) - (t87 * (t1 * 0.3247595f)))));
-        const delta_real y2_10 = (0.5f * (1.1111112f * (((((((((((((((t134 * t169) + ((t146 + t143) * t167)) + (t139 * t165)) + ((t142 + t136) * t156)) + ((t144 - t147) * t157)) + ((t174 - t140) * t159)) + (t60 * t175)) + (t57 * t176)) + (t55 * t177)) + (t90 * (2.0f * (0.5f * (1.1111112f * t169))))) + (t87 * (2.0f * (0.5f * (1.1111112f * t167))))) + (t85 * (2.0f * (0.5f * (1.1111112f * t165))))) + (t118 * t175)) + (xdd[1] * t176)) + (t115 * t177))));
-        const delta_real y2_11 = 0.0f;
-        const delta_real y2_12 = 0.0f;
-        const delta_real y2_13 = thd[1];
-        const delta_real y2_14 = 0.0f;
-        const delta_real y2_15 = 0.0f;
-        const delta_real y2_16 = delta_sign(thd[1]);
-        const delta_real y2_17 = 0.0f;
-        const delta_real y3_1 = t183;
-        const delta_real y3_2 = t183;
-        const delta_real y3_3 = 0.0f;
-        const delta_real y3_4 = ((-9.81f) * t5);
-        const delta_real y3_5 = thdd[2];
-        const delta_real y3_6 = thdd[2];
-        const delta_real y3_7 = thdd[2];
-        const delta_real y3_8 = (((thdd[2] * 0.140625f) - (t5 * 3.67875f)) + (0.9f * (0.9f * (0.33333334f * (0.5f * ((((((((((((((t38 * (((t41 * t185) + (t43 * t187)) + (t45 * t189))) + (t48 * (t32 * t191))) + (t32 * (((t56 * t185) + (t58 * t187)) + (t61 * t189)))) + (t62 * t192)) + (t37 * ((t38 * t191) - (t36 * t192)))) + (t72 * (((t75 * t182) + (t77 * t180)) + (t79 * t179)))) + (t80 * (t68 * t194))) + (t68 * (((t86 * t182) + (t88 * t180)) + (t91 * t179)))) + (t92 * t195)) + (t71 * ((t72 * t194) - (t70 * t195)))) + (t101 * (((t106 * t180) + (t104 * t182)) + (t109 * t179)))) - (t113 * (t99 * (x[1] * t180)))) + (t99 * ((t181 + (t116 * t182)) + (t119 * t179)))) - (t120 * (t100 * (t96 * t180)))))))));
-        const delta_real y3_9 = (1.1111112f * ((t55 * (t4 * 0.1875f)) + ((t57 * (t4 * 0.3247595f)) + ((((((((9.81f * (t179 + (t188 + (t179 + t179)))) + (t173 * t189)) + (t129 * t187)) + (t123 * t185)) + ((t172 + t127) * t179)) - (t128 * t180)) + ((t124 - t131) * t182)) - (t60 * (t5 * 0.375f))))));
-        const delta_real y3_10 = (0.5f * (1.1111112f * (((((((((((((((t136 * t189) + (t148 * t187)) + (t141 * t185)) + ((t142 + t134) * t179)) + (t145 * t180)) + ((t174 - t138) * t182)) + (t60 * (2.0f * (0.5f * (1.1111112f * t189))))) + (t57 * (2.0f * (0.5f * (1.1111112f * t187))))) + (t55 * (2.0f * (0.5f * (1.1111112f * t185))))) + (t90 * t196)) + (t87 * t197)) + (t85 * t198)) + (t118 * t196)) + (xdd[1] * t197)) + (t115 * t198))));
-        const delta_real y3_11 = 0.0f;
-        const delta_real y3_12 = 0.0f;
-        const delta_real y3_13 = 0.0f;
-        const delta_real y3_14 = thd[2];
-        const delta_real y3_15 = 0.0f;
-        const delta_real y3_16 = 0.0f;
-        const delta_real y3_17 = delta_sign(thd[2]);
+        const delta_real t12 = (x[0] + ((-0.15f) - (t11 * 0.375f)));
+        const delta_real t16 = (x[2] + (t10 * 0.375f));
         const delta_real f1 = (((t97 + (t12 * t12)) + (t16 * t16)) - 0.81f);
-        const delta_real f2 = ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - 0.81f);
-        const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - 0.81f);
-        const delta_real det_phi_x = t18;
-        const delta_real passive1 = t98;
-        const delta_real passive2 = t67;
-        const delta_real passive3 = t31;
         if (!(fabsf(f1) <= k->c[0])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f2) <= k->c[0])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f3) <= k->c[0])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive1 > k->c[2])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive2 > k->c[2])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(passive3 > k->c[2])) {
-            if (delta_fp_finite3(x) && delta_fp_finite3(xd) && delta_fp_finite3(xdd) && delta_fp_finite3(th) && delta_fp_finite3(thd) && delta_fp_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            Y[0] = y1_1;
-            Y[1] = y1_2;
-            Y[2] = y1_3;
-            Y[3] = y1_4;
-            Y[4] = y1_5;
-            Y[5] = y1_6;
-            Y[6] = y1_7;
-            Y[7] = y1_8;
-            Y[8] = y1_9;
-            Y[9] = y1_10;
-            Y[10] = y1_11;
-            Y[11] = y1_12;
-            Y[12] = y1_13;
-            Y[13] = y1_14;
-            Y[14] = y1_15;
-            Y[15] = y1_16;
-            Y[16] = y1_17;
-            Y[17] = y2_1;
-            Y[18] = y2_2;
-            Y[19] = y2_3;
-            Y[20] = y2_4;
-            Y[21] = y2_5;
-            Y[22] = y2_6;
-            Y[23] = y2_7;
-            Y[24] = y2_8;
-            Y[25] = y2_9;
-            Y[26] = y2_10;
-            Y[27] = y2_11;
-            Y[28] = y2_12;
-            Y[29] = y2_13;
-            Y[30] = y2_14;
-            Y[31] = y2_15;
-            Y[32] = y2_16;
-            Y[33] = y2_17;
-            Y[34] = y3_1;
-            Y[35] = y3_2;
-            Y[36] = y3_3;
-            Y[37] = y3_4;
-            Y[38] = y3_5;
-            Y[39] = y3_6;
-            Y[40] = y3_7;
-            Y[41] = y3_8;
-            Y[42] = y3_9;
-            Y[43] = y3_10;
-            Y[44] = y3_11;
-            Y[45] = y3_12;
-            Y[46] = y3_13;
-            Y[47] = y3_14;
-            Y[48] = y3_15;
-            Y[49] = y3_16;
-            Y[50] = y3_17;
+            const delta_real t14 = (x[0] + (0.075f + (t2 * 0.1875f)));
+            const delta_real t3 = (x[1] + ((-0.12990381f) - (t2 * 0.3247595f)));
+            const delta_real t7 = (x[2] + (t1 * 0.375f));
+            const delta_real f2 = ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - 0.81f);
+            if (!(fabsf(f2) <= k->c[0])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t13 = (x[0] + (0.075f + (t5 * 0.1875f)));
+                const delta_real t8 = (x[1] + (0.12990381f + (t5 * 0.3247595f)));
+                const delta_real t6 = (x[2] + (t4 * 0.375f));
+                const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - 0.81f);
+                if (!(fabsf(f3) <= k->c[0])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t9 = ((t3 * t6) - (t7 * t8));
+                    const delta_real t15 = ((t7 * t13) - (t14 * t6));
+                    const delta_real t17 = ((t14 * t8) - (t3 * t13));
+                    const delta_real t18 = (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
+                    const delta_real det_phi_x = t18;
+                    if (!(fabsf(det_phi_x) > k->c[1])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t98 = (0.81f - t97);
+                        const delta_real passive1 = t98;
+                        if (!(passive1 > k->c[2])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t28 = (x[0] * 0.8660254f);
+                            const delta_real t29 = (x[1] * 0.5f);
+                            const delta_real t66 = ((-t28) - t29);
+                            const delta_real t67 = (0.81f - (t66 * t66));
+                            const delta_real passive2 = t67;
+                            if (!(passive2 > k->c[2])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t30 = (t28 - t29);
+                                const delta_real t31 = (0.81f - (t30 * t30));
+                                const delta_real passive3 = t31;
+                                if (!(passive3 > k->c[2])) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t0 = (xdd[0] * 2.0f);
+                                    const delta_real t19 = (1.0f / t18);
+                                    const delta_real t20 = (((t10 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t11))) * t19);
+                                    const delta_real t21 = (t9 * t20);
+                                    const delta_real t22 = (xdd[1] * 2.0f);
+                                    const delta_real t23 = (t15 * t20);
+                                    const delta_real t24 = (t22 * t23);
+                                    const delta_real t25 = (xdd[2] * 2.0f);
+                                    const delta_real t26 = (t17 * t20);
+                                    const delta_real t27 = ((0.5f * (((-(t0 * t21)) - t24) - (t25 * t26))) - (9.81f * t26));
+                                    const delta_real t32 = (1.0f / t31);
+                                    const delta_real t33 = (xd[0] * 0.8660254f);
+                                    const delta_real t34 = (xd[1] * 0.5f);
+                                    const delta_real t35 = (t33 - t34);
+                                    const delta_real t36 = (t30 * t35);
+                                    const delta_real t37 = (2.0f * (t32 * t36));
+                                    const delta_real t38 = (t32 * t37);
+                                    const delta_real t39 = (thd[2] * t4);
+                                    const delta_real t40 = (xd[0] - (t39 * 0.1875f));
+                                    const delta_real t41 = (t40 * 2.0f);
+                                    const delta_real t42 = (xd[1] - (t39 * 0.3247595f));
+                                    const delta_real t43 = (t42 * 2.0f);
+                                    const delta_real t44 = (xd[2] + (0.375f * (thd[2] * t5)));
+                                    const delta_real t45 = (t44 * 2.0f);
+                                    const delta_real t46 = (xdd[0] * 0.8660254f);
+                                    const delta_real t47 = (xdd[1] * 0.5f);
+                                    const delta_real t48 = (2.0f * ((t36 * t38) + (t32 * ((t35 * t35) + (t30 * (t46 - t47))))));
+                                    const delta_real t49 = (0.8660254f * t21);
+                                    const delta_real t50 = (0.5f * t23);
+                                    const delta_real t51 = (t49 - t50);
+                                    const delta_real t52 = (t30 * t51);
+                                    const delta_real t53 = (thd[2] * thd[2]);
+                                    const delta_real t54 = ((thdd[2] * t4) + (t5 * t53));
+                                    const delta_real t55 = (xdd[0] - (0.1875f * t54));
+                                    const delta_real t56 = (2.0f * t55);
+                                    const delta_real t57 = (xdd[1] - (t54 * 0.3247595f));
+                                    const delta_real t58 = (2.0f * t57);
+                                    const delta_real t59 = (thdd[2] * t5);
+                                    const delta_real t60 = (xdd[2] + (0.375f * (t59 - (thd[2] * t39))));
+                                    const delta_real t61 = (2.0f * t60);
+                                    const delta_real t62 = (((t40 * t40) + (t42 * t42)) + (t44 * t44));
+                                    const delta_real t63 = (t32 * t32);
+                                    const delta_real t64 = (2.0f * t30);
+                                    const delta_real t65 = (t63 * (t64 * t51));
+                                    const delta_real t68 = (1.0f / t67);
+                                    const delta_real t69 = ((-t33) - t34);
+                                    const delta_real t70 = (t66 * t69);
+                                    const delta_real t71 = (2.0f * (t68 * t70));
+                                    const delta_real t72 = (t68 * t71);
+                                    const delta_real t73 = (thd[1] * t1);
+                                    const delta_real t74 = (xd[0] - (t73 * 0.1875f));
+                                    const delta_real t75 = (t74 * 2.0f);
+                                    const delta_real t76 = (xd[1] + (t73 * 0.3247595f));
+                                    const delta_real t77 = (t76 * 2.0f);
+                                    const delta_real t78 = (xd[2] + (0.375f * (thd[1] * t2)));
+                                    const delta_real t79 = (t78 * 2.0f);
+                                    const delta_real t80 = (2.0f * ((t70 * t72) + (t68 * ((t69 * t69) - (t66 * (t46 + t47))))));
+                                    const delta_real t81 = (t49 + t50);
+                                    const delta_real t82 = (t66 * (-t81));
+                                    const delta_real t83 = (thd[1] * thd[1]);
+                                    const delta_real t84 = ((thdd[1] * t1) + (t2 * t83));
+                                    const delta_real t85 = (xdd[0] - (0.1875f * t84));
+                                    const delta_real t86 = (2.0f * t85);
+                                    const delta_real t87 = (xdd[1] + (0.3247595f * t84));
+                                    const delta_real t88 = (2.0f * t87);
+                                    const delta_real t89 = (thdd[1] * t2);
+                                    const delta_real t90 = (xdd[2] + (0.375f * (t89 - (thd[1] * t73))));
+                                    const delta_real t91 = (2.0f * t90);
+                                    const delta_real t92 = (((t74 * t74) + (t76 * t76)) + (t78 * t78));
+                                    const delta_real t93 = (t68 * t68);
+                                    const delta_real t94 = (t66 * 2.0f);
+                                    const delta_real t95 = (t93 * (t94 * t81));
+                                    const delta_real t96 = (x[1] * 2.0f);
+                                    const delta_real t99 = (1.0f / t98);
+                                    const delta_real t100 = (t99 * t99);
+                                    const delta_real t101 = ((xd[1] * t96) * t100);
+                                    const delta_real t102 = (thd[0] * t10);
+                                    const delta_real t103 = (xd[0] + (0.375f * t102));
+                                    const delta_real t104 = (t103 * 2.0f);
+                                    const delta_real t105 = ((0.375f * t10) - t21);
+                                    const delta_real t106 = (xd[1] * 2.0f);
+                                    const delta_real t107 = (thd[0] * t11);
+                                    const delta_real t108 = (xd[2] + (0.375f * t107));
+                                    const delta_real t109 = (t108 * 2.0f);
+                                    const delta_real t110 = (0.375f * t11);
+                                    const delta_real t111 = (t110 - t26);
+                                    const delta_real t112 = (xd[1] * xd[1]);
+                                    const delta_real t113 = (2.0f * (t99 * (t112 + (x[1] * (xdd[1] + (2.0f * (t99 * (x[1] * t112))))))));
+                                    const delta_real t114 = (thdd[0] * t10);
+                                    const delta_real t115 = (xdd[0] + (0.375f * ((thd[0] * t107) + t114)));
+                                    const delta_real t116 = (2.0f * t115);
+                                    const delta_real t117 = (thdd[0] * t11);
+                                    const delta_real t118 = (xdd[2] + (0.375f * (t117 - (thd[0] * t102))));
+                                    const delta_real t119 = (2.0f * t118);
+                                    const delta_real t120 = ((t112 + (t103 * t103)) + (t108 * t108));
+                                    const delta_real t121 = (t4 * t53);
+                                    const delta_real t122 = (t1 * t83);
+                                    const delta_real t123 = (t54 * 0.1875f);
+                                    const delta_real t124 = (t84 * 0.1875f);
+                                    const delta_real t125 = (thd[0] * thd[0]);
+                                    const delta_real t126 = ((t10 * t125) - t117);
+                                    const delta_real t127 = (0.375f * t126);
+                                    const delta_real t128 = (t84 * 0.3247595f);
+                                    const delta_real t129 = (t54 * 0.3247595f);
+                                    const delta_real t130 = (t114 + (t11 * t125));
+                                    const delta_real t131 = (t130 * 0.375f);
+                                    const delta_real t132 = (xdd[2] * 1.1111112f);
+                                    const delta_real t133 = (t122 - t89);
+                                    const delta_real t134 = (t132 - (t133 * 0.41666666f));
+                                    const delta_real t135 = (t121 - t59);
+                                    const delta_real t136 = (t132 - (t135 * 0.41666666f));
+                                    const delta_real t137 = (xdd[0] * 1.1111112f);
+                                    const delta_real t138 = (t84 * 0.20833333f);
+                                    const delta_real t139 = (t137 - t138);
+                                    const delta_real t140 = (t54 * 0.20833333f);
+                                    const delta_real t141 = (t137 - t140);
+                                    const delta_real t142 = (t132 - (t126 * 0.41666666f));
+                                    const delta_real t143 = (t84 * 0.36084393f);
+                                    const delta_real t144 = (xdd[1] * 2.2222223f);
+                                    const delta_real t145 = (t143 + t144);
+                                    const delta_real t146 = (xdd[1] * 1.1111112f);
+                                    const delta_real t147 = (t54 * 0.36084393f);
+                                    const delta_real t148 = (t146 - t147);
+                                    const delta_real t149 = (t130 * 0.41666666f);
+                                    const delta_real t150 = (2.0f * (0.5f * (1.1111112f * t26)));
+                                    const delta_real t151 = (2.0f * (0.5f * (1.1111112f * t23)));
+                                    const delta_real t152 = (2.0f * (0.5f * (1.1111112f * t21)));
+                                    const delta_real t153 = (0.05625f + (x[0] * 0.1875f));
+                                    const delta_real t154 = (x[1] * 0.3247595f);
+                                    const delta_real t155 = (t19 * ((t1 * (t153 - t154)) - (0.375f * (x[2] * t2))));
+                                    const delta_real t156 = (((x[1] * t13) - (t12 * t8)) * t155);
+                                    const delta_real t157 = (((t12 * t6) - (t16 * t13)) * t155);
+                                    const delta_real t158 = (t22 * t157);
+                                    const delta_real t159 = (((t16 * t8) - (x[1] * t6)) * t155);
+                                    const delta_real t160 = ((9.81f * t156) + (0.5f * ((t158 + (t0 * t159)) + (t25 * t156))));
+                                    const delta_real t161 = ((0.5f * t157) - (0.8660254f * t159));
+                                    const delta_real t162 = (t30 * t161);
+                                    const delta_real t163 = (t63 * (t64 * t161));
+                                    const delta_real t164 = (t1 * 0.1875f);
+                                    const delta_real t165 = (t159 - t164);
+                                    const delta_real t166 = (t1 * 0.3247595f);
+                                    const delta_real t167 = (t166 + t157);
+                                    const delta_real t168 = (0.375f * t2);
+                                    const delta_real t169 = (t168 + t156);
+                                    const delta_real t170 = (t66 * ((0.8660254f * t165) + (0.5f * t167)));
+                                    const delta_real t171 = (t93 * (t94 * ((0.8660254f * (t164 - t159)) + ((-0.5f) * (t157 + t166)))));
+                                    const delta_real t172 = (t133 * 0.375f);
+                                    const delta_real t173 = (t135 * 0.375f);
+                                    const delta_real t174 = (t149 + (xdd[0] * 2.2222223f));
+                                    const delta_real t175 = (2.0f * (0.5f * (1.1111112f * t156)));
+                                    const delta_real t176 = (2.0f * (0.5f * (1.1111112f * t157)));
+                                    const delta_real t177 = (2.0f * (0.5f * (1.1111112f * t159)));
+                                    const delta_real t178 = (t19 * ((t4 * (t154 + t153)) - (0.375f * (x[2] * t5))));
+                                    const delta_real t179 = (((t12 * t3) - (x[1] * t14)) * t178);
+                                    const delta_real t180 = (((t16 * t14) - (t12 * t7)) * t178);
+                                    const delta_real t181 = (t22 * t180);
+                                    const delta_real t182 = (((x[1] * t7) - (t16 * t3)) * t178);
+                                    const delta_real t183 = ((9.81f * t179) + (0.5f * ((t181 + (t0 * t182)) + (t25 * t179))));
+                                    const delta_real t184 = (t4 * 0.1875f);
+                                    const delta_real t185 = (t182 - t184);
+                                    const delta_real t186 = (t4 * 0.3247595f);
+                                    const delta_real t187 = (t180 - t186);
+                                    const delta_real t188 = (0.375f * t5);
+                                    const delta_real t189 = (t188 + t179);
+                                    const delta_real t190 = (0.8660254f * (t184 - t182));
+                                    const delta_real t191 = (t30 * (t190 + (0.5f * t187)));
+                                    const delta_real t192 = (t63 * (t64 * (t190 - (0.5f * (t186 - t180)))));
+                                    const delta_real t193 = ((0.8660254f * t182) + (0.5f * t180));
+                                    const delta_real t194 = (t66 * t193);
+                                    const delta_real t195 = (t93 * (t94 * t193));
+                                    const delta_real t196 = (2.0f * (0.5f * (1.1111112f * t179)));
+                                    const delta_real t197 = (2.0f * (0.5f * (1.1111112f * t180)));
+                                    const delta_real t198 = (2.0f * (0.5f * (1.1111112f * t182)));
+                                    const delta_real y1_1 = t27;
+                                    const delta_real y1_2 = t27;
+                                    const delta_real y1_3 = 0.0f;
+                                    const delta_real y1_4 = ((-9.81f) * t11);
+                                    const delta_real y1_5 = thdd[0];
+                                    const delta_real y1_6 = thdd[0];
+                                    const delta_real y1_7 = thdd[0];
+                                    const delta_real y1_8 = (((thdd[0] * 0.140625f) - (t11 * 3.67875f)) + (0.9f * (0.9f * (0.33333334f * (0.5f * ((((((((((((((t38 * ((((-t41) * t21) - (t43 * t23)) - (t45 * t26))) + (t48 * (t32 * t52))) + (t32 * ((((-t56) * t21) - (t58 * t23)) - (t61 * t26)))) + (t62 * t65)) + (t37 * ((t38 * t52) - (t36 * t65)))) + (t72 * ((((-t75) * t21) - (t77 * t23)) - (t79 * t26)))) + (t80 * (t68 * t82))) + (t68 * ((((-t86) * t21) - (t88 * t23)) - (t91 * t26)))) - (t92 * t95)) + (t71 * ((t72 * t82) + (t70 * t95)))) + (t101 * (((t104 * t105) - (t106 * t23)) + (t109 * t111)))) + (t113 * (t99 * (x[1] * t23)))) + (t99 * (((t116 * t105) - t24) + (t119 * t111)))) + (t120 * (t100 * (t96 * t23)))))))));
+                                    const delta_real y1_9 = (1.1111112f * ((((((((9.81f * ((t110 - (t26 + t26)) - t26)) - ((0.375f * (((t121 + t122) - t89) - t59)) * t26)) - ((t123 + t124) * t21)) + (t127 * t111)) + ((t128 - t129) * t23)) - (t131 * t105)) - (t118 * (t11 * 0.375f))) - (t115 * (t10 * 0.375f))));
+                                    const delta_real y1_10 = (0.5f * (1.1111112f * ((((((((((((((((-t134) - t136) * t26) + (((-t139) - t141) * t21)) + (t142 * t111)) + (((-t145) - t148) * t23)) + ((t137 + t149) * t105)) - (t60 * t150)) - (t57 * t151)) - (t55 * t152)) - (t90 * t150)) - (t87 * t151)) - (t85 * t152)) + (t118 * (2.0f * (0.5f * (1.1111112f * t111))))) - (xdd[1] * t151)) + (t115 * (2.0f * (0.5f * (1.1111112f * t105)))))));
+                                    const delta_real y1_11 = 0.0f;
+                                    const delta_real y1_12 = thd[0];
+                                    const delta_real y1_13 = 0.0f;
+                                    const delta_real y1_14 = 0.0f;
+                                    const delta_real y1_15 = delta_sign(thd[0]);
+                                    const delta_real y1_16 = 0.0f;
+                                    const delta_real y1_17 = 0.0f;
+                                    const delta_real y2_1 = t160;
+                                    const delta_real y2_2 = t160;
+                                    const delta_real y2_3 = 0.0f;
+                                    const delta_real y2_4 = ((-9.81f) * t2);
+                                    const delta_real y2_5 = thdd[1];
+                                    const delta_real y2_6 = thdd[1];
+                                    const delta_real y2_7 = thdd[1];
+                                    const delta_real y2_8 = (((thdd[1] * 0.140625f) - (t2 * 3.67875f)) + (0.9f * (0.9f * (0.33333334f * (0.5f * ((((((((((((((t38 * (((t41 * t159) + (t43 * t157)) + (t45 * t156))) + (t48 * (t32 * t162))) + (t32 * (((t56 * t159) + (t58 * t157)) + (t61 * t156)))) + (t62 * t163)) + (t37 * ((t38 * t162) - (t36 * t163)))) + (t72 * (((t75 * t165) + (t77 * t167)) + (t79 * t169)))) + (t80 * (t68 * t170))) + (t68 * (((t86 * t165) + (t88 * t167)) + (t91 * t169)))) - (t92 * t171)) + (t71 * ((t72 * t170) + (t70 * t171)))) + (t101 * (((t106 * t157) + (t104 * t159)) + (t109 * t156)))) - (t113 * (t99 * (x[1] * t157)))) + (t99 * ((t158 + (t116 * t159)) + (t119 * t156)))) - (t120 * (t100 * (t96 * t157)))))))));
+                                    const delta_real y2_9 = (1.1111112f * ((t85 * (t1 * 0.1875f)) + (((((((((9.81f * (t156 + (t168 + (t156 + t156)))) + (t172 * t169)) - (t128 * t167)) + (t124 * t165)) + ((t173 + t127) * t156)) + (t129 * t157)) + ((t123 - t131) * t159)) - (t90 * (t2 * 0.375f))) - (t87 * (t1 * 0.3247595f)))));
+                                    const delta_real y2_10 = (0.5f * (1.1111112f * (((((((((((((((t134 * t169) + ((t146 + t143) * t167)) + (t139 * t165)) + ((t142 + t136) * t156)) + ((t144 - t147) * t157)) + ((t174 - t140) * t159)) + (t60 * t175)) + (t57 * t176)) + (t55 * t177)) + (t90 * (2.0f * (0.5f * (1.1111112f * t169))))) + (t87 * (2.0f * (0.5f * (1.1111112f * t167))))) + (t85 * (2.0f * (0.5f * (1.1111112f * t165))))) + (t118 * t175)) + (xdd[1] * t176)) + (t115 * t177))));
+                                    const delta_real y2_11 = 0.0f;
+                                    const delta_real y2_12 = 0.0f;
+                                    const delta_real y2_13 = thd[1];
+                                    const delta_real y2_14 = 0.0f;
+                                    const delta_real y2_15 = 0.0f;
+                                    const delta_real y2_16 = delta_sign(thd[1]);
+                                    const delta_real y2_17 = 0.0f;
+                                    const delta_real y3_1 = t183;
+                                    const delta_real y3_2 = t183;
+                                    const delta_real y3_3 = 0.0f;
+                                    const delta_real y3_4 = ((-9.81f) * t5);
+                                    const delta_real y3_5 = thdd[2];
+                                    const delta_real y3_6 = thdd[2];
+                                    const delta_real y3_7 = thdd[2];
+                                    const delta_real y3_8 = (((thdd[2] * 0.140625f) - (t5 * 3.67875f)) + (0.9f * (0.9f * (0.33333334f * (0.5f * ((((((((((((((t38 * (((t41 * t185) + (t43 * t187)) + (t45 * t189))) + (t48 * (t32 * t191))) + (t32 * (((t56 * t185) + (t58 * t187)) + (t61 * t189)))) + (t62 * t192)) + (t37 * ((t38 * t191) - (t36 * t192)))) + (t72 * (((t75 * t182) + (t77 * t180)) + (t79 * t179)))) + (t80 * (t68 * t194))) + (t68 * (((t86 * t182) + (t88 * t180)) + (t91 * t179)))) + (t92 * t195)) + (t71 * ((t72 * t194) - (t70 * t195)))) + (t101 * (((t106 * t180) + (t104 * t182)) + (t109 * t179)))) - (t113 * (t99 * (x[1] * t180)))) + (t99 * ((t181 + (t116 * t182)) + (t119 * t179)))) - (t120 * (t100 * (t96 * t180)))))))));
+                                    const delta_real y3_9 = (1.1111112f * ((t55 * (t4 * 0.1875f)) + ((t57 * (t4 * 0.3247595f)) + ((((((((9.81f * (t179 + (t188 + (t179 + t179)))) + (t173 * t189)) + (t129 * t187)) + (t123 * t185)) + ((t172 + t127) * t179)) - (t128 * t180)) + ((t124 - t131) * t182)) - (t60 * (t5 * 0.375f))))));
+                                    const delta_real y3_10 = (0.5f * (1.1111112f * (((((((((((((((t136 * t189) + (t148 * t187)) + (t141 * t185)) + ((t142 + t134) * t179)) + (t145 * t180)) + ((t174 - t138) * t182)) + (t60 * (2.0f * (0.5f * (1.1111112f * t189))))) + (t57 * (2.0f * (0.5f * (1.1111112f * t187))))) + (t55 * (2.0f * (0.5f * (1.1111112f * t185))))) + (t90 * t196)) + (t87 * t197)) + (t85 * t198)) + (t118 * t196)) + (xdd[1] * t197)) + (t115 * t198))));
+                                    const delta_real y3_11 = 0.0f;
+                                    const delta_real y3_12 = 0.0f;
+                                    const delta_real y3_13 = 0.0f;
+                                    const delta_real y3_14 = thd[2];
+                                    const delta_real y3_15 = 0.0f;
+                                    const delta_real y3_16 = 0.0f;
+                                    const delta_real y3_17 = delta_sign(thd[2]);
+                                    if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
+                                        status = DELTA_EINVAL;
+                                    } else {
+                                        Y[0] = y1_1;
+                                        Y[1] = y1_2;
+                                        Y[2] = y1_3;
+                                        Y[3] = y1_4;
+                                        Y[4] = y1_5;
+                                        Y[5] = y1_6;
+                                        Y[6] = y1_7;
+                                        Y[7] = y1_8;
+                                        Y[8] = y1_9;
+                                        Y[9] = y1_10;
+                                        Y[10] = y1_11;
+                                        Y[11] = y1_12;
+                                        Y[12] = y1_13;
+                                        Y[13] = y1_14;
+                                        Y[14] = y1_15;
+                                        Y[15] = y1_16;
+                                        Y[16] = y1_17;
+                                        Y[17] = y2_1;
+                                        Y[18] = y2_2;
+                                        Y[19] = y2_3;
+                                        Y[20] = y2_4;
+                                        Y[21] = y2_5;
+                                        Y[22] = y2_6;
+                                        Y[23] = y2_7;
+                                        Y[24] = y2_8;
+                                        Y[25] = y2_9;
+                                        Y[26] = y2_10;
+                                        Y[27] = y2_11;
+                                        Y[28] = y2_12;
+                                        Y[29] = y2_13;
+                                        Y[30] = y2_14;
+                                        Y[31] = y2_15;
+                                        Y[32] = y2_16;
+                                        Y[33] = y2_17;
+                                        Y[34] = y3_1;
+                                        Y[35] = y3_2;
+                                        Y[36] = y3_3;
+                                        Y[37] = y3_4;
+                                        Y[38] = y3_5;
+                                        Y[39] = y3_6;
+                                        Y[40] = y3_7;
+                                        Y[41] = y3_8;
+                                        Y[42] = y3_9;
+                                        Y[43] = y3_10;
+                                        Y[44] = y3_11;
+                                        Y[45] = y3_12;
+                                        Y[46] = y3_13;
+                                        Y[47] = y3_14;
+                                        Y[48] = y3_15;
+                                        Y[49] = y3_16;
+                                        Y[50] = y3_17;
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -3183,371 +3212,373 @@ int delta_fp_regressor_mixed(const delta_fp_coeffs *k,
 int delta_fp_selftest(void)
 {
     int bad = 0;
-    const delta_params p = {
-        0.25f /* r_f */,
-        0.1f /* r_e */,
-        0.375f /* l1 */,
-        0.9f /* l2 */,
-        0.122f /* a1 */,
-        0.45f /* a2 */,
-        0.94f /* m0 */,
-        1.4f /* m1 */,
-        0.39f /* m2 */,
-        0.035f /* I1 */,
-        0.026325f /* I2 */,
-        0.0f /* I3 */,
-        1.0f /* kr */,
-        0.0f /* m_p */,
-        9.81f /* g */,
-        0.0f /* fv1 */,
-        0.0f /* fv2 */,
-        0.0f /* fv3 */,
-        0.0f /* fc1 */,
-        0.0f /* fc2 */,
-        0.0f /* fc3 */
-    };
-    delta_fp_coeffs k;
-    if (delta_fp_prepare(&p, &k) != DELTA_OK) {
-        bad = 207;
-    } else {
-        { /* tau_mixed: a consistent state. */
-            const delta_real x[3] = { (-0.21398298f), (-0.13825177f), (-0.6487552f) };
-            const delta_real xd[3] = { (-2.180149f), 1.2698861f, (-2.9168928f) };
-            const delta_real xdd[3] = { (-4.809345f), (-14.836474f), (-13.653154f) };
-            const delta_real th[3] = { 0.33672827f, (-0.07310855f), (-0.6042901f) };
-            const delta_real thd[3] = { 10.631116f, 4.6844883f, 12.97292f };
-            const delta_real thdd[3] = { (-20.480665f), 84.602f, (-91.685295f) };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            if (delta_fp_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-1.0419438f), 0.0015259407f);
-                bad += delta_selftest_far(tau[1], 12.121047f, 0.0015259407f);
-                bad += delta_selftest_far(tau[2], (-15.259407f), 0.0015259407f);
+    { /* the robot generated for. */
+        const delta_params p = {
+            0.25f /* r_f */,
+            0.1f /* r_e */,
+            0.375f /* l1 */,
+            0.9f /* l2 */,
+            0.122f /* a1 */,
+            0.45f /* a2 */,
+            0.94f /* m0 */,
+            1.4f /* m1 */,
+            0.39f /* m2 */,
+            0.035f /* I1 */,
+            0.026325f /* I2 */,
+            0.0f /* I3 */,
+            1.0f /* kr */,
+            0.0f /* m_p */,
+            9.81f /* g */,
+            0.0f /* fv1 */,
+            0.0f /* fv2 */,
+            0.0f /* fv3 */,
+            0.0f /* fc1 */,
+            0.0f /* fc2 */,
+            0.0f /* fc3 */
+        };
+        delta_fp_coeffs k;
+        if (delta_fp_prepare(&p, &k) != DELTA_OK) {
+            bad += 207;
+        } else {
+            { /* tau_mixed: a consistent state. */
+                const delta_real x[3] = { (-0.21398298f), (-0.13825177f), (-0.6487552f) };
+                const delta_real xd[3] = { (-2.180149f), 1.2698861f, (-2.9168928f) };
+                const delta_real xdd[3] = { (-4.809345f), (-14.836474f), (-13.653154f) };
+                const delta_real th[3] = { 0.33672827f, (-0.07310855f), (-0.6042901f) };
+                const delta_real thd[3] = { 10.631116f, 4.6844883f, 12.97292f };
+                const delta_real thdd[3] = { (-20.480665f), 84.602f, (-91.685295f) };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                if (delta_fp_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-1.0419438f), 0.0015259407f);
+                    bad += delta_selftest_far(tau[1], 12.121047f, 0.0015259407f);
+                    bad += delta_selftest_far(tau[2], (-15.259407f), 0.0015259407f);
+                }
             }
-        }
-        { /* tau_mixed_ext: a consistent state. */
-            const delta_real x[3] = { 0.23555459f, (-0.18897383f), (-0.974755f) };
-            const delta_real xd[3] = { (-0.8032641f), (-1.23228f), 1.945658f };
-            const delta_real xdd[3] = { 1.5915606f, 53.65032f, 30.621943f };
-            const delta_real th[3] = { 0.3694146f, 1.0589633f, 0.6507014f };
-            const delta_real thd[3] = { (-3.607908f), (-3.1075995f), (-6.580456f) };
-            const delta_real thdd[3] = { (-98.17979f), (-116.98559f), (-29.592651f) };
-            const delta_real h_ext[3] = { (-6.5383554f), 3.1654603f, (-14.580027f) };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            if (delta_fp_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-34.613796f), 0.004696071f);
-                bad += delta_selftest_far(tau[1], (-46.960712f), 0.004696071f);
-                bad += delta_selftest_far(tau[2], 19.710716f, 0.004696071f);
+            { /* tau_mixed_ext: a consistent state. */
+                const delta_real x[3] = { 0.23555459f, (-0.18897383f), (-0.974755f) };
+                const delta_real xd[3] = { (-0.8032641f), (-1.23228f), 1.945658f };
+                const delta_real xdd[3] = { 1.5915606f, 53.65032f, 30.621943f };
+                const delta_real th[3] = { 0.3694146f, 1.0589633f, 0.6507014f };
+                const delta_real thd[3] = { (-3.607908f), (-3.1075995f), (-6.580456f) };
+                const delta_real thdd[3] = { (-98.17979f), (-116.98559f), (-29.592651f) };
+                const delta_real h_ext[3] = { (-6.5383554f), 3.1654603f, (-14.580027f) };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                if (delta_fp_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-34.613796f), 0.004696071f);
+                    bad += delta_selftest_far(tau[1], (-46.960712f), 0.004696071f);
+                    bad += delta_selftest_far(tau[2], 19.710716f, 0.004696071f);
+                }
             }
-        }
-        { /* tau_joint: a consistent state. */
-            const delta_real th[3] = { (-0.41974998f), (-0.5694354f), 0.32195488f };
-            const delta_real thd[3] = { 1.2371925f, 9.449768f, (-2.6137857f) };
-            const delta_real thdd[3] = { 115.33392f, (-259.12894f), 46.808758f };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_fp_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 32.891075f, 0.006541537f);
-                bad += delta_selftest_far(tau[1], (-65.415375f), 0.006541537f);
-                bad += delta_selftest_far(tau[2], 12.746403f, 0.006541537f);
-                bad += delta_selftest_far(cart.x[0], 0.089565694f, 0.0001f);
-                bad += delta_selftest_far(cart.x[1], 0.2269189f, 0.0001f);
-                bad += delta_selftest_far(cart.x[2], (-0.619312f), 0.0001f);
-                bad += delta_selftest_far(cart.xd[0], 0.71911746f, 0.00024992708f);
-                bad += delta_selftest_far(cart.xd[1], (-2.4992707f), 0.00024992708f);
-                bad += delta_selftest_far(cart.xd[2], (-1.4347324f), 0.00024992708f);
-                bad += delta_selftest_far(cart.xdd[0], (-59.14932f), 0.0059149317f);
-                bad += delta_selftest_far(cart.xdd[1], 53.58091f, 0.0059149317f);
-                bad += delta_selftest_far(cart.xdd[2], 25.580246f, 0.0059149317f);
+            { /* tau_joint: a consistent state. */
+                const delta_real th[3] = { (-0.41974998f), (-0.5694354f), 0.32195488f };
+                const delta_real thd[3] = { 1.2371925f, 9.449768f, (-2.6137857f) };
+                const delta_real thdd[3] = { 115.33392f, (-259.12894f), 46.808758f };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_fp_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 32.891075f, 0.006541537f);
+                    bad += delta_selftest_far(tau[1], (-65.415375f), 0.006541537f);
+                    bad += delta_selftest_far(tau[2], 12.746403f, 0.006541537f);
+                    bad += delta_selftest_far(cart.x[0], 0.089565694f, 0.0001f);
+                    bad += delta_selftest_far(cart.x[1], 0.2269189f, 0.0001f);
+                    bad += delta_selftest_far(cart.x[2], (-0.619312f), 0.0001f);
+                    bad += delta_selftest_far(cart.xd[0], 0.71911746f, 0.00024992708f);
+                    bad += delta_selftest_far(cart.xd[1], (-2.4992707f), 0.00024992708f);
+                    bad += delta_selftest_far(cart.xd[2], (-1.4347324f), 0.00024992708f);
+                    bad += delta_selftest_far(cart.xdd[0], (-59.14932f), 0.0059149317f);
+                    bad += delta_selftest_far(cart.xdd[1], 53.58091f, 0.0059149317f);
+                    bad += delta_selftest_far(cart.xdd[2], 25.580246f, 0.0059149317f);
+                }
             }
-        }
-        { /* tau_joint_ext: a consistent state. */
-            const delta_real th[3] = { 0.28747126f, 0.9235238f, 0.6587347f };
-            const delta_real thd[3] = { (-5.7642694f), (-9.253654f), (-9.096505f) };
-            const delta_real thdd[3] = { 174.64182f, 201.23607f, 132.3564f };
-            const delta_real h_ext[3] = { 10.157455f, (-19.423538f), (-0.022501236f) };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_fp_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 32.642216f, 0.003573481f);
-                bad += delta_selftest_far(tau[1], 35.73481f, 0.003573481f);
-                bad += delta_selftest_far(tau[2], 1.24271f, 0.003573481f);
-                bad += delta_selftest_far(cart.x[0], 0.2368293f, 0.0001f);
-                bad += delta_selftest_far(cart.x[1], (-0.11988382f), 0.0001f);
-                bad += delta_selftest_far(cart.x[2], (-0.9555685f), 0.0001f);
-                bad += delta_selftest_far(cart.xd[0], (-2.1235385f), 0.0002875834f);
-                bad += delta_selftest_far(cart.xd[1], 0.5384763f, 0.0002875834f);
-                bad += delta_selftest_far(cart.xd[2], 2.875834f, 0.0002875834f);
-                bad += delta_selftest_far(cart.xdd[0], 6.1783414f, 0.005582427f);
-                bad += delta_selftest_far(cart.xdd[1], (-37.652252f), 0.005582427f);
-                bad += delta_selftest_far(cart.xdd[2], (-55.82427f), 0.005582427f);
+            { /* tau_joint_ext: a consistent state. */
+                const delta_real th[3] = { 0.28747126f, 0.9235238f, 0.6587347f };
+                const delta_real thd[3] = { (-5.7642694f), (-9.253654f), (-9.096505f) };
+                const delta_real thdd[3] = { 174.64182f, 201.23607f, 132.3564f };
+                const delta_real h_ext[3] = { 10.157455f, (-19.423538f), (-0.022501236f) };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_fp_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 32.642216f, 0.003573481f);
+                    bad += delta_selftest_far(tau[1], 35.73481f, 0.003573481f);
+                    bad += delta_selftest_far(tau[2], 1.24271f, 0.003573481f);
+                    bad += delta_selftest_far(cart.x[0], 0.2368293f, 0.0001f);
+                    bad += delta_selftest_far(cart.x[1], (-0.11988382f), 0.0001f);
+                    bad += delta_selftest_far(cart.x[2], (-0.9555685f), 0.0001f);
+                    bad += delta_selftest_far(cart.xd[0], (-2.1235385f), 0.0002875834f);
+                    bad += delta_selftest_far(cart.xd[1], 0.5384763f, 0.0002875834f);
+                    bad += delta_selftest_far(cart.xd[2], 2.875834f, 0.0002875834f);
+                    bad += delta_selftest_far(cart.xdd[0], 6.1783414f, 0.005582427f);
+                    bad += delta_selftest_far(cart.xdd[1], (-37.652252f), 0.005582427f);
+                    bad += delta_selftest_far(cart.xdd[2], (-55.82427f), 0.005582427f);
+                }
             }
-        }
-        { /* tau_cartesian: a consistent state. */
-            const delta_real x[3] = { (-0.06246038f), 0.21425861f, (-0.7850452f) };
-            const delta_real xd[3] = { 0.3461968f, 2.8377173f, 1.2297f };
-            const delta_real xdd[3] = { (-15.515609f), (-3.8099415f), 58.786404f };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            delta_joint_state joint = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_fp_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-8.497377f), 0.004330503f);
-                bad += delta_selftest_far(tau[1], (-43.305027f), 0.004330503f);
-                bad += delta_selftest_far(tau[2], (-23.672955f), 0.004330503f);
-                bad += delta_selftest_far(joint.th[0], 0.32658824f, 0.0001f);
-                bad += delta_selftest_far(joint.th[1], (-0.16246098f), 0.0001f);
-                bad += delta_selftest_far(joint.th[2], 0.47376883f, 0.0001f);
-                bad += delta_selftest_far(joint.thd[0], (-1.3336141f), 0.0005573025f);
-                bad += delta_selftest_far(joint.thd[1], (-5.5730247f), 0.0005573025f);
-                bad += delta_selftest_far(joint.thd[2], 3.515006f, 0.0005573025f);
-                bad += delta_selftest_far(joint.thdd[0], (-74.39228f), 0.015764168f);
-                bad += delta_selftest_far(joint.thdd[1], (-157.64166f), 0.015764168f);
-                bad += delta_selftest_far(joint.thdd[2], (-100.23652f), 0.015764168f);
+            { /* tau_cartesian: a consistent state. */
+                const delta_real x[3] = { (-0.06246038f), 0.21425861f, (-0.7850452f) };
+                const delta_real xd[3] = { 0.3461968f, 2.8377173f, 1.2297f };
+                const delta_real xdd[3] = { (-15.515609f), (-3.8099415f), 58.786404f };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                delta_joint_state joint = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_fp_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-8.497377f), 0.004330503f);
+                    bad += delta_selftest_far(tau[1], (-43.305027f), 0.004330503f);
+                    bad += delta_selftest_far(tau[2], (-23.672955f), 0.004330503f);
+                    bad += delta_selftest_far(joint.th[0], 0.32658824f, 0.0001f);
+                    bad += delta_selftest_far(joint.th[1], (-0.16246098f), 0.0001f);
+                    bad += delta_selftest_far(joint.th[2], 0.47376883f, 0.0001f);
+                    bad += delta_selftest_far(joint.thd[0], (-1.3336141f), 0.0005573025f);
+                    bad += delta_selftest_far(joint.thd[1], (-5.5730247f), 0.0005573025f);
+                    bad += delta_selftest_far(joint.thd[2], 3.515006f, 0.0005573025f);
+                    bad += delta_selftest_far(joint.thdd[0], (-74.39228f), 0.015764168f);
+                    bad += delta_selftest_far(joint.thdd[1], (-157.64166f), 0.015764168f);
+                    bad += delta_selftest_far(joint.thdd[2], (-100.23652f), 0.015764168f);
+                }
             }
-        }
-        { /* tau_cartesian: a pose far below the base. */
-            const delta_real x[3] = { 0.0f, 0.0f, (-15.25f) };
-            const delta_real xd[3] = { 0.0f, 0.0f, 0.0f };
-            const delta_real xdd[3] = { 0.0f, 0.0f, 0.0f };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            if (delta_fp_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 0.0f, 0.0001f);
-                bad += delta_selftest_far(tau[1], 0.0f, 0.0001f);
-                bad += delta_selftest_far(tau[2], 0.0f, 0.0001f);
+            { /* tau_cartesian: a pose far below the base. */
+                const delta_real x[3] = { 0.0f, 0.0f, (-15.25f) };
+                const delta_real xd[3] = { 0.0f, 0.0f, 0.0f };
+                const delta_real xdd[3] = { 0.0f, 0.0f, 0.0f };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                if (delta_fp_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.0f, 0.0001f);
+                    bad += delta_selftest_far(tau[1], 0.0f, 0.0001f);
+                    bad += delta_selftest_far(tau[2], 0.0f, 0.0001f);
+                }
             }
-        }
-        { /* tau_cartesian_ext: a consistent state. */
-            const delta_real x[3] = { 0.26197553f, (-0.14418808f), (-0.7688808f) };
-            const delta_real xd[3] = { 0.12432222f, (-0.46702075f), (-0.15800308f) };
-            const delta_real xdd[3] = { 9.499121f, (-12.106905f), (-17.314455f) };
-            const delta_real h_ext[3] = { 8.5195875f, (-12.455796f), (-9.319459f) };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            delta_joint_state joint = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_fp_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 0.52507246f, 0.00076169544f);
-                bad += delta_selftest_far(tau[1], 7.6169543f, 0.00076169544f);
-                bad += delta_selftest_far(tau[2], 0.83182853f, 0.00076169544f);
-                bad += delta_selftest_far(joint.th[0], (-0.22168942f), 0.0001f);
-                bad += delta_selftest_far(joint.th[1], 0.6559371f, 0.0001f);
-                bad += delta_selftest_far(joint.th[2], 0.2607893f, 0.0001f);
-                bad += delta_selftest_far(joint.thd[0], 0.58619434f, 0.00012259287f);
-                bad += delta_selftest_far(joint.thd[1], 1.2259288f, 0.00012259287f);
-                bad += delta_selftest_far(joint.thd[2], 0.10472026f, 0.00012259287f);
-                bad += delta_selftest_far(joint.thdd[0], 49.037678f, 0.0063376636f);
-                bad += delta_selftest_far(joint.thdd[1], 63.376637f, 0.0063376636f);
-                bad += delta_selftest_far(joint.thdd[2], 44.907124f, 0.0063376636f);
+            { /* tau_cartesian_ext: a consistent state. */
+                const delta_real x[3] = { 0.26197553f, (-0.14418808f), (-0.7688808f) };
+                const delta_real xd[3] = { 0.12432222f, (-0.46702075f), (-0.15800308f) };
+                const delta_real xdd[3] = { 9.499121f, (-12.106905f), (-17.314455f) };
+                const delta_real h_ext[3] = { 8.5195875f, (-12.455796f), (-9.319459f) };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                delta_joint_state joint = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_fp_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.52507246f, 0.00076169544f);
+                    bad += delta_selftest_far(tau[1], 7.6169543f, 0.00076169544f);
+                    bad += delta_selftest_far(tau[2], 0.83182853f, 0.00076169544f);
+                    bad += delta_selftest_far(joint.th[0], (-0.22168942f), 0.0001f);
+                    bad += delta_selftest_far(joint.th[1], 0.6559371f, 0.0001f);
+                    bad += delta_selftest_far(joint.th[2], 0.2607893f, 0.0001f);
+                    bad += delta_selftest_far(joint.thd[0], 0.58619434f, 0.00012259287f);
+                    bad += delta_selftest_far(joint.thd[1], 1.2259288f, 0.00012259287f);
+                    bad += delta_selftest_far(joint.thd[2], 0.10472026f, 0.00012259287f);
+                    bad += delta_selftest_far(joint.thdd[0], 49.037678f, 0.0063376636f);
+                    bad += delta_selftest_far(joint.thdd[1], 63.376637f, 0.0063376636f);
+                    bad += delta_selftest_far(joint.thdd[2], 44.907124f, 0.0063376636f);
+                }
             }
-        }
-        { /* forward_joint: a consistent state. */
-            const delta_real th[3] = { 0.29062533f, 0.0016083037f, (-0.54931176f) };
-            const delta_real thd[3] = { 10.686676f, 1.300743f, 12.4733925f };
-            const delta_real tau[3] = { 7.360804f, (-15.771859f), 13.459877f };
-            delta_real thdd[3] = { 0.0f, 0.0f, 0.0f };
-            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_fp_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(thdd[0], 16.819937f, 0.004200044f);
-                bad += delta_selftest_far(thdd[1], 42.000443f, 0.004200044f);
-                bad += delta_selftest_far(thdd[2], 38.553387f, 0.004200044f);
-                bad += delta_selftest_far(cart.x[0], (-0.18205655f), 0.0001f);
-                bad += delta_selftest_far(cart.x[1], (-0.14768746f), 0.0001f);
-                bad += delta_selftest_far(cart.x[2], (-0.6644577f), 0.0001f);
-                bad += delta_selftest_far(cart.xd[0], (-2.4760075f), 0.00027709256f);
-                bad += delta_selftest_far(cart.xd[1], 2.184873f, 0.00027709256f);
-                bad += delta_selftest_far(cart.xd[2], (-2.7709255f), 0.00027709256f);
-                bad += delta_selftest_far(cart.xdd[0], (-15.725931f), 0.0030690245f);
-                bad += delta_selftest_far(cart.xdd[1], 30.690247f, 0.0030690245f);
-                bad += delta_selftest_far(cart.xdd[2], (-21.774683f), 0.0030690245f);
+            { /* forward_joint: a consistent state. */
+                const delta_real th[3] = { 0.29062533f, 0.0016083037f, (-0.54931176f) };
+                const delta_real thd[3] = { 10.686676f, 1.300743f, 12.4733925f };
+                const delta_real tau[3] = { 7.360804f, (-15.771859f), 13.459877f };
+                delta_real thdd[3] = { 0.0f, 0.0f, 0.0f };
+                delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_fp_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], 16.819937f, 0.004200044f);
+                    bad += delta_selftest_far(thdd[1], 42.000443f, 0.004200044f);
+                    bad += delta_selftest_far(thdd[2], 38.553387f, 0.004200044f);
+                    bad += delta_selftest_far(cart.x[0], (-0.18205655f), 0.0001f);
+                    bad += delta_selftest_far(cart.x[1], (-0.14768746f), 0.0001f);
+                    bad += delta_selftest_far(cart.x[2], (-0.6644577f), 0.0001f);
+                    bad += delta_selftest_far(cart.xd[0], (-2.4760075f), 0.00027709256f);
+                    bad += delta_selftest_far(cart.xd[1], 2.184873f, 0.00027709256f);
+                    bad += delta_selftest_far(cart.xd[2], (-2.7709255f), 0.00027709256f);
+                    bad += delta_selftest_far(cart.xdd[0], (-15.725931f), 0.0030690245f);
+                    bad += delta_selftest_far(cart.xdd[1], 30.690247f, 0.0030690245f);
+                    bad += delta_selftest_far(cart.xdd[2], (-21.774683f), 0.0030690245f);
+                }
             }
-        }
-        { /* forward_joint_ext: a consistent state. */
-            const delta_real th[3] = { (-0.23217139f), (-0.5106253f), (-0.50293845f) };
-            const delta_real thd[3] = { 12.764115f, 13.516133f, 10.170635f };
-            const delta_real tau[3] = { (-15.069012f), 16.269686f, (-12.650841f) };
-            const delta_real h_ext[3] = { 11.274919f, (-7.7317305f), 13.017702f };
-            delta_real thdd[3] = { 0.0f, 0.0f, 0.0f };
-            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_fp_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(thdd[0], (-116.70509f), 0.011670509f);
-                bad += delta_selftest_far(thdd[1], 14.6994505f, 0.011670509f);
-                bad += delta_selftest_far(thdd[2], (-74.32757f), 0.011670509f);
-                bad += delta_selftest_far(cart.x[0], (-0.0686662f), 0.0001f);
-                bad += delta_selftest_far(cart.x[1], 0.0016279311f, 0.0001f);
-                bad += delta_selftest_far(cart.x[2], (-0.5988457f), 0.0001f);
-                bad += delta_selftest_far(cart.xd[0], (-0.99233013f), 0.00028763327f);
-                bad += delta_selftest_far(cart.xd[1], (-0.6901044f), 0.00028763327f);
-                bad += delta_selftest_far(cart.xd[2], (-2.8763328f), 0.00028763327f);
-                bad += delta_selftest_far(cart.xdd[0], 18.372408f, 0.0034968057f);
-                bad += delta_selftest_far(cart.xdd[1], (-34.968056f), 0.0034968057f);
-                bad += delta_selftest_far(cart.xdd[2], (-34.697376f), 0.0034968057f);
+            { /* forward_joint_ext: a consistent state. */
+                const delta_real th[3] = { (-0.23217139f), (-0.5106253f), (-0.50293845f) };
+                const delta_real thd[3] = { 12.764115f, 13.516133f, 10.170635f };
+                const delta_real tau[3] = { (-15.069012f), 16.269686f, (-12.650841f) };
+                const delta_real h_ext[3] = { 11.274919f, (-7.7317305f), 13.017702f };
+                delta_real thdd[3] = { 0.0f, 0.0f, 0.0f };
+                delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_fp_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], (-116.70509f), 0.011670509f);
+                    bad += delta_selftest_far(thdd[1], 14.6994505f, 0.011670509f);
+                    bad += delta_selftest_far(thdd[2], (-74.32757f), 0.011670509f);
+                    bad += delta_selftest_far(cart.x[0], (-0.0686662f), 0.0001f);
+                    bad += delta_selftest_far(cart.x[1], 0.0016279311f, 0.0001f);
+                    bad += delta_selftest_far(cart.x[2], (-0.5988457f), 0.0001f);
+                    bad += delta_selftest_far(cart.xd[0], (-0.99233013f), 0.00028763327f);
+                    bad += delta_selftest_far(cart.xd[1], (-0.6901044f), 0.00028763327f);
+                    bad += delta_selftest_far(cart.xd[2], (-2.8763328f), 0.00028763327f);
+                    bad += delta_selftest_far(cart.xdd[0], 18.372408f, 0.0034968057f);
+                    bad += delta_selftest_far(cart.xdd[1], (-34.968056f), 0.0034968057f);
+                    bad += delta_selftest_far(cart.xdd[2], (-34.697376f), 0.0034968057f);
+                }
             }
-        }
-        { /* mass_joint: a consistent state. */
-            const delta_real th[3] = { 0.53829116f, 0.9605951f, 0.5023679f };
-            delta_real mass[9] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
-            if (delta_fp_mass_joint(&k, th, mass) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(mass[0], 0.49100682f, 0.0001f);
-                bad += delta_selftest_far(mass[1], (-0.20336807f), 0.0001f);
-                bad += delta_selftest_far(mass[2], (-0.10712906f), 0.0001f);
-                bad += delta_selftest_far(mass[3], (-0.20336807f), 0.0001f);
-                bad += delta_selftest_far(mass[4], 0.5596869f, 0.0001f);
-                bad += delta_selftest_far(mass[5], (-0.19614331f), 0.0001f);
-                bad += delta_selftest_far(mass[6], (-0.10712906f), 0.0001f);
-                bad += delta_selftest_far(mass[7], (-0.19614331f), 0.0001f);
-                bad += delta_selftest_far(mass[8], 0.48804402f, 0.0001f);
+            { /* mass_joint: a consistent state. */
+                const delta_real th[3] = { 0.53829116f, 0.9605951f, 0.5023679f };
+                delta_real mass[9] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+                if (delta_fp_mass_joint(&k, th, mass) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(mass[0], 0.49100682f, 0.0001f);
+                    bad += delta_selftest_far(mass[1], (-0.20336807f), 0.0001f);
+                    bad += delta_selftest_far(mass[2], (-0.10712906f), 0.0001f);
+                    bad += delta_selftest_far(mass[3], (-0.20336807f), 0.0001f);
+                    bad += delta_selftest_far(mass[4], 0.5596869f, 0.0001f);
+                    bad += delta_selftest_far(mass[5], (-0.19614331f), 0.0001f);
+                    bad += delta_selftest_far(mass[6], (-0.10712906f), 0.0001f);
+                    bad += delta_selftest_far(mass[7], (-0.19614331f), 0.0001f);
+                    bad += delta_selftest_far(mass[8], 0.48804402f, 0.0001f);
+                }
             }
-        }
-        { /* energy_joint: a consistent state. */
-            const delta_real th[3] = { (-0.2884396f), (-0.30846068f), (-0.6979892f) };
-            const delta_real thd[3] = { (-1.2281466f), (-0.09330847f), 4.3375626f };
-            delta_real energy[2] = { 0.0f, 0.0f };
-            if (delta_fp_energy_joint(&k, th, thd, energy) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(energy[0], 2.0624607f, 0.0005910881f);
-                bad += delta_selftest_far(energy[1], (-5.910881f), 0.0005910881f);
+            { /* energy_joint: a consistent state. */
+                const delta_real th[3] = { (-0.2884396f), (-0.30846068f), (-0.6979892f) };
+                const delta_real thd[3] = { (-1.2281466f), (-0.09330847f), 4.3375626f };
+                delta_real energy[2] = { 0.0f, 0.0f };
+                if (delta_fp_energy_joint(&k, th, thd, energy) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(energy[0], 2.0624607f, 0.0005910881f);
+                    bad += delta_selftest_far(energy[1], (-5.910881f), 0.0005910881f);
+                }
             }
-        }
-        { /* regressor_joint: a consistent state. */
-            const delta_real th[3] = { 0.93675685f, 0.34467834f, 0.7133465f };
-            const delta_real thd[3] = { 6.303542f, 5.415789f, 8.211774f };
-            const delta_real thdd[3] = { 53.875767f, 12.845651f, (-14.324316f) };
-            delta_real Y[51] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
-            if (delta_fp_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(Y[0], 11.421005f, 0.0053875768f);
-                bad += delta_selftest_far(Y[1], 11.421005f, 0.0053875768f);
-                bad += delta_selftest_far(Y[2], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[3], (-5.811483f), 0.0053875768f);
-                bad += delta_selftest_far(Y[4], 53.875767f, 0.0053875768f);
-                bad += delta_selftest_far(Y[5], 53.875767f, 0.0053875768f);
-                bad += delta_selftest_far(Y[6], 53.875767f, 0.0053875768f);
-                bad += delta_selftest_far(Y[7], 15.923724f, 0.0053875768f);
-                bad += delta_selftest_far(Y[8], (-2.7643125f), 0.0053875768f);
-                bad += delta_selftest_far(Y[9], 38.708546f, 0.0053875768f);
-                bad += delta_selftest_far(Y[10], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[11], 6.303542f, 0.0053875768f);
-                bad += delta_selftest_far(Y[12], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[13], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[14], 1.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[15], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[16], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[17], (-3.428585f), 0.0053875768f);
-                bad += delta_selftest_far(Y[18], (-3.428585f), 0.0053875768f);
-                bad += delta_selftest_far(Y[19], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[20], (-9.233017f), 0.0053875768f);
-                bad += delta_selftest_far(Y[21], 12.845651f, 0.0053875768f);
-                bad += delta_selftest_far(Y[22], 12.845651f, 0.0053875768f);
-                bad += delta_selftest_far(Y[23], 12.845651f, 0.0053875768f);
-                bad += delta_selftest_far(Y[24], 2.0504177f, 0.0053875768f);
-                bad += delta_selftest_far(Y[25], (-19.64247f), 0.0053875768f);
-                bad += delta_selftest_far(Y[26], 11.1709f, 0.0053875768f);
-                bad += delta_selftest_far(Y[27], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[28], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[29], 5.415789f, 0.0053875768f);
-                bad += delta_selftest_far(Y[30], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[31], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[32], 1.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[33], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[34], (-12.529997f), 0.0053875768f);
-                bad += delta_selftest_far(Y[35], (-12.529997f), 0.0053875768f);
-                bad += delta_selftest_far(Y[36], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[37], (-7.4180894f), 0.0053875768f);
-                bad += delta_selftest_far(Y[38], (-14.324316f), 0.0053875768f);
-                bad += delta_selftest_far(Y[39], (-14.324316f), 0.0053875768f);
-                bad += delta_selftest_far(Y[40], (-14.324316f), 0.0053875768f);
-                bad += delta_selftest_far(Y[41], (-13.571791f), 0.0053875768f);
-                bad += delta_selftest_far(Y[42], (-8.288321f), 0.0053875768f);
-                bad += delta_selftest_far(Y[43], (-31.27699f), 0.0053875768f);
-                bad += delta_selftest_far(Y[44], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[45], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[46], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[47], 8.211774f, 0.0053875768f);
-                bad += delta_selftest_far(Y[48], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[49], 0.0f, 0.0053875768f);
-                bad += delta_selftest_far(Y[50], 1.0f, 0.0053875768f);
+            { /* regressor_joint: a consistent state. */
+                const delta_real th[3] = { 0.93675685f, 0.34467834f, 0.7133465f };
+                const delta_real thd[3] = { 6.303542f, 5.415789f, 8.211774f };
+                const delta_real thdd[3] = { 53.875767f, 12.845651f, (-14.324316f) };
+                delta_real Y[51] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+                if (delta_fp_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], 11.421005f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[1], 11.421005f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[2], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[3], (-5.811483f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[4], 53.875767f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[5], 53.875767f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[6], 53.875767f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[7], 15.923724f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[8], (-2.7643125f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[9], 38.708546f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[10], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[11], 6.303542f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[12], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[13], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[14], 1.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[15], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[16], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[17], (-3.428585f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[18], (-3.428585f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[19], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[20], (-9.233017f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[21], 12.845651f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[22], 12.845651f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[23], 12.845651f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[24], 2.0504177f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[25], (-19.64247f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[26], 11.1709f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[27], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[28], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[29], 5.415789f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[30], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[31], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[32], 1.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[33], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[34], (-12.529997f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[35], (-12.529997f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[36], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[37], (-7.4180894f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[38], (-14.324316f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[39], (-14.324316f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[40], (-14.324316f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[41], (-13.571791f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[42], (-8.288321f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[43], (-31.27699f), 0.0053875768f);
+                    bad += delta_selftest_far(Y[44], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[45], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[46], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[47], 8.211774f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[48], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[49], 0.0f, 0.0053875768f);
+                    bad += delta_selftest_far(Y[50], 1.0f, 0.0053875768f);
+                }
             }
-        }
-        { /* regressor_mixed: a consistent state. */
-            const delta_real x[3] = { 0.19424678f, (-0.05888778f), (-0.7140779f) };
-            const delta_real xd[3] = { 0.996581f, (-0.41914305f), (-0.43908247f) };
-            const delta_real xdd[3] = { 28.081947f, 5.684801f, (-28.85104f) };
-            const delta_real th[3] = { (-0.3530601f), 0.30693004f, 0.11998624f };
-            const delta_real thd[3] = { 0.34468386f, 3.179931f, 2.1217844f };
-            const delta_real thdd[3] = { 64.30489f, 91.90164f, 126.665855f };
-            delta_real Y[51] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
-            if (delta_fp_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(Y[0], (-4.2122116f), 0.012666585f);
-                bad += delta_selftest_far(Y[1], (-4.2122116f), 0.012666585f);
-                bad += delta_selftest_far(Y[2], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[3], (-9.204909f), 0.012666585f);
-                bad += delta_selftest_far(Y[4], 64.30489f, 0.012666585f);
-                bad += delta_selftest_far(Y[5], 64.30489f, 0.012666585f);
-                bad += delta_selftest_far(Y[6], 64.30489f, 0.012666585f);
-                bad += delta_selftest_far(Y[7], (-3.3597238f), 0.012666585f);
-                bad += delta_selftest_far(Y[8], 9.177677f, 0.012666585f);
-                bad += delta_selftest_far(Y[9], (-32.700714f), 0.012666585f);
-                bad += delta_selftest_far(Y[10], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[11], 0.34468386f, 0.012666585f);
-                bad += delta_selftest_far(Y[12], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[13], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[14], 1.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[15], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[16], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[17], 4.95739f, 0.012666585f);
-                bad += delta_selftest_far(Y[18], 4.95739f, 0.012666585f);
-                bad += delta_selftest_far(Y[19], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[20], (-9.351536f), 0.012666585f);
-                bad += delta_selftest_far(Y[21], 91.90164f, 0.012666585f);
-                bad += delta_selftest_far(Y[22], 91.90164f, 0.012666585f);
-                bad += delta_selftest_far(Y[23], 91.90164f, 0.012666585f);
-                bad += delta_selftest_far(Y[24], 11.644131f, 0.012666585f);
-                bad += delta_selftest_far(Y[25], (-1.5131791f), 0.012666585f);
-                bad += delta_selftest_far(Y[26], 8.416283f, 0.012666585f);
-                bad += delta_selftest_far(Y[27], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[28], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[29], 3.179931f, 0.012666585f);
-                bad += delta_selftest_far(Y[30], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[31], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[32], 1.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[33], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[34], 9.261781f, 0.012666585f);
-                bad += delta_selftest_far(Y[35], 9.261781f, 0.012666585f);
-                bad += delta_selftest_far(Y[36], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[37], (-9.739469f), 0.012666585f);
-                bad += delta_selftest_far(Y[38], 126.665855f, 0.012666585f);
-                bad += delta_selftest_far(Y[39], 126.665855f, 0.012666585f);
-                bad += delta_selftest_far(Y[40], 126.665855f, 0.012666585f);
-                bad += delta_selftest_far(Y[41], 22.649921f, 0.012666585f);
-                bad += delta_selftest_far(Y[42], (-12.622247f), 0.012666585f);
-                bad += delta_selftest_far(Y[43], 30.846024f, 0.012666585f);
-                bad += delta_selftest_far(Y[44], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[45], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[46], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[47], 2.1217844f, 0.012666585f);
-                bad += delta_selftest_far(Y[48], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[49], 0.0f, 0.012666585f);
-                bad += delta_selftest_far(Y[50], 1.0f, 0.012666585f);
+            { /* regressor_mixed: a consistent state. */
+                const delta_real x[3] = { 0.19424678f, (-0.05888778f), (-0.7140779f) };
+                const delta_real xd[3] = { 0.996581f, (-0.41914305f), (-0.43908247f) };
+                const delta_real xdd[3] = { 28.081947f, 5.684801f, (-28.85104f) };
+                const delta_real th[3] = { (-0.3530601f), 0.30693004f, 0.11998624f };
+                const delta_real thd[3] = { 0.34468386f, 3.179931f, 2.1217844f };
+                const delta_real thdd[3] = { 64.30489f, 91.90164f, 126.665855f };
+                delta_real Y[51] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+                if (delta_fp_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], (-4.2122116f), 0.012666585f);
+                    bad += delta_selftest_far(Y[1], (-4.2122116f), 0.012666585f);
+                    bad += delta_selftest_far(Y[2], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[3], (-9.204909f), 0.012666585f);
+                    bad += delta_selftest_far(Y[4], 64.30489f, 0.012666585f);
+                    bad += delta_selftest_far(Y[5], 64.30489f, 0.012666585f);
+                    bad += delta_selftest_far(Y[6], 64.30489f, 0.012666585f);
+                    bad += delta_selftest_far(Y[7], (-3.3597238f), 0.012666585f);
+                    bad += delta_selftest_far(Y[8], 9.177677f, 0.012666585f);
+                    bad += delta_selftest_far(Y[9], (-32.700714f), 0.012666585f);
+                    bad += delta_selftest_far(Y[10], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[11], 0.34468386f, 0.012666585f);
+                    bad += delta_selftest_far(Y[12], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[13], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[14], 1.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[15], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[16], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[17], 4.95739f, 0.012666585f);
+                    bad += delta_selftest_far(Y[18], 4.95739f, 0.012666585f);
+                    bad += delta_selftest_far(Y[19], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[20], (-9.351536f), 0.012666585f);
+                    bad += delta_selftest_far(Y[21], 91.90164f, 0.012666585f);
+                    bad += delta_selftest_far(Y[22], 91.90164f, 0.012666585f);
+                    bad += delta_selftest_far(Y[23], 91.90164f, 0.012666585f);
+                    bad += delta_selftest_far(Y[24], 11.644131f, 0.012666585f);
+                    bad += delta_selftest_far(Y[25], (-1.5131791f), 0.012666585f);
+                    bad += delta_selftest_far(Y[26], 8.416283f, 0.012666585f);
+                    bad += delta_selftest_far(Y[27], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[28], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[29], 3.179931f, 0.012666585f);
+                    bad += delta_selftest_far(Y[30], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[31], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[32], 1.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[33], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[34], 9.261781f, 0.012666585f);
+                    bad += delta_selftest_far(Y[35], 9.261781f, 0.012666585f);
+                    bad += delta_selftest_far(Y[36], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[37], (-9.739469f), 0.012666585f);
+                    bad += delta_selftest_far(Y[38], 126.665855f, 0.012666585f);
+                    bad += delta_selftest_far(Y[39], 126.665855f, 0.012666585f);
+                    bad += delta_selftest_far(Y[40], 126.665855f, 0.012666585f);
+                    bad += delta_selftest_far(Y[41], 22.649921f, 0.012666585f);
+                    bad += delta_selftest_far(Y[42], (-12.622247f), 0.012666585f);
+                    bad += delta_selftest_far(Y[43], 30.846024f, 0.012666585f);
+                    bad += delta_selftest_far(Y[44], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[45], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[46], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[47], 2.1217844f, 0.012666585f);
+                    bad += delta_selftest_far(Y[48], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[49], 0.0f, 0.012666585f);
+                    bad += delta_selftest_far(Y[50], 1.0f, 0.012666585f);
+                }
             }
         }
     }

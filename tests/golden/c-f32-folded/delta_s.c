@@ -4,25 +4,42 @@
 
 #include "delta_s.h"
 
-/* Whether three values are finite. Evaluated only when a guard fails, to
- * tell a non-finite input from the state the guard names. */
-static bool delta_s_finite3(const delta_real v[3])
-{
-    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
-}
-
 int delta_s_prepare(const delta_params *p, delta_s_coeffs *k)
 {
     int status = DELTA_OK;
     if (!p || !k || !delta_params_valid(p)) {
         status = DELTA_EINVAL;
     } else {
-        k->c[0] = 0.00034526698f * 0.81f;
-        k->c[1] = 0.00011920929f * 0.729f;
-        k->c[2] = 0.00011920929f * 0.0057713105f;
-        k->c[3] = (-0.00011920929f) * 0.6561f;
-        k->c[4] = 0.00011920929f * 0.3375f;
-        k->c[5] = 0.00011920929f * 0.44523126f;
+        if (!(islessequal(fabsf(p->r_f - 0.25f), 2.5e-7f) &&
+            islessequal(fabsf(p->r_e - 0.1f), 1e-7f) &&
+            islessequal(fabsf(p->l1 - 0.375f), 3.75e-7f) &&
+            islessequal(fabsf(p->l2 - 0.9f), 9e-7f) &&
+            islessequal(fabsf(p->a1 - 0.122f), 1.22e-7f) &&
+            islessequal(fabsf(p->a2 - 0.45f), 4.5e-7f) &&
+            islessequal(fabsf(p->m0 - 0.94f), 9.4e-7f) &&
+            islessequal(fabsf(p->m1 - 1.4f), 1.4e-6f) &&
+            islessequal(fabsf(p->m2 - 0.39f), 3.9e-7f) &&
+            islessequal(fabsf(p->I1 - 0.035f), 3.5e-8f) &&
+            islessequal(fabsf(p->I2 - 0.026325f), 2.6325e-8f) &&
+            islessequal(fabsf(p->I3 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->kr - 1.0f), 1e-6f) &&
+            islessequal(fabsf(p->m_p - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->g - 9.81f), 9.81e-6f) &&
+            islessequal(fabsf(p->fv1 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->fv2 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->fv3 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->fc1 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->fc2 - 0.0f), 0.0f) &&
+            islessequal(fabsf(p->fc3 - 0.0f), 0.0f))) {
+            status = DELTA_EINVAL;
+        } else {
+            k->c[0] = 0.00034526698f * 0.81f;
+            k->c[1] = 0.00011920929f * 0.729f;
+            k->c[2] = 0.00011920929f * 0.0057713105f;
+            k->c[3] = (-0.00011920929f) * 0.6561f;
+            k->c[4] = 0.00011920929f * 0.3375f;
+            k->c[5] = 0.00011920929f * 0.44523126f;
+        }
     }
     return status;
 }
@@ -33,73 +50,65 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
                       delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[0], &t0, &t1);
-        const delta_real t2 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
         delta_real t3;
         delta_real t4;
         delta_sincos(th[1], &t3, &t4);
-        const delta_real t5 = (x[1] + ((-0.12990381f) - (t4 * 0.3247595f)));
         delta_real t6;
         delta_real t7;
         delta_sincos(th[2], &t6, &t7);
-        const delta_real t8 = (x[2] + (t6 * 0.375f));
-        const delta_real t9 = (x[2] + (t3 * 0.375f));
-        const delta_real t10 = (x[1] + (0.12990381f + (t7 * 0.3247595f)));
-        const delta_real t11 = ((t5 * t8) - (t9 * t10));
-        const delta_real t12 = (x[0] + (0.075f + (t7 * 0.1875f)));
-        const delta_real t13 = (x[0] + (0.075f + (t4 * 0.1875f)));
-        const delta_real t14 = ((t9 * t12) - (t13 * t8));
+        const delta_real t2 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
         const delta_real t15 = (x[2] + (t0 * 0.375f));
-        const delta_real t16 = ((t13 * t10) - (t5 * t12));
-        const delta_real t17 = (((t2 * t11) + (x[1] * t14)) + (t15 * t16));
-        const delta_real t18 = (1.0f / t17);
-        const delta_real t19 = (xdd[0] * 1.525f);
-        const delta_real t20 = (xdd[1] * 1.525f);
-        const delta_real t21 = (14.96025f + (xdd[2] * 1.525f));
-        const delta_real t22 = ((-0.05625f) - (x[0] * 0.1875f));
-        const delta_real t23 = (x[1] * 0.3247595f);
-        const delta_real tau1 = (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + (((thdd[0] * 0.093046874f) - (t1 * 3.2924812f)) - (((t0 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t1))) * (t18 * (((t19 * t11) + (t20 * t14)) + (t21 * t16))))));
-        const delta_real tau2 = (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + (((thdd[1] * 0.093046874f) - (t4 * 3.2924812f)) - (((t3 * (t22 + t23)) + (0.375f * (x[2] * t4))) * (t18 * (((t19 * ((t15 * t10) - (x[1] * t8))) + (t20 * ((t2 * t8) - (t15 * t12)))) + (t21 * ((x[1] * t12) - (t2 * t10))))))));
-        const delta_real tau3 = (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + (((thdd[2] * 0.093046874f) - (t7 * 3.2924812f)) - (((t6 * (t22 - t23)) + (0.375f * (x[2] * t7))) * (t18 * (((t19 * ((x[1] * t9) - (t15 * t5))) + (t20 * ((t15 * t13) - (t2 * t9)))) + (t21 * ((t2 * t5) - (x[1] * t13))))))));
         const delta_real f1 = ((((x[1] * x[1]) + (t2 * t2)) + (t15 * t15)) - 0.81f);
-        const delta_real f2 = ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - 0.81f);
-        const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - 0.81f);
-        const delta_real det_phi_x = t17;
         if (!(fabsf(f1) <= k->c[0])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f2) <= k->c[0])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f3) <= k->c[0])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
+            const delta_real t13 = (x[0] + (0.075f + (t4 * 0.1875f)));
+            const delta_real t5 = (x[1] + ((-0.12990381f) - (t4 * 0.3247595f)));
+            const delta_real t9 = (x[2] + (t3 * 0.375f));
+            const delta_real f2 = ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - 0.81f);
+            if (!(fabsf(f2) <= k->c[0])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t12 = (x[0] + (0.075f + (t7 * 0.1875f)));
+                const delta_real t10 = (x[1] + (0.12990381f + (t7 * 0.3247595f)));
+                const delta_real t8 = (x[2] + (t6 * 0.375f));
+                const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - 0.81f);
+                if (!(fabsf(f3) <= k->c[0])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t11 = ((t5 * t8) - (t9 * t10));
+                    const delta_real t14 = ((t9 * t12) - (t13 * t8));
+                    const delta_real t16 = ((t13 * t10) - (t5 * t12));
+                    const delta_real t17 = (((t2 * t11) + (x[1] * t14)) + (t15 * t16));
+                    const delta_real det_phi_x = t17;
+                    if (!(fabsf(det_phi_x) > k->c[1])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t18 = (1.0f / t17);
+                        const delta_real t19 = (xdd[0] * 1.525f);
+                        const delta_real t20 = (xdd[1] * 1.525f);
+                        const delta_real t21 = (14.96025f + (xdd[2] * 1.525f));
+                        const delta_real t22 = ((-0.05625f) - (x[0] * 0.1875f));
+                        const delta_real t23 = (x[1] * 0.3247595f);
+                        const delta_real tau1 = (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + (((thdd[0] * 0.093046874f) - (t1 * 3.2924812f)) - (((t0 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t1))) * (t18 * (((t19 * t11) + (t20 * t14)) + (t21 * t16))))));
+                        const delta_real tau2 = (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + (((thdd[1] * 0.093046874f) - (t4 * 3.2924812f)) - (((t3 * (t22 + t23)) + (0.375f * (x[2] * t4))) * (t18 * (((t19 * ((t15 * t10) - (x[1] * t8))) + (t20 * ((t2 * t8) - (t15 * t12)))) + (t21 * ((x[1] * t12) - (t2 * t10))))))));
+                        const delta_real tau3 = (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + (((thdd[2] * 0.093046874f) - (t7 * 3.2924812f)) - (((t6 * (t22 - t23)) + (0.375f * (x[2] * t7))) * (t18 * (((t19 * ((x[1] * t9) - (t15 * t5))) + (t20 * ((t15 * t13) - (t2 * t9)))) + (t21 * ((t2 * t5) - (x[1] * t13))))))));
+                        if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                            status = DELTA_EINVAL;
+                        } else {
+                            tau[0] = tau1;
+                            tau[1] = tau2;
+                            tau[2] = tau3;
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -112,73 +121,65 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
                           delta_real tau[3])
 {
     int status = DELTA_OK;
-    if (!k || !tau || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !h_ext || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[0], &t0, &t1);
-        const delta_real t2 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
         delta_real t3;
         delta_real t4;
         delta_sincos(th[1], &t3, &t4);
-        const delta_real t5 = (x[1] + ((-0.12990381f) - (t4 * 0.3247595f)));
         delta_real t6;
         delta_real t7;
         delta_sincos(th[2], &t6, &t7);
-        const delta_real t8 = (x[2] + (t6 * 0.375f));
-        const delta_real t9 = (x[2] + (t3 * 0.375f));
-        const delta_real t10 = (x[1] + (0.12990381f + (t7 * 0.3247595f)));
-        const delta_real t11 = ((t5 * t8) - (t9 * t10));
-        const delta_real t12 = (x[0] + (0.075f + (t7 * 0.1875f)));
-        const delta_real t13 = (x[0] + (0.075f + (t4 * 0.1875f)));
-        const delta_real t14 = ((t9 * t12) - (t13 * t8));
+        const delta_real t2 = (x[0] + ((-0.15f) - (t1 * 0.375f)));
         const delta_real t15 = (x[2] + (t0 * 0.375f));
-        const delta_real t16 = ((t13 * t10) - (t5 * t12));
-        const delta_real t17 = (((t2 * t11) + (x[1] * t14)) + (t15 * t16));
-        const delta_real t18 = (1.0f / t17);
-        const delta_real t19 = ((xdd[0] * 1.525f) - h_ext[0]);
-        const delta_real t20 = ((xdd[1] * 1.525f) - h_ext[1]);
-        const delta_real t21 = ((14.96025f + (xdd[2] * 1.525f)) - h_ext[2]);
-        const delta_real t22 = ((-0.05625f) - (x[0] * 0.1875f));
-        const delta_real t23 = (x[1] * 0.3247595f);
-        const delta_real tau1 = (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + (((thdd[0] * 0.093046874f) - (t1 * 3.2924812f)) - (((t0 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t1))) * (t18 * (((t11 * t19) + (t14 * t20)) + (t16 * t21))))));
-        const delta_real tau2 = (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + (((thdd[1] * 0.093046874f) - (t4 * 3.2924812f)) - (((t3 * (t22 + t23)) + (0.375f * (x[2] * t4))) * (t18 * (((((t15 * t10) - (x[1] * t8)) * t19) + (((t2 * t8) - (t15 * t12)) * t20)) + (((x[1] * t12) - (t2 * t10)) * t21))))));
-        const delta_real tau3 = (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + (((thdd[2] * 0.093046874f) - (t7 * 3.2924812f)) - (((t6 * (t22 - t23)) + (0.375f * (x[2] * t7))) * (t18 * (((((x[1] * t9) - (t15 * t5)) * t19) + (((t15 * t13) - (t2 * t9)) * t20)) + (((t2 * t5) - (x[1] * t13)) * t21))))));
         const delta_real f1 = ((((x[1] * x[1]) + (t2 * t2)) + (t15 * t15)) - 0.81f);
-        const delta_real f2 = ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - 0.81f);
-        const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - 0.81f);
-        const delta_real det_phi_x = t17;
         if (!(fabsf(f1) <= k->c[0])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f2) <= k->c[0])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f3) <= k->c[0])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
+            const delta_real t13 = (x[0] + (0.075f + (t4 * 0.1875f)));
+            const delta_real t5 = (x[1] + ((-0.12990381f) - (t4 * 0.3247595f)));
+            const delta_real t9 = (x[2] + (t3 * 0.375f));
+            const delta_real f2 = ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - 0.81f);
+            if (!(fabsf(f2) <= k->c[0])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t12 = (x[0] + (0.075f + (t7 * 0.1875f)));
+                const delta_real t10 = (x[1] + (0.12990381f + (t7 * 0.3247595f)));
+                const delta_real t8 = (x[2] + (t6 * 0.375f));
+                const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - 0.81f);
+                if (!(fabsf(f3) <= k->c[0])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t11 = ((t5 * t8) - (t9 * t10));
+                    const delta_real t14 = ((t9 * t12) - (t13 * t8));
+                    const delta_real t16 = ((t13 * t10) - (t5 * t12));
+                    const delta_real t17 = (((t2 * t11) + (x[1] * t14)) + (t15 * t16));
+                    const delta_real det_phi_x = t17;
+                    if (!(fabsf(det_phi_x) > k->c[1])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t18 = (1.0f / t17);
+                        const delta_real t19 = ((xdd[0] * 1.525f) - h_ext[0]);
+                        const delta_real t20 = ((xdd[1] * 1.525f) - h_ext[1]);
+                        const delta_real t21 = ((14.96025f + (xdd[2] * 1.525f)) - h_ext[2]);
+                        const delta_real t22 = ((-0.05625f) - (x[0] * 0.1875f));
+                        const delta_real t23 = (x[1] * 0.3247595f);
+                        const delta_real tau1 = (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + (((thdd[0] * 0.093046874f) - (t1 * 3.2924812f)) - (((t0 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t1))) * (t18 * (((t11 * t19) + (t14 * t20)) + (t16 * t21))))));
+                        const delta_real tau2 = (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + (((thdd[1] * 0.093046874f) - (t4 * 3.2924812f)) - (((t3 * (t22 + t23)) + (0.375f * (x[2] * t4))) * (t18 * (((((t15 * t10) - (x[1] * t8)) * t19) + (((t2 * t8) - (t15 * t12)) * t20)) + (((x[1] * t12) - (t2 * t10)) * t21))))));
+                        const delta_real tau3 = (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + (((thdd[2] * 0.093046874f) - (t7 * 3.2924812f)) - (((t6 * (t22 - t23)) + (0.375f * (x[2] * t7))) * (t18 * (((((x[1] * t9) - (t15 * t5)) * t19) + (((t15 * t13) - (t2 * t9)) * t20)) + (((t2 * t5) - (x[1] * t13)) * t21))))));
+                        if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                            status = DELTA_EINVAL;
+                        } else {
+                            tau[0] = tau1;
+                            tau[1] = tau2;
+                            tau[2] = tau3;
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -189,7 +190,7 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
                       delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !th || !thd || !thdd || !tau || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -198,115 +199,109 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
         const delta_real t10 = (0.12990381f + (t6 * 0.3247595f));
         const delta_real t11 = (t9 - (t3 * 0.1875f));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
-        const delta_real t13 = (0.5f / t12);
-        const delta_real t14 = (t9 - t7);
-        const delta_real t15 = (0.375f * (t0 - t5));
-        const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-        const delta_real t17 = (0.375f * (t0 - t2));
-        const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-        const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
-        const delta_real t20 = ((t10 * t17) + (t4 * t15));
-        const delta_real t21 = ((t15 * t11) - (t14 * t17));
-        const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
-        const delta_real t23 = ((t20 * t19) + (t21 * t22));
         const delta_real t24 = (t12 * t12);
+        const delta_real t17 = (0.375f * (t0 - t2));
+        const delta_real t15 = (0.375f * (t0 - t5));
+        const delta_real t20 = ((t10 * t17) + (t4 * t15));
+        const delta_real t14 = (t9 - t7);
+        const delta_real t21 = ((t15 * t11) - (t14 * t17));
         const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - 0.81f)));
-        const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
-        const delta_real t28 = ((t23 + t27) * (1.0f / t25));
-        const delta_real t29 = (t20 * t28);
-        const delta_real t30 = (t19 - t29);
-        const delta_real t31 = (t12 * t28);
-        const delta_real t32 = ((t0 * t30) - (t1 * t31));
-        const delta_real t33 = (t27 * (1.0f / t26));
-        const delta_real t34 = (0.375f * t33);
-        const delta_real t35 = (t32 * t34);
-        const delta_real t36 = (t22 - (t21 * t28));
-        const delta_real t37 = ((t17 * t36) - (t4 * t31));
-        const delta_real t38 = ((t10 * t31) + (t15 * t36));
-        const delta_real t39 = ((t20 - t37) + t38);
-        const delta_real t40 = ((t11 * t31) + (t17 * t30));
-        const delta_real t41 = ((t15 * t30) + (t14 * t31));
-        const delta_real t42 = ((t21 + t40) - t41);
-        const delta_real t43 = (thd[0] * t35);
-        const delta_real t44 = ((0.8660254f * (t36 - t10)) - (0.5f * (t30 - t14)));
-        const delta_real t45 = (t31 + t15);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t34);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5f) * (t30 - t11)) - (0.8660254f * (t4 + t36)));
-        const delta_real t50 = (t31 + t17);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t34);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-        const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-        const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
-        const delta_real t57 = ((t14 * t36) - (t10 * t30));
-        const delta_real t58 = ((t12 - t56) - t57);
-        const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-        const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-        const delta_real t61 = (t60 + (0.375f * ((thd[0] * ((2.0f * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((0.375f + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
-        const delta_real t62 = (0.8660254f * t54);
-        const delta_real t63 = (0.5f * t55);
-        const delta_real t64 = (t60 + (0.375f * ((thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-        const delta_real t65 = (t60 + (0.375f * ((thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-        const delta_real t66 = (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
-        const delta_real t67 = (1.525f * t66);
-        const delta_real t68 = (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
-        const delta_real t69 = (1.525f * t68);
-        const delta_real t70 = (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
-        const delta_real t71 = (14.96025f + (1.525f * t70));
-        const delta_real tau1 = ((((thdd[0] * 0.093046874f) - (t1 * 3.2924812f)) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))));
-        const delta_real tau2 = ((((thdd[1] * 0.093046874f) - (t6 * 3.2924812f)) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))));
-        const delta_real tau3 = ((((thdd[2] * 0.093046874f) - (t3 * 3.2924812f)) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))));
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
         if (!(fabsf(gram_z) > k->c[2])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t13 = (0.5f / t12);
+            const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+            const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+            const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
+            const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
+            const delta_real t23 = ((t20 * t19) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - 0.81f)));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
-        } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (cart != NULL) {
-                cart->x[0] = ((0.15f + t8) + t30);
-                cart->x[1] = t36;
-                cart->x[2] = (((-0.375f) * t0) - t31);
-                cart->xd[0] = t55;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = t66;
-                cart->xdd[1] = t68;
-                cart->xdd[2] = t70;
+                const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t28 = ((t23 + t27) * (1.0f / t25));
+                    const delta_real t29 = (t20 * t28);
+                    const delta_real t30 = (t19 - t29);
+                    const delta_real t31 = (t12 * t28);
+                    const delta_real t32 = ((t0 * t30) - (t1 * t31));
+                    const delta_real t33 = (t27 * (1.0f / t26));
+                    const delta_real t34 = (0.375f * t33);
+                    const delta_real t35 = (t32 * t34);
+                    const delta_real t36 = (t22 - (t21 * t28));
+                    const delta_real t37 = ((t17 * t36) - (t4 * t31));
+                    const delta_real t38 = ((t10 * t31) + (t15 * t36));
+                    const delta_real t39 = ((t20 - t37) + t38);
+                    const delta_real t40 = ((t11 * t31) + (t17 * t30));
+                    const delta_real t41 = ((t15 * t30) + (t14 * t31));
+                    const delta_real t42 = ((t21 + t40) - t41);
+                    const delta_real t43 = (thd[0] * t35);
+                    const delta_real t44 = ((0.8660254f * (t36 - t10)) - (0.5f * (t30 - t14)));
+                    const delta_real t45 = (t31 + t15);
+                    const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                    const delta_real t47 = (t46 * t34);
+                    const delta_real t48 = (thd[1] * t47);
+                    const delta_real t49 = (((-0.5f) * (t30 - t11)) - (0.8660254f * (t4 + t36)));
+                    const delta_real t50 = (t31 + t17);
+                    const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                    const delta_real t52 = (t51 * t34);
+                    const delta_real t53 = (thd[2] * t52);
+                    const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+                    const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+                    const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
+                    const delta_real t57 = ((t14 * t36) - (t10 * t30));
+                    const delta_real t58 = ((t12 - t56) - t57);
+                    const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+                    const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+                    const delta_real t61 = (t60 + (0.375f * ((thd[0] * ((2.0f * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((0.375f + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
+                    const delta_real t62 = (0.8660254f * t54);
+                    const delta_real t63 = (0.5f * t55);
+                    const delta_real t64 = (t60 + (0.375f * ((thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+                    const delta_real t65 = (t60 + (0.375f * ((thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+                    const delta_real t66 = (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
+                    const delta_real t67 = (1.525f * t66);
+                    const delta_real t68 = (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
+                    const delta_real t69 = (1.525f * t68);
+                    const delta_real t70 = (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
+                    const delta_real t71 = (14.96025f + (1.525f * t70));
+                    const delta_real tau1 = ((((thdd[0] * 0.093046874f) - (t1 * 3.2924812f)) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))));
+                    const delta_real tau2 = ((((thdd[1] * 0.093046874f) - (t6 * 3.2924812f)) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))));
+                    const delta_real tau3 = ((((thdd[2] * 0.093046874f) - (t3 * 3.2924812f)) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))));
+                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        tau[0] = tau1;
+                        tau[1] = tau2;
+                        tau[2] = tau3;
+                        if (cart != NULL) {
+                            cart->x[0] = ((0.15f + t8) + t30);
+                            cart->x[1] = t36;
+                            cart->x[2] = (((-0.375f) * t0) - t31);
+                            cart->xd[0] = t55;
+                            cart->xd[1] = t54;
+                            cart->xd[2] = t59;
+                            cart->xdd[0] = t66;
+                            cart->xdd[1] = t68;
+                            cart->xdd[2] = t70;
+                        }
+                    }
+                }
             }
         }
     }
@@ -319,7 +314,7 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
                           delta_real tau[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !th || !thd || !thdd || !h_ext || !tau || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -328,115 +323,109 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
         const delta_real t10 = (0.12990381f + (t6 * 0.3247595f));
         const delta_real t11 = (t9 - (t3 * 0.1875f));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
-        const delta_real t13 = (0.5f / t12);
-        const delta_real t14 = (t9 - t7);
-        const delta_real t15 = (0.375f * (t0 - t5));
-        const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-        const delta_real t17 = (0.375f * (t0 - t2));
-        const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-        const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
-        const delta_real t20 = ((t10 * t17) + (t4 * t15));
-        const delta_real t21 = ((t15 * t11) - (t14 * t17));
-        const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
-        const delta_real t23 = ((t20 * t19) + (t21 * t22));
         const delta_real t24 = (t12 * t12);
+        const delta_real t17 = (0.375f * (t0 - t2));
+        const delta_real t15 = (0.375f * (t0 - t5));
+        const delta_real t20 = ((t10 * t17) + (t4 * t15));
+        const delta_real t14 = (t9 - t7);
+        const delta_real t21 = ((t15 * t11) - (t14 * t17));
         const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - 0.81f)));
-        const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
-        const delta_real t28 = ((t23 + t27) * (1.0f / t25));
-        const delta_real t29 = (t20 * t28);
-        const delta_real t30 = (t19 - t29);
-        const delta_real t31 = (t12 * t28);
-        const delta_real t32 = ((t0 * t30) - (t1 * t31));
-        const delta_real t33 = (t27 * (1.0f / t26));
-        const delta_real t34 = (0.375f * t33);
-        const delta_real t35 = (t32 * t34);
-        const delta_real t36 = (t22 - (t21 * t28));
-        const delta_real t37 = ((t17 * t36) - (t4 * t31));
-        const delta_real t38 = ((t10 * t31) + (t15 * t36));
-        const delta_real t39 = ((t20 - t37) + t38);
-        const delta_real t40 = ((t11 * t31) + (t17 * t30));
-        const delta_real t41 = ((t15 * t30) + (t14 * t31));
-        const delta_real t42 = ((t21 + t40) - t41);
-        const delta_real t43 = (thd[0] * t35);
-        const delta_real t44 = ((0.8660254f * (t36 - t10)) - (0.5f * (t30 - t14)));
-        const delta_real t45 = (t31 + t15);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t34);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5f) * (t30 - t11)) - (0.8660254f * (t4 + t36)));
-        const delta_real t50 = (t31 + t17);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t34);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-        const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-        const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
-        const delta_real t57 = ((t14 * t36) - (t10 * t30));
-        const delta_real t58 = ((t12 - t56) - t57);
-        const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-        const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-        const delta_real t61 = (t60 + (0.375f * ((thd[0] * ((2.0f * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((0.375f + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
-        const delta_real t62 = (0.8660254f * t54);
-        const delta_real t63 = (0.5f * t55);
-        const delta_real t64 = (t60 + (0.375f * ((thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-        const delta_real t65 = (t60 + (0.375f * ((thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-        const delta_real t66 = (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
-        const delta_real t67 = ((1.525f * t66) - h_ext[0]);
-        const delta_real t68 = (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
-        const delta_real t69 = ((1.525f * t68) - h_ext[1]);
-        const delta_real t70 = (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
-        const delta_real t71 = ((14.96025f + (1.525f * t70)) - h_ext[2]);
-        const delta_real tau1 = ((((thdd[0] * 0.093046874f) - (t1 * 3.2924812f)) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))));
-        const delta_real tau2 = ((((thdd[1] * 0.093046874f) - (t6 * 3.2924812f)) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))));
-        const delta_real tau3 = ((((thdd[2] * 0.093046874f) - (t3 * 3.2924812f)) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))));
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
         if (!(fabsf(gram_z) > k->c[2])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t13 = (0.5f / t12);
+            const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+            const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+            const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
+            const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
+            const delta_real t23 = ((t20 * t19) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - 0.81f)));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
-        } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (cart != NULL) {
-                cart->x[0] = ((0.15f + t8) + t30);
-                cart->x[1] = t36;
-                cart->x[2] = (((-0.375f) * t0) - t31);
-                cart->xd[0] = t55;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = t66;
-                cart->xdd[1] = t68;
-                cart->xdd[2] = t70;
+                const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t28 = ((t23 + t27) * (1.0f / t25));
+                    const delta_real t29 = (t20 * t28);
+                    const delta_real t30 = (t19 - t29);
+                    const delta_real t31 = (t12 * t28);
+                    const delta_real t32 = ((t0 * t30) - (t1 * t31));
+                    const delta_real t33 = (t27 * (1.0f / t26));
+                    const delta_real t34 = (0.375f * t33);
+                    const delta_real t35 = (t32 * t34);
+                    const delta_real t36 = (t22 - (t21 * t28));
+                    const delta_real t37 = ((t17 * t36) - (t4 * t31));
+                    const delta_real t38 = ((t10 * t31) + (t15 * t36));
+                    const delta_real t39 = ((t20 - t37) + t38);
+                    const delta_real t40 = ((t11 * t31) + (t17 * t30));
+                    const delta_real t41 = ((t15 * t30) + (t14 * t31));
+                    const delta_real t42 = ((t21 + t40) - t41);
+                    const delta_real t43 = (thd[0] * t35);
+                    const delta_real t44 = ((0.8660254f * (t36 - t10)) - (0.5f * (t30 - t14)));
+                    const delta_real t45 = (t31 + t15);
+                    const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                    const delta_real t47 = (t46 * t34);
+                    const delta_real t48 = (thd[1] * t47);
+                    const delta_real t49 = (((-0.5f) * (t30 - t11)) - (0.8660254f * (t4 + t36)));
+                    const delta_real t50 = (t31 + t17);
+                    const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                    const delta_real t52 = (t51 * t34);
+                    const delta_real t53 = (thd[2] * t52);
+                    const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+                    const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+                    const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
+                    const delta_real t57 = ((t14 * t36) - (t10 * t30));
+                    const delta_real t58 = ((t12 - t56) - t57);
+                    const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+                    const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+                    const delta_real t61 = (t60 + (0.375f * ((thd[0] * ((2.0f * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((0.375f + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
+                    const delta_real t62 = (0.8660254f * t54);
+                    const delta_real t63 = (0.5f * t55);
+                    const delta_real t64 = (t60 + (0.375f * ((thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
+                    const delta_real t65 = (t60 + (0.375f * ((thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
+                    const delta_real t66 = (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
+                    const delta_real t67 = ((1.525f * t66) - h_ext[0]);
+                    const delta_real t68 = (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
+                    const delta_real t69 = ((1.525f * t68) - h_ext[1]);
+                    const delta_real t70 = (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
+                    const delta_real t71 = ((14.96025f + (1.525f * t70)) - h_ext[2]);
+                    const delta_real tau1 = ((((thdd[0] * 0.093046874f) - (t1 * 3.2924812f)) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))));
+                    const delta_real tau2 = ((((thdd[1] * 0.093046874f) - (t6 * 3.2924812f)) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))));
+                    const delta_real tau3 = ((((thdd[2] * 0.093046874f) - (t3 * 3.2924812f)) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))));
+                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        tau[0] = tau1;
+                        tau[1] = tau2;
+                        tau[2] = tau3;
+                        if (cart != NULL) {
+                            cart->x[0] = ((0.15f + t8) + t30);
+                            cart->x[1] = t36;
+                            cart->x[2] = (((-0.375f) * t0) - t31);
+                            cart->xd[0] = t55;
+                            cart->xd[1] = t54;
+                            cart->xd[2] = t59;
+                            cart->xdd[0] = t66;
+                            cart->xdd[1] = t68;
+                            cart->xdd[2] = t70;
+                        }
+                    }
+                }
             }
         }
     }
@@ -448,140 +437,142 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
                           delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd)) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (x[2] * x[2]);
         const delta_real t1 = (x[0] - 0.15f);
         const delta_real t2 = (t1 * t1);
         const delta_real t3 = (t0 + t2);
-        const delta_real t4 = (1.0f / t3);
         const delta_real t5 = ((((t0 + ((x[1] * x[1]) + t2)) + 0.140625f) - 0.81f) * 1.3333334f);
-        const delta_real t6 = sqrtf(t0);
         const delta_real t7 = (t3 - (t5 * t5));
-        const delta_real t8 = sqrtf(t7);
-        const delta_real t9 = (t4 * ((t1 * t5) + (t6 * t8)));
-        const delta_real t10 = (x[0] + ((-0.15f) - (0.375f * t9)));
-        const delta_real t11 = (x[2] / t6);
-        const delta_real t12 = (t11 * t8);
-        const delta_real t13 = (t4 * ((t1 * t12) - (x[2] * t5)));
-        const delta_real t14 = (x[2] + (0.375f * t13));
-        const delta_real t15 = (0.375f * t12);
-        const delta_real t16 = ((((x[1] * xd[1]) + (xd[0] * t10)) + (xd[2] * t14)) / t15);
-        const delta_real t17 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
-        const delta_real t18 = ((((0.375f * t16) * ((2.0f * ((xd[0] * t13) + (xd[2] * t9))) - (t5 * t16))) - (t17 + (((x[1] * xdd[1]) + (xdd[0] * t10)) + (xdd[2] * t14)))) / t15);
-        const delta_real t19 = (x[1] * 0.8660254f);
-        const delta_real t20 = (x[0] * 0.5f);
-        const delta_real t21 = ((t19 - t20) - 0.15f);
-        const delta_real t22 = (t0 + (t21 * t21));
-        const delta_real t23 = (1.0f / t22);
-        const delta_real t24 = (x[0] * (x[0] - (-0.15f)));
-        const delta_real t25 = (t0 + (-0.646875f));
-        const delta_real t26 = ((t24 + ((x[1] * (x[1] + (-0.25980762f))) + t25)) * 1.3333334f);
-        const delta_real t27 = (t22 - (t26 * t26));
-        const delta_real t28 = sqrtf(t27);
-        const delta_real t29 = (t23 * ((t21 * t26) + (t6 * t28)));
-        const delta_real t30 = (x[1] + ((-0.12990381f) - (0.3247595f * t29)));
-        const delta_real t31 = (((-0.15f) - t20) - t19);
-        const delta_real t32 = (t0 + (t31 * t31));
-        const delta_real t33 = (1.0f / t32);
-        const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - (-0.25980762f))))) * 1.3333334f);
-        const delta_real t35 = (t32 - (t34 * t34));
-        const delta_real t36 = sqrtf(t35);
-        const delta_real t37 = (t11 * t36);
-        const delta_real t38 = (t33 * ((t31 * t37) - (x[2] * t34)));
-        const delta_real t39 = (x[2] + (0.375f * t38));
-        const delta_real t40 = (t11 * t28);
-        const delta_real t41 = (t23 * ((t21 * t40) - (x[2] * t26)));
-        const delta_real t42 = (x[2] + (0.375f * t41));
-        const delta_real t43 = (t33 * ((t31 * t34) + (t6 * t36)));
-        const delta_real t44 = (x[1] + (0.12990381f + (0.3247595f * t43)));
-        const delta_real t45 = ((t30 * t39) - (t42 * t44));
-        const delta_real t46 = (x[0] + (0.075f + (0.1875f * t43)));
-        const delta_real t47 = (x[0] + (0.075f + (0.1875f * t29)));
-        const delta_real t48 = ((t42 * t46) - (t47 * t39));
-        const delta_real t49 = ((t47 * t44) - (t30 * t46));
-        const delta_real t50 = (((t10 * t45) + (x[1] * t48)) + (t14 * t49));
-        const delta_real t51 = (1.0f / t50);
-        const delta_real t52 = (xdd[0] * 1.525f);
-        const delta_real t53 = (xdd[1] * 1.525f);
-        const delta_real t54 = (14.96025f + (xdd[2] * 1.525f));
-        const delta_real t55 = (0.375f * t40);
-        const delta_real t56 = ((((xd[0] * t47) + (xd[1] * t30)) + (xd[2] * t42)) / t55);
-        const delta_real t57 = (xd[1] * 0.8660254f);
-        const delta_real t58 = (xd[0] * 0.5f);
-        const delta_real t59 = ((((0.375f * t56) * ((2.0f * ((t41 * (t57 - t58)) + (xd[2] * t29))) - (t26 * t56))) - (t17 + (((xdd[0] * t47) + (xdd[1] * t30)) + (xdd[2] * t42)))) / t55);
-        const delta_real t60 = (0.375f * t37);
-        const delta_real t61 = ((((xd[0] * t46) + (xd[1] * t44)) + (xd[2] * t39)) / t60);
-        const delta_real t62 = ((((0.375f * t61) * ((2.0f * ((xd[2] * t43) - (t38 * (t58 + t57)))) - (t34 * t61))) - (t17 + (((xdd[0] * t46) + (xdd[1] * t44)) + (xdd[2] * t39)))) / t60);
-        const delta_real tau1 = ((((0.093046874f * t18) - (3.2924812f * t9)) - (t15 * (t51 * (((t52 * t45) + (t53 * t48)) + (t54 * t49))))) - ((0.0f * t16) + (0.0f * delta_sign(t16))));
-        const delta_real tau2 = ((((0.093046874f * t59) - (3.2924812f * t29)) - (t55 * (t51 * (((t52 * ((t14 * t44) - (x[1] * t39))) + (t53 * ((t10 * t39) - (t14 * t46)))) + (t54 * ((x[1] * t46) - (t10 * t44))))))) - ((0.0f * t56) + (0.0f * delta_sign(t56))));
-        const delta_real tau3 = ((((0.093046874f * t62) - (3.2924812f * t43)) - (t60 * (t51 * (((t52 * ((x[1] * t42) - (t14 * t30))) + (t53 * ((t14 * t47) - (t10 * t42)))) + (t54 * ((t10 * t30) - (x[1] * t47))))))) - ((0.0f * t61) + (0.0f * delta_sign(t61))));
         const delta_real disc1 = t7;
-        const delta_real disc2 = t27;
-        const delta_real disc3 = t35;
-        const delta_real pivot1 = t15;
-        const delta_real pivot2 = t55;
-        const delta_real pivot3 = t60;
-        const delta_real det_phi_x = t50;
         if (!(disc1 >= k->c[3])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc2 >= k->c[3])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc3 >= k->c[3])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot1) > k->c[4])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot2) > k->c[4])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot3) > k->c[4])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EUNREACHABLE;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (joint != NULL) {
-                joint->th[0] = atan2f(t13, t9);
-                joint->th[1] = atan2f(t41, t29);
-                joint->th[2] = atan2f(t38, t43);
-                joint->thd[0] = (-t16);
-                joint->thd[1] = (-t56);
-                joint->thd[2] = (-t61);
-                joint->thdd[0] = t18;
-                joint->thdd[1] = t59;
-                joint->thdd[2] = t62;
+            const delta_real t19 = (x[1] * 0.8660254f);
+            const delta_real t20 = (x[0] * 0.5f);
+            const delta_real t21 = ((t19 - t20) - 0.15f);
+            const delta_real t22 = (t0 + (t21 * t21));
+            const delta_real t24 = (x[0] * (x[0] - (-0.15f)));
+            const delta_real t25 = (t0 + (-0.646875f));
+            const delta_real t26 = ((t24 + ((x[1] * (x[1] + (-0.25980762f))) + t25)) * 1.3333334f);
+            const delta_real t27 = (t22 - (t26 * t26));
+            const delta_real disc2 = t27;
+            if (!(disc2 >= k->c[3])) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                const delta_real t31 = (((-0.15f) - t20) - t19);
+                const delta_real t32 = (t0 + (t31 * t31));
+                const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - (-0.25980762f))))) * 1.3333334f);
+                const delta_real t35 = (t32 - (t34 * t34));
+                const delta_real disc3 = t35;
+                if (!(disc3 >= k->c[3])) {
+                    status = DELTA_EUNREACHABLE;
+                } else {
+                    const delta_real t6 = sqrtf(t0);
+                    if (!(t6 != 0.0f)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t11 = (x[2] / t6);
+                        if (!(t7 >= 0.0f)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t8 = sqrtf(t7);
+                            const delta_real t12 = (t11 * t8);
+                            const delta_real t15 = (0.375f * t12);
+                            const delta_real pivot1 = t15;
+                            if (!(fabsf(pivot1) > k->c[4])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                if (!(t27 >= 0.0f)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t28 = sqrtf(t27);
+                                    const delta_real t40 = (t11 * t28);
+                                    const delta_real t55 = (0.375f * t40);
+                                    const delta_real pivot2 = t55;
+                                    if (!(fabsf(pivot2) > k->c[4])) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        if (!(t35 >= 0.0f)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t36 = sqrtf(t35);
+                                            const delta_real t37 = (t11 * t36);
+                                            const delta_real t60 = (0.375f * t37);
+                                            const delta_real pivot3 = t60;
+                                            if (!(fabsf(pivot3) > k->c[4])) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t4 = (1.0f / t3);
+                                                const delta_real t9 = (t4 * ((t1 * t5) + (t6 * t8)));
+                                                const delta_real t10 = (x[0] + ((-0.15f) - (0.375f * t9)));
+                                                const delta_real t23 = (1.0f / t22);
+                                                const delta_real t29 = (t23 * ((t21 * t26) + (t6 * t28)));
+                                                const delta_real t30 = (x[1] + ((-0.12990381f) - (0.3247595f * t29)));
+                                                const delta_real t33 = (1.0f / t32);
+                                                const delta_real t38 = (t33 * ((t31 * t37) - (x[2] * t34)));
+                                                const delta_real t39 = (x[2] + (0.375f * t38));
+                                                const delta_real t41 = (t23 * ((t21 * t40) - (x[2] * t26)));
+                                                const delta_real t42 = (x[2] + (0.375f * t41));
+                                                const delta_real t43 = (t33 * ((t31 * t34) + (t6 * t36)));
+                                                const delta_real t44 = (x[1] + (0.12990381f + (0.3247595f * t43)));
+                                                const delta_real t45 = ((t30 * t39) - (t42 * t44));
+                                                const delta_real t46 = (x[0] + (0.075f + (0.1875f * t43)));
+                                                const delta_real t47 = (x[0] + (0.075f + (0.1875f * t29)));
+                                                const delta_real t48 = ((t42 * t46) - (t47 * t39));
+                                                const delta_real t13 = (t4 * ((t1 * t12) - (x[2] * t5)));
+                                                const delta_real t14 = (x[2] + (0.375f * t13));
+                                                const delta_real t49 = ((t47 * t44) - (t30 * t46));
+                                                const delta_real t50 = (((t10 * t45) + (x[1] * t48)) + (t14 * t49));
+                                                const delta_real det_phi_x = t50;
+                                                if (!(fabsf(det_phi_x) > k->c[1])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real t16 = ((((x[1] * xd[1]) + (xd[0] * t10)) + (xd[2] * t14)) / t15);
+                                                    const delta_real t17 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
+                                                    const delta_real t18 = ((((0.375f * t16) * ((2.0f * ((xd[0] * t13) + (xd[2] * t9))) - (t5 * t16))) - (t17 + (((x[1] * xdd[1]) + (xdd[0] * t10)) + (xdd[2] * t14)))) / t15);
+                                                    const delta_real t51 = (1.0f / t50);
+                                                    const delta_real t52 = (xdd[0] * 1.525f);
+                                                    const delta_real t53 = (xdd[1] * 1.525f);
+                                                    const delta_real t54 = (14.96025f + (xdd[2] * 1.525f));
+                                                    const delta_real t56 = ((((xd[0] * t47) + (xd[1] * t30)) + (xd[2] * t42)) / t55);
+                                                    const delta_real t57 = (xd[1] * 0.8660254f);
+                                                    const delta_real t58 = (xd[0] * 0.5f);
+                                                    const delta_real t59 = ((((0.375f * t56) * ((2.0f * ((t41 * (t57 - t58)) + (xd[2] * t29))) - (t26 * t56))) - (t17 + (((xdd[0] * t47) + (xdd[1] * t30)) + (xdd[2] * t42)))) / t55);
+                                                    const delta_real t61 = ((((xd[0] * t46) + (xd[1] * t44)) + (xd[2] * t39)) / t60);
+                                                    const delta_real t62 = ((((0.375f * t61) * ((2.0f * ((xd[2] * t43) - (t38 * (t58 + t57)))) - (t34 * t61))) - (t17 + (((xdd[0] * t46) + (xdd[1] * t44)) + (xdd[2] * t39)))) / t60);
+                                                    const delta_real tau1 = ((((0.093046874f * t18) - (3.2924812f * t9)) - (t15 * (t51 * (((t52 * t45) + (t53 * t48)) + (t54 * t49))))) - ((0.0f * t16) + (0.0f * delta_sign(t16))));
+                                                    const delta_real tau2 = ((((0.093046874f * t59) - (3.2924812f * t29)) - (t55 * (t51 * (((t52 * ((t14 * t44) - (x[1] * t39))) + (t53 * ((t10 * t39) - (t14 * t46)))) + (t54 * ((x[1] * t46) - (t10 * t44))))))) - ((0.0f * t56) + (0.0f * delta_sign(t56))));
+                                                    const delta_real tau3 = ((((0.093046874f * t62) - (3.2924812f * t43)) - (t60 * (t51 * (((t52 * ((x[1] * t42) - (t14 * t30))) + (t53 * ((t14 * t47) - (t10 * t42)))) + (t54 * ((t10 * t30) - (x[1] * t47))))))) - ((0.0f * t61) + (0.0f * delta_sign(t61))));
+                                                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                        status = DELTA_EINVAL;
+                                                    } else {
+                                                        tau[0] = tau1;
+                                                        tau[1] = tau2;
+                                                        tau[2] = tau3;
+                                                        if (joint != NULL) {
+                                                            joint->th[0] = atan2f(t13, t9);
+                                                            joint->th[1] = atan2f(t41, t29);
+                                                            joint->th[2] = atan2f(t38, t43);
+                                                            joint->thd[0] = (-t16);
+                                                            joint->thd[1] = (-t56);
+                                                            joint->thd[2] = (-t61);
+                                                            joint->thdd[0] = t18;
+                                                            joint->thdd[1] = t59;
+                                                            joint->thdd[2] = t62;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -594,140 +585,142 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
                               delta_real tau[3], delta_joint_state *joint)
 {
     int status = DELTA_OK;
-    if (!k || !tau) {
+    if (!k || !x || !xd || !xdd || !h_ext || !tau || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         const delta_real t0 = (x[2] * x[2]);
         const delta_real t1 = (x[0] - 0.15f);
         const delta_real t2 = (t1 * t1);
         const delta_real t3 = (t0 + t2);
-        const delta_real t4 = (1.0f / t3);
         const delta_real t5 = ((((t0 + ((x[1] * x[1]) + t2)) + 0.140625f) - 0.81f) * 1.3333334f);
-        const delta_real t6 = sqrtf(t0);
         const delta_real t7 = (t3 - (t5 * t5));
-        const delta_real t8 = sqrtf(t7);
-        const delta_real t9 = (t4 * ((t1 * t5) + (t6 * t8)));
-        const delta_real t10 = (x[0] + ((-0.15f) - (0.375f * t9)));
-        const delta_real t11 = (x[2] / t6);
-        const delta_real t12 = (t11 * t8);
-        const delta_real t13 = (t4 * ((t1 * t12) - (x[2] * t5)));
-        const delta_real t14 = (x[2] + (0.375f * t13));
-        const delta_real t15 = (0.375f * t12);
-        const delta_real t16 = ((((x[1] * xd[1]) + (xd[0] * t10)) + (xd[2] * t14)) / t15);
-        const delta_real t17 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
-        const delta_real t18 = ((((0.375f * t16) * ((2.0f * ((xd[0] * t13) + (xd[2] * t9))) - (t5 * t16))) - (t17 + (((x[1] * xdd[1]) + (xdd[0] * t10)) + (xdd[2] * t14)))) / t15);
-        const delta_real t19 = (x[1] * 0.8660254f);
-        const delta_real t20 = (x[0] * 0.5f);
-        const delta_real t21 = ((t19 - t20) - 0.15f);
-        const delta_real t22 = (t0 + (t21 * t21));
-        const delta_real t23 = (1.0f / t22);
-        const delta_real t24 = (x[0] * (x[0] - (-0.15f)));
-        const delta_real t25 = (t0 + (-0.646875f));
-        const delta_real t26 = ((t24 + ((x[1] * (x[1] + (-0.25980762f))) + t25)) * 1.3333334f);
-        const delta_real t27 = (t22 - (t26 * t26));
-        const delta_real t28 = sqrtf(t27);
-        const delta_real t29 = (t23 * ((t21 * t26) + (t6 * t28)));
-        const delta_real t30 = (x[1] + ((-0.12990381f) - (0.3247595f * t29)));
-        const delta_real t31 = (((-0.15f) - t20) - t19);
-        const delta_real t32 = (t0 + (t31 * t31));
-        const delta_real t33 = (1.0f / t32);
-        const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - (-0.25980762f))))) * 1.3333334f);
-        const delta_real t35 = (t32 - (t34 * t34));
-        const delta_real t36 = sqrtf(t35);
-        const delta_real t37 = (t11 * t36);
-        const delta_real t38 = (t33 * ((t31 * t37) - (x[2] * t34)));
-        const delta_real t39 = (x[2] + (0.375f * t38));
-        const delta_real t40 = (t11 * t28);
-        const delta_real t41 = (t23 * ((t21 * t40) - (x[2] * t26)));
-        const delta_real t42 = (x[2] + (0.375f * t41));
-        const delta_real t43 = (t33 * ((t31 * t34) + (t6 * t36)));
-        const delta_real t44 = (x[1] + (0.12990381f + (0.3247595f * t43)));
-        const delta_real t45 = ((t30 * t39) - (t42 * t44));
-        const delta_real t46 = (x[0] + (0.075f + (0.1875f * t43)));
-        const delta_real t47 = (x[0] + (0.075f + (0.1875f * t29)));
-        const delta_real t48 = ((t42 * t46) - (t47 * t39));
-        const delta_real t49 = ((t47 * t44) - (t30 * t46));
-        const delta_real t50 = (((t10 * t45) + (x[1] * t48)) + (t14 * t49));
-        const delta_real t51 = (1.0f / t50);
-        const delta_real t52 = ((xdd[0] * 1.525f) - h_ext[0]);
-        const delta_real t53 = ((xdd[1] * 1.525f) - h_ext[1]);
-        const delta_real t54 = ((14.96025f + (xdd[2] * 1.525f)) - h_ext[2]);
-        const delta_real t55 = (0.375f * t40);
-        const delta_real t56 = ((((xd[0] * t47) + (xd[1] * t30)) + (xd[2] * t42)) / t55);
-        const delta_real t57 = (xd[1] * 0.8660254f);
-        const delta_real t58 = (xd[0] * 0.5f);
-        const delta_real t59 = ((((0.375f * t56) * ((2.0f * ((t41 * (t57 - t58)) + (xd[2] * t29))) - (t26 * t56))) - (t17 + (((xdd[0] * t47) + (xdd[1] * t30)) + (xdd[2] * t42)))) / t55);
-        const delta_real t60 = (0.375f * t37);
-        const delta_real t61 = ((((xd[0] * t46) + (xd[1] * t44)) + (xd[2] * t39)) / t60);
-        const delta_real t62 = ((((0.375f * t61) * ((2.0f * ((xd[2] * t43) - (t38 * (t58 + t57)))) - (t34 * t61))) - (t17 + (((xdd[0] * t46) + (xdd[1] * t44)) + (xdd[2] * t39)))) / t60);
-        const delta_real tau1 = ((((0.093046874f * t18) - (3.2924812f * t9)) - (t15 * (t51 * (((t45 * t52) + (t48 * t53)) + (t49 * t54))))) - ((0.0f * t16) + (0.0f * delta_sign(t16))));
-        const delta_real tau2 = ((((0.093046874f * t59) - (3.2924812f * t29)) - (t55 * (t51 * (((((t14 * t44) - (x[1] * t39)) * t52) + (((t10 * t39) - (t14 * t46)) * t53)) + (((x[1] * t46) - (t10 * t44)) * t54))))) - ((0.0f * t56) + (0.0f * delta_sign(t56))));
-        const delta_real tau3 = ((((0.093046874f * t62) - (3.2924812f * t43)) - (t60 * (t51 * (((((x[1] * t42) - (t14 * t30)) * t52) + (((t14 * t47) - (t10 * t42)) * t53)) + (((t10 * t30) - (x[1] * t47)) * t54))))) - ((0.0f * t61) + (0.0f * delta_sign(t61))));
         const delta_real disc1 = t7;
-        const delta_real disc2 = t27;
-        const delta_real disc3 = t35;
-        const delta_real pivot1 = t15;
-        const delta_real pivot2 = t55;
-        const delta_real pivot3 = t60;
-        const delta_real det_phi_x = t50;
         if (!(disc1 >= k->c[3])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc2 >= k->c[3])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(disc3 >= k->c[3])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_EUNREACHABLE;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot1) > k->c[4])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot2) > k->c[4])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(pivot3) > k->c[4])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EUNREACHABLE;
         } else {
-            tau[0] = tau1;
-            tau[1] = tau2;
-            tau[2] = tau3;
-            if (joint != NULL) {
-                joint->th[0] = atan2f(t13, t9);
-                joint->th[1] = atan2f(t41, t29);
-                joint->th[2] = atan2f(t38, t43);
-                joint->thd[0] = (-t16);
-                joint->thd[1] = (-t56);
-                joint->thd[2] = (-t61);
-                joint->thdd[0] = t18;
-                joint->thdd[1] = t59;
-                joint->thdd[2] = t62;
+            const delta_real t19 = (x[1] * 0.8660254f);
+            const delta_real t20 = (x[0] * 0.5f);
+            const delta_real t21 = ((t19 - t20) - 0.15f);
+            const delta_real t22 = (t0 + (t21 * t21));
+            const delta_real t24 = (x[0] * (x[0] - (-0.15f)));
+            const delta_real t25 = (t0 + (-0.646875f));
+            const delta_real t26 = ((t24 + ((x[1] * (x[1] + (-0.25980762f))) + t25)) * 1.3333334f);
+            const delta_real t27 = (t22 - (t26 * t26));
+            const delta_real disc2 = t27;
+            if (!(disc2 >= k->c[3])) {
+                status = DELTA_EUNREACHABLE;
+            } else {
+                const delta_real t31 = (((-0.15f) - t20) - t19);
+                const delta_real t32 = (t0 + (t31 * t31));
+                const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - (-0.25980762f))))) * 1.3333334f);
+                const delta_real t35 = (t32 - (t34 * t34));
+                const delta_real disc3 = t35;
+                if (!(disc3 >= k->c[3])) {
+                    status = DELTA_EUNREACHABLE;
+                } else {
+                    const delta_real t6 = sqrtf(t0);
+                    if (!(t6 != 0.0f)) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t11 = (x[2] / t6);
+                        if (!(t7 >= 0.0f)) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t8 = sqrtf(t7);
+                            const delta_real t12 = (t11 * t8);
+                            const delta_real t15 = (0.375f * t12);
+                            const delta_real pivot1 = t15;
+                            if (!(fabsf(pivot1) > k->c[4])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                if (!(t27 >= 0.0f)) {
+                                    status = DELTA_ESINGULAR;
+                                } else {
+                                    const delta_real t28 = sqrtf(t27);
+                                    const delta_real t40 = (t11 * t28);
+                                    const delta_real t55 = (0.375f * t40);
+                                    const delta_real pivot2 = t55;
+                                    if (!(fabsf(pivot2) > k->c[4])) {
+                                        status = DELTA_ESINGULAR;
+                                    } else {
+                                        if (!(t35 >= 0.0f)) {
+                                            status = DELTA_ESINGULAR;
+                                        } else {
+                                            const delta_real t36 = sqrtf(t35);
+                                            const delta_real t37 = (t11 * t36);
+                                            const delta_real t60 = (0.375f * t37);
+                                            const delta_real pivot3 = t60;
+                                            if (!(fabsf(pivot3) > k->c[4])) {
+                                                status = DELTA_ESINGULAR;
+                                            } else {
+                                                const delta_real t4 = (1.0f / t3);
+                                                const delta_real t9 = (t4 * ((t1 * t5) + (t6 * t8)));
+                                                const delta_real t10 = (x[0] + ((-0.15f) - (0.375f * t9)));
+                                                const delta_real t23 = (1.0f / t22);
+                                                const delta_real t29 = (t23 * ((t21 * t26) + (t6 * t28)));
+                                                const delta_real t30 = (x[1] + ((-0.12990381f) - (0.3247595f * t29)));
+                                                const delta_real t33 = (1.0f / t32);
+                                                const delta_real t38 = (t33 * ((t31 * t37) - (x[2] * t34)));
+                                                const delta_real t39 = (x[2] + (0.375f * t38));
+                                                const delta_real t41 = (t23 * ((t21 * t40) - (x[2] * t26)));
+                                                const delta_real t42 = (x[2] + (0.375f * t41));
+                                                const delta_real t43 = (t33 * ((t31 * t34) + (t6 * t36)));
+                                                const delta_real t44 = (x[1] + (0.12990381f + (0.3247595f * t43)));
+                                                const delta_real t45 = ((t30 * t39) - (t42 * t44));
+                                                const delta_real t46 = (x[0] + (0.075f + (0.1875f * t43)));
+                                                const delta_real t47 = (x[0] + (0.075f + (0.1875f * t29)));
+                                                const delta_real t48 = ((t42 * t46) - (t47 * t39));
+                                                const delta_real t13 = (t4 * ((t1 * t12) - (x[2] * t5)));
+                                                const delta_real t14 = (x[2] + (0.375f * t13));
+                                                const delta_real t49 = ((t47 * t44) - (t30 * t46));
+                                                const delta_real t50 = (((t10 * t45) + (x[1] * t48)) + (t14 * t49));
+                                                const delta_real det_phi_x = t50;
+                                                if (!(fabsf(det_phi_x) > k->c[1])) {
+                                                    status = DELTA_ESINGULAR;
+                                                } else {
+                                                    const delta_real t16 = ((((x[1] * xd[1]) + (xd[0] * t10)) + (xd[2] * t14)) / t15);
+                                                    const delta_real t17 = (((xd[0] * xd[0]) + (xd[1] * xd[1])) + (xd[2] * xd[2]));
+                                                    const delta_real t18 = ((((0.375f * t16) * ((2.0f * ((xd[0] * t13) + (xd[2] * t9))) - (t5 * t16))) - (t17 + (((x[1] * xdd[1]) + (xdd[0] * t10)) + (xdd[2] * t14)))) / t15);
+                                                    const delta_real t51 = (1.0f / t50);
+                                                    const delta_real t52 = ((xdd[0] * 1.525f) - h_ext[0]);
+                                                    const delta_real t53 = ((xdd[1] * 1.525f) - h_ext[1]);
+                                                    const delta_real t54 = ((14.96025f + (xdd[2] * 1.525f)) - h_ext[2]);
+                                                    const delta_real t56 = ((((xd[0] * t47) + (xd[1] * t30)) + (xd[2] * t42)) / t55);
+                                                    const delta_real t57 = (xd[1] * 0.8660254f);
+                                                    const delta_real t58 = (xd[0] * 0.5f);
+                                                    const delta_real t59 = ((((0.375f * t56) * ((2.0f * ((t41 * (t57 - t58)) + (xd[2] * t29))) - (t26 * t56))) - (t17 + (((xdd[0] * t47) + (xdd[1] * t30)) + (xdd[2] * t42)))) / t55);
+                                                    const delta_real t61 = ((((xd[0] * t46) + (xd[1] * t44)) + (xd[2] * t39)) / t60);
+                                                    const delta_real t62 = ((((0.375f * t61) * ((2.0f * ((xd[2] * t43) - (t38 * (t58 + t57)))) - (t34 * t61))) - (t17 + (((xdd[0] * t46) + (xdd[1] * t44)) + (xdd[2] * t39)))) / t60);
+                                                    const delta_real tau1 = ((((0.093046874f * t18) - (3.2924812f * t9)) - (t15 * (t51 * (((t45 * t52) + (t48 * t53)) + (t49 * t54))))) - ((0.0f * t16) + (0.0f * delta_sign(t16))));
+                                                    const delta_real tau2 = ((((0.093046874f * t59) - (3.2924812f * t29)) - (t55 * (t51 * (((((t14 * t44) - (x[1] * t39)) * t52) + (((t10 * t39) - (t14 * t46)) * t53)) + (((x[1] * t46) - (t10 * t44)) * t54))))) - ((0.0f * t56) + (0.0f * delta_sign(t56))));
+                                                    const delta_real tau3 = ((((0.093046874f * t62) - (3.2924812f * t43)) - (t60 * (t51 * (((((x[1] * t42) - (t14 * t30)) * t52) + (((t14 * t47) - (t10 * t42)) * t53)) + (((t10 * t30) - (x[1] * t47)) * t54))))) - ((0.0f * t61) + (0.0f * delta_sign(t61))));
+                                                    if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
+                                                        status = DELTA_EINVAL;
+                                                    } else {
+                                                        tau[0] = tau1;
+                                                        tau[1] = tau2;
+                                                        tau[2] = tau3;
+                                                        if (joint != NULL) {
+                                                            joint->th[0] = atan2f(t13, t9);
+                                                            joint->th[1] = atan2f(t41, t29);
+                                                            joint->th[2] = atan2f(t38, t43);
+                                                            joint->thd[0] = (-t16);
+                                                            joint->thd[1] = (-t56);
+                                                            joint->thd[2] = (-t61);
+                                                            joint->thdd[0] = t18;
+                                                            joint->thdd[1] = t59;
+                                                            joint->thdd[2] = t62;
+                                                        }
+                                                    }
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -739,7 +732,7 @@ int delta_s_forward_joint(const delta_s_coeffs *k,
                           delta_real thdd[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !thdd) {
+    if (!k || !th || !thd || !tau || !thdd || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(tau)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -748,163 +741,151 @@ int delta_s_forward_joint(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
         const delta_real t10 = (0.12990381f + (t6 * 0.3247595f));
         const delta_real t11 = (t9 - (t3 * 0.1875f));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
-        const delta_real t13 = (0.5f / t12);
-        const delta_real t14 = (t9 - t7);
-        const delta_real t15 = (0.375f * (t0 - t5));
-        const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-        const delta_real t17 = (0.375f * (t0 - t2));
-        const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-        const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
-        const delta_real t20 = ((t10 * t17) + (t4 * t15));
-        const delta_real t21 = ((t15 * t11) - (t14 * t17));
-        const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
-        const delta_real t23 = ((t20 * t19) + (t21 * t22));
         const delta_real t24 = (t12 * t12);
+        const delta_real t17 = (0.375f * (t0 - t2));
+        const delta_real t15 = (0.375f * (t0 - t5));
+        const delta_real t20 = ((t10 * t17) + (t4 * t15));
+        const delta_real t14 = (t9 - t7);
+        const delta_real t21 = ((t15 * t11) - (t14 * t17));
         const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - 0.81f)));
-        const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
-        const delta_real t28 = ((t23 + t27) * (1.0f / t25));
-        const delta_real t29 = (t20 * t28);
-        const delta_real t30 = (t19 - t29);
-        const delta_real t31 = (t12 * t28);
-        const delta_real t32 = ((t0 * t30) - (t1 * t31));
-        const delta_real t33 = (t27 * (1.0f / t26));
-        const delta_real t34 = (0.375f * t33);
-        const delta_real t35 = (t32 * t34);
-        const delta_real t36 = (t22 - (t21 * t28));
-        const delta_real t37 = ((t17 * t36) - (t4 * t31));
-        const delta_real t38 = ((t10 * t31) + (t15 * t36));
-        const delta_real t39 = ((t20 - t37) + t38);
-        const delta_real t40 = ((t11 * t31) + (t17 * t30));
-        const delta_real t41 = ((t15 * t30) + (t14 * t31));
-        const delta_real t42 = ((t21 + t40) - t41);
-        const delta_real t43 = (thd[0] * t35);
-        const delta_real t44 = ((0.8660254f * (t36 - t10)) - (0.5f * (t30 - t14)));
-        const delta_real t45 = (t31 + t15);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t34);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5f) * (t30 - t11)) - (0.8660254f * (t4 + t36)));
-        const delta_real t50 = (t31 + t17);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t34);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-        const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-        const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
-        const delta_real t57 = ((t14 * t36) - (t10 * t30));
-        const delta_real t58 = ((t12 - t56) - t57);
-        const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-        const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-        const delta_real t61 = (thd[0] * ((2.0f * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((0.375f + (t1 * t30)) + (t0 * t31)))));
-        const delta_real t62 = (t60 + (0.375f * t61));
-        const delta_real t63 = (0.8660254f * t54);
-        const delta_real t64 = (0.5f * t55);
-        const delta_real t65 = (thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45)))));
-        const delta_real t66 = (t60 + (0.375f * t65));
-        const delta_real t67 = (thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50)))));
-        const delta_real t68 = (t60 + (0.375f * t67));
-        const delta_real t69 = (1.525f * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68))));
-        const delta_real t70 = (1.525f * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68))));
-        const delta_real t71 = (14.96025f + (1.525f * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68)))));
-        const delta_real t72 = (tau[0] - (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * 3.2924812f))));
-        const delta_real t73 = (t33 * (1.525f * (t58 * t35)));
-        const delta_real t74 = (t33 * (1.525f * (t42 * t35)));
-        const delta_real t75 = (t33 * (1.525f * (t39 * t35)));
-        const delta_real t76 = (0.093046874f + (t32 * (0.375f * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
-        const delta_real t77 = (1.0f / t76);
-        const delta_real t78 = (t46 * (0.375f * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
-        const delta_real t79 = (t78 * t77);
-        const delta_real t80 = (t33 * (1.525f * (t56 * t47)));
-        const delta_real t81 = (-t40);
-        const delta_real t82 = (t33 * (1.525f * (t81 * t47)));
-        const delta_real t83 = (t33 * (1.525f * (t37 * t47)));
-        const delta_real t84 = ((0.093046874f + (t46 * (0.375f * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
-        const delta_real t85 = (1.0f / t84);
-        const delta_real t86 = ((tau[1] - (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * 3.2924812f)))) - (t72 * t79));
-        const delta_real t87 = (t51 * (0.375f * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
-        const delta_real t88 = (t87 * t77);
-        const delta_real t89 = ((t51 * (0.375f * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
-        const delta_real t90 = (t85 * t89);
-        const delta_real t91 = (-t38);
-        const delta_real t92 = (((0.093046874f + (t51 * (0.375f * (((t57 * (t33 * (1.525f * (t57 * t52)))) + (t41 * (t33 * (1.525f * (t41 * t52))))) + (t91 * (t33 * (1.525f * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
-        const delta_real t93 = ((1.0f / t92) * (((tau[2] - (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * 3.2924812f)))) - (t72 * t88)) - (t90 * t86)));
-        const delta_real t94 = ((t85 * t86) - (t90 * t93));
-        const delta_real t95 = (((t72 * t77) - (t79 * t94)) - (t88 * t93));
-        const delta_real acc1 = t95;
-        const delta_real acc2 = t94;
-        const delta_real acc3 = t93;
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
-        const delta_real pd1 = t76;
-        const delta_real pd2 = t84;
-        const delta_real pd3 = t92;
         if (!(fabsf(gram_z) > k->c[2])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t13 = (0.5f / t12);
+            const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+            const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+            const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
+            const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
+            const delta_real t23 = ((t20 * t19) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - 0.81f)));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd1 > k->c[5])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd2 > k->c[5])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd3 > k->c[5])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
-            status = DELTA_EINVAL;
-        } else {
-            thdd[0] = acc1;
-            thdd[1] = acc2;
-            thdd[2] = acc3;
-            if (cart != NULL) {
-                const delta_real t96 = (t60 + (0.375f * (t61 + (t32 * t95))));
-                const delta_real t97 = (t60 + (0.375f * (t65 + (t46 * t94))));
-                const delta_real t98 = (t60 + (0.375f * (t67 + (t51 * t93))));
-                cart->x[0] = ((0.15f + t8) + t30);
-                cart->x[1] = t36;
-                cart->x[2] = (((-0.375f) * t0) - t31);
-                cart->xd[0] = t55;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
-                cart->xdd[1] = (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
-                cart->xdd[2] = (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
+                const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t28 = ((t23 + t27) * (1.0f / t25));
+                    const delta_real t29 = (t20 * t28);
+                    const delta_real t30 = (t19 - t29);
+                    const delta_real t31 = (t12 * t28);
+                    const delta_real t32 = ((t0 * t30) - (t1 * t31));
+                    const delta_real t36 = (t22 - (t21 * t28));
+                    const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
+                    const delta_real t57 = ((t14 * t36) - (t10 * t30));
+                    const delta_real t58 = ((t12 - t56) - t57);
+                    const delta_real t33 = (t27 * (1.0f / t26));
+                    const delta_real t34 = (0.375f * t33);
+                    const delta_real t35 = (t32 * t34);
+                    const delta_real t73 = (t33 * (1.525f * (t58 * t35)));
+                    const delta_real t40 = ((t11 * t31) + (t17 * t30));
+                    const delta_real t41 = ((t15 * t30) + (t14 * t31));
+                    const delta_real t42 = ((t21 + t40) - t41);
+                    const delta_real t74 = (t33 * (1.525f * (t42 * t35)));
+                    const delta_real t37 = ((t17 * t36) - (t4 * t31));
+                    const delta_real t38 = ((t10 * t31) + (t15 * t36));
+                    const delta_real t39 = ((t20 - t37) + t38);
+                    const delta_real t75 = (t33 * (1.525f * (t39 * t35)));
+                    const delta_real t76 = (0.093046874f + (t32 * (0.375f * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
+                    const delta_real pd1 = t76;
+                    if (!(pd1 > k->c[5])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t44 = ((0.8660254f * (t36 - t10)) - (0.5f * (t30 - t14)));
+                        const delta_real t45 = (t31 + t15);
+                        const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                        const delta_real t47 = (t46 * t34);
+                        const delta_real t80 = (t33 * (1.525f * (t56 * t47)));
+                        const delta_real t81 = (-t40);
+                        const delta_real t82 = (t33 * (1.525f * (t81 * t47)));
+                        const delta_real t83 = (t33 * (1.525f * (t37 * t47)));
+                        const delta_real t78 = (t46 * (0.375f * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
+                        const delta_real t77 = (1.0f / t76);
+                        const delta_real t79 = (t78 * t77);
+                        const delta_real t84 = ((0.093046874f + (t46 * (0.375f * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
+                        const delta_real pd2 = t84;
+                        if (!(pd2 > k->c[5])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t49 = (((-0.5f) * (t30 - t11)) - (0.8660254f * (t4 + t36)));
+                            const delta_real t50 = (t31 + t17);
+                            const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                            const delta_real t52 = (t51 * t34);
+                            const delta_real t91 = (-t38);
+                            const delta_real t87 = (t51 * (0.375f * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
+                            const delta_real t88 = (t87 * t77);
+                            const delta_real t89 = ((t51 * (0.375f * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
+                            const delta_real t85 = (1.0f / t84);
+                            const delta_real t90 = (t85 * t89);
+                            const delta_real t92 = (((0.093046874f + (t51 * (0.375f * (((t57 * (t33 * (1.525f * (t57 * t52)))) + (t41 * (t33 * (1.525f * (t41 * t52))))) + (t91 * (t33 * (1.525f * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
+                            const delta_real pd3 = t92;
+                            if (!(pd3 > k->c[5])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t43 = (thd[0] * t35);
+                                const delta_real t48 = (thd[1] * t47);
+                                const delta_real t53 = (thd[2] * t52);
+                                const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+                                const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+                                const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+                                const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+                                const delta_real t61 = (thd[0] * ((2.0f * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((0.375f + (t1 * t30)) + (t0 * t31)))));
+                                const delta_real t62 = (t60 + (0.375f * t61));
+                                const delta_real t63 = (0.8660254f * t54);
+                                const delta_real t64 = (0.5f * t55);
+                                const delta_real t65 = (thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45)))));
+                                const delta_real t66 = (t60 + (0.375f * t65));
+                                const delta_real t67 = (thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50)))));
+                                const delta_real t68 = (t60 + (0.375f * t67));
+                                const delta_real t69 = (1.525f * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68))));
+                                const delta_real t70 = (1.525f * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68))));
+                                const delta_real t71 = (14.96025f + (1.525f * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68)))));
+                                const delta_real t72 = (tau[0] - (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * 3.2924812f))));
+                                const delta_real t86 = ((tau[1] - (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * 3.2924812f)))) - (t72 * t79));
+                                const delta_real t93 = ((1.0f / t92) * (((tau[2] - (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * 3.2924812f)))) - (t72 * t88)) - (t90 * t86)));
+                                const delta_real t94 = ((t85 * t86) - (t90 * t93));
+                                const delta_real t95 = (((t72 * t77) - (t79 * t94)) - (t88 * t93));
+                                const delta_real acc1 = t95;
+                                const delta_real acc2 = t94;
+                                const delta_real acc3 = t93;
+                                if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
+                                    status = DELTA_EINVAL;
+                                } else {
+                                    thdd[0] = acc1;
+                                    thdd[1] = acc2;
+                                    thdd[2] = acc3;
+                                    if (cart != NULL) {
+                                        const delta_real t96 = (t60 + (0.375f * (t61 + (t32 * t95))));
+                                        const delta_real t97 = (t60 + (0.375f * (t65 + (t46 * t94))));
+                                        const delta_real t98 = (t60 + (0.375f * (t67 + (t51 * t93))));
+                                        cart->x[0] = ((0.15f + t8) + t30);
+                                        cart->x[1] = t36;
+                                        cart->x[2] = (((-0.375f) * t0) - t31);
+                                        cart->xd[0] = t55;
+                                        cart->xd[1] = t54;
+                                        cart->xd[2] = t59;
+                                        cart->xdd[0] = (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
+                                        cart->xdd[1] = (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
+                                        cart->xdd[2] = (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -917,7 +898,7 @@ int delta_s_forward_joint_ext(const delta_s_coeffs *k,
                               delta_real thdd[3], delta_cartesian_state *cart)
 {
     int status = DELTA_OK;
-    if (!k || !thdd) {
+    if (!k || !th || !thd || !tau || !h_ext || !thdd || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(tau) || !delta_bounded3(h_ext)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -926,163 +907,151 @@ int delta_s_forward_joint_ext(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = (0.375f * t1);
         const delta_real t9 = ((-0.225f) - t8);
         const delta_real t10 = (0.12990381f + (t6 * 0.3247595f));
         const delta_real t11 = (t9 - (t3 * 0.1875f));
         const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
-        const delta_real t13 = (0.5f / t12);
-        const delta_real t14 = (t9 - t7);
-        const delta_real t15 = (0.375f * (t0 - t5));
-        const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-        const delta_real t17 = (0.375f * (t0 - t2));
-        const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-        const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
-        const delta_real t20 = ((t10 * t17) + (t4 * t15));
-        const delta_real t21 = ((t15 * t11) - (t14 * t17));
-        const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
-        const delta_real t23 = ((t20 * t19) + (t21 * t22));
         const delta_real t24 = (t12 * t12);
+        const delta_real t17 = (0.375f * (t0 - t2));
+        const delta_real t15 = (0.375f * (t0 - t5));
+        const delta_real t20 = ((t10 * t17) + (t4 * t15));
+        const delta_real t14 = (t9 - t7);
+        const delta_real t21 = ((t15 * t11) - (t14 * t17));
         const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
-        const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - 0.81f)));
-        const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
-        const delta_real t28 = ((t23 + t27) * (1.0f / t25));
-        const delta_real t29 = (t20 * t28);
-        const delta_real t30 = (t19 - t29);
-        const delta_real t31 = (t12 * t28);
-        const delta_real t32 = ((t0 * t30) - (t1 * t31));
-        const delta_real t33 = (t27 * (1.0f / t26));
-        const delta_real t34 = (0.375f * t33);
-        const delta_real t35 = (t32 * t34);
-        const delta_real t36 = (t22 - (t21 * t28));
-        const delta_real t37 = ((t17 * t36) - (t4 * t31));
-        const delta_real t38 = ((t10 * t31) + (t15 * t36));
-        const delta_real t39 = ((t20 - t37) + t38);
-        const delta_real t40 = ((t11 * t31) + (t17 * t30));
-        const delta_real t41 = ((t15 * t30) + (t14 * t31));
-        const delta_real t42 = ((t21 + t40) - t41);
-        const delta_real t43 = (thd[0] * t35);
-        const delta_real t44 = ((0.8660254f * (t36 - t10)) - (0.5f * (t30 - t14)));
-        const delta_real t45 = (t31 + t15);
-        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-        const delta_real t47 = (t46 * t34);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5f) * (t30 - t11)) - (0.8660254f * (t4 + t36)));
-        const delta_real t50 = (t31 + t17);
-        const delta_real t51 = ((t2 * t49) - (t3 * t50));
-        const delta_real t52 = (t51 * t34);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-        const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-        const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
-        const delta_real t57 = ((t14 * t36) - (t10 * t30));
-        const delta_real t58 = ((t12 - t56) - t57);
-        const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-        const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-        const delta_real t61 = (thd[0] * ((2.0f * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((0.375f + (t1 * t30)) + (t0 * t31)))));
-        const delta_real t62 = (t60 + (0.375f * t61));
-        const delta_real t63 = (0.8660254f * t54);
-        const delta_real t64 = (0.5f * t55);
-        const delta_real t65 = (thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45)))));
-        const delta_real t66 = (t60 + (0.375f * t65));
-        const delta_real t67 = (thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50)))));
-        const delta_real t68 = (t60 + (0.375f * t67));
-        const delta_real t69 = ((1.525f * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68)))) - h_ext[0]);
-        const delta_real t70 = ((1.525f * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68)))) - h_ext[1]);
-        const delta_real t71 = ((14.96025f + (1.525f * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68))))) - h_ext[2]);
-        const delta_real t72 = (tau[0] - (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * 3.2924812f))));
-        const delta_real t73 = (t33 * (1.525f * (t58 * t35)));
-        const delta_real t74 = (t33 * (1.525f * (t42 * t35)));
-        const delta_real t75 = (t33 * (1.525f * (t39 * t35)));
-        const delta_real t76 = (0.093046874f + (t32 * (0.375f * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
-        const delta_real t77 = (1.0f / t76);
-        const delta_real t78 = (t46 * (0.375f * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
-        const delta_real t79 = (t78 * t77);
-        const delta_real t80 = (t33 * (1.525f * (t56 * t47)));
-        const delta_real t81 = (-t40);
-        const delta_real t82 = (t33 * (1.525f * (t81 * t47)));
-        const delta_real t83 = (t33 * (1.525f * (t37 * t47)));
-        const delta_real t84 = ((0.093046874f + (t46 * (0.375f * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
-        const delta_real t85 = (1.0f / t84);
-        const delta_real t86 = ((tau[1] - (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * 3.2924812f)))) - (t72 * t79));
-        const delta_real t87 = (t51 * (0.375f * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
-        const delta_real t88 = (t87 * t77);
-        const delta_real t89 = ((t51 * (0.375f * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
-        const delta_real t90 = (t85 * t89);
-        const delta_real t91 = (-t38);
-        const delta_real t92 = (((0.093046874f + (t51 * (0.375f * (((t57 * (t33 * (1.525f * (t57 * t52)))) + (t41 * (t33 * (1.525f * (t41 * t52))))) + (t91 * (t33 * (1.525f * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
-        const delta_real t93 = ((1.0f / t92) * (((tau[2] - (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * 3.2924812f)))) - (t72 * t88)) - (t90 * t86)));
-        const delta_real t94 = ((t85 * t86) - (t90 * t93));
-        const delta_real t95 = (((t72 * t77) - (t79 * t94)) - (t88 * t93));
-        const delta_real acc1 = t95;
-        const delta_real acc2 = t94;
-        const delta_real acc3 = t93;
         const delta_real gram_z = (t24 * t25);
-        const delta_real fk_disc = t26;
-        const delta_real det_phi_x = (-t27);
-        const delta_real pd1 = t76;
-        const delta_real pd2 = t84;
-        const delta_real pd3 = t92;
         if (!(fabsf(gram_z) > k->c[2])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t13 = (0.5f / t12);
+            const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
+            const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
+            const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
+            const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
+            const delta_real t23 = ((t20 * t19) + (t21 * t22));
+            const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - 0.81f)));
+            const delta_real fk_disc = t26;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd1 > k->c[5])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd2 > k->c[5])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(pd3 > k->c[5])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(tau) && delta_s_finite3(h_ext)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
-            status = DELTA_EINVAL;
-        } else {
-            thdd[0] = acc1;
-            thdd[1] = acc2;
-            thdd[2] = acc3;
-            if (cart != NULL) {
-                const delta_real t96 = (t60 + (0.375f * (t61 + (t32 * t95))));
-                const delta_real t97 = (t60 + (0.375f * (t65 + (t46 * t94))));
-                const delta_real t98 = (t60 + (0.375f * (t67 + (t51 * t93))));
-                cart->x[0] = ((0.15f + t8) + t30);
-                cart->x[1] = t36;
-                cart->x[2] = (((-0.375f) * t0) - t31);
-                cart->xd[0] = t55;
-                cart->xd[1] = t54;
-                cart->xd[2] = t59;
-                cart->xdd[0] = (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
-                cart->xdd[1] = (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
-                cart->xdd[2] = (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
+                const delta_real t27 = (delta_sign(t12) * sqrtf(t26));
+                const delta_real det_phi_x = (-t27);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t28 = ((t23 + t27) * (1.0f / t25));
+                    const delta_real t29 = (t20 * t28);
+                    const delta_real t30 = (t19 - t29);
+                    const delta_real t31 = (t12 * t28);
+                    const delta_real t32 = ((t0 * t30) - (t1 * t31));
+                    const delta_real t36 = (t22 - (t21 * t28));
+                    const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
+                    const delta_real t57 = ((t14 * t36) - (t10 * t30));
+                    const delta_real t58 = ((t12 - t56) - t57);
+                    const delta_real t33 = (t27 * (1.0f / t26));
+                    const delta_real t34 = (0.375f * t33);
+                    const delta_real t35 = (t32 * t34);
+                    const delta_real t73 = (t33 * (1.525f * (t58 * t35)));
+                    const delta_real t40 = ((t11 * t31) + (t17 * t30));
+                    const delta_real t41 = ((t15 * t30) + (t14 * t31));
+                    const delta_real t42 = ((t21 + t40) - t41);
+                    const delta_real t74 = (t33 * (1.525f * (t42 * t35)));
+                    const delta_real t37 = ((t17 * t36) - (t4 * t31));
+                    const delta_real t38 = ((t10 * t31) + (t15 * t36));
+                    const delta_real t39 = ((t20 - t37) + t38);
+                    const delta_real t75 = (t33 * (1.525f * (t39 * t35)));
+                    const delta_real t76 = (0.093046874f + (t32 * (0.375f * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
+                    const delta_real pd1 = t76;
+                    if (!(pd1 > k->c[5])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t44 = ((0.8660254f * (t36 - t10)) - (0.5f * (t30 - t14)));
+                        const delta_real t45 = (t31 + t15);
+                        const delta_real t46 = ((t5 * t44) - (t6 * t45));
+                        const delta_real t47 = (t46 * t34);
+                        const delta_real t80 = (t33 * (1.525f * (t56 * t47)));
+                        const delta_real t81 = (-t40);
+                        const delta_real t82 = (t33 * (1.525f * (t81 * t47)));
+                        const delta_real t83 = (t33 * (1.525f * (t37 * t47)));
+                        const delta_real t78 = (t46 * (0.375f * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
+                        const delta_real t77 = (1.0f / t76);
+                        const delta_real t79 = (t78 * t77);
+                        const delta_real t84 = ((0.093046874f + (t46 * (0.375f * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
+                        const delta_real pd2 = t84;
+                        if (!(pd2 > k->c[5])) {
+                            status = DELTA_ESINGULAR;
+                        } else {
+                            const delta_real t49 = (((-0.5f) * (t30 - t11)) - (0.8660254f * (t4 + t36)));
+                            const delta_real t50 = (t31 + t17);
+                            const delta_real t51 = ((t2 * t49) - (t3 * t50));
+                            const delta_real t52 = (t51 * t34);
+                            const delta_real t91 = (-t38);
+                            const delta_real t87 = (t51 * (0.375f * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
+                            const delta_real t88 = (t87 * t77);
+                            const delta_real t89 = ((t51 * (0.375f * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
+                            const delta_real t85 = (1.0f / t84);
+                            const delta_real t90 = (t85 * t89);
+                            const delta_real t92 = (((0.093046874f + (t51 * (0.375f * (((t57 * (t33 * (1.525f * (t57 * t52)))) + (t41 * (t33 * (1.525f * (t41 * t52))))) + (t91 * (t33 * (1.525f * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
+                            const delta_real pd3 = t92;
+                            if (!(pd3 > k->c[5])) {
+                                status = DELTA_ESINGULAR;
+                            } else {
+                                const delta_real t43 = (thd[0] * t35);
+                                const delta_real t48 = (thd[1] * t47);
+                                const delta_real t53 = (thd[2] * t52);
+                                const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+                                const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
+                                const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
+                                const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
+                                const delta_real t61 = (thd[0] * ((2.0f * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((0.375f + (t1 * t30)) + (t0 * t31)))));
+                                const delta_real t62 = (t60 + (0.375f * t61));
+                                const delta_real t63 = (0.8660254f * t54);
+                                const delta_real t64 = (0.5f * t55);
+                                const delta_real t65 = (thd[1] * ((2.0f * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((0.375f + (t6 * t44)) + (t5 * t45)))));
+                                const delta_real t66 = (t60 + (0.375f * t65));
+                                const delta_real t67 = (thd[2] * ((2.0f * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((0.375f + (t3 * t49)) + (t2 * t50)))));
+                                const delta_real t68 = (t60 + (0.375f * t67));
+                                const delta_real t69 = ((1.525f * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68)))) - h_ext[0]);
+                                const delta_real t70 = ((1.525f * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68)))) - h_ext[1]);
+                                const delta_real t71 = ((14.96025f + (1.525f * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68))))) - h_ext[2]);
+                                const delta_real t72 = (tau[0] - (((thd[0] * 0.0f) + (0.0f * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * 3.2924812f))));
+                                const delta_real t86 = ((tau[1] - (((thd[1] * 0.0f) + (0.0f * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * 3.2924812f)))) - (t72 * t79));
+                                const delta_real t93 = ((1.0f / t92) * (((tau[2] - (((thd[2] * 0.0f) + (0.0f * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * 3.2924812f)))) - (t72 * t88)) - (t90 * t86)));
+                                const delta_real t94 = ((t85 * t86) - (t90 * t93));
+                                const delta_real t95 = (((t72 * t77) - (t79 * t94)) - (t88 * t93));
+                                const delta_real acc1 = t95;
+                                const delta_real acc2 = t94;
+                                const delta_real acc3 = t93;
+                                if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
+                                    status = DELTA_EINVAL;
+                                } else {
+                                    thdd[0] = acc1;
+                                    thdd[1] = acc2;
+                                    thdd[2] = acc3;
+                                    if (cart != NULL) {
+                                        const delta_real t96 = (t60 + (0.375f * (t61 + (t32 * t95))));
+                                        const delta_real t97 = (t60 + (0.375f * (t65 + (t46 * t94))));
+                                        const delta_real t98 = (t60 + (0.375f * (t67 + (t51 * t93))));
+                                        cart->x[0] = ((0.15f + t8) + t30);
+                                        cart->x[1] = t36;
+                                        cart->x[2] = (((-0.375f) * t0) - t31);
+                                        cart->xd[0] = t55;
+                                        cart->xd[1] = t54;
+                                        cart->xd[2] = t59;
+                                        cart->xdd[0] = (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
+                                        cart->xdd[1] = (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
+                                        cart->xdd[2] = (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             }
         }
     }
@@ -1094,7 +1063,7 @@ int delta_s_mass_joint(const delta_s_coeffs *k,
                        delta_real mass[9])
 {
     int status = DELTA_OK;
-    if (!k || !mass) {
+    if (!k || !th || !mass || !delta_bounded3(th)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -1103,105 +1072,99 @@ int delta_s_mass_joint(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         delta_real t5;
         delta_real t6;
         delta_sincos(th[1], &t5, &t6);
+        const delta_real t4 = (0.12990381f + (t3 * 0.3247595f));
         const delta_real t7 = (t6 * 0.1875f);
         const delta_real t8 = ((-0.225f) - (0.375f * t1));
         const delta_real t9 = (0.12990381f + (t6 * 0.3247595f));
         const delta_real t10 = (t8 - (t3 * 0.1875f));
         const delta_real t11 = ((t4 * (t7 - t8)) - (t9 * t10));
-        const delta_real t12 = (0.5f / t11);
-        const delta_real t13 = (t8 - t7);
-        const delta_real t14 = (0.375f * (t0 - t5));
-        const delta_real t15 = (((t13 * t13) + (t9 * t9)) + (t14 * t14));
-        const delta_real t16 = (0.375f * (t0 - t2));
-        const delta_real t17 = (((t10 * t10) + (t4 * t4)) + (t16 * t16));
-        const delta_real t18 = (t12 * (-((t4 * t15) + (t9 * t17))));
-        const delta_real t19 = ((t9 * t16) + (t4 * t14));
-        const delta_real t20 = ((t14 * t10) - (t13 * t16));
-        const delta_real t21 = (t12 * ((t13 * t17) - (t10 * t15)));
-        const delta_real t22 = ((t19 * t18) + (t20 * t21));
         const delta_real t23 = (t11 * t11);
+        const delta_real t16 = (0.375f * (t0 - t2));
+        const delta_real t14 = (0.375f * (t0 - t5));
+        const delta_real t19 = ((t9 * t16) + (t4 * t14));
+        const delta_real t13 = (t8 - t7);
+        const delta_real t20 = ((t14 * t10) - (t13 * t16));
         const delta_real t24 = (((t19 * t19) + (t20 * t20)) + t23);
-        const delta_real t25 = ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - 0.81f)));
-        const delta_real t26 = (delta_sign(t11) * sqrtf(t25));
-        const delta_real t27 = ((t22 + t26) * (1.0f / t24));
-        const delta_real t28 = (t19 * t27);
-        const delta_real t29 = (t18 - t28);
-        const delta_real t30 = (t11 * t27);
-        const delta_real t31 = ((t0 * t29) - (t1 * t30));
-        const delta_real t32 = (t21 - (t20 * t27));
-        const delta_real t33 = ((t4 * (t28 - t18)) - (t10 * t32));
-        const delta_real t34 = ((t13 * t32) - (t9 * t29));
-        const delta_real t35 = ((t11 - t33) - t34);
-        const delta_real t36 = (t26 * (1.0f / t25));
-        const delta_real t37 = (0.375f * t36);
-        const delta_real t38 = (t31 * t37);
-        const delta_real t39 = (t36 * (1.525f * (t35 * t38)));
-        const delta_real t40 = ((t10 * t30) + (t16 * t29));
-        const delta_real t41 = ((t14 * t29) + (t13 * t30));
-        const delta_real t42 = ((t20 + t40) - t41);
-        const delta_real t43 = (t36 * (1.525f * (t42 * t38)));
-        const delta_real t44 = ((t16 * t32) - (t4 * t30));
-        const delta_real t45 = ((t9 * t30) + (t14 * t32));
-        const delta_real t46 = ((t19 - t44) + t45);
-        const delta_real t47 = (t36 * (1.525f * (t46 * t38)));
-        const delta_real t48 = ((t5 * ((0.8660254f * (t32 - t9)) - (0.5f * (t29 - t13)))) - (t6 * (t30 + t14)));
-        const delta_real t49 = (t48 * (0.375f * (((t33 * t39) - (t40 * t43)) + (t44 * t47))));
-        const delta_real t50 = ((t2 * (((-0.5f) * (t29 - t10)) - (0.8660254f * (t4 + t32)))) - (t3 * (t30 + t16)));
-        const delta_real t51 = (t50 * (0.375f * (((t34 * t39) + (t41 * t43)) - (t45 * t47))));
-        const delta_real t52 = (t48 * t37);
-        const delta_real t53 = (t36 * (1.525f * (t33 * t52)));
-        const delta_real t54 = (-t40);
-        const delta_real t55 = (t36 * (1.525f * (t54 * t52)));
-        const delta_real t56 = (t36 * (1.525f * (t44 * t52)));
-        const delta_real t57 = (t50 * (0.375f * (((t34 * t53) + (t41 * t55)) - (t45 * t56))));
-        const delta_real t58 = (t50 * t37);
-        const delta_real t59 = (-t45);
-        const delta_real a11 = (0.093046874f + (t31 * (0.375f * (((t35 * t39) + (t42 * t43)) + (t46 * t47)))));
-        const delta_real a12 = t49;
-        const delta_real a13 = t51;
-        const delta_real a21 = t49;
-        const delta_real a22 = (0.093046874f + (t48 * (0.375f * (((t33 * t53) + (t54 * t55)) + (t44 * t56)))));
-        const delta_real a23 = t57;
-        const delta_real a31 = t51;
-        const delta_real a32 = t57;
-        const delta_real a33 = (0.093046874f + (t50 * (0.375f * (((t34 * (t36 * (1.525f * (t34 * t58)))) + (t41 * (t36 * (1.525f * (t41 * t58))))) + (t59 * (t36 * (1.525f * (t59 * t58))))))));
         const delta_real gram_z = (t23 * t24);
-        const delta_real fk_disc = t25;
-        const delta_real det_phi_x = (-t26);
         if (!(fabsf(gram_z) > k->c[2])) {
-            if (delta_s_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_s_finite3(th)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t12 = (0.5f / t11);
+            const delta_real t15 = (((t13 * t13) + (t9 * t9)) + (t14 * t14));
+            const delta_real t17 = (((t10 * t10) + (t4 * t4)) + (t16 * t16));
+            const delta_real t18 = (t12 * (-((t4 * t15) + (t9 * t17))));
+            const delta_real t21 = (t12 * ((t13 * t17) - (t10 * t15)));
+            const delta_real t22 = ((t19 * t18) + (t20 * t21));
+            const delta_real t25 = ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - 0.81f)));
+            const delta_real fk_disc = t25;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t26 = (delta_sign(t11) * sqrtf(t25));
+                const delta_real det_phi_x = (-t26);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t27 = ((t22 + t26) * (1.0f / t24));
+                    const delta_real t28 = (t19 * t27);
+                    const delta_real t29 = (t18 - t28);
+                    const delta_real t30 = (t11 * t27);
+                    const delta_real t31 = ((t0 * t29) - (t1 * t30));
+                    const delta_real t32 = (t21 - (t20 * t27));
+                    const delta_real t33 = ((t4 * (t28 - t18)) - (t10 * t32));
+                    const delta_real t34 = ((t13 * t32) - (t9 * t29));
+                    const delta_real t35 = ((t11 - t33) - t34);
+                    const delta_real t36 = (t26 * (1.0f / t25));
+                    const delta_real t37 = (0.375f * t36);
+                    const delta_real t38 = (t31 * t37);
+                    const delta_real t39 = (t36 * (1.525f * (t35 * t38)));
+                    const delta_real t40 = ((t10 * t30) + (t16 * t29));
+                    const delta_real t41 = ((t14 * t29) + (t13 * t30));
+                    const delta_real t42 = ((t20 + t40) - t41);
+                    const delta_real t43 = (t36 * (1.525f * (t42 * t38)));
+                    const delta_real t44 = ((t16 * t32) - (t4 * t30));
+                    const delta_real t45 = ((t9 * t30) + (t14 * t32));
+                    const delta_real t46 = ((t19 - t44) + t45);
+                    const delta_real t47 = (t36 * (1.525f * (t46 * t38)));
+                    const delta_real t48 = ((t5 * ((0.8660254f * (t32 - t9)) - (0.5f * (t29 - t13)))) - (t6 * (t30 + t14)));
+                    const delta_real t49 = (t48 * (0.375f * (((t33 * t39) - (t40 * t43)) + (t44 * t47))));
+                    const delta_real t50 = ((t2 * (((-0.5f) * (t29 - t10)) - (0.8660254f * (t4 + t32)))) - (t3 * (t30 + t16)));
+                    const delta_real t51 = (t50 * (0.375f * (((t34 * t39) + (t41 * t43)) - (t45 * t47))));
+                    const delta_real t52 = (t48 * t37);
+                    const delta_real t53 = (t36 * (1.525f * (t33 * t52)));
+                    const delta_real t54 = (-t40);
+                    const delta_real t55 = (t36 * (1.525f * (t54 * t52)));
+                    const delta_real t56 = (t36 * (1.525f * (t44 * t52)));
+                    const delta_real t57 = (t50 * (0.375f * (((t34 * t53) + (t41 * t55)) - (t45 * t56))));
+                    const delta_real t58 = (t50 * t37);
+                    const delta_real t59 = (-t45);
+                    const delta_real a11 = (0.093046874f + (t31 * (0.375f * (((t35 * t39) + (t42 * t43)) + (t46 * t47)))));
+                    const delta_real a12 = t49;
+                    const delta_real a13 = t51;
+                    const delta_real a21 = t49;
+                    const delta_real a22 = (0.093046874f + (t48 * (0.375f * (((t33 * t53) + (t54 * t55)) + (t44 * t56)))));
+                    const delta_real a23 = t57;
+                    const delta_real a31 = t51;
+                    const delta_real a32 = t57;
+                    const delta_real a33 = (0.093046874f + (t50 * (0.375f * (((t34 * (t36 * (1.525f * (t34 * t58)))) + (t41 * (t36 * (1.525f * (t41 * t58))))) + (t59 * (t36 * (1.525f * (t59 * t58))))))));
+                    if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        mass[0] = a11;
+                        mass[1] = a12;
+                        mass[2] = a13;
+                        mass[3] = a21;
+                        mass[4] = a22;
+                        mass[5] = a23;
+                        mass[6] = a31;
+                        mass[7] = a32;
+                        mass[8] = a33;
+                    }
+                }
             }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_s_finite3(th)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
-            status = DELTA_EINVAL;
-        } else {
-            mass[0] = a11;
-            mass[1] = a12;
-            mass[2] = a13;
-            mass[3] = a21;
-            mass[4] = a22;
-            mass[5] = a23;
-            mass[6] = a31;
-            mass[7] = a32;
-            mass[8] = a33;
         }
     }
     return status;
@@ -1212,7 +1175,7 @@ int delta_s_energy_joint(const delta_s_coeffs *k,
                          delta_real energy[2])
 {
     int status = DELTA_OK;
-    if (!k || !energy) {
+    if (!k || !th || !thd || !energy || !delta_bounded3(th) || !delta_bounded3(thd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
@@ -1221,76 +1184,70 @@ int delta_s_energy_joint(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[1], &t2, &t3);
-        const delta_real t4 = (0.375f * (t0 - t2));
-        const delta_real t5 = ((-0.225f) - (0.375f * t1));
         delta_real t6;
         delta_real t7;
         delta_sincos(th[2], &t6, &t7);
-        const delta_real t8 = (t5 - (t7 * 0.1875f));
-        const delta_real t9 = (t3 * 0.1875f);
-        const delta_real t10 = (t5 - t9);
-        const delta_real t11 = (0.375f * (t0 - t6));
-        const delta_real t12 = ((t4 * t8) - (t10 * t11));
         const delta_real t13 = (0.12990381f + (t7 * 0.3247595f));
+        const delta_real t9 = (t3 * 0.1875f);
+        const delta_real t5 = ((-0.225f) - (0.375f * t1));
         const delta_real t14 = (0.12990381f + (t3 * 0.3247595f));
+        const delta_real t8 = (t5 - (t7 * 0.1875f));
         const delta_real t15 = ((t13 * (t9 - t5)) - (t14 * t8));
-        const delta_real t16 = ((t14 * t11) + (t13 * t4));
-        const delta_real t17 = (0.5f / t15);
-        const delta_real t18 = (((t10 * t10) + (t14 * t14)) + (t4 * t4));
-        const delta_real t19 = (((t8 * t8) + (t13 * t13)) + (t11 * t11));
-        const delta_real t20 = (t17 * (-((t13 * t18) + (t14 * t19))));
-        const delta_real t21 = (t17 * ((t10 * t19) - (t8 * t18)));
-        const delta_real t22 = ((t16 * t20) + (t12 * t21));
         const delta_real t23 = (t15 * t15);
+        const delta_real t11 = (0.375f * (t0 - t6));
+        const delta_real t4 = (0.375f * (t0 - t2));
+        const delta_real t16 = ((t14 * t11) + (t13 * t4));
+        const delta_real t10 = (t5 - t9);
+        const delta_real t12 = ((t4 * t8) - (t10 * t11));
         const delta_real t24 = (((t16 * t16) + (t12 * t12)) + t23);
-        const delta_real t25 = ((t22 * t22) - (t24 * (((t20 * t20) + (t21 * t21)) - 0.81f)));
-        const delta_real t26 = (delta_sign(t15) * sqrtf(t25));
-        const delta_real t27 = ((t22 + t26) * (1.0f / t24));
-        const delta_real t28 = (t15 * t27);
-        const delta_real t29 = (t16 * t27);
-        const delta_real t30 = (t20 - t29);
-        const delta_real t31 = ((t8 * t28) + (t11 * t30));
-        const delta_real t32 = ((t4 * t30) + (t10 * t28));
-        const delta_real t33 = (0.375f * (t26 * (1.0f / t25)));
-        const delta_real t34 = (thd[0] * (((t0 * t30) - (t1 * t28)) * t33));
-        const delta_real t35 = (t21 - (t12 * t27));
-        const delta_real t36 = (thd[1] * (((t2 * ((0.8660254f * (t35 - t14)) - (0.5f * (t30 - t10)))) - (t3 * (t28 + t4))) * t33));
-        const delta_real t37 = (thd[2] * (((t6 * (((-0.5f) * (t30 - t8)) - (0.8660254f * (t13 + t35)))) - (t7 * (t28 + t11))) * t33));
-        const delta_real t38 = (((((t12 + t31) - t32) * t34) - (t31 * t36)) + (t32 * t37));
-        const delta_real t39 = ((t11 * t35) - (t13 * t28));
-        const delta_real t40 = ((t14 * t28) + (t4 * t35));
-        const delta_real t41 = (((((t16 - t39) + t40) * t34) + (t39 * t36)) - (t40 * t37));
-        const delta_real t42 = ((t13 * (t29 - t20)) - (t8 * t35));
-        const delta_real t43 = ((t10 * t35) - (t14 * t30));
-        const delta_real t44 = (((((t15 - t42) - t43) * t34) + (t42 * t36)) + (t43 * t37));
-        const delta_real kinetic = (((((thd[0] * thd[0]) + (thd[1] * thd[1])) + (thd[2] * thd[2])) * 0.046523437f) + (0.7625f * (((t38 * t38) + (t41 * t41)) + (t44 * t44))));
-        const delta_real potential = (9.81f * ((1.525f * (((-0.375f) * t0) - t28)) - (((t0 + t2) + t6) * 0.335625f)));
         const delta_real gram_z = (t23 * t24);
-        const delta_real fk_disc = t25;
-        const delta_real det_phi_x = (-t26);
         if (!(fabsf(gram_z) > k->c[2])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t17 = (0.5f / t15);
+            const delta_real t18 = (((t10 * t10) + (t14 * t14)) + (t4 * t4));
+            const delta_real t19 = (((t8 * t8) + (t13 * t13)) + (t11 * t11));
+            const delta_real t20 = (t17 * (-((t13 * t18) + (t14 * t19))));
+            const delta_real t21 = (t17 * ((t10 * t19) - (t8 * t18)));
+            const delta_real t22 = ((t16 * t20) + (t12 * t21));
+            const delta_real t25 = ((t22 * t22) - (t24 * (((t20 * t20) + (t21 * t21)) - 0.81f)));
+            const delta_real fk_disc = t25;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t26 = (delta_sign(t15) * sqrtf(t25));
+                const delta_real det_phi_x = (-t26);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t27 = ((t22 + t26) * (1.0f / t24));
+                    const delta_real t28 = (t15 * t27);
+                    const delta_real t29 = (t16 * t27);
+                    const delta_real t30 = (t20 - t29);
+                    const delta_real t31 = ((t8 * t28) + (t11 * t30));
+                    const delta_real t32 = ((t4 * t30) + (t10 * t28));
+                    const delta_real t33 = (0.375f * (t26 * (1.0f / t25)));
+                    const delta_real t34 = (thd[0] * (((t0 * t30) - (t1 * t28)) * t33));
+                    const delta_real t35 = (t21 - (t12 * t27));
+                    const delta_real t36 = (thd[1] * (((t2 * ((0.8660254f * (t35 - t14)) - (0.5f * (t30 - t10)))) - (t3 * (t28 + t4))) * t33));
+                    const delta_real t37 = (thd[2] * (((t6 * (((-0.5f) * (t30 - t8)) - (0.8660254f * (t13 + t35)))) - (t7 * (t28 + t11))) * t33));
+                    const delta_real t38 = (((((t12 + t31) - t32) * t34) - (t31 * t36)) + (t32 * t37));
+                    const delta_real t39 = ((t11 * t35) - (t13 * t28));
+                    const delta_real t40 = ((t14 * t28) + (t4 * t35));
+                    const delta_real t41 = (((((t16 - t39) + t40) * t34) + (t39 * t36)) - (t40 * t37));
+                    const delta_real t42 = ((t13 * (t29 - t20)) - (t8 * t35));
+                    const delta_real t43 = ((t10 * t35) - (t14 * t30));
+                    const delta_real t44 = (((((t15 - t42) - t43) * t34) + (t42 * t36)) + (t43 * t37));
+                    const delta_real kinetic = (((((thd[0] * thd[0]) + (thd[1] * thd[1])) + (thd[2] * thd[2])) * 0.046523437f) + (0.7625f * (((t38 * t38) + (t41 * t41)) + (t44 * t44))));
+                    const delta_real potential = (9.81f * ((1.525f * (((-0.375f) * t0) - t28)) - (((t0 + t2) + t6) * 0.335625f)));
+                    if (!(isfinite(kinetic) && isfinite(potential))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        energy[0] = kinetic;
+                        energy[1] = potential;
+                    }
+                }
             }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(kinetic) && isfinite(potential))) {
-            status = DELTA_EINVAL;
-        } else {
-            energy[0] = kinetic;
-            energy[1] = potential;
         }
     }
     return status;
@@ -1301,215 +1258,209 @@ int delta_s_regressor_joint(const delta_s_coeffs *k,
                             delta_real Y[51])
 {
     int status = DELTA_OK;
-    if (!k || !Y) {
+    if (!k || !th || !thd || !thdd || !Y || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
         delta_real t0;
         delta_real t1;
         delta_sincos(th[2], &t0, &t1);
-        const delta_real t2 = (0.12990381f + (t1 * 0.3247595f));
         delta_real t3;
         delta_real t4;
         delta_sincos(th[1], &t3, &t4);
-        const delta_real t5 = (t4 * 0.1875f);
         delta_real t6;
         delta_real t7;
         delta_sincos(th[0], &t6, &t7);
+        const delta_real t2 = (0.12990381f + (t1 * 0.3247595f));
+        const delta_real t5 = (t4 * 0.1875f);
         const delta_real t8 = ((-0.225f) - (0.375f * t7));
         const delta_real t9 = (0.12990381f + (t4 * 0.3247595f));
         const delta_real t10 = (t8 - (t1 * 0.1875f));
         const delta_real t11 = ((t2 * (t5 - t8)) - (t9 * t10));
+        const delta_real t23 = (t11 * t11);
         const delta_real t12 = (0.375f * (t6 - t0));
         const delta_real t13 = (0.375f * (t6 - t3));
         const delta_real t14 = ((t9 * t12) + (t2 * t13));
-        const delta_real t15 = (0.5f / t11);
         const delta_real t16 = (t8 - t5);
-        const delta_real t17 = (((t16 * t16) + (t9 * t9)) + (t13 * t13));
-        const delta_real t18 = (((t10 * t10) + (t2 * t2)) + (t12 * t12));
-        const delta_real t19 = (t15 * (-((t2 * t17) + (t9 * t18))));
         const delta_real t20 = ((t13 * t10) - (t16 * t12));
-        const delta_real t21 = (t15 * ((t16 * t18) - (t10 * t17)));
-        const delta_real t22 = ((t14 * t19) + (t20 * t21));
-        const delta_real t23 = (t11 * t11);
         const delta_real t24 = (((t14 * t14) + (t20 * t20)) + t23);
-        const delta_real t25 = ((t22 * t22) - (t24 * (((t19 * t19) + (t21 * t21)) - 0.81f)));
-        const delta_real t26 = (delta_sign(t11) * sqrtf(t25));
-        const delta_real t27 = ((t22 + t26) * (1.0f / t24));
-        const delta_real t28 = (t14 * t27);
-        const delta_real t29 = (t21 - (t20 * t27));
-        const delta_real t30 = ((t2 * (t28 - t19)) - (t10 * t29));
-        const delta_real t31 = (t19 - t28);
-        const delta_real t32 = ((t16 * t29) - (t9 * t31));
-        const delta_real t33 = ((t11 - t30) - t32);
-        const delta_real t34 = (t11 * t27);
-        const delta_real t35 = ((t6 * t31) - (t7 * t34));
-        const delta_real t36 = (t26 * (1.0f / t25));
-        const delta_real t37 = (0.375f * t36);
-        const delta_real t38 = (t35 * t37);
-        const delta_real t39 = (t33 * t38);
-        const delta_real t40 = ((t10 * t34) + (t12 * t31));
-        const delta_real t41 = ((t13 * t31) + (t16 * t34));
-        const delta_real t42 = ((t20 + t40) - t41);
-        const delta_real t43 = (thd[0] * t38);
-        const delta_real t44 = ((0.8660254f * (t29 - t9)) - (0.5f * (t31 - t16)));
-        const delta_real t45 = (t34 + t13);
-        const delta_real t46 = ((t3 * t44) - (t4 * t45));
-        const delta_real t47 = (t46 * t37);
-        const delta_real t48 = (thd[1] * t47);
-        const delta_real t49 = (((-0.5f) * (t31 - t10)) - (0.8660254f * (t2 + t29)));
-        const delta_real t50 = (t34 + t12);
-        const delta_real t51 = ((t0 * t49) - (t1 * t50));
-        const delta_real t52 = (t51 * t37);
-        const delta_real t53 = (thd[2] * t52);
-        const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-        const delta_real t55 = ((t12 * t29) - (t2 * t34));
-        const delta_real t56 = ((t9 * t34) + (t13 * t29));
-        const delta_real t57 = ((t14 - t55) + t56);
-        const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-        const delta_real t59 = (((t33 * t43) + (t30 * t48)) + (t32 * t53));
-        const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-        const delta_real t61 = (t60 + (0.375f * ((thd[0] * ((2.0f * ((t7 * t59) + (t6 * t58))) + (thd[0] * ((0.375f + (t7 * t31)) + (t6 * t34))))) + (thdd[0] * t35))));
-        const delta_real t62 = (0.8660254f * t54);
-        const delta_real t63 = (0.5f * t58);
-        const delta_real t64 = (t60 + (0.375f * ((thd[1] * ((2.0f * ((t4 * t59) + (t3 * (t62 - t63)))) + (thd[1] * ((0.375f + (t4 * t44)) + (t3 * t45))))) + (thdd[1] * t46))));
-        const delta_real t65 = (t60 + (0.375f * ((thd[2] * ((2.0f * ((t1 * t59) - (t0 * (t63 + t62)))) + (thd[2] * ((0.375f + (t1 * t49)) + (t0 * t50))))) + (thdd[2] * t51))));
-        const delta_real t66 = (t36 * (((t33 * t61) + (t30 * t64)) + (t32 * t65)));
-        const delta_real t67 = (t36 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
-        const delta_real t68 = (t36 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
-        const delta_real t69 = ((9.81f * t39) + (0.5f * (2.0f * (((t66 * t39) + (t67 * (t42 * t38))) + (t68 * (t57 * t38))))));
-        const delta_real t70 = (t7 * 1.839375f);
-        const delta_real t71 = (t30 * t47);
-        const delta_real t72 = ((9.81f * t71) + (0.5f * (2.0f * (((t66 * t71) + (t67 * ((-t40) * t47))) + (t68 * (t55 * t47))))));
-        const delta_real t73 = (t4 * 1.839375f);
-        const delta_real t74 = (t32 * t52);
-        const delta_real t75 = ((9.81f * t74) + (0.5f * (2.0f * (((t66 * t74) + (t67 * (t41 * t52))) + (-(t68 * (t56 * t52)))))));
-        const delta_real t76 = (t1 * 1.839375f);
-        const delta_real y1_1 = t69;
-        const delta_real y1_2 = t69;
-        const delta_real y1_3 = ((thdd[0] * 0.046875f) - t70);
-        const delta_real y1_4 = 0.0f;
-        const delta_real y1_5 = 0.0f;
-        const delta_real y1_6 = 0.0f;
-        const delta_real y1_7 = 0.0f;
-        const delta_real y1_8 = (((thdd[0] * 0.0703125f) - t70) + (1.5f * t69));
-        const delta_real y1_9 = 0.0f;
-        const delta_real y1_10 = 0.0f;
-        const delta_real y1_11 = 0.0f;
-        const delta_real y1_12 = thd[0];
-        const delta_real y1_13 = 0.0f;
-        const delta_real y1_14 = 0.0f;
-        const delta_real y1_15 = delta_sign(thd[0]);
-        const delta_real y1_16 = 0.0f;
-        const delta_real y1_17 = 0.0f;
-        const delta_real y2_1 = t72;
-        const delta_real y2_2 = t72;
-        const delta_real y2_3 = ((thdd[1] * 0.046875f) - t73);
-        const delta_real y2_4 = 0.0f;
-        const delta_real y2_5 = 0.0f;
-        const delta_real y2_6 = 0.0f;
-        const delta_real y2_7 = 0.0f;
-        const delta_real y2_8 = (((thdd[1] * 0.0703125f) - t73) + (1.5f * t72));
-        const delta_real y2_9 = 0.0f;
-        const delta_real y2_10 = 0.0f;
-        const delta_real y2_11 = 0.0f;
-        const delta_real y2_12 = 0.0f;
-        const delta_real y2_13 = thd[1];
-        const delta_real y2_14 = 0.0f;
-        const delta_real y2_15 = 0.0f;
-        const delta_real y2_16 = delta_sign(thd[1]);
-        const delta_real y2_17 = 0.0f;
-        const delta_real y3_1 = t75;
-        const delta_real y3_2 = t75;
-        const delta_real y3_3 = ((thdd[2] * 0.046875f) - t76);
-        const delta_real y3_4 = 0.0f;
-        const delta_real y3_5 = 0.0f;
-        const delta_real y3_6 = 0.0f;
-        const delta_real y3_7 = 0.0f;
-        const delta_real y3_8 = (((thdd[2] * 0.0703125f) - t76) + (1.5f * t75));
-        const delta_real y3_9 = 0.0f;
-        const delta_real y3_10 = 0.0f;
-        const delta_real y3_11 = 0.0f;
-        const delta_real y3_12 = 0.0f;
-        const delta_real y3_13 = 0.0f;
-        const delta_real y3_14 = thd[2];
-        const delta_real y3_15 = 0.0f;
-        const delta_real y3_16 = 0.0f;
-        const delta_real y3_17 = delta_sign(thd[2]);
         const delta_real gram_z = (t23 * t24);
-        const delta_real fk_disc = t25;
-        const delta_real det_phi_x = (-t26);
         if (!(fabsf(gram_z) > k->c[2])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fk_disc >= 0.0f)) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
+            status = DELTA_ESINGULAR;
+        } else {
+            const delta_real t15 = (0.5f / t11);
+            const delta_real t17 = (((t16 * t16) + (t9 * t9)) + (t13 * t13));
+            const delta_real t18 = (((t10 * t10) + (t2 * t2)) + (t12 * t12));
+            const delta_real t19 = (t15 * (-((t2 * t17) + (t9 * t18))));
+            const delta_real t21 = (t15 * ((t16 * t18) - (t10 * t17)));
+            const delta_real t22 = ((t14 * t19) + (t20 * t21));
+            const delta_real t25 = ((t22 * t22) - (t24 * (((t19 * t19) + (t21 * t21)) - 0.81f)));
+            const delta_real fk_disc = t25;
+            if (!(fk_disc >= 0.0f)) {
                 status = DELTA_EUNREACHABLE;
             } else {
-                status = DELTA_EINVAL;
+                const delta_real t26 = (delta_sign(t11) * sqrtf(t25));
+                const delta_real det_phi_x = (-t26);
+                if (!(fabsf(det_phi_x) > k->c[1])) {
+                    status = DELTA_ESINGULAR;
+                } else {
+                    const delta_real t27 = ((t22 + t26) * (1.0f / t24));
+                    const delta_real t28 = (t14 * t27);
+                    const delta_real t29 = (t21 - (t20 * t27));
+                    const delta_real t30 = ((t2 * (t28 - t19)) - (t10 * t29));
+                    const delta_real t31 = (t19 - t28);
+                    const delta_real t32 = ((t16 * t29) - (t9 * t31));
+                    const delta_real t33 = ((t11 - t30) - t32);
+                    const delta_real t34 = (t11 * t27);
+                    const delta_real t35 = ((t6 * t31) - (t7 * t34));
+                    const delta_real t36 = (t26 * (1.0f / t25));
+                    const delta_real t37 = (0.375f * t36);
+                    const delta_real t38 = (t35 * t37);
+                    const delta_real t39 = (t33 * t38);
+                    const delta_real t40 = ((t10 * t34) + (t12 * t31));
+                    const delta_real t41 = ((t13 * t31) + (t16 * t34));
+                    const delta_real t42 = ((t20 + t40) - t41);
+                    const delta_real t43 = (thd[0] * t38);
+                    const delta_real t44 = ((0.8660254f * (t29 - t9)) - (0.5f * (t31 - t16)));
+                    const delta_real t45 = (t34 + t13);
+                    const delta_real t46 = ((t3 * t44) - (t4 * t45));
+                    const delta_real t47 = (t46 * t37);
+                    const delta_real t48 = (thd[1] * t47);
+                    const delta_real t49 = (((-0.5f) * (t31 - t10)) - (0.8660254f * (t2 + t29)));
+                    const delta_real t50 = (t34 + t12);
+                    const delta_real t51 = ((t0 * t49) - (t1 * t50));
+                    const delta_real t52 = (t51 * t37);
+                    const delta_real t53 = (thd[2] * t52);
+                    const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
+                    const delta_real t55 = ((t12 * t29) - (t2 * t34));
+                    const delta_real t56 = ((t9 * t34) + (t13 * t29));
+                    const delta_real t57 = ((t14 - t55) + t56);
+                    const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
+                    const delta_real t59 = (((t33 * t43) + (t30 * t48)) + (t32 * t53));
+                    const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
+                    const delta_real t61 = (t60 + (0.375f * ((thd[0] * ((2.0f * ((t7 * t59) + (t6 * t58))) + (thd[0] * ((0.375f + (t7 * t31)) + (t6 * t34))))) + (thdd[0] * t35))));
+                    const delta_real t62 = (0.8660254f * t54);
+                    const delta_real t63 = (0.5f * t58);
+                    const delta_real t64 = (t60 + (0.375f * ((thd[1] * ((2.0f * ((t4 * t59) + (t3 * (t62 - t63)))) + (thd[1] * ((0.375f + (t4 * t44)) + (t3 * t45))))) + (thdd[1] * t46))));
+                    const delta_real t65 = (t60 + (0.375f * ((thd[2] * ((2.0f * ((t1 * t59) - (t0 * (t63 + t62)))) + (thd[2] * ((0.375f + (t1 * t49)) + (t0 * t50))))) + (thdd[2] * t51))));
+                    const delta_real t66 = (t36 * (((t33 * t61) + (t30 * t64)) + (t32 * t65)));
+                    const delta_real t67 = (t36 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
+                    const delta_real t68 = (t36 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
+                    const delta_real t69 = ((9.81f * t39) + (0.5f * (2.0f * (((t66 * t39) + (t67 * (t42 * t38))) + (t68 * (t57 * t38))))));
+                    const delta_real t70 = (t7 * 1.839375f);
+                    const delta_real t71 = (t30 * t47);
+                    const delta_real t72 = ((9.81f * t71) + (0.5f * (2.0f * (((t66 * t71) + (t67 * ((-t40) * t47))) + (t68 * (t55 * t47))))));
+                    const delta_real t73 = (t4 * 1.839375f);
+                    const delta_real t74 = (t32 * t52);
+                    const delta_real t75 = ((9.81f * t74) + (0.5f * (2.0f * (((t66 * t74) + (t67 * (t41 * t52))) + (-(t68 * (t56 * t52)))))));
+                    const delta_real t76 = (t1 * 1.839375f);
+                    const delta_real y1_1 = t69;
+                    const delta_real y1_2 = t69;
+                    const delta_real y1_3 = ((thdd[0] * 0.046875f) - t70);
+                    const delta_real y1_4 = 0.0f;
+                    const delta_real y1_5 = 0.0f;
+                    const delta_real y1_6 = 0.0f;
+                    const delta_real y1_7 = 0.0f;
+                    const delta_real y1_8 = (((thdd[0] * 0.0703125f) - t70) + (1.5f * t69));
+                    const delta_real y1_9 = 0.0f;
+                    const delta_real y1_10 = 0.0f;
+                    const delta_real y1_11 = 0.0f;
+                    const delta_real y1_12 = thd[0];
+                    const delta_real y1_13 = 0.0f;
+                    const delta_real y1_14 = 0.0f;
+                    const delta_real y1_15 = delta_sign(thd[0]);
+                    const delta_real y1_16 = 0.0f;
+                    const delta_real y1_17 = 0.0f;
+                    const delta_real y2_1 = t72;
+                    const delta_real y2_2 = t72;
+                    const delta_real y2_3 = ((thdd[1] * 0.046875f) - t73);
+                    const delta_real y2_4 = 0.0f;
+                    const delta_real y2_5 = 0.0f;
+                    const delta_real y2_6 = 0.0f;
+                    const delta_real y2_7 = 0.0f;
+                    const delta_real y2_8 = (((thdd[1] * 0.0703125f) - t73) + (1.5f * t72));
+                    const delta_real y2_9 = 0.0f;
+                    const delta_real y2_10 = 0.0f;
+                    const delta_real y2_11 = 0.0f;
+                    const delta_real y2_12 = 0.0f;
+                    const delta_real y2_13 = thd[1];
+                    const delta_real y2_14 = 0.0f;
+                    const delta_real y2_15 = 0.0f;
+                    const delta_real y2_16 = delta_sign(thd[1]);
+                    const delta_real y2_17 = 0.0f;
+                    const delta_real y3_1 = t75;
+                    const delta_real y3_2 = t75;
+                    const delta_real y3_3 = ((thdd[2] * 0.046875f) - t76);
+                    const delta_real y3_4 = 0.0f;
+                    const delta_real y3_5 = 0.0f;
+                    const delta_real y3_6 = 0.0f;
+                    const delta_real y3_7 = 0.0f;
+                    const delta_real y3_8 = (((thdd[2] * 0.0703125f) - t76) + (1.5f * t75));
+                    const delta_real y3_9 = 0.0f;
+                    const delta_real y3_10 = 0.0f;
+                    const delta_real y3_11 = 0.0f;
+                    const delta_real y3_12 = 0.0f;
+                    const delta_real y3_13 = 0.0f;
+                    const delta_real y3_14 = thd[2];
+                    const delta_real y3_15 = 0.0f;
+                    const delta_real y3_16 = 0.0f;
+                    const delta_real y3_17 = delta_sign(thd[2]);
+                    if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
+                        status = DELTA_EINVAL;
+                    } else {
+                        Y[0] = y1_1;
+                        Y[1] = y1_2;
+                        Y[2] = y1_3;
+                        Y[3] = y1_4;
+                        Y[4] = y1_5;
+                        Y[5] = y1_6;
+                        Y[6] = y1_7;
+                        Y[7] = y1_8;
+                        Y[8] = y1_9;
+                        Y[9] = y1_10;
+                        Y[10] = y1_11;
+                        Y[11] = y1_12;
+                        Y[12] = y1_13;
+                        Y[13] = y1_14;
+                        Y[14] = y1_15;
+                        Y[15] = y1_16;
+                        Y[16] = y1_17;
+                        Y[17] = y2_1;
+                        Y[18] = y2_2;
+                        Y[19] = y2_3;
+                        Y[20] = y2_4;
+                        Y[21] = y2_5;
+                        Y[22] = y2_6;
+                        Y[23] = y2_7;
+                        Y[24] = y2_8;
+                        Y[25] = y2_9;
+                        Y[26] = y2_10;
+                        Y[27] = y2_11;
+                        Y[28] = y2_12;
+                        Y[29] = y2_13;
+                        Y[30] = y2_14;
+                        Y[31] = y2_15;
+                        Y[32] = y2_16;
+                        Y[33] = y2_17;
+                        Y[34] = y3_1;
+                        Y[35] = y3_2;
+                        Y[36] = y3_3;
+                        Y[37] = y3_4;
+                        Y[38] = y3_5;
+                        Y[39] = y3_6;
+                        Y[40] = y3_7;
+                        Y[41] = y3_8;
+                        Y[42] = y3_9;
+                        Y[43] = y3_10;
+                        Y[44] = y3_11;
+                        Y[45] = y3_12;
+                        Y[46] = y3_13;
+                        Y[47] = y3_14;
+                        Y[48] = y3_15;
+                        Y[49] = y3_16;
+                        Y[50] = y3_17;
+                    }
+                }
             }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
-            status = DELTA_EINVAL;
-        } else {
-            Y[0] = y1_1;
-            Y[1] = y1_2;
-            Y[2] = y1_3;
-            Y[3] = y1_4;
-            Y[4] = y1_5;
-            Y[5] = y1_6;
-            Y[6] = y1_7;
-            Y[7] = y1_8;
-            Y[8] = y1_9;
-            Y[9] = y1_10;
-            Y[10] = y1_11;
-            Y[11] = y1_12;
-            Y[12] = y1_13;
-            Y[13] = y1_14;
-            Y[14] = y1_15;
-            Y[15] = y1_16;
-            Y[16] = y1_17;
-            Y[17] = y2_1;
-            Y[18] = y2_2;
-            Y[19] = y2_3;
-            Y[20] = y2_4;
-            Y[21] = y2_5;
-            Y[22] = y2_6;
-            Y[23] = y2_7;
-            Y[24] = y2_8;
-            Y[25] = y2_9;
-            Y[26] = y2_10;
-            Y[27] = y2_11;
-            Y[28] = y2_12;
-            Y[29] = y2_13;
-            Y[30] = y2_14;
-            Y[31] = y2_15;
-            Y[32] = y2_16;
-            Y[33] = y2_17;
-            Y[34] = y3_1;
-            Y[35] = y3_2;
-            Y[36] = y3_3;
-            Y[37] = y3_4;
-            Y[38] = y3_5;
-            Y[39] = y3_6;
-            Y[40] = y3_7;
-            Y[41] = y3_8;
-            Y[42] = y3_9;
-            Y[43] = y3_10;
-            Y[44] = y3_11;
-            Y[45] = y3_12;
-            Y[46] = y3_13;
-            Y[47] = y3_14;
-            Y[48] = y3_15;
-            Y[49] = y3_16;
-            Y[50] = y3_17;
         }
     }
     return status;
@@ -1521,181 +1472,173 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
                             delta_real Y[51])
 {
     int status = DELTA_OK;
-    if (!k || !Y || !(isfinite(xd[0]) && isfinite(xd[1]) && isfinite(xd[2]))) {
+    if (!k || !x || !xd || !xdd || !th || !thd || !thdd || !Y || !delta_bounded3(x) || !delta_bounded3(xd) || !delta_bounded3(xdd) || !delta_bounded3(th) || !delta_bounded3(thd) || !delta_bounded3(thdd)) {
         status = DELTA_EINVAL;
     } else {
-        const delta_real t0 = (xdd[0] * 2.0f);
         delta_real t1;
         delta_real t2;
         delta_sincos(th[1], &t1, &t2);
-        const delta_real t3 = (x[1] + ((-0.12990381f) - (t2 * 0.3247595f)));
         delta_real t4;
         delta_real t5;
         delta_sincos(th[2], &t4, &t5);
-        const delta_real t6 = (x[2] + (t4 * 0.375f));
-        const delta_real t7 = (x[2] + (t1 * 0.375f));
-        const delta_real t8 = (x[1] + (0.12990381f + (t5 * 0.3247595f)));
-        const delta_real t9 = ((t3 * t6) - (t7 * t8));
         delta_real t10;
         delta_real t11;
         delta_sincos(th[0], &t10, &t11);
         const delta_real t12 = (x[0] + ((-0.15f) - (t11 * 0.375f)));
-        const delta_real t13 = (x[0] + (0.075f + (t5 * 0.1875f)));
-        const delta_real t14 = (x[0] + (0.075f + (t2 * 0.1875f)));
-        const delta_real t15 = ((t7 * t13) - (t14 * t6));
         const delta_real t16 = (x[2] + (t10 * 0.375f));
-        const delta_real t17 = ((t14 * t8) - (t3 * t13));
-        const delta_real t18 = (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
-        const delta_real t19 = (1.0f / t18);
-        const delta_real t20 = (((t10 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t11))) * t19);
-        const delta_real t21 = (xdd[1] * 2.0f);
-        const delta_real t22 = (xdd[2] * 2.0f);
-        const delta_real t23 = (t17 * t20);
-        const delta_real t24 = ((0.5f * (((-(t0 * (t9 * t20))) - (t21 * (t15 * t20))) - (t22 * t23))) - (9.81f * t23));
-        const delta_real t25 = (t11 * 1.839375f);
-        const delta_real t26 = (0.05625f + (x[0] * 0.1875f));
-        const delta_real t27 = (x[1] * 0.3247595f);
-        const delta_real t28 = (t19 * ((t1 * (t26 - t27)) - (0.375f * (x[2] * t2))));
-        const delta_real t29 = (((x[1] * t13) - (t12 * t8)) * t28);
-        const delta_real t30 = ((9.81f * t29) + (0.5f * (((t0 * (((t16 * t8) - (x[1] * t6)) * t28)) + (t21 * (((t12 * t6) - (t16 * t13)) * t28))) + (t22 * t29))));
-        const delta_real t31 = (t2 * 1.839375f);
-        const delta_real t32 = (t19 * ((t4 * (t27 + t26)) - (0.375f * (x[2] * t5))));
-        const delta_real t33 = (((t12 * t3) - (x[1] * t14)) * t32);
-        const delta_real t34 = ((9.81f * t33) + (0.5f * (((t0 * (((x[1] * t7) - (t16 * t3)) * t32)) + (t21 * (((t16 * t14) - (t12 * t7)) * t32))) + (t22 * t33))));
-        const delta_real t35 = (t5 * 1.839375f);
-        const delta_real y1_1 = t24;
-        const delta_real y1_2 = t24;
-        const delta_real y1_3 = ((thdd[0] * 0.046875f) - t25);
-        const delta_real y1_4 = 0.0f;
-        const delta_real y1_5 = 0.0f;
-        const delta_real y1_6 = 0.0f;
-        const delta_real y1_7 = 0.0f;
-        const delta_real y1_8 = (((thdd[0] * 0.0703125f) - t25) + (1.5f * t24));
-        const delta_real y1_9 = 0.0f;
-        const delta_real y1_10 = 0.0f;
-        const delta_real y1_11 = 0.0f;
-        const delta_real y1_12 = thd[0];
-        const delta_real y1_13 = 0.0f;
-        const delta_real y1_14 = 0.0f;
-        const delta_real y1_15 = delta_sign(thd[0]);
-        const delta_real y1_16 = 0.0f;
-        const delta_real y1_17 = 0.0f;
-        const delta_real y2_1 = t30;
-        const delta_real y2_2 = t30;
-        const delta_real y2_3 = ((thdd[1] * 0.046875f) - t31);
-        const delta_real y2_4 = 0.0f;
-        const delta_real y2_5 = 0.0f;
-        const delta_real y2_6 = 0.0f;
-        const delta_real y2_7 = 0.0f;
-        const delta_real y2_8 = (((thdd[1] * 0.0703125f) - t31) + (1.5f * t30));
-        const delta_real y2_9 = 0.0f;
-        const delta_real y2_10 = 0.0f;
-        const delta_real y2_11 = 0.0f;
-        const delta_real y2_12 = 0.0f;
-        const delta_real y2_13 = thd[1];
-        const delta_real y2_14 = 0.0f;
-        const delta_real y2_15 = 0.0f;
-        const delta_real y2_16 = delta_sign(thd[1]);
-        const delta_real y2_17 = 0.0f;
-        const delta_real y3_1 = t34;
-        const delta_real y3_2 = t34;
-        const delta_real y3_3 = ((thdd[2] * 0.046875f) - t35);
-        const delta_real y3_4 = 0.0f;
-        const delta_real y3_5 = 0.0f;
-        const delta_real y3_6 = 0.0f;
-        const delta_real y3_7 = 0.0f;
-        const delta_real y3_8 = (((thdd[2] * 0.0703125f) - t35) + (1.5f * t34));
-        const delta_real y3_9 = 0.0f;
-        const delta_real y3_10 = 0.0f;
-        const delta_real y3_11 = 0.0f;
-        const delta_real y3_12 = 0.0f;
-        const delta_real y3_13 = 0.0f;
-        const delta_real y3_14 = thd[2];
-        const delta_real y3_15 = 0.0f;
-        const delta_real y3_16 = 0.0f;
-        const delta_real y3_17 = delta_sign(thd[2]);
         const delta_real f1 = ((((x[1] * x[1]) + (t12 * t12)) + (t16 * t16)) - 0.81f);
-        const delta_real f2 = ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - 0.81f);
-        const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - 0.81f);
-        const delta_real det_phi_x = t18;
         if (!(fabsf(f1) <= k->c[0])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f2) <= k->c[0])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(f3) <= k->c[0])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_EINCONSISTENT;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(fabsf(det_phi_x) > k->c[1])) {
-            if (delta_s_finite3(x) && delta_s_finite3(xd) && delta_s_finite3(xdd) && delta_s_finite3(th) && delta_s_finite3(thd) && delta_s_finite3(thdd)) {
-                status = DELTA_ESINGULAR;
-            } else {
-                status = DELTA_EINVAL;
-            }
-        } else if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
-            status = DELTA_EINVAL;
+            status = DELTA_EINCONSISTENT;
         } else {
-            Y[0] = y1_1;
-            Y[1] = y1_2;
-            Y[2] = y1_3;
-            Y[3] = y1_4;
-            Y[4] = y1_5;
-            Y[5] = y1_6;
-            Y[6] = y1_7;
-            Y[7] = y1_8;
-            Y[8] = y1_9;
-            Y[9] = y1_10;
-            Y[10] = y1_11;
-            Y[11] = y1_12;
-            Y[12] = y1_13;
-            Y[13] = y1_14;
-            Y[14] = y1_15;
-            Y[15] = y1_16;
-            Y[16] = y1_17;
-            Y[17] = y2_1;
-            Y[18] = y2_2;
-            Y[19] = y2_3;
-            Y[20] = y2_4;
-            Y[21] = y2_5;
-            Y[22] = y2_6;
-            Y[23] = y2_7;
-            Y[24] = y2_8;
-            Y[25] = y2_9;
-            Y[26] = y2_10;
-            Y[27] = y2_11;
-            Y[28] = y2_12;
-            Y[29] = y2_13;
-            Y[30] = y2_14;
-            Y[31] = y2_15;
-            Y[32] = y2_16;
-            Y[33] = y2_17;
-            Y[34] = y3_1;
-            Y[35] = y3_2;
-            Y[36] = y3_3;
-            Y[37] = y3_4;
-            Y[38] = y3_5;
-            Y[39] = y3_6;
-            Y[40] = y3_7;
-            Y[41] = y3_8;
-            Y[42] = y3_9;
-            Y[43] = y3_10;
-            Y[44] = y3_11;
-            Y[45] = y3_12;
-            Y[46] = y3_13;
-            Y[47] = y3_14;
-            Y[48] = y3_15;
-            Y[49] = y3_16;
-            Y[50] = y3_17;
+            const delta_real t14 = (x[0] + (0.075f + (t2 * 0.1875f)));
+            const delta_real t3 = (x[1] + ((-0.12990381f) - (t2 * 0.3247595f)));
+            const delta_real t7 = (x[2] + (t1 * 0.375f));
+            const delta_real f2 = ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - 0.81f);
+            if (!(fabsf(f2) <= k->c[0])) {
+                status = DELTA_EINCONSISTENT;
+            } else {
+                const delta_real t13 = (x[0] + (0.075f + (t5 * 0.1875f)));
+                const delta_real t8 = (x[1] + (0.12990381f + (t5 * 0.3247595f)));
+                const delta_real t6 = (x[2] + (t4 * 0.375f));
+                const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - 0.81f);
+                if (!(fabsf(f3) <= k->c[0])) {
+                    status = DELTA_EINCONSISTENT;
+                } else {
+                    const delta_real t9 = ((t3 * t6) - (t7 * t8));
+                    const delta_real t15 = ((t7 * t13) - (t14 * t6));
+                    const delta_real t17 = ((t14 * t8) - (t3 * t13));
+                    const delta_real t18 = (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
+                    const delta_real det_phi_x = t18;
+                    if (!(fabsf(det_phi_x) > k->c[1])) {
+                        status = DELTA_ESINGULAR;
+                    } else {
+                        const delta_real t0 = (xdd[0] * 2.0f);
+                        const delta_real t19 = (1.0f / t18);
+                        const delta_real t20 = (((t10 * ((-0.05625f) + (x[0] * 0.375f))) + (0.375f * (x[2] * t11))) * t19);
+                        const delta_real t21 = (xdd[1] * 2.0f);
+                        const delta_real t22 = (xdd[2] * 2.0f);
+                        const delta_real t23 = (t17 * t20);
+                        const delta_real t24 = ((0.5f * (((-(t0 * (t9 * t20))) - (t21 * (t15 * t20))) - (t22 * t23))) - (9.81f * t23));
+                        const delta_real t25 = (t11 * 1.839375f);
+                        const delta_real t26 = (0.05625f + (x[0] * 0.1875f));
+                        const delta_real t27 = (x[1] * 0.3247595f);
+                        const delta_real t28 = (t19 * ((t1 * (t26 - t27)) - (0.375f * (x[2] * t2))));
+                        const delta_real t29 = (((x[1] * t13) - (t12 * t8)) * t28);
+                        const delta_real t30 = ((9.81f * t29) + (0.5f * (((t0 * (((t16 * t8) - (x[1] * t6)) * t28)) + (t21 * (((t12 * t6) - (t16 * t13)) * t28))) + (t22 * t29))));
+                        const delta_real t31 = (t2 * 1.839375f);
+                        const delta_real t32 = (t19 * ((t4 * (t27 + t26)) - (0.375f * (x[2] * t5))));
+                        const delta_real t33 = (((t12 * t3) - (x[1] * t14)) * t32);
+                        const delta_real t34 = ((9.81f * t33) + (0.5f * (((t0 * (((x[1] * t7) - (t16 * t3)) * t32)) + (t21 * (((t16 * t14) - (t12 * t7)) * t32))) + (t22 * t33))));
+                        const delta_real t35 = (t5 * 1.839375f);
+                        const delta_real y1_1 = t24;
+                        const delta_real y1_2 = t24;
+                        const delta_real y1_3 = ((thdd[0] * 0.046875f) - t25);
+                        const delta_real y1_4 = 0.0f;
+                        const delta_real y1_5 = 0.0f;
+                        const delta_real y1_6 = 0.0f;
+                        const delta_real y1_7 = 0.0f;
+                        const delta_real y1_8 = (((thdd[0] * 0.0703125f) - t25) + (1.5f * t24));
+                        const delta_real y1_9 = 0.0f;
+                        const delta_real y1_10 = 0.0f;
+                        const delta_real y1_11 = 0.0f;
+                        const delta_real y1_12 = thd[0];
+                        const delta_real y1_13 = 0.0f;
+                        const delta_real y1_14 = 0.0f;
+                        const delta_real y1_15 = delta_sign(thd[0]);
+                        const delta_real y1_16 = 0.0f;
+                        const delta_real y1_17 = 0.0f;
+                        const delta_real y2_1 = t30;
+                        const delta_real y2_2 = t30;
+                        const delta_real y2_3 = ((thdd[1] * 0.046875f) - t31);
+                        const delta_real y2_4 = 0.0f;
+                        const delta_real y2_5 = 0.0f;
+                        const delta_real y2_6 = 0.0f;
+                        const delta_real y2_7 = 0.0f;
+                        const delta_real y2_8 = (((thdd[1] * 0.0703125f) - t31) + (1.5f * t30));
+                        const delta_real y2_9 = 0.0f;
+                        const delta_real y2_10 = 0.0f;
+                        const delta_real y2_11 = 0.0f;
+                        const delta_real y2_12 = 0.0f;
+                        const delta_real y2_13 = thd[1];
+                        const delta_real y2_14 = 0.0f;
+                        const delta_real y2_15 = 0.0f;
+                        const delta_real y2_16 = delta_sign(thd[1]);
+                        const delta_real y2_17 = 0.0f;
+                        const delta_real y3_1 = t34;
+                        const delta_real y3_2 = t34;
+                        const delta_real y3_3 = ((thdd[2] * 0.046875f) - t35);
+                        const delta_real y3_4 = 0.0f;
+                        const delta_real y3_5 = 0.0f;
+                        const delta_real y3_6 = 0.0f;
+                        const delta_real y3_7 = 0.0f;
+                        const delta_real y3_8 = (((thdd[2] * 0.0703125f) - t35) + (1.5f * t34));
+                        const delta_real y3_9 = 0.0f;
+                        const delta_real y3_10 = 0.0f;
+                        const delta_real y3_11 = 0.0f;
+                        const delta_real y3_12 = 0.0f;
+                        const delta_real y3_13 = 0.0f;
+                        const delta_real y3_14 = thd[2];
+                        const delta_real y3_15 = 0.0f;
+                        const delta_real y3_16 = 0.0f;
+                        const delta_real y3_17 = delta_sign(thd[2]);
+                        if (!(isfinite(y1_1) && isfinite(y1_2) && isfinite(y1_3) && isfinite(y1_4) && isfinite(y1_5) && isfinite(y1_6) && isfinite(y1_7) && isfinite(y1_8) && isfinite(y1_9) && isfinite(y1_10) && isfinite(y1_11) && isfinite(y1_12) && isfinite(y1_13) && isfinite(y1_14) && isfinite(y1_15) && isfinite(y1_16) && isfinite(y1_17) && isfinite(y2_1) && isfinite(y2_2) && isfinite(y2_3) && isfinite(y2_4) && isfinite(y2_5) && isfinite(y2_6) && isfinite(y2_7) && isfinite(y2_8) && isfinite(y2_9) && isfinite(y2_10) && isfinite(y2_11) && isfinite(y2_12) && isfinite(y2_13) && isfinite(y2_14) && isfinite(y2_15) && isfinite(y2_16) && isfinite(y2_17) && isfinite(y3_1) && isfinite(y3_2) && isfinite(y3_3) && isfinite(y3_4) && isfinite(y3_5) && isfinite(y3_6) && isfinite(y3_7) && isfinite(y3_8) && isfinite(y3_9) && isfinite(y3_10) && isfinite(y3_11) && isfinite(y3_12) && isfinite(y3_13) && isfinite(y3_14) && isfinite(y3_15) && isfinite(y3_16) && isfinite(y3_17))) {
+                            status = DELTA_EINVAL;
+                        } else {
+                            Y[0] = y1_1;
+                            Y[1] = y1_2;
+                            Y[2] = y1_3;
+                            Y[3] = y1_4;
+                            Y[4] = y1_5;
+                            Y[5] = y1_6;
+                            Y[6] = y1_7;
+                            Y[7] = y1_8;
+                            Y[8] = y1_9;
+                            Y[9] = y1_10;
+                            Y[10] = y1_11;
+                            Y[11] = y1_12;
+                            Y[12] = y1_13;
+                            Y[13] = y1_14;
+                            Y[14] = y1_15;
+                            Y[15] = y1_16;
+                            Y[16] = y1_17;
+                            Y[17] = y2_1;
+                            Y[18] = y2_2;
+                            Y[19] = y2_3;
+                            Y[20] = y2_4;
+                            Y[21] = y2_5;
+                            Y[22] = y2_6;
+                            Y[23] = y2_7;
+                            Y[24] = y2_8;
+                            Y[25] = y2_9;
+                            Y[26] = y2_10;
+                            Y[27] = y2_11;
+                            Y[28] = y2_12;
+                            Y[29] = y2_13;
+                            Y[30] = y2_14;
+                            Y[31] = y2_15;
+                            Y[32] = y2_16;
+                            Y[33] = y2_17;
+                            Y[34] = y3_1;
+                            Y[35] = y3_2;
+                            Y[36] = y3_3;
+                            Y[37] = y3_4;
+                            Y[38] = y3_5;
+                            Y[39] = y3_6;
+                            Y[40] = y3_7;
+                            Y[41] = y3_8;
+                            Y[42] = y3_9;
+                            Y[43] = y3_10;
+                            Y[44] = y3_11;
+                            Y[45] = y3_12;
+                            Y[46] = y3_13;
+                            Y[47] = y3_14;
+                            Y[48] = y3_15;
+                            Y[49] = y3_16;
+                            Y[50] = y3_17;
+                        }
+                    }
+                }
+            }
         }
     }
     return status;
@@ -1704,371 +1647,373 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
 int delta_s_selftest(void)
 {
     int bad = 0;
-    const delta_params p = {
-        0.25f /* r_f */,
-        0.1f /* r_e */,
-        0.375f /* l1 */,
-        0.9f /* l2 */,
-        0.122f /* a1 */,
-        0.45f /* a2 */,
-        0.94f /* m0 */,
-        1.4f /* m1 */,
-        0.39f /* m2 */,
-        0.035f /* I1 */,
-        0.026325f /* I2 */,
-        0.0f /* I3 */,
-        1.0f /* kr */,
-        0.0f /* m_p */,
-        9.81f /* g */,
-        0.0f /* fv1 */,
-        0.0f /* fv2 */,
-        0.0f /* fv3 */,
-        0.0f /* fc1 */,
-        0.0f /* fc2 */,
-        0.0f /* fc3 */
-    };
-    delta_s_coeffs k;
-    if (delta_s_prepare(&p, &k) != DELTA_OK) {
-        bad = 207;
-    } else {
-        { /* tau_mixed: a consistent state. */
-            const delta_real x[3] = { (-0.21398298f), (-0.13825177f), (-0.6487552f) };
-            const delta_real xd[3] = { (-2.180149f), 1.2698861f, (-2.9168928f) };
-            const delta_real xdd[3] = { (-4.809345f), (-14.836474f), (-13.653154f) };
-            const delta_real th[3] = { 0.33672827f, (-0.07310855f), (-0.6042901f) };
-            const delta_real thd[3] = { 10.631116f, 4.6844883f, 12.97292f };
-            const delta_real thdd[3] = { (-20.480665f), 84.602f, (-91.685295f) };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            if (delta_s_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-1.8446746f), 0.0015769902f);
-                bad += delta_selftest_far(tau[1], 10.870323f, 0.0015769902f);
-                bad += delta_selftest_far(tau[2], (-15.769902f), 0.0015769902f);
+    { /* the robot generated for. */
+        const delta_params p = {
+            0.25f /* r_f */,
+            0.1f /* r_e */,
+            0.375f /* l1 */,
+            0.9f /* l2 */,
+            0.122f /* a1 */,
+            0.45f /* a2 */,
+            0.94f /* m0 */,
+            1.4f /* m1 */,
+            0.39f /* m2 */,
+            0.035f /* I1 */,
+            0.026325f /* I2 */,
+            0.0f /* I3 */,
+            1.0f /* kr */,
+            0.0f /* m_p */,
+            9.81f /* g */,
+            0.0f /* fv1 */,
+            0.0f /* fv2 */,
+            0.0f /* fv3 */,
+            0.0f /* fc1 */,
+            0.0f /* fc2 */,
+            0.0f /* fc3 */
+        };
+        delta_s_coeffs k;
+        if (delta_s_prepare(&p, &k) != DELTA_OK) {
+            bad += 207;
+        } else {
+            { /* tau_mixed: a consistent state. */
+                const delta_real x[3] = { (-0.21398298f), (-0.13825177f), (-0.6487552f) };
+                const delta_real xd[3] = { (-2.180149f), 1.2698861f, (-2.9168928f) };
+                const delta_real xdd[3] = { (-4.809345f), (-14.836474f), (-13.653154f) };
+                const delta_real th[3] = { 0.33672827f, (-0.07310855f), (-0.6042901f) };
+                const delta_real thd[3] = { 10.631116f, 4.6844883f, 12.97292f };
+                const delta_real thdd[3] = { (-20.480665f), 84.602f, (-91.685295f) };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                if (delta_s_tau_mixed(&k, x, xd, xdd, th, thd, thdd, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-1.8446746f), 0.0015769902f);
+                    bad += delta_selftest_far(tau[1], 10.870323f, 0.0015769902f);
+                    bad += delta_selftest_far(tau[2], (-15.769902f), 0.0015769902f);
+                }
             }
-        }
-        { /* tau_mixed_ext: a consistent state. */
-            const delta_real x[3] = { 0.23555459f, (-0.18897383f), (-0.974755f) };
-            const delta_real xd[3] = { (-0.8032641f), (-1.23228f), 1.945658f };
-            const delta_real xdd[3] = { 1.5915606f, 53.65032f, 30.621943f };
-            const delta_real th[3] = { 0.3694146f, 1.0589633f, 0.6507014f };
-            const delta_real thd[3] = { (-3.607908f), (-3.1075995f), (-6.580456f) };
-            const delta_real thdd[3] = { (-98.17979f), (-116.98559f), (-29.592651f) };
-            const delta_real h_ext[3] = { (-6.5383554f), 3.1654603f, (-14.580027f) };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            if (delta_s_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-35.953873f), 0.004654468f);
-                bad += delta_selftest_far(tau[1], (-46.544678f), 0.004654468f);
-                bad += delta_selftest_far(tau[2], 17.007183f, 0.004654468f);
+            { /* tau_mixed_ext: a consistent state. */
+                const delta_real x[3] = { 0.23555459f, (-0.18897383f), (-0.974755f) };
+                const delta_real xd[3] = { (-0.8032641f), (-1.23228f), 1.945658f };
+                const delta_real xdd[3] = { 1.5915606f, 53.65032f, 30.621943f };
+                const delta_real th[3] = { 0.3694146f, 1.0589633f, 0.6507014f };
+                const delta_real thd[3] = { (-3.607908f), (-3.1075995f), (-6.580456f) };
+                const delta_real thdd[3] = { (-98.17979f), (-116.98559f), (-29.592651f) };
+                const delta_real h_ext[3] = { (-6.5383554f), 3.1654603f, (-14.580027f) };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                if (delta_s_tau_mixed_ext(&k, x, xd, xdd, th, thd, thdd, h_ext, tau) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-35.953873f), 0.004654468f);
+                    bad += delta_selftest_far(tau[1], (-46.544678f), 0.004654468f);
+                    bad += delta_selftest_far(tau[2], 17.007183f, 0.004654468f);
+                }
             }
-        }
-        { /* tau_joint: a consistent state. */
-            const delta_real th[3] = { (-0.41974998f), (-0.5694354f), 0.32195488f };
-            const delta_real thd[3] = { 1.2371925f, 9.449768f, (-2.6137857f) };
-            const delta_real thdd[3] = { 115.33392f, (-259.12894f), 46.808758f };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_s_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 29.112272f, 0.0063612494f);
-                bad += delta_selftest_far(tau[1], (-63.61249f), 0.0063612494f);
-                bad += delta_selftest_far(tau[2], 11.141919f, 0.0063612494f);
-                bad += delta_selftest_far(cart.x[0], 0.089565694f, 0.0001f);
-                bad += delta_selftest_far(cart.x[1], 0.2269189f, 0.0001f);
-                bad += delta_selftest_far(cart.x[2], (-0.619312f), 0.0001f);
-                bad += delta_selftest_far(cart.xd[0], 0.71911746f, 0.00024992708f);
-                bad += delta_selftest_far(cart.xd[1], (-2.4992707f), 0.00024992708f);
-                bad += delta_selftest_far(cart.xd[2], (-1.4347324f), 0.00024992708f);
-                bad += delta_selftest_far(cart.xdd[0], (-59.14932f), 0.0059149317f);
-                bad += delta_selftest_far(cart.xdd[1], 53.58091f, 0.0059149317f);
-                bad += delta_selftest_far(cart.xdd[2], 25.580246f, 0.0059149317f);
+            { /* tau_joint: a consistent state. */
+                const delta_real th[3] = { (-0.41974998f), (-0.5694354f), 0.32195488f };
+                const delta_real thd[3] = { 1.2371925f, 9.449768f, (-2.6137857f) };
+                const delta_real thdd[3] = { 115.33392f, (-259.12894f), 46.808758f };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_s_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 29.112272f, 0.0063612494f);
+                    bad += delta_selftest_far(tau[1], (-63.61249f), 0.0063612494f);
+                    bad += delta_selftest_far(tau[2], 11.141919f, 0.0063612494f);
+                    bad += delta_selftest_far(cart.x[0], 0.089565694f, 0.0001f);
+                    bad += delta_selftest_far(cart.x[1], 0.2269189f, 0.0001f);
+                    bad += delta_selftest_far(cart.x[2], (-0.619312f), 0.0001f);
+                    bad += delta_selftest_far(cart.xd[0], 0.71911746f, 0.00024992708f);
+                    bad += delta_selftest_far(cart.xd[1], (-2.4992707f), 0.00024992708f);
+                    bad += delta_selftest_far(cart.xd[2], (-1.4347324f), 0.00024992708f);
+                    bad += delta_selftest_far(cart.xdd[0], (-59.14932f), 0.0059149317f);
+                    bad += delta_selftest_far(cart.xdd[1], 53.58091f, 0.0059149317f);
+                    bad += delta_selftest_far(cart.xdd[2], 25.580246f, 0.0059149317f);
+                }
             }
-        }
-        { /* tau_joint_ext: a consistent state. */
-            const delta_real th[3] = { 0.28747126f, 0.9235238f, 0.6587347f };
-            const delta_real thd[3] = { (-5.7642694f), (-9.253654f), (-9.096505f) };
-            const delta_real thdd[3] = { 174.64182f, 201.23607f, 132.3564f };
-            const delta_real h_ext[3] = { 10.157455f, (-19.423538f), (-0.022501236f) };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_s_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 31.937637f, 0.003553668f);
-                bad += delta_selftest_far(tau[1], 35.536682f, 0.003553668f);
-                bad += delta_selftest_far(tau[2], 2.9025505f, 0.003553668f);
-                bad += delta_selftest_far(cart.x[0], 0.2368293f, 0.0001f);
-                bad += delta_selftest_far(cart.x[1], (-0.11988382f), 0.0001f);
-                bad += delta_selftest_far(cart.x[2], (-0.9555685f), 0.0001f);
-                bad += delta_selftest_far(cart.xd[0], (-2.1235385f), 0.0002875834f);
-                bad += delta_selftest_far(cart.xd[1], 0.5384763f, 0.0002875834f);
-                bad += delta_selftest_far(cart.xd[2], 2.875834f, 0.0002875834f);
-                bad += delta_selftest_far(cart.xdd[0], 6.1783414f, 0.005582427f);
-                bad += delta_selftest_far(cart.xdd[1], (-37.652252f), 0.005582427f);
-                bad += delta_selftest_far(cart.xdd[2], (-55.82427f), 0.005582427f);
+            { /* tau_joint_ext: a consistent state. */
+                const delta_real th[3] = { 0.28747126f, 0.9235238f, 0.6587347f };
+                const delta_real thd[3] = { (-5.7642694f), (-9.253654f), (-9.096505f) };
+                const delta_real thdd[3] = { 174.64182f, 201.23607f, 132.3564f };
+                const delta_real h_ext[3] = { 10.157455f, (-19.423538f), (-0.022501236f) };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_s_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 31.937637f, 0.003553668f);
+                    bad += delta_selftest_far(tau[1], 35.536682f, 0.003553668f);
+                    bad += delta_selftest_far(tau[2], 2.9025505f, 0.003553668f);
+                    bad += delta_selftest_far(cart.x[0], 0.2368293f, 0.0001f);
+                    bad += delta_selftest_far(cart.x[1], (-0.11988382f), 0.0001f);
+                    bad += delta_selftest_far(cart.x[2], (-0.9555685f), 0.0001f);
+                    bad += delta_selftest_far(cart.xd[0], (-2.1235385f), 0.0002875834f);
+                    bad += delta_selftest_far(cart.xd[1], 0.5384763f, 0.0002875834f);
+                    bad += delta_selftest_far(cart.xd[2], 2.875834f, 0.0002875834f);
+                    bad += delta_selftest_far(cart.xdd[0], 6.1783414f, 0.005582427f);
+                    bad += delta_selftest_far(cart.xdd[1], (-37.652252f), 0.005582427f);
+                    bad += delta_selftest_far(cart.xdd[2], (-55.82427f), 0.005582427f);
+                }
             }
-        }
-        { /* tau_cartesian: a consistent state. */
-            const delta_real x[3] = { (-0.06246038f), 0.21425861f, (-0.7850452f) };
-            const delta_real xd[3] = { 0.3461968f, 2.8377173f, 1.2297f };
-            const delta_real xdd[3] = { (-15.515609f), (-3.8099415f), 58.786404f };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            delta_joint_state joint = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_s_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], (-11.002862f), 0.0044650277f);
-                bad += delta_selftest_far(tau[1], (-44.650276f), 0.0044650277f);
-                bad += delta_selftest_far(tau[2], (-25.431019f), 0.0044650277f);
-                bad += delta_selftest_far(joint.th[0], 0.32658824f, 0.0001f);
-                bad += delta_selftest_far(joint.th[1], (-0.16246098f), 0.0001f);
-                bad += delta_selftest_far(joint.th[2], 0.47376883f, 0.0001f);
-                bad += delta_selftest_far(joint.thd[0], (-1.3336141f), 0.0005573025f);
-                bad += delta_selftest_far(joint.thd[1], (-5.5730247f), 0.0005573025f);
-                bad += delta_selftest_far(joint.thd[2], 3.515006f, 0.0005573025f);
-                bad += delta_selftest_far(joint.thdd[0], (-74.39228f), 0.015764168f);
-                bad += delta_selftest_far(joint.thdd[1], (-157.64166f), 0.015764168f);
-                bad += delta_selftest_far(joint.thdd[2], (-100.23652f), 0.015764168f);
+            { /* tau_cartesian: a consistent state. */
+                const delta_real x[3] = { (-0.06246038f), 0.21425861f, (-0.7850452f) };
+                const delta_real xd[3] = { 0.3461968f, 2.8377173f, 1.2297f };
+                const delta_real xdd[3] = { (-15.515609f), (-3.8099415f), 58.786404f };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                delta_joint_state joint = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_s_tau_cartesian(&k, x, xd, xdd, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], (-11.002862f), 0.0044650277f);
+                    bad += delta_selftest_far(tau[1], (-44.650276f), 0.0044650277f);
+                    bad += delta_selftest_far(tau[2], (-25.431019f), 0.0044650277f);
+                    bad += delta_selftest_far(joint.th[0], 0.32658824f, 0.0001f);
+                    bad += delta_selftest_far(joint.th[1], (-0.16246098f), 0.0001f);
+                    bad += delta_selftest_far(joint.th[2], 0.47376883f, 0.0001f);
+                    bad += delta_selftest_far(joint.thd[0], (-1.3336141f), 0.0005573025f);
+                    bad += delta_selftest_far(joint.thd[1], (-5.5730247f), 0.0005573025f);
+                    bad += delta_selftest_far(joint.thd[2], 3.515006f, 0.0005573025f);
+                    bad += delta_selftest_far(joint.thdd[0], (-74.39228f), 0.015764168f);
+                    bad += delta_selftest_far(joint.thdd[1], (-157.64166f), 0.015764168f);
+                    bad += delta_selftest_far(joint.thdd[2], (-100.23652f), 0.015764168f);
+                }
             }
-        }
-        { /* tau_cartesian: a pose far below the base. */
-            const delta_real x[3] = { 0.0f, 0.0f, (-15.25f) };
-            const delta_real xd[3] = { 0.0f, 0.0f, 0.0f };
-            const delta_real xdd[3] = { 0.0f, 0.0f, 0.0f };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            if (delta_s_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 0.0f, 0.0001f);
-                bad += delta_selftest_far(tau[1], 0.0f, 0.0001f);
-                bad += delta_selftest_far(tau[2], 0.0f, 0.0001f);
+            { /* tau_cartesian: a pose far below the base. */
+                const delta_real x[3] = { 0.0f, 0.0f, (-15.25f) };
+                const delta_real xd[3] = { 0.0f, 0.0f, 0.0f };
+                const delta_real xdd[3] = { 0.0f, 0.0f, 0.0f };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                if (delta_s_tau_cartesian(&k, x, xd, xdd, tau, NULL) != DELTA_EUNREACHABLE) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.0f, 0.0001f);
+                    bad += delta_selftest_far(tau[1], 0.0f, 0.0001f);
+                    bad += delta_selftest_far(tau[2], 0.0f, 0.0001f);
+                }
             }
-        }
-        { /* tau_cartesian_ext: a consistent state. */
-            const delta_real x[3] = { 0.26197553f, (-0.14418808f), (-0.7688808f) };
-            const delta_real xd[3] = { 0.12432222f, (-0.46702075f), (-0.15800308f) };
-            const delta_real xdd[3] = { 9.499121f, (-12.106905f), (-17.314455f) };
-            const delta_real h_ext[3] = { 8.5195875f, (-12.455796f), (-9.319459f) };
-            delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
-            delta_joint_state joint = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_s_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(tau[0], 0.2260278f, 0.0007025215f);
-                bad += delta_selftest_far(tau[1], 7.0252147f, 0.0007025215f);
-                bad += delta_selftest_far(tau[2], 0.62085736f, 0.0007025215f);
-                bad += delta_selftest_far(joint.th[0], (-0.22168942f), 0.0001f);
-                bad += delta_selftest_far(joint.th[1], 0.6559371f, 0.0001f);
-                bad += delta_selftest_far(joint.th[2], 0.2607893f, 0.0001f);
-                bad += delta_selftest_far(joint.thd[0], 0.58619434f, 0.00012259287f);
-                bad += delta_selftest_far(joint.thd[1], 1.2259288f, 0.00012259287f);
-                bad += delta_selftest_far(joint.thd[2], 0.10472026f, 0.00012259287f);
-                bad += delta_selftest_far(joint.thdd[0], 49.037678f, 0.0063376636f);
-                bad += delta_selftest_far(joint.thdd[1], 63.376637f, 0.0063376636f);
-                bad += delta_selftest_far(joint.thdd[2], 44.907124f, 0.0063376636f);
+            { /* tau_cartesian_ext: a consistent state. */
+                const delta_real x[3] = { 0.26197553f, (-0.14418808f), (-0.7688808f) };
+                const delta_real xd[3] = { 0.12432222f, (-0.46702075f), (-0.15800308f) };
+                const delta_real xdd[3] = { 9.499121f, (-12.106905f), (-17.314455f) };
+                const delta_real h_ext[3] = { 8.5195875f, (-12.455796f), (-9.319459f) };
+                delta_real tau[3] = { 0.0f, 0.0f, 0.0f };
+                delta_joint_state joint = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_s_tau_cartesian_ext(&k, x, xd, xdd, h_ext, tau, &joint) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(tau[0], 0.2260278f, 0.0007025215f);
+                    bad += delta_selftest_far(tau[1], 7.0252147f, 0.0007025215f);
+                    bad += delta_selftest_far(tau[2], 0.62085736f, 0.0007025215f);
+                    bad += delta_selftest_far(joint.th[0], (-0.22168942f), 0.0001f);
+                    bad += delta_selftest_far(joint.th[1], 0.6559371f, 0.0001f);
+                    bad += delta_selftest_far(joint.th[2], 0.2607893f, 0.0001f);
+                    bad += delta_selftest_far(joint.thd[0], 0.58619434f, 0.00012259287f);
+                    bad += delta_selftest_far(joint.thd[1], 1.2259288f, 0.00012259287f);
+                    bad += delta_selftest_far(joint.thd[2], 0.10472026f, 0.00012259287f);
+                    bad += delta_selftest_far(joint.thdd[0], 49.037678f, 0.0063376636f);
+                    bad += delta_selftest_far(joint.thdd[1], 63.376637f, 0.0063376636f);
+                    bad += delta_selftest_far(joint.thdd[2], 44.907124f, 0.0063376636f);
+                }
             }
-        }
-        { /* forward_joint: a consistent state. */
-            const delta_real th[3] = { 0.29062533f, 0.0016083037f, (-0.54931176f) };
-            const delta_real thd[3] = { 10.686676f, 1.300743f, 12.4733925f };
-            const delta_real tau[3] = { 7.360804f, (-15.771859f), 13.459877f };
-            delta_real thdd[3] = { 0.0f, 0.0f, 0.0f };
-            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_s_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(thdd[0], 19.340559f, 0.00446974f);
-                bad += delta_selftest_far(thdd[1], 42.035305f, 0.00446974f);
-                bad += delta_selftest_far(thdd[2], 44.6974f, 0.00446974f);
-                bad += delta_selftest_far(cart.x[0], (-0.18205655f), 0.0001f);
-                bad += delta_selftest_far(cart.x[1], (-0.14768746f), 0.0001f);
-                bad += delta_selftest_far(cart.x[2], (-0.6644577f), 0.0001f);
-                bad += delta_selftest_far(cart.xd[0], (-2.4760075f), 0.00027709256f);
-                bad += delta_selftest_far(cart.xd[1], 2.184873f, 0.00027709256f);
-                bad += delta_selftest_far(cart.xd[2], (-2.7709255f), 0.00027709256f);
-                bad += delta_selftest_far(cart.xdd[0], (-16.00998f), 0.0032000905f);
-                bad += delta_selftest_far(cart.xdd[1], 32.000904f, 0.0032000905f);
-                bad += delta_selftest_far(cart.xdd[2], (-23.011425f), 0.0032000905f);
+            { /* forward_joint: a consistent state. */
+                const delta_real th[3] = { 0.29062533f, 0.0016083037f, (-0.54931176f) };
+                const delta_real thd[3] = { 10.686676f, 1.300743f, 12.4733925f };
+                const delta_real tau[3] = { 7.360804f, (-15.771859f), 13.459877f };
+                delta_real thdd[3] = { 0.0f, 0.0f, 0.0f };
+                delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_s_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], 19.340559f, 0.00446974f);
+                    bad += delta_selftest_far(thdd[1], 42.035305f, 0.00446974f);
+                    bad += delta_selftest_far(thdd[2], 44.6974f, 0.00446974f);
+                    bad += delta_selftest_far(cart.x[0], (-0.18205655f), 0.0001f);
+                    bad += delta_selftest_far(cart.x[1], (-0.14768746f), 0.0001f);
+                    bad += delta_selftest_far(cart.x[2], (-0.6644577f), 0.0001f);
+                    bad += delta_selftest_far(cart.xd[0], (-2.4760075f), 0.00027709256f);
+                    bad += delta_selftest_far(cart.xd[1], 2.184873f, 0.00027709256f);
+                    bad += delta_selftest_far(cart.xd[2], (-2.7709255f), 0.00027709256f);
+                    bad += delta_selftest_far(cart.xdd[0], (-16.00998f), 0.0032000905f);
+                    bad += delta_selftest_far(cart.xdd[1], 32.000904f, 0.0032000905f);
+                    bad += delta_selftest_far(cart.xdd[2], (-23.011425f), 0.0032000905f);
+                }
             }
-        }
-        { /* forward_joint_ext: a consistent state. */
-            const delta_real th[3] = { (-0.23217139f), (-0.5106253f), (-0.50293845f) };
-            const delta_real thd[3] = { 12.764115f, 13.516133f, 10.170635f };
-            const delta_real tau[3] = { (-15.069012f), 16.269686f, (-12.650841f) };
-            const delta_real h_ext[3] = { 11.274919f, (-7.7317305f), 13.017702f };
-            delta_real thdd[3] = { 0.0f, 0.0f, 0.0f };
-            delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
-            if (delta_s_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(thdd[0], (-111.06233f), 0.011106233f);
-                bad += delta_selftest_far(thdd[1], 26.598866f, 0.011106233f);
-                bad += delta_selftest_far(thdd[2], (-67.98564f), 0.011106233f);
-                bad += delta_selftest_far(cart.x[0], (-0.0686662f), 0.0001f);
-                bad += delta_selftest_far(cart.x[1], 0.0016279311f, 0.0001f);
-                bad += delta_selftest_far(cart.x[2], (-0.5988457f), 0.0001f);
-                bad += delta_selftest_far(cart.xd[0], (-0.99233013f), 0.00028763327f);
-                bad += delta_selftest_far(cart.xd[1], (-0.6901044f), 0.00028763327f);
-                bad += delta_selftest_far(cart.xd[2], (-2.8763328f), 0.00028763327f);
-                bad += delta_selftest_far(cart.xdd[0], 18.748508f, 0.0036665038f);
-                bad += delta_selftest_far(cart.xdd[1], (-36.132572f), 0.0036665038f);
-                bad += delta_selftest_far(cart.xdd[2], (-36.66504f), 0.0036665038f);
+            { /* forward_joint_ext: a consistent state. */
+                const delta_real th[3] = { (-0.23217139f), (-0.5106253f), (-0.50293845f) };
+                const delta_real thd[3] = { 12.764115f, 13.516133f, 10.170635f };
+                const delta_real tau[3] = { (-15.069012f), 16.269686f, (-12.650841f) };
+                const delta_real h_ext[3] = { 11.274919f, (-7.7317305f), 13.017702f };
+                delta_real thdd[3] = { 0.0f, 0.0f, 0.0f };
+                delta_cartesian_state cart = { { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f }, { 0.0f, 0.0f, 0.0f } };
+                if (delta_s_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(thdd[0], (-111.06233f), 0.011106233f);
+                    bad += delta_selftest_far(thdd[1], 26.598866f, 0.011106233f);
+                    bad += delta_selftest_far(thdd[2], (-67.98564f), 0.011106233f);
+                    bad += delta_selftest_far(cart.x[0], (-0.0686662f), 0.0001f);
+                    bad += delta_selftest_far(cart.x[1], 0.0016279311f, 0.0001f);
+                    bad += delta_selftest_far(cart.x[2], (-0.5988457f), 0.0001f);
+                    bad += delta_selftest_far(cart.xd[0], (-0.99233013f), 0.00028763327f);
+                    bad += delta_selftest_far(cart.xd[1], (-0.6901044f), 0.00028763327f);
+                    bad += delta_selftest_far(cart.xd[2], (-2.8763328f), 0.00028763327f);
+                    bad += delta_selftest_far(cart.xdd[0], 18.748508f, 0.0036665038f);
+                    bad += delta_selftest_far(cart.xdd[1], (-36.132572f), 0.0036665038f);
+                    bad += delta_selftest_far(cart.xdd[2], (-36.66504f), 0.0036665038f);
+                }
             }
-        }
-        { /* mass_joint: a consistent state. */
-            const delta_real th[3] = { 0.53829116f, 0.9605951f, 0.5023679f };
-            delta_real mass[9] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
-            if (delta_s_mass_joint(&k, th, mass) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(mass[0], 0.48023432f, 0.0001f);
-                bad += delta_selftest_far(mass[1], (-0.19350405f), 0.0001f);
-                bad += delta_selftest_far(mass[2], (-0.09823955f), 0.0001f);
-                bad += delta_selftest_far(mass[3], (-0.19350405f), 0.0001f);
-                bad += delta_selftest_far(mass[4], 0.54612327f, 0.0001f);
-                bad += delta_selftest_far(mass[5], (-0.18661164f), 0.0001f);
-                bad += delta_selftest_far(mass[6], (-0.09823955f), 0.0001f);
-                bad += delta_selftest_far(mass[7], (-0.18661164f), 0.0001f);
-                bad += delta_selftest_far(mass[8], 0.47734618f, 0.0001f);
+            { /* mass_joint: a consistent state. */
+                const delta_real th[3] = { 0.53829116f, 0.9605951f, 0.5023679f };
+                delta_real mass[9] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+                if (delta_s_mass_joint(&k, th, mass) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(mass[0], 0.48023432f, 0.0001f);
+                    bad += delta_selftest_far(mass[1], (-0.19350405f), 0.0001f);
+                    bad += delta_selftest_far(mass[2], (-0.09823955f), 0.0001f);
+                    bad += delta_selftest_far(mass[3], (-0.19350405f), 0.0001f);
+                    bad += delta_selftest_far(mass[4], 0.54612327f, 0.0001f);
+                    bad += delta_selftest_far(mass[5], (-0.18661164f), 0.0001f);
+                    bad += delta_selftest_far(mass[6], (-0.09823955f), 0.0001f);
+                    bad += delta_selftest_far(mass[7], (-0.18661164f), 0.0001f);
+                    bad += delta_selftest_far(mass[8], 0.47734618f, 0.0001f);
+                }
             }
-        }
-        { /* energy_joint: a consistent state. */
-            const delta_real th[3] = { (-0.2884396f), (-0.30846068f), (-0.6979892f) };
-            const delta_real thd[3] = { (-1.2281466f), (-0.09330847f), 4.3375626f };
-            delta_real energy[2] = { 0.0f, 0.0f };
-            if (delta_s_energy_joint(&k, th, thd, energy) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(energy[0], 2.0148346f, 0.0004803747f);
-                bad += delta_selftest_far(energy[1], (-4.8037467f), 0.0004803747f);
+            { /* energy_joint: a consistent state. */
+                const delta_real th[3] = { (-0.2884396f), (-0.30846068f), (-0.6979892f) };
+                const delta_real thd[3] = { (-1.2281466f), (-0.09330847f), 4.3375626f };
+                delta_real energy[2] = { 0.0f, 0.0f };
+                if (delta_s_energy_joint(&k, th, thd, energy) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(energy[0], 2.0148346f, 0.0004803747f);
+                    bad += delta_selftest_far(energy[1], (-4.8037467f), 0.0004803747f);
+                }
             }
-        }
-        { /* regressor_joint: a consistent state. */
-            const delta_real th[3] = { 0.93675685f, 0.34467834f, 0.7133465f };
-            const delta_real thd[3] = { 6.303542f, 5.415789f, 8.211774f };
-            const delta_real thdd[3] = { 53.875767f, 12.845651f, (-14.324316f) };
-            delta_real Y[51] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
-            if (delta_s_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(Y[0], 11.421005f, 0.0021193065f);
-                bad += delta_selftest_far(Y[1], 11.421005f, 0.0021193065f);
-                bad += delta_selftest_far(Y[2], 1.4357736f, 0.0021193065f);
-                bad += delta_selftest_far(Y[3], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[4], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[5], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[6], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[7], 19.829994f, 0.0021193065f);
-                bad += delta_selftest_far(Y[8], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[9], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[10], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[11], 6.303542f, 0.0021193065f);
-                bad += delta_selftest_far(Y[12], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[13], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[14], 1.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[15], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[16], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[17], (-3.428585f), 0.0021193065f);
-                bad += delta_selftest_far(Y[18], (-3.428585f), 0.0021193065f);
-                bad += delta_selftest_far(Y[19], (-1.1290509f), 0.0021193065f);
-                bad += delta_selftest_far(Y[20], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[21], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[22], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[23], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[24], (-5.9708586f), 0.0021193065f);
-                bad += delta_selftest_far(Y[25], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[26], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[27], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[28], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[29], 5.415789f, 0.0021193065f);
-                bad += delta_selftest_far(Y[30], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[31], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[32], 1.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[33], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[34], (-12.529997f), 0.0021193065f);
-                bad += delta_selftest_far(Y[35], (-12.529997f), 0.0021193065f);
-                bad += delta_selftest_far(Y[36], (-2.062344f), 0.0021193065f);
-                bad += delta_selftest_far(Y[37], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[38], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[39], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[40], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[41], (-21.193066f), 0.0021193065f);
-                bad += delta_selftest_far(Y[42], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[43], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[44], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[45], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[46], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[47], 8.211774f, 0.0021193065f);
-                bad += delta_selftest_far(Y[48], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[49], 0.0f, 0.0021193065f);
-                bad += delta_selftest_far(Y[50], 1.0f, 0.0021193065f);
+            { /* regressor_joint: a consistent state. */
+                const delta_real th[3] = { 0.93675685f, 0.34467834f, 0.7133465f };
+                const delta_real thd[3] = { 6.303542f, 5.415789f, 8.211774f };
+                const delta_real thdd[3] = { 53.875767f, 12.845651f, (-14.324316f) };
+                delta_real Y[51] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+                if (delta_s_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], 11.421005f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[1], 11.421005f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[2], 1.4357736f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[3], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[4], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[5], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[6], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[7], 19.829994f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[8], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[9], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[10], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[11], 6.303542f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[12], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[13], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[14], 1.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[15], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[16], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[17], (-3.428585f), 0.0021193065f);
+                    bad += delta_selftest_far(Y[18], (-3.428585f), 0.0021193065f);
+                    bad += delta_selftest_far(Y[19], (-1.1290509f), 0.0021193065f);
+                    bad += delta_selftest_far(Y[20], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[21], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[22], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[23], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[24], (-5.9708586f), 0.0021193065f);
+                    bad += delta_selftest_far(Y[25], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[26], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[27], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[28], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[29], 5.415789f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[30], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[31], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[32], 1.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[33], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[34], (-12.529997f), 0.0021193065f);
+                    bad += delta_selftest_far(Y[35], (-12.529997f), 0.0021193065f);
+                    bad += delta_selftest_far(Y[36], (-2.062344f), 0.0021193065f);
+                    bad += delta_selftest_far(Y[37], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[38], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[39], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[40], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[41], (-21.193066f), 0.0021193065f);
+                    bad += delta_selftest_far(Y[42], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[43], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[44], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[45], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[46], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[47], 8.211774f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[48], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[49], 0.0f, 0.0021193065f);
+                    bad += delta_selftest_far(Y[50], 1.0f, 0.0021193065f);
+                }
             }
-        }
-        { /* regressor_mixed: a consistent state. */
-            const delta_real x[3] = { 0.19424678f, (-0.05888778f), (-0.7140779f) };
-            const delta_real xd[3] = { 0.996581f, (-0.41914305f), (-0.43908247f) };
-            const delta_real xdd[3] = { 28.081947f, 5.684801f, (-28.85104f) };
-            const delta_real th[3] = { (-0.3530601f), 0.30693004f, 0.11998624f };
-            const delta_real thd[3] = { 0.34468386f, 3.179931f, 2.1217844f };
-            const delta_real thdd[3] = { 64.30489f, 91.90164f, 126.665855f };
-            delta_real Y[51] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
-            if (delta_s_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
-                bad += 1;
-            } else {
-                bad += delta_selftest_far(Y[0], (-4.2122116f), 0.0020972714f);
-                bad += delta_selftest_far(Y[1], (-4.2122116f), 0.0020972714f);
-                bad += delta_selftest_far(Y[2], 1.2883713f, 0.0020972714f);
-                bad += delta_selftest_far(Y[3], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[4], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[5], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[6], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[7], (-3.5228004f), 0.0020972714f);
-                bad += delta_selftest_far(Y[8], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[9], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[10], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[11], 0.34468386f, 0.0020972714f);
-                bad += delta_selftest_far(Y[12], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[13], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[14], 1.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[15], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[16], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[17], 4.95739f, 0.0020972714f);
-                bad += delta_selftest_far(Y[18], 4.95739f, 0.0020972714f);
-                bad += delta_selftest_far(Y[19], 2.5544765f, 0.0020972714f);
-                bad += delta_selftest_far(Y[20], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[21], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[22], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[23], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[24], 12.144506f, 0.0020972714f);
-                bad += delta_selftest_far(Y[25], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[26], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[27], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[28], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[29], 3.179931f, 0.0020972714f);
-                bad += delta_selftest_far(Y[30], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[31], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[32], 1.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[33], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[34], 9.261781f, 0.0020972714f);
-                bad += delta_selftest_far(Y[35], 9.261781f, 0.0020972714f);
-                bad += delta_selftest_far(Y[36], 4.1113114f, 0.0020972714f);
-                bad += delta_selftest_far(Y[37], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[38], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[39], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[40], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[41], 20.972713f, 0.0020972714f);
-                bad += delta_selftest_far(Y[42], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[43], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[44], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[45], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[46], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[47], 2.1217844f, 0.0020972714f);
-                bad += delta_selftest_far(Y[48], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[49], 0.0f, 0.0020972714f);
-                bad += delta_selftest_far(Y[50], 1.0f, 0.0020972714f);
+            { /* regressor_mixed: a consistent state. */
+                const delta_real x[3] = { 0.19424678f, (-0.05888778f), (-0.7140779f) };
+                const delta_real xd[3] = { 0.996581f, (-0.41914305f), (-0.43908247f) };
+                const delta_real xdd[3] = { 28.081947f, 5.684801f, (-28.85104f) };
+                const delta_real th[3] = { (-0.3530601f), 0.30693004f, 0.11998624f };
+                const delta_real thd[3] = { 0.34468386f, 3.179931f, 2.1217844f };
+                const delta_real thdd[3] = { 64.30489f, 91.90164f, 126.665855f };
+                delta_real Y[51] = { 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f };
+                if (delta_s_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, Y) != DELTA_OK) {
+                    bad += 1;
+                } else {
+                    bad += delta_selftest_far(Y[0], (-4.2122116f), 0.0020972714f);
+                    bad += delta_selftest_far(Y[1], (-4.2122116f), 0.0020972714f);
+                    bad += delta_selftest_far(Y[2], 1.2883713f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[3], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[4], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[5], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[6], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[7], (-3.5228004f), 0.0020972714f);
+                    bad += delta_selftest_far(Y[8], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[9], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[10], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[11], 0.34468386f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[12], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[13], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[14], 1.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[15], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[16], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[17], 4.95739f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[18], 4.95739f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[19], 2.5544765f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[20], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[21], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[22], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[23], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[24], 12.144506f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[25], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[26], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[27], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[28], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[29], 3.179931f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[30], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[31], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[32], 1.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[33], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[34], 9.261781f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[35], 9.261781f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[36], 4.1113114f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[37], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[38], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[39], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[40], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[41], 20.972713f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[42], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[43], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[44], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[45], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[46], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[47], 2.1217844f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[48], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[49], 0.0f, 0.0020972714f);
+                    bad += delta_selftest_far(Y[50], 1.0f, 0.0020972714f);
+                }
             }
         }
     }

@@ -90,9 +90,10 @@ impl<T: Real> Full<T> {
         let p19 = p_l2 * p18;
         let p20 = p_l1 + p_r_f - p_r_e;
         let p21 = p_l1 * p_l1;
-        let p22 = p_kr * (p_kr * p_i3);
-        let p23 = p_l1 * p1;
-        let p24 = p23 * T::from_f64(0.8660254037844386);
+        let p22 = p_l1 + p_l1;
+        let p23 = p_kr * (p_kr * p_i3);
+        let p24 = p_l1 * p1;
+        let p25 = p24 * T::from_f64(0.8660254037844386);
         [
             p_l1,
             p_fv1,
@@ -127,16 +128,16 @@ impl<T: Real> Full<T> {
             p20 * p20 * p20 * p20 * p20 * p20 * p20 * p20,
             -p_l1,
             p21,
-            T::from_f64(1.0) / (p_l1 + p_l1),
+            T::from_f64(1.0) / p22,
             p12 * T::from_f64(1.7320508075688772),
             p21 + p12 * p12 - p18,
             p_l2 * p19,
             p_l1 * p_l2,
-            p22 + (p_i2 + (p_i1 + p_l1 * (p_l1 * (p_m2 + (p_m1 + p16))))),
+            p23 + (p_i2 + (p_i1 + p_l1 * (p_l1 * (p_m2 + (p_m1 + p16))))),
             p_m2,
             p_g,
             p7,
-            T::from_f64(0.5) * (p_i1 + p_a1 * p7 + p22),
+            T::from_f64(0.5) * (p_i1 + p_a1 * p7 + p23),
             p16,
             T::from_f64(0.5) * p16,
             T::from_f64(0.5) * p_m2,
@@ -146,15 +147,15 @@ impl<T: Real> Full<T> {
             -p_g,
             p_l1 * p_g,
             p0,
-            p23,
-            T::from_f64(0.5) * p23,
-            T::from_f64(2.0) * p23,
-            p1 * p14,
-            p23 * T::from_f64(1.7320508075688772),
             p24,
+            T::from_f64(0.5) * p24,
+            T::from_f64(2.0) * p24,
+            p1 * p14,
+            p24 * T::from_f64(1.7320508075688772),
+            p25,
             p14 * p14,
             p15 * p15,
-            p14 * p24,
+            p14 * p25,
             p_l1 * p13,
         ]
     }
@@ -171,25 +172,59 @@ impl<T: Real> Full<T> {
         clippy::eq_op
     )]
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
-        if !(s.xd[0].is_finite() && s.xd[1].is_finite() && s.xd[2].is_finite()) {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
+            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
         let [(t0, t1), (t4, t5)] = T::sin_cos_poly_pair(s.th[0], s.th[1]);
-        let t2 = s.xdd[2] * k[7] - k[8];
-        let t3 = s.x[0] + (k[10] - t1 * k[0]);
-        let t6 = s.x[1] + (k[13] - t5 * k[14]);
         let (t7, t8) = s.th[2].sin_cos_poly();
-        let t9 = s.x[2] + t7 * k[0];
-        let t10 = s.x[2] + t4 * k[0];
-        let t11 = s.x[1] + (k[12] + t8 * k[14]);
-        let t12 = t6 * t9 - t10 * t11;
-        let t13 = s.x[0] + (k[15] + t8 * k[16]);
-        let t14 = s.x[0] + (k[15] + t5 * k[16]);
-        let t15 = t10 * t13 - t14 * t9;
+        let t3 = s.x[0] + (k[10] - t1 * k[0]);
         let t16 = s.x[2] + t0 * k[0];
+        let out_f1 = s.x[1] * s.x[1] + t3 * t3 + t16 * t16 - k[24];
+        if !(out_f1.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 1,
+                residual: out_f1.to_f64(),
+            });
+        }
+        let t14 = s.x[0] + (k[15] + t5 * k[16]);
+        let t6 = s.x[1] + (k[13] - t5 * k[14]);
+        let t10 = s.x[2] + t4 * k[0];
+        let out_f2 = t14 * t14 + t6 * t6 + t10 * t10 - k[24];
+        if !(out_f2.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 2,
+                residual: out_f2.to_f64(),
+            });
+        }
+        let t13 = s.x[0] + (k[15] + t8 * k[16]);
+        let t11 = s.x[1] + (k[12] + t8 * k[14]);
+        let t9 = s.x[2] + t7 * k[0];
+        let out_f3 = t13 * t13 + t11 * t11 + t9 * t9 - k[24];
+        if !(out_f3.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 3,
+                residual: out_f3.to_f64(),
+            });
+        }
+        let t12 = t6 * t9 - t10 * t11;
+        let t15 = t10 * t13 - t14 * t9;
         let t17 = t14 * t11 - t6 * t13;
         let t18 = t3 * t12 + s.x[1] * t15 + t16 * t17;
+        let out_det_phi_x = t18;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t2 = s.xdd[2] * k[7] - k[8];
         let t19 = T::from_f64(1.0) / t18;
         let t20 = s.thdd[1] * t4;
         let t21 = s.thd[2] * s.thd[2];
@@ -224,51 +259,6 @@ impl<T: Real> Full<T> {
                     * (t19
                         * (t26 * (s.x[1] * t10 - t16 * t6) + t27 * (t16 * t14 - t3 * t10)
                             + t28 * (t3 * t6 - s.x[1] * t14))));
-        let out_f1 = s.x[1] * s.x[1] + t3 * t3 + t16 * t16 - k[24];
-        let out_f2 = t14 * t14 + t6 * t6 + t10 * t10 - k[24];
-        let out_f3 = t13 * t13 + t11 * t11 + t9 * t9 - k[24];
-        let out_det_phi_x = t18;
-        if !(out_f1.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 1,
-                        residual: out_f1.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f2.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 2,
-                        residual: out_f2.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f3.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 3,
-                        residual: out_f3.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -287,25 +277,61 @@ impl<T: Real> Full<T> {
         s: &MixedState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
-        if !(s.xd[0].is_finite() && s.xd[1].is_finite() && s.xd[2].is_finite()) {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
+            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
+            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
+            && h_ext[2].abs() <= bound)
+        {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
         let [(t0, t1), (t4, t5)] = T::sin_cos_poly_pair(s.th[0], s.th[1]);
-        let t2 = s.xdd[2] * k[7] - k[8];
-        let t3 = s.x[0] + (k[10] - t1 * k[0]);
-        let t6 = s.x[1] + (k[13] - t5 * k[14]);
         let (t7, t8) = s.th[2].sin_cos_poly();
-        let t9 = s.x[2] + t7 * k[0];
-        let t10 = s.x[2] + t4 * k[0];
-        let t11 = s.x[1] + (k[12] + t8 * k[14]);
-        let t12 = t6 * t9 - t10 * t11;
-        let t13 = s.x[0] + (k[15] + t8 * k[16]);
-        let t14 = s.x[0] + (k[15] + t5 * k[16]);
-        let t15 = t10 * t13 - t14 * t9;
+        let t3 = s.x[0] + (k[10] - t1 * k[0]);
         let t16 = s.x[2] + t0 * k[0];
+        let out_f1 = s.x[1] * s.x[1] + t3 * t3 + t16 * t16 - k[24];
+        if !(out_f1.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 1,
+                residual: out_f1.to_f64(),
+            });
+        }
+        let t14 = s.x[0] + (k[15] + t5 * k[16]);
+        let t6 = s.x[1] + (k[13] - t5 * k[14]);
+        let t10 = s.x[2] + t4 * k[0];
+        let out_f2 = t14 * t14 + t6 * t6 + t10 * t10 - k[24];
+        if !(out_f2.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 2,
+                residual: out_f2.to_f64(),
+            });
+        }
+        let t13 = s.x[0] + (k[15] + t8 * k[16]);
+        let t11 = s.x[1] + (k[12] + t8 * k[14]);
+        let t9 = s.x[2] + t7 * k[0];
+        let out_f3 = t13 * t13 + t11 * t11 + t9 * t9 - k[24];
+        if !(out_f3.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 3,
+                residual: out_f3.to_f64(),
+            });
+        }
+        let t12 = t6 * t9 - t10 * t11;
+        let t15 = t10 * t13 - t14 * t9;
         let t17 = t14 * t11 - t6 * t13;
         let t18 = t3 * t12 + s.x[1] * t15 + t16 * t17;
+        let out_det_phi_x = t18;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t2 = s.xdd[2] * k[7] - k[8];
         let t19 = T::from_f64(1.0) / t18;
         let t20 = s.thdd[1] * t4;
         let t21 = s.thd[2] * s.thd[2];
@@ -340,63 +366,6 @@ impl<T: Real> Full<T> {
                     * (t19
                         * ((s.x[1] * t10 - t16 * t6) * t26 + (t16 * t14 - t3 * t10) * t27
                             + (t3 * t6 - s.x[1] * t14) * t28)));
-        let out_f1 = s.x[1] * s.x[1] + t3 * t3 + t16 * t16 - k[24];
-        let out_f2 = t14 * t14 + t6 * t6 + t10 * t10 - k[24];
-        let out_f3 = t13 * t13 + t11 * t11 + t9 * t9 - k[24];
-        let out_det_phi_x = t18;
-        if !(out_f1.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Inconsistent {
-                        arm: 1,
-                        residual: out_f1.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f2.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Inconsistent {
-                        arm: 2,
-                        residual: out_f2.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f3.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Inconsistent {
-                        arm: 3,
-                        residual: out_f3.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -411,31 +380,51 @@ impl<T: Real> Full<T> {
         clippy::eq_op
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let t4 = k[12] + t3 * k[14];
         let (t5, t6) = s.th[1].sin_cos_poly();
+        let t4 = k[12] + t3 * k[14];
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t24 = t12 * t12;
         let t13 = k[0] * (t0 - t2);
         let t14 = k[0] * (t0 - t5);
         let t15 = t10 * t13 + t4 * t14;
-        let t16 = T::from_f64(0.5) / t12;
         let t17 = t9 - t7;
+        let t21 = t14 * t11 - t17 * t13;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t16 = T::from_f64(0.5) / t12;
         let t18 = t17 * t17 + t10 * t10 + t14 * t14;
         let t19 = t11 * t11 + t4 * t4 + t13 * t13;
         let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t21 = t14 * t11 - t17 * t13;
         let t22 = t16 * (t17 * t19 - t11 * t18);
         let t23 = t15 * t20 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t15 * t15 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t28 = t27 * (T::from_f64(1.0) / t26);
         let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t30 = t15 * t29;
@@ -516,28 +505,6 @@ impl<T: Real> Full<T> {
         let out_tau3 = t2 * (t79 + k[23] * t76) + (s.thdd[2] * k[22] + t3 * t67)
             + t52 * (t38 * t77 - t56 * t75 + t34 * t78)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -555,31 +522,51 @@ impl<T: Real> Full<T> {
         &self,
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let t4 = k[12] + t3 * k[14];
         let (t5, t6) = s.th[1].sin_cos_poly();
+        let t4 = k[12] + t3 * k[14];
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t24 = t12 * t12;
         let t13 = k[0] * (t0 - t2);
         let t14 = k[0] * (t0 - t5);
         let t15 = t10 * t13 + t4 * t14;
-        let t16 = T::from_f64(0.5) / t12;
         let t17 = t9 - t7;
+        let t21 = t14 * t11 - t17 * t13;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t16 = T::from_f64(0.5) / t12;
         let t18 = t17 * t17 + t10 * t10 + t14 * t14;
         let t19 = t11 * t11 + t4 * t4 + t13 * t13;
         let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t21 = t14 * t11 - t17 * t13;
         let t22 = t16 * (t17 * t19 - t11 * t18);
         let t23 = t15 * t20 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t15 * t15 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t28 = t27 * (T::from_f64(1.0) / t26);
         let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t30 = t15 * t29;
@@ -660,28 +647,6 @@ impl<T: Real> Full<T> {
         let out_tau3 = t2 * (t79 + k[23] * t76) + (s.thdd[2] * k[22] + t3 * t67)
             + t52 * (t38 * t77 - t56 * t75 + t34 * t78)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -707,31 +672,53 @@ impl<T: Real> Full<T> {
         s: &JointState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
+            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
+            && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let t4 = k[12] + t3 * k[14];
         let (t5, t6) = s.th[1].sin_cos_poly();
+        let t4 = k[12] + t3 * k[14];
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t24 = t12 * t12;
         let t13 = k[0] * (t0 - t2);
         let t14 = k[0] * (t0 - t5);
         let t15 = t10 * t13 + t4 * t14;
-        let t16 = T::from_f64(0.5) / t12;
         let t17 = t9 - t7;
+        let t21 = t14 * t11 - t17 * t13;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t16 = T::from_f64(0.5) / t12;
         let t18 = t17 * t17 + t10 * t10 + t14 * t14;
         let t19 = t11 * t11 + t4 * t4 + t13 * t13;
         let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t21 = t14 * t11 - t17 * t13;
         let t22 = t16 * (t17 * t19 - t11 * t18);
         let t23 = t15 * t20 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t15 * t15 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t28 = t27 * (T::from_f64(1.0) / t26);
         let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t30 = t15 * t29;
@@ -812,42 +799,6 @@ impl<T: Real> Full<T> {
         let out_tau3 = t2 * (t79 + k[23] * t76) + (s.thdd[2] * k[22] + t3 * t67)
             + t52 * (t38 * t77 - t56 * t75 + t34 * t78)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -866,31 +817,53 @@ impl<T: Real> Full<T> {
         s: &JointState<T>,
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
+            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
+            && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let t4 = k[12] + t3 * k[14];
         let (t5, t6) = s.th[1].sin_cos_poly();
+        let t4 = k[12] + t3 * k[14];
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t24 = t12 * t12;
         let t13 = k[0] * (t0 - t2);
         let t14 = k[0] * (t0 - t5);
         let t15 = t10 * t13 + t4 * t14;
-        let t16 = T::from_f64(0.5) / t12;
         let t17 = t9 - t7;
+        let t21 = t14 * t11 - t17 * t13;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t16 = T::from_f64(0.5) / t12;
         let t18 = t17 * t17 + t10 * t10 + t14 * t14;
         let t19 = t11 * t11 + t4 * t4 + t13 * t13;
         let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t21 = t14 * t11 - t17 * t13;
         let t22 = t16 * (t17 * t19 - t11 * t18);
         let t23 = t15 * t20 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t15 * t15 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t28 = t27 * (T::from_f64(1.0) / t26);
         let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t30 = t15 * t29;
@@ -971,42 +944,6 @@ impl<T: Real> Full<T> {
         let out_tau3 = t2 * (t79 + k[23] * t76) + (s.thdd[2] * k[22] + t3 * t67)
             + t52 * (t38 * t77 - t56 * t75 + t34 * t78)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1028,51 +965,89 @@ impl<T: Real> Full<T> {
         clippy::eq_op
     )]
     pub fn tau_cartesian(&self, s: &CartesianState<T>) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
-        let t0 = s.xdd[2] * k[7] - k[8];
         let t1 = s.x[2] * s.x[2];
         let t2 = s.x[0] - k[26];
         let t3 = t2 * t2;
         let t4 = t1 + t3;
-        let t5 = T::from_f64(1.0) / t4;
         let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[30] - k[24]) * k[31];
-        let t7 = t1.sqrt();
         let t8 = t4 - t6 * t6;
-        let t9 = t8.sqrt();
-        let t10 = t5 * (t2 * t6 + t7 * t9);
-        let t11 = s.x[2] / t7;
-        let t12 = t11 * t9;
-        let t13 = t5 * (t2 * t12 - s.x[2] * t6);
-        let t14 = s.x[0] + (k[10] - k[0] * t10);
-        let t15 = s.x[2] + k[0] * t13;
-        let t16 = k[0] * t12;
-        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t14 + s.xd[2] * t15) / t16;
-        let t18 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
-        let t19 = (k[0] * t17
-            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t10) - t6 * t17)
-            - (t18 + (s.x[1] * s.xdd[1] + s.xdd[0] * t14 + s.xdd[2] * t15))) / t16;
+        let out_disc1 = t8;
+        if !(out_disc1 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(1) });
+        }
         let t20 = s.x[1] * T::from_f64(0.8660254037844386);
         let t21 = s.x[0] * T::from_f64(0.5);
         let t22 = t20 - t21 - k[26];
         let t23 = t1 + t22 * t22;
-        let t24 = T::from_f64(1.0) / t23;
         let t25 = s.x[0] * (s.x[0] - k[10]);
         let t26 = t1 + k[33];
         let t27 = (t25 + (s.x[1] * (s.x[1] + k[32]) + t26)) * k[31];
         let t28 = t23 - t27 * t27;
-        let t29 = t28.sqrt();
-        let t30 = t24 * (t22 * t27 + t7 * t29);
-        let t31 = s.x[1] + (k[13] - k[14] * t30);
+        let out_disc2 = t28;
+        if !(out_disc2 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(2) });
+        }
         let t32 = k[10] - t21 - t20;
         let t33 = t1 + t32 * t32;
-        let t34 = T::from_f64(1.0) / t33;
         let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[32]))) * k[31];
         let t36 = t33 - t35 * t35;
+        let out_disc3 = t36;
+        if !(out_disc3 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(3) });
+        }
+        let t7 = t1.sqrt();
+        if !(t7 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t11 = s.x[2] / t7;
+        if !(t8 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t9 = t8.sqrt();
+        let t12 = t11 * t9;
+        let t16 = k[0] * t12;
+        let out_pivot1 = t16;
+        if !(out_pivot1.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t28 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t29 = t28.sqrt();
+        let t41 = t11 * t29;
+        let t53 = k[0] * t41;
+        let out_pivot2 = t53;
+        if !(out_pivot2.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t36 >= T::zero()) {
+            return Err(Error::Singular);
+        }
         let t37 = t36.sqrt();
         let t38 = t11 * t37;
+        let t59 = k[0] * t38;
+        let out_pivot3 = t59;
+        if !(out_pivot3.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        let t5 = T::from_f64(1.0) / t4;
+        let t10 = t5 * (t2 * t6 + t7 * t9);
+        let t14 = s.x[0] + (k[10] - k[0] * t10);
+        let t24 = T::from_f64(1.0) / t23;
+        let t30 = t24 * (t22 * t27 + t7 * t29);
+        let t31 = s.x[1] + (k[13] - k[14] * t30);
+        let t34 = T::from_f64(1.0) / t33;
         let t39 = t34 * (t32 * t38 - s.x[2] * t35);
         let t40 = s.x[2] + k[0] * t39;
-        let t41 = t11 * t29;
         let t42 = t24 * (t22 * t41 - s.x[2] * t27);
         let t43 = s.x[2] + k[0] * t42;
         let t44 = t34 * (t32 * t35 + t7 * t37);
@@ -1081,10 +1056,21 @@ impl<T: Real> Full<T> {
         let t47 = s.x[0] + (k[15] + k[16] * t44);
         let t48 = s.x[0] + (k[15] + k[16] * t30);
         let t49 = t43 * t47 - t48 * t40;
+        let t13 = t5 * (t2 * t12 - s.x[2] * t6);
+        let t15 = s.x[2] + k[0] * t13;
         let t50 = t48 * t45 - t31 * t47;
         let t51 = t14 * t46 + s.x[1] * t49 + t15 * t50;
+        let out_det_phi_x = t51;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t0 = s.xdd[2] * k[7] - k[8];
+        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t14 + s.xd[2] * t15) / t16;
+        let t18 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t19 = (k[0] * t17
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t10) - t6 * t17)
+            - (t18 + (s.x[1] * s.xdd[1] + s.xdd[0] * t14 + s.xdd[2] * t15))) / t16;
         let t52 = T::from_f64(1.0) / t51;
-        let t53 = k[0] * t41;
         let t54 = (s.xd[0] * t48 + s.xd[1] * t31 + s.xd[2] * t43) / t53;
         let t55 = s.xd[1] * T::from_f64(0.8660254037844386);
         let t56 = s.xd[0] * T::from_f64(0.5);
@@ -1092,7 +1078,6 @@ impl<T: Real> Full<T> {
             * (T::from_f64(2.0) * (t42 * (t55 - t56) + s.xd[2] * t30) - t27 * t54)
             - (t18 + (s.xdd[0] * t48 + s.xdd[1] * t31 + s.xdd[2] * t43))) / t53;
         let t58 = t42 * t57;
-        let t59 = k[0] * t38;
         let t60 = (s.xd[0] * t47 + s.xd[1] * t45 + s.xd[2] * t40) / t59;
         let t61 = (k[0] * t60
             * (T::from_f64(2.0) * (s.xd[2] * t44 - t39 * (t56 + t55)) - t35 * t60)
@@ -1126,60 +1111,6 @@ impl<T: Real> Full<T> {
                     * (t67 * (s.x[1] * t43 - t15 * t31) + t68 * (t15 * t48 - t14 * t43)
                         + t69 * (t14 * t31 - s.x[1] * t48)))
             - (k[3] * t60 + k[6] * t60.sign());
-        let out_disc1 = t8;
-        let out_disc2 = t28;
-        let out_disc3 = t36;
-        let out_pivot1 = t16;
-        let out_pivot2 = t53;
-        let out_pivot3 = t59;
-        let out_det_phi_x = t51;
-        if !(out_disc1 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(1) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc2 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(2) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc3 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(3) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1197,51 +1128,89 @@ impl<T: Real> Full<T> {
         &self,
         s: &CartesianState<T>,
     ) -> Result<([T; 3], JointState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
-        let t0 = s.xdd[2] * k[7] - k[8];
         let t1 = s.x[2] * s.x[2];
         let t2 = s.x[0] - k[26];
         let t3 = t2 * t2;
         let t4 = t1 + t3;
-        let t5 = T::from_f64(1.0) / t4;
         let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[30] - k[24]) * k[31];
-        let t7 = t1.sqrt();
         let t8 = t4 - t6 * t6;
-        let t9 = t8.sqrt();
-        let t10 = t5 * (t2 * t6 + t7 * t9);
-        let t11 = s.x[2] / t7;
-        let t12 = t11 * t9;
-        let t13 = t5 * (t2 * t12 - s.x[2] * t6);
-        let t14 = s.x[0] + (k[10] - k[0] * t10);
-        let t15 = s.x[2] + k[0] * t13;
-        let t16 = k[0] * t12;
-        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t14 + s.xd[2] * t15) / t16;
-        let t18 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
-        let t19 = (k[0] * t17
-            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t10) - t6 * t17)
-            - (t18 + (s.x[1] * s.xdd[1] + s.xdd[0] * t14 + s.xdd[2] * t15))) / t16;
+        let out_disc1 = t8;
+        if !(out_disc1 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(1) });
+        }
         let t20 = s.x[1] * T::from_f64(0.8660254037844386);
         let t21 = s.x[0] * T::from_f64(0.5);
         let t22 = t20 - t21 - k[26];
         let t23 = t1 + t22 * t22;
-        let t24 = T::from_f64(1.0) / t23;
         let t25 = s.x[0] * (s.x[0] - k[10]);
         let t26 = t1 + k[33];
         let t27 = (t25 + (s.x[1] * (s.x[1] + k[32]) + t26)) * k[31];
         let t28 = t23 - t27 * t27;
-        let t29 = t28.sqrt();
-        let t30 = t24 * (t22 * t27 + t7 * t29);
-        let t31 = s.x[1] + (k[13] - k[14] * t30);
+        let out_disc2 = t28;
+        if !(out_disc2 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(2) });
+        }
         let t32 = k[10] - t21 - t20;
         let t33 = t1 + t32 * t32;
-        let t34 = T::from_f64(1.0) / t33;
         let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[32]))) * k[31];
         let t36 = t33 - t35 * t35;
+        let out_disc3 = t36;
+        if !(out_disc3 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(3) });
+        }
+        let t7 = t1.sqrt();
+        if !(t7 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t11 = s.x[2] / t7;
+        if !(t8 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t9 = t8.sqrt();
+        let t12 = t11 * t9;
+        let t16 = k[0] * t12;
+        let out_pivot1 = t16;
+        if !(out_pivot1.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t28 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t29 = t28.sqrt();
+        let t41 = t11 * t29;
+        let t53 = k[0] * t41;
+        let out_pivot2 = t53;
+        if !(out_pivot2.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t36 >= T::zero()) {
+            return Err(Error::Singular);
+        }
         let t37 = t36.sqrt();
         let t38 = t11 * t37;
+        let t59 = k[0] * t38;
+        let out_pivot3 = t59;
+        if !(out_pivot3.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        let t5 = T::from_f64(1.0) / t4;
+        let t10 = t5 * (t2 * t6 + t7 * t9);
+        let t14 = s.x[0] + (k[10] - k[0] * t10);
+        let t24 = T::from_f64(1.0) / t23;
+        let t30 = t24 * (t22 * t27 + t7 * t29);
+        let t31 = s.x[1] + (k[13] - k[14] * t30);
+        let t34 = T::from_f64(1.0) / t33;
         let t39 = t34 * (t32 * t38 - s.x[2] * t35);
         let t40 = s.x[2] + k[0] * t39;
-        let t41 = t11 * t29;
         let t42 = t24 * (t22 * t41 - s.x[2] * t27);
         let t43 = s.x[2] + k[0] * t42;
         let t44 = t34 * (t32 * t35 + t7 * t37);
@@ -1250,10 +1219,21 @@ impl<T: Real> Full<T> {
         let t47 = s.x[0] + (k[15] + k[16] * t44);
         let t48 = s.x[0] + (k[15] + k[16] * t30);
         let t49 = t43 * t47 - t48 * t40;
+        let t13 = t5 * (t2 * t12 - s.x[2] * t6);
+        let t15 = s.x[2] + k[0] * t13;
         let t50 = t48 * t45 - t31 * t47;
         let t51 = t14 * t46 + s.x[1] * t49 + t15 * t50;
+        let out_det_phi_x = t51;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t0 = s.xdd[2] * k[7] - k[8];
+        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t14 + s.xd[2] * t15) / t16;
+        let t18 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t19 = (k[0] * t17
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t10) - t6 * t17)
+            - (t18 + (s.x[1] * s.xdd[1] + s.xdd[0] * t14 + s.xdd[2] * t15))) / t16;
         let t52 = T::from_f64(1.0) / t51;
-        let t53 = k[0] * t41;
         let t54 = (s.xd[0] * t48 + s.xd[1] * t31 + s.xd[2] * t43) / t53;
         let t55 = s.xd[1] * T::from_f64(0.8660254037844386);
         let t56 = s.xd[0] * T::from_f64(0.5);
@@ -1261,7 +1241,6 @@ impl<T: Real> Full<T> {
             * (T::from_f64(2.0) * (t42 * (t55 - t56) + s.xd[2] * t30) - t27 * t54)
             - (t18 + (s.xdd[0] * t48 + s.xdd[1] * t31 + s.xdd[2] * t43))) / t53;
         let t58 = t42 * t57;
-        let t59 = k[0] * t38;
         let t60 = (s.xd[0] * t47 + s.xd[1] * t45 + s.xd[2] * t40) / t59;
         let t61 = (k[0] * t60
             * (T::from_f64(2.0) * (s.xd[2] * t44 - t39 * (t56 + t55)) - t35 * t60)
@@ -1295,60 +1274,6 @@ impl<T: Real> Full<T> {
                     * (t67 * (s.x[1] * t43 - t15 * t31) + t68 * (t15 * t48 - t14 * t43)
                         + t69 * (t14 * t31 - s.x[1] * t48)))
             - (k[3] * t60 + k[6] * t60.sign());
-        let out_disc1 = t8;
-        let out_disc2 = t28;
-        let out_disc3 = t36;
-        let out_pivot1 = t16;
-        let out_pivot2 = t53;
-        let out_pivot3 = t59;
-        let out_det_phi_x = t51;
-        if !(out_disc1 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(1) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc2 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(2) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc3 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(3) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1374,51 +1299,90 @@ impl<T: Real> Full<T> {
         s: &CartesianState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound && h_ext[0].abs() <= bound
+            && h_ext[1].abs() <= bound && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
-        let t0 = s.xdd[2] * k[7] - k[8];
         let t1 = s.x[2] * s.x[2];
         let t2 = s.x[0] - k[26];
         let t3 = t2 * t2;
         let t4 = t1 + t3;
-        let t5 = T::from_f64(1.0) / t4;
         let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[30] - k[24]) * k[31];
-        let t7 = t1.sqrt();
         let t8 = t4 - t6 * t6;
-        let t9 = t8.sqrt();
-        let t10 = t5 * (t2 * t6 + t7 * t9);
-        let t11 = s.x[2] / t7;
-        let t12 = t11 * t9;
-        let t13 = t5 * (t2 * t12 - s.x[2] * t6);
-        let t14 = s.x[0] + (k[10] - k[0] * t10);
-        let t15 = s.x[2] + k[0] * t13;
-        let t16 = k[0] * t12;
-        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t14 + s.xd[2] * t15) / t16;
-        let t18 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
-        let t19 = (k[0] * t17
-            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t10) - t6 * t17)
-            - (t18 + (s.x[1] * s.xdd[1] + s.xdd[0] * t14 + s.xdd[2] * t15))) / t16;
+        let out_disc1 = t8;
+        if !(out_disc1 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(1) });
+        }
         let t20 = s.x[1] * T::from_f64(0.8660254037844386);
         let t21 = s.x[0] * T::from_f64(0.5);
         let t22 = t20 - t21 - k[26];
         let t23 = t1 + t22 * t22;
-        let t24 = T::from_f64(1.0) / t23;
         let t25 = s.x[0] * (s.x[0] - k[10]);
         let t26 = t1 + k[33];
         let t27 = (t25 + (s.x[1] * (s.x[1] + k[32]) + t26)) * k[31];
         let t28 = t23 - t27 * t27;
-        let t29 = t28.sqrt();
-        let t30 = t24 * (t22 * t27 + t7 * t29);
-        let t31 = s.x[1] + (k[13] - k[14] * t30);
+        let out_disc2 = t28;
+        if !(out_disc2 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(2) });
+        }
         let t32 = k[10] - t21 - t20;
         let t33 = t1 + t32 * t32;
-        let t34 = T::from_f64(1.0) / t33;
         let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[32]))) * k[31];
         let t36 = t33 - t35 * t35;
+        let out_disc3 = t36;
+        if !(out_disc3 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(3) });
+        }
+        let t7 = t1.sqrt();
+        if !(t7 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t11 = s.x[2] / t7;
+        if !(t8 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t9 = t8.sqrt();
+        let t12 = t11 * t9;
+        let t16 = k[0] * t12;
+        let out_pivot1 = t16;
+        if !(out_pivot1.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t28 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t29 = t28.sqrt();
+        let t41 = t11 * t29;
+        let t53 = k[0] * t41;
+        let out_pivot2 = t53;
+        if !(out_pivot2.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t36 >= T::zero()) {
+            return Err(Error::Singular);
+        }
         let t37 = t36.sqrt();
         let t38 = t11 * t37;
+        let t59 = k[0] * t38;
+        let out_pivot3 = t59;
+        if !(out_pivot3.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        let t5 = T::from_f64(1.0) / t4;
+        let t10 = t5 * (t2 * t6 + t7 * t9);
+        let t14 = s.x[0] + (k[10] - k[0] * t10);
+        let t24 = T::from_f64(1.0) / t23;
+        let t30 = t24 * (t22 * t27 + t7 * t29);
+        let t31 = s.x[1] + (k[13] - k[14] * t30);
+        let t34 = T::from_f64(1.0) / t33;
         let t39 = t34 * (t32 * t38 - s.x[2] * t35);
         let t40 = s.x[2] + k[0] * t39;
-        let t41 = t11 * t29;
         let t42 = t24 * (t22 * t41 - s.x[2] * t27);
         let t43 = s.x[2] + k[0] * t42;
         let t44 = t34 * (t32 * t35 + t7 * t37);
@@ -1427,10 +1391,21 @@ impl<T: Real> Full<T> {
         let t47 = s.x[0] + (k[15] + k[16] * t44);
         let t48 = s.x[0] + (k[15] + k[16] * t30);
         let t49 = t43 * t47 - t48 * t40;
+        let t13 = t5 * (t2 * t12 - s.x[2] * t6);
+        let t15 = s.x[2] + k[0] * t13;
         let t50 = t48 * t45 - t31 * t47;
         let t51 = t14 * t46 + s.x[1] * t49 + t15 * t50;
+        let out_det_phi_x = t51;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t0 = s.xdd[2] * k[7] - k[8];
+        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t14 + s.xd[2] * t15) / t16;
+        let t18 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t19 = (k[0] * t17
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t10) - t6 * t17)
+            - (t18 + (s.x[1] * s.xdd[1] + s.xdd[0] * t14 + s.xdd[2] * t15))) / t16;
         let t52 = T::from_f64(1.0) / t51;
-        let t53 = k[0] * t41;
         let t54 = (s.xd[0] * t48 + s.xd[1] * t31 + s.xd[2] * t43) / t53;
         let t55 = s.xd[1] * T::from_f64(0.8660254037844386);
         let t56 = s.xd[0] * T::from_f64(0.5);
@@ -1438,7 +1413,6 @@ impl<T: Real> Full<T> {
             * (T::from_f64(2.0) * (t42 * (t55 - t56) + s.xd[2] * t30) - t27 * t54)
             - (t18 + (s.xdd[0] * t48 + s.xdd[1] * t31 + s.xdd[2] * t43))) / t53;
         let t58 = t42 * t57;
-        let t59 = k[0] * t38;
         let t60 = (s.xd[0] * t47 + s.xd[1] * t45 + s.xd[2] * t40) / t59;
         let t61 = (k[0] * t60
             * (T::from_f64(2.0) * (s.xd[2] * t44 - t39 * (t56 + t55)) - t35 * t60)
@@ -1472,90 +1446,6 @@ impl<T: Real> Full<T> {
                     * ((s.x[1] * t43 - t15 * t31) * t67 + (t15 * t48 - t14 * t43) * t68
                         + (t14 * t31 - s.x[1] * t48) * t69))
             - (k[3] * t60 + k[6] * t60.sign());
-        let out_disc1 = t8;
-        let out_disc2 = t28;
-        let out_disc3 = t36;
-        let out_pivot1 = t16;
-        let out_pivot2 = t53;
-        let out_pivot3 = t59;
-        let out_det_phi_x = t51;
-        if !(out_disc1 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(1) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc2 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(2) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc3 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(3) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1574,51 +1464,90 @@ impl<T: Real> Full<T> {
         s: &CartesianState<T>,
         h_ext: &[T; 3],
     ) -> Result<([T; 3], JointState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound && h_ext[0].abs() <= bound
+            && h_ext[1].abs() <= bound && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
-        let t0 = s.xdd[2] * k[7] - k[8];
         let t1 = s.x[2] * s.x[2];
         let t2 = s.x[0] - k[26];
         let t3 = t2 * t2;
         let t4 = t1 + t3;
-        let t5 = T::from_f64(1.0) / t4;
         let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[30] - k[24]) * k[31];
-        let t7 = t1.sqrt();
         let t8 = t4 - t6 * t6;
-        let t9 = t8.sqrt();
-        let t10 = t5 * (t2 * t6 + t7 * t9);
-        let t11 = s.x[2] / t7;
-        let t12 = t11 * t9;
-        let t13 = t5 * (t2 * t12 - s.x[2] * t6);
-        let t14 = s.x[0] + (k[10] - k[0] * t10);
-        let t15 = s.x[2] + k[0] * t13;
-        let t16 = k[0] * t12;
-        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t14 + s.xd[2] * t15) / t16;
-        let t18 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
-        let t19 = (k[0] * t17
-            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t10) - t6 * t17)
-            - (t18 + (s.x[1] * s.xdd[1] + s.xdd[0] * t14 + s.xdd[2] * t15))) / t16;
+        let out_disc1 = t8;
+        if !(out_disc1 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(1) });
+        }
         let t20 = s.x[1] * T::from_f64(0.8660254037844386);
         let t21 = s.x[0] * T::from_f64(0.5);
         let t22 = t20 - t21 - k[26];
         let t23 = t1 + t22 * t22;
-        let t24 = T::from_f64(1.0) / t23;
         let t25 = s.x[0] * (s.x[0] - k[10]);
         let t26 = t1 + k[33];
         let t27 = (t25 + (s.x[1] * (s.x[1] + k[32]) + t26)) * k[31];
         let t28 = t23 - t27 * t27;
-        let t29 = t28.sqrt();
-        let t30 = t24 * (t22 * t27 + t7 * t29);
-        let t31 = s.x[1] + (k[13] - k[14] * t30);
+        let out_disc2 = t28;
+        if !(out_disc2 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(2) });
+        }
         let t32 = k[10] - t21 - t20;
         let t33 = t1 + t32 * t32;
-        let t34 = T::from_f64(1.0) / t33;
         let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[32]))) * k[31];
         let t36 = t33 - t35 * t35;
+        let out_disc3 = t36;
+        if !(out_disc3 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(3) });
+        }
+        let t7 = t1.sqrt();
+        if !(t7 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t11 = s.x[2] / t7;
+        if !(t8 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t9 = t8.sqrt();
+        let t12 = t11 * t9;
+        let t16 = k[0] * t12;
+        let out_pivot1 = t16;
+        if !(out_pivot1.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t28 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t29 = t28.sqrt();
+        let t41 = t11 * t29;
+        let t53 = k[0] * t41;
+        let out_pivot2 = t53;
+        if !(out_pivot2.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t36 >= T::zero()) {
+            return Err(Error::Singular);
+        }
         let t37 = t36.sqrt();
         let t38 = t11 * t37;
+        let t59 = k[0] * t38;
+        let out_pivot3 = t59;
+        if !(out_pivot3.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        let t5 = T::from_f64(1.0) / t4;
+        let t10 = t5 * (t2 * t6 + t7 * t9);
+        let t14 = s.x[0] + (k[10] - k[0] * t10);
+        let t24 = T::from_f64(1.0) / t23;
+        let t30 = t24 * (t22 * t27 + t7 * t29);
+        let t31 = s.x[1] + (k[13] - k[14] * t30);
+        let t34 = T::from_f64(1.0) / t33;
         let t39 = t34 * (t32 * t38 - s.x[2] * t35);
         let t40 = s.x[2] + k[0] * t39;
-        let t41 = t11 * t29;
         let t42 = t24 * (t22 * t41 - s.x[2] * t27);
         let t43 = s.x[2] + k[0] * t42;
         let t44 = t34 * (t32 * t35 + t7 * t37);
@@ -1627,10 +1556,21 @@ impl<T: Real> Full<T> {
         let t47 = s.x[0] + (k[15] + k[16] * t44);
         let t48 = s.x[0] + (k[15] + k[16] * t30);
         let t49 = t43 * t47 - t48 * t40;
+        let t13 = t5 * (t2 * t12 - s.x[2] * t6);
+        let t15 = s.x[2] + k[0] * t13;
         let t50 = t48 * t45 - t31 * t47;
         let t51 = t14 * t46 + s.x[1] * t49 + t15 * t50;
+        let out_det_phi_x = t51;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t0 = s.xdd[2] * k[7] - k[8];
+        let t17 = (s.x[1] * s.xd[1] + s.xd[0] * t14 + s.xd[2] * t15) / t16;
+        let t18 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t19 = (k[0] * t17
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t10) - t6 * t17)
+            - (t18 + (s.x[1] * s.xdd[1] + s.xdd[0] * t14 + s.xdd[2] * t15))) / t16;
         let t52 = T::from_f64(1.0) / t51;
-        let t53 = k[0] * t41;
         let t54 = (s.xd[0] * t48 + s.xd[1] * t31 + s.xd[2] * t43) / t53;
         let t55 = s.xd[1] * T::from_f64(0.8660254037844386);
         let t56 = s.xd[0] * T::from_f64(0.5);
@@ -1638,7 +1578,6 @@ impl<T: Real> Full<T> {
             * (T::from_f64(2.0) * (t42 * (t55 - t56) + s.xd[2] * t30) - t27 * t54)
             - (t18 + (s.xdd[0] * t48 + s.xdd[1] * t31 + s.xdd[2] * t43))) / t53;
         let t58 = t42 * t57;
-        let t59 = k[0] * t38;
         let t60 = (s.xd[0] * t47 + s.xd[1] * t45 + s.xd[2] * t40) / t59;
         let t61 = (k[0] * t60
             * (T::from_f64(2.0) * (s.xd[2] * t44 - t39 * (t56 + t55)) - t35 * t60)
@@ -1672,90 +1611,6 @@ impl<T: Real> Full<T> {
                     * ((s.x[1] * t43 - t15 * t31) * t67 + (t15 * t48 - t14 * t43) * t68
                         + (t14 * t31 - s.x[1] * t48) * t69))
             - (k[3] * t60 + k[6] * t60.sign());
-        let out_disc1 = t8;
-        let out_disc2 = t28;
-        let out_disc3 = t36;
-        let out_pivot1 = t16;
-        let out_pivot2 = t53;
-        let out_pivot3 = t59;
-        let out_det_phi_x = t51;
-        if !(out_disc1 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(1) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc2 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(2) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc3 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(3) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1782,63 +1637,140 @@ impl<T: Real> Full<T> {
         thd: &[T; 3],
         tau: &[T; 3],
     ) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
+            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
+            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let t4 = k[12] + t3 * k[14];
         let (t5, t6) = th[1].sin_cos_poly();
+        let t4 = k[12] + t3 * k[14];
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t24 = t12 * t12;
         let t13 = k[0] * (t0 - t2);
         let t14 = k[0] * (t0 - t5);
         let t15 = t10 * t13 + t4 * t14;
-        let t16 = T::from_f64(0.5) / t12;
         let t17 = t9 - t7;
+        let t21 = t14 * t11 - t17 * t13;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t16 = T::from_f64(0.5) / t12;
         let t18 = t17 * t17 + t10 * t10 + t14 * t14;
         let t19 = t11 * t11 + t4 * t4 + t13 * t13;
         let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t21 = t14 * t11 - t17 * t13;
         let t22 = t16 * (t17 * t19 - t11 * t18);
         let t23 = t15 * t20 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t15 * t15 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
-        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t30 = t15 * t29;
+        let t33 = t20 - t30;
+        let t36 = t12 * t29;
+        let t40 = t0 * t33 - t1 * t36;
         let t31 = t22 - t21 * t29;
         let t32 = t4 * (t30 - t20) - t11 * t31;
-        let t33 = t20 - t30;
         let t34 = t17 * t31 - t10 * t33;
         let t35 = t12 - t32 - t34;
-        let t36 = t12 * t29;
+        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let t41 = k[0] * t28;
+        let t42 = t40 * t41;
+        let t82 = t35 * t42;
+        let t83 = t28 * (t1 * k[7] + k[17] * t82);
         let t37 = t11 * t36 + t13 * t33;
         let t38 = t14 * t33 + t17 * t36;
         let t39 = t21 + t37 - t38;
-        let t40 = t0 * t33 - t1 * t36;
-        let t41 = k[0] * t28;
-        let t42 = t40 * t41;
-        let t43 = thd[0] * t42;
+        let t84 = t39 * t42;
+        let t85 = t28 * (k[17] * t84);
+        let t55 = t13 * t31 - t4 * t36;
+        let t56 = t10 * t36 + t14 * t31;
+        let t57 = t15 - t55 + t56;
+        let t86 = t57 * t42;
+        let t87 = t28 * (t0 * k[7] + k[17] * t86);
+        let t88 = k[7] * t82;
+        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
+            + t0 * (k[7] * t86);
+        let out_pd1 = t89;
+        if !(out_pd1 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
             - T::from_f64(0.5) * (t33 - t17);
         let t45 = t36 + t14;
         let t46 = t5 * t44 - t6 * t45;
         let t47 = t46 * t41;
-        let t48 = thd[1] * t47;
+        let t95 = t32 * t47;
+        let t96 = t28 * (t6 * k[7] + k[17] * t95);
+        let t97 = -t37;
+        let t98 = t97 * t47;
+        let t99 = t28 * (t5 * k[19] + k[17] * t98);
+        let t100 = t55 * t47;
+        let t101 = t28 * (t5 * k[21] + k[17] * t100);
+        let t102 = k[7] * t95;
+        let t103 = k[19] * t98;
+        let t104 = k[18] * t100;
+        let t91 = k[19] * t84;
+        let t92 = k[18] * t86;
+        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
+            + t5 * (t91 - t92);
+        let t90 = T::from_f64(1.0) / t89;
+        let t94 = t93 * t90;
+        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
+            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
+        let out_pd2 = t105;
+        if !(out_pd2 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t49 = T::from_f64(-0.5) * (t33 - t11)
             - T::from_f64(0.8660254037844386) * (t4 + t31);
         let t50 = t36 + t13;
         let t51 = t2 * t49 - t3 * t50;
         let t52 = t51 * t41;
+        let t113 = t34 * t52;
+        let t114 = t38 * t52;
+        let t115 = -t56;
+        let t116 = t115 * t52;
+        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
+            - t2 * (t91 + t92);
+        let t110 = t109 * t90;
+        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
+            - t2 * (t103 + t104) - t93 * t110;
+        let t106 = T::from_f64(1.0) / t105;
+        let t112 = t106 * t111;
+        let t117 = k[22]
+            + t51
+                * (k[0]
+                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
+                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
+                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
+            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
+            - t111 * t112;
+        let out_pd3 = t117;
+        if !(out_pd3 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        let t43 = thd[0] * t42;
+        let t48 = thd[1] * t47;
         let t53 = thd[2] * t52;
         let t54 = t39 * t43 - t37 * t48 + t38 * t53;
-        let t55 = t13 * t31 - t4 * t36;
-        let t56 = t10 * t36 + t14 * t31;
-        let t57 = t15 - t55 + t56;
         let t58 = t57 * t43 + t55 * t48 - t56 * t53;
         let t59 = t35 * t43 + t32 * t48 + t34 * t53;
         let t60 = t54 * t54 + t58 * t58 + t59 * t59;
@@ -1872,57 +1804,11 @@ impl<T: Real> Full<T> {
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t1 * t70 + k[7] * (t0 * t71)
                     + t42 * (t57 * t77 + t39 * t79 + t35 * t80)));
-        let t82 = t35 * t42;
-        let t83 = t28 * (t1 * k[7] + k[17] * t82);
-        let t84 = t39 * t42;
-        let t85 = t28 * (k[17] * t84);
-        let t86 = t57 * t42;
-        let t87 = t28 * (t0 * k[7] + k[17] * t86);
-        let t88 = k[7] * t82;
-        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
-            + t0 * (k[7] * t86);
-        let t90 = T::from_f64(1.0) / t89;
-        let t91 = k[19] * t84;
-        let t92 = k[18] * t86;
-        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
-            + t5 * (t91 - t92);
-        let t94 = t93 * t90;
-        let t95 = t32 * t47;
-        let t96 = t28 * (t6 * k[7] + k[17] * t95);
-        let t97 = -t37;
-        let t98 = t97 * t47;
-        let t99 = t28 * (t5 * k[19] + k[17] * t98);
-        let t100 = t55 * t47;
-        let t101 = t28 * (t5 * k[21] + k[17] * t100);
-        let t102 = k[7] * t95;
-        let t103 = k[19] * t98;
-        let t104 = k[18] * t100;
-        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
-            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
-        let t106 = T::from_f64(1.0) / t105;
         let t107 = k[21] * t71;
         let t108 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
                 + (t5 * (t107 + k[19] * t78) + t6 * t70
                     + t47 * (t55 * t77 - t37 * t79 + t32 * t80))) - t81 * t94;
-        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
-            - t2 * (t91 + t92);
-        let t110 = t109 * t90;
-        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
-            - t2 * (t103 + t104) - t93 * t110;
-        let t112 = t106 * t111;
-        let t113 = t34 * t52;
-        let t114 = t38 * t52;
-        let t115 = -t56;
-        let t116 = t115 * t52;
-        let t117 = k[22]
-            + t51
-                * (k[0]
-                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
-                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
-                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
-            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
-            - t111 * t112;
         let t118 = T::from_f64(1.0) / t117
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
@@ -1934,84 +1820,6 @@ impl<T: Real> Full<T> {
         let out_acc1 = t120;
         let out_acc2 = t119;
         let out_acc3 = t118;
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        let out_pd1 = t89;
-        let out_pd2 = t105;
-        let out_pd3 = t117;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd1 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd2 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd3 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -2031,63 +1839,140 @@ impl<T: Real> Full<T> {
         thd: &[T; 3],
         tau: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
+            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
+            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let t4 = k[12] + t3 * k[14];
         let (t5, t6) = th[1].sin_cos_poly();
+        let t4 = k[12] + t3 * k[14];
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t24 = t12 * t12;
         let t13 = k[0] * (t0 - t2);
         let t14 = k[0] * (t0 - t5);
         let t15 = t10 * t13 + t4 * t14;
-        let t16 = T::from_f64(0.5) / t12;
         let t17 = t9 - t7;
+        let t21 = t14 * t11 - t17 * t13;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t16 = T::from_f64(0.5) / t12;
         let t18 = t17 * t17 + t10 * t10 + t14 * t14;
         let t19 = t11 * t11 + t4 * t4 + t13 * t13;
         let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t21 = t14 * t11 - t17 * t13;
         let t22 = t16 * (t17 * t19 - t11 * t18);
         let t23 = t15 * t20 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t15 * t15 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
-        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t30 = t15 * t29;
+        let t33 = t20 - t30;
+        let t36 = t12 * t29;
+        let t40 = t0 * t33 - t1 * t36;
         let t31 = t22 - t21 * t29;
         let t32 = t4 * (t30 - t20) - t11 * t31;
-        let t33 = t20 - t30;
         let t34 = t17 * t31 - t10 * t33;
         let t35 = t12 - t32 - t34;
-        let t36 = t12 * t29;
+        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let t41 = k[0] * t28;
+        let t42 = t40 * t41;
+        let t82 = t35 * t42;
+        let t83 = t28 * (t1 * k[7] + k[17] * t82);
         let t37 = t11 * t36 + t13 * t33;
         let t38 = t14 * t33 + t17 * t36;
         let t39 = t21 + t37 - t38;
-        let t40 = t0 * t33 - t1 * t36;
-        let t41 = k[0] * t28;
-        let t42 = t40 * t41;
-        let t43 = thd[0] * t42;
+        let t84 = t39 * t42;
+        let t85 = t28 * (k[17] * t84);
+        let t55 = t13 * t31 - t4 * t36;
+        let t56 = t10 * t36 + t14 * t31;
+        let t57 = t15 - t55 + t56;
+        let t86 = t57 * t42;
+        let t87 = t28 * (t0 * k[7] + k[17] * t86);
+        let t88 = k[7] * t82;
+        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
+            + t0 * (k[7] * t86);
+        let out_pd1 = t89;
+        if !(out_pd1 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
             - T::from_f64(0.5) * (t33 - t17);
         let t45 = t36 + t14;
         let t46 = t5 * t44 - t6 * t45;
         let t47 = t46 * t41;
-        let t48 = thd[1] * t47;
+        let t95 = t32 * t47;
+        let t96 = t28 * (t6 * k[7] + k[17] * t95);
+        let t97 = -t37;
+        let t98 = t97 * t47;
+        let t99 = t28 * (t5 * k[19] + k[17] * t98);
+        let t100 = t55 * t47;
+        let t101 = t28 * (t5 * k[21] + k[17] * t100);
+        let t102 = k[7] * t95;
+        let t103 = k[19] * t98;
+        let t104 = k[18] * t100;
+        let t91 = k[19] * t84;
+        let t92 = k[18] * t86;
+        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
+            + t5 * (t91 - t92);
+        let t90 = T::from_f64(1.0) / t89;
+        let t94 = t93 * t90;
+        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
+            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
+        let out_pd2 = t105;
+        if !(out_pd2 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t49 = T::from_f64(-0.5) * (t33 - t11)
             - T::from_f64(0.8660254037844386) * (t4 + t31);
         let t50 = t36 + t13;
         let t51 = t2 * t49 - t3 * t50;
         let t52 = t51 * t41;
+        let t113 = t34 * t52;
+        let t114 = t38 * t52;
+        let t115 = -t56;
+        let t116 = t115 * t52;
+        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
+            - t2 * (t91 + t92);
+        let t110 = t109 * t90;
+        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
+            - t2 * (t103 + t104) - t93 * t110;
+        let t106 = T::from_f64(1.0) / t105;
+        let t112 = t106 * t111;
+        let t117 = k[22]
+            + t51
+                * (k[0]
+                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
+                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
+                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
+            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
+            - t111 * t112;
+        let out_pd3 = t117;
+        if !(out_pd3 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        let t43 = thd[0] * t42;
+        let t48 = thd[1] * t47;
         let t53 = thd[2] * t52;
         let t54 = t39 * t43 - t37 * t48 + t38 * t53;
-        let t55 = t13 * t31 - t4 * t36;
-        let t56 = t10 * t36 + t14 * t31;
-        let t57 = t15 - t55 + t56;
         let t58 = t57 * t43 + t55 * t48 - t56 * t53;
         let t59 = t35 * t43 + t32 * t48 + t34 * t53;
         let t60 = t54 * t54 + t58 * t58 + t59 * t59;
@@ -2121,57 +2006,11 @@ impl<T: Real> Full<T> {
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t1 * t70 + k[7] * (t0 * t71)
                     + t42 * (t57 * t77 + t39 * t79 + t35 * t80)));
-        let t82 = t35 * t42;
-        let t83 = t28 * (t1 * k[7] + k[17] * t82);
-        let t84 = t39 * t42;
-        let t85 = t28 * (k[17] * t84);
-        let t86 = t57 * t42;
-        let t87 = t28 * (t0 * k[7] + k[17] * t86);
-        let t88 = k[7] * t82;
-        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
-            + t0 * (k[7] * t86);
-        let t90 = T::from_f64(1.0) / t89;
-        let t91 = k[19] * t84;
-        let t92 = k[18] * t86;
-        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
-            + t5 * (t91 - t92);
-        let t94 = t93 * t90;
-        let t95 = t32 * t47;
-        let t96 = t28 * (t6 * k[7] + k[17] * t95);
-        let t97 = -t37;
-        let t98 = t97 * t47;
-        let t99 = t28 * (t5 * k[19] + k[17] * t98);
-        let t100 = t55 * t47;
-        let t101 = t28 * (t5 * k[21] + k[17] * t100);
-        let t102 = k[7] * t95;
-        let t103 = k[19] * t98;
-        let t104 = k[18] * t100;
-        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
-            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
-        let t106 = T::from_f64(1.0) / t105;
         let t107 = k[21] * t71;
         let t108 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
                 + (t5 * (t107 + k[19] * t78) + t6 * t70
                     + t47 * (t55 * t77 - t37 * t79 + t32 * t80))) - t81 * t94;
-        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
-            - t2 * (t91 + t92);
-        let t110 = t109 * t90;
-        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
-            - t2 * (t103 + t104) - t93 * t110;
-        let t112 = t106 * t111;
-        let t113 = t34 * t52;
-        let t114 = t38 * t52;
-        let t115 = -t56;
-        let t116 = t115 * t52;
-        let t117 = k[22]
-            + t51
-                * (k[0]
-                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
-                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
-                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
-            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
-            - t111 * t112;
         let t118 = T::from_f64(1.0) / t117
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
@@ -2183,84 +2022,6 @@ impl<T: Real> Full<T> {
         let out_acc1 = t120;
         let out_acc2 = t119;
         let out_acc3 = t118;
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        let out_pd1 = t89;
-        let out_pd2 = t105;
-        let out_pd3 = t117;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd1 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd2 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd3 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -2295,63 +2056,142 @@ impl<T: Real> Full<T> {
         tau: &[T; 3],
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
+            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
+            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound
+            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
+            && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let t4 = k[12] + t3 * k[14];
         let (t5, t6) = th[1].sin_cos_poly();
+        let t4 = k[12] + t3 * k[14];
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t24 = t12 * t12;
         let t13 = k[0] * (t0 - t2);
         let t14 = k[0] * (t0 - t5);
         let t15 = t10 * t13 + t4 * t14;
-        let t16 = T::from_f64(0.5) / t12;
         let t17 = t9 - t7;
+        let t21 = t14 * t11 - t17 * t13;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t16 = T::from_f64(0.5) / t12;
         let t18 = t17 * t17 + t10 * t10 + t14 * t14;
         let t19 = t11 * t11 + t4 * t4 + t13 * t13;
         let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t21 = t14 * t11 - t17 * t13;
         let t22 = t16 * (t17 * t19 - t11 * t18);
         let t23 = t15 * t20 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t15 * t15 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
-        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t30 = t15 * t29;
+        let t33 = t20 - t30;
+        let t36 = t12 * t29;
+        let t40 = t0 * t33 - t1 * t36;
         let t31 = t22 - t21 * t29;
         let t32 = t4 * (t30 - t20) - t11 * t31;
-        let t33 = t20 - t30;
         let t34 = t17 * t31 - t10 * t33;
         let t35 = t12 - t32 - t34;
-        let t36 = t12 * t29;
+        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let t41 = k[0] * t28;
+        let t42 = t40 * t41;
+        let t82 = t35 * t42;
+        let t83 = t28 * (t1 * k[7] + k[17] * t82);
         let t37 = t11 * t36 + t13 * t33;
         let t38 = t14 * t33 + t17 * t36;
         let t39 = t21 + t37 - t38;
-        let t40 = t0 * t33 - t1 * t36;
-        let t41 = k[0] * t28;
-        let t42 = t40 * t41;
-        let t43 = thd[0] * t42;
+        let t84 = t39 * t42;
+        let t85 = t28 * (k[17] * t84);
+        let t55 = t13 * t31 - t4 * t36;
+        let t56 = t10 * t36 + t14 * t31;
+        let t57 = t15 - t55 + t56;
+        let t86 = t57 * t42;
+        let t87 = t28 * (t0 * k[7] + k[17] * t86);
+        let t88 = k[7] * t82;
+        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
+            + t0 * (k[7] * t86);
+        let out_pd1 = t89;
+        if !(out_pd1 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
             - T::from_f64(0.5) * (t33 - t17);
         let t45 = t36 + t14;
         let t46 = t5 * t44 - t6 * t45;
         let t47 = t46 * t41;
-        let t48 = thd[1] * t47;
+        let t95 = t32 * t47;
+        let t96 = t28 * (t6 * k[7] + k[17] * t95);
+        let t97 = -t37;
+        let t98 = t97 * t47;
+        let t99 = t28 * (t5 * k[19] + k[17] * t98);
+        let t100 = t55 * t47;
+        let t101 = t28 * (t5 * k[21] + k[17] * t100);
+        let t102 = k[7] * t95;
+        let t103 = k[19] * t98;
+        let t104 = k[18] * t100;
+        let t91 = k[19] * t84;
+        let t92 = k[18] * t86;
+        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
+            + t5 * (t91 - t92);
+        let t90 = T::from_f64(1.0) / t89;
+        let t94 = t93 * t90;
+        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
+            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
+        let out_pd2 = t105;
+        if !(out_pd2 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t49 = T::from_f64(-0.5) * (t33 - t11)
             - T::from_f64(0.8660254037844386) * (t4 + t31);
         let t50 = t36 + t13;
         let t51 = t2 * t49 - t3 * t50;
         let t52 = t51 * t41;
+        let t113 = t34 * t52;
+        let t114 = t38 * t52;
+        let t115 = -t56;
+        let t116 = t115 * t52;
+        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
+            - t2 * (t91 + t92);
+        let t110 = t109 * t90;
+        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
+            - t2 * (t103 + t104) - t93 * t110;
+        let t106 = T::from_f64(1.0) / t105;
+        let t112 = t106 * t111;
+        let t117 = k[22]
+            + t51
+                * (k[0]
+                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
+                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
+                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
+            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
+            - t111 * t112;
+        let out_pd3 = t117;
+        if !(out_pd3 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        let t43 = thd[0] * t42;
+        let t48 = thd[1] * t47;
         let t53 = thd[2] * t52;
         let t54 = t39 * t43 - t37 * t48 + t38 * t53;
-        let t55 = t13 * t31 - t4 * t36;
-        let t56 = t10 * t36 + t14 * t31;
-        let t57 = t15 - t55 + t56;
         let t58 = t57 * t43 + t55 * t48 - t56 * t53;
         let t59 = t35 * t43 + t32 * t48 + t34 * t53;
         let t60 = t54 * t54 + t58 * t58 + t59 * t59;
@@ -2386,57 +2226,11 @@ impl<T: Real> Full<T> {
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t1 * t70 + k[7] * (t0 * t71)
                     + t42 * (t57 * t77 + t39 * t79 + t35 * t80)));
-        let t82 = t35 * t42;
-        let t83 = t28 * (t1 * k[7] + k[17] * t82);
-        let t84 = t39 * t42;
-        let t85 = t28 * (k[17] * t84);
-        let t86 = t57 * t42;
-        let t87 = t28 * (t0 * k[7] + k[17] * t86);
-        let t88 = k[7] * t82;
-        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
-            + t0 * (k[7] * t86);
-        let t90 = T::from_f64(1.0) / t89;
-        let t91 = k[19] * t84;
-        let t92 = k[18] * t86;
-        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
-            + t5 * (t91 - t92);
-        let t94 = t93 * t90;
-        let t95 = t32 * t47;
-        let t96 = t28 * (t6 * k[7] + k[17] * t95);
-        let t97 = -t37;
-        let t98 = t97 * t47;
-        let t99 = t28 * (t5 * k[19] + k[17] * t98);
-        let t100 = t55 * t47;
-        let t101 = t28 * (t5 * k[21] + k[17] * t100);
-        let t102 = k[7] * t95;
-        let t103 = k[19] * t98;
-        let t104 = k[18] * t100;
-        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
-            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
-        let t106 = T::from_f64(1.0) / t105;
         let t107 = k[21] * t71;
         let t108 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
                 + (t5 * (t107 + k[19] * t78) + t6 * t70
                     + t47 * (t55 * t77 - t37 * t79 + t32 * t80))) - t81 * t94;
-        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
-            - t2 * (t91 + t92);
-        let t110 = t109 * t90;
-        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
-            - t2 * (t103 + t104) - t93 * t110;
-        let t112 = t106 * t111;
-        let t113 = t34 * t52;
-        let t114 = t38 * t52;
-        let t115 = -t56;
-        let t116 = t115 * t52;
-        let t117 = k[22]
-            + t51
-                * (k[0]
-                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
-                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
-                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
-            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
-            - t111 * t112;
         let t118 = T::from_f64(1.0) / t117
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
@@ -2448,96 +2242,6 @@ impl<T: Real> Full<T> {
         let out_acc1 = t120;
         let out_acc2 = t119;
         let out_acc3 = t118;
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        let out_pd1 = t89;
-        let out_pd2 = t105;
-        let out_pd3 = t117;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd1 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd2 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd3 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -2558,63 +2262,142 @@ impl<T: Real> Full<T> {
         tau: &[T; 3],
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
+            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
+            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound
+            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
+            && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let t4 = k[12] + t3 * k[14];
         let (t5, t6) = th[1].sin_cos_poly();
+        let t4 = k[12] + t3 * k[14];
         let t7 = t6 * k[16];
         let t8 = k[0] * t1;
         let t9 = k[27] - t8;
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
+        let t24 = t12 * t12;
         let t13 = k[0] * (t0 - t2);
         let t14 = k[0] * (t0 - t5);
         let t15 = t10 * t13 + t4 * t14;
-        let t16 = T::from_f64(0.5) / t12;
         let t17 = t9 - t7;
+        let t21 = t14 * t11 - t17 * t13;
+        let t25 = t15 * t15 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t16 = T::from_f64(0.5) / t12;
         let t18 = t17 * t17 + t10 * t10 + t14 * t14;
         let t19 = t11 * t11 + t4 * t4 + t13 * t13;
         let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t21 = t14 * t11 - t17 * t13;
         let t22 = t16 * (t17 * t19 - t11 * t18);
         let t23 = t15 * t20 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t15 * t15 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
-        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t30 = t15 * t29;
+        let t33 = t20 - t30;
+        let t36 = t12 * t29;
+        let t40 = t0 * t33 - t1 * t36;
         let t31 = t22 - t21 * t29;
         let t32 = t4 * (t30 - t20) - t11 * t31;
-        let t33 = t20 - t30;
         let t34 = t17 * t31 - t10 * t33;
         let t35 = t12 - t32 - t34;
-        let t36 = t12 * t29;
+        let t28 = t27 * (T::from_f64(1.0) / t26);
+        let t41 = k[0] * t28;
+        let t42 = t40 * t41;
+        let t82 = t35 * t42;
+        let t83 = t28 * (t1 * k[7] + k[17] * t82);
         let t37 = t11 * t36 + t13 * t33;
         let t38 = t14 * t33 + t17 * t36;
         let t39 = t21 + t37 - t38;
-        let t40 = t0 * t33 - t1 * t36;
-        let t41 = k[0] * t28;
-        let t42 = t40 * t41;
-        let t43 = thd[0] * t42;
+        let t84 = t39 * t42;
+        let t85 = t28 * (k[17] * t84);
+        let t55 = t13 * t31 - t4 * t36;
+        let t56 = t10 * t36 + t14 * t31;
+        let t57 = t15 - t55 + t56;
+        let t86 = t57 * t42;
+        let t87 = t28 * (t0 * k[7] + k[17] * t86);
+        let t88 = k[7] * t82;
+        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
+            + t0 * (k[7] * t86);
+        let out_pd1 = t89;
+        if !(out_pd1 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
             - T::from_f64(0.5) * (t33 - t17);
         let t45 = t36 + t14;
         let t46 = t5 * t44 - t6 * t45;
         let t47 = t46 * t41;
-        let t48 = thd[1] * t47;
+        let t95 = t32 * t47;
+        let t96 = t28 * (t6 * k[7] + k[17] * t95);
+        let t97 = -t37;
+        let t98 = t97 * t47;
+        let t99 = t28 * (t5 * k[19] + k[17] * t98);
+        let t100 = t55 * t47;
+        let t101 = t28 * (t5 * k[21] + k[17] * t100);
+        let t102 = k[7] * t95;
+        let t103 = k[19] * t98;
+        let t104 = k[18] * t100;
+        let t91 = k[19] * t84;
+        let t92 = k[18] * t86;
+        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
+            + t5 * (t91 - t92);
+        let t90 = T::from_f64(1.0) / t89;
+        let t94 = t93 * t90;
+        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
+            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
+        let out_pd2 = t105;
+        if !(out_pd2 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t49 = T::from_f64(-0.5) * (t33 - t11)
             - T::from_f64(0.8660254037844386) * (t4 + t31);
         let t50 = t36 + t13;
         let t51 = t2 * t49 - t3 * t50;
         let t52 = t51 * t41;
+        let t113 = t34 * t52;
+        let t114 = t38 * t52;
+        let t115 = -t56;
+        let t116 = t115 * t52;
+        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
+            - t2 * (t91 + t92);
+        let t110 = t109 * t90;
+        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
+            - t2 * (t103 + t104) - t93 * t110;
+        let t106 = T::from_f64(1.0) / t105;
+        let t112 = t106 * t111;
+        let t117 = k[22]
+            + t51
+                * (k[0]
+                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
+                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
+                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
+            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
+            - t111 * t112;
+        let out_pd3 = t117;
+        if !(out_pd3 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        let t43 = thd[0] * t42;
+        let t48 = thd[1] * t47;
         let t53 = thd[2] * t52;
         let t54 = t39 * t43 - t37 * t48 + t38 * t53;
-        let t55 = t13 * t31 - t4 * t36;
-        let t56 = t10 * t36 + t14 * t31;
-        let t57 = t15 - t55 + t56;
         let t58 = t57 * t43 + t55 * t48 - t56 * t53;
         let t59 = t35 * t43 + t32 * t48 + t34 * t53;
         let t60 = t54 * t54 + t58 * t58 + t59 * t59;
@@ -2649,57 +2432,11 @@ impl<T: Real> Full<T> {
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t1 * t70 + k[7] * (t0 * t71)
                     + t42 * (t57 * t77 + t39 * t79 + t35 * t80)));
-        let t82 = t35 * t42;
-        let t83 = t28 * (t1 * k[7] + k[17] * t82);
-        let t84 = t39 * t42;
-        let t85 = t28 * (k[17] * t84);
-        let t86 = t57 * t42;
-        let t87 = t28 * (t0 * k[7] + k[17] * t86);
-        let t88 = k[7] * t82;
-        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
-            + t0 * (k[7] * t86);
-        let t90 = T::from_f64(1.0) / t89;
-        let t91 = k[19] * t84;
-        let t92 = k[18] * t86;
-        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
-            + t5 * (t91 - t92);
-        let t94 = t93 * t90;
-        let t95 = t32 * t47;
-        let t96 = t28 * (t6 * k[7] + k[17] * t95);
-        let t97 = -t37;
-        let t98 = t97 * t47;
-        let t99 = t28 * (t5 * k[19] + k[17] * t98);
-        let t100 = t55 * t47;
-        let t101 = t28 * (t5 * k[21] + k[17] * t100);
-        let t102 = k[7] * t95;
-        let t103 = k[19] * t98;
-        let t104 = k[18] * t100;
-        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
-            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
-        let t106 = T::from_f64(1.0) / t105;
         let t107 = k[21] * t71;
         let t108 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
                 + (t5 * (t107 + k[19] * t78) + t6 * t70
                     + t47 * (t55 * t77 - t37 * t79 + t32 * t80))) - t81 * t94;
-        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
-            - t2 * (t91 + t92);
-        let t110 = t109 * t90;
-        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
-            - t2 * (t103 + t104) - t93 * t110;
-        let t112 = t106 * t111;
-        let t113 = t34 * t52;
-        let t114 = t38 * t52;
-        let t115 = -t56;
-        let t116 = t115 * t52;
-        let t117 = k[22]
-            + t51
-                * (k[0]
-                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
-                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
-                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
-            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
-            - t111 * t112;
         let t118 = T::from_f64(1.0) / t117
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
@@ -2711,96 +2448,6 @@ impl<T: Real> Full<T> {
         let out_acc1 = t120;
         let out_acc2 = t119;
         let out_acc3 = t118;
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        let out_pd1 = t89;
-        let out_pd2 = t105;
-        let out_pd3 = t117;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd1 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd2 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd3 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -2829,30 +2476,46 @@ impl<T: Real> Full<T> {
         clippy::eq_op
     )]
     pub fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound) {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let t4 = k[12] + t3 * k[14];
         let (t5, t6) = th[1].sin_cos_poly();
+        let t4 = k[12] + t3 * k[14];
         let t7 = t6 * k[16];
         let t8 = k[27] - k[0] * t1;
         let t9 = k[12] + t6 * k[14];
         let t10 = t8 - t3 * k[16];
         let t11 = t4 * (t7 - t8) - t9 * t10;
-        let t12 = T::from_f64(0.5) / t11;
-        let t13 = t8 - t7;
-        let t14 = k[0] * (t0 - t5);
-        let t15 = t13 * t13 + t9 * t9 + t14 * t14;
+        let t23 = t11 * t11;
         let t16 = k[0] * (t0 - t2);
+        let t14 = k[0] * (t0 - t5);
+        let t19 = t9 * t16 + t4 * t14;
+        let t13 = t8 - t7;
+        let t20 = t14 * t10 - t13 * t16;
+        let t24 = t19 * t19 + t20 * t20 + t23;
+        let out_gram_z = t23 * t24;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t12 = T::from_f64(0.5) / t11;
+        let t15 = t13 * t13 + t9 * t9 + t14 * t14;
         let t17 = t10 * t10 + t4 * t4 + t16 * t16;
         let t18 = t12 * -(t4 * t15 + t9 * t17);
-        let t19 = t9 * t16 + t4 * t14;
-        let t20 = t14 * t10 - t13 * t16;
         let t21 = t12 * (t13 * t17 - t10 * t15);
         let t22 = t19 * t18 + t20 * t21;
-        let t23 = t11 * t11;
-        let t24 = t19 * t19 + t20 * t20 + t23;
         let t25 = t22 * t22 - t24 * (t18 * t18 + t21 * t21 - k[24]);
+        let out_fk_disc = t25;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t26 = t11.sign() * t25.sqrt();
+        let out_det_phi_x = -t26;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t27 = (t22 + t26) * (T::from_f64(1.0) / t24);
         let t28 = t19 * t27;
         let t29 = t18 - t28;
@@ -2925,36 +2588,6 @@ impl<T: Real> Full<T> {
                         + t42 * (t36 * (t2 * k[23] + k[17] * t72))
                         + t73 * (t36 * (t2 * k[21] + k[17] * t74)))) + t3 * (k[7] * t71)
             - t2 * (k[19] * t72 + k[18] * t74);
-        let out_gram_z = t23 * t24;
-        let out_fk_disc = t25;
-        let out_det_phi_x = -t26;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_a11.is_finite() && out_a12.is_finite() && out_a13.is_finite()
             && out_a21.is_finite() && out_a22.is_finite() && out_a23.is_finite()
             && out_a31.is_finite() && out_a32.is_finite() && out_a33.is_finite())
@@ -2982,33 +2615,51 @@ impl<T: Real> Full<T> {
         clippy::eq_op
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
+            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t3, t4)] = T::sin_cos_poly_pair(th[0], th[1]);
-        let t2 = k[0] * t0;
-        let t5 = k[0] * t3;
-        let t6 = t2 - t5;
-        let t7 = k[27] - k[0] * t1;
         let (t8, t9) = th[2].sin_cos_poly();
-        let t10 = t7 - t9 * k[16];
+        let t16 = k[12] + t9 * k[14];
         let t11 = t4 * k[16];
-        let t12 = t7 - t11;
+        let t7 = k[27] - k[0] * t1;
+        let t17 = k[12] + t4 * k[14];
+        let t10 = t7 - t9 * k[16];
+        let t18 = t16 * (t11 - t7) - t17 * t10;
+        let t26 = t18 * t18;
+        let t2 = k[0] * t0;
         let t13 = k[0] * t8;
         let t14 = t2 - t13;
-        let t15 = t6 * t10 - t12 * t14;
-        let t16 = k[12] + t9 * k[14];
-        let t17 = k[12] + t4 * k[14];
-        let t18 = t16 * (t11 - t7) - t17 * t10;
+        let t5 = k[0] * t3;
+        let t6 = t2 - t5;
         let t19 = t17 * t14 + t16 * t6;
+        let t12 = t7 - t11;
+        let t15 = t6 * t10 - t12 * t14;
+        let t27 = t19 * t19 + t15 * t15 + t26;
+        let out_gram_z = t26 * t27;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
         let t20 = T::from_f64(0.5) / t18;
         let t21 = t12 * t12 + t17 * t17 + t6 * t6;
         let t22 = t10 * t10 + t16 * t16 + t14 * t14;
         let t23 = t20 * -(t16 * t21 + t17 * t22);
         let t24 = t20 * (t12 * t22 - t10 * t21);
         let t25 = t19 * t23 + t15 * t24;
-        let t26 = t18 * t18;
-        let t27 = t19 * t19 + t15 * t15 + t26;
         let t28 = t25 * t25 - t27 * (t23 * t23 + t24 * t24 - k[24]);
+        let out_fk_disc = t28;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t29 = t18.sign() * t28.sqrt();
+        let out_det_phi_x = -t29;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t30 = (t25 + t29) * (T::from_f64(1.0) / t27);
         let t31 = t18 * t30;
         let t32 = t19 * t30;
@@ -3086,42 +2737,6 @@ impl<T: Real> Full<T> {
             * (k[41] * t85 - k[39] * t0 + k[37] * (k[44] * (t2 - t84) - t2) - k[39] * t3
                 + k[37] * (k[44] * (t5 + t85) - t5) - k[39] * t8
                 + k[37] * (k[44] * (t13 + t85) - t13));
-        let out_gram_z = t26 * t27;
-        let out_fk_disc = t28;
-        let out_det_phi_x = -t29;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_kinetic.is_finite() && out_potential.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -3136,31 +2751,51 @@ impl<T: Real> Full<T> {
         clippy::eq_op
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t3, t4)] = T::sin_cos_poly_pair(s.th[2], s.th[1]);
+        let (t6, t7) = s.th[0].sin_cos_poly();
         let t2 = k[12] + t1 * k[14];
         let t5 = t4 * k[16];
-        let (t6, t7) = s.th[0].sin_cos_poly();
         let t8 = k[0] * t7;
         let t9 = k[27] - t8;
         let t10 = k[12] + t4 * k[14];
         let t11 = t9 - t1 * k[16];
         let t12 = t2 * (t5 - t9) - t10 * t11;
-        let t13 = T::from_f64(0.5) / t12;
-        let t14 = t9 - t5;
-        let t15 = k[0] * (t6 - t3);
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t24 = t12 * t12;
         let t17 = k[0] * (t6 - t0);
+        let t15 = k[0] * (t6 - t3);
+        let t20 = t10 * t17 + t2 * t15;
+        let t14 = t9 - t5;
+        let t21 = t15 * t11 - t14 * t17;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t13 = T::from_f64(0.5) / t12;
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
         let t18 = t11 * t11 + t2 * t2 + t17 * t17;
         let t19 = t13 * -(t2 * t16 + t10 * t18);
-        let t20 = t10 * t17 + t2 * t15;
-        let t21 = t15 * t11 - t14 * t17;
         let t22 = t13 * (t14 * t18 - t11 * t16);
         let t23 = t20 * t19 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t20 * t20 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[24]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t29 = t19 - t20 * t28;
         let t30 = t22 - t21 * t28;
@@ -3371,28 +3006,6 @@ impl<T: Real> Full<T> {
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_y1_1.is_finite() && out_y1_2.is_finite() && out_y1_3.is_finite()
             && out_y1_4.is_finite() && out_y1_5.is_finite() && out_y1_6.is_finite()
             && out_y1_7.is_finite() && out_y1_8.is_finite() && out_y1_9.is_finite()
@@ -3476,25 +3089,59 @@ impl<T: Real> Full<T> {
         clippy::eq_op
     )]
     pub fn regressor_mixed(&self, s: &MixedState<T>) -> Result<[T; 51], Error> {
-        if !(s.xd[0].is_finite() && s.xd[1].is_finite() && s.xd[2].is_finite()) {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
+            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let t0 = s.xdd[0] * T::from_f64(2.0);
         let [(t1, t2), (t4, t5)] = T::sin_cos_poly_pair(s.th[1], s.th[2]);
-        let t3 = s.x[1] + (k[13] - t2 * k[14]);
-        let t6 = s.x[2] + t4 * k[0];
-        let t7 = s.x[2] + t1 * k[0];
-        let t8 = s.x[1] + (k[12] + t5 * k[14]);
-        let t9 = t3 * t6 - t7 * t8;
         let (t10, t11) = s.th[0].sin_cos_poly();
         let t12 = s.x[0] + (k[10] - t11 * k[0]);
-        let t13 = s.x[0] + (k[15] + t5 * k[16]);
-        let t14 = s.x[0] + (k[15] + t2 * k[16]);
-        let t15 = t7 * t13 - t14 * t6;
         let t16 = s.x[2] + t10 * k[0];
+        let out_f1 = s.x[1] * s.x[1] + t12 * t12 + t16 * t16 - k[24];
+        if !(out_f1.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 1,
+                residual: out_f1.to_f64(),
+            });
+        }
+        let t14 = s.x[0] + (k[15] + t2 * k[16]);
+        let t3 = s.x[1] + (k[13] - t2 * k[14]);
+        let t7 = s.x[2] + t1 * k[0];
+        let out_f2 = t14 * t14 + t3 * t3 + t7 * t7 - k[24];
+        if !(out_f2.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 2,
+                residual: out_f2.to_f64(),
+            });
+        }
+        let t13 = s.x[0] + (k[15] + t5 * k[16]);
+        let t8 = s.x[1] + (k[12] + t5 * k[14]);
+        let t6 = s.x[2] + t4 * k[0];
+        let out_f3 = t13 * t13 + t8 * t8 + t6 * t6 - k[24];
+        if !(out_f3.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 3,
+                residual: out_f3.to_f64(),
+            });
+        }
+        let t9 = t3 * t6 - t7 * t8;
+        let t15 = t7 * t13 - t14 * t6;
         let t17 = t14 * t8 - t3 * t13;
         let t18 = t12 * t9 + s.x[1] * t15 + t16 * t17;
+        let out_det_phi_x = t18;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t0 = s.xdd[0] * T::from_f64(2.0);
         let t19 = T::from_f64(1.0) / t18;
         let t20 = (t10 * (k[11] + s.x[0] * k[0]) + k[0] * (s.x[2] * t11)) * t19;
         let t21 = t9 * t20;
@@ -3702,51 +3349,6 @@ impl<T: Real> Full<T> {
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_f1 = s.x[1] * s.x[1] + t12 * t12 + t16 * t16 - k[24];
-        let out_f2 = t14 * t14 + t3 * t3 + t7 * t7 - k[24];
-        let out_f3 = t13 * t13 + t8 * t8 + t6 * t6 - k[24];
-        let out_det_phi_x = t18;
-        if !(out_f1.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 1,
-                        residual: out_f1.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f2.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 2,
-                        residual: out_f2.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f3.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 3,
-                        residual: out_f3.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_y1_1.is_finite() && out_y1_2.is_finite() && out_y1_3.is_finite()
             && out_y1_4.is_finite() && out_y1_5.is_finite() && out_y1_6.is_finite()
             && out_y1_7.is_finite() && out_y1_8.is_finite() && out_y1_9.is_finite()

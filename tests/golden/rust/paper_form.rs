@@ -214,35 +214,86 @@ impl<T: Real> PaperForm<T> {
         clippy::eq_op
     )]
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
+            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t9, t10)] = T::sin_cos_poly_pair(s.th[0], s.th[1]);
-        let t2 = s.xdd[2] * k[7] - k[8];
-        let t3 = s.xdd[0] * t0;
-        let t4 = s.x[1] * s.x[1];
-        let t5 = k[11] - t4;
-        let t6 = T::from_f64(1.0) / t5;
-        let t7 = s.xd[0] * t0 + s.xd[2] * t1;
-        let t8 = s.x[0] + (k[19] - t1 * k[0]);
-        let t11 = s.x[1] + (k[22] - t10 * k[23]);
         let (t12, t13) = s.th[2].sin_cos_poly();
-        let t14 = s.x[2] + t12 * k[0];
-        let t15 = s.x[2] + t9 * k[0];
-        let t16 = s.x[1] + (k[21] + t13 * k[23]);
-        let t17 = t11 * t14 - t15 * t16;
-        let t18 = s.x[0] + (k[24] + t13 * k[25]);
-        let t19 = s.x[0] + (k[24] + t10 * k[25]);
-        let t20 = t15 * t18 - t19 * t14;
+        let t4 = s.x[1] * s.x[1];
+        let t8 = s.x[0] + (k[19] - t1 * k[0]);
         let t21 = s.x[2] + t0 * k[0];
+        let out_f1 = t4 + t8 * t8 + t21 * t21 - k[11];
+        if !(out_f1.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 1,
+                residual: out_f1.to_f64(),
+            });
+        }
+        let t19 = s.x[0] + (k[24] + t10 * k[25]);
+        let t11 = s.x[1] + (k[22] - t10 * k[23]);
+        let t15 = s.x[2] + t9 * k[0];
+        let out_f2 = t19 * t19 + t11 * t11 + t15 * t15 - k[11];
+        if !(out_f2.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 2,
+                residual: out_f2.to_f64(),
+            });
+        }
+        let t18 = s.x[0] + (k[24] + t13 * k[25]);
+        let t16 = s.x[1] + (k[21] + t13 * k[23]);
+        let t14 = s.x[2] + t12 * k[0];
+        let out_f3 = t18 * t18 + t16 * t16 + t14 * t14 - k[11];
+        if !(out_f3.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 3,
+                residual: out_f3.to_f64(),
+            });
+        }
+        let t17 = t11 * t14 - t15 * t16;
+        let t20 = t15 * t18 - t19 * t14;
         let t22 = t19 * t16 - t11 * t18;
         let t23 = t8 * t17 + s.x[1] * t20 + t21 * t22;
+        let out_det_phi_x = t23;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t5 = k[11] - t4;
+        let out_passive1 = t5;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t28 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t29 = s.x[1] * T::from_f64(0.5);
+        let t54 = -t28 - t29;
+        let t55 = k[11] - t54 * t54;
+        let out_passive2 = t55;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t30 = t28 - t29;
+        let t31 = k[11] - t30 * t30;
+        let out_passive3 = t31;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t2 = s.xdd[2] * k[7] - k[8];
+        let t3 = s.xdd[0] * t0;
+        let t6 = T::from_f64(1.0) / t5;
+        let t7 = s.xd[0] * t0 + s.xd[2] * t1;
         let t24 = T::from_f64(1.0) / t23;
         let t25 = s.xdd[0] * k[13];
         let t26 = s.thd[2] * s.thd[2];
         let t27 = s.thdd[2] * t12 + t13 * t26;
-        let t28 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t29 = s.x[1] * T::from_f64(0.5);
-        let t30 = t28 - t29;
-        let t31 = k[11] - t30 * t30;
         let t32 = T::from_f64(1.0) / t31;
         let t33 = s.thd[2] * t12;
         let t34 = s.xd[0] - t33 * k[25];
@@ -272,8 +323,6 @@ impl<T: Real> PaperForm<T> {
         let t51 = s.thd[1] * s.thd[1];
         let t52 = t10 * t51;
         let t53 = t50 + t52;
-        let t54 = -t28 - t29;
-        let t55 = k[11] - t54 * t54;
         let t56 = T::from_f64(1.0) / t55;
         let t57 = s.thd[1] * t9;
         let t58 = s.xd[0] - t57 * k[25];
@@ -399,69 +448,6 @@ impl<T: Real> PaperForm<T> {
                         * (t72 * (s.x[1] * t15 - t21 * t11)
                             + t74 * (t21 * t19 - t8 * t15)
                             + t81 * (t8 * t11 - s.x[1] * t19))));
-        let out_f1 = t4 + t8 * t8 + t21 * t21 - k[11];
-        let out_f2 = t19 * t19 + t11 * t11 + t15 * t15 - k[11];
-        let out_f3 = t18 * t18 + t16 * t16 + t14 * t14 - k[11];
-        let out_det_phi_x = t23;
-        let out_passive1 = t5;
-        let out_passive2 = t55;
-        let out_passive3 = t31;
-        if !(out_f1.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 1,
-                        residual: out_f1.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f2.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 2,
-                        residual: out_f2.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f3.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 3,
-                        residual: out_f3.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -480,35 +466,88 @@ impl<T: Real> PaperForm<T> {
         s: &MixedState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
+            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
+            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
+            && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t9, t10)] = T::sin_cos_poly_pair(s.th[0], s.th[1]);
-        let t2 = s.xdd[2] * k[7] - k[8];
-        let t3 = s.xdd[0] * t0;
-        let t4 = s.x[1] * s.x[1];
-        let t5 = k[11] - t4;
-        let t6 = T::from_f64(1.0) / t5;
-        let t7 = s.xd[0] * t0 + s.xd[2] * t1;
-        let t8 = s.x[0] + (k[19] - t1 * k[0]);
-        let t11 = s.x[1] + (k[22] - t10 * k[23]);
         let (t12, t13) = s.th[2].sin_cos_poly();
-        let t14 = s.x[2] + t12 * k[0];
-        let t15 = s.x[2] + t9 * k[0];
-        let t16 = s.x[1] + (k[21] + t13 * k[23]);
-        let t17 = t11 * t14 - t15 * t16;
-        let t18 = s.x[0] + (k[24] + t13 * k[25]);
-        let t19 = s.x[0] + (k[24] + t10 * k[25]);
-        let t20 = t15 * t18 - t19 * t14;
+        let t4 = s.x[1] * s.x[1];
+        let t8 = s.x[0] + (k[19] - t1 * k[0]);
         let t21 = s.x[2] + t0 * k[0];
+        let out_f1 = t4 + t8 * t8 + t21 * t21 - k[11];
+        if !(out_f1.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 1,
+                residual: out_f1.to_f64(),
+            });
+        }
+        let t19 = s.x[0] + (k[24] + t10 * k[25]);
+        let t11 = s.x[1] + (k[22] - t10 * k[23]);
+        let t15 = s.x[2] + t9 * k[0];
+        let out_f2 = t19 * t19 + t11 * t11 + t15 * t15 - k[11];
+        if !(out_f2.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 2,
+                residual: out_f2.to_f64(),
+            });
+        }
+        let t18 = s.x[0] + (k[24] + t13 * k[25]);
+        let t16 = s.x[1] + (k[21] + t13 * k[23]);
+        let t14 = s.x[2] + t12 * k[0];
+        let out_f3 = t18 * t18 + t16 * t16 + t14 * t14 - k[11];
+        if !(out_f3.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 3,
+                residual: out_f3.to_f64(),
+            });
+        }
+        let t17 = t11 * t14 - t15 * t16;
+        let t20 = t15 * t18 - t19 * t14;
         let t22 = t19 * t16 - t11 * t18;
         let t23 = t8 * t17 + s.x[1] * t20 + t21 * t22;
+        let out_det_phi_x = t23;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t5 = k[11] - t4;
+        let out_passive1 = t5;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t28 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t29 = s.x[1] * T::from_f64(0.5);
+        let t54 = -t28 - t29;
+        let t55 = k[11] - t54 * t54;
+        let out_passive2 = t55;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t30 = t28 - t29;
+        let t31 = k[11] - t30 * t30;
+        let out_passive3 = t31;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t2 = s.xdd[2] * k[7] - k[8];
+        let t3 = s.xdd[0] * t0;
+        let t6 = T::from_f64(1.0) / t5;
+        let t7 = s.xd[0] * t0 + s.xd[2] * t1;
         let t24 = T::from_f64(1.0) / t23;
         let t25 = s.xdd[0] * k[13];
         let t26 = s.thd[2] * s.thd[2];
         let t27 = s.thdd[2] * t12 + t13 * t26;
-        let t28 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t29 = s.x[1] * T::from_f64(0.5);
-        let t30 = t28 - t29;
-        let t31 = k[11] - t30 * t30;
         let t32 = T::from_f64(1.0) / t31;
         let t33 = s.thd[2] * t12;
         let t34 = s.xd[0] - t33 * k[25];
@@ -538,8 +577,6 @@ impl<T: Real> PaperForm<T> {
         let t51 = s.thd[1] * s.thd[1];
         let t52 = t10 * t51;
         let t53 = t50 + t52;
-        let t54 = -t28 - t29;
-        let t55 = k[11] - t54 * t54;
         let t56 = T::from_f64(1.0) / t55;
         let t57 = s.thd[1] * t9;
         let t58 = s.xd[0] - t57 * k[25];
@@ -666,99 +703,6 @@ impl<T: Real> PaperForm<T> {
                         * ((s.x[1] * t15 - t21 * t11) * t72
                             + (t21 * t19 - t8 * t15) * t74
                             + (t8 * t11 - s.x[1] * t19) * t81)));
-        let out_f1 = t4 + t8 * t8 + t21 * t21 - k[11];
-        let out_f2 = t19 * t19 + t11 * t11 + t15 * t15 - k[11];
-        let out_f3 = t18 * t18 + t16 * t16 + t14 * t14 - k[11];
-        let out_det_phi_x = t23;
-        let out_passive1 = t5;
-        let out_passive2 = t55;
-        let out_passive3 = t31;
-        if !(out_f1.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Inconsistent {
-                        arm: 1,
-                        residual: out_f1.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f2.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Inconsistent {
-                        arm: 2,
-                        residual: out_f2.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f3.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Inconsistent {
-                        arm: 3,
-                        residual: out_f3.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -773,10 +717,18 @@ impl<T: Real> PaperForm<T> {
         clippy::eq_op
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let t4 = k[21] + t3 * k[23];
         let (t5, t6) = s.th[1].sin_cos_poly();
+        let t4 = k[21] + t3 * k[23];
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -784,27 +736,60 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t25 = t13 * t13;
         let t14 = k[0] * (t0 - t2);
         let t15 = k[0] * (t0 - t5);
         let t16 = t10 * t14 + t4 * t15;
-        let t17 = T::from_f64(0.5) / t13;
         let t18 = t9 - t7;
+        let t22 = t15 * t12 - t18 * t14;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let out_gram_z = t25 * t26;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t17 = T::from_f64(0.5) / t13;
         let t19 = t18 * t18 + t10 * t10 + t15 * t15;
         let t20 = t12 * t12 + t4 * t4 + t14 * t14;
         let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t22 = t15 * t12 - t18 * t14;
         let t23 = t17 * (t18 * t20 - t12 * t19);
         let t24 = t16 * t21 + t22 * t23;
-        let t25 = t13 * t13;
-        let t26 = t16 * t16 + t22 * t22 + t25;
         let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let out_fk_disc = t27;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t28 = t13.sign() * t27.sqrt();
-        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let out_det_phi_x = -t28;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
-        let t31 = t16 * t30;
         let t32 = t23 - t22 * t30;
-        let t33 = t4 * (t31 - t21) - t12 * t32;
+        let t81 = k[11] - t32 * t32;
+        let out_passive1 = t81;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t31 = t16 * t30;
         let t34 = t21 - t31;
+        let t46 = t34 - t18;
+        let t45 = t32 - t10;
+        let t113 = T::from_f64(0.5) * t45;
+        let t157 = T::from_f64(-0.8660254037844386) * t46 - t113;
+        let out_passive2 = k[11] - t157 * t157;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t52 = t34 - t12;
+        let t53 = t4 + t32;
+        let t87 = T::from_f64(0.5) * t53;
+        let t158 = T::from_f64(0.8660254037844386) * t52 - t87;
+        let out_passive3 = k[11] - t158 * t158;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t33 = t4 * (t31 - t21) - t12 * t32;
         let t35 = t18 * t32 - t10 * t34;
         let t36 = t13 - t33 - t35;
         let t37 = t13 * t30;
@@ -815,15 +800,11 @@ impl<T: Real> PaperForm<T> {
         let t42 = k[0] * t29;
         let t43 = t41 * t42;
         let t44 = s.thd[0] * t43;
-        let t45 = t32 - t10;
-        let t46 = t34 - t18;
         let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
         let t48 = t37 + t15;
         let t49 = t5 * t47 - t6 * t48;
         let t50 = t49 * t42;
         let t51 = s.thd[1] * t50;
-        let t52 = t34 - t12;
-        let t53 = t4 + t32;
         let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
         let t55 = t37 + t14;
         let t56 = t2 * t54 - t3 * t55;
@@ -863,218 +844,189 @@ impl<T: Real> PaperForm<T> {
         let t78 = k[7] * t77 - k[8];
         let t79 = t29 * (t63 * t70 + t61 * t74 - t62 * t76);
         let t80 = t0 * t79;
-        let t81 = k[11] - t32 * t32;
         let t82 = T::from_f64(1.0) / t81;
         let t83 = s.thd[2] * s.thd[2];
         let t84 = s.thdd[2] * t2 + t3 * t83;
         let t85 = t79 - k[25] * t84;
         let t86 = k[51] + t8 + t34;
-        let t87 = T::from_f64(0.5) * t53;
         let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t86) - t87;
-        let t89 = T::from_f64(1.0) / (k[11] - t88 * t88);
-        let t90 = k[12] * t89;
-        let t91 = s.thd[2] * t2;
-        let t92 = t64 - t91 * k[25];
-        let t93 = t59 - t91 * k[23];
-        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
-        let t95 = T::from_f64(2.0) * t88;
-        let t96 = t89 * t89;
-        let t97 = t94 * t95 * t96;
-        let t98 = k[12] * t97;
-        let t99 = t88 * t94;
-        let t100 = k[12] * (T::from_f64(2.0) * (t89 * t99));
-        let t101 = t94 * (t89 * t100);
-        let t102 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
-        let t103 = t102 - t84 * k[23];
-        let t104 = t101
+        let t89 = k[11] - t88 * t88;
+        if !(t89 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t90 = T::from_f64(1.0) / t89;
+        let t91 = k[12] * t90;
+        let t92 = s.thd[2] * t2;
+        let t93 = t64 - t92 * k[25];
+        let t94 = t59 - t92 * k[23];
+        let t95 = T::from_f64(0.8660254037844386) * t93 - T::from_f64(0.5) * t94;
+        let t96 = T::from_f64(2.0) * t88;
+        let t97 = t90 * t90;
+        let t98 = t95 * t96 * t97;
+        let t99 = k[12] * t98;
+        let t100 = t88 * t95;
+        let t101 = k[12] * (T::from_f64(2.0) * (t90 * t100));
+        let t102 = t95 * (t90 * t101);
+        let t103 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
+        let t104 = t103 - t84 * k[23];
+        let t105 = t102
             + t88
-                * (t97 * t100
-                    + t89
+                * (t98 * t101
+                    + t90
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t99 * t97
-                                    + t89
-                                        * (t94 * t94
+                                * (t100 * t98
+                                    + t90
+                                        * (t95 * t95
                                             + t88
                                                 * (T::from_f64(0.8660254037844386) * t85
-                                                    - T::from_f64(0.5) * t103))))));
-        let t105 = k[0] * (s.thd[2] * t3) + t66;
-        let t106 = t95
-            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
-        let t107 = s.thdd[1] * t5;
-        let t108 = s.thd[1] * s.thd[1];
-        let t109 = t6 * t108;
-        let t110 = t107 + t109;
-        let t111 = t79 - k[25] * t110;
-        let t112 = T::from_f64(0.5) * t45;
-        let t113 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t112;
-        let t114 = T::from_f64(1.0) / (k[11] - t113 * t113);
-        let t115 = k[12] * t114;
-        let t116 = s.thd[1] * t5;
-        let t117 = t64 - t116 * k[25];
-        let t118 = t116 * k[23] + t59;
-        let t119 = T::from_f64(-0.8660254037844386) * t117 - T::from_f64(0.5) * t118;
-        let t120 = T::from_f64(2.0) * t113;
-        let t121 = t114 * t114;
-        let t122 = t119 * t120 * t121;
-        let t123 = k[12] * t122;
-        let t124 = t113 * t119;
-        let t125 = k[12] * (T::from_f64(2.0) * (t114 * t124));
-        let t126 = t119 * (t114 * t125);
-        let t127 = k[23] * t110 + t102;
-        let t128 = t126
-            + t113
-                * (t122 * t125
-                    + t114
+                                                    - T::from_f64(0.5) * t104))))));
+        let t106 = k[0] * (s.thd[2] * t3) + t66;
+        let t107 = t96
+            * (t97 * (k[12] * (t93 * t93 + t94 * t94 + t106 * t106) - t100 * t101));
+        let t108 = s.thdd[1] * t5;
+        let t109 = s.thd[1] * s.thd[1];
+        let t110 = t6 * t109;
+        let t111 = t108 + t110;
+        let t112 = t79 - k[25] * t111;
+        let t114 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t113;
+        let t115 = k[11] - t114 * t114;
+        if !(t115 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t116 = T::from_f64(1.0) / t115;
+        let t117 = k[12] * t116;
+        let t118 = s.thd[1] * t5;
+        let t119 = t64 - t118 * k[25];
+        let t120 = t118 * k[23] + t59;
+        let t121 = T::from_f64(-0.8660254037844386) * t119 - T::from_f64(0.5) * t120;
+        let t122 = T::from_f64(2.0) * t114;
+        let t123 = t116 * t116;
+        let t124 = t121 * t122 * t123;
+        let t125 = k[12] * t124;
+        let t126 = t114 * t121;
+        let t127 = k[12] * (T::from_f64(2.0) * (t116 * t126));
+        let t128 = t121 * (t116 * t127);
+        let t129 = k[23] * t111 + t103;
+        let t130 = t128
+            + t114
+                * (t124 * t127
+                    + t116
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t124 * t122
-                                    + t114
-                                        * (t119 * t119
-                                            + t113
-                                                * (T::from_f64(-0.8660254037844386) * t111
-                                                    - T::from_f64(0.5) * t127))))));
-        let t129 = k[0] * (s.thd[1] * t6) + t66;
-        let t130 = t126
-            - t120
-                * (t121
-                    * (k[12] * (t117 * t117 + t118 * t118 + t129 * t129) - t124 * t125));
-        let t131 = s.thdd[0] * t0;
-        let t132 = s.thd[0] * s.thd[0];
-        let t133 = T::from_f64(2.0) * t85 * t90 + T::from_f64(2.0) * t92 * t98
-            - T::from_f64(0.8660254037844386) * t104
-            - T::from_f64(0.8660254037844386) * (t106 - t101)
-            + (T::from_f64(2.0) * t111 * t115 + T::from_f64(2.0) * t117 * t123
-                + T::from_f64(0.8660254037844386) * t128
-                - T::from_f64(0.8660254037844386) * t130
-                + (k[9] * (t131 + t1 * t132)
-                    + (k[27] * (t107 + (t84 + t109)) + k[28] * t79)
+                                * (t126 * t124
+                                    + t116
+                                        * (t121 * t121
+                                            + t114
+                                                * (T::from_f64(-0.8660254037844386) * t112
+                                                    - T::from_f64(0.5) * t129))))));
+        let t131 = k[0] * (s.thd[1] * t6) + t66;
+        let t132 = t128
+            - t122
+                * (t123
+                    * (k[12] * (t119 * t119 + t120 * t120 + t131 * t131) - t126 * t127));
+        let t133 = s.thdd[0] * t0;
+        let t134 = s.thd[0] * s.thd[0];
+        let t135 = T::from_f64(2.0) * t85 * t91 + T::from_f64(2.0) * t93 * t99
+            - T::from_f64(0.8660254037844386) * t105
+            - T::from_f64(0.8660254037844386) * (t107 - t102)
+            + (T::from_f64(2.0) * t112 * t117 + T::from_f64(2.0) * t119 * t125
+                + T::from_f64(0.8660254037844386) * t130
+                - T::from_f64(0.8660254037844386) * t132
+                + (k[9] * (t133 + t1 * t134)
+                    + (k[27] * (t108 + (t84 + t110)) + k[28] * t79)
                     + t82
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
                                 + k[14] * (t82 * (t32 * (t0 * t59))))
-                            + (t131 * k[17] + k[13] * t79
+                            + (t133 * k[17] + k[13] * t79
                                 + k[16] * (t82 * (t32 * (t64 * t59)))))));
-        let t134 = k[13] * t102;
-        let t135 = T::from_f64(2.0) * t103 * t90 + T::from_f64(2.0) * t93 * t98
-            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
-            + (T::from_f64(2.0) * t127 * t115 + T::from_f64(2.0) * t118 * t123
-                + T::from_f64(0.5) * t128 - T::from_f64(0.5) * t130
-                + (k[30] * (t84 - t109 - t107) + k[28] * t102
+        let t136 = k[13] * t103;
+        let t137 = T::from_f64(2.0) * t104 * t91 + T::from_f64(2.0) * t94 * t99
+            + T::from_f64(0.5) * t105 - T::from_f64(0.5) * (t102 - t107)
+            + (T::from_f64(2.0) * t129 * t117 + T::from_f64(2.0) * t120 * t125
+                + T::from_f64(0.5) * t130 - T::from_f64(0.5) * t132
+                + (k[30] * (t84 - t110 - t108) + k[28] * t103
                     + t82
-                        * (t134
+                        * (t136
                             + t32
                                 * (t82
-                                    * (t32 * (-t134 - k[16] * (t82 * (t32 * t60)))
+                                    * (t32 * (-t136 - k[16] * (t82 * (t32 * t60)))
                                         - k[13] * (t65 + t67)
                                         - s.thd[0] * (s.thd[0] * k[18] + k[14] * t69))))));
-        let t136 = s.thdd[2] * t3;
-        let t137 = s.thdd[1] * t6;
-        let t138 = s.thdd[0] * t1;
-        let t139 = T::from_f64(2.0) * (k[0] * (t136 - s.thd[2] * t91) + t77) * t90
-            + T::from_f64(2.0) * t105 * t98
-            + (T::from_f64(2.0) * (k[0] * (t137 - s.thd[1] * t116) + t77) * t115
-                + T::from_f64(2.0) * t129 * t123
+        let t138 = s.thdd[2] * t3;
+        let t139 = s.thdd[1] * t6;
+        let t140 = s.thdd[0] * t1;
+        let t141 = T::from_f64(2.0) * (k[0] * (t138 - s.thd[2] * t92) + t77) * t91
+            + T::from_f64(2.0) * t106 * t99
+            + (T::from_f64(2.0) * (k[0] * (t139 - s.thd[1] * t118) + t77) * t117
+                + T::from_f64(2.0) * t131 * t125
                 + (k[31]
-                    + k[32] * (t2 * t83 - t136 + t5 * t108 - t137 + t0 * t132 - t138)
+                    + k[32] * (t2 * t83 - t138 + t5 * t109 - t139 + t0 * t134 - t140)
                     + k[28] * t77
                     + t82
                         * (s.thd[0]
                             * (k[14] * (t82 * (t32 * (t1 * t59)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t138 * k[17] + k[13] * t77
+                            + (t140 * k[17] + k[13] * t77
                                 + k[16] * (t82 * (t32 * (t59 * t66)))))));
-        let t140 = k[33] * t79;
-        let t141 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
-        let t142 = T::from_f64(0.25) * t32;
-        let t143 = T::from_f64(0.8660254037844386) * t86;
-        let t144 = T::from_f64(1.0) / (t141 - t32 * (t142 + t143));
-        let t145 = k[37] * t86;
-        let t146 = k[29] * t32;
-        let t147 = k[36] * t86;
-        let t148 = t5 * t59;
-        let t149 = k[29] * t102;
-        let t150 = k[26] * t79;
-        let t151 = T::from_f64(1.0) / (t141 + t32 * (t143 - t142));
-        let t152 = t2 * t59;
-        let t153 = T::from_f64(-0.8660254037844386) * t46 - t112;
-        let t154 = T::from_f64(0.8660254037844386) * t52 - t87;
+        let t142 = k[33] * t79;
+        let t143 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
+        let t144 = T::from_f64(0.25) * t32;
+        let t145 = T::from_f64(0.8660254037844386) * t86;
+        let t146 = t143 - t32 * (t144 + t145);
+        if !(t146 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t147 = T::from_f64(1.0) / t146;
+        let t148 = k[37] * t86;
+        let t149 = k[29] * t32;
+        let t150 = k[36] * t86;
+        let t151 = t5 * t59;
+        let t152 = k[29] * t103;
+        let t153 = k[26] * t79;
+        let t154 = t143 + t32 * (t145 - t144);
+        if !(t154 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t155 = T::from_f64(1.0) / t154;
+        let t156 = t2 * t59;
         let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
             + t82
                 * (t59 * (t32 * (t82 * (s.thd[0] * k[15] + k[14] * t69)))
                     + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
-            + t43 * (t63 * t133 + t40 * t135 + t36 * t139)
+            + t43 * (t63 * t135 + t40 * t137 + t36 * t141)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t140 + k[34] * t102) + (s.thdd[1] * k[35] + t6 * t78)
-            + t144
-                * (t144
+        let out_tau2 = t5 * (t142 + k[34] * t103) + (s.thdd[1] * k[35] + t6 * t78)
+            + t147
+                * (t147
                     * (t64
                         * (t5
                             * (t64 * (k[41] * t32 + k[38] * t86)
                                 + t59 * (k[42] * t32 + k[39] * t86))
-                            + (s.thd[1] * (k[40] * t32 + t145)
-                                + t6 * (t66 * (t146 + t147))))
+                            + (s.thd[1] * (k[40] * t32 + t148)
+                                + t6 * (t66 * (t149 + t150))))
                         + t59
-                            * (t32 * (s.thd[1] * k[43] + k[44] * t148 + k[26] * t71)
-                                + t86 * (s.thd[1] * k[40] + k[45] * t148 + k[29] * t71)))
-                    + (t5 * (t149 - t150) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
-            + t50 * (t61 * t133 - t38 * t135 + t33 * t139)
+                            * (t32 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
+                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
+                    + (t5 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
+            + t50 * (t61 * t135 - t38 * t137 + t33 * t141)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t140 + k[47] * t102) + (s.thdd[2] * k[35] + t3 * t78)
-            + t151
-                * (t151
+        let out_tau3 = t2 * (t142 + k[47] * t103) + (s.thdd[2] * k[35] + t3 * t78)
+            + t155
+                * (t155
                     * (t64
                         * (t2
                             * (t64 * (k[44] * t32 + k[38] * t86)
                                 + t59 * (k[42] * t32 + k[48] * t86))
-                            + (s.thd[2] * (t145 + k[49] * t32)
-                                + t3 * (t66 * (t147 - t146))))
+                            + (s.thd[2] * (t148 + k[49] * t32)
+                                + t3 * (t66 * (t150 - t149))))
                         + t59
-                            * (t32 * (s.thd[2] * k[43] + k[41] * t152 + k[26] * t75)
-                                + t86 * (s.thd[2] * k[49] + k[45] * t152 - k[29] * t75)))
-                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t150 + t149)))
-            + t57 * (t39 * t135 - t62 * t133 + t35 * t139)
+                            * (t32 * (s.thd[2] * k[43] + k[41] * t156 + k[26] * t75)
+                                + t86 * (s.thd[2] * k[49] + k[45] * t156 - k[29] * t75)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t153 + t152)))
+            + t57 * (t39 * t137 - t62 * t135 + t35 * t141)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t25 * t26;
-        let out_fk_disc = t27;
-        let out_det_phi_x = -t28;
-        let out_passive1 = t81;
-        let out_passive2 = k[11] - t153 * t153;
-        let out_passive3 = k[11] - t154 * t154;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1092,10 +1044,18 @@ impl<T: Real> PaperForm<T> {
         &self,
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let t4 = k[21] + t3 * k[23];
         let (t5, t6) = s.th[1].sin_cos_poly();
+        let t4 = k[21] + t3 * k[23];
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -1103,27 +1063,60 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t25 = t13 * t13;
         let t14 = k[0] * (t0 - t2);
         let t15 = k[0] * (t0 - t5);
         let t16 = t10 * t14 + t4 * t15;
-        let t17 = T::from_f64(0.5) / t13;
         let t18 = t9 - t7;
+        let t22 = t15 * t12 - t18 * t14;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let out_gram_z = t25 * t26;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t17 = T::from_f64(0.5) / t13;
         let t19 = t18 * t18 + t10 * t10 + t15 * t15;
         let t20 = t12 * t12 + t4 * t4 + t14 * t14;
         let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t22 = t15 * t12 - t18 * t14;
         let t23 = t17 * (t18 * t20 - t12 * t19);
         let t24 = t16 * t21 + t22 * t23;
-        let t25 = t13 * t13;
-        let t26 = t16 * t16 + t22 * t22 + t25;
         let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let out_fk_disc = t27;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t28 = t13.sign() * t27.sqrt();
-        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let out_det_phi_x = -t28;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
-        let t31 = t16 * t30;
         let t32 = t23 - t22 * t30;
-        let t33 = t4 * (t31 - t21) - t12 * t32;
+        let t81 = k[11] - t32 * t32;
+        let out_passive1 = t81;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t31 = t16 * t30;
         let t34 = t21 - t31;
+        let t46 = t34 - t18;
+        let t45 = t32 - t10;
+        let t113 = T::from_f64(0.5) * t45;
+        let t157 = T::from_f64(-0.8660254037844386) * t46 - t113;
+        let out_passive2 = k[11] - t157 * t157;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t52 = t34 - t12;
+        let t53 = t4 + t32;
+        let t87 = T::from_f64(0.5) * t53;
+        let t158 = T::from_f64(0.8660254037844386) * t52 - t87;
+        let out_passive3 = k[11] - t158 * t158;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t33 = t4 * (t31 - t21) - t12 * t32;
         let t35 = t18 * t32 - t10 * t34;
         let t36 = t13 - t33 - t35;
         let t37 = t13 * t30;
@@ -1134,15 +1127,11 @@ impl<T: Real> PaperForm<T> {
         let t42 = k[0] * t29;
         let t43 = t41 * t42;
         let t44 = s.thd[0] * t43;
-        let t45 = t32 - t10;
-        let t46 = t34 - t18;
         let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
         let t48 = t37 + t15;
         let t49 = t5 * t47 - t6 * t48;
         let t50 = t49 * t42;
         let t51 = s.thd[1] * t50;
-        let t52 = t34 - t12;
-        let t53 = t4 + t32;
         let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
         let t55 = t37 + t14;
         let t56 = t2 * t54 - t3 * t55;
@@ -1182,218 +1171,189 @@ impl<T: Real> PaperForm<T> {
         let t78 = k[7] * t77 - k[8];
         let t79 = t29 * (t63 * t70 + t61 * t74 - t62 * t76);
         let t80 = t0 * t79;
-        let t81 = k[11] - t32 * t32;
         let t82 = T::from_f64(1.0) / t81;
         let t83 = s.thd[2] * s.thd[2];
         let t84 = s.thdd[2] * t2 + t3 * t83;
         let t85 = t79 - k[25] * t84;
         let t86 = k[51] + t8 + t34;
-        let t87 = T::from_f64(0.5) * t53;
         let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t86) - t87;
-        let t89 = T::from_f64(1.0) / (k[11] - t88 * t88);
-        let t90 = k[12] * t89;
-        let t91 = s.thd[2] * t2;
-        let t92 = t64 - t91 * k[25];
-        let t93 = t59 - t91 * k[23];
-        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
-        let t95 = T::from_f64(2.0) * t88;
-        let t96 = t89 * t89;
-        let t97 = t94 * t95 * t96;
-        let t98 = k[12] * t97;
-        let t99 = t88 * t94;
-        let t100 = k[12] * (T::from_f64(2.0) * (t89 * t99));
-        let t101 = t94 * (t89 * t100);
-        let t102 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
-        let t103 = t102 - t84 * k[23];
-        let t104 = t101
+        let t89 = k[11] - t88 * t88;
+        if !(t89 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t90 = T::from_f64(1.0) / t89;
+        let t91 = k[12] * t90;
+        let t92 = s.thd[2] * t2;
+        let t93 = t64 - t92 * k[25];
+        let t94 = t59 - t92 * k[23];
+        let t95 = T::from_f64(0.8660254037844386) * t93 - T::from_f64(0.5) * t94;
+        let t96 = T::from_f64(2.0) * t88;
+        let t97 = t90 * t90;
+        let t98 = t95 * t96 * t97;
+        let t99 = k[12] * t98;
+        let t100 = t88 * t95;
+        let t101 = k[12] * (T::from_f64(2.0) * (t90 * t100));
+        let t102 = t95 * (t90 * t101);
+        let t103 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
+        let t104 = t103 - t84 * k[23];
+        let t105 = t102
             + t88
-                * (t97 * t100
-                    + t89
+                * (t98 * t101
+                    + t90
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t99 * t97
-                                    + t89
-                                        * (t94 * t94
+                                * (t100 * t98
+                                    + t90
+                                        * (t95 * t95
                                             + t88
                                                 * (T::from_f64(0.8660254037844386) * t85
-                                                    - T::from_f64(0.5) * t103))))));
-        let t105 = k[0] * (s.thd[2] * t3) + t66;
-        let t106 = t95
-            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
-        let t107 = s.thdd[1] * t5;
-        let t108 = s.thd[1] * s.thd[1];
-        let t109 = t6 * t108;
-        let t110 = t107 + t109;
-        let t111 = t79 - k[25] * t110;
-        let t112 = T::from_f64(0.5) * t45;
-        let t113 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t112;
-        let t114 = T::from_f64(1.0) / (k[11] - t113 * t113);
-        let t115 = k[12] * t114;
-        let t116 = s.thd[1] * t5;
-        let t117 = t64 - t116 * k[25];
-        let t118 = t116 * k[23] + t59;
-        let t119 = T::from_f64(-0.8660254037844386) * t117 - T::from_f64(0.5) * t118;
-        let t120 = T::from_f64(2.0) * t113;
-        let t121 = t114 * t114;
-        let t122 = t119 * t120 * t121;
-        let t123 = k[12] * t122;
-        let t124 = t113 * t119;
-        let t125 = k[12] * (T::from_f64(2.0) * (t114 * t124));
-        let t126 = t119 * (t114 * t125);
-        let t127 = k[23] * t110 + t102;
-        let t128 = t126
-            + t113
-                * (t122 * t125
-                    + t114
+                                                    - T::from_f64(0.5) * t104))))));
+        let t106 = k[0] * (s.thd[2] * t3) + t66;
+        let t107 = t96
+            * (t97 * (k[12] * (t93 * t93 + t94 * t94 + t106 * t106) - t100 * t101));
+        let t108 = s.thdd[1] * t5;
+        let t109 = s.thd[1] * s.thd[1];
+        let t110 = t6 * t109;
+        let t111 = t108 + t110;
+        let t112 = t79 - k[25] * t111;
+        let t114 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t113;
+        let t115 = k[11] - t114 * t114;
+        if !(t115 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t116 = T::from_f64(1.0) / t115;
+        let t117 = k[12] * t116;
+        let t118 = s.thd[1] * t5;
+        let t119 = t64 - t118 * k[25];
+        let t120 = t118 * k[23] + t59;
+        let t121 = T::from_f64(-0.8660254037844386) * t119 - T::from_f64(0.5) * t120;
+        let t122 = T::from_f64(2.0) * t114;
+        let t123 = t116 * t116;
+        let t124 = t121 * t122 * t123;
+        let t125 = k[12] * t124;
+        let t126 = t114 * t121;
+        let t127 = k[12] * (T::from_f64(2.0) * (t116 * t126));
+        let t128 = t121 * (t116 * t127);
+        let t129 = k[23] * t111 + t103;
+        let t130 = t128
+            + t114
+                * (t124 * t127
+                    + t116
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t124 * t122
-                                    + t114
-                                        * (t119 * t119
-                                            + t113
-                                                * (T::from_f64(-0.8660254037844386) * t111
-                                                    - T::from_f64(0.5) * t127))))));
-        let t129 = k[0] * (s.thd[1] * t6) + t66;
-        let t130 = t126
-            - t120
-                * (t121
-                    * (k[12] * (t117 * t117 + t118 * t118 + t129 * t129) - t124 * t125));
-        let t131 = s.thdd[0] * t0;
-        let t132 = s.thd[0] * s.thd[0];
-        let t133 = T::from_f64(2.0) * t85 * t90 + T::from_f64(2.0) * t92 * t98
-            - T::from_f64(0.8660254037844386) * t104
-            - T::from_f64(0.8660254037844386) * (t106 - t101)
-            + (T::from_f64(2.0) * t111 * t115 + T::from_f64(2.0) * t117 * t123
-                + T::from_f64(0.8660254037844386) * t128
-                - T::from_f64(0.8660254037844386) * t130
-                + (k[9] * (t131 + t1 * t132)
-                    + (k[27] * (t107 + (t84 + t109)) + k[28] * t79)
+                                * (t126 * t124
+                                    + t116
+                                        * (t121 * t121
+                                            + t114
+                                                * (T::from_f64(-0.8660254037844386) * t112
+                                                    - T::from_f64(0.5) * t129))))));
+        let t131 = k[0] * (s.thd[1] * t6) + t66;
+        let t132 = t128
+            - t122
+                * (t123
+                    * (k[12] * (t119 * t119 + t120 * t120 + t131 * t131) - t126 * t127));
+        let t133 = s.thdd[0] * t0;
+        let t134 = s.thd[0] * s.thd[0];
+        let t135 = T::from_f64(2.0) * t85 * t91 + T::from_f64(2.0) * t93 * t99
+            - T::from_f64(0.8660254037844386) * t105
+            - T::from_f64(0.8660254037844386) * (t107 - t102)
+            + (T::from_f64(2.0) * t112 * t117 + T::from_f64(2.0) * t119 * t125
+                + T::from_f64(0.8660254037844386) * t130
+                - T::from_f64(0.8660254037844386) * t132
+                + (k[9] * (t133 + t1 * t134)
+                    + (k[27] * (t108 + (t84 + t110)) + k[28] * t79)
                     + t82
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
                                 + k[14] * (t82 * (t32 * (t0 * t59))))
-                            + (t131 * k[17] + k[13] * t79
+                            + (t133 * k[17] + k[13] * t79
                                 + k[16] * (t82 * (t32 * (t64 * t59)))))));
-        let t134 = k[13] * t102;
-        let t135 = T::from_f64(2.0) * t103 * t90 + T::from_f64(2.0) * t93 * t98
-            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
-            + (T::from_f64(2.0) * t127 * t115 + T::from_f64(2.0) * t118 * t123
-                + T::from_f64(0.5) * t128 - T::from_f64(0.5) * t130
-                + (k[30] * (t84 - t109 - t107) + k[28] * t102
+        let t136 = k[13] * t103;
+        let t137 = T::from_f64(2.0) * t104 * t91 + T::from_f64(2.0) * t94 * t99
+            + T::from_f64(0.5) * t105 - T::from_f64(0.5) * (t102 - t107)
+            + (T::from_f64(2.0) * t129 * t117 + T::from_f64(2.0) * t120 * t125
+                + T::from_f64(0.5) * t130 - T::from_f64(0.5) * t132
+                + (k[30] * (t84 - t110 - t108) + k[28] * t103
                     + t82
-                        * (t134
+                        * (t136
                             + t32
                                 * (t82
-                                    * (t32 * (-t134 - k[16] * (t82 * (t32 * t60)))
+                                    * (t32 * (-t136 - k[16] * (t82 * (t32 * t60)))
                                         - k[13] * (t65 + t67)
                                         - s.thd[0] * (s.thd[0] * k[18] + k[14] * t69))))));
-        let t136 = s.thdd[2] * t3;
-        let t137 = s.thdd[1] * t6;
-        let t138 = s.thdd[0] * t1;
-        let t139 = T::from_f64(2.0) * (k[0] * (t136 - s.thd[2] * t91) + t77) * t90
-            + T::from_f64(2.0) * t105 * t98
-            + (T::from_f64(2.0) * (k[0] * (t137 - s.thd[1] * t116) + t77) * t115
-                + T::from_f64(2.0) * t129 * t123
+        let t138 = s.thdd[2] * t3;
+        let t139 = s.thdd[1] * t6;
+        let t140 = s.thdd[0] * t1;
+        let t141 = T::from_f64(2.0) * (k[0] * (t138 - s.thd[2] * t92) + t77) * t91
+            + T::from_f64(2.0) * t106 * t99
+            + (T::from_f64(2.0) * (k[0] * (t139 - s.thd[1] * t118) + t77) * t117
+                + T::from_f64(2.0) * t131 * t125
                 + (k[31]
-                    + k[32] * (t2 * t83 - t136 + t5 * t108 - t137 + t0 * t132 - t138)
+                    + k[32] * (t2 * t83 - t138 + t5 * t109 - t139 + t0 * t134 - t140)
                     + k[28] * t77
                     + t82
                         * (s.thd[0]
                             * (k[14] * (t82 * (t32 * (t1 * t59)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t138 * k[17] + k[13] * t77
+                            + (t140 * k[17] + k[13] * t77
                                 + k[16] * (t82 * (t32 * (t59 * t66)))))));
-        let t140 = k[33] * t79;
-        let t141 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
-        let t142 = T::from_f64(0.25) * t32;
-        let t143 = T::from_f64(0.8660254037844386) * t86;
-        let t144 = T::from_f64(1.0) / (t141 - t32 * (t142 + t143));
-        let t145 = k[37] * t86;
-        let t146 = k[29] * t32;
-        let t147 = k[36] * t86;
-        let t148 = t5 * t59;
-        let t149 = k[29] * t102;
-        let t150 = k[26] * t79;
-        let t151 = T::from_f64(1.0) / (t141 + t32 * (t143 - t142));
-        let t152 = t2 * t59;
-        let t153 = T::from_f64(-0.8660254037844386) * t46 - t112;
-        let t154 = T::from_f64(0.8660254037844386) * t52 - t87;
+        let t142 = k[33] * t79;
+        let t143 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
+        let t144 = T::from_f64(0.25) * t32;
+        let t145 = T::from_f64(0.8660254037844386) * t86;
+        let t146 = t143 - t32 * (t144 + t145);
+        if !(t146 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t147 = T::from_f64(1.0) / t146;
+        let t148 = k[37] * t86;
+        let t149 = k[29] * t32;
+        let t150 = k[36] * t86;
+        let t151 = t5 * t59;
+        let t152 = k[29] * t103;
+        let t153 = k[26] * t79;
+        let t154 = t143 + t32 * (t145 - t144);
+        if !(t154 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t155 = T::from_f64(1.0) / t154;
+        let t156 = t2 * t59;
         let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
             + t82
                 * (t59 * (t32 * (t82 * (s.thd[0] * k[15] + k[14] * t69)))
                     + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
-            + t43 * (t63 * t133 + t40 * t135 + t36 * t139)
+            + t43 * (t63 * t135 + t40 * t137 + t36 * t141)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t140 + k[34] * t102) + (s.thdd[1] * k[35] + t6 * t78)
-            + t144
-                * (t144
+        let out_tau2 = t5 * (t142 + k[34] * t103) + (s.thdd[1] * k[35] + t6 * t78)
+            + t147
+                * (t147
                     * (t64
                         * (t5
                             * (t64 * (k[41] * t32 + k[38] * t86)
                                 + t59 * (k[42] * t32 + k[39] * t86))
-                            + (s.thd[1] * (k[40] * t32 + t145)
-                                + t6 * (t66 * (t146 + t147))))
+                            + (s.thd[1] * (k[40] * t32 + t148)
+                                + t6 * (t66 * (t149 + t150))))
                         + t59
-                            * (t32 * (s.thd[1] * k[43] + k[44] * t148 + k[26] * t71)
-                                + t86 * (s.thd[1] * k[40] + k[45] * t148 + k[29] * t71)))
-                    + (t5 * (t149 - t150) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
-            + t50 * (t61 * t133 - t38 * t135 + t33 * t139)
+                            * (t32 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
+                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
+                    + (t5 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
+            + t50 * (t61 * t135 - t38 * t137 + t33 * t141)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t140 + k[47] * t102) + (s.thdd[2] * k[35] + t3 * t78)
-            + t151
-                * (t151
+        let out_tau3 = t2 * (t142 + k[47] * t103) + (s.thdd[2] * k[35] + t3 * t78)
+            + t155
+                * (t155
                     * (t64
                         * (t2
                             * (t64 * (k[44] * t32 + k[38] * t86)
                                 + t59 * (k[42] * t32 + k[48] * t86))
-                            + (s.thd[2] * (t145 + k[49] * t32)
-                                + t3 * (t66 * (t147 - t146))))
+                            + (s.thd[2] * (t148 + k[49] * t32)
+                                + t3 * (t66 * (t150 - t149))))
                         + t59
-                            * (t32 * (s.thd[2] * k[43] + k[41] * t152 + k[26] * t75)
-                                + t86 * (s.thd[2] * k[49] + k[45] * t152 - k[29] * t75)))
-                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t150 + t149)))
-            + t57 * (t39 * t135 - t62 * t133 + t35 * t139)
+                            * (t32 * (s.thd[2] * k[43] + k[41] * t156 + k[26] * t75)
+                                + t86 * (s.thd[2] * k[49] + k[45] * t156 - k[29] * t75)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t153 + t152)))
+            + t57 * (t39 * t137 - t62 * t135 + t35 * t141)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t25 * t26;
-        let out_fk_disc = t27;
-        let out_det_phi_x = -t28;
-        let out_passive1 = t81;
-        let out_passive2 = k[11] - t153 * t153;
-        let out_passive3 = k[11] - t154 * t154;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1402,7 +1362,7 @@ impl<T: Real> PaperForm<T> {
             CartesianState {
                 x: [t86, t32, k[54] * t0 - t37],
                 xd: [t64, t59, t66],
-                xdd: [t79, t102, t77],
+                xdd: [t79, t103, t77],
             },
         ))
     }
@@ -1419,10 +1379,20 @@ impl<T: Real> PaperForm<T> {
         s: &JointState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
+            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
+            && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let t4 = k[21] + t3 * k[23];
         let (t5, t6) = s.th[1].sin_cos_poly();
+        let t4 = k[21] + t3 * k[23];
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -1430,27 +1400,60 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t25 = t13 * t13;
         let t14 = k[0] * (t0 - t2);
         let t15 = k[0] * (t0 - t5);
         let t16 = t10 * t14 + t4 * t15;
-        let t17 = T::from_f64(0.5) / t13;
         let t18 = t9 - t7;
+        let t22 = t15 * t12 - t18 * t14;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let out_gram_z = t25 * t26;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t17 = T::from_f64(0.5) / t13;
         let t19 = t18 * t18 + t10 * t10 + t15 * t15;
         let t20 = t12 * t12 + t4 * t4 + t14 * t14;
         let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t22 = t15 * t12 - t18 * t14;
         let t23 = t17 * (t18 * t20 - t12 * t19);
         let t24 = t16 * t21 + t22 * t23;
-        let t25 = t13 * t13;
-        let t26 = t16 * t16 + t22 * t22 + t25;
         let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let out_fk_disc = t27;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t28 = t13.sign() * t27.sqrt();
-        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let out_det_phi_x = -t28;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
-        let t31 = t16 * t30;
         let t32 = t23 - t22 * t30;
-        let t33 = t4 * (t31 - t21) - t12 * t32;
+        let t81 = k[11] - t32 * t32;
+        let out_passive1 = t81;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t31 = t16 * t30;
         let t34 = t21 - t31;
+        let t46 = t34 - t18;
+        let t45 = t32 - t10;
+        let t113 = T::from_f64(0.5) * t45;
+        let t157 = T::from_f64(-0.8660254037844386) * t46 - t113;
+        let out_passive2 = k[11] - t157 * t157;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t52 = t34 - t12;
+        let t53 = t4 + t32;
+        let t87 = T::from_f64(0.5) * t53;
+        let t158 = T::from_f64(0.8660254037844386) * t52 - t87;
+        let out_passive3 = k[11] - t158 * t158;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t33 = t4 * (t31 - t21) - t12 * t32;
         let t35 = t18 * t32 - t10 * t34;
         let t36 = t13 - t33 - t35;
         let t37 = t13 * t30;
@@ -1461,15 +1464,11 @@ impl<T: Real> PaperForm<T> {
         let t42 = k[0] * t29;
         let t43 = t41 * t42;
         let t44 = s.thd[0] * t43;
-        let t45 = t32 - t10;
-        let t46 = t34 - t18;
         let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
         let t48 = t37 + t15;
         let t49 = t5 * t47 - t6 * t48;
         let t50 = t49 * t42;
         let t51 = s.thd[1] * t50;
-        let t52 = t34 - t12;
-        let t53 = t4 + t32;
         let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
         let t55 = t37 + t14;
         let t56 = t2 * t54 - t3 * t55;
@@ -1509,251 +1508,190 @@ impl<T: Real> PaperForm<T> {
         let t78 = k[7] * t77 - k[8];
         let t79 = t29 * (t63 * t70 + t61 * t74 - t62 * t76);
         let t80 = t0 * t79;
-        let t81 = k[11] - t32 * t32;
         let t82 = T::from_f64(1.0) / t81;
         let t83 = s.thd[2] * s.thd[2];
         let t84 = s.thdd[2] * t2 + t3 * t83;
         let t85 = t79 - k[25] * t84;
         let t86 = k[51] + t8 + t34;
-        let t87 = T::from_f64(0.5) * t53;
         let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t86) - t87;
-        let t89 = T::from_f64(1.0) / (k[11] - t88 * t88);
-        let t90 = k[12] * t89;
-        let t91 = s.thd[2] * t2;
-        let t92 = t64 - t91 * k[25];
-        let t93 = t59 - t91 * k[23];
-        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
-        let t95 = T::from_f64(2.0) * t88;
-        let t96 = t89 * t89;
-        let t97 = t94 * t95 * t96;
-        let t98 = k[12] * t97;
-        let t99 = t88 * t94;
-        let t100 = k[12] * (T::from_f64(2.0) * (t89 * t99));
-        let t101 = t94 * (t89 * t100);
-        let t102 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
-        let t103 = t102 - t84 * k[23];
-        let t104 = t101
+        let t89 = k[11] - t88 * t88;
+        if !(t89 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t90 = T::from_f64(1.0) / t89;
+        let t91 = k[12] * t90;
+        let t92 = s.thd[2] * t2;
+        let t93 = t64 - t92 * k[25];
+        let t94 = t59 - t92 * k[23];
+        let t95 = T::from_f64(0.8660254037844386) * t93 - T::from_f64(0.5) * t94;
+        let t96 = T::from_f64(2.0) * t88;
+        let t97 = t90 * t90;
+        let t98 = t95 * t96 * t97;
+        let t99 = k[12] * t98;
+        let t100 = t88 * t95;
+        let t101 = k[12] * (T::from_f64(2.0) * (t90 * t100));
+        let t102 = t95 * (t90 * t101);
+        let t103 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
+        let t104 = t103 - t84 * k[23];
+        let t105 = t102
             + t88
-                * (t97 * t100
-                    + t89
+                * (t98 * t101
+                    + t90
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t99 * t97
-                                    + t89
-                                        * (t94 * t94
+                                * (t100 * t98
+                                    + t90
+                                        * (t95 * t95
                                             + t88
                                                 * (T::from_f64(0.8660254037844386) * t85
-                                                    - T::from_f64(0.5) * t103))))));
-        let t105 = k[0] * (s.thd[2] * t3) + t66;
-        let t106 = t95
-            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
-        let t107 = s.thdd[1] * t5;
-        let t108 = s.thd[1] * s.thd[1];
-        let t109 = t6 * t108;
-        let t110 = t107 + t109;
-        let t111 = t79 - k[25] * t110;
-        let t112 = T::from_f64(0.5) * t45;
-        let t113 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t112;
-        let t114 = T::from_f64(1.0) / (k[11] - t113 * t113);
-        let t115 = k[12] * t114;
-        let t116 = s.thd[1] * t5;
-        let t117 = t64 - t116 * k[25];
-        let t118 = t116 * k[23] + t59;
-        let t119 = T::from_f64(-0.8660254037844386) * t117 - T::from_f64(0.5) * t118;
-        let t120 = T::from_f64(2.0) * t113;
-        let t121 = t114 * t114;
-        let t122 = t119 * t120 * t121;
-        let t123 = k[12] * t122;
-        let t124 = t113 * t119;
-        let t125 = k[12] * (T::from_f64(2.0) * (t114 * t124));
-        let t126 = t119 * (t114 * t125);
-        let t127 = k[23] * t110 + t102;
-        let t128 = t126
-            + t113
-                * (t122 * t125
-                    + t114
+                                                    - T::from_f64(0.5) * t104))))));
+        let t106 = k[0] * (s.thd[2] * t3) + t66;
+        let t107 = t96
+            * (t97 * (k[12] * (t93 * t93 + t94 * t94 + t106 * t106) - t100 * t101));
+        let t108 = s.thdd[1] * t5;
+        let t109 = s.thd[1] * s.thd[1];
+        let t110 = t6 * t109;
+        let t111 = t108 + t110;
+        let t112 = t79 - k[25] * t111;
+        let t114 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t113;
+        let t115 = k[11] - t114 * t114;
+        if !(t115 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t116 = T::from_f64(1.0) / t115;
+        let t117 = k[12] * t116;
+        let t118 = s.thd[1] * t5;
+        let t119 = t64 - t118 * k[25];
+        let t120 = t118 * k[23] + t59;
+        let t121 = T::from_f64(-0.8660254037844386) * t119 - T::from_f64(0.5) * t120;
+        let t122 = T::from_f64(2.0) * t114;
+        let t123 = t116 * t116;
+        let t124 = t121 * t122 * t123;
+        let t125 = k[12] * t124;
+        let t126 = t114 * t121;
+        let t127 = k[12] * (T::from_f64(2.0) * (t116 * t126));
+        let t128 = t121 * (t116 * t127);
+        let t129 = k[23] * t111 + t103;
+        let t130 = t128
+            + t114
+                * (t124 * t127
+                    + t116
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t124 * t122
-                                    + t114
-                                        * (t119 * t119
-                                            + t113
-                                                * (T::from_f64(-0.8660254037844386) * t111
-                                                    - T::from_f64(0.5) * t127))))));
-        let t129 = k[0] * (s.thd[1] * t6) + t66;
-        let t130 = t126
-            - t120
-                * (t121
-                    * (k[12] * (t117 * t117 + t118 * t118 + t129 * t129) - t124 * t125));
-        let t131 = s.thdd[0] * t0;
-        let t132 = s.thd[0] * s.thd[0];
-        let t133 = T::from_f64(2.0) * t85 * t90 + T::from_f64(2.0) * t92 * t98
-            - T::from_f64(0.8660254037844386) * t104
-            - T::from_f64(0.8660254037844386) * (t106 - t101)
-            + (T::from_f64(2.0) * t111 * t115 + T::from_f64(2.0) * t117 * t123
-                + T::from_f64(0.8660254037844386) * t128
-                - T::from_f64(0.8660254037844386) * t130
-                + (k[9] * (t131 + t1 * t132)
-                    + (k[27] * (t107 + (t84 + t109)) + k[28] * t79)
+                                * (t126 * t124
+                                    + t116
+                                        * (t121 * t121
+                                            + t114
+                                                * (T::from_f64(-0.8660254037844386) * t112
+                                                    - T::from_f64(0.5) * t129))))));
+        let t131 = k[0] * (s.thd[1] * t6) + t66;
+        let t132 = t128
+            - t122
+                * (t123
+                    * (k[12] * (t119 * t119 + t120 * t120 + t131 * t131) - t126 * t127));
+        let t133 = s.thdd[0] * t0;
+        let t134 = s.thd[0] * s.thd[0];
+        let t135 = T::from_f64(2.0) * t85 * t91 + T::from_f64(2.0) * t93 * t99
+            - T::from_f64(0.8660254037844386) * t105
+            - T::from_f64(0.8660254037844386) * (t107 - t102)
+            + (T::from_f64(2.0) * t112 * t117 + T::from_f64(2.0) * t119 * t125
+                + T::from_f64(0.8660254037844386) * t130
+                - T::from_f64(0.8660254037844386) * t132
+                + (k[9] * (t133 + t1 * t134)
+                    + (k[27] * (t108 + (t84 + t110)) + k[28] * t79)
                     + t82
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
                                 + k[14] * (t82 * (t32 * (t0 * t59))))
-                            + (t131 * k[17] + k[13] * t79
+                            + (t133 * k[17] + k[13] * t79
                                 + k[16] * (t82 * (t32 * (t64 * t59))))))) - h_ext[0];
-        let t134 = k[13] * t102;
-        let t135 = T::from_f64(2.0) * t103 * t90 + T::from_f64(2.0) * t93 * t98
-            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
-            + (T::from_f64(2.0) * t127 * t115 + T::from_f64(2.0) * t118 * t123
-                + T::from_f64(0.5) * t128 - T::from_f64(0.5) * t130
-                + (k[30] * (t84 - t109 - t107) + k[28] * t102
+        let t136 = k[13] * t103;
+        let t137 = T::from_f64(2.0) * t104 * t91 + T::from_f64(2.0) * t94 * t99
+            + T::from_f64(0.5) * t105 - T::from_f64(0.5) * (t102 - t107)
+            + (T::from_f64(2.0) * t129 * t117 + T::from_f64(2.0) * t120 * t125
+                + T::from_f64(0.5) * t130 - T::from_f64(0.5) * t132
+                + (k[30] * (t84 - t110 - t108) + k[28] * t103
                     + t82
-                        * (t134
+                        * (t136
                             + t32
                                 * (t82
-                                    * (t32 * (-t134 - k[16] * (t82 * (t32 * t60)))
+                                    * (t32 * (-t136 - k[16] * (t82 * (t32 * t60)))
                                         - k[13] * (t65 + t67)
                                         - s.thd[0] * (s.thd[0] * k[18] + k[14] * t69))))))
             - h_ext[1];
-        let t136 = s.thdd[2] * t3;
-        let t137 = s.thdd[1] * t6;
-        let t138 = s.thdd[0] * t1;
-        let t139 = T::from_f64(2.0) * (k[0] * (t136 - s.thd[2] * t91) + t77) * t90
-            + T::from_f64(2.0) * t105 * t98
-            + (T::from_f64(2.0) * (k[0] * (t137 - s.thd[1] * t116) + t77) * t115
-                + T::from_f64(2.0) * t129 * t123
+        let t138 = s.thdd[2] * t3;
+        let t139 = s.thdd[1] * t6;
+        let t140 = s.thdd[0] * t1;
+        let t141 = T::from_f64(2.0) * (k[0] * (t138 - s.thd[2] * t92) + t77) * t91
+            + T::from_f64(2.0) * t106 * t99
+            + (T::from_f64(2.0) * (k[0] * (t139 - s.thd[1] * t118) + t77) * t117
+                + T::from_f64(2.0) * t131 * t125
                 + (k[31]
-                    + k[32] * (t2 * t83 - t136 + t5 * t108 - t137 + t0 * t132 - t138)
+                    + k[32] * (t2 * t83 - t138 + t5 * t109 - t139 + t0 * t134 - t140)
                     + k[28] * t77
                     + t82
                         * (s.thd[0]
                             * (k[14] * (t82 * (t32 * (t1 * t59)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t138 * k[17] + k[13] * t77
+                            + (t140 * k[17] + k[13] * t77
                                 + k[16] * (t82 * (t32 * (t59 * t66))))))) - h_ext[2];
-        let t140 = k[33] * t79;
-        let t141 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
-        let t142 = T::from_f64(0.25) * t32;
-        let t143 = T::from_f64(0.8660254037844386) * t86;
-        let t144 = T::from_f64(1.0) / (t141 - t32 * (t142 + t143));
-        let t145 = k[37] * t86;
-        let t146 = k[29] * t32;
-        let t147 = k[36] * t86;
-        let t148 = t5 * t59;
-        let t149 = k[29] * t102;
-        let t150 = k[26] * t79;
-        let t151 = T::from_f64(1.0) / (t141 + t32 * (t143 - t142));
-        let t152 = t2 * t59;
-        let t153 = T::from_f64(-0.8660254037844386) * t46 - t112;
-        let t154 = T::from_f64(0.8660254037844386) * t52 - t87;
+        let t142 = k[33] * t79;
+        let t143 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
+        let t144 = T::from_f64(0.25) * t32;
+        let t145 = T::from_f64(0.8660254037844386) * t86;
+        let t146 = t143 - t32 * (t144 + t145);
+        if !(t146 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t147 = T::from_f64(1.0) / t146;
+        let t148 = k[37] * t86;
+        let t149 = k[29] * t32;
+        let t150 = k[36] * t86;
+        let t151 = t5 * t59;
+        let t152 = k[29] * t103;
+        let t153 = k[26] * t79;
+        let t154 = t143 + t32 * (t145 - t144);
+        if !(t154 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t155 = T::from_f64(1.0) / t154;
+        let t156 = t2 * t59;
         let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
             + t82
                 * (t59 * (t32 * (t82 * (s.thd[0] * k[15] + k[14] * t69)))
                     + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
-            + t43 * (t63 * t133 + t40 * t135 + t36 * t139)
+            + t43 * (t63 * t135 + t40 * t137 + t36 * t141)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t140 + k[34] * t102) + (s.thdd[1] * k[35] + t6 * t78)
-            + t144
-                * (t144
+        let out_tau2 = t5 * (t142 + k[34] * t103) + (s.thdd[1] * k[35] + t6 * t78)
+            + t147
+                * (t147
                     * (t64
                         * (t5
                             * (t64 * (k[41] * t32 + k[38] * t86)
                                 + t59 * (k[42] * t32 + k[39] * t86))
-                            + (s.thd[1] * (k[40] * t32 + t145)
-                                + t6 * (t66 * (t146 + t147))))
+                            + (s.thd[1] * (k[40] * t32 + t148)
+                                + t6 * (t66 * (t149 + t150))))
                         + t59
-                            * (t32 * (s.thd[1] * k[43] + k[44] * t148 + k[26] * t71)
-                                + t86 * (s.thd[1] * k[40] + k[45] * t148 + k[29] * t71)))
-                    + (t5 * (t149 - t150) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
-            + t50 * (t61 * t133 - t38 * t135 + t33 * t139)
+                            * (t32 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
+                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
+                    + (t5 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
+            + t50 * (t61 * t135 - t38 * t137 + t33 * t141)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t140 + k[47] * t102) + (s.thdd[2] * k[35] + t3 * t78)
-            + t151
-                * (t151
+        let out_tau3 = t2 * (t142 + k[47] * t103) + (s.thdd[2] * k[35] + t3 * t78)
+            + t155
+                * (t155
                     * (t64
                         * (t2
                             * (t64 * (k[44] * t32 + k[38] * t86)
                                 + t59 * (k[42] * t32 + k[48] * t86))
-                            + (s.thd[2] * (t145 + k[49] * t32)
-                                + t3 * (t66 * (t147 - t146))))
+                            + (s.thd[2] * (t148 + k[49] * t32)
+                                + t3 * (t66 * (t150 - t149))))
                         + t59
-                            * (t32 * (s.thd[2] * k[43] + k[41] * t152 + k[26] * t75)
-                                + t86 * (s.thd[2] * k[49] + k[45] * t152 - k[29] * t75)))
-                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t150 + t149)))
-            + t57 * (t39 * t135 - t62 * t133 + t35 * t139)
+                            * (t32 * (s.thd[2] * k[43] + k[41] * t156 + k[26] * t75)
+                                + t86 * (s.thd[2] * k[49] + k[45] * t156 - k[29] * t75)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t153 + t152)))
+            + t57 * (t39 * t137 - t62 * t135 + t35 * t141)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t25 * t26;
-        let out_fk_disc = t27;
-        let out_det_phi_x = -t28;
-        let out_passive1 = t81;
-        let out_passive2 = k[11] - t153 * t153;
-        let out_passive3 = k[11] - t154 * t154;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1772,10 +1710,20 @@ impl<T: Real> PaperForm<T> {
         s: &JointState<T>,
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
+            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
+            && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let t4 = k[21] + t3 * k[23];
         let (t5, t6) = s.th[1].sin_cos_poly();
+        let t4 = k[21] + t3 * k[23];
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -1783,27 +1731,60 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t25 = t13 * t13;
         let t14 = k[0] * (t0 - t2);
         let t15 = k[0] * (t0 - t5);
         let t16 = t10 * t14 + t4 * t15;
-        let t17 = T::from_f64(0.5) / t13;
         let t18 = t9 - t7;
+        let t22 = t15 * t12 - t18 * t14;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let out_gram_z = t25 * t26;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t17 = T::from_f64(0.5) / t13;
         let t19 = t18 * t18 + t10 * t10 + t15 * t15;
         let t20 = t12 * t12 + t4 * t4 + t14 * t14;
         let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t22 = t15 * t12 - t18 * t14;
         let t23 = t17 * (t18 * t20 - t12 * t19);
         let t24 = t16 * t21 + t22 * t23;
-        let t25 = t13 * t13;
-        let t26 = t16 * t16 + t22 * t22 + t25;
         let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let out_fk_disc = t27;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t28 = t13.sign() * t27.sqrt();
-        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let out_det_phi_x = -t28;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
-        let t31 = t16 * t30;
         let t32 = t23 - t22 * t30;
-        let t33 = t4 * (t31 - t21) - t12 * t32;
+        let t81 = k[11] - t32 * t32;
+        let out_passive1 = t81;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t31 = t16 * t30;
         let t34 = t21 - t31;
+        let t46 = t34 - t18;
+        let t45 = t32 - t10;
+        let t113 = T::from_f64(0.5) * t45;
+        let t157 = T::from_f64(-0.8660254037844386) * t46 - t113;
+        let out_passive2 = k[11] - t157 * t157;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t52 = t34 - t12;
+        let t53 = t4 + t32;
+        let t87 = T::from_f64(0.5) * t53;
+        let t158 = T::from_f64(0.8660254037844386) * t52 - t87;
+        let out_passive3 = k[11] - t158 * t158;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t33 = t4 * (t31 - t21) - t12 * t32;
         let t35 = t18 * t32 - t10 * t34;
         let t36 = t13 - t33 - t35;
         let t37 = t13 * t30;
@@ -1814,15 +1795,11 @@ impl<T: Real> PaperForm<T> {
         let t42 = k[0] * t29;
         let t43 = t41 * t42;
         let t44 = s.thd[0] * t43;
-        let t45 = t32 - t10;
-        let t46 = t34 - t18;
         let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
         let t48 = t37 + t15;
         let t49 = t5 * t47 - t6 * t48;
         let t50 = t49 * t42;
         let t51 = s.thd[1] * t50;
-        let t52 = t34 - t12;
-        let t53 = t4 + t32;
         let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
         let t55 = t37 + t14;
         let t56 = t2 * t54 - t3 * t55;
@@ -1862,251 +1839,190 @@ impl<T: Real> PaperForm<T> {
         let t78 = k[7] * t77 - k[8];
         let t79 = t29 * (t63 * t70 + t61 * t74 - t62 * t76);
         let t80 = t0 * t79;
-        let t81 = k[11] - t32 * t32;
         let t82 = T::from_f64(1.0) / t81;
         let t83 = s.thd[2] * s.thd[2];
         let t84 = s.thdd[2] * t2 + t3 * t83;
         let t85 = t79 - k[25] * t84;
         let t86 = k[51] + t8 + t34;
-        let t87 = T::from_f64(0.5) * t53;
         let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t86) - t87;
-        let t89 = T::from_f64(1.0) / (k[11] - t88 * t88);
-        let t90 = k[12] * t89;
-        let t91 = s.thd[2] * t2;
-        let t92 = t64 - t91 * k[25];
-        let t93 = t59 - t91 * k[23];
-        let t94 = T::from_f64(0.8660254037844386) * t92 - T::from_f64(0.5) * t93;
-        let t95 = T::from_f64(2.0) * t88;
-        let t96 = t89 * t89;
-        let t97 = t94 * t95 * t96;
-        let t98 = k[12] * t97;
-        let t99 = t88 * t94;
-        let t100 = k[12] * (T::from_f64(2.0) * (t89 * t99));
-        let t101 = t94 * (t89 * t100);
-        let t102 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
-        let t103 = t102 - t84 * k[23];
-        let t104 = t101
+        let t89 = k[11] - t88 * t88;
+        if !(t89 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t90 = T::from_f64(1.0) / t89;
+        let t91 = k[12] * t90;
+        let t92 = s.thd[2] * t2;
+        let t93 = t64 - t92 * k[25];
+        let t94 = t59 - t92 * k[23];
+        let t95 = T::from_f64(0.8660254037844386) * t93 - T::from_f64(0.5) * t94;
+        let t96 = T::from_f64(2.0) * t88;
+        let t97 = t90 * t90;
+        let t98 = t95 * t96 * t97;
+        let t99 = k[12] * t98;
+        let t100 = t88 * t95;
+        let t101 = k[12] * (T::from_f64(2.0) * (t90 * t100));
+        let t102 = t95 * (t90 * t101);
+        let t103 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
+        let t104 = t103 - t84 * k[23];
+        let t105 = t102
             + t88
-                * (t97 * t100
-                    + t89
+                * (t98 * t101
+                    + t90
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t99 * t97
-                                    + t89
-                                        * (t94 * t94
+                                * (t100 * t98
+                                    + t90
+                                        * (t95 * t95
                                             + t88
                                                 * (T::from_f64(0.8660254037844386) * t85
-                                                    - T::from_f64(0.5) * t103))))));
-        let t105 = k[0] * (s.thd[2] * t3) + t66;
-        let t106 = t95
-            * (t96 * (k[12] * (t92 * t92 + t93 * t93 + t105 * t105) - t99 * t100));
-        let t107 = s.thdd[1] * t5;
-        let t108 = s.thd[1] * s.thd[1];
-        let t109 = t6 * t108;
-        let t110 = t107 + t109;
-        let t111 = t79 - k[25] * t110;
-        let t112 = T::from_f64(0.5) * t45;
-        let t113 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t112;
-        let t114 = T::from_f64(1.0) / (k[11] - t113 * t113);
-        let t115 = k[12] * t114;
-        let t116 = s.thd[1] * t5;
-        let t117 = t64 - t116 * k[25];
-        let t118 = t116 * k[23] + t59;
-        let t119 = T::from_f64(-0.8660254037844386) * t117 - T::from_f64(0.5) * t118;
-        let t120 = T::from_f64(2.0) * t113;
-        let t121 = t114 * t114;
-        let t122 = t119 * t120 * t121;
-        let t123 = k[12] * t122;
-        let t124 = t113 * t119;
-        let t125 = k[12] * (T::from_f64(2.0) * (t114 * t124));
-        let t126 = t119 * (t114 * t125);
-        let t127 = k[23] * t110 + t102;
-        let t128 = t126
-            + t113
-                * (t122 * t125
-                    + t114
+                                                    - T::from_f64(0.5) * t104))))));
+        let t106 = k[0] * (s.thd[2] * t3) + t66;
+        let t107 = t96
+            * (t97 * (k[12] * (t93 * t93 + t94 * t94 + t106 * t106) - t100 * t101));
+        let t108 = s.thdd[1] * t5;
+        let t109 = s.thd[1] * s.thd[1];
+        let t110 = t6 * t109;
+        let t111 = t108 + t110;
+        let t112 = t79 - k[25] * t111;
+        let t114 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t113;
+        let t115 = k[11] - t114 * t114;
+        if !(t115 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t116 = T::from_f64(1.0) / t115;
+        let t117 = k[12] * t116;
+        let t118 = s.thd[1] * t5;
+        let t119 = t64 - t118 * k[25];
+        let t120 = t118 * k[23] + t59;
+        let t121 = T::from_f64(-0.8660254037844386) * t119 - T::from_f64(0.5) * t120;
+        let t122 = T::from_f64(2.0) * t114;
+        let t123 = t116 * t116;
+        let t124 = t121 * t122 * t123;
+        let t125 = k[12] * t124;
+        let t126 = t114 * t121;
+        let t127 = k[12] * (T::from_f64(2.0) * (t116 * t126));
+        let t128 = t121 * (t116 * t127);
+        let t129 = k[23] * t111 + t103;
+        let t130 = t128
+            + t114
+                * (t124 * t127
+                    + t116
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t124 * t122
-                                    + t114
-                                        * (t119 * t119
-                                            + t113
-                                                * (T::from_f64(-0.8660254037844386) * t111
-                                                    - T::from_f64(0.5) * t127))))));
-        let t129 = k[0] * (s.thd[1] * t6) + t66;
-        let t130 = t126
-            - t120
-                * (t121
-                    * (k[12] * (t117 * t117 + t118 * t118 + t129 * t129) - t124 * t125));
-        let t131 = s.thdd[0] * t0;
-        let t132 = s.thd[0] * s.thd[0];
-        let t133 = T::from_f64(2.0) * t85 * t90 + T::from_f64(2.0) * t92 * t98
-            - T::from_f64(0.8660254037844386) * t104
-            - T::from_f64(0.8660254037844386) * (t106 - t101)
-            + (T::from_f64(2.0) * t111 * t115 + T::from_f64(2.0) * t117 * t123
-                + T::from_f64(0.8660254037844386) * t128
-                - T::from_f64(0.8660254037844386) * t130
-                + (k[9] * (t131 + t1 * t132)
-                    + (k[27] * (t107 + (t84 + t109)) + k[28] * t79)
+                                * (t126 * t124
+                                    + t116
+                                        * (t121 * t121
+                                            + t114
+                                                * (T::from_f64(-0.8660254037844386) * t112
+                                                    - T::from_f64(0.5) * t129))))));
+        let t131 = k[0] * (s.thd[1] * t6) + t66;
+        let t132 = t128
+            - t122
+                * (t123
+                    * (k[12] * (t119 * t119 + t120 * t120 + t131 * t131) - t126 * t127));
+        let t133 = s.thdd[0] * t0;
+        let t134 = s.thd[0] * s.thd[0];
+        let t135 = T::from_f64(2.0) * t85 * t91 + T::from_f64(2.0) * t93 * t99
+            - T::from_f64(0.8660254037844386) * t105
+            - T::from_f64(0.8660254037844386) * (t107 - t102)
+            + (T::from_f64(2.0) * t112 * t117 + T::from_f64(2.0) * t119 * t125
+                + T::from_f64(0.8660254037844386) * t130
+                - T::from_f64(0.8660254037844386) * t132
+                + (k[9] * (t133 + t1 * t134)
+                    + (k[27] * (t108 + (t84 + t110)) + k[28] * t79)
                     + t82
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
                                 + k[14] * (t82 * (t32 * (t0 * t59))))
-                            + (t131 * k[17] + k[13] * t79
+                            + (t133 * k[17] + k[13] * t79
                                 + k[16] * (t82 * (t32 * (t64 * t59))))))) - h_ext[0];
-        let t134 = k[13] * t102;
-        let t135 = T::from_f64(2.0) * t103 * t90 + T::from_f64(2.0) * t93 * t98
-            + T::from_f64(0.5) * t104 - T::from_f64(0.5) * (t101 - t106)
-            + (T::from_f64(2.0) * t127 * t115 + T::from_f64(2.0) * t118 * t123
-                + T::from_f64(0.5) * t128 - T::from_f64(0.5) * t130
-                + (k[30] * (t84 - t109 - t107) + k[28] * t102
+        let t136 = k[13] * t103;
+        let t137 = T::from_f64(2.0) * t104 * t91 + T::from_f64(2.0) * t94 * t99
+            + T::from_f64(0.5) * t105 - T::from_f64(0.5) * (t102 - t107)
+            + (T::from_f64(2.0) * t129 * t117 + T::from_f64(2.0) * t120 * t125
+                + T::from_f64(0.5) * t130 - T::from_f64(0.5) * t132
+                + (k[30] * (t84 - t110 - t108) + k[28] * t103
                     + t82
-                        * (t134
+                        * (t136
                             + t32
                                 * (t82
-                                    * (t32 * (-t134 - k[16] * (t82 * (t32 * t60)))
+                                    * (t32 * (-t136 - k[16] * (t82 * (t32 * t60)))
                                         - k[13] * (t65 + t67)
                                         - s.thd[0] * (s.thd[0] * k[18] + k[14] * t69))))))
             - h_ext[1];
-        let t136 = s.thdd[2] * t3;
-        let t137 = s.thdd[1] * t6;
-        let t138 = s.thdd[0] * t1;
-        let t139 = T::from_f64(2.0) * (k[0] * (t136 - s.thd[2] * t91) + t77) * t90
-            + T::from_f64(2.0) * t105 * t98
-            + (T::from_f64(2.0) * (k[0] * (t137 - s.thd[1] * t116) + t77) * t115
-                + T::from_f64(2.0) * t129 * t123
+        let t138 = s.thdd[2] * t3;
+        let t139 = s.thdd[1] * t6;
+        let t140 = s.thdd[0] * t1;
+        let t141 = T::from_f64(2.0) * (k[0] * (t138 - s.thd[2] * t92) + t77) * t91
+            + T::from_f64(2.0) * t106 * t99
+            + (T::from_f64(2.0) * (k[0] * (t139 - s.thd[1] * t118) + t77) * t117
+                + T::from_f64(2.0) * t131 * t125
                 + (k[31]
-                    + k[32] * (t2 * t83 - t136 + t5 * t108 - t137 + t0 * t132 - t138)
+                    + k[32] * (t2 * t83 - t138 + t5 * t109 - t139 + t0 * t134 - t140)
                     + k[28] * t77
                     + t82
                         * (s.thd[0]
                             * (k[14] * (t82 * (t32 * (t1 * t59)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t138 * k[17] + k[13] * t77
+                            + (t140 * k[17] + k[13] * t77
                                 + k[16] * (t82 * (t32 * (t59 * t66))))))) - h_ext[2];
-        let t140 = k[33] * t79;
-        let t141 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
-        let t142 = T::from_f64(0.25) * t32;
-        let t143 = T::from_f64(0.8660254037844386) * t86;
-        let t144 = T::from_f64(1.0) / (t141 - t32 * (t142 + t143));
-        let t145 = k[37] * t86;
-        let t146 = k[29] * t32;
-        let t147 = k[36] * t86;
-        let t148 = t5 * t59;
-        let t149 = k[29] * t102;
-        let t150 = k[26] * t79;
-        let t151 = T::from_f64(1.0) / (t141 + t32 * (t143 - t142));
-        let t152 = t2 * t59;
-        let t153 = T::from_f64(-0.8660254037844386) * t46 - t112;
-        let t154 = T::from_f64(0.8660254037844386) * t52 - t87;
+        let t142 = k[33] * t79;
+        let t143 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
+        let t144 = T::from_f64(0.25) * t32;
+        let t145 = T::from_f64(0.8660254037844386) * t86;
+        let t146 = t143 - t32 * (t144 + t145);
+        if !(t146 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t147 = T::from_f64(1.0) / t146;
+        let t148 = k[37] * t86;
+        let t149 = k[29] * t32;
+        let t150 = k[36] * t86;
+        let t151 = t5 * t59;
+        let t152 = k[29] * t103;
+        let t153 = k[26] * t79;
+        let t154 = t143 + t32 * (t145 - t144);
+        if !(t154 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t155 = T::from_f64(1.0) / t154;
+        let t156 = t2 * t59;
         let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
             + t82
                 * (t59 * (t32 * (t82 * (s.thd[0] * k[15] + k[14] * t69)))
                     + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
-            + t43 * (t63 * t133 + t40 * t135 + t36 * t139)
+            + t43 * (t63 * t135 + t40 * t137 + t36 * t141)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t140 + k[34] * t102) + (s.thdd[1] * k[35] + t6 * t78)
-            + t144
-                * (t144
+        let out_tau2 = t5 * (t142 + k[34] * t103) + (s.thdd[1] * k[35] + t6 * t78)
+            + t147
+                * (t147
                     * (t64
                         * (t5
                             * (t64 * (k[41] * t32 + k[38] * t86)
                                 + t59 * (k[42] * t32 + k[39] * t86))
-                            + (s.thd[1] * (k[40] * t32 + t145)
-                                + t6 * (t66 * (t146 + t147))))
+                            + (s.thd[1] * (k[40] * t32 + t148)
+                                + t6 * (t66 * (t149 + t150))))
                         + t59
-                            * (t32 * (s.thd[1] * k[43] + k[44] * t148 + k[26] * t71)
-                                + t86 * (s.thd[1] * k[40] + k[45] * t148 + k[29] * t71)))
-                    + (t5 * (t149 - t150) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
-            + t50 * (t61 * t133 - t38 * t135 + t33 * t139)
+                            * (t32 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
+                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
+                    + (t5 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
+            + t50 * (t61 * t135 - t38 * t137 + t33 * t141)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t140 + k[47] * t102) + (s.thdd[2] * k[35] + t3 * t78)
-            + t151
-                * (t151
+        let out_tau3 = t2 * (t142 + k[47] * t103) + (s.thdd[2] * k[35] + t3 * t78)
+            + t155
+                * (t155
                     * (t64
                         * (t2
                             * (t64 * (k[44] * t32 + k[38] * t86)
                                 + t59 * (k[42] * t32 + k[48] * t86))
-                            + (s.thd[2] * (t145 + k[49] * t32)
-                                + t3 * (t66 * (t147 - t146))))
+                            + (s.thd[2] * (t148 + k[49] * t32)
+                                + t3 * (t66 * (t150 - t149))))
                         + t59
-                            * (t32 * (s.thd[2] * k[43] + k[41] * t152 + k[26] * t75)
-                                + t86 * (s.thd[2] * k[49] + k[45] * t152 - k[29] * t75)))
-                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t150 + t149)))
-            + t57 * (t39 * t135 - t62 * t133 + t35 * t139)
+                            * (t32 * (s.thd[2] * k[43] + k[41] * t156 + k[26] * t75)
+                                + t86 * (s.thd[2] * k[49] + k[45] * t156 - k[29] * t75)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t153 + t152)))
+            + t57 * (t39 * t137 - t62 * t135 + t35 * t141)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t25 * t26;
-        let out_fk_disc = t27;
-        let out_det_phi_x = -t28;
-        let out_passive1 = t81;
-        let out_passive2 = k[11] - t153 * t153;
-        let out_passive3 = k[11] - t154 * t154;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -2115,7 +2031,7 @@ impl<T: Real> PaperForm<T> {
             CartesianState {
                 x: [t86, t32, k[54] * t0 - t37],
                 xd: [t64, t59, t66],
-                xdd: [t79, t102, t77],
+                xdd: [t79, t103, t77],
             },
         ))
     }
@@ -2128,58 +2044,90 @@ impl<T: Real> PaperForm<T> {
         clippy::eq_op
     )]
     pub fn tau_cartesian(&self, s: &CartesianState<T>) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
-        let t0 = s.xdd[2] * k[7] - k[8];
         let t1 = s.x[2] * s.x[2];
         let t2 = s.x[0] - k[51];
         let t3 = t2 * t2;
         let t4 = t1 + t3;
-        let t5 = T::from_f64(1.0) / t4;
         let t6 = s.x[1] * s.x[1];
         let t7 = (k[55] + (t1 + (t6 + t3)) - k[11]) * k[56];
-        let t8 = t1.sqrt();
         let t9 = t4 - t7 * t7;
-        let t10 = t9.sqrt();
-        let t11 = t5 * (t2 * t7 + t8 * t10);
-        let t12 = s.x[2] / t8;
-        let t13 = t12 * t10;
-        let t14 = t5 * (t2 * t13 - s.x[2] * t7);
-        let t15 = s.xdd[0] * t14;
-        let t16 = s.x[0] + (k[19] - k[0] * t11);
-        let t17 = s.x[2] + k[0] * t14;
-        let t18 = k[0] * t13;
-        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t16 + s.xd[2] * t17) / t18;
-        let t20 = s.xd[0] * t14 + s.xd[2] * t11;
-        let t21 = s.xd[0] * s.xd[0];
-        let t22 = s.xd[1] * s.xd[1];
-        let t23 = s.xd[2] * s.xd[2];
-        let t24 = t21 + t22 + t23;
-        let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
-            - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
-        let t26 = k[11] - t6;
-        let t27 = T::from_f64(1.0) / t26;
+        let out_disc1 = t9;
+        if !(out_disc1 >= self.tol[4]) {
+            return Err(Error::Unreachable { arm: Some(1) });
+        }
         let t28 = s.x[1] * T::from_f64(0.8660254037844386);
         let t29 = s.x[0] * T::from_f64(0.5);
         let t30 = t28 - t29 - k[51];
         let t31 = t1 + t30 * t30;
-        let t32 = T::from_f64(1.0) / t31;
         let t33 = s.x[0] * (s.x[0] - k[19]);
         let t34 = t1 + k[58];
         let t35 = (t33 + (s.x[1] * (s.x[1] + k[57]) + t34)) * k[56];
         let t36 = t31 - t35 * t35;
-        let t37 = t36.sqrt();
-        let t38 = t32 * (t30 * t35 + t8 * t37);
-        let t39 = s.x[1] + (k[22] - k[23] * t38);
+        let out_disc2 = t36;
+        if !(out_disc2 >= self.tol[4]) {
+            return Err(Error::Unreachable { arm: Some(2) });
+        }
         let t40 = k[19] - t29 - t28;
         let t41 = t1 + t40 * t40;
-        let t42 = T::from_f64(1.0) / t41;
         let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[57]))) * k[56];
         let t44 = t41 - t43 * t43;
+        let out_disc3 = t44;
+        if !(out_disc3 >= self.tol[4]) {
+            return Err(Error::Unreachable { arm: Some(3) });
+        }
+        let t8 = t1.sqrt();
+        if !(t8 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t12 = s.x[2] / t8;
+        if !(t9 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t10 = t9.sqrt();
+        let t13 = t12 * t10;
+        let t18 = k[0] * t13;
+        let out_pivot1 = t18;
+        if !(out_pivot1.abs() > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        if !(t36 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t37 = t36.sqrt();
+        let t49 = t12 * t37;
+        let t94 = k[0] * t49;
+        let out_pivot2 = t94;
+        if !(out_pivot2.abs() > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        if !(t44 >= T::zero()) {
+            return Err(Error::Singular);
+        }
         let t45 = t44.sqrt();
         let t46 = t12 * t45;
+        let t61 = k[0] * t46;
+        let out_pivot3 = t61;
+        if !(out_pivot3.abs() > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        let t5 = T::from_f64(1.0) / t4;
+        let t11 = t5 * (t2 * t7 + t8 * t10);
+        let t16 = s.x[0] + (k[19] - k[0] * t11);
+        let t32 = T::from_f64(1.0) / t31;
+        let t38 = t32 * (t30 * t35 + t8 * t37);
+        let t39 = s.x[1] + (k[22] - k[23] * t38);
+        let t42 = T::from_f64(1.0) / t41;
         let t47 = t42 * (t40 * t46 - s.x[2] * t43);
         let t48 = s.x[2] + k[0] * t47;
-        let t49 = t12 * t37;
         let t50 = t32 * (t30 * t49 - s.x[2] * t35);
         let t51 = s.x[2] + k[0] * t50;
         let t52 = t42 * (t40 * t43 + t8 * t45);
@@ -2188,10 +2136,45 @@ impl<T: Real> PaperForm<T> {
         let t55 = s.x[0] + (k[24] + k[25] * t52);
         let t56 = s.x[0] + (k[24] + k[25] * t38);
         let t57 = t51 * t55 - t56 * t48;
+        let t14 = t5 * (t2 * t13 - s.x[2] * t7);
+        let t17 = s.x[2] + k[0] * t14;
         let t58 = t56 * t53 - t39 * t55;
         let t59 = t16 * t54 + s.x[1] * t57 + t17 * t58;
+        let out_det_phi_x = t59;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t26 = k[11] - t6;
+        let out_passive1 = t26;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t70 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t71 = s.x[1] * T::from_f64(0.5);
+        let t101 = -t70 - t71;
+        let t102 = k[11] - t101 * t101;
+        let out_passive2 = t102;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t72 = t70 - t71;
+        let t73 = k[11] - t72 * t72;
+        let out_passive3 = t73;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t0 = s.xdd[2] * k[7] - k[8];
+        let t15 = s.xdd[0] * t14;
+        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t16 + s.xd[2] * t17) / t18;
+        let t20 = s.xd[0] * t14 + s.xd[2] * t11;
+        let t21 = s.xd[0] * s.xd[0];
+        let t22 = s.xd[1] * s.xd[1];
+        let t23 = s.xd[2] * s.xd[2];
+        let t24 = t21 + t22 + t23;
+        let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
+            - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
+        let t27 = T::from_f64(1.0) / t26;
         let t60 = T::from_f64(1.0) / t59;
-        let t61 = k[0] * t46;
         let t62 = (s.xd[0] * t55 + s.xd[1] * t53 + s.xd[2] * t48) / t61;
         let t63 = t52 * t62;
         let t64 = s.xd[2] * t52;
@@ -2202,10 +2185,6 @@ impl<T: Real> PaperForm<T> {
             - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t53 + s.xdd[2] * t48))) / t61;
         let t68 = t47 * t67;
         let t69 = k[0] * (t62 * t63 + t68);
-        let t70 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t71 = s.x[1] * T::from_f64(0.5);
-        let t72 = t70 - t71;
-        let t73 = k[11] - t72 * t72;
         let t74 = T::from_f64(1.0) / t73;
         let t75 = k[12] * t74;
         let t76 = t47 * t62;
@@ -2233,7 +2212,6 @@ impl<T: Real> PaperForm<T> {
         let t92 = s.xd[2] - k[0] * t63;
         let t93 = T::from_f64(2.0) * t72
             * (t74 * t74 * (k[12] * (t78 * t78 + t91 * t91 + t92 * t92) - t82 * t87));
-        let t94 = k[0] * t49;
         let t95 = (s.xd[0] * t56 + s.xd[1] * t39 + s.xd[2] * t51) / t94;
         let t96 = t38 * t95;
         let t97 = s.xd[2] * t38;
@@ -2242,8 +2220,6 @@ impl<T: Real> PaperForm<T> {
             - (t24 + (s.xdd[0] * t56 + s.xdd[1] * t39 + s.xdd[2] * t51))) / t94;
         let t99 = t50 * t98;
         let t100 = k[0] * (t95 * t96 + t99);
-        let t101 = -t70 - t71;
-        let t102 = k[11] - t101 * t101;
         let t103 = T::from_f64(1.0) / t102;
         let t104 = k[12] * t103;
         let t105 = t50 * t95;
@@ -2326,15 +2302,23 @@ impl<T: Real> PaperForm<T> {
         let t132 = s.xdd[0] * k[33];
         let t133 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
         let t134 = s.x[1] * T::from_f64(0.25);
-        let t135 = T::from_f64(1.0) / (t133 - s.x[1] * (t134 + t70));
-        let t136 = s.x[1] * k[29];
-        let t137 = s.x[0] * k[36];
-        let t138 = s.x[0] * k[37];
-        let t139 = s.xd[1] * t50;
-        let t140 = s.xdd[1] * k[29];
-        let t141 = s.xdd[0] * k[26];
-        let t142 = T::from_f64(1.0) / (t133 + s.x[1] * (t70 - t134));
-        let t143 = s.xd[1] * t47;
+        let t135 = t133 - s.x[1] * (t134 + t70);
+        if !(t135 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t136 = T::from_f64(1.0) / t135;
+        let t137 = s.x[1] * k[29];
+        let t138 = s.x[0] * k[36];
+        let t139 = s.x[0] * k[37];
+        let t140 = s.xd[1] * t50;
+        let t141 = s.xdd[1] * k[29];
+        let t142 = s.xdd[0] * k[26];
+        let t143 = t133 + s.x[1] * (t70 - t134);
+        if !(t143 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t144 = T::from_f64(1.0) / t143;
+        let t145 = s.xd[1] * t47;
         let out_tau1 = t0 * t11 + (k[7] * t15 + k[10] * t25)
             + t27
                 * (s.xd[1] * (s.x[1] * (t27 * (k[14] * t20 - k[15] * t19)))
@@ -2342,111 +2326,39 @@ impl<T: Real> PaperForm<T> {
             - t18 * (t60 * (t125 * t54 + t127 * t57 + t131 * t58))
             - (k[1] * t19 + k[4] * t19.sign());
         let out_tau2 = (t132 + s.xdd[1] * k[34]) * t50 + (t0 * t38 + k[35] * t98)
-            + t135
-                * (t135
+            + t136
+                * (t136
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
                             + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t50
-                            + (s.xd[2] * (t136 + t137) * t38
-                                - (s.x[1] * k[40] + t138) * t95))
+                            + (s.xd[2] * (t137 + t138) * t38
+                                - (s.x[1] * k[40] + t139) * t95))
                         + s.xd[1]
-                            * (s.x[1] * (k[44] * t139 - k[43] * t95 + k[26] * t97)
-                                + s.x[0] * (k[45] * t139 - k[40] * t95 + k[29] * t97)))
-                    + ((t140 - t141) * t50 + (k[17] * (s.xdd[2] * t38) + k[18] * t98)))
+                            * (s.x[1] * (k[44] * t140 - k[43] * t95 + k[26] * t97)
+                                + s.x[0] * (k[45] * t140 - k[40] * t95 + k[29] * t97)))
+                    + ((t141 - t142) * t50 + (k[17] * (s.xdd[2] * t38) + k[18] * t98)))
             - t94
                 * (t60
                     * (t125 * (t17 * t53 - s.x[1] * t48) + t127 * (t16 * t48 - t17 * t55)
                         + t131 * (s.x[1] * t55 - t16 * t53)))
             - (k[2] * t95 + k[5] * t95.sign());
         let out_tau3 = (t132 + s.xdd[1] * k[47]) * t47 + (t0 * t52 + k[35] * t67)
-            + t142
-                * (t142
+            + t144
+                * (t144
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
                             + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t47
-                            + (s.xd[2] * (t137 - t136) * t52
-                                - (t138 + s.x[1] * k[49]) * t62))
+                            + (s.xd[2] * (t138 - t137) * t52
+                                - (t139 + s.x[1] * k[49]) * t62))
                         + s.xd[1]
-                            * (s.x[1] * (k[41] * t143 - k[43] * t62 + k[26] * t64)
-                                + s.x[0] * (k[45] * t143 - k[49] * t62 - k[29] * t64)))
-                    + (k[17] * (s.xdd[2] * t52) + k[18] * t67 - (t141 + t140) * t47))
+                            * (s.x[1] * (k[41] * t145 - k[43] * t62 + k[26] * t64)
+                                + s.x[0] * (k[45] * t145 - k[49] * t62 - k[29] * t64)))
+                    + (k[17] * (s.xdd[2] * t52) + k[18] * t67 - (t142 + t141) * t47))
             - t61
                 * (t60
                     * (t125 * (s.x[1] * t51 - t17 * t39) + t127 * (t17 * t56 - t16 * t51)
                         + t131 * (t16 * t39 - s.x[1] * t56)))
             - (k[3] * t62 + k[6] * t62.sign());
-        let out_disc1 = t9;
-        let out_disc2 = t36;
-        let out_disc3 = t44;
-        let out_pivot1 = t18;
-        let out_pivot2 = t94;
-        let out_pivot3 = t61;
-        let out_det_phi_x = t59;
-        let out_passive1 = t26;
-        let out_passive2 = t102;
-        let out_passive3 = t73;
-        if !(out_disc1 >= self.tol[4]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(1) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc2 >= self.tol[4]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(2) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc3 >= self.tol[4]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(3) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot1.abs() > self.tol[5]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_pivot2.abs() > self.tol[5]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_pivot3.abs() > self.tol[5]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -2464,58 +2376,90 @@ impl<T: Real> PaperForm<T> {
         &self,
         s: &CartesianState<T>,
     ) -> Result<([T; 3], JointState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
-        let t0 = s.xdd[2] * k[7] - k[8];
         let t1 = s.x[2] * s.x[2];
         let t2 = s.x[0] - k[51];
         let t3 = t2 * t2;
         let t4 = t1 + t3;
-        let t5 = T::from_f64(1.0) / t4;
         let t6 = s.x[1] * s.x[1];
         let t7 = (k[55] + (t1 + (t6 + t3)) - k[11]) * k[56];
-        let t8 = t1.sqrt();
         let t9 = t4 - t7 * t7;
-        let t10 = t9.sqrt();
-        let t11 = t5 * (t2 * t7 + t8 * t10);
-        let t12 = s.x[2] / t8;
-        let t13 = t12 * t10;
-        let t14 = t5 * (t2 * t13 - s.x[2] * t7);
-        let t15 = s.xdd[0] * t14;
-        let t16 = s.x[0] + (k[19] - k[0] * t11);
-        let t17 = s.x[2] + k[0] * t14;
-        let t18 = k[0] * t13;
-        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t16 + s.xd[2] * t17) / t18;
-        let t20 = s.xd[0] * t14 + s.xd[2] * t11;
-        let t21 = s.xd[0] * s.xd[0];
-        let t22 = s.xd[1] * s.xd[1];
-        let t23 = s.xd[2] * s.xd[2];
-        let t24 = t21 + t22 + t23;
-        let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
-            - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
-        let t26 = k[11] - t6;
-        let t27 = T::from_f64(1.0) / t26;
+        let out_disc1 = t9;
+        if !(out_disc1 >= self.tol[4]) {
+            return Err(Error::Unreachable { arm: Some(1) });
+        }
         let t28 = s.x[1] * T::from_f64(0.8660254037844386);
         let t29 = s.x[0] * T::from_f64(0.5);
         let t30 = t28 - t29 - k[51];
         let t31 = t1 + t30 * t30;
-        let t32 = T::from_f64(1.0) / t31;
         let t33 = s.x[0] * (s.x[0] - k[19]);
         let t34 = t1 + k[58];
         let t35 = (t33 + (s.x[1] * (s.x[1] + k[57]) + t34)) * k[56];
         let t36 = t31 - t35 * t35;
-        let t37 = t36.sqrt();
-        let t38 = t32 * (t30 * t35 + t8 * t37);
-        let t39 = s.x[1] + (k[22] - k[23] * t38);
+        let out_disc2 = t36;
+        if !(out_disc2 >= self.tol[4]) {
+            return Err(Error::Unreachable { arm: Some(2) });
+        }
         let t40 = k[19] - t29 - t28;
         let t41 = t1 + t40 * t40;
-        let t42 = T::from_f64(1.0) / t41;
         let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[57]))) * k[56];
         let t44 = t41 - t43 * t43;
+        let out_disc3 = t44;
+        if !(out_disc3 >= self.tol[4]) {
+            return Err(Error::Unreachable { arm: Some(3) });
+        }
+        let t8 = t1.sqrt();
+        if !(t8 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t12 = s.x[2] / t8;
+        if !(t9 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t10 = t9.sqrt();
+        let t13 = t12 * t10;
+        let t18 = k[0] * t13;
+        let out_pivot1 = t18;
+        if !(out_pivot1.abs() > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        if !(t36 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t37 = t36.sqrt();
+        let t49 = t12 * t37;
+        let t94 = k[0] * t49;
+        let out_pivot2 = t94;
+        if !(out_pivot2.abs() > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        if !(t44 >= T::zero()) {
+            return Err(Error::Singular);
+        }
         let t45 = t44.sqrt();
         let t46 = t12 * t45;
+        let t61 = k[0] * t46;
+        let out_pivot3 = t61;
+        if !(out_pivot3.abs() > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        let t5 = T::from_f64(1.0) / t4;
+        let t11 = t5 * (t2 * t7 + t8 * t10);
+        let t16 = s.x[0] + (k[19] - k[0] * t11);
+        let t32 = T::from_f64(1.0) / t31;
+        let t38 = t32 * (t30 * t35 + t8 * t37);
+        let t39 = s.x[1] + (k[22] - k[23] * t38);
+        let t42 = T::from_f64(1.0) / t41;
         let t47 = t42 * (t40 * t46 - s.x[2] * t43);
         let t48 = s.x[2] + k[0] * t47;
-        let t49 = t12 * t37;
         let t50 = t32 * (t30 * t49 - s.x[2] * t35);
         let t51 = s.x[2] + k[0] * t50;
         let t52 = t42 * (t40 * t43 + t8 * t45);
@@ -2524,10 +2468,45 @@ impl<T: Real> PaperForm<T> {
         let t55 = s.x[0] + (k[24] + k[25] * t52);
         let t56 = s.x[0] + (k[24] + k[25] * t38);
         let t57 = t51 * t55 - t56 * t48;
+        let t14 = t5 * (t2 * t13 - s.x[2] * t7);
+        let t17 = s.x[2] + k[0] * t14;
         let t58 = t56 * t53 - t39 * t55;
         let t59 = t16 * t54 + s.x[1] * t57 + t17 * t58;
+        let out_det_phi_x = t59;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t26 = k[11] - t6;
+        let out_passive1 = t26;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t70 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t71 = s.x[1] * T::from_f64(0.5);
+        let t101 = -t70 - t71;
+        let t102 = k[11] - t101 * t101;
+        let out_passive2 = t102;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t72 = t70 - t71;
+        let t73 = k[11] - t72 * t72;
+        let out_passive3 = t73;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t0 = s.xdd[2] * k[7] - k[8];
+        let t15 = s.xdd[0] * t14;
+        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t16 + s.xd[2] * t17) / t18;
+        let t20 = s.xd[0] * t14 + s.xd[2] * t11;
+        let t21 = s.xd[0] * s.xd[0];
+        let t22 = s.xd[1] * s.xd[1];
+        let t23 = s.xd[2] * s.xd[2];
+        let t24 = t21 + t22 + t23;
+        let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
+            - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
+        let t27 = T::from_f64(1.0) / t26;
         let t60 = T::from_f64(1.0) / t59;
-        let t61 = k[0] * t46;
         let t62 = (s.xd[0] * t55 + s.xd[1] * t53 + s.xd[2] * t48) / t61;
         let t63 = t52 * t62;
         let t64 = s.xd[2] * t52;
@@ -2538,10 +2517,6 @@ impl<T: Real> PaperForm<T> {
             - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t53 + s.xdd[2] * t48))) / t61;
         let t68 = t47 * t67;
         let t69 = k[0] * (t62 * t63 + t68);
-        let t70 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t71 = s.x[1] * T::from_f64(0.5);
-        let t72 = t70 - t71;
-        let t73 = k[11] - t72 * t72;
         let t74 = T::from_f64(1.0) / t73;
         let t75 = k[12] * t74;
         let t76 = t47 * t62;
@@ -2569,7 +2544,6 @@ impl<T: Real> PaperForm<T> {
         let t92 = s.xd[2] - k[0] * t63;
         let t93 = T::from_f64(2.0) * t72
             * (t74 * t74 * (k[12] * (t78 * t78 + t91 * t91 + t92 * t92) - t82 * t87));
-        let t94 = k[0] * t49;
         let t95 = (s.xd[0] * t56 + s.xd[1] * t39 + s.xd[2] * t51) / t94;
         let t96 = t38 * t95;
         let t97 = s.xd[2] * t38;
@@ -2578,8 +2552,6 @@ impl<T: Real> PaperForm<T> {
             - (t24 + (s.xdd[0] * t56 + s.xdd[1] * t39 + s.xdd[2] * t51))) / t94;
         let t99 = t50 * t98;
         let t100 = k[0] * (t95 * t96 + t99);
-        let t101 = -t70 - t71;
-        let t102 = k[11] - t101 * t101;
         let t103 = T::from_f64(1.0) / t102;
         let t104 = k[12] * t103;
         let t105 = t50 * t95;
@@ -2662,15 +2634,23 @@ impl<T: Real> PaperForm<T> {
         let t132 = s.xdd[0] * k[33];
         let t133 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
         let t134 = s.x[1] * T::from_f64(0.25);
-        let t135 = T::from_f64(1.0) / (t133 - s.x[1] * (t134 + t70));
-        let t136 = s.x[1] * k[29];
-        let t137 = s.x[0] * k[36];
-        let t138 = s.x[0] * k[37];
-        let t139 = s.xd[1] * t50;
-        let t140 = s.xdd[1] * k[29];
-        let t141 = s.xdd[0] * k[26];
-        let t142 = T::from_f64(1.0) / (t133 + s.x[1] * (t70 - t134));
-        let t143 = s.xd[1] * t47;
+        let t135 = t133 - s.x[1] * (t134 + t70);
+        if !(t135 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t136 = T::from_f64(1.0) / t135;
+        let t137 = s.x[1] * k[29];
+        let t138 = s.x[0] * k[36];
+        let t139 = s.x[0] * k[37];
+        let t140 = s.xd[1] * t50;
+        let t141 = s.xdd[1] * k[29];
+        let t142 = s.xdd[0] * k[26];
+        let t143 = t133 + s.x[1] * (t70 - t134);
+        if !(t143 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t144 = T::from_f64(1.0) / t143;
+        let t145 = s.xd[1] * t47;
         let out_tau1 = t0 * t11 + (k[7] * t15 + k[10] * t25)
             + t27
                 * (s.xd[1] * (s.x[1] * (t27 * (k[14] * t20 - k[15] * t19)))
@@ -2678,111 +2658,39 @@ impl<T: Real> PaperForm<T> {
             - t18 * (t60 * (t125 * t54 + t127 * t57 + t131 * t58))
             - (k[1] * t19 + k[4] * t19.sign());
         let out_tau2 = (t132 + s.xdd[1] * k[34]) * t50 + (t0 * t38 + k[35] * t98)
-            + t135
-                * (t135
+            + t136
+                * (t136
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
                             + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t50
-                            + (s.xd[2] * (t136 + t137) * t38
-                                - (s.x[1] * k[40] + t138) * t95))
+                            + (s.xd[2] * (t137 + t138) * t38
+                                - (s.x[1] * k[40] + t139) * t95))
                         + s.xd[1]
-                            * (s.x[1] * (k[44] * t139 - k[43] * t95 + k[26] * t97)
-                                + s.x[0] * (k[45] * t139 - k[40] * t95 + k[29] * t97)))
-                    + ((t140 - t141) * t50 + (k[17] * (s.xdd[2] * t38) + k[18] * t98)))
+                            * (s.x[1] * (k[44] * t140 - k[43] * t95 + k[26] * t97)
+                                + s.x[0] * (k[45] * t140 - k[40] * t95 + k[29] * t97)))
+                    + ((t141 - t142) * t50 + (k[17] * (s.xdd[2] * t38) + k[18] * t98)))
             - t94
                 * (t60
                     * (t125 * (t17 * t53 - s.x[1] * t48) + t127 * (t16 * t48 - t17 * t55)
                         + t131 * (s.x[1] * t55 - t16 * t53)))
             - (k[2] * t95 + k[5] * t95.sign());
         let out_tau3 = (t132 + s.xdd[1] * k[47]) * t47 + (t0 * t52 + k[35] * t67)
-            + t142
-                * (t142
+            + t144
+                * (t144
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
                             + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t47
-                            + (s.xd[2] * (t137 - t136) * t52
-                                - (t138 + s.x[1] * k[49]) * t62))
+                            + (s.xd[2] * (t138 - t137) * t52
+                                - (t139 + s.x[1] * k[49]) * t62))
                         + s.xd[1]
-                            * (s.x[1] * (k[41] * t143 - k[43] * t62 + k[26] * t64)
-                                + s.x[0] * (k[45] * t143 - k[49] * t62 - k[29] * t64)))
-                    + (k[17] * (s.xdd[2] * t52) + k[18] * t67 - (t141 + t140) * t47))
+                            * (s.x[1] * (k[41] * t145 - k[43] * t62 + k[26] * t64)
+                                + s.x[0] * (k[45] * t145 - k[49] * t62 - k[29] * t64)))
+                    + (k[17] * (s.xdd[2] * t52) + k[18] * t67 - (t142 + t141) * t47))
             - t61
                 * (t60
                     * (t125 * (s.x[1] * t51 - t17 * t39) + t127 * (t17 * t56 - t16 * t51)
                         + t131 * (t16 * t39 - s.x[1] * t56)))
             - (k[3] * t62 + k[6] * t62.sign());
-        let out_disc1 = t9;
-        let out_disc2 = t36;
-        let out_disc3 = t44;
-        let out_pivot1 = t18;
-        let out_pivot2 = t94;
-        let out_pivot3 = t61;
-        let out_det_phi_x = t59;
-        let out_passive1 = t26;
-        let out_passive2 = t102;
-        let out_passive3 = t73;
-        if !(out_disc1 >= self.tol[4]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(1) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc2 >= self.tol[4]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(2) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc3 >= self.tol[4]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(3) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot1.abs() > self.tol[5]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_pivot2.abs() > self.tol[5]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_pivot3.abs() > self.tol[5]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -2808,58 +2716,91 @@ impl<T: Real> PaperForm<T> {
         s: &CartesianState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound && h_ext[0].abs() <= bound
+            && h_ext[1].abs() <= bound && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
-        let t0 = s.xdd[2] * k[7] - k[8];
         let t1 = s.x[2] * s.x[2];
         let t2 = s.x[0] - k[51];
         let t3 = t2 * t2;
         let t4 = t1 + t3;
-        let t5 = T::from_f64(1.0) / t4;
         let t6 = s.x[1] * s.x[1];
         let t7 = (k[55] + (t1 + (t6 + t3)) - k[11]) * k[56];
-        let t8 = t1.sqrt();
         let t9 = t4 - t7 * t7;
-        let t10 = t9.sqrt();
-        let t11 = t5 * (t2 * t7 + t8 * t10);
-        let t12 = s.x[2] / t8;
-        let t13 = t12 * t10;
-        let t14 = t5 * (t2 * t13 - s.x[2] * t7);
-        let t15 = s.xdd[0] * t14;
-        let t16 = s.x[0] + (k[19] - k[0] * t11);
-        let t17 = s.x[2] + k[0] * t14;
-        let t18 = k[0] * t13;
-        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t16 + s.xd[2] * t17) / t18;
-        let t20 = s.xd[0] * t14 + s.xd[2] * t11;
-        let t21 = s.xd[0] * s.xd[0];
-        let t22 = s.xd[1] * s.xd[1];
-        let t23 = s.xd[2] * s.xd[2];
-        let t24 = t21 + t22 + t23;
-        let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
-            - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
-        let t26 = k[11] - t6;
-        let t27 = T::from_f64(1.0) / t26;
+        let out_disc1 = t9;
+        if !(out_disc1 >= self.tol[4]) {
+            return Err(Error::Unreachable { arm: Some(1) });
+        }
         let t28 = s.x[1] * T::from_f64(0.8660254037844386);
         let t29 = s.x[0] * T::from_f64(0.5);
         let t30 = t28 - t29 - k[51];
         let t31 = t1 + t30 * t30;
-        let t32 = T::from_f64(1.0) / t31;
         let t33 = s.x[0] * (s.x[0] - k[19]);
         let t34 = t1 + k[58];
         let t35 = (t33 + (s.x[1] * (s.x[1] + k[57]) + t34)) * k[56];
         let t36 = t31 - t35 * t35;
-        let t37 = t36.sqrt();
-        let t38 = t32 * (t30 * t35 + t8 * t37);
-        let t39 = s.x[1] + (k[22] - k[23] * t38);
+        let out_disc2 = t36;
+        if !(out_disc2 >= self.tol[4]) {
+            return Err(Error::Unreachable { arm: Some(2) });
+        }
         let t40 = k[19] - t29 - t28;
         let t41 = t1 + t40 * t40;
-        let t42 = T::from_f64(1.0) / t41;
         let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[57]))) * k[56];
         let t44 = t41 - t43 * t43;
+        let out_disc3 = t44;
+        if !(out_disc3 >= self.tol[4]) {
+            return Err(Error::Unreachable { arm: Some(3) });
+        }
+        let t8 = t1.sqrt();
+        if !(t8 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t12 = s.x[2] / t8;
+        if !(t9 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t10 = t9.sqrt();
+        let t13 = t12 * t10;
+        let t18 = k[0] * t13;
+        let out_pivot1 = t18;
+        if !(out_pivot1.abs() > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        if !(t36 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t37 = t36.sqrt();
+        let t49 = t12 * t37;
+        let t94 = k[0] * t49;
+        let out_pivot2 = t94;
+        if !(out_pivot2.abs() > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        if !(t44 >= T::zero()) {
+            return Err(Error::Singular);
+        }
         let t45 = t44.sqrt();
         let t46 = t12 * t45;
+        let t61 = k[0] * t46;
+        let out_pivot3 = t61;
+        if !(out_pivot3.abs() > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        let t5 = T::from_f64(1.0) / t4;
+        let t11 = t5 * (t2 * t7 + t8 * t10);
+        let t16 = s.x[0] + (k[19] - k[0] * t11);
+        let t32 = T::from_f64(1.0) / t31;
+        let t38 = t32 * (t30 * t35 + t8 * t37);
+        let t39 = s.x[1] + (k[22] - k[23] * t38);
+        let t42 = T::from_f64(1.0) / t41;
         let t47 = t42 * (t40 * t46 - s.x[2] * t43);
         let t48 = s.x[2] + k[0] * t47;
-        let t49 = t12 * t37;
         let t50 = t32 * (t30 * t49 - s.x[2] * t35);
         let t51 = s.x[2] + k[0] * t50;
         let t52 = t42 * (t40 * t43 + t8 * t45);
@@ -2868,10 +2809,45 @@ impl<T: Real> PaperForm<T> {
         let t55 = s.x[0] + (k[24] + k[25] * t52);
         let t56 = s.x[0] + (k[24] + k[25] * t38);
         let t57 = t51 * t55 - t56 * t48;
+        let t14 = t5 * (t2 * t13 - s.x[2] * t7);
+        let t17 = s.x[2] + k[0] * t14;
         let t58 = t56 * t53 - t39 * t55;
         let t59 = t16 * t54 + s.x[1] * t57 + t17 * t58;
+        let out_det_phi_x = t59;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t26 = k[11] - t6;
+        let out_passive1 = t26;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t70 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t71 = s.x[1] * T::from_f64(0.5);
+        let t101 = -t70 - t71;
+        let t102 = k[11] - t101 * t101;
+        let out_passive2 = t102;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t72 = t70 - t71;
+        let t73 = k[11] - t72 * t72;
+        let out_passive3 = t73;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t0 = s.xdd[2] * k[7] - k[8];
+        let t15 = s.xdd[0] * t14;
+        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t16 + s.xd[2] * t17) / t18;
+        let t20 = s.xd[0] * t14 + s.xd[2] * t11;
+        let t21 = s.xd[0] * s.xd[0];
+        let t22 = s.xd[1] * s.xd[1];
+        let t23 = s.xd[2] * s.xd[2];
+        let t24 = t21 + t22 + t23;
+        let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
+            - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
+        let t27 = T::from_f64(1.0) / t26;
         let t60 = T::from_f64(1.0) / t59;
-        let t61 = k[0] * t46;
         let t62 = (s.xd[0] * t55 + s.xd[1] * t53 + s.xd[2] * t48) / t61;
         let t63 = t52 * t62;
         let t64 = s.xd[2] * t52;
@@ -2882,10 +2858,6 @@ impl<T: Real> PaperForm<T> {
             - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t53 + s.xdd[2] * t48))) / t61;
         let t68 = t47 * t67;
         let t69 = k[0] * (t62 * t63 + t68);
-        let t70 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t71 = s.x[1] * T::from_f64(0.5);
-        let t72 = t70 - t71;
-        let t73 = k[11] - t72 * t72;
         let t74 = T::from_f64(1.0) / t73;
         let t75 = k[12] * t74;
         let t76 = t47 * t62;
@@ -2913,7 +2885,6 @@ impl<T: Real> PaperForm<T> {
         let t92 = s.xd[2] - k[0] * t63;
         let t93 = T::from_f64(2.0) * t72
             * (t74 * t74 * (k[12] * (t78 * t78 + t91 * t91 + t92 * t92) - t82 * t87));
-        let t94 = k[0] * t49;
         let t95 = (s.xd[0] * t56 + s.xd[1] * t39 + s.xd[2] * t51) / t94;
         let t96 = t38 * t95;
         let t97 = s.xd[2] * t38;
@@ -2922,8 +2893,6 @@ impl<T: Real> PaperForm<T> {
             - (t24 + (s.xdd[0] * t56 + s.xdd[1] * t39 + s.xdd[2] * t51))) / t94;
         let t99 = t50 * t98;
         let t100 = k[0] * (t95 * t96 + t99);
-        let t101 = -t70 - t71;
-        let t102 = k[11] - t101 * t101;
         let t103 = T::from_f64(1.0) / t102;
         let t104 = k[12] * t103;
         let t105 = t50 * t95;
@@ -3006,15 +2975,23 @@ impl<T: Real> PaperForm<T> {
         let t132 = s.xdd[0] * k[33];
         let t133 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
         let t134 = s.x[1] * T::from_f64(0.25);
-        let t135 = T::from_f64(1.0) / (t133 - s.x[1] * (t134 + t70));
-        let t136 = s.x[1] * k[29];
-        let t137 = s.x[0] * k[36];
-        let t138 = s.x[0] * k[37];
-        let t139 = s.xd[1] * t50;
-        let t140 = s.xdd[1] * k[29];
-        let t141 = s.xdd[0] * k[26];
-        let t142 = T::from_f64(1.0) / (t133 + s.x[1] * (t70 - t134));
-        let t143 = s.xd[1] * t47;
+        let t135 = t133 - s.x[1] * (t134 + t70);
+        if !(t135 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t136 = T::from_f64(1.0) / t135;
+        let t137 = s.x[1] * k[29];
+        let t138 = s.x[0] * k[36];
+        let t139 = s.x[0] * k[37];
+        let t140 = s.xd[1] * t50;
+        let t141 = s.xdd[1] * k[29];
+        let t142 = s.xdd[0] * k[26];
+        let t143 = t133 + s.x[1] * (t70 - t134);
+        if !(t143 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t144 = T::from_f64(1.0) / t143;
+        let t145 = s.xd[1] * t47;
         let out_tau1 = t0 * t11 + (k[7] * t15 + k[10] * t25)
             + t27
                 * (s.xd[1] * (s.x[1] * (t27 * (k[14] * t20 - k[15] * t19)))
@@ -3022,159 +2999,39 @@ impl<T: Real> PaperForm<T> {
             - t18 * (t60 * (t54 * t125 + t57 * t127 + t58 * t131))
             - (k[1] * t19 + k[4] * t19.sign());
         let out_tau2 = (t132 + s.xdd[1] * k[34]) * t50 + (t0 * t38 + k[35] * t98)
-            + t135
-                * (t135
+            + t136
+                * (t136
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
                             + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t50
-                            + (s.xd[2] * (t136 + t137) * t38
-                                - (s.x[1] * k[40] + t138) * t95))
+                            + (s.xd[2] * (t137 + t138) * t38
+                                - (s.x[1] * k[40] + t139) * t95))
                         + s.xd[1]
-                            * (s.x[1] * (k[44] * t139 - k[43] * t95 + k[26] * t97)
-                                + s.x[0] * (k[45] * t139 - k[40] * t95 + k[29] * t97)))
-                    + ((t140 - t141) * t50 + (k[17] * (s.xdd[2] * t38) + k[18] * t98)))
+                            * (s.x[1] * (k[44] * t140 - k[43] * t95 + k[26] * t97)
+                                + s.x[0] * (k[45] * t140 - k[40] * t95 + k[29] * t97)))
+                    + ((t141 - t142) * t50 + (k[17] * (s.xdd[2] * t38) + k[18] * t98)))
             - t94
                 * (t60
                     * ((t17 * t53 - s.x[1] * t48) * t125 + (t16 * t48 - t17 * t55) * t127
                         + (s.x[1] * t55 - t16 * t53) * t131))
             - (k[2] * t95 + k[5] * t95.sign());
         let out_tau3 = (t132 + s.xdd[1] * k[47]) * t47 + (t0 * t52 + k[35] * t67)
-            + t142
-                * (t142
+            + t144
+                * (t144
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
                             + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t47
-                            + (s.xd[2] * (t137 - t136) * t52
-                                - (t138 + s.x[1] * k[49]) * t62))
+                            + (s.xd[2] * (t138 - t137) * t52
+                                - (t139 + s.x[1] * k[49]) * t62))
                         + s.xd[1]
-                            * (s.x[1] * (k[41] * t143 - k[43] * t62 + k[26] * t64)
-                                + s.x[0] * (k[45] * t143 - k[49] * t62 - k[29] * t64)))
-                    + (k[17] * (s.xdd[2] * t52) + k[18] * t67 - (t141 + t140) * t47))
+                            * (s.x[1] * (k[41] * t145 - k[43] * t62 + k[26] * t64)
+                                + s.x[0] * (k[45] * t145 - k[49] * t62 - k[29] * t64)))
+                    + (k[17] * (s.xdd[2] * t52) + k[18] * t67 - (t142 + t141) * t47))
             - t61
                 * (t60
                     * ((s.x[1] * t51 - t17 * t39) * t125 + (t17 * t56 - t16 * t51) * t127
                         + (t16 * t39 - s.x[1] * t56) * t131))
             - (k[3] * t62 + k[6] * t62.sign());
-        let out_disc1 = t9;
-        let out_disc2 = t36;
-        let out_disc3 = t44;
-        let out_pivot1 = t18;
-        let out_pivot2 = t94;
-        let out_pivot3 = t61;
-        let out_det_phi_x = t59;
-        let out_passive1 = t26;
-        let out_passive2 = t102;
-        let out_passive3 = t73;
-        if !(out_disc1 >= self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(1) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc2 >= self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(2) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc3 >= self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(3) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot1.abs() > self.tol[5]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot2.abs() > self.tol[5]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot3.abs() > self.tol[5]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -3193,58 +3050,91 @@ impl<T: Real> PaperForm<T> {
         s: &CartesianState<T>,
         h_ext: &[T; 3],
     ) -> Result<([T; 3], JointState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound && h_ext[0].abs() <= bound
+            && h_ext[1].abs() <= bound && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
-        let t0 = s.xdd[2] * k[7] - k[8];
         let t1 = s.x[2] * s.x[2];
         let t2 = s.x[0] - k[51];
         let t3 = t2 * t2;
         let t4 = t1 + t3;
-        let t5 = T::from_f64(1.0) / t4;
         let t6 = s.x[1] * s.x[1];
         let t7 = (k[55] + (t1 + (t6 + t3)) - k[11]) * k[56];
-        let t8 = t1.sqrt();
         let t9 = t4 - t7 * t7;
-        let t10 = t9.sqrt();
-        let t11 = t5 * (t2 * t7 + t8 * t10);
-        let t12 = s.x[2] / t8;
-        let t13 = t12 * t10;
-        let t14 = t5 * (t2 * t13 - s.x[2] * t7);
-        let t15 = s.xdd[0] * t14;
-        let t16 = s.x[0] + (k[19] - k[0] * t11);
-        let t17 = s.x[2] + k[0] * t14;
-        let t18 = k[0] * t13;
-        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t16 + s.xd[2] * t17) / t18;
-        let t20 = s.xd[0] * t14 + s.xd[2] * t11;
-        let t21 = s.xd[0] * s.xd[0];
-        let t22 = s.xd[1] * s.xd[1];
-        let t23 = s.xd[2] * s.xd[2];
-        let t24 = t21 + t22 + t23;
-        let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
-            - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
-        let t26 = k[11] - t6;
-        let t27 = T::from_f64(1.0) / t26;
+        let out_disc1 = t9;
+        if !(out_disc1 >= self.tol[4]) {
+            return Err(Error::Unreachable { arm: Some(1) });
+        }
         let t28 = s.x[1] * T::from_f64(0.8660254037844386);
         let t29 = s.x[0] * T::from_f64(0.5);
         let t30 = t28 - t29 - k[51];
         let t31 = t1 + t30 * t30;
-        let t32 = T::from_f64(1.0) / t31;
         let t33 = s.x[0] * (s.x[0] - k[19]);
         let t34 = t1 + k[58];
         let t35 = (t33 + (s.x[1] * (s.x[1] + k[57]) + t34)) * k[56];
         let t36 = t31 - t35 * t35;
-        let t37 = t36.sqrt();
-        let t38 = t32 * (t30 * t35 + t8 * t37);
-        let t39 = s.x[1] + (k[22] - k[23] * t38);
+        let out_disc2 = t36;
+        if !(out_disc2 >= self.tol[4]) {
+            return Err(Error::Unreachable { arm: Some(2) });
+        }
         let t40 = k[19] - t29 - t28;
         let t41 = t1 + t40 * t40;
-        let t42 = T::from_f64(1.0) / t41;
         let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[57]))) * k[56];
         let t44 = t41 - t43 * t43;
+        let out_disc3 = t44;
+        if !(out_disc3 >= self.tol[4]) {
+            return Err(Error::Unreachable { arm: Some(3) });
+        }
+        let t8 = t1.sqrt();
+        if !(t8 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t12 = s.x[2] / t8;
+        if !(t9 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t10 = t9.sqrt();
+        let t13 = t12 * t10;
+        let t18 = k[0] * t13;
+        let out_pivot1 = t18;
+        if !(out_pivot1.abs() > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        if !(t36 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t37 = t36.sqrt();
+        let t49 = t12 * t37;
+        let t94 = k[0] * t49;
+        let out_pivot2 = t94;
+        if !(out_pivot2.abs() > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        if !(t44 >= T::zero()) {
+            return Err(Error::Singular);
+        }
         let t45 = t44.sqrt();
         let t46 = t12 * t45;
+        let t61 = k[0] * t46;
+        let out_pivot3 = t61;
+        if !(out_pivot3.abs() > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        let t5 = T::from_f64(1.0) / t4;
+        let t11 = t5 * (t2 * t7 + t8 * t10);
+        let t16 = s.x[0] + (k[19] - k[0] * t11);
+        let t32 = T::from_f64(1.0) / t31;
+        let t38 = t32 * (t30 * t35 + t8 * t37);
+        let t39 = s.x[1] + (k[22] - k[23] * t38);
+        let t42 = T::from_f64(1.0) / t41;
         let t47 = t42 * (t40 * t46 - s.x[2] * t43);
         let t48 = s.x[2] + k[0] * t47;
-        let t49 = t12 * t37;
         let t50 = t32 * (t30 * t49 - s.x[2] * t35);
         let t51 = s.x[2] + k[0] * t50;
         let t52 = t42 * (t40 * t43 + t8 * t45);
@@ -3253,10 +3143,45 @@ impl<T: Real> PaperForm<T> {
         let t55 = s.x[0] + (k[24] + k[25] * t52);
         let t56 = s.x[0] + (k[24] + k[25] * t38);
         let t57 = t51 * t55 - t56 * t48;
+        let t14 = t5 * (t2 * t13 - s.x[2] * t7);
+        let t17 = s.x[2] + k[0] * t14;
         let t58 = t56 * t53 - t39 * t55;
         let t59 = t16 * t54 + s.x[1] * t57 + t17 * t58;
+        let out_det_phi_x = t59;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t26 = k[11] - t6;
+        let out_passive1 = t26;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t70 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t71 = s.x[1] * T::from_f64(0.5);
+        let t101 = -t70 - t71;
+        let t102 = k[11] - t101 * t101;
+        let out_passive2 = t102;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t72 = t70 - t71;
+        let t73 = k[11] - t72 * t72;
+        let out_passive3 = t73;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t0 = s.xdd[2] * k[7] - k[8];
+        let t15 = s.xdd[0] * t14;
+        let t19 = (s.x[1] * s.xd[1] + s.xd[0] * t16 + s.xd[2] * t17) / t18;
+        let t20 = s.xd[0] * t14 + s.xd[2] * t11;
+        let t21 = s.xd[0] * s.xd[0];
+        let t22 = s.xd[1] * s.xd[1];
+        let t23 = s.xd[2] * s.xd[2];
+        let t24 = t21 + t22 + t23;
+        let t25 = (k[0] * t19 * (T::from_f64(2.0) * t20 - t7 * t19)
+            - (t24 + (s.x[1] * s.xdd[1] + s.xdd[0] * t16 + s.xdd[2] * t17))) / t18;
+        let t27 = T::from_f64(1.0) / t26;
         let t60 = T::from_f64(1.0) / t59;
-        let t61 = k[0] * t46;
         let t62 = (s.xd[0] * t55 + s.xd[1] * t53 + s.xd[2] * t48) / t61;
         let t63 = t52 * t62;
         let t64 = s.xd[2] * t52;
@@ -3267,10 +3192,6 @@ impl<T: Real> PaperForm<T> {
             - (t24 + (s.xdd[0] * t55 + s.xdd[1] * t53 + s.xdd[2] * t48))) / t61;
         let t68 = t47 * t67;
         let t69 = k[0] * (t62 * t63 + t68);
-        let t70 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t71 = s.x[1] * T::from_f64(0.5);
-        let t72 = t70 - t71;
-        let t73 = k[11] - t72 * t72;
         let t74 = T::from_f64(1.0) / t73;
         let t75 = k[12] * t74;
         let t76 = t47 * t62;
@@ -3298,7 +3219,6 @@ impl<T: Real> PaperForm<T> {
         let t92 = s.xd[2] - k[0] * t63;
         let t93 = T::from_f64(2.0) * t72
             * (t74 * t74 * (k[12] * (t78 * t78 + t91 * t91 + t92 * t92) - t82 * t87));
-        let t94 = k[0] * t49;
         let t95 = (s.xd[0] * t56 + s.xd[1] * t39 + s.xd[2] * t51) / t94;
         let t96 = t38 * t95;
         let t97 = s.xd[2] * t38;
@@ -3307,8 +3227,6 @@ impl<T: Real> PaperForm<T> {
             - (t24 + (s.xdd[0] * t56 + s.xdd[1] * t39 + s.xdd[2] * t51))) / t94;
         let t99 = t50 * t98;
         let t100 = k[0] * (t95 * t96 + t99);
-        let t101 = -t70 - t71;
-        let t102 = k[11] - t101 * t101;
         let t103 = T::from_f64(1.0) / t102;
         let t104 = k[12] * t103;
         let t105 = t50 * t95;
@@ -3391,15 +3309,23 @@ impl<T: Real> PaperForm<T> {
         let t132 = s.xdd[0] * k[33];
         let t133 = k[11] - T::from_f64(0.7499999999999999) * (s.x[0] * s.x[0]);
         let t134 = s.x[1] * T::from_f64(0.25);
-        let t135 = T::from_f64(1.0) / (t133 - s.x[1] * (t134 + t70));
-        let t136 = s.x[1] * k[29];
-        let t137 = s.x[0] * k[36];
-        let t138 = s.x[0] * k[37];
-        let t139 = s.xd[1] * t50;
-        let t140 = s.xdd[1] * k[29];
-        let t141 = s.xdd[0] * k[26];
-        let t142 = T::from_f64(1.0) / (t133 + s.x[1] * (t70 - t134));
-        let t143 = s.xd[1] * t47;
+        let t135 = t133 - s.x[1] * (t134 + t70);
+        if !(t135 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t136 = T::from_f64(1.0) / t135;
+        let t137 = s.x[1] * k[29];
+        let t138 = s.x[0] * k[36];
+        let t139 = s.x[0] * k[37];
+        let t140 = s.xd[1] * t50;
+        let t141 = s.xdd[1] * k[29];
+        let t142 = s.xdd[0] * k[26];
+        let t143 = t133 + s.x[1] * (t70 - t134);
+        if !(t143 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t144 = T::from_f64(1.0) / t143;
+        let t145 = s.xd[1] * t47;
         let out_tau1 = t0 * t11 + (k[7] * t15 + k[10] * t25)
             + t27
                 * (s.xd[1] * (s.x[1] * (t27 * (k[14] * t20 - k[15] * t19)))
@@ -3407,159 +3333,39 @@ impl<T: Real> PaperForm<T> {
             - t18 * (t60 * (t54 * t125 + t57 * t127 + t58 * t131))
             - (k[1] * t19 + k[4] * t19.sign());
         let out_tau2 = (t132 + s.xdd[1] * k[34]) * t50 + (t0 * t38 + k[35] * t98)
-            + t135
-                * (t135
+            + t136
+                * (t136
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[41] + s.x[0] * k[38])
                             + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[39])) * t50
-                            + (s.xd[2] * (t136 + t137) * t38
-                                - (s.x[1] * k[40] + t138) * t95))
+                            + (s.xd[2] * (t137 + t138) * t38
+                                - (s.x[1] * k[40] + t139) * t95))
                         + s.xd[1]
-                            * (s.x[1] * (k[44] * t139 - k[43] * t95 + k[26] * t97)
-                                + s.x[0] * (k[45] * t139 - k[40] * t95 + k[29] * t97)))
-                    + ((t140 - t141) * t50 + (k[17] * (s.xdd[2] * t38) + k[18] * t98)))
+                            * (s.x[1] * (k[44] * t140 - k[43] * t95 + k[26] * t97)
+                                + s.x[0] * (k[45] * t140 - k[40] * t95 + k[29] * t97)))
+                    + ((t141 - t142) * t50 + (k[17] * (s.xdd[2] * t38) + k[18] * t98)))
             - t94
                 * (t60
                     * ((t17 * t53 - s.x[1] * t48) * t125 + (t16 * t48 - t17 * t55) * t127
                         + (s.x[1] * t55 - t16 * t53) * t131))
             - (k[2] * t95 + k[5] * t95.sign());
         let out_tau3 = (t132 + s.xdd[1] * k[47]) * t47 + (t0 * t52 + k[35] * t67)
-            + t142
-                * (t142
+            + t144
+                * (t144
                     * (s.xd[0]
                         * ((s.xd[0] * (s.x[1] * k[44] + s.x[0] * k[38])
                             + s.xd[1] * (s.x[1] * k[42] + s.x[0] * k[48])) * t47
-                            + (s.xd[2] * (t137 - t136) * t52
-                                - (t138 + s.x[1] * k[49]) * t62))
+                            + (s.xd[2] * (t138 - t137) * t52
+                                - (t139 + s.x[1] * k[49]) * t62))
                         + s.xd[1]
-                            * (s.x[1] * (k[41] * t143 - k[43] * t62 + k[26] * t64)
-                                + s.x[0] * (k[45] * t143 - k[49] * t62 - k[29] * t64)))
-                    + (k[17] * (s.xdd[2] * t52) + k[18] * t67 - (t141 + t140) * t47))
+                            * (s.x[1] * (k[41] * t145 - k[43] * t62 + k[26] * t64)
+                                + s.x[0] * (k[45] * t145 - k[49] * t62 - k[29] * t64)))
+                    + (k[17] * (s.xdd[2] * t52) + k[18] * t67 - (t142 + t141) * t47))
             - t61
                 * (t60
                     * ((s.x[1] * t51 - t17 * t39) * t125 + (t17 * t56 - t16 * t51) * t127
                         + (t16 * t39 - s.x[1] * t56) * t131))
             - (k[3] * t62 + k[6] * t62.sign());
-        let out_disc1 = t9;
-        let out_disc2 = t36;
-        let out_disc3 = t44;
-        let out_pivot1 = t18;
-        let out_pivot2 = t94;
-        let out_pivot3 = t61;
-        let out_det_phi_x = t59;
-        let out_passive1 = t26;
-        let out_passive2 = t102;
-        let out_passive3 = t73;
-        if !(out_disc1 >= self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(1) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc2 >= self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(2) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc3 >= self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(3) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot1.abs() > self.tol[5]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot2.abs() > self.tol[5]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot3.abs() > self.tol[5]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -3586,10 +3392,17 @@ impl<T: Real> PaperForm<T> {
         thd: &[T; 3],
         tau: &[T; 3],
     ) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
+            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
+            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let t4 = k[21] + t3 * k[23];
         let (t5, t6) = th[1].sin_cos_poly();
+        let t4 = k[21] + t3 * k[23];
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -3597,56 +3410,279 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t25 = t13 * t13;
         let t14 = k[0] * (t0 - t2);
         let t15 = k[0] * (t0 - t5);
         let t16 = t10 * t14 + t4 * t15;
-        let t17 = T::from_f64(0.5) / t13;
         let t18 = t9 - t7;
+        let t22 = t15 * t12 - t18 * t14;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let out_gram_z = t25 * t26;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t17 = T::from_f64(0.5) / t13;
         let t19 = t18 * t18 + t10 * t10 + t15 * t15;
         let t20 = t12 * t12 + t4 * t4 + t14 * t14;
         let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t22 = t15 * t12 - t18 * t14;
         let t23 = t17 * (t18 * t20 - t12 * t19);
         let t24 = t16 * t21 + t22 * t23;
-        let t25 = t13 * t13;
-        let t26 = t16 * t16 + t22 * t22 + t25;
         let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let out_fk_disc = t27;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t28 = t13.sign() * t27.sqrt();
-        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let out_det_phi_x = -t28;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
         let t31 = t16 * t30;
+        let t34 = t21 - t31;
+        let t37 = t13 * t30;
+        let t41 = t0 * t34 - t1 * t37;
         let t32 = t23 - t22 * t30;
         let t33 = t4 * (t31 - t21) - t12 * t32;
-        let t34 = t21 - t31;
         let t35 = t18 * t32 - t10 * t34;
         let t36 = t13 - t33 - t35;
-        let t37 = t13 * t30;
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t90 = k[51] + t8 + t34;
+        let t45 = t32 - t10;
+        let t115 = T::from_f64(0.5) * t45;
+        let t116 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t115;
+        let t118 = k[11] - t116 * t116;
+        if !(t118 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t119 = T::from_f64(1.0) / t118;
+        let t123 = k[12] * t119;
+        let t42 = k[0] * t29;
+        let t43 = t41 * t42;
+        let t140 = t36 * t43;
+        let t141 = T::from_f64(2.0) * (t123 * t140);
+        let t84 = k[11] - t32 * t32;
+        if !(t84 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t85 = T::from_f64(1.0) / t84;
+        let t142 = k[17] * t85;
+        let t143 = t85 * t140;
+        let t53 = t4 + t32;
+        let t91 = T::from_f64(0.5) * t53;
+        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
+        let t94 = k[11] - t92 * t92;
+        if !(t94 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t95 = T::from_f64(1.0) / t94;
+        let t99 = k[12] * t95;
+        let t144 = T::from_f64(2.0) * (t99 * t140);
+        let t145 = t29
+            * (t141 + (t1 * t142 + k[13] * t143 + t1 * k[7] + k[28] * t140 + t144));
         let t38 = t12 * t37 + t14 * t34;
         let t39 = t15 * t34 + t18 * t37;
         let t40 = t22 + t38 - t39;
-        let t41 = t0 * t34 - t1 * t37;
-        let t42 = k[0] * t29;
-        let t43 = t41 * t42;
-        let t44 = thd[0] * t43;
-        let t45 = t32 - t10;
+        let t146 = t40 * t43;
+        let t61 = t14 * t32 - t4 * t37;
+        let t62 = t10 * t37 + t15 * t32;
+        let t63 = t16 - t61 + t62;
+        let t147 = t63 * t43;
+        let t148 = T::from_f64(0.8660254037844386) * t147;
+        let t149 = T::from_f64(0.5) * t146;
+        let t150 = t116
+            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t148 + t149))))));
+        let t151 = T::from_f64(2.0) * (t123 * t146) - T::from_f64(0.5) * t150;
+        let t152 = t85 * t146;
+        let t153 = T::from_f64(2.0) * (t99 * t146);
+        let t154 = t92
+            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t149 - t148))))));
+        let t155 = T::from_f64(0.5) * t154;
+        let t156 = t29
+            * (t151
+                + (k[13] * (t152 - t32 * (t85 * (t32 * t152))) + k[28] * t146
+                    + (t153 - t155)));
+        let t157 = T::from_f64(2.0) * (t123 * t147);
+        let t158 = T::from_f64(0.8660254037844386) * t150;
+        let t159 = t85 * t147;
+        let t160 = T::from_f64(2.0) * (t99 * t147)
+            + T::from_f64(0.8660254037844386) * t154;
+        let t161 = t29
+            * (t157 - t158 + (k[13] * t159 + t0 * (k[7] + t142) + k[28] * t147 + t160));
+        let t162 = k[32] * t140;
+        let t163 = k[10]
+            + (t41 * (k[0] * (t36 * t145 + t40 * t156 + t63 * t161)) + k[18] * t85)
+            + t1 * (k[17] * t143 - t162) + t0 * (k[17] * t159 + k[9] * t147);
+        let out_pd1 = t163;
+        if !(out_pd1 > self.tol[6]) {
+            return Err(Error::Singular);
+        }
         let t46 = t34 - t18;
         let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
         let t48 = t37 + t15;
         let t49 = t5 * t47 - t6 * t48;
         let t50 = t49 * t42;
-        let t51 = thd[1] * t50;
+        let t169 = t33 * t50;
+        let t170 = T::from_f64(2.0) * (t123 * t169);
+        let t171 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
+        let t172 = T::from_f64(0.25) * t32;
+        let t173 = T::from_f64(0.8660254037844386) * t90;
+        let t174 = t171 - t32 * (t172 + t173);
+        if !(t174 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t175 = T::from_f64(1.0) / t174;
+        let t176 = T::from_f64(2.0) * (t99 * t169);
+        let t177 = t29
+            * (t170
+                + (t6 * (k[17] * t175) + k[13] * (t85 * t169) + t6 * k[7] + k[28] * t169
+                    + t176));
+        let t178 = -t38;
+        let t179 = t178 * t50;
+        let t180 = t61 * t50;
+        let t181 = T::from_f64(0.8660254037844386) * t180;
+        let t182 = T::from_f64(0.5) * t179;
+        let t183 = t116
+            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t181 + t182))))));
+        let t184 = T::from_f64(2.0) * (t123 * t179) - T::from_f64(0.5) * t183;
+        let t185 = t5 * t175;
+        let t186 = t85 * t179;
+        let t187 = T::from_f64(2.0) * (t99 * t179);
+        let t188 = t92
+            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t182 - t181))))));
+        let t189 = T::from_f64(0.5) * t188;
+        let t190 = t29
+            * (t184
+                + (k[29] * t185 + k[13] * (t186 - t32 * (t85 * (t32 * t186)))
+                    + t5 * k[34] + k[28] * t179 + (t187 - t189)));
+        let t191 = T::from_f64(2.0) * (t123 * t180);
+        let t192 = T::from_f64(0.8660254037844386) * t183;
+        let t193 = T::from_f64(2.0) * (t99 * t180)
+            + T::from_f64(0.8660254037844386) * t188;
+        let t194 = t29
+            * (t191 - t192
+                + (k[13] * (t85 * t180) - k[26] * t185 + t5 * k[33] + k[28] * t180
+                    + t193));
+        let t195 = k[32] * t169;
+        let t196 = k[27] * t180;
+        let t197 = k[30] * t179;
+        let t165 = k[27] * t147;
+        let t166 = k[30] * t146;
+        let t167 = t49 * (k[0] * (t33 * t145 - t38 * t156 + t61 * t161))
+            + t6 * (k[0] * t141 - t162)
+            + t5
+                * (t165 - t166
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t151
+                            + T::from_f64(0.5) * (t158 - t157)));
+        let t164 = T::from_f64(1.0) / t163;
+        let t168 = t167 * t164;
+        let t198 = k[35]
+            + (t49 * (k[0] * (t33 * t177 + t178 * t190 + t61 * t194)) + k[18] * t175)
+            + t6 * (k[0] * t170 - t195)
+            + t5
+                * (t196 - t197
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t184
+                            + T::from_f64(0.5) * (t192 - t191))) - t167 * t168;
+        let out_pd2 = t198;
+        if !(out_pd2 > self.tol[6]) {
+            return Err(Error::Singular);
+        }
         let t52 = t34 - t12;
-        let t53 = t4 + t32;
         let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
         let t55 = t37 + t14;
         let t56 = t2 * t54 - t3 * t55;
         let t57 = t56 * t42;
+        let t212 = t35 * t57;
+        let t213 = t171 + t32 * (t173 - t172);
+        if !(t213 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t214 = T::from_f64(1.0) / t213;
+        let t215 = T::from_f64(2.0) * (t99 * t212);
+        let t216 = t39 * t57;
+        let t217 = -t62;
+        let t218 = t217 * t57;
+        let t219 = T::from_f64(0.8660254037844386) * t218;
+        let t220 = T::from_f64(0.5) * t216;
+        let t221 = t116
+            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t219 + t220))))));
+        let t222 = t85 * t216;
+        let t223 = t2 * t214;
+        let t224 = T::from_f64(2.0) * (t99 * t216);
+        let t225 = t92
+            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t220 - t219))))));
+        let t226 = T::from_f64(0.5) * t225;
+        let t227 = T::from_f64(2.0) * (t99 * t218)
+            + T::from_f64(0.8660254037844386) * t225;
+        let t208 = t56 * (k[0] * (t35 * t145 + t39 * t156 - t62 * t161))
+            + t3 * (k[0] * t144 - t162)
+            + t2
+                * (t166 + t165
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t155 - t153)
+                            - T::from_f64(0.5) * t160));
+        let t209 = t208 * t164;
+        let t210 = t56 * (k[0] * (t35 * t177 + t39 * t190 - t62 * t194))
+            + t3 * (k[0] * t176 - t195)
+            + t2
+                * (t197 + t196
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t189 - t187)
+                            - T::from_f64(0.5) * t193)) - t167 * t209;
+        let t199 = T::from_f64(1.0) / t198;
+        let t211 = t199 * t210;
+        let t228 = k[35]
+            + (t56
+                * (k[0]
+                    * (t35
+                        * (t29
+                            * (T::from_f64(2.0) * (t123 * t212)
+                                + (t3 * (k[17] * t214) + k[13] * (t85 * t212) + t3 * k[7]
+                                    + k[28] * t212 + t215)))
+                        + t39
+                            * (t29
+                                * (T::from_f64(2.0) * (t123 * t216)
+                                    - T::from_f64(0.5) * t221
+                                    + (k[13] * (t222 - t32 * (t85 * (t32 * t222)))
+                                        - k[29] * t223 + t2 * k[47] + k[28] * t216
+                                        + (t224 - t226))))
+                        + t217
+                            * (t29
+                                * (T::from_f64(2.0) * (t123 * t218)
+                                    - T::from_f64(0.8660254037844386) * t221
+                                    + (k[13] * (t85 * t218) - k[26] * t223 + t2 * k[33]
+                                        + k[28] * t218 + t227))))) + k[18] * t214)
+            + t3 * (k[0] * t215 - k[32] * t212)
+            + t2
+                * (k[30] * t216 + k[27] * t218
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t226 - t224)
+                            - T::from_f64(0.5) * t227)) - t208 * t209 - t210 * t211;
+        let out_pd3 = t228;
+        if !(out_pd3 > self.tol[6]) {
+            return Err(Error::Singular);
+        }
+        let out_passive1 = t84;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t233 = T::from_f64(-0.8660254037844386) * t46 - t115;
+        let out_passive2 = k[11] - t233 * t233;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t234 = T::from_f64(0.8660254037844386) * t52 - t91;
+        let out_passive3 = k[11] - t234 * t234;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t44 = thd[0] * t43;
+        let t51 = thd[1] * t50;
         let t58 = thd[2] * t57;
         let t59 = t40 * t44 - t38 * t51 + t39 * t58;
         let t60 = t59 * t59;
-        let t61 = t14 * t32 - t4 * t37;
-        let t62 = t10 * t37 + t15 * t32;
-        let t63 = t16 - t61 + t62;
         let t64 = t63 * t44 + t61 * t51 - t62 * t58;
         let t65 = t64 * t64;
         let t66 = t36 * t44 + t33 * t51 + t35 * t58;
@@ -3672,442 +3708,157 @@ impl<T: Real> PaperForm<T> {
         let t81 = k[7] * t80 - k[8];
         let t82 = t29 * (t63 * t71 + t61 * t76 - t62 * t79);
         let t83 = t0 * t82;
-        let t84 = k[11] - t32 * t32;
-        let t85 = T::from_f64(1.0) / t84;
         let t86 = thd[2] * t2;
         let t87 = t64 - t86 * k[25];
         let t88 = t59 - t86 * k[23];
         let t89 = T::from_f64(0.8660254037844386) * t87 - T::from_f64(0.5) * t88;
-        let t90 = k[51] + t8 + t34;
-        let t91 = T::from_f64(0.5) * t53;
-        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
         let t93 = T::from_f64(2.0) * t92;
-        let t94 = T::from_f64(1.0) / (k[11] - t92 * t92);
-        let t95 = t94 * t94;
-        let t96 = t89 * t93 * t95;
-        let t97 = k[12] * t96;
-        let t98 = k[12] * t94;
-        let t99 = thd[2] * thd[2];
-        let t100 = t3 * t99;
-        let t101 = t82 - k[25] * t100;
-        let t102 = t92 * t89;
-        let t103 = k[12] * (T::from_f64(2.0) * (t94 * t102));
-        let t104 = t89 * (t94 * t103);
-        let t105 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
-        let t106 = t105 - t100 * k[23];
-        let t107 = t104
+        let t96 = t95 * t95;
+        let t97 = t89 * t93 * t96;
+        let t98 = k[12] * t97;
+        let t100 = thd[2] * thd[2];
+        let t101 = t3 * t100;
+        let t102 = t82 - k[25] * t101;
+        let t103 = t92 * t89;
+        let t104 = k[12] * (T::from_f64(2.0) * (t95 * t103));
+        let t105 = t89 * (t95 * t104);
+        let t106 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
+        let t107 = t106 - t101 * k[23];
+        let t108 = t105
             + t92
-                * (t96 * t103
-                    + t94
+                * (t97 * t104
+                    + t95
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t102 * t96
-                                    + t94
+                                * (t103 * t97
+                                    + t95
                                         * (t89 * t89
                                             + t92
-                                                * (T::from_f64(0.8660254037844386) * t101
-                                                    - T::from_f64(0.5) * t106))))));
-        let t108 = k[0] * (thd[2] * t3) + t66;
-        let t109 = t93
-            * (t95 * (k[12] * (t87 * t87 + t88 * t88 + t108 * t108) - t102 * t103));
-        let t110 = thd[1] * t5;
-        let t111 = t64 - t110 * k[25];
-        let t112 = t110 * k[23] + t59;
-        let t113 = T::from_f64(-0.8660254037844386) * t111 - T::from_f64(0.5) * t112;
-        let t114 = T::from_f64(0.5) * t45;
-        let t115 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t114;
-        let t116 = T::from_f64(2.0) * t115;
-        let t117 = T::from_f64(1.0) / (k[11] - t115 * t115);
-        let t118 = t117 * t117;
-        let t119 = t113 * t116 * t118;
-        let t120 = k[12] * t119;
-        let t121 = k[12] * t117;
-        let t122 = thd[1] * thd[1];
-        let t123 = t6 * t122;
-        let t124 = t82 - k[25] * t123;
-        let t125 = t115 * t113;
-        let t126 = k[12] * (T::from_f64(2.0) * (t117 * t125));
-        let t127 = t113 * (t117 * t126);
-        let t128 = t123 * k[23] + t105;
-        let t129 = t127
-            + t115
-                * (t119 * t126
-                    + t117
+                                                * (T::from_f64(0.8660254037844386) * t102
+                                                    - T::from_f64(0.5) * t107))))));
+        let t109 = k[0] * (thd[2] * t3) + t66;
+        let t110 = t93
+            * (t96 * (k[12] * (t87 * t87 + t88 * t88 + t109 * t109) - t103 * t104));
+        let t111 = thd[1] * t5;
+        let t112 = t64 - t111 * k[25];
+        let t113 = t111 * k[23] + t59;
+        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
+        let t117 = T::from_f64(2.0) * t116;
+        let t120 = t119 * t119;
+        let t121 = t114 * t117 * t120;
+        let t122 = k[12] * t121;
+        let t124 = thd[1] * thd[1];
+        let t125 = t6 * t124;
+        let t126 = t82 - k[25] * t125;
+        let t127 = t116 * t114;
+        let t128 = k[12] * (T::from_f64(2.0) * (t119 * t127));
+        let t129 = t114 * (t119 * t128);
+        let t130 = t125 * k[23] + t106;
+        let t131 = t129
+            + t116
+                * (t121 * t128
+                    + t119
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t125 * t119
-                                    + t117
-                                        * (t113 * t113
-                                            + t115
-                                                * (T::from_f64(-0.8660254037844386) * t124
-                                                    - T::from_f64(0.5) * t128))))));
-        let t130 = k[0] * (thd[1] * t6) + t66;
-        let t131 = t127
-            - t116
-                * (t118
-                    * (k[12] * (t111 * t111 + t112 * t112 + t130 * t130) - t125 * t126));
-        let t132 = thd[0] * thd[0];
-        let t133 = T::from_f64(2.0) * t87 * t97 + t98 * (T::from_f64(2.0) * t101)
-            - T::from_f64(0.8660254037844386) * t107
-            - T::from_f64(0.8660254037844386) * (t109 - t104)
-            + (T::from_f64(2.0) * t111 * t120 + t121 * (T::from_f64(2.0) * t124)
-                + T::from_f64(0.8660254037844386) * t129
-                - T::from_f64(0.8660254037844386) * t131
-                + (k[9] * (t1 * t132) + (k[27] * (t100 + t123) + k[28] * t82)
+                                * (t127 * t121
+                                    + t119
+                                        * (t114 * t114
+                                            + t116
+                                                * (T::from_f64(-0.8660254037844386) * t126
+                                                    - T::from_f64(0.5) * t130))))));
+        let t132 = k[0] * (thd[1] * t6) + t66;
+        let t133 = t129
+            - t117
+                * (t120
+                    * (k[12] * (t112 * t112 + t113 * t113 + t132 * t132) - t127 * t128));
+        let t134 = thd[0] * thd[0];
+        let t135 = T::from_f64(2.0) * t87 * t98 + t99 * (T::from_f64(2.0) * t102)
+            - T::from_f64(0.8660254037844386) * t108
+            - T::from_f64(0.8660254037844386) * (t110 - t105)
+            + (T::from_f64(2.0) * t112 * t122 + t123 * (T::from_f64(2.0) * t126)
+                + T::from_f64(0.8660254037844386) * t131
+                - T::from_f64(0.8660254037844386) * t133
+                + (k[9] * (t1 * t134) + (k[27] * (t101 + t125) + k[28] * t82)
                     + t85
                         * (thd[0]
                             * (thd[0] * t1 * k[17] + k[14] * (t85 * (t32 * (t0 * t59))))
                             + (k[16] * (t85 * (t32 * (t64 * t59))) + k[13] * t82))));
-        let t134 = k[13] * t105;
-        let t135 = T::from_f64(2.0) * t88 * t97 + t98 * (T::from_f64(2.0) * t106)
-            + T::from_f64(0.5) * t107 - T::from_f64(0.5) * (t104 - t109)
-            + (T::from_f64(2.0) * t112 * t120 + t121 * (T::from_f64(2.0) * t128)
-                + T::from_f64(0.5) * t129 - T::from_f64(0.5) * t131
-                + (k[30] * (t100 - t123) + k[28] * t105
+        let t136 = k[13] * t106;
+        let t137 = T::from_f64(2.0) * t88 * t98 + t99 * (T::from_f64(2.0) * t107)
+            + T::from_f64(0.5) * t108 - T::from_f64(0.5) * (t105 - t110)
+            + (T::from_f64(2.0) * t113 * t122 + t123 * (T::from_f64(2.0) * t130)
+                + T::from_f64(0.5) * t131 - T::from_f64(0.5) * t133
+                + (k[30] * (t101 - t125) + k[28] * t106
                     + t85
-                        * (t134
+                        * (t136
                             + t32
                                 * (t85
-                                    * (t32 * (-t134 - k[16] * (t85 * (t32 * t60)))
+                                    * (t32 * (-t136 - k[16] * (t85 * (t32 * t60)))
                                         - k[13] * (t65 + t67)
                                         - thd[0] * (thd[0] * k[18] + k[14] * t69))))));
-        let t136 = T::from_f64(2.0) * t108 * t97
-            + t98 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
-            + (T::from_f64(2.0) * t130 * t120
-                + t121 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t110)))
-                + (k[31] + k[32] * (t0 * t132 + (t2 * t99 + t5 * t122)) + k[28] * t80
+        let t138 = T::from_f64(2.0) * t109 * t98
+            + t99 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
+            + (T::from_f64(2.0) * t132 * t122
+                + t123 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t111)))
+                + (k[31] + k[32] * (t0 * t134 + (t2 * t100 + t5 * t124)) + k[28] * t80
                     + t85
                         * (thd[0]
                             * (k[14] * (t85 * (t32 * (t1 * t59))) - thd[0] * t0 * k[17])
                             + (k[16] * (t85 * (t32 * (t59 * t66))) + k[13] * t80))));
-        let t137 = tau[0]
+        let t139 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t1 * t81 + k[7] * t83
                     + t85
                         * (t59 * (t32 * (t85 * (thd[0] * k[15] + k[14] * t69)))
                             + k[17] * (t83 + t1 * t80))
-                    + t43 * (t63 * t133 + t40 * t135 + t36 * t136)));
-        let t138 = t36 * t43;
-        let t139 = T::from_f64(2.0) * (t121 * t138);
-        let t140 = k[17] * t85;
-        let t141 = t85 * t138;
-        let t142 = T::from_f64(2.0) * (t98 * t138);
-        let t143 = t29
-            * (t139 + (t1 * t140 + k[13] * t141 + t1 * k[7] + k[28] * t138 + t142));
-        let t144 = t40 * t43;
-        let t145 = t63 * t43;
-        let t146 = T::from_f64(0.8660254037844386) * t145;
-        let t147 = T::from_f64(0.5) * t144;
-        let t148 = t115
-            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t146 + t147))))));
-        let t149 = T::from_f64(2.0) * (t121 * t144) - T::from_f64(0.5) * t148;
-        let t150 = t85 * t144;
-        let t151 = T::from_f64(2.0) * (t98 * t144);
-        let t152 = t92
-            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t147 - t146))))));
-        let t153 = T::from_f64(0.5) * t152;
-        let t154 = t29
-            * (t149
-                + (k[13] * (t150 - t32 * (t85 * (t32 * t150))) + k[28] * t144
-                    + (t151 - t153)));
-        let t155 = T::from_f64(2.0) * (t121 * t145);
-        let t156 = T::from_f64(0.8660254037844386) * t148;
-        let t157 = t85 * t145;
-        let t158 = T::from_f64(2.0) * (t98 * t145)
-            + T::from_f64(0.8660254037844386) * t152;
-        let t159 = t29
-            * (t155 - t156 + (k[13] * t157 + t0 * (k[7] + t140) + k[28] * t145 + t158));
-        let t160 = k[32] * t138;
-        let t161 = k[10]
-            + (t41 * (k[0] * (t36 * t143 + t40 * t154 + t63 * t159)) + k[18] * t85)
-            + t1 * (k[17] * t141 - t160) + t0 * (k[17] * t157 + k[9] * t145);
-        let t162 = T::from_f64(1.0) / t161;
-        let t163 = k[27] * t145;
-        let t164 = k[30] * t144;
-        let t165 = t49 * (k[0] * (t33 * t143 - t38 * t154 + t61 * t159))
-            + t6 * (k[0] * t139 - t160)
-            + t5
-                * (t163 - t164
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * t149
-                            + T::from_f64(0.5) * (t156 - t155)));
-        let t166 = t165 * t162;
-        let t167 = t33 * t50;
-        let t168 = T::from_f64(2.0) * (t121 * t167);
-        let t169 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
-        let t170 = T::from_f64(0.25) * t32;
-        let t171 = T::from_f64(0.8660254037844386) * t90;
-        let t172 = T::from_f64(1.0) / (t169 - t32 * (t170 + t171));
-        let t173 = T::from_f64(2.0) * (t98 * t167);
-        let t174 = t29
-            * (t168
-                + (t6 * (k[17] * t172) + k[13] * (t85 * t167) + t6 * k[7] + k[28] * t167
-                    + t173));
-        let t175 = -t38;
-        let t176 = t175 * t50;
-        let t177 = t61 * t50;
-        let t178 = T::from_f64(0.8660254037844386) * t177;
-        let t179 = T::from_f64(0.5) * t176;
-        let t180 = t115
-            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t178 + t179))))));
-        let t181 = T::from_f64(2.0) * (t121 * t176) - T::from_f64(0.5) * t180;
-        let t182 = t5 * t172;
-        let t183 = t85 * t176;
-        let t184 = T::from_f64(2.0) * (t98 * t176);
-        let t185 = t92
-            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t179 - t178))))));
-        let t186 = T::from_f64(0.5) * t185;
-        let t187 = t29
-            * (t181
-                + (k[29] * t182 + k[13] * (t183 - t32 * (t85 * (t32 * t183)))
-                    + t5 * k[34] + k[28] * t176 + (t184 - t186)));
-        let t188 = T::from_f64(2.0) * (t121 * t177);
-        let t189 = T::from_f64(0.8660254037844386) * t180;
-        let t190 = T::from_f64(2.0) * (t98 * t177)
-            + T::from_f64(0.8660254037844386) * t185;
-        let t191 = t29
-            * (t188 - t189
-                + (k[13] * (t85 * t177) - k[26] * t182 + t5 * k[33] + k[28] * t177
-                    + t190));
-        let t192 = k[32] * t167;
-        let t193 = k[27] * t177;
-        let t194 = k[30] * t176;
-        let t195 = k[35]
-            + (t49 * (k[0] * (t33 * t174 + t175 * t187 + t61 * t191)) + k[18] * t172)
-            + t6 * (k[0] * t168 - t192)
-            + t5
-                * (t193 - t194
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * t181
-                            + T::from_f64(0.5) * (t189 - t188))) - t165 * t166;
-        let t196 = T::from_f64(1.0) / t195;
-        let t197 = k[33] * t82;
-        let t198 = k[37] * t90;
-        let t199 = k[29] * t32;
-        let t200 = k[36] * t90;
-        let t201 = t5 * t59;
-        let t202 = k[29] * t105;
-        let t203 = k[26] * t82;
-        let t204 = tau[1]
+                    + t43 * (t63 * t135 + t40 * t137 + t36 * t138)));
+        let t200 = k[33] * t82;
+        let t201 = k[37] * t90;
+        let t202 = k[29] * t32;
+        let t203 = k[36] * t90;
+        let t204 = t5 * t59;
+        let t205 = k[29] * t106;
+        let t206 = k[26] * t82;
+        let t207 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t197 + k[34] * t105) + t6 * t81
-                    + t172
-                        * (t172
+                + (t5 * (t200 + k[34] * t106) + t6 * t81
+                    + t175
+                        * (t175
                             * (t64
                                 * (t5
                                     * (t64 * (k[41] * t32 + k[38] * t90)
                                         + t59 * (k[42] * t32 + k[39] * t90))
-                                    + (thd[1] * (k[40] * t32 + t198)
-                                        + t6 * (t66 * (t199 + t200))))
+                                    + (thd[1] * (k[40] * t32 + t201)
+                                        + t6 * (t66 * (t202 + t203))))
                                 + t59
-                                    * (t32 * (thd[1] * k[43] + k[44] * t201 + k[26] * t72)
-                                        + t90 * (thd[1] * k[40] + k[45] * t201 + k[29] * t72)))
-                            + (t5 * (t202 - t203) + k[17] * (t6 * t80)))
-                    + t50 * (t61 * t133 - t38 * t135 + t33 * t136))) - t137 * t166;
-        let t205 = t56 * (k[0] * (t35 * t143 + t39 * t154 - t62 * t159))
-            + t3 * (k[0] * t142 - t160)
-            + t2
-                * (t164 + t163
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t153 - t151)
-                            - T::from_f64(0.5) * t158));
-        let t206 = t205 * t162;
-        let t207 = t56 * (k[0] * (t35 * t174 + t39 * t187 - t62 * t191))
-            + t3 * (k[0] * t173 - t192)
-            + t2
-                * (t194 + t193
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t186 - t184)
-                            - T::from_f64(0.5) * t190)) - t165 * t206;
-        let t208 = t196 * t207;
-        let t209 = t35 * t57;
-        let t210 = T::from_f64(1.0) / (t169 + t32 * (t171 - t170));
-        let t211 = T::from_f64(2.0) * (t98 * t209);
-        let t212 = t39 * t57;
-        let t213 = -t62;
-        let t214 = t213 * t57;
-        let t215 = T::from_f64(0.8660254037844386) * t214;
-        let t216 = T::from_f64(0.5) * t212;
-        let t217 = t115
-            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t215 + t216))))));
-        let t218 = t85 * t212;
-        let t219 = t2 * t210;
-        let t220 = T::from_f64(2.0) * (t98 * t212);
-        let t221 = t92
-            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t216 - t215))))));
-        let t222 = T::from_f64(0.5) * t221;
-        let t223 = T::from_f64(2.0) * (t98 * t214)
-            + T::from_f64(0.8660254037844386) * t221;
-        let t224 = k[35]
-            + (t56
-                * (k[0]
-                    * (t35
-                        * (t29
-                            * (T::from_f64(2.0) * (t121 * t209)
-                                + (t3 * (k[17] * t210) + k[13] * (t85 * t209) + t3 * k[7]
-                                    + k[28] * t209 + t211)))
-                        + t39
-                            * (t29
-                                * (T::from_f64(2.0) * (t121 * t212)
-                                    - T::from_f64(0.5) * t217
-                                    + (k[13] * (t218 - t32 * (t85 * (t32 * t218)))
-                                        - k[29] * t219 + t2 * k[47] + k[28] * t212
-                                        + (t220 - t222))))
-                        + t213
-                            * (t29
-                                * (T::from_f64(2.0) * (t121 * t214)
-                                    - T::from_f64(0.8660254037844386) * t217
-                                    + (k[13] * (t85 * t214) - k[26] * t219 + t2 * k[33]
-                                        + k[28] * t214 + t223))))) + k[18] * t210)
-            + t3 * (k[0] * t211 - k[32] * t209)
-            + t2
-                * (k[30] * t212 + k[27] * t214
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t222 - t220)
-                            - T::from_f64(0.5) * t223)) - t205 * t206 - t207 * t208;
-        let t225 = t2 * t59;
-        let t226 = T::from_f64(1.0) / t224
+                                    * (t32 * (thd[1] * k[43] + k[44] * t204 + k[26] * t72)
+                                        + t90 * (thd[1] * k[40] + k[45] * t204 + k[29] * t72)))
+                            + (t5 * (t205 - t206) + k[17] * (t6 * t80)))
+                    + t50 * (t61 * t135 - t38 * t137 + t33 * t138))) - t139 * t168;
+        let t229 = t2 * t59;
+        let t230 = T::from_f64(1.0) / t228
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t197 + k[47] * t105) + t3 * t81
-                        + t210
-                            * (t210
+                    + (t2 * (t200 + k[47] * t106) + t3 * t81
+                        + t214
+                            * (t214
                                 * (t64
                                     * (t2
                                         * (t64 * (k[44] * t32 + k[38] * t90)
                                             + t59 * (k[42] * t32 + k[48] * t90))
-                                        + (thd[2] * (t198 + k[49] * t32)
-                                            + t3 * (t66 * (t200 - t199))))
+                                        + (thd[2] * (t201 + k[49] * t32)
+                                            + t3 * (t66 * (t203 - t202))))
                                     + t59
-                                        * (t32 * (thd[2] * k[43] + k[41] * t225 + k[26] * t77)
-                                            + t90 * (thd[2] * k[49] + k[45] * t225 - k[29] * t77)))
-                                + (k[17] * (t3 * t80) - t2 * (t203 + t202)))
-                        + t57 * (t39 * t135 - t62 * t133 + t35 * t136))) - t137 * t206
-                - t208 * t204);
-        let t227 = t196 * t204 - t208 * t226;
-        let t228 = t137 * t162 - t166 * t227 - t206 * t226;
-        let t229 = T::from_f64(-0.8660254037844386) * t46 - t114;
-        let t230 = T::from_f64(0.8660254037844386) * t52 - t91;
-        let out_acc1 = t228;
-        let out_acc2 = t227;
-        let out_acc3 = t226;
-        let out_gram_z = t25 * t26;
-        let out_fk_disc = t27;
-        let out_det_phi_x = -t28;
-        let out_pd1 = t161;
-        let out_pd2 = t195;
-        let out_pd3 = t224;
-        let out_passive1 = t84;
-        let out_passive2 = k[11] - t229 * t229;
-        let out_passive3 = k[11] - t230 * t230;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd1 > self.tol[6]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd2 > self.tol[6]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd3 > self.tol[6]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
+                                        * (t32 * (thd[2] * k[43] + k[41] * t229 + k[26] * t77)
+                                            + t90 * (thd[2] * k[49] + k[45] * t229 - k[29] * t77)))
+                                + (k[17] * (t3 * t80) - t2 * (t206 + t205)))
+                        + t57 * (t39 * t137 - t62 * t135 + t35 * t138))) - t139 * t209
+                - t211 * t207);
+        let t231 = t199 * t207 - t211 * t230;
+        let t232 = t139 * t164 - t168 * t231 - t209 * t230;
+        let out_acc1 = t232;
+        let out_acc2 = t231;
+        let out_acc3 = t230;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -4127,10 +3878,17 @@ impl<T: Real> PaperForm<T> {
         thd: &[T; 3],
         tau: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
+            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
+            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let t4 = k[21] + t3 * k[23];
         let (t5, t6) = th[1].sin_cos_poly();
+        let t4 = k[21] + t3 * k[23];
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -4138,56 +3896,279 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t25 = t13 * t13;
         let t14 = k[0] * (t0 - t2);
         let t15 = k[0] * (t0 - t5);
         let t16 = t10 * t14 + t4 * t15;
-        let t17 = T::from_f64(0.5) / t13;
         let t18 = t9 - t7;
+        let t22 = t15 * t12 - t18 * t14;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let out_gram_z = t25 * t26;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t17 = T::from_f64(0.5) / t13;
         let t19 = t18 * t18 + t10 * t10 + t15 * t15;
         let t20 = t12 * t12 + t4 * t4 + t14 * t14;
         let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t22 = t15 * t12 - t18 * t14;
         let t23 = t17 * (t18 * t20 - t12 * t19);
         let t24 = t16 * t21 + t22 * t23;
-        let t25 = t13 * t13;
-        let t26 = t16 * t16 + t22 * t22 + t25;
         let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let out_fk_disc = t27;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t28 = t13.sign() * t27.sqrt();
-        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let out_det_phi_x = -t28;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
         let t31 = t16 * t30;
+        let t34 = t21 - t31;
+        let t37 = t13 * t30;
+        let t41 = t0 * t34 - t1 * t37;
         let t32 = t23 - t22 * t30;
         let t33 = t4 * (t31 - t21) - t12 * t32;
-        let t34 = t21 - t31;
         let t35 = t18 * t32 - t10 * t34;
         let t36 = t13 - t33 - t35;
-        let t37 = t13 * t30;
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t90 = k[51] + t8 + t34;
+        let t45 = t32 - t10;
+        let t115 = T::from_f64(0.5) * t45;
+        let t116 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t115;
+        let t118 = k[11] - t116 * t116;
+        if !(t118 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t119 = T::from_f64(1.0) / t118;
+        let t123 = k[12] * t119;
+        let t42 = k[0] * t29;
+        let t43 = t41 * t42;
+        let t140 = t36 * t43;
+        let t141 = T::from_f64(2.0) * (t123 * t140);
+        let t84 = k[11] - t32 * t32;
+        if !(t84 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t85 = T::from_f64(1.0) / t84;
+        let t142 = k[17] * t85;
+        let t143 = t85 * t140;
+        let t53 = t4 + t32;
+        let t91 = T::from_f64(0.5) * t53;
+        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
+        let t94 = k[11] - t92 * t92;
+        if !(t94 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t95 = T::from_f64(1.0) / t94;
+        let t99 = k[12] * t95;
+        let t144 = T::from_f64(2.0) * (t99 * t140);
+        let t145 = t29
+            * (t141 + (t1 * t142 + k[13] * t143 + t1 * k[7] + k[28] * t140 + t144));
         let t38 = t12 * t37 + t14 * t34;
         let t39 = t15 * t34 + t18 * t37;
         let t40 = t22 + t38 - t39;
-        let t41 = t0 * t34 - t1 * t37;
-        let t42 = k[0] * t29;
-        let t43 = t41 * t42;
-        let t44 = thd[0] * t43;
-        let t45 = t32 - t10;
+        let t146 = t40 * t43;
+        let t61 = t14 * t32 - t4 * t37;
+        let t62 = t10 * t37 + t15 * t32;
+        let t63 = t16 - t61 + t62;
+        let t147 = t63 * t43;
+        let t148 = T::from_f64(0.8660254037844386) * t147;
+        let t149 = T::from_f64(0.5) * t146;
+        let t150 = t116
+            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t148 + t149))))));
+        let t151 = T::from_f64(2.0) * (t123 * t146) - T::from_f64(0.5) * t150;
+        let t152 = t85 * t146;
+        let t153 = T::from_f64(2.0) * (t99 * t146);
+        let t154 = t92
+            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t149 - t148))))));
+        let t155 = T::from_f64(0.5) * t154;
+        let t156 = t29
+            * (t151
+                + (k[13] * (t152 - t32 * (t85 * (t32 * t152))) + k[28] * t146
+                    + (t153 - t155)));
+        let t157 = T::from_f64(2.0) * (t123 * t147);
+        let t158 = T::from_f64(0.8660254037844386) * t150;
+        let t159 = t85 * t147;
+        let t160 = T::from_f64(2.0) * (t99 * t147)
+            + T::from_f64(0.8660254037844386) * t154;
+        let t161 = t29
+            * (t157 - t158 + (k[13] * t159 + t0 * (k[7] + t142) + k[28] * t147 + t160));
+        let t162 = k[32] * t140;
+        let t163 = k[10]
+            + (t41 * (k[0] * (t36 * t145 + t40 * t156 + t63 * t161)) + k[18] * t85)
+            + t1 * (k[17] * t143 - t162) + t0 * (k[17] * t159 + k[9] * t147);
+        let out_pd1 = t163;
+        if !(out_pd1 > self.tol[6]) {
+            return Err(Error::Singular);
+        }
         let t46 = t34 - t18;
         let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
         let t48 = t37 + t15;
         let t49 = t5 * t47 - t6 * t48;
         let t50 = t49 * t42;
-        let t51 = thd[1] * t50;
+        let t169 = t33 * t50;
+        let t170 = T::from_f64(2.0) * (t123 * t169);
+        let t171 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
+        let t172 = T::from_f64(0.25) * t32;
+        let t173 = T::from_f64(0.8660254037844386) * t90;
+        let t174 = t171 - t32 * (t172 + t173);
+        if !(t174 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t175 = T::from_f64(1.0) / t174;
+        let t176 = T::from_f64(2.0) * (t99 * t169);
+        let t177 = t29
+            * (t170
+                + (t6 * (k[17] * t175) + k[13] * (t85 * t169) + t6 * k[7] + k[28] * t169
+                    + t176));
+        let t178 = -t38;
+        let t179 = t178 * t50;
+        let t180 = t61 * t50;
+        let t181 = T::from_f64(0.8660254037844386) * t180;
+        let t182 = T::from_f64(0.5) * t179;
+        let t183 = t116
+            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t181 + t182))))));
+        let t184 = T::from_f64(2.0) * (t123 * t179) - T::from_f64(0.5) * t183;
+        let t185 = t5 * t175;
+        let t186 = t85 * t179;
+        let t187 = T::from_f64(2.0) * (t99 * t179);
+        let t188 = t92
+            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t182 - t181))))));
+        let t189 = T::from_f64(0.5) * t188;
+        let t190 = t29
+            * (t184
+                + (k[29] * t185 + k[13] * (t186 - t32 * (t85 * (t32 * t186)))
+                    + t5 * k[34] + k[28] * t179 + (t187 - t189)));
+        let t191 = T::from_f64(2.0) * (t123 * t180);
+        let t192 = T::from_f64(0.8660254037844386) * t183;
+        let t193 = T::from_f64(2.0) * (t99 * t180)
+            + T::from_f64(0.8660254037844386) * t188;
+        let t194 = t29
+            * (t191 - t192
+                + (k[13] * (t85 * t180) - k[26] * t185 + t5 * k[33] + k[28] * t180
+                    + t193));
+        let t195 = k[32] * t169;
+        let t196 = k[27] * t180;
+        let t197 = k[30] * t179;
+        let t165 = k[27] * t147;
+        let t166 = k[30] * t146;
+        let t167 = t49 * (k[0] * (t33 * t145 - t38 * t156 + t61 * t161))
+            + t6 * (k[0] * t141 - t162)
+            + t5
+                * (t165 - t166
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t151
+                            + T::from_f64(0.5) * (t158 - t157)));
+        let t164 = T::from_f64(1.0) / t163;
+        let t168 = t167 * t164;
+        let t198 = k[35]
+            + (t49 * (k[0] * (t33 * t177 + t178 * t190 + t61 * t194)) + k[18] * t175)
+            + t6 * (k[0] * t170 - t195)
+            + t5
+                * (t196 - t197
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t184
+                            + T::from_f64(0.5) * (t192 - t191))) - t167 * t168;
+        let out_pd2 = t198;
+        if !(out_pd2 > self.tol[6]) {
+            return Err(Error::Singular);
+        }
         let t52 = t34 - t12;
-        let t53 = t4 + t32;
         let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
         let t55 = t37 + t14;
         let t56 = t2 * t54 - t3 * t55;
         let t57 = t56 * t42;
+        let t212 = t35 * t57;
+        let t213 = t171 + t32 * (t173 - t172);
+        if !(t213 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t214 = T::from_f64(1.0) / t213;
+        let t215 = T::from_f64(2.0) * (t99 * t212);
+        let t216 = t39 * t57;
+        let t217 = -t62;
+        let t218 = t217 * t57;
+        let t219 = T::from_f64(0.8660254037844386) * t218;
+        let t220 = T::from_f64(0.5) * t216;
+        let t221 = t116
+            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t219 + t220))))));
+        let t222 = t85 * t216;
+        let t223 = t2 * t214;
+        let t224 = T::from_f64(2.0) * (t99 * t216);
+        let t225 = t92
+            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t220 - t219))))));
+        let t226 = T::from_f64(0.5) * t225;
+        let t227 = T::from_f64(2.0) * (t99 * t218)
+            + T::from_f64(0.8660254037844386) * t225;
+        let t208 = t56 * (k[0] * (t35 * t145 + t39 * t156 - t62 * t161))
+            + t3 * (k[0] * t144 - t162)
+            + t2
+                * (t166 + t165
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t155 - t153)
+                            - T::from_f64(0.5) * t160));
+        let t209 = t208 * t164;
+        let t210 = t56 * (k[0] * (t35 * t177 + t39 * t190 - t62 * t194))
+            + t3 * (k[0] * t176 - t195)
+            + t2
+                * (t197 + t196
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t189 - t187)
+                            - T::from_f64(0.5) * t193)) - t167 * t209;
+        let t199 = T::from_f64(1.0) / t198;
+        let t211 = t199 * t210;
+        let t228 = k[35]
+            + (t56
+                * (k[0]
+                    * (t35
+                        * (t29
+                            * (T::from_f64(2.0) * (t123 * t212)
+                                + (t3 * (k[17] * t214) + k[13] * (t85 * t212) + t3 * k[7]
+                                    + k[28] * t212 + t215)))
+                        + t39
+                            * (t29
+                                * (T::from_f64(2.0) * (t123 * t216)
+                                    - T::from_f64(0.5) * t221
+                                    + (k[13] * (t222 - t32 * (t85 * (t32 * t222)))
+                                        - k[29] * t223 + t2 * k[47] + k[28] * t216
+                                        + (t224 - t226))))
+                        + t217
+                            * (t29
+                                * (T::from_f64(2.0) * (t123 * t218)
+                                    - T::from_f64(0.8660254037844386) * t221
+                                    + (k[13] * (t85 * t218) - k[26] * t223 + t2 * k[33]
+                                        + k[28] * t218 + t227))))) + k[18] * t214)
+            + t3 * (k[0] * t215 - k[32] * t212)
+            + t2
+                * (k[30] * t216 + k[27] * t218
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t226 - t224)
+                            - T::from_f64(0.5) * t227)) - t208 * t209 - t210 * t211;
+        let out_pd3 = t228;
+        if !(out_pd3 > self.tol[6]) {
+            return Err(Error::Singular);
+        }
+        let out_passive1 = t84;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t233 = T::from_f64(-0.8660254037844386) * t46 - t115;
+        let out_passive2 = k[11] - t233 * t233;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t234 = T::from_f64(0.8660254037844386) * t52 - t91;
+        let out_passive3 = k[11] - t234 * t234;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t44 = thd[0] * t43;
+        let t51 = thd[1] * t50;
         let t58 = thd[2] * t57;
         let t59 = t40 * t44 - t38 * t51 + t39 * t58;
         let t60 = t59 * t59;
-        let t61 = t14 * t32 - t4 * t37;
-        let t62 = t10 * t37 + t15 * t32;
-        let t63 = t16 - t61 + t62;
         let t64 = t63 * t44 + t61 * t51 - t62 * t58;
         let t65 = t64 * t64;
         let t66 = t36 * t44 + t33 * t51 + t35 * t58;
@@ -4213,457 +4194,172 @@ impl<T: Real> PaperForm<T> {
         let t81 = k[7] * t80 - k[8];
         let t82 = t29 * (t63 * t71 + t61 * t76 - t62 * t79);
         let t83 = t0 * t82;
-        let t84 = k[11] - t32 * t32;
-        let t85 = T::from_f64(1.0) / t84;
         let t86 = thd[2] * t2;
         let t87 = t64 - t86 * k[25];
         let t88 = t59 - t86 * k[23];
         let t89 = T::from_f64(0.8660254037844386) * t87 - T::from_f64(0.5) * t88;
-        let t90 = k[51] + t8 + t34;
-        let t91 = T::from_f64(0.5) * t53;
-        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
         let t93 = T::from_f64(2.0) * t92;
-        let t94 = T::from_f64(1.0) / (k[11] - t92 * t92);
-        let t95 = t94 * t94;
-        let t96 = t89 * t93 * t95;
-        let t97 = k[12] * t96;
-        let t98 = k[12] * t94;
-        let t99 = thd[2] * thd[2];
-        let t100 = t3 * t99;
-        let t101 = t82 - k[25] * t100;
-        let t102 = t92 * t89;
-        let t103 = k[12] * (T::from_f64(2.0) * (t94 * t102));
-        let t104 = t89 * (t94 * t103);
-        let t105 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
-        let t106 = t105 - t100 * k[23];
-        let t107 = t104
+        let t96 = t95 * t95;
+        let t97 = t89 * t93 * t96;
+        let t98 = k[12] * t97;
+        let t100 = thd[2] * thd[2];
+        let t101 = t3 * t100;
+        let t102 = t82 - k[25] * t101;
+        let t103 = t92 * t89;
+        let t104 = k[12] * (T::from_f64(2.0) * (t95 * t103));
+        let t105 = t89 * (t95 * t104);
+        let t106 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
+        let t107 = t106 - t101 * k[23];
+        let t108 = t105
             + t92
-                * (t96 * t103
-                    + t94
+                * (t97 * t104
+                    + t95
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t102 * t96
-                                    + t94
+                                * (t103 * t97
+                                    + t95
                                         * (t89 * t89
                                             + t92
-                                                * (T::from_f64(0.8660254037844386) * t101
-                                                    - T::from_f64(0.5) * t106))))));
-        let t108 = k[0] * (thd[2] * t3) + t66;
-        let t109 = t93
-            * (t95 * (k[12] * (t87 * t87 + t88 * t88 + t108 * t108) - t102 * t103));
-        let t110 = thd[1] * t5;
-        let t111 = t64 - t110 * k[25];
-        let t112 = t110 * k[23] + t59;
-        let t113 = T::from_f64(-0.8660254037844386) * t111 - T::from_f64(0.5) * t112;
-        let t114 = T::from_f64(0.5) * t45;
-        let t115 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t114;
-        let t116 = T::from_f64(2.0) * t115;
-        let t117 = T::from_f64(1.0) / (k[11] - t115 * t115);
-        let t118 = t117 * t117;
-        let t119 = t113 * t116 * t118;
-        let t120 = k[12] * t119;
-        let t121 = k[12] * t117;
-        let t122 = thd[1] * thd[1];
-        let t123 = t6 * t122;
-        let t124 = t82 - k[25] * t123;
-        let t125 = t115 * t113;
-        let t126 = k[12] * (T::from_f64(2.0) * (t117 * t125));
-        let t127 = t113 * (t117 * t126);
-        let t128 = t123 * k[23] + t105;
-        let t129 = t127
-            + t115
-                * (t119 * t126
-                    + t117
+                                                * (T::from_f64(0.8660254037844386) * t102
+                                                    - T::from_f64(0.5) * t107))))));
+        let t109 = k[0] * (thd[2] * t3) + t66;
+        let t110 = t93
+            * (t96 * (k[12] * (t87 * t87 + t88 * t88 + t109 * t109) - t103 * t104));
+        let t111 = thd[1] * t5;
+        let t112 = t64 - t111 * k[25];
+        let t113 = t111 * k[23] + t59;
+        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
+        let t117 = T::from_f64(2.0) * t116;
+        let t120 = t119 * t119;
+        let t121 = t114 * t117 * t120;
+        let t122 = k[12] * t121;
+        let t124 = thd[1] * thd[1];
+        let t125 = t6 * t124;
+        let t126 = t82 - k[25] * t125;
+        let t127 = t116 * t114;
+        let t128 = k[12] * (T::from_f64(2.0) * (t119 * t127));
+        let t129 = t114 * (t119 * t128);
+        let t130 = t125 * k[23] + t106;
+        let t131 = t129
+            + t116
+                * (t121 * t128
+                    + t119
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t125 * t119
-                                    + t117
-                                        * (t113 * t113
-                                            + t115
-                                                * (T::from_f64(-0.8660254037844386) * t124
-                                                    - T::from_f64(0.5) * t128))))));
-        let t130 = k[0] * (thd[1] * t6) + t66;
-        let t131 = t127
-            - t116
-                * (t118
-                    * (k[12] * (t111 * t111 + t112 * t112 + t130 * t130) - t125 * t126));
-        let t132 = thd[0] * thd[0];
-        let t133 = T::from_f64(2.0) * t87 * t97 + t98 * (T::from_f64(2.0) * t101)
-            - T::from_f64(0.8660254037844386) * t107
-            - T::from_f64(0.8660254037844386) * (t109 - t104)
-            + (T::from_f64(2.0) * t111 * t120 + t121 * (T::from_f64(2.0) * t124)
-                + T::from_f64(0.8660254037844386) * t129
-                - T::from_f64(0.8660254037844386) * t131
-                + (k[9] * (t1 * t132) + (k[27] * (t100 + t123) + k[28] * t82)
+                                * (t127 * t121
+                                    + t119
+                                        * (t114 * t114
+                                            + t116
+                                                * (T::from_f64(-0.8660254037844386) * t126
+                                                    - T::from_f64(0.5) * t130))))));
+        let t132 = k[0] * (thd[1] * t6) + t66;
+        let t133 = t129
+            - t117
+                * (t120
+                    * (k[12] * (t112 * t112 + t113 * t113 + t132 * t132) - t127 * t128));
+        let t134 = thd[0] * thd[0];
+        let t135 = T::from_f64(2.0) * t87 * t98 + t99 * (T::from_f64(2.0) * t102)
+            - T::from_f64(0.8660254037844386) * t108
+            - T::from_f64(0.8660254037844386) * (t110 - t105)
+            + (T::from_f64(2.0) * t112 * t122 + t123 * (T::from_f64(2.0) * t126)
+                + T::from_f64(0.8660254037844386) * t131
+                - T::from_f64(0.8660254037844386) * t133
+                + (k[9] * (t1 * t134) + (k[27] * (t101 + t125) + k[28] * t82)
                     + t85
                         * (thd[0]
                             * (thd[0] * t1 * k[17] + k[14] * (t85 * (t32 * (t0 * t59))))
                             + (k[16] * (t85 * (t32 * (t64 * t59))) + k[13] * t82))));
-        let t134 = k[13] * t105;
-        let t135 = T::from_f64(2.0) * t88 * t97 + t98 * (T::from_f64(2.0) * t106)
-            + T::from_f64(0.5) * t107 - T::from_f64(0.5) * (t104 - t109)
-            + (T::from_f64(2.0) * t112 * t120 + t121 * (T::from_f64(2.0) * t128)
-                + T::from_f64(0.5) * t129 - T::from_f64(0.5) * t131
-                + (k[30] * (t100 - t123) + k[28] * t105
+        let t136 = k[13] * t106;
+        let t137 = T::from_f64(2.0) * t88 * t98 + t99 * (T::from_f64(2.0) * t107)
+            + T::from_f64(0.5) * t108 - T::from_f64(0.5) * (t105 - t110)
+            + (T::from_f64(2.0) * t113 * t122 + t123 * (T::from_f64(2.0) * t130)
+                + T::from_f64(0.5) * t131 - T::from_f64(0.5) * t133
+                + (k[30] * (t101 - t125) + k[28] * t106
                     + t85
-                        * (t134
+                        * (t136
                             + t32
                                 * (t85
-                                    * (t32 * (-t134 - k[16] * (t85 * (t32 * t60)))
+                                    * (t32 * (-t136 - k[16] * (t85 * (t32 * t60)))
                                         - k[13] * (t65 + t67)
                                         - thd[0] * (thd[0] * k[18] + k[14] * t69))))));
-        let t136 = T::from_f64(2.0) * t108 * t97
-            + t98 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
-            + (T::from_f64(2.0) * t130 * t120
-                + t121 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t110)))
-                + (k[31] + k[32] * (t0 * t132 + (t2 * t99 + t5 * t122)) + k[28] * t80
+        let t138 = T::from_f64(2.0) * t109 * t98
+            + t99 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
+            + (T::from_f64(2.0) * t132 * t122
+                + t123 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t111)))
+                + (k[31] + k[32] * (t0 * t134 + (t2 * t100 + t5 * t124)) + k[28] * t80
                     + t85
                         * (thd[0]
                             * (k[14] * (t85 * (t32 * (t1 * t59))) - thd[0] * t0 * k[17])
                             + (k[16] * (t85 * (t32 * (t59 * t66))) + k[13] * t80))));
-        let t137 = tau[0]
+        let t139 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t1 * t81 + k[7] * t83
                     + t85
                         * (t59 * (t32 * (t85 * (thd[0] * k[15] + k[14] * t69)))
                             + k[17] * (t83 + t1 * t80))
-                    + t43 * (t63 * t133 + t40 * t135 + t36 * t136)));
-        let t138 = t36 * t43;
-        let t139 = T::from_f64(2.0) * (t121 * t138);
-        let t140 = k[17] * t85;
-        let t141 = t85 * t138;
-        let t142 = T::from_f64(2.0) * (t98 * t138);
-        let t143 = t29
-            * (t139 + (t1 * t140 + k[13] * t141 + t1 * k[7] + k[28] * t138 + t142));
-        let t144 = t40 * t43;
-        let t145 = t63 * t43;
-        let t146 = T::from_f64(0.8660254037844386) * t145;
-        let t147 = T::from_f64(0.5) * t144;
-        let t148 = t115
-            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t146 + t147))))));
-        let t149 = T::from_f64(2.0) * (t121 * t144) - T::from_f64(0.5) * t148;
-        let t150 = t85 * t144;
-        let t151 = T::from_f64(2.0) * (t98 * t144);
-        let t152 = t92
-            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t147 - t146))))));
-        let t153 = T::from_f64(0.5) * t152;
-        let t154 = t29
-            * (t149
-                + (k[13] * (t150 - t32 * (t85 * (t32 * t150))) + k[28] * t144
-                    + (t151 - t153)));
-        let t155 = T::from_f64(2.0) * (t121 * t145);
-        let t156 = T::from_f64(0.8660254037844386) * t148;
-        let t157 = t85 * t145;
-        let t158 = T::from_f64(2.0) * (t98 * t145)
-            + T::from_f64(0.8660254037844386) * t152;
-        let t159 = t29
-            * (t155 - t156 + (k[13] * t157 + t0 * (k[7] + t140) + k[28] * t145 + t158));
-        let t160 = k[32] * t138;
-        let t161 = k[10]
-            + (t41 * (k[0] * (t36 * t143 + t40 * t154 + t63 * t159)) + k[18] * t85)
-            + t1 * (k[17] * t141 - t160) + t0 * (k[17] * t157 + k[9] * t145);
-        let t162 = T::from_f64(1.0) / t161;
-        let t163 = k[27] * t145;
-        let t164 = k[30] * t144;
-        let t165 = t49 * (k[0] * (t33 * t143 - t38 * t154 + t61 * t159))
-            + t6 * (k[0] * t139 - t160)
-            + t5
-                * (t163 - t164
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * t149
-                            + T::from_f64(0.5) * (t156 - t155)));
-        let t166 = t165 * t162;
-        let t167 = t33 * t50;
-        let t168 = T::from_f64(2.0) * (t121 * t167);
-        let t169 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
-        let t170 = T::from_f64(0.25) * t32;
-        let t171 = T::from_f64(0.8660254037844386) * t90;
-        let t172 = T::from_f64(1.0) / (t169 - t32 * (t170 + t171));
-        let t173 = T::from_f64(2.0) * (t98 * t167);
-        let t174 = t29
-            * (t168
-                + (t6 * (k[17] * t172) + k[13] * (t85 * t167) + t6 * k[7] + k[28] * t167
-                    + t173));
-        let t175 = -t38;
-        let t176 = t175 * t50;
-        let t177 = t61 * t50;
-        let t178 = T::from_f64(0.8660254037844386) * t177;
-        let t179 = T::from_f64(0.5) * t176;
-        let t180 = t115
-            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t178 + t179))))));
-        let t181 = T::from_f64(2.0) * (t121 * t176) - T::from_f64(0.5) * t180;
-        let t182 = t5 * t172;
-        let t183 = t85 * t176;
-        let t184 = T::from_f64(2.0) * (t98 * t176);
-        let t185 = t92
-            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t179 - t178))))));
-        let t186 = T::from_f64(0.5) * t185;
-        let t187 = t29
-            * (t181
-                + (k[29] * t182 + k[13] * (t183 - t32 * (t85 * (t32 * t183)))
-                    + t5 * k[34] + k[28] * t176 + (t184 - t186)));
-        let t188 = T::from_f64(2.0) * (t121 * t177);
-        let t189 = T::from_f64(0.8660254037844386) * t180;
-        let t190 = T::from_f64(2.0) * (t98 * t177)
-            + T::from_f64(0.8660254037844386) * t185;
-        let t191 = t29
-            * (t188 - t189
-                + (k[13] * (t85 * t177) - k[26] * t182 + t5 * k[33] + k[28] * t177
-                    + t190));
-        let t192 = k[32] * t167;
-        let t193 = k[27] * t177;
-        let t194 = k[30] * t176;
-        let t195 = k[35]
-            + (t49 * (k[0] * (t33 * t174 + t175 * t187 + t61 * t191)) + k[18] * t172)
-            + t6 * (k[0] * t168 - t192)
-            + t5
-                * (t193 - t194
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * t181
-                            + T::from_f64(0.5) * (t189 - t188))) - t165 * t166;
-        let t196 = T::from_f64(1.0) / t195;
-        let t197 = k[33] * t82;
-        let t198 = k[37] * t90;
-        let t199 = k[29] * t32;
-        let t200 = k[36] * t90;
-        let t201 = t5 * t59;
-        let t202 = k[29] * t105;
-        let t203 = k[26] * t82;
-        let t204 = tau[1]
+                    + t43 * (t63 * t135 + t40 * t137 + t36 * t138)));
+        let t200 = k[33] * t82;
+        let t201 = k[37] * t90;
+        let t202 = k[29] * t32;
+        let t203 = k[36] * t90;
+        let t204 = t5 * t59;
+        let t205 = k[29] * t106;
+        let t206 = k[26] * t82;
+        let t207 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t197 + k[34] * t105) + t6 * t81
-                    + t172
-                        * (t172
+                + (t5 * (t200 + k[34] * t106) + t6 * t81
+                    + t175
+                        * (t175
                             * (t64
                                 * (t5
                                     * (t64 * (k[41] * t32 + k[38] * t90)
                                         + t59 * (k[42] * t32 + k[39] * t90))
-                                    + (thd[1] * (k[40] * t32 + t198)
-                                        + t6 * (t66 * (t199 + t200))))
+                                    + (thd[1] * (k[40] * t32 + t201)
+                                        + t6 * (t66 * (t202 + t203))))
                                 + t59
-                                    * (t32 * (thd[1] * k[43] + k[44] * t201 + k[26] * t72)
-                                        + t90 * (thd[1] * k[40] + k[45] * t201 + k[29] * t72)))
-                            + (t5 * (t202 - t203) + k[17] * (t6 * t80)))
-                    + t50 * (t61 * t133 - t38 * t135 + t33 * t136))) - t137 * t166;
-        let t205 = t56 * (k[0] * (t35 * t143 + t39 * t154 - t62 * t159))
-            + t3 * (k[0] * t142 - t160)
-            + t2
-                * (t164 + t163
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t153 - t151)
-                            - T::from_f64(0.5) * t158));
-        let t206 = t205 * t162;
-        let t207 = t56 * (k[0] * (t35 * t174 + t39 * t187 - t62 * t191))
-            + t3 * (k[0] * t173 - t192)
-            + t2
-                * (t194 + t193
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t186 - t184)
-                            - T::from_f64(0.5) * t190)) - t165 * t206;
-        let t208 = t196 * t207;
-        let t209 = t35 * t57;
-        let t210 = T::from_f64(1.0) / (t169 + t32 * (t171 - t170));
-        let t211 = T::from_f64(2.0) * (t98 * t209);
-        let t212 = t39 * t57;
-        let t213 = -t62;
-        let t214 = t213 * t57;
-        let t215 = T::from_f64(0.8660254037844386) * t214;
-        let t216 = T::from_f64(0.5) * t212;
-        let t217 = t115
-            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t215 + t216))))));
-        let t218 = t85 * t212;
-        let t219 = t2 * t210;
-        let t220 = T::from_f64(2.0) * (t98 * t212);
-        let t221 = t92
-            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t216 - t215))))));
-        let t222 = T::from_f64(0.5) * t221;
-        let t223 = T::from_f64(2.0) * (t98 * t214)
-            + T::from_f64(0.8660254037844386) * t221;
-        let t224 = k[35]
-            + (t56
-                * (k[0]
-                    * (t35
-                        * (t29
-                            * (T::from_f64(2.0) * (t121 * t209)
-                                + (t3 * (k[17] * t210) + k[13] * (t85 * t209) + t3 * k[7]
-                                    + k[28] * t209 + t211)))
-                        + t39
-                            * (t29
-                                * (T::from_f64(2.0) * (t121 * t212)
-                                    - T::from_f64(0.5) * t217
-                                    + (k[13] * (t218 - t32 * (t85 * (t32 * t218)))
-                                        - k[29] * t219 + t2 * k[47] + k[28] * t212
-                                        + (t220 - t222))))
-                        + t213
-                            * (t29
-                                * (T::from_f64(2.0) * (t121 * t214)
-                                    - T::from_f64(0.8660254037844386) * t217
-                                    + (k[13] * (t85 * t214) - k[26] * t219 + t2 * k[33]
-                                        + k[28] * t214 + t223))))) + k[18] * t210)
-            + t3 * (k[0] * t211 - k[32] * t209)
-            + t2
-                * (k[30] * t212 + k[27] * t214
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t222 - t220)
-                            - T::from_f64(0.5) * t223)) - t205 * t206 - t207 * t208;
-        let t225 = t2 * t59;
-        let t226 = T::from_f64(1.0) / t224
+                                    * (t32 * (thd[1] * k[43] + k[44] * t204 + k[26] * t72)
+                                        + t90 * (thd[1] * k[40] + k[45] * t204 + k[29] * t72)))
+                            + (t5 * (t205 - t206) + k[17] * (t6 * t80)))
+                    + t50 * (t61 * t135 - t38 * t137 + t33 * t138))) - t139 * t168;
+        let t229 = t2 * t59;
+        let t230 = T::from_f64(1.0) / t228
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t197 + k[47] * t105) + t3 * t81
-                        + t210
-                            * (t210
+                    + (t2 * (t200 + k[47] * t106) + t3 * t81
+                        + t214
+                            * (t214
                                 * (t64
                                     * (t2
                                         * (t64 * (k[44] * t32 + k[38] * t90)
                                             + t59 * (k[42] * t32 + k[48] * t90))
-                                        + (thd[2] * (t198 + k[49] * t32)
-                                            + t3 * (t66 * (t200 - t199))))
+                                        + (thd[2] * (t201 + k[49] * t32)
+                                            + t3 * (t66 * (t203 - t202))))
                                     + t59
-                                        * (t32 * (thd[2] * k[43] + k[41] * t225 + k[26] * t77)
-                                            + t90 * (thd[2] * k[49] + k[45] * t225 - k[29] * t77)))
-                                + (k[17] * (t3 * t80) - t2 * (t203 + t202)))
-                        + t57 * (t39 * t135 - t62 * t133 + t35 * t136))) - t137 * t206
-                - t208 * t204);
-        let t227 = t196 * t204 - t208 * t226;
-        let t228 = t137 * t162 - t166 * t227 - t206 * t226;
-        let t229 = T::from_f64(-0.8660254037844386) * t46 - t114;
-        let t230 = T::from_f64(0.8660254037844386) * t52 - t91;
-        let out_acc1 = t228;
-        let out_acc2 = t227;
-        let out_acc3 = t226;
-        let out_gram_z = t25 * t26;
-        let out_fk_disc = t27;
-        let out_det_phi_x = -t28;
-        let out_pd1 = t161;
-        let out_pd2 = t195;
-        let out_pd3 = t224;
-        let out_passive1 = t84;
-        let out_passive2 = k[11] - t229 * t229;
-        let out_passive3 = k[11] - t230 * t230;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd1 > self.tol[6]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd2 > self.tol[6]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd3 > self.tol[6]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
+                                        * (t32 * (thd[2] * k[43] + k[41] * t229 + k[26] * t77)
+                                            + t90 * (thd[2] * k[49] + k[45] * t229 - k[29] * t77)))
+                                + (k[17] * (t3 * t80) - t2 * (t206 + t205)))
+                        + t57 * (t39 * t137 - t62 * t135 + t35 * t138))) - t139 * t209
+                - t211 * t207);
+        let t231 = t199 * t207 - t211 * t230;
+        let t232 = t139 * t164 - t168 * t231 - t209 * t230;
+        let out_acc1 = t232;
+        let out_acc2 = t231;
+        let out_acc3 = t230;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t231 = t68 + k[0] * (t70 + t41 * t228);
-        let t232 = t68 + k[0] * (t75 + t49 * t227);
-        let t233 = t68 + k[0] * (t78 + t56 * t226);
+        let t235 = t68 + k[0] * (t70 + t41 * t232);
+        let t236 = t68 + k[0] * (t75 + t49 * t231);
+        let t237 = t68 + k[0] * (t78 + t56 * t230);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
                 x: [t90, t32, k[54] * t0 - t37],
                 xd: [t64, t59, t66],
                 xdd: [
-                    t29 * (t63 * t231 + t61 * t232 + t213 * t233),
-                    t29 * (t40 * t231 + t175 * t232 + t39 * t233),
-                    t29 * (t36 * t231 + t33 * t232 + t35 * t233),
+                    t29 * (t63 * t235 + t61 * t236 + t217 * t237),
+                    t29 * (t40 * t235 + t178 * t236 + t39 * t237),
+                    t29 * (t36 * t235 + t33 * t236 + t35 * t237),
                 ],
             },
         ))
@@ -4683,10 +4379,19 @@ impl<T: Real> PaperForm<T> {
         tau: &[T; 3],
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
+            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
+            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound
+            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
+            && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let t4 = k[21] + t3 * k[23];
         let (t5, t6) = th[1].sin_cos_poly();
+        let t4 = k[21] + t3 * k[23];
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -4694,56 +4399,279 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t25 = t13 * t13;
         let t14 = k[0] * (t0 - t2);
         let t15 = k[0] * (t0 - t5);
         let t16 = t10 * t14 + t4 * t15;
-        let t17 = T::from_f64(0.5) / t13;
         let t18 = t9 - t7;
+        let t22 = t15 * t12 - t18 * t14;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let out_gram_z = t25 * t26;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t17 = T::from_f64(0.5) / t13;
         let t19 = t18 * t18 + t10 * t10 + t15 * t15;
         let t20 = t12 * t12 + t4 * t4 + t14 * t14;
         let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t22 = t15 * t12 - t18 * t14;
         let t23 = t17 * (t18 * t20 - t12 * t19);
         let t24 = t16 * t21 + t22 * t23;
-        let t25 = t13 * t13;
-        let t26 = t16 * t16 + t22 * t22 + t25;
         let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let out_fk_disc = t27;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t28 = t13.sign() * t27.sqrt();
-        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let out_det_phi_x = -t28;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
         let t31 = t16 * t30;
+        let t34 = t21 - t31;
+        let t37 = t13 * t30;
+        let t41 = t0 * t34 - t1 * t37;
         let t32 = t23 - t22 * t30;
         let t33 = t4 * (t31 - t21) - t12 * t32;
-        let t34 = t21 - t31;
         let t35 = t18 * t32 - t10 * t34;
         let t36 = t13 - t33 - t35;
-        let t37 = t13 * t30;
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t90 = k[51] + t8 + t34;
+        let t45 = t32 - t10;
+        let t115 = T::from_f64(0.5) * t45;
+        let t116 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t115;
+        let t118 = k[11] - t116 * t116;
+        if !(t118 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t119 = T::from_f64(1.0) / t118;
+        let t123 = k[12] * t119;
+        let t42 = k[0] * t29;
+        let t43 = t41 * t42;
+        let t140 = t36 * t43;
+        let t141 = T::from_f64(2.0) * (t123 * t140);
+        let t84 = k[11] - t32 * t32;
+        if !(t84 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t85 = T::from_f64(1.0) / t84;
+        let t142 = k[17] * t85;
+        let t143 = t85 * t140;
+        let t53 = t4 + t32;
+        let t91 = T::from_f64(0.5) * t53;
+        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
+        let t94 = k[11] - t92 * t92;
+        if !(t94 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t95 = T::from_f64(1.0) / t94;
+        let t99 = k[12] * t95;
+        let t144 = T::from_f64(2.0) * (t99 * t140);
+        let t145 = t29
+            * (t141 + (t1 * t142 + k[13] * t143 + t1 * k[7] + k[28] * t140 + t144));
         let t38 = t12 * t37 + t14 * t34;
         let t39 = t15 * t34 + t18 * t37;
         let t40 = t22 + t38 - t39;
-        let t41 = t0 * t34 - t1 * t37;
-        let t42 = k[0] * t29;
-        let t43 = t41 * t42;
-        let t44 = thd[0] * t43;
-        let t45 = t32 - t10;
+        let t146 = t40 * t43;
+        let t61 = t14 * t32 - t4 * t37;
+        let t62 = t10 * t37 + t15 * t32;
+        let t63 = t16 - t61 + t62;
+        let t147 = t63 * t43;
+        let t148 = T::from_f64(0.8660254037844386) * t147;
+        let t149 = T::from_f64(0.5) * t146;
+        let t150 = t116
+            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t148 + t149))))));
+        let t151 = T::from_f64(2.0) * (t123 * t146) - T::from_f64(0.5) * t150;
+        let t152 = t85 * t146;
+        let t153 = T::from_f64(2.0) * (t99 * t146);
+        let t154 = t92
+            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t149 - t148))))));
+        let t155 = T::from_f64(0.5) * t154;
+        let t156 = t29
+            * (t151
+                + (k[13] * (t152 - t32 * (t85 * (t32 * t152))) + k[28] * t146
+                    + (t153 - t155)));
+        let t157 = T::from_f64(2.0) * (t123 * t147);
+        let t158 = T::from_f64(0.8660254037844386) * t150;
+        let t159 = t85 * t147;
+        let t160 = T::from_f64(2.0) * (t99 * t147)
+            + T::from_f64(0.8660254037844386) * t154;
+        let t161 = t29
+            * (t157 - t158 + (k[13] * t159 + t0 * (k[7] + t142) + k[28] * t147 + t160));
+        let t162 = k[32] * t140;
+        let t163 = k[10]
+            + (t41 * (k[0] * (t36 * t145 + t40 * t156 + t63 * t161)) + k[18] * t85)
+            + t1 * (k[17] * t143 - t162) + t0 * (k[17] * t159 + k[9] * t147);
+        let out_pd1 = t163;
+        if !(out_pd1 > self.tol[6]) {
+            return Err(Error::Singular);
+        }
         let t46 = t34 - t18;
         let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
         let t48 = t37 + t15;
         let t49 = t5 * t47 - t6 * t48;
         let t50 = t49 * t42;
-        let t51 = thd[1] * t50;
+        let t169 = t33 * t50;
+        let t170 = T::from_f64(2.0) * (t123 * t169);
+        let t171 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
+        let t172 = T::from_f64(0.25) * t32;
+        let t173 = T::from_f64(0.8660254037844386) * t90;
+        let t174 = t171 - t32 * (t172 + t173);
+        if !(t174 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t175 = T::from_f64(1.0) / t174;
+        let t176 = T::from_f64(2.0) * (t99 * t169);
+        let t177 = t29
+            * (t170
+                + (t6 * (k[17] * t175) + k[13] * (t85 * t169) + t6 * k[7] + k[28] * t169
+                    + t176));
+        let t178 = -t38;
+        let t179 = t178 * t50;
+        let t180 = t61 * t50;
+        let t181 = T::from_f64(0.8660254037844386) * t180;
+        let t182 = T::from_f64(0.5) * t179;
+        let t183 = t116
+            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t181 + t182))))));
+        let t184 = T::from_f64(2.0) * (t123 * t179) - T::from_f64(0.5) * t183;
+        let t185 = t5 * t175;
+        let t186 = t85 * t179;
+        let t187 = T::from_f64(2.0) * (t99 * t179);
+        let t188 = t92
+            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t182 - t181))))));
+        let t189 = T::from_f64(0.5) * t188;
+        let t190 = t29
+            * (t184
+                + (k[29] * t185 + k[13] * (t186 - t32 * (t85 * (t32 * t186)))
+                    + t5 * k[34] + k[28] * t179 + (t187 - t189)));
+        let t191 = T::from_f64(2.0) * (t123 * t180);
+        let t192 = T::from_f64(0.8660254037844386) * t183;
+        let t193 = T::from_f64(2.0) * (t99 * t180)
+            + T::from_f64(0.8660254037844386) * t188;
+        let t194 = t29
+            * (t191 - t192
+                + (k[13] * (t85 * t180) - k[26] * t185 + t5 * k[33] + k[28] * t180
+                    + t193));
+        let t195 = k[32] * t169;
+        let t196 = k[27] * t180;
+        let t197 = k[30] * t179;
+        let t165 = k[27] * t147;
+        let t166 = k[30] * t146;
+        let t167 = t49 * (k[0] * (t33 * t145 - t38 * t156 + t61 * t161))
+            + t6 * (k[0] * t141 - t162)
+            + t5
+                * (t165 - t166
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t151
+                            + T::from_f64(0.5) * (t158 - t157)));
+        let t164 = T::from_f64(1.0) / t163;
+        let t168 = t167 * t164;
+        let t198 = k[35]
+            + (t49 * (k[0] * (t33 * t177 + t178 * t190 + t61 * t194)) + k[18] * t175)
+            + t6 * (k[0] * t170 - t195)
+            + t5
+                * (t196 - t197
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t184
+                            + T::from_f64(0.5) * (t192 - t191))) - t167 * t168;
+        let out_pd2 = t198;
+        if !(out_pd2 > self.tol[6]) {
+            return Err(Error::Singular);
+        }
         let t52 = t34 - t12;
-        let t53 = t4 + t32;
         let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
         let t55 = t37 + t14;
         let t56 = t2 * t54 - t3 * t55;
         let t57 = t56 * t42;
+        let t212 = t35 * t57;
+        let t213 = t171 + t32 * (t173 - t172);
+        if !(t213 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t214 = T::from_f64(1.0) / t213;
+        let t215 = T::from_f64(2.0) * (t99 * t212);
+        let t216 = t39 * t57;
+        let t217 = -t62;
+        let t218 = t217 * t57;
+        let t219 = T::from_f64(0.8660254037844386) * t218;
+        let t220 = T::from_f64(0.5) * t216;
+        let t221 = t116
+            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t219 + t220))))));
+        let t222 = t85 * t216;
+        let t223 = t2 * t214;
+        let t224 = T::from_f64(2.0) * (t99 * t216);
+        let t225 = t92
+            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t220 - t219))))));
+        let t226 = T::from_f64(0.5) * t225;
+        let t227 = T::from_f64(2.0) * (t99 * t218)
+            + T::from_f64(0.8660254037844386) * t225;
+        let t208 = t56 * (k[0] * (t35 * t145 + t39 * t156 - t62 * t161))
+            + t3 * (k[0] * t144 - t162)
+            + t2
+                * (t166 + t165
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t155 - t153)
+                            - T::from_f64(0.5) * t160));
+        let t209 = t208 * t164;
+        let t210 = t56 * (k[0] * (t35 * t177 + t39 * t190 - t62 * t194))
+            + t3 * (k[0] * t176 - t195)
+            + t2
+                * (t197 + t196
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t189 - t187)
+                            - T::from_f64(0.5) * t193)) - t167 * t209;
+        let t199 = T::from_f64(1.0) / t198;
+        let t211 = t199 * t210;
+        let t228 = k[35]
+            + (t56
+                * (k[0]
+                    * (t35
+                        * (t29
+                            * (T::from_f64(2.0) * (t123 * t212)
+                                + (t3 * (k[17] * t214) + k[13] * (t85 * t212) + t3 * k[7]
+                                    + k[28] * t212 + t215)))
+                        + t39
+                            * (t29
+                                * (T::from_f64(2.0) * (t123 * t216)
+                                    - T::from_f64(0.5) * t221
+                                    + (k[13] * (t222 - t32 * (t85 * (t32 * t222)))
+                                        - k[29] * t223 + t2 * k[47] + k[28] * t216
+                                        + (t224 - t226))))
+                        + t217
+                            * (t29
+                                * (T::from_f64(2.0) * (t123 * t218)
+                                    - T::from_f64(0.8660254037844386) * t221
+                                    + (k[13] * (t85 * t218) - k[26] * t223 + t2 * k[33]
+                                        + k[28] * t218 + t227))))) + k[18] * t214)
+            + t3 * (k[0] * t215 - k[32] * t212)
+            + t2
+                * (k[30] * t216 + k[27] * t218
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t226 - t224)
+                            - T::from_f64(0.5) * t227)) - t208 * t209 - t210 * t211;
+        let out_pd3 = t228;
+        if !(out_pd3 > self.tol[6]) {
+            return Err(Error::Singular);
+        }
+        let out_passive1 = t84;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t233 = T::from_f64(-0.8660254037844386) * t46 - t115;
+        let out_passive2 = k[11] - t233 * t233;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t234 = T::from_f64(0.8660254037844386) * t52 - t91;
+        let out_passive3 = k[11] - t234 * t234;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t44 = thd[0] * t43;
+        let t51 = thd[1] * t50;
         let t58 = thd[2] * t57;
         let t59 = t40 * t44 - t38 * t51 + t39 * t58;
         let t60 = t59 * t59;
-        let t61 = t14 * t32 - t4 * t37;
-        let t62 = t10 * t37 + t15 * t32;
-        let t63 = t16 - t61 + t62;
         let t64 = t63 * t44 + t61 * t51 - t62 * t58;
         let t65 = t64 * t64;
         let t66 = t36 * t44 + t33 * t51 + t35 * t58;
@@ -4769,462 +4697,159 @@ impl<T: Real> PaperForm<T> {
         let t81 = k[7] * t80 - k[8];
         let t82 = t29 * (t63 * t71 + t61 * t76 - t62 * t79);
         let t83 = t0 * t82;
-        let t84 = k[11] - t32 * t32;
-        let t85 = T::from_f64(1.0) / t84;
         let t86 = thd[2] * t2;
         let t87 = t64 - t86 * k[25];
         let t88 = t59 - t86 * k[23];
         let t89 = T::from_f64(0.8660254037844386) * t87 - T::from_f64(0.5) * t88;
-        let t90 = k[51] + t8 + t34;
-        let t91 = T::from_f64(0.5) * t53;
-        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
         let t93 = T::from_f64(2.0) * t92;
-        let t94 = T::from_f64(1.0) / (k[11] - t92 * t92);
-        let t95 = t94 * t94;
-        let t96 = t89 * t93 * t95;
-        let t97 = k[12] * t96;
-        let t98 = k[12] * t94;
-        let t99 = thd[2] * thd[2];
-        let t100 = t3 * t99;
-        let t101 = t82 - k[25] * t100;
-        let t102 = t92 * t89;
-        let t103 = k[12] * (T::from_f64(2.0) * (t94 * t102));
-        let t104 = t89 * (t94 * t103);
-        let t105 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
-        let t106 = t105 - t100 * k[23];
-        let t107 = t104
+        let t96 = t95 * t95;
+        let t97 = t89 * t93 * t96;
+        let t98 = k[12] * t97;
+        let t100 = thd[2] * thd[2];
+        let t101 = t3 * t100;
+        let t102 = t82 - k[25] * t101;
+        let t103 = t92 * t89;
+        let t104 = k[12] * (T::from_f64(2.0) * (t95 * t103));
+        let t105 = t89 * (t95 * t104);
+        let t106 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
+        let t107 = t106 - t101 * k[23];
+        let t108 = t105
             + t92
-                * (t96 * t103
-                    + t94
+                * (t97 * t104
+                    + t95
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t102 * t96
-                                    + t94
+                                * (t103 * t97
+                                    + t95
                                         * (t89 * t89
                                             + t92
-                                                * (T::from_f64(0.8660254037844386) * t101
-                                                    - T::from_f64(0.5) * t106))))));
-        let t108 = k[0] * (thd[2] * t3) + t66;
-        let t109 = t93
-            * (t95 * (k[12] * (t87 * t87 + t88 * t88 + t108 * t108) - t102 * t103));
-        let t110 = thd[1] * t5;
-        let t111 = t64 - t110 * k[25];
-        let t112 = t110 * k[23] + t59;
-        let t113 = T::from_f64(-0.8660254037844386) * t111 - T::from_f64(0.5) * t112;
-        let t114 = T::from_f64(0.5) * t45;
-        let t115 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t114;
-        let t116 = T::from_f64(2.0) * t115;
-        let t117 = T::from_f64(1.0) / (k[11] - t115 * t115);
-        let t118 = t117 * t117;
-        let t119 = t113 * t116 * t118;
-        let t120 = k[12] * t119;
-        let t121 = k[12] * t117;
-        let t122 = thd[1] * thd[1];
-        let t123 = t6 * t122;
-        let t124 = t82 - k[25] * t123;
-        let t125 = t115 * t113;
-        let t126 = k[12] * (T::from_f64(2.0) * (t117 * t125));
-        let t127 = t113 * (t117 * t126);
-        let t128 = t123 * k[23] + t105;
-        let t129 = t127
-            + t115
-                * (t119 * t126
-                    + t117
+                                                * (T::from_f64(0.8660254037844386) * t102
+                                                    - T::from_f64(0.5) * t107))))));
+        let t109 = k[0] * (thd[2] * t3) + t66;
+        let t110 = t93
+            * (t96 * (k[12] * (t87 * t87 + t88 * t88 + t109 * t109) - t103 * t104));
+        let t111 = thd[1] * t5;
+        let t112 = t64 - t111 * k[25];
+        let t113 = t111 * k[23] + t59;
+        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
+        let t117 = T::from_f64(2.0) * t116;
+        let t120 = t119 * t119;
+        let t121 = t114 * t117 * t120;
+        let t122 = k[12] * t121;
+        let t124 = thd[1] * thd[1];
+        let t125 = t6 * t124;
+        let t126 = t82 - k[25] * t125;
+        let t127 = t116 * t114;
+        let t128 = k[12] * (T::from_f64(2.0) * (t119 * t127));
+        let t129 = t114 * (t119 * t128);
+        let t130 = t125 * k[23] + t106;
+        let t131 = t129
+            + t116
+                * (t121 * t128
+                    + t119
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t125 * t119
-                                    + t117
-                                        * (t113 * t113
-                                            + t115
-                                                * (T::from_f64(-0.8660254037844386) * t124
-                                                    - T::from_f64(0.5) * t128))))));
-        let t130 = k[0] * (thd[1] * t6) + t66;
-        let t131 = t127
-            - t116
-                * (t118
-                    * (k[12] * (t111 * t111 + t112 * t112 + t130 * t130) - t125 * t126));
-        let t132 = thd[0] * thd[0];
-        let t133 = T::from_f64(2.0) * t87 * t97 + t98 * (T::from_f64(2.0) * t101)
-            - T::from_f64(0.8660254037844386) * t107
-            - T::from_f64(0.8660254037844386) * (t109 - t104)
-            + (T::from_f64(2.0) * t111 * t120 + t121 * (T::from_f64(2.0) * t124)
-                + T::from_f64(0.8660254037844386) * t129
-                - T::from_f64(0.8660254037844386) * t131
-                + (k[9] * (t1 * t132) + (k[27] * (t100 + t123) + k[28] * t82)
+                                * (t127 * t121
+                                    + t119
+                                        * (t114 * t114
+                                            + t116
+                                                * (T::from_f64(-0.8660254037844386) * t126
+                                                    - T::from_f64(0.5) * t130))))));
+        let t132 = k[0] * (thd[1] * t6) + t66;
+        let t133 = t129
+            - t117
+                * (t120
+                    * (k[12] * (t112 * t112 + t113 * t113 + t132 * t132) - t127 * t128));
+        let t134 = thd[0] * thd[0];
+        let t135 = T::from_f64(2.0) * t87 * t98 + t99 * (T::from_f64(2.0) * t102)
+            - T::from_f64(0.8660254037844386) * t108
+            - T::from_f64(0.8660254037844386) * (t110 - t105)
+            + (T::from_f64(2.0) * t112 * t122 + t123 * (T::from_f64(2.0) * t126)
+                + T::from_f64(0.8660254037844386) * t131
+                - T::from_f64(0.8660254037844386) * t133
+                + (k[9] * (t1 * t134) + (k[27] * (t101 + t125) + k[28] * t82)
                     + t85
                         * (thd[0]
                             * (thd[0] * t1 * k[17] + k[14] * (t85 * (t32 * (t0 * t59))))
                             + (k[16] * (t85 * (t32 * (t64 * t59))) + k[13] * t82))))
             - h_ext[0];
-        let t134 = k[13] * t105;
-        let t135 = T::from_f64(2.0) * t88 * t97 + t98 * (T::from_f64(2.0) * t106)
-            + T::from_f64(0.5) * t107 - T::from_f64(0.5) * (t104 - t109)
-            + (T::from_f64(2.0) * t112 * t120 + t121 * (T::from_f64(2.0) * t128)
-                + T::from_f64(0.5) * t129 - T::from_f64(0.5) * t131
-                + (k[30] * (t100 - t123) + k[28] * t105
+        let t136 = k[13] * t106;
+        let t137 = T::from_f64(2.0) * t88 * t98 + t99 * (T::from_f64(2.0) * t107)
+            + T::from_f64(0.5) * t108 - T::from_f64(0.5) * (t105 - t110)
+            + (T::from_f64(2.0) * t113 * t122 + t123 * (T::from_f64(2.0) * t130)
+                + T::from_f64(0.5) * t131 - T::from_f64(0.5) * t133
+                + (k[30] * (t101 - t125) + k[28] * t106
                     + t85
-                        * (t134
+                        * (t136
                             + t32
                                 * (t85
-                                    * (t32 * (-t134 - k[16] * (t85 * (t32 * t60)))
+                                    * (t32 * (-t136 - k[16] * (t85 * (t32 * t60)))
                                         - k[13] * (t65 + t67)
                                         - thd[0] * (thd[0] * k[18] + k[14] * t69)))))) - h_ext[1];
-        let t136 = T::from_f64(2.0) * t108 * t97
-            + t98 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
-            + (T::from_f64(2.0) * t130 * t120
-                + t121 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t110)))
-                + (k[31] + k[32] * (t0 * t132 + (t2 * t99 + t5 * t122)) + k[28] * t80
+        let t138 = T::from_f64(2.0) * t109 * t98
+            + t99 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
+            + (T::from_f64(2.0) * t132 * t122
+                + t123 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t111)))
+                + (k[31] + k[32] * (t0 * t134 + (t2 * t100 + t5 * t124)) + k[28] * t80
                     + t85
                         * (thd[0]
                             * (k[14] * (t85 * (t32 * (t1 * t59))) - thd[0] * t0 * k[17])
                             + (k[16] * (t85 * (t32 * (t59 * t66))) + k[13] * t80))))
             - h_ext[2];
-        let t137 = tau[0]
+        let t139 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t1 * t81 + k[7] * t83
                     + t85
                         * (t59 * (t32 * (t85 * (thd[0] * k[15] + k[14] * t69)))
                             + k[17] * (t83 + t1 * t80))
-                    + t43 * (t63 * t133 + t40 * t135 + t36 * t136)));
-        let t138 = t36 * t43;
-        let t139 = T::from_f64(2.0) * (t121 * t138);
-        let t140 = k[17] * t85;
-        let t141 = t85 * t138;
-        let t142 = T::from_f64(2.0) * (t98 * t138);
-        let t143 = t29
-            * (t139 + (t1 * t140 + k[13] * t141 + t1 * k[7] + k[28] * t138 + t142));
-        let t144 = t40 * t43;
-        let t145 = t63 * t43;
-        let t146 = T::from_f64(0.8660254037844386) * t145;
-        let t147 = T::from_f64(0.5) * t144;
-        let t148 = t115
-            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t146 + t147))))));
-        let t149 = T::from_f64(2.0) * (t121 * t144) - T::from_f64(0.5) * t148;
-        let t150 = t85 * t144;
-        let t151 = T::from_f64(2.0) * (t98 * t144);
-        let t152 = t92
-            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t147 - t146))))));
-        let t153 = T::from_f64(0.5) * t152;
-        let t154 = t29
-            * (t149
-                + (k[13] * (t150 - t32 * (t85 * (t32 * t150))) + k[28] * t144
-                    + (t151 - t153)));
-        let t155 = T::from_f64(2.0) * (t121 * t145);
-        let t156 = T::from_f64(0.8660254037844386) * t148;
-        let t157 = t85 * t145;
-        let t158 = T::from_f64(2.0) * (t98 * t145)
-            + T::from_f64(0.8660254037844386) * t152;
-        let t159 = t29
-            * (t155 - t156 + (k[13] * t157 + t0 * (k[7] + t140) + k[28] * t145 + t158));
-        let t160 = k[32] * t138;
-        let t161 = k[10]
-            + (t41 * (k[0] * (t36 * t143 + t40 * t154 + t63 * t159)) + k[18] * t85)
-            + t1 * (k[17] * t141 - t160) + t0 * (k[17] * t157 + k[9] * t145);
-        let t162 = T::from_f64(1.0) / t161;
-        let t163 = k[27] * t145;
-        let t164 = k[30] * t144;
-        let t165 = t49 * (k[0] * (t33 * t143 - t38 * t154 + t61 * t159))
-            + t6 * (k[0] * t139 - t160)
-            + t5
-                * (t163 - t164
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * t149
-                            + T::from_f64(0.5) * (t156 - t155)));
-        let t166 = t165 * t162;
-        let t167 = t33 * t50;
-        let t168 = T::from_f64(2.0) * (t121 * t167);
-        let t169 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
-        let t170 = T::from_f64(0.25) * t32;
-        let t171 = T::from_f64(0.8660254037844386) * t90;
-        let t172 = T::from_f64(1.0) / (t169 - t32 * (t170 + t171));
-        let t173 = T::from_f64(2.0) * (t98 * t167);
-        let t174 = t29
-            * (t168
-                + (t6 * (k[17] * t172) + k[13] * (t85 * t167) + t6 * k[7] + k[28] * t167
-                    + t173));
-        let t175 = -t38;
-        let t176 = t175 * t50;
-        let t177 = t61 * t50;
-        let t178 = T::from_f64(0.8660254037844386) * t177;
-        let t179 = T::from_f64(0.5) * t176;
-        let t180 = t115
-            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t178 + t179))))));
-        let t181 = T::from_f64(2.0) * (t121 * t176) - T::from_f64(0.5) * t180;
-        let t182 = t5 * t172;
-        let t183 = t85 * t176;
-        let t184 = T::from_f64(2.0) * (t98 * t176);
-        let t185 = t92
-            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t179 - t178))))));
-        let t186 = T::from_f64(0.5) * t185;
-        let t187 = t29
-            * (t181
-                + (k[29] * t182 + k[13] * (t183 - t32 * (t85 * (t32 * t183)))
-                    + t5 * k[34] + k[28] * t176 + (t184 - t186)));
-        let t188 = T::from_f64(2.0) * (t121 * t177);
-        let t189 = T::from_f64(0.8660254037844386) * t180;
-        let t190 = T::from_f64(2.0) * (t98 * t177)
-            + T::from_f64(0.8660254037844386) * t185;
-        let t191 = t29
-            * (t188 - t189
-                + (k[13] * (t85 * t177) - k[26] * t182 + t5 * k[33] + k[28] * t177
-                    + t190));
-        let t192 = k[32] * t167;
-        let t193 = k[27] * t177;
-        let t194 = k[30] * t176;
-        let t195 = k[35]
-            + (t49 * (k[0] * (t33 * t174 + t175 * t187 + t61 * t191)) + k[18] * t172)
-            + t6 * (k[0] * t168 - t192)
-            + t5
-                * (t193 - t194
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * t181
-                            + T::from_f64(0.5) * (t189 - t188))) - t165 * t166;
-        let t196 = T::from_f64(1.0) / t195;
-        let t197 = k[33] * t82;
-        let t198 = k[37] * t90;
-        let t199 = k[29] * t32;
-        let t200 = k[36] * t90;
-        let t201 = t5 * t59;
-        let t202 = k[29] * t105;
-        let t203 = k[26] * t82;
-        let t204 = tau[1]
+                    + t43 * (t63 * t135 + t40 * t137 + t36 * t138)));
+        let t200 = k[33] * t82;
+        let t201 = k[37] * t90;
+        let t202 = k[29] * t32;
+        let t203 = k[36] * t90;
+        let t204 = t5 * t59;
+        let t205 = k[29] * t106;
+        let t206 = k[26] * t82;
+        let t207 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t197 + k[34] * t105) + t6 * t81
-                    + t172
-                        * (t172
+                + (t5 * (t200 + k[34] * t106) + t6 * t81
+                    + t175
+                        * (t175
                             * (t64
                                 * (t5
                                     * (t64 * (k[41] * t32 + k[38] * t90)
                                         + t59 * (k[42] * t32 + k[39] * t90))
-                                    + (thd[1] * (k[40] * t32 + t198)
-                                        + t6 * (t66 * (t199 + t200))))
+                                    + (thd[1] * (k[40] * t32 + t201)
+                                        + t6 * (t66 * (t202 + t203))))
                                 + t59
-                                    * (t32 * (thd[1] * k[43] + k[44] * t201 + k[26] * t72)
-                                        + t90 * (thd[1] * k[40] + k[45] * t201 + k[29] * t72)))
-                            + (t5 * (t202 - t203) + k[17] * (t6 * t80)))
-                    + t50 * (t61 * t133 - t38 * t135 + t33 * t136))) - t137 * t166;
-        let t205 = t56 * (k[0] * (t35 * t143 + t39 * t154 - t62 * t159))
-            + t3 * (k[0] * t142 - t160)
-            + t2
-                * (t164 + t163
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t153 - t151)
-                            - T::from_f64(0.5) * t158));
-        let t206 = t205 * t162;
-        let t207 = t56 * (k[0] * (t35 * t174 + t39 * t187 - t62 * t191))
-            + t3 * (k[0] * t173 - t192)
-            + t2
-                * (t194 + t193
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t186 - t184)
-                            - T::from_f64(0.5) * t190)) - t165 * t206;
-        let t208 = t196 * t207;
-        let t209 = t35 * t57;
-        let t210 = T::from_f64(1.0) / (t169 + t32 * (t171 - t170));
-        let t211 = T::from_f64(2.0) * (t98 * t209);
-        let t212 = t39 * t57;
-        let t213 = -t62;
-        let t214 = t213 * t57;
-        let t215 = T::from_f64(0.8660254037844386) * t214;
-        let t216 = T::from_f64(0.5) * t212;
-        let t217 = t115
-            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t215 + t216))))));
-        let t218 = t85 * t212;
-        let t219 = t2 * t210;
-        let t220 = T::from_f64(2.0) * (t98 * t212);
-        let t221 = t92
-            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t216 - t215))))));
-        let t222 = T::from_f64(0.5) * t221;
-        let t223 = T::from_f64(2.0) * (t98 * t214)
-            + T::from_f64(0.8660254037844386) * t221;
-        let t224 = k[35]
-            + (t56
-                * (k[0]
-                    * (t35
-                        * (t29
-                            * (T::from_f64(2.0) * (t121 * t209)
-                                + (t3 * (k[17] * t210) + k[13] * (t85 * t209) + t3 * k[7]
-                                    + k[28] * t209 + t211)))
-                        + t39
-                            * (t29
-                                * (T::from_f64(2.0) * (t121 * t212)
-                                    - T::from_f64(0.5) * t217
-                                    + (k[13] * (t218 - t32 * (t85 * (t32 * t218)))
-                                        - k[29] * t219 + t2 * k[47] + k[28] * t212
-                                        + (t220 - t222))))
-                        + t213
-                            * (t29
-                                * (T::from_f64(2.0) * (t121 * t214)
-                                    - T::from_f64(0.8660254037844386) * t217
-                                    + (k[13] * (t85 * t214) - k[26] * t219 + t2 * k[33]
-                                        + k[28] * t214 + t223))))) + k[18] * t210)
-            + t3 * (k[0] * t211 - k[32] * t209)
-            + t2
-                * (k[30] * t212 + k[27] * t214
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t222 - t220)
-                            - T::from_f64(0.5) * t223)) - t205 * t206 - t207 * t208;
-        let t225 = t2 * t59;
-        let t226 = T::from_f64(1.0) / t224
+                                    * (t32 * (thd[1] * k[43] + k[44] * t204 + k[26] * t72)
+                                        + t90 * (thd[1] * k[40] + k[45] * t204 + k[29] * t72)))
+                            + (t5 * (t205 - t206) + k[17] * (t6 * t80)))
+                    + t50 * (t61 * t135 - t38 * t137 + t33 * t138))) - t139 * t168;
+        let t229 = t2 * t59;
+        let t230 = T::from_f64(1.0) / t228
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t197 + k[47] * t105) + t3 * t81
-                        + t210
-                            * (t210
+                    + (t2 * (t200 + k[47] * t106) + t3 * t81
+                        + t214
+                            * (t214
                                 * (t64
                                     * (t2
                                         * (t64 * (k[44] * t32 + k[38] * t90)
                                             + t59 * (k[42] * t32 + k[48] * t90))
-                                        + (thd[2] * (t198 + k[49] * t32)
-                                            + t3 * (t66 * (t200 - t199))))
+                                        + (thd[2] * (t201 + k[49] * t32)
+                                            + t3 * (t66 * (t203 - t202))))
                                     + t59
-                                        * (t32 * (thd[2] * k[43] + k[41] * t225 + k[26] * t77)
-                                            + t90 * (thd[2] * k[49] + k[45] * t225 - k[29] * t77)))
-                                + (k[17] * (t3 * t80) - t2 * (t203 + t202)))
-                        + t57 * (t39 * t135 - t62 * t133 + t35 * t136))) - t137 * t206
-                - t208 * t204);
-        let t227 = t196 * t204 - t208 * t226;
-        let t228 = t137 * t162 - t166 * t227 - t206 * t226;
-        let t229 = T::from_f64(-0.8660254037844386) * t46 - t114;
-        let t230 = T::from_f64(0.8660254037844386) * t52 - t91;
-        let out_acc1 = t228;
-        let out_acc2 = t227;
-        let out_acc3 = t226;
-        let out_gram_z = t25 * t26;
-        let out_fk_disc = t27;
-        let out_det_phi_x = -t28;
-        let out_pd1 = t161;
-        let out_pd2 = t195;
-        let out_pd3 = t224;
-        let out_passive1 = t84;
-        let out_passive2 = k[11] - t229 * t229;
-        let out_passive3 = k[11] - t230 * t230;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd1 > self.tol[6]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd2 > self.tol[6]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd3 > self.tol[6]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
+                                        * (t32 * (thd[2] * k[43] + k[41] * t229 + k[26] * t77)
+                                            + t90 * (thd[2] * k[49] + k[45] * t229 - k[29] * t77)))
+                                + (k[17] * (t3 * t80) - t2 * (t206 + t205)))
+                        + t57 * (t39 * t137 - t62 * t135 + t35 * t138))) - t139 * t209
+                - t211 * t207);
+        let t231 = t199 * t207 - t211 * t230;
+        let t232 = t139 * t164 - t168 * t231 - t209 * t230;
+        let out_acc1 = t232;
+        let out_acc2 = t231;
+        let out_acc3 = t230;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -5245,10 +4870,19 @@ impl<T: Real> PaperForm<T> {
         tau: &[T; 3],
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
+            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
+            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound
+            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
+            && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let t4 = k[21] + t3 * k[23];
         let (t5, t6) = th[1].sin_cos_poly();
+        let t4 = k[21] + t3 * k[23];
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -5256,56 +4890,279 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
+        let t25 = t13 * t13;
         let t14 = k[0] * (t0 - t2);
         let t15 = k[0] * (t0 - t5);
         let t16 = t10 * t14 + t4 * t15;
-        let t17 = T::from_f64(0.5) / t13;
         let t18 = t9 - t7;
+        let t22 = t15 * t12 - t18 * t14;
+        let t26 = t16 * t16 + t22 * t22 + t25;
+        let out_gram_z = t25 * t26;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t17 = T::from_f64(0.5) / t13;
         let t19 = t18 * t18 + t10 * t10 + t15 * t15;
         let t20 = t12 * t12 + t4 * t4 + t14 * t14;
         let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t22 = t15 * t12 - t18 * t14;
         let t23 = t17 * (t18 * t20 - t12 * t19);
         let t24 = t16 * t21 + t22 * t23;
-        let t25 = t13 * t13;
-        let t26 = t16 * t16 + t22 * t22 + t25;
         let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let out_fk_disc = t27;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t28 = t13.sign() * t27.sqrt();
-        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let out_det_phi_x = -t28;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
         let t31 = t16 * t30;
+        let t34 = t21 - t31;
+        let t37 = t13 * t30;
+        let t41 = t0 * t34 - t1 * t37;
         let t32 = t23 - t22 * t30;
         let t33 = t4 * (t31 - t21) - t12 * t32;
-        let t34 = t21 - t31;
         let t35 = t18 * t32 - t10 * t34;
         let t36 = t13 - t33 - t35;
-        let t37 = t13 * t30;
+        let t29 = t28 * (T::from_f64(1.0) / t27);
+        let t90 = k[51] + t8 + t34;
+        let t45 = t32 - t10;
+        let t115 = T::from_f64(0.5) * t45;
+        let t116 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t115;
+        let t118 = k[11] - t116 * t116;
+        if !(t118 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t119 = T::from_f64(1.0) / t118;
+        let t123 = k[12] * t119;
+        let t42 = k[0] * t29;
+        let t43 = t41 * t42;
+        let t140 = t36 * t43;
+        let t141 = T::from_f64(2.0) * (t123 * t140);
+        let t84 = k[11] - t32 * t32;
+        if !(t84 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t85 = T::from_f64(1.0) / t84;
+        let t142 = k[17] * t85;
+        let t143 = t85 * t140;
+        let t53 = t4 + t32;
+        let t91 = T::from_f64(0.5) * t53;
+        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
+        let t94 = k[11] - t92 * t92;
+        if !(t94 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t95 = T::from_f64(1.0) / t94;
+        let t99 = k[12] * t95;
+        let t144 = T::from_f64(2.0) * (t99 * t140);
+        let t145 = t29
+            * (t141 + (t1 * t142 + k[13] * t143 + t1 * k[7] + k[28] * t140 + t144));
         let t38 = t12 * t37 + t14 * t34;
         let t39 = t15 * t34 + t18 * t37;
         let t40 = t22 + t38 - t39;
-        let t41 = t0 * t34 - t1 * t37;
-        let t42 = k[0] * t29;
-        let t43 = t41 * t42;
-        let t44 = thd[0] * t43;
-        let t45 = t32 - t10;
+        let t146 = t40 * t43;
+        let t61 = t14 * t32 - t4 * t37;
+        let t62 = t10 * t37 + t15 * t32;
+        let t63 = t16 - t61 + t62;
+        let t147 = t63 * t43;
+        let t148 = T::from_f64(0.8660254037844386) * t147;
+        let t149 = T::from_f64(0.5) * t146;
+        let t150 = t116
+            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t148 + t149))))));
+        let t151 = T::from_f64(2.0) * (t123 * t146) - T::from_f64(0.5) * t150;
+        let t152 = t85 * t146;
+        let t153 = T::from_f64(2.0) * (t99 * t146);
+        let t154 = t92
+            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t149 - t148))))));
+        let t155 = T::from_f64(0.5) * t154;
+        let t156 = t29
+            * (t151
+                + (k[13] * (t152 - t32 * (t85 * (t32 * t152))) + k[28] * t146
+                    + (t153 - t155)));
+        let t157 = T::from_f64(2.0) * (t123 * t147);
+        let t158 = T::from_f64(0.8660254037844386) * t150;
+        let t159 = t85 * t147;
+        let t160 = T::from_f64(2.0) * (t99 * t147)
+            + T::from_f64(0.8660254037844386) * t154;
+        let t161 = t29
+            * (t157 - t158 + (k[13] * t159 + t0 * (k[7] + t142) + k[28] * t147 + t160));
+        let t162 = k[32] * t140;
+        let t163 = k[10]
+            + (t41 * (k[0] * (t36 * t145 + t40 * t156 + t63 * t161)) + k[18] * t85)
+            + t1 * (k[17] * t143 - t162) + t0 * (k[17] * t159 + k[9] * t147);
+        let out_pd1 = t163;
+        if !(out_pd1 > self.tol[6]) {
+            return Err(Error::Singular);
+        }
         let t46 = t34 - t18;
         let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
         let t48 = t37 + t15;
         let t49 = t5 * t47 - t6 * t48;
         let t50 = t49 * t42;
-        let t51 = thd[1] * t50;
+        let t169 = t33 * t50;
+        let t170 = T::from_f64(2.0) * (t123 * t169);
+        let t171 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
+        let t172 = T::from_f64(0.25) * t32;
+        let t173 = T::from_f64(0.8660254037844386) * t90;
+        let t174 = t171 - t32 * (t172 + t173);
+        if !(t174 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t175 = T::from_f64(1.0) / t174;
+        let t176 = T::from_f64(2.0) * (t99 * t169);
+        let t177 = t29
+            * (t170
+                + (t6 * (k[17] * t175) + k[13] * (t85 * t169) + t6 * k[7] + k[28] * t169
+                    + t176));
+        let t178 = -t38;
+        let t179 = t178 * t50;
+        let t180 = t61 * t50;
+        let t181 = T::from_f64(0.8660254037844386) * t180;
+        let t182 = T::from_f64(0.5) * t179;
+        let t183 = t116
+            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t181 + t182))))));
+        let t184 = T::from_f64(2.0) * (t123 * t179) - T::from_f64(0.5) * t183;
+        let t185 = t5 * t175;
+        let t186 = t85 * t179;
+        let t187 = T::from_f64(2.0) * (t99 * t179);
+        let t188 = t92
+            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t182 - t181))))));
+        let t189 = T::from_f64(0.5) * t188;
+        let t190 = t29
+            * (t184
+                + (k[29] * t185 + k[13] * (t186 - t32 * (t85 * (t32 * t186)))
+                    + t5 * k[34] + k[28] * t179 + (t187 - t189)));
+        let t191 = T::from_f64(2.0) * (t123 * t180);
+        let t192 = T::from_f64(0.8660254037844386) * t183;
+        let t193 = T::from_f64(2.0) * (t99 * t180)
+            + T::from_f64(0.8660254037844386) * t188;
+        let t194 = t29
+            * (t191 - t192
+                + (k[13] * (t85 * t180) - k[26] * t185 + t5 * k[33] + k[28] * t180
+                    + t193));
+        let t195 = k[32] * t169;
+        let t196 = k[27] * t180;
+        let t197 = k[30] * t179;
+        let t165 = k[27] * t147;
+        let t166 = k[30] * t146;
+        let t167 = t49 * (k[0] * (t33 * t145 - t38 * t156 + t61 * t161))
+            + t6 * (k[0] * t141 - t162)
+            + t5
+                * (t165 - t166
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t151
+                            + T::from_f64(0.5) * (t158 - t157)));
+        let t164 = T::from_f64(1.0) / t163;
+        let t168 = t167 * t164;
+        let t198 = k[35]
+            + (t49 * (k[0] * (t33 * t177 + t178 * t190 + t61 * t194)) + k[18] * t175)
+            + t6 * (k[0] * t170 - t195)
+            + t5
+                * (t196 - t197
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * t184
+                            + T::from_f64(0.5) * (t192 - t191))) - t167 * t168;
+        let out_pd2 = t198;
+        if !(out_pd2 > self.tol[6]) {
+            return Err(Error::Singular);
+        }
         let t52 = t34 - t12;
-        let t53 = t4 + t32;
         let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
         let t55 = t37 + t14;
         let t56 = t2 * t54 - t3 * t55;
         let t57 = t56 * t42;
+        let t212 = t35 * t57;
+        let t213 = t171 + t32 * (t173 - t172);
+        if !(t213 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t214 = T::from_f64(1.0) / t213;
+        let t215 = T::from_f64(2.0) * (t99 * t212);
+        let t216 = t39 * t57;
+        let t217 = -t62;
+        let t218 = t217 * t57;
+        let t219 = T::from_f64(0.8660254037844386) * t218;
+        let t220 = T::from_f64(0.5) * t216;
+        let t221 = t116
+            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t219 + t220))))));
+        let t222 = t85 * t216;
+        let t223 = t2 * t214;
+        let t224 = T::from_f64(2.0) * (t99 * t216);
+        let t225 = t92
+            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t220 - t219))))));
+        let t226 = T::from_f64(0.5) * t225;
+        let t227 = T::from_f64(2.0) * (t99 * t218)
+            + T::from_f64(0.8660254037844386) * t225;
+        let t208 = t56 * (k[0] * (t35 * t145 + t39 * t156 - t62 * t161))
+            + t3 * (k[0] * t144 - t162)
+            + t2
+                * (t166 + t165
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t155 - t153)
+                            - T::from_f64(0.5) * t160));
+        let t209 = t208 * t164;
+        let t210 = t56 * (k[0] * (t35 * t177 + t39 * t190 - t62 * t194))
+            + t3 * (k[0] * t176 - t195)
+            + t2
+                * (t197 + t196
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t189 - t187)
+                            - T::from_f64(0.5) * t193)) - t167 * t209;
+        let t199 = T::from_f64(1.0) / t198;
+        let t211 = t199 * t210;
+        let t228 = k[35]
+            + (t56
+                * (k[0]
+                    * (t35
+                        * (t29
+                            * (T::from_f64(2.0) * (t123 * t212)
+                                + (t3 * (k[17] * t214) + k[13] * (t85 * t212) + t3 * k[7]
+                                    + k[28] * t212 + t215)))
+                        + t39
+                            * (t29
+                                * (T::from_f64(2.0) * (t123 * t216)
+                                    - T::from_f64(0.5) * t221
+                                    + (k[13] * (t222 - t32 * (t85 * (t32 * t222)))
+                                        - k[29] * t223 + t2 * k[47] + k[28] * t216
+                                        + (t224 - t226))))
+                        + t217
+                            * (t29
+                                * (T::from_f64(2.0) * (t123 * t218)
+                                    - T::from_f64(0.8660254037844386) * t221
+                                    + (k[13] * (t85 * t218) - k[26] * t223 + t2 * k[33]
+                                        + k[28] * t218 + t227))))) + k[18] * t214)
+            + t3 * (k[0] * t215 - k[32] * t212)
+            + t2
+                * (k[30] * t216 + k[27] * t218
+                    + k[0]
+                        * (T::from_f64(0.8660254037844386) * (t226 - t224)
+                            - T::from_f64(0.5) * t227)) - t208 * t209 - t210 * t211;
+        let out_pd3 = t228;
+        if !(out_pd3 > self.tol[6]) {
+            return Err(Error::Singular);
+        }
+        let out_passive1 = t84;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t233 = T::from_f64(-0.8660254037844386) * t46 - t115;
+        let out_passive2 = k[11] - t233 * t233;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t234 = T::from_f64(0.8660254037844386) * t52 - t91;
+        let out_passive3 = k[11] - t234 * t234;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t44 = thd[0] * t43;
+        let t51 = thd[1] * t50;
         let t58 = thd[2] * t57;
         let t59 = t40 * t44 - t38 * t51 + t39 * t58;
         let t60 = t59 * t59;
-        let t61 = t14 * t32 - t4 * t37;
-        let t62 = t10 * t37 + t15 * t32;
-        let t63 = t16 - t61 + t62;
         let t64 = t63 * t44 + t61 * t51 - t62 * t58;
         let t65 = t64 * t64;
         let t66 = t36 * t44 + t33 * t51 + t35 * t58;
@@ -5331,477 +5188,174 @@ impl<T: Real> PaperForm<T> {
         let t81 = k[7] * t80 - k[8];
         let t82 = t29 * (t63 * t71 + t61 * t76 - t62 * t79);
         let t83 = t0 * t82;
-        let t84 = k[11] - t32 * t32;
-        let t85 = T::from_f64(1.0) / t84;
         let t86 = thd[2] * t2;
         let t87 = t64 - t86 * k[25];
         let t88 = t59 - t86 * k[23];
         let t89 = T::from_f64(0.8660254037844386) * t87 - T::from_f64(0.5) * t88;
-        let t90 = k[51] + t8 + t34;
-        let t91 = T::from_f64(0.5) * t53;
-        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
         let t93 = T::from_f64(2.0) * t92;
-        let t94 = T::from_f64(1.0) / (k[11] - t92 * t92);
-        let t95 = t94 * t94;
-        let t96 = t89 * t93 * t95;
-        let t97 = k[12] * t96;
-        let t98 = k[12] * t94;
-        let t99 = thd[2] * thd[2];
-        let t100 = t3 * t99;
-        let t101 = t82 - k[25] * t100;
-        let t102 = t92 * t89;
-        let t103 = k[12] * (T::from_f64(2.0) * (t94 * t102));
-        let t104 = t89 * (t94 * t103);
-        let t105 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
-        let t106 = t105 - t100 * k[23];
-        let t107 = t104
+        let t96 = t95 * t95;
+        let t97 = t89 * t93 * t96;
+        let t98 = k[12] * t97;
+        let t100 = thd[2] * thd[2];
+        let t101 = t3 * t100;
+        let t102 = t82 - k[25] * t101;
+        let t103 = t92 * t89;
+        let t104 = k[12] * (T::from_f64(2.0) * (t95 * t103));
+        let t105 = t89 * (t95 * t104);
+        let t106 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
+        let t107 = t106 - t101 * k[23];
+        let t108 = t105
             + t92
-                * (t96 * t103
-                    + t94
+                * (t97 * t104
+                    + t95
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t102 * t96
-                                    + t94
+                                * (t103 * t97
+                                    + t95
                                         * (t89 * t89
                                             + t92
-                                                * (T::from_f64(0.8660254037844386) * t101
-                                                    - T::from_f64(0.5) * t106))))));
-        let t108 = k[0] * (thd[2] * t3) + t66;
-        let t109 = t93
-            * (t95 * (k[12] * (t87 * t87 + t88 * t88 + t108 * t108) - t102 * t103));
-        let t110 = thd[1] * t5;
-        let t111 = t64 - t110 * k[25];
-        let t112 = t110 * k[23] + t59;
-        let t113 = T::from_f64(-0.8660254037844386) * t111 - T::from_f64(0.5) * t112;
-        let t114 = T::from_f64(0.5) * t45;
-        let t115 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t114;
-        let t116 = T::from_f64(2.0) * t115;
-        let t117 = T::from_f64(1.0) / (k[11] - t115 * t115);
-        let t118 = t117 * t117;
-        let t119 = t113 * t116 * t118;
-        let t120 = k[12] * t119;
-        let t121 = k[12] * t117;
-        let t122 = thd[1] * thd[1];
-        let t123 = t6 * t122;
-        let t124 = t82 - k[25] * t123;
-        let t125 = t115 * t113;
-        let t126 = k[12] * (T::from_f64(2.0) * (t117 * t125));
-        let t127 = t113 * (t117 * t126);
-        let t128 = t123 * k[23] + t105;
-        let t129 = t127
-            + t115
-                * (t119 * t126
-                    + t117
+                                                * (T::from_f64(0.8660254037844386) * t102
+                                                    - T::from_f64(0.5) * t107))))));
+        let t109 = k[0] * (thd[2] * t3) + t66;
+        let t110 = t93
+            * (t96 * (k[12] * (t87 * t87 + t88 * t88 + t109 * t109) - t103 * t104));
+        let t111 = thd[1] * t5;
+        let t112 = t64 - t111 * k[25];
+        let t113 = t111 * k[23] + t59;
+        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
+        let t117 = T::from_f64(2.0) * t116;
+        let t120 = t119 * t119;
+        let t121 = t114 * t117 * t120;
+        let t122 = k[12] * t121;
+        let t124 = thd[1] * thd[1];
+        let t125 = t6 * t124;
+        let t126 = t82 - k[25] * t125;
+        let t127 = t116 * t114;
+        let t128 = k[12] * (T::from_f64(2.0) * (t119 * t127));
+        let t129 = t114 * (t119 * t128);
+        let t130 = t125 * k[23] + t106;
+        let t131 = t129
+            + t116
+                * (t121 * t128
+                    + t119
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t125 * t119
-                                    + t117
-                                        * (t113 * t113
-                                            + t115
-                                                * (T::from_f64(-0.8660254037844386) * t124
-                                                    - T::from_f64(0.5) * t128))))));
-        let t130 = k[0] * (thd[1] * t6) + t66;
-        let t131 = t127
-            - t116
-                * (t118
-                    * (k[12] * (t111 * t111 + t112 * t112 + t130 * t130) - t125 * t126));
-        let t132 = thd[0] * thd[0];
-        let t133 = T::from_f64(2.0) * t87 * t97 + t98 * (T::from_f64(2.0) * t101)
-            - T::from_f64(0.8660254037844386) * t107
-            - T::from_f64(0.8660254037844386) * (t109 - t104)
-            + (T::from_f64(2.0) * t111 * t120 + t121 * (T::from_f64(2.0) * t124)
-                + T::from_f64(0.8660254037844386) * t129
-                - T::from_f64(0.8660254037844386) * t131
-                + (k[9] * (t1 * t132) + (k[27] * (t100 + t123) + k[28] * t82)
+                                * (t127 * t121
+                                    + t119
+                                        * (t114 * t114
+                                            + t116
+                                                * (T::from_f64(-0.8660254037844386) * t126
+                                                    - T::from_f64(0.5) * t130))))));
+        let t132 = k[0] * (thd[1] * t6) + t66;
+        let t133 = t129
+            - t117
+                * (t120
+                    * (k[12] * (t112 * t112 + t113 * t113 + t132 * t132) - t127 * t128));
+        let t134 = thd[0] * thd[0];
+        let t135 = T::from_f64(2.0) * t87 * t98 + t99 * (T::from_f64(2.0) * t102)
+            - T::from_f64(0.8660254037844386) * t108
+            - T::from_f64(0.8660254037844386) * (t110 - t105)
+            + (T::from_f64(2.0) * t112 * t122 + t123 * (T::from_f64(2.0) * t126)
+                + T::from_f64(0.8660254037844386) * t131
+                - T::from_f64(0.8660254037844386) * t133
+                + (k[9] * (t1 * t134) + (k[27] * (t101 + t125) + k[28] * t82)
                     + t85
                         * (thd[0]
                             * (thd[0] * t1 * k[17] + k[14] * (t85 * (t32 * (t0 * t59))))
                             + (k[16] * (t85 * (t32 * (t64 * t59))) + k[13] * t82))))
             - h_ext[0];
-        let t134 = k[13] * t105;
-        let t135 = T::from_f64(2.0) * t88 * t97 + t98 * (T::from_f64(2.0) * t106)
-            + T::from_f64(0.5) * t107 - T::from_f64(0.5) * (t104 - t109)
-            + (T::from_f64(2.0) * t112 * t120 + t121 * (T::from_f64(2.0) * t128)
-                + T::from_f64(0.5) * t129 - T::from_f64(0.5) * t131
-                + (k[30] * (t100 - t123) + k[28] * t105
+        let t136 = k[13] * t106;
+        let t137 = T::from_f64(2.0) * t88 * t98 + t99 * (T::from_f64(2.0) * t107)
+            + T::from_f64(0.5) * t108 - T::from_f64(0.5) * (t105 - t110)
+            + (T::from_f64(2.0) * t113 * t122 + t123 * (T::from_f64(2.0) * t130)
+                + T::from_f64(0.5) * t131 - T::from_f64(0.5) * t133
+                + (k[30] * (t101 - t125) + k[28] * t106
                     + t85
-                        * (t134
+                        * (t136
                             + t32
                                 * (t85
-                                    * (t32 * (-t134 - k[16] * (t85 * (t32 * t60)))
+                                    * (t32 * (-t136 - k[16] * (t85 * (t32 * t60)))
                                         - k[13] * (t65 + t67)
                                         - thd[0] * (thd[0] * k[18] + k[14] * t69)))))) - h_ext[1];
-        let t136 = T::from_f64(2.0) * t108 * t97
-            + t98 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
-            + (T::from_f64(2.0) * t130 * t120
-                + t121 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t110)))
-                + (k[31] + k[32] * (t0 * t132 + (t2 * t99 + t5 * t122)) + k[28] * t80
+        let t138 = T::from_f64(2.0) * t109 * t98
+            + t99 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
+            + (T::from_f64(2.0) * t132 * t122
+                + t123 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t111)))
+                + (k[31] + k[32] * (t0 * t134 + (t2 * t100 + t5 * t124)) + k[28] * t80
                     + t85
                         * (thd[0]
                             * (k[14] * (t85 * (t32 * (t1 * t59))) - thd[0] * t0 * k[17])
                             + (k[16] * (t85 * (t32 * (t59 * t66))) + k[13] * t80))))
             - h_ext[2];
-        let t137 = tau[0]
+        let t139 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t1 * t81 + k[7] * t83
                     + t85
                         * (t59 * (t32 * (t85 * (thd[0] * k[15] + k[14] * t69)))
                             + k[17] * (t83 + t1 * t80))
-                    + t43 * (t63 * t133 + t40 * t135 + t36 * t136)));
-        let t138 = t36 * t43;
-        let t139 = T::from_f64(2.0) * (t121 * t138);
-        let t140 = k[17] * t85;
-        let t141 = t85 * t138;
-        let t142 = T::from_f64(2.0) * (t98 * t138);
-        let t143 = t29
-            * (t139 + (t1 * t140 + k[13] * t141 + t1 * k[7] + k[28] * t138 + t142));
-        let t144 = t40 * t43;
-        let t145 = t63 * t43;
-        let t146 = T::from_f64(0.8660254037844386) * t145;
-        let t147 = T::from_f64(0.5) * t144;
-        let t148 = t115
-            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t146 + t147))))));
-        let t149 = T::from_f64(2.0) * (t121 * t144) - T::from_f64(0.5) * t148;
-        let t150 = t85 * t144;
-        let t151 = T::from_f64(2.0) * (t98 * t144);
-        let t152 = t92
-            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t147 - t146))))));
-        let t153 = T::from_f64(0.5) * t152;
-        let t154 = t29
-            * (t149
-                + (k[13] * (t150 - t32 * (t85 * (t32 * t150))) + k[28] * t144
-                    + (t151 - t153)));
-        let t155 = T::from_f64(2.0) * (t121 * t145);
-        let t156 = T::from_f64(0.8660254037844386) * t148;
-        let t157 = t85 * t145;
-        let t158 = T::from_f64(2.0) * (t98 * t145)
-            + T::from_f64(0.8660254037844386) * t152;
-        let t159 = t29
-            * (t155 - t156 + (k[13] * t157 + t0 * (k[7] + t140) + k[28] * t145 + t158));
-        let t160 = k[32] * t138;
-        let t161 = k[10]
-            + (t41 * (k[0] * (t36 * t143 + t40 * t154 + t63 * t159)) + k[18] * t85)
-            + t1 * (k[17] * t141 - t160) + t0 * (k[17] * t157 + k[9] * t145);
-        let t162 = T::from_f64(1.0) / t161;
-        let t163 = k[27] * t145;
-        let t164 = k[30] * t144;
-        let t165 = t49 * (k[0] * (t33 * t143 - t38 * t154 + t61 * t159))
-            + t6 * (k[0] * t139 - t160)
-            + t5
-                * (t163 - t164
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * t149
-                            + T::from_f64(0.5) * (t156 - t155)));
-        let t166 = t165 * t162;
-        let t167 = t33 * t50;
-        let t168 = T::from_f64(2.0) * (t121 * t167);
-        let t169 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
-        let t170 = T::from_f64(0.25) * t32;
-        let t171 = T::from_f64(0.8660254037844386) * t90;
-        let t172 = T::from_f64(1.0) / (t169 - t32 * (t170 + t171));
-        let t173 = T::from_f64(2.0) * (t98 * t167);
-        let t174 = t29
-            * (t168
-                + (t6 * (k[17] * t172) + k[13] * (t85 * t167) + t6 * k[7] + k[28] * t167
-                    + t173));
-        let t175 = -t38;
-        let t176 = t175 * t50;
-        let t177 = t61 * t50;
-        let t178 = T::from_f64(0.8660254037844386) * t177;
-        let t179 = T::from_f64(0.5) * t176;
-        let t180 = t115
-            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t178 + t179))))));
-        let t181 = T::from_f64(2.0) * (t121 * t176) - T::from_f64(0.5) * t180;
-        let t182 = t5 * t172;
-        let t183 = t85 * t176;
-        let t184 = T::from_f64(2.0) * (t98 * t176);
-        let t185 = t92
-            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t179 - t178))))));
-        let t186 = T::from_f64(0.5) * t185;
-        let t187 = t29
-            * (t181
-                + (k[29] * t182 + k[13] * (t183 - t32 * (t85 * (t32 * t183)))
-                    + t5 * k[34] + k[28] * t176 + (t184 - t186)));
-        let t188 = T::from_f64(2.0) * (t121 * t177);
-        let t189 = T::from_f64(0.8660254037844386) * t180;
-        let t190 = T::from_f64(2.0) * (t98 * t177)
-            + T::from_f64(0.8660254037844386) * t185;
-        let t191 = t29
-            * (t188 - t189
-                + (k[13] * (t85 * t177) - k[26] * t182 + t5 * k[33] + k[28] * t177
-                    + t190));
-        let t192 = k[32] * t167;
-        let t193 = k[27] * t177;
-        let t194 = k[30] * t176;
-        let t195 = k[35]
-            + (t49 * (k[0] * (t33 * t174 + t175 * t187 + t61 * t191)) + k[18] * t172)
-            + t6 * (k[0] * t168 - t192)
-            + t5
-                * (t193 - t194
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * t181
-                            + T::from_f64(0.5) * (t189 - t188))) - t165 * t166;
-        let t196 = T::from_f64(1.0) / t195;
-        let t197 = k[33] * t82;
-        let t198 = k[37] * t90;
-        let t199 = k[29] * t32;
-        let t200 = k[36] * t90;
-        let t201 = t5 * t59;
-        let t202 = k[29] * t105;
-        let t203 = k[26] * t82;
-        let t204 = tau[1]
+                    + t43 * (t63 * t135 + t40 * t137 + t36 * t138)));
+        let t200 = k[33] * t82;
+        let t201 = k[37] * t90;
+        let t202 = k[29] * t32;
+        let t203 = k[36] * t90;
+        let t204 = t5 * t59;
+        let t205 = k[29] * t106;
+        let t206 = k[26] * t82;
+        let t207 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t197 + k[34] * t105) + t6 * t81
-                    + t172
-                        * (t172
+                + (t5 * (t200 + k[34] * t106) + t6 * t81
+                    + t175
+                        * (t175
                             * (t64
                                 * (t5
                                     * (t64 * (k[41] * t32 + k[38] * t90)
                                         + t59 * (k[42] * t32 + k[39] * t90))
-                                    + (thd[1] * (k[40] * t32 + t198)
-                                        + t6 * (t66 * (t199 + t200))))
+                                    + (thd[1] * (k[40] * t32 + t201)
+                                        + t6 * (t66 * (t202 + t203))))
                                 + t59
-                                    * (t32 * (thd[1] * k[43] + k[44] * t201 + k[26] * t72)
-                                        + t90 * (thd[1] * k[40] + k[45] * t201 + k[29] * t72)))
-                            + (t5 * (t202 - t203) + k[17] * (t6 * t80)))
-                    + t50 * (t61 * t133 - t38 * t135 + t33 * t136))) - t137 * t166;
-        let t205 = t56 * (k[0] * (t35 * t143 + t39 * t154 - t62 * t159))
-            + t3 * (k[0] * t142 - t160)
-            + t2
-                * (t164 + t163
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t153 - t151)
-                            - T::from_f64(0.5) * t158));
-        let t206 = t205 * t162;
-        let t207 = t56 * (k[0] * (t35 * t174 + t39 * t187 - t62 * t191))
-            + t3 * (k[0] * t173 - t192)
-            + t2
-                * (t194 + t193
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t186 - t184)
-                            - T::from_f64(0.5) * t190)) - t165 * t206;
-        let t208 = t196 * t207;
-        let t209 = t35 * t57;
-        let t210 = T::from_f64(1.0) / (t169 + t32 * (t171 - t170));
-        let t211 = T::from_f64(2.0) * (t98 * t209);
-        let t212 = t39 * t57;
-        let t213 = -t62;
-        let t214 = t213 * t57;
-        let t215 = T::from_f64(0.8660254037844386) * t214;
-        let t216 = T::from_f64(0.5) * t212;
-        let t217 = t115
-            * (t117 * (T::from_f64(2.0) * (k[12] * (t117 * (t115 * (t215 + t216))))));
-        let t218 = t85 * t212;
-        let t219 = t2 * t210;
-        let t220 = T::from_f64(2.0) * (t98 * t212);
-        let t221 = t92
-            * (t94 * (T::from_f64(2.0) * (k[12] * (t94 * (t92 * (t216 - t215))))));
-        let t222 = T::from_f64(0.5) * t221;
-        let t223 = T::from_f64(2.0) * (t98 * t214)
-            + T::from_f64(0.8660254037844386) * t221;
-        let t224 = k[35]
-            + (t56
-                * (k[0]
-                    * (t35
-                        * (t29
-                            * (T::from_f64(2.0) * (t121 * t209)
-                                + (t3 * (k[17] * t210) + k[13] * (t85 * t209) + t3 * k[7]
-                                    + k[28] * t209 + t211)))
-                        + t39
-                            * (t29
-                                * (T::from_f64(2.0) * (t121 * t212)
-                                    - T::from_f64(0.5) * t217
-                                    + (k[13] * (t218 - t32 * (t85 * (t32 * t218)))
-                                        - k[29] * t219 + t2 * k[47] + k[28] * t212
-                                        + (t220 - t222))))
-                        + t213
-                            * (t29
-                                * (T::from_f64(2.0) * (t121 * t214)
-                                    - T::from_f64(0.8660254037844386) * t217
-                                    + (k[13] * (t85 * t214) - k[26] * t219 + t2 * k[33]
-                                        + k[28] * t214 + t223))))) + k[18] * t210)
-            + t3 * (k[0] * t211 - k[32] * t209)
-            + t2
-                * (k[30] * t212 + k[27] * t214
-                    + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t222 - t220)
-                            - T::from_f64(0.5) * t223)) - t205 * t206 - t207 * t208;
-        let t225 = t2 * t59;
-        let t226 = T::from_f64(1.0) / t224
+                                    * (t32 * (thd[1] * k[43] + k[44] * t204 + k[26] * t72)
+                                        + t90 * (thd[1] * k[40] + k[45] * t204 + k[29] * t72)))
+                            + (t5 * (t205 - t206) + k[17] * (t6 * t80)))
+                    + t50 * (t61 * t135 - t38 * t137 + t33 * t138))) - t139 * t168;
+        let t229 = t2 * t59;
+        let t230 = T::from_f64(1.0) / t228
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t197 + k[47] * t105) + t3 * t81
-                        + t210
-                            * (t210
+                    + (t2 * (t200 + k[47] * t106) + t3 * t81
+                        + t214
+                            * (t214
                                 * (t64
                                     * (t2
                                         * (t64 * (k[44] * t32 + k[38] * t90)
                                             + t59 * (k[42] * t32 + k[48] * t90))
-                                        + (thd[2] * (t198 + k[49] * t32)
-                                            + t3 * (t66 * (t200 - t199))))
+                                        + (thd[2] * (t201 + k[49] * t32)
+                                            + t3 * (t66 * (t203 - t202))))
                                     + t59
-                                        * (t32 * (thd[2] * k[43] + k[41] * t225 + k[26] * t77)
-                                            + t90 * (thd[2] * k[49] + k[45] * t225 - k[29] * t77)))
-                                + (k[17] * (t3 * t80) - t2 * (t203 + t202)))
-                        + t57 * (t39 * t135 - t62 * t133 + t35 * t136))) - t137 * t206
-                - t208 * t204);
-        let t227 = t196 * t204 - t208 * t226;
-        let t228 = t137 * t162 - t166 * t227 - t206 * t226;
-        let t229 = T::from_f64(-0.8660254037844386) * t46 - t114;
-        let t230 = T::from_f64(0.8660254037844386) * t52 - t91;
-        let out_acc1 = t228;
-        let out_acc2 = t227;
-        let out_acc3 = t226;
-        let out_gram_z = t25 * t26;
-        let out_fk_disc = t27;
-        let out_det_phi_x = -t28;
-        let out_pd1 = t161;
-        let out_pd2 = t195;
-        let out_pd3 = t224;
-        let out_passive1 = t84;
-        let out_passive2 = k[11] - t229 * t229;
-        let out_passive3 = k[11] - t230 * t230;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd1 > self.tol[6]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd2 > self.tol[6]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd3 > self.tol[6]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
+                                        * (t32 * (thd[2] * k[43] + k[41] * t229 + k[26] * t77)
+                                            + t90 * (thd[2] * k[49] + k[45] * t229 - k[29] * t77)))
+                                + (k[17] * (t3 * t80) - t2 * (t206 + t205)))
+                        + t57 * (t39 * t137 - t62 * t135 + t35 * t138))) - t139 * t209
+                - t211 * t207);
+        let t231 = t199 * t207 - t211 * t230;
+        let t232 = t139 * t164 - t168 * t231 - t209 * t230;
+        let out_acc1 = t232;
+        let out_acc2 = t231;
+        let out_acc3 = t230;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t231 = t68 + k[0] * (t70 + t41 * t228);
-        let t232 = t68 + k[0] * (t75 + t49 * t227);
-        let t233 = t68 + k[0] * (t78 + t56 * t226);
+        let t235 = t68 + k[0] * (t70 + t41 * t232);
+        let t236 = t68 + k[0] * (t75 + t49 * t231);
+        let t237 = t68 + k[0] * (t78 + t56 * t230);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
                 x: [t90, t32, k[54] * t0 - t37],
                 xd: [t64, t59, t66],
                 xdd: [
-                    t29 * (t63 * t231 + t61 * t232 + t213 * t233),
-                    t29 * (t40 * t231 + t175 * t232 + t39 * t233),
-                    t29 * (t36 * t231 + t33 * t232 + t35 * t233),
+                    t29 * (t63 * t235 + t61 * t236 + t217 * t237),
+                    t29 * (t40 * t235 + t178 * t236 + t39 * t237),
+                    t29 * (t36 * t235 + t33 * t236 + t35 * t237),
                 ],
             },
         ))
@@ -5815,10 +5369,14 @@ impl<T: Real> PaperForm<T> {
         clippy::eq_op
     )]
     pub fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound) {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let t4 = k[21] + t3 * k[23];
         let (t5, t6) = th[1].sin_cos_poly();
+        let t4 = k[21] + t3 * k[23];
         let t7 = t6 * k[25];
         let t8 = k[0] * t1;
         let t9 = k[52] - t8;
@@ -5826,275 +5384,255 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
-        let t14 = T::from_f64(0.5) / t13;
-        let t15 = t9 - t7;
-        let t16 = k[0] * (t0 - t5);
-        let t17 = t15 * t15 + t10 * t10 + t16 * t16;
+        let t25 = t13 * t13;
         let t18 = k[0] * (t0 - t2);
+        let t16 = k[0] * (t0 - t5);
+        let t21 = t10 * t18 + t4 * t16;
+        let t15 = t9 - t7;
+        let t22 = t16 * t12 - t15 * t18;
+        let t26 = t21 * t21 + t22 * t22 + t25;
+        let out_gram_z = t25 * t26;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t14 = T::from_f64(0.5) / t13;
+        let t17 = t15 * t15 + t10 * t10 + t16 * t16;
         let t19 = t12 * t12 + t4 * t4 + t18 * t18;
         let t20 = t14 * -(t4 * t17 + t10 * t19);
-        let t21 = t10 * t18 + t4 * t16;
-        let t22 = t16 * t12 - t15 * t18;
         let t23 = t14 * (t15 * t19 - t12 * t17);
         let t24 = t21 * t20 + t22 * t23;
-        let t25 = t13 * t13;
-        let t26 = t21 * t21 + t22 * t22 + t25;
         let t27 = t24 * t24 - t26 * (t20 * t20 + t23 * t23 - k[11]);
+        let out_fk_disc = t27;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t28 = t13.sign() * t27.sqrt();
+        let out_det_phi_x = -t28;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t29 = (t24 + t28) * (T::from_f64(1.0) / t26);
+        let t34 = t23 - t22 * t29;
+        let t50 = k[11] - t34 * t34;
+        let out_passive1 = t50;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
         let t30 = t21 * t29;
         let t31 = t20 - t30;
+        let t85 = t31 - t15;
+        let t40 = t34 - t10;
+        let t41 = T::from_f64(0.5) * t40;
+        let t141 = T::from_f64(-0.8660254037844386) * t85 - t41;
+        let out_passive2 = k[11] - t141 * t141;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t90 = t31 - t12;
+        let t54 = t4 + t34;
+        let t55 = T::from_f64(0.5) * t54;
+        let t142 = T::from_f64(0.8660254037844386) * t90 - t55;
+        let out_passive3 = k[11] - t142 * t142;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
         let t32 = t13 * t29;
         let t33 = t0 * t31 - t1 * t32;
-        let t34 = t23 - t22 * t29;
         let t35 = t4 * (t30 - t20) - t12 * t34;
         let t36 = t15 * t34 - t10 * t31;
         let t37 = t13 - t35 - t36;
         let t38 = t28 * (T::from_f64(1.0) / t27);
         let t39 = k[51] + t8 + t31;
-        let t40 = t34 - t10;
-        let t41 = T::from_f64(0.5) * t40;
         let t42 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t39) - t41;
-        let t43 = T::from_f64(1.0) / (k[11] - t42 * t42);
-        let t44 = k[12] * t43;
-        let t45 = k[0] * t38;
-        let t46 = t33 * t45;
-        let t47 = t37 * t46;
-        let t48 = T::from_f64(2.0) * (t44 * t47);
-        let t49 = k[11] - t34 * t34;
-        let t50 = T::from_f64(1.0) / t49;
-        let t51 = k[17] * t50;
-        let t52 = t50 * t47;
-        let t53 = t4 + t34;
-        let t54 = T::from_f64(0.5) * t53;
-        let t55 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t39) - t54;
-        let t56 = T::from_f64(1.0) / (k[11] - t55 * t55);
-        let t57 = k[12] * t56;
-        let t58 = T::from_f64(2.0) * (t57 * t47);
-        let t59 = t38 * (t48 + (t1 * t51 + k[13] * t52 + t1 * k[7] + k[28] * t47 + t58));
-        let t60 = t12 * t32 + t18 * t31;
-        let t61 = t16 * t31 + t15 * t32;
-        let t62 = t22 + t60 - t61;
-        let t63 = t62 * t46;
-        let t64 = t18 * t34 - t4 * t32;
-        let t65 = t10 * t32 + t16 * t34;
-        let t66 = t21 - t64 + t65;
-        let t67 = t66 * t46;
-        let t68 = T::from_f64(0.8660254037844386) * t67;
-        let t69 = T::from_f64(0.5) * t63;
-        let t70 = t42
-            * (t43 * (T::from_f64(2.0) * (k[12] * (t43 * (t42 * (t68 + t69))))));
-        let t71 = T::from_f64(2.0) * (t44 * t63) - T::from_f64(0.5) * t70;
-        let t72 = t50 * t63;
-        let t73 = T::from_f64(2.0) * (t57 * t63);
-        let t74 = t55
-            * (t56 * (T::from_f64(2.0) * (k[12] * (t56 * (t55 * (t69 - t68))))));
-        let t75 = T::from_f64(0.5) * t74;
-        let t76 = t38
-            * (t71
-                + (k[13] * (t72 - t34 * (t50 * (t34 * t72))) + k[28] * t63
-                    + (t73 - t75)));
-        let t77 = T::from_f64(2.0) * (t44 * t67);
-        let t78 = T::from_f64(0.8660254037844386) * t70;
-        let t79 = t50 * t67;
-        let t80 = T::from_f64(2.0) * (t57 * t67) + T::from_f64(0.8660254037844386) * t74;
-        let t81 = t38
-            * (t77 - t78 + (k[13] * t79 + t0 * (k[7] + t51) + k[28] * t67 + t80));
-        let t82 = k[32] * t47;
-        let t83 = t31 - t15;
-        let t84 = t5 * (T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t83)
+        let t43 = k[11] - t42 * t42;
+        if !(t43 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t44 = T::from_f64(1.0) / t43;
+        let t45 = k[12] * t44;
+        let t46 = k[0] * t38;
+        let t47 = t33 * t46;
+        let t48 = t37 * t47;
+        let t49 = T::from_f64(2.0) * (t45 * t48);
+        let t51 = T::from_f64(1.0) / t50;
+        let t52 = k[17] * t51;
+        let t53 = t51 * t48;
+        let t56 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t39) - t55;
+        let t57 = k[11] - t56 * t56;
+        if !(t57 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t58 = T::from_f64(1.0) / t57;
+        let t59 = k[12] * t58;
+        let t60 = T::from_f64(2.0) * (t59 * t48);
+        let t61 = t38 * (t49 + (t1 * t52 + k[13] * t53 + t1 * k[7] + k[28] * t48 + t60));
+        let t62 = t12 * t32 + t18 * t31;
+        let t63 = t16 * t31 + t15 * t32;
+        let t64 = t22 + t62 - t63;
+        let t65 = t64 * t47;
+        let t66 = t18 * t34 - t4 * t32;
+        let t67 = t10 * t32 + t16 * t34;
+        let t68 = t21 - t66 + t67;
+        let t69 = t68 * t47;
+        let t70 = T::from_f64(0.8660254037844386) * t69;
+        let t71 = T::from_f64(0.5) * t65;
+        let t72 = t42
+            * (t44 * (T::from_f64(2.0) * (k[12] * (t44 * (t42 * (t70 + t71))))));
+        let t73 = T::from_f64(2.0) * (t45 * t65) - T::from_f64(0.5) * t72;
+        let t74 = t51 * t65;
+        let t75 = T::from_f64(2.0) * (t59 * t65);
+        let t76 = t56
+            * (t58 * (T::from_f64(2.0) * (k[12] * (t58 * (t56 * (t71 - t70))))));
+        let t77 = T::from_f64(0.5) * t76;
+        let t78 = t38
+            * (t73
+                + (k[13] * (t74 - t34 * (t51 * (t34 * t74))) + k[28] * t65
+                    + (t75 - t77)));
+        let t79 = T::from_f64(2.0) * (t45 * t69);
+        let t80 = T::from_f64(0.8660254037844386) * t72;
+        let t81 = t51 * t69;
+        let t82 = T::from_f64(2.0) * (t59 * t69) + T::from_f64(0.8660254037844386) * t76;
+        let t83 = t38
+            * (t79 - t80 + (k[13] * t81 + t0 * (k[7] + t52) + k[28] * t69 + t82));
+        let t84 = k[32] * t48;
+        let t86 = t5 * (T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t85)
             - t6 * (t32 + t16);
-        let t85 = k[27] * t67;
-        let t86 = k[30] * t63;
-        let t87 = t84 * (k[0] * (t35 * t59 - t60 * t76 + t64 * t81))
-            + t6 * (k[0] * t48 - t82)
+        let t87 = k[27] * t69;
+        let t88 = k[30] * t65;
+        let t89 = t86 * (k[0] * (t35 * t61 - t62 * t78 + t66 * t83))
+            + t6 * (k[0] * t49 - t84)
             + t5
-                * (t85 - t86
+                * (t87 - t88
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t71
-                            + T::from_f64(0.5) * (t78 - t77)));
-        let t88 = t31 - t12;
-        let t89 = t2 * (T::from_f64(-0.5) * t88 - T::from_f64(0.8660254037844386) * t53)
+                        * (T::from_f64(0.8660254037844386) * t73
+                            + T::from_f64(0.5) * (t80 - t79)));
+        let t91 = t2 * (T::from_f64(-0.5) * t90 - T::from_f64(0.8660254037844386) * t54)
             - t3 * (t32 + t18);
-        let t90 = t89 * (k[0] * (t36 * t59 + t61 * t76 - t65 * t81))
-            + t3 * (k[0] * t58 - t82)
+        let t92 = t91 * (k[0] * (t36 * t61 + t63 * t78 - t67 * t83))
+            + t3 * (k[0] * t60 - t84)
             + t2
-                * (t86 + t85
+                * (t88 + t87
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t75 - t73)
-                            - T::from_f64(0.5) * t80));
-        let t91 = t84 * t45;
-        let t92 = t35 * t91;
-        let t93 = T::from_f64(2.0) * (t44 * t92);
-        let t94 = k[11] - T::from_f64(0.7499999999999999) * (t39 * t39);
-        let t95 = T::from_f64(0.25) * t34;
-        let t96 = T::from_f64(0.8660254037844386) * t39;
-        let t97 = T::from_f64(1.0) / (t94 - t34 * (t95 + t96));
-        let t98 = T::from_f64(2.0) * (t57 * t92);
-        let t99 = t38
-            * (t93
-                + (t6 * (k[17] * t97) + k[13] * (t50 * t92) + t6 * k[7] + k[28] * t92
-                    + t98));
-        let t100 = -t60;
-        let t101 = t100 * t91;
-        let t102 = t64 * t91;
-        let t103 = T::from_f64(0.8660254037844386) * t102;
-        let t104 = T::from_f64(0.5) * t101;
-        let t105 = t42
-            * (t43 * (T::from_f64(2.0) * (k[12] * (t43 * (t42 * (t103 + t104))))));
-        let t106 = T::from_f64(2.0) * (t44 * t101) - T::from_f64(0.5) * t105;
-        let t107 = t5 * t97;
-        let t108 = t50 * t101;
-        let t109 = T::from_f64(2.0) * (t57 * t101);
-        let t110 = t55
-            * (t56 * (T::from_f64(2.0) * (k[12] * (t56 * (t55 * (t104 - t103))))));
-        let t111 = T::from_f64(0.5) * t110;
-        let t112 = t38
-            * (t106
-                + (k[29] * t107 + k[13] * (t108 - t34 * (t50 * (t34 * t108)))
-                    + t5 * k[34] + k[28] * t101 + (t109 - t111)));
-        let t113 = T::from_f64(2.0) * (t44 * t102);
-        let t114 = T::from_f64(0.8660254037844386) * t105;
-        let t115 = T::from_f64(2.0) * (t57 * t102)
-            + T::from_f64(0.8660254037844386) * t110;
-        let t116 = t38
-            * (t113 - t114
-                + (k[13] * (t50 * t102) - k[26] * t107 + t5 * k[33] + k[28] * t102
-                    + t115));
-        let t117 = k[32] * t92;
-        let t118 = k[27] * t102;
-        let t119 = k[30] * t101;
-        let t120 = t89 * (k[0] * (t36 * t99 + t61 * t112 - t65 * t116))
-            + t3 * (k[0] * t98 - t117)
+                        * (T::from_f64(0.8660254037844386) * (t77 - t75)
+                            - T::from_f64(0.5) * t82));
+        let t93 = t86 * t46;
+        let t94 = t35 * t93;
+        let t95 = T::from_f64(2.0) * (t45 * t94);
+        let t96 = k[11] - T::from_f64(0.7499999999999999) * (t39 * t39);
+        let t97 = T::from_f64(0.25) * t34;
+        let t98 = T::from_f64(0.8660254037844386) * t39;
+        let t99 = t96 - t34 * (t97 + t98);
+        if !(t99 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t100 = T::from_f64(1.0) / t99;
+        let t101 = T::from_f64(2.0) * (t59 * t94);
+        let t102 = t38
+            * (t95
+                + (t6 * (k[17] * t100) + k[13] * (t51 * t94) + t6 * k[7] + k[28] * t94
+                    + t101));
+        let t103 = -t62;
+        let t104 = t103 * t93;
+        let t105 = t66 * t93;
+        let t106 = T::from_f64(0.8660254037844386) * t105;
+        let t107 = T::from_f64(0.5) * t104;
+        let t108 = t42
+            * (t44 * (T::from_f64(2.0) * (k[12] * (t44 * (t42 * (t106 + t107))))));
+        let t109 = T::from_f64(2.0) * (t45 * t104) - T::from_f64(0.5) * t108;
+        let t110 = t5 * t100;
+        let t111 = t51 * t104;
+        let t112 = T::from_f64(2.0) * (t59 * t104);
+        let t113 = t56
+            * (t58 * (T::from_f64(2.0) * (k[12] * (t58 * (t56 * (t107 - t106))))));
+        let t114 = T::from_f64(0.5) * t113;
+        let t115 = t38
+            * (t109
+                + (k[29] * t110 + k[13] * (t111 - t34 * (t51 * (t34 * t111)))
+                    + t5 * k[34] + k[28] * t104 + (t112 - t114)));
+        let t116 = T::from_f64(2.0) * (t45 * t105);
+        let t117 = T::from_f64(0.8660254037844386) * t108;
+        let t118 = T::from_f64(2.0) * (t59 * t105)
+            + T::from_f64(0.8660254037844386) * t113;
+        let t119 = t38
+            * (t116 - t117
+                + (k[13] * (t51 * t105) - k[26] * t110 + t5 * k[33] + k[28] * t105
+                    + t118));
+        let t120 = k[32] * t94;
+        let t121 = k[27] * t105;
+        let t122 = k[30] * t104;
+        let t123 = t91 * (k[0] * (t36 * t102 + t63 * t115 - t67 * t119))
+            + t3 * (k[0] * t101 - t120)
             + t2
-                * (t119 + t118
+                * (t122 + t121
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t111 - t109)
-                            - T::from_f64(0.5) * t115));
-        let t121 = t89 * t45;
-        let t122 = t36 * t121;
-        let t123 = T::from_f64(1.0) / (t94 + t34 * (t96 - t95));
-        let t124 = T::from_f64(2.0) * (t57 * t122);
-        let t125 = t61 * t121;
-        let t126 = -t65;
-        let t127 = t126 * t121;
-        let t128 = T::from_f64(0.8660254037844386) * t127;
-        let t129 = T::from_f64(0.5) * t125;
-        let t130 = t42
-            * (t43 * (T::from_f64(2.0) * (k[12] * (t43 * (t42 * (t128 + t129))))));
-        let t131 = t50 * t125;
-        let t132 = t2 * t123;
-        let t133 = T::from_f64(2.0) * (t57 * t125);
-        let t134 = t55
-            * (t56 * (T::from_f64(2.0) * (k[12] * (t56 * (t55 * (t129 - t128))))));
-        let t135 = T::from_f64(0.5) * t134;
-        let t136 = T::from_f64(2.0) * (t57 * t127)
-            + T::from_f64(0.8660254037844386) * t134;
-        let t137 = T::from_f64(-0.8660254037844386) * t83 - t41;
-        let t138 = T::from_f64(0.8660254037844386) * t88 - t54;
+                        * (T::from_f64(0.8660254037844386) * (t114 - t112)
+                            - T::from_f64(0.5) * t118));
+        let t124 = t91 * t46;
+        let t125 = t36 * t124;
+        let t126 = t96 + t34 * (t98 - t97);
+        if !(t126 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t127 = T::from_f64(1.0) / t126;
+        let t128 = T::from_f64(2.0) * (t59 * t125);
+        let t129 = t63 * t124;
+        let t130 = -t67;
+        let t131 = t130 * t124;
+        let t132 = T::from_f64(0.8660254037844386) * t131;
+        let t133 = T::from_f64(0.5) * t129;
+        let t134 = t42
+            * (t44 * (T::from_f64(2.0) * (k[12] * (t44 * (t42 * (t132 + t133))))));
+        let t135 = t51 * t129;
+        let t136 = t2 * t127;
+        let t137 = T::from_f64(2.0) * (t59 * t129);
+        let t138 = t56
+            * (t58 * (T::from_f64(2.0) * (k[12] * (t58 * (t56 * (t133 - t132))))));
+        let t139 = T::from_f64(0.5) * t138;
+        let t140 = T::from_f64(2.0) * (t59 * t131)
+            + T::from_f64(0.8660254037844386) * t138;
         let out_a11 = k[10]
-            + (t33 * (k[0] * (t37 * t59 + t62 * t76 + t66 * t81)) + k[18] * t50)
-            + t1 * (k[17] * t52 - t82) + t0 * (k[17] * t79 + k[9] * t67);
-        let out_a12 = t87;
-        let out_a13 = t90;
-        let out_a21 = t87;
+            + (t33 * (k[0] * (t37 * t61 + t64 * t78 + t68 * t83)) + k[18] * t51)
+            + t1 * (k[17] * t53 - t84) + t0 * (k[17] * t81 + k[9] * t69);
+        let out_a12 = t89;
+        let out_a13 = t92;
+        let out_a21 = t89;
         let out_a22 = k[35]
-            + (t84 * (k[0] * (t35 * t99 + t100 * t112 + t64 * t116)) + k[18] * t97)
-            + t6 * (k[0] * t93 - t117)
+            + (t86 * (k[0] * (t35 * t102 + t103 * t115 + t66 * t119)) + k[18] * t100)
+            + t6 * (k[0] * t95 - t120)
             + t5
-                * (t118 - t119
+                * (t121 - t122
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t106
-                            + T::from_f64(0.5) * (t114 - t113)));
-        let out_a23 = t120;
-        let out_a31 = t90;
-        let out_a32 = t120;
+                        * (T::from_f64(0.8660254037844386) * t109
+                            + T::from_f64(0.5) * (t117 - t116)));
+        let out_a23 = t123;
+        let out_a31 = t92;
+        let out_a32 = t123;
         let out_a33 = k[35]
-            + (t89
+            + (t91
                 * (k[0]
                     * (t36
                         * (t38
-                            * (T::from_f64(2.0) * (t44 * t122)
-                                + (t3 * (k[17] * t123) + k[13] * (t50 * t122) + t3 * k[7]
-                                    + k[28] * t122 + t124)))
-                        + t61
+                            * (T::from_f64(2.0) * (t45 * t125)
+                                + (t3 * (k[17] * t127) + k[13] * (t51 * t125) + t3 * k[7]
+                                    + k[28] * t125 + t128)))
+                        + t63
                             * (t38
-                                * (T::from_f64(2.0) * (t44 * t125) - T::from_f64(0.5) * t130
-                                    + (k[13] * (t131 - t34 * (t50 * (t34 * t131)))
-                                        - k[29] * t132 + t2 * k[47] + k[28] * t125
-                                        + (t133 - t135))))
-                        + t126
+                                * (T::from_f64(2.0) * (t45 * t129) - T::from_f64(0.5) * t134
+                                    + (k[13] * (t135 - t34 * (t51 * (t34 * t135)))
+                                        - k[29] * t136 + t2 * k[47] + k[28] * t129
+                                        + (t137 - t139))))
+                        + t130
                             * (t38
-                                * (T::from_f64(2.0) * (t44 * t127)
-                                    - T::from_f64(0.8660254037844386) * t130
-                                    + (k[13] * (t50 * t127) - k[26] * t132 + t2 * k[33]
-                                        + k[28] * t127 + t136))))) + k[18] * t123)
-            + t3 * (k[0] * t124 - k[32] * t122)
+                                * (T::from_f64(2.0) * (t45 * t131)
+                                    - T::from_f64(0.8660254037844386) * t134
+                                    + (k[13] * (t51 * t131) - k[26] * t136 + t2 * k[33]
+                                        + k[28] * t131 + t140))))) + k[18] * t127)
+            + t3 * (k[0] * t128 - k[32] * t125)
             + t2
-                * (k[30] * t125 + k[27] * t127
+                * (k[30] * t129 + k[27] * t131
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t135 - t133)
-                            - T::from_f64(0.5) * t136));
-        let out_gram_z = t25 * t26;
-        let out_fk_disc = t27;
-        let out_det_phi_x = -t28;
-        let out_passive1 = t49;
-        let out_passive2 = k[11] - t137 * t137;
-        let out_passive3 = k[11] - t138 * t138;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
+                        * (T::from_f64(0.8660254037844386) * (t139 - t137)
+                            - T::from_f64(0.5) * t140));
         if !(out_a11.is_finite() && out_a12.is_finite() && out_a13.is_finite()
             && out_a21.is_finite() && out_a22.is_finite() && out_a23.is_finite()
             && out_a31.is_finite() && out_a32.is_finite() && out_a33.is_finite())
@@ -6122,193 +5660,159 @@ impl<T: Real> PaperForm<T> {
         clippy::eq_op
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
+            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t3, t4)] = T::sin_cos_poly_pair(th[2], th[0]);
-        let t2 = t1 * k[25];
-        let t5 = k[0] * t4;
-        let t6 = k[21] + t1 * k[23];
         let (t7, t8) = th[1].sin_cos_poly();
+        let t6 = k[21] + t1 * k[23];
         let t9 = t8 * k[25];
+        let t5 = k[0] * t4;
         let t10 = k[52] - t5;
         let t11 = k[21] + t8 * k[23];
+        let t2 = t1 * k[25];
         let t12 = t10 - t2;
         let t13 = t6 * (t9 - t10) - t11 * t12;
-        let t14 = T::from_f64(0.5) / t13;
-        let t15 = t10 - t9;
+        let t28 = t13 * t13;
         let t16 = k[0] * t3;
-        let t17 = k[0] * t7;
-        let t18 = t16 - t17;
-        let t19 = t15 * t15 + t11 * t11 + t18 * t18;
         let t20 = k[0] * t0;
         let t21 = t16 - t20;
+        let t17 = k[0] * t7;
+        let t18 = t16 - t17;
+        let t24 = t11 * t21 + t6 * t18;
+        let t15 = t10 - t9;
+        let t25 = t18 * t12 - t15 * t21;
+        let t29 = t24 * t24 + t25 * t25 + t28;
+        let out_gram_z = t28 * t29;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t14 = T::from_f64(0.5) / t13;
+        let t19 = t15 * t15 + t11 * t11 + t18 * t18;
         let t22 = t12 * t12 + t6 * t6 + t21 * t21;
         let t23 = t14 * -(t6 * t19 + t11 * t22);
-        let t24 = t11 * t21 + t6 * t18;
-        let t25 = t18 * t12 - t15 * t21;
         let t26 = t14 * (t15 * t22 - t12 * t19);
         let t27 = t24 * t23 + t25 * t26;
-        let t28 = t13 * t13;
-        let t29 = t24 * t24 + t25 * t25 + t28;
         let t30 = t27 * t27 - t29 * (t23 * t23 + t26 * t26 - k[11]);
+        let out_fk_disc = t30;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t31 = t13.sign() * t30.sqrt();
+        let out_det_phi_x = -t31;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t32 = (t27 + t31) * (T::from_f64(1.0) / t29);
+        let t36 = t26 - t25 * t32;
+        let t93 = k[11] - t36 * t36;
+        let out_passive1 = t93;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
         let t33 = t24 * t32;
         let t34 = t23 - t33;
-        let t35 = k[51] + t5 + t34;
-        let t36 = t26 - t25 * t32;
+        let t48 = t34 - t15;
+        let t47 = t36 - t11;
+        let t67 = T::from_f64(0.5) * t47;
+        let t98 = T::from_f64(-0.8660254037844386) * t48 - t67;
+        let out_passive2 = k[11] - t98 * t98;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t50 = t34 - t12;
         let t37 = t6 + t36;
         let t38 = T::from_f64(0.5) * t37;
+        let t99 = T::from_f64(0.8660254037844386) * t50 - t38;
+        let out_passive3 = k[11] - t99 * t99;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t35 = k[51] + t5 + t34;
         let t39 = T::from_f64(0.8660254037844386) * (k[24] + t2 + t35) - t38;
-        let t40 = T::from_f64(1.0) / (k[11] - t39 * t39);
-        let t41 = t13 * t32;
-        let t42 = t21 * t36 - t6 * t41;
-        let t43 = t11 * t41 + t18 * t36;
-        let t44 = k[0] * (t31 * (T::from_f64(1.0) / t30));
-        let t45 = thd[0] * ((t3 * t34 - t4 * t41) * t44);
-        let t46 = t36 - t11;
-        let t47 = t34 - t15;
-        let t48 = thd[1]
-            * ((t7 * (T::from_f64(0.8660254037844386) * t46 - T::from_f64(0.5) * t47)
-                - t8 * (t41 + t18)) * t44);
-        let t49 = t34 - t12;
-        let t50 = thd[2]
-            * ((t0 * (T::from_f64(-0.5) * t49 - T::from_f64(0.8660254037844386) * t37)
-                - t1 * (t41 + t21)) * t44);
-        let t51 = (t24 - t42 + t43) * t45 + t42 * t48 - t43 * t50;
-        let t52 = thd[2] * t0;
-        let t53 = t52 * k[25];
-        let t54 = t51 - t53;
-        let t55 = t12 * t41 + t21 * t34;
-        let t56 = t18 * t34 + t15 * t41;
-        let t57 = (t25 + t55 - t56) * t45 - t55 * t48 + t56 * t50;
-        let t58 = t52 * k[23];
-        let t59 = t57 - t58;
-        let t60 = k[0] * (thd[2] * t1);
-        let t61 = t6 * (t33 - t23) - t12 * t36;
-        let t62 = t15 * t36 - t11 * t34;
-        let t63 = (t13 - t61 - t62) * t45 + t61 * t48 + t62 * t50;
-        let t64 = t60 + t63;
-        let t65 = t40
-            * (t39 * (T::from_f64(0.8660254037844386) * t54 - T::from_f64(0.5) * t59));
-        let t66 = T::from_f64(0.5) * t46;
-        let t67 = T::from_f64(-0.8660254037844386) * (k[24] + t9 + t35) - t66;
-        let t68 = T::from_f64(1.0) / (k[11] - t67 * t67);
-        let t69 = thd[1] * t7;
-        let t70 = t69 * k[25];
-        let t71 = t51 - t70;
-        let t72 = t69 * k[23];
-        let t73 = t72 + t57;
-        let t74 = k[0] * (thd[1] * t8);
-        let t75 = t74 + t63;
-        let t76 = t68
-            * (t67 * (T::from_f64(-0.8660254037844386) * t71 - T::from_f64(0.5) * t73));
-        let t77 = t57 * t57;
-        let t78 = k[0] * (thd[0] * t3);
-        let t79 = t78 + t51;
-        let t80 = k[69] * t79 - t78;
-        let t81 = k[69] * t57;
-        let t82 = k[0] * (thd[0] * t4);
-        let t83 = t82 + t63;
-        let t84 = k[69] * t83 - t82;
-        let t85 = t70 + k[69] * t71;
-        let t86 = k[69] * t73 - t72;
-        let t87 = k[69] * t75 - t74;
-        let t88 = t53 + k[69] * t54;
-        let t89 = t58 + k[69] * t59;
-        let t90 = k[69] * t64 - t60;
-        let t91 = k[11] - t36 * t36;
-        let t92 = T::from_f64(1.0) / t91;
-        let t93 = t92 * (t36 * t57);
-        let t94 = t16 + t41;
-        let t95 = -t94;
-        let t96 = T::from_f64(-0.8660254037844386) * t47 - t66;
-        let t97 = T::from_f64(0.8660254037844386) * t49 - t38;
-        let out_kinetic = k[12] * (t40 * (t54 * t54 + t59 * t59 + t64 * t64) - t65 * t65)
-            + (k[12] * (t68 * (t71 * t71 + t73 * t73 + t75 * t75) - t76 * t76)
+        let t40 = k[11] - t39 * t39;
+        if !(t40 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t41 = T::from_f64(1.0) / t40;
+        let t42 = t13 * t32;
+        let t43 = t21 * t36 - t6 * t42;
+        let t44 = t11 * t42 + t18 * t36;
+        let t45 = k[0] * (t31 * (T::from_f64(1.0) / t30));
+        let t46 = thd[0] * ((t3 * t34 - t4 * t42) * t45);
+        let t49 = thd[1]
+            * ((t7 * (T::from_f64(0.8660254037844386) * t47 - T::from_f64(0.5) * t48)
+                - t8 * (t42 + t18)) * t45);
+        let t51 = thd[2]
+            * ((t0 * (T::from_f64(-0.5) * t50 - T::from_f64(0.8660254037844386) * t37)
+                - t1 * (t42 + t21)) * t45);
+        let t52 = (t24 - t43 + t44) * t46 + t43 * t49 - t44 * t51;
+        let t53 = thd[2] * t0;
+        let t54 = t53 * k[25];
+        let t55 = t52 - t54;
+        let t56 = t12 * t42 + t21 * t34;
+        let t57 = t18 * t34 + t15 * t42;
+        let t58 = (t25 + t56 - t57) * t46 - t56 * t49 + t57 * t51;
+        let t59 = t53 * k[23];
+        let t60 = t58 - t59;
+        let t61 = k[0] * (thd[2] * t1);
+        let t62 = t6 * (t33 - t23) - t12 * t36;
+        let t63 = t15 * t36 - t11 * t34;
+        let t64 = (t13 - t62 - t63) * t46 + t62 * t49 + t63 * t51;
+        let t65 = t61 + t64;
+        let t66 = t41
+            * (t39 * (T::from_f64(0.8660254037844386) * t55 - T::from_f64(0.5) * t60));
+        let t68 = T::from_f64(-0.8660254037844386) * (k[24] + t9 + t35) - t67;
+        let t69 = k[11] - t68 * t68;
+        if !(t69 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t70 = T::from_f64(1.0) / t69;
+        let t71 = thd[1] * t7;
+        let t72 = t71 * k[25];
+        let t73 = t52 - t72;
+        let t74 = t71 * k[23];
+        let t75 = t74 + t58;
+        let t76 = k[0] * (thd[1] * t8);
+        let t77 = t76 + t64;
+        let t78 = t70
+            * (t68 * (T::from_f64(-0.8660254037844386) * t73 - T::from_f64(0.5) * t75));
+        let t79 = t58 * t58;
+        let t80 = k[0] * (thd[0] * t3);
+        let t81 = t80 + t52;
+        let t82 = k[69] * t81 - t80;
+        let t83 = k[69] * t58;
+        let t84 = k[0] * (thd[0] * t4);
+        let t85 = t84 + t64;
+        let t86 = k[69] * t85 - t84;
+        let t87 = t72 + k[69] * t73;
+        let t88 = k[69] * t75 - t74;
+        let t89 = k[69] * t77 - t76;
+        let t90 = t54 + k[69] * t55;
+        let t91 = t59 + k[69] * t60;
+        let t92 = k[69] * t65 - t61;
+        let t94 = T::from_f64(1.0) / t93;
+        let t95 = t94 * (t36 * t58);
+        let t96 = t16 + t42;
+        let t97 = -t96;
+        let out_kinetic = k[12] * (t41 * (t55 * t55 + t60 * t60 + t65 * t65) - t66 * t66)
+            + (k[12] * (t70 * (t73 * t73 + t75 * t75 + t77 * t77) - t78 * t78)
                 + (thd[2] * (thd[2] * k[65])
                     + (thd[1] * (thd[1] * k[65])
                         + (thd[0] * (thd[0] * k[65])
-                            + k[67] * (t77 + t51 * t51 + t63 * t63)))
-                    + k[68] * (t80 * t80 + t81 * t81 + t84 * t84)
-                    + k[68] * (t85 * t85 + t86 * t86 + t87 * t87)
-                    + k[68] * (t88 * t88 + t89 * t89 + t90 * t90)
-                    + k[12] * (t92 * (t77 + t79 * t79 + t83 * t83) - t93 * t93)));
+                            + k[67] * (t79 + t52 * t52 + t64 * t64)))
+                    + k[68] * (t82 * t82 + t83 * t83 + t86 * t86)
+                    + k[68] * (t87 * t87 + t88 * t88 + t89 * t89)
+                    + k[68] * (t90 * t90 + t91 * t91 + t92 * t92)
+                    + k[12] * (t94 * (t79 + t81 * t81 + t85 * t85) - t95 * t95)));
         let out_potential = k[63]
-            * (k[66] * t95 - k[64] * t3 + k[62] * (k[69] * (t16 - t94) - t16)
-                - k[64] * t7 + k[62] * (k[69] * (t17 + t95) - t17) - k[64] * t0
-                + k[62] * (k[69] * (t20 + t95) - t20));
-        let out_gram_z = t28 * t29;
-        let out_fk_disc = t30;
-        let out_det_phi_x = -t31;
-        let out_passive1 = t91;
-        let out_passive2 = k[11] - t96 * t96;
-        let out_passive3 = k[11] - t97 * t97;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
+            * (k[66] * t97 - k[64] * t3 + k[62] * (k[69] * (t16 - t96) - t16)
+                - k[64] * t7 + k[62] * (k[69] * (t17 + t97) - t17) - k[64] * t0
+                + k[62] * (k[69] * (t20 + t97) - t20));
         if !(out_kinetic.is_finite() && out_potential.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -6323,35 +5827,76 @@ impl<T: Real> PaperForm<T> {
         clippy::eq_op
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t3, t4)] = T::sin_cos_poly_pair(s.th[2], s.th[1]);
+        let (t6, t7) = s.th[0].sin_cos_poly();
         let t2 = k[21] + t1 * k[23];
         let t5 = t4 * k[25];
-        let (t6, t7) = s.th[0].sin_cos_poly();
         let t8 = k[0] * t7;
         let t9 = k[52] - t8;
         let t10 = k[21] + t4 * k[23];
         let t11 = t1 * k[25];
         let t12 = t9 - t11;
         let t13 = t2 * (t5 - t9) - t10 * t12;
-        let t14 = T::from_f64(0.5) / t13;
-        let t15 = t9 - t5;
-        let t16 = k[0] * (t6 - t3);
-        let t17 = t15 * t15 + t10 * t10 + t16 * t16;
+        let t25 = t13 * t13;
         let t18 = k[0] * (t6 - t0);
+        let t16 = k[0] * (t6 - t3);
+        let t21 = t10 * t18 + t2 * t16;
+        let t15 = t9 - t5;
+        let t22 = t16 * t12 - t15 * t18;
+        let t26 = t21 * t21 + t22 * t22 + t25;
+        let out_gram_z = t25 * t26;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t14 = T::from_f64(0.5) / t13;
+        let t17 = t15 * t15 + t10 * t10 + t16 * t16;
         let t19 = t12 * t12 + t2 * t2 + t18 * t18;
         let t20 = t14 * -(t2 * t17 + t10 * t19);
-        let t21 = t10 * t18 + t2 * t16;
-        let t22 = t16 * t12 - t15 * t18;
         let t23 = t14 * (t15 * t19 - t12 * t17);
         let t24 = t21 * t20 + t22 * t23;
-        let t25 = t13 * t13;
-        let t26 = t21 * t21 + t22 * t22 + t25;
         let t27 = t24 * t24 - t26 * (t20 * t20 + t23 * t23 - k[11]);
+        let out_fk_disc = t27;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t28 = t13.sign() * t27.sqrt();
+        let out_det_phi_x = -t28;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t29 = (t24 + t28) * (T::from_f64(1.0) / t26);
-        let t30 = t20 - t21 * t29;
         let t31 = t23 - t22 * t29;
+        let t141 = k[11] - t31 * t31;
+        let out_passive1 = t141;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t30 = t20 - t21 * t29;
+        let t46 = t30 - t15;
+        let t45 = t31 - t10;
+        let t117 = T::from_f64(0.5) * t45;
+        let t270 = T::from_f64(-0.8660254037844386) * t46 - t117;
+        let out_passive2 = k[11] - t270 * t270;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t52 = t30 - t12;
+        let t53 = t2 + t31;
+        let t89 = T::from_f64(0.5) * t53;
+        let t271 = T::from_f64(0.8660254037844386) * t52 - t89;
+        let out_passive3 = k[11] - t271 * t271;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
         let t32 = -(t2 * t30 + t12 * t31);
         let t33 = t15 * t31 - t10 * t30;
         let t34 = t13 - t32 - t33;
@@ -6365,15 +5910,11 @@ impl<T: Real> PaperForm<T> {
         let t42 = t16 * t30 + t15 * t35;
         let t43 = t22 + t41 - t42;
         let t44 = s.thd[0] * t39;
-        let t45 = t31 - t10;
-        let t46 = t30 - t15;
         let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
         let t48 = t35 + t16;
         let t49 = t3 * t47 - t4 * t48;
         let t50 = t49 * t38;
         let t51 = s.thd[1] * t50;
-        let t52 = t30 - t12;
-        let t53 = t2 + t31;
         let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
         let t55 = t35 + t18;
         let t56 = t0 * t54 - t1 * t55;
@@ -6421,198 +5962,209 @@ impl<T: Real> PaperForm<T> {
         let t86 = t59 - t84 * k[23];
         let t87 = T::from_f64(0.8660254037844386) * t85 - T::from_f64(0.5) * t86;
         let t88 = k[51] + t8 + t30;
-        let t89 = T::from_f64(0.5) * t53;
         let t90 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t88) - t89;
         let t91 = T::from_f64(2.0) * t90;
-        let t92 = T::from_f64(1.0) / (k[11] - t90 * t90);
-        let t93 = t92 * t92;
-        let t94 = t87 * t91 * t93;
-        let t95 = T::from_f64(2.0) * t85;
-        let t96 = T::from_f64(2.0) * t86;
-        let t97 = k[0] * (s.thd[2] * t1) + t66;
-        let t98 = T::from_f64(2.0) * t97;
-        let t99 = s.thd[2] * s.thd[2];
-        let t100 = s.thdd[2] * t0 + t1 * t99;
-        let t101 = t80 - k[25] * t100;
-        let t102 = t78 - t100 * k[23];
-        let t103 = T::from_f64(2.0)
-            * (t90 * t87 * t94
-                + t92
+        let t92 = k[11] - t90 * t90;
+        if !(t92 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t93 = T::from_f64(1.0) / t92;
+        let t94 = t93 * t93;
+        let t95 = t87 * t91 * t94;
+        let t96 = T::from_f64(2.0) * t85;
+        let t97 = T::from_f64(2.0) * t86;
+        let t98 = k[0] * (s.thd[2] * t1) + t66;
+        let t99 = T::from_f64(2.0) * t98;
+        let t100 = s.thd[2] * s.thd[2];
+        let t101 = s.thdd[2] * t0 + t1 * t100;
+        let t102 = t80 - k[25] * t101;
+        let t103 = t78 - t101 * k[23];
+        let t104 = T::from_f64(2.0)
+            * (t90 * t87 * t95
+                + t93
                     * (t87 * t87
                         + t90
-                            * (T::from_f64(0.8660254037844386) * t101
-                                - T::from_f64(0.5) * t102)));
-        let t104 = T::from_f64(0.5) * t79;
-        let t105 = T::from_f64(0.8660254037844386) * t81;
-        let t106 = t104 - t105;
-        let t107 = T::from_f64(2.0) * t101;
+                            * (T::from_f64(0.8660254037844386) * t102
+                                - T::from_f64(0.5) * t103)));
+        let t105 = T::from_f64(0.5) * t79;
+        let t106 = T::from_f64(0.8660254037844386) * t81;
+        let t107 = t105 - t106;
         let t108 = T::from_f64(2.0) * t102;
-        let t109 = s.thdd[2] * t1;
-        let t110 = T::from_f64(2.0) * (k[0] * (t109 - s.thd[2] * t84) + t77);
-        let t111 = t85 * t85 + t86 * t86 + t97 * t97;
-        let t112 = s.thd[1] * t3;
-        let t113 = t64 - t112 * k[25];
-        let t114 = t112 * k[23] + t59;
-        let t115 = T::from_f64(-0.8660254037844386) * t113 - T::from_f64(0.5) * t114;
-        let t116 = T::from_f64(0.5) * t45;
-        let t117 = T::from_f64(-0.8660254037844386) * (k[24] + t5 + t88) - t116;
-        let t118 = T::from_f64(2.0) * t117;
-        let t119 = T::from_f64(1.0) / (k[11] - t117 * t117);
-        let t120 = t119 * t119;
-        let t121 = t115 * t118 * t120;
-        let t122 = T::from_f64(2.0) * t113;
-        let t123 = T::from_f64(2.0) * t114;
-        let t124 = k[0] * (s.thd[1] * t4) + t66;
-        let t125 = T::from_f64(2.0) * t124;
-        let t126 = s.thdd[1] * t3;
-        let t127 = s.thd[1] * s.thd[1];
-        let t128 = t4 * t127;
-        let t129 = t126 + t128;
-        let t130 = t80 - k[25] * t129;
-        let t131 = k[23] * t129 + t78;
-        let t132 = T::from_f64(2.0)
-            * (t117 * t115 * t121
-                + t119
-                    * (t115 * t115
-                        + t117
-                            * (T::from_f64(-0.8660254037844386) * t130
-                                - T::from_f64(0.5) * t131)));
-        let t133 = t105 + t104;
-        let t134 = T::from_f64(2.0) * t130;
-        let t135 = T::from_f64(2.0) * t131;
-        let t136 = s.thdd[1] * t4;
-        let t137 = T::from_f64(2.0) * (k[0] * (t136 - s.thd[1] * t112) + t77);
-        let t138 = t113 * t113 + t114 * t114 + t124 * t124;
-        let t139 = k[11] - t31 * t31;
-        let t140 = T::from_f64(1.0) / t139;
-        let t141 = t140 * t79;
-        let t142 = t140 * (t31 * t141);
-        let t143 = s.thd[0] * t142;
-        let t144 = t140 * (t31 * t60);
-        let t145 = t31 * t142;
-        let t146 = t144 * t145;
-        let t147 = s.thdd[0] * t7;
-        let t148 = t140 * t40;
-        let t149 = s.thd[0] * t6;
-        let t150 = s.thd[0] * t148;
-        let t151 = s.thdd[0] * t6;
-        let t152 = t140 * t81;
-        let t153 = s.thd[0] * t7;
-        let t154 = s.thd[0] * t152;
-        let t155 = t65 + t67;
-        let t156 = t6 * t80 + t7 * t77;
-        let t157 = t140 * (t31 * (t59 * t66));
-        let t158 = t140 * (t31 * (t64 * t59));
-        let t159 = t140 * (t31 * (t59 * t140));
-        let t160 = t140 * (t31 * (t7 * t59));
-        let t161 = t140 * (t31 * (t6 * t59));
-        let t162 = t126 + (t100 + t128);
-        let t163 = t162 * t81;
-        let t164 = s.thd[0] * s.thd[0];
-        let t165 = t151 + t7 * t164;
-        let t166 = s.thdd[0] * k[0] + t165 * t81;
-        let t167 = t100 - t128 - t126;
-        let t168 = t167 * t79;
-        let t169 = t0 * t99 - t109 + t3 * t127 - t136 + t6 * t164 - t147;
-        let t170 = t169 * t40;
-        let t171 = k[0] * t156;
-        let t172 = t82 + (t82 + (t82 + t171));
-        let t173 = t32 * t50;
-        let t174 = -t41 * t50;
-        let t175 = t61 * t50;
-        let t176 = t77 * t173 + t78 * t174 + t80 * t175;
-        let t177 = k[63] * t173 + T::from_f64(0.5) * (T::from_f64(2.0) * t176);
-        let t178 = T::from_f64(0.5) * t174;
-        let t179 = T::from_f64(0.8660254037844386) * t175;
-        let t180 = t178 - t179;
-        let t181 = t179 + t178;
-        let t182 = k[11] - T::from_f64(0.7499999999999999) * (t88 * t88);
-        let t183 = T::from_f64(0.25) * t31;
-        let t184 = T::from_f64(0.8660254037844386) * t88;
-        let t185 = T::from_f64(1.0) / (t182 - t31 * (t183 + t184));
-        let t186 = k[0] * (s.thdd[1] * t185);
-        let t187 = t185 * t185;
-        let t188 = t59 * t187;
-        let t189 = t31 * t188;
-        let t190 = k[0] * (s.thd[1] * t189);
-        let t191 = t3 * t59;
-        let t192 = t64 * t187;
-        let t193 = t3 * t192;
-        let t194 = t59 * t193;
-        let t195 = k[0] * (t31 * t194);
-        let t196 = s.thd[1] * t192;
-        let t197 = k[0] * (t88 * t196);
-        let t198 = k[0] * (t88 * t194);
-        let t199 = t66 * (t4 * t192);
-        let t200 = t64 * t193;
-        let t201 = t88 * t188;
-        let t202 = k[0] * (t31 * t196 + s.thd[1] * t201);
-        let t203 = t140 * t174;
-        let t204 = t140 * (t31 * t203);
-        let t205 = s.thd[0] * t204;
-        let t206 = t31 * t204;
-        let t207 = t144 * t206;
-        let t208 = t140 * t173;
-        let t209 = s.thd[0] * t208;
-        let t210 = t140 * t175;
-        let t211 = s.thd[0] * t210;
-        let t212 = t3 * t185;
-        let t213 = t4 * t77;
-        let t214 = t162 * t175 - s.thdd[1] * k[25];
-        let t215 = t165 * t175;
-        let t216 = t167 * t174;
-        let t217 = t169 * t173;
-        let t218 = T::from_f64(0.5) * (k[0] * (t3 * t80));
-        let t219 = T::from_f64(0.8660254037844386) * (k[0] * (t3 * t78)) + k[0] * t213;
-        let t220 = t176 + (t176 + (t176 + (t219 - t218)));
-        let t221 = t33 * t57;
-        let t222 = t42 * t57;
-        let t223 = -(t62 * t57);
-        let t224 = t77 * t221 + t78 * t222 + t80 * t223;
-        let t225 = k[63] * t221 + T::from_f64(0.5) * (T::from_f64(2.0) * t224);
-        let t226 = T::from_f64(0.5) * t222;
-        let t227 = T::from_f64(0.8660254037844386) * t223;
-        let t228 = t226 - t227;
-        let t229 = t227 + t226;
-        let t230 = T::from_f64(1.0) / (t182 + t31 * (t184 - t183));
-        let t231 = k[0] * (s.thdd[2] * t230);
-        let t232 = t230 * t230;
-        let t233 = t59 * t232;
-        let t234 = t31 * t233;
-        let t235 = k[0] * (s.thd[2] * t234);
-        let t236 = t64 * t232;
-        let t237 = t0 * t236;
-        let t238 = t59 * t237;
-        let t239 = k[0] * (t31 * t238);
-        let t240 = t0 * t59;
-        let t241 = s.thd[2] * t236;
-        let t242 = k[0] * (t88 * t241);
-        let t243 = t66 * (t1 * t236);
-        let t244 = t64 * t237;
-        let t245 = k[0] * (t88 * t238);
-        let t246 = t88 * t233;
-        let t247 = k[0] * (t31 * t241 + s.thd[2] * t246);
-        let t248 = t140 * t222;
-        let t249 = t140 * (t31 * t248);
-        let t250 = s.thd[0] * t249;
-        let t251 = t31 * t249;
-        let t252 = t144 * t251;
-        let t253 = t140 * t221;
+        let t109 = T::from_f64(2.0) * t103;
+        let t110 = s.thdd[2] * t1;
+        let t111 = T::from_f64(2.0) * (k[0] * (t110 - s.thd[2] * t84) + t77);
+        let t112 = t85 * t85 + t86 * t86 + t98 * t98;
+        let t113 = s.thd[1] * t3;
+        let t114 = t64 - t113 * k[25];
+        let t115 = t113 * k[23] + t59;
+        let t116 = T::from_f64(-0.8660254037844386) * t114 - T::from_f64(0.5) * t115;
+        let t118 = T::from_f64(-0.8660254037844386) * (k[24] + t5 + t88) - t117;
+        let t119 = T::from_f64(2.0) * t118;
+        let t120 = k[11] - t118 * t118;
+        if !(t120 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t121 = T::from_f64(1.0) / t120;
+        let t122 = t121 * t121;
+        let t123 = t116 * t119 * t122;
+        let t124 = T::from_f64(2.0) * t114;
+        let t125 = T::from_f64(2.0) * t115;
+        let t126 = k[0] * (s.thd[1] * t4) + t66;
+        let t127 = T::from_f64(2.0) * t126;
+        let t128 = s.thdd[1] * t3;
+        let t129 = s.thd[1] * s.thd[1];
+        let t130 = t4 * t129;
+        let t131 = t128 + t130;
+        let t132 = t80 - k[25] * t131;
+        let t133 = k[23] * t131 + t78;
+        let t134 = T::from_f64(2.0)
+            * (t118 * t116 * t123
+                + t121
+                    * (t116 * t116
+                        + t118
+                            * (T::from_f64(-0.8660254037844386) * t132
+                                - T::from_f64(0.5) * t133)));
+        let t135 = t106 + t105;
+        let t136 = T::from_f64(2.0) * t132;
+        let t137 = T::from_f64(2.0) * t133;
+        let t138 = s.thdd[1] * t4;
+        let t139 = T::from_f64(2.0) * (k[0] * (t138 - s.thd[1] * t113) + t77);
+        let t140 = t114 * t114 + t115 * t115 + t126 * t126;
+        let t142 = T::from_f64(1.0) / t141;
+        let t143 = t142 * t79;
+        let t144 = t142 * (t31 * t143);
+        let t145 = s.thd[0] * t144;
+        let t146 = t142 * (t31 * t60);
+        let t147 = t31 * t144;
+        let t148 = t146 * t147;
+        let t149 = s.thdd[0] * t7;
+        let t150 = t142 * t40;
+        let t151 = s.thd[0] * t6;
+        let t152 = s.thd[0] * t150;
+        let t153 = s.thdd[0] * t6;
+        let t154 = t142 * t81;
+        let t155 = s.thd[0] * t7;
+        let t156 = s.thd[0] * t154;
+        let t157 = t65 + t67;
+        let t158 = t6 * t80 + t7 * t77;
+        let t159 = t142 * (t31 * (t59 * t66));
+        let t160 = t142 * (t31 * (t64 * t59));
+        let t161 = t142 * (t31 * (t59 * t142));
+        let t162 = t142 * (t31 * (t7 * t59));
+        let t163 = t142 * (t31 * (t6 * t59));
+        let t164 = t128 + (t101 + t130);
+        let t165 = t164 * t81;
+        let t166 = s.thd[0] * s.thd[0];
+        let t167 = t153 + t7 * t166;
+        let t168 = s.thdd[0] * k[0] + t167 * t81;
+        let t169 = t101 - t130 - t128;
+        let t170 = t169 * t79;
+        let t171 = t0 * t100 - t110 + t3 * t129 - t138 + t6 * t166 - t149;
+        let t172 = t171 * t40;
+        let t173 = k[0] * t158;
+        let t174 = t82 + (t82 + (t82 + t173));
+        let t175 = t32 * t50;
+        let t176 = -t41 * t50;
+        let t177 = t61 * t50;
+        let t178 = t77 * t175 + t78 * t176 + t80 * t177;
+        let t179 = k[63] * t175 + T::from_f64(0.5) * (T::from_f64(2.0) * t178);
+        let t180 = T::from_f64(0.5) * t176;
+        let t181 = T::from_f64(0.8660254037844386) * t177;
+        let t182 = t180 - t181;
+        let t183 = t181 + t180;
+        let t184 = k[11] - T::from_f64(0.7499999999999999) * (t88 * t88);
+        let t185 = T::from_f64(0.25) * t31;
+        let t186 = T::from_f64(0.8660254037844386) * t88;
+        let t187 = t184 - t31 * (t185 + t186);
+        if !(t187 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t188 = T::from_f64(1.0) / t187;
+        let t189 = k[0] * (s.thdd[1] * t188);
+        let t190 = t188 * t188;
+        let t191 = t59 * t190;
+        let t192 = t31 * t191;
+        let t193 = k[0] * (s.thd[1] * t192);
+        let t194 = t3 * t59;
+        let t195 = t64 * t190;
+        let t196 = t3 * t195;
+        let t197 = t59 * t196;
+        let t198 = k[0] * (t31 * t197);
+        let t199 = s.thd[1] * t195;
+        let t200 = k[0] * (t88 * t199);
+        let t201 = k[0] * (t88 * t197);
+        let t202 = t66 * (t4 * t195);
+        let t203 = t64 * t196;
+        let t204 = t88 * t191;
+        let t205 = k[0] * (t31 * t199 + s.thd[1] * t204);
+        let t206 = t142 * t176;
+        let t207 = t142 * (t31 * t206);
+        let t208 = s.thd[0] * t207;
+        let t209 = t31 * t207;
+        let t210 = t146 * t209;
+        let t211 = t142 * t175;
+        let t212 = s.thd[0] * t211;
+        let t213 = t142 * t177;
+        let t214 = s.thd[0] * t213;
+        let t215 = t3 * t188;
+        let t216 = t4 * t77;
+        let t217 = t164 * t177 - s.thdd[1] * k[25];
+        let t218 = t167 * t177;
+        let t219 = t169 * t176;
+        let t220 = t171 * t175;
+        let t221 = T::from_f64(0.5) * (k[0] * (t3 * t80));
+        let t222 = T::from_f64(0.8660254037844386) * (k[0] * (t3 * t78)) + k[0] * t216;
+        let t223 = t178 + (t178 + (t178 + (t222 - t221)));
+        let t224 = t33 * t57;
+        let t225 = t42 * t57;
+        let t226 = -(t62 * t57);
+        let t227 = t77 * t224 + t78 * t225 + t80 * t226;
+        let t228 = k[63] * t224 + T::from_f64(0.5) * (T::from_f64(2.0) * t227);
+        let t229 = T::from_f64(0.5) * t225;
+        let t230 = T::from_f64(0.8660254037844386) * t226;
+        let t231 = t229 - t230;
+        let t232 = t230 + t229;
+        let t233 = t184 + t31 * (t186 - t185);
+        if !(t233 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t234 = T::from_f64(1.0) / t233;
+        let t235 = k[0] * (s.thdd[2] * t234);
+        let t236 = t234 * t234;
+        let t237 = t59 * t236;
+        let t238 = t31 * t237;
+        let t239 = k[0] * (s.thd[2] * t238);
+        let t240 = t64 * t236;
+        let t241 = t0 * t240;
+        let t242 = t59 * t241;
+        let t243 = k[0] * (t31 * t242);
+        let t244 = t0 * t59;
+        let t245 = s.thd[2] * t240;
+        let t246 = k[0] * (t88 * t245);
+        let t247 = t66 * (t1 * t240);
+        let t248 = t64 * t241;
+        let t249 = k[0] * (t88 * t242);
+        let t250 = t88 * t237;
+        let t251 = k[0] * (t31 * t245 + s.thd[2] * t250);
+        let t252 = t142 * t225;
+        let t253 = t142 * (t31 * t252);
         let t254 = s.thd[0] * t253;
-        let t255 = t140 * t223;
-        let t256 = s.thd[0] * t255;
-        let t257 = t0 * t230;
-        let t258 = t1 * t77;
-        let t259 = t162 * t223 - s.thdd[2] * k[25];
-        let t260 = t165 * t223;
-        let t261 = t167 * t222 - s.thdd[2] * k[23];
-        let t262 = t169 * t221;
-        let t263 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t78))
+        let t255 = t31 * t253;
+        let t256 = t146 * t255;
+        let t257 = t142 * t224;
+        let t258 = s.thd[0] * t257;
+        let t259 = t142 * t226;
+        let t260 = s.thd[0] * t259;
+        let t261 = t0 * t234;
+        let t262 = t1 * t77;
+        let t263 = t164 * t226 - s.thdd[2] * k[25];
+        let t264 = t167 * t226;
+        let t265 = t169 * t225 - s.thdd[2] * k[23];
+        let t266 = t171 * t224;
+        let t267 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t78))
             + T::from_f64(0.5) * (k[0] * (t0 * t80));
-        let t264 = k[0] * t258;
-        let t265 = t224 + (t224 + (t224 + (t264 - t263)));
-        let t266 = T::from_f64(-0.8660254037844386) * t46 - t116;
-        let t267 = T::from_f64(0.8660254037844386) * t52 - t89;
+        let t268 = k[0] * t262;
+        let t269 = t227 + (t227 + (t227 + (t268 - t267)));
         let out_y1_1 = t83;
         let out_y1_2 = t83;
         let out_y1_3 = T::from_f64(0.0);
@@ -6623,44 +6175,44 @@ impl<T: Real> PaperForm<T> {
         let out_y1_8 = k[70]
             * (k[70]
                 * (T::from_f64(0.5)
-                    * (t94 * (t95 * t81 + t96 * t79 + t98 * t40)
-                        + t103 * (t92 * (t90 * t106))
-                        + t92 * (t107 * t81 + t108 * t79 + t110 * t40)
-                        + t111 * (t93 * (t91 * t106))
-                        + t121 * (t122 * t81 + t123 * t79 + t125 * t40)
-                        + t132 * (t119 * (t117 * t133))
-                        + t119 * (t134 * t81 + t135 * t79 + t137 * t40)
-                        + t138 * (t120 * (t118 * t133))
-                        - k[55] * (T::from_f64(2.0) * (s.thd[0] * t143))
-                        - k[72] * (T::from_f64(2.0) * (t69 * t143))
-                        - T::from_f64(4.0) * t146
+                    * (t95 * (t96 * t81 + t97 * t79 + t99 * t40)
+                        + t104 * (t93 * (t90 * t107))
+                        + t93 * (t108 * t81 + t109 * t79 + t111 * t40)
+                        + t112 * (t94 * (t91 * t107))
+                        + t123 * (t124 * t81 + t125 * t79 + t127 * t40)
+                        + t134 * (t121 * (t118 * t135))
+                        + t121 * (t136 * t81 + t137 * t79 + t139 * t40)
+                        + t140 * (t122 * (t119 * t135))
+                        - k[55] * (T::from_f64(2.0) * (s.thd[0] * t145))
+                        - k[72] * (T::from_f64(2.0) * (t69 * t145))
+                        - T::from_f64(4.0) * t148
                         + k[72]
-                            * (k[0] * (s.thdd[0] * t140) + t147 * t148 - t149 * t150
-                                + t151 * t152 + t153 * t154)
+                            * (k[0] * (s.thdd[0] * t142) + t149 * t150 - t151 * t152
+                                + t153 * t154 + t155 * t156)
                         + T::from_f64(2.0)
-                            * (t77 * t148 - t155 * t142 + t78 * (t141 - t145)
-                                + t80 * t152 + k[0] * (t140 * t156)
+                            * (t77 * t150 - t157 * t144 + t78 * (t143 - t147)
+                                + t80 * t154 + k[0] * (t142 * t158)
                                 + T::from_f64(2.0)
-                                    * (t146 + (t157 * t148 + t158 * t152 + k[0] * (t69 * t159))
-                                        - t146)
+                                    * (t148 + (t159 * t150 + t160 * t154 + k[0] * (t69 * t161))
+                                        - t148)
                                 + k[72]
-                                    * (t160 * t150 + t161 * t154 + k[0] * (s.thd[0] * t159))))
+                                    * (t162 * t152 + t163 * t156 + k[0] * (s.thd[0] * t161))))
                     * T::from_f64(0.3333333333333333)))
             + (s.thdd[0] * k[55] - t7 * k[73]);
         let out_y1_9 = k[74]
-            * (k[63] * (t40 + (t8 + (t40 + t40))) + k[25] * t163 - k[0] * t166
-                + k[23] * t168 + k[0] * t170 - s.thdd[0] * k[55]
-                - T::from_f64(2.0) * (T::from_f64(0.5) * t171));
+            * (k[63] * (t40 + (t8 + (t40 + t40))) + k[25] * t165 - k[0] * t168
+                + k[23] * t170 + k[0] * t172 - s.thdd[0] * k[55]
+                - T::from_f64(2.0) * (T::from_f64(0.5) * t173));
         let out_y1_10 = T::from_f64(0.5)
             * (k[74]
-                * (t172 * k[74] - t163 * k[76] + t166 * k[77] - t168 * k[78]
-                    - t170 * k[77]
-                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t168)))
+                * (t174 * k[74] - t165 * k[76] + t168 * k[77] - t170 * k[78]
+                    - t172 * k[77]
+                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t170)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[74] * (t166 - t170))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t172))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t163)))));
+                            * (T::from_f64(0.5) * (k[74] * (t168 - t172))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t174))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t165)))));
         let out_y1_11 = T::from_f64(0.0);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
@@ -6668,8 +6220,8 @@ impl<T: Real> PaperForm<T> {
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t177;
-        let out_y2_2 = t177;
+        let out_y2_1 = t179;
+        let out_y2_2 = t179;
         let out_y2_3 = T::from_f64(0.0);
         let out_y2_4 = k[71] * t4;
         let out_y2_5 = s.thdd[1];
@@ -6679,69 +6231,69 @@ impl<T: Real> PaperForm<T> {
             * (k[70]
                 * (T::from_f64(0.3333333333333333)
                     * (T::from_f64(0.5)
-                        * (t94 * (t95 * t175 + t96 * t174 + t98 * t173)
-                            + t103 * (t92 * (t90 * t180))
-                            + t92 * (t107 * t175 + t108 * t174 + t110 * t173)
-                            + t111 * (t93 * (t91 * t180))
-                            + t121 * (t122 * t175 + t123 * t174 + t125 * t173)
-                            + t132 * (t119 * (t117 * t181))
-                            + t119 * (t134 * t175 + t135 * t174 + t137 * t173)
-                            + t138 * (t120 * (t118 * t181))
-                            + k[75] * (T::from_f64(0.8660254037844386) * t186)
+                        * (t95 * (t96 * t177 + t97 * t176 + t99 * t175)
+                            + t104 * (t93 * (t90 * t182))
+                            + t93 * (t108 * t177 + t109 * t176 + t111 * t175)
+                            + t112 * (t94 * (t91 * t182))
+                            + t123 * (t124 * t177 + t125 * t176 + t127 * t175)
+                            + t134 * (t121 * (t118 * t183))
+                            + t121 * (t136 * t177 + t137 * t176 + t139 * t175)
+                            + t140 * (t122 * (t119 * t183))
+                            + k[75] * (T::from_f64(0.8660254037844386) * t189)
                             + T::from_f64(0.5)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t190)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t193)
                                     + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * (k[0] * (t191 * t189))
-                                            + k[0] * (t71 * t189) - T::from_f64(0.5) * t195)
-                                    + k[0] * (T::from_f64(0.5) * t190))
+                                        * (T::from_f64(0.8660254037844386) * (k[0] * (t194 * t192))
+                                            + k[0] * (t71 * t192) - T::from_f64(0.5) * t198)
+                                    + k[0] * (T::from_f64(0.5) * t193))
                             + T::from_f64(1.4999999999999998)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t197)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t200)
+                                    + T::from_f64(2.0)
+                                        * (T::from_f64(0.8660254037844386) * t201
+                                            + k[0] * (t88 * t202)
+                                            - T::from_f64(0.5) * (k[0] * (t88 * t203)))
+                                    + k[0] * (T::from_f64(0.5) * t200))
+                            + T::from_f64(0.8660254037844386)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t205)
                                     + T::from_f64(2.0)
                                         * (T::from_f64(0.8660254037844386) * t198
-                                            + k[0] * (t88 * t199)
-                                            - T::from_f64(0.5) * (k[0] * (t88 * t200)))
-                                    + k[0] * (T::from_f64(0.5) * t197))
-                            + T::from_f64(0.8660254037844386)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t202)
-                                    + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * t195
-                                            + (T::from_f64(0.8660254037844386) * (k[0] * (t191 * t201))
-                                                + k[0] * (t71 * t201 + t31 * t199))
-                                            - T::from_f64(0.5) * (k[0] * (t31 * t200))
-                                            - T::from_f64(0.5) * t198)
-                                    + k[0] * (T::from_f64(0.5) * t202))
-                            + k[0] * (T::from_f64(0.5) * t186)
-                            - k[55] * (T::from_f64(2.0) * (s.thd[0] * t205))
-                            - k[72] * (T::from_f64(2.0) * (t69 * t205))
-                            - T::from_f64(4.0) * t207
+                                            + (T::from_f64(0.8660254037844386) * (k[0] * (t194 * t204))
+                                                + k[0] * (t71 * t204 + t31 * t202))
+                                            - T::from_f64(0.5) * (k[0] * (t31 * t203))
+                                            - T::from_f64(0.5) * t201)
+                                    + k[0] * (T::from_f64(0.5) * t205))
+                            + k[0] * (T::from_f64(0.5) * t189)
+                            - k[55] * (T::from_f64(2.0) * (s.thd[0] * t208))
+                            - k[72] * (T::from_f64(2.0) * (t69 * t208))
+                            - T::from_f64(4.0) * t210
                             + k[72]
-                                * (t147 * t208 - t149 * t209 + t151 * t210 + t153 * t211)
+                                * (t149 * t211 - t151 * t212 + t153 * t213 + t155 * t214)
                             + T::from_f64(2.0)
-                                * (t77 * t208 - t155 * t204 + t78 * (t203 - t206)
-                                    + t80 * t210 - T::from_f64(0.5) * (k[0] * (t80 * t212))
-                                    + T::from_f64(0.8660254037844386) * (k[0] * (t78 * t212))
-                                    + k[0] * (t185 * t213)
+                                * (t77 * t211 - t157 * t207 + t78 * (t206 - t209)
+                                    + t80 * t213 - T::from_f64(0.5) * (k[0] * (t80 * t215))
+                                    + T::from_f64(0.8660254037844386) * (k[0] * (t78 * t215))
+                                    + k[0] * (t188 * t216)
                                     + T::from_f64(2.0)
-                                        * (t207 + (t157 * t208 + t158 * t210) - t207)
-                                    + k[72] * (t160 * t209 + t161 * t211))))))
+                                        * (t210 + (t159 * t211 + t160 * t213) - t210)
+                                    + k[72] * (t162 * t212 + t163 * t214))))))
             + (s.thdd[1] * k[55] - t4 * k[73]);
         let out_y2_9 = k[74]
-            * (k[63] * (t173 + (k[0] * t4 + (t173 + t173))) + k[25] * t214 - k[0] * t215
-                + k[23] * t216 - s.thdd[1] * k[79] + k[0] * t217 - s.thdd[1] * k[79]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t218 - t219))
+            * (k[63] * (t175 + (k[0] * t4 + (t175 + t175))) + k[25] * t217 - k[0] * t218
+                + k[23] * t219 - s.thdd[1] * k[79] + k[0] * t220 - s.thdd[1] * k[79]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t221 - t222))
                 - s.thdd[1] * k[80]);
         let out_y2_10 = T::from_f64(0.5)
             * (k[74]
-                * (k[74] * t220 - k[76] * t214 + k[77] * t215 - k[78] * t216
-                    + s.thdd[1] * k[81] - k[77] * t217
+                * (k[74] * t223 - k[76] * t217 + k[77] * t218 - k[78] * t219
+                    + s.thdd[1] * k[81] - k[77] * t220
                     + k[23]
                         * (s.thdd[1] * k[78]
-                            - T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t216)))
+                            - T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t219)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[74] * (t215 - t217))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t220))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t214)))));
+                            * (T::from_f64(0.5) * (k[74] * (t218 - t220))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t223))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t217)))));
         let out_y2_11 = T::from_f64(0.0);
         let out_y2_12 = T::from_f64(0.0);
         let out_y2_13 = s.thd[1];
@@ -6749,8 +6301,8 @@ impl<T: Real> PaperForm<T> {
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t225;
-        let out_y3_2 = t225;
+        let out_y3_1 = t228;
+        let out_y3_2 = t228;
         let out_y3_3 = T::from_f64(0.0);
         let out_y3_4 = k[71] * t1;
         let out_y3_5 = s.thdd[2];
@@ -6760,67 +6312,67 @@ impl<T: Real> PaperForm<T> {
             * (k[70]
                 * (T::from_f64(0.3333333333333333)
                     * (T::from_f64(0.5)
-                        * (t94 * (t95 * t223 + t96 * t222 + t98 * t221)
-                            + t103 * (t92 * (t90 * t228))
-                            + t92 * (t107 * t223 + t108 * t222 + t110 * t221)
-                            + t111 * (t93 * (t91 * t228))
-                            + t121 * (t122 * t223 + t123 * t222 + t125 * t221)
-                            + t132 * (t119 * (t117 * t229))
-                            + t119 * (t134 * t223 + t135 * t222 + t137 * t221)
-                            + t138 * (t120 * (t118 * t229))
-                            + k[75] * (T::from_f64(0.8660254037844386) * t231)
+                        * (t95 * (t96 * t226 + t97 * t225 + t99 * t224)
+                            + t104 * (t93 * (t90 * t231))
+                            + t93 * (t108 * t226 + t109 * t225 + t111 * t224)
+                            + t112 * (t94 * (t91 * t231))
+                            + t123 * (t124 * t226 + t125 * t225 + t127 * t224)
+                            + t134 * (t121 * (t118 * t232))
+                            + t121 * (t136 * t226 + t137 * t225 + t139 * t224)
+                            + t140 * (t122 * (t119 * t232))
+                            + k[75] * (T::from_f64(0.8660254037844386) * t235)
                             + T::from_f64(0.5)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t235)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t239)
                                     + T::from_f64(2.0)
-                                        * (k[0] * (t75 * t234) - T::from_f64(0.5) * t239
-                                            - T::from_f64(0.8660254037844386) * (k[0] * (t240 * t234)))
-                                    + k[0] * (T::from_f64(0.5) * t235))
+                                        * (k[0] * (t75 * t238) - T::from_f64(0.5) * t243
+                                            - T::from_f64(0.8660254037844386) * (k[0] * (t244 * t238)))
+                                    + k[0] * (T::from_f64(0.5) * t239))
                             + T::from_f64(1.4999999999999998)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t242)
+                                * (k[75] * (T::from_f64(0.8660254037844386) * t246)
                                     + T::from_f64(2.0)
-                                        * (k[0] * (t88 * t243)
-                                            - T::from_f64(0.5) * (k[0] * (t88 * t244))
-                                            - T::from_f64(0.8660254037844386) * t245)
-                                    + k[0] * (T::from_f64(0.5) * t242))
+                                        * (k[0] * (t88 * t247)
+                                            - T::from_f64(0.5) * (k[0] * (t88 * t248))
+                                            - T::from_f64(0.8660254037844386) * t249)
+                                    + k[0] * (T::from_f64(0.5) * t246))
                             + T::from_f64(0.8660254037844386)
                                 * (T::from_f64(2.0)
-                                    * (T::from_f64(0.5) * t245
-                                        + (T::from_f64(0.5) * (k[0] * (t31 * t244))
+                                    * (T::from_f64(0.5) * t249
+                                        + (T::from_f64(0.5) * (k[0] * (t31 * t248))
                                             + (T::from_f64(0.8660254037844386)
-                                                * (k[0] * (t240 * t246) + t239)
-                                                - k[0] * (t75 * t246 + t31 * t243))))
-                                    - k[75] * (T::from_f64(0.8660254037844386) * t247)
-                                    - k[0] * (T::from_f64(0.5) * t247))
-                            + k[0] * (T::from_f64(0.5) * t231)
-                            - k[55] * (T::from_f64(2.0) * (s.thd[0] * t250))
-                            - k[72] * (T::from_f64(2.0) * (t69 * t250))
-                            - T::from_f64(4.0) * t252
+                                                * (k[0] * (t244 * t250) + t243)
+                                                - k[0] * (t75 * t250 + t31 * t247))))
+                                    - k[75] * (T::from_f64(0.8660254037844386) * t251)
+                                    - k[0] * (T::from_f64(0.5) * t251))
+                            + k[0] * (T::from_f64(0.5) * t235)
+                            - k[55] * (T::from_f64(2.0) * (s.thd[0] * t254))
+                            - k[72] * (T::from_f64(2.0) * (t69 * t254))
+                            - T::from_f64(4.0) * t256
                             + k[72]
-                                * (t147 * t253 - t149 * t254 + t151 * t255 + t153 * t256)
+                                * (t149 * t257 - t151 * t258 + t153 * t259 + t155 * t260)
                             + T::from_f64(2.0)
-                                * (t77 * t253 - t155 * t249 + t78 * (t248 - t251)
-                                    + t80 * t255 - T::from_f64(0.5) * (k[0] * (t80 * t257))
-                                    - T::from_f64(0.8660254037844386) * (k[0] * (t78 * t257))
-                                    + k[0] * (t230 * t258)
+                                * (t77 * t257 - t157 * t253 + t78 * (t252 - t255)
+                                    + t80 * t259 - T::from_f64(0.5) * (k[0] * (t80 * t261))
+                                    - T::from_f64(0.8660254037844386) * (k[0] * (t78 * t261))
+                                    + k[0] * (t234 * t262)
                                     + T::from_f64(2.0)
-                                        * (t252 + (t157 * t253 + t158 * t255) - t252)
-                                    + k[72] * (t160 * t254 + t161 * t256))))))
+                                        * (t256 + (t159 * t257 + t160 * t259) - t256)
+                                    + k[72] * (t162 * t258 + t163 * t260))))))
             + (s.thdd[2] * k[55] - t1 * k[73]);
         let out_y3_9 = k[74]
-            * (k[63] * (t221 + (k[0] * t1 + (t221 + t221))) + k[25] * t259 - k[0] * t260
-                + k[23] * t261 + k[0] * t262 - s.thdd[2] * k[79]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t263 - t264))
+            * (k[63] * (t224 + (k[0] * t1 + (t224 + t224))) + k[25] * t263 - k[0] * t264
+                + k[23] * t265 + k[0] * t266 - s.thdd[2] * k[79]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t267 - t268))
                 - s.thdd[2] * k[80]);
         let out_y3_10 = T::from_f64(0.5)
             * (k[74]
-                * (k[74] * t265 - k[76] * t259 + k[77] * t260 - k[78] * t261
-                    - k[77] * t262
-                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t261)))
+                * (k[74] * t269 - k[76] * t263 + k[77] * t264 - k[78] * t265
+                    - k[77] * t266
+                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t265)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[74] * (t260 - t262))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t265))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t259)))));
+                            * (T::from_f64(0.5) * (k[74] * (t264 - t266))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t269))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t263)))));
         let out_y3_11 = T::from_f64(0.0);
         let out_y3_12 = T::from_f64(0.0);
         let out_y3_13 = T::from_f64(0.0);
@@ -6828,46 +6380,6 @@ impl<T: Real> PaperForm<T> {
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_gram_z = t25 * t26;
-        let out_fk_disc = t27;
-        let out_det_phi_x = -t28;
-        let out_passive1 = t139;
-        let out_passive2 = k[11] - t266 * t266;
-        let out_passive3 = k[11] - t267 * t267;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_y1_1.is_finite() && out_y1_2.is_finite() && out_y1_3.is_finite()
             && out_y1_4.is_finite() && out_y1_5.is_finite() && out_y1_6.is_finite()
             && out_y1_7.is_finite() && out_y1_8.is_finite() && out_y1_9.is_finite()
@@ -6951,22 +6463,79 @@ impl<T: Real> PaperForm<T> {
         clippy::eq_op
     )]
     pub fn regressor_mixed(&self, s: &MixedState<T>) -> Result<[T; 51], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
+            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
-        let t0 = s.xdd[0] * T::from_f64(2.0);
         let [(t1, t2), (t4, t5)] = T::sin_cos_poly_pair(s.th[1], s.th[2]);
-        let t3 = s.x[1] + (k[22] - t2 * k[23]);
-        let t6 = s.x[2] + t4 * k[0];
-        let t7 = s.x[2] + t1 * k[0];
-        let t8 = s.x[1] + (k[21] + t5 * k[23]);
-        let t9 = t3 * t6 - t7 * t8;
         let (t10, t11) = s.th[0].sin_cos_poly();
+        let t97 = s.x[1] * s.x[1];
         let t12 = s.x[0] + (k[19] - t11 * k[0]);
-        let t13 = s.x[0] + (k[24] + t5 * k[25]);
-        let t14 = s.x[0] + (k[24] + t2 * k[25]);
-        let t15 = t7 * t13 - t14 * t6;
         let t16 = s.x[2] + t10 * k[0];
+        let out_f1 = t97 + t12 * t12 + t16 * t16 - k[11];
+        if !(out_f1.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 1,
+                residual: out_f1.to_f64(),
+            });
+        }
+        let t14 = s.x[0] + (k[24] + t2 * k[25]);
+        let t3 = s.x[1] + (k[22] - t2 * k[23]);
+        let t7 = s.x[2] + t1 * k[0];
+        let out_f2 = t14 * t14 + t3 * t3 + t7 * t7 - k[11];
+        if !(out_f2.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 2,
+                residual: out_f2.to_f64(),
+            });
+        }
+        let t13 = s.x[0] + (k[24] + t5 * k[25]);
+        let t8 = s.x[1] + (k[21] + t5 * k[23]);
+        let t6 = s.x[2] + t4 * k[0];
+        let out_f3 = t13 * t13 + t8 * t8 + t6 * t6 - k[11];
+        if !(out_f3.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 3,
+                residual: out_f3.to_f64(),
+            });
+        }
+        let t9 = t3 * t6 - t7 * t8;
+        let t15 = t7 * t13 - t14 * t6;
         let t17 = t14 * t8 - t3 * t13;
         let t18 = t12 * t9 + s.x[1] * t15 + t16 * t17;
+        let out_det_phi_x = t18;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t98 = k[11] - t97;
+        let out_passive1 = t98;
+        if !(out_passive1 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t28 = s.x[0] * T::from_f64(0.8660254037844386);
+        let t29 = s.x[1] * T::from_f64(0.5);
+        let t66 = -t28 - t29;
+        let t67 = k[11] - t66 * t66;
+        let out_passive2 = t67;
+        if !(out_passive2 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t30 = t28 - t29;
+        let t31 = k[11] - t30 * t30;
+        let out_passive3 = t31;
+        if !(out_passive3 > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t0 = s.xdd[0] * T::from_f64(2.0);
         let t19 = T::from_f64(1.0) / t18;
         let t20 = (t10 * (k[20] + s.x[0] * k[0]) + k[0] * (s.x[2] * t11)) * t19;
         let t21 = t9 * t20;
@@ -6976,10 +6545,6 @@ impl<T: Real> PaperForm<T> {
         let t25 = s.xdd[2] * T::from_f64(2.0);
         let t26 = t17 * t20;
         let t27 = T::from_f64(0.5) * (-(t0 * t21) - t24 - t25 * t26) - k[63] * t26;
-        let t28 = s.x[0] * T::from_f64(0.8660254037844386);
-        let t29 = s.x[1] * T::from_f64(0.5);
-        let t30 = t28 - t29;
-        let t31 = k[11] - t30 * t30;
         let t32 = T::from_f64(1.0) / t31;
         let t33 = s.xd[0] * T::from_f64(0.8660254037844386);
         let t34 = s.xd[1] * T::from_f64(0.5);
@@ -7014,8 +6579,6 @@ impl<T: Real> PaperForm<T> {
         let t63 = t32 * t32;
         let t64 = T::from_f64(2.0) * t30;
         let t65 = t63 * (t64 * t51);
-        let t66 = -t28 - t29;
-        let t67 = k[11] - t66 * t66;
         let t68 = T::from_f64(1.0) / t67;
         let t69 = -t33 - t34;
         let t70 = t66 * t69;
@@ -7045,8 +6608,6 @@ impl<T: Real> PaperForm<T> {
         let t94 = t66 * T::from_f64(2.0);
         let t95 = t93 * (t94 * t81);
         let t96 = s.x[1] * T::from_f64(2.0);
-        let t97 = s.x[1] * s.x[1];
-        let t98 = k[11] - t97;
         let t99 = T::from_f64(1.0) / t98;
         let t100 = t99 * t99;
         let t101 = s.xd[1] * t96 * t100;
@@ -7289,69 +6850,6 @@ impl<T: Real> PaperForm<T> {
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_f1 = t97 + t12 * t12 + t16 * t16 - k[11];
-        let out_f2 = t14 * t14 + t3 * t3 + t7 * t7 - k[11];
-        let out_f3 = t13 * t13 + t8 * t8 + t6 * t6 - k[11];
-        let out_det_phi_x = t18;
-        let out_passive1 = t98;
-        let out_passive2 = t67;
-        let out_passive3 = t31;
-        if !(out_f1.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 1,
-                        residual: out_f1.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f2.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 2,
-                        residual: out_f2.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f3.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 3,
-                        residual: out_f3.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive1 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive2 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_passive3 > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_y1_1.is_finite() && out_y1_2.is_finite() && out_y1_3.is_finite()
             && out_y1_4.is_finite() && out_y1_5.is_finite() && out_y1_6.is_finite()
             && out_y1_7.is_finite() && out_y1_8.is_finite() && out_y1_9.is_finite()

@@ -78,6 +78,7 @@ impl<T: Real> Simplified<T> {
         let p7 = p_l2 * p6;
         let p8 = p_l1 + p_r_f - p_r_e;
         let p9 = p_l1 * p_l1;
+        let p10 = p_l1 * T::from_f64(2.0);
         [
             p_l1,
             p_fv1,
@@ -104,7 +105,7 @@ impl<T: Real> Simplified<T> {
             p8 * p8 * p8 * p8 * p8 * p8 * p8 * p8,
             -p_l1,
             p9,
-            T::from_f64(1.0) / (p_l1 * T::from_f64(2.0)),
+            T::from_f64(1.0) / p10,
             p2 * T::from_f64(1.7320508075688772),
             p9 + p2 * p2 - p6,
             p_l2 * p7,
@@ -133,24 +134,58 @@ impl<T: Real> Simplified<T> {
         clippy::eq_op
     )]
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
-        if !(s.xd[0].is_finite() && s.xd[1].is_finite() && s.xd[2].is_finite()) {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
+            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
         let [(t0, t1), (t3, t4)] = T::sin_cos_poly_pair(s.th[0], s.th[1]);
-        let t2 = s.x[0] + (k[9] - t1 * k[0]);
-        let t5 = s.x[1] + (k[12] - t4 * k[13]);
         let (t6, t7) = s.th[2].sin_cos_poly();
-        let t8 = s.x[2] + t6 * k[0];
-        let t9 = s.x[2] + t3 * k[0];
-        let t10 = s.x[1] + (k[11] + t7 * k[13]);
-        let t11 = t5 * t8 - t9 * t10;
-        let t12 = s.x[0] + (k[14] + t7 * k[15]);
-        let t13 = s.x[0] + (k[14] + t4 * k[15]);
-        let t14 = t9 * t12 - t13 * t8;
+        let t2 = s.x[0] + (k[9] - t1 * k[0]);
         let t15 = s.x[2] + t0 * k[0];
+        let out_f1 = s.x[1] * s.x[1] + t2 * t2 + t15 * t15 - k[18];
+        if !(out_f1.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 1,
+                residual: out_f1.to_f64(),
+            });
+        }
+        let t13 = s.x[0] + (k[14] + t4 * k[15]);
+        let t5 = s.x[1] + (k[12] - t4 * k[13]);
+        let t9 = s.x[2] + t3 * k[0];
+        let out_f2 = t13 * t13 + t5 * t5 + t9 * t9 - k[18];
+        if !(out_f2.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 2,
+                residual: out_f2.to_f64(),
+            });
+        }
+        let t12 = s.x[0] + (k[14] + t7 * k[15]);
+        let t10 = s.x[1] + (k[11] + t7 * k[13]);
+        let t8 = s.x[2] + t6 * k[0];
+        let out_f3 = t12 * t12 + t10 * t10 + t8 * t8 - k[18];
+        if !(out_f3.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 3,
+                residual: out_f3.to_f64(),
+            });
+        }
+        let t11 = t5 * t8 - t9 * t10;
+        let t14 = t9 * t12 - t13 * t8;
         let t16 = t13 * t10 - t5 * t12;
         let t17 = t2 * t11 + s.x[1] * t14 + t15 * t16;
+        let out_det_phi_x = t17;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t18 = T::from_f64(1.0) / t17;
         let t19 = s.xdd[0] * k[16];
         let t20 = s.xdd[1] * k[16];
@@ -173,51 +208,6 @@ impl<T: Real> Simplified<T> {
                     * (t18
                         * (t19 * (s.x[1] * t9 - t15 * t5) + t20 * (t15 * t13 - t2 * t9)
                             + t21 * (t2 * t5 - s.x[1] * t13))));
-        let out_f1 = s.x[1] * s.x[1] + t2 * t2 + t15 * t15 - k[18];
-        let out_f2 = t13 * t13 + t5 * t5 + t9 * t9 - k[18];
-        let out_f3 = t12 * t12 + t10 * t10 + t8 * t8 - k[18];
-        let out_det_phi_x = t17;
-        if !(out_f1.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 1,
-                        residual: out_f1.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f2.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 2,
-                        residual: out_f2.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f3.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 3,
-                        residual: out_f3.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -236,24 +226,60 @@ impl<T: Real> Simplified<T> {
         s: &MixedState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
-        if !(s.xd[0].is_finite() && s.xd[1].is_finite() && s.xd[2].is_finite()) {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
+            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
+            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
+            && h_ext[2].abs() <= bound)
+        {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
         let [(t0, t1), (t3, t4)] = T::sin_cos_poly_pair(s.th[0], s.th[1]);
-        let t2 = s.x[0] + (k[9] - t1 * k[0]);
-        let t5 = s.x[1] + (k[12] - t4 * k[13]);
         let (t6, t7) = s.th[2].sin_cos_poly();
-        let t8 = s.x[2] + t6 * k[0];
-        let t9 = s.x[2] + t3 * k[0];
-        let t10 = s.x[1] + (k[11] + t7 * k[13]);
-        let t11 = t5 * t8 - t9 * t10;
-        let t12 = s.x[0] + (k[14] + t7 * k[15]);
-        let t13 = s.x[0] + (k[14] + t4 * k[15]);
-        let t14 = t9 * t12 - t13 * t8;
+        let t2 = s.x[0] + (k[9] - t1 * k[0]);
         let t15 = s.x[2] + t0 * k[0];
+        let out_f1 = s.x[1] * s.x[1] + t2 * t2 + t15 * t15 - k[18];
+        if !(out_f1.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 1,
+                residual: out_f1.to_f64(),
+            });
+        }
+        let t13 = s.x[0] + (k[14] + t4 * k[15]);
+        let t5 = s.x[1] + (k[12] - t4 * k[13]);
+        let t9 = s.x[2] + t3 * k[0];
+        let out_f2 = t13 * t13 + t5 * t5 + t9 * t9 - k[18];
+        if !(out_f2.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 2,
+                residual: out_f2.to_f64(),
+            });
+        }
+        let t12 = s.x[0] + (k[14] + t7 * k[15]);
+        let t10 = s.x[1] + (k[11] + t7 * k[13]);
+        let t8 = s.x[2] + t6 * k[0];
+        let out_f3 = t12 * t12 + t10 * t10 + t8 * t8 - k[18];
+        if !(out_f3.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 3,
+                residual: out_f3.to_f64(),
+            });
+        }
+        let t11 = t5 * t8 - t9 * t10;
+        let t14 = t9 * t12 - t13 * t8;
         let t16 = t13 * t10 - t5 * t12;
         let t17 = t2 * t11 + s.x[1] * t14 + t15 * t16;
+        let out_det_phi_x = t17;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t18 = T::from_f64(1.0) / t17;
         let t19 = s.xdd[0] * k[16] - h_ext[0];
         let t20 = s.xdd[1] * k[16] - h_ext[1];
@@ -276,63 +302,6 @@ impl<T: Real> Simplified<T> {
                     * (t18
                         * ((s.x[1] * t9 - t15 * t5) * t19 + (t15 * t13 - t2 * t9) * t20
                             + (t2 * t5 - s.x[1] * t13) * t21)));
-        let out_f1 = s.x[1] * s.x[1] + t2 * t2 + t15 * t15 - k[18];
-        let out_f2 = t13 * t13 + t5 * t5 + t9 * t9 - k[18];
-        let out_f3 = t12 * t12 + t10 * t10 + t8 * t8 - k[18];
-        let out_det_phi_x = t17;
-        if !(out_f1.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Inconsistent {
-                        arm: 1,
-                        residual: out_f1.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f2.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Inconsistent {
-                        arm: 2,
-                        residual: out_f2.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f3.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Inconsistent {
-                        arm: 3,
-                        residual: out_f3.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -347,31 +316,51 @@ impl<T: Real> Simplified<T> {
         clippy::eq_op
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let t4 = k[11] + t3 * k[13];
         let (t5, t6) = s.th[1].sin_cos_poly();
+        let t4 = k[11] + t3 * k[13];
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
         let t10 = k[11] + t6 * k[13];
         let t11 = t9 - t3 * k[15];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t13 = T::from_f64(0.5) / t12;
-        let t14 = t9 - t7;
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t24 = t12 * t12;
         let t17 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t20 = t10 * t17 + t4 * t15;
+        let t14 = t9 - t7;
+        let t21 = t15 * t11 - t14 * t17;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t13 = T::from_f64(0.5) / t12;
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
         let t18 = t11 * t11 + t4 * t4 + t17 * t17;
         let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t20 = t10 * t17 + t4 * t15;
-        let t21 = t15 * t11 - t14 * t17;
         let t22 = t13 * (t14 * t18 - t11 * t16);
         let t23 = t20 * t19 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t20 * t20 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t29 = t20 * t28;
         let t30 = t19 - t29;
@@ -439,28 +428,6 @@ impl<T: Real> Simplified<T> {
         let out_tau3 = s.thdd[2] * k[7] - t3 * k[8]
             + t52 * (t41 * t69 - t38 * t67 + t57 * t71)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -478,31 +445,51 @@ impl<T: Real> Simplified<T> {
         &self,
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let t4 = k[11] + t3 * k[13];
         let (t5, t6) = s.th[1].sin_cos_poly();
+        let t4 = k[11] + t3 * k[13];
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
         let t10 = k[11] + t6 * k[13];
         let t11 = t9 - t3 * k[15];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t13 = T::from_f64(0.5) / t12;
-        let t14 = t9 - t7;
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t24 = t12 * t12;
         let t17 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t20 = t10 * t17 + t4 * t15;
+        let t14 = t9 - t7;
+        let t21 = t15 * t11 - t14 * t17;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t13 = T::from_f64(0.5) / t12;
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
         let t18 = t11 * t11 + t4 * t4 + t17 * t17;
         let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t20 = t10 * t17 + t4 * t15;
-        let t21 = t15 * t11 - t14 * t17;
         let t22 = t13 * (t14 * t18 - t11 * t16);
         let t23 = t20 * t19 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t20 * t20 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t29 = t20 * t28;
         let t30 = t19 - t29;
@@ -570,28 +557,6 @@ impl<T: Real> Simplified<T> {
         let out_tau3 = s.thdd[2] * k[7] - t3 * k[8]
             + t52 * (t41 * t69 - t38 * t67 + t57 * t71)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -617,31 +582,53 @@ impl<T: Real> Simplified<T> {
         s: &JointState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
+            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
+            && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let t4 = k[11] + t3 * k[13];
         let (t5, t6) = s.th[1].sin_cos_poly();
+        let t4 = k[11] + t3 * k[13];
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
         let t10 = k[11] + t6 * k[13];
         let t11 = t9 - t3 * k[15];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t13 = T::from_f64(0.5) / t12;
-        let t14 = t9 - t7;
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t24 = t12 * t12;
         let t17 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t20 = t10 * t17 + t4 * t15;
+        let t14 = t9 - t7;
+        let t21 = t15 * t11 - t14 * t17;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t13 = T::from_f64(0.5) / t12;
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
         let t18 = t11 * t11 + t4 * t4 + t17 * t17;
         let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t20 = t10 * t17 + t4 * t15;
-        let t21 = t15 * t11 - t14 * t17;
         let t22 = t13 * (t14 * t18 - t11 * t16);
         let t23 = t20 * t19 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t20 * t20 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t29 = t20 * t28;
         let t30 = t19 - t29;
@@ -709,42 +696,6 @@ impl<T: Real> Simplified<T> {
         let out_tau3 = s.thdd[2] * k[7] - t3 * k[8]
             + t52 * (t41 * t69 - t38 * t67 + t57 * t71)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -763,31 +714,53 @@ impl<T: Real> Simplified<T> {
         s: &JointState<T>,
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
+            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
+            && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let t4 = k[11] + t3 * k[13];
         let (t5, t6) = s.th[1].sin_cos_poly();
+        let t4 = k[11] + t3 * k[13];
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
         let t10 = k[11] + t6 * k[13];
         let t11 = t9 - t3 * k[15];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t13 = T::from_f64(0.5) / t12;
-        let t14 = t9 - t7;
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t24 = t12 * t12;
         let t17 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t20 = t10 * t17 + t4 * t15;
+        let t14 = t9 - t7;
+        let t21 = t15 * t11 - t14 * t17;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t13 = T::from_f64(0.5) / t12;
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
         let t18 = t11 * t11 + t4 * t4 + t17 * t17;
         let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t20 = t10 * t17 + t4 * t15;
-        let t21 = t15 * t11 - t14 * t17;
         let t22 = t13 * (t14 * t18 - t11 * t16);
         let t23 = t20 * t19 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t20 * t20 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t29 = t20 * t28;
         let t30 = t19 - t29;
@@ -855,42 +828,6 @@ impl<T: Real> Simplified<T> {
         let out_tau3 = s.thdd[2] * k[7] - t3 * k[8]
             + t52 * (t41 * t69 - t38 * t67 + t57 * t71)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -912,50 +849,89 @@ impl<T: Real> Simplified<T> {
         clippy::eq_op
     )]
     pub fn tau_cartesian(&self, s: &CartesianState<T>) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let t0 = s.x[2] * s.x[2];
         let t1 = s.x[0] - k[20];
         let t2 = t1 * t1;
         let t3 = t0 + t2;
-        let t4 = T::from_f64(1.0) / t3;
         let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[24] - k[18]) * k[25];
-        let t6 = t0.sqrt();
         let t7 = t3 - t5 * t5;
-        let t8 = t7.sqrt();
-        let t9 = t4 * (t1 * t5 + t6 * t8);
-        let t10 = s.x[0] + (k[9] - k[0] * t9);
-        let t11 = s.x[2] / t6;
-        let t12 = t11 * t8;
-        let t13 = t4 * (t1 * t12 - s.x[2] * t5);
-        let t14 = s.x[2] + k[0] * t13;
-        let t15 = k[0] * t12;
-        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t14) / t15;
-        let t17 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
-        let t18 = (k[0] * t16
-            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t9) - t5 * t16)
-            - (t17 + (s.x[1] * s.xdd[1] + s.xdd[0] * t10 + s.xdd[2] * t14))) / t15;
+        let out_disc1 = t7;
+        if !(out_disc1 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(1) });
+        }
         let t19 = s.x[1] * T::from_f64(0.8660254037844386);
         let t20 = s.x[0] * T::from_f64(0.5);
         let t21 = t19 - t20 - k[20];
         let t22 = t0 + t21 * t21;
-        let t23 = T::from_f64(1.0) / t22;
         let t24 = s.x[0] * (s.x[0] - k[9]);
         let t25 = t0 + k[27];
         let t26 = (t24 + (s.x[1] * (s.x[1] + k[26]) + t25)) * k[25];
         let t27 = t22 - t26 * t26;
-        let t28 = t27.sqrt();
-        let t29 = t23 * (t21 * t26 + t6 * t28);
-        let t30 = s.x[1] + (k[12] - k[13] * t29);
+        let out_disc2 = t27;
+        if !(out_disc2 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(2) });
+        }
         let t31 = k[9] - t20 - t19;
         let t32 = t0 + t31 * t31;
-        let t33 = T::from_f64(1.0) / t32;
         let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[26]))) * k[25];
         let t35 = t32 - t34 * t34;
+        let out_disc3 = t35;
+        if !(out_disc3 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(3) });
+        }
+        let t6 = t0.sqrt();
+        if !(t6 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t11 = s.x[2] / t6;
+        if !(t7 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t8 = t7.sqrt();
+        let t12 = t11 * t8;
+        let t15 = k[0] * t12;
+        let out_pivot1 = t15;
+        if !(out_pivot1.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t27 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t28 = t27.sqrt();
+        let t40 = t11 * t28;
+        let t55 = k[0] * t40;
+        let out_pivot2 = t55;
+        if !(out_pivot2.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t35 >= T::zero()) {
+            return Err(Error::Singular);
+        }
         let t36 = t35.sqrt();
         let t37 = t11 * t36;
+        let t60 = k[0] * t37;
+        let out_pivot3 = t60;
+        if !(out_pivot3.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        let t4 = T::from_f64(1.0) / t3;
+        let t9 = t4 * (t1 * t5 + t6 * t8);
+        let t10 = s.x[0] + (k[9] - k[0] * t9);
+        let t23 = T::from_f64(1.0) / t22;
+        let t29 = t23 * (t21 * t26 + t6 * t28);
+        let t30 = s.x[1] + (k[12] - k[13] * t29);
+        let t33 = T::from_f64(1.0) / t32;
         let t38 = t33 * (t31 * t37 - s.x[2] * t34);
         let t39 = s.x[2] + k[0] * t38;
-        let t40 = t11 * t28;
         let t41 = t23 * (t21 * t40 - s.x[2] * t26);
         let t42 = s.x[2] + k[0] * t41;
         let t43 = t33 * (t31 * t34 + t6 * t36);
@@ -964,20 +940,29 @@ impl<T: Real> Simplified<T> {
         let t46 = s.x[0] + (k[14] + k[15] * t43);
         let t47 = s.x[0] + (k[14] + k[15] * t29);
         let t48 = t42 * t46 - t47 * t39;
+        let t13 = t4 * (t1 * t12 - s.x[2] * t5);
+        let t14 = s.x[2] + k[0] * t13;
         let t49 = t47 * t44 - t30 * t46;
         let t50 = t10 * t45 + s.x[1] * t48 + t14 * t49;
+        let out_det_phi_x = t50;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t14) / t15;
+        let t17 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t18 = (k[0] * t16
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t9) - t5 * t16)
+            - (t17 + (s.x[1] * s.xdd[1] + s.xdd[0] * t10 + s.xdd[2] * t14))) / t15;
         let t51 = T::from_f64(1.0) / t50;
         let t52 = s.xdd[0] * k[16];
         let t53 = s.xdd[1] * k[16];
         let t54 = k[17] + s.xdd[2] * k[16];
-        let t55 = k[0] * t40;
         let t56 = (s.xd[0] * t47 + s.xd[1] * t30 + s.xd[2] * t42) / t55;
         let t57 = s.xd[1] * T::from_f64(0.8660254037844386);
         let t58 = s.xd[0] * T::from_f64(0.5);
         let t59 = (k[0] * t56
             * (T::from_f64(2.0) * (t41 * (t57 - t58) + s.xd[2] * t29) - t26 * t56)
             - (t17 + (s.xdd[0] * t47 + s.xdd[1] * t30 + s.xdd[2] * t42))) / t55;
-        let t60 = k[0] * t37;
         let t61 = (s.xd[0] * t46 + s.xd[1] * t44 + s.xd[2] * t39) / t60;
         let t62 = (k[0] * t61
             * (T::from_f64(2.0) * (s.xd[2] * t43 - t38 * (t58 + t57)) - t34 * t61)
@@ -997,60 +982,6 @@ impl<T: Real> Simplified<T> {
                     * (t52 * (s.x[1] * t42 - t14 * t30) + t53 * (t14 * t47 - t10 * t42)
                         + t54 * (t10 * t30 - s.x[1] * t47)))
             - (k[3] * t61 + k[6] * t61.sign());
-        let out_disc1 = t7;
-        let out_disc2 = t27;
-        let out_disc3 = t35;
-        let out_pivot1 = t15;
-        let out_pivot2 = t55;
-        let out_pivot3 = t60;
-        let out_det_phi_x = t50;
-        if !(out_disc1 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(1) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc2 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(2) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc3 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(3) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1068,50 +999,89 @@ impl<T: Real> Simplified<T> {
         &self,
         s: &CartesianState<T>,
     ) -> Result<([T; 3], JointState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let t0 = s.x[2] * s.x[2];
         let t1 = s.x[0] - k[20];
         let t2 = t1 * t1;
         let t3 = t0 + t2;
-        let t4 = T::from_f64(1.0) / t3;
         let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[24] - k[18]) * k[25];
-        let t6 = t0.sqrt();
         let t7 = t3 - t5 * t5;
-        let t8 = t7.sqrt();
-        let t9 = t4 * (t1 * t5 + t6 * t8);
-        let t10 = s.x[0] + (k[9] - k[0] * t9);
-        let t11 = s.x[2] / t6;
-        let t12 = t11 * t8;
-        let t13 = t4 * (t1 * t12 - s.x[2] * t5);
-        let t14 = s.x[2] + k[0] * t13;
-        let t15 = k[0] * t12;
-        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t14) / t15;
-        let t17 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
-        let t18 = (k[0] * t16
-            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t9) - t5 * t16)
-            - (t17 + (s.x[1] * s.xdd[1] + s.xdd[0] * t10 + s.xdd[2] * t14))) / t15;
+        let out_disc1 = t7;
+        if !(out_disc1 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(1) });
+        }
         let t19 = s.x[1] * T::from_f64(0.8660254037844386);
         let t20 = s.x[0] * T::from_f64(0.5);
         let t21 = t19 - t20 - k[20];
         let t22 = t0 + t21 * t21;
-        let t23 = T::from_f64(1.0) / t22;
         let t24 = s.x[0] * (s.x[0] - k[9]);
         let t25 = t0 + k[27];
         let t26 = (t24 + (s.x[1] * (s.x[1] + k[26]) + t25)) * k[25];
         let t27 = t22 - t26 * t26;
-        let t28 = t27.sqrt();
-        let t29 = t23 * (t21 * t26 + t6 * t28);
-        let t30 = s.x[1] + (k[12] - k[13] * t29);
+        let out_disc2 = t27;
+        if !(out_disc2 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(2) });
+        }
         let t31 = k[9] - t20 - t19;
         let t32 = t0 + t31 * t31;
-        let t33 = T::from_f64(1.0) / t32;
         let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[26]))) * k[25];
         let t35 = t32 - t34 * t34;
+        let out_disc3 = t35;
+        if !(out_disc3 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(3) });
+        }
+        let t6 = t0.sqrt();
+        if !(t6 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t11 = s.x[2] / t6;
+        if !(t7 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t8 = t7.sqrt();
+        let t12 = t11 * t8;
+        let t15 = k[0] * t12;
+        let out_pivot1 = t15;
+        if !(out_pivot1.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t27 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t28 = t27.sqrt();
+        let t40 = t11 * t28;
+        let t55 = k[0] * t40;
+        let out_pivot2 = t55;
+        if !(out_pivot2.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t35 >= T::zero()) {
+            return Err(Error::Singular);
+        }
         let t36 = t35.sqrt();
         let t37 = t11 * t36;
+        let t60 = k[0] * t37;
+        let out_pivot3 = t60;
+        if !(out_pivot3.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        let t4 = T::from_f64(1.0) / t3;
+        let t9 = t4 * (t1 * t5 + t6 * t8);
+        let t10 = s.x[0] + (k[9] - k[0] * t9);
+        let t23 = T::from_f64(1.0) / t22;
+        let t29 = t23 * (t21 * t26 + t6 * t28);
+        let t30 = s.x[1] + (k[12] - k[13] * t29);
+        let t33 = T::from_f64(1.0) / t32;
         let t38 = t33 * (t31 * t37 - s.x[2] * t34);
         let t39 = s.x[2] + k[0] * t38;
-        let t40 = t11 * t28;
         let t41 = t23 * (t21 * t40 - s.x[2] * t26);
         let t42 = s.x[2] + k[0] * t41;
         let t43 = t33 * (t31 * t34 + t6 * t36);
@@ -1120,20 +1090,29 @@ impl<T: Real> Simplified<T> {
         let t46 = s.x[0] + (k[14] + k[15] * t43);
         let t47 = s.x[0] + (k[14] + k[15] * t29);
         let t48 = t42 * t46 - t47 * t39;
+        let t13 = t4 * (t1 * t12 - s.x[2] * t5);
+        let t14 = s.x[2] + k[0] * t13;
         let t49 = t47 * t44 - t30 * t46;
         let t50 = t10 * t45 + s.x[1] * t48 + t14 * t49;
+        let out_det_phi_x = t50;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t14) / t15;
+        let t17 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t18 = (k[0] * t16
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t9) - t5 * t16)
+            - (t17 + (s.x[1] * s.xdd[1] + s.xdd[0] * t10 + s.xdd[2] * t14))) / t15;
         let t51 = T::from_f64(1.0) / t50;
         let t52 = s.xdd[0] * k[16];
         let t53 = s.xdd[1] * k[16];
         let t54 = k[17] + s.xdd[2] * k[16];
-        let t55 = k[0] * t40;
         let t56 = (s.xd[0] * t47 + s.xd[1] * t30 + s.xd[2] * t42) / t55;
         let t57 = s.xd[1] * T::from_f64(0.8660254037844386);
         let t58 = s.xd[0] * T::from_f64(0.5);
         let t59 = (k[0] * t56
             * (T::from_f64(2.0) * (t41 * (t57 - t58) + s.xd[2] * t29) - t26 * t56)
             - (t17 + (s.xdd[0] * t47 + s.xdd[1] * t30 + s.xdd[2] * t42))) / t55;
-        let t60 = k[0] * t37;
         let t61 = (s.xd[0] * t46 + s.xd[1] * t44 + s.xd[2] * t39) / t60;
         let t62 = (k[0] * t61
             * (T::from_f64(2.0) * (s.xd[2] * t43 - t38 * (t58 + t57)) - t34 * t61)
@@ -1153,60 +1132,6 @@ impl<T: Real> Simplified<T> {
                     * (t52 * (s.x[1] * t42 - t14 * t30) + t53 * (t14 * t47 - t10 * t42)
                         + t54 * (t10 * t30 - s.x[1] * t47)))
             - (k[3] * t61 + k[6] * t61.sign());
-        let out_disc1 = t7;
-        let out_disc2 = t27;
-        let out_disc3 = t35;
-        let out_pivot1 = t15;
-        let out_pivot2 = t55;
-        let out_pivot3 = t60;
-        let out_det_phi_x = t50;
-        if !(out_disc1 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(1) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc2 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(2) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc3 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: Some(3) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1232,50 +1157,90 @@ impl<T: Real> Simplified<T> {
         s: &CartesianState<T>,
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound && h_ext[0].abs() <= bound
+            && h_ext[1].abs() <= bound && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let t0 = s.x[2] * s.x[2];
         let t1 = s.x[0] - k[20];
         let t2 = t1 * t1;
         let t3 = t0 + t2;
-        let t4 = T::from_f64(1.0) / t3;
         let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[24] - k[18]) * k[25];
-        let t6 = t0.sqrt();
         let t7 = t3 - t5 * t5;
-        let t8 = t7.sqrt();
-        let t9 = t4 * (t1 * t5 + t6 * t8);
-        let t10 = s.x[0] + (k[9] - k[0] * t9);
-        let t11 = s.x[2] / t6;
-        let t12 = t11 * t8;
-        let t13 = t4 * (t1 * t12 - s.x[2] * t5);
-        let t14 = s.x[2] + k[0] * t13;
-        let t15 = k[0] * t12;
-        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t14) / t15;
-        let t17 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
-        let t18 = (k[0] * t16
-            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t9) - t5 * t16)
-            - (t17 + (s.x[1] * s.xdd[1] + s.xdd[0] * t10 + s.xdd[2] * t14))) / t15;
+        let out_disc1 = t7;
+        if !(out_disc1 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(1) });
+        }
         let t19 = s.x[1] * T::from_f64(0.8660254037844386);
         let t20 = s.x[0] * T::from_f64(0.5);
         let t21 = t19 - t20 - k[20];
         let t22 = t0 + t21 * t21;
-        let t23 = T::from_f64(1.0) / t22;
         let t24 = s.x[0] * (s.x[0] - k[9]);
         let t25 = t0 + k[27];
         let t26 = (t24 + (s.x[1] * (s.x[1] + k[26]) + t25)) * k[25];
         let t27 = t22 - t26 * t26;
-        let t28 = t27.sqrt();
-        let t29 = t23 * (t21 * t26 + t6 * t28);
-        let t30 = s.x[1] + (k[12] - k[13] * t29);
+        let out_disc2 = t27;
+        if !(out_disc2 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(2) });
+        }
         let t31 = k[9] - t20 - t19;
         let t32 = t0 + t31 * t31;
-        let t33 = T::from_f64(1.0) / t32;
         let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[26]))) * k[25];
         let t35 = t32 - t34 * t34;
+        let out_disc3 = t35;
+        if !(out_disc3 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(3) });
+        }
+        let t6 = t0.sqrt();
+        if !(t6 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t11 = s.x[2] / t6;
+        if !(t7 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t8 = t7.sqrt();
+        let t12 = t11 * t8;
+        let t15 = k[0] * t12;
+        let out_pivot1 = t15;
+        if !(out_pivot1.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t27 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t28 = t27.sqrt();
+        let t40 = t11 * t28;
+        let t55 = k[0] * t40;
+        let out_pivot2 = t55;
+        if !(out_pivot2.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t35 >= T::zero()) {
+            return Err(Error::Singular);
+        }
         let t36 = t35.sqrt();
         let t37 = t11 * t36;
+        let t60 = k[0] * t37;
+        let out_pivot3 = t60;
+        if !(out_pivot3.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        let t4 = T::from_f64(1.0) / t3;
+        let t9 = t4 * (t1 * t5 + t6 * t8);
+        let t10 = s.x[0] + (k[9] - k[0] * t9);
+        let t23 = T::from_f64(1.0) / t22;
+        let t29 = t23 * (t21 * t26 + t6 * t28);
+        let t30 = s.x[1] + (k[12] - k[13] * t29);
+        let t33 = T::from_f64(1.0) / t32;
         let t38 = t33 * (t31 * t37 - s.x[2] * t34);
         let t39 = s.x[2] + k[0] * t38;
-        let t40 = t11 * t28;
         let t41 = t23 * (t21 * t40 - s.x[2] * t26);
         let t42 = s.x[2] + k[0] * t41;
         let t43 = t33 * (t31 * t34 + t6 * t36);
@@ -1284,20 +1249,29 @@ impl<T: Real> Simplified<T> {
         let t46 = s.x[0] + (k[14] + k[15] * t43);
         let t47 = s.x[0] + (k[14] + k[15] * t29);
         let t48 = t42 * t46 - t47 * t39;
+        let t13 = t4 * (t1 * t12 - s.x[2] * t5);
+        let t14 = s.x[2] + k[0] * t13;
         let t49 = t47 * t44 - t30 * t46;
         let t50 = t10 * t45 + s.x[1] * t48 + t14 * t49;
+        let out_det_phi_x = t50;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t14) / t15;
+        let t17 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t18 = (k[0] * t16
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t9) - t5 * t16)
+            - (t17 + (s.x[1] * s.xdd[1] + s.xdd[0] * t10 + s.xdd[2] * t14))) / t15;
         let t51 = T::from_f64(1.0) / t50;
         let t52 = s.xdd[0] * k[16] - h_ext[0];
         let t53 = s.xdd[1] * k[16] - h_ext[1];
         let t54 = k[17] + s.xdd[2] * k[16] - h_ext[2];
-        let t55 = k[0] * t40;
         let t56 = (s.xd[0] * t47 + s.xd[1] * t30 + s.xd[2] * t42) / t55;
         let t57 = s.xd[1] * T::from_f64(0.8660254037844386);
         let t58 = s.xd[0] * T::from_f64(0.5);
         let t59 = (k[0] * t56
             * (T::from_f64(2.0) * (t41 * (t57 - t58) + s.xd[2] * t29) - t26 * t56)
             - (t17 + (s.xdd[0] * t47 + s.xdd[1] * t30 + s.xdd[2] * t42))) / t55;
-        let t60 = k[0] * t37;
         let t61 = (s.xd[0] * t46 + s.xd[1] * t44 + s.xd[2] * t39) / t60;
         let t62 = (k[0] * t61
             * (T::from_f64(2.0) * (s.xd[2] * t43 - t38 * (t58 + t57)) - t34 * t61)
@@ -1317,90 +1291,6 @@ impl<T: Real> Simplified<T> {
                     * ((s.x[1] * t42 - t14 * t30) * t52 + (t14 * t47 - t10 * t42) * t53
                         + (t10 * t30 - s.x[1] * t47) * t54))
             - (k[3] * t61 + k[6] * t61.sign());
-        let out_disc1 = t7;
-        let out_disc2 = t27;
-        let out_disc3 = t35;
-        let out_pivot1 = t15;
-        let out_pivot2 = t55;
-        let out_pivot3 = t60;
-        let out_det_phi_x = t50;
-        if !(out_disc1 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(1) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc2 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(2) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc3 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(3) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1419,50 +1309,90 @@ impl<T: Real> Simplified<T> {
         s: &CartesianState<T>,
         h_ext: &[T; 3],
     ) -> Result<([T; 3], JointState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound && h_ext[0].abs() <= bound
+            && h_ext[1].abs() <= bound && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let t0 = s.x[2] * s.x[2];
         let t1 = s.x[0] - k[20];
         let t2 = t1 * t1;
         let t3 = t0 + t2;
-        let t4 = T::from_f64(1.0) / t3;
         let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[24] - k[18]) * k[25];
-        let t6 = t0.sqrt();
         let t7 = t3 - t5 * t5;
-        let t8 = t7.sqrt();
-        let t9 = t4 * (t1 * t5 + t6 * t8);
-        let t10 = s.x[0] + (k[9] - k[0] * t9);
-        let t11 = s.x[2] / t6;
-        let t12 = t11 * t8;
-        let t13 = t4 * (t1 * t12 - s.x[2] * t5);
-        let t14 = s.x[2] + k[0] * t13;
-        let t15 = k[0] * t12;
-        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t14) / t15;
-        let t17 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
-        let t18 = (k[0] * t16
-            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t9) - t5 * t16)
-            - (t17 + (s.x[1] * s.xdd[1] + s.xdd[0] * t10 + s.xdd[2] * t14))) / t15;
+        let out_disc1 = t7;
+        if !(out_disc1 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(1) });
+        }
         let t19 = s.x[1] * T::from_f64(0.8660254037844386);
         let t20 = s.x[0] * T::from_f64(0.5);
         let t21 = t19 - t20 - k[20];
         let t22 = t0 + t21 * t21;
-        let t23 = T::from_f64(1.0) / t22;
         let t24 = s.x[0] * (s.x[0] - k[9]);
         let t25 = t0 + k[27];
         let t26 = (t24 + (s.x[1] * (s.x[1] + k[26]) + t25)) * k[25];
         let t27 = t22 - t26 * t26;
-        let t28 = t27.sqrt();
-        let t29 = t23 * (t21 * t26 + t6 * t28);
-        let t30 = s.x[1] + (k[12] - k[13] * t29);
+        let out_disc2 = t27;
+        if !(out_disc2 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(2) });
+        }
         let t31 = k[9] - t20 - t19;
         let t32 = t0 + t31 * t31;
-        let t33 = T::from_f64(1.0) / t32;
         let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[26]))) * k[25];
         let t35 = t32 - t34 * t34;
+        let out_disc3 = t35;
+        if !(out_disc3 >= self.tol[3]) {
+            return Err(Error::Unreachable { arm: Some(3) });
+        }
+        let t6 = t0.sqrt();
+        if !(t6 != T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t11 = s.x[2] / t6;
+        if !(t7 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t8 = t7.sqrt();
+        let t12 = t11 * t8;
+        let t15 = k[0] * t12;
+        let out_pivot1 = t15;
+        if !(out_pivot1.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t27 >= T::zero()) {
+            return Err(Error::Singular);
+        }
+        let t28 = t27.sqrt();
+        let t40 = t11 * t28;
+        let t55 = k[0] * t40;
+        let out_pivot2 = t55;
+        if !(out_pivot2.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        if !(t35 >= T::zero()) {
+            return Err(Error::Singular);
+        }
         let t36 = t35.sqrt();
         let t37 = t11 * t36;
+        let t60 = k[0] * t37;
+        let out_pivot3 = t60;
+        if !(out_pivot3.abs() > self.tol[4]) {
+            return Err(Error::Singular);
+        }
+        let t4 = T::from_f64(1.0) / t3;
+        let t9 = t4 * (t1 * t5 + t6 * t8);
+        let t10 = s.x[0] + (k[9] - k[0] * t9);
+        let t23 = T::from_f64(1.0) / t22;
+        let t29 = t23 * (t21 * t26 + t6 * t28);
+        let t30 = s.x[1] + (k[12] - k[13] * t29);
+        let t33 = T::from_f64(1.0) / t32;
         let t38 = t33 * (t31 * t37 - s.x[2] * t34);
         let t39 = s.x[2] + k[0] * t38;
-        let t40 = t11 * t28;
         let t41 = t23 * (t21 * t40 - s.x[2] * t26);
         let t42 = s.x[2] + k[0] * t41;
         let t43 = t33 * (t31 * t34 + t6 * t36);
@@ -1471,20 +1401,29 @@ impl<T: Real> Simplified<T> {
         let t46 = s.x[0] + (k[14] + k[15] * t43);
         let t47 = s.x[0] + (k[14] + k[15] * t29);
         let t48 = t42 * t46 - t47 * t39;
+        let t13 = t4 * (t1 * t12 - s.x[2] * t5);
+        let t14 = s.x[2] + k[0] * t13;
         let t49 = t47 * t44 - t30 * t46;
         let t50 = t10 * t45 + s.x[1] * t48 + t14 * t49;
+        let out_det_phi_x = t50;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t16 = (s.x[1] * s.xd[1] + s.xd[0] * t10 + s.xd[2] * t14) / t15;
+        let t17 = s.xd[0] * s.xd[0] + s.xd[1] * s.xd[1] + s.xd[2] * s.xd[2];
+        let t18 = (k[0] * t16
+            * (T::from_f64(2.0) * (s.xd[0] * t13 + s.xd[2] * t9) - t5 * t16)
+            - (t17 + (s.x[1] * s.xdd[1] + s.xdd[0] * t10 + s.xdd[2] * t14))) / t15;
         let t51 = T::from_f64(1.0) / t50;
         let t52 = s.xdd[0] * k[16] - h_ext[0];
         let t53 = s.xdd[1] * k[16] - h_ext[1];
         let t54 = k[17] + s.xdd[2] * k[16] - h_ext[2];
-        let t55 = k[0] * t40;
         let t56 = (s.xd[0] * t47 + s.xd[1] * t30 + s.xd[2] * t42) / t55;
         let t57 = s.xd[1] * T::from_f64(0.8660254037844386);
         let t58 = s.xd[0] * T::from_f64(0.5);
         let t59 = (k[0] * t56
             * (T::from_f64(2.0) * (t41 * (t57 - t58) + s.xd[2] * t29) - t26 * t56)
             - (t17 + (s.xdd[0] * t47 + s.xdd[1] * t30 + s.xdd[2] * t42))) / t55;
-        let t60 = k[0] * t37;
         let t61 = (s.xd[0] * t46 + s.xd[1] * t44 + s.xd[2] * t39) / t60;
         let t62 = (k[0] * t61
             * (T::from_f64(2.0) * (s.xd[2] * t43 - t38 * (t58 + t57)) - t34 * t61)
@@ -1504,90 +1443,6 @@ impl<T: Real> Simplified<T> {
                     * ((s.x[1] * t42 - t14 * t30) * t52 + (t14 * t47 - t10 * t42) * t53
                         + (t10 * t30 - s.x[1] * t47) * t54))
             - (k[3] * t61 + k[6] * t61.sign());
-        let out_disc1 = t7;
-        let out_disc2 = t27;
-        let out_disc3 = t35;
-        let out_pivot1 = t15;
-        let out_pivot2 = t55;
-        let out_pivot3 = t60;
-        let out_det_phi_x = t50;
-        if !(out_disc1 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(1) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc2 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(2) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_disc3 >= self.tol[3]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: Some(3) }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot1.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot2.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pivot3.abs() > self.tol[4]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1614,64 +1469,119 @@ impl<T: Real> Simplified<T> {
         thd: &[T; 3],
         tau: &[T; 3],
     ) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
+            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
+            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let t4 = k[11] + t3 * k[13];
         let (t5, t6) = th[1].sin_cos_poly();
+        let t4 = k[11] + t3 * k[13];
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
         let t10 = k[11] + t6 * k[13];
         let t11 = t9 - t3 * k[15];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t13 = T::from_f64(0.5) / t12;
-        let t14 = t9 - t7;
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t24 = t12 * t12;
         let t17 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t20 = t10 * t17 + t4 * t15;
+        let t14 = t9 - t7;
+        let t21 = t15 * t11 - t14 * t17;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t13 = T::from_f64(0.5) / t12;
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
         let t18 = t11 * t11 + t4 * t4 + t17 * t17;
         let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t20 = t10 * t17 + t4 * t15;
-        let t21 = t15 * t11 - t14 * t17;
         let t22 = t13 * (t14 * t18 - t11 * t16);
         let t23 = t20 * t19 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t20 * t20 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t29 = t20 * t28;
         let t30 = t19 - t29;
         let t31 = t12 * t28;
         let t32 = t0 * t30 - t1 * t31;
+        let t36 = t22 - t21 * t28;
+        let t56 = t4 * (t29 - t19) - t11 * t36;
+        let t57 = t14 * t36 - t10 * t30;
+        let t58 = t12 - t56 - t57;
         let t33 = t27 * (T::from_f64(1.0) / t26);
         let t34 = k[0] * t33;
         let t35 = t32 * t34;
-        let t36 = t22 - t21 * t28;
-        let t37 = t17 * t36 - t4 * t31;
-        let t38 = t10 * t31 + t15 * t36;
-        let t39 = t20 - t37 + t38;
+        let t73 = t33 * (k[16] * (t58 * t35));
         let t40 = t11 * t31 + t17 * t30;
         let t41 = t15 * t30 + t14 * t31;
         let t42 = t21 + t40 - t41;
-        let t43 = thd[0] * t35;
+        let t74 = t33 * (k[16] * (t42 * t35));
+        let t37 = t17 * t36 - t4 * t31;
+        let t38 = t10 * t31 + t15 * t36;
+        let t39 = t20 - t37 + t38;
+        let t75 = t33 * (k[16] * (t39 * t35));
+        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
+        let out_pd1 = t76;
+        if !(out_pd1 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
             - T::from_f64(0.5) * (t30 - t14);
         let t45 = t31 + t15;
         let t46 = t5 * t44 - t6 * t45;
         let t47 = t46 * t34;
-        let t48 = thd[1] * t47;
+        let t80 = t33 * (k[16] * (t56 * t47));
+        let t81 = -t40;
+        let t82 = t33 * (k[16] * (t81 * t47));
+        let t83 = t33 * (k[16] * (t37 * t47));
+        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
+        let t77 = T::from_f64(1.0) / t76;
+        let t79 = t78 * t77;
+        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
+        let out_pd2 = t84;
+        if !(out_pd2 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t49 = T::from_f64(-0.5) * (t30 - t11)
             - T::from_f64(0.8660254037844386) * (t4 + t36);
         let t50 = t31 + t17;
         let t51 = t2 * t49 - t3 * t50;
         let t52 = t51 * t34;
+        let t91 = -t38;
+        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
+        let t88 = t87 * t77;
+        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
+        let t85 = T::from_f64(1.0) / t84;
+        let t90 = t85 * t89;
+        let t92 = k[7]
+            + t51
+                * (k[0]
+                    * (t57 * (t33 * (k[16] * (t57 * t52)))
+                        + t41 * (t33 * (k[16] * (t41 * t52)))
+                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
+        let out_pd3 = t92;
+        if !(out_pd3 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        let t43 = thd[0] * t35;
+        let t48 = thd[1] * t47;
         let t53 = thd[2] * t52;
         let t54 = t42 * t43 - t40 * t48 + t41 * t53;
         let t55 = t39 * t43 + t37 * t48 - t38 * t53;
-        let t56 = t4 * (t29 - t19) - t11 * t36;
-        let t57 = t14 * t36 - t10 * t30;
-        let t58 = t12 - t56 - t57;
         let t59 = t58 * t43 + t56 * t48 + t57 * t53;
         let t60 = t54 * t54 + t55 * t55 + t59 * t59;
         let t61 = thd[0]
@@ -1694,33 +1604,9 @@ impl<T: Real> Simplified<T> {
         let t72 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t35 * (t39 * t69 + t42 * t70 + t58 * t71) - t1 * k[8]));
-        let t73 = t33 * (k[16] * (t58 * t35));
-        let t74 = t33 * (k[16] * (t42 * t35));
-        let t75 = t33 * (k[16] * (t39 * t35));
-        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
-        let t77 = T::from_f64(1.0) / t76;
-        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
-        let t79 = t78 * t77;
-        let t80 = t33 * (k[16] * (t56 * t47));
-        let t81 = -t40;
-        let t82 = t33 * (k[16] * (t81 * t47));
-        let t83 = t33 * (k[16] * (t37 * t47));
-        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
-        let t85 = T::from_f64(1.0) / t84;
         let t86 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
                 + (t47 * (t37 * t69 - t40 * t70 + t56 * t71) - t6 * k[8])) - t72 * t79;
-        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
-        let t88 = t87 * t77;
-        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
-        let t90 = t85 * t89;
-        let t91 = -t38;
-        let t92 = k[7]
-            + t51
-                * (k[0]
-                    * (t57 * (t33 * (k[16] * (t57 * t52)))
-                        + t41 * (t33 * (k[16] * (t41 * t52)))
-                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
         let t93 = T::from_f64(1.0) / t92
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
@@ -1731,84 +1617,6 @@ impl<T: Real> Simplified<T> {
         let out_acc1 = t95;
         let out_acc2 = t94;
         let out_acc3 = t93;
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        let out_pd1 = t76;
-        let out_pd2 = t84;
-        let out_pd3 = t92;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd1 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd2 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd3 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1828,64 +1636,119 @@ impl<T: Real> Simplified<T> {
         thd: &[T; 3],
         tau: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
+            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
+            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let t4 = k[11] + t3 * k[13];
         let (t5, t6) = th[1].sin_cos_poly();
+        let t4 = k[11] + t3 * k[13];
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
         let t10 = k[11] + t6 * k[13];
         let t11 = t9 - t3 * k[15];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t13 = T::from_f64(0.5) / t12;
-        let t14 = t9 - t7;
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t24 = t12 * t12;
         let t17 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t20 = t10 * t17 + t4 * t15;
+        let t14 = t9 - t7;
+        let t21 = t15 * t11 - t14 * t17;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t13 = T::from_f64(0.5) / t12;
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
         let t18 = t11 * t11 + t4 * t4 + t17 * t17;
         let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t20 = t10 * t17 + t4 * t15;
-        let t21 = t15 * t11 - t14 * t17;
         let t22 = t13 * (t14 * t18 - t11 * t16);
         let t23 = t20 * t19 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t20 * t20 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t29 = t20 * t28;
         let t30 = t19 - t29;
         let t31 = t12 * t28;
         let t32 = t0 * t30 - t1 * t31;
+        let t36 = t22 - t21 * t28;
+        let t56 = t4 * (t29 - t19) - t11 * t36;
+        let t57 = t14 * t36 - t10 * t30;
+        let t58 = t12 - t56 - t57;
         let t33 = t27 * (T::from_f64(1.0) / t26);
         let t34 = k[0] * t33;
         let t35 = t32 * t34;
-        let t36 = t22 - t21 * t28;
-        let t37 = t17 * t36 - t4 * t31;
-        let t38 = t10 * t31 + t15 * t36;
-        let t39 = t20 - t37 + t38;
+        let t73 = t33 * (k[16] * (t58 * t35));
         let t40 = t11 * t31 + t17 * t30;
         let t41 = t15 * t30 + t14 * t31;
         let t42 = t21 + t40 - t41;
-        let t43 = thd[0] * t35;
+        let t74 = t33 * (k[16] * (t42 * t35));
+        let t37 = t17 * t36 - t4 * t31;
+        let t38 = t10 * t31 + t15 * t36;
+        let t39 = t20 - t37 + t38;
+        let t75 = t33 * (k[16] * (t39 * t35));
+        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
+        let out_pd1 = t76;
+        if !(out_pd1 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
             - T::from_f64(0.5) * (t30 - t14);
         let t45 = t31 + t15;
         let t46 = t5 * t44 - t6 * t45;
         let t47 = t46 * t34;
-        let t48 = thd[1] * t47;
+        let t80 = t33 * (k[16] * (t56 * t47));
+        let t81 = -t40;
+        let t82 = t33 * (k[16] * (t81 * t47));
+        let t83 = t33 * (k[16] * (t37 * t47));
+        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
+        let t77 = T::from_f64(1.0) / t76;
+        let t79 = t78 * t77;
+        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
+        let out_pd2 = t84;
+        if !(out_pd2 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t49 = T::from_f64(-0.5) * (t30 - t11)
             - T::from_f64(0.8660254037844386) * (t4 + t36);
         let t50 = t31 + t17;
         let t51 = t2 * t49 - t3 * t50;
         let t52 = t51 * t34;
+        let t91 = -t38;
+        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
+        let t88 = t87 * t77;
+        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
+        let t85 = T::from_f64(1.0) / t84;
+        let t90 = t85 * t89;
+        let t92 = k[7]
+            + t51
+                * (k[0]
+                    * (t57 * (t33 * (k[16] * (t57 * t52)))
+                        + t41 * (t33 * (k[16] * (t41 * t52)))
+                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
+        let out_pd3 = t92;
+        if !(out_pd3 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        let t43 = thd[0] * t35;
+        let t48 = thd[1] * t47;
         let t53 = thd[2] * t52;
         let t54 = t42 * t43 - t40 * t48 + t41 * t53;
         let t55 = t39 * t43 + t37 * t48 - t38 * t53;
-        let t56 = t4 * (t29 - t19) - t11 * t36;
-        let t57 = t14 * t36 - t10 * t30;
-        let t58 = t12 - t56 - t57;
         let t59 = t58 * t43 + t56 * t48 + t57 * t53;
         let t60 = t54 * t54 + t55 * t55 + t59 * t59;
         let t61 = thd[0]
@@ -1908,33 +1771,9 @@ impl<T: Real> Simplified<T> {
         let t72 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t35 * (t39 * t69 + t42 * t70 + t58 * t71) - t1 * k[8]));
-        let t73 = t33 * (k[16] * (t58 * t35));
-        let t74 = t33 * (k[16] * (t42 * t35));
-        let t75 = t33 * (k[16] * (t39 * t35));
-        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
-        let t77 = T::from_f64(1.0) / t76;
-        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
-        let t79 = t78 * t77;
-        let t80 = t33 * (k[16] * (t56 * t47));
-        let t81 = -t40;
-        let t82 = t33 * (k[16] * (t81 * t47));
-        let t83 = t33 * (k[16] * (t37 * t47));
-        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
-        let t85 = T::from_f64(1.0) / t84;
         let t86 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
                 + (t47 * (t37 * t69 - t40 * t70 + t56 * t71) - t6 * k[8])) - t72 * t79;
-        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
-        let t88 = t87 * t77;
-        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
-        let t90 = t85 * t89;
-        let t91 = -t38;
-        let t92 = k[7]
-            + t51
-                * (k[0]
-                    * (t57 * (t33 * (k[16] * (t57 * t52)))
-                        + t41 * (t33 * (k[16] * (t41 * t52)))
-                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
         let t93 = T::from_f64(1.0) / t92
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
@@ -1945,84 +1784,6 @@ impl<T: Real> Simplified<T> {
         let out_acc1 = t95;
         let out_acc2 = t94;
         let out_acc3 = t93;
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        let out_pd1 = t76;
-        let out_pd2 = t84;
-        let out_pd3 = t92;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd1 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd2 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd3 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -2057,64 +1818,121 @@ impl<T: Real> Simplified<T> {
         tau: &[T; 3],
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
+            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
+            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound
+            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
+            && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let t4 = k[11] + t3 * k[13];
         let (t5, t6) = th[1].sin_cos_poly();
+        let t4 = k[11] + t3 * k[13];
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
         let t10 = k[11] + t6 * k[13];
         let t11 = t9 - t3 * k[15];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t13 = T::from_f64(0.5) / t12;
-        let t14 = t9 - t7;
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t24 = t12 * t12;
         let t17 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t20 = t10 * t17 + t4 * t15;
+        let t14 = t9 - t7;
+        let t21 = t15 * t11 - t14 * t17;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t13 = T::from_f64(0.5) / t12;
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
         let t18 = t11 * t11 + t4 * t4 + t17 * t17;
         let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t20 = t10 * t17 + t4 * t15;
-        let t21 = t15 * t11 - t14 * t17;
         let t22 = t13 * (t14 * t18 - t11 * t16);
         let t23 = t20 * t19 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t20 * t20 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t29 = t20 * t28;
         let t30 = t19 - t29;
         let t31 = t12 * t28;
         let t32 = t0 * t30 - t1 * t31;
+        let t36 = t22 - t21 * t28;
+        let t56 = t4 * (t29 - t19) - t11 * t36;
+        let t57 = t14 * t36 - t10 * t30;
+        let t58 = t12 - t56 - t57;
         let t33 = t27 * (T::from_f64(1.0) / t26);
         let t34 = k[0] * t33;
         let t35 = t32 * t34;
-        let t36 = t22 - t21 * t28;
-        let t37 = t17 * t36 - t4 * t31;
-        let t38 = t10 * t31 + t15 * t36;
-        let t39 = t20 - t37 + t38;
+        let t73 = t33 * (k[16] * (t58 * t35));
         let t40 = t11 * t31 + t17 * t30;
         let t41 = t15 * t30 + t14 * t31;
         let t42 = t21 + t40 - t41;
-        let t43 = thd[0] * t35;
+        let t74 = t33 * (k[16] * (t42 * t35));
+        let t37 = t17 * t36 - t4 * t31;
+        let t38 = t10 * t31 + t15 * t36;
+        let t39 = t20 - t37 + t38;
+        let t75 = t33 * (k[16] * (t39 * t35));
+        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
+        let out_pd1 = t76;
+        if !(out_pd1 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
             - T::from_f64(0.5) * (t30 - t14);
         let t45 = t31 + t15;
         let t46 = t5 * t44 - t6 * t45;
         let t47 = t46 * t34;
-        let t48 = thd[1] * t47;
+        let t80 = t33 * (k[16] * (t56 * t47));
+        let t81 = -t40;
+        let t82 = t33 * (k[16] * (t81 * t47));
+        let t83 = t33 * (k[16] * (t37 * t47));
+        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
+        let t77 = T::from_f64(1.0) / t76;
+        let t79 = t78 * t77;
+        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
+        let out_pd2 = t84;
+        if !(out_pd2 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t49 = T::from_f64(-0.5) * (t30 - t11)
             - T::from_f64(0.8660254037844386) * (t4 + t36);
         let t50 = t31 + t17;
         let t51 = t2 * t49 - t3 * t50;
         let t52 = t51 * t34;
+        let t91 = -t38;
+        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
+        let t88 = t87 * t77;
+        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
+        let t85 = T::from_f64(1.0) / t84;
+        let t90 = t85 * t89;
+        let t92 = k[7]
+            + t51
+                * (k[0]
+                    * (t57 * (t33 * (k[16] * (t57 * t52)))
+                        + t41 * (t33 * (k[16] * (t41 * t52)))
+                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
+        let out_pd3 = t92;
+        if !(out_pd3 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        let t43 = thd[0] * t35;
+        let t48 = thd[1] * t47;
         let t53 = thd[2] * t52;
         let t54 = t42 * t43 - t40 * t48 + t41 * t53;
         let t55 = t39 * t43 + t37 * t48 - t38 * t53;
-        let t56 = t4 * (t29 - t19) - t11 * t36;
-        let t57 = t14 * t36 - t10 * t30;
-        let t58 = t12 - t56 - t57;
         let t59 = t58 * t43 + t56 * t48 + t57 * t53;
         let t60 = t54 * t54 + t55 * t55 + t59 * t59;
         let t61 = thd[0]
@@ -2137,33 +1955,9 @@ impl<T: Real> Simplified<T> {
         let t72 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t35 * (t39 * t69 + t42 * t70 + t58 * t71) - t1 * k[8]));
-        let t73 = t33 * (k[16] * (t58 * t35));
-        let t74 = t33 * (k[16] * (t42 * t35));
-        let t75 = t33 * (k[16] * (t39 * t35));
-        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
-        let t77 = T::from_f64(1.0) / t76;
-        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
-        let t79 = t78 * t77;
-        let t80 = t33 * (k[16] * (t56 * t47));
-        let t81 = -t40;
-        let t82 = t33 * (k[16] * (t81 * t47));
-        let t83 = t33 * (k[16] * (t37 * t47));
-        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
-        let t85 = T::from_f64(1.0) / t84;
         let t86 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
                 + (t47 * (t37 * t69 - t40 * t70 + t56 * t71) - t6 * k[8])) - t72 * t79;
-        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
-        let t88 = t87 * t77;
-        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
-        let t90 = t85 * t89;
-        let t91 = -t38;
-        let t92 = k[7]
-            + t51
-                * (k[0]
-                    * (t57 * (t33 * (k[16] * (t57 * t52)))
-                        + t41 * (t33 * (k[16] * (t41 * t52)))
-                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
         let t93 = T::from_f64(1.0) / t92
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
@@ -2174,96 +1968,6 @@ impl<T: Real> Simplified<T> {
         let out_acc1 = t95;
         let out_acc2 = t94;
         let out_acc3 = t93;
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        let out_pd1 = t76;
-        let out_pd2 = t84;
-        let out_pd3 = t92;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd1 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd2 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd3 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -2284,64 +1988,121 @@ impl<T: Real> Simplified<T> {
         tau: &[T; 3],
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
+            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
+            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound
+            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
+            && h_ext[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let t4 = k[11] + t3 * k[13];
         let (t5, t6) = th[1].sin_cos_poly();
+        let t4 = k[11] + t3 * k[13];
         let t7 = t6 * k[15];
         let t8 = k[0] * t1;
         let t9 = k[21] - t8;
         let t10 = k[11] + t6 * k[13];
         let t11 = t9 - t3 * k[15];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t13 = T::from_f64(0.5) / t12;
-        let t14 = t9 - t7;
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t24 = t12 * t12;
         let t17 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t20 = t10 * t17 + t4 * t15;
+        let t14 = t9 - t7;
+        let t21 = t15 * t11 - t14 * t17;
+        let t25 = t20 * t20 + t21 * t21 + t24;
+        let out_gram_z = t24 * t25;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t13 = T::from_f64(0.5) / t12;
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
         let t18 = t11 * t11 + t4 * t4 + t17 * t17;
         let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t20 = t10 * t17 + t4 * t15;
-        let t21 = t15 * t11 - t14 * t17;
         let t22 = t13 * (t14 * t18 - t11 * t16);
         let t23 = t20 * t19 + t21 * t22;
-        let t24 = t12 * t12;
-        let t25 = t20 * t20 + t21 * t21 + t24;
         let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
+        let out_fk_disc = t26;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t27 = t12.sign() * t26.sqrt();
+        let out_det_phi_x = -t27;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
         let t29 = t20 * t28;
         let t30 = t19 - t29;
         let t31 = t12 * t28;
         let t32 = t0 * t30 - t1 * t31;
+        let t36 = t22 - t21 * t28;
+        let t56 = t4 * (t29 - t19) - t11 * t36;
+        let t57 = t14 * t36 - t10 * t30;
+        let t58 = t12 - t56 - t57;
         let t33 = t27 * (T::from_f64(1.0) / t26);
         let t34 = k[0] * t33;
         let t35 = t32 * t34;
-        let t36 = t22 - t21 * t28;
-        let t37 = t17 * t36 - t4 * t31;
-        let t38 = t10 * t31 + t15 * t36;
-        let t39 = t20 - t37 + t38;
+        let t73 = t33 * (k[16] * (t58 * t35));
         let t40 = t11 * t31 + t17 * t30;
         let t41 = t15 * t30 + t14 * t31;
         let t42 = t21 + t40 - t41;
-        let t43 = thd[0] * t35;
+        let t74 = t33 * (k[16] * (t42 * t35));
+        let t37 = t17 * t36 - t4 * t31;
+        let t38 = t10 * t31 + t15 * t36;
+        let t39 = t20 - t37 + t38;
+        let t75 = t33 * (k[16] * (t39 * t35));
+        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
+        let out_pd1 = t76;
+        if !(out_pd1 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
             - T::from_f64(0.5) * (t30 - t14);
         let t45 = t31 + t15;
         let t46 = t5 * t44 - t6 * t45;
         let t47 = t46 * t34;
-        let t48 = thd[1] * t47;
+        let t80 = t33 * (k[16] * (t56 * t47));
+        let t81 = -t40;
+        let t82 = t33 * (k[16] * (t81 * t47));
+        let t83 = t33 * (k[16] * (t37 * t47));
+        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
+        let t77 = T::from_f64(1.0) / t76;
+        let t79 = t78 * t77;
+        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
+        let out_pd2 = t84;
+        if !(out_pd2 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
         let t49 = T::from_f64(-0.5) * (t30 - t11)
             - T::from_f64(0.8660254037844386) * (t4 + t36);
         let t50 = t31 + t17;
         let t51 = t2 * t49 - t3 * t50;
         let t52 = t51 * t34;
+        let t91 = -t38;
+        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
+        let t88 = t87 * t77;
+        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
+        let t85 = T::from_f64(1.0) / t84;
+        let t90 = t85 * t89;
+        let t92 = k[7]
+            + t51
+                * (k[0]
+                    * (t57 * (t33 * (k[16] * (t57 * t52)))
+                        + t41 * (t33 * (k[16] * (t41 * t52)))
+                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
+        let out_pd3 = t92;
+        if !(out_pd3 > self.tol[5]) {
+            return Err(Error::Singular);
+        }
+        let t43 = thd[0] * t35;
+        let t48 = thd[1] * t47;
         let t53 = thd[2] * t52;
         let t54 = t42 * t43 - t40 * t48 + t41 * t53;
         let t55 = t39 * t43 + t37 * t48 - t38 * t53;
-        let t56 = t4 * (t29 - t19) - t11 * t36;
-        let t57 = t14 * t36 - t10 * t30;
-        let t58 = t12 - t56 - t57;
         let t59 = t58 * t43 + t56 * t48 + t57 * t53;
         let t60 = t54 * t54 + t55 * t55 + t59 * t59;
         let t61 = thd[0]
@@ -2364,33 +2125,9 @@ impl<T: Real> Simplified<T> {
         let t72 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
                 + (t35 * (t39 * t69 + t42 * t70 + t58 * t71) - t1 * k[8]));
-        let t73 = t33 * (k[16] * (t58 * t35));
-        let t74 = t33 * (k[16] * (t42 * t35));
-        let t75 = t33 * (k[16] * (t39 * t35));
-        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
-        let t77 = T::from_f64(1.0) / t76;
-        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
-        let t79 = t78 * t77;
-        let t80 = t33 * (k[16] * (t56 * t47));
-        let t81 = -t40;
-        let t82 = t33 * (k[16] * (t81 * t47));
-        let t83 = t33 * (k[16] * (t37 * t47));
-        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
-        let t85 = T::from_f64(1.0) / t84;
         let t86 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
                 + (t47 * (t37 * t69 - t40 * t70 + t56 * t71) - t6 * k[8])) - t72 * t79;
-        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
-        let t88 = t87 * t77;
-        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
-        let t90 = t85 * t89;
-        let t91 = -t38;
-        let t92 = k[7]
-            + t51
-                * (k[0]
-                    * (t57 * (t33 * (k[16] * (t57 * t52)))
-                        + t41 * (t33 * (k[16] * (t41 * t52)))
-                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
         let t93 = T::from_f64(1.0) / t92
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
@@ -2401,96 +2138,6 @@ impl<T: Real> Simplified<T> {
         let out_acc1 = t95;
         let out_acc2 = t94;
         let out_acc3 = t93;
-        let out_gram_z = t24 * t25;
-        let out_fk_disc = t26;
-        let out_det_phi_x = -t27;
-        let out_pd1 = t76;
-        let out_pd2 = t84;
-        let out_pd3 = t92;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd1 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd2 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_pd3 > self.tol[5]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                    && tau[0].is_finite() && tau[1].is_finite() && tau[2].is_finite()
-                    && h_ext[0].is_finite() && h_ext[1].is_finite()
-                    && h_ext[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -2519,30 +2166,46 @@ impl<T: Real> Simplified<T> {
         clippy::eq_op
     )]
     pub fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound) {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let t4 = k[11] + t3 * k[13];
         let (t5, t6) = th[1].sin_cos_poly();
+        let t4 = k[11] + t3 * k[13];
         let t7 = t6 * k[15];
         let t8 = k[21] - k[0] * t1;
         let t9 = k[11] + t6 * k[13];
         let t10 = t8 - t3 * k[15];
         let t11 = t4 * (t7 - t8) - t9 * t10;
-        let t12 = T::from_f64(0.5) / t11;
-        let t13 = t8 - t7;
-        let t14 = k[0] * (t0 - t5);
-        let t15 = t13 * t13 + t9 * t9 + t14 * t14;
+        let t23 = t11 * t11;
         let t16 = k[0] * (t0 - t2);
+        let t14 = k[0] * (t0 - t5);
+        let t19 = t9 * t16 + t4 * t14;
+        let t13 = t8 - t7;
+        let t20 = t14 * t10 - t13 * t16;
+        let t24 = t19 * t19 + t20 * t20 + t23;
+        let out_gram_z = t23 * t24;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t12 = T::from_f64(0.5) / t11;
+        let t15 = t13 * t13 + t9 * t9 + t14 * t14;
         let t17 = t10 * t10 + t4 * t4 + t16 * t16;
         let t18 = t12 * -(t4 * t15 + t9 * t17);
-        let t19 = t9 * t16 + t4 * t14;
-        let t20 = t14 * t10 - t13 * t16;
         let t21 = t12 * (t13 * t17 - t10 * t15);
         let t22 = t19 * t18 + t20 * t21;
-        let t23 = t11 * t11;
-        let t24 = t19 * t19 + t20 * t20 + t23;
         let t25 = t22 * t22 - t24 * (t18 * t18 + t21 * t21 - k[18]);
+        let out_fk_disc = t25;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t26 = t11.sign() * t25.sqrt();
+        let out_det_phi_x = -t26;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t27 = (t22 + t26) * (T::from_f64(1.0) / t24);
         let t28 = t19 * t27;
         let t29 = t18 - t28;
@@ -2594,36 +2257,6 @@ impl<T: Real> Simplified<T> {
                     * (t34 * (t36 * (k[16] * (t34 * t58)))
                         + t41 * (t36 * (k[16] * (t41 * t58)))
                         + t59 * (t36 * (k[16] * (t59 * t58)))));
-        let out_gram_z = t23 * t24;
-        let out_fk_disc = t25;
-        let out_det_phi_x = -t26;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite() {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_a11.is_finite() && out_a12.is_finite() && out_a13.is_finite()
             && out_a21.is_finite() && out_a22.is_finite() && out_a23.is_finite()
             && out_a31.is_finite() && out_a32.is_finite() && out_a33.is_finite())
@@ -2651,30 +2284,48 @@ impl<T: Real> Simplified<T> {
         clippy::eq_op
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
+            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[1]);
-        let t4 = k[0] * (t0 - t2);
-        let t5 = k[21] - k[0] * t1;
         let (t6, t7) = th[2].sin_cos_poly();
-        let t8 = t5 - t7 * k[15];
-        let t9 = t3 * k[15];
-        let t10 = t5 - t9;
-        let t11 = k[0] * (t0 - t6);
-        let t12 = t4 * t8 - t10 * t11;
         let t13 = k[11] + t7 * k[13];
+        let t9 = t3 * k[15];
+        let t5 = k[21] - k[0] * t1;
         let t14 = k[11] + t3 * k[13];
+        let t8 = t5 - t7 * k[15];
         let t15 = t13 * (t9 - t5) - t14 * t8;
+        let t23 = t15 * t15;
+        let t11 = k[0] * (t0 - t6);
+        let t4 = k[0] * (t0 - t2);
         let t16 = t14 * t11 + t13 * t4;
+        let t10 = t5 - t9;
+        let t12 = t4 * t8 - t10 * t11;
+        let t24 = t16 * t16 + t12 * t12 + t23;
+        let out_gram_z = t23 * t24;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
         let t17 = T::from_f64(0.5) / t15;
         let t18 = t10 * t10 + t14 * t14 + t4 * t4;
         let t19 = t8 * t8 + t13 * t13 + t11 * t11;
         let t20 = t17 * -(t13 * t18 + t14 * t19);
         let t21 = t17 * (t10 * t19 - t8 * t18);
         let t22 = t16 * t20 + t12 * t21;
-        let t23 = t15 * t15;
-        let t24 = t16 * t16 + t12 * t12 + t23;
         let t25 = t22 * t22 - t24 * (t20 * t20 + t21 * t21 - k[18]);
+        let out_fk_disc = t25;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t26 = t15.sign() * t25.sqrt();
+        let out_det_phi_x = -t26;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t27 = (t22 + t26) * (T::from_f64(1.0) / t24);
         let t28 = t15 * t27;
         let t29 = t16 * t27;
@@ -2704,42 +2355,6 @@ impl<T: Real> Simplified<T> {
             + k[33] * (t38 * t38 + t41 * t41 + t44 * t44);
         let out_potential = k[31]
             * (k[16] * (k[23] * t0 - t28) - (t0 + t2 + t6) * k[34]);
-        let out_gram_z = t23 * t24;
-        let out_fk_disc = t25;
-        let out_det_phi_x = -t26;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if th[0].is_finite() && th[1].is_finite() && th[2].is_finite()
-                    && thd[0].is_finite() && thd[1].is_finite() && thd[2].is_finite()
-                {
-                    Error::Singular
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
         if !(out_kinetic.is_finite() && out_potential.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -2754,30 +2369,50 @@ impl<T: Real> Simplified<T> {
         clippy::eq_op
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        {
+            return Err(Error::InvalidInput);
+        }
         let k = &self.k;
         let [(t0, t1), (t3, t4)] = T::sin_cos_poly_pair(s.th[2], s.th[1]);
+        let (t6, t7) = s.th[0].sin_cos_poly();
         let t2 = k[11] + t1 * k[13];
         let t5 = t4 * k[15];
-        let (t6, t7) = s.th[0].sin_cos_poly();
         let t8 = k[21] - k[0] * t7;
         let t9 = k[11] + t4 * k[13];
         let t10 = t8 - t1 * k[15];
         let t11 = t2 * (t5 - t8) - t9 * t10;
+        let t23 = t11 * t11;
         let t12 = k[0] * (t6 - t0);
         let t13 = k[0] * (t6 - t3);
         let t14 = t9 * t12 + t2 * t13;
-        let t15 = T::from_f64(0.5) / t11;
         let t16 = t8 - t5;
+        let t20 = t13 * t10 - t16 * t12;
+        let t24 = t14 * t14 + t20 * t20 + t23;
+        let out_gram_z = t23 * t24;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t15 = T::from_f64(0.5) / t11;
         let t17 = t16 * t16 + t9 * t9 + t13 * t13;
         let t18 = t10 * t10 + t2 * t2 + t12 * t12;
         let t19 = t15 * -(t2 * t17 + t9 * t18);
-        let t20 = t13 * t10 - t16 * t12;
         let t21 = t15 * (t16 * t18 - t10 * t17);
         let t22 = t14 * t19 + t20 * t21;
-        let t23 = t11 * t11;
-        let t24 = t14 * t14 + t20 * t20 + t23;
         let t25 = t22 * t22 - t24 * (t19 * t19 + t21 * t21 - k[18]);
+        let out_fk_disc = t25;
+        if !(out_fk_disc >= T::zero()) {
+            return Err(Error::Unreachable { arm: None });
+        }
         let t26 = t11.sign() * t25.sqrt();
+        let out_det_phi_x = -t26;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
         let t27 = (t22 + t26) * (T::from_f64(1.0) / t24);
         let t28 = t14 * t27;
         let t29 = t21 - t20 * t27;
@@ -2902,28 +2537,6 @@ impl<T: Real> Simplified<T> {
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_gram_z = t23 * t24;
-        let out_fk_disc = t25;
-        let out_det_phi_x = -t26;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
-        if !(out_fk_disc >= T::zero()) {
-            return Err(
-                if s.is_finite() {
-                    Error::Unreachable { arm: None }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_y1_1.is_finite() && out_y1_2.is_finite() && out_y1_3.is_finite()
             && out_y1_4.is_finite() && out_y1_5.is_finite() && out_y1_6.is_finite()
             && out_y1_7.is_finite() && out_y1_8.is_finite() && out_y1_9.is_finite()
@@ -3007,25 +2620,59 @@ impl<T: Real> Simplified<T> {
         clippy::eq_op
     )]
     pub fn regressor_mixed(&self, s: &MixedState<T>) -> Result<[T; 51], Error> {
-        if !(s.xd[0].is_finite() && s.xd[1].is_finite() && s.xd[2].is_finite()) {
+        let bound = T::from_f64(1000000000.0);
+        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
+            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
+            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
+            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
+            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
+            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
+            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
+            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
-        let t0 = s.xdd[0] * T::from_f64(2.0);
         let [(t1, t2), (t4, t5)] = T::sin_cos_poly_pair(s.th[1], s.th[2]);
-        let t3 = s.x[1] + (k[12] - t2 * k[13]);
-        let t6 = s.x[2] + t4 * k[0];
-        let t7 = s.x[2] + t1 * k[0];
-        let t8 = s.x[1] + (k[11] + t5 * k[13]);
-        let t9 = t3 * t6 - t7 * t8;
         let (t10, t11) = s.th[0].sin_cos_poly();
         let t12 = s.x[0] + (k[9] - t11 * k[0]);
-        let t13 = s.x[0] + (k[14] + t5 * k[15]);
-        let t14 = s.x[0] + (k[14] + t2 * k[15]);
-        let t15 = t7 * t13 - t14 * t6;
         let t16 = s.x[2] + t10 * k[0];
+        let out_f1 = s.x[1] * s.x[1] + t12 * t12 + t16 * t16 - k[18];
+        if !(out_f1.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 1,
+                residual: out_f1.to_f64(),
+            });
+        }
+        let t14 = s.x[0] + (k[14] + t2 * k[15]);
+        let t3 = s.x[1] + (k[12] - t2 * k[13]);
+        let t7 = s.x[2] + t1 * k[0];
+        let out_f2 = t14 * t14 + t3 * t3 + t7 * t7 - k[18];
+        if !(out_f2.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 2,
+                residual: out_f2.to_f64(),
+            });
+        }
+        let t13 = s.x[0] + (k[14] + t5 * k[15]);
+        let t8 = s.x[1] + (k[11] + t5 * k[13]);
+        let t6 = s.x[2] + t4 * k[0];
+        let out_f3 = t13 * t13 + t8 * t8 + t6 * t6 - k[18];
+        if !(out_f3.abs() <= self.tol[0]) {
+            return Err(Error::Inconsistent {
+                arm: 3,
+                residual: out_f3.to_f64(),
+            });
+        }
+        let t9 = t3 * t6 - t7 * t8;
+        let t15 = t7 * t13 - t14 * t6;
         let t17 = t14 * t8 - t3 * t13;
         let t18 = t12 * t9 + s.x[1] * t15 + t16 * t17;
+        let out_det_phi_x = t18;
+        if !(out_det_phi_x.abs() > self.tol[1]) {
+            return Err(Error::Singular);
+        }
+        let t0 = s.xdd[0] * T::from_f64(2.0);
         let t19 = T::from_f64(1.0) / t18;
         let t20 = (t10 * (k[10] + s.x[0] * k[0]) + k[0] * (s.x[2] * t11)) * t19;
         let t21 = s.xdd[1] * T::from_f64(2.0);
@@ -3101,51 +2748,6 @@ impl<T: Real> Simplified<T> {
         let out_y3_15 = T::from_f64(0.0);
         let out_y3_16 = T::from_f64(0.0);
         let out_y3_17 = s.thd[2].sign();
-        let out_f1 = s.x[1] * s.x[1] + t12 * t12 + t16 * t16 - k[18];
-        let out_f2 = t14 * t14 + t3 * t3 + t7 * t7 - k[18];
-        let out_f3 = t13 * t13 + t8 * t8 + t6 * t6 - k[18];
-        let out_det_phi_x = t18;
-        if !(out_f1.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 1,
-                        residual: out_f1.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f2.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 2,
-                        residual: out_f2.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_f3.abs() <= self.tol[0]) {
-            return Err(
-                if s.is_finite() {
-                    Error::Inconsistent {
-                        arm: 3,
-                        residual: out_f3.to_f64(),
-                    }
-                } else {
-                    Error::InvalidInput
-                },
-            );
-        }
-        if !(out_det_phi_x.abs() > self.tol[1]) {
-            return Err(
-                if s.is_finite() { Error::Singular } else { Error::InvalidInput },
-            );
-        }
         if !(out_y1_1.is_finite() && out_y1_2.is_finite() && out_y1_3.is_finite()
             && out_y1_4.is_finite() && out_y1_5.is_finite() && out_y1_6.is_finite()
             && out_y1_7.is_finite() && out_y1_8.is_finite() && out_y1_9.is_finite()
