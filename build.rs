@@ -31,6 +31,9 @@ fn compile_emitted_c() {
         println!("cargo:rerun-if-changed={file}");
         build.file(file);
     }
+    // The sine and cosine kernel's table, defined once for every model.
+    println!("cargo:rerun-if-changed=generated/c/delta_trig.c");
+    build.file("generated/c/delta_trig.c");
     // The C pass loop of benches/paired.rs, a translation unit of its own.
     println!("cargo:rerun-if-changed=benches/c/pass.c");
     build.file("benches/c/pass.c");

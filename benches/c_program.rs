@@ -32,10 +32,9 @@ fn build(dir: &Path, inline: bool, trig: Trig) -> Result<PathBuf, String> {
     let exe = dir.join("bench");
     let mut cmd = Command::new("gcc");
     cmd.args(FLAGS).arg("-I").arg(dir).arg(&bench);
-    if !inline {
-        for m in ["s", "f", "fp"] {
-            cmd.arg(dir.join(format!("delta_{m}.c")));
-        }
+    // Every model's file and, with the table kernel, delta_trig.c.
+    for f in files.iter().filter(|f| f.path.ends_with(".c")) {
+        cmd.arg(dir.join(&f.path));
     }
     let out = cmd.arg("-o").arg(&exe).arg("-lm").output().map_err(|e| format!("gcc: {e}"))?;
     if !out.status.success() {

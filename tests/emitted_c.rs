@@ -710,11 +710,14 @@ fn run_filter(builder: Builder, name: &str, program: &str, input: &[f64]) -> Vec
     write_all(&out, &files).unwrap();
     let exe = out.join(program);
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/c/{program}.c"));
+    // With the table kernel, its table's definition.
+    let table: Vec<PathBuf> = files.iter().filter(|f| f.path == "delta_trig.c").map(|f| out.join(&f.path)).collect();
     let o = Command::new("gcc")
         .args(GCC_STRICT)
         .arg("-I")
         .arg(&out)
         .arg(&src)
+        .args(&table)
         .arg("-o")
         .arg(&exe)
         .arg("-lm")

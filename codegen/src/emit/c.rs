@@ -572,7 +572,7 @@ impl Backend for CBackend {
         let fields = PARAMS.iter().map(|p| p.name).collect();
         let one = if self.float == Float::F32 { "1.0f" } else { "1.0" };
         let trig_kernel = match self.trig {
-            Trig::Poly => super::c_trig::kernel(self.float, &|v| self.lit(v), &|f| self.func(f))?,
+            Trig::Poly => super::c_trig::kernel(self.float, &|v| self.lit(v), &|f| self.func(f), !self.inline)?,
             Trig::Libm => String::new(),
         };
         let selftest = models.iter().any(|m| m.selftest.is_some());
@@ -590,6 +590,10 @@ impl Backend for CBackend {
             bound: self.lit(super::checks::INPUT_BOUND)?,
         };
         let mut files = vec![File { path: "delta_common.h".into(), text: render(COMMON_H, &common)? }];
+        if self.trig == Trig::Poly && !self.inline {
+            let text = super::c_trig::table_file(self.float, &|v| self.lit(v))?;
+            files.push(File { path: "delta_trig.c".into(), text });
+        }
         for m in models {
             files.extend(self.model_files(m)?);
         }
