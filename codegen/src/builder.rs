@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 /// let dir = std::env::temp_dir().join("delta-codegen-doc");
 /// let written = Builder::new(Model::Simplified).float(Float::F32).emit_c(&dir)?;
 /// let names: Vec<_> = written.iter().map(|w| w.path.file_name().unwrap().to_owned()).collect();
-/// assert_eq!(names, ["delta_common.h", "delta_s.h", "delta_s.c"]);
+/// assert_eq!(names, ["delta_common.h", "delta_trig.c", "delta_s.h", "delta_s.c"]);
 ///
 /// // Without writing: the programs and their operation counts.
 /// let programs = Builder::new(Model::Full).programs()?;

@@ -169,7 +169,6 @@ extern const delta_real delta_sincos_cells[161][8];
  * outputs are always written. */
 static inline void delta_sincos(delta_real x, delta_real *s, delta_real *c)
 {
-    const delta_real (*const cells)[8] = delta_sincos_cells;
     if (!(fabs(x) <= 3.9269908169872414)) {
         *s = sin(x);
         *c = cos(x);
@@ -190,7 +189,7 @@ static inline void delta_sincos(delta_real x, delta_real *s, delta_real *c)
             ki = 80;
         }
         const delta_real kf = (delta_real)ki;
-        const delta_real *e = cells[ki + 80];
+        const delta_real *e = delta_sincos_cells[ki + 80];
         const delta_real r = ((x - (kf * 0.04908738521234213)) - (kf * (-1.6079098750828183e-15))) - (kf * 9.074549918685502e-30);
         const delta_real t = r * r;
         const delta_real t2 = t * t;

@@ -220,12 +220,10 @@ impl CBackend {
         let mut depth = 0usize;
         let pad = |depth: usize| "    ".repeat(depth);
         let steps = super::checks::plan(&e.program, sig)?;
-        let mut i = 0;
-        while i < steps.len() {
-            let (test, status) = match &steps[i] {
+        for step in &steps {
+            let (test, status) = match step {
                 Step::Run(b) => {
                     body.extend(self.statements(b, sig)?.into_iter().map(|l| format!("{}{l}", pad(depth))));
-                    i += 1;
                     continue;
                 }
                 Step::Bind(name, v) => {
@@ -235,7 +233,6 @@ impl CBackend {
                         name.to_lowercase(),
                         self.expr(v, 't', Some(sig))?
                     ));
-                    i += 1;
                     continue;
                 }
                 Step::Domain(d, v) => {
@@ -247,37 +244,27 @@ impl CBackend {
                     };
                     (test, Status::Singular)
                 }
+                Step::Finite(js) => {
+                    let tests: Vec<String> =
+                        js.iter().map(|&j| format!("isfinite({})", sig.guards[j].output.to_lowercase())).collect();
+                    (tests.join(" && "), Status::Invalid)
+                }
                 Step::Guard(j) => {
                     let g = &sig.guards[*j];
-                    if g.test == Test::Finite {
-                        // The finiteness guards read as one test.
-                        let mut tests = Vec::new();
-                        while let Some(Step::Guard(j)) = steps.get(i) {
-                            let g = &sig.guards[*j];
-                            if g.test != Test::Finite {
-                                break;
-                            }
-                            tests.push(format!("isfinite({})", g.output.to_lowercase()));
-                            i += 1;
-                        }
-                        i -= 1;
-                        (tests.join(" && "), g.status)
-                    } else {
-                        let v = g.output.to_lowercase();
-                        let tol = match e.guard_tolerances[*j] {
-                            Some(t) => format!("k->c[{}]", m.coefficients + t),
-                            None => zero.to_string(),
-                        };
-                        let test = match g.test {
-                            Test::AbsAtMost => format!("{abs}({v}) <= {tol}"),
-                            Test::AbsAbove => format!("{abs}({v}) > {tol}"),
-                            Test::Above => format!("{v} > {tol}"),
-                            // The tolerance of these guards is stored negated.
-                            Test::AtLeast => format!("{v} >= {tol}"),
-                            Test::Finite => unreachable!("handled above"),
-                        };
-                        (test, g.status)
-                    }
+                    let v = g.output.to_lowercase();
+                    let tol = match e.guard_tolerances[*j] {
+                        Some(t) => format!("k->c[{}]", m.coefficients + t),
+                        None => zero.to_string(),
+                    };
+                    let test = match g.test {
+                        Test::AbsAtMost => format!("{abs}({v}) <= {tol}"),
+                        Test::AbsAbove => format!("{abs}({v}) > {tol}"),
+                        Test::Above => format!("{v} > {tol}"),
+                        // The tolerance of these guards is stored negated.
+                        Test::AtLeast => format!("{v} >= {tol}"),
+                        Test::Finite => return Err("a finiteness guard outside the results' test".into()),
+                    };
+                    (test, g.status)
                 }
             };
             let p = pad(depth);
@@ -285,7 +272,6 @@ impl CBackend {
             body.push(format!("{p}    status = {};", status.c_name()));
             body.push(format!("{p}}} else {{"));
             depth += 1;
-            i += 1;
         }
         let p = pad(depth);
         for (i, o) in sig.outputs_of(OutputKind::Primary).enumerate() {

@@ -87,13 +87,14 @@ pub fn kernel(
     // variable is an error under the strict flags).
     let t2 = if k.sin.len() > 2 || k.cos.len() > 2 { "        const delta_real t2 = t * t;\n" } else { "" };
     let (count, centre) = (cells::COUNT, cells::HALF);
+    let cells_name = if shared { "delta_sincos_cells" } else { "cells" };
     let (extern_table, local_table) = if shared {
         (
             format!(
                 "/* The kernel's table, defined once in delta_trig.c (compile it with the\n \
                  * models' files). */\nextern const delta_real delta_sincos_cells[{count}][8];\n\n"
             ),
-            "    const delta_real (*const cells)[8] = delta_sincos_cells;\n".to_string(),
+            String::new(),
         )
     } else {
         let rows = table(float, lit)?;
@@ -138,7 +139,7 @@ static inline void delta_sincos(delta_real x, delta_real *s, delta_real *c)
             ki = {centre};
         }}
         const delta_real kf = (delta_real)ki;
-        const delta_real *e = cells[ki + {centre}];
+        const delta_real *e = {cells_name}[ki + {centre}];
         const delta_real r = ((x - (kf * {p1})) - (kf * {p2})) - (kf * {p3});
         const delta_real t = r * r;
 {t2}        /* sin r = r + p; cos r = 1 + cm. */

@@ -54,9 +54,13 @@ pub enum Step {
     Run(Block),
     /// Binds a named output (a guarded value or a result) to its value.
     Bind(String, Expr),
-    /// Guard `i` of the signature: when it fails, its status, and nothing
-    /// after it runs.
+    /// Guard `i` of the signature (never a finiteness guard): when it
+    /// fails, its status, and nothing after it runs.
     Guard(usize),
+    /// The finiteness guards of the results (these guards of the
+    /// signature), as one test: the invalid-input status when a result is
+    /// not finite.
+    Finite(Vec<usize>),
     /// The value must lie in the domain, else the singular status, and
     /// nothing after it runs.
     Domain(Domain, Expr),
@@ -103,10 +107,9 @@ pub fn plan(program: &Program, sig: &Signature) -> Result<Vec<Step>, String> {
         }
     }
     p.flush();
-    for (i, g) in sig.guards.iter().enumerate() {
-        if g.test == Test::Finite {
-            p.steps.push(Step::Guard(i));
-        }
+    let finite: Vec<usize> = (0..sig.guards.len()).filter(|&i| sig.guards[i].test == Test::Finite).collect();
+    if !finite.is_empty() {
+        p.steps.push(Step::Finite(finite));
     }
     // The state block: every domain must already be proven.
     let mut later = Planner::new(&program.state);

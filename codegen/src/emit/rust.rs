@@ -296,9 +296,8 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
     // Check, then compute: each check returns its error before what follows it runs.
     let mut body = Vec::new();
     let steps = super::checks::plan(&e.program, sig)?;
-    let mut i = 0;
-    while i < steps.len() {
-        match &steps[i] {
+    for step in &steps {
+        match step {
             Step::Run(b) => body.extend(statements(b)?),
             Step::Bind(name, value) => {
                 let v = format_ident!("out_{}", name.to_lowercase());
@@ -318,52 +317,43 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
                     }
                 });
             }
+            Step::Finite(js) => {
+                let tests = js.iter().map(|&j| {
+                    let v = format_ident!("out_{}", sig.guards[j].output.to_lowercase());
+                    quote! { #v.is_finite() }
+                });
+                body.push(quote! {
+                    if !(#(#tests)&&*) {
+                        return Err(Error::InvalidInput);
+                    }
+                });
+            }
             Step::Guard(j) => {
                 let g = &sig.guards[*j];
-                if g.test == Test::Finite {
-                    // The finiteness guards read as one test.
-                    let mut tests = Vec::new();
-                    while let Some(Step::Guard(j)) = steps.get(i) {
-                        if sig.guards[*j].test != Test::Finite {
-                            break;
-                        }
-                        let v = format_ident!("out_{}", sig.guards[*j].output.to_lowercase());
-                        tests.push(quote! { #v.is_finite() });
-                        i += 1;
+                let v = format_ident!("out_{}", g.output.to_lowercase());
+                let error = rust_error(g.status, g.arm, &v)?;
+                let tol = match e.guard_tolerances[*j] {
+                    Some(k) => {
+                        let k = Literal::usize_unsuffixed(k);
+                        quote! { self.tol[#k] }
                     }
-                    i -= 1;
-                    body.push(quote! {
-                        if !(#(#tests)&&*) {
-                            return Err(Error::InvalidInput);
-                        }
-                    });
-                } else {
-                    let v = format_ident!("out_{}", g.output.to_lowercase());
-                    let error = rust_error(g.status, g.arm, &v)?;
-                    let tol = match e.guard_tolerances[*j] {
-                        Some(k) => {
-                            let k = Literal::usize_unsuffixed(k);
-                            quote! { self.tol[#k] }
-                        }
-                        None => quote! { T::zero() },
-                    };
-                    let ok = match g.test {
-                        Test::AbsAtMost => quote! { #v.abs() <= #tol },
-                        Test::AbsAbove => quote! { #v.abs() > #tol },
-                        Test::Above => quote! { #v > #tol },
-                        // The tolerance of these guards is stored negated.
-                        Test::AtLeast => quote! { #v >= #tol },
-                        Test::Finite => unreachable!("handled above"),
-                    };
-                    body.push(quote! {
-                        if !(#ok) {
-                            return Err(#error);
-                        }
-                    });
-                }
+                    None => quote! { T::zero() },
+                };
+                let ok = match g.test {
+                    Test::AbsAtMost => quote! { #v.abs() <= #tol },
+                    Test::AbsAbove => quote! { #v.abs() > #tol },
+                    Test::Above => quote! { #v > #tol },
+                    // The tolerance of these guards is stored negated.
+                    Test::AtLeast => quote! { #v >= #tol },
+                    Test::Finite => return Err("a finiteness guard outside the results' test".into()),
+                };
+                body.push(quote! {
+                    if !(#ok) {
+                        return Err(#error);
+                    }
+                });
             }
         }
-        i += 1;
     }
     let result = |b: &Block, out: &str| -> Result<TokenStream, String> {
         let r = b.results.iter().find(|(n, _)| n == out).ok_or(format!("output {out} missing"))?;

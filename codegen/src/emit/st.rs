@@ -283,19 +283,16 @@ impl StBackend {
         let steps = super::checks::plan(&e.program, sig)?;
         let mut depth = 1usize;
         let pad = |depth: usize| "    ".repeat(depth);
-        let mut i = 0;
-        while i < steps.len() {
-            let (test, status) = match &steps[i] {
+        for step in &steps {
+            let (test, status) = match step {
                 Step::Run(b) => {
                     for l in self.statements(b, 't', Some(sig))?.0 {
                         s += &format!("{}{l}\n", pad(depth));
                     }
-                    i += 1;
                     continue;
                 }
                 Step::Bind(name, v) => {
                     s += &format!("{}v_{} := {};\n", pad(depth), name.to_lowercase(), self.expr(v, 't', Some(sig))?);
-                    i += 1;
                     continue;
                 }
                 Step::Domain(d, v) => {
@@ -307,40 +304,33 @@ impl StBackend {
                     };
                     (test, Status::Singular)
                 }
+                Step::Finite(js) => {
+                    let tests: Vec<String> = js
+                        .iter()
+                        .map(|&j| format!("delta_finite(v_{})", sig.guards[j].output.to_lowercase()))
+                        .collect();
+                    (tests.join(" AND "), Status::Invalid)
+                }
                 Step::Guard(j) => {
                     let g = &sig.guards[*j];
-                    if g.test == Test::Finite {
-                        let mut tests = Vec::new();
-                        while let Some(Step::Guard(j)) = steps.get(i) {
-                            if sig.guards[*j].test != Test::Finite {
-                                break;
-                            }
-                            tests.push(format!("delta_finite(v_{})", sig.guards[*j].output.to_lowercase()));
-                            i += 1;
-                        }
-                        i -= 1;
-                        (tests.join(" AND "), Status::Invalid)
-                    } else {
-                        let v = format!("v_{}", g.output.to_lowercase());
-                        let tol = match e.guard_tolerances[*j] {
-                            Some(t) => format!("k.c[{}]", m.coefficients + t),
-                            None => zero.clone(),
-                        };
-                        let test = match g.test {
-                            Test::AbsAtMost => format!("ABS({v}) <= {tol}"),
-                            Test::AbsAbove => format!("ABS({v}) > {tol}"),
-                            Test::Above => format!("{v} > {tol}"),
-                            Test::AtLeast => format!("{v} >= {tol}"),
-                            Test::Finite => unreachable!("handled above"),
-                        };
-                        (test, g.status)
-                    }
+                    let v = format!("v_{}", g.output.to_lowercase());
+                    let tol = match e.guard_tolerances[*j] {
+                        Some(t) => format!("k.c[{}]", m.coefficients + t),
+                        None => zero.clone(),
+                    };
+                    let test = match g.test {
+                        Test::AbsAtMost => format!("ABS({v}) <= {tol}"),
+                        Test::AbsAbove => format!("ABS({v}) > {tol}"),
+                        Test::Above => format!("{v} > {tol}"),
+                        Test::AtLeast => format!("{v} >= {tol}"),
+                        Test::Finite => return Err("a finiteness guard outside the results' test".into()),
+                    };
+                    (test, g.status)
                 }
             };
             let p = pad(depth);
             s += &format!("{p}IF NOT ({test}) THEN\n{p}    status := {};\n{p}ELSE\n", status.c_name());
             depth += 1;
-            i += 1;
         }
         let p = pad(depth);
         for (i, o) in sig.outputs_of(OutputKind::Primary).enumerate() {

@@ -169,7 +169,6 @@ extern const delta_real delta_sincos_cells[161][8];
  * outputs are always written. */
 static inline void delta_sincos(delta_real x, delta_real *s, delta_real *c)
 {
-    const delta_real (*const cells)[8] = delta_sincos_cells;
     if (!(fabsf(x) <= 3.9269907f)) {
         *s = sinf(x);
         *c = cosf(x);
@@ -190,7 +189,7 @@ static inline void delta_sincos(delta_real x, delta_real *s, delta_real *c)
             ki = 80;
         }
         const delta_real kf = (delta_real)ki;
-        const delta_real *e = cells[ki + 80];
+        const delta_real *e = delta_sincos_cells[ki + 80];
         const delta_real r = ((x - (kf * 0.049087524f)) - (kf * (-1.3919998e-7f))) - (kf * (-1.7388849e-12f));
         const delta_real t = r * r;
         /* sin r = r + p; cos r = 1 + cm. */
