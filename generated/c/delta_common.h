@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdbool.h>
 #include <stddef.h> /* NULL: the state an entry point need not return */
+#include <stdint.h> /* the bits of a delta_real, for the input checks */
 
 /* The sine and cosine kernel and the input checks rely on IEEE semantics
  * that these flags give up: -ffinite-math-only folds the NaN tests away (a
@@ -76,41 +77,62 @@ typedef struct {
  * NaN and the infinities, every entry point returns DELTA_EINVAL before any
  * arithmetic, so that no product of inputs overflows. */
 #define DELTA_INPUT_BOUND 1000000000.0
+#define DELTA_INPUT_BOUND_BITS UINT64_C(0x41cdcd6500000000) /* its bits, as delta_magnitude_bits gives them */
+
+/* The bits of v without its sign. For numbers they order as the magnitudes
+ * do, and a NaN lies above the infinities. Read through a union, with no
+ * floating-point operation: even a signaling NaN (uninitialised memory, a
+ * word off a fieldbus) raises no FE_INVALID, which any comparison would. */
+static inline uint64_t delta_magnitude_bits(delta_real v)
+{
+    union {
+        delta_real real;
+        uint64_t bits;
+    } u;
+    u.real = v;
+    return u.bits & UINT64_C(0x7fffffffffffffff);
+}
 
 /* Whether the three values are numbers of magnitude at most
- * DELTA_INPUT_BOUND. islessequal is quiet: a NaN raises no FE_INVALID. */
+ * DELTA_INPUT_BOUND. */
 static inline bool delta_bounded3(const delta_real v[3])
 {
-    return islessequal(fabs(v[0]), DELTA_INPUT_BOUND) && islessequal(fabs(v[1]), DELTA_INPUT_BOUND) &&
-           islessequal(fabs(v[2]), DELTA_INPUT_BOUND);
+    return (delta_magnitude_bits(v[0]) <= DELTA_INPUT_BOUND_BITS) &&
+           (delta_magnitude_bits(v[1]) <= DELTA_INPUT_BOUND_BITS) &&
+           (delta_magnitude_bits(v[2]) <= DELTA_INPUT_BOUND_BITS);
 }
+
+/* The largest magnitude a parameter may have, in SI units, so that the
+ * coefficients prepare computes from them stay finite. */
+#define DELTA_PARAM_MAX 1000000.0
+#define DELTA_PARAM_MAX_BITS UINT64_C(0x412e848000000000) /* its bits, as delta_magnitude_bits gives them */
 
 /* Whether p satisfies MODEL.md section 2: finite values, positive lengths and
  * masses, non-negative inertias, r_e < r_f, centres of mass on their links. */
 static inline bool delta_params_valid(const delta_params *p)
 {
     bool ok = true;
-    ok = ok && islessequal(fabs(p->r_f), 1000000.0);
-    ok = ok && islessequal(fabs(p->r_e), 1000000.0);
-    ok = ok && islessequal(fabs(p->l1), 1000000.0);
-    ok = ok && islessequal(fabs(p->l2), 1000000.0);
-    ok = ok && islessequal(fabs(p->a1), 1000000.0);
-    ok = ok && islessequal(fabs(p->a2), 1000000.0);
-    ok = ok && islessequal(fabs(p->m0), 1000000.0);
-    ok = ok && islessequal(fabs(p->m1), 1000000.0);
-    ok = ok && islessequal(fabs(p->m2), 1000000.0);
-    ok = ok && islessequal(fabs(p->I1), 1000000.0);
-    ok = ok && islessequal(fabs(p->I2), 1000000.0);
-    ok = ok && islessequal(fabs(p->I3), 1000000.0);
-    ok = ok && islessequal(fabs(p->kr), 1000000.0);
-    ok = ok && islessequal(fabs(p->m_p), 1000000.0);
-    ok = ok && islessequal(fabs(p->g), 1000000.0);
-    ok = ok && islessequal(fabs(p->fv1), 1000000.0);
-    ok = ok && islessequal(fabs(p->fv2), 1000000.0);
-    ok = ok && islessequal(fabs(p->fv3), 1000000.0);
-    ok = ok && islessequal(fabs(p->fc1), 1000000.0);
-    ok = ok && islessequal(fabs(p->fc2), 1000000.0);
-    ok = ok && islessequal(fabs(p->fc3), 1000000.0);
+    ok = ok && (delta_magnitude_bits(p->r_f) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->r_e) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->l1) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->l2) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->a1) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->a2) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->m0) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->m1) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->m2) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->I1) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->I2) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->I3) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->kr) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->m_p) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->g) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->fv1) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->fv2) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->fv3) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->fc1) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->fc2) <= DELTA_PARAM_MAX_BITS);
+    ok = ok && (delta_magnitude_bits(p->fc3) <= DELTA_PARAM_MAX_BITS);
     ok = ok && (p->r_f >= 1e-6);
     ok = ok && (p->r_e >= 0.0);
     ok = ok && (p->l1 >= 1e-6);

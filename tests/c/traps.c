@@ -4,10 +4,14 @@
  * infinities, values up to 1e300) and on consistent states, and prepare on
  * hostile parameters. A trap kills the program with SIGFPE; otherwise it
  * prints how many calls returned each status and exits 0 if errno is
- * untouched. TRAP_ROBOT is the robot's parameters, in delta_params order. */
+ * untouched. TRAP_ROBOT is the robot's parameters, in delta_params order.
+ * Where arithmetic is in the type's own precision (FLT_EVAL_METHOD 0, as on
+ * every SSE, NEON and VFP target), a signaling NaN is among the hostile
+ * values too: x87 arithmetic traps on merely loading one, in any code. */
 #define _GNU_SOURCE
 #include <errno.h>
 #include <fenv.h>
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -35,12 +39,43 @@ static double uniform(double lo, double hi)
 
 static const double hostile[] = {0.0, -0.0, 1e-300, -1e-12, 1.0, -3.0, 1e6, -1e8, 9.9e8, -2e9, 1e300, INFINITY, -INFINITY, NAN};
 
+#define HOSTILE (sizeof hostile / sizeof hostile[0])
+
+/* A signaling NaN of type delta_real, made from its bits (a conversion from
+ * double would itself raise FE_INVALID). */
+static delta_real signaling_nan(void)
+{
+    delta_real v;
+    if (sizeof v == sizeof(uint32_t)) {
+        const uint32_t bits = UINT32_C(0x7f800001);
+        memcpy(&v, &bits, sizeof v);
+    } else {
+        const uint64_t bits = UINT64_C(0x7ff0000000000001);
+        memcpy(&v, &bits, sizeof v);
+    }
+    return v;
+}
+
+/* Hostile value i: one of the table, or the signaling NaN after it (a quiet
+ * one under x87, so that every build draws the same statuses). */
+static delta_real hostile_value(size_t i)
+{
+    if (i == HOSTILE) {
+#if FLT_EVAL_METHOD == 0
+        return signaling_nan();
+#else
+        return (delta_real)NAN;
+#endif
+    }
+    return (delta_real)hostile[i];
+}
+
 /* A value for slot i: mostly plausible, sometimes hostile. */
 static delta_real value(int angle)
 {
     uint64_t r = next() % 10u;
     if (r < 2u) {
-        return (delta_real)hostile[next() % (sizeof hostile / sizeof hostile[0])];
+        return hostile_value((size_t)(next() % (HOSTILE + 1u)));
     }
     return angle ? (delta_real)uniform(-1.0, 2.0) : (delta_real)uniform(-1.2, 1.2);
 }
@@ -82,11 +117,13 @@ static void count(int status)
             fill(h, 0);                                                                   \
             fill(tq, 0);                                                                  \
             if (trial % 3 == 0) {                                                         \
-                x[2] = (trial % 2) ? (delta_real)0.0 : (delta_real)(-1e-300);             \
+                x[2] = (trial % 2) ? (delta_real)0.0 : (delta_real)(-1e-150);             \
             }                                                                             \
-            count(M##_tau_joint(&k, th, thd, thdd, out, &cart));                          \
-            if (trial % 2 == 0) {                                                         \
-                /* A consistent mixed state from the joint state's kinematics. */         \
+            const int joint_status = M##_tau_joint(&k, th, thd, thdd, out, &cart);        \
+            count(joint_status);                                                          \
+            if (trial % 2 == 0 && joint_status == DELTA_OK) {                             \
+                /* A consistent mixed state from the joint state's kinematics (which  \
+                 * an entry point writes only when it returns DELTA_OK). */               \
                 memcpy(x, cart.x, sizeof x);                                              \
                 memcpy(xd, cart.xd, sizeof xd);                                           \
                 memcpy(xdd, cart.xdd, sizeof xdd);                                        \
@@ -104,9 +141,9 @@ static void count(int status)
             count(M##_regressor_mixed(&k, x, xd, xdd, th, thd, thdd, y));                 \
         }                                                                                 \
         for (size_t f = 0; f < sizeof(delta_params) / sizeof(delta_real); f++) {          \
-            for (size_t v = 0; v < sizeof hostile / sizeof hostile[0]; v++) {             \
+            for (size_t v = 0; v <= HOSTILE; v++) {                                       \
                 delta_params q = p;                                                       \
-                ((delta_real *)&q)[f] = (delta_real)hostile[v];                           \
+                ((delta_real *)&q)[f] = hostile_value(v);                                 \
                 if (M##_prepare(&q, &k) == DELTA_OK) {                                    \
                     delta_real th0[3] = {(delta_real)0.3, (delta_real)0.4, (delta_real)0.5};                          \
                     delta_real z3[3] = {(delta_real)0, (delta_real)0, (delta_real)0};                                 \

@@ -67,6 +67,15 @@ struct CommonCtx {
     fabs: &'static str,
     /// The literal of [`super::checks::INPUT_BOUND`].
     bound: String,
+    /// `uint64_t` or `uint32_t`: the integer as wide as a `delta_real`.
+    bits: &'static str,
+    /// The mask of every bit but the sign, a C literal of that integer.
+    magnitude_mask: String,
+    /// The bits of [`super::checks::INPUT_BOUND`], a C literal of that integer.
+    bound_bits: String,
+    /// The literal of [`PARAM_MAX`] and its bits.
+    param_max: String,
+    param_max_bits: String,
 }
 
 #[derive(Serialize)]
@@ -122,6 +131,16 @@ impl CBackend {
     fn lit(&self, v: f64) -> Result<String, String> {
         let float = self.float;
         float.literal(v, |digits| if float == Float::F32 { format!("{digits}f") } else { digits })
+    }
+
+    /// The bits of `v` in the build's type, sign cleared, as a C literal of
+    /// the integer as wide: what `delta_magnitude_bits` compares against.
+    /// For numbers, the order of these integers is the order of the magnitudes.
+    fn bits_literal(&self, v: f64) -> String {
+        match self.float {
+            Float::F32 => format!("UINT32_C({:#010x})", (v as f32).abs().to_bits()),
+            Float::F64 => format!("UINT64_C({:#018x})", v.abs().to_bits()),
+        }
     }
 
     /// The C name of an elementary function: `sin`, or `sinf` in the float build.
@@ -206,8 +225,8 @@ impl CBackend {
         }
         let decl = format!("{head}{})", args.join(&format!(",\n{indent}")));
         // Refused before any arithmetic: a NULL pointer, and an input that is
-        // NaN, infinite or beyond the bound (quiet comparisons, so that a NaN
-        // raises no FE_INVALID).
+        // NaN, infinite or beyond the bound (read from the bits, so that not
+        // even a signaling NaN raises FE_INVALID).
         let mut invalid = vec!["!k".to_string()];
         invalid.extend(sig.groups().map(|g| format!("!{}", g.name)));
         invalid.push(format!("!{results}"));
@@ -539,12 +558,12 @@ impl Backend for CBackend {
             Float::F32 => "float build",
         };
         let zero = if self.float == Float::F32 { "0.0f" } else { "0.0" };
-        // Quiet comparisons first (no FE_INVALID for a NaN), then the rules,
-        // which the && reaches only for numbers.
-        let (max, min) = (self.lit(PARAM_MAX)?, self.lit(PARAM_MIN_POSITIVE)?);
-        let fabs = if self.float == Float::F32 { "fabsf" } else { "fabs" };
+        // The magnitudes first, read from the bits (no floating-point
+        // operation, so not even a signaling NaN raises FE_INVALID), then the
+        // rules, which the && reaches only for numbers.
+        let min = self.lit(PARAM_MIN_POSITIVE)?;
         let mut checks: Vec<String> =
-            PARAMS.iter().map(|p| format!("islessequal({fabs}(p->{}), {max})", p.name)).collect();
+            PARAMS.iter().map(|p| format!("(delta_magnitude_bits(p->{}) <= DELTA_PARAM_MAX_BITS)", p.name)).collect();
         checks.extend(PARAMS.iter().map(|p| match p.rule {
             Rule::Positive => format!("(p->{} >= {min})", p.name),
             Rule::NonNegative => format!("(p->{} >= {zero})", p.name),
@@ -574,6 +593,14 @@ impl Backend for CBackend {
             selftest,
             fabs: if self.float == Float::F32 { "fabsf" } else { "fabs" },
             bound: self.lit(super::checks::INPUT_BOUND)?,
+            bits: if self.float == Float::F32 { "uint32_t" } else { "uint64_t" },
+            magnitude_mask: match self.float {
+                Float::F32 => "UINT32_C(0x7fffffff)".into(),
+                Float::F64 => "UINT64_C(0x7fffffffffffffff)".into(),
+            },
+            bound_bits: self.bits_literal(super::checks::INPUT_BOUND),
+            param_max: self.lit(PARAM_MAX)?,
+            param_max_bits: self.bits_literal(PARAM_MAX),
         };
         let mut files = vec![File { path: "delta_common.h".into(), text: render(COMMON_H, &common)? }];
         if self.trig == Trig::Poly && !self.inline {
